@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(gendyn VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Robot description -> specialised C++ kinematics and dynamics kernels")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GENDYN_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(GENDYN_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(GENDYN_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
+include(GendynWarnings)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(gendyn)
+
+# gendyn_add_model() for this build (the installed package ships the same file).
+set(GENDYN_EXECUTABLE_TARGET gendyn::gendyn)
+include(GendynAddModel)
+
+if(GENDYN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Install + find_package(gendyn) export.
+include(CMakePackageConfigHelpers)
+install(TARGETS gendyn EXPORT gendynTargets
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT gendynTargets NAMESPACE gendyn:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)
+configure_package_config_file(cmake/gendynConfig.cmake.in ${PROJECT_BINARY_DIR}/gendynConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/gendynConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/gendynConfig.cmake ${PROJECT_BINARY_DIR}/gendynConfigVersion.cmake
+              cmake/GendynAddModel.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)

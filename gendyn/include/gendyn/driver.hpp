@@ -1,0 +1,38 @@
+#pragma once
+// The whole generator as one call: model -> derivation -> IR -> passes -> C++ files + counts.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gendyn/emit/cpp_emitter.hpp"
+#include "gendyn/model/robot_model.hpp"
+#include "gendyn/passes/count_ops.hpp"
+#include "gendyn/passes/pipeline.hpp"
+
+namespace gendyn {
+
+inline constexpr const char* kVersion = "0.1.0";
+
+struct GenerateOptions {
+  std::string passes = passes::kDefaultPipeline;
+  std::string cpp_namespace;
+  passes::PipelineHooks hooks;
+};
+
+struct KernelReport {
+  std::string kernel;
+  std::vector<std::pair<std::string, passes::OpCount>> stages;  // stage name -> counts
+};
+
+struct GenerateResult {
+  std::vector<emit::GeneratedFile> files;
+  std::vector<KernelReport> report;
+};
+
+GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt);
+
+std::string report_text(const model::RobotModel& m, const std::vector<KernelReport>& r);
+std::string report_json(const model::RobotModel& m, const std::vector<KernelReport>& r);
+
+}  // namespace gendyn

@@ -1,0 +1,35 @@
+#pragma once
+// C++ emission: flat, allocation-free, noexcept kernels on plain arrays, one header and source per
+// kernel family, an Eigen-friendly overload header and an umbrella header `NAME.hpp`.
+// Shared subexpressions become `const double t<N>` in emission order; sin/cos of a joint angle
+// become `s_<joint>`/`c_<joint>`; constants that came from the model are named locals with a
+// comment giving their symbolic origin, printed with 17 significant digits.
+
+#include <string>
+#include <vector>
+
+#include "gendyn/ir/graph.hpp"
+#include "gendyn/model/robot_model.hpp"
+#include "gendyn/sym/lower.hpp"
+
+namespace gendyn::emit {
+
+struct EmitOptions {
+  std::string cpp_namespace;  // default: the model name
+  std::string passes;         // for the banner
+  std::string tool_version;
+};
+
+struct GeneratedFile {
+  std::string name;  // file name relative to the output directory
+  std::string content;
+};
+
+// The statements of one kernel body (without braces), indented by two spaces.
+std::string emit_body(const ir::Kernel& k);
+
+std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m,
+                                    const std::vector<std::pair<std::string, double>>& params,
+                                    const sym::KernelSet& kernels, const EmitOptions& opt);
+
+}  // namespace gendyn::emit

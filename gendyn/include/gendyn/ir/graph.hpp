@@ -1,0 +1,118 @@
+#pragma once
+// gendyn's own expression DAG. Nodes are hash-consed: building the same operation on the same
+// operands twice returns the same node, so structurally equal subexpressions are shared by
+// construction and every consumer (passes, counting, emission) sees a DAG, never a tree.
+// Commutative operands (Add, Mul) are kept in the order given; the passes canonicalise.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace gendyn::ir {
+
+using NodeId = std::uint32_t;
+
+enum class Op : std::uint8_t {
+  kConst,   // value
+  kInput,   // ival = index into Graph::inputs()
+  kAdd,     // n-ary sum
+  kMul,     // n-ary product
+  kNeg,     // -a
+  kDiv,     // a / b
+  kPow,     // a ^ ival (integer exponent)
+  kSin,
+  kCos,
+  kSqrt,
+  kSelect,  // a > 0 ? b : c
+};
+
+const char* op_name(Op op);
+
+struct Node {
+  Op op = Op::kConst;
+  std::int32_t ival = 0;
+  double value = 0.0;
+  std::vector<NodeId> args;
+};
+
+enum class InputKind : std::uint8_t { kQ, kQd, kQdd, kBaseAcc, kForce, kMoment, kParam };
+
+struct Input {
+  InputKind kind = InputKind::kQ;
+  int index = 0;       // array index (joint or xyz), unused for params
+  std::string name;    // short readable name: q1, qd1, base_acc_x, p.m3 ...
+  std::string access;  // C++ expression that reads it: q[0], p.m3
+};
+
+class Graph {
+ public:
+  NodeId constant(double v, const std::string& label = "");
+  NodeId input(const Input& in);  // deduplicated by access string
+  NodeId add(std::vector<NodeId> args);
+  NodeId mul(std::vector<NodeId> args);
+  NodeId neg(NodeId a);
+  NodeId div(NodeId a, NodeId b);
+  NodeId pow(NodeId a, int exponent);
+  NodeId sin(NodeId a);
+  NodeId cos(NodeId a);
+  NodeId sqrt(NodeId a);
+  NodeId select(NodeId cond, NodeId if_pos, NodeId otherwise);
+  NodeId make(Op op, std::vector<NodeId> args, std::int32_t ival = 0, double value = 0.0);
+
+  const Node& node(NodeId id) const { return nodes_[id]; }
+  std::size_t size() const { return nodes_.size(); }
+  const std::vector<Input>& inputs() const { return inputs_; }
+  // Symbolic origin of a constant ("m2*L2^2"), empty if none is known. Constants with equal
+  // values but different origins are different nodes, so every origin survives to the output.
+  const std::string& label(NodeId id) const;
+  bool is_const(NodeId id, double v) const {
+    return nodes_[id].op == Op::kConst && nodes_[id].value == v;
+  }
+
+ private:
+  struct Key {
+    Op op;
+    std::int32_t ival;
+    std::uint64_t bits;
+    std::vector<NodeId> args;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const;
+  };
+  std::vector<Node> nodes_;
+  std::vector<Input> inputs_;
+  std::unordered_map<Key, NodeId, KeyHash> index_;
+  std::unordered_map<NodeId, std::string> labels_;
+  std::unordered_map<std::string, NodeId> labelled_;  // "<bits>:<label>" -> constant
+};
+
+// One output slot of a kernel: `array[index] = node`.
+struct Output {
+  std::string array;
+  int index = 0;
+  NodeId node = 0;
+};
+
+// A kernel is a DAG plus the outputs it must write; passes map Kernel -> Kernel.
+struct Kernel {
+  std::string name;
+  Graph graph;
+  std::vector<Output> outputs;
+};
+
+// Nodes reachable from the outputs, each once, operands before users (deterministic order:
+// depth-first from the outputs in output order).
+std::vector<NodeId> topo_order(const Kernel& k);
+// Number of uses of every reachable node by other reachable nodes and by outputs.
+std::vector<int> use_counts(const Kernel& k);
+
+// Evaluates every output; `input_value` gives the value of graph input i.
+std::vector<double> evaluate(const Kernel& k, const std::function<double(const Input&)>& input_value);
+
+// Copies the part of `from` reachable from `roots` into `to`; returns the new ids of the roots.
+std::vector<NodeId> copy_into(const Graph& from, const std::vector<NodeId>& roots, Graph& to);
+
+}  // namespace gendyn::ir

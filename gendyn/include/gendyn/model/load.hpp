@@ -1,0 +1,30 @@
+#pragma once
+// Loading and validating a YAML model. Errors carry the file position of the offending node.
+
+#include <stdexcept>
+#include <string>
+
+#include "gendyn/model/robot_model.hpp"
+
+namespace gendyn::model {
+
+// A diagnostic: "file:line:col: error: message".
+class ModelError : public std::runtime_error {
+ public:
+  ModelError(std::string file, SourcePos pos, std::string message);
+  const std::string& file() const { return file_; }
+  SourcePos pos() const { return pos_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string file_;
+  SourcePos pos_;
+  std::string message_;
+};
+
+// Loads `path`. Throws ModelError on any syntax or validation problem.
+RobotModel load_model(const std::string& path);
+// Same, from text; `file_name` is used in diagnostics.
+RobotModel load_model_from_string(const std::string& text, const std::string& file_name);
+
+}  // namespace gendyn::model

@@ -1,0 +1,108 @@
+#pragma once
+// The validated, immutable description of a serial arm, as loaded from YAML. Every numeric field
+// is a Quantity: the expression the user wrote (over named parameters) and its nominal value.
+// Consumers that only need numbers (the numeric reference, the runtime) read `.value`; the
+// symbolic layer reads `.expr` so that symbolic parameters stay symbolic.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "gendyn/model/expr.hpp"
+
+namespace gendyn::model {
+
+struct SourcePos {
+  int line = 0;    // 1-based; 0 = not from a file
+  int column = 0;  // 1-based
+};
+
+struct Quantity {
+  ExprPtr expr;        // never null after loading
+  double value = 0.0;  // nominal value
+  SourcePos pos;
+  bool is_zero() const { return value == 0.0 && depends_on_symbolic == false; }
+  bool depends_on_symbolic = false;  // true if expr refers (transitively) to a symbolic parameter
+};
+
+struct Parameter {
+  std::string name;
+  ExprPtr expr;
+  double value = 0.0;
+  bool symbolic = false;
+  SourcePos pos;
+};
+
+enum class Convention { kDh, kMdh };
+enum class JointType { kRevolute, kPrismatic };
+
+struct Dh {
+  Quantity a, alpha, d, theta, offset;  // the joint variable replaces theta (revolute) or d
+};
+
+struct Limits {
+  bool has_position = false, has_velocity = false, has_effort = false;
+  Quantity lower, upper, velocity, effort;
+};
+
+// CRS-lab friction: q̇ > v_b: vp*q̇ + cp; q̇ < -v_b: vn*q̇ + cn; otherwise slope*q̇.
+// Without a band (has_band == false): vp*q̇ + cp for q̇ > 0, vn*q̇ + cn for q̇ < 0, 0 at rest.
+struct Friction {
+  bool present = false;
+  bool has_band = false;
+  Quantity viscous_pos, viscous_neg, coulomb_pos, coulomb_neg, band_velocity, band_slope;
+};
+
+struct Motor {
+  bool present = false;
+  Quantity gear_ratio, rotor_inertia, torque_constant, back_emf, resistance, inductance;
+};
+
+struct Joint {
+  std::string name;
+  JointType type = JointType::kRevolute;
+  Dh dh;
+  Limits limits;
+  Friction friction;
+  Motor motor;
+  SourcePos pos;
+};
+
+struct Inertia {
+  Quantity xx, yy, zz, xy, xz, yz;  // tensor entries (xy = -∫xy dm), frame-i axes
+};
+
+struct Link {
+  std::string name;
+  Quantity mass;
+  std::array<Quantity, 3> com;  // in frame i
+  Inertia inertia;              // as written
+  bool inertia_about_com = true;  // false: about the origin of frame i
+  SourcePos pos;
+};
+
+struct Tool {
+  std::array<Quantity, 3> xyz;
+  std::array<Quantity, 3> rpy;  // R = Rz(yaw) Ry(pitch) Rx(roll)
+};
+
+struct RobotModel {
+  std::string name;
+  std::string source_file;
+  std::string hash;  // hex digest of the source bytes (goes into generated banners)
+  Convention convention = Convention::kDh;
+  std::array<Quantity, 3> gravity;
+  std::vector<Parameter> parameters;  // in definition order
+  std::vector<Joint> joints;
+  std::vector<Link> links;  // links.size() == joints.size()
+  Tool tool;
+
+  int dof() const { return static_cast<int>(joints.size()); }
+  const Parameter* find_parameter(const std::string& n) const {
+    for (const auto& p : parameters)
+      if (p.name == n) return &p;
+    return nullptr;
+  }
+};
+
+}  // namespace gendyn::model

@@ -1,0 +1,38 @@
+#pragma once
+// The pass pipeline: one explicit, ordered table of passes. `--passes=` picks a sequence of
+// names from it; the default is kDefaultPipeline.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gendyn/ir/graph.hpp"
+
+namespace gendyn::passes {
+
+struct PassInfo {
+  const char* name;
+  ir::Kernel (*run)(const ir::Kernel&);
+  const char* summary;
+};
+
+// Every known pass, in the order of the default pipeline.
+const std::vector<PassInfo>& pass_table();
+
+inline constexpr const char* kDefaultPipeline = "fold,trig,fold";
+
+// Splits and checks a comma-separated pass list; throws std::invalid_argument naming an
+// unknown pass and the known ones.
+std::vector<const PassInfo*> parse_pipeline(const std::string& list);
+
+struct PipelineHooks {
+  // Called after each pass with its name and result (for --dump-after).
+  std::function<void(const std::string& pass, const ir::Kernel&)> after_pass;
+  // Accumulates seconds spent per pass (for --time-passes).
+  std::function<void(const std::string& pass, double seconds)> timing;
+};
+
+ir::Kernel run_pipeline(const ir::Kernel& k, const std::vector<const PassInfo*>& passes,
+                        const PipelineHooks& hooks = {});
+
+}  // namespace gendyn::passes

@@ -1,0 +1,50 @@
+#pragma once
+// Symbolic expansion of a model with GiNaC: the transform list and a recursive Newton–Euler
+// formulation of τ = M q̈ + V + G + F, kept unexpanded so that GiNaC's shared subtrees become a
+// DAG when lowered (fully expanded sums of products blow up at 6 DOF).
+//
+// Symbols: joint inputs (q, qd, qdd, base_acc, f_ext, m_ext), symbolic parameters (runtime
+// `Params`), and named constants: every non-zero model quantity that does not depend on a
+// symbolic parameter becomes a symbol carrying its value and the text the user wrote ("L2/2"),
+// so generated constants can name their origin. Zeros and right-angle trig are exact, so zero
+// offsets, zero inertia products and 0/±90° twists vanish during the derivation itself.
+
+#include <ginac/ginac.h>
+
+#include <string>
+#include <vector>
+
+#include "gendyn/ir/graph.hpp"
+#include "gendyn/model/robot_model.hpp"
+
+namespace gendyn::sym {
+
+struct SymbolInfo {
+  enum class Kind { kInput, kConstant } kind = Kind::kConstant;
+  ir::Input input;    // kInput (joint inputs and symbolic parameters)
+  double value = 0;   // kConstant
+  std::string label;  // kConstant: symbolic origin
+};
+
+struct FrictionEx {
+  bool present = false;
+  bool has_band = false;
+  GiNaC::ex viscous_pos, viscous_neg, coulomb_pos, coulomb_neg, band_velocity, band_slope;
+};
+
+using Vec = std::vector<GiNaC::ex>;
+
+struct Derivation {
+  int dof = 0;
+  std::vector<GiNaC::matrix> transforms;  // base->frame 1..n, then tool; 4x4
+  GiNaC::matrix M;                         // n x n, reflected rotor inertia included
+  Vec V, G, F_wrench, F_base, tau;         // tau = M qdd + V + G (no friction)
+  std::vector<FrictionEx> friction;
+  std::vector<GiNaC::symbol> q, qd, qdd, base_acc, f_ext, m_ext;
+  std::vector<std::pair<GiNaC::symbol, SymbolInfo>> symbols;  // every symbol that may appear
+  std::vector<std::pair<std::string, double>> params;         // symbolic parameters: name, default
+};
+
+Derivation derive(const model::RobotModel& m);
+
+}  // namespace gendyn::sym

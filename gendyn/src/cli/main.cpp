@@ -1,0 +1,83 @@
+// gendyn command line: gendyn MODEL.yaml [-o DIR] [--report[=text|json]] ...
+// Exit codes: 0 success, 1 usage error, 2 model error, 3 output error, 4 internal error.
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+
+#include "gendyn/driver.hpp"
+#include "gendyn/emit/write_files.hpp"
+#include "gendyn/model/load.hpp"
+#include "gendyn/passes/pipeline.hpp"
+
+namespace {
+constexpr int kExitUsage = 1;
+constexpr int kExitModel = 2;
+constexpr int kExitOutput = 3;
+constexpr int kExitInternal = 4;
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gendyn: robot description -> specialised C++ kinematics and dynamics kernels"};
+  std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report;
+  bool time_passes = false, no_write = false;
+  app.add_option("model", model_path, "model description (YAML)")->required();
+  app.add_option("-o,--output", out_dir, "output directory (created if missing)");
+  app.add_option("--namespace", ns, "C++ namespace of the kernels (default: the model name), e.g. a::b");
+  app.add_option("--passes", passes, "comma-separated pass pipeline")->default_str(gendyn::passes::kDefaultPipeline);
+  app.add_option("--dump-after", dump_after, "print each kernel's IR after this pass");
+  app.add_flag("--time-passes", time_passes, "print the time spent in each pass");
+  app.add_option("--report", report, "print operation counts per kernel and stage (text or json)")->expected(0, 1)->default_str("text");
+  app.add_flag("--no-write", no_write, "check the model and print reports, write nothing");
+  app.set_version_flag("--version", std::string("gendyn ") + gendyn::kVersion);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? 0 : kExitUsage;
+  }
+  bool want_report = app.count("--report") > 0;
+  if (want_report && report.empty()) report = "text";
+  if (want_report && report != "text" && report != "json") {
+    std::cerr << "gendyn: error: --report takes text or json (got '" << report << "')\n";
+    return kExitUsage;
+  }
+  try {
+    gendyn::passes::parse_pipeline(passes);
+    if (!dump_after.empty()) gendyn::passes::parse_pipeline(dump_after);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "gendyn: error: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  try {
+    gendyn::model::RobotModel m = gendyn::model::load_model(model_path);
+    gendyn::GenerateOptions opt;
+    opt.passes = passes;
+    opt.cpp_namespace = ns;
+    std::map<std::string, double> times;
+    std::string current_kernel;
+    if (time_passes) opt.hooks.timing = [&](const std::string& p, double s) { times[p] += s; };
+    if (!dump_after.empty())
+      opt.hooks.after_pass = [&](const std::string& p, const gendyn::ir::Kernel& k) {
+        if (p == dump_after) std::cout << "// after " << p << ": " << k.name << "\n" << gendyn::emit::emit_body(k) << "\n";
+      };
+    gendyn::GenerateResult r = gendyn::generate(m, opt);
+    if (!no_write) gendyn::emit::write_files(out_dir, r.files);
+    if (want_report) std::cout << (report == "json" ? gendyn::report_json(m, r.report) : gendyn::report_text(m, r.report));
+    if (time_passes)
+      for (const auto& [p, s] : times) std::cerr << fmt::format("pass {:<8} {:10.3f} ms\n", p, s * 1e3);
+    return 0;
+  } catch (const gendyn::model::ModelError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitModel;
+  } catch (const gendyn::emit::WriteError& e) {
+    std::cerr << "gendyn: error: " << e.what() << "\n";
+    return kExitOutput;
+  } catch (const std::exception& e) {
+    std::cerr << "gendyn: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}

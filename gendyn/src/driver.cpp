@@ -1,0 +1,122 @@
+#include "gendyn/driver.hpp"
+
+#include <fmt/format.h>
+
+#include <set>
+
+#include "gendyn/sym/derive.hpp"
+#include "gendyn/sym/lower.hpp"
+
+namespace gendyn {
+namespace {
+
+// Counts an expression as the tree it prints as (no sharing), with each distinct sin/cos
+// evaluated once: the source report's "raw" form.
+struct TreeCounter {
+  passes::OpCount c;
+  std::set<GiNaC::ex, GiNaC::ex_is_less> trig;
+
+  void count(const GiNaC::ex& e) {
+    using namespace GiNaC;
+    if (is_a<add>(e)) {
+      c.add += static_cast<long>(e.nops()) - 1;
+    } else if (is_a<mul>(e)) {
+      long factors = 0;
+      for (std::size_t i = 0; i < e.nops(); ++i) {
+        const ex& f = e.op(i);
+        if (is_a<numeric>(f) && (f.is_equal(-1) || f.is_equal(1))) continue;
+        ++factors;
+      }
+      c.mul += std::max(0L, factors - 1);
+    } else if (is_a<power>(e)) {
+      ex k = e.op(1);
+      if (is_a<numeric>(k) && ex_to<numeric>(k).is_integer()) {
+        long n = ex_to<numeric>(k).to_long();
+        c.mul += std::labs(n) - 1;
+        if (n < 0) c.div += 1;
+      } else {
+        c.sqrt += 1;
+      }
+    } else if (is_ex_the_function(e, sin) || is_ex_the_function(e, cos)) {
+      if (trig.insert(e).second) (is_ex_the_function(e, sin) ? c.sin : c.cos) += 1;
+      return;
+    }
+    for (std::size_t i = 0; i < e.nops(); ++i) count(e.op(i));
+  }
+};
+
+passes::OpCount raw_count(const std::vector<GiNaC::ex>& outputs) {
+  TreeCounter t;
+  for (const auto& e : outputs) t.count(e.expand());
+  return t.c;
+}
+
+constexpr int kMaxRawDof = 4;  // full expansion grows exponentially; 6-DOF arms are not expanded
+
+}  // namespace
+
+GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) {
+  sym::Derivation d = sym::derive(m);
+  sym::KernelSet ks = sym::lower(d);
+  auto pipeline = passes::parse_pipeline(opt.passes);
+  GenerateResult r;
+  const unsigned n = static_cast<unsigned>(d.dof);
+  for (ir::Kernel* k : ks.all()) {
+    KernelReport rep;
+    rep.kernel = k->name;
+    if (d.dof <= kMaxRawDof) {
+      std::vector<GiNaC::ex> outs;
+      if (k->name == "transforms") {
+        for (const auto& T : d.transforms)
+          for (unsigned i = 0; i < 12; ++i) outs.push_back(T(i / 4, i % 4));
+      }
+      if (k->name == "dynamics" || k->name == "mass_matrix")
+        for (unsigned i = 0; i < n; ++i)
+          for (unsigned j = 0; j <= i; ++j) outs.push_back(d.M(i, j));
+      if (k->name == "dynamics") {
+        outs.insert(outs.end(), d.V.begin(), d.V.end());
+        outs.insert(outs.end(), d.F_wrench.begin(), d.F_wrench.end());
+        outs.insert(outs.end(), d.F_base.begin(), d.F_base.end());
+      }
+      if (k->name == "dynamics" || k->name == "gravity") outs.insert(outs.end(), d.G.begin(), d.G.end());
+      if (k->name == "inverse_dynamics") outs.insert(outs.end(), d.tau.begin(), d.tau.end());
+      rep.stages.push_back({"raw", raw_count(outs)});
+    }
+    rep.stages.push_back({"lowered", passes::count_ops(*k)});
+    passes::PipelineHooks hooks = opt.hooks;
+    *k = passes::run_pipeline(*k, pipeline, hooks);
+    rep.stages.push_back({"final", passes::count_ops(*k)});
+    r.report.push_back(rep);
+  }
+  emit::EmitOptions eo;
+  eo.cpp_namespace = opt.cpp_namespace;
+  eo.passes = opt.passes;
+  eo.tool_version = kVersion;
+  r.files = emit::emit_cpp(m, d.params, ks, eo);
+  return r;
+}
+
+std::string report_text(const model::RobotModel& m, const std::vector<KernelReport>& r) {
+  std::string s = fmt::format("model {} ({} DOF): operation counts per kernel\n", m.name, m.dof());
+  s += fmt::format("{:<18} {:<8} {:>7} {:>7} {:>5} {:>5} {:>5} {:>5} {:>6}\n", "kernel", "stage", "add", "mul", "div", "sin", "cos", "sqrt", "other");
+  for (const auto& k : r)
+    for (const auto& [stage, c] : k.stages)
+      s += fmt::format("{:<18} {:<8} {:>7} {:>7} {:>5} {:>5} {:>5} {:>5} {:>6}\n", k.kernel, stage, c.add, c.mul, c.div, c.sin, c.cos, c.sqrt, c.other);
+  return s;
+}
+
+std::string report_json(const model::RobotModel& m, const std::vector<KernelReport>& r) {
+  std::string s = fmt::format("{{\"model\": \"{}\", \"kernels\": {{", m.name);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    s += fmt::format("{}\"{}\": {{", i ? ", " : "", r[i].kernel);
+    for (std::size_t j = 0; j < r[i].stages.size(); ++j) {
+      const auto& [stage, c] = r[i].stages[j];
+      s += fmt::format("{}\"{}\": {{\"add\": {}, \"mul\": {}, \"div\": {}, \"sin\": {}, \"cos\": {}, \"sqrt\": {}, \"other\": {}}}",
+                       j ? ", " : "", stage, c.add, c.mul, c.div, c.sin, c.cos, c.sqrt, c.other);
+    }
+    s += "}";
+  }
+  return s + "}}\n";
+}
+
+}  // namespace gendyn

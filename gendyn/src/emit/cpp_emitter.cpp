@@ -1,0 +1,287 @@
+#include "gendyn/emit/cpp_emitter.hpp"
+
+#include <fmt/format.h>
+
+#include <cctype>
+#include <filesystem>
+#include <map>
+#include <set>
+
+namespace gendyn::emit {
+namespace {
+
+using ir::Node;
+using ir::NodeId;
+using ir::Op;
+
+constexpr std::size_t kMaxInline = 140;
+
+std::string literal(double v) {
+  std::string s = fmt::format("{:.17g}", v);
+  if (s.find_first_of(".en") == std::string::npos) s += ".0";
+  return s;
+}
+
+bool is_identifier(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  return true;
+}
+
+enum Prec { kAddP = 1, kMulP = 2, kUnaryP = 3, kAtomP = 4 };
+
+struct Text {
+  std::string s;
+  int prec = kAtomP;
+};
+
+class BodyEmitter {
+ public:
+  explicit BodyEmitter(const ir::Kernel& k) : k_(k), g_(k.graph) {}
+
+  std::string run() {
+    std::vector<NodeId> order = ir::topo_order(k_);
+    std::vector<int> uses = ir::use_counts(k_);
+    text_.assign(g_.size(), Text{});
+    std::vector<char> force(g_.size(), 0);
+    for (NodeId id : order) {
+      const Node& n = g_.node(id);
+      if (n.op == Op::kPow) force[n.args[0]] = 1;  // x*x*... must not re-evaluate x
+    }
+    std::string consts, trig, temps, outs;
+    std::map<std::string, int> const_names;
+    int temp = 0;
+    for (NodeId id : order) {
+      const Node& n = g_.node(id);
+      if (n.op == Op::kConst) {
+        const std::string& label = g_.label(id);
+        if (label.empty()) {
+          text_[id] = n.value < 0 ? Text{"(" + literal(n.value) + ")", kAtomP} : Text{literal(n.value), kAtomP};
+        } else {
+          std::string name = is_identifier(label) ? "k_" + label : "k" + std::to_string(const_names.size());
+          while (const_names.count(name)) name += "_";
+          const_names[name] = 1;
+          consts += fmt::format("  constexpr double {} = {};  // {}\n", name, literal(n.value), label);
+          text_[id] = {name, kAtomP};
+        }
+        continue;
+      }
+      if (n.op == Op::kInput) {
+        text_[id] = {g_.inputs()[static_cast<std::size_t>(n.ival)].access, kAtomP};
+        continue;
+      }
+      if ((n.op == Op::kSin || n.op == Op::kCos) && g_.node(n.args[0]).op == Op::kInput) {
+        const ir::Input& in = g_.inputs()[static_cast<std::size_t>(g_.node(n.args[0]).ival)];
+        std::string name = (n.op == Op::kSin ? "s_" : "c_") + in.name;
+        trig += fmt::format("  const double {} = std::{}({});\n", name, n.op == Op::kSin ? "sin" : "cos", in.access);
+        text_[id] = {name, kAtomP};
+        continue;
+      }
+      Text t = render(n);
+      if (uses[id] > 1 || force[id] || t.s.size() > kMaxInline) {
+        std::string name = "t" + std::to_string(temp++);
+        temps += fmt::format("  const double {} = {};\n", name, t.s);
+        t = {name, kAtomP};
+      }
+      text_[id] = t;
+    }
+    for (const ir::Output& o : k_.outputs)
+      outs += fmt::format("  {}[{}] = {};\n", o.array, o.index, text_[o.node].s);
+    return consts + trig + temps + outs;
+  }
+
+ private:
+  const ir::Kernel& k_;
+  const ir::Graph& g_;
+  std::vector<Text> text_;
+
+  std::string at(NodeId id, int min_prec) const {
+    const Text& t = text_[id];
+    return t.prec < min_prec ? "(" + t.s + ")" : t.s;
+  }
+
+  Text render(const Node& n) const {
+    switch (n.op) {
+      case Op::kAdd: {
+        std::string s;
+        for (std::size_t i = 0; i < n.args.size(); ++i) {
+          NodeId a = n.args[i];
+          const Node& an = g_.node(a);
+          bool negated = an.op == Op::kNeg && text_[a].prec != kAtomP;
+          if (i == 0) s = negated ? "-" + at(an.args[0], kMulP) : at(a, kAddP + 1);
+          else if (negated) s += " - " + at(an.args[0], kMulP);
+          else s += " + " + at(a, kAddP + 1);
+        }
+        return {s, kAddP};
+      }
+      case Op::kMul: {
+        std::string s;
+        for (std::size_t i = 0; i < n.args.size(); ++i) s += (i ? "*" : "") + at(n.args[i], i == 0 ? kMulP : kUnaryP + 1);
+        return {s, kMulP};
+      }
+      case Op::kNeg: return {"-" + at(n.args[0], kMulP), kUnaryP};
+      case Op::kDiv: return {at(n.args[0], kMulP) + "/" + at(n.args[1], kAtomP), kMulP};
+      case Op::kPow: {
+        std::string base = at(n.args[0], kAtomP), s;
+        int e = n.ival < 0 ? -n.ival : n.ival;
+        for (int i = 0; i < e; ++i) s += (i ? "*" : "") + base;
+        if (n.ival < 0) return {"1.0/(" + s + ")", kMulP};
+        return {s, kMulP};
+      }
+      case Op::kSin: return {"std::sin(" + text_[n.args[0]].s + ")", kAtomP};
+      case Op::kCos: return {"std::cos(" + text_[n.args[0]].s + ")", kAtomP};
+      case Op::kSqrt: return {"std::sqrt(" + text_[n.args[0]].s + ")", kAtomP};
+      case Op::kSelect:
+        return {"(" + at(n.args[0], kAddP) + " > 0.0 ? " + text_[n.args[1]].s + " : " + text_[n.args[2]].s + ")", kAtomP};
+      default: return {"?", kAtomP};
+    }
+  }
+};
+
+struct Sig {
+  const char* name;
+  std::vector<std::pair<std::string, bool>> params;  // name, is_output
+};
+
+const std::vector<Sig>& signatures() {
+  static const std::vector<Sig> kSigs = {
+      {"transforms", {{"q", false}, {"T", true}}},
+      {"dynamics", {{"q", false}, {"qd", false}, {"base_acc", false}, {"f_ext", false}, {"m_ext", false},
+                    {"M", true}, {"V", true}, {"G", true}, {"F", true}}},
+      {"inverse_dynamics", {{"q", false}, {"qd", false}, {"qdd", false}, {"tau", true}}},
+      {"mass_matrix", {{"q", false}, {"M", true}}},
+      {"gravity", {{"q", false}, {"G", true}}},
+  };
+  return kSigs;
+}
+
+const Sig& sig(const std::string& name) {
+  for (const Sig& s : signatures())
+    if (name == s.name) return s;
+  throw std::logic_error("emit: unknown kernel " + name);
+}
+
+std::string signature(const Sig& s, bool has_params) {
+  std::string r = fmt::format("void {}(", s.name);
+  for (std::size_t i = 0; i < s.params.size(); ++i)
+    r += fmt::format("{}{} {}", i ? ", " : "", s.params[i].second ? "double*" : "const double*", s.params[i].first);
+  if (has_params) r += ", const Params& p";
+  return r + ") noexcept";
+}
+
+std::string definition(const ir::Kernel& k, bool has_params) {
+  const Sig& s = sig(k.name);
+  std::string body = emit_body(k);
+  std::string unused;
+  std::set<std::string> used;
+  for (const ir::Input& in : k.graph.inputs()) used.insert(in.access.substr(0, in.access.find_first_of("[.")));
+  for (const auto& [name, is_out] : s.params)
+    if (!is_out && !used.count(name)) unused += fmt::format("  (void){};\n", name);
+  if (has_params && !used.count("p")) unused += "  (void)p;\n";
+  return fmt::format("{} {{\n{}{}}}\n", signature(s, has_params), unused, body);
+}
+
+std::string banner(const std::string& file, const model::RobotModel& m, const EmitOptions& o) {
+  std::string src = std::filesystem::path(m.source_file).filename().string();
+  return fmt::format(
+      "// {} - generated by gendyn {} from {}; do not edit.\n"
+      "// model: {}  hash: {}  passes: {}\n",
+      file, o.tool_version, src, m.name, m.hash, o.passes);
+}
+
+struct Namespace {
+  std::string open, close;
+};
+Namespace namespaces(const std::string& ns) {
+  return {fmt::format("namespace {} {{\n", ns), fmt::format("}}  // namespace {}\n", ns)};
+}
+
+}  // namespace
+
+std::string emit_body(const ir::Kernel& k) { return BodyEmitter(k).run(); }
+
+std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vector<std::pair<std::string, double>>& params,
+                                    const sym::KernelSet& ks, const EmitOptions& opt) {
+  const std::string ns = opt.cpp_namespace.empty() ? m.name : opt.cpp_namespace;
+  const Namespace nsp = namespaces(ns);
+  const bool hp = !params.empty();
+  const int n = m.dof();
+  std::vector<GeneratedFile> files;
+  auto file = [&](const std::string& name, const std::string& body) {
+    files.push_back({name, banner(name, m, opt) + body});
+  };
+
+  // Model constants and Params.
+  {
+    std::string b = "#pragma once\n\n" + nsp.open;
+    b += fmt::format("\ninline constexpr int kDof = {};\ninline constexpr int kFrames = kDof + 1;  // joint frames, then the tool\n", n);
+    b += "\n// Joint names, base to tip.\ninline constexpr const char* kJointNames[kDof] = {";
+    for (int i = 0; i < n; ++i) b += fmt::format("{}\"{}\"", i ? ", " : "", m.joints[static_cast<std::size_t>(i)].name);
+    b += "};\n";
+    b += "// true for prismatic joints (coordinate in metres), false for revolute (radians).\ninline constexpr bool kPrismatic[kDof] = {";
+    for (int i = 0; i < n; ++i) b += fmt::format("{}{}", i ? ", " : "", m.joints[static_cast<std::size_t>(i)].type == model::JointType::kPrismatic ? "true" : "false");
+    b += "};\n";
+    b += fmt::format("\n// true when the kernels take a trailing `const Params& p`.\ninline constexpr bool kHasParams = {};\n", hp ? "true" : "false");
+    if (hp) {
+      b += "\n// Symbolic parameters: runtime inputs of every kernel (defaults: the model's values).\nstruct Params {\n";
+      for (const auto& [name, v] : params) b += fmt::format("  double {} = {};\n", name, literal(v));
+      b += "};\n";
+    } else {
+      b += "// The model has no symbolic parameters; Params exists for generic code only.\nstruct Params {};\n";
+    }
+    b += "\n" + nsp.close;
+    file(m.name + "_model.hpp", b);
+  }
+  struct Family {
+    std::string suffix;
+    std::vector<const ir::Kernel*> kernels;
+  };
+  std::vector<Family> fams = {{"transforms", {&ks.transforms}},
+                              {"dynamics", {&ks.dynamics, &ks.mass_matrix, &ks.gravity}},
+                              {"inverse_dynamics", {&ks.inverse_dynamics}}};
+  for (const Family& f : fams) {
+    std::string hdr = m.name + "_" + f.suffix + ".hpp";
+    std::string h = fmt::format("#pragma once\n\n#include \"{}_model.hpp\"\n\n{}\n", m.name, nsp.open);
+    for (const ir::Kernel* k : f.kernels) h += signature(sig(k->name), hp) + ";\n";
+    h += "\n" + nsp.close;
+    file(hdr, h);
+    std::string c = fmt::format("#include \"{}\"\n\n#include <cmath>\n\n{}\n", hdr, nsp.open);
+    for (std::size_t i = 0; i < f.kernels.size(); ++i) c += (i ? "\n" : "") + definition(*f.kernels[i], hp);
+    c += "\n" + nsp.close;
+    file(m.name + "_" + f.suffix + ".cpp", c);
+  }
+  // Eigen overloads.
+  {
+    std::string pa = hp ? ", const Params& p" : "", pc = hp ? ", p" : "";
+    std::string b = fmt::format(
+        "#pragma once\n// Thin Eigen overloads of the array kernels.\n\n#include <Eigen/Core>\n#include <array>\n\n"
+        "#include \"{0}_dynamics.hpp\"\n#include \"{0}_inverse_dynamics.hpp\"\n#include \"{0}_transforms.hpp\"\n\n{1}\n"
+        "using Vector = Eigen::Matrix<double, kDof, 1>;\n"
+        "using Matrix = Eigen::Matrix<double, kDof, kDof, Eigen::RowMajor>;\n"
+        "using Transform = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;\n\n"
+        "inline std::array<Transform, kFrames> transforms(const Vector& q{2}) noexcept {{\n"
+        "  std::array<Transform, kFrames> T;\n  double raw[16 * kFrames];\n  transforms(q.data(), raw{3});\n"
+        "  for (int i = 0; i < kFrames; ++i) T[static_cast<std::size_t>(i)] = Eigen::Map<const Transform>(raw + 16 * i);\n  return T;\n}}\n\n"
+        "inline Matrix mass_matrix(const Vector& q{2}) noexcept {{\n  Matrix M;\n  mass_matrix(q.data(), M.data(){3});\n  return M;\n}}\n\n"
+        "inline Vector gravity(const Vector& q{2}) noexcept {{\n  Vector G;\n  gravity(q.data(), G.data(){3});\n  return G;\n}}\n\n"
+        "inline Vector inverse_dynamics(const Vector& q, const Vector& qd, const Vector& qdd{2}) noexcept {{\n"
+        "  Vector tau;\n  inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data(){3});\n  return tau;\n}}\n\n"
+        "inline void dynamics(const Vector& q, const Vector& qd, const Eigen::Vector3d& base_acc, const Eigen::Vector3d& f_ext,\n"
+        "                     const Eigen::Vector3d& m_ext, Matrix& M, Vector& V, Vector& G, Vector& F{2}) noexcept {{\n"
+        "  dynamics(q.data(), qd.data(), base_acc.data(), f_ext.data(), m_ext.data(), M.data(), V.data(), G.data(), F.data(){3});\n}}\n\n{4}",
+        m.name, nsp.open, pa, pc, nsp.close);
+    file(m.name + "_eigen.hpp", b);
+  }
+  {
+    std::string b = fmt::format(
+        "#pragma once\n// Umbrella header: every kernel of model {0}.\n\n#include \"{0}_dynamics.hpp\"\n#include \"{0}_inverse_dynamics.hpp\"\n"
+        "#include \"{0}_model.hpp\"\n#include \"{0}_transforms.hpp\"\n\n#if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))\n"
+        "#include \"{0}_eigen.hpp\"\n#endif\n",
+        m.name);
+    file(m.name + ".hpp", b);
+  }
+  return files;
+}
+
+}  // namespace gendyn::emit

@@ -1,0 +1,183 @@
+#include "gendyn/ir/graph.hpp"
+
+#include <bit>
+#include <cmath>
+#include <stdexcept>
+
+namespace gendyn::ir {
+
+const char* op_name(Op op) {
+  switch (op) {
+    case Op::kConst: return "const";
+    case Op::kInput: return "input";
+    case Op::kAdd: return "add";
+    case Op::kMul: return "mul";
+    case Op::kNeg: return "neg";
+    case Op::kDiv: return "div";
+    case Op::kPow: return "pow";
+    case Op::kSin: return "sin";
+    case Op::kCos: return "cos";
+    case Op::kSqrt: return "sqrt";
+    case Op::kSelect: return "select";
+  }
+  return "?";
+}
+
+std::size_t Graph::KeyHash::operator()(const Key& k) const {
+  std::uint64_t h = static_cast<std::uint64_t>(k.op) * 0x9E3779B97F4A7C15ull;
+  h ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.ival)) + 0x632BE59BD9B4E019ull + (h << 6) + (h >> 2);
+  h ^= k.bits + 0x94D049BB133111EBull + (h << 6) + (h >> 2);
+  for (NodeId a : k.args) h ^= a + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+  return static_cast<std::size_t>(h);
+}
+
+NodeId Graph::make(Op op, std::vector<NodeId> args, std::int32_t ival, double value) {
+  if (value == 0.0) value = 0.0;  // -0.0 and 0.0 are one constant
+  Key key{op, ival, std::bit_cast<std::uint64_t>(value), args};
+  auto it = index_.find(key);
+  if (it != index_.end()) return it->second;
+  NodeId id = static_cast<NodeId>(nodes_.size());
+  nodes_.push_back(Node{op, ival, value, std::move(args)});
+  index_.emplace(std::move(key), id);
+  return id;
+}
+
+NodeId Graph::constant(double v, const std::string& label) {
+  if (!std::isfinite(v)) throw std::domain_error("ir: non-finite constant");
+  if (v == 0.0) v = 0.0;
+  if (label.empty()) return make(Op::kConst, {}, 0, v);
+  std::string key = std::to_string(std::bit_cast<std::uint64_t>(v)) + ":" + label;
+  auto it = labelled_.find(key);
+  if (it != labelled_.end()) return it->second;
+  // A labelled constant is a node of its own (ival = 1 keeps it apart from the plain one).
+  NodeId id = static_cast<NodeId>(nodes_.size());
+  nodes_.push_back(Node{Op::kConst, 1, v, {}});
+  labels_[id] = label;
+  labelled_.emplace(std::move(key), id);
+  return id;
+}
+
+NodeId Graph::input(const Input& in) {
+  for (std::size_t i = 0; i < inputs_.size(); ++i)
+    if (inputs_[i].access == in.access) return make(Op::kInput, {}, static_cast<std::int32_t>(i));
+  inputs_.push_back(in);
+  return make(Op::kInput, {}, static_cast<std::int32_t>(inputs_.size() - 1));
+}
+
+NodeId Graph::add(std::vector<NodeId> args) {
+  if (args.empty()) return constant(0);
+  if (args.size() == 1) return args[0];
+  return make(Op::kAdd, std::move(args));
+}
+NodeId Graph::mul(std::vector<NodeId> args) {
+  if (args.empty()) return constant(1);
+  if (args.size() == 1) return args[0];
+  return make(Op::kMul, std::move(args));
+}
+NodeId Graph::neg(NodeId a) { return make(Op::kNeg, {a}); }
+NodeId Graph::div(NodeId a, NodeId b) { return make(Op::kDiv, {a, b}); }
+NodeId Graph::pow(NodeId a, int e) { return make(Op::kPow, {a}, e); }
+NodeId Graph::sin(NodeId a) { return make(Op::kSin, {a}); }
+NodeId Graph::cos(NodeId a) { return make(Op::kCos, {a}); }
+NodeId Graph::sqrt(NodeId a) { return make(Op::kSqrt, {a}); }
+NodeId Graph::select(NodeId c, NodeId a, NodeId b) { return make(Op::kSelect, {c, a, b}); }
+
+const std::string& Graph::label(NodeId id) const {
+  static const std::string kEmpty;
+  auto it = labels_.find(id);
+  return it == labels_.end() ? kEmpty : it->second;
+}
+
+std::vector<NodeId> topo_order(const Kernel& k) {
+  const Graph& g = k.graph;
+  std::vector<char> seen(g.size(), 0);
+  std::vector<NodeId> order;
+  // Iterative DFS so deep DAGs cannot overflow the stack.
+  std::vector<std::pair<NodeId, std::size_t>> stack;
+  for (const Output& o : k.outputs) {
+    if (seen[o.node]) continue;
+    stack.push_back({o.node, 0});
+    seen[o.node] = 1;
+    while (!stack.empty()) {
+      auto& [id, next] = stack.back();
+      const Node& n = g.node(id);
+      if (next < n.args.size()) {
+        NodeId a = n.args[next++];
+        if (!seen[a]) {
+          seen[a] = 1;
+          stack.push_back({a, 0});
+        }
+      } else {
+        order.push_back(id);
+        stack.pop_back();
+      }
+    }
+  }
+  return order;
+}
+
+std::vector<int> use_counts(const Kernel& k) {
+  std::vector<int> uses(k.graph.size(), 0);
+  for (NodeId id : topo_order(k))
+    for (NodeId a : k.graph.node(id).args) ++uses[a];
+  for (const Output& o : k.outputs) ++uses[o.node];
+  return uses;
+}
+
+std::vector<double> evaluate(const Kernel& k, const std::function<double(const Input&)>& input_value) {
+  const Graph& g = k.graph;
+  std::vector<double> v(g.size(), 0.0);
+  for (NodeId id : topo_order(k)) {
+    const Node& n = g.node(id);
+    auto a = [&](std::size_t i) { return v[n.args[i]]; };
+    double r = 0;
+    switch (n.op) {
+      case Op::kConst: r = n.value; break;
+      case Op::kInput: r = input_value(g.inputs()[static_cast<std::size_t>(n.ival)]); break;
+      case Op::kAdd: for (NodeId x : n.args) r += v[x]; break;
+      case Op::kMul: r = 1; for (NodeId x : n.args) r *= v[x]; break;
+      case Op::kNeg: r = -a(0); break;
+      case Op::kDiv: r = a(0) / a(1); break;
+      case Op::kPow: r = std::pow(a(0), n.ival); break;
+      case Op::kSin: r = std::sin(a(0)); break;
+      case Op::kCos: r = std::cos(a(0)); break;
+      case Op::kSqrt: r = std::sqrt(a(0)); break;
+      case Op::kSelect: r = a(0) > 0 ? a(1) : a(2); break;
+    }
+    v[id] = r;
+  }
+  std::vector<double> out;
+  out.reserve(k.outputs.size());
+  for (const Output& o : k.outputs) out.push_back(v[o.node]);
+  return out;
+}
+
+std::vector<NodeId> copy_into(const Graph& from, const std::vector<NodeId>& roots, Graph& to) {
+  Kernel tmp;
+  // topo_order needs a Kernel; build a view with the roots as outputs (graph copied lazily).
+  std::unordered_map<NodeId, NodeId> map;
+  std::vector<NodeId> result;
+  std::function<NodeId(NodeId)> go = [&](NodeId id) -> NodeId {
+    auto it = map.find(id);
+    if (it != map.end()) return it->second;
+    const Node& n = from.node(id);
+    NodeId r;
+    if (n.op == Op::kConst) {
+      r = to.constant(n.value, from.label(id));
+    } else if (n.op == Op::kInput) {
+      r = to.input(from.inputs()[static_cast<std::size_t>(n.ival)]);
+    } else {
+      std::vector<NodeId> args;
+      args.reserve(n.args.size());
+      for (NodeId a : n.args) args.push_back(go(a));
+      r = to.make(n.op, std::move(args), n.ival, n.value);
+    }
+    map[id] = r;
+    return r;
+  };
+  for (NodeId r : roots) result.push_back(go(r));
+  (void)tmp;
+  return result;
+}
+
+}  // namespace gendyn::ir

@@ -1,0 +1,486 @@
+#include "gendyn/model/load.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace gendyn::model {
+
+ModelError::ModelError(std::string file, SourcePos pos, std::string message)
+    : std::runtime_error(file + ":" + std::to_string(pos.line) + ":" + std::to_string(pos.column) +
+                         ": error: " + message),
+      file_(std::move(file)),
+      pos_(pos),
+      message_(std::move(message)) {}
+
+namespace {
+
+std::string fnv1a_hex(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+bool is_identifier(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  static const std::set<std::string> kKeywords = {
+      "alignas", "alignof", "and", "asm", "auto", "bool", "break", "case", "catch", "char",
+      "class", "const", "constexpr", "continue", "default", "delete", "do", "double", "else",
+      "enum", "explicit", "export", "extern", "false", "float", "for", "friend", "goto", "if",
+      "inline", "int", "long", "mutable", "namespace", "new", "noexcept", "not", "nullptr",
+      "operator", "or", "private", "protected", "public", "register", "return", "short",
+      "signed", "sizeof", "static", "struct", "switch", "template", "this", "throw", "true",
+      "try", "typedef", "typename", "union", "unsigned", "using", "virtual", "void", "volatile",
+      "while", "std", "p", "q", "qd", "qdd", "T", "M", "V", "G", "F", "tau"};
+  return kKeywords.count(s) == 0;
+}
+
+class Loader {
+ public:
+  explicit Loader(std::string file) : file_(std::move(file)) {}
+
+  RobotModel load(const std::string& text) {
+    YAML::Node root;
+    try {
+      root = YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+      throw ModelError(file_, {e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
+    }
+    RobotModel m;
+    m.source_file = file_;
+    m.hash = fnv1a_hex(text);
+    if (!root.IsMap()) fail(root, "expected a mapping with keys name, joints, links (the top level of a model)");
+    check_keys(root, {"name", "convention", "gravity", "parameters", "symbolic", "joints", "links", "tool"});
+
+    const YAML::Node name = require(root, "name", "the model's name, a C++ identifier");
+    m.name = scalar(name, "a C++ identifier");
+    if (!is_identifier(m.name)) fail(name, "model name '" + m.name + "' is not usable as a C++ identifier (expected letters, digits and _ , not a keyword)");
+
+    if (root["convention"]) {
+      std::string c = scalar(root["convention"], "dh or mdh");
+      if (c == "dh") m.convention = Convention::kDh;
+      else if (c == "mdh") m.convention = Convention::kMdh;
+      else fail(root["convention"], "unknown convention '" + c + "' (expected dh or mdh)");
+    }
+
+    load_parameters(root, m);
+
+    if (root["gravity"]) m.gravity = vec3(root["gravity"], "gravity");
+    else for (int i = 0; i < 3; ++i) m.gravity[i] = constant(i == 2 ? -9.81 : 0.0);
+
+    const YAML::Node joints = require(root, "joints", "a list of joints, base to tip");
+    if (!joints.IsSequence() || joints.size() == 0) fail(joints, "expected a non-empty list of joints");
+    for (const auto& j : joints) m.joints.push_back(load_joint(j, m.joints.size()));
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < m.joints.size(); ++i) {
+      if (!names.insert(m.joints[i].name).second)
+        fail(joints[i], "duplicate joint name '" + m.joints[i].name + "'");
+    }
+
+    const YAML::Node links = require(root, "links", "a list of links, one per joint");
+    if (!links.IsSequence()) fail(links, "expected a list of links, one per joint");
+    if (links.size() != joints.size())
+      fail(links, "expected " + std::to_string(joints.size()) + " links (one per joint), got " + std::to_string(links.size()));
+    for (const auto& l : links) m.links.push_back(load_link(l, m.links.size()));
+
+    if (root["tool"]) {
+      const YAML::Node t = root["tool"];
+      if (!t.IsMap()) fail(t, "expected a mapping with xyz and rpy");
+      check_keys(t, {"xyz", "rpy"});
+      m.tool.xyz = t["xyz"] ? vec3(t["xyz"], "tool xyz") : zero3();
+      m.tool.rpy = t["rpy"] ? vec3(t["rpy"], "tool rpy") : zero3();
+    } else {
+      m.tool.xyz = zero3();
+      m.tool.rpy = zero3();
+    }
+    return m;
+  }
+
+ private:
+  std::string file_;
+  // Parameter table: name -> index into params_, built before any quantity is read.
+  std::map<std::string, std::size_t> index_;
+  std::vector<Parameter>* params_ = nullptr;
+  std::map<std::string, bool> dep_symbolic_;
+
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& msg, int col_offset = 0) const {
+    SourcePos p{1, 1};
+    if (n.IsDefined()) p = {n.Mark().line + 1, n.Mark().column + 1 + col_offset};
+    if (p.line <= 0) p = {1, 1};
+    throw ModelError(file_, p, msg);
+  }
+
+  void check_keys(const YAML::Node& map, std::initializer_list<const char*> allowed) const {
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      std::string k = it->first.as<std::string>();
+      bool ok = false;
+      std::string list;
+      for (const char* a : allowed) {
+        ok = ok || k == a;
+        list += (list.empty() ? "" : ", ") + std::string(a);
+      }
+      if (!ok) fail(it->first, "unknown key '" + k + "' (expected one of " + list + ")");
+    }
+  }
+
+  YAML::Node require(const YAML::Node& map, const char* key, const std::string& what) const {
+    YAML::Node n = map[key];
+    if (!n) fail(map, std::string("missing key '") + key + "' (expected " + what + ")");
+    return n;
+  }
+
+  std::string scalar(const YAML::Node& n, const std::string& expected) const {
+    if (!n.IsScalar()) fail(n, "expected " + expected);
+    return n.Scalar();
+  }
+
+  static Quantity constant(double v) {
+    Quantity q;
+    q.expr = make_number(v);
+    q.value = v;
+    return q;
+  }
+  static std::array<Quantity, 3> zero3() { return {constant(0), constant(0), constant(0)}; }
+
+  SourcePos pos_of(const YAML::Node& n) const { return {n.Mark().line + 1, n.Mark().column + 1}; }
+
+  // Checks every parameter reference in `e` exists; reports at the reference.
+  void check_refs(const YAML::Node& n, const Expr& e) const {
+    if (e.kind == Expr::Kind::kParam && index_.count(e.name) == 0)
+      fail(n, "undefined parameter '" + e.name + "'" + suggestion(e.name), e.offset);
+    for (const auto& a : e.args) check_refs(n, *a);
+  }
+
+  std::string suggestion(const std::string& name) const {
+    if (index_.empty()) return " (the model defines no parameters)";
+    std::string list;
+    int k = 0;
+    for (const auto& [nm, i] : index_) {
+      (void)i;
+      if (k++ == 8) { list += ", ..."; break; }
+      list += (list.empty() ? "" : ", ") + nm;
+    }
+    (void)name;
+    return " (expected one of " + list + ")";
+  }
+
+  double param_value(const std::string& name) const { return (*params_)[index_.at(name)].value; }
+
+  Quantity quantity(const YAML::Node& n, const std::string& what) {
+    if (!n.IsScalar()) fail(n, "expected " + what + " (a number or expression)");
+    ParseError err;
+    ExprPtr e = parse_expr(n.Scalar(), err);
+    if (!e) fail(n, err.message, err.offset);
+    check_refs(n, *e);
+    Quantity q;
+    q.expr = e;
+    q.pos = pos_of(n);
+    q.value = eval_expr(*e, [this](const std::string& p) { return param_value(p); });
+    if (!std::isfinite(q.value)) fail(n, what + " evaluates to " + std::to_string(q.value) + " (expected a finite number)");
+    std::vector<std::string> refs;
+    collect_params(*e, refs);
+    for (const auto& r : refs) q.depends_on_symbolic = q.depends_on_symbolic || dep_symbolic_.at(r);
+    return q;
+  }
+
+  std::array<Quantity, 3> vec3(const YAML::Node& n, const std::string& what) {
+    if (!n.IsSequence() || n.size() != 3) fail(n, "expected " + what + " as a list of 3 numbers [x, y, z]");
+    return {quantity(n[0], what + " x"), quantity(n[1], what + " y"), quantity(n[2], what + " z")};
+  }
+
+  void load_parameters(const YAML::Node& root, RobotModel& m) {
+    params_ = &m.parameters;
+    std::vector<YAML::Node> nodes;
+    if (root["parameters"]) {
+      const YAML::Node ps = root["parameters"];
+      if (!ps.IsMap()) fail(ps, "expected a mapping of parameter names to expressions");
+      for (auto it = ps.begin(); it != ps.end(); ++it) {
+        Parameter p;
+        p.name = it->first.as<std::string>();
+        if (!is_identifier(p.name) || p.name == "pi")
+          fail(it->first, "parameter name '" + p.name + "' is not an identifier usable in C++ (expected letters, digits and _)");
+        if (index_.count(p.name)) fail(it->first, "duplicate parameter '" + p.name + "'");
+        if (!it->second.IsScalar()) fail(it->second, "expected an expression for parameter '" + p.name + "'");
+        ParseError err;
+        p.expr = parse_expr(it->second.Scalar(), err);
+        if (!p.expr) fail(it->second, err.message, err.offset);
+        p.pos = pos_of(it->second);
+        index_[p.name] = m.parameters.size();
+        m.parameters.push_back(p);
+        nodes.push_back(it->second);
+      }
+    }
+    for (std::size_t i = 0; i < m.parameters.size(); ++i) check_refs(nodes[i], *m.parameters[i].expr);
+
+    if (root["symbolic"]) {
+      const YAML::Node s = root["symbolic"];
+      if (!s.IsSequence()) fail(s, "expected a list of parameter names");
+      for (const auto& n : s) {
+        std::string nm = scalar(n, "a parameter name");
+        auto it = index_.find(nm);
+        if (it == index_.end()) fail(n, "symbolic names undefined parameter '" + nm + "'" + suggestion(nm));
+        m.parameters[it->second].symbolic = true;
+      }
+    }
+
+    // Evaluate in dependency order, detecting cycles.
+    std::vector<int> state(m.parameters.size(), 0);  // 0 new, 1 in progress, 2 done
+    std::vector<std::string> stack;
+    std::function<void(std::size_t)> visit = [&](std::size_t i) {
+      Parameter& p = m.parameters[i];
+      if (state[i] == 2) return;
+      if (state[i] == 1) {
+        std::string cycle;
+        bool on = false;
+        for (const auto& s : stack) {
+          on = on || s == p.name;
+          if (on) cycle += s + " -> ";
+        }
+        fail(nodes[i], "circular parameter reference: " + cycle + p.name);
+      }
+      state[i] = 1;
+      stack.push_back(p.name);
+      std::vector<std::string> refs;
+      collect_params(*p.expr, refs);
+      bool dep = p.symbolic;
+      for (const auto& r : refs) {
+        visit(index_.at(r));
+        dep = dep || dep_symbolic_.at(r);
+      }
+      p.value = eval_expr(*p.expr, [this](const std::string& n) { return param_value(n); });
+      if (!std::isfinite(p.value)) fail(nodes[i], "parameter '" + p.name + "' evaluates to a non-finite value");
+      dep_symbolic_[p.name] = dep;
+      stack.pop_back();
+      state[i] = 2;
+    };
+    for (std::size_t i = 0; i < m.parameters.size(); ++i) visit(i);
+  }
+
+  Joint load_joint(const YAML::Node& n, std::size_t idx) {
+    if (!n.IsMap()) fail(n, "expected a joint mapping with name, type, dh");
+    check_keys(n, {"name", "type", "dh", "limits", "friction", "motor"});
+    Joint j;
+    j.pos = pos_of(n);
+    j.name = n["name"] ? scalar(n["name"], "a joint name") : "q" + std::to_string(idx + 1);
+    if (!is_identifier(j.name)) fail(n["name"], "joint name '" + j.name + "' is not a C++ identifier");
+    const YAML::Node type = require(n, "type", "revolute or prismatic");
+    std::string t = scalar(type, "revolute or prismatic");
+    if (t == "revolute") j.type = JointType::kRevolute;
+    else if (t == "prismatic") j.type = JointType::kPrismatic;
+    else fail(type, "unknown joint type '" + t + "' (expected revolute or prismatic)");
+
+    j.dh = {constant(0), constant(0), constant(0), constant(0), constant(0)};
+    if (n["dh"]) {
+      const YAML::Node dh = n["dh"];
+      if (!dh.IsMap()) fail(dh, "expected a mapping {a, alpha, d|theta, offset}");
+      if (j.type == JointType::kRevolute) {
+        if (dh["theta"]) fail(dh["theta"], "theta is the joint variable of revolute joint '" + j.name + "' (use offset for a constant shift)");
+        check_keys(dh, {"a", "alpha", "d", "offset"});
+      } else {
+        if (dh["d"]) fail(dh["d"], "d is the joint variable of prismatic joint '" + j.name + "' (use offset for a constant shift)");
+        check_keys(dh, {"a", "alpha", "theta", "offset"});
+      }
+      if (dh["a"]) j.dh.a = quantity(dh["a"], "dh a");
+      if (dh["alpha"]) j.dh.alpha = quantity(dh["alpha"], "dh alpha");
+      if (dh["d"]) j.dh.d = quantity(dh["d"], "dh d");
+      if (dh["theta"]) j.dh.theta = quantity(dh["theta"], "dh theta");
+      if (dh["offset"]) j.dh.offset = quantity(dh["offset"], "dh offset");
+    }
+
+    if (n["limits"]) {
+      const YAML::Node l = n["limits"];
+      if (!l.IsMap()) fail(l, "expected a mapping {position: [lo, hi], velocity, effort}");
+      check_keys(l, {"position", "velocity", "effort"});
+      if (l["position"]) {
+        const YAML::Node p = l["position"];
+        if (!p.IsSequence() || p.size() != 2) fail(p, "expected position limits as [lower, upper]");
+        j.limits.has_position = true;
+        j.limits.lower = quantity(p[0], "lower position limit");
+        j.limits.upper = quantity(p[1], "upper position limit");
+        if (!(j.limits.lower.value < j.limits.upper.value)) fail(p, "lower position limit is not below the upper one");
+      }
+      if (l["velocity"]) {
+        j.limits.has_velocity = true;
+        j.limits.velocity = quantity(l["velocity"], "velocity limit");
+        if (j.limits.velocity.value <= 0) fail(l["velocity"], "velocity limit must be positive");
+      }
+      if (l["effort"]) {
+        j.limits.has_effort = true;
+        j.limits.effort = quantity(l["effort"], "effort limit");
+        if (j.limits.effort.value <= 0) fail(l["effort"], "effort limit must be positive");
+      }
+    }
+
+    if (n["friction"]) load_friction(n["friction"], j.friction);
+
+    j.motor.gear_ratio = constant(1);
+    j.motor.rotor_inertia = constant(0);
+    j.motor.torque_constant = constant(0);
+    j.motor.back_emf = constant(0);
+    j.motor.resistance = constant(0);
+    j.motor.inductance = constant(0);
+    if (n["motor"]) {
+      const YAML::Node mo = n["motor"];
+      if (!mo.IsMap()) fail(mo, "expected a mapping of motor data");
+      check_keys(mo, {"gear_ratio", "rotor_inertia", "torque_constant", "back_emf", "resistance", "inductance"});
+      j.motor.present = true;
+      if (mo["gear_ratio"]) j.motor.gear_ratio = quantity(mo["gear_ratio"], "gear ratio");
+      if (mo["rotor_inertia"]) {
+        j.motor.rotor_inertia = quantity(mo["rotor_inertia"], "rotor inertia");
+        if (j.motor.rotor_inertia.value < 0) fail(mo["rotor_inertia"], "rotor inertia must not be negative");
+      }
+      if (mo["torque_constant"]) j.motor.torque_constant = quantity(mo["torque_constant"], "torque constant");
+      if (mo["back_emf"]) j.motor.back_emf = quantity(mo["back_emf"], "back-EMF constant");
+      if (mo["resistance"]) j.motor.resistance = quantity(mo["resistance"], "resistance");
+      if (mo["inductance"]) j.motor.inductance = quantity(mo["inductance"], "inductance");
+    }
+    return j;
+  }
+
+  void load_friction(const YAML::Node& f, Friction& fr) {
+    if (!f.IsMap()) fail(f, "expected a mapping {viscous, coulomb, band}");
+    check_keys(f, {"viscous", "coulomb", "band"});
+    fr.present = true;
+    auto pair = [&](const YAML::Node& n, const std::string& what, Quantity& pos, Quantity& neg, bool mirror) {
+      if (n.IsSequence()) {
+        if (n.size() != 2) fail(n, "expected " + what + " as a number or [positive, negative]");
+        pos = quantity(n[0], what);
+        neg = quantity(n[1], what);
+      } else {
+        pos = quantity(n, what);
+        neg = pos;
+        if (mirror) {
+          auto e = std::make_shared<Expr>();
+          e->kind = Expr::Kind::kNeg;
+          e->args = {pos.expr};
+          neg.expr = e;
+          neg.value = -pos.value;
+        }
+      }
+    };
+    fr.viscous_pos = fr.viscous_neg = fr.coulomb_pos = fr.coulomb_neg = constant(0);
+    fr.band_velocity = fr.band_slope = constant(0);
+    if (f["viscous"]) pair(f["viscous"], "viscous friction", fr.viscous_pos, fr.viscous_neg, false);
+    if (f["coulomb"]) pair(f["coulomb"], "Coulomb friction", fr.coulomb_pos, fr.coulomb_neg, true);
+    if (f["band"]) {
+      const YAML::Node b = f["band"];
+      fr.has_band = true;
+      bool slope_given = false;
+      if (b.IsMap()) {
+        check_keys(b, {"velocity", "slope"});
+        fr.band_velocity = quantity(require(b, "velocity", "the band's velocity threshold"), "band velocity");
+        if (b["slope"]) {
+          fr.band_slope = quantity(b["slope"], "band slope");
+          slope_given = true;
+        }
+      } else {
+        fr.band_velocity = quantity(b, "band velocity");
+      }
+      if (fr.band_velocity.value <= 0) fail(b, "friction band velocity must be positive");
+      if (!slope_given) {
+        // Continuous at +v_b: slope = (vp*v_b + cp)/v_b.
+        auto mk = [](Expr::Kind k, ExprPtr a, ExprPtr c) {
+          auto e = std::make_shared<Expr>();
+          e->kind = k;
+          e->args = {std::move(a), std::move(c)};
+          return ExprPtr(e);
+        };
+        fr.band_slope.expr = mk(Expr::Kind::kAdd, fr.viscous_pos.expr, mk(Expr::Kind::kDiv, fr.coulomb_pos.expr, fr.band_velocity.expr));
+        fr.band_slope.value = fr.viscous_pos.value + fr.coulomb_pos.value / fr.band_velocity.value;
+        fr.band_slope.depends_on_symbolic = fr.viscous_pos.depends_on_symbolic || fr.coulomb_pos.depends_on_symbolic || fr.band_velocity.depends_on_symbolic;
+      }
+    }
+  }
+
+  Link load_link(const YAML::Node& n, std::size_t idx) {
+    if (!n.IsMap()) fail(n, "expected a link mapping with mass, com, inertia");
+    check_keys(n, {"name", "mass", "com", "inertia"});
+    Link l;
+    l.pos = pos_of(n);
+    l.name = n["name"] ? scalar(n["name"], "a link name") : "link" + std::to_string(idx + 1);
+    const YAML::Node mass = require(n, "mass", "the link's mass in kg");
+    l.mass = quantity(mass, "mass");
+    if (l.mass.value < 0) fail(mass, "negative mass " + fmt_num(l.mass.value) + " kg (expected >= 0)");
+    l.com = n["com"] ? vec3(n["com"], "com") : zero3();
+    const YAML::Node in = require(n, "inertia", "{xx, yy, zz, xy, xz, yz, about}");
+    if (!in.IsMap()) fail(in, "expected the inertia tensor as {xx, yy, zz, xy, xz, yz, about: com|origin}");
+    check_keys(in, {"xx", "yy", "zz", "xy", "xz", "yz", "about"});
+    auto entry = [&](const char* k, bool diag) {
+      if (!in[k]) {
+        if (diag) fail(in, std::string("missing inertia entry '") + k + "'");
+        return constant(0);
+      }
+      return quantity(in[k], std::string("inertia ") + k);
+    };
+    l.inertia.xx = entry("xx", true);
+    l.inertia.yy = entry("yy", true);
+    l.inertia.zz = entry("zz", true);
+    l.inertia.xy = entry("xy", false);
+    l.inertia.xz = entry("xz", false);
+    l.inertia.yz = entry("yz", false);
+    if (in["about"]) {
+      std::string a = scalar(in["about"], "com or origin");
+      if (a == "com") l.inertia_about_com = true;
+      else if (a == "origin") l.inertia_about_com = false;
+      else fail(in["about"], "unknown inertia reference '" + a + "' (expected com or origin)");
+    }
+    check_realisable(in, l);
+    return l;
+  }
+
+  static std::string fmt_num(double v) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  }
+
+  void check_realisable(const YAML::Node& in, const Link& l) const {
+    Eigen::Matrix3d I;
+    I << l.inertia.xx.value, l.inertia.xy.value, l.inertia.xz.value,  //
+        l.inertia.xy.value, l.inertia.yy.value, l.inertia.yz.value,   //
+        l.inertia.xz.value, l.inertia.yz.value, l.inertia.zz.value;
+    if (!l.inertia_about_com) {
+      Eigen::Vector3d c(l.com[0].value, l.com[1].value, l.com[2].value);
+      I -= l.mass.value * (c.dot(c) * Eigen::Matrix3d::Identity() - c * c.transpose());
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I);
+    Eigen::Vector3d ev = es.eigenvalues();
+    double scale = std::max(1e-12, ev.cwiseAbs().maxCoeff());
+    double tol = 1e-9 * scale;
+    std::string where = l.inertia_about_com ? "" : " (after moving it from the frame origin to the centre of mass)";
+    if (ev.minCoeff() < -tol)
+      fail(in, "inertia tensor of link '" + l.name + "' is not positive semi-definite" + where + ": principal moments " +
+                   fmt_num(ev[0]) + ", " + fmt_num(ev[1]) + ", " + fmt_num(ev[2]) + " (expected all >= 0)");
+    if (ev[0] + ev[1] < ev[2] - tol)
+      fail(in, "inertia tensor of link '" + l.name + "' violates the triangle inequality" + where + ": principal moments " +
+                   fmt_num(ev[0]) + " + " + fmt_num(ev[1]) + " < " + fmt_num(ev[2]) + " (no rigid body has these)");
+  }
+};
+
+}  // namespace
+
+RobotModel load_model_from_string(const std::string& text, const std::string& file_name) {
+  return Loader(file_name).load(text);
+}
+
+RobotModel load_model(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ModelError(path, {0, 0}, "cannot open model file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_model_from_string(ss.str(), path);
+}
+
+}  // namespace gendyn::model

@@ -1,0 +1,231 @@
+#include "gendyn/passes/fold_constants.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <unordered_map>
+
+#include "gendyn/ir/rewrite.hpp"
+
+namespace gendyn::passes {
+namespace {
+
+using ir::Graph;
+using ir::Node;
+using ir::NodeId;
+using ir::Op;
+
+constexpr std::size_t kMaxLabel = 60;
+
+std::string label_text(const Graph& g, NodeId c) {
+  const std::string& l = g.label(c);
+  if (!l.empty()) return l;
+  return fmt::format("{:.6g}", g.node(c).value);
+}
+
+bool plain_number(const Graph& g, NodeId c) { return g.label(c).empty(); }
+
+// A constant whose label combines the labels of what it came from, when those are short.
+NodeId folded(Graph& g, double v, const std::vector<NodeId>& from, const char* sep) {
+  bool any_label = false;
+  for (NodeId f : from) any_label = any_label || !plain_number(g, f);
+  if (!any_label) return g.constant(v);
+  std::string label;
+  for (NodeId f : from) {
+    if (std::string(sep) == "*" && plain_number(g, f) && g.node(f).value == 1.0) continue;
+    std::string t = label_text(g, f);
+    bool paren = std::string(sep) == "*" && t.find_first_of("+-") != std::string::npos && t.size() > 1;
+    label += (label.empty() ? "" : sep) + (paren ? "(" + t + ")" : t);
+  }
+  if (label.size() > kMaxLabel) label = "folded";
+  return g.constant(v, label);
+}
+
+struct Folder {
+  const ir::RewriteCtx& c;
+  Graph& g;
+  const Node& orig;
+
+  bool single_use(std::size_t arg_index) const { return c.uses[orig.args[arg_index]] == 1; }
+  const Node& n(NodeId id) const { return g.node(id); }
+  bool is_const(NodeId id) const { return n(id).op == Op::kConst; }
+
+  // Splits `id` into (coefficient constants, rest) where id = coef * rest.
+  void split_term(NodeId id, std::vector<NodeId>& coefs, NodeId& rest) const {
+    const Node& t = n(id);
+    if (t.op == Op::kNeg) {
+      split_term(t.args[0], coefs, rest);
+      coefs.push_back(g.constant(-1));
+      return;
+    }
+    if (t.op == Op::kMul) {
+      std::vector<NodeId> others;
+      for (NodeId a : t.args) (is_const(a) ? coefs : others).push_back(a);
+      if (!coefs.empty()) {
+        rest = others.size() == 1 ? others[0] : g.make(Op::kMul, others);
+        return;
+      }
+    }
+    rest = id;
+  }
+
+  NodeId scaled(double coef, NodeId coef_node, NodeId rest) {
+    if (coef == 1.0) return rest;
+    if (coef == -1.0) return g.neg(rest);
+    std::vector<NodeId> f{coef_node};
+    if (n(rest).op == Op::kMul) f.insert(f.end(), n(rest).args.begin(), n(rest).args.end());
+    else f.push_back(rest);
+    std::sort(f.begin() + 1, f.end());
+    return g.make(Op::kMul, f);
+  }
+
+  NodeId sum() {
+    std::vector<NodeId> terms;
+    for (std::size_t i = 0; i < c.args.size(); ++i) {
+      NodeId a = c.args[i];
+      if (n(a).op == Op::kAdd && single_use(i)) terms.insert(terms.end(), n(a).args.begin(), n(a).args.end());
+      else terms.push_back(a);
+    }
+    double k = 0;
+    std::vector<NodeId> kparts;
+    std::vector<NodeId> order;
+    std::unordered_map<NodeId, std::vector<NodeId>> coef_of;  // rest -> coefficient constants (summed)
+    for (NodeId t : terms) {
+      if (is_const(t)) {
+        k += n(t).value;
+        kparts.push_back(t);
+        continue;
+      }
+      std::vector<NodeId> coefs;
+      NodeId rest = t;
+      split_term(t, coefs, rest);
+      double v = 1;
+      for (NodeId f : coefs) v *= n(f).value;
+      NodeId cn = coefs.empty() ? g.constant(1) : (coefs.size() == 1 ? coefs[0] : folded(g, v, coefs, "*"));
+      if (!coef_of.count(rest)) order.push_back(rest);
+      coef_of[rest].push_back(cn);
+    }
+    std::vector<NodeId> out;
+    for (NodeId rest : order) {
+      const auto& cs = coef_of[rest];
+      double v = 0;
+      for (NodeId f : cs) v += n(f).value;
+      if (v == 0.0) continue;
+      NodeId cn = cs.size() == 1 ? cs[0] : folded(g, v, cs, " + ");
+      out.push_back(scaled(v, cn, rest));
+    }
+    if (k != 0.0) out.push_back(kparts.size() == 1 ? kparts[0] : folded(g, k, kparts, " + "));
+    if (out.empty()) return g.constant(0);
+    if (out.size() == 1) return out[0];
+    std::sort(out.begin(), out.end());
+    return g.make(Op::kAdd, out);
+  }
+
+  NodeId product(const std::vector<NodeId>& in_args, const std::vector<bool>& may_flatten) {
+    std::vector<NodeId> work, factors, consts;
+    for (std::size_t i = 0; i < in_args.size(); ++i) {
+      NodeId a = in_args[i];
+      if (n(a).op == Op::kMul && may_flatten[i]) work.insert(work.end(), n(a).args.begin(), n(a).args.end());
+      else work.push_back(a);
+    }
+    bool negate = false;
+    double mag = 1;  // product of the constants other than ±1
+    for (NodeId a : work) {
+      while (n(a).op == Op::kNeg) {
+        negate = !negate;
+        a = n(a).args[0];
+      }
+      if (is_const(a)) {
+        double v = n(a).value;
+        if (v == 0.0) return g.constant(0);
+        if (v == -1.0) negate = !negate;
+        else if (v != 1.0) {
+          consts.push_back(a);
+          mag *= v;
+        }
+        continue;
+      }
+      factors.push_back(a);
+    }
+    std::sort(factors.begin(), factors.end());
+    NodeId cn = consts.empty() ? g.constant(1) : (consts.size() == 1 ? consts[0] : folded(g, mag, consts, "*"));
+    NodeId r;
+    if (factors.empty()) r = cn;
+    else r = scaled(mag, cn, factors.size() == 1 ? factors[0] : g.make(Op::kMul, factors));
+    if (!negate) return r;
+    if (is_const(r)) return plain_number(g, r) ? g.constant(-n(r).value) : g.constant(-n(r).value, "-(" + label_text(g, r) + ")");
+    // The sign stays a negation so the constant keeps the model's value and label.
+    return n(r).op == Op::kNeg ? n(r).args[0] : g.neg(r);
+  }
+
+  NodeId run() {
+    const auto& a = c.args;
+    switch (orig.op) {
+      case Op::kAdd: return sum();
+      case Op::kMul: {
+        std::vector<bool> fl(a.size());
+        for (std::size_t i = 0; i < a.size(); ++i) fl[i] = single_use(i);
+        return product(a, fl);
+      }
+      case Op::kNeg:
+        if (is_const(a[0])) return g.constant(-n(a[0]).value);
+        if (n(a[0]).op == Op::kNeg) return n(a[0]).args[0];
+        return g.neg(a[0]);
+      case Op::kDiv: {
+        NodeId num = a[0], den = a[1];
+        if (num == den) return g.constant(1);
+        if (is_const(num) && n(num).value == 0.0) return g.constant(0);
+        if (is_const(den)) {
+          double r = 1.0 / n(den).value;
+          NodeId rc = plain_number(g, den) ? g.constant(r) : g.constant(r, "1/(" + label_text(g, den) + ")");
+          return product({num, rc}, {false, false});
+        }
+        bool neg = false;
+        while (n(num).op == Op::kNeg) { neg = !neg; num = n(num).args[0]; }
+        while (n(den).op == Op::kNeg) { neg = !neg; den = n(den).args[0]; }
+        NodeId q = g.div(num, den);
+        return neg ? g.neg(q) : q;
+      }
+      case Op::kPow: {
+        int e = orig.ival;
+        NodeId b = a[0];
+        if (e == 0) return g.constant(1);
+        if (e == 1) return b;
+        if (is_const(b)) return g.constant(std::pow(n(b).value, e));
+        if (n(b).op == Op::kNeg) {
+          NodeId p = g.pow(n(b).args[0], e);
+          return e % 2 == 0 ? p : g.neg(p);
+        }
+        if (n(b).op == Op::kPow) return g.pow(n(b).args[0], e * n(b).ival);
+        return g.pow(b, e);
+      }
+      case Op::kSin:
+        if (is_const(a[0])) return g.constant(std::sin(n(a[0]).value));
+        if (n(a[0]).op == Op::kNeg) return g.neg(g.sin(n(a[0]).args[0]));
+        return g.sin(a[0]);
+      case Op::kCos:
+        if (is_const(a[0])) return g.constant(std::cos(n(a[0]).value));
+        if (n(a[0]).op == Op::kNeg) return g.cos(n(a[0]).args[0]);
+        return g.cos(a[0]);
+      case Op::kSqrt:
+        if (is_const(a[0])) return g.constant(std::sqrt(n(a[0]).value));
+        return g.sqrt(a[0]);
+      case Op::kSelect:
+        if (is_const(a[0])) return n(a[0]).value > 0 ? a[1] : a[2];
+        if (a[1] == a[2]) return a[1];
+        return g.select(a[0], a[1], a[2]);
+      default: return ir::copy_node(c);
+    }
+  }
+};
+
+}  // namespace
+
+ir::Kernel fold_constants(const ir::Kernel& in) {
+  return ir::rebuild(in, [&](const ir::RewriteCtx& c) {
+    Folder f{c, c.out, in.graph.node(c.orig)};
+    return f.run();
+  });
+}
+
+}  // namespace gendyn::passes

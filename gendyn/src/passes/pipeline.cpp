@@ -1,0 +1,54 @@
+#include "gendyn/passes/pipeline.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "gendyn/passes/fold_constants.hpp"
+#include "gendyn/passes/rewrite_trig.hpp"
+
+namespace gendyn::passes {
+
+const std::vector<PassInfo>& pass_table() {
+  static const std::vector<PassInfo> kTable = {
+      {"fold", fold_constants, "constant folding and algebraic clean-up"},
+      {"trig", rewrite_trig, "sin/cos of angle + constant -> per-joint sin/cos; phase shifts"},
+  };
+  return kTable;
+}
+
+std::vector<const PassInfo*> parse_pipeline(const std::string& list) {
+  std::vector<const PassInfo*> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    std::size_t end = list.find(',', start);
+    if (end == std::string::npos) end = list.size();
+    std::string name = list.substr(start, end - start);
+    if (!name.empty()) {
+      const PassInfo* found = nullptr;
+      for (const auto& p : pass_table())
+        if (name == p.name) found = &p;
+      if (!found) {
+        std::string known;
+        for (const auto& p : pass_table()) known += (known.empty() ? "" : ", ") + std::string(p.name);
+        throw std::invalid_argument("unknown pass '" + name + "' (expected one of " + known + ")");
+      }
+      out.push_back(found);
+    }
+    start = end + 1;
+  }
+  return out;
+}
+
+ir::Kernel run_pipeline(const ir::Kernel& k, const std::vector<const PassInfo*>& passes, const PipelineHooks& hooks) {
+  ir::Kernel cur = k;
+  for (const PassInfo* p : passes) {
+    auto t0 = std::chrono::steady_clock::now();
+    cur = p->run(cur);
+    auto t1 = std::chrono::steady_clock::now();
+    if (hooks.timing) hooks.timing(p->name, std::chrono::duration<double>(t1 - t0).count());
+    if (hooks.after_pass) hooks.after_pass(p->name, cur);
+  }
+  return cur;
+}
+
+}  // namespace gendyn::passes

@@ -1,0 +1,68 @@
+#include "gendyn/passes/rewrite_trig.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "gendyn/ir/rewrite.hpp"
+
+namespace gendyn::passes {
+namespace {
+
+using ir::Graph;
+using ir::NodeId;
+using ir::Op;
+
+// sin (want_sin) or cos of `x`, where x is a rewritten node.
+NodeId trig_of(Graph& g, NodeId x, bool want_sin) {
+  const ir::Node& n = g.node(x);
+  if (n.op == Op::kNeg) {
+    NodeId s = trig_of(g, n.args[0], want_sin);
+    return want_sin ? g.neg(s) : s;
+  }
+  if (n.op == Op::kAdd) {
+    // Split off the constant part c of the angle: x = r + c.
+    double c = 0;
+    std::vector<NodeId> rest;
+    NodeId cnode = 0;
+    for (NodeId a : n.args) {
+      if (g.node(a).op == Op::kConst) {
+        c += g.node(a).value;
+        cnode = a;
+      } else {
+        rest.push_back(a);
+      }
+    }
+    if (c != 0.0 && !rest.empty()) {
+      NodeId r = rest.size() == 1 ? rest[0] : g.add(rest);
+      double k = std::round(c / (std::numbers::pi / 2));
+      if (std::abs(c - k * std::numbers::pi / 2) < 1e-12) {
+        int q = static_cast<int>(((static_cast<long long>(k) % 4) + 4) % 4);
+        // sin(r + qπ/2): sin, cos, −sin, −cos; cos(r + qπ/2): cos, −sin, −cos, sin.
+        bool use_sin = want_sin ? (q % 2 == 0) : (q % 2 == 1);
+        bool negative = want_sin ? (q >= 2) : (q == 1 || q == 2);
+        NodeId t = trig_of(g, r, use_sin);
+        return negative ? g.neg(t) : t;
+      }
+      std::string lbl = g.label(cnode);
+      NodeId cc = g.constant(std::cos(c), lbl.empty() ? "" : "cos(" + lbl + ")");
+      NodeId sc = g.constant(std::sin(c), lbl.empty() ? "" : "sin(" + lbl + ")");
+      NodeId sr = trig_of(g, r, true), cr = trig_of(g, r, false);
+      if (want_sin) return g.add({g.mul({sr, cc}), g.mul({cr, sc})});
+      return g.add({g.mul({cr, cc}), g.neg(g.mul({sr, sc}))});
+    }
+  }
+  return want_sin ? g.sin(x) : g.cos(x);
+}
+
+}  // namespace
+
+ir::Kernel rewrite_trig(const ir::Kernel& in) {
+  return ir::rebuild(in, [&](const ir::RewriteCtx& c) {
+    Op op = in.graph.node(c.orig).op;
+    if (op == Op::kSin) return trig_of(c.out, c.args[0], true);
+    if (op == Op::kCos) return trig_of(c.out, c.args[0], false);
+    return ir::copy_node(c);
+  });
+}
+
+}  // namespace gendyn::passes

@@ -1,0 +1,429 @@
+#include "gendyn/sym/derive.hpp"
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+
+namespace gendyn::sym {
+namespace {
+
+using GiNaC::ex;
+using model::Expr;
+using model::Quantity;
+using V3 = std::array<ex, 3>;
+using M3 = std::array<V3, 3>;
+
+struct Frame {  // rigid transform: rotation and translation
+  M3 R;
+  V3 p;
+};
+
+M3 identity3() { return {V3{1, 0, 0}, V3{0, 1, 0}, V3{0, 0, 1}}; }
+Frame identity_frame() { return {identity3(), V3{0, 0, 0}}; }
+
+M3 mul(const M3& a, const M3& b) {
+  M3 r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
+  return r;
+}
+V3 mul(const M3& a, const V3& v) {
+  V3 r;
+  for (int i = 0; i < 3; ++i) r[i] = a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2];
+  return r;
+}
+V3 mul_t(const M3& a, const V3& v) {  // aᵀ v
+  V3 r;
+  for (int i = 0; i < 3; ++i) r[i] = a[0][i] * v[0] + a[1][i] * v[1] + a[2][i] * v[2];
+  return r;
+}
+M3 transpose(const M3& a) {
+  M3 r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r[i][j] = a[j][i];
+  return r;
+}
+V3 add(const V3& a, const V3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+V3 scale(const ex& s, const V3& a) { return {s * a[0], s * a[1], s * a[2]}; }
+V3 cross(const V3& a, const V3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+Frame compose(const Frame& a, const Frame& b) { return {mul(a.R, b.R), add(a.p, mul(a.R, b.p))}; }
+
+M3 rot_x(const ex& c, const ex& s) { return {V3{1, 0, 0}, V3{0, c, -s}, V3{0, s, c}}; }
+M3 rot_y(const ex& c, const ex& s) { return {V3{c, 0, s}, V3{0, 1, 0}, V3{-s, 0, c}}; }
+M3 rot_z(const ex& c, const ex& s) { return {V3{c, -s, 0}, V3{s, c, 0}, V3{0, 0, 1}}; }
+Frame rot_frame(const M3& R) { return {R, V3{0, 0, 0}}; }
+Frame trans(const V3& p) { return {identity3(), p}; }
+
+class Deriver {
+ public:
+  explicit Deriver(const model::RobotModel& m) : m_(m) {}
+
+  Derivation run() {
+    const int n = m_.dof();
+    d_.dof = n;
+    for (int i = 0; i < n; ++i) {
+      const std::string jn = m_.joints[static_cast<std::size_t>(i)].name;
+      d_.q.push_back(input_symbol(ir::InputKind::kQ, i, jn, "q[" + std::to_string(i) + "]"));
+      d_.qd.push_back(input_symbol(ir::InputKind::kQd, i, "qd_" + jn, "qd[" + std::to_string(i) + "]"));
+      d_.qdd.push_back(input_symbol(ir::InputKind::kQdd, i, "qdd_" + jn, "qdd[" + std::to_string(i) + "]"));
+    }
+    const char* xyz[] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) {
+      d_.base_acc.push_back(input_symbol(ir::InputKind::kBaseAcc, k, std::string("base_acc_") + xyz[k], "base_acc[" + std::to_string(k) + "]"));
+      d_.f_ext.push_back(input_symbol(ir::InputKind::kForce, k, std::string("f_ext_") + xyz[k], "f_ext[" + std::to_string(k) + "]"));
+      d_.m_ext.push_back(input_symbol(ir::InputKind::kMoment, k, std::string("m_ext_") + xyz[k], "m_ext[" + std::to_string(k) + "]"));
+    }
+    for (const auto& p : m_.parameters)
+      if (p.symbolic) {
+        d_.params.push_back({p.name, p.value});
+        param_symbol(p.name);
+      }
+
+    build_geometry();
+    build_inertia();
+
+    // Transform list.
+    Frame T = identity_frame();
+    std::vector<Frame> frames;
+    for (int i = 0; i < n; ++i) {
+      T = compose(compose(compose(T, A_[i]), J_[i]), B_[i]);
+      frames.push_back(T);
+    }
+    frames.push_back(compose(T, tool_));
+    for (const Frame& f : frames) {
+      GiNaC::matrix t(4, 4);
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) t(static_cast<unsigned>(r), static_cast<unsigned>(c)) = f.R[r][c];
+        t(static_cast<unsigned>(r), 3) = f.p[r];
+      }
+      t(3, 3) = 1;
+      d_.transforms.push_back(t);
+    }
+
+    const Vec zero(static_cast<std::size_t>(n), ex(0));
+    const V3 z3{0, 0, 0};
+    V3 minus_g{-gravity_[0], -gravity_[1], -gravity_[2]};
+    V3 ba{d_.base_acc[0], d_.base_acc[1], d_.base_acc[2]};
+    V3 fe{d_.f_ext[0], d_.f_ext[1], d_.f_ext[2]};
+    V3 me{d_.m_ext[0], d_.m_ext[1], d_.m_ext[2]};
+    Vec qd(d_.qd.begin(), d_.qd.end()), qdd(d_.qdd.begin(), d_.qdd.end());
+
+    d_.M = GiNaC::matrix(static_cast<unsigned>(n), static_cast<unsigned>(n));
+    for (int j = 0; j < n; ++j) {
+      Vec e = zero;
+      e[static_cast<std::size_t>(j)] = 1;
+      Vec col = rne(zero, e, z3, z3, z3);
+      for (int i = 0; i < n; ++i) d_.M(static_cast<unsigned>(i), static_cast<unsigned>(j)) = col[static_cast<std::size_t>(i)];
+    }
+    // M is symmetric: use the lower triangle's expression for both halves so they are one node.
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) d_.M(static_cast<unsigned>(i), static_cast<unsigned>(j)) = d_.M(static_cast<unsigned>(j), static_cast<unsigned>(i));
+    for (int i = 0; i < n; ++i) {
+      auto u = static_cast<unsigned>(i);
+      d_.M(u, u) = d_.M(u, u) + rotor_[static_cast<std::size_t>(i)];
+    }
+    d_.V = rne(qd, zero, z3, z3, z3);
+    d_.G = rne(zero, zero, minus_g, z3, z3);
+    d_.F_wrench = rne(zero, zero, z3, fe, me);
+    d_.F_base = rne(zero, zero, ba, z3, z3);
+    d_.tau = rne(qd, qdd, minus_g, z3, z3);
+    for (int i = 0; i < n; ++i) d_.tau[static_cast<std::size_t>(i)] += rotor_[static_cast<std::size_t>(i)] * d_.qdd[static_cast<std::size_t>(i)];
+
+    for (const auto& j : m_.joints) {
+      FrictionEx f;
+      f.present = j.friction.present;
+      f.has_band = j.friction.has_band;
+      if (f.present) {
+        f.viscous_pos = field(j.friction.viscous_pos);
+        f.viscous_neg = field(j.friction.viscous_neg);
+        f.coulomb_pos = field(j.friction.coulomb_pos);
+        f.coulomb_neg = field(j.friction.coulomb_neg);
+        f.band_velocity = field(j.friction.band_velocity);
+        f.band_slope = field(j.friction.band_slope);
+      }
+      d_.friction.push_back(f);
+    }
+    return std::move(d_);
+  }
+
+ private:
+  const model::RobotModel& m_;
+  Derivation d_;
+  std::map<std::string, GiNaC::symbol> constants_;  // by label
+  std::map<std::string, GiNaC::symbol> params_;
+  std::vector<Frame> A_, J_, B_;   // per joint: fixed, joint motion, fixed
+  std::vector<bool> revolute_;
+  Frame tool_;
+  V3 gravity_;
+  // Link inertial data in the joint frame F_i (right after the joint motion).
+  std::vector<ex> mass_;
+  std::vector<V3> h_;   // first moment m*c
+  std::vector<M3> I_;   // inertia about the F_i origin
+  std::vector<ex> rotor_;
+
+  GiNaC::symbol input_symbol(ir::InputKind kind, int index, const std::string& name, const std::string& access) {
+    GiNaC::symbol s(name);
+    SymbolInfo info;
+    info.kind = SymbolInfo::Kind::kInput;
+    info.input = ir::Input{kind, index, name, access};
+    d_.symbols.push_back({s, info});
+    return s;
+  }
+
+  GiNaC::symbol param_symbol(const std::string& name) {
+    auto it = params_.find(name);
+    if (it != params_.end()) return it->second;
+    GiNaC::symbol s = input_symbol(ir::InputKind::kParam, 0, name, "p." + name);
+    params_.emplace(name, s);
+    return s;
+  }
+
+  GiNaC::symbol constant_symbol(const std::string& label, double value) {
+    auto it = constants_.find(label);
+    if (it != constants_.end()) return it->second;
+    GiNaC::symbol s("k_" + std::to_string(constants_.size()));
+    SymbolInfo info;
+    info.kind = SymbolInfo::Kind::kConstant;
+    info.value = value;
+    info.label = label;
+    d_.symbols.push_back({s, info});
+    constants_.emplace(label, s);
+    return s;
+  }
+
+  static ex exact_number(const Expr& e) {
+    if (e.exact) return GiNaC::numeric(static_cast<long>(e.num), static_cast<long>(e.den));
+    return GiNaC::numeric(e.value);
+  }
+
+  // Converts an expression that depends on symbolic parameters.
+  ex convert(const Expr& e) {
+    using K = Expr::Kind;
+    auto a = [&](int i) { return convert(*e.args[static_cast<std::size_t>(i)]); };
+    switch (e.kind) {
+      case K::kNumber: return exact_number(e);
+      case K::kPi: return GiNaC::Pi;
+      case K::kParam: {
+        const model::Parameter* p = m_.find_parameter(e.name);
+        if (!p) throw std::logic_error("derive: unknown parameter " + e.name);
+        if (p->symbolic) return param_symbol(p->name);
+        // A folded parameter that itself depends on symbolic ones is expanded in place.
+        std::vector<std::string> refs;
+        model::collect_params(*p->expr, refs);
+        bool dep = false;
+        for (const auto& r : refs) dep = dep || depends_on_symbolic(r);
+        if (dep) return convert(*p->expr);
+        return constant_of(p->value, p->name, *p->expr);
+      }
+      case K::kNeg: return -a(0);
+      case K::kAdd: return a(0) + a(1);
+      case K::kSub: return a(0) - a(1);
+      case K::kMul: return a(0) * a(1);
+      case K::kDiv: return a(0) / a(1);
+      case K::kPow: return GiNaC::pow(a(0), a(1));
+      case K::kCall:
+        if (e.name == "sqrt") return GiNaC::sqrt(a(0));
+        if (e.name == "sin") return GiNaC::sin(a(0));
+        if (e.name == "cos") return GiNaC::cos(a(0));
+        if (e.name == "tan") return GiNaC::tan(a(0));
+        break;
+    }
+    throw std::logic_error("derive: bad expression");
+  }
+
+  bool depends_on_symbolic(const std::string& name) const {
+    const model::Parameter* p = m_.find_parameter(name);
+    if (!p) return false;
+    if (p->symbolic) return true;
+    std::vector<std::string> refs;
+    model::collect_params(*p->expr, refs);
+    for (const auto& r : refs)
+      if (depends_on_symbolic(r)) return true;
+    return false;
+  }
+
+  // A known constant: exact when it is a literal number, else a labelled symbol.
+  ex constant_of(double value, const std::string& label, const Expr& e) {
+    if (value == 0.0) return 0;
+    if (e.kind == Expr::Kind::kNumber && e.exact) return exact_number(e);
+    if (e.kind == Expr::Kind::kNeg && e.args[0]->kind == Expr::Kind::kNumber && e.args[0]->exact) return -exact_number(*e.args[0]);
+    return constant_symbol(label, value);
+  }
+
+  ex field(const Quantity& q) {
+    if (q.depends_on_symbolic) return convert(*q.expr);
+    return constant_of(q.value, model::to_string(*q.expr), *q.expr);
+  }
+
+  // cos and sin of a constant or symbolic angle; right angles are exact.
+  std::pair<ex, ex> cos_sin(const Quantity& angle) {
+    if (angle.depends_on_symbolic) {
+      ex a = convert(*angle.expr);
+      return {GiNaC::cos(a), GiNaC::sin(a)};
+    }
+    double v = angle.value;
+    double k = std::round(v / (std::numbers::pi / 2));
+    if (std::abs(v - k * std::numbers::pi / 2) < 1e-12) {
+      static const int kCos[4] = {1, 0, -1, 0}, kSin[4] = {0, 1, 0, -1};
+      int idx = static_cast<int>(((static_cast<long long>(k) % 4) + 4) % 4);
+      return {ex(kCos[idx]), ex(kSin[idx])};
+    }
+    std::string t = model::to_string(*angle.expr);
+    return {constant_symbol("cos(" + t + ")", std::cos(v)), constant_symbol("sin(" + t + ")", std::sin(v))};
+  }
+
+  // The joint angle q + offset as GiNaC sees it: right-angle offsets stay exact multiples of pi,
+  // so the trig pass can turn sin(q + pi/2) into cos(q).
+  ex angle_offset(const Quantity& off) {
+    if (off.depends_on_symbolic) return convert(*off.expr);
+    double v = off.value;
+    if (v == 0.0) return 0;
+    double k = std::round(v / (std::numbers::pi / 2));
+    if (std::abs(v - k * std::numbers::pi / 2) < 1e-12) return GiNaC::numeric(static_cast<long>(k), 2) * GiNaC::Pi;
+    return constant_symbol(model::to_string(*off.expr), v);
+  }
+
+  void build_geometry() {
+    const bool dh = m_.convention == model::Convention::kDh;
+    for (std::size_t i = 0; i < m_.joints.size(); ++i) {
+      const model::Joint& j = m_.joints[i];
+      const bool rev = j.type == model::JointType::kRevolute;
+      revolute_.push_back(rev);
+      auto [ca, sa] = cos_sin(j.dh.alpha);
+      ex a = field(j.dh.a);
+      Frame motion;
+      if (rev) {
+        ex theta = d_.q[i] + angle_offset(j.dh.offset);
+        motion = rot_frame(rot_z(GiNaC::cos(theta), GiNaC::sin(theta)));
+      } else {
+        motion = trans(V3{0, 0, d_.q[i] + field(j.dh.offset)});
+      }
+      Frame fixed_z = rev ? trans(V3{0, 0, field(j.dh.d)}) : [&] {
+        auto [ct, st] = cos_sin(j.dh.theta);
+        return rot_frame(rot_z(ct, st));
+      }();
+      Frame twist = compose(rot_frame(rot_x(ca, sa)), identity_frame());
+      if (dh) {
+        // A = Rz(θ) Tz(d) Tx(a) Rx(α): the motion first, then the fixed part.
+        A_.push_back(identity_frame());
+        J_.push_back(motion);
+        B_.push_back(compose(compose(fixed_z, trans(V3{a, 0, 0})), twist));
+      } else {
+        // A = Rx(α) Tx(a) Rz(θ) Tz(d): the fixed part first, then the motion.
+        Frame pre = compose(twist, trans(V3{a, 0, 0}));
+        if (rev) {
+          A_.push_back(pre);
+          J_.push_back(motion);
+          B_.push_back(fixed_z);
+        } else {
+          A_.push_back(compose(pre, fixed_z));
+          J_.push_back(motion);
+          B_.push_back(identity_frame());
+        }
+      }
+    }
+    // Tool: xyz then R = Rz(yaw) Ry(pitch) Rx(roll).
+    auto [cr, sr] = cos_sin(m_.tool.rpy[0]);
+    auto [cp, sp] = cos_sin(m_.tool.rpy[1]);
+    auto [cy, sy] = cos_sin(m_.tool.rpy[2]);
+    tool_ = {mul(mul(rot_z(cy, sy), rot_y(cp, sp)), rot_x(cr, sr)), V3{field(m_.tool.xyz[0]), field(m_.tool.xyz[1]), field(m_.tool.xyz[2])}};
+    for (int k = 0; k < 3; ++k) gravity_[static_cast<std::size_t>(k)] = field(m_.gravity[static_cast<std::size_t>(k)]);
+  }
+
+  void build_inertia() {
+    for (std::size_t i = 0; i < m_.links.size(); ++i) {
+      const model::Link& l = m_.links[i];
+      ex m = field(l.mass);
+      V3 c{field(l.com[0]), field(l.com[1]), field(l.com[2])};
+      const model::Inertia& in = l.inertia;
+      ex xx = field(in.xx), yy = field(in.yy), zz = field(in.zz), xy = field(in.xy), xz = field(in.xz), yz = field(in.yz);
+      M3 I{V3{xx, xy, xz}, V3{xy, yy, yz}, V3{xz, yz, zz}};
+      if (!l.inertia_about_com) I = shift(I, m, c, -1);  // to the centre of mass
+      // Into the joint frame F_i: frame i = F_i * B_i.
+      const Frame& B = B_[i];
+      V3 cF = add(mul(B.R, c), B.p);
+      M3 IcF = mul(mul(B.R, I), transpose(B.R));
+      mass_.push_back(m);
+      h_.push_back(scale(m, cF));
+      I_.push_back(shift(IcF, m, cF, +1));  // about the F_i origin
+      const model::Motor& mo = m_.joints[i].motor;
+      ex rotor = 0;
+      if (mo.present && mo.rotor_inertia.value != 0.0) {
+        ex N = field(mo.gear_ratio);
+        rotor = N * N * field(mo.rotor_inertia);
+      }
+      rotor_.push_back(rotor);
+    }
+  }
+
+  // Parallel-axis theorem: I ± m (cᵀc E − c cᵀ).
+  static M3 shift(const M3& I, const ex& m, const V3& c, int sign) {
+    M3 r = I;
+    ex cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        ex term = (a == b ? cc : ex(0)) - c[static_cast<std::size_t>(a)] * c[static_cast<std::size_t>(b)];
+        r[a][b] = r[a][b] + sign * m * term;
+      }
+    return r;
+  }
+
+  // Recursive Newton–Euler in the joint frames: returns the joint forces for the given motion,
+  // base acceleration v̇0 (gravity enters as -g) and tool wrench (in the tool frame).
+  Vec rne(const Vec& qd, const Vec& qdd, const V3& a0, const V3& f_tip, const V3& n_tip) {
+    const std::size_t n = m_.joints.size();
+    std::vector<V3> w(n), wd(n), a(n), f(n), nn(n);
+    std::vector<Frame> X(n);  // F_{i-1} -> F_i
+    V3 w_prev{0, 0, 0}, wd_prev{0, 0, 0}, a_prev = a0;
+    for (std::size_t i = 0; i < n; ++i) {
+      Frame prevB = i == 0 ? identity_frame() : B_[i - 1];
+      X[i] = compose(compose(prevB, A_[i]), J_[i]);
+      const M3& R = X[i].R;
+      const V3& p = X[i].p;
+      V3 wr = mul_t(R, w_prev);
+      V3 wdr = mul_t(R, wd_prev);
+      V3 acc = mul_t(R, add(add(a_prev, cross(wd_prev, p)), cross(w_prev, cross(w_prev, p))));
+      if (revolute_[i]) {
+        w[i] = add(wr, V3{0, 0, qd[i]});
+        wd[i] = add(add(wdr, cross(wr, V3{0, 0, qd[i]})), V3{0, 0, qdd[i]});
+        a[i] = acc;
+      } else {
+        w[i] = wr;
+        wd[i] = wdr;
+        a[i] = add(add(acc, cross(scale(2, w[i]), V3{0, 0, qd[i]})), V3{0, 0, qdd[i]});
+      }
+      const V3& h = h_[i];
+      f[i] = add(add(scale(mass_[i], a[i]), cross(wd[i], h)), cross(w[i], cross(w[i], h)));
+      nn[i] = add(add(mul(I_[i], wd[i]), cross(w[i], mul(I_[i], w[i]))), cross(h, a[i]));
+      w_prev = w[i];
+      wd_prev = wd[i];
+      a_prev = a[i];
+    }
+    Vec tau(n);
+    // The tip: the tool wrench seen from F_n.
+    Frame Xtip = compose(B_[n - 1], tool_);
+    V3 f_next = mul(Xtip.R, f_tip);
+    V3 n_next = add(mul(Xtip.R, n_tip), cross(Xtip.p, f_next));
+    for (std::size_t k = n; k-- > 0;) {
+      V3 ft = add(f[k], f_next);
+      V3 nt = add(nn[k], n_next);
+      tau[k] = revolute_[k] ? nt[2] : ft[2];
+      if (k > 0) {
+        const Frame& Xk = X[k];
+        f_next = mul(Xk.R, ft);
+        n_next = add(mul(Xk.R, nt), cross(Xk.p, f_next));
+      }
+    }
+    return tau;
+  }
+};
+
+}  // namespace
+
+Derivation derive(const model::RobotModel& m) { return Deriver(m).run(); }
+
+}  // namespace gendyn::sym

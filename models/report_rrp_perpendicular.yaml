@@ -1,0 +1,103 @@
+# Model 2 of the technical report "Prototyping a Robotic Manipulator and Controller" (section 7,
+# Figure 14, Appendix A: dyn2Frm / dyn2Dyn): revolute-revolute-prismatic, the prismatic link
+# perpendicular to link 2. A small aluminium teaching arm.
+#
+# Kinematics, read off the report's transform list dyn2Frm (Craig's modified DH):
+#   frame 1 = Rz(T1)
+#   frame 2 = frame 1 * Rx(90deg) Rz(T2)
+#   frame 3 = frame 2 * Rx(-90deg) Tx(A2) Tz(D3)          (slider along +y2, no fixed offset)
+#   tool    = frame 3 * Tz(C4)
+# so that e.g. frame 3's T[2][3] = A2 sin T2 + D3 cos T2, as printed.
+#
+# Gravity: the report's G[0] = (0.5 L2 M2 cos T2 + ...) GRAVITY cos T1 and
+# G[2] = -GRAVITY M3 sin T1 sin T2 are the derivatives of P = GRAVITY * sum(m_i * y_ci), i.e.
+# gravity acts along -y of the base frame (joint 1's axis is horizontal).
+#
+# Masses and inertias follow from the lengths and a density (report section 8.2); links 2 and 3
+# are solid rectangular bars with principal axes skewed relative to the link frames, giving full
+# tensors. I.. link 1, J.. link 2, K.. link 3; JXY etc. are Craig's products of inertia
+# (integral of x*y dm), the tensor entries are their negatives (the report's "-JXY").
+name: report_rrp_perpendicular
+convention: mdh
+gravity: [0, -GRAVITY, 0]
+parameters:
+  GRAVITY: 9.81
+  rho: 2700                    # kg/m^3, aluminium
+  # link 1: turntable hub on the joint-1 axis (only IZZ enters the dynamics)
+  M1: 1.5
+  R1: 60mm
+  H1: 80mm
+  IXX: M1 * (3 * R1^2 + H1^2) / 12
+  IYY: IXX
+  IZZ: M1 * R1^2 / 2
+  # link 2: bar of length L2 along x2; the slider crosses it A2 from joint 2
+  L2: 300mm
+  w2: 40mm
+  h2: 30mm
+  A2: L2 - 20mm
+  M2: rho * L2 * w2 * h2
+  J1: M2 * (w2^2 + h2^2) / 12
+  J2: M2 * (L2^2 + h2^2) / 12
+  J3: M2 * (L2^2 + w2^2) / 12
+  skew2_x: -8deg               # principal axes = Rz(skew2_z) Rx(skew2_x) applied to frame 2
+  skew2_z: 5deg
+  J23: J2 * cos(skew2_x)^2 + J3 * sin(skew2_x)^2
+  JXX: J1 * cos(skew2_z)^2 + J23 * sin(skew2_z)^2
+  JYY: J1 * sin(skew2_z)^2 + J23 * cos(skew2_z)^2
+  JZZ: J2 * sin(skew2_x)^2 + J3 * cos(skew2_x)^2
+  JXY: (J23 - J1) * sin(skew2_z) * cos(skew2_z)
+  JXZ: (J2 - J3) * sin(skew2_z) * sin(skew2_x) * cos(skew2_x)
+  JYZ: (J3 - J2) * cos(skew2_z) * sin(skew2_x) * cos(skew2_x)
+  # link 3: the sliding bar, length L3 along z3, spanning z3 in [C4 - L3, C4]; tool at its tip
+  L3: 220mm
+  w3: 25mm
+  h3: 20mm
+  C4: L3 + 20mm
+  M3: rho * L3 * w3 * h3
+  K1: M3 * (h3^2 + L3^2) / 12
+  K2: M3 * (w3^2 + L3^2) / 12
+  K3: M3 * (w3^2 + h3^2) / 12
+  skew3_x: 4deg                # principal axes = Rz(skew3_z) Rx(skew3_x) applied to frame 3
+  skew3_z: -15deg
+  K23: K2 * cos(skew3_x)^2 + K3 * sin(skew3_x)^2
+  KXX: K1 * cos(skew3_z)^2 + K23 * sin(skew3_z)^2
+  KYY: K1 * sin(skew3_z)^2 + K23 * cos(skew3_z)^2
+  KZZ: K2 * sin(skew3_x)^2 + K3 * cos(skew3_x)^2
+  KXY: (K23 - K1) * sin(skew3_z) * cos(skew3_z)
+  KXZ: (K2 - K3) * sin(skew3_z) * sin(skew3_x) * cos(skew3_x)
+  KYZ: (K3 - K2) * cos(skew3_z) * sin(skew3_x) * cos(skew3_x)
+  f1: 0.08                     # N m s/rad
+  f2: 0.10
+  f3: 4.0                      # N s/m
+joints:
+  - name: T1
+    type: revolute
+    dh: {a: 0, alpha: 0, d: 0, offset: 0}
+    limits: {position: [-170deg, 170deg], velocity: 3.0, effort: 20}
+    friction: {viscous: f1, coulomb: 0.05}
+  - name: T2
+    type: revolute
+    dh: {a: 0, alpha: 90deg, d: 0, offset: 0}
+    limits: {position: [-120deg, 120deg], velocity: 3.0, effort: 15}
+    friction: {viscous: f2, coulomb: [0.06, -0.05]}
+  - name: D3
+    type: prismatic
+    dh: {a: A2, alpha: -90deg, theta: 0, offset: 0}
+    limits: {position: [0, 150mm], velocity: 0.5, effort: 60}
+    friction: {viscous: [f3, 3.6], coulomb: [1.2, -1.0], band: {velocity: 0.01, slope: 124}}
+links:
+  - name: link1
+    mass: M1
+    com: [0, 0, -0.5 * H1]
+    inertia: {xx: IXX, yy: IYY, zz: IZZ, xy: 0, xz: 0, yz: 0, about: com}
+  - name: link2
+    mass: M2
+    com: [0.5 * L2, 0, 0]
+    inertia: {xx: JXX, yy: JYY, zz: JZZ, xy: -JXY, xz: -JXZ, yz: -JYZ, about: com}
+  - name: link3
+    mass: M3
+    com: [0, 0, C4 - 0.5 * L3]
+    inertia: {xx: KXX, yy: KYY, zz: KZZ, xy: -KXY, xz: -KXZ, yz: -KYZ, about: com}
+tool:
+  xyz: [0, 0, C4]
+  rpy: [0, 0, 0]

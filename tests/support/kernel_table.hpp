@@ -1,0 +1,30 @@
+#pragma once
+// A uniform handle on one generated model's kernels, so model-generic tests (numeric reference,
+// physics checks) can loop over every shipped model. One table per model is produced by CMake
+// (tests/support/model_tables.cpp.in); models with symbolic parameters are bound to their
+// nominal Params.
+
+#include <string>
+#include <vector>
+
+namespace gendyn_test {
+
+struct KernelTable {
+  std::string name;       // the model's `name`
+  std::string yaml_path;  // absolute path of models/<name>.yaml
+  int dof = 0;
+  int frames = 0;  // dof + 1
+  void (*transforms)(const double* q, double* T) = nullptr;
+  void (*dynamics)(const double* q, const double* qd, const double* base_acc, const double* f_ext,
+                   const double* m_ext, double* M, double* V, double* G, double* F) = nullptr;
+  void (*inverse_dynamics)(const double* q, const double* qd, const double* qdd,
+                           double* tau) = nullptr;
+  void (*mass_matrix)(const double* q, double* M) = nullptr;
+  void (*gravity)(const double* q, double* G) = nullptr;
+};
+
+// Every shipped model, in models/ order.
+const std::vector<KernelTable>& all_models();
+const KernelTable& model_table(const std::string& name);
+
+}  // namespace gendyn_test

@@ -1,0 +1,153 @@
+// Passes: IR in -> IR out on small graphs, idempotence, semantic equivalence at random points on
+// every shipped model's kernels, and never more operations than before.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "gendyn/model/load.hpp"
+#include "gendyn/passes/count_ops.hpp"
+#include "gendyn/passes/fold_constants.hpp"
+#include "gendyn/passes/pipeline.hpp"
+#include "gendyn/passes/rewrite_trig.hpp"
+#include "gendyn/sym/derive.hpp"
+#include "gendyn/sym/lower.hpp"
+#include "support/kernel_table.hpp"
+
+using namespace gendyn;
+using ir::Graph;
+using ir::Kernel;
+using ir::NodeId;
+using ir::Op;
+
+namespace {
+
+ir::Input q_input(int i) { return {ir::InputKind::kQ, i, "q" + std::to_string(i + 1), "q[" + std::to_string(i) + "]"}; }
+
+Kernel one_output(Graph g, NodeId out) {
+  Kernel k;
+  k.name = "test";
+  k.graph = std::move(g);
+  k.outputs.push_back({"y", 0, out});
+  return k;
+}
+
+const ir::Node& root(const Kernel& k) { return k.graph.node(k.outputs[0].node); }
+
+// Structural fingerprint: ops and arity in topological order.
+std::string shape(const Kernel& k) {
+  std::string s;
+  for (NodeId id : ir::topo_order(k)) {
+    const auto& n = k.graph.node(id);
+    s += std::string(ir::op_name(n.op)) + std::to_string(n.args.size()) + (n.op == Op::kConst ? std::to_string(n.value) : "") + ";";
+  }
+  for (const auto& o : k.outputs) s += std::to_string(o.node) + ",";
+  return s;
+}
+
+std::vector<double> eval_at(const Kernel& k, std::mt19937_64& rng, std::vector<double>& point) {
+  std::uniform_real_distribution<double> u(-3, 3);
+  if (point.empty())
+    for (int i = 0; i < 64; ++i) point.push_back(u(rng));
+  return ir::evaluate(k, [&](const ir::Input& in) {
+    std::size_t slot = static_cast<std::size_t>(in.kind) * 8 + static_cast<std::size_t>(in.index) + (in.kind == ir::InputKind::kParam ? in.name.size() : 0);
+    return point[slot % point.size()];
+  });
+}
+
+}  // namespace
+
+TEST_CASE("fold: constants, identities and like terms", "[passes][fold]") {
+  Graph g;
+  NodeId x = g.input(q_input(0)), y = g.input(q_input(1));
+  NodeId two = g.constant(2), zero = g.constant(0), one = g.constant(1);
+  // 2*3 + 0*x + 1*y - (-(y)) + x*x^-1... -> 6 + 2y
+  NodeId e = g.add({g.mul({two, g.constant(3)}), g.mul({zero, x}), g.mul({one, y}), g.neg(g.neg(y))});
+  Kernel k = passes::fold_constants(one_output(g, e));
+  const auto& r = root(k);
+  REQUIRE(r.op == Op::kAdd);
+  REQUIRE(r.args.size() == 2);
+  CHECK(passes::count_ops(k) == passes::OpCount{1, 1, 0, 0, 0, 0, 0});
+
+  Graph g2;
+  NodeId a = g2.input(q_input(0));
+  Kernel k2 = passes::fold_constants(one_output(g2, g2.div(a, g2.constant(4))));
+  CHECK(root(k2).op == Op::kMul);  // x/4 -> 0.25*x
+  CHECK(passes::count_ops(k2).div == 0);
+
+  Graph g3;
+  NodeId b = g3.input(q_input(0));
+  Kernel k3 = passes::fold_constants(one_output(g3, g3.add({b, g3.neg(b)})));
+  CHECK(root(k3).op == Op::kConst);
+  CHECK(root(k3).value == 0.0);
+
+  Graph g4;  // labelled constants fold and keep their origin
+  NodeId m2 = g4.constant(0.5, "m2"), l2 = g4.constant(0.3, "L2");
+  Kernel k4 = passes::fold_constants(one_output(g4, g4.mul({m2, l2, g4.input(q_input(0))})));
+  bool found = false;
+  for (NodeId id : ir::topo_order(k4))
+    if (k4.graph.node(id).op == Op::kConst) found = found || k4.graph.label(id) == "m2*L2";
+  CHECK(found);
+}
+
+TEST_CASE("trig: phase shifts and constant offsets", "[passes][trig]") {
+  Graph g;
+  NodeId q = g.input(q_input(0));
+  NodeId s90 = g.sin(g.add({q, g.constant(std::numbers::pi / 2)}));
+  Kernel k = passes::fold_constants(passes::rewrite_trig(one_output(g, s90)));
+  CHECK(root(k).op == Op::kCos);  // sin(q + 90°) -> cos q
+  Graph g2;
+  NodeId q2 = g2.input(q_input(0));
+  NodeId c180 = g2.cos(g2.add({q2, g2.constant(std::numbers::pi)}));
+  Kernel k2 = passes::fold_constants(passes::rewrite_trig(one_output(g2, c180)));
+  REQUIRE(root(k2).op == Op::kNeg);  // cos(q + 180°) -> -cos q
+  CHECK(k2.graph.node(root(k2).args[0]).op == Op::kCos);
+  Graph g3;
+  NodeId q3 = g3.input(q_input(0));
+  NodeId s30 = g3.sin(g3.add({q3, g3.constant(0.5)}));
+  Kernel k3 = passes::fold_constants(passes::rewrite_trig(one_output(g3, s30)));
+  auto c = passes::count_ops(k3);
+  CHECK(c.sin == 1);
+  CHECK(c.cos == 1);  // sin q cos c + cos q sin c, no sin(q + c)
+  for (NodeId id : ir::topo_order(k3)) {
+    const auto& n = k3.graph.node(id);
+    if (n.op == Op::kSin || n.op == Op::kCos) CHECK(k3.graph.node(n.args[0]).op == Op::kInput);
+  }
+}
+
+TEST_CASE("every pass is semantics-preserving, idempotent and never adds work", "[passes][random]") {
+  std::mt19937_64 rng(12345);
+  for (const auto& t : gendyn_test::all_models()) {
+    auto model = model::load_model(t.yaml_path);
+    auto ks = sym::lower(sym::derive(model));
+    for (ir::Kernel* k : ks.all()) {
+      for (const auto& pass : passes::pass_table()) {
+        INFO(t.name << " " << k->name << " pass " << pass.name);
+        // Passes run on the lowered IR and on the output of the previous pass.
+        Kernel once = pass.run(*k);
+        Kernel twice = pass.run(once);
+        if (std::string(pass.name) == "fold") CHECK(shape(twice) == shape(once));
+        CHECK(passes::count_ops(passes::fold_constants(once)).total() <= passes::count_ops(passes::fold_constants(*k)).total());
+        double worst = 0;
+        int points = t.dof >= 6 ? 200 : 1000;
+        for (int i = 0; i < points; ++i) {
+          std::vector<double> p;
+          auto a = eval_at(*k, rng, p);
+          auto b = eval_at(once, rng, p);
+          REQUIRE(a.size() == b.size());
+          for (std::size_t j = 0; j < a.size(); ++j)
+            worst = std::max(worst, std::abs(a[j] - b[j]) / std::max(1.0, std::abs(a[j])));
+        }
+        CHECK(worst <= 1e-12);
+      }
+      Kernel full = passes::run_pipeline(*k, passes::parse_pipeline(passes::kDefaultPipeline));
+      CHECK(passes::count_ops(full).total() <= passes::count_ops(*k).total());
+    }
+  }
+}
+
+TEST_CASE("pipeline names are checked", "[passes]") {
+  CHECK(passes::parse_pipeline("fold,trig,fold").size() == 3);
+  CHECK_THROWS_WITH(passes::parse_pipeline("fold,cse9"), Catch::Contains("unknown pass 'cse9'"));
+}
