@@ -33,7 +33,7 @@ parameters:
   IXX: P1 * cos(tilt1)^2 + P3 * sin(tilt1)^2
   IYY: P2 + M1 * rc^2
   IZZ: P1 * sin(tilt1)^2 + P3 * cos(tilt1)^2 + M1 * rc^2   # the report's Izz (about the axis)
-  IXZ: (P3 - P1) * sin(tilt1) * cos(tilt1)                  # tensor entry xz
+  IXZ: (P1 - P3) * sin(tilt1) * cos(tilt1)   # Craig's product of inertia (integral of x*z dm)
   f: 2.0e-3                      # viscous friction, N m s/rad
   # motor
   ozin: 0.028349523125 * 9.80665 * 0.0254   # 1 oz.in in N m
@@ -55,7 +55,7 @@ links:
   - name: load
     mass: M1
     com: [rc, 0, 0]
-    inertia: {xx: IXX, yy: IYY, zz: IZZ, xy: 0, xz: IXZ, yz: 0, about: origin}
+    inertia: {xx: IXX, yy: IYY, zz: IZZ, xy: 0, xz: -IXZ, yz: 0, about: origin}
 tool:
   xyz: [L1, 0, 0]
   rpy: [0, 0, 0]

@@ -29,7 +29,7 @@ add_executable(gendyn_tests
   test_reference_self.cpp
   test_kernels_vs_reference.cpp
   test_physics.cpp
-  #seeds/test_report.cpp
+  seeds/test_report.cpp
   seeds/test_scara_ts80.cpp
   seeds/test_puma3_simplified.cpp
   seeds/test_crs_arm.cpp

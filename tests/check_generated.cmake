@@ -1,6 +1,7 @@
 # Regenerates every shipped model into WORK and compares with the checked-in generated/.
 file(GLOB models ${SRC}/models/*.yaml)
 set(stale "")
+file(MAKE_DIRECTORY ${WORK})
 foreach(yaml ${models})
   get_filename_component(name ${yaml} NAME_WE)
   file(REMOVE_RECURSE ${WORK}/${name})

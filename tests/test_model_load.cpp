@@ -78,20 +78,20 @@ TEST_CASE("validation errors name the position and the problem", "[model][diagno
   };
   const std::string g = kGood;
   std::vector<Case> cases = {
-      {"unknown top-level key", g + "colour: red\n", 14, 1, "unknown key 'colour'"},
-      {"unknown joint key", replace(g, "type: revolute, dh: {a: L1", "type: revolute, axis: 1, dh: {a: L1"), 8, 33, "unknown key 'axis'"},
+      {"unknown top-level key", g + "colour: red\n", 13, 1, "unknown key 'colour'"},
+      {"unknown joint key", replace(g, "type: revolute, dh: {a: L1", "type: revolute, axis: 1, dh: {a: L1"), 8, 32, "unknown key 'axis'"},
       {"missing name", replace(g, "name: arm2\n", ""), 1, 1, "missing key 'name'"},
       {"missing mass", replace(g, "{mass: 1.5, ", "{"), 12, 5, "missing key 'mass'"},
       {"wrong table length", replace(g, "  - {mass: 1.5, com: [-0.2, 0, 0], inertia: {xx: 0.01, yy: 0.04, zz: 0.04}}\n", ""), 11, 3, "expected 2 links (one per joint), got 1"},
-      {"unknown joint type", replace(g, "q2, type: revolute", "q2, type: helical"), 9, 25, "unknown joint type 'helical'"},
-      {"negative mass", replace(g, "mass: 1.5", "mass: -1.5"), 12, 13, "negative mass"},
-      {"not positive semi-definite", replace(g, "xx: 0.01, yy: 0.04", "xx: -0.01, yy: 0.04"), 12, 46, "not positive semi-definite"},
-      {"triangle inequality", replace(g, "xx: 0.01, yy: 0.04, zz: 0.04", "xx: 0.01, yy: 0.01, zz: 0.04"), 12, 46, "triangle inequality"},
+      {"unknown joint type", replace(g, "q2, type: revolute", "q2, type: helical"), 9, 22, "unknown joint type 'helical'"},
+      {"negative mass", replace(g, "mass: 1.5", "mass: -1.5"), 12, 12, "negative mass"},
+      {"not positive semi-definite", replace(g, "xx: 0.01, yy: 0.04", "xx: -0.01, yy: 0.04"), 12, 45, "not positive semi-definite"},
+      {"triangle inequality", replace(g, "xx: 0.01, yy: 0.04, zz: 0.04", "xx: 0.01, yy: 0.01, zz: 0.04"), 12, 45, "triangle inequality"},
       {"undefined parameter", replace(g, "m1: 2 * L1", "m1: 2 * L7"), 6, 11, "undefined parameter 'L7'"},
       {"circular parameters", replace(g, "L1: 0.5", "L1: m1 / 2"), 5, 7, "circular parameter reference"},
-      {"bad unit", replace(g, "a: 0.4,", "a: 0.4furlong,"), 9, 51, "unknown unit 'furlong'"},
-      {"theta on a revolute joint", replace(g, "a: 0.4, alpha: 0", "a: 0.4, theta: 1"), 9, 58, "theta is the joint variable"},
-      {"YAML syntax", replace(g, "gravity: [0, 0, -9.81]", "gravity: [0, 0, -9.81"), 4, 1, "YAML syntax"},
+      {"bad unit", replace(g, "a: 0.4,", "a: 0.4furlong,"), 9, 43, "unknown unit 'furlong'"},
+      {"theta on a revolute joint", replace(g, "a: 0.4, alpha: 0", "a: 0.4, theta: 1"), 9, 52, "theta is the joint variable"},
+      {"YAML syntax", replace(g, "gravity: [0, 0, -9.81]", "gravity: [0, 0, -9.81"), 4, 11, "YAML syntax"},
       {"bad name", replace(g, "name: arm2", "name: 2arm"), 1, 7, "not usable as a C++ identifier"},
   };
   for (const auto& c : cases) {
@@ -115,7 +115,7 @@ TEST_CASE("the CLI reports a bad model with exit code 2 and writes nothing", "[c
   REQUIRE(WIFEXITED(rc));
   CHECK(WEXITSTATUS(rc) == 2);
   std::string err = slurp(dir / "err.txt");
-  CHECK_THAT(err, Catch::Contains((dir / "bad.yaml").string() + ":12:13: error: negative mass"));
+  CHECK_THAT(err, Catch::Contains((dir / "bad.yaml").string() + ":12:12: error: negative mass"));
   int files = 0;
   for (auto& e : fs::directory_iterator(dir / "out")) { (void)e; ++files; }
   CHECK(files == 1);

@@ -87,7 +87,7 @@ TEST_CASE("fold: constants, identities and like terms", "[passes][fold]") {
   Kernel k4 = passes::fold_constants(one_output(g4, g4.mul({m2, l2, g4.input(q_input(0))})));
   bool found = false;
   for (NodeId id : ir::topo_order(k4))
-    if (k4.graph.node(id).op == Op::kConst) found = found || k4.graph.label(id) == "m2*L2";
+    if (k4.graph.node(id).op == Op::kConst) found = found || k4.graph.label(id) == "L2*m2";  // factors in a canonical order
   CHECK(found);
 }
 

@@ -35,6 +35,9 @@ constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 Vector3d vee(const Matrix3d& s) { return {s(2, 1), s(0, 2), s(1, 0)}; }
 
+// Hand-written Cholesky and Jacobi eigenvalues: Eigen's LLT, SVD and SelfAdjointEigenSolver trip
+// a GCC 12 -Wmaybe-uninitialized false positive inside Eigen at -O2 (unless Eigen is -isystem).
+
 // Cholesky–Banachiewicz; fails at the first pivot that is not positive (or NaN).
 bool cholesky_succeeds(const MatrixXd& a) {
   const Eigen::Index n = a.rows();
@@ -51,6 +54,44 @@ bool cholesky_succeeds(const MatrixXd& a) {
     }
   }
   return true;
+}
+
+// Smallest eigenvalue of a symmetric matrix by cyclic Jacobi rotations.
+double min_eigenvalue(MatrixXd a) {
+  const Eigen::Index n = a.rows();
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    double off = 0.0, total = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j) {
+        total += a(i, j) * a(i, j);
+        if (i != j) off += a(i, j) * a(i, j);
+      }
+    if (!(off > 1e-30 * total)) break;  // also stops on NaN
+    for (Eigen::Index p = 0; p < n; ++p)
+      for (Eigen::Index q = p + 1; q < n; ++q) {
+        if (a(p, q) == 0.0) continue;
+        // Rotation in the (p, q) plane that zeroes a(p, q).
+        const double theta = (a(q, q) - a(p, p)) / (2.0 * a(p, q));
+        const double t =
+            (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
+        const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
+        for (Eigen::Index k = 0; k < n; ++k) {
+          const double akp = a(k, p), akq = a(k, q);
+          a(k, p) = c * akp - s * akq;
+          a(k, q) = s * akp + c * akq;
+        }
+        for (Eigen::Index k = 0; k < n; ++k) {
+          const double apk = a(p, k), aqk = a(q, k);
+          a(p, k) = c * apk - s * aqk;
+          a(q, k) = s * apk + c * aqk;
+        }
+      }
+  }
+  double m = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < n; ++i) m = std::min(m, a(i, i));
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (std::isnan(a(i, i))) return std::numeric_limits<double>::quiet_NaN();
+  return m;
 }
 
 // Thin wrappers over the generated kernels (row-major buffers, NaN-initialised).
@@ -135,15 +176,10 @@ TEST_CASE("generated kernels obey rigid-body physics", "[kernels][physics]") {
         const MatrixXd m = gen.mass(q);
         symmetry.add(ref::rel_error(m, m.transpose()), q, qd);
         const MatrixXd m_sym = 0.5 * (m + m.transpose());
-        // For a symmetric matrix the singular values are |eigenvalues|; with a successful
-        // Cholesky they are the eigenvalues, so the smallest one measures the margin.
-        // (JacobiSVD and a hand-written Cholesky: Eigen's LLT and SelfAdjointEigenSolver trip
-        // a GCC 12 -Wmaybe-uninitialized false positive inside Eigen at -O2.)
         const bool llt_ok = cholesky_succeeds(m_sym);
-        const double eig = Eigen::JacobiSVD<MatrixXd>(m_sym).singularValues().minCoeff();
-        const double signed_eig = llt_ok ? eig : -eig;  // not PD: report it as <= 0
-        min_eig = std::min(min_eig, std::isnan(eig) ? -std::numeric_limits<double>::infinity()
-                                                    : signed_eig);
+        const double eig = min_eigenvalue(m_sym);
+        min_eig =
+            std::min(min_eig, std::isnan(eig) ? -std::numeric_limits<double>::infinity() : eig);
         if (!llt_ok || !(eig > 0.0)) ++not_pd;
 
         // G = dP/dq of the reference potential energy; base-acceleration term = gradient of the

@@ -21,6 +21,7 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <cstddef>
 #include <functional>
 #include <random>
 #include <string>
@@ -58,34 +59,34 @@ double par(const RobotModel& model, const char* name) {
 Approx near(double want) { return Approx(want).epsilon(kTol).margin(kTol); }
 
 void check_vec(const double* got, const Vec3& want, const char* what) {
-  for (int i = 0; i < 3; ++i) {
+  for (std::size_t i = 0; i < 3; ++i) {
     INFO(what << "[" << i << "]");
     CHECK(got[i] == near(want[i]));
   }
 }
 
 void check_mat(const double* got, const Mat3& want, const char* what) {
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
+  for (std::size_t r = 0; r < 3; ++r)
+    for (std::size_t c = 0; c < 3; ++c) {
       INFO(what << "[" << r << "][" << c << "]");
       CHECK(got[3 * r + c] == near(want[3 * r + c]));
     }
 }
 
 void check_frames(const double* got, const Frames& want) {
-  for (int k = 0; k < 4; ++k)
-    for (int r = 0; r < 4; ++r)
-      for (int c = 0; c < 4; ++c) {
+  for (std::size_t k = 0; k < 4; ++k)
+    for (std::size_t r = 0; r < 4; ++r)
+      for (std::size_t c = 0; c < 4; ++c) {
         INFO("TransformList[" << k << "] T[" << r << "][" << c << "]");
         CHECK(got[16 * k + 4 * r + c] == near(want[16 * k + 4 * r + c]));
       }
 }
 
 // Writes one homogeneous transform (rotation R row-major, position p) into frame k of `T`.
-void put_frame(Frames& T, int k, const Mat3& R, const Vec3& p) {
+void put_frame(Frames& T, std::size_t k, const Mat3& R, const Vec3& p) {
   double* t = T.data() + 16 * k;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) t[4 * r + c] = R[3 * r + c];
+  for (std::size_t r = 0; r < 3; ++r) {
+    for (std::size_t c = 0; c < 3; ++c) t[4 * r + c] = R[3 * r + c];
     t[4 * r + 3] = p[r];
   }
   t[12] = t[13] = t[14] = 0.0;
@@ -103,7 +104,7 @@ struct State {
 State random_state(std::mt19937_64& rng, const RobotModel& model) {
   auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
   State s;
-  for (int i = 0; i < model.dof(); ++i) {
+  for (std::size_t i = 0; i < static_cast<std::size_t>(model.dof()); ++i) {
     const auto& j = model.joints[i];
     double lo = j.type == JointType::kPrismatic ? 0.0 : -kPi;
     double hi = j.type == JointType::kPrismatic ? 0.15 : kPi;
@@ -115,7 +116,7 @@ State random_state(std::mt19937_64& rng, const RobotModel& model) {
     s.qd[i] = (u(0.0, 1.0) < 0.5 ? -1.0 : 1.0) * u(0.05, 2.0);
     s.qdd[i] = u(-5.0, 5.0);
   }
-  for (int i = 0; i < 3; ++i) {
+  for (std::size_t i = 0; i < 3; ++i) {
     s.f[i] = u(-5.0, 5.0);
     s.m[i] = u(-2.0, 2.0);
     s.b[i] = u(-5.0, 5.0);
@@ -125,7 +126,7 @@ State random_state(std::mt19937_64& rng, const RobotModel& model) {
 
 // The CRS-lab friction of docs/model_format.md, for velocities outside the band (the band
 // velocities of these models are all below the 0.05 the sampler keeps clear of).
-double friction(const RobotModel& model, int i, double v) {
+double friction(const RobotModel& model, std::size_t i, double v) {
   const auto& fr = model.joints[i].friction;
   if (!fr.present || v == 0.0) return 0.0;
   return v > 0.0 ? fr.viscous_pos.value * v + fr.coulomb_pos.value
@@ -139,16 +140,16 @@ Vec3 christoffel(const MFun& mass, const Vec3& q, const Vec3& qd) {
   using C = std::complex<double>;
   constexpr double h = 1e-30;
   std::array<Mat3, 3> dM{};
-  for (int k = 0; k < 3; ++k) {
+  for (std::size_t k = 0; k < 3; ++k) {
     std::array<C, 3> qc{C(q[0]), C(q[1]), C(q[2])};
     qc[k] += C(0.0, h);
     const std::array<C, 9> Mc = mass(qc);
-    for (int e = 0; e < 9; ++e) dM[k][e] = Mc[e].imag() / h;
+    for (std::size_t e = 0; e < 9; ++e) dM[k][e] = Mc[e].imag() / h;
   }
   Vec3 V{};
-  for (int k = 0; k < 3; ++k)
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
+  for (std::size_t k = 0; k < 3; ++k)
+    for (std::size_t i = 0; i < 3; ++i)
+      for (std::size_t j = 0; j < 3; ++j)
         V[k] += (dM[i][3 * k + j] - 0.5 * dM[k][3 * i + j]) * qd[i] * qd[j];
   return V;
 }
@@ -424,24 +425,30 @@ struct Kernels {
   std::function<void(const double*, double*)> gravity;
 };
 
-template <class NS>
-Kernels plain_kernels() {
-  return {NS::transforms, NS::dynamics, NS::inverse_dynamics, NS::mass_matrix, NS::gravity};
+// The array kernels' signatures (the generated headers also declare Eigen overloads; these types
+// pick the array ones).
+using TransformsFn = void (*)(const double*, double*) noexcept;
+using DynamicsFn = void (*)(const double*, const double*, const double*, const double*,
+                            const double*, double*, double*, double*, double*) noexcept;
+using InverseDynamicsFn = void (*)(const double*, const double*, const double*, double*) noexcept;
+using PerStateFn = void (*)(const double*, double*) noexcept;
+
+Kernels plain_kernels(TransformsFn transforms, DynamicsFn dynamics, InverseDynamicsFn inverse,
+                      PerStateFn mass_matrix, PerStateFn gravity) {
+  return {transforms, dynamics, inverse, mass_matrix, gravity};
 }
-struct Rrp1 {
-  static constexpr auto transforms = report_rrp_parallel::transforms;
-  static constexpr auto dynamics = report_rrp_parallel::dynamics;
-  static constexpr auto inverse_dynamics = report_rrp_parallel::inverse_dynamics;
-  static constexpr auto mass_matrix = report_rrp_parallel::mass_matrix;
-  static constexpr auto gravity = report_rrp_parallel::gravity;
-};
-struct Rrp2 {
-  static constexpr auto transforms = report_rrp_perpendicular::transforms;
-  static constexpr auto dynamics = report_rrp_perpendicular::dynamics;
-  static constexpr auto inverse_dynamics = report_rrp_perpendicular::inverse_dynamics;
-  static constexpr auto mass_matrix = report_rrp_perpendicular::mass_matrix;
-  static constexpr auto gravity = report_rrp_perpendicular::gravity;
-};
+
+Kernels rrp1_kernels() {
+  namespace r = report_rrp_parallel;
+  return plain_kernels(r::transforms, r::dynamics, r::inverse_dynamics, r::mass_matrix,
+                       r::gravity);
+}
+
+Kernels rrp2_kernels() {
+  namespace r = report_rrp_perpendicular;
+  return plain_kernels(r::transforms, r::dynamics, r::inverse_dynamics, r::mass_matrix,
+                       r::gravity);
+}
 
 Kernels rrr_kernels(const report_rrr::Params& p) {
   namespace r = report_rrr;
@@ -557,7 +564,7 @@ void check_inverse_dynamics(const RobotModel& model, const Model& cf, const Kern
     const Vec3 G = cf.gravity(s.q);
     const Vec3 V = christoffel([&](const auto& qc) { return cf.mass(qc); }, s.q, s.qd);
     Vec3 fr{}, tau_want{};
-    for (int i = 0; i < 3; ++i) {
+    for (std::size_t i = 0; i < 3; ++i) {
       fr[i] = friction(model, i, s.qd[i]);
       tau_want[i] = M[3 * i] * s.qdd[0] + M[3 * i + 1] * s.qdd[1] + M[3 * i + 2] * s.qdd[2] +
                     V[i] + G[i] + fr[i];
@@ -583,13 +590,13 @@ TEST_CASE("report model 1 (RRP, slider parallel to link 2): the transform list d
   REQUIRE(model.dof() == report_rrp_parallel::kDof);
   STATIC_REQUIRE(report_rrp_parallel::kDof == 3);
   STATIC_REQUIRE(report_rrp_parallel::kFrames == 4);
-  check_transform_list(model, Model1(model), plain_kernels<Rrp1>());
+  check_transform_list(model, Model1(model), rrp1_kernels());
 }
 
 TEST_CASE("report model 1: M and G of dyn1Dyn", "[seeds][report][report_rrp_parallel]") {
   const RobotModel model = load("report_rrp_parallel.yaml");
   const Model1 cf(model);
-  check_mass_and_gravity(model, cf, plain_kernels<Rrp1>());
+  check_mass_and_gravity(model, cf, rrp1_kernels());
 
   // The entries the report prints in full: M[0][2] = 0, M[1][2] = M[2][1] = -1.0*A2*M3,
   // M[2][2] = M3, G[2] = GRAVITY*M3*sinT1*sinT2+90.
@@ -611,13 +618,13 @@ TEST_CASE("report model 1: M and G of dyn1Dyn", "[seeds][report][report_rrp_para
 
 TEST_CASE("report model 1: V of dyn1Dyn", "[seeds][report][report_rrp_parallel]") {
   const RobotModel model = load("report_rrp_parallel.yaml");
-  check_coriolis(model, Model1(model), plain_kernels<Rrp1>());
+  check_coriolis(model, Model1(model), rrp1_kernels());
 }
 
 TEST_CASE("report model 1: F of dyn1Dyn (external moments and forces, base movement)",
           "[seeds][report][report_rrp_parallel]") {
   const RobotModel model = load("report_rrp_parallel.yaml");
-  check_force_terms(model, Model1(model), plain_kernels<Rrp1>());
+  check_force_terms(model, Model1(model), rrp1_kernels());
 
   // The moment-only term: F[1] = external_moment_y, F[2] = 0; the force-only F[2] = force_z.
   std::mt19937_64 rng(22);
@@ -637,7 +644,7 @@ TEST_CASE("report model 1: F of dyn1Dyn (external moments and forces, base movem
 
 TEST_CASE("report model 1: inverse dynamics and friction", "[seeds][report][report_rrp_parallel]") {
   const RobotModel model = load("report_rrp_parallel.yaml");
-  check_inverse_dynamics(model, Model1(model), plain_kernels<Rrp1>());
+  check_inverse_dynamics(model, Model1(model), rrp1_kernels());
 }
 
 // ================================ Model 2 =====================================================
@@ -647,13 +654,13 @@ TEST_CASE("report model 2 (RRP, slider perpendicular to link 2): the transform l
   const RobotModel model = load("report_rrp_perpendicular.yaml");
   REQUIRE(model.dof() == report_rrp_perpendicular::kDof);
   STATIC_REQUIRE(report_rrp_perpendicular::kFrames == 4);
-  check_transform_list(model, Model2(model), plain_kernels<Rrp2>());
+  check_transform_list(model, Model2(model), rrp2_kernels());
 }
 
 TEST_CASE("report model 2: M and G of dyn2Dyn", "[seeds][report][report_rrp_perpendicular]") {
   const RobotModel model = load("report_rrp_perpendicular.yaml");
   const Model2 cf(model);
-  check_mass_and_gravity(model, cf, plain_kernels<Rrp2>());
+  check_mass_and_gravity(model, cf, rrp2_kernels());
 
   // M[1][2] = M[2][1] = A2*M3, M[2][2] = M3, G[2] = -1*GRAVITY*M3*sinT1*sinT2 and
   // M[1][1] = (0.5*L2)^2*M2 + A2^2*M3 + (C4-0.5*L3 + D3)^2*M3 + JZZ + KYY, as printed.
@@ -678,19 +685,19 @@ TEST_CASE("report model 2: M and G of dyn2Dyn", "[seeds][report][report_rrp_perp
 
 TEST_CASE("report model 2: V of dyn2Dyn", "[seeds][report][report_rrp_perpendicular]") {
   const RobotModel model = load("report_rrp_perpendicular.yaml");
-  check_coriolis(model, Model2(model), plain_kernels<Rrp2>());
+  check_coriolis(model, Model2(model), rrp2_kernels());
 }
 
 TEST_CASE("report model 2: F of dyn2Dyn (external moments and forces, base movement)",
           "[seeds][report][report_rrp_perpendicular]") {
   const RobotModel model = load("report_rrp_perpendicular.yaml");
-  check_force_terms(model, Model2(model), plain_kernels<Rrp2>());
+  check_force_terms(model, Model2(model), rrp2_kernels());
 }
 
 TEST_CASE("report model 2: inverse dynamics and friction",
           "[seeds][report][report_rrp_perpendicular]") {
   const RobotModel model = load("report_rrp_perpendicular.yaml");
-  check_inverse_dynamics(model, Model2(model), plain_kernels<Rrp2>());
+  check_inverse_dynamics(model, Model2(model), rrp2_kernels());
 }
 
 // ================================ Model 3 =====================================================

@@ -31,6 +31,23 @@ std::size_t Graph::KeyHash::operator()(const Key& k) const {
   return static_cast<std::size_t>(h);
 }
 
+std::uint64_t Graph::structural_hash(const Node& n, const std::string& label) const {
+  auto mix = [](std::uint64_t h, std::uint64_t v) {
+    h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+    return h * 0xBF58476D1CE4E5B9ull;
+  };
+  std::uint64_t h = mix(0x243F6A8885A308D3ull, static_cast<std::uint64_t>(n.op));
+  h = mix(h, std::bit_cast<std::uint64_t>(n.value));
+  if (n.op == Op::kInput) {
+    for (char c : inputs_[static_cast<std::size_t>(n.ival)].access) h = mix(h, static_cast<unsigned char>(c));
+  } else {
+    h = mix(h, static_cast<std::uint64_t>(static_cast<std::uint32_t>(n.ival)));
+  }
+  for (char c : label) h = mix(h, static_cast<unsigned char>(c));
+  for (NodeId a : n.args) h = mix(h, shash_[a]);
+  return h;
+}
+
 NodeId Graph::make(Op op, std::vector<NodeId> args, std::int32_t ival, double value) {
   if (value == 0.0) value = 0.0;  // -0.0 and 0.0 are one constant
   Key key{op, ival, std::bit_cast<std::uint64_t>(value), args};
@@ -38,6 +55,7 @@ NodeId Graph::make(Op op, std::vector<NodeId> args, std::int32_t ival, double va
   if (it != index_.end()) return it->second;
   NodeId id = static_cast<NodeId>(nodes_.size());
   nodes_.push_back(Node{op, ival, value, std::move(args)});
+  shash_.push_back(structural_hash(nodes_.back(), ""));
   index_.emplace(std::move(key), id);
   return id;
 }
@@ -52,6 +70,7 @@ NodeId Graph::constant(double v, const std::string& label) {
   // A labelled constant is a node of its own (ival = 1 keeps it apart from the plain one).
   NodeId id = static_cast<NodeId>(nodes_.size());
   nodes_.push_back(Node{Op::kConst, 1, v, {}});
+  shash_.push_back(structural_hash(nodes_.back(), label));
   labels_[id] = label;
   labelled_.emplace(std::move(key), id);
   return id;

@@ -17,6 +17,14 @@ using ir::Op;
 
 constexpr std::size_t kMaxLabel = 60;
 
+// Canonical operand order that does not depend on node ids (see Graph::shash).
+void canonical_sort(const Graph& g, std::vector<NodeId>::iterator b, std::vector<NodeId>::iterator e) {
+  std::sort(b, e, [&](NodeId x, NodeId y) {
+    std::uint64_t hx = g.shash(x), hy = g.shash(y);
+    return hx != hy ? hx < hy : x < y;
+  });
+}
+
 std::string label_text(const Graph& g, NodeId c) {
   const std::string& l = g.label(c);
   if (!l.empty()) return l;
@@ -25,8 +33,21 @@ std::string label_text(const Graph& g, NodeId c) {
 
 bool plain_number(const Graph& g, NodeId c) { return g.label(c).empty(); }
 
+// Constants in an order that does not depend on how the operands arrived (GiNaC orders terms
+// by hash values that vary from run to run): floating-point sums and products of them, and
+// the labels joined from them, are then the same bytes every run.
+std::vector<NodeId> sorted_consts(const Graph& g, std::vector<NodeId> c) {
+  std::sort(c.begin(), c.end(), [&](NodeId x, NodeId y) {
+    double vx = g.node(x).value, vy = g.node(y).value;
+    if (vx != vy) return vx < vy;
+    return g.label(x) < g.label(y);
+  });
+  return c;
+}
+
 // A constant whose label combines the labels of what it came from, when those are short.
-NodeId folded(Graph& g, double v, const std::vector<NodeId>& from, const char* sep) {
+NodeId folded(Graph& g, double v, std::vector<NodeId> from, const char* sep) {
+  from = sorted_consts(g, std::move(from));
   bool any_label = false;
   for (NodeId f : from) any_label = any_label || !plain_number(g, f);
   if (!any_label) return g.constant(v);
@@ -75,7 +96,7 @@ struct Folder {
     std::vector<NodeId> f{coef_node};
     if (n(rest).op == Op::kMul) f.insert(f.end(), n(rest).args.begin(), n(rest).args.end());
     else f.push_back(rest);
-    std::sort(f.begin() + 1, f.end());
+    canonical_sort(g, f.begin() + 1, f.end());
     return g.make(Op::kMul, f);
   }
 
@@ -92,13 +113,13 @@ struct Folder {
     std::unordered_map<NodeId, std::vector<NodeId>> coef_of;  // rest -> coefficient constants (summed)
     for (NodeId t : terms) {
       if (is_const(t)) {
-        k += n(t).value;
         kparts.push_back(t);
         continue;
       }
       std::vector<NodeId> coefs;
       NodeId rest = t;
       split_term(t, coefs, rest);
+      coefs = sorted_consts(g, coefs);
       double v = 1;
       for (NodeId f : coefs) v *= n(f).value;
       NodeId cn = coefs.empty() ? g.constant(1) : (coefs.size() == 1 ? coefs[0] : folded(g, v, coefs, "*"));
@@ -107,17 +128,19 @@ struct Folder {
     }
     std::vector<NodeId> out;
     for (NodeId rest : order) {
-      const auto& cs = coef_of[rest];
+      const auto cs = sorted_consts(g, coef_of[rest]);
       double v = 0;
       for (NodeId f : cs) v += n(f).value;
       if (v == 0.0) continue;
       NodeId cn = cs.size() == 1 ? cs[0] : folded(g, v, cs, " + ");
       out.push_back(scaled(v, cn, rest));
     }
+    kparts = sorted_consts(g, kparts);
+    for (NodeId t : kparts) k += n(t).value;
     if (k != 0.0) out.push_back(kparts.size() == 1 ? kparts[0] : folded(g, k, kparts, " + "));
     if (out.empty()) return g.constant(0);
     if (out.size() == 1) return out[0];
-    std::sort(out.begin(), out.end());
+    canonical_sort(g, out.begin(), out.end());
     return g.make(Op::kAdd, out);
   }
 
@@ -139,15 +162,14 @@ struct Folder {
         double v = n(a).value;
         if (v == 0.0) return g.constant(0);
         if (v == -1.0) negate = !negate;
-        else if (v != 1.0) {
-          consts.push_back(a);
-          mag *= v;
-        }
+        else if (v != 1.0) consts.push_back(a);
         continue;
       }
       factors.push_back(a);
     }
-    std::sort(factors.begin(), factors.end());
+    consts = sorted_consts(g, consts);
+    for (NodeId cst : consts) mag *= n(cst).value;
+    canonical_sort(g, factors.begin(), factors.end());
     NodeId cn = consts.empty() ? g.constant(1) : (consts.size() == 1 ? consts[0] : folded(g, mag, consts, "*"));
     NodeId r;
     if (factors.empty()) r = cn;
@@ -221,11 +243,36 @@ struct Folder {
 
 }  // namespace
 
-ir::Kernel fold_constants(const ir::Kernel& in) {
+namespace {
+
+ir::Kernel fold_once(const ir::Kernel& in) {
   return ir::rebuild(in, [&](const ir::RewriteCtx& c) {
     Folder f{c, c.out, in.graph.node(c.orig)};
     return f.run();
   });
+}
+
+// Cheap structural fingerprint: reachable size and the outputs' structural hashes.
+std::vector<std::uint64_t> fingerprint(const ir::Kernel& k) {
+  std::vector<std::uint64_t> f{ir::topo_order(k).size()};
+  for (const auto& o : k.outputs) f.push_back(k.graph.shash(o.node));
+  return f;
+}
+
+}  // namespace
+
+// One round can enable another (a term cancels, so a shared sum becomes single-use and may be
+// flattened): iterate to a fixed point so the pass is idempotent.
+ir::Kernel fold_constants(const ir::Kernel& in) {
+  constexpr int kMaxRounds = 16;
+  ir::Kernel cur = fold_once(in);
+  for (int i = 0; i < kMaxRounds; ++i) {
+    ir::Kernel next = fold_once(cur);
+    bool same = fingerprint(next) == fingerprint(cur);
+    cur = std::move(next);
+    if (same) break;
+  }
+  return cur;
 }
 
 }  // namespace gendyn::passes

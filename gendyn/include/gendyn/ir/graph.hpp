@@ -62,6 +62,9 @@ class Graph {
   NodeId make(Op op, std::vector<NodeId> args, std::int32_t ival = 0, double value = 0.0);
 
   const Node& node(NodeId id) const { return nodes_[id]; }
+  // Structural hash: equal for equal expressions in any graph, whatever their ids. Passes order
+  // commutative operands by it, so the order survives rebuilding (idempotence, determinism).
+  std::uint64_t shash(NodeId id) const { return shash_[id]; }
   std::size_t size() const { return nodes_.size(); }
   const std::vector<Input>& inputs() const { return inputs_; }
   // Symbolic origin of a constant ("m2*L2^2"), empty if none is known. Constants with equal
@@ -82,7 +85,9 @@ class Graph {
   struct KeyHash {
     std::size_t operator()(const Key& k) const;
   };
+  std::uint64_t structural_hash(const Node& n, const std::string& label) const;
   std::vector<Node> nodes_;
+  std::vector<std::uint64_t> shash_;
   std::vector<Input> inputs_;
   std::unordered_map<Key, NodeId, KeyHash> index_;
   std::unordered_map<NodeId, std::string> labels_;

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Rewrites generated/ from the current generator (run after changing the generator or a model).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build >/dev/null
+cmake --build build -j"$(nproc)" --target gendyn
+for yaml in models/*.yaml; do
+  name=$(basename "$yaml" .yaml)
+  rm -rf "generated/$name"
+  ./build/gendyn/gendyn "$yaml" -o "generated/$name" --report=json > "generated/$name.report.json.tmp"
+  mv "generated/$name.report.json.tmp" "generated/$name/${name}_report.json"
+done
