@@ -69,6 +69,11 @@ TEST_CASE("a valid model loads with evaluated parameters", "[model]") {
   CHECK(m.hash.size() == 16);
 }
 
+TEST_CASE("a missing file is a model error without a position", "[model][diagnostics]") {
+  CHECK_THROWS_WITH(gendyn::model::load_model("/nonexistent/arm.yaml"),
+                    Catch::StartsWith("/nonexistent/arm.yaml: error: cannot open model file"));
+}
+
 TEST_CASE("validation errors name the position and the problem", "[model][diagnostics]") {
   struct Case {
     const char* what;

@@ -11,9 +11,15 @@
 
 namespace gendyn::model {
 
+namespace {
+std::string diagnostic(const std::string& file, SourcePos pos, const std::string& message) {
+  if (pos.line <= 0) return file + ": error: " + message;  // not about a place in the file
+  return file + ":" + std::to_string(pos.line) + ":" + std::to_string(pos.column) + ": error: " + message;
+}
+}  // namespace
+
 ModelError::ModelError(std::string file, SourcePos pos, std::string message)
-    : std::runtime_error(file + ":" + std::to_string(pos.line) + ":" + std::to_string(pos.column) +
-                         ": error: " + message),
+    : std::runtime_error(diagnostic(file, pos, message)),
       file_(std::move(file)),
       pos_(pos),
       message_(std::move(message)) {}
@@ -477,7 +483,7 @@ RobotModel load_model_from_string(const std::string& text, const std::string& fi
 
 RobotModel load_model(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelError(path, {0, 0}, "cannot open model file");
+  if (!in) throw ModelError(path, {0, 0}, "cannot open model file (expected a readable YAML file)");
   std::stringstream ss;
   ss << in.rdbuf();
   return load_model_from_string(ss.str(), path);
