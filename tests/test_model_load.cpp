@@ -99,13 +99,29 @@ TEST_CASE("validation errors name the position and the problem", "[model][diagno
       {"YAML syntax", replace(g, "gravity: [0, 0, -9.81]", "gravity: [0, 0, -9.81"), 4, 11, "YAML syntax"},
       {"bad name", replace(g, "name: arm2", "name: 2arm"), 1, 7, "not usable as a C++ identifier"},
   };
+  fs::path dir = fs::temp_directory_path() / "gendyn_cli_each_error";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "out");
+  std::ofstream(dir / "out" / "arm2.hpp") << "// precious\n";
   for (const auto& c : cases) {
     INFO(c.what);
     Diag d = diag_of(c.text);
     CHECK_THAT(d.msg, Catch::Contains(c.needle));
     CHECK(d.line == c.line);
     CHECK(d.col == c.col);
+    // Through the CLI: exit code 2, the diagnostic on stderr, the output directory untouched.
+    std::ofstream(dir / "m.yaml", std::ios::trunc) << c.text;
+    std::string cmd = std::string(GENDYN_EXE) + " " + (dir / "m.yaml").string() + " -o " + (dir / "out").string() + " 2> " + (dir / "err.txt").string();
+    int rc = std::system(cmd.c_str());
+    REQUIRE(WIFEXITED(rc));
+    CHECK(WEXITSTATUS(rc) == 2);
+    CHECK_THAT(slurp(dir / "err.txt"), Catch::Contains((dir / "m.yaml").string() + ":" + std::to_string(c.line) + ":" + std::to_string(c.col) + ": error: "));
+    int files = 0;
+    for (auto& e : fs::directory_iterator(dir / "out")) { (void)e; ++files; }
+    CHECK(files == 1);
+    CHECK(slurp(dir / "out" / "arm2.hpp") == "// precious\n");
   }
+  fs::remove_all(dir);
 }
 
 TEST_CASE("the CLI reports a bad model with exit code 2 and writes nothing", "[cli][diagnostics]") {
