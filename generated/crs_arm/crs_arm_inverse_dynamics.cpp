@@ -7,81 +7,90 @@
 namespace crs_arm {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k_J1 = 0.016666666666666666;  // J1
-  constexpr double k1 = 8.087990575981151e-05;  // 1/100*I3zz
-  constexpr double k2 = -0.00016175981151962302;  // -1/50*I3zz
-  constexpr double k3 = -0.0024263971727943455;  // (-1)*3/10*I3zz
-  constexpr double k4 = 0.00024263971727943453;  // 3/100*I3zz
+  constexpr double k0 = 0.00014367367999999997;  // 0.01*I2zz
+  constexpr double k1 = -0.00028734735999999994;  // -0.02*I2zz
+  constexpr double k2 = 0.00024263971727943453;  // 0.03*I3zz
+  constexpr double k3 = -0.00024263971727943453;  // -0.03*I3zz
+  constexpr double k4 = 8.087990575981151e-05;  // 0.01*I3zz
   constexpr double k5 = 0.012800000000000001;  // 0.0248*m3 + I3zz
-  constexpr double k6 = -0.00024263971727943453;  // (-1)*3/100*I3zz
-  constexpr double k7 = 0.01118240188480377;  // 0.0248*m3 + 4/5*I3zz
-  constexpr double k8 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
-  constexpr double k9 = -0.254;  // (-1)*l2
+  constexpr double k6 = 0.00016175981151962302;  // 0.02*I3zz
+  constexpr double k7 = 0.01118240188480377;  // 0.0248*m3 + 0.8*I3zz
+  constexpr double k8 = 0.0024263971727943455;  // 0.3*I3zz
+  constexpr double k9 = -0.00016175981151962302;  // -0.02*I3zz
+  constexpr double k10 = -0.014868486399999999;  // -(0.015575*m2 + 0.8*I2zz)
+  constexpr double k11 = -0.00043102103999999986;  // -0.03*I2zz
+  constexpr double k12 = 0.0043102103999999985;  // 0.3*I2zz
+  constexpr double k13 = 0.017741959999999998;  // 0.015575*m2 + I2zz
+  constexpr double k14 = -0.00014367367999999997;  // -0.01*I2zz
+  constexpr double k15 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
+  constexpr double k16 = -0.254;  // -l2
+  constexpr double k17 = -0.0024263971727943455;  // -0.3*I3zz
   constexpr double k_l2 = 0.254;  // l2
   constexpr double k_m3 = 0.18999999999999997;  // m3
-  constexpr double k12 = -0.00028734735999999994;  // (-1)*1/50*I2zz
-  constexpr double k13 = 0.0043102103999999985;  // (-1)*((-1)*3/10*I2zz)
-  constexpr double k14 = -0.00043102103999999986;  // -3/100*I2zz
-  constexpr double k15 = 0.0024263971727943455;  // 3/10*I3zz
-  constexpr double k16 = 0.00016175981151962302;  // (-1)*(-1/50*I3zz)
-  constexpr double k17 = 0.00014367367999999997;  // 1/100*I2zz
-  constexpr double k18 = 0.017741959999999998;  // 0.015575*m2 + I2zz
-  constexpr double k19 = -0.00043102103999999986;  // (-1)*((-1)*(-3/100*I2zz))
-  constexpr double k20 = -0.00014367367999999997;  // (-1)*1/100*I2zz
-  constexpr double k21 = -0.014868486399999999;  // (-1)*(0.015575*m2 + 4/5*I2zz)
-  constexpr double k22 = 0.00028734735999999994;  // 1/50*I2zz
-  constexpr double k23 = 0.00043102103999999986;  // (-1)*(-3/100*I2zz)
-  constexpr double k24 = 0.00028734735999999994;  // (-1)*((-1)*1/50*I2zz)
-  constexpr double k25 = 0.0043102103999999985;  // 3/10*I2zz
-  constexpr double k26 = -0.050800000000000005;  // (-0.2)*l2
-  constexpr double k27 = 0.14960629921259844;  // (lc3 - l3 + l3)*m3*5
-  constexpr double k28 = -0.18999999999999997;  // (-1)*m3
-  constexpr double k29 = 1.27;  // l2*5
-  constexpr double k30 = -1.27;  // (-5)*l2
-  constexpr double k31 = 1.27;  // ((-5)*l2)*(-1)
-  constexpr double k32 = -0.14960629921259844;  // (-5)*(lc3 - l3 + l3)*m3
-  constexpr double k33 = -0.0059842519685039371;  // (-0.2)*(lc3 - l3 + l3)*m3
-  constexpr double k34 = -0.26499200000000006;  // (-9.8)*(lc2 - l2 + l2)*m2
+  constexpr double k20 = 0.40000000000000002;  // q1 coulomb+ = 0.4
+  constexpr double k21 = 0.26000000000000001;  // q1 viscous+ = 0.26
+  constexpr double k22 = 0.25;  // q1 viscous- = 0.25
+  constexpr double k23 = -0.38;  // q1 coulomb- = -0.38
+  constexpr double k24 = 3.6000000000000001;  // q1 band slope = 3.6
+  constexpr double k_J1 = 0.016666666666666666;  // J1
+  constexpr double k26 = 0.00043102103999999986;  // 0.03*I2zz
+  constexpr double k27 = 0.00028734735999999994;  // 0.02*I2zz
+  constexpr double k28 = -0.050800000000000005;  // -0.2*l2
+  constexpr double k29 = 0.14960629921259844;  // (lc3 - l3 + l3)*m3*5
+  constexpr double k30 = -0.14960629921259844;  // -5*(lc3 - l3 + l3)*m3
+  constexpr double k31 = -0.18999999999999997;  // -m3
+  constexpr double k32 = 1.27;  // l2*5
+  constexpr double k33 = -1.27;  // -5*l2
+  constexpr double k34 = 1.27;  // 5*l2
+  constexpr double k35 = 0.22;  // q2 viscous+ = 0.22
+  constexpr double k36 = 0.42999999999999999;  // q2 coulomb+ = 0.43
+  constexpr double k37 = -0.42999999999999999;  // q2 coulomb- = -0.43
+  constexpr double k38 = 0.27500000000000002;  // q2 viscous- = 0.275
+  constexpr double k39 = 3.6000000000000001;  // q2 band slope = 3.6
+  constexpr double k40 = -0.26499200000000006;  // -9.8*(lc2 - l2 + l2)*m2
+  constexpr double k41 = -0.0059842519685039371;  // -0.2*(lc3 - l3 + l3)*m3
+  constexpr double k42 = 0.40000000000000002;  // q3 coulomb+ = 0.4
+  constexpr double k43 = 0.28999999999999998;  // q3 viscous+ = 0.29
+  constexpr double k44 = -0.40000000000000002;  // q3 coulomb- = -0.4
+  constexpr double k45 = 0.28999999999999998;  // q3 viscous- = 0.29
+  constexpr double k46 = 3.6000000000000001;  // q3 band slope = 3.6
   const double s_q2 = std::sin(q[1]);
   const double c_q2 = std::cos(q[1]);
   const double c_q3 = std::cos(q[2]);
   const double s_q3 = std::sin(q[2]);
-  const double t0 = ((-0.089999999999999997) + qd[0] > 0.0 ? 0.40000000000000002 + 0.26000000000000001*qd[0] : (-qd[0] + (-0.089999999999999997) > 0.0 ? (-0.38) + 0.25*qd[0] : 3.6000000000000001*qd[0]));
+  const double t0 = qd[1]*s_q2*qd[0] - c_q2*qdd[0];
   const double t1 = qdd[1] + qdd[2];
-  const double t2 = -c_q2*c_q3*qd[0] + s_q2*s_q3*qd[0];
-  const double t3 = s_q2*c_q3*qd[0] + c_q2*s_q3*qd[0];
+  const double t2 = s_q2*c_q3*qd[0] + c_q2*s_q3*qd[0];
+  const double t3 = -c_q2*c_q3*qd[0] + s_q2*s_q3*qd[0];
   const double t4 = qd[1] + qd[2];
-  const double t5 = k2*t2 + k3*t3 + k4*t4;
-  const double t6 = k1*t2 + k5*t4 + k6*t3;
+  const double t5 = k3*t2 + k4*t3 + k5*t4;
+  const double t6 = k4*t4 + k6*t2 + k7*t3;
   const double t7 = qdd[0]*s_q2 + c_q2*qd[1]*qd[0];
-  const double t8 = qd[1]*s_q2*qd[0] - c_q2*qdd[0];
-  const double t9 = -t7*c_q3 + t8*s_q3 + qd[2]*t2;
-  const double t10 = c_q3*t8 + qd[2]*t3 + t7*s_q3;
-  const double t11 = k9*t7 + k9*c_q2*qd[1]*qd[0];
-  const double t12 = k1*t1 + t5*t4 + t3*t6 + k2*t9 + k7*t10 + k8*t11;
-  const double t13 = k12*s_q2*qd[0] + k13*c_q2*qd[0] + k14*qd[1];
-  const double t14 = k1*t4 + k16*t3 + k7*t2;
-  const double t15 = k2*t10 + k15*t9 - t14*t4 + t6*t2 + k4*t1;
-  const double t16 = k18*qd[1] + k19*c_q2*qd[0] + k20*s_q2*qd[0];
-  const double t17 = k24*c_q2*qd[0] + k17*qd[1] + k21*s_q2*qd[0];
-  const double t18 = k_J1*qdd[0] + t0 - s_q2*(-t12*s_q3 + k_l2*(k_m3*t11 + k8*t10 + k8*t3*t4) + qd[1]*t13 + c_q3*t15 + k17*qdd[1] - c_q2*t16*qd[0] + k12*t8 + k21*t7) - (t12*c_q3 + s_q2*t16*qd[0] + k22*t7 + k23*qdd[1] + t17*qd[1] + t15*s_q3 + k25*t8)*c_q2;
-  const double t19 = k5*t1;
-  const double t20 = -t5*t2;
-  const double t21 = k1*t10;
-  const double t22 = qd[0]*qd[0];
-  const double t23 = k29*t22*(s_q2*s_q2) + k29*(qd[1]*qd[1]) + (-49.0)*c_q2;
-  const double t24 = 49.0*s_q2 + k30*qdd[1] + k31*c_q2*s_q2*t22;
-  const double t25 = -c_q3*t23 - t24*s_q3;
-  const double t26 = k33*t25;
-  const double t27 = k4*t9;
-  const double t28 = (qd[1] + (-0.049000000000000002) > 0.0 ? 0.22*qd[1] + 0.42999999999999999 : ((-0.049000000000000002) - qd[1] > 0.0 ? 0.27500000000000002*qd[1] + (-0.42999999999999999) : 3.6000000000000001*qd[1]));
-  const double t29 = -t14*t3;
-  const double t30 = t19 + k20*t7 + k18*qdd[1] + t20 + t21 + k26*((k27*t1 + k28*t25 + k32*t3*t2)*s_q3 + (k27*(t2*t2) + k_m3*(t24*c_q3 - s_q3*t23) + k27*(t4*t4))*c_q3) + k23*t8 + t26 + t27 + t28 + t29 + s_q2*t13*qd[0] + t17*c_q2*qd[0] + k34*s_q2;
-  const double t31 = 0.28999999999999998*qd[2];
-  const double t32 = ((-0.049000000000000002) + qd[2] > 0.0 ? 0.40000000000000002 + t31 : ((-0.049000000000000002) - qd[2] > 0.0 ? (-0.40000000000000002) + t31 : 3.6000000000000001*qd[2]));
-  tau[0] = t18;
-  tau[1] = t30;
-  tau[2] = t19 + t32 + t20 + t21 + t26 + t27 + t29;
+  const double t8 = -t7*c_q3 + t0*s_q3 + qd[2]*t3;
+  const double t9 = c_q3*t0 + qd[2]*t2 + t7*s_q3;
+  const double t10 = k2*t1 + t5*t3 - t4*t6 + k8*t8 + k9*t9;
+  const double t11 = k11*qd[1] + k12*c_q2*qd[0] + k1*s_q2*qd[0];
+  const double t12 = k11*c_q2*qd[0] + k13*qd[1] + k14*s_q2*qd[0];
+  const double t13 = k16*t7 + k16*c_q2*qd[1]*qd[0];
+  const double t14 = k2*t4 + k9*t3 + k17*t2;
+  const double t15 = k7*t9 + k15*t13 + k4*t1 + t2*t5 + k9*t8 + t14*t4;
+  const double t16 = k27*c_q2*qd[0] + k0*qd[1] + k10*s_q2*qd[0];
+  const double t17 = -s_q2*(k0*qdd[1] + k1*t0 + c_q3*t10 + k10*t7 + qd[1]*t11 - c_q2*t12*qd[0] - s_q3*t15 + k_l2*(k_m3*t13 + k15*t9 + k15*t2*t4)) + ((-0.089999999999999997) + qd[0] > 0.0 ? k20 + k21*qd[0] : (-qd[0] + (-0.089999999999999997) > 0.0 ? k22*qd[0] + k23 : k24*qd[0])) + k_J1*qdd[0] - c_q2*(k26*qdd[1] + k12*t0 + k27*t7 + s_q2*t12*qd[0] + qd[1]*t16 + s_q3*t10 + c_q3*t15);
+  const double t18 = k5*t1;
+  const double t19 = k2*t8;
+  const double t20 = qd[0]*qd[0];
+  const double t21 = k32*t20*(s_q2*s_q2) + k32*(qd[1]*qd[1]) + (-49.0)*c_q2;
+  const double t22 = 49.0*s_q2 + k33*qdd[1] + k34*c_q2*s_q2*t20;
+  const double t23 = -c_q3*t21 - s_q3*t22;
+  const double t24 = k4*t9;
+  const double t25 = -t14*t3;
+  const double t26 = -t2*t6;
+  const double t27 = k41*t23;
+  const double t28 = t18 + t19 + k28*(s_q3*(k29*t1 + k30*t2*t3 + k31*t23) + c_q3*(k29*(t3*t3) + k_m3*(c_q3*t22 - s_q3*t21) + k29*(t4*t4))) + t24 + k26*t0 + t25 + k13*qdd[1] + k14*t7 + t26 + (qd[1] + (-0.049000000000000002) > 0.0 ? k35*qd[1] + k36 : ((-0.049000000000000002) - qd[1] > 0.0 ? k37 + k38*qd[1] : k39*qd[1])) + s_q2*qd[0]*t11 + k40*s_q2 + t27 + c_q2*t16*qd[0];
+  const double t29 = t18 + t19 + t24 + t25 + ((-0.049000000000000002) + qd[2] > 0.0 ? k42 + k43*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k44 + k45*qd[2] : k46*qd[2])) + t26 + t27;
+  tau[0] = t17;
+  tau[1] = t28;
+  tau[2] = t29;
 }
 
 }  // namespace crs_arm

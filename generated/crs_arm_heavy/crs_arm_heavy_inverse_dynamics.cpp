@@ -7,81 +7,90 @@
 namespace crs_arm_heavy {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k0 = -0.0002162221640264176;  // -1/50*I3zz
-  constexpr double k1 = -0.00032433324603962639;  // (-1)*3/100*I3zz
-  constexpr double k2 = 0.038800000000000001;  // I3zz + 0.0626617*m3
-  constexpr double k3 = 0.0001081110820132088;  // 1/100*I3zz
-  constexpr double k4 = 0.11181102362204724;  // (lc3 - l3 + l3)*m3
-  constexpr double k5 = -0.254;  // (-1)*l2
-  constexpr double k6 = 0.03663777835973582;  // 4/5*I3zz + 0.0626617*m3
-  constexpr double k7 = 0.00032433324603962639;  // 3/100*I3zz
-  constexpr double k8 = -0.0032433324603962639;  // (-1)*3/10*I3zz
-  constexpr double k9 = -0.014901533907692312;  // (-1)*(0.0155827*m2 + 4/5*I2zz)
-  constexpr double k10 = 0.0002162221640264176;  // (-1)*(-1/50*I3zz)
-  constexpr double k11 = 0.0032433324603962639;  // 3/10*I3zz
-  constexpr double k12 = -0.00043219791384615369;  // (-1)*((-1)*(-3/100*I2zz))
-  constexpr double k13 = 0.017782853333333334;  // 0.0155827*m2 + I2zz
-  constexpr double k14 = -0.00014406597128205123;  // (-1)*1/100*I2zz
-  constexpr double k15 = -0.00028813194256410246;  // (-1)*1/50*I2zz
+  constexpr double k0 = -0.00014406597128205123;  // -0.01*I2zz
+  constexpr double k1 = 0.017782853333333334;  // 0.0155827*m2 + I2zz
+  constexpr double k2 = -0.00043219791384615369;  // -0.03*I2zz
+  constexpr double k3 = -0.0002162221640264176;  // -0.02*I3zz
+  constexpr double k4 = -0.0032433324603962639;  // -0.3*I3zz
+  constexpr double k5 = 0.00032433324603962639;  // 0.03*I3zz
+  constexpr double k6 = 0.0001081110820132088;  // 0.01*I3zz
+  constexpr double k7 = 0.03663777835973582;  // 0.8*I3zz + 0.0626617*m3
+  constexpr double k8 = 0.11181102362204724;  // (lc3 - l3 + l3)*m3
+  constexpr double k9 = -0.254;  // -l2
+  constexpr double k10 = 0.038800000000000001;  // I3zz + 0.0626617*m3
+  constexpr double k11 = -0.00032433324603962639;  // -0.03*I3zz
+  constexpr double k12 = -0.014901533907692312;  // -(0.0155827*m2 + 0.8*I2zz)
+  constexpr double k13 = -0.00028813194256410246;  // -0.02*I2zz
+  constexpr double k14 = 0.00014406597128205123;  // 0.01*I2zz
   constexpr double k_l2 = 0.254;  // l2
   constexpr double k_m3 = 0.4466666666666666;  // m3
-  constexpr double k18 = -0.00043219791384615369;  // -3/100*I2zz
-  constexpr double k19 = 0.0043219791384615366;  // (-1)*((-1)*3/10*I2zz)
-  constexpr double k20 = 0.00014406597128205123;  // 1/100*I2zz
+  constexpr double k17 = 0.0032433324603962639;  // 0.3*I3zz
+  constexpr double k18 = 0.0002162221640264176;  // 0.02*I3zz
+  constexpr double k19 = 0.0043219791384615366;  // 0.3*I2zz
+  constexpr double k20 = 0.40000000000000002;  // q1 coulomb+ = 0.4
+  constexpr double k21 = 0.26000000000000001;  // q1 viscous+ = 0.26
+  constexpr double k22 = 0.25;  // q1 viscous- = 0.25
+  constexpr double k23 = -0.38;  // q1 coulomb- = -0.38
+  constexpr double k24 = 3.6000000000000001;  // q1 band slope = 3.6
   constexpr double k_J1 = 0.016666666666666666;  // J1
-  constexpr double k22 = 0.00043219791384615369;  // (-1)*(-3/100*I2zz)
-  constexpr double k23 = 0.00028813194256410246;  // 1/50*I2zz
-  constexpr double k24 = 0.00028813194256410246;  // (-1)*((-1)*1/50*I2zz)
-  constexpr double k25 = 0.0043219791384615366;  // 3/10*I2zz
-  constexpr double k26 = -0.26505733333333364;  // (-9.8)*(lc2 - l2 + l2)*m2
-  constexpr double k27 = -0.022362204724409449;  // (-0.2)*(lc3 - l3 + l3)*m3
-  constexpr double k28 = 1.27;  // l2*5
-  constexpr double k29 = -1.27;  // (-5)*l2
-  constexpr double k30 = 1.27;  // ((-5)*l2)*(-1)
-  constexpr double k31 = -0.050800000000000005;  // (-0.2)*l2
-  constexpr double k32 = -0.4466666666666666;  // (-1)*m3
-  constexpr double k33 = 0.55905511811023623;  // (lc3 - l3 + l3)*m3*5
-  constexpr double k34 = -0.55905511811023623;  // (-5)*(lc3 - l3 + l3)*m3
-  const double s_q2 = std::sin(q[1]);
+  constexpr double k26 = 0.00043219791384615369;  // 0.03*I2zz
+  constexpr double k27 = 0.00028813194256410246;  // 0.02*I2zz
+  constexpr double k28 = -0.022362204724409449;  // -0.2*(lc3 - l3 + l3)*m3
+  constexpr double k29 = 1.27;  // l2*5
+  constexpr double k30 = -1.27;  // -5*l2
+  constexpr double k31 = 1.27;  // 5*l2
+  constexpr double k32 = -0.26505733333333364;  // -9.8*(lc2 - l2 + l2)*m2
+  constexpr double k33 = 0.22;  // q2 viscous+ = 0.22
+  constexpr double k34 = 0.42999999999999999;  // q2 coulomb+ = 0.43
+  constexpr double k35 = -0.42999999999999999;  // q2 coulomb- = -0.43
+  constexpr double k36 = 0.27500000000000002;  // q2 viscous- = 0.275
+  constexpr double k37 = 3.6000000000000001;  // q2 band slope = 3.6
+  constexpr double k38 = -0.050800000000000005;  // -0.2*l2
+  constexpr double k39 = 0.55905511811023623;  // (lc3 - l3 + l3)*m3*5
+  constexpr double k40 = -0.55905511811023623;  // -5*(lc3 - l3 + l3)*m3
+  constexpr double k41 = -0.4466666666666666;  // -m3
+  constexpr double k42 = 0.40000000000000002;  // q3 coulomb+ = 0.4
+  constexpr double k43 = 0.28999999999999998;  // q3 viscous+ = 0.29
+  constexpr double k44 = -0.40000000000000002;  // q3 coulomb- = -0.4
+  constexpr double k45 = 0.28999999999999998;  // q3 viscous- = 0.29
+  constexpr double k46 = 3.6000000000000001;  // q3 band slope = 3.6
   const double c_q2 = std::cos(q[1]);
+  const double s_q2 = std::sin(q[1]);
   const double c_q3 = std::cos(q[2]);
   const double s_q3 = std::sin(q[2]);
-  const double t0 = qdd[0]*s_q2 + c_q2*qd[1]*qd[0];
-  const double t1 = qd[1]*s_q2*qd[0] - c_q2*qdd[0];
+  const double t0 = k0*s_q2*qd[0] + k1*qd[1] + k2*c_q2*qd[0];
+  const double t1 = qd[1] + qd[2];
   const double t2 = -c_q2*c_q3*qd[0] + s_q2*s_q3*qd[0];
-  const double t3 = -t0*c_q3 + t1*s_q3 + qd[2]*t2;
-  const double t4 = s_q2*c_q3*qd[0] + c_q2*s_q3*qd[0];
-  const double t5 = qd[1] + qd[2];
-  const double t6 = k1*t4 + k2*t5 + k3*t2;
-  const double t7 = k5*t0 + k5*c_q2*qd[1]*qd[0];
+  const double t3 = s_q2*c_q3*qd[0] + c_q2*s_q3*qd[0];
+  const double t4 = k3*t2 + k4*t3 + k5*t1;
+  const double t5 = qdd[0]*s_q2 + c_q2*qd[1]*qd[0];
+  const double t6 = qd[1]*s_q2*qd[0] - c_q2*qdd[0];
+  const double t7 = -t5*c_q3 + t6*s_q3 + qd[2]*t2;
   const double t8 = qdd[1] + qdd[2];
-  const double t9 = c_q3*t1 + qd[2]*t4 + t0*s_q3;
-  const double t10 = k7*t5 + k0*t2 + k8*t4;
-  const double t11 = k0*t3 + t6*t4 + k4*t7 + k3*t8 + k6*t9 + t10*t5;
-  const double t12 = k10*t4 + k3*t5 + k6*t2;
-  const double t13 = k0*t9 - t12*t5 + k11*t3 + k7*t8 + t6*t2;
-  const double t14 = k12*c_q2*qd[0] + k13*qd[1] + k14*s_q2*qd[0];
-  const double t15 = k18*qd[1] + k19*c_q2*qd[0] + k15*s_q2*qd[0];
-  const double t16 = ((-0.089999999999999997) + qd[0] > 0.0 ? 0.40000000000000002 + 0.26000000000000001*qd[0] : (-qd[0] + (-0.089999999999999997) > 0.0 ? (-0.38) + 0.25*qd[0] : 3.6000000000000001*qd[0]));
-  const double t17 = k24*c_q2*qd[0] + k20*qd[1] + k9*s_q2*qd[0];
-  const double t18 = -s_q2*(-t11*s_q3 + k9*t0 + t13*c_q3 - c_q2*t14*qd[0] + k15*t1 + k_l2*(k4*t4*t5 + k_m3*t7 + k4*t9) + qd[1]*t15 + k20*qdd[1]) + k_J1*qdd[0] + t16 - c_q2*(k22*qdd[1] + s_q2*t14*qd[0] + c_q3*t11 + k23*t0 + qd[1]*t17 + t13*s_q3 + k25*t1);
-  const double t19 = k2*t8;
-  const double t20 = qd[0]*qd[0];
-  const double t21 = k28*t20*(s_q2*s_q2) + k28*(qd[1]*qd[1]) + (-49.0)*c_q2;
-  const double t22 = 49.0*s_q2 + k29*qdd[1] + k30*c_q2*s_q2*t20;
-  const double t23 = -c_q3*t21 - t22*s_q3;
-  const double t24 = k27*t23;
-  const double t25 = k3*t9;
-  const double t26 = -t12*t4;
-  const double t27 = k7*t3;
-  const double t28 = (qd[1] + (-0.049000000000000002) > 0.0 ? 0.22*qd[1] + 0.42999999999999999 : ((-0.049000000000000002) - qd[1] > 0.0 ? 0.27500000000000002*qd[1] + (-0.42999999999999999) : 3.6000000000000001*qd[1]));
-  const double t29 = -t10*t2;
-  const double t30 = k26*s_q2 + t19 + s_q2*t15*qd[0] + t24 + t25 + k14*t0 + k13*qdd[1] + t26 + t27 + t28 + c_q2*t17*qd[0] + t29 + k22*t1 + k31*((k32*t23 + k33*t8 + k34*t4*t2)*s_q3 + c_q3*(k33*(t5*t5) + k33*(t2*t2) + k_m3*(t22*c_q3 - s_q3*t21)));
-  const double t31 = 0.28999999999999998*qd[2];
-  const double t32 = ((-0.049000000000000002) + qd[2] > 0.0 ? 0.40000000000000002 + t31 : ((-0.049000000000000002) - qd[2] > 0.0 ? (-0.40000000000000002) + t31 : 3.6000000000000001*qd[2]));
-  tau[0] = t18;
-  tau[1] = t30;
-  tau[2] = t19 + t32 + t24 + t25 + t26 + t27 + t29;
+  const double t9 = c_q3*t6 + qd[2]*t3 + t5*s_q3;
+  const double t10 = k9*t5 + k9*c_q2*qd[1]*qd[0];
+  const double t11 = k10*t1 + k6*t2 + k11*t3;
+  const double t12 = t1*t4 + k3*t7 + k6*t8 + k7*t9 + k8*t10 + t3*t11;
+  const double t13 = k6*t1 + k18*t3 + k7*t2;
+  const double t14 = k17*t7 + t2*t11 - t13*t1 + k5*t8 + k3*t9;
+  const double t15 = k19*c_q2*qd[0] + k2*qd[1] + k13*s_q2*qd[0];
+  const double t16 = k12*s_q2*qd[0] + k14*qd[1] + k27*c_q2*qd[0];
+  const double t17 = -(-c_q2*t0*qd[0] - t12*s_q3 + k12*t5 + k13*t6 + k14*qdd[1] + k_l2*(k8*t3*t1 + k_m3*t10 + k8*t9) + c_q3*t14 + qd[1]*t15)*s_q2 + ((-0.089999999999999997) + qd[0] > 0.0 ? k20 + k21*qd[0] : (-qd[0] + (-0.089999999999999997) > 0.0 ? k22*qd[0] + k23 : k24*qd[0])) + k_J1*qdd[0] - c_q2*(k26*qdd[1] + s_q2*t0*qd[0] + k27*t5 + k19*t6 + qd[1]*t16 + t14*s_q3 + c_q3*t12);
+  const double t18 = qd[0]*qd[0];
+  const double t19 = k29*t18*(s_q2*s_q2) + k29*(qd[1]*qd[1]) + (-49.0)*c_q2;
+  const double t20 = 49.0*s_q2 + k30*qdd[1] + k31*c_q2*s_q2*t18;
+  const double t21 = -c_q3*t19 - s_q3*t20;
+  const double t22 = k28*t21;
+  const double t23 = k10*t8;
+  const double t24 = k5*t7;
+  const double t25 = -t2*t4;
+  const double t26 = -t13*t3;
+  const double t27 = k6*t9;
+  const double t28 = t22 + c_q2*t16*qd[0] + t23 + k32*s_q2 + k1*qdd[1] + k26*t6 + t24 + t25 + (qd[1] + (-0.049000000000000002) > 0.0 ? k33*qd[1] + k34 : ((-0.049000000000000002) - qd[1] > 0.0 ? k35 + k36*qd[1] : k37*qd[1])) + k38*(c_q3*(k39*(t1*t1) + k39*(t2*t2) + k_m3*(c_q3*t20 - s_q3*t19)) + (k40*t3*t2 + k41*t21 + k39*t8)*s_q3) + k0*t5 + t26 + s_q2*t15*qd[0] + t27;
+  const double t29 = t22 + t23 + ((-0.049000000000000002) + qd[2] > 0.0 ? k42 + k43*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k44 + k45*qd[2] : k46*qd[2])) + t24 + t25 + t26 + t27;
+  tau[0] = t17;
+  tau[1] = t28;
+  tau[2] = t29;
 }
 
 }  // namespace crs_arm_heavy

@@ -9,9 +9,8 @@ namespace crs_arm_heavy {
 void transforms(const double* q, double* T) noexcept {
   constexpr double k_l1 = 0.254;  // l1
   constexpr double k_l2 = 0.254;  // l2
-  constexpr double k2 = 0.254;  // (-1)*((-1)*l2)
   constexpr double k_l3 = 0.254;  // l3
-  constexpr double k4 = -0.254;  // (-1)*l3
+  constexpr double k3 = -0.254;  // -l3
   const double c_q1 = std::cos(q[0]);
   const double s_q1 = std::sin(q[0]);
   const double s_q2 = std::sin(q[1]);
@@ -21,7 +20,7 @@ void transforms(const double* q, double* T) noexcept {
   const double t0 = -s_q1;
   const double t1 = k_l2*s_q2*c_q1;
   const double t2 = k_l2*s_q2*s_q1;
-  const double t3 = k2*c_q2;
+  const double t3 = k_l2*c_q2;
   const double t4 = -s_q2*c_q1*s_q3 + c_q2*c_q3*c_q1;
   const double t5 = -c_q2*c_q1*s_q3 - s_q2*c_q3*c_q1;
   const double t6 = k_l3*t4 + t1;
@@ -29,12 +28,12 @@ void transforms(const double* q, double* T) noexcept {
   const double t8 = c_q2*c_q3*s_q1;
   const double t9 = -t7 + t8;
   const double t10 = -s_q2*c_q3*s_q1 - c_q2*s_q3*s_q1;
-  const double t11 = k4*(t7 - t8) + t2;
+  const double t11 = k3*(t7 - t8) + t2;
   const double t12 = c_q2*s_q3;
   const double t13 = s_q2*c_q3;
   const double t14 = -t12 - t13;
   const double t15 = s_q2*s_q3 - c_q2*c_q3;
-  const double t16 = k_l1 + t3 + k4*(t12 + t13);
+  const double t16 = t3 + k_l1 + k3*(t12 + t13);
   T[0] = c_q1;
   T[1] = 0.0;
   T[2] = t0;
@@ -62,7 +61,7 @@ void transforms(const double* q, double* T) noexcept {
   T[24] = c_q2;
   T[25] = -s_q2;
   T[26] = 0.0;
-  T[27] = k_l1 + t3;
+  T[27] = t3 + k_l1;
   T[28] = 0.0;
   T[29] = 0.0;
   T[30] = 0.0;

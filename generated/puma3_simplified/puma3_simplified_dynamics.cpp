@@ -7,14 +7,14 @@
 namespace puma3_simplified {
 
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
-  constexpr double k0 = -0.5;  // (-1)*(r3 - l3 + l3)
+  constexpr double k0 = -0.5;  // -(r3 - l3 + l3)
   constexpr double k1 = 0.5;  // r3 - l3 + l3
   constexpr double k_I1 = 1.0;  // I1
   constexpr double k3 = 1.5;  // 0.25 + 0.25 + I2
   constexpr double k4 = 1.25;  // 0.25 + I3
   constexpr double k5 = -9.8100000000000005;  // -g
-  constexpr double k6 = 9.8100000000000005;  // (-g)*(-1)
-  constexpr double k7 = 4.9050000000000002;  // ((-g)*(r2 - l2 + l2))*(-1)
+  constexpr double k6 = 4.9050000000000002;  // -(-g*(r2 - l2 + l2))
+  constexpr double k_g = 9.8100000000000005;  // g
   constexpr double k8 = 0.5;  // r2 - l2 + l2
   const double c_q2 = std::cos(q[1]);
   const double s_q2 = std::sin(q[1]);
@@ -37,7 +37,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t12 = k1*(t9 + t11);
   const double t13 = -s_q2*s_q3*qd[0] + c_q2*c_q3*qd[0];
   const double t14 = 0.25*t13*t4;
-  const double t15 = k5*s_q2*s_q3 + k6*c_q2*c_q3;
+  const double t15 = k5*s_q2*s_q3 + k_g*c_q2*c_q3;
   const double t16 = k1*t15;
   const double t17 = base_acc[1]*s_q1;
   const double t18 = c_q1*base_acc[0];
@@ -62,15 +62,15 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   V[1] = t12 - (k1*(t6*t6) + k1*(t13*t13) - (-c_q3*t10 + c_q2*s_q2*s_q3*t8))*s_q3 + 0.25*c_q2*s_q2*t8 + c_q3*(k1*t13*t4 + t9 + t11) + t14;
   V[2] = t12 + t14;
   G[0] = 0.0;
-  G[1] = -(k5*c_q2*s_q3 + k5*s_q2*c_q3)*s_q3 + t16 + k7*c_q2 + c_q3*t15;
+  G[1] = -(k5*c_q2*s_q3 + k5*s_q2*c_q3)*s_q3 + k6*c_q2 + t16 + c_q3*t15;
   G[2] = t16;
   F[0] = k1*s_q2*t19*s_q3 + s_q2*(-s_q3*t21 + c_q3*m_ext[0]) - c_q2*(t17 + k1*c_q3*t19 + t18 + k8*t19) + c_q2*(c_q3*t21 + t20 + s_q3*m_ext[0]);
-  F[1] = -(c_q3*t25 - s_q3*(t23*s_q3 + c_q3*t24)) + m_ext[2] + f_ext[0]*s_q3 + k8*t23 + f_ext[1] + c_q3*f_ext[1] + t26;
-  F[2] = m_ext[2] + f_ext[1] + t26;
+  F[1] = -(c_q3*t25 - s_q3*(t23*s_q3 + c_q3*t24)) + t26 + m_ext[2] + f_ext[0]*s_q3 + k8*t23 + f_ext[1] + c_q3*f_ext[1];
+  F[2] = t26 + m_ext[2] + f_ext[1];
 }
 
 void mass_matrix(const double* q, double* M) noexcept {
-  constexpr double k0 = -0.5;  // (-1)*(r3 - l3 + l3)
+  constexpr double k0 = -0.5;  // -(r3 - l3 + l3)
   constexpr double k1 = 0.5;  // r3 - l3 + l3
   constexpr double k_I1 = 1.0;  // I1
   constexpr double k3 = 1.5;  // 0.25 + 0.25 + I2
@@ -96,17 +96,17 @@ void mass_matrix(const double* q, double* M) noexcept {
 
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = -9.8100000000000005;  // -g
-  constexpr double k1 = 0.5;  // r3 - l3 + l3
-  constexpr double k2 = 9.8100000000000005;  // (-g)*(-1)
-  constexpr double k3 = 4.9050000000000002;  // ((-g)*(r2 - l2 + l2))*(-1)
+  constexpr double k1 = 4.9050000000000002;  // -(-g*(r2 - l2 + l2))
+  constexpr double k2 = 0.5;  // r3 - l3 + l3
+  constexpr double k_g = 9.8100000000000005;  // g
   const double c_q2 = std::cos(q[1]);
   const double s_q3 = std::sin(q[2]);
   const double s_q2 = std::sin(q[1]);
   const double c_q3 = std::cos(q[2]);
-  const double t0 = k0*s_q2*s_q3 + k2*c_q2*c_q3;
-  const double t1 = k1*t0;
+  const double t0 = k0*s_q2*s_q3 + k_g*c_q2*c_q3;
+  const double t1 = k2*t0;
   G[0] = 0.0;
-  G[1] = -(k0*c_q2*s_q3 + k0*s_q2*c_q3)*s_q3 + t1 + k3*c_q2 + c_q3*t0;
+  G[1] = -(k0*c_q2*s_q3 + k0*s_q2*c_q3)*s_q3 + k1*c_q2 + t1 + c_q3*t0;
   G[2] = t1;
 }
 

@@ -8,9 +8,9 @@ namespace puma3_simplified {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
-  constexpr double k1 = 9.8100000000000005;  // (-g)*(-1)
-  constexpr double k2 = -9.8100000000000005;  // -g
-  constexpr double k3 = 4.9050000000000002;  // ((-g)*(r2 - l2 + l2))*(-1)
+  constexpr double k1 = -9.8100000000000005;  // -g
+  constexpr double k_g = 9.8100000000000005;  // g
+  constexpr double k3 = 4.9050000000000002;  // -(-g*(r2 - l2 + l2))
   const double s_q2 = std::sin(q[1]);
   const double c_q2 = std::cos(q[1]);
   const double c_q3 = std::cos(q[2]);
@@ -24,17 +24,17 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t6 = qdd[1] + qdd[2];
   const double t7 = 0.25*t6;
   const double t8 = qd[0]*qd[0];
-  const double t9 = k1*c_q2 + c_q2*s_q2*t8 + qdd[1];
-  const double t10 = t9*c_q3;
-  const double t11 = k2*s_q2 + qd[1]*qd[1] + c_q2*c_q2*t8;
-  const double t12 = t11*s_q3;
-  const double t13 = -s_q2*s_q3*qd[0] + c_q2*c_q3*qd[0];
-  const double t14 = k0*(t10 + t12);
-  const double t15 = 0.25*t13*t2;
-  const double t16 = t7 + c_q3*(t10 + t12 + k0*t13*t2 + k0*t6) + 1.25*qdd[1] - s_q3*(k0*(t4*t4) + k0*(t13*t13) - t9*s_q3 + c_q3*t11) + 0.25*c_q2*s_q2*t8 + t14 + k3*c_q2 + t15;
+  const double t9 = k1*s_q2 + qd[1]*qd[1] + c_q2*c_q2*t8;
+  const double t10 = t9*s_q3;
+  const double t11 = k_g*c_q2 + c_q2*s_q2*t8 + qdd[1];
+  const double t12 = t11*c_q3;
+  const double t13 = k0*(t10 + t12);
+  const double t14 = -s_q2*s_q3*qd[0] + c_q2*c_q3*qd[0];
+  const double t15 = 0.25*t14*t2;
+  const double t16 = t7 + t13 + k3*c_q2 + c_q3*(t10 + k0*t14*t2 + k0*t6 + t12) + 1.25*qdd[1] - (k0*(t4*t4) + k0*(t14*t14) - t11*s_q3 + c_q3*t9)*s_q3 + 0.25*c_q2*s_q2*t8 + t15;
   tau[0] = qdd[0] + s_q2*t5*s_q3 - (2.25*qd[1]*s_q2*qd[0] + 0.25*t1 + k0*t3 + t0 + k0*t2*t4 + c_q3*t5)*c_q2;
   tau[1] = t16;
-  tau[2] = t7 + t14 + qdd[2] + t15;
+  tau[2] = t7 + t13 + qdd[2] + t15;
 }
 
 }  // namespace puma3_simplified

@@ -7,74 +7,81 @@
 namespace report_rrp_parallel {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k0 = 0.029287149013724166;  // JZZ + 0.0225*M2
-  constexpr double k1 = 8.0436077086495942e-07;  // -JXZ
-  constexpr double k2 = 1.1502894934131317e-05;  // (-1)*(-JYZ)
-  constexpr double k3 = 0.048937500000000009;  // (C4 - 1/2*L3)*M3
-  constexpr double k4 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k0 = -0.25;  // -A2
+  constexpr double k1 = -0.048937500000000009;  // -((C4 - 0.5*L3)*M3)
+  constexpr double k2 = -0.33750000000000002;  // -M3
+  constexpr double k3 = -9.8100000000000005;  // -GRAVITY
   constexpr double k_C3 = 0.040000000000000001;  // C3
-  constexpr double k6 = -0.25;  // (-1)*A2
   constexpr double k_A2 = 0.25;  // A2
-  constexpr double k8 = -2.6407357131837776e-07;  // -KXY
-  constexpr double k9 = 0.0088664976356440627;  // KYY + 0.021025*M3
-  constexpr double k10 = 8.9895957023850961e-05;  // (-1)*((-1)*(-KYZ))
-  constexpr double k11 = -0.00049843809173743549;  // -JXY
-  constexpr double k12 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k13 = -0.029200496799569424;  // (-1)*(JYY + 0.0225*M2)
-  constexpr double k14 = -0.33750000000000002;  // (-1)*M3
-  constexpr double k15 = -0.048937500000000009;  // (-1)*((C4 - 1/2*L3)*M3)
-  constexpr double k16 = 1.5851082679913562e-05;  // (-1)*(-KXZ)
-  constexpr double k17 = -8.9895957023850961e-05;  // (-1)*(-KYZ)
-  constexpr double k18 = -3.3612051060425049e-05;  // (-1)*KZZ
-  constexpr double k19 = -5.4028719954658166e-07;  // (-1)*(-JXZ) + (-1)*(-KXY)
-  constexpr double k20 = 0.00048258700905752191;  // -KXZ + (-1)*(-JXY)
-  constexpr double k21 = -0.0091024007500019235;  // (-1)*(KXX + 0.021025*M3) + (-1)*JXX
-  constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k_f1 = 0.080000000000000002;  // f1
+  constexpr double k6 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
+  constexpr double k7 = 0.00048258700905752191;  // -KXZ + JXY
   constexpr double k_JXX = 0.00023735418670640582;  // JXX
-  constexpr double k25 = 0.00049843809173743549;  // (-1)*(-JXY)
-  constexpr double k26 = -0.02923410885062985;  // (-1)*(JYY + 0.0225*M2) + (-1)*KZZ
-  constexpr double k27 = -0.0088650465632955176;  // (-1)*(KXX + 0.021025*M3)
-  constexpr double k28 = 2.6407357131837776e-07;  // (-1)*(-KXY)
-  constexpr double k29 = 0.00010139885195798228;  // (-1)*(-JYZ) + -KYZ
-  constexpr double k30 = -1.4302980000000001;  // (-GRAVITY)*1/2*L2*M2
-  constexpr double k31 = 5.4028719954658166e-07;  // -KXY + -JXZ
-  constexpr double k32 = -0.00010139885195798228;  // (-1)*(-KYZ) + -JYZ
+  constexpr double k9 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k_JXY = 0.00049843809173743549;  // JXY
+  constexpr double k11 = 0.00010139885195798228;  // JYZ + -KYZ
+  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
+  constexpr double k13 = 0.029287149013724166;  // JZZ + 0.0225*M2
+  constexpr double k_KXZ = 1.5851082679913562e-05;  // KXZ
+  constexpr double k15 = -0.0088650465632955176;  // -(KXX + 0.021025*M3)
+  constexpr double k_KXY = 2.6407357131837776e-07;  // KXY
+  constexpr double k17 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
+  constexpr double k18 = -0.02923410885062985;  // -(JYY + 0.0225*M2) + -KZZ
+  constexpr double k19 = 8.9895957023850961e-05;  // -KYZ
+  constexpr double k20 = -2.6407357131837776e-07;  // -KXY
+  constexpr double k21 = 0.0088664976356440627;  // KYY + 0.021025*M3
+  constexpr double k22 = 0.050000000000000003;  // T1 coulomb+ = 0.05
+  constexpr double k23 = 0.080000000000000002;  // T1 viscous+ = f1
+  constexpr double k24 = -0.050000000000000003;  // T1 coulomb- = -0.05
+  constexpr double k25 = 0.080000000000000002;  // T1 viscous- = f1
+  constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
+  constexpr double k27 = -3.3612051060425049e-05;  // -KZZ
+  constexpr double k_KYZ = -8.9895957023850961e-05;  // KYZ
+  constexpr double k29 = -0.00049843809173743549;  // -JXY
+  constexpr double k30 = -1.1502894934131317e-05;  // -JYZ
+  constexpr double k31 = -0.029200496799569424;  // -(JYY + 0.0225*M2)
+  constexpr double k32 = -0.0091024007500019235;  // -(KXX + 0.021025*M3) + -JXX
+  constexpr double k33 = -5.4028719954658166e-07;  // JXZ + KXY
+  constexpr double k34 = 0.10000000000000001;  // T2 viscous+ = f2
+  constexpr double k35 = 0.059999999999999998;  // T2 coulomb+ = 0.06
+  constexpr double k36 = -0.050000000000000003;  // T2 coulomb- = -0.05
+  constexpr double k37 = 0.089999999999999997;  // T2 viscous- = 0.09
+  constexpr double k38 = 3.1000000000000001;  // T2 band slope = 3.1
   constexpr double k_M3 = 0.33750000000000002;  // M3
-  constexpr double k34 = 9.8100000000000005;  // (-GRAVITY)*(-1)
-  constexpr double k_f2 = 0.10000000000000001;  // f2
-  constexpr double k36 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
-  constexpr double k_f3 = 4.0;  // f3
-  constexpr double k38 = 124.0;  // f3 + 6/5/1/100
-  const double c_T2 = std::cos(q[1]);
+  constexpr double k40 = 5.4028719954658166e-07;  // -KXY + -JXZ
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
+  constexpr double k42 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
+  constexpr double k43 = -0.00010139885195798228;  // KYZ + -JYZ
+  constexpr double k44 = 1.2;  // D3 coulomb+ = 1.2
+  constexpr double k45 = 4.0;  // D3 viscous+ = f3
+  constexpr double k46 = 4.0;  // D3 viscous- = f3
+  constexpr double k47 = -1.2;  // D3 coulomb- = -1.2
+  constexpr double k48 = 124.0;  // D3 band slope = f3 + 1.2/0.01
   const double s_T2 = std::sin(q[1]);
+  const double c_T2 = std::cos(q[1]);
   const double c_T1 = std::cos(q[0]);
   const double s_T1 = std::sin(q[0]);
-  const double t0 = k0*qd[1] + k1*c_T2*qd[0] + k2*s_T2*qd[0];
+  const double t0 = -c_T2*qd[1]*qd[0] - qdd[0]*s_T2;
   const double t1 = -qd[1]*s_T2*qd[0] + c_T2*qdd[0];
   const double t2 = q[2] + k_C3;
-  const double t3 = -c_T2*qd[1]*qd[0] - qdd[0]*s_T2;
-  const double t4 = (-2.0)*c_T2*qd[2]*qd[0] + k4*c_T1 - t1*t2 + qd[1]*s_T2*t2*qd[0] + k6*t3 + k_A2*c_T2*qd[1]*qd[0];
-  const double t5 = k8*c_T2*qd[0] + k9*qd[1] + k10*s_T2*qd[0];
-  const double t6 = k11*c_T2*qd[0] + k12*qd[1] + k13*s_T2*qd[0];
-  const double t7 = k3*t1 + k14*t4 + k15*qd[1]*s_T2*qd[0];
-  const double t8 = k16*c_T2*qd[0] + k17*qd[1] + k18*s_T2*qd[0];
-  const double t9 = k_f1*qd[0];
-  const double t10 = k_JXX*c_T2*qd[0] + k25*s_T2*qd[0] + k1*qd[1];
-  const double t11 = k16*s_T2*qd[0] + k27*c_T2*qd[0] + k28*qd[1];
-  const double t12 = -c_T2*(s_T2*t0*qd[0] + k3*t4 + s_T2*t5*qd[0] + qd[1]*t6 - t2*t7 + qd[1]*t8 + k19*qdd[1] + k20*t3 + k21*t1) + k_IZZ*qdd[0] + (qd[0] > 0.0 ? 0.050000000000000003 + t9 : (-qd[0] > 0.0 ? t9 + (-0.050000000000000003) : 0.0)) + s_T2*(-qd[1]*t10 + k26*t3 + k20*t1 + qd[1]*t11 + c_T2*t0*qd[0] + k6*t7 + c_T2*t5*qd[0] + k29*qdd[1] + k30*c_T1);
-  const double t13 = qd[1]*qd[1];
-  const double t14 = c_T2*c_T2;
-  const double t15 = qd[0]*qd[0];
-  const double t16 = c_T2*t2*qd[0] + k6*s_T2*qd[0];
-  const double t17 = t13*t2 + k4*c_T2*s_T1 - qdd[2] + c_T2*t16*qd[0] + k_A2*qdd[1];
-  const double t18 = -qdd[1]*t2 + (-2.0)*qd[1]*qd[2] + k_A2*t13 + k34*s_T2*s_T1 - s_T2*t16*qd[0];
-  const double t19 = (qd[1] + (-0.02) > 0.0 ? k_f2*qd[1] + 0.059999999999999998 : (-qd[1] + (-0.02) > 0.0 ? (-0.050000000000000003) + 0.089999999999999997*qd[1] : 3.1000000000000001*qd[1]));
-  const double t20 = k31*t1 + k32*t3 + k_A2*(k3*t13 + k3*t14*t15 + k_M3*t17) - (k_M3*t18 + k15*c_T2*s_T2*t15 + k15*qdd[1])*t2 + t19 + k30*c_T2*s_T1 + k36*qdd[1] + c_T2*qd[0]*t8 + c_T2*t6*qd[0] - s_T2*t11*qd[0] + s_T2*t10*qd[0] + k15*t18;
-  const double t21 = k_f3*qd[2];
-  tau[0] = t12;
-  tau[1] = t20;
-  tau[2] = k15*t14*t15 + k14*t17 + (qd[2] + (-0.01) > 0.0 ? 1.2 + t21 : (-qd[2] + (-0.01) > 0.0 ? t21 + (-1.2) : k38*qd[2])) + k15*t13;
+  const double t3 = k0*t0 + (-2.0)*c_T2*qd[2]*qd[0] + k3*c_T1 - t1*t2 + qd[1]*s_T2*t2*qd[0] + k_A2*c_T2*qd[1]*qd[0];
+  const double t4 = k1*qd[1]*s_T2*qd[0] + k2*t3 + k6*t1;
+  const double t5 = k_JXX*c_T2*qd[0] + k9*qd[1] + k_JXY*s_T2*qd[0];
+  const double t6 = k_JYZ*s_T2*qd[0] + k13*qd[1] + k9*c_T2*qd[0];
+  const double t7 = k_KXZ*s_T2*qd[0] + k15*c_T2*qd[0] + k_KXY*qd[1];
+  const double t8 = k19*s_T2*qd[0] + k20*c_T2*qd[0] + k21*qd[1];
+  const double t9 = k27*s_T2*qd[0] + k_KXZ*c_T2*qd[0] + k_KYZ*qd[1];
+  const double t10 = k29*c_T2*qd[0] + k30*qd[1] + k31*s_T2*qd[0];
+  const double t11 = s_T2*(k0*t4 + k7*t1 - qd[1]*t5 + k11*qdd[1] + t6*c_T2*qd[0] + qd[1]*t7 + k17*c_T1 + k18*t0 + c_T2*qd[0]*t8) + (qd[0] > 0.0 ? k22 + k23*qd[0] : (-qd[0] > 0.0 ? k24 + k25*qd[0] : 0.0)) + k_IZZ*qdd[0] - c_T2*(qd[1]*t9 + t6*s_T2*qd[0] + s_T2*qd[0]*t8 + k6*t3 + qd[1]*t10 + k32*t1 + k33*qdd[1] + k7*t0 - t4*t2);
+  const double t12 = qd[1]*qd[1];
+  const double t13 = c_T2*c_T2;
+  const double t14 = qd[0]*qd[0];
+  const double t15 = c_T2*t2*qd[0] + k0*s_T2*qd[0];
+  const double t16 = t12*t2 + k3*c_T2*s_T1 - qdd[2] + k_A2*qdd[1] + c_T2*t15*qd[0];
+  const double t17 = k_GRAVITY*s_T2*s_T1 - s_T2*t15*qd[0] - qdd[1]*t2 + (-2.0)*qd[1]*qd[2] + k_A2*t12;
+  const double t18 = k17*c_T2*s_T1 + c_T2*t10*qd[0] + (qd[1] + (-0.02) > 0.0 ? k34*qd[1] + k35 : (-qd[1] + (-0.02) > 0.0 ? k36 + k37*qd[1] : k38*qd[1])) + s_T2*qd[0]*t5 + k_A2*(k6*t12 + k6*t13*t14 + k_M3*t16) + k40*t1 - t2*(k_M3*t17 + k1*qdd[1] + k1*c_T2*s_T2*t14) + k1*t17 + k42*qdd[1] + k43*t0 + c_T2*t9*qd[0] - s_T2*t7*qd[0];
+  tau[0] = t11;
+  tau[1] = t18;
+  tau[2] = k2*t16 + k1*t13*t14 + (qd[2] + (-0.01) > 0.0 ? k44 + k45*qd[2] : (-qd[2] + (-0.01) > 0.0 ? k46*qd[2] + k47 : k48*qd[2])) + k1*t12;
 }
 
 }  // namespace report_rrp_parallel

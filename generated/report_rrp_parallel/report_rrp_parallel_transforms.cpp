@@ -7,11 +7,10 @@
 namespace report_rrp_parallel {
 
 void transforms(const double* q, double* T) noexcept {
-  constexpr double k0 = -0.25;  // (-1)*A2
+  constexpr double k0 = -0.25;  // -A2
   constexpr double k_C3 = 0.040000000000000001;  // C3
   constexpr double k_A2 = 0.25;  // A2
   constexpr double k_C4 = 0.27000000000000002;  // C4
-  constexpr double k4 = 0.27000000000000002;  // (-1)*((-1)*C4)
   const double c_T1 = std::cos(q[0]);
   const double s_T1 = std::sin(q[0]);
   const double s_T2 = std::sin(q[1]);
@@ -87,7 +86,7 @@ void transforms(const double* q, double* T) noexcept {
   T[56] = c_T2;
   T[57] = 0.0;
   T[58] = s_T2;
-  T[59] = k4*s_T2 + t10 + t11;
+  T[59] = k_C4*s_T2 + t10 + t11;
   T[60] = 0.0;
   T[61] = 0.0;
   T[62] = 0.0;

@@ -7,68 +7,76 @@
 namespace report_rrp_perpendicular {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k0 = -0.0006217905585821148;  // -JXY
-  constexpr double k_JXX = 0.00025689962496338697;  // JXX
-  constexpr double k2 = -6.8106277977279931e-07;  // -JXZ
-  constexpr double k3 = -0.00060039429302001697;  // -JXY + -KXZ
-  constexpr double k4 = 0.0062270857975427968;  // KXX + 0.0169*M3
-  constexpr double k5 = 2.1396265562097869e-05;  // -KXZ
-  constexpr double k6 = 5.3004291876825385e-08;  // (-1)*(-KXY)
-  constexpr double k7 = -0.27999999999999997;  // (-1)*A2
-  constexpr double k_M3 = 0.29700000000000004;  // M3
+  constexpr double k0 = 0.038610000000000005;  // (C4 - 0.5*L3)*M3
   constexpr double k_A2 = 0.27999999999999997;  // A2
-  constexpr double k10 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k11 = 0.038610000000000005;  // (C4 - 1/2*L3)*M3
-  constexpr double k12 = 0.02928850176907985;  // JZZ + 0.0225*M2
-  constexpr double k13 = 7.7845831942671286e-06;  // -JYZ
-  constexpr double k14 = 1.4302980000000001;  // ((-GRAVITY)*1/2*L2*M2)*(-1)
+  constexpr double k2 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k3 = -6.2805848789597392e-07;  // -JXZ + KXY
+  constexpr double k4 = -6.8106277977279931e-07;  // -JXZ
+  constexpr double k5 = 0.02928850176907985;  // JZZ + 0.0225*M2
+  constexpr double k6 = 7.7845831942671286e-06;  // -JYZ
+  constexpr double k7 = 0.006483985422506184;  // JXX + KXX + 0.0169*M3
+  constexpr double k8 = -0.0006217905585821148;  // -JXY
+  constexpr double k9 = 0.029179598605956758;  // JYY + 0.0225*M2
+  constexpr double k10 = 0.00060039429302001697;  // KXZ + JXY
+  constexpr double k_M3 = 0.29700000000000004;  // M3
+  constexpr double k12 = -3.114951716750724e-05;  // -KZZ
+  constexpr double k_KXZ = -2.1396265562097869e-05;  // KXZ
+  constexpr double k14 = 7.9851950169985503e-05;  // -KYZ
   constexpr double k15 = -5.3004291876825385e-08;  // -KXY
-  constexpr double k16 = -0.0062269021852896971;  // (-1)*(KYY + 0.0169*M3)
-  constexpr double k17 = 7.9851950169985503e-05;  // -KYZ
-  constexpr double k18 = -7.2067366975718381e-05;  // (-1)*(-KYZ) + -JYZ
-  constexpr double k19 = -0.029210748123124266;  // (-1)*(JYY + 0.0225*M2) + (-1)*KZZ
-  constexpr double k20 = -2.1396265562097869e-05;  // (-1)*(-KXZ)
-  constexpr double k21 = -3.114951716750724e-05;  // (-1)*KZZ
-  constexpr double k22 = 0.006483985422506184;  // JXX + KXX + 0.0169*M3
-  constexpr double k23 = 0.029179598605956758;  // JYY + 0.0225*M2
-  constexpr double k24 = 0.00060039429302001697;  // (-1)*(-KXZ) + (-1)*(-JXY)
-  constexpr double k25 = -6.2805848789597392e-07;  // -JXZ + (-1)*(-KXY)
+  constexpr double k16 = -0.0062269021852896971;  // -(KYY + 0.0169*M3)
+  constexpr double k17 = 0.050000000000000003;  // T1 coulomb+ = 0.05
+  constexpr double k18 = 0.080000000000000002;  // T1 viscous+ = f1
+  constexpr double k19 = -0.050000000000000003;  // T1 coulomb- = -0.05
+  constexpr double k20 = 0.080000000000000002;  // T1 viscous- = f1
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k_f1 = 0.080000000000000002;  // f1
-  constexpr double k28 = -0.038610000000000005;  // (-1)*((C4 - 1/2*L3)*M3)
-  constexpr double k29 = -0.29700000000000004;  // (-1)*M3
-  constexpr double k30 = 9.8100000000000005;  // (-GRAVITY)*(-1)
-  constexpr double k31 = 0.03551540395436955;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2
-  constexpr double k32 = 7.2067366975718381e-05;  // (-1)*(-JYZ) + -KYZ
-  constexpr double k33 = -1.4302980000000001;  // (-GRAVITY)*1/2*L2*M2
-  constexpr double k_f2 = 0.10000000000000001;  // f2
-  constexpr double k_f3 = 4.0;  // f3
-  const double c_T2 = std::cos(q[1]);
+  constexpr double k22 = -0.27999999999999997;  // -A2
+  constexpr double k_JXX = 0.00025689962496338697;  // JXX
+  constexpr double k24 = -0.00060039429302001697;  // -JXY + -KXZ
+  constexpr double k25 = -0.029210748123124266;  // -(JYY + 0.0225*M2) + -KZZ
+  constexpr double k26 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
+  constexpr double k27 = 0.0062270857975427968;  // KXX + 0.0169*M3
+  constexpr double k_KXY = 5.3004291876825385e-08;  // KXY
+  constexpr double k29 = 2.1396265562097869e-05;  // -KXZ
+  constexpr double k30 = -7.2067366975718381e-05;  // KYZ + -JYZ
+  constexpr double k31 = 0.10000000000000001;  // T2 viscous+ = f2
+  constexpr double k32 = 0.059999999999999998;  // T2 coulomb+ = 0.06
+  constexpr double k33 = 0.10000000000000001;  // T2 viscous- = f2
+  constexpr double k34 = -0.050000000000000003;  // T2 coulomb- = -0.05
+  constexpr double k35 = 7.2067366975718381e-05;  // JYZ + -KYZ
+  constexpr double k36 = 0.03551540395436955;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2
+  constexpr double k37 = -0.038610000000000005;  // -((C4 - 0.5*L3)*M3)
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
+  constexpr double k39 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
+  constexpr double k40 = -0.29700000000000004;  // -M3
+  constexpr double k41 = 1.2;  // D3 coulomb+ = 1.2
+  constexpr double k42 = 4.0;  // D3 viscous+ = f3
+  constexpr double k43 = 3.6000000000000001;  // D3 viscous- = 3.6
+  constexpr double k44 = -1.0;  // D3 coulomb- = -1
+  constexpr double k45 = 124.0;  // D3 band slope = 124
   const double s_T2 = std::sin(q[1]);
+  const double c_T2 = std::cos(q[1]);
   const double c_T1 = std::cos(q[0]);
   const double s_T1 = std::sin(q[0]);
-  const double t0 = k0*c_T2*qd[0] + k_JXX*s_T2*qd[0] + k2*qd[1];
+  const double t0 = qd[1]*s_T2*qd[0] - c_T2*qdd[0];
   const double t1 = qdd[0]*s_T2 + c_T2*qd[1]*qd[0];
-  const double t2 = k4*s_T2*qd[0] + k5*c_T2*qd[0] + k6*qd[1];
-  const double t3 = qd[1]*s_T2*qd[0] - c_T2*qdd[0];
-  const double t4 = k_A2*t3 + t1*q[2] + k_A2*qd[1]*s_T2*qd[0] + k10*c_T1 + 2.0*s_T2*qd[2]*qd[0] + c_T2*qd[1]*q[2]*qd[0];
-  const double t5 = k_M3*t4 + k11*t1 + k11*c_T2*qd[1]*qd[0];
-  const double t6 = k2*s_T2*qd[0] + k12*qd[1] + k13*c_T2*qd[0];
-  const double t7 = k15*s_T2*qd[0] + k16*qd[1] + k17*c_T2*qd[0];
-  const double t8 = k20*s_T2*qd[0] + k21*c_T2*qd[0] + k17*qd[1];
-  const double t9 = k13*qd[1] + k0*s_T2*qd[0] + k23*c_T2*qd[0];
-  const double t10 = k_f1*qd[0];
-  const double t11 = c_T2*(qd[1]*t0 + k3*t1 + qd[1]*t2 + k7*t5 - s_T2*t6*qd[0] + k14*c_T1 + t7*s_T2*qd[0] + k18*qdd[1] + k19*t3) + s_T2*(c_T2*t6*qd[0] - t7*c_T2*qd[0] + qd[1]*t8 + k22*t1 - qd[1]*t9 + k24*t3 + k11*t4 + k25*qdd[1] + q[2]*t5) + k_IZZ*qdd[0] + (qd[0] > 0.0 ? 0.050000000000000003 + t10 : (-qd[0] > 0.0 ? t10 + (-0.050000000000000003) : 0.0));
-  const double t12 = qd[0]*qd[0];
-  const double t13 = q[2]*s_T2*qd[0] + k7*c_T2*qd[0];
-  const double t14 = qd[1]*qd[1];
-  const double t15 = c_T2*t13*qd[0] - q[2]*qdd[1] + (-2.0)*qd[1]*qd[2] + k30*c_T2*s_T1 + k7*t14;
-  const double t16 = k28*t14 + k_M3*(k10*s_T2*s_T1 - t14*q[2] - s_T2*t13*qd[0] + qdd[2] + k_A2*qdd[1]) + k28*t12*(s_T2*s_T2);
-  const double t17 = k_f2*qd[1];
-  const double t18 = -s_T2*qd[0]*t8 + q[2]*(k28*c_T2*s_T2*t12 + k29*t15 + k11*qdd[1]) + k31*qdd[1] + k25*t1 + k32*t3 - c_T2*t0*qd[0] + k_A2*t16 + k28*t15 + k33*s_T2*s_T1 + (qd[1] > 0.0 ? t17 + 0.059999999999999998 : (-qd[1] > 0.0 ? t17 + (-0.050000000000000003) : 0.0)) - c_T2*t2*qd[0] + s_T2*t9*qd[0];
-  tau[0] = t11;
-  tau[1] = t18;
-  tau[2] = (qd[2] + (-0.01) > 0.0 ? 1.2 + k_f3*qd[2] : (-qd[2] + (-0.01) > 0.0 ? (-1.0) + 3.6000000000000001*qd[2] : 124.0*qd[2])) + t16;
+  const double t2 = k_A2*t0 + t1*q[2] + k_A2*qd[1]*s_T2*qd[0] + k2*c_T1 + 2.0*s_T2*qd[2]*qd[0] + c_T2*qd[1]*q[2]*qd[0];
+  const double t3 = k4*s_T2*qd[0] + k5*qd[1] + k6*c_T2*qd[0];
+  const double t4 = k6*qd[1] + k8*s_T2*qd[0] + k9*c_T2*qd[0];
+  const double t5 = k_M3*t2 + k0*t1 + k0*c_T2*qd[1]*qd[0];
+  const double t6 = k12*c_T2*qd[0] + k_KXZ*s_T2*qd[0] + k14*qd[1];
+  const double t7 = k15*s_T2*qd[0] + k16*qd[1] + k14*c_T2*qd[0];
+  const double t8 = k8*c_T2*qd[0] + k_JXX*s_T2*qd[0] + k4*qd[1];
+  const double t9 = k27*s_T2*qd[0] + k_KXY*qd[1] + k29*c_T2*qd[0];
+  const double t10 = s_T2*(k0*t2 + k3*qdd[1] + c_T2*t3*qd[0] + k7*t1 - qd[1]*t4 + k10*t0 + q[2]*t5 + qd[1]*t6 - c_T2*t7*qd[0]) + (qd[0] > 0.0 ? k17 + k18*qd[0] : (-qd[0] > 0.0 ? k19 + k20*qd[0] : 0.0)) + k_IZZ*qdd[0] + c_T2*(k22*t5 + qd[1]*t8 + k24*t1 + t7*s_T2*qd[0] - s_T2*t3*qd[0] + k25*t0 + k26*c_T1 + qd[1]*t9 + k30*qdd[1]);
+  const double t11 = qd[1]*qd[1];
+  const double t12 = k22*c_T2*qd[0] + q[2]*s_T2*qd[0];
+  const double t13 = k22*t11 + k_GRAVITY*c_T2*s_T1 - q[2]*qdd[1] + (-2.0)*qd[1]*qd[2] + c_T2*t12*qd[0];
+  const double t14 = qd[0]*qd[0];
+  const double t15 = k_M3*(k2*s_T2*s_T1 - t11*q[2] - s_T2*t12*qd[0] + qdd[2] + k_A2*qdd[1]) + k37*t14*(s_T2*s_T2) + k37*t11;
+  const double t16 = (qd[1] > 0.0 ? k31*qd[1] + k32 : (-qd[1] > 0.0 ? k33*qd[1] + k34 : 0.0)) + k35*t0 + k36*qdd[1] - c_T2*t8*qd[0] - s_T2*t6*qd[0] + k37*t13 + k39*s_T2*s_T1 + k_A2*t15 + s_T2*t4*qd[0] + q[2]*(k37*c_T2*s_T2*t14 + k40*t13 + k0*qdd[1]) - c_T2*t9*qd[0] + k3*t1;
+  tau[0] = t10;
+  tau[1] = t16;
+  tau[2] = (qd[2] + (-0.01) > 0.0 ? k41 + k42*qd[2] : (-qd[2] + (-0.01) > 0.0 ? k43*qd[2] + k44 : k45*qd[2])) + t15;
 }
 
 }  // namespace report_rrp_perpendicular

@@ -8,7 +8,7 @@ namespace report_rrp_perpendicular {
 
 void transforms(const double* q, double* T) noexcept {
   constexpr double k_A2 = 0.27999999999999997;  // A2
-  constexpr double k1 = -0.23999999999999999;  // (-1)*C4
+  constexpr double k1 = -0.23999999999999999;  // -C4
   constexpr double k_C4 = 0.23999999999999999;  // C4
   const double c_T1 = std::cos(q[0]);
   const double s_T1 = std::sin(q[0]);
@@ -80,7 +80,7 @@ void transforms(const double* q, double* T) noexcept {
   T[52] = t3;
   T[53] = c_T1;
   T[54] = t4;
-  T[55] = k1*s_T2*s_T1 + t7 + t8;
+  T[55] = t7 + t8 + k1*s_T2*s_T1;
   T[56] = s_T2;
   T[57] = 0.0;
   T[58] = c_T2;

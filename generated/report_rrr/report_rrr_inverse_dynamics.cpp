@@ -7,76 +7,83 @@
 namespace report_rrr {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {
-  constexpr double k_f1 = 0.080000000000000002;  // f1
-  constexpr double k1 = 2.5800000000000001;  // f1 + 1/20/1/50
-  constexpr double k2 = 0.00049843809173743549;  // (-1)*(-JXY)
-  constexpr double k3 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k4 = 0.029200496799569424;  // JYY + 0.0225*M2
-  constexpr double k5 = -0.00049843809173743549;  // -JXY
-  constexpr double k6 = 0.029287149013724166;  // JZZ + 0.0225*M2
-  constexpr double k7 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k0 = 0.029287149013724166;  // JZZ + 0.0225*M2
+  constexpr double k1 = -1.1502894934131317e-05;  // -JYZ
+  constexpr double k2 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k3 = -0.00049843809173743549;  // -JXY
   constexpr double k_JXX = 0.00023735418670640582;  // JXX
-  constexpr double k9 = 2.8699862725775115e-06;  // -KYZ
+  constexpr double k5 = 2.8699862725775115e-06;  // -KYZ
   constexpr double k_KZZ = 0.0021392411564878813;  // KZZ
-  constexpr double k11 = -3.0164771240224866e-07;  // -KXZ
+  constexpr double k7 = -3.0164771240224866e-07;  // -KXZ
   constexpr double k_KXX = 6.6596128763004447e-05;  // KXX
-  constexpr double k13 = 0.00021617709986254398;  // (-1)*(-KXY)
-  constexpr double k14 = -0.00021617709986254398;  // -KXY
+  constexpr double k_KXY = 0.00021617709986254398;  // KXY
+  constexpr double k10 = -0.00021617709986254398;  // -KXY
   constexpr double k_KYY = 0.0021006627147491146;  // KYY
-  constexpr double k16 = -0.125;  // (-1)*1/2*L3
-  constexpr double k17 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k12 = 0.029200496799569424;  // JYY + 0.0225*M2
   constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k19 = 0.125;  // 1/2*L3
-  constexpr double k20 = 1.1502894934131317e-05;  // (-1)*(-JYZ)
-  constexpr double k21 = -1.4302980000000001;  // (-GRAVITY)*1/2*L2*M2
+  constexpr double k14 = 0.125;  // 0.5*L3
+  constexpr double k15 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k16 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
+  constexpr double k_JXY = 0.00049843809173743549;  // JXY
+  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
+  constexpr double k19 = -0.125;  // -0.5*L3
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k_f2 = 0.10000000000000001;  // f2
-  constexpr double k24 = -2.8699862725775115e-06;  // (-1)*(-KYZ)
-  constexpr double k_f3 = 0.059999999999999998;  // f3
-  const double s_T2 = std::sin(q[1]);
+  constexpr double k21 = 0.050000000000000003;  // T1 coulomb+ = 0.05
+  constexpr double k22 = 0.080000000000000002;  // T1 viscous+ = f1
+  constexpr double k23 = -0.050000000000000003;  // T1 coulomb- = -0.05
+  constexpr double k24 = 0.080000000000000002;  // T1 viscous- = f1
+  constexpr double k25 = 2.5800000000000001;  // T1 band slope = f1 + 0.05/0.02
+  constexpr double k26 = 0.10000000000000001;  // T2 viscous+ = f2
+  constexpr double k27 = 0.059999999999999998;  // T2 coulomb+ = 0.06
+  constexpr double k28 = -0.050000000000000003;  // T2 coulomb- = -0.05
+  constexpr double k29 = 0.089999999999999997;  // T2 viscous- = 0.09
+  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
+  constexpr double k31 = 0.059999999999999998;  // T3 viscous+ = f3
+  constexpr double k32 = 0.040000000000000001;  // T3 coulomb+ = 0.04
+  constexpr double k33 = 0.059999999999999998;  // T3 viscous- = f3
+  constexpr double k34 = -0.040000000000000001;  // T3 coulomb- = -0.04
   const double c_T2 = std::cos(q[1]);
-  const double c_T3 = std::cos(q[2]);
+  const double s_T2 = std::sin(q[1]);
   const double s_T3 = std::sin(q[2]);
+  const double c_T3 = std::cos(q[2]);
   const double c_T1 = std::cos(q[0]);
   const double s_T1 = std::sin(q[0]);
-  const double t0 = k_f1*qd[0];
-  const double t1 = qd[1]*s_T2*qd[0] - c_T2*qdd[0];
-  const double t2 = k3*qd[1] + k4*c_T2*qd[0] + k5*s_T2*qd[0];
-  const double t3 = k6*qd[1] + k3*c_T2*qd[0] + k7*s_T2*qd[0];
-  const double t4 = qdd[0]*s_T2 + c_T2*qd[1]*qd[0];
-  const double t5 = -s_T2*s_T3*qd[0] + c_T2*c_T3*qd[0];
-  const double t6 = 0.015625*p.M3;
-  const double t7 = k_KZZ + t6;
-  const double t8 = qd[1] + qd[2];
-  const double t9 = s_T2*c_T3*qd[0] + c_T2*s_T3*qd[0];
-  const double t10 = k9*t5 + t7*t8 + k11*t9;
-  const double t11 = t4*c_T3 - t1*s_T3 + qd[2]*t5;
-  const double t12 = c_T3*t1 + qd[2]*t9 + t4*s_T3;
-  const double t13 = qdd[1] + qdd[2];
-  const double t14 = k_KYY + t6;
-  const double t15 = k14*t9 + k9*t8 + t14*t5;
-  const double t16 = t5*t10 + k_KXX*t11 + k13*t12 + k11*t13 - t15*t8;
-  const double t17 = k17*c_T1 + k_A2*qd[1]*s_T2*qd[0] + k_A2*t1;
-  const double t18 = k11*t8 + k14*t5 + k_KXX*t9;
-  const double t19 = k14*t11 + k16*t17*p.M3 - t9*t10 + t18*t8 - t14*t12 + k9*t13;
-  const double t20 = k5*c_T2*qd[0] + k_JXX*s_T2*qd[0] + k7*qd[1];
-  const double t21 = c_T2*(s_T2*t3*qd[0] + k_A2*(k19*p.M3*t12 + t17*p.M3 + k19*t9*p.M3*t8) - qd[1]*t20 - c_T3*t19 + k4*t1 + k20*qdd[1] - t16*s_T3 + k2*t4 + k21*c_T1);
-  const double t22 = ((-0.02) + qd[0] > 0.0 ? 0.050000000000000003 + t0 : (-qd[0] + (-0.02) > 0.0 ? t0 + (-0.050000000000000003) : k1*qd[0])) + s_T2*(k2*t1 - qd[1]*t2 + c_T2*t3*qd[0] + k_JXX*t4 + c_T3*t16 - s_T3*t19 + k7*qdd[1]) - t21 + k_IZZ*qdd[0];
-  const double t23 = k24*t12;
-  const double t24 = qd[0]*qd[0];
-  const double t25 = k17*s_T2*s_T1 + k_A2*qdd[1] + k_A2*c_T2*s_T2*t24;
-  const double t26 = k_A2*(qd[1]*qd[1]) + k17*c_T2*s_T1 + k_A2*(c_T2*c_T2)*t24;
-  const double t27 = s_T3*t26 + c_T3*t25;
-  const double t28 = k11*t11;
-  const double t29 = t9*t15;
-  const double t30 = t7*t13;
-  const double t31 = k19*t27*p.M3;
-  const double t32 = -t18*t5;
-  const double t33 = (qd[1] > 0.0 ? k_f2*qd[1] + 0.059999999999999998 : (-qd[1] > 0.0 ? (-0.050000000000000003) + 0.089999999999999997*qd[1] : 0.0)) + t23 + k_A2*(-(k19*p.M3*(t5*t5) + p.M3*(-t25*s_T3 + c_T3*t26) + k19*p.M3*(t8*t8))*s_T3 + c_T3*(t27*p.M3 + k19*t5*t9*p.M3 + k19*t13*p.M3)) + t28 + k20*t1 + s_T2*t2*qd[0] + t29 + t30 + t31 + k21*s_T2*s_T1 + t32 + k6*qdd[1] - c_T2*t20*qd[0] + k7*t4;
-  const double t34 = k_f3*qd[2];
-  tau[0] = t22;
-  tau[1] = t33;
-  tau[2] = (qd[2] > 0.0 ? t34 + 0.040000000000000001 : (-qd[2] > 0.0 ? (-0.040000000000000001) + t34 : 0.0)) + t23 + t28 + t29 + t30 + t31 + t32;
+  const double t0 = k0*qd[1] + k1*c_T2*qd[0] + k2*s_T2*qd[0];
+  const double t1 = k3*c_T2*qd[0] + k_JXX*s_T2*qd[0] + k2*qd[1];
+  const double t2 = -s_T2*s_T3*qd[0] + c_T2*c_T3*qd[0];
+  const double t3 = 0.015625*p.M3;
+  const double t4 = k_KZZ + t3;
+  const double t5 = qd[1] + qd[2];
+  const double t6 = s_T2*c_T3*qd[0] + c_T2*s_T3*qd[0];
+  const double t7 = k5*t2 + t4*t5 + k7*t6;
+  const double t8 = qdd[0]*s_T2 + c_T2*qd[1]*qd[0];
+  const double t9 = qd[1]*s_T2*qd[0] - c_T2*qdd[0];
+  const double t10 = t8*c_T3 - t9*s_T3 + qd[2]*t2;
+  const double t11 = qdd[1] + qdd[2];
+  const double t12 = c_T3*t9 + qd[2]*t6 + t8*s_T3;
+  const double t13 = k_KYY + t3;
+  const double t14 = k10*t6 + k5*t5 + t13*t2;
+  const double t15 = t2*t7 + k_KXX*t10 + k7*t11 + k_KXY*t12 - t14*t5;
+  const double t16 = k15*c_T1 + k_A2*qd[1]*s_T2*qd[0] + k_A2*t9;
+  const double t17 = k7*t5 + k10*t2 + k_KXX*t6;
+  const double t18 = k10*t10 - t6*t7 + t17*t5 + k19*t16*p.M3 - t13*t12 + k5*t11;
+  const double t19 = s_T2*t0*qd[0] - qd[1]*t1 - s_T3*t15 + k12*t9 + k_A2*(k14*t6*p.M3*t5 + k14*p.M3*t12 + t16*p.M3) + k16*c_T1 + k_JXY*t8 + k_JYZ*qdd[1] - t18*c_T3;
+  const double t20 = k1*qd[1] + k12*c_T2*qd[0] + k3*s_T2*qd[0];
+  const double t21 = -c_T2*t19 + (-qd[1]*t20 + k_JXY*t9 + c_T2*t0*qd[0] - t18*s_T3 + k_JXX*t8 + c_T3*t15 + k2*qdd[1])*s_T2 + k_IZZ*qdd[0] + ((-0.02) + qd[0] > 0.0 ? k21 + k22*qd[0] : (-qd[0] + (-0.02) > 0.0 ? k23 + k24*qd[0] : k25*qd[0]));
+  const double t22 = qd[0]*qd[0];
+  const double t23 = k_A2*(qd[1]*qd[1]) + k15*c_T2*s_T1 + k_A2*(c_T2*c_T2)*t22;
+  const double t24 = k15*s_T2*s_T1 + k_A2*qdd[1] + k_A2*c_T2*s_T2*t22;
+  const double t25 = s_T3*t23 + c_T3*t24;
+  const double t26 = k7*t10;
+  const double t27 = k14*t25*p.M3;
+  const double t28 = t6*t14;
+  const double t29 = t4*t11;
+  const double t30 = k_KYZ*t12;
+  const double t31 = -t17*t2;
+  const double t32 = k_A2*(c_T3*(t25*p.M3 + k14*t2*t6*p.M3 + k14*t11*p.M3) - (p.M3*(-t24*s_T3 + c_T3*t23) + k14*p.M3*(t5*t5) + k14*p.M3*(t2*t2))*s_T3) + k_JYZ*t9 + (qd[1] > 0.0 ? k26*qd[1] + k27 : (-qd[1] > 0.0 ? k28 + k29*qd[1] : 0.0)) + t26 + s_T2*t20*qd[0] + t27 + t28 + t29 + k16*s_T2*s_T1 + t30 + t31 + k0*qdd[1] - c_T2*t1*qd[0] + k2*t8;
+  tau[0] = t21;
+  tau[1] = t32;
+  tau[2] = (qd[2] > 0.0 ? k31*qd[2] + k32 : (-qd[2] > 0.0 ? k33*qd[2] + k34 : 0.0)) + t26 + t27 + t28 + t29 + t30 + t31;
 }
 
 }  // namespace report_rrr

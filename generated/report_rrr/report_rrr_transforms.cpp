@@ -10,7 +10,7 @@ void transforms(const double* q, double* T, const Params& p) noexcept {
   (void)p;
   constexpr double k_A2 = 0.29999999999999999;  // A2
   constexpr double k_A3 = 0.28000000000000003;  // A3
-  constexpr double k2 = -0.28000000000000003;  // (-1)*A3
+  constexpr double k2 = -0.28000000000000003;  // -A3
   const double c_T1 = std::cos(q[0]);
   const double s_T1 = std::sin(q[0]);
   const double c_T2 = std::cos(q[1]);

@@ -7,18 +7,18 @@
 namespace scara_ts80 {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k0 = -0.0020800000000000003;  // (-1)*I4zz
-  constexpr double k1 = 0.4874666666666666;  // I1zz + 0.0441*m1
-  constexpr double k2 = 0.24676041666666676;  // I3zz + I2zz + 0.0361*m2
-  constexpr double k3 = 0.95000000000000018;  // l2/2*m2
+  constexpr double k0 = -0.41999999999999998;  // -l1
+  constexpr double k1 = 0.95000000000000018;  // l2/2*m2
+  constexpr double k_m2 = 5.0;  // m2
   constexpr double k_l1 = 0.41999999999999998;  // l1
+  constexpr double k_m4 = 2.6000000000000001;  // m4
   constexpr double k_l2 = 0.38000000000000006;  // l2
   constexpr double k_m3 = 1.2;  // m3
-  constexpr double k_m4 = 2.6000000000000001;  // m4
-  constexpr double k8 = -0.41999999999999998;  // (-1)*l1
-  constexpr double k_m2 = 5.0;  // m2
-  constexpr double k10 = -5.0;  // (-1)*m2
-  constexpr double k11 = -2.6000000000000001;  // (-1)*m4
+  constexpr double k7 = -5.0;  // -m2
+  constexpr double k8 = -2.6000000000000001;  // -m4
+  constexpr double k9 = 0.4874666666666666;  // I1zz + 0.0441*m1
+  constexpr double k10 = 0.24676041666666676;  // I3zz + I2zz + 0.0361*m2
+  constexpr double k11 = -0.0020800000000000003;  // -I4zz
   constexpr double k12 = 3.7999999999999998;  // m3 + m4
   constexpr double k13 = -9.8100000000000005;  // -g
   constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
@@ -26,30 +26,30 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double s_j2 = std::sin(q[1]);
   const double c_j4 = std::cos(q[3]);
   const double s_j4 = std::sin(q[3]);
-  const double t0 = -qdd[1] - qdd[0] + qdd[3];
-  const double t1 = k0*t0;
-  const double t2 = qdd[0] + qdd[1];
-  const double t3 = k2*t2;
-  const double t4 = k_l1*c_j2*qdd[0];
-  const double t5 = qd[0]*qd[0];
-  const double t6 = k_l1*s_j2*t5;
-  const double t7 = t4 + t6;
-  const double t8 = k3*t7;
-  const double t9 = t4 + k_l2*t2 + t6;
-  const double t10 = k_m3*t9;
-  const double t11 = qd[1] + qd[0];
-  const double t12 = t11*t11;
-  const double t13 = k_l2*t12 + k_l1*c_j2*t5 + k8*qdd[0]*s_j2;
-  const double t14 = c_j4*t9 - s_j4*t13;
-  const double t15 = k_m4*c_j4*t14;
-  const double t16 = c_j4*t13 + s_j4*t9;
-  const double t17 = k_m4*s_j4*t16;
-  const double t18 = k_l2*(t10 + t15 + t17);
-  const double t19 = k8*(-c_j2*(k3*t2 + k_m2*t7 + t10 + t15 + t17) + s_j2*(k_m4*c_j4*t16 + k10*(k8*c_j2*t5 + k_l1*qdd[0]*s_j2) + k3*t12 + k_m3*t13 + k11*s_j4*t14));
-  tau[0] = t1 + k1*qdd[0] + t3 + t8 + t18 + t19;
-  tau[1] = t1 + t3 + t8 + t18;
+  const double t0 = qdd[0] + qdd[1];
+  const double t1 = k_l1*c_j2*qdd[0];
+  const double t2 = qd[0]*qd[0];
+  const double t3 = k_l1*s_j2*t2;
+  const double t4 = t1 + t3;
+  const double t5 = t1 + k_l2*t0 + t3;
+  const double t6 = qd[1] + qd[0];
+  const double t7 = t6*t6;
+  const double t8 = k_l2*t7 + k_l1*c_j2*t2 + k0*qdd[0]*s_j2;
+  const double t9 = c_j4*t5 - s_j4*t8;
+  const double t10 = k_m4*c_j4*t9;
+  const double t11 = k_m3*t5;
+  const double t12 = s_j4*t5 + c_j4*t8;
+  const double t13 = k_m4*s_j4*t12;
+  const double t14 = k10*t0;
+  const double t15 = k_l2*(t10 + t11 + t13);
+  const double t16 = k1*t4;
+  const double t17 = -qdd[1] - qdd[0] + qdd[3];
+  const double t18 = k11*t17;
+  const double t19 = k0*(-c_j2*(k1*t0 + k_m2*t4 + t10 + t11 + t13) + s_j2*(k_m3*t8 + k1*t7 + k7*(k_l1*qdd[0]*s_j2 + k0*c_j2*t2) + k_m4*c_j4*t12 + k8*s_j4*t9)) + k9*qdd[0] + t14 + t15 + t16 + t18;
+  tau[0] = t19;
+  tau[1] = t14 + t15 + t16 + t18;
   tau[2] = k12*(k13 + qdd[2]);
-  tau[3] = k_I4zz*t0;
+  tau[3] = k_I4zz*t17;
 }
 
 }  // namespace scara_ts80

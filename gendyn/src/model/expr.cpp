@@ -331,6 +331,25 @@ int precedence(const Expr& e) {
   }
 }
 std::string render(const Expr& e);
+
+// num/den as the decimal the user most likely wrote (13/50 -> 0.26), else as a fraction.
+std::string exact_text(std::int64_t num, std::int64_t den) {
+  if (den == 1) return std::to_string(num);
+  std::int64_t scale = 1;
+  int digits = 0;
+  while (digits < 18 && scale % den != 0) {
+    scale *= 10;
+    ++digits;
+  }
+  if (scale % den != 0 || std::abs(num) > std::numeric_limits<std::int64_t>::max() / (scale / den))
+    return std::to_string(num) + "/" + std::to_string(den);
+  std::int64_t v = num * (scale / den);
+  std::string sign = v < 0 ? "-" : "";
+  std::string d = std::to_string(v < 0 ? -v : v);
+  if (static_cast<int>(d.size()) <= digits) d = std::string(static_cast<std::size_t>(digits) - d.size() + 1, '0') + d;
+  return sign + d.substr(0, d.size() - static_cast<std::size_t>(digits)) + "." + d.substr(d.size() - static_cast<std::size_t>(digits));
+}
+
 std::string wrap(const Expr& child, int min_prec) {
   std::string s = render(child);
   return precedence(child) < min_prec ? "(" + s + ")" : s;
@@ -339,7 +358,7 @@ std::string render(const Expr& e) {
   using K = Expr::Kind;
   switch (e.kind) {
     case K::kNumber:
-      if (e.exact) return e.den == 1 ? std::to_string(e.num) : std::to_string(e.num) + "/" + std::to_string(e.den);
+      if (e.exact) return exact_text(e.num, e.den);
       { char buf[32]; std::snprintf(buf, sizeof buf, "%.17g", e.value); return buf; }
     case K::kPi: return "pi";
     case K::kParam: return e.name;

@@ -33,6 +33,15 @@ std::string label_text(const Graph& g, NodeId c) {
 
 bool plain_number(const Graph& g, NodeId c) { return g.label(c).empty(); }
 
+// "-x" for a label x, without piling up signs and parentheses.
+std::string negate_label(const std::string& l) {
+  if (l.size() > 3 && l.compare(0, 2, "-(") == 0 && l.back() == ')') return l.substr(2, l.size() - 3);
+  bool sum = l.find_first_of("+-", 1) != std::string::npos;
+  if (!l.empty() && l[0] == '-' && !sum) return l.substr(1);
+  if (sum) return l.front() == '(' && l.back() == ')' ? "-" + l : "-(" + l + ")";
+  return "-" + l;
+}
+
 // Constants in an order that does not depend on how the operands arrived (GiNaC orders terms
 // by hash values that vary from run to run): floating-point sums and products of them, and
 // the labels joined from them, are then the same bytes every run.
@@ -52,12 +61,18 @@ NodeId folded(Graph& g, double v, std::vector<NodeId> from, const char* sep) {
   for (NodeId f : from) any_label = any_label || !plain_number(g, f);
   if (!any_label) return g.constant(v);
   std::string label;
+  bool product = std::string(sep) == "*", negative = false;
   for (NodeId f : from) {
-    if (std::string(sep) == "*" && plain_number(g, f) && g.node(f).value == 1.0) continue;
+    if (product && plain_number(g, f) && g.node(f).value == 1.0) continue;
+    if (product && plain_number(g, f) && g.node(f).value == -1.0) {
+      negative = !negative;
+      continue;
+    }
     std::string t = label_text(g, f);
-    bool paren = std::string(sep) == "*" && t.find_first_of("+-") != std::string::npos && t.size() > 1;
+    bool paren = product && t.find_first_of("+-", 1) != std::string::npos;
     label += (label.empty() ? "" : sep) + (paren ? "(" + t + ")" : t);
   }
+  if (negative) label = negate_label(label);
   if (label.size() > kMaxLabel) label = "folded";
   return g.constant(v, label);
 }
@@ -175,7 +190,7 @@ struct Folder {
     if (factors.empty()) r = cn;
     else r = scaled(mag, cn, factors.size() == 1 ? factors[0] : g.make(Op::kMul, factors));
     if (!negate) return r;
-    if (is_const(r)) return plain_number(g, r) ? g.constant(-n(r).value) : g.constant(-n(r).value, "-(" + label_text(g, r) + ")");
+    if (is_const(r)) return plain_number(g, r) ? g.constant(-n(r).value) : g.constant(-n(r).value, negate_label(label_text(g, r)));
     // The sign stays a negation so the constant keeps the model's value and label.
     return n(r).op == Op::kNeg ? n(r).args[0] : g.neg(r);
   }

@@ -138,12 +138,14 @@ class Deriver {
       f.present = j.friction.present;
       f.has_band = j.friction.has_band;
       if (f.present) {
-        f.viscous_pos = field(j.friction.viscous_pos);
-        f.viscous_neg = field(j.friction.viscous_neg);
-        f.coulomb_pos = field(j.friction.coulomb_pos);
-        f.coulomb_neg = field(j.friction.coulomb_neg);
-        f.band_velocity = field(j.friction.band_velocity);
-        f.band_slope = field(j.friction.band_slope);
+        // Friction coefficients never cancel symbolically, so even literal ones become named
+        // constants: the generated code then says which joint and coefficient each number is.
+        f.viscous_pos = named_field(j.friction.viscous_pos, j.name + " viscous+");
+        f.viscous_neg = named_field(j.friction.viscous_neg, j.name + " viscous-");
+        f.coulomb_pos = named_field(j.friction.coulomb_pos, j.name + " coulomb+");
+        f.coulomb_neg = named_field(j.friction.coulomb_neg, j.name + " coulomb-");
+        f.band_velocity = named_field(j.friction.band_velocity, j.name + " band velocity");
+        f.band_slope = named_field(j.friction.band_slope, j.name + " band slope");
       }
       d_.friction.push_back(f);
     }
@@ -257,6 +259,13 @@ class Deriver {
   ex field(const Quantity& q) {
     if (q.depends_on_symbolic) return convert(*q.expr);
     return constant_of(q.value, model::to_string(*q.expr), *q.expr);
+  }
+
+  // Like field(), but a non-zero constant is always a labelled symbol "<what> = <text>".
+  ex named_field(const Quantity& q, const std::string& what) {
+    if (q.depends_on_symbolic) return convert(*q.expr);
+    if (q.value == 0.0) return 0;
+    return constant_symbol(what + " = " + model::to_string(*q.expr), q.value);
   }
 
   // cos and sin of a constant or symbolic angle; right angles are exact.
