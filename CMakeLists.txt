@@ -46,3 +46,8 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/gendynConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/gendynConfig.cmake ${PROJECT_BINARY_DIR}/gendynConfigVersion.cmake
               cmake/GendynAddModel.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)
+
+option(GENDYN_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+if(GENDYN_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

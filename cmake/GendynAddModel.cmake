@@ -1,12 +1,18 @@
 # gendyn_add_model(<target> <model.yaml> [NAME <name>] [NAMESPACE <ns>] [OUTPUT_DIR <dir>]
-#                  [PASSES <list>])
+#                  [PASSES <list>] [EXTRA_ARGS <gendyn options>...])
 #
 # Generates the kernels of <model.yaml> at build time into OUTPUT_DIR (default
 # ${CMAKE_CURRENT_BINARY_DIR}/gendyn/<name>) and adds a static library <target> with them, whose
 # include directory holds <name>.hpp. The kernels are regenerated when the YAML or the generator
-# changes. <name> is the model's `name:`; it is read from the file unless NAME is given.
+# changes. <name> is the model's `name:`; it is read from the file unless NAME is given, in which case
+# the files (and the default namespace) are named NAME, so one model can be generated twice
+# (e.g. EXTRA_ARGS --expand for the raw variant) into one program.
 function(gendyn_add_model target yaml)
-  cmake_parse_arguments(ARG "" "NAME;NAMESPACE;OUTPUT_DIR;PASSES" "" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME;NAMESPACE;OUTPUT_DIR;PASSES" "EXTRA_ARGS" ${ARGN})
+  set(extra ${ARG_EXTRA_ARGS})
+  if(ARG_NAME)
+    list(APPEND extra --name ${ARG_NAME})
+  endif()
   get_filename_component(yaml "${yaml}" ABSOLUTE)
   if(NOT ARG_NAME)
     file(STRINGS "${yaml}" name_line REGEX "^name:[ \t]*[A-Za-z_][A-Za-z0-9_]*" LIMIT_COUNT 1)
@@ -24,7 +30,6 @@ function(gendyn_add_model target yaml)
   set(sources ${n}_transforms.cpp ${n}_dynamics.cpp ${n}_inverse_dynamics.cpp)
   list(TRANSFORM headers PREPEND "${ARG_OUTPUT_DIR}/")
   list(TRANSFORM sources PREPEND "${ARG_OUTPUT_DIR}/")
-  set(extra)
   if(ARG_NAMESPACE)
     list(APPEND extra --namespace ${ARG_NAMESPACE})
   endif()

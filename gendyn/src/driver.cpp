@@ -57,7 +57,9 @@ constexpr int kMaxRawDof = 4;  // full expansion grows exponentially; 6-DOF arms
 
 GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) {
   sym::Derivation d = sym::derive(m);
-  sym::KernelSet ks = sym::lower(d);
+  sym::LowerOptions lo;
+  lo.expand = opt.expand;
+  sym::KernelSet ks = sym::lower(d, lo);
   auto pipeline = passes::parse_pipeline(opt.passes);
   GenerateResult r;
   const unsigned n = static_cast<unsigned>(d.dof);
@@ -90,7 +92,8 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   }
   emit::EmitOptions eo;
   eo.cpp_namespace = opt.cpp_namespace;
-  eo.passes = opt.passes;
+  eo.passes = opt.passes.empty() ? "none" : opt.passes;  // "" and "none" both mean no pass
+  if (opt.expand) eo.passes = "expand," + eo.passes;
   eo.tool_version = kVersion;
   r.files = emit::emit_cpp(m, d.params, ks, eo);
   return r;

@@ -17,6 +17,7 @@ inline constexpr const char* kVersion = "0.1.0";
 struct GenerateOptions {
   std::string passes = passes::kDefaultPipeline;
   std::string cpp_namespace;
+  bool expand = false;  // emit the raw expanded form (see sym::LowerOptions)
   passes::PipelineHooks hooks;
 };
 

@@ -7,6 +7,7 @@
 #include <sys/personality.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -41,7 +42,8 @@ int main(int argc, char** argv) {
   make_addresses_reproducible(argv);
   CLI::App app{"gendyn: robot description -> specialised C++ kinematics and dynamics kernels"};
   std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report;
-  bool time_passes = false, no_write = false;
+  bool time_passes = false, no_write = false, expand = false;
+  std::string name_override;
   app.add_option("model", model_path, "model description (YAML)")->required();
   app.add_option("-o,--output", out_dir, "output directory (created if missing)");
   app.add_option("--namespace", ns, "C++ namespace of the kernels (default: the model name), e.g. a::b");
@@ -50,6 +52,8 @@ int main(int argc, char** argv) {
   app.add_flag("--time-passes", time_passes, "print the time spent in each pass");
   app.add_option("--report", report, "print operation counts per kernel and stage (text or json)")->expected(0, 1)->default_str("text");
   app.add_flag("--no-write", no_write, "check the model and print reports, write nothing");
+  app.add_flag("--expand", expand, "emit the fully expanded (raw, unsimplified) form; for comparisons");
+  app.add_option("--name", name_override, "name the output files and default namespace NAME instead of the model's name");
   app.set_version_flag("--version", std::string("gendyn ") + gendyn::kVersion);
   try {
     app.parse(argc, argv);
@@ -63,6 +67,14 @@ int main(int argc, char** argv) {
     std::cerr << "gendyn: error: --report takes text or json (got '" << report << "')\n";
     return kExitUsage;
   }
+  if (!name_override.empty()) {
+    bool ok = std::isalpha(static_cast<unsigned char>(name_override[0])) || name_override[0] == '_';
+    for (char c : name_override) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+    if (!ok) {
+      std::cerr << "gendyn: error: --name takes a C++ identifier (got '" << name_override << "')\n";
+      return kExitUsage;
+    }
+  }
   try {
     gendyn::passes::parse_pipeline(passes);
     if (!dump_after.empty()) gendyn::passes::parse_pipeline(dump_after);
@@ -72,7 +84,9 @@ int main(int argc, char** argv) {
   }
   try {
     gendyn::model::RobotModel m = gendyn::model::load_model(model_path);
+    if (!name_override.empty()) m.name = name_override;
     gendyn::GenerateOptions opt;
+    opt.expand = expand;
     opt.passes = passes;
     opt.cpp_namespace = ns;
     std::map<std::string, double> times;

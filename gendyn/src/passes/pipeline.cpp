@@ -18,6 +18,7 @@ const std::vector<PassInfo>& pass_table() {
 
 std::vector<const PassInfo*> parse_pipeline(const std::string& list) {
   std::vector<const PassInfo*> out;
+  if (list == "none") return out;  // the IR exactly as lowered
   std::size_t start = 0;
   while (start <= list.size()) {
     std::size_t end = list.find(',', start);

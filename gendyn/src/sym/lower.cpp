@@ -95,8 +95,9 @@ ir::NodeId friction_node(const Derivation& d, const FrictionEx& f, ir::NodeId x,
 
 ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g) { return Lowerer(d, g)(e); }
 
-KernelSet lower(const Derivation& d) {
+KernelSet lower(const Derivation& d, const LowerOptions& opt) {
   KernelSet ks;
+  auto X = [&](const GiNaC::ex& e) { return opt.expand ? e.expand() : e; };
   const int n = d.dof;
   const auto un = static_cast<unsigned>(n);
   {
@@ -106,11 +107,11 @@ KernelSet lower(const Derivation& d) {
     int idx = 0;
     for (const auto& T : d.transforms)
       for (unsigned r = 0; r < 4; ++r)
-        for (unsigned c = 0; c < 4; ++c) k.outputs.push_back({"T", idx++, low(T(r, c))});
+        for (unsigned c = 0; c < 4; ++c) k.outputs.push_back({"T", idx++, low(X(T(r, c)))});
   }
   auto add_M = [&](ir::Kernel& k, Lowerer& low) {
     for (unsigned i = 0; i < un; ++i)
-      for (unsigned j = 0; j < un; ++j) k.outputs.push_back({"M", static_cast<int>(i * un + j), low(d.M(i, j))});
+      for (unsigned j = 0; j < un; ++j) k.outputs.push_back({"M", static_cast<int>(i * un + j), low(X(d.M(i, j)))});
   };
   auto friction = [&](ir::Kernel& k, Lowerer& low, int i) -> ir::NodeId {
     const FrictionEx& f = d.friction[static_cast<std::size_t>(i)];
@@ -122,11 +123,11 @@ KernelSet lower(const Derivation& d) {
     k.name = "dynamics";
     Lowerer low(d, k.graph);
     add_M(k, low);
-    for (int i = 0; i < n; ++i) k.outputs.push_back({"V", i, low(d.V[static_cast<std::size_t>(i)])});
-    for (int i = 0; i < n; ++i) k.outputs.push_back({"G", i, low(d.G[static_cast<std::size_t>(i)])});
+    for (int i = 0; i < n; ++i) k.outputs.push_back({"V", i, low(X(d.V[static_cast<std::size_t>(i)]))});
+    for (int i = 0; i < n; ++i) k.outputs.push_back({"G", i, low(X(d.G[static_cast<std::size_t>(i)]))});
     for (int i = 0; i < n; ++i) {
       auto u = static_cast<std::size_t>(i);
-      ir::NodeId F = k.graph.add({friction(k, low, i), low(d.F_wrench[u]), low(d.F_base[u])});
+      ir::NodeId F = k.graph.add({friction(k, low, i), low(X(d.F_wrench[u])), low(X(d.F_base[u]))});
       k.outputs.push_back({"F", i, F});
     }
   }
@@ -135,7 +136,7 @@ KernelSet lower(const Derivation& d) {
     k.name = "inverse_dynamics";
     Lowerer low(d, k.graph);
     for (int i = 0; i < n; ++i)
-      k.outputs.push_back({"tau", i, k.graph.add({low(d.tau[static_cast<std::size_t>(i)]), friction(k, low, i)})});
+      k.outputs.push_back({"tau", i, k.graph.add({low(X(d.tau[static_cast<std::size_t>(i)])), friction(k, low, i)})});
   }
   {
     ir::Kernel& k = ks.mass_matrix;
@@ -147,7 +148,7 @@ KernelSet lower(const Derivation& d) {
     ir::Kernel& k = ks.gravity;
     k.name = "gravity";
     Lowerer low(d, k.graph);
-    for (int i = 0; i < n; ++i) k.outputs.push_back({"G", i, low(d.G[static_cast<std::size_t>(i)])});
+    for (int i = 0; i < n; ++i) k.outputs.push_back({"G", i, low(X(d.G[static_cast<std::size_t>(i)]))});
   }
   return ks;
 }

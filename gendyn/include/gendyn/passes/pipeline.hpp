@@ -21,7 +21,7 @@ const std::vector<PassInfo>& pass_table();
 
 inline constexpr const char* kDefaultPipeline = "fold,trig,fold";
 
-// Splits and checks a comma-separated pass list; throws std::invalid_argument naming an
+// Splits and checks a comma-separated pass list ("none": no pass); throws std::invalid_argument naming an
 // unknown pass and the known ones.
 std::vector<const PassInfo*> parse_pipeline(const std::string& list);
 

@@ -18,7 +18,13 @@ struct KernelSet {
   std::vector<ir::Kernel*> all() { return {&transforms, &dynamics, &inverse_dynamics, &mass_matrix, &gravity}; }
 };
 
-KernelSet lower(const Derivation& d);
+struct LowerOptions {
+  // Lower the fully expanded sum-of-products form of every output (the source report's raw,
+  // unsimplified kernels) instead of the shared DAG. Exponential in the number of joints.
+  bool expand = false;
+};
+
+KernelSet lower(const Derivation& d, const LowerOptions& opt = {});
 
 // Lowers one GiNaC expression into `g` (exposed for tests).
 ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g);
