@@ -56,7 +56,10 @@ constexpr int kMaxRawDof = 4;  // full expansion grows exponentially; 6-DOF arms
 }  // namespace
 
 GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) {
-  sym::Derivation d = sym::derive(m);
+  sym::DeriveOptions dopt;
+  dopt.symbolic_inertial = opt.symbolic_inertial;
+  dopt.friction = opt.friction;
+  sym::Derivation d = sym::derive(m, dopt);
   sym::LowerOptions lo;
   lo.expand = opt.expand;
   sym::KernelSet ks = sym::lower(d, lo);

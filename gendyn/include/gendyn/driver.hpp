@@ -18,6 +18,8 @@ struct GenerateOptions {
   std::string passes = passes::kDefaultPipeline;
   std::string cpp_namespace;
   bool expand = false;  // emit the raw expanded form (see sym::LowerOptions)
+  bool symbolic_inertial = false;  // see sym::DeriveOptions
+  bool friction = true;
   passes::PipelineHooks hooks;
 };
 

@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
   CLI::App app{"gendyn: robot description -> specialised C++ kinematics and dynamics kernels"};
   std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report;
   bool time_passes = false, no_write = false, expand = false;
-  std::string name_override;
+  std::string name_override, symbolic;
+  bool no_friction = false;
   app.add_option("model", model_path, "model description (YAML)")->required();
   app.add_option("-o,--output", out_dir, "output directory (created if missing)");
   app.add_option("--namespace", ns, "C++ namespace of the kernels (default: the model name), e.g. a::b");
@@ -53,6 +54,9 @@ int main(int argc, char** argv) {
   app.add_option("--report", report, "print operation counts per kernel and stage (text or json)")->expected(0, 1)->default_str("text");
   app.add_flag("--no-write", no_write, "check the model and print reports, write nothing");
   app.add_flag("--expand", expand, "emit the fully expanded (raw, unsimplified) form; for comparisons");
+  app.add_option("--symbolic", symbolic, "extra runtime parameters: 'inertial' = every link's mass, first moments and inertia")
+      ->check(CLI::IsMember({"inertial"}));
+  app.add_flag("--no-friction", no_friction, "drop all friction terms");
   app.add_option("--name", name_override, "name the output files and default namespace NAME instead of the model's name");
   app.set_version_flag("--version", std::string("gendyn ") + gendyn::kVersion);
   try {
@@ -87,6 +91,8 @@ int main(int argc, char** argv) {
     if (!name_override.empty()) m.name = name_override;
     gendyn::GenerateOptions opt;
     opt.expand = expand;
+    opt.symbolic_inertial = symbolic == "inertial";
+    opt.friction = !no_friction;
     opt.passes = passes;
     opt.cpp_namespace = ns;
     std::map<std::string, double> times;

@@ -60,7 +60,7 @@ Frame trans(const V3& p) { return {identity3(), p}; }
 
 class Deriver {
  public:
-  explicit Deriver(const model::RobotModel& m) : m_(m) {}
+  Deriver(const model::RobotModel& m, const DeriveOptions& opt) : m_(m), opt_(opt) {}
 
   Derivation run() {
     const int n = m_.dof();
@@ -135,7 +135,7 @@ class Deriver {
 
     for (const auto& j : m_.joints) {
       FrictionEx f;
-      f.present = j.friction.present;
+      f.present = j.friction.present && opt_.friction;
       f.has_band = j.friction.has_band;
       if (f.present) {
         // Friction coefficients never cancel symbolically, so even literal ones become named
@@ -154,6 +154,7 @@ class Deriver {
 
  private:
   const model::RobotModel& m_;
+  DeriveOptions opt_;
   Derivation d_;
   std::map<std::string, GiNaC::symbol> constants_;  // by label
   std::map<std::string, GiNaC::symbol> params_;
@@ -343,8 +344,55 @@ class Deriver {
     for (int k = 0; k < 3; ++k) gravity_[static_cast<std::size_t>(k)] = field(m_.gravity[static_cast<std::size_t>(k)]);
   }
 
+  // A runtime parameter with a default value (for --symbolic=inertial).
+  ex runtime_param(const std::string& name, double value) {
+    d_.params.push_back({name, value});
+    return param_symbol(name);
+  }
+
+  // Link i's inertial parameters as runtime inputs, in frame i about its origin, moved into F_i.
+  void inertial_params(std::size_t i, ex& m, V3& h, M3& I) {
+    const model::Link& l = m_.links[i];
+    const std::string n = std::to_string(i + 1);
+    double mv = l.mass.value;
+    double c[3] = {l.com[0].value, l.com[1].value, l.com[2].value};
+    const model::Inertia& in = l.inertia;
+    double J[3][3] = {{in.xx.value, in.xy.value, in.xz.value}, {in.xy.value, in.yy.value, in.yz.value}, {in.xz.value, in.yz.value, in.zz.value}};
+    if (l.inertia_about_com) {  // to the frame origin
+      double cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) J[a][b] += mv * ((a == b ? cc : 0.0) - c[a] * c[b]);
+    }
+    m = runtime_param("m_" + n, mv);
+    V3 h0{runtime_param("mx_" + n, mv * c[0]), runtime_param("my_" + n, mv * c[1]), runtime_param("mz_" + n, mv * c[2])};
+    ex xx = runtime_param("Ixx_" + n, J[0][0]), xy = runtime_param("Ixy_" + n, J[0][1]), xz = runtime_param("Ixz_" + n, J[0][2]);
+    ex yy = runtime_param("Iyy_" + n, J[1][1]), yz = runtime_param("Iyz_" + n, J[1][2]), zz = runtime_param("Izz_" + n, J[2][2]);
+    M3 I0{V3{xx, xy, xz}, V3{xy, yy, yz}, V3{xz, yz, zz}};
+    // F_i sees frame i's origin at p = B.p: I_F = R I0 Rᵀ + m(pᵀp E − p pᵀ) + 2(pᵀh)E − p hᵀ − h pᵀ.
+    const Frame& B = B_[i];
+    V3 hr = mul(B.R, h0);
+    h = add(hr, scale(m, B.p));
+    I = shift(mul(mul(B.R, I0), transpose(B.R)), m, B.p, +1);
+    ex ph = B.p[0] * hr[0] + B.p[1] * hr[1] + B.p[2] * hr[2];
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        I[a][b] = I[a][b] + (a == b ? 2 * ph : ex(0)) - B.p[static_cast<std::size_t>(a)] * hr[static_cast<std::size_t>(b)] -
+                  hr[static_cast<std::size_t>(a)] * B.p[static_cast<std::size_t>(b)];
+  }
+
   void build_inertia() {
     for (std::size_t i = 0; i < m_.links.size(); ++i) {
+      if (opt_.symbolic_inertial) {
+        ex m;
+        V3 h;
+        M3 I;
+        inertial_params(i, m, h, I);
+        mass_.push_back(m);
+        h_.push_back(h);
+        I_.push_back(I);
+        rotor_.push_back(rotor_term(i));
+        continue;
+      }
       const model::Link& l = m_.links[i];
       ex m = field(l.mass);
       V3 c{field(l.com[0]), field(l.com[1]), field(l.com[2])};
@@ -359,14 +407,15 @@ class Deriver {
       mass_.push_back(m);
       h_.push_back(scale(m, cF));
       I_.push_back(shift(IcF, m, cF, +1));  // about the F_i origin
-      const model::Motor& mo = m_.joints[i].motor;
-      ex rotor = 0;
-      if (mo.present && mo.rotor_inertia.value != 0.0) {
-        ex N = field(mo.gear_ratio);
-        rotor = N * N * field(mo.rotor_inertia);
-      }
-      rotor_.push_back(rotor);
+      rotor_.push_back(rotor_term(i));
     }
+  }
+
+  ex rotor_term(std::size_t i) {
+    const model::Motor& mo = m_.joints[i].motor;
+    if (!mo.present || (mo.rotor_inertia.value == 0.0 && !mo.rotor_inertia.depends_on_symbolic)) return 0;
+    ex N = field(mo.gear_ratio);
+    return N * N * field(mo.rotor_inertia);
   }
 
   // Parallel-axis theorem: I ± m (cᵀc E − c cᵀ).
@@ -433,6 +482,6 @@ class Deriver {
 
 }  // namespace
 
-Derivation derive(const model::RobotModel& m) { return Deriver(m).run(); }
+Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) { return Deriver(m, opt).run(); }
 
 }  // namespace gendyn::sym

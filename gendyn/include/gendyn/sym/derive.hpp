@@ -45,6 +45,14 @@ struct Derivation {
   std::vector<std::pair<std::string, double>> params;         // symbolic parameters: name, default
 };
 
-Derivation derive(const model::RobotModel& m);
+struct DeriveOptions {
+  // Every link's mass m_i, first moment (mx_i, my_i, mz_i) = m·c and inertia about the link-frame
+  // origin (Ixx_i … Izz_i, link-frame axes) become runtime parameters (identification, adaptive
+  // control); their defaults are the model's values.
+  bool symbolic_inertial = false;
+  bool friction = true;  // false: drop every friction term
+};
+
+Derivation derive(const model::RobotModel& m, const DeriveOptions& opt = {});
 
 }  // namespace gendyn::sym
