@@ -38,7 +38,7 @@ std::vector<double> id_at(const sym::Derivation& d, const ir::Kernel& k, const s
 
 }  // namespace
 
-TEST_CASE("--symbolic=inertial and --no-friction keep the dynamics", "[options]") {
+TEST_CASE("symbolic inertial parameters and dropped friction keep the dynamics", "[options]") {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-2, 2);
   auto pipeline = passes::parse_pipeline(passes::kDefaultPipeline);
