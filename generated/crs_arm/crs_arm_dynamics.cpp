@@ -7,178 +7,181 @@
 namespace crs_arm {
 
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
-  constexpr double k0 = -0.0043102103999999985;  // -0.3*I2zz
-  constexpr double k1 = 0.0076;  // (lc3 - l3 + l3)*m3*l2
-  constexpr double k2 = -0.00016175981151962302;  // -0.02*I3zz
-  constexpr double k3 = 0.01118240188480377;  // 0.0248*m3 + 0.8*I3zz
-  constexpr double k4 = 0.00028734735999999994;  // 0.02*I2zz
-  constexpr double k5 = 0.0024263971727943455;  // 0.3*I3zz
+  constexpr double k0 = -0.00016175981151962302;  // -0.02*I3zz
+  constexpr double k1 = -0.01118240188480377;  // -(0.0248*m3 + 0.8*I3zz)
+  constexpr double k2 = -0.00028734735999999994;  // -0.02*I2zz
+  constexpr double k3 = 0.0024263971727943455;  // 0.3*I3zz
+  constexpr double k4 = 0.00016175981151962302;  // 0.02*I3zz
+  constexpr double k5 = 0.0076;  // (lc3 - l3 + l3)*m3*l2
+  constexpr double k6 = 0.01118240188480377;  // 0.0248*m3 + 0.8*I3zz
+  constexpr double k7 = 0.0043102103999999985;  // 0.3*I2zz
+  constexpr double k8 = -0.0024263971727943455;  // -0.3*I3zz
+  constexpr double k9 = -0.0152;  // -((lc3 - l3 + l3)*m3*l2*2)
+  constexpr double k10 = 0.027126526399999996;  // 0.015575*m2 + 0.8*I2zz + 0.064516*m3
+  constexpr double k11 = 0.00028734735999999994;  // 0.02*I2zz
+  constexpr double k12 = -0.0076;  // -((lc3 - l3 + l3)*m3*l2)
   constexpr double k_J1 = 0.016666666666666666;  // J1
-  constexpr double k7 = 0.014868486399999999;  // 0.015575*m2 + 0.8*I2zz
+  constexpr double k14 = -8.087990575981151e-05;  // -0.01*I3zz
+  constexpr double k15 = -0.00024263971727943453;  // -0.03*I3zz
+  constexpr double k16 = -0.00043102103999999986;  // -0.03*I2zz
+  constexpr double k17 = 0.00024263971727943453;  // 0.03*I3zz
+  constexpr double k18 = 0.00014367367999999997;  // 0.01*I2zz
+  constexpr double k19 = 8.087990575981151e-05;  // 0.01*I3zz
+  constexpr double k20 = 0.042799999999999998;  // 0.015575*m2 + 0.0248*m3 + I3zz + 0.064516*m3 + I2zz
+  constexpr double k21 = 0.012800000000000001;  // 0.0248*m3 + I3zz
+  constexpr double k22 = -0.014868486399999999;  // -(0.015575*m2 + 0.8*I2zz)
+  constexpr double k23 = 0.017741959999999998;  // 0.015575*m2 + I2zz
+  constexpr double k24 = -0.00014367367999999997;  // -0.01*I2zz
   constexpr double k_l2 = 0.254;  // l2
-  constexpr double k9 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
-  constexpr double k10 = 0.048259999999999997;  // m3*l2
-  constexpr double k11 = -0.00028734735999999994;  // -0.02*I2zz
-  constexpr double k12 = -0.00043102103999999986;  // -0.03*I2zz
-  constexpr double k13 = -0.00024263971727943453;  // -0.03*I3zz
-  constexpr double k14 = -0.00014367367999999997;  // -0.01*I2zz
-  constexpr double k15 = -8.087990575981151e-05;  // -0.01*I3zz
-  constexpr double k16 = -0.048259999999999997;  // -m3*l2
-  constexpr double k17 = 0.03054196;  // 0.015575*m2 + 0.0248*m3 + I3zz + I2zz
-  constexpr double k18 = -0.0076;  // -((lc3 - l3 + l3)*m3*l2)
-  constexpr double k19 = 0.012800000000000001;  // 0.0248*m3 + I3zz
-  constexpr double k20 = -0.014868486399999999;  // -(0.015575*m2 + 0.8*I2zz)
-  constexpr double k21 = -0.0152;  // -((lc3 - l3 + l3)*m3*l2*2)
-  constexpr double k22 = 8.087990575981151e-05;  // 0.01*I3zz
-  constexpr double k23 = 0.00024263971727943453;  // 0.03*I3zz
-  constexpr double k24 = -0.0024263971727943455;  // -0.3*I3zz
-  constexpr double k25 = 0.0043102103999999985;  // 0.3*I2zz
-  constexpr double k26 = 0.017741959999999998;  // 0.015575*m2 + I2zz
-  constexpr double k27 = 0.00016175981151962302;  // 0.02*I3zz
-  constexpr double k28 = -0.096519999999999995;  // -m3*l2*2
-  constexpr double k29 = 0.00014367367999999997;  // 0.01*I2zz
+  constexpr double k26 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
+  constexpr double k27 = -0.096519999999999995;  // -m3*l2*2
   constexpr double k_m3 = 0.18999999999999997;  // m3
-  constexpr double k31 = -0.029921259842519685;  // -((lc3 - l3 + l3)*m3)
-  constexpr double k32 = 0.00043102103999999986;  // 0.03*I2zz
-  constexpr double k33 = -0.29322834645669293;  // -9.8*(lc3 - l3 + l3)*m3
-  constexpr double k34 = -2.4892000000000003;  // -9.8*l2
-  constexpr double k35 = -0.18999999999999997;  // -m3
-  constexpr double k36 = -0.26499200000000006;  // -9.8*(lc2 - l2 + l2)*m2
-  constexpr double k37 = -0.254;  // -l3
-  constexpr double k38 = 0.40000000000000002;  // q1 coulomb+ = 0.4
-  constexpr double k39 = 0.26000000000000001;  // q1 viscous+ = 0.26
-  constexpr double k40 = 0.25;  // q1 viscous- = 0.25
-  constexpr double k41 = -0.38;  // q1 coulomb- = -0.38
-  constexpr double k42 = 3.6000000000000001;  // q1 band slope = 3.6
-  constexpr double k43 = 0.075300000000000006;  // (lc2 - l2 + l2)*m2 + m3*l2
-  constexpr double k44 = -0.254;  // -l2
-  constexpr double k45 = 0.22;  // q2 viscous+ = 0.22
-  constexpr double k46 = 0.42999999999999999;  // q2 coulomb+ = 0.43
-  constexpr double k47 = -0.42999999999999999;  // q2 coulomb- = -0.43
-  constexpr double k48 = 0.27500000000000002;  // q2 viscous- = 0.275
-  constexpr double k49 = 3.6000000000000001;  // q2 band slope = 3.6
+  constexpr double k29 = -0.029921259842519685;  // -((lc3 - l3 + l3)*m3)
+  constexpr double k30 = 0.00043102103999999986;  // 0.03*I2zz
+  constexpr double k31 = -0.29322834645669293;  // -9.8*(lc3 - l3 + l3)*m3
+  constexpr double k32 = -2.4892000000000003;  // -9.8*l2
+  constexpr double k33 = -0.18999999999999997;  // -m3
+  constexpr double k34 = -0.26499200000000006;  // -9.8*(lc2 - l2 + l2)*m2
+  constexpr double k35 = -0.254;  // -l3
+  constexpr double k36 = 0.40000000000000002;  // q1 coulomb+ = 0.4
+  constexpr double k37 = 0.26000000000000001;  // q1 viscous+ = 0.26
+  constexpr double k38 = 0.25;  // q1 viscous- = 0.25
+  constexpr double k39 = -0.38;  // q1 coulomb- = -0.38
+  constexpr double k40 = 3.6000000000000001;  // q1 band slope = 3.6
+  constexpr double k41 = 0.075300000000000006;  // (lc2 - l2 + l2)*m2 + m3*l2
+  constexpr double k42 = -0.254;  // -l2
+  constexpr double k43 = 0.22;  // q2 viscous+ = 0.22
+  constexpr double k44 = 0.42999999999999999;  // q2 coulomb+ = 0.43
+  constexpr double k45 = -0.42999999999999999;  // q2 coulomb- = -0.43
+  constexpr double k46 = 0.27500000000000002;  // q2 viscous- = 0.275
+  constexpr double k47 = 3.6000000000000001;  // q2 band slope = 3.6
   constexpr double k_l3 = 0.254;  // l3
-  constexpr double k51 = -0.027040000000000005;  // -((lc2 - l2 + l2)*m2)
-  constexpr double k52 = 0.40000000000000002;  // q3 coulomb+ = 0.4
-  constexpr double k53 = 0.28999999999999998;  // q3 viscous+ = 0.29
-  constexpr double k54 = -0.40000000000000002;  // q3 coulomb- = -0.4
-  constexpr double k55 = 0.28999999999999998;  // q3 viscous- = 0.29
-  constexpr double k56 = 3.6000000000000001;  // q3 band slope = 3.6
-  const double c_q2 = std::cos(q[1]);
-  const double c_q3 = std::cos(q[2]);
+  constexpr double k49 = -0.027040000000000005;  // -((lc2 - l2 + l2)*m2)
+  constexpr double k50 = 0.40000000000000002;  // q3 coulomb+ = 0.4
+  constexpr double k51 = 0.28999999999999998;  // q3 viscous+ = 0.29
+  constexpr double k52 = -0.40000000000000002;  // q3 coulomb- = -0.4
+  constexpr double k53 = 0.28999999999999998;  // q3 viscous- = 0.29
+  constexpr double k54 = 3.6000000000000001;  // q3 band slope = 3.6
   const double s_q2 = std::sin(q[1]);
+  const double c_q3 = std::cos(q[2]);
   const double s_q3 = std::sin(q[2]);
+  const double c_q2 = std::cos(q[1]);
   const double s_q1 = std::sin(q[0]);
   const double c_q1 = std::cos(q[0]);
-  const double t0 = c_q2*s_q3 + s_q2*c_q3;
-  const double t1 = c_q2*c_q3 - s_q2*s_q3;
-  const double t2 = k1*s_q2 + k2*t0 + k3*t1;
-  const double t3 = k2*t1 + k5*t0;
-  const double t4 = k13*t0;
-  const double t5 = k15*t1;
-  const double t6 = k12*c_q2 + t4 + k14*s_q2 + t5;
-  const double t7 = t4 + t5;
-  const double t8 = k18*s_q3;
-  const double t9 = t8 + k19;
-  const double t10 = -c_q2*c_q3*qd[0] + s_q2*s_q3*qd[0];
-  const double t11 = -c_q2*qd[1]*c_q3*qd[0] + qd[1]*s_q2*s_q3*qd[0] + qd[2]*t10;
-  const double t12 = s_q2*c_q3*qd[0] + c_q2*s_q3*qd[0];
-  const double t13 = c_q2*qd[1]*s_q3*qd[0] + qd[1]*s_q2*c_q3*qd[0] + qd[2]*t12;
-  const double t14 = qd[1] + qd[2];
-  const double t15 = k13*t12 + k22*t10 + k19*t14;
-  const double t16 = k23*t14 + k2*t10 + k24*t12;
-  const double t17 = k21*c_q2*qd[1]*qd[0] + k2*t11 + k3*t13 + t12*t15 + t16*t14;
-  const double t18 = k12*qd[1] + k25*c_q2*qd[0] + k11*s_q2*qd[0];
-  const double t19 = k12*c_q2*qd[0] + k26*qd[1] + k14*s_q2*qd[0];
-  const double t20 = k22*t14 + k27*t12 + k3*t10;
-  const double t21 = k2*t13 + t15*t10 - t14*t20 + k5*t11;
-  const double t22 = k11*qd[1]*s_q2*qd[0] + k20*c_q2*qd[1]*qd[0] - t17*s_q3 + qd[1]*t18 - c_q2*t19*qd[0] + c_q3*t21 + k_l2*(k9*t13 + k28*c_q2*qd[1]*qd[0] + k9*t12*t14);
-  const double t23 = k4*c_q2*qd[0] + k29*qd[1] + k20*s_q2*qd[0];
-  const double t24 = qd[0]*qd[0];
-  const double t25 = k_l2*t24*(s_q2*s_q2) + k_l2*(qd[1]*qd[1]);
-  const double t26 = k_l2*c_q2*s_q2*s_q3*t24 + c_q3*t25;
-  const double t27 = k9*t26;
-  const double t28 = -t16*t10;
-  const double t29 = k22*t13;
-  const double t30 = k23*t11;
-  const double t31 = -t12*t20;
-  const double t32 = k14*c_q2*qd[1]*qd[0] + t27 + k_l2*(-c_q3*(k9*(t14*t14) + k_m3*(-t25*s_q3 + k_l2*c_q2*s_q2*c_q3*t24) + k9*(t10*t10)) - (k_m3*t26 + k31*t12*t10)*s_q3) + t28 + t29 + t30 + t31 + s_q2*qd[0]*t18 + c_q2*t23*qd[0] + k32*qd[1]*s_q2*qd[0];
-  const double t33 = k33*t1;
-  const double t34 = k37*f_ext[2] + m_ext[1];
-  const double t35 = base_acc[0]*s_q1 - base_acc[1]*c_q1;
-  const double t36 = c_q2*(-s_q3*m_ext[0] - c_q3*t34) + ((-0.089999999999999997) + qd[0] > 0.0 ? k38 + k39*qd[0] : (-qd[0] + (-0.089999999999999997) > 0.0 ? k40*qd[0] + k41 : k42*qd[0])) + k31*c_q2*c_q3*t35 - (k43*t35 + k31*t35*s_q3)*s_q2 - s_q2*(k44*f_ext[2] - t34*s_q3 + c_q3*m_ext[0]);
-  const double t37 = base_acc[1]*s_q1 + c_q1*base_acc[0];
-  const double t38 = -base_acc[2]*c_q2 - s_q2*t37;
-  const double t39 = base_acc[2]*s_q2 - c_q2*t37;
-  const double t40 = c_q3*t38 + s_q3*t39;
-  const double t41 = k9*t40;
-  const double t42 = k_l3*f_ext[1];
-  const double t43 = t41 + m_ext[2] + k_l2*(k35*(-t38*s_q3 + c_q3*t39)*c_q3 + k35*s_q3*t40) + (qd[1] + (-0.049000000000000002) > 0.0 ? k45*qd[1] + k46 : ((-0.049000000000000002) - qd[1] > 0.0 ? k47 + k48*qd[1] : k49*qd[1])) + k_l2*(-s_q3*f_ext[1] + c_q3*f_ext[0]) + t42 + k51*t39;
-  const double t44 = ((-0.049000000000000002) + qd[2] > 0.0 ? k52 + k53*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k54 + k55*qd[2] : k56*qd[2])) + t41 + m_ext[2] + t42;
-  M[0] = -(k0*c_q2 - c_q3*t2 + k4*s_q2 - s_q3*t3)*c_q2 + k_J1 + s_q2*(k7*s_q2 + k_l2*(k9*t1 + k10*s_q2) - t2*s_q3 + c_q3*t3 + k11*c_q2);
-  M[1] = t6;
-  M[2] = t7;
-  M[3] = t6;
-  M[4] = k_l2*(-(k16*s_q3 + k9)*s_q3 + k10*(c_q3*c_q3)) + k17 + t8;
-  M[5] = t9;
-  M[6] = t7;
-  M[7] = t9;
-  M[8] = k19;
-  V[0] = -s_q2*t22 - c_q2*(k4*c_q2*qd[1]*qd[0] + k25*qd[1]*s_q2*qd[0] + c_q3*t17 + s_q2*t19*qd[0] + s_q3*t21 + qd[1]*t23);
-  V[1] = t32;
-  V[2] = t27 + t28 + t29 + t30 + t31;
+  const double t0 = k0*c_q3 + k1*s_q3;
+  const double t1 = k3*c_q3 + k4*s_q3;
+  const double t2 = k6*c_q3 + k0*s_q3;
+  const double t3 = k8*s_q3 + k4*c_q3;
+  const double t4 = k9*s_q3;
+  const double t5 = (s_q2*(c_q3*t0 + k2 + s_q3*t1 + k5*c_q3) + c_q2*(t2*c_q3 + k7 - t3*s_q3))*c_q2 + (s_q2*(t4 + k10 - s_q3*t0 + c_q3*t1) - c_q2*(k11 + k12*c_q3 + c_q3*t3 + t2*s_q3))*s_q2 + k_J1;
+  const double t6 = k14*s_q3;
+  const double t7 = k17*c_q3;
+  const double t8 = (k14*c_q3 + k15*s_q3 + k16)*c_q2 - s_q2*(t6 + t7 + k18);
+  const double t9 = -(t6 + t7)*s_q2 - c_q2*(k17*s_q3 + k19*c_q3);
+  const double t10 = k12*s_q3 + k21;
+  const double t11 = -c_q2*c_q3*qd[0] + s_q2*s_q3*qd[0];
+  const double t12 = -c_q2*qd[1]*c_q3*qd[0] + qd[1]*s_q2*s_q3*qd[0] + qd[2]*t11;
+  const double t13 = s_q2*c_q3*qd[0] + c_q2*s_q3*qd[0];
+  const double t14 = c_q2*qd[1]*s_q3*qd[0] + qd[1]*s_q2*c_q3*qd[0] + qd[2]*t13;
+  const double t15 = qd[1] + qd[2];
+  const double t16 = k15*t13 + k19*t11 + k21*t15;
+  const double t17 = k17*t15 + k0*t11 + k8*t13;
+  const double t18 = k9*c_q2*qd[1]*qd[0] + k0*t12 + k6*t14 + t13*t16 + t17*t15;
+  const double t19 = k16*qd[1] + k7*c_q2*qd[0] + k2*s_q2*qd[0];
+  const double t20 = k16*c_q2*qd[0] + k23*qd[1] + k24*s_q2*qd[0];
+  const double t21 = k19*t15 + k4*t13 + k6*t11;
+  const double t22 = k0*t14 + t16*t11 - t15*t21 + k3*t12;
+  const double t23 = k2*qd[1]*s_q2*qd[0] + k22*c_q2*qd[1]*qd[0] - t18*s_q3 + qd[1]*t19 - c_q2*t20*qd[0] + c_q3*t22 + k_l2*(k26*t14 + k27*c_q2*qd[1]*qd[0] + k26*t13*t15);
+  const double t24 = k11*c_q2*qd[0] + k18*qd[1] + k22*s_q2*qd[0];
+  const double t25 = qd[0]*qd[0];
+  const double t26 = k_l2*t25*(s_q2*s_q2) + k_l2*(qd[1]*qd[1]);
+  const double t27 = k_l2*c_q2*s_q2*s_q3*t25 + c_q3*t26;
+  const double t28 = k26*t27;
+  const double t29 = -t17*t11;
+  const double t30 = k19*t14;
+  const double t31 = k17*t12;
+  const double t32 = -t13*t21;
+  const double t33 = k24*c_q2*qd[1]*qd[0] + t28 + k_l2*(-c_q3*(k26*(t15*t15) + k_m3*(-t26*s_q3 + k_l2*c_q2*s_q2*c_q3*t25) + k26*(t11*t11)) - (k_m3*t27 + k29*t13*t11)*s_q3) + t29 + t30 + t31 + t32 + s_q2*qd[0]*t19 + c_q2*t24*qd[0] + k30*qd[1]*s_q2*qd[0];
+  const double t34 = c_q2*c_q3 - s_q2*s_q3;
+  const double t35 = k31*t34;
+  const double t36 = k35*f_ext[2] + m_ext[1];
+  const double t37 = base_acc[0]*s_q1 - base_acc[1]*c_q1;
+  const double t38 = c_q2*(-s_q3*m_ext[0] - c_q3*t36) + ((-0.089999999999999997) + qd[0] > 0.0 ? k36 + k37*qd[0] : (-qd[0] + (-0.089999999999999997) > 0.0 ? k38*qd[0] + k39 : k40*qd[0])) + k29*c_q2*c_q3*t37 - (k41*t37 + k29*t37*s_q3)*s_q2 - s_q2*(k42*f_ext[2] - t36*s_q3 + c_q3*m_ext[0]);
+  const double t39 = base_acc[1]*s_q1 + c_q1*base_acc[0];
+  const double t40 = -base_acc[2]*c_q2 - s_q2*t39;
+  const double t41 = base_acc[2]*s_q2 - c_q2*t39;
+  const double t42 = c_q3*t40 + s_q3*t41;
+  const double t43 = k26*t42;
+  const double t44 = k_l3*f_ext[1];
+  const double t45 = t43 + m_ext[2] + k_l2*(k33*(-t40*s_q3 + c_q3*t41)*c_q3 + k33*s_q3*t42) + (qd[1] + (-0.049000000000000002) > 0.0 ? k43*qd[1] + k44 : ((-0.049000000000000002) - qd[1] > 0.0 ? k45 + k46*qd[1] : k47*qd[1])) + k_l2*(-s_q3*f_ext[1] + c_q3*f_ext[0]) + t44 + k49*t41;
+  const double t46 = ((-0.049000000000000002) + qd[2] > 0.0 ? k50 + k51*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k52 + k53*qd[2] : k54*qd[2])) + t43 + m_ext[2] + t44;
+  M[0] = t5;
+  M[1] = t8;
+  M[2] = t9;
+  M[3] = t8;
+  M[4] = t4 + k20;
+  M[5] = t10;
+  M[6] = t9;
+  M[7] = t10;
+  M[8] = k21;
+  V[0] = -s_q2*t23 - c_q2*(k11*c_q2*qd[1]*qd[0] + k7*qd[1]*s_q2*qd[0] + c_q3*t18 + s_q2*t20*qd[0] + s_q3*t22 + qd[1]*t24);
+  V[1] = t33;
+  V[2] = t28 + t29 + t30 + t31 + t32;
   G[0] = 0.0;
-  G[1] = t33 + k34*(k_m3*c_q3*t0 + k35*t1*s_q3) + k36*s_q2;
-  G[2] = t33;
-  F[0] = t36;
-  F[1] = t43;
-  F[2] = t44;
+  G[1] = t35 + k32*(k_m3*c_q3*(c_q2*s_q3 + s_q2*c_q3) + k33*t34*s_q3) + k34*s_q2;
+  G[2] = t35;
+  F[0] = t38;
+  F[1] = t45;
+  F[2] = t46;
 }
 
 void mass_matrix(const double* q, double* M) noexcept {
-  constexpr double k0 = -0.0043102103999999985;  // -0.3*I2zz
-  constexpr double k1 = 0.0076;  // (lc3 - l3 + l3)*m3*l2
-  constexpr double k2 = -0.00016175981151962302;  // -0.02*I3zz
-  constexpr double k3 = 0.01118240188480377;  // 0.0248*m3 + 0.8*I3zz
-  constexpr double k4 = 0.00028734735999999994;  // 0.02*I2zz
-  constexpr double k5 = 0.0024263971727943455;  // 0.3*I3zz
+  constexpr double k0 = -0.00016175981151962302;  // -0.02*I3zz
+  constexpr double k1 = -0.01118240188480377;  // -(0.0248*m3 + 0.8*I3zz)
+  constexpr double k2 = -0.00028734735999999994;  // -0.02*I2zz
+  constexpr double k3 = 0.0024263971727943455;  // 0.3*I3zz
+  constexpr double k4 = 0.00016175981151962302;  // 0.02*I3zz
+  constexpr double k5 = 0.0076;  // (lc3 - l3 + l3)*m3*l2
+  constexpr double k6 = 0.01118240188480377;  // 0.0248*m3 + 0.8*I3zz
+  constexpr double k7 = 0.0043102103999999985;  // 0.3*I2zz
+  constexpr double k8 = -0.0024263971727943455;  // -0.3*I3zz
+  constexpr double k9 = -0.0152;  // -((lc3 - l3 + l3)*m3*l2*2)
+  constexpr double k10 = 0.027126526399999996;  // 0.015575*m2 + 0.8*I2zz + 0.064516*m3
+  constexpr double k11 = 0.00028734735999999994;  // 0.02*I2zz
+  constexpr double k12 = -0.0076;  // -((lc3 - l3 + l3)*m3*l2)
   constexpr double k_J1 = 0.016666666666666666;  // J1
-  constexpr double k7 = 0.014868486399999999;  // 0.015575*m2 + 0.8*I2zz
-  constexpr double k_l2 = 0.254;  // l2
-  constexpr double k9 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
-  constexpr double k10 = 0.048259999999999997;  // m3*l2
-  constexpr double k11 = -0.00028734735999999994;  // -0.02*I2zz
-  constexpr double k12 = -0.00043102103999999986;  // -0.03*I2zz
-  constexpr double k13 = -0.00024263971727943453;  // -0.03*I3zz
-  constexpr double k14 = -0.00014367367999999997;  // -0.01*I2zz
-  constexpr double k15 = -8.087990575981151e-05;  // -0.01*I3zz
-  constexpr double k16 = -0.048259999999999997;  // -m3*l2
-  constexpr double k17 = 0.03054196;  // 0.015575*m2 + 0.0248*m3 + I3zz + I2zz
-  constexpr double k18 = -0.0076;  // -((lc3 - l3 + l3)*m3*l2)
-  constexpr double k19 = 0.012800000000000001;  // 0.0248*m3 + I3zz
-  const double c_q2 = std::cos(q[1]);
-  const double c_q3 = std::cos(q[2]);
+  constexpr double k14 = -8.087990575981151e-05;  // -0.01*I3zz
+  constexpr double k15 = -0.00024263971727943453;  // -0.03*I3zz
+  constexpr double k16 = -0.00043102103999999986;  // -0.03*I2zz
+  constexpr double k17 = 0.00024263971727943453;  // 0.03*I3zz
+  constexpr double k18 = 0.00014367367999999997;  // 0.01*I2zz
+  constexpr double k19 = 8.087990575981151e-05;  // 0.01*I3zz
+  constexpr double k20 = 0.042799999999999998;  // 0.015575*m2 + 0.0248*m3 + I3zz + 0.064516*m3 + I2zz
+  constexpr double k21 = 0.012800000000000001;  // 0.0248*m3 + I3zz
   const double s_q2 = std::sin(q[1]);
+  const double c_q3 = std::cos(q[2]);
   const double s_q3 = std::sin(q[2]);
-  const double t0 = c_q2*s_q3 + s_q2*c_q3;
-  const double t1 = c_q2*c_q3 - s_q2*s_q3;
-  const double t2 = k1*s_q2 + k2*t0 + k3*t1;
-  const double t3 = k2*t1 + k5*t0;
-  const double t4 = k13*t0;
-  const double t5 = k15*t1;
-  const double t6 = k12*c_q2 + t4 + k14*s_q2 + t5;
-  const double t7 = t4 + t5;
-  const double t8 = k18*s_q3;
-  const double t9 = t8 + k19;
-  M[0] = -(k0*c_q2 - c_q3*t2 + k4*s_q2 - s_q3*t3)*c_q2 + k_J1 + s_q2*(k7*s_q2 + k_l2*(k9*t1 + k10*s_q2) - t2*s_q3 + c_q3*t3 + k11*c_q2);
-  M[1] = t6;
-  M[2] = t7;
-  M[3] = t6;
-  M[4] = k_l2*(-(k16*s_q3 + k9)*s_q3 + k10*(c_q3*c_q3)) + k17 + t8;
-  M[5] = t9;
-  M[6] = t7;
-  M[7] = t9;
-  M[8] = k19;
+  const double c_q2 = std::cos(q[1]);
+  const double t0 = k0*c_q3 + k1*s_q3;
+  const double t1 = k3*c_q3 + k4*s_q3;
+  const double t2 = k6*c_q3 + k0*s_q3;
+  const double t3 = k8*s_q3 + k4*c_q3;
+  const double t4 = k9*s_q3;
+  const double t5 = (s_q2*(c_q3*t0 + k2 + s_q3*t1 + k5*c_q3) + c_q2*(t2*c_q3 + k7 - t3*s_q3))*c_q2 + (s_q2*(t4 + k10 - s_q3*t0 + c_q3*t1) - c_q2*(k11 + k12*c_q3 + c_q3*t3 + t2*s_q3))*s_q2 + k_J1;
+  const double t6 = k14*s_q3;
+  const double t7 = k17*c_q3;
+  const double t8 = (k14*c_q3 + k15*s_q3 + k16)*c_q2 - s_q2*(t6 + t7 + k18);
+  const double t9 = -(t6 + t7)*s_q2 - c_q2*(k17*s_q3 + k19*c_q3);
+  const double t10 = k12*s_q3 + k21;
+  M[0] = t5;
+  M[1] = t8;
+  M[2] = t9;
+  M[3] = t8;
+  M[4] = t4 + k20;
+  M[5] = t10;
+  M[6] = t9;
+  M[7] = t10;
+  M[8] = k21;
 }
 
 void gravity(const double* q, double* G) noexcept {

@@ -7,178 +7,181 @@
 namespace crs_arm_heavy {
 
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
-  constexpr double k0 = -0.0043219791384615366;  // -0.3*I2zz
-  constexpr double k1 = 0.03663777835973582;  // 0.8*I3zz + 0.0626617*m3
-  constexpr double k2 = 0.028400000000000002;  // (lc3 - l3 + l3)*l2*m3
-  constexpr double k3 = -0.0002162221640264176;  // -0.02*I3zz
-  constexpr double k4 = 0.00028813194256410246;  // 0.02*I2zz
-  constexpr double k5 = 0.0032433324603962639;  // 0.3*I3zz
-  constexpr double k6 = 0.014901533907692312;  // 0.0155827*m2 + 0.8*I2zz
-  constexpr double k_l2 = 0.254;  // l2
-  constexpr double k8 = 0.11345333333333332;  // l2*m3
-  constexpr double k9 = 0.11181102362204724;  // (lc3 - l3 + l3)*m3
-  constexpr double k10 = -0.00028813194256410246;  // -0.02*I2zz
+  constexpr double k0 = 0.0043219791384615366;  // 0.3*I2zz
+  constexpr double k1 = -0.0032433324603962639;  // -0.3*I3zz
+  constexpr double k2 = 0.0002162221640264176;  // 0.02*I3zz
+  constexpr double k3 = 0.03663777835973582;  // 0.8*I3zz + 0.0626617*m3
+  constexpr double k4 = -0.0002162221640264176;  // -0.02*I3zz
+  constexpr double k5 = 0.028400000000000002;  // (lc3 - l3 + l3)*l2*m3
+  constexpr double k6 = 0.0032433324603962639;  // 0.3*I3zz
+  constexpr double k7 = -0.00028813194256410246;  // -0.02*I2zz
+  constexpr double k8 = -0.03663777835973582;  // -(0.8*I3zz + 0.0626617*m3)
+  constexpr double k9 = 0.043718680574358973;  // 0.0155827*m2 + 0.8*I2zz + 0.064516*m3
+  constexpr double k10 = -0.056800000000000003;  // -((lc3 - l3 + l3)*l2*m3*2)
+  constexpr double k11 = -0.028400000000000002;  // -((lc3 - l3 + l3)*l2*m3)
+  constexpr double k12 = 0.00028813194256410246;  // 0.02*I2zz
   constexpr double k_J1 = 0.016666666666666666;  // J1
-  constexpr double k12 = -0.00043219791384615369;  // -0.03*I2zz
-  constexpr double k13 = -0.0001081110820132088;  // -0.01*I3zz
-  constexpr double k14 = -0.00014406597128205123;  // -0.01*I2zz
-  constexpr double k15 = -0.00032433324603962639;  // -0.03*I3zz
-  constexpr double k16 = -0.028400000000000002;  // -((lc3 - l3 + l3)*l2*m3)
-  constexpr double k17 = -0.11345333333333332;  // -l2*m3
-  constexpr double k18 = 0.056582853333333336;  // 0.0155827*m2 + I3zz + I2zz + 0.0626617*m3
-  constexpr double k19 = 0.038800000000000001;  // I3zz + 0.0626617*m3
-  constexpr double k20 = 0.017782853333333334;  // 0.0155827*m2 + I2zz
-  constexpr double k21 = -0.22690666666666665;  // -l2*m3*2
-  constexpr double k22 = -0.014901533907692312;  // -(0.0155827*m2 + 0.8*I2zz)
-  constexpr double k23 = -0.0032433324603962639;  // -0.3*I3zz
-  constexpr double k24 = 0.00032433324603962639;  // 0.03*I3zz
-  constexpr double k25 = -0.056800000000000003;  // -((lc3 - l3 + l3)*l2*m3*2)
-  constexpr double k26 = 0.0001081110820132088;  // 0.01*I3zz
-  constexpr double k27 = 0.0002162221640264176;  // 0.02*I3zz
-  constexpr double k28 = 0.0043219791384615366;  // 0.3*I2zz
-  constexpr double k29 = 0.00014406597128205123;  // 0.01*I2zz
-  constexpr double k30 = 0.00043219791384615369;  // 0.03*I2zz
-  constexpr double k31 = -0.11181102362204724;  // -((lc3 - l3 + l3)*m3)
+  constexpr double k14 = 0.00032433324603962639;  // 0.03*I3zz
+  constexpr double k15 = 0.00014406597128205123;  // 0.01*I2zz
+  constexpr double k16 = -0.0001081110820132088;  // -0.01*I3zz
+  constexpr double k17 = -0.00032433324603962639;  // -0.03*I3zz
+  constexpr double k18 = -0.00043219791384615369;  // -0.03*I2zz
+  constexpr double k19 = 0.0001081110820132088;  // 0.01*I3zz
+  constexpr double k20 = 0.085400000000000004;  // 0.0155827*m2 + I3zz + I2zz + 0.0626617*m3 + 0.064516*m3
+  constexpr double k21 = 0.038800000000000001;  // I3zz + 0.0626617*m3
+  constexpr double k22 = -0.00014406597128205123;  // -0.01*I2zz
+  constexpr double k23 = 0.017782853333333334;  // 0.0155827*m2 + I2zz
+  constexpr double k_l2 = 0.254;  // l2
+  constexpr double k25 = 0.11181102362204724;  // (lc3 - l3 + l3)*m3
+  constexpr double k26 = -0.22690666666666665;  // -l2*m3*2
+  constexpr double k27 = -0.014901533907692312;  // -(0.0155827*m2 + 0.8*I2zz)
+  constexpr double k28 = 0.00043219791384615369;  // 0.03*I2zz
+  constexpr double k29 = -0.11181102362204724;  // -((lc3 - l3 + l3)*m3)
   constexpr double k_m3 = 0.4466666666666666;  // m3
-  constexpr double k33 = -0.26505733333333364;  // -9.8*(lc2 - l2 + l2)*m2
-  constexpr double k34 = -1.095748031496063;  // -9.8*(lc3 - l3 + l3)*m3
-  constexpr double k35 = -2.4892000000000003;  // -9.8*l2
-  constexpr double k36 = -0.4466666666666666;  // -m3
-  constexpr double k37 = -0.254;  // -l3
-  constexpr double k38 = 0.40000000000000002;  // q1 coulomb+ = 0.4
-  constexpr double k39 = 0.26000000000000001;  // q1 viscous+ = 0.26
-  constexpr double k40 = 0.25;  // q1 viscous- = 0.25
-  constexpr double k41 = -0.38;  // q1 coulomb- = -0.38
-  constexpr double k42 = 3.6000000000000001;  // q1 band slope = 3.6
-  constexpr double k43 = 0.14050000000000001;  // (lc2 - l2 + l2)*m2 + l2*m3
-  constexpr double k44 = -0.254;  // -l2
-  constexpr double k45 = -0.027046666666666695;  // -((lc2 - l2 + l2)*m2)
-  constexpr double k46 = 0.22;  // q2 viscous+ = 0.22
-  constexpr double k47 = 0.42999999999999999;  // q2 coulomb+ = 0.43
-  constexpr double k48 = -0.42999999999999999;  // q2 coulomb- = -0.43
-  constexpr double k49 = 0.27500000000000002;  // q2 viscous- = 0.275
-  constexpr double k50 = 3.6000000000000001;  // q2 band slope = 3.6
+  constexpr double k31 = -0.26505733333333364;  // -9.8*(lc2 - l2 + l2)*m2
+  constexpr double k32 = -1.095748031496063;  // -9.8*(lc3 - l3 + l3)*m3
+  constexpr double k33 = -2.4892000000000003;  // -9.8*l2
+  constexpr double k34 = -0.4466666666666666;  // -m3
+  constexpr double k35 = -0.254;  // -l3
+  constexpr double k36 = 0.40000000000000002;  // q1 coulomb+ = 0.4
+  constexpr double k37 = 0.26000000000000001;  // q1 viscous+ = 0.26
+  constexpr double k38 = 0.25;  // q1 viscous- = 0.25
+  constexpr double k39 = -0.38;  // q1 coulomb- = -0.38
+  constexpr double k40 = 3.6000000000000001;  // q1 band slope = 3.6
+  constexpr double k41 = 0.14050000000000001;  // (lc2 - l2 + l2)*m2 + l2*m3
+  constexpr double k42 = -0.254;  // -l2
+  constexpr double k43 = -0.027046666666666695;  // -((lc2 - l2 + l2)*m2)
+  constexpr double k44 = 0.22;  // q2 viscous+ = 0.22
+  constexpr double k45 = 0.42999999999999999;  // q2 coulomb+ = 0.43
+  constexpr double k46 = -0.42999999999999999;  // q2 coulomb- = -0.43
+  constexpr double k47 = 0.27500000000000002;  // q2 viscous- = 0.275
+  constexpr double k48 = 3.6000000000000001;  // q2 band slope = 3.6
   constexpr double k_l3 = 0.254;  // l3
-  constexpr double k52 = 0.40000000000000002;  // q3 coulomb+ = 0.4
-  constexpr double k53 = 0.28999999999999998;  // q3 viscous+ = 0.29
-  constexpr double k54 = -0.40000000000000002;  // q3 coulomb- = -0.4
-  constexpr double k55 = 0.28999999999999998;  // q3 viscous- = 0.29
-  constexpr double k56 = 3.6000000000000001;  // q3 band slope = 3.6
+  constexpr double k50 = 0.40000000000000002;  // q3 coulomb+ = 0.4
+  constexpr double k51 = 0.28999999999999998;  // q3 viscous+ = 0.29
+  constexpr double k52 = -0.40000000000000002;  // q3 coulomb- = -0.4
+  constexpr double k53 = 0.28999999999999998;  // q3 viscous- = 0.29
+  constexpr double k54 = 3.6000000000000001;  // q3 band slope = 3.6
   const double c_q2 = std::cos(q[1]);
+  const double s_q3 = std::sin(q[2]);
   const double c_q3 = std::cos(q[2]);
   const double s_q2 = std::sin(q[1]);
-  const double s_q3 = std::sin(q[2]);
   const double s_q1 = std::sin(q[0]);
   const double c_q1 = std::cos(q[0]);
-  const double t0 = c_q2*c_q3 - s_q2*s_q3;
-  const double t1 = c_q2*s_q3 + s_q2*c_q3;
-  const double t2 = k1*t0 + k2*s_q2 + k3*t1;
-  const double t3 = k3*t0 + k5*t1;
-  const double t4 = k13*t0;
-  const double t5 = k15*t1;
-  const double t6 = k12*c_q2 + t4 + k14*s_q2 + t5;
-  const double t7 = t4 + t5;
-  const double t8 = k16*s_q3;
-  const double t9 = t8 + k19;
-  const double t10 = k14*s_q2*qd[0] + k20*qd[1] + k12*c_q2*qd[0];
-  const double t11 = s_q2*c_q3*qd[0] + c_q2*s_q3*qd[0];
-  const double t12 = qd[1] + qd[2];
-  const double t13 = c_q2*qd[1]*s_q3*qd[0] + qd[1]*s_q2*c_q3*qd[0] + qd[2]*t11;
-  const double t14 = -c_q2*c_q3*qd[0] + s_q2*s_q3*qd[0];
-  const double t15 = k3*t14 + k23*t11 + k24*t12;
-  const double t16 = -c_q2*qd[1]*c_q3*qd[0] + qd[1]*s_q2*s_q3*qd[0] + qd[2]*t14;
-  const double t17 = k19*t12 + k26*t14 + k15*t11;
-  const double t18 = t12*t15 + k3*t16 + k25*c_q2*qd[1]*qd[0] + k1*t13 + t11*t17;
-  const double t19 = k26*t12 + k27*t11 + k1*t14;
-  const double t20 = k5*t16 + k3*t13 + t14*t17 - t19*t12;
-  const double t21 = k28*c_q2*qd[0] + k12*qd[1] + k10*s_q2*qd[0];
-  const double t22 = -c_q2*t10*qd[0] + k_l2*(k9*t11*t12 + k9*t13 + k21*c_q2*qd[1]*qd[0]) + k22*c_q2*qd[1]*qd[0] + k10*qd[1]*s_q2*qd[0] - t18*s_q3 + c_q3*t20 + qd[1]*t21;
-  const double t23 = k22*s_q2*qd[0] + k29*qd[1] + k4*c_q2*qd[0];
-  const double t24 = qd[0]*qd[0];
-  const double t25 = k_l2*t24*(s_q2*s_q2) + k_l2*(qd[1]*qd[1]);
-  const double t26 = k_l2*c_q2*s_q2*s_q3*t24 + c_q3*t25;
-  const double t27 = k9*t26;
-  const double t28 = -t14*t15;
-  const double t29 = k24*t16;
-  const double t30 = -t19*t11;
-  const double t31 = k26*t13;
-  const double t32 = t27 + c_q2*t23*qd[0] + k14*c_q2*qd[1]*qd[0] + k30*qd[1]*s_q2*qd[0] + k_l2*(-s_q3*(k31*t11*t14 + k_m3*t26) - c_q3*(k9*(t12*t12) + k_m3*(-t25*s_q3 + k_l2*c_q2*s_q2*c_q3*t24) + k9*(t14*t14))) + t28 + t29 + t30 + s_q2*t21*qd[0] + t31;
-  const double t33 = k34*t0;
-  const double t34 = base_acc[0]*s_q1 - base_acc[1]*c_q1;
-  const double t35 = k37*f_ext[2] + m_ext[1];
-  const double t36 = k31*c_q2*c_q3*t34 + c_q2*(-s_q3*m_ext[0] - c_q3*t35) + ((-0.089999999999999997) + qd[0] > 0.0 ? k38 + k39*qd[0] : (-qd[0] + (-0.089999999999999997) > 0.0 ? k40*qd[0] + k41 : k42*qd[0])) - s_q2*(k43*t34 + k31*t34*s_q3) - s_q2*(k44*f_ext[2] - t35*s_q3 + c_q3*m_ext[0]);
-  const double t37 = base_acc[1]*s_q1 + c_q1*base_acc[0];
-  const double t38 = base_acc[2]*s_q2 - c_q2*t37;
-  const double t39 = -base_acc[2]*c_q2 - s_q2*t37;
-  const double t40 = c_q3*t39 + s_q3*t38;
-  const double t41 = k9*t40;
-  const double t42 = k_l3*f_ext[1];
-  const double t43 = k45*t38 + m_ext[2] + t41 + k_l2*(k36*(-t39*s_q3 + c_q3*t38)*c_q3 + k36*s_q3*t40) + (qd[1] + (-0.049000000000000002) > 0.0 ? k46*qd[1] + k47 : ((-0.049000000000000002) - qd[1] > 0.0 ? k48 + k49*qd[1] : k50*qd[1])) + k_l2*(-s_q3*f_ext[1] + c_q3*f_ext[0]) + t42;
-  const double t44 = ((-0.049000000000000002) + qd[2] > 0.0 ? k52 + k53*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k54 + k55*qd[2] : k56*qd[2])) + m_ext[2] + t41 + t42;
-  M[0] = -c_q2*(k0*c_q2 - c_q3*t2 + k4*s_q2 - t3*s_q3) + s_q2*(k6*s_q2 + t3*c_q3 + k_l2*(k8*s_q2 + k9*t0) - t2*s_q3 + k10*c_q2) + k_J1;
-  M[1] = t6;
-  M[2] = t7;
-  M[3] = t6;
-  M[4] = t8 + k_l2*(-(k17*s_q3 + k9)*s_q3 + k8*(c_q3*c_q3)) + k18;
-  M[5] = t9;
-  M[6] = t7;
-  M[7] = t9;
-  M[8] = k19;
-  V[0] = -s_q2*t22 - c_q2*(s_q2*t10*qd[0] + k4*c_q2*qd[1]*qd[0] + qd[1]*t23 + k28*qd[1]*s_q2*qd[0] + s_q3*t20 + c_q3*t18);
-  V[1] = t32;
-  V[2] = t27 + t28 + t29 + t30 + t31;
+  const double t0 = k1*s_q3 + k2*c_q3;
+  const double t1 = k3*c_q3 + k4*s_q3;
+  const double t2 = k2*s_q3 + k6*c_q3;
+  const double t3 = k4*c_q3 + k8*s_q3;
+  const double t4 = k10*s_q3;
+  const double t5 = c_q2*(c_q2*(k0 - t0*s_q3 + t1*c_q3) + (k5*c_q3 + s_q3*t2 + k7 + c_q3*t3)*s_q2) + (s_q2*(k9 - t3*s_q3 + t4 + c_q3*t2) - c_q2*(k11*c_q3 + c_q3*t0 + k12 + t1*s_q3))*s_q2 + k_J1;
+  const double t6 = k14*c_q3;
+  const double t7 = k16*s_q3;
+  const double t8 = -s_q2*(t6 + k15 + t7) + c_q2*(k17*s_q3 + k18 + k16*c_q3);
+  const double t9 = -c_q2*(k14*s_q3 + k19*c_q3) - s_q2*(t6 + t7);
+  const double t10 = k11*s_q3 + k21;
+  const double t11 = k22*s_q2*qd[0] + k23*qd[1] + k18*c_q2*qd[0];
+  const double t12 = s_q2*c_q3*qd[0] + c_q2*s_q3*qd[0];
+  const double t13 = qd[1] + qd[2];
+  const double t14 = c_q2*qd[1]*s_q3*qd[0] + qd[1]*s_q2*c_q3*qd[0] + qd[2]*t12;
+  const double t15 = -c_q2*c_q3*qd[0] + s_q2*s_q3*qd[0];
+  const double t16 = k4*t15 + k1*t12 + k14*t13;
+  const double t17 = -c_q2*qd[1]*c_q3*qd[0] + qd[1]*s_q2*s_q3*qd[0] + qd[2]*t15;
+  const double t18 = k21*t13 + k19*t15 + k17*t12;
+  const double t19 = t13*t16 + k4*t17 + k10*c_q2*qd[1]*qd[0] + k3*t14 + t12*t18;
+  const double t20 = k19*t13 + k2*t12 + k3*t15;
+  const double t21 = k6*t17 + k4*t14 + t15*t18 - t20*t13;
+  const double t22 = k0*c_q2*qd[0] + k18*qd[1] + k7*s_q2*qd[0];
+  const double t23 = -c_q2*t11*qd[0] + k_l2*(k25*t12*t13 + k25*t14 + k26*c_q2*qd[1]*qd[0]) + k27*c_q2*qd[1]*qd[0] + k7*qd[1]*s_q2*qd[0] - t19*s_q3 + c_q3*t21 + qd[1]*t22;
+  const double t24 = k27*s_q2*qd[0] + k15*qd[1] + k12*c_q2*qd[0];
+  const double t25 = qd[0]*qd[0];
+  const double t26 = k_l2*t25*(s_q2*s_q2) + k_l2*(qd[1]*qd[1]);
+  const double t27 = k_l2*c_q2*s_q2*s_q3*t25 + c_q3*t26;
+  const double t28 = k25*t27;
+  const double t29 = -t15*t16;
+  const double t30 = k14*t17;
+  const double t31 = -t20*t12;
+  const double t32 = k19*t14;
+  const double t33 = t28 + c_q2*t24*qd[0] + k22*c_q2*qd[1]*qd[0] + k28*qd[1]*s_q2*qd[0] + k_l2*(-s_q3*(k29*t12*t15 + k_m3*t27) - c_q3*(k25*(t13*t13) + k_m3*(-t26*s_q3 + k_l2*c_q2*s_q2*c_q3*t25) + k25*(t15*t15))) + t29 + t30 + t31 + s_q2*t22*qd[0] + t32;
+  const double t34 = c_q2*c_q3 - s_q2*s_q3;
+  const double t35 = k32*t34;
+  const double t36 = base_acc[0]*s_q1 - base_acc[1]*c_q1;
+  const double t37 = k35*f_ext[2] + m_ext[1];
+  const double t38 = k29*c_q2*c_q3*t36 + c_q2*(-s_q3*m_ext[0] - c_q3*t37) + ((-0.089999999999999997) + qd[0] > 0.0 ? k36 + k37*qd[0] : (-qd[0] + (-0.089999999999999997) > 0.0 ? k38*qd[0] + k39 : k40*qd[0])) - s_q2*(k41*t36 + k29*t36*s_q3) - s_q2*(k42*f_ext[2] - t37*s_q3 + c_q3*m_ext[0]);
+  const double t39 = base_acc[1]*s_q1 + c_q1*base_acc[0];
+  const double t40 = base_acc[2]*s_q2 - c_q2*t39;
+  const double t41 = -base_acc[2]*c_q2 - s_q2*t39;
+  const double t42 = c_q3*t41 + s_q3*t40;
+  const double t43 = k25*t42;
+  const double t44 = k_l3*f_ext[1];
+  const double t45 = k43*t40 + m_ext[2] + t43 + k_l2*(k34*(-t41*s_q3 + c_q3*t40)*c_q3 + k34*s_q3*t42) + (qd[1] + (-0.049000000000000002) > 0.0 ? k44*qd[1] + k45 : ((-0.049000000000000002) - qd[1] > 0.0 ? k46 + k47*qd[1] : k48*qd[1])) + k_l2*(-s_q3*f_ext[1] + c_q3*f_ext[0]) + t44;
+  const double t46 = ((-0.049000000000000002) + qd[2] > 0.0 ? k50 + k51*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k52 + k53*qd[2] : k54*qd[2])) + m_ext[2] + t43 + t44;
+  M[0] = t5;
+  M[1] = t8;
+  M[2] = t9;
+  M[3] = t8;
+  M[4] = t4 + k20;
+  M[5] = t10;
+  M[6] = t9;
+  M[7] = t10;
+  M[8] = k21;
+  V[0] = -s_q2*t23 - c_q2*(s_q2*t11*qd[0] + k12*c_q2*qd[1]*qd[0] + qd[1]*t24 + k0*qd[1]*s_q2*qd[0] + s_q3*t21 + c_q3*t19);
+  V[1] = t33;
+  V[2] = t28 + t29 + t30 + t31 + t32;
   G[0] = 0.0;
-  G[1] = k33*s_q2 + t33 + k35*(k36*t0*s_q3 + k_m3*c_q3*t1);
-  G[2] = t33;
-  F[0] = t36;
-  F[1] = t43;
-  F[2] = t44;
+  G[1] = k31*s_q2 + t35 + k33*(k34*t34*s_q3 + k_m3*c_q3*(c_q2*s_q3 + s_q2*c_q3));
+  G[2] = t35;
+  F[0] = t38;
+  F[1] = t45;
+  F[2] = t46;
 }
 
 void mass_matrix(const double* q, double* M) noexcept {
-  constexpr double k0 = -0.0043219791384615366;  // -0.3*I2zz
-  constexpr double k1 = 0.03663777835973582;  // 0.8*I3zz + 0.0626617*m3
-  constexpr double k2 = 0.028400000000000002;  // (lc3 - l3 + l3)*l2*m3
-  constexpr double k3 = -0.0002162221640264176;  // -0.02*I3zz
-  constexpr double k4 = 0.00028813194256410246;  // 0.02*I2zz
-  constexpr double k5 = 0.0032433324603962639;  // 0.3*I3zz
-  constexpr double k6 = 0.014901533907692312;  // 0.0155827*m2 + 0.8*I2zz
-  constexpr double k_l2 = 0.254;  // l2
-  constexpr double k8 = 0.11345333333333332;  // l2*m3
-  constexpr double k9 = 0.11181102362204724;  // (lc3 - l3 + l3)*m3
-  constexpr double k10 = -0.00028813194256410246;  // -0.02*I2zz
+  constexpr double k0 = 0.0043219791384615366;  // 0.3*I2zz
+  constexpr double k1 = -0.0032433324603962639;  // -0.3*I3zz
+  constexpr double k2 = 0.0002162221640264176;  // 0.02*I3zz
+  constexpr double k3 = 0.03663777835973582;  // 0.8*I3zz + 0.0626617*m3
+  constexpr double k4 = -0.0002162221640264176;  // -0.02*I3zz
+  constexpr double k5 = 0.028400000000000002;  // (lc3 - l3 + l3)*l2*m3
+  constexpr double k6 = 0.0032433324603962639;  // 0.3*I3zz
+  constexpr double k7 = -0.00028813194256410246;  // -0.02*I2zz
+  constexpr double k8 = -0.03663777835973582;  // -(0.8*I3zz + 0.0626617*m3)
+  constexpr double k9 = 0.043718680574358973;  // 0.0155827*m2 + 0.8*I2zz + 0.064516*m3
+  constexpr double k10 = -0.056800000000000003;  // -((lc3 - l3 + l3)*l2*m3*2)
+  constexpr double k11 = -0.028400000000000002;  // -((lc3 - l3 + l3)*l2*m3)
+  constexpr double k12 = 0.00028813194256410246;  // 0.02*I2zz
   constexpr double k_J1 = 0.016666666666666666;  // J1
-  constexpr double k12 = -0.00043219791384615369;  // -0.03*I2zz
-  constexpr double k13 = -0.0001081110820132088;  // -0.01*I3zz
-  constexpr double k14 = -0.00014406597128205123;  // -0.01*I2zz
-  constexpr double k15 = -0.00032433324603962639;  // -0.03*I3zz
-  constexpr double k16 = -0.028400000000000002;  // -((lc3 - l3 + l3)*l2*m3)
-  constexpr double k17 = -0.11345333333333332;  // -l2*m3
-  constexpr double k18 = 0.056582853333333336;  // 0.0155827*m2 + I3zz + I2zz + 0.0626617*m3
-  constexpr double k19 = 0.038800000000000001;  // I3zz + 0.0626617*m3
+  constexpr double k14 = 0.00032433324603962639;  // 0.03*I3zz
+  constexpr double k15 = 0.00014406597128205123;  // 0.01*I2zz
+  constexpr double k16 = -0.0001081110820132088;  // -0.01*I3zz
+  constexpr double k17 = -0.00032433324603962639;  // -0.03*I3zz
+  constexpr double k18 = -0.00043219791384615369;  // -0.03*I2zz
+  constexpr double k19 = 0.0001081110820132088;  // 0.01*I3zz
+  constexpr double k20 = 0.085400000000000004;  // 0.0155827*m2 + I3zz + I2zz + 0.0626617*m3 + 0.064516*m3
+  constexpr double k21 = 0.038800000000000001;  // I3zz + 0.0626617*m3
   const double c_q2 = std::cos(q[1]);
+  const double s_q3 = std::sin(q[2]);
   const double c_q3 = std::cos(q[2]);
   const double s_q2 = std::sin(q[1]);
-  const double s_q3 = std::sin(q[2]);
-  const double t0 = c_q2*c_q3 - s_q2*s_q3;
-  const double t1 = c_q2*s_q3 + s_q2*c_q3;
-  const double t2 = k1*t0 + k2*s_q2 + k3*t1;
-  const double t3 = k3*t0 + k5*t1;
-  const double t4 = k13*t0;
-  const double t5 = k15*t1;
-  const double t6 = k12*c_q2 + t4 + k14*s_q2 + t5;
-  const double t7 = t4 + t5;
-  const double t8 = k16*s_q3;
-  const double t9 = t8 + k19;
-  M[0] = -c_q2*(k0*c_q2 - c_q3*t2 + k4*s_q2 - t3*s_q3) + s_q2*(k6*s_q2 + t3*c_q3 + k_l2*(k8*s_q2 + k9*t0) - t2*s_q3 + k10*c_q2) + k_J1;
-  M[1] = t6;
-  M[2] = t7;
-  M[3] = t6;
-  M[4] = t8 + k_l2*(-(k17*s_q3 + k9)*s_q3 + k8*(c_q3*c_q3)) + k18;
-  M[5] = t9;
-  M[6] = t7;
-  M[7] = t9;
-  M[8] = k19;
+  const double t0 = k1*s_q3 + k2*c_q3;
+  const double t1 = k3*c_q3 + k4*s_q3;
+  const double t2 = k2*s_q3 + k6*c_q3;
+  const double t3 = k4*c_q3 + k8*s_q3;
+  const double t4 = k10*s_q3;
+  const double t5 = c_q2*(c_q2*(k0 - t0*s_q3 + t1*c_q3) + (k5*c_q3 + s_q3*t2 + k7 + c_q3*t3)*s_q2) + (s_q2*(k9 - t3*s_q3 + t4 + c_q3*t2) - c_q2*(k11*c_q3 + c_q3*t0 + k12 + t1*s_q3))*s_q2 + k_J1;
+  const double t6 = k14*c_q3;
+  const double t7 = k16*s_q3;
+  const double t8 = -s_q2*(t6 + k15 + t7) + c_q2*(k17*s_q3 + k18 + k16*c_q3);
+  const double t9 = -c_q2*(k14*s_q3 + k19*c_q3) - s_q2*(t6 + t7);
+  const double t10 = k11*s_q3 + k21;
+  M[0] = t5;
+  M[1] = t8;
+  M[2] = t9;
+  M[3] = t8;
+  M[4] = t4 + k20;
+  M[5] = t10;
+  M[6] = t9;
+  M[7] = t10;
+  M[8] = k21;
 }
 
 void gravity(const double* q, double* G) noexcept {

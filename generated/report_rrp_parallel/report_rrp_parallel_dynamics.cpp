@@ -7,146 +7,148 @@
 namespace report_rrp_parallel {
 
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
-  constexpr double k_A2 = 0.25;  // A2
+  constexpr double k0 = 0.0091024007500019235;  // JXX + KXX + 0.021025*M3
   constexpr double k_M3 = 0.33750000000000002;  // M3
-  constexpr double k2 = -0.25;  // -A2
   constexpr double k_C3 = 0.040000000000000001;  // C3
-  constexpr double k4 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
-  constexpr double k5 = -0.02923410885062985;  // -(KZZ + JYY + 0.0225*M2)
-  constexpr double k6 = -0.00048258700905752191;  // -JXY + KXZ
-  constexpr double k7 = 0.0091024007500019235;  // JXX + KXX + 0.021025*M3
-  constexpr double k8 = 0.00048258700905752191;  // -(-JXY + KXZ)
+  constexpr double k3 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3*2
+  constexpr double k4 = 0.01175178799094248;  // -JXY + KXZ + (C4 - 0.5*L3)*A2*M3
+  constexpr double k5 = 0.084375000000000006;  // A2*M3
+  constexpr double k6 = -0.050327858850629847;  // -(KZZ + JYY + 0.0625*M3 + 0.0225*M2)
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k10 = 5.4028719954658166e-07;  // -KXY + -JXZ
-  constexpr double k11 = 0.00010139885195798228;  // -(KYZ + -JYZ)
-  constexpr double k12 = 0.059247396649368234;  // KYY + 0.021025*M3 + JZZ + 0.0625*M3 + 0.0225*M2
-  constexpr double k13 = -0.084375000000000006;  // -A2*M3
-  constexpr double k14 = 0.0091024007500019235;  // -(-(KXX + 0.021025*M3) + -JXX)
-  constexpr double k15 = -3.3612051060425049e-05;  // -KZZ
+  constexpr double k8 = 0.00010139885195798228;  // -(-(JYZ + -KYZ))
+  constexpr double k9 = 5.4028719954658166e-07;  // -KXY + -JXZ
+  constexpr double k10 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
+  constexpr double k11 = -0.084375000000000006;  // -A2*M3
+  constexpr double k12 = 0.0091024007500019235;  // -(-(KXX + 0.021025*M3) + -JXX)
+  constexpr double k13 = -3.3612051060425049e-05;  // -KZZ
   constexpr double k_KXZ = 1.5851082679913562e-05;  // KXZ
   constexpr double k_KYZ = -8.9895957023850961e-05;  // KYZ
   constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
-  constexpr double k19 = 0.029287149013724166;  // JZZ + 0.0225*M2
-  constexpr double k20 = 8.0436077086495942e-07;  // -JXZ
-  constexpr double k21 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3*2
-  constexpr double k22 = 8.9895957023850961e-05;  // -KYZ
-  constexpr double k23 = -2.6407357131837776e-07;  // -KXY
-  constexpr double k24 = 0.0088664976356440627;  // KYY + 0.021025*M3
-  constexpr double k25 = -0.00049843809173743549;  // -JXY
-  constexpr double k26 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k27 = -0.029200496799569424;  // -(JYY + 0.0225*M2)
-  constexpr double k28 = -0.048937500000000009;  // -((C4 - 0.5*L3)*M3)
-  constexpr double k29 = -0.33750000000000002;  // -M3
+  constexpr double k17 = 0.029287149013724166;  // JZZ + 0.0225*M2
+  constexpr double k18 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k_A2 = 0.25;  // A2
+  constexpr double k20 = 8.9895957023850961e-05;  // -KYZ
+  constexpr double k21 = -2.6407357131837776e-07;  // -KXY
+  constexpr double k22 = 0.0088664976356440627;  // KYY + 0.021025*M3
+  constexpr double k23 = -0.00048258700905752191;  // -JXY + KXZ
+  constexpr double k24 = -0.00049843809173743549;  // -JXY
+  constexpr double k25 = -1.1502894934131317e-05;  // -JYZ
+  constexpr double k26 = -0.029200496799569424;  // -(JYY + 0.0225*M2)
+  constexpr double k27 = -0.048937500000000009;  // -((C4 - 0.5*L3)*M3)
+  constexpr double k28 = -0.33750000000000002;  // -M3
   constexpr double k_JXX = 0.00023735418670640582;  // JXX
   constexpr double k_JXY = 0.00049843809173743549;  // JXY
-  constexpr double k32 = -0.0088650465632955176;  // -(KXX + 0.021025*M3)
+  constexpr double k31 = -0.0088650465632955176;  // -(KXX + 0.021025*M3)
   constexpr double k_KXY = 2.6407357131837776e-07;  // KXY
-  constexpr double k34 = 0.5;  // A2*2
-  constexpr double k35 = -0.02923410885062985;  // -(JYY + 0.0225*M2) + -KZZ
-  constexpr double k36 = -5.4028719954658166e-07;  // -(-KXY + -JXZ)
-  constexpr double k37 = 0.00010139885195798228;  // JYZ + -KYZ
-  constexpr double k38 = -2.2580167500000003;  // -(-(-GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3))
-  constexpr double k39 = -3.3108750000000002;  // -GRAVITY*M3
-  constexpr double k40 = -0.48007687500000013;  // -GRAVITY*(C4 - 0.5*L3)*M3
-  constexpr double k41 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
-  constexpr double k42 = -0.48007687500000013;  // -(-(-GRAVITY*(C4 - 0.5*L3)*M3))
-  constexpr double k43 = -0.27000000000000002;  // -C4
-  constexpr double k44 = 0.050000000000000003;  // T1 coulomb+ = 0.05
-  constexpr double k45 = 0.080000000000000002;  // T1 viscous+ = f1
-  constexpr double k46 = -0.050000000000000003;  // T1 coulomb- = -0.05
-  constexpr double k47 = 0.080000000000000002;  // T1 viscous- = f1
-  constexpr double k48 = 0.23017499999999999;  // -(-(A2*M3 + 0.5*L2*M2))
-  constexpr double k49 = 0.10000000000000001;  // T2 viscous+ = f2
-  constexpr double k50 = 0.059999999999999998;  // T2 coulomb+ = 0.06
-  constexpr double k51 = -0.050000000000000003;  // T2 coulomb- = -0.05
-  constexpr double k52 = 0.089999999999999997;  // T2 viscous- = 0.09
-  constexpr double k53 = 3.1000000000000001;  // T2 band slope = 3.1
+  constexpr double k33 = 0.5;  // A2*2
+  constexpr double k34 = -0.02923410885062985;  // -(JYY + 0.0225*M2) + -KZZ
+  constexpr double k35 = 0.00048258700905752191;  // -(-JXY + KXZ)
+  constexpr double k36 = -0.25;  // -A2
+  constexpr double k37 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
+  constexpr double k38 = -5.4028719954658166e-07;  // -(-KXY + -JXZ)
+  constexpr double k39 = 0.00010139885195798228;  // JYZ + -KYZ
+  constexpr double k40 = -2.2580167500000003;  // -(-(-GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3))
+  constexpr double k41 = -3.3108750000000002;  // -GRAVITY*M3
+  constexpr double k42 = -0.48007687500000013;  // -GRAVITY*(C4 - 0.5*L3)*M3
+  constexpr double k43 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
+  constexpr double k44 = -0.48007687500000013;  // -(-(-GRAVITY*(C4 - 0.5*L3)*M3))
+  constexpr double k45 = -0.27000000000000002;  // -C4
+  constexpr double k46 = 0.050000000000000003;  // T1 coulomb+ = 0.05
+  constexpr double k47 = 0.080000000000000002;  // T1 viscous+ = f1
+  constexpr double k48 = -0.050000000000000003;  // T1 coulomb- = -0.05
+  constexpr double k49 = 0.080000000000000002;  // T1 viscous- = f1
+  constexpr double k50 = 0.23017499999999999;  // -(-(A2*M3 + 0.5*L2*M2))
+  constexpr double k51 = 0.10000000000000001;  // T2 viscous+ = f2
+  constexpr double k52 = 0.059999999999999998;  // T2 coulomb+ = 0.06
+  constexpr double k53 = -0.050000000000000003;  // T2 coulomb- = -0.05
+  constexpr double k54 = 0.089999999999999997;  // T2 viscous- = 0.09
+  constexpr double k55 = 3.1000000000000001;  // T2 band slope = 3.1
   constexpr double k_C4 = 0.27000000000000002;  // C4
-  constexpr double k55 = 0.23017499999999999;  // A2*M3 + 0.5*L2*M2
-  constexpr double k56 = 1.2;  // D3 coulomb+ = 1.2
-  constexpr double k57 = 4.0;  // D3 viscous+ = f3
-  constexpr double k58 = 4.0;  // D3 viscous- = f3
-  constexpr double k59 = -1.2;  // D3 coulomb- = -1.2
-  constexpr double k60 = 124.0;  // D3 band slope = f3 + 1.2/0.01
-  const double s_T2 = std::sin(q[1]);
+  constexpr double k57 = 0.23017499999999999;  // A2*M3 + 0.5*L2*M2
+  constexpr double k58 = 1.2;  // D3 coulomb+ = 1.2
+  constexpr double k59 = 4.0;  // D3 viscous+ = f3
+  constexpr double k60 = 4.0;  // D3 viscous- = f3
+  constexpr double k61 = -1.2;  // D3 coulomb- = -1.2
+  constexpr double k62 = 124.0;  // D3 band slope = f3 + 1.2/0.01
   const double c_T2 = std::cos(q[1]);
+  const double s_T2 = std::sin(q[1]);
   const double c_T1 = std::cos(q[0]);
   const double s_T1 = std::sin(q[0]);
   const double t0 = q[2] + k_C3;
-  const double t1 = k2*s_T2 + c_T2*t0;
-  const double t2 = k_M3*t1 + k4*c_T2;
-  const double t3 = k10*c_T2 + k11*s_T2;
-  const double t4 = k15*s_T2*qd[0] + k_KXZ*c_T2*qd[0] + k_KYZ*qd[1];
-  const double t5 = k_JYZ*s_T2*qd[0] + k19*qd[1] + k20*c_T2*qd[0];
-  const double t6 = qd[1]*s_T2*t0*qd[0] - c_T2*qd[2]*qd[0] + k_A2*c_T2*qd[1]*qd[0];
-  const double t7 = k22*s_T2*qd[0] + k23*c_T2*qd[0] + k24*qd[1];
-  const double t8 = k25*c_T2*qd[0] + k26*qd[1] + k27*s_T2*qd[0];
-  const double t9 = k28*qd[1]*s_T2*qd[0] + k29*t6;
-  const double t10 = k_JXX*c_T2*qd[0] + k20*qd[1] + k_JXY*s_T2*qd[0];
-  const double t11 = k_KXZ*s_T2*qd[0] + k32*c_T2*qd[0] + k_KXY*qd[1];
-  const double t12 = -c_T2*(k14*qd[1]*s_T2*qd[0] + qd[1]*t4 + t5*s_T2*qd[0] + k21*t6 + s_T2*qd[0]*t7 + k6*c_T2*qd[1]*qd[0] + qd[1]*t8 + (-2.0)*t9*t0) - s_T2*(qd[1]*t10 - qd[1]*t11 + k34*t9 - c_T2*qd[0]*t7 - t5*c_T2*qd[0] + k35*c_T2*qd[1]*qd[0] + k8*qd[1]*s_T2*qd[0]);
-  const double t13 = c_T2*t0*qd[0] + k2*s_T2*qd[0];
-  const double t14 = qd[1]*qd[1];
-  const double t15 = -s_T2*t13*qd[0] + (-2.0)*qd[1]*qd[2] + k_A2*t14;
-  const double t16 = qd[0]*qd[0];
-  const double t17 = t14*t0 + c_T2*t13*qd[0];
-  const double t18 = c_T2*c_T2;
-  const double t19 = -(k_M3*t15 + k28*c_T2*s_T2*t16)*t0 + c_T2*t8*qd[0] + s_T2*qd[0]*t10 + k_A2*(k4*t14 + k_M3*t17 + k4*t18*t16) + k36*qd[1]*s_T2*qd[0] + k28*t15 + k37*c_T2*qd[1]*qd[0] + c_T2*t4*qd[0] - s_T2*t11*qd[0];
-  const double t20 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
-  const double t21 = -c_T2*(k_M3*t20*t0 + k4*t20) + s_T2*(m_ext[2] + k_A2*f_ext[1]) + c_T2*(-f_ext[1]*t0 + k43*f_ext[1] + m_ext[0]) + (qd[0] > 0.0 ? k44 + k45*qd[0] : (-qd[0] > 0.0 ? k46 + k47*qd[0] : 0.0)) + k48*s_T2*t20;
-  const double t22 = base_acc[1]*s_T1 + c_T1*base_acc[0];
-  const double t23 = base_acc[2]*c_T2 - s_T2*t22;
-  const double t24 = -c_T2*t22 - base_acc[2]*s_T2;
-  const double t25 = f_ext[0]*t0 + (qd[1] + (-0.02) > 0.0 ? k49*qd[1] + k50 : (-qd[1] + (-0.02) > 0.0 ? k51 + k52*qd[1] : k53*qd[1])) + k_C4*f_ext[0] + k_M3*t23*t0 + k55*t24 + m_ext[1] + k2*f_ext[2] + k4*t23;
-  M[0] = -s_T2*(k_A2*t2 + k5*s_T2 + k6*c_T2) + c_T2*(k7*c_T2 + k4*t1 + t0*t2 + k8*s_T2) + k_IZZ;
-  M[1] = t3;
+  const double t1 = t0*t0;
+  const double t2 = k3*t0;
+  const double t3 = k4 + k5*t0;
+  const double t4 = k8*s_T2 + k9*c_T2;
+  const double t5 = k13*s_T2*qd[0] + k_KXZ*c_T2*qd[0] + k_KYZ*qd[1];
+  const double t6 = k_JYZ*s_T2*qd[0] + k17*qd[1] + k18*c_T2*qd[0];
+  const double t7 = qd[1]*s_T2*t0*qd[0] - c_T2*qd[2]*qd[0] + k_A2*c_T2*qd[1]*qd[0];
+  const double t8 = k20*s_T2*qd[0] + k21*c_T2*qd[0] + k22*qd[1];
+  const double t9 = k24*c_T2*qd[0] + k25*qd[1] + k26*s_T2*qd[0];
+  const double t10 = k27*qd[1]*s_T2*qd[0] + k28*t7;
+  const double t11 = k_JXX*c_T2*qd[0] + k18*qd[1] + k_JXY*s_T2*qd[0];
+  const double t12 = k_KXZ*s_T2*qd[0] + k31*c_T2*qd[0] + k_KXY*qd[1];
+  const double t13 = -c_T2*(k12*qd[1]*s_T2*qd[0] + qd[1]*t5 + t6*s_T2*qd[0] + k3*t7 + s_T2*qd[0]*t8 + k23*c_T2*qd[1]*qd[0] + qd[1]*t9 + (-2.0)*t10*t0) - s_T2*(qd[1]*t11 - qd[1]*t12 + k33*t10 - c_T2*qd[0]*t8 - t6*c_T2*qd[0] + k34*c_T2*qd[1]*qd[0] + k35*qd[1]*s_T2*qd[0]);
+  const double t14 = c_T2*t0*qd[0] + k36*s_T2*qd[0];
+  const double t15 = qd[1]*qd[1];
+  const double t16 = -s_T2*t14*qd[0] + (-2.0)*qd[1]*qd[2] + k_A2*t15;
+  const double t17 = qd[0]*qd[0];
+  const double t18 = t15*t0 + c_T2*t14*qd[0];
+  const double t19 = c_T2*c_T2;
+  const double t20 = -(k_M3*t16 + k27*c_T2*s_T2*t17)*t0 + c_T2*t9*qd[0] + s_T2*qd[0]*t11 + k_A2*(k37*t15 + k_M3*t18 + k37*t19*t17) + k38*qd[1]*s_T2*qd[0] + k27*t16 + k39*c_T2*qd[1]*qd[0] + c_T2*t5*qd[0] - s_T2*t12*qd[0];
+  const double t21 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
+  const double t22 = -c_T2*(k_M3*t21*t0 + k37*t21) + s_T2*(m_ext[2] + k_A2*f_ext[1]) + c_T2*(-f_ext[1]*t0 + k45*f_ext[1] + m_ext[0]) + (qd[0] > 0.0 ? k46 + k47*qd[0] : (-qd[0] > 0.0 ? k48 + k49*qd[0] : 0.0)) + k50*s_T2*t21;
+  const double t23 = base_acc[1]*s_T1 + c_T1*base_acc[0];
+  const double t24 = base_acc[2]*c_T2 - s_T2*t23;
+  const double t25 = -c_T2*t23 - base_acc[2]*s_T2;
+  const double t26 = f_ext[0]*t0 + (qd[1] + (-0.02) > 0.0 ? k51*qd[1] + k52 : (-qd[1] + (-0.02) > 0.0 ? k53 + k54*qd[1] : k55*qd[1])) + k_C4*f_ext[0] + k_M3*t24*t0 + k57*t25 + m_ext[1] + k36*f_ext[2] + k37*t24;
+  M[0] = c_T2*(c_T2*(k0 + k_M3*t1 + t2) - t3*s_T2) - s_T2*(k6*s_T2 + c_T2*t3) + k_IZZ;
+  M[1] = t4;
   M[2] = 0.0;
-  M[3] = t3;
-  M[4] = k4*t0 + k12 + (k4 + k_M3*t0)*t0;
-  M[5] = k13;
+  M[3] = t4;
+  M[4] = k_M3*(t1 + 0.0625) + t2 + k10;
+  M[5] = k11;
   M[6] = 0.0;
-  M[7] = k13;
+  M[7] = k11;
   M[8] = k_M3;
-  V[0] = t12;
-  V[1] = t19;
-  V[2] = k28*t18*t16 + k29*t17 + k28*t14;
-  G[0] = k38*s_T2*c_T1 - c_T2*(k39*c_T1*t0 + k40*c_T1);
-  G[1] = k41*c_T2*s_T1 + k39*s_T2*s_T1*t0 + k42*s_T2*s_T1;
-  G[2] = -k39*c_T2*s_T1;
-  F[0] = t21;
-  F[1] = t25;
-  F[2] = k29*t24 + f_ext[2] + (qd[2] + (-0.01) > 0.0 ? k56 + k57*qd[2] : (-qd[2] + (-0.01) > 0.0 ? k58*qd[2] + k59 : k60*qd[2]));
+  V[0] = t13;
+  V[1] = t20;
+  V[2] = k27*t19*t17 + k28*t18 + k27*t15;
+  G[0] = k40*s_T2*c_T1 - c_T2*(k41*c_T1*t0 + k42*c_T1);
+  G[1] = k43*c_T2*s_T1 + k41*s_T2*s_T1*t0 + k44*s_T2*s_T1;
+  G[2] = -k41*c_T2*s_T1;
+  F[0] = t22;
+  F[1] = t26;
+  F[2] = k28*t25 + f_ext[2] + (qd[2] + (-0.01) > 0.0 ? k58 + k59*qd[2] : (-qd[2] + (-0.01) > 0.0 ? k60*qd[2] + k61 : k62*qd[2]));
 }
 
 void mass_matrix(const double* q, double* M) noexcept {
-  constexpr double k_A2 = 0.25;  // A2
+  constexpr double k0 = 0.0091024007500019235;  // JXX + KXX + 0.021025*M3
   constexpr double k_M3 = 0.33750000000000002;  // M3
-  constexpr double k2 = -0.25;  // -A2
   constexpr double k_C3 = 0.040000000000000001;  // C3
-  constexpr double k4 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
-  constexpr double k5 = -0.02923410885062985;  // -(KZZ + JYY + 0.0225*M2)
-  constexpr double k6 = -0.00048258700905752191;  // -JXY + KXZ
-  constexpr double k7 = 0.0091024007500019235;  // JXX + KXX + 0.021025*M3
-  constexpr double k8 = 0.00048258700905752191;  // -(-JXY + KXZ)
+  constexpr double k3 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3*2
+  constexpr double k4 = 0.01175178799094248;  // -JXY + KXZ + (C4 - 0.5*L3)*A2*M3
+  constexpr double k5 = 0.084375000000000006;  // A2*M3
+  constexpr double k6 = -0.050327858850629847;  // -(KZZ + JYY + 0.0625*M3 + 0.0225*M2)
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k10 = 5.4028719954658166e-07;  // -KXY + -JXZ
-  constexpr double k11 = 0.00010139885195798228;  // -(KYZ + -JYZ)
-  constexpr double k12 = 0.059247396649368234;  // KYY + 0.021025*M3 + JZZ + 0.0625*M3 + 0.0225*M2
-  constexpr double k13 = -0.084375000000000006;  // -A2*M3
-  const double s_T2 = std::sin(q[1]);
+  constexpr double k8 = 0.00010139885195798228;  // -(-(JYZ + -KYZ))
+  constexpr double k9 = 5.4028719954658166e-07;  // -KXY + -JXZ
+  constexpr double k10 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
+  constexpr double k11 = -0.084375000000000006;  // -A2*M3
   const double c_T2 = std::cos(q[1]);
+  const double s_T2 = std::sin(q[1]);
   const double t0 = q[2] + k_C3;
-  const double t1 = k2*s_T2 + c_T2*t0;
-  const double t2 = k_M3*t1 + k4*c_T2;
-  const double t3 = k10*c_T2 + k11*s_T2;
-  M[0] = -s_T2*(k_A2*t2 + k5*s_T2 + k6*c_T2) + c_T2*(k7*c_T2 + k4*t1 + t0*t2 + k8*s_T2) + k_IZZ;
-  M[1] = t3;
+  const double t1 = t0*t0;
+  const double t2 = k3*t0;
+  const double t3 = k4 + k5*t0;
+  const double t4 = k8*s_T2 + k9*c_T2;
+  M[0] = c_T2*(c_T2*(k0 + k_M3*t1 + t2) - t3*s_T2) - s_T2*(k6*s_T2 + c_T2*t3) + k_IZZ;
+  M[1] = t4;
   M[2] = 0.0;
-  M[3] = t3;
-  M[4] = k4*t0 + k12 + (k4 + k_M3*t0)*t0;
-  M[5] = k13;
+  M[3] = t4;
+  M[4] = k_M3*(t1 + 0.0625) + t2 + k10;
+  M[5] = k11;
   M[6] = 0.0;
-  M[7] = k13;
+  M[7] = k11;
   M[8] = k_M3;
 }
 

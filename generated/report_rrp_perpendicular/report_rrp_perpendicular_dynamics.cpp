@@ -7,136 +7,135 @@
 namespace report_rrp_perpendicular {
 
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
-  constexpr double k0 = -0.038610000000000005;  // -((C4 - 0.5*L3)*M3)
-  constexpr double k_A2 = 0.27999999999999997;  // A2
-  constexpr double k2 = 0.006483985422506184;  // JXX + KXX + 0.0169*M3
-  constexpr double k3 = 0.038610000000000005;  // (C4 - 0.5*L3)*M3
-  constexpr double k4 = -0.29700000000000004;  // -M3
-  constexpr double k5 = -0.00060039429302001697;  // -JXY + -KXZ
-  constexpr double k6 = -0.27999999999999997;  // -A2
-  constexpr double k7 = 0.029210748123124266;  // KZZ + JYY + 0.0225*M2
-  constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k9 = -6.2805848789597392e-07;  // -JXZ + KXY
-  constexpr double k10 = -7.2067366975718381e-05;  // KYZ + -JYZ
+  constexpr double k0 = 0.083159999999999998;  // A2*M3
+  constexpr double k1 = 0.011411194293020017;  // KXZ + JXY + (C4 - 0.5*L3)*A2*M3
+  constexpr double k2 = -0.052495548123124264;  // -(KZZ + JYY + 0.0225*M2 + 0.0784*M3)
+  constexpr double k3 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3*2
+  constexpr double k4 = 0.006483985422506184;  // JXX + KXX + 0.0169*M3
   constexpr double k_M3 = 0.29700000000000004;  // M3
-  constexpr double k12 = 0.058800203954369537;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2 + 0.0784*M3
-  constexpr double k13 = 0.083159999999999998;  // A2*M3
-  constexpr double k14 = -6.8106277977279931e-07;  // -JXZ
-  constexpr double k15 = 0.02928850176907985;  // JZZ + 0.0225*M2
-  constexpr double k16 = 7.7845831942671286e-06;  // -JYZ
-  constexpr double k17 = 0.00060039429302001697;  // KXZ + JXY
-  constexpr double k18 = -0.0006217905585821148;  // -JXY
-  constexpr double k19 = 0.029179598605956758;  // JYY + 0.0225*M2
-  constexpr double k20 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3*2
-  constexpr double k21 = -3.114951716750724e-05;  // -KZZ
+  constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
+  constexpr double k7 = -6.2805848789597392e-07;  // -JXZ + KXY
+  constexpr double k8 = -7.2067366975718381e-05;  // KYZ + -JYZ
+  constexpr double k9 = 0.035515403954369543;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2
+  constexpr double k10 = -6.8106277977279931e-07;  // -JXZ
+  constexpr double k11 = 0.02928850176907985;  // JZZ + 0.0225*M2
+  constexpr double k12 = 7.7845831942671286e-06;  // -JYZ
+  constexpr double k13 = 0.00060039429302001697;  // KXZ + JXY
+  constexpr double k_A2 = 0.27999999999999997;  // A2
+  constexpr double k15 = 0.038610000000000005;  // (C4 - 0.5*L3)*M3
+  constexpr double k16 = -0.0006217905585821148;  // -JXY
+  constexpr double k17 = 0.029179598605956758;  // JYY + 0.0225*M2
+  constexpr double k18 = -3.114951716750724e-05;  // -KZZ
   constexpr double k_KXZ = -2.1396265562097869e-05;  // KXZ
-  constexpr double k23 = 7.9851950169985503e-05;  // -KYZ
-  constexpr double k24 = -5.3004291876825385e-08;  // -KXY
-  constexpr double k25 = -0.0062269021852896971;  // -(KYY + 0.0169*M3)
+  constexpr double k20 = 7.9851950169985503e-05;  // -KYZ
+  constexpr double k21 = -5.3004291876825385e-08;  // -KXY
+  constexpr double k22 = -0.0062269021852896971;  // -(KYY + 0.0169*M3)
   constexpr double k_JXX = 0.00025689962496338697;  // JXX
-  constexpr double k27 = -0.55999999999999994;  // -2*A2
-  constexpr double k28 = -0.029210748123124266;  // -(JYY + 0.0225*M2) + -KZZ
-  constexpr double k29 = 0.0062270857975427968;  // KXX + 0.0169*M3
+  constexpr double k24 = -0.55999999999999994;  // -2*A2
+  constexpr double k25 = -0.029210748123124266;  // -(JYY + 0.0225*M2) + -KZZ
+  constexpr double k26 = -0.00060039429302001697;  // -JXY + -KXZ
+  constexpr double k27 = 0.0062270857975427968;  // KXX + 0.0169*M3
   constexpr double k_KXY = 5.3004291876825385e-08;  // KXY
-  constexpr double k31 = 2.1396265562097869e-05;  // -KXZ
-  constexpr double k32 = 7.2067366975718381e-05;  // JYZ + -KYZ
-  constexpr double k33 = -0.3787641000000001;  // -GRAVITY*(C4 - 0.5*L3)*M3
-  constexpr double k34 = -2.9135700000000004;  // -GRAVITY*M3
-  constexpr double k35 = 2.2460976000000001;  // -(-GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3)
-  constexpr double k36 = -2.2460976000000001;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
-  constexpr double k37 = -0.22896;  // -(A2*M3 + 0.5*L2*M2)
-  constexpr double k38 = -0.23999999999999999;  // -C4
-  constexpr double k39 = 0.050000000000000003;  // T1 coulomb+ = 0.05
-  constexpr double k40 = 0.080000000000000002;  // T1 viscous+ = f1
-  constexpr double k41 = -0.050000000000000003;  // T1 coulomb- = -0.05
-  constexpr double k42 = 0.080000000000000002;  // T1 viscous- = f1
-  constexpr double k43 = 0.10000000000000001;  // T2 viscous+ = f2
-  constexpr double k44 = 0.059999999999999998;  // T2 coulomb+ = 0.06
-  constexpr double k45 = 0.10000000000000001;  // T2 viscous- = f2
-  constexpr double k46 = -0.050000000000000003;  // T2 coulomb- = -0.05
-  constexpr double k47 = 0.22896;  // A2*M3 + 0.5*L2*M2
-  constexpr double k48 = 1.2;  // D3 coulomb+ = 1.2
-  constexpr double k49 = 4.0;  // D3 viscous+ = f3
-  constexpr double k50 = 3.6000000000000001;  // D3 viscous- = 3.6
-  constexpr double k51 = -1.0;  // D3 coulomb- = -1
-  constexpr double k52 = 124.0;  // D3 band slope = 124
-  const double s_T2 = std::sin(q[1]);
+  constexpr double k29 = 2.1396265562097869e-05;  // -KXZ
+  constexpr double k30 = -0.27999999999999997;  // -A2
+  constexpr double k31 = 7.2067366975718381e-05;  // JYZ + -KYZ
+  constexpr double k32 = -0.038610000000000005;  // -((C4 - 0.5*L3)*M3)
+  constexpr double k33 = -0.29700000000000004;  // -M3
+  constexpr double k34 = -0.3787641000000001;  // -GRAVITY*(C4 - 0.5*L3)*M3
+  constexpr double k35 = -2.9135700000000004;  // -GRAVITY*M3
+  constexpr double k36 = 2.2460976000000001;  // -(-GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3)
+  constexpr double k37 = -2.2460976000000001;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
+  constexpr double k38 = -0.22896;  // -(A2*M3 + 0.5*L2*M2)
+  constexpr double k39 = -0.23999999999999999;  // -C4
+  constexpr double k40 = 0.050000000000000003;  // T1 coulomb+ = 0.05
+  constexpr double k41 = 0.080000000000000002;  // T1 viscous+ = f1
+  constexpr double k42 = -0.050000000000000003;  // T1 coulomb- = -0.05
+  constexpr double k43 = 0.080000000000000002;  // T1 viscous- = f1
+  constexpr double k44 = 0.10000000000000001;  // T2 viscous+ = f2
+  constexpr double k45 = 0.059999999999999998;  // T2 coulomb+ = 0.06
+  constexpr double k46 = 0.10000000000000001;  // T2 viscous- = f2
+  constexpr double k47 = -0.050000000000000003;  // T2 coulomb- = -0.05
+  constexpr double k48 = 0.22896;  // A2*M3 + 0.5*L2*M2
+  constexpr double k49 = 1.2;  // D3 coulomb+ = 1.2
+  constexpr double k50 = 4.0;  // D3 viscous+ = f3
+  constexpr double k51 = 3.6000000000000001;  // D3 viscous- = 3.6
+  constexpr double k52 = -1.0;  // D3 coulomb- = -1
+  constexpr double k53 = 124.0;  // D3 band slope = 124
   const double c_T2 = std::cos(q[1]);
+  const double s_T2 = std::sin(q[1]);
   const double c_T1 = std::cos(q[0]);
   const double s_T1 = std::sin(q[0]);
-  const double t0 = k_A2*c_T2 - q[2]*s_T2;
-  const double t1 = k3*s_T2 + k4*t0;
-  const double t2 = k9*s_T2 + k10*c_T2;
-  const double t3 = k14*s_T2*qd[0] + k15*qd[1] + k16*c_T2*qd[0];
-  const double t4 = k_A2*qd[1]*s_T2*qd[0] + s_T2*qd[2]*qd[0] + c_T2*qd[1]*q[2]*qd[0];
-  const double t5 = k_M3*t4 + k3*c_T2*qd[1]*qd[0];
-  const double t6 = k16*qd[1] + k18*s_T2*qd[0] + k19*c_T2*qd[0];
-  const double t7 = k21*c_T2*qd[0] + k_KXZ*s_T2*qd[0] + k23*qd[1];
-  const double t8 = k24*s_T2*qd[0] + k25*qd[1] + k23*c_T2*qd[0];
-  const double t9 = k18*c_T2*qd[0] + k_JXX*s_T2*qd[0] + k14*qd[1];
-  const double t10 = k29*s_T2*qd[0] + k_KXY*qd[1] + k31*c_T2*qd[0];
-  const double t11 = s_T2*(c_T2*t3*qd[0] + k2*c_T2*qd[1]*qd[0] + k17*qd[1]*s_T2*qd[0] + 2.0*q[2]*t5 - qd[1]*t6 + k20*t4 + qd[1]*t7 - c_T2*t8*qd[0]) + c_T2*(qd[1]*t9 + k27*t5 + t8*s_T2*qd[0] + k28*qd[1]*s_T2*qd[0] - s_T2*t3*qd[0] + k5*c_T2*qd[1]*qd[0] + qd[1]*t10);
-  const double t12 = qd[1]*qd[1];
-  const double t13 = k6*c_T2*qd[0] + q[2]*s_T2*qd[0];
-  const double t14 = k6*t12 + (-2.0)*qd[1]*qd[2] + c_T2*t13*qd[0];
-  const double t15 = qd[0]*qd[0];
-  const double t16 = s_T2*t13*qd[0] + t12*q[2];
-  const double t17 = s_T2*s_T2;
-  const double t18 = -q[2]*(k_M3*t14 + k3*c_T2*s_T2*t15) + k9*c_T2*qd[1]*qd[0] - c_T2*t9*qd[0] - s_T2*t7*qd[0] + k32*qd[1]*s_T2*qd[0] + k0*t14 + s_T2*t6*qd[0] - c_T2*t10*qd[0] + k6*(k_M3*t16 + k3*t15*t17 + k3*t12);
-  const double t19 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
-  const double t20 = k37*c_T2*t19 + c_T2*(k_A2*f_ext[1] + m_ext[2]) + (k38*f_ext[1] - q[2]*f_ext[1] + m_ext[0])*s_T2 + (qd[0] > 0.0 ? k39 + k40*qd[0] : (-qd[0] > 0.0 ? k41 + k42*qd[0] : 0.0)) + s_T2*(k3*t19 + k_M3*q[2]*t19);
-  const double t21 = base_acc[1]*s_T1 + c_T1*base_acc[0];
-  const double t22 = c_T2*t21 + base_acc[2]*s_T2;
-  const double t23 = base_acc[2]*c_T2 - s_T2*t21;
-  const double t24 = k4*q[2]*t22 + (qd[1] > 0.0 ? k43*qd[1] + k44 : (-qd[1] > 0.0 ? k45*qd[1] + k46 : 0.0)) - m_ext[1] - q[2]*f_ext[0] + k38*f_ext[0] + k_A2*f_ext[2] + k0*t22 + k47*t23;
-  M[0] = s_T2*(k0*t0 + k2*s_T2 + q[2]*t1 + k5*c_T2) + c_T2*(k5*s_T2 + k6*t1 + k7*c_T2) + k_IZZ;
-  M[1] = t2;
+  const double t0 = k0*q[2] + k1;
+  const double t1 = k3*q[2];
+  const double t2 = q[2]*q[2];
+  const double t3 = k7*s_T2 + k8*c_T2;
+  const double t4 = k10*s_T2*qd[0] + k11*qd[1] + k12*c_T2*qd[0];
+  const double t5 = k_A2*qd[1]*s_T2*qd[0] + s_T2*qd[2]*qd[0] + c_T2*qd[1]*q[2]*qd[0];
+  const double t6 = k_M3*t5 + k15*c_T2*qd[1]*qd[0];
+  const double t7 = k12*qd[1] + k16*s_T2*qd[0] + k17*c_T2*qd[0];
+  const double t8 = k18*c_T2*qd[0] + k_KXZ*s_T2*qd[0] + k20*qd[1];
+  const double t9 = k21*s_T2*qd[0] + k22*qd[1] + k20*c_T2*qd[0];
+  const double t10 = k16*c_T2*qd[0] + k_JXX*s_T2*qd[0] + k10*qd[1];
+  const double t11 = k27*s_T2*qd[0] + k_KXY*qd[1] + k29*c_T2*qd[0];
+  const double t12 = s_T2*(c_T2*t4*qd[0] + k4*c_T2*qd[1]*qd[0] + k13*qd[1]*s_T2*qd[0] + 2.0*q[2]*t6 - qd[1]*t7 + k3*t5 + qd[1]*t8 - c_T2*t9*qd[0]) + c_T2*(qd[1]*t10 + k24*t6 + t9*s_T2*qd[0] + k25*qd[1]*s_T2*qd[0] - s_T2*t4*qd[0] + k26*c_T2*qd[1]*qd[0] + qd[1]*t11);
+  const double t13 = qd[1]*qd[1];
+  const double t14 = k30*c_T2*qd[0] + q[2]*s_T2*qd[0];
+  const double t15 = k30*t13 + (-2.0)*qd[1]*qd[2] + c_T2*t14*qd[0];
+  const double t16 = qd[0]*qd[0];
+  const double t17 = s_T2*t14*qd[0] + t13*q[2];
+  const double t18 = s_T2*s_T2;
+  const double t19 = -q[2]*(k_M3*t15 + k15*c_T2*s_T2*t16) + k7*c_T2*qd[1]*qd[0] - c_T2*t10*qd[0] - s_T2*t8*qd[0] + k31*qd[1]*s_T2*qd[0] + k32*t15 + s_T2*t7*qd[0] - c_T2*t11*qd[0] + k30*(k_M3*t17 + k15*t16*t18 + k15*t13);
+  const double t20 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
+  const double t21 = k38*c_T2*t20 + c_T2*(k_A2*f_ext[1] + m_ext[2]) + (k39*f_ext[1] - q[2]*f_ext[1] + m_ext[0])*s_T2 + (qd[0] > 0.0 ? k40 + k41*qd[0] : (-qd[0] > 0.0 ? k42 + k43*qd[0] : 0.0)) + s_T2*(k15*t20 + k_M3*q[2]*t20);
+  const double t22 = base_acc[1]*s_T1 + c_T1*base_acc[0];
+  const double t23 = c_T2*t22 + base_acc[2]*s_T2;
+  const double t24 = base_acc[2]*c_T2 - s_T2*t22;
+  const double t25 = k33*q[2]*t23 + (qd[1] > 0.0 ? k44*qd[1] + k45 : (-qd[1] > 0.0 ? k46*qd[1] + k47 : 0.0)) - m_ext[1] - q[2]*f_ext[0] + k39*f_ext[0] + k_A2*f_ext[2] + k32*t23 + k48*t24;
+  M[0] = -c_T2*(s_T2*t0 + k2*c_T2) - (c_T2*t0 - s_T2*(t1 + k4 + k_M3*t2))*s_T2 + k_IZZ;
+  M[1] = t3;
   M[2] = 0.0;
-  M[3] = t2;
-  M[4] = (k_M3*q[2] + k3)*q[2] + k12 + k3*q[2];
-  M[5] = k13;
+  M[3] = t3;
+  M[4] = k9 + k_M3*(t2 + 0.078399999999999984) + t1;
+  M[5] = k0;
   M[6] = 0.0;
-  M[7] = k13;
+  M[7] = k0;
   M[8] = k_M3;
-  V[0] = t11;
-  V[1] = t18;
-  V[2] = k0*t15*t17 + k4*t16 + k0*t12;
-  G[0] = s_T2*(k33*c_T1 + k34*q[2]*c_T1) + k35*c_T2*c_T1;
-  G[1] = k36*s_T2*s_T1 + k33*c_T2*s_T1 + k34*c_T2*q[2]*s_T1;
-  G[2] = k34*s_T2*s_T1;
-  F[0] = t20;
-  F[1] = t24;
-  F[2] = f_ext[2] + k_M3*t23 + (qd[2] + (-0.01) > 0.0 ? k48 + k49*qd[2] : (-qd[2] + (-0.01) > 0.0 ? k50*qd[2] + k51 : k52*qd[2]));
+  V[0] = t12;
+  V[1] = t19;
+  V[2] = k32*t16*t18 + k33*t17 + k32*t13;
+  G[0] = s_T2*(k34*c_T1 + k35*q[2]*c_T1) + k36*c_T2*c_T1;
+  G[1] = k37*s_T2*s_T1 + k34*c_T2*s_T1 + k35*c_T2*q[2]*s_T1;
+  G[2] = k35*s_T2*s_T1;
+  F[0] = t21;
+  F[1] = t25;
+  F[2] = f_ext[2] + k_M3*t24 + (qd[2] + (-0.01) > 0.0 ? k49 + k50*qd[2] : (-qd[2] + (-0.01) > 0.0 ? k51*qd[2] + k52 : k53*qd[2]));
 }
 
 void mass_matrix(const double* q, double* M) noexcept {
-  constexpr double k0 = -0.038610000000000005;  // -((C4 - 0.5*L3)*M3)
-  constexpr double k_A2 = 0.27999999999999997;  // A2
-  constexpr double k2 = 0.006483985422506184;  // JXX + KXX + 0.0169*M3
-  constexpr double k3 = 0.038610000000000005;  // (C4 - 0.5*L3)*M3
-  constexpr double k4 = -0.29700000000000004;  // -M3
-  constexpr double k5 = -0.00060039429302001697;  // -JXY + -KXZ
-  constexpr double k6 = -0.27999999999999997;  // -A2
-  constexpr double k7 = 0.029210748123124266;  // KZZ + JYY + 0.0225*M2
-  constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k9 = -6.2805848789597392e-07;  // -JXZ + KXY
-  constexpr double k10 = -7.2067366975718381e-05;  // KYZ + -JYZ
+  constexpr double k0 = 0.083159999999999998;  // A2*M3
+  constexpr double k1 = 0.011411194293020017;  // KXZ + JXY + (C4 - 0.5*L3)*A2*M3
+  constexpr double k2 = -0.052495548123124264;  // -(KZZ + JYY + 0.0225*M2 + 0.0784*M3)
+  constexpr double k3 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3*2
+  constexpr double k4 = 0.006483985422506184;  // JXX + KXX + 0.0169*M3
   constexpr double k_M3 = 0.29700000000000004;  // M3
-  constexpr double k12 = 0.058800203954369537;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2 + 0.0784*M3
-  constexpr double k13 = 0.083159999999999998;  // A2*M3
-  const double s_T2 = std::sin(q[1]);
+  constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
+  constexpr double k7 = -6.2805848789597392e-07;  // -JXZ + KXY
+  constexpr double k8 = -7.2067366975718381e-05;  // KYZ + -JYZ
+  constexpr double k9 = 0.035515403954369543;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2
   const double c_T2 = std::cos(q[1]);
-  const double t0 = k_A2*c_T2 - q[2]*s_T2;
-  const double t1 = k3*s_T2 + k4*t0;
-  const double t2 = k9*s_T2 + k10*c_T2;
-  M[0] = s_T2*(k0*t0 + k2*s_T2 + q[2]*t1 + k5*c_T2) + c_T2*(k5*s_T2 + k6*t1 + k7*c_T2) + k_IZZ;
-  M[1] = t2;
+  const double s_T2 = std::sin(q[1]);
+  const double t0 = k0*q[2] + k1;
+  const double t1 = k3*q[2];
+  const double t2 = q[2]*q[2];
+  const double t3 = k7*s_T2 + k8*c_T2;
+  M[0] = -c_T2*(s_T2*t0 + k2*c_T2) - (c_T2*t0 - s_T2*(t1 + k4 + k_M3*t2))*s_T2 + k_IZZ;
+  M[1] = t3;
   M[2] = 0.0;
-  M[3] = t2;
-  M[4] = (k_M3*q[2] + k3)*q[2] + k12 + k3*q[2];
-  M[5] = k13;
+  M[3] = t3;
+  M[4] = k9 + k_M3*(t2 + 0.078399999999999984) + t1;
+  M[5] = k0;
   M[6] = 0.0;
-  M[7] = k13;
+  M[7] = k0;
   M[8] = k_M3;
 }
 

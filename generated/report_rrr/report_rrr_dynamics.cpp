@@ -7,170 +7,182 @@
 namespace report_rrr {
 
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F, const Params& p) noexcept {
-  constexpr double k0 = -0.00021617709986254398;  // -KXY
-  constexpr double k1 = -6.6596128763004447e-05;  // -KXX
-  constexpr double k_JXY = 0.00049843809173743549;  // JXY
-  constexpr double k3 = 0.037499999999999999;  // 0.5*L3*A2
-  constexpr double k_KYY = 0.0021006627147491146;  // KYY
-  constexpr double k5 = -0.00023735418670640582;  // -JXX
-  constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k7 = -0.00049843809173743549;  // -JXY
-  constexpr double k8 = 0.029200496799569424;  // JYY + 0.0225*M2
-  constexpr double k9 = -0.29999999999999999;  // -A2
-  constexpr double k10 = 0.125;  // 0.5*L3
-  constexpr double k11 = 8.0436077086495942e-07;  // -JXZ
-  constexpr double k12 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k14 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k16 = 0.031426390170212044;  // KZZ + JZZ + 0.0225*M2
-  constexpr double k_KZZ = 0.0021392411564878813;  // KZZ
-  constexpr double k18 = 0.029287149013724166;  // JZZ + 0.0225*M2
-  constexpr double k_JXX = 0.00023735418670640582;  // JXX
-  constexpr double k20 = 0.59999999999999998;  // A2*2
-  constexpr double k21 = 2.8699862725775115e-06;  // -KYZ
-  constexpr double k22 = -0.074999999999999997;  // -2*0.5*L3*A2
-  constexpr double k_KXX = 6.6596128763004447e-05;  // KXX
+  constexpr double k0 = -0.037499999999999999;  // -0.5*L3*A2
+  constexpr double k1 = -0.00049843809173743549;  // -JXY
+  constexpr double k2 = -6.6596128763004447e-05;  // -KXX
+  constexpr double k3 = -0.00021617709986254398;  // -KXY
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
+  constexpr double k_KYY = 0.0021006627147491146;  // KYY
+  constexpr double k_KXX = 6.6596128763004447e-05;  // KXX
+  constexpr double k7 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k8 = 0.029200496799569424;  // JYY + 0.0225*M2
+  constexpr double k_JXX = 0.00023735418670640582;  // JXX
+  constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
+  constexpr double k11 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
+  constexpr double k13 = -3.0164771240224866e-07;  // -KXZ
+  constexpr double k14 = -1.1502894934131317e-05;  // -JYZ
+  constexpr double k15 = 2.8699862725775115e-06;  // -KYZ
+  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
+  constexpr double k17 = 0.031426390170212044;  // KZZ + JZZ + 0.0225*M2
+  constexpr double k18 = 0.037499999999999999;  // 0.5*L3*A2
+  constexpr double k_KZZ = 0.0021392411564878813;  // KZZ
+  constexpr double k20 = 0.029287149013724166;  // JZZ + 0.0225*M2
+  constexpr double k_JXY = 0.00049843809173743549;  // JXY
+  constexpr double k_A2 = 0.29999999999999999;  // A2
+  constexpr double k23 = 0.59999999999999998;  // A2*2
+  constexpr double k24 = 0.125;  // 0.5*L3
+  constexpr double k25 = -0.074999999999999997;  // -2*0.5*L3*A2
+  constexpr double k26 = -0.00023735418670640582;  // -JXX
+  constexpr double k27 = -0.29999999999999999;  // -A2
   constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
-  constexpr double k26 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
-  constexpr double k27 = -2.9430000000000001;  // -GRAVITY*A2
-  constexpr double k28 = -1.2262500000000001;  // -GRAVITY*0.5*L3
-  constexpr double k29 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k29 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
+  constexpr double k30 = -2.9430000000000001;  // -GRAVITY*A2
+  constexpr double k31 = -1.2262500000000001;  // -GRAVITY*0.5*L3
+  constexpr double k32 = -9.8100000000000005;  // -GRAVITY
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k31 = -0.28000000000000003;  // -A3
-  constexpr double k32 = 0.050000000000000003;  // T1 coulomb+ = 0.05
-  constexpr double k33 = 0.080000000000000002;  // T1 viscous+ = f1
-  constexpr double k34 = -0.050000000000000003;  // T1 coulomb- = -0.05
-  constexpr double k35 = 0.080000000000000002;  // T1 viscous- = f1
-  constexpr double k36 = 2.5800000000000001;  // T1 band slope = f1 + 0.05/0.02
-  constexpr double k37 = 0.14579999999999999;  // 0.5*L2*M2
-  constexpr double k38 = 0.10000000000000001;  // T2 viscous+ = f2
-  constexpr double k39 = 0.059999999999999998;  // T2 coulomb+ = 0.06
-  constexpr double k40 = -0.050000000000000003;  // T2 coulomb- = -0.05
-  constexpr double k41 = 0.089999999999999997;  // T2 viscous- = 0.09
+  constexpr double k34 = -0.28000000000000003;  // -A3
+  constexpr double k35 = 0.050000000000000003;  // T1 coulomb+ = 0.05
+  constexpr double k36 = 0.080000000000000002;  // T1 viscous+ = f1
+  constexpr double k37 = -0.050000000000000003;  // T1 coulomb- = -0.05
+  constexpr double k38 = 0.080000000000000002;  // T1 viscous- = f1
+  constexpr double k39 = 2.5800000000000001;  // T1 band slope = f1 + 0.05/0.02
+  constexpr double k40 = 0.14579999999999999;  // 0.5*L2*M2
+  constexpr double k41 = 0.10000000000000001;  // T2 viscous+ = f2
+  constexpr double k42 = 0.059999999999999998;  // T2 coulomb+ = 0.06
+  constexpr double k43 = -0.050000000000000003;  // T2 coulomb- = -0.05
+  constexpr double k44 = 0.089999999999999997;  // T2 viscous- = 0.09
   constexpr double k_A3 = 0.28000000000000003;  // A3
-  constexpr double k43 = -0.125;  // -0.5*L3
-  constexpr double k44 = 0.059999999999999998;  // T3 viscous+ = f3
-  constexpr double k45 = 0.040000000000000001;  // T3 coulomb+ = 0.04
-  constexpr double k46 = 0.059999999999999998;  // T3 viscous- = f3
-  constexpr double k47 = -0.040000000000000001;  // T3 coulomb- = -0.04
-  const double s_T2 = std::sin(q[1]);
-  const double c_T3 = std::cos(q[2]);
-  const double s_T3 = std::sin(q[2]);
+  constexpr double k46 = -0.125;  // -0.5*L3
+  constexpr double k47 = 0.059999999999999998;  // T3 viscous+ = f3
+  constexpr double k48 = 0.040000000000000001;  // T3 coulomb+ = 0.04
+  constexpr double k49 = 0.059999999999999998;  // T3 viscous- = f3
+  constexpr double k50 = -0.040000000000000001;  // T3 coulomb- = -0.04
   const double c_T2 = std::cos(q[1]);
+  const double s_T3 = std::sin(q[2]);
+  const double c_T3 = std::cos(q[2]);
+  const double s_T2 = std::sin(q[1]);
   const double c_T1 = std::cos(q[0]);
   const double s_T1 = std::sin(q[0]);
-  const double t0 = s_T2*s_T3 - c_T2*c_T3;
-  const double t1 = c_T2*s_T3 + s_T2*c_T3;
-  const double t2 = k0*t0 + k1*t1;
+  const double t0 = k0*p.M3*s_T3;
+  const double t1 = k3*s_T3;
+  const double t2 = k2*c_T3 + t1;
   const double t3 = 0.015625*p.M3;
   const double t4 = k_KYY + t3;
-  const double t5 = k3*c_T2*p.M3 - t4*t0 + k0*t1;
-  const double t6 = k_KYZ*t0;
-  const double t7 = k14*t1;
-  const double t8 = k11*s_T2 + k12*c_T2 + t6 + t7;
-  const double t9 = t6 + t7;
-  const double t10 = k3*c_T3*p.M3;
-  const double t11 = t10 + k_KZZ + t3;
-  const double t12 = k_KZZ + t3;
-  const double t13 = k18*qd[1] + k12*c_T2*qd[0] + k11*s_T2*qd[0];
-  const double t14 = k7*c_T2*qd[0] + k_JXX*s_T2*qd[0] + k11*qd[1];
-  const double t15 = s_T2*c_T3*qd[0] + c_T2*s_T3*qd[0];
-  const double t16 = qd[1] + qd[2];
-  const double t17 = c_T2*qd[1]*s_T3*qd[0] + qd[1]*s_T2*c_T3*qd[0] + qd[2]*t15;
-  const double t18 = -s_T2*s_T3*qd[0] + c_T2*c_T3*qd[0];
-  const double t19 = k21*t18 + t12*t16 + k14*t15;
-  const double t20 = k14*t16 + k0*t18 + k_KXX*t15;
-  const double t21 = -qd[1]*s_T2*s_T3*qd[0] + c_T2*qd[1]*c_T3*qd[0] + qd[2]*t18;
-  const double t22 = -t15*t19 + k22*qd[1]*s_T2*p.M3*qd[0] + t20*t16 + k0*t21 - t4*t17;
-  const double t23 = k0*t15 + k21*t16 + t4*t18;
-  const double t24 = k_KXX*t21 + t18*t19 + k_KXY*t17 - t23*t16;
-  const double t25 = s_T2*t13*qd[0] - qd[1]*t14 + k_JXY*c_T2*qd[1]*qd[0] + k_A2*(k20*qd[1]*s_T2*p.M3*qd[0] + k10*t15*p.M3*t16 + k10*p.M3*t17) - c_T3*t22 - t24*s_T3 + k8*qd[1]*s_T2*qd[0];
-  const double t26 = k12*qd[1] + k8*c_T2*qd[0] + k7*s_T2*qd[0];
-  const double t27 = qd[0]*qd[0];
-  const double t28 = k_A2*(qd[1]*qd[1]) + k_A2*(c_T2*c_T2)*t27;
-  const double t29 = k_A2*c_T2*s_T2*c_T3*t27 + s_T3*t28;
-  const double t30 = k10*p.M3*t29;
-  const double t31 = k_KYZ*t17;
-  const double t32 = t15*t23;
-  const double t33 = -t20*t18;
-  const double t34 = k14*t21;
-  const double t35 = k9*((-p.M3*(-c_T3*t28 + k_A2*c_T2*s_T2*s_T3*t27) + k10*p.M3*(t16*t16) + k10*p.M3*(t18*t18))*s_T3 - (k10*t18*t15*p.M3 + p.M3*t29)*c_T3) + t30 + t31 + s_T2*t26*qd[0] + t32 + k_JYZ*qd[1]*s_T2*qd[0] + k11*c_T2*qd[1]*qd[0] + t33 - c_T2*t14*qd[0] + t34;
-  const double t36 = k29*c_T2*s_T3*s_T1 + k29*s_T2*c_T3*s_T1;
-  const double t37 = k10*t36*p.M3;
-  const double t38 = k31*f_ext[2] + m_ext[1];
-  const double t39 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
-  const double t40 = c_T2*(k9*f_ext[2] + c_T3*t38 + s_T3*m_ext[0]) + (-s_T3*t38 + c_T3*m_ext[0])*s_T2 + ((-0.02) + qd[0] > 0.0 ? k32 + k33*qd[0] : (-qd[0] + (-0.02) > 0.0 ? k34 + k35*qd[0] : k36*qd[0])) + k10*s_T2*t39*p.M3*s_T3 - c_T2*(k10*c_T3*t39*p.M3 + k_A2*t39*p.M3 + k37*t39);
-  const double t41 = base_acc[1]*s_T1 + c_T1*base_acc[0];
-  const double t42 = base_acc[2]*c_T2 - s_T2*t41;
-  const double t43 = c_T2*t41 + base_acc[2]*s_T2;
-  const double t44 = -t42*c_T3 + t43*s_T3;
-  const double t45 = k_A3*f_ext[1];
-  const double t46 = k43*t44*p.M3;
-  const double t47 = k_A2*(-c_T3*t44*p.M3 + (t42*s_T3 + c_T3*t43)*p.M3*s_T3) + (qd[1] > 0.0 ? k38*qd[1] + k39 : (-qd[1] > 0.0 ? k40 + k41*qd[1] : 0.0)) + m_ext[2] + k37*t42 + t45 + k_A2*(f_ext[0]*s_T3 + c_T3*f_ext[1]) + t46;
-  M[0] = -s_T2*(c_T3*t2 + k_JXY*c_T2 + t5*s_T3 + k5*s_T2) + k_IZZ + c_T2*(k7*s_T2 - t2*s_T3 + k8*c_T2 + k9*(k9*c_T2*p.M3 + k10*t0*p.M3) + c_T3*t5);
-  M[1] = t8;
-  M[2] = t9;
-  M[3] = t8;
-  M[4] = t10 + k_A2*(k_A2*(s_T3*s_T3)*p.M3 + c_T3*(k_A2*c_T3*p.M3 + k10*p.M3)) + t3 + k16;
-  M[5] = t11;
-  M[6] = t9;
-  M[7] = t11;
-  M[8] = t12;
-  V[0] = -c_T2*t25 - (qd[1]*t26 - c_T2*t13*qd[0] + k7*qd[1]*s_T2*qd[0] - c_T3*t24 + k5*c_T2*qd[1]*qd[0] + t22*s_T3)*s_T2;
-  V[1] = t35;
-  V[2] = t30 + t31 + t32 + t33 + t34;
-  G[0] = -c_T2*(k26*c_T1 + k27*c_T1*p.M3 + k28*c_T3*c_T1*p.M3) + k28*s_T2*c_T1*p.M3*s_T3;
-  G[1] = k_A2*(p.M3*s_T3*(k29*s_T2*s_T3*s_T1 + k_GRAVITY*c_T2*c_T3*s_T1) + t36*c_T3*p.M3) + k26*s_T2*s_T1 + t37;
-  G[2] = t37;
-  F[0] = t40;
-  F[1] = t47;
-  F[2] = (qd[2] > 0.0 ? k44*qd[2] + k45 : (-qd[2] > 0.0 ? k46*qd[2] + k47 : 0.0)) + m_ext[2] + t45 + t46;
+  const double t5 = k_KXY*c_T3 + t4*s_T3;
+  const double t6 = t1 + t4*c_T3;
+  const double t7 = k_KXX*s_T3 + k3*c_T3;
+  const double t8 = k7*c_T3*p.M3;
+  const double t9 = c_T2*((t0 + k1 - t2*s_T3 - c_T3*t5)*s_T2 + (0.089999999999999997*p.M3 + c_T3*t6 + s_T3*t7 + t8 + k8)*c_T2) + s_T2*(s_T2*(s_T3*t5 + k_JXX - c_T3*t2) + (t0 - s_T3*t6 + k1 + c_T3*t7)*c_T2) + k_IZZ;
+  const double t10 = k13*s_T3;
+  const double t11 = k15*c_T3;
+  const double t12 = s_T2*(k11 + k_KYZ*s_T3 + k13*c_T3) + c_T2*(k14 + t10 + t11);
+  const double t13 = c_T2*(t10 + t11) - (k_KXZ*c_T3 + k15*s_T3)*s_T2;
+  const double t14 = k18*c_T3*p.M3 + k_KZZ + t3;
+  const double t15 = k_KZZ + t3;
+  const double t16 = k20*qd[1] + k14*c_T2*qd[0] + k11*s_T2*qd[0];
+  const double t17 = k1*c_T2*qd[0] + k_JXX*s_T2*qd[0] + k11*qd[1];
+  const double t18 = s_T2*c_T3*qd[0] + c_T2*s_T3*qd[0];
+  const double t19 = qd[1] + qd[2];
+  const double t20 = c_T2*qd[1]*s_T3*qd[0] + qd[1]*s_T2*c_T3*qd[0] + qd[2]*t18;
+  const double t21 = -s_T2*s_T3*qd[0] + c_T2*c_T3*qd[0];
+  const double t22 = k15*t21 + t15*t19 + k13*t18;
+  const double t23 = k13*t19 + k3*t21 + k_KXX*t18;
+  const double t24 = -qd[1]*s_T2*s_T3*qd[0] + c_T2*qd[1]*c_T3*qd[0] + qd[2]*t21;
+  const double t25 = -t18*t22 + k25*qd[1]*s_T2*p.M3*qd[0] + t23*t19 + k3*t24 - t4*t20;
+  const double t26 = k3*t18 + k15*t19 + t4*t21;
+  const double t27 = k_KXX*t24 + t21*t22 + k_KXY*t20 - t26*t19;
+  const double t28 = s_T2*t16*qd[0] - qd[1]*t17 + k_JXY*c_T2*qd[1]*qd[0] + k_A2*(k23*qd[1]*s_T2*p.M3*qd[0] + k24*t18*p.M3*t19 + k24*p.M3*t20) - c_T3*t25 - t27*s_T3 + k8*qd[1]*s_T2*qd[0];
+  const double t29 = k14*qd[1] + k8*c_T2*qd[0] + k1*s_T2*qd[0];
+  const double t30 = qd[0]*qd[0];
+  const double t31 = k_A2*(qd[1]*qd[1]) + k_A2*(c_T2*c_T2)*t30;
+  const double t32 = k_A2*c_T2*s_T2*c_T3*t30 + s_T3*t31;
+  const double t33 = k24*p.M3*t32;
+  const double t34 = k_KYZ*t20;
+  const double t35 = t18*t26;
+  const double t36 = -t23*t21;
+  const double t37 = k13*t24;
+  const double t38 = k27*((-p.M3*(-c_T3*t31 + k_A2*c_T2*s_T2*s_T3*t30) + k24*p.M3*(t19*t19) + k24*p.M3*(t21*t21))*s_T3 - (k24*t21*t18*p.M3 + p.M3*t32)*c_T3) + t33 + t34 + s_T2*t29*qd[0] + t35 + k_JYZ*qd[1]*s_T2*qd[0] + k11*c_T2*qd[1]*qd[0] + t36 - c_T2*t17*qd[0] + t37;
+  const double t39 = k32*c_T2*s_T3*s_T1 + k32*s_T2*c_T3*s_T1;
+  const double t40 = k24*t39*p.M3;
+  const double t41 = k34*f_ext[2] + m_ext[1];
+  const double t42 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
+  const double t43 = c_T2*(k27*f_ext[2] + c_T3*t41 + s_T3*m_ext[0]) + (-s_T3*t41 + c_T3*m_ext[0])*s_T2 + ((-0.02) + qd[0] > 0.0 ? k35 + k36*qd[0] : (-qd[0] + (-0.02) > 0.0 ? k37 + k38*qd[0] : k39*qd[0])) + k24*s_T2*t42*p.M3*s_T3 - c_T2*(k24*c_T3*t42*p.M3 + k_A2*t42*p.M3 + k40*t42);
+  const double t44 = base_acc[1]*s_T1 + c_T1*base_acc[0];
+  const double t45 = base_acc[2]*c_T2 - s_T2*t44;
+  const double t46 = c_T2*t44 + base_acc[2]*s_T2;
+  const double t47 = -t45*c_T3 + t46*s_T3;
+  const double t48 = k_A3*f_ext[1];
+  const double t49 = k46*t47*p.M3;
+  const double t50 = k_A2*(-c_T3*t47*p.M3 + (t45*s_T3 + c_T3*t46)*p.M3*s_T3) + (qd[1] > 0.0 ? k41*qd[1] + k42 : (-qd[1] > 0.0 ? k43 + k44*qd[1] : 0.0)) + m_ext[2] + k40*t45 + t48 + k_A2*(f_ext[0]*s_T3 + c_T3*f_ext[1]) + t49;
+  M[0] = t9;
+  M[1] = t12;
+  M[2] = t13;
+  M[3] = t12;
+  M[4] = k17 + 0.105625*p.M3 + t8;
+  M[5] = t14;
+  M[6] = t13;
+  M[7] = t14;
+  M[8] = t15;
+  V[0] = -c_T2*t28 - (qd[1]*t29 - c_T2*t16*qd[0] + k1*qd[1]*s_T2*qd[0] - c_T3*t27 + k26*c_T2*qd[1]*qd[0] + t25*s_T3)*s_T2;
+  V[1] = t38;
+  V[2] = t33 + t34 + t35 + t36 + t37;
+  G[0] = -c_T2*(k29*c_T1 + k30*c_T1*p.M3 + k31*c_T3*c_T1*p.M3) + k31*s_T2*c_T1*p.M3*s_T3;
+  G[1] = k_A2*(p.M3*s_T3*(k32*s_T2*s_T3*s_T1 + k_GRAVITY*c_T2*c_T3*s_T1) + t39*c_T3*p.M3) + k29*s_T2*s_T1 + t40;
+  G[2] = t40;
+  F[0] = t43;
+  F[1] = t50;
+  F[2] = (qd[2] > 0.0 ? k47*qd[2] + k48 : (-qd[2] > 0.0 ? k49*qd[2] + k50 : 0.0)) + m_ext[2] + t48 + t49;
 }
 
 void mass_matrix(const double* q, double* M, const Params& p) noexcept {
-  constexpr double k0 = -0.00021617709986254398;  // -KXY
-  constexpr double k1 = -6.6596128763004447e-05;  // -KXX
-  constexpr double k_JXY = 0.00049843809173743549;  // JXY
-  constexpr double k3 = 0.037499999999999999;  // 0.5*L3*A2
+  constexpr double k0 = -0.037499999999999999;  // -0.5*L3*A2
+  constexpr double k1 = -0.00049843809173743549;  // -JXY
+  constexpr double k2 = -6.6596128763004447e-05;  // -KXX
+  constexpr double k3 = -0.00021617709986254398;  // -KXY
+  constexpr double k_KXY = 0.00021617709986254398;  // KXY
   constexpr double k_KYY = 0.0021006627147491146;  // KYY
-  constexpr double k5 = -0.00023735418670640582;  // -JXX
-  constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k7 = -0.00049843809173743549;  // -JXY
+  constexpr double k_KXX = 6.6596128763004447e-05;  // KXX
+  constexpr double k7 = 0.074999999999999997;  // 0.5*L3*A2*2
   constexpr double k8 = 0.029200496799569424;  // JYY + 0.0225*M2
-  constexpr double k9 = -0.29999999999999999;  // -A2
-  constexpr double k10 = 0.125;  // 0.5*L3
+  constexpr double k_JXX = 0.00023735418670640582;  // JXX
+  constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
   constexpr double k11 = 8.0436077086495942e-07;  // -JXZ
-  constexpr double k12 = -1.1502894934131317e-05;  // -JYZ
   constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k14 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k16 = 0.031426390170212044;  // KZZ + JZZ + 0.0225*M2
+  constexpr double k13 = -3.0164771240224866e-07;  // -KXZ
+  constexpr double k14 = -1.1502894934131317e-05;  // -JYZ
+  constexpr double k15 = 2.8699862725775115e-06;  // -KYZ
+  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
+  constexpr double k17 = 0.031426390170212044;  // KZZ + JZZ + 0.0225*M2
+  constexpr double k18 = 0.037499999999999999;  // 0.5*L3*A2
   constexpr double k_KZZ = 0.0021392411564878813;  // KZZ
-  const double s_T2 = std::sin(q[1]);
-  const double c_T3 = std::cos(q[2]);
-  const double s_T3 = std::sin(q[2]);
   const double c_T2 = std::cos(q[1]);
-  const double t0 = s_T2*s_T3 - c_T2*c_T3;
-  const double t1 = c_T2*s_T3 + s_T2*c_T3;
-  const double t2 = k0*t0 + k1*t1;
+  const double s_T3 = std::sin(q[2]);
+  const double c_T3 = std::cos(q[2]);
+  const double s_T2 = std::sin(q[1]);
+  const double t0 = k0*p.M3*s_T3;
+  const double t1 = k3*s_T3;
+  const double t2 = k2*c_T3 + t1;
   const double t3 = 0.015625*p.M3;
-  const double t4 = k3*c_T2*p.M3 - (k_KYY + t3)*t0 + k0*t1;
-  const double t5 = k_KYZ*t0;
-  const double t6 = k14*t1;
-  const double t7 = k11*s_T2 + k12*c_T2 + t5 + t6;
-  const double t8 = t5 + t6;
-  const double t9 = k3*c_T3*p.M3;
-  const double t10 = t9 + k_KZZ + t3;
-  M[0] = -s_T2*(c_T3*t2 + k_JXY*c_T2 + t4*s_T3 + k5*s_T2) + k_IZZ + c_T2*(k7*s_T2 - t2*s_T3 + k8*c_T2 + k9*(k9*c_T2*p.M3 + k10*t0*p.M3) + c_T3*t4);
-  M[1] = t7;
-  M[2] = t8;
-  M[3] = t7;
-  M[4] = t9 + k_A2*(k_A2*(s_T3*s_T3)*p.M3 + c_T3*(k_A2*c_T3*p.M3 + k10*p.M3)) + t3 + k16;
-  M[5] = t10;
-  M[6] = t8;
-  M[7] = t10;
+  const double t4 = k_KYY + t3;
+  const double t5 = k_KXY*c_T3 + t4*s_T3;
+  const double t6 = t1 + t4*c_T3;
+  const double t7 = k_KXX*s_T3 + k3*c_T3;
+  const double t8 = k7*c_T3*p.M3;
+  const double t9 = c_T2*((t0 + k1 - t2*s_T3 - c_T3*t5)*s_T2 + (0.089999999999999997*p.M3 + c_T3*t6 + s_T3*t7 + t8 + k8)*c_T2) + s_T2*(s_T2*(s_T3*t5 + k_JXX - c_T3*t2) + (t0 - s_T3*t6 + k1 + c_T3*t7)*c_T2) + k_IZZ;
+  const double t10 = k13*s_T3;
+  const double t11 = k15*c_T3;
+  const double t12 = s_T2*(k11 + k_KYZ*s_T3 + k13*c_T3) + c_T2*(k14 + t10 + t11);
+  const double t13 = c_T2*(t10 + t11) - (k_KXZ*c_T3 + k15*s_T3)*s_T2;
+  const double t14 = k18*c_T3*p.M3 + k_KZZ + t3;
+  M[0] = t9;
+  M[1] = t12;
+  M[2] = t13;
+  M[3] = t12;
+  M[4] = k17 + 0.105625*p.M3 + t8;
+  M[5] = t14;
+  M[6] = t13;
+  M[7] = t14;
   M[8] = k_KZZ + t3;
 }
 

@@ -112,16 +112,7 @@ class Deriver {
     V3 me{d_.m_ext[0], d_.m_ext[1], d_.m_ext[2]};
     Vec qd(d_.qd.begin(), d_.qd.end()), qdd(d_.qdd.begin(), d_.qdd.end());
 
-    d_.M = GiNaC::matrix(static_cast<unsigned>(n), static_cast<unsigned>(n));
-    for (int j = 0; j < n; ++j) {
-      Vec e = zero;
-      e[static_cast<std::size_t>(j)] = 1;
-      Vec col = rne(zero, e, z3, z3, z3);
-      for (int i = 0; i < n; ++i) d_.M(static_cast<unsigned>(i), static_cast<unsigned>(j)) = col[static_cast<std::size_t>(i)];
-    }
-    // M is symmetric: use the lower triangle's expression for both halves so they are one node.
-    for (int i = 0; i < n; ++i)
-      for (int j = i + 1; j < n; ++j) d_.M(static_cast<unsigned>(i), static_cast<unsigned>(j)) = d_.M(static_cast<unsigned>(j), static_cast<unsigned>(i));
+    d_.M = crba();
     for (int i = 0; i < n; ++i) {
       auto u = static_cast<unsigned>(i);
       d_.M(u, u) = d_.M(u, u) + rotor_[static_cast<std::size_t>(i)];
@@ -430,6 +421,61 @@ class Deriver {
     return r;
   }
 
+  // Frame F_{i-1} -> F_i (rotation and origin of F_i in F_{i-1}).
+  Frame joint_step(std::size_t i) const {
+    Frame prevB = i == 0 ? identity_frame() : B_[i - 1];
+    return compose(compose(prevB, A_[i]), J_[i]);
+  }
+
+  // Composite rigid body algorithm: M column by column from the composite inertia of the
+  // subtree beyond each joint, propagated inward like a force. Cheaper than one Newton–Euler
+  // pass per column because the composite inertias are shared by every column.
+  GiNaC::matrix crba() {
+    const std::size_t n = m_.joints.size();
+    std::vector<Frame> X(n);
+    for (std::size_t i = 0; i < n; ++i) X[i] = joint_step(i);
+    std::vector<ex> mc(mass_);
+    std::vector<V3> hc(h_);
+    std::vector<M3> Ic(I_);
+    for (std::size_t k = n; k-- > 1;) {  // fold body k into its parent k-1
+      const M3& R = X[k].R;
+      const V3& p = X[k].p;
+      V3 hr = mul(R, hc[k]);
+      mc[k - 1] = mc[k - 1] + mc[k];
+      hc[k - 1] = add(add(hc[k - 1], hr), scale(mc[k], p));
+      M3 Ir = shift(mul(mul(R, Ic[k]), transpose(R)), mc[k], p, +1);
+      ex ph = p[0] * hr[0] + p[1] * hr[1] + p[2] * hr[2];
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+          Ic[k - 1][a][b] = Ic[k - 1][a][b] + Ir[a][b] + (a == b ? 2 * ph : ex(0)) -
+                            p[static_cast<std::size_t>(a)] * hr[static_cast<std::size_t>(b)] -
+                            hr[static_cast<std::size_t>(a)] * p[static_cast<std::size_t>(b)];
+    }
+    GiNaC::matrix M(static_cast<unsigned>(n), static_cast<unsigned>(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      // The force and moment (about F_i's origin) that a unit acceleration of joint i needs.
+      V3 f, nm;
+      if (revolute_[i]) {
+        f = V3{-hc[i][1], hc[i][0], 0};
+        nm = V3{Ic[i][0][2], Ic[i][1][2], Ic[i][2][2]};
+      } else {
+        f = V3{0, 0, mc[i]};
+        nm = V3{hc[i][1], -hc[i][0], 0};
+      }
+      auto ui = static_cast<unsigned>(i);
+      M(ui, ui) = revolute_[i] ? nm[2] : f[2];
+      for (std::size_t j = i; j-- > 0;) {
+        const Frame& Xj = X[j + 1];
+        f = mul(Xj.R, f);
+        nm = add(mul(Xj.R, nm), cross(Xj.p, f));
+        auto uj = static_cast<unsigned>(j);
+        M(uj, ui) = revolute_[j] ? nm[2] : f[2];
+        M(ui, uj) = M(uj, ui);
+      }
+    }
+    return M;
+  }
+
   // Recursive Newton–Euler in the joint frames: returns the joint forces for the given motion,
   // base acceleration v̇0 (gravity enters as -g) and tool wrench (in the tool frame).
   Vec rne(const Vec& qd, const Vec& qdd, const V3& a0, const V3& f_tip, const V3& n_tip) {
@@ -438,8 +484,7 @@ class Deriver {
     std::vector<Frame> X(n);  // F_{i-1} -> F_i
     V3 w_prev{0, 0, 0}, wd_prev{0, 0, 0}, a_prev = a0;
     for (std::size_t i = 0; i < n; ++i) {
-      Frame prevB = i == 0 ? identity_frame() : B_[i - 1];
-      X[i] = compose(compose(prevB, A_[i]), J_[i]);
+      X[i] = joint_step(i);
       const M3& R = X[i].R;
       const V3& p = X[i].p;
       V3 wr = mul_t(R, w_prev);
