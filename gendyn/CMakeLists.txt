@@ -8,6 +8,7 @@ add_library(gendyn_core STATIC
   src/sym/lower.cpp
   src/passes/fold_constants.cpp
   src/passes/rewrite_trig.cpp
+  src/passes/factor_sums.cpp
   src/passes/count_ops.cpp
   src/passes/pipeline.cpp
   src/emit/cpp_emitter.cpp

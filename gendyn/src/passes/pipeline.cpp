@@ -3,6 +3,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "gendyn/passes/factor_sums.hpp"
 #include "gendyn/passes/fold_constants.hpp"
 #include "gendyn/passes/rewrite_trig.hpp"
 
@@ -12,6 +13,7 @@ const std::vector<PassInfo>& pass_table() {
   static const std::vector<PassInfo> kTable = {
       {"fold", fold_constants, "constant folding and algebraic clean-up"},
       {"trig", rewrite_trig, "sin/cos of angle + constant -> per-joint sin/cos; phase shifts"},
+      {"factor", factor_sums, "pull factors shared by several terms out of sums (Horner)"},
   };
   return kTable;
 }

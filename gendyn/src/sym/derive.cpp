@@ -248,9 +248,17 @@ class Deriver {
     return constant_symbol(label, value);
   }
 
-  ex field(const Quantity& q) {
+  // A model quantity. A literal number other than 0 and ±1 becomes a constant named after the
+  // field it fills ("a2 = -0.2436"), so generated code can say where each number came from; a
+  // parameter or expression keeps the text the user wrote ("L2/2").
+  ex field(const Quantity& q, const std::string& what = "") {
     if (q.depends_on_symbolic) return convert(*q.expr);
-    return constant_of(q.value, model::to_string(*q.expr), *q.expr);
+    const Expr& e = *q.expr;
+    bool literal = e.kind == Expr::Kind::kNumber ||
+                   (e.kind == Expr::Kind::kNeg && e.args[0]->kind == Expr::Kind::kNumber);
+    if (literal && !what.empty() && q.value != 0.0 && q.value != 1.0 && q.value != -1.0)
+      return constant_symbol(what + " = " + model::to_string(e), q.value);
+    return constant_of(q.value, model::to_string(e), e);
   }
 
   // Like field(), but a non-zero constant is always a labelled symbol "<what> = <text>".
@@ -295,15 +303,16 @@ class Deriver {
       const bool rev = j.type == model::JointType::kRevolute;
       revolute_.push_back(rev);
       auto [ca, sa] = cos_sin(j.dh.alpha);
-      ex a = field(j.dh.a);
+      const std::string n = std::to_string(i + 1);
+      ex a = field(j.dh.a, "a" + n);
       Frame motion;
       if (rev) {
         ex theta = d_.q[i] + angle_offset(j.dh.offset);
         motion = rot_frame(rot_z(GiNaC::cos(theta), GiNaC::sin(theta)));
       } else {
-        motion = trans(V3{0, 0, d_.q[i] + field(j.dh.offset)});
+        motion = trans(V3{0, 0, d_.q[i] + field(j.dh.offset, "offset" + n)});
       }
-      Frame fixed_z = rev ? trans(V3{0, 0, field(j.dh.d)}) : [&] {
+      Frame fixed_z = rev ? trans(V3{0, 0, field(j.dh.d, "d" + n)}) : [&] {
         auto [ct, st] = cos_sin(j.dh.theta);
         return rot_frame(rot_z(ct, st));
       }();
@@ -331,8 +340,9 @@ class Deriver {
     auto [cr, sr] = cos_sin(m_.tool.rpy[0]);
     auto [cp, sp] = cos_sin(m_.tool.rpy[1]);
     auto [cy, sy] = cos_sin(m_.tool.rpy[2]);
-    tool_ = {mul(mul(rot_z(cy, sy), rot_y(cp, sp)), rot_x(cr, sr)), V3{field(m_.tool.xyz[0]), field(m_.tool.xyz[1]), field(m_.tool.xyz[2])}};
-    for (int k = 0; k < 3; ++k) gravity_[static_cast<std::size_t>(k)] = field(m_.gravity[static_cast<std::size_t>(k)]);
+    tool_ = {mul(mul(rot_z(cy, sy), rot_y(cp, sp)), rot_x(cr, sr)), V3{field(m_.tool.xyz[0], "tool x"), field(m_.tool.xyz[1], "tool y"), field(m_.tool.xyz[2], "tool z")}};
+    const char* axis[] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) gravity_[static_cast<std::size_t>(k)] = field(m_.gravity[static_cast<std::size_t>(k)], std::string("gravity ") + axis[k]);
   }
 
   // A runtime parameter with a default value (for --symbolic=inertial).
@@ -385,10 +395,12 @@ class Deriver {
         continue;
       }
       const model::Link& l = m_.links[i];
-      ex m = field(l.mass);
-      V3 c{field(l.com[0]), field(l.com[1]), field(l.com[2])};
+      const std::string ln = l.name;
+      ex m = field(l.mass, ln + " mass");
+      V3 c{field(l.com[0], ln + " com x"), field(l.com[1], ln + " com y"), field(l.com[2], ln + " com z")};
       const model::Inertia& in = l.inertia;
-      ex xx = field(in.xx), yy = field(in.yy), zz = field(in.zz), xy = field(in.xy), xz = field(in.xz), yz = field(in.yz);
+      ex xx = field(in.xx, ln + " Ixx"), yy = field(in.yy, ln + " Iyy"), zz = field(in.zz, ln + " Izz"),
+         xy = field(in.xy, ln + " Ixy"), xz = field(in.xz, ln + " Ixz"), yz = field(in.yz, ln + " Iyz");
       M3 I{V3{xx, xy, xz}, V3{xy, yy, yz}, V3{xz, yz, zz}};
       if (!l.inertia_about_com) I = shift(I, m, c, -1);  // to the centre of mass
       // Into the joint frame F_i: frame i = F_i * B_i.
@@ -405,8 +417,9 @@ class Deriver {
   ex rotor_term(std::size_t i) {
     const model::Motor& mo = m_.joints[i].motor;
     if (!mo.present || (mo.rotor_inertia.value == 0.0 && !mo.rotor_inertia.depends_on_symbolic)) return 0;
-    ex N = field(mo.gear_ratio);
-    return N * N * field(mo.rotor_inertia);
+    const std::string jn = m_.joints[i].name;
+    ex N = field(mo.gear_ratio, jn + " gear ratio");
+    return N * N * field(mo.rotor_inertia, jn + " rotor inertia");
   }
 
   // Parallel-axis theorem: I ± m (cᵀc E − c cᵀ).

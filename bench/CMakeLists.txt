@@ -1,0 +1,80 @@
+# Benchmarks (Google Benchmark). Speed is measured here, never asserted in unit tests: every
+# figure these programs print is also given as a ratio against a baseline measured in the same run.
+#
+#   bench_kernels     ns per call of every generated kernel of five models, three variants each
+#                     (raw = fully expanded sum of products, alg = constant folding only,
+#                     final = default pipeline), plus a hand-written numeric Newton-Euler in Eigen
+#   bench_simulation  the source report's 1000 Hz x 10 s simulation of its model 3 (report_rrr)
+#
+# See bench/README.md.
+
+find_package(benchmark REQUIRED)
+
+# Optimisation for everything built here (the bench programs and the kernel libraries they
+# generate). CMake's Release is -O3; the figures in bench/README.md are for -O2, which comes last
+# on the command line and so wins. Set to "" to use the build type's flags unchanged.
+set(GENDYN_BENCH_OPT_FLAGS "-O2" CACHE STRING "Optimisation flags for the benchmark targets")
+option(GENDYN_BENCH_NATIVE "Compile the benchmark targets with -march=native" OFF)
+# The fully expanded (raw) kernels of the 6-DOF ur3 are ~1.3 MB of C++ that take ~3 min and ~1 GB
+# per file to compile at -O2; they are left out unless asked for.
+option(GENDYN_BENCH_UR3_RAW "Also build the raw (fully expanded) ur3 kernels (slow to compile)" OFF)
+
+set(bench_flags)
+if(GENDYN_BENCH_OPT_FLAGS)
+  separate_arguments(bench_flags UNIX_COMMAND "${GENDYN_BENCH_OPT_FLAGS}")
+endif()
+if(GENDYN_BENCH_NATIVE)
+  list(APPEND bench_flags -march=native)
+endif()
+
+function(gendyn_bench_flags target)
+  gendyn_warnings(${target})
+  target_compile_options(${target} PRIVATE ${bench_flags})
+endfunction()
+
+set(models_dir ${PROJECT_SOURCE_DIR}/models)
+set(bench_models report_rrp_parallel report_rrp_perpendicular report_rrr puma3_simplified ur3)
+
+# Three variants of every model, each with its own file prefix and namespace (X_raw, X_alg, X_final).
+set(kernel_libs)
+foreach(m IN LISTS bench_models)
+  if(NOT m STREQUAL "ur3" OR GENDYN_BENCH_UR3_RAW)
+    gendyn_add_model(bench_${m}_raw ${models_dir}/${m}.yaml NAME ${m}_raw PASSES none EXTRA_ARGS --expand)
+    list(APPEND kernel_libs bench_${m}_raw)
+  endif()
+  gendyn_add_model(bench_${m}_alg ${models_dir}/${m}.yaml NAME ${m}_alg PASSES fold)
+  gendyn_add_model(bench_${m}_final ${models_dir}/${m}.yaml NAME ${m}_final)
+  list(APPEND kernel_libs bench_${m}_alg bench_${m}_final)
+endforeach()
+foreach(lib IN LISTS kernel_libs)
+  gendyn_bench_flags(${lib})
+endforeach()
+
+# The numeric baseline: a recursive Newton-Euler on fixed-size Eigen types, parameters read with
+# the generator's own model loader (gendyn::core), no code shared with the generator's derivation.
+add_library(gendyn_bench_rne STATIC rne.cpp)
+target_link_libraries(gendyn_bench_rne PUBLIC gendyn::core Eigen3::Eigen)
+target_include_directories(gendyn_bench_rne PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+gendyn_bench_flags(gendyn_bench_rne)
+
+add_executable(bench_kernels bench_kernels.cpp)
+target_link_libraries(bench_kernels PRIVATE gendyn_bench_rne benchmark::benchmark ${kernel_libs})
+target_include_directories(bench_kernels PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(bench_kernels PRIVATE
+  GENDYN_BENCH_MODELS_DIR="${models_dir}"
+  GENDYN_BENCH_HAVE_UR3_RAW=$<BOOL:${GENDYN_BENCH_UR3_RAW}>)
+gendyn_bench_flags(bench_kernels)
+
+add_executable(bench_simulation bench_simulation.cpp)
+target_link_libraries(bench_simulation PRIVATE benchmark::benchmark
+  bench_report_rrr_raw bench_report_rrr_alg bench_report_rrr_final)
+target_include_directories(bench_simulation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gendyn_bench_flags(bench_simulation)
+
+# Smoke tests: prove each program runs (and that its built-in agreement checks pass); the figures
+# of such a short run mean nothing. `ctest -L bench`.
+if(BUILD_TESTING OR GENDYN_BUILD_TESTS)
+  add_test(NAME bench_kernels_smoke COMMAND bench_kernels --benchmark_min_time=0.002)
+  add_test(NAME bench_simulation_smoke COMMAND bench_simulation --benchmark_min_time=0.002)
+  set_tests_properties(bench_kernels_smoke bench_simulation_smoke PROPERTIES LABELS bench TIMEOUT 120)
+endif()
