@@ -34,18 +34,47 @@ class Random {
   std::uint64_t s_;
 };
 
-// Wraps a (possibly overloaded) kernel name in a generic lambda, so that a call with the wrong
-// arity in a discarded `if constexpr` branch is never instantiated.
-#define GENDYN_BENCH_FN(f) [](auto&&... a) noexcept { f(a...); }
-
-// Calls a kernel, appending `p` when the model has symbolic parameters.
-template <bool kHasParams, class Params, class Fn, class... A>
-inline void call_kernel(const Fn& fn, const Params& p, A... a) noexcept {
+// Calls fn(p) for models with symbolic parameters, fn() otherwise. fn is a generic lambda, so the
+// call with the wrong arity is never instantiated.
+template <bool kHasParams, class Fn, class Params>
+inline void with_params(const Fn& fn, const Params& p) noexcept {
   if constexpr (kHasParams)
-    fn(a..., p);
+    fn(p);
   else
-    fn(a...);
+    fn();
 }
+
+// A uniform face for the generated kernels of namespace NS: every wrapper takes `const Params&`
+// and passes it on only when NS::kHasParams. The wrappers are inline; the kernels themselves are
+// in the static library gendyn_add_model built, so every call is a real call into it.
+#define GENDYN_BENCH_VARIANT(TYPE, NS)                                                              \
+  struct TYPE {                                                                                    \
+    static constexpr int kDof = ::NS::kDof;                                                        \
+    static constexpr int kFrames = ::NS::kFrames;                                                  \
+    static constexpr bool kHasParams = ::NS::kHasParams;                                           \
+    static constexpr const bool* kPrismatic = ::NS::kPrismatic;                                    \
+    using Params = ::NS::Params;                                                                   \
+    static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, \
+                                 const Params& p) noexcept {                                       \
+      ::gendyn_bench::with_params<kHasParams>(                                                     \
+          [&](const auto&... x) { ::NS::inverse_dynamics(q, qd, qdd, tau, x...); }, p);           \
+    }                                                                                              \
+    static void mass_matrix(const double* q, double* M, const Params& p) noexcept {                \
+      ::gendyn_bench::with_params<kHasParams>([&](const auto&... x) { ::NS::mass_matrix(q, M, x...); }, p); \
+    }                                                                                              \
+    static void gravity(const double* q, double* G, const Params& p) noexcept {                    \
+      ::gendyn_bench::with_params<kHasParams>([&](const auto&... x) { ::NS::gravity(q, G, x...); }, p); \
+    }                                                                                              \
+    static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, \
+                         const double* m_ext, double* M, double* V, double* G, double* F,         \
+                         const Params& p) noexcept {                                               \
+      ::gendyn_bench::with_params<kHasParams>(                                                     \
+          [&](const auto&... x) { ::NS::dynamics(q, qd, base_acc, f_ext, m_ext, M, V, G, F, x...); }, p); \
+    }                                                                                              \
+    static void transforms(const double* q, double* T, const Params& p) noexcept {                 \
+      ::gendyn_bench::with_params<kHasParams>([&](const auto&... x) { ::NS::transforms(q, T, x...); }, p); \
+    }                                                                                              \
+  }
 
 // Keeps the (median over repetitions of the) real time per iteration of every benchmark, in ns,
 // while printing as the console reporter does.

@@ -2,7 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <map>
 #include <set>
+
+#include "gendyn/passes/fold_constants.hpp"
+#include "gendyn/passes/hoist_params.hpp"
 
 #include "gendyn/sym/derive.hpp"
 #include "gendyn/sym/lower.hpp"
@@ -88,17 +92,29 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
       rep.stages.push_back({"raw", raw_count(outs)});
     }
     rep.stages.push_back({"lowered", passes::count_ops(*k)});
-    passes::PipelineHooks hooks = opt.hooks;
-    *k = passes::run_pipeline(*k, pipeline, hooks);
-    rep.stages.push_back({"final", passes::count_ops(*k)});
+    // Pass by pass, so the report shows what each stage bought (repeats numbered: fold.2).
+    std::map<std::string, int> seen;
+    for (const passes::PassInfo* p : pipeline) {
+      passes::PipelineHooks hooks = opt.hooks;
+      *k = passes::run_pipeline(*k, {p}, hooks);
+      int n = ++seen[p->name];
+      rep.stages.push_back({n == 1 ? std::string(p->name) : std::string(p->name) + "." + std::to_string(n), passes::count_ops(*k)});
+    }
     r.report.push_back(rep);
   }
+  // Parameter-only work moves to update_params(); "final" is what runs every cycle.
+  ks.update_params = passes::hoist_params(ks.all());
+  ks.update_params = passes::fold_constants(ks.update_params);
+  for (std::size_t i = 0; i < r.report.size(); ++i) r.report[i].stages.push_back({"final", passes::count_ops(*ks.all()[i])});
+  if (!ks.update_params.outputs.empty()) r.report.push_back({"update_params", {{"final", passes::count_ops(ks.update_params)}}});
+  std::map<std::string, double> defaults(d.params.begin(), d.params.end());
+  std::vector<double> derived = ir::evaluate(ks.update_params, [&](const ir::Input& in) { return defaults.at(in.name); });
   emit::EmitOptions eo;
   eo.cpp_namespace = opt.cpp_namespace;
   eo.passes = opt.passes.empty() ? "none" : opt.passes;  // "" and "none" both mean no pass
   if (opt.expand) eo.passes = "expand," + eo.passes;
   eo.tool_version = kVersion;
-  r.files = emit::emit_cpp(m, d.params, ks, eo);
+  r.files = emit::emit_cpp(m, d.params, derived, ks, eo);
   return r;
 }
 

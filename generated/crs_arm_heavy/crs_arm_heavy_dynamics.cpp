@@ -211,4 +211,8 @@ void gravity(const double* q, double* G) noexcept {
   G[2] = -k6*t0;
 }
 
+void update_params(Params& p) noexcept {
+  (void)p;
+}
+
 }  // namespace crs_arm_heavy

@@ -31,4 +31,8 @@ void gravity(const double* q, double* G) noexcept {
   G[0] = 0.0;
 }
 
+void update_params(Params& p) noexcept {
+  (void)p;
+}
+
 }  // namespace one_link_motor

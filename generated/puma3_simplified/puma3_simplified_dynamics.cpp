@@ -107,4 +107,8 @@ void gravity(const double* q, double* G) noexcept {
   G[2] = t1;
 }
 
+void update_params(Params& p) noexcept {
+  (void)p;
+}
+
 }  // namespace puma3_simplified

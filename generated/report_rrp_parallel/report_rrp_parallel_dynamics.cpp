@@ -171,4 +171,8 @@ void gravity(const double* q, double* G) noexcept {
   G[2] = -k2*c_T2*s_T1;
 }
 
+void update_params(Params& p) noexcept {
+  (void)p;
+}
+
 }  // namespace report_rrp_parallel

@@ -154,4 +154,8 @@ void gravity(const double* q, double* G) noexcept {
   G[2] = k0*s_T2*s_T1;
 }
 
+void update_params(Params& p) noexcept {
+  (void)p;
+}
+
 }  // namespace report_rrp_perpendicular

@@ -12,51 +12,50 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k2 = -6.6596128763004447e-05;  // -KXX
   constexpr double k3 = -0.00021617709986254398;  // -KXY
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
-  constexpr double k_KYY = 0.0021006627147491146;  // KYY
   constexpr double k_KXX = 6.6596128763004447e-05;  // KXX
-  constexpr double k7 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k8 = 0.029200496799569424;  // JYY + 0.0225*M2
+  constexpr double k6 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k7 = 0.029200496799569424;  // JYY + 0.0225*M2
   constexpr double k_JXX = 0.00023735418670640582;  // JXX
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k11 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k10 = 8.0436077086495942e-07;  // -JXZ
   constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k13 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k14 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k15 = 2.8699862725775115e-06;  // -KYZ
+  constexpr double k12 = -3.0164771240224866e-07;  // -KXZ
+  constexpr double k13 = -1.1502894934131317e-05;  // -JYZ
+  constexpr double k14 = 2.8699862725775115e-06;  // -KYZ
   constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
-  constexpr double k17 = 0.031426390170212044;  // KZZ + JZZ + 0.0225*M2
-  constexpr double k18 = 0.037499999999999999;  // 0.5*L3*A2
+  constexpr double k16 = 0.031426390170212044;  // KZZ + JZZ + 0.0225*M2
+  constexpr double k17 = 0.037499999999999999;  // 0.5*L3*A2
   constexpr double k_KZZ = 0.0021392411564878813;  // KZZ
   constexpr double k_JXY = 0.00049843809173743549;  // JXY
   constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k22 = 0.59999999999999998;  // A2*2
-  constexpr double k23 = 0.125;  // 0.5*L3
-  constexpr double k24 = -0.074999999999999997;  // -2*0.5*L3*A2
-  constexpr double k25 = 0.029287149013724166;  // JZZ + 0.0225*M2
-  constexpr double k26 = -0.00023735418670640582;  // -JXX
-  constexpr double k27 = -0.29999999999999999;  // -A2
-  constexpr double k28 = -1.2262500000000001;  // -GRAVITY*0.5*L3
-  constexpr double k29 = -2.9430000000000001;  // -GRAVITY*A2
-  constexpr double k30 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
-  constexpr double k31 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k21 = 0.59999999999999998;  // A2*2
+  constexpr double k22 = 0.125;  // 0.5*L3
+  constexpr double k23 = -0.074999999999999997;  // -2*0.5*L3*A2
+  constexpr double k24 = 0.029287149013724166;  // JZZ + 0.0225*M2
+  constexpr double k25 = -0.00023735418670640582;  // -JXX
+  constexpr double k26 = -0.29999999999999999;  // -A2
+  constexpr double k27 = -1.2262500000000001;  // -GRAVITY*0.5*L3
+  constexpr double k28 = -2.9430000000000001;  // -GRAVITY*A2
+  constexpr double k29 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
+  constexpr double k30 = -9.8100000000000005;  // -GRAVITY
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k33 = -0.28000000000000003;  // -A3
-  constexpr double k34 = 0.14579999999999999;  // 0.5*L2*M2
-  constexpr double k35 = 0.050000000000000003;  // T1 coulomb+ = 0.05
-  constexpr double k36 = 0.080000000000000002;  // T1 viscous+ = f1
-  constexpr double k37 = -0.050000000000000003;  // T1 coulomb- = -0.05
-  constexpr double k38 = 0.080000000000000002;  // T1 viscous- = f1
-  constexpr double k39 = 2.5800000000000001;  // T1 band slope = f1 + 0.05/0.02
-  constexpr double k40 = 0.10000000000000001;  // T2 viscous+ = f2
-  constexpr double k41 = 0.059999999999999998;  // T2 coulomb+ = 0.06
-  constexpr double k42 = -0.050000000000000003;  // T2 coulomb- = -0.05
-  constexpr double k43 = 0.089999999999999997;  // T2 viscous- = 0.09
+  constexpr double k32 = -0.28000000000000003;  // -A3
+  constexpr double k33 = 0.14579999999999999;  // 0.5*L2*M2
+  constexpr double k34 = 0.050000000000000003;  // T1 coulomb+ = 0.05
+  constexpr double k35 = 0.080000000000000002;  // T1 viscous+ = f1
+  constexpr double k36 = -0.050000000000000003;  // T1 coulomb- = -0.05
+  constexpr double k37 = 0.080000000000000002;  // T1 viscous- = f1
+  constexpr double k38 = 2.5800000000000001;  // T1 band slope = f1 + 0.05/0.02
+  constexpr double k39 = 0.10000000000000001;  // T2 viscous+ = f2
+  constexpr double k40 = 0.059999999999999998;  // T2 coulomb+ = 0.06
+  constexpr double k41 = -0.050000000000000003;  // T2 coulomb- = -0.05
+  constexpr double k42 = 0.089999999999999997;  // T2 viscous- = 0.09
   constexpr double k_A3 = 0.28000000000000003;  // A3
-  constexpr double k45 = -0.125;  // -0.5*L3
-  constexpr double k46 = 0.059999999999999998;  // T3 viscous+ = f3
-  constexpr double k47 = 0.040000000000000001;  // T3 coulomb+ = 0.04
-  constexpr double k48 = 0.059999999999999998;  // T3 viscous- = f3
-  constexpr double k49 = -0.040000000000000001;  // T3 coulomb- = -0.04
+  constexpr double k44 = -0.125;  // -0.5*L3
+  constexpr double k45 = 0.059999999999999998;  // T3 viscous+ = f3
+  constexpr double k46 = 0.040000000000000001;  // T3 coulomb+ = 0.04
+  constexpr double k47 = 0.059999999999999998;  // T3 viscous- = f3
+  constexpr double k48 = -0.040000000000000001;  // T3 coulomb- = -0.04
   const double c_T2 = std::cos(q[1]);
   const double s_T3 = std::sin(q[2]);
   const double c_T3 = std::cos(q[2]);
@@ -66,76 +65,73 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t0 = k0*p.M3*s_T3;
   const double t1 = k3*s_T3;
   const double t2 = k2*c_T3 + t1;
-  const double t3 = 0.015625*p.M3;
-  const double t4 = k_KYY + t3;
-  const double t5 = k_KXY*c_T3 + t4*s_T3;
-  const double t6 = t1 + t4*c_T3;
-  const double t7 = k_KXX*s_T3 + k3*c_T3;
-  const double t8 = k7*c_T3*p.M3;
-  const double t9 = c_T2*((t0 + k1 - t2*s_T3 - c_T3*t5)*s_T2 + (0.089999999999999997*p.M3 + c_T3*t6 + s_T3*t7 + t8 + k8)*c_T2) + s_T2*(s_T2*(s_T3*t5 + k_JXX - c_T3*t2) + (t0 - s_T3*t6 + k1 + c_T3*t7)*c_T2) + k_IZZ;
-  const double t10 = k13*s_T3;
-  const double t11 = k15*c_T3;
-  const double t12 = s_T2*(k11 + k_KYZ*s_T3 + k13*c_T3) + c_T2*(k14 + t10 + t11);
-  const double t13 = c_T2*(t10 + t11) - (k_KXZ*c_T3 + k15*s_T3)*s_T2;
-  const double t14 = k18*c_T3*p.M3 + k_KZZ + t3;
-  const double t15 = k_KZZ + t3;
-  const double t16 = k11*qd[1];
-  const double t17 = -(t16 + (k1*c_T2 + k_JXX*s_T2)*qd[0]);
-  const double t18 = c_T2*s_T3 + s_T2*c_T3;
-  const double t19 = t18*qd[0];
-  const double t20 = qd[1] + qd[2];
-  const double t21 = t19*qd[2] + qd[1]*t18*qd[0];
-  const double t22 = c_T2*c_T3 - s_T2*s_T3;
-  const double t23 = k_KXX*t18*qd[0] + k3*t22*qd[0] + k13*t20;
-  const double t24 = k13*t18*qd[0] + k15*t22*qd[0] + t15*t20;
-  const double t25 = t22*qd[0];
-  const double t26 = qd[2]*t25 + qd[1]*t25;
-  const double t27 = t23*t20 + k24*qd[1]*s_T2*p.M3*qd[0] - t4*t21 - t19*t24 + k3*t26;
-  const double t28 = k25*qd[1] + qd[0]*(k11*s_T2 + k14*c_T2);
-  const double t29 = k15*t20 + t4*t25 + k3*t18*qd[0];
-  const double t30 = -t29*t20 + k_KXY*t21 + t24*t25 + k_KXX*t26;
-  const double t31 = c_T2*(qd[1]*((k_JXY*c_T2 + k8*s_T2)*qd[0] + t17) + k_A2*p.M3*(k22*qd[1]*s_T2*qd[0] + k23*(t19*t20 + t21)) - c_T3*t27 + s_T2*qd[0]*t28 - t30*s_T3);
-  const double t32 = k1*s_T2;
-  const double t33 = t32 + k8*c_T2;
-  const double t34 = qd[0]*qd[0];
-  const double t35 = k_A2*(qd[1]*qd[1] + c_T2*c_T2*t34);
-  const double t36 = k_A2*c_T2*s_T2*c_T3*t34 + t35*s_T3;
-  const double t37 = k23*p.M3*t36;
-  const double t38 = k13*t26;
-  const double t39 = k_KYZ*t21;
-  const double t40 = t19*t29;
-  const double t41 = -t23*t25;
-  const double t42 = k27*(p.M3*s_T3*(-(-t35*c_T3 + k_A2*c_T2*s_T2*s_T3*t34) + k23*(t20*t20 + t25*t25)) - (k23*t19*t25 + t36)*c_T3*p.M3) + t37 + t38 + t39 + t40 + t41 + qd[0]*(c_T2*(t17 + t16) + s_T2*t33*qd[0]);
-  const double t43 = k31*t18*s_T1;
-  const double t44 = k23*p.M3*t43;
-  const double t45 = k33*f_ext[2] + m_ext[1];
-  const double t46 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
-  const double t47 = (k27*f_ext[2] + c_T3*t45 - t46*(k34 + p.M3*(k23*c_T3 + k_A2)) + s_T3*m_ext[0])*c_T2 + ((-0.02) + qd[0] > 0.0 ? k35 + k36*qd[0] : (-qd[0] + (-0.02) > 0.0 ? k37 + k38*qd[0] : k39*qd[0])) + s_T2*(k23*t46*p.M3*s_T3 - s_T3*t45 + c_T3*m_ext[0]);
-  const double t48 = base_acc[1]*s_T1 + c_T1*base_acc[0];
-  const double t49 = base_acc[2]*c_T2 - s_T2*t48;
-  const double t50 = c_T2*t48 + base_acc[2]*s_T2;
-  const double t51 = -t49*c_T3 + t50*s_T3;
-  const double t52 = k_A3*f_ext[1];
-  const double t53 = k45*t51*p.M3;
-  const double t54 = k_A2*(p.M3*(-c_T3*t51 + (t49*s_T3 + c_T3*t50)*s_T3) + f_ext[0]*s_T3 + c_T3*f_ext[1]) + (qd[1] > 0.0 ? k40*qd[1] + k41 : (-qd[1] > 0.0 ? k42 + k43*qd[1] : 0.0)) + m_ext[2] + k34*t49 + t52 + t53;
-  M[0] = t9;
-  M[1] = t12;
-  M[2] = t13;
-  M[3] = t12;
-  M[4] = k17 + 0.105625*p.M3 + t8;
-  M[5] = t14;
-  M[6] = t13;
-  M[7] = t14;
-  M[8] = t15;
-  V[0] = -t31 - s_T2*(-t30*c_T3 - c_T2*qd[0]*t28 + qd[1]*(k14*qd[1] + qd[0]*(t32 + k26*c_T2) + t33*qd[0]) + s_T3*t27);
-  V[1] = t42;
-  V[2] = t37 + t38 + t39 + t40 + t41;
-  G[0] = k28*s_T2*c_T1*p.M3*s_T3 - c_T2*((k29 + k28*c_T3)*p.M3 + k30)*c_T1;
-  G[1] = t44 + k30*s_T2*s_T1 + k_A2*p.M3*(c_T3*t43 + (k_GRAVITY*c_T2*c_T3 + k31*s_T2*s_T3)*s_T3*s_T1);
-  G[2] = t44;
-  F[0] = t47;
-  F[1] = t54;
-  F[2] = (qd[2] > 0.0 ? k46*qd[2] + k47 : (-qd[2] > 0.0 ? k48*qd[2] + k49 : 0.0)) + m_ext[2] + t52 + t53;
+  const double t3 = k_KXY*c_T3 + p.d[1]*s_T3;
+  const double t4 = t1 + p.d[1]*c_T3;
+  const double t5 = k_KXX*s_T3 + k3*c_T3;
+  const double t6 = k6*c_T3*p.M3;
+  const double t7 = c_T2*((t0 + k1 - t2*s_T3 - c_T3*t3)*s_T2 + (p.d[2] + c_T3*t4 + s_T3*t5 + t6 + k7)*c_T2) + s_T2*(s_T2*(s_T3*t3 + k_JXX - c_T3*t2) + (t0 - s_T3*t4 + k1 + c_T3*t5)*c_T2) + k_IZZ;
+  const double t8 = k12*s_T3;
+  const double t9 = k14*c_T3;
+  const double t10 = s_T2*(k10 + k_KYZ*s_T3 + k12*c_T3) + c_T2*(k13 + t8 + t9);
+  const double t11 = c_T2*(t8 + t9) - (k_KXZ*c_T3 + k14*s_T3)*s_T2;
+  const double t12 = k17*c_T3*p.M3 + k_KZZ + p.d[0];
+  const double t13 = k10*qd[1];
+  const double t14 = -(t13 + (k1*c_T2 + k_JXX*s_T2)*qd[0]);
+  const double t15 = c_T2*s_T3 + s_T2*c_T3;
+  const double t16 = t15*qd[0];
+  const double t17 = qd[1] + qd[2];
+  const double t18 = t16*qd[2] + qd[1]*t15*qd[0];
+  const double t19 = c_T2*c_T3 - s_T2*s_T3;
+  const double t20 = k_KXX*t15*qd[0] + k3*t19*qd[0] + k12*t17;
+  const double t21 = k12*t15*qd[0] + k14*t19*qd[0] + p.d[4]*t17;
+  const double t22 = t19*qd[0];
+  const double t23 = qd[2]*t22 + qd[1]*t22;
+  const double t24 = t20*t17 + k23*qd[1]*s_T2*p.M3*qd[0] - p.d[1]*t18 - t16*t21 + k3*t23;
+  const double t25 = k24*qd[1] + qd[0]*(k10*s_T2 + k13*c_T2);
+  const double t26 = k14*t17 + p.d[1]*t22 + k3*t15*qd[0];
+  const double t27 = -t26*t17 + k_KXY*t18 + t21*t22 + k_KXX*t23;
+  const double t28 = c_T2*(qd[1]*((k_JXY*c_T2 + k7*s_T2)*qd[0] + t14) + k_A2*p.M3*(k21*qd[1]*s_T2*qd[0] + k22*(t16*t17 + t18)) - c_T3*t24 + s_T2*qd[0]*t25 - t27*s_T3);
+  const double t29 = k1*s_T2;
+  const double t30 = t29 + k7*c_T2;
+  const double t31 = qd[0]*qd[0];
+  const double t32 = k_A2*(qd[1]*qd[1] + c_T2*c_T2*t31);
+  const double t33 = k_A2*c_T2*s_T2*c_T3*t31 + t32*s_T3;
+  const double t34 = k22*p.M3*t33;
+  const double t35 = k12*t23;
+  const double t36 = k_KYZ*t18;
+  const double t37 = t16*t26;
+  const double t38 = -t20*t22;
+  const double t39 = k26*(p.M3*s_T3*(-(-t32*c_T3 + k_A2*c_T2*s_T2*s_T3*t31) + k22*(t17*t17 + t22*t22)) - (k22*t16*t22 + t33)*c_T3*p.M3) + t34 + t35 + t36 + t37 + t38 + qd[0]*(c_T2*(t14 + t13) + s_T2*t30*qd[0]);
+  const double t40 = k30*t15*s_T1;
+  const double t41 = k22*p.M3*t40;
+  const double t42 = k32*f_ext[2] + m_ext[1];
+  const double t43 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
+  const double t44 = (k26*f_ext[2] + c_T3*t42 - t43*(k33 + p.M3*(k22*c_T3 + k_A2)) + s_T3*m_ext[0])*c_T2 + ((-0.02) + qd[0] > 0.0 ? k34 + k35*qd[0] : (-qd[0] + (-0.02) > 0.0 ? k36 + k37*qd[0] : k38*qd[0])) + s_T2*(k22*t43*p.M3*s_T3 - s_T3*t42 + c_T3*m_ext[0]);
+  const double t45 = base_acc[1]*s_T1 + c_T1*base_acc[0];
+  const double t46 = base_acc[2]*c_T2 - s_T2*t45;
+  const double t47 = c_T2*t45 + base_acc[2]*s_T2;
+  const double t48 = -t46*c_T3 + t47*s_T3;
+  const double t49 = k_A3*f_ext[1];
+  const double t50 = k44*t48*p.M3;
+  const double t51 = k_A2*(p.M3*(-c_T3*t48 + (t46*s_T3 + c_T3*t47)*s_T3) + f_ext[0]*s_T3 + c_T3*f_ext[1]) + (qd[1] > 0.0 ? k39*qd[1] + k40 : (-qd[1] > 0.0 ? k41 + k42*qd[1] : 0.0)) + m_ext[2] + k33*t46 + t49 + t50;
+  M[0] = t7;
+  M[1] = t10;
+  M[2] = t11;
+  M[3] = t10;
+  M[4] = k16 + p.d[3] + t6;
+  M[5] = t12;
+  M[6] = t11;
+  M[7] = t12;
+  M[8] = p.d[4];
+  V[0] = -t28 - s_T2*(-t27*c_T3 - c_T2*qd[0]*t25 + qd[1]*(k13*qd[1] + qd[0]*(t29 + k25*c_T2) + t30*qd[0]) + s_T3*t24);
+  V[1] = t39;
+  V[2] = t34 + t35 + t36 + t37 + t38;
+  G[0] = k27*s_T2*c_T1*p.M3*s_T3 - c_T2*((k28 + k27*c_T3)*p.M3 + k29)*c_T1;
+  G[1] = t41 + k29*s_T2*s_T1 + k_A2*p.M3*(c_T3*t40 + (k_GRAVITY*c_T2*c_T3 + k30*s_T2*s_T3)*s_T3*s_T1);
+  G[2] = t41;
+  F[0] = t44;
+  F[1] = t51;
+  F[2] = (qd[2] > 0.0 ? k45*qd[2] + k46 : (-qd[2] > 0.0 ? k47*qd[2] + k48 : 0.0)) + m_ext[2] + t49 + t50;
 }
 
 void mass_matrix(const double* q, double* M, const Params& p) noexcept {
@@ -144,20 +140,19 @@ void mass_matrix(const double* q, double* M, const Params& p) noexcept {
   constexpr double k2 = -6.6596128763004447e-05;  // -KXX
   constexpr double k3 = -0.00021617709986254398;  // -KXY
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
-  constexpr double k_KYY = 0.0021006627147491146;  // KYY
   constexpr double k_KXX = 6.6596128763004447e-05;  // KXX
-  constexpr double k7 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k8 = 0.029200496799569424;  // JYY + 0.0225*M2
+  constexpr double k6 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k7 = 0.029200496799569424;  // JYY + 0.0225*M2
   constexpr double k_JXX = 0.00023735418670640582;  // JXX
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k11 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k10 = 8.0436077086495942e-07;  // -JXZ
   constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k13 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k14 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k15 = 2.8699862725775115e-06;  // -KYZ
+  constexpr double k12 = -3.0164771240224866e-07;  // -KXZ
+  constexpr double k13 = -1.1502894934131317e-05;  // -JYZ
+  constexpr double k14 = 2.8699862725775115e-06;  // -KYZ
   constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
-  constexpr double k17 = 0.031426390170212044;  // KZZ + JZZ + 0.0225*M2
-  constexpr double k18 = 0.037499999999999999;  // 0.5*L3*A2
+  constexpr double k16 = 0.031426390170212044;  // KZZ + JZZ + 0.0225*M2
+  constexpr double k17 = 0.037499999999999999;  // 0.5*L3*A2
   constexpr double k_KZZ = 0.0021392411564878813;  // KZZ
   const double c_T2 = std::cos(q[1]);
   const double s_T3 = std::sin(q[2]);
@@ -166,27 +161,25 @@ void mass_matrix(const double* q, double* M, const Params& p) noexcept {
   const double t0 = k0*p.M3*s_T3;
   const double t1 = k3*s_T3;
   const double t2 = k2*c_T3 + t1;
-  const double t3 = 0.015625*p.M3;
-  const double t4 = k_KYY + t3;
-  const double t5 = k_KXY*c_T3 + t4*s_T3;
-  const double t6 = t1 + t4*c_T3;
-  const double t7 = k_KXX*s_T3 + k3*c_T3;
-  const double t8 = k7*c_T3*p.M3;
-  const double t9 = c_T2*((t0 + k1 - t2*s_T3 - c_T3*t5)*s_T2 + (0.089999999999999997*p.M3 + c_T3*t6 + s_T3*t7 + t8 + k8)*c_T2) + s_T2*(s_T2*(s_T3*t5 + k_JXX - c_T3*t2) + (t0 - s_T3*t6 + k1 + c_T3*t7)*c_T2) + k_IZZ;
-  const double t10 = k13*s_T3;
-  const double t11 = k15*c_T3;
-  const double t12 = s_T2*(k11 + k_KYZ*s_T3 + k13*c_T3) + c_T2*(k14 + t10 + t11);
-  const double t13 = c_T2*(t10 + t11) - (k_KXZ*c_T3 + k15*s_T3)*s_T2;
-  const double t14 = k18*c_T3*p.M3 + k_KZZ + t3;
-  M[0] = t9;
-  M[1] = t12;
-  M[2] = t13;
-  M[3] = t12;
-  M[4] = k17 + 0.105625*p.M3 + t8;
-  M[5] = t14;
-  M[6] = t13;
-  M[7] = t14;
-  M[8] = k_KZZ + t3;
+  const double t3 = k_KXY*c_T3 + p.d[1]*s_T3;
+  const double t4 = t1 + p.d[1]*c_T3;
+  const double t5 = k_KXX*s_T3 + k3*c_T3;
+  const double t6 = k6*c_T3*p.M3;
+  const double t7 = c_T2*((t0 + k1 - t2*s_T3 - c_T3*t3)*s_T2 + (p.d[2] + c_T3*t4 + s_T3*t5 + t6 + k7)*c_T2) + s_T2*(s_T2*(s_T3*t3 + k_JXX - c_T3*t2) + (t0 - s_T3*t4 + k1 + c_T3*t5)*c_T2) + k_IZZ;
+  const double t8 = k12*s_T3;
+  const double t9 = k14*c_T3;
+  const double t10 = s_T2*(k10 + k_KYZ*s_T3 + k12*c_T3) + c_T2*(k13 + t8 + t9);
+  const double t11 = c_T2*(t8 + t9) - (k_KXZ*c_T3 + k14*s_T3)*s_T2;
+  const double t12 = k17*c_T3*p.M3 + k_KZZ + p.d[0];
+  M[0] = t7;
+  M[1] = t10;
+  M[2] = t11;
+  M[3] = t10;
+  M[4] = k16 + p.d[3] + t6;
+  M[5] = t12;
+  M[6] = t11;
+  M[7] = t12;
+  M[8] = p.d[4];
 }
 
 void gravity(const double* q, double* G, const Params& p) noexcept {
@@ -208,6 +201,17 @@ void gravity(const double* q, double* G, const Params& p) noexcept {
   G[0] = k0*s_T2*c_T1*p.M3*s_T3 - c_T2*((k1 + k0*c_T3)*p.M3 + k2)*c_T1;
   G[1] = t1 + k2*s_T2*s_T1 + k_A2*p.M3*(c_T3*t0 + (k_GRAVITY*c_T2*c_T3 + k4*s_T2*s_T3)*s_T3*s_T1);
   G[2] = t1;
+}
+
+void update_params(Params& p) noexcept {
+  constexpr double k_KYY = 0.0021006627147491146;  // KYY
+  constexpr double k_KZZ = 0.0021392411564878813;  // KZZ
+  const double t0 = 0.015625*p.M3;
+  p.d[0] = t0;
+  p.d[1] = k_KYY + t0;
+  p.d[2] = 0.089999999999999997*p.M3;
+  p.d[3] = 0.105625*p.M3;
+  p.d[4] = k_KZZ + t0;
 }
 
 }  // namespace report_rrr

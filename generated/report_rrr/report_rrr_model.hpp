@@ -18,6 +18,12 @@ inline constexpr bool kHasParams = true;
 // Symbolic parameters: runtime inputs of every kernel (defaults: the model's values).
 struct Params {
   double M3 = 0.65500000000000003;
+  // Derived by update_params() from the values above; the defaults match them.
+  double d[5] = {0.010234375, 0.012335037714749114, 0.058950000000000002, 0.069184375000000006, 0.012373616156487882};
 };
+
+// Recomputes the parameter-only terms (Params::d) after any change to a Params member; call it
+// outside the control cycle. The kernels read them instead of recomputing them each cycle.
+void update_params(Params& p) noexcept;
 
 }  // namespace report_rrr

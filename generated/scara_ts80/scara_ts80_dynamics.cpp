@@ -128,4 +128,8 @@ void gravity(const double* q, double* G) noexcept {
   G[3] = 0.0;
 }
 
+void update_params(Params& p) noexcept {
+  (void)p;
+}
+
 }  // namespace scara_ts80

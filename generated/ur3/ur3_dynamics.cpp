@@ -707,4 +707,8 @@ void gravity(const double* q, double* G) noexcept {
   G[5] = 0.0;
 }
 
+void update_params(Params& p) noexcept {
+  (void)p;
+}
+
 }  // namespace ur3

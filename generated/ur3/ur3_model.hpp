@@ -17,4 +17,8 @@ inline constexpr bool kHasParams = false;
 // The model has no symbolic parameters; Params exists for generic code only.
 struct Params {};
 
+// Recomputes the parameter-only terms (Params::d) after any change to a Params member; call it
+// outside the control cycle. The kernels read them instead of recomputing them each cycle.
+void update_params(Params& p) noexcept;
+
 }  // namespace ur3

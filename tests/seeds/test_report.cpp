@@ -727,6 +727,7 @@ TEST_CASE("report model 3: M, G, V, F and inverse dynamics of dyn3Dyn, nominal a
   for (double m3 : {nominal, 2.5 * nominal + 0.3, 0.0}) {
     report_rrr::Params p;
     p.M3 = m3;
+    report_rrr::update_params(p);  // the kernels read parameter-only terms precomputed here
     INFO("M3 = " << m3);
     const Model3 cf(model, m3);
     const Kernels k = rrr_kernels(p);

@@ -202,7 +202,7 @@ Namespace namespaces(const std::string& ns) {
 std::string emit_body(const ir::Kernel& k) { return BodyEmitter(k).run(); }
 
 std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vector<std::pair<std::string, double>>& params,
-                                    const sym::KernelSet& ks, const EmitOptions& opt) {
+                                    const std::vector<double>& derived, const sym::KernelSet& ks, const EmitOptions& opt) {
   const std::string ns = opt.cpp_namespace.empty() ? m.name : opt.cpp_namespace;
   const Namespace nsp = namespaces(ns);
   const bool hp = !params.empty();
@@ -226,10 +226,18 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     if (hp) {
       b += "\n// Symbolic parameters: runtime inputs of every kernel (defaults: the model's values).\nstruct Params {\n";
       for (const auto& [name, v] : params) b += fmt::format("  double {} = {};\n", name, literal(v));
+      if (!derived.empty()) {
+        b += fmt::format("  // Derived by update_params() from the values above; the defaults match them.\n  double d[{}] = {{", derived.size());
+        for (std::size_t i = 0; i < derived.size(); ++i) b += fmt::format("{}{}", i ? ", " : "", literal(derived[i]));
+        b += "};\n";
+      }
       b += "};\n";
     } else {
       b += "// The model has no symbolic parameters; Params exists for generic code only.\nstruct Params {};\n";
     }
+    b += "\n// Recomputes the parameter-only terms (Params::d) after any change to a Params member; call it\n"
+         "// outside the control cycle. The kernels read them instead of recomputing them each cycle.\n"
+         "void update_params(Params& p) noexcept;\n";
     b += "\n" + nsp.close;
     file(m.name + "_model.hpp", b);
   }
@@ -248,6 +256,10 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     file(hdr, h);
     std::string c = fmt::format("#include \"{}\"\n\n#include <cmath>\n\n{}\n", hdr, nsp.open);
     for (std::size_t i = 0; i < f.kernels.size(); ++i) c += (i ? "\n" : "") + definition(*f.kernels[i], hp);
+    if (f.suffix == "dynamics") {
+      std::string body = ks.update_params.outputs.empty() ? "  (void)p;\n" : emit_body(ks.update_params);
+      c += "\nvoid update_params(Params& p) noexcept {\n" + body + "}\n";
+    }
     c += "\n" + nsp.close;
     file(m.name + "_" + f.suffix + ".cpp", c);
   }

@@ -28,8 +28,10 @@ struct GeneratedFile {
 // The statements of one kernel body (without braces), indented by two spaces.
 std::string emit_body(const ir::Kernel& k);
 
+// `derived` holds the default values of the hoisted parameter expressions p.d[k].
 std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m,
                                     const std::vector<std::pair<std::string, double>>& params,
-                                    const sym::KernelSet& kernels, const EmitOptions& opt);
+                                    const std::vector<double>& derived, const sym::KernelSet& kernels,
+                                    const EmitOptions& opt);
 
 }  // namespace gendyn::emit

@@ -15,6 +15,7 @@ struct KernelSet {
   ir::Kernel inverse_dynamics;  // tau
   ir::Kernel mass_matrix;       // M
   ir::Kernel gravity;           // G
+  ir::Kernel update_params;     // p.d[k]: parameter-only work hoisted out of the others (may be empty)
   std::vector<ir::Kernel*> all() { return {&transforms, &dynamics, &inverse_dynamics, &mass_matrix, &gravity}; }
 };
 
