@@ -6,6 +6,7 @@
 #include <random>
 
 #include "gendyn/model/load.hpp"
+#include "gendyn/passes/hoist_params.hpp"
 #include "gendyn/passes/pipeline.hpp"
 #include "gendyn/sym/derive.hpp"
 #include "gendyn/sym/lower.hpp"
@@ -73,5 +74,44 @@ TEST_CASE("symbolic inertial parameters and dropped friction keep the dynamics",
     }
     CHECK(worst_inertial < 1e-12);
     CHECK(worst_friction < 1e-12);
+  }
+}
+
+TEST_CASE("hoisting parameter-only work into update_params keeps every kernel's value", "[options][passes]") {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-2, 2), pos(0.1, 3);
+  auto pipeline = passes::parse_pipeline(passes::kDefaultPipeline);
+  for (const char* name : {"report_rrr", "puma3_simplified", "ur3"}) {
+    INFO(name);
+    auto model = model::load_model(gendyn_test::model_table(name).yaml_path);
+    sym::DeriveOptions opt;
+    opt.symbolic_inertial = true;
+    auto d = sym::derive(model, opt);
+    auto ks = sym::lower(d);
+    for (ir::Kernel* k : ks.all()) *k = passes::run_pipeline(*k, pipeline);
+    sym::KernelSet hoisted = ks;
+    ir::Kernel update = passes::hoist_params(hoisted.all());
+    CHECK_FALSE(update.outputs.empty());
+    for (int s = 0; s < 50; ++s) {
+      // Arbitrary parameter values, not the defaults: the hoisted terms must follow them.
+      std::map<std::string, double> p;
+      for (const auto& [n, v] : d.params) p[n] = v * pos(rng);
+      std::vector<double> x(64);
+      for (double& v : x) v = u(rng);
+      auto input = [&](const ir::Input& in) {
+        if (in.kind == ir::InputKind::kParam) return p.at(in.name);
+        return x[static_cast<std::size_t>(in.kind) * 8 + static_cast<std::size_t>(in.index)];
+      };
+      std::vector<double> derived = ir::evaluate(update, input);
+      auto with_derived = [&](const ir::Input& in) {
+        if (in.kind == ir::InputKind::kParam && in.access.rfind("p.d[", 0) == 0) return derived[static_cast<std::size_t>(in.index)];
+        return input(in);
+      };
+      auto a = ks.all(), b = hoisted.all();
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        auto ya = ir::evaluate(*a[i], input), yb = ir::evaluate(*b[i], with_derived);
+        for (std::size_t j = 0; j < ya.size(); ++j) CHECK(std::abs(ya[j] - yb[j]) <= 1e-12 * std::max(1.0, std::abs(ya[j])));
+      }
+    }
   }
 }
