@@ -23,8 +23,14 @@
 
 #include "bench_common.hpp"
 #include "report_rrr_alg_dynamics.hpp"
+#include "report_rrr_alg_inverse_dynamics.hpp"
+#include "report_rrr_alg_transforms.hpp"
 #include "report_rrr_final_dynamics.hpp"
+#include "report_rrr_final_inverse_dynamics.hpp"
+#include "report_rrr_final_transforms.hpp"
 #include "report_rrr_raw_dynamics.hpp"
+#include "report_rrr_raw_inverse_dynamics.hpp"
+#include "report_rrr_raw_transforms.hpp"
 
 namespace gendyn_bench {
 namespace {

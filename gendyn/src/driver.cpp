@@ -55,7 +55,7 @@ passes::OpCount raw_count(const std::vector<GiNaC::ex>& outputs) {
   return t.c;
 }
 
-constexpr int kMaxRawDof = 4;  // full expansion grows exponentially; 6-DOF arms are not expanded
+constexpr int kMaxRawDof = 6;  // full expansion grows exponentially (UR3: ~2e5 multiplications, 3 s)
 
 }  // namespace
 
