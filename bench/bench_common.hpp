@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <map>
-#include <optional>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -90,10 +90,11 @@ class CollectingReporter : public benchmark::ConsoleReporter {
     benchmark::ConsoleReporter::ReportRuns(runs);
   }
 
-  // ns per iteration of benchmark `name`, if it ran.
-  std::optional<double> ns(const std::string& name) const {
+  // ns per iteration of benchmark `name`; NaN if it did not run (filtered out). (NaN rather than
+  // std::optional: GCC 12 gives false -Wmaybe-uninitialized warnings on optional<double>.)
+  double ns(const std::string& name) const {
     auto it = samples_.find(name);
-    if (it == samples_.end() || it->second.empty()) return std::nullopt;
+    if (it == samples_.end() || it->second.empty()) return NAN;
     std::vector<double> v = it->second;
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
@@ -112,17 +113,15 @@ class CollectingReporter : public benchmark::ConsoleReporter {
   std::map<std::string, std::vector<double>> samples_;
 };
 
-// "12.3" or "-" when a figure is missing (filtered out).
-inline std::string fmt(std::optional<double> v, const char* f = "%.1f") {
-  if (!v) return "-";
+// "12.3", or "-" when a figure is missing (NaN).
+inline std::string fmt(double v, const char* f = "%.1f") {
+  if (std::isnan(v)) return "-";
   char buf[64];
-  std::snprintf(buf, sizeof buf, f, *v);
+  std::snprintf(buf, sizeof buf, f, v);
   return buf;
 }
 
-inline std::optional<double> ratio(std::optional<double> a, std::optional<double> b) {
-  if (!a || !b || *b <= 0) return std::nullopt;
-  return *a / *b;
-}
+// a / b, NaN when either is missing.
+inline double ratio(double a, double b) { return b > 0 ? a / b : NAN; }
 
 }  // namespace gendyn_bench

@@ -370,7 +370,7 @@ int main(int argc, char** argv) {
       const auto raw = reporter.ns(bench_name(e.name, k, "raw"));
       const auto alg = reporter.ns(bench_name(e.name, k, "alg"));
       const auto fin = reporter.ns(bench_name(e.name, k, "final"));
-      if (!raw && !alg && !fin) continue;
+      if (std::isnan(raw) && std::isnan(alg) && std::isnan(fin)) continue;
       std::printf("%-26s %-17s %9s %9s %9s %10s %10s\n", e.name, kernel_name(k), fmt(raw).c_str(), fmt(alg).c_str(),
                   fmt(fin).c_str(), fmt(ratio(raw, fin), "%.2f").c_str(), fmt(ratio(alg, fin), "%.2f").c_str());
     }
@@ -383,7 +383,7 @@ int main(int argc, char** argv) {
     const auto raw = reporter.ns(bench_name(name, Kernel::kInverseDynamics, "raw"));
     const auto alg = reporter.ns(bench_name(name, Kernel::kInverseDynamics, "alg"));
     const auto fin = reporter.ns(bench_name(name, Kernel::kInverseDynamics, "final"));
-    if (!rne) continue;
+    if (std::isnan(rne)) continue;
     std::printf("%-26s %9s %9s %9s %9s %12s %12s %12s\n", name, fmt(rne).c_str(), fmt(raw).c_str(), fmt(alg).c_str(),
                 fmt(fin).c_str(), fmt(ratio(rne, raw), "%.2f").c_str(), fmt(ratio(rne, alg), "%.2f").c_str(),
                 fmt(ratio(rne, fin), "%.2f").c_str());

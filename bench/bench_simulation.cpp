@@ -17,7 +17,6 @@
 #include <cmath>
 #include <cstdio>
 #include <iterator>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -139,8 +138,9 @@ inline void update(double* q, double* qd, const double* qdd) noexcept {
 // separately only to show its share).
 inline void trig(const double* q, double* s, double* c) noexcept {
   for (int j = 0; j < kN; ++j) {
-    s[j] = std::sin(q[j]);
-    c[j] = std::cos(q[j]);
+    const double a = q[j];  // one load, so that sin and cos of it become one sincos (as in the kernels)
+    s[j] = std::sin(a);
+    c[j] = std::cos(a);
   }
 }
 
@@ -340,24 +340,23 @@ int main(int argc, char** argv) {
 
   std::printf("\nsummary: report_rrr, %d Hz x %.0f s = %d updates per run (real time)\n", static_cast<int>(kRate),
               kDuration, kSteps);
-  std::printf("%-8s %12s %12s %14s %12s\n", "variant", "ms per run", "ns/update", "updates/s", "vs final");
-  const auto run_final = reporter.ns("sim/run10s/final");
+  std::printf("%-8s %12s %12s %14s %14s\n", "variant", "ms per run", "ns/update", "updates/s", "time/final");
+  const double run_final = reporter.ns("sim/run10s/final");
   for (const char* v : {"raw", "alg", "final"}) {
-    const auto run = reporter.ns(std::string("sim/run10s/") + v);
-    if (!run) continue;
-    std::printf("%-8s %12.3f %12.1f %14.4g %12s\n", v, *run * 1e-6, *run / kSteps, kSteps / (*run * 1e-9),
-                fmt(ratio(run, run_final), "%.2fx time").c_str());
+    const double run = reporter.ns(std::string("sim/run10s/") + v);
+    if (std::isnan(run)) continue;
+    std::printf("%-8s %12.3f %12.1f %14.4g %14s\n", v, run * 1e-6, run / kSteps, kSteps / (run * 1e-9),
+                fmt(ratio(run, run_final), "%.2f").c_str());
   }
+  const double rate_final = kSteps / (run_final * 1e-9);  // NaN if not run
   std::printf("the report (gprof, cumulative seconds for 10,000 updates; profiling overhead included):\n");
   for (const ReportMachine& m : kReport) {
     const double rate = kSteps / m.seconds;
-    std::printf("  %-18s %6.2f s  -> %8.0f updates/s", m.name, m.seconds, rate);
-    if (run_final) std::printf("   final here: %.0fx", (kSteps / (*run_final * 1e-9)) / rate);
-    std::printf("\n");
+    std::printf("  %-18s %6.2f s  -> %8.0f updates/s   final here: %s x that\n", m.name, m.seconds, rate,
+                fmt(rate_final / rate, "%.0f").c_str());
   }
-  if (run_final)
-    std::printf("goal >= 1e6 updates/s on one core (final): %s\n",
-                kSteps / (*run_final * 1e-9) >= 1e6 ? "met" : "NOT met");
+  if (!std::isnan(rate_final))
+    std::printf("goal >= 1e6 updates/s on one core (final): %s\n", rate_final >= 1e6 ? "met" : "NOT met");
 
   // Per-routine breakdown; % of the sum of the routines (trig is inside dynamics and not added)
   // and of the measured update (whole run / 10,000), both with the final dynamics.
@@ -382,26 +381,24 @@ int main(int argc, char** argv) {
                                   {kReport[0].servo, kReport[1].servo, kReport[2].servo}};
   double sum = 0;
   for (const Row& r : rows)
-    if (r.in_sum) sum += reporter.ns(r.name).value_or(0);
-  const std::optional<double> per_update = run_final ? std::optional<double>(*run_final / kSteps) : std::nullopt;
+    if (r.in_sum) sum += reporter.ns(r.name);  // NaN if any is missing
+  const double per_update = run_final / kSteps;
   std::printf("\nper routine (ns per call; report: %% time, SPARC-10/30, SPARC-10/41, HP-730)\n");
   std::printf("%-30s %9s %9s %11s   %-9s %-9s %-9s\n", "routine", "ns/call", "% of sum", "% of update", "S10/30",
               "S10/41", "HP-730");
   for (std::size_t k = 0; k < std::size(rows); ++k) {
-    const auto ns = reporter.ns(rows[k].name);
-    const auto of_sum = ns && sum > 0 ? std::optional<double>(100.0 * *ns / sum) : std::nullopt;
-    const auto of_update = ratio(ns, per_update);
-    std::printf("%-30s %9s %9s %11s   %-9s %-9s %-9s\n", rows[k].label, fmt(ns).c_str(), fmt(of_sum).c_str(),
-                fmt(of_update ? std::optional<double>(100.0 * *of_update) : std::nullopt).c_str(), report_cols[k][0],
+    const double ns = reporter.ns(rows[k].name);
+    std::printf("%-30s %9s %9s %11s   %-9s %-9s %-9s\n", rows[k].label, fmt(ns).c_str(),
+                fmt(100.0 * ratio(ns, sum)).c_str(), fmt(100.0 * ratio(ns, per_update)).c_str(), report_cols[k][0],
                 report_cols[k][1], report_cols[k][2]);
   }
-  std::printf("%-30s %9.1f %9s %11s\n", "sum of the routines", sum, "100.0",
-              fmt(per_update && sum > 0 ? std::optional<double>(100.0 * sum / *per_update) : std::nullopt).c_str());
+  std::printf("%-30s %9s %9s %11s\n", "sum of the routines", fmt(sum).c_str(), "100.0",
+              fmt(100.0 * ratio(sum, per_update)).c_str());
   std::printf("%-30s %9s\n", "measured update (run / 10,000)", fmt(per_update).c_str());
   for (const char* v : {"raw", "alg"}) {
-    const auto ns = reporter.ns(std::string("routine/dynamics/") + v);
-    if (ns)
-      std::printf("dynamics (%s): %.1f ns per call, %s x final\n", v, *ns,
+    const double ns = reporter.ns(std::string("routine/dynamics/") + v);
+    if (!std::isnan(ns))
+      std::printf("dynamics (%s): %.1f ns per call, %s x final\n", v, ns,
                   fmt(ratio(ns, reporter.ns("routine/dynamics/final")), "%.2f").c_str());
   }
   return 0;

@@ -11,6 +11,7 @@
 #include <array>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "gendyn/model/robot_model.hpp"
 

@@ -27,6 +27,7 @@ add_executable(gendyn_tests
   test_passes.cpp
   test_emit.cpp
   test_options.cpp
+  test_op_count_pins.cpp
   test_reference_self.cpp
   test_kernels_vs_reference.cpp
   test_physics.cpp
