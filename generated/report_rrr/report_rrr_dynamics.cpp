@@ -7,188 +7,173 @@
 namespace report_rrr {
 
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F, const Params& p) noexcept {
-  constexpr double k0 = -0.037499999999999999;  // -0.5*L3*A2
-  constexpr double k1 = -0.00049843809173743549;  // -JXY
-  constexpr double k2 = -6.6596128763004447e-05;  // -KXX
-  constexpr double k3 = -0.00021617709986254398;  // -KXY
+  constexpr double k0 = -0.00049843809173743549;  // -JXY
+  constexpr double k1 = -6.6596128763004447e-05;  // -KXX
+  constexpr double k2 = -0.00021617709986254398;  // -KXY
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
   constexpr double k_KXX = 6.6596128763004447e-05;  // KXX
-  constexpr double k6 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k7 = 0.029200496799569424;  // JYY + 0.0225*M2
   constexpr double k_JXX = 0.00023735418670640582;  // JXX
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k10 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k7 = 8.0436077086495942e-07;  // -JXZ
   constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k12 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k13 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k14 = 2.8699862725775115e-06;  // -KYZ
+  constexpr double k9 = -3.0164771240224866e-07;  // -KXZ
+  constexpr double k10 = -1.1502894934131317e-05;  // -JYZ
+  constexpr double k11 = 2.8699862725775115e-06;  // -KYZ
   constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
-  constexpr double k16 = 0.031426390170212044;  // KZZ + JZZ + 0.0225*M2
-  constexpr double k17 = 0.037499999999999999;  // 0.5*L3*A2
-  constexpr double k_KZZ = 0.0021392411564878813;  // KZZ
   constexpr double k_JXY = 0.00049843809173743549;  // JXY
+  constexpr double k14 = 0.029200496799569424;  // JYY + 0.0225*M2
+  constexpr double k15 = 0.59999999999999998;  // A2*2
+  constexpr double k16 = 0.125;  // 0.5*L3
+  constexpr double k17 = 0.029287149013724166;  // JZZ + 0.0225*M2
+  constexpr double k18 = -0.00023735418670640582;  // -JXX
+  constexpr double k19 = -0.29999999999999999;  // -A2
   constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k21 = 0.59999999999999998;  // A2*2
-  constexpr double k22 = 0.125;  // 0.5*L3
-  constexpr double k23 = -0.074999999999999997;  // -2*0.5*L3*A2
-  constexpr double k24 = 0.029287149013724166;  // JZZ + 0.0225*M2
-  constexpr double k25 = -0.00023735418670640582;  // -JXX
-  constexpr double k26 = -0.29999999999999999;  // -A2
-  constexpr double k27 = -1.2262500000000001;  // -GRAVITY*0.5*L3
-  constexpr double k28 = -2.9430000000000001;  // -GRAVITY*A2
-  constexpr double k29 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
-  constexpr double k30 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k21 = -2.9430000000000001;  // -GRAVITY*A2
+  constexpr double k22 = -1.2262500000000001;  // -GRAVITY*0.5*L3
+  constexpr double k23 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
+  constexpr double k24 = -9.8100000000000005;  // -GRAVITY
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k32 = -0.28000000000000003;  // -A3
-  constexpr double k33 = 0.14579999999999999;  // 0.5*L2*M2
-  constexpr double k34 = 0.050000000000000003;  // T1 coulomb+ = 0.05
-  constexpr double k35 = 0.080000000000000002;  // T1 viscous+ = f1
-  constexpr double k36 = -0.050000000000000003;  // T1 coulomb- = -0.05
-  constexpr double k37 = 0.080000000000000002;  // T1 viscous- = f1
-  constexpr double k38 = 2.5800000000000001;  // T1 band slope = f1 + 0.05/0.02
-  constexpr double k39 = 0.10000000000000001;  // T2 viscous+ = f2
-  constexpr double k40 = 0.059999999999999998;  // T2 coulomb+ = 0.06
-  constexpr double k41 = -0.050000000000000003;  // T2 coulomb- = -0.05
-  constexpr double k42 = 0.089999999999999997;  // T2 viscous- = 0.09
+  constexpr double k26 = -0.28000000000000003;  // -A3
+  constexpr double k27 = 0.14579999999999999;  // 0.5*L2*M2
+  constexpr double k28 = 0.050000000000000003;  // T1 coulomb+ = 0.05
+  constexpr double k29 = 0.080000000000000002;  // T1 viscous+ = f1
+  constexpr double k30 = -0.050000000000000003;  // T1 coulomb- = -0.05
+  constexpr double k31 = 0.080000000000000002;  // T1 viscous- = f1
+  constexpr double k32 = 2.5800000000000001;  // T1 band slope = f1 + 0.05/0.02
+  constexpr double k33 = 0.10000000000000001;  // T2 viscous+ = f2
+  constexpr double k34 = 0.059999999999999998;  // T2 coulomb+ = 0.06
+  constexpr double k35 = -0.050000000000000003;  // T2 coulomb- = -0.05
+  constexpr double k36 = 0.089999999999999997;  // T2 viscous- = 0.09
   constexpr double k_A3 = 0.28000000000000003;  // A3
-  constexpr double k44 = -0.125;  // -0.5*L3
-  constexpr double k45 = 0.059999999999999998;  // T3 viscous+ = f3
-  constexpr double k46 = 0.040000000000000001;  // T3 coulomb+ = 0.04
-  constexpr double k47 = 0.059999999999999998;  // T3 viscous- = f3
-  constexpr double k48 = -0.040000000000000001;  // T3 coulomb- = -0.04
+  constexpr double k38 = 0.059999999999999998;  // T3 viscous+ = f3
+  constexpr double k39 = 0.040000000000000001;  // T3 coulomb+ = 0.04
+  constexpr double k40 = 0.059999999999999998;  // T3 viscous- = f3
+  constexpr double k41 = -0.040000000000000001;  // T3 coulomb- = -0.04
   const double c_T2 = std::cos(q[1]);
   const double s_T3 = std::sin(q[2]);
   const double c_T3 = std::cos(q[2]);
   const double s_T2 = std::sin(q[1]);
   const double c_T1 = std::cos(q[0]);
   const double s_T1 = std::sin(q[0]);
-  const double t0 = k0*p.M3*s_T3;
-  const double t1 = k3*s_T3;
-  const double t2 = k2*c_T3 + t1;
+  const double t0 = p.d[0]*s_T3;
+  const double t1 = k2*s_T3;
+  const double t2 = k1*c_T3 + t1;
   const double t3 = k_KXY*c_T3 + p.d[1]*s_T3;
   const double t4 = t1 + p.d[1]*c_T3;
-  const double t5 = k_KXX*s_T3 + k3*c_T3;
-  const double t6 = k6*c_T3*p.M3;
-  const double t7 = c_T2*((t0 + k1 - t2*s_T3 - c_T3*t3)*s_T2 + (p.d[2] + c_T3*t4 + s_T3*t5 + t6 + k7)*c_T2) + s_T2*(s_T2*(s_T3*t3 + k_JXX - c_T3*t2) + (t0 - s_T3*t4 + k1 + c_T3*t5)*c_T2) + k_IZZ;
-  const double t8 = k12*s_T3;
-  const double t9 = k14*c_T3;
-  const double t10 = s_T2*(k10 + k_KYZ*s_T3 + k12*c_T3) + c_T2*(k13 + t8 + t9);
-  const double t11 = c_T2*(t8 + t9) - (k_KXZ*c_T3 + k14*s_T3)*s_T2;
-  const double t12 = k17*c_T3*p.M3 + k_KZZ + p.d[0];
-  const double t13 = k10*qd[1];
-  const double t14 = -(t13 + (k1*c_T2 + k_JXX*s_T2)*qd[0]);
+  const double t5 = k_KXX*s_T3 + k2*c_T3;
+  const double t6 = p.d[3]*c_T3;
+  const double t7 = c_T2*((t0 + k0 - t2*s_T3 - c_T3*t3)*s_T2 + (p.d[2] + c_T3*t4 + s_T3*t5 + t6)*c_T2) + s_T2*(s_T2*(s_T3*t3 + k_JXX - c_T3*t2) + (t0 - s_T3*t4 + k0 + c_T3*t5)*c_T2) + k_IZZ;
+  const double t8 = k9*s_T3;
+  const double t9 = k11*c_T3;
+  const double t10 = s_T2*(k7 + k_KYZ*s_T3 + k9*c_T3) + c_T2*(k10 + t8 + t9);
+  const double t11 = c_T2*(t8 + t9) - (k_KXZ*c_T3 + k11*s_T3)*s_T2;
+  const double t12 = p.d[5] + p.d[6]*c_T3;
+  const double t13 = k7*qd[1];
+  const double t14 = -(t13 + (k0*c_T2 + k_JXX*s_T2)*qd[0]);
   const double t15 = c_T2*s_T3 + s_T2*c_T3;
   const double t16 = t15*qd[0];
   const double t17 = qd[1] + qd[2];
   const double t18 = t16*qd[2] + qd[1]*t15*qd[0];
   const double t19 = c_T2*c_T3 - s_T2*s_T3;
-  const double t20 = k_KXX*t15*qd[0] + k3*t19*qd[0] + k12*t17;
-  const double t21 = k12*t15*qd[0] + k14*t19*qd[0] + p.d[4]*t17;
+  const double t20 = k_KXX*t15*qd[0] + k2*t19*qd[0] + k9*t17;
+  const double t21 = k9*t15*qd[0] + k11*t19*qd[0] + p.d[5]*t17;
   const double t22 = t19*qd[0];
   const double t23 = qd[2]*t22 + qd[1]*t22;
-  const double t24 = t20*t17 + k23*qd[1]*s_T2*p.M3*qd[0] - p.d[1]*t18 - t16*t21 + k3*t23;
-  const double t25 = k24*qd[1] + qd[0]*(k10*s_T2 + k13*c_T2);
-  const double t26 = k14*t17 + p.d[1]*t22 + k3*t15*qd[0];
+  const double t24 = t20*t17 + p.d[8]*qd[1]*s_T2*qd[0] - p.d[1]*t18 - t16*t21 + k2*t23;
+  const double t25 = k17*qd[1] + qd[0]*(k7*s_T2 + k10*c_T2);
+  const double t26 = k11*t17 + p.d[1]*t22 + k2*t15*qd[0];
   const double t27 = -t26*t17 + k_KXY*t18 + t21*t22 + k_KXX*t23;
-  const double t28 = c_T2*(qd[1]*((k_JXY*c_T2 + k7*s_T2)*qd[0] + t14) + k_A2*p.M3*(k21*qd[1]*s_T2*qd[0] + k22*(t16*t17 + t18)) - c_T3*t24 + s_T2*qd[0]*t25 - t27*s_T3);
-  const double t29 = k1*s_T2;
-  const double t30 = t29 + k7*c_T2;
+  const double t28 = c_T2*(qd[1]*((k_JXY*c_T2 + k14*s_T2)*qd[0] + t14) + p.d[7]*(k15*qd[1]*s_T2*qd[0] + k16*(t16*t17 + t18)) - c_T3*t24 + s_T2*qd[0]*t25 - t27*s_T3);
+  const double t29 = k0*s_T2;
+  const double t30 = t29 + k14*c_T2;
   const double t31 = qd[0]*qd[0];
   const double t32 = k_A2*(qd[1]*qd[1] + c_T2*c_T2*t31);
   const double t33 = k_A2*c_T2*s_T2*c_T3*t31 + t32*s_T3;
-  const double t34 = k22*p.M3*t33;
-  const double t35 = k12*t23;
+  const double t34 = p.d[9]*t33;
+  const double t35 = k9*t23;
   const double t36 = k_KYZ*t18;
   const double t37 = t16*t26;
   const double t38 = -t20*t22;
-  const double t39 = k26*(p.M3*s_T3*(-(-t32*c_T3 + k_A2*c_T2*s_T2*s_T3*t31) + k22*(t17*t17 + t22*t22)) - (k22*t16*t22 + t33)*c_T3*p.M3) + t34 + t35 + t36 + t37 + t38 + qd[0]*(c_T2*(t14 + t13) + s_T2*t30*qd[0]);
-  const double t40 = k30*t15*s_T1;
-  const double t41 = k22*p.M3*t40;
-  const double t42 = k32*f_ext[2] + m_ext[1];
+  const double t39 = k19*(p.M3*s_T3*(-(-t32*c_T3 + k_A2*c_T2*s_T2*s_T3*t31) + k16*(t17*t17 + t22*t22)) - (k16*t16*t22 + t33)*c_T3*p.M3) + t34 + t35 + t36 + t37 + t38 + qd[0]*(c_T2*(t14 + t13) + s_T2*t30*qd[0]);
+  const double t40 = k24*t15*s_T1;
+  const double t41 = p.d[9]*t40;
+  const double t42 = k26*f_ext[2] + m_ext[1];
   const double t43 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
-  const double t44 = (k26*f_ext[2] + c_T3*t42 - t43*(k33 + p.M3*(k22*c_T3 + k_A2)) + s_T3*m_ext[0])*c_T2 + ((-0.02) + qd[0] > 0.0 ? k34 + k35*qd[0] : (-qd[0] + (-0.02) > 0.0 ? k36 + k37*qd[0] : k38*qd[0])) + s_T2*(k22*t43*p.M3*s_T3 - s_T3*t42 + c_T3*m_ext[0]);
+  const double t44 = (k19*f_ext[2] + c_T3*t42 - t43*(k27 + p.M3*(k16*c_T3 + k_A2)) + s_T3*m_ext[0])*c_T2 + ((-0.02) + qd[0] > 0.0 ? k28 + k29*qd[0] : (-qd[0] + (-0.02) > 0.0 ? k30 + k31*qd[0] : k32*qd[0])) + s_T2*(p.d[9]*t43*s_T3 - s_T3*t42 + c_T3*m_ext[0]);
   const double t45 = base_acc[1]*s_T1 + c_T1*base_acc[0];
   const double t46 = base_acc[2]*c_T2 - s_T2*t45;
   const double t47 = c_T2*t45 + base_acc[2]*s_T2;
   const double t48 = -t46*c_T3 + t47*s_T3;
   const double t49 = k_A3*f_ext[1];
-  const double t50 = k44*t48*p.M3;
-  const double t51 = k_A2*(p.M3*(-c_T3*t48 + (t46*s_T3 + c_T3*t47)*s_T3) + f_ext[0]*s_T3 + c_T3*f_ext[1]) + (qd[1] > 0.0 ? k39*qd[1] + k40 : (-qd[1] > 0.0 ? k41 + k42*qd[1] : 0.0)) + m_ext[2] + k33*t46 + t49 + t50;
+  const double t50 = p.d[11]*t48;
+  const double t51 = k_A2*(p.M3*(-c_T3*t48 + (t46*s_T3 + c_T3*t47)*s_T3) + f_ext[0]*s_T3 + c_T3*f_ext[1]) + (qd[1] > 0.0 ? k33*qd[1] + k34 : (-qd[1] > 0.0 ? k35 + k36*qd[1] : 0.0)) + m_ext[2] + k27*t46 + t49 + t50;
   M[0] = t7;
   M[1] = t10;
   M[2] = t11;
   M[3] = t10;
-  M[4] = k16 + p.d[3] + t6;
+  M[4] = p.d[4] + t6;
   M[5] = t12;
   M[6] = t11;
   M[7] = t12;
-  M[8] = p.d[4];
-  V[0] = -t28 - s_T2*(-t27*c_T3 - c_T2*qd[0]*t25 + qd[1]*(k13*qd[1] + qd[0]*(t29 + k25*c_T2) + t30*qd[0]) + s_T3*t24);
+  M[8] = p.d[5];
+  V[0] = -t28 - s_T2*(-t27*c_T3 - c_T2*qd[0]*t25 + qd[1]*(k10*qd[1] + qd[0]*(t29 + k18*c_T2) + t30*qd[0]) + s_T3*t24);
   V[1] = t39;
   V[2] = t34 + t35 + t36 + t37 + t38;
-  G[0] = k27*s_T2*c_T1*p.M3*s_T3 - c_T2*((k28 + k27*c_T3)*p.M3 + k29)*c_T1;
-  G[1] = t41 + k29*s_T2*s_T1 + k_A2*p.M3*(c_T3*t40 + (k_GRAVITY*c_T2*c_T3 + k30*s_T2*s_T3)*s_T3*s_T1);
+  G[0] = p.d[10]*s_T2*c_T1*s_T3 - c_T2*((k21 + k22*c_T3)*p.M3 + k23)*c_T1;
+  G[1] = t41 + k23*s_T2*s_T1 + p.d[7]*(c_T3*t40 + (k_GRAVITY*c_T2*c_T3 + k24*s_T2*s_T3)*s_T3*s_T1);
   G[2] = t41;
   F[0] = t44;
   F[1] = t51;
-  F[2] = (qd[2] > 0.0 ? k45*qd[2] + k46 : (-qd[2] > 0.0 ? k47*qd[2] + k48 : 0.0)) + m_ext[2] + t49 + t50;
+  F[2] = (qd[2] > 0.0 ? k38*qd[2] + k39 : (-qd[2] > 0.0 ? k40*qd[2] + k41 : 0.0)) + m_ext[2] + t49 + t50;
 }
 
 void mass_matrix(const double* q, double* M, const Params& p) noexcept {
-  constexpr double k0 = -0.037499999999999999;  // -0.5*L3*A2
-  constexpr double k1 = -0.00049843809173743549;  // -JXY
-  constexpr double k2 = -6.6596128763004447e-05;  // -KXX
-  constexpr double k3 = -0.00021617709986254398;  // -KXY
+  constexpr double k0 = -0.00049843809173743549;  // -JXY
+  constexpr double k1 = -6.6596128763004447e-05;  // -KXX
+  constexpr double k2 = -0.00021617709986254398;  // -KXY
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
   constexpr double k_KXX = 6.6596128763004447e-05;  // KXX
-  constexpr double k6 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k7 = 0.029200496799569424;  // JYY + 0.0225*M2
   constexpr double k_JXX = 0.00023735418670640582;  // JXX
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k10 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k7 = 8.0436077086495942e-07;  // -JXZ
   constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k12 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k13 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k14 = 2.8699862725775115e-06;  // -KYZ
+  constexpr double k9 = -3.0164771240224866e-07;  // -KXZ
+  constexpr double k10 = -1.1502894934131317e-05;  // -JYZ
+  constexpr double k11 = 2.8699862725775115e-06;  // -KYZ
   constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
-  constexpr double k16 = 0.031426390170212044;  // KZZ + JZZ + 0.0225*M2
-  constexpr double k17 = 0.037499999999999999;  // 0.5*L3*A2
-  constexpr double k_KZZ = 0.0021392411564878813;  // KZZ
   const double c_T2 = std::cos(q[1]);
   const double s_T3 = std::sin(q[2]);
   const double c_T3 = std::cos(q[2]);
   const double s_T2 = std::sin(q[1]);
-  const double t0 = k0*p.M3*s_T3;
-  const double t1 = k3*s_T3;
-  const double t2 = k2*c_T3 + t1;
+  const double t0 = p.d[0]*s_T3;
+  const double t1 = k2*s_T3;
+  const double t2 = k1*c_T3 + t1;
   const double t3 = k_KXY*c_T3 + p.d[1]*s_T3;
   const double t4 = t1 + p.d[1]*c_T3;
-  const double t5 = k_KXX*s_T3 + k3*c_T3;
-  const double t6 = k6*c_T3*p.M3;
-  const double t7 = c_T2*((t0 + k1 - t2*s_T3 - c_T3*t3)*s_T2 + (p.d[2] + c_T3*t4 + s_T3*t5 + t6 + k7)*c_T2) + s_T2*(s_T2*(s_T3*t3 + k_JXX - c_T3*t2) + (t0 - s_T3*t4 + k1 + c_T3*t5)*c_T2) + k_IZZ;
-  const double t8 = k12*s_T3;
-  const double t9 = k14*c_T3;
-  const double t10 = s_T2*(k10 + k_KYZ*s_T3 + k12*c_T3) + c_T2*(k13 + t8 + t9);
-  const double t11 = c_T2*(t8 + t9) - (k_KXZ*c_T3 + k14*s_T3)*s_T2;
-  const double t12 = k17*c_T3*p.M3 + k_KZZ + p.d[0];
+  const double t5 = k_KXX*s_T3 + k2*c_T3;
+  const double t6 = p.d[3]*c_T3;
+  const double t7 = c_T2*((t0 + k0 - t2*s_T3 - c_T3*t3)*s_T2 + (p.d[2] + c_T3*t4 + s_T3*t5 + t6)*c_T2) + s_T2*(s_T2*(s_T3*t3 + k_JXX - c_T3*t2) + (t0 - s_T3*t4 + k0 + c_T3*t5)*c_T2) + k_IZZ;
+  const double t8 = k9*s_T3;
+  const double t9 = k11*c_T3;
+  const double t10 = s_T2*(k7 + k_KYZ*s_T3 + k9*c_T3) + c_T2*(k10 + t8 + t9);
+  const double t11 = c_T2*(t8 + t9) - (k_KXZ*c_T3 + k11*s_T3)*s_T2;
+  const double t12 = p.d[5] + p.d[6]*c_T3;
   M[0] = t7;
   M[1] = t10;
   M[2] = t11;
   M[3] = t10;
-  M[4] = k16 + p.d[3] + t6;
+  M[4] = p.d[4] + t6;
   M[5] = t12;
   M[6] = t11;
   M[7] = t12;
-  M[8] = p.d[4];
+  M[8] = p.d[5];
 }
 
 void gravity(const double* q, double* G, const Params& p) noexcept {
-  constexpr double k0 = -1.2262500000000001;  // -GRAVITY*0.5*L3
-  constexpr double k1 = -2.9430000000000001;  // -GRAVITY*A2
+  constexpr double k0 = -2.9430000000000001;  // -GRAVITY*A2
+  constexpr double k1 = -1.2262500000000001;  // -GRAVITY*0.5*L3
   constexpr double k2 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
-  constexpr double k3 = 0.125;  // 0.5*L3
-  constexpr double k4 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k_A2 = 0.29999999999999999;  // A2
+  constexpr double k3 = -9.8100000000000005;  // -GRAVITY
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
   const double s_T2 = std::sin(q[1]);
   const double c_T1 = std::cos(q[0]);
@@ -196,22 +181,39 @@ void gravity(const double* q, double* G, const Params& p) noexcept {
   const double c_T2 = std::cos(q[1]);
   const double c_T3 = std::cos(q[2]);
   const double s_T1 = std::sin(q[0]);
-  const double t0 = k4*(c_T2*s_T3 + s_T2*c_T3)*s_T1;
-  const double t1 = k3*p.M3*t0;
-  G[0] = k0*s_T2*c_T1*p.M3*s_T3 - c_T2*((k1 + k0*c_T3)*p.M3 + k2)*c_T1;
-  G[1] = t1 + k2*s_T2*s_T1 + k_A2*p.M3*(c_T3*t0 + (k_GRAVITY*c_T2*c_T3 + k4*s_T2*s_T3)*s_T3*s_T1);
+  const double t0 = k3*(c_T2*s_T3 + s_T2*c_T3)*s_T1;
+  const double t1 = p.d[9]*t0;
+  G[0] = p.d[10]*s_T2*c_T1*s_T3 - c_T2*((k0 + k1*c_T3)*p.M3 + k2)*c_T1;
+  G[1] = t1 + k2*s_T2*s_T1 + p.d[7]*(c_T3*t0 + (k_GRAVITY*c_T2*c_T3 + k3*s_T2*s_T3)*s_T3*s_T1);
   G[2] = t1;
 }
 
 void update_params(Params& p) noexcept {
+  constexpr double k0 = -0.037499999999999999;  // -0.5*L3*A2
   constexpr double k_KYY = 0.0021006627147491146;  // KYY
+  constexpr double k2 = 0.029200496799569424;  // JYY + 0.0225*M2
+  constexpr double k3 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k4 = 0.031426390170212044;  // KZZ + JZZ + 0.0225*M2
   constexpr double k_KZZ = 0.0021392411564878813;  // KZZ
+  constexpr double k6 = 0.037499999999999999;  // 0.5*L3*A2
+  constexpr double k_A2 = 0.29999999999999999;  // A2
+  constexpr double k8 = -0.074999999999999997;  // -2*0.5*L3*A2
+  constexpr double k9 = 0.125;  // 0.5*L3
+  constexpr double k10 = -1.2262500000000001;  // -GRAVITY*0.5*L3
+  constexpr double k11 = -0.125;  // -0.5*L3
   const double t0 = 0.015625*p.M3;
-  p.d[0] = t0;
+  p.d[0] = k0*p.M3;
   p.d[1] = k_KYY + t0;
-  p.d[2] = 0.089999999999999997*p.M3;
-  p.d[3] = 0.105625*p.M3;
-  p.d[4] = k_KZZ + t0;
+  p.d[2] = 0.089999999999999997*p.M3 + k2;
+  p.d[3] = k3*p.M3;
+  p.d[4] = k4 + 0.105625*p.M3;
+  p.d[5] = k_KZZ + t0;
+  p.d[6] = k6*p.M3;
+  p.d[7] = k_A2*p.M3;
+  p.d[8] = k8*p.M3;
+  p.d[9] = k9*p.M3;
+  p.d[10] = k10*p.M3;
+  p.d[11] = k11*p.M3;
 }
 
 }  // namespace report_rrr

@@ -13,33 +13,32 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k_KXX = 6.6596128763004447e-05;  // KXX
   constexpr double k4 = -0.00021617709986254398;  // -KXY
   constexpr double k5 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k6 = -0.125;  // -0.5*L3
   constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k8 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k9 = 2.8699862725775115e-06;  // -KYZ
-  constexpr double k10 = 0.029200496799569424;  // JYY + 0.0225*M2
-  constexpr double k11 = 0.029287149013724166;  // JZZ + 0.0225*M2
-  constexpr double k12 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k13 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
+  constexpr double k7 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k8 = 2.8699862725775115e-06;  // -KYZ
+  constexpr double k9 = 0.029200496799569424;  // JYY + 0.0225*M2
+  constexpr double k10 = 0.029287149013724166;  // JZZ + 0.0225*M2
+  constexpr double k11 = -1.1502894934131317e-05;  // -JYZ
+  constexpr double k12 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
   constexpr double k_JXY = 0.00049843809173743549;  // JXY
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
   constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
-  constexpr double k17 = 0.125;  // 0.5*L3
+  constexpr double k16 = 0.125;  // 0.5*L3
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k19 = 0.050000000000000003;  // T1 coulomb+ = 0.05
-  constexpr double k20 = 0.080000000000000002;  // T1 viscous+ = f1
-  constexpr double k21 = -0.050000000000000003;  // T1 coulomb- = -0.05
-  constexpr double k22 = 0.080000000000000002;  // T1 viscous- = f1
-  constexpr double k23 = 2.5800000000000001;  // T1 band slope = f1 + 0.05/0.02
+  constexpr double k18 = 0.050000000000000003;  // T1 coulomb+ = 0.05
+  constexpr double k19 = 0.080000000000000002;  // T1 viscous+ = f1
+  constexpr double k20 = -0.050000000000000003;  // T1 coulomb- = -0.05
+  constexpr double k21 = 0.080000000000000002;  // T1 viscous- = f1
+  constexpr double k22 = 2.5800000000000001;  // T1 band slope = f1 + 0.05/0.02
   constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k25 = 0.10000000000000001;  // T2 viscous+ = f2
-  constexpr double k26 = 0.059999999999999998;  // T2 coulomb+ = 0.06
-  constexpr double k27 = -0.050000000000000003;  // T2 coulomb- = -0.05
-  constexpr double k28 = 0.089999999999999997;  // T2 viscous- = 0.09
-  constexpr double k29 = 0.059999999999999998;  // T3 viscous+ = f3
-  constexpr double k30 = 0.040000000000000001;  // T3 coulomb+ = 0.04
-  constexpr double k31 = 0.059999999999999998;  // T3 viscous- = f3
-  constexpr double k32 = -0.040000000000000001;  // T3 coulomb- = -0.04
+  constexpr double k24 = 0.10000000000000001;  // T2 viscous+ = f2
+  constexpr double k25 = 0.059999999999999998;  // T2 coulomb+ = 0.06
+  constexpr double k26 = -0.050000000000000003;  // T2 coulomb- = -0.05
+  constexpr double k27 = 0.089999999999999997;  // T2 viscous- = 0.09
+  constexpr double k28 = 0.059999999999999998;  // T3 viscous+ = f3
+  constexpr double k29 = 0.040000000000000001;  // T3 coulomb+ = 0.04
+  constexpr double k30 = 0.059999999999999998;  // T3 viscous- = f3
+  constexpr double k31 = -0.040000000000000001;  // T3 coulomb- = -0.04
   const double c_T2 = std::cos(q[1]);
   const double s_T2 = std::sin(q[1]);
   const double c_T3 = std::cos(q[2]);
@@ -57,33 +56,33 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t8 = t7 - c_T2*qdd[0];
   const double t9 = qd[2]*t5 + t6*c_T3 - t8*s_T3;
   const double t10 = k_A2*(t7 + t8);
-  const double t11 = k8*c_T1;
+  const double t11 = k7*c_T1;
   const double t12 = qdd[1] + qdd[2];
   const double t13 = t1*qd[0];
-  const double t14 = k5*t1*qd[0] + k9*t2*qd[0] + p.d[4]*t3;
+  const double t14 = k5*t1*qd[0] + k8*t2*qd[0] + p.d[5]*t3;
   const double t15 = c_T3*t8 + t13*qd[2] + t6*s_T3;
-  const double t16 = t4*t3 + k4*t9 + k6*(t10 + t11)*p.M3 + k9*t12 - t13*t14 - p.d[1]*t15;
-  const double t17 = k11*qd[1] + qd[0]*(k0*s_T2 + k12*c_T2);
-  const double t18 = k9*t3 + p.d[1]*t5 + k4*t1*qd[0];
+  const double t16 = t4*t3 + k4*t9 + p.d[11]*(t10 + t11) + k8*t12 - t13*t14 - p.d[1]*t15;
+  const double t17 = k10*qd[1] + qd[0]*(k0*s_T2 + k11*c_T2);
+  const double t18 = k8*t3 + p.d[1]*t5 + k4*t1*qd[0];
   const double t19 = -t18*t3 + k_KXX*t9 + k5*t12 + k_KXY*t15 + t14*t5;
-  const double t20 = c_T2*(-qd[1]*t0 - c_T3*t16 + k10*t8 + s_T2*qd[0]*t17 + k13*c_T1 + k_JXY*t6 - t19*s_T3 + k_JYZ*qdd[1] + k_A2*(t10 + t11 + k17*(t13*t3 + t15))*p.M3);
-  const double t21 = k12*qd[1] + (k1*s_T2 + k10*c_T2)*qd[0];
-  const double t22 = -t20 + k_IZZ*qdd[0] + ((-0.02) + qd[0] > 0.0 ? k19 + k20*qd[0] : (-qd[0] + (-0.02) > 0.0 ? k21 + k22*qd[0] : k23*qd[0])) + s_T2*(k_JXY*t8 - s_T3*t16 - t21*qd[1] + c_T2*qd[0]*t17 + k_JXX*t6 + t19*c_T3 + k0*qdd[1]);
+  const double t20 = c_T2*(-qd[1]*t0 - c_T3*t16 + k9*t8 + s_T2*qd[0]*t17 + k12*c_T1 + k_JXY*t6 - t19*s_T3 + k_JYZ*qdd[1] + p.d[7]*(t10 + t11 + k16*(t13*t3 + t15)));
+  const double t21 = k11*qd[1] + (k1*s_T2 + k9*c_T2)*qd[0];
+  const double t22 = -t20 + k_IZZ*qdd[0] + ((-0.02) + qd[0] > 0.0 ? k18 + k19*qd[0] : (-qd[0] + (-0.02) > 0.0 ? k20 + k21*qd[0] : k22*qd[0])) + s_T2*(k_JXY*t8 - s_T3*t16 - t21*qd[1] + c_T2*qd[0]*t17 + k_JXX*t6 + t19*c_T3 + k0*qdd[1]);
   const double t23 = qd[0]*qd[0];
-  const double t24 = k_A2*qdd[1] + s_T2*(k_A2*c_T2*t23 + k8*s_T1);
+  const double t24 = k_A2*qdd[1] + s_T2*(k_A2*c_T2*t23 + k7*s_T1);
   const double t25 = t24*c_T3;
-  const double t26 = k_A2*(qd[1]*qd[1] + c_T2*c_T2*t23) + k8*c_T2*s_T1;
+  const double t26 = k_A2*(qd[1]*qd[1] + c_T2*c_T2*t23) + k7*c_T2*s_T1;
   const double t27 = t26*s_T3;
   const double t28 = k_KYZ*t15;
-  const double t29 = k17*(t25 + t27)*p.M3;
+  const double t29 = p.d[9]*(t25 + t27);
   const double t30 = t13*t18;
-  const double t31 = p.d[4]*t12;
+  const double t31 = p.d[5]*t12;
   const double t32 = -t4*t5;
   const double t33 = k5*t9;
-  const double t34 = k_JYZ*t8 + k_A2*(c_T3*p.M3*(k17*(t13*t5 + t12) + t25 + t27) - p.M3*s_T3*(-t24*s_T3 + k17*(t3*t3 + t5*t5) + t26*c_T3)) + t28 + s_T2*(k13*s_T1 + t21*qd[0]) + (qd[1] > 0.0 ? k25*qd[1] + k26 : (-qd[1] > 0.0 ? k27 + k28*qd[1] : 0.0)) + t29 + t30 + t31 - c_T2*t0*qd[0] + t32 + t33 + k11*qdd[1] + k0*t6;
+  const double t34 = k_JYZ*t8 + k_A2*(c_T3*p.M3*(k16*(t13*t5 + t12) + t25 + t27) - p.M3*s_T3*(-t24*s_T3 + k16*(t3*t3 + t5*t5) + t26*c_T3)) + t28 + s_T2*(k12*s_T1 + t21*qd[0]) + (qd[1] > 0.0 ? k24*qd[1] + k25 : (-qd[1] > 0.0 ? k26 + k27*qd[1] : 0.0)) + t29 + t30 + t31 - c_T2*t0*qd[0] + t32 + t33 + k10*qdd[1] + k0*t6;
   tau[0] = t22;
   tau[1] = t34;
-  tau[2] = t28 + (qd[2] > 0.0 ? k29*qd[2] + k30 : (-qd[2] > 0.0 ? k31*qd[2] + k32 : 0.0)) + t29 + t30 + t31 + t32 + t33;
+  tau[2] = t28 + (qd[2] > 0.0 ? k28*qd[2] + k29 : (-qd[2] > 0.0 ? k30*qd[2] + k31 : 0.0)) + t29 + t30 + t31 + t32 + t33;
 }
 
 }  // namespace report_rrr

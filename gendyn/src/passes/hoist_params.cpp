@@ -6,13 +6,70 @@
 
 namespace gendyn::passes {
 
+namespace {
+
+using ir::NodeId;
+using ir::Op;
+
+// Whether a node depends on parameters only (constants count as neutral), memoised per graph.
+class ParamOnly {
+ public:
+  explicit ParamOnly(const ir::Graph& g) : g_(g) {}
+  // 0: depends on a joint input; 1: parameters (and constants) only; 2: constant.
+  int kind(NodeId id) {
+    if (id < memo_.size() && memo_[id] >= 0) return memo_[id];
+    const ir::Node& n = g_.node(id);
+    int k;
+    if (n.op == Op::kConst) k = 2;
+    else if (n.op == Op::kInput) k = g_.inputs()[static_cast<std::size_t>(n.ival)].kind == ir::InputKind::kParam ? 1 : 0;
+    else {
+      bool all = true, any = false;
+      for (NodeId a : n.args) {
+        int ka = kind(a);
+        all = all && ka != 0;
+        any = any || ka == 1;
+      }
+      k = all ? (any ? 1 : 2) : 0;
+    }
+    if (memo_.size() <= id) memo_.resize(id + 1, -1);
+    memo_[id] = static_cast<signed char>(k);
+    return k;
+  }
+
+ private:
+  const ir::Graph& g_;
+  std::vector<signed char> memo_;
+};
+
+// In a sum or product that mixes joint-dependent and parameter-only operands, gather the
+// parameter-only ones (with constants) into one operand, so that it can be hoisted whole.
+ir::Kernel group_param_operands(const ir::Kernel& in) {
+  return ir::rebuild(in, [&](const ir::RewriteCtx& c) {
+    const ir::Node& n = in.graph.node(c.orig);
+    if (n.op != Op::kAdd && n.op != Op::kMul) return ir::copy_node(c);
+    ParamOnly po(c.out);
+    std::vector<NodeId> fixed, other;
+    bool any_param = false;
+    for (NodeId a : c.args) {
+      int k = po.kind(a);
+      (k == 0 ? other : fixed).push_back(a);
+      any_param = any_param || k == 1;
+    }
+    if (other.empty() || fixed.size() < 2 || !any_param) return ir::copy_node(c);
+    NodeId group = c.out.make(n.op, fixed);
+    other.insert(other.begin(), group);
+    return c.out.make(n.op, other);
+  });
+}
+
+}  // namespace
+
 ir::Kernel hoist_params(const std::vector<ir::Kernel*>& kernels) {
-  using ir::NodeId;
-  using ir::Op;
   ir::Kernel update;
   update.name = "update_params";
   std::map<NodeId, int> slot;  // update-graph node -> index in p.d
   for (ir::Kernel* k : kernels) {
+    *k = group_param_operands(*k);
     const ir::Graph& g = k->graph;
     std::vector<NodeId> order = ir::topo_order(*k);
     enum : char { kOther = 0, kParamOnly = 1, kConstant = 2 };
