@@ -84,8 +84,12 @@ class CollectingReporter : public benchmark::ConsoleReporter {
 
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
-      if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
-      samples_[r.run_name.function_name].push_back(r.GetAdjustedRealTime() * to_ns(r.time_unit));
+      if (r.error_occurred) continue;
+      const double t = r.GetAdjustedRealTime() * to_ns(r.time_unit);
+      if (r.run_type == Run::RT_Iteration)
+        samples_[r.run_name.function_name].push_back(t);
+      else if (r.aggregate_name == "median")  // --benchmark_report_aggregates_only
+        medians_[r.run_name.function_name] = t;
     }
     benchmark::ConsoleReporter::ReportRuns(runs);
   }
@@ -93,6 +97,7 @@ class CollectingReporter : public benchmark::ConsoleReporter {
   // ns per iteration of benchmark `name`; NaN if it did not run (filtered out). (NaN rather than
   // std::optional: GCC 12 gives false -Wmaybe-uninitialized warnings on optional<double>.)
   double ns(const std::string& name) const {
+    if (auto m = medians_.find(name); m != medians_.end()) return m->second;
     auto it = samples_.find(name);
     if (it == samples_.end() || it->second.empty()) return NAN;
     std::vector<double> v = it->second;
@@ -111,6 +116,7 @@ class CollectingReporter : public benchmark::ConsoleReporter {
     return 1.0;
   }
   std::map<std::string, std::vector<double>> samples_;
+  std::map<std::string, double> medians_;
 };
 
 // "12.3", or "-" when a figure is missing (NaN).

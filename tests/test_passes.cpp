@@ -10,6 +10,8 @@
 #include "gendyn/passes/count_ops.hpp"
 #include "gendyn/passes/fold_constants.hpp"
 #include "gendyn/passes/pipeline.hpp"
+#include "gendyn/passes/factor_sums.hpp"
+#include "gendyn/passes/pythagorean.hpp"
 #include "gendyn/passes/rewrite_trig.hpp"
 #include "gendyn/sym/derive.hpp"
 #include "gendyn/sym/lower.hpp"
@@ -147,6 +149,34 @@ TEST_CASE("every pass is semantics-preserving, idempotent and never adds work", 
       CHECK(passes::count_ops(full).total() <= passes::count_ops(*k).total());
     }
   }
+}
+
+TEST_CASE("pythag: s^2 + c^2 -> 1 inside a larger sum", "[passes][pythag]") {
+  Graph g;
+  NodeId q = g.input(q_input(0)), x = g.input(q_input(1)), y = g.input(q_input(2));
+  NodeId s = g.sin(q), c = g.cos(q), k = g.constant(0.7, "m2");
+  // k*x*s*s + k*x*c*c + y  ->  k*x + y
+  NodeId e = g.add({g.mul({k, x, s, s}), g.mul({k, x, g.pow(c, 2)}), y});
+  Kernel out = passes::fold_constants(passes::pythagorean(one_output(g, e)));
+  CHECK(passes::count_ops(out) == passes::OpCount{1, 1, 0, 0, 0, 0, 0});
+  // Different signs or different rests are left alone.
+  Graph g2;
+  NodeId q2 = g2.input(q_input(0)), x2 = g2.input(q_input(1));
+  NodeId e2 = g2.add({g2.mul({x2, g2.sin(q2), g2.sin(q2)}), g2.neg(g2.mul({x2, g2.cos(q2), g2.cos(q2)}))});
+  Kernel k2 = one_output(g2, e2);
+  CHECK(passes::count_ops(passes::pythagorean(k2)) == passes::count_ops(k2));
+}
+
+TEST_CASE("factor: shared factors are pulled out of sums", "[passes][factor]") {
+  Graph g;
+  NodeId a = g.input(q_input(0)), b = g.input(q_input(1)), x = g.input(q_input(2)), y = g.input(q_input(3));
+  // a*x + a*y + b*x*a  ->  a*(x + y + b*x): 3 multiplications become 2
+  NodeId e = g.add({g.mul({a, x}), g.mul({a, y}), g.mul({b, x, a})});
+  Kernel k = one_output(g, e);
+  Kernel out = passes::fold_constants(passes::factor_sums(k));
+  CHECK(passes::count_ops(k).mul == 4);
+  CHECK(passes::count_ops(out).mul == 2);
+  CHECK(passes::count_ops(out).add == 2);
 }
 
 TEST_CASE("pipeline names are checked", "[passes]") {

@@ -5,6 +5,7 @@
 
 #include "gendyn/passes/factor_sums.hpp"
 #include "gendyn/passes/fold_constants.hpp"
+#include "gendyn/passes/pythagorean.hpp"
 #include "gendyn/passes/rewrite_trig.hpp"
 
 namespace gendyn::passes {
@@ -13,6 +14,7 @@ const std::vector<PassInfo>& pass_table() {
   static const std::vector<PassInfo> kTable = {
       {"fold", fold_constants, "constant folding and algebraic clean-up"},
       {"trig", rewrite_trig, "sin/cos of angle + constant -> per-joint sin/cos; phase shifts"},
+      {"pythag", pythagorean, "s^2 + c^2 -> 1 inside sums"},
       {"factor", factor_sums, "pull factors shared by several terms out of sums (Horner)"},
   };
   return kTable;
