@@ -74,7 +74,7 @@ gendyn_bench_flags(bench_simulation)
 # Smoke tests: prove each program runs (and that its built-in agreement checks pass); the figures
 # of such a short run mean nothing. `ctest -L bench`.
 if(BUILD_TESTING OR GENDYN_BUILD_TESTS)
-  add_test(NAME bench_kernels_smoke COMMAND bench_kernels --benchmark_min_time=0.002)
-  add_test(NAME bench_simulation_smoke COMMAND bench_simulation --benchmark_min_time=0.002)
+  add_test(NAME bench_kernels_smoke COMMAND bench_kernels --benchmark_min_time=0.01)
+  add_test(NAME bench_simulation_smoke COMMAND bench_simulation --benchmark_min_time=0.01)
   set_tests_properties(bench_kernels_smoke bench_simulation_smoke PROPERTIES LABELS bench TIMEOUT 120)
 endif()

@@ -151,6 +151,26 @@ TEST_CASE("every pass is semantics-preserving, idempotent and never adds work", 
   }
 }
 
+TEST_CASE("trig: sums of joint angles and multiple angles use per-joint sin/cos only", "[passes][trig]") {
+  Graph g;
+  NodeId q2 = g.input(q_input(1)), q3 = g.input(q_input(2));
+  NodeId e = g.add({g.sin(g.add({q2, q3})), g.cos(g.mul({g.constant(2), q2})), g.sin(g.mul({g.constant(3), q3}))});
+  Kernel k = passes::fold_constants(passes::rewrite_trig(one_output(g, e)));
+  auto c = passes::count_ops(k);
+  CHECK(c.sin == 2);  // sin q2, sin q3
+  CHECK(c.cos == 2);  // cos q2, cos q3
+  for (NodeId id : ir::topo_order(k)) {
+    const auto& n = k.graph.node(id);
+    if (n.op == Op::kSin || n.op == Op::kCos) CHECK(k.graph.node(n.args[0]).op == Op::kInput);
+  }
+  // And the value is unchanged.
+  std::vector<double> x{0.3, -1.1, 0.7};
+  auto orig = ir::evaluate(one_output(g, e), [&](const ir::Input& in) { return x[static_cast<std::size_t>(in.index)]; });
+  auto now = ir::evaluate(k, [&](const ir::Input& in) { return x[static_cast<std::size_t>(in.index)]; });
+  CHECK(now[0] == Approx(orig[0]).epsilon(1e-14));
+  CHECK(orig[0] == Approx(std::sin(-0.4) + std::cos(-2.2) + std::sin(2.1)).epsilon(1e-14));
+}
+
 TEST_CASE("pythag: s^2 + c^2 -> 1 inside a larger sum", "[passes][pythag]") {
   Graph g;
   NodeId q = g.input(q_input(0)), x = g.input(q_input(1)), y = g.input(q_input(2));

@@ -51,6 +51,33 @@ NodeId trig_of(Graph& g, NodeId x, bool want_sin) {
       return g.add({g.mul({cr, cc}), g.neg(g.mul({sr, sc}))});
     }
   }
+  if (n.op == Op::kAdd && n.args.size() >= 2) {
+    // sin/cos of a sum of angles from the sin/cos of its parts (the per-joint values):
+    // sin(a + b) = sa·cb + ca·sb, cos(a + b) = ca·cb − sa·sb.
+    NodeId a = n.args[0];
+    std::vector<NodeId> rest(n.args.begin() + 1, n.args.end());
+    NodeId b = rest.size() == 1 ? rest[0] : g.add(rest);
+    NodeId sa = trig_of(g, a, true), ca = trig_of(g, a, false), sb = trig_of(g, b, true), cb = trig_of(g, b, false);
+    if (want_sin) return g.add({g.mul({sa, cb}), g.mul({ca, sb})});
+    return g.add({g.mul({ca, cb}), g.neg(g.mul({sa, sb}))});
+  }
+  if (n.op == Op::kMul && n.args.size() == 2 && g.node(n.args[0]).op == Op::kConst) {
+    // Multiple angles k·x, k = 2..4: sin 2x = 2·s·c, cos 2x = 2c² − 1, and k·x = (k−1)·x + x.
+    double k = g.node(n.args[0]).value;
+    NodeId x1 = n.args[1];
+    if (k == 2.0) {
+      NodeId sx = trig_of(g, x1, true), cx = trig_of(g, x1, false);
+      if (want_sin) return g.mul({g.constant(2), sx, cx});
+      return g.add({g.mul({g.constant(2), cx, cx}), g.constant(-1)});
+    }
+    if (k == 3.0 || k == 4.0) {
+      NodeId lower = g.mul({g.constant(k - 1), x1});
+      NodeId sl = trig_of(g, lower, true), cl = trig_of(g, lower, false);
+      NodeId sx = trig_of(g, x1, true), cx = trig_of(g, x1, false);
+      if (want_sin) return g.add({g.mul({sl, cx}), g.mul({cl, sx})});
+      return g.add({g.mul({cl, cx}), g.neg(g.mul({sl, sx}))});
+    }
+  }
   return want_sin ? g.sin(x) : g.cos(x);
 }
 
