@@ -12,6 +12,7 @@
 #include <map>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gendyn_bench {
@@ -76,8 +77,17 @@ inline void with_params(const Fn& fn, const Params& p) noexcept {
     }                                                                                              \
   }
 
-// Keeps the (median over repetitions of the) real time per iteration of every benchmark, in ns,
-// while printing as the console reporter does.
+// The fastest of several repetitions is the figure least disturbed by other work on the machine.
+inline double min_of(const std::vector<double>& v) { return v.empty() ? NAN : *std::min_element(v.begin(), v.end()); }
+
+// RegisterBenchmark plus a "min" statistic over repetitions (shown with --benchmark_repetitions).
+template <class Fn>
+benchmark::internal::Benchmark* add(const std::string& name, Fn&& fn) {
+  return benchmark::RegisterBenchmark(name.c_str(), std::forward<Fn>(fn))->ComputeStatistics("min", &min_of);
+}
+
+// Prints as the console reporter does and keeps, for every benchmark, the real time per iteration
+// in ns of its fastest repetition (of the "min" aggregate under --benchmark_report_aggregates_only).
 class CollectingReporter : public benchmark::ConsoleReporter {
  public:
   CollectingReporter() : benchmark::ConsoleReporter(isatty(STDOUT_FILENO) ? OO_ColorTabular : OO_Tabular) {}
@@ -85,11 +95,8 @@ class CollectingReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
       if (r.error_occurred) continue;
-      const double t = r.GetAdjustedRealTime() * to_ns(r.time_unit);
-      if (r.run_type == Run::RT_Iteration)
-        samples_[r.run_name.function_name].push_back(t);
-      else if (r.aggregate_name == "median")  // --benchmark_report_aggregates_only
-        medians_[r.run_name.function_name] = t;
+      if (r.run_type == Run::RT_Iteration || r.aggregate_name == "min")
+        samples_[r.run_name.function_name].push_back(r.GetAdjustedRealTime() * to_ns(r.time_unit));
     }
     benchmark::ConsoleReporter::ReportRuns(runs);
   }
@@ -97,12 +104,8 @@ class CollectingReporter : public benchmark::ConsoleReporter {
   // ns per iteration of benchmark `name`; NaN if it did not run (filtered out). (NaN rather than
   // std::optional: GCC 12 gives false -Wmaybe-uninitialized warnings on optional<double>.)
   double ns(const std::string& name) const {
-    if (auto m = medians_.find(name); m != medians_.end()) return m->second;
     auto it = samples_.find(name);
-    if (it == samples_.end() || it->second.empty()) return NAN;
-    std::vector<double> v = it->second;
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
+    return it == samples_.end() ? NAN : min_of(it->second);
   }
 
  private:
@@ -116,7 +119,6 @@ class CollectingReporter : public benchmark::ConsoleReporter {
     return 1.0;
   }
   std::map<std::string, std::vector<double>> samples_;
-  std::map<std::string, double> medians_;
 };
 
 // "12.3", or "-" when a figure is missing (NaN).

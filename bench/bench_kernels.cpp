@@ -175,19 +175,19 @@ void register_kernel(const std::string& model, Kernel k, const char* variant, co
   const StateSet* sp = &s;
   switch (k) {
     case Kernel::kInverseDynamics:
-      benchmark::RegisterBenchmark(name.c_str(), [sp](benchmark::State& st) { run_kernel<V, Kernel::kInverseDynamics>(st, *sp); });
+      add(name, [sp](benchmark::State& st) { run_kernel<V, Kernel::kInverseDynamics>(st, *sp); });
       break;
     case Kernel::kMassMatrix:
-      benchmark::RegisterBenchmark(name.c_str(), [sp](benchmark::State& st) { run_kernel<V, Kernel::kMassMatrix>(st, *sp); });
+      add(name, [sp](benchmark::State& st) { run_kernel<V, Kernel::kMassMatrix>(st, *sp); });
       break;
     case Kernel::kGravity:
-      benchmark::RegisterBenchmark(name.c_str(), [sp](benchmark::State& st) { run_kernel<V, Kernel::kGravity>(st, *sp); });
+      add(name, [sp](benchmark::State& st) { run_kernel<V, Kernel::kGravity>(st, *sp); });
       break;
     case Kernel::kDynamics:
-      benchmark::RegisterBenchmark(name.c_str(), [sp](benchmark::State& st) { run_kernel<V, Kernel::kDynamics>(st, *sp); });
+      add(name, [sp](benchmark::State& st) { run_kernel<V, Kernel::kDynamics>(st, *sp); });
       break;
     case Kernel::kTransforms:
-      benchmark::RegisterBenchmark(name.c_str(), [sp](benchmark::State& st) { run_kernel<V, Kernel::kTransforms>(st, *sp); });
+      add(name, [sp](benchmark::State& st) { run_kernel<V, Kernel::kTransforms>(st, *sp); });
       break;
   }
 }
@@ -327,7 +327,7 @@ int main(int argc, char** argv) {
         const StateSet* sp = states[m].get();
         if (m == 2) {
           const NumericRne<3>* r = rne_rrr.get();
-          benchmark::RegisterBenchmark(name.c_str(), [sp, r](benchmark::State& st) {
+          add(name, [sp, r](benchmark::State& st) {
             double tau[3];
             double* o = tau;
             std::size_t i = 0;
@@ -341,7 +341,7 @@ int main(int argc, char** argv) {
           });
         } else {
           const NumericRne<6>* r = rne_ur3.get();
-          benchmark::RegisterBenchmark(name.c_str(), [sp, r](benchmark::State& st) {
+          add(name, [sp, r](benchmark::State& st) {
             double tau[6];
             double* o = tau;
             std::size_t i = 0;

@@ -156,8 +156,10 @@ struct RunResult {
   double final_error;  // max |q - q_desired| at the end
 };
 
-template <class K>
-RunResult simulate(std::vector<Sample>* record = nullptr, int record_every = 10) noexcept {
+// kRecord: also store every 10th update's inputs of every routine in *record (for the per-routine
+// benchmarks); off in the timed runs.
+template <class K, bool kRecord = false>
+RunResult simulate(std::vector<Sample>* record = nullptr) noexcept {
   const typename K::Params p{};
   const double zero3[3] = {0, 0, 0};
   double q[kN], qd[kN] = {0, 0, 0};
@@ -170,15 +172,17 @@ RunResult simulate(std::vector<Sample>* record = nullptr, int record_every = 10)
     servo(pos, vel, acc, q, qd, u);
     torque(M, V, G, F, u, tau);
     forward_dynamics<kN>(M, tau, V, G, F, qdd);
-    if (record && k % record_every == 0) {
-      Sample s;
-      s.t = t;
-      for (int j = 0; j < kN; ++j) {
-        s.q[j] = q[j], s.qd[j] = qd[j], s.pos[j] = pos[j], s.vel[j] = vel[j], s.acc[j] = acc[j], s.u[j] = u[j];
-        s.V[j] = V[j], s.G[j] = G[j], s.F[j] = F[j], s.tau[j] = tau[j], s.qdd[j] = qdd[j];
+    if constexpr (kRecord) {
+      if (k % 10 == 0) {
+        Sample s;
+        s.t = t;
+        for (int j = 0; j < kN; ++j) {
+          s.q[j] = q[j], s.qd[j] = qd[j], s.pos[j] = pos[j], s.vel[j] = vel[j], s.acc[j] = acc[j], s.u[j] = u[j];
+          s.V[j] = V[j], s.G[j] = G[j], s.F[j] = F[j], s.tau[j] = tau[j], s.qdd[j] = qdd[j];
+        }
+        for (int j = 0; j < kN * kN; ++j) s.M[j] = M[j];
+        record->push_back(s);
       }
-      for (int j = 0; j < kN * kN; ++j) s.M[j] = M[j];
-      record->push_back(s);
     }
     update(q, qd, qdd);
   }
@@ -307,7 +311,7 @@ int main(int argc, char** argv) {
 
   // Sanity: the three variants simulate the same motion, and the servo tracks the trajectory.
   std::vector<Sample> samples;
-  const RunResult fin = simulate<RrrFinal>(&samples);
+  const RunResult fin = simulate<RrrFinal, true>(&samples);
   const RunResult raw = simulate<RrrRaw>();
   const RunResult alg = simulate<RrrAlg>();
   double spread = 0;
@@ -321,18 +325,18 @@ int main(int argc, char** argv) {
   }
   g_samples = &samples;
 
-  benchmark::RegisterBenchmark("sim/run10s/raw", bm_run<RrrRaw>)->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark("sim/run10s/alg", bm_run<RrrAlg>)->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark("sim/run10s/final", bm_run<RrrFinal>)->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark("routine/dynamics/raw", bm_dynamics<RrrRaw>);
-  benchmark::RegisterBenchmark("routine/dynamics/alg", bm_dynamics<RrrAlg>);
-  benchmark::RegisterBenchmark("routine/dynamics/final", bm_dynamics<RrrFinal>);
-  benchmark::RegisterBenchmark("routine/solve", bm_solve);
-  benchmark::RegisterBenchmark("routine/trig", bm_trig);
-  benchmark::RegisterBenchmark("routine/torque", bm_torque);
-  benchmark::RegisterBenchmark("routine/update", bm_update);
-  benchmark::RegisterBenchmark("routine/spline", bm_spline);
-  benchmark::RegisterBenchmark("routine/servo", bm_servo);
+  add("sim/run10s/raw", bm_run<RrrRaw>)->Unit(benchmark::kMicrosecond);
+  add("sim/run10s/alg", bm_run<RrrAlg>)->Unit(benchmark::kMicrosecond);
+  add("sim/run10s/final", bm_run<RrrFinal>)->Unit(benchmark::kMicrosecond);
+  add("routine/dynamics/raw", bm_dynamics<RrrRaw>);
+  add("routine/dynamics/alg", bm_dynamics<RrrAlg>);
+  add("routine/dynamics/final", bm_dynamics<RrrFinal>);
+  add("routine/solve", bm_solve);
+  add("routine/trig", bm_trig);
+  add("routine/torque", bm_torque);
+  add("routine/update", bm_update);
+  add("routine/spline", bm_spline);
+  add("routine/servo", bm_servo);
 
   CollectingReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);

@@ -9,6 +9,7 @@ add_library(gendyn_core STATIC
   src/passes/fold_constants.cpp
   src/passes/rewrite_trig.cpp
   src/passes/factor_sums.cpp
+  src/passes/cse_pairs.cpp
   src/passes/pythagorean.cpp
   src/passes/hoist_params.cpp
   src/passes/count_ops.cpp

@@ -10,6 +10,7 @@
 #include "gendyn/passes/count_ops.hpp"
 #include "gendyn/passes/fold_constants.hpp"
 #include "gendyn/passes/pipeline.hpp"
+#include "gendyn/passes/cse_pairs.hpp"
 #include "gendyn/passes/factor_sums.hpp"
 #include "gendyn/passes/pythagorean.hpp"
 #include "gendyn/passes/rewrite_trig.hpp"
@@ -197,6 +198,23 @@ TEST_CASE("factor: shared factors are pulled out of sums", "[passes][factor]") {
   CHECK(passes::count_ops(k).mul == 4);
   CHECK(passes::count_ops(out).mul == 2);
   CHECK(passes::count_ops(out).add == 2);
+}
+
+TEST_CASE("cse: operand pairs shared by several sums become one node", "[passes][cse]") {
+  Graph g;
+  NodeId x = g.input(q_input(0)), y = g.input(q_input(1)), z = g.input(q_input(2)), w = g.input(q_input(3));
+  Kernel k;
+  k.name = "test";
+  NodeId s1 = g.add({x, y, z}), s2 = g.add({w, y, x}), s3 = g.add({x, y, w, z});
+  k.graph = g;
+  k.outputs = {{"y", 0, s1}, {"y", 1, s2}, {"y", 2, s3}};
+  Kernel out = passes::cse_pairs(k);
+  CHECK(passes::count_ops(k).add == 7);
+  CHECK(passes::count_ops(out).add < 7);  // x + y once, then reused
+  std::vector<double> v{0.5, -1.25, 2.0, 3.5};
+  auto a = ir::evaluate(k, [&](const ir::Input& in) { return v[static_cast<std::size_t>(in.index)]; });
+  auto b = ir::evaluate(out, [&](const ir::Input& in) { return v[static_cast<std::size_t>(in.index)]; });
+  CHECK(a == b);
 }
 
 TEST_CASE("pipeline names are checked", "[passes]") {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "gendyn/passes/cse_pairs.hpp"
 #include "gendyn/passes/factor_sums.hpp"
 #include "gendyn/passes/fold_constants.hpp"
 #include "gendyn/passes/pythagorean.hpp"
@@ -16,6 +17,7 @@ const std::vector<PassInfo>& pass_table() {
       {"trig", rewrite_trig, "sin/cos of angle + constant -> per-joint sin/cos; phase shifts"},
       {"pythag", pythagorean, "s^2 + c^2 -> 1 inside sums"},
       {"factor", factor_sums, "pull factors shared by several terms out of sums (Horner)"},
+      {"cse", cse_pairs, "share operand pairs that recur across sums and products"},
   };
   return kTable;
 }
