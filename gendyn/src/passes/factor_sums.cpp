@@ -5,6 +5,7 @@
 
 #include "gendyn/ir/rewrite.hpp"
 #include "gendyn/passes/count_ops.hpp"
+#include "sum_terms.hpp"
 
 namespace gendyn::passes {
 namespace {
@@ -13,10 +14,7 @@ using ir::Graph;
 using ir::NodeId;
 using ir::Op;
 
-struct Term {
-  bool negative = false;
-  std::vector<NodeId> factors;  // a multiset, sorted
-};
+using Term = detail::SumTerm;
 
 class Factorer {
  public:
@@ -86,23 +84,7 @@ ir::Kernel factor_sums(const ir::Kernel& in) {
     const ir::Node& orig = in.graph.node(c.orig);
     if (orig.op != Op::kAdd) return ir::copy_node(c);
     Graph& g = c.out;
-    std::vector<Term> terms;
-    for (std::size_t i = 0; i < c.args.size(); ++i) {
-      Term t;
-      NodeId a = c.args[i];
-      NodeId oa = orig.args[i];
-      if (g.node(a).op == Op::kNeg) {
-        t.negative = true;
-        a = g.node(a).args[0];
-        oa = in.graph.node(oa).op == Op::kNeg ? in.graph.node(oa).args[0] : oa;
-      }
-      // Only a product with no other user may be split into its factors.
-      bool splittable = g.node(a).op == Op::kMul && c.uses[oa] == 1 && (t.negative ? c.uses[orig.args[i]] == 1 : true);
-      if (splittable) t.factors = g.node(a).args;
-      else t.factors = {a};
-      std::sort(t.factors.begin(), t.factors.end());
-      terms.push_back(std::move(t));
-    }
+    std::vector<detail::SumTerm> terms = detail::sum_terms(c, false);
     return Factorer(g).build(std::move(terms));
   });
   // Factoring is local; a product it splits may still be needed elsewhere. Keep the better one.

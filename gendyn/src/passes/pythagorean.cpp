@@ -5,6 +5,7 @@
 
 #include "gendyn/ir/rewrite.hpp"
 #include "gendyn/passes/count_ops.hpp"
+#include "sum_terms.hpp"
 
 namespace gendyn::passes {
 namespace {
@@ -13,12 +14,7 @@ using ir::Graph;
 using ir::NodeId;
 using ir::Op;
 
-struct Term {
-  NodeId node;                  // the term as it is
-  bool negative = false;
-  std::vector<NodeId> factors;  // multiset (x^2 counted as x, x), sorted
-  bool splittable = false;
-};
+using Term = detail::SumTerm;
 
 // Removes two copies of `f` from the multiset; false if there are fewer.
 bool remove_square(std::vector<NodeId>& fs, NodeId f) {
@@ -38,29 +34,7 @@ ir::Kernel pythagorean(const ir::Kernel& in) {
     const ir::Node& orig = in.graph.node(c.orig);
     if (orig.op != Op::kAdd) return ir::copy_node(c);
     Graph& g = c.out;
-    std::vector<Term> terms;
-    for (std::size_t i = 0; i < c.args.size(); ++i) {
-      Term t;
-      t.node = c.args[i];
-      NodeId a = c.args[i], oa = orig.args[i];
-      if (g.node(a).op == Op::kNeg) {
-        t.negative = true;
-        a = g.node(a).args[0];
-        if (in.graph.node(oa).op == Op::kNeg) oa = in.graph.node(oa).args[0];
-      }
-      t.splittable = c.uses[oa] == 1 || g.node(a).op == Op::kPow;
-      std::vector<NodeId> raw = (g.node(a).op == Op::kMul && c.uses[oa] == 1) ? g.node(a).args : std::vector<NodeId>{a};
-      for (NodeId f : raw) {
-        if (g.node(f).op == Op::kPow && g.node(f).ival == 2) {
-          t.factors.push_back(g.node(f).args[0]);
-          t.factors.push_back(g.node(f).args[0]);
-        } else {
-          t.factors.push_back(f);
-        }
-      }
-      std::sort(t.factors.begin(), t.factors.end());
-      terms.push_back(std::move(t));
-    }
+    std::vector<Term> terms = detail::sum_terms(c, true);
     // Index the sin² terms by (sign, argument, rest); match cos² terms against them.
     std::map<std::tuple<bool, NodeId, std::vector<NodeId>>, std::size_t> sin_terms;
     for (std::size_t i = 0; i < terms.size(); ++i) {
