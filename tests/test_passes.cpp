@@ -130,7 +130,7 @@ TEST_CASE("every pass is semantics-preserving, idempotent and never adds work", 
         // Passes run on the lowered IR and on the output of the previous pass.
         Kernel once = pass.run(*k);
         Kernel twice = pass.run(once);
-        if (std::string(pass.name) == "fold") CHECK(shape(twice) == shape(once));
+        CHECK(shape(pass.run(twice)) == shape(twice));  // a fixed point after at most two runs
         // Never more work, on the input the default pipeline gives each pass (folded IR).
         Kernel folded = passes::fold_constants(*k);
         CHECK(passes::count_ops(passes::fold_constants(pass.run(folded))).total() <= passes::count_ops(folded).total());

@@ -66,7 +66,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t18 = k8*t3 + p.d[0]*t2 + k4*t1;
   const double t19 = -t18*t3 + k_KXX*t10 + k5*t13 + k_KXY*t15 + t14*t2;
   const double t20 = k11*qd[1] + (k1*s_T2 + k9*c_T2)*qd[0];
-  const double t21 = -c_T2*(-qd[1]*t0 - c_T3*t16 + k9*t9 + t17*t7 + k12*c_T1 + k_JXY*t6 - t19*s_T3 + k_JYZ*qdd[1] + p.d[4]*(t11 + t12 + k16*(t1*t3 + t15))) + k_IZZ*qdd[0] + ((-0.02) + qd[0] > 0.0 ? k18 + k19*qd[0] : (-qd[0] + (-0.02) > 0.0 ? k20 + k21*qd[0] : k22*qd[0])) + s_T2*(k_JXY*t9 - s_T3*t16 - t20*qd[1] + t17*t5 + k_JXX*t6 + t19*c_T3 + k0*qdd[1]);
+  const double t21 = -c_T2*(-qd[1]*t0 - c_T3*t16 + k9*t9 + t17*t7 + k12*c_T1 + k_JXY*t6 - t19*s_T3 + k_JYZ*qdd[1] + p.d[5]*(t11 + t12 + k16*(t1*t3 + t15))) + k_IZZ*qdd[0] + ((-0.02) + qd[0] > 0.0 ? k18 + k19*qd[0] : (-qd[0] + (-0.02) > 0.0 ? k20 + k21*qd[0] : k22*qd[0])) + s_T2*(k_JXY*t9 - s_T3*t16 - t20*qd[1] + t17*t5 + k_JXX*t6 + t19*c_T3 + k0*qdd[1]);
   const double t22 = qd[0]*qd[0];
   const double t23 = k_A2*qdd[1] + s_T2*(k_A2*c_T2*t22 + k7*s_T1);
   const double t24 = t23*c_T3;

@@ -50,46 +50,46 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k40 = 0.005896557240000001;  // folded*(-(a2 = -0.2436))
   constexpr double k_folded_______________ = -0.045272854640000006;  // folded
   constexpr double k42 = -1.0133511347199999;  // -(0.012905*upper_arm mass = 3.4445 + upper_arm Izz = 0.9689)
-  constexpr double k43 = 0.034200600000000005;  // forearm com z = 0.0238*forearm mass = 1.437
-  constexpr double k_folded________________ = 0.23451840000000002;  // folded
-  constexpr double k45 = -0.70010640000000002;  // (a2 = -0.2436)*forearm mass = 1.437*2
-  constexpr double k46 = -0.23451840000000002;  // (a3 = -0.2132 + forearm com x = 0.05)*forearm mass = 1.437
-  constexpr double k47 = -0.034200600000000005;  // -forearm com z = 0.0238*forearm mass = 1.437
-  constexpr double k48 = 0.0087100000000000007;  // wrist_1 com z = 0.01*wrist_1 mass = 0.871
-  constexpr double k49 = 0.871;  // wrist_1 mass = 0.871
-  constexpr double k50 = -0.097856850000000009;  // -d4 = 0.11235*wrist_1 mass = 0.871
-  constexpr double k51 = 0.016155900000000001;  // (wrist_3 com z = -0.02 + d6 = 0.0819)*wrist_3 mass = 0.261
-  constexpr double k52 = 0.0080499999999999999;  // wrist_2 com z = 0.01*wrist_2 mass = 0.805
+  constexpr double k43 = 0.24658737716000001;  // 0.0272007*forearm mass = 1.437 + forearm Iyy = 0.2075
+  constexpr double k44 = 0.24577340287999999;  // 0.0266342*forearm mass = 1.437 + forearm Izz = 0.2075
+  constexpr double k45 = 0.034200600000000005;  // forearm com z = 0.0238*forearm mass = 1.437
+  constexpr double k46 = 0.11235000000000001;  // d4 = 0.11235
+  constexpr double k_folded________________ = -0.016155900000000001;  // folded
+  constexpr double k48 = 0.016155900000000001;  // (wrist_3 com z = -0.02 + d6 = 0.0819)*wrist_3 mass = 0.261
+  constexpr double k49 = -0.26100000000000001;  // -wrist_3 mass = 0.261
+  constexpr double k50 = 0.085349999999999995;  // d5 = 0.08535
+  constexpr double k51 = -0.11235000000000001;  // -d4 = 0.11235
+  constexpr double k52 = 0.80500000000000005;  // wrist_2 mass = 0.805
   constexpr double k53 = -0.0080499999999999999;  // -wrist_2 com z = 0.01*wrist_2 mass = 0.805
   constexpr double k54 = 0.068706749999999997;  // d5 = 0.08535*wrist_2 mass = 0.805
-  constexpr double k55 = -0.80500000000000005;  // -wrist_2 mass = 0.805
-  constexpr double k56 = -0.11235000000000001;  // -d4 = 0.11235
-  constexpr double k57 = 0.11235000000000001;  // d4 = 0.11235
-  constexpr double k58 = -0.26100000000000001;  // -wrist_3 mass = 0.261
-  constexpr double k59 = 0.085349999999999995;  // d5 = 0.08535
-  constexpr double k60 = -0.068706749999999997;  // -d5 = 0.08535*wrist_2 mass = 0.805
-  constexpr double k61 = 0.097856850000000009;  // d4 = 0.11235*wrist_1 mass = 0.871
-  constexpr double k62 = 0.80500000000000005;  // wrist_2 mass = 0.805
-  constexpr double k_folded_________________ = -0.016155900000000001;  // folded
-  constexpr double k64 = 0.26100000000000001;  // wrist_3 mass = 0.261
-  constexpr double k65 = 0.24577340287999999;  // 0.0266342*forearm mass = 1.437 + forearm Izz = 0.2075
-  constexpr double k66 = 0.24658737716000001;  // 0.0272007*forearm mass = 1.437 + forearm Iyy = 0.2075
-  constexpr double k_folded__________________ = 0.11425736448000001;  // folded
-  constexpr double k68 = 0.13449421709750001;  // 0.0126225*wrist_1 mass = 0.871 + wrist_1 Izz = 0.1235
-  constexpr double k69 = 0.00097856850000000014;  // wrist_1 com z = 0.01*d4 = 0.11235*wrist_1 mass = 0.871
-  constexpr double k70 = 0.13458131709749999;  // 0.0127225*wrist_1 mass = 0.871 + wrist_1 Ixx = 0.1235
-  constexpr double k71 = -0.00068706750000000003;  // -wrist_2 com z = 0.01*d5 = 0.08535*wrist_2 mass = 0.805
-  constexpr double k72 = -0.085349999999999995;  // -d5 = 0.08535
-  constexpr double k73 = 0.12044462111250001;  // 0.00738462*wrist_2 mass = 0.805 + wrist_2 Ixx = 0.1145
-  constexpr double k_folded___________________ = 0.12676412111249999;  // folded
-  constexpr double k_folded____________________ = -0.0010000502099999998;  // folded
-  constexpr double k76 = 0.12006412111249999;  // 0.00728462*wrist_2 mass = 0.805 + wrist_2 Izz = 0.1142
-  constexpr double k77 = -0.13458131709749999;  // -(0.0127225*wrist_1 mass = 0.871 + wrist_1 Ixx = 0.1235)
-  constexpr double k_folded_____________________ = 0.24907471709750001;  // folded
-  constexpr double k79 = -0.12044462111250001;  // -(0.00738462*wrist_2 mass = 0.805 + wrist_2 Ixx = 0.1145)
-  constexpr double k_folded______________________ = -0.5476097648049999;  // folded
+  constexpr double k55 = 0.26100000000000001;  // wrist_3 mass = 0.261
+  constexpr double k56 = 0.0080499999999999999;  // wrist_2 com z = 0.01*wrist_2 mass = 0.805
+  constexpr double k57 = 0.12044462111250001;  // 0.00738462*wrist_2 mass = 0.805 + wrist_2 Ixx = 0.1145
+  constexpr double k_folded_________________ = -0.0010000502099999998;  // folded
+  constexpr double k59 = -0.00068706750000000003;  // -wrist_2 com z = 0.01*d5 = 0.08535*wrist_2 mass = 0.805
+  constexpr double k60 = 0.12006412111249999;  // 0.00728462*wrist_2 mass = 0.805 + wrist_2 Izz = 0.1142
+  constexpr double k61 = -0.085349999999999995;  // -d5 = 0.08535
+  constexpr double k_folded__________________ = 0.12676412111249999;  // folded
+  constexpr double k63 = 0.097856850000000009;  // d4 = 0.11235*wrist_1 mass = 0.871
+  constexpr double k64 = 0.13449421709750001;  // 0.0126225*wrist_1 mass = 0.871 + wrist_1 Izz = 0.1235
+  constexpr double k65 = 0.00097856850000000014;  // wrist_1 com z = 0.01*d4 = 0.11235*wrist_1 mass = 0.871
+  constexpr double k66 = 0.0087100000000000007;  // wrist_1 com z = 0.01*wrist_1 mass = 0.871
+  constexpr double k67 = 0.13458131709749999;  // 0.0127225*wrist_1 mass = 0.871 + wrist_1 Ixx = 0.1235
+  constexpr double k68 = -0.20831397427999998;  // -(0.00056644*forearm mass = 1.437 + forearm Ixx = 0.2075)
+  constexpr double k69 = -0.13458131709749999;  // -(0.0127225*wrist_1 mass = 0.871 + wrist_1 Ixx = 0.1235)
+  constexpr double k70 = -0.097856850000000009;  // -d4 = 0.11235*wrist_1 mass = 0.871
+  constexpr double k71 = -0.80500000000000005;  // -wrist_2 mass = 0.805
+  constexpr double k72 = -0.068706749999999997;  // -d5 = 0.08535*wrist_2 mass = 0.805
+  constexpr double k_folded___________________ = 0.24907471709750001;  // folded
+  constexpr double k74 = -0.12044462111250001;  // -(0.00738462*wrist_2 mass = 0.805 + wrist_2 Ixx = 0.1145)
+  constexpr double k_folded____________________ = 0.23451840000000002;  // folded
+  constexpr double k76 = -0.70010640000000002;  // (a2 = -0.2436)*forearm mass = 1.437*2
+  constexpr double k77 = -0.23451840000000002;  // (a3 = -0.2132 + forearm com x = 0.05)*forearm mass = 1.437
+  constexpr double k78 = -0.034200600000000005;  // -forearm com z = 0.0238*forearm mass = 1.437
+  constexpr double k79 = 0.871;  // wrist_1 mass = 0.871
+  constexpr double k_folded_____________________ = -0.5476097648049999;  // folded
   constexpr double k81 = 0.59206089952499996;  // 0.0262915*upper_arm mass = 3.4445 + upper_arm Iyy = 0.5015
-  constexpr double k82 = -0.20831397427999998;  // -(0.00056644*forearm mass = 1.437 + forearm Ixx = 0.2075)
+  constexpr double k_folded______________________ = 0.11425736448000001;  // folded
   constexpr double k_folded_______________________ = -0.044451134720000063;  // folded
   constexpr double k84 = -1.4370000000000001;  // -forearm mass = 1.437
   constexpr double k85 = -0.0087100000000000007;  // -wrist_1 com z = 0.01*wrist_1 mass = 0.871
@@ -191,206 +191,208 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t66 = t61 + t62;
   const double t67 = s_shoulder_lift*qd[0];
   const double t68 = k_folded_______________*t67 + k42*qd[1];
-  const double t69 = c_shoulder_lift*s_elbow + s_shoulder_lift*c_elbow;
-  const double t70 = t69*qd[0];
-  const double t71 = qd[1] + qd[2];
-  const double t72 = k43*t70 + k_folded________________*t71;
-  const double t73 = qd[1]*t67;
-  const double t74 = t70*qd[2] + qd[1]*t70;
-  const double t75 = c_shoulder_lift*c_elbow;
-  const double t76 = (t75 - s_shoulder_lift*s_elbow)*qd[0];
-  const double t77 = t76*t76;
-  const double t78 = qd[2]*t76 + qd[1]*t76;
-  const double t79 = t70*s_wrist_1;
-  const double t80 = c_wrist_1*t76;
-  const double t81 = -t79 + t80;
-  const double t82 = s_wrist_1*t74 - c_wrist_1*t78 - t81*qd[3];
-  const double t83 = t70*k15;
-  const double t84 = t71*t83;
-  const double t85 = k22*t73 + k15*t74;
-  const double t86 = t84 + t85;
-  const double t87 = s_wrist_1*t76 + t70*c_wrist_1;
-  const double t88 = t87*t87;
-  const double t89 = qd[1] + qd[2] + qd[3];
-  const double t90 = t87*c_wrist_2 + t89*s_wrist_2;
-  const double t91 = qd[4] - t80 + t79;
-  const double t92 = t90*s_wrist_3 + t91*c_wrist_3;
-  const double t93 = -t91*s_wrist_3 + t90*c_wrist_3;
-  const double t94 = t92*t92 + t93*t93;
-  const double t95 = t90*t90;
-  const double t96 = t89*c_wrist_2;
-  const double t97 = -t87*s_wrist_2;
-  const double t98 = t96 + t97;
-  const double t99 = k53*t91 + k54*t98;
-  const double t100 = k56*(t88 + t81*t81) + t84 + t85;
-  const double t101 = t100*c_wrist_2;
-  const double t102 = qd[0]*qd[0];
-  const double t103 = s_shoulder_lift*t102;
-  const double t104 = t103*k20;
-  const double t105 = c_shoulder_lift*s_elbow*t104;
-  const double t106 = k20*(qd[1]*qd[1] + c_shoulder_lift*c_shoulder_lift*t102);
-  const double t107 = -c_elbow*t106;
-  const double t108 = k9*(t71*t71 + t77) + t105 + t107;
-  const double t109 = c_wrist_1*t108;
-  const double t110 = t87*qd[3] + s_wrist_1*t78 + c_wrist_1*t74;
-  const double t111 = t104*t75;
-  const double t112 = s_elbow*t106;
-  const double t113 = t76*t83 + t111 + t112;
-  const double t114 = s_wrist_1*t113;
-  const double t115 = -t109 + k57*t110 + k56*t87*t89 - t114;
-  const double t116 = t115*s_wrist_2;
-  const double t117 = t101 + t116;
-  const double t118 = -qd[4]*t98 + c_wrist_2*t82;
-  const double t119 = t101 + k59*(t118 + t91*t98) + t116;
-  const double t120 = k51*t94 + k52*t95 - t91*t99 + k55*t117 + k58*t119 + k60*t118;
-  const double t121 = k48*t82 + ((k49*t86 + k50*t88) - c_wrist_2*t120);
-  const double t122 = k48*t89 + k61*t81;
-  const double t123 = -qd[4]*t90 + s_wrist_2*t82;
-  const double t124 = t100*s_wrist_2;
-  const double t125 = -t115*c_wrist_2;
-  const double t126 = t124 + t125;
-  const double t127 = qd[5] + t96 + t97;
-  const double t128 = t93*t127;
-  const double t129 = qd[5]*t93 - t118*s_wrist_3 + t110*c_wrist_3;
-  const double t130 = t124 + t125 + k59*(t123 + t91*t90);
-  const double t131 = -s_wrist_1*t108;
-  const double t132 = c_wrist_1*t113;
-  const double t133 = t132 + (k57*t81*t89 + k57*t82);
-  const double t134 = k59*(t98*t98 + t95) + t131 + t133;
-  const double t135 = t130*c_wrist_3 + t134*s_wrist_3;
-  const double t136 = k_folded_________________*t128 + k51*t129 + k58*t135;
-  const double t137 = t136*c_wrist_3;
-  const double t138 = t110*s_wrist_3 + t118*c_wrist_3 + qd[5]*t92;
-  const double t139 = t134*c_wrist_3 - t130*s_wrist_3;
-  const double t140 = t127*t92;
-  const double t141 = k51*t138 + k64*t139 + k_folded_________________*t140;
-  const double t142 = t141*s_wrist_3;
-  const double t143 = k53*t110 + k54*t123 + k62*t126 - t137 - t142 + (k52*t98 + k54*t91)*t90;
-  const double t144 = -t122*t81 + t143*s_wrist_2;
-  const double t145 = k65*t71 + k27*t70;
-  const double t146 = k27*t71 + k0*t70;
-  const double t147 = t105 + t107;
-  const double t148 = t132 + t131;
-  const double t149 = k68*t81 + k69*t89;
-  const double t150 = k69*t81 + k37*t89;
-  const double t151 = k71*t98 + k32*t91;
-  const double t152 = k71*t110 + k72*(t142 + t137) + k54*t126 + t90*(k73*t91 - t151) + k_folded___________________*t123;
-  const double t153 = t131 + t133;
-  const double t154 = k_folded____________________*t128 + k4*t129 + k_folded_________________*t135;
-  const double t155 = k76*t98 + k71*t91;
-  const double t156 = k_folded____________________*t140 + k3*t138 + k51*t139;
-  const double t157 = k52*t153 - t154*s_wrist_3 + k73*t118 - t98*t151 + t91*t155 + t156*c_wrist_3 + k59*(k_folded_________________*t94 + k64*t119) + k54*t117;
-  const double t158 = (-t136*s_wrist_3 + t99*t98) + (t141*c_wrist_3 + k54*t95);
-  const double t159 = k62*t153 + k52*t118;
-  const double t160 = k61*t148 + t89*t149 + k48*t86 - t81*t150 + k70*t82 + t152*s_wrist_2 + c_wrist_2*t157 + k57*(t158 + t159);
-  const double t161 = t114 + t109;
-  const double t162 = s_wrist_2*t120;
-  const double t163 = t143*c_wrist_2;
-  const double t164 = t154*c_wrist_3 + ((k53*t126 + t156*s_wrist_3) + (k71*t123 + (k79*t98*t90 + t155*t90)));
-  const double t165 = t87*(k77*t89 + t150) + k50*t161 + k56*(t162 + t163) + k_folded_____________________*t110 + t164;
-  const double t166 = t70*t145 + k15*(t121 + t144) - t71*t146 + k66*t74 + k47*t147 + k_folded__________________*t73 + s_wrist_1*t160 + t165*c_wrist_1;
-  const double t167 = k_folded______________________*t67 + k_folded_______________*qd[1];
-  const double t168 = t111 + t112;
-  const double t169 = -t165*s_wrist_1 + (k66*t71 - t145)*t76 + k82*t78 + c_wrist_1*t160 + k43*t168;
-  const double t170 = c_shoulder_lift*(-t68*t67 + k20*(-t70*t72 + k45*t73 + k46*t74 + k47*t77 + t121 + t144) + c_elbow*t166 + qd[1]*(t167 + k81*t67) + s_elbow*t169);
-  const double t171 = -s_wrist_2*t157;
-  const double t172 = t162 + t163 + k50*t110 + k49*t161 + t87*(k85*t81 + k61*t89);
-  const double t173 = k61*t82 + t122*t89 + k48*t88 + k49*t148 + t158 + t159;
-  const double t174 = s_wrist_1*t172;
-  const double t175 = c_wrist_1*t173;
-  const double t176 = (k84*t147 + k46*t77 + k43*t74 - t71*t72 - c_wrist_1*t172 + s_wrist_1*t173)*s_elbow - c_elbow*(t174 + k86*t168 + t175 + k47*t78 + (k46*t70 + k43*t71)*t76);
-  const double t177 = t87*t149 + ((k87*t110 + (k77*t87*t81 + k48*t161)) + c_wrist_2*t152);
-  const double t178 = -t76*t146 + (k27*t78 + ((k46*t168 + (k66*t70*t76 + k15*(t174 + t175))) + t177));
-  const double t179 = k90*t75 + k91*s_shoulder_lift*s_elbow;
-  const double t180 = k91*t69;
-  const double t181 = t179*c_wrist_1 + s_wrist_1*t180;
-  const double t182 = -t179*s_wrist_1 + c_wrist_1*t180;
-  const double t183 = t182*c_wrist_2;
-  const double t184 = -t181*s_wrist_3 + c_wrist_3*t183;
-  const double t185 = k51*c_wrist_3;
-  const double t186 = t184*t185;
-  const double t187 = s_wrist_3*t183 + t181*c_wrist_3;
-  const double t188 = t187*s_wrist_3;
-  const double t189 = k64*t188;
-  const double t190 = k64*c_wrist_3;
-  const double t191 = t184*t190;
-  const double t192 = t189 + k62*t183 + t191;
-  const double t193 = c_wrist_2*t192;
-  const double t194 = t182*s_wrist_2;
-  const double t195 = k92*t194;
-  const double t196 = s_wrist_2*t195;
-  const double t197 = k51*t188 + k52*t183;
-  const double t198 = t186 + k61*t182 + k57*(t193 + t196) + t197;
-  const double t199 = -t192*s_wrist_2 + c_wrist_2*t195;
-  const double t200 = t187*c_wrist_3;
-  const double t201 = t184*s_wrist_3;
-  const double t202 = k53*t181 + k_folded__________________________*t194 + k_folded_________________*t200 + k51*t201;
-  const double t203 = k59*(t189 + t191) + k54*t183;
-  const double t204 = k56*(k55*t181 + k58*t200 + k64*t201) - c_wrist_2*t202 + k61*t181 - s_wrist_2*t203;
-  const double t205 = k_folded_________________________*t69 + t198*c_wrist_1 + k15*t199 + s_wrist_1*t204;
-  const double t206 = -s_wrist_1*t198 + k43*t179 + t204*c_wrist_1;
-  const double t207 = s_shoulder_lift*(k_folded________________________*c_shoulder_lift + s_elbow*t205 - c_elbow*t206) - c_shoulder_lift*(s_elbow*t206 + c_elbow*t205 + k20*t199 + k_folded________________________*s_shoulder_lift);
-  const double t208 = k58*t201 + k94*t181 + t187*t190;
-  const double t209 = c_wrist_1*t208;
-  const double t210 = k49*t182 + t193 + t196;
-  const double t211 = -t210*s_wrist_1;
-  const double t212 = k46*t179 + k15*(t209 + t211);
-  const double t213 = k85*t182 - c_wrist_2*t203;
-  const double t214 = t202*s_wrist_2;
-  const double t215 = t213 + t214;
-  const double t216 = base_acc[1]*s_shoulder_pan + c_shoulder_pan*base_acc[0];
-  const double t217 = -base_acc[2]*c_shoulder_lift + s_shoulder_lift*t216;
-  const double t218 = c_shoulder_lift*t216 + base_acc[2]*s_shoulder_lift;
-  const double t219 = c_elbow*t217 + t218*s_elbow;
-  const double t220 = base_acc[0]*s_shoulder_pan - base_acc[1]*c_shoulder_pan;
-  const double t221 = -t217*s_elbow + c_elbow*t218;
-  const double t222 = -c_wrist_1*t221 + t219*s_wrist_1;
-  const double t223 = t220*c_wrist_2 + s_wrist_2*t222;
-  const double t224 = k92*t223;
-  const double t225 = s_wrist_2*t224;
-  const double t226 = s_wrist_1*t221 + t219*c_wrist_1;
-  const double t227 = -t220*s_wrist_2 + c_wrist_2*t222;
-  const double t228 = c_wrist_3*t226 - t227*s_wrist_3;
-  const double t229 = t228*s_wrist_3;
-  const double t230 = k58*t229;
-  const double t231 = c_wrist_3*t227 + t226*s_wrist_3;
-  const double t232 = t231*t190;
-  const double t233 = t230 + t232 + k62*t227;
-  const double t234 = t233*c_wrist_2;
-  const double t235 = (k_folded_________________*t229 + k52*t227) + t231*t185;
-  const double t236 = k57*(t225 + t234) + k61*t222 + t235;
-  const double t237 = t228*t190 + k64*t231*s_wrist_3;
-  const double t238 = k53*t226 + k_folded___________________________*t223 + k_folded_________________*(t228*c_wrist_3 + t231*s_wrist_3);
-  const double t239 = k59*(t230 + t232) + k54*t227;
-  const double t240 = k57*(k62*t226 + t237) - c_wrist_2*t238 + s_wrist_2*t239 + k85*t220 + k61*t226;
-  const double t241 = k43*t219 + s_wrist_1*t236 + c_wrist_1*t240;
-  const double t242 = f_ext[0]*s_wrist_3 + f_ext[1]*c_wrist_3;
-  const double t243 = k98*f_ext[1] + m_ext[0];
-  const double t244 = k99*f_ext[0] + m_ext[1];
-  const double t245 = c_wrist_3*t243 + k72*f_ext[2] - t244*s_wrist_3;
-  const double t246 = f_ext[0]*c_wrist_3 - f_ext[1]*s_wrist_3;
-  const double t247 = k59*t246 + m_ext[2];
-  const double t248 = k56*t242 + t245*c_wrist_2 - t247*s_wrist_2;
-  const double t249 = t243*s_wrist_3;
-  const double t250 = t244*c_wrist_3;
-  const double t251 = t246*c_wrist_2 - f_ext[2]*s_wrist_2;
-  const double t252 = t249 + t250 + k57*t251;
-  const double t253 = -c_wrist_1*t248 + s_wrist_1*t252;
-  const double t254 = f_ext[2]*c_wrist_2 + t246*s_wrist_2;
-  const double t255 = k9*t254 + s_wrist_1*t248 + c_wrist_1*t252;
-  const double t256 = c_wrist_2*t224 - t233*s_wrist_2;
-  const double t257 = k9*(k49*t220 + t256) + k43*t221 + s_wrist_1*t240 + k_folded________________*t220 - c_wrist_1*t236;
-  const double t258 = s_shoulder_lift*(c_elbow*t241 - (t253*c_elbow + s_elbow*t255) - s_elbow*t257 + k100*t217) + c_shoulder_lift*(k12*t254 + k101*t220 + k12*(k102*t220 + t256) + t241*s_elbow + c_elbow*t255 + c_elbow*t257 + k100*t218 - t253*s_elbow);
-  const double t259 = c_wrist_1*t242 + t251*s_wrist_1;
-  const double t260 = k94*t226 + t237;
-  const double t261 = t260*c_wrist_1;
-  const double t262 = t225 + t234 + k49*t222;
-  const double t263 = s_wrist_1*t262;
-  const double t264 = -t259*c_elbow + c_elbow*(t261 + k86*t219 + t263) - (t260*s_wrist_1 + k86*t221 - c_wrist_1*t262)*s_elbow + s_elbow*(-t251*c_wrist_1 + s_wrist_1*t242);
-  const double t265 = k15*t259;
-  const double t266 = -c_wrist_2*t239;
-  const double t267 = k85*t222 + (t245*s_wrist_2 + (-s_wrist_2*t238 + t247*c_wrist_2));
-  const double t268 = ((k9*(t261 + t263) + t266) + k_folded________________*t219) + t267;
+  const double t69 = qd[1] + qd[2];
+  const double t70 = c_shoulder_lift*s_elbow + s_shoulder_lift*c_elbow;
+  const double t71 = t70*qd[0];
+  const double t72 = k44*t69 + k27*t71;
+  const double t73 = c_shoulder_lift*c_elbow;
+  const double t74 = (t73 - s_shoulder_lift*s_elbow)*qd[0];
+  const double t75 = qd[0]*qd[0];
+  const double t76 = s_shoulder_lift*t75;
+  const double t77 = t76*k20;
+  const double t78 = t77*t73;
+  const double t79 = k20*(qd[1]*qd[1] + c_shoulder_lift*c_shoulder_lift*t75);
+  const double t80 = s_elbow*t79;
+  const double t81 = t78 + t80;
+  const double t82 = c_wrist_1*t74;
+  const double t83 = t71*s_wrist_1;
+  const double t84 = qd[4] - t82 + t83;
+  const double t85 = s_wrist_1*t74 + t71*c_wrist_1;
+  const double t86 = qd[1] + qd[2] + qd[3];
+  const double t87 = t85*c_wrist_2 + t86*s_wrist_2;
+  const double t88 = -t84*s_wrist_3 + t87*c_wrist_3;
+  const double t89 = t86*c_wrist_2;
+  const double t90 = -t85*s_wrist_2;
+  const double t91 = qd[5] + t89 + t90;
+  const double t92 = t88*t91;
+  const double t93 = t89 + t90;
+  const double t94 = t71*qd[2] + qd[1]*t71;
+  const double t95 = t74*t69;
+  const double t96 = -t83 + t82;
+  const double t97 = s_wrist_1*t94 - c_wrist_1*t95 - t96*qd[3];
+  const double t98 = -qd[4]*t93 + t97*c_wrist_2;
+  const double t99 = t85*qd[3] + s_wrist_1*t95 + c_wrist_1*t94;
+  const double t100 = qd[5]*t88 - t98*s_wrist_3 + t99*c_wrist_3;
+  const double t101 = t97*s_wrist_2 - qd[4]*t87;
+  const double t102 = t85*t85;
+  const double t103 = t71*k15;
+  const double t104 = t69*t103;
+  const double t105 = qd[1]*t67;
+  const double t106 = k22*t105 + k15*t94;
+  const double t107 = k51*(t102 + t96*t96) + t104 + t106;
+  const double t108 = t107*s_wrist_2;
+  const double t109 = t74*t74;
+  const double t110 = c_shoulder_lift*s_elbow*t77;
+  const double t111 = -c_elbow*t79;
+  const double t112 = k9*(t69*t69 + t109) + t110 + t111;
+  const double t113 = c_wrist_1*t112;
+  const double t114 = t74*t103 + t78 + t80;
+  const double t115 = s_wrist_1*t114;
+  const double t116 = -t113 + k46*t99 + k51*t85*t86 - t115;
+  const double t117 = -c_wrist_2*t116;
+  const double t118 = k50*(t84*t87 + t101) + t108 + t117;
+  const double t119 = t87*t87;
+  const double t120 = k46*t96*t86;
+  const double t121 = c_wrist_1*t114;
+  const double t122 = -s_wrist_1*t112;
+  const double t123 = (t121 + k46*t97) + t122;
+  const double t124 = k50*(t93*t93 + t119) + t120 + t123;
+  const double t125 = t118*c_wrist_3 + t124*s_wrist_3;
+  const double t126 = k_folded________________*t92 + k48*t100 + k49*t125;
+  const double t127 = -s_wrist_3*t126;
+  const double t128 = t120 + t123;
+  const double t129 = k53*t84 + k54*t93;
+  const double t130 = t87*s_wrist_3 + t84*c_wrist_3;
+  const double t131 = c_wrist_3*t98 + qd[5]*t130 + t99*s_wrist_3;
+  const double t132 = t91*t130;
+  const double t133 = -t118*s_wrist_3 + t124*c_wrist_3;
+  const double t134 = k48*t131 + k_folded________________*t132 + k55*t133;
+  const double t135 = ((k52*t128 + t129*t93) + (t134*c_wrist_3 + k54*t119)) + k56*t98;
+  const double t136 = t130*t130 + t88*t88;
+  const double t137 = t107*c_wrist_2;
+  const double t138 = s_wrist_2*t116;
+  const double t139 = t137 + k50*(t84*t93 + t98) + t138;
+  const double t140 = k48*t133 + k3*t131 + k_folded_________________*t132;
+  const double t141 = k59*t93 + k32*t84;
+  const double t142 = k_folded_________________*t92 + k4*t100 + k_folded________________*t125;
+  const double t143 = k60*t93 + k59*t84;
+  const double t144 = t137 + t138;
+  const double t145 = k57*t98 + k50*(k_folded________________*t136 + k55*t139) + t140*c_wrist_3 - t93*t141 + k56*t128 - t142*s_wrist_3 + t84*t143 + k54*t144;
+  const double t146 = t108 + t117;
+  const double t147 = c_wrist_3*t126;
+  const double t148 = t134*s_wrist_3;
+  const double t149 = k59*t99 + k54*t146 + t87*(k57*t84 - t141) + k61*(t147 + t148) + k_folded__________________*t101;
+  const double t150 = t121 + t122;
+  const double t151 = k64*t96 + k65*t86;
+  const double t152 = t104 + t106;
+  const double t153 = k65*t96 + k37*t86;
+  const double t154 = k46*(t127 + t135) + c_wrist_2*t145 + t149*s_wrist_2 + k63*t150 + t86*t151 + k66*t152 - t96*t153 + k67*t97;
+  const double t155 = t115 + t113;
+  const double t156 = k48*t136 + k56*t119 - t84*t129 + k49*t139 + k71*t144 + k72*t98;
+  const double t157 = t156*s_wrist_2;
+  const double t158 = -t148 + k54*t101 + k52*t146 + k53*t99 - t147 + (k56*t93 + k54*t84)*t87;
+  const double t159 = c_wrist_2*t158;
+  const double t160 = ((k74*t93*t87 + (t143*t87 + k53*t146)) + (k59*t101 + t140*s_wrist_3)) + c_wrist_3*t142;
+  const double t161 = t85*(k69*t86 + t153) + k70*t155 + k51*(t157 + t159) + k_folded___________________*t99 + t160;
+  const double t162 = (k43*t69 - t72)*t74 + k45*t81 + c_wrist_1*t154 + k68*t95 - s_wrist_1*t161;
+  const double t163 = k45*t71 + k_folded____________________*t69;
+  const double t164 = -t156*c_wrist_2;
+  const double t165 = k66*t86 + k63*t96;
+  const double t166 = ((-t165*t96 + s_wrist_2*t158) + k70*t102) + (k79*t152 + k66*t97);
+  const double t167 = k_folded_____________________*t67 + k_folded_______________*qd[1];
+  const double t168 = k27*t69 + k0*t71;
+  const double t169 = t110 + t111;
+  const double t170 = t71*t72 - t69*t168 + s_wrist_1*t154 + k43*t94 + k15*(t164 + t166) + k78*t169 + k_folded______________________*t105 + c_wrist_1*t161;
+  const double t171 = c_shoulder_lift*(-t68*t67 + t162*s_elbow + k20*(-t71*t163 + t164 + k76*t105 + k77*t94 + k78*t109 + t166) + qd[1]*(t167 + k81*t67) + c_elbow*t170);
+  const double t172 = k27*t95;
+  const double t173 = k70*t99 + t157 + k79*t155 + t85*(k85*t96 + k63*t86) + t159;
+  const double t174 = t127 + t165*t86 + k66*t102 + k79*t150 + k63*t97 + t135;
+  const double t175 = c_wrist_1*t174;
+  const double t176 = s_wrist_1*t173;
+  const double t177 = s_elbow*(k84*t169 - c_wrist_1*t173 + s_wrist_1*t174 + k77*t109 + k45*t94 - t69*t163) - (k78*t95 + t175 + k86*t81 + t176 + (k77*t71 + k45*t69)*t74)*c_elbow;
+  const double t178 = t85*t151 + (k69*t85*t96 + k66*t155);
+  const double t179 = (k87*t99 + t149*c_wrist_2) - s_wrist_2*t145;
+  const double t180 = (k77*t81 + (k15*(t175 + t176) + k43*t71*t74)) + (t178 + (-t74*t168 + t179));
+  const double t181 = k90*t73 + k91*s_shoulder_lift*s_elbow;
+  const double t182 = k91*t70;
+  const double t183 = t181*c_wrist_1 + s_wrist_1*t182;
+  const double t184 = -t181*s_wrist_1 + c_wrist_1*t182;
+  const double t185 = t184*c_wrist_2;
+  const double t186 = -t183*s_wrist_3 + c_wrist_3*t185;
+  const double t187 = k48*c_wrist_3;
+  const double t188 = t186*t187;
+  const double t189 = s_wrist_3*t185 + t183*c_wrist_3;
+  const double t190 = t189*s_wrist_3;
+  const double t191 = k55*t190;
+  const double t192 = k55*c_wrist_3;
+  const double t193 = t186*t192;
+  const double t194 = t191 + k52*t185 + t193;
+  const double t195 = c_wrist_2*t194;
+  const double t196 = t184*s_wrist_2;
+  const double t197 = k92*t196;
+  const double t198 = s_wrist_2*t197;
+  const double t199 = k48*t190 + k56*t185;
+  const double t200 = t188 + k63*t184 + k46*(t195 + t198) + t199;
+  const double t201 = -t194*s_wrist_2 + c_wrist_2*t197;
+  const double t202 = t189*c_wrist_3;
+  const double t203 = t186*s_wrist_3;
+  const double t204 = k53*t183 + k_folded__________________________*t196 + k_folded________________*t202 + k48*t203;
+  const double t205 = k50*(t191 + t193) + k54*t185;
+  const double t206 = k51*(k71*t183 + k49*t202 + k55*t203) - c_wrist_2*t204 + k63*t183 - s_wrist_2*t205;
+  const double t207 = k_folded_________________________*t70 + t200*c_wrist_1 + k15*t201 + s_wrist_1*t206;
+  const double t208 = -s_wrist_1*t200 + k45*t181 + t206*c_wrist_1;
+  const double t209 = s_shoulder_lift*(k_folded________________________*c_shoulder_lift + s_elbow*t207 - c_elbow*t208) - c_shoulder_lift*(s_elbow*t208 + c_elbow*t207 + k20*t201 + k_folded________________________*s_shoulder_lift);
+  const double t210 = k49*t203 + k94*t183 + t189*t192;
+  const double t211 = c_wrist_1*t210;
+  const double t212 = k79*t184 + t195 + t198;
+  const double t213 = -t212*s_wrist_1;
+  const double t214 = k77*t181 + k15*(t211 + t213);
+  const double t215 = k85*t184 - c_wrist_2*t205;
+  const double t216 = t204*s_wrist_2;
+  const double t217 = t215 + t216;
+  const double t218 = base_acc[1]*s_shoulder_pan + c_shoulder_pan*base_acc[0];
+  const double t219 = -base_acc[2]*c_shoulder_lift + s_shoulder_lift*t218;
+  const double t220 = c_shoulder_lift*t218 + base_acc[2]*s_shoulder_lift;
+  const double t221 = c_elbow*t219 + t220*s_elbow;
+  const double t222 = base_acc[0]*s_shoulder_pan - base_acc[1]*c_shoulder_pan;
+  const double t223 = -t219*s_elbow + c_elbow*t220;
+  const double t224 = -c_wrist_1*t223 + t221*s_wrist_1;
+  const double t225 = t222*c_wrist_2 + s_wrist_2*t224;
+  const double t226 = k92*t225;
+  const double t227 = s_wrist_2*t226;
+  const double t228 = s_wrist_1*t223 + t221*c_wrist_1;
+  const double t229 = -t222*s_wrist_2 + c_wrist_2*t224;
+  const double t230 = c_wrist_3*t228 - t229*s_wrist_3;
+  const double t231 = t230*s_wrist_3;
+  const double t232 = k49*t231;
+  const double t233 = c_wrist_3*t229 + t228*s_wrist_3;
+  const double t234 = t233*t192;
+  const double t235 = t232 + t234 + k52*t229;
+  const double t236 = t235*c_wrist_2;
+  const double t237 = (k_folded________________*t231 + k56*t229) + t233*t187;
+  const double t238 = k46*(t227 + t236) + k63*t224 + t237;
+  const double t239 = t230*t192 + k55*t233*s_wrist_3;
+  const double t240 = k53*t228 + k_folded___________________________*t225 + k_folded________________*(t230*c_wrist_3 + t233*s_wrist_3);
+  const double t241 = k50*(t232 + t234) + k54*t229;
+  const double t242 = k46*(k52*t228 + t239) - c_wrist_2*t240 + s_wrist_2*t241 + k85*t222 + k63*t228;
+  const double t243 = k45*t221 + s_wrist_1*t238 + c_wrist_1*t242;
+  const double t244 = f_ext[0]*s_wrist_3 + f_ext[1]*c_wrist_3;
+  const double t245 = k98*f_ext[1] + m_ext[0];
+  const double t246 = k99*f_ext[0] + m_ext[1];
+  const double t247 = c_wrist_3*t245 + k61*f_ext[2] - t246*s_wrist_3;
+  const double t248 = f_ext[0]*c_wrist_3 - f_ext[1]*s_wrist_3;
+  const double t249 = k50*t248 + m_ext[2];
+  const double t250 = k51*t244 + t247*c_wrist_2 - t249*s_wrist_2;
+  const double t251 = t245*s_wrist_3;
+  const double t252 = t246*c_wrist_3;
+  const double t253 = t248*c_wrist_2 - f_ext[2]*s_wrist_2;
+  const double t254 = t251 + t252 + k46*t253;
+  const double t255 = -c_wrist_1*t250 + s_wrist_1*t254;
+  const double t256 = f_ext[2]*c_wrist_2 + t248*s_wrist_2;
+  const double t257 = k9*t256 + s_wrist_1*t250 + c_wrist_1*t254;
+  const double t258 = c_wrist_2*t226 - t235*s_wrist_2;
+  const double t259 = k9*(k79*t222 + t258) + k45*t223 + s_wrist_1*t242 + k_folded____________________*t222 - c_wrist_1*t238;
+  const double t260 = s_shoulder_lift*(c_elbow*t243 - (t255*c_elbow + s_elbow*t257) - s_elbow*t259 + k100*t219) + c_shoulder_lift*(k12*t256 + k101*t222 + k12*(k102*t222 + t258) + t243*s_elbow + c_elbow*t257 + c_elbow*t259 + k100*t220 - t255*s_elbow);
+  const double t261 = c_wrist_1*t244 + t253*s_wrist_1;
+  const double t262 = k94*t228 + t239;
+  const double t263 = t262*c_wrist_1;
+  const double t264 = t227 + t236 + k79*t224;
+  const double t265 = s_wrist_1*t264;
+  const double t266 = -t261*c_elbow + c_elbow*(t263 + k86*t221 + t265) - (t262*s_wrist_1 + k86*t223 - c_wrist_1*t264)*s_elbow + s_elbow*(-t253*c_wrist_1 + s_wrist_1*t244);
+  const double t267 = k15*t261;
+  const double t268 = -c_wrist_2*t241;
+  const double t269 = k85*t224 + (t247*s_wrist_2 + (-s_wrist_2*t240 + t249*c_wrist_2));
+  const double t270 = ((k9*(t263 + t265) + t268) + k_folded____________________*t221) + t269;
   M[0] = -(c_shoulder_lift*(-c_elbow*t19 + k12*t23 + s_elbow*t28) - s_shoulder_lift*(k18 + c_elbow*t29 - t30*s_elbow))*s_shoulder_lift + k19 + t34;
   M[1] = t46;
   M[2] = t47;
@@ -427,23 +429,23 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[33] = t64;
   M[34] = 0.0;
   M[35] = k34;
-  V[0] = -t170 + (s_elbow*t166 + c_shoulder_lift*(k_folded_______________________*qd[1] - t68)*qd[0] - c_elbow*t169)*s_shoulder_lift;
-  V[1] = t171 + k12*t176 + c_shoulder_lift*(qd[0]*(t167 + k23*qd[1]) + k81*t103) + t178;
-  V[2] = t171 + t178;
-  V[3] = t171 + t177;
-  V[4] = k32*t110 + t164;
-  V[5] = k34*t123;
-  G[0] = t207;
-  G[1] = k12*(-c_elbow*(t209 + k86*t179 + t211) + (t210*c_wrist_1 + s_wrist_1*t208 + k95*t69)*s_elbow) + k96*c_shoulder_lift + t212 + t215;
-  G[2] = t212 + t215;
-  G[3] = t214 + t213;
-  G[4] = t186 + t197;
+  V[0] = -t171 + s_shoulder_lift*(c_shoulder_lift*(k_folded_______________________*qd[1] - t68)*qd[0] + s_elbow*t170 - c_elbow*t162);
+  V[1] = t172 + k12*t177 + c_shoulder_lift*(qd[0]*(t167 + k23*qd[1]) + k81*t76) + t180;
+  V[2] = t172 + t180;
+  V[3] = t179 + t178;
+  V[4] = k32*t99 + t160;
+  V[5] = k34*t101;
+  G[0] = t209;
+  G[1] = k12*(-c_elbow*(t211 + k86*t181 + t213) + (t212*c_wrist_1 + s_wrist_1*t210 + k95*t70)*s_elbow) + k96*c_shoulder_lift + t214 + t217;
+  G[2] = t214 + t217;
+  G[3] = t216 + t215;
+  G[4] = t188 + t199;
   G[5] = 0.0;
-  F[0] = t258;
-  F[1] = k12*t264 + k101*t217 + t265 + t268;
-  F[2] = t265 + t268;
-  F[3] = t266 + t267;
-  F[4] = -t250 - t249 + t235;
+  F[0] = t260;
+  F[1] = k12*t266 + k101*t219 + t267 + t270;
+  F[2] = t267 + t270;
+  F[3] = t268 + t269;
+  F[4] = -t252 - t251 + t237;
   F[5] = m_ext[2];
 }
 

@@ -79,16 +79,33 @@ class Factorer {
 
 }  // namespace
 
-ir::Kernel factor_sums(const ir::Kernel& in) {
-  ir::Kernel out = ir::rebuild(in, [&](const ir::RewriteCtx& c) {
+namespace {
+
+ir::Kernel factor_once(const ir::Kernel& in) {
+  return ir::rebuild(in, [&](const ir::RewriteCtx& c) {
     const ir::Node& orig = in.graph.node(c.orig);
     if (orig.op != Op::kAdd) return ir::copy_node(c);
     Graph& g = c.out;
     std::vector<detail::SumTerm> terms = detail::sum_terms(c, false);
     return Factorer(g).build(std::move(terms));
   });
-  // Factoring is local; a product it splits may still be needed elsewhere. Keep the better one.
-  return count_ops(out).total() <= count_ops(in).total() ? out : in;
+}
+
+}  // namespace
+
+// Factoring is local and a product it splits may still be needed elsewhere, so a round is kept
+// only if it lowers the count; rounds repeat while they do (so the pass is idempotent).
+ir::Kernel factor_sums(const ir::Kernel& in) {
+  ir::Kernel cur = in;
+  long cost = count_ops(cur).total();
+  for (int round = 0; round < 8; ++round) {
+    ir::Kernel next = factor_once(cur);
+    long c = count_ops(next).total();
+    if (c >= cost) break;
+    cur = std::move(next);
+    cost = c;
+  }
+  return cur;
 }
 
 }  // namespace gendyn::passes
