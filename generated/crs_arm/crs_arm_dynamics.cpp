@@ -40,32 +40,31 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k_m3 = 0.18999999999999997;  // m3
   constexpr double k_l2 = 0.254;  // l2
   constexpr double k32 = -0.18999999999999997;  // -m3
-  constexpr double k33 = -0.26499200000000006;  // (gravity z = -9.8)*(lc2 - l2 + l2)*m2
-  constexpr double k34 = 0.048259999999999997;  // m3*l2
-  constexpr double k35 = 9.8000000000000007;  // -(gravity z = -9.8)
-  constexpr double k36 = -9.8000000000000007;  // -(-(gravity z = -9.8))
-  constexpr double k37 = -9.8000000000000007;  // gravity z = -9.8
-  constexpr double k38 = -0.029921259842519685;  // -((lc3 - l3 + l3)*m3)
-  constexpr double k39 = -0.254;  // -l3
-  constexpr double k40 = 0.40000000000000002;  // q1 coulomb+ = 0.4
-  constexpr double k41 = 0.26000000000000001;  // q1 viscous+ = 0.26
-  constexpr double k42 = 0.25;  // q1 viscous- = 0.25
-  constexpr double k43 = -0.38;  // q1 coulomb- = -0.38
-  constexpr double k44 = 3.6000000000000001;  // q1 band slope = 3.6
-  constexpr double k45 = 0.075300000000000006;  // (lc2 - l2 + l2)*m2 + m3*l2
-  constexpr double k46 = -0.048259999999999997;  // -l2*m3
-  constexpr double k47 = 0.22;  // q2 viscous+ = 0.22
-  constexpr double k48 = 0.42999999999999999;  // q2 coulomb+ = 0.43
-  constexpr double k49 = -0.42999999999999999;  // q2 coulomb- = -0.43
-  constexpr double k50 = 0.27500000000000002;  // q2 viscous- = 0.275
-  constexpr double k51 = 3.6000000000000001;  // q2 band slope = 3.6
-  constexpr double k52 = -0.027040000000000005;  // -((lc2 - l2 + l2)*m2)
+  constexpr double k33 = 0.048259999999999997;  // m3*l2
+  constexpr double k34 = 9.8000000000000007;  // -gravity.z
+  constexpr double k35 = -9.8000000000000007;  // gravity.z
+  constexpr double k36 = -0.26499200000000006;  // gravity.z*(lc2 - l2 + l2)*m2
+  constexpr double k37 = -0.029921259842519685;  // -((lc3 - l3 + l3)*m3)
+  constexpr double k38 = -0.254;  // -l3
+  constexpr double k39 = 0.26000000000000001;  // q1.viscous+
+  constexpr double k40 = 0.40000000000000002;  // q1.coulomb+
+  constexpr double k41 = -0.38;  // q1.coulomb-
+  constexpr double k42 = 0.25;  // q1.viscous-
+  constexpr double k43 = 3.6000000000000001;  // q1.band_slope
+  constexpr double k44 = 0.075300000000000006;  // (lc2 - l2 + l2)*m2 + m3*l2
+  constexpr double k45 = -0.048259999999999997;  // -l2*m3
+  constexpr double k46 = 0.22;  // q2.viscous+
+  constexpr double k47 = 0.42999999999999999;  // q2.coulomb+
+  constexpr double k48 = 0.27500000000000002;  // q2.viscous-
+  constexpr double k49 = -0.42999999999999999;  // q2.coulomb-
+  constexpr double k50 = 3.6000000000000001;  // q2.band_slope
+  constexpr double k51 = -0.027040000000000005;  // -((lc2 - l2 + l2)*m2)
   constexpr double k_l3 = 0.254;  // l3
-  constexpr double k54 = 0.40000000000000002;  // q3 coulomb+ = 0.4
-  constexpr double k55 = 0.28999999999999998;  // q3 viscous+ = 0.29
-  constexpr double k56 = -0.40000000000000002;  // q3 coulomb- = -0.4
-  constexpr double k57 = 0.28999999999999998;  // q3 viscous- = 0.29
-  constexpr double k58 = 3.6000000000000001;  // q3 band slope = 3.6
+  constexpr double k53 = 0.40000000000000002;  // q3.coulomb+
+  constexpr double k54 = 0.28999999999999998;  // q3.viscous+
+  constexpr double k55 = -0.40000000000000002;  // q3.coulomb-
+  constexpr double k56 = 0.28999999999999998;  // q3.viscous-
+  constexpr double k57 = 3.6000000000000001;  // q3.band_slope
   const double s_q2 = std::sin(q[1]);
   const double s_q3 = std::sin(q[2]);
   const double c_q3 = std::cos(q[2]);
@@ -112,16 +111,16 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t37 = k25*t36 + (t27*t15 + k13*t17);
   const double t38 = -t19*t22 + k16*t21;
   const double t39 = k23*((k_m3*(-s_q3*t34 + t35*t14) + k25*(t15*t15 + t16*t16))*c_q3 - s_q3*(k25*t19*t15 + k32*t36)) + (t31*t25 + s_q2*(k15*qd[1] + t29))*qd[0] + t37 + t38;
-  const double t40 = k35*t14 + k36*s_q2*s_q3;
+  const double t40 = k34*t14 + k35*s_q2*s_q3;
   const double t41 = base_acc[0]*s_q1 - base_acc[1]*c_q1;
-  const double t42 = k39*f_ext[2] + m_ext[1];
-  const double t43 = c_q2*(-s_q3*m_ext[0] + k38*c_q3*t41 - c_q3*t42) + ((-0.089999999999999997) + qd[0] > 0.0 ? k40 + k41*qd[0] : (-qd[0] + (-0.089999999999999997) > 0.0 ? k42*qd[0] + k43 : k44*qd[0])) + s_q2*(-t41*(k38*s_q3 + k45) - (k23*f_ext[2] - t42*s_q3 + c_q3*m_ext[0]));
+  const double t42 = k38*f_ext[2] + m_ext[1];
+  const double t43 = c_q2*(-s_q3*m_ext[0] + k37*c_q3*t41 - c_q3*t42) + ((-0.089999999999999997) + qd[0] > 0.0 ? k39*qd[0] + k40 : (-qd[0] + (-0.089999999999999997) > 0.0 ? k41 + k42*qd[0] : k43*qd[0])) + s_q2*(-t41*(k37*s_q3 + k44) - (k23*f_ext[2] - t42*s_q3 + c_q3*m_ext[0]));
   const double t44 = base_acc[1]*s_q1 + c_q1*base_acc[0];
   const double t45 = -base_acc[2]*c_q2 - s_q2*t44;
   const double t46 = base_acc[2]*s_q2 - c_q2*t44;
   const double t47 = c_q3*t45 + s_q3*t46;
   const double t48 = (k25*t47 + m_ext[2]) + k_l3*f_ext[1];
-  const double t49 = k46*((-t45*s_q3 + c_q3*t46)*c_q3 + s_q3*t47) + (qd[1] + (-0.049000000000000002) > 0.0 ? k47*qd[1] + k48 : ((-0.049000000000000002) - qd[1] > 0.0 ? k49 + k50*qd[1] : k51*qd[1])) + k_l2*(-s_q3*f_ext[1] + c_q3*f_ext[0]) + k52*t46 + t48;
+  const double t49 = k45*((-t45*s_q3 + c_q3*t46)*c_q3 + s_q3*t47) + k_l2*(-s_q3*f_ext[1] + c_q3*f_ext[0]) + (qd[1] + (-0.049000000000000002) > 0.0 ? k46*qd[1] + k47 : ((-0.049000000000000002) - qd[1] > 0.0 ? k48*qd[1] + k49 : k50*qd[1])) + k51*t46 + t48;
   M[0] = t6;
   M[1] = t11;
   M[2] = t12;
@@ -135,11 +134,11 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   V[1] = t39;
   V[2] = t37 + t38;
   G[0] = 0.0;
-  G[1] = k33*s_q2 + k34*(t40*s_q3 + k37*c_q3*t18) + k38*t40;
+  G[1] = k33*(t40*s_q3 + k35*c_q3*t18) + k36*s_q2 + k37*t40;
   G[2] = -k25*t40;
   F[0] = t43;
   F[1] = t49;
-  F[2] = ((-0.049000000000000002) + qd[2] > 0.0 ? k54 + k55*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k56 + k57*qd[2] : k58*qd[2])) + t48;
+  F[2] = ((-0.049000000000000002) + qd[2] > 0.0 ? k53 + k54*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k55 + k56*qd[2] : k57*qd[2])) + t48;
 }
 
 void mass_matrix(const double* q, double* M) noexcept {
@@ -192,21 +191,20 @@ void mass_matrix(const double* q, double* M) noexcept {
 }
 
 void gravity(const double* q, double* G) noexcept {
-  constexpr double k0 = -0.26499200000000006;  // (gravity z = -9.8)*(lc2 - l2 + l2)*m2
-  constexpr double k1 = 0.048259999999999997;  // m3*l2
-  constexpr double k2 = 9.8000000000000007;  // -(gravity z = -9.8)
-  constexpr double k3 = -9.8000000000000007;  // -(-(gravity z = -9.8))
-  constexpr double k4 = -9.8000000000000007;  // gravity z = -9.8
-  constexpr double k5 = -0.029921259842519685;  // -((lc3 - l3 + l3)*m3)
-  constexpr double k6 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
-  const double s_q2 = std::sin(q[1]);
+  constexpr double k0 = 0.048259999999999997;  // m3*l2
+  constexpr double k1 = 9.8000000000000007;  // -gravity.z
+  constexpr double k2 = -9.8000000000000007;  // gravity.z
+  constexpr double k3 = -0.26499200000000006;  // gravity.z*(lc2 - l2 + l2)*m2
+  constexpr double k4 = -0.029921259842519685;  // -((lc3 - l3 + l3)*m3)
+  constexpr double k5 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
   const double c_q2 = std::cos(q[1]);
   const double c_q3 = std::cos(q[2]);
+  const double s_q2 = std::sin(q[1]);
   const double s_q3 = std::sin(q[2]);
-  const double t0 = k2*c_q2*c_q3 + k3*s_q2*s_q3;
+  const double t0 = k1*c_q2*c_q3 + k2*s_q2*s_q3;
   G[0] = 0.0;
-  G[1] = k0*s_q2 + k1*(t0*s_q3 + k4*c_q3*(c_q2*s_q3 + s_q2*c_q3)) + k5*t0;
-  G[2] = -k6*t0;
+  G[1] = k0*(t0*s_q3 + k2*c_q3*(c_q2*s_q3 + s_q2*c_q3)) + k3*s_q2 + k4*t0;
+  G[2] = -k5*t0;
 }
 
 void update_params(Params& p) noexcept {

@@ -7,57 +7,57 @@
 namespace crs_arm {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k0 = 0.40000000000000002;  // q1 coulomb+ = 0.4
-  constexpr double k1 = 0.26000000000000001;  // q1 viscous+ = 0.26
-  constexpr double k2 = 0.25;  // q1 viscous- = 0.25
-  constexpr double k3 = -0.38;  // q1 coulomb- = -0.38
-  constexpr double k4 = 3.6000000000000001;  // q1 band slope = 3.6
   constexpr double k_J1 = 0.016666666666666666;  // J1
-  constexpr double k6 = -0.00043102103999999986;  // -0.03*I2zz
-  constexpr double k7 = 0.0043102103999999985;  // 0.3*I2zz
-  constexpr double k8 = -0.00028734735999999994;  // -0.02*I2zz
-  constexpr double k9 = 0.00014367367999999997;  // 0.01*I2zz
+  constexpr double k1 = -0.00043102103999999986;  // -0.03*I2zz
+  constexpr double k2 = 0.0043102103999999985;  // 0.3*I2zz
+  constexpr double k3 = -0.00028734735999999994;  // -0.02*I2zz
+  constexpr double k4 = 0.00014367367999999997;  // 0.01*I2zz
   constexpr double k_l2 = 0.254;  // l2
-  constexpr double k11 = -0.048259999999999997;  // -l2*m3
-  constexpr double k12 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
-  constexpr double k13 = 0.00024263971727943453;  // 0.03*I3zz
-  constexpr double k14 = 0.012800000000000001;  // 0.0248*m3 + I3zz
-  constexpr double k15 = 8.087990575981151e-05;  // 0.01*I3zz
-  constexpr double k16 = -0.00024263971727943453;  // -0.03*I3zz
-  constexpr double k17 = 0.0024263971727943455;  // 0.3*I3zz
-  constexpr double k18 = 0.00016175981151962302;  // 0.02*I3zz
-  constexpr double k19 = 0.01118240188480377;  // 0.0248*m3 + 0.8*I3zz
-  constexpr double k20 = -0.00016175981151962302;  // -0.02*I3zz
-  constexpr double k21 = -0.01118240188480377;  // -(0.0248*m3 + 0.8*I3zz)
-  constexpr double k22 = -8.087990575981151e-05;  // -0.01*I3zz
-  constexpr double k23 = 0.0076;  // -l2*(-((lc3 - l3 + l3)*m3))
-  constexpr double k24 = -0.014868486399999999;  // -(0.015575*m2 + 0.8*I2zz)
-  constexpr double k25 = 0.017741959999999998;  // 0.015575*m2 + I2zz
-  constexpr double k26 = -0.00014367367999999997;  // -0.01*I2zz
+  constexpr double k6 = -0.048259999999999997;  // -l2*m3
+  constexpr double k7 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
+  constexpr double k8 = 0.00024263971727943453;  // 0.03*I3zz
+  constexpr double k9 = 0.012800000000000001;  // 0.0248*m3 + I3zz
+  constexpr double k10 = 8.087990575981151e-05;  // 0.01*I3zz
+  constexpr double k11 = -0.00024263971727943453;  // -0.03*I3zz
+  constexpr double k12 = 0.0024263971727943455;  // 0.3*I3zz
+  constexpr double k13 = 0.00016175981151962302;  // 0.02*I3zz
+  constexpr double k14 = 0.01118240188480377;  // 0.0248*m3 + 0.8*I3zz
+  constexpr double k15 = -0.00016175981151962302;  // -0.02*I3zz
+  constexpr double k16 = -0.01118240188480377;  // -(0.0248*m3 + 0.8*I3zz)
+  constexpr double k17 = -8.087990575981151e-05;  // -0.01*I3zz
+  constexpr double k18 = 0.0076;  // -l2*(-((lc3 - l3 + l3)*m3))
+  constexpr double k19 = -0.014868486399999999;  // -(0.015575*m2 + 0.8*I2zz)
+  constexpr double k20 = 0.017741959999999998;  // 0.015575*m2 + I2zz
+  constexpr double k21 = -0.00014367367999999997;  // -0.01*I2zz
+  constexpr double k22 = 0.26000000000000001;  // q1.viscous+
+  constexpr double k23 = 0.40000000000000002;  // q1.coulomb+
+  constexpr double k24 = -0.38;  // q1.coulomb-
+  constexpr double k25 = 0.25;  // q1.viscous-
+  constexpr double k26 = 3.6000000000000001;  // q1.band_slope
   constexpr double k27 = 0.00043102103999999986;  // 0.03*I2zz
   constexpr double k28 = 0.00028734735999999994;  // 0.02*I2zz
-  constexpr double k29 = -0.26499200000000006;  // (gravity z = -9.8)*(lc2 - l2 + l2)*m2
-  constexpr double k30 = 0.22;  // q2 viscous+ = 0.22
-  constexpr double k31 = 0.42999999999999999;  // q2 coulomb+ = 0.43
-  constexpr double k32 = -0.42999999999999999;  // q2 coulomb- = -0.43
-  constexpr double k33 = 0.27500000000000002;  // q2 viscous- = 0.275
-  constexpr double k34 = 3.6000000000000001;  // q2 band slope = 3.6
-  constexpr double k35 = -0.254;  // -l2
+  constexpr double k29 = -0.26499200000000006;  // gravity.z*(lc2 - l2 + l2)*m2
+  constexpr double k30 = -0.254;  // -l2
   constexpr double k_m3 = 0.18999999999999997;  // m3
-  constexpr double k37 = 9.8000000000000007;  // -(gravity z = -9.8)
-  constexpr double k38 = -9.8000000000000007;  // gravity z = -9.8
-  constexpr double k39 = -0.029921259842519685;  // -((lc3 - l3 + l3)*m3)
-  constexpr double k40 = -0.18999999999999997;  // -m3
-  constexpr double k41 = 0.40000000000000002;  // q3 coulomb+ = 0.4
-  constexpr double k42 = 0.28999999999999998;  // q3 viscous+ = 0.29
-  constexpr double k43 = -0.40000000000000002;  // q3 coulomb- = -0.4
-  constexpr double k44 = 0.28999999999999998;  // q3 viscous- = 0.29
-  constexpr double k45 = 3.6000000000000001;  // q3 band slope = 3.6
+  constexpr double k32 = -9.8000000000000007;  // gravity.z
+  constexpr double k33 = 9.8000000000000007;  // -gravity.z
+  constexpr double k34 = -0.029921259842519685;  // -((lc3 - l3 + l3)*m3)
+  constexpr double k35 = -0.18999999999999997;  // -m3
+  constexpr double k36 = 0.22;  // q2.viscous+
+  constexpr double k37 = 0.42999999999999999;  // q2.coulomb+
+  constexpr double k38 = 0.27500000000000002;  // q2.viscous-
+  constexpr double k39 = -0.42999999999999999;  // q2.coulomb-
+  constexpr double k40 = 3.6000000000000001;  // q2.band_slope
+  constexpr double k41 = 0.40000000000000002;  // q3.coulomb+
+  constexpr double k42 = 0.28999999999999998;  // q3.viscous+
+  constexpr double k43 = -0.40000000000000002;  // q3.coulomb-
+  constexpr double k44 = 0.28999999999999998;  // q3.viscous-
+  constexpr double k45 = 3.6000000000000001;  // q3.band_slope
   const double s_q2 = std::sin(q[1]);
   const double c_q2 = std::cos(q[1]);
   const double s_q3 = std::sin(q[2]);
   const double c_q3 = std::cos(q[2]);
-  const double t0 = k6*qd[1] + (k7*c_q2 + k8*s_q2)*qd[0];
+  const double t0 = k1*qd[1] + (k2*c_q2 + k3*s_q2)*qd[0];
   const double t1 = c_q2*qd[0];
   const double t2 = qd[1]*t1;
   const double t3 = qdd[0]*s_q2 + t2;
@@ -69,21 +69,21 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t9 = c_q3*t8 + t5*qd[2] + t3*s_q3;
   const double t10 = qdd[1] + qdd[2];
   const double t11 = (s_q2*s_q3 - c_q2*c_q3)*qd[0];
-  const double t12 = k14*t6 + k15*t11 + k16*t5;
+  const double t12 = k9*t6 + k10*t11 + k11*t5;
   const double t13 = -t3*c_q3 + t8*s_q3 + qd[2]*t11;
-  const double t14 = k15*t6 + k18*t5 + k19*t11;
-  const double t15 = k13*t10 + t12*t11 + k17*t13 - t6*t14 + k20*t9;
-  const double t16 = k16*t6 + k17*t5 + k18*t11;
-  const double t17 = k18*t13 + k21*t9 - t5*t12 + k22*t10 + k23*t4 + t16*t6;
-  const double t18 = k25*qd[1] + (k6*c_q2 + k26*s_q2)*qd[0];
-  const double t19 = qd[0]*(k24*s_q2 + k28*c_q2) + k9*qd[1];
-  const double t20 = ((-0.089999999999999997) + qd[0] > 0.0 ? k0 + k1*qd[0] : (-qd[0] + (-0.089999999999999997) > 0.0 ? k2*qd[0] + k3 : k4*qd[0])) + k_J1*qdd[0] - s_q2*(qd[1]*t0 + k9*qdd[1] + k_l2*(k11*t4 + k12*(t5*t6 + t9)) + k8*t8 + c_q3*t15 + s_q3*t17 + k24*t3 - t18*t1) - (k27*qdd[1] + k7*t8 + k28*t3 + t18*t7 + s_q3*t15 - c_q3*t17 + qd[1]*t19)*c_q2;
+  const double t14 = k10*t6 + k13*t5 + k14*t11;
+  const double t15 = k8*t10 + t12*t11 + k12*t13 - t6*t14 + k15*t9;
+  const double t16 = k11*t6 + k12*t5 + k13*t11;
+  const double t17 = k13*t13 + k16*t9 - t5*t12 + k17*t10 + k18*t4 + t16*t6;
+  const double t18 = k20*qd[1] + (k1*c_q2 + k21*s_q2)*qd[0];
+  const double t19 = qd[0]*(k19*s_q2 + k28*c_q2) + k4*qd[1];
+  const double t20 = k_J1*qdd[0] - s_q2*(qd[1]*t0 + k4*qdd[1] + k_l2*(k6*t4 + k7*(t5*t6 + t9)) + k3*t8 + c_q3*t15 + s_q3*t17 + k19*t3 - t18*t1) + ((-0.089999999999999997) + qd[0] > 0.0 ? k22*qd[0] + k23 : (-qd[0] + (-0.089999999999999997) > 0.0 ? k24 + k25*qd[0] : k26*qd[0])) - (k27*qdd[1] + k2*t8 + k28*t3 + t18*t7 + s_q3*t15 - c_q3*t17 + qd[1]*t19)*c_q2;
   const double t21 = qd[0]*qd[0];
-  const double t22 = k37*c_q2 + k35*(qd[1]*qd[1] + t21*(s_q2*s_q2));
-  const double t23 = k_l2*qdd[1] + s_q2*(k35*c_q2*t21 + k38);
-  const double t24 = c_q3*t22 + s_q3*t23;
-  const double t25 = (k14*t10 + (-t5*t14 + (t16*t11 + k13*t13))) + (k15*t9 + k39*t24);
-  const double t26 = k27*t8 + s_q2*(k29 + t0*qd[0]) + k25*qdd[1] + t19*t1 + k26*t3 + (qd[1] + (-0.049000000000000002) > 0.0 ? k30*qd[1] + k31 : ((-0.049000000000000002) - qd[1] > 0.0 ? k32 + k33*qd[1] : k34*qd[1])) + k35*(-s_q3*(k12*t5*t11 + k_m3*t24 + k39*t10) + (k12*(t11*t11 + t6*t6) + k40*(-s_q3*t22 + c_q3*t23))*c_q3) + t25;
+  const double t22 = k_l2*qdd[1] + s_q2*(k32 + k30*c_q2*t21);
+  const double t23 = k33*c_q2 + k30*(qd[1]*qd[1] + t21*(s_q2*s_q2));
+  const double t24 = t22*s_q3 + c_q3*t23;
+  const double t25 = ((k9*t10 + (t16*t11 + k34*t24)) + (-t5*t14 + k10*t9)) + k8*t13;
+  const double t26 = k27*t8 + k20*qdd[1] + t19*t1 + k21*t3 + (k29 + t0*qd[0])*s_q2 + k30*(-(k7*t5*t11 + k_m3*t24 + k34*t10)*s_q3 + c_q3*(k7*(t11*t11 + t6*t6) + k35*(-t23*s_q3 + c_q3*t22))) + (qd[1] + (-0.049000000000000002) > 0.0 ? k36*qd[1] + k37 : ((-0.049000000000000002) - qd[1] > 0.0 ? k38*qd[1] + k39 : k40*qd[1])) + t25;
   tau[0] = t20;
   tau[1] = t26;
   tau[2] = ((-0.049000000000000002) + qd[2] > 0.0 ? k41 + k42*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k43 + k44*qd[2] : k45*qd[2])) + t25;

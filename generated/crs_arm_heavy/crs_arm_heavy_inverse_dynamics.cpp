@@ -7,12 +7,12 @@
 namespace crs_arm_heavy {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k0 = 0.40000000000000002;  // q1 coulomb+ = 0.4
-  constexpr double k1 = 0.26000000000000001;  // q1 viscous+ = 0.26
-  constexpr double k2 = 0.25;  // q1 viscous- = 0.25
-  constexpr double k3 = -0.38;  // q1 coulomb- = -0.38
-  constexpr double k4 = 3.6000000000000001;  // q1 band slope = 3.6
   constexpr double k_J1 = 0.016666666666666666;  // J1
+  constexpr double k1 = 0.26000000000000001;  // q1.viscous+
+  constexpr double k2 = 0.40000000000000002;  // q1.coulomb+
+  constexpr double k3 = -0.38;  // q1.coulomb-
+  constexpr double k4 = 0.25;  // q1.viscous-
+  constexpr double k5 = 3.6000000000000001;  // q1.band_slope
   constexpr double k6 = 0.00043219791384615369;  // 0.03*I2zz
   constexpr double k7 = 0.00014406597128205123;  // 0.01*I2zz
   constexpr double k8 = -0.014901533907692312;  // -(0.0155827*m2 + 0.8*I2zz)
@@ -36,23 +36,23 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k_l2 = 0.254;  // l2
   constexpr double k27 = -0.11345333333333332;  // -l2*m3
   constexpr double k28 = 0.11181102362204724;  // (lc3 - l3 + l3)*m3
-  constexpr double k29 = -0.254;  // -l2
-  constexpr double k30 = -0.11181102362204724;  // -((lc3 - l3 + l3)*m3)
+  constexpr double k29 = -0.26505733333333364;  // gravity.z*(lc2 - l2 + l2)*m2
+  constexpr double k30 = -0.254;  // -l2
   constexpr double k_m3 = 0.4466666666666666;  // m3
-  constexpr double k32 = 9.8000000000000007;  // -(gravity z = -9.8)
-  constexpr double k33 = -9.8000000000000007;  // gravity z = -9.8
-  constexpr double k34 = -0.4466666666666666;  // -m3
-  constexpr double k35 = -0.26505733333333364;  // (gravity z = -9.8)*(lc2 - l2 + l2)*m2
-  constexpr double k36 = 0.22;  // q2 viscous+ = 0.22
-  constexpr double k37 = 0.42999999999999999;  // q2 coulomb+ = 0.43
-  constexpr double k38 = -0.42999999999999999;  // q2 coulomb- = -0.43
-  constexpr double k39 = 0.27500000000000002;  // q2 viscous- = 0.275
-  constexpr double k40 = 3.6000000000000001;  // q2 band slope = 3.6
-  constexpr double k41 = 0.40000000000000002;  // q3 coulomb+ = 0.4
-  constexpr double k42 = 0.28999999999999998;  // q3 viscous+ = 0.29
-  constexpr double k43 = -0.40000000000000002;  // q3 coulomb- = -0.4
-  constexpr double k44 = 0.28999999999999998;  // q3 viscous- = 0.29
-  constexpr double k45 = 3.6000000000000001;  // q3 band slope = 3.6
+  constexpr double k32 = -9.8000000000000007;  // gravity.z
+  constexpr double k33 = 9.8000000000000007;  // -gravity.z
+  constexpr double k34 = -0.11181102362204724;  // -((lc3 - l3 + l3)*m3)
+  constexpr double k35 = -0.4466666666666666;  // -m3
+  constexpr double k36 = 0.22;  // q2.viscous+
+  constexpr double k37 = 0.42999999999999999;  // q2.coulomb+
+  constexpr double k38 = 0.27500000000000002;  // q2.viscous-
+  constexpr double k39 = -0.42999999999999999;  // q2.coulomb-
+  constexpr double k40 = 3.6000000000000001;  // q2.band_slope
+  constexpr double k41 = 0.40000000000000002;  // q3.coulomb+
+  constexpr double k42 = 0.28999999999999998;  // q3.viscous+
+  constexpr double k43 = -0.40000000000000002;  // q3.coulomb-
+  constexpr double k44 = 0.28999999999999998;  // q3.viscous-
+  constexpr double k45 = 3.6000000000000001;  // q3.band_slope
   const double c_q2 = std::cos(q[1]);
   const double s_q2 = std::sin(q[1]);
   const double c_q3 = std::cos(q[2]);
@@ -77,13 +77,13 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t17 = k16*t10 + k23*t7 + k13*t9;
   const double t18 = k21*t12 + k22*t15 + k19*t8 - t10*t17 + t11*t7;
   const double t19 = k10*qd[1] + (k25*s_q2 + k24*c_q2)*qd[0];
-  const double t20 = ((-0.089999999999999997) + qd[0] > 0.0 ? k0 + k1*qd[0] : (-qd[0] + (-0.089999999999999997) > 0.0 ? k2*qd[0] + k3 : k4*qd[0])) + k_J1*qdd[0] - c_q2*(k6*qdd[1] + qd[1]*t0 + k9*t3 + t4*t5 - c_q3*t16 + t18*s_q3 + k24*t6) - s_q2*(s_q3*t16 + k8*t3 + k25*t6 + k7*qdd[1] + k_l2*(k27*t13 + k28*(t9*t10 + t12)) + qd[1]*t19 - t4*t1 + t18*c_q3);
+  const double t20 = k_J1*qdd[0] + ((-0.089999999999999997) + qd[0] > 0.0 ? k1*qd[0] + k2 : (-qd[0] + (-0.089999999999999997) > 0.0 ? k3 + k4*qd[0] : k5*qd[0])) - c_q2*(k6*qdd[1] + qd[1]*t0 + k9*t3 + t4*t5 - c_q3*t16 + t18*s_q3 + k24*t6) - s_q2*(s_q3*t16 + k8*t3 + k25*t6 + k7*qdd[1] + k_l2*(k27*t13 + k28*(t9*t10 + t12)) + qd[1]*t19 - t4*t1 + t18*c_q3);
   const double t21 = qd[0]*qd[0];
-  const double t22 = k32*c_q2 + k29*(qd[1]*qd[1] + t21*(s_q2*s_q2));
-  const double t23 = k_l2*qdd[1] + s_q2*(k29*c_q2*t21 + k33);
-  const double t24 = c_q3*t22 + s_q3*t23;
-  const double t25 = k22*t8 + (-t9*t17 + (k15*t15 + ((k16*t12 + k30*t24) + t7*t14)));
-  const double t26 = k29*(-s_q3*(k28*t9*t7 + k30*t15 + k_m3*t24) + c_q3*(k34*(-s_q3*t22 + c_q3*t23) + k28*(t7*t7 + t10*t10))) + k12*qdd[1] + (k35 + t19*qd[0])*s_q2 + t0*t1 + k6*t6 + (qd[1] + (-0.049000000000000002) > 0.0 ? k36*qd[1] + k37 : ((-0.049000000000000002) - qd[1] > 0.0 ? k38 + k39*qd[1] : k40*qd[1])) + k11*t3 + t25;
+  const double t22 = k_l2*qdd[1] + s_q2*(k32 + k30*c_q2*t21);
+  const double t23 = k33*c_q2 + k30*(qd[1]*qd[1] + t21*(s_q2*s_q2));
+  const double t24 = t22*s_q3 + c_q3*t23;
+  const double t25 = ((k15*t15 + (k16*t12 - t9*t17)) + k22*t8) + (k34*t24 + t7*t14);
+  const double t26 = k12*qdd[1] + (t19*qd[0] + k29)*s_q2 + t0*t1 + k6*t6 + k30*(-s_q3*(k28*t9*t7 + k_m3*t24 + k34*t15) + c_q3*(k35*(-t23*s_q3 + c_q3*t22) + k28*(t7*t7 + t10*t10))) + k11*t3 + (qd[1] + (-0.049000000000000002) > 0.0 ? k36*qd[1] + k37 : ((-0.049000000000000002) - qd[1] > 0.0 ? k38*qd[1] + k39 : k40*qd[1])) + t25;
   tau[0] = t20;
   tau[1] = t26;
   tau[2] = ((-0.049000000000000002) + qd[2] > 0.0 ? k41 + k42*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k43 + k44*qd[2] : k45*qd[2])) + t25;

@@ -8,16 +8,16 @@ namespace one_link_motor {
 
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.0022080583480800133;  // Jm + IZZ
+  constexpr double k_f = 0.002;  // f
   constexpr double k_L1 = 0.20000000000000001;  // L1
-  constexpr double k2 = 0.016200000000000003;  // rc*M1
-  constexpr double k3 = 0.002;  // theta viscous+ = f
-  constexpr double k4 = 0.002;  // theta viscous- = f
+  constexpr double k3 = 0.016200000000000003;  // rc*M1
   const double s_theta = std::sin(q[0]);
   const double c_theta = std::cos(q[0]);
+  const double t0 = k_f*qd[0];
   M[0] = k0;
   V[0] = 0.0;
   G[0] = 0.0;
-  F[0] = m_ext[2] + k_L1*f_ext[1] + k2*(-base_acc[0]*s_theta + base_acc[1]*c_theta) + (qd[0] > 0.0 ? k3*qd[0] : (-qd[0] > 0.0 ? k4*qd[0] : 0.0));
+  F[0] = (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)) + m_ext[2] + k_L1*f_ext[1] + k3*(-base_acc[0]*s_theta + base_acc[1]*c_theta);
 }
 
 void mass_matrix(const double* q, double* M) noexcept {

@@ -52,24 +52,22 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k42 = -3.3108750000000002;  // -GRAVITY*M3
   constexpr double k43 = -0.48007687500000013;  // -(-(-GRAVITY*(C4 - 0.5*L3)*M3))
   constexpr double k44 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
-  constexpr double k45 = 0.23017499999999999;  // -(-(A2*M3 + 0.5*L2*M2))
-  constexpr double k46 = 0.050000000000000003;  // T1 coulomb+ = 0.05
-  constexpr double k47 = 0.080000000000000002;  // T1 viscous+ = f1
-  constexpr double k48 = -0.050000000000000003;  // T1 coulomb- = -0.05
-  constexpr double k49 = 0.080000000000000002;  // T1 viscous- = f1
-  constexpr double k50 = -0.27000000000000002;  // -C4
+  constexpr double k_f1 = 0.080000000000000002;  // f1
+  constexpr double k46 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k47 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k48 = 0.23017499999999999;  // -(-(A2*M3 + 0.5*L2*M2))
+  constexpr double k49 = -0.27000000000000002;  // -C4
   constexpr double k_C4 = 0.27000000000000002;  // C4
-  constexpr double k52 = 0.10000000000000001;  // T2 viscous+ = f2
-  constexpr double k53 = 0.059999999999999998;  // T2 coulomb+ = 0.06
-  constexpr double k54 = -0.050000000000000003;  // T2 coulomb- = -0.05
-  constexpr double k55 = 0.089999999999999997;  // T2 viscous- = 0.09
-  constexpr double k56 = 3.1000000000000001;  // T2 band slope = 3.1
-  constexpr double k57 = 0.23017499999999999;  // A2*M3 + 0.5*L2*M2
-  constexpr double k58 = 1.2;  // D3 coulomb+ = 1.2
-  constexpr double k59 = 4.0;  // D3 viscous+ = f3
-  constexpr double k60 = 4.0;  // D3 viscous- = f3
-  constexpr double k61 = -1.2;  // D3 coulomb- = -1.2
-  constexpr double k62 = 124.0;  // D3 band slope = f3 + 1.2/0.01
+  constexpr double k51 = 0.23017499999999999;  // A2*M3 + 0.5*L2*M2
+  constexpr double k_f2 = 0.10000000000000001;  // f2
+  constexpr double k53 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k54 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k55 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k56 = 3.1000000000000001;  // T2.band_slope
+  constexpr double k57 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // f3
+  constexpr double k59 = -1.2;  // D3.coulomb-
+  constexpr double k60 = 124.0;  // f3 + 1.2/0.01
   const double c_T2 = std::cos(q[1]);
   const double s_T2 = std::sin(q[1]);
   const double c_T1 = std::cos(q[0]);
@@ -96,12 +94,14 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t19 = t16*t0 + t15*t12;
   const double t20 = t16 + c_T2*c_T2*t18;
   const double t21 = k42*t0;
-  const double t22 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
-  const double t23 = k39 + k_M3*t0;
-  const double t24 = s_T2*(m_ext[2] + k45*t22 + k_A2*f_ext[1]) + (qd[0] > 0.0 ? k46 + k47*qd[0] : (-qd[0] > 0.0 ? k48 + k49*qd[0] : 0.0)) + c_T2*(f_ext[1]*(-t0 + k50) - t22*t23 + m_ext[0]);
-  const double t25 = base_acc[1]*s_T1 + c_T1*base_acc[0];
-  const double t26 = -c_T2*t25 - base_acc[2]*s_T2;
-  const double t27 = f_ext[0]*(k_C4 + t0) + (qd[1] + (-0.02) > 0.0 ? k52*qd[1] + k53 : (-qd[1] + (-0.02) > 0.0 ? k54 + k55*qd[1] : k56*qd[1])) + k57*t26 + m_ext[1] + k38*f_ext[2] + (base_acc[2]*c_T2 - s_T2*t25)*t23;
+  const double t22 = k_f1*qd[0];
+  const double t23 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
+  const double t24 = k39 + k_M3*t0;
+  const double t25 = (qd[0] > 0.0 ? t22 + k46 : (-qd[0] > 0.0 ? k47 + t22 : 0.0)) + s_T2*(m_ext[2] + k48*t23 + k_A2*f_ext[1]) + c_T2*(f_ext[1]*(-t0 + k49) - t23*t24 + m_ext[0]);
+  const double t26 = base_acc[1]*s_T1 + c_T1*base_acc[0];
+  const double t27 = -c_T2*t26 - base_acc[2]*s_T2;
+  const double t28 = f_ext[0]*(k_C4 + t0) + k51*t27 + m_ext[1] + k38*f_ext[2] + (base_acc[2]*c_T2 - s_T2*t26)*t24 + (qd[1] + (-0.02) > 0.0 ? k_f2*qd[1] + k53 : (-qd[1] + (-0.02) > 0.0 ? k54*qd[1] + k55 : k56*qd[1]));
+  const double t29 = k_f3*qd[2];
   M[0] = c_T2*(c_T2*(k0 + k_M3*t1 + t2) - t3*s_T2) - s_T2*(k6*s_T2 + c_T2*t3) + k_IZZ;
   M[1] = t4;
   M[2] = 0.0;
@@ -117,9 +117,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   G[0] = k40*s_T2*c_T1 - c_T2*c_T1*(k41 + t21);
   G[1] = ((t21 + k43)*s_T2 + k44*c_T2)*s_T1;
   G[2] = -k42*c_T2*s_T1;
-  F[0] = t24;
-  F[1] = t27;
-  F[2] = k14*t26 + f_ext[2] + (qd[2] + (-0.01) > 0.0 ? k58 + k59*qd[2] : (t5 + (-0.01) > 0.0 ? k60*qd[2] + k61 : k62*qd[2]));
+  F[0] = t25;
+  F[1] = t28;
+  F[2] = k14*t27 + f_ext[2] + (qd[2] + (-0.01) > 0.0 ? k57 + t29 : (t5 + (-0.01) > 0.0 ? t29 + k59 : k60*qd[2]));
 }
 
 void mass_matrix(const double* q, double* M) noexcept {

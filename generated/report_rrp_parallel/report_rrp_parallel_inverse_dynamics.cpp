@@ -7,76 +7,76 @@
 namespace report_rrp_parallel {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k0 = -0.048937500000000009;  // -((C4 - 0.5*L3)*M3)
-  constexpr double k1 = -0.33750000000000002;  // -M3
-  constexpr double k2 = -0.25;  // -A2
-  constexpr double k3 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k_f1 = 0.080000000000000002;  // f1
+  constexpr double k1 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k2 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k3 = -0.048937500000000009;  // -((C4 - 0.5*L3)*M3)
+  constexpr double k4 = -0.33750000000000002;  // -M3
+  constexpr double k5 = -0.25;  // -A2
+  constexpr double k6 = -9.8100000000000005;  // -GRAVITY
   constexpr double k_C3 = 0.040000000000000001;  // C3
   constexpr double k_A2 = 0.25;  // A2
-  constexpr double k6 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
-  constexpr double k7 = -0.00049843809173743549;  // -JXY
-  constexpr double k8 = -0.029200496799569424;  // -(JYY + 0.0225*M2)
+  constexpr double k9 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
+  constexpr double k10 = -0.00049843809173743549;  // -JXY
+  constexpr double k11 = -0.029200496799569424;  // -(JYY + 0.0225*M2)
   constexpr double k_KXZ = 1.5851082679913562e-05;  // KXZ
-  constexpr double k10 = -3.3612051060425049e-05;  // -KZZ
-  constexpr double k11 = -0.00010139885195798228;  // KYZ + -JYZ
-  constexpr double k12 = -0.0091024007500019235;  // -(KXX + 0.021025*M3) + -JXX
-  constexpr double k13 = -5.4028719954658166e-07;  // JXZ + KXY
-  constexpr double k14 = 0.00048258700905752191;  // -KXZ + JXY
-  constexpr double k15 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
-  constexpr double k16 = 8.9895957023850961e-05;  // -KYZ
-  constexpr double k17 = -2.6407357131837776e-07;  // -KXY
-  constexpr double k18 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k13 = -3.3612051060425049e-05;  // -KZZ
+  constexpr double k14 = -0.00010139885195798228;  // KYZ + -JYZ
+  constexpr double k15 = -0.0091024007500019235;  // -(KXX + 0.021025*M3) + -JXX
+  constexpr double k16 = -5.4028719954658166e-07;  // JXZ + KXY
+  constexpr double k17 = 0.00048258700905752191;  // -KXZ + JXY
+  constexpr double k18 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
+  constexpr double k19 = 8.9895957023850961e-05;  // -KYZ
+  constexpr double k20 = -2.6407357131837776e-07;  // -KXY
+  constexpr double k21 = 8.0436077086495942e-07;  // -JXZ
   constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
-  constexpr double k20 = 0.050000000000000003;  // T1 coulomb+ = 0.05
-  constexpr double k21 = 0.080000000000000002;  // T1 viscous+ = f1
-  constexpr double k22 = -0.050000000000000003;  // T1 coulomb- = -0.05
-  constexpr double k23 = 0.080000000000000002;  // T1 viscous- = f1
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k25 = 0.00010139885195798228;  // JYZ + -KYZ
-  constexpr double k26 = -0.0088650465632955176;  // -(KXX + 0.021025*M3)
+  constexpr double k24 = 0.00010139885195798228;  // JYZ + -KYZ
+  constexpr double k25 = -0.0088650465632955176;  // -(KXX + 0.021025*M3)
   constexpr double k_KXY = 2.6407357131837776e-07;  // KXY
   constexpr double k_JXX = 0.00023735418670640582;  // JXX
   constexpr double k_JXY = 0.00049843809173743549;  // JXY
-  constexpr double k30 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
-  constexpr double k31 = -0.02923410885062985;  // -(JYY + 0.0225*M2) + -KZZ
+  constexpr double k29 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
+  constexpr double k30 = -0.02923410885062985;  // -(JYY + 0.0225*M2) + -KZZ
   constexpr double k_M3 = 0.33750000000000002;  // M3
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k34 = 0.10000000000000001;  // T2 viscous+ = f2
-  constexpr double k35 = 0.059999999999999998;  // T2 coulomb+ = 0.06
-  constexpr double k36 = -0.050000000000000003;  // T2 coulomb- = -0.05
-  constexpr double k37 = 0.089999999999999997;  // T2 viscous- = 0.09
-  constexpr double k38 = 3.1000000000000001;  // T2 band slope = 3.1
-  constexpr double k39 = 5.4028719954658166e-07;  // -KXY + -JXZ
-  constexpr double k40 = 1.2;  // D3 coulomb+ = 1.2
-  constexpr double k41 = 4.0;  // D3 viscous+ = f3
-  constexpr double k42 = 4.0;  // D3 viscous- = f3
-  constexpr double k43 = -1.2;  // D3 coulomb- = -1.2
-  constexpr double k44 = 124.0;  // D3 band slope = f3 + 1.2/0.01
+  constexpr double k33 = 5.4028719954658166e-07;  // -KXY + -JXZ
+  constexpr double k_f2 = 0.10000000000000001;  // f2
+  constexpr double k35 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k36 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k37 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k38 = 3.1000000000000001;  // T2.band_slope
+  constexpr double k39 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // f3
+  constexpr double k41 = -1.2;  // D3.coulomb-
+  constexpr double k42 = 124.0;  // f3 + 1.2/0.01
   const double c_T2 = std::cos(q[1]);
   const double s_T2 = std::sin(q[1]);
   const double c_T1 = std::cos(q[0]);
   const double s_T1 = std::sin(q[0]);
-  const double t0 = qd[1]*s_T2;
-  const double t1 = -c_T2*qd[1]*qd[0] - qdd[0]*s_T2;
-  const double t2 = -qd[0]*t0 + c_T2*qdd[0];
-  const double t3 = q[2] + k_C3;
-  const double t4 = k2*t1 + k3*c_T1 - t2*t3 + (t3*t0 + ((-2.0)*qd[2] + k_A2*qd[1])*c_T2)*qd[0];
-  const double t5 = k0*qd[0]*t0 + k1*t4 + k6*t2;
-  const double t6 = (k7*c_T2 + k8*s_T2)*qd[0] + (k_KXZ*c_T2 + k10*s_T2)*qd[0] + k11*qd[1];
-  const double t7 = qd[0]*(k15*qd[1] + (k16*s_T2 + k17*c_T2)*qd[0] + (k18*c_T2 + k_JYZ*s_T2)*qd[0]);
-  const double t8 = (k26*c_T2 + k_KXZ*s_T2)*qd[0] + k_KXY*qd[1];
-  const double t9 = (k_JXX*c_T2 + k_JXY*s_T2)*qd[0] + k18*qd[1];
-  const double t10 = -c_T2*(-t5*t3 + k6*t4 + t6*qd[1] + k12*t2 + k13*qdd[1] + k14*t1 + t7*s_T2) + (qd[0] > 0.0 ? k20 + k21*qd[0] : (-qd[0] > 0.0 ? k22 + k23*qd[0] : 0.0)) + k_IZZ*qdd[0] + s_T2*(k14*t2 + k25*qdd[1] + qd[1]*(t8 - t9) + t7*c_T2 + k2*t5 + k30*c_T1 + k31*t1);
-  const double t11 = qd[0]*qd[0];
-  const double t12 = (k2*s_T2 + c_T2*t3)*qd[0]*qd[0];
-  const double t13 = qd[1]*qd[1];
-  const double t14 = s_T2*(-t12 + k_GRAVITY*s_T1) - qdd[1]*t3 + (-2.0)*qd[1]*qd[2] + k_A2*t13;
-  const double t15 = t13*t3 - qdd[2] + c_T2*(t12 + k3*s_T1) + k_A2*qdd[1];
-  const double t16 = t13 + c_T2*c_T2*t11;
-  const double t17 = (s_T2*(t9 - t8) + t6*c_T2)*qd[0] + k30*c_T2*s_T1 - (k0*(c_T2*s_T2*t11 + qdd[1]) + k_M3*t14)*t3 + (qd[1] + (-0.02) > 0.0 ? k34*qd[1] + k35 : (-qd[1] + (-0.02) > 0.0 ? k36 + k37*qd[1] : k38*qd[1])) + k39*t2 + k15*qdd[1] + k11*t1 + k0*t14 + k_A2*(k_M3*t15 + k6*t16);
-  tau[0] = t10;
-  tau[1] = t17;
-  tau[2] = k1*t15 + (qd[2] + (-0.01) > 0.0 ? k40 + k41*qd[2] : (-qd[2] + (-0.01) > 0.0 ? k42*qd[2] + k43 : k44*qd[2])) + k0*t16;
+  const double t0 = k_f1*qd[0];
+  const double t1 = qd[1]*s_T2;
+  const double t2 = -c_T2*qd[1]*qd[0] - qdd[0]*s_T2;
+  const double t3 = -qd[0]*t1 + c_T2*qdd[0];
+  const double t4 = q[2] + k_C3;
+  const double t5 = k5*t2 + k6*c_T1 - t3*t4 + (t4*t1 + ((-2.0)*qd[2] + k_A2*qd[1])*c_T2)*qd[0];
+  const double t6 = k3*qd[0]*t1 + k4*t5 + k9*t3;
+  const double t7 = (k10*c_T2 + k11*s_T2)*qd[0] + (k_KXZ*c_T2 + k13*s_T2)*qd[0] + k14*qd[1];
+  const double t8 = qd[0]*(k18*qd[1] + (k19*s_T2 + k20*c_T2)*qd[0] + (k21*c_T2 + k_JYZ*s_T2)*qd[0]);
+  const double t9 = (k25*c_T2 + k_KXZ*s_T2)*qd[0] + k_KXY*qd[1];
+  const double t10 = (k_JXX*c_T2 + k_JXY*s_T2)*qd[0] + k21*qd[1];
+  const double t11 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0)) - c_T2*(-t6*t4 + k9*t5 + t7*qd[1] + k15*t3 + k16*qdd[1] + k17*t2 + t8*s_T2) + k_IZZ*qdd[0] + s_T2*(k17*t3 + k24*qdd[1] + qd[1]*(t9 - t10) + t8*c_T2 + k5*t6 + k29*c_T1 + k30*t2);
+  const double t12 = qd[0]*qd[0];
+  const double t13 = (k5*s_T2 + c_T2*t4)*qd[0]*qd[0];
+  const double t14 = qd[1]*qd[1];
+  const double t15 = s_T2*(-t13 + k_GRAVITY*s_T1) - qdd[1]*t4 + (-2.0)*qd[1]*qd[2] + k_A2*t14;
+  const double t16 = t14*t4 - qdd[2] + c_T2*(t13 + k6*s_T1) + k_A2*qdd[1];
+  const double t17 = t14 + c_T2*c_T2*t12;
+  const double t18 = (s_T2*(t10 - t9) + t7*c_T2)*qd[0] + k29*c_T2*s_T1 - (k3*(c_T2*s_T2*t12 + qdd[1]) + k_M3*t15)*t4 + k33*t3 + k18*qdd[1] + k14*t2 + k3*t15 + k_A2*(k_M3*t16 + k9*t17) + (qd[1] + (-0.02) > 0.0 ? k_f2*qd[1] + k35 : (-qd[1] + (-0.02) > 0.0 ? k36*qd[1] + k37 : k38*qd[1]));
+  const double t19 = k_f3*qd[2];
+  tau[0] = t11;
+  tau[1] = t18;
+  tau[2] = (qd[2] + (-0.01) > 0.0 ? k39 + t19 : (-qd[2] + (-0.01) > 0.0 ? t19 + k41 : k42*qd[2])) + k4*t16 + k3*t17;
 }
 
 }  // namespace report_rrp_parallel

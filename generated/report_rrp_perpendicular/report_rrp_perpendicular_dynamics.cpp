@@ -45,22 +45,20 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k35 = -0.3787641000000001;  // -GRAVITY*(C4 - 0.5*L3)*M3
   constexpr double k36 = 2.2460976000000001;  // -(-GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3)
   constexpr double k37 = -2.2460976000000001;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
-  constexpr double k38 = -0.23999999999999999;  // -C4
-  constexpr double k39 = 0.050000000000000003;  // T1 coulomb+ = 0.05
-  constexpr double k40 = 0.080000000000000002;  // T1 viscous+ = f1
-  constexpr double k41 = -0.050000000000000003;  // T1 coulomb- = -0.05
-  constexpr double k42 = 0.080000000000000002;  // T1 viscous- = f1
-  constexpr double k43 = -0.22896;  // -(A2*M3 + 0.5*L2*M2)
-  constexpr double k44 = 0.10000000000000001;  // T2 viscous+ = f2
-  constexpr double k45 = 0.059999999999999998;  // T2 coulomb+ = 0.06
-  constexpr double k46 = 0.10000000000000001;  // T2 viscous- = f2
-  constexpr double k47 = -0.050000000000000003;  // T2 coulomb- = -0.05
-  constexpr double k48 = 0.22896;  // A2*M3 + 0.5*L2*M2
-  constexpr double k49 = 1.2;  // D3 coulomb+ = 1.2
-  constexpr double k50 = 4.0;  // D3 viscous+ = f3
-  constexpr double k51 = 3.6000000000000001;  // D3 viscous- = 3.6
-  constexpr double k52 = -1.0;  // D3 coulomb- = -1
-  constexpr double k53 = 124.0;  // D3 band slope = 124
+  constexpr double k_f1 = 0.080000000000000002;  // f1
+  constexpr double k39 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k40 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k41 = -0.23999999999999999;  // -C4
+  constexpr double k42 = -0.22896;  // -(A2*M3 + 0.5*L2*M2)
+  constexpr double k_f2 = 0.10000000000000001;  // f2
+  constexpr double k44 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k45 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k46 = 0.22896;  // A2*M3 + 0.5*L2*M2
+  constexpr double k47 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // f3
+  constexpr double k49 = -1.0;  // D3.coulomb-
+  constexpr double k50 = 3.6000000000000001;  // D3.viscous-
+  constexpr double k51 = 124.0;  // D3.band_slope
   const double c_T2 = std::cos(q[1]);
   const double s_T2 = std::sin(q[1]);
   const double c_T1 = std::cos(q[0]);
@@ -88,12 +86,14 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t20 = t15*t5 + k30*t16 + (-2.0)*qd[1]*qd[2];
   const double t21 = k30*(k_M3*t17 + k11*t19) + (c_T2*(-t13 + k7*qd[1] - t12) + (t10 + k31*qd[1] - t9)*s_T2)*qd[0] - q[2]*(k11*c_T2*s_T2*t18 + k_M3*t20) + k32*t20;
   const double t22 = k34*q[2] + k35;
-  const double t23 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
-  const double t24 = ((-q[2] + k38)*f_ext[1] + (k_M3*q[2] + k11)*t23 + m_ext[0])*s_T2 + (qd[0] > 0.0 ? k39 + k40*qd[0] : (-qd[0] > 0.0 ? k41 + k42*qd[0] : 0.0)) + c_T2*(k43*t23 + k_A2*f_ext[1] + m_ext[2]);
-  const double t25 = base_acc[1]*s_T1 + c_T1*base_acc[0];
-  const double t26 = c_T2*t25 + base_acc[2]*s_T2;
-  const double t27 = base_acc[2]*c_T2 - s_T2*t25;
-  const double t28 = (qd[1] > 0.0 ? k44*qd[1] + k45 : (-qd[1] > 0.0 ? k46*qd[1] + k47 : 0.0)) - m_ext[1] + k38*f_ext[0] + k_A2*f_ext[2] + k32*t26 + q[2]*(k33*t26 - f_ext[0]) + k48*t27;
+  const double t23 = k_f1*qd[0];
+  const double t24 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
+  const double t25 = (qd[0] > 0.0 ? t23 + k39 : (-qd[0] > 0.0 ? k40 + t23 : 0.0)) + ((-q[2] + k41)*f_ext[1] + (k_M3*q[2] + k11)*t24 + m_ext[0])*s_T2 + c_T2*(k42*t24 + k_A2*f_ext[1] + m_ext[2]);
+  const double t26 = k_f2*qd[1];
+  const double t27 = base_acc[1]*s_T1 + c_T1*base_acc[0];
+  const double t28 = c_T2*t27 + base_acc[2]*s_T2;
+  const double t29 = base_acc[2]*c_T2 - s_T2*t27;
+  const double t30 = (qd[1] > 0.0 ? t26 + k44 : (-qd[1] > 0.0 ? t26 + k45 : 0.0)) - m_ext[1] + k41*f_ext[0] + k_A2*f_ext[2] + k32*t28 + q[2]*(k33*t28 - f_ext[0]) + k46*t29;
   M[0] = -c_T2*(s_T2*t0 + k2*c_T2) - (c_T2*t0 - s_T2*(t1 + k4 + k_M3*t2))*s_T2 + k_IZZ;
   M[1] = t3;
   M[2] = 0.0;
@@ -109,9 +109,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   G[0] = s_T2*c_T1*t22 + k36*c_T2*c_T1;
   G[1] = (k37*s_T2 + c_T2*t22)*s_T1;
   G[2] = k34*s_T2*s_T1;
-  F[0] = t24;
-  F[1] = t28;
-  F[2] = f_ext[2] + k_M3*t27 + (qd[2] + (-0.01) > 0.0 ? k49 + k50*qd[2] : (-qd[2] + (-0.01) > 0.0 ? k51*qd[2] + k52 : k53*qd[2]));
+  F[0] = t25;
+  F[1] = t30;
+  F[2] = f_ext[2] + k_M3*t29 + (qd[2] + (-0.01) > 0.0 ? k47 + k_f3*qd[2] : (-qd[2] + (-0.01) > 0.0 ? k49 + k50*qd[2] : k51*qd[2]));
 }
 
 void mass_matrix(const double* q, double* M) noexcept {

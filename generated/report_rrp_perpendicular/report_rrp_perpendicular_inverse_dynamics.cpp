@@ -7,79 +7,79 @@
 namespace report_rrp_perpendicular {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k0 = -0.00060039429302001697;  // -JXY + -KXZ
-  constexpr double k1 = -0.27999999999999997;  // -A2
-  constexpr double k2 = 0.038610000000000005;  // (C4 - 0.5*L3)*M3
+  constexpr double k_f1 = 0.080000000000000002;  // f1
+  constexpr double k1 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k2 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k3 = -0.00060039429302001697;  // -JXY + -KXZ
+  constexpr double k4 = -0.27999999999999997;  // -A2
+  constexpr double k5 = 0.038610000000000005;  // (C4 - 0.5*L3)*M3
   constexpr double k_M3 = 0.29700000000000004;  // M3
   constexpr double k_A2 = 0.27999999999999997;  // A2
-  constexpr double k5 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k6 = -0.0062269021852896971;  // -(KYY + 0.0169*M3)
-  constexpr double k7 = -5.3004291876825385e-08;  // -KXY
-  constexpr double k8 = 7.9851950169985503e-05;  // -KYZ
-  constexpr double k9 = 0.02928850176907985;  // JZZ + 0.0225*M2
-  constexpr double k10 = -6.8106277977279931e-07;  // -JXZ
-  constexpr double k11 = 7.7845831942671286e-06;  // -JYZ
-  constexpr double k12 = 2.1396265562097869e-05;  // -KXZ
-  constexpr double k13 = 0.0062270857975427968;  // KXX + 0.0169*M3
+  constexpr double k8 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k9 = -0.0062269021852896971;  // -(KYY + 0.0169*M3)
+  constexpr double k10 = -5.3004291876825385e-08;  // -KXY
+  constexpr double k11 = 7.9851950169985503e-05;  // -KYZ
+  constexpr double k12 = 0.02928850176907985;  // JZZ + 0.0225*M2
+  constexpr double k13 = -6.8106277977279931e-07;  // -JXZ
+  constexpr double k14 = 7.7845831942671286e-06;  // -JYZ
+  constexpr double k15 = 2.1396265562097869e-05;  // -KXZ
+  constexpr double k16 = 0.0062270857975427968;  // KXX + 0.0169*M3
   constexpr double k_KXY = 5.3004291876825385e-08;  // KXY
-  constexpr double k15 = -0.0006217905585821148;  // -JXY
+  constexpr double k18 = -0.0006217905585821148;  // -JXY
   constexpr double k_JXX = 0.00025689962496338697;  // JXX
-  constexpr double k17 = -0.029210748123124266;  // -(JYY + 0.0225*M2) + -KZZ
-  constexpr double k18 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
-  constexpr double k19 = -7.2067366975718381e-05;  // KYZ + -JYZ
-  constexpr double k20 = -6.2805848789597392e-07;  // -JXZ + KXY
-  constexpr double k21 = 0.006483985422506184;  // JXX + KXX + 0.0169*M3
-  constexpr double k22 = 0.00060039429302001697;  // KXZ + JXY
+  constexpr double k20 = -0.029210748123124266;  // -(JYY + 0.0225*M2) + -KZZ
+  constexpr double k21 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
+  constexpr double k22 = -7.2067366975718381e-05;  // KYZ + -JYZ
+  constexpr double k23 = -6.2805848789597392e-07;  // -JXZ + KXY
+  constexpr double k24 = 0.006483985422506184;  // JXX + KXX + 0.0169*M3
+  constexpr double k25 = 0.00060039429302001697;  // KXZ + JXY
   constexpr double k_KXZ = -2.1396265562097869e-05;  // KXZ
-  constexpr double k24 = -3.114951716750724e-05;  // -KZZ
-  constexpr double k25 = 0.029179598605956758;  // JYY + 0.0225*M2
-  constexpr double k26 = 0.050000000000000003;  // T1 coulomb+ = 0.05
-  constexpr double k27 = 0.080000000000000002;  // T1 viscous+ = f1
-  constexpr double k28 = -0.050000000000000003;  // T1 coulomb- = -0.05
-  constexpr double k29 = 0.080000000000000002;  // T1 viscous- = f1
+  constexpr double k27 = -3.114951716750724e-05;  // -KZZ
+  constexpr double k28 = 0.029179598605956758;  // JYY + 0.0225*M2
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k31 = 0.10000000000000001;  // T2 viscous+ = f2
-  constexpr double k32 = 0.059999999999999998;  // T2 coulomb+ = 0.06
-  constexpr double k33 = 0.10000000000000001;  // T2 viscous- = f2
-  constexpr double k34 = -0.050000000000000003;  // T2 coulomb- = -0.05
-  constexpr double k35 = 7.2067366975718381e-05;  // JYZ + -KYZ
-  constexpr double k36 = 0.03551540395436955;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2
-  constexpr double k37 = -0.038610000000000005;  // -((C4 - 0.5*L3)*M3)
-  constexpr double k38 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
-  constexpr double k39 = -0.29700000000000004;  // -M3
+  constexpr double k30 = 7.2067366975718381e-05;  // JYZ + -KYZ
+  constexpr double k31 = 0.03551540395436955;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2
+  constexpr double k_f2 = 0.10000000000000001;  // f2
+  constexpr double k33 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k34 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k35 = -0.038610000000000005;  // -((C4 - 0.5*L3)*M3)
+  constexpr double k36 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
+  constexpr double k37 = -0.29700000000000004;  // -M3
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k41 = 1.2;  // D3 coulomb+ = 1.2
-  constexpr double k42 = 4.0;  // D3 viscous+ = f3
-  constexpr double k43 = 3.6000000000000001;  // D3 viscous- = 3.6
-  constexpr double k44 = -1.0;  // D3 coulomb- = -1
-  constexpr double k45 = 124.0;  // D3 band slope = 124
+  constexpr double k39 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // f3
+  constexpr double k41 = -1.0;  // D3.coulomb-
+  constexpr double k42 = 3.6000000000000001;  // D3.viscous-
+  constexpr double k43 = 124.0;  // D3.band_slope
   const double c_T2 = std::cos(q[1]);
   const double s_T2 = std::sin(q[1]);
   const double c_T1 = std::cos(q[0]);
   const double s_T1 = std::sin(q[0]);
-  const double t0 = c_T2*qd[0];
-  const double t1 = qd[1]*t0;
-  const double t2 = qdd[0]*s_T2 + t1;
-  const double t3 = s_T2*qd[0];
-  const double t4 = qd[1]*t3 - c_T2*qdd[0];
-  const double t5 = k_A2*t4 + t2*q[2] + k5*c_T1 + (qd[1]*(c_T2*q[2] + k_A2*s_T2) + 2.0*s_T2*qd[2])*qd[0];
-  const double t6 = k2*(t2 + t1) + k_M3*t5;
-  const double t7 = k6*qd[1] + (k7*s_T2 + k8*c_T2)*qd[0];
+  const double t0 = k_f1*qd[0];
+  const double t1 = c_T2*qd[0];
+  const double t2 = qd[1]*t1;
+  const double t3 = qdd[0]*s_T2 + t2;
+  const double t4 = s_T2*qd[0];
+  const double t5 = qd[1]*t4 - c_T2*qdd[0];
+  const double t6 = k_A2*t5 + t3*q[2] + k8*c_T1 + (qd[1]*(c_T2*q[2] + k_A2*s_T2) + 2.0*s_T2*qd[2])*qd[0];
+  const double t7 = k5*(t3 + t2) + k_M3*t6;
   const double t8 = k9*qd[1] + (k10*s_T2 + k11*c_T2)*qd[0];
-  const double t9 = (k12*c_T2 + k13*s_T2)*qd[0] + k_KXY*qd[1];
-  const double t10 = (k15*c_T2 + k_JXX*s_T2)*qd[0] + k10*qd[1];
-  const double t11 = (k_KXZ*s_T2 + k24*c_T2)*qd[0] + k8*qd[1];
-  const double t12 = k11*qd[1] + (k25*c_T2 + k15*s_T2)*qd[0];
-  const double t13 = c_T2*(k0*t2 + k1*t6 + (t7 - t8)*t3 + qd[1]*(t9 + t10) + k17*t4 + k18*c_T1 + k19*qdd[1]) + (k20*qdd[1] + k2*t5 + k21*t2 + (-t7 + t8)*t0 + k22*t4 + qd[1]*(t11 - t12) + q[2]*t6)*s_T2 + (qd[0] > 0.0 ? k26 + k27*qd[0] : (-qd[0] > 0.0 ? k28 + k29*qd[0] : 0.0)) + k_IZZ*qdd[0];
-  const double t14 = qd[1]*qd[1];
-  const double t15 = (q[2]*s_T2 + k1*c_T2)*qd[0]*qd[0];
-  const double t16 = qd[0]*qd[0];
-  const double t17 = k_M3*(-t14*q[2] + s_T2*(k5*s_T1 - t15) + qdd[2] + k_A2*qdd[1]) + k37*(t14 + t16*(s_T2*s_T2));
-  const double t18 = c_T2*(k_GRAVITY*s_T1 + t15) + k1*t14 - q[2]*qdd[1] + (-2.0)*qd[1]*qd[2];
-  const double t19 = (qd[1] > 0.0 ? k31*qd[1] + k32 : (-qd[1] > 0.0 ? k33*qd[1] + k34 : 0.0)) + k35*t4 + k36*qdd[1] + k_A2*t17 + k38*s_T2*s_T1 + (k37*c_T2*s_T2*t16 + k39*t18 + k2*qdd[1])*q[2] + k37*t18 + (c_T2*(-t10 - t9) + s_T2*(t12 - t11))*qd[0] + k20*t2;
-  tau[0] = t13;
-  tau[1] = t19;
-  tau[2] = t17 + (qd[2] + (-0.01) > 0.0 ? k41 + k42*qd[2] : (-qd[2] + (-0.01) > 0.0 ? k43*qd[2] + k44 : k45*qd[2]));
+  const double t9 = k12*qd[1] + (k13*s_T2 + k14*c_T2)*qd[0];
+  const double t10 = (k15*c_T2 + k16*s_T2)*qd[0] + k_KXY*qd[1];
+  const double t11 = (k18*c_T2 + k_JXX*s_T2)*qd[0] + k13*qd[1];
+  const double t12 = (k_KXZ*s_T2 + k27*c_T2)*qd[0] + k11*qd[1];
+  const double t13 = k14*qd[1] + (k28*c_T2 + k18*s_T2)*qd[0];
+  const double t14 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0)) + c_T2*(k3*t3 + k4*t7 + (t8 - t9)*t4 + qd[1]*(t10 + t11) + k20*t5 + k21*c_T1 + k22*qdd[1]) + (k23*qdd[1] + k5*t6 + k24*t3 + (-t8 + t9)*t1 + k25*t5 + qd[1]*(t12 - t13) + q[2]*t7)*s_T2 + k_IZZ*qdd[0];
+  const double t15 = k_f2*qd[1];
+  const double t16 = qd[1]*qd[1];
+  const double t17 = (q[2]*s_T2 + k4*c_T2)*qd[0]*qd[0];
+  const double t18 = qd[0]*qd[0];
+  const double t19 = k_M3*(-t16*q[2] + s_T2*(k8*s_T1 - t17) + qdd[2] + k_A2*qdd[1]) + k35*(t16 + t18*(s_T2*s_T2));
+  const double t20 = c_T2*(k_GRAVITY*s_T1 + t17) + k4*t16 - q[2]*qdd[1] + (-2.0)*qd[1]*qd[2];
+  const double t21 = k30*t5 + k31*qdd[1] + (qd[1] > 0.0 ? t15 + k33 : (-qd[1] > 0.0 ? t15 + k34 : 0.0)) + k_A2*t19 + k36*s_T2*s_T1 + (k35*c_T2*s_T2*t18 + k37*t20 + k5*qdd[1])*q[2] + k35*t20 + (c_T2*(-t11 - t10) + s_T2*(t13 - t12))*qd[0] + k23*t3;
+  tau[0] = t14;
+  tau[1] = t21;
+  tau[2] = (qd[2] + (-0.01) > 0.0 ? k39 + k_f3*qd[2] : (-qd[2] + (-0.01) > 0.0 ? k41 + k42*qd[2] : k43*qd[2])) + t19;
 }
 
 }  // namespace report_rrp_perpendicular

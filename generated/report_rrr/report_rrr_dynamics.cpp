@@ -36,22 +36,20 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k26 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
   constexpr double k27 = -9.8100000000000005;  // -GRAVITY
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k29 = -0.28000000000000003;  // -A3
-  constexpr double k30 = 0.14579999999999999;  // 0.5*L2*M2
-  constexpr double k31 = 0.050000000000000003;  // T1 coulomb+ = 0.05
-  constexpr double k32 = 0.080000000000000002;  // T1 viscous+ = f1
-  constexpr double k33 = -0.050000000000000003;  // T1 coulomb- = -0.05
-  constexpr double k34 = 0.080000000000000002;  // T1 viscous- = f1
-  constexpr double k35 = 2.5800000000000001;  // T1 band slope = f1 + 0.05/0.02
-  constexpr double k36 = 0.10000000000000001;  // T2 viscous+ = f2
-  constexpr double k37 = 0.059999999999999998;  // T2 coulomb+ = 0.06
-  constexpr double k38 = -0.050000000000000003;  // T2 coulomb- = -0.05
-  constexpr double k39 = 0.089999999999999997;  // T2 viscous- = 0.09
+  constexpr double k_f1 = 0.080000000000000002;  // f1
+  constexpr double k30 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k31 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k32 = 2.5800000000000001;  // f1 + 0.05/0.02
+  constexpr double k33 = -0.28000000000000003;  // -A3
+  constexpr double k34 = 0.14579999999999999;  // 0.5*L2*M2
+  constexpr double k_f2 = 0.10000000000000001;  // f2
+  constexpr double k36 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k37 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k38 = -0.050000000000000003;  // T2.coulomb-
   constexpr double k_A3 = 0.28000000000000003;  // A3
-  constexpr double k41 = 0.059999999999999998;  // T3 viscous+ = f3
-  constexpr double k42 = 0.040000000000000001;  // T3 coulomb+ = 0.04
-  constexpr double k43 = 0.059999999999999998;  // T3 viscous- = f3
-  constexpr double k44 = -0.040000000000000001;  // T3 coulomb- = -0.04
+  constexpr double k_f3 = 0.059999999999999998;  // f3
+  constexpr double k41 = 0.040000000000000001;  // T3.coulomb+
+  constexpr double k42 = -0.040000000000000001;  // T3.coulomb-
   const double c_T2 = std::cos(q[1]);
   const double c_T3 = std::cos(q[2]);
   const double s_T3 = std::sin(q[2]);
@@ -101,15 +99,17 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t40 = t38*p.d[6] + ((k_KYZ*t21 + t19*t20) - t28*t17);
   const double t41 = k27*t18*s_T1;
   const double t42 = t41*p.d[6];
-  const double t43 = k29*f_ext[2] + m_ext[1];
-  const double t44 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
-  const double t45 = (k22*f_ext[2] + c_T3*t43 - t44*(k30 + p.M3*(k21*c_T3 + k_A2)) + s_T3*m_ext[0])*c_T2 + ((-0.02) + qd[0] > 0.0 ? k31 + k32*qd[0] : (-qd[0] + (-0.02) > 0.0 ? k33 + k34*qd[0] : k35*qd[0])) + s_T2*(k21*t44*t3 - s_T3*t43 + c_T3*m_ext[0]);
-  const double t46 = base_acc[1]*s_T1 + c_T1*base_acc[0];
-  const double t47 = base_acc[2]*c_T2 - s_T2*t46;
-  const double t48 = c_T2*t46 + base_acc[2]*s_T2;
-  const double t49 = -t47*c_T3 + t48*s_T3;
-  const double t50 = m_ext[2] + (k_A3*f_ext[1] + p.d[7]*t49);
-  const double t51 = k_A2*(p.M3*(-c_T3*t49 + (t47*s_T3 + c_T3*t48)*s_T3) + f_ext[0]*s_T3 + c_T3*f_ext[1]) + (qd[1] > 0.0 ? k36*qd[1] + k37 : (-qd[1] > 0.0 ? k38 + k39*qd[1] : 0.0)) + k30*t47 + t50;
+  const double t43 = k_f1*qd[0];
+  const double t44 = k33*f_ext[2] + m_ext[1];
+  const double t45 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
+  const double t46 = ((-0.02) + qd[0] > 0.0 ? t43 + k30 : (-qd[0] + (-0.02) > 0.0 ? k31 + t43 : k32*qd[0])) + (k22*f_ext[2] + c_T3*t44 - t45*(k34 + p.M3*(k21*c_T3 + k_A2)) + s_T3*m_ext[0])*c_T2 + s_T2*(k21*t45*t3 - s_T3*t44 + c_T3*m_ext[0]);
+  const double t47 = base_acc[1]*s_T1 + c_T1*base_acc[0];
+  const double t48 = base_acc[2]*c_T2 - s_T2*t47;
+  const double t49 = c_T2*t47 + base_acc[2]*s_T2;
+  const double t50 = -t48*c_T3 + t49*s_T3;
+  const double t51 = m_ext[2] + (k_A3*f_ext[1] + p.d[7]*t50);
+  const double t52 = k_A2*(p.M3*(-c_T3*t50 + (t48*s_T3 + c_T3*t49)*s_T3) + f_ext[0]*s_T3 + c_T3*f_ext[1]) + (qd[1] > 0.0 ? k_f2*qd[1] + k36 : (-qd[1] > 0.0 ? k37*qd[1] + k38 : 0.0)) + k34*t48 + t51;
+  const double t53 = k_f3*qd[2];
   M[0] = t9;
   M[1] = t12;
   M[2] = t13;
@@ -125,9 +125,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   G[0] = k24*s_T2*c_T1*t3 - c_T2*((k25 + k24*c_T3)*p.M3 + k26)*c_T1;
   G[1] = t42 + k26*s_T2*s_T1 + (c_T3*t41 + (k_GRAVITY*t16 + k27*s_T2*s_T3)*s_T3*s_T1)*p.d[5];
   G[2] = t42;
-  F[0] = t45;
-  F[1] = t51;
-  F[2] = (qd[2] > 0.0 ? k41*qd[2] + k42 : (-qd[2] > 0.0 ? k43*qd[2] + k44 : 0.0)) + t50;
+  F[0] = t46;
+  F[1] = t52;
+  F[2] = (qd[2] > 0.0 ? t53 + k41 : (-qd[2] > 0.0 ? t53 + k42 : 0.0)) + t51;
 }
 
 void mass_matrix(const double* q, double* M, const Params& p) noexcept {

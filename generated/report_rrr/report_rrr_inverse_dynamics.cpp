@@ -7,76 +7,76 @@
 namespace report_rrr {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {
-  constexpr double k0 = 8.0436077086495942e-07;  // -JXZ
-  constexpr double k1 = -0.00049843809173743549;  // -JXY
+  constexpr double k_f1 = 0.080000000000000002;  // f1
+  constexpr double k1 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k2 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k3 = 2.5800000000000001;  // f1 + 0.05/0.02
+  constexpr double k4 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k5 = -0.00049843809173743549;  // -JXY
   constexpr double k_JXX = 0.00023735418670640582;  // JXX
   constexpr double k_KXX = 6.6596128763004447e-05;  // KXX
-  constexpr double k4 = -0.00021617709986254398;  // -KXY
-  constexpr double k5 = -3.0164771240224866e-07;  // -KXZ
+  constexpr double k8 = -0.00021617709986254398;  // -KXY
+  constexpr double k9 = -3.0164771240224866e-07;  // -KXZ
   constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k7 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k8 = 2.8699862725775115e-06;  // -KYZ
-  constexpr double k9 = 0.029200496799569424;  // JYY + 0.0225*M2
-  constexpr double k10 = 0.029287149013724166;  // JZZ + 0.0225*M2
-  constexpr double k11 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k12 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
+  constexpr double k11 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k12 = 2.8699862725775115e-06;  // -KYZ
+  constexpr double k13 = 0.029200496799569424;  // JYY + 0.0225*M2
+  constexpr double k14 = 0.029287149013724166;  // JZZ + 0.0225*M2
+  constexpr double k15 = -1.1502894934131317e-05;  // -JYZ
+  constexpr double k16 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
   constexpr double k_JXY = 0.00049843809173743549;  // JXY
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
   constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
-  constexpr double k16 = 0.125;  // 0.5*L3
+  constexpr double k20 = 0.125;  // 0.5*L3
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k18 = 0.050000000000000003;  // T1 coulomb+ = 0.05
-  constexpr double k19 = 0.080000000000000002;  // T1 viscous+ = f1
-  constexpr double k20 = -0.050000000000000003;  // T1 coulomb- = -0.05
-  constexpr double k21 = 0.080000000000000002;  // T1 viscous- = f1
-  constexpr double k22 = 2.5800000000000001;  // T1 band slope = f1 + 0.05/0.02
-  constexpr double k23 = 0.10000000000000001;  // T2 viscous+ = f2
-  constexpr double k24 = 0.059999999999999998;  // T2 coulomb+ = 0.06
-  constexpr double k25 = -0.050000000000000003;  // T2 coulomb- = -0.05
-  constexpr double k26 = 0.089999999999999997;  // T2 viscous- = 0.09
+  constexpr double k_f2 = 0.10000000000000001;  // f2
+  constexpr double k23 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k24 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k25 = -0.050000000000000003;  // T2.coulomb-
   constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k28 = 0.059999999999999998;  // T3 viscous+ = f3
-  constexpr double k29 = 0.040000000000000001;  // T3 coulomb+ = 0.04
-  constexpr double k30 = 0.059999999999999998;  // T3 viscous- = f3
-  constexpr double k31 = -0.040000000000000001;  // T3 coulomb- = -0.04
+  constexpr double k_f3 = 0.059999999999999998;  // f3
+  constexpr double k28 = 0.040000000000000001;  // T3.coulomb+
+  constexpr double k29 = -0.040000000000000001;  // T3.coulomb-
   const double c_T2 = std::cos(q[1]);
   const double s_T2 = std::sin(q[1]);
   const double c_T3 = std::cos(q[2]);
   const double s_T3 = std::sin(q[2]);
   const double c_T1 = std::cos(q[0]);
   const double s_T1 = std::sin(q[0]);
-  const double t0 = k0*qd[1] + (k1*c_T2 + k_JXX*s_T2)*qd[0];
-  const double t1 = (c_T2*s_T3 + s_T2*c_T3)*qd[0];
-  const double t2 = (c_T2*c_T3 - s_T2*s_T3)*qd[0];
-  const double t3 = qd[1] + qd[2];
-  const double t4 = k_KXX*t1 + k4*t2 + k5*t3;
-  const double t5 = c_T2*qd[0];
-  const double t6 = qdd[0]*s_T2 + qd[1]*t5;
-  const double t7 = s_T2*qd[0];
-  const double t8 = qd[1]*t7;
-  const double t9 = t8 - c_T2*qdd[0];
-  const double t10 = qd[2]*t2 + t6*c_T3 - t9*s_T3;
-  const double t11 = k_A2*(t8 + t9);
-  const double t12 = k7*c_T1;
-  const double t13 = qdd[1] + qdd[2];
-  const double t14 = k5*t1 + k8*t2 + p.d[3]*t3;
-  const double t15 = c_T3*t9 + t1*qd[2] + t6*s_T3;
-  const double t16 = t4*t3 + k4*t10 + p.d[7]*(t11 + t12) + k8*t13 - t1*t14 - p.d[0]*t15;
-  const double t17 = k10*qd[1] + qd[0]*(k0*s_T2 + k11*c_T2);
-  const double t18 = k8*t3 + p.d[0]*t2 + k4*t1;
-  const double t19 = -t18*t3 + k_KXX*t10 + k5*t13 + k_KXY*t15 + t14*t2;
-  const double t20 = k11*qd[1] + (k1*s_T2 + k9*c_T2)*qd[0];
-  const double t21 = -c_T2*(-qd[1]*t0 - c_T3*t16 + k9*t9 + t17*t7 + k12*c_T1 + k_JXY*t6 - t19*s_T3 + k_JYZ*qdd[1] + p.d[5]*(t11 + t12 + k16*(t1*t3 + t15))) + k_IZZ*qdd[0] + ((-0.02) + qd[0] > 0.0 ? k18 + k19*qd[0] : (-qd[0] + (-0.02) > 0.0 ? k20 + k21*qd[0] : k22*qd[0])) + s_T2*(k_JXY*t9 - s_T3*t16 - t20*qd[1] + t17*t5 + k_JXX*t6 + t19*c_T3 + k0*qdd[1]);
-  const double t22 = qd[0]*qd[0];
-  const double t23 = k_A2*qdd[1] + s_T2*(k_A2*c_T2*t22 + k7*s_T1);
-  const double t24 = t23*c_T3;
-  const double t25 = k_A2*(qd[1]*qd[1] + c_T2*c_T2*t22) + k7*c_T2*s_T1;
-  const double t26 = t25*s_T3;
-  const double t27 = (p.d[8]*(t24 + t26) + t1*t18) + (k_KYZ*t15 + ((p.d[3]*t13 + k5*t10) - t4*t2));
-  const double t28 = k_JYZ*t9 + k_A2*(c_T3*p.M3*(k16*(t1*t2 + t13) + t24 + t26) - p.M3*s_T3*(-t23*s_T3 + k16*(t3*t3 + t2*t2) + t25*c_T3)) + s_T2*(k12*s_T1 + t20*qd[0]) + (qd[1] > 0.0 ? k23*qd[1] + k24 : (-qd[1] > 0.0 ? k25 + k26*qd[1] : 0.0)) - t0*t5 + k10*qdd[1] + k0*t6 + t27;
-  tau[0] = t21;
-  tau[1] = t28;
-  tau[2] = (qd[2] > 0.0 ? k28*qd[2] + k29 : (-qd[2] > 0.0 ? k30*qd[2] + k31 : 0.0)) + t27;
+  const double t0 = k_f1*qd[0];
+  const double t1 = k4*qd[1] + (k5*c_T2 + k_JXX*s_T2)*qd[0];
+  const double t2 = (c_T2*s_T3 + s_T2*c_T3)*qd[0];
+  const double t3 = (c_T2*c_T3 - s_T2*s_T3)*qd[0];
+  const double t4 = qd[1] + qd[2];
+  const double t5 = k_KXX*t2 + k8*t3 + k9*t4;
+  const double t6 = c_T2*qd[0];
+  const double t7 = qdd[0]*s_T2 + qd[1]*t6;
+  const double t8 = s_T2*qd[0];
+  const double t9 = qd[1]*t8;
+  const double t10 = t9 - c_T2*qdd[0];
+  const double t11 = qd[2]*t3 + t7*c_T3 - t10*s_T3;
+  const double t12 = k_A2*(t9 + t10);
+  const double t13 = k11*c_T1;
+  const double t14 = qdd[1] + qdd[2];
+  const double t15 = k9*t2 + k12*t3 + p.d[3]*t4;
+  const double t16 = c_T3*t10 + t2*qd[2] + t7*s_T3;
+  const double t17 = t5*t4 + k8*t11 + p.d[7]*(t12 + t13) + k12*t14 - t2*t15 - p.d[0]*t16;
+  const double t18 = k14*qd[1] + qd[0]*(k4*s_T2 + k15*c_T2);
+  const double t19 = k12*t4 + p.d[0]*t3 + k8*t2;
+  const double t20 = -t19*t4 + k_KXX*t11 + k9*t14 + k_KXY*t16 + t15*t3;
+  const double t21 = k15*qd[1] + (k5*s_T2 + k13*c_T2)*qd[0];
+  const double t22 = ((-0.02) + qd[0] > 0.0 ? t0 + k1 : (-qd[0] + (-0.02) > 0.0 ? k2 + t0 : k3*qd[0])) - c_T2*(-qd[1]*t1 - c_T3*t17 + k13*t10 + t18*t8 + k16*c_T1 + k_JXY*t7 - t20*s_T3 + k_JYZ*qdd[1] + p.d[5]*(t12 + t13 + k20*(t2*t4 + t16))) + k_IZZ*qdd[0] + s_T2*(k_JXY*t10 - s_T3*t17 - t21*qd[1] + t18*t6 + k_JXX*t7 + t20*c_T3 + k4*qdd[1]);
+  const double t23 = qd[0]*qd[0];
+  const double t24 = k_A2*qdd[1] + s_T2*(k_A2*c_T2*t23 + k11*s_T1);
+  const double t25 = t24*c_T3;
+  const double t26 = k_A2*(qd[1]*qd[1] + c_T2*c_T2*t23) + k11*c_T2*s_T1;
+  const double t27 = t26*s_T3;
+  const double t28 = (p.d[8]*(t25 + t27) + t2*t19) + (k_KYZ*t16 + ((p.d[3]*t14 + k9*t11) - t5*t3));
+  const double t29 = k_JYZ*t10 + k_A2*(c_T3*p.M3*(k20*(t2*t3 + t14) + t25 + t27) - p.M3*s_T3*(-t24*s_T3 + k20*(t4*t4 + t3*t3) + t26*c_T3)) + s_T2*(k16*s_T1 + t21*qd[0]) - t1*t6 + (qd[1] > 0.0 ? k_f2*qd[1] + k23 : (-qd[1] > 0.0 ? k24*qd[1] + k25 : 0.0)) + k14*qdd[1] + k4*t7 + t28;
+  const double t30 = k_f3*qd[2];
+  tau[0] = t22;
+  tau[1] = t29;
+  tau[2] = (qd[2] > 0.0 ? t30 + k28 : (-qd[2] > 0.0 ? t30 + k29 : 0.0)) + t28;
 }
 
 }  // namespace report_rrr

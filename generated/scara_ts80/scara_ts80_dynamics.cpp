@@ -7,7 +7,7 @@
 namespace scara_ts80 {
 
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
-  constexpr double k_folded = 2.8373470833333334;  // folded
+  constexpr double k0 = 2.8373470833333334;  // folded
   constexpr double k1 = 2.0109599999999999;  // l1*2*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k2 = 1.0054799999999999;  // l1*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k3 = 0.79756041666666699;  // I3zz + I4zz + I2zz + 0.0361*m2 + 0.1444*(m3 + m4)
@@ -62,7 +62,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t23 = k_l2*(k_m3*t18 + t22);
   const double t24 = (-m_ext[2] + k15*t18) + k21*t15;
   const double t25 = k12*(c_j2*t15 + s_j2*(s_j4*f_ext[1] - c_j4*f_ext[0])) + t23 + k_l1*(s_j2*(t21*t12 + k14*t20*c_j4 + k19*t19) + c_j2*(k19*t18 + t22)) + k20*t16 + t24;
-  M[0] = k_folded + k1*c_j2;
+  M[0] = k0 + k1*c_j2;
   M[1] = t0;
   M[2] = 0.0;
   M[3] = k4;
@@ -93,7 +93,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 }
 
 void mass_matrix(const double* q, double* M) noexcept {
-  constexpr double k_folded = 2.8373470833333334;  // folded
+  constexpr double k0 = 2.8373470833333334;  // folded
   constexpr double k1 = 2.0109599999999999;  // l1*2*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k2 = 1.0054799999999999;  // l1*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k3 = 0.79756041666666699;  // I3zz + I4zz + I2zz + 0.0361*m2 + 0.1444*(m3 + m4)
@@ -102,7 +102,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
   const double c_j2 = std::cos(q[1]);
   const double t0 = k2*c_j2 + k3;
-  M[0] = k_folded + k1*c_j2;
+  M[0] = k0 + k1*c_j2;
   M[1] = t0;
   M[2] = 0.0;
   M[3] = k4;

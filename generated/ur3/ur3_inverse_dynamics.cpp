@@ -7,207 +7,210 @@
 namespace ur3 {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k0 = 0.28370000000000001;  // shoulder Iyy = 0.2837
-  constexpr double k1 = 0.11235000000000001;  // d4 = 0.11235
-  constexpr double k2 = 0.80500000000000005;  // wrist_2 mass = 0.805
-  constexpr double k3 = 0.2132;  // -(a3 = -0.2132)
-  constexpr double k4 = 0.24360000000000001;  // -(a2 = -0.2436)
-  constexpr double k5 = -9.8100000000000005;  // gravity z = -9.81
-  constexpr double k6 = -0.24360000000000001;  // a2 = -0.2436
-  constexpr double k7 = -0.2132;  // a3 = -0.2132
-  constexpr double k8 = -0.11235000000000001;  // -d4 = 0.11235
-  constexpr double k9 = -0.0080499999999999999;  // -wrist_2 com z = 0.01*wrist_2 mass = 0.805
-  constexpr double k10 = 0.068706749999999997;  // d5 = 0.08535*wrist_2 mass = 0.805
-  constexpr double k11 = -0.068706749999999997;  // -d5 = 0.08535*wrist_2 mass = 0.805
-  constexpr double k_folded = -0.016155900000000001;  // folded
-  constexpr double k13 = 0.26100000000000001;  // wrist_3 mass = 0.261
-  constexpr double k14 = -0.085349999999999995;  // -d5 = 0.08535
-  constexpr double k15 = 0.085349999999999995;  // d5 = 0.08535
-  constexpr double k16 = -0.80500000000000005;  // -wrist_2 mass = 0.805
-  constexpr double k17 = 0.016155900000000001;  // (wrist_3 com z = -0.02 + d6 = 0.0819)*wrist_3 mass = 0.261
-  constexpr double k18 = 0.0080499999999999999;  // wrist_2 com z = 0.01*wrist_2 mass = 0.805
-  constexpr double k19 = -0.00097856850000000014;  // -wrist_1 com z = 0.01*d4 = 0.11235*wrist_1 mass = 0.871
-  constexpr double k20 = -0.13458131709749999;  // -(0.0127225*wrist_1 mass = 0.871 + wrist_1 Ixx = 0.1235)
-  constexpr double k21 = 0.00097856850000000014;  // wrist_1 com z = 0.01*d4 = 0.11235*wrist_1 mass = 0.871
-  constexpr double k22 = 0.12358710000000001;  // 0.0001*wrist_1 mass = 0.871 + wrist_1 Iyy = 0.1235
-  constexpr double k23 = 0.097856850000000009;  // d4 = 0.11235*wrist_1 mass = 0.871
-  constexpr double k24 = 0.13449421709750001;  // 0.0126225*wrist_1 mass = 0.871 + wrist_1 Izz = 0.1235
-  constexpr double k25 = -0.00068706750000000003;  // -wrist_2 com z = 0.01*d5 = 0.08535*wrist_2 mass = 0.805
-  constexpr double k26 = 0.12006412111249999;  // 0.00728462*wrist_2 mass = 0.805 + wrist_2 Izz = 0.1142
-  constexpr double k27 = 0.1145805;  // 0.0001*wrist_2 mass = 0.805 + wrist_2 Iyy = 0.1145
-  constexpr double k_folded_ = -0.0010000502099999998;  // folded
-  constexpr double k29 = 0.00770005021;  // 0.00383161*wrist_3 mass = 0.261 + wrist_3 Iyy = 0.0067
-  constexpr double k30 = -0.12044462111250001;  // -(0.00738462*wrist_2 mass = 0.805 + wrist_2 Ixx = 0.1145)
-  constexpr double k31 = -0.00770005021;  // -(0.00383161*wrist_3 mass = 0.261 + wrist_3 Ixx = 0.0067)
-  constexpr double k_folded__ = 0.0010000502099999998;  // folded
-  constexpr double k33 = 0.034200600000000005;  // forearm com z = 0.0238*forearm mass = 1.437
-  constexpr double k34 = 0.0055815379200000008;  // -folded
-  constexpr double k35 = 0.20831397427999998;  // 0.00056644*forearm mass = 1.437 + forearm Ixx = 0.2075
-  constexpr double k36 = 0.0067000000000000002;  // wrist_3 Izz = 0.0067
-  constexpr double k37 = 0.12044462111250001;  // 0.00738462*wrist_2 mass = 0.805 + wrist_2 Ixx = 0.1145
-  constexpr double k38 = 0.0087100000000000007;  // wrist_1 com z = 0.01*wrist_1 mass = 0.871
-  constexpr double k39 = -0.24658737716000001;  // -(0.0272007*forearm mass = 1.437 + forearm Iyy = 0.2075)
-  constexpr double k40 = 0.24577340287999999;  // 0.0266342*forearm mass = 1.437 + forearm Izz = 0.2075
-  constexpr double k_folded___ = -3.9095660565000001;  // folded
-  constexpr double k_folded____ = -0.045272854640000006;  // folded
-  constexpr double k43 = -1.0133511347199999;  // -(0.012905*upper_arm mass = 3.4445 + upper_arm Izz = 0.9689)
-  constexpr double k_folded_____ = -0.59206089952499996;  // folded
-  constexpr double k45 = -0.23451840000000002;  // (a3 = -0.2132 + forearm com x = 0.05)*forearm mass = 1.437
-  constexpr double k46 = 0.871;  // wrist_1 mass = 0.871
-  constexpr double k47 = -0.0087100000000000007;  // -wrist_1 com z = 0.01*wrist_1 mass = 0.871
-  constexpr double k48 = -0.097856850000000009;  // -d4 = 0.11235*wrist_1 mass = 0.871
-  constexpr double k49 = 0.24658737716000001;  // 0.0272007*forearm mass = 1.437 + forearm Iyy = 0.2075
-  constexpr double k50 = 0.045272854640000006;  // -folded
-  constexpr double k51 = 0.5476097648049999;  // 0.0133865*upper_arm mass = 3.4445 + upper_arm Ixx = 0.5015
-  constexpr double k_folded______ = 0.23451840000000002;  // folded
-  constexpr double k53 = 1.4370000000000001;  // forearm mass = 1.437
-  constexpr double k54 = -0.034200600000000005;  // -forearm com z = 0.0238*forearm mass = 1.437
-  constexpr double k_folded_______ = -0.5476097648049999;  // folded
-  constexpr double k56 = 0.59206089952499996;  // 0.0262915*upper_arm mass = 3.4445 + upper_arm Iyy = 0.5015
-  constexpr double k57 = -0.871;  // -wrist_1 mass = 0.871
-  constexpr double k58 = -3.8386059120000002;  // -folded
-  constexpr double k59 = 1.0133511347199999;  // 0.012905*upper_arm mass = 3.4445 + upper_arm Izz = 0.9689
-  const double c_wrist_2 = std::cos(q[4]);
-  const double c_shoulder_lift = std::cos(q[1]);
-  const double s_elbow = std::sin(q[2]);
+  constexpr double k0 = 0.28370000000000001;  // shoulder.Iyy
+  constexpr double k1 = 0.045272854640000006;  // -((a2 + upper_arm.com.x)*upper_arm.com.z*upper_arm.mass)
+  constexpr double k2 = 0.034200600000000005;  // forearm.com.z*forearm.mass
+  constexpr double k3 = 0.24360000000000001;  // -a2
+  constexpr double k4 = -9.8100000000000005;  // gravity.z
+  constexpr double k_a2 = -0.24360000000000001;  // a2
+  constexpr double k_a3 = -0.2132;  // a3
+  constexpr double k7 = -0.097856850000000009;  // -d4*wrist_1.mass
+  constexpr double k8 = 0.871;  // wrist_1.mass
+  constexpr double k9 = 0.097856850000000009;  // d4*wrist_1.mass
+  constexpr double k10 = 0.0087100000000000007;  // wrist_1.com.z*wrist_1.mass
+  constexpr double k11 = -0.0087100000000000007;  // -wrist_1.com.z*wrist_1.mass
+  constexpr double k12 = 0.80500000000000005;  // wrist_2.mass
+  constexpr double k13 = 0.2132;  // -a3
+  constexpr double k_d4 = 0.11235000000000001;  // d4
+  constexpr double k15 = -0.11235000000000001;  // -d4
+  constexpr double k16 = -0.016155900000000001;  // -((wrist_3.com.z + d6)*wrist_3.mass)
+  constexpr double k17 = -0.0080499999999999999;  // -wrist_2.com.z*wrist_2.mass
+  constexpr double k18 = 0.068706749999999997;  // d5*wrist_2.mass
+  constexpr double k19 = -0.068706749999999997;  // -d5*wrist_2.mass
+  constexpr double k20 = 0.26100000000000001;  // wrist_3.mass
+  constexpr double k_d5 = 0.085349999999999995;  // d5
+  constexpr double k22 = -0.085349999999999995;  // -d5
+  constexpr double k23 = -0.80500000000000005;  // -wrist_2.mass
+  constexpr double k24 = 0.016155900000000001;  // (wrist_3.com.z + d6)*wrist_3.mass
+  constexpr double k25 = 0.0080499999999999999;  // wrist_2.com.z*wrist_2.mass
+  constexpr double k26 = -0.00097856850000000014;  // -wrist_1.com.z*d4*wrist_1.mass
+  constexpr double k27 = 0.13449421709750001;  // 0.0126225*wrist_1.mass + wrist_1.Izz
+  constexpr double k28 = 0.00097856850000000014;  // wrist_1.com.z*d4*wrist_1.mass
+  constexpr double k29 = 0.12358710000000001;  // 0.0001*wrist_1.mass + wrist_1.Iyy
+  constexpr double k30 = -0.13458131709749999;  // -(0.0127225*wrist_1.mass + wrist_1.Ixx)
+  constexpr double k31 = -0.00068706750000000003;  // -wrist_2.com.z*d5*wrist_2.mass
+  constexpr double k32 = 0.12006412111249999;  // 0.00728462*wrist_2.mass + wrist_2.Izz
+  constexpr double k33 = -0.12044462111250001;  // -(0.00738462*wrist_2.mass + wrist_2.Ixx)
+  constexpr double k34 = 0.0010000502099999998;  // -wrist_3.Izz + 0.00383161*wrist_3.mass + wrist_3.Iyy
+  constexpr double k35 = -0.00770005021;  // -(0.00383161*wrist_3.mass + wrist_3.Ixx)
+  constexpr double k36 = 0.1145805;  // 0.0001*wrist_2.mass + wrist_2.Iyy
+  constexpr double k37 = 0.00770005021;  // 0.00383161*wrist_3.mass + wrist_3.Iyy
+  constexpr double k38 = -0.0010000502099999998;  // -(0.00383161*wrist_3.mass + wrist_3.Ixx) + wrist_3.Izz
+  constexpr double k39 = 0.20831397427999998;  // 0.00056644*forearm.mass + forearm.Ixx
+  constexpr double k40 = 0.0055815379200000008;  // -((a3 + forearm.com.x)*forearm.com.z*forearm.mass)
+  constexpr double k41 = 0.0067000000000000002;  // wrist_3.Izz
+  constexpr double k42 = 0.12044462111250001;  // 0.00738462*wrist_2.mass + wrist_2.Ixx
+  constexpr double k43 = 0.24577340287999999;  // 0.0266342*forearm.mass + forearm.Izz
+  constexpr double k44 = 0.24658737716000001;  // 0.0272007*forearm.mass + forearm.Iyy
+  constexpr double k45 = -0.23451840000000002;  // (a3 + forearm.com.x)*forearm.mass
+  constexpr double k46 = 0.5476097648049999;  // 0.0133865*upper_arm.mass + upper_arm.Ixx
+  constexpr double k47 = -0.24658737716000001;  // -(0.0272007*forearm.mass + forearm.Iyy)
+  constexpr double k48 = -0.045272854640000006;  // (a2 + upper_arm.com.x)*upper_arm.com.z*upper_arm.mass
+  constexpr double k49 = -1.0133511347199999;  // -(0.012905*upper_arm.mass + upper_arm.Izz)
+  constexpr double k50 = -0.59206089952499996;  // -(0.0262915*upper_arm.mass + upper_arm.Iyy)
+  constexpr double k51 = -3.9095660565000001;  // gravity.z*upper_arm.com.z*upper_arm.mass
+  constexpr double k52 = -0.5476097648049999;  // -(0.0133865*upper_arm.mass + upper_arm.Ixx)
+  constexpr double k53 = 1.4370000000000001;  // forearm.mass
+  constexpr double k54 = 0.23451840000000002;  // -((a3 + forearm.com.x)*forearm.mass)
+  constexpr double k55 = -0.034200600000000005;  // -forearm.com.z*forearm.mass
+  constexpr double k56 = 0.59206089952499996;  // 0.0262915*upper_arm.mass + upper_arm.Iyy
+  constexpr double k57 = 1.0133511347199999;  // 0.012905*upper_arm.mass + upper_arm.Izz
+  constexpr double k58 = -3.8386059120000002;  // -(gravity.z*(a2 + upper_arm.com.x)*upper_arm.mass)
+  constexpr double k59 = -0.871;  // -wrist_1.mass
   const double s_shoulder_lift = std::sin(q[1]);
+  const double s_elbow = std::sin(q[2]);
+  const double c_shoulder_lift = std::cos(q[1]);
   const double c_elbow = std::cos(q[2]);
   const double s_wrist_1 = std::sin(q[3]);
   const double c_wrist_1 = std::cos(q[3]);
+  const double c_wrist_2 = std::cos(q[4]);
   const double s_wrist_2 = std::sin(q[4]);
   const double s_wrist_3 = std::sin(q[5]);
   const double c_wrist_3 = std::cos(q[5]);
-  const double t0 = (c_shoulder_lift*s_elbow + s_shoulder_lift*c_elbow)*qd[0];
-  const double t1 = qd[1] + qd[2];
-  const double t2 = s_shoulder_lift*qd[0];
-  const double t3 = qd[1]*t2;
-  const double t4 = t3 - c_shoulder_lift*qdd[0];
-  const double t5 = qdd[0]*s_shoulder_lift + c_shoulder_lift*qd[1]*qd[0];
-  const double t6 = c_elbow*t4 + t0*qd[2] + t5*s_elbow;
-  const double t7 = t0*t1 + t6;
-  const double t8 = (c_shoulder_lift*c_elbow - s_shoulder_lift*s_elbow)*qd[0];
-  const double t9 = s_wrist_1*t8 + t0*c_wrist_1;
+  const double t0 = qd[0]*qd[0];
+  const double t1 = s_shoulder_lift*t0;
+  const double t2 = k3*(c_shoulder_lift*t1 + qdd[1]) + k4*c_shoulder_lift;
+  const double t3 = t2*s_elbow;
+  const double t4 = k_a2*(qd[1]*qd[1] + c_shoulder_lift*c_shoulder_lift*t0) + k4*s_shoulder_lift;
+  const double t5 = c_elbow*t4;
+  const double t6 = t3 + t5;
+  const double t7 = (c_shoulder_lift*c_elbow - s_shoulder_lift*s_elbow)*qd[0];
+  const double t8 = (c_shoulder_lift*s_elbow + s_shoulder_lift*c_elbow)*qd[0];
+  const double t9 = s_wrist_1*t7 + t8*c_wrist_1;
   const double t10 = t9*t9;
-  const double t11 = t0*s_wrist_1;
-  const double t12 = c_wrist_1*t8;
-  const double t13 = -t11 + t12;
-  const double t14 = k3*t7 + k4*(t3 + t4) + k1*(t10 + t13*t13);
-  const double t15 = -c_wrist_2*t14;
-  const double t16 = t9*qd[3];
-  const double t17 = qd[2]*t8 + t5*c_elbow - t4*s_elbow;
-  const double t18 = t17*s_wrist_1 + c_wrist_1*t6;
-  const double t19 = t16 + t18;
-  const double t20 = qd[0]*qd[0];
-  const double t21 = k5*s_shoulder_lift + k6*(qd[1]*qd[1] + c_shoulder_lift*c_shoulder_lift*t20);
-  const double t22 = c_elbow*t21;
-  const double t23 = s_shoulder_lift*t20;
-  const double t24 = k5*c_shoulder_lift + k4*(c_shoulder_lift*t23 + qdd[1]);
-  const double t25 = t24*s_elbow;
-  const double t26 = t8*t8;
-  const double t27 = t22 + t25 + k7*(t1*t1 + t26);
-  const double t28 = c_wrist_1*t27;
-  const double t29 = qd[1] + qd[2] + qd[3];
-  const double t30 = k8*t29;
-  const double t31 = c_elbow*t24;
-  const double t32 = s_elbow*t21;
-  const double t33 = qdd[1] + qdd[2];
-  const double t34 = t0*t8 + t33;
-  const double t35 = -t31 + t32 + k7*t34;
-  const double t36 = -s_wrist_1*t35;
-  const double t37 = k1*t19 + t28 + t9*t30 + t36;
-  const double t38 = t37*s_wrist_2;
-  const double t39 = t15 + t38;
-  const double t40 = qd[4] - t12 + t11;
-  const double t41 = t29*c_wrist_2;
-  const double t42 = -t9*s_wrist_2;
-  const double t43 = t41 + t42;
-  const double t44 = k9*t40 + k10*t43;
-  const double t45 = t9*c_wrist_2 + t29*s_wrist_2;
-  const double t46 = t45*t45;
-  const double t47 = qdd[3] + qdd[1] + qdd[2];
-  const double t48 = t17*c_wrist_1 - s_wrist_1*t6 + t13*qd[3];
-  const double t49 = t47*s_wrist_2 + qd[4]*t43 + t48*c_wrist_2;
-  const double t50 = -t40*s_wrist_3 + t45*c_wrist_3;
-  const double t51 = k_folded*(t50*t50);
-  const double t52 = t45*s_wrist_3 + t40*c_wrist_3;
-  const double t53 = k13*(k14*t49 + t15 + t38 + k15*t40*t43) + k_folded*(t52*t52);
-  const double t54 = k2*t39 + t40*t44 + k9*t46 + k11*t49 + t51 + t53;
-  const double t55 = t54*s_wrist_2;
-  const double t56 = c_wrist_2*t37;
-  const double t57 = s_wrist_2*t14;
-  const double t58 = t56 + t57;
-  const double t59 = -qd[4]*t45;
-  const double t60 = -t48*s_wrist_2 + t47*c_wrist_2;
-  const double t61 = t59 + t60;
-  const double t62 = t16 + qdd[4] + t18;
-  const double t63 = qd[5]*t52 - t49*c_wrist_3 + t62*s_wrist_3;
-  const double t64 = qd[5] + t41 + t42;
-  const double t65 = k17*t64;
-  const double t66 = -t57 - t56 + k15*(t40*t45 + t61);
-  const double t67 = c_wrist_1*t35;
-  const double t68 = s_wrist_1*t27;
-  const double t69 = -t67 - t68;
-  const double t70 = k1*t48 + t13*t30;
-  const double t71 = k14*(t43*t43 + t46) + t69 + t70;
-  const double t72 = t66*s_wrist_3 + c_wrist_3*t71;
-  const double t73 = k_folded*t63 + t52*t65 + k13*t72;
-  const double t74 = t73*s_wrist_3;
-  const double t75 = qd[5]*t50 + t62*c_wrist_3 + t49*s_wrist_3;
-  const double t76 = -t71*s_wrist_3 + t66*c_wrist_3;
-  const double t77 = k_folded*t75 + t50*t65 + k13*t76;
-  const double t78 = t77*c_wrist_3;
-  const double t79 = k16*t58 + k10*t61 + t74 + k9*t62 + t78 + (k18*t43 + k10*t40)*t45;
-  const double t80 = t79*c_wrist_2;
-  const double t81 = k21*t13 + k22*t29;
-  const double t82 = t28 + t36;
-  const double t83 = k25*t61 + k18*t58;
-  const double t84 = k26*t43 + k25*t40;
-  const double t85 = k_folded*t76 + k_folded_*t50*t64 + k29*t75;
-  const double t86 = k31*t63 + k_folded__*t64*t52 + k17*t72;
-  const double t87 = t84*t45 + ((k27*t62 + t85*c_wrist_3) + (k30*t43*t45 - t86*s_wrist_3));
-  const double t88 = k1*(t55 - t80) + k19*t47 + t9*(k20*t29 + t81) + k23*t82 + k24*t19 + t83 + t87;
-  const double t89 = t31 - t32;
-  const double t90 = k36*(t59 + qdd[5] + t60);
-  const double t91 = k25*t43 + k27*t40;
-  const double t92 = k11*t58 + k26*t61 + k25*t62 + t90 + t45*(k37*t40 - t91) + k15*(t74 + t78);
-  const double t93 = k24*t13 + k21*t29;
-  const double t94 = k6*qd[1]*t2;
-  const double t95 = k6*t4;
-  const double t96 = k7*t7 + t94 + t95;
-  const double t97 = t73*c_wrist_3;
-  const double t98 = t69 + t70;
-  const double t99 = ((-t77*s_wrist_3 + (k2*t98 + k11*t46)) + k18*t49) - t44*t43;
-  const double t100 = t67 + t68;
-  const double t101 = k11*t39 + k37*t49 + k14*(t51 + t53) + t43*t91 - t40*t84 + c_wrist_3*t86 + t85*s_wrist_3 + k18*t98;
-  const double t102 = t92*s_wrist_2 + k20*t48 + t29*t93 + k38*t96 + k8*(t97 + t99) + k23*t100 - t101*c_wrist_2 - t13*t81;
-  const double t103 = k40*t1 + k34*t0;
-  const double t104 = t88*s_wrist_1 + k33*t89 + k34*t33 + k35*t17 - c_wrist_1*t102 + t8*(k39*t1 + t103);
-  const double t105 = k_folded____*t2 + k43*qd[1];
-  const double t106 = t94 + t95;
-  const double t107 = t79*s_wrist_2 + (k46*t96 + k47*t48);
-  const double t108 = k38*t29 + k23*t13;
-  const double t109 = (-t108*t13 + t54*c_wrist_2) + k48*t10;
-  const double t110 = k34*t1 + k35*t0;
-  const double t111 = t22 + t25;
-  const double t112 = t0*t103 + k45*t106 + k7*(t107 + t109) - t1*t110 + s_wrist_1*t102 + t88*c_wrist_1 + k49*t6 + k33*t111;
-  const double t113 = k33*t0 + k_folded______*t1;
-  const double t114 = k_folded_______*t2 + k_folded____*qd[1];
-  const double t115 = (k_folded___ - t105*qd[0])*s_shoulder_lift + k6*(-t0*t113 + k45*t6 + k53*t106 + k54*t26 + t107 + t109) + t114*qd[1] + t112*c_elbow + k56*t4 - t104*s_elbow;
-  const double t116 = k0*qdd[0] + (t104*c_elbow + c_shoulder_lift*(k_folded___ + (-t105 + k_folded_____*qd[1])*qd[0]) + t112*s_elbow + k50*qdd[1] + k51*t5)*s_shoulder_lift - c_shoulder_lift*t115;
-  const double t117 = k23*t48 + k47*t10 - t108*t29 + k57*t100 + t97 + t99;
-  const double t118 = t117*c_wrist_1;
-  const double t119 = t80 + k38*t47 - t55 + k48*t19 + t9*(k47*t13 + k23*t29) + k57*t82;
-  const double t120 = s_wrist_1*t119;
-  const double t121 = (k54*t8*t1 + t118 + k33*t17 - t120 + k53*t89 + k_folded______*t34)*c_elbow + (k33*t6 + k45*t26 - c_wrist_1*t119 - t1*t113 + k53*t111 - s_wrist_1*t117)*s_elbow;
-  const double t122 = (t101*s_wrist_2 + (k20*t9*t13 + (t9*t93 + (k47*t82 + t92*c_wrist_2)))) + k22*t47;
-  const double t123 = k19*t19;
-  const double t124 = -t8*t110 + ((((k40*t33 + k7*(-t118 + t120)) + k_folded______*t89) + (t123 + k34*t17)) + k49*t0*t8);
-  tau[0] = t116;
-  tau[1] = k50*t5 + k4*t121 + c_shoulder_lift*(t114*qd[0] + k56*t23 + k58) + k59*qdd[1] + t122 + t124;
-  tau[2] = t122 + t124;
-  tau[3] = t123 + t122;
-  tau[4] = t83 + t87;
-  tau[5] = t90;
+  const double t11 = qd[1] + qd[2];
+  const double t12 = s_shoulder_lift*qd[0];
+  const double t13 = qd[1]*t12;
+  const double t14 = t13 - c_shoulder_lift*qdd[0];
+  const double t15 = qdd[0]*s_shoulder_lift + c_shoulder_lift*qd[1]*qd[0];
+  const double t16 = c_elbow*t14 + t8*qd[2] + t15*s_elbow;
+  const double t17 = t8*t11 + t16;
+  const double t18 = k_a2*qd[1]*t12;
+  const double t19 = k_a2*t14;
+  const double t20 = k_a3*t17 + t18 + t19;
+  const double t21 = t8*s_wrist_1;
+  const double t22 = c_wrist_1*t7;
+  const double t23 = -t21 + t22;
+  const double t24 = qd[1] + qd[2] + qd[3];
+  const double t25 = k9*t23 + k10*t24;
+  const double t26 = k7*t10 + (k8*t20 - t23*t25);
+  const double t27 = qd[2]*t7 + t15*c_elbow - t14*s_elbow;
+  const double t28 = t27*c_wrist_1 - s_wrist_1*t16 + t23*qd[3];
+  const double t29 = k3*(t13 + t14) + k13*t17 + k_d4*(t10 + t23*t23);
+  const double t30 = -c_wrist_2*t29;
+  const double t31 = t9*qd[3];
+  const double t32 = t27*s_wrist_1 + c_wrist_1*t16;
+  const double t33 = t31 + t32;
+  const double t34 = t24*k15;
+  const double t35 = t7*t7;
+  const double t36 = k_a3*(t11*t11 + t35) + t3 + t5;
+  const double t37 = t36*c_wrist_1;
+  const double t38 = t4*s_elbow;
+  const double t39 = qdd[1] + qdd[2];
+  const double t40 = t8*t7 + t39;
+  const double t41 = c_elbow*t2;
+  const double t42 = t38 + k_a3*t40 - t41;
+  const double t43 = -s_wrist_1*t42;
+  const double t44 = k_d4*t33 + t9*t34 + t37 + t43;
+  const double t45 = t44*s_wrist_2;
+  const double t46 = t30 + t45;
+  const double t47 = t9*c_wrist_2 + t24*s_wrist_2;
+  const double t48 = qd[4] - t22 + t21;
+  const double t49 = t47*s_wrist_3 + t48*c_wrist_3;
+  const double t50 = k16*(t49*t49);
+  const double t51 = t47*t47;
+  const double t52 = t24*c_wrist_2;
+  const double t53 = -t9*s_wrist_2;
+  const double t54 = t52 + t53;
+  const double t55 = k17*t48 + k18*t54;
+  const double t56 = qdd[3] + qdd[1] + qdd[2];
+  const double t57 = t56*s_wrist_2 + qd[4]*t54 + t28*c_wrist_2;
+  const double t58 = -t48*s_wrist_3 + t47*c_wrist_3;
+  const double t59 = k16*(t58*t58) + k20*(t30 + k_d5*t48*t54 + k22*t57 + t45);
+  const double t60 = k12*t46 + t50 + k17*t51 + t48*t55 + k19*t57 + t59;
+  const double t61 = s_wrist_2*t29;
+  const double t62 = t44*c_wrist_2;
+  const double t63 = t61 + t62;
+  const double t64 = -qd[4]*t47;
+  const double t65 = -t28*s_wrist_2 + t56*c_wrist_2;
+  const double t66 = t64 + t65;
+  const double t67 = t48*t47 + t66;
+  const double t68 = t31 + qdd[4] + t32;
+  const double t69 = qd[5] + t52 + t53;
+  const double t70 = k24*t69;
+  const double t71 = qd[5]*t58 + t68*c_wrist_3 + t57*s_wrist_3;
+  const double t72 = c_wrist_1*t42;
+  const double t73 = -t72;
+  const double t74 = s_wrist_1*t36;
+  const double t75 = (t23*t34 - t74) + k_d4*t28;
+  const double t76 = k22*(t54*t54 + t51) + t73 + t75;
+  const double t77 = -t61 - t62 + k_d5*t67;
+  const double t78 = -t76*s_wrist_3 + t77*c_wrist_3;
+  const double t79 = t58*t70 + k16*t71 + k20*t78;
+  const double t80 = t79*c_wrist_3;
+  const double t81 = t77*s_wrist_3 + c_wrist_3*t76;
+  const double t82 = qd[5]*t49 - t57*c_wrist_3 + t68*s_wrist_3;
+  const double t83 = t49*t70 + k20*t81 + k16*t82;
+  const double t84 = t83*s_wrist_3;
+  const double t85 = t54*t47;
+  const double t86 = k23*t63 + k18*t67 + k17*t68 + t80 + t84 + k25*t85;
+  const double t87 = (k11*t28 + c_wrist_2*t60) + s_wrist_2*t86;
+  const double t88 = k28*t23 + k29*t24;
+  const double t89 = c_wrist_2*t86;
+  const double t90 = s_wrist_2*t60;
+  const double t91 = t37 + t43;
+  const double t92 = k31*t48 + k32*t54;
+  const double t93 = t92*t47 + k31*t66;
+  const double t94 = k24*t81 + k34*t69*t49 + k35*t82;
+  const double t95 = k37*t71 + k16*t78 + k38*t58*t69;
+  const double t96 = (k33*t85 + ((-t94*s_wrist_3 + k36*t68) + t95*c_wrist_3)) + k25*t63;
+  const double t97 = k26*t56 + k27*t33 + t9*(t88 + k30*t24) + k_d4*(-t89 + t90) + k9*t91 + t93 + t96;
+  const double t98 = k39*t8 + k40*t11;
+  const double t99 = k19*t51;
+  const double t100 = t73 + t75;
+  const double t101 = ((k25*t57 + (t83*c_wrist_3 + k12*t100)) - t79*s_wrist_3) - t55*t54;
+  const double t102 = k41*(t64 + qdd[5] + t65);
+  const double t103 = k31*t54 + k36*t48;
+  const double t104 = k_d5*(t80 + t84) + k32*t66 + k31*t68 + t102 + (-t103 + k42*t48)*t47 + k19*t63;
+  const double t105 = t74 + t72;
+  const double t106 = k25*t100 - t48*t92 + k19*t46 + t95*s_wrist_3 + k22*(t50 + t59) + k42*t57 + t94*c_wrist_3 + t103*t54;
+  const double t107 = k27*t23 + k28*t24;
+  const double t108 = k15*(t99 + t101) + t104*s_wrist_2 + k9*t105 - t106*c_wrist_2 + k30*t28 + k10*t20 - t88*t23 + t107*t24;
+  const double t109 = k40*t8 + k43*t11;
+  const double t110 = t18 + t19;
+  const double t111 = k2*t6 + k_a3*(t26 + t87) + c_wrist_1*t97 - t11*t98 + s_wrist_1*t108 + t8*t109 + k44*t16 + k45*t110;
+  const double t112 = t41 - t38;
+  const double t113 = (t109 + k47*t11)*t7 + k39*t27 + s_wrist_1*t97 + k40*t39 - c_wrist_1*t108 + k2*t112;
+  const double t114 = k48*t12 + k49*qd[1];
+  const double t115 = k48*qd[1] + k52*t12;
+  const double t116 = k2*t8 + k54*t11;
+  const double t117 = -s_elbow*t113 + qd[1]*t115 + s_shoulder_lift*(-t114*qd[0] + k51) + c_elbow*t111 + k_a2*(k53*t110 - t8*t116 + k55*t35 + k45*t16 + t26 + t87) + k56*t14;
+  const double t118 = k0*qdd[0] + s_shoulder_lift*(k1*qdd[1] + s_elbow*t111 + k46*t15 + c_elbow*t113 + c_shoulder_lift*((-t114 + k50*qd[1])*qd[0] + k51)) - c_shoulder_lift*t117;
+  const double t119 = k11*t10 + k59*t105 - t24*t25 + t99 + k9*t28 + t101;
+  const double t120 = c_wrist_1*t119;
+  const double t121 = t89 - t90 + k7*t33 + k59*t91 + (k9*t24 + k11*t23)*t9 + k10*t56;
+  const double t122 = s_wrist_1*t121;
+  const double t123 = c_elbow*(t120 + k55*t7*t11 + k54*t40 - t122 + k53*t112 + k2*t27) + (-s_wrist_1*t119 + k53*t6 + k2*t16 - t116*t11 + k45*t35 - c_wrist_1*t121)*s_elbow;
+  const double t124 = k11*t91 + (((k26*t33 + k30*t9*t23) + t9*t107) + k29*t56);
+  const double t125 = t106*s_wrist_2 + t104*c_wrist_2;
+  const double t126 = (t124 + (k54*t112 + k40*t27)) + t125;
+  const double t127 = (k_a3*(t122 - t120) + (k43*t39 - t7*t98)) + k44*t8*t7;
+  tau[0] = t118;
+  tau[1] = k57*qdd[1] + c_shoulder_lift*(k58 + k56*t1 + t115*qd[0]) + k1*t15 + k3*t123 + t126 + t127;
+  tau[2] = t126 + t127;
+  tau[3] = t124 + t125;
+  tau[4] = t93 + t96;
+  tau[5] = t102;
 }
 
 }  // namespace ur3

@@ -7,15 +7,15 @@
 namespace ur3 {
 
 void transforms(const double* q, double* T) noexcept {
-  constexpr double k0 = 0.15190000000000001;  // d1 = 0.1519
-  constexpr double k1 = -0.24360000000000001;  // a2 = -0.2436
-  constexpr double k2 = -0.2132;  // a3 = -0.2132
-  constexpr double k3 = 0.2132;  // -(a3 = -0.2132)
-  constexpr double k4 = 0.11235000000000001;  // d4 = 0.11235
-  constexpr double k5 = -0.11235000000000001;  // -d4 = 0.11235
-  constexpr double k6 = 0.085349999999999995;  // d5 = 0.08535
-  constexpr double k7 = -0.085349999999999995;  // -d5 = 0.08535
-  constexpr double k8 = 0.081900000000000001;  // d6 = 0.0819
+  constexpr double k_d1 = 0.15190000000000001;  // d1
+  constexpr double k_a2 = -0.24360000000000001;  // a2
+  constexpr double k_a3 = -0.2132;  // a3
+  constexpr double k3 = 0.2132;  // -a3
+  constexpr double k_d4 = 0.11235000000000001;  // d4
+  constexpr double k5 = -0.11235000000000001;  // -d4
+  constexpr double k_d5 = 0.085349999999999995;  // d5
+  constexpr double k7 = -0.085349999999999995;  // -d5
+  constexpr double k_d6 = 0.081900000000000001;  // d6
   const double c_shoulder_pan = std::cos(q[0]);
   const double s_shoulder_pan = std::sin(q[0]);
   const double c_shoulder_lift = std::cos(q[1]);
@@ -30,10 +30,10 @@ void transforms(const double* q, double* T) noexcept {
   const double c_wrist_3 = std::cos(q[5]);
   const double t0 = -c_shoulder_pan;
   const double t1 = c_shoulder_lift*c_shoulder_pan;
-  const double t2 = k1*t1;
+  const double t2 = k_a2*t1;
   const double t3 = c_shoulder_lift*s_shoulder_pan;
-  const double t4 = k1*t3;
-  const double t5 = k1*s_shoulder_lift;
+  const double t4 = k_a2*t3;
+  const double t5 = k_a2*s_shoulder_lift;
   const double t6 = c_shoulder_lift*c_elbow;
   const double t7 = s_shoulder_lift*s_elbow;
   const double t8 = t6 - t7;
@@ -41,28 +41,28 @@ void transforms(const double* q, double* T) noexcept {
   const double t10 = s_elbow*t1;
   const double t11 = s_shoulder_lift*c_elbow;
   const double t12 = c_shoulder_pan*t11;
-  const double t13 = k2*t8*c_shoulder_pan + t2;
+  const double t13 = k_a3*t8*c_shoulder_pan;
   const double t14 = s_shoulder_lift*s_elbow*s_shoulder_pan;
   const double t15 = c_elbow*t3;
   const double t16 = s_shoulder_pan*t11;
   const double t17 = s_elbow*t3;
   const double t18 = t14 - t15;
-  const double t19 = t4 + k3*t18;
+  const double t19 = k3*t18;
   const double t20 = c_shoulder_lift*s_elbow + t11;
-  const double t21 = t5 + k2*t20;
-  const double t22 = k0 + t21;
+  const double t21 = t5 + k_a3*t20;
+  const double t22 = k_d1 + t21;
   const double t23 = t12 + t10;
   const double t24 = c_wrist_1*t9 - s_wrist_1*t23;
   const double t25 = s_wrist_1*t9;
   const double t26 = c_wrist_1*t23;
   const double t27 = t25 + t26;
-  const double t28 = k4*s_shoulder_pan;
+  const double t28 = k_d4*s_shoulder_pan + t2;
   const double t29 = c_wrist_1*t18;
   const double t30 = t17 + t16;
   const double t31 = t30*s_wrist_1;
   const double t32 = s_wrist_1*t18;
   const double t33 = t30*c_wrist_1;
-  const double t34 = k5*c_shoulder_pan;
+  const double t34 = t4 + k5*c_shoulder_pan;
   const double t35 = t7 - t6;
   const double t36 = s_wrist_1*t35;
   const double t37 = c_wrist_1*t20;
@@ -71,28 +71,28 @@ void transforms(const double* q, double* T) noexcept {
   const double t40 = t38 + t39;
   const double t41 = t24*c_wrist_2 + s_wrist_2*s_shoulder_pan;
   const double t42 = -t24*s_wrist_2 + c_wrist_2*s_shoulder_pan;
-  const double t43 = k6*t27;
-  const double t44 = t13 + t28;
+  const double t43 = k_d5*t27;
+  const double t44 = t28 + t13;
   const double t45 = c_shoulder_pan*s_wrist_2;
   const double t46 = t31 + t29;
   const double t47 = c_wrist_2*t46;
   const double t48 = -t33 + t32;
   const double t49 = s_wrist_2*t46 - c_shoulder_pan*c_wrist_2;
-  const double t50 = k7*t48 + t34;
+  const double t50 = k7*t48 + t19;
   const double t51 = -t37 + t36;
   const double t52 = t51*c_wrist_2;
   const double t53 = t51*s_wrist_2;
-  const double t54 = t21 + k6*t40;
+  const double t54 = k_d5*t40 + k_d1;
   const double t55 = -t27*s_wrist_3 + t41*c_wrist_3;
   const double t56 = -t27*c_wrist_3 - t41*s_wrist_3;
-  const double t57 = t43 + k8*t42 + t44;
+  const double t57 = t43 + k_d6*t42 + t44;
   const double t58 = t47 + t45;
   const double t59 = t48*s_wrist_3 - t58*c_wrist_3;
   const double t60 = t58*s_wrist_3 + t48*c_wrist_3;
-  const double t61 = k8*t49 + t19 + t50;
+  const double t61 = k_d6*t49 + t34 + t50;
   const double t62 = -t40*s_wrist_3 - c_wrist_3*t52;
   const double t63 = s_wrist_3*t52 - c_wrist_3*t40;
-  const double t64 = k0 + k8*t51*s_wrist_2 + t54;
+  const double t64 = k_d6*t51*s_wrist_2 + t21 + t54;
   T[0] = c_shoulder_pan;
   T[1] = 0.0;
   T[2] = s_shoulder_pan;
@@ -104,7 +104,7 @@ void transforms(const double* q, double* T) noexcept {
   T[8] = 0.0;
   T[9] = 1.0;
   T[10] = 0.0;
-  T[11] = k0;
+  T[11] = k_d1;
   T[12] = 0.0;
   T[13] = 0.0;
   T[14] = 0.0;
@@ -120,7 +120,7 @@ void transforms(const double* q, double* T) noexcept {
   T[24] = s_shoulder_lift;
   T[25] = c_shoulder_lift;
   T[26] = 0.0;
-  T[27] = k0 + t5;
+  T[27] = k_d1 + t5;
   T[28] = 0.0;
   T[29] = 0.0;
   T[30] = 0.0;
@@ -128,11 +128,11 @@ void transforms(const double* q, double* T) noexcept {
   T[32] = t9;
   T[33] = -t10 - t12;
   T[34] = s_shoulder_pan;
-  T[35] = t13;
+  T[35] = t13 + t2;
   T[36] = -t14 + t15;
   T[37] = -t16 - t17;
   T[38] = t0;
-  T[39] = t19;
+  T[39] = t19 + t4;
   T[40] = t20;
   T[41] = t8;
   T[42] = 0.0;
@@ -144,11 +144,11 @@ void transforms(const double* q, double* T) noexcept {
   T[48] = t24;
   T[49] = s_shoulder_pan;
   T[50] = t27;
-  T[51] = t28 + t13;
+  T[51] = t13 + t28;
   T[52] = -t29 - t31;
   T[53] = t0;
   T[54] = -t32 + t33;
-  T[55] = t34 + t19;
+  T[55] = t19 + t34;
   T[56] = -t36 + t37;
   T[57] = 0.0;
   T[58] = t40;
@@ -164,11 +164,11 @@ void transforms(const double* q, double* T) noexcept {
   T[68] = -t45 - t47;
   T[69] = t48;
   T[70] = t49;
-  T[71] = t19 + t50;
+  T[71] = t34 + t50;
   T[72] = -t52;
   T[73] = -t39 - t38;
   T[74] = t53;
-  T[75] = k0 + t54;
+  T[75] = t21 + t54;
   T[76] = 0.0;
   T[77] = 0.0;
   T[78] = 0.0;

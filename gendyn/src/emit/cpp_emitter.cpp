@@ -59,7 +59,8 @@ class BodyEmitter {
         if (label.empty()) {
           text_[id] = n.value < 0 ? Text{"(" + literal(n.value) + ")", kAtomP} : Text{literal(n.value), kAtomP};
         } else {
-          std::string name = is_identifier(label) ? "k_" + label : "k" + std::to_string(const_names.size());
+          bool named = is_identifier(label) && label != "folded";
+          std::string name = named ? "k_" + label : "k" + std::to_string(const_names.size());
           while (const_names.count(name)) name += "_";
           const_names[name] = 1;
           consts += fmt::format("  constexpr double {} = {};  // {}\n", name, literal(n.value), label);

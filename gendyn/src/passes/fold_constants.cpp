@@ -73,7 +73,7 @@ NodeId folded(Graph& g, double v, std::vector<NodeId> from, const char* sep) {
     label += (label.empty() ? "" : sep) + (paren ? "(" + t + ")" : t);
   }
   if (negative) label = negate_label(label);
-  if (label.size() > kMaxLabel) label = "folded";
+  if (label.size() > kMaxLabel) label = "folded";  // too long to help a reader
   return g.constant(v, label);
 }
 

@@ -131,12 +131,12 @@ class Deriver {
       if (f.present) {
         // Friction coefficients never cancel symbolically, so even literal ones become named
         // constants: the generated code then says which joint and coefficient each number is.
-        f.viscous_pos = named_field(j.friction.viscous_pos, j.name + " viscous+");
-        f.viscous_neg = named_field(j.friction.viscous_neg, j.name + " viscous-");
-        f.coulomb_pos = named_field(j.friction.coulomb_pos, j.name + " coulomb+");
-        f.coulomb_neg = named_field(j.friction.coulomb_neg, j.name + " coulomb-");
-        f.band_velocity = named_field(j.friction.band_velocity, j.name + " band velocity");
-        f.band_slope = named_field(j.friction.band_slope, j.name + " band slope");
+        f.viscous_pos = named_field(j.friction.viscous_pos, j.name + ".viscous+");
+        f.viscous_neg = named_field(j.friction.viscous_neg, j.name + ".viscous-");
+        f.coulomb_pos = named_field(j.friction.coulomb_pos, j.name + ".coulomb+");
+        f.coulomb_neg = named_field(j.friction.coulomb_neg, j.name + ".coulomb-");
+        f.band_velocity = named_field(j.friction.band_velocity, j.name + ".band_velocity");
+        f.band_slope = named_field(j.friction.band_slope, j.name + ".band_slope");
       }
       d_.friction.push_back(f);
     }
@@ -257,15 +257,18 @@ class Deriver {
     bool literal = e.kind == Expr::Kind::kNumber ||
                    (e.kind == Expr::Kind::kNeg && e.args[0]->kind == Expr::Kind::kNumber);
     if (literal && !what.empty() && q.value != 0.0 && q.value != 1.0 && q.value != -1.0)
-      return constant_symbol(what + " = " + model::to_string(e), q.value);
+      return constant_symbol(what, q.value);  // the value itself is printed beside the name
     return constant_of(q.value, model::to_string(e), e);
   }
 
-  // Like field(), but a non-zero constant is always a labelled symbol "<what> = <text>".
+  // Like field(), but a non-zero constant is always a labelled symbol: the field's name, or the
+  // parameter expression the user wrote there.
   ex named_field(const Quantity& q, const std::string& what) {
     if (q.depends_on_symbolic) return convert(*q.expr);
     if (q.value == 0.0) return 0;
-    return constant_symbol(what + " = " + model::to_string(*q.expr), q.value);
+    const Expr& e = *q.expr;
+    bool literal = e.kind == Expr::Kind::kNumber || (e.kind == Expr::Kind::kNeg && e.args[0]->kind == Expr::Kind::kNumber);
+    return constant_symbol(literal ? what : model::to_string(e), q.value);
   }
 
   // cos and sin of a constant or symbolic angle; right angles are exact.
@@ -340,9 +343,9 @@ class Deriver {
     auto [cr, sr] = cos_sin(m_.tool.rpy[0]);
     auto [cp, sp] = cos_sin(m_.tool.rpy[1]);
     auto [cy, sy] = cos_sin(m_.tool.rpy[2]);
-    tool_ = {mul(mul(rot_z(cy, sy), rot_y(cp, sp)), rot_x(cr, sr)), V3{field(m_.tool.xyz[0], "tool x"), field(m_.tool.xyz[1], "tool y"), field(m_.tool.xyz[2], "tool z")}};
+    tool_ = {mul(mul(rot_z(cy, sy), rot_y(cp, sp)), rot_x(cr, sr)), V3{field(m_.tool.xyz[0], "tool.x"), field(m_.tool.xyz[1], "tool.y"), field(m_.tool.xyz[2], "tool.z")}};
     const char* axis[] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k) gravity_[static_cast<std::size_t>(k)] = field(m_.gravity[static_cast<std::size_t>(k)], std::string("gravity ") + axis[k]);
+    for (int k = 0; k < 3; ++k) gravity_[static_cast<std::size_t>(k)] = field(m_.gravity[static_cast<std::size_t>(k)], std::string("gravity.") + axis[k]);
   }
 
   // A runtime parameter with a default value (for --symbolic=inertial).
@@ -396,11 +399,11 @@ class Deriver {
       }
       const model::Link& l = m_.links[i];
       const std::string ln = l.name;
-      ex m = field(l.mass, ln + " mass");
-      V3 c{field(l.com[0], ln + " com x"), field(l.com[1], ln + " com y"), field(l.com[2], ln + " com z")};
+      ex m = field(l.mass, ln + ".mass");
+      V3 c{field(l.com[0], ln + ".com.x"), field(l.com[1], ln + ".com.y"), field(l.com[2], ln + ".com.z")};
       const model::Inertia& in = l.inertia;
-      ex xx = field(in.xx, ln + " Ixx"), yy = field(in.yy, ln + " Iyy"), zz = field(in.zz, ln + " Izz"),
-         xy = field(in.xy, ln + " Ixy"), xz = field(in.xz, ln + " Ixz"), yz = field(in.yz, ln + " Iyz");
+      ex xx = field(in.xx, ln + ".Ixx"), yy = field(in.yy, ln + ".Iyy"), zz = field(in.zz, ln + ".Izz"),
+         xy = field(in.xy, ln + ".Ixy"), xz = field(in.xz, ln + ".Ixz"), yz = field(in.yz, ln + ".Iyz");
       M3 I{V3{xx, xy, xz}, V3{xy, yy, yz}, V3{xz, yz, zz}};
       if (!l.inertia_about_com) I = shift(I, m, c, -1);  // to the centre of mass
       // Into the joint frame F_i: frame i = F_i * B_i.
@@ -418,8 +421,8 @@ class Deriver {
     const model::Motor& mo = m_.joints[i].motor;
     if (!mo.present || (mo.rotor_inertia.value == 0.0 && !mo.rotor_inertia.depends_on_symbolic)) return 0;
     const std::string jn = m_.joints[i].name;
-    ex N = field(mo.gear_ratio, jn + " gear ratio");
-    return N * N * field(mo.rotor_inertia, jn + " rotor inertia");
+    ex N = field(mo.gear_ratio, jn + ".gear_ratio");
+    return N * N * field(mo.rotor_inertia, jn + ".rotor_inertia");
   }
 
   // Parallel-axis theorem: I ± m (cᵀc E − c cᵀ).
