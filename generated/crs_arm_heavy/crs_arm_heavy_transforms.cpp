@@ -21,7 +21,7 @@ void transforms(const double* q, double* T) noexcept {
   const double t1 = k_l2*s_q2;
   const double t2 = c_q1*t1;
   const double t3 = s_q1*t1;
-  const double t4 = k_l2*c_q2;
+  const double t4 = c_q2*k_l2;
   const double t5 = c_q2*c_q3;
   const double t6 = s_q2*s_q3;
   const double t7 = t5 - t6;
@@ -30,14 +30,14 @@ void transforms(const double* q, double* T) noexcept {
   const double t10 = s_q2*c_q3;
   const double t11 = -t9 - t10;
   const double t12 = c_q1*t11;
-  const double t13 = k_l3*t7*c_q1 + t2;
+  const double t13 = t2 + t7*c_q1*k_l3;
   const double t14 = s_q2*s_q3*s_q1;
   const double t15 = c_q2*c_q3*s_q1;
   const double t16 = -t14 + t15;
   const double t17 = t11*s_q1;
-  const double t18 = k3*(t14 - t15) + t3;
+  const double t18 = t3 + k3*(t14 - t15);
   const double t19 = t6 - t5;
-  const double t20 = t4 + k_l1 + k3*(t9 + t10);
+  const double t20 = t4 + k_l1 + (t9 + t10)*k3;
   T[0] = c_q1;
   T[1] = 0.0;
   T[2] = t0;

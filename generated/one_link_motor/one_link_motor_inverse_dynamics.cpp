@@ -8,10 +8,10 @@ namespace one_link_motor {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   (void)q;
-  constexpr double k0 = 0.0022080583480800133;  // Jm + IZZ
   constexpr double k_f = 0.002;  // f
+  constexpr double k1 = 0.0022080583480800133;  // Jm + IZZ
   const double t0 = k_f*qd[0];
-  tau[0] = k0*qdd[0] + (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0));
+  tau[0] = (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)) + qdd[0]*k1;
 }
 
 }  // namespace one_link_motor

@@ -30,7 +30,7 @@ void transforms(const double* q, double* T) noexcept {
   T[16] = c_theta;
   T[17] = t0;
   T[18] = 0.0;
-  T[19] = k_L1*c_theta;
+  T[19] = c_theta*k_L1;
   T[20] = s_theta;
   T[21] = c_theta;
   T[22] = 0.0;

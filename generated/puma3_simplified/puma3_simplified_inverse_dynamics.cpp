@@ -12,28 +12,28 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k_g = 9.8100000000000005;  // g
   constexpr double k3 = -9.8100000000000005;  // -g
   const double s_q2 = std::sin(q[1]);
-  const double s_q3 = std::sin(q[2]);
   const double c_q2 = std::cos(q[1]);
+  const double s_q3 = std::sin(q[2]);
   const double c_q3 = std::cos(q[2]);
   const double t0 = qd[1]*qd[0];
   const double t1 = s_q2*t0;
   const double t2 = -c_q2*qdd[0];
   const double t3 = (c_q2*s_q3 + s_q2*c_q3)*qd[0];
   const double t4 = qd[1] + qd[2];
-  const double t5 = t1 + t2;
-  const double t6 = t3*t4 + c_q3*t5 + t3*qd[2] + (qdd[0]*s_q2 + c_q2*t0)*s_q3;
-  const double t7 = k0*(2.0*t1 + t2) + 0.25*t6;
+  const double t5 = t2 + t1;
+  const double t6 = t3*t4 + t3*qd[2] + (c_q2*t0 + qdd[0]*s_q2)*s_q3 + c_q3*t5;
+  const double t7 = 0.25*t6 + k0*(t2 + t1*2.0);
   const double t8 = qd[0]*qd[0];
-  const double t9 = c_q2*(s_q2*t8 + k_g) + qdd[1];
-  const double t10 = c_q3*t9;
-  const double t11 = k3*s_q2 + qd[1]*qd[1] + c_q2*c_q2*t8;
-  const double t12 = t11*s_q3;
-  const double t13 = (c_q2*c_q3 - s_q2*s_q3)*qd[0];
-  const double t14 = qdd[1] + qdd[2];
-  const double t15 = (0.25*t14 + k0*(t10 + t12)) + 0.25*t3*t13;
-  tau[0] = s_q2*s_q3*t7 + qdd[0] - c_q2*(2.25*t1 + 0.25*t5 + t2 + c_q3*t7 + k0*t6);
-  tau[1] = c_q2*(k1 + 0.25*s_q2*t8) + c_q3*(t10 + t12 + k0*(t3*t13 + t14)) + 1.25*qdd[1] - (-s_q3*t9 + c_q3*t11 + k0*(t4*t4 + t13*t13))*s_q3 + t15;
-  tau[2] = qdd[2] + t15;
+  const double t9 = qdd[1] + qdd[2];
+  const double t10 = c_q2*(s_q2*t8 + k_g) + qdd[1];
+  const double t11 = c_q3*t10;
+  const double t12 = qd[1]*qd[1] + c_q2*c_q2*t8 + s_q2*k3;
+  const double t13 = t12*s_q3;
+  const double t14 = (c_q2*c_q3 - s_q2*s_q3)*qd[0];
+  const double t15 = 0.25*t9 + ((t11 + t13)*k0 + t3*0.25*t14);
+  tau[0] = qdd[0] - (2.25*t1 + t2 + k0*t6 + 0.25*t5 + c_q3*t7)*c_q2 + s_q2*t7*s_q3;
+  tau[1] = c_q2*(k1 + 0.25*s_q2*t8) + t15 + 1.25*qdd[1] - (-s_q3*t10 + t12*c_q3 + k0*(t4*t4 + t14*t14))*s_q3 + (t11 + t13 + k0*(t3*t14 + t9))*c_q3;
+  tau[2] = t15 + qdd[2];
 }
 
 }  // namespace puma3_simplified

@@ -21,12 +21,12 @@ void transforms(const double* q, double* T) noexcept {
   const double t3 = c_T2*s_T1;
   const double t4 = -c_T1;
   const double t5 = k0*s_T2;
-  const double t6 = c_T1*t5;
+  const double t6 = t5*c_T1;
   const double t7 = q[2] + k_C3;
   const double t8 = t7*t1;
-  const double t9 = t7*t3;
-  const double t10 = s_T1*t5;
-  const double t11 = k_A2*c_T2;
+  const double t9 = t5*s_T1;
+  const double t10 = t3*t7;
+  const double t11 = c_T2*k_A2;
   const double t12 = s_T2*t7;
   T[0] = c_T1;
   T[1] = -s_T1;
@@ -79,7 +79,7 @@ void transforms(const double* q, double* T) noexcept {
   T[48] = t0;
   T[49] = s_T1;
   T[50] = t1;
-  T[51] = t6 + k_C4*t1 + t8;
+  T[51] = k_C4*t1 + t6 + t8;
   T[52] = t2;
   T[53] = t4;
   T[54] = t3;
@@ -87,7 +87,7 @@ void transforms(const double* q, double* T) noexcept {
   T[56] = c_T2;
   T[57] = 0.0;
   T[58] = s_T2;
-  T[59] = k_C4*s_T2 + t11 + t12;
+  T[59] = t11 + k_C4*s_T2 + t12;
   T[60] = 0.0;
   T[61] = 0.0;
   T[62] = 0.0;

@@ -21,11 +21,11 @@ void transforms(const double* q, double* T) noexcept {
   const double t2 = t0 - t1;
   const double t3 = s_j2*c_j1;
   const double t4 = c_j2*s_j1;
-  const double t5 = k_l1*c_j1;
+  const double t5 = c_j1*k_l1;
   const double t6 = t4 + t3;
   const double t7 = k_l1*s_j1;
-  const double t8 = k_l2*t2 + t5;
-  const double t9 = t7 + k_l2*t6;
+  const double t8 = t5 + k_l2*t2;
+  const double t9 = t7 + t6*k_l2;
   const double t10 = -q[2] + k_h1;
   const double t11 = c_j4*t2;
   const double t12 = s_j4*t6;

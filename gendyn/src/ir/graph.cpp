@@ -1,5 +1,6 @@
 #include "gendyn/ir/graph.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <stdexcept>
@@ -50,6 +51,11 @@ std::uint64_t Graph::structural_hash(const Node& n, const std::string& label) co
 
 NodeId Graph::make(Op op, std::vector<NodeId> args, std::int32_t ival, double value) {
   if (value == 0.0) value = 0.0;  // -0.0 and 0.0 are one constant
+  if (op == Op::kAdd || op == Op::kMul) {
+    // Commutative: one canonical operand order, by structure rather than by id, so that a+b and
+    // b+a are one node and the order never depends on how (or in which order) they were built.
+    std::stable_sort(args.begin(), args.end(), [&](NodeId a, NodeId b) { return shash_[a] < shash_[b]; });
+  }
   Key key{op, ival, std::bit_cast<std::uint64_t>(value), args};
   auto it = index_.find(key);
   if (it != index_.end()) return it->second;

@@ -61,10 +61,12 @@ NodeId trig_of(Graph& g, NodeId x, bool want_sin) {
     if (want_sin) return g.add({g.mul({sa, cb}), g.mul({ca, sb})});
     return g.add({g.mul({ca, cb}), g.neg(g.mul({sa, sb}))});
   }
-  if (n.op == Op::kMul && n.args.size() == 2 && g.node(n.args[0]).op == Op::kConst) {
+  if (n.op == Op::kMul && n.args.size() == 2 &&
+      (g.node(n.args[0]).op == Op::kConst) != (g.node(n.args[1]).op == Op::kConst)) {
     // Multiple angles k·x, k = 2..4: sin 2x = 2·s·c, cos 2x = 2c² − 1, and k·x = (k−1)·x + x.
-    double k = g.node(n.args[0]).value;
-    NodeId x1 = n.args[1];
+    bool first = g.node(n.args[0]).op == Op::kConst;
+    double k = g.node(n.args[first ? 0 : 1]).value;
+    NodeId x1 = n.args[first ? 1 : 0];
     if (k == 2.0) {
       NodeId sx = trig_of(g, x1, true), cx = trig_of(g, x1, false);
       if (want_sin) return g.mul({g.constant(2), sx, cx});

@@ -2,7 +2,8 @@
 // gendyn's own expression DAG. Nodes are hash-consed: building the same operation on the same
 // operands twice returns the same node, so structurally equal subexpressions are shared by
 // construction and every consumer (passes, counting, emission) sees a DAG, never a tree.
-// Commutative operands (Add, Mul) are kept in the order given; the passes canonicalise.
+// Commutative operands (Add, Mul) are kept in one canonical order (by structural hash), so the
+// graph never depends on the order its builder happened to use.
 
 #include <cstdint>
 #include <functional>
