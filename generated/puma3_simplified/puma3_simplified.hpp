@@ -11,3 +11,26 @@
 #if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))
 #include "puma3_simplified_eigen.hpp"
 #endif
+
+namespace puma3_simplified {
+
+// Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and
+// these functions, whatever the model.
+struct Kernels {
+  static constexpr int kDof = puma3_simplified::kDof;
+  static constexpr int kFrames = puma3_simplified::kFrames;
+  using Params = puma3_simplified::Params;
+  static void transforms(const double* q, double* T, const Params& p) noexcept { (void)p; puma3_simplified::transforms(q, T); }
+  static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
+                       double* M, double* V, double* G, double* F, const Params& p) noexcept {
+    (void)p; puma3_simplified::dynamics(q, qd, base_acc, f_ext, m_ext, M, V, G, F);
+  }
+  static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {
+    (void)p; puma3_simplified::inverse_dynamics(q, qd, qdd, tau);
+  }
+  static void mass_matrix(const double* q, double* M, const Params& p) noexcept { (void)p; puma3_simplified::mass_matrix(q, M); }
+  static void gravity(const double* q, double* G, const Params& p) noexcept { (void)p; puma3_simplified::gravity(q, G); }
+  static void update_params(Params& p) noexcept { puma3_simplified::update_params(p); }
+};
+
+}  // namespace puma3_simplified

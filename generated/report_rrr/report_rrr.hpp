@@ -11,3 +11,26 @@
 #if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))
 #include "report_rrr_eigen.hpp"
 #endif
+
+namespace report_rrr {
+
+// Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and
+// these functions, whatever the model.
+struct Kernels {
+  static constexpr int kDof = report_rrr::kDof;
+  static constexpr int kFrames = report_rrr::kFrames;
+  using Params = report_rrr::Params;
+  static void transforms(const double* q, double* T, const Params& p) noexcept { report_rrr::transforms(q, T, p); }
+  static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
+                       double* M, double* V, double* G, double* F, const Params& p) noexcept {
+    report_rrr::dynamics(q, qd, base_acc, f_ext, m_ext, M, V, G, F, p);
+  }
+  static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {
+    report_rrr::inverse_dynamics(q, qd, qdd, tau, p);
+  }
+  static void mass_matrix(const double* q, double* M, const Params& p) noexcept { report_rrr::mass_matrix(q, M, p); }
+  static void gravity(const double* q, double* G, const Params& p) noexcept { report_rrr::gravity(q, G, p); }
+  static void update_params(Params& p) noexcept { report_rrr::update_params(p); }
+};
+
+}  // namespace report_rrr

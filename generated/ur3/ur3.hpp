@@ -11,3 +11,26 @@
 #if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))
 #include "ur3_eigen.hpp"
 #endif
+
+namespace ur3 {
+
+// Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and
+// these functions, whatever the model.
+struct Kernels {
+  static constexpr int kDof = ur3::kDof;
+  static constexpr int kFrames = ur3::kFrames;
+  using Params = ur3::Params;
+  static void transforms(const double* q, double* T, const Params& p) noexcept { (void)p; ur3::transforms(q, T); }
+  static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
+                       double* M, double* V, double* G, double* F, const Params& p) noexcept {
+    (void)p; ur3::dynamics(q, qd, base_acc, f_ext, m_ext, M, V, G, F);
+  }
+  static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {
+    (void)p; ur3::inverse_dynamics(q, qd, qdd, tau);
+  }
+  static void mass_matrix(const double* q, double* M, const Params& p) noexcept { (void)p; ur3::mass_matrix(q, M); }
+  static void gravity(const double* q, double* G, const Params& p) noexcept { (void)p; ur3::gravity(q, G); }
+  static void update_params(Params& p) noexcept { ur3::update_params(p); }
+};
+
+}  // namespace ur3

@@ -287,12 +287,27 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     file(m.name + "_eigen.hpp", b);
   }
   {
+    // A binding with one signature for every model (the runtime is a template over it): kernels
+    // always take a Params, which models without symbolic parameters ignore.
+    std::string pc = hp ? ", p" : "", unused = hp ? "" : " (void)p;";
+    std::string binding = fmt::format(
+        "\n{0}\n// Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and\n"
+        "// these functions, whatever the model.\nstruct Kernels {{\n"
+        "  static constexpr int kDof = {1}::kDof;\n  static constexpr int kFrames = {1}::kFrames;\n  using Params = {1}::Params;\n"
+        "  static void transforms(const double* q, double* T, const Params& p) noexcept {{{3} {1}::transforms(q, T{2}); }}\n"
+        "  static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,\n"
+        "                       double* M, double* V, double* G, double* F, const Params& p) noexcept {{\n   {3} {1}::dynamics(q, qd, base_acc, f_ext, m_ext, M, V, G, F{2});\n  }}\n"
+        "  static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {{\n   {3} {1}::inverse_dynamics(q, qd, qdd, tau{2});\n  }}\n"
+        "  static void mass_matrix(const double* q, double* M, const Params& p) noexcept {{{3} {1}::mass_matrix(q, M{2}); }}\n"
+        "  static void gravity(const double* q, double* G, const Params& p) noexcept {{{3} {1}::gravity(q, G{2}); }}\n"
+        "  static void update_params(Params& p) noexcept {{ {1}::update_params(p); }}\n}};\n\n{4}",
+        nsp.open, ns, pc, unused, nsp.close);
     std::string b = fmt::format(
         "#pragma once\n// Umbrella header: every kernel of model {0}.\n\n#include \"{0}_dynamics.hpp\"\n#include \"{0}_inverse_dynamics.hpp\"\n"
         "#include \"{0}_model.hpp\"\n#include \"{0}_transforms.hpp\"\n\n#if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))\n"
         "#include \"{0}_eigen.hpp\"\n#endif\n",
         m.name);
-    file(m.name + ".hpp", b);
+    file(m.name + ".hpp", b + binding);
   }
   return files;
 }
