@@ -23,6 +23,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(gendyn)
+add_subdirectory(runtime)
 
 # gendyn_add_model() for this build (the installed package ships the same file).
 set(GENDYN_EXECUTABLE_TARGET gendyn::gendyn)

@@ -56,3 +56,14 @@ add_test(NAME consumer_project
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_check -DMODEL=${PROJECT_SOURCE_DIR}/models/report_rrr.yaml
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer_project PROPERTIES LABELS "package" TIMEOUT 600)
+
+# Runtime tests: one executable over tests/runtime/*.cpp, linked with the generated models.
+file(GLOB runtime_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.cpp)
+if(runtime_test_sources)
+  add_executable(runtime_tests main.cpp reference/numeric_rnea.cpp ${runtime_test_sources})
+  target_include_directories(runtime_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(runtime_tests PRIVATE gendyn::runtime gendyn::core Catch2::Catch2 Eigen3::Eigen ${model_libs})
+  target_compile_definitions(runtime_tests PRIVATE GENDYN_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  gendyn_warnings(runtime_tests)
+  catch_discover_tests(runtime_tests TEST_PREFIX "runtime: ")
+endif()
