@@ -48,6 +48,11 @@ install(FILES ${PROJECT_BINARY_DIR}/gendynConfig.cmake ${PROJECT_BINARY_DIR}/gen
               cmake/GendynAddModel.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)
 
+option(GENDYN_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+if(GENDYN_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
 option(GENDYN_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
 if(GENDYN_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

@@ -1,0 +1,21 @@
+# The classic experiments of the source documents, runnable. Each is also a CTest test labelled
+# `example` that writes its CSV and plot under <build>/examples/<example>/ and checks a physical
+# outcome (its exit status).
+# report_rrr without friction: its Coulomb steps at zero velocity would add an error floor of
+# their own, and this experiment is about what the update rate costs.
+gendyn_add_model(gendyn_example_model_report_rrr_nofriction ${PROJECT_SOURCE_DIR}/models/report_rrr.yaml
+                 NAME report_rrr_nofriction EXTRA_ARGS --no-friction
+                 OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/report_rrr_nofriction)
+
+function(gendyn_example name model)
+  add_executable(example_${name} ${name}/main.cpp)
+  target_include_directories(example_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(example_${name} PRIVATE gendyn::runtime gendyn_example_model_${model})
+  gendyn_warnings(example_${name})
+  if(GENDYN_BUILD_TESTS)
+    add_test(NAME example_${name} COMMAND example_${name} ${CMAKE_CURRENT_BINARY_DIR}/${name})
+    set_tests_properties(example_${name} PROPERTIES LABELS example TIMEOUT 300)
+  endif()
+endfunction()
+
+gendyn_example(update_rate report_rrr_nofriction)
