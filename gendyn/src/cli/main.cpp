@@ -72,9 +72,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (!name_override.empty()) {
-    bool ok = std::isalpha(static_cast<unsigned char>(name_override[0])) || name_override[0] == '_';
-    for (char c : name_override) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
-    if (!ok) {
+    if (!gendyn::model::is_usable_identifier(name_override)) {
       std::cerr << "gendyn: error: --name takes a C++ identifier (got '" << name_override << "')\n";
       return kExitUsage;
     }

@@ -477,6 +477,8 @@ class Loader {
 
 }  // namespace
 
+bool is_usable_identifier(const std::string& name) { return is_identifier(name); }
+
 RobotModel load_model_from_string(const std::string& text, const std::string& file_name) {
   return Loader(file_name).load(text);
 }

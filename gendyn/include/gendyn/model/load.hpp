@@ -22,6 +22,10 @@ class ModelError : public std::runtime_error {
   std::string message_;
 };
 
+// True if `name` can name a model, parameter or joint in generated C++: an identifier that is not
+// a C++ keyword nor one of the kernels' own argument names.
+bool is_usable_identifier(const std::string& name);
+
 // Loads `path`. Throws ModelError on any syntax or validation problem.
 RobotModel load_model(const std::string& path);
 // Same, from text; `file_name` is used in diagnostics.
