@@ -7,10 +7,14 @@ gendyn_add_model(gendyn_example_model_report_rrr_nofriction ${PROJECT_SOURCE_DIR
                  NAME report_rrr_nofriction EXTRA_ARGS --no-friction
                  OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/report_rrr_nofriction)
 
+gendyn_add_model(gendyn_example_model_one_link_motor ${PROJECT_SOURCE_DIR}/models/one_link_motor.yaml
+                 NAME one_link_motor OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/one_link_motor)
+
 function(gendyn_example name model)
   add_executable(example_${name} ${name}/main.cpp)
   target_include_directories(example_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(example_${name} PRIVATE gendyn::runtime gendyn_example_model_${model})
+  target_link_libraries(example_${name} PRIVATE gendyn::runtime gendyn::core gendyn_example_model_${model})
+  target_compile_definitions(example_${name} PRIVATE GENDYN_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
   gendyn_warnings(example_${name})
   if(GENDYN_BUILD_TESTS)
     add_test(NAME example_${name} COMMAND example_${name} ${CMAKE_CURRENT_BINARY_DIR}/${name})
@@ -19,3 +23,4 @@ function(gendyn_example name model)
 endfunction()
 
 gendyn_example(update_rate report_rrr_nofriction)
+gendyn_example(one_link_motor one_link_motor)
