@@ -7,6 +7,8 @@ gendyn_add_model(gendyn_example_model_report_rrr_nofriction ${PROJECT_SOURCE_DIR
                  NAME report_rrr_nofriction EXTRA_ARGS --no-friction
                  OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/report_rrr_nofriction)
 
+gendyn_add_model(gendyn_example_model_puma3_simplified ${PROJECT_SOURCE_DIR}/models/puma3_simplified.yaml
+                 NAME puma3_simplified OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/puma3_simplified)
 gendyn_add_model(gendyn_example_model_one_link_motor ${PROJECT_SOURCE_DIR}/models/one_link_motor.yaml
                  NAME one_link_motor OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/one_link_motor)
 
@@ -24,3 +26,4 @@ endfunction()
 
 gendyn_example(update_rate report_rrr_nofriction)
 gendyn_example(one_link_motor one_link_motor)
+gendyn_example(simulated_loop puma3_simplified)

@@ -1,0 +1,166 @@
+// A whole control loop in simulated time, from the generated model to a plot: the simplified
+// PUMA follows a quintic move under computed torque inside runtime::core::FixedRateLoop at 1 kHz.
+// Each cycle reads the joints through 16-bit A/D converters, checks the safety monitor,
+// computes the torque, writes it through a 16-bit D/A, and advances the simulated arm (the plant
+// stands in for the DAQ card). Every cycle is logged through the lock-free ring to CSV. At 4 s an
+// E-stop is asserted: the monitor latches within that cycle and the command goes to zero torque.
+//
+//   simulated_loop [OUTPUT_DIR]   writes loop.csv and simulated_loop.svg
+// Exit status 0 only if tracking before the E-stop is within 2e-3 rad, the E-stop latched on its
+// own cycle with zero torque from then on, no overrun occurred and no log record was dropped.
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "common/svg_plot.hpp"
+#include "puma3_simplified.hpp"
+#include "runtime/control/servo.hpp"
+#include "runtime/core/clock.hpp"
+#include "runtime/core/loop.hpp"
+#include "runtime/core/ring_log.hpp"
+#include "runtime/core/safety.hpp"
+#include "runtime/io/converter.hpp"
+#include "runtime/plant/sim_plant.hpp"
+#include "runtime/traj/quintic.hpp"
+
+namespace {
+
+using Model = puma3_simplified::Kernels;
+constexpr int kDof = Model::kDof;
+constexpr auto kN = static_cast<std::size_t>(kDof);
+using Vec = std::array<double, kN>;
+constexpr std::uint64_t kCycles = 5000, kEstopCycle = 4000;
+constexpr double kDt = 1e-3;
+
+struct Record {
+  std::uint64_t cycle;
+  double t, q[kN], q_des[kN], tau[kN];
+  int fault;
+  static const char* csv_header() { return "cycle,t,q1,q2,q3,q1_des,q2_des,q3_des,tau1,tau2,tau3,fault"; }
+  void write_csv(std::FILE* f) const {
+    std::fprintf(f, "%llu,%.3f", static_cast<unsigned long long>(cycle), t);
+    for (double v : q) std::fprintf(f, ",%.9g", v);
+    for (double v : q_des) std::fprintf(f, ",%.9g", v);
+    for (double v : tau) std::fprintf(f, ",%.9g", v);
+    std::fprintf(f, ",%d", fault);
+  }
+};
+using Log = runtime::core::RingLog<Record, 8192>;
+
+struct Cycle {
+  runtime::plant::SimulatedPlant<Model> arm{runtime::plant::Integrator::kRk4};
+  runtime::control::Servo<Model> servo{runtime::control::Law::kComputedTorque, runtime::control::critically_damped<kDof>(25.0)};
+  runtime::traj::JointQuintic<kDof> move = runtime::traj::make_joint_quintic<kDof>(Vec{0.0, 0.2, -0.4}, Vec{1.0, 0.8, 0.6}, 3.0);
+  runtime::core::SafetyMonitor<kN> safety;
+  runtime::io::ChannelDescriptor angle{16, -3.2, 3.2, "rad"}, speed{16, -10.0, 10.0, "rad/s"}, torque{16, -60.0, 60.0, "N m"};
+  Log* log = nullptr;
+  std::uint64_t sequence = 0;
+  double worst_before_estop = 0;
+  bool zero_after_estop = true, faulted_loop = false;
+  std::uint64_t estop_latched_at = 0;
+
+  explicit Cycle(const runtime::core::SafetyLimits<kN>& limits) : safety(limits) {}
+
+  void step(std::uint64_t i, runtime::core::TimeNs) {
+    const double t = static_cast<double>(i) * kDt;
+    // Read: quantised sensors.
+    Vec q{}, qd{};
+    for (std::size_t j = 0; j < kN; ++j) {
+      q[j] = runtime::io::from_counts(angle, runtime::io::to_counts(angle, arm.q()[j])).value;
+      qd[j] = runtime::io::from_counts(speed, runtime::io::to_counts(speed, arm.qd()[j])).value;
+    }
+    ++sequence;
+    // Update: trajectory, servo, safety.
+    auto s = move.sample(t);
+    runtime::control::Desired<kDof> d;
+    d.q = s.q;
+    d.qd = s.qd;
+    d.qdd = s.qdd;
+    Vec tau = servo.torque(q, qd, d);
+    runtime::core::SafetyInput<kN> in;
+    in.q = q;
+    in.qd = qd;
+    in.tau = tau;
+    in.sequence = sequence;
+    in.estop = i >= kEstopCycle;
+    safety.check(i, in);
+    safety.apply(tau);
+    if (safety.latched() && estop_latched_at == 0) estop_latched_at = i;
+    // Write: quantised torque to the (simulated) amplifiers.
+    for (auto& v : tau) v = runtime::io::from_counts(torque, runtime::io::to_counts(torque, v)).value;
+    if (i < kEstopCycle)
+      for (std::size_t j = 0; j < kN; ++j) worst_before_estop = std::max(worst_before_estop, std::abs(d.q[j] - arm.q()[j]));
+    else
+      for (double v : tau) zero_after_estop = zero_after_estop && std::abs(v) <= torque.lsb();
+    Record r{i, t, {}, {}, {}, static_cast<int>(safety.fault().kind)};
+    for (std::size_t j = 0; j < kN; ++j) {
+      r.q[j] = arm.q()[j];
+      r.q_des[j] = d.q[j];
+      r.tau[j] = tau[j];
+    }
+    log->try_push(r);
+    arm.step(tau, kDt);  // the simulated plant behind the converters
+  }
+  void on_fault(const runtime::core::LoopFault&) { faulted_loop = true; }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::filesystem::path dir = argc > 1 ? argv[1] : "simulated_loop";
+  std::filesystem::create_directories(dir);
+  runtime::core::SafetyLimits<kN> limits;
+  for (std::size_t j = 0; j < kN; ++j) {
+    limits.q_min[j] = -3.0;
+    limits.q_max[j] = 3.0;
+    limits.qd_max[j] = 8.0;
+    limits.tau_max[j] = 55.0;
+  }
+  static Log log;  // large and shared with the drain thread: not on the stack
+  runtime::core::CsvDrainer<Log> drainer(log);
+  if (!drainer.start((dir / "loop.csv").string())) return 2;
+  Cycle cycle(limits);
+  cycle.log = &log;
+  cycle.arm.reset({0.0, 0.2, -0.4}, {0, 0, 0});
+  runtime::core::ManualClock clock;
+  runtime::core::FixedRateLoop<runtime::core::ManualClock, Cycle> loop(clock, cycle, {});
+  auto result = loop.run(kCycles);
+  drainer.stop();
+  const auto& st = loop.stats();
+  std::printf("cycles %llu, overruns %llu, log written %zu dropped %zu\n", static_cast<unsigned long long>(st.cycles),
+              static_cast<unsigned long long>(st.overruns), static_cast<std::size_t>(drainer.records_written()),
+              static_cast<std::size_t>(drainer.records_dropped()));
+  std::printf("max tracking error before the E-stop %.3e rad; E-stop latched at cycle %llu (asserted at %llu): %s\n",
+              cycle.worst_before_estop, static_cast<unsigned long long>(cycle.estop_latched_at),
+              static_cast<unsigned long long>(kEstopCycle), runtime::core::to_string(cycle.safety.fault().kind));
+  // Plot from the log file, as a user would.
+  std::ifstream in(dir / "loop.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<double> t, q[kN], qdes[kN], tau[kN];
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    std::vector<double> v;
+    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+    if (v.size() < 12) continue;
+    t.push_back(v[1]);
+    for (std::size_t j = 0; j < kN; ++j) {
+      q[j].push_back(v[2 + j]);
+      qdes[j].push_back(v[5 + j]);
+      tau[j].push_back(v[8 + j]);
+    }
+  }
+  examples::write_svg((dir / "simulated_loop.svg").string(), "puma3_simplified: computed torque in the loop, E-stop at 4 s", t,
+                      {{"joint positions", "rad", {{"q1", q[0]}, {"q2", q[1]}, {"q3", q[2]}, {"q1 desired", qdes[0]}, {"q2 desired", qdes[1]}, {"q3 desired", qdes[2]}}},
+                       {"torque commands", "N m", {{"tau1", tau[0]}, {"tau2", tau[1]}, {"tau3", tau[2]}}}});
+  const bool ok = result == runtime::core::RunResult::kCompleted && !cycle.faulted_loop && st.overruns == 0 &&
+                  cycle.worst_before_estop < 2e-3 && cycle.estop_latched_at == kEstopCycle && cycle.zero_after_estop &&
+                  drainer.records_dropped() == 0 && drainer.records_written() == kCycles && t.size() == kCycles;
+  return ok ? 0 : 1;
+}
