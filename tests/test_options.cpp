@@ -17,10 +17,6 @@ using namespace gendyn;
 
 namespace {
 
-struct Evaluated {
-  std::vector<double> tau;
-};
-
 // Evaluates the final inverse_dynamics kernel at (q, qd, qdd) with every parameter at its default.
 std::vector<double> id_at(const sym::Derivation& d, const ir::Kernel& k, const std::vector<double>& q,
                           const std::vector<double>& qd, const std::vector<double>& qdd) {

@@ -95,8 +95,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     // Pass by pass, so the report shows what each stage bought (repeats numbered: fold.2).
     std::map<std::string, int> seen;
     for (const passes::PassInfo* p : pipeline) {
-      passes::PipelineHooks hooks = opt.hooks;
-      *k = passes::run_pipeline(*k, {p}, hooks);
+      *k = passes::run_pipeline(*k, {p}, opt.hooks);
       int n = ++seen[p->name];
       rep.stages.push_back({n == 1 ? std::string(p->name) : std::string(p->name) + "." + std::to_string(n), passes::count_ops(*k)});
     }

@@ -94,7 +94,6 @@ int main(int argc, char** argv) {
     opt.passes = passes;
     opt.cpp_namespace = ns;
     std::map<std::string, double> times;
-    std::string current_kernel;
     if (time_passes) opt.hooks.timing = [&](const std::string& p, double s) { times[p] += s; };
     if (!dump_after.empty())
       opt.hooks.after_pass = [&](const std::string& p, const gendyn::ir::Kernel& k) {

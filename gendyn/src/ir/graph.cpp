@@ -178,8 +178,6 @@ std::vector<double> evaluate(const Kernel& k, const std::function<double(const I
 }
 
 std::vector<NodeId> copy_into(const Graph& from, const std::vector<NodeId>& roots, Graph& to) {
-  Kernel tmp;
-  // topo_order needs a Kernel; build a view with the roots as outputs (graph copied lazily).
   std::unordered_map<NodeId, NodeId> map;
   std::vector<NodeId> result;
   std::function<NodeId(NodeId)> go = [&](NodeId id) -> NodeId {
@@ -201,7 +199,6 @@ std::vector<NodeId> copy_into(const Graph& from, const std::vector<NodeId>& root
     return r;
   };
   for (NodeId r : roots) result.push_back(go(r));
-  (void)tmp;
   return result;
 }
 

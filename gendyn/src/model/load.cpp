@@ -165,11 +165,11 @@ class Loader {
   // Checks every parameter reference in `e` exists; reports at the reference.
   void check_refs(const YAML::Node& n, const Expr& e) const {
     if (e.kind == Expr::Kind::kParam && index_.count(e.name) == 0)
-      fail(n, "undefined parameter '" + e.name + "'" + suggestion(e.name), e.offset);
+      fail(n, "undefined parameter '" + e.name + "'" + suggestion(), e.offset);
     for (const auto& a : e.args) check_refs(n, *a);
   }
 
-  std::string suggestion(const std::string& name) const {
+  std::string suggestion() const {
     if (index_.empty()) return " (the model defines no parameters)";
     std::string list;
     int k = 0;
@@ -178,7 +178,6 @@ class Loader {
       if (k++ == 8) { list += ", ..."; break; }
       list += (list.empty() ? "" : ", ") + nm;
     }
-    (void)name;
     return " (expected one of " + list + ")";
   }
 
@@ -236,7 +235,7 @@ class Loader {
       for (const auto& n : s) {
         std::string nm = scalar(n, "a parameter name");
         auto it = index_.find(nm);
-        if (it == index_.end()) fail(n, "symbolic names undefined parameter '" + nm + "'" + suggestion(nm));
+        if (it == index_.end()) fail(n, "symbolic names undefined parameter '" + nm + "'" + suggestion());
         m.parameters[it->second].symbolic = true;
       }
     }

@@ -72,23 +72,10 @@ ir::Kernel hoist_params(const std::vector<ir::Kernel*>& kernels) {
     *k = group_param_operands(*k);
     const ir::Graph& g = k->graph;
     std::vector<NodeId> order = ir::topo_order(*k);
-    enum : char { kOther = 0, kParamOnly = 1, kConstant = 2 };
-    std::vector<char> kind(g.size(), kOther);
-    for (NodeId id : order) {
-      const ir::Node& n = g.node(id);
-      if (n.op == Op::kConst) {
-        kind[id] = kConstant;
-      } else if (n.op == Op::kInput) {
-        kind[id] = g.inputs()[static_cast<std::size_t>(n.ival)].kind == ir::InputKind::kParam ? kParamOnly : kOther;
-      } else {
-        bool all = true, any = false;
-        for (NodeId a : n.args) {
-          all = all && kind[a] != kOther;
-          any = any || kind[a] == kParamOnly;
-        }
-        kind[id] = all && any ? kParamOnly : kOther;
-      }
-    }
+    ParamOnly po(g);
+    constexpr int kOther = 0, kParamOnly = 1;
+    std::vector<int> kind(g.size(), kOther);
+    for (NodeId id : order) kind[id] = po.kind(id);
     // Roots: parameter-only operations used by something that is not parameter-only.
     std::vector<char> root(g.size(), 0);
     auto is_op = [&](NodeId id) { return kind[id] == kParamOnly && g.node(id).op != Op::kInput; };

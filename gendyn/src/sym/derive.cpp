@@ -240,6 +240,11 @@ class Deriver {
     return false;
   }
 
+  // A number or a negated number as the user wrote it ("0.3", "-2").
+  static bool is_literal(const Expr& e) {
+    return e.kind == Expr::Kind::kNumber || (e.kind == Expr::Kind::kNeg && e.args[0]->kind == Expr::Kind::kNumber);
+  }
+
   // A known constant: exact when it is a literal number, else a labelled symbol.
   ex constant_of(double value, const std::string& label, const Expr& e) {
     if (value == 0.0) return 0;
@@ -254,9 +259,7 @@ class Deriver {
   ex field(const Quantity& q, const std::string& what = "") {
     if (q.depends_on_symbolic) return convert(*q.expr);
     const Expr& e = *q.expr;
-    bool literal = e.kind == Expr::Kind::kNumber ||
-                   (e.kind == Expr::Kind::kNeg && e.args[0]->kind == Expr::Kind::kNumber);
-    if (literal && !what.empty() && q.value != 0.0 && q.value != 1.0 && q.value != -1.0)
+    if (is_literal(e) && !what.empty() && q.value != 0.0 && q.value != 1.0 && q.value != -1.0)
       return constant_symbol(what, q.value);  // the value itself is printed beside the name
     return constant_of(q.value, model::to_string(e), e);
   }
@@ -267,8 +270,7 @@ class Deriver {
     if (q.depends_on_symbolic) return convert(*q.expr);
     if (q.value == 0.0) return 0;
     const Expr& e = *q.expr;
-    bool literal = e.kind == Expr::Kind::kNumber || (e.kind == Expr::Kind::kNeg && e.args[0]->kind == Expr::Kind::kNumber);
-    return constant_symbol(literal ? what : model::to_string(e), q.value);
+    return constant_symbol(is_literal(e) ? what : model::to_string(e), q.value);
   }
 
   // cos and sin of a constant or symbolic angle; right angles are exact.

@@ -78,11 +78,10 @@ class Lowerer {
   }
 };
 
-ir::NodeId friction_node(const Derivation& d, const FrictionEx& f, ir::NodeId x, Lowerer& low, ir::Graph& g) {
+ir::NodeId friction_node(const FrictionEx& f, ir::NodeId x, Lowerer& low, ir::Graph& g) {
   ir::NodeId vp = low(f.viscous_pos), vn = low(f.viscous_neg), cp = low(f.coulomb_pos), cn = low(f.coulomb_neg);
   ir::NodeId pos = g.add({g.mul({vp, x}), cp});
   ir::NodeId negv = g.add({g.mul({vn, x}), cn});
-  (void)d;
   if (f.has_band) {
     ir::NodeId vb = low(f.band_velocity), k = low(f.band_slope);
     // q̇ > v_b, q̇ < −v_b (i.e. −v_b − q̇ > 0), otherwise the band.
@@ -116,7 +115,7 @@ KernelSet lower(const Derivation& d, const LowerOptions& opt) {
   auto friction = [&](ir::Kernel& k, Lowerer& low, int i) -> ir::NodeId {
     const FrictionEx& f = d.friction[static_cast<std::size_t>(i)];
     if (!f.present) return k.graph.constant(0);
-    return friction_node(d, f, low(d.qd[static_cast<std::size_t>(i)]), low, k.graph);
+    return friction_node(f, low(d.qd[static_cast<std::size_t>(i)]), low, k.graph);
   };
   {
     ir::Kernel& k = ks.dynamics;
