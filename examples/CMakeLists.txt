@@ -28,3 +28,18 @@ gendyn_example(update_rate report_rrr_nofriction)
 gendyn_example(one_link_motor one_link_motor)
 gendyn_example(simulated_loop puma3_simplified)
 gendyn_example(puma_controllers puma3_simplified)
+
+# UR3 pick-and-place (seed 004): minimum-snap cycle in the 5.7 s budget, actuator sizing.
+gendyn_add_model(gendyn_example_model_ur3 ${PROJECT_SOURCE_DIR}/models/ur3.yaml
+                 NAME ur3 OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/ur3)
+gendyn_example(ur3_pick_place ur3)
+
+# CRS arm lab (seed 003): PD + feedforward vs computed torque, friction compensated, normal and
+# heavy end-effector. The controller holds the nominal model while the plant may be the heavy
+# one, so the program links both generated models (one namespace each).
+gendyn_add_model(gendyn_example_model_crs_arm ${PROJECT_SOURCE_DIR}/models/crs_arm.yaml
+                 NAME crs_arm OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/crs_arm)
+gendyn_add_model(gendyn_example_model_crs_arm_heavy ${PROJECT_SOURCE_DIR}/models/crs_arm_heavy.yaml
+                 NAME crs_arm_heavy OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/crs_arm_heavy)
+gendyn_example(crs_arm crs_arm)
+target_link_libraries(example_crs_arm PRIVATE gendyn_example_model_crs_arm_heavy)

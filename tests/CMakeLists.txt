@@ -67,3 +67,12 @@ if(runtime_test_sources)
   gendyn_warnings(runtime_tests)
   catch_discover_tests(runtime_tests TEST_PREFIX "runtime: ")
 endif()
+
+# The Comedi backend's tests (tests/runtime/test_comedi.cpp) only where gendyn::runtime_comedi is built.
+if(TARGET runtime_tests)
+  if(TARGET gendyn_runtime_comedi)
+    target_link_libraries(runtime_tests PRIVATE gendyn::runtime_comedi)
+  else()
+    set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/runtime/test_comedi.cpp PROPERTIES HEADER_FILE_ONLY ON)
+  endif()
+endif()

@@ -1,9 +1,10 @@
 // A whole control loop in simulated time, from the generated model to a plot: the simplified
 // PUMA follows a quintic move under computed torque inside runtime::core::FixedRateLoop at 1 kHz.
 // Each cycle reads the joints through 16-bit A/D converters, checks the safety monitor,
-// computes the torque, writes it through a 16-bit D/A, and advances the simulated arm (the plant
-// stands in for the DAQ card). Every cycle is logged through the lock-free ring to CSV. At 4 s an
-// E-stop is asserted: the monitor latches within that cycle and the command goes to zero torque.
+// computes the torque, writes it through a 16-bit D/A, and advances the simulated arm; the card
+// is runtime::io::SimulatedDaq, exchanging raw counts as a real one would. Every cycle is logged
+// through the lock-free ring to CSV. At 4 s an E-stop is asserted: the monitor latches within
+// that cycle and the command goes to zero torque.
 //
 //   simulated_loop [OUTPUT_DIR]   writes loop.csv and simulated_loop.svg
 // Exit status 0 only if tracking before the E-stop is within 2e-3 rad, the E-stop latched on its
@@ -24,8 +25,8 @@
 #include "runtime/core/loop.hpp"
 #include "runtime/core/ring_log.hpp"
 #include "runtime/core/safety.hpp"
-#include "runtime/io/converter.hpp"
-#include "runtime/plant/sim_plant.hpp"
+#include "runtime/io/daq.hpp"
+#include "runtime/io/sim_daq.hpp"
 #include "runtime/traj/quintic.hpp"
 
 namespace {
@@ -52,12 +53,26 @@ struct Record {
 };
 using Log = runtime::core::RingLog<Record, 8192>;
 
+using Daq = runtime::io::SimulatedDaq<Model>;
+
+// A/D: q then q̇, D/A: torque, all 16-bit and noiseless.
+Daq::Config daq_config() {
+  Daq::Config c;
+  c.position.fill({{16, -3.2, 3.2, "rad"}});
+  c.velocities = true;
+  c.velocity.fill({{16, -10.0, 10.0, "rad/s"}});
+  c.drive.fill({{16, -60.0, 60.0, "N m"}});
+  return c;
+}
+
 struct Cycle {
-  runtime::plant::SimulatedPlant<Model> arm{runtime::plant::Integrator::kRk4};
+  Daq daq{daq_config(), runtime::plant::Integrator::kRk4};
   runtime::control::Servo<Model> servo{runtime::control::Law::kComputedTorque, runtime::control::critically_damped<kDof>(25.0)};
   runtime::traj::JointQuintic<kDof> move = runtime::traj::make_joint_quintic<kDof>(Vec{0.0, 0.2, -0.4}, Vec{1.0, 0.8, 0.6}, 3.0);
   runtime::core::SafetyMonitor<kN> safety;
-  runtime::io::ChannelDescriptor angle{16, -3.2, 3.2, "rad"}, speed{16, -10.0, 10.0, "rad/s"}, torque{16, -60.0, 60.0, "N m"};
+  std::array<runtime::io::Counts, 2 * kN> raw_in{};
+  std::array<runtime::io::Value, 2 * kN> in{};
+  std::array<runtime::io::Counts, kN> raw_out{};
   Log* log = nullptr;
   std::uint64_t sequence = 0;
   double worst_before_estop = 0;
@@ -69,10 +84,12 @@ struct Cycle {
   void step(std::uint64_t i, runtime::core::TimeNs) {
     const double t = static_cast<double>(i) * kDt;
     // Read: quantised sensors.
+    daq.read(raw_in);
+    runtime::io::decode_frame(daq.channels_in(), raw_in, in);
     Vec q{}, qd{};
     for (std::size_t j = 0; j < kN; ++j) {
-      q[j] = runtime::io::from_counts(angle, runtime::io::to_counts(angle, arm.q()[j])).value;
-      qd[j] = runtime::io::from_counts(speed, runtime::io::to_counts(speed, arm.qd()[j])).value;
+      q[j] = in[j].value;
+      qd[j] = in[kN + j].value;
     }
     ++sequence;
     // Update: trajectory, servo, safety.
@@ -92,11 +109,14 @@ struct Cycle {
     safety.apply(tau);
     if (safety.latched() && estop_latched_at == 0) estop_latched_at = i;
     // Write: quantised torque to the (simulated) amplifiers.
-    for (auto& v : tau) v = runtime::io::from_counts(torque, runtime::io::to_counts(torque, v)).value;
+    runtime::io::encode_frame(daq.channels_out(), tau, raw_out);
+    daq.write(raw_out);
+    for (std::size_t j = 0; j < kN; ++j) tau[j] = runtime::io::from_counts(daq.channels_out()[j], raw_out[j]).value;
+    const auto& arm = daq.plant();
     if (i < kEstopCycle)
       for (std::size_t j = 0; j < kN; ++j) worst_before_estop = std::max(worst_before_estop, std::abs(d.q[j] - arm.q()[j]));
     else
-      for (double v : tau) zero_after_estop = zero_after_estop && std::abs(v) <= torque.lsb();
+      for (double v : tau) zero_after_estop = zero_after_estop && std::abs(v) <= daq.channels_out()[0].lsb();
     Record r{i, t, {}, {}, {}, static_cast<int>(safety.fault().kind)};
     for (std::size_t j = 0; j < kN; ++j) {
       r.q[j] = arm.q()[j];
@@ -104,7 +124,7 @@ struct Cycle {
       r.tau[j] = tau[j];
     }
     log->try_push(r);
-    arm.step(tau, kDt);  // the simulated plant behind the converters
+    daq.step(kDt);  // the simulated arm behind the converters
   }
   void on_fault(const runtime::core::LoopFault&) { faulted_loop = true; }
 };
@@ -126,7 +146,7 @@ int main(int argc, char** argv) {
   if (!drainer.start((dir / "loop.csv").string())) return 2;
   Cycle cycle(limits);
   cycle.log = &log;
-  cycle.arm.reset({0.0, 0.2, -0.4}, {0, 0, 0});
+  cycle.daq.reset({0.0, 0.2, -0.4}, {0, 0, 0});
   runtime::core::ManualClock clock;
   runtime::core::FixedRateLoop<runtime::core::ManualClock, Cycle> loop(clock, cycle, {});
   auto result = loop.run(kCycles);

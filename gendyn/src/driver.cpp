@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <map>
+#include <optional>
 #include <set>
+#include <utility>
 
 #include "gendyn/passes/fold_constants.hpp"
 #include "gendyn/passes/hoist_params.hpp"
@@ -59,46 +61,94 @@ constexpr int kMaxRawDof = 6;  // full expansion grows exponentially (UR3: ~2e5 
 
 }  // namespace
 
+namespace {
+
+std::vector<GiNaC::ex> raw_outputs(const sym::Derivation& d, const std::string& kernel) {
+  const unsigned n = static_cast<unsigned>(d.dof);
+  std::vector<GiNaC::ex> outs;
+  if (kernel == "transforms")
+    for (const auto& T : d.transforms)
+      for (unsigned i = 0; i < 12; ++i) outs.push_back(T(i / 4, i % 4));
+  if (kernel == "dynamics" || kernel == "mass_matrix")
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = 0; j <= i; ++j) outs.push_back(d.M(i, j));
+  if (kernel == "dynamics") {
+    outs.insert(outs.end(), d.V.begin(), d.V.end());
+    outs.insert(outs.end(), d.F_wrench.begin(), d.F_wrench.end());
+    outs.insert(outs.end(), d.F_base.begin(), d.F_base.end());
+  }
+  if (kernel == "dynamics" || kernel == "gravity") outs.insert(outs.end(), d.G.begin(), d.G.end());
+  if (kernel == "inverse_dynamics") outs.insert(outs.end(), d.tau.begin(), d.tau.end());
+  return outs;
+}
+
+// One derivation lowered and run through the pipeline pass by pass, so the report shows what
+// each stage bought (repeats numbered: fold.2).
+struct Candidate {
+  sym::KernelSet ks;
+  std::vector<std::vector<std::pair<std::string, passes::OpCount>>> stages;  // per kernel
+  std::vector<passes::OpCount> final_counts;                                // after hoisting
+};
+
+Candidate optimise(const sym::Derivation& d, const GenerateOptions& opt, const passes::PipelineHooks& hooks) {
+  sym::LowerOptions lo;
+  lo.expand = opt.expand;
+  Candidate c{sym::lower(d, lo), {}, {}};
+  auto pipeline = passes::parse_pipeline(opt.passes);
+  for (ir::Kernel* k : c.ks.all()) {
+    std::vector<std::pair<std::string, passes::OpCount>> st{{"lowered", passes::count_ops(*k)}};
+    std::map<std::string, int> seen;
+    for (const passes::PassInfo* p : pipeline) {
+      *k = passes::run_pipeline(*k, {p}, hooks);
+      int n = ++seen[p->name];
+      st.push_back({n == 1 ? std::string(p->name) : std::string(p->name) + "." + std::to_string(n), passes::count_ops(*k)});
+    }
+    c.stages.push_back(st);
+  }
+  sym::KernelSet hoisted = c.ks;
+  passes::hoist_params(hoisted.all());
+  for (ir::Kernel* k : hoisted.all()) c.final_counts.push_back(passes::count_ops(*k));
+  return c;
+}
+
+}  // namespace
+
 GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) {
+  // The model as written, and (by default) with its inertial parameters regrouped into base
+  // parameters: the same dynamics, usually far fewer operations, but not always (a regrouped
+  // mass can land on a link whose own terms were cheap). Each kernel keeps the cheaper form.
   sym::DeriveOptions dopt;
   dopt.symbolic_inertial = opt.symbolic_inertial;
   dopt.friction = opt.friction;
+  dopt.regroup = false;
   sym::Derivation d = sym::derive(m, dopt);
-  sym::LowerOptions lo;
-  lo.expand = opt.expand;
-  sym::KernelSet ks = sym::lower(d, lo);
-  auto pipeline = passes::parse_pipeline(opt.passes);
+  Candidate plain = optimise(d, opt, opt.hooks);
+  std::optional<Candidate> grouped;
+  if (opt.regroup) {
+    dopt.regroup = true;
+    passes::PipelineHooks hooks = opt.hooks;
+    if (opt.hooks.after_pass)
+      hooks.after_pass = [&](const std::string& pass, const ir::Kernel& k) {
+        ir::Kernel named = k;
+        named.name += " (regrouped)";
+        opt.hooks.after_pass(pass, named);
+      };
+    grouped = optimise(sym::derive(m, dopt), opt, hooks);
+  }
   GenerateResult r;
-  const unsigned n = static_cast<unsigned>(d.dof);
-  for (ir::Kernel* k : ks.all()) {
+  sym::KernelSet ks = plain.ks;
+  std::vector<ir::Kernel*> chosen = ks.all();
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
     KernelReport rep;
-    rep.kernel = k->name;
-    if (d.dof <= kMaxRawDof) {
-      std::vector<GiNaC::ex> outs;
-      if (k->name == "transforms") {
-        for (const auto& T : d.transforms)
-          for (unsigned i = 0; i < 12; ++i) outs.push_back(T(i / 4, i % 4));
-      }
-      if (k->name == "dynamics" || k->name == "mass_matrix")
-        for (unsigned i = 0; i < n; ++i)
-          for (unsigned j = 0; j <= i; ++j) outs.push_back(d.M(i, j));
-      if (k->name == "dynamics") {
-        outs.insert(outs.end(), d.V.begin(), d.V.end());
-        outs.insert(outs.end(), d.F_wrench.begin(), d.F_wrench.end());
-        outs.insert(outs.end(), d.F_base.begin(), d.F_base.end());
-      }
-      if (k->name == "dynamics" || k->name == "gravity") outs.insert(outs.end(), d.G.begin(), d.G.end());
-      if (k->name == "inverse_dynamics") outs.insert(outs.end(), d.tau.begin(), d.tau.end());
-      rep.stages.push_back({"raw", raw_count(outs)});
+    rep.kernel = chosen[i]->name;
+    if (d.dof <= kMaxRawDof) rep.stages.push_back({"raw", raw_count(raw_outputs(d, rep.kernel))});
+    const Candidate* c = &plain;
+    if (grouped && grouped->final_counts[i].total() < plain.final_counts[i].total()) {
+      c = &*grouped;
+      *chosen[i] = *grouped->ks.all()[i];
+      rep.regrouped = true;
     }
-    rep.stages.push_back({"lowered", passes::count_ops(*k)});
-    // Pass by pass, so the report shows what each stage bought (repeats numbered: fold.2).
-    std::map<std::string, int> seen;
-    for (const passes::PassInfo* p : pipeline) {
-      *k = passes::run_pipeline(*k, {p}, opt.hooks);
-      int n = ++seen[p->name];
-      rep.stages.push_back({n == 1 ? std::string(p->name) : std::string(p->name) + "." + std::to_string(n), passes::count_ops(*k)});
-    }
+    rep.stages.insert(rep.stages.end(), c->stages[i].begin(), c->stages[i].end());
     r.report.push_back(rep);
   }
   // Parameter-only work moves to update_params(); "final" is what runs every cycle.
@@ -112,6 +162,10 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   eo.cpp_namespace = opt.cpp_namespace;
   eo.passes = opt.passes.empty() ? "none" : opt.passes;  // "" and "none" both mean no pass
   if (opt.expand) eo.passes = "expand," + eo.passes;
+  eo.tree = opt.tree;
+  for (const KernelReport& k : r.report)
+    if (k.regrouped) eo.regrouped.push_back(k.kernel);
+  if (opt.tree) eo.passes += " (tree form)";
   eo.tool_version = kVersion;
   r.files = emit::emit_cpp(m, d.params, derived, ks, eo);
   return r;
@@ -123,6 +177,10 @@ std::string report_text(const model::RobotModel& m, const std::vector<KernelRepo
   for (const auto& k : r)
     for (const auto& [stage, c] : k.stages)
       s += fmt::format("{:<18} {:<8} {:>7} {:>7} {:>5} {:>5} {:>5} {:>5} {:>6}\n", k.kernel, stage, c.add, c.mul, c.div, c.sin, c.cos, c.sqrt, c.other);
+  std::string grouped;
+  for (const auto& k : r)
+    if (k.regrouped) grouped += (grouped.empty() ? "" : ", ") + k.kernel;
+  if (!grouped.empty()) s += "from regrouped (base) inertial parameters: " + grouped + "\n";
   return s;
 }
 
@@ -137,7 +195,11 @@ std::string report_json(const model::RobotModel& m, const std::vector<KernelRepo
     }
     s += "}";
   }
-  return s + "}}\n";
+  s += "}, \"regrouped\": [";
+  bool first = true;
+  for (const auto& k : r)
+    if (k.regrouped) s += fmt::format("{}\"{}\"", std::exchange(first, false) ? "" : ", ", k.kernel);
+  return s + "]}\n";
 }
 
 }  // namespace gendyn

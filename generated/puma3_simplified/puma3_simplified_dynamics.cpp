@@ -6,53 +6,48 @@
 
 namespace puma3_simplified {
 
+// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
+// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
-  constexpr double k0 = 0.5;  // r3 - l3 + l3
-  constexpr double k_I1 = 1.0;  // I1
+  constexpr double k0 = 2.5;  // 0.25 + 0.25 + 1 + I1
+  constexpr double k1 = 0.5;  // r3 - l3 + l3
   constexpr double k2 = 2.5;  // 0.25 + 0.25 + 1 + I2
   constexpr double k3 = 1.25;  // 0.25 + I3
-  constexpr double k4 = -9.8100000000000005;  // -g
+  constexpr double k4 = 14.715;  // -(-g*(r2 - l2 + l2 + 1))
+  constexpr double k5 = -0.5;  // -(r3 - l3 + l3)
   constexpr double k_g = 9.8100000000000005;  // g
-  constexpr double k6 = 4.9050000000000002;  // -(-g*(r2 - l2 + l2))
-  constexpr double k7 = 0.5;  // r2 - l2 + l2
-  constexpr double k8 = -0.5;  // -(r3 - l3 + l3)
+  constexpr double k7 = -9.8100000000000005;  // -g
+  constexpr double k8 = 1.5;  // r2 - l2 + l2 + 1
+  constexpr double k9 = -1.5;  // -(r2 - l2 + l2 + 1)
   const double c_q2 = std::cos(q[1]);
-  const double s_q2 = std::sin(q[1]);
-  const double c_q3 = std::cos(q[2]);
   const double s_q3 = std::sin(q[2]);
+  const double c_q3 = std::cos(q[2]);
+  const double s_q2 = std::sin(q[1]);
   const double s_q1 = std::sin(q[0]);
   const double c_q1 = std::cos(q[0]);
-  const double t0 = (k0 + 0.25*c_q3)*s_q3;
-  const double t1 = c_q3*k0;
+  const double t0 = (k1 + 0.25*c_q3)*s_q3;
+  const double t1 = c_q3*k1;
   const double t2 = 0.25 + t1;
-  const double t3 = c_q2*s_q3 + s_q2*c_q3;
-  const double t4 = t3*qd[0];
-  const double t5 = qd[1] + qd[2];
-  const double t6 = qd[1]*s_q2;
-  const double t7 = t4*t5*0.5 + t6*qd[0];
-  const double t8 = s_q2*s_q3;
-  const double t9 = qd[0]*qd[0];
-  const double t10 = c_q2*s_q2*t9;
-  const double t11 = t10*c_q3;
-  const double t12 = qd[1]*qd[1] + c_q2*c_q2*t9;
-  const double t13 = s_q3*t12;
-  const double t14 = (t11 + t13)*k0;
-  const double t15 = (c_q2*c_q3 - t8)*qd[0];
-  const double t16 = t4*t15;
-  const double t17 = 0.25*t16;
-  const double t18 = t8*k4 + c_q2*c_q3*k_g;
-  const double t19 = t18*k0;
-  const double t20 = -f_ext[2];
-  const double t21 = t20 + m_ext[1];
-  const double t22 = base_acc[1]*s_q1;
-  const double t23 = c_q1*base_acc[0];
-  const double t24 = t22 + t23;
-  const double t25 = -base_acc[0]*s_q1 + base_acc[1]*c_q1;
-  const double t26 = base_acc[2]*c_q2 - s_q2*t25;
-  const double t27 = base_acc[2]*s_q2 + c_q2*t25;
-  const double t28 = -t26*c_q3 + t27*s_q3;
-  const double t29 = t28*k8 + m_ext[2];
-  M[0] = -c_q2*(s_q2*t0 - c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3))) + k_I1 + s_q2*(-c_q2*t0 + 0.25*s_q2*(s_q3*s_q3));
+  const double t3 = s_q2*s_q3;
+  const double t4 = qd[1]*s_q2*qd[0];
+  const double t5 = (c_q2*s_q3 + s_q2*c_q3)*qd[0];
+  const double t6 = qd[1] + qd[2];
+  const double t7 = 2.0*(k1*t4 + t5*0.25*t6);
+  const double t8 = qd[0]*qd[0];
+  const double t9 = c_q2*s_q2*t8;
+  const double t10 = (t9*c_q3 + s_q3*(qd[1]*qd[1] + c_q2*c_q2*t8))*k1;
+  const double t11 = (t3 - c_q2*c_q3)*qd[0];
+  const double t12 = t5*t11;
+  const double t13 = s_q3*k1;
+  const double t14 = t12*(-0.25);
+  const double t15 = t3*k_g + c_q2*c_q3*k7;
+  const double t16 = -f_ext[2];
+  const double t17 = t16 + m_ext[1];
+  const double t18 = base_acc[1]*s_q1 + c_q1*base_acc[0];
+  const double t19 = -base_acc[0]*s_q1 + base_acc[1]*c_q1;
+  const double t20 = s_q2*t19 - base_acc[2]*c_q2;
+  const double t21 = ((base_acc[2]*s_q2 + c_q2*t19)*s_q3 + c_q3*t20)*k5 + m_ext[2];
+  M[0] = k0 - c_q2*(c_q2*(0.25*(s_q3*s_q3) - c_q3) + s_q2*t0) - s_q2*(s_q2*(1.25 + 0.25*(c_q3*c_q3)) + c_q2*t0);
   M[1] = 0.0;
   M[2] = 0.0;
   M[3] = 0.0;
@@ -61,15 +56,15 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[6] = 0.0;
   M[7] = t2;
   M[8] = k3;
-  V[0] = -c_q2*(t4*t5 + 2.5*t6*qd[0] + c_q3*t7) + t8*t7;
-  V[1] = t10*0.25 + t14 + t17 + (t11 + t16*k0 + t13)*c_q3 - (-(t10*s_q3 - c_q3*t12) + k0*(t5*t5 + t15*t15))*s_q3;
-  V[2] = t14 + t17;
+  V[0] = t3*t7 - c_q2*(t5*t6 + 2.5*t4 + c_q3*t7);
+  V[1] = t10 - (t12*c_q3*k1 + t13*(t11*t11 + t6*t6)) + t9*1.25 + t14;
+  V[2] = t10 + t14;
   G[0] = 0.0;
-  G[1] = t18*c_q3 + t19 + c_q2*k6 + t3*s_q3*k_g;
-  G[2] = t19;
-  F[0] = c_q2*(c_q3*t21 - (t22 + t23 + t24*(t1 + k7)) + t20 + s_q3*m_ext[0]) + (-s_q3*t21 + c_q3*m_ext[0] + t24*s_q3*k0)*s_q2;
-  F[1] = t29 + (c_q3 + 1.0)*f_ext[1] - (c_q3*t28 - s_q3*(t26*s_q3 + c_q3*t27)) + f_ext[0]*s_q3 + t26*k7;
-  F[2] = t29 + f_ext[1];
+  G[1] = k4*c_q2 + k5*t15;
+  G[2] = -k1*t15;
+  F[0] = c_q2*(c_q3*t17 + t16 - t18*(t1 + k8) + s_q3*m_ext[0]) + s_q2*(-(s_q3*t17 - c_q3*m_ext[0]) + t13*t18);
+  F[1] = (c_q3 + 1.0)*f_ext[1] + f_ext[0]*s_q3 + k9*t20 + t21;
+  F[2] = f_ext[1] + t21;
 }
 
 void mass_matrix(const double* q, double* M) noexcept {
@@ -94,20 +89,22 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[8] = k3;
 }
 
+// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
+// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
 void gravity(const double* q, double* G) noexcept {
-  constexpr double k0 = -9.8100000000000005;  // -g
+  constexpr double k0 = -0.5;  // -(r3 - l3 + l3)
   constexpr double k_g = 9.8100000000000005;  // g
-  constexpr double k2 = 0.5;  // r3 - l3 + l3
-  constexpr double k3 = 4.9050000000000002;  // -(-g*(r2 - l2 + l2))
+  constexpr double k2 = -9.8100000000000005;  // -g
+  constexpr double k3 = 14.715;  // -(-g*(r2 - l2 + l2 + 1))
+  constexpr double k4 = 0.5;  // r3 - l3 + l3
   const double s_q2 = std::sin(q[1]);
   const double s_q3 = std::sin(q[2]);
   const double c_q2 = std::cos(q[1]);
   const double c_q3 = std::cos(q[2]);
-  const double t0 = s_q2*k0*s_q3 + c_q2*c_q3*k_g;
-  const double t1 = t0*k2;
+  const double t0 = s_q2*s_q3*k_g + c_q2*c_q3*k2;
   G[0] = 0.0;
-  G[1] = t0*c_q3 + t1 + c_q2*k3 + (c_q2*s_q3 + s_q2*c_q3)*s_q3*k_g;
-  G[2] = t1;
+  G[1] = k0*t0 + k3*c_q2;
+  G[2] = -k4*t0;
 }
 
 void update_params(Params& p) noexcept {

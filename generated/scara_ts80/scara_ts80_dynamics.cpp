@@ -6,6 +6,8 @@
 
 namespace scara_ts80 {
 
+// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
+// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 2.8373470833333334;  // folded
   constexpr double k1 = 2.0109599999999999;  // l1*2*(l2/2*m2 + l2*(m3 + m4))
@@ -14,54 +16,35 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k4 = -0.0020800000000000003;  // -I4zz
   constexpr double k5 = 3.7999999999999998;  // m3 + m4
   constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
-  constexpr double k7 = 0.504;  // l1*m3
+  constexpr double k7 = -1.5959999999999999;  // -(l1*(m3 + m4))
+  constexpr double k8 = 0.95000000000000018;  // l2/2*m2
   constexpr double k_l1 = 0.41999999999999998;  // l1
   constexpr double k_l2 = 0.38000000000000006;  // l2
-  constexpr double k_m4 = 2.6000000000000001;  // m4
-  constexpr double k11 = 0.39900000000000002;  // l2/2*l1*m2
-  constexpr double k12 = 2.6040000000000001;  // l1*m3 + l1*m2
-  constexpr double k_m3 = 1.2;  // m3
-  constexpr double k14 = -2.6000000000000001;  // -m4
-  constexpr double k15 = 2.1000000000000001;  // l1*m2
-  constexpr double k16 = 0.95000000000000018;  // l2/2*m2
-  constexpr double k17 = -0.41999999999999998;  // -l1
-  constexpr double k18 = -37.278000000000006;  // -g*m4 + -g*m3
-  constexpr double k19 = 6.2000000000000002;  // m3 + m2
-  constexpr double k20 = 1.6799999999999999;  // l1/2*m1
-  constexpr double k21 = -0.38000000000000006;  // -l2
-  constexpr double k22 = -3.7999999999999998;  // -m4 + -m3
+  constexpr double k11 = -0.41999999999999998;  // -l1
+  constexpr double k12 = 1.0054799999999999;  // l2/2*l1*m2 + l2*l1*(m3 + m4)
+  constexpr double k13 = -37.277999999999999;  // -g*(m3 + m4)
+  constexpr double k14 = -3.7999999999999998;  // -(m3 + m4)
+  constexpr double k15 = 3.7800000000000002;  // l1/2*m1 + l1*m2
+  constexpr double k16 = -2.3940000000000001;  // -(l2*(m3 + m4)) + -l2/2*m2
+  constexpr double k17 = -0.38000000000000006;  // -l2
   const double c_j2 = std::cos(q[1]);
   const double s_j2 = std::sin(q[1]);
-  const double c_j4 = std::cos(q[3]);
-  const double s_j4 = std::sin(q[3]);
   const double s_j1 = std::sin(q[0]);
   const double c_j1 = std::cos(q[0]);
+  const double c_j4 = std::cos(q[3]);
+  const double s_j4 = std::sin(q[3]);
   const double t0 = c_j2*k2 + k3;
   const double t1 = qd[0]*qd[0];
-  const double t2 = s_j2*t1;
-  const double t3 = c_j2*t1;
-  const double t4 = qd[1] + qd[0];
-  const double t5 = t4*t4;
-  const double t6 = k_l1*t3 + t5*k_l2;
-  const double t7 = t2*k_l1;
-  const double t8 = c_j4*t6 + s_j4*t7;
-  const double t9 = s_j4*k_m4;
-  const double t10 = -s_j4*t6 + c_j4*t7;
-  const double t11 = c_j4*k_m4;
-  const double t12 = t8*t9 + t10*t11;
-  const double t13 = (t2*k7 + t12)*k_l2;
-  const double t14 = t2*k11;
-  const double t15 = c_j4*f_ext[1] + s_j4*f_ext[0];
-  const double t16 = -base_acc[0]*s_j1 + base_acc[1]*c_j1;
-  const double t17 = base_acc[1]*s_j1 + c_j1*base_acc[0];
-  const double t18 = s_j2*t16 + c_j2*t17;
-  const double t19 = c_j2*t16 - s_j2*t17;
-  const double t20 = -t18*c_j4 + s_j4*t19;
-  const double t21 = s_j4*t18 + c_j4*t19;
-  const double t22 = t20*t9 + t11*t21;
-  const double t23 = (t22 + k_m3*t19)*k_l2;
-  const double t24 = (-m_ext[2] + k16*t19) + k21*t15;
-  const double t25 = (c_j2*t15 + s_j2*(s_j4*f_ext[1] - c_j4*f_ext[0]))*k17 + (c_j2*(t22 + k19*t19) + s_j2*(t20*c_j4*k14 + t21*t9 + t18*k19))*k_l1 + t23 + t16*k20 + t24;
+  const double t2 = c_j2*t1;
+  const double t3 = qd[1] + qd[0];
+  const double t4 = t3*t3;
+  const double t5 = s_j2*k12*t1;
+  const double t6 = -base_acc[0]*s_j1 + base_acc[1]*c_j1;
+  const double t7 = base_acc[1]*s_j1 + c_j1*base_acc[0];
+  const double t8 = -c_j2*t6 + s_j2*t7;
+  const double t9 = -m_ext[2];
+  const double t10 = c_j4*f_ext[1] + s_j4*f_ext[0];
+  const double t11 = t8*k16 + k17*t10;
   M[0] = k0 + c_j2*k1;
   M[1] = t0;
   M[2] = 0.0;
@@ -78,17 +61,17 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[13] = k4;
   M[14] = 0.0;
   M[15] = k_I4zz;
-  V[0] = t13 + t14 + (-c_j2*(k12*t2 + t12) + s_j2*(k_m3*t6 + t10*s_j4*k14 + k15*t3 + t5*k16 + t11*t8))*k17;
-  V[1] = t13 + t14;
+  V[0] = s_j2*(k7*t2 + t4*k8 + k5*(k_l1*t2 + t4*k_l2))*k11 + t5;
+  V[1] = t5;
   V[2] = 0.0;
   V[3] = 0.0;
   G[0] = 0.0;
   G[1] = 0.0;
-  G[2] = k18;
+  G[2] = k13;
   G[3] = 0.0;
-  F[0] = t25;
-  F[1] = t23 + t24;
-  F[2] = f_ext[2] + base_acc[2]*k22;
+  F[0] = (t8*c_j2*k14 + s_j2*(s_j2*t6 + c_j2*t7)*k5)*k_l1 + t9 + (c_j2*t10 - s_j2*(-s_j4*f_ext[1] + c_j4*f_ext[0]))*k11 + k15*t6 + t11;
+  F[1] = t9 + t11;
+  F[2] = base_acc[2]*k14 + f_ext[2];
   F[3] = m_ext[2];
 }
 

@@ -6,49 +6,36 @@
 
 namespace scara_ts80 {
 
+// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
+// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k_m4 = 2.6000000000000001;  // m4
+  constexpr double k0 = 0.24676041666666676;  // I3zz + I2zz + 0.0361*m2
+  constexpr double k1 = -0.0020800000000000003;  // -I4zz
+  constexpr double k2 = 0.95000000000000018;  // l2/2*m2
   constexpr double k_l1 = 0.41999999999999998;  // l1
   constexpr double k_l2 = 0.38000000000000006;  // l2
-  constexpr double k3 = -0.41999999999999998;  // -l1
-  constexpr double k_m3 = 1.2;  // m3
-  constexpr double k5 = 0.95000000000000018;  // l2/2*m2
-  constexpr double k6 = 0.24676041666666676;  // I3zz + I2zz + 0.0361*m2
-  constexpr double k7 = -0.0020800000000000003;  // -I4zz
-  constexpr double k8 = -2.6000000000000001;  // -m4
-  constexpr double k9 = -5.0;  // -m2
-  constexpr double k_m2 = 5.0;  // m2
-  constexpr double k11 = 0.4874666666666666;  // I1zz + 0.0441*m1
-  constexpr double k12 = -9.8100000000000005;  // -g
-  constexpr double k13 = 3.7999999999999998;  // m3 + m4
+  constexpr double k5 = 1.4440000000000002;  // l2*(m3 + m4)
+  constexpr double k6 = -0.41999999999999998;  // -l1
+  constexpr double k7 = 3.7999999999999998;  // m3 + m4
+  constexpr double k8 = 1.3694666666666664;  // I1zz + 0.0441*m1 + 0.1764*m2
+  constexpr double k9 = -9.8100000000000005;  // -g
   constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
-  const double c_j4 = std::cos(q[3]);
   const double s_j2 = std::sin(q[1]);
   const double c_j2 = std::cos(q[1]);
-  const double s_j4 = std::sin(q[3]);
-  const double t0 = qd[0]*qd[0];
-  const double t1 = k_l1*t0;
-  const double t2 = s_j2*t1;
-  const double t3 = c_j2*qdd[0]*k_l1;
-  const double t4 = qdd[0] + qdd[1];
-  const double t5 = t2 + t3 + t4*k_l2;
-  const double t6 = qdd[0]*s_j2;
-  const double t7 = qd[1] + qd[0];
-  const double t8 = t7*t7;
-  const double t9 = t6*k3 + c_j2*t1 + t8*k_l2;
-  const double t10 = t5*c_j4 - t9*s_j4;
-  const double t11 = (t9*c_j4 + s_j4*t5)*k_m4;
-  const double t12 = c_j4*k_m4*t10 + s_j4*t11;
-  const double t13 = t5*k_m3;
-  const double t14 = t2 + t3;
-  const double t15 = (t12 + t13)*k_l2 + k5*t14;
-  const double t16 = -qdd[1] - qdd[0] + qdd[3];
-  const double t17 = t4*k6 + t16*k7;
-  const double t18 = t15 + t17 + (s_j2*(t9*k_m3 + s_j4*k8*t10 + t8*k5 + k9*(c_j2*k3*t0 + t6*k_l1) + c_j4*t11) - c_j2*(k_m2*t14 + t4*k5 + t12 + t13))*k3 + qdd[0]*k11;
-  tau[0] = t18;
-  tau[1] = t15 + t17;
-  tau[2] = (k12 + qdd[2])*k13;
-  tau[3] = t16*k_I4zz;
+  const double t0 = qdd[0] + qdd[1];
+  const double t1 = t0*k0;
+  const double t2 = -qdd[1] - qdd[0] + qdd[3];
+  const double t3 = k_l1*(qd[0]*qd[0]);
+  const double t4 = s_j2*t3;
+  const double t5 = c_j2*qdd[0]*k_l1;
+  const double t6 = t4 + t5 + t0*k_l2;
+  const double t7 = (t2*k1 + k2*(t4 + t5)) + t6*k5;
+  const double t8 = qd[1] + qd[0];
+  const double t9 = t8*t8;
+  tau[0] = t1 + t7 + k6*(-c_j2*(t0*k2 + t6*k7) + s_j2*(t9*k2 + (c_j2*t3 + t9*k_l2 + qdd[0]*s_j2*k6)*k7)) + k8*qdd[0];
+  tau[1] = t1 + t7;
+  tau[2] = (k9 + qdd[2])*k7;
+  tau[3] = t2*k_I4zz;
 }
 
 }  // namespace scara_ts80

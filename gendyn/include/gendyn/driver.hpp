@@ -18,14 +18,17 @@ struct GenerateOptions {
   std::string passes = passes::kDefaultPipeline;
   std::string cpp_namespace;
   bool expand = false;  // emit the raw expanded form (see sym::LowerOptions)
+  bool tree = false;    // emit without sharing (see emit::EmitOptions::tree)
   bool symbolic_inertial = false;  // see sym::DeriveOptions
   bool friction = true;
+  bool regroup = true;  // also try base-parameter regrouping, keep it per kernel where cheaper
   passes::PipelineHooks hooks;
 };
 
 struct KernelReport {
   std::string kernel;
   std::vector<std::pair<std::string, passes::OpCount>> stages;  // stage name -> counts
+  bool regrouped = false;  // derived from base parameters (cheaper than the model as written)
 };
 
 struct GenerateResult {

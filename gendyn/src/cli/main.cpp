@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   make_addresses_reproducible(argv);
   CLI::App app{"gendyn: robot description -> specialised C++ kinematics and dynamics kernels"};
   std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report;
-  bool time_passes = false, no_write = false, expand = false;
+  bool time_passes = false, no_write = false, expand = false, tree = false, no_regroup = false;
   std::string name_override, symbolic;
   bool no_friction = false;
   app.add_option("model", model_path, "model description (YAML)")->required();
@@ -54,9 +54,15 @@ int main(int argc, char** argv) {
   app.add_option("--report", report, "print operation counts per kernel and stage (text or json)")->expected(0, 1)->default_str("text");
   app.add_flag("--no-write", no_write, "check the model and print reports, write nothing");
   app.add_flag("--expand", expand, "emit the fully expanded (raw, unsimplified) form; for comparisons");
+  app.add_flag("--tree", tree,
+               "emit each output as one expression tree: no shared temporaries, sin/cos called where they occur "
+               "(how a computer-algebra system prints it); for comparisons");
   app.add_option("--symbolic", symbolic, "extra runtime parameters: 'inertial' = every link's mass, first moments and inertia")
       ->check(CLI::IsMember({"inertial"}));
   app.add_flag("--no-friction", no_friction, "drop all friction terms");
+  app.add_flag("--no-regroup", no_regroup,
+               "keep every link's own inertial parameters in the dynamics (default: regroup into base parameters, "
+               "same results, fewer operations)");
   app.add_option("--name", name_override, "name the output files and default namespace NAME instead of the model's name");
   app.set_version_flag("--version", std::string("gendyn ") + gendyn::kVersion);
   try {
@@ -89,8 +95,10 @@ int main(int argc, char** argv) {
     if (!name_override.empty()) m.name = name_override;
     gendyn::GenerateOptions opt;
     opt.expand = expand;
+    opt.tree = tree;
     opt.symbolic_inertial = symbolic == "inertial";
     opt.friction = !no_friction;
+    opt.regroup = !no_regroup;
     opt.passes = passes;
     opt.cpp_namespace = ns;
     std::map<std::string, double> times;

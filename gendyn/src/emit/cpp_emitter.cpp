@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <map>
@@ -38,7 +39,7 @@ struct Text {
 
 class BodyEmitter {
  public:
-  explicit BodyEmitter(const ir::Kernel& k) : k_(k), g_(k.graph) {}
+  BodyEmitter(const ir::Kernel& k, bool tree) : k_(k), g_(k.graph), tree_(tree) {}
 
   std::string run() {
     std::vector<NodeId> order = ir::topo_order(k_);
@@ -47,7 +48,7 @@ class BodyEmitter {
     std::vector<char> force(g_.size(), 0);
     for (NodeId id : order) {
       const Node& n = g_.node(id);
-      if (n.op == Op::kPow) force[n.args[0]] = 1;  // x*x*... must not re-evaluate x
+      if (n.op == Op::kPow && !tree_) force[n.args[0]] = 1;  // x*x*... must not re-evaluate x
     }
     std::string consts, trig, temps, outs;
     std::map<std::string, int> const_names;
@@ -72,7 +73,7 @@ class BodyEmitter {
         text_[id] = {g_.inputs()[static_cast<std::size_t>(n.ival)].access, kAtomP};
         continue;
       }
-      if ((n.op == Op::kSin || n.op == Op::kCos) && g_.node(n.args[0]).op == Op::kInput) {
+      if ((n.op == Op::kSin || n.op == Op::kCos) && g_.node(n.args[0]).op == Op::kInput && !tree_) {
         const ir::Input& in = g_.inputs()[static_cast<std::size_t>(g_.node(n.args[0]).ival)];
         std::string name = (n.op == Op::kSin ? "s_" : "c_") + in.name;
         trig += fmt::format("  const double {} = std::{}({});\n", name, n.op == Op::kSin ? "sin" : "cos", in.access);
@@ -80,7 +81,7 @@ class BodyEmitter {
         continue;
       }
       Text t = render(n);
-      if (uses[id] > 1 || force[id] || t.s.size() > kMaxInline) {
+      if (!tree_ && (uses[id] > 1 || force[id] || t.s.size() > kMaxInline)) {
         std::string name = "t" + std::to_string(temp++);
         temps += fmt::format("  const double {} = {};\n", name, t.s);
         t = {name, kAtomP};
@@ -95,6 +96,7 @@ class BodyEmitter {
  private:
   const ir::Kernel& k_;
   const ir::Graph& g_;
+  const bool tree_;
   std::vector<Text> text_;
 
   std::string at(NodeId id, int min_prec) const {
@@ -171,16 +173,21 @@ std::string signature(const Sig& s, bool has_params) {
   return r + ") noexcept";
 }
 
-std::string definition(const ir::Kernel& k, bool has_params) {
+std::string definition(const ir::Kernel& k, bool has_params, const EmitOptions& o) {
   const Sig& s = sig(k.name);
-  std::string body = emit_body(k);
+  const bool tree = o.tree;
+  std::string body = emit_body(k, tree);
   std::string unused;
   std::set<std::string> used;
   for (const ir::Input& in : k.graph.inputs()) used.insert(in.access.substr(0, in.access.find_first_of("[.")));
   for (const auto& [name, is_out] : s.params)
     if (!is_out && !used.count(name)) unused += fmt::format("  (void){};\n", name);
   if (has_params && !used.count("p")) unused += "  (void)p;\n";
-  return fmt::format("{} {{\n{}{}}}\n", signature(s, has_params), unused, body);
+  std::string note;
+  if (std::find(o.regrouped.begin(), o.regrouped.end(), k.name) != o.regrouped.end())
+    note = "// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and\n"
+           "// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).\n";
+  return fmt::format("{}{} {{\n{}{}}}\n", note, signature(s, has_params), unused, body);
 }
 
 std::string banner(const std::string& file, const model::RobotModel& m, const EmitOptions& o) {
@@ -200,7 +207,7 @@ Namespace namespaces(const std::string& ns) {
 
 }  // namespace
 
-std::string emit_body(const ir::Kernel& k) { return BodyEmitter(k).run(); }
+std::string emit_body(const ir::Kernel& k, bool tree) { return BodyEmitter(k, tree).run(); }
 
 std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vector<std::pair<std::string, double>>& params,
                                     const std::vector<double>& derived, const sym::KernelSet& ks, const EmitOptions& opt) {
@@ -256,7 +263,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     h += "\n" + nsp.close;
     file(hdr, h);
     std::string c = fmt::format("#include \"{}\"\n\n#include <cmath>\n\n{}\n", hdr, nsp.open);
-    for (std::size_t i = 0; i < f.kernels.size(); ++i) c += (i ? "\n" : "") + definition(*f.kernels[i], hp);
+    for (std::size_t i = 0; i < f.kernels.size(); ++i) c += (i ? "\n" : "") + definition(*f.kernels[i], hp, opt);
     if (f.suffix == "dynamics") {
       std::string body = ks.update_params.outputs.empty() ? "  (void)p;\n" : emit_body(ks.update_params);
       c += "\nvoid update_params(Params& p) noexcept {\n" + body + "}\n";

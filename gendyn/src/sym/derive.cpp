@@ -85,6 +85,7 @@ class Deriver {
 
     build_geometry();
     build_inertia();
+    if (opt_.regroup) regroup();
 
     // Transform list.
     Frame T = identity_frame();
@@ -374,16 +375,9 @@ class Deriver {
     ex xx = runtime_param("Ixx_" + n, J[0][0]), xy = runtime_param("Ixy_" + n, J[0][1]), xz = runtime_param("Ixz_" + n, J[0][2]);
     ex yy = runtime_param("Iyy_" + n, J[1][1]), yz = runtime_param("Iyz_" + n, J[1][2]), zz = runtime_param("Izz_" + n, J[2][2]);
     M3 I0{V3{xx, xy, xz}, V3{xy, yy, yz}, V3{xz, yz, zz}};
-    // F_i sees frame i's origin at p = B.p: I_F = R I0 Rᵀ + m(pᵀp E − p pᵀ) + 2(pᵀh)E − p hᵀ − h pᵀ.
-    const Frame& B = B_[i];
-    V3 hr = mul(B.R, h0);
-    h = add(hr, scale(m, B.p));
-    I = shift(mul(mul(B.R, I0), transpose(B.R)), m, B.p, +1);
-    ex ph = B.p[0] * hr[0] + B.p[1] * hr[1] + B.p[2] * hr[2];
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b)
-        I[a][b] = I[a][b] + (a == b ? 2 * ph : ex(0)) - B.p[static_cast<std::size_t>(a)] * hr[static_cast<std::size_t>(b)] -
-                  hr[static_cast<std::size_t>(a)] * B.p[static_cast<std::size_t>(b)];
+    Body b = moved({m, h0, I0}, B_[i]);  // F_i sees frame i through B_i
+    h = b.h;
+    I = b.I;
   }
 
   void build_inertia() {
@@ -439,6 +433,56 @@ class Deriver {
     return r;
   }
 
+  // A body's inertial parameters about a frame's origin, in that frame's axes.
+  struct Body {
+    ex m;
+    V3 h;  // first moment m·c
+    M3 I;  // about the origin
+  };
+
+  // The same body seen from a frame X in which its frame has rotation R and origin p:
+  // h' = R h + m p,  I' = R I Rᵀ + m(pᵀp E − p pᵀ) + 2(pᵀh_R)E − p h_Rᵀ − h_R pᵀ  with h_R = R h.
+  static Body moved(const Body& b, const Frame& X) {
+    const V3& p = X.p;
+    V3 hr = mul(X.R, b.h);
+    M3 I = shift(mul(mul(X.R, b.I), transpose(X.R)), b.m, p, +1);
+    ex ph = p[0] * hr[0] + p[1] * hr[1] + p[2] * hr[2];
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < 3; ++c)
+        I[a][c] = I[a][c] + (a == c ? 2 * ph : ex(0)) - p[static_cast<std::size_t>(a)] * hr[static_cast<std::size_t>(c)] -
+                  hr[static_cast<std::size_t>(a)] * p[static_cast<std::size_t>(c)];
+    return {b.m, add(hr, scale(b.m, p)), I};
+  }
+
+  // Regrouping into base parameters (Khalil & Kleinfinger's rule, derived here from invariance):
+  // beyond a revolute joint j, the part of link j that looks the same at every angle q_j (its
+  // mass, the first moment along z_j and the inertia diag(Iyy, Iyy, 0)) has a kinetic and
+  // potential energy that do not depend on q_j or q̇_j, so it can ride on link j-1 instead; beyond
+  // a prismatic joint the rotational inertia alone can. The Lagrangian is unchanged for every
+  // motion of the base, so M, V, G, F and τ are exactly the same, while link j's Newton–Euler
+  // terms lose the mass, m·a and three inertia entries. Done tip to base so regrouped parts move on.
+  void regroup() {
+    for (std::size_t j = m_.links.size(); j-- > 1;) {
+      Frame fixed = compose(B_[j - 1], A_[j]);  // F_{j-1} -> F_j without the joint motion
+      Body part;
+      if (revolute_[j]) {
+        part = {mass_[j], V3{0, 0, h_[j][2]}, M3{V3{I_[j][1][1], 0, 0}, V3{0, I_[j][1][1], 0}, V3{0, 0, 0}}};
+        I_[j][0][0] = I_[j][0][0] - I_[j][1][1];
+        I_[j][1][1] = 0;
+        h_[j][2] = 0;
+        mass_[j] = 0;
+      } else {
+        part = {0, V3{0, 0, 0}, I_[j]};
+        I_[j] = M3{V3{0, 0, 0}, V3{0, 0, 0}, V3{0, 0, 0}};
+      }
+      Body b = moved(part, fixed);
+      mass_[j - 1] = mass_[j - 1] + b.m;
+      h_[j - 1] = add(h_[j - 1], b.h);
+      for (int a = 0; a < 3; ++a)
+        for (int c = 0; c < 3; ++c) I_[j - 1][a][c] = I_[j - 1][a][c] + b.I[a][c];
+    }
+  }
+
   // Frame F_{i-1} -> F_i (rotation and origin of F_i in F_{i-1}).
   Frame joint_step(std::size_t i) const {
     Frame prevB = i == 0 ? identity_frame() : B_[i - 1];
@@ -456,18 +500,11 @@ class Deriver {
     std::vector<V3> hc(h_);
     std::vector<M3> Ic(I_);
     for (std::size_t k = n; k-- > 1;) {  // fold body k into its parent k-1
-      const M3& R = X[k].R;
-      const V3& p = X[k].p;
-      V3 hr = mul(R, hc[k]);
-      mc[k - 1] = mc[k - 1] + mc[k];
-      hc[k - 1] = add(add(hc[k - 1], hr), scale(mc[k], p));
-      M3 Ir = shift(mul(mul(R, Ic[k]), transpose(R)), mc[k], p, +1);
-      ex ph = p[0] * hr[0] + p[1] * hr[1] + p[2] * hr[2];
+      Body b = moved({mc[k], hc[k], Ic[k]}, X[k]);
+      mc[k - 1] = mc[k - 1] + b.m;
+      hc[k - 1] = add(hc[k - 1], b.h);
       for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b)
-          Ic[k - 1][a][b] = Ic[k - 1][a][b] + Ir[a][b] + (a == b ? 2 * ph : ex(0)) -
-                            p[static_cast<std::size_t>(a)] * hr[static_cast<std::size_t>(b)] -
-                            hr[static_cast<std::size_t>(a)] * p[static_cast<std::size_t>(b)];
+        for (int c = 0; c < 3; ++c) Ic[k - 1][a][c] = Ic[k - 1][a][c] + b.I[a][c];
     }
     GiNaC::matrix M(static_cast<unsigned>(n), static_cast<unsigned>(n));
     for (std::size_t i = 0; i < n; ++i) {

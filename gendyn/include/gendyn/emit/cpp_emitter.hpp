@@ -18,6 +18,11 @@ struct EmitOptions {
   std::string cpp_namespace;  // default: the model name
   std::string passes;         // for the banner
   std::string tool_version;
+  // Tree form: every output written out in full, no temporaries and no precomputed sin/cos, as a
+  // computer-algebra system prints it (the source report's unsimplified kernels). Only for
+  // measuring what sharing buys; the default DAG form is what users should compile.
+  bool tree = false;
+  std::vector<std::string> regrouped;  // kernels derived from regrouped (base) inertial parameters
 };
 
 struct GeneratedFile {
@@ -26,7 +31,7 @@ struct GeneratedFile {
 };
 
 // The statements of one kernel body (without braces), indented by two spaces.
-std::string emit_body(const ir::Kernel& k);
+std::string emit_body(const ir::Kernel& k, bool tree = false);
 
 // `derived` holds the default values of the hoisted parameter expressions p.d[k].
 std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m,

@@ -51,6 +51,9 @@ struct DeriveOptions {
   // control); their defaults are the model's values.
   bool symbolic_inertial = false;
   bool friction = true;  // false: drop every friction term
+  // Regroup inertial parameters into base parameters before the dynamics (same M, V, G, F and τ,
+  // fewer operations); see regroup() in derive.cpp.
+  bool regroup = true;
 };
 
 Derivation derive(const model::RobotModel& m, const DeriveOptions& opt = {});
