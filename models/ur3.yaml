@@ -11,8 +11,11 @@
 # which the seed cites as its reference ("Parameters for calculations of kinematics and
 # dynamics"); they are in the DH frames i.
 # Limits: the seed shows the simulator's limits for shoulder_pan_joint only (+-2 pi, 2.11 rad/s,
-# 330 N m). Positions +-2 pi are used for every joint (all UR joints turn +-360 deg); velocity and
-# effort limits are given only where the seed gives them.
+# 330 N m), and those are kept. Positions +-2 pi are used for every joint (all UR joints turn
+# +-360 deg). For the other joints the seed only says "2 N m to 330 N m, varies from joint to
+# joint"; their velocity and effort limits are the UR3e ratings from the joint-limits file of the
+# ROS description the seed cites (ur3e.urdf.xacro): 180 deg/s and 56 N m (shoulder), 28 N m
+# (elbow), 360 deg/s and 12 N m (wrists).
 name: ur3
 convention: dh
 gravity: [0, 0, -9.81]
@@ -24,23 +27,23 @@ joints:
   - name: shoulder_lift
     type: revolute
     dh: {a: -0.2436, alpha: 0, d: 0, offset: 0}
-    limits: {position: [-2*pi, 2*pi]}
+    limits: {position: [-2*pi, 2*pi], velocity: pi, effort: 56}
   - name: elbow
     type: revolute
     dh: {a: -0.2132, alpha: 0, d: 0, offset: 0}
-    limits: {position: [-2*pi, 2*pi]}
+    limits: {position: [-2*pi, 2*pi], velocity: pi, effort: 28}
   - name: wrist_1
     type: revolute
     dh: {a: 0, alpha: 90deg, d: 0.11235, offset: 0}
-    limits: {position: [-2*pi, 2*pi]}
+    limits: {position: [-2*pi, 2*pi], velocity: 2*pi, effort: 12}
   - name: wrist_2
     type: revolute
     dh: {a: 0, alpha: -90deg, d: 0.08535, offset: 0}
-    limits: {position: [-2*pi, 2*pi]}
+    limits: {position: [-2*pi, 2*pi], velocity: 2*pi, effort: 12}
   - name: wrist_3
     type: revolute
     dh: {a: 0, alpha: 0, d: 0.0819, offset: 0}
-    limits: {position: [-2*pi, 2*pi]}
+    limits: {position: [-2*pi, 2*pi], velocity: 2*pi, effort: 12}
 links:
   - name: shoulder
     mass: 1.98
