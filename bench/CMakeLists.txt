@@ -5,6 +5,11 @@
 #                     (raw = fully expanded sum of products, alg = constant folding only,
 #                     final = default pipeline), plus a hand-written numeric Newton-Euler in Eigen
 #   bench_simulation  the source report's 1000 Hz x 10 s simulation of its model 3 (report_rrr)
+#   bench_loop        runtime::core::FixedRateLoop in simulated time: the loop's overhead per cycle,
+#                     and a full control cycle (converters, safety, computed torque, RK4 plant,
+#                     ring log) for report_rrr and ur3 against the generated kernels it calls
+#   loop_jitter       (not Google Benchmark) the real loop on MonotonicClock at 1 kHz: wakeup
+#                     latency and period error; scripts/jitter.sh runs it beside cyclictest
 #
 # See bench/README.md.
 
@@ -39,7 +44,7 @@ set(bench_models report_rrp_parallel report_rrp_perpendicular report_rrr puma3_s
 set(kernel_libs)
 foreach(m IN LISTS bench_models)
   if(NOT m STREQUAL "ur3" OR GENDYN_BENCH_UR3_RAW)
-    gendyn_add_model(bench_${m}_raw ${models_dir}/${m}.yaml NAME ${m}_raw PASSES none EXTRA_ARGS --expand)
+    gendyn_add_model(bench_${m}_raw ${models_dir}/${m}.yaml NAME ${m}_raw PASSES none EXTRA_ARGS --expand --tree)
     list(APPEND kernel_libs bench_${m}_raw)
   endif()
   gendyn_add_model(bench_${m}_alg ${models_dir}/${m}.yaml NAME ${m}_alg PASSES fold)
@@ -71,10 +76,24 @@ target_link_libraries(bench_simulation PRIVATE benchmark::benchmark
 target_include_directories(bench_simulation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gendyn_bench_flags(bench_simulation)
 
+add_executable(bench_loop bench_loop.cpp)
+target_link_libraries(bench_loop PRIVATE benchmark::benchmark gendyn::runtime bench_report_rrr_final bench_ur3_final)
+target_include_directories(bench_loop PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gendyn_bench_flags(bench_loop)
+
+add_executable(loop_jitter loop_jitter.cpp)
+target_link_libraries(loop_jitter PRIVATE gendyn::runtime)
+gendyn_bench_flags(loop_jitter)
+
 # Smoke tests: prove each program runs (and that its built-in agreement checks pass); the figures
 # of such a short run mean nothing. `ctest -L bench`.
 if(BUILD_TESTING OR GENDYN_BUILD_TESTS)
   add_test(NAME bench_kernels_smoke COMMAND bench_kernels --benchmark_min_time=0.01)
   add_test(NAME bench_simulation_smoke COMMAND bench_simulation --benchmark_min_time=0.01)
-  set_tests_properties(bench_kernels_smoke bench_simulation_smoke PROPERTIES LABELS bench TIMEOUT 120)
+  add_test(NAME bench_loop_smoke COMMAND bench_loop --benchmark_min_time=0.01)
+  # 0.2 s of the real loop; it only has to run all its cycles (the exit status never depends on
+  # the timing). setup_realtime() is attempted; without the privileges it only warns.
+  add_test(NAME loop_jitter_smoke COMMAND loop_jitter --seconds 0.2)
+  set_tests_properties(bench_kernels_smoke bench_simulation_smoke bench_loop_smoke loop_jitter_smoke
+                       PROPERTIES LABELS bench TIMEOUT 120)
 endif()

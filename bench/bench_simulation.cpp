@@ -24,6 +24,7 @@
 #include "report_rrr_alg_dynamics.hpp"
 #include "report_rrr_alg_inverse_dynamics.hpp"
 #include "report_rrr_alg_transforms.hpp"
+#include "report_rrr_final_model.hpp"
 #include "report_rrr_final_dynamics.hpp"
 #include "report_rrr_final_inverse_dynamics.hpp"
 #include "report_rrr_final_transforms.hpp"
@@ -138,9 +139,9 @@ inline void update(double* q, double* qd, const double* qdd) noexcept {
 // separately only to show its share).
 inline void trig(const double* q, double* s, double* c) noexcept {
   for (int j = 0; j < kN; ++j) {
-    const double a = q[j];  // one load, so that sin and cos of it become one sincos (as in the kernels)
-    s[j] = std::sin(a);
-    c[j] = std::cos(a);
+    const auto [sj, cj] = report_rrr_final::sin_cos(q[j]);  // what the final kernels call
+    s[j] = sj;
+    c[j] = cj;
   }
 }
 

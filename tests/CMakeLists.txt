@@ -26,6 +26,7 @@ add_executable(gendyn_tests
   test_expr.cpp
   test_passes.cpp
   test_emit.cpp
+  test_sin_cos.cpp
   test_options.cpp
   test_op_count_pins.cpp
   test_reference_self.cpp

@@ -60,7 +60,13 @@ TEST_CASE("kernels are flat: noexcept, no heap, no statics, named trig and const
     CHECK(f.content.find(") noexcept {") != std::string::npos);
   }
   const auto& dyn = *std::find_if(r.files.begin(), r.files.end(), [](const auto& f) { return f.name == "report_rrr_dynamics.cpp"; });
-  CHECK(std::regex_search(dyn.content, std::regex(R"(const double s_T2 = std::sin\(q\[1\]\);)")));
+  CHECK(std::regex_search(dyn.content, std::regex(R"(const auto \[s_T2, c_T2\] = sin_cos\(q\[1\]\);)")));
+  GenerateOptions std_trig;
+  std_trig.std_trig = true;
+  auto rs = generate(m, std_trig);
+  const auto& dyn_std = *std::find_if(rs.files.begin(), rs.files.end(), [](const auto& f) { return f.name == "report_rrr_dynamics.cpp"; });
+  CHECK(std::regex_search(dyn_std.content, std::regex(R"(const double s_T2 = std::sin\(q\[1\]\);)")));
+  CHECK(dyn_std.content.find("sin_cos") == std::string::npos);
   // Constants: 17 significant digits and a comment naming their origin.
   CHECK(std::regex_search(dyn.content, std::regex(R"(constexpr double k\w* = -?[0-9.]+(e-?[0-9]+)?;  // \S)")));
 }

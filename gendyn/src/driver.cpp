@@ -163,6 +163,8 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   eo.passes = opt.passes.empty() ? "none" : opt.passes;  // "" and "none" both mean no pass
   if (opt.expand) eo.passes = "expand," + eo.passes;
   eo.tree = opt.tree;
+  eo.std_trig = opt.std_trig;
+  if (opt.std_trig) eo.passes += " (std trig)";
   for (const KernelReport& k : r.report)
     if (k.regrouped) eo.regrouped.push_back(k.kernel);
   if (opt.tree) eo.passes += " (tree form)";

@@ -11,12 +11,9 @@ void transforms(const double* q, double* T) noexcept {
   constexpr double k_l2 = 0.254;  // l2
   constexpr double k_l3 = 0.254;  // l3
   constexpr double k3 = -0.254;  // -l3
-  const double c_q1 = std::cos(q[0]);
-  const double s_q1 = std::sin(q[0]);
-  const double s_q2 = std::sin(q[1]);
-  const double c_q2 = std::cos(q[1]);
-  const double c_q3 = std::cos(q[2]);
-  const double s_q3 = std::sin(q[2]);
+  const auto [s_q1, c_q1] = sin_cos(q[0]);
+  const auto [s_q2, c_q2] = sin_cos(q[1]);
+  const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = -s_q1;
   const double t1 = k_l2*s_q2;
   const double t2 = c_q1*t1;

@@ -50,10 +50,8 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k38 = -0.40000000000000002;  // q3.coulomb-
   constexpr double k39 = 0.28999999999999998;  // q3.viscous-
   constexpr double k40 = 3.6000000000000001;  // q3.band_slope
-  const double c_q2 = std::cos(q[1]);
-  const double s_q2 = std::sin(q[1]);
-  const double s_q3 = std::sin(q[2]);
-  const double c_q3 = std::cos(q[2]);
+  const auto [s_q2, c_q2] = sin_cos(q[1]);
+  const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = (s_q2*s_q3 - c_q2*c_q3)*qd[0];
   const double t1 = (c_q2*s_q3 + s_q2*c_q3)*qd[0];
   const double t2 = qd[1] + qd[2];

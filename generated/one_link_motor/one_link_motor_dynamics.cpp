@@ -11,8 +11,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k_L1 = 0.20000000000000001;  // L1
   constexpr double k_f = 0.002;  // f
   constexpr double k3 = 0.016200000000000003;  // rc*M1
-  const double s_theta = std::sin(q[0]);
-  const double c_theta = std::cos(q[0]);
+  const auto [s_theta, c_theta] = sin_cos(q[0]);
   const double t0 = k_f*qd[0];
   M[0] = k0;
   V[0] = 0.0;

@@ -2,6 +2,8 @@
 // model: one_link_motor  hash: d5c431cd87d26c12  passes: fold,trig,fold,pythag,fold,factor,fold,cse
 #pragma once
 
+#include <cmath>
+
 namespace one_link_motor {
 
 inline constexpr int kDof = 1;
@@ -16,6 +18,29 @@ inline constexpr bool kPrismatic[kDof] = {false};
 inline constexpr bool kHasParams = false;
 // The model has no symbolic parameters; Params exists for generic code only.
 struct Params {};
+
+struct SinCos {
+  double s, c;
+};
+
+// sin(x) and cos(x) together, within 2 ulp of std::sin/std::cos (gendyn --std-trig calls those).
+inline SinCos sin_cos(double x) noexcept {
+  if (!(std::fabs(x) < 1e5)) return {std::sin(x), std::cos(x)};
+  constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52: adding and subtracting it rounds
+  const double k = (x * 0.63661977236758134308 + kRound) - kRound;  // nearest multiple of pi/2
+  const double r = (((x - k * 1.57079632673412561417e+00) - k * 6.07710050630396597660e-11) -
+                    k * 2.02226624871116645580e-21) - k * 8.47842766036889956997e-32;
+  const double z = r * r;
+  const double s = r + r * z * (-1.66666666666666324348e-01 + z * (8.33333333332248946124e-03 +
+                   z * (-1.98412698298579493134e-04 + z * (2.75573137070700676789e-06 +
+                   z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
+  const double c = 1.0 - 0.5 * z + z * z * (4.16666666666666019037e-02 + z * (-1.38888888888741095749e-03 +
+                   z * (2.48015872894767294178e-05 + z * (-2.75573143513906633035e-07 +
+                   z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+  const long long quadrant = static_cast<long long>(k);
+  const double a = (quadrant & 1) ? c : s, b = (quadrant & 1) ? s : c;
+  return {(quadrant & 2) ? -a : a, ((quadrant + 1) & 2) ? -b : b};
+}
 
 // Recomputes the parameter-only terms (Params::d) after any change to a Params member; call it
 // outside the control cycle. The kernels read them instead of recomputing them each cycle.

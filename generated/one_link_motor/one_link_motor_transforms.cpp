@@ -8,8 +8,7 @@ namespace one_link_motor {
 
 void transforms(const double* q, double* T) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
-  const double c_theta = std::cos(q[0]);
-  const double s_theta = std::sin(q[0]);
+  const auto [s_theta, c_theta] = sin_cos(q[0]);
   const double t0 = -s_theta;
   T[0] = c_theta;
   T[1] = t0;

@@ -11,10 +11,8 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k1 = 4.9050000000000002;  // -(-g*(r2 - l2 + l2))
   constexpr double k_g = 9.8100000000000005;  // g
   constexpr double k3 = -9.8100000000000005;  // -g
-  const double s_q2 = std::sin(q[1]);
-  const double c_q2 = std::cos(q[1]);
-  const double s_q3 = std::sin(q[2]);
-  const double c_q3 = std::cos(q[2]);
+  const auto [s_q2, c_q2] = sin_cos(q[1]);
+  const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = qd[1]*qd[0];
   const double t1 = s_q2*t0;
   const double t2 = -c_q2*qdd[0];

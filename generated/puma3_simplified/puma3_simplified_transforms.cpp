@@ -8,12 +8,9 @@ namespace puma3_simplified {
 
 void transforms(const double* q, double* T) noexcept {
   constexpr double k_l1 = 1.0;  // l1
-  const double s_q1 = std::sin(q[0]);
-  const double c_q1 = std::cos(q[0]);
-  const double c_q2 = std::cos(q[1]);
-  const double s_q2 = std::sin(q[1]);
-  const double s_q3 = std::sin(q[2]);
-  const double c_q3 = std::cos(q[2]);
+  const auto [s_q1, c_q1] = sin_cos(q[0]);
+  const auto [s_q2, c_q2] = sin_cos(q[1]);
+  const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = -c_q2*s_q1;
   const double t1 = c_q2*c_q1;
   const double t2 = s_q2*s_q3;

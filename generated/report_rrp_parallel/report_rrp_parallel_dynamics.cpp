@@ -53,10 +53,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k_f3 = 4.0;  // f3
   constexpr double k42 = -1.2;  // D3.coulomb-
   constexpr double k43 = 124.0;  // f3 + 1.2/0.01
-  const double c_T2 = std::cos(q[1]);
-  const double s_T2 = std::sin(q[1]);
-  const double c_T1 = std::cos(q[0]);
-  const double s_T1 = std::sin(q[0]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = q[2] + k_C3;
   const double t1 = t0*t0;
   const double t2 = t0*k3;
@@ -119,8 +117,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k9 = 0.00010139885195798228;  // -(-(JYZ + -KYZ))
   constexpr double k10 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
   constexpr double k11 = -0.084375000000000006;  // -A2*M3
-  const double s_T2 = std::sin(q[1]);
-  const double c_T2 = std::cos(q[1]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
   const double t0 = q[2] + k_C3;
   const double t1 = k1 + k2*t0;
   const double t2 = t0*t0;
@@ -144,10 +141,8 @@ void gravity(const double* q, double* G) noexcept {
   constexpr double k3 = -3.3108750000000002;  // -GRAVITY*M3
   constexpr double k4 = -0.48007687500000013;  // -(-(-GRAVITY*(C4 - 0.5*L3)*M3))
   constexpr double k5 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
-  const double s_T2 = std::sin(q[1]);
-  const double c_T1 = std::cos(q[0]);
-  const double c_T2 = std::cos(q[1]);
-  const double s_T1 = std::sin(q[0]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = (q[2] + k_C3)*k3;
   G[0] = s_T2*c_T1*k0 - (k1 + t0)*c_T2*c_T1;
   G[1] = (s_T2*(k4 + t0) + c_T2*k5)*s_T1;

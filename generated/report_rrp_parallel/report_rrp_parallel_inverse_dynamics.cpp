@@ -41,10 +41,8 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k29 = -1.2;  // D3.coulomb-
   constexpr double k30 = 124.0;  // f3 + 1.2/0.01
   constexpr double k31 = -0.33750000000000002;  // -M3
-  const double s_T2 = std::sin(q[1]);
-  const double c_T2 = std::cos(q[1]);
-  const double c_T1 = std::cos(q[0]);
-  const double s_T1 = std::sin(q[0]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = k_f1*qd[0];
   const double t1 = s_T2*qd[0];
   const double t2 = -qd[1]*t1 + c_T2*qdd[0];

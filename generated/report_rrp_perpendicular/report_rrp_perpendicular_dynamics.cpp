@@ -46,10 +46,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k34 = -1.0;  // D3.coulomb-
   constexpr double k35 = 3.6000000000000001;  // D3.viscous-
   constexpr double k36 = 124.0;  // D3.band_slope
-  const double s_T2 = std::sin(q[1]);
-  const double c_T2 = std::cos(q[1]);
-  const double c_T1 = std::cos(q[0]);
-  const double s_T1 = std::sin(q[0]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = q[2]*k2;
   const double t1 = q[2]*q[2];
   const double t2 = k4 + q[2]*k5;
@@ -108,8 +106,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k7 = -7.2067366975718381e-05;  // KYZ + -JYZ
   constexpr double k8 = -6.2805848789597392e-07;  // -JXZ + KXY
   constexpr double k9 = 0.035515403954369543;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2
-  const double c_T2 = std::cos(q[1]);
-  const double s_T2 = std::sin(q[1]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
   const double t0 = k0 + q[2]*k1;
   const double t1 = q[2]*k3;
   const double t2 = q[2]*q[2];
@@ -130,10 +127,8 @@ void gravity(const double* q, double* G) noexcept {
   constexpr double k1 = -2.9135700000000004;  // -GRAVITY*M3
   constexpr double k2 = 2.2460976000000001;  // -(-GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3)
   constexpr double k3 = -2.2460976000000001;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
-  const double s_T2 = std::sin(q[1]);
-  const double c_T1 = std::cos(q[0]);
-  const double c_T2 = std::cos(q[1]);
-  const double s_T1 = std::sin(q[0]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = k0 + q[2]*k1;
   G[0] = s_T2*c_T1*t0 + c_T2*k2*c_T1;
   G[1] = (k3*s_T2 + c_T2*t0)*s_T1;

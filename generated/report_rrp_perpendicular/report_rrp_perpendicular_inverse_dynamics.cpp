@@ -36,10 +36,8 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k24 = -1.0;  // D3.coulomb-
   constexpr double k25 = 3.6000000000000001;  // D3.viscous-
   constexpr double k26 = 124.0;  // D3.band_slope
-  const double s_T2 = std::sin(q[1]);
-  const double c_T2 = std::cos(q[1]);
-  const double c_T1 = std::cos(q[0]);
-  const double s_T1 = std::sin(q[0]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = k_f1*qd[0];
   const double t1 = c_T2*qd[0];
   const double t2 = qd[1]*t1;

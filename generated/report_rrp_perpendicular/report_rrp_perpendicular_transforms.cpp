@@ -10,10 +10,8 @@ void transforms(const double* q, double* T) noexcept {
   constexpr double k_A2 = 0.27999999999999997;  // A2
   constexpr double k1 = -0.23999999999999999;  // -C4
   constexpr double k_C4 = 0.23999999999999999;  // C4
-  const double c_T1 = std::cos(q[0]);
-  const double s_T1 = std::sin(q[0]);
-  const double c_T2 = std::cos(q[1]);
-  const double s_T2 = std::sin(q[1]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
   const double t0 = -s_T1;
   const double t1 = c_T2*c_T1;
   const double t2 = s_T2*c_T1;

@@ -38,12 +38,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k26 = 0.040000000000000001;  // T3.coulomb+
   constexpr double k_f3 = 0.059999999999999998;  // f3
   constexpr double k28 = -0.040000000000000001;  // T3.coulomb-
-  const double c_T2 = std::cos(q[1]);
-  const double s_T2 = std::sin(q[1]);
-  const double s_T3 = std::sin(q[2]);
-  const double c_T3 = std::cos(q[2]);
-  const double c_T1 = std::cos(q[0]);
-  const double s_T1 = std::sin(q[0]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T3, c_T3] = sin_cos(q[2]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = p.M3*s_T3;
   const double t1 = k0 + t0*k1;
   const double t2 = p.d[0]*c_T3 + k_KXY*s_T3;
@@ -126,10 +123,8 @@ void mass_matrix(const double* q, double* M, const Params& p) noexcept {
   constexpr double k7 = -1.1502894934131317e-05;  // -JYZ
   constexpr double k8 = 2.8699862725775115e-06;  // -KYZ
   constexpr double k9 = 0.037499999999999999;  // 0.5*L3*A2
-  const double c_T2 = std::cos(q[1]);
-  const double s_T3 = std::sin(q[2]);
-  const double c_T3 = std::cos(q[2]);
-  const double s_T2 = std::sin(q[1]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T3, c_T3] = sin_cos(q[2]);
   const double t0 = p.d[0]*s_T3 + k0*c_T3;
   const double t1 = k1 + p.d[15]*s_T3;
   const double t2 = k0*c_T3*s_T3;
@@ -158,12 +153,9 @@ void mass_matrix(const double* q, double* M, const Params& p) noexcept {
 // From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
 // Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
 void gravity(const double* q, double* G, const Params& p) noexcept {
-  const double c_T3 = std::cos(q[2]);
-  const double c_T2 = std::cos(q[1]);
-  const double c_T1 = std::cos(q[0]);
-  const double s_T2 = std::sin(q[1]);
-  const double s_T3 = std::sin(q[2]);
-  const double s_T1 = std::sin(q[0]);
+  const auto [s_T3, c_T3] = sin_cos(q[2]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = (c_T2*s_T3 + s_T2*c_T3)*p.d[12]*s_T1;
   G[0] = -(c_T3*p.d[12] + p.d[11])*c_T2*c_T1 + s_T2*c_T1*p.d[12]*s_T3;
   G[1] = t0 + s_T2*s_T1*p.d[11];

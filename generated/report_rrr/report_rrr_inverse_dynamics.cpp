@@ -35,12 +35,9 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k23 = 0.040000000000000001;  // T3.coulomb+
   constexpr double k_f3 = 0.059999999999999998;  // f3
   constexpr double k25 = -0.040000000000000001;  // T3.coulomb-
-  const double s_T2 = std::sin(q[1]);
-  const double s_T3 = std::sin(q[2]);
-  const double c_T2 = std::cos(q[1]);
-  const double c_T3 = std::cos(q[2]);
-  const double c_T1 = std::cos(q[0]);
-  const double s_T1 = std::sin(q[0]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T3, c_T3] = sin_cos(q[2]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = k_f1*qd[0];
   const double t1 = c_T2*c_T3 - s_T2*s_T3;
   const double t2 = k4*qd[0];

@@ -11,12 +11,9 @@ void transforms(const double* q, double* T, const Params& p) noexcept {
   constexpr double k_A2 = 0.29999999999999999;  // A2
   constexpr double k_A3 = 0.28000000000000003;  // A3
   constexpr double k2 = -0.28000000000000003;  // -A3
-  const double c_T1 = std::cos(q[0]);
-  const double s_T1 = std::sin(q[0]);
-  const double c_T2 = std::cos(q[1]);
-  const double s_T2 = std::sin(q[1]);
-  const double c_T3 = std::cos(q[2]);
-  const double s_T3 = std::sin(q[2]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T3, c_T3] = sin_cos(q[2]);
   const double t0 = -c_T1;
   const double t1 = c_T2*c_T3 - s_T2*s_T3;
   const double t2 = t1*c_T1;

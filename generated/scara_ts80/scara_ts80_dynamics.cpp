@@ -27,12 +27,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k15 = 3.7800000000000002;  // l1/2*m1 + l1*m2
   constexpr double k16 = -2.3940000000000001;  // -(l2*(m3 + m4)) + -l2/2*m2
   constexpr double k17 = -0.38000000000000006;  // -l2
-  const double c_j2 = std::cos(q[1]);
-  const double s_j2 = std::sin(q[1]);
-  const double s_j1 = std::sin(q[0]);
-  const double c_j1 = std::cos(q[0]);
-  const double c_j4 = std::cos(q[3]);
-  const double s_j4 = std::sin(q[3]);
+  const auto [s_j2, c_j2] = sin_cos(q[1]);
+  const auto [s_j1, c_j1] = sin_cos(q[0]);
+  const auto [s_j4, c_j4] = sin_cos(q[3]);
   const double t0 = c_j2*k2 + k3;
   const double t1 = qd[0]*qd[0];
   const double t2 = c_j2*t1;
@@ -83,7 +80,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k4 = -0.0020800000000000003;  // -I4zz
   constexpr double k5 = 3.7999999999999998;  // m3 + m4
   constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
-  const double c_j2 = std::cos(q[1]);
+  const double c_j2 = sin_cos(q[1]).c;
   const double t0 = c_j2*k2 + k3;
   M[0] = k0 + c_j2*k1;
   M[1] = t0;

@@ -20,8 +20,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k8 = 1.3694666666666664;  // I1zz + 0.0441*m1 + 0.1764*m2
   constexpr double k9 = -9.8100000000000005;  // -g
   constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
-  const double s_j2 = std::sin(q[1]);
-  const double c_j2 = std::cos(q[1]);
+  const auto [s_j2, c_j2] = sin_cos(q[1]);
   const double t0 = qdd[0] + qdd[1];
   const double t1 = t0*k0;
   const double t2 = -qdd[1] - qdd[0] + qdd[3];

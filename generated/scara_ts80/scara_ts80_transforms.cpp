@@ -10,12 +10,9 @@ void transforms(const double* q, double* T) noexcept {
   constexpr double k_h1 = 0.5;  // h1
   constexpr double k_l1 = 0.41999999999999998;  // l1
   constexpr double k_l2 = 0.38000000000000006;  // l2
-  const double c_j1 = std::cos(q[0]);
-  const double s_j1 = std::sin(q[0]);
-  const double c_j2 = std::cos(q[1]);
-  const double s_j2 = std::sin(q[1]);
-  const double c_j4 = std::cos(q[3]);
-  const double s_j4 = std::sin(q[3]);
+  const auto [s_j1, c_j1] = sin_cos(q[0]);
+  const auto [s_j2, c_j2] = sin_cos(q[1]);
+  const auto [s_j4, c_j4] = sin_cos(q[3]);
   const double t0 = c_j2*c_j1;
   const double t1 = s_j2*s_j1;
   const double t2 = t0 - t1;

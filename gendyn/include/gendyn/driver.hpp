@@ -19,6 +19,7 @@ struct GenerateOptions {
   std::string cpp_namespace;
   bool expand = false;  // emit the raw expanded form (see sym::LowerOptions)
   bool tree = false;    // emit without sharing (see emit::EmitOptions::tree)
+  bool std_trig = false;  // see emit::EmitOptions::std_trig
   bool symbolic_inertial = false;  // see sym::DeriveOptions
   bool friction = true;
   bool regroup = true;  // also try base-parameter regrouping, keep it per kernel where cheaper

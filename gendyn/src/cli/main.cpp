@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   make_addresses_reproducible(argv);
   CLI::App app{"gendyn: robot description -> specialised C++ kinematics and dynamics kernels"};
   std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report;
-  bool time_passes = false, no_write = false, expand = false, tree = false, no_regroup = false;
+  bool time_passes = false, no_write = false, expand = false, tree = false, no_regroup = false, std_trig = false;
   std::string name_override, symbolic;
   bool no_friction = false;
   app.add_option("model", model_path, "model description (YAML)")->required();
@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
   app.add_option("--symbolic", symbolic, "extra runtime parameters: 'inertial' = every link's mass, first moments and inertia")
       ->check(CLI::IsMember({"inertial"}));
   app.add_flag("--no-friction", no_friction, "drop all friction terms");
+  app.add_flag("--std-trig", std_trig,
+               "call std::sin/std::cos for the joint angles (default: the inline sin_cos() emitted into the model "
+               "header, within 2 ulp and faster)");
   app.add_flag("--no-regroup", no_regroup,
                "keep every link's own inertial parameters in the dynamics (default: regroup into base parameters, "
                "same results, fewer operations)");
@@ -96,6 +99,7 @@ int main(int argc, char** argv) {
     gendyn::GenerateOptions opt;
     opt.expand = expand;
     opt.tree = tree;
+    opt.std_trig = std_trig;
     opt.symbolic_inertial = symbolic == "inertial";
     opt.friction = !no_friction;
     opt.regroup = !no_regroup;

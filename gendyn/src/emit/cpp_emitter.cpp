@@ -39,7 +39,7 @@ struct Text {
 
 class BodyEmitter {
  public:
-  BodyEmitter(const ir::Kernel& k, bool tree) : k_(k), g_(k.graph), tree_(tree) {}
+  BodyEmitter(const ir::Kernel& k, bool tree, bool std_trig) : k_(k), g_(k.graph), tree_(tree), std_trig_(std_trig || tree) {}
 
   std::string run() {
     std::vector<NodeId> order = ir::topo_order(k_);
@@ -49,6 +49,16 @@ class BodyEmitter {
     for (NodeId id : order) {
       const Node& n = g_.node(id);
       if (n.op == Op::kPow && !tree_) force[n.args[0]] = 1;  // x*x*... must not re-evaluate x
+    }
+    // sin and cos node of each joint angle that has them (either may be missing: then the other id).
+    std::map<std::int32_t, std::pair<NodeId, NodeId>> angle_trig;
+    for (NodeId id : order) {
+      const Node& n = g_.node(id);
+      if ((n.op == Op::kSin || n.op == Op::kCos) && g_.node(n.args[0]).op == Op::kInput) {
+        auto [it, fresh] = angle_trig.try_emplace(g_.node(n.args[0]).ival, id, id);
+        (n.op == Op::kSin ? it->second.first : it->second.second) = id;
+        (void)fresh;
+      }
     }
     std::string consts, trig, temps, outs;
     std::map<std::string, int> const_names;
@@ -76,8 +86,22 @@ class BodyEmitter {
       if ((n.op == Op::kSin || n.op == Op::kCos) && g_.node(n.args[0]).op == Op::kInput && !tree_) {
         const ir::Input& in = g_.inputs()[static_cast<std::size_t>(g_.node(n.args[0]).ival)];
         std::string name = (n.op == Op::kSin ? "s_" : "c_") + in.name;
-        trig += fmt::format("  const double {} = std::{}({});\n", name, n.op == Op::kSin ? "sin" : "cos", in.access);
         text_[id] = {name, kAtomP};
+        if (!std_trig_) {
+          // One sin_cos() per angle, binding both where both are used.
+          auto& [sin_id, cos_id] = angle_trig[g_.node(n.args[0]).ival];
+          NodeId other = n.op == Op::kSin ? cos_id : sin_id;
+          if (other != id && !text_[other].s.empty()) continue;  // bound with its partner
+          if (other != id) {
+            std::string pair = (n.op == Op::kSin ? "c_" : "s_") + in.name;
+            text_[other] = {pair, kAtomP};
+            trig += fmt::format("  const auto [{}, {}] = sin_cos({});\n", text_[sin_id].s, text_[cos_id].s, in.access);
+          } else {
+            trig += fmt::format("  const double {} = sin_cos({}).{};\n", name, in.access, n.op == Op::kSin ? "s" : "c");
+          }
+          continue;
+        }
+        trig += fmt::format("  const double {} = std::{}({});\n", name, n.op == Op::kSin ? "sin" : "cos", in.access);
         continue;
       }
       Text t = render(n);
@@ -97,6 +121,7 @@ class BodyEmitter {
   const ir::Kernel& k_;
   const ir::Graph& g_;
   const bool tree_;
+  const bool std_trig_;  // std::sin/std::cos instead of the model header's sin_cos()
   std::vector<Text> text_;
 
   std::string at(NodeId id, int min_prec) const {
@@ -142,6 +167,36 @@ class BodyEmitter {
   }
 };
 
+// The joint angles' sine and cosine, emitted into every model header: about 1.6 times as fast as
+// std::sin plus std::cos here and within 2 ulp of them (tests/test_sin_cos.cpp). The angle is
+// reduced by π/2 in four parts (Cody–Waite: no digits lost even next to a multiple of π/2, for
+// |x| < 1e5), then both functions come from fdlibm's minimax polynomials on [−π/4, π/4]. Larger
+// or non-finite angles go to the standard library, so NaN stays NaN.
+constexpr const char* kSinCos = R"(
+struct SinCos {
+  double s, c;
+};
+
+// sin(x) and cos(x) together, within 2 ulp of std::sin/std::cos (gendyn --std-trig calls those).
+inline SinCos sin_cos(double x) noexcept {
+  if (!(std::fabs(x) < 1e5)) return {std::sin(x), std::cos(x)};
+  constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52: adding and subtracting it rounds
+  const double k = (x * 0.63661977236758134308 + kRound) - kRound;  // nearest multiple of pi/2
+  const double r = (((x - k * 1.57079632673412561417e+00) - k * 6.07710050630396597660e-11) -
+                    k * 2.02226624871116645580e-21) - k * 8.47842766036889956997e-32;
+  const double z = r * r;
+  const double s = r + r * z * (-1.66666666666666324348e-01 + z * (8.33333333332248946124e-03 +
+                   z * (-1.98412698298579493134e-04 + z * (2.75573137070700676789e-06 +
+                   z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
+  const double c = 1.0 - 0.5 * z + z * z * (4.16666666666666019037e-02 + z * (-1.38888888888741095749e-03 +
+                   z * (2.48015872894767294178e-05 + z * (-2.75573143513906633035e-07 +
+                   z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+  const long long quadrant = static_cast<long long>(k);
+  const double a = (quadrant & 1) ? c : s, b = (quadrant & 1) ? s : c;
+  return {(quadrant & 2) ? -a : a, ((quadrant + 1) & 2) ? -b : b};
+}
+)";
+
 struct Sig {
   const char* name;
   std::vector<std::pair<std::string, bool>> params;  // name, is_output
@@ -175,8 +230,7 @@ std::string signature(const Sig& s, bool has_params) {
 
 std::string definition(const ir::Kernel& k, bool has_params, const EmitOptions& o) {
   const Sig& s = sig(k.name);
-  const bool tree = o.tree;
-  std::string body = emit_body(k, tree);
+  std::string body = emit_body(k, o.tree, o.std_trig);
   std::string unused;
   std::set<std::string> used;
   for (const ir::Input& in : k.graph.inputs()) used.insert(in.access.substr(0, in.access.find_first_of("[.")));
@@ -207,7 +261,7 @@ Namespace namespaces(const std::string& ns) {
 
 }  // namespace
 
-std::string emit_body(const ir::Kernel& k, bool tree) { return BodyEmitter(k, tree).run(); }
+std::string emit_body(const ir::Kernel& k, bool tree, bool std_trig) { return BodyEmitter(k, tree, std_trig).run(); }
 
 std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vector<std::pair<std::string, double>>& params,
                                     const std::vector<double>& derived, const sym::KernelSet& ks, const EmitOptions& opt) {
@@ -222,7 +276,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
 
   // Model constants and Params.
   {
-    std::string b = "#pragma once\n\n" + nsp.open;
+    std::string b = std::string("#pragma once\n\n") + (!opt.std_trig && !opt.tree ? "#include <cmath>\n\n" : "") + nsp.open;
     b += fmt::format("\ninline constexpr int kDof = {};\ninline constexpr int kFrames = kDof + 1;  // joint frames, then the tool\n", n);
     b += "\n// Joint names, base to tip.\ninline constexpr const char* kJointNames[kDof] = {";
     for (int i = 0; i < n; ++i) b += fmt::format("{}\"{}\"", i ? ", " : "", m.joints[static_cast<std::size_t>(i)].name);
@@ -243,6 +297,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     } else {
       b += "// The model has no symbolic parameters; Params exists for generic code only.\nstruct Params {};\n";
     }
+    if (!opt.std_trig && !opt.tree) b += kSinCos;
     b += "\n// Recomputes the parameter-only terms (Params::d) after any change to a Params member; call it\n"
          "// outside the control cycle. The kernels read them instead of recomputing them each cycle.\n"
          "void update_params(Params& p) noexcept;\n";

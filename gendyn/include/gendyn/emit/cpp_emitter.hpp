@@ -22,6 +22,8 @@ struct EmitOptions {
   // computer-algebra system prints it (the source report's unsimplified kernels). Only for
   // measuring what sharing buys; the default DAG form is what users should compile.
   bool tree = false;
+  // std::sin/std::cos for the joint angles instead of the model header's inline sin_cos().
+  bool std_trig = false;
   std::vector<std::string> regrouped;  // kernels derived from regrouped (base) inertial parameters
 };
 
@@ -31,7 +33,7 @@ struct GeneratedFile {
 };
 
 // The statements of one kernel body (without braces), indented by two spaces.
-std::string emit_body(const ir::Kernel& k, bool tree = false);
+std::string emit_body(const ir::Kernel& k, bool tree = false, bool std_trig = false);
 
 // `derived` holds the default values of the hoisted parameter expressions p.d[k].
 std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m,

@@ -299,6 +299,7 @@ template <std::size_t kBytes = 64 * 1024>
 inline void prefault_stack() noexcept {
   volatile unsigned char buffer[kBytes];
   for (std::size_t i = 0; i < kBytes; i += 4096) buffer[i] = 0;
+  (void)buffer[0];  // read back, so the writes are not "set but unused"
 }
 
 }  // namespace runtime::core
