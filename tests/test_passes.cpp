@@ -94,6 +94,33 @@ TEST_CASE("fold: constants, identities and like terms", "[passes][fold]") {
   CHECK(found);
 }
 
+TEST_CASE("fold: a formula too long to print is noted by the quantities it came from", "[passes][fold]") {
+  Graph g;
+  NodeId x = g.input(q_input(0));
+  std::vector<NodeId> factors{x};
+  const char* names[] = {"upper_arm.mass", "forearm.com.z", "wrist_1.Iyy", "shoulder.com.y", "a2", "d4", "wrist_2.mass", "a3"};
+  for (int i = 0; i < 8; ++i) factors.push_back(g.constant(1.1 + 0.1 * i, names[i]));
+  Kernel k = passes::fold_constants(one_output(g, g.mul(factors)));
+  std::vector<NodeId> consts;
+  for (NodeId id : ir::topo_order(k))
+    if (k.graph.node(id).op == Op::kConst) consts.push_back(id);
+  REQUIRE(consts.size() == 1);
+  const NodeId c = consts[0];
+  // The identity label is the old placeholder (so the passes see exactly what they saw before),
+  // the note what a reader needs: every quantity involved, or as many as fit.
+  CHECK(k.graph.label(c) == "folded");
+  const std::string& note = k.graph.note(c);
+  INFO(note);
+  CHECK(note.rfind("from ", 0) == 0);
+  CHECK(note.find("upper_arm.mass") != std::string::npos);
+  CHECK(note.find("wrist_1.Iyy") != std::string::npos);
+  CHECK(note.find(", ...") != std::string::npos);  // not all eight fit
+  CHECK(note.size() <= 70);
+  // Notes never split nodes: the same value and label with another note is the same constant.
+  CHECK(k.graph.constant(k.graph.node(c).value, "folded", "something else") == c);
+  CHECK(k.graph.note(c) == note);  // the first note is kept
+}
+
 TEST_CASE("trig: phase shifts and constant offsets", "[passes][trig]") {
   Graph g;
   NodeId q = g.input(q_input(0));

@@ -9,7 +9,7 @@ namespace crs_arm {
 // From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
 // Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
-  constexpr double k0 = 0.054975594951470433;  // folded
+  constexpr double k0 = 0.054975594951470433;  // from m2, m3, I3zz, I2zz, J1
   constexpr double k1 = -0.0152;  // -((lc3 - l3 + l3)*m3*l2*2)
   constexpr double k2 = -0.0087560047120094249;  // -(-0.3*I3zz + 0.0248*m3 + 0.8*I3zz)
   constexpr double k3 = 0.00016175981151962302;  // 0.02*I3zz
@@ -123,7 +123,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 // From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
 // Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
 void mass_matrix(const double* q, double* M) noexcept {
-  constexpr double k0 = 0.054975594951470433;  // folded
+  constexpr double k0 = 0.054975594951470433;  // from m2, m3, I3zz, I2zz, J1
   constexpr double k1 = -0.0152;  // -((lc3 - l3 + l3)*m3*l2*2)
   constexpr double k2 = -0.0087560047120094249;  // -(-0.3*I3zz + 0.0248*m3 + 0.8*I3zz)
   constexpr double k3 = 0.00016175981151962302;  // 0.02*I3zz

@@ -33,7 +33,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k21 = -0.38;  // q1.coulomb-
   constexpr double k22 = 0.25;  // q1.viscous-
   constexpr double k23 = 3.6000000000000001;  // q1.band_slope
-  constexpr double k24 = 0.054975594951470433;  // folded
+  constexpr double k24 = 0.054975594951470433;  // from m2, m3, I3zz, I2zz, J1
   constexpr double k25 = -0.73794000000000015;  // gravity.z*((lc2 - l2 + l2)*m2 + m3*l2)
   constexpr double k26 = -0.029921259842519685;  // -((lc3 - l3 + l3)*m3)
   constexpr double k27 = 9.8000000000000007;  // -gravity.z

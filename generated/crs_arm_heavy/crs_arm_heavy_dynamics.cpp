@@ -9,7 +9,7 @@ namespace crs_arm_heavy {
 // From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
 // Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
-  constexpr double k0 = 0.09702312560076147;  // folded
+  constexpr double k0 = 0.09702312560076147;  // from m2, I3zz, I2zz, J1, m3
   constexpr double k1 = -0.028400000000000002;  // -((lc3 - l3 + l3)*l2*m3)
   constexpr double k2 = 0.00028813194256410246;  // 0.02*I2zz
   constexpr double k3 = -0.0002162221640264176;  // -0.02*I3zz
@@ -123,7 +123,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 // From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
 // Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
 void mass_matrix(const double* q, double* M) noexcept {
-  constexpr double k0 = 0.09702312560076147;  // folded
+  constexpr double k0 = 0.09702312560076147;  // from m2, I3zz, I2zz, J1, m3
   constexpr double k1 = -0.028400000000000002;  // -((lc3 - l3 + l3)*l2*m3)
   constexpr double k2 = 0.00028813194256410246;  // 0.02*I2zz
   constexpr double k3 = -0.0002162221640264176;  // -0.02*I3zz

@@ -9,7 +9,7 @@ namespace crs_arm_heavy {
 // From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
 // Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k0 = 0.09702312560076147;  // folded
+  constexpr double k0 = 0.09702312560076147;  // from m2, I3zz, I2zz, J1, m3
   constexpr double k1 = 0.26000000000000001;  // q1.viscous+
   constexpr double k2 = 0.40000000000000002;  // q1.coulomb+
   constexpr double k3 = -0.38;  // q1.coulomb-

@@ -9,7 +9,7 @@ namespace scara_ts80 {
 // From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
 // Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
-  constexpr double k0 = 2.8373470833333334;  // folded
+  constexpr double k0 = 2.8373470833333334;  // from I3zz, I4zz, I2zz, I1zz, m2, m1, m3, m4
   constexpr double k1 = 2.0109599999999999;  // l1*2*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k2 = 1.0054799999999999;  // l1*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k3 = 0.79756041666666699;  // I3zz + I4zz + I2zz + 0.0361*m2 + 0.1444*(m3 + m4)
@@ -73,7 +73,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 }
 
 void mass_matrix(const double* q, double* M) noexcept {
-  constexpr double k0 = 2.8373470833333334;  // folded
+  constexpr double k0 = 2.8373470833333334;  // from I3zz, I4zz, I2zz, I1zz, m2, m1, m3, m4
   constexpr double k1 = 2.0109599999999999;  // l1*2*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k2 = 1.0054799999999999;  // l1*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k3 = 0.79756041666666699;  // I3zz + I4zz + I2zz + 0.0361*m2 + 0.1444*(m3 + m4)

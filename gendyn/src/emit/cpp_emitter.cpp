@@ -74,7 +74,7 @@ class BodyEmitter {
           std::string name = named ? "k_" + label : "k" + std::to_string(const_names.size());
           while (const_names.count(name)) name += "_";
           const_names[name] = 1;
-          consts += fmt::format("  constexpr double {} = {};  // {}\n", name, literal(n.value), label);
+          consts += fmt::format("  constexpr double {} = {};  // {}\n", name, literal(n.value), g_.note(id));
           text_[id] = {name, kAtomP};
         }
         continue;

@@ -66,7 +66,7 @@ NodeId Graph::make(Op op, std::vector<NodeId> args, std::int32_t ival, double va
   return id;
 }
 
-NodeId Graph::constant(double v, const std::string& label) {
+NodeId Graph::constant(double v, const std::string& label, const std::string& note) {
   if (!std::isfinite(v)) throw std::domain_error("ir: non-finite constant");
   if (v == 0.0) v = 0.0;
   if (label.empty()) return make(Op::kConst, {}, 0, v);
@@ -78,6 +78,7 @@ NodeId Graph::constant(double v, const std::string& label) {
   nodes_.push_back(Node{Op::kConst, 1, v, {}});
   shash_.push_back(structural_hash(nodes_.back(), label));
   labels_[id] = label;
+  if (!note.empty() && note != label) notes_[id] = note;
   labelled_.emplace(std::move(key), id);
   return id;
 }
@@ -111,6 +112,11 @@ const std::string& Graph::label(NodeId id) const {
   static const std::string kEmpty;
   auto it = labels_.find(id);
   return it == labels_.end() ? kEmpty : it->second;
+}
+
+const std::string& Graph::note(NodeId id) const {
+  auto it = notes_.find(id);
+  return it == notes_.end() ? label(id) : it->second;
 }
 
 std::vector<NodeId> topo_order(const Kernel& k) {
@@ -186,7 +192,7 @@ std::vector<NodeId> copy_into(const Graph& from, const std::vector<NodeId>& root
     const Node& n = from.node(id);
     NodeId r;
     if (n.op == Op::kConst) {
-      r = to.constant(n.value, from.label(id));
+      r = to.constant(n.value, from.label(id), from.note(id));
     } else if (n.op == Op::kInput) {
       r = to.input(from.inputs()[static_cast<std::size_t>(n.ival)]);
     } else {

@@ -18,7 +18,7 @@ Kernel rebuild(const Kernel& in, const std::function<NodeId(const RewriteCtx&)>&
   for (NodeId id : topo_order(in)) {
     const Node& n = in.graph.node(id);
     if (n.op == Op::kConst) {
-      map[id] = out.graph.constant(n.value, in.graph.label(id));
+      map[id] = out.graph.constant(n.value, in.graph.label(id), in.graph.note(id));
       continue;
     }
     if (n.op == Op::kInput) {

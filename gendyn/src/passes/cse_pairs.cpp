@@ -91,7 +91,7 @@ ir::Kernel cse_pairs(const ir::Kernel& in) {
     const ir::Node& n = g.node(id);
     NodeId r;
     if (n.op == Op::kConst) {
-      r = out.graph.constant(n.value, g.label(id));
+      r = out.graph.constant(n.value, g.label(id), g.note(id));
     } else if (n.op == Op::kInput) {
       r = out.graph.input(g.inputs()[static_cast<std::size_t>(n.ival)]);
     } else {

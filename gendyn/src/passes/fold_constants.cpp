@@ -1,6 +1,7 @@
 #include "gendyn/passes/fold_constants.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fmt/format.h>
 #include <unordered_map>
@@ -35,6 +36,7 @@ bool plain_number(const Graph& g, NodeId c) { return g.label(c).empty(); }
 
 // "-x" for a label x, without piling up signs and parentheses.
 std::string negate_label(const std::string& l) {
+  if (l.compare(0, 5, "from ") == 0) return l;  // a summary names provenance, not a formula
   if (l.size() > 3 && l.compare(0, 2, "-(") == 0 && l.back() == ')') return l.substr(2, l.size() - 3);
   bool sum = l.find_first_of("+-", 1) != std::string::npos;
   if (!l.empty() && l[0] == '-' && !sum) return l.substr(1);
@@ -54,13 +56,39 @@ std::vector<NodeId> sorted_consts(const Graph& g, std::vector<NodeId> c) {
   return c;
 }
 
+// A note too long to help a reader, cut down to the model quantities it names, in order of
+// appearance: "from a2, forearm.mass, forearm.com.z, ...".
+std::string summary(const std::string& text) {
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < text.size();) {
+    if (!(std::isalpha(static_cast<unsigned char>(text[i])) || text[i] == '_')) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j < text.size() && (std::isalnum(static_cast<unsigned char>(text[j])) || text[j] == '_' || text[j] == '.')) ++j;
+    std::string name = text.substr(i, j - i);
+    if (name != "from" && std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    i = j;
+  }
+  std::string out = "from";
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (out.size() + names[k].size() + 2 > kMaxLabel) return out + ", ...";
+    out += (k ? ", " : " ") + names[k];
+  }
+  return out;
+}
+
 // A constant whose label combines the labels of what it came from, when those are short.
 NodeId folded(Graph& g, double v, std::vector<NodeId> from, const char* sep) {
   from = sorted_consts(g, std::move(from));
   bool any_label = false;
   for (NodeId f : from) any_label = any_label || !plain_number(g, f);
   if (!any_label) return g.constant(v);
-  std::string label;
+  // The label (identity: what the passes see) and the note (what a reader sees) are built the
+  // same way, the note from the operands' notes; a long label becomes "folded", a long note the
+  // list of model quantities it came from.
+  std::string label, note;
   bool product = std::string(sep) == "*", negative = false;
   for (NodeId f : from) {
     if (product && plain_number(g, f) && g.node(f).value == 1.0) continue;
@@ -68,13 +96,20 @@ NodeId folded(Graph& g, double v, std::vector<NodeId> from, const char* sep) {
       negative = !negative;
       continue;
     }
-    std::string t = label_text(g, f);
-    bool paren = product && t.find_first_of("+-", 1) != std::string::npos;
-    label += (label.empty() ? "" : sep) + (paren ? "(" + t + ")" : t);
+    auto join = [&](std::string& out, const std::string& t) {
+      bool paren = product && t.find_first_of("+-", 1) != std::string::npos;
+      out += (out.empty() ? "" : sep) + (paren ? "(" + t + ")" : t);
+    };
+    join(label, label_text(g, f));
+    join(note, plain_number(g, f) ? label_text(g, f) : g.note(f));
   }
-  if (negative) label = negate_label(label);
+  if (negative) {
+    label = negate_label(label);
+    note = negate_label(note);
+  }
   if (label.size() > kMaxLabel) label = "folded";  // too long to help a reader
-  return g.constant(v, label);
+  if (note.size() > kMaxLabel || note.find("from ") != std::string::npos) note = summary(note);
+  return g.constant(v, label, note);
 }
 
 struct Folder {
@@ -190,7 +225,8 @@ struct Folder {
     if (factors.empty()) r = cn;
     else r = scaled(mag, cn, factors.size() == 1 ? factors[0] : g.make(Op::kMul, factors));
     if (!negate) return r;
-    if (is_const(r)) return plain_number(g, r) ? g.constant(-n(r).value) : g.constant(-n(r).value, negate_label(label_text(g, r)));
+    if (is_const(r))
+      return plain_number(g, r) ? g.constant(-n(r).value) : g.constant(-n(r).value, negate_label(label_text(g, r)), negate_label(g.note(r)));
     // The sign stays a negation so the constant keeps the model's value and label.
     return n(r).op == Op::kNeg ? n(r).args[0] : g.neg(r);
   }
@@ -214,7 +250,7 @@ struct Folder {
         if (is_const(num) && n(num).value == 0.0) return g.constant(0);
         if (is_const(den)) {
           double r = 1.0 / n(den).value;
-          NodeId rc = plain_number(g, den) ? g.constant(r) : g.constant(r, "1/(" + label_text(g, den) + ")");
+          NodeId rc = plain_number(g, den) ? g.constant(r) : g.constant(r, "1/(" + label_text(g, den) + ")", "1/(" + g.note(den) + ")");
           return product({num, rc}, {false, false});
         }
         bool neg = false;

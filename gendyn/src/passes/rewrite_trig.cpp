@@ -44,8 +44,9 @@ NodeId trig_of(Graph& g, NodeId x, bool want_sin) {
         return negative ? g.neg(t) : t;
       }
       std::string lbl = g.label(cnode);
-      NodeId cc = g.constant(std::cos(c), lbl.empty() ? "" : "cos(" + lbl + ")");
-      NodeId sc = g.constant(std::sin(c), lbl.empty() ? "" : "sin(" + lbl + ")");
+      const std::string& note = g.note(cnode);
+      NodeId cc = g.constant(std::cos(c), lbl.empty() ? "" : "cos(" + lbl + ")", lbl.empty() ? "" : "cos(" + note + ")");
+      NodeId sc = g.constant(std::sin(c), lbl.empty() ? "" : "sin(" + lbl + ")", lbl.empty() ? "" : "sin(" + note + ")");
       NodeId sr = trig_of(g, r, true), cr = trig_of(g, r, false);
       if (want_sin) return g.add({g.mul({sr, cc}), g.mul({cr, sc})});
       return g.add({g.mul({cr, cc}), g.neg(g.mul({sr, sc}))});

@@ -49,7 +49,9 @@ struct Input {
 
 class Graph {
  public:
-  NodeId constant(double v, const std::string& label = "");
+  // `note` is for readers only (the comment beside the constant); it never changes which node
+  // a constant is, and the first note given for a node is kept.
+  NodeId constant(double v, const std::string& label = "", const std::string& note = "");
   NodeId input(const Input& in);  // deduplicated by access string
   NodeId add(std::vector<NodeId> args);
   NodeId mul(std::vector<NodeId> args);
@@ -71,6 +73,8 @@ class Graph {
   // Symbolic origin of a constant ("m2*L2^2"), empty if none is known. Constants with equal
   // values but different origins are different nodes, so every origin survives to the output.
   const std::string& label(NodeId id) const;
+  // What to print beside a constant: its note if it has one, else its label.
+  const std::string& note(NodeId id) const;
   bool is_const(NodeId id, double v) const {
     return nodes_[id].op == Op::kConst && nodes_[id].value == v;
   }
@@ -92,6 +96,7 @@ class Graph {
   std::vector<Input> inputs_;
   std::unordered_map<Key, NodeId, KeyHash> index_;
   std::unordered_map<NodeId, std::string> labels_;
+  std::unordered_map<NodeId, std::string> notes_;
   std::unordered_map<std::string, NodeId> labelled_;  // "<bits>:<label>" -> constant
 };
 
