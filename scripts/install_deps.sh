@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages gendyn needs, only those that are missing.
 set -euo pipefail
 pkgs=(g++ cmake make pkg-config libeigen3-dev libginac-dev libfmt-dev libcli11-dev catch2
-      libbenchmark-dev libyaml-cpp-dev libcomedi-dev rt-tests)
+      libbenchmark-dev libyaml-cpp-dev libcomedi-dev rt-tests liborocos-kdl-dev libmujoco-dev liburdfdom-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

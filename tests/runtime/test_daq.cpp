@@ -530,3 +530,77 @@ TEST_CASE("daq: no allocation in read or write or step of any backend", "[daq]")
   }
   CHECK(mallocs >= 1);
 }
+
+TEST_CASE("file daq: current_out() plays a recording's D/A frames open loop into a fresh backend", "[daq][file]") {
+  // A voltage-driven link under PD through the card, recorded; the recorded D/A frames sent to an
+  // identical fresh card without feedback reproduce the motion bit for bit.
+  using LinkDaq = SimulatedDaq<Link>;
+  LinkDaq::Config c;
+  c.position[0].channel = {12, -3.2, 3.2, "rad"};
+  c.velocities = true;
+  c.velocity[0].channel = {12, -10.0, 10.0, "rad/s"};
+  c.drive_kind = Drive::kVoltage;
+  c.motor[0] = {4.96, 13.4e-3, 0.14688, 0.147, 1.0};
+  LinkDaq sim(c);
+  sim.reset({0}, {0});
+  RecordingDaq recorder(sim, 500);
+  constexpr int kCycles = 400;
+  std::array<Counts, 2> raw{};
+  std::array<Value, 2> in{};
+  std::array<Counts, 1> out{};
+  std::vector<double> q;
+  for (int n = 0; n < kCycles; ++n) {
+    REQUIRE(recorder.read(raw));
+    decode_frame(recorder.channels_in(), raw, in);
+    const std::array<double, 1> volts{40.0 * (0.5 - in[0].value) - 1.0 * in[1].value};  // saturates at first
+    encode_frame(recorder.channels_out(), volts, out);
+    REQUIRE(recorder.write(out));
+    q.push_back(sim.plant().q()[0]);
+    REQUIRE(sim.step(1e-3));
+  }
+  CHECK(recorder.frame_out(0)[0].status == SampleStatus::kSaturated);
+  CHECK(std::abs(sim.plant().q()[0] - 0.5) < 0.05);
+  std::ostringstream os;
+  write_recording_csv(os, recorder.channels_in(), recorder.channels_out(), [&] {
+    std::vector<Counts> rows;
+    for (std::size_t n = 0; n < recorder.frames(); ++n) {
+      rows.insert(rows.end(), recorder.frame_in(n).begin(), recorder.frame_in(n).end());
+      rows.insert(rows.end(), recorder.frame_out(n).begin(), recorder.frame_out(n).end());
+    }
+    return rows;
+  }());
+  std::istringstream is(os.str());
+  ReplayDaq replay(is, "link recording", ReplayWrites::kIgnore);
+  REQUIRE(replay.frames() == kCycles);
+  REQUIRE(replay.current_out().size() == 1);
+  CHECK(replay.current_out()[0].counts == 0);  // before the first read: a D/A not yet written
+  CHECK(replay.current_out()[0].status == SampleStatus::kStale);
+
+  LinkDaq fresh(c);
+  fresh.reset({0}, {0});
+  bool same_motion = true;
+  std::uint64_t mallocs = 0;
+  {
+    CountMallocs counting;
+    for (std::size_t n = 0; n < kCycles; ++n) {
+      same_motion = replay.read(raw) && same_motion;
+      same_motion = same(replay.current_out(), recorder.frame_out(n)) && same_motion;
+      fresh.write(replay.current_out());  // false only for a kError sample: none here
+      same_motion = fresh.plant().q()[0] == q[n] && same_motion;
+      same_motion = fresh.step(1e-3) && same_motion;
+    }
+    mallocs = g_mallocs.load();
+  }
+  CHECK(same_motion);
+  CHECK(fresh.plant().q()[0] == sim.plant().q()[0]);
+  CHECK(mallocs == 0);
+
+  // Past the end: the last recorded frame, every sample stale.
+  CHECK_FALSE(replay.read(raw));
+  CHECK(replay.current_out()[0].counts == recorder.frame_out(kCycles - 1)[0].counts);
+  CHECK(replay.current_out()[0].status == SampleStatus::kStale);
+  replay.rewind();
+  CHECK(replay.current_out()[0].status == SampleStatus::kStale);
+  REQUIRE(replay.read(raw));
+  CHECK(same(replay.current_out(), recorder.frame_out(0)));
+}

@@ -8,6 +8,8 @@
 //                    write() is captured and either compared with the recorded D/A frame or
 //                    ignored. Past the last frame, read() returns false with every sample
 //                    kStale (the last recorded codes held), never anything undefined.
+//                    current_out() is the recorded D/A frame of the latest read, to send to
+//                    another backend: a recording played back open loop as the commands.
 //
 // File format (CSV, text, one header line, one row per read):
 //
@@ -170,10 +172,12 @@ class ReplayDaq {
     if (in.size() != in_.size()) return fail("ReplayDaq::read: span size differs from channels_in()");
     if (next_ >= frames_) {  // past the end: the last codes held, all stale
       for (std::size_t i = 0; i < in.size(); ++i) in[i] = {frames_ ? row(frames_ - 1)[i].counts : 0, SampleStatus::kStale};
+      for (Counts& c : current_out_) c.status = SampleStatus::kStale;
       next_ = frames_ + 1;
       return fail("ReplayDaq::read: past the end of the recording");
     }
     std::copy_n(row(next_), in.size(), in.begin());
+    std::copy_n(row(next_) + in_.size(), out_.size(), current_out_.begin());
     ++next_;
     return true;
   }
@@ -201,18 +205,23 @@ class ReplayDaq {
   std::size_t mismatches() const noexcept { return mismatches_; }
   std::size_t first_mismatch_frame() const noexcept { return first_mismatch_; }
   std::span<const Counts> last_write() const noexcept { return written_; }
+  // The D/A frame recorded for the latest read (row position() − 1): what the recorded cycle
+  // sent. Before the first read, code 0 kStale (a D/A not yet written, as recorded); past the
+  // end, the last recorded frame with every sample kStale, as read() does for the A/D.
+  std::span<const Counts> current_out() const noexcept { return current_out_; }
   std::span<const Counts> recorded_in(std::size_t n) const noexcept { return {row(n), in_.size()}; }
   std::span<const Counts> recorded_out(std::size_t n) const noexcept { return {row(n) + in_.size(), out_.size()}; }
   void rewind() noexcept {
     next_ = mismatches_ = first_mismatch_ = 0;
     error_ = "";
+    std::fill(current_out_.begin(), current_out_.end(), Counts{0, SampleStatus::kStale});
   }
 
  private:
   ReplayWrites mode_;
   std::vector<std::unique_ptr<char[]>> units_;  // descriptors point here; stable when moved
   std::vector<ChannelDescriptor> in_, out_;
-  std::vector<Counts> rows_, written_;
+  std::vector<Counts> rows_, written_, current_out_;
   std::size_t frames_ = 0, next_ = 0, mismatches_ = 0, first_mismatch_ = 0;
   const char* error_ = "";
 
@@ -284,6 +293,7 @@ class ReplayDaq {
     }
     if (!have_header) throw error("no header line (empty file?)");
     written_.assign(out_.size(), Counts{0, SampleStatus::kStale});
+    current_out_ = written_;
   }
 
   template <class Error>
