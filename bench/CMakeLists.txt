@@ -8,6 +8,8 @@
 #   bench_loop        runtime::core::FixedRateLoop in simulated time: the loop's overhead per cycle,
 #                     and a full control cycle (converters, safety, computed torque, RK4 plant,
 #                     ring log) for report_rrr and ur3 against the generated kernels it calls
+#   bench_peers       gendyn's final kernels against KDL, MuJoCo and the numeric Newton-Euler
+#                     (ur3 and its first three joints), when KDL and MuJoCo are installed
 #   loop_jitter       (not Google Benchmark) the real loop on MonotonicClock at 1 kHz: wakeup
 #                     latency and period error; scripts/jitter.sh runs it beside cyclictest
 #
@@ -96,4 +98,50 @@ if(BUILD_TESTING OR GENDYN_BUILD_TESTS)
   add_test(NAME loop_jitter_smoke COMMAND loop_jitter --seconds 0.2)
   set_tests_properties(bench_kernels_smoke bench_simulation_smoke bench_loop_smoke loop_jitter_smoke
                        PROPERTIES LABELS bench TIMEOUT 120)
+endif()
+
+# bench_peers: gendyn's final kernels against KDL, MuJoCo and the numeric RNE, on ur3 and on its
+# first three joints (ur3_3dof.yaml); see bench/README.md. Built only when both libraries are
+# found. Both are found directly (Debian 12's mujocoConfig.cmake is broken).
+find_library(KDL_LIBRARY orocos-kdl)
+find_path(KDL_INCLUDE_DIR kdl/chain.hpp)
+find_library(MUJOCO_LIBRARY mujoco)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+if(KDL_LIBRARY AND KDL_INCLUDE_DIR AND MUJOCO_LIBRARY AND MUJOCO_INCLUDE_DIR)
+  gendyn_add_model(bench_ur3_3dof_final ${CMAKE_CURRENT_SOURCE_DIR}/ur3_3dof.yaml NAME ur3_3dof_final)
+  gendyn_bench_flags(bench_ur3_3dof_final)
+
+  # KDL glue: always baseline x86-64, even with GENDYN_BENCH_NATIVE. Debian's liborocos-kdl is an
+  # SSE2 build; glue compiled with -march=native crashes freeing KDL's Eigen members. -march=x86-64
+  # comes last and so also overrides a -march=native in CMAKE_CXX_FLAGS.
+  set(peers_kdl_flags ${bench_flags})
+  list(REMOVE_ITEM peers_kdl_flags -march=native)
+  add_library(gendyn_bench_peers_kdl STATIC peers_kdl.cpp)
+  target_include_directories(gendyn_bench_peers_kdl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                             PRIVATE ${KDL_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(gendyn_bench_peers_kdl PUBLIC gendyn::core PRIVATE ${KDL_LIBRARY} Eigen3::Eigen)
+  gendyn_warnings(gendyn_bench_peers_kdl)
+  target_compile_options(gendyn_bench_peers_kdl PRIVATE ${peers_kdl_flags} -march=x86-64)
+
+  add_library(gendyn_bench_peers_mujoco STATIC peers_mujoco.cpp)
+  target_include_directories(gendyn_bench_peers_mujoco PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                             PRIVATE ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(gendyn_bench_peers_mujoco PUBLIC gendyn::core PRIVATE ${MUJOCO_LIBRARY})
+  gendyn_bench_flags(gendyn_bench_peers_mujoco)
+
+  add_executable(bench_peers bench_peers.cpp)
+  target_link_libraries(bench_peers PRIVATE benchmark::benchmark gendyn::runtime gendyn_bench_rne
+    gendyn_bench_peers_kdl gendyn_bench_peers_mujoco bench_ur3_final bench_ur3_3dof_final)
+  target_include_directories(bench_peers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(bench_peers PRIVATE
+    GENDYN_BENCH_UR3_YAML="${models_dir}/ur3.yaml"
+    GENDYN_BENCH_UR3_3DOF_YAML="${CMAKE_CURRENT_SOURCE_DIR}/ur3_3dof.yaml")
+  gendyn_bench_flags(bench_peers)
+
+  if(BUILD_TESTING OR GENDYN_BUILD_TESTS)
+    add_test(NAME bench_peers_smoke COMMAND bench_peers --benchmark_min_time=0.01)
+    set_tests_properties(bench_peers_smoke PROPERTIES LABELS bench TIMEOUT 120)
+  endif()
+else()
+  message(STATUS "bench_peers not built: needs KDL (liborocos-kdl-dev) and MuJoCo (libmujoco-dev)")
 endif()

@@ -16,6 +16,9 @@ add_library(gendyn_core STATIC
   src/passes/pipeline.cpp
   src/emit/cpp_emitter.cpp
   src/emit/write_files.cpp
+  src/export/common.cpp
+  src/export/mjcf.cpp
+  src/export/urdf.cpp
   src/driver.cpp)
 add_library(gendyn::core ALIAS gendyn_core)
 target_include_directories(gendyn_core PUBLIC

@@ -77,3 +77,43 @@ if(TARGET runtime_tests)
     set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/runtime/test_comedi.cpp PROPERTIES HEADER_FILE_ONLY ON)
   endif()
 endif()
+
+# Third-party oracles (tests/oracles/*.cpp): the generated kernels against Orocos KDL and MuJoCo
+# (on the MJCF from gendyn::exporter), plus a URDF round trip through urdfdom when it is found.
+# Built only when KDL and MuJoCo are installed. Debian 12's mujocoConfig.cmake is broken, so the
+# libraries are found directly. KDL glue must not be built with -march=native (Debian's
+# liborocos-kdl is baseline x86-64).
+find_library(GENDYN_KDL_LIBRARY orocos-kdl)
+find_path(GENDYN_KDL_INCLUDE_DIR kdl/chain.hpp)
+find_library(MUJOCO_LIBRARY mujoco)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(GENDYN_URDFDOM_MODEL_LIBRARY urdfdom_model)
+find_path(GENDYN_URDFDOM_INCLUDE_DIR urdf_parser/urdf_parser.h)
+if(GENDYN_KDL_LIBRARY AND GENDYN_KDL_INCLUDE_DIR AND MUJOCO_LIBRARY AND MUJOCO_INCLUDE_DIR)
+  set(oracle_sources
+    main.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/model_tables.cpp
+    reference/numeric_rnea.cpp
+    oracles/test_kdl.cpp
+    oracles/test_mujoco.cpp)
+  if(GENDYN_URDFDOM_MODEL_LIBRARY AND GENDYN_URDFDOM_INCLUDE_DIR)
+    list(APPEND oracle_sources oracles/test_urdf.cpp)
+  else()
+    message(STATUS "gendyn: urdfdom not found, oracle_tests without the URDF round trip")
+  endif()
+  add_executable(oracle_tests ${oracle_sources})
+  target_include_directories(oracle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(oracle_tests SYSTEM PRIVATE ${GENDYN_KDL_INCLUDE_DIR} ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(oracle_tests PRIVATE gendyn::core Catch2::Catch2 Eigen3::Eigen ${model_libs}
+                        ${GENDYN_KDL_LIBRARY} ${MUJOCO_LIBRARY})
+  if(GENDYN_URDFDOM_MODEL_LIBRARY AND GENDYN_URDFDOM_INCLUDE_DIR)
+    target_include_directories(oracle_tests SYSTEM PRIVATE ${GENDYN_URDFDOM_INCLUDE_DIR})
+    target_link_libraries(oracle_tests PRIVATE ${GENDYN_URDFDOM_MODEL_LIBRARY})
+  endif()
+  target_compile_definitions(oracle_tests PRIVATE GENDYN_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  target_compile_options(oracle_tests PRIVATE -march=x86-64)
+  gendyn_warnings(oracle_tests)
+  catch_discover_tests(oracle_tests TEST_PREFIX "oracle: ")
+else()
+  message(STATUS "gendyn: Orocos KDL and/or MuJoCo not found, oracle_tests not built")
+endif()

@@ -7,6 +7,8 @@
 #include <regex>
 #include <sstream>
 
+#include <sys/wait.h>
+
 #include "gendyn/driver.hpp"
 #include "gendyn/model/load.hpp"
 
@@ -22,7 +24,7 @@ std::string slurp(const std::filesystem::path& p) {
 }  // namespace
 
 // Same input, same bytes, run to run. (Within one process GiNaC numbers its symbols globally, so
-// a second derivation may group terms differently; each gendyn run derives once.)
+// a second derivation may group terms differently; each gendyn run derives the same sequence.)
 TEST_CASE("generation is deterministic and carries a banner", "[emit]") {
   namespace fs = std::filesystem;
   auto m = model::load_model(GENDYN_MODELS_DIR "/report_rrr.yaml");
@@ -44,6 +46,33 @@ TEST_CASE("generation is deterministic and carries a banner", "[emit]") {
     CHECK_THAT(a, Catch::Contains(std::string("passes: ") + passes::kDefaultPipeline));
   }
   CHECK(files == 9);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("the CLI's --export writes MJCF or URDF, the same bytes every run, and rejects other formats", "[emit][export]") {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / "gendyn_export";
+  fs::remove_all(dir);
+  for (const char* run : {"a", "b"})
+    for (const char* format : {"mjcf", "urdf"}) {
+      std::string cmd = std::string(GENDYN_EXE) + " " GENDYN_MODELS_DIR "/ur3.yaml --export " + format + " -o " + (dir / run).string();
+      REQUIRE(std::system(cmd.c_str()) == 0);
+    }
+  for (const char* file : {"ur3.xml", "ur3.urdf"}) {
+    INFO(file);
+    std::string a = slurp(dir / "a" / file);
+    CHECK(a == slurp(dir / "b" / file));
+    CHECK_THAT(a, Catch::Contains("exported by gendyn " + std::string(kVersion)));
+  }
+  CHECK_THAT(slurp(dir / "a" / "ur3.xml"), Catch::Contains("<mujoco model=\"ur3\">"));
+  CHECK_THAT(slurp(dir / "a" / "ur3.urdf"), Catch::Contains("<robot name=\"ur3\">"));
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir / "a")) ++files;
+  CHECK(files == 2);  // the model file only, no kernels
+  std::string bad = std::string(GENDYN_EXE) + " " GENDYN_MODELS_DIR "/ur3.yaml --export sdf -o " + (dir / "c").string() + " 2>/dev/null";
+  int rc = std::system(bad.c_str());
+  CHECK(WEXITSTATUS(rc) == 1);
+  CHECK_FALSE(fs::exists(dir / "c"));
   fs::remove_all(dir);
 }
 

@@ -15,6 +15,7 @@
 
 #include "gendyn/driver.hpp"
 #include "gendyn/emit/write_files.hpp"
+#include "gendyn/export/export.hpp"
 #include "gendyn/model/load.hpp"
 #include "gendyn/passes/pipeline.hpp"
 
@@ -41,7 +42,7 @@ void make_addresses_reproducible(char** argv) {
 int main(int argc, char** argv) {
   make_addresses_reproducible(argv);
   CLI::App app{"gendyn: robot description -> specialised C++ kinematics and dynamics kernels"};
-  std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report;
+  std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report, export_format;
   bool time_passes = false, no_write = false, expand = false, tree = false, no_regroup = false, std_trig = false;
   std::string name_override, symbolic;
   bool no_friction = false;
@@ -66,6 +67,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-regroup", no_regroup,
                "keep every link's own inertial parameters in the dynamics (default: regroup into base parameters, "
                "same results, fewer operations)");
+  app.add_option("--export", export_format,
+                 "write the model as MuJoCo MJCF ('mjcf': NAME.xml) or URDF ('urdf': NAME.urdf) into the output "
+                 "directory instead of generating kernels");
   app.add_option("--name", name_override, "name the output files and default namespace NAME instead of the model's name");
   app.set_version_flag("--version", std::string("gendyn ") + gendyn::kVersion);
   try {
@@ -86,6 +90,11 @@ int main(int argc, char** argv) {
       return kExitUsage;
     }
   }
+  gendyn::exporter::Format format{};
+  if (!export_format.empty() && !gendyn::exporter::parse_format(export_format, format)) {
+    std::cerr << "gendyn: error: --export: unknown format '" << export_format << "' (expected mjcf or urdf)\n";
+    return kExitUsage;
+  }
   try {
     gendyn::passes::parse_pipeline(passes);
     if (!dump_after.empty()) gendyn::passes::parse_pipeline(dump_after);
@@ -96,6 +105,11 @@ int main(int argc, char** argv) {
   try {
     gendyn::model::RobotModel m = gendyn::model::load_model(model_path);
     if (!name_override.empty()) m.name = name_override;
+    if (!export_format.empty()) {
+      std::string file = m.name + gendyn::exporter::file_extension(format);
+      if (!no_write) gendyn::emit::write_files(out_dir, {{file, gendyn::exporter::to_format(m, format)}});
+      return 0;
+    }
     gendyn::GenerateOptions opt;
     opt.expand = expand;
     opt.tree = tree;
