@@ -19,49 +19,11 @@
 
 #include "one_link_motor.hpp"
 #include "puma3_simplified.hpp"
+#include "alloc_count.hpp"
 #include "runtime/io/daq.hpp"
 #include "runtime/io/file_daq.hpp"
 #include "runtime/io/sim_daq.hpp"
 
-// ---- allocation counting ----
-// test_loop.cpp (same executable) already replaces operator new, forwarding to malloc, and its
-// counter is private to that file; so count one level lower, at malloc itself (glibc's
-// __libc_malloc is the real allocator). This catches C allocations too. Counted only on a
-// thread that asks, as in test_loop.cpp.
-namespace {
-thread_local bool t_count_mallocs = false;
-std::atomic<std::uint64_t> g_mallocs{0};
-void count_malloc() noexcept {
-  if (t_count_mallocs) g_mallocs.fetch_add(1, std::memory_order_relaxed);
-}
-struct CountMallocs {
-  CountMallocs() {
-    g_mallocs.store(0);
-    t_count_mallocs = true;
-  }
-  ~CountMallocs() { t_count_mallocs = false; }
-  CountMallocs(const CountMallocs&) = delete;
-  CountMallocs& operator=(const CountMallocs&) = delete;
-};
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t size) noexcept {
-  count_malloc();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  count_malloc();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  count_malloc();
-  return __libc_realloc(p, size);
-}
-}
 
 namespace {
 
@@ -503,7 +465,7 @@ TEST_CASE("daq: no allocation in read or write or step of any backend", "[daq]")
   bool ok = true;
   std::uint64_t mallocs = 0;
   {
-    CountMallocs counting;
+    test_support::CountAllocations counting;
     for (int n = 0; n < 100; ++n) {  // past the recorder's capacity and the replay's end
       ok = recorder.read(raw) && ok;
       stale.apply(raw, static_cast<std::uint64_t>(n));
@@ -515,7 +477,7 @@ TEST_CASE("daq: no allocation in read or write or step of any backend", "[daq]")
       replay.read(raw);
       replay.write(out);  // mismatches and the end of the recording, without allocating
     }
-    mallocs = g_mallocs.load();
+    mallocs = counting.count();
   }
   CHECK(ok);
   CHECK(recorder.frames() == 64);
@@ -523,10 +485,10 @@ TEST_CASE("daq: no allocation in read or write or step of any backend", "[daq]")
   CHECK(replay.mismatches() > 0);
   CHECK(mallocs == 0);
   {  // the counter does count: a std::string of this size goes to the heap
-    CountMallocs counting;
+    test_support::CountAllocations counting;
     static std::string kept;  // static, so the allocation cannot be optimised away
     kept.assign(100, 'x');
-    mallocs = g_mallocs.load();
+    mallocs = counting.count();
   }
   CHECK(mallocs >= 1);
 }
@@ -581,7 +543,7 @@ TEST_CASE("file daq: current_out() plays a recording's D/A frames open loop into
   bool same_motion = true;
   std::uint64_t mallocs = 0;
   {
-    CountMallocs counting;
+    test_support::CountAllocations counting;
     for (std::size_t n = 0; n < kCycles; ++n) {
       same_motion = replay.read(raw) && same_motion;
       same_motion = same(replay.current_out(), recorder.frame_out(n)) && same_motion;
@@ -589,7 +551,7 @@ TEST_CASE("file daq: current_out() plays a recording's D/A frames open loop into
       same_motion = fresh.plant().q()[0] == q[n] && same_motion;
       same_motion = fresh.step(1e-3) && same_motion;
     }
-    mallocs = g_mallocs.load();
+    mallocs = counting.count();
   }
   CHECK(same_motion);
   CHECK(fresh.plant().q()[0] == sim.plant().q()[0]);

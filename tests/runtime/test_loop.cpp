@@ -18,52 +18,12 @@
 
 #include <unistd.h>
 
+#include "alloc_count.hpp"
 #include "runtime/core/clock.hpp"
 #include "runtime/core/loop.hpp"
 #include "runtime/core/ring_log.hpp"
 #include "runtime/core/safety.hpp"
 
-// ---- allocation counting: global operator new/delete, counted only on a thread that asks ----
-namespace {
-thread_local bool t_count_allocations = false;
-std::atomic<std::uint64_t> g_allocations{0};
-
-void* counted_alloc(std::size_t size) {
-  if (t_count_allocations) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* counted_aligned_alloc(std::size_t size, std::align_val_t align) {
-  if (t_count_allocations) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const auto a = static_cast<std::size_t>(align);
-  const std::size_t rounded = ((size == 0 ? 1 : size) + a - 1) / a * a;
-  if (void* p = std::aligned_alloc(a, rounded)) return p;
-  throw std::bad_alloc();
-}
-
-struct CountAllocations {
-  CountAllocations() {
-    g_allocations.store(0);
-    t_count_allocations = true;
-  }
-  ~CountAllocations() { t_count_allocations = false; }
-  CountAllocations(const CountAllocations&) = delete;
-  CountAllocations& operator=(const CountAllocations&) = delete;
-};
-}  // namespace
-
-void* operator new(std::size_t size) { return counted_alloc(size); }
-void* operator new[](std::size_t size) { return counted_alloc(size); }
-void* operator new(std::size_t size, std::align_val_t a) { return counted_aligned_alloc(size, a); }
-void* operator new[](std::size_t size, std::align_val_t a) { return counted_aligned_alloc(size, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -528,9 +488,9 @@ TEST_CASE("loop: no allocation inside run() with a safety monitor and logger", "
   RunResult result{};
   std::uint64_t allocations = 0;
   {
-    const CountAllocations counting;
+    const test_support::CountAllocations counting;
     result = loop.run(2000);
-    allocations = g_allocations.load();
+    allocations = counting.count();
   }
   CHECK(allocations == 0);
   CHECK(result == RunResult::kCompleted);
@@ -545,10 +505,10 @@ TEST_CASE("loop: no allocation inside run() with a safety monitor and logger", "
 
   // And the counter does count: a vector growth while counting is seen.
   {
-    const CountAllocations counting;
+    const test_support::CountAllocations counting;
     std::vector<int> v;
     v.push_back(1);
-    allocations = g_allocations.load();
+    allocations = counting.count();
   }
   CHECK(allocations >= 1);
 }
