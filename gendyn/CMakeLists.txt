@@ -2,6 +2,7 @@
 add_library(gendyn_core STATIC
   src/model/expr.cpp
   src/model/load.cpp
+  src/model/load_urdf.cpp
   src/ir/graph.cpp
   src/ir/rewrite.cpp
   src/sym/derive.cpp
@@ -25,6 +26,14 @@ target_include_directories(gendyn_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gendyn_core PUBLIC PkgConfig::GINAC fmt::fmt PRIVATE yaml-cpp Eigen3::Eigen)
+# URDF input (src/model/load_urdf.cpp): urdfdom (liburdfdom-dev) and its console_bridge logger,
+# found directly (Debian's urdfdom-config.cmake sits outside the default search path on some setups).
+find_library(GENDYN_URDFDOM_MODEL_LIBRARY urdfdom_model REQUIRED)
+find_path(GENDYN_URDFDOM_INCLUDE_DIR urdf_parser/urdf_parser.h REQUIRED)
+find_library(GENDYN_CONSOLE_BRIDGE_LIBRARY console_bridge REQUIRED)
+find_path(GENDYN_CONSOLE_BRIDGE_INCLUDE_DIR console_bridge/console.h REQUIRED)
+target_include_directories(gendyn_core SYSTEM PRIVATE ${GENDYN_URDFDOM_INCLUDE_DIR} ${GENDYN_CONSOLE_BRIDGE_INCLUDE_DIR})
+target_link_libraries(gendyn_core PRIVATE ${GENDYN_URDFDOM_MODEL_LIBRARY} ${GENDYN_CONSOLE_BRIDGE_LIBRARY})
 target_compile_features(gendyn_core PUBLIC cxx_std_20)
 gendyn_warnings(gendyn_core)
 

@@ -245,6 +245,53 @@ TEST_CASE("MJCF export of a model with large products of inertia agrees with the
   }
 }
 
+TEST_CASE("a model read from URDF exports to MJCF that agrees with the numeric reference", "[oracle][mujoco][urdf]") {
+  // Explicit-origin joints (URDF) export through the same poses as DH ones; models/ur3.urdf has
+  // axes along z only, so a hand-made chain with tilted and negative axes is checked too.
+  const std::string tilted = R"(<robot name="tilted">
+  <link name="base"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0.1 0 0.2" rpy="0.3 0 0.2"/><axis xyz="0 0.6 0.8"/><limit lower="-3" upper="3" effort="10" velocity="2"/></joint>
+  <link name="l1"><inertial><origin xyz="0.05 0.01 0" rpy="0 0 0"/><mass value="1.2"/>
+    <inertia ixx="0.02" ixy="0.001" ixz="0" iyy="0.03" iyz="0.002" izz="0.025"/></inertial></link>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.3 0 0" rpy="0 0.4 0"/><axis xyz="-1 0 0"/><limit lower="-3" upper="3" effort="10" velocity="2"/></joint>
+  <link name="l2"><inertial><origin xyz="0.1 0 0.02" rpy="0 0 0"/><mass value="0.8"/>
+    <inertia ixx="0.01" ixy="0" ixz="0.001" iyy="0.012" iyz="0" izz="0.009"/></inertial></link>
+  <joint name="j3" type="prismatic"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0.2 0.05 0" rpy="0 0 0"/><axis xyz="0 -1 0"/><limit lower="0" upper="0.2" effort="50" velocity="1"/></joint>
+  <link name="l3"><inertial><origin xyz="0 0 0.03" rpy="0 0 0"/><mass value="0.5"/>
+    <inertia ixx="0.002" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.001"/></inertial></link>
+</robot>
+)";
+  const TempFile file("gendyn_oracle_tilted", ".urdf", tilted);
+  for (const std::string& path : {std::string(GENDYN_MODELS_DIR) + "/ur3.urdf", file.str()}) {
+    INFO(path);
+    const auto model = gendyn::model::load_model(path);
+    const int n = model.dof();
+    ModelPtr m = load_mjcf(gendyn::exporter::to_mjcf(model), "from_urdf");
+    REQUIRE(m->nv == n);
+    m->opt.disableflags |= mjDSBL_CONSTRAINT;
+    DataPtr d(mj_makeData(m.get()));
+    const ref::RefArm arm(model);
+    ref::StateSampler sampler(arm, oracle::kSeed);
+    oracle::ErrorLog log("MuJoCo (MJCF of a URDF model) vs reference");
+    for (int s = 0; s < oracle::kStates; ++s) {
+      const VectorXd q = sampler.q(), qd = sampler.qd(), qdd = sampler.qdd();
+      inverse(m.get(), d.get(), q, qd, qdd);
+      log.add("tau", oracle::rel_error(Eigen::Map<VectorXd>(d->qfrc_inverse, n), ref::inverse_dynamics(arm, q, qd, qdd)));
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dense(n, n);
+      mj_fullM(m.get(), dense.data(), d->qM);
+      log.add("M", oracle::rel_error(dense, ref::mass_matrix(arm, q)));
+    }
+    log.print();
+    for (const auto& quantity : log.quantities()) {
+      INFO("quantity " << quantity);
+      CHECK(log.max(quantity) <= oracle::kTol);
+    }
+  }
+}
+
 TEST_CASE("MJCF export is deterministic and names its source", "[oracle][mujoco][export]") {
   for (const auto& kt : gendyn_test::all_models()) {
     const auto model = gendyn::model::load_model(kt.yaml_path);

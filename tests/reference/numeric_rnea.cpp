@@ -113,7 +113,17 @@ RefArm::RefArm(const gendyn::model::RobotModel& model)
     j.d = mj.dh.d.value;
     j.theta = mj.dh.theta.value;
     j.offset = mj.dh.offset.value;
-    if (convention == Convention::kDh) {
+    if (mj.geometry == gendyn::model::JointGeometry::kOrigin) {
+      j.explicit_origin = true;
+      j.a = j.alpha = j.d = j.theta = 0.0;
+      const Vector3d axis(mj.origin.axis[0], mj.origin.axis[1], mj.origin.axis[2]);
+      if (!(axis.norm() > 0.0)) throw std::invalid_argument("numeric_rnea: zero joint axis");
+      Matrix4d q = Matrix4d::Identity();
+      q.topLeftCorner<3, 3>() =
+          Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), axis.normalized()).toRotationMatrix();
+      j.before = xyz_rpy(vec3_of(mj.origin.xyz), vec3_of(mj.origin.rpy)) * q;
+      j.after = q.transpose();
+    } else if (convention == Convention::kDh) {
       j.after = trans_x(j.a) * rot_x(j.alpha);
     } else {
       j.before = rot_x(j.alpha) * trans_x(j.a);
@@ -221,6 +231,7 @@ Matrix4d joint_transform(const RefArm& arm, int i, double q_i) {
   const RefJoint& j = arm.joints.at(static_cast<std::size_t>(i));
   const double theta = j.prismatic ? j.theta : q_i + j.offset;
   const double d = j.prismatic ? q_i + j.offset : j.d;
+  if (j.explicit_origin) return j.before * rot_z(theta) * trans_z(d) * j.after;
   if (arm.convention == Convention::kDh)
     return rot_z(theta) * trans_z(d) * trans_x(j.a) * rot_x(j.alpha);
   return rot_x(j.alpha) * trans_x(j.a) * rot_z(theta) * trans_z(d);

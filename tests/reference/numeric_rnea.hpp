@@ -43,8 +43,11 @@ struct RefJoint {
   // through the origin of the intermediate frame); `before` is fixed to link i-1, `after` to
   // link i. Standard DH: before = I, after = Tx(a) Rx(alpha); modified: before = Rx(alpha) Tx(a),
   // after = I.
+  // Explicit origin (URDF): before = origin * Q, after = Q^T for any rotation Q taking z to the
+  // joint axis (here Eigen's FromTwoVectors), so link frame i = origin * motion about the axis.
   Eigen::Matrix4d before = Eigen::Matrix4d::Identity();
   Eigen::Matrix4d after = Eigen::Matrix4d::Identity();
+  bool explicit_origin = false;  // geometry from before/after instead of the DH numbers
 };
 
 struct RefLink {

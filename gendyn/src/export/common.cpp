@@ -120,14 +120,36 @@ std::array<double, 3> rpy(const std::array<double, 9>& r) {
   return {roll, pitch, yaw};
 }
 
+// A rotation taking z to the unit vector a (any such rotation will do: the link frame is
+// origin · R Rz(q) Rᵀ = origin · Rot(a, q) whatever R turns about a).
+Pose align_z_to(const std::array<double, 3>& a) {
+  const double c = a[2];
+  if (c > 1.0 - 1e-12) return Pose{};
+  if (c < -1.0 + 1e-12) return rot_x(std::acos(-1.0));
+  const double vx = -a[1], vy = a[0], k = 1.0 / (1.0 + c);  // v = z × a, |v|² = 1 − c²
+  Pose t;
+  t.r = {1.0 - k * vy * vy, k * vx * vy, vy, k * vx * vy, 1.0 - k * vx * vx, -vx, -vy, vx, c};
+  return t;
+}
+
+// The fixed transform of an explicit-origin (URDF) joint: translation, then Rz(yaw) Ry(pitch) Rx(roll).
+Pose origin_pose(const model::Joint& j) {
+  const auto& o = j.origin;
+  Pose p = compose(compose(rot_z(o.rpy[2].value), rot_y(o.rpy[1].value)), rot_x(o.rpy[0].value));
+  p.p = {o.xyz[0].value, o.xyz[1].value, o.xyz[2].value};
+  return p;
+}
+
 Pose before(const model::RobotModel& m, int i) {
   const auto& j = joint(m, i);
+  if (j.geometry == model::JointGeometry::kOrigin) return compose(origin_pose(j), align_z_to(j.origin.axis));
   if (m.convention == Convention::kMdh) return compose(rot_x(j.dh.alpha.value), trans(j.dh.a.value, 0, 0));
   return Pose{};
 }
 
 Pose after(const model::RobotModel& m, int i) {
   const auto& j = joint(m, i);
+  if (j.geometry == model::JointGeometry::kOrigin) return inverse(align_z_to(j.origin.axis));
   if (m.convention == Convention::kDh) return compose(trans(j.dh.a.value, 0, 0), rot_x(j.dh.alpha.value));
   return Pose{};
 }
@@ -135,6 +157,8 @@ Pose after(const model::RobotModel& m, int i) {
 Pose joint_motion_at_zero(const model::RobotModel& m, int i) {
   const auto& j = joint(m, i);
   const bool prismatic = j.type == JointType::kPrismatic;
+  if (j.geometry == model::JointGeometry::kOrigin)
+    return prismatic ? trans(0, 0, j.dh.offset.value) : rot_z(j.dh.offset.value);
   const double theta = prismatic ? j.dh.theta.value : j.dh.offset.value;
   const double d = prismatic ? j.dh.offset.value : j.dh.d.value;
   return compose(rot_z(theta), trans(0, 0, d));

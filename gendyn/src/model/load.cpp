@@ -483,6 +483,7 @@ RobotModel load_model_from_string(const std::string& text, const std::string& fi
 }
 
 RobotModel load_model(const std::string& path) {
+  if (path.size() >= 5 && path.compare(path.size() - 5, 5, ".urdf") == 0) return load_urdf(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelError(path, {0, 0}, "cannot open model file (expected a readable YAML file)");
   std::stringstream ss;

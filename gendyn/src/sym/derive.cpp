@@ -302,12 +302,94 @@ class Deriver {
     return constant_symbol(model::to_string(*off.expr), v);
   }
 
+  // A numeric rotation entry: exact when it is exactly 0 or ±1 (so zero structure survives), else
+  // a labelled constant.
+  ex rotation_entry(double v, const std::string& label) {
+    if (v == 0.0 || v == 1.0 || v == -1.0) return static_cast<int>(v);
+    return constant_symbol(label, v);
+  }
+
+  // cos and sin of a constant angle as doubles, right angles exactly.
+  static std::pair<double, double> cos_sin_value(double v) {
+    double k = std::round(v / (std::numbers::pi / 2));
+    if (std::abs(v - k * std::numbers::pi / 2) < 1e-12) {
+      static const int kCos[4] = {1, 0, -1, 0}, kSin[4] = {0, 1, 0, -1};
+      int idx = static_cast<int>(((static_cast<long long>(k) % 4) + 4) % 4);
+      return {kCos[idx], kSin[idx]};
+    }
+    return {std::cos(v), std::sin(v)};
+  }
+
+  // An explicit-origin joint (URDF): A = origin · R_align, J = Rz(q) or Tz(q), B = R_alignᵀ,
+  // where R_align takes z to the joint axis. Link frame i is then origin · (motion about the
+  // axis), the URDF child link frame.
+  void origin_geometry(std::size_t i, const model::Joint& j, bool rev) {
+    using Mat = std::array<std::array<double, 3>, 3>;
+    auto mm = [](const Mat& a, const Mat& b) {
+      Mat r{};
+      for (int x = 0; x < 3; ++x)
+        for (int y = 0; y < 3; ++y) r[x][y] = a[x][0] * b[0][y] + a[x][1] * b[1][y] + a[x][2] * b[2][y];
+      return r;
+    };
+    const model::JointOrigin& o = j.origin;
+    auto [cr, sr] = cos_sin_value(o.rpy[0].value);
+    auto [cp, sp] = cos_sin_value(o.rpy[1].value);
+    auto [cy, sy] = cos_sin_value(o.rpy[2].value);
+    const Mat rz{{{cy, -sy, 0}, {sy, cy, 0}, {0, 0, 1}}}, ry{{{cp, 0, sp}, {0, 1, 0}, {-sp, 0, cp}}},
+        rx{{{1, 0, 0}, {0, cr, -sr}, {0, sr, cr}}};
+    const Mat R = mm(mm(rz, ry), rx);
+    // R_align: exact for the coordinate axes, else the rotation about z × axis.
+    const auto& a = o.axis;
+    Mat al{};
+    if (a[0] == 0 && a[1] == 0 && a[2] == 1) al = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+    else if (a[0] == 0 && a[1] == 0 && a[2] == -1) al = {{{1, 0, 0}, {0, -1, 0}, {0, 0, -1}}};   // Rx(pi)
+    else if (a[0] == 1 && a[1] == 0 && a[2] == 0) al = {{{0, 0, 1}, {0, 1, 0}, {-1, 0, 0}}};     // Ry(pi/2)
+    else if (a[0] == -1 && a[1] == 0 && a[2] == 0) al = {{{0, 0, -1}, {0, 1, 0}, {1, 0, 0}}};    // Ry(-pi/2)
+    else if (a[0] == 0 && a[1] == 1 && a[2] == 0) al = {{{1, 0, 0}, {0, 0, 1}, {0, -1, 0}}};     // Rx(-pi/2)
+    else if (a[0] == 0 && a[1] == -1 && a[2] == 0) al = {{{1, 0, 0}, {0, 0, -1}, {0, 1, 0}}};    // Rx(pi/2)
+    else {
+      // Rodrigues about k = z × a / |z × a| by angle acos(a_z).
+      double kx = -a[1], ky = a[0];
+      double s = std::sqrt(kx * kx + ky * ky), c = a[2];
+      if (s == 0.0) {
+        al = c > 0 ? Mat{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}} : Mat{{{1, 0, 0}, {0, -1, 0}, {0, 0, -1}}};
+      } else {
+        kx /= s;
+        ky /= s;
+        const double v = 1 - c;
+        al = {{{c + kx * kx * v, kx * ky * v, ky * s}, {kx * ky * v, c + ky * ky * v, -kx * s}, {-ky * s, kx * s, c}}};
+      }
+    }
+    const Mat RA = mm(R, al);
+    const std::string jn = j.name;
+    M3 ra, alt;
+    for (int x = 0; x < 3; ++x)
+      for (int y = 0; y < 3; ++y) {
+        const std::string rc = std::to_string(x) + std::to_string(y);
+        ra[x][y] = rotation_entry(RA[x][y], jn + ".origin.R" + rc);
+        alt[x][y] = rotation_entry(al[y][x], jn + ".axis.R" + std::to_string(y) + std::to_string(x) + "^T");
+      }
+    const V3 p{field(o.xyz[0], jn + ".origin.x"), field(o.xyz[1], jn + ".origin.y"), field(o.xyz[2], jn + ".origin.z")};
+    A_.push_back({ra, p});
+    if (rev) {
+      ex theta = d_.q[i] + angle_offset(j.dh.offset);
+      J_.push_back(rot_frame(rot_z(GiNaC::cos(theta), GiNaC::sin(theta))));
+    } else {
+      J_.push_back(trans(V3{0, 0, d_.q[i] + field(j.dh.offset, jn + ".offset")}));
+    }
+    B_.push_back(rot_frame(alt));
+  }
+
   void build_geometry() {
     const bool dh = m_.convention == model::Convention::kDh;
     for (std::size_t i = 0; i < m_.joints.size(); ++i) {
       const model::Joint& j = m_.joints[i];
       const bool rev = j.type == model::JointType::kRevolute;
       revolute_.push_back(rev);
+      if (j.geometry == model::JointGeometry::kOrigin) {
+        origin_geometry(i, j, rev);
+        continue;
+      }
       auto [ca, sa] = cos_sin(j.dh.alpha);
       const std::string n = std::to_string(i + 1);
       ex a = field(j.dh.a, "a" + n);

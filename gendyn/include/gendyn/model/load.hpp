@@ -26,9 +26,18 @@ class ModelError : public std::runtime_error {
 // a C++ keyword nor one of the kernels' own argument names.
 bool is_usable_identifier(const std::string& name);
 
-// Loads `path`. Throws ModelError on any syntax or validation problem.
+// Loads `path`: a URDF file when its name ends in ".urdf" (see load_urdf), else YAML. Throws
+// ModelError on any syntax or validation problem.
 RobotModel load_model(const std::string& path);
 // Same, from text; `file_name` is used in diagnostics.
 RobotModel load_model_from_string(const std::string& text, const std::string& file_name);
+
+// Loads a URDF serial chain (docs/model_format.md, "URDF input"): every joint gets an explicit
+// origin and axis, fixed joints are merged into their parent link, the chain must not branch.
+// The tool frame is the one fixed end link beyond the last moving link (`tip` names it when
+// there are several). Diagnostics carry the file position of the offending XML element.
+RobotModel load_urdf(const std::string& path, const std::string& tip = "");
+RobotModel load_urdf_from_string(const std::string& text, const std::string& file_name,
+                                 const std::string& tip = "");
 
 }  // namespace gendyn::model

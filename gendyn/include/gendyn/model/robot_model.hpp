@@ -1,5 +1,5 @@
 #pragma once
-// The validated, immutable description of a serial arm, as loaded from YAML. Every numeric field
+// The validated, immutable description of a serial arm, as loaded from YAML or URDF. Every numeric field
 // is a Quantity: the expression the user wrote (over named parameters) and its nominal value.
 // Consumers that only need numbers (the numeric reference, the runtime) read `.value`; the
 // symbolic layer reads `.expr` so that symbolic parameters stay symbolic.
@@ -40,6 +40,20 @@ struct Dh {
   Quantity a, alpha, d, theta, offset;  // the joint variable replaces theta (revolute) or d
 };
 
+// How a joint's geometry is given: by its DH row (in the model's convention), or (models read
+// from URDF) by an explicit origin and axis.
+enum class JointGeometry { kDh, kOrigin };
+
+// The explicit form: the fixed transform from the parent link's frame to the joint frame
+// (translation xyz, then R = Rz(yaw) Ry(pitch) Rx(roll)) and the joint's unit axis in the joint
+// frame. Link i's frame is the joint frame after the motion (rotation about / translation along
+// the axis by q + dh.offset), i.e. URDF's child link frame.
+struct JointOrigin {
+  std::array<Quantity, 3> xyz;
+  std::array<Quantity, 3> rpy;
+  std::array<double, 3> axis{0.0, 0.0, 1.0};
+};
+
 struct Limits {
   bool has_position = false, has_velocity = false, has_effort = false;
   Quantity lower, upper, velocity, effort;
@@ -61,7 +75,9 @@ struct Motor {
 struct Joint {
   std::string name;
   JointType type = JointType::kRevolute;
-  Dh dh;
+  Dh dh;  // with JointGeometry::kOrigin only dh.offset is used
+  JointGeometry geometry = JointGeometry::kDh;
+  JointOrigin origin;  // JointGeometry::kOrigin only
   Limits limits;
   Friction friction;
   Motor motor;
