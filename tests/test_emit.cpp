@@ -99,3 +99,19 @@ TEST_CASE("kernels are flat: noexcept, no heap, no statics, named trig and const
   // Constants: 17 significant digits and a comment naming their origin.
   CHECK(std::regex_search(dyn.content, std::regex(R"(constexpr double k\w* = -?[0-9.]+(e-?[0-9]+)?;  // \S)")));
 }
+
+TEST_CASE("the CLI's --tip picks the URDF tool link and is refused for YAML", "[emit][urdf]") {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / "gendyn_tip";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string exe = GENDYN_EXE, urdf = GENDYN_MODELS_DIR "/ur3.urdf", err = (dir / "err.txt").string();
+  CHECK(std::system((exe + " " + urdf + " --tip tool0 --no-write").c_str()) == 0);
+  int rc = std::system((exe + " " + urdf + " --tip nosuch -o " + (dir / "out").string() + " 2> " + err).c_str());
+  CHECK(WEXITSTATUS(rc) == 2);
+  CHECK_THAT(slurp(err), Catch::Contains("ur3.urdf:") && Catch::Contains("tip link 'nosuch'"));
+  CHECK_FALSE(fs::exists(dir / "out"));
+  rc = std::system((exe + " " GENDYN_MODELS_DIR "/ur3.yaml --tip tool0 --no-write 2>/dev/null").c_str());
+  CHECK(WEXITSTATUS(rc) == 1);
+  fs::remove_all(dir);
+}

@@ -143,7 +143,9 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     rep.kernel = chosen[i]->name;
     if (d.dof <= kMaxRawDof) rep.stages.push_back({"raw", raw_count(raw_outputs(d, rep.kernel))});
     const Candidate* c = &plain;
-    if (grouped && grouped->final_counts[i].total() < plain.final_counts[i].total()) {
+    // The transform list has no inertia in it: only a different GiNaC term order could make
+    // its "regrouped" twin cheaper, and the kernel would then carry a misleading note.
+    if (grouped && rep.kernel != "transforms" && grouped->final_counts[i].total() < plain.final_counts[i].total()) {
       c = &*grouped;
       *chosen[i] = *grouped->ks.all()[i];
       rep.regrouped = true;

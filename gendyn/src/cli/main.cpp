@@ -42,7 +42,7 @@ void make_addresses_reproducible(char** argv) {
 int main(int argc, char** argv) {
   make_addresses_reproducible(argv);
   CLI::App app{"gendyn: robot description -> specialised C++ kinematics and dynamics kernels"};
-  std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report, export_format;
+  std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report, export_format, tip;
   bool time_passes = false, no_write = false, expand = false, tree = false, no_regroup = false, std_trig = false;
   std::string name_override, symbolic;
   bool no_friction = false;
@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-regroup", no_regroup,
                "keep every link's own inertial parameters in the dynamics (default: regroup into base parameters, "
                "same results, fewer operations)");
+  app.add_option("--tip", tip, "URDF input: the link whose frame is the tool frame (default: the last link fixed to the "
+                               "end of the chain)");
   app.add_option("--export", export_format,
                  "write the model as MuJoCo MJCF ('mjcf': NAME.xml) or URDF ('urdf': NAME.urdf) into the output "
                  "directory instead of generating kernels");
@@ -103,7 +105,12 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   try {
-    gendyn::model::RobotModel m = gendyn::model::load_model(model_path);
+    const bool urdf = model_path.size() >= 5 && model_path.compare(model_path.size() - 5, 5, ".urdf") == 0;
+    if (!tip.empty() && !urdf) {
+      std::cerr << "gendyn: error: --tip applies to URDF input only\n";
+      return kExitUsage;
+    }
+    gendyn::model::RobotModel m = urdf ? gendyn::model::load_urdf(model_path, tip) : gendyn::model::load_model(model_path);
     if (!name_override.empty()) m.name = name_override;
     if (!export_format.empty()) {
       std::string file = m.name + gendyn::exporter::file_extension(format);
