@@ -129,20 +129,18 @@ Setup<3> report_rrr_setup() {
   return s;
 }
 
-// models/ur3.yaml: +-2 pi on every joint; only shoulder_pan has velocity / effort limits (2.11
-// rad/s, 330 N m). For the other joints the YAML gives none: pi rad/s (the UR3's 180 deg/s base
-// joints) and the D/A range are used as safety limits here.
+// models/ur3.yaml's limits: +-2 pi on every joint; velocity 2.11 rad/s (shoulder_pan, the seed's
+// simulator), pi (shoulder_lift, elbow) and 2 pi rad/s (wrists); effort 330, 56, 28, 12, 12, 12 N m.
 Setup<6> ur3_setup() {
   Setup<6> s;
   s.home = {0.0, -1.2, 1.0, -1.2, -1.57, 0.0};
   for (std::size_t j = 0; j < 6; ++j) {
     s.limits.q_min[j] = -kTwoPi;
     s.limits.q_max[j] = kTwoPi;
-    s.limits.qd_max[j] = 3.14159265358979323846;
-    s.limits.tau_max[j] = 150.0;
   }
-  s.limits.qd_max[0] = 2.11;
-  s.torque_limit = {330.0, 0, 0, 0, 0, 0};
+  s.limits.qd_max = {2.11, 3.14159265358979323846, 3.14159265358979323846, kTwoPi, kTwoPi, kTwoPi};
+  s.limits.tau_max = {330.0, 56.0, 28.0, 12.0, 12.0, 12.0};
+  s.torque_limit = s.limits.tau_max;
   s.torque_range = 150.0;
   s.seed = 0x5EED0006;
   return s;
@@ -227,7 +225,9 @@ class ControlCycle {
     log_.try_push(r);
     // The simulated arm behind the converters.
     plant_failures_ += !arm_.step(tau, kDt);
-    if (recording_ && i % 16 == 0) recorded_.push_back({q, qd, d, tau, arm_.q(), arm_.qd()});
+    // Only during the untimed sanity run, and never beyond the reserved size: no allocation here.
+    if (recording_ && i % 16 == 0 && recorded_.size() < recorded_.capacity())
+      recorded_.push_back({q, qd, d, tau, arm_.q(), arm_.qd()});
   }
   void on_fault(const core::LoopFault&) noexcept { loop_faulted_ = true; }
 

@@ -84,14 +84,15 @@ struct Cycle {
   void step(std::uint64_t i, runtime::core::TimeNs) {
     const double t = static_cast<double>(i) * kDt;
     // Read: quantised sensors.
-    daq.read(raw_in);
-    runtime::io::decode_frame(daq.channels_in(), raw_in, in);
+    // A failed read or a bad sample does not advance the sequence, so the safety monitor's
+    // stale-sensor watchdog latches if it persists (non-finite values latch at once).
+    const bool frame_ok = daq.read(raw_in) && runtime::io::decode_frame(daq.channels_in(), raw_in, in) == 0;
     Vec q{}, qd{};
     for (std::size_t j = 0; j < kN; ++j) {
       q[j] = in[j].value;
       qd[j] = in[kN + j].value;
     }
-    ++sequence;
+    if (frame_ok) ++sequence;
     // Update: trajectory, servo, safety.
     auto s = move.sample(t);
     runtime::control::Desired<kDof> d;

@@ -6,8 +6,9 @@
 
 namespace crs_arm {
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.054975594951470433;  // from m2, m3, I3zz, I2zz, J1
   constexpr double k1 = -0.0152;  // -((lc3 - l3 + l3)*m3*l2*2)
@@ -120,8 +121,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   F[2] = ((-0.049000000000000002) + qd[2] > 0.0 ? k42 + k43*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k44 + qd[2]*k45 : k46*qd[2])) + t39;
 }
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 0.054975594951470433;  // from m2, m3, I3zz, I2zz, J1
   constexpr double k1 = -0.0152;  // -((lc3 - l3 + l3)*m3*l2*2)
@@ -164,8 +166,9 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[8] = k14;
 }
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
   constexpr double k1 = -9.8000000000000007;  // gravity.z

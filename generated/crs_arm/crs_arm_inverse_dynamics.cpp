@@ -6,8 +6,9 @@
 
 namespace crs_arm {
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = -8.087990575981151e-05;  // -0.01*I3zz
   constexpr double k1 = -0.012800000000000001;  // -(0.0248*m3 + I3zz)

@@ -6,8 +6,9 @@
 
 namespace crs_arm_heavy {
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = 0.09702312560076147;  // from m2, I3zz, I2zz, J1, m3
   constexpr double k1 = 0.26000000000000001;  // q1.viscous+

@@ -26,8 +26,10 @@ struct SinCos {
 // sin(x) and cos(x) together, within 2 ulp of std::sin/std::cos (gendyn --std-trig calls those).
 inline SinCos sin_cos(double x) noexcept {
   if (!(std::fabs(x) < 1e5)) return {std::sin(x), std::cos(x)};
-  constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52: adding and subtracting it rounds
-  const double k = (x * 0.63661977236758134308 + kRound) - kRound;  // nearest multiple of pi/2
+  // The nearest multiple of pi/2, by truncation (exact for |x| < 1e5, and immune to -ffast-math
+  // reassociation, which would undo an add-and-subtract rounding trick).
+  const long long quadrant = static_cast<long long>(x * 0.63661977236758134308 + std::copysign(0.5, x));
+  const double k = static_cast<double>(quadrant);
   const double r = (((x - k * 1.57079632673412561417e+00) - k * 6.07710050630396597660e-11) -
                     k * 2.02226624871116645580e-21) - k * 8.47842766036889956997e-32;
   const double z = r * r;
@@ -37,7 +39,6 @@ inline SinCos sin_cos(double x) noexcept {
   const double c = 1.0 - 0.5 * z + z * z * (4.16666666666666019037e-02 + z * (-1.38888888888741095749e-03 +
                    z * (2.48015872894767294178e-05 + z * (-2.75573143513906633035e-07 +
                    z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
-  const long long quadrant = static_cast<long long>(k);
   const double a = (quadrant & 1) ? c : s, b = (quadrant & 1) ? s : c;
   return {(quadrant & 2) ? -a : a, ((quadrant + 1) & 2) ? -b : b};
 }

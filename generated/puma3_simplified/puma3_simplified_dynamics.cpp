@@ -6,8 +6,9 @@
 
 namespace puma3_simplified {
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 2.5;  // 0.25 + 0.25 + 1 + I1
   constexpr double k1 = 0.5;  // r3 - l3 + l3
@@ -84,8 +85,9 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[8] = k3;
 }
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = -0.5;  // -(r3 - l3 + l3)
   constexpr double k_g = 9.8100000000000005;  // g

@@ -6,8 +6,9 @@
 
 namespace report_rrp_parallel {
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = -0.020131708100627924;  // -0.0225*M2 + -JYY + -KZZ + JXX + KXX + 0.021025*M3
   constexpr double k_C3 = 0.040000000000000001;  // C3

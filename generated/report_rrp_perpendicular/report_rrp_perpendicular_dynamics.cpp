@@ -6,8 +6,9 @@
 
 namespace report_rrp_perpendicular {
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.031910748123124263;  // KZZ + IZZ + JYY + 0.0225*M2
   constexpr double k1 = -0.022726762700618082;  // -0.0225*M2 + -JYY + -KZZ + JXX + KXX + 0.0169*M3

@@ -6,8 +6,9 @@
 
 namespace report_rrp_perpendicular {
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k_f1 = 0.080000000000000002;  // f1
   constexpr double k1 = 0.050000000000000003;  // T1.coulomb+

@@ -6,8 +6,9 @@
 
 namespace report_rrr {
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F, const Params& p) noexcept {
   constexpr double k0 = -0.00049843809173743549;  // -JXY
   constexpr double k1 = -0.037499999999999999;  // -0.5*L3*A2
@@ -110,8 +111,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   F[2] = t47 + (qd[2] > 0.0 ? k26 + t48 : (-qd[2] > 0.0 ? k28 + t48 : 0.0));
 }
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void mass_matrix(const double* q, double* M, const Params& p) noexcept {
   constexpr double k0 = -0.00021617709986254398;  // -KXY
   constexpr double k1 = -0.00049843809173743549;  // -JXY
@@ -150,8 +152,9 @@ void mass_matrix(const double* q, double* M, const Params& p) noexcept {
   M[8] = p.d[4];
 }
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void gravity(const double* q, double* G, const Params& p) noexcept {
   const auto [s_T3, c_T3] = sin_cos(q[2]);
   const auto [s_T2, c_T2] = sin_cos(q[1]);

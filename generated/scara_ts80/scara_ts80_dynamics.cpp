@@ -6,8 +6,9 @@
 
 namespace scara_ts80 {
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 2.8373470833333334;  // from I3zz, I4zz, I2zz, I1zz, m2, m1, m3, m4
   constexpr double k1 = 2.0109599999999999;  // l1*2*(l2/2*m2 + l2*(m3 + m4))

@@ -6,8 +6,9 @@
 
 namespace ur3 {
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = -0.12631826575999996;  // from forearm.Iyy, wrist_3.mass, wrist_2.mass, wrist_1.mass, ...
   constexpr double k1 = 0.0020659735649999999;  // from wrist_2.com.z, d5, wrist_2.mass, wrist_3.com.z, d6, ...
@@ -315,8 +316,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   F[5] = m_ext[2];
 }
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 1.5585593646875;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, forearm.mass, ...
   constexpr double k1 = 0.12228055021000001;  // from wrist_2.mass, wrist_3.mass, wrist_3.Iyy, wrist_2.Iyy
@@ -456,8 +458,9 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[35] = k5;
 }
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = -9.8100000000000005;  // gravity.z
   constexpr double k1 = 9.8100000000000005;  // -gravity.z

@@ -6,8 +6,9 @@
 
 namespace ur3 {
 
-// From the inertial parameters regrouped into base parameters: link j's mass, z first moment and
-// Iyy ride on link j-1 (same results as the model as written; gendyn --no-regroup keeps them).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = -0.051978537660000004;  // from a3, d4, wrist_1.mass, wrist_3.mass, wrist_2.mass, ...
   constexpr double k1 = 0.33381826576000001;  // from forearm.mass, wrist_3.mass, wrist_2.mass, wrist_1.mass, ...
