@@ -396,3 +396,198 @@ TEST_CASE("URDF input: bad files give file:line:col and no model", "[urdf][diagn
     std::filesystem::remove_all(dir);
   }
 }
+
+namespace {
+
+// A temporary directory, removed at the end of the scope.
+struct TempDir {
+  explicit TempDir(const std::string& name) : path(std::filesystem::temp_directory_path() / name) {
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() { std::filesystem::remove_all(path); }
+  std::filesystem::path path;
+};
+
+// The ModelError of loading the YAML `text` (as file `file`), or an empty message.
+model::ModelError yaml_error_of(const std::string& text, const std::string& file) {
+  try {
+    model::load_model_from_string(text, file);
+  } catch (const model::ModelError& e) {
+    return e;
+  }
+  return model::ModelError("", {}, "");
+}
+
+// Evaluates `kernel` with the symbolic parameters at their defaults except those in `over`.
+std::vector<double> eval_at(const Kernels& k, const ir::Kernel& kernel, const VectorXd& q, const VectorXd& qd,
+                            const VectorXd& qdd, const std::map<std::string, double>& over) {
+  std::map<std::string, double> params(k.d.params.begin(), k.d.params.end());
+  for (const auto& [n, v] : over) params[n] = v;
+  return ir::evaluate(kernel, [&](const ir::Input& in) {
+    auto i = static_cast<Eigen::Index>(in.index);
+    switch (in.kind) {
+      case ir::InputKind::kQ: return q(i);
+      case ir::InputKind::kQd: return qd(i);
+      case ir::InputKind::kQdd: return qdd(i);
+      case ir::InputKind::kParam: return params.at(in.name);
+      default: return 0.0;
+    }
+  });
+}
+
+}  // namespace
+
+TEST_CASE("URDF input: a YAML model on a URDF adds friction, a motor and a symbolic payload", "[urdf]") {
+  const TempDir dir("gendyn_test_yaml_on_urdf");
+  const std::filesystem::path urdf = std::filesystem::path(GENDYN_MODELS_DIR) / "ur3.urdf";
+  // The URDF named relative to the YAML file.
+  const std::string rel = std::filesystem::relative(urdf, dir.path).string();
+  const std::string text = "urdf: " + rel + "\n" + R"(name: ur3_payload
+parameters:
+  payload: 0.5
+  m6: 0.35 + payload
+symbolic: [payload]
+joints:
+  - name: shoulder_lift
+    friction: {viscous: 0.3, coulomb: 0.2}
+  - name: elbow
+    friction: {viscous: [0.2, 0.25], coulomb: [0.1, -0.12], band: 0.05}
+    motor: {gear_ratio: 100, rotor_inertia: 3e-6}
+    limits: {effort: 20}
+links:
+  - name: wrist_3
+    mass: m6
+    com: [0, 0, 0.01]
+)";
+  const std::filesystem::path yaml = dir.path / "ur3_payload.yaml";
+  std::ofstream(yaml) << text;
+  const model::RobotModel m = model::load_model(yaml.string());
+  const model::RobotModel u = model::load_urdf(urdf.string());
+  REQUIRE(m.dof() == 6);
+  CHECK(m.name == "ur3_payload");
+  CHECK(m.source_file == yaml.string());
+  for (std::size_t i = 0; i < 6; ++i) {
+    CHECK(m.joints[i].name == u.joints[i].name);
+    CHECK(m.joints[i].geometry == model::JointGeometry::kOrigin);
+    CHECK(m.joints[i].friction.present == (i == 1 || i == 2));
+    CHECK(m.joints[i].motor.present == (i == 2));
+    CHECK(m.links[i].mass.depends_on_symbolic == (i == 5));
+    if (i != 5) CHECK(m.links[i].mass.value == u.links[i].mass.value);
+  }
+  CHECK(m.joints[1].friction.viscous_neg.value == 0.3);
+  CHECK(m.joints[1].friction.coulomb_neg.value == -0.2);
+  CHECK(m.joints[2].friction.has_band);
+  CHECK(m.joints[2].motor.rotor_inertia.value == 3e-6);
+  // Limits merge key by key: the effort is the YAML's, position and velocity the URDF's.
+  CHECK(m.joints[2].limits.effort.value == 20.0);
+  CHECK(m.joints[2].limits.has_position);
+  CHECK(m.joints[2].limits.velocity.value == u.joints[2].limits.velocity.value);
+  CHECK(m.links[5].mass.value == Approx(0.85).epsilon(1e-15));
+  CHECK(m.links[5].com[2].value == 0.01);
+  CHECK(m.links[5].inertia.xx.value == u.links[5].inertia.xx.value);
+
+  const ref::RefArm arm(m);
+  model::RobotModel heavy = m;  // the same arm with payload = 2 (what the Params input must reproduce)
+  heavy.links[5].mass.value = 0.35 + 2.0;
+  const ref::RefArm heavy_arm(heavy);
+  auto pipeline = passes::parse_pipeline(passes::kDefaultPipeline);
+  for (bool regroup : {false, true}) {
+    const Kernels k = kernels_of(m, regroup);
+    // The payload is a Params input of the kernels.
+    REQUIRE(k.d.params.size() == 1);
+    CHECK(k.d.params[0].first == "payload");
+    CHECK(k.d.params[0].second == 0.5);
+    bool param_input = false;
+    for (const auto& in : k.tau.graph.inputs()) param_input = param_input || (in.kind == ir::InputKind::kParam && in.name.find("payload") != std::string::npos);
+    CHECK(param_input);
+    const ir::Kernel dyn = passes::run_pipeline(sym::lower(k.d).dynamics, pipeline);
+    ref::StateSampler s(arm, 17);
+    double worst = 0, worst_heavy = 0, worst_F = 0;
+    bool friction_seen = false;
+    for (int t = 0; t < kStates; ++t) {
+      const VectorXd q = s.q(), qd = s.qd(), qdd = s.qdd();
+      worst = std::max(worst, ref::rel_error(vec(eval(k, k.tau, q, qd, qdd)), ref::inverse_dynamics(arm, q, qd, qdd)));
+      worst = std::max(worst, ref::rel_error(ref::from_row_major(eval(k, k.M, q, qd, qdd).data(), 6, 6), ref::mass_matrix(arm, q)));
+      worst = std::max(worst, ref::rel_error(vec(eval(k, k.G, q, qd, qdd)), ref::gravity(arm, q)));
+      const std::map<std::string, double> p2{{"payload", 2.0}};
+      worst_heavy = std::max(worst_heavy, ref::rel_error(vec(eval_at(k, k.tau, q, qd, qdd, p2)), ref::inverse_dynamics(heavy_arm, q, qd, qdd)));
+      worst_heavy = std::max(worst_heavy, ref::rel_error(vec(eval_at(k, k.G, q, qd, qdd, p2)), ref::gravity(heavy_arm, q)));
+      // F (no base acceleration, no external wrench) is the friction alone.
+      const auto out = eval(k, dyn, q, qd, qdd);
+      VectorXd F = VectorXd::Zero(6);
+      for (std::size_t o = 0; o < dyn.outputs.size(); ++o)
+        if (dyn.outputs[o].array == "F") F(dyn.outputs[o].index) = out[o];
+      const VectorXd want = ref::friction(arm, qd);
+      worst_F = std::max(worst_F, ref::rel_error(F, want));
+      friction_seen = friction_seen || (F(1) != 0 && F(2) != 0);
+      CHECK(F(0) == 0.0);
+      CHECK(F(5) == 0.0);
+    }
+    INFO("regroup " << regroup << ", worst " << worst << ", with payload 2 " << worst_heavy << ", F " << worst_F);
+    CHECK(worst <= kTol);
+    CHECK(worst_heavy <= kTol);
+    CHECK(worst_F <= kTol);
+    CHECK(friction_seen);
+  }
+}
+
+TEST_CASE("URDF input: a YAML model on a URDF gets YAML positions, the URDF's errors URDF positions", "[urdf][diagnostics]") {
+  const TempDir dir("gendyn_test_yaml_on_urdf_errors");
+  const std::string file = (dir.path / "m.yaml").string();
+  const std::string head = "urdf: " + (std::filesystem::path(GENDYN_MODELS_DIR) / "ur3.urdf").string() + "\n";
+  SECTION("a good one loads; name, gravity and tool default to the URDF's") {
+    const model::RobotModel m = model::load_model_from_string(head, file);
+    CHECK(m.name == "ur3");
+    CHECK(m.gravity[2].value == -9.81);
+    CHECK(m.tool.xyz[2].value == 0.0819);
+  }
+  SECTION("unknown joint name") {
+    const auto e = yaml_error_of(head + "joints:\n  - name: elbow\n    friction: {viscous: 1}\n  - name: elbo\n    friction: {viscous: 1}\n", file);
+    CHECK(e.file() == file);
+    CHECK(e.pos().line == 5);
+    CHECK(e.pos().column == 11);
+    CHECK_THAT(e.message(), Catch::Contains("unknown joint 'elbo'") && Catch::Contains("shoulder_pan, shoulder_lift, elbow, wrist_1"));
+  }
+  SECTION("unknown link name") {
+    const auto e = yaml_error_of(head + "links:\n  - {name: tool0, mass: 1}\n", file);
+    CHECK(e.pos().line == 3);
+    CHECK(e.pos().column == 12);
+    CHECK_THAT(e.message(), Catch::Contains("unknown link 'tool0'") && Catch::Contains("wrist_3"));
+  }
+  SECTION("a dh key: geometry comes from the URDF") {
+    const auto e = yaml_error_of(head + "joints:\n  - name: elbow\n    dh: {a: 0.1}\n", file);
+    CHECK(e.pos().line == 4);
+    CHECK(e.pos().column == 5);
+    CHECK_THAT(e.message(), Catch::Contains("geometry comes from the URDF"));
+    const auto c = yaml_error_of("convention: mdh\n" + head, file);
+    CHECK(c.pos().line == 1);
+    CHECK_THAT(c.message(), Catch::Contains("geometry comes from the URDF"));
+  }
+  SECTION("an unknown key of a joint entry") {
+    const auto e = yaml_error_of(head + "joints:\n  - name: elbow\n    frction: {viscous: 1}\n", file);
+    CHECK(e.pos().line == 4);
+    CHECK_THAT(e.message(), Catch::Contains("unknown key 'frction'"));
+  }
+  SECTION("an undefined parameter in an override") {
+    const auto e = yaml_error_of(head + "links:\n  - name: wrist_3\n    mass: M3\n", file);
+    CHECK(e.pos().line == 4);
+    CHECK(e.pos().column == 11);
+    CHECK_THAT(e.message(), Catch::Contains("undefined parameter 'M3'"));
+  }
+  SECTION("missing URDF file: the position of the urdf key") {
+    const auto e = yaml_error_of("name: x\nurdf: nope.urdf\n", file);
+    CHECK(e.file() == file);
+    CHECK(e.pos().line == 2);
+    CHECK(e.pos().column == 1);
+    CHECK_THAT(e.message(), Catch::Contains("cannot open URDF file") && Catch::Contains("nope.urdf"));
+  }
+  SECTION("an error inside the URDF keeps the URDF's file:line:col") {
+    const std::filesystem::path bad = dir.path / "bad.urdf";
+    std::ofstream(bad) << "<robot name=\"r\">\n  <link name=\"a\">\n  </joint>\n</robot>\n";
+    const auto e = yaml_error_of("urdf: bad.urdf\n", file);
+    CHECK(e.file() == bad.string());
+    CHECK(e.pos().line == 3);
+    CHECK(e.pos().column == 3);
+  }
+}

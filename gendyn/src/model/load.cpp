@@ -3,7 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -68,6 +70,7 @@ class Loader {
     m.source_file = file_;
     m.hash = fnv1a_hex(text);
     if (!root.IsMap()) fail(root, "expected a mapping with keys name, joints, links (the top level of a model)");
+    if (root["urdf"]) return load_on_urdf(root, text);
     check_keys(root, {"name", "convention", "gravity", "parameters", "symbolic", "joints", "links", "tool"});
 
     const YAML::Node name = require(root, "name", "the model's name, a C++ identifier");
@@ -101,6 +104,12 @@ class Loader {
       fail(links, "expected " + std::to_string(joints.size()) + " links (one per joint), got " + std::to_string(links.size()));
     for (const auto& l : links) m.links.push_back(load_link(l, m.links.size()));
 
+    load_tool(root, m);
+    return m;
+  }
+
+ private:
+  void load_tool(const YAML::Node& root, RobotModel& m) {
     if (root["tool"]) {
       const YAML::Node t = root["tool"];
       if (!t.IsMap()) fail(t, "expected a mapping with xyz and rpy");
@@ -111,10 +120,86 @@ class Loader {
       m.tool.xyz = zero3();
       m.tool.rpy = zero3();
     }
+  }
+
+  // A model on a URDF (`urdf: file`): the URDF gives the chain, geometry, inertia and whatever
+  // limits and friction it has; the YAML adds parameters and overrides joint data, link inertial
+  // data, gravity, tool and name, by the URDF's names.
+  RobotModel load_on_urdf(const YAML::Node& root, const std::string& text) {
+    for (const char* k : {"convention"}) {
+      if (root[k]) fail(key_of(root, k), std::string("'") + k + "' does not apply to a model on a URDF (geometry comes from the URDF)");
+    }
+    check_keys(root, {"name", "urdf", "tip", "gravity", "parameters", "symbolic", "joints", "links", "tool"});
+    const YAML::Node urdf = root["urdf"];
+    const std::string rel = scalar(urdf, "the path of a URDF file, relative to this file");
+    std::filesystem::path path(rel);
+    if (path.is_relative()) path = std::filesystem::path(file_).parent_path() / path;
+    std::ifstream in(path, std::ios::binary);
+    if (!in || std::filesystem::is_directory(path))
+      fail(key_of(root, "urdf"), "cannot open URDF file '" + path.string() + "' (named relative to this file)");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string tip = root["tip"] ? scalar(root["tip"], "the name of the tool link") : "";
+    RobotModel m = load_urdf_from_string(ss.str(), path.string(), tip);  // URDF errors: URDF positions
+    m.source_file = file_;
+    m.hash = fnv1a_hex(text + '\0' + ss.str());
+
+    if (root["name"]) {
+      const YAML::Node name = root["name"];
+      m.name = scalar(name, "a C++ identifier");
+      if (!is_identifier(m.name)) fail(name, "model name '" + m.name + "' is not usable as a C++ identifier (expected letters, digits and _ , not a keyword)");
+    }
+    load_parameters(root, m);
+    if (root["gravity"]) m.gravity = vec3(root["gravity"], "gravity");
+
+    auto known = [](const auto& items) {
+      std::string list;
+      for (const auto& it : items) list += (list.empty() ? "" : ", ") + it.name;
+      return list;
+    };
+    if (root["joints"]) {
+      const YAML::Node joints = root["joints"];
+      if (!joints.IsSequence()) fail(joints, "expected a list of joint entries {name, limits, friction, motor}");
+      std::set<std::string> seen;
+      for (const auto& n : joints) {
+        if (!n.IsMap()) fail(n, "expected a joint entry {name, limits, friction, motor}");
+        for (const char* k : {"dh", "type"})
+          if (n[k]) fail(key_of(n, k), std::string("'") + k + "' does not apply to a joint of a model on a URDF (geometry comes from the URDF)");
+        check_keys(n, {"name", "limits", "friction", "motor"});
+        const YAML::Node name = require(n, "name", "the name of a moving joint of the URDF");
+        const std::string nm = scalar(name, "a joint name");
+        auto it = std::find_if(m.joints.begin(), m.joints.end(), [&](const Joint& j) { return j.name == nm; });
+        if (it == m.joints.end()) fail(name, "unknown joint '" + nm + "' (the URDF's moving joints are " + known(m.joints) + ")");
+        if (!seen.insert(nm).second) fail(name, "joint '" + nm + "' is given twice");
+        load_joint_data(n, *it);
+      }
+    }
+    if (root["links"]) {
+      const YAML::Node links = root["links"];
+      if (!links.IsSequence()) fail(links, "expected a list of link entries {name, mass, com, inertia}");
+      std::set<std::string> seen;
+      for (const auto& n : links) {
+        if (!n.IsMap()) fail(n, "expected a link entry {name, mass, com, inertia}");
+        check_keys(n, {"name", "mass", "com", "inertia"});
+        const YAML::Node name = require(n, "name", "the name of a moving link of the URDF");
+        const std::string nm = scalar(name, "a link name");
+        auto it = std::find_if(m.links.begin(), m.links.end(), [&](const Link& l) { return l.name == nm; });
+        if (it == m.links.end()) fail(name, "unknown link '" + nm + "' (the URDF's moving links are " + known(m.links) + ")");
+        if (!seen.insert(nm).second) fail(name, "link '" + nm + "' is given twice");
+        load_link_data(n, *it, false);
+      }
+    }
+    if (root["tool"]) load_tool(root, m);
     return m;
   }
 
- private:
+  // The key node of `key` in `map` (for diagnostics about the key itself).
+  YAML::Node key_of(const YAML::Node& map, const char* key) const {
+    for (auto it = map.begin(); it != map.end(); ++it)
+      if (it->first.IsScalar() && it->first.Scalar() == key) return it->first;
+    return map[key];
+  }
+
   std::string file_;
   // Parameter table: name -> index into params_, built before any quantity is read.
   std::map<std::string, std::size_t> index_;
@@ -304,54 +389,62 @@ class Loader {
       if (dh["offset"]) j.dh.offset = quantity(dh["offset"], "dh offset");
     }
 
-    if (n["limits"]) {
-      const YAML::Node l = n["limits"];
-      if (!l.IsMap()) fail(l, "expected a mapping {position: [lo, hi], velocity, effort}");
-      check_keys(l, {"position", "velocity", "effort"});
-      if (l["position"]) {
-        const YAML::Node p = l["position"];
-        if (!p.IsSequence() || p.size() != 2) fail(p, "expected position limits as [lower, upper]");
-        j.limits.has_position = true;
-        j.limits.lower = quantity(p[0], "lower position limit");
-        j.limits.upper = quantity(p[1], "upper position limit");
-        if (!(j.limits.lower.value < j.limits.upper.value)) fail(p, "lower position limit is not below the upper one");
-      }
-      if (l["velocity"]) {
-        j.limits.has_velocity = true;
-        j.limits.velocity = quantity(l["velocity"], "velocity limit");
-        if (j.limits.velocity.value <= 0) fail(l["velocity"], "velocity limit must be positive");
-      }
-      if (l["effort"]) {
-        j.limits.has_effort = true;
-        j.limits.effort = quantity(l["effort"], "effort limit");
-        if (j.limits.effort.value <= 0) fail(l["effort"], "effort limit must be positive");
-      }
-    }
-
-    if (n["friction"]) load_friction(n["friction"], j.friction);
-
     j.motor.gear_ratio = constant(1);
     j.motor.rotor_inertia = constant(0);
     j.motor.torque_constant = constant(0);
     j.motor.back_emf = constant(0);
     j.motor.resistance = constant(0);
     j.motor.inductance = constant(0);
-    if (n["motor"]) {
-      const YAML::Node mo = n["motor"];
-      if (!mo.IsMap()) fail(mo, "expected a mapping of motor data");
-      check_keys(mo, {"gear_ratio", "rotor_inertia", "torque_constant", "back_emf", "resistance", "inductance"});
-      j.motor.present = true;
-      if (mo["gear_ratio"]) j.motor.gear_ratio = quantity(mo["gear_ratio"], "gear ratio");
-      if (mo["rotor_inertia"]) {
-        j.motor.rotor_inertia = quantity(mo["rotor_inertia"], "rotor inertia");
-        if (j.motor.rotor_inertia.value < 0) fail(mo["rotor_inertia"], "rotor inertia must not be negative");
-      }
-      if (mo["torque_constant"]) j.motor.torque_constant = quantity(mo["torque_constant"], "torque constant");
-      if (mo["back_emf"]) j.motor.back_emf = quantity(mo["back_emf"], "back-EMF constant");
-      if (mo["resistance"]) j.motor.resistance = quantity(mo["resistance"], "resistance");
-      if (mo["inductance"]) j.motor.inductance = quantity(mo["inductance"], "inductance");
-    }
+    load_joint_data(n, j);
     return j;
+  }
+
+  // The non-geometric joint data (limits, friction, motor) of a joint entry `n`: `limits` keys
+  // given replace those in `j` (the others stay), `friction` and `motor` replace the whole model.
+  void load_joint_data(const YAML::Node& n, Joint& j) {
+    if (n["limits"]) load_limits(n["limits"], j.limits);
+    if (n["friction"]) load_friction(n["friction"], j.friction);
+    if (n["motor"]) load_motor(n["motor"], j.motor);
+  }
+
+  void load_limits(const YAML::Node& l, Limits& lim) {
+    if (!l.IsMap()) fail(l, "expected a mapping {position: [lo, hi], velocity, effort}");
+    check_keys(l, {"position", "velocity", "effort"});
+    if (l["position"]) {
+      const YAML::Node p = l["position"];
+      if (!p.IsSequence() || p.size() != 2) fail(p, "expected position limits as [lower, upper]");
+      lim.has_position = true;
+      lim.lower = quantity(p[0], "lower position limit");
+      lim.upper = quantity(p[1], "upper position limit");
+      if (!(lim.lower.value < lim.upper.value)) fail(p, "lower position limit is not below the upper one");
+    }
+    if (l["velocity"]) {
+      lim.has_velocity = true;
+      lim.velocity = quantity(l["velocity"], "velocity limit");
+      if (lim.velocity.value <= 0) fail(l["velocity"], "velocity limit must be positive");
+    }
+    if (l["effort"]) {
+      lim.has_effort = true;
+      lim.effort = quantity(l["effort"], "effort limit");
+      if (lim.effort.value <= 0) fail(l["effort"], "effort limit must be positive");
+    }
+  }
+
+  void load_motor(const YAML::Node& mo, Motor& m) {
+    if (!mo.IsMap()) fail(mo, "expected a mapping of motor data");
+    check_keys(mo, {"gear_ratio", "rotor_inertia", "torque_constant", "back_emf", "resistance", "inductance"});
+    m.present = true;
+    m.gear_ratio = constant(1);
+    m.rotor_inertia = m.torque_constant = m.back_emf = m.resistance = m.inductance = constant(0);
+    if (mo["gear_ratio"]) m.gear_ratio = quantity(mo["gear_ratio"], "gear ratio");
+    if (mo["rotor_inertia"]) {
+      m.rotor_inertia = quantity(mo["rotor_inertia"], "rotor inertia");
+      if (m.rotor_inertia.value < 0) fail(mo["rotor_inertia"], "rotor inertia must not be negative");
+    }
+    if (mo["torque_constant"]) m.torque_constant = quantity(mo["torque_constant"], "torque constant");
+    if (mo["back_emf"]) m.back_emf = quantity(mo["back_emf"], "back-EMF constant");
+    if (mo["resistance"]) m.resistance = quantity(mo["resistance"], "resistance");
+    if (mo["inductance"]) m.inductance = quantity(mo["inductance"], "inductance");
   }
 
   void load_friction(const YAML::Node& f, Friction& fr) {
@@ -415,10 +508,24 @@ class Loader {
     Link l;
     l.pos = pos_of(n);
     l.name = n["name"] ? scalar(n["name"], "a link name") : "link" + std::to_string(idx + 1);
-    const YAML::Node mass = require(n, "mass", "the link's mass in kg");
-    l.mass = quantity(mass, "mass");
-    if (l.mass.value < 0) fail(mass, "negative mass " + fmt_num(l.mass.value) + " kg (expected >= 0)");
-    l.com = n["com"] ? vec3(n["com"], "com") : zero3();
+    l.com = zero3();
+    load_link_data(n, l, true);
+    return l;
+  }
+
+  // The inertial data of a link entry `n` (mass, com, inertia), each replacing that of `l`; with
+  // `required`, mass and inertia must be given. Checks the result is physically realisable.
+  void load_link_data(const YAML::Node& n, Link& l, bool required) {
+    if (required || n["mass"]) {
+      const YAML::Node mass = require(n, "mass", "the link's mass in kg");
+      l.mass = quantity(mass, "mass");
+      if (l.mass.value < 0) fail(mass, "negative mass " + fmt_num(l.mass.value) + " kg (expected >= 0)");
+    }
+    if (n["com"]) l.com = vec3(n["com"], "com");
+    if (!required && !n["inertia"]) {
+      if (!l.inertia_about_com && (n["mass"] || n["com"])) check_realisable(n, l);
+      return;
+    }
     const YAML::Node in = require(n, "inertia", "{xx, yy, zz, xy, xz, yz, about}");
     if (!in.IsMap()) fail(in, "expected the inertia tensor as {xx, yy, zz, xy, xz, yz, about: com|origin}");
     check_keys(in, {"xx", "yy", "zz", "xy", "xz", "yz", "about"});
@@ -435,6 +542,7 @@ class Loader {
     l.inertia.xy = entry("xy", false);
     l.inertia.xz = entry("xz", false);
     l.inertia.yz = entry("yz", false);
+    l.inertia_about_com = true;
     if (in["about"]) {
       std::string a = scalar(in["about"], "com or origin");
       if (a == "com") l.inertia_about_com = true;
@@ -442,7 +550,6 @@ class Loader {
       else fail(in["about"], "unknown inertia reference '" + a + "' (expected com or origin)");
     }
     check_realisable(in, l);
-    return l;
   }
 
   static std::string fmt_num(double v) {
