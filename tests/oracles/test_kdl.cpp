@@ -7,10 +7,12 @@
 // not compared here (the existing numeric reference covers them).
 
 #include <catch2/catch.hpp>
+#include <vector>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 
+#include "gendyn/export/export.hpp"
 #include "gendyn/model/load.hpp"
 #include "oracles/oracle_support.hpp"
 #include "support/kdl_chain.hpp"
@@ -139,6 +141,37 @@ TEST_CASE("generated kernels agree with KDL", "[oracle][kdl]") {
         INFO("model " << kt.name << " quantity " << quantity);
         CHECK(log.max(quantity) <= oracle::kTol);
       }
+    }
+  }
+}
+
+TEST_CASE("KDL agrees with the numeric reference on models read from URDF", "[oracle][kdl][urdf]") {
+  // models/ur3.urdf and every shipped model's URDF export: explicit joint origins and axes.
+  std::vector<gendyn::model::RobotModel> models{gendyn::model::load_model(std::string(GENDYN_MODELS_DIR) + "/ur3.urdf")};
+  for (const auto& kt : gendyn_test::all_models()) {
+    const auto yaml = gendyn::model::load_model(kt.yaml_path);
+    models.push_back(gendyn::model::load_urdf_from_string(gendyn::exporter::to_urdf(yaml), yaml.name + ".urdf"));
+  }
+  for (const auto& model : models) {
+    INFO(model.name);
+    const KDL::Chain chain = gendyn_test::kdl_chain(model);
+    const KDL::Vector g = gravity_of(model);
+    KDL::ChainDynParam dyn(chain, g);
+    const ref::RefArm arm(model);
+    ref::StateSampler sampler(arm, oracle::kSeed);
+    oracle::ErrorLog log("KDL vs reference, " + model.name + " from URDF");
+    const unsigned n = chain.getNrOfJoints();
+    for (int s = 0; s < oracle::kStates; ++s) {
+      const VectorXd q = sampler.q(), qd = sampler.qd(), qdd = sampler.qdd();
+      log.add("tau", oracle::rel_error(kdl_rne(chain, g, q, qd, qdd), ref::inverse_dynamics(arm, q, qd, qdd) - ref::friction(arm, qd)));
+      KDL::JntSpaceInertiaMatrix h(n);
+      REQUIRE(dyn.JntToMass(jnt(q), h) >= 0);
+      log.add("M", oracle::rel_error(MatrixXd(h.data), ref::mass_matrix(arm, q)));
+    }
+    log.print();
+    for (const auto& quantity : log.quantities()) {
+      INFO("quantity " << quantity);
+      CHECK(log.max(quantity) <= oracle::kTol);
     }
   }
 }

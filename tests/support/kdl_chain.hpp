@@ -86,12 +86,24 @@ inline KDL::Chain kdl_chain(const gendyn::model::RobotModel& m, bool with_rotor_
                                                              : KDL::Frame::Identity();
     const KDL::Frame motion0 = prismatic ? rot_z(j.dh.theta.value) * trans(0, 0, off)
                                          : rot_z(off) * trans(0, 0, j.dh.d.value);
-    const KDL::Frame f_tip = before * motion0 * after;
+    KDL::Frame f_tip = before * motion0 * after;
     // KDL's Segment stores f_tip relative to joint.pose(0), so Segment::pose(q) =
     // joint.pose(q) joint.pose(0)^-1 A_i(0): the joint moves by q about/along its axis, which is
     // z of `before` seen from frame i-1 (through p_before). The offset is already in A_i(0).
     KDL::Joint joint;
-    if (m.convention == Convention::kDh)
+    if (j.geometry == gendyn::model::JointGeometry::kOrigin) {
+      // URDF form: origin (xyz, then Rz Ry Rx), then motion about/along the axis (in the origin
+      // frame); link frame i is the URDF child frame.
+      const auto& o = j.origin;
+      const KDL::Frame origin(KDL::Rotation::RotZ(o.rpy[2].value) * KDL::Rotation::RotY(o.rpy[1].value) *
+                                  KDL::Rotation::RotX(o.rpy[0].value),
+                              KDL::Vector(o.xyz[0].value, o.xyz[1].value, o.xyz[2].value));
+      KDL::Vector axis(o.axis[0], o.axis[1], o.axis[2]);
+      axis.Normalize();
+      f_tip = origin * (prismatic ? KDL::Frame(axis * off) : KDL::Frame(KDL::Rotation::Rot(axis, off)));
+      joint = KDL::Joint(j.name, origin.p, origin.M * axis, prismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis,
+                         1.0, 0.0, rotor);
+    } else if (m.convention == Convention::kDh)
       joint = KDL::Joint(j.name, prismatic ? KDL::Joint::TransZ : KDL::Joint::RotZ, 1.0, 0.0, rotor);
     else
       joint = KDL::Joint(j.name, before.p, before.M.UnitZ(),
