@@ -26,10 +26,16 @@ struct SinCos {
 // sin(x) and cos(x) together, within 2 ulp of std::sin/std::cos (gendyn --std-trig calls those).
 inline SinCos sin_cos(double x) noexcept {
   if (!(std::fabs(x) < 1e5)) return {std::sin(x), std::cos(x)};
-  // The nearest multiple of pi/2, by truncation (exact for |x| < 1e5, and immune to -ffast-math
-  // reassociation, which would undo an add-and-subtract rounding trick).
+  // k: the nearest multiple of pi/2. Adding and subtracting 1.5 * 2^52 rounds in one step; under
+  // -ffast-math that could be reassociated away, so there the (slower) truncation is used.
+#ifdef __FAST_MATH__
   const long long quadrant = static_cast<long long>(x * 0.63661977236758134308 + std::copysign(0.5, x));
   const double k = static_cast<double>(quadrant);
+#else
+  constexpr double kRound = 6755399441055744.0;
+  const double k = (x * 0.63661977236758134308 + kRound) - kRound;
+  const long long quadrant = static_cast<long long>(k);
+#endif
   const double r = (((x - k * 1.57079632673412561417e+00) - k * 6.07710050630396597660e-11) -
                     k * 2.02226624871116645580e-21) - k * 8.47842766036889956997e-32;
   const double z = r * r;
