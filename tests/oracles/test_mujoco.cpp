@@ -197,6 +197,39 @@ TEST_CASE("MJCF export of full inertia tensors (products of inertia) agrees with
   REQUIRE(with_products > 0);
 }
 
+namespace {
+
+// MuJoCo on `model`'s MJCF export against the project's numeric Newton-Euler reference (for
+// models that have no generated kernels in the test tables): tau, V+G and M at kStates states.
+void check_mjcf_against_reference(const gendyn::model::RobotModel& model, const std::string& what) {
+  const int n = model.dof();
+  ModelPtr m = load_mjcf(gendyn::exporter::to_mjcf(model), model.name);
+  REQUIRE(m->nv == n);
+  m->opt.disableflags |= mjDSBL_CONSTRAINT;
+  DataPtr d(mj_makeData(m.get()));
+  const ref::RefArm arm(model);
+  ref::StateSampler sampler(arm, oracle::kSeed);
+  oracle::ErrorLog log("MuJoCo " + what + " vs reference");
+  for (int s = 0; s < oracle::kStates; ++s) {
+    const VectorXd q = sampler.q(), qd = sampler.qd(), qdd = sampler.qdd();
+    inverse(m.get(), d.get(), q, qd, qdd);
+    log.add("tau", oracle::rel_error(Eigen::Map<VectorXd>(d->qfrc_inverse, n),
+                                     ref::inverse_dynamics(arm, q, qd, qdd)));
+    log.add("V+G", oracle::rel_error(Eigen::Map<VectorXd>(d->qfrc_bias, n),
+                                     ref::coriolis(arm, q, qd) + ref::gravity(arm, q)));
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dense(n, n);
+    mj_fullM(m.get(), dense.data(), d->qM);
+    log.add("M", oracle::rel_error(dense, ref::mass_matrix(arm, q)));
+  }
+  log.print();
+  for (const auto& quantity : log.quantities()) {
+    INFO("quantity " << quantity);
+    CHECK(log.max(quantity) <= oracle::kTol);
+  }
+}
+
+}  // namespace
+
 TEST_CASE("MJCF export of a model with large products of inertia agrees with the numeric reference",
           "[oracle][mujoco]") {
   // ur3.yaml has diagonal tensors with repeated moments; adding products of inertia makes the
@@ -217,32 +250,7 @@ TEST_CASE("MJCF export of a model with large products of inertia agrees with the
   const TempFile file("gendyn_oracle_ur3_products", ".yaml", yaml);
   const auto model = gendyn::model::load_model(file.str());
   REQUIRE(has_products_of_inertia(model));
-  const int n = model.dof();
-  const std::string xml = gendyn::exporter::to_mjcf(model);
-  ModelPtr m = load_mjcf(xml, "ur3_products");
-  REQUIRE(m->nv == n);
-  m->opt.disableflags |= mjDSBL_CONSTRAINT;
-  DataPtr d(mj_makeData(m.get()));
-  const ref::RefArm arm(model);
-  ref::StateSampler sampler(arm, oracle::kSeed);
-  oracle::ErrorLog log("MuJoCo ur3 + products of inertia vs reference");
-  const VectorXd zero = VectorXd::Zero(n);
-  for (int s = 0; s < oracle::kStates; ++s) {
-    const VectorXd q = sampler.q(), qd = sampler.qd(), qdd = sampler.qdd();
-    inverse(m.get(), d.get(), q, qd, qdd);
-    log.add("tau", oracle::rel_error(Eigen::Map<VectorXd>(d->qfrc_inverse, n),
-                                     ref::inverse_dynamics(arm, q, qd, qdd)));
-    log.add("V+G", oracle::rel_error(Eigen::Map<VectorXd>(d->qfrc_bias, n),
-                                     ref::coriolis(arm, q, qd) + ref::gravity(arm, q)));
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dense(n, n);
-    mj_fullM(m.get(), dense.data(), d->qM);
-    log.add("M", oracle::rel_error(dense, ref::mass_matrix(arm, q)));
-  }
-  log.print();
-  for (const auto& quantity : log.quantities()) {
-    INFO("quantity " << quantity);
-    CHECK(log.max(quantity) <= oracle::kTol);
-  }
+  check_mjcf_against_reference(model, "ur3 + products of inertia");
 }
 
 TEST_CASE("a model read from URDF exports to MJCF that agrees with the numeric reference", "[oracle][mujoco][urdf]") {
@@ -267,28 +275,7 @@ TEST_CASE("a model read from URDF exports to MJCF that agrees with the numeric r
   const TempFile file("gendyn_oracle_tilted", ".urdf", tilted);
   for (const std::string& path : {std::string(GENDYN_MODELS_DIR) + "/ur3.urdf", file.str()}) {
     INFO(path);
-    const auto model = gendyn::model::load_model(path);
-    const int n = model.dof();
-    ModelPtr m = load_mjcf(gendyn::exporter::to_mjcf(model), "from_urdf");
-    REQUIRE(m->nv == n);
-    m->opt.disableflags |= mjDSBL_CONSTRAINT;
-    DataPtr d(mj_makeData(m.get()));
-    const ref::RefArm arm(model);
-    ref::StateSampler sampler(arm, oracle::kSeed);
-    oracle::ErrorLog log("MuJoCo (MJCF of a URDF model) vs reference");
-    for (int s = 0; s < oracle::kStates; ++s) {
-      const VectorXd q = sampler.q(), qd = sampler.qd(), qdd = sampler.qdd();
-      inverse(m.get(), d.get(), q, qd, qdd);
-      log.add("tau", oracle::rel_error(Eigen::Map<VectorXd>(d->qfrc_inverse, n), ref::inverse_dynamics(arm, q, qd, qdd)));
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dense(n, n);
-      mj_fullM(m.get(), dense.data(), d->qM);
-      log.add("M", oracle::rel_error(dense, ref::mass_matrix(arm, q)));
-    }
-    log.print();
-    for (const auto& quantity : log.quantities()) {
-      INFO("quantity " << quantity);
-      CHECK(log.max(quantity) <= oracle::kTol);
-    }
+    check_mjcf_against_reference(gendyn::model::load_model(path), "(MJCF of a URDF model)");
   }
 }
 

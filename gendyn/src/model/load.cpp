@@ -1,4 +1,5 @@
 #include "gendyn/model/load.hpp"
+#include "source_hash.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -28,16 +29,6 @@ ModelError::ModelError(std::string file, SourcePos pos, std::string message)
 
 namespace {
 
-std::string fnv1a_hex(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 bool is_identifier(const std::string& s) {
   if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
@@ -68,7 +59,7 @@ class Loader {
     }
     RobotModel m;
     m.source_file = file_;
-    m.hash = fnv1a_hex(text);
+    m.hash = detail::source_hash(text);
     if (!root.IsMap()) fail(root, "expected a mapping with keys name, joints, links (the top level of a model)");
     if (root["urdf"]) return load_on_urdf(root, text);
     check_keys(root, {"name", "convention", "gravity", "parameters", "symbolic", "joints", "links", "tool"});
@@ -142,7 +133,7 @@ class Loader {
     const std::string tip = root["tip"] ? scalar(root["tip"], "the name of the tool link") : "";
     RobotModel m = load_urdf_from_string(ss.str(), path.string(), tip);  // URDF errors: URDF positions
     m.source_file = file_;
-    m.hash = fnv1a_hex(text + '\0' + ss.str());
+    m.hash = detail::source_hash(text + '\0' + ss.str());
 
     if (root["name"]) {
       const YAML::Node name = root["name"];

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "gendyn/model/load.hpp"
+#include "source_hash.hpp"
 
 namespace gendyn::model {
 
@@ -191,16 +192,6 @@ class XmlScan {
 
 // ---- Helpers ---------------------------------------------------------------------------------
 
-std::string fnv1a_hex(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 Quantity number(double v, SourcePos pos = {}) {
   Quantity q;
@@ -273,7 +264,7 @@ class UrdfLoader {
 
     RobotModel m;
     m.source_file = file_;
-    m.hash = fnv1a_hex(text);
+    m.hash = detail::source_hash(text);
     m.name = u->getName();
     m.convention = Convention::kMdh;
     for (int k = 0; k < 3; ++k) m.gravity[static_cast<std::size_t>(k)] = number(k == 2 ? -9.81 : 0.0);
