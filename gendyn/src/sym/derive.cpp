@@ -280,15 +280,11 @@ class Deriver {
       ex a = convert(*angle.expr);
       return {GiNaC::cos(a), GiNaC::sin(a)};
     }
-    double v = angle.value;
-    double k = std::round(v / (std::numbers::pi / 2));
-    if (std::abs(v - k * std::numbers::pi / 2) < 1e-12) {
-      static const int kCos[4] = {1, 0, -1, 0}, kSin[4] = {0, 1, 0, -1};
-      int idx = static_cast<int>(((static_cast<long long>(k) % 4) + 4) % 4);
-      return {ex(kCos[idx]), ex(kSin[idx])};
-    }
+    const double v = angle.value;
+    const auto [c, s] = cos_sin_value(v);
+    if (right_angle(v)) return {ex(static_cast<int>(c)), ex(static_cast<int>(s))};
     std::string t = model::to_string(*angle.expr);
-    return {constant_symbol("cos(" + t + ")", std::cos(v)), constant_symbol("sin(" + t + ")", std::sin(v))};
+    return {constant_symbol("cos(" + t + ")", c), constant_symbol("sin(" + t + ")", s)};
   }
 
   // The joint angle q + offset as GiNaC sees it: right-angle offsets stay exact multiples of pi,
@@ -297,8 +293,7 @@ class Deriver {
     if (off.depends_on_symbolic) return convert(*off.expr);
     double v = off.value;
     if (v == 0.0) return 0;
-    double k = std::round(v / (std::numbers::pi / 2));
-    if (std::abs(v - k * std::numbers::pi / 2) < 1e-12) return GiNaC::numeric(static_cast<long>(k), 2) * GiNaC::Pi;
+    if (right_angle(v)) return GiNaC::numeric(std::lround(v / (std::numbers::pi / 2)), 2) * GiNaC::Pi;
     return constant_symbol(model::to_string(*off.expr), v);
   }
 
@@ -309,12 +304,18 @@ class Deriver {
     return constant_symbol(label, v);
   }
 
+  // A multiple of π/2 to within 1e-12: its cos and sin are taken as exactly 0 and ±1.
+  static bool right_angle(double v) {
+    const double k = std::round(v / (std::numbers::pi / 2));
+    return std::abs(v - k * std::numbers::pi / 2) < 1e-12;
+  }
+
   // cos and sin of a constant angle as doubles, right angles exactly.
   static std::pair<double, double> cos_sin_value(double v) {
-    double k = std::round(v / (std::numbers::pi / 2));
-    if (std::abs(v - k * std::numbers::pi / 2) < 1e-12) {
+    if (right_angle(v)) {
       static const int kCos[4] = {1, 0, -1, 0}, kSin[4] = {0, 1, 0, -1};
-      int idx = static_cast<int>(((static_cast<long long>(k) % 4) + 4) % 4);
+      const auto k = static_cast<long long>(std::round(v / (std::numbers::pi / 2)));
+      const int idx = static_cast<int>(((k % 4) + 4) % 4);
       return {kCos[idx], kSin[idx]};
     }
     return {std::cos(v), std::sin(v)};
