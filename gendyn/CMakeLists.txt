@@ -5,6 +5,8 @@ add_library(gendyn_core STATIC
   src/model/load_urdf.cpp
   src/ir/graph.cpp
   src/ir/rewrite.cpp
+  src/ir/derivative.cpp
+  src/ir/linear_solve.cpp
   src/sym/derive.cpp
   src/sym/lower.cpp
   src/passes/fold_constants.cpp

@@ -32,6 +32,7 @@ add_executable(gendyn_tests
   test_reference_self.cpp
   test_kernels_vs_reference.cpp
   test_physics.cpp
+  test_derived_kernels.cpp
   test_urdf_input.cpp
   seeds/test_report.cpp
   seeds/test_scara_ts80.cpp

@@ -79,6 +79,8 @@ std::vector<GiNaC::ex> raw_outputs(const sym::Derivation& d, const std::string& 
   }
   if (kernel == "dynamics" || kernel == "gravity") outs.insert(outs.end(), d.G.begin(), d.G.end());
   if (kernel == "inverse_dynamics") outs.insert(outs.end(), d.tau.begin(), d.tau.end());
+  if (kernel == "jacobian" || kernel == "jacobian_tool")
+    for (unsigned i = 0; i < 6 * n; ++i) outs.push_back((kernel == "jacobian" ? d.J : d.J_tool)(i / n, i % n));
   return outs;
 }
 
@@ -93,6 +95,7 @@ struct Candidate {
 Candidate optimise(const sym::Derivation& d, const GenerateOptions& opt, const passes::PipelineHooks& hooks) {
   sym::LowerOptions lo;
   lo.expand = opt.expand;
+  lo.kernels = opt.kernels;
   Candidate c{sym::lower(d, lo), {}, {}};
   auto pipeline = passes::parse_pipeline(opt.passes);
   for (ir::Kernel* k : c.ks.all()) {
@@ -141,7 +144,8 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   for (std::size_t i = 0; i < chosen.size(); ++i) {
     KernelReport rep;
     rep.kernel = chosen[i]->name;
-    if (d.dof <= kMaxRawDof) rep.stages.push_back({"raw", raw_count(raw_outputs(d, rep.kernel))});
+    std::vector<GiNaC::ex> raw = d.dof <= kMaxRawDof ? raw_outputs(d, rep.kernel) : std::vector<GiNaC::ex>{};
+    if (!raw.empty()) rep.stages.push_back({"raw", raw_count(raw)});
     const Candidate* c = &plain;
     // The transform list has no inertia in it: only a different GiNaC term order could make
     // its "regrouped" twin cheaper, and the kernel would then carry a misleading note.

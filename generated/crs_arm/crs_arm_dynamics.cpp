@@ -182,6 +182,72 @@ void gravity(const double* q, double* G) noexcept {
   G[2] = t0;
 }
 
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
+void coriolis(const double* q, const double* qd, double* C) noexcept {
+  constexpr double k0 = -0.0152;  // -((lc3 - l3 + l3)*m3*l2*2)
+  constexpr double k1 = 0.00016175981151962302;  // 0.02*I3zz
+  constexpr double k2 = -0.0087560047120094249;  // -(-0.3*I3zz + 0.0248*m3 + 0.8*I3zz)
+  constexpr double k3 = 0.022816316;  // -0.3*I2zz + 0.015575*m2 + 0.8*I2zz + 0.064516*m3
+  constexpr double k4 = -0.00016175981151962302;  // -0.02*I3zz
+  constexpr double k5 = -0.0076;  // -((lc3 - l3 + l3)*m3*l2)
+  constexpr double k6 = 0.00028734735999999994;  // 0.02*I2zz
+  constexpr double k7 = 0.0076;  // -(-((lc3 - l3 + l3)*m3*l2))
+  constexpr double k8 = -0.00032351962303924604;  // -0.02*I3zz*2
+  constexpr double k9 = 0.0087560047120094249;  // -(-(-0.3*I3zz + 0.0248*m3 + 0.8*I3zz))
+  constexpr double k10 = -8.087990575981151e-05;  // -0.01*I3zz
+  constexpr double k11 = 0.00024263971727943453;  // 0.03*I3zz
+  constexpr double k12 = -0.00024263971727943453;  // -0.03*I3zz
+  constexpr double k13 = 8.087990575981151e-05;  // 0.01*I3zz
+  constexpr double k14 = 0.00043102103999999986;  // 0.03*I2zz
+  constexpr double k15 = 0.00014367367999999997;  // 0.01*I2zz
+  constexpr double k16 = -0.0076;  // (-((lc3 - l3 + l3)*m3*l2) + -((lc3 - l3 + l3)*m3*l2))*0.5
+  constexpr double k17 = 0.0076;  // ((lc3 - l3 + l3)*m3*l2*2)*0.5
+  const auto [s_q2, c_q2] = sin_cos(q[1]);
+  const auto [s_q3, c_q3] = sin_cos(q[2]);
+  const double t0 = c_q3*k1;
+  const double t1 = t0*s_q3;
+  const double t2 = c_q3*k2 + k1*s_q3;
+  const double t3 = c_q3*t2;
+  const double t4 = k0*s_q3 + t1 + t3;
+  const double t5 = s_q3*k2 + k4*c_q3;
+  const double t6 = s_q3*t5;
+  const double t7 = t1 + k3 - t6;
+  const double t8 = c_q3*k5 + k6;
+  const double t9 = -t2*s_q3;
+  const double t10 = t8 + t9 + k1*(c_q3*c_q3);
+  const double t11 = -c_q3*t5;
+  const double t12 = k4*(s_q3*s_q3) + t8 + t11;
+  const double t13 = c_q2*(s_q2*t4 + s_q2*t7 - t10*c_q2 - c_q2*t12) + s_q2*(c_q2*t4 - (-c_q2*t7 - t10*s_q2) + s_q2*t12);
+  const double t14 = t9 + (k4*s_q3*s_q3 + c_q3*t0);
+  const double t15 = (k7*s_q3 + k8*c_q3*s_q3) - t3;
+  const double t16 = t0 + k9*s_q3;
+  const double t17 = c_q3*k0;
+  const double t18 = c_q2*(-(t14 + t11)*c_q2 - s_q2*(t15 - s_q3*t16)) + s_q2*(-(t15 + t6)*c_q2 + s_q2*(t14 + t17 + c_q3*t16));
+  const double t19 = k10*s_q3;
+  const double t20 = c_q3*k11;
+  const double t21 = -c_q2*(t19 + t20);
+  const double t22 = t21 - (k10*c_q3 + s_q3*k12)*s_q2;
+  const double t23 = s_q3*k11;
+  const double t24 = c_q3*k13;
+  const double t25 = s_q2*(t23 + t24) + t21;
+  const double t26 = t22 + t25;
+  const double t27 = t22 - t25;
+  const double t28 = qd[2]*0.5;
+  const double t29 = (-0.5)*qd[0];
+  const double t30 = (-t22 + t25)*0.5;
+  C[0] = (qd[1]*t13 + t18*qd[2])*0.5;
+  C[1] = (qd[2]*t26 + t13*qd[0])*0.5 + qd[1]*(s_q2*(t23 + k14 + t24) - c_q2*(t19 + t20 + k15));
+  C[2] = (qd[1]*t26 + t18*qd[0])*0.5 + t22*qd[2];
+  C[3] = t27*t28 + t13*t29;
+  C[4] = t28*t17;
+  C[5] = (qd[1]*t17 + t27*qd[0])*0.5 + k16*c_q3*qd[2];
+  C[6] = qd[1]*t30 + t18*t29;
+  C[7] = t30*qd[0] + qd[1]*c_q3*k17;
+  C[8] = 0.0;
+}
+
 void update_params(Params& p) noexcept {
   (void)p;
 }

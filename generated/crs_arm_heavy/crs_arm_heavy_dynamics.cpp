@@ -182,6 +182,72 @@ void gravity(const double* q, double* G) noexcept {
   G[2] = t0;
 }
 
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
+void coriolis(const double* q, const double* qd, double* C) noexcept {
+  constexpr double k0 = 0.0002162221640264176;  // 0.02*I3zz
+  constexpr double k1 = -0.056800000000000003;  // -((lc3 - l3 + l3)*l2*m3*2)
+  constexpr double k2 = -0.033394445899339556;  // -(-0.3*I3zz + 0.8*I3zz + 0.0626617*m3)
+  constexpr double k3 = -0.028400000000000002;  // -((lc3 - l3 + l3)*l2*m3)
+  constexpr double k4 = 0.00028813194256410246;  // 0.02*I2zz
+  constexpr double k5 = -0.0002162221640264176;  // -0.02*I3zz
+  constexpr double k6 = 0.039396701435897435;  // -0.3*I2zz + 0.0155827*m2 + 0.8*I2zz + 0.064516*m3
+  constexpr double k7 = 0.033394445899339556;  // -(-(-0.3*I3zz + 0.8*I3zz + 0.0626617*m3))
+  constexpr double k8 = -0.0004324443280528352;  // -0.02*I3zz*2
+  constexpr double k9 = 0.028400000000000002;  // -(-((lc3 - l3 + l3)*l2*m3))
+  constexpr double k10 = 0.00014406597128205123;  // 0.01*I2zz
+  constexpr double k11 = 0.00032433324603962639;  // 0.03*I3zz
+  constexpr double k12 = -0.0001081110820132088;  // -0.01*I3zz
+  constexpr double k13 = 0.00043219791384615369;  // 0.03*I2zz
+  constexpr double k14 = 0.0001081110820132088;  // 0.01*I3zz
+  constexpr double k15 = -0.00032433324603962639;  // -0.03*I3zz
+  constexpr double k16 = -0.028400000000000002;  // (-((lc3 - l3 + l3)*l2*m3) + -((lc3 - l3 + l3)*l2*m3))*0.5
+  constexpr double k17 = 0.028400000000000002;  // ((lc3 - l3 + l3)*l2*m3*2)*0.5
+  const auto [s_q2, c_q2] = sin_cos(q[1]);
+  const auto [s_q3, c_q3] = sin_cos(q[2]);
+  const double t0 = c_q3*s_q3;
+  const double t1 = k0*t0;
+  const double t2 = k0*s_q3 + c_q3*k2;
+  const double t3 = c_q3*t2;
+  const double t4 = t1 + k1*s_q3 + t3;
+  const double t5 = c_q3*k3 + k4;
+  const double t6 = -s_q3*t2;
+  const double t7 = k0*(c_q3*c_q3) + t5 + t6;
+  const double t8 = c_q3*k5 + k2*s_q3;
+  const double t9 = -c_q3*t8;
+  const double t10 = t5 + s_q3*s_q3*k5 + t9;
+  const double t11 = t8*s_q3;
+  const double t12 = t1 - t11 + k6;
+  const double t13 = c_q2*(s_q2*t4 - c_q2*t7 - c_q2*t10 + s_q2*t12) + (s_q2*t10 + c_q2*t4 - (-c_q2*t12 - s_q2*t7))*s_q2;
+  const double t14 = c_q3*k0 + s_q3*k7;
+  const double t15 = (s_q3*s_q3*k5 + c_q3*c_q3*k0) + t6;
+  const double t16 = k1*c_q3;
+  const double t17 = (-t3 + k8*t0) + k9*s_q3;
+  const double t18 = s_q2*(s_q2*(c_q3*t14 + t15 + t16) - c_q2*(t11 + t17)) + c_q2*(-c_q2*(t15 + t9) - s_q2*(t17 - s_q3*t14));
+  const double t19 = c_q3*k11;
+  const double t20 = k12*s_q3;
+  const double t21 = c_q3*k14;
+  const double t22 = k11*s_q3;
+  const double t23 = -c_q2*(t19 + t20);
+  const double t24 = t23 - s_q2*(s_q3*k15 + k12*c_q3);
+  const double t25 = t23 + s_q2*(t21 + t22);
+  const double t26 = t24 + t25;
+  const double t27 = (-0.5)*qd[0];
+  const double t28 = t24 - t25;
+  const double t29 = qd[2]*0.5;
+  const double t30 = (t25 - t24)*0.5;
+  C[0] = (qd[1]*t13 + qd[2]*t18)*0.5;
+  C[1] = qd[1]*(-c_q2*(k10 + t19 + t20) + s_q2*(k13 + t21 + t22)) + (t13*qd[0] + qd[2]*t26)*0.5;
+  C[2] = (t18*qd[0] + qd[1]*t26)*0.5 + t24*qd[2];
+  C[3] = t27*t13 + t28*t29;
+  C[4] = t29*t16;
+  C[5] = (qd[1]*t16 + t28*qd[0])*0.5 + c_q3*qd[2]*k16;
+  C[6] = qd[1]*t30 + t18*t27;
+  C[7] = qd[1]*k17*c_q3 + t30*qd[0];
+  C[8] = 0.0;
+}
+
 void update_params(Params& p) noexcept {
   (void)p;
 }

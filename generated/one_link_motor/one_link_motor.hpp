@@ -4,7 +4,9 @@
 // Umbrella header: every kernel of model one_link_motor.
 
 #include "one_link_motor_dynamics.hpp"
+#include "one_link_motor_forward_dynamics.hpp"
 #include "one_link_motor_inverse_dynamics.hpp"
+#include "one_link_motor_kinematics.hpp"
 #include "one_link_motor_model.hpp"
 #include "one_link_motor_transforms.hpp"
 
@@ -31,6 +33,20 @@ struct Kernels {
   static void mass_matrix(const double* q, double* M, const Params& p) noexcept { (void)p; one_link_motor::mass_matrix(q, M); }
   static void gravity(const double* q, double* G, const Params& p) noexcept { (void)p; one_link_motor::gravity(q, G); }
   static void update_params(Params& p) noexcept { one_link_motor::update_params(p); }
+  static constexpr bool kHasJacobian = true;
+  static void jacobian(const double* q, double* J, const Params& p) noexcept { (void)p; one_link_motor::jacobian(q, J); }
+  static constexpr bool kHasJacobianTool = true;
+  static void jacobian_tool(const double* q, double* J, const Params& p) noexcept { (void)p; one_link_motor::jacobian_tool(q, J); }
+  static constexpr bool kHasJacobianDot = true;
+  static void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, const Params& p) noexcept { (void)p; one_link_motor::jacobian_dot(q, qd, Jd, Jdqd); }
+  static constexpr bool kHasCoriolis = true;
+  static void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept { (void)p; one_link_motor::coriolis(q, qd, C); }
+  static constexpr bool kHasForwardDynamics = true;
+  static void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd, const Params& p) noexcept { (void)p; one_link_motor::forward_dynamics(q, qd, tau, qdd); }
+  static constexpr bool kHasInverseDynamicsDerivatives = true;
+  static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd, const Params& p) noexcept { (void)p; one_link_motor::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd); }
+  static constexpr bool kHasForwardDynamicsDerivatives = true;
+  static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept { (void)p; one_link_motor::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv); }
 };
 
 }  // namespace one_link_motor

@@ -30,6 +30,12 @@ void gravity(const double* q, double* G) noexcept {
   G[0] = 0.0;
 }
 
+void coriolis(const double* q, const double* qd, double* C) noexcept {
+  (void)q;
+  (void)qd;
+  C[0] = 0.0;
+}
+
 void update_params(Params& p) noexcept {
   (void)p;
 }

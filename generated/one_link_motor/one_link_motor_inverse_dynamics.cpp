@@ -14,4 +14,12 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   tau[0] = (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)) + qdd[0]*k1;
 }
 
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd) noexcept {
+  (void)q;
+  (void)qdd;
+  constexpr double k_f = 0.002;  // f
+  dtau_dq[0] = 0.0;
+  dtau_dqd[0] = (qd[0] > 0.0 ? k_f : (-qd[0] > 0.0 ? k_f : 0.0));
+}
+
 }  // namespace one_link_motor

@@ -102,6 +102,34 @@ void gravity(const double* q, double* G) noexcept {
   G[2] = -k4*t0;
 }
 
+void coriolis(const double* q, const double* qd, double* C) noexcept {
+  constexpr double k0 = 0.5;  // r3 - l3 + l3
+  const auto [s_q2, c_q2] = sin_cos(q[1]);
+  const auto [s_q3, c_q3] = sin_cos(q[2]);
+  const double t0 = k0 + 0.25*c_q3;
+  const double t1 = t0*s_q3;
+  const double t2 = c_q2*t1;
+  const double t3 = 1.25 + c_q3 + 0.25*(c_q3*c_q3);
+  const double t4 = 0.25*(s_q3*s_q3);
+  const double t5 = c_q2*(-t2 - (s_q2*t3 + t2) + s_q2*t4) + s_q2*(s_q2*t1*2.0 + c_q2*t4 - c_q2*t3);
+  const double t6 = s_q3*0.5;
+  const double t7 = (-0.25)*s_q3*s_q3 + t0*c_q3;
+  const double t8 = s_q2*(s_q2*c_q3*t6 - c_q2*t7) - c_q2*(s_q2*t7 - ((-1.0) + c_q3*(-0.5))*c_q2*s_q3);
+  const double t9 = 0.5*qd[0];
+  const double t10 = (-0.5)*qd[0];
+  const double t11 = (-0.5)*s_q3;
+  const double t12 = qd[2]*t11;
+  C[0] = (qd[1]*t5 + t8*qd[2])*0.5;
+  C[1] = t5*t9;
+  C[2] = t8*t9;
+  C[3] = t5*t10;
+  C[4] = t12;
+  C[5] = qd[1]*t11 + t12;
+  C[6] = t8*t10;
+  C[7] = qd[1]*t6;
+  C[8] = 0.0;
+}
+
 void update_params(Params& p) noexcept {
   (void)p;
 }

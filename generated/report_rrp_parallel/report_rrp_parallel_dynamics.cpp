@@ -150,6 +150,41 @@ void gravity(const double* q, double* G) noexcept {
   G[2] = -c_T2*s_T1*k3;
 }
 
+void coriolis(const double* q, const double* qd, double* C) noexcept {
+  constexpr double k0 = 0.67500000000000004;  // M3*2
+  constexpr double k_C3 = 0.040000000000000001;  // C3
+  constexpr double k2 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3*2
+  constexpr double k3 = -0.16875000000000001;  // -A2*M3 + -A2*M3
+  constexpr double k4 = 0.01175178799094248;  // -JXY + KXZ + (C4 - 0.5*L3)*A2*M3
+  constexpr double k5 = 0.084375000000000006;  // A2*M3
+  constexpr double k6 = 0.0091024007500019235;  // JXX + KXX + 0.021025*M3
+  constexpr double k_M3 = 0.33750000000000002;  // M3
+  constexpr double k8 = -0.050327858850629847;  // -(KZZ + JYY + 0.0625*M3 + 0.0225*M2)
+  constexpr double k9 = 0.00010139885195798228;  // JYZ + -KYZ
+  constexpr double k10 = -5.4028719954658166e-07;  // -(-KXY + -JXZ)
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const double t0 = q[2] + k_C3;
+  const double t1 = k0*t0 + k2;
+  const double t2 = c_T2*(c_T2*t1 + s_T2*k3);
+  const double t3 = k4 + k5*t0;
+  const double t4 = c_T2*t3;
+  const double t5 = k6 + t0*t0*k_M3 + t0*k2;
+  const double t6 = -t3*s_T2;
+  const double t7 = c_T2*(-t4 - t5*s_T2 - (s_T2*k8 + t4)) + s_T2*(-(t5*c_T2 + t6) - (c_T2*k8 + t6));
+  const double t8 = 0.5*qd[0];
+  const double t9 = (-0.5)*qd[0];
+  const double t10 = qd[1]*t1;
+  C[0] = 0.5*(t2*qd[2] + qd[1]*t7);
+  C[1] = qd[1]*(c_T2*k9 + k10*s_T2) + t8*t7;
+  C[2] = t2*t8;
+  C[3] = t9*t7;
+  C[4] = t1*qd[2]*0.5;
+  C[5] = t10*0.5;
+  C[6] = t2*t9;
+  C[7] = t10*(-0.5);
+  C[8] = 0.0;
+}
+
 void update_params(Params& p) noexcept {
   (void)p;
 }

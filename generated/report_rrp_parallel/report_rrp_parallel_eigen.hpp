@@ -7,7 +7,9 @@
 #include <array>
 
 #include "report_rrp_parallel_dynamics.hpp"
+#include "report_rrp_parallel_forward_dynamics.hpp"
 #include "report_rrp_parallel_inverse_dynamics.hpp"
+#include "report_rrp_parallel_kinematics.hpp"
 #include "report_rrp_parallel_transforms.hpp"
 
 namespace report_rrp_parallel {
@@ -15,6 +17,8 @@ namespace report_rrp_parallel {
 using Vector = Eigen::Matrix<double, kDof, 1>;
 using Matrix = Eigen::Matrix<double, kDof, kDof, Eigen::RowMajor>;
 using Transform = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
+// Row-major like the kernels' buffers (a single column is the same either way; Eigen insists on ColMajor).
+using Jacobian = Eigen::Matrix<double, 6, kDof, kDof == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
 
 inline std::array<Transform, kFrames> transforms(const Vector& q) noexcept {
   std::array<Transform, kFrames> T;
@@ -45,6 +49,30 @@ inline Vector inverse_dynamics(const Vector& q, const Vector& qd, const Vector& 
 inline void dynamics(const Vector& q, const Vector& qd, const Eigen::Vector3d& base_acc, const Eigen::Vector3d& f_ext,
                      const Eigen::Vector3d& m_ext, Matrix& M, Vector& V, Vector& G, Vector& F) noexcept {
   dynamics(q.data(), qd.data(), base_acc.data(), f_ext.data(), m_ext.data(), M.data(), V.data(), G.data(), F.data());
+}
+
+inline Jacobian jacobian(const Vector& q) noexcept {
+  Jacobian J;
+  jacobian(q.data(), J.data());
+  return J;
+}
+
+inline Jacobian jacobian_tool(const Vector& q) noexcept {
+  Jacobian J;
+  jacobian_tool(q.data(), J.data());
+  return J;
+}
+
+inline Matrix coriolis(const Vector& q, const Vector& qd) noexcept {
+  Matrix C;
+  coriolis(q.data(), qd.data(), C.data());
+  return C;
+}
+
+inline Vector forward_dynamics(const Vector& q, const Vector& qd, const Vector& tau) noexcept {
+  Vector qdd;
+  forward_dynamics(q.data(), qd.data(), tau.data(), qdd.data());
+  return qdd;
 }
 
 }  // namespace report_rrp_parallel

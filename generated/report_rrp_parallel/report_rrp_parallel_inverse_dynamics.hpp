@@ -7,5 +7,8 @@
 namespace report_rrp_parallel {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept;
+// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
+// inverse_dynamics at (q, qd, qdd).
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd) noexcept;
 
 }  // namespace report_rrp_parallel

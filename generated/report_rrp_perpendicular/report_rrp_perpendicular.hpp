@@ -4,7 +4,9 @@
 // Umbrella header: every kernel of model report_rrp_perpendicular.
 
 #include "report_rrp_perpendicular_dynamics.hpp"
+#include "report_rrp_perpendicular_forward_dynamics.hpp"
 #include "report_rrp_perpendicular_inverse_dynamics.hpp"
+#include "report_rrp_perpendicular_kinematics.hpp"
 #include "report_rrp_perpendicular_model.hpp"
 #include "report_rrp_perpendicular_transforms.hpp"
 
@@ -31,6 +33,20 @@ struct Kernels {
   static void mass_matrix(const double* q, double* M, const Params& p) noexcept { (void)p; report_rrp_perpendicular::mass_matrix(q, M); }
   static void gravity(const double* q, double* G, const Params& p) noexcept { (void)p; report_rrp_perpendicular::gravity(q, G); }
   static void update_params(Params& p) noexcept { report_rrp_perpendicular::update_params(p); }
+  static constexpr bool kHasJacobian = true;
+  static void jacobian(const double* q, double* J, const Params& p) noexcept { (void)p; report_rrp_perpendicular::jacobian(q, J); }
+  static constexpr bool kHasJacobianTool = true;
+  static void jacobian_tool(const double* q, double* J, const Params& p) noexcept { (void)p; report_rrp_perpendicular::jacobian_tool(q, J); }
+  static constexpr bool kHasJacobianDot = true;
+  static void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, const Params& p) noexcept { (void)p; report_rrp_perpendicular::jacobian_dot(q, qd, Jd, Jdqd); }
+  static constexpr bool kHasCoriolis = true;
+  static void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept { (void)p; report_rrp_perpendicular::coriolis(q, qd, C); }
+  static constexpr bool kHasForwardDynamics = true;
+  static void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd, const Params& p) noexcept { (void)p; report_rrp_perpendicular::forward_dynamics(q, qd, tau, qdd); }
+  static constexpr bool kHasInverseDynamicsDerivatives = true;
+  static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd, const Params& p) noexcept { (void)p; report_rrp_perpendicular::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd); }
+  static constexpr bool kHasForwardDynamicsDerivatives = true;
+  static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept { (void)p; report_rrp_perpendicular::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv); }
 };
 
 }  // namespace report_rrp_perpendicular

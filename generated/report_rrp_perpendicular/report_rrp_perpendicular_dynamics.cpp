@@ -136,6 +136,40 @@ void gravity(const double* q, double* G) noexcept {
   G[2] = s_T2*k1*s_T1;
 }
 
+void coriolis(const double* q, const double* qd, double* C) noexcept {
+  constexpr double k0 = 0.011411194293020017;  // KXZ + JXY + (C4 - 0.5*L3)*A2*M3
+  constexpr double k1 = 0.083159999999999998;  // A2*M3
+  constexpr double k2 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3*2
+  constexpr double k3 = 0.006483985422506184;  // JXX + KXX + 0.0169*M3
+  constexpr double k_M3 = 0.29700000000000004;  // M3
+  constexpr double k5 = -0.052495548123124264;  // -(KZZ + JYY + 0.0225*M2 + 0.0784*M3)
+  constexpr double k6 = 0.052495548123124264;  // KZZ + JYY + 0.0225*M2 + 0.0784*M3
+  constexpr double k7 = 0.59400000000000008;  // M3*2
+  constexpr double k8 = -0.083159999999999998;  // -A2*M3
+  constexpr double k9 = -6.2805848789597392e-07;  // -JXZ + KXY
+  constexpr double k10 = 7.2067366975718381e-05;  // -(KYZ + -JYZ)
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const double t0 = k0 + q[2]*k1;
+  const double t1 = s_T2*t0;
+  const double t2 = q[2]*k2 + k3 + q[2]*q[2]*k_M3;
+  const double t3 = c_T2*t0;
+  const double t4 = s_T2*(-(-t1 - c_T2*t2) + t1 + k5*c_T2) + c_T2*(-(-s_T2*t2 + t3) - (s_T2*k6 + t3));
+  const double t5 = k2 + k7*q[2];
+  const double t6 = s_T2*(-(-s_T2*t5 + c_T2*k1) + c_T2*k8);
+  const double t7 = t4*qd[0];
+  const double t8 = t6*qd[0];
+  const double t9 = t5*0.5;
+  C[0] = (qd[1]*t4 + qd[2]*t6)*0.5;
+  C[1] = (c_T2*k9 + s_T2*k10)*qd[1] + t7*0.5;
+  C[2] = t8*0.5;
+  C[3] = t7*(-0.5);
+  C[4] = qd[2]*t9;
+  C[5] = qd[1]*t9;
+  C[6] = t8*(-0.5);
+  C[7] = qd[1]*(-0.5)*t5;
+  C[8] = 0.0;
+}
+
 void update_params(Params& p) noexcept {
   (void)p;
 }

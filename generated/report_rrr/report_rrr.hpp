@@ -4,7 +4,9 @@
 // Umbrella header: every kernel of model report_rrr.
 
 #include "report_rrr_dynamics.hpp"
+#include "report_rrr_forward_dynamics.hpp"
 #include "report_rrr_inverse_dynamics.hpp"
+#include "report_rrr_kinematics.hpp"
 #include "report_rrr_model.hpp"
 #include "report_rrr_transforms.hpp"
 
@@ -31,6 +33,20 @@ struct Kernels {
   static void mass_matrix(const double* q, double* M, const Params& p) noexcept { report_rrr::mass_matrix(q, M, p); }
   static void gravity(const double* q, double* G, const Params& p) noexcept { report_rrr::gravity(q, G, p); }
   static void update_params(Params& p) noexcept { report_rrr::update_params(p); }
+  static constexpr bool kHasJacobian = true;
+  static void jacobian(const double* q, double* J, const Params& p) noexcept { report_rrr::jacobian(q, J, p); }
+  static constexpr bool kHasJacobianTool = true;
+  static void jacobian_tool(const double* q, double* J, const Params& p) noexcept { report_rrr::jacobian_tool(q, J, p); }
+  static constexpr bool kHasJacobianDot = true;
+  static void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, const Params& p) noexcept { report_rrr::jacobian_dot(q, qd, Jd, Jdqd, p); }
+  static constexpr bool kHasCoriolis = true;
+  static void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept { report_rrr::coriolis(q, qd, C, p); }
+  static constexpr bool kHasForwardDynamics = true;
+  static void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd, const Params& p) noexcept { report_rrr::forward_dynamics(q, qd, tau, qdd, p); }
+  static constexpr bool kHasInverseDynamicsDerivatives = true;
+  static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd, const Params& p) noexcept { report_rrr::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd, p); }
+  static constexpr bool kHasForwardDynamicsDerivatives = true;
+  static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept { report_rrr::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv, p); }
 };
 
 }  // namespace report_rrr

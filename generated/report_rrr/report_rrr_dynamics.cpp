@@ -165,6 +165,72 @@ void gravity(const double* q, double* G, const Params& p) noexcept {
   G[2] = t0;
 }
 
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
+void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept {
+  constexpr double k_KXY = 0.00021617709986254398;  // KXY
+  constexpr double k1 = -0.00021617709986254398;  // -KXY
+  constexpr double k2 = -0.074999999999999997;  // -0.5*L3*A2*2
+  constexpr double k3 = -0.037499999999999999;  // -0.5*L3*A2
+  constexpr double k4 = 0.00043235419972508795;  // KXY*2
+  constexpr double k5 = -0.00049843809173743549;  // -JXY
+  constexpr double k6 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k7 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
+  constexpr double k9 = -3.0164771240224866e-07;  // -KXZ
+  constexpr double k10 = -1.1502894934131317e-05;  // -JYZ
+  constexpr double k11 = 2.8699862725775115e-06;  // -KYZ
+  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
+  constexpr double k13 = -0.037499999999999999;  // (-0.5*L3*A2 + -0.5*L3*A2)*0.5
+  constexpr double k14 = 0.037499999999999999;  // 0.5*L3*A2*2*0.5
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T3, c_T3] = sin_cos(q[2]);
+  const double t0 = p.d[0]*c_T3 + k_KXY*s_T3;
+  const double t1 = s_T3*t0;
+  const double t2 = t1 + (k_KXY*s_T3*s_T3 + k1*c_T3*c_T3);
+  const double t3 = p.M3*s_T3;
+  const double t4 = t3*k2;
+  const double t5 = p.d[0]*s_T3;
+  const double t6 = t5 + k1*c_T3;
+  const double t7 = t6*c_T3;
+  const double t8 = c_T3*t0;
+  const double t9 = c_T3*p.M3;
+  const double t10 = c_T3*s_T3;
+  const double t11 = (t8 + t9*k3) + k4*t10;
+  const double t12 = -t5 + c_T3*k_KXY;
+  const double t13 = t6*s_T3;
+  const double t14 = c_T2*(c_T2*(t2 + t4 + t7) + s_T2*(t11 + t12*s_T3)) + s_T2*(-s_T2*(-t12*c_T3 + t2) + (t11 - t13)*c_T2);
+  const double t15 = k5 + t3*k3;
+  const double t16 = t15 + t7 + s_T3*s_T3*k_KXY;
+  const double t17 = k1*t10;
+  const double t18 = t17 + t13 + k6*t9;
+  const double t19 = t15 + k1*(c_T3*c_T3) + t1;
+  const double t20 = t17 + p.d[1] - t8;
+  const double t21 = s_T2*(-s_T2*t16 - (c_T2*t18 + s_T2*t19) - c_T2*t20) + c_T2*(-s_T2*t18 + c_T2*t19 - s_T2*t20 + c_T2*t16);
+  const double t22 = k_KYZ*s_T3;
+  const double t23 = k9*c_T3;
+  const double t24 = k9*s_T3;
+  const double t25 = c_T3*k11;
+  const double t26 = c_T2*(t22 + t23);
+  const double t27 = t26 - (t24 + t25)*s_T2;
+  const double t28 = t26 + s_T2*(k_KXZ*s_T3 + k_KYZ*c_T3);
+  const double t29 = t27 + t28;
+  const double t30 = (-0.5)*qd[0];
+  const double t31 = qd[2]*0.5;
+  const double t32 = t28 - t27;
+  const double t33 = (t27 - t28)*0.5;
+  C[0] = (qd[2]*t14 + qd[1]*t21)*0.5;
+  C[1] = qd[1]*(c_T2*(k7 + t22 + t23) - s_T2*(k10 + t24 + t25)) + (t21*qd[0] + t29*qd[2])*0.5;
+  C[2] = qd[2]*t28 + (t14*qd[0] + t29*qd[1])*0.5;
+  C[3] = t30*t21 + t31*t32;
+  C[4] = t4*t31;
+  C[5] = t3*qd[2]*k13 + (qd[1]*t4 + qd[0]*t32)*0.5;
+  C[6] = qd[1]*t33 + t14*t30;
+  C[7] = qd[1]*t3*k14 + t33*qd[0];
+  C[8] = 0.0;
+}
+
 void update_params(Params& p) noexcept {
   constexpr double k0 = -0.0020340665859861101;  // -KYY + KXX
   constexpr double k1 = 0.028963142612863018;  // -JXX + JYY + 0.0225*M2
@@ -182,6 +248,9 @@ void update_params(Params& p) noexcept {
   constexpr double k13 = -1.2262500000000001;  // -GRAVITY*0.5*L3
   constexpr double k14 = -0.125;  // -0.5*L3
   constexpr double k15 = -0.037499999999999999;  // -0.5*L3*A2
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
+  constexpr double k17 = -0.074999999999999997;  // -(0.5*L3*(A2 + A2))
+  constexpr double k18 = 0.074999999999999997;  // (0.5*L3 + 0.5*L3)*A2
   const double t0 = 0.089999999999999997*p.M3;
   const double t1 = 0.105625*p.M3;
   const double t2 = k_A2*p.M3;
@@ -202,6 +271,9 @@ void update_params(Params& p) noexcept {
   p.d[13] = k14*p.M3;
   p.d[14] = t2;
   p.d[15] = p.M3*k15;
+  p.d[16] = k_GRAVITY*t3;
+  p.d[17] = p.M3*k17;
+  p.d[18] = p.M3*k18;
 }
 
 }  // namespace report_rrr

@@ -110,6 +110,30 @@ void gravity(const double* q, double* G) noexcept {
   G[3] = 0.0;
 }
 
+void coriolis(const double* q, const double* qd, double* C) noexcept {
+  constexpr double k0 = -2.0109599999999999;  // -(l1*2*(l2/2*m2 + l2*(m3 + m4)))
+  constexpr double k1 = -1.0054799999999999;  // from l1, l2, m2, m3, m4
+  constexpr double k2 = 1.0054799999999999;  // 0.5*(l1*2*(l2/2*m2 + l2*(m3 + m4)))
+  const double s_j2 = sin_cos(q[1]).s;
+  const double t0 = s_j2*k0*0.5;
+  C[0] = t0*qd[1];
+  C[1] = t0*qd[0] + qd[1]*s_j2*k1;
+  C[2] = 0.0;
+  C[3] = 0.0;
+  C[4] = s_j2*k2*qd[0];
+  C[5] = 0.0;
+  C[6] = 0.0;
+  C[7] = 0.0;
+  C[8] = 0.0;
+  C[9] = 0.0;
+  C[10] = 0.0;
+  C[11] = 0.0;
+  C[12] = 0.0;
+  C[13] = 0.0;
+  C[14] = 0.0;
+  C[15] = 0.0;
+}
+
 void update_params(Params& p) noexcept {
   (void)p;
 }

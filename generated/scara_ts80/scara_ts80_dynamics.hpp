@@ -9,5 +9,7 @@ namespace scara_ts80 {
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept;
 void mass_matrix(const double* q, double* M) noexcept;
 void gravity(const double* q, double* G) noexcept;
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
+void coriolis(const double* q, const double* qd, double* C) noexcept;
 
 }  // namespace scara_ts80

@@ -21,6 +21,16 @@ struct KernelTable {
                            double* tau) = nullptr;
   void (*mass_matrix)(const double* q, double* M) = nullptr;
   void (*gravity)(const double* q, double* G) = nullptr;
+  // Optional kernels (generated for every shipped model by default).
+  void (*jacobian)(const double* q, double* J) = nullptr;
+  void (*jacobian_tool)(const double* q, double* J) = nullptr;
+  void (*jacobian_dot)(const double* q, const double* qd, double* Jd, double* Jdqd) = nullptr;
+  void (*coriolis)(const double* q, const double* qd, double* C) = nullptr;
+  void (*forward_dynamics)(const double* q, const double* qd, const double* tau, double* qdd) = nullptr;
+  void (*inverse_dynamics_derivatives)(const double* q, const double* qd, const double* qdd, double* dtau_dq,
+                                       double* dtau_dqd) = nullptr;
+  void (*forward_dynamics_derivatives)(const double* q, const double* qd, const double* tau, double* qdd,
+                                       double* dqdd_dq, double* dqdd_dqd, double* Minv) = nullptr;
 };
 
 // Every shipped model, in models/ order.

@@ -2,6 +2,7 @@
 // The whole generator as one call: model -> derivation -> IR -> passes -> C++ files + counts.
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "gendyn/model/robot_model.hpp"
 #include "gendyn/passes/count_ops.hpp"
 #include "gendyn/passes/pipeline.hpp"
+#include "gendyn/sym/lower.hpp"
 
 namespace gendyn {
 
@@ -23,6 +25,8 @@ struct GenerateOptions {
   bool symbolic_inertial = false;  // see sym::DeriveOptions
   bool friction = true;
   bool regroup = true;  // also try base-parameter regrouping, keep it per kernel where cheaper
+  // Optional kernels to generate (sym::kOptionalKernels); all of them by default.
+  std::set<std::string> kernels{sym::kOptionalKernels.begin(), sym::kOptionalKernels.end()};
   passes::PipelineHooks hooks;
 };
 

@@ -11,7 +11,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <algorithm>
 #include <map>
+#include <set>
+#include <sstream>
 
 #include "gendyn/driver.hpp"
 #include "gendyn/emit/write_files.hpp"
@@ -44,7 +47,7 @@ int main(int argc, char** argv) {
   CLI::App app{"gendyn: robot description -> specialised C++ kinematics and dynamics kernels"};
   std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report, export_format, tip;
   bool time_passes = false, no_write = false, expand = false, tree = false, no_regroup = false, std_trig = false;
-  std::string name_override, symbolic;
+  std::string name_override, symbolic, kernels = "all";
   bool no_friction = false;
   app.add_option("model", model_path, "model description (YAML)")->required();
   app.add_option("-o,--output", out_dir, "output directory (created if missing)");
@@ -72,6 +75,11 @@ int main(int argc, char** argv) {
   app.add_option("--export", export_format,
                  "write the model as MuJoCo MJCF ('mjcf': NAME.xml) or URDF ('urdf': NAME.urdf) into the output "
                  "directory instead of generating kernels");
+  app.add_option("--kernels", kernels,
+                 "optional kernels to generate besides transforms, dynamics, inverse_dynamics, mass_matrix and gravity: "
+                 "'all', 'none' or a comma-separated list of jacobian, jacobian_tool, jacobian_dot, coriolis, "
+                 "forward_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives")
+      ->default_str("all");
   app.add_option("--name", name_override, "name the output files and default namespace NAME instead of the model's name");
   app.set_version_flag("--version", std::string("gendyn ") + gendyn::kVersion);
   try {
@@ -90,6 +98,21 @@ int main(int argc, char** argv) {
     if (!gendyn::model::is_usable_identifier(name_override)) {
       std::cerr << "gendyn: error: --name takes a C++ identifier (got '" << name_override << "')\n";
       return kExitUsage;
+    }
+  }
+  std::set<std::string> kernel_set;
+  if (kernels == "all") {
+    kernel_set.insert(gendyn::sym::kOptionalKernels.begin(), gendyn::sym::kOptionalKernels.end());
+  } else if (kernels != "none") {
+    std::stringstream ks(kernels);
+    for (std::string k; std::getline(ks, k, ',');) {
+      if (std::find(gendyn::sym::kOptionalKernels.begin(), gendyn::sym::kOptionalKernels.end(), k) == gendyn::sym::kOptionalKernels.end()) {
+        std::cerr << "gendyn: error: --kernels: unknown kernel '" << k << "' (expected all, none or a list of jacobian, "
+                     "jacobian_tool, jacobian_dot, coriolis, forward_dynamics, inverse_dynamics_derivatives, "
+                     "forward_dynamics_derivatives)\n";
+        return kExitUsage;
+      }
+      kernel_set.insert(k);
     }
   }
   gendyn::exporter::Format format{};
@@ -125,6 +148,7 @@ int main(int argc, char** argv) {
     opt.friction = !no_friction;
     opt.regroup = !no_regroup;
     opt.passes = passes;
+    opt.kernels = kernel_set;
     opt.cpp_namespace = ns;
     std::map<std::string, double> times;
     if (time_passes) opt.hooks.timing = [&](const std::string& p, double s) { times[p] += s; };

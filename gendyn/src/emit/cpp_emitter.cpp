@@ -148,7 +148,10 @@ class BodyEmitter {
         for (std::size_t i = 0; i < n.args.size(); ++i) s += (i ? "*" : "") + at(n.args[i], i == 0 ? kMulP : kUnaryP + 1);
         return {s, kMulP};
       }
-      case Op::kNeg: return {"-" + at(n.args[0], kMulP), kUnaryP};
+      case Op::kNeg: {
+        std::string a = at(n.args[0], kMulP);
+        return {a[0] == '-' ? "-(" + a + ")" : "-" + a, kUnaryP};  // never "--x"
+      }
       case Op::kDiv: return {at(n.args[0], kMulP) + "/" + at(n.args[1], kAtomP), kMulP};
       case Op::kPow: {
         std::string base = at(n.args[0], kAtomP), s;
@@ -217,6 +220,14 @@ const std::vector<Sig>& signatures() {
       {"inverse_dynamics", {{"q", false}, {"qd", false}, {"qdd", false}, {"tau", true}}},
       {"mass_matrix", {{"q", false}, {"M", true}}},
       {"gravity", {{"q", false}, {"G", true}}},
+      {"jacobian", {{"q", false}, {"J", true}}},
+      {"jacobian_tool", {{"q", false}, {"J", true}}},
+      {"jacobian_dot", {{"q", false}, {"qd", false}, {"Jd", true}, {"Jdqd", true}}},
+      {"coriolis", {{"q", false}, {"qd", false}, {"C", true}}},
+      {"forward_dynamics", {{"q", false}, {"qd", false}, {"tau", false}, {"qdd", true}}},
+      {"inverse_dynamics_derivatives", {{"q", false}, {"qd", false}, {"qdd", false}, {"dtau_dq", true}, {"dtau_dqd", true}}},
+      {"forward_dynamics_derivatives", {{"q", false}, {"qd", false}, {"tau", false}, {"qdd", true}, {"dqdd_dq", true},
+                                        {"dqdd_dqd", true}, {"Minv", true}}},
   };
   return kSigs;
 }
@@ -240,7 +251,12 @@ std::string definition(const ir::Kernel& k, bool has_params, const EmitOptions& 
   std::string body = emit_body(k, o.tree, o.std_trig);
   std::string unused;
   std::set<std::string> used;
-  for (const ir::Input& in : k.graph.inputs()) used.insert(in.access.substr(0, in.access.find_first_of("[.")));
+  for (NodeId id : ir::topo_order(k)) {  // inputs the kernel reads (the graph may hold unused ones)
+    const Node& n = k.graph.node(id);
+    if (n.op != Op::kInput) continue;
+    const std::string& access = k.graph.inputs()[static_cast<std::size_t>(n.ival)].access;
+    used.insert(access.substr(0, access.find_first_of("[.")));
+  }
   for (const auto& [name, is_out] : s.params)
     if (!is_out && !used.count(name)) unused += fmt::format("  (void){};\n", name);
   if (has_params && !used.count("p")) unused += "  (void)p;\n";
@@ -265,6 +281,50 @@ struct Namespace {
 };
 Namespace namespaces(const std::string& ns) {
   return {fmt::format("namespace {} {{\n", ns), fmt::format("}}  // namespace {}\n", ns)};
+}
+
+// Eigen overloads of the optional kernels that were generated.
+std::string optional_eigen(const sym::KernelSet& ks, const std::string& pa, const std::string& pc) {
+  std::string b;
+  for (const char* j : {"jacobian", "jacobian_tool"})
+    if (ks.find(j))
+      b += fmt::format("inline Jacobian {0}(const Vector& q{1}) noexcept {{\n  Jacobian J;\n  {0}(q.data(), J.data(){2});\n  return J;\n}}\n\n", j, pa, pc);
+  if (ks.find("coriolis"))
+    b += fmt::format("inline Matrix coriolis(const Vector& q, const Vector& qd{0}) noexcept {{\n  Matrix C;\n  coriolis(q.data(), qd.data(), C.data(){1});\n  return C;\n}}\n\n", pa, pc);
+  if (ks.find("forward_dynamics"))
+    b += fmt::format("inline Vector forward_dynamics(const Vector& q, const Vector& qd, const Vector& tau{0}) noexcept {{\n"
+                     "  Vector qdd;\n  forward_dynamics(q.data(), qd.data(), tau.data(), qdd.data(){1});\n  return qdd;\n}}\n\n", pa, pc);
+  return b;
+}
+
+// Kernels:: members for the optional kernels that were generated, and a flag per kernel so
+// generic code can ask (`if constexpr (Model::kHasForwardDynamics)`).
+std::string optional_binding(const sym::KernelSet& ks, const std::string& ns, const std::string& pc, const std::string& unused) {
+  struct B {
+    const char* kernel;
+    const char* flag;
+    const char* params;
+    const char* args;
+  };
+  static const B kB[] = {
+      {"jacobian", "kHasJacobian", "const double* q, double* J", "q, J"},
+      {"jacobian_tool", "kHasJacobianTool", "const double* q, double* J", "q, J"},
+      {"jacobian_dot", "kHasJacobianDot", "const double* q, const double* qd, double* Jd, double* Jdqd", "q, qd, Jd, Jdqd"},
+      {"coriolis", "kHasCoriolis", "const double* q, const double* qd, double* C", "q, qd, C"},
+      {"forward_dynamics", "kHasForwardDynamics", "const double* q, const double* qd, const double* tau, double* qdd", "q, qd, tau, qdd"},
+      {"inverse_dynamics_derivatives", "kHasInverseDynamicsDerivatives",
+       "const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd", "q, qd, qdd, dtau_dq, dtau_dqd"},
+      {"forward_dynamics_derivatives", "kHasForwardDynamicsDerivatives",
+       "const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv",
+       "q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv"},
+  };
+  std::string b;
+  for (const B& x : kB) {
+    bool has = ks.find(x.kernel) != nullptr;
+    b += fmt::format("  static constexpr bool {} = {};\n", x.flag, has ? "true" : "false");
+    if (has) b += fmt::format("  static void {0}({1}, const Params& p) noexcept {{{4} {2}::{0}({3}{5}); }}\n", x.kernel, x.params, ns, x.args, unused, pc);
+  }
+  return b;
 }
 
 }  // namespace
@@ -316,13 +376,37 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     std::string suffix;
     std::vector<const ir::Kernel*> kernels;
   };
+  // Every file exists whichever optional kernels were chosen (build scripts can list them); a
+  // family whose kernels were all left out is an empty header.
+  auto present = [&](std::vector<const ir::Kernel*> v) {
+    std::erase_if(v, [](const ir::Kernel* k) { return k->name.empty(); });
+    return v;
+  };
   std::vector<Family> fams = {{"transforms", {&ks.transforms}},
-                              {"dynamics", {&ks.dynamics, &ks.mass_matrix, &ks.gravity}},
-                              {"inverse_dynamics", {&ks.inverse_dynamics}}};
+                              {"kinematics", present({&ks.jacobian, &ks.jacobian_tool, &ks.jacobian_dot})},
+                              {"dynamics", present({&ks.dynamics, &ks.mass_matrix, &ks.gravity, &ks.coriolis})},
+                              {"inverse_dynamics", present({&ks.inverse_dynamics, &ks.inverse_dynamics_derivatives})},
+                              {"forward_dynamics", present({&ks.forward_dynamics, &ks.forward_dynamics_derivatives})}};
+  static const std::map<std::string, std::string> kDoc = {
+      {"jacobian", "// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd."},
+      {"jacobian_tool", "// J (6 x kDof, row-major): the same Jacobian in the tool frame's axes."},
+      {"jacobian_dot", "// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd."},
+      {"coriolis", "// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric."},
+      {"forward_dynamics", "// qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base\n"
+                           "// acceleration, no tool wrench); M factored in the kernel (LDL^T)."},
+      {"inverse_dynamics_derivatives", "// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of\n"
+                                       "// inverse_dynamics at (q, qd, qdd)."},
+      {"forward_dynamics_derivatives", "// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and\n"
+                                       "// Minv = d qdd / d tau = M^-1."},
+  };
   for (const Family& f : fams) {
     std::string hdr = m.name + "_" + f.suffix + ".hpp";
     std::string h = fmt::format("#pragma once\n\n#include \"{}_model.hpp\"\n\n{}\n", m.name, nsp.open);
-    for (const ir::Kernel* k : f.kernels) h += signature(sig(k->name), hp) + ";\n";
+    if (f.kernels.empty()) h += "// (none of this family's kernels was generated: see gendyn --kernels)\n";
+    for (const ir::Kernel* k : f.kernels) {
+      auto doc = kDoc.find(k->name);
+      h += (doc != kDoc.end() ? doc->second + "\n" : "") + signature(sig(k->name), hp) + ";\n";
+    }
     h += "\n" + nsp.close;
     file(hdr, h);
     std::string c = fmt::format("#include \"{}\"\n\n#include <cmath>\n\n{}\n", hdr, nsp.open);
@@ -339,10 +423,13 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     std::string pa = hp ? ", const Params& p" : "", pc = hp ? ", p" : "";
     std::string b = fmt::format(
         "#pragma once\n// Thin Eigen overloads of the array kernels.\n\n#include <Eigen/Core>\n#include <array>\n\n"
-        "#include \"{0}_dynamics.hpp\"\n#include \"{0}_inverse_dynamics.hpp\"\n#include \"{0}_transforms.hpp\"\n\n{1}\n"
+        "#include \"{0}_dynamics.hpp\"\n#include \"{0}_forward_dynamics.hpp\"\n#include \"{0}_inverse_dynamics.hpp\"\n"
+        "#include \"{0}_kinematics.hpp\"\n#include \"{0}_transforms.hpp\"\n\n{1}\n"
         "using Vector = Eigen::Matrix<double, kDof, 1>;\n"
         "using Matrix = Eigen::Matrix<double, kDof, kDof, Eigen::RowMajor>;\n"
-        "using Transform = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;\n\n"
+        "using Transform = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;\n"
+        "// Row-major like the kernels' buffers (a single column is the same either way; Eigen insists on ColMajor).\n"
+        "using Jacobian = Eigen::Matrix<double, 6, kDof, kDof == 1 ? Eigen::ColMajor : Eigen::RowMajor>;\n\n"
         "inline std::array<Transform, kFrames> transforms(const Vector& q{2}) noexcept {{\n"
         "  std::array<Transform, kFrames> T;\n  double raw[16 * kFrames];\n  transforms(q.data(), raw{3});\n"
         "  for (int i = 0; i < kFrames; ++i) T[static_cast<std::size_t>(i)] = Eigen::Map<const Transform>(raw + 16 * i);\n  return T;\n}}\n\n"
@@ -352,8 +439,8 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
         "  Vector tau;\n  inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data(){3});\n  return tau;\n}}\n\n"
         "inline void dynamics(const Vector& q, const Vector& qd, const Eigen::Vector3d& base_acc, const Eigen::Vector3d& f_ext,\n"
         "                     const Eigen::Vector3d& m_ext, Matrix& M, Vector& V, Vector& G, Vector& F{2}) noexcept {{\n"
-        "  dynamics(q.data(), qd.data(), base_acc.data(), f_ext.data(), m_ext.data(), M.data(), V.data(), G.data(), F.data(){3});\n}}\n\n{4}",
-        m.name, nsp.open, pa, pc, nsp.close);
+        "  dynamics(q.data(), qd.data(), base_acc.data(), f_ext.data(), m_ext.data(), M.data(), V.data(), G.data(), F.data(){3});\n}}\n\n{5}{4}",
+        m.name, nsp.open, pa, pc, nsp.close, optional_eigen(ks, pa, pc));
     file(m.name + "_eigen.hpp", b);
   }
   {
@@ -370,11 +457,11 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
         "  static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {{\n   {3} {1}::inverse_dynamics(q, qd, qdd, tau{2});\n  }}\n"
         "  static void mass_matrix(const double* q, double* M, const Params& p) noexcept {{{3} {1}::mass_matrix(q, M{2}); }}\n"
         "  static void gravity(const double* q, double* G, const Params& p) noexcept {{{3} {1}::gravity(q, G{2}); }}\n"
-        "  static void update_params(Params& p) noexcept {{ {1}::update_params(p); }}\n}};\n\n{4}",
-        nsp.open, ns, pc, unused, nsp.close);
+        "  static void update_params(Params& p) noexcept {{ {1}::update_params(p); }}\n{5}}};\n\n{4}",
+        nsp.open, ns, pc, unused, nsp.close, optional_binding(ks, ns, pc, unused));
     std::string b = fmt::format(
-        "#pragma once\n// Umbrella header: every kernel of model {0}.\n\n#include \"{0}_dynamics.hpp\"\n#include \"{0}_inverse_dynamics.hpp\"\n"
-        "#include \"{0}_model.hpp\"\n#include \"{0}_transforms.hpp\"\n\n#if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))\n"
+        "#pragma once\n// Umbrella header: every kernel of model {0}.\n\n#include \"{0}_dynamics.hpp\"\n#include \"{0}_forward_dynamics.hpp\"\n"
+        "#include \"{0}_inverse_dynamics.hpp\"\n#include \"{0}_kinematics.hpp\"\n#include \"{0}_model.hpp\"\n#include \"{0}_transforms.hpp\"\n\n#if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))\n"
         "#include \"{0}_eigen.hpp\"\n#endif\n",
         m.name);
     file(m.name + ".hpp", b + binding);

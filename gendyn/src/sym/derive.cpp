@@ -89,12 +89,14 @@ class Deriver {
 
     // Transform list.
     Frame T = identity_frame();
-    std::vector<Frame> frames;
+    std::vector<Frame> frames, axes;  // axes: joint i's frame before its motion (z = joint axis)
     for (int i = 0; i < n; ++i) {
-      T = compose(compose(compose(T, A_[i]), J_[i]), B_[i]);
+      axes.push_back(compose(T, A_[i]));
+      T = compose(compose(axes.back(), J_[i]), B_[i]);
       frames.push_back(T);
     }
     frames.push_back(compose(T, tool_));
+    build_jacobian(axes, frames.back());
     for (const Frame& f : frames) {
       GiNaC::matrix t(4, 4);
       for (int r = 0; r < 3; ++r) {
@@ -563,6 +565,29 @@ class Deriver {
       h_[j - 1] = add(h_[j - 1], b.h);
       for (int a = 0; a < 3; ++a)
         for (int c = 0; c < 3; ++c) I_[j - 1][a][c] = I_[j - 1][a][c] + b.I[a][c];
+    }
+  }
+
+  // Column i: revolute (z_i × (p_tool − o_i); z_i), prismatic (z_i; 0); then the same in tool axes.
+  void build_jacobian(const std::vector<Frame>& axes, const Frame& tool) {
+    const auto n = static_cast<unsigned>(axes.size());
+    d_.J = GiNaC::matrix(6, n);
+    d_.J_tool = GiNaC::matrix(6, n);
+    for (unsigned i = 0; i < n; ++i) {
+      const Frame& a = axes[i];
+      V3 z{a.R[0][2], a.R[1][2], a.R[2][2]};
+      V3 v = z, w{0, 0, 0};
+      if (revolute_[i]) {
+        v = cross(z, V3{tool.p[0] - a.p[0], tool.p[1] - a.p[1], tool.p[2] - a.p[2]});
+        w = z;
+      }
+      V3 vt = mul_t(tool.R, v), wt = mul_t(tool.R, w);
+      for (unsigned r = 0; r < 3; ++r) {
+        d_.J(r, i) = v[r];
+        d_.J(r + 3, i) = w[r];
+        d_.J_tool(r, i) = vt[r];
+        d_.J_tool(r + 3, i) = wt[r];
+      }
     }
   }
 

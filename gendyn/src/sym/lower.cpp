@@ -1,5 +1,8 @@
 #include "gendyn/sym/lower.hpp"
 
+#include "gendyn/ir/derivative.hpp"
+#include "gendyn/ir/linear_solve.hpp"
+
 #include <stdexcept>
 #include <unordered_map>
 
@@ -94,6 +97,37 @@ ir::NodeId friction_node(const FrictionEx& f, ir::NodeId x, Lowerer& low, ir::Gr
 
 ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g) { return Lowerer(d, g)(e); }
 
+const ir::Kernel* KernelSet::find(const std::string& name) const {
+  for (ir::Kernel* k : const_cast<KernelSet*>(this)->all())
+    if (k->name == name) return k;
+  return nullptr;
+}
+
+namespace {
+
+bool is_input(const ir::Input& in, ir::InputKind kind, int index) { return in.kind == kind && in.index == index; }
+
+// Tangent seed: 1 for input (kind, index), 0 for every other input.
+std::function<ir::NodeId(const ir::Input&)> unit_seed(ir::Graph& g, ir::InputKind kind, int index) {
+  return [&g, kind, index](const ir::Input& in) { return g.constant(is_input(in, kind, index) ? 1 : 0); };
+}
+
+// The IR input for joint i's q, q̇ or applied force τ. τ is an input of the IR only: a GiNaC symbol
+// for it would shift the creation order by which GiNaC orders terms, and with it the operation
+// counts of every other kernel.
+ir::Input joint_input(const Derivation& d, ir::InputKind kind, int i) {
+  const auto u = static_cast<std::size_t>(i);
+  const GiNaC::symbol& s = kind == ir::InputKind::kQd ? d.qd[u] : d.q[u];
+  for (const auto& [sym, info] : d.symbols)
+    if (sym.is_equal(s)) {
+      if (kind != ir::InputKind::kTau) return info.input;
+      return {ir::InputKind::kTau, i, "tau_" + info.input.name, "tau[" + std::to_string(i) + "]"};
+    }
+  throw std::logic_error("lower: missing joint input");
+}
+
+}  // namespace
+
 KernelSet lower(const Derivation& d, const LowerOptions& opt) {
   KernelSet ks;
   auto X = [&](const GiNaC::ex& e) { return opt.expand ? e.expand() : e; };
@@ -148,6 +182,148 @@ KernelSet lower(const Derivation& d, const LowerOptions& opt) {
     k.name = "gravity";
     Lowerer low(d, k.graph);
     for (int i = 0; i < n; ++i) k.outputs.push_back({"G", i, low(X(d.G[static_cast<std::size_t>(i)]))});
+  }
+  auto wanted = [&](const char* name) { return opt.kernels.count(name) > 0; };
+  auto jacobian = [&](ir::Kernel& k, const char* name, const GiNaC::matrix& J) {
+    k.name = name;
+    Lowerer low(d, k.graph);
+    for (unsigned r = 0; r < 6; ++r)
+      for (unsigned c = 0; c < un; ++c) k.outputs.push_back({"J", static_cast<int>(r * un + c), low(X(J(r, c)))});
+  };
+  if (wanted("jacobian")) jacobian(ks.jacobian, "jacobian", d.J);
+  if (wanted("jacobian_tool")) jacobian(ks.jacobian_tool, "jacobian_tool", d.J_tool);
+  if (wanted("jacobian_dot")) {
+    // J̇ = Σ_k ∂J/∂q_k q̇_k: one forward-mode pass with tangent q → q̇.
+    ir::Kernel& k = ks.jacobian_dot;
+    k.name = "jacobian_dot";
+    ir::Graph& g = k.graph;
+    Lowerer low(d, g);
+    std::vector<ir::NodeId> J;
+    for (unsigned r = 0; r < 6; ++r)
+      for (unsigned c = 0; c < un; ++c) J.push_back(low(X(d.J(r, c))));
+    std::vector<ir::NodeId> qd;
+    for (int i = 0; i < n; ++i) qd.push_back(g.input(joint_input(d, ir::InputKind::kQd, i)));
+    std::vector<ir::NodeId> Jd = ir::derivative(g, J, [&](const ir::Input& in) {
+      return in.kind == ir::InputKind::kQ ? qd[static_cast<std::size_t>(in.index)] : g.constant(0);
+    });
+    for (std::size_t i = 0; i < Jd.size(); ++i) k.outputs.push_back({"Jd", static_cast<int>(i), Jd[i]});
+    for (unsigned r = 0; r < 6; ++r) {
+      std::vector<ir::NodeId> terms;
+      for (unsigned c = 0; c < un; ++c) terms.push_back(g.mul({Jd[r * un + c], qd[c]}));
+      k.outputs.push_back({"Jdqd", static_cast<int>(r), g.add(terms)});
+    }
+  }
+  auto lower_M = [&](Lowerer& low) {
+    std::vector<ir::NodeId> M;
+    for (unsigned i = 0; i < un; ++i)
+      for (unsigned j = 0; j < un; ++j) M.push_back(low(X(d.M(i, j))));
+    return M;
+  };
+  if (wanted("coriolis")) {
+    // C_kj = Σ_i Γ_kij q̇_i with Γ_kij = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k): the one C for
+    // which Ṁ − 2C is skew-symmetric.
+    ir::Kernel& k = ks.coriolis;
+    k.name = "coriolis";
+    ir::Graph& g = k.graph;
+    Lowerer low(d, g);
+    std::vector<ir::NodeId> M = lower_M(low);
+    std::vector<std::vector<ir::NodeId>> dM;  // dM[i][r*n+c] = ∂M_rc/∂q_i
+    for (int i = 0; i < n; ++i) dM.push_back(ir::derivative(g, M, unit_seed(g, ir::InputKind::kQ, i)));
+    auto at = [un](unsigned r, unsigned c) { return static_cast<std::size_t>(r * un + c); };
+    const ir::NodeId half = g.constant(0.5);
+    for (unsigned r = 0; r < un; ++r)
+      for (unsigned c = 0; c < un; ++c) {
+        std::vector<ir::NodeId> terms;
+        for (unsigned i = 0; i < un; ++i) {
+          ir::NodeId gamma = g.add({dM[i][at(r, c)], dM[c][at(r, i)], g.neg(dM[r][at(i, c)])});
+          terms.push_back(g.mul({half, gamma, g.input(joint_input(d, ir::InputKind::kQd, static_cast<int>(i)))}));
+        }
+        k.outputs.push_back({"C", static_cast<int>(at(r, c)), g.add(terms)});
+      }
+  }
+  // τ(q, q̇, q̈) with friction, the bias (q̈ = 0) and q̈ = M⁻¹(τ_in − bias), built in `g`.
+  struct Fd {
+    std::vector<ir::NodeId> tau, bias, qdd, M;
+    ir::Ldlt f;
+  };
+  auto forward = [&](ir::Kernel& k, Lowerer& low) {
+    ir::Graph& g = k.graph;
+    Fd r;
+    for (int i = 0; i < n; ++i) r.tau.push_back(g.add({low(X(d.tau[static_cast<std::size_t>(i)])), friction(k, low, i)}));
+    r.bias = ir::substitute(g, r.tau, [&](const ir::Input& in, ir::NodeId self) {
+      return in.kind == ir::InputKind::kQdd ? g.constant(0) : self;
+    });
+    r.M = lower_M(low);
+    r.f = ir::ldlt_factor(g, r.M, n);
+    std::vector<ir::NodeId> rhs;
+    for (int i = 0; i < n; ++i)
+      rhs.push_back(g.add({g.input(joint_input(d, ir::InputKind::kTau, i)), g.neg(r.bias[static_cast<std::size_t>(i)])}));
+    r.qdd = ir::ldlt_solve(g, r.f, rhs);
+    return r;
+  };
+  if (wanted("forward_dynamics")) {
+    ir::Kernel& k = ks.forward_dynamics;
+    k.name = "forward_dynamics";
+    Lowerer low(d, k.graph);
+    Fd f = forward(k, low);
+    for (int i = 0; i < n; ++i) k.outputs.push_back({"qdd", i, f.qdd[static_cast<std::size_t>(i)]});
+  }
+  // ∂τ/∂q and ∂τ/∂q̇ (row-major: [i*n + j] = ∂τ_i/∂x_j) of the nodes `tau` at fixed q̈.
+  auto tau_jacobians = [&](ir::Graph& g, const std::vector<ir::NodeId>& tau) {
+    std::vector<std::vector<ir::NodeId>> dq, dqd;  // per column j
+    for (int j = 0; j < n; ++j) {
+      dq.push_back(ir::derivative(g, tau, unit_seed(g, ir::InputKind::kQ, j)));
+      dqd.push_back(ir::derivative(g, tau, unit_seed(g, ir::InputKind::kQd, j)));
+    }
+    return std::pair{dq, dqd};
+  };
+  if (wanted("inverse_dynamics_derivatives")) {
+    ir::Kernel& k = ks.inverse_dynamics_derivatives;
+    k.name = "inverse_dynamics_derivatives";
+    ir::Graph& g = k.graph;
+    Lowerer low(d, g);
+    std::vector<ir::NodeId> tau;
+    for (int i = 0; i < n; ++i) tau.push_back(g.add({low(X(d.tau[static_cast<std::size_t>(i)])), friction(k, low, i)}));
+    auto [dq, dqd] = tau_jacobians(g, tau);
+    for (unsigned i = 0; i < un; ++i)
+      for (unsigned j = 0; j < un; ++j) k.outputs.push_back({"dtau_dq", static_cast<int>(i * un + j), dq[j][i]});
+    for (unsigned i = 0; i < un; ++i)
+      for (unsigned j = 0; j < un; ++j) k.outputs.push_back({"dtau_dqd", static_cast<int>(i * un + j), dqd[j][i]});
+  }
+  if (wanted("forward_dynamics_derivatives")) {
+    // From τ(q, q̇, q̈(q, q̇, τ)) = τ_in: ∂q̈/∂x = −M⁻¹ ∂τ/∂x at the forward-dynamics q̈, and ∂q̈/∂τ = M⁻¹.
+    ir::Kernel& k = ks.forward_dynamics_derivatives;
+    k.name = "forward_dynamics_derivatives";
+    ir::Graph& g = k.graph;
+    Lowerer low(d, g);
+    Fd f = forward(k, low);
+    auto [dq, dqd] = tau_jacobians(g, f.tau);
+    auto at_qdd = [&](const std::vector<ir::NodeId>& v) {
+      return ir::substitute(g, v, [&](const ir::Input& in, ir::NodeId self) {
+        return in.kind == ir::InputKind::kQdd ? f.qdd[static_cast<std::size_t>(in.index)] : self;
+      });
+    };
+    auto neg_all = [&](std::vector<ir::NodeId> v) {
+      for (ir::NodeId& x : v) x = g.neg(x);
+      return v;
+    };
+    for (int i = 0; i < n; ++i) k.outputs.push_back({"qdd", i, f.qdd[static_cast<std::size_t>(i)]});
+    std::vector<std::vector<ir::NodeId>> xq, xqd, minv;
+    for (int j = 0; j < n; ++j) {
+      auto uj = static_cast<std::size_t>(j);
+      xq.push_back(ir::ldlt_solve(g, f.f, neg_all(at_qdd(dq[uj]))));
+      xqd.push_back(ir::ldlt_solve(g, f.f, neg_all(at_qdd(dqd[uj]))));
+      std::vector<ir::NodeId> e;
+      for (int i = 0; i < n; ++i) e.push_back(g.constant(i == j ? 1 : 0));
+      minv.push_back(ir::ldlt_solve(g, f.f, e));
+    }
+    auto put = [&](const char* name, const std::vector<std::vector<ir::NodeId>>& cols) {
+      for (unsigned i = 0; i < un; ++i)
+        for (unsigned j = 0; j < un; ++j) k.outputs.push_back({name, static_cast<int>(i * un + j), cols[j][i]});
+    };
+    put("dqdd_dq", xq);
+    put("dqdd_dqd", xqd);
+    put("Minv", minv);
   }
   return ks;
 }

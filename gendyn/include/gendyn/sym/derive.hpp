@@ -39,6 +39,9 @@ struct Derivation {
   std::vector<GiNaC::matrix> transforms;  // base->frame 1..n, then tool; 4x4
   GiNaC::matrix M;                         // n x n, reflected rotor inertia included
   Vec V, G, F_wrench, F_base, tau;         // tau = M qdd + V + G (no friction)
+  // Geometric Jacobian of the tool frame's origin, 6 x n, rows (v; ω): in base axes, and in the
+  // tool frame's own axes.
+  GiNaC::matrix J, J_tool;
   std::vector<FrictionEx> friction;
   std::vector<GiNaC::symbol> q, qd, qdd, base_acc, f_ext, m_ext;
   std::vector<std::pair<GiNaC::symbol, SymbolInfo>> symbols;  // every symbol that may appear

@@ -2,6 +2,8 @@
 // Lowering of a Derivation into IR kernels: one ir::Kernel per generated function, each with
 // its own hash-consed graph so that all outputs of a kernel share work.
 
+#include <set>
+#include <string>
 #include <vector>
 
 #include "gendyn/ir/graph.hpp"
@@ -15,14 +17,38 @@ struct KernelSet {
   ir::Kernel inverse_dynamics;  // tau
   ir::Kernel mass_matrix;       // M
   ir::Kernel gravity;           // G
+  // Optional kernels (name empty when not generated; see kOptionalKernels).
+  ir::Kernel jacobian;          // J[6n]: tool-origin geometric Jacobian, base axes, row-major (v; ω)
+  ir::Kernel jacobian_tool;     // J[6n]: the same in tool-frame axes
+  ir::Kernel jacobian_dot;      // Jd[6n], Jdqd[6]: J̇ (base axes) and J̇ q̇
+  ir::Kernel coriolis;          // C[n*n]: Christoffel-symbol Coriolis matrix, V = C q̇
+  ir::Kernel forward_dynamics;  // qdd[n] from q, qd, tau: M and the bias, then an unrolled LDLᵀ
+  ir::Kernel inverse_dynamics_derivatives;  // dtau_dq[n*n], dtau_dqd[n*n] (row i: ∂τ_i/∂·)
+  ir::Kernel forward_dynamics_derivatives;  // qdd[n], dqdd_dq[n*n], dqdd_dqd[n*n], Minv[n*n]
   ir::Kernel update_params;     // p.d[k]: parameter-only work hoisted out of the others (may be empty)
-  std::vector<ir::Kernel*> all() { return {&transforms, &dynamics, &inverse_dynamics, &mass_matrix, &gravity}; }
+  // Every generated kernel (not update_params), in a fixed order.
+  std::vector<ir::Kernel*> all() {
+    std::vector<ir::Kernel*> r{&transforms, &dynamics, &inverse_dynamics, &mass_matrix, &gravity};
+    for (ir::Kernel* k : {&jacobian, &jacobian_tool, &jacobian_dot, &coriolis, &forward_dynamics,
+                          &inverse_dynamics_derivatives, &forward_dynamics_derivatives})
+      if (!k->name.empty()) r.push_back(k);
+    return r;
+  }
+  const ir::Kernel* find(const std::string& name) const;
 };
+
+// The kernels beyond the always-generated five, by name; `--kernels=` and the YAML's `kernels:`
+// choose among them.
+inline const std::vector<std::string> kOptionalKernels = {
+    "jacobian", "jacobian_tool", "jacobian_dot", "coriolis", "forward_dynamics",
+    "inverse_dynamics_derivatives", "forward_dynamics_derivatives"};
 
 struct LowerOptions {
   // Lower the fully expanded sum-of-products form of every output (the source report's raw,
   // unsimplified kernels) instead of the shared DAG. Exponential in the number of joints.
   bool expand = false;
+  // Optional kernels to build (names from kOptionalKernels); the five core kernels always are.
+  std::set<std::string> kernels{kOptionalKernels.begin(), kOptionalKernels.end()};
 };
 
 KernelSet lower(const Derivation& d, const LowerOptions& opt = {});

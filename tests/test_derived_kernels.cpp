@@ -1,0 +1,230 @@
+// The kernels beyond M, V, G, F, checked at random states of every shipped model against
+// quantities they do not share a derivation with: Jacobians against finite differences of the
+// generated transforms, J̇ along a trajectory, the Coriolis matrix against the numeric reference's
+// V and against Ṁ (skew-symmetry of Ṁ − 2C), forward dynamics against the numeric reference's
+// inverse dynamics, and every derivative kernel against finite differences of the kernel it
+// differentiates.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "gendyn/model/load.hpp"
+#include "reference/numeric_rnea.hpp"
+#include "support/kernel_table.hpp"
+
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Matrix4d;
+using Eigen::MatrixXd;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+namespace ref = gendyn_test::ref;
+
+constexpr int kStates = 60;
+constexpr std::uint64_t kSeed = 0x6465726976ULL;  // "deriv"
+constexpr double kStep = 1e-6;   // central differences: error ~ h² + ε/h
+constexpr double kFdTol = 1e-6;  // relative (ref::rel_error) for finite-difference checks
+constexpr double kTol = 1e-9;    // relative, for identities that hold to rounding
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+struct Gen {
+  const gendyn_test::KernelTable& kt;
+  int n() const { return kt.dof; }
+  std::vector<double> buf(int size) const { return std::vector<double>(static_cast<std::size_t>(size), kNan); }
+  Matrix4d tool(const VectorXd& q) const {
+    auto t = buf(16 * kt.frames);
+    kt.transforms(q.data(), t.data());
+    return ref::transforms_from_buffer(t.data(), kt.frames).back();
+  }
+  MatrixXd jacobian(const VectorXd& q, bool in_tool = false) const {
+    auto j = buf(6 * n());
+    (in_tool ? kt.jacobian_tool : kt.jacobian)(q.data(), j.data());
+    return ref::from_row_major(j.data(), 6, n());
+  }
+  MatrixXd mass(const VectorXd& q) const {
+    auto m = buf(n() * n());
+    kt.mass_matrix(q.data(), m.data());
+    return ref::from_row_major(m.data(), n(), n());
+  }
+  MatrixXd coriolis(const VectorXd& q, const VectorXd& qd) const {
+    auto c = buf(n() * n());
+    kt.coriolis(q.data(), qd.data(), c.data());
+    return ref::from_row_major(c.data(), n(), n());
+  }
+  VectorXd id(const VectorXd& q, const VectorXd& qd, const VectorXd& qdd) const {
+    VectorXd tau = VectorXd::Constant(n(), kNan);
+    kt.inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data());
+    return tau;
+  }
+  VectorXd fd(const VectorXd& q, const VectorXd& qd, const VectorXd& tau) const {
+    VectorXd qdd = VectorXd::Constant(n(), kNan);
+    kt.forward_dynamics(q.data(), qd.data(), tau.data(), qdd.data());
+    return qdd;
+  }
+};
+
+// Joint velocities at least `gap` away from every friction kink (0 and the band edges), so that
+// a central difference in q̇ never straddles one.
+VectorXd smooth_qd(const ref::RefArm& arm, ref::StateSampler& s, double gap) {
+  for (;;) {
+    VectorXd qd = s.qd();
+    bool ok = true;
+    for (int i = 0; i < arm.dof; ++i) {
+      const ref::RefFriction& f = arm.joints[static_cast<std::size_t>(i)].friction;
+      double x = std::abs(qd(i));
+      if (f.present && (x < gap || (f.has_band && std::abs(x - f.band_velocity) < gap))) ok = false;
+    }
+    if (ok) return qd;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("Jacobian kernels match finite differences of the transform list", "[kernels][jacobian]") {
+  for (const auto& table : gendyn_test::all_models()) {
+    DYNAMIC_SECTION("model " << table.name) {
+      REQUIRE(table.jacobian != nullptr);
+      const auto model = gendyn::model::load_model(table.yaml_path);
+      const ref::RefArm arm(model);
+      const Gen gen{table};
+      const int n = arm.dof;
+      ref::StateSampler sampler(arm, kSeed);
+      double worst_j = 0, worst_tool = 0, worst_jd = 0, worst_jdqd = 0;
+      for (int s = 0; s < kStates; ++s) {
+        const VectorXd q = sampler.q(), qd = sampler.qd();
+        const MatrixXd J = gen.jacobian(q);
+        // Column i: d p_tool / d q_i and the angular velocity of R_tool for q̇ = e_i.
+        MatrixXd J_fd(6, n);
+        for (int i = 0; i < n; ++i) {
+          const VectorXd e = VectorXd::Unit(n, i) * kStep;
+          const Matrix4d tp = gen.tool(q + e), tm = gen.tool(q - e), t0 = gen.tool(q);
+          J_fd.block<3, 1>(0, i) = (tp.block<3, 1>(0, 3) - tm.block<3, 1>(0, 3)) / (2 * kStep);
+          const Matrix3d w = (tp.topLeftCorner<3, 3>() - tm.topLeftCorner<3, 3>()) / (2 * kStep) *
+                             t0.topLeftCorner<3, 3>().transpose();
+          J_fd.block<3, 1>(3, i) = Vector3d(w(2, 1) - w(1, 2), w(0, 2) - w(2, 0), w(1, 0) - w(0, 1)) / 2;
+        }
+        worst_j = std::max(worst_j, ref::rel_error(J, J_fd));
+        // Tool-frame Jacobian = blockdiag(Rᵀ, Rᵀ) J.
+        const Matrix3d Rt = gen.tool(q).topLeftCorner<3, 3>().transpose();
+        MatrixXd J_tool(6, n);
+        J_tool.topRows(3) = Rt * J.topRows(3);
+        J_tool.bottomRows(3) = Rt * J.bottomRows(3);
+        worst_tool = std::max(worst_tool, ref::rel_error(gen.jacobian(q, true), J_tool));
+        // J̇ along the trajectory q + t q̇, and J̇ q̇.
+        std::vector<double> jd(static_cast<std::size_t>(6 * n), kNan), jdqd(6, kNan);
+        table.jacobian_dot(q.data(), qd.data(), jd.data(), jdqd.data());
+        const MatrixXd Jd = ref::from_row_major(jd.data(), 6, n);
+        const MatrixXd Jd_fd = (gen.jacobian(q + kStep * qd) - gen.jacobian(q - kStep * qd)) / (2 * kStep);
+        worst_jd = std::max(worst_jd, ref::rel_error(Jd, Jd_fd));
+        worst_jdqd = std::max(worst_jdqd, ref::rel_error(Eigen::Map<const VectorXd>(jdqd.data(), 6), Jd_fd * qd));
+      }
+      INFO("worst J " << worst_j << ", J_tool " << worst_tool << ", Jd " << worst_jd << ", Jd qd " << worst_jdqd);
+      CHECK(worst_j < kFdTol);
+      CHECK(worst_tool < kTol);
+      CHECK(worst_jd < kFdTol);
+      CHECK(worst_jdqd < kFdTol);
+    }
+  }
+}
+
+TEST_CASE("Coriolis matrix: V = C qd and Mdot - 2C is skew-symmetric", "[kernels][coriolis]") {
+  for (const auto& table : gendyn_test::all_models()) {
+    DYNAMIC_SECTION("model " << table.name) {
+      REQUIRE(table.coriolis != nullptr);
+      const auto model = gendyn::model::load_model(table.yaml_path);
+      const ref::RefArm arm(model);
+      const Gen gen{table};
+      ref::StateSampler sampler(arm, kSeed + 1);
+      double worst_v = 0, worst_skew = 0, worst_lin = 0;
+      for (int s = 0; s < kStates; ++s) {
+        const VectorXd q = sampler.q(), qd = sampler.qd(), qd2 = sampler.qd();
+        const MatrixXd C = gen.coriolis(q, qd);
+        // The independent numeric Newton–Euler's V.
+        worst_v = std::max(worst_v, ref::rel_error(C * qd, ref::coriolis(arm, q, qd)));
+        const MatrixXd Md = (gen.mass(q + kStep * qd) - gen.mass(q - kStep * qd)) / (2 * kStep);
+        const MatrixXd N = Md - 2 * C;
+        worst_skew = std::max(worst_skew, ref::rel_error(N + N.transpose(), MatrixXd::Zero(arm.dof, arm.dof)) /
+                                              std::max(1.0, Md.cwiseAbs().maxCoeff()));
+        // C is linear in q̇ (it must not be a matrix that merely satisfies C q̇ = V at one q̇).
+        worst_lin = std::max(worst_lin, ref::rel_error(gen.coriolis(q, qd + qd2), C + gen.coriolis(q, qd2)));
+      }
+      INFO("worst V " << worst_v << ", skew " << worst_skew << ", linearity " << worst_lin);
+      CHECK(worst_v < kTol);
+      CHECK(worst_skew < kFdTol);
+      CHECK(worst_lin < kTol);
+    }
+  }
+}
+
+TEST_CASE("Forward dynamics inverts the reference inverse dynamics", "[kernels][forward_dynamics]") {
+  for (const auto& table : gendyn_test::all_models()) {
+    DYNAMIC_SECTION("model " << table.name) {
+      REQUIRE(table.forward_dynamics != nullptr);
+      const auto model = gendyn::model::load_model(table.yaml_path);
+      const ref::RefArm arm(model);
+      const Gen gen{table};
+      ref::StateSampler sampler(arm, kSeed + 2);
+      double worst = 0, worst_minv = 0;
+      for (int s = 0; s < kStates; ++s) {
+        const VectorXd q = sampler.q(), qd = sampler.qd(), qdd = sampler.qdd();
+        const VectorXd tau = ref::inverse_dynamics(arm, q, qd, qdd);
+        worst = std::max(worst, ref::rel_error(gen.fd(q, qd, tau), qdd));
+        // The derivative kernel's own q̈ and M⁻¹.
+        const int n = arm.dof;
+        std::vector<double> qdd2(static_cast<std::size_t>(n), kNan), a(static_cast<std::size_t>(n * n), kNan), b(a), minv(a);
+        table.forward_dynamics_derivatives(q.data(), qd.data(), tau.data(), qdd2.data(), a.data(), b.data(), minv.data());
+        worst = std::max(worst, ref::rel_error(Eigen::Map<const VectorXd>(qdd2.data(), n), qdd));
+        const MatrixXd Minv = ref::from_row_major(minv.data(), n, n);
+        worst_minv = std::max(worst_minv, ref::rel_error(Minv * ref::mass_matrix(arm, q), MatrixXd::Identity(n, n)));
+      }
+      INFO("worst qdd " << worst << ", Minv M - I " << worst_minv);
+      CHECK(worst < kTol);
+      CHECK(worst_minv < kTol);
+    }
+  }
+}
+
+TEST_CASE("Derivative kernels match finite differences", "[kernels][derivatives]") {
+  for (const auto& table : gendyn_test::all_models()) {
+    DYNAMIC_SECTION("model " << table.name) {
+      REQUIRE(table.inverse_dynamics_derivatives != nullptr);
+      REQUIRE(table.forward_dynamics_derivatives != nullptr);
+      const auto model = gendyn::model::load_model(table.yaml_path);
+      const ref::RefArm arm(model);
+      const Gen gen{table};
+      const int n = arm.dof;
+      ref::StateSampler sampler(arm, kSeed + 3);
+      double w_tq = 0, w_tqd = 0, w_aq = 0, w_aqd = 0;
+      for (int s = 0; s < kStates; ++s) {
+        const VectorXd q = sampler.q(), qd = smooth_qd(arm, sampler, 1e-3), qdd = sampler.qdd();
+        std::vector<double> a(static_cast<std::size_t>(n * n), kNan), b(a);
+        table.inverse_dynamics_derivatives(q.data(), qd.data(), qdd.data(), a.data(), b.data());
+        const MatrixXd dtau_dq = ref::from_row_major(a.data(), n, n), dtau_dqd = ref::from_row_major(b.data(), n, n);
+        const VectorXd tau = gen.id(q, qd, qdd);
+        std::vector<double> qdd_out(static_cast<std::size_t>(n), kNan), c(a), e(a), minv(a);
+        table.forward_dynamics_derivatives(q.data(), qd.data(), tau.data(), qdd_out.data(), c.data(), e.data(), minv.data());
+        const MatrixXd dqdd_dq = ref::from_row_major(c.data(), n, n), dqdd_dqd = ref::from_row_major(e.data(), n, n);
+        MatrixXd fq(n, n), fqd(n, n), gq(n, n), gqd(n, n);
+        for (int j = 0; j < n; ++j) {
+          const VectorXd h = VectorXd::Unit(n, j) * kStep;
+          fq.col(j) = (gen.id(q + h, qd, qdd) - gen.id(q - h, qd, qdd)) / (2 * kStep);
+          fqd.col(j) = (gen.id(q, qd + h, qdd) - gen.id(q, qd - h, qdd)) / (2 * kStep);
+          gq.col(j) = (gen.fd(q + h, qd, tau) - gen.fd(q - h, qd, tau)) / (2 * kStep);
+          gqd.col(j) = (gen.fd(q, qd + h, tau) - gen.fd(q, qd - h, tau)) / (2 * kStep);
+        }
+        w_tq = std::max(w_tq, ref::rel_error(dtau_dq, fq));
+        w_tqd = std::max(w_tqd, ref::rel_error(dtau_dqd, fqd));
+        w_aq = std::max(w_aq, ref::rel_error(dqdd_dq, gq));
+        w_aqd = std::max(w_aqd, ref::rel_error(dqdd_dqd, gqd));
+      }
+      INFO("worst dtau/dq " << w_tq << ", dtau/dqd " << w_tqd << ", dqdd/dq " << w_aq << ", dqdd/dqd " << w_aqd);
+      CHECK(w_tq < kFdTol);
+      CHECK(w_tqd < kFdTol);
+      CHECK(w_aq < kFdTol);
+      CHECK(w_aqd < kFdTol);
+    }
+  }
+}
