@@ -7,6 +7,7 @@ add_library(gendyn_core STATIC
   src/ir/rewrite.cpp
   src/sym/derive.cpp
   src/sym/lower.cpp
+  src/sym/trig_reduce.cpp
   src/passes/fold_constants.cpp
   src/passes/rewrite_trig.cpp
   src/passes/factor_sums.cpp

@@ -33,6 +33,7 @@ add_executable(gendyn_tests
   test_kernels_vs_reference.cpp
   test_physics.cpp
   test_urdf_input.cpp
+  test_trig_reduce.cpp
   seeds/test_report.cpp
   seeds/test_scara_ts80.cpp
   seeds/test_puma3_simplified.cpp

@@ -92,7 +92,8 @@ struct Candidate {
 
 Candidate optimise(const sym::Derivation& d, const GenerateOptions& opt, const passes::PipelineHooks& hooks) {
   sym::LowerOptions lo;
-  lo.expand = opt.expand;
+  lo.expand = opt.expand || opt.trig_reduce;
+  lo.trig_reduce = opt.trig_reduce;
   Candidate c{sym::lower(d, lo), {}, {}};
   auto pipeline = passes::parse_pipeline(opt.passes);
   for (ir::Kernel* k : c.ks.all()) {
@@ -163,7 +164,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   emit::EmitOptions eo;
   eo.cpp_namespace = opt.cpp_namespace;
   eo.passes = opt.passes.empty() ? "none" : opt.passes;  // "" and "none" both mean no pass
-  if (opt.expand) eo.passes = "expand," + eo.passes;
+  if (opt.expand || opt.trig_reduce) eo.passes = (opt.trig_reduce ? "expand,trig_reduce," : "expand,") + eo.passes;
   eo.tree = opt.tree;
   eo.std_trig = opt.std_trig;
   if (opt.std_trig) eo.passes += " (std trig)";

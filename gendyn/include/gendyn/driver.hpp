@@ -18,6 +18,7 @@ struct GenerateOptions {
   std::string passes = passes::kDefaultPipeline;
   std::string cpp_namespace;
   bool expand = false;  // emit the raw expanded form (see sym::LowerOptions)
+  bool trig_reduce = false;  // and trig-reduce it (implies expand; see sym/trig_reduce.hpp)
   bool tree = false;    // emit without sharing (see emit::EmitOptions::tree)
   bool std_trig = false;  // see emit::EmitOptions::std_trig
   bool symbolic_inertial = false;  // see sym::DeriveOptions

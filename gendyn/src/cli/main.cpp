@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
   make_addresses_reproducible(argv);
   CLI::App app{"gendyn: robot description -> specialised C++ kinematics and dynamics kernels"};
   std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report, export_format, tip;
-  bool time_passes = false, no_write = false, expand = false, tree = false, no_regroup = false, std_trig = false;
+  bool time_passes = false, no_write = false, expand = false, tree = false, no_regroup = false, std_trig = false,
+       trig_reduce = false;
   std::string name_override, symbolic;
   bool no_friction = false;
   app.add_option("model", model_path, "model description (YAML)")->required();
@@ -55,6 +56,10 @@ int main(int argc, char** argv) {
   app.add_option("--report", report, "print operation counts per kernel and stage (text or json)")->expected(0, 1)->default_str("text");
   app.add_flag("--no-write", no_write, "check the model and print reports, write nothing");
   app.add_flag("--expand", expand, "emit the fully expanded (raw, unsimplified) form; for comparisons");
+  app.add_flag("--trig-reduce", trig_reduce,
+               "trig-reduce the expanded form: products and powers of sin/cos of the joint angles become sin/cos of "
+               "multiple angles (sin(2 q2 + 2 q3)), as the report's Mathematica simplification did; implies --expand; "
+               "for comparisons");
   app.add_flag("--tree", tree,
                "emit each output as one expression tree: no shared temporaries, sin/cos called where they occur "
                "(how a computer-algebra system prints it); for comparisons");
@@ -119,6 +124,7 @@ int main(int argc, char** argv) {
     }
     gendyn::GenerateOptions opt;
     opt.expand = expand;
+    opt.trig_reduce = trig_reduce;
     opt.tree = tree;
     opt.std_trig = std_trig;
     opt.symbolic_inertial = symbolic == "inertial";

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "gendyn/sym/trig_reduce.hpp"
+
 namespace gendyn::sym {
 namespace {
 
@@ -95,8 +97,12 @@ ir::NodeId friction_node(const FrictionEx& f, ir::NodeId x, Lowerer& low, ir::Gr
 ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g) { return Lowerer(d, g)(e); }
 
 KernelSet lower(const Derivation& d, const LowerOptions& opt) {
+  if (opt.trig_reduce && !opt.expand) throw std::invalid_argument("lower: trig_reduce requires expand");
   KernelSet ks;
-  auto X = [&](const GiNaC::ex& e) { return opt.expand ? e.expand() : e; };
+  auto X = [&](const GiNaC::ex& e) {
+    if (!opt.expand) return e;
+    return opt.trig_reduce ? trig_reduce(e, d.q) : e.expand();
+  };
   const int n = d.dof;
   const auto un = static_cast<unsigned>(n);
   {

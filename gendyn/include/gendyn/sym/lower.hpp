@@ -23,6 +23,9 @@ struct LowerOptions {
   // Lower the fully expanded sum-of-products form of every output (the source report's raw,
   // unsimplified kernels) instead of the shared DAG. Exponential in the number of joints.
   bool expand = false;
+  // Then trig-reduce every expanded output (see trig_reduce.hpp): the report's Mathematica stage.
+  // Requires expand.
+  bool trig_reduce = false;
 };
 
 KernelSet lower(const Derivation& d, const LowerOptions& opt = {});
