@@ -137,7 +137,7 @@ TEST_CASE("trig_reduce keeps the value of M, tau and G, leaves no trig products 
   }
 }
 
-TEST_CASE("--trig-reduce lowers to kernels with the default kernels' values", "[trig_reduce][options]") {
+TEST_CASE("trig_reduce through lowering and generate(): kernels with the default kernels' values", "[trig_reduce][options]") {
   for (const char* name : {"report_rrr", "puma3_simplified"}) {
     INFO(name);
     auto model = model::load_model(gendyn_test::model_table(name).yaml_path);
