@@ -2,8 +2,10 @@
 # figure these programs print is also given as a ratio against a baseline measured in the same run.
 #
 #   bench_kernels     ns per call of every generated kernel of five models, three variants each
-#                     (raw = fully expanded sum of products, alg = constant folding only,
-#                     final = default pipeline), plus a hand-written numeric Newton-Euler in Eigen
+#                     (raw = fully expanded sum of products; alg = the report's "after algebraic
+#                     simplification": expanded, trig-reduced to multiple-angle sin/cos as
+#                     Mathematica did, constant folding only; final = default pipeline), plus a
+#                     hand-written numeric Newton-Euler in Eigen
 #   bench_simulation  the source report's 1000 Hz x 10 s simulation of its model 3 (report_rrr)
 #   bench_loop        runtime::core::FixedRateLoop in simulated time: the loop's overhead per cycle,
 #                     and a full control cycle (converters, safety, computed torque, RK4 plant,
@@ -43,13 +45,22 @@ set(models_dir ${PROJECT_SOURCE_DIR}/models)
 set(bench_models report_rrp_parallel report_rrp_perpendicular report_rrr puma3_simplified ur3)
 
 # Three variants of every model, each with its own file prefix and namespace (X_raw, X_alg, X_final).
+# alg is the report's Mathematica stage: the expanded form trig-reduced (sin T2 cos T2 -> sin(2 T2)/2),
+# printed as a tree so every multiple-angle sin/cos stays a call, constants folded. Trig-reducing
+# ur3's 6-DOF expansion takes ~140 s and ~600 MB in the generator, so ur3's alg stays the shared DAG
+# with constant folding only (no trig rewriting).
 set(kernel_libs)
 foreach(m IN LISTS bench_models)
   if(NOT m STREQUAL "ur3" OR GENDYN_BENCH_UR3_RAW)
     gendyn_add_model(bench_${m}_raw ${models_dir}/${m}.yaml NAME ${m}_raw PASSES none EXTRA_ARGS --expand --tree --no-regroup)
     list(APPEND kernel_libs bench_${m}_raw)
   endif()
-  gendyn_add_model(bench_${m}_alg ${models_dir}/${m}.yaml NAME ${m}_alg PASSES fold EXTRA_ARGS --no-regroup)
+  if(m STREQUAL "ur3")
+    gendyn_add_model(bench_${m}_alg ${models_dir}/${m}.yaml NAME ${m}_alg PASSES fold EXTRA_ARGS --no-regroup)
+  else()
+    gendyn_add_model(bench_${m}_alg ${models_dir}/${m}.yaml NAME ${m}_alg PASSES fold
+                     EXTRA_ARGS --expand --trig-reduce --tree --no-regroup)
+  endif()
   gendyn_add_model(bench_${m}_final ${models_dir}/${m}.yaml NAME ${m}_final)
   list(APPEND kernel_libs bench_${m}_alg bench_${m}_final)
 endforeach()

@@ -8,7 +8,8 @@
 //   torque   computed torque tau = M u + V + G + F
 //   solve    forward dynamics qdd = M^-1 (tau - V - G - F), fixed-size unrolled Cholesky
 //   update   Euler as in the report: q += qd dt + 1/2 qdd dt^2, qd += qdd dt (with the old qd in q)
-// The whole 10 s run is timed for the three variants of the kernels (raw, alg, final); each
+// The whole 10 s run is timed for the three variants of the kernels, the three bars of the
+// report's Figure 17 (raw; alg, its Mathematica form with multiple-angle trig calls; final); each
 // routine is also timed alone, on inputs recorded from a run, for a breakdown like the report's
 // gprof tables. The report's own figures are printed beside ours.
 
