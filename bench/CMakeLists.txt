@@ -47,8 +47,8 @@ set(bench_models report_rrp_parallel report_rrp_perpendicular report_rrr puma3_s
 # Three variants of every model, each with its own file prefix and namespace (X_raw, X_alg, X_final).
 # alg is the report's Mathematica stage: the expanded form trig-reduced (sin T2 cos T2 -> sin(2 T2)/2),
 # printed as a tree so every multiple-angle sin/cos stays a call, constants folded. Trig-reducing
-# ur3's 6-DOF expansion takes ~140 s and ~600 MB in the generator, so ur3's alg stays the shared DAG
-# with constant folding only (no trig rewriting).
+# ur3's 6-DOF expansion takes the generator ~60-70 s and ~400 MB per build, so ur3's alg stays the
+# shared DAG with constant folding only.
 set(kernel_libs)
 foreach(m IN LISTS bench_models)
   if(NOT m STREQUAL "ur3" OR GENDYN_BENCH_UR3_RAW)

@@ -18,17 +18,17 @@ class Reducer {
   explicit Reducer(const std::vector<symbol>& angles) : angles_(angles) {}
 
   // The terms of one monomial of the expanded input, appended to `out`.
-  void monomial(const ex& m, exvector& out) const {
+  void monomial(const ex& m, exvector& out) {
     ex coeff = 1;
-    TrigSum s{{ex(1), ex(1)}};
+    exvector trig;
     auto factor = [&](const ex& f) {
       if (is_angle_trig(f)) {
-        s = times(s, is_ex_the_function(f, sin), f.op(0));
+        trig.push_back(f);
       } else if (is_a<power>(f) && is_angle_trig(f.op(0))) {
         const ex& k = f.op(1);
         if (!is_a<numeric>(k) || !ex_to<numeric>(k).is_pos_integer())
           throw std::domain_error("trig_reduce: non-positive or non-integer power of a trig function of an angle");
-        for (int i = ex_to<numeric>(k).to_int(); i > 0; --i) s = times(s, is_ex_the_function(f.op(0), sin), f.op(0).op(0));
+        trig.push_back(f);
       } else if (has_angle_trig(f)) {
         throw std::domain_error("trig_reduce: trig function of an angle outside a product of powers");
       } else {
@@ -39,7 +39,7 @@ class Reducer {
       for (std::size_t i = 0; i < m.nops(); ++i) factor(m.op(i));
     else
       factor(m);
-    for (const auto& [t, c] : s) {
+    for (const auto& [t, c] : reduce(trig)) {
       ex term = coeff * c * t;
       out.push_back(is_a<numeric>(c) ? term : term.expand());
     }
@@ -47,6 +47,22 @@ class Reducer {
 
  private:
   const std::vector<symbol>& angles_;
+  // Many monomials share their trig part (6 DOF: ~10^5 monomials), so each product is reduced once.
+  std::map<ex, TrigSum, ex_is_less> memo_;
+
+  // The product of `factors` (sin/cos of angles and positive integer powers of them).
+  const TrigSum& reduce(const exvector& factors) {
+    ex key = dynallocate<mul>(factors);
+    auto it = memo_.find(key);
+    if (it != memo_.end()) return it->second;
+    TrigSum s{{ex(1), ex(1)}};
+    for (const ex& f : factors) {
+      const bool pw = is_a<power>(f);
+      const ex& t = pw ? f.op(0) : f;
+      for (int i = pw ? ex_to<numeric>(f.op(1)).to_int() : 1; i > 0; --i) s = times(s, is_ex_the_function(t, sin), t.op(0));
+    }
+    return memo_.emplace(key, std::move(s)).first->second;
+  }
 
   bool has_angle(const ex& e) const {
     for (const symbol& a : angles_)
