@@ -17,8 +17,8 @@ namespace gendyn::sym {
 // there in Mathematica, which trades products of sines and cosines for extra multiple-angle trig
 // calls and made the kernels slower; it exists for that comparison and is not an optimisation.
 // Arguments of sin/cos that involve an angle must be linear in the angles with numeric
-// coefficients (std::domain_error otherwise, also for a trig of an angle under a non-positive
-// integer power).
+// coefficients (std::domain_error otherwise, also for a trig of an angle under a power that is
+// not a positive integer).
 GiNaC::ex trig_reduce(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& angles);
 
 }  // namespace gendyn::sym
