@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "gendyn/sym/trig_reduce.hpp"
+
 namespace gendyn::sym {
 namespace {
 
@@ -129,8 +131,12 @@ ir::Input joint_input(const Derivation& d, ir::InputKind kind, int i) {
 }  // namespace
 
 KernelSet lower(const Derivation& d, const LowerOptions& opt) {
+  if (opt.trig_reduce && !opt.expand) throw std::invalid_argument("lower: trig_reduce requires expand");
   KernelSet ks;
-  auto X = [&](const GiNaC::ex& e) { return opt.expand ? e.expand() : e; };
+  auto X = [&](const GiNaC::ex& e) {
+    if (!opt.expand) return e;
+    return opt.trig_reduce ? trig_reduce(e, d.q) : e.expand();
+  };
   const int n = d.dof;
   const auto un = static_cast<unsigned>(n);
   {
