@@ -27,9 +27,9 @@ function(gendyn_add_model target yaml)
   endif()
   set(n ${ARG_NAME})
   set(headers ${n}.hpp ${n}_model.hpp ${n}_eigen.hpp ${n}_transforms.hpp ${n}_kinematics.hpp ${n}_dynamics.hpp
-              ${n}_inverse_dynamics.hpp ${n}_forward_dynamics.hpp)
+              ${n}_inverse_dynamics.hpp ${n}_forward_dynamics.hpp ${n}_regressor.hpp)
   set(sources ${n}_transforms.cpp ${n}_kinematics.cpp ${n}_dynamics.cpp ${n}_inverse_dynamics.cpp
-              ${n}_forward_dynamics.cpp)
+              ${n}_forward_dynamics.cpp ${n}_regressor.cpp)
   list(TRANSFORM headers PREPEND "${ARG_OUTPUT_DIR}/")
   list(TRANSFORM sources PREPEND "${ARG_OUTPUT_DIR}/")
   if(ARG_NAMESPACE)

@@ -9,6 +9,7 @@ add_library(gendyn_core STATIC
   src/ir/linear_solve.cpp
   src/sym/derive.cpp
   src/sym/lower.cpp
+  src/sym/regressor.cpp
   src/sym/trig_reduce.cpp
   src/passes/fold_constants.cpp
   src/passes/rewrite_trig.cpp

@@ -33,6 +33,7 @@ add_executable(gendyn_tests
   test_kernels_vs_reference.cpp
   test_physics.cpp
   test_derived_kernels.cpp
+  test_regressor.cpp
   test_urdf_input.cpp
   test_trig_reduce.cpp
   seeds/test_report.cpp

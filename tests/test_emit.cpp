@@ -45,7 +45,7 @@ TEST_CASE("generation is deterministic and carries a banner", "[emit]") {
     CHECK_THAT(a, Catch::Contains("hash: " + m.hash));
     CHECK_THAT(a, Catch::Contains(std::string("passes: ") + passes::kDefaultPipeline));
   }
-  CHECK(files == 13);  // model, umbrella, Eigen; transforms, kinematics, dynamics, inverse and forward dynamics (.hpp + .cpp)
+  CHECK(files == 15);  // model, umbrella, Eigen; transforms, kinematics, dynamics, inverse and forward dynamics, regressor (.hpp + .cpp)
   fs::remove_all(dir);
 }
 

@@ -12,6 +12,7 @@
 
 #include "gendyn/sym/derive.hpp"
 #include "gendyn/sym/lower.hpp"
+#include "gendyn/sym/regressor.hpp"
 
 namespace gendyn {
 namespace {
@@ -156,6 +157,26 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
       rep.regrouped = true;
     }
     rep.stages.insert(rep.stages.end(), c->stages[i].begin(), c->stages[i].end());
+    r.report.push_back(rep);
+  }
+  if (opt.kernels.count("regressor")) {
+    // Its own derivation, last: every link's inertial parameters symbolic, the model as written.
+    sym::DeriveOptions ro;
+    ro.symbolic_inertial = true;
+    ro.friction = opt.friction;
+    ro.regroup = false;
+    sym::Regressor rg = sym::build_regressor(m, sym::derive(m, ro), opt.friction);
+    KernelReport rep;
+    rep.kernel = "regressor";
+    rep.stages.push_back({"lowered", passes::count_ops(rg.kernel)});
+    std::map<std::string, int> seen;
+    for (const passes::PassInfo* p : passes::parse_pipeline(opt.passes)) {
+      rg.kernel = passes::run_pipeline(rg.kernel, {p}, opt.hooks);
+      int k = ++seen[p->name];
+      rep.stages.push_back({k == 1 ? std::string(p->name) : std::string(p->name) + "." + std::to_string(k), passes::count_ops(rg.kernel)});
+    }
+    ks.regressor = std::move(rg.kernel);
+    ks.base = std::move(rg.base);
     r.report.push_back(rep);
   }
   // Parameter-only work moves to update_params(); "final" is what runs every cycle.

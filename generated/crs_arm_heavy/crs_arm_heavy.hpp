@@ -8,6 +8,7 @@
 #include "crs_arm_heavy_inverse_dynamics.hpp"
 #include "crs_arm_heavy_kinematics.hpp"
 #include "crs_arm_heavy_model.hpp"
+#include "crs_arm_heavy_regressor.hpp"
 #include "crs_arm_heavy_transforms.hpp"
 
 #if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))
@@ -47,6 +48,11 @@ struct Kernels {
   static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd, const Params& p) noexcept { (void)p; crs_arm_heavy::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd); }
   static constexpr bool kHasForwardDynamicsDerivatives = true;
   static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept { (void)p; crs_arm_heavy::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv); }
+  static constexpr bool kHasRegressor = true;
+  static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { (void)p; crs_arm_heavy::regressor(q, qd, qdd, Y); }
+  static constexpr int kNumBaseParams = crs_arm_heavy::kNumBaseParams;
+  static constexpr int kNumFullParams = crs_arm_heavy::kNumFullParams;
+  static void base_parameters(const double* pi, double* beta) noexcept { crs_arm_heavy::base_parameters(pi, beta); }
 };
 
 }  // namespace crs_arm_heavy

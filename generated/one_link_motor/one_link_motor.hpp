@@ -8,6 +8,7 @@
 #include "one_link_motor_inverse_dynamics.hpp"
 #include "one_link_motor_kinematics.hpp"
 #include "one_link_motor_model.hpp"
+#include "one_link_motor_regressor.hpp"
 #include "one_link_motor_transforms.hpp"
 
 #if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))
@@ -47,6 +48,11 @@ struct Kernels {
   static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd, const Params& p) noexcept { (void)p; one_link_motor::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd); }
   static constexpr bool kHasForwardDynamicsDerivatives = true;
   static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept { (void)p; one_link_motor::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv); }
+  static constexpr bool kHasRegressor = true;
+  static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { (void)p; one_link_motor::regressor(q, qd, qdd, Y); }
+  static constexpr int kNumBaseParams = one_link_motor::kNumBaseParams;
+  static constexpr int kNumFullParams = one_link_motor::kNumFullParams;
+  static void base_parameters(const double* pi, double* beta) noexcept { one_link_motor::base_parameters(pi, beta); }
 };
 
 }  // namespace one_link_motor

@@ -8,6 +8,7 @@
 #include "puma3_simplified_inverse_dynamics.hpp"
 #include "puma3_simplified_kinematics.hpp"
 #include "puma3_simplified_model.hpp"
+#include "puma3_simplified_regressor.hpp"
 #include "puma3_simplified_transforms.hpp"
 
 #if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))
@@ -47,6 +48,11 @@ struct Kernels {
   static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd, const Params& p) noexcept { (void)p; puma3_simplified::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd); }
   static constexpr bool kHasForwardDynamicsDerivatives = true;
   static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept { (void)p; puma3_simplified::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv); }
+  static constexpr bool kHasRegressor = true;
+  static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { (void)p; puma3_simplified::regressor(q, qd, qdd, Y); }
+  static constexpr int kNumBaseParams = puma3_simplified::kNumBaseParams;
+  static constexpr int kNumFullParams = puma3_simplified::kNumFullParams;
+  static void base_parameters(const double* pi, double* beta) noexcept { puma3_simplified::base_parameters(pi, beta); }
 };
 
 }  // namespace puma3_simplified

@@ -8,6 +8,7 @@
 #include "report_rrp_parallel_inverse_dynamics.hpp"
 #include "report_rrp_parallel_kinematics.hpp"
 #include "report_rrp_parallel_model.hpp"
+#include "report_rrp_parallel_regressor.hpp"
 #include "report_rrp_parallel_transforms.hpp"
 
 #if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))
@@ -47,6 +48,11 @@ struct Kernels {
   static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd, const Params& p) noexcept { (void)p; report_rrp_parallel::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd); }
   static constexpr bool kHasForwardDynamicsDerivatives = true;
   static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept { (void)p; report_rrp_parallel::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv); }
+  static constexpr bool kHasRegressor = true;
+  static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { (void)p; report_rrp_parallel::regressor(q, qd, qdd, Y); }
+  static constexpr int kNumBaseParams = report_rrp_parallel::kNumBaseParams;
+  static constexpr int kNumFullParams = report_rrp_parallel::kNumFullParams;
+  static void base_parameters(const double* pi, double* beta) noexcept { report_rrp_parallel::base_parameters(pi, beta); }
 };
 
 }  // namespace report_rrp_parallel

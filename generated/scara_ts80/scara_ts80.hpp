@@ -8,6 +8,7 @@
 #include "scara_ts80_inverse_dynamics.hpp"
 #include "scara_ts80_kinematics.hpp"
 #include "scara_ts80_model.hpp"
+#include "scara_ts80_regressor.hpp"
 #include "scara_ts80_transforms.hpp"
 
 #if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))
@@ -47,6 +48,11 @@ struct Kernels {
   static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd, const Params& p) noexcept { (void)p; scara_ts80::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd); }
   static constexpr bool kHasForwardDynamicsDerivatives = true;
   static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept { (void)p; scara_ts80::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv); }
+  static constexpr bool kHasRegressor = true;
+  static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { (void)p; scara_ts80::regressor(q, qd, qdd, Y); }
+  static constexpr int kNumBaseParams = scara_ts80::kNumBaseParams;
+  static constexpr int kNumFullParams = scara_ts80::kNumFullParams;
+  static void base_parameters(const double* pi, double* beta) noexcept { scara_ts80::base_parameters(pi, beta); }
 };
 
 }  // namespace scara_ts80

@@ -8,6 +8,7 @@
 #include "ur3_inverse_dynamics.hpp"
 #include "ur3_kinematics.hpp"
 #include "ur3_model.hpp"
+#include "ur3_regressor.hpp"
 #include "ur3_transforms.hpp"
 
 #if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))
@@ -47,6 +48,11 @@ struct Kernels {
   static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd, const Params& p) noexcept { (void)p; ur3::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd); }
   static constexpr bool kHasForwardDynamicsDerivatives = true;
   static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept { (void)p; ur3::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv); }
+  static constexpr bool kHasRegressor = true;
+  static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { (void)p; ur3::regressor(q, qd, qdd, Y); }
+  static constexpr int kNumBaseParams = ur3::kNumBaseParams;
+  static constexpr int kNumFullParams = ur3::kNumFullParams;
+  static void base_parameters(const double* pi, double* beta) noexcept { ur3::base_parameters(pi, beta); }
 };
 
 }  // namespace ur3

@@ -31,6 +31,12 @@ struct KernelTable {
                                        double* dtau_dqd) = nullptr;
   void (*forward_dynamics_derivatives)(const double* q, const double* qd, const double* tau, double* qdd,
                                        double* dqdd_dq, double* dqdd_dqd, double* Minv) = nullptr;
+  void (*regressor)(const double* q, const double* qd, const double* qdd, double* Y) = nullptr;
+  void (*base_parameters)(const double* pi, double* beta) = nullptr;
+  int num_full_params = 0, num_base_params = 0;
+  const char* const* full_param_names = nullptr;
+  const double* full_param_defaults = nullptr;
+  const double* base_param_defaults = nullptr;
 };
 
 // Every shipped model, in models/ order.

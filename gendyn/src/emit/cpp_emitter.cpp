@@ -228,6 +228,7 @@ const std::vector<Sig>& signatures() {
       {"inverse_dynamics_derivatives", {{"q", false}, {"qd", false}, {"qdd", false}, {"dtau_dq", true}, {"dtau_dqd", true}}},
       {"forward_dynamics_derivatives", {{"q", false}, {"qd", false}, {"tau", false}, {"qdd", true}, {"dqdd_dq", true},
                                         {"dqdd_dqd", true}, {"Minv", true}}},
+      {"regressor", {{"q", false}, {"qd", false}, {"qdd", false}, {"Y", true}}},
   };
   return kSigs;
 }
@@ -283,6 +284,46 @@ Namespace namespaces(const std::string& ns) {
   return {fmt::format("namespace {} {{\n", ns), fmt::format("}}  // namespace {}\n", ns)};
 }
 
+// The full and base parameter vectors of the regressor and the map between them, as constants
+// and one inline function in the regressor header.
+std::string base_parameter_table(const sym::BaseParameters& b) {
+  const std::size_t P = b.full_names.size(), nb = b.base_columns.size();
+  std::string s = fmt::format(
+      "// Full parameters pi: per link (frame-i axes, about the frame origin) mass m, first moment m*c\n"
+      "// and inertia; then reflected rotor inertias and friction coefficients. Base parameters beta:\n"
+      "// the combinations that inverse dynamics depends on, each named after the full parameter\n"
+      "// it keeps (the others fold into it).\n"
+      "inline constexpr int kNumFullParams = {};\ninline constexpr int kNumBaseParams = {};\n\n", P, nb);
+  s += "inline constexpr const char* kFullParamNames[kNumFullParams] = {\n";
+  for (std::size_t k = 0; k < P; ++k) s += fmt::format("    \"{}\",  // {}\n", b.full_names[k], b.full_about[k]);
+  s += "};\n// The model's values.\ninline constexpr double kFullParamDefaults[kNumFullParams] = {\n";
+  for (std::size_t k = 0; k < P; ++k) s += fmt::format("    {},  // {}\n", literal(b.full_defaults[k]), b.full_names[k]);
+  s += "};\n\n// beta = K pi.\ninline constexpr const char* kBaseParamNames[kNumBaseParams] = {\n";
+  std::string fn = "inline void base_parameters(const double* pi, double* beta) noexcept {\n";
+  std::vector<double> defaults(nb, 0.0);
+  for (std::size_t i = 0; i < nb; ++i) {
+    std::string formula = b.full_names[static_cast<std::size_t>(b.base_columns[i])];
+    std::string code = fmt::format("pi[{}]", b.base_columns[i]);
+    for (std::size_t k = 0; k < P; ++k) {
+      double v = b.K[i][k];
+      defaults[i] += v * b.full_defaults[k];
+      if (v == 0.0 || static_cast<int>(k) == b.base_columns[i]) continue;
+      if (std::abs(v) == 1.0) formula += fmt::format(" {} {}", v < 0 ? "-" : "+", b.full_names[k]);
+      else formula += fmt::format(" {} {:.6g} {}", v < 0 ? "-" : "+", std::abs(v), b.full_names[k]);
+      if (v == 1.0) code += fmt::format(" + pi[{}]", k);
+      else if (v == -1.0) code += fmt::format(" - pi[{}]", k);
+      else code += fmt::format(" {} {}*pi[{}]", v < 0 ? "-" : "+", literal(std::abs(v)), k);
+    }
+    s += fmt::format("    \"{}\",\n", formula);
+    fn += fmt::format("  beta[{}] = {};\n", i, code);
+  }
+  s += "};\n";
+  s += fmt::format("// base_parameters(kFullParamDefaults).\ninline constexpr double kBaseParamDefaults[kNumBaseParams] = {{");
+  for (std::size_t i = 0; i < nb; ++i) s += fmt::format("{}{}", i ? ", " : "", literal(defaults[i]));
+  s += "};\n\n" + fn + "}\n\n";
+  return s;
+}
+
 // Eigen overloads of the optional kernels that were generated.
 std::string optional_eigen(const sym::KernelSet& ks, const std::string& pa, const std::string& pc) {
   std::string b;
@@ -317,6 +358,7 @@ std::string optional_binding(const sym::KernelSet& ks, const std::string& ns, co
       {"forward_dynamics_derivatives", "kHasForwardDynamicsDerivatives",
        "const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv",
        "q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv"},
+      {"regressor", "kHasRegressor", "const double* q, const double* qd, const double* qdd, double* Y", "q, qd, qdd, Y"},
   };
   std::string b;
   for (const B& x : kB) {
@@ -324,6 +366,9 @@ std::string optional_binding(const sym::KernelSet& ks, const std::string& ns, co
     b += fmt::format("  static constexpr bool {} = {};\n", x.flag, has ? "true" : "false");
     if (has) b += fmt::format("  static void {0}({1}, const Params& p) noexcept {{{4} {2}::{0}({3}{5}); }}\n", x.kernel, x.params, ns, x.args, unused, pc);
   }
+  if (ks.find("regressor"))
+    b += fmt::format("  static constexpr int kNumBaseParams = {0}::kNumBaseParams;\n  static constexpr int kNumFullParams = {0}::kNumFullParams;\n"
+                     "  static void base_parameters(const double* pi, double* beta) noexcept {{ {0}::base_parameters(pi, beta); }}\n", ns);
   return b;
 }
 
@@ -386,7 +431,8 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
                               {"kinematics", present({&ks.jacobian, &ks.jacobian_tool, &ks.jacobian_dot})},
                               {"dynamics", present({&ks.dynamics, &ks.mass_matrix, &ks.gravity, &ks.coriolis})},
                               {"inverse_dynamics", present({&ks.inverse_dynamics, &ks.inverse_dynamics_derivatives})},
-                              {"forward_dynamics", present({&ks.forward_dynamics, &ks.forward_dynamics_derivatives})}};
+                              {"forward_dynamics", present({&ks.forward_dynamics, &ks.forward_dynamics_derivatives})},
+                              {"regressor", present({&ks.regressor})}};
   static const std::map<std::string, std::string> kDoc = {
       {"jacobian", "// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd."},
       {"jacobian_tool", "// J (6 x kDof, row-major): the same Jacobian in the tool frame's axes."},
@@ -396,6 +442,8 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
                            "// acceleration, no tool wrench); M factored in the kernel (LDL^T)."},
       {"inverse_dynamics_derivatives", "// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of\n"
                                        "// inverse_dynamics at (q, qd, qdd)."},
+      {"regressor", "// Y (kDof x kNumBaseParams, row-major): inverse_dynamics(q, qd, qdd) = Y beta for the base\n"
+                    "// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written)."},
       {"forward_dynamics_derivatives", "// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and\n"
                                        "// Minv = d qdd / d tau = M^-1."},
   };
@@ -403,6 +451,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     std::string hdr = m.name + "_" + f.suffix + ".hpp";
     std::string h = fmt::format("#pragma once\n\n#include \"{}_model.hpp\"\n\n{}\n", m.name, nsp.open);
     if (f.kernels.empty()) h += "// (none of this family's kernels was generated: see gendyn --kernels)\n";
+    if (f.suffix == "regressor" && !f.kernels.empty()) h += base_parameter_table(ks.base);
     for (const ir::Kernel* k : f.kernels) {
       auto doc = kDoc.find(k->name);
       h += (doc != kDoc.end() ? doc->second + "\n" : "") + signature(sig(k->name), hp) + ";\n";
@@ -461,7 +510,8 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
         nsp.open, ns, pc, unused, nsp.close, optional_binding(ks, ns, pc, unused));
     std::string b = fmt::format(
         "#pragma once\n// Umbrella header: every kernel of model {0}.\n\n#include \"{0}_dynamics.hpp\"\n#include \"{0}_forward_dynamics.hpp\"\n"
-        "#include \"{0}_inverse_dynamics.hpp\"\n#include \"{0}_kinematics.hpp\"\n#include \"{0}_model.hpp\"\n#include \"{0}_transforms.hpp\"\n\n#if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))\n"
+        "#include \"{0}_inverse_dynamics.hpp\"\n#include \"{0}_kinematics.hpp\"\n#include \"{0}_model.hpp\"\n#include \"{0}_regressor.hpp\"\n"
+        "#include \"{0}_transforms.hpp\"\n\n#if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))\n"
         "#include \"{0}_eigen.hpp\"\n#endif\n",
         m.name);
     file(m.name + ".hpp", b + binding);

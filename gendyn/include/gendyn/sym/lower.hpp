@@ -11,6 +11,15 @@
 
 namespace gendyn::sym {
 
+// The base (identifiable) parameters behind the regressor kernel: β = K π over the full
+// parameter vector π (see sym/regressor.hpp). Empty when no regressor was generated.
+struct BaseParameters {
+  std::vector<std::string> full_names, full_about;
+  std::vector<double> full_defaults;
+  std::vector<int> base_columns;
+  std::vector<std::vector<double>> K;  // base x full
+};
+
 struct KernelSet {
   ir::Kernel transforms;        // T[16*kFrames]
   ir::Kernel dynamics;          // M, V, G, F
@@ -25,12 +34,14 @@ struct KernelSet {
   ir::Kernel forward_dynamics;  // qdd[n] from q, qd, tau: M and the bias, then an unrolled LDLᵀ
   ir::Kernel inverse_dynamics_derivatives;  // dtau_dq[n*n], dtau_dqd[n*n] (row i: ∂τ_i/∂·)
   ir::Kernel forward_dynamics_derivatives;  // qdd[n], dqdd_dq[n*n], dqdd_dqd[n*n], Minv[n*n]
+  ir::Kernel regressor;         // Y[n*nb]: τ = Y β over the base parameters (built by the driver)
+  BaseParameters base;
   ir::Kernel update_params;     // p.d[k]: parameter-only work hoisted out of the others (may be empty)
   // Every generated kernel (not update_params), in a fixed order.
   std::vector<ir::Kernel*> all() {
     std::vector<ir::Kernel*> r{&transforms, &dynamics, &inverse_dynamics, &mass_matrix, &gravity};
     for (ir::Kernel* k : {&jacobian, &jacobian_tool, &jacobian_dot, &coriolis, &forward_dynamics,
-                          &inverse_dynamics_derivatives, &forward_dynamics_derivatives})
+                          &inverse_dynamics_derivatives, &forward_dynamics_derivatives, &regressor})
       if (!k->name.empty()) r.push_back(k);
     return r;
   }
@@ -41,7 +52,7 @@ struct KernelSet {
 // choose among them.
 inline const std::vector<std::string> kOptionalKernels = {
     "jacobian", "jacobian_tool", "jacobian_dot", "coriolis", "forward_dynamics",
-    "inverse_dynamics_derivatives", "forward_dynamics_derivatives"};
+    "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "regressor"};
 
 struct LowerOptions {
   // Lower the fully expanded sum-of-products form of every output (the source report's raw,

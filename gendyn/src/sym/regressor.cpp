@@ -1,0 +1,177 @@
+#include "gendyn/sym/regressor.hpp"
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+#include <stdexcept>
+
+#include "gendyn/ir/derivative.hpp"
+#include "gendyn/sym/lower.hpp"
+
+namespace gendyn::sym {
+namespace {
+
+constexpr int kStatesPerParam = 2;     // random states stacked for the rank decision
+constexpr double kRankTol = 1e-9;      // relative residual below which a column is dependent
+constexpr double kZero = 1e-12;        // |K| entries below this (relative) are exact zeros
+constexpr std::uint64_t kSeed = 0x726567ULL;
+
+// Kept order: parameters that regrouping absorbs (m, mz, Iyy) go last, so the ones kept are those a
+// reader expects (Khalil–Kleinfinger's XXR = XX − YY names the column of XX).
+const char* const kInertialOrder[] = {"Ixx", "Ixy", "Ixz", "Iyz", "Izz", "mx", "my"};
+const char* const kAbsorbedOrder[] = {"Iyy", "mz", "m"};
+
+}  // namespace
+
+Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool friction) {
+  const int n = d.dof;
+  const auto un = static_cast<std::size_t>(n);
+  Regressor r;
+  ir::Kernel full;
+  full.name = "regressor";
+  ir::Graph& g = full.graph;
+  // τ of the rigid bodies (rotor inertia and friction get their own columns below).
+  std::vector<ir::NodeId> tau;
+  for (std::size_t i = 0; i < un; ++i) tau.push_back(lower_expr(d, d.tau[i], g));
+  std::map<std::string, double> defaults(d.params.begin(), d.params.end());
+  auto qd_node = [&](std::size_t i) { return lower_expr(d, d.qd[i], g); };
+  auto qdd_node = [&](std::size_t i) { return lower_expr(d, d.qdd[i], g); };
+  std::vector<std::vector<ir::NodeId>> cols;  // per full parameter: one node per joint
+  auto add_column = [&](const std::string& name, const std::string& about, double value, std::vector<ir::NodeId> c) {
+    r.base.full_names.push_back(name);
+    r.base.full_about.push_back(about);
+    r.base.full_defaults.push_back(value);
+    cols.push_back(std::move(c));
+  };
+  // Inertial columns, in the kept order.
+  auto inertial = [&](const std::string& kind, std::size_t link) {
+    const std::string name = kind + "_" + std::to_string(link + 1);
+    auto it = defaults.find(name);
+    if (it == defaults.end()) throw std::logic_error("regressor: no parameter " + name);
+    std::vector<ir::NodeId> c = ir::derivative(g, tau, [&](const ir::Input& in) {
+      return g.constant(in.kind == ir::InputKind::kParam && in.name == name ? 1 : 0);
+    });
+    const std::string& ln = m.links[link].name;
+    std::string about = kind == "m" ? ln + " mass" : kind[0] == 'm' ? ln + " first moment m*c" + kind.substr(1) : ln + " inertia " + kind.substr(1) + " about its frame origin";
+    add_column(name, about, it->second, c);
+  };
+  for (std::size_t l = 0; l < un; ++l)
+    for (const char* k : kInertialOrder) inertial(k, l);
+  for (std::size_t l = 0; l < un; ++l)
+    for (const char* k : kAbsorbedOrder) inertial(k, l);
+  const ir::NodeId zero = g.constant(0), one = g.constant(1);
+  auto unit_col = [&](std::size_t joint, ir::NodeId v) {
+    std::vector<ir::NodeId> c(un, zero);
+    c[joint] = v;
+    return c;
+  };
+  for (std::size_t i = 0; i < un; ++i) {
+    const model::Joint& j = m.joints[i];
+    if (j.motor.present) {
+      double N = j.motor.gear_ratio.value;
+      add_column("Ia_" + std::to_string(i + 1), j.name + " reflected rotor inertia N^2 Jm", N * N * j.motor.rotor_inertia.value, unit_col(i, qdd_node(i)));
+    }
+  }
+  for (std::size_t i = 0; i < un && friction; ++i) {
+    const model::Joint& j = m.joints[i];
+    if (!j.friction.present) continue;
+    const model::Friction& f = j.friction;
+    ir::NodeId x = qd_node(i);
+    const std::string s = std::to_string(i + 1);
+    // Same branches as the kernels' friction law: q̇ > v_b, q̇ < −v_b, else the band (v_b = 0 without one).
+    ir::NodeId vb = f.has_band ? g.constant(f.band_velocity.value) : zero;
+    ir::NodeId above = g.add({x, g.neg(vb)}), below = g.add({g.neg(x), g.neg(vb)});
+    auto pos = [&](ir::NodeId v) { return g.select(above, v, zero); };
+    auto neg = [&](ir::NodeId v) { return g.select(above, zero, g.select(below, v, zero)); };
+    add_column("fv_pos_" + s, j.name + " viscous friction, positive velocity", f.viscous_pos.value, unit_col(i, pos(x)));
+    add_column("fv_neg_" + s, j.name + " viscous friction, negative velocity", f.viscous_neg.value, unit_col(i, neg(x)));
+    add_column("fc_pos_" + s, j.name + " Coulomb friction, positive velocity", f.coulomb_pos.value, unit_col(i, pos(one)));
+    add_column("fc_neg_" + s, j.name + " Coulomb friction, negative velocity (signed)", f.coulomb_neg.value, unit_col(i, neg(one)));
+    if (f.has_band)
+      add_column("fband_" + s, j.name + " friction slope inside the band", f.band_slope.value,
+                 unit_col(i, g.select(above, zero, g.select(below, zero, x))));
+  }
+  const std::size_t P = cols.size();
+  for (std::size_t i = 0; i < un; ++i)
+    for (std::size_t k = 0; k < P; ++k) full.outputs.push_back({"Y", static_cast<int>(i * P + k), cols[k][i]});
+
+  // Numeric rank decision on stacked random states (geometry and other parameters nominal).
+  std::mt19937_64 rng(kSeed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int states = std::max(4, kStatesPerParam * static_cast<int>(P) / std::max(1, n) + 2);
+  Eigen::MatrixXd W(states * n, static_cast<Eigen::Index>(P));
+  for (int s = 0; s < states; ++s) {
+    std::vector<double> q(un), qd(un), qdd(un);
+    for (std::size_t i = 0; i < un; ++i) {
+      bool prismatic = m.joints[i].type == model::JointType::kPrismatic;
+      q[i] = prismatic ? 0.25 + 0.25 * u(rng) : 3.14159 * u(rng);
+      // Every friction branch must occur, or its column looks like zero: joint i's velocity is
+      // positive, negative or inside the friction band in turn.
+      const model::Friction& f = m.joints[i].friction;
+      const double vb = f.present && f.has_band ? f.band_velocity.value : 0.0;
+      const int mode = (s + static_cast<int>(i)) % 3;
+      const double mag = vb + 0.05 + 2 * std::abs(u(rng));
+      qd[i] = mode == 0 ? mag : mode == 1 ? -mag : (vb > 0 ? 0.9 * vb * u(rng) : 2 * u(rng));
+      qdd[i] = 5 * u(rng);
+    }
+    std::vector<double> y = ir::evaluate(full, [&](const ir::Input& in) {
+      const auto k = static_cast<std::size_t>(in.index);
+      switch (in.kind) {
+        case ir::InputKind::kQ: return q[k];
+        case ir::InputKind::kQd: return qd[k];
+        case ir::InputKind::kQdd: return qdd[k];
+        case ir::InputKind::kParam: return defaults.at(in.name);
+        default: return 0.0;
+      }
+    });
+    for (int i = 0; i < n; ++i)
+      for (std::size_t k = 0; k < P; ++k) W(s * n + i, static_cast<Eigen::Index>(k)) = y[static_cast<std::size_t>(i) * P + k];
+  }
+  // Greedy in the kept order: a column stays if its residual against the kept ones (modified
+  // Gram–Schmidt on normalised columns) is not negligible.
+  std::vector<int> kept;
+  Eigen::MatrixXd Q(W.rows(), 0);
+  for (std::size_t k = 0; k < P; ++k) {
+    Eigen::VectorXd c = W.col(static_cast<Eigen::Index>(k));
+    double norm = c.norm();
+    if (!(norm > 0)) continue;
+    c /= norm;
+    for (Eigen::Index j = 0; j < Q.cols(); ++j) c -= Q.col(j).dot(c) * Q.col(j);
+    for (Eigen::Index j = 0; j < Q.cols(); ++j) c -= Q.col(j).dot(c) * Q.col(j);  // re-orthogonalise
+    if (c.norm() < kRankTol) continue;
+    Q.conservativeResize(Eigen::NoChange, Q.cols() + 1);
+    Q.col(Q.cols() - 1) = c / c.norm();
+    kept.push_back(static_cast<int>(k));
+  }
+  r.base.base_columns = kept;
+  const int rank = static_cast<int>(kept.size());
+  // K: every full column as a combination of the kept ones (least squares, exact up to rounding).
+  Eigen::MatrixXd B(W.rows(), rank);
+  for (int b = 0; b < rank; ++b) B.col(b) = W.col(kept[static_cast<std::size_t>(b)]);
+  Eigen::MatrixXd X = B.householderQr().solve(W);  // rank x P: W = B X
+  r.base.K.assign(static_cast<std::size_t>(rank), std::vector<double>(P, 0.0));
+  for (int b = 0; b < rank; ++b)
+    for (std::size_t k = 0; k < P; ++k) {
+      double v = X(b, static_cast<Eigen::Index>(k));
+      double scale = std::max(1.0, X.col(static_cast<Eigen::Index>(k)).cwiseAbs().maxCoeff());
+      if (std::abs(v) < kZero * scale) v = 0;
+      // Coefficients are products of the nominal geometry, given to far fewer digits than the
+      // least-squares noise (1e-16) would print; 12 significant digits keep them readable.
+      if (v != 0) v = std::stod(fmt::format("{:.12g}", v));
+      if (k == static_cast<std::size_t>(kept[static_cast<std::size_t>(b)])) v = 1;
+      r.base.K[static_cast<std::size_t>(b)][k] = v;
+    }
+  // The kernel: the kept columns only.
+  r.kernel.name = "regressor";
+  r.kernel.graph = full.graph;
+  for (std::size_t i = 0; i < un; ++i)
+    for (int b = 0; b < rank; ++b)
+      r.kernel.outputs.push_back({"Y", static_cast<int>(i) * rank + b, cols[static_cast<std::size_t>(kept[static_cast<std::size_t>(b)])][i]});
+  return r;
+}
+
+}  // namespace gendyn::sym

@@ -1,0 +1,169 @@
+// The regressor and its base parameters, for every shipped model: Y β reproduces the numeric
+// reference's inverse dynamics; the full regressor, built here column by column from the reference
+// alone (τ is linear in the inertial, rotor and friction parameters), equals Y K, so every full
+// parameter vector maps to the same τ through base_parameters(); and β is minimal: Y has full
+// column rank over many states while the reference's full regressor has no larger rank.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "gendyn/model/load.hpp"
+#include "reference/numeric_rnea.hpp"
+#include "support/kernel_table.hpp"
+
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::MatrixXd;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+namespace ref = gendyn_test::ref;
+
+constexpr std::uint64_t kSeed = 0x72656772ULL;  // "regr"
+constexpr double kTol = 1e-9;
+constexpr double kRankTol = 1e-9;
+
+// Numerical rank by modified Gram–Schmidt (twice, for stability); a column, or what remains of it
+// after projection, counts only if it is above rounding noise relative to the largest column.
+int rank_of(const MatrixXd& w) {
+  double scale = 0;
+  for (Eigen::Index k = 0; k < w.cols(); ++k) scale = std::max(scale, w.col(k).norm());
+  std::vector<VectorXd> basis;
+  for (Eigen::Index k = 0; k < w.cols(); ++k) {
+    VectorXd c = w.col(k);
+    for (int pass = 0; pass < 2; ++pass)
+      for (const VectorXd& b : basis) c -= b.dot(c) * b;
+    if (c.norm() > kRankTol * scale) basis.push_back(c / c.norm());
+  }
+  return static_cast<int>(basis.size());
+}
+
+// Joint velocities that visit every friction branch: per joint, in turn positive, negative and
+// inside the friction band (uniform random states almost never fall inside a narrow band).
+VectorXd branch_qd(const ref::RefArm& arm, ref::StateSampler& s, int state) {
+  VectorXd qd = s.qd();
+  for (int i = 0; i < arm.dof; ++i) {
+    const ref::RefFriction& f = arm.joints[static_cast<std::size_t>(i)].friction;
+    const double vb = f.present && f.has_band ? f.band_velocity : 0.0;
+    const double mag = vb + 0.05 + std::abs(qd(i));
+    const int mode = (state + i) % 3;
+    qd(i) = mode == 0 ? mag : mode == 1 ? -mag : (vb > 0 ? s.uniform(-0.9, 0.9) * vb : qd(i));
+  }
+  return qd;
+}
+
+// A reference arm with the full parameter vector π (names as in kFullParamNames).
+struct ParamArm {
+  const ref::RefArm& nominal;
+  std::vector<std::string> names;
+
+  ref::RefArm with(const std::vector<double>& pi) const {
+    ref::RefArm arm = nominal;
+    const int n = arm.dof;
+    std::vector<double> m(static_cast<std::size_t>(n), 0);
+    std::vector<Vector3d> h(static_cast<std::size_t>(n), Vector3d::Zero());
+    std::vector<Matrix3d> io(static_cast<std::size_t>(n), Matrix3d::Zero());
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const std::string& s = names[k];
+      const std::size_t us = s.rfind('_');
+      const std::string kind = s.substr(0, us);
+      const auto i = static_cast<std::size_t>(std::stoi(s.substr(us + 1)) - 1);
+      const double v = pi[k];
+      ref::RefFriction& f = arm.joints[i].friction;
+      if (kind == "m") m[i] = v;
+      else if (kind == "mx") h[i](0) = v;
+      else if (kind == "my") h[i](1) = v;
+      else if (kind == "mz") h[i](2) = v;
+      else if (kind == "Ixx") io[i](0, 0) = v;
+      else if (kind == "Iyy") io[i](1, 1) = v;
+      else if (kind == "Izz") io[i](2, 2) = v;
+      else if (kind == "Ixy") io[i](0, 1) = io[i](1, 0) = v;
+      else if (kind == "Ixz") io[i](0, 2) = io[i](2, 0) = v;
+      else if (kind == "Iyz") io[i](1, 2) = io[i](2, 1) = v;
+      else if (kind == "Ia") arm.joints[i].rotor_inertia_reflected = v;
+      else if (kind == "fv_pos") f.viscous_pos = v;
+      else if (kind == "fv_neg") f.viscous_neg = v;
+      else if (kind == "fc_pos") f.coulomb_pos = v;
+      else if (kind == "fc_neg") f.coulomb_neg = v;
+      else if (kind == "fband") f.band_slope = v;
+      else FAIL("unknown full parameter " << s);
+    }
+    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+      ref::RefLink& l = arm.links[i];
+      l.mass = m[i];
+      l.com = m[i] != 0 ? Vector3d(h[i] / m[i]) : Vector3d::Zero();  // a massless link has no first moment
+      // About the centre of mass: I_o − m (cᵀc E − c cᵀ).
+      l.inertia_com = io[i] - m[i] * (l.com.squaredNorm() * Matrix3d::Identity() - l.com * l.com.transpose());
+    }
+    return arm;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("regressor: Y beta = tau, Y K is the full regressor, beta is minimal", "[kernels][regressor]") {
+  for (const auto& table : gendyn_test::all_models()) {
+    DYNAMIC_SECTION("model " << table.name) {
+      REQUIRE(table.regressor != nullptr);
+      const auto model = gendyn::model::load_model(table.yaml_path);
+      const ref::RefArm arm(model);
+      const int n = arm.dof, nb = table.num_base_params, P = table.num_full_params;
+      REQUIRE(nb > 0);
+      REQUIRE(nb <= P);
+      ParamArm pa{arm, {table.full_param_names, table.full_param_names + P}};
+      const std::vector<double> pi0(table.full_param_defaults, table.full_param_defaults + P);
+      // The full parameter vector rebuilds the nominal arm.
+      ref::StateSampler sampler(arm, kSeed);
+      {
+        const VectorXd q = sampler.q(), qd = sampler.qd(), qdd = sampler.qdd();
+        CHECK(ref::rel_error(ref::inverse_dynamics(pa.with(pi0), q, qd, qdd), ref::inverse_dynamics(arm, q, qd, qdd)) < kTol);
+      }
+      // β for the nominal arm, and β = K π for another π.
+      std::vector<double> beta(static_cast<std::size_t>(nb));
+      table.base_parameters(pi0.data(), beta.data());
+      for (int b = 0; b < nb; ++b) CHECK(beta[static_cast<std::size_t>(b)] == Approx(table.base_param_defaults[b]).margin(1e-12));
+      const int states = 3 * P / n + 3;
+      MatrixXd w_base(states * n, nb), w_full(states * n, P);
+      double worst_tau = 0, worst_full = 0;
+      for (int s = 0; s < states; ++s) {
+        const VectorXd q = sampler.q(), qd = branch_qd(arm, sampler, s), qdd = sampler.qdd();
+        std::vector<double> y(static_cast<std::size_t>(n * nb), std::numeric_limits<double>::quiet_NaN());
+        table.regressor(q.data(), qd.data(), qdd.data(), y.data());
+        const MatrixXd Y = ref::from_row_major(y.data(), n, nb);
+        const VectorXd tau = ref::inverse_dynamics(arm, q, qd, qdd);
+        worst_tau = std::max(worst_tau, ref::rel_error(Y * Eigen::Map<const VectorXd>(beta.data(), nb), tau));
+        // The reference's full regressor, column k = τ(π1 + e_k) − τ(π1) (exact: τ is linear in π),
+        // about π1 = π0 with every mass raised by 1 so that no link is massless.
+        std::vector<double> pi1 = pi0;
+        for (int k = 0; k < P; ++k)
+          if (pa.names[static_cast<std::size_t>(k)].rfind("m_", 0) == 0) pi1[static_cast<std::size_t>(k)] += 1.0;
+        const VectorXd tau1 = ref::inverse_dynamics(pa.with(pi1), q, qd, qdd);
+        MatrixXd Yf(n, P);
+        for (int k = 0; k < P; ++k) {
+          std::vector<double> pk = pi1;
+          pk[static_cast<std::size_t>(k)] += 1.0;
+          Yf.col(k) = ref::inverse_dynamics(pa.with(pk), q, qd, qdd) - tau1;
+        }
+        // Y K: column k of the full regressor through base_parameters(e_k).
+        MatrixXd YK(n, P);
+        for (int k = 0; k < P; ++k) {
+          std::vector<double> e(static_cast<std::size_t>(P), 0.0), bk(static_cast<std::size_t>(nb));
+          e[static_cast<std::size_t>(k)] = 1.0;
+          table.base_parameters(e.data(), bk.data());
+          YK.col(k) = Y * Eigen::Map<const VectorXd>(bk.data(), nb);
+        }
+        worst_full = std::max(worst_full, ref::rel_error(YK, Yf));
+        w_base.middleRows(s * n, n) = Y;
+        w_full.middleRows(s * n, n) = Yf;
+      }
+      INFO("worst |Y beta - tau| " << worst_tau << ", |Y K - Y_full| " << worst_full);
+      CHECK(worst_tau < kTol);
+      CHECK(worst_full < 1e-7);  // the reference's columns are differences of O(1) torques
+      CHECK(rank_of(w_base) == nb);
+      CHECK(rank_of(w_full) == nb);
+    }
+  }
+}
