@@ -43,3 +43,7 @@ gendyn_add_model(gendyn_example_model_crs_arm_heavy ${PROJECT_SOURCE_DIR}/models
                  NAME crs_arm_heavy OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/crs_arm_heavy)
 gendyn_example(crs_arm crs_arm)
 target_link_libraries(example_crs_arm PRIVATE gendyn_example_model_crs_arm_heavy)
+
+# Seed 002's second controller family: passivity-based, robust inverse dynamics, impedance and
+# parallel force/position control, and a Cartesian line through the DLS inverse kinematics.
+gendyn_example(task_space_controllers puma3_simplified)
