@@ -8,6 +8,7 @@
 #include <random>
 
 #include "alloc_count.hpp"
+#include "crs_arm.hpp"
 #include "puma3_simplified.hpp"
 #include "runtime/control/ik.hpp"
 #include "runtime/control/passivity.hpp"
@@ -81,6 +82,32 @@ TEST_CASE("PD passivity-based control tracks a quintic far better than PD with t
   CHECK(r_pb.final < 1e-5);
   CHECK(r_pb.peak < 0.05 * r_pd.peak);
   CHECK(r_pb.final < r_pd.final);
+}
+
+TEST_CASE("PD passivity-based control compensates the model's friction (CRS arm)", "[control][passivity]") {
+  using C = crs_arm::Kernels;
+  using V = std::array<double, 3>;
+  runtime::control::PassivityPd<C> pb(runtime::control::passivity_gains<3>(10.0, 5.0));
+  runtime::control::Servo<C> pdg(runtime::control::Law::kPdGravity, {{50, 50, 50}, {5, 5, 5}});
+  auto run = [&](auto& law) -> double {
+    const V q0{0.0, 0.2, -0.3}, qf{0.8, 0.7, 0.3};
+    auto move = runtime::traj::make_joint_quintic<3>(q0, qf, 2.0);
+    runtime::plant::SimulatedPlant<C> arm(runtime::plant::Integrator::kRk4);
+    arm.reset(q0, V{});
+    double peak = 0;
+    for (int k = 0; k <= 3000; ++k) {
+      auto s = move.sample(k * kDt);
+      runtime::control::Desired<3> d{s.q, s.qd, s.qdd};
+      for (std::size_t i = 0; i < 3; ++i) peak = std::max(peak, std::abs(d.q[i] - arm.q()[i]));
+      for (int sub = 0; sub < 4; ++sub)  // the Coulomb band is stiff: integrate it finer
+        if (!arm.step(law.torque(arm.q(), arm.qd(), d), kDt / 4)) return INFINITY;
+    }
+    return peak;
+  };
+  const double e_pb = run(pb), e_pdg = run(pdg);
+  INFO("passivity peak " << e_pb << ", PD + gravity (Kp = KΛ, Kv = K) peak " << e_pdg);
+  CHECK(e_pb < 1e-3);
+  CHECK(e_pb < 0.1 * e_pdg);
 }
 
 TEST_CASE("robust inverse dynamics rejects an unmodelled load that computed torque and PD do not", "[control][robust]") {
