@@ -1,7 +1,8 @@
 // The regressor and its base parameters, for every shipped model: Y β reproduces the numeric
 // reference's inverse dynamics; the full regressor, built here column by column from the reference
 // alone (τ is linear in the inertial, rotor and friction parameters), equals Y K, so every full
-// parameter vector maps to the same τ through base_parameters(); and β is minimal: Y has full
+// parameter vector maps to the same τ through base_parameters(); Slotine–Li's regressor reproduces
+// M q̈_r + C q̇_r + G + F through the same β; and β is minimal: Y has full
 // column rank over many states while the reference's full regressor has no larger rank.
 
 #include <catch2/catch.hpp>
@@ -127,7 +128,7 @@ TEST_CASE("regressor: Y beta = tau, Y K is the full regressor, beta is minimal",
       for (int b = 0; b < nb; ++b) CHECK(beta[static_cast<std::size_t>(b)] == Approx(table.base_param_defaults[b]).margin(1e-12));
       const int states = 3 * P / n + 3;
       MatrixXd w_base(states * n, nb), w_full(states * n, P);
-      double worst_tau = 0, worst_full = 0;
+      double worst_tau = 0, worst_full = 0, worst_sl = 0;
       for (int s = 0; s < states; ++s) {
         const VectorXd q = sampler.q(), qd = branch_qd(arm, sampler, s), qdd = sampler.qdd();
         std::vector<double> y(static_cast<std::size_t>(n * nb), std::numeric_limits<double>::quiet_NaN());
@@ -156,11 +157,20 @@ TEST_CASE("regressor: Y beta = tau, Y K is the full regressor, beta is minimal",
           YK.col(k) = Y * Eigen::Map<const VectorXd>(bk.data(), nb);
         }
         worst_full = std::max(worst_full, ref::rel_error(YK, Yf));
+        // Slotine–Li's regressor: M q̈_r + C(q, q̇) q̇_r + G + F(q̇) with reference M, G and friction
+        // and the generated C (checked against Ṁ and the reference's V elsewhere).
+        const VectorXd v = sampler.qd(), a = sampler.qdd();
+        table.regressor_passivity(q.data(), qd.data(), v.data(), a.data(), y.data());
+        std::vector<double> c(static_cast<std::size_t>(n * n));
+        table.coriolis(q.data(), qd.data(), c.data());
+        const VectorXd tau_sl = ref::mass_matrix(arm, q) * a + ref::from_row_major(c.data(), n, n) * v + ref::gravity(arm, q) + ref::friction(arm, qd);
+        worst_sl = std::max(worst_sl, ref::rel_error(ref::from_row_major(y.data(), n, nb) * Eigen::Map<const VectorXd>(beta.data(), nb), tau_sl));
         w_base.middleRows(s * n, n) = Y;
         w_full.middleRows(s * n, n) = Yf;
       }
-      INFO("worst |Y beta - tau| " << worst_tau << ", |Y K - Y_full| " << worst_full);
+      INFO("worst |Y beta - tau| " << worst_tau << ", |Y K - Y_full| " << worst_full << ", passivity regressor " << worst_sl);
       CHECK(worst_tau < kTol);
+      CHECK(worst_sl < kTol);
       CHECK(worst_full < 1e-7);  // the reference's columns are differences of O(1) torques
       CHECK(rank_of(w_base) == nb);
       CHECK(rank_of(w_full) == nb);

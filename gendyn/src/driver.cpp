@@ -166,18 +166,21 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     ro.friction = opt.friction;
     ro.regroup = false;
     sym::Regressor rg = sym::build_regressor(m, sym::derive(m, ro), opt.friction);
-    KernelReport rep;
-    rep.kernel = "regressor";
-    rep.stages.push_back({"lowered", passes::count_ops(rg.kernel)});
-    std::map<std::string, int> seen;
-    for (const passes::PassInfo* p : passes::parse_pipeline(opt.passes)) {
-      rg.kernel = passes::run_pipeline(rg.kernel, {p}, opt.hooks);
-      int k = ++seen[p->name];
-      rep.stages.push_back({k == 1 ? std::string(p->name) : std::string(p->name) + "." + std::to_string(k), passes::count_ops(rg.kernel)});
+    for (ir::Kernel* k : {&rg.kernel, &rg.passivity}) {
+      KernelReport rep;
+      rep.kernel = k->name;
+      rep.stages.push_back({"lowered", passes::count_ops(*k)});
+      std::map<std::string, int> seen;
+      for (const passes::PassInfo* p : passes::parse_pipeline(opt.passes)) {
+        *k = passes::run_pipeline(*k, {p}, opt.hooks);
+        int c = ++seen[p->name];
+        rep.stages.push_back({c == 1 ? std::string(p->name) : std::string(p->name) + "." + std::to_string(c), passes::count_ops(*k)});
+      }
+      r.report.push_back(rep);
     }
     ks.regressor = std::move(rg.kernel);
+    ks.regressor_passivity = std::move(rg.passivity);
     ks.base = std::move(rg.base);
-    r.report.push_back(rep);
   }
   // Parameter-only work moves to update_params(); "final" is what runs every cycle.
   ks.update_params = passes::hoist_params(ks.all());

@@ -50,6 +50,8 @@ struct Kernels {
   static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept { (void)p; crs_arm_heavy::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv); }
   static constexpr bool kHasRegressor = true;
   static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { (void)p; crs_arm_heavy::regressor(q, qd, qdd, Y); }
+  static constexpr bool kHasRegressorPassivity = true;
+  static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept { (void)p; crs_arm_heavy::regressor_passivity(q, qd, qd_r, qdd_r, Y); }
   static constexpr int kNumBaseParams = crs_arm_heavy::kNumBaseParams;
   static constexpr int kNumFullParams = crs_arm_heavy::kNumFullParams;
   static void base_parameters(const double* pi, double* beta) noexcept { crs_arm_heavy::base_parameters(pi, beta); }

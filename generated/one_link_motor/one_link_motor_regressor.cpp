@@ -16,4 +16,15 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[4] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? 1.0 : 0.0));
 }
 
+void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y) noexcept {
+  (void)q;
+  (void)qd_r;
+  const double t0 = -qd[0];
+  Y[0] = qdd_r[0];
+  Y[1] = (qd[0] > 0.0 ? qd[0] : 0.0);
+  Y[2] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? qd[0] : 0.0));
+  Y[3] = (qd[0] > 0.0 ? 1.0 : 0.0);
+  Y[4] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? 1.0 : 0.0));
+}
+
 }  // namespace one_link_motor

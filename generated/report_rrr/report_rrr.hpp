@@ -50,6 +50,8 @@ struct Kernels {
   static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept { report_rrr::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv, p); }
   static constexpr bool kHasRegressor = true;
   static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { report_rrr::regressor(q, qd, qdd, Y, p); }
+  static constexpr bool kHasRegressorPassivity = true;
+  static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept { report_rrr::regressor_passivity(q, qd, qd_r, qdd_r, Y, p); }
   static constexpr int kNumBaseParams = report_rrr::kNumBaseParams;
   static constexpr int kNumFullParams = report_rrr::kNumFullParams;
   static void base_parameters(const double* pi, double* beta) noexcept { report_rrr::base_parameters(pi, beta); }

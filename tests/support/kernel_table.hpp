@@ -32,6 +32,7 @@ struct KernelTable {
   void (*forward_dynamics_derivatives)(const double* q, const double* qd, const double* tau, double* qdd,
                                        double* dqdd_dq, double* dqdd_dqd, double* Minv) = nullptr;
   void (*regressor)(const double* q, const double* qd, const double* qdd, double* Y) = nullptr;
+  void (*regressor_passivity)(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y) = nullptr;
   void (*base_parameters)(const double* pi, double* beta) = nullptr;
   int num_full_params = 0, num_base_params = 0;
   const char* const* full_param_names = nullptr;

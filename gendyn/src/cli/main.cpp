@@ -83,7 +83,8 @@ int main(int argc, char** argv) {
   app.add_option("--kernels", kernels,
                  "optional kernels to generate besides transforms, dynamics, inverse_dynamics, mass_matrix and gravity: "
                  "'all', 'none' or a comma-separated list of jacobian, jacobian_tool, jacobian_dot, coriolis, "
-                 "forward_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives")
+                 "forward_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives, regressor (also "
+                 "regressor_passivity)")
       ->default_str("all");
   app.add_option("--name", name_override, "name the output files and default namespace NAME instead of the model's name");
   app.set_version_flag("--version", std::string("gendyn ") + gendyn::kVersion);
@@ -114,7 +115,7 @@ int main(int argc, char** argv) {
       if (std::find(gendyn::sym::kOptionalKernels.begin(), gendyn::sym::kOptionalKernels.end(), k) == gendyn::sym::kOptionalKernels.end()) {
         std::cerr << "gendyn: error: --kernels: unknown kernel '" << k << "' (expected all, none or a list of jacobian, "
                      "jacobian_tool, jacobian_dot, coriolis, forward_dynamics, inverse_dynamics_derivatives, "
-                     "forward_dynamics_derivatives)\n";
+                     "forward_dynamics_derivatives, regressor)\n";
         return kExitUsage;
       }
       kernel_set.insert(k);

@@ -229,6 +229,7 @@ const std::vector<Sig>& signatures() {
       {"forward_dynamics_derivatives", {{"q", false}, {"qd", false}, {"tau", false}, {"qdd", true}, {"dqdd_dq", true},
                                         {"dqdd_dqd", true}, {"Minv", true}}},
       {"regressor", {{"q", false}, {"qd", false}, {"qdd", false}, {"Y", true}}},
+      {"regressor_passivity", {{"q", false}, {"qd", false}, {"qd_r", false}, {"qdd_r", false}, {"Y", true}}},
   };
   return kSigs;
 }
@@ -359,6 +360,8 @@ std::string optional_binding(const sym::KernelSet& ks, const std::string& ns, co
        "const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv",
        "q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv"},
       {"regressor", "kHasRegressor", "const double* q, const double* qd, const double* qdd, double* Y", "q, qd, qdd, Y"},
+      {"regressor_passivity", "kHasRegressorPassivity",
+       "const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y", "q, qd, qd_r, qdd_r, Y"},
   };
   std::string b;
   for (const B& x : kB) {
@@ -432,7 +435,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
                               {"dynamics", present({&ks.dynamics, &ks.mass_matrix, &ks.gravity, &ks.coriolis})},
                               {"inverse_dynamics", present({&ks.inverse_dynamics, &ks.inverse_dynamics_derivatives})},
                               {"forward_dynamics", present({&ks.forward_dynamics, &ks.forward_dynamics_derivatives})},
-                              {"regressor", present({&ks.regressor})}};
+                              {"regressor", present({&ks.regressor, &ks.regressor_passivity})}};
   static const std::map<std::string, std::string> kDoc = {
       {"jacobian", "// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd."},
       {"jacobian_tool", "// J (6 x kDof, row-major): the same Jacobian in the tool frame's axes."},
@@ -444,6 +447,8 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
                                        "// inverse_dynamics at (q, qd, qdd)."},
       {"regressor", "// Y (kDof x kNumBaseParams, row-major): inverse_dynamics(q, qd, qdd) = Y beta for the base\n"
                     "// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written)."},
+      {"regressor_passivity", "// Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta\n"
+                              "// (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r)."},
       {"forward_dynamics_derivatives", "// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and\n"
                                        "// Minv = d qdd / d tau = M^-1."},
   };

@@ -38,26 +38,58 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
   std::vector<ir::NodeId> tau;
   for (std::size_t i = 0; i < un; ++i) tau.push_back(lower_expr(d, d.tau[i], g));
   std::map<std::string, double> defaults(d.params.begin(), d.params.end());
+  // Slotine–Li's M(q) a + C(q, q̇) v + G(q) with the reference velocity v = q̇_r and acceleration
+  // a = q̈_r: linear in the same parameters, through the same base parameters (C comes from M).
+  std::vector<ir::NodeId> tau_sl, sl_accel;
+  {
+    std::vector<ir::NodeId> M, a, v, qd;
+    for (std::size_t i = 0; i < un; ++i) {
+      const std::string& jn = m.joints[i].name, ix = "[" + std::to_string(i) + "]";
+      a.push_back(g.input({ir::InputKind::kQdd, static_cast<int>(i), "qdd_r_" + jn, "qdd_r" + ix}));
+      v.push_back(g.input({ir::InputKind::kQdRef, static_cast<int>(i), "qd_r_" + jn, "qd_r" + ix}));
+      qd.push_back(lower_expr(d, d.qd[i], g));
+      for (std::size_t j = 0; j < un; ++j) M.push_back(lower_expr(d, d.M(static_cast<unsigned>(i), static_cast<unsigned>(j)), g));
+    }
+    std::vector<std::vector<ir::NodeId>> dM;
+    for (std::size_t k = 0; k < un; ++k)
+      dM.push_back(ir::derivative(g, M, [&](const ir::Input& in) {
+        return g.constant(in.kind == ir::InputKind::kQ && in.index == static_cast<int>(k) ? 1 : 0);
+      }));
+    auto at = [un](std::size_t r, std::size_t c) { return r * un + c; };
+    for (std::size_t r = 0; r < un; ++r) {
+      std::vector<ir::NodeId> terms{lower_expr(d, d.G[r], g)};
+      for (std::size_t c = 0; c < un; ++c) {
+        terms.push_back(g.mul({M[at(r, c)], a[c]}));
+        for (std::size_t i = 0; i < un; ++i) {
+          ir::NodeId gamma = g.add({dM[i][at(r, c)], dM[c][at(r, i)], g.neg(dM[r][at(i, c)])});
+          terms.push_back(g.mul({g.constant(0.5), gamma, qd[i], v[c]}));
+        }
+      }
+      tau_sl.push_back(g.add(terms));
+    }
+    for (std::size_t i = 0; i < un; ++i) sl_accel.push_back(a[i]);
+  }
   auto qd_node = [&](std::size_t i) { return lower_expr(d, d.qd[i], g); };
   auto qdd_node = [&](std::size_t i) { return lower_expr(d, d.qdd[i], g); };
-  std::vector<std::vector<ir::NodeId>> cols;  // per full parameter: one node per joint
-  auto add_column = [&](const std::string& name, const std::string& about, double value, std::vector<ir::NodeId> c) {
+  std::vector<std::vector<ir::NodeId>> cols, sl_cols;  // per full parameter: one node per joint
+  auto add_column = [&](const std::string& name, const std::string& about, double value, std::vector<ir::NodeId> c,
+                        std::vector<ir::NodeId> sl = {}) {
     r.base.full_names.push_back(name);
     r.base.full_about.push_back(about);
     r.base.full_defaults.push_back(value);
     cols.push_back(std::move(c));
+    sl_cols.push_back(sl.empty() ? cols.back() : std::move(sl));
   };
   // Inertial columns, in the kept order.
   auto inertial = [&](const std::string& kind, std::size_t link) {
     const std::string name = kind + "_" + std::to_string(link + 1);
     auto it = defaults.find(name);
     if (it == defaults.end()) throw std::logic_error("regressor: no parameter " + name);
-    std::vector<ir::NodeId> c = ir::derivative(g, tau, [&](const ir::Input& in) {
-      return g.constant(in.kind == ir::InputKind::kParam && in.name == name ? 1 : 0);
-    });
+    auto seed = [&](const ir::Input& in) { return g.constant(in.kind == ir::InputKind::kParam && in.name == name ? 1 : 0); };
+    std::vector<ir::NodeId> c = ir::derivative(g, tau, seed), sl = ir::derivative(g, tau_sl, seed);
     const std::string& ln = m.links[link].name;
     std::string about = kind == "m" ? ln + " mass" : kind[0] == 'm' ? ln + " first moment m*c" + kind.substr(1) : ln + " inertia " + kind.substr(1) + " about its frame origin";
-    add_column(name, about, it->second, c);
+    add_column(name, about, it->second, c, sl);
   };
   for (std::size_t l = 0; l < un; ++l)
     for (const char* k : kInertialOrder) inertial(k, l);
@@ -73,7 +105,8 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
     const model::Joint& j = m.joints[i];
     if (j.motor.present) {
       double N = j.motor.gear_ratio.value;
-      add_column("Ia_" + std::to_string(i + 1), j.name + " reflected rotor inertia N^2 Jm", N * N * j.motor.rotor_inertia.value, unit_col(i, qdd_node(i)));
+      add_column("Ia_" + std::to_string(i + 1), j.name + " reflected rotor inertia N^2 Jm", N * N * j.motor.rotor_inertia.value, unit_col(i, qdd_node(i)),
+                 unit_col(i, sl_accel[i]));
     }
   }
   for (std::size_t i = 0; i < un && friction; ++i) {
@@ -165,12 +198,17 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
       if (k == static_cast<std::size_t>(kept[static_cast<std::size_t>(b)])) v = 1;
       r.base.K[static_cast<std::size_t>(b)][k] = v;
     }
-  // The kernel: the kept columns only.
+  // The kernels: the kept columns only.
   r.kernel.name = "regressor";
   r.kernel.graph = full.graph;
+  r.passivity.name = "regressor_passivity";
+  r.passivity.graph = full.graph;
   for (std::size_t i = 0; i < un; ++i)
-    for (int b = 0; b < rank; ++b)
-      r.kernel.outputs.push_back({"Y", static_cast<int>(i) * rank + b, cols[static_cast<std::size_t>(kept[static_cast<std::size_t>(b)])][i]});
+    for (int b = 0; b < rank; ++b) {
+      const auto col = static_cast<std::size_t>(kept[static_cast<std::size_t>(b)]);
+      r.kernel.outputs.push_back({"Y", static_cast<int>(i) * rank + b, cols[col][i]});
+      r.passivity.outputs.push_back({"Y", static_cast<int>(i) * rank + b, sl_cols[col][i]});
+    }
   return r;
 }
 

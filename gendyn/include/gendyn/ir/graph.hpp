@@ -38,7 +38,7 @@ struct Node {
   std::vector<NodeId> args;
 };
 
-enum class InputKind : std::uint8_t { kQ, kQd, kQdd, kBaseAcc, kForce, kMoment, kParam, kTau };
+enum class InputKind : std::uint8_t { kQ, kQd, kQdd, kBaseAcc, kForce, kMoment, kParam, kTau, kQdRef };  // kQdRef: a reference velocity (passivity-based control)
 
 struct Input {
   InputKind kind = InputKind::kQ;

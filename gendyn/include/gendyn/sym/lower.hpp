@@ -35,13 +35,15 @@ struct KernelSet {
   ir::Kernel inverse_dynamics_derivatives;  // dtau_dq[n*n], dtau_dqd[n*n] (row i: ∂τ_i/∂·)
   ir::Kernel forward_dynamics_derivatives;  // qdd[n], dqdd_dq[n*n], dqdd_dqd[n*n], Minv[n*n]
   ir::Kernel regressor;         // Y[n*nb]: τ = Y β over the base parameters (built by the driver)
+  ir::Kernel regressor_passivity;  // Y[n*nb] for M q̈_r + C q̇_r + G + F (built with the regressor)
   BaseParameters base;
   ir::Kernel update_params;     // p.d[k]: parameter-only work hoisted out of the others (may be empty)
   // Every generated kernel (not update_params), in a fixed order.
   std::vector<ir::Kernel*> all() {
     std::vector<ir::Kernel*> r{&transforms, &dynamics, &inverse_dynamics, &mass_matrix, &gravity};
     for (ir::Kernel* k : {&jacobian, &jacobian_tool, &jacobian_dot, &coriolis, &forward_dynamics,
-                          &inverse_dynamics_derivatives, &forward_dynamics_derivatives, &regressor})
+                          &inverse_dynamics_derivatives, &forward_dynamics_derivatives, &regressor,
+                          &regressor_passivity})
       if (!k->name.empty()) r.push_back(k);
     return r;
   }

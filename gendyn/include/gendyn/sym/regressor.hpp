@@ -21,7 +21,9 @@ namespace gendyn::sym {
 // and friction coefficients; base.base_columns: the full parameter each base parameter is named
 // after; base.K: β = K π with K[b][base_columns[b]] = 1.
 struct Regressor {
-  ir::Kernel kernel;  // "regressor": Y[n * base] row-major
+  ir::Kernel kernel;     // "regressor": Y[n * base] row-major, τ(q, q̇, q̈) = Y β
+  // "regressor_passivity": Y[n * base] with M(q) q̈_r + C(q, q̇) q̇_r + G(q) + F(q̇) = Y β (Slotine–Li).
+  ir::Kernel passivity;
   BaseParameters base;
 };
 
