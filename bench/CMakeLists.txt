@@ -12,6 +12,9 @@
 #                     ring log) for report_rrr and ur3 against the generated kernels it calls
 #   bench_peers       gendyn's final kernels against KDL, MuJoCo and the numeric Newton-Euler
 #                     (ur3 and its first three joints), when KDL and MuJoCo are installed
+#   bench_derived     the kernels beyond M, V, G, F (Jacobians, Coriolis matrix, forward dynamics,
+#                     derivatives, regressors) against inverse dynamics and against assembling the
+#                     same result from the core kernels, for report_rrr, puma3_simplified and ur3
 #   loop_jitter       (not Google Benchmark) the real loop on MonotonicClock at 1 kHz: wakeup
 #                     latency and period error; scripts/jitter.sh runs it beside cyclictest
 #
@@ -94,6 +97,12 @@ target_link_libraries(bench_loop PRIVATE benchmark::benchmark gendyn::runtime be
 target_include_directories(bench_loop PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gendyn_bench_flags(bench_loop)
 
+add_executable(bench_derived bench_derived.cpp)
+target_link_libraries(bench_derived PRIVATE benchmark::benchmark gendyn::runtime
+  bench_report_rrr_final bench_puma3_simplified_final bench_ur3_final)
+target_include_directories(bench_derived PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gendyn_bench_flags(bench_derived)
+
 add_executable(loop_jitter loop_jitter.cpp)
 target_link_libraries(loop_jitter PRIVATE gendyn::runtime)
 gendyn_bench_flags(loop_jitter)
@@ -104,10 +113,11 @@ if(BUILD_TESTING OR GENDYN_BUILD_TESTS)
   add_test(NAME bench_kernels_smoke COMMAND bench_kernels --benchmark_min_time=0.01)
   add_test(NAME bench_simulation_smoke COMMAND bench_simulation --benchmark_min_time=0.01)
   add_test(NAME bench_loop_smoke COMMAND bench_loop --benchmark_min_time=0.01)
+  add_test(NAME bench_derived_smoke COMMAND bench_derived --benchmark_min_time=0.01)
   # 0.2 s of the real loop; it only has to run all its cycles (the exit status never depends on
   # the timing). setup_realtime() is attempted; without the privileges it only warns.
   add_test(NAME loop_jitter_smoke COMMAND loop_jitter --seconds 0.2)
-  set_tests_properties(bench_kernels_smoke bench_simulation_smoke bench_loop_smoke loop_jitter_smoke
+  set_tests_properties(bench_kernels_smoke bench_simulation_smoke bench_loop_smoke bench_derived_smoke loop_jitter_smoke
                        PROPERTIES LABELS bench TIMEOUT 120)
 endif()
 

@@ -1,0 +1,240 @@
+// bench_derived: ns per call of the kernels beyond M, V, G, F (issue 6) for the final variant of
+// report_rrr, puma3_simplified and ur3, each beside that model's inverse dynamics in the same run,
+// and beside the obvious way to get the same result from the core kernels:
+//   forward_dynamics            vs  mass_matrix + inverse_dynamics(q, qd, 0) + Cholesky solve
+//   inverse_dynamics_derivatives vs central differences of inverse_dynamics (4n + 0 calls)
+//   forward_dynamics_derivatives vs central differences of forward_dynamics (4n calls) and M⁻¹
+// The issue's goal is forward dynamics at most 2x inverse dynamics on the UR3-class arm; the
+// summary prints that ratio. Before timing, the fused and the assembled results are checked to
+// agree (the program fails if they do not).
+
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "bench_common.hpp"
+#include "puma3_simplified_final.hpp"
+#include "report_rrr_final.hpp"
+#include "runtime/plant/forward_dynamics.hpp"
+#include "ur3_final.hpp"
+
+namespace {
+
+using gendyn_bench::add;
+using gendyn_bench::fmt;
+using gendyn_bench::ratio;
+
+constexpr int kStates = 64;  // cycled through, so branch prediction cannot learn one state
+
+template <class K>
+struct States {
+  static constexpr int n = K::kDof;
+  std::vector<std::array<double, n>> q, qd, qdd, tau;
+  explicit States(std::uint64_t seed) {
+    gendyn_bench::Random r(seed);
+    for (int s = 0; s < kStates; ++s) {
+      std::array<double, n> a{}, b{}, c{};
+      for (int i = 0; i < n; ++i) {
+        a[static_cast<std::size_t>(i)] = r.uniform(-2.5, 2.5);
+        b[static_cast<std::size_t>(i)] = r.uniform(-1.5, 1.5);
+        c[static_cast<std::size_t>(i)] = r.uniform(-3, 3);
+      }
+      q.push_back(a);
+      qd.push_back(b);
+      qdd.push_back(c);
+      std::array<double, n> t{};
+      K::inverse_dynamics(a.data(), b.data(), c.data(), t.data(), typename K::Params{});
+      tau.push_back(t);
+    }
+  }
+};
+
+// q̈ from the core kernels: M, the bias τ(q, q̇, 0), and a Cholesky solve.
+template <class K>
+void assembled_forward(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
+  constexpr int n = K::kDof;
+  std::array<double, n * n> M{};
+  std::array<double, n> zero{}, bias{};
+  const typename K::Params p{};
+  K::mass_matrix(q, M.data(), p);
+  K::inverse_dynamics(q, qd, zero.data(), bias.data(), p);
+  for (int i = 0; i < n; ++i) qdd[i] = tau[i] - bias[static_cast<std::size_t>(i)];
+  runtime::plant::cholesky_solve<n>(M, qdd);
+}
+
+constexpr double kFdStep = 1e-6;
+
+template <class K>
+void fd_id_derivatives(const double* q, const double* qd, const double* qdd, double* dq, double* dqd) noexcept {
+  constexpr int n = K::kDof;
+  std::array<double, n> x{}, tp{}, tm{};
+  const typename K::Params p{};
+  for (int j = 0; j < n; ++j) {
+    for (int which = 0; which < 2; ++which) {
+      const double* base = which == 0 ? q : qd;
+      for (int i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = base[i];
+      x[static_cast<std::size_t>(j)] += kFdStep;
+      which == 0 ? K::inverse_dynamics(x.data(), qd, qdd, tp.data(), p) : K::inverse_dynamics(q, x.data(), qdd, tp.data(), p);
+      x[static_cast<std::size_t>(j)] -= 2 * kFdStep;
+      which == 0 ? K::inverse_dynamics(x.data(), qd, qdd, tm.data(), p) : K::inverse_dynamics(q, x.data(), qdd, tm.data(), p);
+      double* out = which == 0 ? dq : dqd;
+      for (int i = 0; i < n; ++i) out[i * n + j] = (tp[static_cast<std::size_t>(i)] - tm[static_cast<std::size_t>(i)]) / (2 * kFdStep);
+    }
+  }
+}
+
+template <class K>
+void fd_fd_derivatives(const double* q, const double* qd, const double* tau, double* dq, double* dqd) noexcept {
+  constexpr int n = K::kDof;
+  std::array<double, n> x{}, ap{}, am{};
+  const typename K::Params p{};
+  for (int j = 0; j < n; ++j) {
+    for (int which = 0; which < 2; ++which) {
+      const double* base = which == 0 ? q : qd;
+      for (int i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = base[i];
+      x[static_cast<std::size_t>(j)] += kFdStep;
+      which == 0 ? K::forward_dynamics(x.data(), qd, tau, ap.data(), p) : K::forward_dynamics(q, x.data(), tau, ap.data(), p);
+      x[static_cast<std::size_t>(j)] -= 2 * kFdStep;
+      which == 0 ? K::forward_dynamics(x.data(), qd, tau, am.data(), p) : K::forward_dynamics(q, x.data(), tau, am.data(), p);
+      double* out = which == 0 ? dq : dqd;
+      for (int i = 0; i < n; ++i) out[i * n + j] = (ap[static_cast<std::size_t>(i)] - am[static_cast<std::size_t>(i)]) / (2 * kFdStep);
+    }
+  }
+}
+
+const char* const kRows[] = {"inverse_dynamics",  "forward_dynamics",         "forward_assembled",
+                             "jacobian",          "jacobian_dot",             "coriolis",
+                             "id_derivatives",    "id_derivatives_fd",        "fd_derivatives",
+                             "fd_derivatives_fd", "regressor",                "regressor_passivity"};
+
+template <class K>
+void register_model(const std::string& name, std::uint64_t seed) {
+  constexpr int n = K::kDof;
+  auto* s = new States<K>(seed);  // lives for the program
+  // The fused and assembled results agree (else the comparison means nothing).
+  {
+    std::array<double, n> a{}, b{};
+    double worst = 0;
+    for (int k = 0; k < kStates; ++k) {
+      K::forward_dynamics(s->q[k].data(), s->qd[k].data(), s->tau[k].data(), a.data(), typename K::Params{});
+      assembled_forward<K>(s->q[k].data(), s->qd[k].data(), s->tau[k].data(), b.data());
+      for (int i = 0; i < n; ++i) {
+        worst = std::max(worst, std::abs(a[static_cast<std::size_t>(i)] - s->qdd[k][static_cast<std::size_t>(i)]));
+        worst = std::max(worst, std::abs(b[static_cast<std::size_t>(i)] - s->qdd[k][static_cast<std::size_t>(i)]));
+      }
+    }
+    if (!(worst < 1e-8)) {
+      std::fprintf(stderr, "%s: forward dynamics disagree with inverse dynamics (%g)\n", name.c_str(), worst);
+      std::exit(1);
+    }
+  }
+  const typename K::Params p{};
+  auto reg = [&](const char* row, auto body) {
+    add(name + "/" + row, [s, body](benchmark::State& st) {
+      int k = 0;
+      for (auto _ : st) {
+        body(*s, k);
+        k = (k + 1) % kStates;
+      }
+      st.SetItemsProcessed(st.iterations());
+    });
+  };
+  reg("inverse_dynamics", [p](States<K>& s, int k) {
+    std::array<double, n> t;
+    K::inverse_dynamics(s.q[k].data(), s.qd[k].data(), s.qdd[k].data(), t.data(), p);
+    benchmark::DoNotOptimize(t);
+  });
+  reg("forward_dynamics", [p](States<K>& s, int k) {
+    std::array<double, n> a;
+    K::forward_dynamics(s.q[k].data(), s.qd[k].data(), s.tau[k].data(), a.data(), p);
+    benchmark::DoNotOptimize(a);
+  });
+  reg("forward_assembled", [](States<K>& s, int k) {
+    std::array<double, n> a;
+    assembled_forward<K>(s.q[k].data(), s.qd[k].data(), s.tau[k].data(), a.data());
+    benchmark::DoNotOptimize(a);
+  });
+  reg("jacobian", [p](States<K>& s, int k) {
+    std::array<double, 6 * n> J;
+    K::jacobian(s.q[k].data(), J.data(), p);
+    benchmark::DoNotOptimize(J);
+  });
+  reg("jacobian_dot", [p](States<K>& s, int k) {
+    std::array<double, 6 * n> Jd;
+    std::array<double, 6> Jdqd;
+    K::jacobian_dot(s.q[k].data(), s.qd[k].data(), Jd.data(), Jdqd.data(), p);
+    benchmark::DoNotOptimize(Jd);
+    benchmark::DoNotOptimize(Jdqd);
+  });
+  reg("coriolis", [p](States<K>& s, int k) {
+    std::array<double, n * n> C;
+    K::coriolis(s.q[k].data(), s.qd[k].data(), C.data(), p);
+    benchmark::DoNotOptimize(C);
+  });
+  reg("id_derivatives", [p](States<K>& s, int k) {
+    std::array<double, n * n> a, b;
+    K::inverse_dynamics_derivatives(s.q[k].data(), s.qd[k].data(), s.qdd[k].data(), a.data(), b.data(), p);
+    benchmark::DoNotOptimize(a);
+    benchmark::DoNotOptimize(b);
+  });
+  reg("id_derivatives_fd", [](States<K>& s, int k) {
+    std::array<double, n * n> a, b;
+    fd_id_derivatives<K>(s.q[k].data(), s.qd[k].data(), s.qdd[k].data(), a.data(), b.data());
+    benchmark::DoNotOptimize(a);
+    benchmark::DoNotOptimize(b);
+  });
+  reg("fd_derivatives", [p](States<K>& s, int k) {
+    std::array<double, n> qdd;
+    std::array<double, n * n> a, b, mi;
+    K::forward_dynamics_derivatives(s.q[k].data(), s.qd[k].data(), s.tau[k].data(), qdd.data(), a.data(), b.data(), mi.data(), p);
+    benchmark::DoNotOptimize(a);
+    benchmark::DoNotOptimize(b);
+    benchmark::DoNotOptimize(mi);
+  });
+  reg("fd_derivatives_fd", [](States<K>& s, int k) {
+    std::array<double, n * n> a, b;
+    fd_fd_derivatives<K>(s.q[k].data(), s.qd[k].data(), s.tau[k].data(), a.data(), b.data());
+    benchmark::DoNotOptimize(a);
+    benchmark::DoNotOptimize(b);
+  });
+  reg("regressor", [p](States<K>& s, int k) {
+    std::array<double, n * K::kNumBaseParams> Y;
+    K::regressor(s.q[k].data(), s.qd[k].data(), s.qdd[k].data(), Y.data(), p);
+    benchmark::DoNotOptimize(Y);
+  });
+  reg("regressor_passivity", [p](States<K>& s, int k) {
+    std::array<double, n * K::kNumBaseParams> Y;
+    K::regressor_passivity(s.q[k].data(), s.qd[k].data(), s.qd[k].data(), s.qdd[k].data(), Y.data(), p);
+    benchmark::DoNotOptimize(Y);
+  });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  register_model<report_rrr_final::Kernels>("report_rrr", 1);
+  register_model<puma3_simplified_final::Kernels>("puma3_simplified", 2);
+  register_model<ur3_final::Kernels>("ur3", 3);
+  gendyn_bench::CollectingReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  std::printf("\nsummary: ns per call (real time) and ratio to the same model's inverse_dynamics in this run\n");
+  std::printf("%-22s %18s %18s %18s\n", "kernel", "report_rrr", "puma3_simplified", "ur3");
+  for (const char* row : kRows) {
+    std::printf("%-22s", row);
+    for (const char* m : {"report_rrr", "puma3_simplified", "ur3"}) {
+      const double v = reporter.ns(std::string(m) + "/" + row), id = reporter.ns(std::string(m) + "/inverse_dynamics");
+      std::printf(" %9s (%5sx)", fmt(v).c_str(), fmt(ratio(v, id), "%.2f").c_str());
+    }
+    std::printf("\n");
+  }
+  const double fd = reporter.ns("ur3/forward_dynamics"), id = reporter.ns("ur3/inverse_dynamics");
+  std::printf("\nur3 forward_dynamics / inverse_dynamics = %s (goal <= 2)\n", fmt(ratio(fd, id), "%.2f").c_str());
+  return 0;
+}
