@@ -2,15 +2,21 @@
 // quantities they do not share a derivation with: Jacobians against finite differences of the
 // generated transforms, J̇ along a trajectory, the Coriolis matrix against the numeric reference's
 // V and against Ṁ (skew-symmetry of Ṁ − 2C), forward dynamics against the numeric reference's
-// inverse dynamics, and every derivative kernel against finite differences of the kernel it
+// inverse dynamics (both formulations: the emitted one and the articulated-body one it was
+// compared with), and every derivative kernel against finite differences of the kernel it
 // differentiates.
 
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "gendyn/model/load.hpp"
+#include "gendyn/passes/pipeline.hpp"
+#include "gendyn/sym/derive.hpp"
+#include "gendyn/sym/lower.hpp"
 #include "reference/numeric_rnea.hpp"
 #include "support/kernel_table.hpp"
 
@@ -225,6 +231,49 @@ TEST_CASE("Derivative kernels match finite differences", "[kernels][derivatives]
       CHECK(w_tqd < kFdTol);
       CHECK(w_aq < kFdTol);
       CHECK(w_aqd < kFdTol);
+    }
+  }
+}
+
+TEST_CASE("the articulated-body forward dynamics (the formulation not chosen) inverts the reference too",
+          "[kernels][forward_dynamics][aba]") {
+  for (const auto& table : gendyn_test::all_models()) {
+    DYNAMIC_SECTION("model " << table.name) {
+      const auto model = gendyn::model::load_model(table.yaml_path);
+      const ref::RefArm arm(model);
+      for (bool regroup : {false, true}) {
+        gendyn::sym::DeriveOptions opt;
+        opt.regroup = regroup;
+        const gendyn::sym::Derivation d = gendyn::sym::derive(model, opt);
+        const gendyn::sym::KernelSet ks = gendyn::sym::lower(d);
+        const gendyn::ir::Kernel& lowered = ks.forward_dynamics_aba;
+        REQUIRE(lowered.name == "forward_dynamics_aba");
+        const gendyn::ir::Kernel optimised =
+            gendyn::passes::run_pipeline(lowered, gendyn::passes::parse_pipeline(gendyn::passes::kDefaultPipeline));
+        std::map<std::string, double> params(d.params.begin(), d.params.end());
+        ref::StateSampler sampler(arm, kSeed + 4);
+        double worst = 0;
+        for (int s = 0; s < kStates; ++s) {
+          const VectorXd q = sampler.q(), qd = sampler.qd(), qdd = sampler.qdd();
+          const VectorXd tau = ref::inverse_dynamics(arm, q, qd, qdd);
+          auto value = [&](const gendyn::ir::Input& in) {
+            const auto i = static_cast<Eigen::Index>(in.index);
+            switch (in.kind) {
+              case gendyn::ir::InputKind::kQ: return q(i);
+              case gendyn::ir::InputKind::kQd: return qd(i);
+              case gendyn::ir::InputKind::kTau: return tau(i);
+              case gendyn::ir::InputKind::kParam: return params.at(in.name);
+              default: return kNan;
+            }
+          };
+          for (const gendyn::ir::Kernel* k : {&lowered, &optimised}) {
+            const std::vector<double> out = gendyn::ir::evaluate(*k, value);
+            worst = std::max(worst, ref::rel_error(Eigen::Map<const VectorXd>(out.data(), arm.dof), qdd));
+          }
+        }
+        INFO("regroup " << regroup << ": worst qdd " << worst);
+        CHECK(worst < kTol);
+      }
     }
   }
 }

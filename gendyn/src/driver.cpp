@@ -186,6 +186,26 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   ks.update_params = passes::hoist_params(ks.all());
   ks.update_params = passes::fold_constants(ks.update_params);
   for (std::size_t i = 0; i < r.report.size(); ++i) r.report[i].stages.push_back({"final", passes::count_ops(*ks.all()[i])});
+  // Forward dynamics two ways (M factored in the kernel, or the articulated-body algorithm): the
+  // cheaper per model is the kernel; both stay in the report.
+  std::optional<bool> fd_regrouped;  // set when the emitted forward_dynamics is the ABA one
+  if (!ks.forward_dynamics_aba.name.empty()) {
+    auto final_of = [&](const std::string& name) {
+      for (const KernelReport& k : r.report)
+        if (k.kernel == name) return k.stages.back().second.weighted();
+      return 0L;
+    };
+    const bool aba = final_of("forward_dynamics_aba") < final_of("forward_dynamics");
+    for (KernelReport& k : r.report)
+      if (k.kernel == "forward_dynamics") k.formulation = aba ? "aba" : "crba_ldlt";
+    if (aba) {
+      for (const KernelReport& k : r.report)
+        if (k.kernel == "forward_dynamics_aba") fd_regrouped = k.regrouped;
+      ks.forward_dynamics = ks.forward_dynamics_aba;
+      ks.forward_dynamics.name = "forward_dynamics";
+    }
+    ks.forward_dynamics_aba = ir::Kernel{};
+  }
   if (!ks.update_params.outputs.empty()) r.report.push_back({"update_params", {{"final", passes::count_ops(ks.update_params)}}});
   std::map<std::string, double> defaults(d.params.begin(), d.params.end());
   std::vector<double> derived = ir::evaluate(ks.update_params, [&](const ir::Input& in) { return defaults.at(in.name); });
@@ -197,7 +217,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   eo.std_trig = opt.std_trig;
   if (opt.std_trig) eo.passes += " (std trig)";
   for (const KernelReport& k : r.report)
-    if (k.regrouped) eo.regrouped.push_back(k.kernel);
+    if (k.kernel == "forward_dynamics" && fd_regrouped ? *fd_regrouped : k.regrouped) eo.regrouped.push_back(k.kernel);
   if (opt.tree) eo.passes += " (tree form)";
   eo.tool_version = kVersion;
   r.files = emit::emit_cpp(m, d.params, derived, ks, eo);
@@ -214,6 +234,10 @@ std::string report_text(const model::RobotModel& m, const std::vector<KernelRepo
   for (const auto& k : r)
     if (k.regrouped) grouped += (grouped.empty() ? "" : ", ") + k.kernel;
   if (!grouped.empty()) s += "from regrouped (base) inertial parameters: " + grouped + "\n";
+  for (const auto& k : r)
+    if (!k.formulation.empty())
+      s += "forward_dynamics: " + std::string(k.formulation == "aba" ? "articulated-body algorithm (cheaper than M factored in the kernel)"
+                                                                    : "M and the bias, LDL^T in the kernel (cheaper than the articulated-body algorithm)") + "\n";
   return s;
 }
 
@@ -228,7 +252,10 @@ std::string report_json(const model::RobotModel& m, const std::vector<KernelRepo
     }
     s += "}";
   }
-  s += "}, \"regrouped\": [";
+  s += "}, \"forward_dynamics\": \"";
+  for (const auto& k : r)
+    if (!k.formulation.empty()) s += k.formulation;
+  s += "\", \"regrouped\": [";
   bool first = true;
   for (const auto& k : r)
     if (k.regrouped) s += fmt::format("{}\"{}\"", std::exchange(first, false) ? "" : ", ", k.kernel);

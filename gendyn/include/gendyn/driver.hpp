@@ -35,6 +35,7 @@ struct KernelReport {
   std::string kernel;
   std::vector<std::pair<std::string, passes::OpCount>> stages;  // stage name -> counts
   bool regrouped = false;  // derived from base parameters (cheaper than the model as written)
+  std::string formulation;  // forward_dynamics only: "crba_ldlt" or "aba", whichever was cheaper
 };
 
 struct GenerateResult {

@@ -115,6 +115,23 @@ class Deriver {
     V3 me{d_.m_ext[0], d_.m_ext[1], d_.m_ext[2]};
     Vec qd(d_.qd.begin(), d_.qd.end()), qdd(d_.qdd.begin(), d_.qdd.end());
 
+    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+      ChainLink c;
+      Frame X = joint_step(i);
+      for (unsigned r = 0; r < 3; ++r) {
+        c.p(r, 0) = X.p[r];
+        c.h(r, 0) = h_[i][r];
+        for (unsigned k = 0; k < 3; ++k) {
+          c.R(r, k) = X.R[r][k];
+          c.I(r, k) = I_[i][r][k];
+        }
+      }
+      c.mass = mass_[i];
+      c.revolute = revolute_[i];
+      c.rotor = rotor_[i];
+      d_.chain.push_back(c);
+    }
+    d_.gravity = {gravity_[0], gravity_[1], gravity_[2]};
     d_.M = crba();
     for (int i = 0; i < n; ++i) {
       auto u = static_cast<unsigned>(i);

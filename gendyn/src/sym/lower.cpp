@@ -2,6 +2,7 @@
 
 #include "gendyn/ir/derivative.hpp"
 #include "gendyn/ir/linear_solve.hpp"
+#include "gendyn/sym/aba.hpp"
 
 #include <stdexcept>
 #include <unordered_map>
@@ -273,6 +274,14 @@ KernelSet lower(const Derivation& d, const LowerOptions& opt) {
     Lowerer low(d, k.graph);
     Fd f = forward(k, low);
     for (int i = 0; i < n; ++i) k.outputs.push_back({"qdd", i, f.qdd[static_cast<std::size_t>(i)]});
+    ir::Kernel& a = ks.forward_dynamics_aba;
+    a.name = "forward_dynamics_aba";
+    Lowerer la(d, a.graph);
+    std::vector<ir::NodeId> applied;
+    for (int i = 0; i < n; ++i)
+      applied.push_back(a.graph.add({a.graph.input(joint_input(d, ir::InputKind::kTau, i)), a.graph.neg(friction(a, la, i))}));
+    std::vector<ir::NodeId> qdd = articulated_body(d, a.graph, applied);
+    for (int i = 0; i < n; ++i) a.outputs.push_back({"qdd", i, qdd[static_cast<std::size_t>(i)]});
   }
   // ∂τ/∂q and ∂τ/∂q̇ (row-major: [i*n + j] = ∂τ_i/∂x_j) of the nodes `tau` at fixed q̈.
   auto tau_jacobians = [&](ir::Graph& g, const std::vector<ir::NodeId>& tau) {

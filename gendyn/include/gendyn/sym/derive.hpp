@@ -34,6 +34,17 @@ struct FrictionEx {
 
 using Vec = std::vector<GiNaC::ex>;
 
+// One joint of the chain as the recursive algorithms see it: joint frame F_i (z = the joint axis,
+// motion about or along z) relative to F_{i-1}, and link i's inertial data in F_i about its origin
+// (after regrouping when it was asked for).
+struct ChainLink {
+  GiNaC::matrix R{3, 3}, p{3, 1};  // F_i's rotation and origin in F_{i-1}
+  GiNaC::ex mass;
+  GiNaC::matrix h{3, 1}, I{3, 3};  // first moment m·c, inertia about the F_i origin
+  bool revolute = true;
+  GiNaC::ex rotor;  // reflected rotor inertia N² J_m (0 without a motor)
+};
+
 struct Derivation {
   int dof = 0;
   std::vector<GiNaC::matrix> transforms;  // base->frame 1..n, then tool; 4x4
@@ -42,6 +53,8 @@ struct Derivation {
   // Geometric Jacobian of the tool frame's origin, 6 x n, rows (v; ω): in base axes, and in the
   // tool frame's own axes.
   GiNaC::matrix J, J_tool;
+  std::vector<ChainLink> chain;
+  std::vector<GiNaC::ex> gravity;  // base frame
   std::vector<FrictionEx> friction;
   std::vector<GiNaC::symbol> q, qd, qdd, base_acc, f_ext, m_ext;
   std::vector<std::pair<GiNaC::symbol, SymbolInfo>> symbols;  // every symbol that may appear

@@ -34,6 +34,7 @@ struct KernelSet {
   ir::Kernel forward_dynamics;  // qdd[n] from q, qd, tau: M and the bias, then an unrolled LDLᵀ
   ir::Kernel inverse_dynamics_derivatives;  // dtau_dq[n*n], dtau_dqd[n*n] (row i: ∂τ_i/∂·)
   ir::Kernel forward_dynamics_derivatives;  // qdd[n], dqdd_dq[n*n], dqdd_dqd[n*n], Minv[n*n]
+  ir::Kernel forward_dynamics_aba;  // the same q̈ by the articulated-body algorithm (the driver keeps the cheaper)
   ir::Kernel regressor;         // Y[n*nb]: τ = Y β over the base parameters (built by the driver)
   ir::Kernel regressor_passivity;  // Y[n*nb] for M q̈_r + C q̇_r + G + F (built with the regressor)
   BaseParameters base;
@@ -42,7 +43,7 @@ struct KernelSet {
   std::vector<ir::Kernel*> all() {
     std::vector<ir::Kernel*> r{&transforms, &dynamics, &inverse_dynamics, &mass_matrix, &gravity};
     for (ir::Kernel* k : {&jacobian, &jacobian_tool, &jacobian_dot, &coriolis, &forward_dynamics,
-                          &inverse_dynamics_derivatives, &forward_dynamics_derivatives, &regressor,
+                          &inverse_dynamics_derivatives, &forward_dynamics_derivatives, &forward_dynamics_aba, &regressor,
                           &regressor_passivity})
       if (!k->name.empty()) r.push_back(k);
     return r;
