@@ -69,6 +69,15 @@ TEST_CASE("a valid model loads with evaluated parameters", "[model]") {
   CHECK(m.hash.size() == 16);
 }
 
+TEST_CASE("kernels: selects the optional kernels", "[model]") {
+  const auto m = load_model_from_string(std::string(kGood) + "kernels: [jacobian, regressor]\n", "m.yaml");
+  CHECK(m.kernels_given);
+  CHECK(m.kernels == std::vector<std::string>{"jacobian", "regressor"});
+  CHECK(load_model_from_string(std::string(kGood) + "kernels: none\n", "m.yaml").kernels.empty());
+  CHECK(load_model_from_string(std::string(kGood) + "kernels: all\n", "m.yaml").kernels == gendyn::model::kOptionalKernels);
+  CHECK_FALSE(load_model_from_string(kGood, "m.yaml").kernels_given);
+}
+
 TEST_CASE("a missing file is a model error without a position", "[model][diagnostics]") {
   CHECK_THROWS_WITH(gendyn::model::load_model("/nonexistent/arm.yaml"),
                     Catch::StartsWith("/nonexistent/arm.yaml: error: cannot open model file"));
@@ -98,6 +107,8 @@ TEST_CASE("validation errors name the position and the problem", "[model][diagno
       {"theta on a revolute joint", replace(g, "a: 0.4, alpha: 0", "a: 0.4, theta: 1"), 9, 52, "theta is the joint variable"},
       {"YAML syntax", replace(g, "gravity: [0, 0, -9.81]", "gravity: [0, 0, -9.81"), 4, 11, "YAML syntax"},
       {"bad name", replace(g, "name: arm2", "name: 2arm"), 1, 7, "not usable as a C++ identifier"},
+      {"unknown kernel", g + "kernels: [jacobian, corolis]\n", 13, 21, "unknown kernel 'corolis'"},
+      {"kernels not a list", g + "kernels: some\n", 13, 10, "expected all, none or a list"},
   };
   fs::path dir = fs::temp_directory_path() / "gendyn_cli_each_error";
   fs::remove_all(dir);

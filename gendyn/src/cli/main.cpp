@@ -156,6 +156,7 @@ int main(int argc, char** argv) {
     opt.regroup = !no_regroup;
     opt.passes = passes;
     opt.kernels = kernel_set;
+    if (app.count("--kernels") == 0 && m.kernels_given) opt.kernels = {m.kernels.begin(), m.kernels.end()};
     opt.cpp_namespace = ns;
     std::map<std::string, double> times;
     if (time_passes) opt.hooks.timing = [&](const std::string& p, double s) { times[p] += s; };

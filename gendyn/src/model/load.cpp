@@ -62,7 +62,8 @@ class Loader {
     m.hash = detail::source_hash(text);
     if (!root.IsMap()) fail(root, "expected a mapping with keys name, joints, links (the top level of a model)");
     if (root["urdf"]) return load_on_urdf(root, text);
-    check_keys(root, {"name", "convention", "gravity", "parameters", "symbolic", "joints", "links", "tool"});
+    check_keys(root, {"name", "convention", "gravity", "parameters", "symbolic", "joints", "links", "tool", "kernels"});
+    load_kernels(root, m);
 
     const YAML::Node name = require(root, "name", "the model's name, a C++ identifier");
     m.name = scalar(name, "a C++ identifier");
@@ -120,7 +121,7 @@ class Loader {
     for (const char* k : {"convention"}) {
       if (root[k]) fail(key_of(root, k), std::string("'") + k + "' does not apply to a model on a URDF (geometry comes from the URDF)");
     }
-    check_keys(root, {"name", "urdf", "tip", "gravity", "parameters", "symbolic", "joints", "links", "tool"});
+    check_keys(root, {"name", "urdf", "tip", "gravity", "parameters", "symbolic", "joints", "links", "tool", "kernels"});
     const YAML::Node urdf = root["urdf"];
     const std::string rel = scalar(urdf, "the path of a URDF file, relative to this file");
     std::filesystem::path path(rel);
@@ -181,7 +182,31 @@ class Loader {
       }
     }
     if (root["tool"]) load_tool(root, m);
+    load_kernels(root, m);
     return m;
+  }
+
+  // `kernels: all | none | [jacobian, coriolis, ...]`: the optional kernels to generate.
+  void load_kernels(const YAML::Node& root, RobotModel& m) const {
+    const YAML::Node k = root["kernels"];
+    if (!k) return;
+    std::string list;
+    for (const auto& name : kOptionalKernels) list += (list.empty() ? "" : ", ") + name;
+    m.kernels_given = true;
+    m.kernels.clear();
+    if (k.IsScalar()) {
+      const std::string v = k.Scalar();
+      if (v == "all") m.kernels = kOptionalKernels;
+      else if (v != "none") fail(k, "kernels: expected all, none or a list of " + list + " (got '" + v + "')");
+      return;
+    }
+    if (!k.IsSequence()) fail(k, "kernels: expected all, none or a list of " + list);
+    for (const auto& n : k) {
+      const std::string v = scalar(n, "a kernel name");
+      if (std::find(kOptionalKernels.begin(), kOptionalKernels.end(), v) == kOptionalKernels.end())
+        fail(n, "unknown kernel '" + v + "' (expected one of " + list + ")");
+      m.kernels.push_back(v);
+    }
   }
 
   // The key node of `key` in `map` (for diagnostics about the key itself).

@@ -102,6 +102,13 @@ struct Tool {
   std::array<Quantity, 3> rpy;  // R = Rz(yaw) Ry(pitch) Rx(roll)
 };
 
+// Kernels generated only when asked for (all by default), by the model's `kernels:` or the CLI's
+// `--kernels=`; the five core kernels (transforms, dynamics, inverse_dynamics, mass_matrix,
+// gravity) always are.
+inline const std::vector<std::string> kOptionalKernels = {
+    "jacobian", "jacobian_tool", "jacobian_dot", "coriolis", "forward_dynamics",
+    "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "regressor"};
+
 struct RobotModel {
   std::string name;
   std::string source_file;
@@ -112,6 +119,8 @@ struct RobotModel {
   std::vector<Joint> joints;
   std::vector<Link> links;  // links.size() == joints.size()
   Tool tool;
+  bool kernels_given = false;        // the model has a `kernels:` entry
+  std::vector<std::string> kernels;  // then: the optional kernels it asks for
 
   int dof() const { return static_cast<int>(joints.size()); }
   const Parameter* find_parameter(const std::string& n) const {

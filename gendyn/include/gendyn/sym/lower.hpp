@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gendyn/ir/graph.hpp"
+#include "gendyn/model/robot_model.hpp"
 #include "gendyn/sym/derive.hpp"
 
 namespace gendyn::sym {
@@ -51,11 +52,8 @@ struct KernelSet {
   const ir::Kernel* find(const std::string& name) const;
 };
 
-// The kernels beyond the always-generated five, by name; `--kernels=` and the YAML's `kernels:`
-// choose among them.
-inline const std::vector<std::string> kOptionalKernels = {
-    "jacobian", "jacobian_tool", "jacobian_dot", "coriolis", "forward_dynamics",
-    "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "regressor"};
+// The kernels beyond the always-generated five, by name (model::kOptionalKernels).
+inline const std::vector<std::string>& kOptionalKernels = model::kOptionalKernels;
 
 struct LowerOptions {
   // Lower the fully expanded sum-of-products form of every output (the source report's raw,
