@@ -47,3 +47,7 @@ target_link_libraries(example_crs_arm PRIVATE gendyn_example_model_crs_arm_heavy
 # Seed 002's second controller family: passivity-based, robust inverse dynamics, impedance and
 # parallel force/position control, and a Cartesian line through the DLS inverse kinematics.
 gendyn_example(task_space_controllers puma3_simplified)
+
+# Seed 002's adaptive controllers: adaptive passivity-based (Slotine–Li) and adaptive inverse
+# dynamics on the base-parameter regressor, from a wrong initial estimate.
+gendyn_example(adaptive_controllers puma3_simplified)
