@@ -69,42 +69,36 @@ void assembled_forward(const double* q, const double* qd, const double* tau, dou
 
 constexpr double kFdStep = 1e-6;
 
-template <class K>
-void fd_id_derivatives(const double* q, const double* qd, const double* qdd, double* dq, double* dqd) noexcept {
-  constexpr int n = K::kDof;
-  std::array<double, n> x{}, tp{}, tm{};
-  const typename K::Params p{};
+// ∂f/∂q and ∂f/∂q̇ (row-major) of f(q, q̇, x, out) by central differences: 4n calls of f.
+template <int n, class F>
+void central_differences(const F& f, const double* q, const double* qd, const double* x, double* dq, double* dqd) noexcept {
+  std::array<double, n> y{}, fp{}, fm{};
   for (int j = 0; j < n; ++j) {
     for (int which = 0; which < 2; ++which) {
       const double* base = which == 0 ? q : qd;
-      for (int i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = base[i];
-      x[static_cast<std::size_t>(j)] += kFdStep;
-      which == 0 ? K::inverse_dynamics(x.data(), qd, qdd, tp.data(), p) : K::inverse_dynamics(q, x.data(), qdd, tp.data(), p);
-      x[static_cast<std::size_t>(j)] -= 2 * kFdStep;
-      which == 0 ? K::inverse_dynamics(x.data(), qd, qdd, tm.data(), p) : K::inverse_dynamics(q, x.data(), qdd, tm.data(), p);
+      for (int i = 0; i < n; ++i) y[static_cast<std::size_t>(i)] = base[i];
+      y[static_cast<std::size_t>(j)] += kFdStep;
+      which == 0 ? f(y.data(), qd, x, fp.data()) : f(q, y.data(), x, fp.data());
+      y[static_cast<std::size_t>(j)] -= 2 * kFdStep;
+      which == 0 ? f(y.data(), qd, x, fm.data()) : f(q, y.data(), x, fm.data());
       double* out = which == 0 ? dq : dqd;
-      for (int i = 0; i < n; ++i) out[i * n + j] = (tp[static_cast<std::size_t>(i)] - tm[static_cast<std::size_t>(i)]) / (2 * kFdStep);
+      for (int i = 0; i < n; ++i) out[i * n + j] = (fp[static_cast<std::size_t>(i)] - fm[static_cast<std::size_t>(i)]) / (2 * kFdStep);
     }
   }
 }
 
 template <class K>
+void fd_id_derivatives(const double* q, const double* qd, const double* qdd, double* dq, double* dqd) noexcept {
+  central_differences<K::kDof>([](const double* a, const double* b, const double* c, double* o) {
+    K::inverse_dynamics(a, b, c, o, typename K::Params{});
+  }, q, qd, qdd, dq, dqd);
+}
+
+template <class K>
 void fd_fd_derivatives(const double* q, const double* qd, const double* tau, double* dq, double* dqd) noexcept {
-  constexpr int n = K::kDof;
-  std::array<double, n> x{}, ap{}, am{};
-  const typename K::Params p{};
-  for (int j = 0; j < n; ++j) {
-    for (int which = 0; which < 2; ++which) {
-      const double* base = which == 0 ? q : qd;
-      for (int i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = base[i];
-      x[static_cast<std::size_t>(j)] += kFdStep;
-      which == 0 ? K::forward_dynamics(x.data(), qd, tau, ap.data(), p) : K::forward_dynamics(q, x.data(), tau, ap.data(), p);
-      x[static_cast<std::size_t>(j)] -= 2 * kFdStep;
-      which == 0 ? K::forward_dynamics(x.data(), qd, tau, am.data(), p) : K::forward_dynamics(q, x.data(), tau, am.data(), p);
-      double* out = which == 0 ? dq : dqd;
-      for (int i = 0; i < n; ++i) out[i * n + j] = (ap[static_cast<std::size_t>(i)] - am[static_cast<std::size_t>(i)]) / (2 * kFdStep);
-    }
-  }
+  central_differences<K::kDof>([](const double* a, const double* b, const double* c, double* o) {
+    K::forward_dynamics(a, b, c, o, typename K::Params{});
+  }, q, qd, tau, dq, dqd);
 }
 
 const char* const kRows[] = {"inverse_dynamics",  "forward_dynamics",         "forward_assembled",

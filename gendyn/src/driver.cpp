@@ -206,7 +206,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     }
     ks.forward_dynamics_aba = ir::Kernel{};
   }
-  if (!ks.update_params.outputs.empty()) r.report.push_back({"update_params", {{"final", passes::count_ops(ks.update_params)}}});
+  if (!ks.update_params.outputs.empty()) r.report.push_back({"update_params", {{"final", passes::count_ops(ks.update_params)}}, false, ""});
   std::map<std::string, double> defaults(d.params.begin(), d.params.end());
   std::vector<double> derived = ir::evaluate(ks.update_params, [&](const ir::Input& in) { return defaults.at(in.name); });
   emit::EmitOptions eo;

@@ -100,6 +100,28 @@ ir::NodeId friction_node(const FrictionEx& f, ir::NodeId x, Lowerer& low, ir::Gr
 
 ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g) { return Lowerer(d, g)(e); }
 
+std::vector<ir::NodeId> christoffel_coriolis(ir::Graph& g, const std::vector<ir::NodeId>& M, const std::vector<ir::NodeId>& qd) {
+  const std::size_t n = qd.size();
+  std::vector<std::vector<ir::NodeId>> dM;  // dM[i][r*n+c] = ∂M_rc/∂q_i
+  for (std::size_t i = 0; i < n; ++i)
+    dM.push_back(ir::derivative(g, M, [&g, i](const ir::Input& in) {
+      return g.constant(in.kind == ir::InputKind::kQ && in.index == static_cast<int>(i) ? 1 : 0);
+    }));
+  auto at = [n](std::size_t r, std::size_t c) { return r * n + c; };
+  const ir::NodeId half = g.constant(0.5);
+  std::vector<ir::NodeId> C;
+  for (std::size_t r = 0; r < n; ++r)
+    for (std::size_t c = 0; c < n; ++c) {
+      std::vector<ir::NodeId> terms;
+      for (std::size_t i = 0; i < n; ++i) {
+        ir::NodeId gamma = g.add({dM[i][at(r, c)], dM[c][at(r, i)], g.neg(dM[r][at(i, c)])});
+        terms.push_back(g.mul({half, gamma, qd[i]}));
+      }
+      C.push_back(g.add(terms));
+    }
+  return C;
+}
+
 const ir::Kernel* KernelSet::find(const std::string& name) const {
   for (ir::Kernel* k : const_cast<KernelSet*>(this)->all())
     if (k->name == name) return k;
@@ -227,26 +249,13 @@ KernelSet lower(const Derivation& d, const LowerOptions& opt) {
     return M;
   };
   if (wanted("coriolis")) {
-    // C_kj = Σ_i Γ_kij q̇_i with Γ_kij = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k): the one C for
-    // which Ṁ − 2C is skew-symmetric.
     ir::Kernel& k = ks.coriolis;
     k.name = "coriolis";
-    ir::Graph& g = k.graph;
-    Lowerer low(d, g);
-    std::vector<ir::NodeId> M = lower_M(low);
-    std::vector<std::vector<ir::NodeId>> dM;  // dM[i][r*n+c] = ∂M_rc/∂q_i
-    for (int i = 0; i < n; ++i) dM.push_back(ir::derivative(g, M, unit_seed(g, ir::InputKind::kQ, i)));
-    auto at = [un](unsigned r, unsigned c) { return static_cast<std::size_t>(r * un + c); };
-    const ir::NodeId half = g.constant(0.5);
-    for (unsigned r = 0; r < un; ++r)
-      for (unsigned c = 0; c < un; ++c) {
-        std::vector<ir::NodeId> terms;
-        for (unsigned i = 0; i < un; ++i) {
-          ir::NodeId gamma = g.add({dM[i][at(r, c)], dM[c][at(r, i)], g.neg(dM[r][at(i, c)])});
-          terms.push_back(g.mul({half, gamma, g.input(joint_input(d, ir::InputKind::kQd, static_cast<int>(i)))}));
-        }
-        k.outputs.push_back({"C", static_cast<int>(at(r, c)), g.add(terms)});
-      }
+    Lowerer low(d, k.graph);
+    std::vector<ir::NodeId> qd;
+    for (int i = 0; i < n; ++i) qd.push_back(k.graph.input(joint_input(d, ir::InputKind::kQd, i)));
+    std::vector<ir::NodeId> C = christoffel_coriolis(k.graph, lower_M(low), qd);
+    for (std::size_t i = 0; i < C.size(); ++i) k.outputs.push_back({"C", static_cast<int>(i), C[i]});
   }
   // τ(q, q̇, q̈) with friction, the bias (q̈ = 0) and q̈ = M⁻¹(τ_in − bias), built in `g`.
   struct Fd {

@@ -50,20 +50,12 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
       qd.push_back(lower_expr(d, d.qd[i], g));
       for (std::size_t j = 0; j < un; ++j) M.push_back(lower_expr(d, d.M(static_cast<unsigned>(i), static_cast<unsigned>(j)), g));
     }
-    std::vector<std::vector<ir::NodeId>> dM;
-    for (std::size_t k = 0; k < un; ++k)
-      dM.push_back(ir::derivative(g, M, [&](const ir::Input& in) {
-        return g.constant(in.kind == ir::InputKind::kQ && in.index == static_cast<int>(k) ? 1 : 0);
-      }));
-    auto at = [un](std::size_t r, std::size_t c) { return r * un + c; };
+    const std::vector<ir::NodeId> C = christoffel_coriolis(g, M, qd);
     for (std::size_t r = 0; r < un; ++r) {
       std::vector<ir::NodeId> terms{lower_expr(d, d.G[r], g)};
       for (std::size_t c = 0; c < un; ++c) {
-        terms.push_back(g.mul({M[at(r, c)], a[c]}));
-        for (std::size_t i = 0; i < un; ++i) {
-          ir::NodeId gamma = g.add({dM[i][at(r, c)], dM[c][at(r, i)], g.neg(dM[r][at(i, c)])});
-          terms.push_back(g.mul({g.constant(0.5), gamma, qd[i], v[c]}));
-        }
+        terms.push_back(g.mul({M[r * un + c], a[c]}));
+        terms.push_back(g.mul({C[r * un + c], v[c]}));
       }
       tau_sl.push_back(g.add(terms));
     }

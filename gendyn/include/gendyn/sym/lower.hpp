@@ -68,6 +68,11 @@ struct LowerOptions {
 
 KernelSet lower(const Derivation& d, const LowerOptions& opt = {});
 
+// The Coriolis matrix from the Christoffel symbols of M (row-major node ids, n×n) and joint
+// velocities qd: C_kj = Σ_i ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i, the one C for which
+// Ṁ − 2C is skew-symmetric. Used by the coriolis kernel and the passivity regressor.
+std::vector<ir::NodeId> christoffel_coriolis(ir::Graph& g, const std::vector<ir::NodeId>& M, const std::vector<ir::NodeId>& qd);
+
 // Lowers one GiNaC expression into `g` (exposed for tests).
 ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g);
 
