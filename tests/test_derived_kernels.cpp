@@ -113,6 +113,26 @@ TEST_CASE("Jacobian kernels match finite differences of the transform list", "[k
           J_fd.block<3, 1>(3, i) = Vector3d(w(2, 1) - w(1, 2), w(0, 2) - w(2, 0), w(1, 0) - w(0, 1)) / 2;
         }
         worst_j = std::max(worst_j, ref::rel_error(J, J_fd));
+        // Every link frame's origin: frame_jacobians against differences of transforms()[k].
+        std::vector<double> fj(static_cast<std::size_t>(n * 6 * n), kNan), tp(static_cast<std::size_t>(16 * table.frames)), tm(tp), t0(tp);
+        table.frame_jacobians(q.data(), fj.data());
+        table.transforms(q.data(), t0.data());
+        const auto T0 = ref::transforms_from_buffer(t0.data(), table.frames);
+        for (int k = 0; k < n; ++k) {
+          MatrixXd Jk_fd(6, n);
+          for (int i = 0; i < n; ++i) {
+            const VectorXd e = VectorXd::Unit(n, i) * kStep;
+            table.transforms(VectorXd(q + e).data(), tp.data());
+            table.transforms(VectorXd(q - e).data(), tm.data());
+            const Matrix4d a = ref::transforms_from_buffer(tp.data(), table.frames)[static_cast<std::size_t>(k)];
+            const Matrix4d b = ref::transforms_from_buffer(tm.data(), table.frames)[static_cast<std::size_t>(k)];
+            Jk_fd.block<3, 1>(0, i) = (a.block<3, 1>(0, 3) - b.block<3, 1>(0, 3)) / (2 * kStep);
+            const Matrix3d w = (a.topLeftCorner<3, 3>() - b.topLeftCorner<3, 3>()) / (2 * kStep) *
+                               T0[static_cast<std::size_t>(k)].topLeftCorner<3, 3>().transpose();
+            Jk_fd.block<3, 1>(3, i) = Vector3d(w(2, 1) - w(1, 2), w(0, 2) - w(2, 0), w(1, 0) - w(0, 1)) / 2;
+          }
+          worst_j = std::max(worst_j, ref::rel_error(ref::from_row_major(fj.data() + 6 * n * k, 6, n), Jk_fd));
+        }
         // Tool-frame Jacobian = blockdiag(Rᵀ, Rᵀ) J.
         const Matrix3d Rt = gen.tool(q).topLeftCorner<3, 3>().transpose();
         MatrixXd J_tool(6, n);

@@ -101,6 +101,88 @@ void jacobian_tool(const double* q, double* J) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
+void frame_jacobians(const double* q, double* J) noexcept {
+  constexpr double k_l2 = 0.254;  // l2
+  constexpr double k1 = -0.254;  // -l2
+  constexpr double k_l3 = 0.254;  // l3
+  constexpr double k3 = -0.254;  // -l3
+  const auto [s_q1, c_q1] = sin_cos(q[0]);
+  const auto [s_q2, c_q2] = sin_cos(q[1]);
+  const auto [s_q3, c_q3] = sin_cos(q[2]);
+  const double t0 = k_l2*s_q2;
+  const double t1 = c_q2*k_l2;
+  const double t2 = c_q1*t0;
+  const double t3 = k1*s_q2;
+  const double t4 = -s_q1;
+  const double t5 = s_q2*s_q3;
+  const double t6 = c_q2*c_q3;
+  const double t7 = t5 - t6;
+  const double t8 = s_q1*k_l3;
+  const double t9 = t7*t8 + t3*s_q1;
+  const double t10 = c_q2*s_q3 + s_q2*c_q3;
+  const double t11 = c_q2*k1 + t10*k_l3;
+  const double t12 = c_q1*k_l3;
+  const double t13 = t6 - t5;
+  const double t14 = t2 + t12*t13;
+  J[0] = 0.0;
+  J[1] = 0.0;
+  J[2] = 0.0;
+  J[3] = 0.0;
+  J[4] = 0.0;
+  J[5] = 0.0;
+  J[6] = 0.0;
+  J[7] = 0.0;
+  J[8] = 0.0;
+  J[9] = 0.0;
+  J[10] = 0.0;
+  J[11] = 0.0;
+  J[12] = 0.0;
+  J[13] = 0.0;
+  J[14] = 0.0;
+  J[15] = 1.0;
+  J[16] = 0.0;
+  J[17] = 0.0;
+  J[18] = -s_q1*t0;
+  J[19] = t1*c_q1;
+  J[20] = 0.0;
+  J[21] = t2;
+  J[22] = t1*s_q1;
+  J[23] = 0.0;
+  J[24] = 0.0;
+  J[25] = (c_q1*c_q1 + s_q1*s_q1)*t3;
+  J[26] = 0.0;
+  J[27] = 0.0;
+  J[28] = t4;
+  J[29] = 0.0;
+  J[30] = 0.0;
+  J[31] = c_q1;
+  J[32] = 0.0;
+  J[33] = 1.0;
+  J[34] = 0.0;
+  J[35] = 0.0;
+  J[36] = t9;
+  J[37] = -c_q1*t11;
+  J[38] = -t12*t10;
+  J[39] = t14;
+  J[40] = -t11*s_q1;
+  J[41] = -t10*t8;
+  J[42] = 0.0;
+  J[43] = -t14*c_q1 + t9*s_q1;
+  J[44] = t7*t8*s_q1 + t13*k3*c_q1*c_q1;
+  J[45] = 0.0;
+  J[46] = t4;
+  J[47] = t4;
+  J[48] = 0.0;
+  J[49] = c_q1;
+  J[50] = c_q1;
+  J[51] = 1.0;
+  J[52] = 0.0;
+  J[53] = 0.0;
+}
+
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k0 = -0.254;  // -l2
   constexpr double k_l3 = 0.254;  // l3

@@ -10,6 +10,9 @@ namespace crs_arm {
 void jacobian(const double* q, double* J) noexcept;
 // J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
 void jacobian_tool(const double* q, double* J) noexcept;
+// J (kDof blocks of 6 x kDof, row-major): block k-1 is the base-axes Jacobian of link frame k's
+// origin (the frames of transforms(), kJointNames order); its columns beyond joint k are zero.
+void frame_jacobians(const double* q, double* J) noexcept;
 // Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept;
 

@@ -81,6 +81,75 @@ void jacobian_tool(const double* q, double* J) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
+void frame_jacobians(const double* q, double* J) noexcept {
+  constexpr double k0 = -0.27999999999999997;  // -A2
+  constexpr double k_A2 = 0.27999999999999997;  // A2
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const double t0 = -c_T1;
+  const double t1 = q[2]*s_T2;
+  const double t2 = (c_T2*k0 + t1)*s_T1;
+  const double t3 = c_T2*q[2] + s_T2*k_A2;
+  const double t4 = (-t1 + c_T2*k_A2)*c_T1;
+  J[0] = 0.0;
+  J[1] = 0.0;
+  J[2] = 0.0;
+  J[3] = 0.0;
+  J[4] = 0.0;
+  J[5] = 0.0;
+  J[6] = 0.0;
+  J[7] = 0.0;
+  J[8] = 0.0;
+  J[9] = 0.0;
+  J[10] = 0.0;
+  J[11] = 0.0;
+  J[12] = 0.0;
+  J[13] = 0.0;
+  J[14] = 0.0;
+  J[15] = 1.0;
+  J[16] = 0.0;
+  J[17] = 0.0;
+  J[18] = 0.0;
+  J[19] = 0.0;
+  J[20] = 0.0;
+  J[21] = 0.0;
+  J[22] = 0.0;
+  J[23] = 0.0;
+  J[24] = 0.0;
+  J[25] = 0.0;
+  J[26] = 0.0;
+  J[27] = 0.0;
+  J[28] = s_T1;
+  J[29] = 0.0;
+  J[30] = 0.0;
+  J[31] = t0;
+  J[32] = 0.0;
+  J[33] = 1.0;
+  J[34] = 0.0;
+  J[35] = 0.0;
+  J[36] = t2;
+  J[37] = -c_T1*t3;
+  J[38] = -s_T2*c_T1;
+  J[39] = t4;
+  J[40] = -t3*s_T1;
+  J[41] = -s_T2*s_T1;
+  J[42] = 0.0;
+  J[43] = c_T1*t4 - s_T1*t2;
+  J[44] = c_T2;
+  J[45] = 0.0;
+  J[46] = s_T1;
+  J[47] = 0.0;
+  J[48] = 0.0;
+  J[49] = t0;
+  J[50] = 0.0;
+  J[51] = 1.0;
+  J[52] = 0.0;
+  J[53] = 0.0;
+}
+
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k0 = -0.27999999999999997;  // -A2
   constexpr double k_C4 = 0.23999999999999999;  // C4

@@ -80,11 +80,11 @@ int main(int argc, char** argv) {
   app.add_option("--export", export_format,
                  "write the model as MuJoCo MJCF ('mjcf': NAME.xml) or URDF ('urdf': NAME.urdf) into the output "
                  "directory instead of generating kernels");
+  std::string kernel_names;
+  for (const auto& k : gendyn::sym::kOptionalKernels) kernel_names += (kernel_names.empty() ? "" : ", ") + k;
   app.add_option("--kernels", kernels,
                  "optional kernels to generate besides transforms, dynamics, inverse_dynamics, mass_matrix and gravity: "
-                 "'all', 'none' or a comma-separated list of jacobian, jacobian_tool, jacobian_dot, coriolis, "
-                 "forward_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives, regressor (also "
-                 "regressor_passivity)")
+                 "'all', 'none' or a comma-separated list of " + kernel_names + " (regressor brings regressor_passivity)")
       ->default_str("all");
   app.add_option("--name", name_override, "name the output files and default namespace NAME instead of the model's name");
   app.set_version_flag("--version", std::string("gendyn ") + gendyn::kVersion);
@@ -113,9 +113,7 @@ int main(int argc, char** argv) {
     std::stringstream ks(kernels);
     for (std::string k; std::getline(ks, k, ',');) {
       if (std::find(gendyn::sym::kOptionalKernels.begin(), gendyn::sym::kOptionalKernels.end(), k) == gendyn::sym::kOptionalKernels.end()) {
-        std::cerr << "gendyn: error: --kernels: unknown kernel '" << k << "' (expected all, none or a list of jacobian, "
-                     "jacobian_tool, jacobian_dot, coriolis, forward_dynamics, inverse_dynamics_derivatives, "
-                     "forward_dynamics_derivatives, regressor)\n";
+        std::cerr << "gendyn: error: --kernels: unknown kernel '" << k << "' (expected all, none or a list of " << kernel_names << ")\n";
         return kExitUsage;
       }
       kernel_set.insert(k);

@@ -222,6 +222,7 @@ const std::vector<Sig>& signatures() {
       {"gravity", {{"q", false}, {"G", true}}},
       {"jacobian", {{"q", false}, {"J", true}}},
       {"jacobian_tool", {{"q", false}, {"J", true}}},
+      {"frame_jacobians", {{"q", false}, {"J", true}}},
       {"jacobian_dot", {{"q", false}, {"qd", false}, {"Jd", true}, {"Jdqd", true}}},
       {"coriolis", {{"q", false}, {"qd", false}, {"C", true}}},
       {"forward_dynamics", {{"q", false}, {"qd", false}, {"tau", false}, {"qdd", true}}},
@@ -351,6 +352,7 @@ std::string optional_binding(const sym::KernelSet& ks, const std::string& ns, co
   static const B kB[] = {
       {"jacobian", "kHasJacobian", "const double* q, double* J", "q, J"},
       {"jacobian_tool", "kHasJacobianTool", "const double* q, double* J", "q, J"},
+      {"frame_jacobians", "kHasFrameJacobians", "const double* q, double* J", "q, J"},
       {"jacobian_dot", "kHasJacobianDot", "const double* q, const double* qd, double* Jd, double* Jdqd", "q, qd, Jd, Jdqd"},
       {"coriolis", "kHasCoriolis", "const double* q, const double* qd, double* C", "q, qd, C"},
       {"forward_dynamics", "kHasForwardDynamics", "const double* q, const double* qd, const double* tau, double* qdd", "q, qd, tau, qdd"},
@@ -431,7 +433,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     return v;
   };
   std::vector<Family> fams = {{"transforms", {&ks.transforms}},
-                              {"kinematics", present({&ks.jacobian, &ks.jacobian_tool, &ks.jacobian_dot})},
+                              {"kinematics", present({&ks.jacobian, &ks.jacobian_tool, &ks.frame_jacobians, &ks.jacobian_dot})},
                               {"dynamics", present({&ks.dynamics, &ks.mass_matrix, &ks.gravity, &ks.coriolis})},
                               {"inverse_dynamics", present({&ks.inverse_dynamics, &ks.inverse_dynamics_derivatives})},
                               {"forward_dynamics", present({&ks.forward_dynamics, &ks.forward_dynamics_derivatives})},
@@ -439,6 +441,8 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
   static const std::map<std::string, std::string> kDoc = {
       {"jacobian", "// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd."},
       {"jacobian_tool", "// J (6 x kDof, row-major): the same Jacobian in the tool frame's axes."},
+      {"frame_jacobians", "// J (kDof blocks of 6 x kDof, row-major): block k-1 is the base-axes Jacobian of link frame k's\n"
+                          "// origin (the frames of transforms(), kJointNames order); its columns beyond joint k are zero."},
       {"jacobian_dot", "// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd."},
       {"coriolis", "// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric."},
       {"forward_dynamics", "// qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base\n"

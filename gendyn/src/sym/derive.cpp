@@ -97,6 +97,7 @@ class Deriver {
     }
     frames.push_back(compose(T, tool_));
     build_jacobian(axes, frames.back());
+    for (int k = 0; k < n; ++k) d_.J_frames.push_back(point_jacobian(axes, frames[static_cast<std::size_t>(k)], k + 1));
     for (const Frame& f : frames) {
       GiNaC::matrix t(4, 4);
       for (int r = 0; r < 3; ++r) {
@@ -583,6 +584,22 @@ class Deriver {
       for (int a = 0; a < 3; ++a)
         for (int c = 0; c < 3; ++c) I_[j - 1][a][c] = I_[j - 1][a][c] + b.I[a][c];
     }
+  }
+
+  // Base-axes Jacobian of frame f's origin, moved by the first `joints` joints only.
+  GiNaC::matrix point_jacobian(const std::vector<Frame>& axes, const Frame& f, int joints) const {
+    const auto n = static_cast<unsigned>(axes.size());
+    GiNaC::matrix J(6, n);
+    for (unsigned i = 0; i < n && static_cast<int>(i) < joints; ++i) {
+      const Frame& a = axes[i];
+      V3 z{a.R[0][2], a.R[1][2], a.R[2][2]};
+      V3 v = revolute_[i] ? cross(z, V3{f.p[0] - a.p[0], f.p[1] - a.p[1], f.p[2] - a.p[2]}) : z;
+      for (unsigned r = 0; r < 3; ++r) {
+        J(r, i) = v[r];
+        J(r + 3, i) = revolute_[i] ? z[r] : ex(0);
+      }
+    }
+    return J;
   }
 
   // Column i: revolute (z_i × (p_tool − o_i); z_i), prismatic (z_i; 0); then the same in tool axes.

@@ -221,6 +221,15 @@ KernelSet lower(const Derivation& d, const LowerOptions& opt) {
   };
   if (wanted("jacobian")) jacobian(ks.jacobian, "jacobian", d.J);
   if (wanted("jacobian_tool")) jacobian(ks.jacobian_tool, "jacobian_tool", d.J_tool);
+  if (wanted("frame_jacobians")) {
+    ir::Kernel& k = ks.frame_jacobians;
+    k.name = "frame_jacobians";
+    Lowerer low(d, k.graph);
+    int idx = 0;
+    for (const GiNaC::matrix& J : d.J_frames)
+      for (unsigned r = 0; r < 6; ++r)
+        for (unsigned c = 0; c < un; ++c) k.outputs.push_back({"J", idx++, low(X(J(r, c)))});
+  }
   if (wanted("jacobian_dot")) {
     // J̇ = Σ_k ∂J/∂q_k q̇_k: one forward-mode pass with tangent q → q̇.
     ir::Kernel& k = ks.jacobian_dot;

@@ -53,6 +53,8 @@ struct Derivation {
   // Geometric Jacobian of the tool frame's origin, 6 x n, rows (v; ω): in base axes, and in the
   // tool frame's own axes.
   GiNaC::matrix J, J_tool;
+  // The same (base axes) for the origin of each link frame 1..n: column i is zero beyond frame k.
+  std::vector<GiNaC::matrix> J_frames;
   std::vector<ChainLink> chain;
   std::vector<GiNaC::ex> gravity;  // base frame
   std::vector<FrictionEx> friction;
