@@ -18,6 +18,38 @@ foreach(yaml ${model_files})
 endforeach()
 configure_file(support/model_tables.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/model_tables.cpp @ONLY)
 
+# The generated code of every shipped model under the strictest warnings (-Wconversion, -Wshadow,
+# -Werror) and under ASan + UBSan (float casts included), run at finite, NaN, ±Inf and huge inputs:
+# the same generated files as the model libraries above, compiled once more for this program.
+set(sanitized_sources ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/main.cpp)
+set(sanitized_calls "")
+set(sanitized_includes "")
+foreach(yaml ${model_files})
+  get_filename_component(name ${yaml} NAME_WE)
+  get_target_property(srcs gendyn_model_${name} SOURCES)
+  foreach(src ${srcs})
+    if(src MATCHES "\\.cpp$")
+      list(APPEND sanitized_sources ${src})
+    endif()
+  endforeach()
+  string(APPEND sanitized_includes "#include \"${name}.hpp\"\n")
+  string(APPEND sanitized_calls "  bad += sanitize::exercise<${name}::Kernels>(\"${name}\");\n")
+endforeach()
+configure_file(sanitize/models.inc.in ${CMAKE_CURRENT_BINARY_DIR}/sanitize_models.inc @ONLY)
+add_executable(sanitized_kernels ${sanitized_sources})
+foreach(yaml ${model_files})
+  get_filename_component(name ${yaml} NAME_WE)
+  add_dependencies(sanitized_kernels gendyn_model_${name})  # the libraries own the generation rules
+  target_include_directories(sanitized_kernels PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gendyn/${name})
+endforeach()
+target_include_directories(sanitized_kernels PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+target_compile_definitions(sanitized_kernels PRIVATE GENDYN_NO_EIGEN)
+set(sanitize_flags -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer)
+target_compile_options(sanitized_kernels PRIVATE -O1 -g -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Werror ${sanitize_flags})
+target_link_options(sanitized_kernels PRIVATE ${sanitize_flags})
+add_test(NAME sanitized_kernels COMMAND sanitized_kernels)
+set_tests_properties(sanitized_kernels PROPERTIES LABELS sanitize ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1")
+
 add_executable(gendyn_tests
   main.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/model_tables.cpp
