@@ -1,6 +1,8 @@
 #include "gendyn/model/expr.hpp"
 
 #include <cctype>
+#include <cerrno>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -190,7 +192,12 @@ class Parser {
         pos_ = save;  // an 'e' that is not an exponent: let the unit parser complain
       }
     }
-    double value = std::stod(std::string(text_.substr(start, pos_ - start)));
+    // strtod, not stod: a literal beyond double's range is a diagnostic, not an exception
+    // (found by fuzz/fuzz_expr). Underflow keeps strtod's tiny or zero value.
+    const std::string literal(text_.substr(start, pos_ - start));
+    errno = 0;
+    const double value = std::strtod(literal.c_str(), nullptr);
+    if (errno == ERANGE && std::isinf(value)) return fail(start, "number too large (beyond the range of a double)");
     for (int i = 0; exact && i < std::abs(exp10); ++i) {
       std::int64_t& t = exp10 > 0 ? num : den;
       if (t > std::numeric_limits<std::int64_t>::max() / 10) exact = false; else t *= 10;
