@@ -230,14 +230,14 @@ class Loader {
   }
 
   void check_keys(const YAML::Node& map, std::initializer_list<const char*> allowed) const {
+    std::string list;
+    for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
     for (auto it = map.begin(); it != map.end(); ++it) {
-      std::string k = it->first.as<std::string>();
+      // A mapping or list as a key has no string form (as<std::string> would throw; fuzz_model_yaml).
+      if (!it->first.IsScalar() && !it->first.IsNull()) fail(it->first, "expected a key name (one of " + list + ")");
+      const std::string k = it->first.as<std::string>();
       bool ok = false;
-      std::string list;
-      for (const char* a : allowed) {
-        ok = ok || k == a;
-        list += (list.empty() ? "" : ", ") + std::string(a);
-      }
+      for (const char* a : allowed) ok = ok || k == a;
       if (!ok) fail(it->first, "unknown key '" + k + "' (expected one of " + list + ")");
     }
   }
@@ -314,6 +314,7 @@ class Loader {
       if (!ps.IsMap()) fail(ps, "expected a mapping of parameter names to expressions");
       for (auto it = ps.begin(); it != ps.end(); ++it) {
         Parameter p;
+        if (!it->first.IsScalar() && !it->first.IsNull()) fail(it->first, "expected a parameter name (an identifier)");
         p.name = it->first.as<std::string>();
         if (!is_identifier(p.name) || p.name == "pi")
           fail(it->first, "parameter name '" + p.name + "' is not an identifier usable in C++ (expected letters, digits and _)");

@@ -1,0 +1,3 @@
+parameters:
+  [a]: 1
+name: x
