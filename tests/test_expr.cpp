@@ -53,6 +53,13 @@ TEST_CASE("expression errors point at the offending character", "[expr][diagnost
   CHECK(error_at("foo(1)") == 0);
   CHECK(error_at("(1 + 2") == 6);
   CHECK(error_at("") == 0);
+  CHECK(error_at("2 * 1e400") == 4);  // beyond double: a diagnostic (stod used to throw)
+  CHECK(ev("1e-400") == 0.0);         // underflow is just tiny
+  CHECK(error_at(std::string(600, '(') + "1") == 500);  // nesting is bounded: the stack is not
+  CHECK(error_at("1" + std::string(600, '+') + "1") == 502);
+  std::string sum = "1";
+  for (int i = 0; i < 400; ++i) sum += " + 1";
+  CHECK(ev(sum) == 401.0);
 }
 
 TEST_CASE("to_string round-trips", "[expr]") {

@@ -3,11 +3,14 @@
 #include <cctype>
 #include <cerrno>
 #include <cstdlib>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <numeric>
 #include <stdexcept>
+#include <string>
+#include <unordered_map>
 
 namespace gendyn::model {
 namespace {
@@ -51,6 +54,25 @@ class Parser {
   ParseError& err_;
   std::size_t pos_ = 0;
   bool failed_ = false;
+  // Nesting limits: '((((…' overflows the stack of this recursive-descent parser, and a tall tree
+  // ('1+1+…' too) the stack of every recursive walk over it (eval_expr, to_string, the symbolic
+  // layer, the destructor); found by fuzz_expr. Far above any real model's expressions.
+  static constexpr int kMaxDepth = 500;
+  int depth_ = 0;
+  std::unordered_map<const Expr*, int> height_;  // of the nodes built so far; leaves are 1
+
+  int height(const ExprPtr& e) const {
+    auto it = height_.find(e.get());
+    return it == height_.end() ? 1 : it->second;
+  }
+  // `e` with its operands set, or nullptr when it makes the tree too tall.
+  ExprPtr checked(std::shared_ptr<Expr> e) {
+    int h = 1;
+    for (const auto& a : e->args) h = std::max(h, height(a) + 1);
+    if (h > kMaxDepth) return fail(static_cast<std::size_t>(e->offset), "expression nested too deeply (more than " + std::to_string(kMaxDepth) + " levels)");
+    height_[e.get()] = h;
+    return e;
+  }
 
   ExprPtr fail(std::size_t at, std::string msg) {
     if (!failed_) {
@@ -75,7 +97,7 @@ class Parser {
   ExprPtr binary(Expr::Kind k, ExprPtr a, ExprPtr b, int off) {
     auto e = node(k, off);
     e->args = {std::move(a), std::move(b)};
-    return e;
+    return checked(std::move(e));
   }
 
   ExprPtr parse_sum() {
@@ -118,7 +140,16 @@ class Parser {
     return lhs;
   }
 
+  // Every recursion of the parser passes through here.
   ExprPtr parse_unary() {
+    if (depth_ >= kMaxDepth) return fail(pos_, "expression nested too deeply (more than " + std::to_string(kMaxDepth) + " levels)");
+    ++depth_;
+    ExprPtr e = parse_unary_nested();
+    --depth_;
+    return e;
+  }
+
+  ExprPtr parse_unary_nested() {
     skip_ws();
     int off = static_cast<int>(pos_);
     if (eat('-')) {
@@ -126,7 +157,7 @@ class Parser {
       if (!a) return nullptr;
       auto e = node(Expr::Kind::kNeg, off);
       e->args = {a};
-      return e;
+      return checked(std::move(e));
     }
     if (eat('+')) return parse_unary();
     return parse_power();
@@ -259,7 +290,7 @@ class Parser {
         auto e = node(Expr::Kind::kCall, off);
         e->name = id;
         e->args = {a};
-        return e;
+        return checked(std::move(e));
       }
       if (id == "pi") return node(Expr::Kind::kPi, off);
       auto e = node(Expr::Kind::kParam, off);
