@@ -93,6 +93,7 @@ TEST_CASE("validation errors name the position and the problem", "[model][diagno
   const std::string g = kGood;
   std::vector<Case> cases = {
       {"unknown top-level key", g + "colour: red\n", 13, 1, "unknown key 'colour'"},
+      {"a list as a key", g + "[a, b]: red\n", 13, 1, "expected a key name"},
       {"unknown joint key", replace(g, "type: revolute, dh: {a: L1", "type: revolute, axis: 1, dh: {a: L1"), 8, 32, "unknown key 'axis'"},
       {"missing name", replace(g, "name: arm2\n", ""), 1, 1, "missing key 'name'"},
       {"missing mass", replace(g, "{mass: 1.5, ", "{"), 12, 5, "missing key 'mass'"},
