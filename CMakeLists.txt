@@ -15,6 +15,18 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(GendynWarnings)
 
+# libFuzzer targets (fuzz/): a separate clang build directory, everything instrumented
+# (scripts/fuzz.sh, fuzz/README.md). Off by default: a normal build is untouched.
+option(GENDYN_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; instruments the whole build)" OFF)
+if(GENDYN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GENDYN_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14), got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -28,6 +40,10 @@ add_subdirectory(runtime)
 # gendyn_add_model() for this build (the installed package ships the same file).
 set(GENDYN_EXECUTABLE_TARGET gendyn::gendyn)
 include(GendynAddModel)
+
+if(GENDYN_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(GENDYN_BUILD_TESTS)
   enable_testing()

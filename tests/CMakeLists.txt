@@ -68,12 +68,13 @@ add_executable(gendyn_tests
   test_regressor.cpp
   test_urdf_input.cpp
   test_trig_reduce.cpp
+  test_fuzz_regressions.cpp
   seeds/test_report.cpp
   seeds/test_scara_ts80.cpp
   seeds/test_puma3_simplified.cpp
   seeds/test_crs_arm.cpp
   seeds/test_ur3.cpp)
-target_include_directories(gendyn_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(gendyn_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/fuzz)
 target_link_libraries(gendyn_tests PRIVATE gendyn::core Catch2::Catch2 Eigen3::Eigen ${model_libs})
 target_compile_definitions(gendyn_tests PRIVATE
   GENDYN_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
