@@ -1,11 +1,16 @@
 #include "gendyn/model/expr.hpp"
 
 #include <cctype>
+#include <cerrno>
+#include <cstdlib>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <numeric>
 #include <stdexcept>
+#include <string>
+#include <unordered_map>
 
 namespace gendyn::model {
 namespace {
@@ -49,6 +54,25 @@ class Parser {
   ParseError& err_;
   std::size_t pos_ = 0;
   bool failed_ = false;
+  // Nesting limits: '((((…' overflows the stack of this recursive-descent parser, and a tall tree
+  // ('1+1+…' too) the stack of every recursive walk over it (eval_expr, to_string, the symbolic
+  // layer, the destructor); found by fuzz_expr. Far above any real model's expressions.
+  static constexpr int kMaxDepth = 500;
+  int depth_ = 0;
+  std::unordered_map<const Expr*, int> height_;  // of the nodes built so far; leaves are 1
+
+  int height(const ExprPtr& e) const {
+    auto it = height_.find(e.get());
+    return it == height_.end() ? 1 : it->second;
+  }
+  // `e` with its operands set, or nullptr when it makes the tree too tall.
+  ExprPtr checked(std::shared_ptr<Expr> e) {
+    int h = 1;
+    for (const auto& a : e->args) h = std::max(h, height(a) + 1);
+    if (h > kMaxDepth) return fail(static_cast<std::size_t>(e->offset), "expression nested too deeply (more than " + std::to_string(kMaxDepth) + " levels)");
+    height_[e.get()] = h;
+    return e;
+  }
 
   ExprPtr fail(std::size_t at, std::string msg) {
     if (!failed_) {
@@ -73,7 +97,7 @@ class Parser {
   ExprPtr binary(Expr::Kind k, ExprPtr a, ExprPtr b, int off) {
     auto e = node(k, off);
     e->args = {std::move(a), std::move(b)};
-    return e;
+    return checked(std::move(e));
   }
 
   ExprPtr parse_sum() {
@@ -116,7 +140,16 @@ class Parser {
     return lhs;
   }
 
+  // Every recursion of the parser passes through here.
   ExprPtr parse_unary() {
+    if (depth_ >= kMaxDepth) return fail(pos_, "expression nested too deeply (more than " + std::to_string(kMaxDepth) + " levels)");
+    ++depth_;
+    ExprPtr e = parse_unary_nested();
+    --depth_;
+    return e;
+  }
+
+  ExprPtr parse_unary_nested() {
     skip_ws();
     int off = static_cast<int>(pos_);
     if (eat('-')) {
@@ -124,7 +157,7 @@ class Parser {
       if (!a) return nullptr;
       auto e = node(Expr::Kind::kNeg, off);
       e->args = {a};
-      return e;
+      return checked(std::move(e));
     }
     if (eat('+')) return parse_unary();
     return parse_power();
@@ -190,7 +223,12 @@ class Parser {
         pos_ = save;  // an 'e' that is not an exponent: let the unit parser complain
       }
     }
-    double value = std::stod(std::string(text_.substr(start, pos_ - start)));
+    // strtod, not stod: a literal beyond double's range is a diagnostic, not an exception
+    // (found by fuzz/fuzz_expr). Underflow keeps strtod's tiny or zero value.
+    const std::string literal(text_.substr(start, pos_ - start));
+    errno = 0;
+    const double value = std::strtod(literal.c_str(), nullptr);
+    if (errno == ERANGE && std::isinf(value)) return fail(start, "number too large (beyond the range of a double)");
     for (int i = 0; exact && i < std::abs(exp10); ++i) {
       std::int64_t& t = exp10 > 0 ? num : den;
       if (t > std::numeric_limits<std::int64_t>::max() / 10) exact = false; else t *= 10;
@@ -252,7 +290,7 @@ class Parser {
         auto e = node(Expr::Kind::kCall, off);
         e->name = id;
         e->args = {a};
-        return e;
+        return checked(std::move(e));
       }
       if (id == "pi") return node(Expr::Kind::kPi, off);
       auto e = node(Expr::Kind::kParam, off);
