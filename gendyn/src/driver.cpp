@@ -85,6 +85,20 @@ std::vector<GiNaC::ex> raw_outputs(const sym::Derivation& d, const std::string& 
   return outs;
 }
 
+// Runs `k` through the pipeline pass by pass and returns its counts after lowering and after each
+// pass (repeats numbered: fold.2).
+std::vector<std::pair<std::string, passes::OpCount>> run_stages(ir::Kernel& k, const std::vector<const passes::PassInfo*>& pipeline,
+                                                                const passes::PipelineHooks& hooks) {
+  std::vector<std::pair<std::string, passes::OpCount>> st{{"lowered", passes::count_ops(k)}};
+  std::map<std::string, int> seen;
+  for (const passes::PassInfo* p : pipeline) {
+    k = passes::run_pipeline(k, {p}, hooks);
+    int n = ++seen[p->name];
+    st.push_back({n == 1 ? std::string(p->name) : std::string(p->name) + "." + std::to_string(n), passes::count_ops(k)});
+  }
+  return st;
+}
+
 // One derivation lowered and run through the pipeline pass by pass, so the report shows what
 // each stage bought (repeats numbered: fold.2).
 struct Candidate {
@@ -100,16 +114,7 @@ Candidate optimise(const sym::Derivation& d, const GenerateOptions& opt, const p
   lo.kernels = opt.kernels;
   Candidate c{sym::lower(d, lo), {}, {}};
   auto pipeline = passes::parse_pipeline(opt.passes);
-  for (ir::Kernel* k : c.ks.all()) {
-    std::vector<std::pair<std::string, passes::OpCount>> st{{"lowered", passes::count_ops(*k)}};
-    std::map<std::string, int> seen;
-    for (const passes::PassInfo* p : pipeline) {
-      *k = passes::run_pipeline(*k, {p}, hooks);
-      int n = ++seen[p->name];
-      st.push_back({n == 1 ? std::string(p->name) : std::string(p->name) + "." + std::to_string(n), passes::count_ops(*k)});
-    }
-    c.stages.push_back(st);
-  }
+  for (ir::Kernel* k : c.ks.all()) c.stages.push_back(run_stages(*k, pipeline, hooks));
   sym::KernelSet hoisted = c.ks;
   passes::hoist_params(hoisted.all());
   for (ir::Kernel* k : hoisted.all()) c.final_counts.push_back(passes::count_ops(*k));
@@ -169,13 +174,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     for (ir::Kernel* k : {&rg.kernel, &rg.passivity}) {
       KernelReport rep;
       rep.kernel = k->name;
-      rep.stages.push_back({"lowered", passes::count_ops(*k)});
-      std::map<std::string, int> seen;
-      for (const passes::PassInfo* p : passes::parse_pipeline(opt.passes)) {
-        *k = passes::run_pipeline(*k, {p}, opt.hooks);
-        int c = ++seen[p->name];
-        rep.stages.push_back({c == 1 ? std::string(p->name) : std::string(p->name) + "." + std::to_string(c), passes::count_ops(*k)});
-      }
+      rep.stages = run_stages(*k, passes::parse_pipeline(opt.passes), opt.hooks);
       r.report.push_back(rep);
     }
     ks.regressor = std::move(rg.kernel);

@@ -343,33 +343,24 @@ std::string optional_eigen(const sym::KernelSet& ks, const std::string& pa, cons
 // Kernels:: members for the optional kernels that were generated, and a flag per kernel so
 // generic code can ask (`if constexpr (Model::kHasForwardDynamics)`).
 std::string optional_binding(const sym::KernelSet& ks, const std::string& ns, const std::string& pc, const std::string& unused) {
-  struct B {
-    const char* kernel;
-    const char* flag;
-    const char* params;
-    const char* args;
-  };
-  static const B kB[] = {
-      {"jacobian", "kHasJacobian", "const double* q, double* J", "q, J"},
-      {"jacobian_tool", "kHasJacobianTool", "const double* q, double* J", "q, J"},
-      {"frame_jacobians", "kHasFrameJacobians", "const double* q, double* J", "q, J"},
-      {"jacobian_dot", "kHasJacobianDot", "const double* q, const double* qd, double* Jd, double* Jdqd", "q, qd, Jd, Jdqd"},
-      {"coriolis", "kHasCoriolis", "const double* q, const double* qd, double* C", "q, qd, C"},
-      {"forward_dynamics", "kHasForwardDynamics", "const double* q, const double* qd, const double* tau, double* qdd", "q, qd, tau, qdd"},
-      {"inverse_dynamics_derivatives", "kHasInverseDynamicsDerivatives",
-       "const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd", "q, qd, qdd, dtau_dq, dtau_dqd"},
-      {"forward_dynamics_derivatives", "kHasForwardDynamicsDerivatives",
-       "const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv",
-       "q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv"},
-      {"regressor", "kHasRegressor", "const double* q, const double* qd, const double* qdd, double* Y", "q, qd, qdd, Y"},
-      {"regressor_passivity", "kHasRegressorPassivity",
-       "const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y", "q, qd, qd_r, qdd_r, Y"},
-  };
   std::string b;
-  for (const B& x : kB) {
-    bool has = ks.find(x.kernel) != nullptr;
-    b += fmt::format("  static constexpr bool {} = {};\n", x.flag, has ? "true" : "false");
-    if (has) b += fmt::format("  static void {0}({1}, const Params& p) noexcept {{{4} {2}::{0}({3}{5}); }}\n", x.kernel, x.params, ns, x.args, unused, pc);
+  // Every optional kernel's signature comes from the table above; its flag is its name in
+  // PascalCase (jacobian_dot -> kHasJacobianDot).
+  for (const Sig& s : signatures()) {
+    const std::string name = s.name;
+    if (name == "transforms" || name == "dynamics" || name == "inverse_dynamics" || name == "mass_matrix" || name == "gravity") continue;
+    std::string flag = "kHas";
+    for (std::size_t i = 0; i < name.size(); ++i)
+      if (name[i] != '_') flag += (i == 0 || name[i - 1] == '_') ? static_cast<char>(std::toupper(static_cast<unsigned char>(name[i]))) : name[i];
+    const bool has = ks.find(name) != nullptr;
+    b += fmt::format("  static constexpr bool {} = {};\n", flag, has ? "true" : "false");
+    if (!has) continue;
+    std::string params, args;
+    for (const auto& [arg, is_out] : s.params) {
+      params += fmt::format("{}{} {}", params.empty() ? "" : ", ", is_out ? "double*" : "const double*", arg);
+      args += (args.empty() ? "" : ", ") + arg;
+    }
+    b += fmt::format("  static void {0}({1}, const Params& p) noexcept {{{4} {2}::{0}({3}{5}); }}\n", name, params, ns, args, unused, pc);
   }
   if (ks.find("regressor"))
     b += fmt::format("  static constexpr int kNumBaseParams = {0}::kNumBaseParams;\n  static constexpr int kNumFullParams = {0}::kNumFullParams;\n"

@@ -88,25 +88,33 @@ ir::NodeId friction_node(const FrictionEx& f, ir::NodeId x, Lowerer& low, ir::Gr
   ir::NodeId vp = low(f.viscous_pos), vn = low(f.viscous_neg), cp = low(f.coulomb_pos), cn = low(f.coulomb_neg);
   ir::NodeId pos = g.add({g.mul({vp, x}), cp});
   ir::NodeId negv = g.add({g.mul({vn, x}), cn});
-  if (f.has_band) {
-    ir::NodeId vb = low(f.band_velocity), k = low(f.band_slope);
-    // q̇ > v_b, q̇ < −v_b (i.e. −v_b − q̇ > 0), otherwise the band.
-    return g.select(g.add({x, g.neg(vb)}), pos, g.select(g.add({g.neg(x), g.neg(vb)}), negv, g.mul({k, x})));
-  }
-  return g.select(x, pos, g.select(g.neg(x), negv, g.constant(0)));
+  const FrictionEdges e = friction_edges(g, x, f.has_band ? std::optional(low(f.band_velocity)) : std::nullopt);
+  return g.select(e.above, pos, g.select(e.below, negv, f.has_band ? g.mul({low(f.band_slope), x}) : g.constant(0)));
 }
 
 }  // namespace
 
+FrictionEdges friction_edges(ir::Graph& g, ir::NodeId x, std::optional<ir::NodeId> band_velocity) {
+  if (!band_velocity) return {x, g.neg(x)};
+  return {g.add({x, g.neg(*band_velocity)}), g.add({g.neg(x), g.neg(*band_velocity)})};
+}
+
 ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g) { return Lowerer(d, g)(e); }
+
+namespace {
+
+// Tangent seed: 1 for input (kind, index), 0 for every other input.
+std::function<ir::NodeId(const ir::Input&)> unit_seed(ir::Graph& g, ir::InputKind kind, int index) {
+  return [&g, kind, index](const ir::Input& in) { return g.constant(in.kind == kind && in.index == index ? 1 : 0); };
+}
+
+}  // namespace
 
 std::vector<ir::NodeId> christoffel_coriolis(ir::Graph& g, const std::vector<ir::NodeId>& M, const std::vector<ir::NodeId>& qd) {
   const std::size_t n = qd.size();
   std::vector<std::vector<ir::NodeId>> dM;  // dM[i][r*n+c] = ∂M_rc/∂q_i
   for (std::size_t i = 0; i < n; ++i)
-    dM.push_back(ir::derivative(g, M, [&g, i](const ir::Input& in) {
-      return g.constant(in.kind == ir::InputKind::kQ && in.index == static_cast<int>(i) ? 1 : 0);
-    }));
+    dM.push_back(ir::derivative(g, M, unit_seed(g, ir::InputKind::kQ, static_cast<int>(i))));
   auto at = [n](std::size_t r, std::size_t c) { return r * n + c; };
   const ir::NodeId half = g.constant(0.5);
   std::vector<ir::NodeId> C;
@@ -129,13 +137,6 @@ const ir::Kernel* KernelSet::find(const std::string& name) const {
 }
 
 namespace {
-
-bool is_input(const ir::Input& in, ir::InputKind kind, int index) { return in.kind == kind && in.index == index; }
-
-// Tangent seed: 1 for input (kind, index), 0 for every other input.
-std::function<ir::NodeId(const ir::Input&)> unit_seed(ir::Graph& g, ir::InputKind kind, int index) {
-  return [&g, kind, index](const ir::Input& in) { return g.constant(is_input(in, kind, index) ? 1 : 0); };
-}
 
 // The IR input for joint i's q, q̇ or applied force τ. τ is an input of the IR only: a GiNaC symbol
 // for it would shift the creation order by which GiNaC orders terms, and with it the operation
@@ -180,6 +181,10 @@ KernelSet lower(const Derivation& d, const LowerOptions& opt) {
     if (!f.present) return k.graph.constant(0);
     return friction_node(f, low(d.qd[static_cast<std::size_t>(i)]), low, k.graph);
   };
+  // τ_i of inverse dynamics: the rigid bodies and rotors, plus joint i's friction.
+  auto tau_friction = [&](ir::Kernel& k, Lowerer& low, int i) {
+    return k.graph.add({low(X(d.tau[static_cast<std::size_t>(i)])), friction(k, low, i)});
+  };
   {
     ir::Kernel& k = ks.dynamics;
     k.name = "dynamics";
@@ -197,8 +202,7 @@ KernelSet lower(const Derivation& d, const LowerOptions& opt) {
     ir::Kernel& k = ks.inverse_dynamics;
     k.name = "inverse_dynamics";
     Lowerer low(d, k.graph);
-    for (int i = 0; i < n; ++i)
-      k.outputs.push_back({"tau", i, k.graph.add({low(X(d.tau[static_cast<std::size_t>(i)])), friction(k, low, i)})});
+    for (int i = 0; i < n; ++i) k.outputs.push_back({"tau", i, tau_friction(k, low, i)});
   }
   {
     ir::Kernel& k = ks.mass_matrix;
@@ -274,7 +278,7 @@ KernelSet lower(const Derivation& d, const LowerOptions& opt) {
   auto forward = [&](ir::Kernel& k, Lowerer& low) {
     ir::Graph& g = k.graph;
     Fd r;
-    for (int i = 0; i < n; ++i) r.tau.push_back(g.add({low(X(d.tau[static_cast<std::size_t>(i)])), friction(k, low, i)}));
+    for (int i = 0; i < n; ++i) r.tau.push_back(tau_friction(k, low, i));
     r.bias = ir::substitute(g, r.tau, [&](const ir::Input& in, ir::NodeId self) {
       return in.kind == ir::InputKind::kQdd ? g.constant(0) : self;
     });
@@ -316,7 +320,7 @@ KernelSet lower(const Derivation& d, const LowerOptions& opt) {
     ir::Graph& g = k.graph;
     Lowerer low(d, g);
     std::vector<ir::NodeId> tau;
-    for (int i = 0; i < n; ++i) tau.push_back(g.add({low(X(d.tau[static_cast<std::size_t>(i)])), friction(k, low, i)}));
+    for (int i = 0; i < n; ++i) tau.push_back(tau_friction(k, low, i));
     auto [dq, dqd] = tau_jacobians(g, tau);
     for (unsigned i = 0; i < un; ++i)
       for (unsigned j = 0; j < un; ++j) k.outputs.push_back({"dtau_dq", static_cast<int>(i * un + j), dq[j][i]});

@@ -107,9 +107,8 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
     const model::Friction& f = j.friction;
     ir::NodeId x = qd_node(i);
     const std::string s = std::to_string(i + 1);
-    // Same branches as the kernels' friction law: q̇ > v_b, q̇ < −v_b, else the band (v_b = 0 without one).
-    ir::NodeId vb = f.has_band ? g.constant(f.band_velocity.value) : zero;
-    ir::NodeId above = g.add({x, g.neg(vb)}), below = g.add({g.neg(x), g.neg(vb)});
+    // The kernels' branches: q̇ > v_b, q̇ < −v_b, else the band.
+    const auto [above, below] = friction_edges(g, x, f.has_band ? std::optional(g.constant(f.band_velocity.value)) : std::nullopt);
     auto pos = [&](ir::NodeId v) { return g.select(above, v, zero); };
     auto neg = [&](ir::NodeId v) { return g.select(above, zero, g.select(below, v, zero)); };
     add_column("fv_pos_" + s, j.name + " viscous friction, positive velocity", f.viscous_pos.value, unit_col(i, pos(x)));

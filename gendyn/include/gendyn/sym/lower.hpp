@@ -2,6 +2,7 @@
 // Lowering of a Derivation into IR kernels: one ir::Kernel per generated function, each with
 // its own hash-consed graph so that all outputs of a kernel share work.
 
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -73,6 +74,14 @@ KernelSet lower(const Derivation& d, const LowerOptions& opt = {});
 // velocities qd: C_kj = Σ_i ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i, the one C for which
 // Ṁ − 2C is skew-symmetric. Used by the coriolis kernel and the passivity regressor.
 std::vector<ir::NodeId> christoffel_coriolis(ir::Graph& g, const std::vector<ir::NodeId>& M, const std::vector<ir::NodeId>& qd);
+
+// The friction law's branch conditions for joint velocity x, as select() conditions (> 0): above
+// (q̇ > v_b) and below (q̇ < −v_b); between them is the band (v_b = 0 without one). The kernels'
+// friction and the regressor's friction columns both branch on these.
+struct FrictionEdges {
+  ir::NodeId above, below;
+};
+FrictionEdges friction_edges(ir::Graph& g, ir::NodeId x, std::optional<ir::NodeId> band_velocity);
 
 // Lowers one GiNaC expression into `g` (exposed for tests).
 ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g);
