@@ -10,6 +10,7 @@ add_library(gendyn_core STATIC
   src/sym/derive.cpp
   src/sym/lower.cpp
   src/sym/regressor.cpp
+  src/sym/ik.cpp
   src/sym/aba.cpp
   src/sym/trig_reduce.cpp
   src/passes/fold_constants.cpp

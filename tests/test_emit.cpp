@@ -115,3 +115,34 @@ TEST_CASE("the CLI's --tip picks the URDF tool link and is refused for YAML", "[
   CHECK(WEXITSTATUS(rc) == 1);
   fs::remove_all(dir);
 }
+
+TEST_CASE("the CLI says when a model has no closed-form inverse kinematics", "[emit][ik]") {
+  // A general 3R arm (skew twists, offsets everywhere): its position IK is a quartic, with no
+  // equation in one joint alone to start from. The kernels are still written; the binding says
+  // kHasInverseKinematics = false and the note points to the numerical solver.
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / "gendyn_no_ik";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path yaml = dir / "generic3r.yaml";
+  std::ofstream(yaml) << "name: generic3r\nconvention: dh\ngravity: [0, 0, -9.81]\njoints:\n"
+                         "  - {name: a, type: revolute, dh: {a: 0.1, alpha: 30deg, d: 0.2, offset: 0}}\n"
+                         "  - {name: b, type: revolute, dh: {a: 0.3, alpha: 50deg, d: 0.05, offset: 0}}\n"
+                         "  - {name: c, type: revolute, dh: {a: 0.25, alpha: 0, d: 0.02, offset: 0}}\n"
+                         "links:\n"
+                         "  - {name: l1, mass: 1, com: [0, 0, 0], inertia: {xx: 0.01, yy: 0.01, zz: 0.01, xy: 0, xz: 0, yz: 0}}\n"
+                         "  - {name: l2, mass: 1, com: [0.1, 0, 0], inertia: {xx: 0.01, yy: 0.01, zz: 0.01, xy: 0, xz: 0, yz: 0}}\n"
+                         "  - {name: l3, mass: 1, com: [0.1, 0, 0], inertia: {xx: 0.01, yy: 0.01, zz: 0.01, xy: 0, xz: 0, yz: 0}}\n";
+  const std::string err = (dir / "err.txt").string(), exe = GENDYN_EXE;
+  int rc = std::system((exe + " " + yaml.string() + " -o " + (dir / "out").string() + " 2> " + err).c_str());
+  CHECK(WEXITSTATUS(rc) == 0);
+  CHECK_THAT(slurp(err), Catch::Contains("generic3r: no closed-form inverse kinematics") && Catch::Contains("numerical solver"));
+  CHECK_THAT(slurp((dir / "out" / "generic3r.hpp").string()), Catch::Contains("kHasInverseKinematics = false"));
+  // A shipped arm has one, and says how each joint is found.
+  rc = std::system((exe + " " GENDYN_MODELS_DIR "/puma3_simplified.yaml -o " + (dir / "puma").string() + " 2> " + err).c_str());
+  CHECK(WEXITSTATUS(rc) == 0);
+  CHECK(slurp(err).empty());
+  const std::string kin = slurp((dir / "puma" / "puma3_simplified_kinematics.hpp").string());
+  CHECK_THAT(kin, Catch::Contains("inline constexpr int kIkSolutions = 4;") && Catch::Contains("void inverse_kinematics(const double* target, double* q_sol"));
+  fs::remove_all(dir);
+}

@@ -17,6 +17,7 @@
 #include "gendyn/passes/pythagorean.hpp"
 #include "gendyn/passes/rewrite_trig.hpp"
 #include "gendyn/sym/derive.hpp"
+#include "gendyn/sym/ik.hpp"
 #include "gendyn/sym/lower.hpp"
 #include "support/kernel_table.hpp"
 
@@ -65,6 +66,19 @@ std::vector<double> eval_at(const Kernel& k, std::mt19937_64& rng, std::vector<d
     // Parameters positive (masses, lengths), so that kernels that factor M see a definite one.
     double v = point[slot % point.size()];
     return in.kind == ir::InputKind::kParam ? std::abs(v) + 0.1 : v;
+  });
+}
+
+// The inverse kinematics kernel at the tool pose that the transforms kernel gives for the
+// point's joint values (garbage targets make its pivots arbitrary, and atan2 of a pivot's sign
+// noise is not a semantic difference).
+std::vector<double> eval_ik_at(const Kernel& ik, const Kernel& transforms, std::mt19937_64& rng, std::vector<double>& point) {
+  const std::vector<double> T = eval_at(transforms, rng, point);
+  const std::size_t tool = T.size() - 16;
+  return ir::evaluate(ik, [&](const ir::Input& in) {
+    if (in.kind == ir::InputKind::kTarget) return T[tool + static_cast<std::size_t>(in.index)];
+    std::size_t slot = static_cast<std::size_t>(in.kind) * 8 + static_cast<std::size_t>(in.index) + in.name.size();
+    return std::abs(point[slot % point.size()]) + 0.1;  // parameters
   });
 }
 
@@ -170,7 +184,10 @@ TEST_CASE("every pass is semantics-preserving, idempotent and never adds work", 
   std::mt19937_64 rng(12345);
   for (const auto& t : gendyn_test::all_models()) {
     auto model = model::load_model(t.yaml_path);
-    auto ks = sym::lower(sym::derive(model));
+    const sym::Derivation d = sym::derive(model);
+    auto ks = sym::lower(d);
+    const sym::IkPlan ik = sym::derive_ik(model, d);  // after lower: it makes GiNaC symbols
+    if (ik.solved) ks.inverse_kinematics = sym::lower_ik(d, ik);
     for (ir::Kernel* k : ks.all()) {
       for (const auto& pass : passes::pass_table()) {
         INFO(t.name << " " << k->name << " pass " << pass.name);
@@ -190,15 +207,28 @@ TEST_CASE("every pass is semantics-preserving, idempotent and never adds work", 
         int points = t.dof >= 6 ? 200 : 1000;
         for (int i = 0; i < points; ++i) {
           std::vector<double> p;
-          auto a = eval_at(*k, rng, p);
-          auto b = eval_at(once, rng, p);
+          std::vector<double> a, b;
+          if (k->name == "inverse_kinematics") {  // at reachable targets: a pose of the arm
+            a = eval_ik_at(*k, ks.transforms, rng, p);
+            b = eval_ik_at(once, ks.transforms, rng, p);
+          } else {
+            a = eval_at(*k, rng, p);
+            b = eval_at(once, rng, p);
+          }
           REQUIRE(a.size() == b.size());
-          for (std::size_t j = 0; j < a.size(); ++j)
-            worst = std::max(worst, std::abs(a[j] - b[j]) / std::max(1.0, std::abs(a[j])));
+          for (std::size_t j = 0; j < a.size(); ++j) {
+            // Inverse kinematics gives angles from atan2: across its branch cut (a zero whose sign
+            // a pass changed) the same angle can come out a whole turn apart.
+            const double diff = k->name == "inverse_kinematics" ? std::remainder(a[j] - b[j], 2 * std::numbers::pi) : a[j] - b[j];
+            worst = std::max(worst, std::abs(diff) / std::max(1.0, std::abs(a[j])));
+          }
         }
         // Kernels that solve with M amplify reassociation rounding by its condition number, which
-        // random states and parameters can make large.
-        CHECK(worst <= (k->name.find("forward_dynamics") != std::string::npos ? 1e-10 : 1e-12));
+        // random states and parameters can make large; inverse kinematics by 1/√(R² − C²) in its
+        // acos steps, large near the workspace boundary.
+        const double tol = k->name.find("forward_dynamics") != std::string::npos ? 1e-10 : k->name == "inverse_kinematics" ? 1e-9 : 1e-12;
+        INFO("worst " << worst);
+        CHECK(worst <= tol);
       }
       Kernel full = passes::run_pipeline(*k, passes::parse_pipeline(passes::kDefaultPipeline));
       CHECK(passes::count_ops(full).weighted() <= passes::count_ops(*k).weighted());

@@ -11,6 +11,7 @@
 #include "gendyn/passes/hoist_params.hpp"
 
 #include "gendyn/sym/derive.hpp"
+#include "gendyn/sym/ik.hpp"
 #include "gendyn/sym/lower.hpp"
 #include "gendyn/sym/regressor.hpp"
 
@@ -180,6 +181,23 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     ks.regressor = std::move(rg.kernel);
     ks.regressor_passivity = std::move(rg.passivity);
     ks.base = std::move(rg.base);
+  }
+  if (opt.kernels.count("inverse_kinematics")) {
+    // Last of all: it makes GiNaC symbols of its own, which must not reorder the terms above.
+    sym::IkPlan plan = sym::derive_ik(m, d);
+    if (plan.solved) {
+      ks.inverse_kinematics = sym::lower_ik(d, plan);
+      ks.ik_solutions = plan.solutions;
+      ks.ik_position_only = plan.position_only;
+      ks.ik_steps = sym::describe(m, plan);
+      KernelReport rep;
+      rep.kernel = "inverse_kinematics";
+      rep.stages = run_stages(ks.inverse_kinematics, passes::parse_pipeline(opt.passes), opt.hooks);
+      r.report.push_back(rep);
+    } else {
+      r.notes.push_back(fmt::format("{}: no closed-form inverse kinematics: {}; use the numerical solver "
+                                    "(runtime/control/ik.hpp) on the generated Jacobian", m.name, plan.reason));
+    }
   }
   // Parameter-only work moves to update_params(); "final" is what runs every cycle.
   ks.update_params = passes::hoist_params(ks.all());

@@ -252,4 +252,72 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[5] = 0.0;
 }
 
+void inverse_kinematics(const double* target, double* q_sol) noexcept {
+  constexpr double k_l1 = 0.254;  // l1
+  constexpr double k1 = -0.254;  // -l2
+  constexpr double k2 = 1.9685039370078741;  // -2*l2*l3*60.0627*-l3
+  constexpr double k3 = 0.50800000000000001;  // l1*2
+  constexpr double k4 = -1.9685039370078741;  // -2*l2*l3*60.0627*l3
+  constexpr double k_l2 = 0.254;  // l2
+  constexpr double k_l3 = 0.254;  // l3
+  constexpr double k7 = -7.750015500031;  // -2*l2*l3*60.0627
+  constexpr double k8 = 1.9685039370078741;  // l3*2*l2*l3*60.0627
+  constexpr double k9 = 7.750015500031;  // 2*l2*l3*60.0627
+  const double t0 = std::atan2(-target[3], target[7]);
+  const double t1 = target[7]*target[7];
+  const double t2 = target[3]*target[3];
+  const double t3 = t1 + t2;
+  const double t4 = std::sqrt((t3 > 0.0 ? t3 : 0.0));
+  const double t5 = std::atan2(t4, 0.0);
+  const double t6 = t0 + t5;
+  const double t7 = k_l1 - target[11];
+  const double t8 = t4*(1.0/(t3 > 0.0 ? t3 : 1.0))*target[3];
+  const double t9 = (t3 > 0.0 ? t8 : 1.0);
+  const double t10 = target[11]*k3 - target[11]*target[11] - t2 - t1 + 0.064516000000000004;
+  const double t11 = k1 + k2*t10;
+  const double t12 = t9*t11;
+  const double t13 = t7*t12;
+  const double t14 = -t10*t10 + 0.016649257024000001;
+  const double t15 = std::sqrt((t14 > 0.0 ? t14 : 0.0));
+  const double t16 = k4*t15;
+  const double t17 = t16*target[3];
+  const double t18 = k_l2 + k4*t10;
+  const double t19 = t18*t12;
+  const double t20 = t9*k_l3;
+  const double t21 = t15*k7;
+  const double t22 = t20*t21;
+  const double t23 = t19 - t22*t16;
+  const double t24 = -t18*target[3];
+  const double t25 = std::atan2(t15, t10);
+  const double t26 = 1.5707963267948966 + t25;
+  const double t27 = t15*k8;
+  const double t28 = t27*target[3];
+  const double t29 = t15*k9;
+  const double t30 = t20*t29;
+  const double t31 = t19 - t27*t30;
+  const double t32 = -t25 + 1.5707963267948966;
+  const double t33 = t0 - t5;
+  const double t34 = (t3 > 0.0 ? -t8 : 1.0);
+  const double t35 = t34*t11;
+  const double t36 = t7*t35;
+  const double t37 = t18*t35;
+  const double t38 = t34*k_l3;
+  const double t39 = t21*t38;
+  const double t40 = t37 - t39*t16;
+  const double t41 = t29*t38;
+  const double t42 = t37 - t41*t27;
+  q_sol[0] = t6;
+  q_sol[1] = 1.5707963267948966 + std::atan2((t13 + t17)*t23, t23*(t24 - t22*t7));
+  q_sol[2] = t26;
+  q_sol[3] = t6;
+  q_sol[4] = std::atan2((t28 + t13)*t31, (-t7*t30 + t24)*t31) + 1.5707963267948966;
+  q_sol[5] = t32;
+  q_sol[6] = t33;
+  q_sol[7] = std::atan2((t36 + t17)*t40, (t24 - t39*t7)*t40) + 1.5707963267948966;
+  q_sol[8] = t26;
+  q_sol[9] = t33;
+  q_sol[10] = std::atan2((t28 + t36)*t42, t42*(t24 - t41*t7)) + 1.5707963267948966;
+  q_sol[11] = t32;
+}
+
 }  // namespace crs_arm

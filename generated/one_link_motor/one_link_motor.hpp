@@ -54,6 +54,11 @@ struct Kernels {
   static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { (void)p; one_link_motor::regressor(q, qd, qdd, Y); }
   static constexpr bool kHasRegressorPassivity = true;
   static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept { (void)p; one_link_motor::regressor_passivity(q, qd, qd_r, qdd_r, Y); }
+  static constexpr bool kHasInverseKinematics = true;
+  static void inverse_kinematics(const double* target, double* q_sol, const Params& p) noexcept { (void)p; one_link_motor::inverse_kinematics(target, q_sol); }
+  static constexpr const bool* kPrismatic = one_link_motor::kPrismatic;  // per joint
+  static constexpr int kIkSolutions = one_link_motor::kIkSolutions;
+  static constexpr bool kIkPositionOnly = one_link_motor::kIkPositionOnly;
   static constexpr int kNumBaseParams = one_link_motor::kNumBaseParams;
   static constexpr int kNumFullParams = one_link_motor::kNumFullParams;
   static void base_parameters(const double* pi, double* beta) noexcept { one_link_motor::base_parameters(pi, beta); }

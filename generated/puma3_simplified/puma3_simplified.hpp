@@ -54,6 +54,11 @@ struct Kernels {
   static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { (void)p; puma3_simplified::regressor(q, qd, qdd, Y); }
   static constexpr bool kHasRegressorPassivity = true;
   static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept { (void)p; puma3_simplified::regressor_passivity(q, qd, qd_r, qdd_r, Y); }
+  static constexpr bool kHasInverseKinematics = true;
+  static void inverse_kinematics(const double* target, double* q_sol, const Params& p) noexcept { (void)p; puma3_simplified::inverse_kinematics(target, q_sol); }
+  static constexpr const bool* kPrismatic = puma3_simplified::kPrismatic;  // per joint
+  static constexpr int kIkSolutions = puma3_simplified::kIkSolutions;
+  static constexpr bool kIkPositionOnly = puma3_simplified::kIkPositionOnly;
   static constexpr int kNumBaseParams = puma3_simplified::kNumBaseParams;
   static constexpr int kNumFullParams = puma3_simplified::kNumFullParams;
   static void base_parameters(const double* pi, double* beta) noexcept { puma3_simplified::base_parameters(pi, beta); }

@@ -236,4 +236,58 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[5] = 0.0;
 }
 
+void inverse_kinematics(const double* target, double* q_sol) noexcept {
+  constexpr double k_l1 = 1.0;  // l1
+  const double t0 = std::atan2(-target[3], target[7]) + (-1.5707963267948966);
+  const double t1 = target[7]*target[7];
+  const double t2 = target[3]*target[3];
+  const double t3 = t1 + t2;
+  const double t4 = std::sqrt((t3 > 0.0 ? t3 : 0.0));
+  const double t5 = std::atan2(t4, 0.0);
+  const double t6 = t0 + t5;
+  const double t7 = target[11]*2.0 - target[11]*target[11] - t2 - t1 + 1.0;
+  const double t8 = (-1.0) + t7*0.5;
+  const double t9 = t4*(1.0/(t3 > 0.0 ? t3 : 1.0))*target[3];
+  const double t10 = (t3 > 0.0 ? t9 : 1.0);
+  const double t11 = t8*t10;
+  const double t12 = t8*t11;
+  const double t13 = 4.0 - t7*t7;
+  const double t14 = std::sqrt((t13 > 0.0 ? t13 : 0.0));
+  const double t15 = t14*(-0.5);
+  const double t16 = t15*t10;
+  const double t17 = t12 + t15*t16;
+  const double t18 = k_l1 - target[11];
+  const double t19 = t18*t11;
+  const double t20 = -t15*target[3];
+  const double t21 = -t8*target[3];
+  const double t22 = std::atan2(t14, t7);
+  const double t23 = t22 + 3.1415926535897931;
+  const double t24 = t14*0.5;
+  const double t25 = t24*t10;
+  const double t26 = t12 + t24*t25;
+  const double t27 = -t24*target[3];
+  const double t28 = -t22 + 3.1415926535897931;
+  const double t29 = t0 - t5;
+  const double t30 = (t3 > 0.0 ? -t9 : 1.0);
+  const double t31 = t30*t8;
+  const double t32 = t18*t31;
+  const double t33 = t30*t15;
+  const double t34 = t31*t8;
+  const double t35 = t33*t15 + t34;
+  const double t36 = t24*t30;
+  const double t37 = t24*t36 + t34;
+  q_sol[0] = t6;
+  q_sol[1] = std::atan2(t17*(t19 + t20), (-t18*t16 + t21)*t17);
+  q_sol[2] = t23;
+  q_sol[3] = t6;
+  q_sol[4] = std::atan2(t26*(t19 + t27), t26*(t21 - t18*t25));
+  q_sol[5] = t28;
+  q_sol[6] = t29;
+  q_sol[7] = std::atan2((t32 + t20)*t35, (-t18*t33 + t21)*t35);
+  q_sol[8] = t23;
+  q_sol[9] = t29;
+  q_sol[10] = std::atan2((t32 + t27)*t37, (-t18*t36 + t21)*t37);
+  q_sol[11] = t28;
+}
+
 }  // namespace puma3_simplified

@@ -6,6 +6,19 @@
 
 namespace puma3_simplified {
 
+// Closed-form inverse kinematics, derived by gendyn from the chain. inverse_kinematics(target, q_sol)
+// writes kIkSolutions candidates, candidate k in q_sol[k*kDof .. k*kDof + kDof). The target is a
+// 4x4 row-major pose like transforms() writes for the tool;
+// only its position (target[3], target[7], target[11]) is read: the arm has three joints or fewer.
+// Every candidate is finite; it is a solution only if its forward kinematics reproduces the
+// target (squared lengths admit spurious ones, and an unreachable target gives clamped ones):
+// runtime::control::ClosedFormIk checks them, moves angles by whole turns, and picks the one
+// nearest the current configuration. The joints, in solution order:
+//   q1: 2 solutions, A cos + B sin = C: y of the tool position, chain cut at after q1's motion and the tool
+//   q3: 2 solutions, A cos + B sin = C: the squared length of the position, chain cut at before q2's motion and the tool
+//   q2: 1 solution, cos and sin from two equations: x of the tool position, chain cut at the base and the tool; z of the tool position, chain cut at the base and the tool
+inline constexpr int kIkSolutions = 4;
+inline constexpr bool kIkPositionOnly = true;
 // J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
 void jacobian(const double* q, double* J) noexcept;
 // J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
@@ -15,5 +28,7 @@ void jacobian_tool(const double* q, double* J) noexcept;
 void frame_jacobians(const double* q, double* J) noexcept;
 // Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept;
+// q_sol (kIkSolutions x kDof, row-major): candidate joint positions reaching the tool pose target.
+void inverse_kinematics(const double* target, double* q_sol) noexcept;
 
 }  // namespace puma3_simplified

@@ -209,4 +209,59 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[5] = 0.0;
 }
 
+void inverse_kinematics(const double* target, double* q_sol) noexcept {
+  constexpr double k_A2 = 0.25;  // A2
+  constexpr double k1 = -0.25;  // -A2
+  constexpr double k2 = -0.27000000000000002;  // -C4
+  const double t0 = std::atan2(-target[3], target[7]);
+  const double t1 = target[7]*target[7] + target[3]*target[3];
+  const double t2 = std::sqrt((t1 > 0.0 ? t1 : 0.0));
+  const double t3 = std::atan2(t2, 0.0);
+  const double t4 = t0 + t3;
+  const double t5 = t2*(1.0/(t1 > 0.0 ? t1 : 1.0));
+  const double t6 = t5*target[7];
+  const double t7 = t5*target[3];
+  const double t8 = (t1 > 0.0 ? t7 : 1.0);
+  const double t9 = (t1 > 0.0 ? t6 : 0.0)*target[7] + t8*target[3];
+  const double t10 = std::atan2(target[11], t9) + (-1.5707963267948966);
+  const double t11 = target[11]*target[11];
+  const double t12 = t9*t9 + t11;
+  const double t13 = (-0.0625) + t12;
+  const double t14 = std::sqrt((t13 > 0.0 ? t13 : 0.0));
+  const double t15 = std::atan2(t14, k_A2);
+  const double t16 = 1.0/(t12 > 0.0 ? t12 : 1.0);
+  const double t17 = target[11]*t14;
+  const double t18 = t9*k_A2;
+  const double t19 = target[11]*k_A2;
+  const double t20 = t9*t14;
+  const double t21 = (t12 > 0.0 ? t16*(t19 + t20) : 0.0);
+  const double t22 = (t12 > 0.0 ? (-t20 + t19)*t16 : 0.0);
+  const double t23 = t0 - t3;
+  const double t24 = (t1 > 0.0 ? -t7 : 1.0);
+  const double t25 = t24*target[3] + (t1 > 0.0 ? -t6 : 0.0)*target[7];
+  const double t26 = t11 + t25*t25;
+  const double t27 = (-0.0625) + t26;
+  const double t28 = std::sqrt((t27 > 0.0 ? t27 : 0.0));
+  const double t29 = std::atan2(t28, k_A2);
+  const double t30 = std::atan2(target[11], t25) + (-1.5707963267948966);
+  const double t31 = 1.0/(t26 > 0.0 ? t26 : 1.0);
+  const double t32 = t25*t28;
+  const double t33 = (t26 > 0.0 ? t31*(t32 + t19) : 0.0);
+  const double t34 = t25*k_A2;
+  const double t35 = target[11]*t28;
+  const double t36 = (t26 > 0.0 ? t31*(t19 - t32) : 0.0);
+  q_sol[0] = t4;
+  q_sol[1] = t10 + t15;
+  q_sol[2] = (-0.040000000000000001) + ((k1*(t12 > 0.0 ? t16*(-t17 + t18) : 1.0) + t21*k2)*t8 + target[3])/(t8*t21);
+  q_sol[3] = t4;
+  q_sol[4] = t10 - t15;
+  q_sol[5] = (-0.040000000000000001) + ((k1*(t12 > 0.0 ? (t17 + t18)*t16 : 1.0) + t22*k2)*t8 + target[3])/(t8*t22);
+  q_sol[6] = t23;
+  q_sol[7] = t29 + t30;
+  q_sol[8] = (-0.040000000000000001) + ((t33*k2 + k1*(t26 > 0.0 ? t31*(t34 - t35) : 1.0))*t24 + target[3])/(t33*t24);
+  q_sol[9] = t23;
+  q_sol[10] = t30 - t29;
+  q_sol[11] = (-0.040000000000000001) + (t24*(k1*(t26 > 0.0 ? t31*(t34 + t35) : 1.0) + t36*k2) + target[3])/(t24*t36);
+}
+
 }  // namespace report_rrp_parallel

@@ -54,6 +54,11 @@ struct Kernels {
   static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { (void)p; report_rrp_perpendicular::regressor(q, qd, qdd, Y); }
   static constexpr bool kHasRegressorPassivity = true;
   static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept { (void)p; report_rrp_perpendicular::regressor_passivity(q, qd, qd_r, qdd_r, Y); }
+  static constexpr bool kHasInverseKinematics = true;
+  static void inverse_kinematics(const double* target, double* q_sol, const Params& p) noexcept { (void)p; report_rrp_perpendicular::inverse_kinematics(target, q_sol); }
+  static constexpr const bool* kPrismatic = report_rrp_perpendicular::kPrismatic;  // per joint
+  static constexpr int kIkSolutions = report_rrp_perpendicular::kIkSolutions;
+  static constexpr bool kIkPositionOnly = report_rrp_perpendicular::kIkPositionOnly;
   static constexpr int kNumBaseParams = report_rrp_perpendicular::kNumBaseParams;
   static constexpr int kNumFullParams = report_rrp_perpendicular::kNumFullParams;
   static void base_parameters(const double* pi, double* beta) noexcept { report_rrp_perpendicular::base_parameters(pi, beta); }

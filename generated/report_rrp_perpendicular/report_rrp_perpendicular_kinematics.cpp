@@ -200,4 +200,59 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[5] = 0.0;
 }
 
+void inverse_kinematics(const double* target, double* q_sol) noexcept {
+  constexpr double k_A2 = 0.27999999999999997;  // A2
+  constexpr double k_C4 = 0.23999999999999999;  // C4
+  constexpr double k2 = -0.27999999999999997;  // -A2
+  const double t0 = std::atan2(-target[3], target[7]);
+  const double t1 = target[7]*target[7] + target[3]*target[3];
+  const double t2 = std::sqrt((t1 > 0.0 ? t1 : 0.0));
+  const double t3 = std::atan2(t2, 0.0);
+  const double t4 = t0 + t3;
+  const double t5 = t2*(1.0/(t1 > 0.0 ? t1 : 1.0));
+  const double t6 = t5*target[7];
+  const double t7 = t5*target[3];
+  const double t8 = (t1 > 0.0 ? t7 : 1.0);
+  const double t9 = (t1 > 0.0 ? t6 : 0.0)*target[7] + t8*target[3];
+  const double t10 = std::atan2(target[11], t9);
+  const double t11 = target[11]*target[11];
+  const double t12 = t9*t9 + t11;
+  const double t13 = (-0.078399999999999984) + t12;
+  const double t14 = std::sqrt((t13 > 0.0 ? t13 : 0.0));
+  const double t15 = std::atan2(t14, k_A2);
+  const double t16 = 1.0/(t12 > 0.0 ? t12 : 1.0);
+  const double t17 = target[11]*k_A2;
+  const double t18 = t9*t14;
+  const double t19 = (t12 > 0.0 ? t16*(t17 + t18) : 0.0);
+  const double t20 = target[11]*t14;
+  const double t21 = t9*k_A2;
+  const double t22 = (t12 > 0.0 ? t16*(t17 - t18) : 0.0);
+  const double t23 = t0 - t3;
+  const double t24 = (t1 > 0.0 ? -t7 : 1.0);
+  const double t25 = t24*target[3] + (t1 > 0.0 ? -t6 : 0.0)*target[7];
+  const double t26 = std::atan2(target[11], t25);
+  const double t27 = t11 + t25*t25;
+  const double t28 = (-0.078399999999999984) + t27;
+  const double t29 = std::sqrt((t28 > 0.0 ? t28 : 0.0));
+  const double t30 = std::atan2(t29, k_A2);
+  const double t31 = 1.0/(t27 > 0.0 ? t27 : 1.0);
+  const double t32 = target[11]*t29;
+  const double t33 = t25*k_A2;
+  const double t34 = t25*t29;
+  const double t35 = (t27 > 0.0 ? t31*(t17 + t34) : 0.0);
+  const double t36 = (t27 > 0.0 ? t31*(t17 - t34) : 0.0);
+  q_sol[0] = t4;
+  q_sol[1] = t10 + t15;
+  q_sol[2] = -((k_C4*t19 + k2*(t12 > 0.0 ? t16*(-t20 + t21) : 1.0))*t8 + target[3])/(t8*t19);
+  q_sol[3] = t4;
+  q_sol[4] = t10 - t15;
+  q_sol[5] = -((t22*k_C4 + k2*(t12 > 0.0 ? t16*(t20 + t21) : 1.0))*t8 + target[3])/(t8*t22);
+  q_sol[6] = t23;
+  q_sol[7] = t26 + t30;
+  q_sol[8] = -(t24*(k2*(t27 > 0.0 ? t31*(-t32 + t33) : 1.0) + k_C4*t35) + target[3])/(t24*t35);
+  q_sol[9] = t23;
+  q_sol[10] = -t30 + t26;
+  q_sol[11] = -(target[3] + t24*(k_C4*t36 + k2*(t27 > 0.0 ? (t32 + t33)*t31 : 1.0)))/(t24*t36);
+}
+
 }  // namespace report_rrp_perpendicular

@@ -54,6 +54,11 @@ struct Kernels {
   static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { report_rrr::regressor(q, qd, qdd, Y, p); }
   static constexpr bool kHasRegressorPassivity = true;
   static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept { report_rrr::regressor_passivity(q, qd, qd_r, qdd_r, Y, p); }
+  static constexpr bool kHasInverseKinematics = true;
+  static void inverse_kinematics(const double* target, double* q_sol, const Params& p) noexcept { report_rrr::inverse_kinematics(target, q_sol, p); }
+  static constexpr const bool* kPrismatic = report_rrr::kPrismatic;  // per joint
+  static constexpr int kIkSolutions = report_rrr::kIkSolutions;
+  static constexpr bool kIkPositionOnly = report_rrr::kIkPositionOnly;
   static constexpr int kNumBaseParams = report_rrr::kNumBaseParams;
   static constexpr int kNumFullParams = report_rrr::kNumFullParams;
   static void base_parameters(const double* pi, double* beta) noexcept { report_rrr::base_parameters(pi, beta); }

@@ -225,4 +225,70 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, c
   Jdqd[5] = 0.0;
 }
 
+void inverse_kinematics(const double* target, double* q_sol, const Params& p) noexcept {
+  (void)p;
+  constexpr double k_A3 = 0.28000000000000003;  // A3
+  constexpr double k1 = -5.9523809523809517;  // -2*A3*A2*35.4308
+  constexpr double k2 = -1.6666666666666665;  // -2*A3*A2*35.4308*A3
+  constexpr double k3 = 1.6666666666666665;  // 2*A3*A2*35.4308*A3
+  constexpr double k4 = -0.29999999999999999;  // -A2
+  constexpr double k5 = 1.6666666666666665;  // -2*A3*A2*35.4308*-A3
+  constexpr double k6 = 1.6666666666666665;  // A3*2*A3*A2*35.4308
+  constexpr double k7 = 5.9523809523809517;  // 2*A3*A2*35.4308
+  const double t0 = std::atan2(-target[3], target[7]);
+  const double t1 = target[7]*target[7];
+  const double t2 = target[3]*target[3];
+  const double t3 = t1 + t2;
+  const double t4 = std::sqrt((t3 > 0.0 ? t3 : 0.0));
+  const double t5 = std::atan2(t4, 0.0);
+  const double t6 = t0 + t5;
+  const double t7 = t4*(1.0/(t3 > 0.0 ? t3 : 1.0))*target[3];
+  const double t8 = (t3 > 0.0 ? t7 : 1.0);
+  const double t9 = t8*k_A3;
+  const double t10 = 0.16839999999999999 - target[11]*target[11] - t2 - t1;
+  const double t11 = 0.028224000000000003 - t10*t10;
+  const double t12 = std::sqrt((t11 > 0.0 ? t11 : 0.0));
+  const double t13 = k1*t12;
+  const double t14 = t9*t13;
+  const double t15 = k2*t12;
+  const double t16 = k3*t10 + k4;
+  const double t17 = k5*t10 + k4;
+  const double t18 = t17*t8;
+  const double t19 = t16*t18;
+  const double t20 = t14*t15 + t19;
+  const double t21 = -target[11]*t18;
+  const double t22 = -t15*target[3];
+  const double t23 = -t16*target[3];
+  const double t24 = std::atan2(t12, t10);
+  const double t25 = 3.1415926535897931 + t24;
+  const double t26 = k6*t12;
+  const double t27 = -t26*target[3];
+  const double t28 = k7*t12;
+  const double t29 = t9*t28;
+  const double t30 = t19 + t29*t26;
+  const double t31 = -t24 + 3.1415926535897931;
+  const double t32 = t0 - t5;
+  const double t33 = (t3 > 0.0 ? -t7 : 1.0);
+  const double t34 = t17*t33;
+  const double t35 = t16*t34;
+  const double t36 = t33*k_A3;
+  const double t37 = t13*t36;
+  const double t38 = t35 + t37*t15;
+  const double t39 = -t34*target[11];
+  const double t40 = t28*t36;
+  const double t41 = t35 + t26*t40;
+  q_sol[0] = t6;
+  q_sol[1] = std::atan2(t20*(t21 + t22), t20*(t23 + target[11]*t14));
+  q_sol[2] = t25;
+  q_sol[3] = t6;
+  q_sol[4] = std::atan2((t21 + t27)*t30, (t23 + target[11]*t29)*t30);
+  q_sol[5] = t31;
+  q_sol[6] = t32;
+  q_sol[7] = std::atan2(t38*(t39 + t22), t38*(t23 + t37*target[11]));
+  q_sol[8] = t25;
+  q_sol[9] = t32;
+  q_sol[10] = std::atan2(t41*(t39 + t27), (target[11]*t40 + t23)*t41);
+  q_sol[11] = t31;
+}
+
 }  // namespace report_rrr

@@ -239,4 +239,55 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[5] = 0.0;
 }
 
+void inverse_kinematics(const double* target, double* q_sol) noexcept {
+  constexpr double k0 = -0.5;  // -h1
+  constexpr double k1 = 1.1904761904761905;  // 2*l2*l1*9.81464*l2
+  constexpr double k2 = -0.41999999999999998;  // -l1
+  constexpr double k3 = -1.1904761904761905;  // -2*l2*l1*9.81464*l2
+  constexpr double k4 = -3.132832080200501;  // -2*l2*l1*9.81464
+  constexpr double k5 = 1.1904761904761905;  // l2*2*l2*l1*9.81464
+  constexpr double k6 = 3.132832080200501;  // 2*l2*l1*9.81464
+  const double t0 = (target[11] + k0)/target[10];
+  const double t1 = -target[11]*target[11] - target[3]*target[3] - target[7]*target[7] + t0*t0 - t0 + 0.57079999999999997;
+  const double t2 = t1*k1 + k2;
+  const double t3 = t2*target[3];
+  const double t4 = 0.10188864000000003 - t1*t1;
+  const double t5 = std::sqrt((t4 > 0.0 ? t4 : 0.0));
+  const double t6 = k3*t5;
+  const double t7 = t3 + t6*target[7];
+  const double t8 = -target[3]*target[7];
+  const double t9 = t7*(t8 - t2*t6);
+  const double t10 = -target[3]*target[3];
+  const double t11 = t7*(t10 + t6*t6);
+  const double t12 = std::atan2(t5, t1);
+  const double t13 = t1*k4;
+  const double t14 = t9*t9 + t11*t11;
+  const double t15 = 1.0/std::sqrt((t14 > 0.0 ? t14 : 1.0));
+  const double t16 = (t14 > 0.0 ? t9*t15 : 0.0);
+  const double t17 = k4*t5;
+  const double t18 = (t14 > 0.0 ? t15*t11 : 1.0);
+  const double t19 = -t13*t16 - t17*t18;
+  const double t20 = t13*t18 - t17*t16;
+  const double t21 = -target[1]*target[1] - target[0]*target[0];
+  const double t22 = k5*t5;
+  const double t23 = t3 + t22*target[7];
+  const double t24 = t23*(t8 - t2*t22);
+  const double t25 = (t10 + t22*t22)*t23;
+  const double t26 = k6*t5;
+  const double t27 = t25*t25 + t24*t24;
+  const double t28 = 1.0/std::sqrt((t27 > 0.0 ? t27 : 1.0));
+  const double t29 = (t27 > 0.0 ? t28*t25 : 1.0);
+  const double t30 = (t27 > 0.0 ? t24*t28 : 0.0);
+  const double t31 = -t26*t29 - t13*t30;
+  const double t32 = t13*t29 - t26*t30;
+  q_sol[0] = std::atan2(t9, t11);
+  q_sol[1] = t12 + 3.1415926535897931;
+  q_sol[2] = t0;
+  q_sol[3] = std::atan2((target[0]*t19 + t20*target[1])*t21, (-target[0]*t20 + t19*target[1])*t21);
+  q_sol[4] = std::atan2(t24, t25);
+  q_sol[5] = -t12 + 3.1415926535897931;
+  q_sol[6] = t0;
+  q_sol[7] = std::atan2((t31*target[0] + t32*target[1])*t21, (-target[0]*t32 + t31*target[1])*t21);
+}
+
 }  // namespace scara_ts80

@@ -6,6 +6,19 @@
 
 namespace scara_ts80 {
 
+// Closed-form inverse kinematics, derived by gendyn from the chain. inverse_kinematics(target, q_sol)
+// writes kIkSolutions candidates, candidate k in q_sol[k*kDof .. k*kDof + kDof). The target is a
+// 4x4 row-major pose like transforms() writes for the tool.
+// Every candidate is finite; it is a solution only if its forward kinematics reproduces the
+// target (squared lengths admit spurious ones, and an unreachable target gives clamped ones):
+// runtime::control::ClosedFormIk checks them, moves angles by whole turns, and picks the one
+// nearest the current configuration. The joints, in solution order:
+//   j3: 1 solution, linear in it: z of the tool position, chain cut at the base and before j3's motion
+//   j2: 2 solutions, A cos + B sin = C: the squared length of the position, chain cut at the base and after j3's motion
+//   j1: 1 solution, cos and sin from two equations: y of the tool position, chain cut at after j1's motion and after j3's motion; x of the tool position, chain cut at the base and after j3's motion
+//   j4: 1 solution, cos and sin from two equations: rotation entry (0, 0), chain cut at the base and after j2's motion; rotation entry (0, 1), chain cut at the base and after j2's motion
+inline constexpr int kIkSolutions = 2;
+inline constexpr bool kIkPositionOnly = false;
 // J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
 void jacobian(const double* q, double* J) noexcept;
 // J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
@@ -15,5 +28,7 @@ void jacobian_tool(const double* q, double* J) noexcept;
 void frame_jacobians(const double* q, double* J) noexcept;
 // Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept;
+// q_sol (kIkSolutions x kDof, row-major): candidate joint positions reaching the tool pose target.
+void inverse_kinematics(const double* target, double* q_sol) noexcept;
 
 }  // namespace scara_ts80

@@ -54,6 +54,11 @@ struct Kernels {
   static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { (void)p; ur3::regressor(q, qd, qdd, Y); }
   static constexpr bool kHasRegressorPassivity = true;
   static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept { (void)p; ur3::regressor_passivity(q, qd, qd_r, qdd_r, Y); }
+  static constexpr bool kHasInverseKinematics = true;
+  static void inverse_kinematics(const double* target, double* q_sol, const Params& p) noexcept { (void)p; ur3::inverse_kinematics(target, q_sol); }
+  static constexpr const bool* kPrismatic = ur3::kPrismatic;  // per joint
+  static constexpr int kIkSolutions = ur3::kIkSolutions;
+  static constexpr bool kIkPositionOnly = ur3::kIkPositionOnly;
   static constexpr int kNumBaseParams = ur3::kNumBaseParams;
   static constexpr int kNumFullParams = ur3::kNumFullParams;
   static void base_parameters(const double* pi, double* beta) noexcept { ur3::base_parameters(pi, beta); }

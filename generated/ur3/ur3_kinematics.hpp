@@ -6,6 +6,21 @@
 
 namespace ur3 {
 
+// Closed-form inverse kinematics, derived by gendyn from the chain. inverse_kinematics(target, q_sol)
+// writes kIkSolutions candidates, candidate k in q_sol[k*kDof .. k*kDof + kDof). The target is a
+// 4x4 row-major pose like transforms() writes for the tool.
+// Every candidate is finite; it is a solution only if its forward kinematics reproduces the
+// target (squared lengths admit spurious ones, and an unreachable target gives clamped ones):
+// runtime::control::ClosedFormIk checks them, moves angles by whole turns, and picks the one
+// nearest the current configuration. The joints, in solution order:
+//   shoulder_pan: 2 solutions, A cos + B sin = C: y of the tool position, chain cut at after shoulder_pan's motion and before wrist_3's motion
+//   wrist_2: 2 solutions, A cos + B sin = C: rotation entry (1, 1), chain cut at after shoulder_pan's motion and after wrist_2's motion
+//   wrist_3: 1 solution, cos and sin from two equations: rotation entry (2, 1), chain cut at the base and after shoulder_pan's motion; rotation entry (1, 0), chain cut at after shoulder_pan's motion and after wrist_3's motion
+//   elbow: 2 solutions, A cos + B sin = C: the squared length of the position, chain cut at before shoulder_lift's motion and before wrist_2's motion
+//   shoulder_lift: 1 solution, cos and sin from two equations: x of the tool position, chain cut at the base and before wrist_2's motion; z of the tool position, chain cut at the base and before wrist_2's motion
+//   wrist_1: 1 solution, cos and sin from two equations: rotation entry (2, 1), chain cut at the base and after wrist_2's motion; rotation entry (0, 1), chain cut at after shoulder_lift's motion and after wrist_2's motion
+inline constexpr int kIkSolutions = 8;
+inline constexpr bool kIkPositionOnly = false;
 // J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
 void jacobian(const double* q, double* J) noexcept;
 // J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
@@ -15,5 +30,7 @@ void jacobian_tool(const double* q, double* J) noexcept;
 void frame_jacobians(const double* q, double* J) noexcept;
 // Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept;
+// q_sol (kIkSolutions x kDof, row-major): candidate joint positions reaching the tool pose target.
+void inverse_kinematics(const double* target, double* q_sol) noexcept;
 
 }  // namespace ur3

@@ -91,6 +91,16 @@ int exercise(const char* name) {
       K::regressor_passivity(q.data(), qd.data(), qd.data(), qdd.data(), Yp.data(), p);
       results.insert(results.end(), {Y, Yp});
     }
+    if constexpr (K::kHasInverseKinematics) {
+      // The tool pose of q (reachable), and an arbitrary 4x4 (not even a rotation): candidates
+      // must stay finite for finite targets either way.
+      std::vector<double> pose(T.end() - 16, T.end()), junk(16);
+      fill(junk, kind == 4 ? 0 : kind, r);
+      auto s1 = out(K::kIkSolutions * n), s2 = out(K::kIkSolutions * n);
+      K::inverse_kinematics(pose.data(), s1.data(), p);
+      K::inverse_kinematics(junk.data(), s2.data(), p);
+      results.insert(results.end(), {s1, s2});
+    }
     if (kind == 0 || kind == 4)
       for (const auto& res : results)
         if (!all_finite(res)) {

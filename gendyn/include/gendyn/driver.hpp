@@ -41,6 +41,7 @@ struct KernelReport {
 struct GenerateResult {
   std::vector<emit::GeneratedFile> files;
   std::vector<KernelReport> report;
+  std::vector<std::string> notes;  // for the user, e.g. a kernel that could not be generated and why
 };
 
 GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt);

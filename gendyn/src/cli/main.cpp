@@ -163,6 +163,7 @@ int main(int argc, char** argv) {
         if (p == dump_after) std::cout << "// after " << p << ": " << k.name << "\n" << gendyn::emit::emit_body(k) << "\n";
       };
     gendyn::GenerateResult r = gendyn::generate(m, opt);
+    for (const std::string& note : r.notes) std::cerr << "gendyn: note: " << note << "\n";
     if (!no_write) gendyn::emit::write_files(out_dir, r.files);
     if (want_report) std::cout << (report == "json" ? gendyn::report_json(m, r.report) : gendyn::report_text(m, r.report));
     if (time_passes)

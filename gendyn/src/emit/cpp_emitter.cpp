@@ -163,6 +163,7 @@ class BodyEmitter {
       case Op::kSin: return {"std::sin(" + text_[n.args[0]].s + ")", kAtomP};
       case Op::kCos: return {"std::cos(" + text_[n.args[0]].s + ")", kAtomP};
       case Op::kSqrt: return {"std::sqrt(" + text_[n.args[0]].s + ")", kAtomP};
+      case Op::kAtan2: return {"std::atan2(" + text_[n.args[0]].s + ", " + text_[n.args[1]].s + ")", kAtomP};
       case Op::kSelect:
         return {"(" + at(n.args[0], kAddP) + " > 0.0 ? " + text_[n.args[1]].s + " : " + text_[n.args[2]].s + ")", kAtomP};
       default: return {"?", kAtomP};
@@ -231,6 +232,7 @@ const std::vector<Sig>& signatures() {
                                         {"dqdd_dqd", true}, {"Minv", true}}},
       {"regressor", {{"q", false}, {"qd", false}, {"qdd", false}, {"Y", true}}},
       {"regressor_passivity", {{"q", false}, {"qd", false}, {"qd_r", false}, {"qdd_r", false}, {"Y", true}}},
+      {"inverse_kinematics", {{"target", false}, {"q_sol", true}}},
   };
   return kSigs;
 }
@@ -340,6 +342,25 @@ std::string optional_eigen(const sym::KernelSet& ks, const std::string& pa, cons
   return b;
 }
 
+// The closed-form inverse kinematics' constants and how it was derived, before the kinematics
+// declarations (or a note that the model has none).
+std::string ik_constants(const sym::KernelSet& ks) {
+  if (ks.inverse_kinematics.name.empty()) return "";
+  std::string s = fmt::format(
+      "// Closed-form inverse kinematics, derived by gendyn from the chain. inverse_kinematics(target, q_sol)\n"
+      "// writes kIkSolutions candidates, candidate k in q_sol[k*kDof .. k*kDof + kDof). The target is a\n"
+      "// 4x4 row-major pose like transforms() writes for the tool{}.\n"
+      "// Every candidate is finite; it is a solution only if its forward kinematics reproduces the\n"
+      "// target (squared lengths admit spurious ones, and an unreachable target gives clamped ones):\n"
+      "// runtime::control::ClosedFormIk checks them, moves angles by whole turns, and picks the one\n"
+      "// nearest the current configuration. The joints, in solution order:\n",
+      ks.ik_position_only ? ";\n// only its position (target[3], target[7], target[11]) is read: the arm has three joints or fewer" : "");
+  for (const std::string& step : ks.ik_steps) s += "//   " + step + "\n";
+  s += fmt::format("inline constexpr int kIkSolutions = {};\ninline constexpr bool kIkPositionOnly = {};\n", ks.ik_solutions,
+                   ks.ik_position_only ? "true" : "false");
+  return s;
+}
+
 // Kernels:: members for the optional kernels that were generated, and a flag per kernel so
 // generic code can ask (`if constexpr (Model::kHasForwardDynamics)`).
 std::string optional_binding(const sym::KernelSet& ks, const std::string& ns, const std::string& pc, const std::string& unused) {
@@ -362,6 +383,9 @@ std::string optional_binding(const sym::KernelSet& ks, const std::string& ns, co
     }
     b += fmt::format("  static void {0}({1}, const Params& p) noexcept {{{4} {2}::{0}({3}{5}); }}\n", name, params, ns, args, unused, pc);
   }
+  b += fmt::format("  static constexpr const bool* kPrismatic = {0}::kPrismatic;  // per joint\n", ns);
+  if (ks.find("inverse_kinematics"))
+    b += fmt::format("  static constexpr int kIkSolutions = {0}::kIkSolutions;\n  static constexpr bool kIkPositionOnly = {0}::kIkPositionOnly;\n", ns);
   if (ks.find("regressor"))
     b += fmt::format("  static constexpr int kNumBaseParams = {0}::kNumBaseParams;\n  static constexpr int kNumFullParams = {0}::kNumFullParams;\n"
                      "  static void base_parameters(const double* pi, double* beta) noexcept {{ {0}::base_parameters(pi, beta); }}\n", ns);
@@ -424,7 +448,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     return v;
   };
   std::vector<Family> fams = {{"transforms", {&ks.transforms}},
-                              {"kinematics", present({&ks.jacobian, &ks.jacobian_tool, &ks.frame_jacobians, &ks.jacobian_dot})},
+                              {"kinematics", present({&ks.jacobian, &ks.jacobian_tool, &ks.frame_jacobians, &ks.jacobian_dot, &ks.inverse_kinematics})},
                               {"dynamics", present({&ks.dynamics, &ks.mass_matrix, &ks.gravity, &ks.coriolis})},
                               {"inverse_dynamics", present({&ks.inverse_dynamics, &ks.inverse_dynamics_derivatives})},
                               {"forward_dynamics", present({&ks.forward_dynamics, &ks.forward_dynamics_derivatives})},
@@ -444,6 +468,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
                     "// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written)."},
       {"regressor_passivity", "// Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta\n"
                               "// (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r)."},
+      {"inverse_kinematics", "// q_sol (kIkSolutions x kDof, row-major): candidate joint positions reaching the tool pose target."},
       {"forward_dynamics_derivatives", "// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and\n"
                                        "// Minv = d qdd / d tau = M^-1."},
   };
@@ -452,6 +477,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     std::string h = fmt::format("#pragma once\n\n#include \"{}_model.hpp\"\n\n{}\n", m.name, nsp.open);
     if (f.kernels.empty()) h += "// (none of this family's kernels was generated: see gendyn --kernels)\n";
     if (f.suffix == "regressor" && !f.kernels.empty()) h += base_parameter_table(ks.base);
+    if (f.suffix == "kinematics") h += ik_constants(ks);
     for (const ir::Kernel* k : f.kernels) {
       auto doc = kDoc.find(k->name);
       h += (doc != kDoc.end() ? doc->second + "\n" : "") + signature(sig(k->name), hp) + ";\n";

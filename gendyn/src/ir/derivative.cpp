@@ -96,6 +96,10 @@ std::vector<NodeId> derivative(Graph& g, const std::vector<NodeId>& roots, const
       case Op::kSelect:
         if (!is_zero(d[a[1]]) || !is_zero(d[a[2]])) r = g.select(a[0], d[a[1]], d[a[2]]);
         break;
+      case Op::kAtan2:  // d atan2(y, x) = (x dy - y dx) / (x^2 + y^2)
+        if (!is_zero(d[a[0]]) || !is_zero(d[a[1]]))
+          r = g.div(g.add({g.mul({a[1], d[a[0]]}), g.neg(g.mul({a[0], d[a[1]]}))}), g.add({g.pow(a[0], 2), g.pow(a[1], 2)}));
+        break;
     }
     if (d.size() < g.size()) d.resize(g.size(), zero);
     d[id] = r;

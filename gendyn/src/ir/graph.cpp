@@ -20,6 +20,7 @@ const char* op_name(Op op) {
     case Op::kCos: return "cos";
     case Op::kSqrt: return "sqrt";
     case Op::kSelect: return "select";
+    case Op::kAtan2: return "atan2";
   }
   return "?";
 }
@@ -107,6 +108,7 @@ NodeId Graph::sin(NodeId a) { return make(Op::kSin, {a}); }
 NodeId Graph::cos(NodeId a) { return make(Op::kCos, {a}); }
 NodeId Graph::sqrt(NodeId a) { return make(Op::kSqrt, {a}); }
 NodeId Graph::select(NodeId c, NodeId a, NodeId b) { return make(Op::kSelect, {c, a, b}); }
+NodeId Graph::atan2(NodeId y, NodeId x) { return make(Op::kAtan2, {y, x}); }
 
 const std::string& Graph::label(NodeId id) const {
   static const std::string kEmpty;
@@ -174,6 +176,7 @@ std::vector<double> evaluate(const Kernel& k, const std::function<double(const I
       case Op::kCos: r = std::cos(a(0)); break;
       case Op::kSqrt: r = std::sqrt(a(0)); break;
       case Op::kSelect: r = a(0) > 0 ? a(1) : a(2); break;
+      case Op::kAtan2: r = std::atan2(a(0), a(1)); break;
     }
     v[id] = r;
   }

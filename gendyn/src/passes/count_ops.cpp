@@ -22,6 +22,7 @@ OpCount count_ops(const ir::Kernel& k) {
       case Op::kCos: c.cos += 1; break;
       case Op::kSqrt: c.sqrt += 1; break;
       case Op::kSelect: c.other += 1; break;
+      case Op::kAtan2: c.other += 1; break;
       case Op::kConst: case Op::kInput: case Op::kNeg: break;
     }
   }

@@ -287,6 +287,9 @@ struct Folder {
         if (is_const(a[0])) return n(a[0]).value > 0 ? a[1] : a[2];
         if (a[1] == a[2]) return a[1];
         return g.select(a[0], a[1], a[2]);
+      case Op::kAtan2:
+        if (is_const(a[0]) && is_const(a[1])) return g.constant(std::atan2(n(a[0]).value, n(a[1]).value));
+        return g.atan2(a[0], a[1]);
       default: return ir::copy_node(c);
     }
   }

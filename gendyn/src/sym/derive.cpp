@@ -98,15 +98,21 @@ class Deriver {
     frames.push_back(compose(T, tool_));
     build_jacobian(axes, frames.back());
     for (int k = 0; k < n; ++k) d_.J_frames.push_back(point_jacobian(axes, frames[static_cast<std::size_t>(k)], k + 1));
-    for (const Frame& f : frames) {
+    auto to_matrix = [](const Frame& f) {
       GiNaC::matrix t(4, 4);
       for (int r = 0; r < 3; ++r) {
         for (int c = 0; c < 3; ++c) t(static_cast<unsigned>(r), static_cast<unsigned>(c)) = f.R[r][c];
         t(static_cast<unsigned>(r), 3) = f.p[r];
       }
       t(3, 3) = 1;
-      d_.transforms.push_back(t);
+      return t;
+    };
+    for (const Frame& f : frames) d_.transforms.push_back(to_matrix(f));
+    for (int i = 0; i < n; ++i) {
+      d_.pre.push_back(to_matrix(A_[static_cast<std::size_t>(i)]));
+      d_.post.push_back(to_matrix(B_[static_cast<std::size_t>(i)]));
     }
+    d_.tool = to_matrix(tool_);
 
     const Vec zero(static_cast<std::size_t>(n), ex(0));
     const V3 z3{0, 0, 0};
@@ -393,10 +399,12 @@ class Deriver {
     const V3 p{field(o.xyz[0], jn + ".origin.x"), field(o.xyz[1], jn + ".origin.y"), field(o.xyz[2], jn + ".origin.z")};
     A_.push_back({ra, p});
     if (rev) {
-      ex theta = d_.q[i] + angle_offset(j.dh.offset);
+      d_.offset.push_back(angle_offset(j.dh.offset));
+      ex theta = d_.q[i] + d_.offset.back();
       J_.push_back(rot_frame(rot_z(GiNaC::cos(theta), GiNaC::sin(theta))));
     } else {
-      J_.push_back(trans(V3{0, 0, d_.q[i] + field(j.dh.offset, jn + ".offset")}));
+      d_.offset.push_back(field(j.dh.offset, jn + ".offset"));
+      J_.push_back(trans(V3{0, 0, d_.q[i] + d_.offset.back()}));
     }
     B_.push_back(rot_frame(alt));
   }
@@ -416,10 +424,12 @@ class Deriver {
       ex a = field(j.dh.a, "a" + n);
       Frame motion;
       if (rev) {
-        ex theta = d_.q[i] + angle_offset(j.dh.offset);
+        d_.offset.push_back(angle_offset(j.dh.offset));
+        ex theta = d_.q[i] + d_.offset.back();
         motion = rot_frame(rot_z(GiNaC::cos(theta), GiNaC::sin(theta)));
       } else {
-        motion = trans(V3{0, 0, d_.q[i] + field(j.dh.offset, "offset" + n)});
+        d_.offset.push_back(field(j.dh.offset, "offset" + n));
+        motion = trans(V3{0, 0, d_.q[i] + d_.offset.back()});
       }
       Frame fixed_z = rev ? trans(V3{0, 0, field(j.dh.d, "d" + n)}) : [&] {
         auto [ct, st] = cos_sin(j.dh.theta);

@@ -16,7 +16,7 @@ using GiNaC::ex;
 
 class Lowerer {
  public:
-  Lowerer(const Derivation& d, ir::Graph& g) : d_(d), g_(g) {
+  Lowerer(const Derivation& d, ir::Graph& g, const ExNodeMap* bound = nullptr) : d_(d), g_(g), bound_(bound) {
     for (const auto& [s, info] : d.symbols) table_.emplace(s, &info);
   }
 
@@ -31,6 +31,7 @@ class Lowerer {
  private:
   const Derivation& d_;
   ir::Graph& g_;
+  const ExNodeMap* bound_;
   std::unordered_map<ex, const SymbolInfo*, std::hash<ex>, GiNaC::ex_is_equal> table_;
   std::unordered_map<ex, ir::NodeId, std::hash<ex>, GiNaC::ex_is_equal> memo_;
 
@@ -43,6 +44,10 @@ class Lowerer {
     }
     if (is_a<constant>(e)) return g_.constant(ex_to<numeric>(e.evalf()).to_double(), "pi");
     if (is_a<symbol>(e)) {
+      if (bound_) {
+        auto b = bound_->find(e);
+        if (b != bound_->end()) return b->second;
+      }
       auto it = table_.find(e);
       if (it == table_.end()) throw std::logic_error("lower: unknown symbol " + ex_to<symbol>(e).get_name());
       const SymbolInfo& info = *it->second;
@@ -100,6 +105,7 @@ FrictionEdges friction_edges(ir::Graph& g, ir::NodeId x, std::optional<ir::NodeI
 }
 
 ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g) { return Lowerer(d, g)(e); }
+ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g, const ExNodeMap& bound) { return Lowerer(d, g, &bound)(e); }
 
 namespace {
 

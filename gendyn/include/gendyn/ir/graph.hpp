@@ -27,6 +27,7 @@ enum class Op : std::uint8_t {
   kCos,
   kSqrt,
   kSelect,  // a > 0 ? b : c
+  kAtan2,   // atan2(a, b): the angle of the point (b, a), in (-pi, pi]
 };
 
 const char* op_name(Op op);
@@ -38,7 +39,9 @@ struct Node {
   std::vector<NodeId> args;
 };
 
-enum class InputKind : std::uint8_t { kQ, kQd, kQdd, kBaseAcc, kForce, kMoment, kParam, kTau, kQdRef };  // kQdRef: a reference velocity (passivity-based control)
+// kQdRef: a reference velocity (passivity-based control); kTarget: an entry of a target pose
+// (inverse kinematics, index r*4 + c of the 4x4).
+enum class InputKind : std::uint8_t { kQ, kQd, kQdd, kBaseAcc, kForce, kMoment, kParam, kTau, kQdRef, kTarget };
 
 struct Input {
   InputKind kind = InputKind::kQ;
@@ -62,6 +65,7 @@ class Graph {
   NodeId cos(NodeId a);
   NodeId sqrt(NodeId a);
   NodeId select(NodeId cond, NodeId if_pos, NodeId otherwise);
+  NodeId atan2(NodeId y, NodeId x);
   NodeId make(Op op, std::vector<NodeId> args, std::int32_t ival = 0, double value = 0.0);
 
   const Node& node(NodeId id) const { return nodes_[id]; }

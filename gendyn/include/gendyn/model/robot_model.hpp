@@ -107,7 +107,7 @@ struct Tool {
 // gravity) always are.
 inline const std::vector<std::string> kOptionalKernels = {
     "jacobian", "jacobian_tool", "frame_jacobians", "jacobian_dot", "coriolis", "forward_dynamics",
-    "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "regressor"};
+    "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "regressor", "inverse_kinematics"};
 
 struct RobotModel {
   std::string name;

@@ -57,6 +57,12 @@ struct Derivation {
   std::vector<GiNaC::matrix> J_frames;
   std::vector<ChainLink> chain;
   std::vector<GiNaC::ex> gravity;  // base frame
+  // The chain as inverse kinematics factors it: link frame i = link frame i-1 · pre[i] · motion_i ·
+  // post[i], where motion_i = Rz(q_i + offset[i]) (revolute) or Tz(q_i + offset[i]) (prismatic);
+  // the tool frame = link frame n · tool. pre, post and tool are constant 4x4 transforms.
+  std::vector<GiNaC::matrix> pre, post;
+  std::vector<GiNaC::ex> offset;
+  GiNaC::matrix tool{4, 4};
   std::vector<FrictionEx> friction;
   std::vector<GiNaC::symbol> q, qd, qdd, base_acc, f_ext, m_ext;
   std::vector<std::pair<GiNaC::symbol, SymbolInfo>> symbols;  // every symbol that may appear

@@ -2,6 +2,7 @@
 // Lowering of a Derivation into IR kernels: one ir::Kernel per generated function, each with
 // its own hash-consed graph so that all outputs of a kernel share work.
 
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -41,13 +42,19 @@ struct KernelSet {
   ir::Kernel regressor;         // Y[n*nb]: τ = Y β over the base parameters (built by the driver)
   ir::Kernel regressor_passivity;  // Y[n*nb] for M q̈_r + C q̇_r + G + F (built with the regressor)
   BaseParameters base;
+  // q_sol[ik_solutions*n]: closed-form inverse kinematics candidates (built by the driver from
+  // sym/ik.hpp's plan; empty when the model has no closed form).
+  ir::Kernel inverse_kinematics;
+  int ik_solutions = 0;
+  bool ik_position_only = false;
+  std::vector<std::string> ik_steps;  // how each joint is found, for the generated comment
   ir::Kernel update_params;     // p.d[k]: parameter-only work hoisted out of the others (may be empty)
   // Every generated kernel (not update_params), in a fixed order.
   std::vector<ir::Kernel*> all() {
     std::vector<ir::Kernel*> r{&transforms, &dynamics, &inverse_dynamics, &mass_matrix, &gravity};
     for (ir::Kernel* k : {&jacobian, &jacobian_tool, &frame_jacobians, &jacobian_dot, &coriolis, &forward_dynamics,
                           &inverse_dynamics_derivatives, &forward_dynamics_derivatives, &forward_dynamics_aba, &regressor,
-                          &regressor_passivity})
+                          &regressor_passivity, &inverse_kinematics})
       if (!k->name.empty()) r.push_back(k);
     return r;
   }
@@ -85,5 +92,9 @@ FrictionEdges friction_edges(ir::Graph& g, ir::NodeId x, std::optional<ir::NodeI
 
 // Lowers one GiNaC expression into `g` (exposed for tests).
 ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g);
+// The same, with some symbols standing for nodes already in `g` (inverse kinematics: a joint's
+// cosine once an earlier step has solved it).
+using ExNodeMap = std::map<GiNaC::ex, ir::NodeId, GiNaC::ex_is_less>;
+ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g, const ExNodeMap& bound);
 
 }  // namespace gendyn::sym

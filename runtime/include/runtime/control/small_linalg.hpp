@@ -48,6 +48,41 @@ Vec<C> mul_t(const std::array<double, R * C>& A, const Vec<R>& x) noexcept {
   return y;
 }
 
+// Smallest eigenvalue of a symmetric N×N matrix (row-major) by cyclic Jacobi rotations: a
+// fixed number of sweeps, so it always returns (accurate to rounding for the sizes used here).
+template <std::size_t N>
+double min_eigenvalue_symmetric(std::array<double, N * N> A) noexcept {
+  for (int sweep = 0; sweep < 30; ++sweep) {
+    double off = 0, diag = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      diag += A[i * N + i] * A[i * N + i];
+      for (std::size_t j = i + 1; j < N; ++j) off += A[i * N + j] * A[i * N + j];
+    }
+    if (off <= 1e-30 * diag || off == 0.0) break;
+    for (std::size_t p = 0; p < N; ++p)
+      for (std::size_t q = p + 1; q < N; ++q) {
+        const double apq = A[p * N + q];
+        if (apq == 0.0) continue;
+        const double theta = (A[q * N + q] - A[p * N + p]) / (2.0 * apq);
+        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1.0));
+        const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
+        for (std::size_t k = 0; k < N; ++k) {  // columns p, q
+          const double akp = A[k * N + p], akq = A[k * N + q];
+          A[k * N + p] = c * akp - s * akq;
+          A[k * N + q] = s * akp + c * akq;
+        }
+        for (std::size_t k = 0; k < N; ++k) {  // rows p, q
+          const double apk = A[p * N + k], aqk = A[q * N + k];
+          A[p * N + k] = c * apk - s * aqk;
+          A[q * N + k] = s * apk + c * aqk;
+        }
+      }
+  }
+  double m = A[0];
+  for (std::size_t i = 1; i < N; ++i) m = std::fmin(m, A[i * N + i]);
+  return m;
+}
+
 // Damped least squares: x = Aᵀ (A Aᵀ + λ² I)⁻¹ b for A (R×C). With λ = 0 and A square and
 // regular this is A⁻¹ b; with λ > 0 it stays bounded through singularities (it minimises
 // ‖A x − b‖² + λ²‖x‖²). False (x untouched) if A Aᵀ + λ² I is not positive definite.

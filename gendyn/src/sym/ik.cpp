@@ -1,0 +1,478 @@
+#include "gendyn/sym/ik.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <array>
+#include <map>
+#include <optional>
+#include <random>
+#include <set>
+#include <stdexcept>
+
+#include "gendyn/sym/lower.hpp"
+
+namespace gendyn::sym {
+namespace {
+
+using GiNaC::ex;
+using GiNaC::ex_to;
+using GiNaC::exmap;
+using GiNaC::is_a;
+using GiNaC::matrix;
+using GiNaC::numeric;
+using GiNaC::symbol;
+
+constexpr int kSamples = 4;  // random configurations every step is checked at
+
+matrix identity4() {
+  matrix I(4, 4);
+  for (unsigned i = 0; i < 4; ++i) I(i, i) = 1;
+  return I;
+}
+
+// Inverse of a rigid transform [R p; 0 1]: [Rᵀ −Rᵀp; 0 1] (no cancellation needed).
+matrix rigid_inverse(const matrix& T) {
+  matrix r(4, 4);
+  for (unsigned i = 0; i < 3; ++i) {
+    ex p = 0;
+    for (unsigned k = 0; k < 3; ++k) {
+      r(i, k) = T(k, i);
+      p -= T(k, i) * T(k, 3);
+    }
+    r(i, 3) = p;
+  }
+  r(3, 3) = 1;
+  return r;
+}
+
+// A cut of the factor list: before factor `pos` (0 … 3n+1).
+std::string cut_name(const model::RobotModel& m, int pos) {
+  const int n = m.dof();
+  if (pos == 0) return "the base";
+  if (pos == 3 * n + 1) return "the tool";
+  const int j = (pos - 1) / 3;
+  const std::string& name = m.joints[static_cast<std::size_t>(j)].name;
+  return (pos - 1) % 3 == 0 ? "before " + name + "'s motion" : "after " + name + "'s motion";
+}
+
+struct Equation {
+  ex e;  // = 0
+  std::string source;
+  std::set<int> joints;  // joints whose variables occur
+  std::size_t size = 0;  // terms, for preferring the simpler of two equations
+};
+
+std::size_t terms(const ex& e) { return is_a<GiNaC::add>(e) ? e.nops() : (e.is_zero() ? 0 : 1); }
+
+class Solver {
+ public:
+  Solver(const model::RobotModel& m, const Derivation& d) : m_(m), d_(d), n_(d.dof) {}
+
+  IkPlan run() {
+    plan_.position_only = n_ <= 3;
+    make_symbols();
+    make_samples();
+    build_pool();
+    std::vector<bool> known(static_cast<std::size_t>(n_), false);
+    for (int solved = 0; solved < n_; ++solved) {
+      std::optional<IkStep> step = best_step(known);
+      if (!step) {
+        std::string left;
+        for (int j = 0; j < n_; ++j)
+          if (!known[static_cast<std::size_t>(j)]) left += (left.empty() ? "" : ", ") + m_.joints[static_cast<std::size_t>(j)].name;
+        plan_.reason = fmt::format("no equation of the {} target in a single unknown is left for {} (the chain's cuts give none)",
+                                   plan_.position_only ? "position" : "pose", left);
+        plan_.steps.clear();
+        return plan_;
+      }
+      known[static_cast<std::size_t>(step->joint)] = true;
+      plan_.steps.push_back(std::move(*step));
+    }
+    plan_.solved = true;
+    plan_.solutions = 1;
+    for (const IkStep& s : plan_.steps) plan_.solutions *= s.branches();
+    return plan_;
+  }
+
+ private:
+  bool revolute(int j) const { return m_.joints[static_cast<std::size_t>(j)].type == model::JointType::kRevolute; }
+
+  void make_symbols() {
+    for (int j = 0; j < n_; ++j) {
+      const std::string k = std::to_string(j + 1);
+      plan_.c.emplace_back("c" + k);
+      plan_.s.emplace_back("s" + k);
+      plan_.x.emplace_back("x" + k);
+      if (revolute(j)) reduce_[GiNaC::pow(plan_.s.back(), 2)] = 1 - GiNaC::pow(plan_.c.back(), 2);
+    }
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) plan_.target.emplace_back(fmt::format("t{}{}", r, c));
+  }
+
+  // Expanded, with s_j² = 1 − c_j²: a canonical form on the circle, so an invariant shows up as
+  // an expression free of that joint.
+  ex reduce(const ex& e) const { return e.expand().subs(reduce_, GiNaC::subs_options::algebraic).expand(); }
+
+  matrix reduce(const matrix& a) const {
+    matrix r(a.rows(), a.cols());
+    for (unsigned i = 0; i < a.rows(); ++i)
+      for (unsigned k = 0; k < a.cols(); ++k) r(i, k) = reduce(a(i, k));
+    return r;
+  }
+  matrix mul(const matrix& a, const matrix& b) const { return reduce(a.mul(b)); }
+
+  matrix motion(int j) const {
+    matrix J = identity4();
+    const auto u = static_cast<std::size_t>(j);
+    if (revolute(j)) {
+      J(0, 0) = plan_.c[u];
+      J(0, 1) = -plan_.s[u];
+      J(1, 0) = plan_.s[u];
+      J(1, 1) = plan_.c[u];
+    } else {
+      J(2, 3) = plan_.x[u];
+    }
+    return J;
+  }
+
+  // Random configurations within the limits, with every symbol's value: the model's constants and
+  // parameter defaults, the joints' c, s, x, and the target the configuration reaches.
+  void make_samples() {
+    std::mt19937_64 rng(0x1c0ffee);
+    std::map<std::string, double> defaults(d_.params.begin(), d_.params.end());
+    exmap consts;
+    for (const auto& [s, info] : d_.symbols) {
+      if (info.kind == SymbolInfo::Kind::kConstant) consts[s] = info.value;
+      else if (info.input.kind == ir::InputKind::kParam) consts[s] = defaults.at(info.input.name);
+    }
+    for (int k = 0; k < kSamples; ++k) {
+      exmap v = consts, qv = consts;
+      for (int j = 0; j < n_; ++j) {
+        const auto u = static_cast<std::size_t>(j);
+        const model::Limits& lim = m_.joints[u].limits;
+        double lo = revolute(j) ? -3.0 : 0.05, hi = revolute(j) ? 3.0 : 0.5;
+        if (lim.has_position && std::isfinite(lim.lower.value) && std::isfinite(lim.upper.value) && lim.upper.value > lim.lower.value) {
+          lo = std::max(lo, lim.lower.value);
+          hi = std::min(hi, lim.upper.value);
+          if (hi <= lo) lo = lim.lower.value, hi = lim.upper.value;
+        }
+        const double q = std::uniform_real_distribution<double>(lo, hi)(rng);
+        qv[d_.q[u]] = q;
+        const double th = q + value(d_.offset[u], consts);
+        v[plan_.c[u]] = std::cos(th);
+        v[plan_.s[u]] = std::sin(th);
+        v[plan_.x[u]] = th;
+      }
+      const matrix& T = d_.transforms.back();
+      for (unsigned r = 0; r < 3; ++r)
+        for (unsigned c = 0; c < 4; ++c) v[plan_.target[r * 4 + c]] = value(T(r, c), qv);
+      samples_.push_back(std::move(v));
+    }
+  }
+
+  // A value at a sample and the sum of its terms' magnitudes: a value far below that size is
+  // rounding noise left by cancellation, i.e. zero at that sample.
+  struct Num {
+    double value = 0, size = 0;
+  };
+  static Num num(const ex& e, const exmap& at) {
+    if (!is_a<GiNaC::add>(e)) {
+      const double v = value(e, at);
+      return {v, std::abs(v)};
+    }
+    Num r;
+    for (std::size_t i = 0; i < e.nops(); ++i) {
+      const double v = value(e.op(i), at);
+      r.value += v;
+      r.size += std::abs(v);
+    }
+    return r;
+  }
+
+  // Every equation holds at the samples by construction; one that does not is a bug here.
+  static void check_holds(const Equation& q, const exmap& at) {
+    const Num r = num(q.e, at);
+    if (std::abs(r.value) > 1e-9 * r.size + 1e-300) throw std::logic_error("ik: a derived equation does not hold: " + q.source);
+  }
+
+  static double value(const ex& e, const exmap& at) {
+    ex v = e.subs(at).evalf();
+    if (!is_a<numeric>(v) || !ex_to<numeric>(v).is_real()) throw std::logic_error("ik: expression did not evaluate to a number");
+    return ex_to<numeric>(v).to_double();
+  }
+
+  void add_equation(const ex& raw, const std::string& source) {
+    ex e = reduce(raw);
+    if (e.is_zero()) return;
+    if (!seen_.insert(e).second || !seen_.insert((-e).expand()).second) return;
+    Equation q{e, source, {}, terms(e)};
+    for (int j = 0; j < n_; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      if (e.has(plan_.c[u]) || e.has(plan_.s[u]) || e.has(plan_.x[u])) q.joints.insert(j);
+    }
+    if (!q.joints.empty()) pool_.push_back(std::move(q));
+  }
+
+  // The equations of every pair of cuts (see ik.hpp).
+  void build_pool() {
+    std::vector<matrix> f;
+    for (int j = 0; j < n_; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      f.push_back(d_.pre[u]);
+      f.push_back(motion(j));
+      f.push_back(d_.post[u]);
+    }
+    f.push_back(d_.tool);
+    const int end = static_cast<int>(f.size());  // 3n + 1
+    std::vector<int> cuts{0};
+    for (int j = 0; j < n_; ++j) cuts.insert(cuts.end(), {3 * j + 1, 3 * j + 2});
+    cuts.push_back(end);
+    // Left inverses (f_0 … f_{p−1})⁻¹ and right inverses (f_p … f_end−1)⁻¹.
+    std::vector<matrix> left(static_cast<std::size_t>(end + 1)), right(static_cast<std::size_t>(end + 1));
+    left[0] = identity4();
+    for (int p = 0; p < end; ++p) left[static_cast<std::size_t>(p + 1)] = mul(rigid_inverse(f[static_cast<std::size_t>(p)]), left[static_cast<std::size_t>(p)]);
+    right[static_cast<std::size_t>(end)] = identity4();
+    for (int p = end - 1; p >= 0; --p) right[static_cast<std::size_t>(p)] = mul(right[static_cast<std::size_t>(p + 1)], rigid_inverse(f[static_cast<std::size_t>(p)]));
+    matrix Td = identity4();
+    for (unsigned r = 0; r < 3; ++r)
+      for (unsigned c = 0; c < 4; ++c) Td(r, c) = plan_.target[r * 4 + c];
+    const char* axis = "xyz";
+    for (int a : cuts) {
+      // Middle products f_a … f_{b−1} for every b ≥ a.
+      matrix mid = identity4();
+      int b = a;
+      for (int bc : cuts) {
+        if (bc < a) continue;
+        for (; b < bc; ++b) mid = mul(mid, f[static_cast<std::size_t>(b)]);
+        if (plan_.position_only && bc != end) continue;
+        const std::string where = fmt::format("chain cut at {} and {}", cut_name(m_, a), cut_name(m_, bc));
+        matrix L = plan_.position_only ? matrix(left[static_cast<std::size_t>(a)]) : mul(mul(left[static_cast<std::size_t>(a)], Td), right[static_cast<std::size_t>(bc)]);
+        if (plan_.position_only) {  // L = left · p_d
+          matrix p(4, 1);
+          for (unsigned r = 0; r < 3; ++r) p(r, 0) = plan_.target[r * 4 + 3];
+          p(3, 0) = 1;
+          matrix lp = mul(L, p), Lc(4, 4);
+          for (unsigned r = 0; r < 4; ++r) Lc(r, 3) = lp(r, 0);
+          L = Lc;
+        }
+        ex len = 0;
+        for (unsigned r = 0; r < 3; ++r) {
+          len += GiNaC::pow(L(r, 3), 2) - GiNaC::pow(mid(r, 3), 2);
+          for (unsigned c = plan_.position_only ? 3 : 0; c < 4; ++c)
+            add_equation(L(r, c) - mid(r, c), c == 3 ? fmt::format("{} of the tool position, {}", axis[r], where)
+                                                     : fmt::format("rotation entry ({}, {}), {}", r, c, where));
+        }
+        add_equation(len, "the squared length of the position, " + where);
+      }
+    }
+  }
+
+  struct Single {
+    const Equation* eq;
+    ex A, B, C;
+    std::vector<std::array<double, 3>> at;  // A, B, C at the samples
+  };
+
+  std::optional<IkStep> best_step(const std::vector<bool>& known) {
+    std::optional<IkStep> linear, pair, cossin, quadratic;
+    std::size_t linear_size = 0, pair_size = 0, cossin_size = 0, quadratic_size = 0;
+    std::map<int, std::vector<Single>> singles;
+    for (const Equation& q : pool_) {
+      int unknown = -1, count = 0;
+      for (int j : q.joints)
+        if (!known[static_cast<std::size_t>(j)]) unknown = j, ++count;
+      if (count != 1) continue;
+      const auto u = static_cast<std::size_t>(unknown);
+      if (revolute(unknown)) {
+        const symbol &c = plan_.c[u], &s = plan_.s[u];
+        if (q.e.degree(c) > 1 || q.e.degree(s) > 1 || !q.e.coeff(c, 1).coeff(s, 1).is_zero()) continue;
+        Single sg{&q, q.e.coeff(c, 1).coeff(s, 0), q.e.coeff(s, 1).coeff(c, 0), -q.e.coeff(c, 0).coeff(s, 0), {}};
+        if (sg.A.is_zero() && sg.B.is_zero()) continue;
+        bool ok = true;
+        for (const exmap& v : samples_) {
+          check_holds(q, v);
+          const Num A = num(sg.A, v), B = num(sg.B, v), C = num(sg.C, v);
+          // A and B must not both cancel to rounding noise (the angle would be free there).
+          if (std::hypot(A.value, B.value) <= 1e-8 * std::hypot(A.size, B.size)) ok = false;
+          sg.at.push_back({A.value, B.value, C.value});
+        }
+        if (!ok) continue;
+        singles[unknown].push_back(sg);
+        const std::size_t size = terms(sg.A) + terms(sg.B) + terms(sg.C);
+        if (!cossin || size < cossin_size) {
+          cossin = IkStep{IkStep::Kind::kCosSin, unknown, {sg.A, sg.B, sg.C}, q.source};
+          cossin_size = size;
+        }
+      } else {
+        const symbol& x = plan_.x[u];
+        const int deg = q.e.degree(x);
+        if (deg < 1 || deg > 2) continue;
+        std::vector<ex> k;
+        for (int p = deg; p >= 0; --p) k.push_back(q.e.coeff(x, p));
+        bool ok = true;
+        for (const exmap& v : samples_) {
+          check_holds(q, v);
+          const Num lead = num(k[0], v);
+          if (std::abs(lead.value) <= 1e-8 * lead.size) ok = false;
+        }
+        if (!ok) continue;
+        std::size_t size = 0;
+        for (const ex& t : k) size += terms(t);
+        auto& slot = deg == 1 ? linear : quadratic;
+        auto& slot_size = deg == 1 ? linear_size : quadratic_size;
+        if (!slot || size < slot_size) {
+          slot = IkStep{deg == 1 ? IkStep::Kind::kLinear : IkStep::Kind::kQuadratic, unknown, k, q.source};
+          slot_size = size;
+        }
+      }
+    }
+    // Two equations in the same angle that fix its cosine and sine: the rows (A, B) must be
+    // independent at every sample (|det| against the product of their lengths).
+    for (auto& [j, list] : singles) {
+      std::stable_sort(list.begin(), list.end(), [](const Single& a, const Single& b) { return a.eq->size < b.eq->size; });
+      for (std::size_t a = 0; a < list.size(); ++a)
+        for (std::size_t b = a + 1; b < list.size(); ++b) {
+          bool ok = true;
+          for (int k = 0; k < kSamples && ok; ++k) {
+            const auto& p = list[a].at[static_cast<std::size_t>(k)];
+            const auto& r = list[b].at[static_cast<std::size_t>(k)];
+            ok = std::abs(p[0] * r[1] - r[0] * p[1]) > 1e-6 * std::hypot(p[0], p[1]) * std::hypot(r[0], r[1]);  // rows already non-zero
+          }
+          if (!ok) continue;
+          const std::size_t size = terms(list[a].A) + terms(list[a].B) + terms(list[a].C) + terms(list[b].A) + terms(list[b].B) + terms(list[b].C);
+          if (!pair || size < pair_size) {
+            pair = IkStep{IkStep::Kind::kPair, j, {list[a].A, list[a].B, list[a].C, list[b].A, list[b].B, list[b].C},
+                          list[a].eq->source + "; " + list[b].eq->source};
+            pair_size = size;
+          }
+        }
+    }
+    if (linear) return linear;
+    if (pair) return pair;
+    if (cossin) return cossin;
+    return quadratic;
+  }
+
+  const model::RobotModel& m_;
+  const Derivation& d_;
+  const int n_;
+  IkPlan plan_;
+  exmap reduce_;
+  std::vector<exmap> samples_;
+  std::vector<Equation> pool_;
+  std::set<ex, GiNaC::ex_is_less> seen_;
+};
+
+}  // namespace
+
+IkPlan derive_ik(const model::RobotModel& m, const Derivation& d) { return Solver(m, d).run(); }
+
+ir::Kernel lower_ik(const Derivation& d, const IkPlan& plan) {
+  ir::Kernel k;
+  k.name = "inverse_kinematics";
+  ir::Graph& g = k.graph;
+  const int n = d.dof;
+  ExNodeMap base;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) {
+      const int idx = r * 4 + c;
+      base[plan.target[static_cast<std::size_t>(r * 4 + c)]] =
+          g.input({ir::InputKind::kTarget, idx, fmt::format("target_{}{}", r, c), fmt::format("target[{}]", idx)});
+    }
+  std::vector<ir::NodeId> q(static_cast<std::size_t>(n));
+  int leaf = 0;
+  // Depth-first over the branches: candidate k is the k-th leaf, its sign choices in step order
+  // (+ before −).
+  auto walk = [&](auto&& self, std::size_t step, const ExNodeMap& bound) -> void {
+    if (step == plan.steps.size()) {
+      for (int j = 0; j < n; ++j) k.outputs.push_back({"q_sol", leaf * n + j, q[static_cast<std::size_t>(j)]});
+      ++leaf;
+      return;
+    }
+    const IkStep& s = plan.steps[step];
+    const auto u = static_cast<std::size_t>(s.joint);
+    std::vector<ir::NodeId> co;
+    for (const ex& e : s.coeff) co.push_back(lower_expr(d, e, g, bound));
+    const ir::NodeId off = lower_expr(d, d.offset[u], g, bound);
+    auto clamp0 = [&](ir::NodeId v) { return g.select(v, v, g.constant(0)); };  // max(v, 0)
+    auto sq = [&](ir::NodeId v) { return g.pow(v, 2); };
+    // Per branch: θ (or x), and for a revolute joint its cosine and sine for the later steps, in
+    // closed form rather than as cos(θ), sin(θ): no trig call in the kernel beyond atan2. A
+    // pivot that vanishes (a singular target: the angle is free) gives θ = 0, as atan2(0, 0) does.
+    struct Branch {
+      ir::NodeId value, c = 0, s = 0;
+    };
+    std::vector<Branch> branches;
+    const ir::NodeId one = g.constant(1), zero = g.constant(0);
+    auto guarded = [&](ir::NodeId pivot, ir::NodeId v, ir::NodeId fallback) { return g.select(pivot, v, fallback); };
+    switch (s.kind) {
+      case IkStep::Kind::kLinear: branches.push_back({g.div(g.neg(co[1]), co[0])}); break;
+      case IkStep::Kind::kQuadratic: {
+        const ir::NodeId disc = g.sqrt(clamp0(g.add({sq(co[1]), g.neg(g.mul({g.constant(4), co[0], co[2]}))})));
+        const ir::NodeId den = g.mul({g.constant(2), co[0]});
+        branches.push_back({g.div(g.add({g.neg(co[1]), disc}), den)});
+        branches.push_back({g.div(g.add({g.neg(co[1]), g.neg(disc)}), den)});
+        break;
+      }
+      case IkStep::Kind::kCosSin: {
+        // A c + B s = R cos(θ − φ), R² = A² + B², φ = atan2(B, A): θ = φ ± ψ, ψ = atan2(√(R² − C²), C);
+        // cos θ = (A C ∓ B √·) / R², sin θ = (B C ± A √·) / R².
+        const ir::NodeId A = co[0], B = co[1], C = co[2];
+        const ir::NodeId R2 = g.add({sq(A), sq(B)});
+        const ir::NodeId root = g.sqrt(clamp0(g.add({R2, g.neg(sq(C))})));
+        const ir::NodeId phi = g.atan2(B, A), psi = g.atan2(root, C);
+        const ir::NodeId inv = g.div(one, guarded(R2, R2, one));
+        const ir::NodeId AC = g.mul({A, C}), BC = g.mul({B, C}), Br = g.mul({B, root}), Ar = g.mul({A, root});
+        for (int sign : {1, -1}) {
+          const ir::NodeId c = guarded(R2, g.mul({g.add({AC, sign > 0 ? g.neg(Br) : Br}), inv}), one);
+          const ir::NodeId sn = guarded(R2, g.mul({g.add({BC, sign > 0 ? Ar : g.neg(Ar)}), inv}), zero);
+          branches.push_back({g.add({phi, sign > 0 ? psi : g.neg(psi)}), c, sn});
+        }
+        break;
+      }
+      case IkStep::Kind::kPair: {
+        // Cramer's rule for (cos θ, sin θ), both scaled by det so that atan2 needs no division.
+        const ir::NodeId det = g.add({g.mul({co[0], co[4]}), g.neg(g.mul({co[3], co[1]}))});
+        const ir::NodeId X = g.mul({det, g.add({g.mul({co[0], co[5]}), g.neg(g.mul({co[3], co[2]}))})});
+        const ir::NodeId Y = g.mul({det, g.add({g.mul({co[2], co[4]}), g.neg(g.mul({co[5], co[1]}))})});
+        const ir::NodeId N2 = g.add({sq(X), sq(Y)});
+        const ir::NodeId inv = g.div(one, g.sqrt(guarded(N2, N2, one)));
+        branches.push_back({g.atan2(X, Y), guarded(N2, g.mul({Y, inv}), one), guarded(N2, g.mul({X, inv}), zero)});
+        break;
+      }
+    }
+    for (const Branch& br : branches) {
+      ExNodeMap next = bound;
+      if (d.chain[u].revolute) {
+        next[plan.c[u]] = br.c;
+        next[plan.s[u]] = br.s;
+      } else {
+        next[plan.x[u]] = br.value;
+      }
+      q[u] = g.add({br.value, g.neg(off)});
+      self(self, step + 1, next);
+    }
+  };
+  walk(walk, 0, base);
+  return k;
+}
+
+std::vector<std::string> describe(const model::RobotModel& m, const IkPlan& plan) {
+  std::vector<std::string> out;
+  for (const IkStep& s : plan.steps) {
+    const std::string& name = m.joints[static_cast<std::size_t>(s.joint)].name;
+    const char* how = "";
+    switch (s.kind) {
+      case IkStep::Kind::kLinear: how = "1 solution, linear in it"; break;
+      case IkStep::Kind::kQuadratic: how = "2 solutions, quadratic in it"; break;
+      case IkStep::Kind::kCosSin: how = "2 solutions, A cos + B sin = C"; break;
+      case IkStep::Kind::kPair: how = "1 solution, cos and sin from two equations"; break;
+    }
+    out.push_back(fmt::format("{}: {}: {}", name, how, s.source));
+  }
+  return out;
+}
+
+}  // namespace gendyn::sym
