@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -294,6 +295,60 @@ TEST_CASE("the articulated-body forward dynamics (the formulation not chosen) in
         INFO("regroup " << regroup << ": worst qdd " << worst);
         CHECK(worst < kTol);
       }
+    }
+  }
+}
+
+TEST_CASE("closed-form IK: every shipped model named in the issue has one, and its candidates hold the true configuration",
+          "[kernels][ik]") {
+  // Checked against the reference's own forward kinematics (tests/reference), not the generated
+  // transforms: at random configurations within the limits, the pose is the target; one candidate
+  // must be that configuration (revolute joints modulo whole turns), and every candidate that
+  // reaches the target must reach it exactly (the others are spurious or clamped).
+  const std::set<std::string> required = {"report_rrr", "report_rrp_parallel", "report_rrp_perpendicular", "scara_ts80",
+                                          "crs_arm", "crs_arm_heavy", "puma3_simplified", "ur3", "one_link_motor"};
+  for (const auto& table : gendyn_test::all_models()) {
+    DYNAMIC_SECTION("model " << table.name) {
+      if (required.count(table.name)) REQUIRE(table.inverse_kinematics != nullptr);
+      if (!table.inverse_kinematics) continue;
+      const auto model = gendyn::model::load_model(table.yaml_path);
+      const ref::RefArm arm(model);
+      const int n = arm.dof;
+      ref::StateSampler sampler(arm, kSeed);
+      int found = 0, reaching = 0;
+      const int states = 200;
+      for (int s = 0; s < states; ++s) {
+        const VectorXd truth = sampler.q();
+        const Matrix4d pose = ref::transforms(arm, truth).back();
+        double target[16];
+        for (int r = 0; r < 4; ++r)
+          for (int c = 0; c < 4; ++c) target[r * 4 + c] = pose(r, c);
+        std::vector<double> sol(static_cast<std::size_t>(table.ik_solutions * n), kNan);
+        table.inverse_kinematics(target, sol.data());
+        bool hit = false;
+        for (int k = 0; k < table.ik_solutions; ++k) {
+          const VectorXd q = Eigen::Map<const VectorXd>(sol.data() + k * n, n);
+          REQUIRE(q.allFinite());
+          const Matrix4d reached = ref::transforms(arm, q).back();
+          const double pos_err = (reached.block<3, 1>(0, 3) - pose.block<3, 1>(0, 3)).norm();
+          const double rot_err = table.ik_position_only ? 0.0 : (reached.block<3, 3>(0, 0) - pose.block<3, 3>(0, 0)).cwiseAbs().maxCoeff();
+          if (std::max(pos_err, rot_err) < 1e-6) {
+            ++reaching;
+            CHECK(std::max(pos_err, rot_err) < 1e-9);
+          }
+          double d = 0;
+          for (int j = 0; j < n; ++j) {
+            double e = q(j) - truth(j);
+            if (!table.prismatic[j]) e = std::remainder(e, 2 * M_PI);
+            d = std::max(d, std::abs(e));
+          }
+          hit = hit || d < 1e-7;
+        }
+        found += hit;
+      }
+      INFO(found << " of " << states << " configurations recovered, " << reaching << " reaching candidates");
+      // Only a (measure-zero) singular configuration may be missed by the closed form itself.
+      CHECK(found >= states - 2);
     }
   }
 }

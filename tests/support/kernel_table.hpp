@@ -35,6 +35,11 @@ struct KernelTable {
   void (*regressor)(const double* q, const double* qd, const double* qdd, double* Y) = nullptr;
   void (*regressor_passivity)(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y) = nullptr;
   void (*base_parameters)(const double* pi, double* beta) = nullptr;
+  // Closed-form inverse kinematics (null when the generator found none).
+  void (*inverse_kinematics)(const double* target, double* q_sol) = nullptr;
+  int ik_solutions = 0;
+  bool ik_position_only = false;
+  const bool* prismatic = nullptr;
   int num_full_params = 0, num_base_params = 0;
   const char* const* full_param_names = nullptr;
   const double* full_param_defaults = nullptr;
