@@ -2,11 +2,20 @@
 // SafetyMonitor<N>: a per-cycle check with a latch.
 //
 // Each cycle, check() tests, in this order (the first failing one is the one reported):
-//   E-stop input, non-finite values (q, qd, commanded tau), stale sensor (sequence counter not
-//   advancing for `stale_cycles` consecutive checks, or sample age above `max_sample_age_ns`),
-//   missed deadline (reported by the loop), position limits, velocity limits, torque limits.
+//   E-stop input; sensor error (the read failed, or a joint's A/D sample is in error); non-finite
+//   values (q and qd of every joint, then the commanded tau); stale sensor (a sample flagged
+//   stale, the sequence counter not advancing for `stale_cycles` consecutive checks, or sample
+//   age above `max_sample_age_ns`); saturated sensor (a joint's A/D sample at its converter's
+//   range end); missed deadline (reported by the loop or the cycle); actuator fault (the last D/A
+//   write was not delivered); position limits; velocity limits; torque limits.
+// The order puts causes before their symptoms: an operator's E-stop wins over everything; a
+// converter that says its sample is bad explains the NaN decoded from it; measured values are
+// checked before the command computed from them (a NaN q makes every joint's tau NaN, and the
+// joint reported must be the sensor's); a stale or clipped reading makes the limit checks on it
+// meaningless, so those come after.
 // The first fault latches the safe state with its kind, joint (-1 when not joint-specific) and
-// cycle. Later faults do not overwrite it.
+// cycle. Later faults do not overwrite it. trip() latches a fault found outside check() (e.g. a
+// D/A write that failed after this cycle's check) in the same way.
 //
 // Safe state: ZERO TORQUE. While latched, apply(tau) overwrites every command with 0 (the drive /
 // brakes are expected to take over). Zero torque is chosen over "hold" because holding needs a
@@ -14,9 +23,11 @@
 // exactly that these are not available.
 //
 // The latch stays set until clear() is called explicitly; clear() succeeds only if the most
-// recent check() found no failing condition at all (check() keeps evaluating while latched).
+// recent check() found no failing condition at all (check() keeps evaluating while latched), and
+// not after a trip() that no check() has followed yet.
 //
-// Single-threaded: call check / apply / clear from the loop thread. No allocation, no exceptions.
+// Single-threaded: call check / trip / apply / clear from the loop thread. No allocation, no
+// exceptions.
 
 #include <array>
 #include <cmath>
@@ -36,6 +47,11 @@ enum class SafetyFault : std::uint8_t {
   kPositionLimit,
   kVelocityLimit,
   kTorqueLimit,
+  // Appended (not inserted) so that the numeric values logged by earlier code keep their meaning;
+  // the check order is the one in the header comment, not the enumerator order.
+  kSensorError,      // read() failed or an A/D sample is in error
+  kSensorSaturated,  // an A/D sample at its converter's range end: the true value is unknown
+  kActuatorFault,    // a D/A write was not delivered: the drive holds an older command
 };
 
 [[nodiscard]] constexpr const char* to_string(SafetyFault kind) noexcept {
@@ -48,6 +64,9 @@ enum class SafetyFault : std::uint8_t {
     case SafetyFault::kPositionLimit: return "position_limit";
     case SafetyFault::kVelocityLimit: return "velocity_limit";
     case SafetyFault::kTorqueLimit: return "torque_limit";
+    case SafetyFault::kSensorError: return "sensor_error";
+    case SafetyFault::kSensorSaturated: return "sensor_saturated";
+    case SafetyFault::kActuatorFault: return "actuator_fault";
   }
   return "unknown";
 }
@@ -70,7 +89,13 @@ struct SafetyInput {
   std::uint64_t sequence = 0;      // sensor sample counter; must advance
   TimeNs sample_age_ns = 0;        // now - sample time
   bool estop = false;              // E-stop input asserted
-  bool deadline_missed = false;    // from the loop (e.g. Cycle::on_overrun)
+  bool deadline_missed = false;    // from the loop (e.g. Cycle::on_overrun) or the cycle itself
+  // From the DAQ (all false by default, so a cycle without a DAQ status is checked as before):
+  // per joint, whether any of its A/D samples (position, velocity) is in that condition.
+  std::array<bool, N> sensor_error{};      // read() failed (all true) or a sample kError
+  std::array<bool, N> sensor_stale{};      // a sample flagged kStale (backend, StaleDetector)
+  std::array<bool, N> sensor_saturated{};  // a sample kSaturated (code at the range end)
+  bool actuator_failed = false;            // the last D/A write was not delivered
 };
 
 struct SafetyEvent {
@@ -95,6 +120,19 @@ class SafetyMonitor {
       fault_ = current_;
     }
     return current_.kind;
+  }
+
+  // Latches `kind` found outside check() — typically a D/A write that failed after this cycle's
+  // check — exactly as check() would (first fault wins). Until the next check(), clear() refuses.
+  // Returns the latched fault's kind.
+  SafetyFault trip(std::uint64_t cycle, SafetyFault kind, int joint = -1, double value = 0.0) noexcept {
+    if (kind == SafetyFault::kNone) return fault_.kind;
+    current_ = {kind, joint, cycle, value};
+    if (!latched_) {
+      latched_ = true;
+      fault_ = current_;
+    }
+    return fault_.kind;
   }
 
   // Overwrites the command with the safe torque (zero) while latched.
@@ -130,10 +168,18 @@ class SafetyMonitor {
     checked_ = true;
     if (in.estop) return {SafetyFault::kEstop, -1, cycle, 0.0};
     for (std::size_t j = 0; j < N; ++j) {
+      if (in.sensor_error[j]) return {SafetyFault::kSensorError, static_cast<int>(j), cycle, 0.0};
+    }
+    for (std::size_t j = 0; j < N; ++j) {
       const int jj = static_cast<int>(j);
       if (!std::isfinite(in.q[j])) return {SafetyFault::kNonFinite, jj, cycle, in.q[j]};
       if (!std::isfinite(in.qd[j])) return {SafetyFault::kNonFinite, jj, cycle, in.qd[j]};
-      if (!std::isfinite(in.tau[j])) return {SafetyFault::kNonFinite, jj, cycle, in.tau[j]};
+    }
+    for (std::size_t j = 0; j < N; ++j) {
+      if (!std::isfinite(in.tau[j])) return {SafetyFault::kNonFinite, static_cast<int>(j), cycle, in.tau[j]};
+    }
+    for (std::size_t j = 0; j < N; ++j) {
+      if (in.sensor_stale[j]) return {SafetyFault::kStaleSensor, static_cast<int>(j), cycle, 0.0};
     }
     if (limits_.stale_cycles != 0 && unchanged_ >= limits_.stale_cycles) {
       return {SafetyFault::kStaleSensor, -1, cycle, static_cast<double>(unchanged_)};
@@ -141,7 +187,11 @@ class SafetyMonitor {
     if (limits_.max_sample_age_ns > 0 && in.sample_age_ns > limits_.max_sample_age_ns) {
       return {SafetyFault::kStaleSensor, -1, cycle, static_cast<double>(in.sample_age_ns)};
     }
+    for (std::size_t j = 0; j < N; ++j) {
+      if (in.sensor_saturated[j]) return {SafetyFault::kSensorSaturated, static_cast<int>(j), cycle, 0.0};
+    }
     if (in.deadline_missed) return {SafetyFault::kDeadlineMissed, -1, cycle, 0.0};
+    if (in.actuator_failed) return {SafetyFault::kActuatorFault, -1, cycle, 0.0};
     for (std::size_t j = 0; j < N; ++j) {
       if (in.q[j] < limits_.q_min[j] || in.q[j] > limits_.q_max[j]) {
         return {SafetyFault::kPositionLimit, static_cast<int>(j), cycle, in.q[j]};
