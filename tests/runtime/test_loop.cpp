@@ -261,7 +261,7 @@ TEST_CASE("safety: every latch triggers within one cycle and clears only explici
   };
   const double nan = std::numeric_limits<double>::quiet_NaN();
   (void)nan;
-  const std::array<Case, 9> cases{{
+  const std::array<Case, 13> cases{{
       {"estop", SafetyFault::kEstop, -1, [](SafetyInput<kJoints>& in) { in.estop = true; }},
       {"nan q", SafetyFault::kNonFinite, 1,
        [](SafetyInput<kJoints>& in) { in.q[1] = std::numeric_limits<double>::quiet_NaN(); }},
@@ -276,6 +276,10 @@ TEST_CASE("safety: every latch triggers within one cycle and clears only explici
       {"position", SafetyFault::kPositionLimit, 2, [](SafetyInput<kJoints>& in) { in.q[2] = -3.5; }},
       {"velocity", SafetyFault::kVelocityLimit, 0, [](SafetyInput<kJoints>& in) { in.qd[0] = -1.2; }},
       {"torque", SafetyFault::kTorqueLimit, 1, [](SafetyInput<kJoints>& in) { in.tau[1] = 10.5; }},
+      {"sensor error", SafetyFault::kSensorError, 2, [](SafetyInput<kJoints>& in) { in.sensor_error[2] = true; }},
+      {"stale flag", SafetyFault::kStaleSensor, 1, [](SafetyInput<kJoints>& in) { in.sensor_stale[1] = true; }},
+      {"saturated", SafetyFault::kSensorSaturated, 0, [](SafetyInput<kJoints>& in) { in.sensor_saturated[0] = true; }},
+      {"actuator", SafetyFault::kActuatorFault, -1, [](SafetyInput<kJoints>& in) { in.actuator_failed = true; }},
   }};
   for (const Case& c : cases) {
     INFO(c.name);
@@ -359,6 +363,57 @@ TEST_CASE("safety: the first fault is the one recorded", "[safety]") {
   CHECK(monitor.fault().cycle == 0);
   CHECK(monitor.fault().value == 5.0);
   CHECK(std::string(to_string(monitor.fault().kind)) == "position_limit");
+}
+
+TEST_CASE("safety: causes are reported before their symptoms", "[safety]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  {  // a converter error and the NaN decoded from it: the error, on its joint
+    SafetyMonitor<kJoints> monitor(test_limits());
+    SafetyInput<kJoints> in = good_input(1);
+    in.sensor_error[2] = true;
+    in.q[2] = nan;
+    in.tau = {nan, nan, nan};
+    CHECK(monitor.check(0, in) == SafetyFault::kSensorError);
+    CHECK(monitor.fault().joint == 2);
+  }
+  {  // a NaN q and the NaN torques computed from it: the sensor's joint, not joint 0's tau
+    SafetyMonitor<kJoints> monitor(test_limits());
+    SafetyInput<kJoints> in = good_input(1);
+    in.q[2] = nan;
+    in.tau = {nan, nan, nan};
+    CHECK(monitor.check(0, in) == SafetyFault::kNonFinite);
+    CHECK(monitor.fault().joint == 2);
+  }
+  {  // a clipped reading beyond the position limit: saturation, not a position limit
+    SafetyMonitor<kJoints> monitor(test_limits());
+    SafetyInput<kJoints> in = good_input(1);
+    in.q[1] = 2.5;
+    in.sensor_saturated[1] = true;
+    CHECK(monitor.check(0, in) == SafetyFault::kSensorSaturated);
+    CHECK(monitor.fault().joint == 1);
+  }
+  // The appended kinds keep the earlier numeric values and have names.
+  CHECK(static_cast<int>(SafetyFault::kTorqueLimit) == 7);
+  CHECK(std::string(to_string(SafetyFault::kSensorError)) == "sensor_error");
+  CHECK(std::string(to_string(SafetyFault::kSensorSaturated)) == "sensor_saturated");
+  CHECK(std::string(to_string(SafetyFault::kActuatorFault)) == "actuator_fault");
+}
+
+TEST_CASE("safety: trip() latches a fault found after check(), first fault wins", "[safety]") {
+  SafetyMonitor<kJoints> monitor(test_limits());
+  REQUIRE(monitor.check(0, good_input(1)) == SafetyFault::kNone);
+  CHECK(monitor.trip(0, SafetyFault::kActuatorFault) == SafetyFault::kActuatorFault);
+  REQUIRE(monitor.latched());
+  CHECK(monitor.fault().cycle == 0);
+  std::array<double, kJoints> tau{1.0, 2.0, 3.0};
+  monitor.apply(tau);
+  CHECK(tau == std::array<double, kJoints>{0.0, 0.0, 0.0});
+  CHECK_FALSE(monitor.clear());  // no check() since the trip
+  CHECK(monitor.trip(0, SafetyFault::kEstop) == SafetyFault::kActuatorFault);  // not overwritten
+  CHECK(monitor.check(1, good_input(2)) == SafetyFault::kNone);
+  CHECK(monitor.clear());
+  CHECK(monitor.trip(2, SafetyFault::kNone) == SafetyFault::kNone);  // kNone trips nothing
+  CHECK_FALSE(monitor.latched());
 }
 
 // ---- log ---------------------------------------------------------------------------------------
