@@ -106,8 +106,8 @@ if(runtime_test_sources)
   catch_discover_tests(runtime_tests TEST_PREFIX "runtime: ")
   # The full soak of tests/runtime/test_faults.cpp (10^7 simulated cycles; hidden from the
   # discovered tests, which run its 10^5-cycle variant).
-  add_test(NAME "runtime: soak 1e7" COMMAND runtime_tests "[.soak_long]")
-  set_tests_properties("runtime: soak 1e7" PROPERTIES LABELS long TIMEOUT 900)
+  add_test(NAME "runtime:soak 1e7" COMMAND runtime_tests "[.soak_long]")
+  set_tests_properties("runtime:soak 1e7" PROPERTIES LABELS long TIMEOUT 900)
 endif()
 
 # The Comedi backend's tests (tests/runtime/test_comedi.cpp) only where gendyn::runtime_comedi is built.

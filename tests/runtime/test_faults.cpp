@@ -20,6 +20,8 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <span>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -368,6 +370,103 @@ const FaultCase& find_case(FaultKind kind) {
 
 }  // namespace
 
+TEST_CASE("fault daq: each kind alters exactly what it says, on its frame only, without allocating", "[faults][daq]") {
+  Sim sim(card());
+  sim.reset(kPose, Vec{});
+  ManualClock clock(0);
+  Daq daq(sim);
+  daq.set_clock(&clock);
+  const std::array<InjectedFault, 10> plan{{
+      {FaultKind::kStale, 1},
+      {FaultKind::kSaturated, 2, 1, 3},
+      {FaultKind::kSampleError, 3, 1, 5},
+      {FaultKind::kReadFailure, 4},
+      {FaultKind::kDropWrite, 5},
+      {FaultKind::kSlowRead, 6, 1, -1, 5000},
+      {FaultKind::kSlowWrite, 7, 1, -1, 7000},
+      {FaultKind::kEstop, 8, 2},
+      {FaultKind::kNanReading, 10, 1, 0},
+      {FaultKind::kInfReading, 11, 1, 11},
+  }};
+  for (const InjectedFault& f : plan) REQUIRE(daq.schedule(f));
+  std::array<Counts, 2 * kN> prev{}, now{};
+  std::array<Value, 2 * kN> val{};
+  std::array<Counts, kN> out{};
+  for (std::size_t j = 0; j < kN; ++j) out[j] = runtime::io::to_counts(drive_channel(j), 1.0);
+  const auto all_ok = [](std::span<const Counts> f) {
+    return std::all_of(f.begin(), f.end(), [](const Counts& c) { return c.status == SampleStatus::kOk; });
+  };
+  for (std::uint64_t frame = 0; frame < 13; ++frame) {
+    INFO("frame " << frame);
+    const std::uint64_t seq = daq.sequence();
+    const TimeNs t = clock.now_ns();
+    const bool read_ok = daq.read(now);
+    CHECK(daq.frame() == frame);
+    CHECK(clock.now_ns() - t == (frame == 6 ? 5000 : 0));
+    CHECK(read_ok == (frame != 4));
+    CHECK(daq.sequence() == seq + (frame == 1 || frame == 4 ? 0 : 1));
+    CHECK(daq.estop() == (frame == 8 || frame == 9));
+    daq.decode(now, val);
+    for (std::size_t i = 0; i < now.size(); ++i) {
+      const bool nan = frame == 10 && i == 0, inf = frame == 11 && i == 11;
+      CHECK(std::isnan(val[i].value) == (nan || now[i].status == SampleStatus::kError));
+      CHECK(std::isinf(val[i].value) == inf);
+    }
+    switch (frame) {
+      case 1:
+        for (std::size_t i = 0; i < now.size(); ++i) CHECK((now[i].counts == prev[i].counts && now[i].status == prev[i].status));
+        break;
+      case 2:
+        CHECK(now[3].counts == 65535);
+        CHECK(now[3].status == SampleStatus::kSaturated);
+        now[3].status = SampleStatus::kOk;
+        CHECK(all_ok(now));
+        break;
+      case 3:
+        CHECK(now[5].status == SampleStatus::kError);
+        now[5].status = SampleStatus::kOk;
+        CHECK(all_ok(now));
+        break;
+      case 4:
+        CHECK(std::all_of(now.begin(), now.end(), [](const Counts& c) { return c.status == SampleStatus::kError; }));
+        CHECK(std::string_view(daq.error()).find("injected read failure") != std::string_view::npos);
+        break;
+      default: CHECK(all_ok(now));
+    }
+    // Writes: the frame's first write is the one dropped or slowed; a retry goes through.
+    out[0].counts = static_cast<std::int32_t>(40000 + frame);
+    const TimeNs tw = clock.now_ns();
+    const bool wrote = daq.write(out);
+    CHECK(clock.now_ns() - tw == (frame == 7 ? 7000 : 0));
+    CHECK(wrote == (frame != 5));
+    CHECK(sim.last_write()[0].counts == (frame == 5 ? 40004 : static_cast<std::int32_t>(40000 + frame)));
+    if (frame == 5) {
+      CHECK(std::string_view(daq.error()).find("dropped D/A write") != std::string_view::npos);
+      CHECK(daq.write(out));
+      CHECK(sim.last_write()[0].counts == 40005);
+    }
+    prev = now;
+  }
+  for (const InjectedFault& f : plan) CHECK(daq.injected(f.kind) == f.frames);
+  CHECK(daq.pending() == 0);
+
+  // The same plan again on a fresh injector, with nothing but the DAQ calls while counting.
+  Daq again(sim);
+  again.set_clock(&clock);
+  std::uint64_t allocations = 0;
+  {
+    const test_support::CountAllocations counting;
+    for (const InjectedFault& f : plan) again.schedule(f);
+    for (int frame = 0; frame < 13; ++frame) {
+      again.read(now);
+      again.decode(now, val);
+      if (!again.write(out)) again.write(out);
+    }
+    allocations = counting.count();
+  }
+  CHECK(allocations == 0);
+}
+
 TEST_CASE("faults: a fault-free run never latches, tracks, and logs every cycle", "[faults]") {
   for (std::size_t j = 0; j < kN; ++j) {  // the safe value's code is exact on every joint
     CHECK(runtime::io::to_counts(drive_channel(j), 0.0).counts == 32768);
@@ -549,7 +648,7 @@ struct SoakCycle {
   FaultKind fault_kind = FaultKind::kEstop;
   // Results
   std::uint64_t injected = 0, latched_ok = 0, wrong_kind = 0, too_late = 0, schedule_full = 0;
-  std::uint64_t nonzero_latched = 0, clears = 0, unexpected_latches = 0;
+  std::uint64_t nonzero_latched = 0, clears = 0, unexpected_latches = 0, unexpected_latency = 0;
   std::array<std::uint64_t, 3> latency{};  // 0, 1, >1 cycles
   std::array<std::uint64_t, runtime::io::kFaultKinds> per_kind{};
   std::int32_t zero = zero_code();
@@ -574,6 +673,8 @@ struct SoakCycle {
         armed = false;
         const std::uint64_t late = safety.fault().cycle - fault_frame;
         ++latency[late > 1 ? 2 : late];
+        // Latency 1 is expected of exactly one class: lateness after the write.
+        if (late != (fault_kind == FaultKind::kSlowWrite ? 1u : 0u)) ++unexpected_latency;
         if (safety.fault().cycle < fault_frame) ++unexpected_latches;
         if (safety.fault().kind != expected_for(fault_kind)) ++wrong_kind;
         else ++latched_ok;
@@ -712,6 +813,11 @@ void soak(std::uint64_t n_cycles) {
               static_cast<unsigned long long>(consumer.gaps), static_cast<unsigned long long>(consumer.events),
               static_cast<unsigned long long>(rig.cycle->latches), static_cast<unsigned long long>(st.overruns));
 
+  std::printf("soak: per kind:");
+  for (std::size_t k = 0; k < runtime::io::kFaultKinds; ++k)
+    std::printf(" %s %llu", runtime::io::to_string(static_cast<FaultKind>(k)), static_cast<unsigned long long>(soak_cycle.per_kind[k]));
+  std::printf("\n");
+
   CHECK(result == RunResult::kCompleted);
   CHECK(st.cycles == n_cycles);
   CHECK(allocations == 0);
@@ -735,6 +841,9 @@ void soak(std::uint64_t n_cycles) {
   CHECK(soak_cycle.wrong_kind == 0);
   CHECK(soak_cycle.too_late == 0);
   CHECK(soak_cycle.latency[2] == 0);
+  CHECK(soak_cycle.unexpected_latency == 0);
+  CHECK(soak_cycle.latency[1] == soak_cycle.per_kind[static_cast<std::size_t>(FaultKind::kSlowWrite)] -
+                                     (soak_cycle.armed && soak_cycle.fault_kind == FaultKind::kSlowWrite ? 1 : 0));
   CHECK(soak_cycle.nonzero_latched == 0);
   CHECK(soak_cycle.unexpected_latches == 0);
   CHECK(rig.cycle->latches == soak_cycle.latched_ok + soak_cycle.wrong_kind);
@@ -746,5 +855,5 @@ void soak(std::uint64_t n_cycles) {
 
 TEST_CASE("soak: 1e5 simulated cycles on ur3 with random faults and clears", "[faults][soak]") { soak(100'000); }
 
-// The full soak of the issue: hidden from the default run; ctest runs it as "runtime: soak 1e7" (label long).
+// The full soak of the issue: hidden from the default run; ctest runs it as "runtime:soak 1e7" (label long).
 TEST_CASE("soak: 1e7 simulated cycles on ur3 with random faults and clears", "[.soak_long]") { soak(10'000'000); }
