@@ -292,6 +292,7 @@ TEST_CASE("cartesian line: the IK'd joint path keeps the tool on the segment, an
   for (int k = 0; k <= 2500; ++k) {
     const auto pt = line.sample(k * kDt);
     REQUIRE(pt.ik.status == runtime::control::IkStatus::kConverged);
+    REQUIRE(pt.closed_form.status == runtime::control::ClosedFormStatus::kOk);  // the generated closed form
     const Vec3 p = kin.position(pt.joint.q.data(), {});
     ref_off = std::max(ref_off, off_line(p));
     ref_err = std::max(ref_err, std::hypot(p[0] - pt.x[0], p[1] - pt.x[1], p[2] - pt.x[2]));
@@ -313,6 +314,35 @@ TEST_CASE("cartesian line: the IK'd joint path keeps the tool on the segment, an
   CHECK(vel_err < 1e-6);
   CHECK(arm_off < 1e-4);
   CHECK(std::hypot(pe[0] - p1[0], pe[1] - p1[1], pe[2] - p1[2]) < 1e-5);
+}
+
+TEST_CASE("cartesian line on UR3: closed-form IK, orientation held, no branch jump", "[traj][cartesian]") {
+  using Ur = ur3::Kernels;
+  using UrVec = std::array<double, 6>;
+  const UrVec q0{0.3, -1.2, 1.4, -0.6, 1.1, 0.4};
+  runtime::control::ToolKinematics<Ur> kin;
+  Vec3 p0;
+  runtime::control::Mat3 R0;
+  kin.pose(q0.data(), {}, p0, &R0);
+  const Vec3 p1{p0[0] - 0.1, p0[1] + 0.08, p0[2] - 0.05};
+  runtime::traj::CartesianLine<Ur> line(q0, p1, 1.0);
+  UrVec prev = q0;
+  double step = 0, pos_err = 0, rot_err = 0;
+  for (int k = 0; k <= 1000; ++k) {
+    const auto pt = line.sample(k * kDt);
+    REQUIRE(pt.closed_form.status == runtime::control::ClosedFormStatus::kOk);
+    Vec3 p;
+    runtime::control::Mat3 R;
+    kin.pose(pt.joint.q.data(), {}, p, &R);
+    pos_err = std::max(pos_err, std::hypot(p[0] - pt.x[0], p[1] - pt.x[1], p[2] - pt.x[2]));
+    for (std::size_t i = 0; i < 9; ++i) rot_err = std::max(rot_err, std::abs(R[i] - R0[i]));
+    for (std::size_t j = 0; j < 6; ++j) step = std::max(step, std::abs(pt.joint.q[j] - prev[j]));
+    prev = pt.joint.q;
+  }
+  INFO("position " << pos_err << " m, orientation " << rot_err << ", largest joint step " << step << " rad");
+  CHECK(pos_err < 1e-9);
+  CHECK(rot_err < 1e-9);
+  CHECK(step < 0.01);  // 1 ms steps along a 0.14 m line: a branch change would be a jump of ~1 rad
 }
 
 TEST_CASE("the new laws, the IK and the Cartesian line do not allocate per cycle", "[control][alloc]") {
