@@ -4,6 +4,9 @@
 //   forward_dynamics            vs  mass_matrix + inverse_dynamics(q, qd, 0) + Cholesky solve
 //   inverse_dynamics_derivatives vs central differences of inverse_dynamics (4n + 0 calls)
 //   forward_dynamics_derivatives vs central differences of forward_dynamics (4n calls) and M⁻¹
+//   inverse_kinematics (the closed-form kernel's candidates; ClosedFormIk::solve, which checks
+//   each by forward kinematics and picks the nearest) vs damped least squares from a seed 0.05 rad
+//   off in every joint (InverseKinematics::solve, the numerical fallback)
 // The goal is forward dynamics at most 2x inverse dynamics on the UR3-class arm; the
 // summary prints that ratio. Before timing, the fused and the assembled results are checked to
 // agree (the program fails if they do not).
@@ -20,6 +23,8 @@
 #include "bench_common.hpp"
 #include "puma3_simplified_final.hpp"
 #include "report_rrr_final.hpp"
+#include "runtime/control/closed_form_ik.hpp"
+#include "runtime/control/ik.hpp"
 #include "runtime/plant/forward_dynamics.hpp"
 #include "ur3_final.hpp"
 
@@ -35,6 +40,7 @@ template <class K>
 struct States {
   static constexpr int n = K::kDof;
   std::vector<std::array<double, n>> q, qd, qdd, tau;
+  std::vector<std::array<double, 16>> pose;  // the tool pose at q: the IK targets
   explicit States(std::uint64_t seed) {
     gendyn_bench::Random r(seed);
     for (int s = 0; s < kStates; ++s) {
@@ -50,6 +56,11 @@ struct States {
       std::array<double, n> t{};
       K::inverse_dynamics(a.data(), b.data(), c.data(), t.data(), typename K::Params{});
       tau.push_back(t);
+      std::array<double, 16 * K::kFrames> T{};
+      K::transforms(a.data(), T.data(), typename K::Params{});
+      std::array<double, 16> tool{};
+      for (std::size_t i = 0; i < 16; ++i) tool[i] = T[16 * (K::kFrames - 1) + i];
+      pose.push_back(tool);
     }
   }
 };
@@ -104,7 +115,8 @@ void fd_fd_derivatives(const double* q, const double* qd, const double* tau, dou
 const char* const kRows[] = {"inverse_dynamics",  "forward_dynamics",         "forward_assembled",
                              "jacobian",          "jacobian_dot",             "coriolis",
                              "id_derivatives",    "id_derivatives_fd",        "fd_derivatives",
-                             "fd_derivatives_fd", "regressor",                "regressor_passivity"};
+                             "fd_derivatives_fd", "regressor",                "regressor_passivity",
+                             "ik_kernel",         "ik_closed_form",           "ik_dls"};
 
 template <class K>
 void register_model(const std::string& name, std::uint64_t seed) {
@@ -200,6 +212,33 @@ void register_model(const std::string& name, std::uint64_t seed) {
     std::array<double, n * K::kNumBaseParams> Y;
     K::regressor(s.q[k].data(), s.qd[k].data(), s.qdd[k].data(), Y.data(), p);
     benchmark::DoNotOptimize(Y);
+  });
+  reg("ik_kernel", [p](States<K>& s, int k) {
+    std::array<double, K::kIkSolutions * n> sol;
+    std::array<double, K::kIkSolutions> reach;
+    K::inverse_kinematics(s.pose[k].data(), sol.data(), reach.data(), p);
+    benchmark::DoNotOptimize(sol);
+    benchmark::DoNotOptimize(reach);
+  });
+  auto target_of = [](const std::array<double, 16>& T) {
+    runtime::control::IkTarget t;
+    t.p = {T[3], T[7], T[11]};
+    t.R = {T[0], T[1], T[2], T[4], T[5], T[6], T[8], T[9], T[10]};
+    return t;
+  };
+  auto* closed = new runtime::control::ClosedFormIk<K>();
+  reg("ik_closed_form", [closed, target_of](States<K>& s, int k) {
+    std::array<double, n> q = s.q[k];
+    for (double& v : q) v += 0.05;
+    benchmark::DoNotOptimize(closed->solve(target_of(s.pose[k]), q));
+    benchmark::DoNotOptimize(q);
+  });
+  auto* dls = new runtime::control::InverseKinematics<K>();
+  reg("ik_dls", [dls, target_of](States<K>& s, int k) {
+    std::array<double, n> q = s.q[k];
+    for (double& v : q) v += 0.05;
+    benchmark::DoNotOptimize(dls->solve(target_of(s.pose[k]), q));
+    benchmark::DoNotOptimize(q);
   });
   reg("regressor_passivity", [p](States<K>& s, int k) {
     std::array<double, n * K::kNumBaseParams> Y;

@@ -323,8 +323,9 @@ TEST_CASE("closed-form IK: every shipped model named in the issue has one, and i
         double target[16];
         for (int r = 0; r < 4; ++r)
           for (int c = 0; c < 4; ++c) target[r * 4 + c] = pose(r, c);
-        std::vector<double> sol(static_cast<std::size_t>(table.ik_solutions * n), kNan);
-        table.inverse_kinematics(target, sol.data());
+        std::vector<double> sol(static_cast<std::size_t>(table.ik_solutions * n), kNan),
+            reach(static_cast<std::size_t>(table.ik_solutions), kNan);
+        table.inverse_kinematics(target, sol.data(), reach.data());
         bool hit = false;
         for (int k = 0; k < table.ik_solutions; ++k) {
           const VectorXd q = Eigen::Map<const VectorXd>(sol.data() + k * n, n);
@@ -335,6 +336,7 @@ TEST_CASE("closed-form IK: every shipped model named in the issue has one, and i
           if (std::max(pos_err, rot_err) < 1e-6) {
             ++reaching;
             CHECK(std::max(pos_err, rot_err) < 1e-9);
+            CHECK(reach[static_cast<std::size_t>(k)] > -1e-9);  // a branch that reaches says so
           }
           double d = 0;
           for (int j = 0; j < n; ++j) {
@@ -342,7 +344,10 @@ TEST_CASE("closed-form IK: every shipped model named in the issue has one, and i
             if (!table.prismatic[j]) e = std::remainder(e, 2 * M_PI);
             d = std::max(d, std::abs(e));
           }
-          hit = hit || d < 1e-7;
+          if (d < 1e-7) {
+            hit = true;
+            CHECK(reach[static_cast<std::size_t>(k)] > -1e-9);
+          }
         }
         found += hit;
       }

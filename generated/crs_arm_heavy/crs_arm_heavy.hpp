@@ -55,7 +55,7 @@ struct Kernels {
   static constexpr bool kHasRegressorPassivity = true;
   static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept { (void)p; crs_arm_heavy::regressor_passivity(q, qd, qd_r, qdd_r, Y); }
   static constexpr bool kHasInverseKinematics = true;
-  static void inverse_kinematics(const double* target, double* q_sol, const Params& p) noexcept { (void)p; crs_arm_heavy::inverse_kinematics(target, q_sol); }
+  static void inverse_kinematics(const double* target, double* q_sol, double* reach, const Params& p) noexcept { (void)p; crs_arm_heavy::inverse_kinematics(target, q_sol, reach); }
   static constexpr const bool* kPrismatic = crs_arm_heavy::kPrismatic;  // per joint
   static constexpr int kIkSolutions = crs_arm_heavy::kIkSolutions;
   static constexpr bool kIkPositionOnly = crs_arm_heavy::kIkPositionOnly;

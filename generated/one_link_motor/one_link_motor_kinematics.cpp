@@ -58,9 +58,10 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[5] = 0.0;
 }
 
-void inverse_kinematics(const double* target, double* q_sol) noexcept {
+void inverse_kinematics(const double* target, double* q_sol, double* reach) noexcept {
   constexpr double k0 = 0.0080000000000000019;  // (0 + -L1*-L1)*L1
   q_sol[0] = std::atan2(k0*target[7], k0*target[3]);
+  reach[0] = 1.0;
 }
 
 }  // namespace one_link_motor

@@ -55,7 +55,7 @@ struct Kernels {
   static constexpr bool kHasRegressorPassivity = true;
   static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept { (void)p; report_rrp_perpendicular::regressor_passivity(q, qd, qd_r, qdd_r, Y); }
   static constexpr bool kHasInverseKinematics = true;
-  static void inverse_kinematics(const double* target, double* q_sol, const Params& p) noexcept { (void)p; report_rrp_perpendicular::inverse_kinematics(target, q_sol); }
+  static void inverse_kinematics(const double* target, double* q_sol, double* reach, const Params& p) noexcept { (void)p; report_rrp_perpendicular::inverse_kinematics(target, q_sol, reach); }
   static constexpr const bool* kPrismatic = report_rrp_perpendicular::kPrismatic;  // per joint
   static constexpr int kIkSolutions = report_rrp_perpendicular::kIkSolutions;
   static constexpr bool kIkPositionOnly = report_rrp_perpendicular::kIkPositionOnly;

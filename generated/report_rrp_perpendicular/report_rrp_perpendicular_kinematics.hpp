@@ -28,7 +28,9 @@ void jacobian_tool(const double* q, double* J) noexcept;
 void frame_jacobians(const double* q, double* J) noexcept;
 // Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept;
-// q_sol (kIkSolutions x kDof, row-major): candidate joint positions reaching the tool pose target.
-void inverse_kinematics(const double* target, double* q_sol) noexcept;
+// q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;
+// reach[k] < 0 when candidate k's branch cannot reach it (the smallest normalised discriminant
+// on its way: sin^2 of each acos step's angle, b^2 - 4ac over b^2 of a quadratic; 1 if none).
+void inverse_kinematics(const double* target, double* q_sol, double* reach) noexcept;
 
 }  // namespace report_rrp_perpendicular

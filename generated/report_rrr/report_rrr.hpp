@@ -55,7 +55,7 @@ struct Kernels {
   static constexpr bool kHasRegressorPassivity = true;
   static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept { report_rrr::regressor_passivity(q, qd, qd_r, qdd_r, Y, p); }
   static constexpr bool kHasInverseKinematics = true;
-  static void inverse_kinematics(const double* target, double* q_sol, const Params& p) noexcept { report_rrr::inverse_kinematics(target, q_sol, p); }
+  static void inverse_kinematics(const double* target, double* q_sol, double* reach, const Params& p) noexcept { report_rrr::inverse_kinematics(target, q_sol, reach, p); }
   static constexpr const bool* kPrismatic = report_rrr::kPrismatic;  // per joint
   static constexpr int kIkSolutions = report_rrr::kIkSolutions;
   static constexpr bool kIkPositionOnly = report_rrr::kIkPositionOnly;

@@ -55,7 +55,7 @@ struct Kernels {
   static constexpr bool kHasRegressorPassivity = true;
   static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept { (void)p; scara_ts80::regressor_passivity(q, qd, qd_r, qdd_r, Y); }
   static constexpr bool kHasInverseKinematics = true;
-  static void inverse_kinematics(const double* target, double* q_sol, const Params& p) noexcept { (void)p; scara_ts80::inverse_kinematics(target, q_sol); }
+  static void inverse_kinematics(const double* target, double* q_sol, double* reach, const Params& p) noexcept { (void)p; scara_ts80::inverse_kinematics(target, q_sol, reach); }
   static constexpr const bool* kPrismatic = scara_ts80::kPrismatic;  // per joint
   static constexpr int kIkSolutions = scara_ts80::kIkSolutions;
   static constexpr bool kIkPositionOnly = scara_ts80::kIkPositionOnly;

@@ -239,7 +239,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[5] = 0.0;
 }
 
-void inverse_kinematics(const double* target, double* q_sol) noexcept {
+void inverse_kinematics(const double* target, double* q_sol, double* reach) noexcept {
   constexpr double k0 = -0.5;  // -h1
   constexpr double k1 = 1.1904761904761905;  // 2*l2*l1*9.81464*l2
   constexpr double k2 = -0.41999999999999998;  // -l1
@@ -280,6 +280,7 @@ void inverse_kinematics(const double* target, double* q_sol) noexcept {
   const double t30 = (t27 > 0.0 ? t24*t28 : 0.0);
   const double t31 = -t26*t29 - t13*t30;
   const double t32 = t13*t29 - t26*t30;
+  const double t33 = (1.0 + t4*(-9.8146368427333979) > 0.0 ? 9.8146368427333979*t4 : 1.0);
   q_sol[0] = std::atan2(t9, t11);
   q_sol[1] = t12 + 3.1415926535897931;
   q_sol[2] = t0;
@@ -288,6 +289,8 @@ void inverse_kinematics(const double* target, double* q_sol) noexcept {
   q_sol[5] = -t12 + 3.1415926535897931;
   q_sol[6] = t0;
   q_sol[7] = std::atan2((t31*target[0] + t32*target[1])*t21, (-target[0]*t32 + t31*target[1])*t21);
+  reach[0] = t33;
+  reach[1] = t33;
 }
 
 }  // namespace scara_ts80

@@ -651,7 +651,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[5] = t38*qd[4] + qd[5]*t43;
 }
 
-void inverse_kinematics(const double* target, double* q_sol) noexcept {
+void inverse_kinematics(const double* target, double* q_sol, double* reach) noexcept {
   constexpr double k_d6 = 0.081900000000000001;  // d6
   constexpr double k1 = -0.081900000000000001;  // -d6
   constexpr double k2 = -0.11235000000000001;  // -d4
@@ -941,6 +941,14 @@ void inverse_kinematics(const double* target, double* q_sol) noexcept {
   const double t266 = t153*(-t225*t262 + t255*t263);
   const double t267 = t153*t255;
   const double t268 = t247*t266 + t264*t267;
+  const double t269 = t8*t4;
+  const double t270 = (-t269 + 1.0 > 0.0 ? t269 : 1.0);
+  const double t271 = (-t17 + t270 > 0.0 ? t17 : t270);
+  const double t272 = (t271 + t49*(-92.685338428100451) > 0.0 ? t49*92.685338428100451 : t271);
+  const double t273 = (t271 + (-92.685338428100451)*t106 > 0.0 ? 92.685338428100451*t106 : t271);
+  const double t274 = (-t152 + t270 > 0.0 ? t152 : t270);
+  const double t275 = ((-92.685338428100451)*t175 + t274 > 0.0 ? 92.685338428100451*t175 : t274);
+  const double t276 = (t274 + (-92.685338428100451)*t229 > 0.0 ? 92.685338428100451*t229 : t274);
   q_sol[0] = t7;
   q_sol[1] = std::atan2(t61, t63);
   q_sol[2] = t64 + 3.1415926535897931;
@@ -989,6 +997,14 @@ void inverse_kinematics(const double* target, double* q_sol) noexcept {
   q_sol[45] = std::atan2((t264*t265 + t251)*t268, (-t265*t266 - target[10]*t267)*t268);
   q_sol[46] = t252;
   q_sol[47] = t253;
+  reach[0] = t272;
+  reach[1] = t272;
+  reach[2] = t273;
+  reach[3] = t273;
+  reach[4] = t275;
+  reach[5] = t275;
+  reach[6] = t276;
+  reach[7] = t276;
 }
 
 }  // namespace ur3

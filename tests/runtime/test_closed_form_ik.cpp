@@ -8,6 +8,8 @@
 #include <numbers>
 #include <random>
 
+#include <Eigen/Eigenvalues>
+
 #include "alloc_count.hpp"
 #include "crs_arm.hpp"
 #include "crs_arm_heavy.hpp"
@@ -224,4 +226,23 @@ TEST_CASE("closed-form IK: no allocation per solve", "[ik][closed_form]") {
   test_support::CountAllocations allocs;
   for (int i = 0; i < 100; ++i) (void)ik.solve(target, q);
   CHECK(allocs.count() == 0);
+}
+
+TEST_CASE("min_eigenvalue_psd: exact near singular matrices, an upper bound elsewhere", "[ik][linalg]") {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    // A = Jᵀ J for a random 6x6 J whose last column is nearly a combination of the others.
+    Eigen::Matrix<double, 6, 6> J;
+    for (int i = 0; i < 36; ++i) J(i / 6, i % 6) = u(rng);
+    const double eps = trial % 2 ? std::pow(10.0, -2 - trial % 7) : 0.5;
+    J.col(5) = 0.3 * J.col(0) - 0.7 * J.col(2) + eps * J.col(5);
+    const Eigen::Matrix<double, 6, 6> A = J.transpose() * J;
+    std::array<double, 36> a;
+    for (int i = 0; i < 36; ++i) a[static_cast<std::size_t>(i)] = A(i / 6, i % 6);
+    const double exact = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(A).eigenvalues()(0);
+    const double est = runtime::control::linalg::min_eigenvalue_psd<6>(a);
+    CHECK(est >= exact * (1 - 1e-9) - 1e-15);  // from above
+    if (eps < 1e-2) CHECK(est == Approx(exact).epsilon(1e-6).margin(1e-14));
+  }
 }

@@ -96,10 +96,10 @@ int exercise(const char* name) {
       // must stay finite for finite targets either way.
       std::vector<double> pose(T.end() - 16, T.end()), junk(16);
       fill(junk, kind == 4 ? 0 : kind, r);
-      auto s1 = out(K::kIkSolutions * n), s2 = out(K::kIkSolutions * n);
-      K::inverse_kinematics(pose.data(), s1.data(), p);
-      K::inverse_kinematics(junk.data(), s2.data(), p);
-      results.insert(results.end(), {s1, s2});
+      auto s1 = out(K::kIkSolutions * n), s2 = out(K::kIkSolutions * n), r1 = out(K::kIkSolutions), r2 = out(K::kIkSolutions);
+      K::inverse_kinematics(pose.data(), s1.data(), r1.data(), p);
+      K::inverse_kinematics(junk.data(), s2.data(), r2.data(), p);
+      results.insert(results.end(), {s1, s2, r1, r2});
     }
     if (kind == 0 || kind == 4)
       for (const auto& res : results)

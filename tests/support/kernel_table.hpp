@@ -36,7 +36,7 @@ struct KernelTable {
   void (*regressor_passivity)(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y) = nullptr;
   void (*base_parameters)(const double* pi, double* beta) = nullptr;
   // Closed-form inverse kinematics (null when the generator found none).
-  void (*inverse_kinematics)(const double* target, double* q_sol) = nullptr;
+  void (*inverse_kinematics)(const double* target, double* q_sol, double* reach) = nullptr;
   int ik_solutions = 0;
   bool ik_position_only = false;
   const bool* prismatic = nullptr;

@@ -232,7 +232,7 @@ const std::vector<Sig>& signatures() {
                                         {"dqdd_dqd", true}, {"Minv", true}}},
       {"regressor", {{"q", false}, {"qd", false}, {"qdd", false}, {"Y", true}}},
       {"regressor_passivity", {{"q", false}, {"qd", false}, {"qd_r", false}, {"qdd_r", false}, {"Y", true}}},
-      {"inverse_kinematics", {{"target", false}, {"q_sol", true}}},
+      {"inverse_kinematics", {{"target", false}, {"q_sol", true}, {"reach", true}}},
   };
   return kSigs;
 }
@@ -468,7 +468,9 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
                     "// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written)."},
       {"regressor_passivity", "// Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta\n"
                               "// (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r)."},
-      {"inverse_kinematics", "// q_sol (kIkSolutions x kDof, row-major): candidate joint positions reaching the tool pose target."},
+      {"inverse_kinematics", "// q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;\n"
+                             "// reach[k] < 0 when candidate k's branch cannot reach it (the smallest normalised discriminant\n"
+                             "// on its way: sin^2 of each acos step's angle, b^2 - 4ac over b^2 of a quadratic; 1 if none)."},
       {"forward_dynamics_derivatives", "// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and\n"
                                        "// Minv = d qdd / d tau = M^-1."},
   };

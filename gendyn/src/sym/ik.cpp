@@ -385,9 +385,13 @@ ir::Kernel lower_ik(const Derivation& d, const IkPlan& plan) {
   int leaf = 0;
   // Depth-first over the branches: candidate k is the k-th leaf, its sign choices in step order
   // (+ before −).
-  auto walk = [&](auto&& self, std::size_t step, const ExNodeMap& bound) -> void {
+  // reach: the smallest normalised discriminant along the branch (sin²ψ of each acos step, the
+  // quadratic's b² − 4ac over b²); negative: that branch does not reach the target.
+  std::vector<std::pair<int, ir::NodeId>> reach;
+  auto walk = [&](auto&& self, std::size_t step, const ExNodeMap& bound, ir::NodeId margin) -> void {
     if (step == plan.steps.size()) {
       for (int j = 0; j < n; ++j) k.outputs.push_back({"q_sol", leaf * n + j, q[static_cast<std::size_t>(j)]});
+      reach.push_back({leaf, margin});
       ++leaf;
       return;
     }
@@ -404,13 +408,18 @@ ir::Kernel lower_ik(const Derivation& d, const IkPlan& plan) {
     struct Branch {
       ir::NodeId value, c = 0, s = 0;
     };
+    ir::NodeId step_margin = 0;
+    bool has_margin = false;
     std::vector<Branch> branches;
     const ir::NodeId one = g.constant(1), zero = g.constant(0);
     auto guarded = [&](ir::NodeId pivot, ir::NodeId v, ir::NodeId fallback) { return g.select(pivot, v, fallback); };
     switch (s.kind) {
       case IkStep::Kind::kLinear: branches.push_back({g.div(g.neg(co[1]), co[0])}); break;
       case IkStep::Kind::kQuadratic: {
-        const ir::NodeId disc = g.sqrt(clamp0(g.add({sq(co[1]), g.neg(g.mul({g.constant(4), co[0], co[2]}))})));
+        const ir::NodeId raw = g.add({sq(co[1]), g.neg(g.mul({g.constant(4), co[0], co[2]}))});
+        step_margin = g.mul({raw, g.div(one, guarded(sq(co[1]), sq(co[1]), one))});
+        has_margin = true;
+        const ir::NodeId disc = g.sqrt(clamp0(raw));
         const ir::NodeId den = g.mul({g.constant(2), co[0]});
         branches.push_back({g.div(g.add({g.neg(co[1]), disc}), den)});
         branches.push_back({g.div(g.add({g.neg(co[1]), g.neg(disc)}), den)});
@@ -421,9 +430,12 @@ ir::Kernel lower_ik(const Derivation& d, const IkPlan& plan) {
         // cos θ = (A C ∓ B √·) / R², sin θ = (B C ± A √·) / R².
         const ir::NodeId A = co[0], B = co[1], C = co[2];
         const ir::NodeId R2 = g.add({sq(A), sq(B)});
-        const ir::NodeId root = g.sqrt(clamp0(g.add({R2, g.neg(sq(C))})));
+        const ir::NodeId D = g.add({R2, g.neg(sq(C))});
+        const ir::NodeId root = g.sqrt(clamp0(D));
         const ir::NodeId phi = g.atan2(B, A), psi = g.atan2(root, C);
         const ir::NodeId inv = g.div(one, guarded(R2, R2, one));
+        step_margin = g.mul({D, inv});
+        has_margin = true;
         const ir::NodeId AC = g.mul({A, C}), BC = g.mul({B, C}), Br = g.mul({B, root}), Ar = g.mul({A, root});
         for (int sign : {1, -1}) {
           const ir::NodeId c = guarded(R2, g.mul({g.add({AC, sign > 0 ? g.neg(Br) : Br}), inv}), one);
@@ -452,10 +464,13 @@ ir::Kernel lower_ik(const Derivation& d, const IkPlan& plan) {
         next[plan.x[u]] = br.value;
       }
       q[u] = g.add({br.value, g.neg(off)});
-      self(self, step + 1, next);
+      // min(margin, step_margin) = margin − step_margin > 0 ? step_margin : margin
+      const ir::NodeId m = !has_margin ? margin : g.select(g.add({margin, g.neg(step_margin)}), step_margin, margin);
+      self(self, step + 1, next, m);
     }
   };
-  walk(walk, 0, base);
+  walk(walk, 0, base, g.constant(1));
+  for (const auto& [i, node] : reach) k.outputs.push_back({"reach", i, node});
   return k;
 }
 

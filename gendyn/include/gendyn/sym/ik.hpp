@@ -58,7 +58,9 @@ struct IkPlan {
 IkPlan derive_ik(const model::RobotModel& m, const Derivation& d);
 
 // The kernel `inverse_kinematics`: input `target` (4x4 row-major, as transforms() writes the tool
-// frame), output q_sol[solutions * n]: candidate k in q_sol[k*n .. k*n + n).
+// frame), outputs q_sol[solutions * n] (candidate k in q_sol[k*n .. k*n + n)) and reach[solutions]
+// (negative when candidate k's branch cannot reach the target: its smallest normalised
+// discriminant, sin²ψ of each acos step, (b² − 4ac)/b² of a quadratic; 1 without either).
 ir::Kernel lower_ik(const Derivation& d, const IkPlan& plan);
 
 // One comment line per step ("q3: 2 solutions from ...").

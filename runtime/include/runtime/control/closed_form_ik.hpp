@@ -9,10 +9,13 @@
 // kinematics reproduces the target (position within `tolerance` metres, and for arms of four or
 // more joints every rotation entry within `tolerance`), which removes the spurious roots that
 // squared lengths admit and the clamped ones of an unreachable target; duplicates are merged.
-// A finite candidate that misses is first polished by damped least squares (at most
-// `polish_iterations`, InverseKinematics): at a singular target the closed form's pivot vanishes
-// and a joint the target leaves free (e.g. wrist_3 with the wrist axes aligned) comes out
-// arbitrary, so later joints miss; a few Newton steps from there land on a true solution.
+// A finite candidate that misses although its branch reaches the target (the kernel's reach[k] is
+// not negative) is polished by damped least squares (at most `polish_iterations`,
+// InverseKinematics): at a singular target the closed form's pivot vanishes and a joint the
+// target leaves free (e.g. wrist_3 with the wrist axes aligned) comes out arbitrary, so later
+// joints miss; a few Newton steps from there land on a true solution. Branches that cannot reach
+// are never polished, so a generic solve costs the kernel and one forward kinematics per
+// candidate.
 // Outcomes, reported rather than returned as NaNs:
 //   kOk           q = the kept solution nearest the current configuration (joint-space distance);
 //   kSingular     the same q, but the task Jacobian there is (nearly) rank deficient: its smallest
@@ -97,14 +100,14 @@ class ClosedFormIk {
     if (!linalg::all_finite(target.p) || !linalg::all_finite(target.R) || !linalg::all_finite(q)) return r;
     std::array<double, 16> T{target.R[0], target.R[1], target.R[2], target.p[0], target.R[3], target.R[4], target.R[5], target.p[1],
                              target.R[6], target.R[7], target.R[8], target.p[2], 0.0, 0.0, 0.0, 1.0};
-    Model::inverse_kinematics(T.data(), candidates_.data(), p_);
+    Model::inverse_kinematics(T.data(), candidates_.data(), reach_.data(), p_);
     bool outside_limits = false;
     for (std::size_t k = 0; k < kCandidates; ++k) {
       Vec c;
       for (std::size_t j = 0; j < kN; ++j) c[j] = candidates_[k * kN + j];
       if (!linalg::all_finite(c)) continue;
       if (error(c, target) > opt_.tolerance) {
-        if (opt_.polish_iterations <= 0) continue;
+        if (opt_.polish_iterations <= 0 || !(reach_[k] > -1e-9)) continue;
         polish_.solve(target, c);
         if (!linalg::all_finite(c) || error(c, target) > opt_.tolerance) continue;
         ++r.polished;
@@ -136,14 +139,15 @@ class ClosedFormIk {
   // The distinct solutions within the limits found by the last solve().
   std::span<const Vec> solutions() const noexcept { return {solutions_.data(), count_}; }
 
-  // Smallest singular value of the task Jacobian (position rows, or all six) at q.
+  // Smallest singular value of the task Jacobian (position rows, or all six) at q (inverse
+  // iteration on JᵀJ: exact near a singularity, an upper bound far from one).
   double sigma_min(const Vec& q) noexcept {
     const auto& J = kin_.jacobian(q.data(), p_);
     std::array<double, kN * kN> JtJ{};
     for (std::size_t i = 0; i < kN; ++i)
       for (std::size_t j = 0; j < kN; ++j)
         for (std::size_t r = 0; r < kTask; ++r) JtJ[i * kN + j] += J[r * kN + i] * J[r * kN + j];
-    return std::sqrt(std::fmax(0.0, linalg::min_eigenvalue_symmetric<kN>(JtJ)));
+    return std::sqrt(std::fmax(0.0, linalg::min_eigenvalue_psd<kN>(JtJ)));
   }
 
   // Forward-kinematics error: position distance, and (arms of four or more joints) the largest
@@ -186,6 +190,7 @@ class ClosedFormIk {
   InverseKinematics<Model> polish_;
   ToolKinematics<Model> kin_;
   std::array<double, kCandidates * kN> candidates_{};
+  std::array<double, kCandidates> reach_{};
   std::array<Vec, kCandidates> solutions_{};
   std::size_t count_ = 0;
 };

@@ -48,39 +48,42 @@ Vec<C> mul_t(const std::array<double, R * C>& A, const Vec<R>& x) noexcept {
   return y;
 }
 
-// Smallest eigenvalue of a symmetric N×N matrix (row-major) by cyclic Jacobi rotations: a
-// fixed number of sweeps, so it always returns (accurate to rounding for the sizes used here).
+// Smallest eigenvalue of a symmetric positive semi-definite N×N matrix (row-major): LDLᵀ, then
+// `iterations` steps of inverse iteration and the Rayleigh quotient. The quotient approaches the
+// smallest eigenvalue from above, at the rate of its ratio to the next one, so it is exact to
+// rounding precisely where it matters (near a singular matrix) and an upper bound elsewhere.
+// 0 when a pivot is not positive (A singular to rounding).
 template <std::size_t N>
-double min_eigenvalue_symmetric(std::array<double, N * N> A) noexcept {
-  for (int sweep = 0; sweep < 30; ++sweep) {
-    double off = 0, diag = 0;
-    for (std::size_t i = 0; i < N; ++i) {
-      diag += A[i * N + i] * A[i * N + i];
-      for (std::size_t j = i + 1; j < N; ++j) off += A[i * N + j] * A[i * N + j];
+double min_eigenvalue_psd(const std::array<double, N * N>& A, int iterations = 6) noexcept {
+  std::array<double, N * N> L{};
+  std::array<double, N> d{};
+  for (std::size_t j = 0; j < N; ++j) {
+    double dj = A[j * N + j];
+    for (std::size_t k = 0; k < j; ++k) dj -= L[j * N + k] * L[j * N + k] * d[k];
+    if (!(dj > 0.0)) return 0.0;
+    d[j] = dj;
+    for (std::size_t i = j + 1; i < N; ++i) {
+      double v = A[i * N + j];
+      for (std::size_t k = 0; k < j; ++k) v -= L[i * N + k] * L[j * N + k] * d[k];
+      L[i * N + j] = v / dj;
     }
-    if (off <= 1e-30 * diag || off == 0.0) break;
-    for (std::size_t p = 0; p < N; ++p)
-      for (std::size_t q = p + 1; q < N; ++q) {
-        const double apq = A[p * N + q];
-        if (apq == 0.0) continue;
-        const double theta = (A[q * N + q] - A[p * N + p]) / (2.0 * apq);
-        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1.0));
-        const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
-        for (std::size_t k = 0; k < N; ++k) {  // columns p, q
-          const double akp = A[k * N + p], akq = A[k * N + q];
-          A[k * N + p] = c * akp - s * akq;
-          A[k * N + q] = s * akp + c * akq;
-        }
-        for (std::size_t k = 0; k < N; ++k) {  // rows p, q
-          const double apk = A[p * N + k], aqk = A[q * N + k];
-          A[p * N + k] = c * apk - s * aqk;
-          A[q * N + k] = s * apk + c * aqk;
-        }
-      }
   }
-  double m = A[0];
-  for (std::size_t i = 1; i < N; ++i) m = std::fmin(m, A[i * N + i]);
-  return m;
+  Vec<N> x;
+  for (std::size_t i = 0; i < N; ++i) x[i] = 1.0 + 0.37 * static_cast<double>(i);  // not orthogonal to any axis
+  for (int it = 0; it < iterations; ++it) {
+    for (std::size_t i = 0; i < N; ++i)  // L z = x
+      for (std::size_t k = 0; k < i; ++k) x[i] -= L[i * N + k] * x[k];
+    for (std::size_t i = 0; i < N; ++i) x[i] /= d[i];
+    for (std::size_t i = N; i-- > 0;)  // Lᵀ y = z
+      for (std::size_t k = i + 1; k < N; ++k) x[i] -= L[k * N + i] * x[k];
+    const double nx = norm(x);
+    if (!(nx > 0.0) || !std::isfinite(nx)) return 0.0;
+    for (double& v : x) v /= nx;
+  }
+  double q = 0;
+  for (std::size_t i = 0; i < N; ++i)
+    for (std::size_t j = 0; j < N; ++j) q += x[i] * A[i * N + j] * x[j];
+  return q;
 }
 
 // Damped least squares: x = Aᵀ (A Aᵀ + λ² I)⁻¹ b for A (R×C). With λ = 0 and A square and
