@@ -3,7 +3,8 @@
 //   2. robust inverse dynamics vs computed torque with an unmodelled load;
 //   3. impedance control pressing into a stiff table (contact force vs Kd · depth);
 //   4. parallel force/position control sliding along the table while pressing with 10 N;
-//   5. a straight-line Cartesian move through the DLS IK, tracked by computed torque.
+//   5. a straight-line Cartesian move through the IK (the generated closed form, nearest solution
+//      each cycle), tracked by computed torque.
 // Writes errors.csv (one column per run) and task_space_controllers.svg.
 //
 //   task_space_controllers [OUTPUT_DIR]
