@@ -117,6 +117,8 @@ TEST_CASE("Jacobian kernels match finite differences of the transform list", "[k
         // Every link frame's origin: frame_jacobians against differences of transforms()[k].
         std::vector<double> fj(static_cast<std::size_t>(n * 6 * n), kNan), tp(static_cast<std::size_t>(16 * table.frames)), tm(tp), t0(tp);
         table.frame_jacobians(q.data(), fj.data());
+        std::vector<double> fl(fj.size(), kNan);
+        table.frame_jacobians_local(q.data(), fl.data());
         table.transforms(q.data(), t0.data());
         const auto T0 = ref::transforms_from_buffer(t0.data(), table.frames);
         for (int k = 0; k < n; ++k) {
@@ -133,6 +135,12 @@ TEST_CASE("Jacobian kernels match finite differences of the transform list", "[k
             Jk_fd.block<3, 1>(3, i) = Vector3d(w(2, 1) - w(1, 2), w(0, 2) - w(2, 0), w(1, 0) - w(0, 1)) / 2;
           }
           worst_j = std::max(worst_j, ref::rel_error(ref::from_row_major(fj.data() + 6 * n * k, 6, n), Jk_fd));
+          // In frame k's own axes: the differences rotated by R_kᵀ.
+          const Matrix3d Rk_t = T0[static_cast<std::size_t>(k)].topLeftCorner<3, 3>().transpose();
+          MatrixXd Jk_local(6, n);
+          Jk_local.topRows(3) = Rk_t * Jk_fd.topRows(3);
+          Jk_local.bottomRows(3) = Rk_t * Jk_fd.bottomRows(3);
+          worst_j = std::max(worst_j, ref::rel_error(ref::from_row_major(fl.data() + 6 * n * k, 6, n), Jk_local));
         }
         // Tool-frame Jacobian = blockdiag(Rᵀ, Rᵀ) J.
         const Matrix3d Rt = gen.tool(q).topLeftCorner<3, 3>().transpose();

@@ -66,12 +66,13 @@ int exercise(const char* name) {
     K::gravity(q.data(), G.data(), p);
     results = {T, M, V, G, F, t};
     if constexpr (K::kHasJacobian) {
-      auto J = out(6 * n), Jt = out(6 * n), Jf = out(6 * n * n), Jd = out(6 * n), Jdqd = out(6);
+      auto J = out(6 * n), Jt = out(6 * n), Jf = out(6 * n * n), Jl = out(6 * n * n), Jd = out(6 * n), Jdqd = out(6);
       K::jacobian(q.data(), J.data(), p);
       K::jacobian_tool(q.data(), Jt.data(), p);
       K::frame_jacobians(q.data(), Jf.data(), p);
+      K::frame_jacobians_local(q.data(), Jl.data(), p);
       K::jacobian_dot(q.data(), qd.data(), Jd.data(), Jdqd.data(), p);
-      results.insert(results.end(), {J, Jt, Jf, Jd, Jdqd});
+      results.insert(results.end(), {J, Jt, Jf, Jl, Jd, Jdqd});
     }
     if constexpr (K::kHasCoriolis) {
       auto C = out(n * n);

@@ -25,6 +25,7 @@ struct KernelTable {
   void (*jacobian)(const double* q, double* J) = nullptr;
   void (*jacobian_tool)(const double* q, double* J) = nullptr;
   void (*frame_jacobians)(const double* q, double* J) = nullptr;
+  void (*frame_jacobians_local)(const double* q, double* J) = nullptr;
   void (*jacobian_dot)(const double* q, const double* qd, double* Jd, double* Jdqd) = nullptr;
   void (*coriolis)(const double* q, const double* qd, double* C) = nullptr;
   void (*forward_dynamics)(const double* q, const double* qd, const double* tau, double* qdd) = nullptr;

@@ -224,6 +224,7 @@ const std::vector<Sig>& signatures() {
       {"jacobian", {{"q", false}, {"J", true}}},
       {"jacobian_tool", {{"q", false}, {"J", true}}},
       {"frame_jacobians", {{"q", false}, {"J", true}}},
+      {"frame_jacobians_local", {{"q", false}, {"J", true}}},
       {"jacobian_dot", {{"q", false}, {"qd", false}, {"Jd", true}, {"Jdqd", true}}},
       {"coriolis", {{"q", false}, {"qd", false}, {"C", true}}},
       {"forward_dynamics", {{"q", false}, {"qd", false}, {"tau", false}, {"qdd", true}}},
@@ -448,7 +449,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     return v;
   };
   std::vector<Family> fams = {{"transforms", {&ks.transforms}},
-                              {"kinematics", present({&ks.jacobian, &ks.jacobian_tool, &ks.frame_jacobians, &ks.jacobian_dot, &ks.inverse_kinematics})},
+                              {"kinematics", present({&ks.jacobian, &ks.jacobian_tool, &ks.frame_jacobians, &ks.frame_jacobians_local, &ks.jacobian_dot, &ks.inverse_kinematics})},
                               {"dynamics", present({&ks.dynamics, &ks.mass_matrix, &ks.gravity, &ks.coriolis})},
                               {"inverse_dynamics", present({&ks.inverse_dynamics, &ks.inverse_dynamics_derivatives})},
                               {"forward_dynamics", present({&ks.forward_dynamics, &ks.forward_dynamics_derivatives})},
@@ -458,6 +459,8 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
       {"jacobian_tool", "// J (6 x kDof, row-major): the same Jacobian in the tool frame's axes."},
       {"frame_jacobians", "// J (kDof blocks of 6 x kDof, row-major): block k-1 is the base-axes Jacobian of link frame k's\n"
                           "// origin (the frames of transforms(), kJointNames order); its columns beyond joint k are zero."},
+      {"frame_jacobians_local", "// J (kDof blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes\n"
+                                "// (link frame k's origin velocity and angular velocity, seen from frame k)."},
       {"jacobian_dot", "// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd."},
       {"coriolis", "// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric."},
       {"forward_dynamics", "// qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base\n"

@@ -240,6 +240,25 @@ KernelSet lower(const Derivation& d, const LowerOptions& opt) {
       for (unsigned r = 0; r < 6; ++r)
         for (unsigned c = 0; c < un; ++c) k.outputs.push_back({"J", idx++, low(X(J(r, c)))});
   }
+  if (wanted("frame_jacobians_local")) {
+    // Block k in frame k's axes: (R_kᵀ v; R_kᵀ ω), R_k from the transform list.
+    ir::Kernel& k = ks.frame_jacobians_local;
+    k.name = "frame_jacobians_local";
+    ir::Graph& g = k.graph;
+    Lowerer low(d, g);
+    int idx = 0;
+    for (std::size_t f = 0; f < d.J_frames.size(); ++f) {
+      const GiNaC::matrix& J = d.J_frames[f];
+      const GiNaC::matrix& T = d.transforms[f];
+      for (unsigned r = 0; r < 6; ++r)
+        for (unsigned c = 0; c < un; ++c) {
+          const unsigned b = r < 3 ? 0 : 3, rr = r - b;
+          std::vector<ir::NodeId> terms;
+          for (unsigned m = 0; m < 3; ++m) terms.push_back(g.mul({low(X(T(m, rr))), low(X(J(b + m, c)))}));
+          k.outputs.push_back({"J", idx++, g.add(std::move(terms))});
+        }
+    }
+  }
   if (wanted("jacobian_dot")) {
     // J̇ = Σ_k ∂J/∂q_k q̇_k: one forward-mode pass with tangent q → q̇.
     ir::Kernel& k = ks.jacobian_dot;

@@ -106,7 +106,7 @@ struct Tool {
 // `--kernels=`; the five core kernels (transforms, dynamics, inverse_dynamics, mass_matrix,
 // gravity) always are.
 inline const std::vector<std::string> kOptionalKernels = {
-    "jacobian", "jacobian_tool", "frame_jacobians", "jacobian_dot", "coriolis", "forward_dynamics",
+    "jacobian", "jacobian_tool", "frame_jacobians", "frame_jacobians_local", "jacobian_dot", "coriolis", "forward_dynamics",
     "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "regressor", "inverse_kinematics"};
 
 struct RobotModel {

@@ -33,6 +33,7 @@ struct KernelSet {
   ir::Kernel jacobian;          // J[6n]: tool-origin geometric Jacobian, base axes, row-major (v; ω)
   ir::Kernel jacobian_tool;     // J[6n]: the same in tool-frame axes
   ir::Kernel frame_jacobians;   // J[n*6n]: frame k's origin (k = 1..n), base axes, block k-1
+  ir::Kernel frame_jacobians_local;  // J[n*6n]: the same in frame k's own axes
   ir::Kernel jacobian_dot;      // Jd[6n], Jdqd[6]: J̇ (base axes) and J̇ q̇
   ir::Kernel coriolis;          // C[n*n]: Christoffel-symbol Coriolis matrix, V = C q̇
   ir::Kernel forward_dynamics;  // qdd[n] from q, qd, tau: M and the bias, then an unrolled LDLᵀ
@@ -52,7 +53,7 @@ struct KernelSet {
   // Every generated kernel (not update_params), in a fixed order.
   std::vector<ir::Kernel*> all() {
     std::vector<ir::Kernel*> r{&transforms, &dynamics, &inverse_dynamics, &mass_matrix, &gravity};
-    for (ir::Kernel* k : {&jacobian, &jacobian_tool, &frame_jacobians, &jacobian_dot, &coriolis, &forward_dynamics,
+    for (ir::Kernel* k : {&jacobian, &jacobian_tool, &frame_jacobians, &frame_jacobians_local, &jacobian_dot, &coriolis, &forward_dynamics,
                           &inverse_dynamics_derivatives, &forward_dynamics_derivatives, &forward_dynamics_aba, &regressor,
                           &regressor_passivity, &inverse_kinematics})
       if (!k->name.empty()) r.push_back(k);
