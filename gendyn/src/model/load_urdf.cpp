@@ -365,6 +365,11 @@ class UrdfLoader {
         fail(t->pos, "URDF: unknown joint type '" + ty + "' of joint '" + n->value + "' (expected revolute, continuous, prismatic or fixed)");
       for (int k : e.children) {
         const XmlElem& a = elems_[static_cast<std::size_t>(k)];
+        if (a.name == "mimic" && ty != "fixed") {
+          const XmlAttr* of = a.attr("joint");
+          fail(a.pos, "URDF: joint '" + n->value + "' mimics joint '" + (of ? of->value : std::string("?")) +
+                          "'; gendyn models independent joints only (expected no <mimic>)");
+        }
         if (a.name != "axis" || ty == "fixed") continue;
         const XmlAttr* xyz = a.attr("xyz");
         if (!xyz) continue;
