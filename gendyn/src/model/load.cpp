@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -46,16 +47,109 @@ bool is_identifier(const std::string& s) {
   return kKeywords.count(s) == 0;
 }
 
+// After a YAML syntax error: the first flow bracket that is closed by the wrong one, or never
+// closed (end of file, or a block entry or key at the opening line's indentation or less, where
+// the flow collection must have ended). Quotes and comments are skipped.
+std::optional<std::pair<SourcePos, std::string>> unbalanced_bracket(const std::string& t) {
+  struct Open {
+    char c;
+    SourcePos pos;
+    int indent;
+  };
+  std::vector<Open> stack;
+  int line = 1, col = 1, indent = 0;
+  bool line_start = true;  // only spaces so far on this line
+  char prev = '\n';        // previous non-space character on this line ('\n' at its start)
+  auto closer = [](char c) { return c == '[' ? ']' : '}'; };
+  auto unclosed = [&](const Open& o) {
+    return std::make_pair(o.pos, std::string("'") + o.c + "' is never closed (expected '" + closer(o.c) + "')");
+  };
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const char c = t[i];
+    if (c == '\n') {
+      ++line;
+      col = 1;
+      indent = 0;
+      line_start = true;
+      prev = '\n';
+      continue;
+    }
+    if (line_start && c == ' ') {
+      ++indent;
+      ++col;
+      continue;
+    }
+    if (line_start) {
+      line_start = false;
+      // A block entry or a key at or left of the opening line's indentation ends the document
+      // level the flow collection was on: it was never closed.
+      if (!stack.empty() && c != '#' && c != ']' && c != '}' && indent <= stack.front().indent) {
+        std::size_t e = t.find('\n', i);
+        const std::string rest = t.substr(i, e == std::string::npos ? std::string::npos : e - i);
+        if ((c == '-' && (rest.size() == 1 || rest[1] == ' ')) || rest.find(": ") != std::string::npos ||
+            (!rest.empty() && rest.back() == ':'))
+          return unclosed(stack.back());
+      }
+    }
+    const bool starts_value = prev == '\n' || prev == ':' || prev == '[' || prev == '{' || prev == ',' || prev == '-';
+    if (c == '#' && (col == 1 || t[i - 1] == ' ' || t[i - 1] == '\t')) {  // a comment, to the end of the line
+      while (i + 1 < t.size() && t[i + 1] != '\n') ++i;
+      continue;
+    }
+    if ((c == '"' || c == '\'') && starts_value) {  // a quoted scalar (may span lines)
+      for (++i, ++col; i < t.size(); ++i, ++col) {
+        if (t[i] == '\n') {
+          ++line;
+          col = 0;
+        } else if (c == '"' && t[i] == '\\') {
+          ++i;
+          ++col;
+        } else if (t[i] == c) {
+          if (c == '\'' && i + 1 < t.size() && t[i + 1] == '\'') {
+            ++i;
+            ++col;
+          } else {
+            break;
+          }
+        }
+      }
+      prev = c;
+      ++col;
+      continue;
+    }
+    if ((c == '[' || c == '{') && (starts_value || !stack.empty())) {
+      stack.push_back({c, {line, col}, stack.empty() ? indent : stack.front().indent});
+    } else if ((c == ']' || c == '}') && !stack.empty()) {
+      const Open o = stack.back();
+      if (closer(o.c) != c)
+        return std::make_pair(SourcePos{line, col}, std::string("'") + c + "' closes the '" + o.c + "' at " + std::to_string(o.pos.line) +
+                                                         ":" + std::to_string(o.pos.column) + " (expected '" + closer(o.c) + "')");
+      stack.pop_back();
+    }
+    if (c != ' ' && c != '\t') prev = c;
+    ++col;
+  }
+  if (!stack.empty()) return unclosed(stack.back());
+  return std::nullopt;
+}
+
 class Loader {
  public:
   explicit Loader(std::string file) : file_(std::move(file)) {}
 
   RobotModel load(const std::string& text) {
+    text_ = &text;
     YAML::Node root;
     try {
       root = YAML::Load(text);
     } catch (const YAML::ParserException& e) {
-      throw ModelError(file_, {e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
+      SourcePos at{e.mark.line + 1, e.mark.column + 1};
+      std::string msg = e.msg;
+      if (auto b = unbalanced_bracket(text); b && (b->first.line < at.line || (b->first.line == at.line && b->first.column <= at.column) || at.line <= 0)) {
+        at = b->first;  // yaml-cpp tells where it gave up; the bracket is where the mistake is
+        msg = b->second;
+      }
+      throw ModelError(file_, at, "YAML syntax: " + msg);
     }
     RobotModel m;
     m.source_file = file_;
@@ -217,19 +311,65 @@ class Loader {
   }
 
   std::string file_;
+  const std::string* text_ = nullptr;  // the YAML source, for positions inside quoted scalars
   // Parameter table: name -> index into params_, built before any quantity is read.
   std::map<std::string, std::size_t> index_;
   std::vector<Parameter>* params_ = nullptr;
   std::map<std::string, bool> dep_symbolic_;
 
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& msg, int col_offset = 0) const {
+  // `offset` >= 0: the error is at that character of the scalar's value (an expression error).
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& msg, int offset = -1) const {
     SourcePos p{1, 1};
-    if (n.IsDefined()) p = {n.Mark().line + 1, n.Mark().column + 1 + col_offset};
+    if (n.IsDefined()) p = {n.Mark().line + 1, n.Mark().column + 1 + (offset >= 0 ? raw_offset(n, offset) : 0)};
     if (p.line <= 0) p = {1, 1};
     throw ModelError(file_, p, msg);
   }
 
+  // Where character `offset` of scalar `n`'s value is in the source, counted from the scalar's
+  // mark: past the opening quote of a quoted scalar, and past its escapes ("\"", '').
+  int raw_offset(const YAML::Node& n, int offset) const {
+    if (!text_) return offset;
+    const std::string& t = *text_;
+    const int at = n.Mark().pos;
+    if (at < 0 || static_cast<std::size_t>(at) >= t.size()) return offset;
+    const char q = t[static_cast<std::size_t>(at)];
+    if (q != '"' && q != '\'') return offset;  // plain scalar: the value is the text
+    std::size_t i = static_cast<std::size_t>(at) + 1;
+    for (int k = 0; k < offset && i < t.size() && t[i] != '\n'; ++k) {
+      if (q == '"' && t[i] == '\\' && i + 1 < t.size()) ++i;
+      else if (q == '\'' && t[i] == '\'' && i + 1 < t.size() && t[i + 1] == '\'') ++i;
+      ++i;
+    }
+    return static_cast<int>(i - static_cast<std::size_t>(at));
+  }
+
+  // The allowed key closest to `k` (at most a third of its letters differ), or "".
+  static std::string closest(const std::string& k, std::initializer_list<const char*> allowed) {
+    std::string best;
+    std::size_t best_d = k.size() / 3 + 1;
+    for (const char* a : allowed) {
+      const std::string b = a;
+      std::vector<std::size_t> row(b.size() + 1);
+      for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+      for (std::size_t i = 1; i <= k.size(); ++i) {
+        std::size_t diag = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+          const std::size_t up = row[j];
+          row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (k[i - 1] == b[j - 1] ? 0 : 1)});
+          diag = up;
+        }
+      }
+      if (row[b.size()] < best_d) {
+        best_d = row[b.size()];
+        best = b;
+      }
+    }
+    return best;
+  }
+
   void check_keys(const YAML::Node& map, std::initializer_list<const char*> allowed) const {
+    std::map<std::string, SourcePos> seen;
     std::string list;
     for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
     for (auto it = map.begin(); it != map.end(); ++it) {
@@ -238,7 +378,17 @@ class Loader {
       const std::string k = it->first.as<std::string>();
       bool ok = false;
       for (const char* a : allowed) ok = ok || k == a;
-      if (!ok) fail(it->first, "unknown key '" + k + "' (expected one of " + list + ")");
+      if (ok) {
+        const SourcePos here = pos_of(it->first);
+        auto [first, fresh] = seen.emplace(k, here);
+        if (!fresh)
+          fail(it->first, "duplicate key '" + k + "' (first at " + std::to_string(first->second.line) + ":" +
+                              std::to_string(first->second.column) + ")");
+      } else {
+        const std::string near = closest(k, allowed);
+        fail(it->first, "unknown key '" + k + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+                            " (expected one of " + list + ")");
+      }
     }
   }
 
@@ -433,7 +583,9 @@ class Loader {
       lim.has_position = true;
       lim.lower = quantity(p[0], "lower position limit");
       lim.upper = quantity(p[1], "upper position limit");
-      if (!(lim.lower.value < lim.upper.value)) fail(p, "lower position limit is not below the upper one");
+      if (!(lim.lower.value < lim.upper.value))
+        fail(p, "lower position limit " + fmt_num(lim.lower.value) + " is not below the upper one " +
+                    fmt_num(lim.upper.value) + " (expected [lower, upper] with lower < upper)");
     }
     if (l["velocity"]) {
       lim.has_velocity = true;
