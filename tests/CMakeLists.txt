@@ -67,6 +67,7 @@ add_executable(gendyn_tests
   test_derived_kernels.cpp
   test_regressor.cpp
   test_urdf_input.cpp
+  test_diagnostics.cpp
   test_trig_reduce.cpp
   test_fuzz_regressions.cpp
   seeds/test_report.cpp

@@ -106,7 +106,7 @@ TEST_CASE("validation errors name the position and the problem", "[model][diagno
       {"circular parameters", replace(g, "L1: 0.5", "L1: m1 / 2"), 5, 7, "circular parameter reference"},
       {"bad unit", replace(g, "a: 0.4,", "a: 0.4furlong,"), 9, 43, "unknown unit 'furlong'"},
       {"theta on a revolute joint", replace(g, "a: 0.4, alpha: 0", "a: 0.4, theta: 1"), 9, 52, "theta is the joint variable"},
-      {"YAML syntax", replace(g, "gravity: [0, 0, -9.81]", "gravity: [0, 0, -9.81"), 4, 11, "YAML syntax"},
+      {"YAML syntax", replace(g, "gravity: [0, 0, -9.81]", "gravity: [0, 0, -9.81"), 3, 10, "YAML syntax: '[' is never closed (expected ']')"},
       {"bad name", replace(g, "name: arm2", "name: 2arm"), 1, 7, "not usable as a C++ identifier"},
       {"unknown kernel", g + "kernels: [jacobian, corolis]\n", 13, 21, "unknown kernel 'corolis'"},
       {"kernels not a list", g + "kernels: some\n", 13, 10, "expected all, none or a list"},
