@@ -108,7 +108,9 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
     ir::NodeId x = qd_node(i);
     const std::string s = std::to_string(i + 1);
     // The kernels' branches: q̇ > v_b, q̇ < −v_b, else the band.
-    const auto [above, below] = friction_edges(g, x, f.has_band ? std::optional(g.constant(f.band_velocity.value)) : std::nullopt);
+    const auto edges = friction_edges(g, x, f.has_band ? std::optional(g.constant(f.band_velocity.value)) : std::nullopt);
+    // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+    const ir::NodeId above = edges.above, below = edges.below;
     auto pos = [&](ir::NodeId v) { return g.select(above, v, zero); };
     auto neg = [&](ir::NodeId v) { return g.select(above, zero, g.select(below, v, zero)); };
     add_column("fv_pos_" + s, j.name + " viscous friction, positive velocity", f.viscous_pos.value, unit_col(i, pos(x)));
