@@ -17,7 +17,9 @@ class WriteError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Returns the number of files actually (re)written. Throws WriteError; on error no target changes.
+// Returns the number of files actually (re)written. Throws WriteError; on error no target changes
+// (targets already renamed over are put back from hard-linked backups) and no temporary is left.
+// SIGXFSZ is ignored while it runs (process-wide), so a file-size limit is a WriteError (EFBIG).
 int write_files(const std::string& dir, const std::vector<GeneratedFile>& files);
 
 }  // namespace gendyn::emit
