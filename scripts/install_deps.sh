@@ -2,7 +2,11 @@
 # Installs the Debian 12 packages gendyn needs, only those that are missing.
 set -euo pipefail
 pkgs=(g++ cmake make pkg-config libeigen3-dev libginac-dev libfmt-dev libcli11-dev catch2
-      libbenchmark-dev libyaml-cpp-dev libcomedi-dev rt-tests liborocos-kdl-dev libmujoco-dev liburdfdom-dev)
+      libbenchmark-dev libyaml-cpp-dev libcomedi-dev rt-tests liborocos-kdl-dev libmujoco-dev liburdfdom-dev
+      # The fuzz smoke run in .ci/run (scripts/fuzz.sh): clang++-14 builds the libFuzzer targets
+      # under ASan + UBSan; libclang-rt-14-dev holds the libFuzzer and sanitizer runtimes
+      # (libclang_rt.fuzzer-x86_64.a, libclang_rt.asan-x86_64.a), which clang-14 alone lacks.
+      clang-14 libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
