@@ -40,6 +40,8 @@ struct Kernels {
   static void jacobian_tool(const double* q, double* J, const Params& p) noexcept { (void)p; crs_arm::jacobian_tool(q, J); }
   static constexpr bool kHasFrameJacobians = true;
   static void frame_jacobians(const double* q, double* J, const Params& p) noexcept { (void)p; crs_arm::frame_jacobians(q, J); }
+  static constexpr bool kHasFrameJacobiansLocal = true;
+  static void frame_jacobians_local(const double* q, double* J, const Params& p) noexcept { (void)p; crs_arm::frame_jacobians_local(q, J); }
   static constexpr bool kHasJacobianDot = true;
   static void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, const Params& p) noexcept { (void)p; crs_arm::jacobian_dot(q, qd, Jd, Jdqd); }
   static constexpr bool kHasCoriolis = true;

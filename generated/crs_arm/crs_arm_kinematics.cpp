@@ -183,6 +183,113 @@ void frame_jacobians(const double* q, double* J) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
+void frame_jacobians_local(const double* q, double* J) noexcept {
+  constexpr double k_l2 = 0.254;  // l2
+  constexpr double k1 = -0.254;  // -l2
+  constexpr double k_l3 = 0.254;  // l3
+  constexpr double k3 = -0.254;  // -l3
+  const auto [s_q2, c_q2] = sin_cos(q[1]);
+  const auto [s_q1, c_q1] = sin_cos(q[0]);
+  const auto [s_q3, c_q3] = sin_cos(q[2]);
+  const double t0 = s_q2*s_q1;
+  const double t1 = t0*k_l2;
+  const double t2 = s_q2*c_q1;
+  const double t3 = k_l2*c_q1;
+  const double t4 = s_q2*t3;
+  const double t5 = c_q2*s_q1;
+  const double t6 = k_l2*t5;
+  const double t7 = k1*s_q2*(c_q1*c_q1 + s_q1*s_q1);
+  const double t8 = c_q2*t3;
+  const double t9 = c_q2*c_q1;
+  const double t10 = c_q3*t5;
+  const double t11 = t0*s_q3;
+  const double t12 = -t10 + t11;
+  const double t13 = t0*k1 + t12*k_l3;
+  const double t14 = c_q2*c_q3;
+  const double t15 = s_q2*s_q3;
+  const double t16 = t14 - t15;
+  const double t17 = t16*c_q1;
+  const double t18 = -t11 + t10;
+  const double t19 = c_q1*k_l3;
+  const double t20 = t19*t16 + t4;
+  const double t21 = c_q1*t20;
+  const double t22 = t13*s_q1;
+  const double t23 = -t21 + t22;
+  const double t24 = c_q2*s_q3;
+  const double t25 = s_q2*c_q3;
+  const double t26 = -t24 - t25;
+  const double t27 = t24 + t25;
+  const double t28 = c_q2*k1 + t27*k_l3;
+  const double t29 = c_q1*t28;
+  const double t30 = t28*s_q1;
+  const double t31 = t19*t27;
+  const double t32 = s_q1*k_l3;
+  const double t33 = t27*t32;
+  const double t34 = t12*t32 + k3*c_q1*t17;
+  const double t35 = t26*s_q1;
+  const double t36 = c_q1*t26;
+  const double t37 = t15 - t14;
+  const double t38 = -s_q1*t17 + t18*c_q1;
+  const double t39 = -t36*s_q1 + t35*c_q1;
+  J[0] = 0.0;
+  J[1] = 0.0;
+  J[2] = 0.0;
+  J[3] = 0.0;
+  J[4] = 0.0;
+  J[5] = 0.0;
+  J[6] = 0.0;
+  J[7] = 0.0;
+  J[8] = 0.0;
+  J[9] = 0.0;
+  J[10] = 0.0;
+  J[11] = 0.0;
+  J[12] = (-1.0);
+  J[13] = 0.0;
+  J[14] = 0.0;
+  J[15] = 0.0;
+  J[16] = 0.0;
+  J[17] = 0.0;
+  J[18] = -t1*t2 + t0*t4;
+  J[19] = t0*t6 + c_q2*t7 + t8*t2;
+  J[20] = 0.0;
+  J[21] = t5*t4 - t1*t9;
+  J[22] = -s_q2*t7 + t6*t5 + t8*t9;
+  J[23] = 0.0;
+  J[24] = c_q1*t4 + s_q1*t1;
+  J[25] = t6*c_q1 - t8*s_q1;
+  J[26] = 0.0;
+  J[27] = c_q2;
+  J[28] = t0*c_q1 - s_q1*t2;
+  J[29] = 0.0;
+  J[30] = -s_q2;
+  J[31] = -s_q1*t9 + c_q1*t5;
+  J[32] = 0.0;
+  J[33] = 0.0;
+  J[34] = 1.0;
+  J[35] = 0.0;
+  J[36] = t13*t17 + t18*t20;
+  J[37] = t23*t26 - t17*t29 - t30*t18;
+  J[38] = -t31*t17 - t18*t33 + t34*t26;
+  J[39] = t35*t20 + t13*t36;
+  J[40] = t23*t37 - t36*t29 - t35*t30;
+  J[41] = -t35*t33 - t31*t36 + t34*t37;
+  J[42] = -t22 + t21;
+  J[43] = s_q1*t29 - t30*c_q1;
+  J[44] = t31*s_q1 - c_q1*t33;
+  J[45] = t26;
+  J[46] = t38;
+  J[47] = t38;
+  J[48] = t37;
+  J[49] = t39;
+  J[50] = t39;
+  J[51] = 0.0;
+  J[52] = 1.0;
+  J[53] = 1.0;
+}
+
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k0 = -0.254;  // -l2
   constexpr double k_l3 = 0.254;  // l3

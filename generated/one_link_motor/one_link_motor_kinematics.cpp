@@ -38,6 +38,16 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[5] = 1.0;
 }
 
+void frame_jacobians_local(const double* q, double* J) noexcept {
+  (void)q;
+  J[0] = 0.0;
+  J[1] = 0.0;
+  J[2] = 0.0;
+  J[3] = 0.0;
+  J[4] = 0.0;
+  J[5] = 1.0;
+}
+
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);

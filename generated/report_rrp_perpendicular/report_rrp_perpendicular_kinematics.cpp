@@ -150,6 +150,87 @@ void frame_jacobians(const double* q, double* J) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
+void frame_jacobians_local(const double* q, double* J) noexcept {
+  constexpr double k_A2 = 0.27999999999999997;  // A2
+  constexpr double k1 = -0.27999999999999997;  // -A2
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
+  const double t0 = c_T2*s_T1;
+  const double t1 = c_T2*c_T1;
+  const double t2 = -c_T1*t0 + s_T1*t1;
+  const double t3 = s_T2*s_T1;
+  const double t4 = t3*c_T1;
+  const double t5 = s_T2*c_T1;
+  const double t6 = s_T1*t5;
+  const double t7 = t4 - t6;
+  const double t8 = s_T1*s_T1;
+  const double t9 = c_T1*c_T1;
+  const double t10 = q[2]*s_T2;
+  const double t11 = (-t10 + c_T2*k_A2)*c_T1;
+  const double t12 = (c_T2*k1 + t10)*s_T1;
+  const double t13 = c_T2*q[2] + s_T2*k_A2;
+  const double t14 = c_T1*t13;
+  const double t15 = t13*s_T1;
+  const double t16 = c_T1*t11 - s_T1*t12;
+  J[0] = 0.0;
+  J[1] = 0.0;
+  J[2] = 0.0;
+  J[3] = 0.0;
+  J[4] = 0.0;
+  J[5] = 0.0;
+  J[6] = 0.0;
+  J[7] = 0.0;
+  J[8] = 0.0;
+  J[9] = 0.0;
+  J[10] = 0.0;
+  J[11] = 0.0;
+  J[12] = 0.0;
+  J[13] = 0.0;
+  J[14] = 0.0;
+  J[15] = 1.0;
+  J[16] = 0.0;
+  J[17] = 0.0;
+  J[18] = 0.0;
+  J[19] = 0.0;
+  J[20] = 0.0;
+  J[21] = 0.0;
+  J[22] = 0.0;
+  J[23] = 0.0;
+  J[24] = 0.0;
+  J[25] = 0.0;
+  J[26] = 0.0;
+  J[27] = s_T2;
+  J[28] = t2;
+  J[29] = 0.0;
+  J[30] = c_T2;
+  J[31] = t7;
+  J[32] = 0.0;
+  J[33] = 0.0;
+  J[34] = t8 + t9;
+  J[35] = 0.0;
+  J[36] = t0*t11 + t1*t12;
+  J[37] = -t14*t1 - t15*t0 + s_T2*t16;
+  J[38] = -t3*t0 + c_T2*s_T2 - t1*t5;
+  J[39] = t16;
+  J[40] = -c_T1*t15 + t14*s_T1;
+  J[41] = t6 - t4;
+  J[42] = -t12*t5 - t3*t11;
+  J[43] = t14*t5 + c_T2*t16 + t3*t15;
+  J[44] = c_T2*c_T2 + t3*t3 + t5*t5;
+  J[45] = s_T2;
+  J[46] = t2;
+  J[47] = 0.0;
+  J[48] = 0.0;
+  J[49] = -t9 - t8;
+  J[50] = 0.0;
+  J[51] = c_T2;
+  J[52] = t7;
+  J[53] = 0.0;
+}
+
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k0 = -0.27999999999999997;  // -A2
   constexpr double k_C4 = 0.23999999999999999;  // C4

@@ -159,6 +159,86 @@ void frame_jacobians(const double* q, double* J, const Params& p) noexcept {
   J[53] = 0.0;
 }
 
+void frame_jacobians_local(const double* q, double* J, const Params& p) noexcept {
+  (void)p;
+  constexpr double k_A2 = 0.29999999999999999;  // A2
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T3, c_T3] = sin_cos(q[2]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
+  const double t0 = c_T2*c_T3 - s_T2*s_T3;
+  const double t1 = t0*s_T1;
+  const double t2 = c_T2*k_A2;
+  const double t3 = t2*c_T1;
+  const double t4 = t0*c_T1;
+  const double t5 = t2*s_T1;
+  const double t6 = s_T2*k_A2;
+  const double t7 = c_T1*t6;
+  const double t8 = s_T1*t6;
+  const double t9 = c_T2*s_T3;
+  const double t10 = s_T2*c_T3;
+  const double t11 = t9 + t10;
+  const double t12 = (c_T1*c_T1 + s_T1*s_T1)*t2;
+  const double t13 = -t9 - t10;
+  const double t14 = c_T1*t13;
+  const double t15 = t13*s_T1;
+  const double t16 = -t1*c_T1 + s_T1*t4;
+  const double t17 = -t15*c_T1 + t14*s_T1;
+  J[0] = 0.0;
+  J[1] = 0.0;
+  J[2] = 0.0;
+  J[3] = 0.0;
+  J[4] = 0.0;
+  J[5] = 0.0;
+  J[6] = 0.0;
+  J[7] = 0.0;
+  J[8] = 0.0;
+  J[9] = 0.0;
+  J[10] = 0.0;
+  J[11] = 0.0;
+  J[12] = 0.0;
+  J[13] = 0.0;
+  J[14] = 0.0;
+  J[15] = 1.0;
+  J[16] = 0.0;
+  J[17] = 0.0;
+  J[18] = 0.0;
+  J[19] = 0.0;
+  J[20] = 0.0;
+  J[21] = 0.0;
+  J[22] = 0.0;
+  J[23] = 0.0;
+  J[24] = 0.0;
+  J[25] = 0.0;
+  J[26] = 0.0;
+  J[27] = s_T2;
+  J[28] = 0.0;
+  J[29] = 0.0;
+  J[30] = c_T2;
+  J[31] = 0.0;
+  J[32] = 0.0;
+  J[33] = 0.0;
+  J[34] = 1.0;
+  J[35] = 0.0;
+  J[36] = t1*t3 - t4*t5;
+  J[37] = -t7*t4 - t1*t8 + t11*t12;
+  J[38] = 0.0;
+  J[39] = -t14*t5 + t15*t3;
+  J[40] = -t15*t8 + t0*t12 - t7*t14;
+  J[41] = 0.0;
+  J[42] = -s_T1*t5 - c_T1*t3;
+  J[43] = -t7*s_T1 + c_T1*t8;
+  J[44] = 0.0;
+  J[45] = t11;
+  J[46] = t16;
+  J[47] = t16;
+  J[48] = t0;
+  J[49] = t17;
+  J[50] = t17;
+  J[51] = 0.0;
+  J[52] = 1.0;
+  J[53] = 1.0;
+}
+
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).

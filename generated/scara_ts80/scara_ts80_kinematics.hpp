@@ -26,6 +26,9 @@ void jacobian_tool(const double* q, double* J) noexcept;
 // J (kDof blocks of 6 x kDof, row-major): block k-1 is the base-axes Jacobian of link frame k's
 // origin (the frames of transforms(), kJointNames order); its columns beyond joint k are zero.
 void frame_jacobians(const double* q, double* J) noexcept;
+// J (kDof blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes
+// (link frame k's origin velocity and angular velocity, seen from frame k).
+void frame_jacobians_local(const double* q, double* J) noexcept;
 // Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept;
 // q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;
