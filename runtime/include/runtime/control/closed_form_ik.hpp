@@ -156,7 +156,8 @@ class ClosedFormIk {
     Vec3 pos;
     Mat3 R;
     kin_.pose(q.data(), p_, pos, kPositionOnly ? nullptr : &R);
-    double e = std::hypot(pos[0] - target.p[0], pos[1] - target.p[1], pos[2] - target.p[2]);
+    const double dx = pos[0] - target.p[0], dy = pos[1] - target.p[1], dz = pos[2] - target.p[2];
+    double e = std::sqrt(dx * dx + dy * dy + dz * dz);
     if constexpr (!kPositionOnly)
       for (std::size_t i = 0; i < 9; ++i) e = std::fmax(e, std::fabs(R[i] - target.R[i]));
     return e;

@@ -54,7 +54,7 @@ Vec<C> mul_t(const std::array<double, R * C>& A, const Vec<R>& x) noexcept {
 // rounding precisely where it matters (near a singular matrix) and an upper bound elsewhere.
 // 0 when a pivot is not positive (A singular to rounding).
 template <std::size_t N>
-double min_eigenvalue_psd(const std::array<double, N * N>& A, int iterations = 6) noexcept {
+double min_eigenvalue_psd(const std::array<double, N * N>& A, int iterations = 3) noexcept {
   std::array<double, N * N> L{};
   std::array<double, N> d{};
   for (std::size_t j = 0; j < N; ++j) {
