@@ -242,7 +242,8 @@ TEST_CASE("min_eigenvalue_psd: exact near singular matrices, an upper bound else
     for (int i = 0; i < 36; ++i) a[static_cast<std::size_t>(i)] = A(i / 6, i % 6);
     const double exact = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(A).eigenvalues()(0);
     const double est = runtime::control::linalg::min_eigenvalue_psd<6>(a);
-    CHECK(est >= exact * (1 - 1e-9) - 1e-15);  // from above
-    if (eps < 1e-2) CHECK(est == Approx(exact).epsilon(1e-6).margin(1e-14));
+    const double noise = 1e-14 * A.trace();  // eigenvalues below this are rounding noise of A
+    CHECK(est >= exact * (1 - 1e-9) - noise);  // from above
+    if (eps < 1e-2) CHECK(est == Approx(exact).epsilon(1e-6).margin(noise));
   }
 }
