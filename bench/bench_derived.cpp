@@ -113,7 +113,8 @@ void fd_fd_derivatives(const double* q, const double* qd, const double* tau, dou
 }
 
 const char* const kRows[] = {"inverse_dynamics",  "forward_dynamics",         "forward_assembled",
-                             "jacobian",          "jacobian_dot",             "coriolis",
+                             "jacobian",          "jacobian_tool",            "frame_jacobians",
+                             "frame_jacobians_local", "jacobian_dot",         "coriolis",
                              "id_derivatives",    "id_derivatives_fd",        "fd_derivatives",
                              "fd_derivatives_fd", "regressor",                "regressor_passivity",
                              "ik_kernel",         "ik_closed_form",           "ik_dls"};
@@ -168,6 +169,21 @@ void register_model(const std::string& name, std::uint64_t seed) {
   reg("jacobian", [p](States<K>& s, int k) {
     std::array<double, 6 * n> J;
     K::jacobian(s.q[k].data(), J.data(), p);
+    benchmark::DoNotOptimize(J);
+  });
+  reg("jacobian_tool", [p](States<K>& s, int k) {
+    std::array<double, 6 * n> J;
+    K::jacobian_tool(s.q[k].data(), J.data(), p);
+    benchmark::DoNotOptimize(J);
+  });
+  reg("frame_jacobians", [p](States<K>& s, int k) {
+    std::array<double, 6 * n * n> J;
+    K::frame_jacobians(s.q[k].data(), J.data(), p);
+    benchmark::DoNotOptimize(J);
+  });
+  reg("frame_jacobians_local", [p](States<K>& s, int k) {
+    std::array<double, 6 * n * n> J;
+    K::frame_jacobians_local(s.q[k].data(), J.data(), p);
     benchmark::DoNotOptimize(J);
   });
   reg("jacobian_dot", [p](States<K>& s, int k) {
