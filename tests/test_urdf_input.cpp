@@ -18,7 +18,9 @@
 #include "gendyn/export/export.hpp"
 #include "gendyn/model/load.hpp"
 #include "gendyn/passes/pipeline.hpp"
+#include "gendyn/ir/graph.hpp"
 #include "gendyn/sym/derive.hpp"
+#include "gendyn/sym/ik.hpp"
 #include "gendyn/sym/lower.hpp"
 #include "reference/numeric_rnea.hpp"
 #include "support/kernel_table.hpp"
@@ -194,6 +196,36 @@ TEST_CASE("URDF input: models/ur3.urdf agrees with models/ur3.yaml", "[urdf]") {
     INFO("worst tau " << w.tau << ", M " << w.M << ", G " << w.G << ", tool " << w.tool);
     check(w);
   }
+}
+
+TEST_CASE("URDF input: closed-form IK is derived for models/ur3.urdf's general origins too", "[urdf][ik]") {
+  // Joint frames from xyz/rpy origins, not DH rows: the same search finds the same order of
+  // joints, and every candidate set (after the default passes) holds the configuration a pose
+  // came from. Evaluated on the IR, against the reference's forward kinematics.
+  const model::RobotModel u = model::load_model(std::string(GENDYN_MODELS_DIR) + "/ur3.urdf");
+  const sym::Derivation d = sym::derive(u);
+  const sym::IkPlan plan = sym::derive_ik(u, d);
+  REQUIRE(plan.solved);
+  CHECK(plan.solutions == 8);
+  CHECK_FALSE(plan.position_only);
+  const ir::Kernel ik = passes::run_pipeline(sym::lower_ik(d, plan), passes::parse_pipeline(passes::kDefaultPipeline));
+  const gendyn_test::ref::RefArm arm(u);
+  gendyn_test::ref::StateSampler sampler(arm, 99);
+  int found = 0;
+  const int states = 100;
+  for (int s = 0; s < states; ++s) {
+    const Eigen::VectorXd truth = sampler.q();
+    const Eigen::Matrix4d pose = gendyn_test::ref::transforms(arm, truth).back();
+    const std::vector<double> out = ir::evaluate(ik, [&](const ir::Input& in) { return pose(in.index / 4, in.index % 4); });
+    bool hit = false;
+    for (int k = 0; k < 8 && !hit; ++k) {  // outputs: q_sol (8 x 6), then reach
+      double worst = 0;
+      for (int j = 0; j < 6; ++j) worst = std::max(worst, std::abs(std::remainder(out[static_cast<std::size_t>(6 * k + j)] - truth(j), 2 * M_PI)));
+      hit = worst < 1e-7;
+    }
+    found += hit;
+  }
+  CHECK(found >= states - 1);
 }
 
 TEST_CASE("URDF input: general axes, fixed joints merged, limits and dynamics", "[urdf]") {
