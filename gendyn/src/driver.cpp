@@ -5,6 +5,8 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "gendyn/passes/fold_constants.hpp"
@@ -184,7 +186,13 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   }
   if (opt.kernels.count("inverse_kinematics")) {
     // Last of all: it makes GiNaC symbols of its own, which must not reorder the terms above.
-    sym::IkPlan plan = sym::derive_ik(m, d);
+    sym::IkPlan plan;
+    try {
+      plan = sym::derive_ik(m, d);
+    } catch (const std::exception& e) {  // a bug in the search must not cost the user the other kernels
+      plan.solved = false;
+      plan.reason = std::string("the derivation failed (") + e.what() + ")";
+    }
     if (plan.solved) {
       ks.inverse_kinematics = sym::lower_ik(d, plan);
       ks.ik_solutions = plan.solutions;

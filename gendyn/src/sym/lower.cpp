@@ -16,7 +16,7 @@ using GiNaC::ex;
 
 class Lowerer {
  public:
-  Lowerer(const Derivation& d, ir::Graph& g, const ExNodeMap* bound = nullptr) : d_(d), g_(g), bound_(bound) {
+  Lowerer(const Derivation& d, ir::Graph& g, const ExNodeMap* bound = nullptr) : g_(g), bound_(bound) {
     for (const auto& [s, info] : d.symbols) table_.emplace(s, &info);
   }
 
@@ -29,7 +29,6 @@ class Lowerer {
   }
 
  private:
-  const Derivation& d_;
   ir::Graph& g_;
   const ExNodeMap* bound_;
   std::unordered_map<ex, const SymbolInfo*, std::hash<ex>, GiNaC::ex_is_equal> table_;
