@@ -174,11 +174,24 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     ro.friction = opt.friction;
     ro.regroup = false;
     sym::Regressor rg = sym::build_regressor(m, sym::derive(m, ro), opt.friction);
-    for (ir::Kernel* k : {&rg.kernel, &rg.passivity}) {
+    {
       KernelReport rep;
-      rep.kernel = k->name;
-      rep.stages = run_stages(*k, passes::parse_pipeline(opt.passes), opt.hooks);
+      rep.kernel = rg.kernel.name;
+      rep.stages = run_stages(rg.kernel, passes::parse_pipeline(opt.passes), opt.hooks);
       r.report.push_back(rep);
+    }
+    {
+      // Slotine–Li's regressor two ways (three Newton–Euler passes, or the Christoffel symbols):
+      // the cheaper after the passes is the kernel.
+      KernelReport polar, christoffel;
+      polar.kernel = christoffel.kernel = rg.passivity.name;
+      polar.stages = run_stages(rg.passivity, passes::parse_pipeline(opt.passes), opt.hooks);
+      christoffel.stages = run_stages(rg.passivity_christoffel, passes::parse_pipeline(opt.passes), opt.hooks);
+      if (christoffel.stages.back().second.weighted() < polar.stages.back().second.weighted()) {
+        rg.passivity = std::move(rg.passivity_christoffel);
+        polar = std::move(christoffel);
+      }
+      r.report.push_back(polar);
     }
     ks.regressor = std::move(rg.kernel);
     ks.regressor_passivity = std::move(rg.passivity);

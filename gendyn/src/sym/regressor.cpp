@@ -39,14 +39,39 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
   for (std::size_t i = 0; i < un; ++i) tau.push_back(lower_expr(d, d.tau[i], g));
   std::map<std::string, double> defaults(d.params.begin(), d.params.end());
   // Slotine–Li's M(q) a + C(q, q̇) v + G(q) with the reference velocity v = q̇_r and acceleration
-  // a = q̈_r: linear in the same parameters, through the same base parameters (C comes from M).
-  std::vector<ir::NodeId> tau_sl, sl_accel;
+  // a = q̈_r, C from the Christoffel symbols of M: linear in the same parameters, through the same
+  // base parameters. The Christoffel symbols Γ_kji are symmetric in i, j, so C(q, q̇) v = C(q, v) q̇
+  // is the polarisation of V(q, q̇) = C(q, q̇) q̇:  C(q, q̇) v = ¼ [V(q̇ + v) − V(q̇ − v)]. Hence
+  //   M a + C(q, q̇) v + G = τ(q, 0, a) + ¼ [τ(q, q̇ + v, 0) − τ(q, q̇ − v, 0)]
+  // (G cancels in the difference): three Newton–Euler passes instead of n³ Christoffel terms.
+  std::vector<ir::NodeId> tau_sl, tau_cf, sl_accel;
   {
-    std::vector<ir::NodeId> M, a, v, qd;
+    std::vector<ir::NodeId> a, v, plus, minus;
+    const ir::NodeId zero = g.constant(0);
     for (std::size_t i = 0; i < un; ++i) {
       const std::string& jn = m.joints[i].name, ix = "[" + std::to_string(i) + "]";
       a.push_back(g.input({ir::InputKind::kQdd, static_cast<int>(i), "qdd_r_" + jn, "qdd_r" + ix}));
       v.push_back(g.input({ir::InputKind::kQdRef, static_cast<int>(i), "qd_r_" + jn, "qd_r" + ix}));
+      const ir::NodeId qd = lower_expr(d, d.qd[i], g);
+      plus.push_back(g.add({qd, v.back()}));
+      minus.push_back(g.add({qd, g.neg(v.back())}));
+    }
+    auto at = [&](const std::vector<ir::NodeId>* velocity, const std::vector<ir::NodeId>* accel) {
+      return ir::substitute(g, tau, [&](const ir::Input& in, ir::NodeId self) {
+        const auto k = static_cast<std::size_t>(in.index);
+        if (in.kind == ir::InputKind::kQd) return velocity ? (*velocity)[k] : zero;
+        if (in.kind == ir::InputKind::kQdd) return accel ? (*accel)[k] : zero;
+        return self;
+      });
+    };
+    const std::vector<ir::NodeId> inertia = at(nullptr, &a), vp = at(&plus, nullptr), vm = at(&minus, nullptr);
+    const ir::NodeId quarter = g.constant(0.25);
+    for (std::size_t r = 0; r < un; ++r) tau_sl.push_back(g.add({inertia[r], g.mul({quarter, g.add({vp[r], g.neg(vm[r])})})}));
+    sl_accel = a;
+    // The same from the Christoffel symbols directly (cheaper for short chains, where the three
+    // passes cost more than the n³ terms): both are built, the driver keeps the cheaper.
+    std::vector<ir::NodeId> M, qd;
+    for (std::size_t i = 0; i < un; ++i) {
       qd.push_back(lower_expr(d, d.qd[i], g));
       for (std::size_t j = 0; j < un; ++j) M.push_back(lower_expr(d, d.M(static_cast<unsigned>(i), static_cast<unsigned>(j)), g));
     }
@@ -57,20 +82,20 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
         terms.push_back(g.mul({M[r * un + c], a[c]}));
         terms.push_back(g.mul({C[r * un + c], v[c]}));
       }
-      tau_sl.push_back(g.add(terms));
+      tau_cf.push_back(g.add(terms));
     }
-    for (std::size_t i = 0; i < un; ++i) sl_accel.push_back(a[i]);
   }
   auto qd_node = [&](std::size_t i) { return lower_expr(d, d.qd[i], g); };
   auto qdd_node = [&](std::size_t i) { return lower_expr(d, d.qdd[i], g); };
-  std::vector<std::vector<ir::NodeId>> cols, sl_cols;  // per full parameter: one node per joint
+  std::vector<std::vector<ir::NodeId>> cols, sl_cols, cf_cols;  // per full parameter: one node per joint
   auto add_column = [&](const std::string& name, const std::string& about, double value, std::vector<ir::NodeId> c,
-                        std::vector<ir::NodeId> sl = {}) {
+                        std::vector<ir::NodeId> sl = {}, std::vector<ir::NodeId> cf = {}) {
     r.base.full_names.push_back(name);
     r.base.full_about.push_back(about);
     r.base.full_defaults.push_back(value);
     cols.push_back(std::move(c));
     sl_cols.push_back(sl.empty() ? cols.back() : std::move(sl));
+    cf_cols.push_back(cf.empty() ? sl_cols.back() : std::move(cf));
   };
   // Inertial columns, in the kept order.
   auto inertial = [&](const std::string& kind, std::size_t link) {
@@ -78,10 +103,10 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
     auto it = defaults.find(name);
     if (it == defaults.end()) throw std::logic_error("regressor: no parameter " + name);
     auto seed = [&](const ir::Input& in) { return g.constant(in.kind == ir::InputKind::kParam && in.name == name ? 1 : 0); };
-    std::vector<ir::NodeId> c = ir::derivative(g, tau, seed), sl = ir::derivative(g, tau_sl, seed);
+    std::vector<ir::NodeId> c = ir::derivative(g, tau, seed), sl = ir::derivative(g, tau_sl, seed), cf = ir::derivative(g, tau_cf, seed);
     const std::string& ln = m.links[link].name;
     std::string about = kind == "m" ? ln + " mass" : kind[0] == 'm' ? ln + " first moment m*c" + kind.substr(1) : ln + " inertia " + kind.substr(1) + " about its frame origin";
-    add_column(name, about, it->second, c, sl);
+    add_column(name, about, it->second, c, sl, cf);
   };
   for (std::size_t l = 0; l < un; ++l)
     for (const char* k : kInertialOrder) inertial(k, l);
@@ -196,11 +221,14 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
   r.kernel.graph = full.graph;
   r.passivity.name = "regressor_passivity";
   r.passivity.graph = full.graph;
+  r.passivity_christoffel.name = "regressor_passivity";
+  r.passivity_christoffel.graph = full.graph;
   for (std::size_t i = 0; i < un; ++i)
     for (int b = 0; b < rank; ++b) {
       const auto col = static_cast<std::size_t>(kept[static_cast<std::size_t>(b)]);
       r.kernel.outputs.push_back({"Y", static_cast<int>(i) * rank + b, cols[col][i]});
       r.passivity.outputs.push_back({"Y", static_cast<int>(i) * rank + b, sl_cols[col][i]});
+      r.passivity_christoffel.outputs.push_back({"Y", static_cast<int>(i) * rank + b, cf_cols[col][i]});
     }
   return r;
 }

@@ -22,8 +22,12 @@ namespace gendyn::sym {
 // after; base.K: β = K π with K[b][base_columns[b]] = 1.
 struct Regressor {
   ir::Kernel kernel;     // "regressor": Y[n * base] row-major, τ(q, q̇, q̈) = Y β
-  // "regressor_passivity": Y[n * base] with M(q) q̈_r + C(q, q̇) q̇_r + G(q) + F(q̇) = Y β (Slotine–Li).
+  // "regressor_passivity": Y[n * base] with M(q) q̈_r + C(q, q̇) q̇_r + G(q) + F(q̇) = Y β (Slotine–Li),
+  // C from the Christoffel symbols; built from three Newton–Euler passes (C q̇_r as the polarisation
+  // of V), and once more from the Christoffel symbols directly. Same values; the driver keeps the
+  // cheaper after the passes.
   ir::Kernel passivity;
+  ir::Kernel passivity_christoffel;
   BaseParameters base;
 };
 
