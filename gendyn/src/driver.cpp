@@ -157,12 +157,15 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     std::vector<GiNaC::ex> raw = d.dof <= kMaxRawDof ? raw_outputs(d, rep.kernel) : std::vector<GiNaC::ex>{};
     if (!raw.empty()) rep.stages.push_back({"raw", raw_count(raw)});
     const Candidate* c = &plain;
-    // The transform list has no inertia in it: only a different GiNaC term order could make
-    // its "regrouped" twin cheaper, and the kernel would then carry a misleading note.
+    // The transform list has no inertia in it: only a different GiNaC term order could make its
+    // "regrouped" twin cheaper. Nor have the Jacobians: for them the cheaper twin is kept, but it
+    // is the same kernel in another term order, so it carries no regrouping note.
+    static const std::set<std::string> kKinematic = {"jacobian", "jacobian_tool", "frame_jacobians", "frame_jacobians_local",
+                                                      "jacobian_dot"};
     if (grouped && rep.kernel != "transforms" && grouped->final_counts[i].total() < plain.final_counts[i].total()) {
       c = &*grouped;
       *chosen[i] = *grouped->ks.all()[i];
-      rep.regrouped = true;
+      rep.regrouped = !kKinematic.count(rep.kernel);
     }
     rep.stages.insert(rep.stages.end(), c->stages[i].begin(), c->stages[i].end());
     r.report.push_back(rep);

@@ -6,9 +6,6 @@
 
 namespace crs_arm_heavy {
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k_l3 = 0.254;  // l3
   constexpr double k1 = -0.254;  // -l2
@@ -98,9 +95,6 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[17] = 1.0;
 }
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k_l2 = 0.254;  // l2
   constexpr double k1 = -0.254;  // -l2
@@ -180,9 +174,6 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[53] = 0.0;
 }
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void frame_jacobians_local(const double* q, double* J) noexcept {
   constexpr double k_l2 = 0.254;  // l2
   constexpr double k1 = -0.254;  // -l2
@@ -287,9 +278,6 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[53] = 1.0;
 }
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k0 = -0.254;  // -l2
   constexpr double k_l3 = 0.254;  // l3

@@ -43,9 +43,6 @@ void jacobian(const double* q, double* J) noexcept {
   J[17] = 0.0;
 }
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void jacobian_tool(const double* q, double* J) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);

@@ -6,9 +6,6 @@
 
 namespace report_rrp_parallel {
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k_C3 = 0.040000000000000001;  // C3
   constexpr double k_A2 = 0.25;  // A2
@@ -43,9 +40,6 @@ void jacobian(const double* q, double* J) noexcept {
   J[17] = 0.0;
 }
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void jacobian_tool(const double* q, double* J) noexcept {
   constexpr double k0 = -0.25;  // -A2
   constexpr double k1 = 0.31;  // C3 + C4

@@ -6,9 +6,6 @@
 
 namespace report_rrp_perpendicular {
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k0 = -0.27999999999999997;  // -A2
   constexpr double k_C4 = 0.23999999999999999;  // C4
@@ -78,9 +75,6 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[17] = 0.0;
 }
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k0 = -0.27999999999999997;  // -A2
   constexpr double k_A2 = 0.27999999999999997;  // A2
@@ -147,9 +141,6 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[53] = 0.0;
 }
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void frame_jacobians_local(const double* q, double* J) noexcept {
   constexpr double k_A2 = 0.27999999999999997;  // A2
   constexpr double k1 = -0.27999999999999997;  // -A2
@@ -228,9 +219,6 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[53] = 0.0;
 }
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k0 = -0.27999999999999997;  // -A2
   constexpr double k_C4 = 0.23999999999999999;  // C4

@@ -6,9 +6,6 @@
 
 namespace report_rrr {
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void jacobian(const double* q, double* J, const Params& p) noexcept {
   (void)p;
   constexpr double k0 = -0.29999999999999999;  // -A2
@@ -46,9 +43,6 @@ void jacobian(const double* q, double* J, const Params& p) noexcept {
   J[17] = 0.0;
 }
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void jacobian_tool(const double* q, double* J, const Params& p) noexcept {
   (void)p;
   constexpr double k_A3 = 0.28000000000000003;  // A3
@@ -239,9 +233,6 @@ void frame_jacobians_local(const double* q, double* J, const Params& p) noexcept
   J[53] = 1.0;
 }
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, const Params& p) noexcept {
   (void)p;
   constexpr double k_A3 = 0.28000000000000003;  // A3

@@ -90,9 +90,6 @@ void jacobian(const double* q, double* J) noexcept {
   J[35] = t13*s_wrist_2;
 }
 
-// From the inertial parameters regrouped into base parameters: the part of each link that looks the
-// same at every angle of its joint rides on the link before (same results as the model as written;
-// gendyn --no-regroup keeps them).
 void jacobian_tool(const double* q, double* J) noexcept {
   constexpr double k0 = 0.2132;  // -a3
   constexpr double k_a2 = -0.24360000000000001;  // a2
