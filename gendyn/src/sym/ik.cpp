@@ -248,15 +248,8 @@ class Solver {
         for (; b < bc; ++b) mid = mul(mid, f[static_cast<std::size_t>(b)]);
         if (plan_.position_only && bc != end) continue;
         const std::string where = fmt::format("chain cut at {} and {}", cut_name(m_, a), cut_name(m_, bc));
-        matrix L = plan_.position_only ? matrix(left[static_cast<std::size_t>(a)]) : mul(mul(left[static_cast<std::size_t>(a)], Td), right[static_cast<std::size_t>(bc)]);
-        if (plan_.position_only) {  // L = left · p_d
-          matrix p(4, 1);
-          for (unsigned r = 0; r < 3; ++r) p(r, 0) = plan_.target[r * 4 + 3];
-          p(3, 0) = 1;
-          matrix lp = mul(L, p), Lc(4, 4);
-          for (unsigned r = 0; r < 4; ++r) Lc(r, 3) = lp(r, 0);
-          L = Lc;
-        }
+        // (Position only: bc is the end, right[bc] = I, and only L's position column is used.)
+        const matrix L = mul(mul(left[static_cast<std::size_t>(a)], Td), right[static_cast<std::size_t>(bc)]);
         ex len = 0;
         for (unsigned r = 0; r < 3; ++r) {
           len += GiNaC::pow(L(r, 3), 2) - GiNaC::pow(mid(r, 3), 2);

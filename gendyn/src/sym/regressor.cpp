@@ -46,15 +46,15 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
   // (G cancels in the difference): three Newton–Euler passes instead of n³ Christoffel terms.
   std::vector<ir::NodeId> tau_sl, tau_cf, sl_accel;
   {
-    std::vector<ir::NodeId> a, v, plus, minus;
+    std::vector<ir::NodeId> a, v, qd, plus, minus;
     const ir::NodeId zero = g.constant(0);
     for (std::size_t i = 0; i < un; ++i) {
       const std::string& jn = m.joints[i].name, ix = "[" + std::to_string(i) + "]";
       a.push_back(g.input({ir::InputKind::kQdd, static_cast<int>(i), "qdd_r_" + jn, "qdd_r" + ix}));
       v.push_back(g.input({ir::InputKind::kQdRef, static_cast<int>(i), "qd_r_" + jn, "qd_r" + ix}));
-      const ir::NodeId qd = lower_expr(d, d.qd[i], g);
-      plus.push_back(g.add({qd, v.back()}));
-      minus.push_back(g.add({qd, g.neg(v.back())}));
+      qd.push_back(lower_expr(d, d.qd[i], g));
+      plus.push_back(g.add({qd.back(), v.back()}));
+      minus.push_back(g.add({qd.back(), g.neg(v.back())}));
     }
     auto at = [&](const std::vector<ir::NodeId>* velocity, const std::vector<ir::NodeId>* accel) {
       return ir::substitute(g, tau, [&](const ir::Input& in, ir::NodeId self) {
@@ -70,9 +70,8 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
     sl_accel = a;
     // The same from the Christoffel symbols directly (cheaper for short chains, where the three
     // passes cost more than the n³ terms): both are built, the driver keeps the cheaper.
-    std::vector<ir::NodeId> M, qd;
+    std::vector<ir::NodeId> M;
     for (std::size_t i = 0; i < un; ++i) {
-      qd.push_back(lower_expr(d, d.qd[i], g));
       for (std::size_t j = 0; j < un; ++j) M.push_back(lower_expr(d, d.M(static_cast<unsigned>(i), static_cast<unsigned>(j)), g));
     }
     const std::vector<ir::NodeId> C = christoffel_coriolis(g, M, qd);

@@ -32,8 +32,9 @@ constexpr bool has_closed_form_ik() noexcept {
 
 template <class Model>
 class CartesianLine {
-  struct NoClosedForm {};
   static constexpr bool kClosedForm = has_closed_form_ik<Model>();
+  struct NoClosedForm {};
+  using ClosedSolver = std::conditional_t<kClosedForm, control::ClosedFormIk<Model>, NoClosedForm>;
 
  public:
   static constexpr int kDof = Model::kDof;
@@ -53,7 +54,7 @@ class CartesianLine {
   // From the tool pose at q_start to p_end in `duration` seconds.
   CartesianLine(const Vec& q_start, const Vec3& p_end, double duration, control::IkOptions ik = {},
                 Params p = {}, double rate_damping = 1e-4) noexcept
-      : p_(p), ik_(ik, p), closed_(closed_options(ik), p), q_(q_start), p1_(p_end), s_(make_quintic(0.0, 1.0, duration)), lambda_(rate_damping) {
+      : p_(p), ik_(ik, p), closed_(make_closed(ik, p)), q_(q_start), p1_(p_end), s_(make_quintic(0.0, 1.0, duration)), lambda_(rate_damping) {
     kin_.pose(q_start.data(), p_, target_.p, &target_.R);  // R held for full-pose arms
     p0_ = target_.p;
   }
@@ -93,21 +94,19 @@ class CartesianLine {
 
  private:
   Params p_;
-  static auto closed_options(const control::IkOptions& ik) noexcept {
+  static ClosedSolver make_closed(const control::IkOptions& ik, const Params& p) noexcept {
     if constexpr (kClosedForm) {
-      typename control::ClosedFormIk<Model>::Options o;
+      typename ClosedSolver::Options o;
       o.tolerance = std::max(1e-8, ik.tolerance);
-      return o;
+      return ClosedSolver(o, p);
     } else {
-      return NoClosedForm{};
+      (void)ik, (void)p;
+      return {};
     }
   }
-  struct NoSolver {
-    NoSolver(NoClosedForm, const Params&) noexcept {}
-  };
 
   control::InverseKinematics<Model> ik_;
-  std::conditional_t<kClosedForm, control::ClosedFormIk<Model>, NoSolver> closed_;
+  ClosedSolver closed_;
   control::ToolKinematics<Model> kin_;
   Vec q_;
   Vec3 p0_{}, p1_;
