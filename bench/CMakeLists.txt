@@ -78,7 +78,7 @@ target_link_libraries(gendyn_bench_rne PUBLIC gendyn::core Eigen3::Eigen)
 target_include_directories(gendyn_bench_rne PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 gendyn_bench_flags(gendyn_bench_rne)
 
-add_executable(bench_kernels bench_kernels.cpp)
+add_executable(bench_kernels bench_kernels.cpp trig_floor.cpp)
 target_link_libraries(bench_kernels PRIVATE gendyn_bench_rne benchmark::benchmark ${kernel_libs})
 target_include_directories(bench_kernels PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(bench_kernels PRIVATE

@@ -5,7 +5,8 @@
 //          simplification" (Mathematica): the expanded form with products of sin/cos turned into
 //          multiple-angle sin/cos calls, constants folded; ur3: --passes=fold only (see CMakeLists)
 //   final  default pipeline         fold,trig,fold
-// plus a numeric recursive Newton-Euler (rne.cpp, fixed-size Eigen) for the inverse dynamics of
+// plus the joint angles' sines and cosines alone (trig_floor.cpp), the least time any kernel of the
+// model can take, and a numeric recursive Newton-Euler (rne.cpp, fixed-size Eigen) for the inverse dynamics of
 // report_rrr and ur3. Every figure is printed again at the end as a ratio against a baseline
 // measured in the same run. Before timing, the variants are checked to compute the same numbers
 // (and the numeric baseline the same torques); the program fails if they do not.
@@ -24,6 +25,7 @@
 #include "bench_common.hpp"
 #include "gendyn/model/load.hpp"
 #include "rne.hpp"
+#include "trig_floor.hpp"
 
 #include "puma3_simplified_alg_dynamics.hpp"
 #include "puma3_simplified_alg_inverse_dynamics.hpp"
@@ -212,8 +214,71 @@ std::vector<double> all_outputs(const StateSet& s, std::size_t i) {
   return all;
 }
 
+// Outputs of one kernel of variant V at state i, with q replaced (to find which angles it uses).
+template <class V>
+std::vector<double> kernel_outputs(Kernel k, const StateSet& s, std::size_t i, const double* q) {
+  constexpr int n = V::kDof;
+  const typename V::Params p{};
+  std::vector<double> out(16 * V::kFrames + n * n + 3 * n);
+  double* o = out.data();
+  switch (k) {
+    case Kernel::kInverseDynamics: V::inverse_dynamics(q, &s.qd[i * n], &s.qdd[i * n], o, p); break;
+    case Kernel::kMassMatrix: V::mass_matrix(q, o, p); break;
+    case Kernel::kGravity: V::gravity(q, o, p); break;
+    case Kernel::kDynamics:
+      V::dynamics(q, &s.qd[i * n], &s.base_acc[i * 3], &s.f_ext[i * 3], &s.m_ext[i * 3], o, o + n * n, o + n * n + n,
+                  o + n * n + 2 * n, p);
+      break;
+    case Kernel::kTransforms: V::transforms(q, o, p); break;
+  }
+  return out;
+}
+
+// The sines and cosines of the given angles alone, through the same loop as the kernels. The
+// angles of each state are gathered beforehand, so the loop does nothing else.
+struct TrigFloor {
+  int count = 0;
+  std::vector<double> angles;  // kStates x count
+};
+
+template <int N, bool Std>
+void run_trig_floor(benchmark::State& st, const TrigFloor& f) {
+  double sc[2 * N];
+  double* const o = sc;
+  std::size_t i = 0;
+  for (auto _ : st) {
+    if constexpr (Std)
+      trig_floor_std<N>(&f.angles[i * N], o);
+    else
+      trig_floor<N>(&f.angles[i * N], o);
+    benchmark::DoNotOptimize(o);
+    benchmark::ClobberMemory();
+    i = (i + 1) & (kStates - 1);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+template <bool Std>
+void register_trig_floor(const std::string& name, const TrigFloor& f) {
+  const TrigFloor* fp = &f;
+  switch (f.count) {
+    case 1: add(name, [fp](benchmark::State& st) { run_trig_floor<1, Std>(st, *fp); }); break;
+    case 2: add(name, [fp](benchmark::State& st) { run_trig_floor<2, Std>(st, *fp); }); break;
+    case 3: add(name, [fp](benchmark::State& st) { run_trig_floor<3, Std>(st, *fp); }); break;
+    case 4: add(name, [fp](benchmark::State& st) { run_trig_floor<4, Std>(st, *fp); }); break;
+    case 5: add(name, [fp](benchmark::State& st) { run_trig_floor<5, Std>(st, *fp); }); break;
+    case 6: add(name, [fp](benchmark::State& st) { run_trig_floor<6, Std>(st, *fp); }); break;
+    default: break;  // no angle used: no floor
+  }
+}
+
+std::string trig_name(const std::string& model, Kernel k, bool std_trig) {
+  return "trig_floor/" + model + "/" + kernel_name(k) + (std_trig ? "/std" : "/sin_cos");
+}
+
 using AddFn = void (*)(const std::string&, Kernel, const char*, const StateSet&);
 using OutFn = std::vector<double> (*)(const StateSet&, std::size_t);
+using KernelOutFn = std::vector<double> (*)(Kernel, const StateSet&, std::size_t, const double*);
 
 struct ModelEntry {
   const char* name;
@@ -221,17 +286,18 @@ struct ModelEntry {
   const bool* prismatic;
   AddFn add[3];  // raw, alg, final (raw may be null)
   OutFn out[3];
+  KernelOutFn final_kernel;
 };
 
 template <class R, class A, class F>
 ModelEntry entry(const char* name) {
   return {name, F::kDof, F::kPrismatic, {&register_kernel<R>, &register_kernel<A>, &register_kernel<F>},
-          {&all_outputs<R>, &all_outputs<A>, &all_outputs<F>}};
+          {&all_outputs<R>, &all_outputs<A>, &all_outputs<F>}, &kernel_outputs<F>};
 }
 template <class A, class F>
 ModelEntry entry_without_raw(const char* name) {
   return {name, F::kDof, F::kPrismatic, {nullptr, &register_kernel<A>, &register_kernel<F>},
-          {nullptr, &all_outputs<A>, &all_outputs<F>}};
+          {nullptr, &all_outputs<A>, &all_outputs<F>}, &kernel_outputs<F>};
 }
 
 // |a - b| relative to max(1, |b|), over all entries.
@@ -317,10 +383,48 @@ int main(int argc, char** argv) {
   }
   std::printf("\n");
 
+  // The angles each final kernel uses: those whose change (by 0.3 rad, at 8 states) changes an
+  // output. Their sines and cosines are that kernel's floor.
+  std::vector<std::unique_ptr<TrigFloor>> floors;
+  std::printf("angles each final kernel depends on (its trig floor):\n");
+  for (std::size_t m = 0; m < models.size(); ++m) {
+    const ModelEntry& e = models[m];
+    const StateSet& s = *states[m];
+    const int n = e.dof;
+    for (Kernel k : kKernels) {
+      std::vector<int> used;
+      for (int j = 0; j < n; ++j) {
+        if (e.prismatic[j]) continue;
+        double d = 0;
+        for (std::size_t i = 0; i < 8; ++i) {
+          std::vector<double> q(&s.q[i * n], &s.q[i * n] + n);
+          const std::vector<double> base = e.final_kernel(k, s, i, q.data());
+          q[j] += 0.3;
+          d = std::max(d, max_rel_diff(e.final_kernel(k, s, i, q.data()), base));
+        }
+        if (d > 1e-12) used.push_back(j);
+      }
+      auto f = std::make_unique<TrigFloor>();
+      f->count = static_cast<int>(used.size());
+      for (std::size_t i = 0; i < kStates; ++i)
+        for (int j : used) f->angles.push_back(s.q[i * n + j]);
+      std::string list;
+      for (int j : used) list += " q" + std::to_string(j + 1);
+      std::printf("  %-26s %-17s%s\n", e.name, kernel_name(k), used.empty() ? " (none)" : list.c_str());
+      floors.push_back(std::move(f));
+    }
+  }
+  std::printf("\n");
+
   // Registration, interleaved (model, kernel, variant) so that compared figures are measured
   // close together in time.
   for (std::size_t m = 0; m < models.size(); ++m) {
     const ModelEntry& e = models[m];
+    for (Kernel k : kKernels) {
+      const TrigFloor& f = *floors[m * std::size(kKernels) + static_cast<std::size_t>(k)];
+      register_trig_floor<false>(trig_name(e.name, k, false), f);
+      register_trig_floor<true>(trig_name(e.name, k, true), f);
+    }
     for (Kernel k : kKernels) {
       for (int v = 0; v < 3; ++v)
         if (e.add[v]) e.add[v](e.name, k, kVariants[v], *states[m]);
@@ -375,6 +479,23 @@ int main(int argc, char** argv) {
       if (std::isnan(raw) && std::isnan(alg) && std::isnan(fin)) continue;
       std::printf("%-26s %-17s %9s %9s %9s %10s %10s\n", e.name, kernel_name(k), fmt(raw).c_str(), fmt(alg).c_str(),
                   fmt(fin).c_str(), fmt(ratio(raw, fin), "%.2f").c_str(), fmt(ratio(alg, fin), "%.2f").c_str());
+    }
+  }
+  // The floor: no kernel whose outputs depend on an angle can skip its sine and cosine, so
+  // raw / floor bounds what any rewriting of the final kernel could gain over raw.
+  std::printf("\ntrig floor: sin and cos of the angles each kernel depends on, alone (ns per call);\n"
+              "raw/floor is the most any final kernel computing them with sin_cos() could gain over raw\n");
+  std::printf("%-26s %-17s %9s %9s %9s %9s %10s %10s\n", "model", "kernel", "raw", "final", "floor", "std floor",
+              "raw/final", "raw/floor");
+  for (const ModelEntry& e : models) {
+    for (Kernel k : kKernels) {
+      const auto raw = reporter.ns(bench_name(e.name, k, "raw"));
+      const auto fin = reporter.ns(bench_name(e.name, k, "final"));
+      const auto fl = reporter.ns(trig_name(e.name, k, false));
+      const auto fs = reporter.ns(trig_name(e.name, k, true));
+      std::printf("%-26s %-17s %9s %9s %9s %9s %10s %10s\n", e.name, kernel_name(k), fmt(raw).c_str(),
+                  fmt(fin).c_str(), fmt(fl).c_str(), fmt(fs).c_str(), fmt(ratio(raw, fin), "%.2f").c_str(),
+                  fmt(ratio(raw, fl), "%.2f").c_str());
     }
   }
   std::printf("\nnumeric recursive Newton-Euler (Eigen, fixed size) vs generated inverse_dynamics\n");

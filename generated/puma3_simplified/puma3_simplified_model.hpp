@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace puma3_simplified {
 
@@ -36,17 +38,29 @@ inline SinCos sin_cos(double x) noexcept {
   const double k = (x * 0.63661977236758134308 + kRound) - kRound;
   const long long quadrant = static_cast<long long>(k);
 #endif
-  const double r = (((x - k * 1.57079632673412561417e+00) - k * 6.07710050630396597660e-11) -
-                    k * 2.02226624871116645580e-21) - k * 8.47842766036889956997e-32;
-  const double z = r * r;
-  const double s = r + r * z * (-1.66666666666666324348e-01 + z * (8.33333333332248946124e-03 +
-                   z * (-1.98412698298579493134e-04 + z * (2.75573137070700676789e-06 +
-                   z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
-  const double c = 1.0 - 0.5 * z + z * z * (4.16666666666666019037e-02 + z * (-1.38888888888741095749e-03 +
-                   z * (2.48015872894767294178e-05 + z * (-2.75573143513906633035e-07 +
-                   z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
-  const double a = (quadrant & 1) ? c : s, b = (quadrant & 1) ? s : c;
-  return {(quadrant & 2) ? -a : a, ((quadrant + 1) & 2) ? -b : b};
+  const double tail = k * 2.02226624871116645580e-21 + k * 8.47842766036889956997e-32;
+  const double r = ((x - k * 1.57079632673412561417e+00) - k * 6.07710050630396597660e-11) - tail;
+  const double z = r * r, z2 = z * z, z4 = z2 * z2;
+  const double ps = (-1.66666666666666324348e-01 + z * 8.33333333332248946124e-03) +
+                    z2 * (-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06) +
+                    z4 * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10);
+  const double pc = (4.16666666666666019037e-02 + z * -1.38888888888741095749e-03) +
+                    z2 * (2.48015872894767294178e-05 + z * -2.75573143513906633035e-07) +
+                    z4 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11);
+  const double s = r + (r * z) * ps;
+  const double c = (1.0 - 0.5 * z) + z2 * pc;
+  // Odd quadrants swap sine and cosine; quadrants 2, 3 negate the sine and 1, 2 the cosine.
+  std::uint64_t sb, cb;
+  std::memcpy(&sb, &s, sizeof sb);
+  std::memcpy(&cb, &c, sizeof cb);
+  const std::uint64_t q = static_cast<std::uint64_t>(quadrant);
+  const std::uint64_t swap = (sb ^ cb) & (0 - (q & 1));
+  const std::uint64_t ab = (sb ^ swap) ^ ((q & 2) << 62);
+  const std::uint64_t bb = (cb ^ swap) ^ (((q + 1) & 2) << 62);
+  SinCos out;
+  std::memcpy(&out.s, &ab, sizeof ab);
+  std::memcpy(&out.c, &bb, sizeof bb);
+  return out;
 }
 
 // Recomputes the parameter-only terms (Params::d) after any change to a Params member; call it
