@@ -146,3 +146,33 @@ TEST_CASE("the CLI says when a model has no closed-form inverse kinematics", "[e
   CHECK_THAT(kin, Catch::Contains("inline constexpr int kIkSolutions = 4;") && Catch::Contains("void inverse_kinematics(const double* target, double* q_sol"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("the CLI's --dump-after takes a pass (every time it runs) or one stage of the report", "[emit][passes]") {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / "gendyn_dump_after";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string exe = GENDYN_EXE, model = GENDYN_MODELS_DIR "/report_rrr.yaml", out = (dir / "out.txt").string();
+  auto headers = [&](const std::string& arg) {
+    int rc = std::system((exe + " " + model + " --kernels=none --no-write --dump-after=" + arg + " > " + out + " 2>&1").c_str());
+    std::vector<std::string> h;
+    std::istringstream in(slurp(out));
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("// after ", 0) == 0 && line.find(": transforms") != std::string::npos && line.find('(') == std::string::npos) h.push_back(line);
+    return std::make_pair(WEXITSTATUS(rc), h);
+  };
+  // The default pipeline runs fold four times: the pass name dumps all four, named as in the report.
+  auto [rc, all] = headers("fold");
+  CHECK(rc == 0);
+  CHECK(all == std::vector<std::string>{"// after fold: transforms", "// after fold.2: transforms", "// after fold.3: transforms",
+                                        "// after fold.4: transforms"});
+  auto [rc4, one] = headers("fold.4");
+  CHECK(rc4 == 0);
+  CHECK(one == std::vector<std::string>{"// after fold.4: transforms"});
+  // A stage the pipeline does not have is a usage error naming the ones it has.
+  auto [rc9, none] = headers("fold.9");
+  CHECK(rc9 == 1);
+  CHECK(none.empty());
+  CHECK_THAT(slurp(out), Catch::Contains("no stage 'fold.9'") && Catch::Contains("fold.4"));
+  fs::remove_all(dir);
+}

@@ -117,6 +117,25 @@ TEST_CASE("fold: constants, identities and like terms", "[passes][fold]") {
   CHECK(found);
 }
 
+TEST_CASE("fold: a shared product stays whole inside a constant multiple", "[passes][fold]") {
+  // y0 = a*b, y1 = 3*(a*b): flattening y1 into 3*a*b would compute a*b twice (3 products, not 2).
+  Graph g;
+  NodeId a = g.input(q_input(0)), b = g.input(q_input(1));
+  NodeId ab = g.mul({a, b});
+  Kernel k = one_output(g, ab);
+  k.outputs.push_back({"y", 1, k.graph.mul({k.graph.constant(3), ab})});
+  const Kernel f = passes::fold_constants(k);
+  CHECK(passes::count_ops(f).mul == 2);
+  CHECK(f.graph.node(f.outputs[1].node).args.size() == 2);  // 3 * (a*b), the shared node
+  CHECK(shape(passes::fold_constants(f)) == shape(f));
+  // Unshared, the product is flattened as before: 3*(a*b) -> 3*a*b, one n-ary product.
+  Graph g2;
+  NodeId a2 = g2.input(q_input(0)), b2 = g2.input(q_input(1));
+  const Kernel f2 = passes::fold_constants(one_output(g2, g2.mul({g2.constant(3), g2.mul({a2, b2})})));
+  CHECK(root(f2).args.size() == 3);
+  CHECK(passes::count_ops(f2).mul == 2);
+}
+
 TEST_CASE("fold: a formula too long to print is noted by the quantities it came from", "[passes][fold]") {
   Graph g;
   NodeId x = g.input(q_input(0));
@@ -232,6 +251,16 @@ TEST_CASE("every pass is semantics-preserving, idempotent and never adds work", 
       }
       Kernel full = passes::run_pipeline(*k, passes::parse_pipeline(passes::kDefaultPipeline));
       CHECK(passes::count_ops(full).weighted() <= passes::count_ops(*k).weighted());
+      // Stage by stage along the default pipeline, as the report shows it: no pass ever costs
+      // more than its input.
+      Kernel cur = *k;
+      int stage = 0;
+      for (const passes::PassInfo* pass : passes::parse_pipeline(passes::kDefaultPipeline)) {
+        Kernel next = pass->run(cur);
+        INFO(t.name << " " << k->name << " stage " << ++stage << " " << pass->name);
+        CHECK(passes::count_ops(next).weighted() <= passes::count_ops(cur).weighted());
+        cur = std::move(next);
+      }
     }
   }
 }

@@ -90,9 +90,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t27 = t13*k4 + k8*t14;
   const double t28 = t15*k3 + t17*t19 - t27*t14 + t18*k17;
   const double t29 = s_q2*(t15*k15 + t22*s_q3 - t23*t20 + qd[1]*(k6*t24 + t26) + c_q3*t28) - c_q2*(t22*c_q3 + qd[1]*(k6*t20 + qd[1]*k10 + (k20*s_q2 + c_q2*k6)*qd[0]) - s_q3*t28 - t23*t24);
-  const double t30 = t13*t27;
-  const double t31 = qd[0]*qd[0];
-  const double t32 = (-t21*t17 + (t15*k12 + (k_l2*c_q3*(qd[1]*qd[1] + t31*(s_q2*s_q2)) + c_q2*k_l2*t16*t31)*k22)) + t18*k9;
+  const double t30 = qd[0]*qd[0];
+  const double t31 = (k_l2*c_q3*(qd[1]*qd[1] + t30*(s_q2*s_q2)) + c_q2*k_l2*t16*t30)*k22 + (-t21*t17 + (t15*k12 + t13*t27));
+  const double t32 = t18*k9;
   const double t33 = k22*(k26*c_q2*c_q3 + t16*k27);
   const double t34 = base_acc[0]*s_q1 - base_acc[1]*c_q1;
   const double t35 = f_ext[2]*k29 + m_ext[1];
@@ -111,8 +111,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[7] = t12;
   M[8] = k14;
   V[0] = t29;
-  V[1] = (t13*t17*s_q3*k21 + c_q3*k22*(t17*t17 + t14*t14))*k23 + t30 + ((t25 - t26)*s_q2 + c_q2*k6*t20)*qd[0] + t32;
-  V[2] = t30 + t32;
+  V[1] = (t13*t17*s_q3*k21 + c_q3*k22*(t17*t17 + t14*t14))*k23 + t31 + ((t25 - t26)*s_q2 + c_q2*k6*t20)*qd[0] + t32;
+  V[2] = t31 + t32;
   G[0] = 0.0;
   G[1] = s_q2*k25 + t33;
   G[2] = t33;

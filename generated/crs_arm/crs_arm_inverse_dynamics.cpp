@@ -36,9 +36,9 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k23 = 3.6000000000000001;  // q1.band_slope
   constexpr double k24 = 0.054975594951470433;  // from m2, m3, I3zz, I2zz, J1
   constexpr double k25 = -0.73794000000000015;  // gravity.z*((lc2 - l2 + l2)*m2 + m3*l2)
-  constexpr double k26 = -0.029921259842519685;  // -((lc3 - l3 + l3)*m3)
-  constexpr double k27 = 9.8000000000000007;  // -gravity.z
-  constexpr double k28 = -9.8000000000000007;  // gravity.z
+  constexpr double k26 = 9.8000000000000007;  // -gravity.z
+  constexpr double k27 = -9.8000000000000007;  // gravity.z
+  constexpr double k28 = -0.029921259842519685;  // -((lc3 - l3 + l3)*m3)
   constexpr double k29 = 0.012800000000000001;  // 0.0248*m3 + I3zz
   constexpr double k30 = 0.22;  // q2.viscous+
   constexpr double k31 = 0.42999999999999999;  // q2.coulomb+
@@ -73,11 +73,11 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t17 = (s_q2*k11 + c_q2*k18)*qd[0] + qd[1]*k14;
   const double t18 = c_q2*(-c_q3*t11 - s_q3*t14 + k10*t5 - qd[1]*t15 + t16*t4 + qdd[1]*k15 + k11*t7) + s_q2*(t11*s_q3 + qdd[1]*k16 - t16*t6 + k17*(t0*t2 + t12) - c_q3*t14 + k11*t5 + qd[1]*t17) + ((-0.089999999999999997) + qd[0] > 0.0 ? k19*qd[0] + k20 : (-qd[0] + (-0.089999999999999997) > 0.0 ? k21 + k22*qd[0] : qd[0]*k23)) + qdd[0]*k24;
   const double t19 = qd[0]*qd[0];
-  const double t20 = (t0*t13 + (c_q3*(c_q2*k27 + k5*(qd[1]*qd[1] + t19*(s_q2*s_q2))) + (k_l2*qdd[1] + (k28 + c_q2*k5*t19)*s_q2)*s_q3)*k26) + ((t10*k29 - t9*t1) + (t8*k2 + t12*k8));
-  const double t21 = t7*k12 + t5*k14 + s_q2*(-t17*qd[0] + k25) + k5*(-(t10*k26 + t0*k4*t1)*s_q3 + c_q3*k4*(t1*t1 + t2*t2)) + t20 + (qd[1] + (-0.049000000000000002) > 0.0 ? qd[1]*k30 + k31 : ((-0.049000000000000002) - qd[1] > 0.0 ? k32 + qd[1]*k33 : qd[1]*k34)) + t15*t6 + k35*qdd[1];
+  const double t20 = (t0*t13 + (c_q3*(c_q2*k26 + k5*(qd[1]*qd[1] + t19*(s_q2*s_q2))) + (k_l2*qdd[1] + (k27 + c_q2*k5*t19)*s_q2)*s_q3)*k28) + (t10*k29 + (t8*k2 + (-t9*t1 + t12*k8)));
+  const double t21 = t7*k12 + t5*k14 + s_q2*(-t17*qd[0] + k25) + t20 + k5*(-(t10*k28 + t0*k4*t1)*s_q3 + c_q3*k4*(t1*t1 + t2*t2)) + (qd[1] + (-0.049000000000000002) > 0.0 ? qd[1]*k30 + k31 : ((-0.049000000000000002) - qd[1] > 0.0 ? k32 + qd[1]*k33 : qd[1]*k34)) + t15*t6 + k35*qdd[1];
   tau[0] = t18;
   tau[1] = t21;
-  tau[2] = ((-0.049000000000000002) + qd[2] > 0.0 ? k36 + k37*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k38 + qd[2]*k39 : k40*qd[2])) + t20;
+  tau[2] = t20 + ((-0.049000000000000002) + qd[2] > 0.0 ? k36 + k37*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k38 + qd[2]*k39 : k40*qd[2]));
 }
 
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the

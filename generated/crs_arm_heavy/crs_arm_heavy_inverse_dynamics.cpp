@@ -73,12 +73,11 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t17 = (s_q2*k16 + c_q2*k24)*qd[0] + k19*qd[1];
   const double t18 = qdd[0]*k0 + ((-0.089999999999999997) + qd[0] > 0.0 ? k1*qd[0] + k2 : (-qd[0] + (-0.089999999999999997) > 0.0 ? k3 + k4*qd[0] : qd[0]*k5)) + c_q2*(-t11*c_q3 - qd[1]*t12 + k17*qdd[1] + t13*t4 - s_q3*t16 + t7*k16 + t5*k21) + s_q2*(t11*s_q3 - t13*t6 + k22*(t1*t2 + t15) - c_q3*t16 + qdd[1]*k23 + t5*k16 + qd[1]*t17);
   const double t19 = qd[0]*qd[0];
-  const double t20 = (k25*t9 + (c_q3*(c_q2*k26 + k13*(qd[1]*qd[1] + t19*(s_q2*s_q2))) + (k_l2*qdd[1] + (k27 + c_q2*k13*t19)*s_q2)*s_q3)*k28) + (k8*t8 + (t1*t14 - t3*t0));
-  const double t21 = t20 + k9*t15;
-  const double t22 = t21 + k15*t7 + (qd[1] + (-0.049000000000000002) > 0.0 ? qd[1]*k29 + k30 : ((-0.049000000000000002) - qd[1] > 0.0 ? k31 + qd[1]*k32 : qd[1]*k33)) + t6*t12 + qdd[1]*k34 + k19*t5 + s_q2*(k35 - t17*qd[0]) + k13*(c_q3*k12*(t0*t0 + t2*t2) - (t1*t0*k12 + k28*t9)*s_q3);
+  const double t20 = (k9*t15 - t3*t0) + (((k25*t9 + (c_q3*(c_q2*k26 + k13*(qd[1]*qd[1] + t19*(s_q2*s_q2))) + (k_l2*qdd[1] + (k27 + c_q2*k13*t19)*s_q2)*s_q3)*k28) + k8*t8) + t1*t14);
+  const double t21 = k15*t7 + t20 + (qd[1] + (-0.049000000000000002) > 0.0 ? qd[1]*k29 + k30 : ((-0.049000000000000002) - qd[1] > 0.0 ? k31 + qd[1]*k32 : qd[1]*k33)) + t6*t12 + qdd[1]*k34 + k19*t5 + s_q2*(k35 - t17*qd[0]) + k13*(c_q3*k12*(t0*t0 + t2*t2) - (t1*t0*k12 + k28*t9)*s_q3);
   tau[0] = t18;
-  tau[1] = t22;
-  tau[2] = t21 + ((-0.049000000000000002) + qd[2] > 0.0 ? k36 + k37*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k38 + qd[2]*k39 : k40*qd[2]));
+  tau[1] = t21;
+  tau[2] = ((-0.049000000000000002) + qd[2] > 0.0 ? k36 + k37*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k38 + qd[2]*k39 : k40*qd[2])) + t20;
 }
 
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the

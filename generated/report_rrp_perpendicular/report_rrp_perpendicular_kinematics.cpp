@@ -233,10 +233,10 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t4 = s_T2*qd[2];
   const double t5 = c_T2*qd[1];
   const double t6 = t1*t2 + (t3*k_A2 + t4 + t5*t0)*s_T1;
-  const double t7 = -q[2]*t3 + k3*t3 + c_T2*(qd[2] + qd[1]*k_A2);
+  const double t7 = -q[2]*t3 + qd[1]*s_T2*k3 + c_T2*(qd[2] + qd[1]*k_A2);
   const double t8 = s_T1*qd[0];
   const double t9 = c_T2*t0 + s_T2*k_A2;
-  const double t10 = -t7*c_T1 + t8*t9;
+  const double t10 = -c_T1*t7 + t8*t9;
   const double t11 = -t5*c_T1 + s_T2*t8;
   const double t12 = -q[2] + k3;
   const double t13 = (-t4 + t5*t12 + k0*t3)*c_T1 + t8*t1;
@@ -262,7 +262,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[16] = 0.0;
   Jd[17] = 0.0;
   Jdqd[0] = t11*qd[2] + t6*qd[0] + qd[1]*t10;
-  Jdqd[1] = t13*qd[0] + qd[2]*t15 + qd[1]*t14;
+  Jdqd[1] = t13*qd[0] + qd[2]*t15 + t14*qd[1];
   Jdqd[2] = qd[1]*t16 - qd[2]*t3;
   Jdqd[3] = qd[1]*t2;
   Jdqd[4] = qd[1]*t8;

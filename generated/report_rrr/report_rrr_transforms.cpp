@@ -81,7 +81,7 @@ void transforms(const double* q, double* T, const Params& p) noexcept {
   T[48] = t2;
   T[49] = t6;
   T[50] = s_T1;
-  T[51] = t1*c_T1*k_A3 + t8;
+  T[51] = t8 + t2*k_A3;
   T[52] = t11;
   T[53] = t12;
   T[54] = t0;

@@ -138,8 +138,8 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t82 = c_wrist_1*t81;
   const double t83 = s_wrist_1*t80;
   const double t84 = ((s_wrist_2*t68 - t64*c_wrist_2) + (t5*k18 + (t79*k37 + (k3*t38 + k24*(t33 + t36))))) + t25*k26;
-  const double t85 = -t4*t75 + ((t14*k0 + t84) + k_a3*(t83 + t82));
-  const double t86 = k1*t0 + (t28 + t30)*k34;
+  const double t85 = (-t4*t75 + (t14*k0 + t84)) + (k1*t0 + (t28 + t30)*k34);
+  const double t86 = k_a3*(t83 + t82);
   const double t87 = t7*k28 + k7*(s_elbow*(-t80*c_wrist_1 + s_wrist_1*t81 + t34*k34) + c_elbow*(-t82 + t31*k34 + k33*t0 - t83)) + c_shoulder_lift*(k36 - t77*qd[0]) + qdd[1]*k29 + t85 + t86;
   tau[0] = t78;
   tau[1] = t87;

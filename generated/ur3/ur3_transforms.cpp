@@ -35,7 +35,7 @@ void transforms(const double* q, double* T) noexcept {
   const double t10 = s_shoulder_lift*c_elbow;
   const double t11 = c_shoulder_pan*t10;
   const double t12 = s_elbow*t1;
-  const double t13 = t2 + k_a3*t8*c_shoulder_pan;
+  const double t13 = t2 + k_a3*t9;
   const double t14 = s_shoulder_lift*s_elbow*s_shoulder_pan;
   const double t15 = c_elbow*t3;
   const double t16 = t3*s_elbow;
@@ -65,7 +65,7 @@ void transforms(const double* q, double* T) noexcept {
   const double t40 = t38 + t39;
   const double t41 = s_wrist_2*s_shoulder_pan + t24*c_wrist_2;
   const double t42 = -t24*s_wrist_2 + c_wrist_2*s_shoulder_pan;
-  const double t43 = t28 + t27*k_d5;
+  const double t43 = t13 + t27*k_d5;
   const double t44 = c_shoulder_pan*s_wrist_2;
   const double t45 = t30 + t31;
   const double t46 = t45*c_wrist_2;
@@ -78,7 +78,7 @@ void transforms(const double* q, double* T) noexcept {
   const double t53 = k_d5*t40 + t5;
   const double t54 = t41*c_wrist_3 - t27*s_wrist_3;
   const double t55 = -t27*c_wrist_3 - t41*s_wrist_3;
-  const double t56 = t13 + t42*k_d6 + t43;
+  const double t56 = t28 + t42*k_d6 + t43;
   const double t57 = t44 + t46;
   const double t58 = s_wrist_3*t47 - t57*c_wrist_3;
   const double t59 = t57*s_wrist_3 + c_wrist_3*t47;
@@ -137,7 +137,7 @@ void transforms(const double* q, double* T) noexcept {
   T[48] = t24;
   T[49] = s_shoulder_pan;
   T[50] = t27;
-  T[51] = t13 + t28;
+  T[51] = t28 + t13;
   T[52] = -t30 - t31;
   T[53] = t0;
   T[54] = -t32 + t33;
@@ -153,7 +153,7 @@ void transforms(const double* q, double* T) noexcept {
   T[64] = t41;
   T[65] = -t26 - t25;
   T[66] = t42;
-  T[67] = t13 + t43;
+  T[67] = t28 + t43;
   T[68] = -t44 - t46;
   T[69] = t47;
   T[70] = t48;

@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", out_dir, "output directory (created if missing)");
   app.add_option("--namespace", ns, "C++ namespace of the kernels (default: the model name), e.g. a::b");
   app.add_option("--passes", passes, "comma-separated pass pipeline")->default_str(gendyn::passes::kDefaultPipeline);
-  app.add_option("--dump-after", dump_after, "print each kernel's IR after this pass");
+  app.add_option("--dump-after", dump_after, "print each kernel's IR after this pass (every time it runs) or after one stage of the report (fold.4)");
   app.add_flag("--time-passes", time_passes, "print the time spent in each pass");
   app.add_option("--report", report, "print operation counts per kernel and stage (text or json)")->expected(0, 1)->default_str("text");
   app.add_flag("--no-write", no_write, "check the model and print reports, write nothing");
@@ -124,9 +124,22 @@ int main(int argc, char** argv) {
     std::cerr << "gendyn: error: --export: unknown format '" << export_format << "' (expected mjcf or urdf)\n";
     return kExitUsage;
   }
+  std::vector<std::string> stage_names;
   try {
-    gendyn::passes::parse_pipeline(passes);
-    if (!dump_after.empty()) gendyn::passes::parse_pipeline(dump_after);
+    // Stage names as the report prints them: a repeated pass is numbered (fold, fold.2, ...).
+    for (const gendyn::passes::PassInfo* p : gendyn::passes::parse_pipeline(passes)) {
+      int n = 0;
+      for (const std::string& st : stage_names) n += st == p->name || st.rfind(std::string(p->name) + ".", 0) == 0;
+      stage_names.push_back(n == 0 ? std::string(p->name) : std::string(p->name) + "." + std::to_string(n + 1));
+    }
+    if (!dump_after.empty() && std::find(stage_names.begin(), stage_names.end(), dump_after) == stage_names.end()) {
+      const auto dot = dump_after.find('.');
+      gendyn::passes::parse_pipeline(dump_after.substr(0, dot));  // an unknown pass: its own message
+      std::string known;
+      for (const std::string& st : stage_names) known += (known.empty() ? "" : ", ") + st;
+      if (dot != std::string::npos)
+        throw std::invalid_argument("--dump-after: no stage '" + dump_after + "' in the pipeline (expected one of " + known + ")");
+    }
   } catch (const std::invalid_argument& e) {
     std::cerr << "gendyn: error: " << e.what() << "\n";
     return kExitUsage;
@@ -158,9 +171,12 @@ int main(int argc, char** argv) {
     opt.cpp_namespace = ns;
     std::map<std::string, double> times;
     if (time_passes) opt.hooks.timing = [&](const std::string& p, double s) { times[p] += s; };
+    std::map<std::string, std::size_t> stage_of;  // kernel -> passes run so far (mod the pipeline)
     if (!dump_after.empty())
       opt.hooks.after_pass = [&](const std::string& p, const gendyn::ir::Kernel& k) {
-        if (p == dump_after) std::cout << "// after " << p << ": " << k.name << "\n" << gendyn::emit::emit_body(k) << "\n";
+        const std::string& stage = stage_names[stage_of[k.name]++ % stage_names.size()];
+        if (p == dump_after || stage == dump_after)
+          std::cout << "// after " << stage << ": " << k.name << "\n" << gendyn::emit::emit_body(k) << "\n";
       };
     gendyn::GenerateResult r = gendyn::generate(m, opt);
     for (const std::string& note : r.notes) std::cerr << "gendyn: note: " << note << "\n";

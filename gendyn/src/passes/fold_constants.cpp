@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "gendyn/ir/rewrite.hpp"
+#include "gendyn/passes/count_ops.hpp"
 
 namespace gendyn::passes {
 namespace {
@@ -116,35 +117,40 @@ struct Folder {
   const ir::RewriteCtx& c;
   Graph& g;
   const Node& orig;
+  bool flatten_shared;  // flatten shared products into scaled ones (the canonical, flat form)
 
   bool single_use(std::size_t arg_index) const { return c.uses[orig.args[arg_index]] == 1; }
   const Node& n(NodeId id) const { return g.node(id); }
   bool is_const(NodeId id) const { return n(id).op == Op::kConst; }
 
-  // Splits `id` into (coefficient constants, rest) where id = coef * rest.
-  void split_term(NodeId id, std::vector<NodeId>& coefs, NodeId& rest) const {
+  // Splits `id` into (coefficient constants, rest) where id = coef * rest. Returns true when
+  // rest is a product made here from the term's own factors, false when it is an existing node.
+  bool split_term(NodeId id, std::vector<NodeId>& coefs, NodeId& rest) const {
     const Node& t = n(id);
     if (t.op == Op::kNeg) {
-      split_term(t.args[0], coefs, rest);
+      const bool fresh = split_term(t.args[0], coefs, rest);
       coefs.push_back(g.constant(-1));
-      return;
+      return fresh;
     }
     if (t.op == Op::kMul) {
       std::vector<NodeId> others;
       for (NodeId a : t.args) (is_const(a) ? coefs : others).push_back(a);
       if (!coefs.empty()) {
         rest = others.size() == 1 ? others[0] : g.make(Op::kMul, others);
-        return;
+        return others.size() > 1;
       }
     }
     rest = id;
+    return false;
   }
 
-  NodeId scaled(double coef, NodeId coef_node, NodeId rest) {
+  // coef * rest. A product made here is flattened into it (one n-ary product); an existing one is
+  // not, since it may be shared and flattening would compute it again.
+  NodeId scaled(double coef, NodeId coef_node, NodeId rest, bool flatten_rest) {
     if (coef == 1.0) return rest;
     if (coef == -1.0) return g.neg(rest);
     std::vector<NodeId> f{coef_node};
-    if (n(rest).op == Op::kMul) f.insert(f.end(), n(rest).args.begin(), n(rest).args.end());
+    if ((flatten_rest || flatten_shared) && n(rest).op == Op::kMul) f.insert(f.end(), n(rest).args.begin(), n(rest).args.end());
     else f.push_back(rest);
     canonical_sort(g, f.begin() + 1, f.end());
     return g.make(Op::kMul, f);
@@ -161,6 +167,7 @@ struct Folder {
     std::vector<NodeId> kparts;
     std::vector<NodeId> order;
     std::unordered_map<NodeId, std::vector<NodeId>> coef_of;  // rest -> coefficient constants (summed)
+    std::unordered_map<NodeId, bool> fresh_of;                 // rest -> made here by every term
     for (NodeId t : terms) {
       if (is_const(t)) {
         kparts.push_back(t);
@@ -168,7 +175,9 @@ struct Folder {
       }
       std::vector<NodeId> coefs;
       NodeId rest = t;
-      split_term(t, coefs, rest);
+      const bool fresh = split_term(t, coefs, rest);
+      auto [it, inserted] = fresh_of.emplace(rest, fresh);
+      if (!inserted) it->second = it->second && fresh;
       coefs = sorted_consts(g, coefs);
       double v = 1;
       for (NodeId f : coefs) v *= n(f).value;
@@ -183,7 +192,7 @@ struct Folder {
       for (NodeId f : cs) v += n(f).value;
       if (v == 0.0) continue;
       NodeId cn = cs.size() == 1 ? cs[0] : folded(g, v, cs, " + ");
-      out.push_back(scaled(v, cn, rest));
+      out.push_back(scaled(v, cn, rest, fresh_of[rest]));
     }
     kparts = sorted_consts(g, kparts);
     for (NodeId t : kparts) k += n(t).value;
@@ -223,7 +232,7 @@ struct Folder {
     NodeId cn = consts.empty() ? g.constant(1) : (consts.size() == 1 ? consts[0] : folded(g, mag, consts, "*"));
     NodeId r;
     if (factors.empty()) r = cn;
-    else r = scaled(mag, cn, factors.size() == 1 ? factors[0] : g.make(Op::kMul, factors));
+    else r = factors.size() == 1 ? scaled(mag, cn, factors[0], false) : scaled(mag, cn, g.make(Op::kMul, factors), true);
     if (!negate) return r;
     if (is_const(r))
       return plain_number(g, r) ? g.constant(-n(r).value) : g.constant(-n(r).value, negate_label(label_text(g, r)), negate_label(g.note(r)));
@@ -299,9 +308,9 @@ struct Folder {
 
 namespace {
 
-ir::Kernel fold_once(const ir::Kernel& in) {
+ir::Kernel fold_once(const ir::Kernel& in, bool flatten_shared) {
   return ir::rebuild(in, [&](const ir::RewriteCtx& c) {
-    Folder f{c, c.out, in.graph.node(c.orig)};
+    Folder f{c, c.out, in.graph.node(c.orig), flatten_shared};
     return f.run();
   });
 }
@@ -313,20 +322,34 @@ std::vector<std::uint64_t> fingerprint(const ir::Kernel& k) {
   return f;
 }
 
-}  // namespace
-
 // One round can enable another (a term cancels, so a shared sum becomes single-use and may be
 // flattened): iterate to a fixed point so the pass is idempotent.
-ir::Kernel fold_constants(const ir::Kernel& in) {
+ir::Kernel fold_to_fixed_point(const ir::Kernel& in, bool flatten_shared) {
   constexpr int kMaxRounds = 16;
-  ir::Kernel cur = fold_once(in);
+  ir::Kernel cur = fold_once(in, flatten_shared);
   for (int i = 0; i < kMaxRounds; ++i) {
-    ir::Kernel next = fold_once(cur);
+    ir::Kernel next = fold_once(cur, flatten_shared);
     bool same = fingerprint(next) == fingerprint(cur);
     cur = std::move(next);
     if (same) break;
   }
   return cur;
+}
+
+}  // namespace
+
+// The flat form (every constant multiple a single n-ary product) is the canonical one: equal
+// products become one node and later passes see whole factor lists. But flattening a product
+// that is shared computes it again, and after `factor` that can cost more than it saves. So the
+// pass never adds work: if the flat form costs more than the input, shared products are kept
+// whole; if that too costs more, the kernel is returned as it came.
+ir::Kernel fold_constants(const ir::Kernel& in) {
+  const long before = count_ops(in).weighted();
+  ir::Kernel flat = fold_to_fixed_point(in, true);
+  if (count_ops(flat).weighted() <= before) return flat;
+  ir::Kernel kept = fold_to_fixed_point(in, false);
+  if (count_ops(kept).weighted() <= before) return kept;
+  return in;
 }
 
 }  // namespace gendyn::passes
