@@ -136,6 +136,37 @@ TEST_CASE("fold: a shared product stays whole inside a constant multiple", "[pas
   CHECK(passes::count_ops(f2).mul == 2);
 }
 
+TEST_CASE("fold: reciprocals cancel and a shared divisor becomes one reciprocal", "[passes][fold]") {
+  Graph g;
+  NodeId x = g.input(q_input(0)), a = g.input(q_input(1));
+  // x * (1/x) * a -> a;  x * (a/x) -> a
+  Kernel k1 = passes::fold_constants(one_output(g, g.mul({x, g.div(g.constant(1), x), a})));
+  CHECK(root(k1).op == Op::kInput);
+  CHECK(k1.outputs[0].node == k1.graph.input(q_input(1)));
+  Graph g2;
+  NodeId x2 = g2.input(q_input(0)), a2 = g2.input(q_input(1));
+  Kernel k2 = passes::fold_constants(one_output(g2, g2.mul({g2.constant(3), x2, g2.div(a2, x2)})));
+  CHECK(passes::count_ops(k2) == passes::OpCount{0, 1, 0, 0, 0, 0, 0});  // 3*a
+  // a/x and b/x in one kernel: 1/x once, then a*(1/x) and b*(1/x) (2 divisions -> 1 and 2 products).
+  Graph g3;
+  NodeId x3 = g3.input(q_input(0)), a3 = g3.input(q_input(1)), b3 = g3.input(q_input(2));
+  Kernel k3 = one_output(g3, g3.div(a3, x3));
+  k3.outputs.push_back({"y", 1, k3.graph.div(b3, x3)});
+  const Kernel f3 = passes::fold_constants(k3);
+  CHECK(passes::count_ops(f3) == passes::OpCount{0, 2, 1, 0, 0, 0, 0});
+  CHECK(shape(passes::fold_constants(f3)) == shape(f3));
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 1000; ++i) {
+    std::vector<double> p;
+    const std::vector<double> want = eval_at(k3, rng, p), got = eval_at(f3, rng, p);
+    for (std::size_t j = 0; j < want.size(); ++j) CHECK(got[j] == Approx(want[j]).epsilon(1e-14));
+  }
+  // One quotient alone keeps its division.
+  Graph g4;
+  Kernel k4 = passes::fold_constants(one_output(g4, g4.div(g4.input(q_input(1)), g4.input(q_input(0)))));
+  CHECK(root(k4).op == Op::kDiv);
+}
+
 TEST_CASE("fold: a formula too long to print is noted by the quantities it came from", "[passes][fold]") {
   Graph g;
   NodeId x = g.input(q_input(0));

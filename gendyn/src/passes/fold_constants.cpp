@@ -118,6 +118,7 @@ struct Folder {
   Graph& g;
   const Node& orig;
   bool flatten_shared;  // flatten shared products into scaled ones (the canonical, flat form)
+  const std::vector<int>& divisions_by;  // per node of `in`: how many a/x (a ≠ 1) divide by it
 
   bool single_use(std::size_t arg_index) const { return c.uses[orig.args[arg_index]] == 1; }
   const Node& n(NodeId id) const { return g.node(id); }
@@ -203,6 +204,26 @@ struct Folder {
     return g.make(Op::kAdd, out);
   }
 
+  // x · (a/x) → a and x · x⁻¹ → 1 among the factors of one product (x ≠ 0 is assumed, as any
+  // computer-algebra system does).
+  void cancel_reciprocals(std::vector<NodeId>& factors) {
+    for (std::size_t i = 0; i < factors.size(); ++i) {
+      const Node& d = n(factors[i]);
+      if (d.op != Op::kDiv) continue;
+      auto it = std::find(factors.begin(), factors.end(), d.args[1]);
+      if (it == factors.end()) continue;
+      const NodeId num = d.args[0];
+      const std::size_t j = static_cast<std::size_t>(it - factors.begin());
+      factors[i] = num;
+      factors.erase(factors.begin() + static_cast<std::ptrdiff_t>(j));
+      if (j < i) --i;
+      if (is_const(num) && n(num).value == 1.0) {  // x · (1/x): nothing left of the pair
+        factors.erase(factors.begin() + static_cast<std::ptrdiff_t>(i));
+      }
+      i = static_cast<std::size_t>(-1);  // rescan: a cancelled pair can expose another
+    }
+  }
+
   NodeId product(const std::vector<NodeId>& in_args, const std::vector<bool>& may_flatten) {
     std::vector<NodeId> work, factors, consts;
     for (std::size_t i = 0; i < in_args.size(); ++i) {
@@ -226,6 +247,7 @@ struct Folder {
       }
       factors.push_back(a);
     }
+    cancel_reciprocals(factors);
     consts = sorted_consts(g, consts);
     for (NodeId cst : consts) mag *= n(cst).value;
     canonical_sort(g, factors.begin(), factors.end());
@@ -265,7 +287,10 @@ struct Folder {
         bool neg = false;
         while (n(num).op == Op::kNeg) { neg = !neg; num = n(num).args[0]; }
         while (n(den).op == Op::kNeg) { neg = !neg; den = n(den).args[0]; }
-        NodeId q = g.div(num, den);
+        // A divisor shared by several quotients: one reciprocal, then products (k divisions
+        // become one division and k multiplications).
+        const bool unit = is_const(num) && n(num).value == 1.0;
+        NodeId q = !unit && divisions_by[orig.args[1]] > 1 ? product({num, g.div(g.constant(1), den)}, {false, false}) : g.div(num, den);
         return neg ? g.neg(q) : q;
       }
       case Op::kPow: {
@@ -309,8 +334,14 @@ struct Folder {
 namespace {
 
 ir::Kernel fold_once(const ir::Kernel& in, bool flatten_shared) {
+  std::vector<int> divisions_by(in.graph.size(), 0);
+  for (NodeId id : ir::topo_order(in)) {
+    const Node& d = in.graph.node(id);
+    const Node* num = d.op == Op::kDiv ? &in.graph.node(d.args[0]) : nullptr;
+    if (num && !(num->op == Op::kConst && num->value == 1.0)) ++divisions_by[d.args[1]];
+  }
   return ir::rebuild(in, [&](const ir::RewriteCtx& c) {
-    Folder f{c, c.out, in.graph.node(c.orig), flatten_shared};
+    Folder f{c, c.out, in.graph.node(c.orig), flatten_shared, divisions_by};
     return f.run();
   });
 }
