@@ -1,6 +1,6 @@
-// A ratchet on the final-stage operation counts: a pass regression fails here instead of showing
-// up later as a slower kernel. Counts may only go down; when they do, the test says so and the
-// pins are updated with GENDYN_UPDATE_PINS=1 (tests/op_count_pins.txt is the record).
+// The exact final-stage operation counts of every shipped model and option set: a pass regression
+// fails here instead of showing up later as a slower kernel, and an improvement fails too until
+// it is recorded with GENDYN_UPDATE_PINS=1 (tests/op_count_pins.txt is the record).
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
@@ -61,7 +61,7 @@ std::vector<std::pair<std::string, passes::OpCount>> final_counts(const std::str
 
 }  // namespace
 
-TEST_CASE("final operation counts never exceed their pins", "[passes][counts]") {
+TEST_CASE("final operation counts equal their pins exactly", "[passes][counts]") {
   const std::string path = GENDYN_SOURCE_DIR "/tests/op_count_pins.txt";
   std::map<std::string, passes::OpCount> pins;
   {
@@ -78,7 +78,6 @@ TEST_CASE("final operation counts never exceed their pins", "[passes][counts]") 
   }
   std::ostringstream fresh;
   fresh << "# config kernel add mul div sin cos sqrt other  (final stage; written by GENDYN_UPDATE_PINS=1)\n";
-  int lower = 0;
   for (const Config& cfg : configs()) {
     // Through the CLI, as users run it (one derivation per process: see the emitter test).
     std::string out = (std::filesystem::temp_directory_path() / "gendyn_pins.json").string();
@@ -96,15 +95,17 @@ TEST_CASE("final operation counts never exceed their pins", "[passes][counts]") 
         continue;
       }
       const passes::OpCount& p = it->second;
-      CHECK(c.add <= p.add);
-      CHECK(c.mul <= p.mul);
-      CHECK(c.div <= p.div);
-      CHECK(c.sin + c.cos <= p.sin + p.cos);
-      CHECK(c.sqrt <= p.sqrt);
-      CHECK(c.other <= p.other);
-      if (c.total() < p.total()) ++lower;
+      // Exact: a count above its pin is a regression in a pass; one below is an improvement
+      // that must be recorded (GENDYN_UPDATE_PINS=1), so that the pin stays a tight ratchet.
+      if (!(c == p)) {
+        const bool better = c.add <= p.add && c.mul <= p.mul && c.div <= p.div && c.sin + c.cos <= p.sin + p.cos &&
+                            c.sqrt <= p.sqrt && c.other <= p.other;
+        FAIL_CHECK((better ? "cheaper than its pin (record it with GENDYN_UPDATE_PINS=1): " : "costlier than its pin (a regression): ")
+                   << "add/mul/div/sin+cos/sqrt/other " << c.add << "/" << c.mul << "/" << c.div << "/" << c.sin + c.cos << "/"
+                   << c.sqrt << "/" << c.other << " against " << p.add << "/" << p.mul << "/" << p.div << "/" << p.sin + p.cos
+                   << "/" << p.sqrt << "/" << p.other);
+      }
     }
   }
   if (std::getenv("GENDYN_UPDATE_PINS")) std::ofstream(path) << fresh.str();
-  else if (lower > 0) WARN(lower << " kernels are now cheaper than their pins: update them with GENDYN_UPDATE_PINS=1");
 }

@@ -254,7 +254,7 @@ TEST_CASE("every pass is semantics-preserving, idempotent and never adds work", 
         CHECK(std::min(passes::count_ops(after).weighted(), passes::count_ops(passes::fold_constants(after)).weighted()) <=
               passes::count_ops(folded).weighted());
         double worst = 0;
-        int points = t.dof >= 6 ? 200 : 1000;
+        const int points = 1000;  // every model, 6-DOF ones included
         for (int i = 0; i < points; ++i) {
           std::vector<double> p;
           std::vector<double> a, b;
@@ -273,10 +273,9 @@ TEST_CASE("every pass is semantics-preserving, idempotent and never adds work", 
             worst = std::max(worst, std::abs(diff) / std::max(1.0, std::abs(a[j])));
           }
         }
-        // Kernels that solve with M amplify reassociation rounding by its condition number, which
-        // random states and parameters can make large; inverse kinematics by 1/√(R² − C²) in its
-        // acos steps, large near the workspace boundary.
-        const double tol = k->name.find("forward_dynamics") != std::string::npos ? 1e-10 : k->name == "inverse_kinematics" ? 1e-9 : 1e-12;
+        // 1e-12 relative for every kernel but inverse kinematics, whose acos steps amplify
+        // rounding by 1/√(R² − C²), large near the workspace boundary (seen: 1.8e-11).
+        const double tol = k->name == "inverse_kinematics" ? 1e-9 : 1e-12;
         INFO("worst " << worst);
         CHECK(worst <= tol);
       }
