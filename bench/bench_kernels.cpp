@@ -5,8 +5,8 @@
 //          simplification" (Mathematica): the expanded form with products of sin/cos turned into
 //          multiple-angle sin/cos calls, constants folded; ur3: --passes=fold only (see CMakeLists)
 //   final  default pipeline         fold,trig,fold
-// plus the joint angles' sines and cosines alone (trig_floor.cpp), the least time any kernel of the
-// model can take, and a numeric recursive Newton-Euler (rne.cpp, fixed-size Eigen) for the inverse dynamics of
+// plus, per kernel, the sines and cosines of the angles it depends on alone (trig_floor.cpp), the
+// least time that kernel can take, and a numeric recursive Newton-Euler (rne.cpp, fixed-size Eigen) for the inverse dynamics of
 // report_rrr and ur3. Every figure is printed again at the end as a ratio against a baseline
 // measured in the same run. Before timing, the variants are checked to compute the same numbers
 // (and the numeric baseline the same torques); the program fails if they do not.
@@ -196,23 +196,6 @@ void register_kernel(const std::string& model, Kernel k, const char* variant, co
   }
 }
 
-// Every output of every kernel of variant V at state i, concatenated (for the agreement check).
-template <class V>
-std::vector<double> all_outputs(const StateSet& s, std::size_t i) {
-  constexpr int n = V::kDof;
-  const typename V::Params p{};
-  std::vector<double> tau(n), M1(n * n), G1(n), M(n * n), Vv(n), G(n), F(n), T(16 * V::kFrames);
-  const double* q = &s.q[i * n];
-  V::inverse_dynamics(q, &s.qd[i * n], &s.qdd[i * n], tau.data(), p);
-  V::mass_matrix(q, M1.data(), p);
-  V::gravity(q, G1.data(), p);
-  V::dynamics(q, &s.qd[i * n], &s.base_acc[i * 3], &s.f_ext[i * 3], &s.m_ext[i * 3], M.data(), Vv.data(), G.data(),
-              F.data(), p);
-  V::transforms(q, T.data(), p);
-  std::vector<double> all;
-  for (const auto* v : {&tau, &M1, &G1, &M, &Vv, &G, &F, &T}) all.insert(all.end(), v->begin(), v->end());
-  return all;
-}
 
 // Outputs of one kernel of variant V at state i, with q replaced (to find which angles it uses).
 template <class V>
@@ -232,6 +215,17 @@ std::vector<double> kernel_outputs(Kernel k, const StateSet& s, std::size_t i, c
     case Kernel::kTransforms: V::transforms(q, o, p); break;
   }
   return out;
+}
+
+// Every output of every kernel of variant V at state i, concatenated (for the agreement check).
+template <class V>
+std::vector<double> all_outputs(const StateSet& s, std::size_t i) {
+  std::vector<double> all;
+  for (Kernel k : kKernels) {
+    const std::vector<double> o = kernel_outputs<V>(k, s, i, &s.q[i * V::kDof]);
+    all.insert(all.end(), o.begin(), o.end());
+  }
+  return all;
 }
 
 // The sines and cosines of the given angles alone, through the same loop as the kernels. The
