@@ -93,11 +93,10 @@ std::vector<GiNaC::ex> raw_outputs(const sym::Derivation& d, const std::string& 
 std::vector<std::pair<std::string, passes::OpCount>> run_stages(ir::Kernel& k, const std::vector<const passes::PassInfo*>& pipeline,
                                                                 const passes::PipelineHooks& hooks) {
   std::vector<std::pair<std::string, passes::OpCount>> st{{"lowered", passes::count_ops(k)}};
-  std::map<std::string, int> seen;
-  for (const passes::PassInfo* p : pipeline) {
-    k = passes::run_pipeline(k, {p}, hooks);
-    int n = ++seen[p->name];
-    st.push_back({n == 1 ? std::string(p->name) : std::string(p->name) + "." + std::to_string(n), passes::count_ops(k)});
+  const std::vector<std::string> names = passes::stage_names(pipeline);
+  for (std::size_t i = 0; i < pipeline.size(); ++i) {
+    k = passes::run_pipeline(k, {pipeline[i]}, hooks);
+    st.push_back({names[i], passes::count_ops(k)});
   }
   return st;
 }

@@ -126,12 +126,7 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> stage_names;
   try {
-    // Stage names as the report prints them: a repeated pass is numbered (fold, fold.2, ...).
-    for (const gendyn::passes::PassInfo* p : gendyn::passes::parse_pipeline(passes)) {
-      int n = 0;
-      for (const std::string& st : stage_names) n += st == p->name || st.rfind(std::string(p->name) + ".", 0) == 0;
-      stage_names.push_back(n == 0 ? std::string(p->name) : std::string(p->name) + "." + std::to_string(n + 1));
-    }
+    stage_names = gendyn::passes::stage_names(gendyn::passes::parse_pipeline(passes));
     if (!dump_after.empty() && std::find(stage_names.begin(), stage_names.end(), dump_after) == stage_names.end()) {
       const auto dot = dump_after.find('.');
       gendyn::passes::parse_pipeline(dump_after.substr(0, dot));  // an unknown pass: its own message

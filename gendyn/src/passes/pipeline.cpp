@@ -1,6 +1,7 @@
 #include "gendyn/passes/pipeline.hpp"
 
 #include <chrono>
+#include <map>
 #include <stdexcept>
 
 #include "gendyn/passes/cse_pairs.hpp"
@@ -44,6 +45,16 @@ std::vector<const PassInfo*> parse_pipeline(const std::string& list) {
     start = end + 1;
   }
   return out;
+}
+
+std::vector<std::string> stage_names(const std::vector<const PassInfo*>& pipeline) {
+  std::map<std::string, int> seen;
+  std::vector<std::string> names;
+  for (const PassInfo* p : pipeline) {
+    const int n = ++seen[p->name];
+    names.push_back(n == 1 ? std::string(p->name) : std::string(p->name) + "." + std::to_string(n));
+  }
+  return names;
 }
 
 ir::Kernel run_pipeline(const ir::Kernel& k, const std::vector<const PassInfo*>& passes, const PipelineHooks& hooks) {

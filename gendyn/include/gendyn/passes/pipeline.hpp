@@ -25,6 +25,10 @@ inline constexpr const char* kDefaultPipeline = "fold,trig,fold,pythag,fold,fact
 // unknown pass and the known ones.
 std::vector<const PassInfo*> parse_pipeline(const std::string& list);
 
+// The stage name of each pass of a pipeline, as the report prints them: a repeated pass is
+// numbered (fold, trig, fold.2, ...).
+std::vector<std::string> stage_names(const std::vector<const PassInfo*>& pipeline);
+
 struct PipelineHooks {
   // Called after each pass with its name and result (for --dump-after).
   std::function<void(const std::string& pass, const ir::Kernel&)> after_pass;
