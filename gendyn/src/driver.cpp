@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "gendyn/passes/count_ops.hpp"
 #include "gendyn/passes/fold_constants.hpp"
 #include "gendyn/passes/hoist_params.hpp"
 
@@ -55,9 +56,25 @@ struct TreeCounter {
   }
 };
 
-passes::OpCount raw_count(const std::vector<GiNaC::ex>& outputs) {
+// The raw stage of `kernel`: its outputs expanded and counted as trees. The piecewise friction
+// law has no expanded form; where the kernel adds it (τ and F), it is counted as the kernels
+// compute it, plus the addition that joins it to the rest.
+passes::OpCount raw_count(const std::vector<GiNaC::ex>& outputs, const sym::Derivation& d, const std::string& kernel) {
   TreeCounter t;
   for (const auto& e : outputs) t.count(e.expand());
+  if (kernel != "inverse_dynamics" && kernel != "dynamics") return t.c;
+  ir::Kernel friction;
+  for (int i = 0; i < d.dof; ++i)
+    if (d.friction[static_cast<std::size_t>(i)].present) {
+      friction.outputs.push_back({"f", i, sym::lower_friction(d, i, friction.graph)});
+      t.c.add += 1;
+    }
+  const passes::OpCount f = passes::count_ops(friction);
+  t.c.add += f.add;
+  t.c.mul += f.mul;
+  t.c.div += f.div;
+  t.c.sqrt += f.sqrt;
+  t.c.other += f.other;
   return t.c;
 }
 
@@ -78,8 +95,7 @@ std::vector<GiNaC::ex> raw_outputs(const sym::Derivation& d, const std::string& 
       for (unsigned j = 0; j <= i; ++j) outs.push_back(d.M(i, j));
   if (kernel == "dynamics") {
     outs.insert(outs.end(), d.V.begin(), d.V.end());
-    outs.insert(outs.end(), d.F_wrench.begin(), d.F_wrench.end());
-    outs.insert(outs.end(), d.F_base.begin(), d.F_base.end());
+    for (unsigned i = 0; i < n; ++i) outs.push_back(d.F_wrench[i] + d.F_base[i]);  // F, but for friction
   }
   if (kernel == "dynamics" || kernel == "gravity") outs.insert(outs.end(), d.G.begin(), d.G.end());
   if (kernel == "inverse_dynamics") outs.insert(outs.end(), d.tau.begin(), d.tau.end());
@@ -154,7 +170,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     KernelReport rep;
     rep.kernel = chosen[i]->name;
     std::vector<GiNaC::ex> raw = d.dof <= kMaxRawDof ? raw_outputs(d, rep.kernel) : std::vector<GiNaC::ex>{};
-    if (!raw.empty()) rep.stages.push_back({"raw", raw_count(raw)});
+    if (!raw.empty()) rep.stages.push_back({"raw", raw_count(raw, d, rep.kernel)});
     const Candidate* c = &plain;
     // The transform list has no inertia in it: only a different GiNaC term order could make its
     // "regrouped" twin cheaper. Nor have the Jacobians: for them the cheaper twin is kept, but it

@@ -103,6 +103,13 @@ FrictionEdges friction_edges(ir::Graph& g, ir::NodeId x, std::optional<ir::NodeI
   return {g.add({x, g.neg(*band_velocity)}), g.add({g.neg(x), g.neg(*band_velocity)})};
 }
 
+ir::NodeId lower_friction(const Derivation& d, int joint, ir::Graph& g) {
+  const FrictionEx& f = d.friction[static_cast<std::size_t>(joint)];
+  if (!f.present) return g.constant(0);
+  Lowerer low(d, g);
+  return friction_node(f, low(d.qd[static_cast<std::size_t>(joint)]), low, g);
+}
+
 ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g) { return Lowerer(d, g)(e); }
 ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g, const ExNodeMap& bound) { return Lowerer(d, g, &bound)(e); }
 

@@ -91,6 +91,10 @@ struct FrictionEdges {
 };
 FrictionEdges friction_edges(ir::Graph& g, ir::NodeId x, std::optional<ir::NodeId> band_velocity);
 
+// Joint `joint`'s friction torque as the kernels compute it (a constant 0 when it has none); the
+// report counts it into the raw stage, where the piecewise law has no expanded form.
+ir::NodeId lower_friction(const Derivation& d, int joint, ir::Graph& g);
+
 // Lowers one GiNaC expression into `g` (exposed for tests).
 ir::NodeId lower_expr(const Derivation& d, const GiNaC::ex& e, ir::Graph& g);
 // The same, with some symbols standing for nodes already in `g` (inverse kinematics: a joint's
