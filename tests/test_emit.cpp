@@ -176,3 +176,25 @@ TEST_CASE("the CLI's --dump-after takes a pass (every time it runs) or one stage
   CHECK_THAT(slurp(out), Catch::Contains("no stage 'fold.9'") && Catch::Contains("fold.4"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("the raw stage counts the same outputs as the kernel, friction included", "[emit][report]") {
+  // report_rrr has Coulomb and viscous friction on every joint: a piecewise law with no expanded
+  // form, which the raw stage must still count (its selects), or raw would look cheaper than it is.
+  auto m = model::load_model(GENDYN_MODELS_DIR "/report_rrr.yaml");
+  for (bool friction : {true, false}) {
+    GenerateOptions o;
+    o.friction = friction;
+    o.kernels = {};
+    const auto r = generate(m, o);
+    for (const char* name : {"inverse_dynamics", "dynamics"}) {
+      INFO(name << (friction ? "" : " --no-friction"));
+      const auto rep = std::find_if(r.report.begin(), r.report.end(), [&](const KernelReport& k) { return k.kernel == name; });
+      REQUIRE(rep != r.report.end());
+      REQUIRE(rep->stages.size() > 2);
+      REQUIRE(rep->stages[0].first == "raw");
+      REQUIRE(rep->stages[1].first == "lowered");
+      CHECK(rep->stages[0].second.other == rep->stages[1].second.other);
+      CHECK((rep->stages[0].second.other > 0) == friction);
+    }
+  }
+}
