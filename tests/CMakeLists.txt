@@ -95,6 +95,27 @@ add_test(NAME consumer_project
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_check -DMODEL=${PROJECT_SOURCE_DIR}/models/report_rrr.yaml
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer_project PROPERTIES LABELS "package" TIMEOUT 600)
+# The same with Ninja, whose depfile handling differs from make's; and through add_subdirectory(gendyn)
+# (it builds gendyn again, so it is slow). run.cmake also checks that editing a URDF regenerates
+# the models read from it, including a YAML model on it (through gendyn's depfile).
+find_program(GENDYN_NINJA ninja)
+if(GENDYN_NINJA)
+  add_test(NAME consumer_project_ninja
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DGENERATOR=Ninja
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_check_ninja -DMODEL=${PROJECT_SOURCE_DIR}/models/report_rrr.yaml
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+  set_tests_properties(consumer_project_ninja PROPERTIES LABELS "package" TIMEOUT 600)
+endif()
+add_test(NAME consumer_subdirectory
+         COMMAND ${CMAKE_COMMAND} -DMODE=subdirectory -DGENDYN_SOURCE=${PROJECT_SOURCE_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_check_subdirectory -DMODEL=${PROJECT_SOURCE_DIR}/models/report_rrr.yaml
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(consumer_subdirectory PROPERTIES LABELS "package" TIMEOUT 1800)
+# gendyn --depfile itself: the rule, its escaping, and no depfile from a failing run.
+add_test(NAME consumer_depfile
+         COMMAND ${CMAKE_COMMAND} -DGENDYN=$<TARGET_FILE:gendyn> -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_depfile -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/depfile.cmake)
+set_tests_properties(consumer_depfile PROPERTIES TIMEOUT 120)
 
 # Runtime tests: one executable over tests/runtime/*.cpp, linked with the generated models.
 file(GLOB runtime_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.cpp)

@@ -10,6 +10,8 @@
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <algorithm>
 #include <map>
@@ -28,6 +30,71 @@ constexpr int kExitModel = 2;
 constexpr int kExitOutput = 3;
 constexpr int kExitInternal = 4;
 }  // namespace
+
+// --depfile FILE: one Makefile-syntax rule, "every output: every file the model was read from"
+// (the YAML and the URDF it builds on), for build tools (CMake's add_custom_command DEPFILE) to
+// regenerate when any of them changes. Written only when the outputs are: it is staged beside
+// its target before them and renamed into place after them, so a failing run leaves it as it was.
+namespace depfile {
+namespace fs = std::filesystem;
+using gendyn::emit::GeneratedFile;
+using gendyn::emit::WriteError;
+
+// A path as make, Ninja and CMake's DEPFILE grammar read it.
+std::string escape(const std::string& path) {
+  if (path.find('\n') != std::string::npos) throw WriteError("cannot name '" + path + "' in a depfile: it holds a newline");
+  std::string r;
+  for (char c : path) {
+    if (c == ' ' || c == '#') r += '\\';
+    else if (c == '$') r += '$';
+    r += c;
+  }
+  return r;
+}
+
+// Writes `files` into `dir` and, unless `path` is empty, the depfile naming them; throws WriteError.
+void write_with(const std::string& dir, const std::vector<GeneratedFile>& files, const std::string& path,
+                const std::vector<std::string>& sources) {
+  fs::path staged;  // the new depfile, beside its target until the outputs are in place
+  std::error_code ec;
+  if (!path.empty()) {
+    // The targets sorted, so the first is <name>.hpp whatever order the emitter has: Ninja
+    // checks the first against the first OUTPUT of the custom command.
+    std::vector<std::string> targets;
+    for (const GeneratedFile& f : files) targets.push_back(escape((fs::path(dir) / f.name).string()));
+    std::sort(targets.begin(), targets.end());
+    std::string text;
+    for (const std::string& t : targets) text += (text.empty() ? "" : " ") + t;
+    text += ":";
+    for (const std::string& s : sources) text += " " + escape(s);
+    text += "\n";
+    if (fs::is_directory(path, ec)) throw WriteError("cannot replace '" + path + "': Is a directory");
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream old;
+    if (in) old << in.rdbuf();
+    if (!in || old.str() != text) {  // an unchanged depfile keeps its mtime, as the outputs do
+      // write_files stages it: temporary + rename, errors and SIGXFSZ handled as for the outputs.
+      const fs::path parent = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+      const std::string name = "." + fs::path(path).filename().string() + ".staged" + std::to_string(::getpid());
+      gendyn::emit::write_files(parent.string(), {{name, text}});
+      staged = parent / name;
+    }
+  }
+  try {
+    gendyn::emit::write_files(dir, files);
+  } catch (...) {
+    if (!staged.empty()) fs::remove(staged, ec);
+    throw;
+  }
+  if (staged.empty()) return;
+  fs::rename(staged, path, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    fs::remove(staged, ec);
+    throw WriteError("cannot replace '" + path + "': " + why);
+  }
+}
+}  // namespace depfile
 
 // GiNaC orders the terms of sums and products by hash values that include the addresses of its
 // type descriptors, so with address-space randomisation two runs can group the same expression
@@ -48,7 +115,7 @@ int main(int argc, char** argv) {
   std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report, export_format, tip;
   bool time_passes = false, no_write = false, expand = false, tree = false, no_regroup = false, std_trig = false,
        trig_reduce = false;
-  std::string name_override, symbolic, kernels = "all";
+  std::string name_override, symbolic, kernels = "all", depfile_path;
   bool no_friction = false;
   app.add_option("model", model_path, "model description (YAML)")->required();
   app.add_option("-o,--output", out_dir, "output directory (created if missing)");
@@ -87,6 +154,9 @@ int main(int argc, char** argv) {
                  "'all', 'none' or a comma-separated list of " + kernel_names + " (regressor brings regressor_passivity)")
       ->default_str("all");
   app.add_option("--name", name_override, "name the output files and default namespace NAME instead of the model's name");
+  app.add_option("--depfile", depfile_path,
+                 "also write FILE, a Makefile-syntax rule: the written files depend on every file the model was read "
+                 "from (the YAML and the URDF it builds on); for build systems (CMake's DEPFILE)");
   app.set_version_flag("--version", std::string("gendyn ") + gendyn::kVersion);
   try {
     app.parse(argc, argv);
@@ -149,7 +219,7 @@ int main(int argc, char** argv) {
     if (!name_override.empty()) m.name = name_override;
     if (!export_format.empty()) {
       std::string file = m.name + gendyn::exporter::file_extension(format);
-      if (!no_write) gendyn::emit::write_files(out_dir, {{file, gendyn::exporter::to_format(m, format)}});
+      if (!no_write) depfile::write_with(out_dir, {{file, gendyn::exporter::to_format(m, format)}}, depfile_path, m.source_files);
       return 0;
     }
     gendyn::GenerateOptions opt;
@@ -175,7 +245,7 @@ int main(int argc, char** argv) {
       };
     gendyn::GenerateResult r = gendyn::generate(m, opt);
     for (const std::string& note : r.notes) std::cerr << "gendyn: note: " << note << "\n";
-    if (!no_write) gendyn::emit::write_files(out_dir, r.files);
+    if (!no_write) depfile::write_with(out_dir, r.files, depfile_path, m.source_files);
     if (want_report) std::cout << (report == "json" ? gendyn::report_json(m, r.report) : gendyn::report_text(m, r.report));
     if (time_passes)
       for (const auto& [p, s] : times) std::cerr << fmt::format("pass {:<8} {:10.3f} ms\n", p, s * 1e3);

@@ -153,6 +153,7 @@ class Loader {
     }
     RobotModel m;
     m.source_file = file_;
+    m.source_files = {file_};
     m.hash = detail::source_hash(text);
     if (!root.IsMap()) fail(root, "expected a mapping with keys name, joints, links (the top level of a model)");
     if (root["urdf"]) return load_on_urdf(root, text);
@@ -228,6 +229,7 @@ class Loader {
     const std::string tip = root["tip"] ? scalar(root["tip"], "the name of the tool link") : "";
     RobotModel m = load_urdf_from_string(ss.str(), path.string(), tip);  // URDF errors: URDF positions
     m.source_file = file_;
+    m.source_files = {file_, path.string()};  // the YAML and the URDF, as opened
     m.hash = detail::source_hash(text + '\0' + ss.str());
 
     if (root["name"]) {

@@ -555,7 +555,9 @@ class UrdfLoader {
 }  // namespace
 
 RobotModel load_urdf_from_string(const std::string& text, const std::string& file_name, const std::string& tip) {
-  return UrdfLoader(file_name, tip).load(text);
+  RobotModel m = UrdfLoader(file_name, tip).load(text);
+  m.source_files = {file_name};
+  return m;
 }
 
 RobotModel load_urdf(const std::string& path, const std::string& tip) {

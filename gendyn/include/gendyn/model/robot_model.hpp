@@ -112,6 +112,7 @@ inline const std::vector<std::string> kOptionalKernels = {
 struct RobotModel {
   std::string name;
   std::string source_file;
+  std::vector<std::string> source_files;  // every file the model was read from, for depfiles
   std::string hash;  // hex digest of the source bytes (goes into generated banners)
   Convention convention = Convention::kDh;
   std::array<Quantity, 3> gravity;
