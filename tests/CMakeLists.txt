@@ -160,7 +160,7 @@ if(GENDYN_KDL_LIBRARY AND GENDYN_KDL_INCLUDE_DIR AND MUJOCO_LIBRARY AND MUJOCO_I
     oracles/test_kdl.cpp
     oracles/test_mujoco.cpp)
   if(GENDYN_URDFDOM_MODEL_LIBRARY AND GENDYN_URDFDOM_INCLUDE_DIR)
-    list(APPEND oracle_sources oracles/test_urdf.cpp)
+    list(APPEND oracle_sources oracles/test_urdf.cpp oracles/test_urdf_chains.cpp)
   else()
     message(STATUS "gendyn: urdfdom not found, oracle_tests without the URDF round trip")
   endif()
@@ -173,7 +173,8 @@ if(GENDYN_KDL_LIBRARY AND GENDYN_KDL_INCLUDE_DIR AND MUJOCO_LIBRARY AND MUJOCO_I
     target_include_directories(oracle_tests SYSTEM PRIVATE ${GENDYN_URDFDOM_INCLUDE_DIR})
     target_link_libraries(oracle_tests PRIVATE ${GENDYN_URDFDOM_MODEL_LIBRARY})
   endif()
-  target_compile_definitions(oracle_tests PRIVATE GENDYN_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  target_compile_definitions(oracle_tests PRIVATE GENDYN_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+                             GENDYN_TEST_URDF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/urdf")
   target_compile_options(oracle_tests PRIVATE -march=x86-64)
   gendyn_warnings(oracle_tests)
   catch_discover_tests(oracle_tests TEST_PREFIX "oracle: ")
