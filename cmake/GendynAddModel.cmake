@@ -47,8 +47,6 @@ function(gendyn_add_model target model)
   endif()
   _gendyn_model_files(${ARG_NAME} files)
   list(TRANSFORM files PREPEND "${ARG_OUTPUT_DIR}/")
-  set(sources ${files})
-  list(FILTER sources INCLUDE REGEX "\\.cpp$")
   # Beside the output directory, named by the (unique) target; absolute, as are the paths gendyn
   # writes into it, so it reads the same under either setting of CMP0116.
   set(depfile "${CMAKE_CURRENT_BINARY_DIR}/gendyn/${target}.d")
