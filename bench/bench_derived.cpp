@@ -59,7 +59,7 @@ struct States {
       std::array<double, 16 * K::kFrames> T{};
       K::transforms(a.data(), T.data(), typename K::Params{});
       std::array<double, 16> tool{};
-      for (std::size_t i = 0; i < 16; ++i) tool[i] = T[16 * (K::kFrames - 1) + i];
+      for (std::size_t i = 0; i < 16; ++i) tool[i] = T[16 * K::kToolFrame + i];
       pose.push_back(tool);
     }
   }
@@ -177,12 +177,12 @@ void register_model(const std::string& name, std::uint64_t seed) {
     benchmark::DoNotOptimize(J);
   });
   reg("frame_jacobians", [p](States<K>& s, int k) {
-    std::array<double, 6 * n * n> J;
+    std::array<double, 6 * n * K::kFrames> J;
     K::frame_jacobians(s.q[k].data(), J.data(), p);
     benchmark::DoNotOptimize(J);
   });
   reg("frame_jacobians_local", [p](States<K>& s, int k) {
-    std::array<double, 6 * n * n> J;
+    std::array<double, 6 * n * K::kFrames> J;
     K::frame_jacobians_local(s.q[k].data(), J.data(), p);
     benchmark::DoNotOptimize(J);
   });

@@ -67,6 +67,8 @@ add_executable(gendyn_tests
   test_derived_kernels.cpp
   test_regressor.cpp
   test_urdf_input.cpp
+  test_urdf_real.cpp
+  test_couplings.cpp
   test_diagnostics.cpp
   test_trig_reduce.cpp
   test_fuzz_regressions.cpp
@@ -79,6 +81,7 @@ target_include_directories(gendyn_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PR
 target_link_libraries(gendyn_tests PRIVATE gendyn::core Catch2::Catch2 Eigen3::Eigen ${model_libs})
 target_compile_definitions(gendyn_tests PRIVATE
   GENDYN_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+  GENDYN_TEST_URDF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/urdf"
   GENDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GENDYN_EXE="$<TARGET_FILE:gendyn>")
 gendyn_warnings(gendyn_tests)
@@ -95,6 +98,23 @@ add_test(NAME consumer_project
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_check -DMODEL=${PROJECT_SOURCE_DIR}/models/report_rrr.yaml
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer_project PROPERTIES LABELS "package" TIMEOUT 600)
+
+# Generation-time bounds (issue 14): the raw stage and the IK search within their budgets, with
+# notes; --time-passes. Its own small program (no generated model libraries).
+add_executable(generation_tests main.cpp reference/numeric_rnea.cpp test_generation_budget.cpp)
+target_include_directories(generation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(generation_tests PRIVATE gendyn::core Catch2::Catch2 Eigen3::Eigen)
+target_compile_definitions(generation_tests PRIVATE
+  GENDYN_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+  GENDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GENDYN_EXE="$<TARGET_FILE:gendyn>")
+add_dependencies(generation_tests gendyn)
+gendyn_warnings(generation_tests)
+catch_discover_tests(generation_tests TEST_PREFIX "generation: ")
+# Generation time and peak memory for general-geometry chains of 5 and 7 joints and ur3, recorded
+# (bench/gen_time.sh; figures in bench/README.md), never asserted.
+add_test(NAME generation_time COMMAND ${PROJECT_SOURCE_DIR}/bench/gen_time.sh $<TARGET_FILE:gendyn>)
+set_tests_properties(generation_time PROPERTIES LABELS long TIMEOUT 900)
 # The same with Ninja, whose depfile handling differs from make's; and through add_subdirectory(gendyn)
 # (it builds gendyn again, so it is slow). run.cmake also checks that editing a URDF regenerates
 # the models read from it, including a YAML model on it (through gendyn's depfile).

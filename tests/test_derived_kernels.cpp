@@ -114,14 +114,14 @@ TEST_CASE("Jacobian kernels match finite differences of the transform list", "[k
           J_fd.block<3, 1>(3, i) = Vector3d(w(2, 1) - w(1, 2), w(0, 2) - w(2, 0), w(1, 0) - w(0, 1)) / 2;
         }
         worst_j = std::max(worst_j, ref::rel_error(J, J_fd));
-        // Every link frame's origin: frame_jacobians against differences of transforms()[k].
-        std::vector<double> fj(static_cast<std::size_t>(n * 6 * n), kNan), tp(static_cast<std::size_t>(16 * table.frames)), tm(tp), t0(tp);
+        // Every frame's origin (link frames, the tool): frame_jacobians against differences of transforms()[k].
+        std::vector<double> fj(static_cast<std::size_t>(table.frames * 6 * n), kNan), tp(static_cast<std::size_t>(16 * table.frames)), tm(tp), t0(tp);
         table.frame_jacobians(q.data(), fj.data());
         std::vector<double> fl(fj.size(), kNan);
         table.frame_jacobians_local(q.data(), fl.data());
         table.transforms(q.data(), t0.data());
         const auto T0 = ref::transforms_from_buffer(t0.data(), table.frames);
-        for (int k = 0; k < n; ++k) {
+        for (int k = 0; k < table.frames; ++k) {
           MatrixXd Jk_fd(6, n);
           for (int i = 0; i < n; ++i) {
             const VectorXd e = VectorXd::Unit(n, i) * kStep;

@@ -23,6 +23,7 @@
 #include <string>
 
 #include "gendyn/emit/write_files.hpp"
+#include "gendyn/model/load.hpp"
 
 namespace fs = std::filesystem;
 
@@ -358,33 +359,61 @@ TEST_CASE("diagnostics: undefined parameters", "[diagnostics]") {
 
 TEST_CASE("diagnostics: unsupported URDF constructs", "[diagnostics][urdf]") {
   Workspace ws("urdf", kGoodUrdf, "good.urdf");
-  SECTION("a branching tree") {
-    const std::string t = replace(kGoodUrdf, "</robot>", R"(  <link name="link3">
+  const std::string link3 = R"(  <link name="link3">
     <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
   </link>
-  <joint name="j3" type="revolute">
-    <parent link="link1"/><child link="link3"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" velocity="1" effort="1"/>
+)";
+  SECTION("a tree branching at the root into equally long chains, without --tip") {
+    const std::string t = replace(kGoodUrdf, "</robot>", link3 + R"(  <joint name="j3" type="revolute">
+    <parent link="base"/><child link="link3"/><axis xyz="0 1 0"/><origin xyz="0 0 0.1"/><limit lower="-1" upper="1" velocity="1" effort="1"/>
+  </joint>
+  <link name="link4">
+    <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <joint name="j4" type="revolute">
+    <parent link="link3"/><child link="link4"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" velocity="1" effort="1"/>
   </joint>
 </robot>)");
-    check_model_error(ws, "bad.urdf", t, at(t, "<link name=\"link1\">", "<"),
-                      "URDF: the tree branches at link 'link1' (moving joints 'j2', 'j3' beyond the same rigid body 'link1'); "
-                      "gendyn models unbranched serial chains only");
+    check_model_error(ws, "bad.urdf", t, at(t, "<link name=\"base\"/>", "<"),
+                      "URDF: the tree branches at link 'base' into equally long chains (moving joints 'j1', 'j3'); name the "
+                      "chain's end with --tip LINK (one of link2, link4), the rest is locked");
   }
-  SECTION("a floating joint") {
+  SECTION("a floating joint on the chain") {
     const std::string t = replace(kGoodUrdf, "name=\"j2\" type=\"continuous\"", "name=\"j2\" type=\"floating\"");
     check_model_error(ws, "bad.urdf", t, at(t, "type=\"floating\"", "type"),
-                      "URDF: joint 'j2' is floating; gendyn models revolute, continuous, prismatic and fixed joints only");
+                      "URDF: joint 'j2' on the chain is floating; gendyn's chains have revolute, continuous, prismatic and fixed "
+                      "joints (expected one of them, or a --root beyond it)");
   }
-  SECTION("a planar joint") {
+  SECTION("a planar joint on the chain") {
     const std::string t = replace(kGoodUrdf, "name=\"j1\" type=\"revolute\"", "name=\"j1\" type=\"planar\"");
     check_model_error(ws, "bad.urdf", t, at(t, "type=\"planar\"", "type"),
-                      "URDF: joint 'j1' is planar; gendyn models revolute, continuous, prismatic and fixed joints only");
+                      "URDF: joint 'j1' on the chain is planar; gendyn's chains have revolute, continuous, prismatic and fixed "
+                      "joints (expected one of them, or a --root beyond it)");
   }
-  SECTION("a mimic joint") {
+  SECTION("a mimic cycle") {
+    std::string t = replace(kGoodUrdf, "<origin xyz=\"0.5 0 0\"/><axis xyz=\"0 0 1\"/>",
+                            "<origin xyz=\"0.5 0 0\"/><axis xyz=\"0 0 1\"/><mimic joint=\"j1\" multiplier=\"2\"/>");
+    t = replace(t, "<child link=\"link1\"/><axis xyz=\"0 0 1\"/>", "<child link=\"link1\"/><axis xyz=\"0 0 1\"/><mimic joint=\"j2\"/>");
+    check_model_error(ws, "bad.urdf", t, at(t, "<joint name=\"j1\"", "<"),
+                      "URDF: mimic cycle through joint 'j1' (expected each mimic chain to end at an independent joint)");
+  }
+  SECTION("a closed loop: a link with two parent joints") {
+    const std::string t = replace(kGoodUrdf, "</robot>", R"(  <joint name="j3" type="fixed">
+    <parent link="base"/><child link="link2"/>
+  </joint>
+</robot>)");
+    check_model_error(ws, "bad.urdf", t, at(t, "<joint name=\"j3\"", "<"),
+                      "URDF: link 'link2' is the child of joint 'j2' (14:3) and of joint 'j3': a closed loop (expected one parent "
+                      "joint per link, a tree)");
+  }
+  SECTION("a mimic joint is a coupled coordinate, not an error") {
     const std::string t = replace(kGoodUrdf, "<origin xyz=\"0.5 0 0\"/><axis xyz=\"0 0 1\"/>",
                                   "<origin xyz=\"0.5 0 0\"/><axis xyz=\"0 0 1\"/><mimic joint=\"j1\" multiplier=\"2\"/>");
-    check_model_error(ws, "bad.urdf", t, at(t, "<mimic"),
-                      "URDF: joint 'j2' mimics joint 'j1'; gendyn models independent joints only (expected no <mimic>)");
+    const auto m = gendyn::model::load_urdf_from_string(t, "ok.urdf");
+    REQUIRE(m.dof() == 2);
+    CHECK(m.independent_joints() == std::vector<int>{0});
+    CHECK(m.joints[1].coupling.master == 0);
+    CHECK(m.joints[1].coupling.multiplier == 2.0);
   }
 }
 

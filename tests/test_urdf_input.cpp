@@ -379,12 +379,17 @@ TEST_CASE("URDF input: bad files give file:line:col and no model", "[urdf][diagn
     CHECK(e.pos().line == 3);
     CHECK_THAT(e.message(), Catch::Contains("floating"));
   }
-  SECTION("an inertia no rigid body has") {
+  SECTION("an inertia no rigid body has: negative, an error; the triangle inequality violated, a note") {
     std::string l = kLink;
-    l.replace(l.find("izz=\"0.1\""), 9, "izz=\"0.5\"");
+    l.replace(l.find("izz=\"0.1\""), 9, "izz=\"-0.1\"");
     const auto e = error_of(head + j1 + l + "</robot>\n");
     CHECK(e.pos().line == 7);
     CHECK_THAT(e.message(), Catch::Contains("not that of a rigid body"));
+    l = kLink;
+    l.replace(l.find("izz=\"0.1\""), 9, "izz=\"0.5\"");
+    const auto m = model::load_urdf_from_string(head + j1 + l + "</robot>\n", "tri.urdf");
+    REQUIRE(m.notes.size() == 1);
+    CHECK_THAT(m.notes[0], Catch::StartsWith("tri.urdf:7:3: the inertia of link 'l1' violates the triangle inequality by 60 %"));
   }
   SECTION("zero axis") {
     std::string j = j1;

@@ -121,7 +121,11 @@ RefArm::RefArm(const gendyn::model::RobotModel& model)
       Matrix4d q = Matrix4d::Identity();
       q.topLeftCorner<3, 3>() =
           Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), axis.normalized()).toRotationMatrix();
-      j.before = xyz_rpy(vec3_of(mj.origin.xyz), vec3_of(mj.origin.rpy)) * q;
+      Matrix4d o = xyz_rpy(vec3_of(mj.origin.xyz), vec3_of(mj.origin.rpy));
+      if (mj.origin.has_rotation)  // the URDF loader's composed rotation, not its angles
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) o(r, c) = mj.origin.rotation[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)];
+      j.before = o * q;
       j.after = q.transpose();
     } else if (convention == Convention::kDh) {
       j.after = trans_x(j.a) * rot_x(j.alpha);
@@ -173,6 +177,9 @@ RefArm::RefArm(const gendyn::model::RobotModel& model)
     links.push_back(l);
   }
   tool = xyz_rpy(vec3_of(model.tool.xyz), vec3_of(model.tool.rpy));
+  if (model.tool.has_rotation)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) tool(r, c) = model.tool.rotation[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)];
 }
 
 // ---- Elementary transforms --------------------------------------------------------------------

@@ -66,7 +66,7 @@ int exercise(const char* name) {
     K::gravity(q.data(), G.data(), p);
     results = {T, M, V, G, F, t};
     if constexpr (K::kHasJacobian) {
-      auto J = out(6 * n), Jt = out(6 * n), Jf = out(6 * n * n), Jl = out(6 * n * n), Jd = out(6 * n), Jdqd = out(6);
+      auto J = out(6 * n), Jt = out(6 * n), Jf = out(6 * n * K::kFrames), Jl = out(6 * n * K::kFrames), Jd = out(6 * n), Jdqd = out(6);
       K::jacobian(q.data(), J.data(), p);
       K::jacobian_tool(q.data(), Jt.data(), p);
       K::frame_jacobians(q.data(), Jf.data(), p);

@@ -1,4 +1,5 @@
 #include "gendyn/emit/cpp_emitter.hpp"
+#include "gendyn/model/load.hpp"
 
 #include <fmt/format.h>
 
@@ -417,7 +418,10 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
   const std::string ns = opt.cpp_namespace.empty() ? m.name : opt.cpp_namespace;
   const Namespace nsp = namespaces(ns);
   const bool hp = !params.empty();
-  const int n = m.dof();
+  // The kernels' coordinates: the independent joints (a coupled joint follows one of them).
+  const std::vector<int> ind = m.independent_joints();
+  const int n = static_cast<int>(ind.size());
+  const int nf = m.dof();  // link frames: one per chain joint
   std::vector<GeneratedFile> files;
   auto file = [&](const std::string& name, const std::string& body) {
     files.push_back({name, banner(name, m, opt) + body});
@@ -426,13 +430,52 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
   // Model constants and Params.
   {
     std::string b = std::string("#pragma once\n\n") + (!opt.std_trig && !opt.tree ? "#include <cmath>\n#include <cstdint>\n#include <cstring>\n\n" : "") + nsp.open;
-    b += fmt::format("\ninline constexpr int kDof = {};\ninline constexpr int kFrames = kDof + 1;  // joint frames, then the tool\n", n);
-    b += "\n// Joint names, base to tip.\ninline constexpr const char* kJointNames[kDof] = {";
-    for (int i = 0; i < n; ++i) b += fmt::format("{}\"{}\"", i ? ", " : "", m.joints[static_cast<std::size_t>(i)].name);
+    b += fmt::format("\ninline constexpr int kDof = {};\n", n);
+    b += fmt::format("// Frames of transforms() (kFrameNames): the link frame of each of the {} chain joints, the tool,\n"
+                     "// then every other frame rigidly attached to the chain.\n"
+                     "inline constexpr int kFrames = {};\ninline constexpr int kToolFrame = {};  // the tool's index\n",
+                     nf, nf + 1 + static_cast<int>(m.frames.size()), nf);
+    b += "\n// Joint names, base to tip (the independent coordinates q).\ninline constexpr const char* kJointNames[kDof] = {";
+    for (int i = 0; i < n; ++i) b += fmt::format("{}\"{}\"", i ? ", " : "", m.joints[static_cast<std::size_t>(ind[static_cast<std::size_t>(i)])].name);
     b += "};\n";
     b += "// true for prismatic joints (coordinate in metres), false for revolute (radians).\ninline constexpr bool kPrismatic[kDof] = {";
-    for (int i = 0; i < n; ++i) b += fmt::format("{}{}", i ? ", " : "", m.joints[static_cast<std::size_t>(i)].type == model::JointType::kPrismatic ? "true" : "false");
+    for (int i = 0; i < n; ++i)
+      b += fmt::format("{}{}", i ? ", " : "", m.joints[static_cast<std::size_t>(ind[static_cast<std::size_t>(i)])].type == model::JointType::kPrismatic ? "true" : "false");
     b += "};\n";
+    if (m.coupled()) {
+      // θ_j of every chain joint in the coordinates q, when they are not the joints' own.
+      b += "// Coupled joints: the chain's joint positions in the coordinates q (mimic joints have none).\n";
+      auto qname = [&](int joint) {
+        const auto k = std::find(ind.begin(), ind.end(), joint) - ind.begin();
+        return fmt::format("q[{}] ({})", k, m.joints[static_cast<std::size_t>(joint)].name);
+      };
+      for (int i = 0; i < nf; ++i) {
+        const model::Coupling& c = m.joints[static_cast<std::size_t>(i)].coupling;
+        if (c.master < 0 && c.plus.empty()) continue;
+        std::string rhs = c.master < 0 ? qname(i) : fmt::format("{} * {}", literal(c.multiplier), qname(c.master));
+        for (const auto& [k, a] : c.plus) rhs += fmt::format(" + {} * {}", literal(a), qname(k));
+        if (c.master >= 0 && c.offset != 0.0) rhs += " + " + literal(c.offset);
+        b += fmt::format("//   {} = {}\n", m.joints[static_cast<std::size_t>(i)].name, rhs);
+      }
+    }
+    // Frame names and indices: links, the tool, named frames (identifiers made of the names).
+    std::vector<std::string> frame_names;
+    for (int i = 0; i < nf; ++i) frame_names.push_back(m.links[static_cast<std::size_t>(i)].name);
+    frame_names.push_back(m.tool.name);
+    for (const model::NamedFrame& f : m.frames) frame_names.push_back(f.name);
+    b += "\n// Frame names, in transforms() order.\ninline constexpr const char* kFrameNames[kFrames] = {";
+    for (std::size_t i = 0; i < frame_names.size(); ++i) b += fmt::format("{}\"{}\"", i ? ", " : "", frame_names[i]);
+    b += "};\n// Frame indices by name: T + 16 * frame::NAME is that frame's pose in transforms()' output.\nnamespace frame {\n";
+    std::set<std::string> used;
+    for (std::size_t i = 0; i < frame_names.size(); ++i) {
+      std::string id;
+      for (char c : frame_names[i]) id += std::isalnum(static_cast<unsigned char>(c)) || c == '_' ? c : '_';
+      if (id.empty() || std::isdigit(static_cast<unsigned char>(id.front()))) id = "f_" + id;
+      if (!model::is_usable_identifier(id)) id += '_';
+      while (!used.insert(id).second) id += '_';
+      b += fmt::format("inline constexpr int {} = {};\n", id, i);
+    }
+    b += "}  // namespace frame\n";
     b += fmt::format("\n// true when the kernels take a trailing `const Params& p`.\ninline constexpr bool kHasParams = {};\n", hp ? "true" : "false");
     if (hp) {
       b += "\n// Symbolic parameters: runtime inputs of every kernel (defaults: the model's values).\nstruct Params {\n";
@@ -470,12 +513,14 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
                               {"forward_dynamics", present({&ks.forward_dynamics, &ks.forward_dynamics_derivatives})},
                               {"regressor", present({&ks.regressor, &ks.regressor_passivity})}};
   static const std::map<std::string, std::string> kDoc = {
+      {"transforms", "// T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at\n"
+                     "// kToolFrame, then the named frames; kFrameNames and frame::NAME index them."},
       {"jacobian", "// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd."},
       {"jacobian_tool", "// J (6 x kDof, row-major): the same Jacobian in the tool frame's axes."},
-      {"frame_jacobians", "// J (kDof blocks of 6 x kDof, row-major): block k-1 is the base-axes Jacobian of link frame k's\n"
-                          "// origin (the frames of transforms(), kJointNames order); its columns beyond joint k are zero."},
-      {"frame_jacobians_local", "// J (kDof blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes\n"
-                                "// (link frame k's origin velocity and angular velocity, seen from frame k)."},
+      {"frame_jacobians", "// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of\n"
+                          "// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero."},
+      {"frame_jacobians_local", "// J (kFrames blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes\n"
+                                "// (frame f's origin velocity and angular velocity, seen from frame f)."},
       {"jacobian_dot", "// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd."},
       {"coriolis", "// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric."},
       {"forward_dynamics", "// qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base\n"
@@ -545,7 +590,8 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     std::string binding = fmt::format(
         "\n{0}\n// Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and\n"
         "// these functions, whatever the model.\nstruct Kernels {{\n"
-        "  static constexpr int kDof = {1}::kDof;\n  static constexpr int kFrames = {1}::kFrames;\n  using Params = {1}::Params;\n"
+        "  static constexpr int kDof = {1}::kDof;\n  static constexpr int kFrames = {1}::kFrames;\n"
+        "  static constexpr int kToolFrame = {1}::kToolFrame;\n  using Params = {1}::Params;\n"
         "  static void transforms(const double* q, double* T, const Params& p) noexcept {{{3} {1}::transforms(q, T{2}); }}\n"
         "  static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,\n"
         "                       double* M, double* V, double* G, double* F, const Params& p) noexcept {{\n   {3} {1}::dynamics(q, qd, base_acc, f_ext, m_ext, M, V, G, F{2});\n  }}\n"

@@ -136,6 +136,9 @@ Pose align_z_to(const std::array<double, 3>& a) {
 Pose origin_pose(const model::Joint& j) {
   const auto& o = j.origin;
   Pose p = compose(compose(rot_z(o.rpy[2].value), rot_y(o.rpy[1].value)), rot_x(o.rpy[0].value));
+  if (o.has_rotation)  // the rotation itself: its angles lose accuracy near ±90° pitch
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) p.r[static_cast<std::size_t>(3 * r + c)] = o.rotation[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)];
   p.p = {o.xyz[0].value, o.xyz[1].value, o.xyz[2].value};
   return p;
 }
@@ -171,6 +174,9 @@ Pose link_transform_at_zero(const model::RobotModel& m, int i) {
 Pose tool_pose(const model::RobotModel& m) {
   const auto& t = m.tool;
   Pose p = compose(compose(rot_z(t.rpy[2].value), rot_y(t.rpy[1].value)), rot_x(t.rpy[0].value));
+  if (t.has_rotation)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) p.r[static_cast<std::size_t>(3 * r + c)] = t.rotation[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)];
   p.p = {t.xyz[0].value, t.xyz[1].value, t.xyz[2].value};
   return p;
 }

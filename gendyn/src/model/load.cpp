@@ -135,7 +135,7 @@ std::optional<std::pair<SourcePos, std::string>> unbalanced_bracket(const std::s
 
 class Loader {
  public:
-  explicit Loader(std::string file) : file_(std::move(file)) {}
+  Loader(std::string file, LoadOptions opt) : file_(std::move(file)), opt_(std::move(opt)) {}
 
   RobotModel load(const std::string& text) {
     text_ = &text;
@@ -162,7 +162,9 @@ class Loader {
 
     const YAML::Node name = require(root, "name", "the model's name, a C++ identifier");
     m.name = scalar(name, "a C++ identifier");
-    if (!is_identifier(m.name)) fail(name, "model name '" + m.name + "' is not usable as a C++ identifier (expected letters, digits and _ , not a keyword)");
+    if (!opt_.name.empty()) m.name = opt_.name;  // replaces the file's before it is checked
+    else if (!is_identifier(m.name)) fail(name, "model name '" + m.name + "' is not usable as a C++ identifier (expected letters, digits and _ , not a keyword; or --name)");
+    if (opt_.snap_tolerance >= 0) m.snap_tolerance = opt_.snap_tolerance;
 
     if (root["convention"]) {
       std::string c = scalar(root["convention"], "dh or mdh");
@@ -179,6 +181,7 @@ class Loader {
     const YAML::Node joints = require(root, "joints", "a list of joints, base to tip");
     if (!joints.IsSequence() || joints.size() == 0) fail(joints, "expected a non-empty list of joints");
     for (const auto& j : joints) m.joints.push_back(load_joint(j, m.joints.size()));
+    load_couplings(joints, m);
     std::set<std::string> names;
     for (std::size_t i = 0; i < m.joints.size(); ++i) {
       if (!names.insert(m.joints[i].name).second)
@@ -216,7 +219,7 @@ class Loader {
     for (const char* k : {"convention"}) {
       if (root[k]) fail(key_of(root, k), std::string("'") + k + "' does not apply to a model on a URDF (geometry comes from the URDF)");
     }
-    check_keys(root, {"name", "urdf", "tip", "gravity", "parameters", "symbolic", "joints", "links", "tool", "kernels"});
+    check_keys(root, {"name", "urdf", "tip", "root", "lock", "gravity", "parameters", "symbolic", "joints", "links", "tool", "kernels"});
     const YAML::Node urdf = root["urdf"];
     const std::string rel = scalar(urdf, "the path of a URDF file, relative to this file");
     std::filesystem::path path(rel);
@@ -226,17 +229,32 @@ class Loader {
       fail(key_of(root, "urdf"), "cannot open URDF file '" + path.string() + "' (named relative to this file)");
     std::stringstream ss;
     ss << in.rdbuf();
-    const std::string tip = root["tip"] ? scalar(root["tip"], "the name of the tool link") : "";
-    RobotModel m = load_urdf_from_string(ss.str(), path.string(), tip);  // URDF errors: URDF positions
+    // The YAML's choices, then the caller's (the CLI) over them; overrides reach the URDF loader
+    // before its checks, so they can repair what they replace.
+    LoadOptions uo = opt_;
+    if (uo.tip.empty() && root["tip"]) uo.tip = scalar(root["tip"], "the name of the tool link");
+    if (uo.root.empty() && root["root"]) uo.root = scalar(root["root"], "the name of the chain's root link");
+    if (const YAML::Node lock = root["lock"]) {
+      if (!lock.IsMap()) fail(lock, "expected lock as a map {joint: position, ...} of joints off the chain");
+      for (auto it = lock.begin(); it != lock.end(); ++it) {
+        const std::string j = scalar(it->first, "a joint name");
+        const Quantity v = quantity(it->second, "a position (rad or m)");
+        if (!uo.locks.count(j)) uo.locks[j] = v.value;
+      }
+    }
+    if (uo.name.empty() && root["name"]) {
+      const YAML::Node name = root["name"];
+      uo.name = scalar(name, "a C++ identifier");
+      if (!is_identifier(uo.name)) fail(name, "model name '" + uo.name + "' is not usable as a C++ identifier (expected letters, digits and _ , not a keyword)");
+    }
+    if (const YAML::Node links = root["links"]; links && links.IsSequence())
+      for (const auto& n : links)
+        if (n.IsMap() && n["name"] && n["name"].IsScalar() && (n["mass"] || n["com"] || n["inertia"])) uo.inertia_given.insert(n["name"].Scalar());
+    RobotModel m = load_urdf_from_string(ss.str(), path.string(), uo);  // URDF errors: URDF positions
     m.source_file = file_;
     m.source_files = {file_, path.string()};  // the YAML and the URDF, as opened
     m.hash = detail::source_hash(text + '\0' + ss.str());
 
-    if (root["name"]) {
-      const YAML::Node name = root["name"];
-      m.name = scalar(name, "a C++ identifier");
-      if (!is_identifier(m.name)) fail(name, "model name '" + m.name + "' is not usable as a C++ identifier (expected letters, digits and _ , not a keyword)");
-    }
     load_parameters(root, m);
     if (root["gravity"]) m.gravity = vec3(root["gravity"], "gravity");
 
@@ -313,6 +331,7 @@ class Loader {
   }
 
   std::string file_;
+  LoadOptions opt_;
   const std::string* text_ = nullptr;  // the YAML source, for positions inside quoted scalars
   // Parameter table: name -> index into params_, built before any quantity is read.
   std::map<std::string, std::size_t> index_;
@@ -527,9 +546,58 @@ class Loader {
     for (std::size_t i = 0; i < m.parameters.size(); ++i) visit(i);
   }
 
+  // `mimic: {joint, multiplier, offset}` (no coordinate of its own) and `coupling: {joint: c, ...}`
+  // (a transmission: the joint's angle also moves by c times that joint's coordinate), by names of
+  // independent joints of the chain.
+  void load_couplings(const YAML::Node& joints, RobotModel& m) {
+    auto index_of = [&](const YAML::Node& name_node, const std::string& who) {
+      const std::string nm = scalar(name_node, "a joint name");
+      for (std::size_t k = 0; k < m.joints.size(); ++k)
+        if (m.joints[k].name == nm) return static_cast<int>(k);
+      std::string list;
+      for (const auto& j : m.joints) list += (list.empty() ? "" : ", ") + j.name;
+      fail(name_node, "unknown joint '" + nm + "' in " + who + " (expected one of " + list + ")");
+    };
+    std::size_t i = 0;
+    for (const auto& n : joints) {
+      Joint& j = m.joints[i];
+      if (const YAML::Node mi = n["mimic"]) {
+        if (!mi.IsMap()) fail(mi, "expected mimic as {joint: NAME, multiplier: a, offset: b} (q = a q[NAME] + b)");
+        check_keys(mi, {"joint", "multiplier", "offset"});
+        j.coupling.master = index_of(require(mi, "joint", "the joint it follows"), "mimic");
+        if (j.coupling.master == static_cast<int>(i)) fail(mi["joint"], "joint '" + j.name + "' cannot mimic itself");
+        if (mi["multiplier"]) j.coupling.multiplier = quantity(mi["multiplier"], "a multiplier").value;
+        if (mi["offset"]) j.coupling.offset = quantity(mi["offset"], "an offset").value;
+      }
+      if (const YAML::Node c = n["coupling"]) {
+        if (!c.IsMap()) fail(c, "expected coupling as {JOINT: coefficient, ...} (the joint also moves by coefficient * q[JOINT])");
+        for (auto it = c.begin(); it != c.end(); ++it) {
+          const int k = index_of(it->first, "coupling");
+          if (k == static_cast<int>(i)) fail(it->first, "joint '" + j.name + "' cannot be coupled to itself");
+          j.coupling.plus.push_back({k, quantity(it->second, "a coefficient").value});
+        }
+      }
+      ++i;
+    }
+    // Every joint named must have a coordinate of its own.
+    i = 0;
+    for (const auto& n : joints) {
+      const Coupling& c = m.joints[i].coupling;
+      if (c.master >= 0 && m.joints[static_cast<std::size_t>(c.master)].coupling.master >= 0)
+        fail(n["mimic"]["joint"], "joint '" + m.joints[i].name + "' mimics '" + m.joints[static_cast<std::size_t>(c.master)].name +
+                                      "', itself a mimic joint (expected an independent joint)");
+      std::size_t k = 0;
+      for (auto it = n["coupling"].begin(); n["coupling"] && it != n["coupling"].end(); ++it, ++k)
+        if (m.joints[static_cast<std::size_t>(c.plus[k].first)].coupling.master >= 0)
+          fail(it->first, "joint '" + m.joints[i].name + "' is coupled to the mimic joint '" +
+                              m.joints[static_cast<std::size_t>(c.plus[k].first)].name + "' (expected an independent joint)");
+      ++i;
+    }
+  }
+
   Joint load_joint(const YAML::Node& n, std::size_t idx) {
     if (!n.IsMap()) fail(n, "expected a joint mapping with name, type, dh");
-    check_keys(n, {"name", "type", "dh", "limits", "friction", "motor"});
+    check_keys(n, {"name", "type", "dh", "limits", "friction", "motor", "mimic", "coupling"});
     Joint j;
     j.pos = pos_of(n);
     j.name = n["name"] ? scalar(n["name"], "a joint name") : "q" + std::to_string(idx + 1);
@@ -756,17 +824,17 @@ class Loader {
 
 bool is_usable_identifier(const std::string& name) { return is_identifier(name); }
 
-RobotModel load_model_from_string(const std::string& text, const std::string& file_name) {
-  return Loader(file_name).load(text);
+RobotModel load_model_from_string(const std::string& text, const std::string& file_name, const LoadOptions& opt) {
+  return Loader(file_name, opt).load(text);
 }
 
-RobotModel load_model(const std::string& path) {
-  if (path.size() >= 5 && path.compare(path.size() - 5, 5, ".urdf") == 0) return load_urdf(path);
+RobotModel load_model(const std::string& path, const LoadOptions& opt) {
+  if (path.size() >= 5 && path.compare(path.size() - 5, 5, ".urdf") == 0) return load_urdf(path, opt);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelError(path, {0, 0}, "cannot open model file (expected a readable YAML file)");
   std::stringstream ss;
   ss << in.rdbuf();
-  return load_model_from_string(ss.str(), path);
+  return load_model_from_string(ss.str(), path, opt);
 }
 
 }  // namespace gendyn::model

@@ -6,10 +6,15 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -192,6 +197,7 @@ class XmlScan {
 
 // ---- Helpers ---------------------------------------------------------------------------------
 
+constexpr double kHalfPi = std::numbers::pi / 2;
 
 Quantity number(double v, SourcePos pos = {}) {
   Quantity q;
@@ -201,14 +207,17 @@ Quantity number(double v, SourcePos pos = {}) {
   return q;
 }
 
-// Rotations from urdfdom's quaternions carry 1e-17 noise; snap it so zero structure survives.
-Matrix3d snapped(Matrix3d r) {
+std::string where(SourcePos p) { return std::to_string(p.line) + ":" + std::to_string(p.column); }
+
+// Rotations from urdfdom's quaternions (inertial frames only) carry 1e-17 noise; snap it so zero
+// structure survives.
+Matrix3d snapped(Matrix3d r, double tol = 1e-14) {
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) {
       double& v = r(a, b);
-      if (std::abs(v) < 1e-14) v = 0.0;
-      else if (std::abs(v - 1.0) < 1e-14) v = 1.0;
-      else if (std::abs(v + 1.0) < 1e-14) v = -1.0;
+      if (std::abs(v) < tol) v = 0.0;
+      else if (std::abs(v - 1.0) < tol) v = 1.0;
+      else if (std::abs(v + 1.0) < tol) v = -1.0;
     }
   return r;
 }
@@ -221,7 +230,8 @@ Isometry3d to_iso(const urdf::Pose& p) {
   return t;
 }
 
-// R = Rz(yaw) Ry(pitch) Rx(roll) -> (roll, pitch, yaw).
+// R = Rz(yaw) Ry(pitch) Rx(roll) -> (roll, pitch, yaw); a description only (export, docs): the
+// loader keeps the rotation itself.
 Vector3d rpy_of(const Matrix3d& r) {
   const double cp = std::sqrt(r(0, 0) * r(0, 0) + r(1, 0) * r(1, 0));
   const double pitch = std::atan2(-r(2, 0), cp);
@@ -230,6 +240,23 @@ Vector3d rpy_of(const Matrix3d& r) {
 }
 
 double clean(double v) { return std::abs(v) < 1e-15 ? 0.0 : v; }
+
+Rotation to_rotation(const Matrix3d& r) {
+  Rotation o{};
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) o[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] = r(a, b);
+  return o;
+}
+
+// A C++ identifier made of `name`: other characters become '_', a leading digit gets a prefix,
+// a keyword a trailing '_'.
+std::string identifier_of(const std::string& name, const std::string& prefix) {
+  std::string s;
+  for (char c : name) s += std::isalnum(static_cast<unsigned char>(c)) || c == '_' ? c : '_';
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s.front()))) s = prefix + s;
+  if (!is_usable_identifier(s)) s += '_';
+  return s;
+}
 
 // Collects console_bridge messages while urdfdom parses.
 class Capture : public console_bridge::OutputHandler {
@@ -242,7 +269,9 @@ class Capture : public console_bridge::OutputHandler {
 
 class UrdfLoader {
  public:
-  UrdfLoader(std::string file, std::string tip) : file_(std::move(file)), tip_(std::move(tip)) {}
+  UrdfLoader(std::string file, LoadOptions opt) : file_(std::move(file)), opt_(std::move(opt)) {
+    tol_ = opt_.snap_tolerance < 0 ? kDefaultSnapTolerance : opt_.snap_tolerance;
+  }
 
   RobotModel load(const std::string& text) {
     elems_ = XmlScan(text, file_).run();
@@ -261,53 +290,62 @@ class UrdfLoader {
       const std::string msg = cap.first_error.empty() ? "urdfdom could not parse the file" : cap.first_error;
       throw ModelError(file_, position_from_message(msg), "URDF: " + msg);
     }
+    u_ = u;
 
     RobotModel m;
     m.source_file = file_;
     m.hash = detail::source_hash(text);
-    m.name = u->getName();
+    m.snap_tolerance = tol_;
+    m.name = robot_name(u->getName());
     m.convention = Convention::kMdh;
     for (int k = 0; k < 3; ++k) m.gravity[static_cast<std::size_t>(k)] = number(k == 2 ? -9.81 : 0.0);
 
     urdf::LinkConstSharedPtr root = u->getRoot();
-    if (!root) throw ModelError(file_, robot_pos_, "URDF: no root link");
-    Body body = collect(root);  // the base: fixed to the world, its mass does not matter
-    while (!body.moving.empty()) {
-      if (body.moving.size() > 1) {
-        std::string names;
-        for (const auto& mv : body.moving) names += (names.empty() ? "'" : ", '") + mv.joint->name + "'";
-        const std::string at = body.moving[1].joint->parent_link_name;
-        throw ModelError(file_, link_pos(at),
-                         "URDF: the tree branches at link '" + at + "' (moving joints " + names +
-                             " beyond the same rigid body '" + body.root->name +
-                             "'); gendyn models unbranched serial chains only");
-      }
-      const Moving mv = body.moving.front();
-      urdf::LinkConstSharedPtr child = u->getLink(mv.joint->child_link_name);
-      Body next = collect(child);
-      add_joint(m, mv, next);
-      body = next;
+    if (!opt_.root.empty()) {
+      root = u->getLink(opt_.root);
+      if (!root) fail(robot_pos_, "URDF: root link '" + opt_.root + "' is not a link of robot '" + u->getName() + "' (expected one of " + link_list() + ")");
     }
-    if (m.joints.empty()) throw ModelError(file_, robot_pos_, "URDF: no moving joint (expected a chain of revolute, continuous or prismatic joints)");
-    set_tool(m, body);
+    if (!root) fail(robot_pos_, "URDF: no root link");
+    root_ = root;
+
+    const std::vector<urdf::JointConstSharedPtr> path = chain_path(root);
+    choose_chain(path);
+    resolve_locks();
+    build(m);
+    report_snaps();
+    m.notes.insert(m.notes.begin(), notes_.begin(), notes_.end());
     return m;
   }
 
  private:
-  std::string file_, tip_;
+  std::string file_;
+  LoadOptions opt_;
+  double tol_ = kDefaultSnapTolerance;
   std::vector<XmlElem> elems_;
+  urdf::ModelInterfaceSharedPtr u_;
+  urdf::LinkConstSharedPtr root_;
   SourcePos robot_pos_{1, 1};
-  std::map<std::string, SourcePos> link_pos_, joint_pos_, joint_name_pos_;
-
-  struct Moving {
-    urdf::JointConstSharedPtr joint;
-    Isometry3d parent_in_body;  // the joint's parent link frame in the body frame
+  std::map<std::string, SourcePos> link_pos_, joint_pos_, joint_name_pos_, type_pos_;
+  struct OriginText {
+    std::array<double, 3> xyz{0, 0, 0}, rpy{0, 0, 0};
+    std::array<SourcePos, 3> rpy_pos{};
   };
-  struct Body {  // links rigidly connected by fixed joints
-    urdf::LinkConstSharedPtr root;
-    std::vector<std::pair<urdf::LinkConstSharedPtr, Isometry3d>> links;  // frame in the body frame
-    std::vector<Moving> moving;
+  std::map<std::string, OriginText> origins_;  // joint name -> its <origin> as written
+  std::map<std::string, std::pair<std::array<double, 3>, std::array<SourcePos, 3>>> inertial_rpy_;  // link -> rpy as written
+  std::vector<std::string> notes_;
+  // The chain: moving joints from the root to the tip, and the joints of the path that are not
+  // on it (fixed, or locked mimics).
+  std::vector<urdf::JointConstSharedPtr> chain_;
+  std::set<std::string> chain_names_;
+  std::string tip_;  // the tool link ("" without --tip: chosen by the rule in choose_tool)
+  std::map<std::string, double> lock_;  // every locked joint -> its position
+  struct Snapped {
+    SourcePos pos;
+    std::string joint;
+    double value, distance;
   };
+  std::vector<Snapped> snapped_, near_;
+  std::set<std::pair<int, int>> seen_;
 
   SourcePos link_pos(const std::string& n) const {
     auto it = link_pos_.find(n);
@@ -333,6 +371,45 @@ class UrdfLoader {
 
   [[noreturn]] void fail(SourcePos p, const std::string& msg) const { throw ModelError(file_, p, msg); }
 
+  std::string link_list() const {
+    std::string s;
+    int k = 0;
+    for (const auto& [n, p] : link_pos_) {
+      if (++k > 12) return s + ", ...";
+      s += (s.empty() ? "" : ", ") + n;
+    }
+    return s;
+  }
+
+  std::string robot_name(const std::string& written) {
+    if (!opt_.name.empty()) return opt_.name;  // replaces the file's before any check
+    if (is_usable_identifier(written)) return written;
+    const std::string id = identifier_of(written, "robot_");
+    notes_.push_back("robot name '" + written + "' is not a C++ identifier; the kernels are named '" + id + "' (--name NAME chooses)");
+    return id;
+  }
+
+  // Where each of an attribute's three numbers starts (the value follows `name="` on its line).
+  static std::array<SourcePos, 3> token_positions(const XmlAttr& a) {
+    std::array<SourcePos, 3> p{a.pos, a.pos, a.pos};
+    int col = a.pos.column + static_cast<int>(a.name.size()) + 2;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < a.value.size() && k < 3; ++i, ++col) {
+      const bool space = std::isspace(static_cast<unsigned char>(a.value[i]));
+      if (!space && (i == 0 || std::isspace(static_cast<unsigned char>(a.value[i - 1])))) p[k++] = {a.pos.line, col};
+      if (a.value[i] == '\n') return p;  // a multi-line value: the attribute's position will do
+    }
+    return p;
+  }
+
+  // Three numbers of an attribute as written.
+  std::array<double, 3> triple(const XmlAttr& a, const std::string& what) const {
+    std::istringstream is(a.value);
+    std::array<double, 3> v{0, 0, 0};
+    if (!(is >> v[0] >> v[1] >> v[2])) fail(a.pos, "URDF: " + what + " is not three numbers: '" + a.value + "'");
+    return v;
+  }
+
   // What urdfdom accepts but gendyn cannot model, or reports without a position.
   void check_elements() {
     const XmlElem& root = elems_.front();
@@ -340,8 +417,7 @@ class UrdfLoader {
     if (root.name != "robot") fail(root.pos, "URDF: the root element is <" + root.name + "> (expected <robot>)");
     const XmlAttr* rn = root.attr("name");
     if (!rn) fail(root.pos, "URDF: <robot> has no name attribute");
-    if (!is_usable_identifier(rn->value))
-      fail(rn->pos, "URDF: robot name '" + rn->value + "' is not usable as a C++ identifier (expected letters, digits and _ , not a keyword)");
+    std::map<std::string, std::pair<std::string, SourcePos>> parent_of;  // child link -> joint
     for (int c : root.children) {
       const XmlElem& e = elems_[static_cast<std::size_t>(c)];
       if (e.name != "link" && e.name != "joint") continue;
@@ -350,25 +426,47 @@ class UrdfLoader {
       auto& table = e.name == "link" ? link_pos_ : joint_pos_;
       if (table.count(n->value)) {
         const SourcePos first = table.at(n->value);
-        fail(e.pos, "URDF: duplicate " + e.name + " name '" + n->value + "' (first defined at " +
-                        std::to_string(first.line) + ":" + std::to_string(first.column) + ")");
+        fail(e.pos, "URDF: duplicate " + e.name + " name '" + n->value + "' (first defined at " + where(first) + ")");
       }
       table[n->value] = e.pos;
-      if (e.name == "link") continue;
+      if (e.name == "link") {
+        // The inertial frame's rpy as written: snapped like the joints', so a right angle written
+        // with 11 digits leaves no 1e-12 products of inertia behind.
+        for (int k : e.children) {
+          const XmlElem& in = elems_[static_cast<std::size_t>(k)];
+          if (in.name != "inertial") continue;
+          for (int o : in.children) {
+            const XmlElem& org = elems_[static_cast<std::size_t>(o)];
+            const XmlAttr* r = org.name == "origin" ? org.attr("rpy") : nullptr;
+            if (r) inertial_rpy_[n->value] = {triple(*r, "inertial origin rpy of link '" + n->value + "'"), token_positions(*r)};
+          }
+        }
+        continue;
+      }
       joint_name_pos_[n->value] = n->pos;
       const XmlAttr* t = e.attr("type");
       if (!t) fail(e.pos, "URDF: joint '" + n->value + "' has no type attribute (expected revolute, continuous, prismatic or fixed)");
+      type_pos_[n->value] = t->pos;
       const std::string& ty = t->value;
-      if (ty == "floating" || ty == "planar")
-        fail(t->pos, "URDF: joint '" + n->value + "' is " + ty + "; gendyn models revolute, continuous, prismatic and fixed joints only");
-      if (ty != "revolute" && ty != "continuous" && ty != "prismatic" && ty != "fixed")
+      if (ty != "revolute" && ty != "continuous" && ty != "prismatic" && ty != "fixed" && ty != "floating" && ty != "planar")
         fail(t->pos, "URDF: unknown joint type '" + ty + "' of joint '" + n->value + "' (expected revolute, continuous, prismatic or fixed)");
+      OriginText o;
       for (int k : e.children) {
         const XmlElem& a = elems_[static_cast<std::size_t>(k)];
-        if (a.name == "mimic" && ty != "fixed") {
-          const XmlAttr* of = a.attr("joint");
-          fail(a.pos, "URDF: joint '" + n->value + "' mimics joint '" + (of ? of->value : std::string("?")) +
-                          "'; gendyn models independent joints only (expected no <mimic>)");
+        if (a.name == "child") {
+          if (const XmlAttr* cl = a.attr("link")) {
+            auto [it, fresh] = parent_of.emplace(cl->value, std::pair{n->value, e.pos});
+            if (!fresh)
+              fail(e.pos, "URDF: link '" + cl->value + "' is the child of joint '" + it->second.first + "' (" + where(it->second.second) +
+                              ") and of joint '" + n->value + "': a closed loop (expected one parent joint per link, a tree)");
+          }
+        }
+        if (a.name == "origin") {
+          if (const XmlAttr* x = a.attr("xyz")) o.xyz = triple(*x, "origin xyz of joint '" + n->value + "'");
+          if (const XmlAttr* r = a.attr("rpy")) {
+            o.rpy = triple(*r, "origin rpy of joint '" + n->value + "'");
+            o.rpy_pos = token_positions(*r);
+          }
         }
         if (a.name != "axis" || ty == "fixed") continue;
         const XmlAttr* xyz = a.attr("xyz");
@@ -380,10 +478,236 @@ class UrdfLoader {
         if (!(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) > 1e-12))
           fail(a.pos, "URDF: zero axis for joint '" + n->value + "' (expected a non-zero direction)");
       }
+      origins_[n->value] = o;
     }
   }
 
-  Body collect(const urdf::LinkConstSharedPtr& root) const {
+  // cos and sin of an angle as written; within the tolerance of a right angle, exactly 0 and ±1.
+  std::pair<double, double> cos_sin(double v, SourcePos pos, const std::string& joint) {
+    const double k = std::round(v / kHalfPi);
+    const double dist = std::abs(v - k * kHalfPi);
+    const bool first = seen_.insert({pos.line, pos.column}).second;  // an origin is composed more than once
+    if (dist <= tol_) {
+      if (first && dist > 4e-16 * std::max(1.0, std::abs(v))) snapped_.push_back({pos, joint, v, dist});
+      static const int kCos[4] = {1, 0, -1, 0}, kSin[4] = {0, 1, 0, -1};
+      const int idx = static_cast<int>(((static_cast<long long>(k) % 4) + 4) % 4);
+      return {kCos[idx], kSin[idx]};
+    }
+    if (first && dist < 1e-4) near_.push_back({pos, joint, v, dist});
+    return {std::cos(v), std::sin(v)};
+  }
+
+  // A joint's <origin> as written: translation and R = Rz(yaw) Ry(pitch) Rx(roll), built from
+  // the angles in the file (not urdfdom's quaternion), right angles exact.
+  Isometry3d origin_of(const urdf::Joint& j) {
+    const OriginText& o = origins_.at(j.name);
+    Isometry3d t = Isometry3d::Identity();
+    t.linear() = rotation_of(o.rpy, o.rpy_pos, "joint '" + j.name + "'");
+    t.translation() = Vector3d(o.xyz[0], o.xyz[1], o.xyz[2]);
+    return t;
+  }
+
+  // R = Rz(yaw) Ry(pitch) Rx(roll) of angles as written, right angles exact.
+  Matrix3d rotation_of(const std::array<double, 3>& rpy, const std::array<SourcePos, 3>& pos, const std::string& what) {
+    const auto [cr, sr] = cos_sin(rpy[0], pos[0], what);
+    const auto [cp, sp] = cos_sin(rpy[1], pos[1], what);
+    const auto [cy, sy] = cos_sin(rpy[2], pos[2], what);
+    Matrix3d rz, ry, rx;
+    rz << cy, -sy, 0, sy, cy, 0, 0, 0, 1;
+    ry << cp, 0, sp, 0, 1, 0, -sp, 0, cp;
+    rx << 1, 0, 0, 0, cr, -sr, 0, sr, cr;
+    return rz * ry * rx;
+  }
+
+  static bool moving(const urdf::Joint& j) { return j.type != urdf::Joint::FIXED; }
+  static bool is_chain_type(const urdf::Joint& j) {
+    return j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS || j.type == urdf::Joint::PRISMATIC;
+  }
+
+  // The joints from `root` down to the tip link (--tip), or along the trunk without one.
+  std::vector<urdf::JointConstSharedPtr> chain_path(const urdf::LinkConstSharedPtr& root) {
+    std::vector<urdf::JointConstSharedPtr> path;
+    if (!opt_.tip.empty()) {
+      urdf::LinkConstSharedPtr tip = u_->getLink(opt_.tip);
+      if (!tip) fail(robot_pos_, "URDF: tip link '" + opt_.tip + "' is not a link of robot '" + u_->getName() + "' (expected one of " + leaf_list() + ")");
+      tip_ = opt_.tip;
+      for (urdf::LinkConstSharedPtr l = tip; l != root;) {
+        if (!l->parent_joint)
+          fail(robot_pos_, "URDF: tip link '" + opt_.tip + "' is not below root link '" + root->name + "' (expected a link of the subtree of '" + root->name + "')");
+        path.push_back(l->parent_joint);
+        l = u_->getLink(l->parent_joint->parent_link_name);
+      }
+      std::reverse(path.begin(), path.end());
+      return path;
+    }
+    // The trunk: from the root, through each rigid body; where several moving joints leave one,
+    // the chain follows the one beyond which the longest chain of moving joints lies, and ends
+    // there when two are equally long (or, at the root, asks for the tip).
+    urdf::LinkConstSharedPtr body = root;
+    for (;;) {
+      std::vector<std::pair<urdf::JointConstSharedPtr, std::vector<urdf::JointConstSharedPtr>>> out;  // moving joint, fixed path to it
+      std::vector<std::pair<urdf::LinkConstSharedPtr, std::vector<urdf::JointConstSharedPtr>>> todo{{body, {}}};
+      while (!todo.empty()) {
+        auto [l, via] = todo.back();
+        todo.pop_back();
+        for (const auto& j : l->child_joints) {
+          auto next = via;
+          next.push_back(j);
+          if (moving(*j) && !opt_.locks.count(j->name)) out.push_back({j, next});
+          else todo.push_back({u_->getLink(j->child_link_name), next});
+        }
+      }
+      if (out.empty()) return path;
+      std::size_t best = 0;
+      bool tie = false;
+      std::vector<int> depth;
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        depth.push_back(moving_depth(out[i].first));
+        if (depth[i] > depth[best]) {
+          best = i;
+          tie = false;
+        } else if (i != best && depth[i] == depth[best]) {
+          tie = true;
+        }
+      }
+      if (out.size() > 1) {
+        std::string names;
+        for (std::size_t i = 0; i < out.size(); ++i)
+          if (tie || i != best) names += (names.empty() ? "'" : ", '") + out[i].first->name + "'";
+        if (tie && path.empty())
+          fail(link_pos(body->name), "URDF: the tree branches at link '" + body->name + "' into equally long chains (moving joints " + names +
+                                         "); name the chain's end with --tip LINK (one of " + leaf_list() + "), the rest is locked");
+        if (tie) {
+          notes_.push_back("the tree branches beyond link '" + body->name + "' into equally long chains (moving joints " + names +
+                           "): the chain ends there and they are locked; --tip LINK chooses another end");
+          return path;
+        }
+        notes_.push_back("the tree branches beyond link '" + body->name + "': the chain follows joint '" + out[best].first->name +
+                         "' (the longest branch); " + names + " locked; --tip LINK chooses another end");
+      }
+      for (const auto& j : out[best].second) path.push_back(j);
+      body = u_->getLink(out[best].first->child_link_name);
+    }
+  }
+
+  // The most moving joints on one path down from joint j (j included when it moves).
+  int moving_depth(const urdf::JointConstSharedPtr& j) const {
+    int below = 0;
+    if (urdf::LinkConstSharedPtr c = u_->getLink(j->child_link_name))
+      for (const auto& k : c->child_joints) below = std::max(below, moving_depth(k));
+    return below + (moving(*j) && !opt_.locks.count(j->name) ? 1 : 0);
+  }
+
+  std::string leaf_list() const {
+    std::string s;
+    int k = 0;
+    for (const auto& [n, l] : u_ ? u_->links_ : std::map<std::string, urdf::LinkSharedPtr>{})
+      if (l->child_joints.empty()) {
+        if (++k > 12) return s + ", ...";
+        s += (s.empty() ? "" : ", ") + n;
+      }
+    return s;
+  }
+
+  // The chain's joints: the path's moving joints, but a mimic of a joint off the chain, which is
+  // locked with it.
+  void choose_chain(const std::vector<urdf::JointConstSharedPtr>& path) {
+    std::set<std::string> on_path;
+    for (const auto& j : path)
+      if (moving(*j)) on_path.insert(j->name);
+    for (const auto& j : path) {
+      if (!moving(*j)) continue;
+      if (opt_.locks.count(j->name))
+        fail(robot_pos_, "URDF: --lock " + j->name + ": '" + j->name + "' is a joint of the chain (expected a joint off the chain from '" +
+                             root_->name + "' to the tip)");
+      if (!is_chain_type(*j))
+        fail(type_pos_.count(j->name) ? type_pos_.at(j->name) : joint_pos(j->name),
+             "URDF: joint '" + j->name + "' on the chain is " + (j->type == urdf::Joint::FLOATING ? "floating" : "planar") +
+                 "; gendyn's chains have revolute, continuous, prismatic and fixed joints (expected one of them, or a --root beyond it)");
+      if (j->mimic && !on_path.count(j->mimic->joint_name)) {
+        lock_[j->name] = 0;  // resolved with the others
+        continue;
+      }
+      chain_.push_back(j);
+      chain_names_.insert(j->name);
+    }
+    for (const auto& [name, v] : opt_.locks) {
+      urdf::JointConstSharedPtr j = u_->getJoint(name);
+      if (!j) fail(robot_pos_, "URDF: --lock " + name + ": no joint '" + name + "' in robot '" + u_->getName() + "'");
+      if (!moving(*j)) fail(joint_pos(name), "URDF: --lock " + name + ": joint '" + name + "' is fixed (expected a moving joint off the chain)");
+    }
+  }
+
+  // Every moving joint off the chain gets its position: --lock, else a mimic's relation, else 0.
+  void resolve_locks() {
+    for (const auto& [name, j] : u_->joints_)
+      if (moving(*j) && !chain_names_.count(name)) lock_[name] = 0;
+    std::map<std::string, int> state;  // 1 resolving, 2 done
+    std::function<double(const std::string&, std::vector<std::string>&)> value = [&](const std::string& n, std::vector<std::string>& stack) -> double {
+      if (state[n] == 2) return lock_.at(n);
+      stack.push_back(n);
+      if (state[n] == 1) {
+        std::string cyc;
+        for (const auto& s : stack) cyc += (cyc.empty() ? "" : " -> ") + s;
+        fail(joint_pos(n), "URDF: mimic cycle " + cyc + " (expected each mimic chain to end at an independent joint)");
+      }
+      state[n] = 1;
+      urdf::JointConstSharedPtr j = u_->getJoint(n);
+      double v = 0;
+      if (opt_.locks.count(n)) {
+        v = opt_.locks.at(n);
+      } else if (j->mimic) {
+        const std::string& of = j->mimic->joint_name;
+        urdf::JointConstSharedPtr mj = u_->getJoint(of);
+        if (!mj) fail(joint_pos(n), "URDF: joint '" + n + "' mimics '" + of + "', which is not a joint of the robot");
+        if (chain_names_.count(of))
+          fail(joint_pos(n), "URDF: joint '" + n + "' mimics joint '" + of + "' of the chain but is not on it: a branch the chain moves "
+                                 "(expected a --tip beyond it, or before '" + of + "')");
+        if (!moving(*mj)) fail(joint_pos(n), "URDF: joint '" + n + "' mimics the fixed joint '" + of + "'");
+        v = j->mimic->multiplier * value(of, stack) + j->mimic->offset;
+      }
+      state[n] = 2;
+      stack.pop_back();
+      lock_[n] = v;
+      return v;
+    };
+    for (auto& [n, v] : lock_) {
+      std::vector<std::string> stack;
+      value(n, stack);
+    }
+    // Mimic joints on the chain must end at an independent chain joint; detect cycles there too.
+    for (const auto& j : chain_) {
+      std::set<std::string> seen{j->name};
+      for (urdf::JointConstSharedPtr k = j; k->mimic;) {
+        k = u_->getJoint(k->mimic->joint_name);
+        if (!k) fail(joint_pos(j->name), "URDF: joint '" + j->name + "' mimics a joint that is not in the robot");
+        if (!seen.insert(k->name).second) fail(joint_pos(j->name), "URDF: mimic cycle through joint '" + j->name + "' (expected each mimic chain to end at an independent joint)");
+      }
+    }
+  }
+
+  // The motion of a locked joint at its position.
+  Isometry3d locked_motion(const urdf::Joint& j) const {
+    Isometry3d t = Isometry3d::Identity();
+    if (!is_chain_type(j)) return t;  // floating / planar off the chain: at their origin
+    Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
+    if (!(axis.norm() > 1e-12)) return t;
+    axis.normalize();
+    const double v = lock_.at(j.name);
+    if (v == 0.0) return t;
+    if (j.type == urdf::Joint::PRISMATIC) t.translation() = v * axis;
+    else t.linear() = Eigen::AngleAxisd(v, axis).toRotationMatrix();
+    return t;
+  }
+
+  struct Body {  // links rigidly attached to each other (fixed and locked joints)
+    urdf::LinkConstSharedPtr root;
+    std::vector<std::pair<urdf::LinkConstSharedPtr, Isometry3d>> links;  // frame in the body frame
+    urdf::JointConstSharedPtr next;  // the chain joint leaving the body (null for the last)
+    Isometry3d next_parent = Isometry3d::Identity();  // its parent link's frame in the body frame
+  };
+
+  Body collect(const urdf::LinkConstSharedPtr& root) {
     Body b;
     b.root = root;
     std::vector<std::pair<urdf::LinkConstSharedPtr, Isometry3d>> todo{{root, Isometry3d::Identity()}};
@@ -391,36 +715,98 @@ class UrdfLoader {
       auto [link, t] = todo.back();
       todo.pop_back();
       b.links.push_back({link, t});
-      for (const auto& j : link->child_joints) {
-        if (j->type == urdf::Joint::FIXED) {
-          for (const auto& c : link->child_links)
-            if (c->name == j->child_link_name) todo.push_back({c, t * to_iso(j->parent_to_joint_origin_transform)});
-        } else {
-          b.moving.push_back({j, t});
+      // Reverse order keeps the file's order in the depth-first listing.
+      for (auto it = link->child_joints.rbegin(); it != link->child_joints.rend(); ++it) {
+        const urdf::JointConstSharedPtr& j = *it;
+        if (chain_names_.count(j->name)) {
+          b.next = j;
+          b.next_parent = t;
+          continue;
         }
+        urdf::LinkConstSharedPtr c = u_->getLink(j->child_link_name);
+        if (!c) continue;
+        Isometry3d o = t * origin_of(*j);
+        if (moving(*j)) o = o * locked_motion(*j);
+        todo.push_back({c, o});
       }
     }
     return b;
   }
 
-  void add_joint(RobotModel& m, const Moving& mv, const Body& body) {
-    const urdf::Joint& uj = *mv.joint;
+  void build(RobotModel& m) {
+    std::vector<Body> bodies{collect(root_)};
+    while (bodies.back().next) {
+      const urdf::JointConstSharedPtr j = bodies.back().next;
+      bodies.push_back(collect(u_->getLink(j->child_link_name)));
+    }
+    if (chain_.empty())
+      fail(robot_pos_, "URDF: no moving joint between root link '" + root_->name + "' and the tip" +
+                           (tip_.empty() ? std::string() : " '" + tip_ + "'") + " (expected a chain of revolute, continuous or prismatic joints)");
+    std::map<std::string, int> index;
+    for (std::size_t i = 0; i < chain_.size(); ++i) index[chain_[i]->name] = static_cast<int>(i);
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < chain_.size(); ++i) {
+      add_joint(m, *chain_[i], bodies[i].next_parent, names);
+      m.links.push_back(merged_link(bodies[i + 1], chain_[i]->name));
+    }
+    // Couplings: q_j = a q_k + b down to an independent chain joint.
+    for (std::size_t i = 0; i < chain_.size(); ++i) {
+      double a = 1, b = 0;
+      urdf::JointConstSharedPtr k = chain_[i];
+      while (k->mimic) {
+        b = a * k->mimic->offset + b;
+        a = a * k->mimic->multiplier;
+        k = u_->getJoint(k->mimic->joint_name);
+      }
+      if (k != chain_[i]) {
+        Coupling& c = m.joints[i].coupling;
+        c.master = index.at(k->name);
+        c.multiplier = a;
+        c.offset = b;
+      }
+    }
+    set_tool(m, bodies);
+    set_frames(m, bodies);
+    // What was locked.
+    if (!lock_.empty()) {
+      std::string s;
+      int k = 0;
+      for (const auto& [n, v] : lock_) {
+        if (++k > 16) {
+          s += fmt::format(" and {} more", lock_.size() - 16);
+          break;
+        }
+        s += fmt::format("{}{} = {:.17g}", s.empty() ? "" : ", ", n, v);
+      }
+      notes_.push_back(fmt::format("{} joint{} off the chain locked (their links lumped into the chain): {}; --lock JOINT=VALUE sets a position",
+                                   lock_.size(), lock_.size() == 1 ? "" : "s", s));
+    }
+  }
+
+  void add_joint(RobotModel& m, const urdf::Joint& uj, const Isometry3d& parent_in_body, std::set<std::string>& names) {
     const SourcePos jp = joint_pos(uj.name);
     Joint j;
     j.name = uj.name;
     j.pos = jp;
-    if (!is_usable_identifier(j.name))
-      fail(joint_name_pos_.count(j.name) ? joint_name_pos_.at(j.name) : jp,
-           "URDF: joint name '" + j.name + "' is not usable as a C++ identifier (expected letters, digits and _ , not a keyword)");
+    if (!is_usable_identifier(j.name)) {
+      std::string id = identifier_of(j.name, "joint_");
+      while (names.count(id)) id += '_';
+      notes_.push_back("joint name '" + j.name + "' is not a C++ identifier; the kernels call it '" + id + "'");
+      j.name = id;
+    }
+    names.insert(j.name);
     j.type = uj.type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
     j.geometry = JointGeometry::kOrigin;
     j.dh = {number(0), number(0), number(0), number(0), number(0)};
-    const Isometry3d o = mv.parent_in_body * to_iso(uj.parent_to_joint_origin_transform);
-    const Vector3d rpy = rpy_of(o.linear());
+    const Isometry3d o = parent_in_body * origin_of(uj);
+    const Matrix3d R = entries_snapped(o.linear());
+    const Vector3d rpy = rpy_of(R);
     for (int k = 0; k < 3; ++k) {
       j.origin.xyz[static_cast<std::size_t>(k)] = number(clean(o.translation()[k]), jp);
       j.origin.rpy[static_cast<std::size_t>(k)] = number(clean(rpy[k]), jp);
     }
+    j.origin.has_rotation = true;
+    j.origin.rotation = to_rotation(R);
     Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
     if (!(axis.norm() > 1e-12)) fail(jp, "URDF: zero axis for joint '" + j.name + "'");
     axis.normalize();
@@ -459,11 +845,14 @@ class UrdfLoader {
     j.motor.gear_ratio = number(1);
     j.motor.rotor_inertia = j.motor.torque_constant = j.motor.back_emf = j.motor.resistance = j.motor.inductance = number(0);
     m.joints.push_back(j);
-    m.links.push_back(merged_link(body, j.name));
   }
 
+  // A composed rotation's entries within 1e-12 of 0 or ±1 are taken as exact (unless the file's
+  // values are kept exactly), so the structure of right-angle frames survives composition.
+  Matrix3d entries_snapped(const Matrix3d& r) const { return tol_ > 0 ? snapped(r, 1e-12) : r; }
+
   // The body's inertial data in its root link's frame, about the combined centre of mass.
-  Link merged_link(const Body& body, const std::string& joint) const {
+  Link merged_link(const Body& body, const std::string& joint) {
     Link l;
     l.name = body.root->name;
     l.pos = link_pos(l.name);
@@ -481,7 +870,10 @@ class UrdfLoader {
       any = true;
       const urdf::Inertial& in = *link->inertial;
       if (in.mass < 0) fail(link_pos(link->name), "URDF: negative mass of link '" + link->name + "'");
-      const Isometry3d io = t * to_iso(in.origin);
+      Isometry3d origin = to_iso(in.origin);
+      if (auto it = inertial_rpy_.find(link->name); it != inertial_rpy_.end())
+        origin.linear() = rotation_of(it->second.first, it->second.second, "the inertial frame of link '" + link->name + "'");
+      const Isometry3d io = t * origin;
       Matrix3d I;
       I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
       const Matrix3d r = io.linear();
@@ -489,7 +881,7 @@ class UrdfLoader {
       mass += in.mass;
       h += in.mass * io.translation();
     }
-    if (!any)
+    if (!any && !opt_.inertia_given.count(l.name))
       fail(l.pos, "URDF: link '" + l.name + "' (moved by joint '" + joint + "') has no <inertial> (expected its mass, origin and inertia)");
     const Vector3d c = mass > 0 ? Vector3d(h / mass) : Vector3d::Zero();
     Matrix3d I = Matrix3d::Zero();
@@ -497,16 +889,24 @@ class UrdfLoader {
       const Vector3d d = p.c - c;
       I += p.I + p.m * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
     }
-    // Physically realisable (as the YAML loader checks): positive semi-definite, triangle inequality.
-    {
+    // Physically realisable: positive semi-definite (else an error). A violated triangle
+    // inequality, which real URDFs carry (CAD exports rounded per entry), is kept with a note, as
+    // KDL, MuJoCo and Pinocchio keep it; a YAML model on the URDF can replace the inertia. Not
+    // checked here when the caller replaces the link's inertial data.
+    if (!opt_.inertia_given.count(l.name)) {
       const Eigen::SelfAdjointEigenSolver<Matrix3d> es(I);
       const Vector3d ev = es.eigenvalues();
       const double tol = 1e-9 * std::max(1e-12, ev.cwiseAbs().maxCoeff());
       std::ostringstream os;
       os << ev[0] << ", " << ev[1] << ", " << ev[2];
-      if (ev.minCoeff() < -tol || ev[0] + ev[1] < ev[2] - tol)
+      const std::string fix = "a YAML model on the URDF can replace it: links: [{name: " + l.name + ", inertia: ...}]";
+      if (ev.minCoeff() < -tol)
         fail(l.pos, "URDF: inertia of link '" + l.name + "' is not that of a rigid body: principal moments " + os.str() +
-                        " (expected all >= 0 and each at most the sum of the other two)");
+                        " (expected all >= 0; " + fix + ")");
+      if (ev[0] + ev[1] < ev[2] - tol)
+        notes_.push_back(fmt::format("{}:{}: the inertia of link '{}' violates the triangle inequality by {:.2g} % (principal moments {}): "
+                                     "no rigid body has it; kept as written ({})",
+                                     file_, where(l.pos), l.name, 100.0 * (ev[2] - ev[0] - ev[1]) / ev[2], os.str(), fix));
     }
     l.mass = number(mass, l.pos);
     for (int k = 0; k < 3; ++k) l.com[static_cast<std::size_t>(k)] = number(clean(c[k]), l.pos);
@@ -520,9 +920,22 @@ class UrdfLoader {
     return l;
   }
 
-  // The tool frame: the one fixed end link of the last body (or `tip`), else the last link frame.
-  void set_tool(RobotModel& m, const Body& body) const {
+  // Rigid attachment only (fixed joints): the links a tool can be.
+  static bool fixed_to(const Body& body, const urdf::LinkConstSharedPtr& link, const urdf::ModelInterface& u) {
+    for (urdf::LinkConstSharedPtr l = link; l != body.root;) {
+      if (!l->parent_joint || l->parent_joint->type != urdf::Joint::FIXED) return false;
+      l = u.getLink(l->parent_joint->parent_link_name);
+    }
+    return true;
+  }
+
+  // The tool frame: --tip, else among the leaves fixed to the last moving link: tool0, then a
+  // name with tcp, tool, ee / end_effector / eef, flange; else the farthest from the link's origin;
+  // ties in file order. A note names the choice and the alternatives.
+  void set_tool(RobotModel& m, const std::vector<Body>& bodies) {
+    const Body& body = bodies.back();
     Isometry3d t = Isometry3d::Identity();
+    std::string name;
     if (!tip_.empty()) {
       bool found = false;
       for (const auto& [link, lt] : body.links)
@@ -530,42 +943,125 @@ class UrdfLoader {
           t = lt;
           found = true;
         }
-      if (!found) fail(robot_pos_, "URDF: tip link '" + tip_ + "' is not fixed to the last moving link '" + body.root->name + "'");
+      if (!found) fail(robot_pos_, "URDF: tip link '" + tip_ + "' is not attached to the last moving link '" + body.root->name + "'");
+      name = tip_ == body.root->name ? "tool" : tip_;
     } else {
-      std::vector<std::pair<std::string, Isometry3d>> leaves;
+      struct Leaf {
+        std::string name;
+        Isometry3d t;
+        SourcePos pos;
+      };
+      std::vector<Leaf> leaves;
       for (const auto& [link, lt] : body.links)
-        if (link != body.root && link->child_joints.empty()) leaves.push_back({link->name, lt});
-      if (leaves.size() > 1) {
-        std::string names;
-        for (const auto& [n, lt] : leaves) names += (names.empty() ? "'" : ", '") + n + "'";
-        fail(link_pos(body.root->name), "URDF: the tool frame is ambiguous: links " + names +
-                                            " are all fixed to the last moving link '" + body.root->name +
-                                            "' (keep one, the tool)");
+        if (link != body.root && link->child_joints.empty() && fixed_to(body, link, *u_)) leaves.push_back({link->name, lt, link_pos(link->name)});
+      std::sort(leaves.begin(), leaves.end(), [](const Leaf& a, const Leaf& b) {
+        return a.pos.line != b.pos.line ? a.pos.line < b.pos.line : a.pos.column < b.pos.column;
+      });
+      auto rank = [](const std::string& n) {
+        std::string s;
+        for (char c : n) s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        if (s == "tool0") return 0;
+        if (s.find("tcp") != std::string::npos) return 1;
+        if (s.find("tool") != std::string::npos) return 2;
+        if (s.find("end_effector") != std::string::npos || s.find("eef") != std::string::npos || s.find("ee_") != std::string::npos ||
+            (s.size() >= 3 && s.compare(s.size() - 3, 3, "_ee") == 0))
+          return 3;
+        if (s.find("flange") != std::string::npos) return 4;
+        return 5;
+      };
+      if (leaves.empty()) {
+        name = "tool";
+      } else {
+        std::size_t best = 0;
+        for (std::size_t i = 1; i < leaves.size(); ++i) {
+          const int ri = rank(leaves[i].name), rb = rank(leaves[best].name);
+          if (ri < rb || (ri == rb && ri == 5 && leaves[i].t.translation().norm() > leaves[best].t.translation().norm() + 1e-12)) best = i;
+        }
+        t = leaves[best].t;
+        name = leaves[best].name;
+        if (leaves.size() > 1) {
+          std::string others;
+          for (std::size_t i = 0; i < leaves.size(); ++i)
+            if (i != best) others += (others.empty() ? "'" : ", '") + leaves[i].name + "'";
+          notes_.push_back("tool frame: link '" + name + "' (of the links fixed to '" + body.root->name + "': also " + others +
+                           ", each a named frame); --tip LINK chooses");
+        }
       }
-      if (leaves.size() == 1) t = leaves.front().second;
     }
-    const Vector3d rpy = rpy_of(snapped(t.linear()));
+    const Matrix3d R = entries_snapped(t.linear());
+    const Vector3d rpy = rpy_of(R);
     for (int k = 0; k < 3; ++k) {
       m.tool.xyz[static_cast<std::size_t>(k)] = number(clean(t.translation()[k]));
       m.tool.rpy[static_cast<std::size_t>(k)] = number(clean(rpy[k]));
+    }
+    m.tool.has_rotation = true;
+    m.tool.rotation = to_rotation(R);
+    m.tool.name = name;
+  }
+
+  // Every other link rigidly attached to the chain (base links included) is a named frame.
+  void set_frames(RobotModel& m, const std::vector<Body>& bodies) {
+    std::set<std::string> taken{m.tool.name};
+    for (const Link& l : m.links) taken.insert(l.name);
+    for (std::size_t k = 0; k < bodies.size(); ++k)
+      for (const auto& [link, t] : bodies[k].links) {
+        if (taken.count(link->name)) continue;
+        taken.insert(link->name);
+        NamedFrame f;
+        f.name = link->name;
+        f.link = static_cast<int>(k);
+        for (int a = 0; a < 3; ++a) f.xyz[static_cast<std::size_t>(a)] = clean(t.translation()[a]);
+        f.rotation = to_rotation(entries_snapped(t.linear()));
+        m.frames.push_back(f);
+      }
+  }
+
+  void report_snaps() {
+    auto by_pos = [](const Snapped& a, const Snapped& b) {
+      return a.pos.line != b.pos.line ? a.pos.line < b.pos.line : a.pos.column < b.pos.column;
+    };
+    std::sort(snapped_.begin(), snapped_.end(), by_pos);
+    std::sort(near_.begin(), near_.end(), by_pos);
+    auto list = [&](const std::vector<Snapped>& v) {
+      std::string s;
+      for (std::size_t i = 0; i < v.size() && i < 6; ++i)
+        s += fmt::format("{}{}:{} ({} of {}, {:.3g} rad away)", s.empty() ? "" : ", ", file_, where(v[i].pos),
+                         fmt::format("{:.12g}", v[i].value), v[i].joint, v[i].distance);
+      if (v.size() > 6) s += fmt::format(" and {} more", v.size() - 6);
+      return s;
+    };
+    if (!snapped_.empty()) {
+      double worst = 0;
+      for (const auto& s : snapped_) worst = std::max(worst, s.distance);
+      notes_.push_back(fmt::format("{} angle{} within {:.3g} rad of a right angle taken as exact (largest distance {:.3g}): {}; "
+                                   "--snap-angles=0 keeps the file's values",
+                                   snapped_.size(), snapped_.size() == 1 ? "" : "s", tol_, worst, list(snapped_)));
+    }
+    if (!near_.empty()) {
+      double worst = 0;
+      for (const auto& s : near_) worst = std::max(worst, s.distance);
+      const double suggest = std::pow(10.0, std::ceil(std::log10(worst * 1.0001)));
+      notes_.push_back(fmt::format("{} angle{} near a right angle kept as written (general geometry): {}; if the file means right angles, "
+                                   "--snap-angles={:g} takes them as exact",
+                                   near_.size(), near_.size() == 1 ? "" : "s", list(near_), suggest));
     }
   }
 };
 
 }  // namespace
 
-RobotModel load_urdf_from_string(const std::string& text, const std::string& file_name, const std::string& tip) {
-  RobotModel m = UrdfLoader(file_name, tip).load(text);
+RobotModel load_urdf_from_string(const std::string& text, const std::string& file_name, const LoadOptions& opt) {
+  RobotModel m = UrdfLoader(file_name, opt).load(text);
   m.source_files = {file_name};
   return m;
 }
 
-RobotModel load_urdf(const std::string& path, const std::string& tip) {
+RobotModel load_urdf(const std::string& path, const LoadOptions& opt) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelError(path, {0, 0}, "cannot open model file (expected a readable URDF file)");
   std::stringstream ss;
   ss << in.rdbuf();
-  return load_urdf_from_string(ss.str(), path, tip);
+  return load_urdf_from_string(ss.str(), path, opt);
 }
 
 }  // namespace gendyn::model

@@ -63,19 +63,54 @@ class Deriver {
   Deriver(const model::RobotModel& m, const DeriveOptions& opt) : m_(m), opt_(opt) {}
 
   Derivation run() {
-    const int n = m_.dof();
+    // The chain has nf joints; the kernels' coordinates are its independent ones (n), and a
+    // coupled joint moves as q_j = a q_k + b. The recursions run over all nf joints, and their
+    // results are projected onto the independent coordinates (τ = Gᵀ τ_f, M = Gᵀ M_f G, J = J_f G,
+    // with G = ∂q_f/∂q): the generalised forces on the independent coordinates.
+    const int nf = m_.dof();
+    const std::vector<int> ind = m_.independent_joints();
+    const int n = static_cast<int>(ind.size());
     d_.dof = n;
-    for (int i = 0; i < n; ++i) {
-      const std::string jn = m_.joints[static_cast<std::size_t>(i)].name;
-      d_.q.push_back(input_symbol(ir::InputKind::kQ, i, jn, "q[" + std::to_string(i) + "]"));
-      d_.qd.push_back(input_symbol(ir::InputKind::kQd, i, "qd_" + jn, "qd[" + std::to_string(i) + "]"));
-      d_.qdd.push_back(input_symbol(ir::InputKind::kQdd, i, "qdd_" + jn, "qdd[" + std::to_string(i) + "]"));
+    d_.coupled = m_.coupled();
+    std::vector<int> slot(static_cast<std::size_t>(nf), -1);
+    for (int k = 0; k < n; ++k) slot[static_cast<std::size_t>(ind[static_cast<std::size_t>(k)])] = k;
+    for (int k = 0; k < n; ++k) {
+      const std::string jn = m_.joints[static_cast<std::size_t>(ind[static_cast<std::size_t>(k)])].name;
+      d_.q.push_back(input_symbol(ir::InputKind::kQ, k, jn, "q[" + std::to_string(k) + "]"));
+      d_.qd.push_back(input_symbol(ir::InputKind::kQd, k, "qd_" + jn, "qd[" + std::to_string(k) + "]"));
+      d_.qdd.push_back(input_symbol(ir::InputKind::kQdd, k, "qdd_" + jn, "qdd[" + std::to_string(k) + "]"));
     }
     const char* xyz[] = {"x", "y", "z"};
     for (int k = 0; k < 3; ++k) {
       d_.base_acc.push_back(input_symbol(ir::InputKind::kBaseAcc, k, std::string("base_acc_") + xyz[k], "base_acc[" + std::to_string(k) + "]"));
       d_.f_ext.push_back(input_symbol(ir::InputKind::kForce, k, std::string("f_ext_") + xyz[k], "f_ext[" + std::to_string(k) + "]"));
       d_.m_ext.push_back(input_symbol(ir::InputKind::kMoment, k, std::string("m_ext_") + xyz[k], "m_ext[" + std::to_string(k) + "]"));
+    }
+    std::vector<std::vector<ex>> Gq(static_cast<std::size_t>(nf), std::vector<ex>(static_cast<std::size_t>(n), ex(0)));  // ∂q_f/∂q
+    auto coefficient = [&](double v, const std::string& label) {
+      return v == 1.0 || v == -1.0 ? ex(static_cast<int>(v)) : ex(constant_symbol(label, v));
+    };
+    for (int i = 0; i < nf; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const model::Joint& j = m_.joints[ui];
+      ex qi = 0, qdi = 0, qddi = 0;
+      auto term = [&](int joint, const ex& a) {
+        const auto k = static_cast<std::size_t>(slot[static_cast<std::size_t>(joint)]);
+        qi += a * d_.q[k];
+        qdi += a * d_.qd[k];
+        qddi += a * d_.qdd[k];
+        Gq[ui][k] += a;
+      };
+      if (j.coupling.master < 0) {
+        term(i, 1);
+      } else {
+        term(j.coupling.master, coefficient(j.coupling.multiplier, j.name + ".mimic_multiplier"));
+        if (j.coupling.offset != 0.0) qi += constant_symbol(j.name + ".mimic_offset", j.coupling.offset);
+      }
+      for (const auto& [k, c] : j.coupling.plus) term(k, coefficient(c, j.name + ".coupling." + m_.joints[static_cast<std::size_t>(k)].name));
+      qf_.push_back(qi);
+      qdf_.push_back(qdi);
+      qddf_.push_back(qddi);
     }
     for (const auto& p : m_.parameters)
       if (p.symbolic) {
@@ -90,14 +125,26 @@ class Deriver {
     // Transform list.
     Frame T = identity_frame();
     std::vector<Frame> frames, axes;  // axes: joint i's frame before its motion (z = joint axis)
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < nf; ++i) {
       axes.push_back(compose(T, A_[i]));
       T = compose(compose(axes.back(), J_[i]), B_[i]);
       frames.push_back(T);
     }
     frames.push_back(compose(T, tool_));
     build_jacobian(axes, frames.back());
-    for (int k = 0; k < n; ++k) d_.J_frames.push_back(point_jacobian(axes, frames[static_cast<std::size_t>(k)], k + 1));
+    // Every frame of the transform list has its Jacobian: link frames, the tool, the named frames.
+    for (int k = 0; k < nf; ++k) d_.J_frames.push_back(point_jacobian(axes, frames[static_cast<std::size_t>(k)], k + 1));
+    d_.J_frames.push_back(point_jacobian(axes, frames.back(), nf));
+    for (const model::NamedFrame& f : m_.frames) {
+      M3 R;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          R[r][c] = rotation_entry(f.rotation[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)], f.name + ".R" + std::to_string(r) + std::to_string(c));
+      const V3 p{rotation_entry_or_zero(f.xyz[0], f.name + ".x"), rotation_entry_or_zero(f.xyz[1], f.name + ".y"), rotation_entry_or_zero(f.xyz[2], f.name + ".z")};
+      const Frame base = f.link == 0 ? identity_frame() : frames[static_cast<std::size_t>(f.link - 1)];
+      frames.push_back(compose(base, Frame{R, p}));
+      d_.J_frames.push_back(point_jacobian(axes, frames.back(), f.link));
+    }
     auto to_matrix = [](const Frame& f) {
       GiNaC::matrix t(4, 4);
       for (int r = 0; r < 3; ++r) {
@@ -108,21 +155,22 @@ class Deriver {
       return t;
     };
     for (const Frame& f : frames) d_.transforms.push_back(to_matrix(f));
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < nf; ++i) {
       d_.pre.push_back(to_matrix(A_[static_cast<std::size_t>(i)]));
       d_.post.push_back(to_matrix(B_[static_cast<std::size_t>(i)]));
     }
     d_.tool = to_matrix(tool_);
 
-    const Vec zero(static_cast<std::size_t>(n), ex(0));
     const V3 z3{0, 0, 0};
     V3 minus_g{-gravity_[0], -gravity_[1], -gravity_[2]};
     V3 ba{d_.base_acc[0], d_.base_acc[1], d_.base_acc[2]};
     V3 fe{d_.f_ext[0], d_.f_ext[1], d_.f_ext[2]};
     V3 me{d_.m_ext[0], d_.m_ext[1], d_.m_ext[2]};
-    Vec qd(d_.qd.begin(), d_.qd.end()), qdd(d_.qdd.begin(), d_.qdd.end());
+    const Vec& qd = qdf_;
+    const Vec& qdd = qddf_;
+    const Vec zero(static_cast<std::size_t>(nf), ex(0));
 
-    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+    for (std::size_t i = 0; i < static_cast<std::size_t>(nf); ++i) {
       ChainLink c;
       Frame X = joint_step(i);
       for (unsigned r = 0; r < 3; ++r) {
@@ -140,7 +188,7 @@ class Deriver {
     }
     d_.gravity = {gravity_[0], gravity_[1], gravity_[2]};
     d_.M = crba();
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < nf; ++i) {
       auto u = static_cast<unsigned>(i);
       d_.M(u, u) = d_.M(u, u) + rotor_[static_cast<std::size_t>(i)];
     }
@@ -149,9 +197,11 @@ class Deriver {
     d_.F_wrench = rne(zero, zero, z3, fe, me);
     d_.F_base = rne(zero, zero, ba, z3, z3);
     d_.tau = rne(qd, qdd, minus_g, z3, z3);
-    for (int i = 0; i < n; ++i) d_.tau[static_cast<std::size_t>(i)] += rotor_[static_cast<std::size_t>(i)] * d_.qdd[static_cast<std::size_t>(i)];
+    for (int i = 0; i < nf; ++i) d_.tau[static_cast<std::size_t>(i)] += rotor_[static_cast<std::size_t>(i)] * qddf_[static_cast<std::size_t>(i)];
+    if (d_.coupled) project(Gq, n);
 
-    for (const auto& j : m_.joints) {
+    for (int ji : ind) {
+      const model::Joint& j = m_.joints[static_cast<std::size_t>(ji)];
       FrictionEx f;
       f.present = j.friction.present && opt_.friction;
       f.has_band = j.friction.has_band;
@@ -177,6 +227,53 @@ class Deriver {
   std::map<std::string, GiNaC::symbol> constants_;  // by label
   std::map<std::string, GiNaC::symbol> params_;
   std::vector<Frame> A_, J_, B_;   // per joint: fixed, joint motion, fixed
+  Vec qf_, qdf_, qddf_;            // every chain joint's position, velocity, acceleration
+
+  // The full-chain results onto the independent coordinates: v = Gᵀ v_f, M = Gᵀ M_f G, J = J_f G.
+  void project(const std::vector<std::vector<ex>>& G, int n) {
+    const std::size_t nf = G.size();
+    auto vec = [&](const Vec& v) {
+      Vec r(static_cast<std::size_t>(n), ex(0));
+      for (std::size_t i = 0; i < nf; ++i)
+        for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k)
+          if (!G[i][k].is_zero()) r[k] += G[i][k] * v[i];
+      return r;
+    };
+    auto cols = [&](const GiNaC::matrix& J) {
+      GiNaC::matrix r(J.rows(), static_cast<unsigned>(n));
+      for (unsigned row = 0; row < J.rows(); ++row)
+        for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
+          ex e = 0;
+          for (std::size_t i = 0; i < nf; ++i)
+            if (!G[i][k].is_zero()) e += J(row, static_cast<unsigned>(i)) * G[i][k];
+          r(row, static_cast<unsigned>(k)) = e;
+        }
+      return r;
+    };
+    GiNaC::matrix MG = cols(d_.M), M(static_cast<unsigned>(n), static_cast<unsigned>(n));
+    for (std::size_t a = 0; a < static_cast<std::size_t>(n); ++a)
+      for (std::size_t b = 0; b < static_cast<std::size_t>(n); ++b) {
+        ex e = 0;
+        for (std::size_t i = 0; i < nf; ++i)
+          if (!G[i][a].is_zero()) e += G[i][a] * MG(static_cast<unsigned>(i), static_cast<unsigned>(b));
+        M(static_cast<unsigned>(a), static_cast<unsigned>(b)) = e;
+      }
+    d_.M = M;
+    d_.V = vec(d_.V);
+    d_.G = vec(d_.G);
+    d_.F_wrench = vec(d_.F_wrench);
+    d_.F_base = vec(d_.F_base);
+    d_.tau = vec(d_.tau);
+    d_.J = cols(d_.J);
+    d_.J_tool = cols(d_.J_tool);
+    for (GiNaC::matrix& J : d_.J_frames) J = cols(J);
+  }
+
+  // A frame offset's translation entry: 0 exactly, else a labelled constant.
+  ex rotation_entry_or_zero(double v, const std::string& label) {
+    if (v == 0.0) return 0;
+    return constant_symbol(label, v);
+  }
   std::vector<bool> revolute_;
   Frame tool_;
   V3 gravity_;
@@ -330,14 +427,15 @@ class Deriver {
     return constant_symbol(label, v);
   }
 
-  // A multiple of π/2 to within 1e-12: its cos and sin are taken as exactly 0 and ±1.
-  static bool right_angle(double v) {
+  // A multiple of π/2 to within the model's snap tolerance (1e-9 rad by default): its cos and sin
+  // are taken as exactly 0 and ±1.
+  bool right_angle(double v) const {
     const double k = std::round(v / (std::numbers::pi / 2));
-    return std::abs(v - k * std::numbers::pi / 2) < 1e-12;
+    return std::abs(v - k * std::numbers::pi / 2) <= m_.snap_tolerance;
   }
 
   // cos and sin of a constant angle as doubles, right angles exactly.
-  static std::pair<double, double> cos_sin_value(double v) {
+  std::pair<double, double> cos_sin_value(double v) const {
     if (right_angle(v)) {
       static const int kCos[4] = {1, 0, -1, 0}, kSin[4] = {0, 1, 0, -1};
       const auto k = static_cast<long long>(std::round(v / (std::numbers::pi / 2)));
@@ -359,12 +457,17 @@ class Deriver {
       return r;
     };
     const model::JointOrigin& o = j.origin;
-    auto [cr, sr] = cos_sin_value(o.rpy[0].value);
-    auto [cp, sp] = cos_sin_value(o.rpy[1].value);
-    auto [cy, sy] = cos_sin_value(o.rpy[2].value);
-    const Mat rz{{{cy, -sy, 0}, {sy, cy, 0}, {0, 0, 1}}}, ry{{{cp, 0, sp}, {0, 1, 0}, {-sp, 0, cp}}},
-        rx{{{1, 0, 0}, {0, cr, -sr}, {0, sr, cr}}};
-    const Mat R = mm(mm(rz, ry), rx);
+    Mat R;
+    if (o.has_rotation) {
+      R = o.rotation;  // composed by the URDF loader from the file's angles
+    } else {
+      auto [cr, sr] = cos_sin_value(o.rpy[0].value);
+      auto [cp, sp] = cos_sin_value(o.rpy[1].value);
+      auto [cy, sy] = cos_sin_value(o.rpy[2].value);
+      const Mat rz{{{cy, -sy, 0}, {sy, cy, 0}, {0, 0, 1}}}, ry{{{cp, 0, sp}, {0, 1, 0}, {-sp, 0, cp}}},
+          rx{{{1, 0, 0}, {0, cr, -sr}, {0, sr, cr}}};
+      R = mm(mm(rz, ry), rx);
+    }
     // R_align: exact for the coordinate axes, else the rotation about z × axis.
     const auto& a = o.axis;
     Mat al{};
@@ -400,11 +503,11 @@ class Deriver {
     A_.push_back({ra, p});
     if (rev) {
       d_.offset.push_back(angle_offset(j.dh.offset));
-      ex theta = d_.q[i] + d_.offset.back();
+      ex theta = qf_[i] + d_.offset.back();
       J_.push_back(rot_frame(rot_z(GiNaC::cos(theta), GiNaC::sin(theta))));
     } else {
       d_.offset.push_back(field(j.dh.offset, jn + ".offset"));
-      J_.push_back(trans(V3{0, 0, d_.q[i] + d_.offset.back()}));
+      J_.push_back(trans(V3{0, 0, qf_[i] + d_.offset.back()}));
     }
     B_.push_back(rot_frame(alt));
   }
@@ -425,11 +528,11 @@ class Deriver {
       Frame motion;
       if (rev) {
         d_.offset.push_back(angle_offset(j.dh.offset));
-        ex theta = d_.q[i] + d_.offset.back();
+        ex theta = qf_[i] + d_.offset.back();
         motion = rot_frame(rot_z(GiNaC::cos(theta), GiNaC::sin(theta)));
       } else {
         d_.offset.push_back(field(j.dh.offset, "offset" + n));
-        motion = trans(V3{0, 0, d_.q[i] + d_.offset.back()});
+        motion = trans(V3{0, 0, qf_[i] + d_.offset.back()});
       }
       Frame fixed_z = rev ? trans(V3{0, 0, field(j.dh.d, "d" + n)}) : [&] {
         auto [ct, st] = cos_sin(j.dh.theta);
@@ -455,11 +558,20 @@ class Deriver {
         }
       }
     }
-    // Tool: xyz then R = Rz(yaw) Ry(pitch) Rx(roll).
-    auto [cr, sr] = cos_sin(m_.tool.rpy[0]);
-    auto [cp, sp] = cos_sin(m_.tool.rpy[1]);
-    auto [cy, sy] = cos_sin(m_.tool.rpy[2]);
-    tool_ = {mul(mul(rot_z(cy, sy), rot_y(cp, sp)), rot_x(cr, sr)), V3{field(m_.tool.xyz[0], "tool.x"), field(m_.tool.xyz[1], "tool.y"), field(m_.tool.xyz[2], "tool.z")}};
+    // Tool: xyz then R = Rz(yaw) Ry(pitch) Rx(roll), or the rotation itself (URDF).
+    const V3 tool_p{field(m_.tool.xyz[0], "tool.x"), field(m_.tool.xyz[1], "tool.y"), field(m_.tool.xyz[2], "tool.z")};
+    if (m_.tool.has_rotation) {
+      M3 R;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          R[r][c] = rotation_entry(m_.tool.rotation[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)], "tool.R" + std::to_string(r) + std::to_string(c));
+      tool_ = {R, tool_p};
+    } else {
+      auto [cr, sr] = cos_sin(m_.tool.rpy[0]);
+      auto [cp, sp] = cos_sin(m_.tool.rpy[1]);
+      auto [cy, sy] = cos_sin(m_.tool.rpy[2]);
+      tool_ = {mul(mul(rot_z(cy, sy), rot_y(cp, sp)), rot_x(cr, sr)), tool_p};
+    }
     const char* axis[] = {"x", "y", "z"};
     for (int k = 0; k < 3; ++k) gravity_[static_cast<std::size_t>(k)] = field(m_.gravity[static_cast<std::size_t>(k)], std::string("gravity.") + axis[k]);
   }

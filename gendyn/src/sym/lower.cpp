@@ -327,6 +327,8 @@ KernelSet lower(const Derivation& d, const LowerOptions& opt) {
     Lowerer low(d, k.graph);
     Fd f = forward(k, low);
     for (int i = 0; i < n; ++i) k.outputs.push_back({"qdd", i, f.qdd[static_cast<std::size_t>(i)]});
+  }
+  if (wanted("forward_dynamics") && !d.coupled) {  // the articulated-body algorithm needs independent joints
     ir::Kernel& a = ks.forward_dynamics_aba;
     a.name = "forward_dynamics_aba";
     Lowerer la(d, a.graph);

@@ -1,6 +1,8 @@
 #pragma once
 // Loading and validating a YAML model. Errors carry the file position of the offending node.
 
+#include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -26,18 +28,37 @@ class ModelError : public std::runtime_error {
 // a C++ keyword nor one of the kernels' own argument names.
 bool is_usable_identifier(const std::string& name);
 
+// How a URDF (or the URDF under a YAML model) is read; the CLI's --tip, --root, --lock,
+// --snap-angles and --name. Empty fields leave the file's (or the YAML's) choice.
+struct LoadOptions {
+  std::string tip;   // the link the chain ends at; its frame is the tool frame
+  std::string root;  // the link the chain starts from (default: the URDF's root)
+  // Joints off the chain locked at a position (rad or m); the others are locked at 0 (a mimic
+  // joint at its relation to the joint it mimics).
+  std::map<std::string, double> locks;
+  std::string name;  // replaces the robot's name before it is checked
+  // Angles within this of a multiple of π/2 are exact right angles (0: keep the file's values);
+  // negative: the default, 1e-9 rad.
+  double snap_tolerance = -1.0;
+  // Links whose inertial data the caller replaces (a YAML model on the URDF): not checked here.
+  std::set<std::string> inertia_given;
+};
+
+inline constexpr double kDefaultSnapTolerance = 1e-9;
+
 // Loads `path`: a URDF file when its name ends in ".urdf" (see load_urdf), else YAML. Throws
 // ModelError on any syntax or validation problem.
-RobotModel load_model(const std::string& path);
+RobotModel load_model(const std::string& path, const LoadOptions& opt = {});
 // Same, from text; `file_name` is used in diagnostics.
-RobotModel load_model_from_string(const std::string& text, const std::string& file_name);
+RobotModel load_model_from_string(const std::string& text, const std::string& file_name, const LoadOptions& opt = {});
 
-// Loads a URDF serial chain (docs/model_format.md, "URDF input"): every joint gets an explicit
-// origin and axis, fixed joints are merged into their parent link, the chain must not branch.
-// The tool frame is the one fixed end link beyond the last moving link (`tip` names it when
-// there are several). Diagnostics carry the file position of the offending XML element.
-RobotModel load_urdf(const std::string& path, const std::string& tip = "");
-RobotModel load_urdf_from_string(const std::string& text, const std::string& file_name,
-                                 const std::string& tip = "");
+// Loads the serial chain of a URDF (docs/model_format.md, "URDF input"): from the root (or
+// opt.root) to opt.tip, or without a tip along the unbranched trunk. Every joint gets an explicit
+// origin and axis; fixed joints, and every subtree off the chain locked at its position, are
+// merged into the link they hang from (their inertia lumped exactly) and become named frames;
+// mimic joints on the chain are coupled coordinates. Diagnostics carry the file position of the
+// offending XML element; model.notes say what was locked, snapped, renamed or chosen.
+RobotModel load_urdf(const std::string& path, const LoadOptions& opt = {});
+RobotModel load_urdf_from_string(const std::string& text, const std::string& file_name, const LoadOptions& opt = {});
 
 }  // namespace gendyn::model

@@ -48,10 +48,28 @@ enum class JointGeometry { kDh, kOrigin };
 // (translation xyz, then R = Rz(yaw) Ry(pitch) Rx(roll)) and the joint's unit axis in the joint
 // frame. Link i's frame is the joint frame after the motion (rotation about / translation along
 // the axis by q + dh.offset), i.e. URDF's child link frame.
+using Rotation = std::array<std::array<double, 3>, 3>;
+
+// A URDF joint's origin composed through fixed joints is kept as the rotation matrix itself
+// (`rotation`, when `has_rotation`): rebuilding it from roll-pitch-yaw loses accuracy near ±90°
+// pitch. `rpy` then only describes it (export, documentation).
 struct JointOrigin {
   std::array<Quantity, 3> xyz;
   std::array<Quantity, 3> rpy;
   std::array<double, 3> axis{0.0, 0.0, 1.0};
+  bool has_rotation = false;
+  Rotation rotation{};
+};
+
+// How a chain joint moves with the others. A mimic joint (master >= 0) has no coordinate of its
+// own: q_j = multiplier · q[master] + offset, `master` being an independent chain joint. Any joint
+// may also be driven through a transmission (`plus`): its angle or displacement adds
+// Σ coefficient · q[joint] over independent chain joints, e.g. the CRS arm's motor 3 turns its
+// DH angle by θ3m − θ2m (plus = {{2, -1}} on joint 3 with the motor angles as coordinates).
+struct Coupling {
+  int master = -1;
+  double multiplier = 1.0, offset = 0.0;
+  std::vector<std::pair<int, double>> plus;
 };
 
 struct Limits {
@@ -81,6 +99,7 @@ struct Joint {
   Limits limits;
   Friction friction;
   Motor motor;
+  Coupling coupling;
   SourcePos pos;
 };
 
@@ -100,6 +119,18 @@ struct Link {
 struct Tool {
   std::array<Quantity, 3> xyz;
   std::array<Quantity, 3> rpy;  // R = Rz(yaw) Ry(pitch) Rx(roll)
+  bool has_rotation = false;    // URDF: the composed rotation itself (as JointOrigin)
+  Rotation rotation{};
+  std::string name = "tool";    // the frame's name in kFrameNames (URDF: the tool link)
+};
+
+// A frame rigidly attached to the chain (a URDF link merged into a moving link or the base, e.g.
+// `flange`, `camera_link`): pose `xyz`, `rotation` relative to link frame `link` (0: the base).
+struct NamedFrame {
+  std::string name;
+  int link = 0;
+  std::array<double, 3> xyz{0.0, 0.0, 0.0};
+  Rotation rotation{{{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}};
 };
 
 // Kernels generated only when asked for (all by default), by the model's `kernels:` or the CLI's
@@ -120,10 +151,29 @@ struct RobotModel {
   std::vector<Joint> joints;
   std::vector<Link> links;  // links.size() == joints.size()
   Tool tool;
+  // Frames beyond the link frames and the tool (URDF: every other link rigidly attached to the
+  // chain); transforms() gives them after the tool, in this order.
+  std::vector<NamedFrame> frames;
+  // Angles within this of a multiple of π/2 are taken as exact right angles (0: keep every value).
+  double snap_tolerance = 1e-9;
+  std::vector<std::string> notes;  // for the user: what loading changed or chose (locked joints, ...)
   bool kernels_given = false;        // the model has a `kernels:` entry
   std::vector<std::string> kernels;  // then: the optional kernels it asks for
 
   int dof() const { return static_cast<int>(joints.size()); }
+  bool coupled() const {
+    for (const auto& j : joints)
+      if (j.coupling.master >= 0 || !j.coupling.plus.empty()) return true;
+    return false;
+  }
+  // The independent joints (the kernels' coordinates q), in chain order: every joint but the
+  // coupled ones. Without couplings, 0 .. dof()-1.
+  std::vector<int> independent_joints() const {
+    std::vector<int> r;
+    for (std::size_t i = 0; i < joints.size(); ++i)
+      if (joints[i].coupling.master < 0) r.push_back(static_cast<int>(i));
+    return r;
+  }
   const Parameter* find_parameter(const std::string& n) const {
     for (const auto& p : parameters)
       if (p.name == n) return &p;

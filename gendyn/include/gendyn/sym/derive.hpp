@@ -46,14 +46,18 @@ struct ChainLink {
 };
 
 struct Derivation {
-  int dof = 0;
-  std::vector<GiNaC::matrix> transforms;  // base->frame 1..n, then tool; 4x4
+  int dof = 0;         // independent coordinates (the kernels' q)
+  bool coupled = false;  // some chain joints are coupled (mimic): chain, pre, post, offset have more
+                         // joints than dof; the articulated-body algorithm and IK do not apply
+  // base->link frame 1..n (every chain joint), then the tool, then the model's named frames; 4x4
+  std::vector<GiNaC::matrix> transforms;
   GiNaC::matrix M;                         // n x n, reflected rotor inertia included
   Vec V, G, F_wrench, F_base, tau;         // tau = M qdd + V + G (no friction)
   // Geometric Jacobian of the tool frame's origin, 6 x n, rows (v; ω): in base axes, and in the
   // tool frame's own axes.
   GiNaC::matrix J, J_tool;
-  // The same (base axes) for the origin of each link frame 1..n: column i is zero beyond frame k.
+  // The same (base axes) for the origin of every frame of `transforms`: columns of joints that do
+  // not move the frame are zero.
   std::vector<GiNaC::matrix> J_frames;
   std::vector<ChainLink> chain;
   std::vector<GiNaC::ex> gravity;  // base frame

@@ -1,5 +1,5 @@
 #pragma once
-// The tool frame of a generated model (last of its kFrames transforms) and its geometric
+// The tool frame of a generated model (frame kToolFrame of its transforms) and its geometric
 // Jacobian, evaluated into a fixed workspace: what the task-space laws, the IK and the contact
 // model need every cycle, without allocation.
 
@@ -19,10 +19,10 @@ class ToolKinematics {
   static constexpr std::size_t kN = static_cast<std::size_t>(kDof);
   using Params = typename Model::Params;
 
-  // Forward kinematics: the tool frame is the last of the kFrames transforms.
+  // Forward kinematics: the tool frame is frame kToolFrame of transforms() (named frames follow it).
   void pose(const double* q, const Params& p, Vec3& pos, Mat3* R = nullptr) noexcept {
     Model::transforms(q, T_.data(), p);
-    const double* t = T_.data() + 16 * (Model::kFrames - 1);
+    const double* t = T_.data() + 16 * Model::kToolFrame;
     pos = {t[3], t[7], t[11]};
     if (R) *R = {t[0], t[1], t[2], t[4], t[5], t[6], t[8], t[9], t[10]};
   }
