@@ -2,11 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
+#include <cmath>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <utility>
 
 #include "gendyn/passes/count_ops.hpp"
@@ -56,12 +60,133 @@ struct TreeCounter {
   }
 };
 
+// Wall time per stage, for --time-passes: the time since the last switch goes to the stage that
+// was running, less what the passes took meanwhile (they report themselves through the pipeline
+// hook), so that stages and passes add up to the run.
+class StageClock {
+ public:
+  explicit StageClock(std::function<void(const std::string&, double)> report) : report_(std::move(report)) {}
+  StageClock(const StageClock&) = delete;
+  StageClock& operator=(const StageClock&) = delete;
+  ~StageClock() { enter(""); }
+
+  void enter(const std::string& stage) {
+    if (!report_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!stage_.empty()) report_(stage_, std::chrono::duration<double>(now - since_).count() - in_passes_);
+    stage_ = stage;
+    since_ = now;
+    in_passes_ = 0;
+  }
+  const std::string& current() const { return stage_; }
+
+  // `h` with its timing also counted here (pass time is not stage time).
+  passes::PipelineHooks wrap(passes::PipelineHooks h) {
+    if (!report_) return h;
+    h.timing = [this, user = h.timing](const std::string& pass, double seconds) {
+      in_passes_ += seconds;
+      if (user) user(pass, seconds);
+    };
+    return h;
+  }
+
+ private:
+  std::function<void(const std::string&, double)> report_;
+  std::string stage_;
+  std::chrono::steady_clock::time_point since_;
+  double in_passes_ = 0;
+};
+
+// The raw stage's expansion: bottom-up, each distinct subexpression once (the derivation's
+// outputs share most of their subtrees, and GiNaC's expand() would multiply a shared one out at
+// every occurrence), with a work budget. Before a product is multiplied out its cost is bounded
+// from its factors' expanded forms (the number of terms it can have, times the factors each term
+// carries) and charged: the expansion stops deterministically once a kernel has spent its budget,
+// before the blow-up rather than after it. The result is GiNaC's expanded form, as e.expand().
+class RawExpander {
+ public:
+  struct Exhausted {};
+
+  void reset(long budget) { left_ = static_cast<double>(budget); }
+  long spent(long budget) const { return budget - static_cast<long>(left_); }
+
+  GiNaC::ex expand(const GiNaC::ex& e) { return walk(e).e; }
+
+ private:
+  struct Expanded {
+    GiNaC::ex e;
+    double terms = 1, factors = 1;  // terms of the sum, factors of all its terms together
+  };
+
+  Expanded walk(const GiNaC::ex& e) {
+    using namespace GiNaC;
+    if (e.nops() == 0) return {e};  // symbols and numbers
+    const basic* key = &ex_to<basic>(e);
+    if (auto it = memo_.find(key); it != memo_.end()) return it->second;
+    std::vector<Expanded> ops;
+    for (std::size_t i = 0; i < e.nops(); ++i) ops.push_back(walk(e.op(i)));
+    exvector xs;
+    for (const Expanded& o : ops) xs.push_back(o.e);
+    ex r;
+    if (is_a<add>(e)) {
+      double cost = 0;
+      for (const Expanded& o : ops) cost += o.factors;
+      charge(cost);
+      r = ex(add(xs)).expand();
+    } else if (is_a<mul>(e)) {
+      double terms = 1, width = 0;  // result terms, factors per result term
+      for (const Expanded& o : ops) {
+        terms *= o.terms;
+        width += o.factors / o.terms;
+      }
+      charge(terms * width);
+      r = terms < 256 ? ex(mul(xs)).expand() : sym::multiply_out({xs});  // GiNaC's own is quicker on short ones
+    } else if (is_a<power>(e)) {
+      const ex& k = e.op(1);
+      double p = 1;
+      if (is_a<numeric>(k) && ex_to<numeric>(k).is_integer()) p = std::max(1.0, std::abs(ex_to<numeric>(k).to_double()));
+      charge(std::pow(ops[0].terms, p) * p * ops[0].factors / ops[0].terms);
+      r = pow(xs[0], k).expand();
+    } else {  // sin, cos: their arguments (q + offset) are small; GiNaC expands them
+      r = e.expand();
+    }
+    Expanded x{r, 1, 1};
+    if (is_a<add>(r)) {
+      x.terms = static_cast<double>(r.nops());
+      x.factors = 0;
+      for (std::size_t i = 0; i < r.nops(); ++i) x.factors += is_a<mul>(r.op(i)) ? static_cast<double>(r.op(i).nops()) : 1.0;
+    } else if (is_a<mul>(r)) {
+      x.factors = static_cast<double>(r.nops());
+    }
+    charge(x.factors);
+    keep_.push_back(e);  // the key's object must outlive the memo
+    memo_.emplace(key, x);
+    return x;
+  }
+
+  void charge(double units) {
+    left_ -= units;
+    if (left_ < 0) throw Exhausted{};
+  }
+
+  std::unordered_map<const GiNaC::basic*, Expanded> memo_;
+  std::vector<GiNaC::ex> keep_;
+  double left_ = 0;
+};
+
 // The raw stage of `kernel`: its outputs expanded and counted as trees. The piecewise friction
 // law has no expanded form; where the kernel adds it (τ and F), it is counted as the kernels
-// compute it, plus the addition that joins it to the rest.
-passes::OpCount raw_count(const std::vector<GiNaC::ex>& outputs, const sym::Derivation& d, const std::string& kernel) {
+// compute it, plus the addition that joins it to the rest. Nothing when the expansion exceeds the
+// budget.
+std::optional<passes::OpCount> raw_count(const std::vector<GiNaC::ex>& outputs, const sym::Derivation& d, const std::string& kernel,
+                                         RawExpander& x, long budget) {
   TreeCounter t;
-  for (const auto& e : outputs) t.count(e.expand());
+  x.reset(budget);
+  try {
+    for (const auto& e : outputs) t.count(x.expand(e));
+  } catch (const RawExpander::Exhausted&) {
+    return std::nullopt;
+  }
   if (kernel != "inverse_dynamics" && kernel != "dynamics") return t.c;
   ir::Kernel friction;
   for (int i = 0; i < d.dof; ++i)
@@ -77,8 +202,6 @@ passes::OpCount raw_count(const std::vector<GiNaC::ex>& outputs, const sym::Deri
   t.c.other += f.other;
   return t.c;
 }
-
-constexpr int kMaxRawDof = 6;  // full expansion grows exponentially (UR3: ~2e5 multiplications, 3 s)
 
 }  // namespace
 
@@ -107,13 +230,16 @@ std::vector<GiNaC::ex> raw_outputs(const sym::Derivation& d, const std::string& 
 // Runs `k` through the pipeline pass by pass and returns its counts after lowering and after each
 // pass (repeats numbered: fold.2).
 std::vector<std::pair<std::string, passes::OpCount>> run_stages(ir::Kernel& k, const std::vector<const passes::PassInfo*>& pipeline,
-                                                                const passes::PipelineHooks& hooks) {
+                                                                const passes::PipelineHooks& hooks, StageClock& clock) {
+  const std::string back = clock.current();
+  clock.enter("count");  // the passes time themselves
   std::vector<std::pair<std::string, passes::OpCount>> st{{"lowered", passes::count_ops(k)}};
   const std::vector<std::string> names = passes::stage_names(pipeline);
   for (std::size_t i = 0; i < pipeline.size(); ++i) {
     k = passes::run_pipeline(k, {pipeline[i]}, hooks);
     st.push_back({names[i], passes::count_ops(k)});
   }
+  clock.enter(back);
   return st;
 }
 
@@ -125,14 +251,17 @@ struct Candidate {
   std::vector<passes::OpCount> final_counts;                                // after hoisting
 };
 
-Candidate optimise(const sym::Derivation& d, const GenerateOptions& opt, const passes::PipelineHooks& hooks) {
+Candidate optimise(const sym::Derivation& d, const GenerateOptions& opt, const passes::PipelineHooks& hooks, StageClock& clock,
+                   const std::string& which) {
   sym::LowerOptions lo;
   lo.expand = opt.expand || opt.trig_reduce;
   lo.trig_reduce = opt.trig_reduce;
   lo.kernels = opt.kernels;
+  clock.enter("lower" + which);
   Candidate c{sym::lower(d, lo), {}, {}};
   auto pipeline = passes::parse_pipeline(opt.passes);
-  for (ir::Kernel* k : c.ks.all()) c.stages.push_back(run_stages(*k, pipeline, hooks));
+  for (ir::Kernel* k : c.ks.all()) c.stages.push_back(run_stages(*k, pipeline, hooks, clock));
+  clock.enter("hoist" + which);
   sym::KernelSet hoisted = c.ks;
   passes::hoist_params(hoisted.all());
   for (ir::Kernel* k : hoisted.all()) c.final_counts.push_back(passes::count_ops(*k));
@@ -145,12 +274,15 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   // The model as written, and (by default) with its inertial parameters regrouped into base
   // parameters: the same dynamics, usually far fewer operations, but not always (a regrouped
   // mass can land on a link whose own terms were cheap). Each kernel keeps the cheaper form.
+  StageClock clock(opt.stage_timing);
+  const passes::PipelineHooks plain_hooks = clock.wrap(opt.hooks);
   sym::DeriveOptions dopt;
   dopt.symbolic_inertial = opt.symbolic_inertial;
   dopt.friction = opt.friction;
   dopt.regroup = false;
+  clock.enter("derive");
   sym::Derivation d = sym::derive(m, dopt);
-  Candidate plain = optimise(d, opt, opt.hooks);
+  Candidate plain = optimise(d, opt, plain_hooks, clock, "");
   std::optional<Candidate> grouped;
   if (opt.regroup) {
     dopt.regroup = true;
@@ -161,16 +293,32 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
         named.name += " (regrouped)";
         opt.hooks.after_pass(pass, named);
       };
-    grouped = optimise(sym::derive(m, dopt), opt, hooks);
+    hooks = clock.wrap(hooks);
+    clock.enter("derive (regrouped)");
+    const sym::Derivation dg = sym::derive(m, dopt);
+    grouped = optimise(dg, opt, hooks, clock, " (regrouped)");
   }
   GenerateResult r;
+  clock.enter("select");
   sym::KernelSet ks = plain.ks;
   std::vector<ir::Kernel*> chosen = ks.all();
+  RawExpander expander;
+  std::string raw_skipped;  // kernels whose raw stage exceeded the budget
   for (std::size_t i = 0; i < chosen.size(); ++i) {
     KernelReport rep;
     rep.kernel = chosen[i]->name;
-    std::vector<GiNaC::ex> raw = d.dof <= kMaxRawDof ? raw_outputs(d, rep.kernel) : std::vector<GiNaC::ex>{};
-    if (!raw.empty()) rep.stages.push_back({"raw", raw_count(raw, d, rep.kernel)});
+    if (opt.raw_stage) {
+      clock.enter("raw");
+      const std::vector<GiNaC::ex> raw = raw_outputs(d, rep.kernel);
+      if (!raw.empty()) {
+        if (const auto count = raw_count(raw, d, rep.kernel, expander, opt.raw_budget)) {
+          rep.stages.push_back({"raw", *count});
+        } else {
+          raw_skipped += (raw_skipped.empty() ? "" : ", ") + rep.kernel;
+        }
+      }
+      clock.enter("select");
+    }
     const Candidate* c = &plain;
     // The transform list has no inertia in it: only a different GiNaC term order could make its
     // "regrouped" twin cheaper. Nor have the Jacobians: for them the cheaper twin is kept, but it
@@ -185,17 +333,23 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     rep.stages.insert(rep.stages.end(), c->stages[i].begin(), c->stages[i].end());
     r.report.push_back(rep);
   }
+  if (!raw_skipped.empty())
+    r.notes.push_back(fmt::format("{}: raw stage skipped: expansion exceeds budget ({} terms multiplied out per kernel) for {}",
+                                  m.name, opt.raw_budget, raw_skipped));
   if (opt.kernels.count("regressor")) {
     // Its own derivation, last: every link's inertial parameters symbolic, the model as written.
     sym::DeriveOptions ro;
     ro.symbolic_inertial = true;
     ro.friction = opt.friction;
     ro.regroup = false;
-    sym::Regressor rg = sym::build_regressor(m, sym::derive(m, ro), opt.friction);
+    clock.enter("derive (regressor)");
+    const sym::Derivation dr = sym::derive(m, ro);
+    clock.enter("regressor");
+    sym::Regressor rg = sym::build_regressor(m, dr, opt.friction);
     {
       KernelReport rep;
       rep.kernel = rg.kernel.name;
-      rep.stages = run_stages(rg.kernel, passes::parse_pipeline(opt.passes), opt.hooks);
+      rep.stages = run_stages(rg.kernel, passes::parse_pipeline(opt.passes), plain_hooks, clock);
       r.report.push_back(rep);
     }
     {
@@ -203,8 +357,8 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
       // the cheaper after the passes is the kernel.
       KernelReport polar, christoffel;
       polar.kernel = christoffel.kernel = rg.passivity.name;
-      polar.stages = run_stages(rg.passivity, passes::parse_pipeline(opt.passes), opt.hooks);
-      christoffel.stages = run_stages(rg.passivity_christoffel, passes::parse_pipeline(opt.passes), opt.hooks);
+      polar.stages = run_stages(rg.passivity, passes::parse_pipeline(opt.passes), plain_hooks, clock);
+      christoffel.stages = run_stages(rg.passivity_christoffel, passes::parse_pipeline(opt.passes), plain_hooks, clock);
       if (christoffel.stages.back().second.weighted() < polar.stages.back().second.weighted()) {
         rg.passivity = std::move(rg.passivity_christoffel);
         polar = std::move(christoffel);
@@ -218,20 +372,28 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   if (opt.kernels.count("inverse_kinematics")) {
     // Last of all: it makes GiNaC symbols of its own, which must not reorder the terms above.
     sym::IkPlan plan;
-    try {
-      plan = sym::derive_ik(m, d);
-    } catch (const std::exception& e) {  // a bug in the search must not cost the user the other kernels
-      plan.solved = false;
-      plan.reason = std::string("the derivation failed (") + e.what() + ")";
+    clock.enter("ik search");
+    if (opt.ik_budget <= 0) {
+      plan.reason = "no search (its budget is 0: --ik-budget=0)";
+    } else {
+      try {
+        sym::IkOptions io;
+        io.budget = opt.ik_budget;
+        plan = sym::derive_ik(m, d, io);
+      } catch (const std::exception& e) {  // a bug in the search must not cost the user the other kernels
+        plan.solved = false;
+        plan.reason = std::string("the derivation failed (") + e.what() + ")";
+      }
     }
     if (plan.solved) {
+      clock.enter("ik lower");
       ks.inverse_kinematics = sym::lower_ik(d, plan);
       ks.ik_solutions = plan.solutions;
       ks.ik_position_only = plan.position_only;
       ks.ik_steps = sym::describe(m, plan);
       KernelReport rep;
       rep.kernel = "inverse_kinematics";
-      rep.stages = run_stages(ks.inverse_kinematics, passes::parse_pipeline(opt.passes), opt.hooks);
+      rep.stages = run_stages(ks.inverse_kinematics, passes::parse_pipeline(opt.passes), plain_hooks, clock);
       r.report.push_back(rep);
     } else {
       r.notes.push_back(fmt::format("{}: no closed-form inverse kinematics: {}; use the numerical solver "
@@ -239,6 +401,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     }
   }
   // Parameter-only work moves to update_params(); "final" is what runs every cycle.
+  clock.enter("hoist");
   ks.update_params = passes::hoist_params(ks.all());
   ks.update_params = passes::fold_constants(ks.update_params);
   for (std::size_t i = 0; i < r.report.size(); ++i) r.report[i].stages.push_back({"final", passes::count_ops(*ks.all()[i])});
@@ -276,7 +439,9 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     if (k.kernel == "forward_dynamics" && fd_regrouped ? *fd_regrouped : k.regrouped) eo.regrouped.push_back(k.kernel);
   if (opt.tree) eo.passes += " (tree form)";
   eo.tool_version = kVersion;
+  clock.enter("emit");
   r.files = emit::emit_cpp(m, d.params, derived, ks, eo);
+  clock.enter("free");  // the derivations and kernels going out of scope
   return r;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The whole generator as one call: model -> derivation -> IR -> passes -> C++ files + counts.
 
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -10,6 +11,7 @@
 #include "gendyn/model/robot_model.hpp"
 #include "gendyn/passes/count_ops.hpp"
 #include "gendyn/passes/pipeline.hpp"
+#include "gendyn/sym/ik.hpp"
 #include "gendyn/sym/lower.hpp"
 
 namespace gendyn {
@@ -29,6 +31,19 @@ struct GenerateOptions {
   // Optional kernels to generate (sym::kOptionalKernels); all of them by default.
   std::set<std::string> kernels{sym::kOptionalKernels.begin(), sym::kOptionalKernels.end()};
   passes::PipelineHooks hooks;
+  // The report's "raw" stage (every output fully expanded, only to be counted): exponential in the
+  // joints, so only worth it when the counts are read (the CLI asks for it with --report only).
+  bool raw_stage = true;
+  // Work budget of the raw stage, per kernel: terms the expansion may multiply out (bounded before
+  // each product is formed, so deterministic). Past it the kernel's raw stage is left out, with a
+  // note. The shipped 6-DOF ur3 needs at most ~1e6 (dynamics).
+  static constexpr long kDefaultRawBudget = 8'000'000;
+  long raw_budget = kDefaultRawBudget;
+  // Work budget of the closed-form inverse-kinematics search (sym::IkOptions::budget); 0: no search.
+  long ik_budget = sym::IkOptions::kDefaultBudget;
+  // Called with each stage's own wall time (derive, lower, count, raw, ik search, emit, ...; the
+  // passes' time goes to hooks.timing instead), for --time-passes.
+  std::function<void(const std::string& stage, double seconds)> stage_timing;
 };
 
 struct KernelReport {

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -111,6 +112,7 @@ void make_addresses_reproducible(char** argv) {
 
 int main(int argc, char** argv) {
   make_addresses_reproducible(argv);
+  const auto start = std::chrono::steady_clock::now();  // for --time-passes
   CLI::App app{"gendyn: robot description -> specialised C++ kinematics and dynamics kernels"};
   std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report, export_format, tip;
   bool time_passes = false, no_write = false, expand = false, tree = false, no_regroup = false, std_trig = false,
@@ -122,7 +124,13 @@ int main(int argc, char** argv) {
   app.add_option("--namespace", ns, "C++ namespace of the kernels (default: the model name), e.g. a::b");
   app.add_option("--passes", passes, "comma-separated pass pipeline")->default_str(gendyn::passes::kDefaultPipeline);
   app.add_option("--dump-after", dump_after, "print each kernel's IR after this pass (every time it runs) or after one stage of the report (fold.4)");
-  app.add_flag("--time-passes", time_passes, "print the time spent in each pass");
+  app.add_flag("--time-passes", time_passes, "print the time spent in each stage of the run and in each pass (stderr)");
+  long ik_budget = gendyn::sym::IkOptions::kDefaultBudget;
+  app.add_option("--ik-budget", ik_budget,
+                 "work budget of the closed-form inverse-kinematics search, in terms multiplied out (deterministic); "
+                 "past it the search gives up with a note; 0: no search")
+      ->check(CLI::NonNegativeNumber)
+      ->default_str(std::to_string(gendyn::sym::IkOptions::kDefaultBudget));
   app.add_option("--report", report, "print operation counts per kernel and stage (text or json)")->expected(0, 1)->default_str("text");
   app.add_flag("--no-write", no_write, "check the model and print reports, write nothing");
   app.add_flag("--expand", expand, "emit the fully expanded (raw, unsimplified) form; for comparisons");
@@ -234,8 +242,23 @@ int main(int argc, char** argv) {
     opt.kernels = kernel_set;
     if (app.count("--kernels") == 0 && m.kernels_given) opt.kernels = {m.kernels.begin(), m.kernels.end()};
     opt.cpp_namespace = ns;
+    opt.ik_budget = ik_budget;
+    opt.raw_stage = want_report;  // the raw stage's full expansion only when its counts are printed
     std::map<std::string, double> times;
-    if (time_passes) opt.hooks.timing = [&](const std::string& p, double s) { times[p] += s; };
+    std::vector<std::pair<std::string, double>> stages;  // in the order they first ran
+    auto add_stage = [&](const std::string& st, double s) {
+      auto it = std::find_if(stages.begin(), stages.end(), [&](const auto& e) { return e.first == st; });
+      if (it == stages.end()) stages.push_back({st, s});
+      else it->second += s;
+    };
+    auto since = [](std::chrono::steady_clock::time_point t) {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    };
+    if (time_passes) {
+      opt.hooks.timing = [&](const std::string& p, double s) { times[p] += s; };
+      opt.stage_timing = add_stage;
+      add_stage("load", since(start));  // options and the model
+    }
     std::map<std::string, std::size_t> stage_of;  // kernel -> passes run so far (mod the pipeline)
     if (!dump_after.empty())
       opt.hooks.after_pass = [&](const std::string& p, const gendyn::ir::Kernel& k) {
@@ -245,10 +268,16 @@ int main(int argc, char** argv) {
       };
     gendyn::GenerateResult r = gendyn::generate(m, opt);
     for (const std::string& note : r.notes) std::cerr << "gendyn: note: " << note << "\n";
+    const auto written = std::chrono::steady_clock::now();
     if (!no_write) depfile::write_with(out_dir, r.files, depfile_path, m.source_files);
     if (want_report) std::cout << (report == "json" ? gendyn::report_json(m, r.report) : gendyn::report_text(m, r.report));
-    if (time_passes)
-      for (const auto& [p, s] : times) std::cerr << fmt::format("pass {:<8} {:10.3f} ms\n", p, s * 1e3);
+    if (time_passes) {
+      add_stage(want_report ? "write and report" : "write", since(written));
+      // Stages (their own time, passes excluded) and passes add up to the total.
+      for (const auto& [st, s] : stages) std::cerr << fmt::format("stage {:<20} {:10.3f} ms\n", st, s * 1e3);
+      for (const auto& [p, s] : times) std::cerr << fmt::format("pass {:<21} {:10.3f} ms\n", p, s * 1e3);
+      std::cerr << fmt::format("total {:<20} {:10.3f} ms\n", "", since(start) * 1e3);
+    }
     return 0;
   } catch (const gendyn::model::ModelError& e) {
     std::cerr << e.what() << "\n";

@@ -3,8 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <chrono>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <random>
@@ -25,6 +26,11 @@ using GiNaC::numeric;
 using GiNaC::symbol;
 
 constexpr int kSamples = 4;  // random configurations every step is checked at
+
+// Thrown when the search has spent its budget; run() turns it into the plan's reason.
+struct Exhausted {
+  std::string why;
+};
 
 matrix identity4() {
   matrix I(4, 4);
@@ -68,9 +74,24 @@ std::size_t terms(const ex& e) { return is_a<GiNaC::add>(e) ? e.nops() : (e.is_z
 
 class Solver {
  public:
-  Solver(const model::RobotModel& m, const Derivation& d) : m_(m), d_(d), n_(d.dof) {}
+  Solver(const model::RobotModel& m, const Derivation& d, const IkOptions& opt)
+      : m_(m), d_(d), n_(d.dof), opt_(opt), start_(std::chrono::steady_clock::now()) {}
 
   IkPlan run() {
+    try {
+      search();
+    } catch (const Exhausted& e) {
+      plan_.solved = false;
+      plan_.budget_exhausted = true;
+      plan_.reason = e.why;
+      plan_.steps.clear();
+    }
+    plan_.work = work_;
+    return plan_;
+  }
+
+ private:
+  void search() {
     plan_.position_only = n_ <= 3;
     make_symbols();
     make_samples();
@@ -82,10 +103,11 @@ class Solver {
         std::string left;
         for (int j = 0; j < n_; ++j)
           if (!known[static_cast<std::size_t>(j)]) left += (left.empty() ? "" : ", ") + m_.joints[static_cast<std::size_t>(j)].name;
-        plan_.reason = fmt::format("no equation of the {} target in a single unknown is left for {} (the chain's cuts give none)",
-                                   plan_.position_only ? "position" : "pose", left);
+        plan_.reason = fmt::format("no equation of the {} target in a single unknown is left for {} (the chain's cuts give none{})",
+                                   plan_.position_only ? "position" : "pose", left,
+                                   skipped_ ? fmt::format("; {} entries over {} terms were not formed", skipped_, opt_.max_terms) : "");
         plan_.steps.clear();
-        return plan_;
+        return;
       }
       known[static_cast<std::size_t>(step->joint)] = true;
       plan_.steps.push_back(std::move(*step));
@@ -93,10 +115,19 @@ class Solver {
     plan_.solved = true;
     plan_.solutions = 1;
     for (const IkStep& s : plan_.steps) plan_.solutions *= s.branches();
-    return plan_;
   }
 
- private:
+  // Spends `units` of the budget; past it (or past the safety-net time) the search ends.
+  void charge(long units) {
+    work_ += units;
+    if (work_ > opt_.budget)
+      throw Exhausted{fmt::format("search budget exhausted after {} work units (terms multiplied out; the budget is {}, "
+                                  "--ik-budget raises it)", work_, opt_.budget)};
+    if (++checks_ % 64 == 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() > opt_.max_seconds)
+      throw Exhausted{fmt::format("search time limit of {} s reached after {} work units", opt_.max_seconds, work_)};
+  }
+
   bool revolute(int j) const { return m_.joints[static_cast<std::size_t>(j)].type == model::JointType::kRevolute; }
 
   void make_symbols() {
@@ -105,23 +136,101 @@ class Solver {
       plan_.c.emplace_back("c" + k);
       plan_.s.emplace_back("s" + k);
       plan_.x.emplace_back("x" + k);
-      if (revolute(j)) reduce_[GiNaC::pow(plan_.s.back(), 2)] = 1 - GiNaC::pow(plan_.c.back(), 2);
+      if (revolute(j)) circle_.emplace(plan_.s.back(), plan_.c.back());
     }
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) plan_.target.emplace_back(fmt::format("t{}{}", r, c));
+    // The whole pose as the target: a tool other than the identity comes off it (T_d · tool⁻¹ targets
+    // link frame n), so its rotation's constants never multiply into the cut products. The
+    // position-only target cannot: its tool offset would need the target's rotation.
+    bool identity = true;
+    for (unsigned r = 0; r < 4; ++r)
+      for (unsigned c = 0; c < 4; ++c) identity = identity && d_.tool(r, c).is_equal(r == c ? 1 : 0);
+    tool_off_ = !plan_.position_only && !identity;
+    if (!tool_off_) {
+      plan_.frame_target = plan_.target;
+      plan_.frame_target_of.assign(plan_.target.begin(), plan_.target.end());
+      big_ = symbol("ik_entry_too_long");
+      return;
+    }
+    matrix Td = identity4();
+    for (unsigned r = 0; r < 3; ++r)
+      for (unsigned c = 0; c < 4; ++c) Td(r, c) = plan_.target[r * 4 + c];
+    const matrix F = Td.mul(rigid_inverse(d_.tool));
+    for (unsigned r = 0; r < 3; ++r)
+      for (unsigned c = 0; c < 4; ++c) {
+        plan_.frame_target.emplace_back(fmt::format("u{}{}", r, c));
+        plan_.frame_target_of.push_back(F(r, c).expand());
+      }
+    big_ = symbol("ik_entry_too_long");
   }
 
   // Expanded, with s_j² = 1 − c_j²: a canonical form on the circle, so an invariant shows up as
   // an expression free of that joint.
-  ex reduce(const ex& e) const { return e.expand().subs(reduce_, GiNaC::subs_options::algebraic).expand(); }
+  // (What subs(s² == 1 − c², algebraic) does, term by term: s^k -> s^(k mod 2) (1 − c²)^(k div 2); GiNaC's
+  // algebraic pattern matching took most of the search's time.)
+  ex reduce(const ex& e) const {
+    const ex x = e.expand();
+    if (!is_a<GiNaC::add>(x)) return off_circle(x) ? ex(on_circle(x)).expand() : x;
+    std::size_t i = 0;
+    while (i < x.nops() && !off_circle(x.op(i))) ++i;
+    if (i == x.nops()) return x;  // already reduced (most entries: sums of reduced ones)
+    GiNaC::exvector out;
+    out.reserve(x.nops());
+    for (std::size_t k = 0; k < x.nops(); ++k) out.push_back(k < i ? x.op(k) : on_circle(x.op(k)));
+    return ex(GiNaC::add(out)).expand();
+  }
+  // A power s_j^k, k ≥ 2, of a revolute joint's sine: the term is not yet reduced.
+  bool off_circle(const ex& t) const {
+    if (is_a<GiNaC::mul>(t)) {
+      for (std::size_t i = 0; i < t.nops(); ++i)
+        if (off_circle(t.op(i))) return true;
+      return false;
+    }
+    if (!is_a<GiNaC::power>(t) || !is_a<symbol>(t.op(0)) || !circle_.count(ex_to<symbol>(t.op(0)))) return false;
+    const ex& k = t.op(1);
+    return is_a<numeric>(k) && ex_to<numeric>(k).is_integer() && ex_to<numeric>(k).to_long() >= 2;
+  }
+  ex on_circle(const ex& t) const {
+    if (!off_circle(t)) return t;
+    if (is_a<GiNaC::power>(t)) {
+      const long p = ex_to<numeric>(t.op(1)).to_long();
+      return GiNaC::pow(t.op(0), p % 2) * GiNaC::pow(1 - GiNaC::pow(circle_.at(ex_to<symbol>(t.op(0))), 2), p / 2);
+    }
+    GiNaC::exvector f;
+    for (std::size_t i = 0; i < t.nops(); ++i) f.push_back(on_circle(t.op(i)));
+    return ex(GiNaC::mul(f));
+  }
 
-  matrix reduce(const matrix& a) const {
-    matrix r(a.rows(), a.cols());
+  // The product, reduced, entry by entry. Before an entry is formed its term count is bounded (the
+  // products of its summands' term counts) and charged; an entry over max_terms, or one built from
+  // such an entry, is not formed but left as the placeholder `big_`, and no equation uses it.
+  matrix mul(const matrix& a, const matrix& b) {
+    matrix r(a.rows(), b.cols());
     for (unsigned i = 0; i < a.rows(); ++i)
-      for (unsigned k = 0; k < a.cols(); ++k) r(i, k) = reduce(a(i, k));
+      for (unsigned j = 0; j < b.cols(); ++j) {
+        long bound = 0;
+        bool big = false;
+        for (unsigned k = 0; k < a.cols(); ++k) {
+          const ex &x = a(i, k), &y = b(k, j);
+          if (x.is_zero() || y.is_zero()) continue;
+          if (x.is_equal(big_) || y.is_equal(big_)) big = true;
+          bound += static_cast<long>(terms(x) * terms(y));
+        }
+        if (big || bound > opt_.max_terms) {
+          r(i, j) = big_;
+          ++skipped_;
+          continue;
+        }
+        charge(bound);
+        std::vector<GiNaC::exvector> products;
+        for (unsigned k = 0; k < a.cols(); ++k)
+          if (!a(i, k).is_zero() && !b(k, j).is_zero()) products.push_back({a(i, k), b(k, j)});
+        r(i, j) = reduce(multiply_out(products));
+        charge(static_cast<long>(terms(r(i, j))));
+      }
     return r;
   }
-  matrix mul(const matrix& a, const matrix& b) const { return reduce(a.mul(b)); }
 
   matrix motion(int j) const {
     matrix J = identity4();
@@ -165,9 +274,11 @@ class Solver {
         v[plan_.s[u]] = std::sin(th);
         v[plan_.x[u]] = th;
       }
-      const matrix& T = d_.transforms.back();
+      const matrix& T = d_.transforms[static_cast<std::size_t>(n_)];  // the tool frame (link frames 1..n first)
       for (unsigned r = 0; r < 3; ++r)
         for (unsigned c = 0; c < 4; ++c) v[plan_.target[r * 4 + c]] = value(T(r, c), qv);
+      if (tool_off_)
+        for (std::size_t i = 0; i < 12; ++i) v[plan_.frame_target[i]] = value(plan_.frame_target_of[i], v);
       samples_.push_back(std::move(v));
     }
   }
@@ -203,16 +314,20 @@ class Solver {
     return ex_to<numeric>(v).to_double();
   }
 
-  void add_equation(const ex& raw, const std::string& source) {
+  // False when it was not formed (built from an entry over max_terms).
+  bool add_equation(const ex& raw, const std::string& source) {
+    if (raw.has(big_)) return false;
+    charge(static_cast<long>(terms(raw)));
     ex e = reduce(raw);
-    if (e.is_zero()) return;
-    if (!seen_.insert(e).second || !seen_.insert((-e).expand()).second) return;
+    if (e.is_zero()) return true;
+    if (!seen_.insert(e).second || !seen_.insert((-e).expand()).second) return true;
     Equation q{e, source, {}, terms(e)};
     for (int j = 0; j < n_; ++j) {
       const auto u = static_cast<std::size_t>(j);
       if (e.has(plan_.c[u]) || e.has(plan_.s[u]) || e.has(plan_.x[u])) q.joints.insert(j);
     }
     if (!q.joints.empty()) pool_.push_back(std::move(q));
+    return true;
   }
 
   // The equations of every pair of cuts (see ik.hpp).
@@ -224,7 +339,7 @@ class Solver {
       f.push_back(motion(j));
       f.push_back(d_.post[u]);
     }
-    f.push_back(d_.tool);
+    f.push_back(tool_off_ ? identity4() : d_.tool);  // taken off the target (make_symbols)
     const int end = static_cast<int>(f.size());  // 3n + 1
     std::vector<int> cuts{0};
     for (int j = 0; j < n_; ++j) cuts.insert(cuts.end(), {3 * j + 1, 3 * j + 2});
@@ -237,9 +352,19 @@ class Solver {
     for (int p = end - 1; p >= 0; --p) right[static_cast<std::size_t>(p)] = mul(right[static_cast<std::size_t>(p + 1)], rigid_inverse(f[static_cast<std::size_t>(p)]));
     matrix Td = identity4();
     for (unsigned r = 0; r < 3; ++r)
-      for (unsigned c = 0; c < 4; ++c) Td(r, c) = plan_.target[r * 4 + c];
+      for (unsigned c = 0; c < 4; ++c) Td(r, c) = plan_.frame_target[r * 4 + c];
     const char* axis = "xyz";
+    // Cuts on either side of a rotation about z repeat equations, which the pool drops as duplicates
+    // (the same canonical form on the circle); they are not formed at all, which saves most of the
+    // work (squared lengths above all). A cut b just after revolute joint j's motion, with the cut
+    // just before it in the same row: columns 2 and 3 of both sides are those of that cut (a rotation
+    // on the right leaves them). A cut a just after the motion: every squared length is that of the
+    // row before (a rotation on the left keeps lengths), where it was formed (len_formed).
+    auto after_rotation = [&](int cut) { return cut >= 2 && (cut - 2) % 3 == 0 && revolute((cut - 2) / 3); };
+    std::vector<char> len_formed(static_cast<std::size_t>(end + 1), 0), row_formed = len_formed;
     for (int a : cuts) {
+      row_formed.assign(row_formed.size(), 0);
+      const matrix LT = mul(left[static_cast<std::size_t>(a)], Td);
       // Middle products f_a … f_{b−1} for every b ≥ a.
       matrix mid = identity4();
       int b = a;
@@ -249,16 +374,31 @@ class Solver {
         if (plan_.position_only && bc != end) continue;
         const std::string where = fmt::format("chain cut at {} and {}", cut_name(m_, a), cut_name(m_, bc));
         // (Position only: bc is the end, right[bc] = I, and only L's position column is used.)
-        const matrix L = mul(mul(left[static_cast<std::size_t>(a)], Td), right[static_cast<std::size_t>(bc)]);
+        const matrix L = mul(LT, right[static_cast<std::size_t>(bc)]);
+        const bool b_repeats = after_rotation(bc) && bc - 1 >= a;
+        const unsigned last_col = b_repeats ? 1 : 3;
         ex len = 0;
+        long len_bound = 0;  // terms of the squares multiplied out, bounded as in mul()
         for (unsigned r = 0; r < 3; ++r) {
+          len_bound += static_cast<long>(terms(L(r, 3)) * terms(L(r, 3)) + terms(mid(r, 3)) * terms(mid(r, 3)));
           len += GiNaC::pow(L(r, 3), 2) - GiNaC::pow(mid(r, 3), 2);
-          for (unsigned c = plan_.position_only ? 3 : 0; c < 4; ++c)
+          for (unsigned c = plan_.position_only ? 3 : 0; c <= last_col; ++c)
             add_equation(L(r, c) - mid(r, c), c == 3 ? fmt::format("{} of the tool position, {}", axis[r], where)
                                                      : fmt::format("rotation entry ({}, {}), {}", r, c, where));
         }
-        add_equation(len, "the squared length of the position, " + where);
+        auto& formed = row_formed[static_cast<std::size_t>(bc)];
+        if (b_repeats) {
+          formed = row_formed[static_cast<std::size_t>(bc - 1)];
+        } else if (after_rotation(a) && len_formed[static_cast<std::size_t>(bc)]) {
+          formed = 1;
+        } else if (len_bound > opt_.max_square_terms) {
+          ++skipped_;
+        } else if (!len.has(big_)) {
+          charge(len_bound);
+          formed = add_equation(len, "the squared length of the position, " + where);
+        }
       }
+      len_formed.swap(row_formed);
     }
   }
 
@@ -268,56 +408,81 @@ class Solver {
     std::vector<std::array<double, 3>> at;  // A, B, C at the samples
   };
 
+  // What an equation offers for one unknown (the others known): its form and whether it passed the
+  // checks at the samples. It depends on nothing else, so each (equation, unknown) is examined once.
+  struct Offer {
+    bool usable = false;
+    Single single{};              // revolute: A c + B s = C
+    std::vector<ex> k;            // prismatic: coefficients, highest degree first
+    std::size_t size = 0;         // terms of the coefficients
+  };
+
+  Offer examine(const Equation& q, int unknown) {
+    charge(static_cast<long>(q.size) * kSamples);  // the sample evaluations below
+    Offer o;
+    const auto u = static_cast<std::size_t>(unknown);
+    if (revolute(unknown)) {
+      const symbol &c = plan_.c[u], &s = plan_.s[u];
+      if (q.e.degree(c) > 1 || q.e.degree(s) > 1 || !q.e.coeff(c, 1).coeff(s, 1).is_zero()) return o;
+      Single sg{&q, q.e.coeff(c, 1).coeff(s, 0), q.e.coeff(s, 1).coeff(c, 0), -q.e.coeff(c, 0).coeff(s, 0), {}};
+      if (sg.A.is_zero() && sg.B.is_zero()) return o;
+      bool ok = true;
+      for (const exmap& v : samples_) {
+        check_holds(q, v);
+        const Num A = num(sg.A, v), B = num(sg.B, v), C = num(sg.C, v);
+        // A and B must not both cancel to rounding noise (the angle would be free there).
+        if (std::hypot(A.value, B.value) <= 1e-8 * std::hypot(A.size, B.size)) ok = false;
+        sg.at.push_back({A.value, B.value, C.value});
+      }
+      if (!ok) return o;
+      o.size = terms(sg.A) + terms(sg.B) + terms(sg.C);
+      o.single = std::move(sg);
+    } else {
+      const symbol& x = plan_.x[u];
+      const int deg = q.e.degree(x);
+      if (deg < 1 || deg > 2) return o;
+      for (int p = deg; p >= 0; --p) o.k.push_back(q.e.coeff(x, p));
+      bool ok = true;
+      for (const exmap& v : samples_) {
+        check_holds(q, v);
+        const Num lead = num(o.k[0], v);
+        if (std::abs(lead.value) <= 1e-8 * lead.size) ok = false;
+      }
+      if (!ok) return o;
+      for (const ex& t : o.k) o.size += terms(t);
+    }
+    o.usable = true;
+    return o;
+  }
+
   std::optional<IkStep> best_step(const std::vector<bool>& known) {
     std::optional<IkStep> linear, pair, cossin, quadratic;
     std::size_t linear_size = 0, pair_size = 0, cossin_size = 0, quadratic_size = 0;
     std::map<int, std::vector<Single>> singles;
-    for (const Equation& q : pool_) {
+    for (std::size_t i = 0; i < pool_.size(); ++i) {
+      const Equation& q = pool_[i];
       int unknown = -1, count = 0;
       for (int j : q.joints)
         if (!known[static_cast<std::size_t>(j)]) unknown = j, ++count;
       if (count != 1) continue;
-      const auto u = static_cast<std::size_t>(unknown);
+      auto it = offers_.find({i, unknown});
+      if (it == offers_.end()) it = offers_.emplace(std::make_pair(i, unknown), examine(q, unknown)).first;
+      const Offer& o = it->second;
+      if (!o.usable) continue;
       if (revolute(unknown)) {
-        const symbol &c = plan_.c[u], &s = plan_.s[u];
-        if (q.e.degree(c) > 1 || q.e.degree(s) > 1 || !q.e.coeff(c, 1).coeff(s, 1).is_zero()) continue;
-        Single sg{&q, q.e.coeff(c, 1).coeff(s, 0), q.e.coeff(s, 1).coeff(c, 0), -q.e.coeff(c, 0).coeff(s, 0), {}};
-        if (sg.A.is_zero() && sg.B.is_zero()) continue;
-        bool ok = true;
-        for (const exmap& v : samples_) {
-          check_holds(q, v);
-          const Num A = num(sg.A, v), B = num(sg.B, v), C = num(sg.C, v);
-          // A and B must not both cancel to rounding noise (the angle would be free there).
-          if (std::hypot(A.value, B.value) <= 1e-8 * std::hypot(A.size, B.size)) ok = false;
-          sg.at.push_back({A.value, B.value, C.value});
-        }
-        if (!ok) continue;
+        const Single& sg = o.single;
         singles[unknown].push_back(sg);
-        const std::size_t size = terms(sg.A) + terms(sg.B) + terms(sg.C);
-        if (!cossin || size < cossin_size) {
+        if (!cossin || o.size < cossin_size) {
           cossin = IkStep{IkStep::Kind::kCosSin, unknown, {sg.A, sg.B, sg.C}, q.source};
-          cossin_size = size;
+          cossin_size = o.size;
         }
       } else {
-        const symbol& x = plan_.x[u];
-        const int deg = q.e.degree(x);
-        if (deg < 1 || deg > 2) continue;
-        std::vector<ex> k;
-        for (int p = deg; p >= 0; --p) k.push_back(q.e.coeff(x, p));
-        bool ok = true;
-        for (const exmap& v : samples_) {
-          check_holds(q, v);
-          const Num lead = num(k[0], v);
-          if (std::abs(lead.value) <= 1e-8 * lead.size) ok = false;
-        }
-        if (!ok) continue;
-        std::size_t size = 0;
-        for (const ex& t : k) size += terms(t);
-        auto& slot = deg == 1 ? linear : quadratic;
-        auto& slot_size = deg == 1 ? linear_size : quadratic_size;
-        if (!slot || size < slot_size) {
-          slot = IkStep{deg == 1 ? IkStep::Kind::kLinear : IkStep::Kind::kQuadratic, unknown, k, q.source};
-          slot_size = size;
+        const bool lin = o.k.size() == 2;
+        auto& slot = lin ? linear : quadratic;
+        auto& slot_size = lin ? linear_size : quadratic_size;
+        if (!slot || o.size < slot_size) {
+          slot = IkStep{lin ? IkStep::Kind::kLinear : IkStep::Kind::kQuadratic, unknown, o.k, q.source};
+          slot_size = o.size;
         }
       }
     }
@@ -352,15 +517,53 @@ class Solver {
   const Derivation& d_;
   const int n_;
   IkPlan plan_;
-  exmap reduce_;
+  std::map<symbol, symbol, GiNaC::ex_is_less> circle_;  // s_j -> c_j of each revolute joint
   std::vector<exmap> samples_;
   std::vector<Equation> pool_;
   std::set<ex, GiNaC::ex_is_less> seen_;
+  std::map<std::pair<std::size_t, int>, Offer> offers_;  // (equation, unknown) -> what it offers
+  const IkOptions opt_;
+  const std::chrono::steady_clock::time_point start_;
+  long work_ = 0, checks_ = 0;
+  long skipped_ = 0;    // entries and squared lengths not formed (over max_terms)
+  bool tool_off_ = false;  // the tool was taken off the target (make_symbols)
+  // Stands for an entry that was not formed (mul()). Made after every other symbol: GiNaC orders terms
+  // by hashes that include symbol serial numbers, so an earlier one would reorder the kernels' terms.
+  ex big_;
 };
 
 }  // namespace
 
-IkPlan derive_ik(const model::RobotModel& m, const Derivation& d) { return Solver(m, d).run(); }
+IkPlan derive_ik(const model::RobotModel& m, const Derivation& d, const IkOptions& opt) { return Solver(m, d, opt).run(); }
+
+GiNaC::ex multiply_out(const std::vector<GiNaC::exvector>& products) {
+  GiNaC::exvector sum;
+  for (const GiNaC::exvector& factors : products) {
+    GiNaC::exvector acc{ex(1)};
+    ex plain = 1;  // the factors that are not sums, multiplied in last
+    for (const ex& f : factors) {
+      if (!is_a<GiNaC::add>(f)) {
+        plain *= f;
+        continue;
+      }
+      GiNaC::exvector next;
+      next.reserve(acc.size() * f.nops());
+      for (const ex& a : acc)
+        for (std::size_t i = 0; i < f.nops(); ++i) next.push_back(a * f.op(i));
+      const ex combined = GiNaC::add(next);  // like terms collected between factors
+      acc.clear();
+      if (is_a<GiNaC::add>(combined)) {
+        for (std::size_t i = 0; i < combined.nops(); ++i) acc.push_back(combined.op(i));
+      } else {
+        acc.push_back(combined);
+      }
+    }
+    for (const ex& a : acc) sum.push_back(a * plain);
+  }
+  // Terms are products of expanded factors; expand() is linear here and catches the rare product that
+  // makes a sum reappear (a square root of a sum, squared).
+  return ex(GiNaC::add(sum)).expand();
+}
 
 ir::Kernel lower_ik(const Derivation& d, const IkPlan& plan) {
   ir::Kernel k;
@@ -374,6 +577,9 @@ ir::Kernel lower_ik(const Derivation& d, const IkPlan& plan) {
       base[plan.target[static_cast<std::size_t>(r * 4 + c)]] =
           g.input({ir::InputKind::kTarget, idx, fmt::format("target_{}{}", r, c), fmt::format("target[{}]", idx)});
     }
+  // The tool taken off: the steps read link frame n's target, T_d · tool⁻¹ (a constant tool⁻¹).
+  for (std::size_t i = 0; i < plan.frame_target.size(); ++i)
+    if (!plan.frame_target[i].is_equal(plan.target[i])) base[plan.frame_target[i]] = lower_expr(d, plan.frame_target_of[i], g, base);
   std::vector<ir::NodeId> q(static_cast<std::size_t>(n));
   int leaf = 0;
   // Depth-first over the branches: candidate k is the k-th leaf, its sign choices in step order

@@ -20,6 +20,12 @@
 // closed form"). Every branch of the plan becomes one candidate solution in the kernel; the
 // runtime keeps the candidates whose forward kinematics reproduces the target (squared lengths
 // can admit spurious ones), and reports workspace and singularity (see runtime/control/ik.hpp).
+//
+// A constant tool is taken off the target first when the whole pose is the target: T_d · tool⁻¹ is
+// the pose of link frame n, so the tool's (generic) rotation never enters the products (the kernel
+// still takes the tool pose and multiplies by the constant tool⁻¹ itself). The search is bounded by
+// a work budget (IkOptions), counted in terms multiplied out, so giving up is deterministic; a
+// wall-clock limit is only a safety net.
 
 #include <ginac/ginac.h>
 
@@ -43,8 +49,27 @@ struct IkStep {
   int branches() const { return kind == Kind::kCosSin || kind == Kind::kQuadratic ? 2 : 1; }
 };
 
+struct IkOptions {
+  // Work units the search may spend: terms of the products it multiplies out (each bounded before it
+  // is formed) plus terms of the equations it examines; about 2 µs and 100 bytes each. The shipped
+  // 6-DOF ur3 takes about 2e5; a chain of general geometry can take billions, so the search gives up.
+  static constexpr long kDefaultBudget = 600'000;
+  long budget = kDefaultBudget;
+  // A product entry with more terms than this (bounded before it is formed) is not formed, nor the
+  // equations built from it: no usable closed form has coefficients that long (the ur3's longest
+  // has 91), and the search goes on without them. The same for a squared length of the position,
+  // whose squares collapse on the circle (the ur3's largest: 16758 products).
+  static constexpr long kDefaultMaxTerms = 1000;
+  long max_terms = kDefaultMaxTerms;
+  static constexpr long kDefaultMaxSquareTerms = 50'000;
+  long max_square_terms = kDefaultMaxSquareTerms;
+  double max_seconds = 60;  // safety net only (nondeterministic): the budget should stop it long before
+};
+
 struct IkPlan {
   bool solved = false;
+  bool budget_exhausted = false;  // not solved because the search ran out of budget (or time)
+  long work = 0;                  // work units spent (see IkOptions::budget)
   std::string reason;          // when not solved: why, for the CLI
   bool position_only = false;  // ≤ 3 joints: the target is the tool position only
   std::vector<IkStep> steps;   // in solution order
@@ -53,9 +78,13 @@ struct IkPlan {
   // the target pose's 3x4 entries, row-major (index r*4 + c of the 4x4 input).
   std::vector<GiNaC::symbol> c, s, x;
   std::vector<GiNaC::symbol> target;
+  // The target of link frame n the steps are written in, T_d · tool⁻¹, 3x4 row-major: its own
+  // symbols, standing for frame_target_of (in `target`), when the tool was taken off; else `target`.
+  std::vector<GiNaC::symbol> frame_target;
+  std::vector<GiNaC::ex> frame_target_of;
 };
 
-IkPlan derive_ik(const model::RobotModel& m, const Derivation& d);
+IkPlan derive_ik(const model::RobotModel& m, const Derivation& d, const IkOptions& opt = {});
 
 // The kernel `inverse_kinematics`: input `target` (4x4 row-major, as transforms() writes the tool
 // frame), outputs q_sol[solutions * n] (candidate k in q_sol[k*n .. k*n + n)) and reach[solutions]
@@ -65,5 +94,11 @@ ir::Kernel lower_ik(const Derivation& d, const IkPlan& plan);
 
 // One comment line per step ("q3: 2 solutions from ...").
 std::vector<std::string> describe(const model::RobotModel& m, const IkPlan& plan);
+
+// Σ_k Π factors[k] multiplied out, the factors already expanded: GiNaC's expanded form, as
+// expand() gives it, but every product of terms is formed once and collected in one sum, where
+// mul::expand adds the partial products up one partial sum at a time (quadratic in the length of
+// the result, which is what made long expansions take minutes). Used here and by the report's raw stage.
+GiNaC::ex multiply_out(const std::vector<GiNaC::exvector>& products);
 
 }  // namespace gendyn::sym
