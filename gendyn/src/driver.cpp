@@ -336,7 +336,11 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   if (!raw_skipped.empty())
     r.notes.push_back(fmt::format("{}: raw stage skipped: expansion exceeds budget ({} terms multiplied out per kernel) for {}",
                                   m.name, opt.raw_budget, raw_skipped));
-  if (opt.kernels.count("regressor")) {
+  // Coupled (mimic) joints: the regressor's friction columns and the IK search are per joint.
+  if (d.coupled && (opt.kernels.count("regressor") || opt.kernels.count("inverse_kinematics")))
+    r.notes.push_back(m.name + ": coupled (mimic) joints on the chain: no regressor and no closed-form inverse kinematics "
+                               "(use the numerical solver on the generated Jacobian)");
+  if (opt.kernels.count("regressor") && !d.coupled) {
     // Its own derivation, last: every link's inertial parameters symbolic, the model as written.
     sym::DeriveOptions ro;
     ro.symbolic_inertial = true;
@@ -369,7 +373,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     ks.regressor_passivity = std::move(rg.passivity);
     ks.base = std::move(rg.base);
   }
-  if (opt.kernels.count("inverse_kinematics")) {
+  if (opt.kernels.count("inverse_kinematics") && !d.coupled) {
     // Last of all: it makes GiNaC symbols of its own, which must not reorder the terms above.
     sym::IkPlan plan;
     clock.enter("ik search");

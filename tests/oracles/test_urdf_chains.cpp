@@ -48,6 +48,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -88,7 +89,8 @@ constexpr double kTolExact = 1e-12;       // snap_tolerance = 0
 // UR5 and the finger, without products of inertia, agree to ~2e-15 with snapping off.
 constexpr double kMujocoDynTol = 1e-6;
 
-std::string urdf_path(const std::string& file) { return std::string(GENDYN_TEST_URDF_DIR) + "/" + file; }
+// A file of tests/urdf/, or (an absolute path) one named by GENDYN_ORACLE_URDFS.
+std::string urdf_path(const std::string& file) { return file.front() == '/' ? file : std::string(GENDYN_TEST_URDF_DIR) + "/" + file; }
 
 // ---------------------------------------------------------------------------------------------
 // gendyn: the kernels of a loaded model, evaluated on the IR.
@@ -470,29 +472,43 @@ MjModelPtr mj_load(const std::string& path) {
   return m;
 }
 
-// A copy of the URDF with every link kept as a body (MuJoCo's <mujoco> extension element), in the
-// temp directory; removed with this object.
-class UnfusedCopy {
+// A copy of the URDF for MuJoCo, in the temp directory, removed with this object: without its
+// <visual> and <collision> elements (the meshes of a public description are not here; no oracle
+// quantity depends on them) and, when `unfused`, with every link kept as a body (MuJoCo's
+// <mujoco> extension element).
+class MujocoCopy {
  public:
-  explicit UnfusedCopy(const std::string& file) {
+  MujocoCopy(const std::string& file, bool unfused) {
     static std::atomic<int> counter{0};
     std::ifstream in(urdf_path(file));
     std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const auto robot = xml.find("<robot");
-    REQUIRE(robot != std::string::npos);
-    const auto end = xml.find('>', robot);
-    REQUIRE(end != std::string::npos);
-    xml.insert(end + 1, "<mujoco><compiler fusestatic=\"false\" discardvisual=\"true\"/></mujoco>");
-    path_ = fs::temp_directory_path() / ("gendyn_unfused_" + std::to_string(::getpid()) + "_" +
-                                         std::to_string(counter++) + "_" + file);
+    for (const char* tag : {"visual", "collision"}) {
+      const std::string open = std::string("<") + tag, close = std::string("</") + tag + ">";
+      for (std::size_t b; (b = xml.find(open + ">")) != std::string::npos || (b = xml.find(open + " ")) != std::string::npos;) {
+        const std::size_t gt = xml.find('>', b);
+        REQUIRE(gt != std::string::npos);
+        const std::size_t e = xml[gt - 1] == '/' ? gt + 1 : xml.find(close, b) + close.size();
+        REQUIRE(e > b);
+        xml.erase(b, e - b);
+      }
+    }
+    if (unfused) {
+      const auto robot = xml.find("<robot");
+      REQUIRE(robot != std::string::npos);
+      const auto end = xml.find('>', robot);
+      REQUIRE(end != std::string::npos);
+      xml.insert(end + 1, "<mujoco><compiler fusestatic=\"false\" discardvisual=\"true\"/></mujoco>");
+    }
+    path_ = fs::temp_directory_path() / ("gendyn_mujoco_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "_" +
+                                         fs::path(file).filename().string());
     std::ofstream(path_) << xml;
   }
-  ~UnfusedCopy() {
+  ~MujocoCopy() {
     std::error_code ec;
     fs::remove(path_, ec);
   }
-  UnfusedCopy(const UnfusedCopy&) = delete;
-  UnfusedCopy& operator=(const UnfusedCopy&) = delete;
+  MujocoCopy(const MujocoCopy&) = delete;
+  MujocoCopy& operator=(const MujocoCopy&) = delete;
   std::string str() const { return path_.string(); }
 
  private:
@@ -575,6 +591,7 @@ struct Case {
   std::string label;
   std::string file;
   model::LoadOptions opt;
+  bool mujoco_may_refuse = false;  // a public file MuJoCo rejects (massless moving bodies, A + B < C)
 };
 
 std::vector<Case> cases() {
@@ -597,6 +614,18 @@ std::vector<Case> cases() {
     r.push_back({"gripper_arm tip=link2", "gripper_arm.urdf", o});
   }
   r.push_back({"mimic_chain", "mimic_chain.urdf", {}});
+  // Descriptions that are not ours to ship (the public robots of issue 14), for a local run:
+  // GENDYN_ORACLE_URDFS="/abs/panda.urdf,/abs/baxter.urdf:left_gripper" (an optional :TIP).
+  if (const char* extra = std::getenv("GENDYN_ORACLE_URDFS")) {
+    std::stringstream ss(extra);
+    for (std::string item; std::getline(ss, item, ',');) {
+      if (item.empty()) continue;
+      model::LoadOptions o;
+      const auto colon = item.find(':');
+      if (colon != std::string::npos) o.tip = item.substr(colon + 1);
+      r.push_back({item, item.substr(0, colon), o, true});
+    }
+  }
   return r;
 }
 
@@ -636,8 +665,32 @@ Result compare(const Case& cs, bool exact) {
   INFO("joints off the chain:" << locked);
 
   KdlOracle kdl(*c.u);
-  MujocoOracle mj(urdf_path(cs.file), c);
-  const UnfusedCopy unfused_file(cs.file);
+  const MujocoCopy fused_file(cs.file, false), unfused_file(cs.file, true);
+  if (cs.mujoco_may_refuse) {
+    char error[1000] = "";
+    MjModelPtr probe(mj_loadXML(fused_file.str().c_str(), nullptr, error, sizeof error));
+    if (!probe) {
+      WARN("MuJoCo refuses " << cs.file << " (" << error << "): KDL only");
+      Result r;
+      r.mj_frames = r.mj_unfused_frames = -1;
+      Sampler s(oracle::kSeed);
+      const VectorXd zero = VectorXd::Zero(n);
+      for (int t = 0; t < kStates; ++t) {
+        const VectorXd q = s.q(c.prismatic), qd = s.uniform_vec(static_cast<std::size_t>(n), 2.0),
+                       qdd = s.uniform_vec(static_cast<std::size_t>(n), 5.0);
+        const std::vector<double> T = eval(*k, k->T, q, qd, qdd);
+        const TreeState full = tree_state(c, q, qd, qdd), rest = tree_state(c, q, zero, zero);
+        r.kdl.add("tau", project(c, kdl.tau(full, true)), vec(eval(*k, k->tau, q, qd, qdd)));
+        r.kdl.add("G", project(c, kdl.tau(rest, true)), vec(eval(*k, k->G, q, qd, qdd)));
+        MatrixXd Mk(n, n);
+        for (int col = 0; col < n; ++col) Mk.col(col) = project(c, kdl.tau(tree_state(c, q, zero, VectorXd::Unit(n, col)), false));
+        r.kdl.add("M", Mk, row_major(eval(*k, k->M, q, qd, qdd), n, n));
+        for (std::size_t f = 0; f < frames.size(); ++f) r.kdl.add("T", kdl.pose(full, c.frame_links[f]), frame_of(T, f));
+      }
+      return r;
+    }
+  }
+  MujocoOracle mj(fused_file.str(), c);
   MujocoOracle mju(unfused_file.str(), c);
 
   Result r;
@@ -726,6 +779,7 @@ TEST_CASE("URDF chains: kernels agree with KDL and MuJoCo on every test URDF", "
         // The chain's link frames survive fusing; with fusestatic off every frame is a body but
         // the file's root (MuJoCo's world).
         const auto k = kernels_of(cs.file, cs.opt);
+        if (r.mj_frames < 0) continue;  // MuJoCo refused the file (a public one, see Case)
         CHECK(r.mj_frames >= k->m.dof());
         CHECK(r.mj_unfused_frames >= static_cast<int>(frame_names(k->m).size()) - 1);
       }

@@ -9,6 +9,7 @@
 
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -150,8 +151,18 @@ int main(int argc, char** argv) {
   app.add_flag("--no-regroup", no_regroup,
                "keep every link's own inertial parameters in the dynamics (default: regroup into base parameters, "
                "same results, fewer operations)");
-  app.add_option("--tip", tip, "URDF input: the link whose frame is the tool frame (default: the last link fixed to the "
-                               "end of the chain)");
+  app.add_option("--tip", tip, "URDF input: the link the chain ends at; its frame is the tool frame (default: the "
+                               "unbranched trunk from the root, its tool by the rule in docs/model_format.md)");
+  std::string root_link;
+  std::vector<std::string> locks;
+  double snap_angles = -1.0;
+  app.add_option("--root", root_link, "URDF input: the link the chain starts from (default: the URDF's root link)");
+  app.add_option("--lock", locks, "URDF input: JOINT=VALUE, a joint off the chain locked at VALUE (rad or m; default 0); repeatable")
+      ->allow_extra_args(false);
+  app.add_option("--snap-angles", snap_angles,
+                 "angles within TOL rad of a multiple of 90 degrees are exact right angles (default 1e-9; 0 keeps the "
+                 "file's values exactly)")
+      ->check(CLI::Range(0.0, 0.1));
   app.add_option("--export", export_format,
                  "write the model as MuJoCo MJCF ('mjcf': NAME.xml) or URDF ('urdf': NAME.urdf) into the output "
                  "directory instead of generating kernels");
@@ -159,7 +170,8 @@ int main(int argc, char** argv) {
   for (const auto& k : gendyn::sym::kOptionalKernels) kernel_names += (kernel_names.empty() ? "" : ", ") + k;
   app.add_option("--kernels", kernels,
                  "optional kernels to generate besides transforms, dynamics, inverse_dynamics, mass_matrix and gravity: "
-                 "'all', 'none' or a comma-separated list of " + kernel_names + " (regressor brings regressor_passivity)")
+                 "'all', 'none' or a comma-separated list of " + kernel_names + " (regressor brings regressor_passivity); "
+                 "-NAME leaves one out: all,-inverse_kinematics")
       ->default_str("all");
   app.add_option("--name", name_override, "name the output files and default namespace NAME instead of the model's name");
   app.add_option("--depfile", depfile_path,
@@ -184,17 +196,29 @@ int main(int argc, char** argv) {
       return kExitUsage;
     }
   }
+  // --kernels: items in order; 'all' and 'none' set, NAME adds, -NAME removes (a list starting
+  // with -NAME starts from all).
   std::set<std::string> kernel_set;
-  if (kernels == "all") {
-    kernel_set.insert(gendyn::sym::kOptionalKernels.begin(), gendyn::sym::kOptionalKernels.end());
-  } else if (kernels != "none") {
+  {
     std::stringstream ks(kernels);
-    for (std::string k; std::getline(ks, k, ',');) {
-      if (std::find(gendyn::sym::kOptionalKernels.begin(), gendyn::sym::kOptionalKernels.end(), k) == gendyn::sym::kOptionalKernels.end()) {
-        std::cerr << "gendyn: error: --kernels: unknown kernel '" << k << "' (expected all, none or a list of " << kernel_names << ")\n";
+    bool first = true;
+    for (std::string k; std::getline(ks, k, ','); first = false) {
+      const bool remove = !k.empty() && k[0] == '-';
+      const std::string name = remove ? k.substr(1) : k;
+      if (first && remove) kernel_set.insert(gendyn::sym::kOptionalKernels.begin(), gendyn::sym::kOptionalKernels.end());
+      if (name == "all" && !remove) {
+        kernel_set.insert(gendyn::sym::kOptionalKernels.begin(), gendyn::sym::kOptionalKernels.end());
+      } else if (name == "none" && !remove) {
+        kernel_set.clear();
+      } else if (std::find(gendyn::sym::kOptionalKernels.begin(), gendyn::sym::kOptionalKernels.end(), name) == gendyn::sym::kOptionalKernels.end()) {
+        std::cerr << "gendyn: error: --kernels: unknown kernel '" << k << "' (expected all, none or a list of " << kernel_names
+                  << ", each optionally prefixed by - to leave it out)\n";
         return kExitUsage;
+      } else if (remove) {
+        kernel_set.erase(name);
+      } else {
+        kernel_set.insert(name);
       }
-      kernel_set.insert(k);
     }
   }
   gendyn::exporter::Format format{};
@@ -218,13 +242,37 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   try {
-    const bool urdf = model_path.size() >= 5 && model_path.compare(model_path.size() - 5, 5, ".urdf") == 0;
-    if (!tip.empty() && !urdf) {
-      std::cerr << "gendyn: error: --tip applies to URDF input only\n";
+    gendyn::model::LoadOptions lo;
+    lo.tip = tip;
+    lo.root = root_link;
+    lo.name = name_override;
+    lo.snap_tolerance = snap_angles;
+    for (const std::string& l : locks) {
+      const auto eq = l.find('=');
+      double v = 0;
+      std::size_t used = 0;
+      bool ok = eq != std::string::npos && eq > 0;
+      if (ok) {
+        try {
+          v = std::stod(l.substr(eq + 1), &used);
+        } catch (const std::exception&) {
+          ok = false;
+        }
+        ok = ok && used == l.size() - eq - 1 && std::isfinite(v);
+      }
+      if (!ok) {
+        std::cerr << "gendyn: error: --lock takes JOINT=VALUE with VALUE a number (got '" << l << "')\n";
+        return kExitUsage;
+      }
+      lo.locks[l.substr(0, eq)] = v;
+    }
+    gendyn::model::RobotModel m = gendyn::model::load_model(model_path, lo);
+    const bool on_urdf = !m.frames.empty() || m.tool.has_rotation;  // what only the URDF loader sets
+    if ((!tip.empty() || !root_link.empty() || !locks.empty()) && !on_urdf) {
+      std::cerr << "gendyn: error: --tip, --root and --lock apply to URDF input (or a YAML model on a URDF) only\n";
       return kExitUsage;
     }
-    gendyn::model::RobotModel m = urdf ? gendyn::model::load_urdf(model_path, tip) : gendyn::model::load_model(model_path);
-    if (!name_override.empty()) m.name = name_override;
+    for (const std::string& note : m.notes) std::cerr << "gendyn: note: " << note << "\n";
     if (!export_format.empty()) {
       std::string file = m.name + gendyn::exporter::file_extension(format);
       if (!no_write) depfile::write_with(out_dir, {{file, gendyn::exporter::to_format(m, format)}}, depfile_path, m.source_files);
