@@ -120,7 +120,7 @@ TEST_CASE("the raw stage is computed only when asked for", "[budget][report]") {
   // generate() makes GiNaC symbols of higher serial numbers, which may group terms differently.)
 }
 
-TEST_CASE("a raw stage over its budget is left out with a note; the cheap ones are kept", "[budget][report]") {
+TEST_CASE("a raw stage over its budget is left out with a note and the cheap ones are kept", "[budget][report]") {
   const model::RobotModel m = model::load_model(shipped("ur3.yaml"));
   GenerateOptions o;
   o.kernels = {};
@@ -139,7 +139,7 @@ TEST_CASE("a raw stage over its budget is left out with a note; the cheap ones a
   CHECK(notes(generate(m, o)) == notes(r));
 }
 
-TEST_CASE("the IK search gives up at its budget with a note, and everything else is generated", "[budget][ik]") {
+TEST_CASE("the IK search gives up at its budget with a note and everything else is generated", "[budget][ik]") {
   const model::RobotModel m = model::load_model(shipped("ur3.yaml"));
   GenerateOptions o;
   o.raw_stage = false;
@@ -173,7 +173,7 @@ TEST_CASE("the IK search gives up at its budget with a note, and everything else
   }
 }
 
-TEST_CASE("IK: a tool of generic orientation comes off the target; the candidates still reach the tool pose", "[budget][ik]") {
+TEST_CASE("IK: a tool of generic orientation comes off the target and the candidates still reach the tool pose", "[budget][ik]") {
   const fs::path dir = scratch("tool");
   const model::RobotModel m = model::load_model(ur3_with_tool(dir).string());
   const sym::Derivation d = sym::derive(m);
@@ -206,7 +206,7 @@ TEST_CASE("IK: a tool of generic orientation comes off the target; the candidate
   fs::remove_all(dir);
 }
 
-TEST_CASE("IK: a general chain with a generic tool ends within the default budget, without a plan", "[budget][ik]") {
+TEST_CASE("IK: a general chain with a generic tool ends within the default budget without a plan", "[budget][ik]") {
   const model::RobotModel m = model::load_model(test_model("general5.yaml"));
   const sym::Derivation d = sym::derive(m);
   const sym::IkPlan plan = sym::derive_ik(m, d);
@@ -221,7 +221,7 @@ TEST_CASE("IK: a general chain with a generic tool ends within the default budge
   CHECK_THAT(cut.reason, Catch::StartsWith("search budget exhausted after "));
 }
 
-TEST_CASE("CLI: --time-passes lists every stage; the raw stage runs with --report only; --ik-budget", "[budget][cli]") {
+TEST_CASE("CLI: --time-passes lists every stage and the raw stage runs with --report only (and --ik-budget)", "[budget][cli]") {
   const fs::path dir = scratch("cli");
   const std::string model = shipped("report_rrr.yaml");
   Run r = run_gendyn(model + " -o " + (dir / "plain").string() + " --time-passes", dir);
