@@ -334,7 +334,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     r.report.push_back(rep);
   }
   if (!raw_skipped.empty())
-    r.notes.push_back(fmt::format("{}: raw stage skipped: expansion exceeds budget ({} terms multiplied out per kernel) for {}",
+    r.notes.push_back(fmt::format("{}: raw stage skipped: expansion exceeds budget ({} work units per kernel) for {}",
                                   m.name, opt.raw_budget, raw_skipped));
   // Coupled (mimic) joints: the regressor's friction columns and the IK search are per joint.
   if (d.coupled && (opt.kernels.count("regressor") || opt.kernels.count("inverse_kinematics")))

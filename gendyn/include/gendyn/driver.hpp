@@ -34,9 +34,10 @@ struct GenerateOptions {
   // The report's "raw" stage (every output fully expanded, only to be counted): exponential in the
   // joints, so only worth it when the counts are read (the CLI asks for it with --report only).
   bool raw_stage = true;
-  // Work budget of the raw stage, per kernel: terms the expansion may multiply out (bounded before
-  // each product is formed, so deterministic). Past it the kernel's raw stage is left out, with a
-  // note. The shipped 6-DOF ur3 needs at most ~1e6 (dynamics).
+  // Work budget of the raw stage, per kernel: the terms its expansion multiplies out, each weighted
+  // by its factors (bounded before each product is formed, so deterministic; about 0.2 µs and 30
+  // bytes each). Past it the kernel's raw stage is left out, with a note. The shipped ur3 needs
+  // 2.9e6 (dynamics); general geometry of five joints, more than the budget for three kernels.
   static constexpr long kDefaultRawBudget = 8'000'000;
   long raw_budget = kDefaultRawBudget;
   // Work budget of the closed-form inverse-kinematics search (sym::IkOptions::budget); 0: no search.

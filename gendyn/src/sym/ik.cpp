@@ -11,6 +11,7 @@
 #include <random>
 #include <set>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "gendyn/sym/lower.hpp"
 
@@ -105,7 +106,8 @@ class Solver {
           if (!known[static_cast<std::size_t>(j)]) left += (left.empty() ? "" : ", ") + m_.joints[static_cast<std::size_t>(j)].name;
         plan_.reason = fmt::format("no equation of the {} target in a single unknown is left for {} (the chain's cuts give none{})",
                                    plan_.position_only ? "position" : "pose", left,
-                                   skipped_ ? fmt::format("; {} entries over {} terms were not formed", skipped_, opt_.max_terms) : "");
+                                   skipped_ ? fmt::format("; {} products or squared lengths over the size limits were not formed", skipped_)
+                                            : "");
         plan_.steps.clear();
         return;
       }
@@ -136,7 +138,7 @@ class Solver {
       plan_.c.emplace_back("c" + k);
       plan_.s.emplace_back("s" + k);
       plan_.x.emplace_back("x" + k);
-      if (revolute(j)) circle_.emplace(plan_.s.back(), plan_.c.back());
+      if (revolute(j)) circle_.emplace(ex(plan_.s.back()), ex(plan_.c.back()));
     }
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) plan_.target.emplace_back(fmt::format("t{}{}", r, c));
@@ -147,21 +149,20 @@ class Solver {
     for (unsigned r = 0; r < 4; ++r)
       for (unsigned c = 0; c < 4; ++c) identity = identity && d_.tool(r, c).is_equal(r == c ? 1 : 0);
     tool_off_ = !plan_.position_only && !identity;
-    if (!tool_off_) {
+    if (tool_off_) {
+      matrix Td = identity4();
+      for (unsigned r = 0; r < 3; ++r)
+        for (unsigned c = 0; c < 4; ++c) Td(r, c) = plan_.target[r * 4 + c];
+      const matrix F = Td.mul(rigid_inverse(d_.tool));
+      for (unsigned r = 0; r < 3; ++r)
+        for (unsigned c = 0; c < 4; ++c) {
+          plan_.frame_target.emplace_back(fmt::format("u{}{}", r, c));
+          plan_.frame_target_of.push_back(F(r, c).expand());
+        }
+    } else {
       plan_.frame_target = plan_.target;
       plan_.frame_target_of.assign(plan_.target.begin(), plan_.target.end());
-      big_ = symbol("ik_entry_too_long");
-      return;
     }
-    matrix Td = identity4();
-    for (unsigned r = 0; r < 3; ++r)
-      for (unsigned c = 0; c < 4; ++c) Td(r, c) = plan_.target[r * 4 + c];
-    const matrix F = Td.mul(rigid_inverse(d_.tool));
-    for (unsigned r = 0; r < 3; ++r)
-      for (unsigned c = 0; c < 4; ++c) {
-        plan_.frame_target.emplace_back(fmt::format("u{}{}", r, c));
-        plan_.frame_target_of.push_back(F(r, c).expand());
-      }
     big_ = symbol("ik_entry_too_long");
   }
 
@@ -187,7 +188,7 @@ class Solver {
         if (off_circle(t.op(i))) return true;
       return false;
     }
-    if (!is_a<GiNaC::power>(t) || !is_a<symbol>(t.op(0)) || !circle_.count(ex_to<symbol>(t.op(0)))) return false;
+    if (!is_a<GiNaC::power>(t) || !is_a<symbol>(t.op(0)) || !circle_.count(t.op(0))) return false;
     const ex& k = t.op(1);
     return is_a<numeric>(k) && ex_to<numeric>(k).is_integer() && ex_to<numeric>(k).to_long() >= 2;
   }
@@ -195,7 +196,7 @@ class Solver {
     if (!off_circle(t)) return t;
     if (is_a<GiNaC::power>(t)) {
       const long p = ex_to<numeric>(t.op(1)).to_long();
-      return GiNaC::pow(t.op(0), p % 2) * GiNaC::pow(1 - GiNaC::pow(circle_.at(ex_to<symbol>(t.op(0))), 2), p / 2);
+      return GiNaC::pow(t.op(0), p % 2) * GiNaC::pow(1 - GiNaC::pow(circle_.at(t.op(0)), 2), p / 2);
     }
     GiNaC::exvector f;
     for (std::size_t i = 0; i < t.nops(); ++i) f.push_back(on_circle(t.op(i)));
@@ -517,7 +518,7 @@ class Solver {
   const Derivation& d_;
   const int n_;
   IkPlan plan_;
-  std::map<symbol, symbol, GiNaC::ex_is_less> circle_;  // s_j -> c_j of each revolute joint
+  std::unordered_map<ex, ex> circle_;  // s_j -> c_j of each revolute joint (by hash: no symbol copies per look-up)
   std::vector<exmap> samples_;
   std::vector<Equation> pool_;
   std::set<ex, GiNaC::ex_is_less> seen_;
