@@ -22,6 +22,7 @@ namespace crs_arm {
 struct Kernels {
   static constexpr int kDof = crs_arm::kDof;
   static constexpr int kFrames = crs_arm::kFrames;
+  static constexpr int kToolFrame = crs_arm::kToolFrame;
   using Params = crs_arm::Params;
   static void transforms(const double* q, double* T, const Params& p) noexcept { (void)p; crs_arm::transforms(q, T); }
   static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,

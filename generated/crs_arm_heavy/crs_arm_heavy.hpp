@@ -22,6 +22,7 @@ namespace crs_arm_heavy {
 struct Kernels {
   static constexpr int kDof = crs_arm_heavy::kDof;
   static constexpr int kFrames = crs_arm_heavy::kFrames;
+  static constexpr int kToolFrame = crs_arm_heavy::kToolFrame;
   using Params = crs_arm_heavy::Params;
   static void transforms(const double* q, double* T, const Params& p) noexcept { (void)p; crs_arm_heavy::transforms(q, T); }
   static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,

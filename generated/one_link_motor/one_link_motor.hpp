@@ -22,6 +22,7 @@ namespace one_link_motor {
 struct Kernels {
   static constexpr int kDof = one_link_motor::kDof;
   static constexpr int kFrames = one_link_motor::kFrames;
+  static constexpr int kToolFrame = one_link_motor::kToolFrame;
   using Params = one_link_motor::Params;
   static void transforms(const double* q, double* T, const Params& p) noexcept { (void)p; one_link_motor::transforms(q, T); }
   static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,

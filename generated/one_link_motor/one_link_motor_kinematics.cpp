@@ -29,23 +29,39 @@ void jacobian_tool(const double* q, double* J) noexcept {
 }
 
 void frame_jacobians(const double* q, double* J) noexcept {
-  (void)q;
+  constexpr double k_L1 = 0.20000000000000001;  // L1
+  const auto [s_theta, c_theta] = sin_cos(q[0]);
   J[0] = 0.0;
   J[1] = 0.0;
   J[2] = 0.0;
   J[3] = 0.0;
   J[4] = 0.0;
   J[5] = 1.0;
+  J[6] = -k_L1*s_theta;
+  J[7] = c_theta*k_L1;
+  J[8] = 0.0;
+  J[9] = 0.0;
+  J[10] = 0.0;
+  J[11] = 1.0;
 }
 
 void frame_jacobians_local(const double* q, double* J) noexcept {
-  (void)q;
+  constexpr double k_L1 = 0.20000000000000001;  // L1
+  const auto [s_theta, c_theta] = sin_cos(q[0]);
+  const double t0 = k_L1*s_theta;
+  const double t1 = c_theta*k_L1;
   J[0] = 0.0;
   J[1] = 0.0;
   J[2] = 0.0;
   J[3] = 0.0;
   J[4] = 0.0;
   J[5] = 1.0;
+  J[6] = -t0*c_theta + t1*s_theta;
+  J[7] = t1*c_theta + t0*s_theta;
+  J[8] = 0.0;
+  J[9] = 0.0;
+  J[10] = 0.0;
+  J[11] = 1.0;
 }
 
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {

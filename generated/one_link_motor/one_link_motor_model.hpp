@@ -9,12 +9,23 @@
 namespace one_link_motor {
 
 inline constexpr int kDof = 1;
-inline constexpr int kFrames = kDof + 1;  // joint frames, then the tool
+// Frames of transforms() (kFrameNames): the link frame of each of the 1 chain joints, the tool,
+// then every other frame rigidly attached to the chain.
+inline constexpr int kFrames = 2;
+inline constexpr int kToolFrame = 1;  // the tool's index
 
-// Joint names, base to tip.
+// Joint names, base to tip (the independent coordinates q).
 inline constexpr const char* kJointNames[kDof] = {"theta"};
 // true for prismatic joints (coordinate in metres), false for revolute (radians).
 inline constexpr bool kPrismatic[kDof] = {false};
+
+// Frame names, in transforms() order.
+inline constexpr const char* kFrameNames[kFrames] = {"load", "tool"};
+// Frame indices by name: T + 16 * frame::NAME is that frame's pose in transforms()' output.
+namespace frame {
+inline constexpr int load = 0;
+inline constexpr int tool = 1;
+}  // namespace frame
 
 // true when the kernels take a trailing `const Params& p`.
 inline constexpr bool kHasParams = false;

@@ -22,6 +22,7 @@ namespace puma3_simplified {
 struct Kernels {
   static constexpr int kDof = puma3_simplified::kDof;
   static constexpr int kFrames = puma3_simplified::kFrames;
+  static constexpr int kToolFrame = puma3_simplified::kToolFrame;
   using Params = puma3_simplified::Params;
   static void transforms(const double* q, double* T, const Params& p) noexcept { (void)p; puma3_simplified::transforms(q, T); }
   static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,

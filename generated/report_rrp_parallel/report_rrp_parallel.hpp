@@ -22,6 +22,7 @@ namespace report_rrp_parallel {
 struct Kernels {
   static constexpr int kDof = report_rrp_parallel::kDof;
   static constexpr int kFrames = report_rrp_parallel::kFrames;
+  static constexpr int kToolFrame = report_rrp_parallel::kToolFrame;
   using Params = report_rrp_parallel::Params;
   static void transforms(const double* q, double* T, const Params& p) noexcept { (void)p; report_rrp_parallel::transforms(q, T); }
   static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,

@@ -22,6 +22,7 @@ namespace report_rrp_perpendicular {
 struct Kernels {
   static constexpr int kDof = report_rrp_perpendicular::kDof;
   static constexpr int kFrames = report_rrp_perpendicular::kFrames;
+  static constexpr int kToolFrame = report_rrp_perpendicular::kToolFrame;
   using Params = report_rrp_perpendicular::Params;
   static void transforms(const double* q, double* T, const Params& p) noexcept { (void)p; report_rrp_perpendicular::transforms(q, T); }
   static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,

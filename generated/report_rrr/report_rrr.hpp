@@ -22,6 +22,7 @@ namespace report_rrr {
 struct Kernels {
   static constexpr int kDof = report_rrr::kDof;
   static constexpr int kFrames = report_rrr::kFrames;
+  static constexpr int kToolFrame = report_rrr::kToolFrame;
   using Params = report_rrr::Params;
   static void transforms(const double* q, double* T, const Params& p) noexcept { report_rrr::transforms(q, T, p); }
   static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,

@@ -9,12 +9,25 @@
 namespace report_rrr {
 
 inline constexpr int kDof = 3;
-inline constexpr int kFrames = kDof + 1;  // joint frames, then the tool
+// Frames of transforms() (kFrameNames): the link frame of each of the 3 chain joints, the tool,
+// then every other frame rigidly attached to the chain.
+inline constexpr int kFrames = 4;
+inline constexpr int kToolFrame = 3;  // the tool's index
 
-// Joint names, base to tip.
+// Joint names, base to tip (the independent coordinates q).
 inline constexpr const char* kJointNames[kDof] = {"T1", "T2", "T3"};
 // true for prismatic joints (coordinate in metres), false for revolute (radians).
 inline constexpr bool kPrismatic[kDof] = {false, false, false};
+
+// Frame names, in transforms() order.
+inline constexpr const char* kFrameNames[kFrames] = {"link1", "link2", "link3", "tool"};
+// Frame indices by name: T + 16 * frame::NAME is that frame's pose in transforms()' output.
+namespace frame {
+inline constexpr int link1 = 0;
+inline constexpr int link2 = 1;
+inline constexpr int link3 = 2;
+inline constexpr int tool = 3;
+}  // namespace frame
 
 // true when the kernels take a trailing `const Params& p`.
 inline constexpr bool kHasParams = true;

@@ -22,6 +22,7 @@ namespace scara_ts80 {
 struct Kernels {
   static constexpr int kDof = scara_ts80::kDof;
   static constexpr int kFrames = scara_ts80::kFrames;
+  static constexpr int kToolFrame = scara_ts80::kToolFrame;
   using Params = scara_ts80::Params;
   static void transforms(const double* q, double* T, const Params& p) noexcept { (void)p; scara_ts80::transforms(q, T); }
   static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,

@@ -189,6 +189,30 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[93] = 1.0;
   J[94] = 0.0;
   J[95] = (-1.0);
+  J[96] = t2;
+  J[97] = t3;
+  J[98] = 0.0;
+  J[99] = 0.0;
+  J[100] = t5;
+  J[101] = t4;
+  J[102] = 0.0;
+  J[103] = 0.0;
+  J[104] = 0.0;
+  J[105] = 0.0;
+  J[106] = (-1.0);
+  J[107] = 0.0;
+  J[108] = 0.0;
+  J[109] = 0.0;
+  J[110] = 0.0;
+  J[111] = 0.0;
+  J[112] = 0.0;
+  J[113] = 0.0;
+  J[114] = 0.0;
+  J[115] = 0.0;
+  J[116] = 1.0;
+  J[117] = 1.0;
+  J[118] = 0.0;
+  J[119] = (-1.0);
 }
 
 void frame_jacobians_local(const double* q, double* J) noexcept {
@@ -216,7 +240,11 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t14 = s_j4*t3;
   const double t15 = t13 + t14;
   const double t16 = t3*c_j4 - s_j4*t7;
-  const double t17 = -t13 - t14;
+  const double t17 = t15*t10 + t9*t16;
+  const double t18 = t8*t16 - t15*t11;
+  const double t19 = -t13 - t14;
+  const double t20 = t16*t10 + t19*t9;
+  const double t21 = t8*t19 - t11*t16;
   J[0] = 0.0;
   J[1] = 0.0;
   J[2] = 0.0;
@@ -289,12 +317,12 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[69] = (-1.0);
   J[70] = 0.0;
   J[71] = 0.0;
-  J[72] = t15*t10 + t9*t16;
-  J[73] = t8*t16 - t15*t11;
+  J[72] = t17;
+  J[73] = t18;
   J[74] = 0.0;
   J[75] = 0.0;
-  J[76] = t16*t10 + t17*t9;
-  J[77] = t8*t17 - t11*t16;
+  J[76] = t20;
+  J[77] = t21;
   J[78] = 0.0;
   J[79] = 0.0;
   J[80] = 0.0;
@@ -313,6 +341,30 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[93] = (-1.0);
   J[94] = 0.0;
   J[95] = 1.0;
+  J[96] = t17;
+  J[97] = t18;
+  J[98] = 0.0;
+  J[99] = 0.0;
+  J[100] = t20;
+  J[101] = t21;
+  J[102] = 0.0;
+  J[103] = 0.0;
+  J[104] = 0.0;
+  J[105] = 0.0;
+  J[106] = 1.0;
+  J[107] = 0.0;
+  J[108] = 0.0;
+  J[109] = 0.0;
+  J[110] = 0.0;
+  J[111] = 0.0;
+  J[112] = 0.0;
+  J[113] = 0.0;
+  J[114] = 0.0;
+  J[115] = 0.0;
+  J[116] = (-1.0);
+  J[117] = (-1.0);
+  J[118] = 0.0;
+  J[119] = 1.0;
 }
 
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {

@@ -23,11 +23,11 @@ inline constexpr bool kIkPositionOnly = false;
 void jacobian(const double* q, double* J) noexcept;
 // J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
 void jacobian_tool(const double* q, double* J) noexcept;
-// J (kDof blocks of 6 x kDof, row-major): block k-1 is the base-axes Jacobian of link frame k's
-// origin (the frames of transforms(), kJointNames order); its columns beyond joint k are zero.
+// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of
+// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.
 void frame_jacobians(const double* q, double* J) noexcept;
-// J (kDof blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes
-// (link frame k's origin velocity and angular velocity, seen from frame k).
+// J (kFrames blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes
+// (frame f's origin velocity and angular velocity, seen from frame f).
 void frame_jacobians_local(const double* q, double* J) noexcept;
 // Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept;

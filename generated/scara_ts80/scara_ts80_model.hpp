@@ -9,12 +9,26 @@
 namespace scara_ts80 {
 
 inline constexpr int kDof = 4;
-inline constexpr int kFrames = kDof + 1;  // joint frames, then the tool
+// Frames of transforms() (kFrameNames): the link frame of each of the 4 chain joints, the tool,
+// then every other frame rigidly attached to the chain.
+inline constexpr int kFrames = 5;
+inline constexpr int kToolFrame = 4;  // the tool's index
 
-// Joint names, base to tip.
+// Joint names, base to tip (the independent coordinates q).
 inline constexpr const char* kJointNames[kDof] = {"j1", "j2", "j3", "j4"};
 // true for prismatic joints (coordinate in metres), false for revolute (radians).
 inline constexpr bool kPrismatic[kDof] = {false, false, true, false};
+
+// Frame names, in transforms() order.
+inline constexpr const char* kFrameNames[kFrames] = {"inner_arm", "outer_arm", "quill", "flange_load", "tool"};
+// Frame indices by name: T + 16 * frame::NAME is that frame's pose in transforms()' output.
+namespace frame {
+inline constexpr int inner_arm = 0;
+inline constexpr int outer_arm = 1;
+inline constexpr int quill = 2;
+inline constexpr int flange_load = 3;
+inline constexpr int tool = 4;
+}  // namespace frame
 
 // true when the kernels take a trailing `const Params& p`.
 inline constexpr bool kHasParams = false;

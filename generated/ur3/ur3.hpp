@@ -22,6 +22,7 @@ namespace ur3 {
 struct Kernels {
   static constexpr int kDof = ur3::kDof;
   static constexpr int kFrames = ur3::kFrames;
+  static constexpr int kToolFrame = ur3::kToolFrame;
   using Params = ur3::Params;
   static void transforms(const double* q, double* T, const Params& p) noexcept { (void)p; ur3::transforms(q, T); }
   static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,

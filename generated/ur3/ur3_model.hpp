@@ -9,12 +9,28 @@
 namespace ur3 {
 
 inline constexpr int kDof = 6;
-inline constexpr int kFrames = kDof + 1;  // joint frames, then the tool
+// Frames of transforms() (kFrameNames): the link frame of each of the 6 chain joints, the tool,
+// then every other frame rigidly attached to the chain.
+inline constexpr int kFrames = 7;
+inline constexpr int kToolFrame = 6;  // the tool's index
 
-// Joint names, base to tip.
+// Joint names, base to tip (the independent coordinates q).
 inline constexpr const char* kJointNames[kDof] = {"shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"};
 // true for prismatic joints (coordinate in metres), false for revolute (radians).
 inline constexpr bool kPrismatic[kDof] = {false, false, false, false, false, false};
+
+// Frame names, in transforms() order.
+inline constexpr const char* kFrameNames[kFrames] = {"shoulder", "upper_arm", "forearm", "wrist_1", "wrist_2", "wrist_3", "tool"};
+// Frame indices by name: T + 16 * frame::NAME is that frame's pose in transforms()' output.
+namespace frame {
+inline constexpr int shoulder = 0;
+inline constexpr int upper_arm = 1;
+inline constexpr int forearm = 2;
+inline constexpr int wrist_1 = 3;
+inline constexpr int wrist_2 = 4;
+inline constexpr int wrist_3 = 5;
+inline constexpr int tool = 6;
+}  // namespace frame
 
 // true when the kernels take a trailing `const Params& p`.
 inline constexpr bool kHasParams = false;
