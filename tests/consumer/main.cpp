@@ -36,6 +36,9 @@ int check(const char* name) {
 int main() {
   static_assert(my::arm::kDof == 3 && consumer_arm::kDof == 3 && consumer_arm_payload::kDof == 3);
   static_assert(!consumer_arm::kHasParams && consumer_arm_payload::kHasParams);
+  // Named frames: every link of the URDF by name; frame::NAME indexes transforms()' output.
+  static_assert(consumer_arm::frame::tool0 == consumer_arm::kToolFrame && consumer_arm::frame::forearm == 2 &&
+                consumer_arm::frame::base_link == consumer_arm::kFrames - 1);
   if (int rc = check<my::arm::Kernels>("report_rrr")) return rc;
   if (int rc = check<consumer_arm::Kernels>("consumer_arm")) return 10 + rc;
   if (int rc = check<consumer_arm_payload::Kernels>("consumer_arm_payload")) return 20 + rc;
