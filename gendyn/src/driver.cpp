@@ -304,6 +304,9 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   std::vector<ir::Kernel*> chosen = ks.all();
   RawExpander expander;
   std::string raw_skipped;  // kernels whose raw stage exceeded the budget
+  // The stage as a whole gets three kernels' budgets: a model where every kernel would run into its
+  // budget stops after a few of them rather than trying each.
+  long raw_left = 3 * opt.raw_budget;
   for (std::size_t i = 0; i < chosen.size(); ++i) {
     KernelReport rep;
     rep.kernel = chosen[i]->name;
@@ -311,7 +314,10 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
       clock.enter("raw");
       const std::vector<GiNaC::ex> raw = raw_outputs(d, rep.kernel);
       if (!raw.empty()) {
-        if (const auto count = raw_count(raw, d, rep.kernel, expander, opt.raw_budget)) {
+        const long budget = std::min(opt.raw_budget, raw_left);
+        const auto count = budget > 0 ? raw_count(raw, d, rep.kernel, expander, budget) : std::nullopt;
+        raw_left -= budget > 0 ? expander.spent(budget) : 0;
+        if (count) {
           rep.stages.push_back({"raw", *count});
         } else {
           raw_skipped += (raw_skipped.empty() ? "" : ", ") + rep.kernel;
@@ -334,8 +340,8 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     r.report.push_back(rep);
   }
   if (!raw_skipped.empty())
-    r.notes.push_back(fmt::format("{}: raw stage skipped: expansion exceeds budget ({} work units per kernel) for {}",
-                                  m.name, opt.raw_budget, raw_skipped));
+    r.notes.push_back(fmt::format("{}: raw stage skipped: expansion exceeds budget ({} work units per kernel, {} in all) for {}",
+                                  m.name, opt.raw_budget, 3 * opt.raw_budget, raw_skipped));
   // Coupled (mimic) joints: the regressor's friction columns and the IK search are per joint.
   if (d.coupled && (opt.kernels.count("regressor") || opt.kernels.count("inverse_kinematics")))
     r.notes.push_back(m.name + ": coupled (mimic) joints on the chain: no regressor and no closed-form inverse kinematics "

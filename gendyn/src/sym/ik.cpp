@@ -170,16 +170,29 @@ class Solver {
   // an expression free of that joint.
   // (What subs(s² == 1 − c², algebraic) does, term by term: s^k -> s^(k mod 2) (1 − c²)^(k div 2); GiNaC's
   // algebraic pattern matching took most of the search's time.)
-  ex reduce(const ex& e) const {
+  // The terms (1 − c²)^m multiply out into are charged first: squares of long sums have many.
+  ex reduce(const ex& e) {
     const ex x = e.expand();
     if (!is_a<GiNaC::add>(x)) return off_circle(x) ? ex(on_circle(x)).expand() : x;
     std::size_t i = 0;
     while (i < x.nops() && !off_circle(x.op(i))) ++i;
     if (i == x.nops()) return x;  // already reduced (most entries: sums of reduced ones)
+    long spread = 0;
+    for (std::size_t k = i; k < x.nops(); ++k) spread += circle_terms(x.op(k));
+    charge(spread);
     GiNaC::exvector out;
     out.reserve(x.nops());
     for (std::size_t k = 0; k < x.nops(); ++k) out.push_back(k < i ? x.op(k) : on_circle(x.op(k)));
     return ex(GiNaC::add(out)).expand();
+  }
+  // Terms of on_circle(t) multiplied out: (1 − c²)^m has m + 1.
+  long circle_terms(const ex& t) const {
+    if (is_a<GiNaC::mul>(t)) {
+      long n = 1;
+      for (std::size_t i = 0; i < t.nops(); ++i) n *= circle_terms(t.op(i));
+      return n;
+    }
+    return off_circle(t) ? ex_to<numeric>(t.op(1)).to_long() / 2 + 1 : 1;
   }
   // A power s_j^k, k ≥ 2, of a revolute joint's sine: the term is not yet reduced.
   bool off_circle(const ex& t) const {

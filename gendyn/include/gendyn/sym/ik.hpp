@@ -52,13 +52,14 @@ struct IkStep {
 struct IkOptions {
   // Work units the search may spend: terms of the products it multiplies out (each bounded before it
   // is formed) plus terms of the equations it examines; about 2 µs and 100 bytes each. The shipped
-  // 6-DOF ur3 takes about 2e5; a chain of general geometry can take billions, so the search gives up.
-  static constexpr long kDefaultBudget = 600'000;
+  // 6-DOF ur3 (and a UR5, PUMA or KUKA-like arm with a tool of any orientation) takes at most 2e5; a
+  // chain of general geometry can take billions, so the search gives up.
+  static constexpr long kDefaultBudget = 800'000;
   long budget = kDefaultBudget;
   // A product entry with more terms than this (bounded before it is formed) is not formed, nor the
   // equations built from it: no usable closed form has coefficients that long (the ur3's longest
   // has 91), and the search goes on without them. The same for a squared length of the position,
-  // whose squares collapse on the circle (the ur3's largest: 16758 products).
+  // whose squares collapse on the circle (the ur3's largest: 6131 products).
   static constexpr long kDefaultMaxTerms = 1000;
   long max_terms = kDefaultMaxTerms;
   static constexpr long kDefaultMaxSquareTerms = 50'000;
