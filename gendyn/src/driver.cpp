@@ -304,9 +304,9 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   std::vector<ir::Kernel*> chosen = ks.all();
   RawExpander expander;
   std::string raw_skipped;  // kernels whose raw stage exceeded the budget
-  // The stage as a whole gets three kernels' budgets: a model where every kernel would run into its
-  // budget stops after a few of them rather than trying each.
-  long raw_left = 3 * opt.raw_budget;
+  // The stage as a whole gets two kernels' budgets: a model where every kernel would run into its
+  // budget stops after two of them rather than trying each.
+  long raw_left = 2 * opt.raw_budget;
   for (std::size_t i = 0; i < chosen.size(); ++i) {
     KernelReport rep;
     rep.kernel = chosen[i]->name;
@@ -341,7 +341,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   }
   if (!raw_skipped.empty())
     r.notes.push_back(fmt::format("{}: raw stage skipped: expansion exceeds budget ({} work units per kernel, {} in all) for {}",
-                                  m.name, opt.raw_budget, 3 * opt.raw_budget, raw_skipped));
+                                  m.name, opt.raw_budget, 2 * opt.raw_budget, raw_skipped));
   // Coupled (mimic) joints: the regressor's friction columns and the IK search are per joint.
   if (d.coupled && (opt.kernels.count("regressor") || opt.kernels.count("inverse_kinematics")))
     r.notes.push_back(m.name + ": coupled (mimic) joints on the chain: no regressor and no closed-form inverse kinematics "

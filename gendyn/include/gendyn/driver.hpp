@@ -37,7 +37,7 @@ struct GenerateOptions {
   // Work budget of the raw stage, per kernel: the terms its expansion multiplies out, each weighted
   // by its factors (bounded before each product is formed, so deterministic; about 0.2 µs and 30
   // bytes each). Past it the kernel's raw stage is left out, with a note; the stage as a whole stops
-  // at three times the budget. The shipped ur3 needs 2.9e6 (dynamics), 6e6 in all; general
+  // at twice the budget. The shipped ur3 needs 2.9e6 (dynamics), 6e6 in all; general
   // geometry of five joints, more than the budget for three kernels.
   static constexpr long kDefaultRawBudget = 8'000'000;
   long raw_budget = kDefaultRawBudget;
