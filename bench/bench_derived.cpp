@@ -25,7 +25,7 @@
 #include "report_rrr_final.hpp"
 #include "runtime/control/closed_form_ik.hpp"
 #include "runtime/control/ik.hpp"
-#include "runtime/plant/forward_dynamics.hpp"
+#include "runtime/math/cholesky.hpp"
 #include "ur3_final.hpp"
 
 namespace {
@@ -75,7 +75,7 @@ void assembled_forward(const double* q, const double* qd, const double* tau, dou
   K::mass_matrix(q, M.data(), p);
   K::inverse_dynamics(q, qd, zero.data(), bias.data(), p);
   for (int i = 0; i < n; ++i) qdd[i] = tau[i] - bias[static_cast<std::size_t>(i)];
-  runtime::plant::cholesky_solve<n>(M, qdd);
+  runtime::math::cholesky_solve<n>(M, qdd);
 }
 
 constexpr double kFdStep = 1e-6;

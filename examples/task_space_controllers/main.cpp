@@ -22,6 +22,7 @@
 #include "runtime/control/robust.hpp"
 #include "runtime/control/servo.hpp"
 #include "runtime/control/task_space.hpp"
+#include "runtime/math/tool_kinematics.hpp"
 #include "runtime/plant/contact.hpp"
 #include "runtime/plant/sim_plant.hpp"
 #include "runtime/traj/cartesian_line.hpp"
@@ -33,7 +34,8 @@ using Model = puma3_simplified::Kernels;
 constexpr int kDof = Model::kDof;
 constexpr std::size_t kN = static_cast<std::size_t>(kDof);
 using Vec = std::array<double, kN>;
-using runtime::control::Vec3;
+using runtime::math::ToolKinematics;
+using runtime::math::Vec3;
 constexpr double kDt = 1e-3, kDuration = 4.0;
 constexpr int kSteps = 4000;
 

@@ -19,6 +19,8 @@
 #include "report_rrp_perpendicular.hpp"
 #include "report_rrr.hpp"
 #include "runtime/control/closed_form_ik.hpp"
+#include "runtime/math/small_linalg.hpp"
+#include "runtime/math/tool_kinematics.hpp"
 #include "scara_ts80.hpp"
 #include "ur3.hpp"
 
@@ -41,7 +43,7 @@ Vec<Model> random_q(std::mt19937_64& rng) {
 
 template <class Model>
 IkTarget pose_of(const Vec<Model>& q) {
-  runtime::control::ToolKinematics<Model> kin;
+  runtime::math::ToolKinematics<Model> kin;
   IkTarget t;
   kin.pose(q.data(), typename Model::Params{}, t.p, &t.R);
   return t;
@@ -241,7 +243,7 @@ TEST_CASE("min_eigenvalue_psd: exact near singular matrices, an upper bound else
     std::array<double, 36> a;
     for (int i = 0; i < 36; ++i) a[static_cast<std::size_t>(i)] = A(i / 6, i % 6);
     const double exact = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(A).eigenvalues()(0);
-    const double est = runtime::control::linalg::min_eigenvalue_psd<6>(a);
+    const double est = runtime::math::min_eigenvalue_psd<6>(a);
     const double noise = 1e-14 * A.trace();  // eigenvalues below this are rounding noise of A
     CHECK(est >= exact * (1 - 1e-9) - noise);  // from above
     if (eps < 1e-2) CHECK(est == Approx(exact).epsilon(1e-6).margin(noise));

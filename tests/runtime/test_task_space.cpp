@@ -15,6 +15,7 @@
 #include "runtime/control/robust.hpp"
 #include "runtime/control/servo.hpp"
 #include "runtime/control/task_space.hpp"
+#include "runtime/math/tool_kinematics.hpp"
 #include "runtime/plant/contact.hpp"
 #include "runtime/plant/sim_plant.hpp"
 #include "runtime/traj/cartesian_line.hpp"
@@ -27,7 +28,7 @@ using Model = puma3_simplified::Kernels;
 constexpr int kDof = Model::kDof;
 constexpr std::size_t kN = static_cast<std::size_t>(kDof);
 using Vec = std::array<double, kN>;
-using runtime::control::Vec3;
+using runtime::math::Vec3;
 constexpr double kDt = 1e-3;
 
 struct Tracking {
@@ -132,7 +133,7 @@ TEST_CASE("robust inverse dynamics rejects an unmodelled load that computed torq
 }
 
 TEST_CASE("impedance control: at rest on a stiff wall the contact force is Kd times the set-point depth", "[control][impedance]") {
-  runtime::control::ToolKinematics<Model> kin;
+  runtime::math::ToolKinematics<Model> kin;
   const Vec3 x0 = kin.position(kContactStart.data(), {});
   const auto wall = table(x0[2] - 0.01);  // 1 cm below the tool
   runtime::control::ImpedanceGains g;
@@ -161,7 +162,7 @@ TEST_CASE("impedance control: at rest on a stiff wall the contact force is Kd ti
 }
 
 TEST_CASE("parallel force/position: the force error vanishes along the normal while position tracks along the wall", "[control][parallel]") {
-  runtime::control::ToolKinematics<Model> kin;
+  runtime::math::ToolKinematics<Model> kin;
   const Vec3 x0 = kin.position(kContactStart.data(), {});
   const auto wall = table(x0[2] - 0.001);
   runtime::control::ParallelGains g;
@@ -201,7 +202,7 @@ TEST_CASE("parallel force/position: the force error vanishes along the normal wh
 
 TEST_CASE("DLS inverse kinematics: FK(IK(x)) = x at reachable points, a status and no NaN otherwise", "[control][ik]") {
   runtime::control::InverseKinematics<Model> ik;
-  runtime::control::ToolKinematics<Model> kin;
+  runtime::math::ToolKinematics<Model> kin;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> angle(-3.0, 3.0), nudge(-0.4, 0.4);
   int converged = 0;
@@ -246,7 +247,7 @@ TEST_CASE("DLS inverse kinematics, full pose on a 6-DOF arm (ur3)", "[control][i
   using U = ur3::Kernels;
   using V6 = std::array<double, 6>;
   runtime::control::InverseKinematics<U> ik;
-  runtime::control::ToolKinematics<U> kin;
+  runtime::math::ToolKinematics<U> kin;
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> angle(-3.0, 3.0), nudge(-0.3, 0.3);
   int converged = 0;
@@ -259,8 +260,8 @@ TEST_CASE("DLS inverse kinematics, full pose on a 6-DOF arm (ur3)", "[control][i
     auto r = ik.solve(target, q);
     if (r.status == runtime::control::IkStatus::kConverged) {
       ++converged;
-      runtime::control::Vec3 p;
-      runtime::control::Mat3 R;
+      runtime::math::Vec3 p;
+      runtime::math::Mat3 R;
       kin.pose(q.data(), {}, p, &R);
       double dr = 0;
       for (std::size_t i = 0; i < 9; ++i) dr = std::max(dr, std::abs(R[i] - target.R[i]));
@@ -275,7 +276,7 @@ TEST_CASE("DLS inverse kinematics, full pose on a 6-DOF arm (ur3)", "[control][i
 
 TEST_CASE("cartesian line: the IK'd joint path keeps the tool on the segment, and the arm follows it", "[traj][cartesian]") {
   const Vec q0{0.3, 0.6, -1.2};
-  runtime::control::ToolKinematics<Model> kin;
+  runtime::math::ToolKinematics<Model> kin;
   const Vec3 p0 = kin.position(q0.data(), {});
   const Vec3 p1{p0[0] + 0.3, p0[1] - 0.4, p0[2] + 0.25};
   runtime::traj::CartesianLine<Model> line(q0, p1, 2.0);
@@ -320,9 +321,9 @@ TEST_CASE("cartesian line on UR3: closed-form IK, orientation held, no branch ju
   using Ur = ur3::Kernels;
   using UrVec = std::array<double, 6>;
   const UrVec q0{0.3, -1.2, 1.4, -0.6, 1.1, 0.4};
-  runtime::control::ToolKinematics<Ur> kin;
+  runtime::math::ToolKinematics<Ur> kin;
   Vec3 p0;
-  runtime::control::Mat3 R0;
+  runtime::math::Mat3 R0;
   kin.pose(q0.data(), {}, p0, &R0);
   const Vec3 p1{p0[0] - 0.1, p0[1] + 0.08, p0[2] - 0.05};
   runtime::traj::CartesianLine<Ur> line(q0, p1, 1.0);
@@ -332,7 +333,7 @@ TEST_CASE("cartesian line on UR3: closed-form IK, orientation held, no branch ju
     const auto pt = line.sample(k * kDt);
     REQUIRE(pt.closed_form.status == runtime::control::ClosedFormStatus::kOk);
     Vec3 p;
-    runtime::control::Mat3 R;
+    runtime::math::Mat3 R;
     kin.pose(pt.joint.q.data(), {}, p, &R);
     pos_err = std::max(pos_err, std::hypot(p[0] - pt.x[0], p[1] - pt.x[1], p[2] - pt.x[2]));
     for (std::size_t i = 0; i < 9; ++i) rot_err = std::max(rot_err, std::abs(R[i] - R0[i]));
@@ -351,7 +352,7 @@ TEST_CASE("the new laws, the IK and the Cartesian line do not allocate per cycle
   runtime::control::ImpedanceControl<Model> imp(runtime::control::ImpedanceGains{});
   runtime::control::ParallelForcePosition<Model> par(runtime::control::ParallelGains{}, kDt);
   runtime::control::InverseKinematics<Model> ik;
-  runtime::control::ToolKinematics<Model> kin;
+  runtime::math::ToolKinematics<Model> kin;
   const Vec q0{0.3, 0.6, -1.2};
   runtime::traj::CartesianLine<Model> line(q0, {0.5, 1.2, 1.3}, 1.0);
   const Vec q{0.2, 0.5, -1.0}, qd{0.1, -0.2, 0.3};

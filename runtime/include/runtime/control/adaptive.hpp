@@ -46,6 +46,7 @@
 #include "runtime/control/gains.hpp"
 #include "runtime/control/passivity.hpp"
 #include "runtime/control/servo.hpp"
+#include "runtime/math/small_linalg.hpp"
 
 namespace runtime::control {
 
@@ -83,42 +84,6 @@ void adapt_step(std::array<double, P>& beta, const std::array<double, P>& g, con
     beta[i] -= dt * a.gamma[i] * (g[i] + a.sigma * (beta[i] - beta0[i]));
     if (a.lower[i] < a.upper[i]) beta[i] = beta[i] < a.lower[i] ? a.lower[i] : (beta[i] > a.upper[i] ? a.upper[i] : beta[i]);
   }
-}
-
-// y = Yᵀ v for Y (R × C, row-major).
-template <std::size_t R, std::size_t C>
-void transpose_times(const std::array<double, R * C>& Y, const std::array<double, R>& v, std::array<double, C>& y) noexcept {
-  y.fill(0.0);
-  for (std::size_t r = 0; r < R; ++r)
-    for (std::size_t c = 0; c < C; ++c) y[c] += Y[r * C + c] * v[r];
-}
-
-// Solves M x = b in place for symmetric positive definite M (Cholesky); false if M is not.
-template <std::size_t N>
-bool cholesky_solve(std::array<double, N * N> M, std::array<double, N>& b) noexcept {
-  for (std::size_t j = 0; j < N; ++j) {
-    double d = M[j * N + j];
-    for (std::size_t k = 0; k < j; ++k) d -= M[j * N + k] * M[j * N + k];
-    if (!(d > 0)) return false;
-    d = std::sqrt(d);
-    M[j * N + j] = d;
-    for (std::size_t i = j + 1; i < N; ++i) {
-      double s = M[i * N + j];
-      for (std::size_t k = 0; k < j; ++k) s -= M[i * N + k] * M[j * N + k];
-      M[i * N + j] = s / d;
-    }
-  }
-  for (std::size_t i = 0; i < N; ++i) {
-    double s = b[i];
-    for (std::size_t k = 0; k < i; ++k) s -= M[i * N + k] * b[k];
-    b[i] = s / M[i * N + i];
-  }
-  for (std::size_t i = N; i-- > 0;) {
-    double s = b[i];
-    for (std::size_t k = i + 1; k < N; ++k) s -= M[k * N + i] * b[k];
-    b[i] = s / M[i * N + i];
-  }
-  return true;
 }
 
 }  // namespace detail
@@ -162,8 +127,7 @@ class AdaptivePassivity {
       tau[i] = t;
     }
     // The update uses the unsaturated law's s; saturation is the loop's business.
-    Beta g{};
-    detail::transpose_times<kN, kP>(Y_, s_, g);
+    const Beta g = math::mul_t<kN, kP>(Y_, s_);
     detail::adapt_step<kNumBase>(beta_, g, beta0_, adapt_, dt);
     saturate<kDof>(tau, limit_);
     return tau;
@@ -256,13 +220,13 @@ class AdaptiveInverseDynamics {
     Vec qdd{};
     for (std::size_t i = 0; i < kN; ++i) qdd[i] = (qd[i] - qd_prev_[i]) / dt;
     Vec z = y_prev_;
-    if (!detail::cholesky_solve<kN>(mass_estimate(q_prev_), z)) {
+    auto M = mass_estimate(q_prev_);
+    if (!math::cholesky_solve<kN>(M, z.data())) {
       ++skipped_;
       return;
     }
     Model::regressor(q_prev_.data(), qd_prev_.data(), qdd.data(), Y_.data(), p_);
-    Beta g{};
-    detail::transpose_times<kN, kP>(Y_, z, g);
+    const Beta g = math::mul_t<kN, kP>(Y_, z);
     detail::adapt_step<kNumBase>(beta_, g, beta0_, adapt_, dt);
   }
 

@@ -35,8 +35,8 @@
 #include <span>
 
 #include "runtime/control/ik.hpp"
-#include "runtime/control/small_linalg.hpp"
-#include "runtime/control/tool_kinematics.hpp"
+#include "runtime/math/small_linalg.hpp"
+#include "runtime/math/tool_kinematics.hpp"
 
 namespace runtime::control {
 
@@ -97,7 +97,7 @@ class ClosedFormIk {
   ClosedFormResult solve(const IkTarget& target, Vec& q) noexcept {
     ClosedFormResult r;
     count_ = 0;
-    if (!linalg::all_finite(target.p) || !linalg::all_finite(target.R) || !linalg::all_finite(q)) return r;
+    if (!math::all_finite(target.p) || !math::all_finite(target.R) || !math::all_finite(q)) return r;
     std::array<double, 16> T{target.R[0], target.R[1], target.R[2], target.p[0], target.R[3], target.R[4], target.R[5], target.p[1],
                              target.R[6], target.R[7], target.R[8], target.p[2], 0.0, 0.0, 0.0, 1.0};
     Model::inverse_kinematics(T.data(), candidates_.data(), reach_.data(), p_);
@@ -105,11 +105,11 @@ class ClosedFormIk {
     for (std::size_t k = 0; k < kCandidates; ++k) {
       Vec c;
       for (std::size_t j = 0; j < kN; ++j) c[j] = candidates_[k * kN + j];
-      if (!linalg::all_finite(c)) continue;
+      if (!math::all_finite(c)) continue;
       if (error(c, target) > opt_.tolerance) {
         if (opt_.polish_iterations <= 0 || !(reach_[k] > -1e-9)) continue;
         polish_.solve(target, c);
-        if (!linalg::all_finite(c) || error(c, target) > opt_.tolerance) continue;
+        if (!math::all_finite(c) || error(c, target) > opt_.tolerance) continue;
         ++r.polished;
       }
       if (!place(c, q)) {
@@ -147,14 +147,14 @@ class ClosedFormIk {
     for (std::size_t i = 0; i < kN; ++i)
       for (std::size_t j = 0; j < kN; ++j)
         for (std::size_t r = 0; r < kTask; ++r) JtJ[i * kN + j] += J[r * kN + i] * J[r * kN + j];
-    return std::sqrt(std::fmax(0.0, linalg::min_eigenvalue_psd<kN>(JtJ)));
+    return std::sqrt(std::fmax(0.0, math::min_eigenvalue_psd<kN>(JtJ)));
   }
 
   // Forward-kinematics error: position distance, and (arms of four or more joints) the largest
   // rotation-entry difference.
   double error(const Vec& q, const IkTarget& target) noexcept {
-    Vec3 pos;
-    Mat3 R;
+    math::Vec3 pos;
+    math::Mat3 R;
     kin_.pose(q.data(), p_, pos, kPositionOnly ? nullptr : &R);
     const double dx = pos[0] - target.p[0], dy = pos[1] - target.p[1], dz = pos[2] - target.p[2];
     double e = std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -189,7 +189,7 @@ class ClosedFormIk {
   Options opt_;
   Params p_;
   InverseKinematics<Model> polish_;
-  ToolKinematics<Model> kin_;
+  math::ToolKinematics<Model> kin_;
   std::array<double, kCandidates * kN> candidates_{};
   std::array<double, kCandidates> reach_{};
   std::array<Vec, kCandidates> solutions_{};

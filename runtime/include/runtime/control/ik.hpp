@@ -15,8 +15,8 @@
 #include <cmath>
 #include <cstddef>
 
-#include "runtime/control/small_linalg.hpp"
-#include "runtime/control/tool_kinematics.hpp"
+#include "runtime/math/small_linalg.hpp"
+#include "runtime/math/tool_kinematics.hpp"
 
 namespace runtime::control {
 
@@ -51,17 +51,17 @@ struct IkResult {
 };
 
 struct IkTarget {
-  Vec3 p{};
-  Mat3 R{1, 0, 0, 0, 1, 0, 0, 0, 1};  // used by the full-pose task only
+  math::Vec3 p{};
+  math::Mat3 R{1, 0, 0, 0, 1, 0, 0, 0, 1};  // used by the full-pose task only
 };
 
 namespace detail {
 
 // ω with exp([ω]×) = Re (rotation vector), robust near 0 and π.
-inline Vec3 rotation_log(const Mat3& Re) noexcept {
+inline math::Vec3 rotation_log(const math::Mat3& Re) noexcept {
   const double c = std::clamp(0.5 * (Re[0] + Re[4] + Re[8] - 1.0), -1.0, 1.0);
   const double theta = std::acos(c);
-  const Vec3 v{Re[7] - Re[5], Re[2] - Re[6], Re[3] - Re[1]};  // 2 sin θ · axis
+  const math::Vec3 v{Re[7] - Re[5], Re[2] - Re[6], Re[3] - Re[1]};  // 2 sin θ · axis
   const double s = std::sin(theta);
   if (s > 1e-6) {
     const double k = theta / (2.0 * s);
@@ -72,11 +72,11 @@ inline Vec3 rotation_log(const Mat3& Re) noexcept {
   std::size_t m = 0;
   for (std::size_t i = 1; i < 3; ++i)
     if (Re[i * 4] > Re[m * 4]) m = i;
-  Vec3 a{};
+  math::Vec3 a{};
   a[m] = std::sqrt(std::max(0.0, 0.5 * (Re[m * 4] + 1.0)));
   for (std::size_t i = 0; i < 3; ++i)
     if (i != m) a[i] = 0.5 * (Re[i * 3 + m] + Re[m * 3 + i]) / (2.0 * a[m]);
-  const double n = linalg::norm(a);
+  const double n = math::norm(a);
   return {theta * a[0] / n, theta * a[1] / n, theta * a[2] / n};
 }
 
@@ -98,16 +98,16 @@ class InverseKinematics {
   // Task error e(q) for the target (position rows first).
   std::array<double, kTask> error(const Vec& q, const IkTarget& target) noexcept {
     std::array<double, kTask> e{};
-    Vec3 pos;
-    Mat3 R;
+    math::Vec3 pos;
+    math::Mat3 R;
     kin_.pose(q.data(), p_, pos, kTask == 6 ? &R : nullptr);
     for (std::size_t i = 0; i < 3; ++i) e[i] = target.p[i] - pos[i];
     if constexpr (kTask == 6) {
-      Mat3 Re{};  // R_d Rᵀ
+      math::Mat3 Re{};  // R_d Rᵀ
       for (std::size_t i = 0; i < 3; ++i)
         for (std::size_t j = 0; j < 3; ++j)
           for (std::size_t k = 0; k < 3; ++k) Re[i * 3 + j] += target.R[i * 3 + k] * R[j * 3 + k];
-      const Vec3 w = detail::rotation_log(Re);
+      const math::Vec3 w = detail::rotation_log(Re);
       for (std::size_t i = 0; i < 3; ++i) e[3 + i] = w[i];
     }
     return e;
@@ -116,30 +116,30 @@ class InverseKinematics {
   // q: the seed on entry (warm start), the best solution found on return.
   IkResult solve(const IkTarget& target, Vec& q) noexcept {
     IkResult r;
-    if (!linalg::all_finite(target.p) || !linalg::all_finite(target.R) || !linalg::all_finite(q)) return r;
+    if (!math::all_finite(target.p) || !math::all_finite(target.R) || !math::all_finite(q)) return r;
     auto e = error(q, target);
-    r.residual = linalg::norm(e);
+    r.residual = math::norm(e);
     double mu = opt_.lambda;
     for (r.iterations = 0; r.iterations < opt_.max_iterations; ++r.iterations) {
       if (r.residual <= opt_.tolerance) {
         r.status = IkStatus::kConverged;
         return r;
       }
-      const auto J = linalg::top_rows<kTask, kN>(kin_.jacobian(q.data(), p_));
+      const auto J = math::top_rows<kTask, kN>(kin_.jacobian(q.data(), p_));
       Vec dq{};
-      if (!linalg::dls_solve<kTask, kN>(J, e, mu, dq)) {
+      if (!math::dls_solve<kTask, kN>(J, e, mu, dq)) {
         mu *= 10;
         if (mu > kMaxDamping) break;
         continue;
       }
-      const double step = linalg::norm(dq);
+      const double step = math::norm(dq);
       if (step > opt_.max_step)
         for (auto& v : dq) v *= opt_.max_step / step;
       Vec qn = q;
       for (std::size_t i = 0; i < kN; ++i) qn[i] += dq[i];
       const auto en = error(qn, target);
-      const double rn = linalg::norm(en);
-      if (std::isfinite(rn) && linalg::all_finite(qn) && rn < r.residual) {
+      const double rn = math::norm(en);
+      if (std::isfinite(rn) && math::all_finite(qn) && rn < r.residual) {
         const bool stalled = r.residual - rn < 1e-12 * (1.0 + r.residual) && step < 1e-9;
         q = qn;
         e = en;
@@ -160,7 +160,7 @@ class InverseKinematics {
   static constexpr double kMaxDamping = 1e6;
   IkOptions opt_;
   Params p_;
-  ToolKinematics<Model> kin_;
+  math::ToolKinematics<Model> kin_;
 };
 
 }  // namespace runtime::control

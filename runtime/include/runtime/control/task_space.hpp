@@ -27,27 +27,27 @@
 #include <cstddef>
 
 #include "runtime/control/servo.hpp"
-#include "runtime/control/small_linalg.hpp"
-#include "runtime/control/tool_kinematics.hpp"
+#include "runtime/math/small_linalg.hpp"
+#include "runtime/math/tool_kinematics.hpp"
 
 namespace runtime::control {
 
 struct TaskDesired {
-  Vec3 x{}, xd{}, xdd{};
+  math::Vec3 x{}, xd{}, xdd{};
 };
 
 struct ImpedanceGains {
-  Vec3 md{1, 1, 1};        // desired apparent mass (kg)
-  Vec3 dd{40, 40, 40};     // damping (N·s/m)
-  Vec3 kd{400, 400, 400};  // stiffness (N/m)
+  math::Vec3 md{1, 1, 1};        // desired apparent mass (kg)
+  math::Vec3 dd{40, 40, 40};     // damping (N·s/m)
+  math::Vec3 kd{400, 400, 400};  // stiffness (N/m)
 };
 
 struct ParallelGains {
-  Vec3 md{1, 1, 1};        // desired apparent mass (kg)
-  Vec3 dd{40, 40, 40};     // damping (N·s/m)
-  Vec3 kp{400, 400, 400};  // position stiffness (N/m)
-  Vec3 kf{0, 0, 0};        // force proportional compliance (m/N)
-  Vec3 ki{1e-3, 1e-3, 1e-3};  // force integral compliance (m/(N·s))
+  math::Vec3 md{1, 1, 1};        // desired apparent mass (kg)
+  math::Vec3 dd{40, 40, 40};     // damping (N·s/m)
+  math::Vec3 kp{400, 400, 400};  // position stiffness (N/m)
+  math::Vec3 kf{0, 0, 0};        // force proportional compliance (m/N)
+  math::Vec3 ki{1e-3, 1e-3, 1e-3};  // force integral compliance (m/(N·s))
 };
 
 namespace detail {
@@ -65,34 +65,34 @@ class TaskSpaceCore {
   // Updates x, ẋ, J, J̇q̇ at (q, q̇).
   void measure(const Vec& q, const Vec& qd) noexcept {
     x_ = kin_.position(q.data(), p_);
-    J_ = linalg::top_rows<3, kN>(kin_.jacobian(q.data(), p_));
+    J_ = math::top_rows<3, kN>(kin_.jacobian(q.data(), p_));
     Model::jacobian_dot(q.data(), qd.data(), Jd_.data(), Jdqd_.data(), p_);
-    xd_ = linalg::mul<3, kN>(J_, qd);
+    xd_ = math::mul<3, kN>(J_, qd);
   }
   // τ = τ_id(q, q̇, J⁻¹(a_x − J̇q̇)) − Jᵀ f_ext; needs measure(q, q̇) first.
-  Vec torque(const Vec& q, const Vec& qd, const Vec3& ax, const Vec3& f_ext) noexcept {
-    Vec3 rhs;
+  Vec torque(const Vec& q, const Vec& qd, const math::Vec3& ax, const math::Vec3& f_ext) noexcept {
+    math::Vec3 rhs;
     for (std::size_t i = 0; i < 3; ++i) rhs[i] = ax[i] - Jdqd_[i];
     Vec qdd{};
-    if (!linalg::dls_solve<3, kN>(J_, rhs, lambda_, qdd)) qdd.fill(0.0);
+    if (!math::dls_solve<3, kN>(J_, rhs, lambda_, qdd)) qdd.fill(0.0);
     Vec tau{};
     Model::inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data(), p_);
-    const Vec jf = linalg::mul_t<3, kN>(J_, f_ext);
+    const Vec jf = math::mul_t<3, kN>(J_, f_ext);
     for (std::size_t i = 0; i < kN; ++i) tau[i] -= jf[i];
     return tau;
   }
-  const Vec3& x() const noexcept { return x_; }
-  const Vec3& xd() const noexcept { return xd_; }
+  const math::Vec3& x() const noexcept { return x_; }
+  const math::Vec3& xd() const noexcept { return xd_; }
   const Params& params() const noexcept { return p_; }
 
  private:
   Params p_;
   double lambda_;
-  ToolKinematics<Model> kin_;
+  math::ToolKinematics<Model> kin_;
   std::array<double, 3 * kN> J_{};
   std::array<double, 6 * kN> Jd_{};
   std::array<double, 6> Jdqd_{};
-  Vec3 x_{}, xd_{};
+  math::Vec3 x_{}, xd_{};
 };
 
 }  // namespace detail
@@ -108,16 +108,16 @@ class ImpedanceControl {
   explicit ImpedanceControl(ImpedanceGains gains, Params p = {}, Vec torque_limit = {}, double lambda = 1e-3) noexcept
       : gains_(gains), core_(p, lambda), limit_(torque_limit) {}
 
-  Vec torque(const Vec& q, const Vec& qd, const TaskDesired& d, const Vec3& f_ext) noexcept {
+  Vec torque(const Vec& q, const Vec& qd, const TaskDesired& d, const math::Vec3& f_ext) noexcept {
     core_.measure(q, qd);
-    Vec3 ax;
+    math::Vec3 ax;
     for (std::size_t i = 0; i < 3; ++i)
       ax[i] = d.xdd[i] + (gains_.dd[i] * (d.xd[i] - core_.xd()[i]) + gains_.kd[i] * (d.x[i] - core_.x()[i]) + f_ext[i]) / gains_.md[i];
     Vec tau = core_.torque(q, qd, ax, f_ext);
     saturate<kDof>(tau, limit_);
     return tau;
   }
-  const Vec3& x() const noexcept { return core_.x(); }  // tool position at the last call
+  const math::Vec3& x() const noexcept { return core_.x(); }  // tool position at the last call
 
  private:
   ImpedanceGains gains_;
@@ -139,9 +139,9 @@ class ParallelForcePosition {
   void reset() noexcept { integral_ = {}; }
 
   // f_d: force the tool should apply to the environment; f_ext: measured force on the tool.
-  Vec torque(const Vec& q, const Vec& qd, const TaskDesired& d, const Vec3& f_d, const Vec3& f_ext) noexcept {
+  Vec torque(const Vec& q, const Vec& qd, const TaskDesired& d, const math::Vec3& f_d, const math::Vec3& f_ext) noexcept {
     core_.measure(q, qd);
-    Vec3 ax;
+    math::Vec3 ax;
     for (std::size_t i = 0; i < 3; ++i) {
       const double ft = f_d[i] + f_ext[i];  // f_d − h with h = −f_ext
       integral_[i] += ft * dt_;
@@ -152,15 +152,15 @@ class ParallelForcePosition {
     saturate<kDof>(tau, limit_);
     return tau;
   }
-  const Vec3& x() const noexcept { return core_.x(); }
-  const Vec3& x_f() const noexcept { return x_f_; }  // the force loop's position offset
+  const math::Vec3& x() const noexcept { return core_.x(); }
+  const math::Vec3& x_f() const noexcept { return x_f_; }  // the force loop's position offset
 
  private:
   ParallelGains gains_;
   double dt_;
   detail::TaskSpaceCore<Model> core_;
   Vec limit_;
-  Vec3 integral_{}, x_f_{};
+  math::Vec3 integral_{}, x_f_{};
 };
 
 }  // namespace runtime::control

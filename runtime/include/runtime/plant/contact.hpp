@@ -12,24 +12,24 @@
 #include <array>
 #include <cstddef>
 
-#include "runtime/control/tool_kinematics.hpp"
+#include "runtime/math/tool_kinematics.hpp"
 #include "runtime/plant/sim_plant.hpp"
 
 namespace runtime::plant {
 
 struct PlaneWall {
-  control::Vec3 point{};            // a point on the surface
-  control::Vec3 normal{0, 0, 1};    // unit, pointing out of the obstacle (toward free space)
+  math::Vec3 point{};               // a point on the surface
+  math::Vec3 normal{0, 0, 1};       // unit, pointing out of the obstacle (toward free space)
   double stiffness = 1e4;           // N/m
   double damping = 50;              // N·s/m
 
-  double penetration(const control::Vec3& x) const noexcept {
+  double penetration(const math::Vec3& x) const noexcept {
     double d = 0;
     for (std::size_t i = 0; i < 3; ++i) d += (point[i] - x[i]) * normal[i];
     return d;
   }
   // Force the wall exerts on the tool.
-  control::Vec3 force(const control::Vec3& x, const control::Vec3& xd) const noexcept {
+  math::Vec3 force(const math::Vec3& x, const math::Vec3& xd) const noexcept {
     const double pen = penetration(x);
     if (!(pen > 0)) return {0, 0, 0};
     double vn = 0;
@@ -41,12 +41,12 @@ struct PlaneWall {
 
 // Tool position, velocity and the wall force at the plant's current state.
 struct ContactState {
-  control::Vec3 x{}, xd{}, f{};
+  math::Vec3 x{}, xd{}, f{};
 };
 
 template <class Model>
 ContactState contact_state(const SimulatedPlant<Model>& plant, const PlaneWall& wall,
-                                  control::ToolKinematics<Model>& kin) noexcept {
+                           math::ToolKinematics<Model>& kin) noexcept {
   constexpr std::size_t n = static_cast<std::size_t>(Model::kDof);
   ContactState s;
   s.x = kin.position(plant.q().data(), plant.params());
@@ -59,7 +59,7 @@ ContactState contact_state(const SimulatedPlant<Model>& plant, const PlaneWall& 
 
 template <class Model>
 bool step_in_contact(SimulatedPlant<Model>& plant, const std::array<double, static_cast<std::size_t>(Model::kDof)>& tau,
-                     const PlaneWall& wall, double dt, int substeps, control::ToolKinematics<Model>& kin) noexcept {
+                     const PlaneWall& wall, double dt, int substeps, math::ToolKinematics<Model>& kin) noexcept {
   constexpr std::size_t n = static_cast<std::size_t>(Model::kDof);
   const double h = dt / substeps;
   for (int k = 0; k < substeps; ++k) {

@@ -19,6 +19,8 @@
 
 #include "runtime/control/closed_form_ik.hpp"
 #include "runtime/control/ik.hpp"
+#include "runtime/math/small_linalg.hpp"
+#include "runtime/math/tool_kinematics.hpp"
 #include "runtime/traj/quintic.hpp"
 
 namespace runtime::traj {
@@ -41,7 +43,7 @@ class CartesianLine {
   static constexpr std::size_t kN = static_cast<std::size_t>(kDof);
   static constexpr std::size_t kTask = control::InverseKinematics<Model>::kTask;
   using Vec = std::array<double, kN>;
-  using Vec3 = control::Vec3;
+  using Vec3 = math::Vec3;
   using Params = typename Model::Params;
 
   struct Point {
@@ -81,14 +83,14 @@ class CartesianLine {
     }
     if (!solved) pt.ik = ik_.solve(target_, q_);  // q_ stays finite whatever the outcome
     pt.joint.q = q_;
-    const auto J = control::linalg::top_rows<kTask, kN>(kin_.jacobian(q_.data(), p_));
+    const auto J = math::top_rows<kTask, kN>(kin_.jacobian(q_.data(), p_));
     std::array<double, kTask> v{};
     for (std::size_t i = 0; i < 3; ++i) v[i] = pt.xd[i];
-    if (!control::linalg::dls_solve<kTask, kN>(J, v, lambda_, pt.joint.qd)) pt.joint.qd.fill(0.0);
+    if (!math::dls_solve<kTask, kN>(J, v, lambda_, pt.joint.qd)) pt.joint.qd.fill(0.0);
     Model::jacobian_dot(q_.data(), pt.joint.qd.data(), Jd_.data(), Jdqd_.data(), p_);
     std::array<double, kTask> a{};
     for (std::size_t i = 0; i < kTask; ++i) a[i] = (i < 3 ? pt.xdd[i] : 0.0) - Jdqd_[i];
-    if (!control::linalg::dls_solve<kTask, kN>(J, a, lambda_, pt.joint.qdd)) pt.joint.qdd.fill(0.0);
+    if (!math::dls_solve<kTask, kN>(J, a, lambda_, pt.joint.qdd)) pt.joint.qdd.fill(0.0);
     return pt;
   }
 
@@ -107,7 +109,7 @@ class CartesianLine {
 
   control::InverseKinematics<Model> ik_;
   ClosedSolver closed_;
-  control::ToolKinematics<Model> kin_;
+  math::ToolKinematics<Model> kin_;
   Vec q_;
   Vec3 p0_{}, p1_;
   control::IkTarget target_;

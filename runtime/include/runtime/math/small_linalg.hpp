@@ -1,14 +1,16 @@
 #pragma once
-// Fixed-size dense helpers for the task-space laws and the IK: row-major std::array matrices,
-// no allocation. Kept tiny on purpose; the sizes are 3, 6 and kDof.
+// Fixed-size dense helpers for the task-space laws, the IK and the adaptive laws: row-major
+// std::array matrices, no allocation. Kept tiny on purpose; the sizes are 3, 6 and kDof. In math/
+// beside the Cholesky solve it builds on, which the plant shares (control/ and plant/ may not
+// include each other).
 
 #include <array>
 #include <cmath>
 #include <cstddef>
 
-#include "runtime/plant/forward_dynamics.hpp"
+#include "runtime/math/cholesky.hpp"
 
-namespace runtime::control::linalg {
+namespace runtime::math {
 
 template <std::size_t N>
 using Vec = std::array<double, N>;
@@ -48,34 +50,19 @@ Vec<C> mul_t(const std::array<double, R * C>& A, const Vec<R>& x) noexcept {
   return y;
 }
 
-// Smallest eigenvalue of a symmetric positive semi-definite N×N matrix (row-major): LDLᵀ, then
-// `iterations` steps of inverse iteration and the Rayleigh quotient. The quotient approaches the
-// smallest eigenvalue from above, at the rate of its ratio to the next one, so it is exact to
+// Smallest eigenvalue of a symmetric positive semi-definite N×N matrix (row-major): Cholesky,
+// then `iterations` steps of inverse iteration and the Rayleigh quotient. The quotient approaches
+// the smallest eigenvalue from above, at the rate of its ratio to the next one, so it is exact to
 // rounding precisely where it matters (near a singular matrix) and an upper bound elsewhere.
 // 0 when a pivot is not positive (A singular to rounding).
 template <std::size_t N>
 double min_eigenvalue_psd(const std::array<double, N * N>& A, int iterations = 3) noexcept {
-  std::array<double, N * N> L{};
-  std::array<double, N> d{};
-  for (std::size_t j = 0; j < N; ++j) {
-    double dj = A[j * N + j];
-    for (std::size_t k = 0; k < j; ++k) dj -= L[j * N + k] * L[j * N + k] * d[k];
-    if (!(dj > 0.0)) return 0.0;
-    d[j] = dj;
-    for (std::size_t i = j + 1; i < N; ++i) {
-      double v = A[i * N + j];
-      for (std::size_t k = 0; k < j; ++k) v -= L[i * N + k] * L[j * N + k] * d[k];
-      L[i * N + j] = v / dj;
-    }
-  }
+  std::array<double, N * N> L = A;
+  if (!cholesky_factor<N>(L)) return 0.0;
   Vec<N> x;
   for (std::size_t i = 0; i < N; ++i) x[i] = 1.0 + 0.37 * static_cast<double>(i);  // not orthogonal to any axis
   for (int it = 0; it < iterations; ++it) {
-    for (std::size_t i = 0; i < N; ++i)  // L z = x
-      for (std::size_t k = 0; k < i; ++k) x[i] -= L[i * N + k] * x[k];
-    for (std::size_t i = 0; i < N; ++i) x[i] /= d[i];
-    for (std::size_t i = N; i-- > 0;)  // Lᵀ y = z
-      for (std::size_t k = i + 1; k < N; ++k) x[i] -= L[k * N + i] * x[k];
+    cholesky_substitute<N>(L, x.data());  // x := A⁻¹ x
     const double nx = norm(x);
     if (!(nx > 0.0) || !std::isfinite(nx)) return 0.0;
     for (double& v : x) v /= nx;
@@ -101,7 +88,7 @@ bool dls_solve(const std::array<double, R * C>& A, const Vec<R>& b, double lambd
     }
   for (std::size_t i = 0; i < R; ++i) AAt[i * R + i] += lambda * lambda;
   Vec<R> y = b;
-  if (!runtime::plant::cholesky_solve<static_cast<int>(R)>(AAt, y.data())) return false;
+  if (!cholesky_solve<R>(AAt, y.data())) return false;
   Vec<C> out = mul_t<R, C>(A, y);
   if (!all_finite(out)) return false;
   x = out;
@@ -117,4 +104,4 @@ std::array<double, R * C> top_rows(const std::array<double, M>& A) noexcept {
   return out;
 }
 
-}  // namespace runtime::control::linalg
+}  // namespace runtime::math

@@ -1,12 +1,13 @@
 #pragma once
 // The tool frame of a generated model (frame kToolFrame of its transforms) and its geometric
 // Jacobian, evaluated into a fixed workspace: what the task-space laws, the IK and the contact
-// model need every cycle, without allocation.
+// model need every cycle, without allocation. In math/ because control/ and plant/ both use it
+// and neither may include the other.
 
 #include <array>
 #include <cstddef>
 
-namespace runtime::control {
+namespace runtime::math {
 
 using Vec3 = std::array<double, 3>;
 using Mat3 = std::array<double, 9>;  // row-major
@@ -42,4 +43,4 @@ class ToolKinematics {
   std::array<double, 6 * kN> J_{};
 };
 
-}  // namespace runtime::control
+}  // namespace runtime::math
