@@ -1,10 +1,11 @@
 // Runtime fault injection (tracker issue 7, "Hardening"): the whole control cycle on the UR3-class
-// model — simulated card behind runtime::io::FaultInjectingDaq, SafetyMonitor, computed torque,
-// D/A, lock-free logs — inside FixedRateLoop on a ManualClock. For every fault class: the safe
-// state latches within one cycle of the injection, the torque command is zero (and the D/A holds
-// the zero-torque code) from the latch on, the SafetyEvent has the right kind and cycle, and the
-// cycle log holds every cycle or counts exactly how many it dropped. Then a soak: random faults
-// and clears over many cycles, no allocation in the loop, bounded memory, an exact log.
+// model — simulated card behind runtime::io::FaultInjectingDaq, runtime::core::ServoCycle (its
+// SafetyMonitor, computed torque, D/A), lock-free logs — inside FixedRateLoop on a ManualClock.
+// For every fault class: the safe state latches within one cycle of the injection, the torque
+// command is zero (and the D/A holds the zero-torque code) from the latch on, the SafetyEvent has
+// the right kind and cycle, and the cycle log holds every cycle or counts exactly how many it
+// dropped. Then a soak: random faults and clears over many cycles, no allocation in the loop,
+// bounded memory, an exact log.
 //
 // `runtime_tests "faults: table"` prints the fault table of docs/runtime.md.
 
@@ -35,6 +36,7 @@
 #include "runtime/core/loop.hpp"
 #include "runtime/core/ring_log.hpp"
 #include "runtime/core/safety.hpp"
+#include "runtime/core/servo_cycle.hpp"
 #include "runtime/io/daq.hpp"
 #include "runtime/io/fault_daq.hpp"
 #include "runtime/io/sim_daq.hpp"
@@ -126,35 +128,37 @@ struct Record {
 static_assert(sizeof(Record) <= 128);
 using EventLog = RingLog<SafetyEvent, 1024>;
 
-// The production-style cycle. Per cycle, in order:
+// The desired motion under computed torque: the controller of the cycle.
+struct Tracking {
+  static constexpr int kDof = Model::kDof;
+  runtime::control::Servo<Model> servo{runtime::control::Law::kComputedTorque,
+                                       runtime::control::critically_damped<kDof>(20.0), Model::Params{}, kEffort};
+  Vec update(std::uint64_t i, TimeNs, const Vec& q, const Vec& qd) noexcept {
+    return servo.torque(q, qd, desired(static_cast<double>(i) * kDt));
+  }
+};
+using Servo = ServoCycle<Daq, Tracking, ManualClock>;
+
+// The production cycle (runtime::core::ServoCycle: read, sample statuses to the monitor, servo,
+// late-command guard, check, write with the failed-write path) inside the test's rig. Per cycle:
 //   1. the arm moves from the previous release to this one under the held D/A output (or, while
 //      the safe state is latched, the brakes hold it);
-//   2. read the card, decode, and turn statuses / sequence / E-stop into the monitor's input;
-//   3. servo (computed torque), then the late-command guard: a cycle that is already past its
-//      deadline before writing reports a missed deadline now, not at the next cycle;
-//   4. safety check and apply (zero torque while latched);
-//   5. write; a write that fails latches kActuatorFault at once and the zero command is written
-//      once more (a transient drop is then cured within the cycle);
-//   6. log the cycle (and, separately, any new SafetyEvent: a full cycle log must not lose one).
+//   2. the servo cycle;
+//   3. log the cycle (and, separately, any new SafetyEvent: a full cycle log must not lose one).
 template <class Log>
 struct FaultCycle {
   Sim& sim;
   Daq& daq;
-  ManualClock& clock;
   Log& log;
   EventLog& events;
-  runtime::control::Servo<Model> servo{runtime::control::Law::kComputedTorque,
-                                       runtime::control::critically_damped<kDof>(20.0), Model::Params{}, kEffort};
-  SafetyMonitor<kN> safety{limits()};
-  std::array<Counts, 2 * kN> raw_in{};
-  std::array<Value, 2 * kN> in{};
-  std::array<Counts, kN> raw_out{};
-  Vec tau{};
-  bool overran = false, write_failed = false, have_release = false, brakes = false;
+  Tracking controller;
+  Servo servo;
+  bool have_release = false, brakes = false;
   TimeNs last_release = 0;
   std::uint64_t latches = 0, loop_faults = 0;
 
-  FaultCycle(Sim& s, Daq& d, ManualClock& c, Log& l, EventLog& e) noexcept : sim(s), daq(d), clock(c), log(l), events(e) {}
+  FaultCycle(Sim& s, Daq& d, ManualClock& c, Log& l, EventLog& e)
+      : sim(s), daq(d), log(l), events(e), servo(d, controller, c, limits(), kPeriod) {}
 
   void step(std::uint64_t i, TimeNs release) noexcept {
     // 1. the plant, up to this release
@@ -167,65 +171,29 @@ struct FaultCycle {
     }
     have_release = true;
     last_release = release;
-    const bool was_latched = safety.latched();
 
-    // 2. read
-    const bool read_ok = daq.read(raw_in);
-    daq.decode(raw_in, in);
-    SafetyInput<kN> s;
-    for (std::size_t j = 0; j < kN; ++j) {
-      s.q[j] = in[j].value;
-      s.qd[j] = in[kN + j].value;
-      for (const Value& v : {in[j], in[kN + j]}) {
-        s.sensor_error[j] = s.sensor_error[j] || !read_ok || v.status == SampleStatus::kError;
-        s.sensor_stale[j] = s.sensor_stale[j] || v.status == SampleStatus::kStale;
-        s.sensor_saturated[j] = s.sensor_saturated[j] || v.status == SampleStatus::kSaturated;
-      }
-    }
-    s.sequence = daq.sequence();
-    s.estop = daq.estop();
-    s.actuator_failed = write_failed;
+    // 2. read, servo, check, write
+    servo.step(i, release);
+    brakes = servo.latched();
 
-    // 3. servo and the late-command guard
-    tau = servo.torque(s.q, s.qd, desired(static_cast<double>(i) * kDt));
-    s.tau = tau;
-    s.deadline_missed = overran || clock.now_ns() > release + kPeriod;
-    overran = false;
-
-    // 4. safety
-    safety.check(i, s);
-    safety.apply(tau);
-
-    // 5. write (one retry of the safe command)
-    runtime::io::encode_frame(daq.channels_out(), tau, raw_out);
-    bool wrote = daq.write(raw_out);
-    if (!wrote) {
-      safety.trip(i, SafetyFault::kActuatorFault);
-      safety.apply(tau);
-      runtime::io::encode_frame(daq.channels_out(), tau, raw_out);
-      wrote = daq.write(raw_out);
-    }
-    write_failed = !wrote;
-    brakes = safety.latched();
-
-    // 6. logs
+    // 3. logs
     Record r;
     r.cycle = i;
     r.drops_before = log.dropped();
-    r.tau = tau;
+    r.tau = servo.command();
     for (std::size_t j = 0; j < kN; ++j) r.held[j] = sim.last_write()[j].counts;
-    r.latched = static_cast<std::uint8_t>(safety.fault().kind);
-    r.latched_now = safety.latched() && !was_latched;
+    r.latched = static_cast<std::uint8_t>(servo.safety().fault().kind);
+    r.latched_now = servo.report().latched_now;
     log.try_push(r);
     if (r.latched_now) {
       ++latches;
-      events.try_push(safety.fault());
+      events.try_push(servo.safety().fault());
     }
   }
-  void on_overrun(std::uint64_t, std::uint32_t) noexcept { overran = true; }
+  void on_overrun(std::uint64_t i, std::uint32_t n) noexcept { servo.on_overrun(i, n); }
   void on_fault(const LoopFault& f) noexcept {
     ++loop_faults;
-    safety.trip(f.cycle_index, SafetyFault::kDeadlineMissed);
+    servo.on_fault(f);
   }
 };
 
@@ -322,7 +290,7 @@ CaseResult run_case(const FaultCase& c) {
   while (rig.events->try_pop(e)) {
     if (r.events++ == 0) r.event = e;
   }
-  if (!r.latched && rig.cycle->safety.latched()) {  // latched, but the record was dropped: take the event's cycle
+  if (!r.latched && rig.cycle->servo.latched()) {  // latched, but the record was dropped: take the event's cycle
     r.latched = true;
     r.latch_cycle = r.event.cycle;
   }
@@ -474,7 +442,7 @@ TEST_CASE("faults: a fault-free run never latches, tracks, and logs every cycle"
   }
   Rig<4096> rig;
   REQUIRE(rig.loop->run(3000) == RunResult::kCompleted);
-  CHECK_FALSE(rig.cycle->safety.latched());
+  CHECK_FALSE(rig.cycle->servo.latched());
   CHECK(rig.cycle->latches == 0);
   CHECK(rig.loop->stats().overruns == 0);
   CHECK(rig.log->dropped() == 0);
@@ -484,7 +452,7 @@ TEST_CASE("faults: a fault-free run never latches, tracks, and logs every cycle"
   double worst = 0;  // the plant has moved up to the last release, cycle 2999
   for (std::size_t j = 0; j < kN; ++j) worst = std::max(worst, std::abs(rig.sim->plant().q()[j] - desired(2999 * kDt).q[j]));
   CHECK(worst < 5e-3);
-  CHECK(std::any_of(rig.cycle->tau.begin(), rig.cycle->tau.end(), [](double v) { return std::abs(v) > 1.0; }));
+  CHECK(std::any_of(rig.cycle->servo.command().begin(), rig.cycle->servo.command().end(), [](double v) { return std::abs(v) > 1.0; }));
   for (std::size_t c = 0; c < runtime::io::kFaultKinds; ++c) CHECK(rig.daq->injected(static_cast<FaultKind>(c)) == 0);
 }
 
@@ -559,12 +527,12 @@ TEST_CASE("faults: clear() is refused while the condition lasts and accepted aft
   Rig<1024> rig;
   REQUIRE(rig.daq->schedule({FaultKind::kEstop, 50, 10}));
   REQUIRE(rig.loop->run(55) == RunResult::kCompleted);
-  CHECK(rig.cycle->safety.latched());
-  CHECK_FALSE(rig.cycle->safety.clear());  // E-stop still asserted (frames 50..59)
+  CHECK(rig.cycle->servo.latched());
+  CHECK_FALSE(rig.cycle->servo.clear());  // E-stop still asserted (frames 50..59)
   REQUIRE(rig.loop->run(10) == RunResult::kCompleted);
-  CHECK(rig.cycle->safety.clear());
+  CHECK(rig.cycle->servo.clear());
   REQUIRE(rig.loop->run(10) == RunResult::kCompleted);
-  CHECK_FALSE(rig.cycle->safety.latched());
+  CHECK_FALSE(rig.cycle->servo.latched());
   CHECK(rig.cycle->latches == 1);
   // The schedule is fixed-size and recycles spent entries.
   for (std::size_t k = 0; k < Daq::capacity(); ++k) CHECK(rig.daq->schedule({FaultKind::kStale, 1000 + k, 1}));
@@ -658,12 +626,12 @@ struct SoakCycle {
   std::uint64_t uniform(std::uint64_t n) noexcept { return rng.next_u64() % n; }
 
   void step(std::uint64_t i, TimeNs release) noexcept {
-    if (!armed && !inner.safety.latched() && i + 1 >= next_fault) schedule(i);
+    if (!armed && !inner.servo.latched() && i + 1 >= next_fault) schedule(i);
     inner.step(i, release);
-    auto& safety = inner.safety;
+    const auto& safety = inner.servo.safety();
     if (safety.latched()) {
       for (std::size_t j = 0; j < kN; ++j)
-        if (inner.tau[j] != 0.0 || inner.sim.last_write()[j].counts != zero) {
+        if (inner.servo.command()[j] != 0.0 || inner.sim.last_write()[j].counts != zero) {
           ++nonzero_latched;
           break;
         }
@@ -683,7 +651,7 @@ struct SoakCycle {
         armed = false;
       }
     } else if (safety.latched()) {
-      if (i >= fault_end + 20 && safety.clear()) {
+      if (i >= fault_end + 20 && inner.servo.clear()) {
         ++clears;
         next_fault = i + 50 + uniform(1500);
       }
