@@ -1,8 +1,9 @@
 // A whole control loop in simulated time, from the generated model to a plot: the simplified
 // PUMA follows a quintic move under computed torque inside runtime::core::FixedRateLoop at 1 kHz.
-// Each cycle reads the joints through 16-bit A/D converters, checks the safety monitor,
-// computes the torque, writes it through a 16-bit D/A, and advances the simulated arm; the card
-// is runtime::io::SimulatedDaq, exchanging raw counts as a real one would. Every cycle is logged
+// Each cycle is a runtime::core::ServoCycle: read the joints through 16-bit A/D converters (sample
+// statuses to the safety monitor), compute the torque, check, write it through a 16-bit D/A (a
+// failed write latches and re-sends zero); then the simulated arm advances. The card is
+// runtime::io::SimulatedDaq, exchanging raw counts as a real one would. Every cycle is logged
 // through the lock-free ring to CSV. At 4 s an E-stop is asserted: the monitor latches within
 // that cycle and the command goes to zero torque.
 //
@@ -25,6 +26,7 @@
 #include "runtime/core/loop.hpp"
 #include "runtime/core/ring_log.hpp"
 #include "runtime/core/safety.hpp"
+#include "runtime/core/servo_cycle.hpp"
 #include "runtime/io/daq.hpp"
 #include "runtime/io/sim_daq.hpp"
 #include "runtime/traj/quintic.hpp"
@@ -65,69 +67,55 @@ Daq::Config daq_config() {
   return c;
 }
 
+// Computed torque towards the cycle's point of the move.
+struct Tracking {
+  static constexpr int kDof = Model::kDof;
+  runtime::control::Servo<Model> servo{runtime::control::Law::kComputedTorque, runtime::control::critically_damped<kDof>(25.0)};
+  runtime::control::Desired<kDof> point{};  // set by the cycle before each step: the log shows it too
+  Vec update(std::uint64_t, runtime::core::TimeNs, const Vec& q, const Vec& qd) noexcept { return servo.torque(q, qd, point); }
+};
+
 struct Cycle {
   Daq daq{daq_config(), runtime::plant::Integrator::kRk4};
-  runtime::control::Servo<Model> servo{runtime::control::Law::kComputedTorque, runtime::control::critically_damped<kDof>(25.0)};
+  Tracking tracking;
+  runtime::core::ServoCycle<Daq, Tracking, runtime::core::ManualClock> servo;
   runtime::traj::JointQuintic<kDof> move = runtime::traj::make_joint_quintic<kDof>(Vec{0.0, 0.2, -0.4}, Vec{1.0, 0.8, 0.6}, 3.0);
-  runtime::core::SafetyMonitor<kN> safety;
-  std::array<runtime::io::Counts, 2 * kN> raw_in{};
-  std::array<runtime::io::Value, 2 * kN> in{};
-  std::array<runtime::io::Counts, kN> raw_out{};
   Log* log = nullptr;
-  std::uint64_t sequence = 0;
   double worst_before_estop = 0;
   bool zero_after_estop = true, faulted_loop = false;
   std::uint64_t estop_latched_at = 0;
 
-  explicit Cycle(const runtime::core::SafetyLimits<kN>& limits) : safety(limits) {}
+  Cycle(runtime::core::ManualClock& clock, const runtime::core::SafetyLimits<kN>& limits)
+      : servo(daq, tracking, clock, limits) {}
 
-  void step(std::uint64_t i, runtime::core::TimeNs) {
+  void step(std::uint64_t i, runtime::core::TimeNs release) noexcept {
     const double t = static_cast<double>(i) * kDt;
-    // Read: quantised sensors.
-    // A failed read or a bad sample does not advance the sequence, so the safety monitor's
-    // stale-sensor watchdog latches if it persists (non-finite values latch at once).
-    const bool frame_ok = daq.read(raw_in) && runtime::io::decode_frame(daq.channels_in(), raw_in, in) == 0;
-    Vec q{}, qd{};
-    for (std::size_t j = 0; j < kN; ++j) {
-      q[j] = in[j].value;
-      qd[j] = in[kN + j].value;
-    }
-    if (frame_ok) ++sequence;
-    // Update: trajectory, servo, safety.
-    auto s = move.sample(t);
-    runtime::control::Desired<kDof> d;
-    d.q = s.q;
-    d.qd = s.qd;
-    d.qdd = s.qdd;
-    Vec tau = servo.torque(q, qd, d);
-    runtime::core::SafetyInput<kN> in;
-    in.q = q;
-    in.qd = qd;
-    in.tau = tau;
-    in.sequence = sequence;
-    in.estop = i >= kEstopCycle;
-    safety.check(i, in);
-    safety.apply(tau);
-    if (safety.latched() && estop_latched_at == 0) estop_latched_at = i;
-    // Write: quantised torque to the (simulated) amplifiers.
-    runtime::io::encode_frame(daq.channels_out(), tau, raw_out);
-    daq.write(raw_out);
-    for (std::size_t j = 0; j < kN; ++j) tau[j] = runtime::io::from_counts(daq.channels_out()[j], raw_out[j]).value;
+    const auto s = move.sample(t);
+    tracking.point = {s.q, s.qd, s.qdd};
+    servo.set_estop(i >= kEstopCycle);
+    servo.step(i, release);  // read, servo, safety, write
+    if (servo.report().latched_now && estop_latched_at == 0) estop_latched_at = i;
+    Vec tau{};  // what the D/A holds
+    for (std::size_t j = 0; j < kN; ++j) tau[j] = runtime::io::from_counts(daq.channels_out()[j], servo.written()[j]).value;
     const auto& arm = daq.plant();
     if (i < kEstopCycle)
-      for (std::size_t j = 0; j < kN; ++j) worst_before_estop = std::max(worst_before_estop, std::abs(d.q[j] - arm.q()[j]));
+      for (std::size_t j = 0; j < kN; ++j) worst_before_estop = std::max(worst_before_estop, std::abs(s.q[j] - arm.q()[j]));
     else
       for (double v : tau) zero_after_estop = zero_after_estop && std::abs(v) <= daq.channels_out()[0].lsb();
-    Record r{i, t, {}, {}, {}, static_cast<int>(safety.fault().kind)};
+    Record r{i, t, {}, {}, {}, static_cast<int>(servo.safety().fault().kind)};
     for (std::size_t j = 0; j < kN; ++j) {
       r.q[j] = arm.q()[j];
-      r.q_des[j] = d.q[j];
+      r.q_des[j] = s.q[j];
       r.tau[j] = tau[j];
     }
     log->try_push(r);
     daq.step(kDt);  // the simulated arm behind the converters
   }
-  void on_fault(const runtime::core::LoopFault&) { faulted_loop = true; }
+  void on_overrun(std::uint64_t i, std::uint32_t n) noexcept { servo.on_overrun(i, n); }
+  void on_fault(const runtime::core::LoopFault& f) noexcept {
+    faulted_loop = true;
+    servo.on_fault(f);
+  }
 };
 
 }  // namespace
@@ -145,10 +133,10 @@ int main(int argc, char** argv) {
   static Log log;  // large and shared with the drain thread: not on the stack
   runtime::core::CsvDrainer<Log> drainer(log);
   if (!drainer.start((dir / "loop.csv").string())) return 2;
-  Cycle cycle(limits);
+  runtime::core::ManualClock clock;
+  Cycle cycle(clock, limits);
   cycle.log = &log;
   cycle.daq.reset({0.0, 0.2, -0.4}, {0, 0, 0});
-  runtime::core::ManualClock clock;
   runtime::core::FixedRateLoop<runtime::core::ManualClock, Cycle> loop(clock, cycle, {});
   auto result = loop.run(kCycles);
   drainer.stop();
@@ -158,7 +146,7 @@ int main(int argc, char** argv) {
               static_cast<std::size_t>(drainer.records_dropped()));
   std::printf("max tracking error before the E-stop %.3e rad; E-stop latched at cycle %llu (asserted at %llu): %s\n",
               cycle.worst_before_estop, static_cast<unsigned long long>(cycle.estop_latched_at),
-              static_cast<unsigned long long>(kEstopCycle), runtime::core::to_string(cycle.safety.fault().kind));
+              static_cast<unsigned long long>(kEstopCycle), runtime::core::to_string(cycle.servo.safety().fault().kind));
   // Plot from the log file, as a user would.
   std::ifstream in(dir / "loop.csv");
   std::string line;
@@ -181,7 +169,8 @@ int main(int argc, char** argv) {
                       {{"joint positions", "rad", {{"q1", q[0]}, {"q2", q[1]}, {"q3", q[2]}, {"q1 desired", qdes[0]}, {"q2 desired", qdes[1]}, {"q3 desired", qdes[2]}}},
                        {"torque commands", "N m", {{"tau1", tau[0]}, {"tau2", tau[1]}, {"tau3", tau[2]}}}});
   const bool ok = result == runtime::core::RunResult::kCompleted && !cycle.faulted_loop && st.overruns == 0 &&
-                  cycle.worst_before_estop < 2e-3 && cycle.estop_latched_at == kEstopCycle && cycle.zero_after_estop &&
+                  cycle.worst_before_estop < 2e-3 && cycle.estop_latched_at == kEstopCycle &&
+                  cycle.servo.safety().fault().kind == runtime::core::SafetyFault::kEstop && cycle.zero_after_estop &&
                   drainer.records_dropped() == 0 && drainer.records_written() == kCycles && t.size() == kCycles;
   return ok ? 0 : 1;
 }
