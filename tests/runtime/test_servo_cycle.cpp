@@ -457,7 +457,7 @@ struct Simulated {
 
 TEST_CASE("docs: a ServoCycle in FixedRateLoop holds the arm, and an E-stop latches zero torque", "[servo_cycle][docs]") {
   using namespace docs_example;
-  Card::Config config;  // A/D q then qd, D/A tau (16 bits)
+  Card::Config config;  // 16-bit A/D for q then qd, D/A for tau
   config.position.fill({{16, -3.2, 3.2, "rad"}});
   config.velocities = true;
   config.velocity.fill({{16, -10.0, 10.0, "rad/s"}});
