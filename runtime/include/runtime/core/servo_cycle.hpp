@@ -15,7 +15,9 @@
 //           DAQ's estop() if it has one, or'd with set_estop()); whether the last write failed.
 //   update  the controller, only on a usable frame (read ok, every sample kOk and finite) while
 //           nothing is latched: a stateful law (integral action, adaptation) must not integrate
-//           a NaN or a stale frame, nor a torque the monitor replaced by zero. Otherwise τ = 0.
+//           a NaN or a flagged sample, nor a torque the monitor replaced by zero. Otherwise τ = 0.
+//           (A frame repeated with kOk statuses does reach it; the check then latches on the
+//           stuck counter and the command is replaced.)
 //           Then the late-command guard (a command computed after release + period is late now,
 //           not at the next check), the check, and apply (zero torque while latched).
 //   write   encode and write. A write that fails latches kActuatorFault at once (trip) and the
