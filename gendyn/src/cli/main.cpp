@@ -274,6 +274,9 @@ int main(int argc, char** argv) {
     }
     for (const std::string& note : m.notes) std::cerr << "gendyn: note: " << note << "\n";
     if (!export_format.empty()) {
+      if (m.coupled())  // neither format's loaders honour a coupling (MuJoCo ignores <mimic>)
+        std::cerr << "gendyn: note: the export writes every chain joint as an independent joint; the couplings "
+                     "(mimic, coupling:) are not in it\n";
       std::string file = m.name + gendyn::exporter::file_extension(format);
       if (!no_write) depfile::write_with(out_dir, {{file, gendyn::exporter::to_format(m, format)}}, depfile_path, m.source_files);
       return 0;
