@@ -5,7 +5,9 @@ project(gendyn VERSION 0.1.0 LANGUAGES CXX
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Release by default, only when gendyn is the project being built: as a subproject the build type
+# is the enclosing project's to choose (and to leave empty).
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
@@ -50,19 +52,30 @@ if(GENDYN_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Install + find_package(gendyn) export.
-include(CMakePackageConfigHelpers)
-install(TARGETS gendyn EXPORT gendynTargets
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(EXPORT gendynTargets NAMESPACE gendyn:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)
-configure_package_config_file(cmake/gendynConfig.cmake.in ${PROJECT_BINARY_DIR}/gendynConfig.cmake
-                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)
-write_basic_package_version_file(${PROJECT_BINARY_DIR}/gendynConfigVersion.cmake COMPATIBILITY SameMinorVersion)
-install(FILES ${PROJECT_BINARY_DIR}/gendynConfig.cmake ${PROJECT_BINARY_DIR}/gendynConfigVersion.cmake
-              cmake/GendynAddModel.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)
+# Install + find_package(gendyn) export: the generator (gendyn::gendyn), gendyn_add_model(), and
+# the runtime the kernels are for (gendyn::runtime, headers under include/runtime/, and
+# gendyn::runtime_comedi where libcomedi was found). A project that adds gendyn with
+# add_subdirectory installs none of it unless it asks (GENDYN_INSTALL=ON).
+option(GENDYN_INSTALL "Install gendyn and export its package (find_package(gendyn))" ${PROJECT_IS_TOP_LEVEL})
+if(GENDYN_INSTALL)
+  include(CMakePackageConfigHelpers)
+  set(GENDYN_INSTALL_TARGETS gendyn gendyn_runtime)
+  if(TARGET gendyn_runtime_comedi)
+    list(APPEND GENDYN_INSTALL_TARGETS gendyn_runtime_comedi)
+  endif()
+  install(TARGETS ${GENDYN_INSTALL_TARGETS} EXPORT gendynTargets
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT gendynTargets NAMESPACE gendyn:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)
+  configure_package_config_file(cmake/gendynConfig.cmake.in ${PROJECT_BINARY_DIR}/gendynConfig.cmake
+                                INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/gendynConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/gendynConfig.cmake ${PROJECT_BINARY_DIR}/gendynConfigVersion.cmake
+                cmake/GendynAddModel.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)
+endif()
 
 option(GENDYN_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 if(GENDYN_BUILD_EXAMPLES)
