@@ -3,7 +3,8 @@ cmake_minimum_required(VERSION 3.25)
 # integration. MODE=package installs the gendyn build BUILD into a prefix and finds it with
 # find_package; MODE=subdirectory builds gendyn from GENDYN_SOURCE with add_subdirectory.
 # GENERATOR picks the consumer's CMake generator (default: CMake's). Checks that
-#  - the program builds and runs (a YAML model, a URDF, a YAML model on that URDF);
+#  - the program builds and runs (a YAML model, a URDF, a YAML model on that URDF), and with
+#    gendyn::runtime a simulated servo loop on the URDF arm tracks its move within 2 mrad;
 #  - gendyn writes exactly the files gendyn_add_model declares;
 #  - editing the URDF regenerates both models read from it (the YAML one through gendyn's
 #    depfile) and only those, and the program sees the change;
