@@ -42,6 +42,7 @@ add_subdirectory(runtime)
 # gendyn_add_model() for this build (the installed package ships the same file).
 set(GENDYN_EXECUTABLE_TARGET gendyn::gendyn)
 include(GendynAddModel)
+include(GendynAddPythonModule)
 
 if(GENDYN_FUZZ)
   add_subdirectory(fuzz)
@@ -52,9 +53,9 @@ if(GENDYN_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Install + find_package(gendyn) export: the generator (gendyn::gendyn), gendyn_add_model(), and
-# the runtime the kernels are for (gendyn::runtime, headers under include/runtime/, and
-# gendyn::runtime_comedi where libcomedi was found). A project that adds gendyn with
+# Install + find_package(gendyn) export: the generator (gendyn::gendyn), gendyn_add_model(),
+# gendyn_add_python_module(), and the runtime the kernels are for (gendyn::runtime, headers under
+# include/runtime/, and gendyn::runtime_comedi where libcomedi was found). A project that adds gendyn with
 # add_subdirectory installs none of it unless it asks (GENDYN_INSTALL=ON).
 option(GENDYN_INSTALL "Install gendyn and export its package (find_package(gendyn))" ${PROJECT_IS_TOP_LEVEL})
 if(GENDYN_INSTALL)
@@ -73,7 +74,7 @@ if(GENDYN_INSTALL)
                                 INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)
   write_basic_package_version_file(${PROJECT_BINARY_DIR}/gendynConfigVersion.cmake COMPATIBILITY SameMinorVersion)
   install(FILES ${PROJECT_BINARY_DIR}/gendynConfig.cmake ${PROJECT_BINARY_DIR}/gendynConfigVersion.cmake
-                cmake/GendynAddModel.cmake
+                cmake/GendynAddModel.cmake cmake/GendynAddPythonModule.cmake cmake/gendyn_python_module.cpp.in
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)
 endif()
 

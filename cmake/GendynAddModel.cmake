@@ -11,7 +11,8 @@
 # <name> is NAME if given, else the YAML's `name:`, else (URDF input, or a YAML on a URDF without
 # `name:`) the URDF's <robot name="...">; it names the files and the default namespace. NAME lets one
 # model be generated twice (e.g. EXTRA_ARGS --expand for the raw variant) into one program. TIP is
-# the tool link of a URDF (gendyn --tip; a YAML on a URDF says `tip:` itself).
+# the tool link of a URDF (gendyn --tip; a YAML on a URDF says `tip:` itself). The target's
+# properties GENDYN_MODEL_NAME, GENDYN_MODEL_NAMESPACE and GENDYN_MODEL_OUTPUT_DIR say which.
 #
 # Works alike with find_package(gendyn) (the installed gendyn::gendyn) and add_subdirectory(gendyn)
 # (the gendyn::gendyn built alongside); GENDYN_EXECUTABLE_TARGET overrides the generator.
@@ -68,6 +69,13 @@ function(gendyn_add_model target model)
   add_library(${target} STATIC ${files})
   target_include_directories(${target} PUBLIC "$<BUILD_INTERFACE:${ARG_OUTPUT_DIR}>")
   target_compile_features(${target} PUBLIC cxx_std_20)
+  # What gendyn_add_python_module (GendynAddPythonModule.cmake) needs to know of the model.
+  set(namespace ${ARG_NAME})
+  if(ARG_NAMESPACE)
+    set(namespace ${ARG_NAMESPACE})
+  endif()
+  set_target_properties(${target} PROPERTIES GENDYN_MODEL_NAME ${ARG_NAME} GENDYN_MODEL_NAMESPACE ${namespace}
+                                             GENDYN_MODEL_OUTPUT_DIR "${ARG_OUTPUT_DIR}")
 endfunction()
 
 # The files gendyn writes for a model <name>, sorted as gendyn's depfile lists them (Ninja wants

@@ -6,7 +6,11 @@ pkgs=(g++ cmake make pkg-config libeigen3-dev libginac-dev libfmt-dev libcli11-d
       # The fuzz smoke run in .ci/run (scripts/fuzz.sh): clang++-14 builds the libFuzzer targets
       # under ASan + UBSan; libclang-rt-14-dev holds the libFuzzer and sanitizer runtimes
       # (libclang_rt.fuzzer-x86_64.a, libclang_rt.asan-x86_64.a), which clang-14 alone lacks.
-      clang-14 libclang-rt-14-dev)
+      clang-14 libclang-rt-14-dev
+      # gendyn_add_python_module (cmake/GendynAddPythonModule.cmake) builds a model's kernels as a
+      # NumPy module with pybind11 against Debian's python3 (python3-dev is the headers); the test
+      # 'python_kernels' runs pytest on them (tests/python/).
+      pybind11-dev python3-dev python3-numpy python3-pytest)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

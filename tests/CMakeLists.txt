@@ -137,6 +137,9 @@ add_test(NAME consumer_depfile
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_depfile -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/depfile.cmake)
 set_tests_properties(consumer_depfile PROPERTIES TIMEOUT 120)
 
+# gendyn_add_python_module: the kernels from Python (pytest).
+add_subdirectory(python)
+
 # Runtime tests: one executable over tests/runtime/*.cpp, linked with the generated models.
 file(GLOB runtime_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.cpp)
 if(runtime_test_sources)
