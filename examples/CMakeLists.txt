@@ -1,6 +1,6 @@
 # The classic experiments of the source documents, runnable. Each is also a CTest test labelled
-# `example` that writes its CSV and plot under <build>/examples/<example>/ and checks a physical
-# outcome (its exit status).
+# `example` that writes its CSV files under <build>/examples/<example>/ and checks a physical
+# outcome (its exit status); the test example_plots draws them (scripts/plot_examples.py).
 # report_rrr without friction: its Coulomb steps at zero velocity would add an error floor of
 # their own, and this experiment is about what the update rate costs.
 gendyn_add_model(gendyn_example_model_report_rrr_nofriction ${PROJECT_SOURCE_DIR}/models/report_rrr.yaml
@@ -20,7 +20,8 @@ function(gendyn_example name model)
   gendyn_warnings(example_${name})
   if(GENDYN_BUILD_TESTS)
     add_test(NAME example_${name} COMMAND example_${name} ${CMAKE_CURRENT_BINARY_DIR}/${name})
-    set_tests_properties(example_${name} PROPERTIES LABELS example TIMEOUT 300)
+    set_tests_properties(example_${name} PROPERTIES LABELS example TIMEOUT 300 FIXTURES_SETUP example_${name})
+    set_property(GLOBAL APPEND PROPERTY GENDYN_EXAMPLES ${name})
   endif()
 endfunction()
 
@@ -51,3 +52,22 @@ gendyn_example(task_space_controllers puma3_simplified)
 # Seed 002's adaptive controllers: adaptive passivity-based (Slotine–Li) and adaptive inverse
 # dynamics on the base-parameter regressor, from a wrong initial estimate.
 gendyn_example(adaptive_controllers puma3_simplified)
+
+# The plots of every example, from its CSV files, with matplotlib (Debian's python3-matplotlib):
+# PNG and SVG into <build>/examples/plots/; scripts/update_plots.sh puts them into docs/images/.
+if(GENDYN_BUILD_TESTS)
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  set(rc 1)
+  if(Python3_Interpreter_FOUND)
+    execute_process(COMMAND ${Python3_EXECUTABLE} -c "import matplotlib, numpy" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+  endif()
+  if(rc EQUAL 0)
+    get_property(examples GLOBAL PROPERTY GENDYN_EXAMPLES)
+    list(TRANSFORM examples PREPEND example_ OUTPUT_VARIABLE fixtures)
+    add_test(NAME example_plots COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/plot_examples.py
+                                        ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plots ${examples})
+    set_tests_properties(example_plots PROPERTIES LABELS example TIMEOUT 300 FIXTURES_REQUIRED "${fixtures}")
+  else()
+    message(STATUS "gendyn: no matplotlib for ${Python3_EXECUTABLE} (Debian: python3-matplotlib); the test 'example_plots' is skipped")
+  endif()
+endif()

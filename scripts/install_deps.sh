@@ -10,7 +10,9 @@ pkgs=(g++ cmake make pkg-config libeigen3-dev libginac-dev libfmt-dev libcli11-d
       # gendyn_add_python_module (cmake/GendynAddPythonModule.cmake) builds a model's kernels as a
       # NumPy module with pybind11 against Debian's python3 (python3-dev is the headers); the test
       # 'python_kernels' runs pytest on them (tests/python/).
-      pybind11-dev python3-dev python3-numpy python3-pytest)
+      pybind11-dev python3-dev python3-numpy python3-pytest
+      # The examples' plots (scripts/plot_examples.py: the test example_plots, scripts/update_plots.sh).
+      python3-matplotlib)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -2,7 +2,7 @@
 // passivity-based control (Slotine–Li) and adaptive inverse dynamics (adaptive computed torque),
 // each started from a base-parameter estimate of half the true β and run 20 s on a persistently
 // exciting multi-sine, against the same law with that estimate frozen.
-// Writes errors.csv and adaptive_controllers.svg: max joint error, and the torque prediction
+// Writes errors.csv (scripts/plot_examples.py plots it): max joint error, and the torque prediction
 // error max_i |Y(q_d, q̇_d, q̈_d)(β̂ − β)|_i of the estimate on the desired path.
 //
 //   adaptive_controllers [OUTPUT_DIR]
@@ -15,7 +15,6 @@
 #include <filesystem>
 #include <vector>
 
-#include "common/svg_plot.hpp"
 #include "puma3_simplified.hpp"
 #include "runtime/control/adaptive.hpp"
 #include "runtime/plant/sim_plant.hpp"
@@ -83,13 +82,6 @@ Run run(Ctl& ctl, const Beta& beta) {
       break;
     }
   }
-  return r;
-}
-
-// log10, for plots spanning decades (the SVG helper is linear).
-Trace lg(const Trace& v) {
-  Trace r(v.size());
-  for (std::size_t k = 0; k < v.size(); ++k) r[k] = v[k] > 0 ? std::log10(v[k]) : NAN;
   return r;
 }
 
@@ -164,10 +156,5 @@ int main(int argc, char** argv) {
     std::fprintf(f, "%.3f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t[k], a_pb.err[k], f_pb.err[k], a_id.err[k], f_id.err[k], a_pb.pred[k],
                  f_pb.pred[k], a_id.pred[k], f_id.pred[k]);
   std::fclose(f);
-  examples::write_svg((dir / "adaptive_controllers.svg").string(), "puma3_simplified: adaptive control from β̂₀ = 0.5 β", t,
-                      {{"max joint error, passivity-based", "log10 rad", {{"adaptive", lg(a_pb.err)}, {"frozen β̂₀", lg(f_pb.err)}}},
-                       {"max joint error, inverse dynamics", "log10 rad", {{"adaptive", lg(a_id.err)}, {"frozen β̂₀", lg(f_id.err)}}},
-                       {"torque prediction error max |Y(q_d, q̇_d, q̈_d)(β̂ − β)| on the path", "log10 N·m",
-                        {{"passivity adaptive", lg(a_pb.pred)}, {"ID adaptive", lg(a_id.pred)}, {"frozen β̂₀", lg(f_pb.pred)}}}});
   return ok ? 0 : 1;
 }

@@ -26,7 +26,7 @@
 // The runtime's PD + feedforward puts the whole model on the desired path (tau_id(q_d, qd_d,
 // qdd_d): inertia, Coriolis, gravity and friction), a stronger feedforward than the lab's J qdd_d.
 //
-//   crs_arm [OUTPUT_DIR]   writes tracking.csv, torques.csv, summary.csv and crs_arm.svg
+//   crs_arm [OUTPUT_DIR]   writes tracking.csv, torques.csv and summary.csv (plotted by scripts/plot_examples.py)
 // Exit status 0 only if the physical outcome holds:
 //   * every run is finite and bounded (no dynamics failure, max joint error < 0.05 rad);
 //   * heavy arm, nominal model: computed torque beats PD + feedforward on the shoulder (joint 2,
@@ -45,7 +45,6 @@
 #include <string>
 #include <vector>
 
-#include "common/svg_plot.hpp"
 #include "crs_arm.hpp"
 #include "crs_arm_heavy.hpp"
 #include "gendyn/model/load.hpp"
@@ -250,23 +249,6 @@ int main(int argc, char** argv) {
   }
   std::fclose(s);
 
-  auto four = [&](auto member, std::size_t i) {
-    return std::vector<examples::Series>{{"PD + FF, nominal", (pd_h.*member)[i]}, {"CT, nominal", (ct_h.*member)[i]},
-                                         {"PD + FF, heavy", (pd_hh.*member)[i]}, {"CT, heavy", (ct_hh.*member)[i]}};
-  };
-  std::vector<double> tool_mm[4];
-  for (std::size_t r = 0; r < 4; ++r)
-    for (double e : runs[r + 2].tool_err) tool_mm[r].push_back(1e3 * e);
-  const bool svg_ok = examples::write_svg(
-      (dir / "crs_arm.svg").string(), "CRS arm, lab trajectory: PD + feedforward vs computed torque, friction compensated", t,
-      {{"desired joint angles (q = S thm: q1 = q2 = th2m, q3 = th3m - th2m)", "rad", {{"q1 = q2", q_des[1]}, {"q3", q_des[2]}}},
-       {"normal arm: joint 2 error", "rad", {{"PD + FF", pd_n.err[1]}, {"computed torque", ct_n.err[1]}}},
-       {"heavy arm: joint 2 error (controller model: nominal or heavy)", "rad", four(&Run::err, 1)},
-       {"heavy arm: joint 3 error", "rad", four(&Run::err, 2)},
-       {"heavy arm: tool-point position error", "mm",
-        {{"PD + FF, nominal", tool_mm[0]}, {"CT, nominal", tool_mm[1]}, {"PD + FF, heavy", tool_mm[2]}, {"CT, heavy", tool_mm[3]}}},
-       {"heavy arm: joint 2 torque", "command units", four(&Run::tau, 1)}});
-  if (!svg_ok) return 2;
 
   std::printf("CRS arm, one 8 s period of the lab trajectory. Errors in rad, tool error in mm, torques in lab command units "
               "(limit %g)\n", limit[1]);

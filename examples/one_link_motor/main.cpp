@@ -16,7 +16,7 @@
 // link at 10 kHz, so the 2.7 ms L/R time constant is resolved, under the D/A code held over each
 // period. (Stepped at 10 kHz in the closed loop too, the replay reproduces it exactly.)
 //
-//   one_link_motor [OUTPUT_DIR]   writes voltage_daq.csv, voltage.csv, motion.csv, one_link_motor.svg
+//   one_link_motor [OUTPUT_DIR]   writes voltage_daq.csv, voltage.csv, motion.csv (plotted by scripts/plot_examples.py)
 //
 //   voltage_daq.csv   the recording (format in file_daq.hpp): ai0 angle, ai1 speed, ao0 motor
 //                     voltage, as codes; the three sequences one after another, 10 000 frames
@@ -34,7 +34,6 @@
 #include <filesystem>
 #include <vector>
 
-#include "common/svg_plot.hpp"
 #include "gendyn/model/load.hpp"
 #include "one_link_motor.hpp"
 #include "runtime/control/servo.hpp"
@@ -160,11 +159,6 @@ int run(const std::filesystem::path& dir) {
   }
   std::fclose(vf);
   std::fclose(mf);
-  std::vector<examples::Panel> panels;
-  for (int s = 0; s < 3; ++s)
-    panels.push_back({"sequence " + std::to_string(s + 1) + ": position", "rad", {{"desired", qd_[s]}, {"replayed voltages", q_replay[s]}}});
-  panels.push_back({"voltage file (12-bit D/A)", "V", {{"sequence 1", v_[0]}, {"sequence 2", v_[1]}, {"sequence 3", v_[2]}}});
-  examples::write_svg((dir / "one_link_motor.svg").string(), "one-link motor, off-line control at 1000 Hz", t, panels);
   std::printf(
       "closed-loop max error %.3e rad, open-loop replay max error %.3e rad (%.3e rad from the closed loop), peak voltage "
       "%.2f V, %zu frames recorded (%zu D/A samples not ok)\n",

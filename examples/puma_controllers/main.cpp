@@ -1,6 +1,6 @@
 // The simplified-PUMA report's controller comparison: PD, PD + gravity and inverse-dynamics
 // (computed-torque) control on its quintic trajectory, same gains, same simulated arm (RK4,
-// 1 kHz servo). Writes errors.csv and puma_controllers.svg.
+// 1 kHz servo). Writes errors.csv (scripts/plot_examples.py plots it).
 //
 //   puma_controllers [OUTPUT_DIR]
 // Exit status 0 only if the ranking the report finds holds: inverse dynamics beats PD + gravity,
@@ -12,7 +12,6 @@
 #include <filesystem>
 #include <vector>
 
-#include "common/svg_plot.hpp"
 #include "puma3_simplified.hpp"
 #include "runtime/control/servo.hpp"
 #include "runtime/plant/sim_plant.hpp"
@@ -71,8 +70,6 @@ int main(int argc, char** argv) {
   std::fprintf(f, "t,pd,pd_gravity,pd_feedforward,inverse_dynamics\n");
   for (std::size_t k = 0; k < t.size(); ++k) std::fprintf(f, "%.3f,%.9g,%.9g,%.9g,%.9g\n", t[k], pd.err[k], pdg.err[k], ff.err[k], ct.err[k]);
   std::fclose(f);
-  examples::write_svg((dir / "puma_controllers.svg").string(), "puma3_simplified: max joint error per controller", t,
-                      {{"max joint position error", "rad", {{"PD", pd.err}, {"PD + gravity", pdg.err}, {"PD + feedforward", ff.err}, {"inverse dynamics", ct.err}}}});
   std::printf("max error: PD %.3e, PD+G %.3e, PD+FF %.3e, inverse dynamics %.3e rad\n", pd.max_err, pdg.max_err, ff.max_err, ct.max_err);
   return ct.max_err < pdg.max_err && pdg.max_err < pd.max_err ? 0 : 1;
 }

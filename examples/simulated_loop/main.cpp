@@ -7,19 +7,18 @@
 // through the lock-free ring to CSV. At 4 s an E-stop is asserted: the monitor latches within
 // that cycle and the command goes to zero torque.
 //
-//   simulated_loop [OUTPUT_DIR]   writes loop.csv and simulated_loop.svg
+//   simulated_loop [OUTPUT_DIR]   writes loop.csv (plotted by scripts/plot_examples.py)
 // Exit status 0 only if tracking before the E-stop is within 2e-3 rad, the E-stop latched on its
 // own cycle with zero torque from then on, no overrun occurred and no log record was dropped.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-#include <vector>
+#include <string>
 
-#include "common/svg_plot.hpp"
 #include "puma3_simplified.hpp"
 #include "runtime/control/servo.hpp"
 #include "runtime/core/clock.hpp"
@@ -147,30 +146,15 @@ int main(int argc, char** argv) {
   std::printf("max tracking error before the E-stop %.3e rad; E-stop latched at cycle %llu (asserted at %llu): %s\n",
               cycle.worst_before_estop, static_cast<unsigned long long>(cycle.estop_latched_at),
               static_cast<unsigned long long>(kEstopCycle), runtime::core::to_string(cycle.servo.safety().fault().kind));
-  // Plot from the log file, as a user would.
+  // The log file, as a user would read it (scripts/plot_examples.py plots it): one row per cycle.
   std::ifstream in(dir / "loop.csv");
   std::string line;
   std::getline(in, line);
-  std::vector<double> t, q[kN], qdes[kN], tau[kN];
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string cell;
-    std::vector<double> v;
-    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
-    if (v.size() < 12) continue;
-    t.push_back(v[1]);
-    for (std::size_t j = 0; j < kN; ++j) {
-      q[j].push_back(v[2 + j]);
-      qdes[j].push_back(v[5 + j]);
-      tau[j].push_back(v[8 + j]);
-    }
-  }
-  examples::write_svg((dir / "simulated_loop.svg").string(), "puma3_simplified: computed torque in the loop, E-stop at 4 s", t,
-                      {{"joint positions", "rad", {{"q1", q[0]}, {"q2", q[1]}, {"q3", q[2]}, {"q1 desired", qdes[0]}, {"q2 desired", qdes[1]}, {"q3 desired", qdes[2]}}},
-                       {"torque commands", "N m", {{"tau1", tau[0]}, {"tau2", tau[1]}, {"tau3", tau[2]}}}});
+  std::uint64_t rows = 0;
+  while (std::getline(in, line)) rows += std::count(line.begin(), line.end(), ',') == 11;
   const bool ok = result == runtime::core::RunResult::kCompleted && !cycle.faulted_loop && st.overruns == 0 &&
                   cycle.worst_before_estop < 2e-3 && cycle.estop_latched_at == kEstopCycle &&
                   cycle.servo.safety().fault().kind == runtime::core::SafetyFault::kEstop && cycle.zero_after_estop &&
-                  drainer.records_dropped() == 0 && drainer.records_written() == kCycles && t.size() == kCycles;
+                  drainer.records_dropped() == 0 && drainer.records_written() == kCycles && rows == kCycles;
   return ok ? 0 : 1;
 }

@@ -5,7 +5,7 @@
 //   4. parallel force/position control sliding along the table while pressing with 10 N;
 //   5. a straight-line Cartesian move through the IK (the generated closed form, nearest solution
 //      each cycle), tracked by computed torque.
-// Writes errors.csv (one column per run) and task_space_controllers.svg.
+// Writes errors.csv (one column per run; scripts/plot_examples.py plots it).
 //
 //   task_space_controllers [OUTPUT_DIR]
 // Exit status 0 only if every run meets its outcome check (printed).
@@ -16,7 +16,6 @@
 #include <filesystem>
 #include <vector>
 
-#include "common/svg_plot.hpp"
 #include "puma3_simplified.hpp"
 #include "runtime/control/passivity.hpp"
 #include "runtime/control/robust.hpp"
@@ -196,16 +195,6 @@ int main(int argc, char** argv) {
     std::fprintf(f, "%.3f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t[k], e_pd[k], e_pb[k], e_ct[k], e_rob[k], f_imp[k], f_imp_model[k],
                  f_err[k], tan_err[k], line_off[k]);
   std::fclose(f);
-  examples::write_svg((dir / "task_space_controllers.svg").string(), "puma3_simplified: passivity, robust and task-space control", t,
-                      {{"max joint error (quintic move)", "rad", {{"PD", e_pd}, {"passivity PD", e_pb}}},
-                       {"max joint error under a 4/2 N·m load", "rad", {{"computed torque", e_ct}, {"robust ID", e_rob}}},
-                       {"impedance: contact force", "N", {{"measured f_z", f_imp}, {"Kd (z − z_d)", f_imp_model}}},
-                       {"parallel force/position", "N / mm", {{"force error", f_err}, {"tangential error ×1000", [&] {
-                          Trace mm = tan_err;
-                          for (auto& v : mm) v *= 1e3;
-                          return mm;
-                        }()}}},
-                       {"Cartesian line: tool distance from the line", "m", {{"computed torque on IK refs", line_off}}}});
   std::printf("%s\n", ok ? "all outcome checks hold" : "some outcome check FAILED");
   return ok ? 0 : 1;
 }

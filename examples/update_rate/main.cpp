@@ -5,7 +5,7 @@
 // finely (RK4 at 10 kHz). Then a sweep over update rates gives the maximum error per rate, so a
 // user can pick the slowest rate with an acceptable error.
 //
-//   update_rate [OUTPUT_DIR]   writes errors.csv, sweep.csv and update_rate.svg
+//   update_rate [OUTPUT_DIR]   writes errors.csv and sweep.csv (scripts/plot_examples.py plots them)
 // Exit status 0 only if the physical outcome holds: 1000 Hz tracks better than 150 Hz and the
 // error grows as the rate falls.
 
@@ -16,7 +16,6 @@
 #include <string>
 #include <vector>
 
-#include "common/svg_plot.hpp"
 #include "report_rrr_nofriction.hpp"
 #include "runtime/control/servo.hpp"
 #include "runtime/plant/sim_plant.hpp"
@@ -111,8 +110,6 @@ int main(int argc, char** argv) {
     std::printf("%6.0f Hz: max position error %.3e rad, rms %.3e rad\n", r, run.max_err, run.rms_err);
   }
   std::fclose(s);
-  examples::write_svg((dir / "update_rate.svg").string(), "report_rrr, computed torque: position error at two update rates", fast.t,
-                      {{"max joint position error", "rad", {{"150 Hz", slow.err}, {"1000 Hz", fast.err}}}});
   std::printf("max error: 150 Hz %.3e rad, 1000 Hz %.3e rad\n", slow.max_err, fast.max_err);
   // The physical outcome the report describes: a faster update tracks better.
   // Over the sweep the rms error falls as the rate rises (the max is less regular: where the

@@ -30,7 +30,7 @@
 // Closed loop: computed torque (runtime::control::Servo, ωn = 20 rad/s, saturated at the yaml
 // effort limits) on the simulated arm (RK4, 1 kHz), over one whole 5.7 s can period.
 //
-//   ur3_pick_place [OUTPUT_DIR]   writes cycle.csv, sizing.csv and ur3_pick_place.svg
+//   ur3_pick_place [OUTPUT_DIR]   writes cycle.csv and sizing.csv (plotted by scripts/plot_examples.py)
 // Exit status 0 only if: FK of both via configurations matches the seed's positions (≤ 2 mm), the
 // cycle fits the 5.7 s budget, the simulated arm tracks the plan within 1e-3 rad on every joint
 // and 1 mm at the tool point, and peak |q̇|, |τ| and q stay within every limit models/ur3.yaml gives.
@@ -43,9 +43,7 @@
 #include <filesystem>
 #include <string>
 #include <tuple>
-#include <vector>
 
-#include "common/svg_plot.hpp"
 #include "gendyn/model/load.hpp"
 #include "runtime/control/servo.hpp"
 #include "runtime/plant/sim_plant.hpp"
@@ -249,8 +247,6 @@ int main(int argc, char** argv) {
   runtime::plant::SimulatedPlant<Model> arm(runtime::plant::Integrator::kRk4);
   arm.reset(kDrop.q, Vec{});
   const long steps = std::lround(kBudget / kDt);
-  std::vector<double> t;
-  std::vector<double> q_des[kN], qd_log[kN], tau_log[kN], joint_err, tool_err;
   Vec peak_qd{}, peak_tau{}, peak_tau_plan{}, q_min, q_max;
   q_min.fill(INFINITY);
   q_max.fill(-INFINITY);
@@ -280,18 +276,10 @@ int main(int argc, char** argv) {
     const double e_tool = std::sqrt(dot(et, et));
     worst_joint = std::max(worst_joint, ej);
     worst_tool = std::max(worst_tool, e_tool);
-    t.push_back(tk);
-    joint_err.push_back(1e6 * ej);
-    tool_err.push_back(1e6 * e_tool);
     std::fprintf(csv, "%.3f,%s", tk, plan.phase(tk));
     for (const Vec* v : {&d.q, &arm.q(), &arm.qd(), &tau})
       for (double x : *v) std::fprintf(csv, ",%.7g", x);
     std::fprintf(csv, ",%.4g,%.4g\n", ej, e_tool);
-    for (std::size_t j = 0; j < kN; ++j) {
-      q_des[j].push_back(d.q[j]);
-      qd_log[j].push_back(arm.qd()[j]);
-      tau_log[j].push_back(tau[j]);
-    }
     if (k < steps && !arm.step(tau, kDt)) {
       std::fprintf(stderr, "forward dynamics failed at t = %.3f s\n", tk);
       std::fclose(csv);
@@ -336,15 +324,6 @@ int main(int argc, char** argv) {
     return "yes";
   }());
 
-  examples::Panel pq{"desired joint positions (actual on top)", "rad", {}}, pv{"joint velocities", "rad/s", {}},
-      pt{"computed-torque commands", "N m", {}};
-  for (std::size_t j = 0; j < kN; ++j) {
-    pq.series.push_back({ur3::kJointNames[j], q_des[j]});
-    pv.series.push_back({ur3::kJointNames[j], qd_log[j]});
-    pt.series.push_back({ur3::kJointNames[j], tau_log[j]});
-  }
-  examples::write_svg((dir / "ur3_pick_place.svg").string(), "ur3: pick-and-place cycle, minimum-snap moves, computed torque", t,
-                      {pq, pv, pt, {"tracking error", "urad / um", {{"max joint error (urad)", joint_err}, {"tool point (um)", tool_err}}}});
   std::printf("%s\n", ok ? "PASS" : "FAIL");
   return ok ? 0 : 1;
 }

@@ -1,0 +1,244 @@
+#!/usr/bin/python3
+"""Plots of the examples (examples/) from the CSV files they write, with matplotlib.
+
+    plot_examples.py EXAMPLES_DIR OUT_DIR [NAME ...]
+
+EXAMPLES_DIR holds one directory per example (<build>/examples/<name>/, as `ctest -L example`
+leaves them); OUT_DIR gets <name>.png and <name>.svg for each example named (default: every one
+whose CSV files are there). Exits non-zero if a named example's CSV is missing or unreadable.
+scripts/update_plots.sh runs it into docs/images/; the test `example_plots` into the build.
+"""
+import csv
+import pathlib
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+plt.rcParams.update({
+    "figure.dpi": 100,
+    "savefig.dpi": 110,
+    "font.size": 9,
+    "axes.grid": True,
+    "grid.alpha": 0.35,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "legend.fontsize": 8,
+    "legend.framealpha": 0.85,
+    "axes.formatter.useoffset": False,
+    "axes.xmargin": 0,
+    "axes.formatter.limits": (-3, 4),
+    "svg.hashsalt": "gendyn",  # the same SVG for the same data
+})
+
+
+def read(path):
+    """A CSV file as {column: array}; columns that are not numbers stay strings."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    columns = {}
+    for i, name in enumerate(header):
+        values = [r[i] for r in body]
+        try:
+            columns[name] = np.array([float(v) if v else np.nan for v in values])
+        except ValueError:
+            columns[name] = np.array(values)
+    return columns
+
+
+def figure(title, panels, height=2.3):
+    fig, axes = plt.subplots(panels, 1, figsize=(8.5, 0.8 + height * panels), sharex=True, squeeze=False,
+                             layout="constrained")
+    fig.suptitle(title, fontsize=11)
+    return fig, axes[:, 0]
+
+
+def panel(ax, title, ylabel, t, series, log=False, styles=None):
+    for label, y in series:
+        style = (styles or {}).get(label, {})
+        ax.plot(t, y, label=label, linewidth=1.2, **style)
+    ax.set_title(title, loc="left", fontsize=9)
+    ax.set_ylabel(ylabel)
+    if log:
+        ax.set_yscale("log")
+    ax.legend(loc="best")
+
+
+def save(fig, out, name):
+    """OUT/NAME.png and OUT/NAME.svg, without the date or version that would make them differ per run."""
+    for ext, meta in (("png", {"Software": None}), ("svg", {"Date": None})):
+        fig.savefig(out / f"{name}.{ext}", metadata=meta)
+    plt.close(fig)
+
+
+def finish(fig, axes, out, name, xlabel="time (s)"):
+    axes[-1].set_xlabel(xlabel)
+    save(fig, out, name)
+
+
+def update_rate(d, out):
+    e, s = read(d / "errors.csv"), read(d / "sweep.csv")
+    fig = plt.figure(figsize=(8.5, 5.4), layout="constrained")
+    fig.suptitle("report_rrr, computed torque: position error and the update rate", fontsize=11)
+    top, bottom = fig.subplots(2, 1)
+    panel(top, "max joint position error at two update rates", "error (mrad)", e["t"],
+          [("150 Hz", 1e3 * e["error_150hz"]), ("1000 Hz", 1e3 * e["error_1000hz"])])
+    top.set_xlabel("time (s)")
+    bottom.loglog(s["rate_hz"], s["max_error_rad"], "o-", label="max error")
+    bottom.loglog(s["rate_hz"], s["rms_error_rad"], "s-", label="rms error")
+    bottom.margins(x=0.03)
+    bottom.set_title("sweep over update rates", loc="left", fontsize=9)
+    bottom.set_xlabel("update rate (Hz)")
+    bottom.set_ylabel("error (rad)")
+    bottom.legend()
+    save(fig, out, "update_rate")
+
+
+def one_link_motor(d, out):
+    m, v = read(d / "motion.csv"), read(d / "voltage.csv")
+    fig, axes = figure("one-link motor, off-line control at 1000 Hz", 4)
+    for s in range(3):
+        rows = m["seq"] == s + 1
+        panel(axes[s], f"sequence {s + 1}: position", "angle (rad)", m["t"][rows],
+              [("desired", m["q_desired"][rows]), ("replayed voltages, open loop", m["q_replayed"][rows])],
+              styles={"desired": {"linestyle": "--", "color": "black", "zorder": 3}})
+    noisy = {"rasterized": True}  # 30 000 quantised samples: a bitmap inside the SVG
+    panel(axes[3], "the voltage file (12-bit D/A)", "voltage (V)", v["t"],
+          [(f"sequence {s}", v[f"v_seq{s}"]) for s in (1, 2, 3)], styles={f"sequence {s}": noisy for s in (1, 2, 3)})
+    finish(fig, axes, out, "one_link_motor")
+
+
+def simulated_loop(d, out):
+    c = read(d / "loop.csv")
+    fig, axes = figure("puma3_simplified: computed torque in a ServoCycle at 1 kHz, E-stop at 4 s", 2, 2.8)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for j in range(3):
+        axes[0].plot(c["t"], c[f"q{j + 1}"], color=colors[j], linewidth=1.3, label=f"q{j + 1}")
+        axes[0].plot(c["t"], c[f"q{j + 1}_des"], color=colors[j], linewidth=1, linestyle="--", label=f"q{j + 1} desired")
+    axes[0].set_title("joint positions", loc="left", fontsize=9)
+    axes[0].set_ylabel("angle (rad)")
+    axes[0].legend(ncol=2)
+    panel(axes[1], "torque commands (the D/A's values)", "torque (N m)", c["t"], [(f"tau{j}", c[f"tau{j}"]) for j in (1, 2, 3)])
+    for ax in axes:
+        ax.axvline(4.0, color="red", linewidth=0.8, linestyle=":")
+    axes[1].annotate("E-stop", (4.0, axes[1].get_ylim()[1]), xytext=(4, -12), textcoords="offset points", color="red")
+    finish(fig, axes, out, "simulated_loop")
+
+
+def puma_controllers(d, out):
+    e = read(d / "errors.csv")
+    fig, axes = figure("puma3_simplified: max joint error per controller", 1, 3.2)
+    panel(axes[0], "max joint position error (log scale)", "error (rad)", e["t"],
+          [("PD", e["pd"]), ("PD + gravity", e["pd_gravity"]), ("PD + feedforward", e["pd_feedforward"]),
+           ("inverse dynamics", e["inverse_dynamics"])], log=True)
+    finish(fig, axes, out, "puma_controllers")
+
+
+def task_space_controllers(d, out):
+    e = read(d / "errors.csv")
+    fig, axes = figure("puma3_simplified: passivity, robust and task-space control", 5, 2.0)
+    panel(axes[0], "max joint error, quintic move (log scale)", "error (rad)", e["t"],
+          [("PD", e["pd"]), ("passivity PD", e["passivity_pd"])], log=True)
+    panel(axes[1], "max joint error under a 4 / 2 N m unmodelled load", "error (rad)", e["t"],
+          [("computed torque", e["computed_torque_loaded"]), ("robust inverse dynamics", e["robust_loaded"])])
+    panel(axes[2], "impedance control: contact force", "force (N)", e["t"],
+          [("measured f_z", e["impedance_force"]), ("K_d (z - z_d)", e["impedance_kd_depth"])],
+          styles={"K_d (z - z_d)": {"linestyle": "--"}})
+    ax = axes[3]
+    ax.plot(e["t"], e["parallel_force_error"], label="force error (N)", linewidth=1.2)
+    ax.set_ylabel("force error (N)")
+    ax.set_title("parallel force/position control", loc="left", fontsize=9)
+    right = ax.twinx()
+    right.plot(e["t"], 1e3 * e["parallel_tangential_error"], color="C1", label="tangential error (mm)", linewidth=1.2)
+    right.set_ylabel("tangential error (mm)")
+    right.grid(False)
+    lines = ax.get_lines() + right.get_lines()
+    ax.legend(lines, [line.get_label() for line in lines], loc="best")
+    panel(axes[4], "Cartesian line through the DLS inverse kinematics: tool distance from the line", "distance (µm)",
+          e["t"], [("computed torque on the IK references", 1e6 * e["line_offset"])])
+    finish(fig, axes, out, "task_space_controllers")
+
+
+def adaptive_controllers(d, out):
+    e = read(d / "errors.csv")
+    frozen = {"linestyle": "--"}
+    fig, axes = figure("puma3_simplified: adaptive control from an estimate of half the base parameters", 3, 2.4)
+    panel(axes[0], "max joint error, adaptive passivity-based (Slotine-Li)", "error (rad)", e["t"],
+          [("adaptive", e["passivity_adaptive"]), ("estimate frozen", e["passivity_frozen"])], log=True,
+          styles={"estimate frozen": frozen})
+    panel(axes[1], "max joint error, adaptive inverse dynamics", "error (rad)", e["t"],
+          [("adaptive", e["id_adaptive"]), ("estimate frozen", e["id_frozen"])], log=True,
+          styles={"estimate frozen": frozen})
+    panel(axes[2], "torque prediction error on the path, max |Y (beta_hat - beta)|", "error (N m)", e["t"],
+          [("passivity, adaptive", e["pred_passivity_adaptive"]), ("inverse dynamics, adaptive", e["pred_id_adaptive"]),
+           ("estimate frozen", e["pred_passivity_frozen"])], log=True, styles={"estimate frozen": frozen})
+    finish(fig, axes, out, "adaptive_controllers")
+
+
+def crs_arm(d, out):
+    c, g = read(d / "tracking.csv"), read(d / "torques.csv")
+    runs = [("PD + FF, nominal model", "heavy_pdff_nominal"), ("CT, nominal model", "heavy_ct_nominal"),
+            ("PD + FF, heavy model", "heavy_pdff_heavy"), ("CT, heavy model", "heavy_ct_heavy")]
+    fig, axes = figure("CRS arm, lab trajectory: PD + feedforward vs computed torque (CT), friction compensated", 6, 1.9)
+    panel(axes[0], "desired joint angles (q1 = q2 = th2m, q3 = th3m - th2m)", "angle (rad)", c["t"],
+          [("q1 = q2", c["q2_des"]), ("q3", c["q3_des"])])
+    panel(axes[1], "normal arm: joint 2 error", "error (mrad)", c["t"],
+          [("PD + FF", 1e3 * c["normal_pdff_e2"]), ("computed torque", 1e3 * c["normal_ct_e2"])])
+    panel(axes[2], "heavy arm: joint 2 error (controller model nominal or heavy)", "error (mrad)", c["t"],
+          [(label, 1e3 * c[f"{key}_e2"]) for label, key in runs])
+    panel(axes[3], "heavy arm: joint 3 error", "error (mrad)", c["t"], [(label, 1e3 * c[f"{key}_e3"]) for label, key in runs])
+    panel(axes[4], "heavy arm: tool-point position error", "error (mm)", c["t"],
+          [(label, c[f"{key}_tool_mm"]) for label, key in runs])
+    panel(axes[5], "heavy arm: joint 2 torque command", "torque (command units)", g["t"],
+          [(label, g[f"{key}_tau2"]) for label, key in runs])
+    finish(fig, axes, out, "crs_arm")
+
+
+def ur3_pick_place(d, out):
+    c = read(d / "cycle.csv")
+    names = list(read(d / "sizing.csv")["joint"])
+    n = len(names)
+    fig, axes = figure("ur3: pick-and-place cycle, minimum-snap moves, computed torque", 4, 2.2)
+    panel(axes[0], "desired joint positions (the actual ones lie on them)", "angle (rad)", c["t"],
+          [(names[j], c[f"q_des{j + 1}"]) for j in range(n)])
+    panel(axes[1], "joint velocities", "velocity (rad/s)", c["t"], [(names[j], c[f"qd{j + 1}"]) for j in range(n)])
+    panel(axes[2], "computed-torque commands", "torque (N m)", c["t"], [(names[j], c[f"tau{j + 1}"]) for j in range(n)])
+    panel(axes[3], "tracking error", "error (µrad, µm)", c["t"],
+          [("max joint error (µrad)", 1e6 * c["joint_err"]), ("tool point (µm)", 1e6 * c["tool_err"])])
+    for ax in axes[:3]:
+        ax.legend(ncol=3, loc="best")
+    finish(fig, axes, out, "ur3_pick_place")
+
+
+PLOTS = {f.__name__: f for f in (update_rate, one_link_motor, simulated_loop, puma_controllers, task_space_controllers,
+                                 adaptive_controllers, crs_arm, ur3_pick_place)}
+
+
+def main(argv):
+    if len(argv) < 3:
+        print(__doc__.strip(), file=sys.stderr)
+        return 1
+    examples, out = pathlib.Path(argv[1]), pathlib.Path(argv[2])
+    names = argv[3:] or [n for n in PLOTS if (examples / n).is_dir()]
+    out.mkdir(parents=True, exist_ok=True)
+    status = 0
+    for name in names:
+        if name not in PLOTS:
+            print(f"plot_examples: no plot for '{name}' (one of {', '.join(PLOTS)})", file=sys.stderr)
+            status = 1
+            continue
+        try:
+            PLOTS[name](examples / name, out)
+            print(f"{out / name}.png, .svg")
+        except (OSError, KeyError, ValueError, IndexError) as e:
+            print(f"plot_examples: {name}: {type(e).__name__}: {e}", file=sys.stderr)
+            status = 1
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
