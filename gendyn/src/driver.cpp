@@ -233,6 +233,9 @@ std::vector<std::pair<std::string, passes::OpCount>> run_stages(ir::Kernel& k, c
                                                                 const passes::PipelineHooks& hooks, StageClock& clock) {
   const std::string back = clock.current();
   clock.enter("count");  // the passes time themselves
+  // Ids from the structure alone before any pass sees them (the lowering makes nodes in GiNaC's
+  // term order, which follows memory addresses).
+  k = ir::canonicalize(k);
   std::vector<std::pair<std::string, passes::OpCount>> st{{"lowered", passes::count_ops(k)}};
   const std::vector<std::string> names = passes::stage_names(pipeline);
   for (std::size_t i = 0; i < pipeline.size(); ++i) {
@@ -320,15 +323,14 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
       clock.enter("select");
     }
     const Candidate* c = &plain;
-    // The transform list has no inertia in it: only a different GiNaC term order could make its
-    // "regrouped" twin cheaper. Nor have the Jacobians: for them the cheaper twin is kept, but it
-    // is the same kernel in another term order, so it carries no regrouping note.
-    static const std::set<std::string> kKinematic = {"jacobian", "jacobian_tool", "frame_jacobians", "frame_jacobians_local",
-                                                      "jacobian_dot"};
-    if (grouped && rep.kernel != "transforms" && grouped->final_counts[i].total() < plain.final_counts[i].total()) {
+    // The transform list and the Jacobians have no inertia in them: their regrouped twins are the
+    // same kernels (the lowering does not depend on GiNaC's term order), never cheaper.
+    static const std::set<std::string> kKinematic = {"transforms", "jacobian", "jacobian_tool", "frame_jacobians",
+                                                      "frame_jacobians_local", "jacobian_dot"};
+    if (grouped && !kKinematic.count(rep.kernel) && grouped->final_counts[i].total() < plain.final_counts[i].total()) {
       c = &*grouped;
       *chosen[i] = *grouped->ks.all()[i];
-      rep.regrouped = !kKinematic.count(rep.kernel);
+      rep.regrouped = true;
     }
     rep.stages.insert(rep.stages.end(), c->stages[i].begin(), c->stages[i].end());
     r.report.push_back(rep);
@@ -374,7 +376,8 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     ks.base = std::move(rg.base);
   }
   if (opt.kernels.count("inverse_kinematics") && !d.coupled) {
-    // Last of all: it makes GiNaC symbols of its own, which must not reorder the terms above.
+    // The search makes GiNaC symbols of its own; since the lowering does not depend on GiNaC's term
+    // order, they change nothing in the kernels above.
     sym::IkPlan plan;
     clock.enter("ik search");
     if (opt.ik_budget <= 0) {

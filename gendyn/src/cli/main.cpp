@@ -4,7 +4,6 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include <sys/personality.h>
 #include <unistd.h>
 
 #include <cctype>
@@ -98,21 +97,7 @@ void write_with(const std::string& dir, const std::vector<GeneratedFile>& files,
 }
 }  // namespace depfile
 
-// GiNaC orders the terms of sums and products by hash values that include the addresses of its
-// type descriptors, so with address-space randomisation two runs can group the same expression
-// differently and emit different (equivalent) code. Same input must give the same bytes: run
-// gendyn itself with randomisation off (re-exec once), where the kernel allows it.
-void make_addresses_reproducible(char** argv) {
-  int current = personality(0xffffffff);
-  if (current == -1 || (current & ADDR_NO_RANDOMIZE) || std::getenv("GENDYN_REEXECED")) return;
-  if (personality(static_cast<unsigned long>(current) | ADDR_NO_RANDOMIZE) == -1) return;
-  setenv("GENDYN_REEXECED", "1", 1);
-  execv("/proc/self/exe", argv);
-  // exec failed: carry on; the output is still correct, only possibly grouped differently.
-}
-
 int main(int argc, char** argv) {
-  make_addresses_reproducible(argv);
   const auto start = std::chrono::steady_clock::now();  // for --time-passes
   CLI::App app{"gendyn: robot description -> specialised C++ kinematics and dynamics kernels"};
   std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report, export_format, tip;

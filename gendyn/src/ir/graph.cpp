@@ -55,7 +55,7 @@ NodeId Graph::make(Op op, std::vector<NodeId> args, std::int32_t ival, double va
   if (op == Op::kAdd || op == Op::kMul) {
     // Commutative: one canonical operand order, by structure rather than by id, so that a+b and
     // b+a are one node and the order never depends on how (or in which order) they were built.
-    std::stable_sort(args.begin(), args.end(), [&](NodeId a, NodeId b) { return shash_[a] < shash_[b]; });
+    std::sort(args.begin(), args.end(), [&](NodeId a, NodeId b) { return structural_less(a, b); });
   }
   Key key{op, ival, std::bit_cast<std::uint64_t>(value), args};
   auto it = index_.find(key);
@@ -65,6 +65,23 @@ NodeId Graph::make(Op op, std::vector<NodeId> args, std::int32_t ival, double va
   shash_.push_back(structural_hash(nodes_.back(), ""));
   index_.emplace(std::move(key), id);
   return id;
+}
+
+int Graph::structural_compare(NodeId a, NodeId b) const {
+  if (a == b) return 0;
+  if (shash_[a] != shash_[b]) return shash_[a] < shash_[b] ? -1 : 1;
+  // A hash collision (or two equal structures built apart): compare the structure itself.
+  const Node &x = nodes_[a], &y = nodes_[b];
+  auto cmp = [](auto u, auto v) { return u < v ? -1 : (v < u ? 1 : 0); };
+  if (int c = cmp(x.op, y.op)) return c;
+  if (x.op == Op::kInput) return inputs_[static_cast<std::size_t>(x.ival)].access.compare(inputs_[static_cast<std::size_t>(y.ival)].access);
+  if (int c = cmp(x.ival, y.ival)) return c;
+  if (int c = cmp(std::bit_cast<std::uint64_t>(x.value), std::bit_cast<std::uint64_t>(y.value))) return c;
+  if (int c = label(a).compare(label(b))) return c;
+  if (int c = cmp(x.args.size(), y.args.size())) return c;
+  for (std::size_t i = 0; i < x.args.size(); ++i)
+    if (int c = structural_compare(x.args[i], y.args[i])) return c;
+  return 0;
 }
 
 NodeId Graph::constant(double v, const std::string& label, const std::string& note) {
@@ -183,6 +200,35 @@ std::vector<double> evaluate(const Kernel& k, const std::function<double(const I
   std::vector<double> out;
   out.reserve(k.outputs.size());
   for (const Output& o : k.outputs) out.push_back(v[o.node]);
+  return out;
+}
+
+Kernel canonicalize(const Kernel& k) {
+  const Graph& g = k.graph;
+  Kernel out;
+  out.name = k.name;
+  std::vector<Input> inputs = g.inputs();
+  std::sort(inputs.begin(), inputs.end(), [](const Input& a, const Input& b) {
+    if (a.kind != b.kind) return a.kind < b.kind;
+    if (a.index != b.index) return a.index < b.index;
+    return a.access < b.access;
+  });
+  for (const Input& in : inputs) out.graph.input(in);
+  std::vector<NodeId> map(g.size(), 0);
+  for (NodeId id : topo_order(k)) {
+    const Node& n = g.node(id);
+    if (n.op == Op::kConst) {
+      map[id] = out.graph.constant(n.value, g.label(id), g.note(id));
+    } else if (n.op == Op::kInput) {
+      map[id] = out.graph.input(g.inputs()[static_cast<std::size_t>(n.ival)]);
+    } else {
+      std::vector<NodeId> args;
+      args.reserve(n.args.size());
+      for (NodeId a : n.args) args.push_back(map[a]);
+      map[id] = out.graph.make(n.op, std::move(args), n.ival, n.value);
+    }
+  }
+  for (const Output& o : k.outputs) out.outputs.push_back({o.array, o.index, map[o.node]});
   return out;
 }
 

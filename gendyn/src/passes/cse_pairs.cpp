@@ -55,14 +55,28 @@ ir::Kernel cse_pairs(const ir::Kernel& in) {
       seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
       for (auto k : seen) ++count[kind][k];
     }
+    // The most frequent pair; among equally frequent ones, by a hash of the pair's structure and,
+    // should two pairs share it, by their structure (kind, then the operands in structural order):
+    // never by node ids or the hash table's iteration order.
     int best_kind = -1, best_count = 1;
     std::uint64_t best = 0, best_hash = 0;
+    auto ordered = [&](std::uint64_t k) {
+      NodeId a = static_cast<NodeId>(k >> 32), b = static_cast<NodeId>(k & 0xffffffffu);
+      return g.structural_less(b, a) ? std::pair{b, a} : std::pair{a, b};
+    };
+    auto structurally_before = [&](int kind, std::uint64_t k) {
+      if (kind != best_kind) return kind < best_kind;
+      const auto [a, b] = ordered(k);
+      const auto [x, y] = ordered(best);
+      if (int c = g.structural_compare(a, x)) return c < 0;
+      return g.structural_compare(b, y) < 0;
+    };
     for (int kind = 0; kind < 2; ++kind)
       for (const auto& [k, c] : count[kind]) {
         NodeId a = static_cast<NodeId>(k >> 32), b = static_cast<NodeId>(k & 0xffffffffu);
         std::uint64_t ha = g.shash(a), hb = g.shash(b);
         std::uint64_t h = (std::min(ha, hb) * 0x9E3779B97F4A7C15ull) ^ std::max(ha, hb) ^ static_cast<std::uint64_t>(kind);
-        if (c > best_count || (c == best_count && h < best_hash)) {
+        if (c > best_count || (c == best_count && (h < best_hash || (h == best_hash && structurally_before(kind, k))))) {
           best_kind = kind;
           best_count = c;
           best = k;
@@ -70,10 +84,9 @@ ir::Kernel cse_pairs(const ir::Kernel& in) {
         }
       }
     if (best_kind < 0) break;
-    NodeId a = static_cast<NodeId>(best >> 32), b = static_cast<NodeId>(best & 0xffffffffu);
+    const auto [a, b] = ordered(best);
     Op op = best_kind == 0 ? Op::kAdd : Op::kMul;
     std::vector<NodeId> ab{a, b};
-    std::sort(ab.begin(), ab.end(), [&](NodeId x, NodeId y) { return g.shash(x) != g.shash(y) ? g.shash(x) < g.shash(y) : x < y; });
     NodeId pair = g.make(op, ab);
     for (auto& [id, list] : lists) {
       if (list.size() < 3 || g.node(id).op != op) continue;

@@ -31,7 +31,7 @@ class Factorer {
     NodeId best = 0;
     int best_count = 1;
     for (const auto& [f, c] : count) {
-      bool better = c > best_count || (c == best_count && c > 1 && g_.shash(f) < g_.shash(best));
+      bool better = c > best_count || (c == best_count && c > 1 && g_.structural_less(f, best));
       if (better) {
         best = f;
         best_count = c;
@@ -63,7 +63,7 @@ class Factorer {
 
   NodeId product(std::vector<NodeId> f) {
     if (f.empty()) return g_.constant(1);
-    std::sort(f.begin(), f.end(), [&](NodeId a, NodeId b) { return g_.shash(a) != g_.shash(b) ? g_.shash(a) < g_.shash(b) : a < b; });
+    std::sort(f.begin(), f.end(), [&](NodeId a, NodeId b) { return g_.structural_less(a, b); });
     return g_.mul(f);
   }
 

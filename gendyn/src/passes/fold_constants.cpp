@@ -19,12 +19,9 @@ using ir::Op;
 
 constexpr std::size_t kMaxLabel = 60;
 
-// Canonical operand order that does not depend on node ids (see Graph::shash).
+// Canonical operand order that does not depend on node ids (see Graph::structural_less).
 void canonical_sort(const Graph& g, std::vector<NodeId>::iterator b, std::vector<NodeId>::iterator e) {
-  std::sort(b, e, [&](NodeId x, NodeId y) {
-    std::uint64_t hx = g.shash(x), hy = g.shash(y);
-    return hx != hy ? hx < hy : x < y;
-  });
+  std::sort(b, e, [&](NodeId x, NodeId y) { return g.structural_less(x, y); });
 }
 
 std::string label_text(const Graph& g, NodeId c) {

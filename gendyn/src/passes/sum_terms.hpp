@@ -13,7 +13,7 @@ namespace gendyn::passes::detail {
 struct SumTerm {
   ir::NodeId node = 0;               // the operand as it is (in the new graph)
   bool negative = false;
-  std::vector<ir::NodeId> factors;  // multiset, sorted by id
+  std::vector<ir::NodeId> factors;  // multiset, in structural order (Graph::structural_less)
 };
 
 // `squares_as_pairs`: x^2 contributes x twice (so x·x and x^2 look alike).
@@ -40,7 +40,7 @@ inline std::vector<SumTerm> sum_terms(const ir::RewriteCtx& c, bool squares_as_p
         t.factors.push_back(f);
       }
     }
-    std::sort(t.factors.begin(), t.factors.end());
+    std::sort(t.factors.begin(), t.factors.end(), [&](ir::NodeId x, ir::NodeId y) { return g.structural_less(x, y); });
     terms.push_back(std::move(t));
   }
   return terms;

@@ -294,11 +294,14 @@ class Solver {
       const double v = value(e, at);
       return {v, std::abs(v)};
     }
+    std::vector<double> v;
+    v.reserve(e.nops());
+    for (std::size_t i = 0; i < e.nops(); ++i) v.push_back(value(e.op(i), at));
+    std::sort(v.begin(), v.end());  // the terms' order, not GiNaC's
     Num r;
-    for (std::size_t i = 0; i < e.nops(); ++i) {
-      const double v = value(e.op(i), at);
-      r.value += v;
-      r.size += std::abs(v);
+    for (double x : v) {
+      r.value += x;
+      r.size += std::abs(x);
     }
     return r;
   }
@@ -309,10 +312,51 @@ class Solver {
     if (std::abs(r.value) > 1e-9 * r.size + 1e-300) throw std::logic_error("ik: a derived equation does not hold: " + q.source);
   }
 
+  // The value of `e` with the symbols of `at`. A sum or product adds or multiplies its operands'
+  // values in sorted order, so the rounding (and every decision made on it) does not depend on
+  // GiNaC's term order, which follows memory addresses.
   static double value(const ex& e, const exmap& at) {
-    ex v = e.subs(at).evalf();
-    if (!is_a<numeric>(v) || !ex_to<numeric>(v).is_real()) throw std::logic_error("ik: expression did not evaluate to a number");
-    return ex_to<numeric>(v).to_double();
+    using namespace GiNaC;
+    double r;
+    if (is_a<numeric>(e)) {
+      if (!ex_to<numeric>(e).is_real()) throw std::logic_error("ik: expression did not evaluate to a number");
+      r = ex_to<numeric>(e).to_double();
+    } else if (is_a<symbol>(e)) {
+      auto it = at.find(e);
+      if (it == at.end() || !is_a<numeric>(it->second)) throw std::logic_error("ik: expression did not evaluate to a number");
+      r = ex_to<numeric>(it->second).to_double();
+    } else if (is_a<GiNaC::constant>(e)) {
+      r = ex_to<numeric>(e.evalf()).to_double();
+    } else if (is_a<GiNaC::add>(e) || is_a<GiNaC::mul>(e)) {
+      std::vector<double> v;
+      v.reserve(e.nops());
+      for (std::size_t i = 0; i < e.nops(); ++i) v.push_back(value(e.op(i), at));
+      std::sort(v.begin(), v.end());
+      const bool sum = is_a<GiNaC::add>(e);
+      r = sum ? 0.0 : 1.0;
+      for (double x : v) r = sum ? r + x : r * x;
+    } else if (is_a<GiNaC::power>(e)) {
+      const ex& k = e.op(1);
+      const double b = value(e.op(0), at);
+      if (is_a<numeric>(k) && ex_to<numeric>(k).is_integer()) {
+        const long n = ex_to<numeric>(k).to_long();
+        double p = 1.0;
+        for (long i = 0; i < std::labs(n); ++i) p *= b;
+        r = n < 0 ? 1.0 / p : p;
+      } else {
+        r = std::pow(b, value(k, at));
+      }
+    } else if (is_ex_the_function(e, sin)) {
+      r = std::sin(value(e.op(0), at));
+    } else if (is_ex_the_function(e, cos)) {
+      r = std::cos(value(e.op(0), at));
+    } else if (is_ex_the_function(e, tan)) {
+      r = std::tan(value(e.op(0), at));
+    } else {
+      throw std::logic_error("ik: expression did not evaluate to a number");
+    }
+    if (std::isnan(r)) throw std::logic_error("ik: expression did not evaluate to a number");
+    return r;
   }
 
   // False when it was not formed (built from an entry over max_terms).
@@ -528,8 +572,7 @@ class Solver {
   long work_ = 0, checks_ = 0;
   long skipped_ = 0;    // entries and squared lengths not formed (over max_terms)
   bool tool_off_ = false;  // the tool was taken off the target (make_symbols)
-  // Stands for an entry that was not formed (mul()). Made after every other symbol: GiNaC orders terms
-  // by hashes that include symbol serial numbers, so an earlier one would reorder the kernels' terms.
+  // Stands for an entry that was not formed (mul()).
   ex big_;
 };
 

@@ -4,6 +4,8 @@
 #include "gendyn/ir/linear_solve.hpp"
 #include "gendyn/sym/aba.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -14,75 +16,138 @@ namespace {
 
 using GiNaC::ex;
 
+// GiNaC orders the terms of a sum by hash values that include memory addresses (of its type
+// descriptors) and symbol serial numbers, and more than the order follows from it: a sum that is a
+// factor of a product, or the base of an integer power, is stored with its *first* term's
+// coefficient positive (GiNaC's mul::eval and power::eval), so one run holds k*(a - b) where another
+// holds -k*(b - a). The lowering takes that choice back out: every sum is lowered with the sign
+// that makes its structurally least term (Graph::structural_less, independent of GiNaC) positive,
+// and the sign it took out travels up as a flag into the product, power or sum that uses it. The
+// IR is then the same in every run, process and build, whatever order GiNaC used.
 class Lowerer {
  public:
   Lowerer(const Derivation& d, ir::Graph& g, const ExNodeMap* bound = nullptr) : g_(g), bound_(bound) {
     for (const auto& [s, info] : d.symbols) table_.emplace(s, &info);
   }
 
-  ir::NodeId operator()(const ex& e) {
+  ir::NodeId operator()(const ex& e) { return materialize(signed_node(e)); }
+
+ private:
+  // The value of an expression as ±node: node is sign-canonical, negative says which.
+  struct Signed {
+    ir::NodeId node;
+    bool negative = false;
+  };
+
+  ir::Graph& g_;
+  const ExNodeMap* bound_;
+  std::unordered_map<ex, const SymbolInfo*, std::hash<ex>, GiNaC::ex_is_equal> table_;
+  std::unordered_map<ex, Signed, std::hash<ex>, GiNaC::ex_is_equal> memo_;
+
+  bool plain_const(ir::NodeId id) const { return g_.node(id).op == ir::Op::kConst && g_.label(id).empty(); }
+
+  // -x in the shape GiNaC gives it: a product's numeric coefficient negated (dropped when it
+  // becomes 1), a sum's terms negated, else a product with -1.
+  ir::NodeId negate(ir::NodeId id) {
+    const ir::Node n = g_.node(id);  // a copy: building nodes may reallocate the node table
+    if (plain_const(id)) return g_.constant(-n.value);
+    if (n.op == ir::Op::kNeg) return n.args[0];
+    if (n.op == ir::Op::kAdd) {
+      std::vector<ir::NodeId> terms;
+      for (ir::NodeId a : n.args) terms.push_back(negate(a));
+      return g_.add(std::move(terms));
+    }
+    if (n.op == ir::Op::kMul) {
+      std::vector<ir::NodeId> f = n.args;
+      auto c = std::find_if(f.begin(), f.end(), [&](ir::NodeId a) { return plain_const(a); });
+      if (c == f.end()) {
+        f.push_back(g_.constant(-1));
+      } else if (g_.node(*c).value == -1.0) {
+        f.erase(c);
+      } else {
+        *c = g_.constant(-g_.node(*c).value);
+      }
+      return g_.mul(std::move(f));
+    }
+    return g_.mul({id, g_.constant(-1)});
+  }
+
+  ir::NodeId materialize(const Signed& s) { return s.negative ? negate(s.node) : s.node; }
+
+  Signed signed_node(const ex& e) {
     auto it = memo_.find(e);
     if (it != memo_.end()) return it->second;
-    ir::NodeId r = go(e);
+    Signed r = go(e);
     memo_.emplace(e, r);
     return r;
   }
 
- private:
-  ir::Graph& g_;
-  const ExNodeMap* bound_;
-  std::unordered_map<ex, const SymbolInfo*, std::hash<ex>, GiNaC::ex_is_equal> table_;
-  std::unordered_map<ex, ir::NodeId, std::hash<ex>, GiNaC::ex_is_equal> memo_;
-
-  ir::NodeId go(const ex& e) {
+  Signed go(const ex& e) {
     using namespace GiNaC;
     if (is_a<numeric>(e)) {
       const numeric& n = ex_to<numeric>(e);
       if (!n.is_real()) throw std::domain_error("lower: complex number in a kernel");
-      return g_.constant(n.to_double());
+      const double v = n.to_double();
+      return {g_.constant(std::abs(v)), v < 0};
     }
-    if (is_a<constant>(e)) return g_.constant(ex_to<numeric>(e.evalf()).to_double(), "pi");
+    if (is_a<constant>(e)) return {g_.constant(ex_to<numeric>(e.evalf()).to_double(), "pi")};
     if (is_a<symbol>(e)) {
       if (bound_) {
         auto b = bound_->find(e);
-        if (b != bound_->end()) return b->second;
+        if (b != bound_->end()) return {b->second};
       }
       auto it = table_.find(e);
       if (it == table_.end()) throw std::logic_error("lower: unknown symbol " + ex_to<symbol>(e).get_name());
       const SymbolInfo& info = *it->second;
-      if (info.kind == SymbolInfo::Kind::kInput) return g_.input(info.input);
-      return g_.constant(info.value, info.label);
+      if (info.kind == SymbolInfo::Kind::kInput) return {g_.input(info.input)};
+      return {g_.constant(info.value, info.label)};
     }
     if (is_a<add>(e)) {
+      std::vector<Signed> terms;
+      for (std::size_t i = 0; i < e.nops(); ++i) terms.push_back(signed_node(e.op(i)));
+      // The sign that makes the least term (by structure; ties: the positive one) positive.
+      const Signed* lead = &terms[0];
+      for (const Signed& t : terms) {
+        const int c = g_.structural_compare(t.node, lead->node);
+        if (c < 0 || (c == 0 && lead->negative && !t.negative)) lead = &t;
+      }
+      const bool flip = lead->negative;
       std::vector<ir::NodeId> args;
-      for (std::size_t i = 0; i < e.nops(); ++i) args.push_back((*this)(e.op(i)));
-      return g_.add(std::move(args));
+      for (const Signed& t : terms) args.push_back(t.negative != flip ? negate(t.node) : t.node);
+      return {g_.add(std::move(args)), flip};
     }
     if (is_a<mul>(e)) {
       std::vector<ir::NodeId> args;
-      for (std::size_t i = 0; i < e.nops(); ++i) args.push_back((*this)(e.op(i)));
-      return g_.mul(std::move(args));
+      bool negative = false;
+      for (std::size_t i = 0; i < e.nops(); ++i) {
+        const Signed f = signed_node(e.op(i));
+        negative = negative != f.negative;
+        if (!(plain_const(f.node) && g_.node(f.node).value == 1.0)) args.push_back(f.node);  // a coefficient of ±1
+      }
+      return {g_.mul(std::move(args)), negative};
     }
     if (is_a<power>(e)) {
-      ir::NodeId base = (*this)(e.op(0));
       ex expo = e.op(1);
       if (is_a<numeric>(expo)) {
         const numeric& k = ex_to<numeric>(expo);
         if (k.is_integer()) {
-          int n = k.to_int();
-          if (n < 0) return g_.div(g_.constant(1), n == -1 ? base : g_.pow(base, -n));
-          return g_.pow(base, n);
+          const Signed base = signed_node(e.op(0));
+          const int n = k.to_int();
+          const bool negative = base.negative && n % 2 != 0;
+          if (n < 0) return {g_.div(g_.constant(1), n == -1 ? base.node : g_.pow(base.node, -n)), negative};
+          return {g_.pow(base.node, n), negative};
         }
-        if (k == numeric(1, 2)) return g_.sqrt(base);
-        if (k == numeric(-1, 2)) return g_.div(g_.constant(1), g_.sqrt(base));
+        const ir::NodeId base = (*this)(e.op(0));
+        if (k == numeric(1, 2)) return {g_.sqrt(base)};
+        if (k == numeric(-1, 2)) return {g_.div(g_.constant(1), g_.sqrt(base))};
       }
       throw std::domain_error("lower: unsupported power in a kernel");
     }
-    if (is_ex_the_function(e, sin)) return g_.sin((*this)(e.op(0)));
-    if (is_ex_the_function(e, cos)) return g_.cos((*this)(e.op(0)));
+    if (is_ex_the_function(e, sin)) return {g_.sin((*this)(e.op(0)))};
+    if (is_ex_the_function(e, cos)) return {g_.cos((*this)(e.op(0)))};
     if (is_ex_the_function(e, tan)) {
       ir::NodeId a = (*this)(e.op(0));
-      return g_.div(g_.sin(a), g_.cos(a));
+      return {g_.div(g_.sin(a), g_.cos(a))};
     }
     throw std::domain_error("lower: unsupported expression in a kernel");
   }
@@ -150,9 +215,8 @@ const ir::Kernel* KernelSet::find(const std::string& name) const {
 
 namespace {
 
-// The IR input for joint i's q, q̇ or applied force τ. τ is an input of the IR only: a GiNaC symbol
-// for it would shift the creation order by which GiNaC orders terms, and with it the operation
-// counts of every other kernel.
+// The IR input for joint i's q, q̇ or applied force τ (τ is an input of the IR only: no GiNaC
+// expression uses it).
 ir::Input joint_input(const Derivation& d, ir::InputKind kind, int i) {
   const auto u = static_cast<std::size_t>(i);
   const GiNaC::symbol& s = kind == ir::InputKind::kQd ? d.qd[u] : d.q[u];

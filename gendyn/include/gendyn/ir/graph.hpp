@@ -2,8 +2,9 @@
 // gendyn's own expression DAG. Nodes are hash-consed: building the same operation on the same
 // operands twice returns the same node, so structurally equal subexpressions are shared by
 // construction and every consumer (passes, counting, emission) sees a DAG, never a tree.
-// Commutative operands (Add, Mul) are kept in one canonical order (by structural hash), so the
-// graph never depends on the order its builder happened to use.
+// Commutative operands (Add, Mul) are kept in one canonical order (by structure: structural hash,
+// ties broken by a full structural comparison), so the graph never depends on the order its
+// builder happened to use.
 
 #include <cstdint>
 #include <functional>
@@ -72,6 +73,13 @@ class Graph {
   // Structural hash: equal for equal expressions in any graph, whatever their ids. Passes order
   // commutative operands by it, so the order survives rebuilding (idempotence, determinism).
   std::uint64_t shash(NodeId id) const { return shash_[id]; }
+  // A total order on nodes by structure alone: by structural hash, and where two differ in
+  // structure but share a hash, by op, integer, value, label (an input: its access string) and
+  // operands in turn. 0 only for structurally equal nodes (in one graph: the same node). Every
+  // decision that must not depend on the order nodes were made in (operand order, pass
+  // tie-breaks) uses it rather than node ids.
+  int structural_compare(NodeId a, NodeId b) const;
+  bool structural_less(NodeId a, NodeId b) const { return structural_compare(a, b) < 0; }
   std::size_t size() const { return nodes_.size(); }
   const std::vector<Input>& inputs() const { return inputs_; }
   // Symbolic origin of a constant ("m2*L2^2"), empty if none is known. Constants with equal
@@ -126,6 +134,12 @@ std::vector<int> use_counts(const Kernel& k);
 
 // Evaluates every output; `input_value` gives the value of graph input i.
 std::vector<double> evaluate(const Kernel& k, const std::function<double(const Input&)>& input_value);
+
+// The kernel rebuilt with ids that depend on its structure only: inputs sorted (kind, index,
+// access), then every reachable node in topo_order. Two kernels with equal structure and outputs
+// become identical, whatever order their builders made nodes in (the lowering follows GiNaC's
+// term order, which follows memory addresses).
+Kernel canonicalize(const Kernel& k);
 
 // Copies the part of `from` reachable from `roots` into `to`; returns the new ids of the roots.
 std::vector<NodeId> copy_into(const Graph& from, const std::vector<NodeId>& roots, Graph& to);
