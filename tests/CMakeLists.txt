@@ -101,7 +101,8 @@ set_tests_properties(consumer_project PROPERTIES LABELS "package" TIMEOUT 600)
 
 # Generation-time bounds (issue 14): the raw stage and the IK search within their budgets, with
 # notes; --time-passes. Its own small program (no generated model libraries).
-add_executable(generation_tests main.cpp reference/numeric_rnea.cpp test_generation_budget.cpp)
+# Also output that does not depend on memory addresses (issue 15): generate() twice in one process.
+add_executable(generation_tests main.cpp reference/numeric_rnea.cpp test_generation_budget.cpp test_determinism.cpp)
 target_include_directories(generation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(generation_tests PRIVATE gendyn::core Catch2::Catch2 Eigen3::Eigen)
 target_compile_definitions(generation_tests PRIVATE
@@ -111,6 +112,25 @@ target_compile_definitions(generation_tests PRIVATE
 add_dependencies(generation_tests gendyn)
 gendyn_warnings(generation_tests)
 catch_discover_tests(generation_tests TEST_PREFIX "generation: ")
+# Output that does not depend on memory addresses (issue 15): the CLI on every shipped model and
+# test URDF under several address layouts (randomised twice, fixed in the legacy mmap layout).
+add_test(NAME address_independence
+         COMMAND ${CMAKE_COMMAND} -DGENDYN=$<TARGET_FILE:gendyn> -DSRC=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/address_check -P ${CMAKE_CURRENT_SOURCE_DIR}/check_address_independence.cmake)
+set_tests_properties(address_independence PROPERTIES TIMEOUT 600)
+# ... nor on the build: gendyn built with clang-14 (RelWithDebInfo, in tests/clang_gendyn/) writes
+# the same bytes as this build's for every model. It builds gendyn once more (a few minutes on two
+# cores; kept between runs), so it takes both of ctest's slots and is labelled long.
+find_program(GENDYN_CLANGXX clang++-14)
+if(GENDYN_CLANGXX)
+  add_test(NAME clang_build_output
+           COMMAND ${CMAKE_COMMAND} -DGENDYN=$<TARGET_FILE:gendyn> -DSRC=${PROJECT_SOURCE_DIR} -DCLANGXX=${GENDYN_CLANGXX}
+                   -DBIN=${CMAKE_CURRENT_BINARY_DIR}/clang_gendyn -DWORK=${CMAKE_CURRENT_BINARY_DIR}/clang_check -DJOBS=2
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_clang_build.cmake)
+  set_tests_properties(clang_build_output PROPERTIES LABELS long TIMEOUT 1800 PROCESSORS 2)
+else()
+  message(STATUS "gendyn: clang++-14 not found, clang_build_output not run")
+endif()
 # Generation time and peak memory for general-geometry chains of 5 and 7 joints and ur3, recorded
 # (bench/gen_time.sh; figures in bench/README.md), never asserted.
 add_test(NAME generation_time COMMAND ${PROJECT_SOURCE_DIR}/bench/gen_time.sh $<TARGET_FILE:gendyn>)

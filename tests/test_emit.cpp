@@ -23,8 +23,8 @@ std::string slurp(const std::filesystem::path& p) {
 }
 }  // namespace
 
-// Same input, same bytes, run to run. (Within one process GiNaC numbers its symbols globally, so
-// a second derivation may group terms differently; each gendyn run derives the same sequence.)
+// Same input, same bytes, run to run (every model and address layout: test_determinism.cpp and
+// check_address_independence.cmake).
 TEST_CASE("generation is deterministic and carries a banner", "[emit]") {
   namespace fs = std::filesystem;
   auto m = model::load_model(GENDYN_MODELS_DIR "/report_rrr.yaml");
