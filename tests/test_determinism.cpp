@@ -48,6 +48,8 @@ std::map<std::string, std::string> outputs(const std::string& path) {
   for (const emit::GeneratedFile& f : r.files) out[f.name] = f.content;
   out["report.json"] = report_json(m, r.report);
   for (const std::string& note : r.notes) out["notes"] += note + "\n";
+  // The raw stage's work, to the unit: whether it fits its budget must not depend on addresses either.
+  for (const KernelReport& k : r.report) out["raw work"] += k.kernel + " " + std::to_string(k.raw_work) + "\n";
   return out;
 }
 

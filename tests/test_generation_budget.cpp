@@ -124,7 +124,7 @@ TEST_CASE("a raw stage over its budget is left out with a note and the cheap one
   const model::RobotModel m = model::load_model(shipped("ur3.yaml"));
   GenerateOptions o;
   o.kernels = {};
-  o.raw_budget = 50'000;  // the transforms need about 7e3 units, the dynamics about 3e6
+  o.raw_budget = 50'000;  // the transforms need about 3e3 units, the dynamics about 2.2e6
   const GenerateResult r = generate(m, o);
   REQUIRE(find(r, "transforms"));
   CHECK(has_stage(*find(r, "transforms"), "raw"));

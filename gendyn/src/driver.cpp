@@ -103,6 +103,10 @@ class StageClock {
 // from its factors' expanded forms (the number of terms it can have, times the factors each term
 // carries) and charged: the expansion stops deterministically once a kernel has spent its budget,
 // before the blow-up rather than after it. The result is GiNaC's expanded form, as e.expand().
+// What is charged depends on the expressions alone, not on GiNaC's term order (memory addresses):
+// subexpressions are told apart by structure, not by object; a sum and its negation, one of which
+// GiNaC makes inside a product by the sign of the sum's hash-first term, are expanded once; and a
+// product's numeric coefficient costs nothing (-x*y costs what x*y does, and is x*y expanded once).
 class RawExpander {
  public:
   struct Exhausted {};
@@ -118,11 +122,34 @@ class RawExpander {
     double terms = 1, factors = 1;  // terms of the sum, factors of all its terms together
   };
 
+  // Factors of one term, its numeric coefficient not counted.
+  static double factors_of(const GiNaC::ex& t) {
+    using namespace GiNaC;
+    if (!is_a<mul>(t)) return 1;
+    const std::size_t n = t.nops();
+    return static_cast<double>(is_a<numeric>(t.op(n - 1)) ? n - 1 : n);
+  }
+
   Expanded walk(const GiNaC::ex& e) {
     using namespace GiNaC;
     if (e.nops() == 0) return {e};  // symbols and numbers
-    const basic* key = &ex_to<basic>(e);
-    if (auto it = memo_.find(key); it != memo_.end()) return it->second;
+    if (auto it = memo_.find(e); it != memo_.end()) return it->second;
+    if (is_a<add>(e)) {
+      if (auto it = memo_.find(-e); it != memo_.end()) {
+        Expanded x = it->second;
+        x.e = (-x.e).expand();
+        memo_.emplace(e, x);
+        return x;
+      }
+    }
+    if (is_a<mul>(e) && is_a<numeric>(e.op(e.nops() - 1))) {  // c·P costs what P costs
+      exvector f;
+      for (std::size_t i = 0; i + 1 < e.nops(); ++i) f.push_back(e.op(i));
+      Expanded x = walk(mul(f));
+      x.e = (x.e * e.op(e.nops() - 1)).expand();
+      memo_.emplace(e, x);
+      return x;
+    }
     std::vector<Expanded> ops;
     for (std::size_t i = 0; i < e.nops(); ++i) ops.push_back(walk(e.op(i)));
     exvector xs;
@@ -135,7 +162,7 @@ class RawExpander {
       r = ex(add(xs)).expand();
     } else if (is_a<mul>(e)) {
       double terms = 1, width = 0;  // result terms, factors per result term
-      for (const Expanded& o : ops) {
+      for (const Expanded& o : ops) {  // (no numeric coefficient: split off above)
         terms *= o.terms;
         width += o.factors / o.terms;
       }
@@ -154,13 +181,12 @@ class RawExpander {
     if (is_a<add>(r)) {
       x.terms = static_cast<double>(r.nops());
       x.factors = 0;
-      for (std::size_t i = 0; i < r.nops(); ++i) x.factors += is_a<mul>(r.op(i)) ? static_cast<double>(r.op(i).nops()) : 1.0;
-    } else if (is_a<mul>(r)) {
-      x.factors = static_cast<double>(r.nops());
+      for (std::size_t i = 0; i < r.nops(); ++i) x.factors += factors_of(r.op(i));
+    } else {
+      x.factors = factors_of(r);
     }
     charge(x.factors);
-    keep_.push_back(e);  // the key's object must outlive the memo
-    memo_.emplace(key, x);
+    memo_.emplace(e, x);
     return x;
   }
 
@@ -169,8 +195,8 @@ class RawExpander {
     if (left_ < 0) throw Exhausted{};
   }
 
-  std::unordered_map<const GiNaC::basic*, Expanded> memo_;
-  std::vector<GiNaC::ex> keep_;
+  // By structure (GiNaC's hash only picks the bucket; equality is structural).
+  std::unordered_map<GiNaC::ex, Expanded, std::hash<GiNaC::ex>, GiNaC::ex_is_equal> memo_;
   double left_ = 0;
 };
 
@@ -314,7 +340,9 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
       clock.enter("raw");
       const std::vector<GiNaC::ex> raw = raw_outputs(d, rep.kernel);
       if (!raw.empty()) {
-        if (const auto count = raw_count(raw, d, rep.kernel, expander, opt.raw_budget)) {
+        const auto count = raw_count(raw, d, rep.kernel, expander, opt.raw_budget);
+        rep.raw_work = expander.spent(opt.raw_budget);
+        if (count) {
           rep.stages.push_back({"raw", *count});
         } else {
           raw_skipped += (raw_skipped.empty() ? "" : ", ") + rep.kernel;
@@ -432,7 +460,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     }
     ks.forward_dynamics_aba = ir::Kernel{};
   }
-  if (!ks.update_params.outputs.empty()) r.report.push_back({"update_params", {{"final", passes::count_ops(ks.update_params)}}, false, ""});
+  if (!ks.update_params.outputs.empty()) r.report.push_back({"update_params", {{"final", passes::count_ops(ks.update_params)}}, false, "", 0});
   std::map<std::string, double> defaults(d.params.begin(), d.params.end());
   std::vector<double> derived = ir::evaluate(ks.update_params, [&](const ir::Input& in) { return defaults.at(in.name); });
   emit::EmitOptions eo;

@@ -35,9 +35,10 @@ struct GenerateOptions {
   // joints, so only worth it when the counts are read (the CLI asks for it with --report only).
   bool raw_stage = true;
   // Work budget of the raw stage, per kernel: the terms its expansion multiplies out, each weighted
-  // by its factors (bounded before each product is formed, so deterministic; about 0.2 µs and 30
-  // bytes each). Past it the kernel's raw stage is left out, with a note. The shipped ur3 needs
-  // 2.9e6 (dynamics); general geometry of five joints, more than the budget for three kernels.
+  // by its factors (bounded before each product is formed, and counted on the expressions alone,
+  // not on GiNaC's term order, so deterministic; about 0.2 µs and 30 bytes each). Past it the
+  // kernel's raw stage is left out, with a note. The shipped ur3 needs 2.2e6 (dynamics); general
+  // geometry of five joints, more than the budget for three kernels.
   static constexpr long kDefaultRawBudget = 8'000'000;
   long raw_budget = kDefaultRawBudget;
   // Work budget of the closed-form inverse-kinematics search (sym::IkOptions::budget); 0: no search.
@@ -52,6 +53,7 @@ struct KernelReport {
   std::vector<std::pair<std::string, passes::OpCount>> stages;  // stage name -> counts
   bool regrouped = false;  // derived from base parameters (cheaper than the model as written)
   std::string formulation;  // forward_dynamics only: "crba_ldlt" or "aba", whichever was cheaper
+  long raw_work = 0;  // work units the raw stage spent (GenerateOptions::raw_budget; past it: all of it)
 };
 
 struct GenerateResult {
