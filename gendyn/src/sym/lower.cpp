@@ -21,9 +21,11 @@ using GiNaC::ex;
 // factor of a product, or the base of an integer power, is stored with its *first* term's
 // coefficient positive (GiNaC's mul::eval and power::eval), so one run holds k*(a - b) where another
 // holds -k*(b - a). The lowering takes that choice back out: every sum is lowered with the sign
-// that makes its structurally least term (Graph::structural_less, independent of GiNaC) positive,
-// and the sign it took out travels up as a flag into the product, power or sum that uses it. The
-// IR is then the same in every run, process and build, whatever order GiNaC used.
+// that makes most of its terms positive (on a tie: its structurally least term, by
+// Graph::structural_less, which does not depend on GiNaC), and the sign it took out travels up as a
+// flag into the product, power or sum that uses it; where a negative sum is needed as it is, it is
+// the free negation of the one node. The IR is then the same in every run, process and build,
+// whatever order GiNaC used, and a sum and its negation share their work.
 class Lowerer {
  public:
   Lowerer(const Derivation& d, ir::Graph& g, const ExNodeMap* bound = nullptr) : g_(g), bound_(bound) {
@@ -72,7 +74,12 @@ class Lowerer {
     return g_.mul({id, g_.constant(-1)});
   }
 
-  ir::NodeId materialize(const Signed& s) { return s.negative ? negate(s.node) : s.node; }
+  // The value itself: a negative sum as the negation of its (shared) node, anything else negated
+  // in GiNaC's shape.
+  ir::NodeId materialize(const Signed& s) {
+    if (!s.negative) return s.node;
+    return g_.node(s.node).op == ir::Op::kAdd ? g_.neg(s.node) : negate(s.node);
+  }
 
   Signed signed_node(const ex& e) {
     auto it = memo_.find(e);
@@ -105,13 +112,16 @@ class Lowerer {
     if (is_a<add>(e)) {
       std::vector<Signed> terms;
       for (std::size_t i = 0; i < e.nops(); ++i) terms.push_back(signed_node(e.op(i)));
-      // The sign that makes the least term (by structure; ties: the positive one) positive.
+      // The sign that makes most terms positive; on a tie, the least term (by structure; among
+      // equal ones, a positive one).
       const Signed* lead = &terms[0];
       for (const Signed& t : terms) {
         const int c = g_.structural_compare(t.node, lead->node);
         if (c < 0 || (c == 0 && lead->negative && !t.negative)) lead = &t;
       }
-      const bool flip = lead->negative;
+      const auto negative = std::count_if(terms.begin(), terms.end(), [](const Signed& t) { return t.negative; });
+      const auto positive = static_cast<std::ptrdiff_t>(terms.size()) - negative;
+      const bool flip = negative != positive ? negative > positive : lead->negative;
       std::vector<ir::NodeId> args;
       for (const Signed& t : terms) args.push_back(t.negative != flip ? negate(t.node) : t.node);
       return {g_.add(std::move(args)), flip};
