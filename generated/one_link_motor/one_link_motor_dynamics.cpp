@@ -10,13 +10,13 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k0 = 0.0022080583480800133;  // Jm + IZZ
   constexpr double k_L1 = 0.20000000000000001;  // L1
   constexpr double k_f = 0.002;  // f
-  constexpr double k3 = 0.016200000000000003;  // rc*M1
+  constexpr double k3 = -0.016200000000000003;  // -rc*M1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
   const double t0 = k_f*qd[0];
   M[0] = k0;
   V[0] = 0.0;
   G[0] = 0.0;
-  F[0] = f_ext[1]*k_L1 + (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)) + m_ext[2] + k3*(-base_acc[0]*s_theta + base_acc[1]*c_theta);
+  F[0] = f_ext[1]*k_L1 + (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)) + m_ext[2] + (base_acc[0]*s_theta - base_acc[1]*c_theta)*k3;
 }
 
 void mass_matrix(const double* q, double* M) noexcept {

@@ -14,12 +14,11 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k1 = 0.5;  // r3 - l3 + l3
   constexpr double k2 = 2.5;  // 0.25 + 0.25 + 1 + I2
   constexpr double k3 = 1.25;  // 0.25 + I3
-  constexpr double k4 = 14.715;  // -(-g*(r2 - l2 + l2 + 1))
-  constexpr double k5 = -0.5;  // -(r3 - l3 + l3)
+  constexpr double k4 = -9.8100000000000005;  // -g
   constexpr double k_g = 9.8100000000000005;  // g
-  constexpr double k7 = -9.8100000000000005;  // -g
+  constexpr double k6 = 14.715;  // -(-g*(r2 - l2 + l2 + 1))
+  constexpr double k7 = -0.5;  // -(r3 - l3 + l3)
   constexpr double k8 = 1.5;  // r2 - l2 + l2 + 1
-  constexpr double k9 = -1.5;  // -(r2 - l2 + l2 + 1)
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const auto [s_q1, c_q1] = sin_cos(q[0]);
@@ -36,15 +35,13 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t10 = (t9*c_q3 + s_q3*(qd[1]*qd[1] + c_q2*c_q2*t8))*k1;
   const double t11 = (t3 - c_q2*c_q3)*qd[0];
   const double t12 = t5*t11;
-  const double t13 = s_q3*k1;
-  const double t14 = t12*(-0.25);
-  const double t15 = t3*k_g + c_q2*c_q3*k7;
-  const double t16 = -f_ext[2];
-  const double t17 = t16 + m_ext[1];
-  const double t18 = base_acc[1]*s_q1 + c_q1*base_acc[0];
-  const double t19 = -base_acc[0]*s_q1 + base_acc[1]*c_q1;
-  const double t20 = s_q2*t19 - base_acc[2]*c_q2;
-  const double t21 = ((base_acc[2]*s_q2 + c_q2*t19)*s_q3 + c_q3*t20)*k5 + m_ext[2];
+  const double t13 = t12*(-0.25);
+  const double t14 = (t3*k4 + c_q2*c_q3*k_g)*k1;
+  const double t15 = f_ext[2] - m_ext[1];
+  const double t16 = base_acc[1]*s_q1 + c_q1*base_acc[0];
+  const double t17 = -base_acc[0]*s_q1 + base_acc[1]*c_q1;
+  const double t18 = base_acc[2]*c_q2 - s_q2*t17;
+  const double t19 = (-(base_acc[2]*s_q2 + c_q2*t17)*s_q3 + t18*c_q3)*k1 + m_ext[2];
   M[0] = k0 - c_q2*(c_q2*(0.25*(s_q3*s_q3) - c_q3) + s_q2*t0) - s_q2*(s_q2*(1.25 + 0.25*(c_q3*c_q3)) + c_q2*t0);
   M[1] = 0.0;
   M[2] = 0.0;
@@ -55,14 +52,14 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[7] = t2;
   M[8] = k3;
   V[0] = t3*t7 - c_q2*(t5*t6 + 2.5*t4 + c_q3*t7);
-  V[1] = t10 - (t12*c_q3*k1 + t13*(t11*t11 + t6*t6)) + t9*1.25 + t14;
-  V[2] = t10 + t14;
+  V[1] = t10 - (t12*c_q3*k1 + s_q3*k1*(t11*t11 + t6*t6)) + t9*1.25 + t13;
+  V[2] = t10 + t13;
   G[0] = 0.0;
-  G[1] = k4*c_q2 + k5*t15;
-  G[2] = -k1*t15;
-  F[0] = c_q2*(c_q3*t17 + t16 - t18*(t1 + k8) + s_q3*m_ext[0]) + s_q2*(-(s_q3*t17 - c_q3*m_ext[0]) + t13*t18);
-  F[1] = (c_q3 + 1.0)*f_ext[1] + f_ext[0]*s_q3 + k9*t20 + t21;
-  F[2] = f_ext[1] + t21;
+  G[1] = t14 + k6*c_q2;
+  G[2] = t14;
+  F[0] = -c_q2*(-s_q3*m_ext[0] + t15*c_q3 + f_ext[2]) - (t3*t16*k7 + c_q2*t16*(t1 + k8)) + s_q2*(t15*s_q3 + c_q3*m_ext[0]);
+  F[1] = (c_q3 + 1.0)*f_ext[1] + f_ext[0]*s_q3 + t19 + t18*k8;
+  F[2] = t19 + f_ext[1];
 }
 
 void mass_matrix(const double* q, double* M) noexcept {
@@ -74,7 +71,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = (k0 + 0.25*c_q3)*s_q3;
   const double t1 = 0.25 + c_q3*k0;
-  M[0] = -c_q2*(s_q2*t0 - c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3))) + k_I1 + s_q2*(-c_q2*t0 + 0.25*s_q2*(s_q3*s_q3));
+  M[0] = -s_q2*(s_q2*(s_q3*s_q3)*(-0.25) + c_q2*t0) + k_I1 + c_q2*(-s_q2*t0 + c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3)));
   M[1] = 0.0;
   M[2] = 0.0;
   M[3] = 0.0;
@@ -89,44 +86,43 @@ void mass_matrix(const double* q, double* M) noexcept {
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void gravity(const double* q, double* G) noexcept {
-  constexpr double k0 = -0.5;  // -(r3 - l3 + l3)
+  constexpr double k0 = 14.715;  // -(-g*(r2 - l2 + l2 + 1))
+  constexpr double k1 = -9.8100000000000005;  // -g
   constexpr double k_g = 9.8100000000000005;  // g
-  constexpr double k2 = -9.8100000000000005;  // -g
-  constexpr double k3 = 14.715;  // -(-g*(r2 - l2 + l2 + 1))
-  constexpr double k4 = 0.5;  // r3 - l3 + l3
+  constexpr double k3 = 0.5;  // r3 - l3 + l3
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
-  const double t0 = s_q2*s_q3*k_g + c_q2*c_q3*k2;
+  const double t0 = (s_q2*k1*s_q3 + c_q2*c_q3*k_g)*k3;
   G[0] = 0.0;
-  G[1] = k0*t0 + k3*c_q2;
-  G[2] = -k4*t0;
+  G[1] = k0*c_q2 + t0;
+  G[2] = t0;
 }
 
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
-  const double t0 = k0 + 0.25*c_q3;
-  const double t1 = t0*s_q3;
-  const double t2 = c_q2*t1;
-  const double t3 = 1.25 + c_q3 + 0.25*(c_q3*c_q3);
-  const double t4 = 0.25*(s_q3*s_q3);
-  const double t5 = c_q2*(-t2 - (s_q2*t3 + t2) + s_q2*t4) + s_q2*(s_q2*t1*2.0 + c_q2*t4 - c_q2*t3);
-  const double t6 = s_q3*0.5;
-  const double t7 = (-0.25)*s_q3*s_q3 + t0*c_q3;
-  const double t8 = s_q2*(s_q2*c_q3*t6 - c_q2*t7) - c_q2*(s_q2*t7 - ((-1.0) + c_q3*(-0.5))*c_q2*s_q3);
-  const double t9 = 0.5*qd[0];
-  const double t10 = (-0.5)*qd[0];
-  const double t11 = (-0.5)*s_q3;
-  const double t12 = qd[2]*t11;
-  C[0] = (qd[1]*t5 + t8*qd[2])*0.5;
-  C[1] = t5*t9;
-  C[2] = t8*t9;
-  C[3] = t5*t10;
+  const double t0 = (-0.5)*s_q3;
+  const double t1 = k0 + 0.25*c_q3;
+  const double t2 = (-0.25)*s_q3*s_q3 + t1*c_q3;
+  const double t3 = -(s_q2*c_q3*t0 + c_q2*t2)*s_q2 + (-s_q2*t2 + ((-1.0) + c_q3*(-0.5))*c_q2*s_q3)*c_q2;
+  const double t4 = 1.25 + c_q3 + 0.25*(c_q3*c_q3);
+  const double t5 = s_q3*s_q3*(-0.25);
+  const double t6 = t1*s_q3;
+  const double t7 = c_q2*t6;
+  const double t8 = -s_q2*t6;
+  const double t9 = c_q2*(-s_q2*t4 - (t5*s_q2 + t7) - t7) + s_q2*(-(t8 + c_q2*t5) - (t8 + c_q2*t4));
+  const double t10 = 0.5*qd[0];
+  const double t11 = (-0.5)*qd[0];
+  const double t12 = qd[2]*t0;
+  C[0] = (qd[2]*t3 + qd[1]*t9)*0.5;
+  C[1] = t9*t10;
+  C[2] = t10*t3;
+  C[3] = t9*t11;
   C[4] = t12;
-  C[5] = qd[1]*t11 + t12;
-  C[6] = t8*t10;
-  C[7] = qd[1]*t6;
+  C[5] = qd[1]*t0 + t12;
+  C[6] = t11*t3;
+  C[7] = qd[1]*s_q3*0.5;
   C[8] = 0.0;
 }
 

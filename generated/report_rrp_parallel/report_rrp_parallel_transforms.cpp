@@ -9,8 +9,8 @@ namespace report_rrp_parallel {
 void transforms(const double* q, double* T) noexcept {
   constexpr double k0 = -0.25;  // -A2
   constexpr double k_C3 = 0.040000000000000001;  // C3
-  constexpr double k_A2 = 0.25;  // A2
   constexpr double k_C4 = 0.27000000000000002;  // C4
+  constexpr double k3 = -0.27000000000000002;  // -C4
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const double t0 = -s_T2*c_T1;
@@ -24,8 +24,8 @@ void transforms(const double* q, double* T) noexcept {
   const double t8 = t7*t1;
   const double t9 = t5*s_T1;
   const double t10 = t3*t7;
-  const double t11 = c_T2*k_A2;
-  const double t12 = s_T2*t7;
+  const double t11 = k0*c_T2;
+  const double t12 = -s_T2*t7;
   T[0] = c_T1;
   T[1] = -s_T1;
   T[2] = 0.0;
@@ -69,7 +69,7 @@ void transforms(const double* q, double* T) noexcept {
   T[40] = c_T2;
   T[41] = 0.0;
   T[42] = s_T2;
-  T[43] = t11 + t12;
+  T[43] = -(t11 + t12);
   T[44] = 0.0;
   T[45] = 0.0;
   T[46] = 0.0;
@@ -85,7 +85,7 @@ void transforms(const double* q, double* T) noexcept {
   T[56] = c_T2;
   T[57] = 0.0;
   T[58] = s_T2;
-  T[59] = t11 + k_C4*s_T2 + t12;
+  T[59] = -(s_T2*k3 + t11 + t12);
   T[60] = 0.0;
   T[61] = 0.0;
   T[62] = 0.0;

@@ -11,31 +11,31 @@ namespace scara_ts80 {
 // gendyn --no-regroup keeps them).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = 0.24676041666666676;  // I3zz + I2zz + 0.0361*m2
-  constexpr double k1 = -0.0020800000000000003;  // -I4zz
-  constexpr double k2 = 0.95000000000000018;  // l2/2*m2
+  constexpr double k1 = 0.95000000000000018;  // l2/2*m2
   constexpr double k_l1 = 0.41999999999999998;  // l1
+  constexpr double k3 = -0.41999999999999998;  // -l1
   constexpr double k_l2 = 0.38000000000000006;  // l2
-  constexpr double k5 = 1.4440000000000002;  // l2*(m3 + m4)
-  constexpr double k6 = -0.41999999999999998;  // -l1
-  constexpr double k7 = 3.7999999999999998;  // m3 + m4
-  constexpr double k8 = 1.3694666666666664;  // I1zz + 0.0441*m1 + 0.1764*m2
-  constexpr double k9 = -9.8100000000000005;  // -g
+  constexpr double k5 = 3.7999999999999998;  // m3 + m4
+  constexpr double k6 = 1.3694666666666664;  // I1zz + 0.0441*m1 + 0.1764*m2
   constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
+  constexpr double k8 = 1.4440000000000002;  // l2*(m3 + m4)
+  constexpr double k9 = -9.8100000000000005;  // -g
+  constexpr double k10 = -0.0020800000000000003;  // -I4zz
   const auto [s_j2, c_j2] = sin_cos(q[1]);
   const double t0 = qdd[0] + qdd[1];
-  const double t1 = t0*k0;
-  const double t2 = -qdd[1] - qdd[0] + qdd[3];
-  const double t3 = k_l1*(qd[0]*qd[0]);
-  const double t4 = s_j2*t3;
-  const double t5 = c_j2*qdd[0]*k_l1;
-  const double t6 = t4 + t5 + t0*k_l2;
-  const double t7 = (t2*k1 + k2*(t4 + t5)) + t6*k5;
-  const double t8 = qd[1] + qd[0];
-  const double t9 = t8*t8;
-  tau[0] = t1 + t7 + k6*(-c_j2*(t0*k2 + t6*k7) + s_j2*(t9*k2 + (c_j2*t3 + t9*k_l2 + qdd[0]*s_j2*k6)*k7)) + k8*qdd[0];
-  tau[1] = t1 + t7;
-  tau[2] = (k9 + qdd[2])*k7;
-  tau[3] = t2*k_I4zz;
+  const double t1 = k_l1*(qd[0]*qd[0]);
+  const double t2 = s_j2*t1;
+  const double t3 = c_j2*qdd[0]*k_l1;
+  const double t4 = t0*k0 + k1*(t2 + t3);
+  const double t5 = t2 + t3 + t0*k_l2;
+  const double t6 = qd[1] + qd[0];
+  const double t7 = t6*t6;
+  const double t8 = -qdd[3] + qdd[0] + qdd[1];
+  const double t9 = t8*k_I4zz + t5*k8;
+  tau[0] = t4 + k3*(-c_j2*(t0*k1 + t5*k5) + s_j2*(t7*k1 + (c_j2*t1 + t7*k_l2 + qdd[0]*s_j2*k3)*k5)) + k6*qdd[0] + t9;
+  tau[1] = t4 + t9;
+  tau[2] = (k9 + qdd[2])*k5;
+  tau[3] = t8*k10;
 }
 
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
