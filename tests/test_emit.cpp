@@ -1,6 +1,7 @@
 // Emission: deterministic bytes, banner, and the shape the house style promises.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -197,4 +198,72 @@ TEST_CASE("the raw stage counts the same outputs as the kernel, friction include
       CHECK((rep->stages[0].second.other > 0) == friction);
     }
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Generated code a student can read (issue 15): checked on the shipped output, generated/, which
+// generated_is_current keeps equal to what the generator writes now.
+namespace {
+
+struct Shipped {
+  std::string name;
+  std::filesystem::path yaml, dir;  // models/NAME.yaml, generated/NAME/
+};
+
+std::vector<Shipped> shipped_models() {
+  namespace fs = std::filesystem;
+  std::vector<Shipped> out;
+  for (const auto& e : fs::directory_iterator(GENDYN_MODELS_DIR))
+    if (e.path().extension() == ".yaml") {
+      const std::string name = e.path().stem().string();
+      out.push_back({name, e.path(), fs::path(GENDYN_SOURCE_DIR) / "generated" / name});
+    }
+  std::sort(out.begin(), out.end(), [](const Shipped& a, const Shipped& b) { return a.name < b.name; });
+  REQUIRE(out.size() >= 9);
+  return out;
+}
+
+// The definition of kernel `name` in a generated source: from "void name(" at the start of a line
+// to the "}" that closes it at the start of a line ("" if there is none).
+std::string kernel_body(const std::string& cpp, const std::string& name) {
+  const std::string head = "\nvoid " + name + "(";
+  const std::size_t b = cpp.find(head);
+  if (b == std::string::npos) return "";
+  const std::size_t e = cpp.find("\n}\n", b);
+  return cpp.substr(b + 1, e == std::string::npos ? std::string::npos : e - b);
+}
+
+}  // namespace
+
+TEST_CASE("friction coefficients keep the joint and coefficient they came from", "[emit][readable]") {
+  // Every coefficient of every joint's friction law, named "JOINT.FIELD" beside its constant (a
+  // parameter's value also says which fields it fills: "T1.viscous+ = T1.viscous- = f1"), in
+  // every kernel that computes friction; the band's velocity too, which enters negated.
+  int checked = 0;
+  for (const Shipped& s : shipped_models()) {
+    const auto m = model::load_model(s.yaml.string());
+    const std::string dyn = slurp(s.dir / (s.name + "_dynamics.cpp")), inv = slurp(s.dir / (s.name + "_inverse_dynamics.cpp")),
+                      fwd = slurp(s.dir / (s.name + "_forward_dynamics.cpp"));
+    for (const auto& [kernel, body] : {std::pair{"dynamics", kernel_body(dyn, "dynamics")},
+                                       std::pair{"inverse_dynamics", kernel_body(inv, "inverse_dynamics")},
+                                       std::pair{"forward_dynamics", kernel_body(fwd, "forward_dynamics")}}) {
+      REQUIRE_FALSE(body.empty());
+      for (int ji : m.independent_joints()) {
+        const model::Joint& j = m.joints[static_cast<std::size_t>(ji)];
+        const model::Friction& f = j.friction;
+        if (!f.present) continue;
+        const std::vector<std::pair<const char*, const model::Quantity*>> fields = {
+            {"viscous+", &f.viscous_pos}, {"viscous-", &f.viscous_neg}, {"coulomb+", &f.coulomb_pos},
+            {"coulomb-", &f.coulomb_neg}, {"band_velocity", &f.band_velocity}, {"band_slope", &f.band_slope}};
+        for (const auto& [field, q] : fields) {
+          const bool band = std::string(field).rfind("band", 0) == 0;
+          if ((band && !f.has_band) || q->value == 0.0 || q->depends_on_symbolic) continue;
+          INFO(s.name << " " << kernel << ": " << j.name << "." << field);
+          CHECK_THAT(body, Catch::Contains(j.name + "." + field));
+          ++checked;
+        }
+      }
+    }
+  }
+  CHECK(checked > 100);
 }

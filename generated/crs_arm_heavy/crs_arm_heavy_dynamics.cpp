@@ -40,23 +40,26 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k27 = 9.8000000000000007;  // -gravity.z
   constexpr double k28 = 0.14050000000000001;  // (lc2 - l2 + l2)*m2 + l2*m3
   constexpr double k29 = -0.254;  // -l3
-  constexpr double k30 = 0.26000000000000001;  // q1.viscous+
-  constexpr double k31 = 0.40000000000000002;  // q1.coulomb+
-  constexpr double k32 = -0.38;  // q1.coulomb-
-  constexpr double k33 = 0.25;  // q1.viscous-
-  constexpr double k34 = 3.6000000000000001;  // q1.band_slope
-  constexpr double k35 = -0.14050000000000001;  // -((lc2 - l2 + l2)*m2 + l2*m3)
-  constexpr double k_l3 = 0.254;  // l3
+  constexpr double k30 = -0.089999999999999997;  // -q1.band_velocity
+  constexpr double k31 = 0.26000000000000001;  // q1.viscous+
+  constexpr double k32 = 0.40000000000000002;  // q1.coulomb+
+  constexpr double k33 = -0.38;  // q1.coulomb-
+  constexpr double k34 = 0.25;  // q1.viscous-
+  constexpr double k35 = 3.6000000000000001;  // q1.band_slope
+  constexpr double k36 = -0.049000000000000002;  // -q2.band_velocity
   constexpr double k37 = 0.22;  // q2.viscous+
   constexpr double k38 = 0.42999999999999999;  // q2.coulomb+
   constexpr double k39 = -0.42999999999999999;  // q2.coulomb-
   constexpr double k40 = 0.27500000000000002;  // q2.viscous-
   constexpr double k41 = 3.6000000000000001;  // q2.band_slope
-  constexpr double k42 = 0.40000000000000002;  // q3.coulomb+
-  constexpr double k43 = 0.28999999999999998;  // q3.viscous+
-  constexpr double k44 = -0.40000000000000002;  // q3.coulomb-
-  constexpr double k45 = 0.28999999999999998;  // q3.viscous-
-  constexpr double k46 = 3.6000000000000001;  // q3.band_slope
+  constexpr double k42 = -0.14050000000000001;  // -((lc2 - l2 + l2)*m2 + l2*m3)
+  constexpr double k_l3 = 0.254;  // l3
+  constexpr double k44 = -0.049000000000000002;  // -q3.band_velocity
+  constexpr double k45 = 0.40000000000000002;  // q3.coulomb+
+  constexpr double k46 = 0.28999999999999998;  // q3.viscous+
+  constexpr double k47 = -0.40000000000000002;  // q3.coulomb-
+  constexpr double k48 = 0.28999999999999998;  // q3.viscous-
+  constexpr double k49 = 3.6000000000000001;  // q3.band_slope
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const auto [s_q1, c_q1] = sin_cos(q[0]);
@@ -96,11 +99,11 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t33 = k22*(k26*c_q2*c_q3 + t13*k27);
   const double t34 = base_acc[0]*s_q1 - base_acc[1]*c_q1;
   const double t35 = f_ext[2]*k29 + m_ext[1];
-  const double t36 = s_q2*(-t34*(k23*s_q3 + k28) - (-t35*s_q3 + c_q3*m_ext[0] + f_ext[2]*k21)) + c_q2*(c_q3*t34*k23 - (c_q3*t35 + s_q3*m_ext[0])) + ((-0.089999999999999997) + qd[0] > 0.0 ? k30*qd[0] + k31 : (-qd[0] + (-0.089999999999999997) > 0.0 ? k32 + k33*qd[0] : qd[0]*k34));
+  const double t36 = s_q2*(-t34*(k23*s_q3 + k28) - (-t35*s_q3 + c_q3*m_ext[0] + f_ext[2]*k21)) + c_q2*(c_q3*t34*k23 - (c_q3*t35 + s_q3*m_ext[0])) + (k30 + qd[0] > 0.0 ? k31*qd[0] + k32 : (k30 - qd[0] > 0.0 ? k33 + k34*qd[0] : qd[0]*k35));
   const double t37 = base_acc[1]*s_q1 + c_q1*base_acc[0];
   const double t38 = base_acc[2]*s_q2 - c_q2*t37;
   const double t39 = ((-c_q3*(-base_acc[2]*c_q2 - s_q2*t37) - s_q3*t38)*k23 + m_ext[2]) + f_ext[1]*k_l3;
-  const double t40 = (-s_q3*f_ext[1] + c_q3*f_ext[0])*k_l2 + k35*t38 + t39 + (qd[1] + (-0.049000000000000002) > 0.0 ? qd[1]*k37 + k38 : ((-0.049000000000000002) - qd[1] > 0.0 ? k39 + qd[1]*k40 : qd[1]*k41));
+  const double t40 = (qd[1] + k36 > 0.0 ? qd[1]*k37 + k38 : (-qd[1] + k36 > 0.0 ? k39 + qd[1]*k40 : qd[1]*k41)) + (-s_q3*f_ext[1] + c_q3*f_ext[0])*k_l2 + k42*t38 + t39;
   M[0] = t5;
   M[1] = t10;
   M[2] = t11;
@@ -118,7 +121,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   G[2] = t33;
   F[0] = t36;
   F[1] = t40;
-  F[2] = ((-0.049000000000000002) + qd[2] > 0.0 ? k42 + k43*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k44 + qd[2]*k45 : k46*qd[2])) + t39;
+  F[2] = (qd[2] + k44 > 0.0 ? k45 + k46*qd[2] : (-qd[2] + k44 > 0.0 ? k47 + qd[2]*k48 : k49*qd[2])) + t39;
 }
 
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the

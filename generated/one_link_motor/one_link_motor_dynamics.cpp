@@ -9,7 +9,7 @@ namespace one_link_motor {
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.0022080583480800133;  // Jm + IZZ
   constexpr double k_L1 = 0.20000000000000001;  // L1
-  constexpr double k_f = 0.002;  // f
+  constexpr double k_f = 0.002;  // theta.viscous+ = theta.viscous- = f
   constexpr double k3 = 0.016200000000000003;  // rc*M1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
   const double t0 = k_f*qd[0];

@@ -9,7 +9,7 @@ namespace one_link_motor {
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
   (void)q;
   constexpr double k0 = 452.88658285209544;  // 1/(Jm + IZZ)
-  constexpr double k_f = 0.002;  // f
+  constexpr double k_f = 0.002;  // theta.viscous+ = theta.viscous- = f
   const double t0 = k_f*qd[0];
   qdd[0] = k0*(tau[0] - (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)));
 }
@@ -17,7 +17,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
 void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv) noexcept {
   (void)q;
   constexpr double k0 = 452.88658285209544;  // 1/(Jm + IZZ)
-  constexpr double k_f = 0.002;  // f
+  constexpr double k_f = 0.002;  // theta.viscous+ = theta.viscous- = f
   const double t0 = k_f*qd[0];
   const double t1 = -qd[0];
   qdd[0] = k0*(tau[0] - (qd[0] > 0.0 ? t0 : (t1 > 0.0 ? t0 : 0.0)));

@@ -8,7 +8,7 @@ namespace one_link_motor {
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   (void)q;
-  constexpr double k_f = 0.002;  // f
+  constexpr double k_f = 0.002;  // theta.viscous+ = theta.viscous- = f
   constexpr double k1 = 0.0022080583480800133;  // Jm + IZZ
   const double t0 = k_f*qd[0];
   tau[0] = (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)) + qdd[0]*k1;
@@ -17,7 +17,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd) noexcept {
   (void)q;
   (void)qdd;
-  constexpr double k_f = 0.002;  // f
+  constexpr double k_f = 0.002;  // theta.viscous+ = theta.viscous- = f
   dtau_dq[0] = 0.0;
   dtau_dqd[0] = (qd[0] > 0.0 ? k_f : (-qd[0] > 0.0 ? k_f : 0.0));
 }

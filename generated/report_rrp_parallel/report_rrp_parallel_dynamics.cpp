@@ -39,21 +39,23 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k26 = -3.3108750000000002;  // -GRAVITY*M3
   constexpr double k27 = -0.48007687500000013;  // -(-(-GRAVITY*(C4 - 0.5*L3)*M3))
   constexpr double k28 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
-  constexpr double k_f1 = 0.080000000000000002;  // f1
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
   constexpr double k30 = 0.050000000000000003;  // T1.coulomb+
   constexpr double k31 = -0.050000000000000003;  // T1.coulomb-
   constexpr double k_C4 = 0.27000000000000002;  // C4
   constexpr double k33 = 0.23017499999999999;  // -(-(A2*M3 + 0.5*L2*M2))
   constexpr double k34 = -0.23017499999999999;  // -0.5*L2*M2 + -A2*M3
-  constexpr double k35 = 0.059999999999999998;  // T2.coulomb+
-  constexpr double k_f2 = 0.10000000000000001;  // f2
-  constexpr double k37 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k38 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k39 = 3.1000000000000001;  // T2.band_slope
-  constexpr double k40 = 1.2;  // D3.coulomb+
-  constexpr double k_f3 = 4.0;  // f3
-  constexpr double k42 = -1.2;  // D3.coulomb-
-  constexpr double k43 = 124.0;  // f3 + 1.2/0.01
+  constexpr double k35 = -0.02;  // -T2.band_velocity
+  constexpr double k36 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k38 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k39 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k40 = 3.1000000000000001;  // T2.band_slope
+  constexpr double k41 = -0.01;  // -D3.band_velocity
+  constexpr double k42 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // D3.viscous+ = D3.viscous- = f3
+  constexpr double k44 = -1.2;  // D3.coulomb-
+  constexpr double k45 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = q[2] + k_C3;
@@ -83,7 +85,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t24 = (qd[0] > 0.0 ? t20 + k30 : (-qd[0] > 0.0 ? k31 + t20 : 0.0)) + c_T2*(-t21*t22 - (-m_ext[0] + f_ext[1]*t23)) + (f_ext[1]*k_A2 + m_ext[2] + t21*k33)*s_T2;
   const double t25 = base_acc[1]*s_T1 + c_T1*base_acc[0];
   const double t26 = c_T2*t25 + base_acc[2]*s_T2;
-  const double t27 = t26*k34 + f_ext[0]*t23 + (qd[1] + (-0.02) > 0.0 ? k35 + qd[1]*k_f2 : (-qd[1] + (-0.02) > 0.0 ? k37 + qd[1]*k38 : k39*qd[1])) + m_ext[1] + k13*f_ext[2] + (base_acc[2]*c_T2 - s_T2*t25)*t22;
+  const double t27 = t26*k34 + (qd[1] + k35 > 0.0 ? k36 + qd[1]*k_f2 : (-qd[1] + k35 > 0.0 ? k38 + qd[1]*k39 : k40*qd[1])) + f_ext[0]*t23 + m_ext[1] + k13*f_ext[2] + (base_acc[2]*c_T2 - s_T2*t25)*t22;
   const double t28 = k_f3*qd[2];
   M[0] = c_T2*(c_T2*(k0 + t1*k_M3 + t2) - t3*s_T2) + k6 - s_T2*(s_T2*k7 + c_T2*t3);
   M[1] = t4;
@@ -102,7 +104,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   G[2] = -c_T2*s_T1*k26;
   F[0] = t24;
   F[1] = t27;
-  F[2] = f_ext[2] + (qd[2] + (-0.01) > 0.0 ? k40 + t28 : (-qd[2] + (-0.01) > 0.0 ? t28 + k42 : k43*qd[2])) + k_M3*t26;
+  F[2] = f_ext[2] + k_M3*t26 + (k41 + qd[2] > 0.0 ? k42 + t28 : (k41 - qd[2] > 0.0 ? t28 + k44 : k45*qd[2]));
 }
 
 void mass_matrix(const double* q, double* M) noexcept {

@@ -10,7 +10,7 @@ namespace report_rrp_parallel {
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k_f1 = 0.080000000000000002;  // f1
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
   constexpr double k1 = 0.050000000000000003;  // T1.coulomb+
   constexpr double k2 = -0.050000000000000003;  // T1.coulomb-
   constexpr double k3 = -0.25;  // -A2
@@ -30,18 +30,20 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k17 = -0.038153646649368225;  // -(KYY + 0.021025*M3 + JZZ + 0.0225*M2)
   constexpr double k18 = -0.00048258700905752191;  // -JXY + KXZ
   constexpr double k19 = 0.031934108850629847;  // KZZ + IZZ + JYY + 0.0225*M2
-  constexpr double k20 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
+  constexpr double k20 = -0.02;  // -T2.band_velocity
   constexpr double k21 = 0.059999999999999998;  // T2.coulomb+
-  constexpr double k_f2 = 0.10000000000000001;  // f2
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
   constexpr double k23 = -0.050000000000000003;  // T2.coulomb-
   constexpr double k24 = 0.089999999999999997;  // T2.viscous-
   constexpr double k25 = 3.1000000000000001;  // T2.band_slope
-  constexpr double k26 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k27 = 1.2;  // D3.coulomb+
-  constexpr double k_f3 = 4.0;  // f3
-  constexpr double k29 = -1.2;  // D3.coulomb-
-  constexpr double k30 = 124.0;  // f3 + 1.2/0.01
-  constexpr double k31 = -0.33750000000000002;  // -M3
+  constexpr double k26 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
+  constexpr double k27 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k28 = -0.01;  // -D3.band_velocity
+  constexpr double k29 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // D3.viscous+ = D3.viscous- = f3
+  constexpr double k31 = -1.2;  // D3.coulomb-
+  constexpr double k32 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
+  constexpr double k33 = -0.33750000000000002;  // -M3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = k_f1*qd[0];
@@ -60,13 +62,13 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t13 = (k3*s_T2 + c_T2*t5)*qd[0]*qd[0];
   const double t14 = t12*k_A2 + s_T2*(-t13 + k_GRAVITY*s_T1) + qd[1]*qd[2]*(-2.0) - qdd[1]*t5;
   const double t15 = qd[0]*qd[0];
-  const double t16 = qdd[1]*k_A2 + t12*t5 - qdd[2] + c_T2*(t13 + k26*s_T1);
+  const double t16 = qdd[1]*k_A2 + t12*t5 - qdd[2] + c_T2*(t13 + k27*s_T1);
   const double t17 = t12 + c_T2*c_T2*t15;
-  const double t18 = qdd[1]*k20 - (t14*k_M3 + (c_T2*s_T2*t15 + qdd[1])*k5)*t5 + k16*t4 + (qd[1] + (-0.02) > 0.0 ? k21 + qd[1]*k_f2 : (-qd[1] + (-0.02) > 0.0 ? k23 + qd[1]*k24 : k25*qd[1])) + t1*t8 + k14*t2 + c_T2*(s_T1*k12 - t10*qd[0]) + (t16*k_M3 + k4*t17)*k_A2 + t14*k5;
+  const double t18 = (qd[1] + k20 > 0.0 ? k21 + qd[1]*k_f2 : (-qd[1] + k20 > 0.0 ? k23 + qd[1]*k24 : k25*qd[1])) + qdd[1]*k26 - (t14*k_M3 + (c_T2*s_T2*t15 + qdd[1])*k5)*t5 + k16*t4 + t1*t8 + k14*t2 + c_T2*(s_T1*k12 - t10*qd[0]) + (t16*k_M3 + k4*t17)*k_A2 + t14*k5;
   const double t19 = k_f3*qd[2];
   tau[0] = t11;
   tau[1] = t18;
-  tau[2] = (qd[2] + (-0.01) > 0.0 ? k27 + t19 : (-qd[2] + (-0.01) > 0.0 ? t19 + k29 : k30*qd[2])) + k5*t17 + k31*t16;
+  tau[2] = (k28 + qd[2] > 0.0 ? k29 + t19 : (k28 - qd[2] > 0.0 ? t19 + k31 : k32*qd[2])) + k5*t17 + k33*t16;
 }
 
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
@@ -105,22 +107,24 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   constexpr double k29 = -0.097875000000000018;  // -((C4 - 0.5*L3)*M3 + (C4 - 0.5*L3)*M3)
   constexpr double k30 = -0.5;  // -A2 + -A2
   constexpr double k31 = 0.00096517401811504382;  // -(-JXY + KXZ) + -(-JXY + KXZ)
-  constexpr double k_f1 = 0.080000000000000002;  // f1
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
   constexpr double k33 = -0.00048258700905752191;  // -(-(-JXY + KXZ))
   constexpr double k34 = 0.038153646649368225;  // -(-(KYY + 0.021025*M3 + JZZ + 0.0225*M2))
   constexpr double k35 = -0.018021938548740301;  // from M2, JYY, KZZ, JXX, KXX, M3, KYY, JZZ
   constexpr double k36 = 0.097875000000000018;  // ((C4 - 0.5*L3)*M3)*2
   constexpr double k37 = 0.67500000000000004;  // M3*2
   constexpr double k38 = -0.16875000000000001;  // -A2*M3*2
-  constexpr double k_f2 = 0.10000000000000001;  // f2
-  constexpr double k40 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k41 = 3.1000000000000001;  // T2.band_slope
-  constexpr double k42 = 0.5;  // A2*2
-  constexpr double k43 = 0.097875000000000018;  // -(-2*((C4 - 0.5*L3)*M3))
-  constexpr double k44 = 0.67500000000000004;  // 2*M3
-  constexpr double k45 = -0.097875000000000018;  // -(((C4 - 0.5*L3)*M3)*2)
-  constexpr double k_f3 = 4.0;  // f3
-  constexpr double k47 = 124.0;  // f3 + 1.2/0.01
+  constexpr double k39 = -0.02;  // -T2.band_velocity
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k41 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k42 = 3.1000000000000001;  // T2.band_slope
+  constexpr double k43 = 0.5;  // A2*2
+  constexpr double k44 = 0.097875000000000018;  // -(-2*((C4 - 0.5*L3)*M3))
+  constexpr double k45 = 0.67500000000000004;  // 2*M3
+  constexpr double k46 = -0.097875000000000018;  // -(((C4 - 0.5*L3)*M3)*2)
+  constexpr double k47 = -0.01;  // -D3.band_velocity
+  constexpr double k_f3 = 4.0;  // D3.viscous+ = D3.viscous- = f3
+  constexpr double k49 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = q[2] + k_C3;
@@ -198,11 +202,11 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[1] = s_T2*(t53 + (c_T2*k34 + t50)*qd[0] + k13*t55 + k19*qd[1]) + c_T2*(t2*k35 + t55*t0 + t25 + t26 + k10*t54 + t27);
   dtau_dqd[2] = c_T2*((k36 + k37*t0)*t10 + t2*k38);
   dtau_dqd[3] = (k_M3*t57 + k10*t59)*k_A2 + k28*t60 + c_T2*(t26 + k4*t10 + t41) - s_T2*(-t51*qd[0] + t53 + t22) - t0*(t44*t58 + t60*k27);
-  dtau_dqd[4] = (qd[1] + (-0.02) > 0.0 ? k_f2 : (-qd[1] + (-0.02) > 0.0 ? k40 : k41)) + (k36*qd[1] + k_M3*t61)*k_A2 + t46*(qd[1]*k42 + qd[2]*(-2.0));
-  dtau_dqd[5] = qd[1]*(k43 + k44*t0);
+  dtau_dqd[4] = (qd[1] + k39 > 0.0 ? k_f2 : (-qd[1] + k39 > 0.0 ? k41 : k42)) + (k36*qd[1] + k_M3*t61)*k_A2 + t46*(qd[1]*k43 + qd[2]*(-2.0));
+  dtau_dqd[5] = qd[1]*(k44 + k45*t0);
   dtau_dqd[6] = t59*k17 + k27*t57;
-  dtau_dqd[7] = k27*t61 + k45*qd[1];
-  dtau_dqd[8] = (qd[2] + (-0.01) > 0.0 ? k_f3 : (-qd[2] + (-0.01) > 0.0 ? k_f3 : k47));
+  dtau_dqd[7] = k27*t61 + k46*qd[1];
+  dtau_dqd[8] = (k47 + qd[2] > 0.0 ? k_f3 : (k47 - qd[2] > 0.0 ? k_f3 : k49));
 }
 
 }  // namespace report_rrp_parallel

@@ -11,6 +11,8 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   constexpr double k1 = -0.25;  // -A2
   constexpr double k_C3 = 0.040000000000000001;  // C3
   constexpr double k_A2 = 0.25;  // A2
+  constexpr double k4 = -0.02;  // -T2.band_velocity
+  constexpr double k5 = -0.01;  // -D3.band_velocity
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const double t0 = k0*c_T1;
@@ -51,10 +53,10 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t35 = t10 + t7;
   const double t36 = -qdd[1] + t11;
   const double t37 = t15 + t14;
-  const double t38 = qd[1] + (-0.02);
-  const double t39 = -qd[1] + (-0.02);
-  const double t40 = qd[2] + (-0.01);
-  const double t41 = -qd[2] + (-0.01);
+  const double t38 = qd[1] + k4;
+  const double t39 = -qd[1] + k4;
+  const double t40 = k5 + qd[2];
+  const double t41 = k5 - qd[2];
   Y[0] = qdd[0];
   Y[1] = -t0;
   Y[2] = t1;
@@ -151,6 +153,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   constexpr double k6 = -0.5;  // -A2 + -A2
   constexpr double k7 = -2.4525000000000001;  // -GRAVITY*A2
   constexpr double k8 = 0.5;  // A2*2
+  constexpr double k9 = -0.02;  // -T2.band_velocity
+  constexpr double k10 = -0.01;  // -D3.band_velocity
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const double t0 = k0*c_T1;
@@ -201,10 +205,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t45 = t40*(-0.5);
   const double t46 = qd[2]*qd_r[1];
   const double t47 = qd_r[2]*qd[1];
-  const double t48 = qd[1] + (-0.02);
-  const double t49 = -qd[1] + (-0.02);
-  const double t50 = qd[2] + (-0.01);
-  const double t51 = -qd[2] + (-0.01);
+  const double t48 = qd[1] + k9;
+  const double t49 = -qd[1] + k9;
+  const double t50 = k10 + qd[2];
+  const double t51 = k10 - qd[2];
   Y[0] = qdd_r[0];
   Y[1] = -t0;
   Y[2] = k0*s_T1;

@@ -33,20 +33,21 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k20 = -2.9135700000000004;  // -GRAVITY*M3
   constexpr double k21 = 2.2460976000000001;  // -(-GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3)
   constexpr double k22 = -2.2460976000000001;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
-  constexpr double k_f1 = 0.080000000000000002;  // f1
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
   constexpr double k24 = 0.050000000000000003;  // T1.coulomb+
   constexpr double k25 = -0.050000000000000003;  // T1.coulomb-
   constexpr double k_C4 = 0.23999999999999999;  // C4
   constexpr double k27 = 0.22896;  // A2*M3 + 0.5*L2*M2
   constexpr double k28 = -0.23999999999999999;  // -C4
   constexpr double k29 = 0.059999999999999998;  // T2.coulomb+
-  constexpr double k_f2 = 0.10000000000000001;  // f2
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = T2.viscous- = f2
   constexpr double k31 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k32 = 1.2;  // D3.coulomb+
-  constexpr double k_f3 = 4.0;  // f3
-  constexpr double k34 = -1.0;  // D3.coulomb-
-  constexpr double k35 = 3.6000000000000001;  // D3.viscous-
-  constexpr double k36 = 124.0;  // D3.band_slope
+  constexpr double k32 = -0.01;  // -D3.band_velocity
+  constexpr double k33 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // D3.viscous+ = f3
+  constexpr double k35 = -1.0;  // D3.coulomb-
+  constexpr double k36 = 3.6000000000000001;  // D3.viscous-
+  constexpr double k37 = 124.0;  // D3.band_slope
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = q[2]*k2;
@@ -93,7 +94,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   G[2] = s_T2*k20*s_T1;
   F[0] = t21;
   F[1] = t26;
-  F[2] = f_ext[2] + (qd[2] + (-0.01) > 0.0 ? k32 + k_f3*qd[2] : (-qd[2] + (-0.01) > 0.0 ? k34 + k35*qd[2] : qd[2]*k36)) + t25*k_M3;
+  F[2] = f_ext[2] + t25*k_M3 + (k32 + qd[2] > 0.0 ? k33 + k_f3*qd[2] : (k32 - qd[2] > 0.0 ? k35 + k36*qd[2] : qd[2]*k37));
 }
 
 void mass_matrix(const double* q, double* M) noexcept {

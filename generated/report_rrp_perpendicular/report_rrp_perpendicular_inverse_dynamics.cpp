@@ -10,7 +10,7 @@ namespace report_rrp_perpendicular {
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k_f1 = 0.080000000000000002;  // f1
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
   constexpr double k1 = 0.050000000000000003;  // T1.coulomb+
   constexpr double k2 = -0.050000000000000003;  // T1.coulomb-
   constexpr double k3 = 7.2067366975718381e-05;  // JYZ + -KYZ
@@ -29,14 +29,15 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k16 = 0.031910748123124263;  // KZZ + IZZ + JYY + 0.0225*M2
   constexpr double k17 = -0.038610000000000005;  // -((C4 - 0.5*L3)*M3)
   constexpr double k18 = 0.059999999999999998;  // T2.coulomb+
-  constexpr double k_f2 = 0.10000000000000001;  // f2
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = T2.viscous- = f2
   constexpr double k20 = -0.050000000000000003;  // T2.coulomb-
   constexpr double k21 = -0.29700000000000004;  // -M3
-  constexpr double k22 = 1.2;  // D3.coulomb+
-  constexpr double k_f3 = 4.0;  // f3
-  constexpr double k24 = -1.0;  // D3.coulomb-
-  constexpr double k25 = 3.6000000000000001;  // D3.viscous-
-  constexpr double k26 = 124.0;  // D3.band_slope
+  constexpr double k22 = -0.01;  // -D3.band_velocity
+  constexpr double k23 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // D3.viscous+ = f3
+  constexpr double k25 = -1.0;  // D3.coulomb-
+  constexpr double k26 = 3.6000000000000001;  // D3.viscous-
+  constexpr double k27 = 124.0;  // D3.band_slope
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = k_f1*qd[0];
@@ -62,7 +63,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t20 = k8*t15 - t1*t9 + t6*k15 + s_T2*(t11*qd[0] + s_T1*k9) + q[2]*(k_M3*t15 + qdd[1]*k8 + c_T2*s_T2*k17*t16) + (qd[1] > 0.0 ? k18 + t17 : (-qd[1] > 0.0 ? t17 + k20 : 0.0)) + k14*qdd[1] + k13*t3 + k7*(t18*k21 + t19*k8);
   tau[0] = t12;
   tau[1] = t20;
-  tau[2] = (qd[2] + (-0.01) > 0.0 ? k22 + k_f3*qd[2] : (-qd[2] + (-0.01) > 0.0 ? k24 + k25*qd[2] : qd[2]*k26)) + t18*k_M3 + k17*t19;
+  tau[2] = t18*k_M3 + k17*t19 + (k22 + qd[2] > 0.0 ? k23 + k_f3*qd[2] : (k22 - qd[2] > 0.0 ? k25 + k26*qd[2] : qd[2]*k27));
 }
 
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
@@ -96,7 +97,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   constexpr double k24 = 0.0012007885860400339;  // -(-JXY + -KXZ) + -(-JXY + -KXZ)
   constexpr double k25 = 0.55999999999999994;  // A2 + A2
   constexpr double k26 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3 + (C4 - 0.5*L3)*M3
-  constexpr double k_f1 = 0.080000000000000002;  // f1
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
   constexpr double k28 = 7.2067366975718381e-05;  // -(-(JYZ + -KYZ))
   constexpr double k29 = 0.012788641253751461;  // from M2, JYY, KZZ, JXX, KXX, M3, KYY, JZZ
   constexpr double k30 = 6.2805848789597392e-07;  // -(-JXZ + KXY)
@@ -104,11 +105,12 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   constexpr double k32 = 0.077220000000000011;  // ((C4 - 0.5*L3)*M3)*2
   constexpr double k33 = 0.59400000000000008;  // M3*2
   constexpr double k34 = 0.55999999999999994;  // A2*2
-  constexpr double k_f2 = 0.10000000000000001;  // f2
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = T2.viscous- = f2
   constexpr double k36 = -0.077220000000000011;  // -(((C4 - 0.5*L3)*M3)*2)
-  constexpr double k_f3 = 4.0;  // f3
-  constexpr double k38 = 3.6000000000000001;  // D3.viscous-
-  constexpr double k39 = 124.0;  // D3.band_slope
+  constexpr double k37 = -0.01;  // -D3.band_velocity
+  constexpr double k_f3 = 4.0;  // D3.viscous+ = f3
+  constexpr double k39 = 3.6000000000000001;  // D3.viscous-
+  constexpr double k40 = 124.0;  // D3.band_slope
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = c_T2*s_T1;
@@ -190,7 +192,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[5] = t61 + k33*t12;
   dtau_dqd[6] = k_M3*t58 + t59*k14;
   dtau_dqd[7] = qd[1]*k36 + k21*t60;
-  dtau_dqd[8] = (qd[2] + (-0.01) > 0.0 ? k_f3 : (-qd[2] + (-0.01) > 0.0 ? k38 : k39));
+  dtau_dqd[8] = (k37 + qd[2] > 0.0 ? k_f3 : (k37 - qd[2] > 0.0 ? k39 : k40));
 }
 
 }  // namespace report_rrp_perpendicular

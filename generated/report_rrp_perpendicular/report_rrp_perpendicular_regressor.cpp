@@ -10,6 +10,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   constexpr double k0 = -9.8100000000000005;  // -GRAVITY
   constexpr double k1 = -0.27999999999999997;  // -A2
   constexpr double k_A2 = 0.27999999999999997;  // A2
+  constexpr double k3 = -0.01;  // -D3.band_velocity
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const double t0 = k0*c_T1;
@@ -47,8 +48,8 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t32 = -t6 + t7;
   const double t33 = t3 + t10;
   const double t34 = -qd[1];
-  const double t35 = qd[2] + (-0.01);
-  const double t36 = -qd[2] + (-0.01);
+  const double t35 = k3 + qd[2];
+  const double t36 = k3 - qd[2];
   Y[0] = qdd[0];
   Y[1] = -t0;
   Y[2] = t1;
@@ -141,6 +142,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   constexpr double k5 = 0.55999999999999994;  // A2 + A2
   constexpr double k6 = 2.7467999999999999;  // GRAVITY*A2
   constexpr double k7 = -2.7467999999999999;  // -GRAVITY*A2
+  constexpr double k8 = -0.01;  // -D3.band_velocity
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const double t0 = k0*c_T1;
@@ -188,8 +190,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t42 = qd[2]*qd_r[1];
   const double t43 = qd_r[2]*qd[1];
   const double t44 = -qd[1];
-  const double t45 = qd[2] + (-0.01);
-  const double t46 = -qd[2] + (-0.01);
+  const double t45 = k8 + qd[2];
+  const double t46 = k8 - qd[2];
   Y[0] = qdd_r[0];
   Y[1] = -t0;
   Y[2] = k0*s_T1;

@@ -26,19 +26,20 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k13 = 0.125;  // 0.5*L3
   constexpr double k14 = -0.125;  // -0.5*L3
   constexpr double k15 = -1.2262500000000001;  // -GRAVITY*0.5*L3
-  constexpr double k_f1 = 0.080000000000000002;  // f1
-  constexpr double k17 = 0.050000000000000003;  // T1.coulomb+
-  constexpr double k18 = -0.050000000000000003;  // T1.coulomb-
-  constexpr double k19 = 2.5800000000000001;  // f1 + 0.05/0.02
-  constexpr double k20 = -0.28000000000000003;  // -A3
+  constexpr double k16 = -0.02;  // -T1.band_velocity
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k18 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k19 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k20 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
+  constexpr double k21 = -0.28000000000000003;  // -A3
   constexpr double k_A3 = 0.28000000000000003;  // A3
-  constexpr double k22 = 0.059999999999999998;  // T2.coulomb+
-  constexpr double k_f2 = 0.10000000000000001;  // f2
-  constexpr double k24 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k25 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k26 = 0.040000000000000001;  // T3.coulomb+
-  constexpr double k_f3 = 0.059999999999999998;  // f3
-  constexpr double k28 = -0.040000000000000001;  // T3.coulomb-
+  constexpr double k23 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k25 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k26 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k27 = 0.040000000000000001;  // T3.coulomb+
+  constexpr double k_f3 = 0.059999999999999998;  // T3.viscous+ = T3.viscous- = f3
+  constexpr double k29 = -0.040000000000000001;  // T3.coulomb-
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
@@ -83,8 +84,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t38 = t21*p.d[12]*s_T1;
   const double t39 = k_f1*qd[0];
   const double t40 = -base_acc[0]*s_T1 + base_acc[1]*c_T1;
-  const double t41 = k20*f_ext[2] + m_ext[1];
-  const double t42 = ((-0.02) + qd[0] > 0.0 ? t39 + k17 : (-qd[0] + (-0.02) > 0.0 ? k18 + t39 : k19*qd[0])) + c_T2*(t40*(t5*k13 + p.d[10]) - (-s_T3*m_ext[0] - c_T3*t41 + f_ext[2]*k_A2)) + s_T2*(t40*t36 - s_T3*t41 + c_T3*m_ext[0]);
+  const double t41 = k21*f_ext[2] + m_ext[1];
+  const double t42 = (k16 + qd[0] > 0.0 ? t39 + k18 : (k16 - qd[0] > 0.0 ? k19 + t39 : k20*qd[0])) + c_T2*(t40*(t5*k13 + p.d[10]) - (-s_T3*m_ext[0] - c_T3*t41 + f_ext[2]*k_A2)) + s_T2*(t40*t36 - s_T3*t41 + c_T3*m_ext[0]);
   const double t43 = base_acc[1]*s_T1 + c_T1*base_acc[0];
   const double t44 = base_acc[2]*c_T2 - s_T2*t43;
   const double t45 = m_ext[2] + ((-t44*c_T3 + (c_T2*t43 + base_acc[2]*s_T2)*s_T3)*p.d[13] + f_ext[1]*k_A3);
@@ -105,8 +106,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   G[1] = t38 + s_T2*s_T1*p.d[11];
   G[2] = t38;
   F[0] = t42;
-  F[1] = t44*p.d[10] + t45 + k_A2*(f_ext[0]*s_T3 + c_T3*f_ext[1]) + (qd[1] > 0.0 ? k22 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k24 + qd[1]*k25 : 0.0));
-  F[2] = t45 + (qd[2] > 0.0 ? k26 + t46 : (-qd[2] > 0.0 ? k28 + t46 : 0.0));
+  F[1] = t44*p.d[10] + t45 + k_A2*(f_ext[0]*s_T3 + c_T3*f_ext[1]) + (qd[1] > 0.0 ? k23 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k25 + qd[1]*k26 : 0.0));
+  F[2] = t45 + (qd[2] > 0.0 ? k27 + t46 : (-qd[2] > 0.0 ? k29 + t46 : 0.0));
 }
 
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
@@ -253,10 +254,10 @@ void update_params(Params& p) noexcept {
   constexpr double k20 = -3.7705964050281082e-08;  // -KXZ*0.5*L3
   constexpr double k21 = -0.00021617709986254398;  // -KXY
   constexpr double k22 = 8.6572479374886284e-13;  // -(-KXZ*-KYZ)
-  constexpr double k23 = 8.2368212047833584e-12;  // -KYZ*-KYZ
-  constexpr double k24 = -0.037499999999999999;  // -0.3*0.5*L3
-  constexpr double k25 = -9.0991342397509721e-14;  // -(-KXZ*-KXZ)
-  constexpr double k26 = 0.037499999999999999;  // 0.3*0.5*L3
+  constexpr double k23 = -9.0991342397509721e-14;  // -(-KXZ*-KXZ)
+  constexpr double k24 = 8.2368212047833584e-12;  // -KYZ*-KYZ
+  constexpr double k25 = 0.037499999999999999;  // 0.3*0.5*L3
+  constexpr double k26 = -0.037499999999999999;  // -0.3*0.5*L3
   constexpr double k27 = 0.037499999999999999;  // 0.5*L3*0.3
   const double t0 = p.M3*(-0.015625) + k0;
   const double t1 = 0.089999999999999997*p.M3;
@@ -287,16 +288,16 @@ void update_params(Params& p) noexcept {
   p.d[17] = p.M3*k17;
   p.d[18] = p.M3*k18;
   p.d[19] = t7;
-  p.d[20] = t8*k19;
-  p.d[21] = t8*k20;
-  p.d[22] = t4*t4*t7;
-  p.d[23] = k21 + t7*k22;
-  p.d[24] = k23*t7;
-  p.d[25] = p.M3*k24;
-  p.d[26] = t0 + k25*t7;
-  p.d[27] = p.M3*k26;
-  p.d[28] = k27*p.M3;
-  p.d[29] = -t6;
+  p.d[20] = t4*t4*t7;
+  p.d[21] = t8*k19;
+  p.d[22] = t8*k20;
+  p.d[23] = -t6;
+  p.d[24] = k21 + t7*k22;
+  p.d[25] = t0 + k23*t7;
+  p.d[26] = k24*t7;
+  p.d[27] = p.M3*k25;
+  p.d[28] = p.M3*k26;
+  p.d[29] = k27*p.M3;
 }
 
 }  // namespace report_rrr

@@ -10,32 +10,33 @@ namespace report_rrr {
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {
-  constexpr double k_f1 = 0.080000000000000002;  // f1
-  constexpr double k1 = 0.050000000000000003;  // T1.coulomb+
-  constexpr double k2 = -0.050000000000000003;  // T1.coulomb-
-  constexpr double k3 = 2.5800000000000001;  // f1 + 0.05/0.02
-  constexpr double k4 = -0.00021617709986254398;  // -KXY
-  constexpr double k5 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k6 = 2.8699862725775115e-06;  // -KYZ
-  constexpr double k7 = -0.29999999999999999;  // -A2
+  constexpr double k0 = -0.02;  // -T1.band_velocity
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k2 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k3 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k4 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
+  constexpr double k5 = -0.00021617709986254398;  // -KXY
+  constexpr double k6 = -3.0164771240224866e-07;  // -KXZ
+  constexpr double k7 = 2.8699862725775115e-06;  // -KYZ
+  constexpr double k8 = -0.29999999999999999;  // -A2
   constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k9 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k10 = -9.8100000000000005;  // -GRAVITY
   constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
-  constexpr double k11 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k12 = 8.0436077086495942e-07;  // -JXZ
-  constexpr double k13 = -0.00049843809173743549;  // -JXY
+  constexpr double k12 = -1.1502894934131317e-05;  // -JYZ
+  constexpr double k13 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k14 = -0.00049843809173743549;  // -JXY
   constexpr double k_JXY = 0.00049843809173743549;  // JXY
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
   constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
-  constexpr double k17 = -0.125;  // -0.5*L3
-  constexpr double k18 = 0.125;  // 0.5*L3
-  constexpr double k19 = 0.059999999999999998;  // T2.coulomb+
-  constexpr double k_f2 = 0.10000000000000001;  // f2
-  constexpr double k21 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k22 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k23 = 0.040000000000000001;  // T3.coulomb+
-  constexpr double k_f3 = 0.059999999999999998;  // f3
-  constexpr double k25 = -0.040000000000000001;  // T3.coulomb-
+  constexpr double k18 = -0.125;  // -0.5*L3
+  constexpr double k19 = 0.125;  // 0.5*L3
+  constexpr double k20 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k22 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k23 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k24 = 0.040000000000000001;  // T3.coulomb+
+  constexpr double k_f3 = 0.059999999999999998;  // T3.viscous+ = T3.viscous- = f3
+  constexpr double k26 = -0.040000000000000001;  // T3.coulomb-
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
@@ -43,30 +44,30 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t1 = (c_T2*c_T3 - s_T2*s_T3)*qd[0];
   const double t2 = (c_T2*s_T3 + s_T2*c_T3)*qd[0];
   const double t3 = qd[1] + qd[2];
-  const double t4 = k4*t1 + t2*p.d[0] + k5*t3;
+  const double t4 = k5*t1 + t2*p.d[0] + k6*t3;
   const double t5 = c_T2*qd[0];
   const double t6 = qdd[0]*s_T2 + qd[1]*t5;
   const double t7 = s_T2*qd[0];
   const double t8 = -qd[1]*t7 + c_T2*qdd[0];
   const double t9 = qd[2]*t1 + c_T3*t6 + t8*s_T3;
   const double t10 = qdd[1] + qdd[2];
-  const double t11 = t2*k5 + t1*k6 + p.d[4]*t3;
-  const double t12 = t4*t3 + k4*t9 + t10*k6 - t2*t11 + (t8*k7 + qd[1]*k_A2*t7 + k9*c_T1)*p.d[13];
-  const double t13 = (c_T2*k11 + s_T2*k12)*qd[0] + qd[1]*p.d[5];
-  const double t14 = (k13*c_T2 + s_T2*p.d[6])*qd[0] + qd[1]*k12;
+  const double t11 = t2*k6 + t1*k7 + p.d[4]*t3;
+  const double t12 = t4*t3 + k5*t9 + t10*k7 - t2*t11 + (t8*k8 + qd[1]*k_A2*t7 + k10*c_T1)*p.d[13];
+  const double t13 = (c_T2*k12 + s_T2*k13)*qd[0] + qd[1]*p.d[5];
+  const double t14 = (k14*c_T2 + s_T2*p.d[6])*qd[0] + qd[1]*k13;
   const double t15 = t8*c_T3 - s_T3*t6 - t2*qd[2];
-  const double t16 = t3*k6 + t2*k4;
+  const double t16 = t3*k7 + t2*k5;
   const double t17 = -t11*t1 - p.d[0]*t9 + k_KXY*t15 + k_KXZ*t10 + t3*t16;
-  const double t18 = k13*t7 + qd[1]*k11;
-  const double t19 = ((-0.02) + qd[0] > 0.0 ? t0 + k1 : (-qd[0] + (-0.02) > 0.0 ? k2 + t0 : k3*qd[0])) - c_T2*(c_T1*p.d[11] - c_T3*t12 + qdd[1]*k_JYZ + t7*t13 - qd[1]*t14 + k_JXY*t6 + s_T3*t17 + p.d[14]*(k17*t15 + t2*t3*k18)) + s_T2*(t13*t5 - qd[1]*t18 + p.d[6]*t6 - s_T3*t12 + k13*t8 - c_T3*t17 + k12*qdd[1]) + qdd[0]*p.d[2];
-  const double t20 = k9*s_T1;
+  const double t18 = k14*t7 + qd[1]*k12;
+  const double t19 = (k0 + qd[0] > 0.0 ? t0 + k2 : (k0 - qd[0] > 0.0 ? k3 + t0 : k4*qd[0])) - c_T2*(c_T1*p.d[11] - c_T3*t12 + qdd[1]*k_JYZ + t7*t13 - qd[1]*t14 + k_JXY*t6 + s_T3*t17 + p.d[14]*(k18*t15 + t2*t3*k19)) + s_T2*(t13*t5 - qd[1]*t18 + p.d[6]*t6 - s_T3*t12 + k14*t8 - c_T3*t17 + k13*qdd[1]) + qdd[0]*p.d[2];
+  const double t20 = k10*s_T1;
   const double t21 = qd[0]*qd[0];
-  const double t22 = (((-t1*t4 + k5*t9) + t2*t16) + t15*k6) + (p.d[4]*t10 + p.d[9]*((k_A2*qdd[1] + s_T2*(t20 + c_T2*k_A2*t21))*c_T3 + (k_A2*(qd[1]*qd[1] + c_T2*c_T2*t21) + c_T2*t20)*s_T3));
-  const double t23 = t22 + p.d[5]*qdd[1] + k_A2*(p.d[9]*c_T3*(t2*t1 + t10) + s_T3*p.d[13]*(t3*t3 + t1*t1)) + s_T2*(t18*qd[0] + t20*p.d[10]) + k12*t6 + t8*k11 + (qd[1] > 0.0 ? k19 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k21 + qd[1]*k22 : 0.0)) - t14*t5;
+  const double t22 = (((-t1*t4 + k6*t9) + t2*t16) + t15*k7) + (p.d[4]*t10 + p.d[9]*((k_A2*qdd[1] + s_T2*(t20 + c_T2*k_A2*t21))*c_T3 + (k_A2*(qd[1]*qd[1] + c_T2*c_T2*t21) + c_T2*t20)*s_T3));
+  const double t23 = t22 + p.d[5]*qdd[1] + k_A2*(p.d[9]*c_T3*(t2*t1 + t10) + s_T3*p.d[13]*(t3*t3 + t1*t1)) + s_T2*(t18*qd[0] + t20*p.d[10]) + k13*t6 + t8*k12 + (qd[1] > 0.0 ? k20 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k22 + qd[1]*k23 : 0.0)) - t14*t5;
   const double t24 = qd[2]*k_f3;
   tau[0] = t19;
   tau[1] = t23;
-  tau[2] = t22 + (qd[2] > 0.0 ? k23 + t24 : (-qd[2] > 0.0 ? k25 + t24 : 0.0));
+  tau[2] = t22 + (qd[2] > 0.0 ? k24 + t24 : (-qd[2] > 0.0 ? k26 + t24 : 0.0));
 }
 
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
@@ -91,15 +92,16 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
   constexpr double k16 = -0.59999999999999998;  // -A2*2
   constexpr double k17 = -0.25;  // -0.5*L3*2
-  constexpr double k_f1 = 0.080000000000000002;  // f1
-  constexpr double k19 = 2.5800000000000001;  // f1 + 0.05/0.02
-  constexpr double k20 = 0.00099687618347487099;  // JXY + JXY
+  constexpr double k18 = -0.02;  // -T1.band_velocity
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k20 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
+  constexpr double k21 = 0.00099687618347487099;  // JXY + JXY
   constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
-  constexpr double k_f2 = 0.10000000000000001;  // f2
-  constexpr double k23 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k24 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k25 = -0.074999999999999997;  // -0.5*L3*2*A2
-  constexpr double k_f3 = 0.059999999999999998;  // f3
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k24 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k25 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k26 = -0.074999999999999997;  // -0.5*L3*2*A2
+  constexpr double k_f3 = 0.059999999999999998;  // T3.viscous+ = T3.viscous- = f3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
@@ -202,7 +204,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t96 = t95*t12 - t3*t90 + t93*k_KXY - t13*t2 - p.d[0]*t89;
   const double t97 = k6*c_T2 + s_T2*p.d[6];
   const double t98 = c_T2*k_JXY;
-  const double t99 = ((-0.02) + qd[0] > 0.0 ? k_f1 : (-qd[0] + (-0.02) > 0.0 ? k_f1 : k19)) - c_T2*(-t92*c_T3 + p.d[14]*(t29*t70 + t93*k8) + s_T2*t94 + t96*s_T3 + qd[1]*(-t97 + t98)) + s_T2*(k20*t87 - t96*c_T3 - t92*s_T3 + c_T2*t94 + t88*p.d[6]);
+  const double t99 = -c_T2*(-t92*c_T3 + p.d[14]*(t29*t70 + t93*k8) + s_T2*t94 + t96*s_T3 + qd[1]*(-t97 + t98)) + (k18 + qd[0] > 0.0 ? k_f1 : (k18 - qd[0] > 0.0 ? k_f1 : k20)) + s_T2*(k21*t87 - t96*c_T3 - t92*s_T3 + c_T2*t94 + t88*p.d[6]);
   const double t100 = -p.d[4]*t11 + (t38 + t37);
   const double t101 = -t6*s_T3 + c_T3*t4;
   const double t102 = t6*p.d[17] + t100 + k2*t101;
@@ -215,8 +217,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t109 = t103 - t49 + t41;
   const double t110 = t93*k1;
   const double t111 = (p.d[7]*(c_T2*s_T2*c_T3 + t85*s_T3)*qd[0] + ((-t3*t91 - t38*t2) + k0*t89)) + (t70*t42 + t11*t95);
-  const double t112 = (qd[1]*t77*k24 + t9) + (t11*k1 + k_KXZ*t3);
-  const double t113 = t77*k25*t12;
+  const double t112 = (qd[1]*t77*k25 + t9) + (t11*k1 + k_KXZ*t3);
+  const double t113 = t77*k26*t12;
   const double t114 = k0*t101;
   dtau_dq[0] = -c_T2*(-t0*c_T3 + s_T1*p.d[16]) - t0*t1;
   dtau_dq[1] = s_T2*t53 + c_T2*t65;
@@ -231,7 +233,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[1] = t107;
   dtau_dqd[2] = -c_T2*(t11*p.d[18] - c_T3*t108 + t109*s_T3) + s_T2*(-t108*s_T3 - t109*c_T3);
   dtau_dqd[3] = t110 + c_T2*(t46 - t97*qd[0] + t105) + ((t70*t3 + t2*t11)*t80 + t2*t78)*k_A2 + t111 + s_T2*(t58 + t106 + t57);
-  dtau_dqd[4] = (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k23 : 0.0)) + t112 + t113 + t114;
+  dtau_dqd[4] = (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k24 : 0.0)) + t112 + t113 + t114;
   dtau_dqd[5] = t113;
   dtau_dqd[6] = t110 + t111;
   dtau_dqd[7] = t112 + t114;

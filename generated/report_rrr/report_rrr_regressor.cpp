@@ -10,6 +10,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   (void)p;
   constexpr double k0 = -9.8100000000000005;  // -GRAVITY
   constexpr double k_A2 = 0.29999999999999999;  // A2
+  constexpr double k2 = -0.02;  // -T1.band_velocity
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
@@ -56,8 +57,8 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const double t40 = t39 + t33;
   const double t41 = k_A2*(t3 + t8) + t0;
   const double t42 = t41*s_T2;
-  const double t43 = (-0.02) + qd[0];
-  const double t44 = -qd[0] + (-0.02);
+  const double t43 = k2 + qd[0];
+  const double t44 = k2 - qd[0];
   const double t45 = s_T2*t1;
   const double t46 = c_T2*t1;
   const double t47 = -t37;
@@ -168,9 +169,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   constexpr double k0 = -9.8100000000000005;  // -GRAVITY
   constexpr double k1 = 0.59999999999999998;  // A2*2
   constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k3 = -0.29999999999999999;  // (-A2 + -A2)*0.5
+  constexpr double k3 = -0.02;  // -T1.band_velocity
+  constexpr double k4 = -0.29999999999999999;  // (-A2 + -A2)*0.5
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k5 = 0.29999999999999999;  // 0.5*A2*2
+  constexpr double k6 = 0.29999999999999999;  // 0.5*A2*2
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
@@ -229,19 +231,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t52 = (t42*t51 - s_T2*t40)*c_T2 + s_T2*(t43 - t44);
   const double t53 = t45 + c_T2*(t43 - t41);
   const double t54 = c_T2*(s_T2*t47 + t46*t51) + s_T2*(t48 - t49);
-  const double t55 = (-0.02) + qd[0];
-  const double t56 = -qd[0] + (-0.02);
+  const double t55 = k3 + qd[0];
+  const double t56 = k3 - qd[0];
   const double t57 = t25*qd_r[0];
   const double t58 = t35*qdd_r[0];
   const double t59 = t31*qdd_r[0];
-  const double t60 = k3*qd[2];
+  const double t60 = k4*qd[2];
   const double t61 = qd[1]*(-0.5);
   const double t62 = t1*t35;
   const double t63 = qd[2]*qd_r[1];
   const double t64 = qd_r[0]*qd[0];
   const double t65 = -(s_T2*k0*s_T3 + t30*k_GRAVITY)*s_T1;
   const double t66 = -qd[1];
-  const double t67 = t8*k5;
+  const double t67 = t8*k6;
   const double t68 = t64*(-0.5);
   const double t69 = -qd[2];
   Y[0] = qdd_r[0];

@@ -35,6 +35,14 @@ std::string label_text(const Graph& g, NodeId c) {
 
 bool plain_number(const Graph& g, NodeId c) { return g.label(c).empty(); }
 
+// A constant's note as part of a longer one: a note that names the fields a quantity fills
+// ("T1.viscous+ = T1.viscous- = f1") says nothing true of a multiple of it, so only its label
+// ("f1") goes on.
+std::string origin(const Graph& g, NodeId c) {
+  const std::string& n = g.note(c);
+  return n.find(" = ") == std::string::npos ? n : label_text(g, c);
+}
+
 // "-x" for a label x, without piling up signs and parentheses.
 std::string negate_label(const std::string& l) {
   if (l.compare(0, 5, "from ") == 0) return l;  // a summary names provenance, not a formula
@@ -102,7 +110,7 @@ NodeId folded(Graph& g, double v, std::vector<NodeId> from, const char* sep) {
       out += (out.empty() ? "" : sep) + (paren ? "(" + t + ")" : t);
     };
     join(label, label_text(g, f));
-    join(note, plain_number(g, f) ? label_text(g, f) : g.note(f));
+    join(note, plain_number(g, f) ? label_text(g, f) : origin(g, f));
   }
   if (negative) {
     label = negate_label(label);
@@ -123,6 +131,13 @@ struct Folder {
   bool single_use(std::size_t arg_index) const { return c.uses[orig.args[arg_index]] == 1; }
   const Node& n(NodeId id) const { return g.node(id); }
   bool is_const(NodeId id) const { return n(id).op == Op::kConst; }
+
+  // -c, keeping the origin of a labelled constant ("-T1.band_velocity"): a negated model
+  // quantity must still say which one it is.
+  NodeId negated_constant(NodeId c) const {
+    if (plain_number(g, c)) return g.constant(-n(c).value);
+    return g.constant(-n(c).value, negate_label(label_text(g, c)), negate_label(origin(g, c)));
+  }
 
   // Splits `id` into (coefficient constants, rest) where id = coef * rest. Returns true when
   // rest is a product made here from the term's own factors, false when it is an existing node.
@@ -256,8 +271,7 @@ struct Folder {
     if (factors.empty()) r = cn;
     else r = factors.size() == 1 ? scaled(mag, cn, factors[0], false) : scaled(mag, cn, g.make(Op::kMul, factors), true);
     if (!negate) return r;
-    if (is_const(r))
-      return plain_number(g, r) ? g.constant(-n(r).value) : g.constant(-n(r).value, negate_label(label_text(g, r)), negate_label(g.note(r)));
+    if (is_const(r)) return negated_constant(r);
     // The sign stays a negation so the constant keeps the model's value and label.
     return n(r).op == Op::kNeg ? n(r).args[0] : g.neg(r);
   }
@@ -272,6 +286,9 @@ struct Folder {
         return product(a, fl);
       }
       case Op::kNeg:
+        // A plain number: labelled, −c would stay apart from equal plain numbers and change what
+        // later passes share (forward_dynamics_aba's counts move, both ways). Friction's −v_b,
+        // the negated constant a reader must recognise, comes labelled from lowering.
         if (is_const(a[0])) return g.constant(-n(a[0]).value);
         if (n(a[0]).op == Op::kNeg) return n(a[0]).args[0];
         return g.neg(a[0]);
@@ -281,7 +298,7 @@ struct Folder {
         if (is_const(num) && n(num).value == 0.0) return g.constant(0);
         if (is_const(den)) {
           double r = 1.0 / n(den).value;
-          NodeId rc = plain_number(g, den) ? g.constant(r) : g.constant(r, "1/(" + label_text(g, den) + ")", "1/(" + g.note(den) + ")");
+          NodeId rc = plain_number(g, den) ? g.constant(r) : g.constant(r, "1/(" + label_text(g, den) + ")", "1/(" + origin(g, den) + ")");
           return product({num, rc}, {false, false});
         }
         bool neg = false;

@@ -1,5 +1,6 @@
 #include "gendyn/sym/derive.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -226,6 +227,7 @@ class Deriver {
   Derivation d_;
   std::map<std::string, GiNaC::symbol> constants_;  // by label
   std::map<std::string, GiNaC::symbol> params_;
+  std::map<std::string, std::vector<std::string>> roles_;  // by label: the fields it fills (named_field)
   std::vector<Frame> A_, J_, B_;   // per joint: fixed, joint motion, fixed
   Vec qf_, qdf_, qddf_;            // every chain joint's position, velocity, acceleration
 
@@ -390,11 +392,22 @@ class Deriver {
 
   // Like field(), but a non-zero constant is always a labelled symbol: the field's name, or the
   // parameter expression the user wrote there.
+  // A parameter or expression keeps its text as the label (one symbol however many fields it
+  // fills); the note then says which fields those are: "T1.viscous+ = T1.viscous- = f1".
   ex named_field(const Quantity& q, const std::string& what) {
     if (q.depends_on_symbolic) return convert(*q.expr);
     if (q.value == 0.0) return 0;
     const Expr& e = *q.expr;
-    return constant_symbol(is_literal(e) ? what : model::to_string(e), q.value);
+    if (is_literal(e)) return constant_symbol(what, q.value);
+    const std::string text = model::to_string(e);
+    GiNaC::symbol s = constant_symbol(text, q.value);
+    std::vector<std::string>& roles = roles_[text];
+    if (std::find(roles.begin(), roles.end(), what) == roles.end()) roles.push_back(what);
+    std::string note;
+    for (const std::string& r : roles) note += r + " = ";
+    for (auto& [sym, info] : d_.symbols)
+      if (sym.is_equal(s)) info.note = note + text;
+    return s;
   }
 
   // cos and sin of a constant or symbolic angle; right angles are exact.

@@ -51,7 +51,7 @@ class Lowerer {
       if (it == table_.end()) throw std::logic_error("lower: unknown symbol " + ex_to<symbol>(e).get_name());
       const SymbolInfo& info = *it->second;
       if (info.kind == SymbolInfo::Kind::kInput) return g_.input(info.input);
-      return g_.constant(info.value, info.label);
+      return g_.constant(info.value, info.label, info.note);
     }
     if (is_a<add>(e)) {
       std::vector<ir::NodeId> args;
@@ -100,7 +100,17 @@ ir::NodeId friction_node(const FrictionEx& f, ir::NodeId x, Lowerer& low, ir::Gr
 
 FrictionEdges friction_edges(ir::Graph& g, ir::NodeId x, std::optional<ir::NodeId> band_velocity) {
   if (!band_velocity) return {x, g.neg(x)};
-  return {g.add({x, g.neg(*band_velocity)}), g.add({g.neg(x), g.neg(*band_velocity)})};
+  // −v_b of a constant band is a constant that still says whose band it is ("-T1.band_velocity"),
+  // made here: fold's −(constant) is a plain number.
+  ir::NodeId minus_vb = g.neg(*band_velocity);
+  const ir::Node& vb = g.node(*band_velocity);
+  if (vb.op == ir::Op::kConst && !g.label(*band_velocity).empty()) {
+    auto negated = [](const std::string& l) {
+      return l.find_first_of("+-*/ ") == std::string::npos ? "-" + l : "-(" + l + ")";
+    };
+    minus_vb = g.constant(-vb.value, negated(g.label(*band_velocity)), negated(g.note(*band_velocity)));
+  }
+  return {g.add({x, minus_vb}), g.add({g.neg(x), minus_vb})};
 }
 
 ir::NodeId lower_friction(const Derivation& d, int joint, ir::Graph& g) {

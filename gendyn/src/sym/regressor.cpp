@@ -132,7 +132,7 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
     ir::NodeId x = qd_node(i);
     const std::string s = std::to_string(i + 1);
     // The kernels' branches: q̇ > v_b, q̇ < −v_b, else the band.
-    const auto edges = friction_edges(g, x, f.has_band ? std::optional(g.constant(f.band_velocity.value)) : std::nullopt);
+    const auto edges = friction_edges(g, x, f.has_band ? std::optional(g.constant(f.band_velocity.value, j.name + ".band_velocity")) : std::nullopt);
     // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
     const ir::NodeId above = edges.above, below = edges.below;
     auto pos = [&](ir::NodeId v) { return g.select(above, v, zero); };

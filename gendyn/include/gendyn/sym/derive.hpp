@@ -24,6 +24,7 @@ struct SymbolInfo {
   ir::Input input;    // kInput (joint inputs and symbolic parameters)
   double value = 0;   // kConstant
   std::string label;  // kConstant: symbolic origin
+  std::string note;   // kConstant: what the generated code says beside it, if not the label
 };
 
 struct FrictionEx {
