@@ -23,6 +23,7 @@ add_library(gendyn_core STATIC
   src/passes/pipeline.cpp
   src/emit/cpp_emitter.cpp
   src/emit/write_files.cpp
+  src/emit/wrap.cpp
   src/export/common.cpp
   src/export/mjcf.cpp
   src/export/urdf.cpp
