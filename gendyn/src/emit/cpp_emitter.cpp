@@ -1,11 +1,15 @@
 #include "gendyn/emit/cpp_emitter.hpp"
+#include "gendyn/emit/wrap.hpp"
 #include "gendyn/model/load.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <set>
 
@@ -33,14 +37,107 @@ bool is_identifier(const std::string& s) {
 
 enum Prec { kAddP = 1, kMulP = 2, kUnaryP = 3, kAtomP = 4 };
 
+// An operand as C++ text. A text that starts with a unary minus on its first factor ("-k",
+// "-x*y") has prec >= kMulP, and `rest` is the precedence of what follows the minus: a sum can
+// then subtract it ("a - x*y") and a product move the sign to its front ("-a*x*y" for a*(-x)*y).
+// Both are exact in IEEE arithmetic (x - y is x + (-y), and (-a)*b is -(a*b)), so the emitted
+// code computes the same bits as the IR.
 struct Text {
   std::string s;
   int prec = kAtomP;
+  int rest = kAtomP;
+};
+
+bool leading_minus(const Text& t) { return !t.s.empty() && t.s[0] == '-' && t.prec >= kMulP; }
+Text without_minus(const Text& t) { return {t.s.substr(1), t.rest, kAtomP}; }
+
+// A constant's origin without its sign: "-(-0.3*I2zz + m2)" and "-0.3*I2zz + m2" are the same
+// origin, negated; "-0.02*I3zz" and "0.02*I3zz" too, and "-KXZ*-KYZ" is "KXZ*KYZ". Two constants
+// of one kernel with equal magnitudes and equal origins are one constant (the other written
+// -k), whichever sign each came with.
+struct Origin {
+  std::string text;
+  bool negated = false;
+};
+
+bool is_operand_end(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == ')' || c == ']' || c == '.';
+}
+bool is_operand_start(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '(' || c == '.' || c == '-';
+}
+
+// Whether `s` has a binary + or - outside parentheses (not an exponent's sign, not the sign
+// inside a field name such as "T1.viscous+").
+bool has_binary_sum(const std::string& s) {
+  int depth = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (c == '(') ++depth;
+    else if (c == ')') --depth;
+    if (depth != 0 || (c != '+' && c != '-')) continue;
+    std::size_t a = i, b = i + 1;
+    while (a > 0 && s[a - 1] == ' ') --a;
+    while (b < s.size() && s[b] == ' ') ++b;
+    if (a == 0 || b == s.size() || !is_operand_end(s[a - 1]) || !is_operand_start(s[b])) continue;
+    if ((s[a - 1] == 'e' || s[a - 1] == 'E') && a == i) {  // 1e-05: the sign of an exponent?
+      std::size_t t = a - 1;
+      while (t > 0 && (std::isalnum(static_cast<unsigned char>(s[t - 1])) || s[t - 1] == '.')) --t;
+      if (std::isdigit(static_cast<unsigned char>(s[t]))) continue;
+    }
+    return true;
+  }
+  return false;
+}
+
+// Whether s is one parenthesised whole: "(a + b)", not "(a)*(b)".
+bool wrapped(const std::string& s) {
+  if (s.size() < 2 || s.front() != '(' || s.back() != ')') return false;
+  int depth = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    depth += s[i] == '(' ? 1 : s[i] == ')' ? -1 : 0;
+    if (depth == 0 && i + 1 < s.size()) return false;
+  }
+  return true;
+}
+
+Origin origin_of(std::string s) {
+  Origin o;
+  for (;;) {
+    if (wrapped(s)) {
+      s = s.substr(1, s.size() - 2);
+    } else if (!s.empty() && s[0] == '-' && !has_binary_sum(s.substr(1))) {
+      s = s.substr(1);
+      o.negated = !o.negated;
+    } else {
+      break;
+    }
+  }
+  if (!has_binary_sum(s)) {  // a product: the signs of its factors come out in front
+    int depth = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      depth += s[i] == '(' ? 1 : s[i] == ')' ? -1 : 0;
+      if (depth == 0 && s[i] == '-' && i > 0 && (s[i - 1] == '*' || s[i - 1] == '/')) {
+        s.erase(i, 1);
+        o.negated = !o.negated;
+        --i;
+      }
+    }
+  }
+  o.text = s;
+  return o;
+}
+
+struct BodyOptions {
+  bool tree = false;
+  bool std_trig = false;
+  std::function<std::string(const ir::Output&)> describe;  // the comment beside an output, if any
+  const std::map<int, std::string>* slot_notes = nullptr;   // what p.d[k] holds, by k
 };
 
 class BodyEmitter {
  public:
-  BodyEmitter(const ir::Kernel& k, bool tree, bool std_trig) : k_(k), g_(k.graph), tree_(tree), std_trig_(std_trig || tree) {}
+  BodyEmitter(const ir::Kernel& k, const BodyOptions& o) : k_(k), g_(k.graph), o_(o), tree_(o.tree), std_trig_(o.std_trig || o.tree) {}
 
   std::string run() {
     std::vector<NodeId> order = ir::topo_order(k_);
@@ -61,27 +158,46 @@ class BodyEmitter {
         (void)fresh;
       }
     }
-    std::string consts, trig, temps, outs;
-    std::map<std::string, int> const_names;
+    std::string consts, slots, trig, temps, outs;
+    std::set<std::string> const_names;
+    // One declaration per constant of this kernel: magnitude and origin (without its sign).
+    struct Declared {
+      std::string name;
+      double value;
+    };
+    std::map<std::pair<std::uint64_t, std::string>, Declared> declared;
+    std::set<int> slots_read;  // p.d[k] this kernel reads
     int temp = 0;
     for (NodeId id : order) {
       const Node& n = g_.node(id);
       if (n.op == Op::kConst) {
         const std::string& label = g_.label(id);
         if (label.empty()) {
-          text_[id] = n.value < 0 ? Text{"(" + literal(n.value) + ")", kAtomP} : Text{literal(n.value), kAtomP};
-        } else {
-          bool named = is_identifier(label) && label != "folded";
-          std::string name = named ? "k_" + label : "k" + std::to_string(const_names.size());
-          while (const_names.count(name)) name += "_";
-          const_names[name] = 1;
-          consts += fmt::format("  constexpr double {} = {};  // {}\n", name, literal(n.value), g_.note(id));
-          text_[id] = {name, kAtomP};
+          const std::string lit = literal(std::fabs(n.value));
+          text_[id] = n.value < 0 ? Text{"-" + lit, kUnaryP, kAtomP} : Text{lit, kAtomP};
+          continue;
         }
+        const Origin note = origin_of(g_.note(id));
+        const std::pair<std::uint64_t, std::string> key{std::bit_cast<std::uint64_t>(std::fabs(n.value)), note.text};
+        auto it = declared.find(key);
+        if (it == declared.end()) {
+          // Declared as the origin says, without a sign of its own: "l2", not "-l2".
+          const double value = note.negated ? -n.value : n.value;
+          const std::string core = origin_of(label).text;
+          const bool named = is_identifier(core) && core != "folded";
+          std::string name = named ? "k_" + core : "k" + std::to_string(const_names.size());
+          while (const_names.count(name)) name += "_";
+          const_names.insert(name);
+          consts += fmt::format("  constexpr double {} = {};  // {}\n", name, literal(value), note.text);
+          it = declared.emplace(key, Declared{name, value}).first;
+        }
+        text_[id] = it->second.value == n.value ? Text{it->second.name, kAtomP} : Text{"-" + it->second.name, kUnaryP, kAtomP};
         continue;
       }
       if (n.op == Op::kInput) {
-        text_[id] = {g_.inputs()[static_cast<std::size_t>(n.ival)].access, kAtomP};
+        const ir::Input& in = g_.inputs()[static_cast<std::size_t>(n.ival)];
+        text_[id] = {in.access, kAtomP};
+        if (in.kind == ir::InputKind::kParam && in.access.rfind("p.d[", 0) == 0) slots_read.insert(in.index);
         continue;
       }
       if ((n.op == Op::kSin || n.op == Op::kCos) && g_.node(n.args[0]).op == Op::kInput && !tree_) {
@@ -113,45 +229,61 @@ class BodyEmitter {
       }
       text_[id] = t;
     }
-    for (const ir::Output& o : k_.outputs)
-      outs += fmt::format("  {}[{}] = {};\n", o.array, o.index, text_[o.node].s);
-    return consts + trig + temps + outs;
+    if (o_.slot_notes && !slots_read.empty()) {
+      slots = "  // Parameter-only terms, computed by update_params():\n";
+      for (int k : slots_read) {
+        auto it = o_.slot_notes->find(k);
+        slots += fmt::format("  //   p.d[{}] = {}\n", k, it == o_.slot_notes->end() ? "?" : it->second);
+      }
+    }
+    for (const ir::Output& o : k_.outputs) {
+      const std::string where = o_.describe ? o_.describe(o) : "";
+      outs += fmt::format("  {}[{}] = {};{}\n", o.array, o.index, text_[o.node].s, where.empty() ? "" : "  // " + where);
+    }
+    return consts + slots + trig + temps + outs;
   }
 
  private:
   const ir::Kernel& k_;
   const ir::Graph& g_;
+  const BodyOptions& o_;
   const bool tree_;
   const bool std_trig_;  // std::sin/std::cos instead of the model header's sin_cos()
   std::vector<Text> text_;
 
-  std::string at(NodeId id, int min_prec) const {
-    const Text& t = text_[id];
-    return t.prec < min_prec ? "(" + t.s + ")" : t.s;
-  }
+  // t, parenthesised when its precedence is below min_prec.
+  static std::string wrap(const Text& t, int min_prec) { return t.prec < min_prec ? "(" + t.s + ")" : t.s; }
+  std::string at(NodeId id, int min_prec) const { return wrap(text_[id], min_prec); }
 
   Text render(const Node& n) const {
     switch (n.op) {
       case Op::kAdd: {
         std::string s;
         for (std::size_t i = 0; i < n.args.size(); ++i) {
-          NodeId a = n.args[i];
-          const Node& an = g_.node(a);
-          bool negated = an.op == Op::kNeg && text_[a].prec != kAtomP;
-          if (i == 0) s = negated ? "-" + at(an.args[0], kMulP) : at(a, kAddP + 1);
-          else if (negated) s += " - " + at(an.args[0], kMulP);
-          else s += " + " + at(a, kAddP + 1);
+          const Text& t = text_[n.args[i]];
+          if (i == 0) s = wrap(t, kMulP);
+          else if (leading_minus(t)) s += " - " + t.s.substr(1);  // a + (-x*y) is a - x*y
+          else s += " + " + wrap(t, kMulP);
         }
         return {s, kAddP};
       }
       case Op::kMul: {
         std::string s;
-        for (std::size_t i = 0; i < n.args.size(); ++i) s += (i ? "*" : "") + at(n.args[i], i == 0 ? kMulP : kUnaryP + 1);
-        return {s, kMulP};
+        bool negative = false;
+        for (std::size_t i = 0; i < n.args.size(); ++i) {
+          Text t = text_[n.args[i]];
+          if (leading_minus(t)) {  // the factor's sign goes in front of the product
+            negative = !negative;
+            t = without_minus(t);
+          }
+          s += (i ? "*" : "") + wrap(t, i == 0 ? kMulP : kUnaryP + 1);
+        }
+        return negative ? Text{"-" + s, kUnaryP, kMulP} : Text{s, kMulP};
       }
       case Op::kNeg: {
-        std::string a = at(n.args[0], kMulP);
-        return {a[0] == '-' ? "-(" + a + ")" : "-" + a, kUnaryP};  // never "--x"
+        const Text& t = text_[n.args[0]];
+        if (leading_minus(t)) return without_minus(t);  // -(-x) is x
+        return {"-" + wrap(t, kMulP), kUnaryP, t.prec < kMulP ? kAtomP : t.prec};
       }
       case Op::kDiv: return {at(n.args[0], kMulP) + "/" + at(n.args[1], kAtomP), kMulP};
       case Op::kPow: {
@@ -268,9 +400,58 @@ std::string signature(const Sig& s, bool has_params) {
   return r + ") noexcept";
 }
 
-std::string definition(const ir::Kernel& k, bool has_params, const EmitOptions& o) {
+// The doc comment of kernel `name` (lines of "// ...", each ending in a newline): what it
+// computes, the layout of its outputs, the units.
+std::string kernel_doc(const std::string& name) {
+  static const std::map<std::string, std::string> kDoc = {
+      {"transforms", "// T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at\n"
+                     "// kToolFrame, then the named frames; kFrameNames and frame::NAME index them. Translations in m."},
+      {"dynamics", "// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute\n"
+                   "// joint, N at a prismatic one). M (kDof x kDof, row-major, M[r*kDof + c]): the mass matrix, symmetric,\n"
+                   "// reflected rotor inertia N^2 J_m on its diagonal (kg m^2, kg m or kg by the joints' kinds). V (kDof):\n"
+                   "// Coriolis and centrifugal forces. G (kDof): gravity, the forces that hold the arm still. F (kDof):\n"
+                   "// friction(qd) + J^T [f_ext; m_ext] + the base acceleration's share. q in rad or m, qd in rad/s or m/s;\n"
+                   "// base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);\n"
+                   "// f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,\n"
+                   "// the moment about the tool-frame origin."},
+      {"inverse_dynamics", "// tau (kDof) = M(q) qdd + V(q, qd) + G(q) + friction(qd): the joint forces (N m revolute, N prismatic)\n"
+                           "// that give the arm the accelerations qdd (rad/s^2 or m/s^2) at q (rad or m) and qd (rad/s or m/s),\n"
+                           "// with no tool wrench and a still base (dynamics() has both)."},
+      {"mass_matrix", "// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric\n"
+                      "// positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,\n"
+                      "// kg between prismatic ones, kg m between one of each."},
+      {"gravity", "// G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still\n"
+                  "// against gravity (N m revolute, N prismatic)."},
+      {"jacobian", "// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd."},
+      {"jacobian_tool", "// J (6 x kDof, row-major): the same Jacobian in the tool frame's axes."},
+      {"frame_jacobians", "// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of\n"
+                          "// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero."},
+      {"frame_jacobians_local", "// J (kFrames blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes\n"
+                                "// (frame f's origin velocity and angular velocity, seen from frame f)."},
+      {"jacobian_dot", "// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd."},
+      {"coriolis", "// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric."},
+      {"forward_dynamics", "// qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base\n"
+                           "// acceleration, no tool wrench); M factored in the kernel (LDL^T)."},
+      {"inverse_dynamics_derivatives", "// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of\n"
+                                       "// inverse_dynamics at (q, qd, qdd)."},
+      {"regressor", "// Y (kDof x kNumBaseParams, row-major): inverse_dynamics(q, qd, qdd) = Y beta for the base\n"
+                    "// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written)."},
+      {"regressor_passivity", "// Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta\n"
+                              "// (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r)."},
+      {"inverse_kinematics", "// q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;\n"
+                             "// reach[k] < 0 when candidate k's branch cannot reach it (the smallest normalised discriminant\n"
+                             "// on its way: sin^2 of each acos step's angle, b^2 - 4ac over b^2 of a quadratic; 1 if none)."},
+      {"forward_dynamics_derivatives", "// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and\n"
+                                       "// Minv = d qdd / d tau = M^-1."},
+  };
+  auto it = kDoc.find(name);
+  if (it == kDoc.end()) throw std::logic_error("emit: no doc comment for kernel " + name);
+  return it->second + "\n";
+}
+
+std::string definition(const ir::Kernel& k, bool has_params, const EmitOptions& o, const BodyOptions& bo) {
   const Sig& s = sig(k.name);
-  std::string body = emit_body(k, o.tree, o.std_trig);
+  std::string body = BodyEmitter(k, bo).run();
   std::string unused;
   std::set<std::string> used;
   for (NodeId id : ir::topo_order(k)) {  // inputs the kernel reads (the graph may hold unused ones)
@@ -287,7 +468,7 @@ std::string definition(const ir::Kernel& k, bool has_params, const EmitOptions& 
     note = "// From the inertial parameters regrouped into base parameters: the part of each link that looks the\n"
            "// same at every angle of its joint rides on the link before (same results as the model as written;\n"
            "// gendyn --no-regroup keeps them).\n";
-  return fmt::format("{}{} {{\n{}{}}}\n", note, signature(s, has_params), unused, body);
+  return fmt::format("{}{}{} {{\n{}{}}}\n", kernel_doc(k.name), note, signature(s, has_params), unused, body);
 }
 
 std::string banner(const std::string& file, const model::RobotModel& m, const EmitOptions& o) {
@@ -380,6 +561,21 @@ std::string ik_constants(const sym::KernelSet& ks) {
 
 // Kernels:: members for the optional kernels that were generated, and a flag per kernel so
 // generic code can ask (`if constexpr (Model::kHasForwardDynamics)`).
+// One static member of Kernels forwarding to the kernel `s`: on one line when it fits, else its
+// body on lines of its own.
+std::string binding_member(const Sig& s, const std::string& ns, const std::string& pc, const std::string& unused) {
+  std::string params, args;
+  for (const auto& [arg, is_out] : s.params) {
+    params += fmt::format("{}{} {}", params.empty() ? "" : ", ", is_out ? "double*" : "const double*", arg);
+    args += (args.empty() ? "" : ", ") + arg;
+  }
+  const std::string head = fmt::format("  static void {}({}, const Params& p) noexcept", s.name, params);
+  const std::string call = fmt::format("{}::{}({}{});", ns, s.name, args, pc);
+  const std::string one = fmt::format("{} {{{} {} }}\n", head, unused, call);
+  if (one.size() <= kMaxLine + 1) return one;
+  return fmt::format("{} {{\n{}    {}\n  }}\n", head, unused.empty() ? "" : "    (void)p;\n", call);
+}
+
 std::string optional_binding(const sym::KernelSet& ks, const std::string& ns, const std::string& pc, const std::string& unused) {
   std::string b;
   // Every optional kernel's signature comes from the table above; its flag is its name in
@@ -393,12 +589,7 @@ std::string optional_binding(const sym::KernelSet& ks, const std::string& ns, co
     const bool has = ks.find(name) != nullptr;
     b += fmt::format("  static constexpr bool {} = {};\n", flag, has ? "true" : "false");
     if (!has) continue;
-    std::string params, args;
-    for (const auto& [arg, is_out] : s.params) {
-      params += fmt::format("{}{} {}", params.empty() ? "" : ", ", is_out ? "double*" : "const double*", arg);
-      args += (args.empty() ? "" : ", ") + arg;
-    }
-    b += fmt::format("  static void {0}({1}, const Params& p) noexcept {{{4} {2}::{0}({3}{5}); }}\n", name, params, ns, args, unused, pc);
+    b += binding_member(s, ns, pc, unused);
   }
   b += fmt::format("  static constexpr const bool* kPrismatic = {0}::kPrismatic;  // per joint\n", ns);
   if (ks.find("inverse_kinematics"))
@@ -409,9 +600,173 @@ std::string optional_binding(const sym::KernelSet& ks, const std::string& ns, co
   return b;
 }
 
+// What a parameter-only expression computes, for a reader: the expression in the parameters'
+// names and the constants' origins ("A2*M3 + 0.5*L2*M2"), or, when that would be long, the
+// quantities it is made of ("from M3, KZZ, JZZ, ...").
+std::string describe_expr(const ir::Graph& g, NodeId root) {
+  constexpr std::size_t kMax = 72;
+  struct R {
+    std::string s;
+    int prec = kAtomP;
+  };
+  std::map<NodeId, R> memo;
+  bool too_long = false;
+  // A description, not code: sums and products need no brackets inside sums and products, and a
+  // factor's sign goes in front ("-M3*0.015625 - KYY + KXX").
+  auto paren = [](const R& r, int min_prec) { return r.prec < min_prec ? "(" + r.s + ")" : r.s; };
+  auto minus = [](const R& r) { return r.prec >= kMulP && !r.s.empty() && r.s[0] == '-'; };
+  std::function<R(NodeId)> go = [&](NodeId id) -> R {
+    if (too_long) return {};
+    if (auto it = memo.find(id); it != memo.end()) return it->second;
+    const Node& n = g.node(id);
+    R r;
+    switch (n.op) {
+      case Op::kConst: {
+        if (g.label(id).empty()) {
+          r = {fmt::format("{:.6g}", n.value), n.value < 0 ? kUnaryP : kAtomP};
+        } else {
+          // A note naming the fields a quantity fills ("T1.viscous+ = f1") is not a formula: its label is.
+          const std::string& note = g.note(id);
+          const Origin o = origin_of(note.find(" = ") == std::string::npos ? note : g.label(id));
+          const int prec = has_binary_sum(o.text) || o.text.find('/') != std::string::npos ? kAddP
+                           : o.text.find('*') != std::string::npos                         ? kMulP
+                                                                                           : kAtomP;
+          r = o.negated ? R{"-" + paren({o.text, prec}, kMulP), kUnaryP} : R{o.text, prec};
+        }
+        break;
+      }
+      case Op::kInput: r = {g.inputs()[static_cast<std::size_t>(n.ival)].name, kAtomP}; break;
+      case Op::kAdd:
+        for (std::size_t i = 0; i < n.args.size(); ++i) {
+          const R a = go(n.args[i]);
+          if (i == 0) r.s = a.s;
+          else if (!a.s.empty() && a.s[0] == '-') r.s += " - " + a.s.substr(1);
+          else r.s += " + " + a.s;
+        }
+        r.prec = kAddP;
+        break;
+      case Op::kMul: {
+        bool negative = false;
+        for (std::size_t i = 0; i < n.args.size(); ++i) {
+          const Node& f = g.node(n.args[i]);
+          if (i > 0 && f.op == Op::kDiv && g.is_const(f.args[0], 1.0)) {  // x*(1/y) reads x/y
+            r.s += "/" + paren(go(f.args[1]), kAtomP);
+            continue;
+          }
+          R a = go(n.args[i]);
+          if (minus(a)) {
+            negative = !negative;
+            a.s = a.s.substr(1);
+            a.prec = a.s.size() > 1 && a.s.front() == '(' ? kAtomP : kMulP;
+          }
+          r.s += (i ? "*" : "") + paren(a, kMulP);
+        }
+        if (negative) r.s = "-" + r.s;
+        r.prec = negative ? kUnaryP : kMulP;
+        break;
+      }
+      case Op::kNeg: {
+        const R a = go(n.args[0]);
+        r = minus(a) ? R{a.s.substr(1), kMulP} : R{"-" + paren(a, kMulP), kUnaryP};
+        break;
+      }
+      case Op::kDiv: r = {paren(go(n.args[0]), kMulP) + "/" + paren(go(n.args[1]), kAtomP), kMulP}; break;
+      case Op::kPow: r = {paren(go(n.args[0]), kAtomP) + "^" + std::to_string(n.ival), kAtomP}; break;
+      case Op::kSqrt: r = {"sqrt(" + go(n.args[0]).s + ")", kAtomP}; break;
+      case Op::kSin: r = {"sin(" + go(n.args[0]).s + ")", kAtomP}; break;
+      case Op::kCos: r = {"cos(" + go(n.args[0]).s + ")", kAtomP}; break;
+      default: too_long = true; break;  // not in parameter-only terms; the summary says enough
+    }
+    if (r.s.size() > kMax) too_long = true;
+    memo.emplace(id, r);
+    return r;
+  };
+  const R whole = go(root);
+  if (!too_long) return whole.s;
+  // The parameters, then the model quantities in the constants' origins, in order of appearance.
+  std::vector<std::string> names;
+  auto add = [&](const std::string& name) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  };
+  std::vector<NodeId> consts;
+  std::vector<char> seen(g.size(), 0);
+  std::function<void(NodeId)> walk = [&](NodeId id) {
+    if (seen[id]) return;
+    seen[id] = 1;
+    const Node& n = g.node(id);
+    if (n.op == Op::kInput) add(g.inputs()[static_cast<std::size_t>(n.ival)].name);
+    if (n.op == Op::kConst && !g.label(id).empty()) consts.push_back(id);
+    for (NodeId a : n.args) walk(a);
+  };
+  walk(root);
+  for (NodeId c : consts) {
+    const std::string& t = g.note(c);
+    for (std::size_t i = 0; i < t.size();) {
+      if (!(std::isalpha(static_cast<unsigned char>(t[i])) || t[i] == '_')) {
+        ++i;
+        continue;
+      }
+      std::size_t j = i;
+      while (j < t.size() && (std::isalnum(static_cast<unsigned char>(t[j])) || t[j] == '_' || t[j] == '.')) ++j;
+      const std::string w = t.substr(i, j - i);
+      if (w != "from" && w != "e") add(w);
+      i = j;
+    }
+  }
+  std::string out = "from";
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (out.size() + names[k].size() + 2 > kMax) return out + ", ...";
+    out += (k ? ", " : " ") + names[k];
+  }
+  return out;
+}
+
+// The comment beside each output of kernel k: where it sits in its matrix, whose joint or frame
+// it belongs to.
+std::function<std::string(const ir::Output&)> describer(const ir::Kernel& k, const std::vector<std::string>& joints,
+                                                        const std::vector<std::string>& frames,
+                                                        const std::map<int, std::string>& slots) {
+  const int n = static_cast<int>(joints.size());
+  std::map<std::string, int> size;  // entries per output array
+  for (const ir::Output& o : k.outputs) size[o.array] = std::max(size[o.array], o.index + 1);
+  const bool blocks = k.name == "frame_jacobians" || k.name == "frame_jacobians_local";
+  return [=](const ir::Output& o) -> std::string {
+    const int i = o.index;
+    const std::string& a = o.array;
+    auto rc = [](int cols, int idx) { return fmt::format("({}, {})", idx / cols, idx % cols); };
+    auto name_of = [](const std::vector<std::string>& v, int idx) {
+      return idx >= 0 && idx < static_cast<int>(v.size()) ? v[static_cast<std::size_t>(idx)] : std::to_string(idx);
+    };
+    if (n <= 0) return "";
+    if (a == "p.d") {
+      auto it = slots.find(i);
+      return it == slots.end() ? "" : it->second;
+    }
+    if (a == "T") return name_of(frames, i / 16) + " " + rc(4, i % 16);
+    if (a == "J" && blocks) return name_of(frames, i / (6 * n)) + " " + rc(n, i % (6 * n));
+    if (a == "M" || a == "C" || a == "J" || a == "Jd" || a == "dtau_dq" || a == "dtau_dqd" || a == "dqdd_dq" ||
+        a == "dqdd_dqd" || a == "Minv")
+      return rc(n, i);
+    if (a == "Y") return rc(std::max(1, size.at(a) / n), i);
+    if (a == "Jdqd") {
+      static const char* const kAxes[] = {"v_x", "v_y", "v_z", "w_x", "w_y", "w_z"};
+      return i >= 0 && i < 6 ? kAxes[i] : "";
+    }
+    if (a == "q_sol") return fmt::format("candidate {}, {}", i / n, name_of(joints, i % n));
+    if (a == "reach") return fmt::format("candidate {}", i);
+    if (a == "V" || a == "G" || a == "F" || a == "tau" || a == "qdd") return name_of(joints, i);
+    return "";
+  };
+}
+
 }  // namespace
 
-std::string emit_body(const ir::Kernel& k, bool tree, bool std_trig) { return BodyEmitter(k, tree, std_trig).run(); }
+std::string emit_body(const ir::Kernel& k, bool tree, bool std_trig) {
+  BodyOptions o;
+  o.tree = tree;
+  o.std_trig = std_trig;
+  return BodyEmitter(k, o).run();
+}
 
 std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vector<std::pair<std::string, double>>& params,
                                     const std::vector<double>& derived, const sym::KernelSet& ks, const EmitOptions& opt) {
@@ -424,7 +779,25 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
   const int nf = m.dof();  // link frames: one per chain joint
   std::vector<GeneratedFile> files;
   auto file = [&](const std::string& name, const std::string& body) {
-    files.push_back({name, banner(name, m, opt) + body});
+    files.push_back({name, wrap_lines(banner(name, m, opt) + body)});
+  };
+
+  // Frame names (links, the tool, named frames) and joint names, for the comments beside outputs.
+  std::vector<std::string> frame_names, joint_names;
+  for (int i = 0; i < nf; ++i) frame_names.push_back(m.links[static_cast<std::size_t>(i)].name);
+  frame_names.push_back(m.tool.name);
+  for (const model::NamedFrame& f : m.frames) frame_names.push_back(f.name);
+  for (int i : ind) joint_names.push_back(m.joints[static_cast<std::size_t>(i)].name);
+  // What each p.d[k] holds, in the parameters' names and the constants' origins.
+  std::map<int, std::string> slot_notes;
+  for (const ir::Output& o : ks.update_params.outputs) slot_notes[o.index] = describe_expr(ks.update_params.graph, o.node);
+  auto body_options = [&](const ir::Kernel& k) {
+    BodyOptions bo;
+    bo.tree = opt.tree;
+    bo.std_trig = opt.std_trig;
+    bo.describe = describer(k, joint_names, frame_names, slot_notes);
+    bo.slot_notes = &slot_notes;
+    return bo;
   };
 
   // Model constants and Params.
@@ -459,10 +832,6 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
       }
     }
     // Frame names and indices: links, the tool, named frames (identifiers made of the names).
-    std::vector<std::string> frame_names;
-    for (int i = 0; i < nf; ++i) frame_names.push_back(m.links[static_cast<std::size_t>(i)].name);
-    frame_names.push_back(m.tool.name);
-    for (const model::NamedFrame& f : m.frames) frame_names.push_back(f.name);
     b += "\n// Frame names, in transforms() order.\ninline constexpr const char* kFrameNames[kFrames] = {";
     for (std::size_t i = 0; i < frame_names.size(); ++i) b += fmt::format("{}\"{}\"", i ? ", " : "", frame_names[i]);
     b += "};\n// Frame indices by name: T + 16 * frame::NAME is that frame's pose in transforms()' output.\nnamespace frame {\n";
@@ -481,9 +850,12 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
       b += "\n// Symbolic parameters: runtime inputs of every kernel (defaults: the model's values).\nstruct Params {\n";
       for (const auto& [name, v] : params) b += fmt::format("  double {} = {};\n", name, literal(v));
       if (!derived.empty()) {
-        b += fmt::format("  // Derived by update_params() from the values above; the defaults match them.\n  double d[{}] = {{", derived.size());
-        for (std::size_t i = 0; i < derived.size(); ++i) b += fmt::format("{}{}", i ? ", " : "", literal(derived[i]));
-        b += "};\n";
+        b += fmt::format("  // Derived by update_params() from the values above; the defaults match them.\n  double d[{}] = {{\n", derived.size());
+        for (std::size_t i = 0; i < derived.size(); ++i) {
+          auto note = slot_notes.find(static_cast<int>(i));
+          b += fmt::format("      {},  // d[{}] = {}\n", literal(derived[i]), i, note == slot_notes.end() ? "?" : note->second);
+        }
+        b += "  };\n";
       }
       b += "};\n";
     } else {
@@ -512,48 +884,23 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
                               {"inverse_dynamics", present({&ks.inverse_dynamics, &ks.inverse_dynamics_derivatives})},
                               {"forward_dynamics", present({&ks.forward_dynamics, &ks.forward_dynamics_derivatives})},
                               {"regressor", present({&ks.regressor, &ks.regressor_passivity})}};
-  static const std::map<std::string, std::string> kDoc = {
-      {"transforms", "// T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at\n"
-                     "// kToolFrame, then the named frames; kFrameNames and frame::NAME index them."},
-      {"jacobian", "// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd."},
-      {"jacobian_tool", "// J (6 x kDof, row-major): the same Jacobian in the tool frame's axes."},
-      {"frame_jacobians", "// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of\n"
-                          "// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero."},
-      {"frame_jacobians_local", "// J (kFrames blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes\n"
-                                "// (frame f's origin velocity and angular velocity, seen from frame f)."},
-      {"jacobian_dot", "// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd."},
-      {"coriolis", "// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric."},
-      {"forward_dynamics", "// qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base\n"
-                           "// acceleration, no tool wrench); M factored in the kernel (LDL^T)."},
-      {"inverse_dynamics_derivatives", "// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of\n"
-                                       "// inverse_dynamics at (q, qd, qdd)."},
-      {"regressor", "// Y (kDof x kNumBaseParams, row-major): inverse_dynamics(q, qd, qdd) = Y beta for the base\n"
-                    "// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written)."},
-      {"regressor_passivity", "// Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta\n"
-                              "// (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r)."},
-      {"inverse_kinematics", "// q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;\n"
-                             "// reach[k] < 0 when candidate k's branch cannot reach it (the smallest normalised discriminant\n"
-                             "// on its way: sin^2 of each acos step's angle, b^2 - 4ac over b^2 of a quadratic; 1 if none)."},
-      {"forward_dynamics_derivatives", "// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and\n"
-                                       "// Minv = d qdd / d tau = M^-1."},
-  };
+
   for (const Family& f : fams) {
     std::string hdr = m.name + "_" + f.suffix + ".hpp";
     std::string h = fmt::format("#pragma once\n\n#include \"{}_model.hpp\"\n\n{}\n", m.name, nsp.open);
     if (f.kernels.empty()) h += "// (none of this family's kernels was generated: see gendyn --kernels)\n";
     if (f.suffix == "regressor" && !f.kernels.empty()) h += base_parameter_table(ks.base);
     if (f.suffix == "kinematics") h += ik_constants(ks);
-    for (const ir::Kernel* k : f.kernels) {
-      auto doc = kDoc.find(k->name);
-      h += (doc != kDoc.end() ? doc->second + "\n" : "") + signature(sig(k->name), hp) + ";\n";
-    }
+    for (const ir::Kernel* k : f.kernels) h += kernel_doc(k->name) + signature(sig(k->name), hp) + ";\n";
     h += "\n" + nsp.close;
     file(hdr, h);
     std::string c = fmt::format("#include \"{}\"\n\n#include <cmath>\n\n{}\n", hdr, nsp.open);
-    for (std::size_t i = 0; i < f.kernels.size(); ++i) c += (i ? "\n" : "") + definition(*f.kernels[i], hp, opt);
+    for (std::size_t i = 0; i < f.kernels.size(); ++i)
+      c += (i ? "\n" : "") + definition(*f.kernels[i], hp, opt, body_options(*f.kernels[i]));
     if (f.suffix == "dynamics") {
-      std::string body = ks.update_params.outputs.empty() ? "  (void)p;\n" : emit_body(ks.update_params, opt.tree, opt.std_trig);
-      c += "\nvoid update_params(Params& p) noexcept {\n" + body + "}\n";
+      std::string body = ks.update_params.outputs.empty() ? "  (void)p;\n" : BodyEmitter(ks.update_params, body_options(ks.update_params)).run();
+      c += "\n// p.d[k]: the terms of the kernels that depend on Params only (see Params::d).\n"
+           "void update_params(Params& p) noexcept {\n" + body + "}\n";
     }
     c += "\n" + nsp.close;
     file(m.name + "_" + f.suffix + ".cpp", c);
@@ -587,19 +934,17 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     // A binding with one signature for every model (the runtime is a template over it): kernels
     // always take a Params, which models without symbolic parameters ignore.
     std::string pc = hp ? ", p" : "", unused = hp ? "" : " (void)p;";
+    std::string core;
+    for (const char* name : {"transforms", "dynamics", "inverse_dynamics", "mass_matrix", "gravity"})
+      core += binding_member(sig(name), ns, pc, unused);
     std::string binding = fmt::format(
         "\n{0}\n// Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and\n"
         "// these functions, whatever the model.\nstruct Kernels {{\n"
         "  static constexpr int kDof = {1}::kDof;\n  static constexpr int kFrames = {1}::kFrames;\n"
         "  static constexpr int kToolFrame = {1}::kToolFrame;\n  using Params = {1}::Params;\n"
-        "  static void transforms(const double* q, double* T, const Params& p) noexcept {{{3} {1}::transforms(q, T{2}); }}\n"
-        "  static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,\n"
-        "                       double* M, double* V, double* G, double* F, const Params& p) noexcept {{\n   {3} {1}::dynamics(q, qd, base_acc, f_ext, m_ext, M, V, G, F{2});\n  }}\n"
-        "  static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {{\n   {3} {1}::inverse_dynamics(q, qd, qdd, tau{2});\n  }}\n"
-        "  static void mass_matrix(const double* q, double* M, const Params& p) noexcept {{{3} {1}::mass_matrix(q, M{2}); }}\n"
-        "  static void gravity(const double* q, double* G, const Params& p) noexcept {{{3} {1}::gravity(q, G{2}); }}\n"
+        "{6}"
         "  static void update_params(Params& p) noexcept {{ {1}::update_params(p); }}\n{5}}};\n\n{4}",
-        nsp.open, ns, pc, unused, nsp.close, optional_binding(ks, ns, pc, unused));
+        nsp.open, ns, pc, unused, nsp.close, optional_binding(ks, ns, pc, unused), core);
     std::string b = fmt::format(
         "#pragma once\n// Umbrella header: every kernel of model {0}.\n\n#include \"{0}_dynamics.hpp\"\n#include \"{0}_forward_dynamics.hpp\"\n"
         "#include \"{0}_inverse_dynamics.hpp\"\n#include \"{0}_kinematics.hpp\"\n#include \"{0}_model.hpp\"\n#include \"{0}_regressor.hpp\"\n"

@@ -3,7 +3,11 @@
 // kernel family, an Eigen-friendly overload header and an umbrella header `NAME.hpp`.
 // Shared subexpressions become `const double t<N>` in emission order; sin/cos of a joint angle
 // become `s_<joint>`/`c_<joint>`; constants that came from the model are named locals with a
-// comment giving their symbolic origin, printed with 17 significant digits.
+// comment giving their symbolic origin, printed with 17 significant digits, each declared once
+// per kernel with the sign of its origin (its negation is written -k). Every kernel carries a doc
+// comment (equation, layout, units), every output a comment with its (row, col), joint or frame,
+// every p.d[k] what it holds (where it is declared, computed and read); every line of every file
+// fits in 120 characters (emit/wrap.hpp).
 
 #include <string>
 #include <vector>
