@@ -44,7 +44,7 @@ std::vector<std::pair<std::string, passes::OpCount>> final_counts(const std::str
   ss << in.rdbuf();
   std::string text = ss.str();
   std::vector<std::pair<std::string, passes::OpCount>> out;
-  std::regex kernel_re(R"re("(\w+)": \{"(raw|lowered|final|fold)")re");
+  std::regex kernel_re(R"re("(\w+)": \{\s*"(raw|lowered|final|fold)")re");
   std::regex final_re(R"re("final": \{"add": (\d+), "mul": (\d+), "div": (\d+), "sin": (\d+), "cos": (\d+), "sqrt": (\d+), "other": (\d+)\})re");
   auto begin = std::sregex_iterator(text.begin(), text.end(), kernel_re);
   for (auto it = begin; it != std::sregex_iterator(); ++it) {

@@ -466,25 +466,38 @@ std::string report_text(const model::RobotModel& m, const std::vector<KernelRepo
   return s;
 }
 
+// One stage per line, so that every line is short (the generated report files keep the line
+// limit of all generated files): {"model": ..., "kernels": {KERNEL: {STAGE: {...}}}, ...}.
 std::string report_json(const model::RobotModel& m, const std::vector<KernelReport>& r) {
-  std::string s = fmt::format("{{\"model\": \"{}\", \"kernels\": {{", m.name);
+  std::string s = fmt::format("{{\n  \"model\": \"{}\",\n  \"kernels\": {{", m.name);
   for (std::size_t i = 0; i < r.size(); ++i) {
-    s += fmt::format("{}\"{}\": {{", i ? ", " : "", r[i].kernel);
+    s += fmt::format("{}\n    \"{}\": {{", i ? "," : "", r[i].kernel);
     for (std::size_t j = 0; j < r[i].stages.size(); ++j) {
       const auto& [stage, c] = r[i].stages[j];
-      s += fmt::format("{}\"{}\": {{\"add\": {}, \"mul\": {}, \"div\": {}, \"sin\": {}, \"cos\": {}, \"sqrt\": {}, \"other\": {}}}",
-                       j ? ", " : "", stage, c.add, c.mul, c.div, c.sin, c.cos, c.sqrt, c.other);
+      s += fmt::format("{}\n      \"{}\": {{\"add\": {}, \"mul\": {}, \"div\": {}, \"sin\": {}, \"cos\": {}, \"sqrt\": {}, \"other\": {}}}",
+                       j ? "," : "", stage, c.add, c.mul, c.div, c.sin, c.cos, c.sqrt, c.other);
     }
-    s += "}";
+    s += "\n    }";
   }
-  s += "}, \"forward_dynamics\": \"";
+  s += "\n  },\n  \"forward_dynamics\": \"";
   for (const auto& k : r)
     if (!k.formulation.empty()) s += k.formulation;
-  s += "\", \"regrouped\": [";
+  s += "\",\n  \"regrouped\": [";
+  std::string line;
   bool first = true;
-  for (const auto& k : r)
-    if (k.regrouped) s += fmt::format("{}\"{}\"", std::exchange(first, false) ? "" : ", ", k.kernel);
-  return s + "]}\n";
+  for (const auto& k : r) {
+    if (!k.regrouped) continue;
+    const std::string item = fmt::format("\"{}\"", k.kernel);
+    if (!first) line += ",";
+    if (!line.empty() && line.size() + 1 + item.size() > 96) {
+      s += "\n    " + line;
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + item;
+    first = false;
+  }
+  if (!line.empty()) s += "\n    " + line + "\n  ";
+  return s + "]\n}\n";
 }
 
 }  // namespace gendyn
