@@ -83,120 +83,118 @@ struct Candidate {
   std::size_t next;  // the next line starts here
   int rank;          // lower breaks better: twice the bracket depth, +1 inside a product or after '='
   bool in_string;    // a split string literal: the line gets a closing quote, the next an opening one
+  long align;        // column to continue at: after the innermost open bracket, or the literal's quote; -1: none
 };
 
+// Brackets and string literals up to a position of one statement; each open bracket with the
+// output column it was written at.
+struct Scanner {
+  explicit Scanner(const std::string& text) : s(text) {}
+  const std::string& s;
+  std::size_t pos = 0;
+  std::vector<std::size_t> open;  // output columns of the open brackets, innermost last
+  bool str = false, escape = false;
+  std::size_t quote_col = 0;  // output column of the open literal's quote
+
+  void step(std::size_t col) {
+    const char c = s[pos++];
+    if (str) {
+      if (escape) escape = false;
+      else if (c == '\\') escape = true;
+      else if (c == '"') str = false;
+    } else if (c == '"') {
+      str = true;
+      quote_col = col;
+    } else if (c == '(' || c == '[' || c == '{') {
+      open.push_back(col);
+    } else if ((c == ')' || c == ']' || c == '}') && !open.empty()) {
+      open.pop_back();
+    }
+  }
+};
+
+// A break before s[i] (or after it), given the scanner's state before s[i].
+bool candidate_at(const std::string& s, std::size_t i, const Scanner& sc, Candidate& out) {
+  const std::size_t n = s.size();
+  const char c = s[i];
+  const long align = sc.open.empty() ? -1 : static_cast<long>(sc.open.back()) + 1;
+  if (sc.str) {
+    if (c == ' ' && !sc.escape && i + 2 < n && s[i + 1] != '"') {
+      out = {i + 1, i + 1, 0, true, static_cast<long>(sc.quote_col)};
+      return true;
+    }
+    return false;
+  }
+  const int d = 2 * static_cast<int>(sc.open.size());
+  if (c == ' ' && i > 0 && i + 2 < n && s[i + 2] == ' ' && operand_end(s[i - 1]) &&
+      (s[i + 1] == '+' || s[i + 1] == '-' || s[i + 1] == '?' || s[i + 1] == ':') && i + 3 < n && operand_start(s[i + 3])) {
+    out = {i, i + 1, d, false, align};  // before a binary operator
+    return true;
+  }
+  if (c == ' ' && i > 0 && i + 2 < n && s[i + 1] == '=' && s[i + 2] == ' ') {
+    out = {i + 2, i + 3, d + 1, false, align};  // after an assignment's '='
+    return true;
+  }
+  if (c == ',' && i + 1 < n && s[i + 1] == ' ') {
+    out = {i + 1, i + 2, d, false, align};
+    return true;
+  }
+  if ((c == '*' || c == '/') && i > 0 && i + 1 < n && operand_end(s[i - 1]) && s[i + 1] != ' ' && s[i + 1] != '/' &&
+      s[i + 1] != '*') {
+    out = {i + 1, i + 1, d + 1, false, align};  // inside a product, after the operator
+    return true;
+  }
+  return false;
+}
+
 // `code` (one statement, with its indent) as lines of at most `limit` characters, where it can be.
+// One pass: each line looks ahead only as far as it can reach (long statements of --tree output
+// are megabytes).
 std::vector<std::string> wrap_code(const std::string& code, std::size_t limit) {
   const std::size_t n = code.size(), indent = leading_spaces(code);
-  std::vector<int> depth(n + 1, 0);
-  std::vector<long> open(n + 1, -1), str_start(n + 1, -1);  // innermost open bracket; literal's quote
-  std::vector<Candidate> cands;
-  {
-    std::vector<std::size_t> stack;
-    bool str = false;
-    std::size_t quote = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const char c = code[i];
-      depth[i] = static_cast<int>(stack.size());
-      open[i] = stack.empty() ? -1 : static_cast<long>(stack.back());
-      if (str) {
-        str_start[i] = static_cast<long>(quote);
-        if (c == '\\') {
-          ++i;
-          if (i < n) {
-            depth[i] = depth[i - 1];
-            open[i] = open[i - 1];
-            str_start[i] = str_start[i - 1];
-          }
-        } else if (c == '"') {
-          str = false;
-        } else if (c == ' ' && i + 2 < n && code[i + 1] != '"') {
-          cands.push_back({i + 1, i + 1, 0, true});
-        }
-        continue;
-      }
-      const int d = 2 * depth[i];
-      if (c == '"') {
-        str = true;
-        quote = i;
-      } else if (c == '(' || c == '[' || c == '{') {
-        stack.push_back(i);
-      } else if ((c == ')' || c == ']' || c == '}') && !stack.empty()) {
-        stack.pop_back();
-      } else if (c == ' ' && i > 0 && i + 2 < n && code[i + 2] == ' ' && operand_end(code[i - 1]) &&
-                 (code[i + 1] == '+' || code[i + 1] == '-' || code[i + 1] == '?' || code[i + 1] == ':') &&
-                 operand_start(code[i + 3 < n ? i + 3 : i + 2])) {
-        cands.push_back({i, i + 1, d, false});  // before a binary operator
-      } else if (c == ' ' && i > 0 && i + 2 < n && code[i + 1] == '=' && code[i + 2] == ' ') {
-        cands.push_back({i + 2, i + 3, d + 1, false});  // after an assignment's '='
-      } else if (c == ',' && i + 1 < n && code[i + 1] == ' ') {
-        cands.push_back({i + 1, i + 2, d, false});
-      } else if ((c == '*' || c == '/') && i > 0 && i + 1 < n && operand_end(code[i - 1]) && code[i + 1] != ' ' &&
-                 code[i + 1] != '/' && code[i + 1] != '*') {
-        cands.push_back({i + 1, i + 1, d + 1, false});  // inside a product, after the operator
-      }
-    }
-    depth[n] = static_cast<int>(stack.size());
-  }
-  struct Line {
-    std::size_t p;     // first code position on the line
-    std::size_t col;   // its output column
-    std::string text;  // the line as written (with its indent)
-  };
-  std::vector<Line> lines;
-  std::size_t p = 0, col = 0;
-  std::string prefix;  // indent (and an opening quote) of the line being built
-  auto column_of = [&](std::size_t pos) {
-    for (std::size_t k = lines.size(); k-- > 0;)
-      if (lines[k].p <= pos) return lines[k].col + (pos - lines[k].p);
-    return col + (pos - p);
-  };
-  std::size_t next_cand = 0;
+  std::vector<std::string> out;
+  Scanner real(code);
+  std::size_t p = 0, col = 0;  // the line being built starts at code[p], written at column col
+  std::string prefix;          // its indent (and an opening quote)
+  std::vector<Candidate> window;
   while (col + (n - p) > limit) {
     const std::size_t room = limit - std::min(limit, col);  // code characters that fit on this line
-    while (next_cand < cands.size() && cands[next_cand].end <= p) ++next_cand;
+    window.clear();
+    Scanner look = real;
+    for (std::size_t i = p; i < n && i <= p + room; ++i) {
+      Candidate c;
+      if (candidate_at(code, i, look, c) && c.end > p + 1 && c.end - p <= room) window.push_back(c);
+      look.step(col + (i - p));
+    }
     const Candidate* best = nullptr;
     const Candidate* best_str = nullptr;
-    for (std::size_t k = next_cand; k < cands.size() && cands[k].end - p <= room; ++k) {
-      const Candidate& c = cands[k];
-      if (c.end <= p + 1) continue;
+    for (const Candidate& c : window) {
       if (c.in_string) {
         if (c.end - p + 1 <= room) best_str = &c;  // the rightmost one that fits with its quote
         continue;
       }
       const bool right_half = 2 * (c.end - p) >= room;
-      if (!best) {
-        best = &c;
-        continue;
-      }
-      const bool best_right = 2 * (best->end - p) >= room;
-      if (right_half && (!best_right || c.rank <= best->rank)) best = &c;
-      else if (!right_half && !best_right) best = &c;  // nothing in the right half yet: the rightmost
+      const bool best_right = best && 2 * (best->end - p) >= room;
+      if (!best || (right_half && (!best_right || c.rank <= best->rank)) || (!right_half && !best_right)) best = &c;
     }
     const Candidate* c = best ? best : best_str;
     if (!c) break;  // nothing to break at: the line stays long
-    std::string piece = code.substr(p, c->end - p);  // a split literal keeps its space
-    std::string text = prefix + (c->in_string ? piece + "\"" : rtrim(piece));
-    lines.push_back({p, col, text});
+    const std::string piece = code.substr(p, c->end - p);  // a split literal keeps its space
+    out.push_back(prefix + (c->in_string ? piece + "\"" : rtrim(piece)));
     std::size_t q = c->next;
     if (!c->in_string)
       while (q < n && code[q] == ' ') ++q;
     // The continuation's column: after the bracket whose list it continues (or under the split
     // literal's opening quote) when that is not far right, else four more than the statement.
     std::size_t cont = indent + 4;
-    if (c->in_string) {
-      cont = column_of(static_cast<std::size_t>(str_start[q > 0 ? q - 1 : 0]));
-    } else if (open[q] >= 0) {
-      const std::size_t after = column_of(static_cast<std::size_t>(open[q])) + 1;
-      if (after <= limit / 2) cont = std::max(cont, after);
-    }
+    if (c->in_string) cont = static_cast<std::size_t>(c->align);
+    else if (c->align >= 0 && static_cast<std::size_t>(c->align) <= limit / 2) cont = std::max(cont, static_cast<std::size_t>(c->align));
+    for (std::size_t i = p; i < q; ++i) real.step(col + (i - p));
     prefix = std::string(cont, ' ') + (c->in_string ? "\"" : "");
     col = prefix.size();
     p = q;
   }
-  lines.push_back({p, col, prefix + code.substr(p)});
-  std::vector<std::string> out;
-  for (Line& l : lines) out.push_back(std::move(l.text));
+  out.push_back(prefix + code.substr(p));
   return out;
 }
 
