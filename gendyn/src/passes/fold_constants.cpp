@@ -110,7 +110,10 @@ NodeId folded(Graph& g, double v, std::vector<NodeId> from, const char* sep) {
       out += (out.empty() ? "" : sep) + (paren ? "(" + t + ")" : t);
     };
     join(label, label_text(g, f));
-    join(note, plain_number(g, f) ? label_text(g, f) : origin(g, f));
+    const std::string t = plain_number(g, f) ? label_text(g, f) : origin(g, f);
+    // The note reads "a - b", not "a + -b" (the label, the constant's identity, stays as it is).
+    if (!product && !note.empty() && t.size() > 1 && t[0] == '-') note += " - " + t.substr(1);
+    else join(note, t);
   }
   if (negative) {
     label = negate_label(label);
