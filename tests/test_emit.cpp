@@ -5,10 +5,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 
 #include <sys/wait.h>
+
+#include <fmt/format.h>
 
 #include "gendyn/driver.hpp"
 #include "gendyn/model/load.hpp"
@@ -266,4 +269,206 @@ TEST_CASE("friction coefficients keep the joint and coefficient they came from",
     }
   }
   CHECK(checked > 100);
+}
+
+namespace {
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// A constant's origin without its sign, for comparing two constants' comments: "-(a + b)" is
+// "a + b" negated, "-0.02*I3zz" is "0.02*I3zz" negated, "-(-(x))" is x. Only a leading sign in
+// front of a single term (or of a whole bracket) counts; "-a + b" is an origin of its own.
+std::string unsigned_origin(std::string s) {
+  auto single_term = [](const std::string& t) {
+    int depth = 0;
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      depth += t[i] == '(' ? 1 : t[i] == ')' ? -1 : 0;
+      if (depth == 0 && (t[i] == '+' || t[i] == '-') && t[i - 1] == ' ' && i + 1 < t.size() && t[i + 1] == ' ') return false;
+    }
+    return true;
+  };
+  auto whole_bracket = [](const std::string& t) {
+    if (t.size() < 2 || t.front() != '(' || t.back() != ')') return false;
+    int depth = 0;
+    for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+      depth += t[i] == '(' ? 1 : t[i] == ')' ? -1 : 0;
+      if (depth == 0) return false;
+    }
+    return true;
+  };
+  for (;;) {
+    if (whole_bracket(s)) s = s.substr(1, s.size() - 2);
+    else if (!s.empty() && s[0] == '-' && single_term(s)) s = s.substr(1);
+    else return s;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("every line of every generated file of every shipped model fits in 120 characters", "[emit][readable]") {
+  int files = 0;
+  for (const Shipped& s : shipped_models())
+    for (const auto& e : std::filesystem::directory_iterator(s.dir)) {
+      ++files;
+      const std::vector<std::string> lines = lines_of(slurp(e.path()));
+      CHECK(lines.size() > 1);
+      for (std::size_t i = 0; i < lines.size(); ++i)
+        if (lines[i].size() > 120) FAIL_CHECK(e.path().filename().string() << ":" << i + 1 << " has " << lines[i].size() << " characters");
+    }
+  CHECK(files >= 9 * 16);
+  // A model's own long expressions too: the tree form (every output one expression) is wrapped.
+  auto m = model::load_model(GENDYN_MODELS_DIR "/puma3_simplified.yaml");
+  GenerateOptions tree;
+  tree.tree = true;
+  tree.kernels = {};
+  for (const auto& f : generate(m, tree).files) {
+    const std::vector<std::string> lines = lines_of(f.content);
+    for (std::size_t i = 0; i < lines.size(); ++i)
+      if (lines[i].size() > 120) FAIL_CHECK("--tree " << f.name << ":" << i + 1 << " has " << lines[i].size() << " characters");
+  }
+}
+
+TEST_CASE("no kernel declares one constant twice with opposite signs", "[emit][readable]") {
+  // One declaration per constant; its negation is written -k. Two constants of one kernel with
+  // the same magnitude and the same origin (up to sign) are one constant declared twice.
+  const std::regex decl(R"(^  constexpr double (\w+) = (-?)([0-9.e+-]+);  // (.*)$)");
+  int kernels = 0, constants = 0;
+  for (const Shipped& s : shipped_models())
+    for (const auto& e : std::filesystem::directory_iterator(s.dir)) {
+      if (e.path().extension() != ".cpp") continue;
+      std::map<std::pair<std::string, std::string>, std::string> seen;  // (magnitude, origin) -> name
+      for (const std::string& line : lines_of(slurp(e.path()))) {
+        if (line.rfind("void ", 0) == 0) {
+          seen.clear();
+          ++kernels;
+        }
+        std::smatch d;
+        if (!std::regex_match(line, d, decl)) continue;
+        ++constants;
+        const auto key = std::make_pair(d[3].str(), unsigned_origin(d[4].str()));
+        INFO(e.path().filename().string() << ": " << line);
+        auto [it, fresh] = seen.emplace(key, d[1].str());
+        if (!fresh) FAIL_CHECK(d[1].str() << " repeats " << it->second);
+      }
+    }
+  CHECK(kernels > 100);
+  CHECK(constants > 500);
+}
+
+TEST_CASE("every kernel has a doc comment and the dynamics' say their equation and units", "[emit][readable]") {
+  int declarations = 0;
+  for (const Shipped& s : shipped_models())
+    for (const auto& e : std::filesystem::directory_iterator(s.dir)) {
+      const std::string ext = e.path().extension().string(), name = e.path().filename().string();
+      if ((ext != ".hpp" && ext != ".cpp") || name.find("_eigen") != std::string::npos) continue;
+      const std::vector<std::string> lines = lines_of(slurp(e.path()));
+      for (std::size_t i = 0; i < lines.size(); ++i) {
+        if (lines[i].rfind("void ", 0) != 0) continue;
+        ++declarations;
+        INFO(name << ":" << i + 1 << ": " << lines[i]);
+        CHECK((i > 0 && lines[i - 1].rfind("// ", 0) == 0));
+      }
+    }
+  CHECK(declarations >= 9 * 2 * 17);
+  // The core five: the equation they are parts of, the layout, the units.
+  for (const Shipped& s : shipped_models()) {
+    INFO(s.name);
+    const std::string dyn = slurp(s.dir / (s.name + "_dynamics.hpp")), inv = slurp(s.dir / (s.name + "_inverse_dynamics.hpp")),
+                      tr = slurp(s.dir / (s.name + "_transforms.hpp"));
+    CHECK_THAT(dyn, Catch::Contains("// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F") && Catch::Contains("M[r*kDof + c]") &&
+                        Catch::Contains("N m") && Catch::Contains("kg m^2") && Catch::Contains("m/s^2"));
+    CHECK_THAT(dyn, Catch::Contains("// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F") &&
+                        Catch::Contains("// G (kDof) of tau = M qdd + V + G(q) + F"));
+    CHECK_THAT(inv, Catch::Contains("// tau (kDof) = M(q) qdd + V(q, qd) + G(q) + friction(qd)") && Catch::Contains("rad/s^2"));
+    CHECK_THAT(tr, Catch::Contains("// T (kFrames 4x4 poses in the base frame, row-major, 16 each)"));
+  }
+}
+
+TEST_CASE("p.d slots say what they hold where they are declared, computed and read", "[emit][readable]") {
+  auto check = [](const std::string& model, const std::string& header, const std::string& dynamics_cpp, const std::string& all_cpp) {
+    INFO(model);
+    std::smatch n;
+    REQUIRE(std::regex_search(header, n, std::regex(R"(double d\[(\d+)\] = \{)")));
+    const int slots = std::stoi(n[1].str());
+    CHECK(slots > 0);
+    for (int k = 0; k < slots; ++k) {
+      INFO("d[" << k << "]");
+      // Declared: the default value and what it is.
+      CHECK(std::regex_search(header, std::regex("\n      -?[0-9][^,\n]*,  // d\\[" + std::to_string(k) + "\\] = \\S")));
+      // Computed: update_params() writes it with the same note.
+      CHECK(std::regex_search(kernel_body(dynamics_cpp, "update_params"), std::regex("\n  p\\.d\\[" + std::to_string(k) + "\\] = [^;]*;  // \\S")));
+    }
+    // Read: every kernel that reads p.d[k] lists it.
+    int reads = 0;
+    for (const std::string& name : {"dynamics", "inverse_dynamics", "mass_matrix", "gravity", "coriolis", "forward_dynamics", "regressor"}) {
+      const std::string body = kernel_body(all_cpp, name);
+      for (int k = 0; k < slots; ++k)
+        if (body.find("p.d[" + std::to_string(k) + "]") != std::string::npos) {
+          INFO(name << " reads p.d[" << k << "]");
+          CHECK(std::regex_search(body, std::regex("\n  //   p\\.d\\[" + std::to_string(k) + "\\] = \\S")));
+          ++reads;
+        }
+    }
+    CHECK(reads > 0);
+  };
+  {
+    const std::filesystem::path dir = std::filesystem::path(GENDYN_SOURCE_DIR) / "generated" / "report_rrr";
+    std::string all;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".cpp") all += slurp(e.path());
+    check("report_rrr", slurp(dir / "report_rrr_model.hpp"), slurp(dir / "report_rrr_dynamics.cpp"), all);
+  }
+  {  // Every inertial parameter a runtime input: many slots, long ones summarised.
+    auto m = model::load_model(GENDYN_MODELS_DIR "/puma3_simplified.yaml");
+    GenerateOptions o;
+    o.symbolic_inertial = true;
+    o.kernels = {"coriolis", "forward_dynamics"};
+    const auto r = generate(m, o);
+    std::string header, dyn, all;
+    for (const auto& f : r.files) {
+      if (f.name == "puma3_simplified_model.hpp") header = f.content;
+      if (f.name == "puma3_simplified_dynamics.cpp") dyn = f.content;
+      if (f.name.ends_with(".cpp")) all += f.content;
+    }
+    check("puma3_simplified --symbolic=inertial", header, dyn, all);
+  }
+}
+
+TEST_CASE("matrix outputs carry their (row, col) and vector outputs their joint or frame", "[emit][readable]") {
+  for (const Shipped& s : shipped_models()) {
+    INFO(s.name);
+    const auto m = model::load_model(s.yaml.string());
+    const std::vector<int> ind = m.independent_joints();
+    const int n = static_cast<int>(ind.size());
+    const std::string dyn = slurp(s.dir / (s.name + "_dynamics.cpp")), inv = slurp(s.dir / (s.name + "_inverse_dynamics.cpp")),
+                      tr = slurp(s.dir / (s.name + "_transforms.cpp"));
+    // Every entry of M, in dynamics() and mass_matrix(): M[r*n + c] = ...;  // (r, c)
+    for (const char* kernel : {"dynamics", "mass_matrix"}) {
+      const std::string body = kernel_body(dyn, kernel);
+      for (int k = 0; k < n * n; ++k) {
+        INFO(kernel << " M[" << k << "]");
+        CHECK(std::regex_search(body, std::regex(fmt::format(R"(\n  M\[{}\] = [^;]*;  // \({}, {}\)\n)", k, k / n, k % n))));
+      }
+    }
+    // Vectors by joint name: V, G, F of dynamics(), tau of inverse_dynamics().
+    for (int i = 0; i < n; ++i) {
+      const std::string joint = m.joints[static_cast<std::size_t>(ind[static_cast<std::size_t>(i)])].name;
+      INFO("joint " << i << " " << joint);
+      for (const char* v : {"V", "G", "F"})
+        CHECK(std::regex_search(kernel_body(dyn, "dynamics"), std::regex(fmt::format(R"(\n  {}\[{}\] = [^;]*;  // {}\n)", v, i, joint))));
+      CHECK(std::regex_search(kernel_body(inv, "inverse_dynamics"), std::regex(fmt::format(R"(\n  tau\[{}\] = [^;]*;  // {}\n)", i, joint))));
+    }
+    // T by frame: T[16*f + 4*r + c] = ...;  // FRAME (r, c) for the first frame and the tool.
+    const std::string tbody = kernel_body(tr, "transforms");
+    for (int k : {0, 5, 11, 16 * n + 3}) {
+      const std::string frame = k / 16 < n ? m.links[static_cast<std::size_t>(k / 16)].name : m.tool.name;
+      INFO("T[" << k << "] " << frame);
+      CHECK(std::regex_search(tbody, std::regex(fmt::format(R"(\n  T\[{}\] = [^;]*;  // {} \({}, {}\)\n)", k, frame, (k % 16) / 4, k % 4))));
+    }
+  }
 }

@@ -143,7 +143,13 @@ inline constexpr const char* kBaseParamNames[kNumBaseParams] = {
     "fband_3",
 };
 // base_parameters(kFullParamDefaults).
-inline constexpr double kBaseParamDefaults[kNumBaseParams] = {0.015436084000000003, 0.00028734735999999994, -0.00043102103999999986, 0.00014367367999999997, -0.0082524000000000052, 0.075300000000000006, 0.0, 0.0064439952879905751, -0.00016175981151962302, 0.00024263971727943453, 8.087990575981151e-05, -0.0024000000000000011, 0.029921259842519688, 0.0, 0.0015231949514704357, 0.26000000000000001, 0.25, 0.40000000000000002, -0.38, 3.6000000000000001, 0.22, 0.27500000000000002, 0.42999999999999999, -0.42999999999999999, 3.6000000000000001, 0.28999999999999998, 0.28999999999999998, 0.40000000000000002, -0.40000000000000002, 3.6000000000000001};
+inline constexpr double kBaseParamDefaults[kNumBaseParams] =
+    {0.015436084000000003, 0.00028734735999999994, -0.00043102103999999986, 0.00014367367999999997,
+     -0.0082524000000000052, 0.075300000000000006, 0.0, 0.0064439952879905751, -0.00016175981151962302,
+     0.00024263971727943453, 8.087990575981151e-05, -0.0024000000000000011, 0.029921259842519688, 0.0,
+     0.0015231949514704357, 0.26000000000000001, 0.25, 0.40000000000000002, -0.38, 3.6000000000000001, 0.22,
+     0.27500000000000002, 0.42999999999999999, -0.42999999999999999, 3.6000000000000001, 0.28999999999999998,
+     0.28999999999999998, 0.40000000000000002, -0.40000000000000002, 3.6000000000000001};
 
 inline void base_parameters(const double* pi, double* beta) noexcept {
   beta[0] = pi[7] - pi[24] + 0.064516000000000004*pi[26] + 0.064516000000000004*pi[29];
@@ -183,6 +189,7 @@ inline void base_parameters(const double* pi, double* beta) noexcept {
 void regressor(const double* q, const double* qd, const double* qdd, double* Y) noexcept;
 // Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
 // (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r).
-void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y) noexcept;
+void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r,
+                         double* Y) noexcept;
 
 }  // namespace crs_arm

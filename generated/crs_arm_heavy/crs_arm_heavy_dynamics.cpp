@@ -6,251 +6,256 @@
 
 namespace crs_arm_heavy {
 
+// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute
+// joint, N at a prismatic one). M (kDof x kDof, row-major, M[r*kDof + c]): the mass matrix, symmetric,
+// reflected rotor inertia N^2 J_m on its diagonal (kg m^2, kg m or kg by the joints' kinds). V (kDof):
+// Coriolis and centrifugal forces. G (kDof): gravity, the forces that hold the arm still. F (kDof):
+// friction(qd) + J^T [f_ext; m_ext] + the base acceleration's share. q in rad or m, qd in rad/s or m/s;
+// base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);
+// f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,
+// the moment about the tool-frame origin.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
+void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
+              double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.09702312560076147;  // from m2, I3zz, I2zz, J1, m3
-  constexpr double k1 = -0.028400000000000002;  // -((lc3 - l3 + l3)*l2*m3)
+  constexpr double k1 = 0.028400000000000002;  // (lc3 - l3 + l3)*l2*m3
   constexpr double k2 = 0.00028813194256410246;  // 0.02*I2zz
-  constexpr double k3 = -0.0002162221640264176;  // -0.02*I3zz
-  constexpr double k4 = -0.033394445899339556;  // -(-0.3*I3zz + 0.8*I3zz + 0.0626617*m3)
-  constexpr double k5 = 0.0002162221640264176;  // 0.02*I3zz
-  constexpr double k6 = -0.056800000000000003;  // -((lc3 - l3 + l3)*l2*m3*2)
-  constexpr double k7 = 0.039396701435897435;  // -0.3*I2zz + 0.0155827*m2 + 0.8*I2zz + 0.064516*m3
-  constexpr double k8 = 0.00043219791384615369;  // 0.03*I2zz
-  constexpr double k9 = 0.0001081110820132088;  // 0.01*I3zz
-  constexpr double k10 = 0.00032433324603962639;  // 0.03*I3zz
-  constexpr double k11 = 0.00014406597128205123;  // 0.01*I2zz
-  constexpr double k12 = -0.0001081110820132088;  // -0.01*I3zz
-  constexpr double k13 = 0.085400000000000004;  // 0.0155827*m2 + I3zz + I2zz + 0.0626617*m3 + 0.064516*m3
-  constexpr double k14 = 0.038800000000000001;  // I3zz + 0.0626617*m3
-  constexpr double k15 = 0.033394445899339556;  // -0.3*I3zz + 0.8*I3zz + 0.0626617*m3
-  constexpr double k16 = -0.038800000000000001;  // -(I3zz + 0.0626617*m3)
-  constexpr double k17 = -0.039396701435897435;  // -(-0.3*I2zz + 0.0155827*m2 + 0.8*I2zz + 0.064516*m3)
-  constexpr double k18 = -0.046600000000000003;  // -(0.0155827*m2 + I2zz + 0.064516*m3)
-  constexpr double k19 = -0.056800000000000003;  // -l2*(((lc3 - l3 + l3)*m3)*2)
-  constexpr double k20 = 0.039396701435897435;  // -(-(-0.3*I2zz + 0.0155827*m2 + 0.8*I2zz + 0.064516*m3))
-  constexpr double k21 = -0.254;  // -l2
-  constexpr double k22 = 0.11181102362204724;  // (lc3 - l3 + l3)*m3
-  constexpr double k23 = -0.11181102362204724;  // -((lc3 - l3 + l3)*m3)
+  constexpr double k3 = 0.0002162221640264176;  // 0.02*I3zz
+  constexpr double k4 = 0.033394445899339556;  // -0.3*I3zz + 0.8*I3zz + 0.0626617*m3
+  constexpr double k5 = 0.056800000000000003;  // (lc3 - l3 + l3)*l2*m3*2
+  constexpr double k6 = 0.039396701435897435;  // -0.3*I2zz + 0.0155827*m2 + 0.8*I2zz + 0.064516*m3
+  constexpr double k7 = 0.00043219791384615369;  // 0.03*I2zz
+  constexpr double k8 = 0.0001081110820132088;  // 0.01*I3zz
+  constexpr double k9 = 0.00032433324603962639;  // 0.03*I3zz
+  constexpr double k10 = 0.00014406597128205123;  // 0.01*I2zz
+  constexpr double k11 = 0.085400000000000004;  // 0.0155827*m2 + I3zz + I2zz + 0.0626617*m3 + 0.064516*m3
+  constexpr double k12 = 0.038800000000000001;  // I3zz + 0.0626617*m3
+  constexpr double k13 = 0.046600000000000003;  // 0.0155827*m2 + I2zz + 0.064516*m3
+  constexpr double k14 = 0.056800000000000003;  // l2*(((lc3 - l3 + l3)*m3)*2)
   constexpr double k_l2 = 0.254;  // l2
-  constexpr double k25 = -1.3769000000000002;  // gravity.z*((lc2 - l2 + l2)*m2 + l2*m3)
-  constexpr double k26 = -9.8000000000000007;  // gravity.z
-  constexpr double k27 = 9.8000000000000007;  // -gravity.z
-  constexpr double k28 = 0.14050000000000001;  // (lc2 - l2 + l2)*m2 + l2*m3
-  constexpr double k29 = -0.254;  // -l3
-  constexpr double k30 = -0.089999999999999997;  // -q1.band_velocity
-  constexpr double k31 = 0.26000000000000001;  // q1.viscous+
-  constexpr double k32 = 0.40000000000000002;  // q1.coulomb+
-  constexpr double k33 = -0.38;  // q1.coulomb-
-  constexpr double k34 = 0.25;  // q1.viscous-
-  constexpr double k35 = 3.6000000000000001;  // q1.band_slope
-  constexpr double k36 = -0.049000000000000002;  // -q2.band_velocity
-  constexpr double k37 = 0.22;  // q2.viscous+
-  constexpr double k38 = 0.42999999999999999;  // q2.coulomb+
-  constexpr double k39 = -0.42999999999999999;  // q2.coulomb-
-  constexpr double k40 = 0.27500000000000002;  // q2.viscous-
-  constexpr double k41 = 3.6000000000000001;  // q2.band_slope
-  constexpr double k42 = -0.14050000000000001;  // -((lc2 - l2 + l2)*m2 + l2*m3)
+  constexpr double k16 = 0.11181102362204724;  // (lc3 - l3 + l3)*m3
+  constexpr double k17 = -1.3769000000000002;  // gravity.z*((lc2 - l2 + l2)*m2 + l2*m3)
+  constexpr double k18 = -9.8000000000000007;  // gravity.z
+  constexpr double k19 = 0.14050000000000001;  // (lc2 - l2 + l2)*m2 + l2*m3
   constexpr double k_l3 = 0.254;  // l3
-  constexpr double k44 = -0.049000000000000002;  // -q3.band_velocity
-  constexpr double k45 = 0.40000000000000002;  // q3.coulomb+
-  constexpr double k46 = 0.28999999999999998;  // q3.viscous+
-  constexpr double k47 = -0.40000000000000002;  // q3.coulomb-
-  constexpr double k48 = 0.28999999999999998;  // q3.viscous-
-  constexpr double k49 = 3.6000000000000001;  // q3.band_slope
+  constexpr double k21 = 0.089999999999999997;  // q1.band_velocity
+  constexpr double k22 = 0.26000000000000001;  // q1.viscous+
+  constexpr double k23 = 0.40000000000000002;  // q1.coulomb+
+  constexpr double k24 = -0.38;  // q1.coulomb-
+  constexpr double k25 = 0.25;  // q1.viscous-
+  constexpr double k26 = 3.6000000000000001;  // q1.band_slope
+  constexpr double k27 = 0.049000000000000002;  // q2.band_velocity
+  constexpr double k28 = 0.22;  // q2.viscous+
+  constexpr double k29 = 0.42999999999999999;  // q2.coulomb+
+  constexpr double k30 = -0.42999999999999999;  // q2.coulomb-
+  constexpr double k31 = 0.27500000000000002;  // q2.viscous-
+  constexpr double k32 = 3.6000000000000001;  // q2.band_slope
+  constexpr double k33 = 0.049000000000000002;  // q3.band_velocity
+  constexpr double k34 = 0.40000000000000002;  // q3.coulomb+
+  constexpr double k35 = 0.28999999999999998;  // q3.viscous+
+  constexpr double k36 = -0.40000000000000002;  // q3.coulomb-
+  constexpr double k37 = 0.28999999999999998;  // q3.viscous-
+  constexpr double k38 = 3.6000000000000001;  // q3.band_slope
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const auto [s_q1, c_q1] = sin_cos(q[0]);
-  const double t0 = c_q3*k1 + k2;
-  const double t1 = c_q3*k3 + k4*s_q3;
-  const double t2 = c_q3*k5*s_q3;
-  const double t3 = k6*s_q3;
-  const double t4 = k5*s_q3 + c_q3*k4;
-  const double t5 = k0 + s_q2*(-c_q2*(t0 + s_q3*s_q3*k3 - c_q3*t1) + (t2 + t3 + c_q3*t4)*s_q2) + c_q2*(-c_q2*(t2 - t1*s_q3 + k7) - s_q2*(k5*(c_q3*c_q3) + t0 - s_q3*t4));
-  const double t6 = c_q3*k9;
-  const double t7 = k10*s_q3;
-  const double t8 = c_q3*k10;
-  const double t9 = k12*s_q3;
-  const double t10 = -c_q2*(k8 + t6 + t7) - s_q2*(k11 + t8 + t9);
+  const double t0 = -c_q3*k1 + k2;
+  const double t1 = -c_q3*k3 - k4*s_q3;
+  const double t2 = c_q3*k3*s_q3;
+  const double t3 = -k5*s_q3;
+  const double t4 = k3*s_q3 - c_q3*k4;
+  const double t5 = k0 + s_q2*(-c_q2*(t0 - s_q3*s_q3*k3 - c_q3*t1) + (t2 + t3 + c_q3*t4)*s_q2)
+      + c_q2*(-c_q2*(t2 - t1*s_q3 + k6) - s_q2*(k3*(c_q3*c_q3) + t0 - s_q3*t4));
+  const double t6 = c_q3*k8;
+  const double t7 = k9*s_q3;
+  const double t8 = c_q3*k9;
+  const double t9 = -k8*s_q3;
+  const double t10 = -c_q2*(k7 + t6 + t7) - s_q2*(k10 + t8 + t9);
   const double t11 = -s_q2*(t8 + t9) - c_q2*(t6 + t7);
-  const double t12 = k14 + s_q3*k1;
+  const double t12 = k12 - s_q3*k1;
   const double t13 = s_q2*s_q3;
   const double t14 = (t13 - c_q2*c_q3)*qd[0];
   const double t15 = (c_q2*s_q3 + s_q2*c_q3)*qd[0];
   const double t16 = qd[1] + qd[2];
-  const double t17 = t14*k3 + t15*k15 + k10*t16;
-  const double t18 = t15*k10 + k16*t16 + k12*t14;
+  const double t17 = -t14*k3 + t15*k4 + k9*t16;
+  const double t18 = t15*k9 - k12*t16 - k8*t14;
   const double t19 = t14*t16;
   const double t20 = c_q2*qd[0];
-  const double t21 = t17*t16 - t15*t18 + t19*k3 + k6*qd[1]*t20;
+  const double t21 = t17*t16 - t15*t18 - t19*k3 - k5*qd[1]*t20;
   const double t22 = t15*t16;
-  const double t23 = k12*t16 + t15*k3;
-  const double t24 = t18*t14 + t19*k15 + t22*k5 - t23*t16;
-  const double t25 = qd[1]*k18 + (k8*c_q2 + s_q2*k11)*qd[0];
+  const double t23 = -k8*t16 - t15*k3;
+  const double t24 = t18*t14 + t19*k4 + t22*k3 - t23*t16;
+  const double t25 = -qd[1]*k13 + (k7*c_q2 + s_q2*k10)*qd[0];
   const double t26 = s_q2*qd[0];
-  const double t27 = k8*qd[1];
-  const double t28 = (s_q2*k2 + c_q2*k20)*qd[0] + t27;
-  const double t29 = -c_q2*(c_q3*t21 - t24*s_q3 + qd[1]*(qd[0]*(c_q2*k2 + s_q2*k17) + qd[1]*k11 + k2*t20) - t25*t26) + s_q2*(-t25*t20 + t22*k19 + qd[1]*(t28 + t26*k2) + s_q3*t21 + c_q3*t24);
-  const double t30 = (t22*k9 - t17*t14) + t19*k10;
+  const double t27 = k7*qd[1];
+  const double t28 = (s_q2*k2 + c_q2*k6)*qd[0] + t27;
+  const double t29 = -c_q2*(c_q3*t21 - t24*s_q3 + qd[1]*(qd[0]*(c_q2*k2 - s_q2*k6) + qd[1]*k10 + k2*t20) - t25*t26)
+      + s_q2*(-t25*t20 - t22*k14 + qd[1]*(t28 + t26*k2) + s_q3*t21 + c_q3*t24);
+  const double t30 = (t22*k8 - t17*t14) + t19*k9;
   const double t31 = qd[0]*qd[0];
-  const double t32 = t15*t23 + (k_l2*c_q3*(qd[1]*qd[1] + t31*(s_q2*s_q2)) + c_q2*k_l2*t13*t31)*k22;
-  const double t33 = k22*(k26*c_q2*c_q3 + t13*k27);
+  const double t32 = t15*t23 + (k_l2*c_q3*(qd[1]*qd[1] + t31*(s_q2*s_q2)) + c_q2*k_l2*t13*t31)*k16;
+  const double t33 = k16*(k18*c_q2*c_q3 - t13*k18);
   const double t34 = base_acc[0]*s_q1 - base_acc[1]*c_q1;
-  const double t35 = f_ext[2]*k29 + m_ext[1];
-  const double t36 = s_q2*(-t34*(k23*s_q3 + k28) - (-t35*s_q3 + c_q3*m_ext[0] + f_ext[2]*k21)) + c_q2*(c_q3*t34*k23 - (c_q3*t35 + s_q3*m_ext[0])) + (k30 + qd[0] > 0.0 ? k31*qd[0] + k32 : (k30 - qd[0] > 0.0 ? k33 + k34*qd[0] : qd[0]*k35));
+  const double t35 = -f_ext[2]*k_l3 + m_ext[1];
+  const double t36 = s_q2*(-t34*(-k16*s_q3 + k19) - (-t35*s_q3 + c_q3*m_ext[0] - f_ext[2]*k_l2))
+      + c_q2*(-c_q3*t34*k16 - (c_q3*t35 + s_q3*m_ext[0])) + (-k21 + qd[0] > 0.0 ? k22*qd[0] + k23
+      : (-k21 - qd[0] > 0.0 ? k24 + k25*qd[0] : qd[0]*k26));
   const double t37 = base_acc[1]*s_q1 + c_q1*base_acc[0];
   const double t38 = base_acc[2]*s_q2 - c_q2*t37;
-  const double t39 = ((-c_q3*(-base_acc[2]*c_q2 - s_q2*t37) - s_q3*t38)*k23 + m_ext[2]) + f_ext[1]*k_l3;
-  const double t40 = (qd[1] + k36 > 0.0 ? qd[1]*k37 + k38 : (-qd[1] + k36 > 0.0 ? k39 + qd[1]*k40 : qd[1]*k41)) + (-s_q3*f_ext[1] + c_q3*f_ext[0])*k_l2 + k42*t38 + t39;
-  M[0] = t5;
-  M[1] = t10;
-  M[2] = t11;
-  M[3] = t10;
-  M[4] = t3 + k13;
-  M[5] = t12;
-  M[6] = t11;
-  M[7] = t12;
-  M[8] = k14;
-  V[0] = t29;
-  V[1] = k21*(c_q3*k22*(t14*t14 + t16*t16) + t15*k23*t14*s_q3) + t30 + qd[0]*(c_q2*k2*t20 + s_q2*(-t28 + t27)) + t32;
-  V[2] = t30 + t32;
-  G[0] = 0.0;
-  G[1] = s_q2*k25 + t33;
-  G[2] = t33;
-  F[0] = t36;
-  F[1] = t40;
-  F[2] = (qd[2] + k44 > 0.0 ? k45 + k46*qd[2] : (-qd[2] + k44 > 0.0 ? k47 + qd[2]*k48 : k49*qd[2])) + t39;
+  const double t39 = (-(-c_q3*(-base_acc[2]*c_q2 - s_q2*t37) - s_q3*t38)*k16 + m_ext[2]) + f_ext[1]*k_l3;
+  const double t40 = (qd[1] - k27 > 0.0 ? qd[1]*k28 + k29 : (-qd[1] - k27 > 0.0 ? k30 + qd[1]*k31 : qd[1]*k32))
+      + (-s_q3*f_ext[1] + c_q3*f_ext[0])*k_l2 - k19*t38 + t39;
+  M[0] = t5;  // (0, 0)
+  M[1] = t10;  // (0, 1)
+  M[2] = t11;  // (0, 2)
+  M[3] = t10;  // (1, 0)
+  M[4] = t3 + k11;  // (1, 1)
+  M[5] = t12;  // (1, 2)
+  M[6] = t11;  // (2, 0)
+  M[7] = t12;  // (2, 1)
+  M[8] = k12;  // (2, 2)
+  V[0] = t29;  // q1
+  V[1] = -k_l2*(c_q3*k16*(t14*t14 + t16*t16) - t15*k16*t14*s_q3) + t30 + qd[0]*(c_q2*k2*t20 + s_q2*(-t28 + t27))
+      + t32;  // q2
+  V[2] = t30 + t32;  // q3
+  G[0] = 0.0;  // q1
+  G[1] = s_q2*k17 + t33;  // q2
+  G[2] = t33;  // q3
+  F[0] = t36;  // q1
+  F[1] = t40;  // q2
+  F[2] = (qd[2] - k33 > 0.0 ? k34 + k35*qd[2] : (-qd[2] - k33 > 0.0 ? k36 + qd[2]*k37 : k38*qd[2])) + t39;  // q3
 }
 
+// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
+// positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
+// kg between prismatic ones, kg m between one of each.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 0.09702312560076147;  // from m2, I3zz, I2zz, J1, m3
-  constexpr double k1 = -0.028400000000000002;  // -((lc3 - l3 + l3)*l2*m3)
+  constexpr double k1 = 0.028400000000000002;  // (lc3 - l3 + l3)*l2*m3
   constexpr double k2 = 0.00028813194256410246;  // 0.02*I2zz
-  constexpr double k3 = -0.0002162221640264176;  // -0.02*I3zz
-  constexpr double k4 = -0.033394445899339556;  // -(-0.3*I3zz + 0.8*I3zz + 0.0626617*m3)
-  constexpr double k5 = 0.0002162221640264176;  // 0.02*I3zz
-  constexpr double k6 = -0.056800000000000003;  // -((lc3 - l3 + l3)*l2*m3*2)
-  constexpr double k7 = 0.039396701435897435;  // -0.3*I2zz + 0.0155827*m2 + 0.8*I2zz + 0.064516*m3
-  constexpr double k8 = 0.00043219791384615369;  // 0.03*I2zz
-  constexpr double k9 = 0.0001081110820132088;  // 0.01*I3zz
-  constexpr double k10 = 0.00032433324603962639;  // 0.03*I3zz
-  constexpr double k11 = 0.00014406597128205123;  // 0.01*I2zz
-  constexpr double k12 = -0.0001081110820132088;  // -0.01*I3zz
-  constexpr double k13 = 0.085400000000000004;  // 0.0155827*m2 + I3zz + I2zz + 0.0626617*m3 + 0.064516*m3
-  constexpr double k14 = 0.038800000000000001;  // I3zz + 0.0626617*m3
+  constexpr double k3 = 0.0002162221640264176;  // 0.02*I3zz
+  constexpr double k4 = 0.033394445899339556;  // -0.3*I3zz + 0.8*I3zz + 0.0626617*m3
+  constexpr double k5 = 0.056800000000000003;  // (lc3 - l3 + l3)*l2*m3*2
+  constexpr double k6 = 0.039396701435897435;  // -0.3*I2zz + 0.0155827*m2 + 0.8*I2zz + 0.064516*m3
+  constexpr double k7 = 0.00043219791384615369;  // 0.03*I2zz
+  constexpr double k8 = 0.0001081110820132088;  // 0.01*I3zz
+  constexpr double k9 = 0.00032433324603962639;  // 0.03*I3zz
+  constexpr double k10 = 0.00014406597128205123;  // 0.01*I2zz
+  constexpr double k11 = 0.085400000000000004;  // 0.0155827*m2 + I3zz + I2zz + 0.0626617*m3 + 0.064516*m3
+  constexpr double k12 = 0.038800000000000001;  // I3zz + 0.0626617*m3
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
-  const double t0 = c_q3*k1 + k2;
-  const double t1 = c_q3*k3 + k4*s_q3;
-  const double t2 = c_q3*k5*s_q3;
-  const double t3 = k6*s_q3;
-  const double t4 = k5*s_q3 + c_q3*k4;
-  const double t5 = k0 + s_q2*(-c_q2*(t0 + s_q3*s_q3*k3 - c_q3*t1) + (t2 + t3 + c_q3*t4)*s_q2) + c_q2*(-c_q2*(t2 - t1*s_q3 + k7) - s_q2*(k5*(c_q3*c_q3) + t0 - s_q3*t4));
-  const double t6 = c_q3*k9;
-  const double t7 = k10*s_q3;
-  const double t8 = c_q3*k10;
-  const double t9 = k12*s_q3;
-  const double t10 = -c_q2*(k8 + t6 + t7) - s_q2*(k11 + t8 + t9);
+  const double t0 = -c_q3*k1 + k2;
+  const double t1 = -c_q3*k3 - k4*s_q3;
+  const double t2 = c_q3*k3*s_q3;
+  const double t3 = -k5*s_q3;
+  const double t4 = k3*s_q3 - c_q3*k4;
+  const double t5 = k0 + s_q2*(-c_q2*(t0 - s_q3*s_q3*k3 - c_q3*t1) + (t2 + t3 + c_q3*t4)*s_q2)
+      + c_q2*(-c_q2*(t2 - t1*s_q3 + k6) - s_q2*(k3*(c_q3*c_q3) + t0 - s_q3*t4));
+  const double t6 = c_q3*k8;
+  const double t7 = k9*s_q3;
+  const double t8 = c_q3*k9;
+  const double t9 = -k8*s_q3;
+  const double t10 = -c_q2*(k7 + t6 + t7) - s_q2*(k10 + t8 + t9);
   const double t11 = -s_q2*(t8 + t9) - c_q2*(t6 + t7);
-  const double t12 = k14 + s_q3*k1;
-  M[0] = t5;
-  M[1] = t10;
-  M[2] = t11;
-  M[3] = t10;
-  M[4] = t3 + k13;
-  M[5] = t12;
-  M[6] = t11;
-  M[7] = t12;
-  M[8] = k14;
+  const double t12 = k12 - s_q3*k1;
+  M[0] = t5;  // (0, 0)
+  M[1] = t10;  // (0, 1)
+  M[2] = t11;  // (0, 2)
+  M[3] = t10;  // (1, 0)
+  M[4] = t3 + k11;  // (1, 1)
+  M[5] = t12;  // (1, 2)
+  M[6] = t11;  // (2, 0)
+  M[7] = t12;  // (2, 1)
+  M[8] = k12;  // (2, 2)
 }
 
+// G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
+// against gravity (N m revolute, N prismatic).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = -1.3769000000000002;  // gravity.z*((lc2 - l2 + l2)*m2 + l2*m3)
   constexpr double k1 = -9.8000000000000007;  // gravity.z
-  constexpr double k2 = 9.8000000000000007;  // -gravity.z
-  constexpr double k3 = 0.11181102362204724;  // (lc3 - l3 + l3)*m3
+  constexpr double k2 = 0.11181102362204724;  // (lc3 - l3 + l3)*m3
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
-  const double t0 = (k1*c_q2*c_q3 + s_q2*k2*s_q3)*k3;
-  G[0] = 0.0;
-  G[1] = s_q2*k0 + t0;
-  G[2] = t0;
+  const double t0 = (k1*c_q2*c_q3 - s_q2*k1*s_q3)*k2;
+  G[0] = 0.0;  // q1
+  G[1] = s_q2*k0 + t0;  // q2
+  G[2] = t0;  // q3
 }
 
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.0002162221640264176;  // 0.02*I3zz
-  constexpr double k1 = -0.056800000000000003;  // -((lc3 - l3 + l3)*l2*m3*2)
-  constexpr double k2 = -0.033394445899339556;  // -(-0.3*I3zz + 0.8*I3zz + 0.0626617*m3)
-  constexpr double k3 = -0.028400000000000002;  // -((lc3 - l3 + l3)*l2*m3)
+  constexpr double k1 = 0.056800000000000003;  // (lc3 - l3 + l3)*l2*m3*2
+  constexpr double k2 = 0.033394445899339556;  // -0.3*I3zz + 0.8*I3zz + 0.0626617*m3
+  constexpr double k3 = 0.028400000000000002;  // (lc3 - l3 + l3)*l2*m3
   constexpr double k4 = 0.00028813194256410246;  // 0.02*I2zz
-  constexpr double k5 = -0.0002162221640264176;  // -0.02*I3zz
-  constexpr double k6 = 0.039396701435897435;  // -0.3*I2zz + 0.0155827*m2 + 0.8*I2zz + 0.064516*m3
-  constexpr double k7 = 0.033394445899339556;  // -(-(-0.3*I3zz + 0.8*I3zz + 0.0626617*m3))
-  constexpr double k8 = -0.0004324443280528352;  // -0.02*I3zz*2
-  constexpr double k9 = 0.028400000000000002;  // -(-((lc3 - l3 + l3)*l2*m3))
-  constexpr double k10 = 0.00014406597128205123;  // 0.01*I2zz
-  constexpr double k11 = 0.00032433324603962639;  // 0.03*I3zz
-  constexpr double k12 = -0.0001081110820132088;  // -0.01*I3zz
-  constexpr double k13 = 0.00043219791384615369;  // 0.03*I2zz
-  constexpr double k14 = 0.0001081110820132088;  // 0.01*I3zz
-  constexpr double k15 = -0.00032433324603962639;  // -0.03*I3zz
-  constexpr double k16 = -0.028400000000000002;  // (-((lc3 - l3 + l3)*l2*m3) + -((lc3 - l3 + l3)*l2*m3))*0.5
-  constexpr double k17 = 0.028400000000000002;  // ((lc3 - l3 + l3)*l2*m3*2)*0.5
+  constexpr double k5 = 0.039396701435897435;  // -0.3*I2zz + 0.0155827*m2 + 0.8*I2zz + 0.064516*m3
+  constexpr double k6 = 0.0004324443280528352;  // 0.02*I3zz*2
+  constexpr double k7 = 0.00014406597128205123;  // 0.01*I2zz
+  constexpr double k8 = 0.00032433324603962639;  // 0.03*I3zz
+  constexpr double k9 = 0.0001081110820132088;  // 0.01*I3zz
+  constexpr double k10 = 0.00043219791384615369;  // 0.03*I2zz
+  constexpr double k11 = -0.028400000000000002;  // (-((lc3 - l3 + l3)*l2*m3) - ((lc3 - l3 + l3)*l2*m3))*0.5
+  constexpr double k12 = 0.028400000000000002;  // ((lc3 - l3 + l3)*l2*m3*2)*0.5
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = c_q3*s_q3;
   const double t1 = k0*t0;
-  const double t2 = k0*s_q3 + c_q3*k2;
+  const double t2 = k0*s_q3 - c_q3*k2;
   const double t3 = c_q3*t2;
-  const double t4 = t1 + k1*s_q3 + t3;
-  const double t5 = c_q3*k3 + k4;
+  const double t4 = t1 - k1*s_q3 + t3;
+  const double t5 = -c_q3*k3 + k4;
   const double t6 = -s_q3*t2;
   const double t7 = k0*(c_q3*c_q3) + t5 + t6;
-  const double t8 = c_q3*k5 + k2*s_q3;
+  const double t8 = -c_q3*k0 - k2*s_q3;
   const double t9 = -c_q3*t8;
-  const double t10 = t5 + s_q3*s_q3*k5 + t9;
+  const double t10 = t5 - s_q3*s_q3*k0 + t9;
   const double t11 = t8*s_q3;
-  const double t12 = t1 - t11 + k6;
+  const double t12 = t1 - t11 + k5;
   const double t13 = c_q2*(s_q2*t4 - c_q2*t7 - c_q2*t10 + s_q2*t12) + (s_q2*t10 + c_q2*t4 - (-c_q2*t12 - s_q2*t7))*s_q2;
-  const double t14 = c_q3*k0 + s_q3*k7;
-  const double t15 = (s_q3*s_q3*k5 + c_q3*c_q3*k0) + t6;
-  const double t16 = k1*c_q3;
-  const double t17 = (-t3 + k8*t0) + k9*s_q3;
-  const double t18 = s_q2*(s_q2*(c_q3*t14 + t15 + t16) - c_q2*(t11 + t17)) + c_q2*(-c_q2*(t15 + t9) - s_q2*(t17 - s_q3*t14));
-  const double t19 = c_q3*k11;
-  const double t20 = k12*s_q3;
-  const double t21 = c_q3*k14;
-  const double t22 = k11*s_q3;
+  const double t14 = c_q3*k0 + s_q3*k2;
+  const double t15 = (-s_q3*s_q3*k0 + c_q3*c_q3*k0) + t6;
+  const double t16 = -k1*c_q3;
+  const double t17 = (-t3 - k6*t0) + k3*s_q3;
+  const double t18 = s_q2*(s_q2*(c_q3*t14 + t15 + t16) - c_q2*(t11 + t17))
+      + c_q2*(-c_q2*(t15 + t9) - s_q2*(t17 - s_q3*t14));
+  const double t19 = c_q3*k8;
+  const double t20 = -k9*s_q3;
+  const double t21 = c_q3*k9;
+  const double t22 = k8*s_q3;
   const double t23 = -c_q2*(t19 + t20);
-  const double t24 = t23 - s_q2*(s_q3*k15 + k12*c_q3);
+  const double t24 = t23 - s_q2*(-s_q3*k8 - k9*c_q3);
   const double t25 = t23 + s_q2*(t21 + t22);
   const double t26 = t24 + t25;
-  const double t27 = (-0.5)*qd[0];
+  const double t27 = -0.5*qd[0];
   const double t28 = t24 - t25;
   const double t29 = qd[2]*0.5;
   const double t30 = (t25 - t24)*0.5;
-  C[0] = (qd[1]*t13 + qd[2]*t18)*0.5;
-  C[1] = qd[1]*(-c_q2*(k10 + t19 + t20) + s_q2*(k13 + t21 + t22)) + (t13*qd[0] + qd[2]*t26)*0.5;
-  C[2] = (t18*qd[0] + qd[1]*t26)*0.5 + t24*qd[2];
-  C[3] = t27*t13 + t28*t29;
-  C[4] = t29*t16;
-  C[5] = (qd[1]*t16 + t28*qd[0])*0.5 + c_q3*qd[2]*k16;
-  C[6] = qd[1]*t30 + t18*t27;
-  C[7] = qd[1]*k17*c_q3 + t30*qd[0];
-  C[8] = 0.0;
+  C[0] = (qd[1]*t13 + qd[2]*t18)*0.5;  // (0, 0)
+  C[1] = qd[1]*(-c_q2*(k7 + t19 + t20) + s_q2*(k10 + t21 + t22)) + (t13*qd[0] + qd[2]*t26)*0.5;  // (0, 1)
+  C[2] = (t18*qd[0] + qd[1]*t26)*0.5 + t24*qd[2];  // (0, 2)
+  C[3] = t27*t13 + t28*t29;  // (1, 0)
+  C[4] = t29*t16;  // (1, 1)
+  C[5] = (qd[1]*t16 + t28*qd[0])*0.5 + c_q3*qd[2]*k11;  // (1, 2)
+  C[6] = qd[1]*t30 + t18*t27;  // (2, 0)
+  C[7] = qd[1]*k12*c_q3 + t30*qd[0];  // (2, 1)
+  C[8] = 0.0;  // (2, 2)
 }
 
+// p.d[k]: the terms of the kernels that depend on Params only (see Params::d).
 void update_params(Params& p) noexcept {
   (void)p;
 }

@@ -15,8 +15,10 @@ namespace crs_arm_heavy {
 // runtime::control::ClosedFormIk checks them, moves angles by whole turns, and picks the one
 // nearest the current configuration. The joints, in solution order:
 //   q1: 2 solutions, A cos + B sin = C: y of the tool position, chain cut at after q1's motion and the tool
-//   q3: 2 solutions, A cos + B sin = C: the squared length of the position, chain cut at before q2's motion and the tool
-//   q2: 1 solution, cos and sin from two equations: x of the tool position, chain cut at the base and the tool; z of the tool position, chain cut at the base and the tool
+//   q3: 2 solutions, A cos + B sin = C: the squared length of the position, chain cut at before q2's motion and the
+//     tool
+//   q2: 1 solution, cos and sin from two equations: x of the tool position, chain cut at the base and the tool; z of
+//     the tool position, chain cut at the base and the tool
 inline constexpr int kIkSolutions = 4;
 inline constexpr bool kIkPositionOnly = true;
 // J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.

@@ -143,7 +143,13 @@ inline constexpr const char* kBaseParamNames[kNumBaseParams] = {
     "fband_3",
 };
 // base_parameters(kFullParamDefaults).
-inline constexpr double kBaseParamDefaults[kNumBaseParams] = {0.031977298564102571, 0.00028813194256410246, -0.00043219791384615369, 0.00014406597128205123, -0.024774000000000011, 0.14050000000000001, 0.0, 0.02340555410066044, -0.0002162221640264176, 0.00032433324603962639, 0.0001081110820132088, -0.017999999999999999, 0.11181102362204724, 0.0, -0.03115087439923854, 0.26000000000000001, 0.25, 0.40000000000000002, -0.38, 3.6000000000000001, 0.22, 0.27500000000000002, 0.42999999999999999, -0.42999999999999999, 3.6000000000000001, 0.28999999999999998, 0.28999999999999998, 0.40000000000000002, -0.40000000000000002, 3.6000000000000001};
+inline constexpr double kBaseParamDefaults[kNumBaseParams] =
+    {0.031977298564102571, 0.00028813194256410246, -0.00043219791384615369, 0.00014406597128205123,
+     -0.024774000000000011, 0.14050000000000001, 0.0, 0.02340555410066044, -0.0002162221640264176,
+     0.00032433324603962639, 0.0001081110820132088, -0.017999999999999999, 0.11181102362204724, 0.0,
+     -0.03115087439923854, 0.26000000000000001, 0.25, 0.40000000000000002, -0.38, 3.6000000000000001, 0.22,
+     0.27500000000000002, 0.42999999999999999, -0.42999999999999999, 3.6000000000000001, 0.28999999999999998,
+     0.28999999999999998, 0.40000000000000002, -0.40000000000000002, 3.6000000000000001};
 
 inline void base_parameters(const double* pi, double* beta) noexcept {
   beta[0] = pi[7] - pi[24] + 0.064516000000000004*pi[26] + 0.064516000000000004*pi[29];
@@ -183,6 +189,7 @@ inline void base_parameters(const double* pi, double* beta) noexcept {
 void regressor(const double* q, const double* qd, const double* qdd, double* Y) noexcept;
 // Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
 // (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r).
-void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y) noexcept;
+void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r,
+                         double* Y) noexcept;
 
 }  // namespace crs_arm_heavy

@@ -7,7 +7,7 @@
 namespace crs_arm_heavy {
 
 // T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at
-// kToolFrame, then the named frames; kFrameNames and frame::NAME index them.
+// kToolFrame, then the named frames; kFrameNames and frame::NAME index them. Translations in m.
 void transforms(const double* q, double* T) noexcept;
 
 }  // namespace crs_arm_heavy

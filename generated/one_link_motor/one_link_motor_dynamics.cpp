@@ -6,36 +6,53 @@
 
 namespace one_link_motor {
 
-void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
+// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute
+// joint, N at a prismatic one). M (kDof x kDof, row-major, M[r*kDof + c]): the mass matrix, symmetric,
+// reflected rotor inertia N^2 J_m on its diagonal (kg m^2, kg m or kg by the joints' kinds). V (kDof):
+// Coriolis and centrifugal forces. G (kDof): gravity, the forces that hold the arm still. F (kDof):
+// friction(qd) + J^T [f_ext; m_ext] + the base acceleration's share. q in rad or m, qd in rad/s or m/s;
+// base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);
+// f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,
+// the moment about the tool-frame origin.
+void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
+              double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.0022080583480800133;  // Jm + IZZ
   constexpr double k_L1 = 0.20000000000000001;  // L1
   constexpr double k_f = 0.002;  // theta.viscous+ = theta.viscous- = f
   constexpr double k3 = 0.016200000000000003;  // rc*M1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
   const double t0 = k_f*qd[0];
-  M[0] = k0;
-  V[0] = 0.0;
-  G[0] = 0.0;
-  F[0] = f_ext[1]*k_L1 + (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)) + m_ext[2] + k3*(-base_acc[0]*s_theta + base_acc[1]*c_theta);
+  M[0] = k0;  // (0, 0)
+  V[0] = 0.0;  // theta
+  G[0] = 0.0;  // theta
+  F[0] = f_ext[1]*k_L1 + (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)) + m_ext[2]
+      + k3*(-base_acc[0]*s_theta + base_acc[1]*c_theta);  // theta
 }
 
+// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
+// positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
+// kg between prismatic ones, kg m between one of each.
 void mass_matrix(const double* q, double* M) noexcept {
   (void)q;
   constexpr double k0 = 0.0022080583480800133;  // Jm + IZZ
-  M[0] = k0;
+  M[0] = k0;  // (0, 0)
 }
 
+// G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
+// against gravity (N m revolute, N prismatic).
 void gravity(const double* q, double* G) noexcept {
   (void)q;
-  G[0] = 0.0;
+  G[0] = 0.0;  // theta
 }
 
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   (void)q;
   (void)qd;
-  C[0] = 0.0;
+  C[0] = 0.0;  // (0, 0)
 }
 
+// p.d[k]: the terms of the kernels that depend on Params only (see Params::d).
 void update_params(Params& p) noexcept {
   (void)p;
 }

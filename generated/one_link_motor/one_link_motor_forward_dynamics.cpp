@@ -6,24 +6,29 @@
 
 namespace one_link_motor {
 
+// qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base
+// acceleration, no tool wrench); M factored in the kernel (LDL^T).
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
   (void)q;
   constexpr double k0 = 452.88658285209544;  // 1/(Jm + IZZ)
   constexpr double k_f = 0.002;  // theta.viscous+ = theta.viscous- = f
   const double t0 = k_f*qd[0];
-  qdd[0] = k0*(tau[0] - (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)));
+  qdd[0] = k0*(tau[0] - (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)));  // theta
 }
 
-void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv) noexcept {
+// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and
+// Minv = d qdd / d tau = M^-1.
+void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
+                                  double* dqdd_dqd, double* Minv) noexcept {
   (void)q;
   constexpr double k0 = 452.88658285209544;  // 1/(Jm + IZZ)
   constexpr double k_f = 0.002;  // theta.viscous+ = theta.viscous- = f
   const double t0 = k_f*qd[0];
   const double t1 = -qd[0];
-  qdd[0] = k0*(tau[0] - (qd[0] > 0.0 ? t0 : (t1 > 0.0 ? t0 : 0.0)));
-  dqdd_dq[0] = 0.0;
-  dqdd_dqd[0] = -(qd[0] > 0.0 ? k_f : (t1 > 0.0 ? k_f : 0.0))*k0;
-  Minv[0] = k0;
+  qdd[0] = k0*(tau[0] - (qd[0] > 0.0 ? t0 : (t1 > 0.0 ? t0 : 0.0)));  // theta
+  dqdd_dq[0] = 0.0;  // (0, 0)
+  dqdd_dqd[0] = -(qd[0] > 0.0 ? k_f : (t1 > 0.0 ? k_f : 0.0))*k0;  // (0, 0)
+  Minv[0] = k0;  // (0, 0)
 }
 
 }  // namespace one_link_motor

@@ -6,20 +6,26 @@
 
 namespace one_link_motor {
 
+// tau (kDof) = M(q) qdd + V(q, qd) + G(q) + friction(qd): the joint forces (N m revolute, N prismatic)
+// that give the arm the accelerations qdd (rad/s^2 or m/s^2) at q (rad or m) and qd (rad/s or m/s),
+// with no tool wrench and a still base (dynamics() has both).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   (void)q;
   constexpr double k_f = 0.002;  // theta.viscous+ = theta.viscous- = f
   constexpr double k1 = 0.0022080583480800133;  // Jm + IZZ
   const double t0 = k_f*qd[0];
-  tau[0] = (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)) + qdd[0]*k1;
+  tau[0] = (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)) + qdd[0]*k1;  // theta
 }
 
-void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd) noexcept {
+// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
+// inverse_dynamics at (q, qd, qdd).
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
+                                  double* dtau_dqd) noexcept {
   (void)q;
   (void)qdd;
   constexpr double k_f = 0.002;  // theta.viscous+ = theta.viscous- = f
-  dtau_dq[0] = 0.0;
-  dtau_dqd[0] = (qd[0] > 0.0 ? k_f : (-qd[0] > 0.0 ? k_f : 0.0));
+  dtau_dq[0] = 0.0;  // (0, 0)
+  dtau_dqd[0] = (qd[0] > 0.0 ? k_f : (-qd[0] > 0.0 ? k_f : 0.0));  // (0, 0)
 }
 
 }  // namespace one_link_motor

@@ -6,88 +6,98 @@
 
 namespace one_link_motor {
 
+// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
-  J[0] = -k_L1*s_theta;
-  J[1] = c_theta*k_L1;
-  J[2] = 0.0;
-  J[3] = 0.0;
-  J[4] = 0.0;
-  J[5] = 1.0;
+  J[0] = -k_L1*s_theta;  // (0, 0)
+  J[1] = c_theta*k_L1;  // (1, 0)
+  J[2] = 0.0;  // (2, 0)
+  J[3] = 0.0;  // (3, 0)
+  J[4] = 0.0;  // (4, 0)
+  J[5] = 1.0;  // (5, 0)
 }
 
+// J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
 void jacobian_tool(const double* q, double* J) noexcept {
   (void)q;
   constexpr double k_L1 = 0.20000000000000001;  // L1
-  J[0] = 0.0;
-  J[1] = k_L1;
-  J[2] = 0.0;
-  J[3] = 0.0;
-  J[4] = 0.0;
-  J[5] = 1.0;
+  J[0] = 0.0;  // (0, 0)
+  J[1] = k_L1;  // (1, 0)
+  J[2] = 0.0;  // (2, 0)
+  J[3] = 0.0;  // (3, 0)
+  J[4] = 0.0;  // (4, 0)
+  J[5] = 1.0;  // (5, 0)
 }
 
+// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of
+// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
-  J[0] = 0.0;
-  J[1] = 0.0;
-  J[2] = 0.0;
-  J[3] = 0.0;
-  J[4] = 0.0;
-  J[5] = 1.0;
-  J[6] = -k_L1*s_theta;
-  J[7] = c_theta*k_L1;
-  J[8] = 0.0;
-  J[9] = 0.0;
-  J[10] = 0.0;
-  J[11] = 1.0;
+  J[0] = 0.0;  // load (0, 0)
+  J[1] = 0.0;  // load (1, 0)
+  J[2] = 0.0;  // load (2, 0)
+  J[3] = 0.0;  // load (3, 0)
+  J[4] = 0.0;  // load (4, 0)
+  J[5] = 1.0;  // load (5, 0)
+  J[6] = -k_L1*s_theta;  // tool (0, 0)
+  J[7] = c_theta*k_L1;  // tool (1, 0)
+  J[8] = 0.0;  // tool (2, 0)
+  J[9] = 0.0;  // tool (3, 0)
+  J[10] = 0.0;  // tool (4, 0)
+  J[11] = 1.0;  // tool (5, 0)
 }
 
+// J (kFrames blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes
+// (frame f's origin velocity and angular velocity, seen from frame f).
 void frame_jacobians_local(const double* q, double* J) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
   const double t0 = k_L1*s_theta;
   const double t1 = c_theta*k_L1;
-  J[0] = 0.0;
-  J[1] = 0.0;
-  J[2] = 0.0;
-  J[3] = 0.0;
-  J[4] = 0.0;
-  J[5] = 1.0;
-  J[6] = -t0*c_theta + t1*s_theta;
-  J[7] = t1*c_theta + t0*s_theta;
-  J[8] = 0.0;
-  J[9] = 0.0;
-  J[10] = 0.0;
-  J[11] = 1.0;
+  J[0] = 0.0;  // load (0, 0)
+  J[1] = 0.0;  // load (1, 0)
+  J[2] = 0.0;  // load (2, 0)
+  J[3] = 0.0;  // load (3, 0)
+  J[4] = 0.0;  // load (4, 0)
+  J[5] = 1.0;  // load (5, 0)
+  J[6] = -t0*c_theta + t1*s_theta;  // tool (0, 0)
+  J[7] = t1*c_theta + t0*s_theta;  // tool (1, 0)
+  J[8] = 0.0;  // tool (2, 0)
+  J[9] = 0.0;  // tool (3, 0)
+  J[10] = 0.0;  // tool (4, 0)
+  J[11] = 1.0;  // tool (5, 0)
 }
 
+// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
   const double t0 = k_L1*qd[0];
   const double t1 = t0*c_theta;
   const double t2 = t0*s_theta;
-  Jd[0] = -t1;
-  Jd[1] = -t2;
-  Jd[2] = 0.0;
-  Jd[3] = 0.0;
-  Jd[4] = 0.0;
-  Jd[5] = 0.0;
-  Jdqd[0] = -t1*qd[0];
-  Jdqd[1] = -t2*qd[0];
-  Jdqd[2] = 0.0;
-  Jdqd[3] = 0.0;
-  Jdqd[4] = 0.0;
-  Jdqd[5] = 0.0;
+  Jd[0] = -t1;  // (0, 0)
+  Jd[1] = -t2;  // (1, 0)
+  Jd[2] = 0.0;  // (2, 0)
+  Jd[3] = 0.0;  // (3, 0)
+  Jd[4] = 0.0;  // (4, 0)
+  Jd[5] = 0.0;  // (5, 0)
+  Jdqd[0] = -t1*qd[0];  // v_x
+  Jdqd[1] = -t2*qd[0];  // v_y
+  Jdqd[2] = 0.0;  // v_z
+  Jdqd[3] = 0.0;  // w_x
+  Jdqd[4] = 0.0;  // w_y
+  Jdqd[5] = 0.0;  // w_z
 }
 
+// q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;
+// reach[k] < 0 when candidate k's branch cannot reach it (the smallest normalised discriminant
+// on its way: sin^2 of each acos step's angle, b^2 - 4ac over b^2 of a quadratic; 1 if none).
 void inverse_kinematics(const double* target, double* q_sol, double* reach) noexcept {
-  constexpr double k0 = 0.0080000000000000019;  // (0 + -L1*-L1)*L1
-  q_sol[0] = std::atan2(k0*target[7], k0*target[3]);
-  reach[0] = 1.0;
+  constexpr double k0 = 0.0080000000000000019;  // (0 - L1*-L1)*L1
+  q_sol[0] = std::atan2(k0*target[7], k0*target[3]);  // candidate 0, theta
+  reach[0] = 1.0;  // candidate 0
 }
 
 }  // namespace one_link_motor

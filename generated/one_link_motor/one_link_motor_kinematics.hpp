@@ -14,7 +14,8 @@ namespace one_link_motor {
 // target (squared lengths admit spurious ones, and an unreachable target gives clamped ones):
 // runtime::control::ClosedFormIk checks them, moves angles by whole turns, and picks the one
 // nearest the current configuration. The joints, in solution order:
-//   theta: 1 solution, cos and sin from two equations: x of the tool position, chain cut at the base and the tool; y of the tool position, chain cut at the base and the tool
+//   theta: 1 solution, cos and sin from two equations: x of the tool position, chain cut at the base and the tool; y
+//     of the tool position, chain cut at the base and the tool
 inline constexpr int kIkSolutions = 1;
 inline constexpr bool kIkPositionOnly = true;
 // J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.

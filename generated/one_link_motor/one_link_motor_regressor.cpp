@@ -6,25 +6,30 @@
 
 namespace one_link_motor {
 
+// Y (kDof x kNumBaseParams, row-major): inverse_dynamics(q, qd, qdd) = Y beta for the base
+// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written).
 void regressor(const double* q, const double* qd, const double* qdd, double* Y) noexcept {
   (void)q;
   const double t0 = -qd[0];
-  Y[0] = qdd[0];
-  Y[1] = (qd[0] > 0.0 ? qd[0] : 0.0);
-  Y[2] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? qd[0] : 0.0));
-  Y[3] = (qd[0] > 0.0 ? 1.0 : 0.0);
-  Y[4] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? 1.0 : 0.0));
+  Y[0] = qdd[0];  // (0, 0)
+  Y[1] = (qd[0] > 0.0 ? qd[0] : 0.0);  // (0, 1)
+  Y[2] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? qd[0] : 0.0));  // (0, 2)
+  Y[3] = (qd[0] > 0.0 ? 1.0 : 0.0);  // (0, 3)
+  Y[4] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? 1.0 : 0.0));  // (0, 4)
 }
 
-void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y) noexcept {
+// Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
+// (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r).
+void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r,
+                         double* Y) noexcept {
   (void)q;
   (void)qd_r;
   const double t0 = -qd[0];
-  Y[0] = qdd_r[0];
-  Y[1] = (qd[0] > 0.0 ? qd[0] : 0.0);
-  Y[2] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? qd[0] : 0.0));
-  Y[3] = (qd[0] > 0.0 ? 1.0 : 0.0);
-  Y[4] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? 1.0 : 0.0));
+  Y[0] = qdd_r[0];  // (0, 0)
+  Y[1] = (qd[0] > 0.0 ? qd[0] : 0.0);  // (0, 1)
+  Y[2] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? qd[0] : 0.0));  // (0, 2)
+  Y[3] = (qd[0] > 0.0 ? 1.0 : 0.0);  // (0, 3)
+  Y[4] = (qd[0] > 0.0 ? 0.0 : (t0 > 0.0 ? 1.0 : 0.0));  // (0, 4)
 }
 
 }  // namespace one_link_motor

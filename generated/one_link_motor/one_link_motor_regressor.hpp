@@ -73,6 +73,7 @@ inline void base_parameters(const double* pi, double* beta) noexcept {
 void regressor(const double* q, const double* qd, const double* qdd, double* Y) noexcept;
 // Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
 // (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r).
-void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y) noexcept;
+void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r,
+                         double* Y) noexcept;
 
 }  // namespace one_link_motor

@@ -6,42 +6,44 @@
 
 namespace one_link_motor {
 
+// T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at
+// kToolFrame, then the named frames; kFrameNames and frame::NAME index them. Translations in m.
 void transforms(const double* q, double* T) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
   const double t0 = -s_theta;
-  T[0] = c_theta;
-  T[1] = t0;
-  T[2] = 0.0;
-  T[3] = 0.0;
-  T[4] = s_theta;
-  T[5] = c_theta;
-  T[6] = 0.0;
-  T[7] = 0.0;
-  T[8] = 0.0;
-  T[9] = 0.0;
-  T[10] = 1.0;
-  T[11] = 0.0;
-  T[12] = 0.0;
-  T[13] = 0.0;
-  T[14] = 0.0;
-  T[15] = 1.0;
-  T[16] = c_theta;
-  T[17] = t0;
-  T[18] = 0.0;
-  T[19] = c_theta*k_L1;
-  T[20] = s_theta;
-  T[21] = c_theta;
-  T[22] = 0.0;
-  T[23] = k_L1*s_theta;
-  T[24] = 0.0;
-  T[25] = 0.0;
-  T[26] = 1.0;
-  T[27] = 0.0;
-  T[28] = 0.0;
-  T[29] = 0.0;
-  T[30] = 0.0;
-  T[31] = 1.0;
+  T[0] = c_theta;  // load (0, 0)
+  T[1] = t0;  // load (0, 1)
+  T[2] = 0.0;  // load (0, 2)
+  T[3] = 0.0;  // load (0, 3)
+  T[4] = s_theta;  // load (1, 0)
+  T[5] = c_theta;  // load (1, 1)
+  T[6] = 0.0;  // load (1, 2)
+  T[7] = 0.0;  // load (1, 3)
+  T[8] = 0.0;  // load (2, 0)
+  T[9] = 0.0;  // load (2, 1)
+  T[10] = 1.0;  // load (2, 2)
+  T[11] = 0.0;  // load (2, 3)
+  T[12] = 0.0;  // load (3, 0)
+  T[13] = 0.0;  // load (3, 1)
+  T[14] = 0.0;  // load (3, 2)
+  T[15] = 1.0;  // load (3, 3)
+  T[16] = c_theta;  // tool (0, 0)
+  T[17] = t0;  // tool (0, 1)
+  T[18] = 0.0;  // tool (0, 2)
+  T[19] = c_theta*k_L1;  // tool (0, 3)
+  T[20] = s_theta;  // tool (1, 0)
+  T[21] = c_theta;  // tool (1, 1)
+  T[22] = 0.0;  // tool (1, 2)
+  T[23] = k_L1*s_theta;  // tool (1, 3)
+  T[24] = 0.0;  // tool (2, 0)
+  T[25] = 0.0;  // tool (2, 1)
+  T[26] = 1.0;  // tool (2, 2)
+  T[27] = 0.0;  // tool (2, 3)
+  T[28] = 0.0;  // tool (3, 0)
+  T[29] = 0.0;  // tool (3, 1)
+  T[30] = 0.0;  // tool (3, 2)
+  T[31] = 1.0;  // tool (3, 3)
 }
 
 }  // namespace one_link_motor

@@ -24,41 +24,93 @@ struct Kernels {
   static constexpr int kFrames = puma3_simplified::kFrames;
   static constexpr int kToolFrame = puma3_simplified::kToolFrame;
   using Params = puma3_simplified::Params;
-  static void transforms(const double* q, double* T, const Params& p) noexcept { (void)p; puma3_simplified::transforms(q, T); }
-  static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
-                       double* M, double* V, double* G, double* F, const Params& p) noexcept {
-    (void)p; puma3_simplified::dynamics(q, qd, base_acc, f_ext, m_ext, M, V, G, F);
+  static void transforms(const double* q, double* T, const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::transforms(q, T);
   }
-  static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {
-    (void)p; puma3_simplified::inverse_dynamics(q, qd, qdd, tau);
+  static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext,
+                       const double* m_ext, double* M, double* V, double* G, double* F, const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::dynamics(q, qd, base_acc, f_ext, m_ext, M, V, G, F);
   }
-  static void mass_matrix(const double* q, double* M, const Params& p) noexcept { (void)p; puma3_simplified::mass_matrix(q, M); }
-  static void gravity(const double* q, double* G, const Params& p) noexcept { (void)p; puma3_simplified::gravity(q, G); }
+  static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau,
+                               const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::inverse_dynamics(q, qd, qdd, tau);
+  }
+  static void mass_matrix(const double* q, double* M, const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::mass_matrix(q, M);
+  }
+  static void gravity(const double* q, double* G, const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::gravity(q, G);
+  }
   static void update_params(Params& p) noexcept { puma3_simplified::update_params(p); }
   static constexpr bool kHasJacobian = true;
-  static void jacobian(const double* q, double* J, const Params& p) noexcept { (void)p; puma3_simplified::jacobian(q, J); }
+  static void jacobian(const double* q, double* J, const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::jacobian(q, J);
+  }
   static constexpr bool kHasJacobianTool = true;
-  static void jacobian_tool(const double* q, double* J, const Params& p) noexcept { (void)p; puma3_simplified::jacobian_tool(q, J); }
+  static void jacobian_tool(const double* q, double* J, const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::jacobian_tool(q, J);
+  }
   static constexpr bool kHasFrameJacobians = true;
-  static void frame_jacobians(const double* q, double* J, const Params& p) noexcept { (void)p; puma3_simplified::frame_jacobians(q, J); }
+  static void frame_jacobians(const double* q, double* J, const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::frame_jacobians(q, J);
+  }
   static constexpr bool kHasFrameJacobiansLocal = true;
-  static void frame_jacobians_local(const double* q, double* J, const Params& p) noexcept { (void)p; puma3_simplified::frame_jacobians_local(q, J); }
+  static void frame_jacobians_local(const double* q, double* J, const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::frame_jacobians_local(q, J);
+  }
   static constexpr bool kHasJacobianDot = true;
-  static void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, const Params& p) noexcept { (void)p; puma3_simplified::jacobian_dot(q, qd, Jd, Jdqd); }
+  static void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::jacobian_dot(q, qd, Jd, Jdqd);
+  }
   static constexpr bool kHasCoriolis = true;
-  static void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept { (void)p; puma3_simplified::coriolis(q, qd, C); }
+  static void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::coriolis(q, qd, C);
+  }
   static constexpr bool kHasForwardDynamics = true;
-  static void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd, const Params& p) noexcept { (void)p; puma3_simplified::forward_dynamics(q, qd, tau, qdd); }
+  static void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd,
+                               const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::forward_dynamics(q, qd, tau, qdd);
+  }
   static constexpr bool kHasInverseDynamicsDerivatives = true;
-  static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd, const Params& p) noexcept { (void)p; puma3_simplified::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd); }
+  static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
+                                           double* dtau_dqd, const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd);
+  }
   static constexpr bool kHasForwardDynamicsDerivatives = true;
-  static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept { (void)p; puma3_simplified::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv); }
+  static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd,
+                                           double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv);
+  }
   static constexpr bool kHasRegressor = true;
-  static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { (void)p; puma3_simplified::regressor(q, qd, qdd, Y); }
+  static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::regressor(q, qd, qdd, Y);
+  }
   static constexpr bool kHasRegressorPassivity = true;
-  static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept { (void)p; puma3_simplified::regressor_passivity(q, qd, qd_r, qdd_r, Y); }
+  static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y,
+                                  const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::regressor_passivity(q, qd, qd_r, qdd_r, Y);
+  }
   static constexpr bool kHasInverseKinematics = true;
-  static void inverse_kinematics(const double* target, double* q_sol, double* reach, const Params& p) noexcept { (void)p; puma3_simplified::inverse_kinematics(target, q_sol, reach); }
+  static void inverse_kinematics(const double* target, double* q_sol, double* reach, const Params& p) noexcept {
+    (void)p;
+    puma3_simplified::inverse_kinematics(target, q_sol, reach);
+  }
   static constexpr const bool* kPrismatic = puma3_simplified::kPrismatic;  // per joint
   static constexpr int kIkSolutions = puma3_simplified::kIkSolutions;
   static constexpr bool kIkPositionOnly = puma3_simplified::kIkPositionOnly;

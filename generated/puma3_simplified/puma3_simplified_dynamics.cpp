@@ -6,20 +6,26 @@
 
 namespace puma3_simplified {
 
+// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute
+// joint, N at a prismatic one). M (kDof x kDof, row-major, M[r*kDof + c]): the mass matrix, symmetric,
+// reflected rotor inertia N^2 J_m on its diagonal (kg m^2, kg m or kg by the joints' kinds). V (kDof):
+// Coriolis and centrifugal forces. G (kDof): gravity, the forces that hold the arm still. F (kDof):
+// friction(qd) + J^T [f_ext; m_ext] + the base acceleration's share. q in rad or m, qd in rad/s or m/s;
+// base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);
+// f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,
+// the moment about the tool-frame origin.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
+void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
+              double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 2.5;  // 0.25 + 0.25 + 1 + I1
   constexpr double k1 = 0.5;  // r3 - l3 + l3
   constexpr double k2 = 2.5;  // 0.25 + 0.25 + 1 + I2
   constexpr double k3 = 1.25;  // 0.25 + I3
-  constexpr double k4 = 14.715;  // -(-g*(r2 - l2 + l2 + 1))
-  constexpr double k5 = -0.5;  // -(r3 - l3 + l3)
+  constexpr double k4 = 14.715;  // g*(r2 - l2 + l2 + 1)
   constexpr double k_g = 9.8100000000000005;  // g
-  constexpr double k7 = -9.8100000000000005;  // -g
-  constexpr double k8 = 1.5;  // r2 - l2 + l2 + 1
-  constexpr double k9 = -1.5;  // -(r2 - l2 + l2 + 1)
+  constexpr double k6 = 1.5;  // r2 - l2 + l2 + 1
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const auto [s_q1, c_q1] = sin_cos(q[0]);
@@ -37,34 +43,38 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t11 = (t3 - c_q2*c_q3)*qd[0];
   const double t12 = t5*t11;
   const double t13 = s_q3*k1;
-  const double t14 = t12*(-0.25);
-  const double t15 = t3*k_g + c_q2*c_q3*k7;
+  const double t14 = -t12*0.25;
+  const double t15 = t3*k_g - c_q2*c_q3*k_g;
   const double t16 = -f_ext[2];
   const double t17 = t16 + m_ext[1];
   const double t18 = base_acc[1]*s_q1 + c_q1*base_acc[0];
   const double t19 = -base_acc[0]*s_q1 + base_acc[1]*c_q1;
   const double t20 = s_q2*t19 - base_acc[2]*c_q2;
-  const double t21 = ((base_acc[2]*s_q2 + c_q2*t19)*s_q3 + c_q3*t20)*k5 + m_ext[2];
-  M[0] = k0 - c_q2*(c_q2*(0.25*(s_q3*s_q3) - c_q3) + s_q2*t0) - s_q2*(s_q2*(1.25 + 0.25*(c_q3*c_q3)) + c_q2*t0);
-  M[1] = 0.0;
-  M[2] = 0.0;
-  M[3] = 0.0;
-  M[4] = c_q3 + k2;
-  M[5] = t2;
-  M[6] = 0.0;
-  M[7] = t2;
-  M[8] = k3;
-  V[0] = t3*t7 - c_q2*(t5*t6 + 2.5*t4 + c_q3*t7);
-  V[1] = t10 - (t12*c_q3*k1 + t13*(t11*t11 + t6*t6)) + t9*1.25 + t14;
-  V[2] = t10 + t14;
-  G[0] = 0.0;
-  G[1] = k4*c_q2 + k5*t15;
-  G[2] = -k1*t15;
-  F[0] = c_q2*(c_q3*t17 + t16 - t18*(t1 + k8) + s_q3*m_ext[0]) + s_q2*(-(s_q3*t17 - c_q3*m_ext[0]) + t13*t18);
-  F[1] = (c_q3 + 1.0)*f_ext[1] + f_ext[0]*s_q3 + k9*t20 + t21;
-  F[2] = f_ext[1] + t21;
+  const double t21 = -((base_acc[2]*s_q2 + c_q2*t19)*s_q3 + c_q3*t20)*k1 + m_ext[2];
+  M[0] = k0 - c_q2*(c_q2*(0.25*(s_q3*s_q3) - c_q3) + s_q2*t0)
+      - s_q2*(s_q2*(1.25 + 0.25*(c_q3*c_q3)) + c_q2*t0);  // (0, 0)
+  M[1] = 0.0;  // (0, 1)
+  M[2] = 0.0;  // (0, 2)
+  M[3] = 0.0;  // (1, 0)
+  M[4] = c_q3 + k2;  // (1, 1)
+  M[5] = t2;  // (1, 2)
+  M[6] = 0.0;  // (2, 0)
+  M[7] = t2;  // (2, 1)
+  M[8] = k3;  // (2, 2)
+  V[0] = t3*t7 - c_q2*(t5*t6 + 2.5*t4 + c_q3*t7);  // q1
+  V[1] = t10 - (t12*c_q3*k1 + t13*(t11*t11 + t6*t6)) + t9*1.25 + t14;  // q2
+  V[2] = t10 + t14;  // q3
+  G[0] = 0.0;  // q1
+  G[1] = k4*c_q2 - k1*t15;  // q2
+  G[2] = -k1*t15;  // q3
+  F[0] = c_q2*(c_q3*t17 + t16 - t18*(t1 + k6) + s_q3*m_ext[0]) + s_q2*(-(s_q3*t17 - c_q3*m_ext[0]) + t13*t18);  // q1
+  F[1] = (c_q3 + 1.0)*f_ext[1] + f_ext[0]*s_q3 - k6*t20 + t21;  // q2
+  F[2] = f_ext[1] + t21;  // q3
 }
 
+// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
+// positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
+// kg between prismatic ones, kg m between one of each.
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
   constexpr double k_I1 = 1.0;  // I1
@@ -74,34 +84,36 @@ void mass_matrix(const double* q, double* M) noexcept {
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = (k0 + 0.25*c_q3)*s_q3;
   const double t1 = 0.25 + c_q3*k0;
-  M[0] = -c_q2*(s_q2*t0 - c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3))) + k_I1 + s_q2*(-c_q2*t0 + 0.25*s_q2*(s_q3*s_q3));
-  M[1] = 0.0;
-  M[2] = 0.0;
-  M[3] = 0.0;
-  M[4] = c_q3 + k2;
-  M[5] = t1;
-  M[6] = 0.0;
-  M[7] = t1;
-  M[8] = k3;
+  M[0] = -c_q2*(s_q2*t0 - c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3))) + k_I1
+      + s_q2*(-c_q2*t0 + 0.25*s_q2*(s_q3*s_q3));  // (0, 0)
+  M[1] = 0.0;  // (0, 1)
+  M[2] = 0.0;  // (0, 2)
+  M[3] = 0.0;  // (1, 0)
+  M[4] = c_q3 + k2;  // (1, 1)
+  M[5] = t1;  // (1, 2)
+  M[6] = 0.0;  // (2, 0)
+  M[7] = t1;  // (2, 1)
+  M[8] = k3;  // (2, 2)
 }
 
+// G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
+// against gravity (N m revolute, N prismatic).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void gravity(const double* q, double* G) noexcept {
-  constexpr double k0 = -0.5;  // -(r3 - l3 + l3)
+  constexpr double k0 = 0.5;  // r3 - l3 + l3
   constexpr double k_g = 9.8100000000000005;  // g
-  constexpr double k2 = -9.8100000000000005;  // -g
-  constexpr double k3 = 14.715;  // -(-g*(r2 - l2 + l2 + 1))
-  constexpr double k4 = 0.5;  // r3 - l3 + l3
+  constexpr double k2 = 14.715;  // g*(r2 - l2 + l2 + 1)
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
-  const double t0 = s_q2*s_q3*k_g + c_q2*c_q3*k2;
-  G[0] = 0.0;
-  G[1] = k0*t0 + k3*c_q2;
-  G[2] = -k4*t0;
+  const double t0 = s_q2*s_q3*k_g - c_q2*c_q3*k_g;
+  G[0] = 0.0;  // q1
+  G[1] = -k0*t0 + k2*c_q2;  // q2
+  G[2] = -k0*t0;  // q3
 }
 
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
   const auto [s_q2, c_q2] = sin_cos(q[1]);
@@ -113,23 +125,24 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t4 = 0.25*(s_q3*s_q3);
   const double t5 = c_q2*(-t2 - (s_q2*t3 + t2) + s_q2*t4) + s_q2*(s_q2*t1*2.0 + c_q2*t4 - c_q2*t3);
   const double t6 = s_q3*0.5;
-  const double t7 = (-0.25)*s_q3*s_q3 + t0*c_q3;
-  const double t8 = s_q2*(s_q2*c_q3*t6 - c_q2*t7) - c_q2*(s_q2*t7 - ((-1.0) + c_q3*(-0.5))*c_q2*s_q3);
+  const double t7 = -0.25*s_q3*s_q3 + t0*c_q3;
+  const double t8 = s_q2*(s_q2*c_q3*t6 - c_q2*t7) - c_q2*(s_q2*t7 - (-1.0 - c_q3*0.5)*c_q2*s_q3);
   const double t9 = 0.5*qd[0];
-  const double t10 = (-0.5)*qd[0];
-  const double t11 = (-0.5)*s_q3;
+  const double t10 = -0.5*qd[0];
+  const double t11 = -0.5*s_q3;
   const double t12 = qd[2]*t11;
-  C[0] = (qd[1]*t5 + t8*qd[2])*0.5;
-  C[1] = t5*t9;
-  C[2] = t8*t9;
-  C[3] = t5*t10;
-  C[4] = t12;
-  C[5] = qd[1]*t11 + t12;
-  C[6] = t8*t10;
-  C[7] = qd[1]*t6;
-  C[8] = 0.0;
+  C[0] = (qd[1]*t5 + t8*qd[2])*0.5;  // (0, 0)
+  C[1] = t5*t9;  // (0, 1)
+  C[2] = t8*t9;  // (0, 2)
+  C[3] = t5*t10;  // (1, 0)
+  C[4] = t12;  // (1, 1)
+  C[5] = qd[1]*t11 + t12;  // (1, 2)
+  C[6] = t8*t10;  // (2, 0)
+  C[7] = qd[1]*t6;  // (2, 1)
+  C[8] = 0.0;  // (2, 2)
 }
 
+// p.d[k]: the terms of the kernels that depend on Params only (see Params::d).
 void update_params(Params& p) noexcept {
   (void)p;
 }

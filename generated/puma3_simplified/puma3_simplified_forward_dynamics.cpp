@@ -6,14 +6,15 @@
 
 namespace puma3_simplified {
 
+// qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base
+// acceleration, no tool wrench); M factored in the kernel (LDL^T).
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
   constexpr double k_I1 = 1.0;  // I1
   constexpr double k_g = 9.8100000000000005;  // g
-  constexpr double k3 = -9.8100000000000005;  // -g
-  constexpr double k4 = 4.9050000000000002;  // -(-g*(r2 - l2 + l2))
-  constexpr double k5 = 2.5;  // 0 + 0.25 + 0.25 + 1 + I2
-  constexpr double k6 = 1.25;  // 0 + 0.25 + I3
+  constexpr double k3 = 4.9050000000000002;  // g*(r2 - l2 + l2)
+  constexpr double k4 = 2.5;  // 0 + 0.25 + 0.25 + 1 + I2
+  constexpr double k5 = 1.25;  // 0 + 0.25 + I3
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = qd[1]*qd[0];
@@ -24,40 +25,43 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t5 = t1 + 0.25*t4;
   const double t6 = (k0 + 0.25*c_q3)*s_q3;
   const double t7 = 0.25*s_q2;
-  const double t8 = (-(s_q2*t5*s_q3 - c_q2*(2.5*s_q2*t0 + t4*k0 + c_q3*t5)) + tau[0])*(1.0/(-c_q2*(s_q2*t6 - c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3))) + s_q2*(s_q3*s_q3*t7 - c_q2*t6) + k_I1));
+  const double t8 = (-(s_q2*t5*s_q3 - c_q2*(2.5*s_q2*t0 + t4*k0 + c_q3*t5)) + tau[0])*
+      (1.0/(-c_q2*(s_q2*t6 - c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3))) + s_q2*(s_q3*s_q3*t7 - c_q2*t6) + k_I1));
   const double t9 = (c_q2*c_q3 - s_q2*s_q3)*qd[0];
   const double t10 = t2*t9;
   const double t11 = 0.25*t10;
   const double t12 = qd[0]*qd[0];
   const double t13 = c_q2*(s_q2*t12 + k_g);
   const double t14 = t13*c_q3;
-  const double t15 = qd[1]*qd[1] + c_q2*c_q2*t12 + s_q2*k3;
+  const double t15 = qd[1]*qd[1] + c_q2*c_q2*t12 - s_q2*k_g;
   const double t16 = t15*s_q3;
   const double t17 = (t14 + t16)*k0;
-  const double t18 = -(t11 + t17 - s_q3*(-t13*s_q3 + t15*c_q3 + k0*(t3*t3 + t9*t9)) + c_q2*(t7*t12 + k4) + c_q3*(t14 + t10*k0 + t16)) + tau[1];
-  const double t19 = c_q3 + k5;
+  const double t18 = -(t11 + t17 - s_q3*(-t13*s_q3 + t15*c_q3 + k0*(t3*t3 + t9*t9)) + c_q2*(t7*t12 + k3)
+                       + c_q3*(t14 + t10*k0 + t16)) + tau[1];
+  const double t19 = c_q3 + k4;
   const double t20 = 1.0/t19;
   const double t21 = (0.25 + c_q3*k0)*t20;
-  const double t22 = (tau[2] - t21*t18 - (t11 + t17))*(1.0/(-t21*t21*t19 + k6));
-  qdd[0] = t8;
-  qdd[1] = t18*t20 - t21*t22;
-  qdd[2] = t22;
+  const double t22 = (tau[2] - t21*t18 - (t11 + t17))*(1.0/(-t21*t21*t19 + k5));
+  qdd[0] = t8;  // q1
+  qdd[1] = t18*t20 - t21*t22;  // q2
+  qdd[2] = t22;  // q3
 }
 
-void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv) noexcept {
+// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and
+// Minv = d qdd / d tau = M^-1.
+void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
+                                  double* dqdd_dqd, double* Minv) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
   constexpr double k_I1 = 1.0;  // I1
-  constexpr double k2 = 4.9050000000000002;  // -(-g*(r2 - l2 + l2))
+  constexpr double k2 = 4.9050000000000002;  // g*(r2 - l2 + l2)
   constexpr double k_g = 9.8100000000000005;  // g
-  constexpr double k4 = -9.8100000000000005;  // -g
-  constexpr double k5 = 2.5;  // 0 + 0.25 + 0.25 + 1 + I2
-  constexpr double k6 = 1.25;  // 0 + 0.25 + I3
-  constexpr double k7 = -4.9050000000000002;  // -g*(r2 - l2 + l2)
-  constexpr double k8 = -0.5;  // -(r3 - l3 + l3)
+  constexpr double k4 = 2.5;  // 0 + 0.25 + 0.25 + 1 + I2
+  constexpr double k5 = 1.25;  // 0 + 0.25 + I3
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = (k0 + 0.25*c_q3)*s_q3;
-  const double t1 = 1.0/(-c_q2*(s_q2*t0 - c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3))) + k_I1 + s_q2*(-c_q2*t0 + 0.25*s_q2*(s_q3*s_q3)));
+  const double t1 = 1.0/(-c_q2*(s_q2*t0 - c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3))) + k_I1
+                         + s_q2*(-c_q2*t0 + 0.25*s_q2*(s_q3*s_q3)));
   const double t2 = s_q2*s_q3;
   const double t3 = qd[1] + qd[2];
   const double t4 = s_q2*c_q3*qd[0];
@@ -85,7 +89,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t26 = c_q2*t24;
   const double t27 = t25 + t26;
   const double t28 = c_q2*c_q2;
-  const double t29 = s_q2*k4;
+  const double t29 = -s_q2*k_g;
   const double t30 = qd[1]*qd[1] + t28*t23 + t29;
   const double t31 = t30*c_q3;
   const double t32 = k0*(t20*t20) + (k0*(t3*t3) + t31);
@@ -95,11 +99,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t36 = c_q3*t27;
   const double t37 = (t34 + t36)*k0;
   const double t38 = tau[1] - (t22 + c_q2*(0.25*t24 + k2) - (-s_q3*t27 + t32)*s_q3 + c_q3*(t35 + t36) + t37);
-  const double t39 = c_q3 + k5;
+  const double t39 = c_q3 + k4;
   const double t40 = 1.0/t39;
   const double t41 = t38*t40;
   const double t42 = (0.25 + c_q3*k0)*t40;
-  const double t43 = 1.0/(-t42*t42*t39 + k6);
+  const double t43 = 1.0/(-t42*t42*t39 + k5);
   const double t44 = (-t42*t38 + tau[2] - (t22 + t37))*t43;
   const double t45 = -t42*t44;
   const double t46 = t41 + t45;
@@ -121,20 +125,22 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t62 = t58 + 0.25*t61;
   const double t63 = -t4 - t6;
   const double t64 = t15*t63 + t20*t33;
-  const double t65 = c_q2*(t24*(-2.0) + k4);
+  const double t65 = c_q2*(-t24*2.0 - k_g);
   const double t66 = s_q3*t65;
   const double t67 = (-s_q2*s_q2 + c_q2*c_q2)*t23 + t29;
   const double t68 = c_q3*t67;
   const double t69 = 0.25*(t7*t63 + t20*t20);
   const double t70 = (t66 + t68)*k0;
   const double t71 = t20*t63;
-  const double t72 = c_q3*(t64 + t66 + t68) + t69 + s_q2*(k7 + t24*(-0.25)) + c_q2*c_q2*0.25*t23 + t70 - s_q3*(t71 + c_q3*t65 - t67*s_q3);
+  const double t72 = c_q3*(t64 + t66 + t68) + t69 + s_q2*(-k2 - t24*0.25) + c_q2*c_q2*0.25*t23 + t70
+      - s_q3*(t71 + c_q3*t65 - t67*s_q3);
   const double t73 = (t42*t72 - (t69 + t70))*t43;
   const double t74 = t41 + t45 + t25 + t26;
   const double t75 = c_q3*t74;
   const double t76 = -t74*s_q3;
   const double t77 = k0*(t31 + t76);
-  const double t78 = (-(t71 - t75 - t34) - (t35 + t75 + k0*(t46 + t44)))*s_q3 + t77 + t69 + c_q3*(t31 - (t76 + t32) + t76 + t64);
+  const double t78 = (-(t71 - t75 - t34) - (t35 + t75 + k0*(t46 + t44)))*s_q3 + t77 + t69
+      + c_q3*(t31 - (t76 + t32) + t76 + t64);
   const double t79 = (t42*t78 - (t77 + t69))*t43;
   const double t80 = qd[1]*s_q2;
   const double t81 = t5 + s_q2*c_q3;
@@ -157,41 +163,42 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t98 = (t42*t97 - (t94 + t96))*t43;
   const double t99 = qd[1]*2.0;
   const double t100 = (-(c_q3*t99 + t3) + (c_q3 + k0)*t99)*s_q3;
-  const double t101 = (t99*s_q3*k8 + t42*t100)*t43;
+  const double t101 = (-t99*s_q3*k0 + t42*t100)*t43;
   const double t102 = s_q3*t3;
   const double t103 = t42*t102*t43;
   const double t104 = t42*t43;
   const double t105 = -t104;
-  qdd[0] = t18;
-  qdd[1] = t46;
-  qdd[2] = t44;
-  dqdd_dq[0] = 0.0;
-  dqdd_dq[1] = -t1*(c_q2*(t54 - (0.25*t50 + t56*k0 + t12*2.25 + t57 + t49 + c_q3*t59)) + s_q2*(0.25*t51 + t16 + 2.25*t10 + t59*s_q3 + k0*t52 + t60 + t48));
-  dqdd_dq[2] = -(s_q2*(t62*s_q3 + t60) - c_q2*(t62*c_q3 - t54 + t57 + t61*k0))*t1;
-  dqdd_dq[3] = 0.0;
-  dqdd_dq[4] = -t42*t73 - t72*t40;
-  dqdd_dq[5] = -t40*t78 - t42*t79;
-  dqdd_dq[6] = 0.0;
-  dqdd_dq[7] = t73;
-  dqdd_dq[8] = t79;
-  dqdd_dqd[0] = -t1*(t83*t2 - c_q2*(t83*c_q3 + t82*k0 + qd[1]*t17));
-  dqdd_dqd[1] = -t1*(-c_q2*(t85*k0 + c_q3*t86 + t17*qd[0]) + t2*t86);
-  dqdd_dqd[2] = -t1*(t2*t87 - c_q2*(t4 + t6 + c_q3*t87));
-  dqdd_dqd[3] = -t42*t98 - t97*t40;
-  dqdd_dqd[4] = -t42*t101 - t100*t40;
-  dqdd_dqd[5] = t102*t40 + t42*t103;
-  dqdd_dqd[6] = t98;
-  dqdd_dqd[7] = t101;
-  dqdd_dqd[8] = -t103;
-  Minv[0] = t1;
-  Minv[1] = 0.0;
-  Minv[2] = 0.0;
-  Minv[3] = 0.0;
-  Minv[4] = t40 + t42*t104;
-  Minv[5] = t105;
-  Minv[6] = 0.0;
-  Minv[7] = t105;
-  Minv[8] = t43;
+  qdd[0] = t18;  // q1
+  qdd[1] = t46;  // q2
+  qdd[2] = t44;  // q3
+  dqdd_dq[0] = 0.0;  // (0, 0)
+  dqdd_dq[1] = -t1*(c_q2*(t54 - (0.25*t50 + t56*k0 + t12*2.25 + t57 + t49 + c_q3*t59))
+                    + s_q2*(0.25*t51 + t16 + 2.25*t10 + t59*s_q3 + k0*t52 + t60 + t48));  // (0, 1)
+  dqdd_dq[2] = -(s_q2*(t62*s_q3 + t60) - c_q2*(t62*c_q3 - t54 + t57 + t61*k0))*t1;  // (0, 2)
+  dqdd_dq[3] = 0.0;  // (1, 0)
+  dqdd_dq[4] = -t42*t73 - t72*t40;  // (1, 1)
+  dqdd_dq[5] = -t40*t78 - t42*t79;  // (1, 2)
+  dqdd_dq[6] = 0.0;  // (2, 0)
+  dqdd_dq[7] = t73;  // (2, 1)
+  dqdd_dq[8] = t79;  // (2, 2)
+  dqdd_dqd[0] = -t1*(t83*t2 - c_q2*(t83*c_q3 + t82*k0 + qd[1]*t17));  // (0, 0)
+  dqdd_dqd[1] = -t1*(-c_q2*(t85*k0 + c_q3*t86 + t17*qd[0]) + t2*t86);  // (0, 1)
+  dqdd_dqd[2] = -t1*(t2*t87 - c_q2*(t4 + t6 + c_q3*t87));  // (0, 2)
+  dqdd_dqd[3] = -t42*t98 - t97*t40;  // (1, 0)
+  dqdd_dqd[4] = -t42*t101 - t100*t40;  // (1, 1)
+  dqdd_dqd[5] = t102*t40 + t42*t103;  // (1, 2)
+  dqdd_dqd[6] = t98;  // (2, 0)
+  dqdd_dqd[7] = t101;  // (2, 1)
+  dqdd_dqd[8] = -t103;  // (2, 2)
+  Minv[0] = t1;  // (0, 0)
+  Minv[1] = 0.0;  // (0, 1)
+  Minv[2] = 0.0;  // (0, 2)
+  Minv[3] = 0.0;  // (1, 0)
+  Minv[4] = t40 + t42*t104;  // (1, 1)
+  Minv[5] = t105;  // (1, 2)
+  Minv[6] = 0.0;  // (2, 0)
+  Minv[7] = t105;  // (2, 1)
+  Minv[8] = t43;  // (2, 2)
 }
 
 }  // namespace puma3_simplified

@@ -6,11 +6,13 @@
 
 namespace puma3_simplified {
 
+// tau (kDof) = M(q) qdd + V(q, qd) + G(q) + friction(qd): the joint forces (N m revolute, N prismatic)
+// that give the arm the accelerations qdd (rad/s^2 or m/s^2) at q (rad or m) and qd (rad/s or m/s),
+// with no tool wrench and a still base (dynamics() has both).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
-  constexpr double k1 = 4.9050000000000002;  // -(-g*(r2 - l2 + l2))
+  constexpr double k1 = 4.9050000000000002;  // g*(r2 - l2 + l2)
   constexpr double k_g = 9.8100000000000005;  // g
-  constexpr double k3 = -9.8100000000000005;  // -g
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = qd[1]*qd[0];
@@ -25,20 +27,23 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t9 = qdd[1] + qdd[2];
   const double t10 = c_q2*(s_q2*t8 + k_g) + qdd[1];
   const double t11 = c_q3*t10;
-  const double t12 = qd[1]*qd[1] + c_q2*c_q2*t8 + s_q2*k3;
+  const double t12 = qd[1]*qd[1] + c_q2*c_q2*t8 - s_q2*k_g;
   const double t13 = t12*s_q3;
   const double t14 = (c_q2*c_q3 - s_q2*s_q3)*qd[0];
   const double t15 = 0.25*t9 + ((t11 + t13)*k0 + t3*0.25*t14);
-  tau[0] = qdd[0] - (2.25*t1 + t2 + k0*t6 + 0.25*t5 + c_q3*t7)*c_q2 + s_q2*t7*s_q3;
-  tau[1] = c_q2*(k1 + 0.25*s_q2*t8) + t15 + 1.25*qdd[1] - (-s_q3*t10 + t12*c_q3 + k0*(t4*t4 + t14*t14))*s_q3 + (t11 + t13 + k0*(t3*t14 + t9))*c_q3;
-  tau[2] = t15 + qdd[2];
+  tau[0] = qdd[0] - (2.25*t1 + t2 + k0*t6 + 0.25*t5 + c_q3*t7)*c_q2 + s_q2*t7*s_q3;  // q1
+  tau[1] = c_q2*(k1 + 0.25*s_q2*t8) + t15 + 1.25*qdd[1] - (-s_q3*t10 + t12*c_q3 + k0*(t4*t4 + t14*t14))*s_q3
+      + (t11 + t13 + k0*(t3*t14 + t9))*c_q3;  // q2
+  tau[2] = t15 + qdd[2];  // q3
 }
 
-void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd) noexcept {
+// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
+// inverse_dynamics at (q, qd, qdd).
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
+                                  double* dtau_dqd) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
-  constexpr double k1 = -9.8100000000000005;  // -g
-  constexpr double k2 = -4.9050000000000002;  // -g*(r2 - l2 + l2)
   constexpr double k_g = 9.8100000000000005;  // g
+  constexpr double k2 = 4.9050000000000002;  // g*(r2 - l2 + l2)
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = qd[1]*qd[0];
@@ -73,9 +78,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t29 = t18*t18*k0 + k0*t10*t28;
   const double t30 = qd[0]*qd[0];
   const double t31 = s_q2*t30;
-  const double t32 = c_q2*(t31*(-2.0) + k1);
+  const double t32 = c_q2*(-t31*2.0 - k_g);
   const double t33 = s_q3*t32;
-  const double t34 = s_q2*k1;
+  const double t34 = -s_q2*k_g;
   const double t35 = (-s_q2*s_q2 + c_q2*c_q2)*t30 + t34;
   const double t36 = c_q3*t35;
   const double t37 = 0.25*(t10*t28 + t18*t18);
@@ -109,24 +114,27 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t65 = qd[1]*2.0;
   const double t66 = c_q3*t65;
   const double t67 = t65*s_q3*k0;
-  dtau_dq[0] = 0.0;
-  dtau_dq[1] = (2.25*t1 + t15 + t3 + 0.25*t12 + t13*k0 + s_q3*t23)*s_q2 + c_q2*(-(t22*k0 + c_q3*t23 + t5 + t4*2.25 + t24 + 0.25*t6) + t25);
-  dtau_dq[2] = -c_q2*(c_q3*t27 - t25 + k0*t26 + t24) + s_q2*(s_q3*t27 + t15);
-  dtau_dq[3] = 0.0;
-  dtau_dq[4] = c_q3*(t29 + t33 + t36) + t37 + s_q2*(k2 + t31*(-0.25)) + c_q2*c_q2*0.25*t30 + t38 - s_q3*(t39 + c_q3*t32 - t35*s_q3);
-  dtau_dq[5] = c_q3*(-(t43 + k0*(t11*t11 + t18*t18)) + t29 + t43) + t37 + (-(t44 + t45 + k0*(t18*t10 + qdd[1] + qdd[2])) - (t39 - t45 - t44))*s_q3 + t46;
-  dtau_dq[6] = 0.0;
-  dtau_dq[7] = t37 + t38;
-  dtau_dq[8] = t37 + t46;
-  dtau_dqd[0] = t50*t16 - c_q2*(t50*c_q3 + t49*k0 + qd[1]*t51);
-  dtau_dqd[1] = -c_q2*(t53*k0 + c_q3*t54 + t51*qd[0]) + t16*t54;
-  dtau_dqd[2] = t16*t55 - c_q2*(t7 + t9 + c_q3*t55);
-  dtau_dqd[3] = t62 - (t17*t18 + c_q3*t57 - t60*s_q3)*s_q3 + 0.25*t59*t56 + t64 + c_q3*(t58 + t61 + k0*t63);
-  dtau_dqd[4] = (-(t66 + t11) + t66)*s_q3 + t67;
-  dtau_dqd[5] = -s_q3*t11;
-  dtau_dqd[6] = t62 + t64;
-  dtau_dqd[7] = t67;
-  dtau_dqd[8] = 0.0;
+  dtau_dq[0] = 0.0;  // (0, 0)
+  dtau_dq[1] = (2.25*t1 + t15 + t3 + 0.25*t12 + t13*k0 + s_q3*t23)*s_q2
+      + c_q2*(-(t22*k0 + c_q3*t23 + t5 + t4*2.25 + t24 + 0.25*t6) + t25);  // (0, 1)
+  dtau_dq[2] = -c_q2*(c_q3*t27 - t25 + k0*t26 + t24) + s_q2*(s_q3*t27 + t15);  // (0, 2)
+  dtau_dq[3] = 0.0;  // (1, 0)
+  dtau_dq[4] = c_q3*(t29 + t33 + t36) + t37 + s_q2*(-k2 - t31*0.25) + c_q2*c_q2*0.25*t30 + t38
+      - s_q3*(t39 + c_q3*t32 - t35*s_q3);  // (1, 1)
+  dtau_dq[5] = c_q3*(-(t43 + k0*(t11*t11 + t18*t18)) + t29 + t43) + t37
+      + (-(t44 + t45 + k0*(t18*t10 + qdd[1] + qdd[2])) - (t39 - t45 - t44))*s_q3 + t46;  // (1, 2)
+  dtau_dq[6] = 0.0;  // (2, 0)
+  dtau_dq[7] = t37 + t38;  // (2, 1)
+  dtau_dq[8] = t37 + t46;  // (2, 2)
+  dtau_dqd[0] = t50*t16 - c_q2*(t50*c_q3 + t49*k0 + qd[1]*t51);  // (0, 0)
+  dtau_dqd[1] = -c_q2*(t53*k0 + c_q3*t54 + t51*qd[0]) + t16*t54;  // (0, 1)
+  dtau_dqd[2] = t16*t55 - c_q2*(t7 + t9 + c_q3*t55);  // (0, 2)
+  dtau_dqd[3] = t62 - (t17*t18 + c_q3*t57 - t60*s_q3)*s_q3 + 0.25*t59*t56 + t64 + c_q3*(t58 + t61 + k0*t63);  // (1, 0)
+  dtau_dqd[4] = (-(t66 + t11) + t66)*s_q3 + t67;  // (1, 1)
+  dtau_dqd[5] = -s_q3*t11;  // (1, 2)
+  dtau_dqd[6] = t62 + t64;  // (2, 0)
+  dtau_dqd[7] = t67;  // (2, 1)
+  dtau_dqd[8] = 0.0;  // (2, 2)
 }
 
 }  // namespace puma3_simplified

@@ -105,7 +105,8 @@ inline constexpr const char* kBaseParamNames[kNumBaseParams] = {
     "Ia_3",
 };
 // base_parameters(kFullParamDefaults).
-inline constexpr double kBaseParamDefaults[kNumBaseParams] = {1.75, 0.0, 0.0, 0.0, -0.75, 1.5, 0.0, 0.75, 0.0, 0.0, 0.0, -0.75, 0.5, 0.0, -1.5, 1.0};
+inline constexpr double kBaseParamDefaults[kNumBaseParams] =
+    {1.75, 0.0, 0.0, 0.0, -0.75, 1.5, 0.0, 0.75, 0.0, 0.0, 0.0, -0.75, 0.5, 0.0, -1.5, 1.0};
 
 inline void base_parameters(const double* pi, double* beta) noexcept {
   beta[0] = pi[7] - pi[24] + pi[26] + pi[29];
@@ -131,6 +132,7 @@ inline void base_parameters(const double* pi, double* beta) noexcept {
 void regressor(const double* q, const double* qd, const double* qdd, double* Y) noexcept;
 // Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
 // (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r).
-void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y) noexcept;
+void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r,
+                         double* Y) noexcept;
 
 }  // namespace puma3_simplified

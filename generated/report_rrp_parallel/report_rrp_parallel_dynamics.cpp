@@ -6,56 +6,54 @@
 
 namespace report_rrp_parallel {
 
+// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute
+// joint, N at a prismatic one). M (kDof x kDof, row-major, M[r*kDof + c]): the mass matrix, symmetric,
+// reflected rotor inertia N^2 J_m on its diagonal (kg m^2, kg m or kg by the joints' kinds). V (kDof):
+// Coriolis and centrifugal forces. G (kDof): gravity, the forces that hold the arm still. F (kDof):
+// friction(qd) + J^T [f_ext; m_ext] + the base acceleration's share. q in rad or m, qd in rad/s or m/s;
+// base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);
+// f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,
+// the moment about the tool-frame origin.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
-  constexpr double k0 = -0.020131708100627924;  // -0.0225*M2 + -JYY + -KZZ + JXX + KXX + 0.021025*M3
+void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
+              double* M, double* V, double* G, double* F) noexcept {
+  constexpr double k0 = -0.020131708100627924;  // -0.0225*M2 - JYY - KZZ + JXX + KXX + 0.021025*M3
   constexpr double k_C3 = 0.040000000000000001;  // C3
   constexpr double k_M3 = 0.33750000000000002;  // M3
   constexpr double k3 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3*2
   constexpr double k4 = 0.01175178799094248;  // -JXY + KXZ + (C4 - 0.5*L3)*A2*M3
   constexpr double k5 = 0.084375000000000006;  // A2*M3
   constexpr double k6 = 0.031934108850629847;  // KZZ + IZZ + JYY + 0.0225*M2
-  constexpr double k7 = -0.021093750000000001;  // -0.0625*M3
-  constexpr double k8 = 5.4028719954658166e-07;  // -KXY + -JXZ
-  constexpr double k9 = 0.00010139885195798228;  // -(-(JYZ + -KYZ))
+  constexpr double k7 = 0.021093750000000001;  // 0.0625*M3
+  constexpr double k8 = 5.4028719954658166e-07;  // -KXY - JXZ
+  constexpr double k9 = 0.00010139885195798228;  // JYZ - KYZ
   constexpr double k10 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
-  constexpr double k11 = -0.084375000000000006;  // -A2*M3
-  constexpr double k12 = -0.048937500000000009;  // -((C4 - 0.5*L3)*M3)
-  constexpr double k13 = -0.25;  // -A2
-  constexpr double k14 = 0.5;  // A2*2
-  constexpr double k15 = -5.4028719954658166e-07;  // -(-KXY + -JXZ)
-  constexpr double k16 = -0.00010139885195798228;  // -(JYZ + -KYZ)
-  constexpr double k17 = -0.038153646649368225;  // -(KYY + 0.021025*M3 + JZZ + 0.0225*M2)
-  constexpr double k18 = 0.00048258700905752191;  // -(-JXY + KXZ)
-  constexpr double k19 = 0.020131708100627924;  // -(-0.0225*M2 + -JYY + -KZZ + JXX + KXX + 0.021025*M3)
-  constexpr double k20 = 0.00010139885195798228;  // JYZ + -KYZ
-  constexpr double k21 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
+  constexpr double k11 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
   constexpr double k_A2 = 0.25;  // A2
-  constexpr double k23 = -0.33750000000000002;  // -M3
-  constexpr double k24 = -2.2580167500000003;  // -(-(-GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3))
-  constexpr double k25 = -0.48007687500000013;  // -GRAVITY*(C4 - 0.5*L3)*M3
-  constexpr double k26 = -3.3108750000000002;  // -GRAVITY*M3
-  constexpr double k27 = -0.48007687500000013;  // -(-(-GRAVITY*(C4 - 0.5*L3)*M3))
-  constexpr double k28 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
+  constexpr double k13 = 0.5;  // A2*2
+  constexpr double k14 = -0.00048258700905752191;  // -JXY + KXZ
+  constexpr double k15 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 - GRAVITY*A2*M3
+  constexpr double k16 = 0.48007687500000013;  // GRAVITY*(C4 - 0.5*L3)*M3
+  constexpr double k17 = 3.3108750000000002;  // GRAVITY*M3
   constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
-  constexpr double k30 = 0.050000000000000003;  // T1.coulomb+
-  constexpr double k31 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k19 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k20 = -0.050000000000000003;  // T1.coulomb-
   constexpr double k_C4 = 0.27000000000000002;  // C4
-  constexpr double k33 = 0.23017499999999999;  // -(-(A2*M3 + 0.5*L2*M2))
-  constexpr double k34 = -0.23017499999999999;  // -0.5*L2*M2 + -A2*M3
-  constexpr double k35 = -0.02;  // -T2.band_velocity
-  constexpr double k36 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k22 = 0.23017499999999999;  // A2*M3 + 0.5*L2*M2
+  constexpr double k23 = -0.23017499999999999;  // -0.5*L2*M2 - A2*M3
+  constexpr double k24 = 0.02;  // T2.band_velocity
+  constexpr double k25 = 0.059999999999999998;  // T2.coulomb+
   constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
-  constexpr double k38 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k39 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k40 = 3.1000000000000001;  // T2.band_slope
-  constexpr double k41 = -0.01;  // -D3.band_velocity
-  constexpr double k42 = 1.2;  // D3.coulomb+
+  constexpr double k27 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k28 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k29 = 3.1000000000000001;  // T2.band_slope
+  constexpr double k30 = 0.01;  // D3.band_velocity
+  constexpr double k31 = 1.2;  // D3.coulomb+
   constexpr double k_f3 = 4.0;  // D3.viscous+ = D3.viscous- = f3
-  constexpr double k44 = -1.2;  // D3.coulomb-
-  constexpr double k45 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
+  constexpr double k33 = -1.2;  // D3.coulomb-
+  constexpr double k34 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = q[2] + k_C3;
@@ -64,51 +62,59 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t3 = k4 + k5*t0;
   const double t4 = c_T2*k8 + s_T2*k9;
   const double t5 = s_T2*qd[0];
-  const double t6 = (c_T2*(qd[2] + k13*qd[1]) - qd[1]*s_T2*t0)*qd[0];
-  const double t7 = qd[1]*t5*k12 + t6*k_M3;
-  const double t8 = (k15*c_T2 + k16*s_T2)*qd[0] + qd[1]*k17;
+  const double t6 = (c_T2*(qd[2] - k_A2*qd[1]) - qd[1]*s_T2*t0)*qd[0];
+  const double t7 = -qd[1]*t5*k11 + t6*k_M3;
+  const double t8 = (-k8*c_T2 - k9*s_T2)*qd[0] - qd[1]*k10;
   const double t9 = c_T2*qd[0];
-  const double t10 = (c_T2*k0 + s_T2*k18)*qd[0] + qd[1]*k8;
-  const double t11 = k18*t9;
-  const double t12 = qd[1]*k20;
+  const double t10 = (c_T2*k0 - s_T2*k14)*qd[0] + qd[1]*k8;
+  const double t11 = -k14*t9;
+  const double t12 = qd[1]*k9;
   const double t13 = qd[1]*qd[1];
-  const double t14 = (k13*s_T2 + c_T2*t0)*qd[0];
+  const double t14 = (-k_A2*s_T2 + c_T2*t0)*qd[0];
   const double t15 = t13*t0 + t14*t9;
   const double t16 = qd[0]*qd[0];
   const double t17 = t13 + c_T2*c_T2*t16;
-  const double t18 = t13*k_A2 + qd[1]*qd[2]*(-2.0) - t5*t14;
-  const double t19 = t0*k26;
+  const double t18 = t13*k_A2 - qd[1]*qd[2]*2.0 - t5*t14;
+  const double t19 = -t0*k17;
   const double t20 = k_f1*qd[0];
   const double t21 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
-  const double t22 = k21 + k_M3*t0;
+  const double t22 = k11 + k_M3*t0;
   const double t23 = k_C4 + t0;
-  const double t24 = (qd[0] > 0.0 ? t20 + k30 : (-qd[0] > 0.0 ? k31 + t20 : 0.0)) + c_T2*(-t21*t22 - (-m_ext[0] + f_ext[1]*t23)) + (f_ext[1]*k_A2 + m_ext[2] + t21*k33)*s_T2;
+  const double t24 = (qd[0] > 0.0 ? t20 + k19 : (-qd[0] > 0.0 ? k20 + t20 : 0.0))
+      + c_T2*(-t21*t22 - (-m_ext[0] + f_ext[1]*t23)) + (f_ext[1]*k_A2 + m_ext[2] + t21*k22)*s_T2;
   const double t25 = base_acc[1]*s_T1 + c_T1*base_acc[0];
   const double t26 = c_T2*t25 + base_acc[2]*s_T2;
-  const double t27 = t26*k34 + (qd[1] + k35 > 0.0 ? k36 + qd[1]*k_f2 : (-qd[1] + k35 > 0.0 ? k38 + qd[1]*k39 : k40*qd[1])) + f_ext[0]*t23 + m_ext[1] + k13*f_ext[2] + (base_acc[2]*c_T2 - s_T2*t25)*t22;
+  const double t27 = t26*k23 + (qd[1] - k24 > 0.0 ? k25 + qd[1]*k_f2
+                                : (-qd[1] - k24 > 0.0 ? k27 + qd[1]*k28 : k29*qd[1])) + f_ext[0]*t23 + m_ext[1]
+      - k_A2*f_ext[2] + (base_acc[2]*c_T2 - s_T2*t25)*t22;
   const double t28 = k_f3*qd[2];
-  M[0] = c_T2*(c_T2*(k0 + t1*k_M3 + t2) - t3*s_T2) + k6 - s_T2*(s_T2*k7 + c_T2*t3);
-  M[1] = t4;
-  M[2] = 0.0;
-  M[3] = t4;
-  M[4] = k_M3*(t1 + 0.0625) + t2 + k10;
-  M[5] = k11;
-  M[6] = 0.0;
-  M[7] = k11;
-  M[8] = k_M3;
-  V[0] = -s_T2*(t7*k14 + t8*t9 + qd[1]*(t5*k18 + t10)) + c_T2*(t6*k3 + t7*t0*2.0 + qd[1]*(t11 + (c_T2*k18 + s_T2*k19)*qd[0] + t12) + t8*t5);
-  V[1] = (k_M3*t15 + k21*t17)*k_A2 + (s_T2*(t10 + k15*qd[1]) + (t12 - (t11 + t12))*c_T2)*qd[0] - (c_T2*s_T2*k12*t16 + k_M3*t18)*t0 + k12*t18;
-  V[2] = k23*t15 + k12*t17;
-  G[0] = s_T2*c_T1*k24 - (k25 + t19)*c_T2*c_T1;
-  G[1] = (s_T2*(k27 + t19) + c_T2*k28)*s_T1;
-  G[2] = -c_T2*s_T1*k26;
-  F[0] = t24;
-  F[1] = t27;
-  F[2] = f_ext[2] + k_M3*t26 + (k41 + qd[2] > 0.0 ? k42 + t28 : (k41 - qd[2] > 0.0 ? t28 + k44 : k45*qd[2]));
+  M[0] = c_T2*(c_T2*(k0 + t1*k_M3 + t2) - t3*s_T2) + k6 - s_T2*(-s_T2*k7 + c_T2*t3);  // (0, 0)
+  M[1] = t4;  // (0, 1)
+  M[2] = 0.0;  // (0, 2)
+  M[3] = t4;  // (1, 0)
+  M[4] = k_M3*(t1 + 0.0625) + t2 + k10;  // (1, 1)
+  M[5] = -k5;  // (1, 2)
+  M[6] = 0.0;  // (2, 0)
+  M[7] = -k5;  // (2, 1)
+  M[8] = k_M3;  // (2, 2)
+  V[0] = -s_T2*(t7*k13 + t8*t9 + qd[1]*(-t5*k14 + t10)) + c_T2*
+      (t6*k3 + t7*t0*2.0 + qd[1]*(t11 + (-c_T2*k14 - s_T2*k0)*qd[0] + t12) + t8*t5);  // T1
+  V[1] = (k_M3*t15 + k11*t17)*k_A2 + (s_T2*(t10 - k8*qd[1]) + (t12 - (t11 + t12))*c_T2)*qd[0]
+      - (-c_T2*s_T2*k11*t16 + k_M3*t18)*t0 - k11*t18;  // T2
+  V[2] = -k_M3*t15 - k11*t17;  // D3
+  G[0] = s_T2*c_T1*k15 - (-k16 + t19)*c_T2*c_T1;  // T1
+  G[1] = (s_T2*(-k16 + t19) + c_T2*k15)*s_T1;  // T2
+  G[2] = c_T2*s_T1*k17;  // D3
+  F[0] = t24;  // T1
+  F[1] = t27;  // T2
+  F[2] = f_ext[2] + k_M3*t26 + (-k30 + qd[2] > 0.0 ? k31 + t28 : (-k30 - qd[2] > 0.0 ? t28 + k33 : k34*qd[2]));  // D3
 }
 
+// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
+// positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
+// kg between prismatic ones, kg m between one of each.
 void mass_matrix(const double* q, double* M) noexcept {
-  constexpr double k0 = -0.050327858850629847;  // -(KZZ + JYY + 0.0625*M3 + 0.0225*M2)
+  constexpr double k0 = 0.050327858850629847;  // KZZ + JYY + 0.0625*M3 + 0.0225*M2
   constexpr double k1 = 0.01175178799094248;  // -JXY + KXZ + (C4 - 0.5*L3)*A2*M3
   constexpr double k2 = 0.084375000000000006;  // A2*M3
   constexpr double k_C3 = 0.040000000000000001;  // C3
@@ -116,54 +122,54 @@ void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k_M3 = 0.33750000000000002;  // M3
   constexpr double k6 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3*2
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k8 = 5.4028719954658166e-07;  // -KXY + -JXZ
-  constexpr double k9 = 0.00010139885195798228;  // -(-(JYZ + -KYZ))
+  constexpr double k8 = 5.4028719954658166e-07;  // -KXY - JXZ
+  constexpr double k9 = 0.00010139885195798228;  // JYZ - KYZ
   constexpr double k10 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
-  constexpr double k11 = -0.084375000000000006;  // -A2*M3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const double t0 = q[2] + k_C3;
   const double t1 = k1 + k2*t0;
   const double t2 = t0*t0;
   const double t3 = t0*k6;
   const double t4 = c_T2*k8 + s_T2*k9;
-  M[0] = -(s_T2*k0 + c_T2*t1)*s_T2 + c_T2*((k4 + t2*k_M3 + t3)*c_T2 - t1*s_T2) + k_IZZ;
-  M[1] = t4;
-  M[2] = 0.0;
-  M[3] = t4;
-  M[4] = k_M3*(t2 + 0.0625) + t3 + k10;
-  M[5] = k11;
-  M[6] = 0.0;
-  M[7] = k11;
-  M[8] = k_M3;
+  M[0] = -(-s_T2*k0 + c_T2*t1)*s_T2 + c_T2*((k4 + t2*k_M3 + t3)*c_T2 - t1*s_T2) + k_IZZ;  // (0, 0)
+  M[1] = t4;  // (0, 1)
+  M[2] = 0.0;  // (0, 2)
+  M[3] = t4;  // (1, 0)
+  M[4] = k_M3*(t2 + 0.0625) + t3 + k10;  // (1, 1)
+  M[5] = -k2;  // (1, 2)
+  M[6] = 0.0;  // (2, 0)
+  M[7] = -k2;  // (2, 1)
+  M[8] = k_M3;  // (2, 2)
 }
 
+// G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
+// against gravity (N m revolute, N prismatic).
 void gravity(const double* q, double* G) noexcept {
-  constexpr double k0 = -2.2580167500000003;  // -(-(-GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3))
-  constexpr double k1 = -0.48007687500000013;  // -GRAVITY*(C4 - 0.5*L3)*M3
+  constexpr double k0 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 - GRAVITY*A2*M3
+  constexpr double k1 = 0.48007687500000013;  // GRAVITY*(C4 - 0.5*L3)*M3
   constexpr double k_C3 = 0.040000000000000001;  // C3
-  constexpr double k3 = -3.3108750000000002;  // -GRAVITY*M3
-  constexpr double k4 = -0.48007687500000013;  // -(-(-GRAVITY*(C4 - 0.5*L3)*M3))
-  constexpr double k5 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
+  constexpr double k3 = 3.3108750000000002;  // GRAVITY*M3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
-  const double t0 = (q[2] + k_C3)*k3;
-  G[0] = s_T2*c_T1*k0 - (k1 + t0)*c_T2*c_T1;
-  G[1] = (s_T2*(k4 + t0) + c_T2*k5)*s_T1;
-  G[2] = -c_T2*s_T1*k3;
+  const double t0 = -(q[2] + k_C3)*k3;
+  G[0] = s_T2*c_T1*k0 - (-k1 + t0)*c_T2*c_T1;  // T1
+  G[1] = (s_T2*(-k1 + t0) + c_T2*k0)*s_T1;  // T2
+  G[2] = c_T2*s_T1*k3;  // D3
 }
 
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.67500000000000004;  // M3*2
   constexpr double k_C3 = 0.040000000000000001;  // C3
   constexpr double k2 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3*2
-  constexpr double k3 = -0.16875000000000001;  // -A2*M3 + -A2*M3
+  constexpr double k3 = -0.16875000000000001;  // -A2*M3 - A2*M3
   constexpr double k4 = 0.01175178799094248;  // -JXY + KXZ + (C4 - 0.5*L3)*A2*M3
   constexpr double k5 = 0.084375000000000006;  // A2*M3
   constexpr double k6 = 0.0091024007500019235;  // JXX + KXX + 0.021025*M3
   constexpr double k_M3 = 0.33750000000000002;  // M3
-  constexpr double k8 = -0.050327858850629847;  // -(KZZ + JYY + 0.0625*M3 + 0.0225*M2)
-  constexpr double k9 = 0.00010139885195798228;  // JYZ + -KYZ
-  constexpr double k10 = -5.4028719954658166e-07;  // -(-KXY + -JXZ)
+  constexpr double k8 = 0.050327858850629847;  // KZZ + JYY + 0.0625*M3 + 0.0225*M2
+  constexpr double k9 = 0.00010139885195798228;  // JYZ - KYZ
+  constexpr double k10 = 5.4028719954658166e-07;  // -KXY - JXZ
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const double t0 = q[2] + k_C3;
   const double t1 = k0*t0 + k2;
@@ -172,21 +178,22 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t4 = c_T2*t3;
   const double t5 = k6 + t0*t0*k_M3 + t0*k2;
   const double t6 = -t3*s_T2;
-  const double t7 = c_T2*(-t4 - t5*s_T2 - (s_T2*k8 + t4)) + s_T2*(-(t5*c_T2 + t6) - (c_T2*k8 + t6));
+  const double t7 = c_T2*(-t4 - t5*s_T2 - (-s_T2*k8 + t4)) + s_T2*(-(t5*c_T2 + t6) - (-c_T2*k8 + t6));
   const double t8 = 0.5*qd[0];
-  const double t9 = (-0.5)*qd[0];
+  const double t9 = -0.5*qd[0];
   const double t10 = qd[1]*t1;
-  C[0] = 0.5*(t2*qd[2] + qd[1]*t7);
-  C[1] = qd[1]*(c_T2*k9 + k10*s_T2) + t8*t7;
-  C[2] = t2*t8;
-  C[3] = t9*t7;
-  C[4] = t1*qd[2]*0.5;
-  C[5] = t10*0.5;
-  C[6] = t2*t9;
-  C[7] = t10*(-0.5);
-  C[8] = 0.0;
+  C[0] = 0.5*(t2*qd[2] + qd[1]*t7);  // (0, 0)
+  C[1] = qd[1]*(c_T2*k9 - k10*s_T2) + t8*t7;  // (0, 1)
+  C[2] = t2*t8;  // (0, 2)
+  C[3] = t9*t7;  // (1, 0)
+  C[4] = t1*qd[2]*0.5;  // (1, 1)
+  C[5] = t10*0.5;  // (1, 2)
+  C[6] = t2*t9;  // (2, 0)
+  C[7] = -t10*0.5;  // (2, 1)
+  C[8] = 0.0;  // (2, 2)
 }
 
+// p.d[k]: the terms of the kernels that depend on Params only (see Params::d).
 void update_params(Params& p) noexcept {
   (void)p;
 }

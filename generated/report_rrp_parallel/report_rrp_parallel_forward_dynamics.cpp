@@ -6,171 +6,151 @@
 
 namespace report_rrp_parallel {
 
+// qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base
+// acceleration, no tool wrench); M factored in the kernel (LDL^T).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
-  constexpr double k0 = 5.4028719954658166e-07;  // -KXY + -JXZ
-  constexpr double k1 = 0.00010139885195798228;  // -(-(JYZ + -KYZ))
-  constexpr double k2 = -0.020131708100627924;  // -0.0225*M2 + -JYY + -KZZ + JXX + KXX + 0.021025*M3
+  constexpr double k0 = 5.4028719954658166e-07;  // -KXY - JXZ
+  constexpr double k1 = 0.00010139885195798228;  // JYZ - KYZ
+  constexpr double k2 = -0.020131708100627924;  // -0.0225*M2 - JYY - KZZ + JXX + KXX + 0.021025*M3
   constexpr double k_C3 = 0.040000000000000001;  // C3
   constexpr double k_M3 = 0.33750000000000002;  // M3
   constexpr double k5 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3*2
   constexpr double k6 = 0.01175178799094248;  // -JXY + KXZ + (C4 - 0.5*L3)*A2*M3
   constexpr double k7 = 0.084375000000000006;  // A2*M3
   constexpr double k8 = 0.031934108850629847;  // KZZ + IZZ + JYY + 0.0225*M2
-  constexpr double k9 = -0.021093750000000001;  // -0.0625*M3
+  constexpr double k9 = 0.021093750000000001;  // 0.0625*M3
   constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
   constexpr double k11 = 0.050000000000000003;  // T1.coulomb+
   constexpr double k12 = -0.050000000000000003;  // T1.coulomb-
   constexpr double k13 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k15 = -0.5;  // -A2 + -A2
-  constexpr double k16 = 0.00048258700905752191;  // -(-JXY + KXZ)
-  constexpr double k17 = 0.020131708100627924;  // -(-0.0225*M2 + -JYY + -KZZ + JXX + KXX + 0.021025*M3)
-  constexpr double k18 = 0.00010139885195798228;  // JYZ + -KYZ
-  constexpr double k19 = -5.4028719954658166e-07;  // -(-KXY + -JXZ)
-  constexpr double k20 = -0.00010139885195798228;  // -(JYZ + -KYZ)
-  constexpr double k21 = -0.038153646649368225;  // -(KYY + 0.021025*M3 + JZZ + 0.0225*M2)
-  constexpr double k22 = -0.097875000000000018;  // -((C4 - 0.5*L3)*M3 + (C4 - 0.5*L3)*M3)
-  constexpr double k23 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
-  constexpr double k24 = -0.00048258700905752191;  // -(-(-JXY + KXZ))
-  constexpr double k25 = -0.25;  // -A2
-  constexpr double k26 = -0.02;  // -T2.band_velocity
-  constexpr double k27 = 0.059999999999999998;  // T2.coulomb+
-  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
-  constexpr double k29 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k30 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k31 = 3.1000000000000001;  // T2.band_slope
-  constexpr double k32 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k15 = -0.5;  // -A2 - A2
+  constexpr double k16 = -0.00048258700905752191;  // -JXY + KXZ
+  constexpr double k17 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
+  constexpr double k18 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3 + (C4 - 0.5*L3)*M3
+  constexpr double k19 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
   constexpr double k_A2 = 0.25;  // A2
-  constexpr double k34 = -0.048937500000000009;  // -((C4 - 0.5*L3)*M3)
-  constexpr double k35 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
-  constexpr double k36 = -0.084375000000000006;  // -A2*M3 + 0
-  constexpr double k37 = -0.01;  // -D3.band_velocity
-  constexpr double k38 = 1.2;  // D3.coulomb+
+  constexpr double k21 = 0.02;  // T2.band_velocity
+  constexpr double k22 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k24 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k25 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k26 = 3.1000000000000001;  // T2.band_slope
+  constexpr double k27 = -0.084375000000000006;  // -A2*M3 + 0
+  constexpr double k28 = 0.01;  // D3.band_velocity
+  constexpr double k29 = 1.2;  // D3.coulomb+
   constexpr double k_f3 = 4.0;  // D3.viscous+ = D3.viscous- = f3
-  constexpr double k40 = -1.2;  // D3.coulomb-
-  constexpr double k41 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
-  constexpr double k42 = -0.33750000000000002;  // -M3
-  constexpr double k43 = 0.33750000000000002;  // 0 + M3
+  constexpr double k31 = -1.2;  // D3.coulomb-
+  constexpr double k32 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
+  constexpr double k33 = 0.33750000000000002;  // 0 + M3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = q[2] + k_C3;
   const double t1 = t0*t0;
   const double t2 = t0*k5;
   const double t3 = k6 + k7*t0;
-  const double t4 = c_T2*(c_T2*(k2 + t1*k_M3 + t2) - t3*s_T2) + k8 - s_T2*(s_T2*k9 + c_T2*t3);
+  const double t4 = c_T2*(c_T2*(k2 + t1*k_M3 + t2) - t3*s_T2) + k8 - s_T2*(-s_T2*k9 + c_T2*t3);
   const double t5 = 1.0/t4;
   const double t6 = (c_T2*k0 + s_T2*k1)*t5;
   const double t7 = k_f1*qd[0];
-  const double t8 = qd[1]*(-2.0);
+  const double t8 = -qd[1]*2.0;
   const double t9 = c_T1*k_GRAVITY + (c_T2*(qd[1]*k15 + qd[2]*2.0) + s_T2*t8*t0)*qd[0];
   const double t10 = c_T2*qd[0];
-  const double t11 = k16*t10;
-  const double t12 = qd[1]*k18;
-  const double t13 = (k19*c_T2 + k20*s_T2)*qd[0] + qd[1]*k21;
+  const double t11 = -k16*t10;
+  const double t12 = qd[1]*k1;
+  const double t13 = (-k0*c_T2 - k1*s_T2)*qd[0] - qd[1]*k17;
   const double t14 = s_T2*qd[0];
-  const double t15 = qd[1]*t14*k22 + k_M3*t9;
-  const double t16 = (c_T2*k2 + s_T2*k16)*qd[0] + qd[1]*k0;
-  const double t17 = (qd[0] > 0.0 ? t7 + k11 : (-qd[0] > 0.0 ? k12 + t7 : 0.0)) + c_T2*(k13*t9 + qd[1]*(t11 + (c_T2*k16 + s_T2*k17)*qd[0] + t12) + t13*t14 + t15*t0) + s_T2*(c_T1*k23 + qd[1]*(t14*k24 - t16) + k25*t15 - t13*t10);
+  const double t15 = -qd[1]*t14*k18 + k_M3*t9;
+  const double t16 = (c_T2*k2 - s_T2*k16)*qd[0] + qd[1]*k0;
+  const double t17 = (qd[0] > 0.0 ? t7 + k11 : (-qd[0] > 0.0 ? k12 + t7 : 0.0))
+      + c_T2*(k13*t9 + qd[1]*(t11 + (-c_T2*k16 - s_T2*k2)*qd[0] + t12) + t13*t14 + t15*t0)
+      + s_T2*(-c_T1*k19 + qd[1]*(t14*k16 - t16) - k_A2*t15 - t13*t10);
   const double t18 = tau[0] - t17;
   const double t19 = qd[1]*qd[1];
-  const double t20 = (k25*s_T2 + c_T2*t0)*qd[0]*qd[0];
-  const double t21 = t19*t0 + c_T2*(t20 + k32*s_T1);
+  const double t20 = (-k_A2*s_T2 + c_T2*t0)*qd[0]*qd[0];
+  const double t21 = t19*t0 + c_T2*(t20 - k_GRAVITY*s_T1);
   const double t22 = qd[0]*qd[0];
   const double t23 = t19 + c_T2*c_T2*t22;
   const double t24 = t19*k_A2 + s_T2*(-t20 + k_GRAVITY*s_T1) + qd[2]*t8;
-  const double t25 = (qd[1] + k26 > 0.0 ? k27 + qd[1]*k_f2 : (-qd[1] + k26 > 0.0 ? k29 + qd[1]*k30 : k31*qd[1])) + (s_T2*(t16 + k19*qd[1]) + (t12 - (t11 + t12))*c_T2)*qd[0] + (k_M3*t21 + k13*t23)*k_A2 + c_T2*s_T1*k23 + k34*t24 - (c_T2*s_T2*k34*t22 + k_M3*t24)*t0;
+  const double t25 = (qd[1] - k21 > 0.0 ? k22 + qd[1]*k_f2 : (-qd[1] - k21 > 0.0 ? k24 + qd[1]*k25 : k26*qd[1]))
+      + (s_T2*(t16 - k0*qd[1]) + (t12 - (t11 + t12))*c_T2)*qd[0] + (k_M3*t21 + k13*t23)*k_A2 - c_T2*s_T1*k19 - k13*t24
+      - (-c_T2*s_T2*k13*t22 + k_M3*t24)*t0;
   const double t26 = -t6*t18 - t25 + tau[1];
-  const double t27 = k_M3*(t1 + 0.0625) + t2 + k35 - t4*t6*t6;
+  const double t27 = k_M3*(t1 + 0.0625) + t2 + k17 - t4*t6*t6;
   const double t28 = 1.0/t27;
-  const double t29 = k36*t28;
+  const double t29 = k27*t28;
   const double t30 = k_f3*qd[2];
-  const double t31 = (tau[2] - ((k37 + qd[2] > 0.0 ? k38 + t30 : (k37 - qd[2] > 0.0 ? t30 + k40 : k41*qd[2])) + k34*t23 + k42*t21) - t29*t26)*(1.0/(-t29*t29*t27 + k43));
+  const double t31 = (tau[2] - ((-k28 + qd[2] > 0.0 ? k29 + t30 : (-k28 - qd[2] > 0.0 ? t30 + k31 : k32*qd[2]))
+                                - k13*t23 - k_M3*t21) - t29*t26)*(1.0/(-t29*t29*t27 + k33));
   const double t32 = t26*t28 - t29*t31;
-  qdd[0] = -t32*t6 + t18*t5;
-  qdd[1] = t32;
-  qdd[2] = t31;
+  qdd[0] = -t32*t6 + t18*t5;  // T1
+  qdd[1] = t32;  // T2
+  qdd[2] = t31;  // D3
 }
 
+// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and
+// Minv = d qdd / d tau = M^-1.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv) noexcept {
-  constexpr double k0 = 5.4028719954658166e-07;  // -KXY + -JXZ
-  constexpr double k1 = 0.00010139885195798228;  // -(-(JYZ + -KYZ))
-  constexpr double k2 = -0.020131708100627924;  // -0.0225*M2 + -JYY + -KZZ + JXX + KXX + 0.021025*M3
+void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
+                                  double* dqdd_dqd, double* Minv) noexcept {
+  constexpr double k0 = 5.4028719954658166e-07;  // -KXY - JXZ
+  constexpr double k1 = 0.00010139885195798228;  // JYZ - KYZ
+  constexpr double k2 = -0.020131708100627924;  // -0.0225*M2 - JYY - KZZ + JXX + KXX + 0.021025*M3
   constexpr double k_C3 = 0.040000000000000001;  // C3
   constexpr double k_M3 = 0.33750000000000002;  // M3
   constexpr double k5 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3*2
   constexpr double k6 = 0.01175178799094248;  // -JXY + KXZ + (C4 - 0.5*L3)*A2*M3
   constexpr double k7 = 0.084375000000000006;  // A2*M3
   constexpr double k8 = 0.031934108850629847;  // KZZ + IZZ + JYY + 0.0225*M2
-  constexpr double k9 = -0.021093750000000001;  // -0.0625*M3
+  constexpr double k9 = 0.021093750000000001;  // 0.0625*M3
   constexpr double k10 = -0.084375000000000006;  // -A2*M3 + 0
   constexpr double k11 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
   constexpr double k12 = 0.33750000000000002;  // 0 + M3
-  constexpr double k13 = -0.33750000000000002;  // -M3
-  constexpr double k14 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k15 = -0.25;  // -A2
-  constexpr double k16 = -0.01;  // -D3.band_velocity
-  constexpr double k17 = 1.2;  // D3.coulomb+
-  constexpr double k_f3 = 4.0;  // D3.viscous+ = D3.viscous- = f3
-  constexpr double k19 = -1.2;  // D3.coulomb-
-  constexpr double k20 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
-  constexpr double k21 = -0.048937500000000009;  // -((C4 - 0.5*L3)*M3)
-  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
-  constexpr double k23 = 0.050000000000000003;  // T1.coulomb+
-  constexpr double k24 = -0.050000000000000003;  // T1.coulomb-
-  constexpr double k25 = -0.00048258700905752191;  // -(-(-JXY + KXZ))
-  constexpr double k26 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
-  constexpr double k27 = 0.00048258700905752191;  // -(-JXY + KXZ)
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k29 = -0.5;  // -A2 + -A2
-  constexpr double k30 = -0.097875000000000018;  // -((C4 - 0.5*L3)*M3 + (C4 - 0.5*L3)*M3)
-  constexpr double k31 = -5.4028719954658166e-07;  // -(-KXY + -JXZ)
-  constexpr double k32 = -0.00010139885195798228;  // -(JYZ + -KYZ)
-  constexpr double k33 = -0.038153646649368225;  // -(KYY + 0.021025*M3 + JZZ + 0.0225*M2)
-  constexpr double k34 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
-  constexpr double k35 = 0.020131708100627924;  // -(-0.0225*M2 + -JYY + -KZZ + JXX + KXX + 0.021025*M3)
-  constexpr double k36 = 0.00010139885195798228;  // JYZ + -KYZ
-  constexpr double k37 = -0.02;  // -T2.band_velocity
-  constexpr double k38 = 0.059999999999999998;  // T2.coulomb+
-  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
-  constexpr double k40 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k41 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k42 = 3.1000000000000001;  // T2.band_slope
   constexpr double k_A2 = 0.25;  // A2
-  constexpr double k44 = -0.48007687500000013;  // -GRAVITY*((C4 - 0.5*L3)*M3)
-  constexpr double k45 = -3.3108750000000002;  // -GRAVITY*M3
-  constexpr double k46 = 2.2580167500000003;  // -(-(GRAVITY*A2*M3 + GRAVITY*0.5*L2*M2))
-  constexpr double k47 = 3.3108750000000002;  // GRAVITY*M3
-  constexpr double k48 = 0.48007687500000013;  // -(-GRAVITY*((C4 - 0.5*L3)*M3))
-  constexpr double k49 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
-  constexpr double k50 = 5.4028719954658166e-07;  // -(-(-KXY + -JXZ))
-  constexpr double k51 = -0.00048258700905752191;  // -JXY + KXZ
-  constexpr double k52 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
-  constexpr double k53 = 0.048937500000000009;  // -(-((C4 - 0.5*L3)*M3))
-  constexpr double k54 = -0.084375000000000006;  // -A2*M3
-  constexpr double k55 = 0.00096517401811504382;  // -(-JXY + KXZ) + -(-JXY + KXZ)
-  constexpr double k56 = -0.097875000000000018;  // -(((C4 - 0.5*L3)*M3)*2)
-  constexpr double k57 = 0.038153646649368225;  // -(-(KYY + 0.021025*M3 + JZZ + 0.0225*M2))
-  constexpr double k58 = -0.018021938548740301;  // from M2, JYY, KZZ, JXX, KXX, M3, KYY, JZZ
-  constexpr double k59 = 0.097875000000000018;  // ((C4 - 0.5*L3)*M3)*2
-  constexpr double k60 = 0.5;  // A2*2
-  constexpr double k61 = 0.67500000000000004;  // M3*2
-  constexpr double k62 = -0.16875000000000001;  // -A2*M3*2
-  constexpr double k63 = 0.097875000000000018;  // -(-2*((C4 - 0.5*L3)*M3))
-  constexpr double k64 = 0.67500000000000004;  // 2*M3
-  constexpr double k65 = 0.084375000000000006;  // -(-A2*M3 + 0)
+  constexpr double k15 = 0.01;  // D3.band_velocity
+  constexpr double k16 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // D3.viscous+ = D3.viscous- = f3
+  constexpr double k18 = -1.2;  // D3.coulomb-
+  constexpr double k19 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
+  constexpr double k20 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k22 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k23 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k24 = -0.00048258700905752191;  // -JXY + KXZ
+  constexpr double k25 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
+  constexpr double k26 = -0.5;  // -A2 - A2
+  constexpr double k27 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3 + (C4 - 0.5*L3)*M3
+  constexpr double k28 = 0.02;  // T2.band_velocity
+  constexpr double k29 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k31 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k32 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k33 = 3.1000000000000001;  // T2.band_slope
+  constexpr double k34 = 0.48007687500000013;  // GRAVITY*((C4 - 0.5*L3)*M3)
+  constexpr double k35 = 3.3108750000000002;  // GRAVITY*M3
+  constexpr double k36 = 2.2580167500000003;  // GRAVITY*A2*M3 + GRAVITY*0.5*L2*M2
+  constexpr double k37 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 - GRAVITY*A2*M3
+  constexpr double k38 = 0.00096517401811504382;  // -(-JXY + KXZ) - (-JXY + KXZ)
+  constexpr double k39 = 0.097875000000000018;  // ((C4 - 0.5*L3)*M3)*2
+  constexpr double k40 = -0.018021938548740301;  // from M2, JYY, KZZ, JXX, KXX, M3, KYY, JZZ
+  constexpr double k41 = 0.5;  // A2*2
+  constexpr double k42 = 0.67500000000000004;  // M3*2
+  constexpr double k43 = 0.16875000000000001;  // A2*M3*2
+  constexpr double k44 = 0.097875000000000018;  // 2*((C4 - 0.5*L3)*M3)
+  constexpr double k45 = 0.67500000000000004;  // 2*M3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = q[2] + k_C3;
   const double t1 = t0*t0;
   const double t2 = t0*k5;
   const double t3 = k6 + k7*t0;
-  const double t4 = c_T2*(c_T2*(k2 + t1*k_M3 + t2) - t3*s_T2) + k8 - s_T2*(s_T2*k9 + c_T2*t3);
+  const double t4 = c_T2*(c_T2*(k2 + t1*k_M3 + t2) - t3*s_T2) + k8 - s_T2*(-s_T2*k9 + c_T2*t3);
   const double t5 = 1.0/t4;
   const double t6 = (c_T2*k0 + s_T2*k1)*t5;
   const double t7 = k_M3*(t1 + 0.0625) + t2 + k11 - t4*t6*t6;
@@ -180,13 +160,13 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t11 = c_T2*s_T1;
   const double t12 = qd[1]*qd[1];
   const double t13 = c_T2*t0;
-  const double t14 = (k15*s_T2 + t13)*qd[0];
+  const double t14 = (-k_A2*s_T2 + t13)*qd[0];
   const double t15 = c_T2*qd[0];
   const double t16 = t14*t15;
-  const double t17 = k14*t11 + t12*t0 + t16;
-  const double t18 = k16 + qd[2];
+  const double t17 = -k_GRAVITY*t11 + t12*t0 + t16;
+  const double t18 = -k15 + qd[2];
   const double t19 = k_f3*qd[2];
-  const double t20 = k16 - qd[2];
+  const double t20 = -k15 - qd[2];
   const double t21 = c_T2*c_T2;
   const double t22 = qd[0]*qd[0];
   const double t23 = t12 + t21*t22;
@@ -194,73 +174,78 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t25 = -qd[0];
   const double t26 = s_T2*qd[0];
   const double t27 = qd[1]*t26;
-  const double t28 = t26*k27;
+  const double t28 = -t26*k24;
   const double t29 = qd[1]*k0;
   const double t30 = t28 + k2*t15 + t29;
-  const double t31 = c_T1*k26 - qd[1]*t30;
+  const double t31 = -c_T1*k25 - qd[1]*t30;
   const double t32 = -t27*t0;
   const double t33 = c_T1*k_GRAVITY + (qd[2]*2.0*t15 + t32);
   const double t34 = qd[1]*t15;
-  const double t35 = t33 + k29*t34 + t32;
-  const double t36 = k_M3*t35 + t27*k30;
-  const double t37 = (k31*c_T2 + k32*s_T2)*qd[0];
-  const double t38 = t37 + qd[1]*k33;
-  const double t39 = s_T2*k35;
-  const double t40 = k27*t15;
-  const double t41 = qd[1]*k36;
+  const double t35 = t33 + k26*t34 + t32;
+  const double t36 = k_M3*t35 - t27*k27;
+  const double t37 = (-k0*c_T2 - k1*s_T2)*qd[0];
+  const double t38 = t37 - qd[1]*k11;
+  const double t39 = -s_T2*k2;
+  const double t40 = -k24*t15;
+  const double t41 = qd[1]*k1;
   const double t42 = t40 + t41;
   const double t43 = t38*t26;
   const double t44 = qd[1]*t42 + t43;
-  const double t45 = (qd[0] > 0.0 ? t24 + k23 : (t25 > 0.0 ? k24 + t24 : 0.0)) + s_T2*(t27*k25 + t31 + k15*t36 - t38*t15) + c_T2*(t36*t0 + k34*t35 + qd[1]*(c_T2*k27 + t39)*qd[0] + t44);
+  const double t45 = (qd[0] > 0.0 ? t24 + k22 : (t25 > 0.0 ? k23 + t24 : 0.0))
+      + s_T2*(t27*k24 + t31 - k_A2*t36 - t38*t15) + c_T2*(t36*t0 + k20*t35 + qd[1]*(-c_T2*k24 + t39)*qd[0] + t44);
   const double t46 = -t45 + tau[0];
-  const double t47 = qd[1] + k37;
-  const double t48 = -qd[1] + k37;
+  const double t47 = qd[1] - k28;
+  const double t48 = -qd[1] - k28;
   const double t49 = -t30;
   const double t50 = -t42;
-  const double t51 = t12*k_A2 + qd[1]*qd[2]*(-2.0);
+  const double t51 = t12*k_A2 - qd[1]*qd[2]*2.0;
   const double t52 = s_T2*s_T1;
   const double t53 = -t26*t14 + t52*k_GRAVITY;
   const double t54 = t51 + t53;
   const double t55 = c_T2*s_T2;
-  const double t56 = t55*k21;
+  const double t56 = -t55*k20;
   const double t57 = t56*t22;
-  const double t58 = (t47 > 0.0 ? k38 + qd[1]*k_f2 : (t48 > 0.0 ? k40 + qd[1]*k41 : k42*qd[1])) + t11*k26 + (-s_T2*(t49 + t29) + (t41 + t50)*c_T2)*qd[0] + t54*k21 + (k34*t23 + k_M3*t17)*k_A2 - (k_M3*t54 + t57)*t0;
+  const double t58 = (t47 > 0.0 ? k29 + qd[1]*k_f2 : (t48 > 0.0 ? k31 + qd[1]*k32 : k33*qd[1])) - t11*k25
+      + (-s_T2*(t49 + t29) + (t41 + t50)*c_T2)*qd[0] - t54*k20 + (k20*t23 + k_M3*t17)*k_A2 - (k_M3*t54 + t57)*t0;
   const double t59 = -t6*t46 - t58 + tau[1];
-  const double t60 = t10*(-(k13*t17 + (t18 > 0.0 ? k17 + t19 : (t20 > 0.0 ? t19 + k19 : k20*qd[2])) + k21*t23) - t9*t59 + tau[2]);
+  const double t60 = t10*(-(-k_M3*t17 + (t18 > 0.0 ? k16 + t19 : (t20 > 0.0 ? t19 + k18 : k19*qd[2])) - k20*t23)
+                          - t9*t59 + tau[2]);
   const double t61 = -t9*t60 + t59*t8;
   const double t62 = -t6*t61 + t46*t5;
-  const double t63 = t11*(k44 + t0*k45) + t52*k46;
-  const double t64 = t63*t6 - (-s_T2*(t0*k47 + k48) + c_T2*k49)*c_T1;
-  const double t65 = t10*(-t9*t64 + c_T2*c_T1*k45);
+  const double t63 = t11*(-k34 - t0*k35) + t52*k36;
+  const double t64 = t63*t6 - (-s_T2*(t0*k35 + k34) + c_T2*k37)*c_T1;
+  const double t65 = t10*(-t9*t64 - c_T2*c_T1*k35);
   const double t66 = t64*t8 - t9*t65;
-  const double t67 = s_T2*(-2.0);
+  const double t67 = -s_T2*2.0;
   const double t68 = c_T2*t62;
   const double t69 = -t68 + t27;
   const double t70 = -t34 - s_T2*t62;
   const double t71 = (t67*qd[2] + qd[1]*(s_T2*k_A2 - t13))*qd[0] + t69*k_A2 + t70*t0;
-  const double t72 = t34*k21 + t71*k_M3 + t70*k34;
-  const double t73 = (c_T2*k32 + s_T2*k50)*qd[0];
+  const double t72 = -t34*k20 + t71*k_M3 + t70*k20;
+  const double t73 = (-c_T2*k1 + s_T2*k0)*qd[0];
   const double t74 = -t27;
   const double t75 = t74 + t68;
   const double t76 = t74 + t75;
-  const double t77 = k34*t76;
-  const double t78 = t33 + t70*k_A2 + t75*t0 + k15*t34;
+  const double t77 = k20*t76;
+  const double t78 = t33 + t70*k_A2 + t75*t0 - k_A2*t34;
   const double t79 = k_M3*t78;
   const double t80 = t77 + t79;
-  const double t81 = t26*k35 + t40;
-  const double t82 = (k36*t61 + t72*t0 + t26*t73 + t31 + t27*k51 + k15*t80 + t70*k2 + t75*k27 + t69*k51 + k34*t71)*c_T2 - (k0*t61 + t80*t0 + t70*k51 + k34*t78 + t75*k2 - (-qd[1]*t81 + k15*t72 - t73*t15 + t70*k27 + t43) + t44)*s_T2;
+  const double t81 = -t26*k2 + t40;
+  const double t82 = (k1*t61 + t72*t0 + t26*t73 + t31 + t27*k24 - k_A2*t80 + t70*k2 - t75*k24 + t69*k24 + k20*t71)*c_T2
+      - (k0*t61 + t80*t0 + t70*k24 + k20*t78 + t75*k2 - (-qd[1]*t81 - k_A2*t72 - t73*t15 - t70*k24 + t43) + t44)*s_T2;
   const double t83 = t55*2.0*t22;
-  const double t84 = (k15*c_T2 - s_T2*t0)*qd[0];
+  const double t84 = (-k_A2*c_T2 - s_T2*t0)*qd[0];
   const double t85 = t84*t15 + t53;
   const double t86 = k_GRAVITY*t11 - t26*t84 - t16;
-  const double t87 = k0*t70 + (t83*k21 + k_M3*t85)*k_A2 + k21*t86 + t52*k52 - ((s_T2*s_T2*k34 + c_T2*c_T2*k21)*t22 + k_M3*t86)*t0 + (c_T2*(t30 + t28) - s_T2*(-t81 + t50))*qd[0] + k32*t69;
+  const double t87 = k0*t70 + (-t83*k20 + k_M3*t85)*k_A2 - k20*t86 + t52*k25
+      - ((s_T2*s_T2*k20 - c_T2*c_T2*k20)*t22 + k_M3*t86)*t0 + (c_T2*(t30 + t28) - s_T2*(-t81 + t50))*qd[0] - k1*t69;
   const double t88 = t82*t6 - t87;
-  const double t89 = (-t9*t88 - (k13*t85 + k53*t83))*t10;
+  const double t89 = (-t9*t88 - (-k_M3*t85 + k20*t83))*t10;
   const double t90 = -t9*t89 + t88*t8;
   const double t91 = t12 + t15*t15;
-  const double t92 = k13*t0 + k21;
-  const double t93 = s_T2*t76*k54 + c_T2*(t77 + t79 + t76*(k34 + k_M3*t0));
-  const double t94 = -(t92*(-t26*t15 - t61) + k7*t91 - (t57 + (-t0*t61 + t51 + t53)*k_M3 + k21*t61)) + t93*t6;
+  const double t92 = -k_M3*t0 - k20;
+  const double t93 = -s_T2*t76*k7 + c_T2*(t77 + t79 + t76*(k20 + k_M3*t0));
+  const double t94 = -(t92*(-t26*t15 - t61) + k7*t91 - (t57 + (-t0*t61 + t51 + t53)*k_M3 - k20*t61)) + t93*t6;
   const double t95 = (t91*k_M3 - t9*t94)*t10;
   const double t96 = -t9*t95 + t94*t8;
   const double t97 = 2.0*qd[0];
@@ -268,61 +253,65 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t99 = t14*2.0;
   const double t100 = c_T2*t99;
   const double t101 = -t38 - t37;
-  const double t102 = c_T2*(qd[1]*k29 + qd[2]*2.0) + qd[1]*t67*t0;
-  const double t103 = k_M3*t102 + qd[1]*s_T2*k30;
-  const double t104 = s_T2*k25;
-  const double t105 = c_T2*k2 + s_T2*k27;
-  const double t106 = c_T2*(-s_T2*t101 + (c_T2*k55 + t39)*qd[1] + k34*t102 + t103*t0) + s_T2*(c_T2*t101 + qd[1]*(t104 - t105) + t103*k15) + (qd[0] > 0.0 ? k_f1 : (t25 > 0.0 ? k_f1 : 0.0));
+  const double t102 = c_T2*(qd[1]*k26 + qd[2]*2.0) + qd[1]*t67*t0;
+  const double t103 = k_M3*t102 - qd[1]*s_T2*k27;
+  const double t104 = s_T2*k24;
+  const double t105 = c_T2*k2 - s_T2*k24;
+  const double t106 = c_T2*(-s_T2*t101 + (c_T2*k38 + t39)*qd[1] + k20*t102 + t103*t0)
+      + s_T2*(c_T2*t101 + qd[1]*(t104 - t105) - t103*k_A2) + (qd[0] > 0.0 ? k_f1 : (t25 > 0.0 ? k_f1 : 0.0));
   const double t107 = s_T2*t99;
-  const double t108 = t106*t6 - ((k_M3*t100 + k34*t98)*k_A2 + k53*t107 + c_T2*(t41 + k51*t15 + t50) - s_T2*(-t105*qd[0] + t49 + t29) - t0*(t56*t97 + t107*k13));
-  const double t109 = (-(t98*k21 + k13*t100) - t9*t108)*t10;
+  const double t108 = t106*t6 - ((k_M3*t100 + k20*t98)*k_A2 + k20*t107 + c_T2*(t41 + k24*t15 + t50)
+                                 - s_T2*(-t105*qd[0] + t49 + t29) - t0*(t56*t97 - t107*k_M3));
+  const double t109 = (-(-t98*k20 - k_M3*t100) - t9*t108)*t10;
   const double t110 = -t9*t109 + t8*t108;
   const double t111 = qd[1]*2.0*t0;
-  const double t112 = (t67*t0 + c_T2*k29)*qd[0];
-  const double t113 = t26*k30 + k_M3*t112;
-  const double t114 = s_T2*(t49 + (c_T2*k57 + t104)*qd[0] + k15*t113 + k31*qd[1]) + c_T2*(t26*k58 + t113*t0 + t40 + t41 + k34*t112 + t42);
-  const double t115 = t114*t6 - ((t47 > 0.0 ? k_f2 : (t48 > 0.0 ? k41 : k42)) + (k59*qd[1] + k_M3*t111)*k_A2 + t92*(qd[1]*k60 + qd[2]*(-2.0)));
-  const double t116 = (-(k13*t111 + k56*qd[1]) - t9*t115)*t10;
+  const double t112 = (t67*t0 + c_T2*k26)*qd[0];
+  const double t113 = -t26*k27 + k_M3*t112;
+  const double t114 = s_T2*(t49 + (c_T2*k11 + t104)*qd[0] - k_A2*t113 - k0*qd[1])
+      + c_T2*(t26*k40 + t113*t0 + t40 + t41 + k20*t112 + t42);
+  const double t115 = t114*t6 - ((t47 > 0.0 ? k_f2 : (t48 > 0.0 ? k32 : k33)) + (k39*qd[1] + k_M3*t111)*k_A2
+                                 + t92*(qd[1]*k41 - qd[2]*2.0));
+  const double t116 = (-(-k_M3*t111 - k39*qd[1]) - t9*t115)*t10;
   const double t117 = -t9*t116 + t8*t115;
-  const double t118 = c_T2*((k59 + k61*t0)*t15 + t26*k62);
-  const double t119 = -qd[1]*(k63 + k64*t0) + t6*t118;
-  const double t120 = (-t9*t119 - (t18 > 0.0 ? k_f3 : (t20 > 0.0 ? k_f3 : k20)))*t10;
+  const double t118 = c_T2*((k39 + k42*t0)*t15 - t26*k43);
+  const double t119 = -qd[1]*(k44 + k45*t0) + t6*t118;
+  const double t120 = (-t9*t119 - (t18 > 0.0 ? k_f3 : (t20 > 0.0 ? k_f3 : k19)))*t10;
   const double t121 = -t9*t120 + t8*t119;
   const double t122 = t9*t6*t10;
   const double t123 = -t6*t8 - t9*t122;
-  const double t124 = k65*t8*t10;
+  const double t124 = -k10*t8*t10;
   const double t125 = -t9*t124 + t8;
   const double t126 = t9*t10;
-  qdd[0] = t62;
-  qdd[1] = t61;
-  qdd[2] = t60;
-  dqdd_dq[0] = -t63*t5 - t66*t6;
-  dqdd_dq[1] = -t6*t90 - t82*t5;
-  dqdd_dq[2] = -t96*t6 - t93*t5;
-  dqdd_dq[3] = t66;
-  dqdd_dq[4] = t90;
-  dqdd_dq[5] = t96;
-  dqdd_dq[6] = t65;
-  dqdd_dq[7] = t89;
-  dqdd_dq[8] = t95;
-  dqdd_dqd[0] = -t6*t110 - t106*t5;
-  dqdd_dqd[1] = -t117*t6 - t114*t5;
-  dqdd_dqd[2] = -t118*t5 - t121*t6;
-  dqdd_dqd[3] = t110;
-  dqdd_dqd[4] = t117;
-  dqdd_dqd[5] = t121;
-  dqdd_dqd[6] = t109;
-  dqdd_dqd[7] = t116;
-  dqdd_dqd[8] = t120;
-  Minv[0] = -t123*t6 + t5;
-  Minv[1] = -t6*t125;
-  Minv[2] = t126*t6;
-  Minv[3] = t123;
-  Minv[4] = t125;
-  Minv[5] = -t126;
-  Minv[6] = t122;
-  Minv[7] = t124;
-  Minv[8] = t10;
+  qdd[0] = t62;  // T1
+  qdd[1] = t61;  // T2
+  qdd[2] = t60;  // D3
+  dqdd_dq[0] = -t63*t5 - t66*t6;  // (0, 0)
+  dqdd_dq[1] = -t6*t90 - t82*t5;  // (0, 1)
+  dqdd_dq[2] = -t96*t6 - t93*t5;  // (0, 2)
+  dqdd_dq[3] = t66;  // (1, 0)
+  dqdd_dq[4] = t90;  // (1, 1)
+  dqdd_dq[5] = t96;  // (1, 2)
+  dqdd_dq[6] = t65;  // (2, 0)
+  dqdd_dq[7] = t89;  // (2, 1)
+  dqdd_dq[8] = t95;  // (2, 2)
+  dqdd_dqd[0] = -t6*t110 - t106*t5;  // (0, 0)
+  dqdd_dqd[1] = -t117*t6 - t114*t5;  // (0, 1)
+  dqdd_dqd[2] = -t118*t5 - t121*t6;  // (0, 2)
+  dqdd_dqd[3] = t110;  // (1, 0)
+  dqdd_dqd[4] = t117;  // (1, 1)
+  dqdd_dqd[5] = t121;  // (1, 2)
+  dqdd_dqd[6] = t109;  // (2, 0)
+  dqdd_dqd[7] = t116;  // (2, 1)
+  dqdd_dqd[8] = t120;  // (2, 2)
+  Minv[0] = -t123*t6 + t5;  // (0, 0)
+  Minv[1] = -t6*t125;  // (0, 1)
+  Minv[2] = t126*t6;  // (0, 2)
+  Minv[3] = t123;  // (1, 0)
+  Minv[4] = t125;  // (1, 1)
+  Minv[5] = -t126;  // (1, 2)
+  Minv[6] = t122;  // (2, 0)
+  Minv[7] = t124;  // (2, 1)
+  Minv[8] = t10;  // (2, 2)
 }
 
 }  // namespace report_rrp_parallel

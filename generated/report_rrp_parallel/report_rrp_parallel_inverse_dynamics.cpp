@@ -6,6 +6,9 @@
 
 namespace report_rrp_parallel {
 
+// tau (kDof) = M(q) qdd + V(q, qd) + G(q) + friction(qd): the joint forces (N m revolute, N prismatic)
+// that give the arm the accelerations qdd (rad/s^2 or m/s^2) at q (rad or m) and qd (rad/s or m/s),
+// with no tool wrench and a still base (dynamics() has both).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
@@ -13,37 +16,29 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
   constexpr double k1 = 0.050000000000000003;  // T1.coulomb+
   constexpr double k2 = -0.050000000000000003;  // T1.coulomb-
-  constexpr double k3 = -0.25;  // -A2
-  constexpr double k4 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
-  constexpr double k5 = -0.048937500000000009;  // -((C4 - 0.5*L3)*M3)
-  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
   constexpr double k_A2 = 0.25;  // A2
+  constexpr double k4 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
   constexpr double k_C3 = 0.040000000000000001;  // C3
   constexpr double k_M3 = 0.33750000000000002;  // M3
-  constexpr double k10 = 0.00010139885195798228;  // JYZ + -KYZ
-  constexpr double k11 = 0.00048258700905752191;  // -(-JXY + KXZ)
-  constexpr double k12 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
-  constexpr double k13 = -0.020131708100627924;  // -0.0225*M2 + -JYY + -KZZ + JXX + KXX + 0.021025*M3
-  constexpr double k14 = 5.4028719954658166e-07;  // -KXY + -JXZ
-  constexpr double k15 = -5.4028719954658166e-07;  // -(-KXY + -JXZ)
-  constexpr double k16 = -0.00010139885195798228;  // -(JYZ + -KYZ)
-  constexpr double k17 = -0.038153646649368225;  // -(KYY + 0.021025*M3 + JZZ + 0.0225*M2)
-  constexpr double k18 = -0.00048258700905752191;  // -JXY + KXZ
-  constexpr double k19 = 0.031934108850629847;  // KZZ + IZZ + JYY + 0.0225*M2
-  constexpr double k20 = -0.02;  // -T2.band_velocity
-  constexpr double k21 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k8 = 0.00010139885195798228;  // JYZ - KYZ
+  constexpr double k9 = -0.00048258700905752191;  // -JXY + KXZ
+  constexpr double k10 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
+  constexpr double k11 = -0.020131708100627924;  // -0.0225*M2 - JYY - KZZ + JXX + KXX + 0.021025*M3
+  constexpr double k12 = 5.4028719954658166e-07;  // -KXY - JXZ
+  constexpr double k13 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
+  constexpr double k14 = 0.031934108850629847;  // KZZ + IZZ + JYY + 0.0225*M2
+  constexpr double k15 = 0.02;  // T2.band_velocity
+  constexpr double k16 = 0.059999999999999998;  // T2.coulomb+
   constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
-  constexpr double k23 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k24 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k25 = 3.1000000000000001;  // T2.band_slope
-  constexpr double k26 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
-  constexpr double k27 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k28 = -0.01;  // -D3.band_velocity
-  constexpr double k29 = 1.2;  // D3.coulomb+
+  constexpr double k18 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k19 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k20 = 3.1000000000000001;  // T2.band_slope
+  constexpr double k21 = 0.01;  // D3.band_velocity
+  constexpr double k22 = 1.2;  // D3.coulomb+
   constexpr double k_f3 = 4.0;  // D3.viscous+ = D3.viscous- = f3
-  constexpr double k31 = -1.2;  // D3.coulomb-
-  constexpr double k32 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
-  constexpr double k33 = -0.33750000000000002;  // -M3
+  constexpr double k24 = -1.2;  // D3.coulomb-
+  constexpr double k25 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = k_f1*qd[0];
@@ -52,90 +47,81 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t3 = c_T2*qd[0];
   const double t4 = -qdd[0]*s_T2 - qd[1]*t3;
   const double t5 = q[2] + k_C3;
-  const double t6 = c_T1*k_GRAVITY + t4*k_A2 + t2*t5 + (c_T2*(qd[2]*2.0 + k3*qd[1]) - qd[1]*s_T2*t5)*qd[0];
-  const double t7 = t2*k4 + qd[1]*t1*k5 + t6*k_M3;
-  const double t8 = (c_T2*k13 + s_T2*k11)*qd[0] + qd[1]*k14;
-  const double t9 = (k15*c_T2 + k16*s_T2)*qd[0] + qd[1]*k17;
-  const double t10 = k11*t3 + qd[1]*k10;
-  const double t11 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0)) + s_T2*(k3*t7 + k10*qdd[1] + t2*k11 + c_T1*k12 - qd[1]*t8 - t9*t3) + c_T2*(t4*k18 + qd[1]*t10 + k14*qdd[1] + t6*k4 + t7*t5 + t9*t1 + t2*k13) + qdd[0]*k19;
+  const double t6 = c_T1*k_GRAVITY + t4*k_A2 + t2*t5 + (c_T2*(qd[2]*2.0 - k_A2*qd[1]) - qd[1]*s_T2*t5)*qd[0];
+  const double t7 = t2*k4 - qd[1]*t1*k4 + t6*k_M3;
+  const double t8 = (c_T2*k11 - s_T2*k9)*qd[0] + qd[1]*k12;
+  const double t9 = (-k12*c_T2 - k8*s_T2)*qd[0] - qd[1]*k13;
+  const double t10 = -k9*t3 + qd[1]*k8;
+  const double t11 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0))
+      + s_T2*(-k_A2*t7 + k8*qdd[1] - t2*k9 - c_T1*k10 - qd[1]*t8 - t9*t3)
+      + c_T2*(t4*k9 + qd[1]*t10 + k12*qdd[1] + t6*k4 + t7*t5 + t9*t1 + t2*k11) + qdd[0]*k14;
   const double t12 = qd[1]*qd[1];
-  const double t13 = (k3*s_T2 + c_T2*t5)*qd[0]*qd[0];
-  const double t14 = t12*k_A2 + s_T2*(-t13 + k_GRAVITY*s_T1) + qd[1]*qd[2]*(-2.0) - qdd[1]*t5;
+  const double t13 = (-k_A2*s_T2 + c_T2*t5)*qd[0]*qd[0];
+  const double t14 = t12*k_A2 + s_T2*(-t13 + k_GRAVITY*s_T1) - qd[1]*qd[2]*2.0 - qdd[1]*t5;
   const double t15 = qd[0]*qd[0];
-  const double t16 = qdd[1]*k_A2 + t12*t5 - qdd[2] + c_T2*(t13 + k27*s_T1);
+  const double t16 = qdd[1]*k_A2 + t12*t5 - qdd[2] + c_T2*(t13 - k_GRAVITY*s_T1);
   const double t17 = t12 + c_T2*c_T2*t15;
-  const double t18 = (qd[1] + k20 > 0.0 ? k21 + qd[1]*k_f2 : (-qd[1] + k20 > 0.0 ? k23 + qd[1]*k24 : k25*qd[1])) + qdd[1]*k26 - (t14*k_M3 + (c_T2*s_T2*t15 + qdd[1])*k5)*t5 + k16*t4 + t1*t8 + k14*t2 + c_T2*(s_T1*k12 - t10*qd[0]) + (t16*k_M3 + k4*t17)*k_A2 + t14*k5;
+  const double t18 = (qd[1] - k15 > 0.0 ? k16 + qd[1]*k_f2 : (-qd[1] - k15 > 0.0 ? k18 + qd[1]*k19 : k20*qd[1]))
+      + qdd[1]*k13 - (t14*k_M3 - (c_T2*s_T2*t15 + qdd[1])*k4)*t5 - k8*t4 + t1*t8 + k12*t2 + c_T2*(-s_T1*k10 - t10*qd[0])
+      + (t16*k_M3 + k4*t17)*k_A2 - t14*k4;
   const double t19 = k_f3*qd[2];
-  tau[0] = t11;
-  tau[1] = t18;
-  tau[2] = (k28 + qd[2] > 0.0 ? k29 + t19 : (k28 - qd[2] > 0.0 ? t19 + k31 : k32*qd[2])) + k5*t17 + k33*t16;
+  tau[0] = t11;  // T1
+  tau[1] = t18;  // T2
+  tau[2] = (-k21 + qd[2] > 0.0 ? k22 + t19 : (-k21 - qd[2] > 0.0 ? t19 + k24 : k25*qd[2])) - k4*t17 - k_M3*t16;  // D3
 }
 
+// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
+// inverse_dynamics at (q, qd, qdd).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd) noexcept {
-  constexpr double k0 = -0.48007687500000013;  // -GRAVITY*((C4 - 0.5*L3)*M3)
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
+                                  double* dtau_dqd) noexcept {
+  constexpr double k0 = 0.48007687500000013;  // GRAVITY*((C4 - 0.5*L3)*M3)
   constexpr double k_C3 = 0.040000000000000001;  // C3
-  constexpr double k2 = -3.3108750000000002;  // -GRAVITY*M3
-  constexpr double k3 = 2.2580167500000003;  // -(-(GRAVITY*A2*M3 + GRAVITY*0.5*L2*M2))
+  constexpr double k2 = 3.3108750000000002;  // GRAVITY*M3
+  constexpr double k3 = 2.2580167500000003;  // GRAVITY*A2*M3 + GRAVITY*0.5*L2*M2
   constexpr double k4 = -0.00048258700905752191;  // -JXY + KXZ
-  constexpr double k5 = -0.00010139885195798228;  // -(JYZ + -KYZ)
-  constexpr double k6 = 5.4028719954658166e-07;  // -(-(-KXY + -JXZ))
-  constexpr double k7 = 0.00010139885195798228;  // JYZ + -KYZ
-  constexpr double k8 = 0.00048258700905752191;  // -(-JXY + KXZ)
-  constexpr double k9 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
-  constexpr double k10 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
+  constexpr double k5 = 0.00010139885195798228;  // JYZ - KYZ
+  constexpr double k6 = 5.4028719954658166e-07;  // -KXY - JXZ
+  constexpr double k7 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
+  constexpr double k8 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
   constexpr double k_A2 = 0.25;  // A2
-  constexpr double k12 = -0.020131708100627924;  // -0.0225*M2 + -JYY + -KZZ + JXX + KXX + 0.021025*M3
-  constexpr double k13 = -0.25;  // -A2
+  constexpr double k10 = -0.020131708100627924;  // -0.0225*M2 - JYY - KZZ + JXX + KXX + 0.021025*M3
   constexpr double k_M3 = 0.33750000000000002;  // M3
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k16 = 5.4028719954658166e-07;  // -KXY + -JXZ
-  constexpr double k17 = -0.048937500000000009;  // -((C4 - 0.5*L3)*M3)
-  constexpr double k18 = 0.020131708100627924;  // -(-0.0225*M2 + -JYY + -KZZ + JXX + KXX + 0.021025*M3)
-  constexpr double k19 = -5.4028719954658166e-07;  // -(-KXY + -JXZ)
-  constexpr double k20 = -0.038153646649368225;  // -(KYY + 0.021025*M3 + JZZ + 0.0225*M2)
-  constexpr double k21 = -0.084375000000000006;  // -A2*M3
-  constexpr double k22 = 3.3108750000000002;  // GRAVITY*M3
-  constexpr double k23 = 0.48007687500000013;  // -(-GRAVITY*((C4 - 0.5*L3)*M3))
-  constexpr double k24 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
-  constexpr double k25 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
-  constexpr double k26 = 0.084375000000000006;  // A2*M3
-  constexpr double k27 = -0.33750000000000002;  // -M3
-  constexpr double k28 = 0.048937500000000009;  // -(-((C4 - 0.5*L3)*M3))
-  constexpr double k29 = -0.097875000000000018;  // -((C4 - 0.5*L3)*M3 + (C4 - 0.5*L3)*M3)
-  constexpr double k30 = -0.5;  // -A2 + -A2
-  constexpr double k31 = 0.00096517401811504382;  // -(-JXY + KXZ) + -(-JXY + KXZ)
+  constexpr double k13 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
+  constexpr double k14 = 0.084375000000000006;  // A2*M3
+  constexpr double k15 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 - GRAVITY*A2*M3
+  constexpr double k16 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3 + (C4 - 0.5*L3)*M3
+  constexpr double k17 = -0.5;  // -A2 - A2
+  constexpr double k18 = 0.00096517401811504382;  // -(-JXY + KXZ) - (-JXY + KXZ)
   constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
-  constexpr double k33 = -0.00048258700905752191;  // -(-(-JXY + KXZ))
-  constexpr double k34 = 0.038153646649368225;  // -(-(KYY + 0.021025*M3 + JZZ + 0.0225*M2))
-  constexpr double k35 = -0.018021938548740301;  // from M2, JYY, KZZ, JXX, KXX, M3, KYY, JZZ
-  constexpr double k36 = 0.097875000000000018;  // ((C4 - 0.5*L3)*M3)*2
-  constexpr double k37 = 0.67500000000000004;  // M3*2
-  constexpr double k38 = -0.16875000000000001;  // -A2*M3*2
-  constexpr double k39 = -0.02;  // -T2.band_velocity
+  constexpr double k20 = -0.018021938548740301;  // from M2, JYY, KZZ, JXX, KXX, M3, KYY, JZZ
+  constexpr double k21 = 0.097875000000000018;  // ((C4 - 0.5*L3)*M3)*2
+  constexpr double k22 = 0.67500000000000004;  // M3*2
+  constexpr double k23 = 0.16875000000000001;  // A2*M3*2
+  constexpr double k24 = 0.02;  // T2.band_velocity
   constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
-  constexpr double k41 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k42 = 3.1000000000000001;  // T2.band_slope
-  constexpr double k43 = 0.5;  // A2*2
-  constexpr double k44 = 0.097875000000000018;  // -(-2*((C4 - 0.5*L3)*M3))
-  constexpr double k45 = 0.67500000000000004;  // 2*M3
-  constexpr double k46 = -0.097875000000000018;  // -(((C4 - 0.5*L3)*M3)*2)
-  constexpr double k47 = -0.01;  // -D3.band_velocity
+  constexpr double k26 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k27 = 3.1000000000000001;  // T2.band_slope
+  constexpr double k28 = 0.5;  // A2*2
+  constexpr double k29 = 0.097875000000000018;  // 2*((C4 - 0.5*L3)*M3)
+  constexpr double k30 = 0.67500000000000004;  // 2*M3
+  constexpr double k31 = 0.01;  // D3.band_velocity
   constexpr double k_f3 = 4.0;  // D3.viscous+ = D3.viscous- = f3
-  constexpr double k49 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
+  constexpr double k33 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = q[2] + k_C3;
   const double t1 = s_T2*s_T1;
   const double t2 = s_T2*qd[0];
-  const double t3 = (c_T2*k5 + s_T2*k6)*qd[0];
+  const double t3 = (-c_T2*k5 + s_T2*k6)*qd[0];
   const double t4 = qd[1]*t2;
   const double t5 = -t4;
   const double t6 = c_T2*qdd[0];
   const double t7 = t5 + t6;
-  const double t8 = s_T2*(-2.0);
+  const double t8 = -s_T2*2.0;
   const double t9 = c_T2*t0;
   const double t10 = c_T2*qd[0];
   const double t11 = -qdd[0]*s_T2 - qd[1]*t10;
@@ -143,25 +129,27 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t13 = (t8*qd[2] + qd[1]*(s_T2*k_A2 - t9))*qd[0] + t11*t0 + t12*k_A2;
   const double t14 = qd[1]*s_T2;
   const double t15 = qd[2]*2.0;
-  const double t16 = c_T1*k_GRAVITY + (-t14*t0 + c_T2*(t15 + k13*qd[1]))*qd[0] + t11*k_A2 + t7*t0;
+  const double t16 = c_T1*k_GRAVITY + (-t14*t0 + c_T2*(t15 - k_A2*qd[1]))*qd[0] + t11*k_A2 + t7*t0;
   const double t17 = k_M3*t16;
   const double t18 = t7 + t5;
-  const double t19 = t18*k10;
+  const double t19 = t18*k8;
   const double t20 = t17 + t19;
-  const double t21 = t2*k8;
-  const double t22 = qd[1]*k16;
-  const double t23 = t21 + k12*t10 + t22;
-  const double t24 = t13*k_M3 + qd[1]*k17*t10 + k10*t11;
-  const double t25 = k8*t10;
-  const double t26 = qd[1]*k7;
+  const double t21 = -t2*k4;
+  const double t22 = qd[1]*k6;
+  const double t23 = t21 + k10*t10 + t22;
+  const double t24 = t13*k_M3 - qd[1]*k8*t10 + k8*t11;
+  const double t25 = -k4*t10;
+  const double t26 = qd[1]*k5;
   const double t27 = t25 + t26;
-  const double t28 = t2*k18 + t25;
-  const double t29 = (k19*c_T2 + k5*s_T2)*qd[0];
-  const double t30 = t29 + qd[1]*k20;
+  const double t28 = -t2*k10 + t25;
+  const double t29 = (-k6*c_T2 - k5*s_T2)*qd[0];
+  const double t30 = t29 - qd[1]*k13;
   const double t31 = t30*t2;
-  const double t32 = c_T2*(qd[1]*t2*k4 + t2*t3 + k7*qdd[1] + t7*k8 + c_T1*k9 + k10*t13 + t11*k12 + k13*t20 - qd[1]*t23 + t0*t24 + t12*k4) - s_T2*(t20*t0 + t11*k4 + qd[1]*t27 + k16*qdd[1] + k10*t16 - (-qd[1]*t28 + k13*t24 - t3*t10 + t11*k8 + t31) + t31 + t7*k12);
-  const double t33 = (k13*c_T2 - s_T2*t0)*qd[0];
-  const double t34 = (k13*s_T2 + t9)*qd[0];
+  const double t32 = c_T2*(qd[1]*t2*k4 + t2*t3 + k5*qdd[1] - t7*k4 - c_T1*k7 + k8*t13 + t11*k10 - k_A2*t20 - qd[1]*t23
+                           + t0*t24 + t12*k4) - s_T2*(t20*t0 + t11*k4 + qd[1]*t27 + k6*qdd[1] + k8*t16
+                                                      - (-qd[1]*t28 - k_A2*t24 - t3*t10 - t11*k4 + t31) + t31 + t7*k10);
+  const double t33 = (-k_A2*c_T2 - s_T2*t0)*qd[0];
+  const double t34 = (-k_A2*s_T2 + t9)*qd[0];
   const double t35 = -t2*t33 + c_T2*(k_GRAVITY*s_T1 - t34*qd[0]);
   const double t36 = qd[0]*qd[0];
   const double t37 = c_T2*s_T2;
@@ -169,44 +157,50 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t39 = -t2*t34 + t1*k_GRAVITY;
   const double t40 = t33*t10 + t39;
   const double t41 = -t27;
-  const double t42 = -(k_M3*t35 + (s_T2*s_T2*k10 + c_T2*c_T2*k17)*t36)*t0 + k16*t11 + (t38*k17 + k_M3*t40)*k_A2 + k17*t35 + t1*k25 + k5*t12 + (c_T2*(t23 + t21) - s_T2*(-t28 + t41))*qd[0];
+  const double t42 = -(k_M3*t35 + (s_T2*s_T2*k8 - c_T2*c_T2*k8)*t36)*t0 + k6*t11 + (-t38*k8 + k_M3*t40)*k_A2 - k8*t35
+      + t1*k7 - k5*t12 + (c_T2*(t23 + t21) - s_T2*(-t28 + t41))*qd[0];
   const double t43 = qd[1]*qd[1];
-  const double t44 = t37*k17;
+  const double t44 = -t37*k8;
   const double t45 = t43 + t10*t10;
-  const double t46 = k27*t0 + k17;
-  const double t47 = c_T2*(qd[1]*k30 + t15) + qd[1]*t8*t0;
-  const double t48 = k29*t14 + k_M3*t47;
+  const double t46 = -k_M3*t0 - k8;
+  const double t47 = c_T2*(qd[1]*k17 + t15) + qd[1]*t8*t0;
+  const double t48 = -k16*t14 + k_M3*t47;
   const double t49 = -t30 - t29;
-  const double t50 = s_T2*k33;
-  const double t51 = c_T2*k12 + s_T2*k8;
-  const double t52 = c_T2*(t48*t0 - s_T2*t49 + (c_T2*k31 + s_T2*k18)*qd[1] + k10*t47) + (qd[0] > 0.0 ? k_f1 : (-qd[0] > 0.0 ? k_f1 : 0.0)) + s_T2*(c_T2*t49 + qd[1]*(t50 - t51) + k13*t48);
+  const double t50 = s_T2*k4;
+  const double t51 = c_T2*k10 - s_T2*k4;
+  const double t52 = c_T2*(t48*t0 - s_T2*t49 + (c_T2*k18 - s_T2*k10)*qd[1] + k8*t47)
+      + (qd[0] > 0.0 ? k_f1 : (-qd[0] > 0.0 ? k_f1 : 0.0)) + s_T2*(c_T2*t49 + qd[1]*(t50 - t51) - k_A2*t48);
   const double t53 = -t23;
-  const double t54 = (t8*t0 + c_T2*k30)*qd[0];
-  const double t55 = t2*k29 + k_M3*t54;
+  const double t54 = (t8*t0 + c_T2*k17)*qd[0];
+  const double t55 = -t2*k16 + k_M3*t54;
   const double t56 = t34*2.0;
   const double t57 = c_T2*t56;
   const double t58 = 2.0*qd[0];
   const double t59 = c_T2*c_T2*t58;
   const double t60 = s_T2*t56;
   const double t61 = qd[1]*2.0*t0;
-  dtau_dq[0] = c_T2*(k0 + t0*k2)*s_T1 + t1*k3;
-  dtau_dq[1] = t32;
-  dtau_dq[2] = c_T2*(t18*(k10 + k_M3*t0) + t17 + t19) + s_T2*t18*k21;
-  dtau_dq[3] = (-s_T2*(t0*k22 + k23) + c_T2*k24)*c_T1;
-  dtau_dq[4] = t42;
-  dtau_dq[5] = -((t43*k_A2 + qd[1]*qd[2]*(-2.0) - qdd[1]*t0 + t39)*k_M3 + qdd[1]*k17 + t44*t36) + k26*t45 + t46*(-t2*t10 - qdd[1]);
-  dtau_dq[6] = -c_T2*c_T1*k2;
-  dtau_dq[7] = k27*t40 + k28*t38;
-  dtau_dq[8] = -t45*k_M3;
-  dtau_dqd[0] = t52;
-  dtau_dqd[1] = s_T2*(t53 + (c_T2*k34 + t50)*qd[0] + k13*t55 + k19*qd[1]) + c_T2*(t2*k35 + t55*t0 + t25 + t26 + k10*t54 + t27);
-  dtau_dqd[2] = c_T2*((k36 + k37*t0)*t10 + t2*k38);
-  dtau_dqd[3] = (k_M3*t57 + k10*t59)*k_A2 + k28*t60 + c_T2*(t26 + k4*t10 + t41) - s_T2*(-t51*qd[0] + t53 + t22) - t0*(t44*t58 + t60*k27);
-  dtau_dqd[4] = (qd[1] + k39 > 0.0 ? k_f2 : (-qd[1] + k39 > 0.0 ? k41 : k42)) + (k36*qd[1] + k_M3*t61)*k_A2 + t46*(qd[1]*k43 + qd[2]*(-2.0));
-  dtau_dqd[5] = qd[1]*(k44 + k45*t0);
-  dtau_dqd[6] = t59*k17 + k27*t57;
-  dtau_dqd[7] = k27*t61 + k46*qd[1];
-  dtau_dqd[8] = (k47 + qd[2] > 0.0 ? k_f3 : (k47 - qd[2] > 0.0 ? k_f3 : k49));
+  dtau_dq[0] = c_T2*(-k0 - t0*k2)*s_T1 + t1*k3;  // (0, 0)
+  dtau_dq[1] = t32;  // (0, 1)
+  dtau_dq[2] = c_T2*(t18*(k8 + k_M3*t0) + t17 + t19) - s_T2*t18*k14;  // (0, 2)
+  dtau_dq[3] = (-s_T2*(t0*k2 + k0) + c_T2*k15)*c_T1;  // (1, 0)
+  dtau_dq[4] = t42;  // (1, 1)
+  dtau_dq[5] = -((t43*k_A2 - qd[1]*qd[2]*2.0 - qdd[1]*t0 + t39)*k_M3 - qdd[1]*k8 + t44*t36) + k14*t45
+      + t46*(-t2*t10 - qdd[1]);  // (1, 2)
+  dtau_dq[6] = c_T2*c_T1*k2;  // (2, 0)
+  dtau_dq[7] = -k_M3*t40 + k8*t38;  // (2, 1)
+  dtau_dq[8] = -t45*k_M3;  // (2, 2)
+  dtau_dqd[0] = t52;  // (0, 0)
+  dtau_dqd[1] = s_T2*(t53 + (c_T2*k13 + t50)*qd[0] - k_A2*t55 - k6*qd[1])
+      + c_T2*(t2*k20 + t55*t0 + t25 + t26 + k8*t54 + t27);  // (0, 1)
+  dtau_dqd[2] = c_T2*((k21 + k22*t0)*t10 - t2*k23);  // (0, 2)
+  dtau_dqd[3] = (k_M3*t57 + k8*t59)*k_A2 + k8*t60 + c_T2*(t26 + k4*t10 + t41) - s_T2*(-t51*qd[0] + t53 + t22)
+      - t0*(t44*t58 - t60*k_M3);  // (1, 0)
+  dtau_dqd[4] = (qd[1] - k24 > 0.0 ? k_f2 : (-qd[1] - k24 > 0.0 ? k26 : k27)) + (k21*qd[1] + k_M3*t61)*k_A2
+      + t46*(qd[1]*k28 - qd[2]*2.0);  // (1, 1)
+  dtau_dqd[5] = qd[1]*(k29 + k30*t0);  // (1, 2)
+  dtau_dqd[6] = -t59*k8 - k_M3*t57;  // (2, 0)
+  dtau_dqd[7] = -k_M3*t61 - k21*qd[1];  // (2, 1)
+  dtau_dqd[8] = (-k31 + qd[2] > 0.0 ? k_f3 : (-k31 - qd[2] > 0.0 ? k_f3 : k33));  // (2, 2)
 }
 
 }  // namespace report_rrp_parallel

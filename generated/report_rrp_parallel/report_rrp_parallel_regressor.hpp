@@ -139,7 +139,12 @@ inline constexpr const char* kBaseParamNames[kNumBaseParams] = {
     "fband_3",
 };
 // base_parameters(kFullParamDefaults).
-inline constexpr double kBaseParamDefaults[kNumBaseParams] = {0.031934108850629847, 0.0, 0.0, -0.020131708100627928, -0.00048258700905752191, 5.4028719954658166e-07, -0.00010139885195798228, 0.038153646649368225, 0.14579999999999999, 0.0, 0.0, 0.0, 0.048937500000000009, 0.33750000000000002, 0.080000000000000002, 0.080000000000000002, 0.050000000000000003, -0.050000000000000003, 0.10000000000000001, 0.089999999999999997, 0.059999999999999998, -0.050000000000000003, 3.1000000000000001, 4.0, 4.0, 1.2, -1.2, 124.0};
+inline constexpr double kBaseParamDefaults[kNumBaseParams] =
+    {0.031934108850629847, 0.0, 0.0, -0.020131708100627928, -0.00048258700905752191, 5.4028719954658166e-07,
+     -0.00010139885195798228, 0.038153646649368225, 0.14579999999999999, 0.0, 0.0, 0.0, 0.048937500000000009,
+     0.33750000000000002, 0.080000000000000002, 0.080000000000000002, 0.050000000000000003, -0.050000000000000003,
+     0.10000000000000001, 0.089999999999999997, 0.059999999999999998, -0.050000000000000003, 3.1000000000000001, 4.0,
+     4.0, 1.2, -1.2, 124.0};
 
 inline void base_parameters(const double* pi, double* beta) noexcept {
   beta[0] = pi[4] + pi[18] + pi[24];
@@ -177,6 +182,7 @@ inline void base_parameters(const double* pi, double* beta) noexcept {
 void regressor(const double* q, const double* qd, const double* qdd, double* Y) noexcept;
 // Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
 // (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r).
-void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y) noexcept;
+void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r,
+                         double* Y) noexcept;
 
 }  // namespace report_rrp_parallel

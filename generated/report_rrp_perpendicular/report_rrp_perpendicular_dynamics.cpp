@@ -6,106 +6,117 @@
 
 namespace report_rrp_perpendicular {
 
+// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute
+// joint, N at a prismatic one). M (kDof x kDof, row-major, M[r*kDof + c]): the mass matrix, symmetric,
+// reflected rotor inertia N^2 J_m on its diagonal (kg m^2, kg m or kg by the joints' kinds). V (kDof):
+// Coriolis and centrifugal forces. G (kDof): gravity, the forces that hold the arm still. F (kDof):
+// friction(qd) + J^T [f_ext; m_ext] + the base acceleration's share. q in rad or m, qd in rad/s or m/s;
+// base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);
+// f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,
+// the moment about the tool-frame origin.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
+void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
+              double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.031910748123124263;  // KZZ + IZZ + JYY + 0.0225*M2
-  constexpr double k1 = -0.022726762700618082;  // -0.0225*M2 + -JYY + -KZZ + JXX + KXX + 0.0169*M3
+  constexpr double k1 = -0.022726762700618082;  // -0.0225*M2 - JYY - KZZ + JXX + KXX + 0.0169*M3
   constexpr double k2 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3*2
   constexpr double k_M3 = 0.29700000000000004;  // M3
   constexpr double k4 = 0.011411194293020017;  // KXZ + JXY + (C4 - 0.5*L3)*A2*M3
   constexpr double k5 = 0.083159999999999998;  // A2*M3
-  constexpr double k6 = -0.023284799999999998;  // -0.0784*M3
-  constexpr double k7 = -7.2067366975718381e-05;  // -(JYZ + -KYZ)
+  constexpr double k6 = 0.023284799999999998;  // 0.0784*M3
+  constexpr double k7 = 7.2067366975718381e-05;  // JYZ - KYZ
   constexpr double k8 = -6.2805848789597392e-07;  // -JXZ + KXY
   constexpr double k9 = 0.035515403954369543;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2
   constexpr double k_A2 = 0.27999999999999997;  // A2
-  constexpr double k11 = 0.00060039429302001697;  // -(-JXY + -KXZ)
-  constexpr double k12 = -0.00060039429302001697;  // -JXY + -KXZ
-  constexpr double k13 = 0.038610000000000005;  // (C4 - 0.5*L3)*M3
-  constexpr double k14 = 0.55999999999999994;  // A2*2
-  constexpr double k15 = -0.27999999999999997;  // -A2
-  constexpr double k16 = 7.2067366975718381e-05;  // JYZ + -KYZ
-  constexpr double k17 = -0.038610000000000005;  // -((C4 - 0.5*L3)*M3)
-  constexpr double k18 = -0.29700000000000004;  // -M3
-  constexpr double k19 = -0.3787641000000001;  // -GRAVITY*(C4 - 0.5*L3)*M3
-  constexpr double k20 = -2.9135700000000004;  // -GRAVITY*M3
-  constexpr double k21 = 2.2460976000000001;  // -(-GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3)
-  constexpr double k22 = -2.2460976000000001;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
+  constexpr double k11 = -0.00060039429302001697;  // -JXY - KXZ
+  constexpr double k12 = 0.038610000000000005;  // (C4 - 0.5*L3)*M3
+  constexpr double k13 = 0.55999999999999994;  // A2*2
+  constexpr double k14 = 0.3787641000000001;  // GRAVITY*(C4 - 0.5*L3)*M3
+  constexpr double k15 = 2.9135700000000004;  // GRAVITY*M3
+  constexpr double k16 = -2.2460976000000001;  // -GRAVITY*0.5*L2*M2 - GRAVITY*A2*M3
   constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
-  constexpr double k24 = 0.050000000000000003;  // T1.coulomb+
-  constexpr double k25 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k18 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k19 = -0.050000000000000003;  // T1.coulomb-
   constexpr double k_C4 = 0.23999999999999999;  // C4
-  constexpr double k27 = 0.22896;  // A2*M3 + 0.5*L2*M2
-  constexpr double k28 = -0.23999999999999999;  // -C4
-  constexpr double k29 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k21 = 0.22896;  // A2*M3 + 0.5*L2*M2
+  constexpr double k22 = 0.059999999999999998;  // T2.coulomb+
   constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = T2.viscous- = f2
-  constexpr double k31 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k32 = -0.01;  // -D3.band_velocity
-  constexpr double k33 = 1.2;  // D3.coulomb+
+  constexpr double k24 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k25 = 0.01;  // D3.band_velocity
+  constexpr double k26 = 1.2;  // D3.coulomb+
   constexpr double k_f3 = 4.0;  // D3.viscous+ = f3
-  constexpr double k35 = -1.0;  // D3.coulomb-
-  constexpr double k36 = 3.6000000000000001;  // D3.viscous-
-  constexpr double k37 = 124.0;  // D3.band_slope
+  constexpr double k28 = -1.0;  // D3.coulomb-
+  constexpr double k29 = 3.6000000000000001;  // D3.viscous-
+  constexpr double k30 = 124.0;  // D3.band_slope
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = q[2]*k2;
   const double t1 = q[2]*q[2];
   const double t2 = k4 + q[2]*k5;
-  const double t3 = c_T2*k7 + s_T2*k8;
+  const double t3 = -c_T2*k7 + s_T2*k8;
   const double t4 = (s_T2*qd[2] + qd[1]*(c_T2*q[2] + s_T2*k_A2))*qd[0];
   const double t5 = qd[1]*k9 + qd[0]*t3;
   const double t6 = c_T2*qd[0];
   const double t7 = s_T2*qd[0];
-  const double t8 = t7*k12 + qd[1]*k7;
-  const double t9 = qd[1]*k13*t6 + k_M3*t4;
+  const double t8 = t7*k11 - qd[1]*k7;
+  const double t9 = qd[1]*k12*t6 + k_M3*t4;
   const double t10 = qd[1]*k8;
-  const double t11 = -(qd[0]*(c_T2*k12 + s_T2*k1) + t10);
+  const double t11 = -(qd[0]*(c_T2*k11 + s_T2*k1) + t10);
   const double t12 = qd[1]*qd[1];
   const double t13 = (-q[2]*s_T2 + c_T2*k_A2)*qd[0];
   const double t14 = t12*q[2] - t7*t13;
   const double t15 = qd[0]*qd[0];
   const double t16 = t12 + t15*(s_T2*s_T2);
   const double t17 = t12*k_A2 + t6*t13 + qd[1]*qd[2]*2.0;
-  const double t18 = k19 + q[2]*k20;
+  const double t18 = -k14 - q[2]*k15;
   const double t19 = k_f1*qd[0];
   const double t20 = -base_acc[0]*s_T1 + base_acc[1]*c_T1;
-  const double t21 = (qd[0] > 0.0 ? t19 + k24 : (-qd[0] > 0.0 ? k25 + t19 : 0.0)) + s_T2*(-(-m_ext[0] + f_ext[1]*(q[2] + k_C4)) - (k_M3*q[2] + k13)*t20) + c_T2*(t20*k27 + f_ext[1]*k_A2 + m_ext[2]);
+  const double t21 = (qd[0] > 0.0 ? t19 + k18 : (-qd[0] > 0.0 ? k19 + t19 : 0.0))
+      + s_T2*(-(-m_ext[0] + f_ext[1]*(q[2] + k_C4)) - (k_M3*q[2] + k12)*t20)
+      + c_T2*(t20*k21 + f_ext[1]*k_A2 + m_ext[2]);
   const double t22 = base_acc[1]*s_T1 + c_T1*base_acc[0];
   const double t23 = c_T2*t22 + base_acc[2]*s_T2;
   const double t24 = qd[1]*k_f2;
   const double t25 = base_acc[2]*c_T2 - s_T2*t22;
-  const double t26 = t23*k17 + f_ext[2]*k_A2 - m_ext[1] + k28*f_ext[0] + (qd[1] > 0.0 ? k29 + t24 : (-qd[1] > 0.0 ? t24 + k31 : 0.0)) + t25*k27 + q[2]*(k18*t23 - f_ext[0]);
-  M[0] = k0 - (-s_T2*(k1 + t0 + t1*k_M3) + c_T2*t2)*s_T2 - c_T2*(s_T2*t2 + c_T2*k6);
-  M[1] = t3;
-  M[2] = 0.0;
-  M[3] = t3;
-  M[4] = k9 + k_M3*(t1 + 0.078399999999999984) + t0;
-  M[5] = k5;
-  M[6] = 0.0;
-  M[7] = k5;
-  M[8] = k_M3;
-  V[0] = s_T2*(t4*k2 + t5*t6 + qd[1]*((s_T2*k11 + c_T2*k1)*qd[0] - t8) + q[2]*t9*2.0) - c_T2*(qd[1]*(k11*t6 + t11) + k14*t9 + t5*t7);
-  V[1] = k15*(k_M3*t14 + t16*k13) + (c_T2*(t11 + t10) + (qd[1]*k16 + t8)*s_T2)*qd[0] + t17*k13 + q[2]*(k_M3*t17 + c_T2*s_T2*k17*t15);
-  V[2] = k17*t16 + k18*t14;
-  G[0] = s_T2*c_T1*t18 + c_T2*k21*c_T1;
-  G[1] = (k22*s_T2 + c_T2*t18)*s_T1;
-  G[2] = s_T2*k20*s_T1;
-  F[0] = t21;
-  F[1] = t26;
-  F[2] = f_ext[2] + t25*k_M3 + (k32 + qd[2] > 0.0 ? k33 + k_f3*qd[2] : (k32 - qd[2] > 0.0 ? k35 + k36*qd[2] : qd[2]*k37));
+  const double t26 = -t23*k12 + f_ext[2]*k_A2 - m_ext[1] - k_C4*f_ext[0]
+      + (qd[1] > 0.0 ? k22 + t24 : (-qd[1] > 0.0 ? t24 + k24 : 0.0)) + t25*k21 + q[2]*(-k_M3*t23 - f_ext[0]);
+  M[0] = k0 - (-s_T2*(k1 + t0 + t1*k_M3) + c_T2*t2)*s_T2 - c_T2*(s_T2*t2 - c_T2*k6);  // (0, 0)
+  M[1] = t3;  // (0, 1)
+  M[2] = 0.0;  // (0, 2)
+  M[3] = t3;  // (1, 0)
+  M[4] = k9 + k_M3*(t1 + 0.078399999999999984) + t0;  // (1, 1)
+  M[5] = k5;  // (1, 2)
+  M[6] = 0.0;  // (2, 0)
+  M[7] = k5;  // (2, 1)
+  M[8] = k_M3;  // (2, 2)
+  V[0] = s_T2*(t4*k2 + t5*t6 + qd[1]*((-s_T2*k11 + c_T2*k1)*qd[0] - t8) + q[2]*t9*2.0)
+      - c_T2*(qd[1]*(-k11*t6 + t11) + k13*t9 + t5*t7);  // T1
+  V[1] = -k_A2*(k_M3*t14 + t16*k12) + (c_T2*(t11 + t10) + (qd[1]*k7 + t8)*s_T2)*qd[0] + t17*k12
+      + q[2]*(k_M3*t17 - c_T2*s_T2*k12*t15);  // T2
+  V[2] = -k12*t16 - k_M3*t14;  // D3
+  G[0] = s_T2*c_T1*t18 - c_T2*k16*c_T1;  // T1
+  G[1] = (k16*s_T2 + c_T2*t18)*s_T1;  // T2
+  G[2] = -s_T2*k15*s_T1;  // D3
+  F[0] = t21;  // T1
+  F[1] = t26;  // T2
+  F[2] = f_ext[2] + t25*k_M3 + (-k25 + qd[2] > 0.0 ? k26 + k_f3*qd[2]
+                                : (-k25 - qd[2] > 0.0 ? k28 + k29*qd[2] : qd[2]*k30));  // D3
 }
 
+// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
+// positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
+// kg between prismatic ones, kg m between one of each.
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 0.011411194293020017;  // KXZ + JXY + (C4 - 0.5*L3)*A2*M3
   constexpr double k1 = 0.083159999999999998;  // A2*M3
-  constexpr double k2 = -0.052495548123124264;  // -(KZZ + JYY + 0.0225*M2 + 0.0784*M3)
+  constexpr double k2 = 0.052495548123124264;  // KZZ + JYY + 0.0225*M2 + 0.0784*M3
   constexpr double k3 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3*2
   constexpr double k4 = 0.006483985422506184;  // JXX + KXX + 0.0169*M3
   constexpr double k_M3 = 0.29700000000000004;  // M3
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k7 = -7.2067366975718381e-05;  // KYZ + -JYZ
+  constexpr double k7 = -7.2067366975718381e-05;  // KYZ - JYZ
   constexpr double k8 = -6.2805848789597392e-07;  // -JXZ + KXY
   constexpr double k9 = 0.035515403954369543;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2
   const auto [s_T2, c_T2] = sin_cos(q[1]);
@@ -113,64 +124,65 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t1 = q[2]*k3;
   const double t2 = q[2]*q[2];
   const double t3 = c_T2*k7 + s_T2*k8;
-  M[0] = -c_T2*(s_T2*t0 + k2*c_T2) - (-s_T2*(t1 + k4 + t2*k_M3) + c_T2*t0)*s_T2 + k_IZZ;
-  M[1] = t3;
-  M[2] = 0.0;
-  M[3] = t3;
-  M[4] = k9 + k_M3*(t2 + 0.078399999999999984) + t1;
-  M[5] = k1;
-  M[6] = 0.0;
-  M[7] = k1;
-  M[8] = k_M3;
+  M[0] = -c_T2*(s_T2*t0 - k2*c_T2) - (-s_T2*(t1 + k4 + t2*k_M3) + c_T2*t0)*s_T2 + k_IZZ;  // (0, 0)
+  M[1] = t3;  // (0, 1)
+  M[2] = 0.0;  // (0, 2)
+  M[3] = t3;  // (1, 0)
+  M[4] = k9 + k_M3*(t2 + 0.078399999999999984) + t1;  // (1, 1)
+  M[5] = k1;  // (1, 2)
+  M[6] = 0.0;  // (2, 0)
+  M[7] = k1;  // (2, 1)
+  M[8] = k_M3;  // (2, 2)
 }
 
+// G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
+// against gravity (N m revolute, N prismatic).
 void gravity(const double* q, double* G) noexcept {
-  constexpr double k0 = -0.3787641000000001;  // -GRAVITY*(C4 - 0.5*L3)*M3
-  constexpr double k1 = -2.9135700000000004;  // -GRAVITY*M3
-  constexpr double k2 = 2.2460976000000001;  // -(-GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3)
-  constexpr double k3 = -2.2460976000000001;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
+  constexpr double k0 = 0.3787641000000001;  // GRAVITY*(C4 - 0.5*L3)*M3
+  constexpr double k1 = 2.9135700000000004;  // GRAVITY*M3
+  constexpr double k2 = -2.2460976000000001;  // -GRAVITY*0.5*L2*M2 - GRAVITY*A2*M3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
-  const double t0 = k0 + q[2]*k1;
-  G[0] = s_T2*c_T1*t0 + c_T2*k2*c_T1;
-  G[1] = (k3*s_T2 + c_T2*t0)*s_T1;
-  G[2] = s_T2*k1*s_T1;
+  const double t0 = -k0 - q[2]*k1;
+  G[0] = s_T2*c_T1*t0 - c_T2*k2*c_T1;  // T1
+  G[1] = (k2*s_T2 + c_T2*t0)*s_T1;  // T2
+  G[2] = -s_T2*k1*s_T1;  // D3
 }
 
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.011411194293020017;  // KXZ + JXY + (C4 - 0.5*L3)*A2*M3
   constexpr double k1 = 0.083159999999999998;  // A2*M3
   constexpr double k2 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3*2
   constexpr double k3 = 0.006483985422506184;  // JXX + KXX + 0.0169*M3
   constexpr double k_M3 = 0.29700000000000004;  // M3
-  constexpr double k5 = -0.052495548123124264;  // -(KZZ + JYY + 0.0225*M2 + 0.0784*M3)
-  constexpr double k6 = 0.052495548123124264;  // KZZ + JYY + 0.0225*M2 + 0.0784*M3
-  constexpr double k7 = 0.59400000000000008;  // M3*2
-  constexpr double k8 = -0.083159999999999998;  // -A2*M3
-  constexpr double k9 = -6.2805848789597392e-07;  // -JXZ + KXY
-  constexpr double k10 = 7.2067366975718381e-05;  // -(KYZ + -JYZ)
+  constexpr double k5 = 0.052495548123124264;  // KZZ + JYY + 0.0225*M2 + 0.0784*M3
+  constexpr double k6 = 0.59400000000000008;  // M3*2
+  constexpr double k7 = -6.2805848789597392e-07;  // -JXZ + KXY
+  constexpr double k8 = -7.2067366975718381e-05;  // KYZ - JYZ
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const double t0 = k0 + q[2]*k1;
   const double t1 = s_T2*t0;
   const double t2 = q[2]*k2 + k3 + q[2]*q[2]*k_M3;
   const double t3 = c_T2*t0;
-  const double t4 = s_T2*(-(-t1 - c_T2*t2) + t1 + k5*c_T2) + c_T2*(-(-s_T2*t2 + t3) - (s_T2*k6 + t3));
-  const double t5 = k2 + k7*q[2];
-  const double t6 = s_T2*(-(-s_T2*t5 + c_T2*k1) + c_T2*k8);
+  const double t4 = s_T2*(-(-t1 - c_T2*t2) + t1 - k5*c_T2) + c_T2*(-(-s_T2*t2 + t3) - (s_T2*k5 + t3));
+  const double t5 = k2 + k6*q[2];
+  const double t6 = s_T2*(-(-s_T2*t5 + c_T2*k1) - c_T2*k1);
   const double t7 = t4*qd[0];
   const double t8 = t6*qd[0];
   const double t9 = t5*0.5;
-  C[0] = (qd[1]*t4 + qd[2]*t6)*0.5;
-  C[1] = (c_T2*k9 + s_T2*k10)*qd[1] + t7*0.5;
-  C[2] = t8*0.5;
-  C[3] = t7*(-0.5);
-  C[4] = qd[2]*t9;
-  C[5] = qd[1]*t9;
-  C[6] = t8*(-0.5);
-  C[7] = qd[1]*(-0.5)*t5;
-  C[8] = 0.0;
+  C[0] = (qd[1]*t4 + qd[2]*t6)*0.5;  // (0, 0)
+  C[1] = (c_T2*k7 - s_T2*k8)*qd[1] + t7*0.5;  // (0, 1)
+  C[2] = t8*0.5;  // (0, 2)
+  C[3] = -t7*0.5;  // (1, 0)
+  C[4] = qd[2]*t9;  // (1, 1)
+  C[5] = qd[1]*t9;  // (1, 2)
+  C[6] = -t8*0.5;  // (2, 0)
+  C[7] = -qd[1]*0.5*t5;  // (2, 1)
+  C[8] = 0.0;  // (2, 2)
 }
 
+// p.d[k]: the terms of the kernels that depend on Params only (see Params::d).
 void update_params(Params& p) noexcept {
   (void)p;
 }

@@ -136,7 +136,12 @@ inline constexpr const char* kBaseParamNames[kNumBaseParams] = {
     "fband_3",
 };
 // base_parameters(kFullParamDefaults).
-inline constexpr double kBaseParamDefaults[kNumBaseParams] = {0.031910748123124263, 0.0, 0.0, -0.022726762700618082, -0.00060039429302001697, -6.2805848789597392e-07, -7.2067366975718381e-05, 0.03551540395436955, 0.14579999999999999, 0.0, 0.0, 0.0, 0.038610000000000005, 0.29700000000000004, 0.080000000000000002, 0.080000000000000002, 0.050000000000000003, -0.050000000000000003, 0.10000000000000001, 0.10000000000000001, 0.059999999999999998, -0.050000000000000003, 4.0, 3.6000000000000001, 1.2, -1.0, 124.0};
+inline constexpr double kBaseParamDefaults[kNumBaseParams] =
+    {0.031910748123124263, 0.0, 0.0, -0.022726762700618082, -0.00060039429302001697, -6.2805848789597392e-07,
+     -7.2067366975718381e-05, 0.03551540395436955, 0.14579999999999999, 0.0, 0.0, 0.0, 0.038610000000000005,
+     0.29700000000000004, 0.080000000000000002, 0.080000000000000002, 0.050000000000000003, -0.050000000000000003,
+     0.10000000000000001, 0.10000000000000001, 0.059999999999999998, -0.050000000000000003, 4.0, 3.6000000000000001,
+     1.2, -1.0, 124.0};
 
 inline void base_parameters(const double* pi, double* beta) noexcept {
   beta[0] = pi[4] + pi[18] + pi[24];
@@ -173,6 +178,7 @@ inline void base_parameters(const double* pi, double* beta) noexcept {
 void regressor(const double* q, const double* qd, const double* qdd, double* Y) noexcept;
 // Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
 // (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r).
-void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y) noexcept;
+void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r,
+                         double* Y) noexcept;
 
 }  // namespace report_rrp_perpendicular

@@ -25,11 +25,12 @@ struct Kernels {
   static constexpr int kToolFrame = report_rrr::kToolFrame;
   using Params = report_rrr::Params;
   static void transforms(const double* q, double* T, const Params& p) noexcept { report_rrr::transforms(q, T, p); }
-  static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
-                       double* M, double* V, double* G, double* F, const Params& p) noexcept {
+  static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext,
+                       const double* m_ext, double* M, double* V, double* G, double* F, const Params& p) noexcept {
     report_rrr::dynamics(q, qd, base_acc, f_ext, m_ext, M, V, G, F, p);
   }
-  static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {
+  static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau,
+                               const Params& p) noexcept {
     report_rrr::inverse_dynamics(q, qd, qdd, tau, p);
   }
   static void mass_matrix(const double* q, double* M, const Params& p) noexcept { report_rrr::mass_matrix(q, M, p); }
@@ -38,27 +39,53 @@ struct Kernels {
   static constexpr bool kHasJacobian = true;
   static void jacobian(const double* q, double* J, const Params& p) noexcept { report_rrr::jacobian(q, J, p); }
   static constexpr bool kHasJacobianTool = true;
-  static void jacobian_tool(const double* q, double* J, const Params& p) noexcept { report_rrr::jacobian_tool(q, J, p); }
+  static void jacobian_tool(const double* q, double* J, const Params& p) noexcept {
+    report_rrr::jacobian_tool(q, J, p);
+  }
   static constexpr bool kHasFrameJacobians = true;
-  static void frame_jacobians(const double* q, double* J, const Params& p) noexcept { report_rrr::frame_jacobians(q, J, p); }
+  static void frame_jacobians(const double* q, double* J, const Params& p) noexcept {
+    report_rrr::frame_jacobians(q, J, p);
+  }
   static constexpr bool kHasFrameJacobiansLocal = true;
-  static void frame_jacobians_local(const double* q, double* J, const Params& p) noexcept { report_rrr::frame_jacobians_local(q, J, p); }
+  static void frame_jacobians_local(const double* q, double* J, const Params& p) noexcept {
+    report_rrr::frame_jacobians_local(q, J, p);
+  }
   static constexpr bool kHasJacobianDot = true;
-  static void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, const Params& p) noexcept { report_rrr::jacobian_dot(q, qd, Jd, Jdqd, p); }
+  static void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, const Params& p) noexcept {
+    report_rrr::jacobian_dot(q, qd, Jd, Jdqd, p);
+  }
   static constexpr bool kHasCoriolis = true;
-  static void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept { report_rrr::coriolis(q, qd, C, p); }
+  static void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept {
+    report_rrr::coriolis(q, qd, C, p);
+  }
   static constexpr bool kHasForwardDynamics = true;
-  static void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd, const Params& p) noexcept { report_rrr::forward_dynamics(q, qd, tau, qdd, p); }
+  static void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd,
+                               const Params& p) noexcept {
+    report_rrr::forward_dynamics(q, qd, tau, qdd, p);
+  }
   static constexpr bool kHasInverseDynamicsDerivatives = true;
-  static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd, const Params& p) noexcept { report_rrr::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd, p); }
+  static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
+                                           double* dtau_dqd, const Params& p) noexcept {
+    report_rrr::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd, p);
+  }
   static constexpr bool kHasForwardDynamicsDerivatives = true;
-  static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept { report_rrr::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv, p); }
+  static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd,
+                                           double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept {
+    report_rrr::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv, p);
+  }
   static constexpr bool kHasRegressor = true;
-  static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { report_rrr::regressor(q, qd, qdd, Y, p); }
+  static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept {
+    report_rrr::regressor(q, qd, qdd, Y, p);
+  }
   static constexpr bool kHasRegressorPassivity = true;
-  static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept { report_rrr::regressor_passivity(q, qd, qd_r, qdd_r, Y, p); }
+  static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y,
+                                  const Params& p) noexcept {
+    report_rrr::regressor_passivity(q, qd, qd_r, qdd_r, Y, p);
+  }
   static constexpr bool kHasInverseKinematics = true;
-  static void inverse_kinematics(const double* target, double* q_sol, double* reach, const Params& p) noexcept { report_rrr::inverse_kinematics(target, q_sol, reach, p); }
+  static void inverse_kinematics(const double* target, double* q_sol, double* reach, const Params& p) noexcept {
+    report_rrr::inverse_kinematics(target, q_sol, reach, p);
+  }
   static constexpr const bool* kPrismatic = report_rrr::kPrismatic;  // per joint
   static constexpr int kIkSolutions = report_rrr::kIkSolutions;
   static constexpr bool kIkPositionOnly = report_rrr::kIkPositionOnly;

@@ -6,59 +6,78 @@
 
 namespace report_rrr {
 
+// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute
+// joint, N at a prismatic one). M (kDof x kDof, row-major, M[r*kDof + c]): the mass matrix, symmetric,
+// reflected rotor inertia N^2 J_m on its diagonal (kg m^2, kg m or kg by the joints' kinds). V (kDof):
+// Coriolis and centrifugal forces. G (kDof): gravity, the forces that hold the arm still. F (kDof):
+// friction(qd) + J^T [f_ext; m_ext] + the base acceleration's share. q in rad or m, qd in rad/s or m/s;
+// base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);
+// f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,
+// the moment about the tool-frame origin.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F, const Params& p) noexcept {
-  constexpr double k0 = -0.00049843809173743549;  // -JXY
-  constexpr double k1 = -0.037499999999999999;  // -0.5*L3*A2
-  constexpr double k2 = -0.00021617709986254398;  // -KXY
+void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
+              double* M, double* V, double* G, double* F, const Params& p) noexcept {
+  constexpr double k_JXY = 0.00049843809173743549;  // JXY
+  constexpr double k1 = 0.037499999999999999;  // 0.5*L3*A2
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
-  constexpr double k4 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k5 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k3 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
   constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k7 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k8 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k9 = 2.8699862725775115e-06;  // -KYZ
-  constexpr double k10 = 0.037499999999999999;  // 0.5*L3*A2
   constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
+  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
   constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k13 = 0.125;  // 0.5*L3
-  constexpr double k14 = -0.125;  // -0.5*L3
-  constexpr double k15 = -1.2262500000000001;  // -GRAVITY*0.5*L3
-  constexpr double k16 = -0.02;  // -T1.band_velocity
+  constexpr double k9 = 0.125;  // 0.5*L3
+  constexpr double k10 = 1.2262500000000001;  // GRAVITY*0.5*L3
+  constexpr double k11 = 0.02;  // T1.band_velocity
   constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
-  constexpr double k18 = 0.050000000000000003;  // T1.coulomb+
-  constexpr double k19 = -0.050000000000000003;  // T1.coulomb-
-  constexpr double k20 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
-  constexpr double k21 = -0.28000000000000003;  // -A3
+  constexpr double k13 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k14 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k15 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
   constexpr double k_A3 = 0.28000000000000003;  // A3
-  constexpr double k23 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k17 = 0.059999999999999998;  // T2.coulomb+
   constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
-  constexpr double k25 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k26 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k27 = 0.040000000000000001;  // T3.coulomb+
+  constexpr double k19 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k20 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k21 = 0.040000000000000001;  // T3.coulomb+
   constexpr double k_f3 = 0.059999999999999998;  // T3.viscous+ = T3.viscous- = f3
-  constexpr double k29 = -0.040000000000000001;  // T3.coulomb-
+  constexpr double k23 = -0.040000000000000001;  // T3.coulomb-
+  // Parameter-only terms, computed by update_params():
+  //   p.d[0] = -M3*0.015625 - KYY + KXX
+  //   p.d[1] = 0.09*M3 - JXX + JYY + 0.0225*M2
+  //   p.d[2] = KYY + IZZ + JYY + 0.0225*M2 + 0.105625*M3
+  //   p.d[3] = KZZ + JZZ + 0.0225*M2 + 0.105625*M3
+  //   p.d[4] = KZZ + 0.015625*M3
+  //   p.d[5] = JZZ + 0.0225*M2 + 0.09*M3
+  //   p.d[6] = -M3*0.09 - 0.0225*M2 - JYY + JXX
+  //   p.d[7] = 0.5*L3*A2*2*M3
+  //   p.d[8] = -M3*A2*0.5*L3*2
+  //   p.d[9] = M3*0.5*L3
+  //   p.d[10] = 0.5*L2*M2 + A2*M3
+  //   p.d[11] = -GRAVITY*(0.5*L2*M2 + A2*M3)
+  //   p.d[12] = -M3*GRAVITY*0.5*L3
+  //   p.d[13] = -0.5*L3*M3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = p.M3*s_T3;
-  const double t1 = k0 + t0*k1;
+  const double t1 = -k_JXY - t0*k1;
   const double t2 = p.d[0]*c_T3 + k_KXY*s_T3;
-  const double t3 = p.d[0]*s_T3 + k2*c_T3;
-  const double t4 = k2*c_T3*s_T3;
+  const double t3 = p.d[0]*s_T3 - k_KXY*c_T3;
+  const double t4 = -k_KXY*c_T3*s_T3;
   const double t5 = c_T3*p.M3;
-  const double t6 = k4*t5;
-  const double t7 = c_T2*(s_T2*(t1 + k2*(c_T3*c_T3) + s_T3*t2) + c_T2*(t3*s_T3 + t4 + t6)) + (-s_T2*(t4 + p.d[1] - c_T3*t2) + c_T2*(t1 + t3*c_T3 + s_T3*s_T3*k_KXY))*s_T2 + p.d[2];
+  const double t6 = k3*t5;
+  const double t7 = c_T2*(s_T2*(t1 - k_KXY*(c_T3*c_T3) + s_T3*t2) + c_T2*(t3*s_T3 + t4 + t6))
+      + (-s_T2*(t4 + p.d[1] - c_T3*t2) + c_T2*(t1 + t3*c_T3 + s_T3*s_T3*k_KXY))*s_T2 + p.d[2];
   const double t8 = k_KYZ*s_T3;
-  const double t9 = k7*c_T3;
-  const double t10 = k7*s_T3;
-  const double t11 = c_T3*k9;
-  const double t12 = s_T2*(k5 + t8 + t9) + c_T2*(k8 + t10 + t11);
+  const double t9 = -k_KXZ*c_T3;
+  const double t10 = -k_KXZ*s_T3;
+  const double t11 = -c_T3*k_KYZ;
+  const double t12 = s_T2*(-k_JXZ + t8 + t9) + c_T2*(-k_JYZ + t10 + t11);
   const double t13 = s_T2*(t8 + t9) + c_T2*(t10 + t11);
-  const double t14 = p.d[4] + t5*k10;
-  const double t15 = (c_T2*k8 + s_T2*k5)*qd[0] + qd[1]*p.d[5];
+  const double t14 = p.d[4] + t5*k1;
+  const double t15 = (-c_T2*k_JYZ - s_T2*k_JXZ)*qd[0] + qd[1]*p.d[5];
   const double t16 = c_T2*qd[0];
   const double t17 = c_T2*c_T3;
   const double t18 = s_T2*s_T3;
@@ -67,169 +86,192 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t21 = c_T2*s_T3 + s_T2*c_T3;
   const double t22 = t21*qd[0];
   const double t23 = qd[1] + qd[2];
-  const double t24 = t22*k7 + t19*k9 + p.d[4]*t23;
-  const double t25 = t23*k9 + t22*k2;
+  const double t24 = -t22*k_KXZ - t19*k_KYZ + p.d[4]*t23;
+  const double t25 = -t23*k_KYZ - t22*k_KXY;
   const double t26 = t22*t23;
-  const double t27 = p.d[0]*t20 - t24*t19 + t23*t25 + t26*k2;
+  const double t27 = p.d[0]*t20 - t24*t19 + t23*t25 - t26*k_KXY;
   const double t28 = s_T2*qd[0];
-  const double t29 = k2*t19 + t22*p.d[0] + k7*t23;
-  const double t30 = p.d[7]*qd[1]*t28 - t29*t23 + t22*t24 + k2*t20;
-  const double t31 = qd[1]*k5;
-  const double t32 = (k0*c_T2 + s_T2*p.d[6])*qd[0] + t31;
-  const double t33 = -s_T2*(-t15*t16 + c_T3*t27 - t30*s_T3 + qd[1]*(k0*t28 + (k0*s_T2 - c_T2*p.d[6])*qd[0] + qd[1]*k8)) + c_T2*(-t30*c_T3 + t26*p.d[8] - t27*s_T3 + qd[1]*(k0*t16 + t32) - t28*t15);
+  const double t29 = -k_KXY*t19 + t22*p.d[0] - k_KXZ*t23;
+  const double t30 = p.d[7]*qd[1]*t28 - t29*t23 + t22*t24 - k_KXY*t20;
+  const double t31 = -qd[1]*k_JXZ;
+  const double t32 = (-k_JXY*c_T2 + s_T2*p.d[6])*qd[0] + t31;
+  const double t33 = -s_T2*(-t15*t16 + c_T3*t27 - t30*s_T3 + qd[1]*
+                            (-k_JXY*t28 + (-k_JXY*s_T2 - c_T2*p.d[6])*qd[0] - qd[1]*k_JYZ))
+      + c_T2*(-t30*c_T3 + t26*p.d[8] - t27*s_T3 + qd[1]*(-k_JXY*t16 + t32) - t28*t15);
   const double t34 = qd[0]*qd[0];
-  const double t35 = (-t19*t29 + (t20*k_KXZ + p.d[9]*(k_A2*s_T3*(qd[1]*qd[1] + c_T2*c_T2*t34) + c_T2*s_T2*c_T3*k_A2*t34))) + t26*k_KYZ;
-  const double t36 = k14*t0;
+  const double t35 = (-t19*t29 + (t20*k_KXZ + p.d[9]*(k_A2*s_T3*(qd[1]*qd[1] + c_T2*c_T2*t34)
+                                                      + c_T2*s_T2*c_T3*k_A2*t34))) + t26*k_KYZ;
+  const double t36 = -k9*t0;
   const double t37 = t22*t25;
   const double t38 = t21*p.d[12]*s_T1;
   const double t39 = k_f1*qd[0];
   const double t40 = -base_acc[0]*s_T1 + base_acc[1]*c_T1;
-  const double t41 = k21*f_ext[2] + m_ext[1];
-  const double t42 = (k16 + qd[0] > 0.0 ? t39 + k18 : (k16 - qd[0] > 0.0 ? k19 + t39 : k20*qd[0])) + c_T2*(t40*(t5*k13 + p.d[10]) - (-s_T3*m_ext[0] - c_T3*t41 + f_ext[2]*k_A2)) + s_T2*(t40*t36 - s_T3*t41 + c_T3*m_ext[0]);
+  const double t41 = -k_A3*f_ext[2] + m_ext[1];
+  const double t42 = (-k11 + qd[0] > 0.0 ? t39 + k13 : (-k11 - qd[0] > 0.0 ? k14 + t39 : k15*qd[0]))
+      + c_T2*(t40*(t5*k9 + p.d[10]) - (-s_T3*m_ext[0] - c_T3*t41 + f_ext[2]*k_A2))
+      + s_T2*(t40*t36 - s_T3*t41 + c_T3*m_ext[0]);
   const double t43 = base_acc[1]*s_T1 + c_T1*base_acc[0];
   const double t44 = base_acc[2]*c_T2 - s_T2*t43;
   const double t45 = m_ext[2] + ((-t44*c_T3 + (c_T2*t43 + base_acc[2]*s_T2)*s_T3)*p.d[13] + f_ext[1]*k_A3);
   const double t46 = qd[2]*k_f3;
-  M[0] = t7;
-  M[1] = t12;
-  M[2] = t13;
-  M[3] = t12;
-  M[4] = p.d[3] + t6;
-  M[5] = t14;
-  M[6] = t13;
-  M[7] = t14;
-  M[8] = p.d[4];
-  V[0] = t33;
-  V[1] = t35 + k_A2*(t22*t5*t19*k13 + t36*(t23*t23 + t19*t19)) + t37 + (k0*s_T2*t28 + c_T2*(t31 - t32))*qd[0];
-  V[2] = t35 + t37;
-  G[0] = -c_T2*c_T1*(t5*k15 + p.d[11]) + s_T2*t0*c_T1*k15;
-  G[1] = t38 + s_T2*s_T1*p.d[11];
-  G[2] = t38;
-  F[0] = t42;
-  F[1] = t44*p.d[10] + t45 + k_A2*(f_ext[0]*s_T3 + c_T3*f_ext[1]) + (qd[1] > 0.0 ? k23 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k25 + qd[1]*k26 : 0.0));
-  F[2] = t45 + (qd[2] > 0.0 ? k27 + t46 : (-qd[2] > 0.0 ? k29 + t46 : 0.0));
+  M[0] = t7;  // (0, 0)
+  M[1] = t12;  // (0, 1)
+  M[2] = t13;  // (0, 2)
+  M[3] = t12;  // (1, 0)
+  M[4] = p.d[3] + t6;  // (1, 1)
+  M[5] = t14;  // (1, 2)
+  M[6] = t13;  // (2, 0)
+  M[7] = t14;  // (2, 1)
+  M[8] = p.d[4];  // (2, 2)
+  V[0] = t33;  // T1
+  V[1] = t35 + k_A2*(t22*t5*t19*k9 + t36*(t23*t23 + t19*t19)) + t37 + (-k_JXY*s_T2*t28 + c_T2*(t31 - t32))*qd[0];  // T2
+  V[2] = t35 + t37;  // T3
+  G[0] = -c_T2*c_T1*(-t5*k10 + p.d[11]) - s_T2*t0*c_T1*k10;  // T1
+  G[1] = t38 + s_T2*s_T1*p.d[11];  // T2
+  G[2] = t38;  // T3
+  F[0] = t42;  // T1
+  F[1] = t44*p.d[10] + t45 + k_A2*(f_ext[0]*s_T3 + c_T3*f_ext[1])
+      + (qd[1] > 0.0 ? k17 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k19 + qd[1]*k20 : 0.0));  // T2
+  F[2] = t45 + (qd[2] > 0.0 ? k21 + t46 : (-qd[2] > 0.0 ? k23 + t46 : 0.0));  // T3
 }
 
+// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
+// positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
+// kg between prismatic ones, kg m between one of each.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void mass_matrix(const double* q, double* M, const Params& p) noexcept {
-  constexpr double k0 = -0.00021617709986254398;  // -KXY
-  constexpr double k1 = -0.00049843809173743549;  // -JXY
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
-  constexpr double k3 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k4 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k_JXY = 0.00049843809173743549;  // JXY
+  constexpr double k2 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
   constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k6 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k7 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k8 = 2.8699862725775115e-06;  // -KYZ
-  constexpr double k9 = 0.037499999999999999;  // 0.5*L3*A2
+  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
+  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
+  constexpr double k7 = 0.037499999999999999;  // 0.5*L3*A2
+  // Parameter-only terms, computed by update_params():
+  //   p.d[0] = -M3*0.015625 - KYY + KXX
+  //   p.d[1] = 0.09*M3 - JXX + JYY + 0.0225*M2
+  //   p.d[2] = KYY + IZZ + JYY + 0.0225*M2 + 0.105625*M3
+  //   p.d[3] = KZZ + JZZ + 0.0225*M2 + 0.105625*M3
+  //   p.d[4] = KZZ + 0.015625*M3
+  //   p.d[15] = -M3*0.5*L3*A2
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
-  const double t0 = p.d[0]*s_T3 + k0*c_T3;
-  const double t1 = k1 + p.d[15]*s_T3;
-  const double t2 = k0*c_T3*s_T3;
+  const double t0 = p.d[0]*s_T3 - k_KXY*c_T3;
+  const double t1 = -k_JXY + p.d[15]*s_T3;
+  const double t2 = -k_KXY*c_T3*s_T3;
   const double t3 = p.d[0]*c_T3 + k_KXY*s_T3;
   const double t4 = c_T3*p.M3;
-  const double t5 = k3*t4;
-  const double t6 = (c_T2*(t0*c_T3 + t1 + s_T3*s_T3*k_KXY) - s_T2*(t2 + p.d[1] - c_T3*t3))*s_T2 + c_T2*(s_T2*(k0*(c_T3*c_T3) + t1 + s_T3*t3) + c_T2*(t0*s_T3 + t2 + t5)) + p.d[2];
+  const double t5 = k2*t4;
+  const double t6 = (c_T2*(t0*c_T3 + t1 + s_T3*s_T3*k_KXY) - s_T2*(t2 + p.d[1] - c_T3*t3))*s_T2
+      + c_T2*(s_T2*(-k_KXY*(c_T3*c_T3) + t1 + s_T3*t3) + c_T2*(t0*s_T3 + t2 + t5)) + p.d[2];
   const double t7 = k_KYZ*s_T3;
-  const double t8 = k6*c_T3;
-  const double t9 = k6*s_T3;
-  const double t10 = c_T3*k8;
-  const double t11 = s_T2*(k4 + t7 + t8) + c_T2*(k7 + t9 + t10);
+  const double t8 = -k_KXZ*c_T3;
+  const double t9 = -k_KXZ*s_T3;
+  const double t10 = -c_T3*k_KYZ;
+  const double t11 = s_T2*(-k_JXZ + t7 + t8) + c_T2*(-k_JYZ + t9 + t10);
   const double t12 = s_T2*(t7 + t8) + c_T2*(t9 + t10);
-  const double t13 = p.d[4] + t4*k9;
-  M[0] = t6;
-  M[1] = t11;
-  M[2] = t12;
-  M[3] = t11;
-  M[4] = p.d[3] + t5;
-  M[5] = t13;
-  M[6] = t12;
-  M[7] = t13;
-  M[8] = p.d[4];
+  const double t13 = p.d[4] + t4*k7;
+  M[0] = t6;  // (0, 0)
+  M[1] = t11;  // (0, 1)
+  M[2] = t12;  // (0, 2)
+  M[3] = t11;  // (1, 0)
+  M[4] = p.d[3] + t5;  // (1, 1)
+  M[5] = t13;  // (1, 2)
+  M[6] = t12;  // (2, 0)
+  M[7] = t13;  // (2, 1)
+  M[8] = p.d[4];  // (2, 2)
 }
 
+// G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
+// against gravity (N m revolute, N prismatic).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void gravity(const double* q, double* G, const Params& p) noexcept {
+  // Parameter-only terms, computed by update_params():
+  //   p.d[11] = -GRAVITY*(0.5*L2*M2 + A2*M3)
+  //   p.d[12] = -M3*GRAVITY*0.5*L3
   const auto [s_T3, c_T3] = sin_cos(q[2]);
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = (c_T2*s_T3 + s_T2*c_T3)*p.d[12]*s_T1;
-  G[0] = -(c_T3*p.d[12] + p.d[11])*c_T2*c_T1 + s_T2*c_T1*p.d[12]*s_T3;
-  G[1] = t0 + s_T2*s_T1*p.d[11];
-  G[2] = t0;
+  G[0] = -(c_T3*p.d[12] + p.d[11])*c_T2*c_T1 + s_T2*c_T1*p.d[12]*s_T3;  // T1
+  G[1] = t0 + s_T2*s_T1*p.d[11];  // T2
+  G[2] = t0;  // T3
 }
 
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept {
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
-  constexpr double k1 = -0.00021617709986254398;  // -KXY
-  constexpr double k2 = -0.074999999999999997;  // -0.5*L3*A2*2
-  constexpr double k3 = -0.037499999999999999;  // -0.5*L3*A2
-  constexpr double k4 = 0.00043235419972508795;  // KXY*2
-  constexpr double k5 = -0.00049843809173743549;  // -JXY
-  constexpr double k6 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k7 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k1 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k2 = 0.037499999999999999;  // 0.5*L3*A2
+  constexpr double k3 = 0.00043235419972508795;  // KXY*2
+  constexpr double k_JXY = 0.00049843809173743549;  // JXY
+  constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
   constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k9 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k10 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k11 = 2.8699862725775115e-06;  // -KYZ
   constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
-  constexpr double k13 = -0.037499999999999999;  // (-0.5*L3*A2 + -0.5*L3*A2)*0.5
-  constexpr double k14 = 0.037499999999999999;  // 0.5*L3*A2*2*0.5
+  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
+  constexpr double k9 = -0.037499999999999999;  // (-0.5*L3*A2 - 0.5*L3*A2)*0.5
+  constexpr double k10 = 0.037499999999999999;  // 0.5*L3*A2*2*0.5
+  // Parameter-only terms, computed by update_params():
+  //   p.d[0] = -M3*0.015625 - KYY + KXX
+  //   p.d[1] = 0.09*M3 - JXX + JYY + 0.0225*M2
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
   const double t0 = p.d[0]*c_T3 + k_KXY*s_T3;
   const double t1 = s_T3*t0;
-  const double t2 = t1 + (k_KXY*s_T3*s_T3 + k1*c_T3*c_T3);
+  const double t2 = t1 + (k_KXY*s_T3*s_T3 - k_KXY*c_T3*c_T3);
   const double t3 = p.M3*s_T3;
-  const double t4 = t3*k2;
+  const double t4 = -t3*k1;
   const double t5 = p.d[0]*s_T3;
-  const double t6 = t5 + k1*c_T3;
+  const double t6 = t5 - k_KXY*c_T3;
   const double t7 = t6*c_T3;
   const double t8 = c_T3*t0;
   const double t9 = c_T3*p.M3;
   const double t10 = c_T3*s_T3;
-  const double t11 = (t8 + t9*k3) + k4*t10;
+  const double t11 = (t8 - t9*k2) + k3*t10;
   const double t12 = -t5 + c_T3*k_KXY;
   const double t13 = t6*s_T3;
-  const double t14 = c_T2*(c_T2*(t2 + t4 + t7) + s_T2*(t11 + t12*s_T3)) + s_T2*(-s_T2*(-t12*c_T3 + t2) + (t11 - t13)*c_T2);
-  const double t15 = k5 + t3*k3;
+  const double t14 = c_T2*(c_T2*(t2 + t4 + t7) + s_T2*(t11 + t12*s_T3))
+      + s_T2*(-s_T2*(-t12*c_T3 + t2) + (t11 - t13)*c_T2);
+  const double t15 = -k_JXY - t3*k2;
   const double t16 = t15 + t7 + s_T3*s_T3*k_KXY;
-  const double t17 = k1*t10;
-  const double t18 = t17 + t13 + k6*t9;
-  const double t19 = t15 + k1*(c_T3*c_T3) + t1;
+  const double t17 = -k_KXY*t10;
+  const double t18 = t17 + t13 + k1*t9;
+  const double t19 = t15 - k_KXY*(c_T3*c_T3) + t1;
   const double t20 = t17 + p.d[1] - t8;
-  const double t21 = s_T2*(-s_T2*t16 - (c_T2*t18 + s_T2*t19) - c_T2*t20) + c_T2*(-s_T2*t18 + c_T2*t19 - s_T2*t20 + c_T2*t16);
+  const double t21 = s_T2*(-s_T2*t16 - (c_T2*t18 + s_T2*t19) - c_T2*t20)
+      + c_T2*(-s_T2*t18 + c_T2*t19 - s_T2*t20 + c_T2*t16);
   const double t22 = k_KYZ*s_T3;
-  const double t23 = k9*c_T3;
-  const double t24 = k9*s_T3;
-  const double t25 = c_T3*k11;
+  const double t23 = -k_KXZ*c_T3;
+  const double t24 = -k_KXZ*s_T3;
+  const double t25 = -c_T3*k_KYZ;
   const double t26 = c_T2*(t22 + t23);
   const double t27 = t26 - (t24 + t25)*s_T2;
   const double t28 = t26 + s_T2*(k_KXZ*s_T3 + k_KYZ*c_T3);
   const double t29 = t27 + t28;
-  const double t30 = (-0.5)*qd[0];
+  const double t30 = -0.5*qd[0];
   const double t31 = qd[2]*0.5;
   const double t32 = t28 - t27;
   const double t33 = (t27 - t28)*0.5;
-  C[0] = (qd[2]*t14 + qd[1]*t21)*0.5;
-  C[1] = qd[1]*(c_T2*(k7 + t22 + t23) - s_T2*(k10 + t24 + t25)) + (t21*qd[0] + t29*qd[2])*0.5;
-  C[2] = qd[2]*t28 + (t14*qd[0] + t29*qd[1])*0.5;
-  C[3] = t30*t21 + t31*t32;
-  C[4] = t4*t31;
-  C[5] = t3*qd[2]*k13 + (qd[1]*t4 + qd[0]*t32)*0.5;
-  C[6] = qd[1]*t33 + t14*t30;
-  C[7] = qd[1]*t3*k14 + t33*qd[0];
-  C[8] = 0.0;
+  C[0] = (qd[2]*t14 + qd[1]*t21)*0.5;  // (0, 0)
+  C[1] = qd[1]*(c_T2*(-k_JXZ + t22 + t23) - s_T2*(-k_JYZ + t24 + t25)) + (t21*qd[0] + t29*qd[2])*0.5;  // (0, 1)
+  C[2] = qd[2]*t28 + (t14*qd[0] + t29*qd[1])*0.5;  // (0, 2)
+  C[3] = t30*t21 + t31*t32;  // (1, 0)
+  C[4] = t4*t31;  // (1, 1)
+  C[5] = t3*qd[2]*k9 + (qd[1]*t4 + qd[0]*t32)*0.5;  // (1, 2)
+  C[6] = qd[1]*t33 + t14*t30;  // (2, 0)
+  C[7] = qd[1]*t3*k10 + t33*qd[0];  // (2, 1)
+  C[8] = 0.0;  // (2, 2)
 }
 
+// p.d[k]: the terms of the kernels that depend on Params only (see Params::d).
 void update_params(Params& p) noexcept {
   constexpr double k0 = -0.0020340665859861101;  // -KYY + KXX
   constexpr double k1 = 0.028963142612863018;  // -JXX + JYY + 0.0225*M2
@@ -237,29 +279,26 @@ void update_params(Params& p) noexcept {
   constexpr double k3 = 0.031426390170212044;  // KZZ + JZZ + 0.0225*M2
   constexpr double k_KZZ = 0.0021392411564878813;  // KZZ
   constexpr double k5 = 0.029287149013724166;  // JZZ + 0.0225*M2
-  constexpr double k6 = -0.028963142612863018;  // -0.0225*M2 + -JYY + JXX
+  constexpr double k6 = -0.028963142612863018;  // -0.0225*M2 - JYY + JXX
   constexpr double k7 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k8 = -0.074999999999999997;  // -A2*0.5*L3*2
+  constexpr double k8 = 0.074999999999999997;  // A2*0.5*L3*2
   constexpr double k9 = 0.125;  // 0.5*L3
   constexpr double k10 = 0.14579999999999999;  // 0.5*L2*M2
   constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k12 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k13 = -1.2262500000000001;  // -GRAVITY*0.5*L3
-  constexpr double k14 = -0.125;  // -0.5*L3
-  constexpr double k15 = -0.037499999999999999;  // -0.5*L3*A2
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k17 = -0.074999999999999997;  // -(0.5*L3*(A2 + A2))
-  constexpr double k18 = 0.074999999999999997;  // (0.5*L3 + 0.5*L3)*A2
-  constexpr double k19 = 3.5874828407218894e-07;  // -KYZ*0.5*L3
-  constexpr double k20 = -3.7705964050281082e-08;  // -KXZ*0.5*L3
-  constexpr double k21 = -0.00021617709986254398;  // -KXY
-  constexpr double k22 = 8.6572479374886284e-13;  // -(-KXZ*-KYZ)
-  constexpr double k23 = -9.0991342397509721e-14;  // -(-KXZ*-KXZ)
-  constexpr double k24 = 8.2368212047833584e-12;  // -KYZ*-KYZ
-  constexpr double k25 = 0.037499999999999999;  // 0.3*0.5*L3
-  constexpr double k26 = -0.037499999999999999;  // -0.3*0.5*L3
-  constexpr double k27 = 0.037499999999999999;  // 0.5*L3*0.3
-  const double t0 = p.M3*(-0.015625) + k0;
+  constexpr double k13 = 1.2262500000000001;  // GRAVITY*0.5*L3
+  constexpr double k14 = 0.037499999999999999;  // 0.5*L3*A2
+  constexpr double k15 = 0.074999999999999997;  // 0.5*L3*(A2 + A2)
+  constexpr double k16 = 0.074999999999999997;  // (0.5*L3 + 0.5*L3)*A2
+  constexpr double k17 = -3.5874828407218894e-07;  // KYZ*0.5*L3
+  constexpr double k18 = 3.7705964050281082e-08;  // KXZ*0.5*L3
+  constexpr double k_KXY = 0.00021617709986254398;  // KXY
+  constexpr double k20 = -8.6572479374886284e-13;  // KXZ*KYZ
+  constexpr double k21 = 9.0991342397509721e-14;  // KXZ*KXZ
+  constexpr double k22 = 8.2368212047833584e-12;  // KYZ*KYZ
+  constexpr double k23 = 0.037499999999999999;  // 0.3*0.5*L3
+  constexpr double k24 = 0.037499999999999999;  // 0.5*L3*0.3
+  const double t0 = -p.M3*0.015625 + k0;
   const double t1 = 0.089999999999999997*p.M3;
   const double t2 = 0.105625*p.M3;
   const double t3 = k_KZZ + 0.015625*p.M3;
@@ -268,36 +307,36 @@ void update_params(Params& p) noexcept {
   const double t6 = k10 + t5;
   const double t7 = 1.0/t3;
   const double t8 = t7*p.M3;
-  p.d[0] = t0;
-  p.d[1] = t1 + k1;
-  p.d[2] = k2 + t2;
-  p.d[3] = k3 + t2;
-  p.d[4] = t3;
-  p.d[5] = k5 + t1;
-  p.d[6] = p.M3*(-0.089999999999999997) + k6;
-  p.d[7] = k7*p.M3;
-  p.d[8] = p.M3*k8;
-  p.d[9] = t4;
-  p.d[10] = t6;
-  p.d[11] = k12*t6;
-  p.d[12] = p.M3*k13;
-  p.d[13] = k14*p.M3;
-  p.d[14] = t5;
-  p.d[15] = p.M3*k15;
-  p.d[16] = k_GRAVITY*t6;
-  p.d[17] = p.M3*k17;
-  p.d[18] = p.M3*k18;
-  p.d[19] = t7;
-  p.d[20] = t4*t4*t7;
-  p.d[21] = t8*k19;
-  p.d[22] = t8*k20;
-  p.d[23] = -t6;
-  p.d[24] = k21 + t7*k22;
-  p.d[25] = t0 + k23*t7;
-  p.d[26] = k24*t7;
-  p.d[27] = p.M3*k25;
-  p.d[28] = p.M3*k26;
-  p.d[29] = k27*p.M3;
+  p.d[0] = t0;  // -M3*0.015625 - KYY + KXX
+  p.d[1] = t1 + k1;  // 0.09*M3 - JXX + JYY + 0.0225*M2
+  p.d[2] = k2 + t2;  // KYY + IZZ + JYY + 0.0225*M2 + 0.105625*M3
+  p.d[3] = k3 + t2;  // KZZ + JZZ + 0.0225*M2 + 0.105625*M3
+  p.d[4] = t3;  // KZZ + 0.015625*M3
+  p.d[5] = k5 + t1;  // JZZ + 0.0225*M2 + 0.09*M3
+  p.d[6] = -p.M3*0.089999999999999997 + k6;  // -M3*0.09 - 0.0225*M2 - JYY + JXX
+  p.d[7] = k7*p.M3;  // 0.5*L3*A2*2*M3
+  p.d[8] = -p.M3*k8;  // -M3*A2*0.5*L3*2
+  p.d[9] = t4;  // M3*0.5*L3
+  p.d[10] = t6;  // 0.5*L2*M2 + A2*M3
+  p.d[11] = -k_GRAVITY*t6;  // -GRAVITY*(0.5*L2*M2 + A2*M3)
+  p.d[12] = -p.M3*k13;  // -M3*GRAVITY*0.5*L3
+  p.d[13] = -k9*p.M3;  // -0.5*L3*M3
+  p.d[14] = t5;  // A2*M3
+  p.d[15] = -p.M3*k14;  // -M3*0.5*L3*A2
+  p.d[16] = k_GRAVITY*t6;  // GRAVITY*(0.5*L2*M2 + A2*M3)
+  p.d[17] = -p.M3*k15;  // -M3*0.5*L3*(A2 + A2)
+  p.d[18] = p.M3*k16;  // M3*(0.5*L3 + 0.5*L3)*A2
+  p.d[19] = t7;  // 1/(KZZ + 0.015625*M3)
+  p.d[20] = t4*t4*t7;  // M3*0.5*L3*M3*0.5*L3/(KZZ + 0.015625*M3)
+  p.d[21] = -t8*k17;  // -1/(KZZ + 0.015625*M3)*M3*KYZ*0.5*L3
+  p.d[22] = -t8*k18;  // -1/(KZZ + 0.015625*M3)*M3*KXZ*0.5*L3
+  p.d[23] = -t6;  // -(0.5*L2*M2 + A2*M3)
+  p.d[24] = -k_KXY - t7*k20;  // -KXY - 1/(KZZ + 0.015625*M3)*KXZ*KYZ
+  p.d[25] = t0 - k21*t7;  // -M3*0.015625 - KYY + KXX - KXZ*KXZ/(KZZ + 0.015625*M3)
+  p.d[26] = k22*t7;  // KYZ*KYZ/(KZZ + 0.015625*M3)
+  p.d[27] = p.M3*k23;  // M3*0.3*0.5*L3
+  p.d[28] = -p.M3*k23;  // -M3*0.3*0.5*L3
+  p.d[29] = k24*p.M3;  // 0.5*L3*0.3*M3
 }
 
 }  // namespace report_rrr

@@ -47,7 +47,8 @@ inline Vector inverse_dynamics(const Vector& q, const Vector& qd, const Vector& 
 }
 
 inline void dynamics(const Vector& q, const Vector& qd, const Eigen::Vector3d& base_acc, const Eigen::Vector3d& f_ext,
-                     const Eigen::Vector3d& m_ext, Matrix& M, Vector& V, Vector& G, Vector& F, const Params& p) noexcept {
+                     const Eigen::Vector3d& m_ext, Matrix& M, Vector& V, Vector& G, Vector& F,
+                         const Params& p) noexcept {
   dynamics(q.data(), qd.data(), base_acc.data(), f_ext.data(), m_ext.data(), M.data(), V.data(), G.data(), F.data(), p);
 }
 

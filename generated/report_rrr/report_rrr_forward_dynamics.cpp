@@ -6,138 +6,167 @@
 
 namespace report_rrr {
 
+// qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base
+// acceleration, no tool wrench); M factored in the kernel (LDL^T).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd, const Params& p) noexcept {
-  constexpr double k0 = -0.00021617709986254398;  // -KXY
-  constexpr double k1 = -0.00049843809173743549;  // -JXY
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
-  constexpr double k3 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k4 = 0.125;  // 0.5*L3
-  constexpr double k5 = -0.125;  // -0.5*L3
-  constexpr double k6 = 8.0436077086495942e-07;  // -JXZ
   constexpr double k_JXY = 0.00049843809173743549;  // JXY
-  constexpr double k8 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k9 = 2.8699862725775115e-06;  // -KYZ
-  constexpr double k10 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k11 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k12 = 0.59999999999999998;  // A2 + A2
-  constexpr double k13 = -0.02;  // -T1.band_velocity
-  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
-  constexpr double k15 = 0.050000000000000003;  // T1.coulomb+
-  constexpr double k16 = -0.050000000000000003;  // T1.coulomb-
-  constexpr double k17 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
+  constexpr double k2 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k3 = 0.125;  // 0.5*L3
+  constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
+  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
   constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
   constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
+  constexpr double k9 = 0.59999999999999998;  // A2 + A2
+  constexpr double k10 = 0.02;  // T1.band_velocity
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k12 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k13 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k14 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
   constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k21 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k16 = 0.059999999999999998;  // T2.coulomb+
   constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
-  constexpr double k23 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k24 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k25 = 0.037499999999999999;  // 0.5*L3*A2
-  constexpr double k26 = 0.040000000000000001;  // T3.coulomb+
+  constexpr double k18 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k19 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k20 = 0.037499999999999999;  // 0.5*L3*A2
+  constexpr double k21 = 0.040000000000000001;  // T3.coulomb+
   constexpr double k_f3 = 0.059999999999999998;  // T3.viscous+ = T3.viscous- = f3
-  constexpr double k28 = -0.040000000000000001;  // T3.coulomb-
+  constexpr double k23 = -0.040000000000000001;  // T3.coulomb-
+  // Parameter-only terms, computed by update_params():
+  //   p.d[0] = -M3*0.015625 - KYY + KXX
+  //   p.d[1] = 0.09*M3 - JXX + JYY + 0.0225*M2
+  //   p.d[2] = KYY + IZZ + JYY + 0.0225*M2 + 0.105625*M3
+  //   p.d[3] = KZZ + JZZ + 0.0225*M2 + 0.105625*M3
+  //   p.d[4] = KZZ + 0.015625*M3
+  //   p.d[5] = JZZ + 0.0225*M2 + 0.09*M3
+  //   p.d[6] = -M3*0.09 - 0.0225*M2 - JYY + JXX
+  //   p.d[9] = M3*0.5*L3
+  //   p.d[10] = 0.5*L2*M2 + A2*M3
+  //   p.d[11] = -GRAVITY*(0.5*L2*M2 + A2*M3)
+  //   p.d[13] = -0.5*L3*M3
+  //   p.d[14] = A2*M3
+  //   p.d[15] = -M3*0.5*L3*A2
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
-  const double t0 = p.d[0]*s_T3 + k0*c_T3;
-  const double t1 = k1 + p.d[15]*s_T3;
-  const double t2 = k0*c_T3*s_T3;
+  const double t0 = p.d[0]*s_T3 - k_KXY*c_T3;
+  const double t1 = -k_JXY + p.d[15]*s_T3;
+  const double t2 = -k_KXY*c_T3*s_T3;
   const double t3 = p.d[0]*c_T3 + k_KXY*s_T3;
   const double t4 = c_T3*p.M3;
-  const double t5 = k3*t4;
-  const double t6 = (c_T2*(t0*c_T3 + t1 + s_T3*s_T3*k_KXY) - s_T2*(t2 + p.d[1] - c_T3*t3))*s_T2 + c_T2*(s_T2*(k0*(c_T3*c_T3) + t1 + s_T3*t3) + c_T2*(t0*s_T3 + t2 + t5)) + p.d[2];
+  const double t5 = k2*t4;
+  const double t6 = (c_T2*(t0*c_T3 + t1 + s_T3*s_T3*k_KXY) - s_T2*(t2 + p.d[1] - c_T3*t3))*s_T2
+      + c_T2*(s_T2*(-k_KXY*(c_T3*c_T3) + t1 + s_T3*t3) + c_T2*(t0*s_T3 + t2 + t5)) + p.d[2];
   const double t7 = 1.0/t6;
   const double t8 = (c_T2*s_T3 + s_T2*c_T3)*qd[0];
-  const double t9 = t8*k4;
+  const double t9 = t8*k3;
   const double t10 = qd[1] + qd[2];
   const double t11 = c_T2*qd[0];
   const double t12 = qd[1]*t11;
   const double t13 = s_T2*qd[0];
   const double t14 = qd[1]*t13;
   const double t15 = -s_T3*t12 - t8*qd[2] - c_T3*t14;
-  const double t16 = qd[1]*k6;
-  const double t17 = -((k1*c_T2 + s_T2*p.d[6])*qd[0] + t16);
+  const double t16 = -qd[1]*k_JXZ;
+  const double t17 = -((-k_JXY*c_T2 + s_T2*p.d[6])*qd[0] + t16);
   const double t18 = (c_T2*c_T3 - s_T2*s_T3)*qd[0];
-  const double t19 = t8*k8 + t18*k9 + p.d[4]*t10;
+  const double t19 = -t8*k_KXZ - t18*k_KYZ + p.d[4]*t10;
   const double t20 = -t14*s_T3 + qd[2]*t18 + c_T3*t12;
-  const double t21 = t10*k9 + t8*k0;
+  const double t21 = -t10*k_KYZ - t8*k_KXY;
   const double t22 = -t19*t18 - p.d[0]*t20 + t15*k_KXY + t10*t21;
-  const double t23 = (c_T2*k10 + s_T2*k6)*qd[0] + qd[1]*p.d[5];
-  const double t24 = k0*t18 + t8*p.d[0] + k8*t10;
-  const double t25 = t24*t10 + p.d[13]*(k11*c_T1 + qd[1]*k12*t13) + k0*t20 - t8*t19;
+  const double t23 = (-c_T2*k_JYZ - s_T2*k_JXZ)*qd[0] + qd[1]*p.d[5];
+  const double t24 = -k_KXY*t18 + t8*p.d[0] - k_KXZ*t10;
+  const double t25 = t24*t10 + p.d[13]*(-k_GRAVITY*c_T1 + qd[1]*k9*t13) - k_KXY*t20 - t8*t19;
   const double t26 = k_f1*qd[0];
-  const double t27 = k1*t13 + qd[1]*k10;
-  const double t28 = -c_T2*(p.d[14]*(t9*t10 + t15*k5) + c_T1*p.d[11] + qd[1]*(t17 + k_JXY*t11) + s_T3*t22 + t13*t23 - c_T3*t25) + (k13 + qd[0] > 0.0 ? t26 + k15 : (k13 - qd[0] > 0.0 ? k16 + t26 : k17*qd[0])) + s_T2*(t23*t11 - c_T3*t22 + t12*p.d[6] + (-t27 + t13*k_JXY)*qd[1] - s_T3*t25);
+  const double t27 = -k_JXY*t13 - qd[1]*k_JYZ;
+  const double t28 = -c_T2*(p.d[14]*(t9*t10 - t15*k3) + c_T1*p.d[11] + qd[1]*(t17 + k_JXY*t11) + s_T3*t22 + t13*t23
+                            - c_T3*t25) + (-k10 + qd[0] > 0.0 ? t26 + k12 : (-k10 - qd[0] > 0.0 ? k13 + t26
+      : k14*qd[0])) + s_T2*(t23*t11 - c_T3*t22 + t12*p.d[6] + (-t27 + t13*k_JXY)*qd[1] - s_T3*t25);
   const double t29 = tau[0] - t28;
   const double t30 = k_KYZ*s_T3;
-  const double t31 = k8*c_T3;
-  const double t32 = k8*s_T3;
-  const double t33 = c_T3*k9;
-  const double t34 = t7*(s_T2*(k6 + t30 + t31) + c_T2*(k10 + t32 + t33));
+  const double t31 = -k_KXZ*c_T3;
+  const double t32 = -k_KXZ*s_T3;
+  const double t33 = -c_T3*k_KYZ;
+  const double t34 = t7*(s_T2*(-k_JXZ + t30 + t31) + c_T2*(-k_JYZ + t32 + t33));
   const double t35 = t34*t6;
   const double t36 = p.d[3] + t5 - t35*t34;
   const double t37 = 1.0/t36;
-  const double t38 = k11*s_T1;
+  const double t38 = -k_GRAVITY*s_T1;
   const double t39 = qd[0]*qd[0];
-  const double t40 = (t8*t21 + t15*k9) + (-t18*t24 + (p.d[9]*(s_T2*c_T3*(t38 + c_T2*k_A2*t39) + (k_A2*(qd[1]*qd[1] + c_T2*c_T2*t39) + c_T2*t38)*s_T3) + k8*t20));
-  const double t41 = s_T2*t38*p.d[10] + qd[0]*(s_T2*(t27 + qd[1]*k_JYZ) + c_T2*(t16 + t17)) + k_A2*(s_T3*p.d[13]*(t10*t10 + t18*t18) + t9*t4*t18) + t40 + (qd[1] > 0.0 ? k21 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k23 + qd[1]*k24 : 0.0));
+  const double t40 = (t8*t21 - t15*k_KYZ) + (-t18*t24 + (p.d[9]*
+                                                         (s_T2*c_T3*(t38 + c_T2*k_A2*t39)
+                                                          + (k_A2*(qd[1]*qd[1] + c_T2*c_T2*t39) + c_T2*t38)*s_T3)
+                                                         - k_KXZ*t20));
+  const double t41 = s_T2*t38*p.d[10] + qd[0]*(s_T2*(t27 + qd[1]*k_JYZ) + c_T2*(t16 + t17))
+      + k_A2*(s_T3*p.d[13]*(t10*t10 + t18*t18) + t9*t4*t18) + t40
+      + (qd[1] > 0.0 ? k16 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k18 + qd[1]*k19 : 0.0));
   const double t42 = -t34*t29 + tau[1] - t41;
   const double t43 = t7*(s_T2*(t30 + t31) + c_T2*(t32 + t33));
-  const double t44 = (-t35*t43 + p.d[4] + t4*k25)*t37;
+  const double t44 = (-t35*t43 + p.d[4] + t4*k20)*t37;
   const double t45 = qd[2]*k_f3;
-  const double t46 = (-t44*t42 - t43*t29 + tau[2] - ((qd[2] > 0.0 ? k26 + t45 : (-qd[2] > 0.0 ? k28 + t45 : 0.0)) + t40))*(1.0/(p.d[4] - t43*t43*t6 - t44*t44*t36));
+  const double t46 = (-t44*t42 - t43*t29 + tau[2] - ((qd[2] > 0.0 ? k21 + t45 : (-qd[2] > 0.0 ? k23 + t45 : 0.0))
+                                                     + t40))*(1.0/(p.d[4] - t43*t43*t6 - t44*t44*t36));
   const double t47 = t37*t42 - t44*t46;
-  qdd[0] = t7*t29 - t47*t34 - t43*t46;
-  qdd[1] = t47;
-  qdd[2] = t46;
+  qdd[0] = t7*t29 - t47*t34 - t43*t46;  // T1
+  qdd[1] = t47;  // T2
+  qdd[2] = t46;  // T3
 }
 
+// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and
+// Minv = d qdd / d tau = M^-1.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept {
+void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
+                                  double* dqdd_dqd, double* Minv, const Params& p) noexcept {
   constexpr double k0 = 0.040000000000000001;  // T3.coulomb+
   constexpr double k_f3 = 0.059999999999999998;  // T3.viscous+ = T3.viscous- = f3
   constexpr double k2 = -0.040000000000000001;  // T3.coulomb-
-  constexpr double k3 = 2.8699862725775115e-06;  // -KYZ
-  constexpr double k4 = -0.00021617709986254398;  // -KXY
-  constexpr double k5 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k6 = -9.8100000000000005;  // -GRAVITY
+  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
+  constexpr double k_KXY = 0.00021617709986254398;  // KXY
+  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
   constexpr double k_A2 = 0.29999999999999999;  // A2
   constexpr double k_JXY = 0.00049843809173743549;  // JXY
   constexpr double k9 = 0.59999999999999998;  // A2 + A2
-  constexpr double k_KXY = 0.00021617709986254398;  // KXY
-  constexpr double k11 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k12 = 8.0436077086495942e-07;  // -JXZ
-  constexpr double k13 = -0.00049843809173743549;  // -JXY
-  constexpr double k14 = -0.02;  // -T1.band_velocity
-  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
-  constexpr double k16 = 0.050000000000000003;  // T1.coulomb+
-  constexpr double k17 = -0.050000000000000003;  // T1.coulomb-
-  constexpr double k18 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
-  constexpr double k19 = -0.037499999999999999;  // -0.5*L3*A2
-  constexpr double k20 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
   constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
-  constexpr double k23 = 0.059999999999999998;  // T2.coulomb+
-  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
-  constexpr double k25 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k26 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k27 = 0.037499999999999999;  // 0.5*L3*A2
-  constexpr double k28 = -0.29999999999999999;  // -A2
-  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k30 = -0.59999999999999998;  // -A2*2
-  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
-  constexpr double k32 = -0.25;  // -0.5*L3*2
-  constexpr double k33 = 0.125;  // 0.5*L3
-  constexpr double k34 = -0.125;  // -0.5*L3
-  constexpr double k35 = 0.00099687618347487099;  // JXY + JXY
   constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
-  constexpr double k37 = -0.074999999999999997;  // -0.5*L3*2*A2
-  constexpr double k38 = 0.074999999999999997;  // 0.5*L3*2*A2
+  constexpr double k12 = 0.02;  // T1.band_velocity
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k14 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k15 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k16 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
+  constexpr double k17 = 0.037499999999999999;  // 0.5*L3*A2
+  constexpr double k18 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k19 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k21 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k22 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k23 = 0.59999999999999998;  // A2*2
+  constexpr double k24 = 0.25;  // 0.5*L3*2
+  constexpr double k25 = 0.125;  // 0.5*L3
+  constexpr double k26 = 0.00099687618347487099;  // JXY + JXY
+  constexpr double k27 = 0.074999999999999997;  // 0.5*L3*2*A2
+  // Parameter-only terms, computed by update_params():
+  //   p.d[0] = -M3*0.015625 - KYY + KXX
+  //   p.d[1] = 0.09*M3 - JXX + JYY + 0.0225*M2
+  //   p.d[2] = KYY + IZZ + JYY + 0.0225*M2 + 0.105625*M3
+  //   p.d[3] = KZZ + JZZ + 0.0225*M2 + 0.105625*M3
+  //   p.d[4] = KZZ + 0.015625*M3
+  //   p.d[5] = JZZ + 0.0225*M2 + 0.09*M3
+  //   p.d[6] = -M3*0.09 - 0.0225*M2 - JYY + JXX
+  //   p.d[7] = 0.5*L3*A2*2*M3
+  //   p.d[9] = M3*0.5*L3
+  //   p.d[10] = 0.5*L2*M2 + A2*M3
+  //   p.d[12] = -M3*GRAVITY*0.5*L3
+  //   p.d[13] = -0.5*L3*M3
+  //   p.d[14] = A2*M3
+  //   p.d[16] = GRAVITY*(0.5*L2*M2 + A2*M3)
+  //   p.d[17] = -M3*0.5*L3*(A2 + A2)
+  //   p.d[18] = M3*(0.5*L3 + 0.5*L3)*A2
   const auto [s_T3, c_T3] = sin_cos(q[2]);
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
@@ -149,8 +178,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t5 = s_T3*t4;
   const double t6 = t3 + t5;
   const double t7 = qd[1] + qd[2];
-  const double t8 = t7*k3;
-  const double t9 = k4*t6;
+  const double t8 = -t7*k_KYZ;
+  const double t9 = -k_KXY*t6;
   const double t10 = t8 + t9;
   const double t11 = qd[1]*t4;
   const double t12 = qd[1]*t2;
@@ -161,7 +190,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t17 = t16*qd[0];
   const double t18 = qd[2]*t17;
   const double t19 = -t12*s_T3 + t18 + c_T3*t11;
-  const double t20 = k6*s_T1;
+  const double t20 = -k_GRAVITY*s_T1;
   const double t21 = s_T2*t20;
   const double t22 = c_T2*k_A2;
   const double t23 = qd[0]*qd[0];
@@ -169,47 +198,50 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t25 = c_T2*c_T2;
   const double t26 = c_T2*t20;
   const double t27 = k_A2*(qd[1]*qd[1] + t25*t23) + t26;
-  const double t28 = k4*t17;
-  const double t29 = k5*t7;
+  const double t28 = -k_KXY*t17;
+  const double t29 = -k_KXZ*t7;
   const double t30 = t28 + p.d[0]*t6 + t29;
-  const double t31 = t6*t10 + ((t14*k3 + k5*t19) + (p.d[9]*(c_T3*(t21 + t24) + t27*s_T3) - t30*t17));
-  const double t32 = k6*c_T1;
-  const double t33 = k5*t6 + t17*k3 + p.d[4]*t7;
+  const double t31 = t6*t10 + ((-t14*k_KYZ - k_KXZ*t19) + (p.d[9]*(c_T3*(t21 + t24) + t27*s_T3) - t30*t17));
+  const double t32 = -k_GRAVITY*c_T1;
+  const double t33 = -k_KXZ*t6 - t17*k_KYZ + p.d[4]*t7;
   const double t34 = -t33*t6 + t30*t7;
-  const double t35 = p.d[13]*(t32 + k9*t12) + k4*t19 + t34;
+  const double t35 = p.d[13]*(t32 + k9*t12) - k_KXY*t19 + t34;
   const double t36 = -t33*t17;
   const double t37 = t7*t10 + t36;
   const double t38 = k_KXY*t14 - p.d[0]*t19 + t37;
-  const double t39 = (c_T2*k11 + s_T2*k12)*qd[0];
+  const double t39 = (-c_T2*k_JYZ - s_T2*k_JXZ)*qd[0];
   const double t40 = t39 + qd[1]*p.d[5];
   const double t41 = t40*t4;
-  const double t42 = k13*t2;
-  const double t43 = t42 + qd[1]*k11;
+  const double t42 = -k_JXY*t2;
+  const double t43 = t42 - qd[1]*k_JYZ;
   const double t44 = t41 - qd[1]*t43;
-  const double t45 = qd[1]*k12;
-  const double t46 = k13*t4;
+  const double t45 = -qd[1]*k_JXZ;
+  const double t46 = -k_JXY*t4;
   const double t47 = t45 + t46 + t2*p.d[6];
   const double t48 = t32*p.d[10] - qd[1]*t47;
   const double t49 = p.d[9]*t7;
   const double t50 = t6*t49;
-  const double t51 = k14 + qd[0];
+  const double t51 = -k12 + qd[0];
   const double t52 = k_f1*qd[0];
-  const double t53 = k14 - qd[0];
-  const double t54 = s_T2*(t12*k_JXY + t11*p.d[6] - t35*s_T3 - t38*c_T3 + t44) - c_T2*(t38*s_T3 - c_T3*t35 + t2*t40 + k_JXY*t11 + t48 + k_A2*(t50 + t14*p.d[13])) + (t51 > 0.0 ? t52 + k16 : (t53 > 0.0 ? k17 + t52 : k18*qd[0]));
+  const double t53 = -k12 - qd[0];
+  const double t54 = s_T2*(t12*k_JXY + t11*p.d[6] - t35*s_T3 - t38*c_T3 + t44)
+      - c_T2*(t38*s_T3 - c_T3*t35 + t2*t40 + k_JXY*t11 + t48 + k_A2*(t50 + t14*p.d[13]))
+      + (t51 > 0.0 ? t52 + k14 : (t53 > 0.0 ? k15 + t52 : k16*qd[0]));
   const double t55 = tau[0] - t54;
   const double t56 = p.M3*s_T3;
-  const double t57 = k13 + t56*k19;
+  const double t57 = -k_JXY - t56*k17;
   const double t58 = p.d[0]*c_T3 + k_KXY*s_T3;
-  const double t59 = p.d[0]*s_T3 + k4*c_T3;
-  const double t60 = k4*c_T3*s_T3;
+  const double t59 = p.d[0]*s_T3 - k_KXY*c_T3;
+  const double t60 = -k_KXY*c_T3*s_T3;
   const double t61 = c_T3*p.M3;
-  const double t62 = k20*t61;
-  const double t63 = c_T2*(s_T2*(t57 + k4*(c_T3*c_T3) + s_T3*t58) + c_T2*(t59*s_T3 + t60 + t62)) + (-s_T2*(t60 + p.d[1] - c_T3*t58) + c_T2*(t57 + t59*c_T3 + s_T3*s_T3*k_KXY))*s_T2 + p.d[2];
+  const double t62 = k18*t61;
+  const double t63 = c_T2*(s_T2*(t57 - k_KXY*(c_T3*c_T3) + s_T3*t58) + c_T2*(t59*s_T3 + t60 + t62))
+      + (-s_T2*(t60 + p.d[1] - c_T3*t58) + c_T2*(t57 + t59*c_T3 + s_T3*s_T3*k_KXY))*s_T2 + p.d[2];
   const double t64 = 1.0/t63;
   const double t65 = k_KYZ*s_T3;
-  const double t66 = k5*c_T3;
-  const double t67 = k5*s_T3;
-  const double t68 = c_T3*k3;
+  const double t66 = -k_KXZ*c_T3;
+  const double t67 = -k_KXZ*s_T3;
+  const double t68 = -c_T3*k_KYZ;
   const double t69 = t64*(s_T2*(t65 + t66) + c_T2*(t67 + t68));
   const double t70 = -t47;
   const double t71 = qd[1]*k_JYZ;
@@ -217,13 +249,14 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t73 = p.d[9]*(t7*t7 + t17*t17);
   const double t74 = p.d[9]*c_T3;
   const double t75 = -qd[1];
-  const double t76 = ((t45 + t70)*c_T2 + s_T2*(t43 + t71))*qd[0] + t20*t72 + k_A2*(-s_T3*t73 + t17*t6*t74) + t31 + (qd[1] > 0.0 ? k23 + qd[1]*k_f2 : (t75 > 0.0 ? k25 + qd[1]*k26 : 0.0));
-  const double t77 = (s_T2*(k12 + t65 + t66) + c_T2*(k11 + t67 + t68))*t64;
+  const double t76 = ((t45 + t70)*c_T2 + s_T2*(t43 + t71))*qd[0] + t20*t72 + k_A2*(-s_T3*t73 + t17*t6*t74) + t31
+      + (qd[1] > 0.0 ? k19 + qd[1]*k_f2 : (t75 > 0.0 ? k21 + qd[1]*k22 : 0.0));
+  const double t77 = (s_T2*(-k_JXZ + t65 + t66) + c_T2*(-k_JYZ + t67 + t68))*t64;
   const double t78 = -t76 - t77*t55 + tau[1];
   const double t79 = t63*t77;
   const double t80 = p.d[3] + t62 - t79*t77;
   const double t81 = 1.0/t80;
-  const double t82 = (p.d[4] - t79*t69 + t61*k27)*t81;
+  const double t82 = (p.d[4] - t79*t69 + t61*k17)*t81;
   const double t83 = 1.0/(p.d[4] - t63*t69*t69 - t80*t82*t82);
   const double t84 = (-((qd[2] > 0.0 ? k0 + t0 : (t1 > 0.0 ? k2 + t0 : 0.0)) + t31) + tau[2] - t55*t69 - t78*t82)*t83;
   const double t85 = t78*t81 - t82*t84;
@@ -243,13 +276,14 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t99 = t96 + c_T3*t98;
   const double t100 = -t5 - t3;
   const double t101 = p.d[0]*t17;
-  const double t102 = k4*t100 + t101;
+  const double t102 = -k_KXY*t100 + t101;
   const double t103 = (-t102*t17 - t100*t30) + (t28*t6 + t17*t10);
-  const double t104 = (k3*t99 + p.d[9]*(c_T3*((c_T2*t22 + s_T2*s_T2*k28)*t23 + t26) + t15*(k_GRAVITY*s_T1 + c_T2*k30*t23))) + t103;
+  const double t104 = (-k_KYZ*t99 + p.d[9]*(c_T3*((c_T2*t22 - s_T2*s_T2*k_A2)*t23 + t26)
+                                            + t15*(k_GRAVITY*s_T1 - c_T2*k23*t23))) + t103;
   const double t105 = c_T3*t94;
   const double t106 = t100*qd[2] + t105;
   const double t107 = s_T3*t98 + t106;
-  const double t108 = k5*t107;
+  const double t108 = -k_KXZ*t107;
   const double t109 = t97 + t11;
   const double t110 = t109*c_T3;
   const double t111 = t18 + t95 + t110;
@@ -258,109 +292,120 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t114 = t105 + t13 + t113;
   const double t115 = -p.d[0]*t111 + k_KXZ*t112 + k_KXY*t114 + t37;
   const double t116 = t115*c_T3;
-  const double t117 = t100*k3;
-  const double t118 = k5*t17 + t117;
+  const double t117 = -t100*k_KYZ;
+  const double t118 = -k_KXZ*t17 + t117;
   const double t119 = (-t118*t17 - t33*t100) + t28*t7;
   const double t120 = -p.d[0]*t107 + t119 + k_KXY*t99;
   const double t121 = p.d[6]*t4;
   const double t122 = t2*k_JXY;
   const double t123 = t121 + t122;
   const double t124 = (t102*t7 - t118*t6) + t36;
-  const double t125 = k4*t107 + t124 + (k28*t98 + k_A2*t11)*p.d[13];
-  const double t126 = (c_T2*k12 + s_T2*k_JYZ)*qd[0];
+  const double t125 = -k_KXY*t107 + t124 + (-k_A2*t98 + k_A2*t11)*p.d[13];
+  const double t126 = (-c_T2*k_JXZ + s_T2*k_JYZ)*qd[0];
   const double t127 = t17*t49;
-  const double t128 = k4*t111 + t112*k3 + p.d[13]*(k28*t94 + t32 + t12*k_A2) + t34;
+  const double t128 = -k_KXY*t111 - t112*k_KYZ + p.d[13]*(-k_A2*t94 + t32 + t12*k_A2) + t34;
   const double t129 = s_T3*t128;
-  const double t130 = k12*t85 - t116 + t109*p.d[6] - (t120*s_T3 + t41 - t123*qd[1] - t125*c_T3 + k_JXY*t94 + t126*t2 + (p.d[13]*t99 + t127)*k_A2) - t129 + k13*t94 + t44;
+  const double t130 = -k_JXZ*t85 - t116 + t109*p.d[6] - (t120*s_T3 + t41 - t123*qd[1] - t125*c_T3 + k_JXY*t94 + t126*t2
+                                                         + (p.d[13]*t99 + t127)*k_A2) - t129 - k_JXY*t94 + t44;
   const double t131 = -c_T3*t128 + t115*s_T3;
-  const double t132 = t130*c_T2 + s_T2*(t131 + t85*k_JYZ + k13*t98 + t126*t4 - t125*s_T3 + t48 + t94*p.d[6] + k_A2*(t114*p.d[13] + t50) - t120*c_T3 + t109*k_JXY - qd[1]*t46);
-  const double t133 = k32*(t56*t17);
-  const double t134 = t100*t133;
-  const double t135 = (t100*t6 + t17*t17)*t74;
-  const double t136 = t132*t77 - (t104 + (t134 + t135)*k_A2 + c_T2*t20*p.d[10] + k12*t94 + t108 + (c_T2*(t43 - t123) + s_T2*(t46 + t47))*qd[0] + k11*t98);
-  const double t137 = (-(t104 + t108) + t132*t69 - t136*t82)*t83;
-  const double t138 = t81*t136 - t137*t82;
-  const double t139 = -t110 + t96;
-  const double t140 = t113 + t106;
-  const double t141 = t119 + t139*k_KXY - p.d[0]*t140;
-  const double t142 = t124 + k4*t140;
-  const double t143 = s_T2*(t131 - t141*c_T3 - t142*s_T3) - c_T2*(t116 + k_A2*(t127 + t139*p.d[13]) + t129 + t141*s_T3 - t142*c_T3);
-  const double t144 = p.d[9]*(c_T3*t27 - s_T3*(t85*k_A2 + t21 + t24)) + t103;
-  const double t145 = k5*t140 + t139*k3;
-  const double t146 = -(t144 + k_A2*(t134 + t135 - c_T3*t73 + s_T3*p.d[13]*(t112 + t17*t6)) + t145) + t143*t77;
-  const double t147 = t83*(-(t144 + t145) + t143*t69 - t146*t82);
-  const double t148 = t146*t81 - t147*t82;
-  const double t149 = qd[1]*s_T2;
-  const double t150 = c_T2*qd[1];
-  const double t151 = t150*c_T3 + qd[2]*t16 - t149*s_T3;
-  const double t152 = k5*t89 + t16*k3;
-  const double t153 = p.d[0]*t89 + k4*t16;
-  const double t154 = t149*p.d[17] - t33*t89 + k4*t151 - t6*t152 + t7*t153;
-  const double t155 = t40 + t39;
-  const double t156 = k4*t89;
-  const double t157 = -qd[2]*t89 - t150*s_T3 - c_T3*t149;
-  const double t158 = t156*t7 - t17*t152 + t157*k_KXY - t33*t16 - p.d[0]*t151;
-  const double t159 = k13*c_T2 + s_T2*p.d[6];
-  const double t160 = c_T2*k_JXY;
-  const double t161 = -c_T2*(-t154*c_T3 + s_T2*t155 + t158*s_T3 + qd[1]*(-t159 + t160) + p.d[14]*(t89*t7*k33 + t157*k34)) + (t51 > 0.0 ? k_f1 : (t53 > 0.0 ? k_f1 : k18)) + s_T2*(k35*t149 - t158*c_T3 - t154*s_T3 + c_T2*t155 + t150*p.d[6]);
-  const double t162 = t157*k3;
-  const double t163 = (p.d[7]*(c_T2*s_T2*c_T3 + t25*s_T3)*qd[0] + ((-t17*t153 - t30*t16) + k5*t151)) + (t89*t10 + t6*t156);
-  const double t164 = t161*t77 - (t162 + c_T2*(t45 - t159*qd[0] + t70) + ((t89*t17 + t16*t6)*t74 + t16*t133)*k_A2 + t163 + s_T2*(t43 + t71 + t42));
-  const double t165 = t83*(t161*t69 - t164*t82 - (t162 + t163));
-  const double t166 = -t165*t82 + t164*t81;
-  const double t167 = -p.d[4]*t6 + (t30 + t29);
-  const double t168 = -t2*s_T3 + c_T3*t4;
-  const double t169 = t2*p.d[17] + t167 + k4*t168;
-  const double t170 = (t8 + t10) - p.d[4]*t17;
-  const double t171 = -p.d[0]*t168 + t100*k_KXY + t170;
-  const double t172 = -c_T2*(-t169*c_T3 + k_JXZ*qd[1] + p.d[14]*(t6*k33 + k34*t100) + s_T3*t171 + t70 + (s_T2*p.d[5] + t160)*qd[0]) + s_T2*(-t43 + t71 - t169*s_T3 + t121 + t122 + p.d[5]*t4 - c_T3*t171);
-  const double t173 = (qd[1]*t56*k20 + t117) + (t6*k3 + k_KXZ*t17);
-  const double t174 = k5*t168;
-  const double t175 = t56*t7;
-  const double t176 = -((qd[1] > 0.0 ? k_f2 : (t75 > 0.0 ? k26 : 0.0)) + t173 + t175*k37 + t174) + t172*t77;
-  const double t177 = (t172*t69 - (t173 + t174) - t176*t82)*t83;
-  const double t178 = -t177*t82 + t81*t176;
-  const double t179 = t28 + t167;
-  const double t180 = t170 - t101 + t9;
-  const double t181 = -c_T2*(t6*p.d[18] - c_T3*t179 + t180*s_T3) + s_T2*(-t179*s_T3 - t180*c_T3);
-  const double t182 = k38*t175 + t181*t77;
-  const double t183 = (-(qd[2] > 0.0 ? k_f3 : (t1 > 0.0 ? k_f3 : 0.0)) - t182*t82 + t181*t69)*t83;
-  const double t184 = t182*t81 - t183*t82;
-  const double t185 = (-t69 + t77*t82)*t83;
-  const double t186 = -t82*t185 - t81*t77;
-  const double t187 = t83*t82;
-  const double t188 = t187*t82 + t81;
-  const double t189 = -t187;
-  qdd[0] = t86;
-  qdd[1] = t85;
-  qdd[2] = t84;
-  dqdd_dq[0] = -t93*t77 - t64*t88 - t92*t69;
-  dqdd_dq[1] = -t137*t69 - t64*t132 - t138*t77;
-  dqdd_dq[2] = -t143*t64 - t148*t77 - t147*t69;
-  dqdd_dq[3] = t93;
-  dqdd_dq[4] = t138;
-  dqdd_dq[5] = t148;
-  dqdd_dq[6] = t92;
-  dqdd_dq[7] = t137;
-  dqdd_dq[8] = t147;
-  dqdd_dqd[0] = -t166*t77 - t165*t69 - t161*t64;
-  dqdd_dqd[1] = -t178*t77 - t177*t69 - t172*t64;
-  dqdd_dqd[2] = -t183*t69 - t184*t77 - t64*t181;
-  dqdd_dqd[3] = t166;
-  dqdd_dqd[4] = t178;
-  dqdd_dqd[5] = t184;
-  dqdd_dqd[6] = t165;
-  dqdd_dqd[7] = t177;
-  dqdd_dqd[8] = t183;
-  Minv[0] = -t69*t185 - t77*t186 + t64;
-  Minv[1] = t187*t69 - t188*t77;
-  Minv[2] = -t83*t69 + t187*t77;
-  Minv[3] = t186;
-  Minv[4] = t188;
-  Minv[5] = t189;
-  Minv[6] = t185;
-  Minv[7] = t189;
-  Minv[8] = t83;
+  const double t132 = s_T2*(t131 + t85*k_JYZ - k_JXY*t98 + t126*t4 - t125*s_T3 + t48 + t94*p.d[6]
+                            + k_A2*(t114*p.d[13] + t50) - t120*c_T3 + t109*k_JXY - qd[1]*t46);
+  const double t133 = t130*c_T2 + t132;
+  const double t134 = -k24*(t56*t17);
+  const double t135 = t100*t134;
+  const double t136 = (t100*t6 + t17*t17)*t74;
+  const double t137 = t133*t77 - (t104 + (t135 + t136)*k_A2 + c_T2*t20*p.d[10] - k_JXZ*t94 + t108
+                                  + (c_T2*(t43 - t123) + s_T2*(t46 + t47))*qd[0] - k_JYZ*t98);
+  const double t138 = (-(t104 + t108) + t133*t69 - t137*t82)*t83;
+  const double t139 = t81*t137 - t138*t82;
+  const double t140 = -t110 + t96;
+  const double t141 = t113 + t106;
+  const double t142 = t119 + t140*k_KXY - p.d[0]*t141;
+  const double t143 = t124 - k_KXY*t141;
+  const double t144 = s_T2*(t131 - t142*c_T3 - t143*s_T3) - c_T2*
+      (t116 + k_A2*(t127 + t140*p.d[13]) + t129 + t142*s_T3 - t143*c_T3);
+  const double t145 = p.d[9]*(c_T3*t27 - s_T3*(t85*k_A2 + t21 + t24)) + t103;
+  const double t146 = -k_KXZ*t141 - t140*k_KYZ;
+  const double t147 = -(t145 + k_A2*(t135 + t136 - c_T3*t73 + s_T3*p.d[13]*(t112 + t17*t6)) + t146) + t144*t77;
+  const double t148 = t83*(-(t145 + t146) + t144*t69 - t147*t82);
+  const double t149 = t147*t81 - t148*t82;
+  const double t150 = qd[1]*s_T2;
+  const double t151 = c_T2*qd[1];
+  const double t152 = t151*c_T3 + qd[2]*t16 - t150*s_T3;
+  const double t153 = -k_KXZ*t89 - t16*k_KYZ;
+  const double t154 = p.d[0]*t89 - k_KXY*t16;
+  const double t155 = t150*p.d[17] - t33*t89 - k_KXY*t152 - t6*t153 + t7*t154;
+  const double t156 = t40 + t39;
+  const double t157 = -k_KXY*t89;
+  const double t158 = -qd[2]*t89 - t151*s_T3 - c_T3*t150;
+  const double t159 = t157*t7 - t17*t153 + t158*k_KXY - t33*t16 - p.d[0]*t152;
+  const double t160 = -k_JXY*c_T2 + s_T2*p.d[6];
+  const double t161 = c_T2*k_JXY;
+  const double t162 = -c_T2*(-t155*c_T3 + s_T2*t156 + t159*s_T3 + qd[1]*(-t160 + t161)
+                             + p.d[14]*(t89*t7*k25 - t158*k25)) + (t51 > 0.0 ? k_f1 : (t53 > 0.0 ? k_f1 : k16))
+      + s_T2*(k26*t150 - t159*c_T3 - t155*s_T3 + c_T2*t156 + t151*p.d[6]);
+  const double t163 = -t158*k_KYZ;
+  const double t164 = (p.d[7]*(c_T2*s_T2*c_T3 + t25*s_T3)*qd[0] + ((-t17*t154 - t30*t16) - k_KXZ*t152))
+      + (t89*t10 + t6*t157);
+  const double t165 = t162*t77 - (t163 + c_T2*(t45 - t160*qd[0] + t70) + ((t89*t17 + t16*t6)*t74 + t16*t134)*k_A2 + t164
+                                  + s_T2*(t43 + t71 + t42));
+  const double t166 = t83*(t162*t69 - t165*t82 - (t163 + t164));
+  const double t167 = -t166*t82 + t165*t81;
+  const double t168 = -p.d[4]*t6 + (t30 + t29);
+  const double t169 = -t2*s_T3 + c_T3*t4;
+  const double t170 = t2*p.d[17] + t168 - k_KXY*t169;
+  const double t171 = (t8 + t10) - p.d[4]*t17;
+  const double t172 = -p.d[0]*t169 + t100*k_KXY + t171;
+  const double t173 = -c_T2*(-t170*c_T3 + k_JXZ*qd[1] + p.d[14]*(t6*k25 - k25*t100) + s_T3*t172 + t70
+                             + (s_T2*p.d[5] + t161)*qd[0]) + s_T2*(-t43 + t71 - t170*s_T3 + t121 + t122 + p.d[5]*t4
+      - c_T3*t172);
+  const double t174 = (qd[1]*t56*k18 + t117) + (-t6*k_KYZ + k_KXZ*t17);
+  const double t175 = -k_KXZ*t169;
+  const double t176 = t56*t7;
+  const double t177 = -((qd[1] > 0.0 ? k_f2 : (t75 > 0.0 ? k22 : 0.0)) + t174 - t176*k27 + t175) + t173*t77;
+  const double t178 = (t173*t69 - (t174 + t175) - t177*t82)*t83;
+  const double t179 = -t178*t82 + t81*t177;
+  const double t180 = t28 + t168;
+  const double t181 = t171 - t101 + t9;
+  const double t182 = -c_T2*(t6*p.d[18] - c_T3*t180 + t181*s_T3) + s_T2*(-t180*s_T3 - t181*c_T3);
+  const double t183 = k27*t176 + t182*t77;
+  const double t184 = (-(qd[2] > 0.0 ? k_f3 : (t1 > 0.0 ? k_f3 : 0.0)) - t183*t82 + t182*t69)*t83;
+  const double t185 = t183*t81 - t184*t82;
+  const double t186 = (-t69 + t77*t82)*t83;
+  const double t187 = -t82*t186 - t81*t77;
+  const double t188 = t83*t82;
+  const double t189 = t188*t82 + t81;
+  const double t190 = -t188;
+  qdd[0] = t86;  // T1
+  qdd[1] = t85;  // T2
+  qdd[2] = t84;  // T3
+  dqdd_dq[0] = -t93*t77 - t64*t88 - t92*t69;  // (0, 0)
+  dqdd_dq[1] = -t138*t69 - t64*t133 - t139*t77;  // (0, 1)
+  dqdd_dq[2] = -t144*t64 - t149*t77 - t148*t69;  // (0, 2)
+  dqdd_dq[3] = t93;  // (1, 0)
+  dqdd_dq[4] = t139;  // (1, 1)
+  dqdd_dq[5] = t149;  // (1, 2)
+  dqdd_dq[6] = t92;  // (2, 0)
+  dqdd_dq[7] = t138;  // (2, 1)
+  dqdd_dq[8] = t148;  // (2, 2)
+  dqdd_dqd[0] = -t167*t77 - t166*t69 - t162*t64;  // (0, 0)
+  dqdd_dqd[1] = -t179*t77 - t178*t69 - t173*t64;  // (0, 1)
+  dqdd_dqd[2] = -t184*t69 - t185*t77 - t64*t182;  // (0, 2)
+  dqdd_dqd[3] = t167;  // (1, 0)
+  dqdd_dqd[4] = t179;  // (1, 1)
+  dqdd_dqd[5] = t185;  // (1, 2)
+  dqdd_dqd[6] = t166;  // (2, 0)
+  dqdd_dqd[7] = t178;  // (2, 1)
+  dqdd_dqd[8] = t184;  // (2, 2)
+  Minv[0] = -t69*t186 - t77*t187 + t64;  // (0, 0)
+  Minv[1] = t188*t69 - t189*t77;  // (0, 1)
+  Minv[2] = -t83*t69 + t188*t77;  // (0, 2)
+  Minv[3] = t187;  // (1, 0)
+  Minv[4] = t189;  // (1, 1)
+  Minv[5] = t190;  // (1, 2)
+  Minv[6] = t186;  // (2, 0)
+  Minv[7] = t190;  // (2, 1)
+  Minv[8] = t83;  // (2, 2)
 }
 
 }  // namespace report_rrr

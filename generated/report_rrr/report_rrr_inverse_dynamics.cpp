@@ -6,37 +6,45 @@
 
 namespace report_rrr {
 
+// tau (kDof) = M(q) qdd + V(q, qd) + G(q) + friction(qd): the joint forces (N m revolute, N prismatic)
+// that give the arm the accelerations qdd (rad/s^2 or m/s^2) at q (rad or m) and qd (rad/s or m/s),
+// with no tool wrench and a still base (dynamics() has both).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {
-  constexpr double k0 = -0.02;  // -T1.band_velocity
+  constexpr double k0 = 0.02;  // T1.band_velocity
   constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
   constexpr double k2 = 0.050000000000000003;  // T1.coulomb+
   constexpr double k3 = -0.050000000000000003;  // T1.coulomb-
   constexpr double k4 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
-  constexpr double k5 = -0.00021617709986254398;  // -KXY
-  constexpr double k6 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k7 = 2.8699862725775115e-06;  // -KYZ
-  constexpr double k8 = -0.29999999999999999;  // -A2
-  constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k10 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
-  constexpr double k12 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k13 = 8.0436077086495942e-07;  // -JXZ
-  constexpr double k14 = -0.00049843809173743549;  // -JXY
-  constexpr double k_JXY = 0.00049843809173743549;  // JXY
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
   constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
-  constexpr double k18 = -0.125;  // -0.5*L3
-  constexpr double k19 = 0.125;  // 0.5*L3
-  constexpr double k20 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
+  constexpr double k_A2 = 0.29999999999999999;  // A2
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
+  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
+  constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
+  constexpr double k_JXY = 0.00049843809173743549;  // JXY
+  constexpr double k13 = 0.125;  // 0.5*L3
+  constexpr double k14 = 0.059999999999999998;  // T2.coulomb+
   constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
-  constexpr double k22 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k23 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k24 = 0.040000000000000001;  // T3.coulomb+
+  constexpr double k16 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k17 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k18 = 0.040000000000000001;  // T3.coulomb+
   constexpr double k_f3 = 0.059999999999999998;  // T3.viscous+ = T3.viscous- = f3
-  constexpr double k26 = -0.040000000000000001;  // T3.coulomb-
+  constexpr double k20 = -0.040000000000000001;  // T3.coulomb-
+  // Parameter-only terms, computed by update_params():
+  //   p.d[0] = -M3*0.015625 - KYY + KXX
+  //   p.d[2] = KYY + IZZ + JYY + 0.0225*M2 + 0.105625*M3
+  //   p.d[4] = KZZ + 0.015625*M3
+  //   p.d[5] = JZZ + 0.0225*M2 + 0.09*M3
+  //   p.d[6] = -M3*0.09 - 0.0225*M2 - JYY + JXX
+  //   p.d[9] = M3*0.5*L3
+  //   p.d[10] = 0.5*L2*M2 + A2*M3
+  //   p.d[11] = -GRAVITY*(0.5*L2*M2 + A2*M3)
+  //   p.d[13] = -0.5*L3*M3
+  //   p.d[14] = A2*M3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
@@ -44,64 +52,80 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t1 = (c_T2*c_T3 - s_T2*s_T3)*qd[0];
   const double t2 = (c_T2*s_T3 + s_T2*c_T3)*qd[0];
   const double t3 = qd[1] + qd[2];
-  const double t4 = k5*t1 + t2*p.d[0] + k6*t3;
+  const double t4 = -k_KXY*t1 + t2*p.d[0] - k_KXZ*t3;
   const double t5 = c_T2*qd[0];
   const double t6 = qdd[0]*s_T2 + qd[1]*t5;
   const double t7 = s_T2*qd[0];
   const double t8 = -qd[1]*t7 + c_T2*qdd[0];
   const double t9 = qd[2]*t1 + c_T3*t6 + t8*s_T3;
   const double t10 = qdd[1] + qdd[2];
-  const double t11 = t2*k6 + t1*k7 + p.d[4]*t3;
-  const double t12 = t4*t3 + k5*t9 + t10*k7 - t2*t11 + (t8*k8 + qd[1]*k_A2*t7 + k10*c_T1)*p.d[13];
-  const double t13 = (c_T2*k12 + s_T2*k13)*qd[0] + qd[1]*p.d[5];
-  const double t14 = (k14*c_T2 + s_T2*p.d[6])*qd[0] + qd[1]*k13;
+  const double t11 = -t2*k_KXZ - t1*k_KYZ + p.d[4]*t3;
+  const double t12 = t4*t3 - k_KXY*t9 - t10*k_KYZ - t2*t11 + (-t8*k_A2 + qd[1]*k_A2*t7 - k_GRAVITY*c_T1)*p.d[13];
+  const double t13 = (-c_T2*k_JYZ - s_T2*k_JXZ)*qd[0] + qd[1]*p.d[5];
+  const double t14 = (-k_JXY*c_T2 + s_T2*p.d[6])*qd[0] - qd[1]*k_JXZ;
   const double t15 = t8*c_T3 - s_T3*t6 - t2*qd[2];
-  const double t16 = t3*k7 + t2*k5;
+  const double t16 = -t3*k_KYZ - t2*k_KXY;
   const double t17 = -t11*t1 - p.d[0]*t9 + k_KXY*t15 + k_KXZ*t10 + t3*t16;
-  const double t18 = k14*t7 + qd[1]*k12;
-  const double t19 = (k0 + qd[0] > 0.0 ? t0 + k2 : (k0 - qd[0] > 0.0 ? k3 + t0 : k4*qd[0])) - c_T2*(c_T1*p.d[11] - c_T3*t12 + qdd[1]*k_JYZ + t7*t13 - qd[1]*t14 + k_JXY*t6 + s_T3*t17 + p.d[14]*(k18*t15 + t2*t3*k19)) + s_T2*(t13*t5 - qd[1]*t18 + p.d[6]*t6 - s_T3*t12 + k14*t8 - c_T3*t17 + k13*qdd[1]) + qdd[0]*p.d[2];
-  const double t20 = k10*s_T1;
+  const double t18 = -k_JXY*t7 - qd[1]*k_JYZ;
+  const double t19 = (-k0 + qd[0] > 0.0 ? t0 + k2 : (-k0 - qd[0] > 0.0 ? k3 + t0 : k4*qd[0]))
+      - c_T2*(c_T1*p.d[11] - c_T3*t12 + qdd[1]*k_JYZ + t7*t13 - qd[1]*t14 + k_JXY*t6 + s_T3*t17
+              + p.d[14]*(-k13*t15 + t2*t3*k13)) + s_T2*(t13*t5 - qd[1]*t18 + p.d[6]*t6 - s_T3*t12 - k_JXY*t8 - c_T3*t17
+                                                        - k_JXZ*qdd[1]) + qdd[0]*p.d[2];
+  const double t20 = -k_GRAVITY*s_T1;
   const double t21 = qd[0]*qd[0];
-  const double t22 = (((-t1*t4 + k6*t9) + t2*t16) + t15*k7) + (p.d[4]*t10 + p.d[9]*((k_A2*qdd[1] + s_T2*(t20 + c_T2*k_A2*t21))*c_T3 + (k_A2*(qd[1]*qd[1] + c_T2*c_T2*t21) + c_T2*t20)*s_T3));
-  const double t23 = t22 + p.d[5]*qdd[1] + k_A2*(p.d[9]*c_T3*(t2*t1 + t10) + s_T3*p.d[13]*(t3*t3 + t1*t1)) + s_T2*(t18*qd[0] + t20*p.d[10]) + k13*t6 + t8*k12 + (qd[1] > 0.0 ? k20 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k22 + qd[1]*k23 : 0.0)) - t14*t5;
+  const double t22 = (((-t1*t4 - k_KXZ*t9) + t2*t16) - t15*k_KYZ)
+      + (p.d[4]*t10 + p.d[9]*((k_A2*qdd[1] + s_T2*(t20 + c_T2*k_A2*t21))*c_T3
+                              + (k_A2*(qd[1]*qd[1] + c_T2*c_T2*t21) + c_T2*t20)*s_T3));
+  const double t23 = t22 + p.d[5]*qdd[1] + k_A2*(p.d[9]*c_T3*(t2*t1 + t10) + s_T3*p.d[13]*(t3*t3 + t1*t1))
+      + s_T2*(t18*qd[0] + t20*p.d[10]) - k_JXZ*t6 - t8*k_JYZ + (qd[1] > 0.0 ? k14 + qd[1]*k_f2
+      : (-qd[1] > 0.0 ? k16 + qd[1]*k17 : 0.0)) - t14*t5;
   const double t24 = qd[2]*k_f3;
-  tau[0] = t19;
-  tau[1] = t23;
-  tau[2] = t22 + (qd[2] > 0.0 ? k24 + t24 : (-qd[2] > 0.0 ? k26 + t24 : 0.0));
+  tau[0] = t19;  // T1
+  tau[1] = t23;  // T2
+  tau[2] = t22 + (qd[2] > 0.0 ? k18 + t24 : (-qd[2] > 0.0 ? k20 + t24 : 0.0));  // T3
 }
 
+// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
+// inverse_dynamics at (q, qd, qdd).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd, const Params& p) noexcept {
-  constexpr double k0 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k1 = 2.8699862725775115e-06;  // -KYZ
-  constexpr double k2 = -0.00021617709986254398;  // -KXY
-  constexpr double k_KXY = 0.00021617709986254398;  // KXY
-  constexpr double k4 = 8.0436077086495942e-07;  // -JXZ
-  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
-  constexpr double k6 = -0.00049843809173743549;  // -JXY
-  constexpr double k7 = 0.125;  // 0.5*L3
-  constexpr double k8 = -0.125;  // -0.5*L3
-  constexpr double k_JXY = 0.00049843809173743549;  // JXY
-  constexpr double k10 = -0.29999999999999999;  // -A2
-  constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k12 = -9.8100000000000005;  // -GRAVITY
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
+                                  double* dtau_dqd, const Params& p) noexcept {
   constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
-  constexpr double k14 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k16 = -0.59999999999999998;  // -A2*2
-  constexpr double k17 = -0.25;  // -0.5*L3*2
-  constexpr double k18 = -0.02;  // -T1.band_velocity
-  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
-  constexpr double k20 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
-  constexpr double k21 = 0.00099687618347487099;  // JXY + JXY
+  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
+  constexpr double k_KXY = 0.00021617709986254398;  // KXY
   constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
+  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
+  constexpr double k_JXY = 0.00049843809173743549;  // JXY
+  constexpr double k6 = 0.125;  // 0.5*L3
+  constexpr double k_A2 = 0.29999999999999999;  // A2
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
+  constexpr double k9 = 0.59999999999999998;  // A2*2
+  constexpr double k10 = 0.25;  // 0.5*L3*2
+  constexpr double k11 = 0.02;  // T1.band_velocity
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k13 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
+  constexpr double k14 = 0.00099687618347487099;  // JXY + JXY
   constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
-  constexpr double k24 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k25 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k26 = -0.074999999999999997;  // -0.5*L3*2*A2
+  constexpr double k16 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k17 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k18 = 0.074999999999999997;  // 0.5*L3*2*A2
   constexpr double k_f3 = 0.059999999999999998;  // T3.viscous+ = T3.viscous- = f3
+  // Parameter-only terms, computed by update_params():
+  //   p.d[0] = -M3*0.015625 - KYY + KXX
+  //   p.d[4] = KZZ + 0.015625*M3
+  //   p.d[5] = JZZ + 0.0225*M2 + 0.09*M3
+  //   p.d[6] = -M3*0.09 - 0.0225*M2 - JYY + JXX
+  //   p.d[7] = 0.5*L3*A2*2*M3
+  //   p.d[9] = M3*0.5*L3
+  //   p.d[11] = -GRAVITY*(0.5*L2*M2 + A2*M3)
+  //   p.d[12] = -M3*GRAVITY*0.5*L3
+  //   p.d[13] = -0.5*L3*M3
+  //   p.d[14] = A2*M3
+  //   p.d[16] = GRAVITY*(0.5*L2*M2 + A2*M3)
+  //   p.d[17] = -M3*0.5*L3*(A2 + A2)
+  //   p.d[18] = M3*(0.5*L3 + 0.5*L3)*A2
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
@@ -114,12 +138,12 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t6 = s_T2*qd[0];
   const double t7 = c_T3*t6;
   const double t8 = -t5 - t7;
-  const double t9 = t8*k1;
-  const double t10 = k0*t3 + t9;
+  const double t9 = -t8*k_KYZ;
+  const double t10 = -k_KXZ*t3 + t9;
   const double t11 = t7 + t5;
   const double t12 = qd[1] + qd[2];
-  const double t13 = k0*t11 + t3*k1 + p.d[4]*t12;
-  const double t14 = k2*t3;
+  const double t13 = -k_KXZ*t11 - t3*k_KYZ + p.d[4]*t12;
+  const double t14 = -k_KXY*t3;
   const double t15 = (-t10*t3 - t13*t8) + t14*t12;
   const double t16 = qd[2]*t3;
   const double t17 = -qd[1]*t6 + c_T2*qdd[0];
@@ -133,8 +157,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t25 = t8*qd[2];
   const double t26 = t24 + t25 + t22*s_T3;
   const double t27 = t15 + t23*k_KXY - p.d[0]*t26;
-  const double t28 = (c_T2*k4 + s_T2*k_JYZ)*qd[0];
-  const double t29 = t12*k7;
+  const double t28 = (-c_T2*k_JXZ + s_T2*k_JYZ)*qd[0];
+  const double t29 = t12*k6;
   const double t30 = t20 + t21;
   const double t31 = t24 - s_T3*t30;
   const double t32 = t31 - qd[2]*t11;
@@ -142,102 +166,114 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t34 = t16 + t33 + t18;
   const double t35 = qdd[1] + qdd[2];
   const double t36 = qd[1]*k_A2;
-  const double t37 = k0*t12;
+  const double t37 = -k_KXZ*t12;
   const double t38 = t14 + p.d[0]*t11 + t37;
-  const double t39 = -t13*t11 + k2*t34 + t35*k1 + p.d[13]*(t17*k10 + t36*t6 + k12*c_T1) + t38*t12;
-  const double t40 = t12*k1;
-  const double t41 = k2*t11;
+  const double t39 = -t13*t11 - k_KXY*t34 - t35*k_KYZ + p.d[13]*(-t17*k_A2 + t36*t6 - k_GRAVITY*c_T1) + t38*t12;
+  const double t40 = -t12*k_KYZ;
+  const double t41 = -k_KXY*t11;
   const double t42 = t40 + t41;
   const double t43 = -t13*t3;
   const double t44 = k_KXY*t32 + t12*t42 - p.d[0]*t34 + t43 + k_KXZ*t35;
   const double t45 = -c_T3*t39 + s_T3*t44;
-  const double t46 = qd[1]*k4;
-  const double t47 = k6*t4;
+  const double t46 = -qd[1]*k_JXZ;
+  const double t47 = -k_JXY*t4;
   const double t48 = t46 + t47 + t6*p.d[6];
   const double t49 = p.d[0]*t3;
-  const double t50 = k2*t8 + t49;
+  const double t50 = -k_KXY*t8 + t49;
   const double t51 = (t50*t12 - t10*t11) + t43;
-  const double t52 = k2*t26 + p.d[13]*(t22*k10 + t36*t4) + t51;
-  const double t53 = -t27*c_T3 + c_T1*p.d[11] + t28*t4 + qdd[1]*k_JYZ + k6*t22 + p.d[14]*(t29*t11 + k8*t32) + k_JXY*t30 + t45 + t17*p.d[6] - qd[1]*t48 - t52*s_T3 - qd[1]*t47;
-  const double t54 = (c_T2*k14 + s_T2*k4)*qd[0];
+  const double t52 = -k_KXY*t26 + p.d[13]*(-t22*k_A2 + t36*t4) + t51;
+  const double t53 = -t27*c_T3 + c_T1*p.d[11] + t28*t4 + qdd[1]*k_JYZ - k_JXY*t22 + p.d[14]*(t29*t11 - k6*t32)
+      + k_JXY*t30 + t45 + t17*p.d[6] - qd[1]*t48 - t52*s_T3 - qd[1]*t47;
+  const double t54 = (-c_T2*k_JYZ - s_T2*k_JXZ)*qd[0];
   const double t55 = t54 + qd[1]*p.d[5];
   const double t56 = t55*t4;
-  const double t57 = k6*t6;
-  const double t58 = t57 + qd[1]*k14;
+  const double t57 = -k_JXY*t6;
+  const double t58 = t57 - qd[1]*k_JYZ;
   const double t59 = s_T3*t39;
   const double t60 = c_T3*t44;
   const double t61 = p.d[6]*t4;
   const double t62 = t6*k_JXY;
   const double t63 = t61 + t62;
   const double t64 = p.d[9]*t3*t12;
-  const double t65 = t56 - qd[1]*t58 + p.d[6]*t30 - t59 - t60 + k6*t17 - (t17*k_JXY + t56 - t63*qd[1] + (t23*p.d[13] + t64)*k_A2 - c_T3*t52 + t27*s_T3 + t28*t6) + k4*qdd[1];
+  const double t65 = t56 - qd[1]*t58 + p.d[6]*t30 - t59 - t60 - k_JXY*t17
+      - (t17*k_JXY + t56 - t63*qd[1] + (t23*p.d[13] + t64)*k_A2 - c_T3*t52 + t27*s_T3 + t28*t6) - k_JXZ*qdd[1];
   const double t66 = t25 + t31;
-  const double t67 = k2*t66 + t51;
+  const double t67 = -k_KXY*t66 + t51;
   const double t68 = -t33 + t19;
   const double t69 = t15 + k_KXY*t68 - p.d[0]*t66;
   const double t70 = c_T2*s_T3 + s_T2*c_T3;
   const double t71 = t70*c_T1*p.d[12];
   const double t72 = qd[0]*qd[0];
   const double t73 = c_T2*s_T1;
-  const double t74 = k12*t73;
+  const double t74 = -k_GRAVITY*t73;
   const double t75 = c_T2*k_A2;
-  const double t76 = t23*k1 + p.d[9]*(t1*(k_GRAVITY*s_T1 + c_T2*k16*t72) + c_T3*(t74 + (c_T2*t75 + s_T2*s_T2*k10)*t72));
+  const double t76 = -t23*k_KYZ + p.d[9]*(t1*(k_GRAVITY*s_T1 - c_T2*k9*t72)
+                                          + c_T3*(t74 + (c_T2*t75 - s_T2*s_T2*k_A2)*t72));
   const double t77 = p.M3*s_T3;
-  const double t78 = k17*(t77*t3);
+  const double t78 = -k10*(t77*t3);
   const double t79 = t8*t78;
   const double t80 = p.d[9]*c_T3;
   const double t81 = (t8*t11 + t3*t3)*t80;
   const double t82 = (-t50*t3 - t8*t38) + (t14*t11 + t3*t42);
-  const double t83 = k0*t26 + t82;
-  const double t84 = k0*t66;
+  const double t83 = -k_KXZ*t26 + t82;
+  const double t84 = -k_KXZ*t66;
   const double t85 = c_T2*c_T2;
-  const double t86 = (p.d[9]*(c_T3*(k_A2*(qd[1]*qd[1] + t85*t72) + t74) - s_T3*(k_A2*qdd[1] + s_T2*(k12*s_T1 + t75*t72))) + k1*t68) + t82;
+  const double t86 = (p.d[9]*(c_T3*(k_A2*(qd[1]*qd[1] + t85*t72) + t74)
+                              - s_T3*(k_A2*qdd[1] + s_T2*(-k_GRAVITY*s_T1 + t75*t72))) - k_KYZ*t68) + t82;
   const double t87 = qd[1]*s_T2;
   const double t88 = c_T2*qd[1];
   const double t89 = t88*c_T3 + qd[2]*t2 - t87*s_T3;
-  const double t90 = k0*t70 + t2*k1;
-  const double t91 = p.d[0]*t70 + k2*t2;
-  const double t92 = t87*p.d[17] - t13*t70 + k2*t89 - t11*t90 + t12*t91;
+  const double t90 = -k_KXZ*t70 - t2*k_KYZ;
+  const double t91 = p.d[0]*t70 - k_KXY*t2;
+  const double t92 = t87*p.d[17] - t13*t70 - k_KXY*t89 - t11*t90 + t12*t91;
   const double t93 = -qd[2]*t70 - t88*s_T3 - c_T3*t87;
   const double t94 = t55 + t54;
-  const double t95 = k2*t70;
+  const double t95 = -k_KXY*t70;
   const double t96 = t95*t12 - t3*t90 + t93*k_KXY - t13*t2 - p.d[0]*t89;
-  const double t97 = k6*c_T2 + s_T2*p.d[6];
+  const double t97 = -k_JXY*c_T2 + s_T2*p.d[6];
   const double t98 = c_T2*k_JXY;
-  const double t99 = -c_T2*(-t92*c_T3 + p.d[14]*(t29*t70 + t93*k8) + s_T2*t94 + t96*s_T3 + qd[1]*(-t97 + t98)) + (k18 + qd[0] > 0.0 ? k_f1 : (k18 - qd[0] > 0.0 ? k_f1 : k20)) + s_T2*(k21*t87 - t96*c_T3 - t92*s_T3 + c_T2*t94 + t88*p.d[6]);
+  const double t99 = -c_T2*(-t92*c_T3 + p.d[14]*(t29*t70 - t93*k6) + s_T2*t94 + t96*s_T3 + qd[1]*(-t97 + t98))
+      + (-k11 + qd[0] > 0.0 ? k_f1 : (-k11 - qd[0] > 0.0 ? k_f1 : k13))
+      + s_T2*(k14*t87 - t96*c_T3 - t92*s_T3 + c_T2*t94 + t88*p.d[6]);
   const double t100 = -p.d[4]*t11 + (t38 + t37);
   const double t101 = -t6*s_T3 + c_T3*t4;
-  const double t102 = t6*p.d[17] + t100 + k2*t101;
+  const double t102 = t6*p.d[17] + t100 - k_KXY*t101;
   const double t103 = (t40 + t42) - p.d[4]*t3;
   const double t104 = -p.d[0]*t101 + t8*k_KXY + t103;
   const double t105 = -t48;
   const double t106 = qd[1]*k_JYZ;
-  const double t107 = -c_T2*(-t102*c_T3 + k_JXZ*qd[1] + p.d[14]*(t11*k7 + k8*t8) + s_T3*t104 + t105 + (s_T2*p.d[5] + t98)*qd[0]) + s_T2*(-t58 + t106 - t102*s_T3 + t61 + t62 + p.d[5]*t4 - c_T3*t104);
+  const double t107 = -c_T2*(-t102*c_T3 + k_JXZ*qd[1] + p.d[14]*(t11*k6 - k6*t8) + s_T3*t104 + t105
+                             + (s_T2*p.d[5] + t98)*qd[0]) + s_T2*(-t58 + t106 - t102*s_T3 + t61 + t62 + p.d[5]*t4
+      - c_T3*t104);
   const double t108 = t14 + t100;
   const double t109 = t103 - t49 + t41;
-  const double t110 = t93*k1;
-  const double t111 = (p.d[7]*(c_T2*s_T2*c_T3 + t85*s_T3)*qd[0] + ((-t3*t91 - t38*t2) + k0*t89)) + (t70*t42 + t11*t95);
-  const double t112 = (qd[1]*t77*k25 + t9) + (t11*k1 + k_KXZ*t3);
-  const double t113 = t77*k26*t12;
-  const double t114 = k0*t101;
-  dtau_dq[0] = -c_T2*(-t0*c_T3 + s_T1*p.d[16]) - t0*t1;
-  dtau_dq[1] = s_T2*t53 + c_T2*t65;
-  dtau_dq[2] = -c_T2*(-c_T3*t67 + t60 + s_T3*t69 + t59 + k_A2*(t64 + p.d[13]*t68)) + s_T2*(-t67*s_T3 - c_T3*t69 + t45);
-  dtau_dq[3] = s_T2*c_T1*p.d[11] + t71;
-  dtau_dq[4] = t76 + (t79 + t81)*k_A2 + t83 + t73*p.d[11] + (c_T2*(t58 - t63) + s_T2*(t47 + t48))*qd[0] + k14*t22 + t17*k4;
-  dtau_dq[5] = t84 + t86 + (t79 + c_T3*p.d[13]*(t12*t12 + t3*t3) + (t35 + t3*t11)*s_T3*p.d[13] + t81)*k_A2;
-  dtau_dq[6] = t71;
-  dtau_dq[7] = t76 + t83;
-  dtau_dq[8] = t84 + t86;
-  dtau_dqd[0] = t99;
-  dtau_dqd[1] = t107;
-  dtau_dqd[2] = -c_T2*(t11*p.d[18] - c_T3*t108 + t109*s_T3) + s_T2*(-t108*s_T3 - t109*c_T3);
-  dtau_dqd[3] = t110 + c_T2*(t46 - t97*qd[0] + t105) + ((t70*t3 + t2*t11)*t80 + t2*t78)*k_A2 + t111 + s_T2*(t58 + t106 + t57);
-  dtau_dqd[4] = (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k24 : 0.0)) + t112 + t113 + t114;
-  dtau_dqd[5] = t113;
-  dtau_dqd[6] = t110 + t111;
-  dtau_dqd[7] = t112 + t114;
-  dtau_dqd[8] = (qd[2] > 0.0 ? k_f3 : (-qd[2] > 0.0 ? k_f3 : 0.0));
+  const double t110 = -t93*k_KYZ;
+  const double t111 = (p.d[7]*(c_T2*s_T2*c_T3 + t85*s_T3)*qd[0] + ((-t3*t91 - t38*t2) - k_KXZ*t89))
+      + (t70*t42 + t11*t95);
+  const double t112 = (qd[1]*t77*k17 + t9) + (-t11*k_KYZ + k_KXZ*t3);
+  const double t113 = -t77*k18*t12;
+  const double t114 = -k_KXZ*t101;
+  dtau_dq[0] = -c_T2*(-t0*c_T3 + s_T1*p.d[16]) - t0*t1;  // (0, 0)
+  dtau_dq[1] = s_T2*t53 + c_T2*t65;  // (0, 1)
+  dtau_dq[2] = -c_T2*(-c_T3*t67 + t60 + s_T3*t69 + t59 + k_A2*(t64 + p.d[13]*t68))
+      + s_T2*(-t67*s_T3 - c_T3*t69 + t45);  // (0, 2)
+  dtau_dq[3] = s_T2*c_T1*p.d[11] + t71;  // (1, 0)
+  dtau_dq[4] = t76 + (t79 + t81)*k_A2 + t83 + t73*p.d[11] + (c_T2*(t58 - t63) + s_T2*(t47 + t48))*qd[0] - k_JYZ*t22
+      - t17*k_JXZ;  // (1, 1)
+  dtau_dq[5] = t84 + t86 + (t79 + c_T3*p.d[13]*(t12*t12 + t3*t3) + (t35 + t3*t11)*s_T3*p.d[13] + t81)*k_A2;  // (1, 2)
+  dtau_dq[6] = t71;  // (2, 0)
+  dtau_dq[7] = t76 + t83;  // (2, 1)
+  dtau_dq[8] = t84 + t86;  // (2, 2)
+  dtau_dqd[0] = t99;  // (0, 0)
+  dtau_dqd[1] = t107;  // (0, 1)
+  dtau_dqd[2] = -c_T2*(t11*p.d[18] - c_T3*t108 + t109*s_T3) + s_T2*(-t108*s_T3 - t109*c_T3);  // (0, 2)
+  dtau_dqd[3] = t110 + c_T2*(t46 - t97*qd[0] + t105) + ((t70*t3 + t2*t11)*t80 + t2*t78)*k_A2 + t111
+      + s_T2*(t58 + t106 + t57);  // (1, 0)
+  dtau_dqd[4] = (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k16 : 0.0)) + t112 + t113 + t114;  // (1, 1)
+  dtau_dqd[5] = t113;  // (1, 2)
+  dtau_dqd[6] = t110 + t111;  // (2, 0)
+  dtau_dqd[7] = t112 + t114;  // (2, 1)
+  dtau_dqd[8] = (qd[2] > 0.0 ? k_f3 : (-qd[2] > 0.0 ? k_f3 : 0.0));  // (2, 2)
 }
 
 }  // namespace report_rrr

@@ -139,7 +139,13 @@ inline constexpr const char* kBaseParamNames[kNumBaseParams] = {
     "fc_neg_3",
 };
 // base_parameters(kFullParamDefaults).
-inline constexpr double kBaseParamDefaults[kNumBaseParams] = {0.10318553451431854, 0.0, 0.0, -0.087913142612863024, -0.00049843809173743549, 8.0436077086495942e-07, -1.1502894934131317e-05, 0.088237149013724175, 0.34229999999999999, 0.0, -0.01226844158598611, -0.00021617709986254398, -3.0164771240224866e-07, 2.8699862725775115e-06, 0.012373616156487882, 0.081875000000000003, 0.0, 0.080000000000000002, 0.080000000000000002, 0.050000000000000003, -0.050000000000000003, 2.5800000000000001, 0.10000000000000001, 0.089999999999999997, 0.059999999999999998, -0.050000000000000003, 0.059999999999999998, 0.059999999999999998, 0.040000000000000001, -0.040000000000000001};
+inline constexpr double kBaseParamDefaults[kNumBaseParams] =
+    {0.10318553451431854, 0.0, 0.0, -0.087913142612863024, -0.00049843809173743549, 8.0436077086495942e-07,
+     -1.1502894934131317e-05, 0.088237149013724175, 0.34229999999999999, 0.0, -0.01226844158598611,
+     -0.00021617709986254398, -3.0164771240224866e-07, 2.8699862725775115e-06, 0.012373616156487882,
+     0.081875000000000003, 0.0, 0.080000000000000002, 0.080000000000000002, 0.050000000000000003, -0.050000000000000003,
+     2.5800000000000001, 0.10000000000000001, 0.089999999999999997, 0.059999999999999998, -0.050000000000000003,
+     0.059999999999999998, 0.059999999999999998, 0.040000000000000001, -0.040000000000000001};
 
 inline void base_parameters(const double* pi, double* beta) noexcept {
   beta[0] = pi[4] + pi[24] + pi[27] + 0.089999999999999997*pi[29];
@@ -179,6 +185,7 @@ inline void base_parameters(const double* pi, double* beta) noexcept {
 void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept;
 // Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
 // (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r).
-void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept;
+void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y,
+                         const Params& p) noexcept;
 
 }  // namespace report_rrr

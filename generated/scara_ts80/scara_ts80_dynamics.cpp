@@ -6,28 +6,33 @@
 
 namespace scara_ts80 {
 
+// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute
+// joint, N at a prismatic one). M (kDof x kDof, row-major, M[r*kDof + c]): the mass matrix, symmetric,
+// reflected rotor inertia N^2 J_m on its diagonal (kg m^2, kg m or kg by the joints' kinds). V (kDof):
+// Coriolis and centrifugal forces. G (kDof): gravity, the forces that hold the arm still. F (kDof):
+// friction(qd) + J^T [f_ext; m_ext] + the base acceleration's share. q in rad or m, qd in rad/s or m/s;
+// base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);
+// f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,
+// the moment about the tool-frame origin.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
+void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
+              double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 2.8373470833333334;  // from I3zz, I4zz, I2zz, I1zz, m2, m1, m3, m4
   constexpr double k1 = 2.0109599999999999;  // l1*2*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k2 = 1.0054799999999999;  // l1*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k3 = 0.79756041666666699;  // I3zz + I4zz + I2zz + 0.0361*m2 + 0.1444*(m3 + m4)
-  constexpr double k4 = -0.0020800000000000003;  // -I4zz
-  constexpr double k5 = 3.7999999999999998;  // m3 + m4
   constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
-  constexpr double k7 = -1.5959999999999999;  // -(l1*(m3 + m4))
-  constexpr double k8 = 0.95000000000000018;  // l2/2*m2
+  constexpr double k5 = 3.7999999999999998;  // m3 + m4
+  constexpr double k6 = 1.5959999999999999;  // l1*(m3 + m4)
+  constexpr double k7 = 0.95000000000000018;  // l2/2*m2
   constexpr double k_l1 = 0.41999999999999998;  // l1
   constexpr double k_l2 = 0.38000000000000006;  // l2
-  constexpr double k11 = -0.41999999999999998;  // -l1
-  constexpr double k12 = 1.0054799999999999;  // l2/2*l1*m2 + l2*l1*(m3 + m4)
-  constexpr double k13 = -37.277999999999999;  // -g*(m3 + m4)
-  constexpr double k14 = -3.7999999999999998;  // -(m3 + m4)
-  constexpr double k15 = 3.7800000000000002;  // l1/2*m1 + l1*m2
-  constexpr double k16 = -2.3940000000000001;  // -(l2*(m3 + m4)) + -l2/2*m2
-  constexpr double k17 = -0.38000000000000006;  // -l2
+  constexpr double k10 = 1.0054799999999999;  // l2/2*l1*m2 + l2*l1*(m3 + m4)
+  constexpr double k11 = 37.277999999999999;  // g*(m3 + m4)
+  constexpr double k12 = 3.7800000000000002;  // l1/2*m1 + l1*m2
+  constexpr double k13 = -2.3940000000000001;  // -(l2*(m3 + m4)) - l2/2*m2
   const auto [s_j2, c_j2] = sin_cos(q[1]);
   const auto [s_j1, c_j1] = sin_cos(q[0]);
   const auto [s_j4, c_j4] = sin_cos(q[3]);
@@ -36,104 +41,111 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t2 = c_j2*t1;
   const double t3 = qd[1] + qd[0];
   const double t4 = t3*t3;
-  const double t5 = s_j2*k12*t1;
+  const double t5 = s_j2*k10*t1;
   const double t6 = -base_acc[0]*s_j1 + base_acc[1]*c_j1;
   const double t7 = base_acc[1]*s_j1 + c_j1*base_acc[0];
   const double t8 = -c_j2*t6 + s_j2*t7;
   const double t9 = -m_ext[2];
   const double t10 = c_j4*f_ext[1] + s_j4*f_ext[0];
-  const double t11 = t8*k16 + k17*t10;
-  M[0] = k0 + c_j2*k1;
-  M[1] = t0;
-  M[2] = 0.0;
-  M[3] = k4;
-  M[4] = t0;
-  M[5] = k3;
-  M[6] = 0.0;
-  M[7] = k4;
-  M[8] = 0.0;
-  M[9] = 0.0;
-  M[10] = k5;
-  M[11] = 0.0;
-  M[12] = k4;
-  M[13] = k4;
-  M[14] = 0.0;
-  M[15] = k_I4zz;
-  V[0] = s_j2*(k7*t2 + t4*k8 + k5*(k_l1*t2 + t4*k_l2))*k11 + t5;
-  V[1] = t5;
-  V[2] = 0.0;
-  V[3] = 0.0;
-  G[0] = 0.0;
-  G[1] = 0.0;
-  G[2] = k13;
-  G[3] = 0.0;
-  F[0] = (t8*c_j2*k14 + s_j2*(s_j2*t6 + c_j2*t7)*k5)*k_l1 + t9 + (c_j2*t10 - s_j2*(-s_j4*f_ext[1] + c_j4*f_ext[0]))*k11 + k15*t6 + t11;
-  F[1] = t9 + t11;
-  F[2] = base_acc[2]*k14 + f_ext[2];
-  F[3] = m_ext[2];
+  const double t11 = t8*k13 - k_l2*t10;
+  M[0] = k0 + c_j2*k1;  // (0, 0)
+  M[1] = t0;  // (0, 1)
+  M[2] = 0.0;  // (0, 2)
+  M[3] = -k_I4zz;  // (0, 3)
+  M[4] = t0;  // (1, 0)
+  M[5] = k3;  // (1, 1)
+  M[6] = 0.0;  // (1, 2)
+  M[7] = -k_I4zz;  // (1, 3)
+  M[8] = 0.0;  // (2, 0)
+  M[9] = 0.0;  // (2, 1)
+  M[10] = k5;  // (2, 2)
+  M[11] = 0.0;  // (2, 3)
+  M[12] = -k_I4zz;  // (3, 0)
+  M[13] = -k_I4zz;  // (3, 1)
+  M[14] = 0.0;  // (3, 2)
+  M[15] = k_I4zz;  // (3, 3)
+  V[0] = -s_j2*(-k6*t2 + t4*k7 + k5*(k_l1*t2 + t4*k_l2))*k_l1 + t5;  // j1
+  V[1] = t5;  // j2
+  V[2] = 0.0;  // j3
+  V[3] = 0.0;  // j4
+  G[0] = 0.0;  // j1
+  G[1] = 0.0;  // j2
+  G[2] = -k11;  // j3
+  G[3] = 0.0;  // j4
+  F[0] = (-t8*c_j2*k5 + s_j2*(s_j2*t6 + c_j2*t7)*k5)*k_l1 + t9 - (c_j2*t10 - s_j2*(-s_j4*f_ext[1] + c_j4*f_ext[0]))*k_l1
+      + k12*t6 + t11;  // j1
+  F[1] = t9 + t11;  // j2
+  F[2] = -base_acc[2]*k5 + f_ext[2];  // j3
+  F[3] = m_ext[2];  // j4
 }
 
+// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
+// positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
+// kg between prismatic ones, kg m between one of each.
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 2.8373470833333334;  // from I3zz, I4zz, I2zz, I1zz, m2, m1, m3, m4
   constexpr double k1 = 2.0109599999999999;  // l1*2*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k2 = 1.0054799999999999;  // l1*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k3 = 0.79756041666666699;  // I3zz + I4zz + I2zz + 0.0361*m2 + 0.1444*(m3 + m4)
-  constexpr double k4 = -0.0020800000000000003;  // -I4zz
-  constexpr double k5 = 3.7999999999999998;  // m3 + m4
   constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
+  constexpr double k5 = 3.7999999999999998;  // m3 + m4
   const double c_j2 = sin_cos(q[1]).c;
   const double t0 = c_j2*k2 + k3;
-  M[0] = k0 + c_j2*k1;
-  M[1] = t0;
-  M[2] = 0.0;
-  M[3] = k4;
-  M[4] = t0;
-  M[5] = k3;
-  M[6] = 0.0;
-  M[7] = k4;
-  M[8] = 0.0;
-  M[9] = 0.0;
-  M[10] = k5;
-  M[11] = 0.0;
-  M[12] = k4;
-  M[13] = k4;
-  M[14] = 0.0;
-  M[15] = k_I4zz;
+  M[0] = k0 + c_j2*k1;  // (0, 0)
+  M[1] = t0;  // (0, 1)
+  M[2] = 0.0;  // (0, 2)
+  M[3] = -k_I4zz;  // (0, 3)
+  M[4] = t0;  // (1, 0)
+  M[5] = k3;  // (1, 1)
+  M[6] = 0.0;  // (1, 2)
+  M[7] = -k_I4zz;  // (1, 3)
+  M[8] = 0.0;  // (2, 0)
+  M[9] = 0.0;  // (2, 1)
+  M[10] = k5;  // (2, 2)
+  M[11] = 0.0;  // (2, 3)
+  M[12] = -k_I4zz;  // (3, 0)
+  M[13] = -k_I4zz;  // (3, 1)
+  M[14] = 0.0;  // (3, 2)
+  M[15] = k_I4zz;  // (3, 3)
 }
 
+// G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
+// against gravity (N m revolute, N prismatic).
 void gravity(const double* q, double* G) noexcept {
   (void)q;
-  constexpr double k0 = -37.278000000000006;  // -g*m4 + -g*m3
-  G[0] = 0.0;
-  G[1] = 0.0;
-  G[2] = k0;
-  G[3] = 0.0;
+  constexpr double k0 = -37.278000000000006;  // -g*m4 - g*m3
+  G[0] = 0.0;  // j1
+  G[1] = 0.0;  // j2
+  G[2] = k0;  // j3
+  G[3] = 0.0;  // j4
 }
 
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
 void coriolis(const double* q, const double* qd, double* C) noexcept {
-  constexpr double k0 = -2.0109599999999999;  // -(l1*2*(l2/2*m2 + l2*(m3 + m4)))
+  constexpr double k0 = 2.0109599999999999;  // l1*2*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k1 = -1.0054799999999999;  // from l1, l2, m2, m3, m4
   constexpr double k2 = 1.0054799999999999;  // 0.5*(l1*2*(l2/2*m2 + l2*(m3 + m4)))
   const double s_j2 = sin_cos(q[1]).s;
-  const double t0 = s_j2*k0*0.5;
-  C[0] = t0*qd[1];
-  C[1] = t0*qd[0] + qd[1]*s_j2*k1;
-  C[2] = 0.0;
-  C[3] = 0.0;
-  C[4] = s_j2*k2*qd[0];
-  C[5] = 0.0;
-  C[6] = 0.0;
-  C[7] = 0.0;
-  C[8] = 0.0;
-  C[9] = 0.0;
-  C[10] = 0.0;
-  C[11] = 0.0;
-  C[12] = 0.0;
-  C[13] = 0.0;
-  C[14] = 0.0;
-  C[15] = 0.0;
+  const double t0 = -s_j2*k0*0.5;
+  C[0] = t0*qd[1];  // (0, 0)
+  C[1] = t0*qd[0] + qd[1]*s_j2*k1;  // (0, 1)
+  C[2] = 0.0;  // (0, 2)
+  C[3] = 0.0;  // (0, 3)
+  C[4] = s_j2*k2*qd[0];  // (1, 0)
+  C[5] = 0.0;  // (1, 1)
+  C[6] = 0.0;  // (1, 2)
+  C[7] = 0.0;  // (1, 3)
+  C[8] = 0.0;  // (2, 0)
+  C[9] = 0.0;  // (2, 1)
+  C[10] = 0.0;  // (2, 2)
+  C[11] = 0.0;  // (2, 3)
+  C[12] = 0.0;  // (3, 0)
+  C[13] = 0.0;  // (3, 1)
+  C[14] = 0.0;  // (3, 2)
+  C[15] = 0.0;  // (3, 3)
 }
 
+// p.d[k]: the terms of the kernels that depend on Params only (see Params::d).
 void update_params(Params& p) noexcept {
   (void)p;
 }

@@ -6,21 +6,22 @@
 
 namespace scara_ts80 {
 
+// tau (kDof) = M(q) qdd + V(q, qd) + G(q) + friction(qd): the joint forces (N m revolute, N prismatic)
+// that give the arm the accelerations qdd (rad/s^2 or m/s^2) at q (rad or m) and qd (rad/s or m/s),
+// with no tool wrench and a still base (dynamics() has both).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = 0.24676041666666676;  // I3zz + I2zz + 0.0361*m2
-  constexpr double k1 = -0.0020800000000000003;  // -I4zz
+  constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
   constexpr double k2 = 0.95000000000000018;  // l2/2*m2
   constexpr double k_l1 = 0.41999999999999998;  // l1
   constexpr double k_l2 = 0.38000000000000006;  // l2
   constexpr double k5 = 1.4440000000000002;  // l2*(m3 + m4)
-  constexpr double k6 = -0.41999999999999998;  // -l1
-  constexpr double k7 = 3.7999999999999998;  // m3 + m4
-  constexpr double k8 = 1.3694666666666664;  // I1zz + 0.0441*m1 + 0.1764*m2
-  constexpr double k9 = -9.8100000000000005;  // -g
-  constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
+  constexpr double k6 = 3.7999999999999998;  // m3 + m4
+  constexpr double k7 = 1.3694666666666664;  // I1zz + 0.0441*m1 + 0.1764*m2
+  constexpr double k_g = 9.8100000000000005;  // g
   const auto [s_j2, c_j2] = sin_cos(q[1]);
   const double t0 = qdd[0] + qdd[1];
   const double t1 = t0*k0;
@@ -29,78 +30,80 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t4 = s_j2*t3;
   const double t5 = c_j2*qdd[0]*k_l1;
   const double t6 = t4 + t5 + t0*k_l2;
-  const double t7 = (t2*k1 + k2*(t4 + t5)) + t6*k5;
+  const double t7 = (-t2*k_I4zz + k2*(t4 + t5)) + t6*k5;
   const double t8 = qd[1] + qd[0];
   const double t9 = t8*t8;
-  tau[0] = t1 + t7 + k6*(-c_j2*(t0*k2 + t6*k7) + s_j2*(t9*k2 + (c_j2*t3 + t9*k_l2 + qdd[0]*s_j2*k6)*k7)) + k8*qdd[0];
-  tau[1] = t1 + t7;
-  tau[2] = (k9 + qdd[2])*k7;
-  tau[3] = t2*k_I4zz;
+  tau[0] = t1 + t7 - k_l1*(-c_j2*(t0*k2 + t6*k6) + s_j2*(t9*k2 + (c_j2*t3 + t9*k_l2 - qdd[0]*s_j2*k_l1)*k6))
+      + k7*qdd[0];  // j1
+  tau[1] = t1 + t7;  // j2
+  tau[2] = (-k_g + qdd[2])*k6;  // j3
+  tau[3] = t2*k_I4zz;  // j4
 }
 
+// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
+// inverse_dynamics at (q, qd, qdd).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd) noexcept {
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
+                                  double* dtau_dqd) noexcept {
   constexpr double k_l1 = 0.41999999999999998;  // l1
-  constexpr double k1 = -0.41999999999999998;  // -l1
-  constexpr double k2 = 2.3940000000000001;  // l2/2*m2 + l2*(m3 + m4)
-  constexpr double k3 = 0.95000000000000018;  // l2/2*m2
-  constexpr double k4 = -3.7999999999999998;  // -(m3 + m4)
+  constexpr double k1 = 2.3940000000000001;  // l2/2*m2 + l2*(m3 + m4)
+  constexpr double k2 = 0.95000000000000018;  // l2/2*m2
+  constexpr double k3 = 3.7999999999999998;  // m3 + m4
   constexpr double k_l2 = 0.38000000000000006;  // l2
-  constexpr double k6 = 3.7999999999999998;  // m3 + m4
-  constexpr double k7 = -1.5959999999999999;  // -l1*(m3 + m4)
-  constexpr double k8 = -1.5959999999999999;  // -(l1*(m3 + m4))
-  constexpr double k9 = 1.9000000000000004;  // l2/2*m2*2
-  constexpr double k10 = 0.76000000000000012;  // l2*2
-  constexpr double k11 = 1.0054800000000002;  // l1*l2/2*m2 + l1*(l2*(m3 + m4))
-  constexpr double k12 = 2.0109599999999999;  // l1*(l2/2*m2*2 + l2*2*(m3 + m4))
+  constexpr double k5 = 1.5959999999999999;  // l1*(m3 + m4)
+  constexpr double k6 = 1.9000000000000004;  // l2/2*m2*2
+  constexpr double k7 = 0.76000000000000012;  // l2*2
+  constexpr double k8 = 1.0054800000000002;  // l1*l2/2*m2 + l1*(l2*(m3 + m4))
+  constexpr double k9 = 2.0109599999999999;  // l1*(l2/2*m2*2 + l2*2*(m3 + m4))
   const auto [s_j2, c_j2] = sin_cos(q[1]);
   const double t0 = qd[0]*qd[0];
   const double t1 = c_j2*k_l1*t0;
-  const double t2 = s_j2*k1;
+  const double t2 = -s_j2*k_l1;
   const double t3 = t2*qdd[0];
   const double t4 = t1 + t3;
-  const double t5 = t4*k2;
+  const double t5 = t4*k1;
   const double t6 = qd[1] + qd[0];
   const double t7 = t6*t6;
   const double t8 = qdd[0] + qdd[1];
   const double t9 = s_j2*t0 + c_j2*qdd[0];
   const double t10 = 2.0*qd[0];
   const double t11 = c_j2*t10;
-  const double t12 = k11*s_j2*t10;
-  dtau_dq[0] = 0.0;
-  dtau_dq[1] = t5 + (c_j2*(t7*k3 + t4*k4 + (t1 + t3 + t7*k_l2)*k6) + s_j2*(t8*k3 + k7*t9 + k6*(t8*k_l2 + k_l1*t9)))*k1;
-  dtau_dq[2] = 0.0;
-  dtau_dq[3] = 0.0;
-  dtau_dq[4] = 0.0;
-  dtau_dq[5] = t5;
-  dtau_dq[6] = 0.0;
-  dtau_dq[7] = 0.0;
-  dtau_dq[8] = 0.0;
-  dtau_dq[9] = 0.0;
-  dtau_dq[10] = 0.0;
-  dtau_dq[11] = 0.0;
-  dtau_dq[12] = 0.0;
-  dtau_dq[13] = 0.0;
-  dtau_dq[14] = 0.0;
-  dtau_dq[15] = 0.0;
-  dtau_dqd[0] = t2*(k8*t11 + t6*k9 + (k10*t6 + k_l1*t11)*k6) + t12;
-  dtau_dqd[1] = -k12*t6*s_j2;
-  dtau_dqd[2] = 0.0;
-  dtau_dqd[3] = 0.0;
-  dtau_dqd[4] = t12;
-  dtau_dqd[5] = 0.0;
-  dtau_dqd[6] = 0.0;
-  dtau_dqd[7] = 0.0;
-  dtau_dqd[8] = 0.0;
-  dtau_dqd[9] = 0.0;
-  dtau_dqd[10] = 0.0;
-  dtau_dqd[11] = 0.0;
-  dtau_dqd[12] = 0.0;
-  dtau_dqd[13] = 0.0;
-  dtau_dqd[14] = 0.0;
-  dtau_dqd[15] = 0.0;
+  const double t12 = k8*s_j2*t10;
+  dtau_dq[0] = 0.0;  // (0, 0)
+  dtau_dq[1] = t5 - (c_j2*(t7*k2 - t4*k3 + (t1 + t3 + t7*k_l2)*k3) + s_j2*(t8*k2 - k5*t9 + k3*(t8*k_l2 + k_l1*t9)))*
+      k_l1;  // (0, 1)
+  dtau_dq[2] = 0.0;  // (0, 2)
+  dtau_dq[3] = 0.0;  // (0, 3)
+  dtau_dq[4] = 0.0;  // (1, 0)
+  dtau_dq[5] = t5;  // (1, 1)
+  dtau_dq[6] = 0.0;  // (1, 2)
+  dtau_dq[7] = 0.0;  // (1, 3)
+  dtau_dq[8] = 0.0;  // (2, 0)
+  dtau_dq[9] = 0.0;  // (2, 1)
+  dtau_dq[10] = 0.0;  // (2, 2)
+  dtau_dq[11] = 0.0;  // (2, 3)
+  dtau_dq[12] = 0.0;  // (3, 0)
+  dtau_dq[13] = 0.0;  // (3, 1)
+  dtau_dq[14] = 0.0;  // (3, 2)
+  dtau_dq[15] = 0.0;  // (3, 3)
+  dtau_dqd[0] = t2*(-k5*t11 + t6*k6 + (k7*t6 + k_l1*t11)*k3) + t12;  // (0, 0)
+  dtau_dqd[1] = -k9*t6*s_j2;  // (0, 1)
+  dtau_dqd[2] = 0.0;  // (0, 2)
+  dtau_dqd[3] = 0.0;  // (0, 3)
+  dtau_dqd[4] = t12;  // (1, 0)
+  dtau_dqd[5] = 0.0;  // (1, 1)
+  dtau_dqd[6] = 0.0;  // (1, 2)
+  dtau_dqd[7] = 0.0;  // (1, 3)
+  dtau_dqd[8] = 0.0;  // (2, 0)
+  dtau_dqd[9] = 0.0;  // (2, 1)
+  dtau_dqd[10] = 0.0;  // (2, 2)
+  dtau_dqd[11] = 0.0;  // (2, 3)
+  dtau_dqd[12] = 0.0;  // (3, 0)
+  dtau_dqd[13] = 0.0;  // (3, 1)
+  dtau_dqd[14] = 0.0;  // (3, 2)
+  dtau_dqd[15] = 0.0;  // (3, 3)
 }
 
 }  // namespace scara_ts80

@@ -15,8 +15,10 @@ namespace scara_ts80 {
 // nearest the current configuration. The joints, in solution order:
 //   j3: 1 solution, linear in it: z of the tool position, chain cut at the base and before j3's motion
 //   j2: 2 solutions, A cos + B sin = C: the squared length of the position, chain cut at the base and after j3's motion
-//   j1: 1 solution, cos and sin from two equations: y of the tool position, chain cut at after j1's motion and after j3's motion; x of the tool position, chain cut at the base and after j3's motion
-//   j4: 1 solution, cos and sin from two equations: rotation entry (0, 0), chain cut at the base and after j2's motion; rotation entry (0, 1), chain cut at the base and after j2's motion
+//   j1: 1 solution, cos and sin from two equations: y of the tool position, chain cut at after j1's motion and after
+//     j3's motion; x of the tool position, chain cut at the base and after j3's motion
+//   j4: 1 solution, cos and sin from two equations: rotation entry (0, 0), chain cut at the base and after j2's
+//     motion; rotation entry (0, 1), chain cut at the base and after j2's motion
 inline constexpr int kIkSolutions = 2;
 inline constexpr bool kIkPositionOnly = false;
 // J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.

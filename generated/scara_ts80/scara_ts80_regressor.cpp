@@ -6,11 +6,12 @@
 
 namespace scara_ts80 {
 
+// Y (kDof x kNumBaseParams, row-major): inverse_dynamics(q, qd, qdd) = Y beta for the base
+// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written).
 void regressor(const double* q, const double* qd, const double* qdd, double* Y) noexcept {
-  constexpr double k0 = -0.41999999999999998;  // -l1
   constexpr double k_l1 = 0.41999999999999998;  // l1
   constexpr double k_l2 = 0.38000000000000006;  // l2
-  constexpr double k3 = -9.8100000000000005;  // -g
+  constexpr double k_g = 9.8100000000000005;  // g
   const auto [s_j2, c_j2] = sin_cos(q[1]);
   const auto [s_j4, c_j4] = sin_cos(q[3]);
   const double t0 = qdd[0] + qdd[1];
@@ -21,7 +22,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t5 = c_j2*qdd[0]*k_l1;
   const double t6 = t4 + t5;
   const double t7 = c_j2*t3;
-  const double t8 = qdd[0]*s_j2*k0;
+  const double t8 = -qdd[0]*s_j2*k_l1;
   const double t9 = t7 + t8;
   const double t10 = -qdd[1] - qdd[0] + qdd[3];
   const double t11 = -t10;
@@ -39,48 +40,48 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t23 = -t22;
   const double t24 = k_l2*t17;
   const double t25 = t19*k_l2;
-  Y[0] = qdd[0];
-  Y[1] = t0;
-  Y[2] = (-c_j2*t0 + s_j2*t2)*k0 + t6;
-  Y[3] = t9 + (s_j2*t0 + c_j2*t2)*k0;
-  Y[4] = t11;
-  Y[5] = (-c_j2*t16 + s_j2*t17)*k0 + t18 + t21;
-  Y[6] = t23 + k0*(-c_j2*t17 + s_j2*(t12 - t15)) + t24;
-  Y[7] = (s_j2*t20 - c_j2*t19)*k0 + t25;
-  Y[8] = 0.0;
-  Y[9] = t0;
-  Y[10] = t6;
-  Y[11] = t9;
-  Y[12] = t11;
-  Y[13] = t18 + t21;
-  Y[14] = t23 + t24;
-  Y[15] = t25;
-  Y[16] = 0.0;
-  Y[17] = 0.0;
-  Y[18] = 0.0;
-  Y[19] = 0.0;
-  Y[20] = 0.0;
-  Y[21] = 0.0;
-  Y[22] = 0.0;
-  Y[23] = k3 + qdd[2];
-  Y[24] = 0.0;
-  Y[25] = 0.0;
-  Y[26] = 0.0;
-  Y[27] = 0.0;
-  Y[28] = t10;
-  Y[29] = -t21;
-  Y[30] = t22;
-  Y[31] = 0.0;
+  Y[0] = qdd[0];  // (0, 0)
+  Y[1] = t0;  // (0, 1)
+  Y[2] = -(-c_j2*t0 + s_j2*t2)*k_l1 + t6;  // (0, 2)
+  Y[3] = t9 - (s_j2*t0 + c_j2*t2)*k_l1;  // (0, 3)
+  Y[4] = t11;  // (0, 4)
+  Y[5] = -(-c_j2*t16 + s_j2*t17)*k_l1 + t18 + t21;  // (0, 5)
+  Y[6] = t23 - k_l1*(-c_j2*t17 + s_j2*(t12 - t15)) + t24;  // (0, 6)
+  Y[7] = -(s_j2*t20 - c_j2*t19)*k_l1 + t25;  // (0, 7)
+  Y[8] = 0.0;  // (1, 0)
+  Y[9] = t0;  // (1, 1)
+  Y[10] = t6;  // (1, 2)
+  Y[11] = t9;  // (1, 3)
+  Y[12] = t11;  // (1, 4)
+  Y[13] = t18 + t21;  // (1, 5)
+  Y[14] = t23 + t24;  // (1, 6)
+  Y[15] = t25;  // (1, 7)
+  Y[16] = 0.0;  // (2, 0)
+  Y[17] = 0.0;  // (2, 1)
+  Y[18] = 0.0;  // (2, 2)
+  Y[19] = 0.0;  // (2, 3)
+  Y[20] = 0.0;  // (2, 4)
+  Y[21] = 0.0;  // (2, 5)
+  Y[22] = 0.0;  // (2, 6)
+  Y[23] = -k_g + qdd[2];  // (2, 7)
+  Y[24] = 0.0;  // (3, 0)
+  Y[25] = 0.0;  // (3, 1)
+  Y[26] = 0.0;  // (3, 2)
+  Y[27] = 0.0;  // (3, 3)
+  Y[28] = t10;  // (3, 4)
+  Y[29] = -t21;  // (3, 5)
+  Y[30] = t22;  // (3, 6)
+  Y[31] = 0.0;  // (3, 7)
 }
 
-void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y) noexcept {
+// Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
+// (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r).
+void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r,
+                         double* Y) noexcept {
   constexpr double k_l1 = 0.41999999999999998;  // l1
-  constexpr double k1 = -0.41999999999999998;  // -l1
   constexpr double k_l2 = 0.38000000000000006;  // l2
-  constexpr double k3 = -0.38000000000000006;  // -l2
-  constexpr double k4 = 0.15960000000000002;  // l2*l1
-  constexpr double k5 = -0.15960000000000002;  // -l2*l1
-  constexpr double k6 = -9.8100000000000005;  // -g + 0
+  constexpr double k2 = 0.15960000000000002;  // l2*l1
+  constexpr double k3 = -9.8100000000000005;  // -g + 0
   const auto [s_j2, c_j2] = sin_cos(q[1]);
   const auto [s_j4, c_j4] = sin_cos(q[3]);
   const double t0 = qdd_r[1] + qdd_r[0];
@@ -90,7 +91,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t4 = t3*t3;
   const double t5 = t4*s_j2;
   const double t6 = t5*k_l1;
-  const double t7 = s_j2*k1;
+  const double t7 = -s_j2*k_l1;
   const double t8 = -qd_r[0] + qd[0];
   const double t9 = qd[1] - qd_r[1];
   const double t10 = t8 + t9;
@@ -103,14 +104,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t17 = t16*t16;
   const double t18 = t7*qdd_r[0];
   const double t19 = t4*t1;
-  const double t20 = c_j2*k1;
+  const double t20 = -c_j2*k_l1;
   const double t21 = t12*t1;
   const double t22 = qdd_r[3] - qdd_r[1] - qdd_r[0];
   const double t23 = -t22;
   const double t24 = t2 + k_l2*t0;
   const double t25 = -s_j4*t18 + c_j4*t24;
-  const double t26 = t25 + k3*c_j4*t22;
-  const double t27 = t22*k1;
+  const double t26 = t25 - k_l2*c_j4*t22;
+  const double t27 = -t22*k_l1;
   const double t28 = qd_r[3] - t3 - t15 + qd[3];
   const double t29 = t28*t28;
   const double t30 = s_j4*k_l2;
@@ -134,40 +135,43 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t48 = t38*k_l2;
   const double t49 = s_j4*t24 + c_j4*t18;
   const double t50 = -t49 + t30*t22;
-  const double t51 = t5*k4;
+  const double t51 = t5*k2;
   const double t52 = t24*k_l2;
-  Y[0] = qdd_r[0];
-  Y[1] = t0;
-  Y[2] = t2 + t1*t0 + 0.25*(t6 - (t7*t11 + t14) + t7*t17);
-  Y[3] = t7*t0 + t18 + 0.25*(t19 + t17*t20 - (t11*t20 + t21));
-  Y[4] = t23;
-  Y[5] = t26 + (c_j2*c_j4 + s_j4*s_j2)*t27 + 0.25*(t33 - (t36 + (-c_j2*t37 + s_j2*t38)*k1 + t42) + (s_j2*t43 - c_j2*t44)*k1);
-  Y[6] = (t46 + (-s_j2*t44 - c_j2*t43)*k1 - (t47 + t48 + (-c_j2*t38 - s_j2*t37)*k1))*0.25 + t27*(-c_j2*s_j4 + s_j2*c_j4) + t50;
-  Y[7] = 0.25*((s_j2*t31 - t6*c_j2)*k1 + t51 - (k4*t13 + k1*(t39*s_j2 - c_j2*t14))) + (s_j2*t18 - c_j2*t24)*k1 + t52;
-  Y[8] = 0.0;
-  Y[9] = t0;
-  Y[10] = t2 + 0.25*(t6 + t12*t7);
-  Y[11] = 0.25*(t19 + t12*t20) + t18;
-  Y[12] = t23;
-  Y[13] = 0.25*(t33 - (t36 + t42)) + t26;
-  Y[14] = 0.25*(t46 - (t47 + t48)) + t50;
-  Y[15] = t52 + 0.25*(k5*t13 + t51);
-  Y[16] = 0.0;
-  Y[17] = 0.0;
-  Y[18] = 0.0;
-  Y[19] = 0.0;
-  Y[20] = 0.0;
-  Y[21] = 0.0;
-  Y[22] = 0.0;
-  Y[23] = k6 + qdd_r[2];
-  Y[24] = 0.0;
-  Y[25] = 0.0;
-  Y[26] = 0.0;
-  Y[27] = 0.0;
-  Y[28] = t22;
-  Y[29] = 0.25*(t40 - t32 + t41) - t25;
-  Y[30] = 0.25*(t47 + t45) + t49;
-  Y[31] = 0.0;
+  Y[0] = qdd_r[0];  // (0, 0)
+  Y[1] = t0;  // (0, 1)
+  Y[2] = t2 + t1*t0 + 0.25*(t6 - (t7*t11 + t14) + t7*t17);  // (0, 2)
+  Y[3] = t7*t0 + t18 + 0.25*(t19 + t17*t20 - (t11*t20 + t21));  // (0, 3)
+  Y[4] = t23;  // (0, 4)
+  Y[5] = t26 + (c_j2*c_j4 + s_j4*s_j2)*t27 + 0.25*(t33 - (t36 - (-c_j2*t37 + s_j2*t38)*k_l1 + t42)
+                                                   - (s_j2*t43 - c_j2*t44)*k_l1);  // (0, 5)
+  Y[6] = (t46 - (-s_j2*t44 - c_j2*t43)*k_l1 - (t47 + t48 - (-c_j2*t38 - s_j2*t37)*k_l1))*0.25
+      + t27*(-c_j2*s_j4 + s_j2*c_j4) + t50;  // (0, 6)
+  Y[7] = 0.25*(-(s_j2*t31 - t6*c_j2)*k_l1 + t51 - (k2*t13 - k_l1*(t39*s_j2 - c_j2*t14))) - (s_j2*t18 - c_j2*t24)*k_l1
+      + t52;  // (0, 7)
+  Y[8] = 0.0;  // (1, 0)
+  Y[9] = t0;  // (1, 1)
+  Y[10] = t2 + 0.25*(t6 + t12*t7);  // (1, 2)
+  Y[11] = 0.25*(t19 + t12*t20) + t18;  // (1, 3)
+  Y[12] = t23;  // (1, 4)
+  Y[13] = 0.25*(t33 - (t36 + t42)) + t26;  // (1, 5)
+  Y[14] = 0.25*(t46 - (t47 + t48)) + t50;  // (1, 6)
+  Y[15] = t52 + 0.25*(-k2*t13 + t51);  // (1, 7)
+  Y[16] = 0.0;  // (2, 0)
+  Y[17] = 0.0;  // (2, 1)
+  Y[18] = 0.0;  // (2, 2)
+  Y[19] = 0.0;  // (2, 3)
+  Y[20] = 0.0;  // (2, 4)
+  Y[21] = 0.0;  // (2, 5)
+  Y[22] = 0.0;  // (2, 6)
+  Y[23] = k3 + qdd_r[2];  // (2, 7)
+  Y[24] = 0.0;  // (3, 0)
+  Y[25] = 0.0;  // (3, 1)
+  Y[26] = 0.0;  // (3, 2)
+  Y[27] = 0.0;  // (3, 3)
+  Y[28] = t22;  // (3, 4)
+  Y[29] = 0.25*(t40 - t32 + t41) - t25;  // (3, 5)
+  Y[30] = 0.25*(t47 + t45) + t49;  // (3, 6)
+  Y[31] = 0.0;  // (3, 7)
 }
 
 }  // namespace scara_ts80

@@ -111,7 +111,9 @@ inline constexpr const char* kBaseParamNames[kNumBaseParams] = {
     "m_3 + m_4",
 };
 // base_parameters(kFullParamDefaults).
-inline constexpr double kBaseParamDefaults[kNumBaseParams] = {1.3694666666666666, 0.24676041666666676, 0.95000000000000018, 0.0, 0.0020800000000000003, 0.0, 0.0, 3.7999999999999998};
+inline constexpr double kBaseParamDefaults[kNumBaseParams] =
+    {1.3694666666666666, 0.24676041666666676, 0.95000000000000018, 0.0, 0.0020800000000000003, 0.0, 0.0,
+     3.7999999999999998};
 
 inline void base_parameters(const double* pi, double* beta) noexcept {
   beta[0] = pi[4] + 0.1764*pi[33];
@@ -129,6 +131,7 @@ inline void base_parameters(const double* pi, double* beta) noexcept {
 void regressor(const double* q, const double* qd, const double* qdd, double* Y) noexcept;
 // Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
 // (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r).
-void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y) noexcept;
+void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r,
+                         double* Y) noexcept;
 
 }  // namespace scara_ts80

@@ -25,12 +25,15 @@ struct Kernels {
   static constexpr int kToolFrame = ur3::kToolFrame;
   using Params = ur3::Params;
   static void transforms(const double* q, double* T, const Params& p) noexcept { (void)p; ur3::transforms(q, T); }
-  static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
-                       double* M, double* V, double* G, double* F, const Params& p) noexcept {
-    (void)p; ur3::dynamics(q, qd, base_acc, f_ext, m_ext, M, V, G, F);
+  static void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext,
+                       const double* m_ext, double* M, double* V, double* G, double* F, const Params& p) noexcept {
+    (void)p;
+    ur3::dynamics(q, qd, base_acc, f_ext, m_ext, M, V, G, F);
   }
-  static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {
-    (void)p; ur3::inverse_dynamics(q, qd, qdd, tau);
+  static void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau,
+                               const Params& p) noexcept {
+    (void)p;
+    ur3::inverse_dynamics(q, qd, qdd, tau);
   }
   static void mass_matrix(const double* q, double* M, const Params& p) noexcept { (void)p; ur3::mass_matrix(q, M); }
   static void gravity(const double* q, double* G, const Params& p) noexcept { (void)p; ur3::gravity(q, G); }
@@ -40,25 +43,59 @@ struct Kernels {
   static constexpr bool kHasJacobianTool = true;
   static void jacobian_tool(const double* q, double* J, const Params& p) noexcept { (void)p; ur3::jacobian_tool(q, J); }
   static constexpr bool kHasFrameJacobians = true;
-  static void frame_jacobians(const double* q, double* J, const Params& p) noexcept { (void)p; ur3::frame_jacobians(q, J); }
+  static void frame_jacobians(const double* q, double* J, const Params& p) noexcept {
+    (void)p;
+    ur3::frame_jacobians(q, J);
+  }
   static constexpr bool kHasFrameJacobiansLocal = true;
-  static void frame_jacobians_local(const double* q, double* J, const Params& p) noexcept { (void)p; ur3::frame_jacobians_local(q, J); }
+  static void frame_jacobians_local(const double* q, double* J, const Params& p) noexcept {
+    (void)p;
+    ur3::frame_jacobians_local(q, J);
+  }
   static constexpr bool kHasJacobianDot = true;
-  static void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, const Params& p) noexcept { (void)p; ur3::jacobian_dot(q, qd, Jd, Jdqd); }
+  static void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, const Params& p) noexcept {
+    (void)p;
+    ur3::jacobian_dot(q, qd, Jd, Jdqd);
+  }
   static constexpr bool kHasCoriolis = true;
-  static void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept { (void)p; ur3::coriolis(q, qd, C); }
+  static void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept {
+    (void)p;
+    ur3::coriolis(q, qd, C);
+  }
   static constexpr bool kHasForwardDynamics = true;
-  static void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd, const Params& p) noexcept { (void)p; ur3::forward_dynamics(q, qd, tau, qdd); }
+  static void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd,
+                               const Params& p) noexcept {
+    (void)p;
+    ur3::forward_dynamics(q, qd, tau, qdd);
+  }
   static constexpr bool kHasInverseDynamicsDerivatives = true;
-  static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd, const Params& p) noexcept { (void)p; ur3::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd); }
+  static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
+                                           double* dtau_dqd, const Params& p) noexcept {
+    (void)p;
+    ur3::inverse_dynamics_derivatives(q, qd, qdd, dtau_dq, dtau_dqd);
+  }
   static constexpr bool kHasForwardDynamicsDerivatives = true;
-  static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept { (void)p; ur3::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv); }
+  static void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd,
+                                           double* dqdd_dq, double* dqdd_dqd, double* Minv, const Params& p) noexcept {
+    (void)p;
+    ur3::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv);
+  }
   static constexpr bool kHasRegressor = true;
-  static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept { (void)p; ur3::regressor(q, qd, qdd, Y); }
+  static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept {
+    (void)p;
+    ur3::regressor(q, qd, qdd, Y);
+  }
   static constexpr bool kHasRegressorPassivity = true;
-  static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y, const Params& p) noexcept { (void)p; ur3::regressor_passivity(q, qd, qd_r, qdd_r, Y); }
+  static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y,
+                                  const Params& p) noexcept {
+    (void)p;
+    ur3::regressor_passivity(q, qd, qd_r, qdd_r, Y);
+  }
   static constexpr bool kHasInverseKinematics = true;
-  static void inverse_kinematics(const double* target, double* q_sol, double* reach, const Params& p) noexcept { (void)p; ur3::inverse_kinematics(target, q_sol, reach); }
+  static void inverse_kinematics(const double* target, double* q_sol, double* reach, const Params& p) noexcept {
+    (void)p;
+    ur3::inverse_kinematics(target, q_sol, reach);
+  }
   static constexpr const bool* kPrismatic = ur3::kPrismatic;  // per joint
   static constexpr int kIkSolutions = ur3::kIkSolutions;
   static constexpr bool kIkPositionOnly = ur3::kIkPositionOnly;

@@ -11,6 +11,7 @@ namespace ur3 {
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept;
 // qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and
 // Minv = d qdd / d tau = M^-1.
-void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv) noexcept;
+void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
+                                  double* dqdd_dqd, double* Minv) noexcept;
 
 }  // namespace ur3

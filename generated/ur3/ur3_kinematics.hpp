@@ -13,12 +13,18 @@ namespace ur3 {
 // target (squared lengths admit spurious ones, and an unreachable target gives clamped ones):
 // runtime::control::ClosedFormIk checks them, moves angles by whole turns, and picks the one
 // nearest the current configuration. The joints, in solution order:
-//   shoulder_pan: 2 solutions, A cos + B sin = C: y of the tool position, chain cut at after shoulder_pan's motion and before wrist_3's motion
-//   wrist_2: 2 solutions, A cos + B sin = C: rotation entry (1, 1), chain cut at after shoulder_pan's motion and after wrist_2's motion
-//   wrist_3: 1 solution, cos and sin from two equations: rotation entry (2, 1), chain cut at the base and after shoulder_pan's motion; rotation entry (1, 0), chain cut at after shoulder_pan's motion and after wrist_3's motion
-//   elbow: 2 solutions, A cos + B sin = C: the squared length of the position, chain cut at before shoulder_lift's motion and before wrist_2's motion
-//   shoulder_lift: 1 solution, cos and sin from two equations: x of the tool position, chain cut at the base and before wrist_2's motion; z of the tool position, chain cut at the base and before wrist_2's motion
-//   wrist_1: 1 solution, cos and sin from two equations: rotation entry (2, 1), chain cut at the base and after wrist_2's motion; rotation entry (0, 1), chain cut at after shoulder_lift's motion and after wrist_2's motion
+//   shoulder_pan: 2 solutions, A cos + B sin = C: y of the tool position, chain cut at after shoulder_pan's motion
+//     and before wrist_3's motion
+//   wrist_2: 2 solutions, A cos + B sin = C: rotation entry (1, 1), chain cut at after shoulder_pan's motion and
+//     after wrist_2's motion
+//   wrist_3: 1 solution, cos and sin from two equations: rotation entry (2, 1), chain cut at the base and after
+//     shoulder_pan's motion; rotation entry (1, 0), chain cut at after shoulder_pan's motion and after wrist_3's motion
+//   elbow: 2 solutions, A cos + B sin = C: the squared length of the position, chain cut at before shoulder_lift's
+//     motion and before wrist_2's motion
+//   shoulder_lift: 1 solution, cos and sin from two equations: x of the tool position, chain cut at the base and
+//     before wrist_2's motion; z of the tool position, chain cut at the base and before wrist_2's motion
+//   wrist_1: 1 solution, cos and sin from two equations: rotation entry (2, 1), chain cut at the base and after
+//     wrist_2's motion; rotation entry (0, 1), chain cut at after shoulder_lift's motion and after wrist_2's motion
 inline constexpr int kIkSolutions = 8;
 inline constexpr bool kIkPositionOnly = false;
 // J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.

@@ -15,12 +15,14 @@ inline constexpr int kFrames = 7;
 inline constexpr int kToolFrame = 6;  // the tool's index
 
 // Joint names, base to tip (the independent coordinates q).
-inline constexpr const char* kJointNames[kDof] = {"shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"};
+inline constexpr const char* kJointNames[kDof] = {"shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2",
+                                                  "wrist_3"};
 // true for prismatic joints (coordinate in metres), false for revolute (radians).
 inline constexpr bool kPrismatic[kDof] = {false, false, false, false, false, false};
 
 // Frame names, in transforms() order.
-inline constexpr const char* kFrameNames[kFrames] = {"shoulder", "upper_arm", "forearm", "wrist_1", "wrist_2", "wrist_3", "tool"};
+inline constexpr const char* kFrameNames[kFrames] = {"shoulder", "upper_arm", "forearm", "wrist_1", "wrist_2",
+                                                     "wrist_3", "tool"};
 // Frame indices by name: T + 16 * frame::NAME is that frame's pose in transforms()' output.
 namespace frame {
 inline constexpr int shoulder = 0;
