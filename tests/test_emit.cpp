@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "gendyn/driver.hpp"
+#include "gendyn/emit/wrap.hpp"
 #include "gendyn/model/load.hpp"
 
 using namespace gendyn;
@@ -405,7 +406,7 @@ TEST_CASE("p.d slots say what they hold where they are declared, computed and re
     }
     // Read: every kernel that reads p.d[k] lists it.
     int reads = 0;
-    for (const std::string& name : {"dynamics", "inverse_dynamics", "mass_matrix", "gravity", "coriolis", "forward_dynamics", "regressor"}) {
+    for (const char* name : {"dynamics", "inverse_dynamics", "mass_matrix", "gravity", "coriolis", "forward_dynamics", "regressor"}) {
       const std::string body = kernel_body(all_cpp, name);
       for (int k = 0; k < slots; ++k)
         if (body.find("p.d[" + std::to_string(k) + "]") != std::string::npos) {
@@ -471,4 +472,50 @@ TEST_CASE("matrix outputs carry their (row, col) and vector outputs their joint 
       CHECK(std::regex_search(tbody, std::regex(fmt::format(R"(\n  T\[{}\] = [^;]*;  // {} \({}, {}\)\n)", k, frame, (k % 16) / 4, k % 4))));
     }
   }
+}
+
+TEST_CASE("line wrapping moves line breaks only", "[emit][readable]") {
+  // Removing the breaks and indents a wrap added (and joining the literals it split) gives back
+  // the input; every line fits; short comments stay beside their code.
+  auto squash = [](std::string s) {
+    std::size_t i = 0;
+    while ((i = s.find("\"\n")) != std::string::npos) s.erase(i, s.find('"', i + 2) - i + 1);  // "ab "\n  "c" -> "ab c"
+    std::erase_if(s, [](char c) { return c == ' ' || c == '\n'; });
+    return s;
+  };
+  std::string sum = "  const double t5 = ";
+  for (int i = 0; i < 40; ++i) sum += (i ? " + " : "") + fmt::format("k{}*(s_q{} - c_q{}*t{})", i, i % 6, i % 5, i);
+  sum += ";";
+  const std::string lines[] = {
+      sum,
+      "  M[7] = " + sum.substr(20) + "  // (2, 1)",
+      "void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, "
+      "double* dqdd_dqd, double* Minv, const Params& p) noexcept;",
+      "    \"Izz_2 - 0.059341 m_2 - 0.059341 m_3 - 0.059341 m_4 - 0.059341 m_5 - 0.059341 m_6 - 0.059341 m_7 - 0.059341 m_8 - 0.059341 m_9 - 0.059341 m_10\",",
+      "//   wrist_3: 1 solution, cos and sin from two equations: rotation entry (2, 1), chain cut at the base and after "
+      "shoulder_pan's motion; rotation entry (1, 0)",
+      "#define GENDYN_A_LONG_MACRO_THAT_MUST_NOT_BE_BROKEN(x) ((x) + (x) + (x) + (x) + (x) + (x) + (x) + (x) + (x) + (x) + (x))",
+  };
+  for (const std::string& line : lines) {
+    INFO(line);
+    const std::string w = emit::wrap_lines(line);
+    INFO(w);
+    if (line[0] == '#') {
+      CHECK(w == line);
+      continue;
+    }
+    CHECK(w.find('\n') != std::string::npos);
+    for (const std::string& l : lines_of(w)) CHECK(l.size() <= 120);
+    if (line.rfind("//", 0) == 0) {  // a comment: its words, every line a comment
+      std::string words;
+      for (const std::string& l : lines_of(w)) {
+        CHECK(l.rfind("//", 0) == 0);
+        words += l.substr(2) + " ";
+      }
+      CHECK(squash(words) == squash(line.substr(2)));
+    } else {
+      CHECK(squash(w) == squash(line));
+    }
+  }
+  CHECK_THAT(emit::wrap_lines(lines[1]), Catch::EndsWith(";  // (2, 1)"));
 }
