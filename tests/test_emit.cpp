@@ -1,15 +1,20 @@
 // Emission: deterministic bytes, banner, and the shape the house style promises.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 
 #include <sys/wait.h>
 
+#include <fmt/format.h>
+
 #include "gendyn/driver.hpp"
+#include "gendyn/emit/wrap.hpp"
 #include "gendyn/model/load.hpp"
 
 using namespace gendyn;
@@ -197,4 +202,320 @@ TEST_CASE("the raw stage counts the same outputs as the kernel, friction include
       CHECK((rep->stages[0].second.other > 0) == friction);
     }
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Generated code a student can read (issue 15): checked on the shipped output, generated/, which
+// generated_is_current keeps equal to what the generator writes now.
+namespace {
+
+struct Shipped {
+  std::string name;
+  std::filesystem::path yaml, dir;  // models/NAME.yaml, generated/NAME/
+};
+
+std::vector<Shipped> shipped_models() {
+  namespace fs = std::filesystem;
+  std::vector<Shipped> out;
+  for (const auto& e : fs::directory_iterator(GENDYN_MODELS_DIR))
+    if (e.path().extension() == ".yaml") {
+      const std::string name = e.path().stem().string();
+      out.push_back({name, e.path(), fs::path(GENDYN_SOURCE_DIR) / "generated" / name});
+    }
+  std::sort(out.begin(), out.end(), [](const Shipped& a, const Shipped& b) { return a.name < b.name; });
+  REQUIRE(out.size() >= 9);
+  return out;
+}
+
+// The definition of kernel `name` in a generated source: from "void name(" at the start of a line
+// to the "}" that closes it at the start of a line ("" if there is none).
+std::string kernel_body(const std::string& cpp, const std::string& name) {
+  const std::string head = "\nvoid " + name + "(";
+  const std::size_t b = cpp.find(head);
+  if (b == std::string::npos) return "";
+  const std::size_t e = cpp.find("\n}\n", b);
+  return cpp.substr(b + 1, e == std::string::npos ? std::string::npos : e - b);
+}
+
+}  // namespace
+
+TEST_CASE("friction coefficients keep the joint and coefficient they came from", "[emit][readable]") {
+  // Every coefficient of every joint's friction law, named "JOINT.FIELD" beside its constant (a
+  // parameter's value also says which fields it fills: "T1.viscous+ = T1.viscous- = f1"), in
+  // every kernel that computes friction; the band's velocity too, which enters negated.
+  int checked = 0;
+  for (const Shipped& s : shipped_models()) {
+    const auto m = model::load_model(s.yaml.string());
+    const std::string dyn = slurp(s.dir / (s.name + "_dynamics.cpp")), inv = slurp(s.dir / (s.name + "_inverse_dynamics.cpp")),
+                      fwd = slurp(s.dir / (s.name + "_forward_dynamics.cpp"));
+    for (const auto& [kernel, body] : {std::pair{"dynamics", kernel_body(dyn, "dynamics")},
+                                       std::pair{"inverse_dynamics", kernel_body(inv, "inverse_dynamics")},
+                                       std::pair{"forward_dynamics", kernel_body(fwd, "forward_dynamics")}}) {
+      REQUIRE_FALSE(body.empty());
+      for (int ji : m.independent_joints()) {
+        const model::Joint& j = m.joints[static_cast<std::size_t>(ji)];
+        const model::Friction& f = j.friction;
+        if (!f.present) continue;
+        const std::vector<std::pair<const char*, const model::Quantity*>> fields = {
+            {"viscous+", &f.viscous_pos}, {"viscous-", &f.viscous_neg}, {"coulomb+", &f.coulomb_pos},
+            {"coulomb-", &f.coulomb_neg}, {"band_velocity", &f.band_velocity}, {"band_slope", &f.band_slope}};
+        for (const auto& [field, q] : fields) {
+          const bool band = std::string(field).rfind("band", 0) == 0;
+          if ((band && !f.has_band) || q->value == 0.0 || q->depends_on_symbolic) continue;
+          INFO(s.name << " " << kernel << ": " << j.name << "." << field);
+          CHECK_THAT(body, Catch::Contains(j.name + "." + field));
+          ++checked;
+        }
+      }
+    }
+  }
+  CHECK(checked > 100);
+}
+
+namespace {
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// A constant's origin without its sign, for comparing two constants' comments: "-(a + b)" is
+// "a + b" negated, "-0.02*I3zz" is "0.02*I3zz" negated, "-(-(x))" is x. Only a leading sign in
+// front of a single term (or of a whole bracket) counts; "-a + b" is an origin of its own.
+std::string unsigned_origin(std::string s) {
+  auto single_term = [](const std::string& t) {
+    int depth = 0;
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      depth += t[i] == '(' ? 1 : t[i] == ')' ? -1 : 0;
+      if (depth == 0 && (t[i] == '+' || t[i] == '-') && t[i - 1] == ' ' && i + 1 < t.size() && t[i + 1] == ' ') return false;
+    }
+    return true;
+  };
+  auto whole_bracket = [](const std::string& t) {
+    if (t.size() < 2 || t.front() != '(' || t.back() != ')') return false;
+    int depth = 0;
+    for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+      depth += t[i] == '(' ? 1 : t[i] == ')' ? -1 : 0;
+      if (depth == 0) return false;
+    }
+    return true;
+  };
+  for (;;) {
+    if (whole_bracket(s)) s = s.substr(1, s.size() - 2);
+    else if (!s.empty() && s[0] == '-' && single_term(s)) s = s.substr(1);
+    else return s;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("every line of every generated file of every shipped model fits in 120 characters", "[emit][readable]") {
+  int files = 0;
+  for (const Shipped& s : shipped_models())
+    for (const auto& e : std::filesystem::directory_iterator(s.dir)) {
+      ++files;
+      const std::vector<std::string> lines = lines_of(slurp(e.path()));
+      CHECK(lines.size() > 1);
+      for (std::size_t i = 0; i < lines.size(); ++i)
+        if (lines[i].size() > 120) FAIL_CHECK(e.path().filename().string() << ":" << i + 1 << " has " << lines[i].size() << " characters");
+    }
+  CHECK(files >= 9 * 16);
+  // A model's own long expressions too: the tree form (every output one expression) is wrapped.
+  auto m = model::load_model(GENDYN_MODELS_DIR "/puma3_simplified.yaml");
+  GenerateOptions tree;
+  tree.tree = true;
+  tree.kernels = {};
+  for (const auto& f : generate(m, tree).files) {
+    const std::vector<std::string> lines = lines_of(f.content);
+    for (std::size_t i = 0; i < lines.size(); ++i)
+      if (lines[i].size() > 120) FAIL_CHECK("--tree " << f.name << ":" << i + 1 << " has " << lines[i].size() << " characters");
+  }
+}
+
+TEST_CASE("no kernel declares one constant twice with opposite signs", "[emit][readable]") {
+  // One declaration per constant; its negation is written -k. Two constants of one kernel with
+  // the same magnitude and the same origin (up to sign) are one constant declared twice.
+  const std::regex decl(R"(^  constexpr double (\w+) = (-?)([0-9.e+-]+);  // (.*)$)");
+  int kernels = 0, constants = 0;
+  for (const Shipped& s : shipped_models())
+    for (const auto& e : std::filesystem::directory_iterator(s.dir)) {
+      if (e.path().extension() != ".cpp") continue;
+      std::map<std::pair<std::string, std::string>, std::string> seen;  // (magnitude, origin) -> name
+      for (const std::string& line : lines_of(slurp(e.path()))) {
+        if (line.rfind("void ", 0) == 0) {
+          seen.clear();
+          ++kernels;
+        }
+        std::smatch d;
+        if (!std::regex_match(line, d, decl)) continue;
+        ++constants;
+        const auto key = std::make_pair(d[3].str(), unsigned_origin(d[4].str()));
+        INFO(e.path().filename().string() << ": " << line);
+        auto [it, fresh] = seen.emplace(key, d[1].str());
+        if (!fresh) FAIL_CHECK(d[1].str() << " repeats " << it->second);
+      }
+    }
+  CHECK(kernels > 100);
+  CHECK(constants > 500);
+}
+
+TEST_CASE("every kernel has a doc comment and the dynamics' say their equation and units", "[emit][readable]") {
+  int declarations = 0;
+  for (const Shipped& s : shipped_models())
+    for (const auto& e : std::filesystem::directory_iterator(s.dir)) {
+      const std::string ext = e.path().extension().string(), name = e.path().filename().string();
+      if ((ext != ".hpp" && ext != ".cpp") || name.find("_eigen") != std::string::npos) continue;
+      const std::vector<std::string> lines = lines_of(slurp(e.path()));
+      for (std::size_t i = 0; i < lines.size(); ++i) {
+        if (lines[i].rfind("void ", 0) != 0) continue;
+        ++declarations;
+        INFO(name << ":" << i + 1 << ": " << lines[i]);
+        CHECK((i > 0 && lines[i - 1].rfind("// ", 0) == 0));
+      }
+    }
+  CHECK(declarations >= 9 * 2 * 17);
+  // The core five: the equation they are parts of, the layout, the units.
+  for (const Shipped& s : shipped_models()) {
+    INFO(s.name);
+    const std::string dyn = slurp(s.dir / (s.name + "_dynamics.hpp")), inv = slurp(s.dir / (s.name + "_inverse_dynamics.hpp")),
+                      tr = slurp(s.dir / (s.name + "_transforms.hpp"));
+    CHECK_THAT(dyn, Catch::Contains("// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F") && Catch::Contains("M[r*kDof + c]") &&
+                        Catch::Contains("N m") && Catch::Contains("kg m^2") && Catch::Contains("m/s^2"));
+    CHECK_THAT(dyn, Catch::Contains("// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F") &&
+                        Catch::Contains("// G (kDof) of tau = M qdd + V + G(q) + F"));
+    CHECK_THAT(inv, Catch::Contains("// tau (kDof) = M(q) qdd + V(q, qd) + G(q) + friction(qd)") && Catch::Contains("rad/s^2"));
+    CHECK_THAT(tr, Catch::Contains("// T (kFrames 4x4 poses in the base frame, row-major, 16 each)"));
+  }
+}
+
+TEST_CASE("p.d slots say what they hold where they are declared, computed and read", "[emit][readable]") {
+  auto check = [](const std::string& model, const std::string& header, const std::string& dynamics_cpp, const std::string& all_cpp) {
+    INFO(model);
+    std::smatch n;
+    REQUIRE(std::regex_search(header, n, std::regex(R"(double d\[(\d+)\] = \{)")));
+    const int slots = std::stoi(n[1].str());
+    CHECK(slots > 0);
+    for (int k = 0; k < slots; ++k) {
+      INFO("d[" << k << "]");
+      // Declared: the default value and what it is.
+      CHECK(std::regex_search(header, std::regex("\n      -?[0-9][^,\n]*,  // d\\[" + std::to_string(k) + "\\] = \\S")));
+      // Computed: update_params() writes it with the same note.
+      CHECK(std::regex_search(kernel_body(dynamics_cpp, "update_params"), std::regex("\n  p\\.d\\[" + std::to_string(k) + "\\] = [^;]*;  // \\S")));
+    }
+    // Read: every kernel that reads p.d[k] lists it.
+    int reads = 0;
+    for (const char* name : {"dynamics", "inverse_dynamics", "mass_matrix", "gravity", "coriolis", "forward_dynamics", "regressor"}) {
+      const std::string body = kernel_body(all_cpp, name);
+      for (int k = 0; k < slots; ++k)
+        if (body.find("p.d[" + std::to_string(k) + "]") != std::string::npos) {
+          INFO(name << " reads p.d[" << k << "]");
+          CHECK(std::regex_search(body, std::regex("\n  //   p\\.d\\[" + std::to_string(k) + "\\] = \\S")));
+          ++reads;
+        }
+    }
+    CHECK(reads > 0);
+  };
+  {
+    const std::filesystem::path dir = std::filesystem::path(GENDYN_SOURCE_DIR) / "generated" / "report_rrr";
+    std::string all;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".cpp") all += slurp(e.path());
+    check("report_rrr", slurp(dir / "report_rrr_model.hpp"), slurp(dir / "report_rrr_dynamics.cpp"), all);
+  }
+  {  // Every inertial parameter a runtime input: many slots, long ones summarised.
+    auto m = model::load_model(GENDYN_MODELS_DIR "/puma3_simplified.yaml");
+    GenerateOptions o;
+    o.symbolic_inertial = true;
+    o.kernels = {"coriolis", "forward_dynamics"};
+    const auto r = generate(m, o);
+    std::string header, dyn, all;
+    for (const auto& f : r.files) {
+      if (f.name == "puma3_simplified_model.hpp") header = f.content;
+      if (f.name == "puma3_simplified_dynamics.cpp") dyn = f.content;
+      if (f.name.ends_with(".cpp")) all += f.content;
+    }
+    check("puma3_simplified --symbolic=inertial", header, dyn, all);
+  }
+}
+
+TEST_CASE("matrix outputs carry their (row, col) and vector outputs their joint or frame", "[emit][readable]") {
+  for (const Shipped& s : shipped_models()) {
+    INFO(s.name);
+    const auto m = model::load_model(s.yaml.string());
+    const std::vector<int> ind = m.independent_joints();
+    const int n = static_cast<int>(ind.size());
+    const std::string dyn = slurp(s.dir / (s.name + "_dynamics.cpp")), inv = slurp(s.dir / (s.name + "_inverse_dynamics.cpp")),
+                      tr = slurp(s.dir / (s.name + "_transforms.cpp"));
+    // Every entry of M, in dynamics() and mass_matrix(): M[r*n + c] = ...;  // (r, c)
+    for (const char* kernel : {"dynamics", "mass_matrix"}) {
+      const std::string body = kernel_body(dyn, kernel);
+      for (int k = 0; k < n * n; ++k) {
+        INFO(kernel << " M[" << k << "]");
+        CHECK(std::regex_search(body, std::regex(fmt::format(R"(\n  M\[{}\] = [^;]*;  // \({}, {}\)\n)", k, k / n, k % n))));
+      }
+    }
+    // Vectors by joint name: V, G, F of dynamics(), tau of inverse_dynamics().
+    for (int i = 0; i < n; ++i) {
+      const std::string joint = m.joints[static_cast<std::size_t>(ind[static_cast<std::size_t>(i)])].name;
+      INFO("joint " << i << " " << joint);
+      for (const char* v : {"V", "G", "F"})
+        CHECK(std::regex_search(kernel_body(dyn, "dynamics"), std::regex(fmt::format(R"(\n  {}\[{}\] = [^;]*;  // {}\n)", v, i, joint))));
+      CHECK(std::regex_search(kernel_body(inv, "inverse_dynamics"), std::regex(fmt::format(R"(\n  tau\[{}\] = [^;]*;  // {}\n)", i, joint))));
+    }
+    // T by frame: T[16*f + 4*r + c] = ...;  // FRAME (r, c) for the first frame and the tool.
+    const std::string tbody = kernel_body(tr, "transforms");
+    for (int k : {0, 5, 11, 16 * n + 3}) {
+      const std::string frame = k / 16 < n ? m.links[static_cast<std::size_t>(k / 16)].name : m.tool.name;
+      INFO("T[" << k << "] " << frame);
+      CHECK(std::regex_search(tbody, std::regex(fmt::format(R"(\n  T\[{}\] = [^;]*;  // {} \({}, {}\)\n)", k, frame, (k % 16) / 4, k % 4))));
+    }
+  }
+}
+
+TEST_CASE("line wrapping moves line breaks only", "[emit][readable]") {
+  // Removing the breaks and indents a wrap added (and joining the literals it split) gives back
+  // the input; every line fits; short comments stay beside their code.
+  auto squash = [](std::string s) {
+    std::size_t i = 0;
+    while ((i = s.find("\"\n")) != std::string::npos) s.erase(i, s.find('"', i + 2) - i + 1);  // "ab "\n  "c" -> "ab c"
+    std::erase_if(s, [](char c) { return c == ' ' || c == '\n'; });
+    return s;
+  };
+  std::string sum = "  const double t5 = ";
+  for (int i = 0; i < 40; ++i) sum += (i ? " + " : "") + fmt::format("k{}*(s_q{} - c_q{}*t{})", i, i % 6, i % 5, i);
+  sum += ";";
+  const std::string lines[] = {
+      sum,
+      "  M[7] = " + sum.substr(20) + "  // (2, 1)",
+      "void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, "
+      "double* dqdd_dqd, double* Minv, const Params& p) noexcept;",
+      "    \"Izz_2 - 0.059341 m_2 - 0.059341 m_3 - 0.059341 m_4 - 0.059341 m_5 - 0.059341 m_6 - 0.059341 m_7 - 0.059341 m_8 - 0.059341 m_9 - 0.059341 m_10\",",
+      "//   wrist_3: 1 solution, cos and sin from two equations: rotation entry (2, 1), chain cut at the base and after "
+      "shoulder_pan's motion; rotation entry (1, 0)",
+      "#define GENDYN_A_LONG_MACRO_THAT_MUST_NOT_BE_BROKEN(x) ((x) + (x) + (x) + (x) + (x) + (x) + (x) + (x) + (x) + (x) + (x))",
+  };
+  for (const std::string& line : lines) {
+    INFO(line);
+    const std::string w = emit::wrap_lines(line);
+    INFO(w);
+    if (line[0] == '#') {
+      CHECK(w == line);
+      continue;
+    }
+    CHECK(w.find('\n') != std::string::npos);
+    for (const std::string& l : lines_of(w)) CHECK(l.size() <= 120);
+    if (line.rfind("//", 0) == 0) {  // a comment: its words, every line a comment
+      std::string words;
+      for (const std::string& l : lines_of(w)) {
+        CHECK(l.rfind("//", 0) == 0);
+        words += l.substr(2) + " ";
+      }
+      CHECK(squash(words) == squash(line.substr(2)));
+    } else {
+      CHECK(squash(w) == squash(line));
+    }
+  }
+  CHECK_THAT(emit::wrap_lines(lines[1]), Catch::EndsWith(";  // (2, 1)"));
 }

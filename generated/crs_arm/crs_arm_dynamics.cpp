@@ -6,257 +6,266 @@
 
 namespace crs_arm {
 
+// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute
+// joint, N at a prismatic one). M (kDof x kDof, row-major, M[r*kDof + c]): the mass matrix, symmetric,
+// reflected rotor inertia N^2 J_m on its diagonal (kg m^2, kg m or kg by the joints' kinds). V (kDof):
+// Coriolis and centrifugal forces. G (kDof): gravity, the forces that hold the arm still. F (kDof):
+// friction(qd) + J^T [f_ext; m_ext] + the base acceleration's share. q in rad or m, qd in rad/s or m/s;
+// base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);
+// f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,
+// the moment about the tool-frame origin.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
+void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
+              double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.022816316;  // -0.3*I2zz + 0.015575*m2 + 0.8*I2zz + 0.064516*m3
-  constexpr double k1 = -0.0087560047120094249;  // -(-0.3*I3zz + 0.0248*m3 + 0.8*I3zz)
-  constexpr double k2 = -0.00016175981151962302;  // -0.02*I3zz
-  constexpr double k3 = 0.00016175981151962302;  // 0.02*I3zz
-  constexpr double k4 = -0.0076;  // -((lc3 - l3 + l3)*m3*l2)
-  constexpr double k5 = 0.00028734735999999994;  // 0.02*I2zz
-  constexpr double k6 = 0.054975594951470433;  // from m2, m3, I3zz, I2zz, J1
-  constexpr double k7 = -0.0152;  // -((lc3 - l3 + l3)*m3*l2*2)
-  constexpr double k8 = -8.087990575981151e-05;  // -0.01*I3zz
-  constexpr double k9 = -0.00024263971727943453;  // -0.03*I3zz
-  constexpr double k10 = -0.00043102103999999986;  // -0.03*I2zz
-  constexpr double k11 = 0.00024263971727943453;  // 0.03*I3zz
-  constexpr double k12 = 0.00014367367999999997;  // 0.01*I2zz
-  constexpr double k13 = 0.042799999999999998;  // 0.015575*m2 + 0.0248*m3 + I3zz + 0.064516*m3 + I2zz
-  constexpr double k14 = 0.012800000000000001;  // 0.0248*m3 + I3zz
-  constexpr double k15 = 0.0152;  // (((lc3 - l3 + l3)*m3)*2)*l2
-  constexpr double k16 = 8.087990575981151e-05;  // 0.01*I3zz
-  constexpr double k17 = -0.029999999999999999;  // -(0.015575*m2 + 0.064516*m3 + I2zz)
-  constexpr double k18 = 0.00043102103999999986;  // 0.03*I2zz
-  constexpr double k19 = -0.022816316;  // -(-0.3*I2zz + 0.015575*m2 + 0.8*I2zz + 0.064516*m3)
-  constexpr double k20 = -0.00028734735999999994;  // -0.02*I2zz
-  constexpr double k21 = 0.0087560047120094249;  // -0.3*I3zz + 0.0248*m3 + 0.8*I3zz
-  constexpr double k22 = -0.00014367367999999997;  // -0.01*I2zz
-  constexpr double k23 = -0.029921259842519685;  // -((lc3 - l3 + l3)*m3)
-  constexpr double k24 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
-  constexpr double k25 = -0.254;  // -l2
+  constexpr double k1 = 0.0087560047120094249;  // -0.3*I3zz + 0.0248*m3 + 0.8*I3zz
+  constexpr double k2 = 0.00016175981151962302;  // 0.02*I3zz
+  constexpr double k3 = 0.0076;  // (lc3 - l3 + l3)*m3*l2
+  constexpr double k4 = 0.00028734735999999994;  // 0.02*I2zz
+  constexpr double k5 = 0.054975594951470433;  // from m2, m3, I3zz, I2zz, J1
+  constexpr double k6 = 0.0152;  // (lc3 - l3 + l3)*m3*l2*2
+  constexpr double k7 = 8.087990575981151e-05;  // 0.01*I3zz
+  constexpr double k8 = 0.00024263971727943453;  // 0.03*I3zz
+  constexpr double k9 = 0.00043102103999999986;  // 0.03*I2zz
+  constexpr double k10 = 0.00014367367999999997;  // 0.01*I2zz
+  constexpr double k11 = 0.042799999999999998;  // 0.015575*m2 + 0.0248*m3 + I3zz + 0.064516*m3 + I2zz
+  constexpr double k12 = 0.012800000000000001;  // 0.0248*m3 + I3zz
+  constexpr double k13 = 0.0152;  // (((lc3 - l3 + l3)*m3)*2)*l2
+  constexpr double k14 = 0.029999999999999999;  // 0.015575*m2 + 0.064516*m3 + I2zz
+  constexpr double k15 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
   constexpr double k_l2 = 0.254;  // l2
-  constexpr double k27 = -0.73794000000000015;  // gravity.z*((lc2 - l2 + l2)*m2 + m3*l2)
-  constexpr double k28 = -9.8000000000000007;  // gravity.z
-  constexpr double k29 = 9.8000000000000007;  // -gravity.z
-  constexpr double k30 = 0.26000000000000001;  // q1.viscous+
-  constexpr double k31 = 0.40000000000000002;  // q1.coulomb+
-  constexpr double k32 = -0.38;  // q1.coulomb-
-  constexpr double k33 = 0.25;  // q1.viscous-
-  constexpr double k34 = 3.6000000000000001;  // q1.band_slope
-  constexpr double k35 = 0.075300000000000006;  // (lc2 - l2 + l2)*m2 + m3*l2
+  constexpr double k17 = -0.73794000000000015;  // gravity.z*((lc2 - l2 + l2)*m2 + m3*l2)
+  constexpr double k18 = -9.8000000000000007;  // gravity.z
+  constexpr double k19 = 0.089999999999999997;  // q1.band_velocity
+  constexpr double k20 = 0.26000000000000001;  // q1.viscous+
+  constexpr double k21 = 0.40000000000000002;  // q1.coulomb+
+  constexpr double k22 = -0.38;  // q1.coulomb-
+  constexpr double k23 = 0.25;  // q1.viscous-
+  constexpr double k24 = 3.6000000000000001;  // q1.band_slope
+  constexpr double k25 = 0.075300000000000006;  // (lc2 - l2 + l2)*m2 + m3*l2
   constexpr double k_l3 = 0.254;  // l3
-  constexpr double k37 = 0.22;  // q2.viscous+
-  constexpr double k38 = 0.42999999999999999;  // q2.coulomb+
-  constexpr double k39 = -0.42999999999999999;  // q2.coulomb-
-  constexpr double k40 = 0.27500000000000002;  // q2.viscous-
-  constexpr double k41 = 3.6000000000000001;  // q2.band_slope
-  constexpr double k42 = 0.40000000000000002;  // q3.coulomb+
-  constexpr double k43 = 0.28999999999999998;  // q3.viscous+
-  constexpr double k44 = -0.40000000000000002;  // q3.coulomb-
-  constexpr double k45 = 0.28999999999999998;  // q3.viscous-
-  constexpr double k46 = 3.6000000000000001;  // q3.band_slope
+  constexpr double k27 = 0.049000000000000002;  // q2.band_velocity
+  constexpr double k28 = 0.22;  // q2.viscous+
+  constexpr double k29 = 0.42999999999999999;  // q2.coulomb+
+  constexpr double k30 = -0.42999999999999999;  // q2.coulomb-
+  constexpr double k31 = 0.27500000000000002;  // q2.viscous-
+  constexpr double k32 = 3.6000000000000001;  // q2.band_slope
+  constexpr double k33 = 0.049000000000000002;  // q3.band_velocity
+  constexpr double k34 = 0.40000000000000002;  // q3.coulomb+
+  constexpr double k35 = 0.28999999999999998;  // q3.viscous+
+  constexpr double k36 = -0.40000000000000002;  // q3.coulomb-
+  constexpr double k37 = 0.28999999999999998;  // q3.viscous-
+  constexpr double k38 = 3.6000000000000001;  // q3.band_slope
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const auto [s_q1, c_q1] = sin_cos(q[0]);
-  const double t0 = s_q3*k1 + k2*c_q3;
-  const double t1 = c_q3*k3*s_q3;
-  const double t2 = c_q3*k4 + k5;
-  const double t3 = c_q3*k1 + k3*s_q3;
-  const double t4 = k7*s_q3;
-  const double t5 = -c_q2*(c_q2*(k0 - s_q3*t0 + t1) + (t2 - t3*s_q3 + k3*(c_q3*c_q3))*s_q2) + k6 + ((t4 + c_q3*t3 + t1)*s_q2 - c_q2*(k2*(s_q3*s_q3) + t2 - c_q3*t0))*s_q2;
-  const double t6 = k8*c_q3;
-  const double t7 = s_q3*k9;
-  const double t8 = k8*s_q3;
-  const double t9 = c_q3*k11;
-  const double t10 = -(-c_q2*(t6 + t7 + k10) + s_q2*(t8 + t9 + k12));
+  const double t0 = -s_q3*k1 - k2*c_q3;
+  const double t1 = c_q3*k2*s_q3;
+  const double t2 = -c_q3*k3 + k4;
+  const double t3 = -c_q3*k1 + k2*s_q3;
+  const double t4 = -k6*s_q3;
+  const double t5 = -c_q2*(c_q2*(k0 - s_q3*t0 + t1) + (t2 - t3*s_q3 + k2*(c_q3*c_q3))*s_q2) + k5
+      + ((t4 + c_q3*t3 + t1)*s_q2 - c_q2*(-k2*(s_q3*s_q3) + t2 - c_q3*t0))*s_q2;
+  const double t6 = -k7*c_q3;
+  const double t7 = -s_q3*k8;
+  const double t8 = -k7*s_q3;
+  const double t9 = c_q3*k8;
+  const double t10 = -(-c_q2*(t6 + t7 - k9) + s_q2*(t8 + t9 + k10));
   const double t11 = -(s_q2*(t8 + t9) - (t6 + t7)*c_q2);
-  const double t12 = k4*s_q3 + k14;
+  const double t12 = -k3*s_q3 + k12;
   const double t13 = (c_q2*s_q3 + s_q2*c_q3)*qd[0];
   const double t14 = qd[1] + qd[2];
   const double t15 = t13*t14;
-  const double t16 = t13*k2 + k8*t14;
+  const double t16 = -t13*k2 - k7*t14;
   const double t17 = s_q2*s_q3;
   const double t18 = c_q2*c_q3;
   const double t19 = (t17 - t18)*qd[0];
-  const double t20 = t19*k16 + t13*k9 + t14*k14;
+  const double t20 = t19*k7 - t13*k8 + t14*k12;
   const double t21 = t19*t14;
-  const double t22 = t15*k2 + t16*t14 + t20*t19 + t21*k1;
-  const double t23 = qd[1]*k17 + (c_q2*k18 + s_q2*k12)*qd[0];
+  const double t22 = -t15*k2 + t16*t14 + t20*t19 - t21*k1;
+  const double t23 = -qd[1]*k14 + (c_q2*k9 + s_q2*k10)*qd[0];
   const double t24 = c_q2*qd[0];
-  const double t25 = (k19*c_q2 + s_q2*k20)*qd[0] + qd[1]*k10;
+  const double t25 = (-k0*c_q2 - s_q2*k4)*qd[0] - qd[1]*k9;
   const double t26 = s_q2*qd[0];
-  const double t27 = t13*k21 + k2*t19 + t14*k11;
-  const double t28 = t21*k2 + t13*t20 + qd[1]*k7*t24 + t27*t14;
-  const double t29 = qd[1]*k22;
-  const double t30 = k20*t24;
-  const double t31 = (t15*k15 + t22*c_q3 + t23*t24 + qd[1]*(t25 + t26*k20) - s_q3*t28)*s_q2 - c_q2*(qd[1]*(t29 + t30 + (s_q2*k0 + c_q2*k20)*qd[0]) - t22*s_q3 - c_q3*t28 + t23*t26);
+  const double t27 = t13*k1 - k2*t19 + t14*k8;
+  const double t28 = -t21*k2 + t13*t20 - qd[1]*k6*t24 + t27*t14;
+  const double t29 = -qd[1]*k10;
+  const double t30 = -k4*t24;
+  const double t31 = (t15*k13 + t22*c_q3 + t23*t24 + qd[1]*(t25 - t26*k4) - s_q3*t28)*s_q2
+      - c_q2*(qd[1]*(t29 + t30 + (s_q2*k0 - c_q2*k4)*qd[0]) - t22*s_q3 - c_q3*t28 + t23*t26);
   const double t32 = qd[0]*qd[0];
-  const double t33 = (k_l2*c_q3*(qd[1]*qd[1] + t32*(s_q2*s_q2)) + c_q2*k_l2*t17*t32)*k24 + (-t27*t19 + (t15*k16 + t13*t16));
-  const double t34 = t21*k11;
-  const double t35 = k24*(k28*t18 + t17*k29);
+  const double t33 = (k_l2*c_q3*(qd[1]*qd[1] + t32*(s_q2*s_q2)) + c_q2*k_l2*t17*t32)*k15
+      + (-t27*t19 + (t15*k7 + t13*t16));
+  const double t34 = t21*k8;
+  const double t35 = k15*(k18*t18 - t17*k18);
   const double t36 = base_acc[0]*s_q1 - base_acc[1]*c_q1;
   const double t37 = -m_ext[1] + f_ext[2]*k_l3;
-  const double t38 = t18*t36*k23 + ((-0.089999999999999997) + qd[0] > 0.0 ? k30*qd[0] + k31 : (-qd[0] + (-0.089999999999999997) > 0.0 ? k32 + k33*qd[0] : qd[0]*k34)) - s_q2*t36*(s_q3*k23 + k35) - (-c_q2*(-s_q3*m_ext[0] + c_q3*t37) - (-s_q3*t37 + f_ext[2]*k_l2 - c_q3*m_ext[0])*s_q2);
+  const double t38 = -t18*t36*k15 + (-k19 + qd[0] > 0.0 ? k20*qd[0] + k21
+                                     : (-k19 - qd[0] > 0.0 ? k22 + k23*qd[0] : qd[0]*k24)) - s_q2*t36*(-s_q3*k15 + k25)
+      - (-c_q2*(-s_q3*m_ext[0] + c_q3*t37) - (-s_q3*t37 + f_ext[2]*k_l2 - c_q3*m_ext[0])*s_q2);
   const double t39 = m_ext[2] + f_ext[1]*k_l3;
   const double t40 = base_acc[1]*s_q1 + c_q1*base_acc[0];
   const double t41 = base_acc[2]*s_q2 - c_q2*t40;
   const double t42 = -s_q3*t41 + c_q3*(base_acc[2]*c_q2 + s_q2*t40);
-  const double t43 = (-s_q3*f_ext[1] + c_q3*f_ext[0])*k_l2 + t39 + (qd[1] + (-0.049000000000000002) > 0.0 ? qd[1]*k37 + k38 : ((-0.049000000000000002) - qd[1] > 0.0 ? k39 + qd[1]*k40 : qd[1]*k41)) - (k35*t41 + k24*t42);
-  const double t44 = t42*k23 + t39 + ((-0.049000000000000002) + qd[2] > 0.0 ? k42 + k43*qd[2] : ((-0.049000000000000002) - qd[2] > 0.0 ? k44 + qd[2]*k45 : k46*qd[2]));
-  M[0] = t5;
-  M[1] = t10;
-  M[2] = t11;
-  M[3] = t10;
-  M[4] = t4 + k13;
-  M[5] = t12;
-  M[6] = t11;
-  M[7] = t12;
-  M[8] = k14;
-  V[0] = -t31;
-  V[1] = (t13*t19*s_q3*k23 + c_q3*k24*(t19*t19 + t14*t14))*k25 + t33 + ((t25 + qd[1]*k18)*s_q2 + (-(t29 + t30) + t29)*c_q2)*qd[0] + t34;
-  V[2] = t33 + t34;
-  G[0] = 0.0;
-  G[1] = s_q2*k27 + t35;
-  G[2] = t35;
-  F[0] = t38;
-  F[1] = t43;
-  F[2] = t44;
+  const double t43 = (qd[1] - k27 > 0.0 ? qd[1]*k28 + k29 : (-qd[1] - k27 > 0.0 ? k30 + qd[1]*k31 : qd[1]*k32))
+      + (-s_q3*f_ext[1] + c_q3*f_ext[0])*k_l2 + t39 - (k25*t41 + k15*t42);
+  M[0] = t5;  // (0, 0)
+  M[1] = t10;  // (0, 1)
+  M[2] = t11;  // (0, 2)
+  M[3] = t10;  // (1, 0)
+  M[4] = t4 + k11;  // (1, 1)
+  M[5] = t12;  // (1, 2)
+  M[6] = t11;  // (2, 0)
+  M[7] = t12;  // (2, 1)
+  M[8] = k12;  // (2, 2)
+  V[0] = -t31;  // q1
+  V[1] = -(-t13*t19*s_q3*k15 + c_q3*k15*(t19*t19 + t14*t14))*k_l2 + t33
+      + ((t25 + qd[1]*k9)*s_q2 + (-(t29 + t30) + t29)*c_q2)*qd[0] + t34;  // q2
+  V[2] = t33 + t34;  // q3
+  G[0] = 0.0;  // q1
+  G[1] = s_q2*k17 + t35;  // q2
+  G[2] = t35;  // q3
+  F[0] = t38;  // q1
+  F[1] = t43;  // q2
+  F[2] = (qd[2] - k33 > 0.0 ? k34 + k35*qd[2] : (-qd[2] - k33 > 0.0 ? k36 + qd[2]*k37 : k38*qd[2])) - t42*k15
+      + t39;  // q3
 }
 
+// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
+// positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
+// kg between prismatic ones, kg m between one of each.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 0.022816316;  // -0.3*I2zz + 0.015575*m2 + 0.8*I2zz + 0.064516*m3
-  constexpr double k1 = -0.0087560047120094249;  // -(-0.3*I3zz + 0.0248*m3 + 0.8*I3zz)
-  constexpr double k2 = -0.00016175981151962302;  // -0.02*I3zz
-  constexpr double k3 = 0.00016175981151962302;  // 0.02*I3zz
-  constexpr double k4 = -0.0076;  // -((lc3 - l3 + l3)*m3*l2)
-  constexpr double k5 = 0.00028734735999999994;  // 0.02*I2zz
-  constexpr double k6 = 0.054975594951470433;  // from m2, m3, I3zz, I2zz, J1
-  constexpr double k7 = -0.0152;  // -((lc3 - l3 + l3)*m3*l2*2)
-  constexpr double k8 = -8.087990575981151e-05;  // -0.01*I3zz
-  constexpr double k9 = -0.00024263971727943453;  // -0.03*I3zz
-  constexpr double k10 = -0.00043102103999999986;  // -0.03*I2zz
-  constexpr double k11 = 0.00024263971727943453;  // 0.03*I3zz
-  constexpr double k12 = 0.00014367367999999997;  // 0.01*I2zz
-  constexpr double k13 = 0.042799999999999998;  // 0.015575*m2 + 0.0248*m3 + I3zz + 0.064516*m3 + I2zz
-  constexpr double k14 = 0.012800000000000001;  // 0.0248*m3 + I3zz
+  constexpr double k1 = 0.0087560047120094249;  // -0.3*I3zz + 0.0248*m3 + 0.8*I3zz
+  constexpr double k2 = 0.00016175981151962302;  // 0.02*I3zz
+  constexpr double k3 = 0.0076;  // (lc3 - l3 + l3)*m3*l2
+  constexpr double k4 = 0.00028734735999999994;  // 0.02*I2zz
+  constexpr double k5 = 0.054975594951470433;  // from m2, m3, I3zz, I2zz, J1
+  constexpr double k6 = 0.0152;  // (lc3 - l3 + l3)*m3*l2*2
+  constexpr double k7 = 8.087990575981151e-05;  // 0.01*I3zz
+  constexpr double k8 = 0.00024263971727943453;  // 0.03*I3zz
+  constexpr double k9 = 0.00043102103999999986;  // 0.03*I2zz
+  constexpr double k10 = 0.00014367367999999997;  // 0.01*I2zz
+  constexpr double k11 = 0.042799999999999998;  // 0.015575*m2 + 0.0248*m3 + I3zz + 0.064516*m3 + I2zz
+  constexpr double k12 = 0.012800000000000001;  // 0.0248*m3 + I3zz
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
-  const double t0 = s_q3*k1 + k2*c_q3;
-  const double t1 = c_q3*k3*s_q3;
-  const double t2 = c_q3*k4 + k5;
-  const double t3 = c_q3*k1 + k3*s_q3;
-  const double t4 = k7*s_q3;
-  const double t5 = -c_q2*(c_q2*(k0 - s_q3*t0 + t1) + (t2 - t3*s_q3 + k3*(c_q3*c_q3))*s_q2) + k6 + ((t4 + c_q3*t3 + t1)*s_q2 - c_q2*(k2*(s_q3*s_q3) + t2 - c_q3*t0))*s_q2;
-  const double t6 = k8*c_q3;
-  const double t7 = s_q3*k9;
-  const double t8 = k8*s_q3;
-  const double t9 = c_q3*k11;
-  const double t10 = -(-c_q2*(t6 + t7 + k10) + s_q2*(t8 + t9 + k12));
+  const double t0 = -s_q3*k1 - k2*c_q3;
+  const double t1 = c_q3*k2*s_q3;
+  const double t2 = -c_q3*k3 + k4;
+  const double t3 = -c_q3*k1 + k2*s_q3;
+  const double t4 = -k6*s_q3;
+  const double t5 = -c_q2*(c_q2*(k0 - s_q3*t0 + t1) + (t2 - t3*s_q3 + k2*(c_q3*c_q3))*s_q2) + k5
+      + ((t4 + c_q3*t3 + t1)*s_q2 - c_q2*(-k2*(s_q3*s_q3) + t2 - c_q3*t0))*s_q2;
+  const double t6 = -k7*c_q3;
+  const double t7 = -s_q3*k8;
+  const double t8 = -k7*s_q3;
+  const double t9 = c_q3*k8;
+  const double t10 = -(-c_q2*(t6 + t7 - k9) + s_q2*(t8 + t9 + k10));
   const double t11 = -(s_q2*(t8 + t9) - (t6 + t7)*c_q2);
-  const double t12 = k4*s_q3 + k14;
-  M[0] = t5;
-  M[1] = t10;
-  M[2] = t11;
-  M[3] = t10;
-  M[4] = t4 + k13;
-  M[5] = t12;
-  M[6] = t11;
-  M[7] = t12;
-  M[8] = k14;
+  const double t12 = -k3*s_q3 + k12;
+  M[0] = t5;  // (0, 0)
+  M[1] = t10;  // (0, 1)
+  M[2] = t11;  // (0, 2)
+  M[3] = t10;  // (1, 0)
+  M[4] = t4 + k11;  // (1, 1)
+  M[5] = t12;  // (1, 2)
+  M[6] = t11;  // (2, 0)
+  M[7] = t12;  // (2, 1)
+  M[8] = k12;  // (2, 2)
 }
 
+// G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
+// against gravity (N m revolute, N prismatic).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
   constexpr double k1 = -9.8000000000000007;  // gravity.z
-  constexpr double k2 = 9.8000000000000007;  // -gravity.z
-  constexpr double k3 = -0.73794000000000015;  // gravity.z*((lc2 - l2 + l2)*m2 + m3*l2)
+  constexpr double k2 = -0.73794000000000015;  // gravity.z*((lc2 - l2 + l2)*m2 + m3*l2)
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
-  const double t0 = k0*(k1*c_q2*c_q3 + s_q2*k2*s_q3);
-  G[0] = 0.0;
-  G[1] = t0 + s_q2*k3;
-  G[2] = t0;
+  const double t0 = k0*(k1*c_q2*c_q3 - s_q2*k1*s_q3);
+  G[0] = 0.0;  // q1
+  G[1] = t0 + s_q2*k2;  // q2
+  G[2] = t0;  // q3
 }
 
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void coriolis(const double* q, const double* qd, double* C) noexcept {
-  constexpr double k0 = 0.0076;  // -(-((lc3 - l3 + l3)*m3*l2))
-  constexpr double k1 = -0.00032351962303924604;  // -0.02*I3zz*2
-  constexpr double k2 = -0.0087560047120094249;  // -(-0.3*I3zz + 0.0248*m3 + 0.8*I3zz)
+  constexpr double k0 = 0.0076;  // (lc3 - l3 + l3)*m3*l2
+  constexpr double k1 = 0.00032351962303924604;  // 0.02*I3zz*2
+  constexpr double k2 = 0.0087560047120094249;  // -0.3*I3zz + 0.0248*m3 + 0.8*I3zz
   constexpr double k3 = 0.00016175981151962302;  // 0.02*I3zz
-  constexpr double k4 = 0.0087560047120094249;  // -(-(-0.3*I3zz + 0.0248*m3 + 0.8*I3zz))
-  constexpr double k5 = -0.00016175981151962302;  // -0.02*I3zz
-  constexpr double k6 = -0.0152;  // -((lc3 - l3 + l3)*m3*l2*2)
-  constexpr double k7 = -0.0076;  // -((lc3 - l3 + l3)*m3*l2)
-  constexpr double k8 = 0.00028734735999999994;  // 0.02*I2zz
-  constexpr double k9 = 0.022816316;  // -0.3*I2zz + 0.015575*m2 + 0.8*I2zz + 0.064516*m3
-  constexpr double k10 = -8.087990575981151e-05;  // -0.01*I3zz
-  constexpr double k11 = -0.00024263971727943453;  // -0.03*I3zz
-  constexpr double k12 = 0.00024263971727943453;  // 0.03*I3zz
-  constexpr double k13 = 8.087990575981151e-05;  // 0.01*I3zz
-  constexpr double k14 = -0.00043102103999999986;  // -0.03*I2zz
-  constexpr double k15 = 0.00014367367999999997;  // 0.01*I2zz
-  constexpr double k16 = -0.0076;  // (-((lc3 - l3 + l3)*m3*l2) + -((lc3 - l3 + l3)*m3*l2))*0.5
-  constexpr double k17 = 0.0076;  // ((lc3 - l3 + l3)*m3*l2*2)*0.5
+  constexpr double k4 = 0.0152;  // (lc3 - l3 + l3)*m3*l2*2
+  constexpr double k5 = 0.00028734735999999994;  // 0.02*I2zz
+  constexpr double k6 = 0.022816316;  // -0.3*I2zz + 0.015575*m2 + 0.8*I2zz + 0.064516*m3
+  constexpr double k7 = 8.087990575981151e-05;  // 0.01*I3zz
+  constexpr double k8 = 0.00024263971727943453;  // 0.03*I3zz
+  constexpr double k9 = 0.00043102103999999986;  // 0.03*I2zz
+  constexpr double k10 = 0.00014367367999999997;  // 0.01*I2zz
+  constexpr double k11 = -0.0076;  // (-((lc3 - l3 + l3)*m3*l2) - ((lc3 - l3 + l3)*m3*l2))*0.5
+  constexpr double k12 = 0.0076;  // ((lc3 - l3 + l3)*m3*l2*2)*0.5
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
-  const double t0 = c_q3*k2 + k3*s_q3;
+  const double t0 = -c_q3*k2 + k3*s_q3;
   const double t1 = c_q3*t0;
-  const double t2 = (k0*s_q3 + k1*c_q3*s_q3) - t1;
+  const double t2 = (k0*s_q3 - k1*c_q3*s_q3) - t1;
   const double t3 = c_q3*k3;
-  const double t4 = t3 + k4*s_q3;
+  const double t4 = t3 + k2*s_q3;
   const double t5 = -t0*s_q3;
-  const double t6 = t5 + (k5*s_q3*s_q3 + c_q3*t3);
-  const double t7 = s_q3*k2 + k5*c_q3;
+  const double t6 = t5 + (-k3*s_q3*s_q3 + c_q3*t3);
+  const double t7 = -s_q3*k2 - k3*c_q3;
   const double t8 = -c_q3*t7;
   const double t9 = s_q3*t7;
-  const double t10 = c_q3*k6;
+  const double t10 = -c_q3*k4;
   const double t11 = -c_q2*(s_q2*(t2 - s_q3*t4) + (t6 + t8)*c_q2) + s_q2*(-(t2 + t9)*c_q2 + s_q2*(t6 + t10 + c_q3*t4));
   const double t12 = t3*s_q3;
-  const double t13 = k6*s_q3 + t12 + t1;
-  const double t14 = c_q3*k7 + k8;
-  const double t15 = k5*(s_q3*s_q3) + t14 + t8;
+  const double t13 = -k4*s_q3 + t12 + t1;
+  const double t14 = -c_q3*k0 + k5;
+  const double t15 = -k3*(s_q3*s_q3) + t14 + t8;
   const double t16 = t14 + t5 + k3*(c_q3*c_q3);
-  const double t17 = t12 + k9 - t9;
-  const double t18 = s_q2*(c_q2*t13 + s_q2*t15 + t16*s_q2 + c_q2*t17) + c_q2*(s_q2*t13 - c_q2*t15 - (t16*c_q2 - s_q2*t17));
-  const double t19 = k10*c_q3;
-  const double t20 = s_q3*k11;
+  const double t17 = t12 + k6 - t9;
+  const double t18 = s_q2*(c_q2*t13 + s_q2*t15 + t16*s_q2 + c_q2*t17)
+      + c_q2*(s_q2*t13 - c_q2*t15 - (t16*c_q2 - s_q2*t17));
+  const double t19 = -k7*c_q3;
+  const double t20 = -s_q3*k8;
   const double t21 = (t19 + t20)*s_q2;
-  const double t22 = k10*s_q3;
-  const double t23 = c_q3*k12;
+  const double t22 = -k7*s_q3;
+  const double t23 = c_q3*k8;
   const double t24 = c_q2*(t22 + t23);
   const double t25 = -(t21 + t24);
-  const double t26 = t21 - c_q2*(s_q3*k13 + c_q3*k11);
+  const double t26 = t21 - c_q2*(s_q3*k7 - c_q3*k8);
   const double t27 = -t26;
   const double t28 = t25 + t27;
-  const double t29 = s_q2*(t19 + t20 + k14);
-  const double t30 = c_q2*(t22 + t23 + k15);
+  const double t29 = s_q2*(t19 + t20 - k9);
+  const double t30 = c_q2*(t22 + t23 + k10);
   const double t31 = t29 + t30;
-  const double t32 = (-0.5)*qd[0];
+  const double t32 = -0.5*qd[0];
   const double t33 = -t31 + t29 + t30;
   const double t34 = t21 + t27 + t24;
   const double t35 = (t26 + t25)*0.5;
-  C[0] = (qd[2]*t11 + qd[1]*t18)*0.5;
-  C[1] = (t18*qd[0] + t28*qd[2])*0.5 - t31*qd[1];
-  C[2] = (qd[1]*t28 + t11*qd[0])*0.5 - t26*qd[2];
-  C[3] = t18*t32 + (t33*qd[1] + t34*qd[2])*0.5;
-  C[4] = 0.5*(qd[2]*t10 + t33*qd[0]);
-  C[5] = k16*c_q3*qd[2] + (qd[1]*t10 + t34*qd[0])*0.5;
-  C[6] = t32*t11 + qd[1]*t35;
-  C[7] = t35*qd[0] + qd[1]*c_q3*k17;
-  C[8] = 0.0;
+  C[0] = (qd[2]*t11 + qd[1]*t18)*0.5;  // (0, 0)
+  C[1] = (t18*qd[0] + t28*qd[2])*0.5 - t31*qd[1];  // (0, 1)
+  C[2] = (qd[1]*t28 + t11*qd[0])*0.5 - t26*qd[2];  // (0, 2)
+  C[3] = t18*t32 + (t33*qd[1] + t34*qd[2])*0.5;  // (1, 0)
+  C[4] = 0.5*(qd[2]*t10 + t33*qd[0]);  // (1, 1)
+  C[5] = k11*c_q3*qd[2] + (qd[1]*t10 + t34*qd[0])*0.5;  // (1, 2)
+  C[6] = t32*t11 + qd[1]*t35;  // (2, 0)
+  C[7] = t35*qd[0] + qd[1]*c_q3*k12;  // (2, 1)
+  C[8] = 0.0;  // (2, 2)
 }
 
+// p.d[k]: the terms of the kernels that depend on Params only (see Params::d).
 void update_params(Params& p) noexcept {
   (void)p;
 }

@@ -6,15 +6,15 @@
 
 namespace puma3_simplified {
 
+// qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base
+// acceleration, no tool wrench); M factored in the kernel (LDL^T).
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
   constexpr double k_I1 = 1.0;  // I1
   constexpr double k2 = 2.5;  // 0 + 0.25 + 0.25 + 1 + I2
   constexpr double k_g = 9.8100000000000005;  // g
-  constexpr double k4 = -0.5;  // -(r3 - l3 + l3)
-  constexpr double k5 = -9.8100000000000005;  // -g
-  constexpr double k6 = 4.9050000000000002;  // -(-g*(r2 - l2 + l2))
-  constexpr double k7 = 1.25;  // 0 + 0.25 + I3
+  constexpr double k4 = 4.9050000000000002;  // g*(r2 - l2 + l2)
+  constexpr double k5 = 1.25;  // 0 + 0.25 + I3
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = qd[1]*qd[0];
@@ -24,7 +24,8 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t4 = t2*t3 + t2*qd[2] + c_q2*s_q3*t0 + c_q3*t1;
   const double t5 = t1 + 0.25*t4;
   const double t6 = (k0 + 0.25*c_q3)*s_q3;
-  const double t7 = (-(s_q2*t5*s_q3 - c_q2*(2.5*s_q2*t0 + t4*k0 + c_q3*t5)) + tau[0])*(1.0/(-s_q2*(s_q2*(s_q3*s_q3)*(-0.25) + c_q2*t6) + k_I1 + c_q2*(-s_q2*t6 + c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3)))));
+  const double t7 = (-(s_q2*t5*s_q3 - c_q2*(2.5*s_q2*t0 + t4*k0 + c_q3*t5)) + tau[0])*
+      (1.0/(-s_q2*(-s_q2*(s_q3*s_q3)*0.25 + c_q2*t6) + k_I1 + c_q2*(-s_q2*t6 + c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3)))));
   const double t8 = c_q3 + k2;
   const double t9 = 1.0/t8;
   const double t10 = (0.25 + c_q3*k0)*t9;
@@ -33,32 +34,34 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t13 = t12*c_q3;
   const double t14 = (s_q2*s_q3 - c_q2*c_q3)*qd[0];
   const double t15 = t2*t14;
-  const double t16 = qd[1]*qd[1] + c_q2*c_q2*t11 + s_q2*k5;
+  const double t16 = qd[1]*qd[1] + c_q2*c_q2*t11 - s_q2*k_g;
   const double t17 = t16*s_q3;
   const double t18 = (t13 + t17)*k0;
-  const double t19 = t15*(-0.25);
-  const double t20 = -(-(-(t13 + t15*k4 + t17)*c_q3 + s_q3*(k0*(t14*t14 + t3*t3) - (-t16*c_q3 + t12*s_q3))) + c_q2*(k6 + 0.25*s_q2*t11) + t18 + t19) + tau[1];
-  const double t21 = (tau[2] - t10*t20 - (t18 + t19))*(1.0/(-t10*t10*t8 + k7));
-  qdd[0] = t7;
-  qdd[1] = -t10*t21 + t20*t9;
-  qdd[2] = t21;
+  const double t19 = -t15*0.25;
+  const double t20 = -(-(-(t13 - t15*k0 + t17)*c_q3 + s_q3*(k0*(t14*t14 + t3*t3) - (-t16*c_q3 + t12*s_q3)))
+                       + c_q2*(k4 + 0.25*s_q2*t11) + t18 + t19) + tau[1];
+  const double t21 = (tau[2] - t10*t20 - (t18 + t19))*(1.0/(-t10*t10*t8 + k5));
+  qdd[0] = t7;  // q1
+  qdd[1] = -t10*t21 + t20*t9;  // q2
+  qdd[2] = t21;  // q3
 }
 
-void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq, double* dqdd_dqd, double* Minv) noexcept {
+// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and
+// Minv = d qdd / d tau = M^-1.
+void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
+                                  double* dqdd_dqd, double* Minv) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
   constexpr double k_I1 = 1.0;  // I1
-  constexpr double k2 = 4.9050000000000002;  // -(-g*(r2 - l2 + l2))
-  constexpr double k3 = -9.8100000000000005;  // -g
+  constexpr double k2 = 4.9050000000000002;  // g*(r2 - l2 + l2)
   constexpr double k_g = 9.8100000000000005;  // g
-  constexpr double k5 = -0.5;  // -(r3 - l3 + l3)
-  constexpr double k6 = 2.5;  // 0 + 0.25 + 0.25 + 1 + I2
-  constexpr double k7 = 1.25;  // 0 + 0.25 + I3
-  constexpr double k8 = -4.9050000000000002;  // -g*(r2 - l2 + l2)
-  constexpr double k9 = 0.5;  // -(r3 - l3 + l3) + 1
+  constexpr double k4 = 2.5;  // 0 + 0.25 + 0.25 + 1 + I2
+  constexpr double k5 = 1.25;  // 0 + 0.25 + I3
+  constexpr double k6 = 0.5;  // -(r3 - l3 + l3) + 1
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = (k0 + 0.25*c_q3)*s_q3;
-  const double t1 = 1.0/(-s_q2*(s_q2*(s_q3*s_q3)*(-0.25) + c_q2*t0) + k_I1 + c_q2*(-s_q2*t0 + c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3))));
+  const double t1 = 1.0/(-s_q2*(-s_q2*(s_q3*s_q3)*0.25 + c_q2*t0) + k_I1
+                         + c_q2*(-s_q2*t0 + c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3))));
   const double t2 = s_q2*c_q3*qd[0];
   const double t3 = c_q2*qd[0];
   const double t4 = s_q3*t3;
@@ -84,7 +87,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t24 = t22 - t23;
   const double t25 = k0*(t11*t11) + t24*t24*k0;
   const double t26 = c_q2*c_q2;
-  const double t27 = s_q2*k3;
+  const double t27 = -s_q2*k_g;
   const double t28 = qd[1]*qd[1] + t26*t20 + t27;
   const double t29 = t28*c_q3;
   const double t30 = -t29;
@@ -94,14 +97,15 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t34 = t28*s_q3;
   const double t35 = t24*t5;
   const double t36 = c_q3*t33;
-  const double t37 = t35*(-0.25);
+  const double t37 = -t35*0.25;
   const double t38 = (t34 + t36)*k0;
-  const double t39 = -(c_q2*(0.25*t21 + k2) - ((t25 - (t30 + s_q3*t33))*s_q3 - c_q3*(t34 + t35*k5 + t36)) + t37 + t38) + tau[1];
-  const double t40 = c_q3 + k6;
+  const double t39 = -(c_q2*(0.25*t21 + k2) - ((t25 - (t30 + s_q3*t33))*s_q3 - c_q3*(t34 - t35*k0 + t36)) + t37 + t38)
+      + tau[1];
+  const double t40 = c_q3 + k4;
   const double t41 = 1.0/t40;
   const double t42 = t39*t41;
   const double t43 = (0.25 + c_q3*k0)*t41;
-  const double t44 = 1.0/(-t43*t43*t40 + k7);
+  const double t44 = 1.0/(-t43*t43*t40 + k5);
   const double t45 = (-(t37 + t38) + tau[2] - t43*t39)*t44;
   const double t46 = -t43*t45;
   const double t47 = t42 + t46;
@@ -122,21 +126,23 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t62 = t56*t15;
   const double t63 = t58 - t52*s_q3;
   const double t64 = 0.25*t63 + t57;
-  const double t65 = c_q2*(t21*(-2.0) + k3);
+  const double t65 = c_q2*(-t21*2.0 - k_g);
   const double t66 = s_q3*t65;
   const double t67 = (-s_q2*s_q2 + c_q2*c_q2)*t20 + t27;
   const double t68 = c_q3*t67;
-  const double t69 = t5*t5*k5 + t56*t24*k5;
-  const double t70 = (t5*t5 + t56*t24)*(-0.25);
+  const double t69 = -t5*t5*k0 - t56*t24*k0;
+  const double t70 = -(t5*t5 + t56*t24)*0.25;
   const double t71 = (t66 + t68)*k0;
-  const double t72 = -(-c_q3*(t66 + t68 + t69) + s_q3*(-(-c_q3*t65 + t67*s_q3) + t35)) + t70 + s_q2*(k8 + t21*(-0.25)) + c_q2*c_q2*0.25*t20 + t71;
+  const double t72 = -(-c_q3*(t66 + t68 + t69) + s_q3*(-(-c_q3*t65 + t67*s_q3) + t35)) + t70 + s_q2*(-k2 - t21*0.25)
+      + c_q2*c_q2*0.25*t20 + t71;
   const double t73 = (t43*t72 - (t70 + t71))*t44;
   const double t74 = t42 + t46 + t31 + t32;
   const double t75 = s_q3*t74;
   const double t76 = -t75;
   const double t77 = (t29 + t76)*k0;
   const double t78 = c_q3*t74;
-  const double t79 = t70 + t77 - (c_q3*(t25 - (t29 + t76 + t69) - (t30 + t75)) + ((t47 + t45)*k0 - (t78 + t34) + k9*t35 + t78 + t34)*s_q3);
+  const double t79 = t70 + t77 - (c_q3*(t25 - (t29 + t76 + t69) - (t30 + t75))
+                                  + ((t47 + t45)*k0 - (t78 + t34) + k6*t35 + t78 + t34)*s_q3);
   const double t80 = (-(t70 + t77) + t43*t79)*t44;
   const double t81 = qd[1]*s_q2;
   const double t82 = c_q2*s_q3 + s_q2*c_q3;
@@ -155,8 +161,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t95 = t18 - c_q2*c_q3;
   const double t96 = t95*t5 + t24*t82;
   const double t97 = (t91 + t94)*k0;
-  const double t98 = (-0.25)*t96;
-  const double t99 = -(-c_q3*(t91 + t94 + k5*t96) + s_q3*(-(t93*s_q3 - c_q3*t90) + t24*t95)) + t97 + 0.25*t92*t89 + t98;
+  const double t98 = -0.25*t96;
+  const double t99 = -(-c_q3*(t91 + t94 - k0*t96) + s_q3*(-(t93*s_q3 - c_q3*t90) + t24*t95)) + t97 + 0.25*t92*t89 + t98;
   const double t100 = (t43*t99 - (t97 + t98))*t44;
   const double t101 = s_q3*(-t11 + qd[1]);
   const double t102 = (-qd[1]*s_q3 + t43*t101)*t44;
@@ -164,36 +170,37 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t104 = t43*t103*t44;
   const double t105 = t43*t44;
   const double t106 = -t105;
-  qdd[0] = t19;
-  qdd[1] = t47;
-  qdd[2] = t45;
-  dqdd_dq[0] = 0.0;
-  dqdd_dq[1] = -t1*(s_q2*(t55 + t49 + 2.25*t9 + s_q3*t60 + k0*t53 + 0.25*t52 + t16) + c_q2*(t61 - (t59*k0 + t8*2.25 + t62 + c_q3*t60 + 0.25*t51 + t50)));
-  dqdd_dq[2] = -t1*(-c_q2*(c_q3*t64 + k0*t63 + t62 - t61) + s_q2*(s_q3*t64 + t55));
-  dqdd_dq[3] = 0.0;
-  dqdd_dq[4] = -t41*t72 - t73*t43;
-  dqdd_dq[5] = -t43*t80 - t41*t79;
-  dqdd_dq[6] = 0.0;
-  dqdd_dq[7] = t73;
-  dqdd_dq[8] = t80;
-  dqdd_dqd[0] = -(-c_q2*(c_q3*t84 + t83*k0 + qd[1]*t17) + t84*t18)*t1;
-  dqdd_dqd[1] = -t1*(-c_q2*(t86*k0 + t17*qd[0] + c_q3*t87) + t18*t87);
-  dqdd_dqd[2] = -t1*(t18*t88 - c_q2*(t2 + t4 + c_q3*t88));
-  dqdd_dqd[3] = -t99*t41 - t43*t100;
-  dqdd_dqd[4] = -t43*t102 - t101*t41;
-  dqdd_dqd[5] = t103*t41 + t43*t104;
-  dqdd_dqd[6] = t100;
-  dqdd_dqd[7] = t102;
-  dqdd_dqd[8] = -t104;
-  Minv[0] = t1;
-  Minv[1] = 0.0;
-  Minv[2] = 0.0;
-  Minv[3] = 0.0;
-  Minv[4] = t41 + t43*t105;
-  Minv[5] = t106;
-  Minv[6] = 0.0;
-  Minv[7] = t106;
-  Minv[8] = t44;
+  qdd[0] = t19;  // q1
+  qdd[1] = t47;  // q2
+  qdd[2] = t45;  // q3
+  dqdd_dq[0] = 0.0;  // (0, 0)
+  dqdd_dq[1] = -t1*(s_q2*(t55 + t49 + 2.25*t9 + s_q3*t60 + k0*t53 + 0.25*t52 + t16)
+                    + c_q2*(t61 - (t59*k0 + t8*2.25 + t62 + c_q3*t60 + 0.25*t51 + t50)));  // (0, 1)
+  dqdd_dq[2] = -t1*(-c_q2*(c_q3*t64 + k0*t63 + t62 - t61) + s_q2*(s_q3*t64 + t55));  // (0, 2)
+  dqdd_dq[3] = 0.0;  // (1, 0)
+  dqdd_dq[4] = -t41*t72 - t73*t43;  // (1, 1)
+  dqdd_dq[5] = -t43*t80 - t41*t79;  // (1, 2)
+  dqdd_dq[6] = 0.0;  // (2, 0)
+  dqdd_dq[7] = t73;  // (2, 1)
+  dqdd_dq[8] = t80;  // (2, 2)
+  dqdd_dqd[0] = -(-c_q2*(c_q3*t84 + t83*k0 + qd[1]*t17) + t84*t18)*t1;  // (0, 0)
+  dqdd_dqd[1] = -t1*(-c_q2*(t86*k0 + t17*qd[0] + c_q3*t87) + t18*t87);  // (0, 1)
+  dqdd_dqd[2] = -t1*(t18*t88 - c_q2*(t2 + t4 + c_q3*t88));  // (0, 2)
+  dqdd_dqd[3] = -t99*t41 - t43*t100;  // (1, 0)
+  dqdd_dqd[4] = -t43*t102 - t101*t41;  // (1, 1)
+  dqdd_dqd[5] = t103*t41 + t43*t104;  // (1, 2)
+  dqdd_dqd[6] = t100;  // (2, 0)
+  dqdd_dqd[7] = t102;  // (2, 1)
+  dqdd_dqd[8] = -t104;  // (2, 2)
+  Minv[0] = t1;  // (0, 0)
+  Minv[1] = 0.0;  // (0, 1)
+  Minv[2] = 0.0;  // (0, 2)
+  Minv[3] = 0.0;  // (1, 0)
+  Minv[4] = t41 + t43*t105;  // (1, 1)
+  Minv[5] = t106;  // (1, 2)
+  Minv[6] = 0.0;  // (2, 0)
+  Minv[7] = t106;  // (2, 1)
+  Minv[8] = t44;  // (2, 2)
 }
 
 }  // namespace puma3_simplified

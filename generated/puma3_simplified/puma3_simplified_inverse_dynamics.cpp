@@ -6,12 +6,13 @@
 
 namespace puma3_simplified {
 
+// tau (kDof) = M(q) qdd + V(q, qd) + G(q) + friction(qd): the joint forces (N m revolute, N prismatic)
+// that give the arm the accelerations qdd (rad/s^2 or m/s^2) at q (rad or m) and qd (rad/s or m/s),
+// with no tool wrench and a still base (dynamics() has both).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
-  constexpr double k1 = 4.9050000000000002;  // -(-g*(r2 - l2 + l2))
+  constexpr double k1 = 4.9050000000000002;  // g*(r2 - l2 + l2)
   constexpr double k_g = 9.8100000000000005;  // g
-  constexpr double k3 = -9.8100000000000005;  // -g
-  constexpr double k4 = -0.5;  // -(r3 - l3 + l3)
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = qd[1]*qd[0];
@@ -25,24 +26,26 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t8 = qd[0]*qd[0];
   const double t9 = c_q2*(s_q2*t8 + k_g) + qdd[1];
   const double t10 = c_q3*t9;
-  const double t11 = qd[1]*qd[1] + c_q2*c_q2*t8 + s_q2*k3;
+  const double t11 = qd[1]*qd[1] + c_q2*c_q2*t8 - s_q2*k_g;
   const double t12 = t11*s_q3;
   const double t13 = qdd[1] + qdd[2];
   const double t14 = (s_q2*s_q3 - c_q2*c_q3)*qd[0];
   const double t15 = t3*t14;
-  const double t16 = (t10 + t12)*k0 + (0.25*t13 + t15*(-0.25));
-  tau[0] = qdd[0] - (2.25*t1 + t2 + k0*t6 + 0.25*t5 + c_q3*t7)*c_q2 + s_q2*t7*s_q3;
-  tau[1] = c_q2*(k1 + 0.25*s_q2*t8) + t16 + 1.25*qdd[1] - (-c_q3*(t13*k0 + t10 + t15*k4 + t12) + (-(s_q3*t9 - t11*c_q3) + k0*(t14*t14 + t4*t4))*s_q3);
-  tau[2] = t16 + qdd[2];
+  const double t16 = (t10 + t12)*k0 + (0.25*t13 - t15*0.25);
+  tau[0] = qdd[0] - (2.25*t1 + t2 + k0*t6 + 0.25*t5 + c_q3*t7)*c_q2 + s_q2*t7*s_q3;  // q1
+  tau[1] = c_q2*(k1 + 0.25*s_q2*t8) + t16 + 1.25*qdd[1] - (-c_q3*(t13*k0 + t10 - t15*k0 + t12)
+      + (-(s_q3*t9 - t11*c_q3) + k0*(t14*t14 + t4*t4))*s_q3);  // q2
+  tau[2] = t16 + qdd[2];  // q3
 }
 
-void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd) noexcept {
+// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
+// inverse_dynamics at (q, qd, qdd).
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
+                                  double* dtau_dqd) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
-  constexpr double k1 = -0.5;  // -(r3 - l3 + l3)
-  constexpr double k2 = -9.8100000000000005;  // -g
-  constexpr double k3 = -4.9050000000000002;  // -g*(r2 - l2 + l2)
   constexpr double k_g = 9.8100000000000005;  // g
-  constexpr double k5 = 0.5;  // -(r3 - l3 + l3) + 1
+  constexpr double k2 = 4.9050000000000002;  // g*(r2 - l2 + l2)
+  constexpr double k3 = 0.5;  // -(r3 - l3 + l3) + 1
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = qdd[0]*s_q2;
@@ -74,16 +77,16 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t26 = -t8*s_q3 + t21;
   const double t27 = t20 + 0.25*t26;
   const double t28 = -t17 + t16;
-  const double t29 = t18*k1*t28 + t11*t11*k1;
+  const double t29 = -t18*k0*t28 - t11*t11*k0;
   const double t30 = qd[0]*qd[0];
   const double t31 = s_q2*t30;
-  const double t32 = c_q2*(t31*(-2.0) + k2);
+  const double t32 = c_q2*(-t31*2.0 - k_g);
   const double t33 = s_q3*t32;
-  const double t34 = s_q2*k2;
+  const double t34 = -s_q2*k_g;
   const double t35 = (-s_q2*s_q2 + c_q2*c_q2)*t30 + t34;
   const double t36 = c_q3*t35;
   const double t37 = (t33 + t36)*k0;
-  const double t38 = (-0.25)*(t18*t28 + t11*t11);
+  const double t38 = -0.25*(t18*t28 + t11*t11);
   const double t39 = c_q2*(t31 + k_g) + qdd[1];
   const double t40 = c_q3*t39;
   const double t41 = c_q2*c_q2;
@@ -93,7 +96,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t45 = -t44;
   const double t46 = t42*c_q3;
   const double t47 = k0*(t45 + t46);
-  const double t48 = -(((qdd[1] + qdd[2])*k0 + t40 + t43 + k5*t11*t28 - (t40 + t43))*s_q3 + c_q3*((t28*t28 + t12*t12)*k0 - (t29 + t45 + t46) - (t44 - t46))) + t47 + t38;
+  const double t48 = -(((qdd[1] + qdd[2])*k0 + t40 + t43 + k3*t11*t28 - (t40 + t43))*s_q3
+                       + c_q3*((t28*t28 + t12*t12)*k0 - (t29 + t45 + t46) - (t44 - t46))) + t47 + t38;
   const double t49 = qd[1]*s_q2;
   const double t50 = c_q2*s_q3 + s_q2*c_q3;
   const double t51 = qd[2]*t50 + c_q2*qd[1]*s_q3 + c_q3*t49 + t50*t12;
@@ -111,27 +115,30 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t63 = (t59 + t62)*k0;
   const double t64 = t53 - c_q2*c_q3;
   const double t65 = t64*t11 + t50*t28;
-  const double t66 = t65*(-0.25);
+  const double t66 = -t65*0.25;
   const double t67 = -s_q3*t12;
   const double t68 = qd[1]*s_q3;
-  dtau_dq[0] = 0.0;
-  dtau_dq[1] = c_q2*(t15 - (t0 + c_q3*t23 + 2.25*t2 + k0*t22 + 0.25*t3 + t24)) + (t25 + t23*s_q3 + t7 + 2.25*t5 + t13*k0 + 0.25*t8)*s_q2;
-  dtau_dq[2] = -c_q2*(-t15 + k0*t26 + t27*c_q3 + t24) + s_q2*(t25 + t27*s_q3);
-  dtau_dq[3] = 0.0;
-  dtau_dq[4] = -(-c_q3*(t29 + t33 + t36) + s_q3*(t11*t28 - (-c_q3*t32 + t35*s_q3))) + s_q2*(k3 + t31*(-0.25)) + c_q2*c_q2*0.25*t30 + t37 + t38;
-  dtau_dq[5] = t48;
-  dtau_dq[6] = 0.0;
-  dtau_dq[7] = t37 + t38;
-  dtau_dq[8] = t47 + t38;
-  dtau_dqd[0] = -c_q2*(c_q3*t52 + qd[1]*2.5*s_q2 + t51*k0) + t52*t53;
-  dtau_dqd[1] = -c_q2*(t54*k0 + c_q3*t55 + 2.5*t4) + t53*t55;
-  dtau_dqd[2] = -c_q2*(c_q3*t56 + t9 + t10) + t53*t56;
-  dtau_dqd[3] = t63 + t66 + 0.25*t60*t57 - (-c_q3*(t59 + t62 + t65*k1) + s_q3*(-(t61*s_q3 - c_q3*t58) + t64*t28));
-  dtau_dqd[4] = t67 + t68;
-  dtau_dqd[5] = t67;
-  dtau_dqd[6] = t63 + t66;
-  dtau_dqd[7] = t68;
-  dtau_dqd[8] = 0.0;
+  dtau_dq[0] = 0.0;  // (0, 0)
+  dtau_dq[1] = c_q2*(t15 - (t0 + c_q3*t23 + 2.25*t2 + k0*t22 + 0.25*t3 + t24))
+      + (t25 + t23*s_q3 + t7 + 2.25*t5 + t13*k0 + 0.25*t8)*s_q2;  // (0, 1)
+  dtau_dq[2] = -c_q2*(-t15 + k0*t26 + t27*c_q3 + t24) + s_q2*(t25 + t27*s_q3);  // (0, 2)
+  dtau_dq[3] = 0.0;  // (1, 0)
+  dtau_dq[4] = -(-c_q3*(t29 + t33 + t36) + s_q3*(t11*t28 - (-c_q3*t32 + t35*s_q3))) + s_q2*(-k2 - t31*0.25)
+      + c_q2*c_q2*0.25*t30 + t37 + t38;  // (1, 1)
+  dtau_dq[5] = t48;  // (1, 2)
+  dtau_dq[6] = 0.0;  // (2, 0)
+  dtau_dq[7] = t37 + t38;  // (2, 1)
+  dtau_dq[8] = t47 + t38;  // (2, 2)
+  dtau_dqd[0] = -c_q2*(c_q3*t52 + qd[1]*2.5*s_q2 + t51*k0) + t52*t53;  // (0, 0)
+  dtau_dqd[1] = -c_q2*(t54*k0 + c_q3*t55 + 2.5*t4) + t53*t55;  // (0, 1)
+  dtau_dqd[2] = -c_q2*(c_q3*t56 + t9 + t10) + t53*t56;  // (0, 2)
+  dtau_dqd[3] = t63 + t66 + 0.25*t60*t57 - (-c_q3*(t59 + t62 - t65*k0)
+                                            + s_q3*(-(t61*s_q3 - c_q3*t58) + t64*t28));  // (1, 0)
+  dtau_dqd[4] = t67 + t68;  // (1, 1)
+  dtau_dqd[5] = t67;  // (1, 2)
+  dtau_dqd[6] = t63 + t66;  // (2, 0)
+  dtau_dqd[7] = t68;  // (2, 1)
+  dtau_dqd[8] = 0.0;  // (2, 2)
 }
 
 }  // namespace puma3_simplified

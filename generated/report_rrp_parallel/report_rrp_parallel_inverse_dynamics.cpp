@@ -6,197 +6,199 @@
 
 namespace report_rrp_parallel {
 
+// tau (kDof) = M(q) qdd + V(q, qd) + G(q) + friction(qd): the joint forces (N m revolute, N prismatic)
+// that give the arm the accelerations qdd (rad/s^2 or m/s^2) at q (rad or m) and qd (rad/s or m/s),
+// with no tool wrench and a still base (dynamics() has both).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
-  constexpr double k_f1 = 0.080000000000000002;  // f1
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
   constexpr double k1 = 0.050000000000000003;  // T1.coulomb+
   constexpr double k2 = -0.050000000000000003;  // T1.coulomb-
-  constexpr double k3 = 5.4028719954658166e-07;  // -KXY + -JXZ
-  constexpr double k4 = 0.00010139885195798228;  // -(KYZ + -JYZ)
+  constexpr double k3 = 5.4028719954658166e-07;  // -KXY - JXZ
+  constexpr double k4 = -0.00010139885195798228;  // KYZ - JYZ
   constexpr double k5 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
-  constexpr double k6 = -0.00048258700905752191;  // -(-KXZ + JXY)
-  constexpr double k7 = -0.00010139885195798228;  // KYZ + -JYZ
-  constexpr double k8 = -0.020131708100627924;  // -(-0.021025*M3 + -KXX + -JXX + KZZ + JYY + 0.0225*M2)
+  constexpr double k6 = 0.00048258700905752191;  // -KXZ + JXY
+  constexpr double k7 = 0.020131708100627924;  // -0.021025*M3 - KXX - JXX + KZZ + JYY + 0.0225*M2
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
   constexpr double k_A2 = 0.25;  // A2
   constexpr double k_C3 = 0.040000000000000001;  // C3
-  constexpr double k12 = -0.25;  // -A2
-  constexpr double k13 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
-  constexpr double k14 = -0.048937500000000009;  // -((C4 - 0.5*L3)*M3)
+  constexpr double k11 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
   constexpr double k_M3 = 0.33750000000000002;  // M3
-  constexpr double k16 = 0.031934108850629847;  // KZZ + IZZ + JYY + 0.0225*M2
-  constexpr double k17 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
-  constexpr double k18 = 0.00048258700905752191;  // -KXZ + JXY
-  constexpr double k19 = 0.020131708100627924;  // -0.021025*M3 + -KXX + -JXX + KZZ + JYY + 0.0225*M2
-  constexpr double k20 = -5.4028719954658166e-07;  // -(-KXY + -JXZ)
-  constexpr double k21 = 0.059999999999999998;  // T2.coulomb+
-  constexpr double k_f2 = 0.10000000000000001;  // f2
-  constexpr double k23 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k24 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k25 = 3.1000000000000001;  // T2.band_slope
-  constexpr double k26 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k27 = 1.2;  // D3.coulomb+
-  constexpr double k_f3 = 4.0;  // f3
-  constexpr double k29 = -1.2;  // D3.coulomb-
-  constexpr double k30 = 124.0;  // f3 + 1.2/0.01
+  constexpr double k13 = 0.031934108850629847;  // KZZ + IZZ + JYY + 0.0225*M2
+  constexpr double k14 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
+  constexpr double k15 = 0.02;  // T2.band_velocity
+  constexpr double k16 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k18 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k19 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k20 = 3.1000000000000001;  // T2.band_slope
+  constexpr double k21 = 0.01;  // D3.band_velocity
+  constexpr double k22 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // D3.viscous+ = D3.viscous- = f3
+  constexpr double k24 = -1.2;  // D3.coulomb-
+  constexpr double k25 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = k_f1*qd[0];
   const double t1 = s_T2*qd[0];
-  const double t2 = (c_T2*k3 + k4*s_T2)*qd[0] + qd[1]*k5;
+  const double t2 = (c_T2*k3 - k4*s_T2)*qd[0] + qd[1]*k5;
   const double t3 = c_T2*qd[0];
-  const double t4 = t3*k6 + qd[1]*k7;
+  const double t4 = -t3*k6 + qd[1]*k4;
   const double t5 = -qdd[0]*s_T2 - qd[1]*t3;
   const double t6 = -qd[1]*t1 + c_T2*qdd[0];
   const double t7 = q[2] + k_C3;
-  const double t8 = c_T1*k_GRAVITY + t5*k_A2 + t6*t7 + (c_T2*(qd[2]*2.0 + k12*qd[1]) - qd[1]*s_T2*t7)*qd[0];
-  const double t9 = t6*k13 + qd[1]*t1*k14 + t8*k_M3;
-  const double t10 = (s_T2*k6 + c_T2*k19)*qd[0] + k20*qd[1];
-  const double t11 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0)) + (-t1*t2 - qd[1]*t4 + t5*k6 + t6*k8 + k3*qdd[1] + t8*k13 + t9*t7)*c_T2 + qdd[0]*k16 + s_T2*(k12*t9 + c_T1*k17 + t2*t3 + k4*qdd[1] + t6*k18 + qd[1]*t10);
+  const double t8 = c_T1*k_GRAVITY + t5*k_A2 + t6*t7 + (c_T2*(qd[2]*2.0 - k_A2*qd[1]) - qd[1]*s_T2*t7)*qd[0];
+  const double t9 = t6*k11 - qd[1]*t1*k11 + t8*k_M3;
+  const double t10 = (-s_T2*k6 + c_T2*k7)*qd[0] - k3*qd[1];
+  const double t11 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0))
+      + (-t1*t2 - qd[1]*t4 - t5*k6 - t6*k7 + k3*qdd[1] + t8*k11 + t9*t7)*c_T2 + qdd[0]*k13
+      + s_T2*(-k_A2*t9 - c_T1*k14 + t2*t3 - k4*qdd[1] + t6*k6 + qd[1]*t10);
   const double t12 = qd[1]*qd[1];
-  const double t13 = (k12*s_T2 + c_T2*t7)*qd[0]*qd[0];
-  const double t14 = t12*k_A2 + s_T2*(-t13 + k_GRAVITY*s_T1) + qd[1]*qd[2]*(-2.0) - qdd[1]*t7;
+  const double t13 = (-k_A2*s_T2 + c_T2*t7)*qd[0]*qd[0];
+  const double t14 = t12*k_A2 + s_T2*(-t13 + k_GRAVITY*s_T1) - qd[1]*qd[2]*2.0 - qdd[1]*t7;
   const double t15 = qd[0]*qd[0];
-  const double t16 = (qdd[1]*k_A2 + t12*t7 - qdd[2] + c_T2*(t13 + k26*s_T1))*k_M3 + k13*(t12 + c_T2*c_T2*t15);
-  const double t17 = qdd[1]*k5 - (t14*k_M3 + (c_T2*s_T2*t15 + qdd[1])*k14)*t7 + (qd[1] + (-0.02) > 0.0 ? k21 + qd[1]*k_f2 : (-qd[1] + (-0.02) > 0.0 ? k23 + qd[1]*k24 : k25*qd[1])) + k7*t5 + k3*t6 + t16*k_A2 - t10*t1 + c_T2*(s_T1*k17 + qd[0]*t4) + t14*k14;
+  const double t16 = (qdd[1]*k_A2 + t12*t7 - qdd[2] + c_T2*(t13 - k_GRAVITY*s_T1))*k_M3 + k11*(t12 + c_T2*c_T2*t15);
+  const double t17 = (qd[1] - k15 > 0.0 ? k16 + qd[1]*k_f2 : (-qd[1] - k15 > 0.0 ? k18 + qd[1]*k19 : k20*qd[1]))
+      + qdd[1]*k5 - (t14*k_M3 - (c_T2*s_T2*t15 + qdd[1])*k11)*t7 + k4*t5 + k3*t6 + t16*k_A2 - t10*t1
+      + c_T2*(-s_T1*k14 + qd[0]*t4) - t14*k11;
   const double t18 = k_f3*qd[2];
-  tau[0] = t11;
-  tau[1] = t17;
-  tau[2] = (qd[2] + (-0.01) > 0.0 ? k27 + t18 : (-qd[2] + (-0.01) > 0.0 ? t18 + k29 : k30*qd[2])) - t16;
+  tau[0] = t11;  // T1
+  tau[1] = t17;  // T2
+  tau[2] = (-k21 + qd[2] > 0.0 ? k22 + t18 : (-k21 - qd[2] > 0.0 ? t18 + k24 : k25*qd[2])) - t16;  // D3
 }
 
+// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
+// inverse_dynamics at (q, qd, qdd).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd) noexcept {
-  constexpr double k0 = -0.48007687500000013;  // -GRAVITY*((C4 - 0.5*L3)*M3)
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
+                                  double* dtau_dqd) noexcept {
+  constexpr double k0 = 0.48007687500000013;  // GRAVITY*((C4 - 0.5*L3)*M3)
   constexpr double k_C3 = 0.040000000000000001;  // C3
-  constexpr double k2 = -3.3108750000000002;  // -GRAVITY*M3
-  constexpr double k3 = 2.2580167500000003;  // -(-(GRAVITY*A2*M3 + GRAVITY*0.5*L2*M2))
-  constexpr double k4 = -0.00048258700905752191;  // -(-KXZ + JXY)
-  constexpr double k5 = -5.4028719954658166e-07;  // -(-KXY + -JXZ)
-  constexpr double k6 = 0.020131708100627924;  // -0.021025*M3 + -KXX + -JXX + KZZ + JYY + 0.0225*M2
-  constexpr double k7 = 0.00048258700905752191;  // -KXZ + JXY
-  constexpr double k8 = -1.4302980000000001;  // -GRAVITY*0.5*L2*M2
-  constexpr double k9 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
+  constexpr double k2 = 3.3108750000000002;  // GRAVITY*M3
+  constexpr double k3 = 2.2580167500000003;  // GRAVITY*A2*M3 + GRAVITY*0.5*L2*M2
+  constexpr double k4 = 0.00048258700905752191;  // -KXZ + JXY
+  constexpr double k5 = 5.4028719954658166e-07;  // -KXY - JXZ
+  constexpr double k6 = 0.020131708100627924;  // -0.021025*M3 - KXX - JXX + KZZ + JYY + 0.0225*M2
+  constexpr double k7 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
+  constexpr double k8 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
   constexpr double k_A2 = 0.25;  // A2
-  constexpr double k11 = -0.020131708100627924;  // -(-0.021025*M3 + -KXX + -JXX + KZZ + JYY + 0.0225*M2)
-  constexpr double k12 = 0.00010139885195798228;  // -(KYZ + -JYZ)
-  constexpr double k13 = -0.25;  // -A2
+  constexpr double k10 = -0.00010139885195798228;  // KYZ - JYZ
   constexpr double k_M3 = 0.33750000000000002;  // M3
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k16 = -0.048937500000000009;  // -((C4 - 0.5*L3)*M3)
-  constexpr double k17 = 5.4028719954658166e-07;  // -KXY + -JXZ
-  constexpr double k18 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
-  constexpr double k19 = -0.00010139885195798228;  // KYZ + -JYZ
-  constexpr double k20 = -0.084375000000000006;  // -A2*M3
-  constexpr double k21 = 3.3108750000000002;  // GRAVITY*M3
-  constexpr double k22 = 0.48007687500000013;  // -(-GRAVITY*((C4 - 0.5*L3)*M3))
-  constexpr double k23 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*M3*A2
-  constexpr double k24 = -0.097875000000000018;  // -((C4 - 0.5*L3)*M3*2)
-  constexpr double k25 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
-  constexpr double k26 = 0.084375000000000006;  // A2*M3
-  constexpr double k27 = -0.33750000000000002;  // -M3
-  constexpr double k_f1 = 0.080000000000000002;  // f1
-  constexpr double k29 = -0.097875000000000018;  // -((C4 - 0.5*L3)*M3 + (C4 - 0.5*L3)*M3)
-  constexpr double k30 = -0.5;  // -A2 + -A2
-  constexpr double k31 = 0.020131708100627924;  // -(-(-0.021025*M3 + -KXX + -JXX + KZZ + JYY + 0.0225*M2))
-  constexpr double k32 = 0.00096517401811504382;  // -KXZ + JXY + -KXZ + JXY
-  constexpr double k33 = -0.018021938548740301;  // from M3, KXX, JXX, KZZ, JYY, M2, KYY, JZZ
-  constexpr double k34 = 0.097875000000000018;  // ((C4 - 0.5*L3)*M3)*2
-  constexpr double k35 = 0.67500000000000004;  // M3*2
-  constexpr double k36 = -0.16875000000000001;  // -A2*M3*2
-  constexpr double k37 = 0.048937500000000009;  // -(-((C4 - 0.5*L3)*M3))
-  constexpr double k_f2 = 0.10000000000000001;  // f2
-  constexpr double k39 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k40 = 3.1000000000000001;  // T2.band_slope
-  constexpr double k41 = 0.5;  // A2*2
-  constexpr double k42 = 0.097875000000000018;  // -(-2*((C4 - 0.5*L3)*M3))
-  constexpr double k43 = 0.67500000000000004;  // 2*M3
-  constexpr double k_f3 = 4.0;  // f3
-  constexpr double k45 = 124.0;  // f3 + 1.2/0.01
+  constexpr double k13 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
+  constexpr double k14 = 0.084375000000000006;  // A2*M3
+  constexpr double k15 = -2.2580167500000003;  // -GRAVITY*0.5*L2*M2 - GRAVITY*M3*A2
+  constexpr double k16 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3*2
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k18 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3 + (C4 - 0.5*L3)*M3
+  constexpr double k19 = -0.5;  // -A2 - A2
+  constexpr double k20 = 0.00096517401811504382;  // -KXZ + JXY - KXZ + JXY
+  constexpr double k21 = -0.018021938548740301;  // from M3, KXX, JXX, KZZ, JYY, M2, KYY, JZZ
+  constexpr double k22 = 0.097875000000000018;  // ((C4 - 0.5*L3)*M3)*2
+  constexpr double k23 = 0.67500000000000004;  // M3*2
+  constexpr double k24 = 0.16875000000000001;  // A2*M3*2
+  constexpr double k25 = 0.02;  // T2.band_velocity
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k27 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k28 = 3.1000000000000001;  // T2.band_slope
+  constexpr double k29 = 0.5;  // A2*2
+  constexpr double k30 = 0.097875000000000018;  // 2*((C4 - 0.5*L3)*M3)
+  constexpr double k31 = 0.67500000000000004;  // 2*M3
+  constexpr double k32 = 0.01;  // D3.band_velocity
+  constexpr double k_f3 = 4.0;  // D3.viscous+ = D3.viscous- = f3
+  constexpr double k34 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = q[2] + k_C3;
   const double t1 = s_T2*s_T1;
   const double t2 = s_T2*qd[0];
-  const double t3 = t2*k4 + k5*qd[1];
+  const double t3 = -t2*k4 - k5*qd[1];
   const double t4 = c_T2*qd[0];
   const double t5 = t3 + k6*t4;
-  const double t6 = t2*k7;
-  const double t7 = s_T2*(-2.0);
+  const double t6 = t2*k4;
+  const double t7 = -s_T2*2.0;
   const double t8 = c_T2*t0;
   const double t9 = -qdd[0]*s_T2 - qd[1]*t4;
   const double t10 = qd[1]*t2;
   const double t11 = c_T2*qdd[0];
   const double t12 = t10 - t11;
   const double t13 = (t7*qd[2] + qd[1]*(s_T2*k_A2 - t8))*qd[0] + t9*t0 + t12*k_A2;
-  const double t14 = (k12*c_T2 + k5*s_T2)*qd[0];
+  const double t14 = (-k10*c_T2 - k5*s_T2)*qd[0];
   const double t15 = qd[1]*s_T2;
   const double t16 = qd[2]*2.0;
   const double t17 = -t10;
   const double t18 = t17 + t11;
-  const double t19 = c_T1*k_GRAVITY + (-t15*t0 + c_T2*(t16 + k13*qd[1]))*qd[0] + t9*k_A2 + t18*t0;
+  const double t19 = c_T1*k_GRAVITY + (-t15*t0 + c_T2*(t16 - k_A2*qd[1]))*qd[0] + t9*k_A2 + t18*t0;
   const double t20 = k_M3*t19;
   const double t21 = t18 + t17;
-  const double t22 = t21*k9;
+  const double t22 = t21*k8;
   const double t23 = t20 + t22;
-  const double t24 = t13*k_M3 + qd[1]*k16*t4 + k9*t9;
-  const double t25 = (c_T2*k17 + k12*s_T2)*qd[0];
-  const double t26 = t25 + qd[1]*k18;
+  const double t24 = t13*k_M3 - qd[1]*k8*t4 + k8*t9;
+  const double t25 = (c_T2*k5 - k10*s_T2)*qd[0];
+  const double t26 = t25 + qd[1]*k13;
   const double t27 = -t2*t26;
-  const double t28 = t4*k4;
-  const double t29 = t28 + k11*t2;
-  const double t30 = t28 + qd[1]*k19;
-  const double t31 = c_T2*(qd[1]*t5 - qd[1]*t6 + c_T1*k8 + k9*t13 + k11*t9 - t14*t2 + k13*t23 + k12*qdd[1] + t0*t24 + t18*k7 + t12*k4) - s_T2*(-(t27 + t9*k7 + k13*t24 + qd[1]*t29 + t14*t4) + t27 + t23*t0 - qd[1]*t30 + t9*k4 + t18*k11 + k17*qdd[1] + k9*t19);
-  const double t32 = (k13*c_T2 - s_T2*t0)*qd[0];
-  const double t33 = (k13*s_T2 + t8)*qd[0];
+  const double t28 = -t4*k4;
+  const double t29 = t28 - k6*t2;
+  const double t30 = t28 + qd[1]*k10;
+  const double t31 = c_T2*(qd[1]*t5 - qd[1]*t6 - c_T1*k7 + k8*t13 - k6*t9 - t14*t2 - k_A2*t23 - k10*qdd[1] + t0*t24
+                           + t18*k4 - t12*k4) - s_T2*(-(t27 + t9*k4 - k_A2*t24 + qd[1]*t29 + t14*t4) + t27 + t23*t0
+                                                      - qd[1]*t30 - t9*k4 - t18*k6 + k5*qdd[1] + k8*t19);
+  const double t32 = (-k_A2*c_T2 - s_T2*t0)*qd[0];
+  const double t33 = (-k_A2*s_T2 + t8)*qd[0];
   const double t34 = -t2*t32 + c_T2*(k_GRAVITY*s_T1 - t33*qd[0]);
   const double t35 = qd[0]*qd[0];
   const double t36 = c_T2*s_T2;
   const double t37 = -t2*t33 + t1*k_GRAVITY;
-  const double t38 = k24*t36*t35 + k_M3*(t32*t4 + t37);
-  const double t39 = -(k_M3*t34 + (s_T2*s_T2*k9 + c_T2*c_T2*k16)*t35)*t0 + k17*t9 + k19*t12 + k16*t34 + t38*k_A2 + t1*k25 + qd[0]*(-s_T2*(t29 + t30) + c_T2*(-t5 + t6));
+  const double t38 = -k16*t36*t35 + k_M3*(t32*t4 + t37);
+  const double t39 = -(k_M3*t34 + (s_T2*s_T2*k8 - c_T2*c_T2*k8)*t35)*t0 + k5*t9 + k10*t12 - k8*t34 + t38*k_A2 + t1*k7
+      + qd[0]*(-s_T2*(t29 + t30) + c_T2*(-t5 + t6));
   const double t40 = qd[1]*qd[1];
-  const double t41 = t36*k16;
+  const double t41 = -t36*k8;
   const double t42 = t40 + t4*t4;
-  const double t43 = k27*t0 + k16;
-  const double t44 = s_T2*k4;
+  const double t43 = -k_M3*t0 - k8;
+  const double t44 = -s_T2*k4;
   const double t45 = t44 + c_T2*k6;
-  const double t46 = c_T2*(qd[1]*k30 + t16) + qd[1]*t7*t0;
-  const double t47 = k29*t15 + k_M3*t46;
+  const double t46 = c_T2*(qd[1]*k19 + t16) + qd[1]*t7*t0;
+  const double t47 = -k18*t15 + k_M3*t46;
   const double t48 = t25 + t26;
-  const double t49 = (qd[0] > 0.0 ? k_f1 : (-qd[0] > 0.0 ? k_f1 : 0.0)) + s_T2*(qd[1]*(t44 + t45) + k13*t47 + c_T2*t48) + c_T2*(t47*t0 + k9*t46 - s_T2*t48 + qd[1]*(s_T2*k31 + c_T2*k32));
-  const double t50 = (t7*t0 + c_T2*k30)*qd[0];
-  const double t51 = t2*k29 + k_M3*t50;
-  const double t52 = c_T2*k7;
-  const double t53 = k12*qd[1];
-  const double t54 = k34 + k35*t0;
+  const double t49 = (qd[0] > 0.0 ? k_f1 : (-qd[0] > 0.0 ? k_f1 : 0.0)) + s_T2*(qd[1]*(t44 + t45) - k_A2*t47 + c_T2*t48)
+      + c_T2*(t47*t0 + k8*t46 - s_T2*t48 + qd[1]*(s_T2*k6 + c_T2*k20));
+  const double t50 = (t7*t0 + c_T2*k19)*qd[0];
+  const double t51 = -t2*k18 + k_M3*t50;
+  const double t52 = c_T2*k4;
+  const double t53 = -k10*qd[1];
+  const double t54 = k22 + k23*t0;
   const double t55 = t33*2.0;
   const double t56 = s_T2*t55;
   const double t57 = 2.0*qd[0];
-  const double t58 = k9*(c_T2*c_T2)*t57 + c_T2*k_M3*t55;
+  const double t58 = k8*(c_T2*c_T2)*t57 + c_T2*k_M3*t55;
   const double t59 = t54*qd[1];
-  dtau_dq[0] = c_T2*(k0 + t0*k2)*s_T1 + t1*k3;
-  dtau_dq[1] = t31;
-  dtau_dq[2] = c_T2*(t21*(k9 + k_M3*t0) + t20 + t22) + s_T2*t21*k20;
-  dtau_dq[3] = c_T1*(-s_T2*(t0*k21 + k22) + c_T2*k23);
-  dtau_dq[4] = t39;
-  dtau_dq[5] = -((t40*k_A2 + qd[1]*qd[2]*(-2.0) - qdd[1]*t0 + t37)*k_M3 + qdd[1]*k16 + t41*t35) + k26*t42 + t43*(-t2*t4 - qdd[1]);
-  dtau_dq[6] = -c_T2*c_T1*k2;
-  dtau_dq[7] = -t38;
-  dtau_dq[8] = -t42*k_M3;
-  dtau_dqd[0] = t49;
-  dtau_dqd[1] = c_T2*(t51*t0 + (s_T2*k33 + t52)*qd[0] + k9*t50 + t53 - t30) + (t3 + k18*t4 + t5 + k13*t51)*s_T2;
-  dtau_dqd[2] = c_T2*(t54*t4 + t2*k36);
-  dtau_dqd[3] = -s_T2*(t5 + t45*qd[0] + qd[1]*k17) + k37*t56 + c_T2*(t53 - t52*qd[0] + t30) + t58*k_A2 - t0*(t41*t57 + t56*k27);
-  dtau_dqd[4] = (qd[1] + (-0.02) > 0.0 ? k_f2 : (-qd[1] + (-0.02) > 0.0 ? k39 : k40)) + t59*k_A2 + t43*(qd[1]*k41 + qd[2]*(-2.0));
-  dtau_dqd[5] = qd[1]*(k42 + k43*t0);
-  dtau_dqd[6] = -t58;
-  dtau_dqd[7] = -t59;
-  dtau_dqd[8] = (qd[2] + (-0.01) > 0.0 ? k_f3 : (-qd[2] + (-0.01) > 0.0 ? k_f3 : k45));
+  dtau_dq[0] = c_T2*(-k0 - t0*k2)*s_T1 + t1*k3;  // (0, 0)
+  dtau_dq[1] = t31;  // (0, 1)
+  dtau_dq[2] = c_T2*(t21*(k8 + k_M3*t0) + t20 + t22) - s_T2*t21*k14;  // (0, 2)
+  dtau_dq[3] = c_T1*(-s_T2*(t0*k2 + k0) + c_T2*k15);  // (1, 0)
+  dtau_dq[4] = t39;  // (1, 1)
+  dtau_dq[5] = -((t40*k_A2 - qd[1]*qd[2]*2.0 - qdd[1]*t0 + t37)*k_M3 - qdd[1]*k8 + t41*t35) + k14*t42
+      + t43*(-t2*t4 - qdd[1]);  // (1, 2)
+  dtau_dq[6] = c_T2*c_T1*k2;  // (2, 0)
+  dtau_dq[7] = -t38;  // (2, 1)
+  dtau_dq[8] = -t42*k_M3;  // (2, 2)
+  dtau_dqd[0] = t49;  // (0, 0)
+  dtau_dqd[1] = c_T2*(t51*t0 + (s_T2*k21 + t52)*qd[0] + k8*t50 + t53 - t30)
+      + (t3 + k13*t4 + t5 - k_A2*t51)*s_T2;  // (0, 1)
+  dtau_dqd[2] = c_T2*(t54*t4 - t2*k24);  // (0, 2)
+  dtau_dqd[3] = -s_T2*(t5 + t45*qd[0] + qd[1]*k5) + k8*t56 + c_T2*(t53 - t52*qd[0] + t30) + t58*k_A2
+      - t0*(t41*t57 - t56*k_M3);  // (1, 0)
+  dtau_dqd[4] = (qd[1] - k25 > 0.0 ? k_f2 : (-qd[1] - k25 > 0.0 ? k27 : k28)) + t59*k_A2
+      + t43*(qd[1]*k29 - qd[2]*2.0);  // (1, 1)
+  dtau_dqd[5] = qd[1]*(k30 + k31*t0);  // (1, 2)
+  dtau_dqd[6] = -t58;  // (2, 0)
+  dtau_dqd[7] = -t59;  // (2, 1)
+  dtau_dqd[8] = (-k32 + qd[2] > 0.0 ? k_f3 : (-k32 - qd[2] > 0.0 ? k_f3 : k34));  // (2, 2)
 }
 
 }  // namespace report_rrp_parallel

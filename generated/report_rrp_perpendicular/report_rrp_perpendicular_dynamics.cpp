@@ -6,176 +6,186 @@
 
 namespace report_rrp_perpendicular {
 
+// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute
+// joint, N at a prismatic one). M (kDof x kDof, row-major, M[r*kDof + c]): the mass matrix, symmetric,
+// reflected rotor inertia N^2 J_m on its diagonal (kg m^2, kg m or kg by the joints' kinds). V (kDof):
+// Coriolis and centrifugal forces. G (kDof): gravity, the forces that hold the arm still. F (kDof):
+// friction(qd) + J^T [f_ext; m_ext] + the base acceleration's share. q in rad or m, qd in rad/s or m/s;
+// base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);
+// f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,
+// the moment about the tool-frame origin.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
+void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
+              double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.031910748123124263;  // KZZ + IZZ + JYY + 0.0225*M2
-  constexpr double k1 = -0.083159999999999998;  // -A2*M3
-  constexpr double k2 = -0.011411194293020017;  // -((C4 - 0.5*L3)*A2*M3) + -JXY + -KXZ
-  constexpr double k3 = -0.022726762700618082;  // -0.0225*M2 + -JYY + -KZZ + JXX + KXX + 0.0169*M3
+  constexpr double k1 = 0.083159999999999998;  // A2*M3
+  constexpr double k2 = -0.011411194293020017;  // -((C4 - 0.5*L3)*A2*M3) - JXY - KXZ
+  constexpr double k3 = -0.022726762700618082;  // -0.0225*M2 - JYY - KZZ + JXX + KXX + 0.0169*M3
   constexpr double k4 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3*2
   constexpr double k_M3 = 0.29700000000000004;  // M3
   constexpr double k6 = 0.023284799999999998;  // 0.0784*M3
-  constexpr double k7 = 7.2067366975718381e-05;  // JYZ + -KYZ
-  constexpr double k8 = 6.2805848789597392e-07;  // -(-JXZ + KXY)
+  constexpr double k7 = 7.2067366975718381e-05;  // JYZ - KYZ
+  constexpr double k8 = -6.2805848789597392e-07;  // -JXZ + KXY
   constexpr double k9 = 0.035515403954369543;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2
-  constexpr double k10 = 0.083159999999999998;  // A2*M3
-  constexpr double k11 = -7.2067366975718381e-05;  // -(JYZ + -KYZ)
-  constexpr double k12 = -6.2805848789597392e-07;  // -JXZ + KXY
-  constexpr double k13 = -0.077220000000000011;  // -2*(C4 - 0.5*L3)*M3
+  constexpr double k10 = 0.077220000000000011;  // 2*(C4 - 0.5*L3)*M3
   constexpr double k_A2 = 0.27999999999999997;  // A2
-  constexpr double k15 = -0.00060039429302001697;  // -JXY + -KXZ
-  constexpr double k16 = 0.022726762700618082;  // -0.0169*M3 + -KXX + -JXX + KZZ + JYY + 0.0225*M2
-  constexpr double k17 = 0.038610000000000005;  // (C4 - 0.5*L3)*M3
-  constexpr double k18 = 0.00060039429302001697;  // -(-JXY + -KXZ)
-  constexpr double k19 = -0.022726762700618082;  // -(-0.0169*M3 + -KXX + -JXX + KZZ + JYY + 0.0225*M2)
-  constexpr double k20 = 0.55999999999999994;  // A2*2
-  constexpr double k21 = -0.27999999999999997;  // -A2
-  constexpr double k22 = -0.29700000000000004;  // -M3
-  constexpr double k23 = -2.2460976000000001;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
-  constexpr double k24 = -0.3787641000000001;  // -GRAVITY*(C4 - 0.5*L3)*M3
-  constexpr double k25 = -2.9135700000000004;  // -GRAVITY*M3
-  constexpr double k_f1 = 0.080000000000000002;  // f1
-  constexpr double k27 = 0.050000000000000003;  // T1.coulomb+
-  constexpr double k28 = -0.050000000000000003;  // T1.coulomb-
-  constexpr double k29 = -0.22896;  // -(A2*M3 + 0.5*L2*M2)
+  constexpr double k12 = -0.00060039429302001697;  // -JXY - KXZ
+  constexpr double k13 = 0.022726762700618082;  // -0.0169*M3 - KXX - JXX + KZZ + JYY + 0.0225*M2
+  constexpr double k14 = 0.038610000000000005;  // (C4 - 0.5*L3)*M3
+  constexpr double k15 = 0.55999999999999994;  // A2*2
+  constexpr double k16 = -2.2460976000000001;  // -GRAVITY*0.5*L2*M2 - GRAVITY*A2*M3
+  constexpr double k17 = 0.3787641000000001;  // GRAVITY*(C4 - 0.5*L3)*M3
+  constexpr double k18 = 2.9135700000000004;  // GRAVITY*M3
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k20 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k21 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k22 = 0.22896;  // A2*M3 + 0.5*L2*M2
   constexpr double k_C4 = 0.23999999999999999;  // C4
-  constexpr double k31 = -0.038610000000000005;  // -((C4 - 0.5*L3)*M3)
-  constexpr double k32 = 0.059999999999999998;  // T2.coulomb+
-  constexpr double k_f2 = 0.10000000000000001;  // f2
-  constexpr double k34 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k35 = 0.22896;  // A2*M3 + 0.5*L2*M2
-  constexpr double k36 = 1.2;  // D3.coulomb+
-  constexpr double k_f3 = 4.0;  // f3
-  constexpr double k38 = -1.0;  // D3.coulomb-
-  constexpr double k39 = 3.6000000000000001;  // D3.viscous-
-  constexpr double k40 = 124.0;  // D3.band_slope
+  constexpr double k24 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = T2.viscous- = f2
+  constexpr double k26 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k27 = 0.01;  // D3.band_velocity
+  constexpr double k28 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // D3.viscous+ = f3
+  constexpr double k30 = -1.0;  // D3.coulomb-
+  constexpr double k31 = 3.6000000000000001;  // D3.viscous-
+  constexpr double k32 = 124.0;  // D3.band_slope
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
-  const double t0 = k1*q[2] + k2;
+  const double t0 = -k1*q[2] + k2;
   const double t1 = q[2]*k4;
   const double t2 = q[2]*q[2];
-  const double t3 = -(c_T2*k7 + s_T2*k8);
-  const double t4 = qd[1]*k9 + qd[0]*(c_T2*k11 + s_T2*k12);
+  const double t3 = -(c_T2*k7 - s_T2*k8);
+  const double t4 = qd[1]*k9 + qd[0]*(-c_T2*k7 + s_T2*k8);
   const double t5 = c_T2*qd[0];
   const double t6 = (s_T2*qd[2] + qd[1]*(c_T2*q[2] + s_T2*k_A2))*qd[0];
   const double t7 = s_T2*qd[0];
-  const double t8 = qd[1]*k17*t5 + k_M3*t6;
-  const double t9 = qd[1]*k12;
-  const double t10 = -((c_T2*k15 + s_T2*k19)*qd[0] + t9);
-  const double t11 = s_T2*(-t4*t5 + k13*t6 + qd[1]*((s_T2*k15 + c_T2*k16)*qd[0] + t7*k15 + qd[1]*k11) + q[2]*(-2.0)*t8) + c_T2*(qd[1]*(k18*t5 + t10) + k20*t8 + t4*t7);
-  const double t12 = (c_T2*k21 + q[2]*s_T2)*qd[0];
+  const double t8 = qd[1]*k14*t5 + k_M3*t6;
+  const double t9 = qd[1]*k8;
+  const double t10 = -((c_T2*k12 - s_T2*k13)*qd[0] + t9);
+  const double t11 = s_T2*(-t4*t5 - k10*t6 + qd[1]*((s_T2*k12 + c_T2*k13)*qd[0] + t7*k12 - qd[1]*k7) - q[2]*2.0*t8)
+      + c_T2*(qd[1]*(-k12*t5 + t10) + k15*t8 + t4*t7);
+  const double t12 = (-c_T2*k_A2 + q[2]*s_T2)*qd[0];
   const double t13 = qd[1]*qd[1];
   const double t14 = -t12*t5 + t13*k_A2 + qd[1]*qd[2]*2.0;
   const double t15 = qd[0]*qd[0];
-  const double t16 = (t13 + t15*(s_T2*s_T2))*k17 + k_M3*(t13*q[2] + t12*t7);
-  const double t17 = k24 + q[2]*k25;
+  const double t16 = (t13 + t15*(s_T2*s_T2))*k14 + k_M3*(t13*q[2] + t12*t7);
+  const double t17 = -k17 - q[2]*k18;
   const double t18 = k_f1*qd[0];
   const double t19 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
   const double t20 = q[2] + k_C4;
-  const double t21 = (qd[0] > 0.0 ? t18 + k27 : (-qd[0] > 0.0 ? k28 + t18 : 0.0)) + c_T2*(f_ext[1]*k_A2 + k29*t19 + m_ext[2]) + s_T2*(-(-m_ext[0] + f_ext[1]*t20) + (k_M3*q[2] + k17)*t19);
+  const double t21 = (qd[0] > 0.0 ? t18 + k20 : (-qd[0] > 0.0 ? k21 + t18 : 0.0))
+      + c_T2*(f_ext[1]*k_A2 - k22*t19 + m_ext[2]) + s_T2*(-(-m_ext[0] + f_ext[1]*t20) + (k_M3*q[2] + k14)*t19);
   const double t22 = base_acc[1]*s_T1 + c_T1*base_acc[0];
   const double t23 = qd[1]*k_f2;
   const double t24 = base_acc[2]*c_T2 - s_T2*t22;
-  const double t25 = (k31 + k22*q[2])*(c_T2*t22 + base_acc[2]*s_T2) - (f_ext[0]*t20 + m_ext[1] + k21*f_ext[2]) + (qd[1] > 0.0 ? k32 + t23 : (-qd[1] > 0.0 ? t23 + k34 : 0.0)) + t24*k35;
-  M[0] = k0 + s_T2*(t0*c_T2 + s_T2*(k3 + t1 + t2*k_M3)) + c_T2*(t0*s_T2 + c_T2*k6);
-  M[1] = t3;
-  M[2] = 0.0;
-  M[3] = t3;
-  M[4] = k9 + k_M3*(t2 + 0.078399999999999984) + t1;
-  M[5] = k10;
-  M[6] = 0.0;
-  M[7] = k10;
-  M[8] = k_M3;
-  V[0] = -t11;
-  V[1] = t14*k17 + k21*t16 + (s_T2*t7*k15 + c_T2*(t10 + t9))*qd[0] - q[2]*(t14*k22 + c_T2*s_T2*k17*t15);
-  V[2] = -t16;
-  G[0] = -(k23*c_T2*c_T1 - s_T2*c_T1*t17);
-  G[1] = (k23*s_T2 + c_T2*t17)*s_T1;
-  G[2] = s_T2*k25*s_T1;
-  F[0] = t21;
-  F[1] = t25;
-  F[2] = f_ext[2] + (qd[2] + (-0.01) > 0.0 ? k36 + k_f3*qd[2] : (-qd[2] + (-0.01) > 0.0 ? k38 + k39*qd[2] : qd[2]*k40)) + t24*k_M3;
+  const double t25 = (-k14 - k_M3*q[2])*(c_T2*t22 + base_acc[2]*s_T2) - (f_ext[0]*t20 + m_ext[1] - k_A2*f_ext[2])
+      + (qd[1] > 0.0 ? k24 + t23 : (-qd[1] > 0.0 ? t23 + k26 : 0.0)) + t24*k22;
+  M[0] = k0 + s_T2*(t0*c_T2 + s_T2*(k3 + t1 + t2*k_M3)) + c_T2*(t0*s_T2 + c_T2*k6);  // (0, 0)
+  M[1] = t3;  // (0, 1)
+  M[2] = 0.0;  // (0, 2)
+  M[3] = t3;  // (1, 0)
+  M[4] = k9 + k_M3*(t2 + 0.078399999999999984) + t1;  // (1, 1)
+  M[5] = k1;  // (1, 2)
+  M[6] = 0.0;  // (2, 0)
+  M[7] = k1;  // (2, 1)
+  M[8] = k_M3;  // (2, 2)
+  V[0] = -t11;  // T1
+  V[1] = t14*k14 - k_A2*t16 + (s_T2*t7*k12 + c_T2*(t10 + t9))*qd[0] - q[2]*(-t14*k_M3 + c_T2*s_T2*k14*t15);  // T2
+  V[2] = -t16;  // D3
+  G[0] = -(k16*c_T2*c_T1 - s_T2*c_T1*t17);  // T1
+  G[1] = (k16*s_T2 + c_T2*t17)*s_T1;  // T2
+  G[2] = -s_T2*k18*s_T1;  // D3
+  F[0] = t21;  // T1
+  F[1] = t25;  // T2
+  F[2] = f_ext[2] + t24*k_M3 + (-k27 + qd[2] > 0.0 ? k28 + k_f3*qd[2]
+                                : (-k27 - qd[2] > 0.0 ? k30 + k31*qd[2] : qd[2]*k32));  // D3
 }
 
+// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
+// positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
+// kg between prismatic ones, kg m between one of each.
 void mass_matrix(const double* q, double* M) noexcept {
-  constexpr double k0 = -0.083159999999999998;  // -A2*M3
-  constexpr double k1 = -0.011411194293020017;  // -((C4 - 0.5*L3)*A2*M3) + -JXY + -KXZ
+  constexpr double k0 = 0.083159999999999998;  // A2*M3
+  constexpr double k1 = -0.011411194293020017;  // -((C4 - 0.5*L3)*A2*M3) - JXY - KXZ
   constexpr double k2 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3*2
   constexpr double k3 = 0.006483985422506184;  // JXX + KXX + 0.0169*M3
   constexpr double k_M3 = 0.29700000000000004;  // M3
   constexpr double k5 = 0.052495548123124264;  // KZZ + JYY + 0.0225*M2 + 0.0784*M3
   constexpr double k_IZZ = 0.0027000000000000001;  // IZZ
-  constexpr double k7 = 7.2067366975718381e-05;  // JYZ + -KYZ
-  constexpr double k8 = 6.2805848789597392e-07;  // -(-JXZ + KXY)
+  constexpr double k7 = 7.2067366975718381e-05;  // JYZ - KYZ
+  constexpr double k8 = -6.2805848789597392e-07;  // -JXZ + KXY
   constexpr double k9 = 0.035515403954369543;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2
-  constexpr double k10 = 0.083159999999999998;  // A2*M3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
-  const double t0 = k0*q[2] + k1;
+  const double t0 = -k0*q[2] + k1;
   const double t1 = q[2]*k2;
   const double t2 = q[2]*q[2];
-  const double t3 = -(c_T2*k7 + s_T2*k8);
-  M[0] = s_T2*(t0*c_T2 + s_T2*(t1 + k3 + t2*k_M3)) + c_T2*(t0*s_T2 + c_T2*k5) + k_IZZ;
-  M[1] = t3;
-  M[2] = 0.0;
-  M[3] = t3;
-  M[4] = k9 + k_M3*(t2 + 0.078399999999999984) + t1;
-  M[5] = k10;
-  M[6] = 0.0;
-  M[7] = k10;
-  M[8] = k_M3;
+  const double t3 = -(c_T2*k7 - s_T2*k8);
+  M[0] = s_T2*(t0*c_T2 + s_T2*(t1 + k3 + t2*k_M3)) + c_T2*(t0*s_T2 + c_T2*k5) + k_IZZ;  // (0, 0)
+  M[1] = t3;  // (0, 1)
+  M[2] = 0.0;  // (0, 2)
+  M[3] = t3;  // (1, 0)
+  M[4] = k9 + k_M3*(t2 + 0.078399999999999984) + t1;  // (1, 1)
+  M[5] = k0;  // (1, 2)
+  M[6] = 0.0;  // (2, 0)
+  M[7] = k0;  // (2, 1)
+  M[8] = k_M3;  // (2, 2)
 }
 
+// G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
+// against gravity (N m revolute, N prismatic).
 void gravity(const double* q, double* G) noexcept {
-  constexpr double k0 = -2.2460976000000001;  // -GRAVITY*0.5*L2*M2 + -GRAVITY*A2*M3
-  constexpr double k1 = -0.3787641000000001;  // -GRAVITY*(C4 - 0.5*L3)*M3
-  constexpr double k2 = -2.9135700000000004;  // -GRAVITY*M3
+  constexpr double k0 = -2.2460976000000001;  // -GRAVITY*0.5*L2*M2 - GRAVITY*A2*M3
+  constexpr double k1 = 0.3787641000000001;  // GRAVITY*(C4 - 0.5*L3)*M3
+  constexpr double k2 = 2.9135700000000004;  // GRAVITY*M3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
-  const double t0 = k1 + q[2]*k2;
-  G[0] = -(k0*c_T2*c_T1 - s_T2*c_T1*t0);
-  G[1] = (k0*s_T2 + c_T2*t0)*s_T1;
-  G[2] = s_T2*k2*s_T1;
+  const double t0 = -k1 - q[2]*k2;
+  G[0] = -(k0*c_T2*c_T1 - s_T2*c_T1*t0);  // T1
+  G[1] = (k0*s_T2 + c_T2*t0)*s_T1;  // T2
+  G[2] = -s_T2*k2*s_T1;  // D3
 }
 
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3*2
   constexpr double k1 = 0.59400000000000008;  // M3*2
-  constexpr double k2 = -0.16632;  // -A2*M3 + -A2*M3
-  constexpr double k3 = -0.083159999999999998;  // -A2*M3
-  constexpr double k4 = -0.011411194293020017;  // -((C4 - 0.5*L3)*A2*M3) + -JXY + -KXZ
+  constexpr double k2 = -0.16632;  // -A2*M3 - A2*M3
+  constexpr double k3 = 0.083159999999999998;  // A2*M3
+  constexpr double k4 = -0.011411194293020017;  // -((C4 - 0.5*L3)*A2*M3) - JXY - KXZ
   constexpr double k5 = 0.052495548123124264;  // KZZ + JYY + 0.0225*M2 + 0.0784*M3
   constexpr double k6 = 0.006483985422506184;  // JXX + KXX + 0.0169*M3
   constexpr double k_M3 = 0.29700000000000004;  // M3
-  constexpr double k8 = -0.052495548123124264;  // -(KZZ + JYY + 0.0225*M2 + 0.0784*M3)
-  constexpr double k9 = -7.2067366975718381e-05;  // -(JYZ + -KYZ)
-  constexpr double k10 = 6.2805848789597392e-07;  // -(-JXZ + KXY)
+  constexpr double k8 = 7.2067366975718381e-05;  // JYZ - KYZ
+  constexpr double k9 = -6.2805848789597392e-07;  // -JXZ + KXY
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const double t0 = k0 + k1*q[2];
   const double t1 = s_T2*(s_T2*t0 + c_T2*k2);
-  const double t2 = k3*q[2] + k4;
+  const double t2 = -k3*q[2] + k4;
   const double t3 = t2*s_T2;
   const double t4 = q[2]*k0 + k6 + q[2]*q[2]*k_M3;
-  const double t5 = s_T2*(-(t3 + c_T2*k5) - t3 + c_T2*t4) + c_T2*(s_T2*t4 + t2*c_T2*2.0 + k8*s_T2);
-  const double t6 = s_T2*k9;
-  const double t7 = c_T2*k10;
+  const double t5 = s_T2*(-(t3 + c_T2*k5) - t3 + c_T2*t4) + c_T2*(s_T2*t4 + t2*c_T2*2.0 - k5*s_T2);
+  const double t6 = -s_T2*k8;
+  const double t7 = -c_T2*k9;
   const double t8 = t6 + t7;
   const double t9 = t5*qd[0];
   const double t10 = qd[0]*t1;
   const double t11 = t6 + t7 - t8;
   const double t12 = qd[1]*t0;
-  C[0] = (qd[2]*t1 + qd[1]*t5)*0.5;
-  C[1] = -qd[1]*t8 + t9*0.5;
-  C[2] = t10*0.5;
-  C[3] = t11*qd[1]*0.5 + t9*(-0.5);
-  C[4] = (qd[2]*t0 + t11*qd[0])*0.5;
-  C[5] = t12*0.5;
-  C[6] = t10*(-0.5);
-  C[7] = (-0.5)*t12;
-  C[8] = 0.0;
+  C[0] = (qd[2]*t1 + qd[1]*t5)*0.5;  // (0, 0)
+  C[1] = -qd[1]*t8 + t9*0.5;  // (0, 1)
+  C[2] = t10*0.5;  // (0, 2)
+  C[3] = t11*qd[1]*0.5 - t9*0.5;  // (1, 0)
+  C[4] = (qd[2]*t0 + t11*qd[0])*0.5;  // (1, 1)
+  C[5] = t12*0.5;  // (1, 2)
+  C[6] = -t10*0.5;  // (2, 0)
+  C[7] = -0.5*t12;  // (2, 1)
+  C[8] = 0.0;  // (2, 2)
 }
 
+// p.d[k]: the terms of the kernels that depend on Params only (see Params::d).
 void update_params(Params& p) noexcept {
   (void)p;
 }

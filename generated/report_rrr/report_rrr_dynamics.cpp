@@ -6,206 +6,250 @@
 
 namespace report_rrr {
 
+// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute
+// joint, N at a prismatic one). M (kDof x kDof, row-major, M[r*kDof + c]): the mass matrix, symmetric,
+// reflected rotor inertia N^2 J_m on its diagonal (kg m^2, kg m or kg by the joints' kinds). V (kDof):
+// Coriolis and centrifugal forces. G (kDof): gravity, the forces that hold the arm still. F (kDof):
+// friction(qd) + J^T [f_ext; m_ext] + the base acceleration's share. q in rad or m, qd in rad/s or m/s;
+// base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);
+// f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,
+// the moment about the tool-frame origin.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F, const Params& p) noexcept {
-  constexpr double k0 = -0.00021617709986254398;  // -KXY
-  constexpr double k_JXY = 0.00049843809173743549;  // JXY
+void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
+              double* M, double* V, double* G, double* F, const Params& p) noexcept {
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
-  constexpr double k3 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k4 = -0.00049843809173743549;  // -JXY
-  constexpr double k5 = 8.0436077086495942e-07;  // -JXZ
-  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k7 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k8 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k9 = 2.8699862725775115e-06;  // -KYZ
-  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
-  constexpr double k11 = 0.037499999999999999;  // 0.5*L3*A2
-  constexpr double k_A2 = 0.29999999999999999;  // A2
+  constexpr double k_JXY = 0.00049843809173743549;  // JXY
+  constexpr double k2 = 0.074999999999999997;  // 0.5*L3*A2*2
   constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
-  constexpr double k14 = -1.2262500000000001;  // -GRAVITY*0.5*L3
-  constexpr double k_f1 = 0.080000000000000002;  // f1
-  constexpr double k16 = 0.050000000000000003;  // T1.coulomb+
-  constexpr double k17 = -0.050000000000000003;  // T1.coulomb-
-  constexpr double k18 = 2.5800000000000001;  // f1 + 0.05/0.02
+  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
+  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
+  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
+  constexpr double k7 = 0.037499999999999999;  // 0.5*L3*A2
+  constexpr double k_A2 = 0.29999999999999999;  // A2
+  constexpr double k9 = 1.2262500000000001;  // GRAVITY*0.5*L3
+  constexpr double k10 = 0.02;  // T1.band_velocity
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k12 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k13 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k14 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
   constexpr double k_A3 = 0.28000000000000003;  // A3
-  constexpr double k20 = 0.059999999999999998;  // T2.coulomb+
-  constexpr double k_f2 = 0.10000000000000001;  // f2
-  constexpr double k22 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k23 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k24 = 0.040000000000000001;  // T3.coulomb+
-  constexpr double k_f3 = 0.059999999999999998;  // f3
-  constexpr double k26 = -0.040000000000000001;  // T3.coulomb-
+  constexpr double k16 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k18 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k19 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k20 = 0.040000000000000001;  // T3.coulomb+
+  constexpr double k_f3 = 0.059999999999999998;  // T3.viscous+ = T3.viscous- = f3
+  constexpr double k22 = -0.040000000000000001;  // T3.coulomb-
+  // Parameter-only terms, computed by update_params():
+  //   p.d[0] = 0.09*M3 - JXX + JYY + 0.0225*M2
+  //   p.d[1] = 0.015625*M3 - KXX + KYY
+  //   p.d[2] = -M3*0.5*L3*A2
+  //   p.d[3] = 0.5*L3*A2*M3
+  //   p.d[4] = KYY + IZZ + JYY + 0.0225*M2 + 0.105625*M3
+  //   p.d[5] = KZZ + JZZ + 0.0225*M2 + 0.105625*M3
+  //   p.d[6] = KZZ + 0.015625*M3
+  //   p.d[7] = 0.5*L3*A2*2*M3
+  //   p.d[8] = JZZ + 0.0225*M2 + 0.09*M3
+  //   p.d[9] = 0.5*L3*2*A2*M3
+  //   p.d[10] = M3*0.5*L3
+  //   p.d[11] = -0.5*L3*M3
+  //   p.d[12] = 0.5*L2*M2 + A2*M3
+  //   p.d[13] = -GRAVITY*(0.5*L2*M2 + A2*M3)
+  //   p.d[14] = -M3*GRAVITY*0.5*L3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
-  const double t0 = c_T3*p.d[1] + k0*s_T3;
-  const double t1 = k0*c_T3 - p.d[1]*s_T3;
-  const double t2 = k0*c_T3*s_T3;
+  const double t0 = c_T3*p.d[1] - k_KXY*s_T3;
+  const double t1 = -k_KXY*c_T3 - p.d[1]*s_T3;
+  const double t2 = -k_KXY*c_T3*s_T3;
   const double t3 = c_T3*p.M3;
-  const double t4 = k3*t3;
-  const double t5 = p.d[4] + (-s_T2*((t0 + p.d[3])*s_T3 + k_JXY + k_KXY*(c_T3*c_T3)) + c_T2*(s_T3*t1 + t2 + t4))*c_T2 - (s_T2*(p.d[0] + t2 + t0*c_T3) - c_T2*(k4 + c_T3*t1 + s_T3*p.d[2] + s_T3*s_T3*k_KXY))*s_T2;
-  const double t6 = k7*s_T3;
-  const double t7 = c_T3*k9;
-  const double t8 = s_T2*(k5 + k_KYZ*s_T3 + k7*c_T3) + c_T2*(k8 + t6 + t7);
-  const double t9 = -(-c_T2*(t6 + t7) + (s_T3*k9 + c_T3*k_KXZ)*s_T2);
-  const double t10 = t3*k11 + p.d[6];
-  const double t11 = qd[1]*k5 + (k4*c_T2 - p.d[0]*s_T2)*qd[0];
+  const double t4 = k2*t3;
+  const double t5 = p.d[4] + (-s_T2*((t0 + p.d[3])*s_T3 + k_JXY + k_KXY*(c_T3*c_T3)) + c_T2*(s_T3*t1 + t2 + t4))*c_T2
+      - (s_T2*(p.d[0] + t2 + t0*c_T3) - c_T2*(-k_JXY + c_T3*t1 + s_T3*p.d[2] + s_T3*s_T3*k_KXY))*s_T2;
+  const double t6 = -k_KXZ*s_T3;
+  const double t7 = -c_T3*k_KYZ;
+  const double t8 = s_T2*(-k_JXZ + k_KYZ*s_T3 - k_KXZ*c_T3) + c_T2*(-k_JYZ + t6 + t7);
+  const double t9 = -(-c_T2*(t6 + t7) + (-s_T3*k_KYZ + c_T3*k_KXZ)*s_T2);
+  const double t10 = t3*k7 + p.d[6];
+  const double t11 = -qd[1]*k_JXZ + (-k_JXY*c_T2 - p.d[0]*s_T2)*qd[0];
   const double t12 = c_T2*qd[0];
   const double t13 = (s_T2*s_T3 - c_T2*c_T3)*qd[0];
   const double t14 = qd[1] + qd[2];
   const double t15 = t13*t14;
   const double t16 = c_T2*s_T3 + s_T2*c_T3;
   const double t17 = t16*qd[0];
-  const double t18 = t17*k7 + k_KYZ*t13 + t14*p.d[6];
-  const double t19 = t14*k9 + t17*k0;
+  const double t18 = -t17*k_KXZ + k_KYZ*t13 + t14*p.d[6];
+  const double t19 = -t14*k_KYZ - t17*k_KXY;
   const double t20 = t17*t14;
-  const double t21 = -t15*p.d[1] + t18*t13 + t14*t19 + t20*k0;
+  const double t21 = -t15*p.d[1] + t18*t13 + t14*t19 - t20*k_KXY;
   const double t22 = s_T2*qd[0];
-  const double t23 = qd[1]*p.d[8] + (c_T2*k8 + s_T2*k5)*qd[0];
-  const double t24 = t17*p.d[1] + k_KXZ*t14 + k0*t13;
-  const double t25 = t17*t18 + t24*t14 + t15*k0 + p.d[7]*qd[1]*t22;
-  const double t26 = k4*t22;
-  const double t27 = qd[1]*k8;
-  const double t28 = c_T2*(qd[1]*(-t11 + k_JXY*t12) + s_T3*t21 + t22*t23 + t20*p.d[9] + c_T3*t25) + s_T2*(qd[1]*(t26 + t27 + (k4*s_T2 + p.d[0]*c_T2)*qd[0]) - t23*t12 + c_T3*t21 - s_T3*t25);
+  const double t23 = qd[1]*p.d[8] + (-c_T2*k_JYZ - s_T2*k_JXZ)*qd[0];
+  const double t24 = t17*p.d[1] + k_KXZ*t14 - k_KXY*t13;
+  const double t25 = t17*t18 + t24*t14 - t15*k_KXY + p.d[7]*qd[1]*t22;
+  const double t26 = -k_JXY*t22;
+  const double t27 = -qd[1]*k_JYZ;
+  const double t28 = c_T2*(qd[1]*(-t11 + k_JXY*t12) + s_T3*t21 + t22*t23 + t20*p.d[9] + c_T3*t25)
+      + s_T2*(qd[1]*(t26 + t27 + (-k_JXY*s_T2 + p.d[0]*c_T2)*qd[0]) - t23*t12 + c_T3*t21 - s_T3*t25);
   const double t29 = qd[0]*qd[0];
-  const double t30 = ((t20*k9 + t15*k7) + (k_A2*s_T3*(qd[1]*qd[1] + c_T2*c_T2*t29) + c_T2*s_T2*c_T3*k_A2*t29)*p.d[11]) - t17*t19;
+  const double t30 = ((-t20*k_KYZ - t15*k_KXZ) + (k_A2*s_T3*(qd[1]*qd[1] + c_T2*c_T2*t29) + c_T2*s_T2*c_T3*k_A2*t29)*
+                      p.d[11]) - t17*t19;
   const double t31 = p.d[10]*s_T3;
   const double t32 = t24*t13;
   const double t33 = p.d[14]*t16*s_T1;
   const double t34 = k_f1*qd[0];
   const double t35 = base_acc[0]*s_T1 - base_acc[1]*c_T1;
   const double t36 = f_ext[2]*k_A3 - m_ext[1];
-  const double t37 = ((-0.02) + qd[0] > 0.0 ? t34 + k16 : (-qd[0] + (-0.02) > 0.0 ? k17 + t34 : k18*qd[0])) + c_T2*(-t35*(p.d[12] + c_T3*p.d[10]) - (-s_T3*m_ext[0] + f_ext[2]*k_A2 + t36*c_T3)) + s_T2*(t35*t31 + t36*s_T3 + c_T3*m_ext[0]);
+  const double t37 = (-k10 + qd[0] > 0.0 ? t34 + k12 : (-k10 - qd[0] > 0.0 ? k13 + t34 : k14*qd[0]))
+      + c_T2*(-t35*(p.d[12] + c_T3*p.d[10]) - (-s_T3*m_ext[0] + f_ext[2]*k_A2 + t36*c_T3))
+      + s_T2*(t35*t31 + t36*s_T3 + c_T3*m_ext[0]);
   const double t38 = base_acc[1]*s_T1 + c_T1*base_acc[0];
   const double t39 = base_acc[2]*c_T2 - s_T2*t38;
   const double t40 = -t39*c_T3 + (c_T2*t38 + base_acc[2]*s_T2)*s_T3;
   const double t41 = m_ext[2] + f_ext[1]*k_A3;
-  const double t42 = -(-t39*p.d[12] + t40*p.d[10]) + t41 + k_A2*(f_ext[0]*s_T3 + c_T3*f_ext[1]) + (qd[1] > 0.0 ? k20 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k22 + qd[1]*k23 : 0.0));
+  const double t42 = -(-t39*p.d[12] + t40*p.d[10]) + t41 + k_A2*(f_ext[0]*s_T3 + c_T3*f_ext[1])
+      + (qd[1] > 0.0 ? k16 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k18 + qd[1]*k19 : 0.0));
   const double t43 = qd[2]*k_f3;
-  M[0] = t5;
-  M[1] = t8;
-  M[2] = t9;
-  M[3] = t8;
-  M[4] = p.d[5] + t4;
-  M[5] = t10;
-  M[6] = t9;
-  M[7] = t10;
-  M[8] = p.d[6];
-  V[0] = -t28;
-  V[1] = -(t30 + k_A2*((t13*t13 + t14*t14)*t31 + t17*c_T3*t13*p.d[10]) + qd[0]*(s_T2*(-(t26 + t27) + t27) + c_T2*(t11 + k_JXZ*qd[1])) + t32);
-  V[2] = -(t30 + t32);
-  G[0] = -c_T2*c_T1*(p.d[13] + t3*k14) + p.d[14]*s_T2*c_T1*s_T3;
-  G[1] = s_T2*p.d[13]*s_T1 + t33;
-  G[2] = t33;
-  F[0] = t37;
-  F[1] = t42;
-  F[2] = t41 + (qd[2] > 0.0 ? k24 + t43 : (-qd[2] > 0.0 ? k26 + t43 : 0.0)) + t40*p.d[11];
+  M[0] = t5;  // (0, 0)
+  M[1] = t8;  // (0, 1)
+  M[2] = t9;  // (0, 2)
+  M[3] = t8;  // (1, 0)
+  M[4] = p.d[5] + t4;  // (1, 1)
+  M[5] = t10;  // (1, 2)
+  M[6] = t9;  // (2, 0)
+  M[7] = t10;  // (2, 1)
+  M[8] = p.d[6];  // (2, 2)
+  V[0] = -t28;  // T1
+  V[1] = -(t30 + k_A2*((t13*t13 + t14*t14)*t31 + t17*c_T3*t13*p.d[10])
+           + qd[0]*(s_T2*(-(t26 + t27) + t27) + c_T2*(t11 + k_JXZ*qd[1])) + t32);  // T2
+  V[2] = -(t30 + t32);  // T3
+  G[0] = -c_T2*c_T1*(p.d[13] - t3*k9) + p.d[14]*s_T2*c_T1*s_T3;  // T1
+  G[1] = s_T2*p.d[13]*s_T1 + t33;  // T2
+  G[2] = t33;  // T3
+  F[0] = t37;  // T1
+  F[1] = t42;  // T2
+  F[2] = t41 + (qd[2] > 0.0 ? k20 + t43 : (-qd[2] > 0.0 ? k22 + t43 : 0.0)) + t40*p.d[11];  // T3
 }
 
+// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
+// positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
+// kg between prismatic ones, kg m between one of each.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void mass_matrix(const double* q, double* M, const Params& p) noexcept {
-  constexpr double k0 = -0.00021617709986254398;  // -KXY
-  constexpr double k_JXY = 0.00049843809173743549;  // JXY
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
-  constexpr double k3 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k4 = -0.00049843809173743549;  // -JXY
-  constexpr double k5 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k_JXY = 0.00049843809173743549;  // JXY
+  constexpr double k2 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
   constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k7 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k8 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k9 = 2.8699862725775115e-06;  // -KYZ
   constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
-  constexpr double k11 = 0.037499999999999999;  // 0.5*L3*A2
+  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
+  constexpr double k7 = 0.037499999999999999;  // 0.5*L3*A2
+  // Parameter-only terms, computed by update_params():
+  //   p.d[0] = 0.09*M3 - JXX + JYY + 0.0225*M2
+  //   p.d[1] = 0.015625*M3 - KXX + KYY
+  //   p.d[2] = -M3*0.5*L3*A2
+  //   p.d[3] = 0.5*L3*A2*M3
+  //   p.d[4] = KYY + IZZ + JYY + 0.0225*M2 + 0.105625*M3
+  //   p.d[5] = KZZ + JZZ + 0.0225*M2 + 0.105625*M3
+  //   p.d[6] = KZZ + 0.015625*M3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
-  const double t0 = c_T3*p.d[1] + k0*s_T3;
-  const double t1 = k0*c_T3 - p.d[1]*s_T3;
-  const double t2 = k0*c_T3*s_T3;
+  const double t0 = c_T3*p.d[1] - k_KXY*s_T3;
+  const double t1 = -k_KXY*c_T3 - p.d[1]*s_T3;
+  const double t2 = -k_KXY*c_T3*s_T3;
   const double t3 = c_T3*p.M3;
-  const double t4 = k3*t3;
-  const double t5 = p.d[4] + (-s_T2*((t0 + p.d[3])*s_T3 + k_JXY + k_KXY*(c_T3*c_T3)) + c_T2*(s_T3*t1 + t2 + t4))*c_T2 - (s_T2*(p.d[0] + t2 + t0*c_T3) - c_T2*(k4 + c_T3*t1 + s_T3*p.d[2] + s_T3*s_T3*k_KXY))*s_T2;
-  const double t6 = k7*s_T3;
-  const double t7 = c_T3*k9;
-  const double t8 = s_T2*(k5 + k_KYZ*s_T3 + k7*c_T3) + c_T2*(k8 + t6 + t7);
-  const double t9 = -(-c_T2*(t6 + t7) + (s_T3*k9 + c_T3*k_KXZ)*s_T2);
-  const double t10 = t3*k11 + p.d[6];
-  M[0] = t5;
-  M[1] = t8;
-  M[2] = t9;
-  M[3] = t8;
-  M[4] = p.d[5] + t4;
-  M[5] = t10;
-  M[6] = t9;
-  M[7] = t10;
-  M[8] = p.d[6];
+  const double t4 = k2*t3;
+  const double t5 = p.d[4] + (-s_T2*((t0 + p.d[3])*s_T3 + k_JXY + k_KXY*(c_T3*c_T3)) + c_T2*(s_T3*t1 + t2 + t4))*c_T2
+      - (s_T2*(p.d[0] + t2 + t0*c_T3) - c_T2*(-k_JXY + c_T3*t1 + s_T3*p.d[2] + s_T3*s_T3*k_KXY))*s_T2;
+  const double t6 = -k_KXZ*s_T3;
+  const double t7 = -c_T3*k_KYZ;
+  const double t8 = s_T2*(-k_JXZ + k_KYZ*s_T3 - k_KXZ*c_T3) + c_T2*(-k_JYZ + t6 + t7);
+  const double t9 = -(-c_T2*(t6 + t7) + (-s_T3*k_KYZ + c_T3*k_KXZ)*s_T2);
+  const double t10 = t3*k7 + p.d[6];
+  M[0] = t5;  // (0, 0)
+  M[1] = t8;  // (0, 1)
+  M[2] = t9;  // (0, 2)
+  M[3] = t8;  // (1, 0)
+  M[4] = p.d[5] + t4;  // (1, 1)
+  M[5] = t10;  // (1, 2)
+  M[6] = t9;  // (2, 0)
+  M[7] = t10;  // (2, 1)
+  M[8] = p.d[6];  // (2, 2)
 }
 
+// G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
+// against gravity (N m revolute, N prismatic).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void gravity(const double* q, double* G, const Params& p) noexcept {
+  // Parameter-only terms, computed by update_params():
+  //   p.d[13] = -GRAVITY*(0.5*L2*M2 + A2*M3)
+  //   p.d[14] = -M3*GRAVITY*0.5*L3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
   const double t0 = p.d[14]*(c_T2*s_T3 + s_T2*c_T3)*s_T1;
-  G[0] = -c_T2*c_T1*(p.d[13] + p.d[14]*c_T3) + p.d[14]*s_T2*c_T1*s_T3;
-  G[1] = s_T2*p.d[13]*s_T1 + t0;
-  G[2] = t0;
+  G[0] = -c_T2*c_T1*(p.d[13] + p.d[14]*c_T3) + p.d[14]*s_T2*c_T1*s_T3;  // T1
+  G[1] = s_T2*p.d[13]*s_T1 + t0;  // T2
+  G[2] = t0;  // T3
 }
 
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept {
-  constexpr double k0 = -0.00021617709986254398;  // -KXY
-  constexpr double k1 = -0.00049843809173743549;  // -JXY
-  constexpr double k2 = -0.037499999999999999;  // -0.5*L3*A2
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
   constexpr double k_JXY = 0.00049843809173743549;  // JXY
-  constexpr double k5 = 0.037499999999999999;  // 0.5*L3*A2
-  constexpr double k6 = 0.00043235419972508795;  // KXY*2
-  constexpr double k7 = -0.00043235419972508795;  // -KXY*2
-  constexpr double k8 = -0.074999999999999997;  // -0.5*L3*A2*2
-  constexpr double k9 = 8.0436077086495942e-07;  // -JXZ
+  constexpr double k2 = 0.037499999999999999;  // 0.5*L3*A2
+  constexpr double k3 = 0.00043235419972508795;  // KXY*2
+  constexpr double k4 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
   constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k11 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k12 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k13 = 2.8699862725775115e-06;  // -KYZ
   constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
-  constexpr double k15 = -0.037499999999999999;  // (-0.5*L3*A2 + -0.5*L3*A2)*0.5
-  constexpr double k16 = 0.037499999999999999;  // 0.5*L3*A2*2*0.5
+  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
+  constexpr double k9 = -0.037499999999999999;  // (-0.5*L3*A2 - 0.5*L3*A2)*0.5
+  constexpr double k10 = 0.037499999999999999;  // 0.5*L3*A2*2*0.5
+  // Parameter-only terms, computed by update_params():
+  //   p.d[0] = 0.09*M3 - JXX + JYY + 0.0225*M2
+  //   p.d[1] = 0.015625*M3 - KXX + KYY
+  //   p.d[2] = -M3*0.5*L3*A2
+  //   p.d[3] = 0.5*L3*A2*M3
+  //   p.d[7] = 0.5*L3*A2*2*M3
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
-  const double t0 = k0*c_T3;
+  const double t0 = -k_KXY*c_T3;
   const double t1 = t0*s_T3;
   const double t2 = c_T3*p.d[1];
-  const double t3 = t2 + k0*s_T3;
+  const double t3 = t2 - k_KXY*s_T3;
   const double t4 = t3*c_T3;
   const double t5 = p.d[0] + t1 + t4;
   const double t6 = t0 - p.d[1]*s_T3;
   const double t7 = c_T3*t6;
   const double t8 = p.M3*s_T3;
-  const double t9 = k1 + t7 + t8*k2 + s_T3*s_T3*k_KXY;
+  const double t9 = -k_JXY + t7 - t8*k2 + s_T3*s_T3*k_KXY;
   const double t10 = t3*s_T3;
-  const double t11 = t10 + k_JXY + t8*k5 + k_KXY*(c_T3*c_T3);
+  const double t11 = t10 + k_JXY + t8*k2 + k_KXY*(c_T3*c_T3);
   const double t12 = s_T3*t6;
   const double t13 = t1 + t12 + p.d[7]*c_T3;
-  const double t14 = c_T2*(-(s_T2*t5 - c_T2*t9) - c_T2*t11 - s_T2*t13) + s_T2*(-(-s_T2*t11 + c_T2*t13) - (c_T2*t5 + s_T2*t9));
+  const double t14 = c_T2*(-(s_T2*t5 - c_T2*t9) - c_T2*t11 - s_T2*t13)
+      + s_T2*(-(-s_T2*t11 + c_T2*t13) - (c_T2*t5 + s_T2*t9));
   const double t15 = t7 + (k_KXY*s_T3*s_T3 + c_T3*t0);
   const double t16 = k_KXY*s_T3 - t2;
-  const double t17 = t8*k8;
-  const double t18 = -s_T2*(s_T2*(t15 - t10) - c_T2*(c_T3*(k6*s_T3 + t16 + p.d[2]) - t12)) + c_T2*(-s_T2*(t12 + c_T3*(p.d[3] + k7*s_T3) + t4) + c_T2*(t17 + t15 + t16*s_T3));
+  const double t17 = -t8*k4;
+  const double t18 = -s_T2*(s_T2*(t15 - t10) - c_T2*(c_T3*(k3*s_T3 + t16 + p.d[2]) - t12))
+      + c_T2*(-s_T2*(t12 + c_T3*(p.d[3] - k3*s_T3) + t4) + c_T2*(t17 + t15 + t16*s_T3));
   const double t19 = k_KYZ*s_T3;
-  const double t20 = k11*c_T3;
-  const double t21 = k11*s_T3;
-  const double t22 = c_T3*k13;
+  const double t20 = -k_KXZ*c_T3;
+  const double t21 = -k_KXZ*s_T3;
+  const double t22 = -c_T3*k_KYZ;
   const double t23 = c_T2*(t19 + t20);
   const double t24 = t23 + s_T2*(k_KXZ*s_T3 + k_KYZ*c_T3);
-  const double t25 = c_T2*(s_T3*k13 + c_T3*k_KXZ);
+  const double t25 = c_T2*(-s_T3*k_KYZ + c_T3*k_KXZ);
   const double t26 = (t21 + t22)*s_T2;
   const double t27 = -(t25 + t26);
   const double t28 = t24 + t27;
@@ -213,90 +257,87 @@ void coriolis(const double* q, const double* qd, double* C, const Params& p) noe
   const double t30 = t29 + t26;
   const double t31 = t24 + t25 + t26;
   const double t32 = qd[2]*0.5;
-  const double t33 = (-0.5)*qd[0];
+  const double t33 = -0.5*qd[0];
   const double t34 = -t30 + t29 + t26;
   const double t35 = -t24 + t27;
   const double t36 = 0.5*qd[0];
-  C[0] = (qd[1]*t14 + qd[2]*t18)*0.5;
-  C[1] = qd[1]*(c_T2*(k9 + t19 + t20) - s_T2*(k12 + t21 + t22)) + (qd[2]*t28 + t14*qd[0])*0.5;
-  C[2] = (qd[0]*t18 + qd[1]*t28)*0.5 - qd[2]*t30;
-  C[3] = t31*t32 + t14*t33;
-  C[4] = t17*t32;
-  C[5] = (t31*qd[0] + qd[1]*t17)*0.5 + t8*qd[2]*k15;
-  C[6] = t33*t18 + 0.5*(qd[2]*t34 + qd[1]*t35);
-  C[7] = t36*t35 + qd[1]*t8*k16;
-  C[8] = t36*t34;
+  C[0] = (qd[1]*t14 + qd[2]*t18)*0.5;  // (0, 0)
+  C[1] = qd[1]*(c_T2*(-k_JXZ + t19 + t20) - s_T2*(-k_JYZ + t21 + t22)) + (qd[2]*t28 + t14*qd[0])*0.5;  // (0, 1)
+  C[2] = (qd[0]*t18 + qd[1]*t28)*0.5 - qd[2]*t30;  // (0, 2)
+  C[3] = t31*t32 + t14*t33;  // (1, 0)
+  C[4] = t17*t32;  // (1, 1)
+  C[5] = (t31*qd[0] + qd[1]*t17)*0.5 + t8*qd[2]*k9;  // (1, 2)
+  C[6] = t33*t18 + 0.5*(qd[2]*t34 + qd[1]*t35);  // (2, 0)
+  C[7] = t36*t35 + qd[1]*t8*k10;  // (2, 1)
+  C[8] = t36*t34;  // (2, 2)
 }
 
+// p.d[k]: the terms of the kernels that depend on Params only (see Params::d).
 void update_params(Params& p) noexcept {
   constexpr double k0 = 0.028963142612863018;  // -JXX + JYY + 0.0225*M2
   constexpr double k1 = 0.0020340665859861101;  // -KXX + KYY
-  constexpr double k2 = -0.037499999999999999;  // -0.5*L3*A2
-  constexpr double k3 = 0.037499999999999999;  // 0.5*L3*A2
-  constexpr double k4 = 0.034001159514318535;  // KYY + IZZ + JYY + 0.0225*M2
-  constexpr double k5 = 0.031426390170212044;  // KZZ + JZZ + 0.0225*M2
+  constexpr double k2 = 0.037499999999999999;  // 0.5*L3*A2
+  constexpr double k3 = 0.034001159514318535;  // KYY + IZZ + JYY + 0.0225*M2
+  constexpr double k4 = 0.031426390170212044;  // KZZ + JZZ + 0.0225*M2
   constexpr double k_KZZ = 0.0021392411564878813;  // KZZ
-  constexpr double k7 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k8 = 0.029287149013724166;  // JZZ + 0.0225*M2
-  constexpr double k9 = 0.074999999999999997;  // 0.5*L3*2*A2
-  constexpr double k10 = 0.125;  // 0.5*L3
-  constexpr double k11 = -0.125;  // -0.5*L3
-  constexpr double k12 = 0.14579999999999999;  // 0.5*L2*M2
+  constexpr double k6 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k7 = 0.029287149013724166;  // JZZ + 0.0225*M2
+  constexpr double k8 = 0.074999999999999997;  // 0.5*L3*2*A2
+  constexpr double k9 = 0.125;  // 0.5*L3
+  constexpr double k10 = 0.14579999999999999;  // 0.5*L2*M2
   constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k14 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k15 = -1.2262500000000001;  // -GRAVITY*0.5*L3
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k17 = 0.074999999999999997;  // 0.5*L3*(A2 + A2)
-  constexpr double k18 = 0.074999999999999997;  // (0.5*L3 + 0.5*L3)*A2
-  constexpr double k19 = 3.5874828407218894e-07;  // -KYZ*0.5*L3
-  constexpr double k20 = -3.7705964050281082e-08;  // -KXZ*0.5*L3
-  constexpr double k21 = -0.00021617709986254398;  // -KXY
-  constexpr double k22 = 8.6572479374886284e-13;  // -(-KXZ*-KYZ)
-  constexpr double k23 = 8.2368212047833584e-12;  // -KYZ*-KYZ
-  constexpr double k24 = -9.0991342397509721e-14;  // -(-KXZ*-KXZ)
-  constexpr double k25 = 0.037499999999999999;  // 0.3*0.5*L3
-  constexpr double k26 = 0.037499999999999999;  // 0.5*L3*0.3
-  constexpr double k27 = -0.037499999999999999;  // -0.3*0.5*L3
+  constexpr double k13 = 1.2262500000000001;  // GRAVITY*0.5*L3
+  constexpr double k14 = 0.074999999999999997;  // 0.5*L3*(A2 + A2)
+  constexpr double k15 = 0.074999999999999997;  // (0.5*L3 + 0.5*L3)*A2
+  constexpr double k16 = -3.5874828407218894e-07;  // KYZ*0.5*L3
+  constexpr double k17 = 3.7705964050281082e-08;  // KXZ*0.5*L3
+  constexpr double k_KXY = 0.00021617709986254398;  // KXY
+  constexpr double k19 = -8.6572479374886284e-13;  // KXZ*KYZ
+  constexpr double k20 = 8.2368212047833584e-12;  // KYZ*KYZ
+  constexpr double k21 = 9.0991342397509721e-14;  // KXZ*KXZ
+  constexpr double k22 = 0.037499999999999999;  // 0.3*0.5*L3
+  constexpr double k23 = 0.037499999999999999;  // 0.5*L3*0.3
   const double t0 = 0.089999999999999997*p.M3;
   const double t1 = t0 + k0;
   const double t2 = 0.015625*p.M3;
   const double t3 = t2 + k1;
   const double t4 = 0.105625*p.M3;
   const double t5 = k_KZZ + t2;
-  const double t6 = p.M3*k10;
-  const double t7 = k12 + k_A2*p.M3;
+  const double t6 = p.M3*k9;
+  const double t7 = k10 + k_A2*p.M3;
   const double t8 = 1.0/t5;
   const double t9 = t8*p.M3;
-  p.d[0] = t1;
-  p.d[1] = t3;
-  p.d[2] = p.M3*k2;
-  p.d[3] = k3*p.M3;
-  p.d[4] = k4 + t4;
-  p.d[5] = k5 + t4;
-  p.d[6] = t5;
-  p.d[7] = k7*p.M3;
-  p.d[8] = k8 + t0;
-  p.d[9] = k9*p.M3;
-  p.d[10] = t6;
-  p.d[11] = k11*p.M3;
-  p.d[12] = t7;
-  p.d[13] = k14*t7;
-  p.d[14] = p.M3*k15;
-  p.d[15] = k_GRAVITY*t7;
-  p.d[16] = p.M3*k17;
-  p.d[17] = p.M3*k18;
-  p.d[18] = t8;
-  p.d[19] = t6*t6*t8;
-  p.d[20] = t9*k19;
-  p.d[21] = t9*k20;
-  p.d[22] = k21 + t8*k22;
-  p.d[23] = k23*t8;
-  p.d[24] = k24*t8 - t3;
-  p.d[25] = p.M3*k25;
-  p.d[26] = -t1;
-  p.d[27] = k26*p.M3;
-  p.d[28] = p.M3*k27;
-  p.d[29] = -t7;
+  p.d[0] = t1;  // 0.09*M3 - JXX + JYY + 0.0225*M2
+  p.d[1] = t3;  // 0.015625*M3 - KXX + KYY
+  p.d[2] = -p.M3*k2;  // -M3*0.5*L3*A2
+  p.d[3] = k2*p.M3;  // 0.5*L3*A2*M3
+  p.d[4] = k3 + t4;  // KYY + IZZ + JYY + 0.0225*M2 + 0.105625*M3
+  p.d[5] = k4 + t4;  // KZZ + JZZ + 0.0225*M2 + 0.105625*M3
+  p.d[6] = t5;  // KZZ + 0.015625*M3
+  p.d[7] = k6*p.M3;  // 0.5*L3*A2*2*M3
+  p.d[8] = k7 + t0;  // JZZ + 0.0225*M2 + 0.09*M3
+  p.d[9] = k8*p.M3;  // 0.5*L3*2*A2*M3
+  p.d[10] = t6;  // M3*0.5*L3
+  p.d[11] = -k9*p.M3;  // -0.5*L3*M3
+  p.d[12] = t7;  // 0.5*L2*M2 + A2*M3
+  p.d[13] = -k_GRAVITY*t7;  // -GRAVITY*(0.5*L2*M2 + A2*M3)
+  p.d[14] = -p.M3*k13;  // -M3*GRAVITY*0.5*L3
+  p.d[15] = k_GRAVITY*t7;  // GRAVITY*(0.5*L2*M2 + A2*M3)
+  p.d[16] = p.M3*k14;  // M3*0.5*L3*(A2 + A2)
+  p.d[17] = p.M3*k15;  // M3*(0.5*L3 + 0.5*L3)*A2
+  p.d[18] = t8;  // 1/(KZZ + 0.015625*M3)
+  p.d[19] = t6*t6*t8;  // M3*0.5*L3*M3*0.5*L3/(KZZ + 0.015625*M3)
+  p.d[20] = -t9*k16;  // -1/(KZZ + 0.015625*M3)*M3*KYZ*0.5*L3
+  p.d[21] = -t9*k17;  // -1/(KZZ + 0.015625*M3)*M3*KXZ*0.5*L3
+  p.d[22] = -k_KXY - t8*k19;  // -KXY - 1/(KZZ + 0.015625*M3)*KXZ*KYZ
+  p.d[23] = k20*t8;  // KYZ*KYZ/(KZZ + 0.015625*M3)
+  p.d[24] = -k21*t8 - t3;  // -KXZ*KXZ/(KZZ + 0.015625*M3) - (0.015625*M3 - KXX + KYY)
+  p.d[25] = p.M3*k22;  // M3*0.3*0.5*L3
+  p.d[26] = -t1;  // -(0.09*M3 - JXX + JYY + 0.0225*M2)
+  p.d[27] = k23*p.M3;  // 0.5*L3*0.3*M3
+  p.d[28] = -p.M3*k22;  // -M3*0.3*0.5*L3
+  p.d[29] = -t7;  // -(0.5*L2*M2 + A2*M3)
 }
 
 }  // namespace report_rrr

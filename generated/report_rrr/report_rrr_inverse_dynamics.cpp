@@ -6,42 +6,49 @@
 
 namespace report_rrr {
 
+// tau (kDof) = M(q) qdd + V(q, qd) + G(q) + friction(qd): the joint forces (N m revolute, N prismatic)
+// that give the arm the accelerations qdd (rad/s^2 or m/s^2) at q (rad or m) and qd (rad/s or m/s),
+// with no tool wrench and a still base (dynamics() has both).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {
-  constexpr double k_f1 = 0.080000000000000002;  // f1
-  constexpr double k1 = 0.050000000000000003;  // T1.coulomb+
-  constexpr double k2 = -0.050000000000000003;  // T1.coulomb-
-  constexpr double k3 = 2.5800000000000001;  // f1 + 0.05/0.02
+  constexpr double k0 = 0.02;  // T1.band_velocity
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k2 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k3 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k4 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
   constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
-  constexpr double k5 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k6 = 8.0436077086495942e-07;  // -JXZ
-  constexpr double k7 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k9 = -0.00021617709986254398;  // -KXY
-  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
-  constexpr double k11 = 2.8699862725775115e-06;  // -KYZ
-  constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k13 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k14 = -0.00049843809173743549;  // -JXY
   constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
+  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
+  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
+  constexpr double k_KXY = 0.00021617709986254398;  // KXY
+  constexpr double k_A2 = 0.29999999999999999;  // A2
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
   constexpr double k_JXY = 0.00049843809173743549;  // JXY
-  constexpr double k17 = -0.29999999999999999;  // -A2
-  constexpr double k18 = 0.125;  // 0.5*L3
-  constexpr double k19 = -0.125;  // -0.5*L3
-  constexpr double k20 = 0.059999999999999998;  // T2.coulomb+
-  constexpr double k_f2 = 0.10000000000000001;  // f2
-  constexpr double k22 = -0.050000000000000003;  // T2.coulomb-
-  constexpr double k23 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k24 = 0.040000000000000001;  // T3.coulomb+
-  constexpr double k_f3 = 0.059999999999999998;  // f3
-  constexpr double k26 = -0.040000000000000001;  // T3.coulomb-
+  constexpr double k13 = 0.125;  // 0.5*L3
+  constexpr double k14 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k16 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k17 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k18 = 0.040000000000000001;  // T3.coulomb+
+  constexpr double k_f3 = 0.059999999999999998;  // T3.viscous+ = T3.viscous- = f3
+  constexpr double k20 = -0.040000000000000001;  // T3.coulomb-
+  // Parameter-only terms, computed by update_params():
+  //   p.d[0] = 0.09*M3 - JXX + JYY + 0.0225*M2
+  //   p.d[1] = 0.015625*M3 - KXX + KYY
+  //   p.d[3] = 0.5*L3*A2*M3
+  //   p.d[4] = KYY + IZZ + JYY + 0.0225*M2 + 0.105625*M3
+  //   p.d[6] = KZZ + 0.015625*M3
+  //   p.d[8] = JZZ + 0.0225*M2 + 0.09*M3
+  //   p.d[10] = M3*0.5*L3
+  //   p.d[12] = 0.5*L2*M2 + A2*M3
+  //   p.d[13] = -GRAVITY*(0.5*L2*M2 + A2*M3)
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = k_f1*qd[0];
-  const double t1 = qd[1]*p.d[8] + (c_T2*k5 + s_T2*k6)*qd[0];
+  const double t1 = qd[1]*p.d[8] + (-c_T2*k_JYZ - s_T2*k_JXZ)*qd[0];
   const double t2 = c_T2*qd[0];
   const double t3 = s_T2*qd[0];
   const double t4 = qd[1]*t3;
@@ -51,67 +58,82 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t8 = t5*s_T3 - c_T3*t6 + qd[2]*t7;
   const double t9 = (c_T2*s_T3 + s_T2*c_T3)*qd[0];
   const double t10 = qd[1] + qd[2];
-  const double t11 = t9*k7 + k_KYZ*t7 + t10*p.d[6];
+  const double t11 = -t9*k_KXZ + k_KYZ*t7 + t10*p.d[6];
   const double t12 = s_T3*t6 + t9*qd[2] + c_T3*t5;
   const double t13 = qdd[1] + qdd[2];
-  const double t14 = t10*k11 + t9*k9;
-  const double t15 = -t8*p.d[1] + t11*t7 + k9*t12 + k_KXZ*t13 + t10*t14;
-  const double t16 = t9*p.d[1] + k_KXZ*t10 + k9*t7;
-  const double t17 = t9*t11 + t16*t10 + t8*k9 + (k_A2*(t4 + t5) + k13*c_T1)*p.d[10] + k_KYZ*t13;
-  const double t18 = k14*t3 + qd[1]*k5;
-  const double t19 = qd[1]*k6 + (k14*c_T2 - p.d[0]*s_T2)*qd[0];
-  const double t20 = (k_JXZ*qdd[1] - t1*t2 + c_T3*t15 + p.d[0]*t6 - t17*s_T3 + k14*t5 + qd[1]*t18)*s_T2 - qdd[0]*p.d[4] + c_T2*(qdd[1]*k_JYZ - qd[1]*t19 + t3*t1 + k_JXY*t6 + s_T3*t15 + t17*c_T3 + c_T1*p.d[13] + p.d[3]*(t9*t10 + t12));
-  const double t21 = k13*s_T1;
+  const double t14 = -t10*k_KYZ - t9*k_KXY;
+  const double t15 = -t8*p.d[1] + t11*t7 - k_KXY*t12 + k_KXZ*t13 + t10*t14;
+  const double t16 = t9*p.d[1] + k_KXZ*t10 - k_KXY*t7;
+  const double t17 = t9*t11 + t16*t10 - t8*k_KXY + (k_A2*(t4 + t5) - k_GRAVITY*c_T1)*p.d[10] + k_KYZ*t13;
+  const double t18 = -k_JXY*t3 - qd[1]*k_JYZ;
+  const double t19 = -qd[1]*k_JXZ + (-k_JXY*c_T2 - p.d[0]*s_T2)*qd[0];
+  const double t20 = (k_JXZ*qdd[1] - t1*t2 + c_T3*t15 + p.d[0]*t6 - t17*s_T3 - k_JXY*t5 + qd[1]*t18)*s_T2
+      - qdd[0]*p.d[4] + c_T2*(qdd[1]*k_JYZ - qd[1]*t19 + t3*t1 + k_JXY*t6 + s_T3*t15 + t17*c_T3 + c_T1*p.d[13]
+                              + p.d[3]*(t9*t10 + t12));
+  const double t21 = -k_GRAVITY*s_T1;
   const double t22 = qd[0]*qd[0];
-  const double t23 = (t8*k_KXZ + t9*t14) + (k_KYZ*t12 + ((k_A2*qdd[1] + s_T2*(t21 + c_T2*k_A2*t22))*c_T3 + (k_A2*(qd[1]*qd[1] + c_T2*c_T2*t22) + c_T2*t21)*s_T3)*p.d[10]);
+  const double t23 = (t8*k_KXZ + t9*t14) + (k_KYZ*t12 + ((k_A2*qdd[1] + s_T2*(t21 + c_T2*k_A2*t22))*c_T3
+                                                         + (k_A2*(qd[1]*qd[1] + c_T2*c_T2*t22) + c_T2*t21)*s_T3)*
+                                            p.d[10]);
   const double t24 = (-t16*t7 + t13*p.d[6]) + t23;
-  const double t25 = p.d[8]*qdd[1] + s_T2*(t18*qd[0] + t21*p.d[12]) + t5*k_JYZ + k17*(p.d[10]*s_T3*(t7*t7 + t10*t10) - c_T3*(t13*k18 + t9*k19*t7)*p.M3) + t24 - t19*t2 + k6*t6 + (qd[1] > 0.0 ? k20 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k22 + qd[1]*k23 : 0.0));
+  const double t25 = p.d[8]*qdd[1] + s_T2*(t18*qd[0] + t21*p.d[12]) + t5*k_JYZ
+      - k_A2*(p.d[10]*s_T3*(t7*t7 + t10*t10) - c_T3*(t13*k13 - t9*k13*t7)*p.M3) + t24 - t19*t2 - k_JXZ*t6
+      + (qd[1] > 0.0 ? k14 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k16 + qd[1]*k17 : 0.0));
   const double t26 = qd[2]*k_f3;
-  tau[0] = ((-0.02) + qd[0] > 0.0 ? t0 + k1 : (-qd[0] + (-0.02) > 0.0 ? k2 + t0 : k3*qd[0])) - t20;
-  tau[1] = t25;
-  tau[2] = (qd[2] > 0.0 ? k24 + t26 : (-qd[2] > 0.0 ? k26 + t26 : 0.0)) + t24;
+  tau[0] = (-k0 + qd[0] > 0.0 ? t0 + k2 : (-k0 - qd[0] > 0.0 ? k3 + t0 : k4*qd[0])) - t20;  // T1
+  tau[1] = t25;  // T2
+  tau[2] = (qd[2] > 0.0 ? k18 + t26 : (-qd[2] > 0.0 ? k20 + t26 : 0.0)) + t24;  // T3
 }
 
+// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
+// inverse_dynamics at (q, qd, qdd).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq, double* dtau_dqd, const Params& p) noexcept {
-  constexpr double k0 = 8.0436077086495942e-07;  // -JXZ
-  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
-  constexpr double k2 = -1.1502894934131317e-05;  // -JYZ
-  constexpr double k3 = -0.00049843809173743549;  // -JXY
-  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
-  constexpr double k5 = -3.0164771240224866e-07;  // -KXZ
-  constexpr double k6 = -0.00021617709986254398;  // -KXY
-  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
-  constexpr double k_A2 = 0.29999999999999999;  // A2
-  constexpr double k9 = -9.8100000000000005;  // -GRAVITY
-  constexpr double k_JXY = 0.00049843809173743549;  // JXY
-  constexpr double k11 = 2.8699862725775115e-06;  // -KYZ
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
+                                  double* dtau_dqd, const Params& p) noexcept {
   constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
+  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
+  constexpr double k_JXY = 0.00049843809173743549;  // JXY
+  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
+  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
+  constexpr double k_KXY = 0.00021617709986254398;  // KXY
+  constexpr double k_A2 = 0.29999999999999999;  // A2
   constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
-  constexpr double k14 = -0.59999999999999998;  // -A2*2
-  constexpr double k15 = -0.29999999999999999;  // -A2
-  constexpr double k16 = 0.25;  // 0.5*L3*2
-  constexpr double k17 = 0.125;  // 0.5*L3
-  constexpr double k18 = -0.125;  // -0.5*L3
-  constexpr double k_f1 = 0.080000000000000002;  // f1
-  constexpr double k20 = 2.5800000000000001;  // f1 + 0.05/0.02
-  constexpr double k21 = -0.00099687618347487099;  // -JXY + -JXY
-  constexpr double k_f2 = 0.10000000000000001;  // f2
-  constexpr double k23 = 0.089999999999999997;  // T2.viscous-
-  constexpr double k24 = -0.074999999999999997;  // -0.5*L3*2*A2
-  constexpr double k25 = 0.074999999999999997;  // 0.5*L3*A2*2
-  constexpr double k_f3 = 0.059999999999999998;  // f3
+  constexpr double k8 = 0.59999999999999998;  // A2*2
+  constexpr double k9 = 0.25;  // 0.5*L3*2
+  constexpr double k10 = 0.125;  // 0.5*L3
+  constexpr double k11 = -0.00099687618347487099;  // -JXY - JXY
+  constexpr double k12 = 0.02;  // T1.band_velocity
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k14 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k16 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k17 = 0.074999999999999997;  // 0.5*L3*2*A2
+  constexpr double k18 = 0.074999999999999997;  // 0.5*L3*A2*2
+  constexpr double k_f3 = 0.059999999999999998;  // T3.viscous+ = T3.viscous- = f3
+  // Parameter-only terms, computed by update_params():
+  //   p.d[0] = 0.09*M3 - JXX + JYY + 0.0225*M2
+  //   p.d[1] = 0.015625*M3 - KXX + KYY
+  //   p.d[3] = 0.5*L3*A2*M3
+  //   p.d[6] = KZZ + 0.015625*M3
+  //   p.d[7] = 0.5*L3*A2*2*M3
+  //   p.d[8] = JZZ + 0.0225*M2 + 0.09*M3
+  //   p.d[10] = M3*0.5*L3
+  //   p.d[13] = -GRAVITY*(0.5*L2*M2 + A2*M3)
+  //   p.d[14] = -M3*GRAVITY*0.5*L3
+  //   p.d[15] = GRAVITY*(0.5*L2*M2 + A2*M3)
+  //   p.d[16] = M3*0.5*L3*(A2 + A2)
+  //   p.d[17] = M3*(0.5*L3 + 0.5*L3)*A2
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
   const double t0 = p.d[14]*s_T1;
   const double t1 = s_T2*s_T3;
-  const double t2 = (c_T2*k0 + s_T2*k_JYZ)*qd[0];
+  const double t2 = (-c_T2*k_JXZ + s_T2*k_JYZ)*qd[0];
   const double t3 = c_T2*qd[0];
   const double t4 = s_T2*qd[0];
-  const double t5 = (c_T2*k2 + s_T2*k0)*qd[0];
+  const double t5 = (-c_T2*k_JYZ - s_T2*k_JXZ)*qd[0];
   const double t6 = qd[1]*p.d[8] + t5;
   const double t7 = t4*t6;
   const double t8 = qd[1]*t4;
@@ -124,115 +146,124 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t15 = t4*s_T3;
   const double t16 = c_T3*t3;
   const double t17 = -t15 + t16;
-  const double t18 = k_KYZ*t14 + k5*t17;
+  const double t18 = k_KYZ*t14 - k_KXZ*t17;
   const double t19 = qd[1] + qd[2];
-  const double t20 = t14*k6;
+  const double t20 = -t14*k_KXY;
   const double t21 = t20 + p.d[1]*t17;
   const double t22 = -t16 + t15;
-  const double t23 = t14*k5 + k_KYZ*t22 + t19*p.d[6];
+  const double t23 = -t14*k_KXZ + k_KYZ*t22 + t19*p.d[6];
   const double t24 = t14*t18 + (t19*t21 + t23*t17);
   const double t25 = s_T3*t12 + t14*qd[2];
   const double t26 = t25 - t10*c_T3;
-  const double t27 = p.d[3]*(t11 + t12) + t24 + k6*t26;
+  const double t27 = p.d[3]*(t11 + t12) + t24 - k_KXY*t26;
   const double t28 = c_T3*t12;
   const double t29 = t28 + qd[2]*t17;
   const double t30 = t10*s_T3 + t29;
   const double t31 = t14*t23;
-  const double t32 = k6*t17;
+  const double t32 = -k_KXY*t17;
   const double t33 = (t31 + t18*t22) + t19*t32;
-  const double t34 = k6*t30 - t26*p.d[1] + t33;
+  const double t34 = -k_KXY*t30 - t26*p.d[1] + t33;
   const double t35 = t8 - t9;
   const double t36 = t35*s_T3;
   const double t37 = t36 + qd[2]*t22 - t28;
-  const double t38 = k6*t22;
+  const double t38 = -k_KXY*t22;
   const double t39 = k_KXZ*t19;
   const double t40 = t14*p.d[1] + t38 + t39;
   const double t41 = qdd[1] + qdd[2];
-  const double t42 = t31 + k6*t37 + t19*t40 + (k_A2*(t8 + t35) + k9*c_T1)*p.d[10] + k_KYZ*t41;
+  const double t42 = t31 - k_KXY*t37 + t19*t40 + (k_A2*(t8 + t35) - k_GRAVITY*c_T1)*p.d[10] + k_KYZ*t41;
   const double t43 = t42*c_T3;
   const double t44 = c_T3*t35 + t25;
-  const double t45 = t44*k6;
-  const double t46 = t19*k11;
+  const double t45 = -t44*k_KXY;
+  const double t46 = -t19*k_KYZ;
   const double t47 = t46 + t20;
   const double t48 = -p.d[1]*t37 + t45 + t23*t22 + k_KXZ*t41 + t19*t47;
   const double t49 = t48*s_T3;
-  const double t50 = qd[1]*k0;
-  const double t51 = k3*t3;
+  const double t50 = -qd[1]*k_JXZ;
+  const double t51 = -k_JXY*t3;
   const double t52 = t50 + t51 - p.d[0]*t4;
-  const double t53 = -t2*t3 + t7 + p.d[0]*t10 + k3*t12 - s_T3*t27 + c_T3*t34 - (qdd[1]*k_JYZ + t43 + (t14*t19 + t44)*p.d[3] + t7 + k_JXY*t12 + t49 + c_T1*p.d[13] - qd[1]*t52) + qd[1]*t51;
+  const double t53 = -t2*t3 + t7 + p.d[0]*t10 - k_JXY*t12 - s_T3*t27 + c_T3*t34
+      - (qdd[1]*k_JYZ + t43 + (t14*t19 + t44)*p.d[3] + t7 + k_JXY*t12 + t49 + c_T1*p.d[13] - qd[1]*t52) + qd[1]*t51;
   const double t54 = qd[0]*(s_T2*k_JXY - p.d[0]*c_T2);
   const double t55 = p.d[10]*t17*t19;
   const double t56 = -t42*s_T3 + t48*c_T3;
-  const double t57 = k3*t4;
-  const double t58 = qd[1]*k2;
+  const double t57 = -k_JXY*t4;
+  const double t58 = -qd[1]*k_JYZ;
   const double t59 = t57 + t58;
-  const double t60 = s_T2*t53 + (t10*k_JXY + k_JXZ*qdd[1] + p.d[0]*t12 + c_T3*t27 - qd[1]*t54 + s_T3*t34 + k_A2*(t55 + p.d[10]*t30) + k3*t35 + t2*t4 + t56 + qd[1]*t59)*c_T2;
+  const double t60 = (t10*k_JXY + k_JXZ*qdd[1] + p.d[0]*t12 + c_T3*t27 - qd[1]*t54 + s_T3*t34 + k_A2*(t55 + p.d[10]*t30)
+                      - k_JXY*t35 + t2*t4 + t56 + qd[1]*t59)*c_T2;
   const double t61 = -t36 + t29;
   const double t62 = t45 + t24;
-  const double t63 = -t44*p.d[1] + k6*t61 + t33;
+  const double t63 = -t44*p.d[1] - k_KXY*t61 + t33;
   const double t64 = p.d[14]*t13*c_T1;
   const double t65 = t26*k_KXZ;
   const double t66 = (-t14*t40 - t21*t22) + (t14*t32 + t17*t47);
   const double t67 = qd[0]*qd[0];
   const double t68 = c_T2*s_T1;
-  const double t69 = k9*t68;
+  const double t69 = -k_GRAVITY*t68;
   const double t70 = c_T2*k_A2;
-  const double t71 = (k_KYZ*t30 + t66) + (t1*(k_GRAVITY*s_T1 + c_T2*k14*t67) + c_T3*(t69 + (c_T2*t70 + s_T2*s_T2*k15)*t67))*p.d[10];
+  const double t71 = (k_KYZ*t30 + t66) + (t1*(k_GRAVITY*s_T1 - c_T2*k8*t67)
+                                          + c_T3*(t69 + (c_T2*t70 - s_T2*s_T2*k_A2)*t67))*p.d[10];
   const double t72 = t14*t22;
   const double t73 = p.M3*s_T3;
-  const double t74 = t73*k16;
+  const double t74 = t73*k9;
   const double t75 = t72*t74;
   const double t76 = c_T3*p.d[10];
   const double t77 = (t14*t14 + t17*t22)*t76;
   const double t78 = c_T2*c_T2;
-  const double t79 = (c_T3*(k_A2*(qd[1]*qd[1] + t78*t67) + t69) - s_T3*(k_A2*qdd[1] + s_T2*(k9*s_T1 + t70*t67)))*p.d[10] + (t44*k_KXZ + k_KYZ*t61);
+  const double t79 = (c_T3*(k_A2*(qd[1]*qd[1] + t78*t67) + t69)
+                      - s_T3*(k_A2*qdd[1] + s_T2*(-k_GRAVITY*s_T1 + t70*t67)))*p.d[10] + (t44*k_KXZ + k_KYZ*t61);
   const double t80 = t1 - c_T2*c_T3;
-  const double t81 = k_KYZ*t80 + k5*t13;
-  const double t82 = k6*t80 + p.d[1]*t13;
+  const double t81 = k_KYZ*t80 - k_KXZ*t13;
+  const double t82 = -k_KXY*t80 + p.d[1]*t13;
   const double t83 = c_T2*qd[1];
   const double t84 = qd[1]*s_T2;
   const double t85 = -t83*c_T3 + t84*s_T3 + qd[2]*t80;
-  const double t86 = t14*t81 + t82*t19 + k6*t85 + t84*p.d[16] + t23*t13;
-  const double t87 = k6*t13;
+  const double t86 = t14*t81 + t82*t19 - k_KXY*t85 + t84*p.d[16] + t23*t13;
+  const double t87 = -k_KXY*t13;
   const double t88 = qd[2]*t13 + t83*s_T3 + c_T3*t84;
-  const double t89 = t81*t22 + t87*t19 - p.d[1]*t85 + t88*k6 + t23*t80;
+  const double t89 = t81*t22 + t87*t19 - p.d[1]*t85 - t88*k_KXY + t23*t80;
   const double t90 = c_T2*k_JXY;
-  const double t91 = k3*c_T2 - p.d[0]*s_T2;
-  const double t92 = s_T2*(-t86*s_T3 + c_T2*(-t5 - t6) + k21*t84 + p.d[0]*t83 + t89*c_T3) + c_T2*(qd[1]*(t90 - t91) + s_T2*(t6 + t5) + p.d[3]*(t88 + t13*t19) + t89*s_T3 + t86*c_T3);
+  const double t91 = -k_JXY*c_T2 - p.d[0]*s_T2;
+  const double t92 = s_T2*(-t86*s_T3 + c_T2*(-t5 - t6) + k11*t84 + p.d[0]*t83 + t89*c_T3)
+      + c_T2*(qd[1]*(t90 - t91) + s_T2*(t6 + t5) + p.d[3]*(t88 + t13*t19) + t89*s_T3 + t86*c_T3);
   const double t93 = t14*p.d[6] + (t39 + t40);
   const double t94 = t38 + t4*p.d[16] + t93;
   const double t95 = c_T3*t4 + s_T3*t3;
   const double t96 = (t46 + t47) + p.d[6]*t22;
   const double t97 = -p.d[1]*t22;
-  const double t98 = t96 + t97 + k6*t95;
+  const double t98 = t96 + t97 - k_KXY*t95;
   const double t99 = -t52;
   const double t100 = t59 + t57;
-  const double t101 = c_T2*(c_T3*t94 + k_JXZ*qd[1] + p.d[3]*(t14 + t95) + s_T3*t98 + (s_T2*p.d[8] + t90)*qd[0] + t99) + s_T2*(t100 + p.d[0]*t3 - p.d[8]*t3 + c_T3*t98 + t58 - s_T3*t94);
+  const double t101 = c_T2*(c_T3*t94 + k_JXZ*qd[1] + p.d[3]*(t14 + t95) + s_T3*t98 + (s_T2*p.d[8] + t90)*qd[0] + t99)
+      + s_T2*(t100 + p.d[0]*t3 - p.d[8]*t3 + c_T3*t98 + t58 - s_T3*t94);
   const double t102 = t38 + t93;
   const double t103 = t96 + t20 + t97;
   const double t104 = p.d[7]*(c_T2*s_T2*c_T3 + t78*s_T3)*qd[0] + ((-t80*t40 - t82*t22) + k_KXZ*t85);
   const double t105 = (t14*t87 + t13*t47) + k_KYZ*t88;
   const double t106 = k_KYZ*t95;
-  const double t107 = t73*k24*t19;
-  const double t108 = (t14*k11 + k5*t22) + (qd[1]*t73*k25 + k_KXZ*t22);
-  dtau_dq[0] = -(c_T2*(-c_T3*t0 + p.d[15]*s_T1) + t1*t0);
-  dtau_dq[1] = -t60;
-  dtau_dq[2] = -(c_T2*((t55 + p.d[10]*t61)*k_A2 + c_T3*t62 + s_T3*t63 + t56) + (-t49 - s_T3*t62 - t43 + c_T3*t63)*s_T2);
-  dtau_dq[3] = s_T2*c_T1*p.d[13] + t64;
-  dtau_dq[4] = t65 + t71 + (t75 + t77)*k15 + k_JYZ*t12 + qd[0]*(c_T2*(t59 - t54) + s_T2*(t51 + t52)) + t68*p.d[13] + t10*k0;
-  dtau_dq[5] = (t73*(t41*k17 + t72*k18) + t75 + t77 + (t22*t22 + t19*t19)*t76)*k15 + t66 + t79;
-  dtau_dq[6] = t64;
-  dtau_dq[7] = t65 + t71;
-  dtau_dq[8] = t66 + t79;
-  dtau_dqd[0] = ((-0.02) + qd[0] > 0.0 ? k_f1 : (-qd[0] + (-0.02) > 0.0 ? k_f1 : k20)) - t92;
-  dtau_dqd[1] = -t101;
-  dtau_dqd[2] = -(c_T2*(t14*p.d[17] + c_T3*t102 + s_T3*t103) + s_T2*(c_T3*t103 - s_T3*t102));
-  dtau_dqd[3] = t104 + t105 + s_T2*(qd[1]*k_JYZ + t100) + k15*(t80*t74*t22 + (t13*t22 + t14*t80)*t76) + c_T2*(-t91*qd[0] + t50 + t99);
-  dtau_dqd[4] = (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k23 : 0.0)) + t106 + t107 + t108;
-  dtau_dqd[5] = t107;
-  dtau_dqd[6] = t104 + t105;
-  dtau_dqd[7] = t106 + t108;
-  dtau_dqd[8] = (qd[2] > 0.0 ? k_f3 : (-qd[2] > 0.0 ? k_f3 : 0.0));
+  const double t107 = -t73*k17*t19;
+  const double t108 = (-t14*k_KYZ - k_KXZ*t22) + (qd[1]*t73*k18 + k_KXZ*t22);
+  dtau_dq[0] = -(c_T2*(-c_T3*t0 + p.d[15]*s_T1) + t1*t0);  // (0, 0)
+  dtau_dq[1] = -(s_T2*t53 + t60);  // (0, 1)
+  dtau_dq[2] = -(c_T2*((t55 + p.d[10]*t61)*k_A2 + c_T3*t62 + s_T3*t63 + t56)
+                 + (-t49 - s_T3*t62 - t43 + c_T3*t63)*s_T2);  // (0, 2)
+  dtau_dq[3] = s_T2*c_T1*p.d[13] + t64;  // (1, 0)
+  dtau_dq[4] = t65 + t71 - (t75 + t77)*k_A2 + k_JYZ*t12 + qd[0]*(c_T2*(t59 - t54) + s_T2*(t51 + t52)) + t68*p.d[13]
+      - t10*k_JXZ;  // (1, 1)
+  dtau_dq[5] = -(t73*(t41*k10 - t72*k10) + t75 + t77 + (t22*t22 + t19*t19)*t76)*k_A2 + t66 + t79;  // (1, 2)
+  dtau_dq[6] = t64;  // (2, 0)
+  dtau_dq[7] = t65 + t71;  // (2, 1)
+  dtau_dq[8] = t66 + t79;  // (2, 2)
+  dtau_dqd[0] = -t92 + (-k12 + qd[0] > 0.0 ? k_f1 : (-k12 - qd[0] > 0.0 ? k_f1 : k14));  // (0, 0)
+  dtau_dqd[1] = -t101;  // (0, 1)
+  dtau_dqd[2] = -(c_T2*(t14*p.d[17] + c_T3*t102 + s_T3*t103) + s_T2*(c_T3*t103 - s_T3*t102));  // (0, 2)
+  dtau_dqd[3] = t104 + t105 + s_T2*(qd[1]*k_JYZ + t100) - k_A2*(t80*t74*t22 + (t13*t22 + t14*t80)*t76)
+      + c_T2*(-t91*qd[0] + t50 + t99);  // (1, 0)
+  dtau_dqd[4] = (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k16 : 0.0)) + t106 + t107 + t108;  // (1, 1)
+  dtau_dqd[5] = t107;  // (1, 2)
+  dtau_dqd[6] = t104 + t105;  // (2, 0)
+  dtau_dqd[7] = t106 + t108;  // (2, 1)
+  dtau_dqd[8] = (qd[2] > 0.0 ? k_f3 : (-qd[2] > 0.0 ? k_f3 : 0.0));  // (2, 2)
 }
 
 }  // namespace report_rrr

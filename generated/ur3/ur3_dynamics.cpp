@@ -6,10 +6,19 @@
 
 namespace ur3 {
 
+// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute
+// joint, N at a prismatic one). M (kDof x kDof, row-major, M[r*kDof + c]): the mass matrix, symmetric,
+// reflected rotor inertia N^2 J_m on its diagonal (kg m^2, kg m or kg by the joints' kinds). V (kDof):
+// Coriolis and centrifugal forces. G (kDof): gravity, the forces that hold the arm still. F (kDof):
+// friction(qd) + J^T [f_ext; m_ext] + the base acceleration's share. q in rad or m, qd in rad/s or m/s;
+// base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);
+// f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,
+// the moment about the tool-frame origin.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext, double* M, double* V, double* G, double* F) noexcept {
+void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
+              double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.12228055021000001;  // from wrist_2.mass, wrist_3.mass, wrist_3.Iyy, wrist_2.Iyy
   constexpr double k1 = 0.0054390657300000004;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, d4
   constexpr double k2 = -0.0020659735649999999;  // from wrist_2.com.z, d5, wrist_2.mass, wrist_3.com.z, d6
@@ -35,38 +44,31 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k22 = -0.051978537660000004;  // from a3, d4, wrist_1.mass, wrist_3.mass, wrist_2.mass, ...
   constexpr double k23 = -0.005896557240000001;  // from a2, wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
   constexpr double k24 = -0.10661682782000001;  // from a2, forearm.com.z, forearm.mass, d4, wrist_1.mass, ...
-  constexpr double k25 = 0.0051606978800000005;  // from a3, wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
-  constexpr double k26 = -0.0067000000000000002;  // -wrist_3.Izz
-  constexpr double k27 = 1.792938307105;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, forearm.mass, ...
-  constexpr double k28 = 0.57937077334499998;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, forearm.mass, ...
-  constexpr double k29 = 0.245552507585;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, wrist_2.Izz, ...
-  constexpr double k30 = -0.11235000000000001;  // -d4
-  constexpr double k31 = 0.24360000000000001;  // -a2
-  constexpr double k32 = 0.2132;  // -a3
+  constexpr double k25 = 1.792938307105;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, forearm.mass, ...
+  constexpr double k26 = 0.57937077334499998;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, forearm.mass, ...
+  constexpr double k27 = 0.245552507585;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, wrist_2.Izz, ...
   constexpr double k_d4 = 0.11235000000000001;  // d4
-  constexpr double k34 = -0.12228055021000001;  // from wrist_2.mass, wrist_3.mass, wrist_3.Iyy, wrist_2.Iyy
-  constexpr double k35 = -0.0080805502100000093;  // from wrist_2.Izz, wrist_2.mass, wrist_3.mass, wrist_3.Iyy
-  constexpr double k36 = -0.4264;  // a3 + a3
-  constexpr double k37 = -0.245552507585;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, wrist_2.Izz
-  constexpr double k38 = -0.099693100000000007;  // from wrist_1.com.z, wrist_1.mass, d5, wrist_3.mass
-  constexpr double k39 = 0.12631826575999999;  // from forearm.Ixx, forearm.mass, wrist_3.mass, wrist_2.mass, ...
-  constexpr double k40 = 0.31545556896000004;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass, a2
-  constexpr double k41 = -0.33381826576000001;  // from forearm.mass, wrist_3.mass, wrist_2.mass, wrist_1.mass
-  constexpr double k42 = -0.12205250758500001;  // from wrist_1.Izz, wrist_1.mass, wrist_3.mass, wrist_2.mass
-  constexpr double k43 = -1.21356753376;  // from upper_arm.mass, wrist_3.mass, wrist_2.mass
-  constexpr double k44 = -0.24466753376000006;  // from upper_arm.Ixx, upper_arm.mass, wrist_3.mass
-  constexpr double k45 = -1.2949736000000001;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass
-  constexpr double k46 = -0.011200519785000002;  // from wrist_1.com.z, d4, wrist_1.mass, d5, wrist_3.mass
-  constexpr double k47 = 0.64748680000000003;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass
-  constexpr double k48 = 0.10661682782000001;  // from a2, forearm.com.z, forearm.mass, d4, wrist_1.mass
-  constexpr double k49 = -9.8100000000000005;  // gravity.z
-  constexpr double k50 = 9.8100000000000005;  // -gravity.z
-  constexpr double k51 = 11.901507696000001;  // from gravity.z, a2, wrist_3.mass, wrist_2.mass, wrist_1.mass
-  constexpr double k52 = 0.65035120000000002;  // from forearm.com.z, forearm.mass, d4, wrist_1.mass, ...
-  constexpr double k53 = 1.2132016000000001;  // from a2, wrist_3.mass, wrist_2.mass, wrist_1.mass
+  constexpr double k29 = -0.0080805502100000093;  // from wrist_2.Izz, wrist_2.mass, wrist_3.mass, wrist_3.Iyy
+  constexpr double k30 = -0.4264;  // a3 + a3
+  constexpr double k31 = -0.245552507585;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, wrist_2.Izz
+  constexpr double k32 = -0.099693100000000007;  // from wrist_1.com.z, wrist_1.mass, d5, wrist_3.mass
+  constexpr double k33 = 0.12631826575999999;  // from forearm.Ixx, forearm.mass, wrist_3.mass, wrist_2.mass, ...
+  constexpr double k34 = 0.31545556896000004;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass, a2
+  constexpr double k35 = -0.33381826576000001;  // from forearm.mass, wrist_3.mass, wrist_2.mass, wrist_1.mass
+  constexpr double k36 = -0.12205250758500001;  // from wrist_1.Izz, wrist_1.mass, wrist_3.mass, wrist_2.mass
+  constexpr double k37 = -1.21356753376;  // from upper_arm.mass, wrist_3.mass, wrist_2.mass
+  constexpr double k38 = -0.24466753376000006;  // from upper_arm.Ixx, upper_arm.mass, wrist_3.mass
+  constexpr double k39 = -1.2949736000000001;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass
+  constexpr double k40 = -0.011200519785000002;  // from wrist_1.com.z, d4, wrist_1.mass, d5, wrist_3.mass
+  constexpr double k41 = 0.64748680000000003;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass
+  constexpr double k42 = 0.10661682782000001;  // from a2, forearm.com.z, forearm.mass, d4, wrist_1.mass
+  constexpr double k43 = -9.8100000000000005;  // gravity.z
+  constexpr double k44 = 11.901507696000001;  // from gravity.z, a2, wrist_3.mass, wrist_2.mass, wrist_1.mass
+  constexpr double k45 = 0.65035120000000002;  // from forearm.com.z, forearm.mass, d4, wrist_1.mass, ...
+  constexpr double k46 = 1.2132016000000001;  // from a2, wrist_3.mass, wrist_2.mass, wrist_1.mass
   constexpr double k_d6 = 0.081900000000000001;  // d6
   constexpr double k_d5 = 0.085349999999999995;  // d5
-  constexpr double k56 = -1.2132016000000001;  // from a2, wrist_3.mass, wrist_2.mass, wrist_1.mass, ...
+  constexpr double k49 = -1.2132016000000001;  // from a2, wrist_3.mass, wrist_2.mass, wrist_1.mass, ...
   const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
   const auto [s_elbow, c_elbow] = sin_cos(q[2]);
   const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
@@ -107,7 +109,10 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t31 = t7*s_elbow;
   const double t32 = t27*c_elbow + t31;
   const double t33 = t32*k16;
-  const double t34 = -(-c_shoulder_lift*(-s_elbow*t23 + t26*c_elbow + t28) + s_shoulder_lift*(k14 + t29*s_elbow + c_elbow*t30))*s_shoulder_lift + k15 + ((-s_elbow*t30 + t28 + c_elbow*t29)*s_shoulder_lift + c_shoulder_lift*(c_elbow*t23 + t26*s_elbow + t33))*c_shoulder_lift;
+  const double t34 = -(-c_shoulder_lift*(-s_elbow*t23 + t26*c_elbow + t28)
+                       + s_shoulder_lift*(k14 + t29*s_elbow + c_elbow*t30))*s_shoulder_lift + k15
+      + ((-s_elbow*t30 + t28 + c_elbow*t29)*s_shoulder_lift + c_shoulder_lift*(c_elbow*t23 + t26*s_elbow + t33))*
+      c_shoulder_lift;
   const double t35 = (k17 + k18*c_wrist_2)*s_wrist_2;
   const double t36 = c_wrist_1*t35;
   const double t37 = c_wrist_2*k19;
@@ -124,15 +129,17 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t48 = t36 - t39;
   const double t49 = -(-c_shoulder_lift*(t42 + t48*s_elbow) + s_shoulder_lift*(t44 - t48*c_elbow));
   const double t50 = k17*c_wrist_2 + k0;
-  const double t51 = t12 + s_wrist_2*k25 + c_wrist_1*t50;
+  const double t51 = t12 - s_wrist_2*k21 + c_wrist_1*t50;
   const double t52 = s_wrist_1*t50 + t4;
-  const double t53 = c_shoulder_lift*(k23*s_wrist_2 - c_elbow*t51 + s_elbow*t52) + s_shoulder_lift*(c_elbow*t52 + s_elbow*t51);
+  const double t53 = c_shoulder_lift*(k23*s_wrist_2 - c_elbow*t51 + s_elbow*t52)
+      + s_shoulder_lift*(c_elbow*t52 + s_elbow*t51);
   const double t54 = s_wrist_1*c_elbow + c_wrist_1*s_elbow;
-  const double t55 = s_shoulder_lift*s_wrist_2*(s_wrist_1*s_elbow*k7 + c_wrist_1*c_elbow*k26) + c_shoulder_lift*t54*k26*s_wrist_2;
+  const double t55 = s_shoulder_lift*s_wrist_2*(s_wrist_1*s_elbow*k7 - c_wrist_1*c_elbow*k7)
+      - c_shoulder_lift*t54*k7*s_wrist_2;
   const double t56 = k7*t10 + k8*t9;
   const double t57 = t19 + t56;
-  const double t58 = k28 + t57 + t32*k_a2;
-  const double t59 = t56 + k29;
+  const double t58 = k26 + t57 + t32*k_a2;
+  const double t59 = t56 + k27;
   const double t60 = k_a3*t18;
   const double t61 = (t31 + c_elbow*t18)*k_a2 + t59 + t60;
   const double t62 = s_wrist_1*c_wrist_2*k21;
@@ -153,18 +160,18 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t77 = -t75*s_wrist_2;
   const double t78 = t74*c_wrist_2;
   const double t79 = t77 + qd[5] + t78;
-  const double t80 = (t73*s_wrist_3 - t76*c_wrist_3)*t79*k26;
+  const double t80 = -(t73*s_wrist_3 - t76*c_wrist_3)*t79*k7;
   const double t81 = t69 + t72;
   const double t82 = qd[1] + qd[2];
   const double t83 = t68*t68 + t82*t82;
   const double t84 = qd[0]*qd[0];
   const double t85 = (qd[1]*qd[1] + c_shoulder_lift*c_shoulder_lift*t84)*k_a2;
   const double t86 = c_shoulder_lift*s_shoulder_lift*t84;
-  const double t87 = k_a3*t83 + c_elbow*t85 + k31*t86*s_elbow;
+  const double t87 = k_a3*t83 + c_elbow*t85 - k_a2*t86*s_elbow;
   const double t88 = t86*c_elbow*k_a2;
   const double t89 = t85*s_elbow;
   const double t90 = t71*t68;
-  const double t91 = t88 + t89 + t90*k32;
+  const double t91 = t88 + t89 - t90*k_a3;
   const double t92 = t68*t82;
   const double t93 = t71*t82;
   const double t94 = t92*c_wrist_1 + t81*qd[3] + t93*s_wrist_1;
@@ -172,53 +179,57 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t96 = t77 + t78;
   const double t97 = c_wrist_2*t94 - t96*qd[4];
   const double t98 = t79*k7*(c_wrist_3*t73 + t76*s_wrist_3);
-  const double t99 = k34*t73 + t96*k19;
-  const double t100 = -t80*s_wrist_3 + (t74*t81*k30 + s_wrist_1*t87 + c_wrist_1*t91 + k_d4*t94)*k3 + k2*t95 + k8*t97 + t98*c_wrist_3 + t99*t96;
+  const double t99 = -k0*t73 + t96*k19;
+  const double t100 = -t80*s_wrist_3 + (-t74*t81*k_d4 + s_wrist_1*t87 + c_wrist_1*t91 + k_d4*t94)*k3 + k2*t95 + k8*t97
+      + t98*c_wrist_3 + t99*t96;
   const double t101 = t93*c_wrist_1 - t92*s_wrist_1 + t75*qd[3];
   const double t102 = qd[4]*t76 - s_wrist_2*t94;
   const double t103 = k7*t102;
-  const double t104 = k19*t101 + t103 + (-t99 + k35*t73)*t76;
+  const double t104 = k19*t101 + t103 + (-t99 + k29*t73)*t76;
   const double t105 = s_shoulder_lift*qd[0];
   const double t106 = qd[1]*t105;
   const double t107 = t106*k16;
-  const double t108 = t93*k36;
+  const double t108 = t93*k30;
   const double t109 = t74*t74;
-  const double t110 = t81*k20 + k37*t74;
+  const double t110 = t81*k20 + k31*t74;
   const double t111 = t96*t73;
-  const double t112 = c_wrist_2*t100 + k6*t94 - t104*s_wrist_2 + k4*(t107 + t108) + t109*k20 - t81*t110 + (t111*k3 + k9*t97)*k30;
+  const double t112 = c_wrist_2*t100 + k6*t94 - t104*s_wrist_2 + k4*(t107 + t108) + t109*k20 - t81*t110
+      - (t111*k3 + k9*t97)*k_d4;
   const double t113 = t96*t76;
   const double t114 = t101*k3 + k9*t113;
   const double t115 = s_wrist_2*t114;
   const double t116 = t74*t81 + t94;
   const double t117 = k3*(t95 + t76*t76);
   const double t118 = t117*c_wrist_2;
-  const double t119 = t82*k22 + t71*k39;
-  const double t120 = t71*k22 + k41*t82;
-  const double t121 = (k0*t101 + k2*t76*t73) + (t80*c_wrist_3 + (k19*t102 + k35*t113));
+  const double t119 = t82*k22 + t71*k33;
+  const double t120 = t71*k22 + k35*t82;
+  const double t121 = (k0*t101 + k2*t76*t73) + (t80*c_wrist_3 + (k19*t102 + k29*t113));
   const double t122 = t117*s_wrist_2;
   const double t123 = c_wrist_2*t114;
   const double t124 = t75*t75;
   const double t125 = t75*t74;
   const double t126 = -c_wrist_1*t87;
   const double t127 = s_wrist_1*t91;
-  const double t128 = k9*((t107 + (t81*t81 + t124)*k30 + t108)*s_wrist_2 + c_wrist_2*(t101*k30 + k_d4*t125 + t126 + t127)) + t98*s_wrist_3;
-  const double t129 = t75*(-t110 + k42*t74) + t121 + (-t122 + t123)*k_d4 + t128;
-  const double t130 = t112*s_wrist_1 + k32*(t115 + k38*t116 + t118) + t82*t119 + t106*k40 - t71*t120 + t129*c_wrist_1;
+  const double t128 = k9*((t107 - (t81*t81 + t124)*k_d4 + t108)*s_wrist_2
+                          + c_wrist_2*(-t101*k_d4 + k_d4*t125 + t126 + t127)) + t98*s_wrist_3;
+  const double t129 = t75*(-t110 + k36*t74) + t121 + (-t122 + t123)*k_d4 + t128;
+  const double t130 = t112*s_wrist_1 - k_a3*(t115 + k32*t116 + t118) + t82*t119 + t106*k34 - t71*t120 + t129*c_wrist_1;
   const double t131 = c_shoulder_lift*qd[0];
-  const double t132 = t105*k24 + qd[1]*k43;
-  const double t133 = t129*s_wrist_1 - t112*c_wrist_1 + t92*k39 + t120*t68;
+  const double t132 = t105*k24 + qd[1]*k37;
+  const double t133 = t129*s_wrist_1 - t112*c_wrist_1 + t92*k33 + t120*t68;
   const double t134 = k14*t105 + qd[1]*k24;
-  const double t135 = -s_shoulder_lift*(t130*s_elbow + t131*(-t132 + qd[1]*k44) + c_elbow*t133) + c_shoulder_lift*(t130*c_elbow + qd[1]*t134 - t133*s_elbow + (t93*k45 - t118 + k4*t116 - t115)*k_a2 - t105*t132);
+  const double t135 = -s_shoulder_lift*(t130*s_elbow + t131*(-t132 + qd[1]*k38) + c_elbow*t133)
+      + c_shoulder_lift*(t130*c_elbow + qd[1]*t134 - t133*s_elbow + (t93*k39 - t118 + k4*t116 - t115)*k_a2 - t105*t132);
   const double t136 = t75*t81;
   const double t137 = t122 + k4*t136 - t123;
   const double t138 = s_wrist_1*t137;
   const double t139 = k4*(t124 + t109) + k9*t111 + t97*k3;
   const double t140 = c_wrist_1*t139;
-  const double t141 = (k46*t101 + k6*t136) + ((-c_wrist_2*t104 + (-s_wrist_2*t100 + k4*(t126 + t127))) + k20*t125);
+  const double t141 = (k40*t101 + k6*t136) + ((-c_wrist_2*t104 + (-s_wrist_2*t100 + k4*(t126 + t127))) + k20*t125);
   const double t142 = t92*k22 + (k_a3*(t138 + t140) + t141);
   const double t143 = -t68*t119 + (t88 + t89)*k12;
-  const double t144 = c_shoulder_lift*c_elbow*k49 + s_shoulder_lift*s_elbow*k50;
-  const double t145 = t70*k49;
+  const double t144 = c_shoulder_lift*c_elbow*k43 - s_shoulder_lift*s_elbow*k43;
+  const double t145 = t70*k43;
   const double t146 = -c_wrist_1*t144 + s_wrist_1*t145;
   const double t147 = c_wrist_1*t145 + s_wrist_1*t144;
   const double t148 = (t15*t146 + s_wrist_1*t147*k3)*c_wrist_2;
@@ -235,9 +246,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t159 = -s_wrist_1*t157 + t158*c_wrist_1;
   const double t160 = t154*s_wrist_2 + t159*c_wrist_2;
   const double t161 = c_wrist_1*t157 + t158*s_wrist_1;
-  const double t162 = t154*k38 + t149*t161;
+  const double t162 = t154*k32 + t149*t161;
   const double t163 = k9*s_wrist_1*t160 + c_wrist_1*t162;
-  const double t164 = t154*k47 + c_wrist_1*t160*k3 + s_wrist_1*t162;
+  const double t164 = t154*k41 + c_wrist_1*t160*k3 + s_wrist_1*t162;
   const double t165 = f_ext[0]*k_d6 + m_ext[1];
   const double t166 = t165*c_wrist_3;
   const double t167 = f_ext[1]*k_d6 - m_ext[0];
@@ -252,69 +263,77 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t176 = t173*c_wrist_2 + t174*k_d4 + s_wrist_2*t175;
   const double t177 = c_wrist_1*t171 + t172*k_a3 + s_wrist_1*t176;
   const double t178 = c_wrist_1*t176 - s_wrist_1*t171;
-  const double t179 = k52*t153 + s_shoulder_lift*(t163*c_elbow - s_elbow*t164) + c_shoulder_lift*(t163*s_elbow + k53*t154 + c_elbow*t164) - (c_shoulder_lift*(c_elbow*t177 + t172*k_a2 + t178*s_elbow) + s_shoulder_lift*(c_elbow*t178 - t177*s_elbow));
+  const double t179 = k45*t153 + s_shoulder_lift*(t163*c_elbow - s_elbow*t164)
+      + c_shoulder_lift*(t163*s_elbow + k46*t154 + c_elbow*t164)
+      - (c_shoulder_lift*(c_elbow*t177 + t172*k_a2 + t178*s_elbow) + s_shoulder_lift*(c_elbow*t178 - t177*s_elbow));
   const double t180 = k4*t159 + t161*t6;
-  const double t181 = t157*k47 + t180;
+  const double t181 = t157*k41 + t180;
   const double t182 = c_wrist_1*t174 - s_wrist_1*t170;
   const double t183 = t173*s_wrist_2;
   const double t184 = c_wrist_2*t175;
   const double t185 = -t184;
-  M[0] = t34;
-  M[1] = t46;
-  M[2] = t47;
-  M[3] = t49;
-  M[4] = t53;
-  M[5] = t55;
-  M[6] = t46;
-  M[7] = t33 + t57 + k27;
-  M[8] = t58;
-  M[9] = t61;
-  M[10] = t63;
-  M[11] = t64;
-  M[12] = t47;
-  M[13] = t58;
-  M[14] = k28 + t57;
-  M[15] = t65;
-  M[16] = t66;
-  M[17] = t64;
-  M[18] = t49;
-  M[19] = t61;
-  M[20] = t65;
-  M[21] = t59;
-  M[22] = t67;
-  M[23] = t64;
-  M[24] = t53;
-  M[25] = t63;
-  M[26] = t66;
-  M[27] = t67;
-  M[28] = k0;
-  M[29] = 0.0;
-  M[30] = t55;
-  M[31] = t64;
-  M[32] = t64;
-  M[33] = t64;
-  M[34] = 0.0;
-  M[35] = k7;
-  V[0] = -t135;
-  V[1] = t142 + t143 + (c_elbow*(t90*k47 + t138 + t140) - (-c_wrist_1*t137 + t83*k12 + s_wrist_1*t139)*s_elbow)*k_a2 + (qd[1]*k48 + t134)*t131;
-  V[2] = t142 + t143;
-  V[3] = t141;
-  V[4] = t121 + t128;
-  V[5] = -t103;
-  G[0] = -c_shoulder_lift*(-t148*s_elbow + c_elbow*t150) + s_shoulder_lift*(c_elbow*t148 + t150*s_elbow);
-  G[1] = -(c_shoulder_lift*k51 + t151 + t152);
-  G[2] = -(t151 + t152);
-  G[3] = -t152;
-  G[4] = t149*t147;
-  G[5] = 0.0;
-  F[0] = t179;
-  F[1] = t181 - ((-c_elbow*t182 + s_elbow*(s_wrist_1*t174 + c_wrist_1*t170))*k_a2 + t183 + t185 + k32*t182) + t155*k56;
-  F[2] = -t183 + t181 + k_a3*t182 + t184;
-  F[3] = -(t183 + t185) + t180;
-  F[4] = -(-t168 + t166) + k9*t160;
-  F[5] = m_ext[2];
+  M[0] = t34;  // (0, 0)
+  M[1] = t46;  // (0, 1)
+  M[2] = t47;  // (0, 2)
+  M[3] = t49;  // (0, 3)
+  M[4] = t53;  // (0, 4)
+  M[5] = t55;  // (0, 5)
+  M[6] = t46;  // (1, 0)
+  M[7] = t33 + t57 + k25;  // (1, 1)
+  M[8] = t58;  // (1, 2)
+  M[9] = t61;  // (1, 3)
+  M[10] = t63;  // (1, 4)
+  M[11] = t64;  // (1, 5)
+  M[12] = t47;  // (2, 0)
+  M[13] = t58;  // (2, 1)
+  M[14] = k26 + t57;  // (2, 2)
+  M[15] = t65;  // (2, 3)
+  M[16] = t66;  // (2, 4)
+  M[17] = t64;  // (2, 5)
+  M[18] = t49;  // (3, 0)
+  M[19] = t61;  // (3, 1)
+  M[20] = t65;  // (3, 2)
+  M[21] = t59;  // (3, 3)
+  M[22] = t67;  // (3, 4)
+  M[23] = t64;  // (3, 5)
+  M[24] = t53;  // (4, 0)
+  M[25] = t63;  // (4, 1)
+  M[26] = t66;  // (4, 2)
+  M[27] = t67;  // (4, 3)
+  M[28] = k0;  // (4, 4)
+  M[29] = 0.0;  // (4, 5)
+  M[30] = t55;  // (5, 0)
+  M[31] = t64;  // (5, 1)
+  M[32] = t64;  // (5, 2)
+  M[33] = t64;  // (5, 3)
+  M[34] = 0.0;  // (5, 4)
+  M[35] = k7;  // (5, 5)
+  V[0] = -t135;  // shoulder_pan
+  V[1] = t142 + t143 + (c_elbow*(t90*k41 + t138 + t140) - (-c_wrist_1*t137 + t83*k12 + s_wrist_1*t139)*s_elbow)*k_a2
+      + (qd[1]*k42 + t134)*t131;  // shoulder_lift
+  V[2] = t142 + t143;  // elbow
+  V[3] = t141;  // wrist_1
+  V[4] = t121 + t128;  // wrist_2
+  V[5] = -t103;  // wrist_3
+  G[0] = -c_shoulder_lift*(-t148*s_elbow + c_elbow*t150)
+      + s_shoulder_lift*(c_elbow*t148 + t150*s_elbow);  // shoulder_pan
+  G[1] = -(c_shoulder_lift*k44 + t151 + t152);  // shoulder_lift
+  G[2] = -(t151 + t152);  // elbow
+  G[3] = -t152;  // wrist_1
+  G[4] = t149*t147;  // wrist_2
+  G[5] = 0.0;  // wrist_3
+  F[0] = t179;  // shoulder_pan
+  F[1] = t181 - ((-c_elbow*t182 + s_elbow*(s_wrist_1*t174 + c_wrist_1*t170))*k_a2 + t183 + t185
+                 - k_a3*t182) + t155*k49;  // shoulder_lift
+  F[2] = -t183 + t181 + k_a3*t182 + t184;  // elbow
+  F[3] = -(t183 + t185) + t180;  // wrist_1
+  F[4] = -(-t168 + t166) + k9*t160;  // wrist_2
+  F[5] = m_ext[2];  // wrist_3
 }
 
+// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
+// positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
+// kg between prismatic ones, kg m between one of each.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
@@ -344,11 +363,9 @@ void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k22 = -0.051978537660000004;  // from a3, d4, wrist_1.mass, wrist_3.mass, wrist_2.mass, ...
   constexpr double k23 = -0.005896557240000001;  // from a2, wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
   constexpr double k24 = -0.10661682782000001;  // from a2, forearm.com.z, forearm.mass, d4, wrist_1.mass, ...
-  constexpr double k25 = 0.0051606978800000005;  // from a3, wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
-  constexpr double k26 = -0.0067000000000000002;  // -wrist_3.Izz
-  constexpr double k27 = 1.792938307105;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, forearm.mass, ...
-  constexpr double k28 = 0.57937077334499998;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, forearm.mass, ...
-  constexpr double k29 = 0.245552507585;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, wrist_2.Izz, ...
+  constexpr double k25 = 1.792938307105;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, forearm.mass, ...
+  constexpr double k26 = 0.57937077334499998;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, forearm.mass, ...
+  constexpr double k27 = 0.245552507585;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, wrist_2.Izz, ...
   const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
   const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
   const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
@@ -385,7 +402,10 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t29 = t6*s_elbow;
   const double t30 = c_elbow*t22 + t29;
   const double t31 = k15*t30;
-  const double t32 = -(-c_shoulder_lift*(-t21*s_elbow + t23 + t26*c_elbow) + s_shoulder_lift*(k14 + s_elbow*t27 + c_elbow*t28))*s_shoulder_lift + (s_shoulder_lift*(c_elbow*t27 - s_elbow*t28 + t23) + c_shoulder_lift*(t21*c_elbow + t31 + t26*s_elbow))*c_shoulder_lift + k16;
+  const double t32 = -(-c_shoulder_lift*(-t21*s_elbow + t23 + t26*c_elbow)
+                       + s_shoulder_lift*(k14 + s_elbow*t27 + c_elbow*t28))*s_shoulder_lift
+      + (s_shoulder_lift*(c_elbow*t27 - s_elbow*t28 + t23) + c_shoulder_lift*(t21*c_elbow + t31 + t26*s_elbow))*
+      c_shoulder_lift + k16;
   const double t33 = (k17 + k18*c_wrist_2)*s_wrist_2;
   const double t34 = c_wrist_1*t33;
   const double t35 = c_wrist_2*k19;
@@ -402,15 +422,17 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t46 = t34 - t37;
   const double t47 = -(-c_shoulder_lift*(t40 + t46*s_elbow) + s_shoulder_lift*(t42 - t46*c_elbow));
   const double t48 = k17*c_wrist_2 + k0;
-  const double t49 = t11 + s_wrist_2*k25 + c_wrist_1*t48;
+  const double t49 = t11 - s_wrist_2*k21 + c_wrist_1*t48;
   const double t50 = s_wrist_1*t48 + t4;
-  const double t51 = c_shoulder_lift*(k23*s_wrist_2 - c_elbow*t49 + s_elbow*t50) + s_shoulder_lift*(c_elbow*t50 + s_elbow*t49);
+  const double t51 = c_shoulder_lift*(k23*s_wrist_2 - c_elbow*t49 + s_elbow*t50)
+      + s_shoulder_lift*(c_elbow*t50 + s_elbow*t49);
   const double t52 = s_wrist_1*c_elbow + c_wrist_1*s_elbow;
-  const double t53 = s_shoulder_lift*s_wrist_2*(s_wrist_1*s_elbow*k7 + c_wrist_1*c_elbow*k26) + c_shoulder_lift*t52*k26*s_wrist_2;
+  const double t53 = s_shoulder_lift*s_wrist_2*(s_wrist_1*s_elbow*k7 - c_wrist_1*c_elbow*k7)
+      - c_shoulder_lift*t52*k7*s_wrist_2;
   const double t54 = k7*t9 + k8*t8;
   const double t55 = t54 + t18;
-  const double t56 = k_a2*t30 + k28 + t55;
-  const double t57 = t54 + k29;
+  const double t56 = k_a2*t30 + k26 + t55;
+  const double t57 = t54 + k27;
   const double t58 = k_a3*t17;
   const double t59 = t57 + t58 + (t29 + c_elbow*t17)*k_a2;
   const double t60 = s_wrist_1*c_wrist_2*k21;
@@ -419,76 +441,78 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t63 = t57 + t58;
   const double t64 = -(t35 + t60);
   const double t65 = -t35;
-  M[0] = t32;
-  M[1] = t44;
-  M[2] = t45;
-  M[3] = t47;
-  M[4] = t51;
-  M[5] = t53;
-  M[6] = t44;
-  M[7] = t31 + k27 + t55;
-  M[8] = t56;
-  M[9] = t59;
-  M[10] = t61;
-  M[11] = t62;
-  M[12] = t45;
-  M[13] = t56;
-  M[14] = k28 + t55;
-  M[15] = t63;
-  M[16] = t64;
-  M[17] = t62;
-  M[18] = t47;
-  M[19] = t59;
-  M[20] = t63;
-  M[21] = t57;
-  M[22] = t65;
-  M[23] = t62;
-  M[24] = t51;
-  M[25] = t61;
-  M[26] = t64;
-  M[27] = t65;
-  M[28] = k0;
-  M[29] = 0.0;
-  M[30] = t53;
-  M[31] = t62;
-  M[32] = t62;
-  M[33] = t62;
-  M[34] = 0.0;
-  M[35] = k7;
+  M[0] = t32;  // (0, 0)
+  M[1] = t44;  // (0, 1)
+  M[2] = t45;  // (0, 2)
+  M[3] = t47;  // (0, 3)
+  M[4] = t51;  // (0, 4)
+  M[5] = t53;  // (0, 5)
+  M[6] = t44;  // (1, 0)
+  M[7] = t31 + k25 + t55;  // (1, 1)
+  M[8] = t56;  // (1, 2)
+  M[9] = t59;  // (1, 3)
+  M[10] = t61;  // (1, 4)
+  M[11] = t62;  // (1, 5)
+  M[12] = t45;  // (2, 0)
+  M[13] = t56;  // (2, 1)
+  M[14] = k26 + t55;  // (2, 2)
+  M[15] = t63;  // (2, 3)
+  M[16] = t64;  // (2, 4)
+  M[17] = t62;  // (2, 5)
+  M[18] = t47;  // (3, 0)
+  M[19] = t59;  // (3, 1)
+  M[20] = t63;  // (3, 2)
+  M[21] = t57;  // (3, 3)
+  M[22] = t65;  // (3, 4)
+  M[23] = t62;  // (3, 5)
+  M[24] = t51;  // (4, 0)
+  M[25] = t61;  // (4, 1)
+  M[26] = t64;  // (4, 2)
+  M[27] = t65;  // (4, 3)
+  M[28] = k0;  // (4, 4)
+  M[29] = 0.0;  // (4, 5)
+  M[30] = t53;  // (5, 0)
+  M[31] = t62;  // (5, 1)
+  M[32] = t62;  // (5, 2)
+  M[33] = t62;  // (5, 3)
+  M[34] = 0.0;  // (5, 4)
+  M[35] = k7;  // (5, 5)
 }
 
+// G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
+// against gravity (N m revolute, N prismatic).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = -9.8100000000000005;  // gravity.z
-  constexpr double k1 = 9.8100000000000005;  // -gravity.z
-  constexpr double k2 = 0.024205900000000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, ...
-  constexpr double k3 = -0.024205900000000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
-  constexpr double k4 = 0.099693100000000007;  // from wrist_1.com.z, wrist_1.mass, d5, wrist_3.mass, ...
-  constexpr double k5 = 11.901507696000001;  // from gravity.z, a2, wrist_3.mass, wrist_2.mass, wrist_1.mass
-  constexpr double k6 = -0.64748680000000003;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass, ...
+  constexpr double k1 = 0.024205900000000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, ...
+  constexpr double k2 = -0.024205900000000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
+  constexpr double k3 = 0.099693100000000007;  // from wrist_1.com.z, wrist_1.mass, d5, wrist_3.mass, ...
+  constexpr double k4 = 11.901507696000001;  // from gravity.z, a2, wrist_3.mass, wrist_2.mass, wrist_1.mass
+  constexpr double k5 = -0.64748680000000003;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass, ...
   const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
   const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
   const auto [s_elbow, c_elbow] = sin_cos(q[2]);
   const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
   const double t0 = (c_shoulder_lift*s_elbow + s_shoulder_lift*c_elbow)*k0;
-  const double t1 = c_shoulder_lift*c_elbow*k0 + s_shoulder_lift*s_elbow*k1;
+  const double t1 = c_shoulder_lift*c_elbow*k0 - s_shoulder_lift*s_elbow*k0;
   const double t2 = c_wrist_1*t0 + s_wrist_1*t1;
   const double t3 = -c_wrist_1*t1 + s_wrist_1*t0;
-  const double t4 = (c_wrist_1*t2 + s_wrist_1*t3)*c_wrist_2*k2;
-  const double t5 = t2*k2;
-  const double t6 = c_wrist_2*(s_wrist_1*t5 + k3*c_wrist_1*t3);
-  const double t7 = s_wrist_2*t3*k2 + k4*t2;
-  const double t8 = t1*k6;
-  G[0] = -c_shoulder_lift*(t4*c_elbow - s_elbow*t6) + s_shoulder_lift*(t4*s_elbow + c_elbow*t6);
-  G[1] = -(t7 + c_shoulder_lift*k5 + t8);
-  G[2] = -(t7 + t8);
-  G[3] = -t7;
-  G[4] = c_wrist_2*t5;
-  G[5] = 0.0;
+  const double t4 = (c_wrist_1*t2 + s_wrist_1*t3)*c_wrist_2*k1;
+  const double t5 = t2*k1;
+  const double t6 = c_wrist_2*(s_wrist_1*t5 + k2*c_wrist_1*t3);
+  const double t7 = s_wrist_2*t3*k1 + k3*t2;
+  const double t8 = t1*k5;
+  G[0] = -c_shoulder_lift*(t4*c_elbow - s_elbow*t6) + s_shoulder_lift*(t4*s_elbow + c_elbow*t6);  // shoulder_pan
+  G[1] = -(t7 + c_shoulder_lift*k4 + t8);  // shoulder_lift
+  G[2] = -(t7 + t8);  // elbow
+  G[3] = -t7;  // wrist_1
+  G[4] = c_wrist_2*t5;  // wrist_2
+  G[5] = 0.0;  // wrist_3
 }
 
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
@@ -510,30 +534,23 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k14 = -0.024205900000000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
   constexpr double k15 = -0.64748680000000003;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass, ...
   constexpr double k16 = 0.24466753376000006;  // from upper_arm.Ixx, upper_arm.mass, wrist_3.mass, ...
-  constexpr double k17 = -0.0054390657300000004;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, d4
-  constexpr double k18 = -0.0027611004200000181;  // from wrist_2.Izz, wrist_2.mass, wrist_3.mass, wrist_3.Iyy, ...
-  constexpr double k19 = -0.0051606978800000005;  // from a3, wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
-  constexpr double k20 = 0.010321395760000001;  // from a3, wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
-  constexpr double k21 = 0.0020659735649999999;  // from wrist_2.com.z, d5, wrist_2.mass, wrist_3.com.z, d6, ...
-  constexpr double k22 = 0.011200519785000002;  // from wrist_1.com.z, d4, wrist_1.mass, d5, wrist_3.mass, ...
-  constexpr double k23 = 0.0027195328650000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, d4
-  constexpr double k24 = 0.0013805502100000091;  // from wrist_3.Izz, wrist_2.Izz, wrist_2.mass, wrist_3.mass, ...
-  constexpr double k25 = -0.051978537660000004;  // from a3, d4, wrist_1.mass, wrist_3.mass, wrist_2.mass, ...
-  constexpr double k26 = -0.005896557240000001;  // from a2, wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
-  constexpr double k27 = -0.10661682782000001;  // from a2, forearm.com.z, forearm.mass, d4, wrist_1.mass, ...
-  constexpr double k28 = -0.0067000000000000002;  // -wrist_3.Izz
-  constexpr double k29 = 0.0051606978800000005;  // from a3, wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
-  constexpr double k30 = 0.005896557240000001;  // from a2, wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
-  constexpr double k31 = -0.0013805502100000091;  // from wrist_2.Izz, wrist_2.mass, wrist_3.mass, wrist_3.Iyy, ...
-  constexpr double k32 = 0.0027611004200000181;  // from wrist_3.Izz, wrist_2.Izz, wrist_2.mass, wrist_3.mass, ...
-  constexpr double k33 = -0.24360000000000001;  // (a2 + a2)*0.5
-  constexpr double k34 = 0.24360000000000001;  // -a2
-  constexpr double k35 = 0.005896557240000001;  // from a2, wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
-  constexpr double k36 = 0.24360000000000001;  // -a2*2*0.5
-  constexpr double k37 = -0.2132;  // (a3 + a3)*0.5
-  constexpr double k38 = 0.2132;  // -a3*2*0.5
-  constexpr double k39 = 0.0020659735649999999;  // from wrist_2.com.z, d5, wrist_2.mass, wrist_3.com.z, d6
-  constexpr double k40 = -0.0013805502100000091;  // from wrist_3.Izz, wrist_2.Izz, wrist_2.mass, wrist_3.mass
+  constexpr double k17 = -0.0027611004200000181;  // from wrist_2.Izz, wrist_2.mass, wrist_3.mass, wrist_3.Iyy, ...
+  constexpr double k18 = -0.0051606978800000005;  // from a3, wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
+  constexpr double k19 = 0.010321395760000001;  // from a3, wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
+  constexpr double k20 = 0.0020659735649999999;  // from wrist_2.com.z, d5, wrist_2.mass, wrist_3.com.z, d6, ...
+  constexpr double k21 = 0.011200519785000002;  // from wrist_1.com.z, d4, wrist_1.mass, d5, wrist_3.mass, ...
+  constexpr double k22 = 0.0027195328650000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, d4
+  constexpr double k23 = 0.0013805502100000091;  // from wrist_3.Izz, wrist_2.Izz, wrist_2.mass, wrist_3.mass, ...
+  constexpr double k24 = -0.051978537660000004;  // from a3, d4, wrist_1.mass, wrist_3.mass, wrist_2.mass, ...
+  constexpr double k25 = -0.005896557240000001;  // from a2, wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
+  constexpr double k26 = -0.10661682782000001;  // from a2, forearm.com.z, forearm.mass, d4, wrist_1.mass, ...
+  constexpr double k27 = -0.0013805502100000091;  // from wrist_2.Izz, wrist_2.mass, wrist_3.mass, wrist_3.Iyy, ...
+  constexpr double k28 = 0.0027611004200000181;  // from wrist_3.Izz, wrist_2.Izz, wrist_2.mass, wrist_3.mass, ...
+  constexpr double k29 = -0.24360000000000001;  // (a2 + a2)*0.5
+  constexpr double k30 = -0.24360000000000001;  // a2*2*0.5
+  constexpr double k31 = -0.2132;  // (a3 + a3)*0.5
+  constexpr double k32 = -0.2132;  // a3*2*0.5
+  constexpr double k33 = -0.0013805502100000091;  // from wrist_3.Izz, wrist_2.Izz, wrist_2.mass, wrist_3.mass
   const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
   const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
   const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
@@ -582,7 +599,10 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t41 = t1*c_elbow;
   const double t42 = t23*s_elbow + t41;
   const double t43 = t42*k12;
-  const double t44 = -s_shoulder_lift*(s_shoulder_lift*(t30*s_elbow + c_elbow*t35) - c_shoulder_lift*(-s_elbow*t36 + t39 + c_elbow*t40)) + c_shoulder_lift*(c_shoulder_lift*(t43 + c_elbow*t36 + t40*s_elbow) + s_shoulder_lift*(-s_elbow*t35 + t30*c_elbow + t39));
+  const double t44 = -s_shoulder_lift*(s_shoulder_lift*(t30*s_elbow + c_elbow*t35)
+                                       - c_shoulder_lift*(-s_elbow*t36 + t39 + c_elbow*t40))
+      + c_shoulder_lift*(c_shoulder_lift*(t43 + c_elbow*t36 + t40*s_elbow)
+                         + s_shoulder_lift*(-s_elbow*t35 + t30*c_elbow + t39));
   const double t45 = t1*k_a3;
   const double t46 = t45 + t13;
   const double t47 = k13 + t28;
@@ -615,13 +635,15 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t74 = c_elbow*t63;
   const double t75 = -t67*s_elbow;
   const double t76 = t74 + t75 + t61;
-  const double t77 = s_shoulder_lift*(-(s_shoulder_lift*t62 + c_shoulder_lift*t69) - (c_shoulder_lift*t73 + s_shoulder_lift*t76)) + c_shoulder_lift*(c_shoulder_lift*t76 - (-c_shoulder_lift*t62 + s_shoulder_lift*t69) - s_shoulder_lift*t73);
-  const double t78 = s_wrist_2*(k17 + c_wrist_2*k18);
+  const double t77 = s_shoulder_lift*(-(s_shoulder_lift*t62 + c_shoulder_lift*t69)
+                                      - (c_shoulder_lift*t73 + s_shoulder_lift*t76))
+      + c_shoulder_lift*(c_shoulder_lift*t76 - (-c_shoulder_lift*t62 + s_shoulder_lift*t69) - s_shoulder_lift*t73);
+  const double t78 = s_wrist_2*(-k6 + c_wrist_2*k17);
   const double t79 = k7*c_wrist_2;
   const double t80 = t79*s_wrist_1;
   const double t81 = c_wrist_1*t78 - t80;
   const double t82 = s_wrist_1*c_wrist_2;
-  const double t83 = k19*t82;
+  const double t83 = k18*t82;
   const double t84 = k6*s_wrist_2;
   const double t85 = t79*c_wrist_1;
   const double t86 = -t85;
@@ -630,7 +652,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t89 = s_wrist_1*t78 + t85;
   const double t90 = t80 - c_wrist_1*t84;
   const double t91 = c_wrist_1*c_wrist_2;
-  const double t92 = k20*t91;
+  const double t92 = k19*t91;
   const double t93 = s_wrist_1*t89 + c_wrist_1*t90 + t92;
   const double t94 = t88*c_elbow - t93*s_elbow;
   const double t95 = t83 - s_wrist_1*t90 + c_wrist_1*t89;
@@ -643,20 +665,25 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t102 = (t100*c_elbow + t101*s_elbow)*k_a2;
   const double t103 = -c_elbow*t101 + t100*s_elbow;
   const double t104 = k12*t103;
-  const double t105 = -s_shoulder_lift*(s_shoulder_lift*(s_elbow*t94 + c_elbow*t97) - c_shoulder_lift*(-t98*s_elbow + c_elbow*t99 + t102)) + c_shoulder_lift*(c_shoulder_lift*(t104 + t99*s_elbow + c_elbow*t98) + s_shoulder_lift*(c_elbow*t94 + t102 - t97*s_elbow));
+  const double t105 = -s_shoulder_lift*(s_shoulder_lift*(s_elbow*t94 + c_elbow*t97)
+                                        - c_shoulder_lift*(-t98*s_elbow + c_elbow*t99 + t102))
+      + c_shoulder_lift*(c_shoulder_lift*(t104 + t99*s_elbow + c_elbow*t98)
+                         + s_shoulder_lift*(c_elbow*t94 + t102 - t97*s_elbow));
   const double t106 = -t56 - t51;
   const double t107 = (t38 - t72)*k_a2 + (-t64 - t71);
   const double t108 = k12*t60;
   const double t109 = t65 - t66;
   const double t110 = t74 + t49;
-  const double t111 = (s_shoulder_lift*(-t68 + c_elbow*t106 + t107) + c_shoulder_lift*(t108 + t58 + s_elbow*t109 + t110))*c_shoulder_lift - (-c_shoulder_lift*(c_elbow*t109 + t107 - t70) + (t75 + s_elbow*t106 + t110)*s_shoulder_lift)*s_shoulder_lift;
-  const double t112 = c_wrist_2*k21 + k22;
+  const double t111 = (s_shoulder_lift*(-t68 + c_elbow*t106 + t107)
+                       + c_shoulder_lift*(t108 + t58 + s_elbow*t109 + t110))*c_shoulder_lift
+      - (-c_shoulder_lift*(c_elbow*t109 + t107 - t70) + (t75 + s_elbow*t106 + t110)*s_shoulder_lift)*s_shoulder_lift;
+  const double t112 = c_wrist_2*k20 + k21;
   const double t113 = t112*s_wrist_1;
-  const double t114 = k23*s_wrist_2;
+  const double t114 = k22*s_wrist_2;
   const double t115 = c_wrist_2*s_wrist_2;
-  const double t116 = t114 + k24*t115;
+  const double t116 = t114 + k23*t115;
   const double t117 = c_wrist_1*t116;
-  const double t118 = t113 + c_wrist_2*k19 - t117 + k25;
+  const double t118 = t113 + c_wrist_2*k18 - t117 + k24;
   const double t119 = t118*s_elbow;
   const double t120 = t112*c_wrist_1;
   const double t121 = s_wrist_1*t116;
@@ -664,9 +691,9 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t123 = c_elbow*t122;
   const double t124 = -s_shoulder_lift*(t119 - t123);
   const double t125 = c_elbow*t118;
-  const double t126 = k26*c_wrist_2;
+  const double t126 = k25*c_wrist_2;
   const double t127 = s_elbow*t122;
-  const double t128 = (t125 + t126 + t127 + k27)*c_shoulder_lift;
+  const double t128 = (t125 + t126 + t127 + k26)*c_shoulder_lift;
   const double t129 = t124 + t128;
   const double t130 = -t113 + t117;
   const double t131 = t130*s_elbow;
@@ -674,19 +701,19 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t133 = c_elbow*t130;
   const double t134 = c_shoulder_lift*(-t133 + t127);
   const double t135 = t132 + t134;
-  const double t136 = (-2.0)*t135;
+  const double t136 = -2.0*t135;
   const double t137 = t77*qd[0];
   const double t138 = c_shoulder_lift*s_wrist_2;
   const double t139 = s_wrist_1*s_elbow;
   const double t140 = c_wrist_1*c_elbow;
-  const double t141 = t139*k4 + t140*k28;
+  const double t141 = t139*k4 - t140*k4;
   const double t142 = s_wrist_1*c_elbow + c_wrist_1*s_elbow;
   const double t143 = t142*s_wrist_2;
   const double t144 = t143*s_shoulder_lift*k4;
   const double t145 = t138*t141 + t144;
   const double t146 = qd[5]*t145;
-  const double t147 = t10 + s_wrist_2*k29;
-  const double t148 = k23*c_wrist_2;
+  const double t147 = t10 - s_wrist_2*k18;
+  const double t148 = k22*c_wrist_2;
   const double t149 = t148 + k8;
   const double t150 = c_wrist_1*t149;
   const double t151 = t147 + t150;
@@ -695,14 +722,14 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t154 = t153 + t20;
   const double t155 = s_elbow*t154;
   const double t156 = (c_elbow*t154 + s_elbow*t151)*c_shoulder_lift;
-  const double t157 = -s_shoulder_lift*(k26*s_wrist_2 - t152 + t155) + t156;
-  const double t158 = t148 + k24*c_wrist_2*c_wrist_2 + k31*s_wrist_2*s_wrist_2;
+  const double t157 = -s_shoulder_lift*(k25*s_wrist_2 - t152 + t155) + t156;
+  const double t158 = t148 + k23*c_wrist_2*c_wrist_2 + k27*s_wrist_2*s_wrist_2;
   const double t159 = c_wrist_1*t158;
   const double t160 = t147 - t159;
   const double t161 = t160*c_elbow;
   const double t162 = s_wrist_1*t158 + t7;
   const double t163 = t162*s_elbow;
-  const double t164 = (s_wrist_2*k30 + t161 + t163)*s_shoulder_lift;
+  const double t164 = (-s_wrist_2*k25 + t161 + t163)*s_shoulder_lift;
   const double t165 = c_elbow*t162;
   const double t166 = (t160*s_elbow - t165)*c_shoulder_lift;
   const double t167 = -(t164 + t166);
@@ -720,7 +747,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t179 = (t161 + t163)*s_shoulder_lift;
   const double t180 = -(t179 + t166);
   const double t181 = t178 + t180;
-  const double t182 = t144 - (t139*k28 + t140*k4)*t138;
+  const double t182 = t144 - (-t139*k4 + t140*k4)*t138;
   const double t183 = qd[5]*0.5;
   const double t184 = t182*t183;
   const double t185 = -t120 - t121;
@@ -736,11 +763,12 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t195 = -(t193 + t194);
   const double t196 = t191 + t195;
   const double t197 = t105*qd[0];
-  const double t198 = s_shoulder_lift*t141*c_wrist_2 + c_shoulder_lift*t142*c_wrist_2*k28;
+  const double t198 = s_shoulder_lift*t141*c_wrist_2 - c_shoulder_lift*t142*c_wrist_2*k4;
   const double t199 = qd[5]*t198;
   const double t200 = t86 - t114*s_wrist_1;
-  const double t201 = t80 + c_wrist_2*k29 - t114*c_wrist_1;
-  const double t202 = (t197 + t199 + t181*qd[2] + t196*qd[3] + t168*qd[1])*0.5 + qd[4]*(s_shoulder_lift*(c_elbow*t200 + t201*s_elbow) + c_shoulder_lift*(t200*s_elbow - t201*c_elbow + t126));
+  const double t201 = t80 - c_wrist_2*k18 - t114*c_wrist_1;
+  const double t202 = (t197 + t199 + t181*qd[2] + t196*qd[3] + t168*qd[1])*0.5
+      + qd[4]*(s_shoulder_lift*(c_elbow*t200 + t201*s_elbow) + c_shoulder_lift*(t200*s_elbow - t201*c_elbow + t126));
   const double t203 = (qd[1]*t145 + t198*qd[4] + (qd[2] + qd[3])*t182)*0.5;
   const double t204 = t124 + t128 - t129;
   const double t205 = t132 + t176;
@@ -748,7 +776,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t207 = -t157 + t167;
   const double t208 = t124 + t169 + t171;
   const double t209 = t43 + t2;
-  const double t210 = k32*t115;
+  const double t210 = k28*t115;
   const double t211 = t210 + t92;
   const double t212 = t104 + t211;
   const double t213 = -s_elbow*t54 + t41;
@@ -757,28 +785,28 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t216 = t2 + t215;
   const double t217 = t214 + t216;
   const double t218 = c_wrist_2*(k14*t139 + t140*k0);
-  const double t219 = k34*t218;
+  const double t219 = -k_a2*t218;
   const double t220 = t103*k_a2;
   const double t221 = t220 + t211;
   const double t222 = t219 + t221;
-  const double t223 = t91*k29;
+  const double t223 = -t91*k18;
   const double t224 = t210 + t220 + t223;
   const double t225 = t218*k_a2;
-  const double t226 = t91*k19;
+  const double t226 = t91*k18;
   const double t227 = -(t225 + t226);
   const double t228 = t224 + t227;
-  const double t229 = t143*k35;
-  const double t230 = k29*t0 + t6;
+  const double t229 = -t143*k25;
+  const double t230 = -k18*t0 + t6;
   const double t231 = t229 + t230;
-  const double t232 = k28*s_wrist_2;
+  const double t232 = -k4*s_wrist_2;
   const double t233 = t232*t183;
-  const double t234 = (-0.5)*qd[0];
+  const double t234 = -0.5*qd[0];
   const double t235 = t232*qd[4]*0.5;
   const double t236 = t170 + t172;
   const double t237 = -t178 + t180;
   const double t238 = t205 + t174;
-  const double t239 = qd[5]*t182*(-0.5);
-  const double t240 = k34*t213 + t216;
+  const double t239 = -qd[5]*t182*0.5;
+  const double t240 = -k_a2*t213 + t216;
   const double t241 = t221 + t225;
   const double t242 = t210 + t223;
   const double t243 = t242 + t223;
@@ -786,7 +814,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t245 = -t188 + t186 + t187;
   const double t246 = t175 + t135;
   const double t247 = -t191 + t195;
-  const double t248 = qd[1]*(-0.5);
+  const double t248 = -qd[1]*0.5;
   const double t249 = t224 + t225 + t226;
   const double t250 = t214 - t216;
   const double t251 = t242 + t226;
@@ -803,44 +831,45 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t262 = qd[1] + qd[2] + qd[3];
   const double t263 = 0.5*qd[0];
   const double t264 = t182*t263 + t235;
-  C[0] = (qd[3]*t44 + qd[1]*t77 + qd[4]*t105 + t111*qd[2])*0.5;
-  C[1] = -qd[1]*t129 + (t136*qd[3] + t137 + t146 + t168*qd[4] + qd[2]*t173)*0.5;
-  C[2] = (t177*qd[3] + t181*qd[4] + t111*qd[0] + qd[1]*t173)*0.5 + t184 - qd[2]*t170;
-  C[3] = -qd[3]*t188 + t184 + (t44*qd[0] + qd[2]*t177 + t196*qd[4] + qd[1]*t136)*0.5;
-  C[4] = t202;
-  C[5] = t203;
-  C[6] = (qd[1]*t204 + t206*qd[3] + qd[4]*t207 + t208*qd[2])*0.5 + (t137 + t146)*(-0.5);
-  C[7] = (t209*qd[3] + qd[4]*t212 + t108*qd[2] + t204*qd[0])*0.5;
-  C[8] = k33*qd[2]*t60 + (t217*qd[3] + t222*qd[4] + t108*qd[1] + t208*qd[0])*0.5;
-  C[9] = qd[3]*(t45 + t215) + (t228*qd[4] + t217*qd[2] + t206*qd[0] + t209*qd[1])*0.5;
-  C[10] = -qd[4]*t231 + (t228*qd[3] + t207*qd[0] + t222*qd[2] + qd[1]*t212)*0.5 + t233;
-  C[11] = t234*t145 + t235;
-  C[12] = 0.5*(t236*qd[1] + t237*qd[4] + qd[3]*t238) + t239 + t111*t234;
-  C[13] = (qd[3]*t240 + t241*qd[4] + t236*qd[0])*0.5 + k36*qd[1]*t60;
-  C[14] = (t2*qd[3] + qd[4]*t211)*0.5;
-  C[15] = t1*k37*qd[3] + (t2*qd[2] + t243*qd[4] + qd[1]*t240 + t238*qd[0])*0.5;
-  C[16] = (t237*qd[0] + qd[1]*t241 + qd[2]*t211 + t243*qd[3])*0.5 - qd[4]*t230 + t233;
-  C[17] = t244;
-  C[18] = (t245*qd[3] + qd[2]*t246 + t247*qd[4])*0.5 + t234*t44 + t239;
-  C[19] = t209*t248 + (qd[4]*t249 + qd[2]*t250)*0.5;
-  C[20] = (qd[1]*t250 + t251*qd[4] + qd[0]*t246)*0.5 + t1*k38*qd[2];
-  C[21] = (t210*qd[4] + t245*qd[0])*0.5;
-  C[22] = qd[4]*s_wrist_2*k39 + (qd[1]*t249 + t210*qd[3] + qd[2]*t251 + t247*qd[0])*0.5 + t233;
-  C[23] = t244;
-  C[24] = (t197 + t199)*(-0.5) + (qd[1]*t252 + t253*qd[3] + qd[2]*t254)*0.5;
-  C[25] = t212*t248 + (qd[4]*t255 + t256*qd[3] + t252*qd[0] + qd[2]*t257)*0.5 + t259;
-  C[26] = (qd[1]*t257 + t260*qd[4] + t261*qd[3] + t254*qd[0])*0.5 + qd[2]*(-0.5)*t211 + t259;
-  C[27] = (qd[1]*t256 + t261*qd[2] + t253*qd[0])*0.5 + t259 + k40*qd[3]*t115;
-  C[28] = (qd[1]*t255 + t260*qd[2])*0.5;
-  C[29] = t262*t258*0.5 + t198*t234;
-  C[30] = t203;
-  C[31] = t263*t145 + t235;
-  C[32] = t264;
-  C[33] = t264;
-  C[34] = (t232*t262 + t198*qd[0])*0.5;
-  C[35] = 0.0;
+  C[0] = (qd[3]*t44 + qd[1]*t77 + qd[4]*t105 + t111*qd[2])*0.5;  // (0, 0)
+  C[1] = -qd[1]*t129 + (t136*qd[3] + t137 + t146 + t168*qd[4] + qd[2]*t173)*0.5;  // (0, 1)
+  C[2] = (t177*qd[3] + t181*qd[4] + t111*qd[0] + qd[1]*t173)*0.5 + t184 - qd[2]*t170;  // (0, 2)
+  C[3] = -qd[3]*t188 + t184 + (t44*qd[0] + qd[2]*t177 + t196*qd[4] + qd[1]*t136)*0.5;  // (0, 3)
+  C[4] = t202;  // (0, 4)
+  C[5] = t203;  // (0, 5)
+  C[6] = (qd[1]*t204 + t206*qd[3] + qd[4]*t207 + t208*qd[2])*0.5 - (t137 + t146)*0.5;  // (1, 0)
+  C[7] = (t209*qd[3] + qd[4]*t212 + t108*qd[2] + t204*qd[0])*0.5;  // (1, 1)
+  C[8] = k29*qd[2]*t60 + (t217*qd[3] + t222*qd[4] + t108*qd[1] + t208*qd[0])*0.5;  // (1, 2)
+  C[9] = qd[3]*(t45 + t215) + (t228*qd[4] + t217*qd[2] + t206*qd[0] + t209*qd[1])*0.5;  // (1, 3)
+  C[10] = -qd[4]*t231 + (t228*qd[3] + t207*qd[0] + t222*qd[2] + qd[1]*t212)*0.5 + t233;  // (1, 4)
+  C[11] = t234*t145 + t235;  // (1, 5)
+  C[12] = 0.5*(t236*qd[1] + t237*qd[4] + qd[3]*t238) + t239 + t111*t234;  // (2, 0)
+  C[13] = (qd[3]*t240 + t241*qd[4] + t236*qd[0])*0.5 - k30*qd[1]*t60;  // (2, 1)
+  C[14] = (t2*qd[3] + qd[4]*t211)*0.5;  // (2, 2)
+  C[15] = t1*k31*qd[3] + (t2*qd[2] + t243*qd[4] + qd[1]*t240 + t238*qd[0])*0.5;  // (2, 3)
+  C[16] = (t237*qd[0] + qd[1]*t241 + qd[2]*t211 + t243*qd[3])*0.5 - qd[4]*t230 + t233;  // (2, 4)
+  C[17] = t244;  // (2, 5)
+  C[18] = (t245*qd[3] + qd[2]*t246 + t247*qd[4])*0.5 + t234*t44 + t239;  // (3, 0)
+  C[19] = t209*t248 + (qd[4]*t249 + qd[2]*t250)*0.5;  // (3, 1)
+  C[20] = (qd[1]*t250 + t251*qd[4] + qd[0]*t246)*0.5 - t1*k32*qd[2];  // (3, 2)
+  C[21] = (t210*qd[4] + t245*qd[0])*0.5;  // (3, 3)
+  C[22] = -qd[4]*s_wrist_2*k7 + (qd[1]*t249 + t210*qd[3] + qd[2]*t251 + t247*qd[0])*0.5 + t233;  // (3, 4)
+  C[23] = t244;  // (3, 5)
+  C[24] = -(t197 + t199)*0.5 + (qd[1]*t252 + t253*qd[3] + qd[2]*t254)*0.5;  // (4, 0)
+  C[25] = t212*t248 + (qd[4]*t255 + t256*qd[3] + t252*qd[0] + qd[2]*t257)*0.5 + t259;  // (4, 1)
+  C[26] = (qd[1]*t257 + t260*qd[4] + t261*qd[3] + t254*qd[0])*0.5 - qd[2]*0.5*t211 + t259;  // (4, 2)
+  C[27] = (qd[1]*t256 + t261*qd[2] + t253*qd[0])*0.5 + t259 + k33*qd[3]*t115;  // (4, 3)
+  C[28] = (qd[1]*t255 + t260*qd[2])*0.5;  // (4, 4)
+  C[29] = t262*t258*0.5 + t198*t234;  // (4, 5)
+  C[30] = t203;  // (5, 0)
+  C[31] = t263*t145 + t235;  // (5, 1)
+  C[32] = t264;  // (5, 2)
+  C[33] = t264;  // (5, 3)
+  C[34] = (t232*t262 + t198*qd[0])*0.5;  // (5, 4)
+  C[35] = 0.0;  // (5, 5)
 }
 
+// p.d[k]: the terms of the kernels that depend on Params only (see Params::d).
 void update_params(Params& p) noexcept {
   (void)p;
 }
