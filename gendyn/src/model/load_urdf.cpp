@@ -500,7 +500,11 @@ class UrdfLoader {
   // A joint's <origin> as written: translation and R = Rz(yaw) Ry(pitch) Rx(roll), built from
   // the angles in the file (not urdfdom's quaternion), right angles exact.
   Isometry3d origin_of(const urdf::Joint& j) {
-    const OriginText& o = origins_.at(j.name);
+    // The scan's names are as written; urdfdom decodes entities (&amp;): a name it changed has no
+    // entry, so take urdfdom's own pose then.
+    const auto it = origins_.find(j.name);
+    if (it == origins_.end()) return to_iso(j.parent_to_joint_origin_transform);
+    const OriginText& o = it->second;
     Isometry3d t = Isometry3d::Identity();
     t.linear() = rotation_of(o.rpy, o.rpy_pos, "joint '" + j.name + "'");
     t.translation() = Vector3d(o.xyz[0], o.xyz[1], o.xyz[2]);
