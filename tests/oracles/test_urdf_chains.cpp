@@ -66,6 +66,7 @@
 #include "gendyn/passes/pipeline.hpp"
 #include "gendyn/sym/derive.hpp"
 #include "gendyn/sym/lower.hpp"
+#include "support/ir_kernels.hpp"
 #include "oracles/oracle_support.hpp"
 
 namespace {
@@ -95,27 +96,20 @@ std::string urdf_path(const std::string& file) { return file.front() == '/' ? fi
 // ---------------------------------------------------------------------------------------------
 // gendyn: the kernels of a loaded model, evaluated on the IR.
 
-struct Kernels {
+// The model as loaded, and its core kernels (tests/support/ir_kernels.hpp), friction off as the
+// oracles have none.
+struct Kernels : gendyn_test::IrKernels {
+  explicit Kernels(model::RobotModel model) : IrKernels(model, {}, no_friction()), m(std::move(model)) {}
+  static sym::DeriveOptions no_friction() {
+    sym::DeriveOptions o;
+    o.friction = false;
+    return o;
+  }
   model::RobotModel m;
-  sym::Derivation d;
-  ir::Kernel tau, M, G, T;
 };
 
 std::shared_ptr<const Kernels> make_kernels(const std::string& file, const model::LoadOptions& opt) {
-  auto k = std::make_shared<Kernels>();
-  k->m = model::load_urdf(urdf_path(file), opt);
-  sym::DeriveOptions dopt;
-  dopt.symbolic_inertial = false;
-  dopt.friction = false;
-  dopt.regroup = true;
-  k->d = sym::derive(k->m, dopt);
-  const auto pipeline = passes::parse_pipeline(passes::kDefaultPipeline);
-  sym::KernelSet ks = sym::lower(k->d);
-  k->tau = passes::run_pipeline(ks.inverse_dynamics, pipeline);
-  k->M = passes::run_pipeline(ks.mass_matrix, pipeline);
-  k->G = passes::run_pipeline(ks.gravity, pipeline);
-  k->T = passes::run_pipeline(ks.transforms, pipeline);
-  return k;
+  return std::make_shared<Kernels>(model::load_urdf(urdf_path(file), opt));
 }
 
 std::string options_key(const std::string& file, const model::LoadOptions& opt) {
@@ -133,21 +127,6 @@ std::shared_ptr<const Kernels> kernels_of(const std::string& file, const model::
   auto it = cache.find(key);
   if (it == cache.end()) it = cache.emplace(key, make_kernels(file, opt)).first;
   return it->second;
-}
-
-std::vector<double> eval(const Kernels& k, const ir::Kernel& kernel, const VectorXd& q, const VectorXd& qd,
-                         const VectorXd& qdd) {
-  std::map<std::string, double> params(k.d.params.begin(), k.d.params.end());
-  return ir::evaluate(kernel, [&](const ir::Input& in) {
-    const auto i = static_cast<Eigen::Index>(in.index);
-    switch (in.kind) {
-      case ir::InputKind::kQ: return q(i);
-      case ir::InputKind::kQd: return qd(i);
-      case ir::InputKind::kQdd: return qdd(i);
-      case ir::InputKind::kParam: return params.at(in.name);
-      default: return 0.0;
-    }
-  });
 }
 
 // Frame f (4x4) of a transforms kernel's output.
@@ -666,32 +645,19 @@ Result compare(const Case& cs, bool exact) {
 
   KdlOracle kdl(*c.u);
   const MujocoCopy fused_file(cs.file, false), unfused_file(cs.file, true);
+  // MuJoCo refuses some public files (massless moving bodies, A + B < C): KDL alone then.
+  std::vector<std::unique_ptr<MujocoOracle>> mujoco;
+  bool refused = false;
   if (cs.mujoco_may_refuse) {
     char error[1000] = "";
     MjModelPtr probe(mj_loadXML(fused_file.str().c_str(), nullptr, error, sizeof error));
-    if (!probe) {
-      WARN("MuJoCo refuses " << cs.file << " (" << error << "): KDL only");
-      Result r;
-      r.mj_frames = r.mj_unfused_frames = -1;
-      Sampler s(oracle::kSeed);
-      const VectorXd zero = VectorXd::Zero(n);
-      for (int t = 0; t < kStates; ++t) {
-        const VectorXd q = s.q(c.prismatic), qd = s.uniform_vec(static_cast<std::size_t>(n), 2.0),
-                       qdd = s.uniform_vec(static_cast<std::size_t>(n), 5.0);
-        const std::vector<double> T = eval(*k, k->T, q, qd, qdd);
-        const TreeState full = tree_state(c, q, qd, qdd), rest = tree_state(c, q, zero, zero);
-        r.kdl.add("tau", project(c, kdl.tau(full, true)), vec(eval(*k, k->tau, q, qd, qdd)));
-        r.kdl.add("G", project(c, kdl.tau(rest, true)), vec(eval(*k, k->G, q, qd, qdd)));
-        MatrixXd Mk(n, n);
-        for (int col = 0; col < n; ++col) Mk.col(col) = project(c, kdl.tau(tree_state(c, q, zero, VectorXd::Unit(n, col)), false));
-        r.kdl.add("M", Mk, row_major(eval(*k, k->M, q, qd, qdd), n, n));
-        for (std::size_t f = 0; f < frames.size(); ++f) r.kdl.add("T", kdl.pose(full, c.frame_links[f]), frame_of(T, f));
-      }
-      return r;
-    }
+    refused = !probe;
+    if (refused) WARN("MuJoCo refuses " << cs.file << " (" << error << "): KDL only");
   }
-  MujocoOracle mj(fused_file.str(), c);
-  MujocoOracle mju(unfused_file.str(), c);
+  if (!refused) {
+    mujoco.push_back(std::make_unique<MujocoOracle>(fused_file.str(), c));
+    mujoco.push_back(std::make_unique<MujocoOracle>(unfused_file.str(), c));
+  }
 
   Result r;
   std::uint64_t seed = oracle::kSeed;  // a different sample per case (FNV-1a of its key)
@@ -701,10 +667,10 @@ Result compare(const Case& cs, bool exact) {
   for (int t = 0; t < kStates; ++t) {
     const VectorXd q = s.q(c.prismatic), qd = s.uniform_vec(static_cast<std::size_t>(n), 2.0),
                    qdd = s.uniform_vec(static_cast<std::size_t>(n), 5.0);
-    const VectorXd tau = vec(eval(*k, k->tau, q, qd, qdd));
-    const MatrixXd M = row_major(eval(*k, k->M, q, qd, qdd), n, n);
-    const VectorXd G = vec(eval(*k, k->G, q, qd, qdd));
-    const std::vector<double> T = eval(*k, k->T, q, qd, qdd);
+    const VectorXd tau = vec(k->eval(k->tau, q, qd, qdd));
+    const MatrixXd M = row_major(k->eval(k->M, q, qd, qdd), n, n);
+    const VectorXd G = vec(k->eval(k->G, q, qd, qdd));
+    const std::vector<double> T = k->eval(k->T, q, qd, qdd);
     auto frame = [&](std::size_t f) { return frame_of(T, f); };
     const TreeState full = tree_state(c, q, qd, qdd), rest = tree_state(c, q, zero, zero);
 
@@ -722,8 +688,10 @@ Result compare(const Case& cs, bool exact) {
     }
 
     // MuJoCo, on the file and on the unfused copy.
-    for (MujocoOracle* o : {&mj, &mju}) {
-      Log& log = o == &mj ? r.mj : r.mj_unfused;
+    for (const auto& oracle : mujoco) {
+      MujocoOracle* o = oracle.get();
+      const bool fused = oracle == mujoco.front();
+      Log& log = fused ? r.mj : r.mj_unfused;
       o->inverse(full);
       log.add("tau", o->project(c, o->d->qfrc_inverse), tau);
       log.add("M", o->mass(c), M);
@@ -735,11 +703,12 @@ Result compare(const Case& cs, bool exact) {
         log.add("T " + frames[f], p, frame(f));
         log.add("T", p, frame(f));
       }
-      (o == &mj ? r.mj_frames : r.mj_unfused_frames) = compared;
+      (fused ? r.mj_frames : r.mj_unfused_frames) = compared;
       o->inverse(rest);
       log.add("G", o->project(c, o->d->qfrc_bias), G);
     }
   }
+  if (refused) r.mj_frames = r.mj_unfused_frames = -1;
   return r;
 }
 
@@ -805,10 +774,10 @@ TEST_CASE("URDF chains: default snapping and snap_tolerance 0 give kernels withi
       for (int t = 0; t < kStates; ++t) {
         const VectorXd q = s.q(prismatic), qd = s.uniform_vec(static_cast<std::size_t>(n), 2.0),
                        qdd = s.uniform_vec(static_cast<std::size_t>(n), 5.0);
-        log.add("tau", vec(eval(*a, a->tau, q, qd, qdd)), vec(eval(*b, b->tau, q, qd, qdd)));
-        log.add("M", row_major(eval(*a, a->M, q, qd, qdd), n, n), row_major(eval(*b, b->M, q, qd, qdd), n, n));
-        log.add("G", vec(eval(*a, a->G, q, qd, qdd)), vec(eval(*b, b->G, q, qd, qdd)));
-        const auto ta = eval(*a, a->T, q, qd, qdd), tb = eval(*b, b->T, q, qd, qdd);
+        log.add("tau", vec(a->eval(a->tau, q, qd, qdd)), vec(b->eval(b->tau, q, qd, qdd)));
+        log.add("M", row_major(a->eval(a->M, q, qd, qdd), n, n), row_major(b->eval(b->M, q, qd, qdd), n, n));
+        log.add("G", vec(a->eval(a->G, q, qd, qdd)), vec(b->eval(b->G, q, qd, qdd)));
+        const auto ta = a->eval(a->T, q, qd, qdd), tb = b->eval(b->T, q, qd, qdd);
         for (std::size_t f = 0; f < ta.size() / 16; ++f) log.add("T", frame_of(ta, f), frame_of(tb, f));
       }
       log.print("URDF chain " + cs.label + ", ");
