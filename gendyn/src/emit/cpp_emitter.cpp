@@ -837,10 +837,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     b += "};\n// Frame indices by name: T + 16 * frame::NAME is that frame's pose in transforms()' output.\nnamespace frame {\n";
     std::set<std::string> used;
     for (std::size_t i = 0; i < frame_names.size(); ++i) {
-      std::string id;
-      for (char c : frame_names[i]) id += std::isalnum(static_cast<unsigned char>(c)) || c == '_' ? c : '_';
-      if (id.empty() || std::isdigit(static_cast<unsigned char>(id.front()))) id = "f_" + id;
-      if (!model::is_usable_identifier(id)) id += '_';
+      std::string id = model::identifier_of(frame_names[i], "f_");
       while (!used.insert(id).second) id += '_';
       b += fmt::format("inline constexpr int {} = {};\n", id, i);
     }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -823,6 +824,14 @@ class Loader {
 }  // namespace
 
 bool is_usable_identifier(const std::string& name) { return is_identifier(name); }
+
+std::string identifier_of(const std::string& name, const std::string& prefix) {
+  std::string s;
+  for (char c : name) s += std::isalnum(static_cast<unsigned char>(c)) || c == '_' ? c : '_';
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s.front()))) s = prefix + s;
+  if (!is_identifier(s)) s += '_';
+  return s;
+}
 
 RobotModel load_model_from_string(const std::string& text, const std::string& file_name, const LoadOptions& opt) {
   return Loader(file_name, opt).load(text);

@@ -248,16 +248,6 @@ Rotation to_rotation(const Matrix3d& r) {
   return o;
 }
 
-// A C++ identifier made of `name`: other characters become '_', a leading digit gets a prefix,
-// a keyword a trailing '_'.
-std::string identifier_of(const std::string& name, const std::string& prefix) {
-  std::string s;
-  for (char c : name) s += std::isalnum(static_cast<unsigned char>(c)) || c == '_' ? c : '_';
-  if (s.empty() || std::isdigit(static_cast<unsigned char>(s.front()))) s = prefix + s;
-  if (!is_usable_identifier(s)) s += '_';
-  return s;
-}
-
 // Collects console_bridge messages while urdfdom parses.
 class Capture : public console_bridge::OutputHandler {
  public:

@@ -27,6 +27,9 @@ class ModelError : public std::runtime_error {
 // True if `name` can name a model, parameter or joint in generated C++: an identifier that is not
 // a C++ keyword nor one of the kernels' own argument names.
 bool is_usable_identifier(const std::string& name);
+// A usable identifier made of `name`: other characters become '_', a leading digit (or an empty
+// name) gets `prefix`, a keyword or argument name a trailing '_' ("2dof planar" -> "robot_2dof_planar").
+std::string identifier_of(const std::string& name, const std::string& prefix);
 
 // How a URDF (or the URDF under a YAML model) is read; the CLI's --tip, --root, --lock,
 // --snap-angles and --name. Empty fields leave the file's (or the YAML's) choice.
