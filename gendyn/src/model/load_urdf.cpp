@@ -197,7 +197,6 @@ class XmlScan {
 
 // ---- Helpers ---------------------------------------------------------------------------------
 
-constexpr double kHalfPi = std::numbers::pi / 2;
 
 Quantity number(double v, SourcePos pos = {}) {
   Quantity q;
@@ -474,14 +473,12 @@ class UrdfLoader {
 
   // cos and sin of an angle as written; within the tolerance of a right angle, exactly 0 and ±1.
   std::pair<double, double> cos_sin(double v, SourcePos pos, const std::string& joint) {
-    const double k = std::round(v / kHalfPi);
-    const double dist = std::abs(v - k * kHalfPi);
+    const RightAngle r = nearest_right_angle(v);
+    const double dist = r.distance;
     const bool first = seen_.insert({pos.line, pos.column}).second;  // an origin is composed more than once
     if (dist <= tol_) {
       if (first && dist > 4e-16 * std::max(1.0, std::abs(v))) snapped_.push_back({pos, joint, v, dist});
-      static const int kCos[4] = {1, 0, -1, 0}, kSin[4] = {0, 1, 0, -1};
-      const int idx = static_cast<int>(((static_cast<long long>(k) % 4) + 4) % 4);
-      return {kCos[idx], kSin[idx]};
+      return {r.cos, r.sin};
     }
     if (first && dist < 1e-4) near_.push_back({pos, joint, v, dist});
     return {std::cos(v), std::sin(v)};

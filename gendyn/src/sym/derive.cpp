@@ -442,19 +442,11 @@ class Deriver {
 
   // A multiple of π/2 to within the model's snap tolerance (1e-9 rad by default): its cos and sin
   // are taken as exactly 0 and ±1.
-  bool right_angle(double v) const {
-    const double k = std::round(v / (std::numbers::pi / 2));
-    return std::abs(v - k * std::numbers::pi / 2) <= m_.snap_tolerance;
-  }
+  bool right_angle(double v) const { return model::nearest_right_angle(v).distance <= m_.snap_tolerance; }
 
   // cos and sin of a constant angle as doubles, right angles exactly.
   std::pair<double, double> cos_sin_value(double v) const {
-    if (right_angle(v)) {
-      static const int kCos[4] = {1, 0, -1, 0}, kSin[4] = {0, 1, 0, -1};
-      const auto k = static_cast<long long>(std::round(v / (std::numbers::pi / 2)));
-      const int idx = static_cast<int>(((k % 4) + 4) % 4);
-      return {kCos[idx], kSin[idx]};
-    }
+    if (const model::RightAngle r = model::nearest_right_angle(v); r.distance <= m_.snap_tolerance) return {r.cos, r.sin};
     return {std::cos(v), std::sin(v)};
   }
 

@@ -5,6 +5,8 @@
 // symbolic layer reads `.expr` so that symbolic parameters stay symbolic.
 
 #include <array>
+#include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -49,6 +51,20 @@ enum class JointGeometry { kDh, kOrigin };
 // frame. Link i's frame is the joint frame after the motion (rotation about / translation along
 // the axis by q + dh.offset), i.e. URDF's child link frame.
 using Rotation = std::array<std::array<double, 3>, 3>;
+
+// The multiple of π/2 nearest to angle v: how far v is from it, and its exact cos and sin (the
+// loaders and the derivation take an angle within a model's snap tolerance as that right angle).
+struct RightAngle {
+  double distance;
+  int cos, sin;
+};
+inline RightAngle nearest_right_angle(double v) {
+  constexpr double kHalfPi = std::numbers::pi / 2;
+  const double k = std::round(v / kHalfPi);
+  static constexpr int kCos[4] = {1, 0, -1, 0}, kSin[4] = {0, 1, 0, -1};
+  const auto idx = static_cast<std::size_t>(((static_cast<long long>(k) % 4) + 4) % 4);
+  return {std::abs(v - k * kHalfPi), kCos[idx], kSin[idx]};
+}
 
 // A URDF joint's origin composed through fixed joints is kept as the rotation matrix itself
 // (`rotation`, when `has_rotation`): rebuilding it from roll-pitch-yaw loses accuracy near ±90°
