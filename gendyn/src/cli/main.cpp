@@ -252,7 +252,9 @@ int main(int argc, char** argv) {
       lo.locks[l.substr(0, eq)] = v;
     }
     gendyn::model::RobotModel m = gendyn::model::load_model(model_path, lo);
-    const bool on_urdf = !m.frames.empty() || m.tool.has_rotation;  // what only the URDF loader sets
+    // Only a URDF (alone or under a YAML model) gives joints explicit origins.
+    const bool on_urdf = std::any_of(m.joints.begin(), m.joints.end(),
+                                     [](const auto& j) { return j.geometry == gendyn::model::JointGeometry::kOrigin; });
     if ((!tip.empty() || !root_link.empty() || !locks.empty()) && !on_urdf) {
       std::cerr << "gendyn: error: --tip, --root and --lock apply to URDF input (or a YAML model on a URDF) only\n";
       return kExitUsage;

@@ -141,7 +141,7 @@ class Deriver {
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c)
           R[r][c] = rotation_entry(f.rotation[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)], f.name + ".R" + std::to_string(r) + std::to_string(c));
-      const V3 p{rotation_entry_or_zero(f.xyz[0], f.name + ".x"), rotation_entry_or_zero(f.xyz[1], f.name + ".y"), rotation_entry_or_zero(f.xyz[2], f.name + ".z")};
+      const V3 p{offset_entry(f.xyz[0], f.name + ".x"), offset_entry(f.xyz[1], f.name + ".y"), offset_entry(f.xyz[2], f.name + ".z")};
       const Frame base = f.link == 0 ? identity_frame() : frames[static_cast<std::size_t>(f.link - 1)];
       frames.push_back(compose(base, Frame{R, p}));
       d_.J_frames.push_back(point_jacobian(axes, frames.back(), f.link));
@@ -272,7 +272,7 @@ class Deriver {
   }
 
   // A frame offset's translation entry: 0 exactly, else a labelled constant.
-  ex rotation_entry_or_zero(double v, const std::string& label) {
+  ex offset_entry(double v, const std::string& label) {
     if (v == 0.0) return 0;
     return constant_symbol(label, v);
   }
