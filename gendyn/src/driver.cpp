@@ -14,7 +14,6 @@
 #include <utility>
 
 #include "gendyn/passes/count_ops.hpp"
-#include "gendyn/passes/fold_constants.hpp"
 #include "gendyn/passes/hoist_params.hpp"
 
 #include "gendyn/sym/derive.hpp"
@@ -360,7 +359,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     // same kernels (the lowering does not depend on GiNaC's term order), never cheaper.
     static const std::set<std::string> kKinematic = {"transforms", "jacobian", "jacobian_tool", "frame_jacobians",
                                                       "frame_jacobians_local", "jacobian_dot"};
-    if (grouped && !kKinematic.count(rep.kernel) && grouped->final_counts[i].total() < plain.final_counts[i].total()) {
+    if (grouped && !kKinematic.count(rep.kernel) && passes::cost(grouped->final_counts[i]) < passes::cost(plain.final_counts[i])) {
       c = &*grouped;
       *chosen[i] = *grouped->ks.all()[i];
       rep.regrouped = true;
@@ -398,7 +397,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
       polar.kernel = christoffel.kernel = rg.passivity.name;
       polar.stages = run_stages(rg.passivity, passes::parse_pipeline(opt.passes), plain_hooks, clock);
       christoffel.stages = run_stages(rg.passivity_christoffel, passes::parse_pipeline(opt.passes), plain_hooks, clock);
-      if (christoffel.stages.back().second.weighted() < polar.stages.back().second.weighted()) {
+      if (passes::cost(christoffel.stages.back().second) < passes::cost(polar.stages.back().second)) {
         rg.passivity = std::move(rg.passivity_christoffel);
         polar = std::move(christoffel);
       }
@@ -443,7 +442,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   // Parameter-only work moves to update_params(); "final" is what runs every cycle.
   clock.enter("hoist");
   ks.update_params = passes::hoist_params(ks.all());
-  ks.update_params = passes::fold_constants(ks.update_params);
+  ks.update_params = passes::run_pipeline(ks.update_params, passes::parse_pipeline("fold"));
   for (std::size_t i = 0; i < r.report.size(); ++i) r.report[i].stages.push_back({"final", passes::count_ops(*ks.all()[i])});
   // Forward dynamics two ways (M factored in the kernel, or the articulated-body algorithm): the
   // cheaper per model is the kernel; both stay in the report.
@@ -451,7 +450,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   if (!ks.forward_dynamics_aba.name.empty()) {
     auto final_of = [&](const std::string& name) {
       for (const KernelReport& k : r.report)
-        if (k.kernel == name) return k.stages.back().second.weighted();
+        if (k.kernel == name) return passes::cost(k.stages.back().second);
       return 0L;
     };
     const bool aba = final_of("forward_dynamics_aba") < final_of("forward_dynamics");

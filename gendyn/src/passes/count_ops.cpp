@@ -29,4 +29,7 @@ OpCount count_ops(const ir::Kernel& k) {
   return c;
 }
 
+long cost(const OpCount& c) { return c.add + c.mul + 4 * c.div + 8 * (c.sin + c.cos + c.sqrt) + c.other; }
+long cost(const ir::Kernel& k) { return cost(count_ops(k)); }
+
 }  // namespace gendyn::passes

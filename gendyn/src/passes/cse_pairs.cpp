@@ -5,7 +5,6 @@
 #include <map>
 #include <unordered_map>
 
-#include "gendyn/passes/count_ops.hpp"
 
 namespace gendyn::passes {
 namespace {
@@ -120,7 +119,7 @@ ir::Kernel cse_pairs(const ir::Kernel& in) {
     return r;
   };
   for (const ir::Output& o : in.outputs) out.outputs.push_back({o.array, o.index, go(o.node)});
-  return count_ops(out).total() <= count_ops(in).total() ? out : in;
+  return out;
 }
 
 }  // namespace gendyn::passes

@@ -94,16 +94,16 @@ ir::Kernel factor_once(const ir::Kernel& in) {
 }  // namespace
 
 // Factoring is local and a product it splits may still be needed elsewhere, so a round is kept
-// only if it lowers the count; rounds repeat while they do (so the pass is idempotent).
+// only if it lowers the cost; rounds repeat while they do (so the pass is idempotent).
 ir::Kernel factor_sums(const ir::Kernel& in) {
   ir::Kernel cur = in;
-  long cost = count_ops(cur).total();
+  long best = cost(cur);
   for (int round = 0; round < 8; ++round) {
     ir::Kernel next = factor_once(cur);
-    long c = count_ops(next).total();
-    if (c >= cost) break;
+    const long c = cost(next);
+    if (c >= best) break;
     cur = std::move(next);
-    cost = c;
+    best = c;
   }
   return cur;
 }

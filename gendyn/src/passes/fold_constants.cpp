@@ -388,16 +388,13 @@ ir::Kernel fold_to_fixed_point(const ir::Kernel& in, bool flatten_shared) {
 
 // The flat form (every constant multiple a single n-ary product) is the canonical one: equal
 // products become one node and later passes see whole factor lists. But flattening a product
-// that is shared computes it again, and after `factor` that can cost more than it saves. So the
-// pass never adds work: if the flat form costs more than the input, shared products are kept
-// whole; if that too costs more, the kernel is returned as it came.
+// that is shared computes it again, and after `factor` that can cost more than it saves; then
+// shared products are kept whole. (If that too costs more than the input, the pipeline's rule
+// keeps the input: passes/pipeline.hpp, run_pass.)
 ir::Kernel fold_constants(const ir::Kernel& in) {
-  const long before = count_ops(in).weighted();
   ir::Kernel flat = fold_to_fixed_point(in, true);
-  if (count_ops(flat).weighted() <= before) return flat;
-  ir::Kernel kept = fold_to_fixed_point(in, false);
-  if (count_ops(kept).weighted() <= before) return kept;
-  return in;
+  if (cost(flat) <= cost(in)) return flat;
+  return fold_to_fixed_point(in, false);
 }
 
 }  // namespace gendyn::passes

@@ -4,6 +4,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "gendyn/passes/count_ops.hpp"
 #include "gendyn/passes/cse_pairs.hpp"
 #include "gendyn/passes/factor_sums.hpp"
 #include "gendyn/passes/fold_constants.hpp"
@@ -57,11 +58,17 @@ std::vector<std::string> stage_names(const std::vector<const PassInfo*>& pipelin
   return names;
 }
 
+ir::Kernel run_pass(const PassInfo& pass, const ir::Kernel& k) {
+  ir::Kernel out = pass.run(k);
+  if (cost(out) <= cost(k)) return out;
+  return k;
+}
+
 ir::Kernel run_pipeline(const ir::Kernel& k, const std::vector<const PassInfo*>& passes, const PipelineHooks& hooks) {
   ir::Kernel cur = k;
   for (const PassInfo* p : passes) {
     auto t0 = std::chrono::steady_clock::now();
-    cur = p->run(cur);
+    cur = run_pass(*p, cur);
     auto t1 = std::chrono::steady_clock::now();
     if (hooks.timing) hooks.timing(p->name, std::chrono::duration<double>(t1 - t0).count());
     if (hooks.after_pass) hooks.after_pass(p->name, cur);

@@ -4,7 +4,6 @@
 #include <map>
 
 #include "gendyn/ir/rewrite.hpp"
-#include "gendyn/passes/count_ops.hpp"
 #include "sum_terms.hpp"
 
 namespace gendyn::passes {
@@ -71,7 +70,7 @@ ir::Kernel pythagorean(const ir::Kernel& in) {
     args.insert(args.end(), merged.begin(), merged.end());
     return g.add(args);
   });
-  return count_ops(out).total() <= count_ops(in).total() ? out : in;
+  return out;
 }
 
 }  // namespace gendyn::passes

@@ -13,13 +13,18 @@ namespace gendyn::passes {
 struct OpCount {
   long add = 0, mul = 0, div = 0, sin = 0, cos = 0, sqrt = 0, other = 0;
   bool operator==(const OpCount&) const = default;
-  long total() const { return add + mul + div + sin + cos + sqrt + other; }
-  // Rough cost in additions/multiplications: a library call (sin, cos, sqrt) as 8 and a division
-  // as 4, a conservative share of what they take on current x86. Used where a pass trades a call
-  // for arithmetic (the trig pass removes sin(q + c) at the price of a product and a sum).
-  long weighted() const { return add + mul + 4 * div + 8 * (sin + cos + sqrt) + other; }
 };
 
 OpCount count_ops(const ir::Kernel& k);
+
+// The one cost rule: what a kernel costs to run, in additions/multiplications, a library call
+// (sin, cos, sqrt) counted as 8 and a division as 4, a conservative share of what they take on
+// current x86 (so the trig pass may trade sin(q + c) for a product and a sum). Every choice
+// between two forms of a kernel uses it and nothing else: the pipeline's rule that no pass adds
+// work (run_pass), fold's choice of form, factor's rounds, and the driver's choice between the
+// model as written and regrouped, between forward-dynamics formulations and between the two
+// passivity regressors.
+long cost(const OpCount& c);
+long cost(const ir::Kernel& k);
 
 }  // namespace gendyn::passes

@@ -3,8 +3,8 @@
 // user, a factor shared by several terms is pulled out (a·x + a·y + b → a·(x + y) + b),
 // greedily taking the factor shared by most terms first and recursing into both parts, which is
 // a multivariate Horner scheme. Products that other expressions also use are left whole, since
-// splitting them would not remove them. Saves one multiplication per extra occurrence; never
-// adds work. Run fold_constants afterwards.
+// splitting them would not remove them. Saves one multiplication per extra occurrence; a round
+// is kept only if it lowers passes::cost. Run fold_constants afterwards.
 
 #include "gendyn/ir/graph.hpp"
 

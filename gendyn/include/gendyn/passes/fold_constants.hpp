@@ -7,8 +7,8 @@
 // into its parent only when the nested one has no other user, so that shared work stays shared.
 // Operands of sums and products are put in a canonical order so that equal subexpressions
 // built in different orders become one node. Folded constants keep a label that names their
-// symbolic origin ("m2*L2/2"). The pass never adds work: where flattening a shared product
-// into a constant multiple would cost more than it saves, shared products are kept whole.
+// symbolic origin ("m2*L2/2"). Where flattening a shared product into a constant multiple
+// would cost more than the input (passes::cost), shared products are kept whole.
 
 #include "gendyn/ir/graph.hpp"
 

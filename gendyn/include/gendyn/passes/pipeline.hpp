@@ -1,6 +1,8 @@
 #pragma once
 // The pass pipeline: one explicit, ordered table of passes. `--passes=` picks a sequence of
-// names from it; the default is kDefaultPipeline.
+// names from it; the default is kDefaultPipeline. The pipeline, not each pass, holds the rule
+// that no pass adds work: a pass's result is kept only if it costs no more than its input
+// (passes::cost), else the input goes on unchanged (run_pass).
 
 #include <functional>
 #include <string>
@@ -35,6 +37,9 @@ struct PipelineHooks {
   // Accumulates seconds spent per pass (for --time-passes).
   std::function<void(const std::string& pass, double seconds)> timing;
 };
+
+// One step of the pipeline: `pass` on `k`, kept only if it costs no more than `k`.
+ir::Kernel run_pass(const PassInfo& pass, const ir::Kernel& k);
 
 ir::Kernel run_pipeline(const ir::Kernel& k, const std::vector<const PassInfo*>& passes,
                         const PipelineHooks& hooks = {});
