@@ -9,6 +9,9 @@ add_library(gendyn_core STATIC
   src/ir/linear_solve.cpp
   src/sym/derive.cpp
   src/sym/lower.cpp
+  src/sym/lower_kinematics.cpp
+  src/sym/lower_dynamics.cpp
+  src/sym/lower_forward_dynamics.cpp
   src/sym/regressor.cpp
   src/sym/ik.cpp
   src/sym/aba.cpp
@@ -27,6 +30,8 @@ add_library(gendyn_core STATIC
   src/export/common.cpp
   src/export/mjcf.cpp
   src/export/urdf.cpp
+  src/kernels/registry.cpp
+  src/kernels/kernel_set.cpp
   src/driver.cpp)
 add_library(gendyn::core ALIAS gendyn_core)
 target_include_directories(gendyn_core PUBLIC

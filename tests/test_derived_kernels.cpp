@@ -274,8 +274,8 @@ TEST_CASE("the articulated-body forward dynamics (the formulation not chosen) in
         gendyn::sym::DeriveOptions opt;
         opt.regroup = regroup;
         const gendyn::sym::Derivation d = gendyn::sym::derive(model, opt);
-        const gendyn::sym::KernelSet ks = gendyn::sym::lower(d);
-        const gendyn::ir::Kernel& lowered = ks.forward_dynamics_aba;
+        const gendyn::kernels::KernelSet ks = gendyn::sym::lower(d);
+        const gendyn::ir::Kernel& lowered = ks["forward_dynamics_aba"];
         REQUIRE(lowered.name == "forward_dynamics_aba");
         const gendyn::ir::Kernel optimised =
             gendyn::passes::run_pipeline(lowered, gendyn::passes::parse_pipeline(gendyn::passes::kDefaultPipeline));

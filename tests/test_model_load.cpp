@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "gendyn/kernels/registry.hpp"
 #include "gendyn/model/load.hpp"
 
 namespace fs = std::filesystem;
@@ -74,7 +75,7 @@ TEST_CASE("kernels: selects the optional kernels", "[model]") {
   CHECK(m.kernels_given);
   CHECK(m.kernels == std::vector<std::string>{"jacobian", "regressor"});
   CHECK(load_model_from_string(std::string(kGood) + "kernels: none\n", "m.yaml").kernels.empty());
-  CHECK(load_model_from_string(std::string(kGood) + "kernels: all\n", "m.yaml").kernels == gendyn::model::kOptionalKernels);
+  CHECK(load_model_from_string(std::string(kGood) + "kernels: all\n", "m.yaml").kernels == gendyn::kernels::optional_kernels());
   CHECK_FALSE(load_model_from_string(kGood, "m.yaml").kernels_given);
 }
 

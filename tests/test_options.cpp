@@ -48,9 +48,9 @@ TEST_CASE("symbolic inertial parameters and dropped friction keep the dynamics",
     auto d0 = sym::derive(model, plain), d1 = sym::derive(model, inertial), d2 = sym::derive(model, no_fric);
     // Every link contributes its ten parameters.
     CHECK(d1.params.size() == d0.params.size() + 10 * static_cast<std::size_t>(model.dof()));
-    auto k0 = passes::run_pipeline(sym::lower(d0).inverse_dynamics, pipeline);
-    auto k1 = passes::run_pipeline(sym::lower(d1).inverse_dynamics, pipeline);
-    auto k2 = passes::run_pipeline(sym::lower(d2).inverse_dynamics, pipeline);
+    auto k0 = passes::run_pipeline(sym::lower(d0)["inverse_dynamics"], pipeline);
+    auto k1 = passes::run_pipeline(sym::lower(d1)["inverse_dynamics"], pipeline);
+    auto k2 = passes::run_pipeline(sym::lower(d2)["inverse_dynamics"], pipeline);
     gendyn_test::ref::RefArm arm(model);
     double worst_inertial = 0, worst_friction = 0;
     for (int s = 0; s < 100; ++s) {
@@ -85,7 +85,7 @@ TEST_CASE("hoisting parameter-only work into update_params keeps every kernel's 
     auto d = sym::derive(model, opt);
     auto ks = sym::lower(d);
     for (ir::Kernel* k : ks.all()) *k = passes::run_pipeline(*k, pipeline);
-    sym::KernelSet hoisted = ks;
+    kernels::KernelSet hoisted = ks;
     ir::Kernel update = passes::hoist_params(hoisted.all());
     CHECK_FALSE(update.outputs.empty());
     for (int s = 0; s < 50; ++s) {

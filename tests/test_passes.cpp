@@ -237,7 +237,7 @@ TEST_CASE("every pass is semantics-preserving, idempotent and never adds work", 
     const sym::Derivation d = sym::derive(model);
     auto ks = sym::lower(d);
     const sym::IkPlan ik = sym::derive_ik(model, d);  // after lower: it makes GiNaC symbols
-    if (ik.solved) ks.inverse_kinematics = sym::lower_ik(d, ik);
+    if (ik.solved) ks["inverse_kinematics"] = sym::lower_ik(d, ik);
     for (ir::Kernel* k : ks.all()) {
       for (const auto& pass : passes::pass_table()) {
         INFO(t.name << " " << k->name << " pass " << pass.name);
@@ -258,8 +258,8 @@ TEST_CASE("every pass is semantics-preserving, idempotent and never adds work", 
           std::vector<double> p;
           std::vector<double> a, b;
           if (k->name == "inverse_kinematics") {  // at reachable targets: a pose of the arm
-            a = eval_ik_at(*k, ks.transforms, rng, p);
-            b = eval_ik_at(once, ks.transforms, rng, p);
+            a = eval_ik_at(*k, ks["transforms"], rng, p);
+            b = eval_ik_at(once, ks["transforms"], rng, p);
           } else {
             a = eval_at(*k, rng, p);
             b = eval_at(once, rng, p);

@@ -146,7 +146,7 @@ TEST_CASE("trig_reduce through lowering and generate(): kernels with the default
     sym::Derivation d = sym::derive(model, dopt);
     sym::LowerOptions lo;
     lo.expand = lo.trig_reduce = true;
-    sym::KernelSet alg = sym::lower(d, lo), def = sym::lower(d);
+    kernels::KernelSet alg = sym::lower(d, lo), def = sym::lower(d);
     auto fold = passes::parse_pipeline("fold"), pipeline = passes::parse_pipeline(passes::kDefaultPipeline);
     auto a = alg.all(), b = def.all();
     RandomInputs in(d);

@@ -45,11 +45,11 @@ Kernels kernels_of(const model::RobotModel& m, bool regroup) {
   opt.regroup = regroup;
   Kernels k{sym::derive(m, opt), {}, {}, {}, {}};
   auto pipeline = passes::parse_pipeline(passes::kDefaultPipeline);
-  sym::KernelSet ks = sym::lower(k.d);
-  k.tau = passes::run_pipeline(ks.inverse_dynamics, pipeline);
-  k.M = passes::run_pipeline(ks.mass_matrix, pipeline);
-  k.G = passes::run_pipeline(ks.gravity, pipeline);
-  k.T = passes::run_pipeline(ks.transforms, pipeline);
+  kernels::KernelSet ks = sym::lower(k.d);
+  k.tau = passes::run_pipeline(ks["inverse_dynamics"], pipeline);
+  k.M = passes::run_pipeline(ks["mass_matrix"], pipeline);
+  k.G = passes::run_pipeline(ks["gravity"], pipeline);
+  k.T = passes::run_pipeline(ks["transforms"], pipeline);
   return k;
 }
 
@@ -538,7 +538,7 @@ links:
     bool param_input = false;
     for (const auto& in : k.tau.graph.inputs()) param_input = param_input || (in.kind == ir::InputKind::kParam && in.name.find("payload") != std::string::npos);
     CHECK(param_input);
-    const ir::Kernel dyn = passes::run_pipeline(sym::lower(k.d).dynamics, pipeline);
+    const ir::Kernel dyn = passes::run_pipeline(sym::lower(k.d)["dynamics"], pipeline);
     ref::StateSampler s(arm, 17);
     double worst = 0, worst_heavy = 0, worst_F = 0;
     bool friction_seen = false;

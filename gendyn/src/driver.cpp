@@ -203,8 +203,8 @@ class RawExpander {
 // law has no expanded form; where the kernel adds it (τ and F), it is counted as the kernels
 // compute it, plus the addition that joins it to the rest. Nothing when the expansion exceeds the
 // budget.
-std::optional<passes::OpCount> raw_count(const std::vector<GiNaC::ex>& outputs, const sym::Derivation& d, const std::string& kernel,
-                                         RawExpander& x, long budget) {
+std::optional<passes::OpCount> raw_count(const std::vector<GiNaC::ex>& outputs, const sym::Derivation& d,
+                                         const kernels::KernelSpec& spec, RawExpander& x, long budget) {
   TreeCounter t;
   x.reset(budget);
   try {
@@ -212,7 +212,7 @@ std::optional<passes::OpCount> raw_count(const std::vector<GiNaC::ex>& outputs, 
   } catch (const RawExpander::Exhausted&) {
     return std::nullopt;
   }
-  if (kernel != "inverse_dynamics" && kernel != "dynamics") return t.c;
+  if (!spec.raw_friction) return t.c;
   ir::Kernel friction;
   for (int i = 0; i < d.dof; ++i)
     if (d.friction[static_cast<std::size_t>(i)].present) {
@@ -231,26 +231,6 @@ std::optional<passes::OpCount> raw_count(const std::vector<GiNaC::ex>& outputs, 
 }  // namespace
 
 namespace {
-
-std::vector<GiNaC::ex> raw_outputs(const sym::Derivation& d, const std::string& kernel) {
-  const unsigned n = static_cast<unsigned>(d.dof);
-  std::vector<GiNaC::ex> outs;
-  if (kernel == "transforms")
-    for (const auto& T : d.transforms)
-      for (unsigned i = 0; i < 12; ++i) outs.push_back(T(i / 4, i % 4));
-  if (kernel == "dynamics" || kernel == "mass_matrix")
-    for (unsigned i = 0; i < n; ++i)
-      for (unsigned j = 0; j <= i; ++j) outs.push_back(d.M(i, j));
-  if (kernel == "dynamics") {
-    outs.insert(outs.end(), d.V.begin(), d.V.end());
-    for (unsigned i = 0; i < n; ++i) outs.push_back(d.F_wrench[i] + d.F_base[i]);  // F, but for friction
-  }
-  if (kernel == "dynamics" || kernel == "gravity") outs.insert(outs.end(), d.G.begin(), d.G.end());
-  if (kernel == "inverse_dynamics") outs.insert(outs.end(), d.tau.begin(), d.tau.end());
-  if (kernel == "jacobian" || kernel == "jacobian_tool")
-    for (unsigned i = 0; i < 6 * n; ++i) outs.push_back((kernel == "jacobian" ? d.J : d.J_tool)(i / n, i % n));
-  return outs;
-}
 
 // Runs `k` through the pipeline pass by pass and returns its counts after lowering and after each
 // pass (repeats numbered: fold.2).
@@ -274,7 +254,7 @@ std::vector<std::pair<std::string, passes::OpCount>> run_stages(ir::Kernel& k, c
 // One derivation lowered and run through the pipeline pass by pass, so the report shows what
 // each stage bought (repeats numbered: fold.2).
 struct Candidate {
-  sym::KernelSet ks;
+  kernels::KernelSet ks;
   std::vector<std::vector<std::pair<std::string, passes::OpCount>>> stages;  // per kernel
   std::vector<passes::OpCount> final_counts;                                // after hoisting
 };
@@ -290,7 +270,7 @@ Candidate optimise(const sym::Derivation& d, const GenerateOptions& opt, const p
   auto pipeline = passes::parse_pipeline(opt.passes);
   for (ir::Kernel* k : c.ks.all()) c.stages.push_back(run_stages(*k, pipeline, hooks, clock));
   clock.enter("hoist" + which);
-  sym::KernelSet hoisted = c.ks;
+  kernels::KernelSet hoisted = c.ks;
   passes::hoist_params(hoisted.all());
   for (ir::Kernel* k : hoisted.all()) c.final_counts.push_back(passes::count_ops(*k));
   return c;
@@ -328,7 +308,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   }
   GenerateResult r;
   clock.enter("select");
-  sym::KernelSet ks = plain.ks;
+  kernels::KernelSet ks = plain.ks;
   std::vector<ir::Kernel*> chosen = ks.all();
   RawExpander expander;
   std::string raw_skipped;  // kernels whose raw stage exceeded the budget
@@ -340,10 +320,11 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     rep.kernel = chosen[i]->name;
     if (opt.raw_stage) {
       clock.enter("raw");
-      const std::vector<GiNaC::ex> raw = raw_outputs(d, rep.kernel);
+      const kernels::KernelSpec& spec = kernels::spec(rep.kernel);
+      const std::vector<GiNaC::ex> raw = spec.raw ? spec.raw(d) : std::vector<GiNaC::ex>{};
       if (!raw.empty()) {
         const long budget = std::min(opt.raw_budget, raw_left);
-        const auto count = budget > 0 ? raw_count(raw, d, rep.kernel, expander, budget) : std::nullopt;
+        const auto count = budget > 0 ? raw_count(raw, d, spec, expander, budget) : std::nullopt;
         rep.raw_work = budget > 0 ? expander.spent(budget) : 0;
         raw_left -= rep.raw_work;
         if (count) {
@@ -357,9 +338,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     const Candidate* c = &plain;
     // The transform list and the Jacobians have no inertia in them: their regrouped twins are the
     // same kernels (the lowering does not depend on GiNaC's term order), never cheaper.
-    static const std::set<std::string> kKinematic = {"transforms", "jacobian", "jacobian_tool", "frame_jacobians",
-                                                      "frame_jacobians_local", "jacobian_dot"};
-    if (grouped && !kKinematic.count(rep.kernel) && passes::cost(grouped->final_counts[i]) < passes::cost(plain.final_counts[i])) {
+    if (grouped && kernels::spec(rep.kernel).inertia && passes::cost(grouped->final_counts[i]) < passes::cost(plain.final_counts[i])) {
       c = &*grouped;
       *chosen[i] = *grouped->ks.all()[i];
       rep.regrouped = true;
@@ -403,8 +382,8 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
       }
       r.report.push_back(polar);
     }
-    ks.regressor = std::move(rg.kernel);
-    ks.regressor_passivity = std::move(rg.passivity);
+    ks["regressor"] = std::move(rg.kernel);
+    ks["regressor_passivity"] = std::move(rg.passivity);
     ks.base = std::move(rg.base);
   }
   if (opt.kernels.count("inverse_kinematics") && !d.coupled) {
@@ -426,13 +405,13 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     }
     if (plan.solved) {
       clock.enter("ik lower");
-      ks.inverse_kinematics = sym::lower_ik(d, plan);
-      ks.ik_solutions = plan.solutions;
-      ks.ik_position_only = plan.position_only;
-      ks.ik_steps = sym::describe(m, plan);
+      ks["inverse_kinematics"] = sym::lower_ik(d, plan);
+      ks.ik.solutions = plan.solutions;
+      ks.ik.position_only = plan.position_only;
+      ks.ik.steps = sym::describe(m, plan);
       KernelReport rep;
       rep.kernel = "inverse_kinematics";
-      rep.stages = run_stages(ks.inverse_kinematics, passes::parse_pipeline(opt.passes), plain_hooks, clock);
+      rep.stages = run_stages(ks["inverse_kinematics"], passes::parse_pipeline(opt.passes), plain_hooks, clock);
       r.report.push_back(rep);
     } else {
       r.notes.push_back(fmt::format("{}: no closed-form inverse kinematics: {}; use the numerical solver "
@@ -447,7 +426,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   // Forward dynamics two ways (M factored in the kernel, or the articulated-body algorithm): the
   // cheaper per model is the kernel; both stay in the report.
   std::optional<bool> fd_regrouped;  // set when the emitted forward_dynamics is the ABA one
-  if (!ks.forward_dynamics_aba.name.empty()) {
+  if (ks.find("forward_dynamics_aba")) {
     auto final_of = [&](const std::string& name) {
       for (const KernelReport& k : r.report)
         if (k.kernel == name) return passes::cost(k.stages.back().second);
@@ -459,10 +438,10 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     if (aba) {
       for (const KernelReport& k : r.report)
         if (k.kernel == "forward_dynamics_aba") fd_regrouped = k.regrouped;
-      ks.forward_dynamics = ks.forward_dynamics_aba;
-      ks.forward_dynamics.name = "forward_dynamics";
+      ks["forward_dynamics"] = ks["forward_dynamics_aba"];
+      ks["forward_dynamics"].name = "forward_dynamics";
     }
-    ks.forward_dynamics_aba = ir::Kernel{};
+    ks["forward_dynamics_aba"] = ir::Kernel{};
   }
   if (!ks.update_params.outputs.empty()) r.report.push_back({"update_params", {{"final", passes::count_ops(ks.update_params)}}, false, "", 0});
   std::map<std::string, double> defaults(d.params.begin(), d.params.end());

@@ -28,14 +28,14 @@ struct IrKernels {
     const auto pipeline = passes::parse_pipeline(passes::kDefaultPipeline);
     sym::LowerOptions lo;
     lo.kernels = optional;
-    sym::KernelSet ks = sym::lower(d, lo);
-    tau = passes::run_pipeline(ks.inverse_dynamics, pipeline);
-    M = passes::run_pipeline(ks.mass_matrix, pipeline);
-    G = passes::run_pipeline(ks.gravity, pipeline);
-    T = passes::run_pipeline(ks.transforms, pipeline);
-    if (!ks.frame_jacobians.name.empty()) J = passes::run_pipeline(ks.frame_jacobians, pipeline);
-    if (!ks.forward_dynamics.name.empty()) fd = passes::run_pipeline(ks.forward_dynamics, pipeline);
-    aba_generated = !ks.forward_dynamics_aba.name.empty();
+    kernels::KernelSet ks = sym::lower(d, lo);
+    tau = passes::run_pipeline(ks["inverse_dynamics"], pipeline);
+    M = passes::run_pipeline(ks["mass_matrix"], pipeline);
+    G = passes::run_pipeline(ks["gravity"], pipeline);
+    T = passes::run_pipeline(ks["transforms"], pipeline);
+    if (!ks["frame_jacobians"].name.empty()) J = passes::run_pipeline(ks["frame_jacobians"], pipeline);
+    if (!ks["forward_dynamics"].name.empty()) fd = passes::run_pipeline(ks["forward_dynamics"], pipeline);
+    aba_generated = !ks["forward_dynamics_aba"].name.empty();
   }
   // `x` is qdd for the dynamics, tau for forward dynamics.
   std::vector<double> eval(const gendyn::ir::Kernel& k, const Eigen::VectorXd& q, const Eigen::VectorXd& qd = {},

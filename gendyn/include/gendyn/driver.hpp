@@ -28,8 +28,8 @@ struct GenerateOptions {
   bool symbolic_inertial = false;  // see sym::DeriveOptions
   bool friction = true;
   bool regroup = true;  // also try base-parameter regrouping, keep it per kernel where cheaper
-  // Optional kernels to generate (sym::kOptionalKernels); all of them by default.
-  std::set<std::string> kernels{sym::kOptionalKernels.begin(), sym::kOptionalKernels.end()};
+  // Optional kernels to generate (kernels::optional_kernels()); all of them by default.
+  std::set<std::string> kernels{kernels::optional_kernels().begin(), kernels::optional_kernels().end()};
   passes::PipelineHooks hooks;
   // The report's "raw" stage (every output fully expanded, only to be counted): exponential in the
   // joints, so only worth it when the counts are read (the CLI asks for it with --report only).

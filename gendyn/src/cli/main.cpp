@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
                  "write the model as MuJoCo MJCF ('mjcf': NAME.xml) or URDF ('urdf': NAME.urdf) into the output "
                  "directory instead of generating kernels");
   std::string kernel_names;
-  for (const auto& k : gendyn::sym::kOptionalKernels) kernel_names += (kernel_names.empty() ? "" : ", ") + k;
+  for (const auto& k : gendyn::kernels::optional_kernels()) kernel_names += (kernel_names.empty() ? "" : ", ") + k;
   app.add_option("--kernels", kernels,
                  "optional kernels to generate besides transforms, dynamics, inverse_dynamics, mass_matrix and gravity: "
                  "'all', 'none' or a comma-separated list of " + kernel_names + " (regressor brings regressor_passivity); "
@@ -190,12 +190,12 @@ int main(int argc, char** argv) {
     for (std::string k; std::getline(ks, k, ','); first = false) {
       const bool remove = !k.empty() && k[0] == '-';
       const std::string name = remove ? k.substr(1) : k;
-      if (first && remove) kernel_set.insert(gendyn::sym::kOptionalKernels.begin(), gendyn::sym::kOptionalKernels.end());
+      if (first && remove) kernel_set.insert(gendyn::kernels::optional_kernels().begin(), gendyn::kernels::optional_kernels().end());
       if (name == "all" && !remove) {
-        kernel_set.insert(gendyn::sym::kOptionalKernels.begin(), gendyn::sym::kOptionalKernels.end());
+        kernel_set.insert(gendyn::kernels::optional_kernels().begin(), gendyn::kernels::optional_kernels().end());
       } else if (name == "none" && !remove) {
         kernel_set.clear();
-      } else if (std::find(gendyn::sym::kOptionalKernels.begin(), gendyn::sym::kOptionalKernels.end(), name) == gendyn::sym::kOptionalKernels.end()) {
+      } else if (std::find(gendyn::kernels::optional_kernels().begin(), gendyn::kernels::optional_kernels().end(), name) == gendyn::kernels::optional_kernels().end()) {
         std::cerr << "gendyn: error: --kernels: unknown kernel '" << k << "' (expected all, none or a list of " << kernel_names
                   << ", each optionally prefixed by - to leave it out)\n";
         return kExitUsage;

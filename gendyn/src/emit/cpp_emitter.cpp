@@ -1,5 +1,6 @@
 #include "gendyn/emit/cpp_emitter.hpp"
 #include "gendyn/emit/wrap.hpp"
+#include "gendyn/kernels/registry.hpp"
 #include "gendyn/model/load.hpp"
 
 #include <fmt/format.h>
@@ -356,101 +357,22 @@ inline SinCos sin_cos(double x) noexcept {
   return out;
 }
 )";
-struct Sig {
-  const char* name;
-  std::vector<std::pair<std::string, bool>> params;  // name, is_output
-};
+using kernels::KernelSpec;
 
-const std::vector<Sig>& signatures() {
-  static const std::vector<Sig> kSigs = {
-      {"transforms", {{"q", false}, {"T", true}}},
-      {"dynamics", {{"q", false}, {"qd", false}, {"base_acc", false}, {"f_ext", false}, {"m_ext", false},
-                    {"M", true}, {"V", true}, {"G", true}, {"F", true}}},
-      {"inverse_dynamics", {{"q", false}, {"qd", false}, {"qdd", false}, {"tau", true}}},
-      {"mass_matrix", {{"q", false}, {"M", true}}},
-      {"gravity", {{"q", false}, {"G", true}}},
-      {"jacobian", {{"q", false}, {"J", true}}},
-      {"jacobian_tool", {{"q", false}, {"J", true}}},
-      {"frame_jacobians", {{"q", false}, {"J", true}}},
-      {"frame_jacobians_local", {{"q", false}, {"J", true}}},
-      {"jacobian_dot", {{"q", false}, {"qd", false}, {"Jd", true}, {"Jdqd", true}}},
-      {"coriolis", {{"q", false}, {"qd", false}, {"C", true}}},
-      {"forward_dynamics", {{"q", false}, {"qd", false}, {"tau", false}, {"qdd", true}}},
-      {"inverse_dynamics_derivatives", {{"q", false}, {"qd", false}, {"qdd", false}, {"dtau_dq", true}, {"dtau_dqd", true}}},
-      {"forward_dynamics_derivatives", {{"q", false}, {"qd", false}, {"tau", false}, {"qdd", true}, {"dqdd_dq", true},
-                                        {"dqdd_dqd", true}, {"Minv", true}}},
-      {"regressor", {{"q", false}, {"qd", false}, {"qdd", false}, {"Y", true}}},
-      {"regressor_passivity", {{"q", false}, {"qd", false}, {"qd_r", false}, {"qdd_r", false}, {"Y", true}}},
-      {"inverse_kinematics", {{"target", false}, {"q_sol", true}, {"reach", true}}},
-  };
-  return kSigs;
-}
-
-const Sig& sig(const std::string& name) {
-  for (const Sig& s : signatures())
-    if (name == s.name) return s;
-  throw std::logic_error("emit: unknown kernel " + name);
-}
-
-std::string signature(const Sig& s, bool has_params) {
+std::string signature(const KernelSpec& s, bool has_params) {
   std::string r = fmt::format("void {}(", s.name);
-  for (std::size_t i = 0; i < s.params.size(); ++i)
-    r += fmt::format("{}{} {}", i ? ", " : "", s.params[i].second ? "double*" : "const double*", s.params[i].first);
+  for (std::size_t i = 0; i < s.args.size(); ++i)
+    r += fmt::format("{}{} {}", i ? ", " : "", s.args[i].output ? "double*" : "const double*", s.args[i].name);
   if (has_params) r += ", const Params& p";
   return r + ") noexcept";
 }
 
-// The doc comment of kernel `name` (lines of "// ...", each ending in a newline): what it
-// computes, the layout of its outputs, the units.
-std::string kernel_doc(const std::string& name) {
-  static const std::map<std::string, std::string> kDoc = {
-      {"transforms", "// T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at\n"
-                     "// kToolFrame, then the named frames; kFrameNames and frame::NAME index them. Translations in m."},
-      {"dynamics", "// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute\n"
-                   "// joint, N at a prismatic one). M (kDof x kDof, row-major, M[r*kDof + c]): the mass matrix, symmetric,\n"
-                   "// reflected rotor inertia N^2 J_m on its diagonal (kg m^2, kg m or kg by the joints' kinds). V (kDof):\n"
-                   "// Coriolis and centrifugal forces. G (kDof): gravity, the forces that hold the arm still. F (kDof):\n"
-                   "// friction(qd) + J^T [f_ext; m_ext] + the base acceleration's share. q in rad or m, qd in rad/s or m/s;\n"
-                   "// base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);\n"
-                   "// f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,\n"
-                   "// the moment about the tool-frame origin."},
-      {"inverse_dynamics", "// tau (kDof) = M(q) qdd + V(q, qd) + G(q) + friction(qd): the joint forces (N m revolute, N prismatic)\n"
-                           "// that give the arm the accelerations qdd (rad/s^2 or m/s^2) at q (rad or m) and qd (rad/s or m/s),\n"
-                           "// with no tool wrench and a still base (dynamics() has both)."},
-      {"mass_matrix", "// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric\n"
-                      "// positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,\n"
-                      "// kg between prismatic ones, kg m between one of each."},
-      {"gravity", "// G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still\n"
-                  "// against gravity (N m revolute, N prismatic)."},
-      {"jacobian", "// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd."},
-      {"jacobian_tool", "// J (6 x kDof, row-major): the same Jacobian in the tool frame's axes."},
-      {"frame_jacobians", "// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of\n"
-                          "// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero."},
-      {"frame_jacobians_local", "// J (kFrames blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes\n"
-                                "// (frame f's origin velocity and angular velocity, seen from frame f)."},
-      {"jacobian_dot", "// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd."},
-      {"coriolis", "// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric."},
-      {"forward_dynamics", "// qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base\n"
-                           "// acceleration, no tool wrench); M factored in the kernel (LDL^T)."},
-      {"inverse_dynamics_derivatives", "// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of\n"
-                                       "// inverse_dynamics at (q, qd, qdd)."},
-      {"regressor", "// Y (kDof x kNumBaseParams, row-major): inverse_dynamics(q, qd, qdd) = Y beta for the base\n"
-                    "// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written)."},
-      {"regressor_passivity", "// Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta\n"
-                              "// (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r)."},
-      {"inverse_kinematics", "// q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;\n"
-                             "// reach[k] < 0 when candidate k's branch cannot reach it (the smallest normalised discriminant\n"
-                             "// on its way: sin^2 of each acos step's angle, b^2 - 4ac over b^2 of a quadratic; 1 if none)."},
-      {"forward_dynamics_derivatives", "// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and\n"
-                                       "// Minv = d qdd / d tau = M^-1."},
-  };
-  auto it = kDoc.find(name);
-  if (it == kDoc.end()) throw std::logic_error("emit: no doc comment for kernel " + name);
-  return it->second + "\n";
-}
+// The doc comment of a kernel (lines of "// ...", each ending in a newline): what it computes,
+// the layout of its outputs, the units.
+std::string kernel_doc(const KernelSpec& s) { return std::string(s.doc) + "\n"; }
 
 std::string definition(const ir::Kernel& k, bool has_params, const EmitOptions& o, const BodyOptions& bo) {
-  const Sig& s = sig(k.name);
+  const KernelSpec& s = kernels::spec(k.name);
   std::string body = BodyEmitter(k, bo).run();
   std::string unused;
   std::set<std::string> used;
@@ -460,15 +382,15 @@ std::string definition(const ir::Kernel& k, bool has_params, const EmitOptions& 
     const std::string& access = k.graph.inputs()[static_cast<std::size_t>(n.ival)].access;
     used.insert(access.substr(0, access.find_first_of("[.")));
   }
-  for (const auto& [name, is_out] : s.params)
-    if (!is_out && !used.count(name)) unused += fmt::format("  (void){};\n", name);
+  for (const kernels::Arg& a : s.args)
+    if (!a.output && !used.count(a.name)) unused += fmt::format("  (void){};\n", a.name);
   if (has_params && !used.count("p")) unused += "  (void)p;\n";
   std::string note;
   if (std::find(o.regrouped.begin(), o.regrouped.end(), k.name) != o.regrouped.end())
     note = "// From the inertial parameters regrouped into base parameters: the part of each link that looks the\n"
            "// same at every angle of its joint rides on the link before (same results as the model as written;\n"
            "// gendyn --no-regroup keeps them).\n";
-  return fmt::format("{}{}{} {{\n{}{}}}\n", kernel_doc(k.name), note, signature(s, has_params), unused, body);
+  return fmt::format("{}{}{} {{\n{}{}}}\n", kernel_doc(s), note, signature(s, has_params), unused, body);
 }
 
 std::string banner(const std::string& file, const model::RobotModel& m, const EmitOptions& o) {
@@ -488,7 +410,7 @@ Namespace namespaces(const std::string& ns) {
 
 // The full and base parameter vectors of the regressor and the map between them, as constants
 // and one inline function in the regressor header.
-std::string base_parameter_table(const sym::BaseParameters& b) {
+std::string base_parameter_table(const kernels::BaseParameters& b) {
   const std::size_t P = b.full_names.size(), nb = b.base_columns.size();
   std::string s = fmt::format(
       "// Full parameters pi: per link (frame-i axes, about the frame origin) mass m, first moment m*c\n"
@@ -526,24 +448,32 @@ std::string base_parameter_table(const sym::BaseParameters& b) {
   return s;
 }
 
-// Eigen overloads of the optional kernels that were generated.
-std::string optional_eigen(const sym::KernelSet& ks, const std::string& pa, const std::string& pc) {
+// Eigen overloads of the optional kernels that were generated and have one (the registry's
+// `eigen`: the result type; every input a Vector).
+std::string optional_eigen(const kernels::KernelSet& ks, const std::string& pa, const std::string& pc) {
   std::string b;
-  for (const char* j : {"jacobian", "jacobian_tool"})
-    if (ks.find(j))
-      b += fmt::format("inline Jacobian {0}(const Vector& q{1}) noexcept {{\n  Jacobian J;\n  {0}(q.data(), J.data(){2});\n  return J;\n}}\n\n", j, pa, pc);
-  if (ks.find("coriolis"))
-    b += fmt::format("inline Matrix coriolis(const Vector& q, const Vector& qd{0}) noexcept {{\n  Matrix C;\n  coriolis(q.data(), qd.data(), C.data(){1});\n  return C;\n}}\n\n", pa, pc);
-  if (ks.find("forward_dynamics"))
-    b += fmt::format("inline Vector forward_dynamics(const Vector& q, const Vector& qd, const Vector& tau{0}) noexcept {{\n"
-                     "  Vector qdd;\n  forward_dynamics(q.data(), qd.data(), tau.data(), qdd.data(){1});\n  return qdd;\n}}\n\n", pa, pc);
+  for (const KernelSpec& s : kernels::kernel_registry()) {
+    if (s.core || !s.eigen || !ks.find(s.name)) continue;
+    std::string params, args, out;
+    for (const kernels::Arg& a : s.args) {
+      if (a.output) {
+        out = a.name;
+      } else {
+        params += fmt::format("{}const Vector& {}", params.empty() ? "" : ", ", a.name);
+      }
+      args += fmt::format("{}.data(), ", a.name);
+    }
+    args.resize(args.size() - 2);
+    b += fmt::format("inline {0} {1}({2}{3}) noexcept {{\n  {0} {4};\n  {1}({5}{6});\n  return {4};\n}}\n\n", s.eigen, s.name, params, pa,
+                     out, args, pc);
+  }
   return b;
 }
 
 // The closed-form inverse kinematics' constants and how it was derived, before the kinematics
 // declarations (or a note that the model has none).
-std::string ik_constants(const sym::KernelSet& ks) {
-  if (ks.inverse_kinematics.name.empty()) return "";
+std::string ik_constants(const kernels::KernelSet& ks) {
+  if (!ks.find("inverse_kinematics")) return "";
   std::string s = fmt::format(
       "// Closed-form inverse kinematics, derived by gendyn from the chain. inverse_kinematics(target, q_sol)\n"
       "// writes kIkSolutions candidates, candidate k in q_sol[k*kDof .. k*kDof + kDof). The target is a\n"
@@ -552,10 +482,10 @@ std::string ik_constants(const sym::KernelSet& ks) {
       "// target (squared lengths admit spurious ones, and an unreachable target gives clamped ones):\n"
       "// runtime::control::ClosedFormIk checks them, moves angles by whole turns, and picks the one\n"
       "// nearest the current configuration. The joints, in solution order:\n",
-      ks.ik_position_only ? ";\n// only its position (target[3], target[7], target[11]) is read: the arm has three joints or fewer" : "");
-  for (const std::string& step : ks.ik_steps) s += "//   " + step + "\n";
-  s += fmt::format("inline constexpr int kIkSolutions = {};\ninline constexpr bool kIkPositionOnly = {};\n", ks.ik_solutions,
-                   ks.ik_position_only ? "true" : "false");
+      ks.ik.position_only ? ";\n// only its position (target[3], target[7], target[11]) is read: the arm has three joints or fewer" : "");
+  for (const std::string& step : ks.ik.steps) s += "//   " + step + "\n";
+  s += fmt::format("inline constexpr int kIkSolutions = {};\ninline constexpr bool kIkPositionOnly = {};\n", ks.ik.solutions,
+                   ks.ik.position_only ? "true" : "false");
   return s;
 }
 
@@ -563,11 +493,11 @@ std::string ik_constants(const sym::KernelSet& ks) {
 // generic code can ask (`if constexpr (Model::kHasForwardDynamics)`).
 // One static member of Kernels forwarding to the kernel `s`: on one line when it fits, else its
 // body on lines of its own.
-std::string binding_member(const Sig& s, const std::string& ns, const std::string& pc, const std::string& unused) {
+std::string binding_member(const KernelSpec& s, const std::string& ns, const std::string& pc, const std::string& unused) {
   std::string params, args;
-  for (const auto& [arg, is_out] : s.params) {
-    params += fmt::format("{}{} {}", params.empty() ? "" : ", ", is_out ? "double*" : "const double*", arg);
-    args += (args.empty() ? "" : ", ") + arg;
+  for (const kernels::Arg& a : s.args) {
+    params += fmt::format("{}{} {}", params.empty() ? "" : ", ", a.output ? "double*" : "const double*", a.name);
+    args += (args.empty() ? "" : ", ") + std::string(a.name);
   }
   const std::string head = fmt::format("  static void {}({}, const Params& p) noexcept", s.name, params);
   const std::string call = fmt::format("{}::{}({}{});", ns, s.name, args, pc);
@@ -576,13 +506,13 @@ std::string binding_member(const Sig& s, const std::string& ns, const std::strin
   return fmt::format("{} {{\n{}    {}\n  }}\n", head, unused.empty() ? "" : "    (void)p;\n", call);
 }
 
-std::string optional_binding(const sym::KernelSet& ks, const std::string& ns, const std::string& pc, const std::string& unused) {
+std::string optional_binding(const kernels::KernelSet& ks, const std::string& ns, const std::string& pc, const std::string& unused) {
   std::string b;
-  // Every optional kernel's signature comes from the table above; its flag is its name in
-  // PascalCase (jacobian_dot -> kHasJacobianDot).
-  for (const Sig& s : signatures()) {
+  // Every optional kernel of the registry; its flag is its name in PascalCase (jacobian_dot ->
+  // kHasJacobianDot).
+  for (const KernelSpec& s : kernels::kernel_registry()) {
     const std::string name = s.name;
-    if (name == "transforms" || name == "dynamics" || name == "inverse_dynamics" || name == "mass_matrix" || name == "gravity") continue;
+    if (s.core || s.alternative_of) continue;
     std::string flag = "kHas";
     for (std::size_t i = 0; i < name.size(); ++i)
       if (name[i] != '_') flag += (i == 0 || name[i - 1] == '_') ? static_cast<char>(std::toupper(static_cast<unsigned char>(name[i]))) : name[i];
@@ -729,7 +659,8 @@ std::function<std::string(const ir::Output&)> describer(const ir::Kernel& k, con
   const int n = static_cast<int>(joints.size());
   std::map<std::string, int> size;  // entries per output array
   for (const ir::Output& o : k.outputs) size[o.array] = std::max(size[o.array], o.index + 1);
-  const bool blocks = k.name == "frame_jacobians" || k.name == "frame_jacobians_local";
+  const KernelSpec* spec = kernels::find_spec(k.name);  // null for update_params
+  const bool blocks = spec && spec->frame_blocks;
   return [=](const ir::Output& o) -> std::string {
     const int i = o.index;
     const std::string& a = o.array;
@@ -769,7 +700,7 @@ std::string emit_body(const ir::Kernel& k, bool tree, bool std_trig) {
 }
 
 std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vector<std::pair<std::string, double>>& params,
-                                    const std::vector<double>& derived, const sym::KernelSet& ks, const EmitOptions& opt) {
+                                    const std::vector<double>& derived, const kernels::KernelSet& ks, const EmitOptions& opt) {
   const std::string ns = opt.cpp_namespace.empty() ? m.name : opt.cpp_namespace;
   const Namespace nsp = namespaces(ns);
   const bool hp = !params.empty();
@@ -871,16 +802,12 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
   };
   // Every file exists whichever optional kernels were chosen (build scripts can list them); a
   // family whose kernels were all left out is an empty header.
-  auto present = [&](std::vector<const ir::Kernel*> v) {
-    std::erase_if(v, [](const ir::Kernel* k) { return k->name.empty(); });
-    return v;
-  };
-  std::vector<Family> fams = {{"transforms", {&ks.transforms}},
-                              {"kinematics", present({&ks.jacobian, &ks.jacobian_tool, &ks.frame_jacobians, &ks.frame_jacobians_local, &ks.jacobian_dot, &ks.inverse_kinematics})},
-                              {"dynamics", present({&ks.dynamics, &ks.mass_matrix, &ks.gravity, &ks.coriolis})},
-                              {"inverse_dynamics", present({&ks.inverse_dynamics, &ks.inverse_dynamics_derivatives})},
-                              {"forward_dynamics", present({&ks.forward_dynamics, &ks.forward_dynamics_derivatives})},
-                              {"regressor", present({&ks.regressor, &ks.regressor_passivity})}};
+  std::vector<Family> fams;
+  for (const std::string& f : kernels::families()) {
+    fams.push_back({f, {}});
+    for (const KernelSpec& s : kernels::kernel_registry())
+      if (s.family == f && !s.alternative_of && ks.find(s.name)) fams.back().kernels.push_back(ks.find(s.name));
+  }
 
   for (const Family& f : fams) {
     std::string hdr = m.name + "_" + f.suffix + ".hpp";
@@ -888,7 +815,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     if (f.kernels.empty()) h += "// (none of this family's kernels was generated: see gendyn --kernels)\n";
     if (f.suffix == "regressor" && !f.kernels.empty()) h += base_parameter_table(ks.base);
     if (f.suffix == "kinematics") h += ik_constants(ks);
-    for (const ir::Kernel* k : f.kernels) h += kernel_doc(k->name) + signature(sig(k->name), hp) + ";\n";
+    for (const ir::Kernel* k : f.kernels) h += kernel_doc(kernels::spec(k->name)) + signature(kernels::spec(k->name), hp) + ";\n";
     h += "\n" + nsp.close;
     file(hdr, h);
     std::string c = fmt::format("#include \"{}\"\n\n#include <cmath>\n\n{}\n", hdr, nsp.open);
@@ -902,13 +829,18 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     c += "\n" + nsp.close;
     file(m.name + "_" + f.suffix + ".cpp", c);
   }
-  // Eigen overloads.
+  // Eigen overloads, with the headers of the families that have one (the core kernels' or the
+  // registry's `eigen`).
   {
     std::string pa = hp ? ", const Params& p" : "", pc = hp ? ", p" : "";
+    std::vector<std::string> with_eigen;
+    for (const KernelSpec& s : kernels::kernel_registry())
+      if ((s.core || s.eigen) && std::find(with_eigen.begin(), with_eigen.end(), s.family) == with_eigen.end()) with_eigen.push_back(s.family);
+    std::sort(with_eigen.begin(), with_eigen.end());
+    std::string eigen_includes;
+    for (const std::string& f : with_eigen) eigen_includes += fmt::format("#include \"{}_{}.hpp\"\n", m.name, f);
     std::string b = fmt::format(
-        "#pragma once\n// Thin Eigen overloads of the array kernels.\n\n#include <Eigen/Core>\n#include <array>\n\n"
-        "#include \"{0}_dynamics.hpp\"\n#include \"{0}_forward_dynamics.hpp\"\n#include \"{0}_inverse_dynamics.hpp\"\n"
-        "#include \"{0}_kinematics.hpp\"\n#include \"{0}_transforms.hpp\"\n\n{1}\n"
+        "#pragma once\n// Thin Eigen overloads of the array kernels.\n\n#include <Eigen/Core>\n#include <array>\n\n{6}\n{1}\n"
         "using Vector = Eigen::Matrix<double, kDof, 1>;\n"
         "using Matrix = Eigen::Matrix<double, kDof, kDof, Eigen::RowMajor>;\n"
         "using Transform = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;\n"
@@ -924,7 +856,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
         "inline void dynamics(const Vector& q, const Vector& qd, const Eigen::Vector3d& base_acc, const Eigen::Vector3d& f_ext,\n"
         "                     const Eigen::Vector3d& m_ext, Matrix& M, Vector& V, Vector& G, Vector& F{2}) noexcept {{\n"
         "  dynamics(q.data(), qd.data(), base_acc.data(), f_ext.data(), m_ext.data(), M.data(), V.data(), G.data(), F.data(){3});\n}}\n\n{5}{4}",
-        m.name, nsp.open, pa, pc, nsp.close, optional_eigen(ks, pa, pc));
+        m.name, nsp.open, pa, pc, nsp.close, optional_eigen(ks, pa, pc), eigen_includes);
     file(m.name + "_eigen.hpp", b);
   }
   {
@@ -933,7 +865,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     std::string pc = hp ? ", p" : "", unused = hp ? "" : " (void)p;";
     std::string core;
     for (const char* name : {"transforms", "dynamics", "inverse_dynamics", "mass_matrix", "gravity"})
-      core += binding_member(sig(name), ns, pc, unused);
+      core += binding_member(kernels::spec(name), ns, pc, unused);
     std::string binding = fmt::format(
         "\n{0}\n// Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and\n"
         "// these functions, whatever the model.\nstruct Kernels {{\n"
@@ -942,12 +874,16 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
         "{6}"
         "  static void update_params(Params& p) noexcept {{ {1}::update_params(p); }}\n{5}}};\n\n{4}",
         nsp.open, ns, pc, unused, nsp.close, optional_binding(ks, ns, pc, unused), core);
+    std::vector<std::string> headers{"model"};
+    headers.insert(headers.end(), kernels::families().begin(), kernels::families().end());
+    std::sort(headers.begin(), headers.end());
+    std::string umbrella_includes;
+    for (const std::string& h : headers) umbrella_includes += fmt::format("#include \"{}_{}.hpp\"\n", m.name, h);
     std::string b = fmt::format(
-        "#pragma once\n// Umbrella header: every kernel of model {0}.\n\n#include \"{0}_dynamics.hpp\"\n#include \"{0}_forward_dynamics.hpp\"\n"
-        "#include \"{0}_inverse_dynamics.hpp\"\n#include \"{0}_kinematics.hpp\"\n#include \"{0}_model.hpp\"\n#include \"{0}_regressor.hpp\"\n"
-        "#include \"{0}_transforms.hpp\"\n\n#if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))\n"
+        "#pragma once\n// Umbrella header: every kernel of model {0}.\n\n{1}"
+        "\n#if defined(GENDYN_WITH_EIGEN) || (!defined(GENDYN_NO_EIGEN) && __has_include(<Eigen/Core>))\n"
         "#include \"{0}_eigen.hpp\"\n#endif\n",
-        m.name);
+        m.name, umbrella_includes);
     file(m.name + ".hpp", b + binding);
   }
   return files;

@@ -130,4 +130,8 @@ std::vector<NodeId> substitute(Graph& g, const std::vector<NodeId>& roots, const
   return out;
 }
 
+std::function<NodeId(const Input&)> unit_seed(Graph& g, InputKind kind, int index) {
+  return [&g, kind, index](const Input& in) { return g.constant(in.kind == kind && in.index == index ? 1 : 0); };
+}
+
 }  // namespace gendyn::ir

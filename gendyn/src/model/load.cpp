@@ -14,6 +14,8 @@
 #include <set>
 #include <sstream>
 
+#include "gendyn/kernels/registry.hpp"
+
 namespace gendyn::model {
 
 namespace {
@@ -305,20 +307,21 @@ class Loader {
   void load_kernels(const YAML::Node& root, RobotModel& m) const {
     const YAML::Node k = root["kernels"];
     if (!k) return;
+    const std::vector<std::string>& known = gendyn::kernels::optional_kernels();
     std::string list;
-    for (const auto& name : kOptionalKernels) list += (list.empty() ? "" : ", ") + name;
+    for (const auto& name : known) list += (list.empty() ? "" : ", ") + name;
     m.kernels_given = true;
     m.kernels.clear();
     if (k.IsScalar()) {
       const std::string v = k.Scalar();
-      if (v == "all") m.kernels = kOptionalKernels;
+      if (v == "all") m.kernels = known;
       else if (v != "none") fail(k, "kernels: expected all, none or a list of " + list + " (got '" + v + "')");
       return;
     }
     if (!k.IsSequence()) fail(k, "kernels: expected all, none or a list of " + list);
     for (const auto& n : k) {
       const std::string v = scalar(n, "a kernel name");
-      if (std::find(kOptionalKernels.begin(), kOptionalKernels.end(), v) == kOptionalKernels.end())
+      if (std::find(known.begin(), known.end(), v) == known.end())
         fail(n, "unknown kernel '" + v + "' (expected one of " + list + ")");
       m.kernels.push_back(v);
     }

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "gendyn/ir/derivative.hpp"
+#include "gendyn/sym/kernel_lowering.hpp"
 #include "gendyn/sym/lower.hpp"
 
 namespace gendyn::sym {

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "gendyn/ir/graph.hpp"
+#include "gendyn/kernels/kernel_set.hpp"
 #include "gendyn/model/robot_model.hpp"
-#include "gendyn/sym/lower.hpp"
 
 namespace gendyn::emit {
 
@@ -42,7 +42,7 @@ std::string emit_body(const ir::Kernel& k, bool tree = false, bool std_trig = fa
 // `derived` holds the default values of the hoisted parameter expressions p.d[k].
 std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m,
                                     const std::vector<std::pair<std::string, double>>& params,
-                                    const std::vector<double>& derived, const sym::KernelSet& kernels,
+                                    const std::vector<double>& derived, const kernels::KernelSet& kernels,
                                     const EmitOptions& opt);
 
 }  // namespace gendyn::emit

@@ -17,6 +17,9 @@ namespace gendyn::ir {
 // piecewise constant).
 std::vector<NodeId> derivative(Graph& g, const std::vector<NodeId>& roots, const std::function<NodeId(const Input&)>& seed);
 
+// The seed of the partial derivative along input (kind, index): 1 for that input, 0 for the others.
+std::function<NodeId(const Input&)> unit_seed(Graph& g, InputKind kind, int index);
+
 // Replaces input nodes: rebuilds the part of `g` reachable from `roots` with each input node
 // mapped by `replace(input)` (return the input's own node to keep it). Returns the new roots.
 std::vector<NodeId> substitute(Graph& g, const std::vector<NodeId>& roots, const std::function<NodeId(const Input&, NodeId)>& replace);

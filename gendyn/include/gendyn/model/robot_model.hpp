@@ -149,13 +149,6 @@ struct NamedFrame {
   Rotation rotation{{{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}};
 };
 
-// Kernels generated only when asked for (all by default), by the model's `kernels:` or the CLI's
-// `--kernels=`; the five core kernels (transforms, dynamics, inverse_dynamics, mass_matrix,
-// gravity) always are.
-inline const std::vector<std::string> kOptionalKernels = {
-    "jacobian", "jacobian_tool", "frame_jacobians", "frame_jacobians_local", "jacobian_dot", "coriolis", "forward_dynamics",
-    "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "regressor", "inverse_kinematics"};
-
 struct RobotModel {
   std::string name;
   std::string source_file;

@@ -3,67 +3,19 @@
 // its own hash-consed graph so that all outputs of a kernel share work.
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "gendyn/ir/graph.hpp"
+#include "gendyn/kernels/kernel_set.hpp"
+#include "gendyn/kernels/registry.hpp"
 #include "gendyn/model/robot_model.hpp"
 #include "gendyn/sym/derive.hpp"
 
 namespace gendyn::sym {
-
-// The base (identifiable) parameters behind the regressor kernel: β = K π over the full
-// parameter vector π (see sym/regressor.hpp). Empty when no regressor was generated.
-struct BaseParameters {
-  std::vector<std::string> full_names, full_about;
-  std::vector<double> full_defaults;
-  std::vector<int> base_columns;
-  std::vector<std::vector<double>> K;  // base x full
-};
-
-struct KernelSet {
-  ir::Kernel transforms;        // T[16*kFrames]
-  ir::Kernel dynamics;          // M, V, G, F
-  ir::Kernel inverse_dynamics;  // tau
-  ir::Kernel mass_matrix;       // M
-  ir::Kernel gravity;           // G
-  // Optional kernels (name empty when not generated; see kOptionalKernels).
-  ir::Kernel jacobian;          // J[6n]: tool-origin geometric Jacobian, base axes, row-major (v; ω)
-  ir::Kernel jacobian_tool;     // J[6n]: the same in tool-frame axes
-  ir::Kernel frame_jacobians;   // J[n*6n]: frame k's origin (k = 1..n), base axes, block k-1
-  ir::Kernel frame_jacobians_local;  // J[n*6n]: the same in frame k's own axes
-  ir::Kernel jacobian_dot;      // Jd[6n], Jdqd[6]: J̇ (base axes) and J̇ q̇
-  ir::Kernel coriolis;          // C[n*n]: Christoffel-symbol Coriolis matrix, V = C q̇
-  ir::Kernel forward_dynamics;  // qdd[n] from q, qd, tau: M and the bias, then an unrolled LDLᵀ
-  ir::Kernel inverse_dynamics_derivatives;  // dtau_dq[n*n], dtau_dqd[n*n] (row i: ∂τ_i/∂·)
-  ir::Kernel forward_dynamics_derivatives;  // qdd[n], dqdd_dq[n*n], dqdd_dqd[n*n], Minv[n*n]
-  ir::Kernel forward_dynamics_aba;  // the same q̈ by the articulated-body algorithm (the driver keeps the cheaper)
-  ir::Kernel regressor;         // Y[n*nb]: τ = Y β over the base parameters (built by the driver)
-  ir::Kernel regressor_passivity;  // Y[n*nb] for M q̈_r + C q̇_r + G + F (built with the regressor)
-  BaseParameters base;
-  // q_sol[ik_solutions*n]: closed-form inverse kinematics candidates (built by the driver from
-  // sym/ik.hpp's plan; empty when the model has no closed form).
-  ir::Kernel inverse_kinematics;
-  int ik_solutions = 0;
-  bool ik_position_only = false;
-  std::vector<std::string> ik_steps;  // how each joint is found, for the generated comment
-  ir::Kernel update_params;     // p.d[k]: parameter-only work hoisted out of the others (may be empty)
-  // Every generated kernel (not update_params), in a fixed order.
-  std::vector<ir::Kernel*> all() {
-    std::vector<ir::Kernel*> r{&transforms, &dynamics, &inverse_dynamics, &mass_matrix, &gravity};
-    for (ir::Kernel* k : {&jacobian, &jacobian_tool, &frame_jacobians, &frame_jacobians_local, &jacobian_dot, &coriolis, &forward_dynamics,
-                          &inverse_dynamics_derivatives, &forward_dynamics_derivatives, &forward_dynamics_aba, &regressor,
-                          &regressor_passivity, &inverse_kinematics})
-      if (!k->name.empty()) r.push_back(k);
-    return r;
-  }
-  const ir::Kernel* find(const std::string& name) const;
-};
-
-// The kernels beyond the always-generated five, by name (model::kOptionalKernels).
-inline const std::vector<std::string>& kOptionalKernels = model::kOptionalKernels;
 
 struct LowerOptions {
   // Lower the fully expanded sum-of-products form of every output (the source report's raw,
@@ -72,16 +24,49 @@ struct LowerOptions {
   // Then trig-reduce every expanded output (see trig_reduce.hpp): the report's Mathematica stage.
   // Requires expand.
   bool trig_reduce = false;
-  // Optional kernels to build (names from kOptionalKernels); the five core kernels always are.
-  std::set<std::string> kernels{kOptionalKernels.begin(), kOptionalKernels.end()};
+  // Optional kernels to build (kernels::optional_kernels()); the five core kernels always are.
+  std::set<std::string> kernels{kernels::optional_kernels().begin(), kernels::optional_kernels().end()};
 };
 
-KernelSet lower(const Derivation& d, const LowerOptions& opt = {});
+// Every kernel of the registry (kernels/registry.hpp) that the options ask for and the chain
+// admits, each built by its entry's lowering.
+kernels::KernelSet lower(const Derivation& d, const LowerOptions& opt = {});
 
-// The Coriolis matrix from the Christoffel symbols of M (row-major node ids, n×n) and joint
-// velocities qd: C_kj = Σ_i ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i, the one C for which
-// Ṁ − 2C is skew-symmetric. Used by the coriolis kernel and the passivity regressor.
-std::vector<ir::NodeId> christoffel_coriolis(ir::Graph& g, const std::vector<ir::NodeId>& M, const std::vector<ir::NodeId>& qd);
+namespace detail {
+class Lowerer;
+}
+
+// What every kernel's lowering (sym/kernel_lowering.hpp) shares: the derivation, the kernel being
+// built, and GiNaC expressions lowered into its graph (expanded first, or trig-reduced, when the
+// options ask for the report's raw forms), one lowering per kernel so its outputs share work.
+class KernelBuilder {
+ public:
+  KernelBuilder(const Derivation& d, const LowerOptions& opt, ir::Kernel& k);
+  ~KernelBuilder();
+  KernelBuilder(const KernelBuilder&) = delete;
+  KernelBuilder& operator=(const KernelBuilder&) = delete;
+
+  const Derivation& derivation() const { return d_; }
+  ir::Graph& graph() { return k_.graph; }
+  int dof() const;
+  // e lowered into the kernel's graph.
+  ir::NodeId operator()(const GiNaC::ex& e);
+  // Joint `joint`'s friction torque (a constant 0 without friction) and τ_joint of inverse
+  // dynamics with it (the rigid bodies, the rotors and the friction).
+  ir::NodeId friction(int joint);
+  ir::NodeId tau(int joint);
+  // M, row-major n x n.
+  std::vector<ir::NodeId> mass_matrix();
+  // Joint `joint`'s q, q̇ or applied force τ (kQ, kQd, kTau).
+  ir::NodeId input(ir::InputKind kind, int joint);
+  void output(const std::string& array, int index, ir::NodeId node);
+
+ private:
+  const Derivation& d_;
+  const LowerOptions& opt_;
+  ir::Kernel& k_;
+  std::unique_ptr<detail::Lowerer> low_;
+};
 
 // The friction law's branch conditions for joint velocity x, as select() conditions (> 0): above
 // (q̇ > v_b) and below (q̇ < −v_b); between them is the band (v_b = 0 without one). The kernels'

@@ -28,7 +28,7 @@ struct Regressor {
   // cheaper after the passes.
   ir::Kernel passivity;
   ir::Kernel passivity_christoffel;
-  BaseParameters base;
+  kernels::BaseParameters base;
 };
 
 // `inertial`: sym::derive(m, {symbolic_inertial = true, friction, regroup = false}).

@@ -1,0 +1,52 @@
+#pragma once
+// Each kernel family's derivation: how its outputs are built from a Derivation (the `lower` of its
+// registry entry, kernels/registry.hpp), and the GiNaC outputs the report's raw stage expands (its
+// `raw`). Kinematics in lower_kinematics.cpp, the dynamics' parts in lower_dynamics.cpp, forward
+// dynamics and the derivative kernels in lower_forward_dynamics.cpp.
+
+#include <vector>
+
+#include <ginac/ginac.h>
+
+#include "gendyn/ir/graph.hpp"
+#include "gendyn/ir/linear_solve.hpp"
+#include "gendyn/sym/lower.hpp"
+
+namespace gendyn::sym {
+
+// Kinematics: T (4x4 per frame), the tool Jacobian in base and tool axes, every frame's Jacobian
+// in base axes and in its own, J̇ and J̇q̇.
+void lower_transforms(KernelBuilder& b);
+void lower_jacobian(KernelBuilder& b);
+void lower_jacobian_tool(KernelBuilder& b);
+void lower_frame_jacobians(KernelBuilder& b);
+void lower_frame_jacobians_local(KernelBuilder& b);
+void lower_jacobian_dot(KernelBuilder& b);
+std::vector<GiNaC::ex> raw_transforms(const Derivation& d);
+std::vector<GiNaC::ex> raw_jacobian(const Derivation& d);
+std::vector<GiNaC::ex> raw_jacobian_tool(const Derivation& d);
+
+// The dynamics: M, V, G, F; τ with friction; M; G; the Christoffel-symbol Coriolis matrix.
+void lower_dynamics(KernelBuilder& b);
+void lower_inverse_dynamics(KernelBuilder& b);
+void lower_mass_matrix(KernelBuilder& b);
+void lower_gravity(KernelBuilder& b);
+void lower_coriolis(KernelBuilder& b);
+std::vector<GiNaC::ex> raw_dynamics(const Derivation& d);
+std::vector<GiNaC::ex> raw_inverse_dynamics(const Derivation& d);
+std::vector<GiNaC::ex> raw_mass_matrix(const Derivation& d);
+std::vector<GiNaC::ex> raw_gravity(const Derivation& d);
+
+// The Coriolis matrix from the Christoffel symbols of M (row-major node ids, n×n) and joint
+// velocities qd: C_kj = Σ_i ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i, the one C for which
+// Ṁ − 2C is skew-symmetric. Used by the coriolis kernel and the passivity regressor.
+std::vector<ir::NodeId> christoffel_coriolis(ir::Graph& g, const std::vector<ir::NodeId>& M, const std::vector<ir::NodeId>& qd);
+
+// Forward dynamics (M and the bias, LDLᵀ in the kernel; or the articulated-body algorithm) and
+// the derivatives of inverse and forward dynamics.
+void lower_forward_dynamics(KernelBuilder& b);
+void lower_forward_dynamics_aba(KernelBuilder& b);
+void lower_inverse_dynamics_derivatives(KernelBuilder& b);
+void lower_forward_dynamics_derivatives(KernelBuilder& b);
+
+}  // namespace gendyn::sym

@@ -1,0 +1,212 @@
+#include "gendyn/kernels/registry.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "gendyn/sym/kernel_lowering.hpp"
+
+namespace gendyn::kernels {
+
+const std::vector<KernelSpec>& kernel_registry() {
+  // clang-format off
+  static const std::vector<KernelSpec> kRegistry = {
+      {.name = "transforms",
+       .family = "transforms",
+       .args = {{"q", false}, {"T", true}},
+       .doc = "// T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at\n"
+               "// kToolFrame, then the named frames; kFrameNames and frame::NAME index them. Translations in m.",
+       .core = true,
+       .inertia = false,
+       .lower = sym::lower_transforms,
+       .raw = sym::raw_transforms},
+      {.name = "dynamics",
+       .family = "dynamics",
+       .args = {{"q", false}, {"qd", false}, {"base_acc", false}, {"f_ext", false}, {"m_ext", false}, {"M", true}, {"V", true}, {"G", true}, {"F", true}},
+       .doc = "// The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute\n"
+               "// joint, N at a prismatic one). M (kDof x kDof, row-major, M[r*kDof + c]): the mass matrix, symmetric,\n"
+               "// reflected rotor inertia N^2 J_m on its diagonal (kg m^2, kg m or kg by the joints' kinds). V (kDof):\n"
+               "// Coriolis and centrifugal forces. G (kDof): gravity, the forces that hold the arm still. F (kDof):\n"
+               "// friction(qd) + J^T [f_ext; m_ext] + the base acceleration's share. q in rad or m, qd in rad/s or m/s;\n"
+               "// base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);\n"
+               "// f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,\n"
+               "// the moment about the tool-frame origin.",
+       .core = true,
+       .lower = sym::lower_dynamics,
+       .raw = sym::raw_dynamics,
+       .raw_friction = true},
+      {.name = "inverse_dynamics",
+       .family = "inverse_dynamics",
+       .args = {{"q", false}, {"qd", false}, {"qdd", false}, {"tau", true}},
+       .doc = "// tau (kDof) = M(q) qdd + V(q, qd) + G(q) + friction(qd): the joint forces (N m revolute, N prismatic)\n"
+               "// that give the arm the accelerations qdd (rad/s^2 or m/s^2) at q (rad or m) and qd (rad/s or m/s),\n"
+               "// with no tool wrench and a still base (dynamics() has both).",
+       .core = true,
+       .lower = sym::lower_inverse_dynamics,
+       .raw = sym::raw_inverse_dynamics,
+       .raw_friction = true},
+      {.name = "mass_matrix",
+       .family = "dynamics",
+       .args = {{"q", false}, {"M", true}},
+       .doc = "// M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric\n"
+               "// positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,\n"
+               "// kg between prismatic ones, kg m between one of each.",
+       .core = true,
+       .lower = sym::lower_mass_matrix,
+       .raw = sym::raw_mass_matrix},
+      {.name = "gravity",
+       .family = "dynamics",
+       .args = {{"q", false}, {"G", true}},
+       .doc = "// G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still\n"
+               "// against gravity (N m revolute, N prismatic).",
+       .core = true,
+       .lower = sym::lower_gravity,
+       .raw = sym::raw_gravity},
+      {.name = "jacobian",
+       .family = "kinematics",
+       .args = {{"q", false}, {"J", true}},
+       .doc = "// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.",
+       .inertia = false,
+       .lower = sym::lower_jacobian,
+       .raw = sym::raw_jacobian,
+       .eigen = "Jacobian"},
+      {.name = "jacobian_tool",
+       .family = "kinematics",
+       .args = {{"q", false}, {"J", true}},
+       .doc = "// J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.",
+       .inertia = false,
+       .lower = sym::lower_jacobian_tool,
+       .raw = sym::raw_jacobian_tool,
+       .eigen = "Jacobian"},
+      {.name = "frame_jacobians",
+       .family = "kinematics",
+       .args = {{"q", false}, {"J", true}},
+       .doc = "// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of\n"
+               "// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.",
+       .inertia = false,
+       .lower = sym::lower_frame_jacobians,
+       .frame_blocks = true},
+      {.name = "frame_jacobians_local",
+       .family = "kinematics",
+       .args = {{"q", false}, {"J", true}},
+       .doc = "// J (kFrames blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes\n"
+               "// (frame f's origin velocity and angular velocity, seen from frame f).",
+       .inertia = false,
+       .lower = sym::lower_frame_jacobians_local,
+       .frame_blocks = true},
+      {.name = "jacobian_dot",
+       .family = "kinematics",
+       .args = {{"q", false}, {"qd", false}, {"Jd", true}, {"Jdqd", true}},
+       .doc = "// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.",
+       .inertia = false,
+       .lower = sym::lower_jacobian_dot},
+      {.name = "coriolis",
+       .family = "dynamics",
+       .args = {{"q", false}, {"qd", false}, {"C", true}},
+       .doc = "// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.",
+       .lower = sym::lower_coriolis,
+       .eigen = "Matrix"},
+      {.name = "forward_dynamics",
+       .family = "forward_dynamics",
+       .args = {{"q", false}, {"qd", false}, {"tau", false}, {"qdd", true}},
+       .doc = "// qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base\n"
+               "// acceleration, no tool wrench); M factored in the kernel (LDL^T).",
+       .lower = sym::lower_forward_dynamics,
+       .eigen = "Vector"},
+      {.name = "inverse_dynamics_derivatives",
+       .family = "inverse_dynamics",
+       .args = {{"q", false}, {"qd", false}, {"qdd", false}, {"dtau_dq", true}, {"dtau_dqd", true}},
+       .doc = "// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of\n"
+               "// inverse_dynamics at (q, qd, qdd).",
+       .lower = sym::lower_inverse_dynamics_derivatives},
+      {.name = "forward_dynamics_derivatives",
+       .family = "forward_dynamics",
+       .args = {{"q", false}, {"qd", false}, {"tau", false}, {"qdd", true}, {"dqdd_dq", true}, {"dqdd_dqd", true}, {"Minv", true}},
+       .doc = "// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and\n"
+               "// Minv = d qdd / d tau = M^-1.",
+       .lower = sym::lower_forward_dynamics_derivatives},
+      {.name = "forward_dynamics_aba",
+       .family = "forward_dynamics",
+       .args = {{"q", false}, {"qd", false}, {"tau", false}, {"qdd", true}},
+       .doc = "// qdd as forward_dynamics, by the articulated-body algorithm (not emitted: the driver keeps the\n"
+               "// cheaper of the two as forward_dynamics).",
+       .lower = sym::lower_forward_dynamics_aba,
+       .alternative_of = "forward_dynamics",
+       .independent_joints = true},
+      {.name = "regressor",
+       .family = "regressor",
+       .args = {{"q", false}, {"qd", false}, {"qdd", false}, {"Y", true}},
+       .doc = "// Y (kDof x kNumBaseParams, row-major): inverse_dynamics(q, qd, qdd) = Y beta for the base\n"
+               "// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written).",
+       .independent_joints = true},
+      {.name = "regressor_passivity",
+       .family = "regressor",
+       .args = {{"q", false}, {"qd", false}, {"qd_r", false}, {"qdd_r", false}, {"Y", true}},
+       .doc = "// Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta\n"
+               "// (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r).",
+       .selected_with = "regressor",
+       .independent_joints = true},
+      {.name = "inverse_kinematics",
+       .family = "kinematics",
+       .args = {{"target", false}, {"q_sol", true}, {"reach", true}},
+       .doc = "// q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;\n"
+               "// reach[k] < 0 when candidate k's branch cannot reach it (the smallest normalised discriminant\n"
+               "// on its way: sin^2 of each acos step's angle, b^2 - 4ac over b^2 of a quadratic; 1 if none).",
+       .inertia = false,
+       .independent_joints = true},
+  };
+  // clang-format on
+  return kRegistry;
+}
+
+const KernelSpec* find_spec(std::string_view name) {
+  for (const KernelSpec& s : kernel_registry())
+    if (name == s.name) return &s;
+  return nullptr;
+}
+
+const KernelSpec& spec(std::string_view name) {
+  if (const KernelSpec* s = find_spec(name)) return *s;
+  throw std::logic_error("unknown kernel " + std::string(name));
+}
+
+const std::vector<std::string>& families() {
+  static const std::vector<std::string> kFamilies = [] {
+    std::vector<std::string> f;
+    for (const KernelSpec& s : kernel_registry())
+      if (std::find(f.begin(), f.end(), s.family) == f.end()) f.push_back(s.family);
+    return f;
+  }();
+  return kFamilies;
+}
+
+const std::vector<std::string>& optional_kernels() {
+  static const std::vector<std::string> kOptional = [] {
+    std::vector<std::string> names;
+    for (const KernelSpec& s : kernel_registry())
+      if (!s.core && !s.alternative_of && !s.selected_with) names.push_back(s.name);
+    return names;
+  }();
+  return kOptional;
+}
+
+std::vector<std::string> generated_files(const std::string& name) {
+  std::vector<std::string> files{name + ".hpp", name + "_model.hpp", name + "_eigen.hpp"};
+  for (const std::string& f : families()) {
+    files.push_back(name + "_" + f + ".hpp");
+    files.push_back(name + "_" + f + ".cpp");
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string cmake_manifest() {
+  std::string s =
+      "# The files gendyn writes for a model named @NAME@, sorted as its depfile lists them. Written by\n"
+      "# `gendyn --manifest` from the kernel registry (gendyn/src/kernels/registry.cpp); do not edit:\n"
+      "# the test manifest_is_current keeps it so. gendyn_add_model() reads it (GendynAddModel.cmake).\n"
+      "set(GENDYN_MODEL_FILES";
+  for (const std::string& f : generated_files("@NAME@")) s += "\n    " + f;
+  return s + ")\n";
+}
+
+}  // namespace gendyn::kernels
