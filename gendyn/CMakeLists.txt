@@ -7,6 +7,14 @@ add_library(gendyn_core STATIC
   src/ir/rewrite.cpp
   src/ir/derivative.cpp
   src/ir/linear_solve.cpp
+  src/sym/quantities.cpp
+  src/sym/coupling.cpp
+  src/sym/frames.cpp
+  src/sym/inertia.cpp
+  src/sym/regroup.cpp
+  src/sym/jacobians.cpp
+  src/sym/crba.cpp
+  src/sym/rnea.cpp
   src/sym/derive.cpp
   src/sym/lower.cpp
   src/sym/regressor.cpp

@@ -1,0 +1,22 @@
+#pragma once
+// Recursive Newton–Euler in the joint frames (Craig's outward/inward recursion, link i's data
+// in F_i about its origin): velocities and accelerations outward from the base, then each link's
+// force and moment inward, with the tool wrench entering at the tip. One function serves every
+// split of τ = M q̈ + V + G + F: V is it at (q̇, 0), G at base acceleration −g, the wrench and
+// base-acceleration terms with everything else zero, τ with all of q̇, q̈ and −g.
+
+#include <vector>
+
+#include "gendyn/sym/derive.hpp"
+#include "gendyn/sym/spatial.hpp"
+
+namespace gendyn::sym {
+
+// The joint forces of `chain` (no rotor inertia) for joint velocities qd and accelerations qdd,
+// base linear acceleration a0 (base frame; gravity enters as −g) and the wrench (f_tip, n_tip)
+// the tool exerts on its environment, in the tool frame about its origin. `tip` is link frame n
+// -> tool frame seen from F_n (post_n · tool).
+Vec rnea(const std::vector<ChainLink>& chain, const Frame& tip, const Vec& qd, const Vec& qdd, const V3& a0, const V3& f_tip,
+         const V3& n_tip);
+
+}  // namespace gendyn::sym
