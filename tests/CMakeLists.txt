@@ -72,6 +72,7 @@ add_executable(gendyn_tests
   test_diagnostics.cpp
   test_trig_reduce.cpp
   test_fuzz_regressions.cpp
+  test_algorithms.cpp
   seeds/test_report.cpp
   seeds/test_scara_ts80.cpp
   seeds/test_puma3_simplified.cpp
