@@ -74,7 +74,7 @@ if(GENDYN_INSTALL)
                                 INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)
   write_basic_package_version_file(${PROJECT_BINARY_DIR}/gendynConfigVersion.cmake COMPATIBILITY SameMinorVersion)
   install(FILES ${PROJECT_BINARY_DIR}/gendynConfig.cmake ${PROJECT_BINARY_DIR}/gendynConfigVersion.cmake
-                cmake/GendynAddModel.cmake cmake/GendynAddPythonModule.cmake cmake/gendyn_python_module.cpp.in
+                cmake/GendynAddModel.cmake cmake/GendynManifest.cmake cmake/GendynAddPythonModule.cmake cmake/gendyn_python_module.cpp.in
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gendyn)
 endif()
 

@@ -16,6 +16,9 @@
 #
 # Works alike with find_package(gendyn) (the installed gendyn::gendyn) and add_subdirectory(gendyn)
 # (the gendyn::gendyn built alongside); GENDYN_EXECUTABLE_TARGET overrides the generator.
+include("${CMAKE_CURRENT_LIST_DIR}/GendynManifest.cmake")
+set_property(GLOBAL PROPERTY GENDYN_MODEL_FILES ${GENDYN_MODEL_FILES})
+
 function(gendyn_add_model target model)
   cmake_parse_arguments(ARG "" "NAME;NAMESPACE;OUTPUT_DIR;PASSES;TIP" "EXTRA_ARGS" ${ARGN})
   get_filename_component(model "${model}" ABSOLUTE)
@@ -79,16 +82,19 @@ function(gendyn_add_model target model)
 endfunction()
 
 # The files gendyn writes for a model <name>, sorted as gendyn's depfile lists them (Ninja wants
-# its first target, <name>.hpp, to be the custom command's first OUTPUT). They are spelled out here
-# rather than asked of gendyn because the list is needed at configure time, when in an
-# add_subdirectory build gendyn is not built yet (asking an installed gendyn instead would make the
-# two kinds of build differ). The set depends on the name only: gendyn writes every file whichever
-# kernels are chosen (a family left out is an empty header). tests/consumer checks it against what
-# gendyn writes.
+# its first target, <name>.hpp, to be the custom command's first OUTPUT): the manifest that
+# `gendyn --manifest` writes from its kernel registry (GendynManifest.cmake, beside this file and
+# installed with it; the test manifest_is_current keeps it current). It is read rather than asked
+# of gendyn because the list is needed at configure time, when in an add_subdirectory build gendyn
+# is not built yet. The set depends on the name only: gendyn writes every file whichever kernels
+# are chosen (a family left out is an empty header). tests/consumer checks it against what gendyn
+# writes.
 function(_gendyn_model_files name out_var)
-  set(files ${name}.hpp ${name}_model.hpp ${name}_eigen.hpp)
-  foreach(family transforms kinematics dynamics inverse_dynamics forward_dynamics regressor)
-    list(APPEND files ${name}_${family}.hpp ${name}_${family}.cpp)
+  get_property(manifest GLOBAL PROPERTY GENDYN_MODEL_FILES)
+  set(files "")
+  foreach(f ${manifest})
+    string(REPLACE "@NAME@" "${name}" f "${f}")
+    list(APPEND files "${f}")
   endforeach()
   list(SORT files)
   set(${out_var} ${files} PARENT_SCOPE)

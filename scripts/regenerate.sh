@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Rewrites generated/ from the current generator (run after changing the generator or a model).
+# Rewrites generated/ and cmake/GendynManifest.cmake from the current generator (run after
+# changing the generator, its kernel registry or a model).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build >/dev/null
@@ -10,3 +11,5 @@ for yaml in models/*.yaml; do
   ./build/gendyn/gendyn "$yaml" -o "generated/$name" --report=json > "generated/$name.report.json.tmp"
   mv "generated/$name.report.json.tmp" "generated/$name/${name}_report.json"
 done
+./build/gendyn/gendyn --manifest > cmake/GendynManifest.cmake.tmp
+mv cmake/GendynManifest.cmake.tmp cmake/GendynManifest.cmake

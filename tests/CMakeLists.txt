@@ -73,6 +73,7 @@ add_executable(gendyn_tests
   test_trig_reduce.cpp
   test_fuzz_regressions.cpp
   test_algorithms.cpp
+  test_registry.cpp
   seeds/test_report.cpp
   seeds/test_scara_ts80.cpp
   seeds/test_puma3_simplified.cpp
@@ -92,6 +93,11 @@ catch_discover_tests(gendyn_tests)
 add_test(NAME generated_is_current
          COMMAND ${CMAKE_COMMAND} -DGENDYN=$<TARGET_FILE:gendyn> -DSRC=${PROJECT_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/generated_check -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated.cmake)
+
+# The manifest gendyn_add_model() reads must be what the kernel registry says now.
+add_test(NAME manifest_is_current
+         COMMAND ${CMAKE_COMMAND} -DGENDYN=$<TARGET_FILE:gendyn> -DSRC=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_manifest.cmake)
 
 # The installed package works for a consumer project (find_package + gendyn_add_model).
 add_test(NAME consumer_project

@@ -22,6 +22,7 @@
 #include "gendyn/driver.hpp"
 #include "gendyn/emit/write_files.hpp"
 #include "gendyn/export/export.hpp"
+#include "gendyn/kernels/registry.hpp"
 #include "gendyn/model/load.hpp"
 #include "gendyn/passes/pipeline.hpp"
 
@@ -163,6 +164,13 @@ int main(int argc, char** argv) {
                  "also write FILE, a Makefile-syntax rule: the written files depend on every file the model was read "
                  "from (the YAML and the URDF it builds on); for build systems (CMake's DEPFILE)");
   app.set_version_flag("--version", std::string("gendyn ") + gendyn::kVersion);
+  app.add_flag_callback(
+      "--manifest",
+      [] {
+        std::cout << gendyn::kernels::cmake_manifest();
+        throw CLI::Success();
+      },
+      "print the list of files gendyn writes for a model (cmake/GendynManifest.cmake, which gendyn_add_model reads) and exit");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

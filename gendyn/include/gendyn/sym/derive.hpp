@@ -81,7 +81,7 @@ struct DeriveOptions {
   bool symbolic_inertial = false;
   bool friction = true;  // false: drop every friction term
   // Regroup inertial parameters into base parameters before the dynamics (same M, V, G, F and τ,
-  // fewer operations); see regroup() in derive.cpp.
+  // fewer operations); see sym/regroup.hpp.
   bool regroup = true;
 };
 
