@@ -77,3 +77,29 @@ def test_params_are_attributes():
     with pytest.raises(TypeError, match="unknown parameter 'M4'"):
         report_rrr.Params(M4=1.0)
     assert report_rrr.has_params and not consumer_arm.has_params and not hasattr(consumer_arm, "Params")
+
+
+def test_every_kernel_is_bound_by_name_with_keywords_and_zero_defaults():
+    # The bindings come from the model's kernel table (gendyn's registry): every kernel, inputs by
+    # position or name, the base acceleration and tool wrench optional (zeros).
+    for name in ["transforms", "dynamics", "inverse_dynamics", "mass_matrix", "gravity", "jacobian", "jacobian_tool",
+                 "frame_jacobians", "frame_jacobians_local", "jacobian_dot", "coriolis", "forward_dynamics",
+                 "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "regressor", "regressor_passivity"]:
+        assert callable(getattr(report_rrr, name)), name
+        assert getattr(report_rrr, name).__doc__.count(name + "(") >= 1
+    rng = np.random.default_rng(3)
+    q, qd = rng.normal(size=3), rng.normal(size=3)
+    M, V, G, F = report_rrr.dynamics(q, qd)
+    M2, V2, G2, F2 = report_rrr.dynamics(qd=qd, q=q, base_acc=np.zeros(3), f_ext=None, m_ext=[0, 0, 0])
+    np.testing.assert_array_equal(F, F2)
+    # A tool force adds J^T f to F (the tool frame's force: rotate it into base axes first).
+    f = np.array([1.0, -2.0, 0.5])
+    _, _, _, Ff = report_rrr.dynamics(q, qd, f_ext=f)
+    R = report_rrr.transforms(q)[report_rrr.tool_frame, :3, :3]
+    np.testing.assert_allclose(Ff - F, report_rrr.jacobian(q)[:3].T @ (R @ f), rtol=1e-10, atol=1e-10)
+    with pytest.raises(TypeError, match="unexpected keyword"):
+        report_rrr.gravity(q, qdd=q)
+    with pytest.raises(TypeError, match="missing argument qd"):
+        report_rrr.inverse_dynamics(q)
+    with pytest.raises(TypeError, match="too many arguments"):
+        consumer_arm.gravity(np.zeros(consumer_arm.dof), None)

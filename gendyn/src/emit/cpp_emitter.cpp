@@ -13,6 +13,7 @@
 #include <functional>
 #include <map>
 #include <set>
+#include <sstream>
 
 namespace gendyn::emit {
 namespace {
@@ -530,6 +531,46 @@ std::string optional_binding(const kernels::KernelSet& ks, const std::string& ns
   return b;
 }
 
+// The table of every generated kernel for generic code (Python bindings, loops in tests and
+// benchmarks): name, doc, arrays with their shapes, and a call through one signature; from the
+// registry, in its order.
+std::string kernel_table(const kernels::KernelSet& ks, bool has_params) {
+  std::size_t max_args = 0;
+  for (const KernelSpec& s : kernels::kernel_registry()) max_args = std::max(max_args, s.args.size());
+  std::string t = fmt::format(
+      "// Every generated kernel, for generic code (gendyn_add_python_module's bindings, loops in tests and\n"
+      "// benchmarks): its name, its doc comment, its arrays in signature order with their row-major shapes, and\n"
+      "// a call through one signature (inputs, then outputs, in that order). The same kernels as Kernels::.\n"
+      "struct KernelArg {{\n  const char* name;\n  bool output;\n"
+      "  bool optional;  // bindings may leave it out: zeros (the base acceleration, the tool wrench)\n"
+      "  int rank;\n  int shape[3];\n}};\n"
+      "struct KernelInfo {{\n  const char* name;\n  const char* doc;\n  int num_args;\n  KernelArg args[{}];\n"
+      "  void (*call)(const double* const* in, double* const* out, const Params& p) noexcept;\n}};\n"
+      "inline constexpr KernelInfo kKernelTable[] = {{\n",
+      max_args);
+  int count = 0;
+  for (const KernelSpec& s : kernels::kernel_registry()) {
+    if (s.alternative_of || !ks.find(s.name)) continue;
+    ++count;
+    std::string doc;
+    std::istringstream lines(s.doc);
+    for (std::string line; std::getline(lines, line);) doc += (doc.empty() ? "" : " ") + line.substr(line.rfind("// ", 0) == 0 ? 3 : 0);
+    std::string args, call;
+    int in = 0, out = 0;
+    for (const kernels::Arg& a : s.args) {
+      const std::string shape = a.shape;
+      const int rank = 1 + static_cast<int>(std::count(shape.begin(), shape.end(), ','));
+      args += fmt::format("{}{{\"{}\", {}, {}, {}, {{{}}}}}", args.empty() ? "" : ", ", a.name, a.output ? "true" : "false",
+                          a.optional ? "true" : "false", rank, shape);
+      call += fmt::format("{}{}[{}]", call.empty() ? "" : ", ", a.output ? "out" : "in", a.output ? out++ : in++);
+    }
+    t += fmt::format("    {{\"{0}\",\n     \"{1}\",\n     {2},\n     {{{3}}},\n"
+                     "     [](const double* const* in, double* const* out, const Params&{4}) noexcept {{ {0}({5}{6}); }}}},\n",
+                     s.name, doc, s.args.size(), args, has_params ? " p" : "", call, has_params ? ", p" : "");
+  }
+  return t + fmt::format("}};\ninline constexpr int kNumKernels = {};\n", count);
+}
+
 // What a parameter-only expression computes, for a reader: the expression in the parameters'
 // names and the constants' origins ("A2*M3 + 0.5*L2*M2"), or, when that would be long, the
 // quantities it is made of ("from M3, KZZ, JZZ, ...").
@@ -867,13 +908,15 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     for (const char* name : {"transforms", "dynamics", "inverse_dynamics", "mass_matrix", "gravity"})
       core += binding_member(kernels::spec(name), ns, pc, unused);
     std::string binding = fmt::format(
-        "\n{0}\n// Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and\n"
+        "\n{0}\n{7}\n// Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and\n"
         "// these functions, whatever the model.\nstruct Kernels {{\n"
         "  static constexpr int kDof = {1}::kDof;\n  static constexpr int kFrames = {1}::kFrames;\n"
         "  static constexpr int kToolFrame = {1}::kToolFrame;\n  using Params = {1}::Params;\n"
         "{6}"
-        "  static void update_params(Params& p) noexcept {{ {1}::update_params(p); }}\n{5}}};\n\n{4}",
-        nsp.open, ns, pc, unused, nsp.close, optional_binding(ks, ns, pc, unused), core);
+        "  static void update_params(Params& p) noexcept {{ {1}::update_params(p); }}\n{5}"
+        "  using KernelInfo = {1}::KernelInfo;\n  static constexpr int kNumKernels = {1}::kNumKernels;\n"
+        "  static constexpr const KernelInfo* kKernelTable = {1}::kKernelTable;\n}};\n\n{4}",
+        nsp.open, ns, pc, unused, nsp.close, optional_binding(ks, ns, pc, unused), core, kernel_table(ks, hp));
     std::vector<std::string> headers{"model"};
     headers.insert(headers.end(), kernels::families().begin(), kernels::families().end());
     std::sort(headers.begin(), headers.end());

@@ -27,8 +27,10 @@ struct Derivation;
 namespace gendyn::kernels {
 
 struct Arg {
-  const char* name;  // the generated parameter's name (an array)
-  bool output;       // double* (else const double*)
+  const char* name;   // the generated parameter's name (an array)
+  bool output;        // double* (else const double*)
+  const char* shape;  // its shape in the model's constants, row-major ("kDof, kDof"; "3")
+  bool optional = false;  // bindings may leave it out: zeros (the base acceleration, the tool wrench)
 };
 
 struct KernelSpec {
