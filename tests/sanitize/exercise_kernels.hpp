@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace sanitize {
@@ -39,76 +40,70 @@ inline bool all_finite(const std::vector<double>& v) {
   return true;
 }
 
-// Returns the number of finite-input calls that produced a non-finite output.
+inline std::size_t size_of(const auto& arg) {
+  std::size_t n = 1;
+  for (int d = 0; d < arg.rank; ++d) n *= static_cast<std::size_t>(arg.shape[d]);
+  return n;
+}
+
+// Returns the number of finite-input calls that produced a non-finite output. Every kernel of the
+// model's table (K::kKernelTable, written from gendyn's kernel registry), so a new kernel family
+// is exercised without a line here: q gets the case, the other joint-space inputs the case but
+// huge angles, the base acceleration and tool wrench finite values, and a pose target (inverse
+// kinematics) both the tool pose of q (reachable) and an arbitrary 4x4 (not even a rotation).
 template <class K>
 int exercise(const char* name) {
-  constexpr int n = K::kDof;
   const typename K::Params p{};
   Lcg r{0x5eed};
   int bad = 0;
-  auto out = [](int size) { return std::vector<double>(static_cast<std::size_t>(size), 0.0); };
   for (int trial = 0; trial < 50; ++trial) {
     const int kind = trial % 5;
-    std::vector<double> q(n), qd(n), qdd(n), tau(n), v3(3), f(3), m(3);
+    std::vector<double> q(static_cast<std::size_t>(K::kDof)), T(16 * static_cast<std::size_t>(K::kFrames));
     fill(q, kind, r);
-    fill(qd, kind == 4 ? 0 : kind, r);
-    fill(qdd, kind == 4 ? 0 : kind, r);
-    fill(tau, kind == 4 ? 0 : kind, r);
-    fill(v3, 0, r);
-    fill(f, 0, r);
-    fill(m, 0, r);
-    std::vector<std::vector<double>> results;
-    auto T = out(16 * K::kFrames), M = out(n * n), V = out(n), G = out(n), F = out(n), t = out(n);
     K::transforms(q.data(), T.data(), p);
-    K::dynamics(q.data(), qd.data(), v3.data(), f.data(), m.data(), M.data(), V.data(), G.data(), F.data(), p);
-    K::inverse_dynamics(q.data(), qd.data(), qdd.data(), t.data(), p);
-    K::mass_matrix(q.data(), M.data(), p);
-    K::gravity(q.data(), G.data(), p);
-    results = {T, M, V, G, F, t};
-    if constexpr (K::kHasJacobian) {
-      auto J = out(6 * n), Jt = out(6 * n), Jf = out(6 * n * K::kFrames), Jl = out(6 * n * K::kFrames), Jd = out(6 * n), Jdqd = out(6);
-      K::jacobian(q.data(), J.data(), p);
-      K::jacobian_tool(q.data(), Jt.data(), p);
-      K::frame_jacobians(q.data(), Jf.data(), p);
-      K::frame_jacobians_local(q.data(), Jl.data(), p);
-      K::jacobian_dot(q.data(), qd.data(), Jd.data(), Jdqd.data(), p);
-      results.insert(results.end(), {J, Jt, Jf, Jl, Jd, Jdqd});
-    }
-    if constexpr (K::kHasCoriolis) {
-      auto C = out(n * n);
-      K::coriolis(q.data(), qd.data(), C.data(), p);
-      results.push_back(C);
-    }
-    if constexpr (K::kHasForwardDynamics) {
-      auto a = out(n), a2 = out(n), dq = out(n * n), dqd = out(n * n), mi = out(n * n), dt = out(n * n), dtd = out(n * n);
-      K::forward_dynamics(q.data(), qd.data(), tau.data(), a.data(), p);
-      K::forward_dynamics_derivatives(q.data(), qd.data(), tau.data(), a2.data(), dq.data(), dqd.data(), mi.data(), p);
-      K::inverse_dynamics_derivatives(q.data(), qd.data(), qdd.data(), dt.data(), dtd.data(), p);
-      results.insert(results.end(), {a, a2, dq, dqd, mi, dt, dtd});
-    }
-    if constexpr (K::kHasRegressor) {
-      auto Y = out(n * K::kNumBaseParams), Yp = out(n * K::kNumBaseParams);
-      K::regressor(q.data(), qd.data(), qdd.data(), Y.data(), p);
-      K::regressor_passivity(q.data(), qd.data(), qd.data(), qdd.data(), Yp.data(), p);
-      results.insert(results.end(), {Y, Yp});
-    }
-    if constexpr (K::kHasInverseKinematics) {
-      // The tool pose of q (reachable), and an arbitrary 4x4 (not even a rotation): candidates
-      // must stay finite for finite targets either way.
-      std::vector<double> pose(T.end() - 16, T.end()), junk(16);
-      fill(junk, kind == 4 ? 0 : kind, r);
-      auto s1 = out(K::kIkSolutions * n), s2 = out(K::kIkSolutions * n), r1 = out(K::kIkSolutions), r2 = out(K::kIkSolutions);
-      K::inverse_kinematics(pose.data(), s1.data(), r1.data(), p);
-      K::inverse_kinematics(junk.data(), s2.data(), r2.data(), p);
-      results.insert(results.end(), {s1, s2, r1, r2});
-    }
-    if (kind == 0 || kind == 4)
-      for (const auto& res : results)
-        if (!all_finite(res)) {
-          std::printf("%s: non-finite output from finite inputs (case %d)\n", name, kind);
-          ++bad;
+    const std::vector<double> pose(T.end() - 16, T.end());
+    for (int k = 0; k < K::kNumKernels; ++k) {
+      const auto& info = K::kKernelTable[k];
+      for (int target = 0; target < 2; ++target) {
+        std::vector<std::vector<double>> in, out;
+        bool has_target = false;
+        for (int a = 0; a < info.num_args; ++a) {
+          const auto& arg = info.args[a];
+          std::vector<double> v(size_of(arg), 0.0);
+          const std::string arg_name = arg.name;
+          if (arg.output) {
+            out.push_back(v);
+          } else if (arg_name == "q") {
+            in.push_back(q);
+          } else if (arg_name == "target") {
+            has_target = true;
+            if (target == 0) {
+              v = pose;
+            } else {
+              fill(v, kind == 4 ? 0 : kind, r);
+            }
+            in.push_back(v);
+          } else {
+            fill(v, arg.rank == 1 && arg.shape[0] == 3 ? 0 : kind == 4 ? 0 : kind, r);
+            in.push_back(v);
+          }
         }
+        if (target == 1 && !has_target) continue;
+        std::vector<const double*> ip;
+        std::vector<double*> op;
+        for (auto& v : in) ip.push_back(v.data());
+        for (auto& v : out) op.push_back(v.data());
+        info.call(ip.data(), op.data(), p);
+        if (kind == 0 || kind == 4)
+          for (const auto& res : out)
+            if (!all_finite(res)) {
+              std::printf("%s: %s: non-finite output from finite inputs (case %d)\n", name, info.name, kind);
+              ++bad;
+            }
+      }
+    }
   }
+  std::printf("%s: %d kernels, 50 cases each\n", name, K::kNumKernels);
   return bad;
 }
 
