@@ -135,3 +135,31 @@ TEST_CASE("registry: the YAML's kernels: takes exactly the optional kernels", "[
   for (const char* n : {"transforms", "forward_dynamics_aba", "regressor_passivity"})
     CHECK_THROWS(model::load_model_from_string(base + "kernels: [" + n + "]\n", "k.yaml"));
 }
+
+TEST_CASE("registry: the emitter depends on ir/, model/ and kernels/ only, without GiNaC", "[registry]") {
+  // Every gendyn header the emitter's sources include, followed transitively.
+  const std::string root = GENDYN_SOURCE_DIR;
+  std::vector<std::string> todo{root + "/gendyn/src/emit/cpp_emitter.cpp", root + "/gendyn/src/emit/wrap.cpp",
+                                root + "/gendyn/src/emit/write_files.cpp"};
+  std::set<std::string> seen;
+  const std::regex include(R"re(^\s*#\s*include\s*[<"]([^>"]+)[>"])re");
+  while (!todo.empty()) {
+    const std::string file = todo.back();
+    todo.pop_back();
+    if (!seen.insert(file).second) continue;
+    std::ifstream in(file);
+    REQUIRE(in.good());
+    for (std::string line; std::getline(in, line);) {
+      std::smatch m;
+      if (!std::regex_search(line, m, include)) continue;
+      const std::string target = m[1];
+      INFO(file << " includes " << target);
+      CHECK(target.rfind("ginac", 0) != 0);
+      if (target.rfind("gendyn/", 0) != 0) continue;
+      const std::string dir = target.substr(7, target.find('/', 7) - 7);
+      CHECK((dir == "emit" || dir == "ir" || dir == "model" || dir == "kernels"));
+      todo.push_back(root + "/gendyn/include/" + target);
+    }
+  }
+  CHECK(seen.size() > 5);
+}
