@@ -48,7 +48,7 @@ struct Gen {
   }
   MatrixXd jacobian(const VectorXd& q, bool in_tool = false) const {
     auto j = buf(6 * n());
-    (in_tool ? kt.jacobian_tool : kt.jacobian)(q.data(), j.data());
+    kt[in_tool ? "jacobian_tool" : "jacobian"](q.data(), j.data());
     return ref::from_row_major(j.data(), 6, n());
   }
   MatrixXd mass(const VectorXd& q) const {
@@ -58,7 +58,7 @@ struct Gen {
   }
   MatrixXd coriolis(const VectorXd& q, const VectorXd& qd) const {
     auto c = buf(n() * n());
-    kt.coriolis(q.data(), qd.data(), c.data());
+    kt["coriolis"](q.data(), qd.data(), c.data());
     return ref::from_row_major(c.data(), n(), n());
   }
   VectorXd id(const VectorXd& q, const VectorXd& qd, const VectorXd& qdd) const {
@@ -68,7 +68,7 @@ struct Gen {
   }
   VectorXd fd(const VectorXd& q, const VectorXd& qd, const VectorXd& tau) const {
     VectorXd qdd = VectorXd::Constant(n(), kNan);
-    kt.forward_dynamics(q.data(), qd.data(), tau.data(), qdd.data());
+    kt["forward_dynamics"](q.data(), qd.data(), tau.data(), qdd.data());
     return qdd;
   }
 };
@@ -93,7 +93,7 @@ VectorXd smooth_qd(const ref::RefArm& arm, ref::StateSampler& s, double gap) {
 TEST_CASE("Jacobian kernels match finite differences of the transform list", "[kernels][jacobian]") {
   for (const auto& table : gendyn_test::all_models()) {
     DYNAMIC_SECTION("model " << table.name) {
-      REQUIRE(table.jacobian != nullptr);
+      REQUIRE(table.has("jacobian"));
       const auto model = gendyn::model::load_model(table.yaml_path);
       const ref::RefArm arm(model);
       const Gen gen{table};
@@ -116,9 +116,9 @@ TEST_CASE("Jacobian kernels match finite differences of the transform list", "[k
         worst_j = std::max(worst_j, ref::rel_error(J, J_fd));
         // Every frame's origin (link frames, the tool): frame_jacobians against differences of transforms()[k].
         std::vector<double> fj(static_cast<std::size_t>(table.frames * 6 * n), kNan), tp(static_cast<std::size_t>(16 * table.frames)), tm(tp), t0(tp);
-        table.frame_jacobians(q.data(), fj.data());
+        table["frame_jacobians"](q.data(), fj.data());
         std::vector<double> fl(fj.size(), kNan);
-        table.frame_jacobians_local(q.data(), fl.data());
+        table["frame_jacobians_local"](q.data(), fl.data());
         table.transforms(q.data(), t0.data());
         const auto T0 = ref::transforms_from_buffer(t0.data(), table.frames);
         for (int k = 0; k < table.frames; ++k) {
@@ -150,7 +150,7 @@ TEST_CASE("Jacobian kernels match finite differences of the transform list", "[k
         worst_tool = std::max(worst_tool, ref::rel_error(gen.jacobian(q, true), J_tool));
         // J̇ along the trajectory q + t q̇, and J̇ q̇.
         std::vector<double> jd(static_cast<std::size_t>(6 * n), kNan), jdqd(6, kNan);
-        table.jacobian_dot(q.data(), qd.data(), jd.data(), jdqd.data());
+        table["jacobian_dot"](q.data(), qd.data(), jd.data(), jdqd.data());
         const MatrixXd Jd = ref::from_row_major(jd.data(), 6, n);
         const MatrixXd Jd_fd = (gen.jacobian(q + kStep * qd) - gen.jacobian(q - kStep * qd)) / (2 * kStep);
         worst_jd = std::max(worst_jd, ref::rel_error(Jd, Jd_fd));
@@ -168,7 +168,7 @@ TEST_CASE("Jacobian kernels match finite differences of the transform list", "[k
 TEST_CASE("Coriolis matrix: V = C qd and Mdot - 2C is skew-symmetric", "[kernels][coriolis]") {
   for (const auto& table : gendyn_test::all_models()) {
     DYNAMIC_SECTION("model " << table.name) {
-      REQUIRE(table.coriolis != nullptr);
+      REQUIRE(table.has("coriolis"));
       const auto model = gendyn::model::load_model(table.yaml_path);
       const ref::RefArm arm(model);
       const Gen gen{table};
@@ -197,7 +197,7 @@ TEST_CASE("Coriolis matrix: V = C qd and Mdot - 2C is skew-symmetric", "[kernels
 TEST_CASE("Forward dynamics inverts the reference inverse dynamics", "[kernels][forward_dynamics]") {
   for (const auto& table : gendyn_test::all_models()) {
     DYNAMIC_SECTION("model " << table.name) {
-      REQUIRE(table.forward_dynamics != nullptr);
+      REQUIRE(table.has("forward_dynamics"));
       const auto model = gendyn::model::load_model(table.yaml_path);
       const ref::RefArm arm(model);
       const Gen gen{table};
@@ -210,7 +210,7 @@ TEST_CASE("Forward dynamics inverts the reference inverse dynamics", "[kernels][
         // The derivative kernel's own q̈ and M⁻¹.
         const int n = arm.dof;
         std::vector<double> qdd2(static_cast<std::size_t>(n), kNan), a(static_cast<std::size_t>(n * n), kNan), b(a), minv(a);
-        table.forward_dynamics_derivatives(q.data(), qd.data(), tau.data(), qdd2.data(), a.data(), b.data(), minv.data());
+        table["forward_dynamics_derivatives"](q.data(), qd.data(), tau.data(), qdd2.data(), a.data(), b.data(), minv.data());
         worst = std::max(worst, ref::rel_error(Eigen::Map<const VectorXd>(qdd2.data(), n), qdd));
         const MatrixXd Minv = ref::from_row_major(minv.data(), n, n);
         worst_minv = std::max(worst_minv, ref::rel_error(Minv * ref::mass_matrix(arm, q), MatrixXd::Identity(n, n)));
@@ -225,8 +225,8 @@ TEST_CASE("Forward dynamics inverts the reference inverse dynamics", "[kernels][
 TEST_CASE("Derivative kernels match finite differences", "[kernels][derivatives]") {
   for (const auto& table : gendyn_test::all_models()) {
     DYNAMIC_SECTION("model " << table.name) {
-      REQUIRE(table.inverse_dynamics_derivatives != nullptr);
-      REQUIRE(table.forward_dynamics_derivatives != nullptr);
+      REQUIRE(table.has("inverse_dynamics_derivatives"));
+      REQUIRE(table.has("forward_dynamics_derivatives"));
       const auto model = gendyn::model::load_model(table.yaml_path);
       const ref::RefArm arm(model);
       const Gen gen{table};
@@ -236,11 +236,11 @@ TEST_CASE("Derivative kernels match finite differences", "[kernels][derivatives]
       for (int s = 0; s < kStates; ++s) {
         const VectorXd q = sampler.q(), qd = smooth_qd(arm, sampler, 1e-3), qdd = sampler.qdd();
         std::vector<double> a(static_cast<std::size_t>(n * n), kNan), b(a);
-        table.inverse_dynamics_derivatives(q.data(), qd.data(), qdd.data(), a.data(), b.data());
+        table["inverse_dynamics_derivatives"](q.data(), qd.data(), qdd.data(), a.data(), b.data());
         const MatrixXd dtau_dq = ref::from_row_major(a.data(), n, n), dtau_dqd = ref::from_row_major(b.data(), n, n);
         const VectorXd tau = gen.id(q, qd, qdd);
         std::vector<double> qdd_out(static_cast<std::size_t>(n), kNan), c(a), e(a), minv(a);
-        table.forward_dynamics_derivatives(q.data(), qd.data(), tau.data(), qdd_out.data(), c.data(), e.data(), minv.data());
+        table["forward_dynamics_derivatives"](q.data(), qd.data(), tau.data(), qdd_out.data(), c.data(), e.data(), minv.data());
         const MatrixXd dqdd_dq = ref::from_row_major(c.data(), n, n), dqdd_dqd = ref::from_row_major(e.data(), n, n);
         MatrixXd fq(n, n), fqd(n, n), gq(n, n), gqd(n, n);
         for (int j = 0; j < n; ++j) {
@@ -317,8 +317,8 @@ TEST_CASE("closed-form IK: every shipped model named in the issue has one, and i
                                           "crs_arm", "crs_arm_heavy", "puma3_simplified", "ur3", "one_link_motor"};
   for (const auto& table : gendyn_test::all_models()) {
     DYNAMIC_SECTION("model " << table.name) {
-      if (required.count(table.name)) REQUIRE(table.inverse_kinematics != nullptr);
-      if (!table.inverse_kinematics) continue;
+      if (required.count(table.name)) REQUIRE(table.has("inverse_kinematics"));
+      if (!table.has("inverse_kinematics")) continue;
       const auto model = gendyn::model::load_model(table.yaml_path);
       const ref::RefArm arm(model);
       const int n = arm.dof;
@@ -333,7 +333,7 @@ TEST_CASE("closed-form IK: every shipped model named in the issue has one, and i
           for (int c = 0; c < 4; ++c) target[r * 4 + c] = pose(r, c);
         std::vector<double> sol(static_cast<std::size_t>(table.ik_solutions * n), kNan),
             reach(static_cast<std::size_t>(table.ik_solutions), kNan);
-        table.inverse_kinematics(target, sol.data(), reach.data());
+        table["inverse_kinematics"](target, sol.data(), reach.data());
         bool hit = false;
         for (int k = 0; k < table.ik_solutions; ++k) {
           const VectorXd q = Eigen::Map<const VectorXd>(sol.data() + k * n, n);

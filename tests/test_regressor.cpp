@@ -108,7 +108,7 @@ struct ParamArm {
 TEST_CASE("regressor: Y beta = tau, Y K is the full regressor, beta is minimal", "[kernels][regressor]") {
   for (const auto& table : gendyn_test::all_models()) {
     DYNAMIC_SECTION("model " << table.name) {
-      REQUIRE(table.regressor != nullptr);
+      REQUIRE(table.has("regressor"));
       const auto model = gendyn::model::load_model(table.yaml_path);
       const ref::RefArm arm(model);
       const int n = arm.dof, nb = table.num_base_params, P = table.num_full_params;
@@ -132,7 +132,7 @@ TEST_CASE("regressor: Y beta = tau, Y K is the full regressor, beta is minimal",
       for (int s = 0; s < states; ++s) {
         const VectorXd q = sampler.q(), qd = branch_qd(arm, sampler, s), qdd = sampler.qdd();
         std::vector<double> y(static_cast<std::size_t>(n * nb), std::numeric_limits<double>::quiet_NaN());
-        table.regressor(q.data(), qd.data(), qdd.data(), y.data());
+        table["regressor"](q.data(), qd.data(), qdd.data(), y.data());
         const MatrixXd Y = ref::from_row_major(y.data(), n, nb);
         const VectorXd tau = ref::inverse_dynamics(arm, q, qd, qdd);
         worst_tau = std::max(worst_tau, ref::rel_error(Y * Eigen::Map<const VectorXd>(beta.data(), nb), tau));
@@ -160,9 +160,9 @@ TEST_CASE("regressor: Y beta = tau, Y K is the full regressor, beta is minimal",
         // Slotine–Li's regressor: M q̈_r + C(q, q̇) q̇_r + G + F(q̇) with reference M, G and friction
         // and the generated C (checked against Ṁ and the reference's V elsewhere).
         const VectorXd v = sampler.qd(), a = sampler.qdd();
-        table.regressor_passivity(q.data(), qd.data(), v.data(), a.data(), y.data());
+        table["regressor_passivity"](q.data(), qd.data(), v.data(), a.data(), y.data());
         std::vector<double> c(static_cast<std::size_t>(n * n));
-        table.coriolis(q.data(), qd.data(), c.data());
+        table["coriolis"](q.data(), qd.data(), c.data());
         const VectorXd tau_sl = ref::mass_matrix(arm, q) * a + ref::from_row_major(c.data(), n, n) * v + ref::gravity(arm, q) + ref::friction(arm, qd);
         worst_sl = std::max(worst_sl, ref::rel_error(ref::from_row_major(y.data(), n, nb) * Eigen::Map<const VectorXd>(beta.data(), nb), tau_sl));
         w_base.middleRows(s * n, n) = Y;

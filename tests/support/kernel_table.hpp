@@ -4,10 +4,34 @@
 // (tests/support/model_tables.cpp.in); models with symbolic parameters are bound to their
 // nominal Params.
 
+#include <functional>
+#include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace gendyn_test {
+
+// One kernel through its model's kernel table, with the model's nominal Params: called with its
+// arrays in signature order, inputs and outputs alike.
+struct KernelFn {
+  std::string name;
+  std::vector<bool> output;  // per argument
+  std::function<void(const double* const* in, double* const* out)> call;
+  template <class... A>
+  void operator()(A*... args) const {
+    const double* all[] = {args...};
+    static_assert(sizeof...(A) > 0);
+    if (sizeof...(A) != output.size()) throw std::invalid_argument(name + ": wrong number of arguments");
+    std::vector<const double*> in;
+    std::vector<double*> out;
+    for (std::size_t i = 0; i < output.size(); ++i) {
+      if (output[i]) out.push_back(const_cast<double*>(all[i]));
+      else in.push_back(all[i]);
+    }
+    call(in.data(), out.data());
+  }
+};
 
 struct KernelTable {
   std::string name;       // the model's `name`
@@ -21,23 +45,13 @@ struct KernelTable {
                            double* tau) = nullptr;
   void (*mass_matrix)(const double* q, double* M) = nullptr;
   void (*gravity)(const double* q, double* G) = nullptr;
-  // Optional kernels (generated for every shipped model by default).
-  void (*jacobian)(const double* q, double* J) = nullptr;
-  void (*jacobian_tool)(const double* q, double* J) = nullptr;
-  void (*frame_jacobians)(const double* q, double* J) = nullptr;
-  void (*frame_jacobians_local)(const double* q, double* J) = nullptr;
-  void (*jacobian_dot)(const double* q, const double* qd, double* Jd, double* Jdqd) = nullptr;
-  void (*coriolis)(const double* q, const double* qd, double* C) = nullptr;
-  void (*forward_dynamics)(const double* q, const double* qd, const double* tau, double* qdd) = nullptr;
-  void (*inverse_dynamics_derivatives)(const double* q, const double* qd, const double* qdd, double* dtau_dq,
-                                       double* dtau_dqd) = nullptr;
-  void (*forward_dynamics_derivatives)(const double* q, const double* qd, const double* tau, double* qdd,
-                                       double* dqdd_dq, double* dqdd_dqd, double* Minv) = nullptr;
-  void (*regressor)(const double* q, const double* qd, const double* qdd, double* Y) = nullptr;
-  void (*regressor_passivity)(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y) = nullptr;
+  // Every generated kernel by name, from the model's kernel table (NAME::kKernelTable, written
+  // from gendyn's registry): `t["jacobian"](q, J)`, arguments in signature order.
+  const KernelFn& operator[](const std::string& kernel) const;
+  bool has(const std::string& kernel) const { return kernels.count(kernel) > 0; }
+  std::map<std::string, KernelFn> kernels;
   void (*base_parameters)(const double* pi, double* beta) = nullptr;
-  // Closed-form inverse kinematics (null when the generator found none).
-  void (*inverse_kinematics)(const double* target, double* q_sol, double* reach) = nullptr;
+  // Closed-form inverse kinematics (has("inverse_kinematics") when the generator found one).
   int ik_solutions = 0;
   bool ik_position_only = false;
   const bool* prismatic = nullptr;
