@@ -74,6 +74,7 @@ add_executable(gendyn_tests
   test_fuzz_regressions.cpp
   test_algorithms.cpp
   test_registry.cpp
+  test_tree_recursions.cpp
   seeds/test_report.cpp
   seeds/test_scara_ts80.cpp
   seeds/test_puma3_simplified.cpp

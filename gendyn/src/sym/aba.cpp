@@ -1,6 +1,7 @@
 #include "gendyn/sym/aba.hpp"
 
 #include <array>
+#include <stdexcept>
 
 #include "gendyn/sym/lower.hpp"
 
@@ -98,6 +99,8 @@ class Alg {
 
 std::vector<ir::NodeId> articulated_body(const Derivation& d, ir::Graph& g, const std::vector<ir::NodeId>& applied) {
   const std::size_t n = d.chain.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (d.chain[i].parent != static_cast<int>(i) - 1) throw std::logic_error("articulated_body: serial chains only");
   Alg A(g);
   auto L = [&](const GiNaC::ex& e) { return lower_expr(d, e, g); };
   std::vector<Mat6> X(n), IA(n);

@@ -2,6 +2,8 @@
 
 #include "gendyn/sym/spatial.hpp"
 
+#include <stdexcept>
+
 namespace gendyn::sym {
 
 GiNaC::matrix crba(const std::vector<ChainLink>& chain) {
@@ -9,10 +11,12 @@ GiNaC::matrix crba(const std::vector<ChainLink>& chain) {
   std::vector<Frame> X(n);
   std::vector<Body> c(n);
   for (std::size_t i = 0; i < n; ++i) {
+    if (chain[i].parent >= static_cast<int>(i)) throw std::logic_error("crba: a link before its parent");
     X[i] = step_of(chain[i]);
     c[i] = body_of(chain[i]);
   }
-  for (std::size_t k = n; k-- > 1;) accumulate(c[k - 1], moved(c[k], X[k]));  // fold body k into its parent k-1
+  for (std::size_t k = n; k-- > 0;)  // fold body k into its parent
+    if (chain[k].parent >= 0) accumulate(c[static_cast<std::size_t>(chain[k].parent)], moved(c[k], X[k]));
   GiNaC::matrix M(static_cast<unsigned>(n), static_cast<unsigned>(n));
   for (std::size_t i = 0; i < n; ++i) {
     // The force and moment (about F_i's origin) that a unit acceleration of joint i needs.
@@ -26,13 +30,16 @@ GiNaC::matrix crba(const std::vector<ChainLink>& chain) {
     }
     auto ui = static_cast<unsigned>(i);
     M(ui, ui) = chain[i].revolute ? nm[2] : f[2];
-    for (std::size_t j = i; j-- > 0;) {
-      const Frame& Xj = X[j + 1];
-      f = mul(Xj.R, f);
-      nm = add(mul(Xj.R, nm), cross(Xj.p, f));
+    // Seen from each ancestor j in turn: through the step of the link below it on the path.
+    for (std::size_t below = i; chain[below].parent >= 0;) {
+      const Frame& Xb = X[below];
+      f = mul(Xb.R, f);
+      nm = add(mul(Xb.R, nm), cross(Xb.p, f));
+      const auto j = static_cast<std::size_t>(chain[below].parent);
       auto uj = static_cast<unsigned>(j);
       M(uj, ui) = chain[j].revolute ? nm[2] : f[2];
       M(ui, uj) = M(uj, ui);
+      below = j;
     }
   }
   return M;

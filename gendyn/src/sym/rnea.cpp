@@ -1,14 +1,23 @@
 #include "gendyn/sym/rnea.hpp"
 
+#include <stdexcept>
+
 namespace gendyn::sym {
 
 Vec rnea(const std::vector<ChainLink>& chain, const Frame& tip, const Vec& qd, const Vec& qdd, const V3& a0, const V3& f_tip,
-         const V3& n_tip) {
+         const V3& n_tip, int tip_link) {
   const std::size_t n = chain.size();
+  const auto tool = static_cast<std::size_t>(tip_link < 0 ? static_cast<int>(n) - 1 : tip_link);
   std::vector<V3> w(n), wd(n), a(n), f(n), nn(n);
-  std::vector<Frame> X(n);  // F_{i-1} -> F_i
-  V3 w_prev{0, 0, 0}, wd_prev{0, 0, 0}, a_prev = a0;
+  std::vector<Frame> X(n);  // parent's F -> F_i
+  const V3 zero{0, 0, 0};
   for (std::size_t i = 0; i < n; ++i) {
+    const int parent = chain[i].parent;
+    if (parent >= static_cast<int>(i)) throw std::logic_error("rnea: a link before its parent");
+    const auto up = static_cast<std::size_t>(parent);
+    const V3& w_prev = parent < 0 ? zero : w[up];
+    const V3& wd_prev = parent < 0 ? zero : wd[up];
+    const V3& a_prev = parent < 0 ? a0 : a[up];
     X[i] = step_of(chain[i]);
     const Body b = body_of(chain[i]);
     const M3& R = X[i].R;
@@ -28,22 +37,25 @@ Vec rnea(const std::vector<ChainLink>& chain, const Frame& tip, const Vec& qd, c
     const V3& h = b.h;
     f[i] = add(add(scale(b.m, a[i]), cross(wd[i], h)), cross(w[i], cross(w[i], h)));
     nn[i] = add(add(mul(b.I, wd[i]), cross(w[i], mul(b.I, w[i]))), cross(h, a[i]));
-    w_prev = w[i];
-    wd_prev = wd[i];
-    a_prev = a[i];
+  }
+  // Inward: each link's own force plus what its children (and the tool) hand it, about F_i.
+  std::vector<V3> ft(n, zero), nt(n, zero);
+  {
+    const V3 f_tool = mul(tip.R, f_tip);  // the tool wrench seen from the tool link's F
+    ft[tool] = f_tool;
+    nt[tool] = add(mul(tip.R, n_tip), cross(tip.p, f_tool));
   }
   Vec tau(n);
-  // The tip: the tool wrench seen from F_n.
-  V3 f_next = mul(tip.R, f_tip);
-  V3 n_next = add(mul(tip.R, n_tip), cross(tip.p, f_next));
   for (std::size_t k = n; k-- > 0;) {
-    V3 ft = add(f[k], f_next);
-    V3 nt = add(nn[k], n_next);
-    tau[k] = chain[k].revolute ? nt[2] : ft[2];
-    if (k > 0) {
+    ft[k] = add(f[k], ft[k]);
+    nt[k] = add(nn[k], nt[k]);
+    tau[k] = chain[k].revolute ? nt[k][2] : ft[k][2];
+    if (chain[k].parent >= 0) {
+      const auto up = static_cast<std::size_t>(chain[k].parent);
       const Frame& Xk = X[k];
-      f_next = mul(Xk.R, ft);
-      n_next = add(mul(Xk.R, nt), cross(Xk.p, f_next));
+      const V3 fp = mul(Xk.R, ft[k]);
+      ft[up] = add(ft[up], fp);
+      nt[up] = add(nt[up], add(mul(Xk.R, nt[k]), cross(Xk.p, fp)));
     }
   }
   return tau;

@@ -2,7 +2,9 @@
 // Composite rigid body algorithm: the joint-space mass matrix M column by column from the
 // composite inertia of the subtree beyond each joint, propagated inward like a force. Cheaper
 // than one Newton–Euler pass per column because the composite inertias are shared by every
-// column. On a serial chain the subtree beyond joint i is links i..n, folded tip to base.
+// column. Links are folded into their parents tip to base (on a serial chain the subtree beyond
+// joint i is links i..n); a column has entries only for joint i and its ancestors, the others
+// are structurally zero (joints on different branches of a tree) and cost nothing.
 
 #include <vector>
 
@@ -10,7 +12,8 @@
 
 namespace gendyn::sym {
 
-// The rigid-body mass matrix of `chain` (n x n, symmetric); rotor inertia is not included.
+// The rigid-body mass matrix of `chain` (n x n, symmetric; links in topological order, see
+// ChainLink); rotor inertia is not included.
 GiNaC::matrix crba(const std::vector<ChainLink>& chain);
 
 }  // namespace gendyn::sym

@@ -36,10 +36,13 @@ struct FrictionEx {
 using Vec = std::vector<GiNaC::ex>;
 
 // One joint of the chain as the recursive algorithms see it: joint frame F_i (z = the joint axis,
-// motion about or along z) relative to F_{i-1}, and link i's inertial data in F_i about its origin
-// (after regrouping when it was asked for).
+// motion about or along z) relative to its parent's frame, and link i's inertial data in F_i about
+// its origin (after regrouping when it was asked for). The recursions (crba, rnea) take the links
+// of a tree in topological order (every parent before its children); a serial chain is the tree
+// whose link i hangs from link i-1.
 struct ChainLink {
-  GiNaC::matrix R{3, 3}, p{3, 1};  // F_i's rotation and origin in F_{i-1}
+  int parent = -1;                 // the link this one hangs from (its index; -1: the base)
+  GiNaC::matrix R{3, 3}, p{3, 1};  // F_i's rotation and origin in the parent's frame (F_{i-1})
   GiNaC::ex mass;
   GiNaC::matrix h{3, 1}, I{3, 3};  // first moment m·c, inertia about the F_i origin
   bool revolute = true;
