@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <functional>
 #include <map>
+#include <optional>
 #include <unordered_map>
 
 
@@ -29,6 +30,15 @@ bool take_pair(std::vector<NodeId>& list, NodeId a, NodeId b) {
   return true;
 }
 
+// The pairs of one operand list, each once (a pair that occurs twice in a list counts once).
+void unique_pairs(const std::vector<NodeId>& a, std::vector<std::uint64_t>& out) {
+  out.clear();
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = i + 1; j < a.size(); ++j) out.push_back(pair_key(a[i], a[j]));
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
 }  // namespace
 
 ir::Kernel cse_pairs(const ir::Kernel& in) {
@@ -40,56 +50,92 @@ ir::Kernel cse_pairs(const ir::Kernel& in) {
     const ir::Node& n = g.node(id);
     if ((n.op == Op::kAdd || n.op == Op::kMul) && n.args.size() >= 3) lists[id] = n.args;
   }
-  for (;;) {
-    // Per operation kind, in how many lists each unordered operand pair occurs.
-    std::unordered_map<std::uint64_t, int> count[2];
-    std::vector<std::uint64_t> seen;
-    for (const auto& [id, a] : lists) {
-      if (a.size() < 3) continue;  // a binary operation has nothing left to share
-      int kind = g.node(id).op == Op::kAdd ? 0 : 1;
-      seen.clear();
-      for (std::size_t i = 0; i < a.size(); ++i)
-        for (std::size_t j = i + 1; j < a.size(); ++j) seen.push_back(pair_key(a[i], a[j]));
-      std::sort(seen.begin(), seen.end());
-      seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
-      for (auto k : seen) ++count[kind][k];
+  // Per operation kind, in how many lists each unordered operand pair occurs, kept up to date as
+  // lists change (only the lists an extraction touches are recounted), and the lists each operand
+  // occurs in (entries may be stale: checked when used).
+  std::unordered_map<std::uint64_t, int> count[2];
+  std::unordered_map<NodeId, std::vector<NodeId>> occurs;
+  auto kind_of = [&](NodeId list) { return g.node(list).op == Op::kAdd ? 0 : 1; };
+  // The candidates, best first: most frequent; among equally frequent ones, by a hash of the
+  // pair's structure and, should two pairs share it, by their structure (kind, then the operands
+  // in structural order): never by node ids or the hash table's iteration order. Entries are
+  // pushed whenever a count changes to 2 or more and dropped when popped stale (its count has
+  // changed since).
+  struct Candidate {
+    int count;
+    std::uint64_t hash;
+    int kind;
+    std::uint64_t key;
+  };
+  auto ordered = [&](std::uint64_t k) {
+    NodeId a = static_cast<NodeId>(k >> 32), b = static_cast<NodeId>(k & 0xffffffffu);
+    return g.structural_less(b, a) ? std::pair{b, a} : std::pair{a, b};
+  };
+  auto worse = [&](const Candidate& x, const Candidate& y) {  // x after y
+    if (x.count != y.count) return x.count < y.count;
+    if (x.hash != y.hash) return x.hash > y.hash;
+    if (x.kind != y.kind) return x.kind > y.kind;
+    if (x.key == y.key) return false;
+    const auto [a, b] = ordered(x.key);
+    const auto [c, d] = ordered(y.key);
+    if (int r = g.structural_compare(a, c)) return r > 0;
+    return g.structural_compare(b, d) > 0;
+  };
+  std::vector<Candidate> heap;
+  auto push = [&](int kind, std::uint64_t k, int c) {
+    if (c < 2) return;
+    NodeId a = static_cast<NodeId>(k >> 32), b = static_cast<NodeId>(k & 0xffffffffu);
+    std::uint64_t ha = g.shash(a), hb = g.shash(b);
+    std::uint64_t h = (std::min(ha, hb) * 0x9E3779B97F4A7C15ull) ^ std::max(ha, hb) ^ static_cast<std::uint64_t>(kind);
+    heap.push_back({c, h, kind, k});
+    std::push_heap(heap.begin(), heap.end(), worse);
+  };
+  std::vector<std::uint64_t> pairs;
+  auto count_list = [&](NodeId id, const std::vector<NodeId>& list, int delta) {
+    if (list.size() < 3) return;  // a binary operation has nothing left to share
+    const int kind = kind_of(id);
+    unique_pairs(list, pairs);
+    for (std::uint64_t k : pairs) {
+      int& c = count[kind][k];
+      c += delta;
+      push(kind, k, c);
     }
-    // The most frequent pair; among equally frequent ones, by a hash of the pair's structure and,
-    // should two pairs share it, by their structure (kind, then the operands in structural order):
-    // never by node ids or the hash table's iteration order.
-    int best_kind = -1, best_count = 1;
-    std::uint64_t best = 0, best_hash = 0;
-    auto ordered = [&](std::uint64_t k) {
-      NodeId a = static_cast<NodeId>(k >> 32), b = static_cast<NodeId>(k & 0xffffffffu);
-      return g.structural_less(b, a) ? std::pair{b, a} : std::pair{a, b};
-    };
-    auto structurally_before = [&](int kind, std::uint64_t k) {
-      if (kind != best_kind) return kind < best_kind;
-      const auto [a, b] = ordered(k);
-      const auto [x, y] = ordered(best);
-      if (int c = g.structural_compare(a, x)) return c < 0;
-      return g.structural_compare(b, y) < 0;
-    };
-    for (int kind = 0; kind < 2; ++kind)
-      for (const auto& [k, c] : count[kind]) {
-        NodeId a = static_cast<NodeId>(k >> 32), b = static_cast<NodeId>(k & 0xffffffffu);
-        std::uint64_t ha = g.shash(a), hb = g.shash(b);
-        std::uint64_t h = (std::min(ha, hb) * 0x9E3779B97F4A7C15ull) ^ std::max(ha, hb) ^ static_cast<std::uint64_t>(kind);
-        if (c > best_count || (c == best_count && (h < best_hash || (h == best_hash && structurally_before(kind, k))))) {
-          best_kind = kind;
-          best_count = c;
-          best = k;
-          best_hash = h;
-        }
+  };
+  for (const auto& [id, list] : lists) {
+    count_list(id, list, +1);
+    for (NodeId x : list) occurs[x].push_back(id);
+  }
+  for (;;) {
+    std::optional<Candidate> best;
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end(), worse);
+      const Candidate c = heap.back();
+      heap.pop_back();
+      auto it = count[c.kind].find(c.key);
+      if (it != count[c.kind].end() && it->second == c.count) {
+        best = c;
+        break;
       }
-    if (best_kind < 0) break;
-    const auto [a, b] = ordered(best);
-    Op op = best_kind == 0 ? Op::kAdd : Op::kMul;
+    }
+    if (!best) break;
+    const auto [a, b] = ordered(best->key);
+    Op op = best->kind == 0 ? Op::kAdd : Op::kMul;
     std::vector<NodeId> ab{a, b};
     NodeId pair = g.make(op, ab);
-    for (auto& [id, list] : lists) {
+    // Every list of that kind holding both operands (each once: occurs may repeat a list).
+    std::vector<NodeId> touched = occurs[a];
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    for (NodeId id : touched) {
+      std::vector<NodeId>& list = lists.at(id);
       if (list.size() < 3 || g.node(id).op != op) continue;
-      if (take_pair(list, a, b)) list.push_back(pair);
+      std::vector<NodeId> next = list;
+      if (!take_pair(next, a, b)) continue;
+      next.push_back(pair);
+      count_list(id, list, -1);
+      list = std::move(next);
+      count_list(id, list, +1);
+      occurs[pair].push_back(id);
     }
   }
   // Rebuild a clean graph from the outputs, reading the rewritten operand lists.
