@@ -108,6 +108,12 @@ struct Motor {
 
 struct Joint {
   std::string name;
+  // The joint whose link this joint's parent link is (its index; -1: the base; kPreviousJoint, the
+  // default: the joint before it, as in a serial chain). Joints are listed parents first; a
+  // kinematic tree (URDF --tree) has joints whose parent is an earlier one. Read it through
+  // RobotModel::parent().
+  static constexpr int kPreviousJoint = -2;
+  int parent = kPreviousJoint;
   JointType type = JointType::kRevolute;
   Dh dh;  // with JointGeometry::kOrigin only dh.offset is used
   JointGeometry geometry = JointGeometry::kDh;
@@ -138,6 +144,7 @@ struct Tool {
   bool has_rotation = false;    // URDF: the composed rotation itself (as JointOrigin)
   Rotation rotation{};
   std::string name = "tool";    // the frame's name in kFrameNames (URDF: the tool link)
+  int link = 0;  // the link frame it is fixed to (1-based, as NamedFrame::link); 0: the last one
 };
 
 // A frame rigidly attached to the chain (a URDF link merged into a moving link or the base, e.g.
@@ -170,6 +177,19 @@ struct RobotModel {
   std::vector<std::string> kernels;  // then: the optional kernels it asks for
 
   int dof() const { return static_cast<int>(joints.size()); }
+  // Joint i's parent joint (-1: the base).
+  int parent(std::size_t i) const {
+    const int p = joints[i].parent;
+    return p == Joint::kPreviousJoint ? static_cast<int>(i) - 1 : p;
+  }
+  // Some joint's parent is not the joint before it (a kinematic tree).
+  bool is_tree() const {
+    for (std::size_t i = 0; i < joints.size(); ++i)
+      if (parent(i) != static_cast<int>(i) - 1) return true;
+    return false;
+  }
+  // The link frame the tool is fixed to (1-based).
+  int tool_link() const { return tool.link > 0 ? tool.link : dof(); }
   bool coupled() const {
     for (const auto& j : joints)
       if (j.coupling.master >= 0 || !j.coupling.plus.empty()) return true;
