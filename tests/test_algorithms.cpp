@@ -372,10 +372,10 @@ TEST_CASE("jacobians: linear rows are the derivative of the frame origin, angula
     std::vector<int> frames, jacs;
     for (std::size_t k = 0; k < s.fl.frames.size(); ++k) {
       frames.push_back(p.add(s.fl.frames[k]));
-      jacs.push_back(p.add(sym::point_jacobian(s.fl.axes, s.g.revolute, s.fl.frames[k], s.fl.moved_by[k])));
+      jacs.push_back(p.add(sym::point_jacobian(s.fl.axes, s.g.revolute, s.fl.frames[k], sym::moving_joints(s.g, s.fl.link_of[k]))));
     }
     const std::size_t tool = static_cast<std::size_t>(s.nf);
-    const sym::ToolJacobians tj = sym::tool_jacobians(s.fl.axes, s.g.revolute, s.fl.frames[tool]);
+    const sym::ToolJacobians tj = sym::tool_jacobians(s.fl.axes, s.g.revolute, s.fl.frames[tool], sym::moving_joints(s.g, static_cast<int>(s.g.tool_link)));
     const int jb = p.add(tj.base), jt = p.add(tj.tool);
     Sampler smp(s.m, 0x6a61636fULL);
     const int n = s.nf;
@@ -454,7 +454,7 @@ TEST_CASE("rnea: agrees with the numeric reference (gravity, base acceleration, 
     const int tau = p.add(sym::rnea(chain, s.tip, s.qd_ex(), s.qdd_ex(), s.a0, s.f, s.n));
     const int G = p.add(sym::rnea(chain, s.tip, zero, zero, s.minus_g(), kZero3, kZero3));
     const int W = p.add(sym::rnea(chain, s.tip, zero, zero, kZero3, s.f, s.n));
-    const int Jt = p.add(sym::tool_jacobians(s.fl.axes, s.g.revolute, s.fl.frames[static_cast<std::size_t>(s.nf)]).tool);
+    const int Jt = p.add(sym::tool_jacobians(s.fl.axes, s.g.revolute, s.fl.frames[static_cast<std::size_t>(s.nf)], sym::moving_joints(s.g, static_cast<int>(s.g.tool_link))).tool);
     Sampler smp(s.m, 0x726e6561ULL);
     for (int k = 0; k < kStates; ++k) {
       State st = smp.next();

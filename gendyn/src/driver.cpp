@@ -386,7 +386,10 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     ks["regressor_passivity"] = std::move(rg.passivity);
     ks.base = std::move(rg.base);
   }
-  if (opt.kernels.count("inverse_kinematics") && !d.coupled) {
+  if (opt.kernels.count("inverse_kinematics") && d.tree)
+    r.notes.push_back(m.name + ": a kinematic tree: no closed-form inverse kinematics (use the numerical solver on the generated "
+                               "frame Jacobians)");
+  if (opt.kernels.count("inverse_kinematics") && !d.coupled && !d.tree) {
     // The search makes GiNaC symbols of its own; since the lowering does not depend on GiNaC's term
     // order, they change nothing in the kernels above.
     sym::IkPlan plan;

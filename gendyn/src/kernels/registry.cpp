@@ -149,7 +149,8 @@ const std::vector<KernelSpec>& kernel_registry() {
               "// cheaper of the two as forward_dynamics).",
        .lower = sym::lower_forward_dynamics_aba,
        .alternative_of = "forward_dynamics",
-       .independent_joints = true},
+       .independent_joints = true,
+       .chain_only = true},
       {.name = "regressor",
        .family = "regressor",
        .args = {{"q", false, "kDof"},
@@ -177,7 +178,8 @@ const std::vector<KernelSpec>& kernel_registry() {
               "// reach[k] < 0 when candidate k's branch cannot reach it (the smallest normalised discriminant\n"
               "// on its way: sin^2 of each acos step's angle, b^2 - 4ac over b^2 of a quadratic; 1 if none).",
        .inertia = false,
-       .independent_joints = true},
+       .independent_joints = true,
+       .chain_only = true},
   };
   // clang-format on
   return kRegistry;

@@ -27,6 +27,7 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
   const int n = static_cast<int>(ind.size());
   d.dof = n;
   d.coupled = m.coupled();
+  d.tree = m.is_tree();
   for (int k = 0; k < n; ++k) {
     const std::string jn = m.joints[static_cast<std::size_t>(ind[static_cast<std::size_t>(k)])].name;
     d.q.push_back(t.input_symbol(ir::InputKind::kQ, k, jn, "q[" + std::to_string(k) + "]"));
@@ -49,10 +50,11 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
 
   // Transform list, and the Jacobian of every frame of it: link frames, the tool, the named frames.
   const FrameList fl = frame_list(t, g);
-  ToolJacobians tj = tool_jacobians(fl.axes, g.revolute, fl.frames[static_cast<std::size_t>(nf)]);
+  ToolJacobians tj = tool_jacobians(fl.axes, g.revolute, fl.frames[static_cast<std::size_t>(nf)], moving_joints(g, static_cast<int>(g.tool_link)));
   d.J = tj.base;
   d.J_tool = tj.tool;
-  for (std::size_t k = 0; k < fl.frames.size(); ++k) d.J_frames.push_back(point_jacobian(fl.axes, g.revolute, fl.frames[k], fl.moved_by[k]));
+  for (std::size_t k = 0; k < fl.frames.size(); ++k)
+    d.J_frames.push_back(point_jacobian(fl.axes, g.revolute, fl.frames[k], moving_joints(g, fl.link_of[k])));
   for (const Frame& f : fl.frames) d.transforms.push_back(to_matrix(f));
   for (std::size_t i = 0; i < static_cast<std::size_t>(nf); ++i) {
     d.pre.push_back(to_matrix(g.pre[i]));
@@ -75,13 +77,14 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
     auto u = static_cast<unsigned>(i);
     d.M(u, u) = d.M(u, u) + in.rotor[static_cast<std::size_t>(i)];
   }
-  // The tip: the tool wrench is seen from F_n through post_n · tool.
-  const Frame tip = compose(g.post[static_cast<std::size_t>(nf - 1)], g.tool);
-  d.V = rnea(d.chain, tip, qf.qd, zero, z3, z3, z3);
-  d.G = rnea(d.chain, tip, zero, zero, minus_g, z3, z3);
-  d.F_wrench = rnea(d.chain, tip, zero, zero, z3, fe, me);
-  d.F_base = rnea(d.chain, tip, zero, zero, ba, z3, z3);
-  d.tau = rnea(d.chain, tip, qf.qd, qf.qdd, minus_g, z3, z3);
+  // The tip: the tool wrench is seen from the tool link's F through its post · tool.
+  const Frame tip = compose(g.post[g.tool_link], g.tool);
+  const int tl = static_cast<int>(g.tool_link);
+  d.V = rnea(d.chain, tip, qf.qd, zero, z3, z3, z3, tl);
+  d.G = rnea(d.chain, tip, zero, zero, minus_g, z3, z3, tl);
+  d.F_wrench = rnea(d.chain, tip, zero, zero, z3, fe, me, tl);
+  d.F_base = rnea(d.chain, tip, zero, zero, ba, z3, z3, tl);
+  d.tau = rnea(d.chain, tip, qf.qd, qf.qdd, minus_g, z3, z3, tl);
   for (int i = 0; i < nf; ++i) d.tau[static_cast<std::size_t>(i)] += in.rotor[static_cast<std::size_t>(i)] * qf.qdd[static_cast<std::size_t>(i)];
   if (d.coupled) project(d, qf.G);
 

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 namespace gendyn::sym {
@@ -87,6 +88,10 @@ ChainGeometry chain_geometry(SymbolTable& t, const std::vector<ex>& q) {
     const model::Joint& j = m.joints[i];
     const bool rev = j.type == model::JointType::kRevolute;
     g.revolute.push_back(rev);
+    g.parent.push_back(m.parent(i));
+    if (g.parent.back() >= static_cast<int>(i) || g.parent.back() < -1) throw std::logic_error("derive: a joint listed before its parent");
+    if (g.parent.back() != static_cast<int>(i) - 1 && j.geometry != model::JointGeometry::kOrigin)
+      throw std::logic_error("derive: a branch of DH joints (trees need explicit origins)");
     if (j.geometry == model::JointGeometry::kOrigin) {
       origin_geometry(t, g, q[i], j, rev);
       continue;
@@ -127,6 +132,7 @@ ChainGeometry chain_geometry(SymbolTable& t, const std::vector<ex>& q) {
       }
     }
   }
+  g.tool_link = static_cast<std::size_t>(m.tool_link() - 1);
   // Tool: xyz then R = Rz(yaw) Ry(pitch) Rx(roll), or the rotation itself (URDF).
   const V3 tool_p{t.field(m.tool.xyz[0], "tool.x"), t.field(m.tool.xyz[1], "tool.y"), t.field(m.tool.xyz[2], "tool.z")};
   if (m.tool.has_rotation) {
@@ -147,23 +153,28 @@ ChainGeometry chain_geometry(SymbolTable& t, const std::vector<ex>& q) {
 }
 
 Frame joint_step(const ChainGeometry& g, std::size_t i) {
-  Frame prevB = i == 0 ? identity_frame() : g.post[i - 1];
+  Frame prevB = g.parent[i] < 0 ? identity_frame() : g.post[static_cast<std::size_t>(g.parent[i])];
   return compose(compose(prevB, g.pre[i]), g.motion[i]);
+}
+
+std::vector<bool> moving_joints(const ChainGeometry& g, int link) {
+  std::vector<bool> r(g.parent.size(), false);
+  for (int j = link; j >= 0; j = g.parent[static_cast<std::size_t>(j)]) r[static_cast<std::size_t>(j)] = true;
+  return r;
 }
 
 FrameList frame_list(SymbolTable& t, const ChainGeometry& g) {
   const model::RobotModel& m = t.model();
   const std::size_t nf = g.pre.size();
   FrameList l;
-  Frame T = identity_frame();
   for (std::size_t i = 0; i < nf; ++i) {
+    const Frame T = g.parent[i] < 0 ? identity_frame() : l.frames[static_cast<std::size_t>(g.parent[i])];
     l.axes.push_back(compose(T, g.pre[i]));
-    T = compose(compose(l.axes.back(), g.motion[i]), g.post[i]);
-    l.frames.push_back(T);
-    l.moved_by.push_back(static_cast<int>(i) + 1);
+    l.frames.push_back(compose(compose(l.axes.back(), g.motion[i]), g.post[i]));
+    l.link_of.push_back(static_cast<int>(i));
   }
-  l.frames.push_back(compose(T, g.tool));
-  l.moved_by.push_back(static_cast<int>(nf));
+  l.frames.push_back(compose(l.frames[g.tool_link], g.tool));
+  l.link_of.push_back(static_cast<int>(g.tool_link));
   for (const model::NamedFrame& f : m.frames) {
     M3 R;
     for (int r = 0; r < 3; ++r)
@@ -172,7 +183,7 @@ FrameList frame_list(SymbolTable& t, const ChainGeometry& g) {
     const V3 p{t.offset_entry(f.xyz[0], f.name + ".x"), t.offset_entry(f.xyz[1], f.name + ".y"), t.offset_entry(f.xyz[2], f.name + ".z")};
     const Frame base = f.link == 0 ? identity_frame() : l.frames[static_cast<std::size_t>(f.link - 1)];
     l.frames.push_back(compose(base, Frame{R, p}));
-    l.moved_by.push_back(f.link);
+    l.link_of.push_back(f.link - 1);
   }
   return l;
 }

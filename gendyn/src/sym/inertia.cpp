@@ -73,7 +73,7 @@ std::vector<ChainLink> chain_links(const ChainGeometry& g, const LinkInertia& in
   std::vector<ChainLink> chain;
   for (std::size_t i = 0; i < g.pre.size(); ++i) {
     ChainLink c;
-    c.parent = static_cast<int>(i) - 1;
+    c.parent = g.parent[i];
     Frame X = joint_step(g, i);
     const Body& b = in.body[i];
     for (unsigned r = 0; r < 3; ++r) {

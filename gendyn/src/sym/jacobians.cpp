@@ -4,10 +4,12 @@ namespace gendyn::sym {
 
 using GiNaC::ex;
 
-GiNaC::matrix point_jacobian(const std::vector<Frame>& axes, const std::vector<bool>& revolute, const Frame& f, int joints) {
+GiNaC::matrix point_jacobian(const std::vector<Frame>& axes, const std::vector<bool>& revolute, const Frame& f,
+                             const std::vector<bool>& moving) {
   const auto n = static_cast<unsigned>(axes.size());
   GiNaC::matrix J(6, n);
-  for (unsigned i = 0; i < n && static_cast<int>(i) < joints; ++i) {
+  for (unsigned i = 0; i < n; ++i) {
+    if (!moving[i]) continue;
     const Frame& a = axes[i];
     V3 z{a.R[0][2], a.R[1][2], a.R[2][2]};
     V3 v = revolute[i] ? cross(z, V3{f.p[0] - a.p[0], f.p[1] - a.p[1], f.p[2] - a.p[2]}) : z;
@@ -20,10 +22,12 @@ GiNaC::matrix point_jacobian(const std::vector<Frame>& axes, const std::vector<b
 }
 
 // The tool-axes columns are the base-axes ones rotated by the tool's Rᵀ.
-ToolJacobians tool_jacobians(const std::vector<Frame>& axes, const std::vector<bool>& revolute, const Frame& tool) {
+ToolJacobians tool_jacobians(const std::vector<Frame>& axes, const std::vector<bool>& revolute, const Frame& tool,
+                             const std::vector<bool>& moving) {
   const auto n = static_cast<unsigned>(axes.size());
   ToolJacobians r{GiNaC::matrix(6, n), GiNaC::matrix(6, n)};
   for (unsigned i = 0; i < n; ++i) {
+    if (!moving[i]) continue;
     const Frame& a = axes[i];
     V3 z{a.R[0][2], a.R[1][2], a.R[2][2]};
     V3 v = z, w{0, 0, 0};

@@ -254,6 +254,7 @@ kernels::KernelSet lower(const Derivation& d, const LowerOptions& opt) {
     const char* chosen_as = s.alternative_of ? s.alternative_of : s.selected_with ? s.selected_with : s.name;
     if (!s.core && !opt.kernels.count(chosen_as)) continue;
     if (s.independent_joints && d.coupled) continue;
+    if (s.chain_only && d.tree) continue;
     ir::Kernel& k = ks[s.name];
     k.name = s.name;
     KernelBuilder b(d, opt, k);

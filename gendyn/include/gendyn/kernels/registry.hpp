@@ -53,6 +53,7 @@ struct KernelSpec {
   // Set: chosen with that kernel (--kernels names that one) and built with it.
   const char* selected_with = nullptr;
   bool independent_joints = false;  // not built when the chain has coupled (mimic) joints
+  bool chain_only = false;          // not built for a kinematic tree
   const char* eigen = nullptr;      // the Eigen overload's result type (Vector, Matrix, Jacobian), if any
   bool frame_blocks = false;        // the output holds kFrames blocks, one per frame (for comments)
 };

@@ -53,6 +53,8 @@ struct Derivation {
   int dof = 0;         // independent coordinates (the kernels' q)
   bool coupled = false;  // some chain joints are coupled (mimic): chain, pre, post, offset have more
                          // joints than dof; the articulated-body algorithm and IK do not apply
+  bool tree = false;     // the joints form a tree (ChainLink::parent): no articulated-body kernel
+                         // and no closed-form IK (serial chains only, for now)
   // base->link frame 1..n (every chain joint), then the tool, then the model's named frames; 4x4
   std::vector<GiNaC::matrix> transforms;
   GiNaC::matrix M;                         // n x n, reflected rotor inertia included

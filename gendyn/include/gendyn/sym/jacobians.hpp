@@ -11,15 +11,18 @@
 
 namespace gendyn::sym {
 
-// Base-axes Jacobian of frame f's origin, moved by the first `joints` joints only (the other
-// columns are zero).
-GiNaC::matrix point_jacobian(const std::vector<Frame>& axes, const std::vector<bool>& revolute, const Frame& f, int joints);
+// Base-axes Jacobian of frame f's origin, moved by the joints `moving` marks only (the frame's
+// link and its ancestors, frames.hpp's moving_joints; the other columns are zero).
+GiNaC::matrix point_jacobian(const std::vector<Frame>& axes, const std::vector<bool>& revolute, const Frame& f,
+                             const std::vector<bool>& moving);
 
 struct ToolJacobians {
   GiNaC::matrix base, tool;  // in base axes, and in the tool frame's own axes
 };
 
-// The tool frame's Jacobian (every joint moves it), in base and in tool axes.
-ToolJacobians tool_jacobians(const std::vector<Frame>& axes, const std::vector<bool>& revolute, const Frame& tool);
+// The tool frame's Jacobian (moved by the joints `moving` marks: on a chain, every joint), in base
+// and in tool axes.
+ToolJacobians tool_jacobians(const std::vector<Frame>& axes, const std::vector<bool>& revolute, const Frame& tool,
+                             const std::vector<bool>& moving);
 
 }  // namespace gendyn::sym
