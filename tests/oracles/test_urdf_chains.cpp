@@ -229,14 +229,18 @@ UrdfChain urdf_chain(const std::string& file, const model::RobotModel& m, const 
     if (is_moving(*j)) c.moving.push_back(name);
   const int nf = m.dof();
   REQUIRE(nf > 0);
-  // Walk up from the last chain link: its moving joints, reversed, are the chain (joint names in
-  // the model may be sanitized, so they are matched by position along the chain).
-  urdf::LinkConstSharedPtr l = c.u->getLink(m.links.back().name);
-  REQUIRE(l != nullptr);
-  std::vector<std::string> up;
-  for (; l->parent_joint; l = c.u->getLink(l->parent_joint->parent_link_name))
-    if (is_moving(*l->parent_joint)) up.push_back(l->parent_joint->name);
-  c.chain.assign(up.rbegin(), up.rend());
+  // The model's joint i is the file's joint whose child is link i (joint names in the model may
+  // be sanitized, link names are not): for a chain the path up from its last link, for a tree
+  // (LoadOptions::tree) every moving joint.
+  for (int i = 0; i < nf; ++i) {
+    const std::string& link = m.links[static_cast<std::size_t>(i)].name;
+    std::string joint;
+    for (const auto& [name, j] : c.u->joints_)
+      if (j->child_link_name == link) joint = name;
+    INFO("model link " << link);
+    REQUIRE(!joint.empty());
+    c.chain.push_back(joint);
+  }
   REQUIRE(static_cast<int>(c.chain.size()) == nf);
   std::map<std::string, int> chain_index;
   for (int i = 0; i < nf; ++i) {
@@ -301,7 +305,7 @@ UrdfChain urdf_chain(const std::string& file, const model::RobotModel& m, const 
     INFO("frame '" << f << "' is no link of the file");
     REQUIRE(f == m.tool.name);
     CHECK(f == "tool");
-    c.frame_links.push_back(m.links.back().name);
+    c.frame_links.push_back(m.links[static_cast<std::size_t>(m.tool_link() - 1)].name);
   }
   return c;
 }
