@@ -460,6 +460,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     if (k.kernel == "forward_dynamics" && fd_regrouped ? *fd_regrouped : k.regrouped) eo.regrouped.push_back(k.kernel);
   if (opt.tree) eo.passes += " (tree form)";
   eo.tool_version = kVersion;
+  eo.kinematic_tree = m.is_tree();
   clock.enter("emit");
   r.files = emit::emit_cpp(m, d.params, derived, ks, eo);
   clock.enter("free");  // the derivations and kernels going out of scope

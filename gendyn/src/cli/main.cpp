@@ -269,6 +269,11 @@ int main(int argc, char** argv) {
     }
     for (const std::string& note : m.notes) std::cerr << "gendyn: note: " << note << "\n";
     if (!export_format.empty()) {
+      if (m.is_tree()) {  // the exporters nest one chain of bodies
+        std::cerr << "gendyn: error: --export: " << m.name << " is a kinematic tree; the MJCF and URDF exporters write serial "
+                     "chains only (use the original URDF with MuJoCo or KDL)\n";
+        return kExitUsage;
+      }
       if (m.coupled())  // neither format's loaders honour a coupling (MuJoCo ignores <mimic>)
         std::cerr << "gendyn: note: the export writes every chain joint as an independent joint; the couplings "
                      "(mimic, coupling:) are not in it\n";

@@ -391,6 +391,19 @@ std::string definition(const ir::Kernel& k, bool has_params, const EmitOptions& 
     note = "// From the inertial parameters regrouped into base parameters: the part of each link that looks the\n"
            "// same at every angle of its joint rides on the link before (same results as the model as written;\n"
            "// gendyn --no-regroup keeps them).\n";
+  if (o.kinematic_tree) {
+    // Entries of M between joints on different branches are zero by the tree's structure.
+    int zeros = 0, entries = 0;
+    for (const ir::Output& out : k.outputs)
+      if (out.array == "M") {
+        ++entries;
+        zeros += k.graph.is_const(out.node, 0.0);
+      }
+    if (entries > 0)
+      note += fmt::format("// A kinematic tree: M(r, c) between joints on different branches (neither joint on the other's path\n"
+                          "// to the base) is zero and costs nothing; {} of its {} entries are.\n",
+                          zeros, entries);
+  }
   return fmt::format("{}{}{} {{\n{}{}}}\n", kernel_doc(s), note, signature(s, has_params), unused, body);
 }
 
