@@ -68,6 +68,7 @@ add_executable(gendyn_tests
   test_regressor.cpp
   test_urdf_input.cpp
   test_urdf_real.cpp
+  test_urdf_tree.cpp
   test_couplings.cpp
   test_diagnostics.cpp
   test_trig_reduce.cpp

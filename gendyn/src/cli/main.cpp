@@ -141,6 +141,12 @@ int main(int argc, char** argv) {
                                "unbranched trunk from the root, its tool by the rule in docs/model_format.md)");
   std::string root_link;
   std::vector<std::string> locks;
+  // Not --tree: that one prints each output as one expression tree (above).
+  bool kinematic_tree = false;
+  app.add_flag("--kinematic-tree", kinematic_tree,
+               "URDF input: keep every branch of the URDF's tree (legged robots, dual arms, hands) instead of one chain; "
+               "every moving joint below the root is a joint (depth-first, file order), every link a frame; --tip names "
+               "the tool link, --lock makes single joints rigid");
   double snap_angles = -1.0;
   app.add_option("--root", root_link, "URDF input: the link the chain starts from (default: the URDF's root link)");
   app.add_option("--lock", locks, "URDF input: JOINT=VALUE, a joint off the chain locked at VALUE (rad or m; default 0); repeatable")
@@ -238,6 +244,7 @@ int main(int argc, char** argv) {
     gendyn::model::LoadOptions lo;
     lo.tip = tip;
     lo.root = root_link;
+    lo.tree = kinematic_tree;
     lo.name = name_override;
     lo.snap_tolerance = snap_angles;
     for (const std::string& l : locks) {
@@ -263,8 +270,8 @@ int main(int argc, char** argv) {
     // Only a URDF (alone or under a YAML model) gives joints explicit origins.
     const bool on_urdf = std::any_of(m.joints.begin(), m.joints.end(),
                                      [](const auto& j) { return j.geometry == gendyn::model::JointGeometry::kOrigin; });
-    if ((!tip.empty() || !root_link.empty() || !locks.empty()) && !on_urdf) {
-      std::cerr << "gendyn: error: --tip, --root and --lock apply to URDF input (or a YAML model on a URDF) only\n";
+    if ((!tip.empty() || !root_link.empty() || !locks.empty() || kinematic_tree) && !on_urdf) {
+      std::cerr << "gendyn: error: --tip, --root, --lock and --kinematic-tree apply to URDF input (or a YAML model on a URDF) only\n";
       return kExitUsage;
     }
     for (const std::string& note : m.notes) std::cerr << "gendyn: note: " << note << "\n";

@@ -297,10 +297,16 @@ class UrdfLoader {
     if (!root) fail(robot_pos_, "URDF: no root link");
     root_ = root;
 
-    const std::vector<urdf::JointConstSharedPtr> path = chain_path(root);
-    choose_chain(path);
-    resolve_locks();
-    build(m);
+    if (opt_.tree) {
+      choose_tree();
+      resolve_locks();
+      build_tree(m);
+    } else {
+      const std::vector<urdf::JointConstSharedPtr> path = chain_path(root);
+      choose_chain(path);
+      resolve_locks();
+      build(m);
+    }
     report_snaps();
     m.notes.insert(m.notes.begin(), notes_.begin(), notes_.end());
     return m;
@@ -622,10 +628,69 @@ class UrdfLoader {
       chain_.push_back(j);
       chain_names_.insert(j->name);
     }
+    check_locks();
+  }
+
+  void check_locks() const {
     for (const auto& [name, v] : opt_.locks) {
       urdf::JointConstSharedPtr j = u_->getJoint(name);
       if (!j) fail(robot_pos_, "URDF: --lock " + name + ": no joint '" + name + "' in robot '" + u_->getName() + "'");
-      if (!moving(*j)) fail(joint_pos(name), "URDF: --lock " + name + ": joint '" + name + "' is fixed (expected a moving joint off the chain)");
+      if (!moving(*j))
+        fail(joint_pos(name), "URDF: --lock " + name + ": joint '" + name + "' is fixed (expected a moving joint" +
+                                  (opt_.tree ? "" : " off the chain") + ")");
+    }
+  }
+
+  // A link's child joints in file order (urdfdom lists them by name), so that the tree's
+  // depth-first order is the order the file writes its branches in.
+  std::vector<urdf::JointConstSharedPtr> children_in_file_order(const urdf::LinkConstSharedPtr& link) const {
+    std::vector<urdf::JointConstSharedPtr> c(link->child_joints.begin(), link->child_joints.end());
+    std::stable_sort(c.begin(), c.end(), [&](const urdf::JointConstSharedPtr& a, const urdf::JointConstSharedPtr& b) {
+      const SourcePos pa = joint_pos(a->name), pb = joint_pos(b->name);
+      return pa.line != pb.line ? pa.line < pb.line : pa.column < pb.column;
+    });
+    return c;
+  }
+
+  // Tree mode: every moving joint below the root is a joint of the model, in depth-first order,
+  // but the --locked ones and the mimics of a joint that is not in the model (locked with it).
+  void choose_tree() {
+    check_locks();
+    if (!opt_.tip.empty()) {
+      if (!u_->getLink(opt_.tip))
+        fail(robot_pos_, "URDF: tip link '" + opt_.tip + "' is not a link of robot '" + u_->getName() + "' (expected one of " + link_list() + ")");
+      tip_ = opt_.tip;
+    }
+    std::vector<urdf::JointConstSharedPtr> order;  // every joint below the root, depth-first
+    std::function<void(const urdf::LinkConstSharedPtr&)> visit = [&](const urdf::LinkConstSharedPtr& l) {
+      for (const auto& j : children_in_file_order(l)) {
+        order.push_back(j);
+        if (urdf::LinkConstSharedPtr c = u_->getLink(j->child_link_name)) visit(c);
+      }
+    };
+    visit(root_);
+    std::set<std::string> in;
+    for (const auto& j : order)
+      if (moving(*j) && !opt_.locks.count(j->name)) in.insert(j->name);
+    // A mimic follows its joint; when that one is locked (or not in the tree), so is the mimic.
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (const auto& j : order)
+        if (in.count(j->name) && j->mimic && !in.count(j->mimic->joint_name)) {
+          in.erase(j->name);
+          changed = true;
+        }
+    }
+    for (const auto& j : order) {
+      if (!in.count(j->name)) continue;
+      if (!is_chain_type(*j))
+        fail(type_pos_.count(j->name) ? type_pos_.at(j->name) : joint_pos(j->name),
+             "URDF: joint '" + j->name + "' in the tree below link '" + root_->name + "' is " +
+                 (j->type == urdf::Joint::FLOATING ? "floating" : "planar") +
+                 "; gendyn's trees have a fixed base and revolute, continuous, prismatic and fixed joints (expected one of "
+                 "them, a --root beyond it, or --lock " + j->name + "=0 to keep it at its origin)");
+      chain_.push_back(j);
+      chain_names_.insert(j->name);
     }
   }
 
@@ -651,6 +716,9 @@ class UrdfLoader {
         const std::string& of = j->mimic->joint_name;
         urdf::JointConstSharedPtr mj = u_->getJoint(of);
         if (!mj) fail(joint_pos(n), "URDF: joint '" + n + "' mimics '" + of + "', which is not a joint of the robot");
+        if (chain_names_.count(of) && opt_.tree)
+          fail(joint_pos(n), "URDF: joint '" + n + "' mimics joint '" + of + "' of the tree but is not below root link '" + root_->name +
+                                 "' (expected a --root above both, or --lock " + n + "=VALUE)");
         if (chain_names_.count(of))
           fail(joint_pos(n), "URDF: joint '" + n + "' mimics joint '" + of + "' of the chain but is not on it: a branch the chain moves "
                                  "(expected a --tip beyond it, or before '" + of + "')");
@@ -740,7 +808,14 @@ class UrdfLoader {
       add_joint(m, *chain_[i], bodies[i].next_parent, names);
       m.links.push_back(merged_link(bodies[i + 1], chain_[i]->name));
     }
-    // Couplings: q_j = a q_k + b down to an independent chain joint.
+    set_couplings(m, index);
+    set_tool(m, bodies.back(), false);
+    set_frames(m, bodies);
+    note_locks("off the chain", "into the chain");
+  }
+
+  // Couplings: q_j = a q_k + b down to an independent joint of the model.
+  void set_couplings(RobotModel& m, const std::map<std::string, int>& index) const {
     for (std::size_t i = 0; i < chain_.size(); ++i) {
       double a = 1, b = 0;
       urdf::JointConstSharedPtr k = chain_[i];
@@ -756,9 +831,10 @@ class UrdfLoader {
         c.offset = b;
       }
     }
-    set_tool(m, bodies);
-    set_frames(m, bodies);
-    // What was locked.
+  }
+
+  // What was locked.
+  void note_locks(const std::string& where_from, const std::string& into) {
     if (!lock_.empty()) {
       std::string s;
       int k = 0;
@@ -769,9 +845,75 @@ class UrdfLoader {
         }
         s += fmt::format("{}{} = {:.17g}", s.empty() ? "" : ", ", n, v);
       }
-      notes_.push_back(fmt::format("{} joint{} off the chain locked (their links lumped into the chain): {}; --lock JOINT=VALUE sets a position",
-                                   lock_.size(), lock_.size() == 1 ? "" : "s", s));
+      notes_.push_back(fmt::format("{} joint{} {} locked (their links lumped {}): {}; --lock JOINT=VALUE sets a position",
+                                   lock_.size(), lock_.size() == 1 ? "" : "s", where_from, into, s));
     }
+  }
+
+  // Tree mode: one body per joint of the model (body 0: the base), collected depth-first in file
+  // order through fixed and locked joints, each joint's origin relative to its parent's link frame.
+  void build_tree(RobotModel& m) {
+    if (chain_.empty())
+      fail(robot_pos_, "URDF: no moving joint below root link '" + root_->name + "' (expected revolute, continuous or prismatic joints)");
+    std::vector<Body> bodies(1);
+    bodies[0].root = root_;
+    struct Placed {
+      int parent;              // the parent joint's index (-1: the base)
+      Isometry3d in_parent;    // the joint's parent link frame in its parent body's frame
+    };
+    std::vector<Placed> placed;
+    std::function<void(const urdf::LinkConstSharedPtr&, int, const Isometry3d&)> visit =
+        [&](const urdf::LinkConstSharedPtr& link, int body, const Isometry3d& t) {
+          bodies[static_cast<std::size_t>(body)].links.push_back({link, t});
+          for (const auto& j : children_in_file_order(link)) {
+            urdf::LinkConstSharedPtr c = u_->getLink(j->child_link_name);
+            if (!c) continue;
+            if (chain_names_.count(j->name)) {
+              placed.push_back({body - 1, t});
+              const int k = static_cast<int>(bodies.size());
+              bodies.push_back({});
+              bodies.back().root = c;
+              visit(c, k, Isometry3d::Identity());
+              continue;
+            }
+            Isometry3d o = t * origin_of(*j);
+            if (moving(*j)) o = o * locked_motion(*j);
+            visit(c, body, o);
+          }
+        };
+    visit(root_, 0, Isometry3d::Identity());
+    std::map<std::string, int> index;
+    for (std::size_t i = 0; i < chain_.size(); ++i) index[chain_[i]->name] = static_cast<int>(i);
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < chain_.size(); ++i) {
+      add_joint(m, *chain_[i], placed[i].in_parent, names);
+      m.joints.back().parent = placed[i].parent;
+      m.links.push_back(merged_link(bodies[i + 1], chain_[i]->name));
+    }
+    set_couplings(m, index);
+    if (!tip_.empty()) {
+      std::size_t k = 0;
+      bool found = false;
+      for (std::size_t b = 0; b < bodies.size() && !found; ++b)
+        for (const auto& [link, t] : bodies[b].links)
+          if (link->name == tip_) {
+            k = b;
+            found = true;
+          }
+      if (!found)
+        fail(robot_pos_, "URDF: tip link '" + tip_ + "' is not below root link '" + root_->name + "' (expected a link of the subtree of '" +
+                             root_->name + "')");
+      if (k == 0)
+        fail(robot_pos_, "URDF: tip link '" + tip_ + "' is fixed to the base '" + root_->name +
+                             "' (expected a link moved by a joint of the tree; every link is a frame anyway)");
+      set_tool(m, bodies[k], true);
+      m.tool.link = static_cast<int>(k);
+    } else {
+      set_tool(m, bodies.back(), true);
+      m.tool.link = static_cast<int>(bodies.size() - 1);
+    }
+    set_frames(m, bodies);
+    note_locks("not in the tree", "into the link they hang from");
   }
 
   void add_joint(RobotModel& m, const urdf::Joint& uj, const Isometry3d& parent_in_body, std::set<std::string>& names) {
@@ -923,8 +1065,9 @@ class UrdfLoader {
   // The tool frame: --tip, else among the leaves fixed to the last moving link: tool0, then a
   // name with tcp, tool, ee / end_effector / eef, flange; else the farthest from the link's origin;
   // ties in file order. A note names the choice and the alternatives.
-  void set_tool(RobotModel& m, const std::vector<Body>& bodies) {
-    const Body& body = bodies.back();
+  // Tree mode (`tree`): the body is the tool's (--tip) or the last joint's in depth-first order,
+  // and the note always says what was chosen, every link being a frame.
+  void set_tool(RobotModel& m, const Body& body, bool tree) {
     Isometry3d t = Isometry3d::Identity();
     std::string name;
     if (!tip_.empty()) {
@@ -962,6 +1105,10 @@ class UrdfLoader {
       };
       if (leaves.empty()) {
         name = "tool";
+        if (tree)
+          notes_.push_back("tool frame: the link frame of '" + body.root->name + "' (joint '" + chain_.back()->name +
+                           "', the last joint in depth-first order; no link is fixed to it); every link of the tree is a frame "
+                           "(a link frame or frame::NAME); --tip LINK chooses the tool");
       } else {
         std::size_t best = 0;
         for (std::size_t i = 1; i < leaves.size(); ++i) {
@@ -970,7 +1117,14 @@ class UrdfLoader {
         }
         t = leaves[best].t;
         name = leaves[best].name;
-        if (leaves.size() > 1) {
+        if (tree) {
+          std::string others;
+          for (std::size_t i = 0; i < leaves.size(); ++i)
+            if (i != best) others += (others.empty() ? "; also fixed to it: '" : ", '") + leaves[i].name + "'";
+          notes_.push_back("tool frame: link '" + name + "', fixed to link '" + body.root->name + "' of joint '" + chain_.back()->name +
+                           "', the last joint in depth-first order" + others +
+                           "; every link of the tree is a frame (a link frame or frame::NAME); --tip LINK chooses the tool");
+        } else if (leaves.size() > 1) {
           std::string others;
           for (std::size_t i = 0; i < leaves.size(); ++i)
             if (i != best) others += (others.empty() ? "'" : ", '") + leaves[i].name + "'";

@@ -31,13 +31,17 @@ bool is_usable_identifier(const std::string& name);
 // name) gets `prefix`, a keyword or argument name a trailing '_' ("2dof planar" -> "robot_2dof_planar").
 std::string identifier_of(const std::string& name, const std::string& prefix);
 
-// How a URDF (or the URDF under a YAML model) is read; the CLI's --tip, --root, --lock,
+// How a URDF (or the URDF under a YAML model) is read; the CLI's --tip, --root, --lock, --kinematic-tree,
 // --snap-angles and --name. Empty fields leave the file's (or the YAML's) choice.
 struct LoadOptions {
-  std::string tip;   // the link the chain ends at; its frame is the tool frame
+  // Keep the URDF's whole kinematic tree below the root (legged robots, dual arms, hands) instead
+  // of one chain: every moving joint is a joint, in depth-first order (file order among siblings).
+  bool tree = false;
+  std::string tip;   // the link the chain ends at (tree: the link whose frame is the tool frame)
   std::string root;  // the link the chain starts from (default: the URDF's root)
   // Joints off the chain locked at a position (rad or m); the others are locked at 0 (a mimic
-  // joint at its relation to the joint it mimics).
+  // joint at its relation to the joint it mimics). Tree: these joints only, each made rigid (the
+  // moving joints below one stay joints).
   std::map<std::string, double> locks;
   std::string name;  // replaces the robot's name before it is checked
   // Angles within this of a multiple of π/2 are exact right angles (0: keep the file's values);
@@ -60,7 +64,9 @@ RobotModel load_model_from_string(const std::string& text, const std::string& fi
 // origin and axis; fixed joints, and every subtree off the chain locked at its position, are
 // merged into the link they hang from (their inertia lumped exactly) and become named frames;
 // mimic joints on the chain are coupled coordinates. Diagnostics carry the file position of the
-// offending XML element; model.notes say what was locked, snapped, renamed or chosen.
+// offending XML element; model.notes say what was locked, snapped, renamed or chosen. With
+// opt.tree, the whole tree below the root instead (Joint::parent set, every link a link frame,
+// the tool or a named frame; floating and planar joints in it are an error).
 RobotModel load_urdf(const std::string& path, const LoadOptions& opt = {});
 RobotModel load_urdf_from_string(const std::string& text, const std::string& file_name, const LoadOptions& opt = {});
 
