@@ -115,7 +115,7 @@ std::shared_ptr<const Kernels> make_kernels(const std::string& file, const model
 std::string options_key(const std::string& file, const model::LoadOptions& opt) {
   std::ostringstream s;
   s.precision(17);
-  s << file << "|tip=" << opt.tip << "|root=" << opt.root << "|snap=" << opt.snap_tolerance;
+  s << file << "|tip=" << opt.tip << "|root=" << opt.root << "|snap=" << opt.snap_tolerance << "|tree=" << opt.tree;
   for (const auto& [j, v] : opt.locks) s << "|" << j << "=" << v;
   return s.str();
 }
@@ -597,6 +597,14 @@ std::vector<Case> cases() {
     r.push_back({"gripper_arm tip=link2", "gripper_arm.urdf", o});
   }
   r.push_back({"mimic_chain", "mimic_chain.urdf", {}});
+  {
+    // A kinematic tree (issue 16): two legs and an arm with a mimic finger, every joint kept.
+    model::LoadOptions o;
+    o.tree = true;
+    r.push_back({"tree_solo_arm (tree)", "tree_solo_arm.urdf", o});
+    o.tip = "tool0";
+    r.push_back({"tree_solo_arm (tree) tip=tool0", "tree_solo_arm.urdf", o});
+  }
   // Descriptions that are not ours to ship (the public robots of issue 14), for a local run:
   // GENDYN_ORACLE_URDFS="/abs/panda.urdf,/abs/baxter.urdf:left_gripper" (an optional :TIP).
   if (const char* extra = std::getenv("GENDYN_ORACLE_URDFS")) {

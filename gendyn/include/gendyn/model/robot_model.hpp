@@ -110,7 +110,7 @@ struct Joint {
   std::string name;
   // The joint whose link this joint's parent link is (its index; -1: the base; kPreviousJoint, the
   // default: the joint before it, as in a serial chain). Joints are listed parents first; a
-  // kinematic tree (URDF --tree) has joints whose parent is an earlier one. Read it through
+  // kinematic tree (URDF --kinematic-tree) has joints whose parent is an earlier one. Read it through
   // RobotModel::parent().
   static constexpr int kPreviousJoint = -2;
   int parent = kPreviousJoint;
