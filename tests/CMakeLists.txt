@@ -76,6 +76,7 @@ add_executable(gendyn_tests
   test_algorithms.cpp
   test_registry.cpp
   test_tree_recursions.cpp
+  test_tree_kernels.cpp
   seeds/test_report.cpp
   seeds/test_scara_ts80.cpp
   seeds/test_puma3_simplified.cpp

@@ -1,0 +1,152 @@
+// The kernels of a kinematic tree (issue 16), through derive, lower and the default pipeline and
+// evaluated on the IR: tests/urdf/tree_solo_arm.urdf loaded with LoadOptions::tree (two legs and
+// an arm on one torso, a mimic finger: 10 joints, 9 coordinates). The oracle test
+// (tests/oracles/test_urdf_chains.cpp) compares τ, M, G and every pose with KDL's tree solvers and
+// MuJoCo; here the kernels the oracles do not see are checked against the core ones and against
+// physics: forward dynamics inverts inverse dynamics, every frame's Jacobian is the derivative of
+// its pose, J̇q̇ the derivative of J along q̇, the Coriolis matrix gives V with Ṁ − 2C skew, the
+// derivative kernels match finite differences, and M is symmetric positive definite with zeros
+// exactly between the branches.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Dense>
+
+#include <random>
+
+#include "gendyn/model/load.hpp"
+#include "support/ir_kernels.hpp"
+
+namespace {
+
+using namespace gendyn;
+using Eigen::Matrix3d;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+MatrixXd row_major(const std::vector<double>& v, Eigen::Index rows, Eigen::Index cols, std::size_t offset = 0) {
+  MatrixXd r(rows, cols);
+  for (Eigen::Index i = 0; i < rows; ++i)
+    for (Eigen::Index j = 0; j < cols; ++j) r(i, j) = v[offset + static_cast<std::size_t>(i * cols + j)];
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("tree kernels: forward dynamics, Jacobians, Coriolis and derivatives on a kinematic tree", "[tree][urdf]") {
+  model::LoadOptions lo;
+  lo.tree = true;
+  const model::RobotModel m = model::load_urdf(std::string(GENDYN_TEST_URDF_DIR) + "/tree_solo_arm.urdf", lo);
+  REQUIRE(m.is_tree());
+  const gendyn_test::IrKernels k(m, {"frame_jacobians", "jacobian_dot", "coriolis", "forward_dynamics", "inverse_dynamics_derivatives"});
+  const sym::Derivation& d = k.d;
+  const int n = d.dof;
+  const auto N = static_cast<Eigen::Index>(n);
+  REQUIRE(n == 9);
+  CHECK_FALSE(k.aba_generated);  // serial chains only
+  // The other kernels, lowered the same way.
+  sym::LowerOptions opt;
+  opt.kernels = {"jacobian_dot", "coriolis", "inverse_dynamics_derivatives"};
+  kernels::KernelSet ks = sym::lower(d, opt);
+  const auto pipeline = passes::parse_pipeline(passes::kDefaultPipeline);
+  const ir::Kernel jd = passes::run_pipeline(ks["jacobian_dot"], pipeline), C = passes::run_pipeline(ks["coriolis"], pipeline),
+                   dtau = passes::run_pipeline(ks["inverse_dynamics_derivatives"], pipeline);
+  CHECK(ks.find("inverse_kinematics") == nullptr);
+
+  // Which coordinates move which: the independent joints' ancestry (the mimic finger follows its master).
+  const std::vector<int> ind = m.independent_joints();
+  auto related = [&](int a, int b) {  // coordinate a's joint is on b's path to the base or b's on a's
+    auto on_path = [&](int x, int y) {
+      for (int j = y; j >= 0; j = m.parent(static_cast<std::size_t>(j)))
+        if (j == x) return true;
+      return false;
+    };
+    const int ja = ind[static_cast<std::size_t>(a)], jb = ind[static_cast<std::size_t>(b)];
+    return on_path(ja, jb) || on_path(jb, ja);
+  };
+
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  auto random = [&] {
+    VectorXd v(N);
+    for (Eigen::Index i = 0; i < N; ++i) v(i) = u(rng);
+    // Prismatic fingers: a stroke of centimetres.
+    for (int i = 0; i < n; ++i)
+      if (m.joints[static_cast<std::size_t>(ind[static_cast<std::size_t>(i)])].type == model::JointType::kPrismatic) v(i) *= 0.01;
+    return v;
+  };
+  const double h = 1e-6;
+  const std::size_t frames = d.transforms.size();
+  double worst = 0;
+  auto rel = [&](const MatrixXd& got, const MatrixXd& want, double tol) {
+    const double e = (got - want).cwiseAbs().maxCoeff() / std::max(1.0, want.cwiseAbs().maxCoeff());
+    worst = std::max(worst, e);
+    CHECK(e <= tol);
+  };
+  int zeros = 0;
+  for (int s = 0; s < 25; ++s) {
+    const VectorXd q = random(), qd = random(), qdd = random();
+    const MatrixXd M = k.M_at(q);
+    CHECK((M - M.transpose()).cwiseAbs().maxCoeff() == 0.0);
+    CHECK(Eigen::SelfAdjointEigenSolver<MatrixXd>(M).eigenvalues().minCoeff() > 0);
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b)
+        if (!related(a, b)) {
+          CHECK(M(a, b) == 0.0);
+          zeros += s == 0;
+        }
+    // Forward dynamics inverts inverse dynamics.
+    const VectorXd tau = k.tau_at(q, qd, qdd);
+    const auto a = k.eval(k.fd, q, qd, tau);
+    rel(Eigen::Map<const VectorXd>(a.data(), N), qdd, 1e-9);
+    // Every frame's Jacobian: linear rows the derivative of its origin, angular rows of Ṙ Rᵀ.
+    const auto J = k.eval(k.J, q), T0 = k.eval(k.T, q);
+    for (std::size_t f = 0; f < frames; ++f) {
+      MatrixXd fd(6, N);
+      const Matrix3d R = row_major(T0, 4, 4, 16 * f).topLeftCorner<3, 3>();
+      for (Eigen::Index j = 0; j < N; ++j) {
+        const auto Tp = k.eval(k.T, q + h * VectorXd::Unit(N, j)), Tm = k.eval(k.T, q - h * VectorXd::Unit(N, j));
+        const MatrixXd dT = (row_major(Tp, 4, 4, 16 * f) - row_major(Tm, 4, 4, 16 * f)) / (2 * h);
+        const Matrix3d W = dT.topLeftCorner<3, 3>() * R.transpose();
+        fd.block<3, 1>(0, j) = dT.block<3, 1>(0, 3);
+        fd.block<3, 1>(3, j) << W(2, 1), W(0, 2), W(1, 0);
+      }
+      INFO("frame " << f);
+      rel(row_major(J, 6, N, static_cast<std::size_t>(6 * n) * f), fd, 1e-7);
+    }
+    // J̇ q̇ of the tool: the derivative of J along q̇.
+    const auto Jd = ir::evaluate(jd, [&](const ir::Input& in) { return in.kind == ir::InputKind::kQ ? q(in.index) : in.kind == ir::InputKind::kQd ? qd(in.index) : 0.0; });
+    const std::size_t tool = static_cast<std::size_t>(m.dof());  // the tool's frame index
+    const MatrixXd Jdot = (row_major(k.eval(k.J, q + h * qd), 6, N, static_cast<std::size_t>(6 * n) * tool) -
+                           row_major(k.eval(k.J, q - h * qd), 6, N, static_cast<std::size_t>(6 * n) * tool)) / (2 * h);
+    rel(row_major(Jd, 6, N), Jdot, 1e-7);
+    // Coriolis: C q̇ = V (the bias at q̈ = 0 without gravity), Ṁ − 2C skew.
+    auto at = [&](const ir::Kernel& kk, const VectorXd& x, const VectorXd& v, const VectorXd& w) {
+      return ir::evaluate(kk, [&](const ir::Input& in) {
+        switch (in.kind) {
+          case ir::InputKind::kQ: return x(in.index);
+          case ir::InputKind::kQd: return v(in.index);
+          case ir::InputKind::kQdd: return w(in.index);
+          default: return 0.0;
+        }
+      });
+    };
+    const MatrixXd Cm = row_major(at(C, q, qd, qdd), N, N);
+    const VectorXd V = k.tau_at(q, qd, VectorXd::Zero(N)) - k.tau_at(q, VectorXd::Zero(N), VectorXd::Zero(N));
+    rel(Cm * qd, V, 1e-10);
+    const MatrixXd Mdot = (k.M_at(q + h * qd) - k.M_at(q - h * qd)) / (2 * h);
+    const MatrixXd S = Mdot - 2 * Cm;
+    rel(S + S.transpose(), MatrixXd::Zero(N, N), 1e-7);
+    // ∂τ/∂q and ∂τ/∂q̇ against central differences of inverse dynamics.
+    const auto dv = at(dtau, q, qd, qdd);
+    MatrixXd dq(N, N), dqd(N, N);
+    for (Eigen::Index j = 0; j < N; ++j) {
+      dq.col(j) = (k.tau_at(q + h * VectorXd::Unit(N, j), qd, qdd) - k.tau_at(q - h * VectorXd::Unit(N, j), qd, qdd)) / (2 * h);
+      dqd.col(j) = (k.tau_at(q, qd + h * VectorXd::Unit(N, j), qdd) - k.tau_at(q, qd - h * VectorXd::Unit(N, j), qdd)) / (2 * h);
+    }
+    rel(row_major(dv, N, N), dq, 1e-6);
+    rel(row_major(dv, N, N, static_cast<std::size_t>(n * n)), dqd, 1e-6);
+  }
+  INFO("worst " << worst);
+  // Two legs of three joints and an arm of three coordinates, on one torso: no joint is shared.
+  CHECK(zeros == 2 * (3 * 3 + 3 * 3 + 3 * 3));
+}
