@@ -606,15 +606,20 @@ std::vector<Case> cases() {
     r.push_back({"tree_solo_arm (tree) tip=tool0", "tree_solo_arm.urdf", o});
   }
   // Descriptions that are not ours to ship (the public robots of issue 14), for a local run:
-  // GENDYN_ORACLE_URDFS="/abs/panda.urdf,/abs/baxter.urdf:left_gripper" (an optional :TIP).
+  // GENDYN_ORACLE_URDFS="/abs/panda.urdf,/abs/baxter.urdf:left_gripper,/abs/solo12.urdf+tree" (an
+  // optional :TIP; +tree loads the whole kinematic tree).
   if (const char* extra = std::getenv("GENDYN_ORACLE_URDFS")) {
     std::stringstream ss(extra);
     for (std::string item; std::getline(ss, item, ',');) {
       if (item.empty()) continue;
       model::LoadOptions o;
+      if (item.size() > 5 && item.compare(item.size() - 5, 5, "+tree") == 0) {
+        o.tree = true;
+        item.resize(item.size() - 5);
+      }
       const auto colon = item.find(':');
       if (colon != std::string::npos) o.tip = item.substr(colon + 1);
-      r.push_back({item, item.substr(0, colon), o, true});
+      r.push_back({item + (o.tree ? " (tree)" : ""), item.substr(0, colon), o, true});
     }
   }
   return r;
