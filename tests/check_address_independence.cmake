@@ -52,7 +52,11 @@ foreach(run ${runs})
     get_filename_component(file ${model} NAME)
     set(out ${WORK}/${run}/${file})
     file(MAKE_DIRECTORY ${out})
-    execute_process(COMMAND ${prefix} ${GENDYN} ${model} -o ${out}/kernels --report=json
+    set(tree_arg "")
+    if(file MATCHES "^tree_")  # a kinematic tree: loaded whole
+      set(tree_arg --kinematic-tree)
+    endif()
+    execute_process(COMMAND ${prefix} ${GENDYN} ${model} ${tree_arg} -o ${out}/kernels --report=json
                     OUTPUT_FILE ${out}/report.json ERROR_FILE ${out}/stderr.txt RESULT_VARIABLE rc)
     if(NOT rc EQUAL 0)
       message(FATAL_ERROR "gendyn failed on ${model} (${run}): exit ${rc}")

@@ -45,7 +45,11 @@ foreach(build main clang)
     get_filename_component(file ${model} NAME)
     set(out ${WORK}/${build}/${file})
     file(MAKE_DIRECTORY ${out})
-    execute_process(COMMAND ${exe} ${model} -o ${out}/kernels --report=json
+    set(tree_arg "")
+    if(file MATCHES "^tree_")  # a kinematic tree: loaded whole
+      set(tree_arg --kinematic-tree)
+    endif()
+    execute_process(COMMAND ${exe} ${model} ${tree_arg} -o ${out}/kernels --report=json
                     OUTPUT_FILE ${out}/report.json ERROR_FILE ${out}/stderr.txt RESULT_VARIABLE rc)
     if(NOT rc EQUAL 0)
       message(FATAL_ERROR "${build} gendyn failed on ${model}: exit ${rc}")

@@ -41,8 +41,15 @@ std::vector<std::string> model_paths() {
 }
 
 // Everything a run writes: the files and the JSON report (generated/NAME/NAME_report.json).
+// A test URDF named tree_*.urdf is a kinematic tree: loaded whole.
+model::RobotModel load(const std::string& path) {
+  model::LoadOptions o;
+  o.tree = fs::path(path).filename().string().rfind("tree_", 0) == 0;
+  return model::load_model(path, o);
+}
+
 std::map<std::string, std::string> outputs(const std::string& path) {
-  const model::RobotModel m = model::load_model(path);
+  const model::RobotModel m = load(path);
   const GenerateResult r = generate(m, GenerateOptions{});
   std::map<std::string, std::string> out;
   for (const emit::GeneratedFile& f : r.files) out[f.name] = f.content;
@@ -55,7 +62,7 @@ std::map<std::string, std::string> outputs(const std::string& path) {
 
 // GiNaC's printed form of some of a derivation's expressions: it follows GiNaC's term order.
 std::string printed(const std::string& path) {
-  const sym::Derivation d = sym::derive(model::load_model(path));
+  const sym::Derivation d = sym::derive(load(path));
   std::ostringstream s;
   for (unsigned i = 0; i < d.M.rows(); ++i) s << d.M(i, i) << "\n";
   for (const GiNaC::ex& t : d.tau) s << t << "\n";
