@@ -12,7 +12,9 @@
 #include <Eigen/Dense>
 
 #include <random>
+#include <set>
 
+#include "gendyn/driver.hpp"
 #include "gendyn/model/load.hpp"
 #include "support/ir_kernels.hpp"
 
@@ -149,4 +151,34 @@ TEST_CASE("tree kernels: forward dynamics, Jacobians, Coriolis and derivatives o
   INFO("worst " << worst);
   // Two legs of three joints and an arm of three coordinates, on one torso: no joint is shared.
   CHECK(zeros == 2 * (3 * 3 + 3 * 3 + 3 * 3));
+}
+
+TEST_CASE("a joint that moves no inertia: no forward dynamics, a note, everything else", "[tree][urdf]") {
+  // The last joint carries a link of zero mass and inertia (as public URDFs write sensors and fingers):
+  // M has a zero on its diagonal, so forward dynamics does not exist.
+  const std::string urdf = R"(<robot name="massless_tip">
+  <link name="base"/>
+  <link name="upper"><inertial><mass value="1.5"/><origin xyz="0.2 0 0"/>
+    <inertia ixx="0.01" iyy="0.02" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="sensor"><inertial><mass value="0"/><inertia ixx="0" iyy="0" izz="0" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="10" velocity="2"/></joint>
+  <joint name="sensor_pan" type="revolute"><parent link="upper"/><child link="sensor"/>
+    <origin xyz="0.4 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="2"/></joint>
+</robot>)";
+  const model::RobotModel m = model::load_urdf_from_string(urdf, "massless_tip.urdf");
+  GenerateOptions o;
+  o.raw_stage = false;
+  const GenerateResult r = generate(m, o);
+  std::string notes;
+  for (const auto& n : r.notes) notes += n + "\n";
+  INFO(notes);
+  CHECK(notes.find("joint sensor_pan moves no inertia") != std::string::npos);
+  std::set<std::string> kernels;
+  for (const auto& k : r.report) kernels.insert(k.kernel);
+  CHECK(kernels.count("forward_dynamics") == 0);
+  CHECK(kernels.count("forward_dynamics_derivatives") == 0);
+  CHECK(kernels.count("inverse_dynamics") == 1);
+  CHECK(kernels.count("mass_matrix") == 1);
+  CHECK(kernels.count("jacobian") == 1);
 }

@@ -278,7 +278,8 @@ Candidate optimise(const sym::Derivation& d, const GenerateOptions& opt, const p
 
 }  // namespace
 
-GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) {
+GenerateResult generate(const model::RobotModel& m, const GenerateOptions& requested) {
+  GenerateOptions opt = requested;
   // The model as written, and (by default) with its inertial parameters regrouped into base
   // parameters: the same dynamics, usually far fewer operations, but not always (a regrouped
   // mass can land on a link whose own terms were cheap). Each kernel keeps the cheaper form.
@@ -290,6 +291,26 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
   dopt.regroup = false;
   clock.enter("derive");
   sym::Derivation d = sym::derive(m, dopt);
+  // A joint that moves no inertia (every link beyond it massless about its axis, as some public
+  // URDFs write sensor and finger links) has a zero on M's diagonal: M is singular, and forward
+  // dynamics does not exist. Everything else is generated.
+  std::string massless;
+  for (int i = 0; i < d.dof; ++i)
+    if (d.M(static_cast<unsigned>(i), static_cast<unsigned>(i)).is_zero())
+      massless += (massless.empty() ? "" : ", ") + m.joints[static_cast<std::size_t>(m.independent_joints()[static_cast<std::size_t>(i)])].name;
+  std::vector<std::string> left_out;
+  if (!massless.empty())
+    for (const char* k : {"forward_dynamics", "forward_dynamics_derivatives"})
+      if (opt.kernels.erase(k)) left_out.push_back(k);
+  GenerateResult r;
+  if (!left_out.empty()) {
+    std::string list;
+    for (const std::string& k : left_out) list += (list.empty() ? "" : " and ") + k;
+    r.notes.push_back(fmt::format("{}: joint{} {} move{} no inertia (every link beyond massless about the axis): M is singular, so "
+                                  "no {} (give those links their inertia, or --lock the joints)",
+                                  m.name, massless.find(',') == std::string::npos ? "" : "s", massless,
+                                  massless.find(',') == std::string::npos ? "s" : "", list));
+  }
   Candidate plain = optimise(d, opt, plain_hooks, clock, "");
   std::optional<Candidate> grouped;
   if (opt.regroup) {
@@ -306,7 +327,6 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt) 
     const sym::Derivation dg = sym::derive(m, dopt);
     grouped = optimise(dg, opt, hooks, clock, " (regrouped)");
   }
-  GenerateResult r;
   clock.enter("select");
   kernels::KernelSet ks = plain.ks;
   std::vector<ir::Kernel*> chosen = ks.all();
