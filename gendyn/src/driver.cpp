@@ -303,6 +303,15 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& reque
     for (const char* k : {"forward_dynamics", "forward_dynamics_derivatives"})
       if (opt.kernels.erase(k)) left_out.push_back(k);
   GenerateResult r;
+  if (d.dof > opt.max_dense_factor_dof) {
+    std::string list;
+    for (const char* k : {"forward_dynamics", "forward_dynamics_derivatives"})
+      if (opt.kernels.erase(k)) list += (list.empty() ? "" : " and ") + std::string(k);
+    if (!list.empty())
+      r.notes.push_back(fmt::format("{}: {} coordinates: no {} (M is factored densely in the kernel, about n^3/6 "
+                                    "multiplications; generated up to {} coordinates)",
+                                    m.name, d.dof, list, opt.max_dense_factor_dof));
+  }
   if (!left_out.empty()) {
     std::string list;
     for (const std::string& k : left_out) list += (list.empty() ? "" : " and ") + k;

@@ -42,6 +42,12 @@ struct GenerateOptions {
   // geometry of five joints, more than the budget for three kernels.
   static constexpr long kDefaultRawBudget = 8'000'000;
   long raw_budget = kDefaultRawBudget;
+  // Forward dynamics factors M in the kernel, densely (LDLᵀ unrolled, about n³/6 multiplications,
+  // and its derivatives n times that): above this many coordinates the two kernels are left out,
+  // with a note, so that generation stays bounded (a 101-joint dual-arm robot with hands ran out of
+  // minutes and gigabytes). A factorisation that follows a tree's sparsity is issue 16's next step.
+  static constexpr int kDefaultMaxDenseFactorDof = 64;
+  int max_dense_factor_dof = kDefaultMaxDenseFactorDof;
   // Work budget of the closed-form inverse-kinematics search (sym::IkOptions::budget); 0: no search.
   long ik_budget = sym::IkOptions::kDefaultBudget;
   // Called with each stage's own wall time (derive, lower, count, raw, ik search, emit, ...; the
