@@ -183,17 +183,23 @@ TEST_CASE("a joint that moves no inertia: no forward dynamics, a note, everythin
   CHECK(kernels.count("jacobian") == 1);
 }
 
-TEST_CASE("forward dynamics is left out, with a note, above max_dense_factor_dof coordinates", "[tree]") {
+TEST_CASE("forward dynamics and the regressor are left out, with a note, above their coordinate limits", "[tree]") {
   const model::RobotModel m = model::load_model(std::string(GENDYN_MODELS_DIR) + "/report_rrr.yaml");
   GenerateOptions o;
   o.raw_stage = false;
   o.max_dense_factor_dof = 2;  // report_rrr has 3
+  o.max_regressor_dof = 2;
   const GenerateResult r = generate(m, o);
   std::string notes;
   for (const auto& n : r.notes) notes += n + "\n";
   INFO(notes);
   CHECK(notes.find("3 coordinates: no forward_dynamics and forward_dynamics_derivatives") != std::string::npos);
-  for (const auto& k : r.report) CHECK(k.kernel.rfind("forward_dynamics", 0) != 0);
+  CHECK(notes.find("3 coordinates: no regressor") != std::string::npos);
+  for (const auto& k : r.report) {
+    CHECK(k.kernel.rfind("forward_dynamics", 0) != 0);
+    CHECK(k.kernel.rfind("regressor", 0) != 0);
+  }
+  o.max_regressor_dof = 3;
   o.max_dense_factor_dof = 3;
   bool fd = false;
   for (const auto& k : generate(m, o).report) fd = fd || k.kernel == "forward_dynamics";

@@ -382,6 +382,12 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& reque
   if (d.coupled && (opt.kernels.count("regressor") || opt.kernels.count("inverse_kinematics")))
     r.notes.push_back(m.name + ": coupled (mimic) joints on the chain: no regressor and no closed-form inverse kinematics "
                                "(use the numerical solver on the generated Jacobian)");
+  if (opt.kernels.count("regressor") && !d.coupled && d.dof > opt.max_regressor_dof) {
+    r.notes.push_back(fmt::format("{}: {} coordinates: no regressor (a column per inertial parameter, one derivative pass "
+                                  "each; generated up to {} coordinates)",
+                                  m.name, d.dof, opt.max_regressor_dof));
+    opt.kernels.erase("regressor");
+  }
   if (opt.kernels.count("regressor") && !d.coupled) {
     // Its own derivation, last: every link's inertial parameters symbolic, the model as written.
     sym::DeriveOptions ro;

@@ -48,6 +48,10 @@ struct GenerateOptions {
   // minutes and gigabytes). A factorisation that follows a tree's sparsity is issue 16's next step.
   static constexpr int kDefaultMaxDenseFactorDof = 64;
   int max_dense_factor_dof = kDefaultMaxDenseFactorDof;
+  // The regressor has a column per inertial parameter (ten per link) and is found by one derivative
+  // pass per parameter: above this many coordinates it is left out, with a note (as above).
+  static constexpr int kDefaultMaxRegressorDof = 64;
+  int max_regressor_dof = kDefaultMaxRegressorDof;
   // Work budget of the closed-form inverse-kinematics search (sym::IkOptions::budget); 0: no search.
   long ik_budget = sym::IkOptions::kDefaultBudget;
   // Called with each stage's own wall time (derive, lower, count, raw, ik search, emit, ...; the
