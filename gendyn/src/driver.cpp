@@ -309,7 +309,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& reque
       if (opt.kernels.erase(k)) list += (list.empty() ? "" : " and ") + std::string(k);
     if (!list.empty())
       r.notes.push_back(fmt::format("{}: {} coordinates: no {} (M is factored densely in the kernel, about n^3/6 "
-                                    "multiplications; generated up to {} coordinates)",
+                                    "multiplications; generated up to {} coordinates: --max-factor-dof)",
                                     m.name, d.dof, list, opt.max_dense_factor_dof));
   }
   if (!left_out.empty()) {
@@ -384,7 +384,7 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& reque
                                "(use the numerical solver on the generated Jacobian)");
   if (opt.kernels.count("regressor") && !d.coupled && d.dof > opt.max_regressor_dof) {
     r.notes.push_back(fmt::format("{}: {} coordinates: no regressor (a column per inertial parameter, one derivative pass "
-                                  "each; generated up to {} coordinates)",
+                                  "each; generated up to {} coordinates: --max-regressor-dof)",
                                   m.name, d.dof, opt.max_regressor_dof));
     opt.kernels.erase("regressor");
   }

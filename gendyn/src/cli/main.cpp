@@ -112,6 +112,13 @@ int main(int argc, char** argv) {
   app.add_option("--passes", passes, "comma-separated pass pipeline")->default_str(gendyn::passes::kDefaultPipeline);
   app.add_option("--dump-after", dump_after, "print each kernel's IR after this pass (every time it runs) or after one stage of the report (fold.4)");
   app.add_flag("--time-passes", time_passes, "print the time spent in each stage of the run and in each pass (stderr)");
+  int max_factor_dof = gendyn::GenerateOptions::kDefaultMaxDenseFactorDof;
+  int max_regressor_dof = gendyn::GenerateOptions::kDefaultMaxRegressorDof;
+  app.add_option("--max-factor-dof", max_factor_dof,
+                 "above this many coordinates, no forward dynamics and no derivatives of it (M is factored in the kernel)")
+      ->default_str(std::to_string(gendyn::GenerateOptions::kDefaultMaxDenseFactorDof));
+  app.add_option("--max-regressor-dof", max_regressor_dof, "above this many coordinates, no regressor")
+      ->default_str(std::to_string(gendyn::GenerateOptions::kDefaultMaxRegressorDof));
   long ik_budget = gendyn::sym::IkOptions::kDefaultBudget;
   app.add_option("--ik-budget", ik_budget,
                  "work budget of the closed-form inverse-kinematics search, in terms multiplied out (deterministic); "
@@ -301,6 +308,8 @@ int main(int argc, char** argv) {
     if (app.count("--kernels") == 0 && m.kernels_given) opt.kernels = {m.kernels.begin(), m.kernels.end()};
     opt.cpp_namespace = ns;
     opt.ik_budget = ik_budget;
+    opt.max_dense_factor_dof = max_factor_dof;
+    opt.max_regressor_dof = max_regressor_dof;
     opt.raw_stage = want_report;  // the raw stage's full expansion only when its counts are printed
     std::map<std::string, double> times;
     std::vector<std::pair<std::string, double>> stages;  // in the order they first ran

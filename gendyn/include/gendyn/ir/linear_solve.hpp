@@ -13,11 +13,15 @@ namespace gendyn::ir {
 // triangular L (row-major, diagonal and upper part unused) and the reciprocals of D's entries.
 struct Ldlt {
   int n = 0;
+  bool sparse = false;        // structurally zero entries of L were skipped
   std::vector<NodeId> L;      // n*n
   std::vector<NodeId> inv_d;  // n
 };
 
-Ldlt ldlt_factor(Graph& g, const std::vector<NodeId>& A, int n);
+// `sparse`: skip the terms of structurally zero entries (constant 0 nodes of A with no fill-in,
+// as between the branches of a kinematic tree), so their work is never built; the passes would
+// remove it, at the cost of building it first (n³/6 nodes for a dense n).
+Ldlt ldlt_factor(Graph& g, const std::vector<NodeId>& A, int n, bool sparse = false);
 
 // x = A⁻¹ b for one right-hand side.
 std::vector<NodeId> ldlt_solve(Graph& g, const Ldlt& f, const std::vector<NodeId>& b);
