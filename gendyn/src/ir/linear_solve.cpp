@@ -1,5 +1,7 @@
 #include "gendyn/ir/linear_solve.hpp"
 
+#include <algorithm>
+
 namespace gendyn::ir {
 namespace {
 
@@ -13,10 +15,17 @@ NodeId minus_sum(Graph& g, NodeId a, const std::vector<NodeId>& terms) {
 
 }  // namespace
 
-Ldlt ldlt_factor(Graph& g, const std::vector<NodeId>& A, int n, bool sparse) {
+Ldlt ldlt_factor(Graph& g, const std::vector<NodeId>& A_in, int n, bool sparse) {
   Ldlt f;
   f.n = n;
   f.sparse = sparse;
+  // Sparse (a tree, parents before children): factor the matrix in reverse order, leaves first,
+  // as Featherstone's LTDL does, so that eliminating a joint fills in only its ancestors' entries
+  // (which are not zero anyway) and the zeros between branches stay zero.
+  std::vector<NodeId> A = A_in;
+  if (sparse)
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) A[static_cast<std::size_t>(i * n + j)] = A_in[static_cast<std::size_t>((n - 1 - i) * n + (n - 1 - j))];
   f.L.assign(static_cast<std::size_t>(n * n), g.constant(0));
   f.inv_d.assign(static_cast<std::size_t>(n), g.constant(0));
   std::vector<NodeId> d(static_cast<std::size_t>(n));
@@ -46,8 +55,10 @@ Ldlt ldlt_factor(Graph& g, const std::vector<NodeId>& A, int n, bool sparse) {
   return f;
 }
 
-std::vector<NodeId> ldlt_solve(Graph& g, const Ldlt& f, const std::vector<NodeId>& b) {
+std::vector<NodeId> ldlt_solve(Graph& g, const Ldlt& f, const std::vector<NodeId>& b_in) {
   const int n = f.n;
+  std::vector<NodeId> b = b_in;
+  if (f.sparse) std::reverse(b.begin(), b.end());  // the factors are of the reversed matrix
   auto at = [n](int i, int j) { return static_cast<std::size_t>(i * n + j); };
   std::vector<NodeId> y(static_cast<std::size_t>(n)), x(static_cast<std::size_t>(n));
   auto zero = [&](NodeId x) { return f.sparse && g.is_const(x, 0.0); };
@@ -63,6 +74,7 @@ std::vector<NodeId> ldlt_solve(Graph& g, const Ldlt& f, const std::vector<NodeId
       if (!zero(f.L[at(k, i)])) t.push_back(g.mul({f.L[at(k, i)], x[static_cast<std::size_t>(k)]}));
     x[static_cast<std::size_t>(i)] = minus_sum(g, g.mul({y[static_cast<std::size_t>(i)], f.inv_d[static_cast<std::size_t>(i)]}), t);
   }
+  if (f.sparse) std::reverse(x.begin(), x.end());
   return x;
 }
 

@@ -13,14 +13,15 @@ namespace gendyn::ir {
 // triangular L (row-major, diagonal and upper part unused) and the reciprocals of D's entries.
 struct Ldlt {
   int n = 0;
-  bool sparse = false;        // structurally zero entries of L were skipped
+  bool sparse = false;        // the factors are of the reversed matrix, structural zeros skipped
   std::vector<NodeId> L;      // n*n
   std::vector<NodeId> inv_d;  // n
 };
 
-// `sparse`: skip the terms of structurally zero entries (constant 0 nodes of A with no fill-in,
-// as between the branches of a kinematic tree), so their work is never built; the passes would
-// remove it, at the cost of building it first (n³/6 nodes for a dense n).
+// `sparse` (A of a kinematic tree, parents before children): factor in reverse order, leaves first
+// (Featherstone's LTDL: no fill-in between branches), and skip the terms of structurally zero
+// entries (constant 0 nodes), so their work is never built; the passes would remove it, at the
+// cost of building it first (n³/6 nodes for a dense n). ldlt_solve undoes the order.
 Ldlt ldlt_factor(Graph& g, const std::vector<NodeId>& A, int n, bool sparse = false);
 
 // x = A⁻¹ b for one right-hand side.
