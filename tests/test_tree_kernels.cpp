@@ -205,3 +205,21 @@ TEST_CASE("forward dynamics and the regressor are left out, with a note, above t
   for (const auto& k : generate(m, o).report) fd = fd || k.kernel == "forward_dynamics";
   CHECK(fd);
 }
+
+TEST_CASE("a YAML model on a URDF takes the whole tree with tree: true", "[tree][urdf]") {
+  const std::string dir = GENDYN_TEST_URDF_DIR;
+  const std::string yaml = "name: solo_arm_yaml\nurdf: tree_solo_arm.urdf\ntree: true\ntip: tool0\n";
+  const model::RobotModel m = model::load_model_from_string(yaml, dir + "/solo_arm_on_urdf.yaml");
+  CHECK(m.is_tree());
+  CHECK(m.dof() == 10);
+  CHECK(m.tool.name == "tool0");
+  CHECK_FALSE(model::load_model_from_string("name: solo_arm_yaml\nurdf: tree_solo_arm.urdf\ntree: false\ntip: tool0\n",
+                                            dir + "/solo_arm_on_urdf.yaml")
+                  .is_tree());
+  try {
+    (void)model::load_model_from_string("name: x\nurdf: tree_solo_arm.urdf\ntree: yes please\n", dir + "/bad.yaml");
+    FAIL("accepted tree: yes please");
+  } catch (const model::ModelError& e) {
+    CHECK(std::string(e.what()).find("bad.yaml:3:7: error: tree: expected true or false (got 'yes please')") != std::string::npos);
+  }
+}

@@ -222,7 +222,7 @@ class Loader {
     for (const char* k : {"convention"}) {
       if (root[k]) fail(key_of(root, k), std::string("'") + k + "' does not apply to a model on a URDF (geometry comes from the URDF)");
     }
-    check_keys(root, {"name", "urdf", "tip", "root", "lock", "gravity", "parameters", "symbolic", "joints", "links", "tool", "kernels"});
+    check_keys(root, {"name", "urdf", "tip", "root", "tree", "lock", "gravity", "parameters", "symbolic", "joints", "links", "tool", "kernels"});
     const YAML::Node urdf = root["urdf"];
     const std::string rel = scalar(urdf, "the path of a URDF file, relative to this file");
     std::filesystem::path path(rel);
@@ -237,6 +237,11 @@ class Loader {
     LoadOptions uo = opt_;
     if (uo.tip.empty() && root["tip"]) uo.tip = scalar(root["tip"], "the name of the tool link");
     if (uo.root.empty() && root["root"]) uo.root = scalar(root["root"], "the name of the chain's root link");
+    if (const YAML::Node tree = root["tree"]; tree && !uo.tree) {  // the whole kinematic tree (--kinematic-tree)
+      const std::string v = scalar(tree, "true or false");
+      if (v != "true" && v != "false") fail(tree, "tree: expected true or false (got '" + v + "')");
+      uo.tree = v == "true";
+    }
     if (const YAML::Node lock = root["lock"]) {
       if (!lock.IsMap()) fail(lock, "expected lock as a map {joint: position, ...} of joints off the chain");
       for (auto it = lock.begin(); it != lock.end(); ++it) {
