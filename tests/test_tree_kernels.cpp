@@ -116,30 +116,20 @@ TEST_CASE("tree kernels: forward dynamics, Jacobians, Coriolis and derivatives o
       rel(row_major(J, 6, N, static_cast<std::size_t>(6 * n) * f), fd, 1e-7);
     }
     // J̇ q̇ of the tool: the derivative of J along q̇.
-    const auto Jd = ir::evaluate(jd, [&](const ir::Input& in) { return in.kind == ir::InputKind::kQ ? q(in.index) : in.kind == ir::InputKind::kQd ? qd(in.index) : 0.0; });
+    const auto Jd = k.eval(jd, q, qd);
     const std::size_t tool = static_cast<std::size_t>(m.dof());  // the tool's frame index
     const MatrixXd Jdot = (row_major(k.eval(k.J, q + h * qd), 6, N, static_cast<std::size_t>(6 * n) * tool) -
                            row_major(k.eval(k.J, q - h * qd), 6, N, static_cast<std::size_t>(6 * n) * tool)) / (2 * h);
     rel(row_major(Jd, 6, N), Jdot, 1e-7);
     // Coriolis: C q̇ = V (the bias at q̈ = 0 without gravity), Ṁ − 2C skew.
-    auto at = [&](const ir::Kernel& kk, const VectorXd& x, const VectorXd& v, const VectorXd& w) {
-      return ir::evaluate(kk, [&](const ir::Input& in) {
-        switch (in.kind) {
-          case ir::InputKind::kQ: return x(in.index);
-          case ir::InputKind::kQd: return v(in.index);
-          case ir::InputKind::kQdd: return w(in.index);
-          default: return 0.0;
-        }
-      });
-    };
-    const MatrixXd Cm = row_major(at(C, q, qd, qdd), N, N);
+    const MatrixXd Cm = row_major(k.eval(C, q, qd, qdd), N, N);
     const VectorXd V = k.tau_at(q, qd, VectorXd::Zero(N)) - k.tau_at(q, VectorXd::Zero(N), VectorXd::Zero(N));
     rel(Cm * qd, V, 1e-10);
     const MatrixXd Mdot = (k.M_at(q + h * qd) - k.M_at(q - h * qd)) / (2 * h);
     const MatrixXd S = Mdot - 2 * Cm;
     rel(S + S.transpose(), MatrixXd::Zero(N, N), 1e-7);
     // ∂τ/∂q and ∂τ/∂q̇ against central differences of inverse dynamics.
-    const auto dv = at(dtau, q, qd, qdd);
+    const auto dv = k.eval(dtau, q, qd, qdd);
     MatrixXd dq(N, N), dqd(N, N);
     for (Eigen::Index j = 0; j < N; ++j) {
       dq.col(j) = (k.tau_at(q + h * VectorXd::Unit(N, j), qd, qdd) - k.tau_at(q - h * VectorXd::Unit(N, j), qd, qdd)) / (2 * h);

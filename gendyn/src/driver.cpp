@@ -298,28 +298,26 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& reque
   for (int i = 0; i < d.dof; ++i)
     if (d.M(static_cast<unsigned>(i), static_cast<unsigned>(i)).is_zero())
       massless += (massless.empty() ? "" : ", ") + m.joints[static_cast<std::size_t>(m.independent_joints()[static_cast<std::size_t>(i)])].name;
-  std::vector<std::string> left_out;
-  if (!massless.empty())
-    for (const char* k : {"forward_dynamics", "forward_dynamics_derivatives"})
-      if (opt.kernels.erase(k)) left_out.push_back(k);
-  GenerateResult r;
-  if (d.dof > opt.max_dense_factor_dof) {
+  // Forward dynamics and its derivatives leave the requested kernels; "a and b", those that were in.
+  auto drop_forward_dynamics = [&] {
     std::string list;
     for (const char* k : {"forward_dynamics", "forward_dynamics_derivatives"})
       if (opt.kernels.erase(k)) list += (list.empty() ? "" : " and ") + std::string(k);
-    if (!list.empty())
+    return list;
+  };
+  GenerateResult r;
+  if (!massless.empty())
+    if (const std::string list = drop_forward_dynamics(); !list.empty()) {
+      const bool one = massless.find(',') == std::string::npos;
+      r.notes.push_back(fmt::format("{}: joint{} {} move{} no inertia (every link beyond massless about the axis): M is singular, so "
+                                    "no {} (give those links their inertia, or --lock the joints)",
+                                    m.name, one ? "" : "s", massless, one ? "s" : "", list));
+    }
+  if (d.dof > opt.max_dense_factor_dof)
+    if (const std::string list = drop_forward_dynamics(); !list.empty())
       r.notes.push_back(fmt::format("{}: {} coordinates: no {} (M is factored densely in the kernel, about n^3/6 "
                                     "multiplications; generated up to {} coordinates: --max-factor-dof)",
                                     m.name, d.dof, list, opt.max_dense_factor_dof));
-  }
-  if (!left_out.empty()) {
-    std::string list;
-    for (const std::string& k : left_out) list += (list.empty() ? "" : " and ") + k;
-    r.notes.push_back(fmt::format("{}: joint{} {} move{} no inertia (every link beyond massless about the axis): M is singular, so "
-                                  "no {} (give those links their inertia, or --lock the joints)",
-                                  m.name, massless.find(',') == std::string::npos ? "" : "s", massless,
-                                  massless.find(',') == std::string::npos ? "s" : "", list));
-  }
   Candidate plain = optimise(d, opt, plain_hooks, clock, "");
   std::optional<Candidate> grouped;
   if (opt.regroup) {
@@ -495,7 +493,6 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& reque
     if (k.kernel == "forward_dynamics" && fd_regrouped ? *fd_regrouped : k.regrouped) eo.regrouped.push_back(k.kernel);
   if (opt.tree) eo.passes += " (tree form)";
   eo.tool_version = kVersion;
-  eo.kinematic_tree = m.is_tree();
   clock.enter("emit");
   r.files = emit::emit_cpp(m, d.params, derived, ks, eo);
   clock.enter("free");  // the derivations and kernels going out of scope

@@ -372,7 +372,8 @@ std::string signature(const KernelSpec& s, bool has_params) {
 // the layout of its outputs, the units.
 std::string kernel_doc(const KernelSpec& s) { return std::string(s.doc) + "\n"; }
 
-std::string definition(const ir::Kernel& k, bool has_params, const EmitOptions& o, const BodyOptions& bo) {
+// `tree`: the model branches, and M's doc comment gives its structural zeros.
+std::string definition(const ir::Kernel& k, bool has_params, bool tree, const EmitOptions& o, const BodyOptions& bo) {
   const KernelSpec& s = kernels::spec(k.name);
   std::string body = BodyEmitter(k, bo).run();
   std::string unused;
@@ -391,7 +392,7 @@ std::string definition(const ir::Kernel& k, bool has_params, const EmitOptions& 
     note = "// From the inertial parameters regrouped into base parameters: the part of each link that looks the\n"
            "// same at every angle of its joint rides on the link before (same results as the model as written;\n"
            "// gendyn --no-regroup keeps them).\n";
-  if (o.kinematic_tree) {
+  if (tree) {
     // Entries of M between joints on different branches are zero by the tree's structure.
     int zeros = 0, entries = 0;
     for (const ir::Output& out : k.outputs)
@@ -874,7 +875,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     file(hdr, h);
     std::string c = fmt::format("#include \"{}\"\n\n#include <cmath>\n\n{}\n", hdr, nsp.open);
     for (std::size_t i = 0; i < f.kernels.size(); ++i)
-      c += (i ? "\n" : "") + definition(*f.kernels[i], hp, opt, body_options(*f.kernels[i]));
+      c += (i ? "\n" : "") + definition(*f.kernels[i], hp, m.is_tree(), opt, body_options(*f.kernels[i]));
     if (f.suffix == "dynamics") {
       std::string body = ks.update_params.outputs.empty() ? "  (void)p;\n" : BodyEmitter(ks.update_params, body_options(ks.update_params)).run();
       c += "\n// p.d[k]: the terms of the kernels that depend on Params only (see Params::d).\n"

@@ -29,7 +29,6 @@ struct EmitOptions {
   // std::sin/std::cos for the joint angles instead of the model header's inline sin_cos().
   bool std_trig = false;
   std::vector<std::string> regrouped;  // kernels derived from regrouped (base) inertial parameters
-  bool kinematic_tree = false;  // the model branches: M's doc comment gives its structural zeros
 };
 
 struct GeneratedFile {
