@@ -77,6 +77,7 @@ add_executable(gendyn_tests
   test_registry.cpp
   test_tree_recursions.cpp
   test_tree_kernels.cpp
+  test_floating_base.cpp
   seeds/test_report.cpp
   seeds/test_scara_ts80.cpp
   seeds/test_puma3_simplified.cpp
@@ -211,7 +212,8 @@ if(GENDYN_KDL_LIBRARY AND GENDYN_KDL_INCLUDE_DIR AND MUJOCO_LIBRARY AND MUJOCO_I
     ${CMAKE_CURRENT_BINARY_DIR}/model_tables.cpp
     reference/numeric_rnea.cpp
     oracles/test_kdl.cpp
-    oracles/test_mujoco.cpp)
+    oracles/test_mujoco.cpp
+    oracles/test_floating_base.cpp)
   if(GENDYN_URDFDOM_MODEL_LIBRARY AND GENDYN_URDFDOM_INCLUDE_DIR)
     list(APPEND oracle_sources oracles/test_urdf.cpp oracles/test_urdf_chains.cpp)
   else()

@@ -381,14 +381,15 @@ TEST_CASE("diagnostics: unsupported URDF constructs", "[diagnostics][urdf]") {
   SECTION("a floating joint on the chain") {
     const std::string t = replace(kGoodUrdf, "name=\"j2\" type=\"continuous\"", "name=\"j2\" type=\"floating\"");
     check_model_error(ws, "bad.urdf", t, at(t, "type=\"floating\"", "type"),
-                      "URDF: joint 'j2' on the chain is floating; gendyn's chains have revolute, continuous, prismatic and fixed "
-                      "joints (expected one of them, or a --root beyond it)");
+                      "URDF: joint 'j2' on the chain is floating; gendyn's joints are revolute, continuous, prismatic and fixed "
+                      "(expected one of them, a --root beyond it (--root link2 --base floating: that link a free-flying base), "
+                      "or --lock j2=0 to keep it at its origin)");
   }
   SECTION("a planar joint on the chain") {
     const std::string t = replace(kGoodUrdf, "name=\"j1\" type=\"revolute\"", "name=\"j1\" type=\"planar\"");
     check_model_error(ws, "bad.urdf", t, at(t, "type=\"planar\"", "type"),
-                      "URDF: joint 'j1' on the chain is planar; gendyn's chains have revolute, continuous, prismatic and fixed "
-                      "joints (expected one of them, or a --root beyond it)");
+                      "URDF: joint 'j1' on the chain is planar; gendyn's joints are revolute, continuous, prismatic and fixed "
+                      "(expected one of them, a --root beyond it, or --lock j1=0 to keep it at its origin)");
   }
   SECTION("a mimic cycle") {
     std::string t = replace(kGoodUrdf, "<origin xyz=\"0.5 0 0\"/><axis xyz=\"0 0 1\"/>",

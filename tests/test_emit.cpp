@@ -445,7 +445,10 @@ TEST_CASE("matrix outputs carry their (row, col) and vector outputs their joint 
     INFO(s.name);
     const auto m = model::load_model(s.yaml.string());
     const std::vector<int> ind = m.independent_joints();
-    const int n = static_cast<int>(ind.size());
+    const int n = m.nv();  // the velocity coordinates: a floating base's six first
+    std::vector<std::string> names;
+    if (m.floating()) names = {"base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"};
+    for (int j : ind) names.push_back(m.joints[static_cast<std::size_t>(j)].name);
     const std::string dyn = slurp(s.dir / (s.name + "_dynamics.cpp")), inv = slurp(s.dir / (s.name + "_inverse_dynamics.cpp")),
                       tr = slurp(s.dir / (s.name + "_transforms.cpp"));
     // Every entry of M, in dynamics() and mass_matrix(): M[r*n + c] = ...;  // (r, c)
@@ -458,7 +461,7 @@ TEST_CASE("matrix outputs carry their (row, col) and vector outputs their joint 
     }
     // Vectors by joint name: V, G, F of dynamics(), tau of inverse_dynamics().
     for (int i = 0; i < n; ++i) {
-      const std::string joint = m.joints[static_cast<std::size_t>(ind[static_cast<std::size_t>(i)])].name;
+      const std::string& joint = names[static_cast<std::size_t>(i)];
       INFO("joint " << i << " " << joint);
       for (const char* v : {"V", "G", "F"})
         CHECK(std::regex_search(kernel_body(dyn, "dynamics"), std::regex(fmt::format(R"(\n  {}\[{}\] = [^;]*;  // {}\n)", v, i, joint))));
@@ -466,8 +469,9 @@ TEST_CASE("matrix outputs carry their (row, col) and vector outputs their joint 
     }
     // T by frame: T[16*f + 4*r + c] = ...;  // FRAME (r, c) for the first frame and the tool.
     const std::string tbody = kernel_body(tr, "transforms");
-    for (int k : {0, 5, 11, 16 * n + 3}) {
-      const std::string frame = k / 16 < n ? m.links[static_cast<std::size_t>(k / 16)].name : m.tool.name;
+    const int nf = m.dof();  // link frames, then the tool
+    for (int k : {0, 5, 11, 16 * nf + 3}) {
+      const std::string frame = k / 16 < nf ? m.links[static_cast<std::size_t>(k / 16)].name : m.tool.name;
       INFO("T[" << k << "] " << frame);
       CHECK(std::regex_search(tbody, std::regex(fmt::format(R"(\n  T\[{}\] = [^;]*;  // {} \({}, {}\)\n)", k, frame, (k % 16) / 4, k % 4))));
     }

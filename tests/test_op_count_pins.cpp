@@ -26,7 +26,7 @@ struct Config {
 
 std::vector<Config> configs() {
   std::vector<Config> c;
-  for (const auto& t : gendyn_test::all_models()) c.push_back({t.name, t.name});
+  for (const auto& t : gendyn_test::every_model()) c.push_back({t.name, t.name});
   // The configurations of the published comparison (issue goals): numeric geometry, no friction,
   // all ten inertial parameters per link symbolic; and the UR3-class arm fully specialised.
   c.push_back({"ur3/inertial", "ur3", true, false});

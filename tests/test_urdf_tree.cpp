@@ -463,7 +463,14 @@ TEST_CASE("URDF tree: bad input", "[urdf][tree][diagnostics]") {
   const std::string floating = std::regex_replace(t, std::regex("name=\"FR_HFE\" type=\"revolute\""), "name=\"FR_HFE\" type=\"floating\"");
   REQUIRE(floating != t);
   check(floating, tree_opts(), pos_of(floating, "type=\"floating\""),
-        "URDF: joint 'FR_HFE' in the tree below link 'base_link' is floating; gendyn's trees have a fixed base");
+        "URDF: joint 'FR_HFE' in the tree below link 'base_link' is floating; gendyn's joints are revolute, continuous, prismatic "
+        "and fixed (expected one of them, a --root beyond it (--root FR_UPPER_LEG --base floating: that link a free-flying base)");
+  // ... and with --base floating, that a floating base is already there
+  model::LoadOptions fb = tree_opts();
+  fb.base = "floating";
+  check(floating, fb, pos_of(floating, "type=\"floating\""),
+        "URDF: --base floating: joint 'FR_HFE' in the tree below link 'base_link' is floating already (expected --root FR_UPPER_LEG "
+        "with --base floating, so that link is the floating base)");
   const std::string planar = std::regex_replace(t, std::regex("name=\"arm_pitch\" type=\"revolute\""), "name=\"arm_pitch\" type=\"planar\"");
   check(planar, tree_opts(), pos_of(planar, "type=\"planar\""), "joint 'arm_pitch' in the tree below link 'base_link' is planar");
   // ... which --lock keeps at its origin, and which is no error below another root

@@ -285,6 +285,8 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& reque
   // mass can land on a link whose own terms were cheap). Each kernel keeps the cheaper form.
   StageClock clock(opt.stage_timing);
   const passes::PipelineHooks plain_hooks = clock.wrap(opt.hooks);
+  if (opt.symbolic_inertial && m.floating())
+    throw std::invalid_argument("--symbolic inertial: the floating base's inertia is not yet a parameter (fixed-base models only)");
   sym::DeriveOptions dopt;
   dopt.symbolic_inertial = opt.symbolic_inertial;
   dopt.friction = opt.friction;
@@ -295,9 +297,11 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& reque
   // URDFs write sensor and finger links) has a zero on M's diagonal: M is singular, and forward
   // dynamics does not exist. Everything else is generated.
   std::string massless;
-  for (int i = 0; i < d.dof; ++i)
+  const int base_dof = d.floating ? 6 : 0;
+  for (int i = base_dof; i < d.dof; ++i)
     if (d.M(static_cast<unsigned>(i), static_cast<unsigned>(i)).is_zero())
-      massless += (massless.empty() ? "" : ", ") + m.joints[static_cast<std::size_t>(m.independent_joints()[static_cast<std::size_t>(i)])].name;
+      massless += (massless.empty() ? "" : ", ") +
+                  m.joints[static_cast<std::size_t>(m.independent_joints()[static_cast<std::size_t>(i - base_dof)])].name;
   // Forward dynamics and its derivatives leave the requested kernels; "a and b", those that were in.
   auto drop_forward_dynamics = [&] {
     std::string list;
@@ -376,6 +380,16 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& reque
   if (!raw_skipped.empty())
     r.notes.push_back(fmt::format("{}: raw stage skipped: expansion exceeds budget ({} work units per kernel, {} in all) for {}",
                                   m.name, opt.raw_budget, 2 * opt.raw_budget, raw_skipped));
+  // A floating base: the kernels whose coordinates' rates must be the velocities, and the
+  // fixed-base ones, are left out (kernels::KernelSpec::fixed_base_only).
+  if (d.floating) {
+    std::string left;
+    for (const kernels::KernelSpec& s : kernels::kernel_registry())
+      if (s.fixed_base_only && !s.alternative_of && !s.selected_with && opt.kernels.erase(s.name)) left += (left.empty() ? "" : ", ") + std::string(s.name);
+    if (!left.empty())
+      r.notes.push_back(m.name + ": a floating base: no " + left +
+                        " (the base's quaternion and twist are not coordinates and their rates; these kernels are fixed-base for now)");
+  }
   // Coupled (mimic) joints: the regressor's friction columns and the IK search are per joint.
   if (d.coupled && (opt.kernels.count("regressor") || opt.kernels.count("inverse_kinematics")))
     r.notes.push_back(m.name + ": coupled (mimic) joints on the chain: no regressor and no closed-form inverse kinematics "
@@ -500,7 +514,9 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& reque
 }
 
 std::string report_text(const model::RobotModel& m, const std::vector<KernelReport>& r) {
-  std::string s = fmt::format("model {} ({} DOF): operation counts per kernel\n", m.name, m.dof());
+  std::string s = m.floating() ? fmt::format("model {} ({} joints on a floating base: {} velocity coordinates): operation counts per kernel\n",
+                                             m.name, m.dof(), m.nv())
+                               : fmt::format("model {} ({} DOF): operation counts per kernel\n", m.name, m.dof());
   s += fmt::format("{:<18} {:<8} {:>7} {:>7} {:>5} {:>5} {:>5} {:>5} {:>6}\n", "kernel", "stage", "add", "mul", "div", "sin", "cos", "sqrt", "other");
   for (const auto& k : r)
     for (const auto& [stage, c] : k.stages)

@@ -39,7 +39,7 @@ inline constexpr KernelInfo kKernelTable[] = {
      "T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at kToolFrame, then the "
      "named frames; kFrameNames and frame::NAME index them. Translations in m.",
      2,
-     {{"q", false, false, 1, {kDof}}, {"T", true, false, 3, {kFrames, 4, 4}}},
+     {{"q", false, false, 1, {kNq}}, {"T", true, false, 3, {kFrames, 4, 4}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { transforms(in[0], out[0]); }},
     {"dynamics",
      "The joint-space dynamics tau = M(q) qdd + V(q, qd) + G(q) + F in its parts (tau: N m at a revolute joint, N at a "
@@ -50,7 +50,7 @@ inline constexpr KernelInfo kKernelTable[] = {
      "base frame (it acts like gravity - base_acc); f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts "
      "on its environment, tool frame, the moment about the tool-frame origin.",
      9,
-     {{"q", false, false, 1, {kDof}}, {"qd", false, false, 1, {kDof}}, {"base_acc", false, true, 1, {3}},
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"base_acc", false, true, 1, {3}},
          {"f_ext", false, true, 1, {3}}, {"m_ext", false, true, 1, {3}}, {"M", true, false, 2, {kDof, kDof}},
          {"V", true, false, 1, {kDof}}, {"G", true, false, 1, {kDof}}, {"F", true, false, 1, {kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { dynamics(in[0], in[1], in[2], in[3],
@@ -60,7 +60,7 @@ inline constexpr KernelInfo kKernelTable[] = {
      "the arm the accelerations qdd (rad/s^2 or m/s^2) at q (rad or m) and qd (rad/s or m/s), with no tool wrench and "
      "a still base (dynamics() has both).",
      4,
-     {{"q", false, false, 1, {kDof}}, {"qd", false, false, 1, {kDof}}, {"qdd", false, false, 1, {kDof}},
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"qdd", false, false, 1, {kDof}},
          {"tau", true, false, 1, {kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { inverse_dynamics(in[0], in[1], in[2],
          out[0]); }},
@@ -69,67 +69,67 @@ inline constexpr KernelInfo kKernelTable[] = {
      "definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints, kg between prismatic "
      "ones, kg m between one of each.",
      2,
-     {{"q", false, false, 1, {kDof}}, {"M", true, false, 2, {kDof, kDof}}},
+     {{"q", false, false, 1, {kNq}}, {"M", true, false, 2, {kDof, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { mass_matrix(in[0], out[0]); }},
     {"gravity",
      "G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still against gravity "
      "(N m revolute, N prismatic).",
      2,
-     {{"q", false, false, 1, {kDof}}, {"G", true, false, 1, {kDof}}},
+     {{"q", false, false, 1, {kNq}}, {"G", true, false, 1, {kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { gravity(in[0], out[0]); }},
     {"jacobian",
      "J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.",
      2,
-     {{"q", false, false, 1, {kDof}}, {"J", true, false, 2, {6, kDof}}},
+     {{"q", false, false, 1, {kNq}}, {"J", true, false, 2, {6, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { jacobian(in[0], out[0]); }},
     {"jacobian_tool",
      "J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.",
      2,
-     {{"q", false, false, 1, {kDof}}, {"J", true, false, 2, {6, kDof}}},
+     {{"q", false, false, 1, {kNq}}, {"J", true, false, 2, {6, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { jacobian_tool(in[0], out[0]); }},
     {"frame_jacobians",
      "J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of frame f of "
      "transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.",
      2,
-     {{"q", false, false, 1, {kDof}}, {"J", true, false, 3, {kFrames, 6, kDof}}},
+     {{"q", false, false, 1, {kNq}}, {"J", true, false, 3, {kFrames, 6, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { frame_jacobians(in[0], out[0]); }},
     {"frame_jacobians_local",
      "J (kFrames blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes (frame f's "
      "origin velocity and angular velocity, seen from frame f).",
      2,
-     {{"q", false, false, 1, {kDof}}, {"J", true, false, 3, {kFrames, 6, kDof}}},
+     {{"q", false, false, 1, {kNq}}, {"J", true, false, 3, {kFrames, 6, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { frame_jacobians_local(in[0], out[0]); }},
     {"jacobian_dot",
      "Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.",
      4,
-     {{"q", false, false, 1, {kDof}}, {"qd", false, false, 1, {kDof}}, {"Jd", true, false, 2, {6, kDof}},
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"Jd", true, false, 2, {6, kDof}},
          {"Jdqd", true, false, 1, {6}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { jacobian_dot(in[0], in[1], out[0],
          out[1]); }},
     {"coriolis",
      "C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.",
      3,
-     {{"q", false, false, 1, {kDof}}, {"qd", false, false, 1, {kDof}}, {"C", true, false, 2, {kDof, kDof}}},
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"C", true, false, 2, {kDof, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { coriolis(in[0], in[1], out[0]); }},
     {"forward_dynamics",
      "qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base acceleration, no tool "
      "wrench); M factored in the kernel (LDL^T).",
      4,
-     {{"q", false, false, 1, {kDof}}, {"qd", false, false, 1, {kDof}}, {"tau", false, false, 1, {kDof}},
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"tau", false, false, 1, {kDof}},
          {"qdd", true, false, 1, {kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { forward_dynamics(in[0], in[1], in[2],
          out[0]); }},
     {"inverse_dynamics_derivatives",
      "dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of inverse_dynamics at (q, qd, qdd).",
      5,
-     {{"q", false, false, 1, {kDof}}, {"qd", false, false, 1, {kDof}}, {"qdd", false, false, 1, {kDof}},
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"qdd", false, false, 1, {kDof}},
          {"dtau_dq", true, false, 2, {kDof, kDof}}, {"dtau_dqd", true, false, 2, {kDof, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { inverse_dynamics_derivatives(in[0],
          in[1], in[2], out[0], out[1]); }},
     {"forward_dynamics_derivatives",
      "qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and Minv = d qdd / d tau = M^-1.",
      7,
-     {{"q", false, false, 1, {kDof}}, {"qd", false, false, 1, {kDof}}, {"tau", false, false, 1, {kDof}},
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"tau", false, false, 1, {kDof}},
          {"qdd", true, false, 1, {kDof}}, {"dqdd_dq", true, false, 2, {kDof, kDof}},
          {"dqdd_dqd", true, false, 2, {kDof, kDof}}, {"Minv", true, false, 2, {kDof, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { forward_dynamics_derivatives(in[0],
@@ -138,7 +138,7 @@ inline constexpr KernelInfo kKernelTable[] = {
      "Y (kDof x kNumBaseParams, row-major): inverse_dynamics(q, qd, qdd) = Y beta for the base parameters beta = "
      "base_parameters(pi) (kBaseParamDefaults for the model as written).",
      4,
-     {{"q", false, false, 1, {kDof}}, {"qd", false, false, 1, {kDof}}, {"qdd", false, false, 1, {kDof}},
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"qdd", false, false, 1, {kDof}},
          {"Y", true, false, 2, {kDof, kNumBaseParams}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { regressor(in[0], in[1], in[2],
          out[0]); }},
@@ -146,7 +146,7 @@ inline constexpr KernelInfo kKernelTable[] = {
      "Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta (Slotine-Li's "
      "regressor, on reference velocity qd_r and acceleration qdd_r).",
      5,
-     {{"q", false, false, 1, {kDof}}, {"qd", false, false, 1, {kDof}}, {"qd_r", false, false, 1, {kDof}},
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"qd_r", false, false, 1, {kDof}},
          {"qdd_r", false, false, 1, {kDof}}, {"Y", true, false, 2, {kDof, kNumBaseParams}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { regressor_passivity(in[0], in[1], in[2],
          in[3], out[0]); }},
@@ -166,6 +166,9 @@ inline constexpr int kNumKernels = 17;
 // these functions, whatever the model.
 struct Kernels {
   static constexpr int kDof = one_link_motor::kDof;
+  static constexpr int kNq = one_link_motor::kNq;
+  static constexpr bool kFloatingBase = one_link_motor::kFloatingBase;
+  static constexpr bool kKinematicTree = one_link_motor::kKinematicTree;
   static constexpr int kFrames = one_link_motor::kFrames;
   static constexpr int kToolFrame = one_link_motor::kToolFrame;
   using Params = one_link_motor::Params;
@@ -259,6 +262,9 @@ struct Kernels {
   static constexpr int kNumBaseParams = one_link_motor::kNumBaseParams;
   static constexpr int kNumFullParams = one_link_motor::kNumFullParams;
   static void base_parameters(const double* pi, double* beta) noexcept { one_link_motor::base_parameters(pi, beta); }
+  static constexpr const char* const* kFullParamNames = one_link_motor::kFullParamNames;
+  static constexpr const double* kFullParamDefaults = one_link_motor::kFullParamDefaults;
+  static constexpr const double* kBaseParamDefaults = one_link_motor::kBaseParamDefaults;
   using KernelInfo = one_link_motor::KernelInfo;
   static constexpr int kNumKernels = one_link_motor::kNumKernels;
   static constexpr const KernelInfo* kKernelTable = one_link_motor::kKernelTable;

@@ -15,12 +15,13 @@
 namespace report_rrr {
 
 using Vector = Eigen::Matrix<double, kDof, 1>;
+using Configuration = Eigen::Matrix<double, kNq, 1>;  // q (Vector but on a floating base)
 using Matrix = Eigen::Matrix<double, kDof, kDof, Eigen::RowMajor>;
 using Transform = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
 // Row-major like the kernels' buffers (a single column is the same either way; Eigen insists on ColMajor).
 using Jacobian = Eigen::Matrix<double, 6, kDof, kDof == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
 
-inline std::array<Transform, kFrames> transforms(const Vector& q, const Params& p) noexcept {
+inline std::array<Transform, kFrames> transforms(const Configuration& q, const Params& p) noexcept {
   std::array<Transform, kFrames> T;
   double raw[16 * kFrames];
   transforms(q.data(), raw, p);
@@ -28,49 +29,50 @@ inline std::array<Transform, kFrames> transforms(const Vector& q, const Params& 
   return T;
 }
 
-inline Matrix mass_matrix(const Vector& q, const Params& p) noexcept {
+inline Matrix mass_matrix(const Configuration& q, const Params& p) noexcept {
   Matrix M;
   mass_matrix(q.data(), M.data(), p);
   return M;
 }
 
-inline Vector gravity(const Vector& q, const Params& p) noexcept {
+inline Vector gravity(const Configuration& q, const Params& p) noexcept {
   Vector G;
   gravity(q.data(), G.data(), p);
   return G;
 }
 
-inline Vector inverse_dynamics(const Vector& q, const Vector& qd, const Vector& qdd, const Params& p) noexcept {
+inline Vector inverse_dynamics(const Configuration& q, const Vector& qd, const Vector& qdd, const Params& p) noexcept {
   Vector tau;
   inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data(), p);
   return tau;
 }
 
-inline void dynamics(const Vector& q, const Vector& qd, const Eigen::Vector3d& base_acc, const Eigen::Vector3d& f_ext,
+inline void dynamics(const Configuration& q, const Vector& qd, const Eigen::Vector3d& base_acc,
+                     const Eigen::Vector3d& f_ext,
                      const Eigen::Vector3d& m_ext, Matrix& M, Vector& V, Vector& G, Vector& F,
                          const Params& p) noexcept {
   dynamics(q.data(), qd.data(), base_acc.data(), f_ext.data(), m_ext.data(), M.data(), V.data(), G.data(), F.data(), p);
 }
 
-inline Jacobian jacobian(const Vector& q, const Params& p) noexcept {
+inline Jacobian jacobian(const Configuration& q, const Params& p) noexcept {
   Jacobian J;
   jacobian(q.data(), J.data(), p);
   return J;
 }
 
-inline Jacobian jacobian_tool(const Vector& q, const Params& p) noexcept {
+inline Jacobian jacobian_tool(const Configuration& q, const Params& p) noexcept {
   Jacobian J;
   jacobian_tool(q.data(), J.data(), p);
   return J;
 }
 
-inline Matrix coriolis(const Vector& q, const Vector& qd, const Params& p) noexcept {
+inline Matrix coriolis(const Configuration& q, const Vector& qd, const Params& p) noexcept {
   Matrix C;
   coriolis(q.data(), qd.data(), C.data(), p);
   return C;
 }
 
-inline Vector forward_dynamics(const Vector& q, const Vector& qd, const Vector& tau, const Params& p) noexcept {
+inline Vector forward_dynamics(const Configuration& q, const Vector& qd, const Vector& tau, const Params& p) noexcept {
   Vector qdd;
   forward_dynamics(q.data(), qd.data(), tau.data(), qdd.data(), p);
   return qdd;

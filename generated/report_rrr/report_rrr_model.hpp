@@ -9,6 +9,8 @@
 namespace report_rrr {
 
 inline constexpr int kDof = 3;
+inline constexpr int kNq = kDof;  // position coordinates (q): the joints'
+inline constexpr bool kFloatingBase = false;
 // Frames of transforms() (kFrameNames): the link frame of each of the 3 chain joints, the tool,
 // then every other frame rigidly attached to the chain.
 inline constexpr int kFrames = 4;
@@ -18,6 +20,8 @@ inline constexpr int kToolFrame = 3;  // the tool's index
 inline constexpr const char* kJointNames[kDof] = {"T1", "T2", "T3"};
 // true for prismatic joints (coordinate in metres), false for revolute (radians).
 inline constexpr bool kPrismatic[kDof] = {false, false, false};
+// true when the joints branch (M has structural zeros between the branches).
+inline constexpr bool kKinematicTree = false;
 
 // Frame names, in transforms() order.
 inline constexpr const char* kFrameNames[kFrames] = {"link1", "link2", "link3", "tool"};

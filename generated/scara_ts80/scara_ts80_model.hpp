@@ -9,6 +9,8 @@
 namespace scara_ts80 {
 
 inline constexpr int kDof = 4;
+inline constexpr int kNq = kDof;  // position coordinates (q): the joints'
+inline constexpr bool kFloatingBase = false;
 // Frames of transforms() (kFrameNames): the link frame of each of the 4 chain joints, the tool,
 // then every other frame rigidly attached to the chain.
 inline constexpr int kFrames = 5;
@@ -18,6 +20,8 @@ inline constexpr int kToolFrame = 4;  // the tool's index
 inline constexpr const char* kJointNames[kDof] = {"j1", "j2", "j3", "j4"};
 // true for prismatic joints (coordinate in metres), false for revolute (radians).
 inline constexpr bool kPrismatic[kDof] = {false, false, true, false};
+// true when the joints branch (M has structural zeros between the branches).
+inline constexpr bool kKinematicTree = false;
 
 // Frame names, in transforms() order.
 inline constexpr const char* kFrameNames[kFrames] = {"inner_arm", "outer_arm", "quill", "flange_load", "tool"};

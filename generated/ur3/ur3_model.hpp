@@ -9,6 +9,8 @@
 namespace ur3 {
 
 inline constexpr int kDof = 6;
+inline constexpr int kNq = kDof;  // position coordinates (q): the joints'
+inline constexpr bool kFloatingBase = false;
 // Frames of transforms() (kFrameNames): the link frame of each of the 6 chain joints, the tool,
 // then every other frame rigidly attached to the chain.
 inline constexpr int kFrames = 7;
@@ -19,6 +21,8 @@ inline constexpr const char* kJointNames[kDof] = {"shoulder_pan", "shoulder_lift
                                                   "wrist_3"};
 // true for prismatic joints (coordinate in metres), false for revolute (radians).
 inline constexpr bool kPrismatic[kDof] = {false, false, false, false, false, false};
+// true when the joints branch (M has structural zeros between the branches).
+inline constexpr bool kKinematicTree = false;
 
 // Frame names, in transforms() order.
 inline constexpr const char* kFrameNames[kFrames] = {"shoulder", "upper_arm", "forearm", "wrist_1", "wrist_2",

@@ -58,7 +58,7 @@ int exercise(const char* name) {
   int bad = 0;
   for (int trial = 0; trial < 50; ++trial) {
     const int kind = trial % 5;
-    std::vector<double> q(static_cast<std::size_t>(K::kDof)), T(16 * static_cast<std::size_t>(K::kFrames));
+    std::vector<double> q(static_cast<std::size_t>(K::kNq)), T(16 * static_cast<std::size_t>(K::kFrames));
     fill(q, kind, r);
     K::transforms(q.data(), T.data(), p);
     const std::vector<double> pose(T.end() - 16, T.end());

@@ -34,6 +34,7 @@ struct IrKernels {
     G = passes::run_pipeline(ks["gravity"], pipeline);
     T = passes::run_pipeline(ks["transforms"], pipeline);
     if (!ks["frame_jacobians"].name.empty()) J = passes::run_pipeline(ks["frame_jacobians"], pipeline);
+    if (!ks["frame_jacobians_local"].name.empty()) J_local = passes::run_pipeline(ks["frame_jacobians_local"], pipeline);
     if (!ks["forward_dynamics"].name.empty()) fd = passes::run_pipeline(ks["forward_dynamics"], pipeline);
     aba_generated = !ks["forward_dynamics_aba"].name.empty();
   }
@@ -64,7 +65,7 @@ struct IrKernels {
     return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(v.data(), n, n);
   }
   gendyn::sym::Derivation d;
-  gendyn::ir::Kernel tau, M, G, T, J, fd;
+  gendyn::ir::Kernel tau, M, G, T, J, J_local, fd;
   bool aba_generated = false;
 };
 

@@ -36,7 +36,9 @@ struct KernelFn {
 struct KernelTable {
   std::string name;       // the model's `name`
   std::string yaml_path;  // absolute path of models/<name>.yaml
-  int dof = 0;
+  int dof = 0;     // velocity coordinates (kDof)
+  int nq = 0;      // position coordinates (kNq: dof, or dof + 1 on a floating base)
+  bool floating = false, tree = false;
   int frames = 0;  // dof + 1
   void (*transforms)(const double* q, double* T) = nullptr;
   void (*dynamics)(const double* q, const double* qd, const double* base_acc, const double* f_ext,
@@ -61,8 +63,12 @@ struct KernelTable {
   const double* base_param_defaults = nullptr;
 };
 
-// Every shipped model, in models/ order.
+// Every shipped serial chain on a fixed base, in models/ order: what the chain reference
+// (reference/numeric_rnea.hpp), KDL's chain solvers and the exporters take. The trees and the
+// floating bases have their own oracles (tests/oracles/test_floating_base.cpp, test_urdf_chains.cpp).
 const std::vector<KernelTable>& all_models();
+// Every shipped model.
+const std::vector<KernelTable>& every_model();
 const KernelTable& model_table(const std::string& name);
 
 }  // namespace gendyn_test

@@ -154,6 +154,11 @@ int main(int argc, char** argv) {
                "URDF input: keep every branch of the URDF's tree (legged robots, dual arms, hands) instead of one chain; "
                "every moving joint below the root is a joint (depth-first, file order), every link a frame; --tip names "
                "the tool link, --lock makes single joints rigid");
+  std::string base;
+  app.add_option("--base", base,
+                 "URDF input: how the root link moves (a URDF never says): fixed (default) or floating, a free-flying base "
+                 "(legged robots, humanoids) whose pose (x, y, z, quaternion qx, qy, qz, qw) and twist lead q and qd")
+      ->check(CLI::IsMember({"fixed", "floating"}));
   double snap_angles = -1.0;
   app.add_option("--root", root_link, "URDF input: the link the chain starts from (default: the URDF's root link)");
   app.add_option("--lock", locks, "URDF input: JOINT=VALUE, a joint off the chain locked at VALUE (rad or m; default 0); repeatable")
@@ -252,6 +257,7 @@ int main(int argc, char** argv) {
     lo.tip = tip;
     lo.root = root_link;
     lo.tree = kinematic_tree;
+    lo.base = base;
     lo.name = name_override;
     lo.snap_tolerance = snap_angles;
     for (const std::string& l : locks) {
@@ -277,15 +283,15 @@ int main(int argc, char** argv) {
     // Only a URDF (alone or under a YAML model) gives joints explicit origins.
     const bool on_urdf = std::any_of(m.joints.begin(), m.joints.end(),
                                      [](const auto& j) { return j.geometry == gendyn::model::JointGeometry::kOrigin; });
-    if ((!tip.empty() || !root_link.empty() || !locks.empty() || kinematic_tree) && !on_urdf) {
-      std::cerr << "gendyn: error: --tip, --root, --lock and --kinematic-tree apply to URDF input (or a YAML model on a URDF) only\n";
+    if ((!tip.empty() || !root_link.empty() || !locks.empty() || kinematic_tree || !base.empty()) && !on_urdf) {
+      std::cerr << "gendyn: error: --tip, --root, --lock, --kinematic-tree and --base apply to URDF input (or a YAML model on a URDF) only\n";
       return kExitUsage;
     }
     for (const std::string& note : m.notes) std::cerr << "gendyn: note: " << note << "\n";
     if (!export_format.empty()) {
-      if (m.is_tree()) {  // the exporters nest one chain of bodies
-        std::cerr << "gendyn: error: --export: " << m.name << " is a kinematic tree; the MJCF and URDF exporters write serial "
-                     "chains only (use the original URDF with MuJoCo or KDL)\n";
+      if (m.is_tree() || m.floating()) {  // the exporters nest one chain of bodies on a fixed base
+        std::cerr << "gendyn: error: --export: " << m.name << " is " << (m.is_tree() ? "a kinematic tree" : "on a floating base")
+                  << "; the MJCF and URDF exporters write serial chains on a fixed base only (use the original URDF with MuJoCo or KDL)\n";
         return kExitUsage;
       }
       if (m.coupled())  // neither format's loaders honour a coupling (MuJoCo ignores <mimic>)

@@ -474,7 +474,7 @@ std::string optional_eigen(const kernels::KernelSet& ks, const std::string& pa, 
       if (a.output) {
         out = a.name;
       } else {
-        params += fmt::format("{}const Vector& {}", params.empty() ? "" : ", ", a.name);
+        params += fmt::format("{}const {}& {}", params.empty() ? "" : ", ", std::string(a.shape) == "kNq" ? "Configuration" : "Vector", a.name);
       }
       args += fmt::format("{}.data(), ", a.name);
     }
@@ -541,7 +541,10 @@ std::string optional_binding(const kernels::KernelSet& ks, const std::string& ns
     b += fmt::format("  static constexpr int kIkSolutions = {0}::kIkSolutions;\n  static constexpr bool kIkPositionOnly = {0}::kIkPositionOnly;\n", ns);
   if (ks.find("regressor"))
     b += fmt::format("  static constexpr int kNumBaseParams = {0}::kNumBaseParams;\n  static constexpr int kNumFullParams = {0}::kNumFullParams;\n"
-                     "  static void base_parameters(const double* pi, double* beta) noexcept {{ {0}::base_parameters(pi, beta); }}\n", ns);
+                     "  static void base_parameters(const double* pi, double* beta) noexcept {{ {0}::base_parameters(pi, beta); }}\n"
+                     "  static constexpr const char* const* kFullParamNames = {0}::kFullParamNames;\n"
+                     "  static constexpr const double* kFullParamDefaults = {0}::kFullParamDefaults;\n"
+                     "  static constexpr const double* kBaseParamDefaults = {0}::kBaseParamDefaults;\n", ns);
   return b;
 }
 
@@ -773,7 +776,11 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
   for (int i = 0; i < nf; ++i) frame_names.push_back(m.links[static_cast<std::size_t>(i)].name);
   frame_names.push_back(m.tool.name);
   for (const model::NamedFrame& f : m.frames) frame_names.push_back(f.name);
+  // The velocity coordinates' names (the floating base's twist first): rows and columns of M, J.
+  static const char* const kBaseTwist[] = {"base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"};
+  if (m.floating()) joint_names.assign(std::begin(kBaseTwist), std::end(kBaseTwist));
   for (int i : ind) joint_names.push_back(m.joints[static_cast<std::size_t>(i)].name);
+  const int nv = static_cast<int>(joint_names.size());
   // What each p.d[k] holds, in the parameters' names and the constants' origins.
   std::map<int, std::string> slot_notes;
   for (const ir::Output& o : ks.update_params.outputs) slot_notes[o.index] = describe_expr(ks.update_params.graph, o.node);
@@ -789,24 +796,51 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
   // Model constants and Params.
   {
     std::string b = std::string("#pragma once\n\n") + (!opt.std_trig && !opt.tree ? "#include <cmath>\n#include <cstdint>\n#include <cstring>\n\n" : "") + nsp.open;
-    b += fmt::format("\ninline constexpr int kDof = {};\n", n);
+    if (m.floating()) {
+      b += fmt::format(
+          "\n// A floating base: q (kNq) = (x, y, z, qx, qy, qz, qw, joints): the base origin in the world and the\n"
+          "// unit quaternion of the base's orientation (base axes -> world axes), then the joints; qd (kDof) =\n"
+          "// (vx, vy, vz, wx, wy, wz, joints): the base origin's velocity and the angular velocity, both in base\n"
+          "// axes (Pinocchio's free-flyer), then the joints, and qdd their rates. tau's first six rows are the\n"
+          "// force and moment on the base (base axes, about its origin; zero for a free-flying robot). M, the\n"
+          "// bias and tau are in base axes; transforms() and the Jacobians in world axes. The quaternion is used\n"
+          "// as given: its rotation is 1 - 2(y^2 + z^2), 2(xy - zw), ... which is a rotation only at unit norm;\n"
+          "// normalise it (the runtime checks |q| within 1e-9 of 1 before a call).\n"
+          "inline constexpr int kDof = {};\ninline constexpr int kNq = kDof + 1;\ninline constexpr bool kFloatingBase = true;\n",
+          nv);
+      b += "// The position coordinates' names (q).\ninline constexpr const char* kConfigurationNames[kNq] = {\"base_x\", \"base_y\", "
+           "\"base_z\", \"base_qx\", \"base_qy\", \"base_qz\", \"base_qw\"";
+      for (int i = 0; i < n; ++i) b += fmt::format(", \"{}\"", joint_names[static_cast<std::size_t>(i + 6)]);
+      b += "};\n";
+    } else {
+      b += fmt::format("\ninline constexpr int kDof = {};\ninline constexpr int kNq = kDof;  // position coordinates (q): the joints'\n"
+                       "inline constexpr bool kFloatingBase = false;\n", n);
+    }
     b += fmt::format("// Frames of transforms() (kFrameNames): the link frame of each of the {} chain joints, the tool,\n"
                      "// then every other frame rigidly attached to the chain.\n"
                      "inline constexpr int kFrames = {};\ninline constexpr int kToolFrame = {};  // the tool's index\n",
                      nf, nf + 1 + static_cast<int>(m.frames.size()), nf);
-    b += "\n// Joint names, base to tip (the independent coordinates q).\ninline constexpr const char* kJointNames[kDof] = {";
-    for (int i = 0; i < n; ++i) b += fmt::format("{}\"{}\"", i ? ", " : "", m.joints[static_cast<std::size_t>(ind[static_cast<std::size_t>(i)])].name);
+    b += m.floating() ? "\n// The velocity coordinates' names (qd): the base's twist, then the joints base to tip.\n"
+                      : "\n// Joint names, base to tip (the independent coordinates q).\n";
+    b += "inline constexpr const char* kJointNames[kDof] = {";
+    for (int i = 0; i < nv; ++i) b += fmt::format("{}\"{}\"", i ? ", " : "", joint_names[static_cast<std::size_t>(i)]);
     b += "};\n";
-    b += "// true for prismatic joints (coordinate in metres), false for revolute (radians).\ninline constexpr bool kPrismatic[kDof] = {";
-    for (int i = 0; i < n; ++i)
-      b += fmt::format("{}{}", i ? ", " : "", m.joints[static_cast<std::size_t>(ind[static_cast<std::size_t>(i)])].type == model::JointType::kPrismatic ? "true" : "false");
+    b += m.floating() ? "// true for the coordinates in metres (the base's linear velocity, prismatic joints), false for radians.\n"
+                      : "// true for prismatic joints (coordinate in metres), false for revolute (radians).\n";
+    b += "inline constexpr bool kPrismatic[kDof] = {";
+    for (int i = 0; i < nv; ++i) {
+      const bool metres = m.floating() && i < 6 ? i < 3
+                                                : m.joints[static_cast<std::size_t>(ind[static_cast<std::size_t>(i - (m.floating() ? 6 : 0))])].type ==
+                                                      model::JointType::kPrismatic;
+      b += fmt::format("{}{}", i ? ", " : "", metres ? "true" : "false");
+    }
     b += "};\n";
     if (m.coupled()) {
       // θ_j of every chain joint in the coordinates q, when they are not the joints' own.
       b += "// Coupled joints: the chain's joint positions in the coordinates q (mimic joints have none).\n";
       auto qname = [&](int joint) {
         const auto k = std::find(ind.begin(), ind.end(), joint) - ind.begin();
-        return fmt::format("q[{}] ({})", k, m.joints[static_cast<std::size_t>(joint)].name);
+        return fmt::format("q[{}] ({})", k + (m.floating() ? 7 : 0), m.joints[static_cast<std::size_t>(joint)].name);
       };
       for (int i = 0; i < nf; ++i) {
         const model::Coupling& c = m.joints[static_cast<std::size_t>(i)].coupling;
@@ -817,6 +851,8 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
         b += fmt::format("//   {} = {}\n", m.joints[static_cast<std::size_t>(i)].name, rhs);
       }
     }
+    b += fmt::format("// true when the joints branch (M has structural zeros between the branches).\ninline constexpr bool kKinematicTree = {};\n",
+                     m.is_tree() ? "true" : "false");
     // Frame names and indices: links, the tool, named frames (identifiers made of the names).
     b += "\n// Frame names, in transforms() order.\ninline constexpr const char* kFrameNames[kFrames] = {";
     for (std::size_t i = 0; i < frame_names.size(); ++i) b += fmt::format("{}\"{}\"", i ? ", " : "", frame_names[i]);
@@ -897,18 +933,19 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     std::string b = fmt::format(
         "#pragma once\n// Thin Eigen overloads of the array kernels.\n\n#include <Eigen/Core>\n#include <array>\n\n{6}\n{1}\n"
         "using Vector = Eigen::Matrix<double, kDof, 1>;\n"
+        "using Configuration = Eigen::Matrix<double, kNq, 1>;  // q (Vector but on a floating base)\n"
         "using Matrix = Eigen::Matrix<double, kDof, kDof, Eigen::RowMajor>;\n"
         "using Transform = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;\n"
         "// Row-major like the kernels' buffers (a single column is the same either way; Eigen insists on ColMajor).\n"
         "using Jacobian = Eigen::Matrix<double, 6, kDof, kDof == 1 ? Eigen::ColMajor : Eigen::RowMajor>;\n\n"
-        "inline std::array<Transform, kFrames> transforms(const Vector& q{2}) noexcept {{\n"
+        "inline std::array<Transform, kFrames> transforms(const Configuration& q{2}) noexcept {{\n"
         "  std::array<Transform, kFrames> T;\n  double raw[16 * kFrames];\n  transforms(q.data(), raw{3});\n"
         "  for (int i = 0; i < kFrames; ++i) T[static_cast<std::size_t>(i)] = Eigen::Map<const Transform>(raw + 16 * i);\n  return T;\n}}\n\n"
-        "inline Matrix mass_matrix(const Vector& q{2}) noexcept {{\n  Matrix M;\n  mass_matrix(q.data(), M.data(){3});\n  return M;\n}}\n\n"
-        "inline Vector gravity(const Vector& q{2}) noexcept {{\n  Vector G;\n  gravity(q.data(), G.data(){3});\n  return G;\n}}\n\n"
-        "inline Vector inverse_dynamics(const Vector& q, const Vector& qd, const Vector& qdd{2}) noexcept {{\n"
+        "inline Matrix mass_matrix(const Configuration& q{2}) noexcept {{\n  Matrix M;\n  mass_matrix(q.data(), M.data(){3});\n  return M;\n}}\n\n"
+        "inline Vector gravity(const Configuration& q{2}) noexcept {{\n  Vector G;\n  gravity(q.data(), G.data(){3});\n  return G;\n}}\n\n"
+        "inline Vector inverse_dynamics(const Configuration& q, const Vector& qd, const Vector& qdd{2}) noexcept {{\n"
         "  Vector tau;\n  inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data(){3});\n  return tau;\n}}\n\n"
-        "inline void dynamics(const Vector& q, const Vector& qd, const Eigen::Vector3d& base_acc, const Eigen::Vector3d& f_ext,\n"
+        "inline void dynamics(const Configuration& q, const Vector& qd, const Eigen::Vector3d& base_acc, const Eigen::Vector3d& f_ext,\n"
         "                     const Eigen::Vector3d& m_ext, Matrix& M, Vector& V, Vector& G, Vector& F{2}) noexcept {{\n"
         "  dynamics(q.data(), qd.data(), base_acc.data(), f_ext.data(), m_ext.data(), M.data(), V.data(), G.data(), F.data(){3});\n}}\n\n{5}{4}",
         m.name, nsp.open, pa, pc, nsp.close, optional_eigen(ks, pa, pc), eigen_includes);
@@ -924,7 +961,9 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     std::string binding = fmt::format(
         "\n{0}\n{7}\n// Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and\n"
         "// these functions, whatever the model.\nstruct Kernels {{\n"
-        "  static constexpr int kDof = {1}::kDof;\n  static constexpr int kFrames = {1}::kFrames;\n"
+        "  static constexpr int kDof = {1}::kDof;\n  static constexpr int kNq = {1}::kNq;\n"
+        "  static constexpr bool kFloatingBase = {1}::kFloatingBase;\n  static constexpr bool kKinematicTree = {1}::kKinematicTree;\n"
+        "  static constexpr int kFrames = {1}::kFrames;\n"
         "  static constexpr int kToolFrame = {1}::kToolFrame;\n  using Params = {1}::Params;\n"
         "{6}"
         "  static void update_params(Params& p) noexcept {{ {1}::update_params(p); }}\n{5}"

@@ -222,7 +222,7 @@ class Loader {
     for (const char* k : {"convention"}) {
       if (root[k]) fail(key_of(root, k), std::string("'") + k + "' does not apply to a model on a URDF (geometry comes from the URDF)");
     }
-    check_keys(root, {"name", "urdf", "tip", "root", "tree", "lock", "gravity", "parameters", "symbolic", "joints", "links", "tool", "kernels"});
+    check_keys(root, {"name", "urdf", "tip", "root", "tree", "base", "lock", "gravity", "parameters", "symbolic", "joints", "links", "tool", "kernels"});
     const YAML::Node urdf = root["urdf"];
     const std::string rel = scalar(urdf, "the path of a URDF file, relative to this file");
     std::filesystem::path path(rel);
@@ -241,6 +241,11 @@ class Loader {
       const std::string v = scalar(tree, "true or false");
       if (v != "true" && v != "false") fail(tree, "tree: expected true or false (got '" + v + "')");
       uo.tree = v == "true";
+    }
+    if (const YAML::Node base = root["base"]; base && uo.base.empty()) {  // how the root link moves (--base)
+      const std::string v = scalar(base, "fixed or floating");
+      if (v != "fixed" && v != "floating") fail(base, "base: expected fixed or floating (got '" + v + "')");
+      uo.base = v;
     }
     if (const YAML::Node lock = root["lock"]) {
       if (!lock.IsMap()) fail(lock, "expected lock as a map {joint: position, ...} of joints off the chain");
@@ -298,9 +303,11 @@ class Loader {
         const YAML::Node name = require(n, "name", "the name of a moving link of the URDF");
         const std::string nm = scalar(name, "a link name");
         auto it = std::find_if(m.links.begin(), m.links.end(), [&](const Link& l) { return l.name == nm; });
-        if (it == m.links.end()) fail(name, "unknown link '" + nm + "' (the URDF's moving links are " + known(m.links) + ")");
+        Link* target = it == m.links.end() ? (m.floating() && m.base_link.name == nm ? &m.base_link : nullptr) : &*it;
+        if (!target)
+          fail(name, "unknown link '" + nm + "' (the URDF's moving links are " + known(m.links) + (m.floating() ? ", and the base " + m.base_link.name : std::string()) + ")");
         if (!seen.insert(nm).second) fail(name, "link '" + nm + "' is given twice");
-        load_link_data(n, *it, false);
+        load_link_data(n, *target, false);
       }
     }
     if (root["tool"]) load_tool(root, m);

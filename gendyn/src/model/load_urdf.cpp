@@ -307,6 +307,12 @@ class UrdfLoader {
       resolve_locks();
       build(m);
     }
+    if (opt_.base == "floating") {
+      m.base = Base::kFloating;
+      m.base_link = merged_link(base_body_, "");
+    } else if (!opt_.base.empty() && opt_.base != "fixed") {
+      fail(robot_pos_, "URDF: base '" + opt_.base + "' (expected fixed or floating)");
+    }
     report_snaps();
     m.notes.insert(m.notes.begin(), notes_.begin(), notes_.end());
     return m;
@@ -617,10 +623,7 @@ class UrdfLoader {
       if (opt_.locks.count(j->name))
         fail(robot_pos_, "URDF: --lock " + j->name + ": '" + j->name + "' is a joint of the chain (expected a joint off the chain from '" +
                              root_->name + "' to the tip)");
-      if (!is_chain_type(*j))
-        fail(type_pos_.count(j->name) ? type_pos_.at(j->name) : joint_pos(j->name),
-             "URDF: joint '" + j->name + "' on the chain is " + (j->type == urdf::Joint::FLOATING ? "floating" : "planar") +
-                 "; gendyn's chains have revolute, continuous, prismatic and fixed joints (expected one of them, or a --root beyond it)");
+      if (!is_chain_type(*j)) fail_root_mover(*j, "on the chain");
       if (j->mimic && !on_path.count(j->mimic->joint_name)) {
         lock_[j->name] = 0;  // resolved with the others
         continue;
@@ -629,6 +632,20 @@ class UrdfLoader {
       chain_names_.insert(j->name);
     }
     check_locks();
+  }
+
+  // A floating or planar joint among the model's joints: gendyn's joints have one coordinate; a
+  // free-flying root is the base (--base floating) from the link that joint carries.
+  [[noreturn]] void fail_root_mover(const urdf::Joint& j, const std::string& where) const {
+    const std::string kind = j.type == urdf::Joint::FLOATING ? "floating" : "planar";
+    const SourcePos pos = type_pos_.count(j.name) ? type_pos_.at(j.name) : joint_pos(j.name);
+    if (opt_.base == "floating")
+      fail(pos, "URDF: --base floating: joint '" + j.name + "' " + where + " is " + kind + " already (expected --root " +
+                    j.child_link_name + " with --base floating, so that link is the floating base)");
+    fail(pos, "URDF: joint '" + j.name + "' " + where + " is " + kind +
+                  "; gendyn's joints are revolute, continuous, prismatic and fixed (expected one of them, a --root beyond it" +
+                  (kind == "floating" ? " (--root " + j.child_link_name + " --base floating: that link a free-flying base)" : std::string()) +
+                  ", or --lock " + j.name + "=0 to keep it at its origin)");
   }
 
   void check_locks() const {
@@ -683,12 +700,7 @@ class UrdfLoader {
     }
     for (const auto& j : order) {
       if (!in.count(j->name)) continue;
-      if (!is_chain_type(*j))
-        fail(type_pos_.count(j->name) ? type_pos_.at(j->name) : joint_pos(j->name),
-             "URDF: joint '" + j->name + "' in the tree below link '" + root_->name + "' is " +
-                 (j->type == urdf::Joint::FLOATING ? "floating" : "planar") +
-                 "; gendyn's trees have a fixed base and revolute, continuous, prismatic and fixed joints (expected one of "
-                 "them, a --root beyond it, or --lock " + j->name + "=0 to keep it at its origin)");
+      if (!is_chain_type(*j)) fail_root_mover(*j, "in the tree below link '" + root_->name + "'");
       chain_.push_back(j);
       chain_names_.insert(j->name);
     }
@@ -765,6 +777,7 @@ class UrdfLoader {
     urdf::JointConstSharedPtr next;  // the chain joint leaving the body (null for the last)
     Isometry3d next_parent = Isometry3d::Identity();  // its parent link's frame in the body frame
   };
+  Body base_body_;  // the root link and what is fixed to it (the floating base's inertia)
 
   Body collect(const urdf::LinkConstSharedPtr& root) {
     Body b;
@@ -794,6 +807,7 @@ class UrdfLoader {
 
   void build(RobotModel& m) {
     std::vector<Body> bodies{collect(root_)};
+    base_body_ = bodies[0];
     while (bodies.back().next) {
       const urdf::JointConstSharedPtr j = bodies.back().next;
       bodies.push_back(collect(u_->getLink(j->child_link_name)));
@@ -882,6 +896,7 @@ class UrdfLoader {
           }
         };
     visit(root_, 0, Isometry3d::Identity());
+    base_body_ = bodies[0];
     std::map<std::string, int> index;
     for (std::size_t i = 0; i < chain_.size(); ++i) index[chain_[i]->name] = static_cast<int>(i);
     std::set<std::string> names;
@@ -1015,7 +1030,8 @@ class UrdfLoader {
       h += in.mass * io.translation();
     }
     if (!any && !opt_.inertia_given.count(l.name))
-      fail(l.pos, "URDF: link '" + l.name + "' (moved by joint '" + joint + "') has no <inertial> (expected its mass, origin and inertia)");
+      fail(l.pos, "URDF: link '" + l.name + "' (" + (joint.empty() ? std::string("the floating base") : "moved by joint '" + joint + "'") +
+                      ") has no <inertial> (expected its mass, origin and inertia)");
     const Vector3d c = mass > 0 ? Vector3d(h / mass) : Vector3d::Zero();
     Matrix3d I = Matrix3d::Zero();
     for (const auto& p : parts) {

@@ -83,6 +83,7 @@ void project(Derivation& d, const std::vector<std::vector<ex>>& G) {
   d.J = cols(d.J);
   d.J_tool = cols(d.J_tool);
   for (GiNaC::matrix& J : d.J_frames) J = cols(J);
+  for (GiNaC::matrix& J : d.J_frames_body) J = cols(J);
 }
 
 }  // namespace gendyn::sym

@@ -19,20 +19,71 @@ namespace gendyn::sym {
 
 using GiNaC::ex;
 
+namespace {
+
+// The rotation of a unit quaternion (x, y, z, w); for any other it is what the same polynomial gives.
+M3 quaternion_rotation(const ex& x, const ex& y, const ex& z, const ex& w) {
+  return {V3{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+          V3{2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+          V3{2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+}
+
+// A frame's Jacobian on a floating base, in base axes: the base twist (v; ω) moves a point r of
+// the base frame by v + ω × r and turns it by ω, then the joints' columns J (6 x nf, base axes).
+GiNaC::matrix with_base(const GiNaC::matrix& J, const V3& r) {
+  GiNaC::matrix B(6, J.cols() + 6);
+  const M3 minus_rx{V3{0, r[2], -r[1]}, V3{-r[2], 0, r[0]}, V3{r[1], -r[0], 0}};  // −[r]×
+  for (unsigned a = 0; a < 3; ++a) {
+    B(a, a) = 1;
+    B(a + 3, a + 3) = 1;
+    for (unsigned b = 0; b < 3; ++b) B(a, b + 3) = minus_rx[a][b];
+  }
+  for (unsigned row = 0; row < 6; ++row)
+    for (unsigned c = 0; c < J.cols(); ++c) B(row, c + 6) = J(row, c);
+  return B;
+}
+
+// (R J_v; R J_ω): a Jacobian's rows in other axes.
+GiNaC::matrix rotated(const GiNaC::matrix& J, const M3& R) {
+  GiNaC::matrix r(6, J.cols());
+  for (unsigned c = 0; c < J.cols(); ++c)
+    for (unsigned half = 0; half < 6; half += 3) {
+      const V3 v = mul(R, V3{J(half, c), J(half + 1, c), J(half + 2, c)});
+      for (unsigned k = 0; k < 3; ++k) r(half + k, c) = v[k];
+    }
+  return r;
+}
+
+}  // namespace
+
 Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
   Derivation d;
   SymbolTable t(m);
   const int nf = m.dof();
   const std::vector<int> ind = m.independent_joints();
   const int n = static_cast<int>(ind.size());
-  d.dof = n;
+  const bool floating = m.floating();
+  const int bq = floating ? 7 : 0, bv = floating ? 6 : 0;  // the base's position and velocity coordinates
+  d.dof = n + bv;
+  d.nq = n + bq;
+  d.floating = floating;
   d.coupled = m.coupled();
   d.tree = m.is_tree();
+  if (floating) {
+    const char* pose[] = {"base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw"};
+    const char* twist[] = {"base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"};
+    for (int k = 0; k < 7; ++k) d.q.push_back(t.input_symbol(ir::InputKind::kQ, k, pose[k], "q[" + std::to_string(k) + "]"));
+    for (int k = 0; k < 6; ++k) {
+      d.qd.push_back(t.input_symbol(ir::InputKind::kQd, k, std::string("qd_") + twist[k], "qd[" + std::to_string(k) + "]"));
+      d.qdd.push_back(t.input_symbol(ir::InputKind::kQdd, k, std::string("qdd_") + twist[k], "qdd[" + std::to_string(k) + "]"));
+    }
+  }
   for (int k = 0; k < n; ++k) {
     const std::string jn = m.joints[static_cast<std::size_t>(ind[static_cast<std::size_t>(k)])].name;
-    d.q.push_back(t.input_symbol(ir::InputKind::kQ, k, jn, "q[" + std::to_string(k) + "]"));
-    d.qd.push_back(t.input_symbol(ir::InputKind::kQd, k, "qd_" + jn, "qd[" + std::to_string(k) + "]"));
-    d.qdd.push_back(t.input_symbol(ir::InputKind::kQdd, k, "qdd_" + jn, "qdd[" + std::to_string(k) + "]"));
+    const std::string iq = std::to_string(k + bq), iv = std::to_string(k + bv);
+    d.q.push_back(t.input_symbol(ir::InputKind::kQ, k + bq, jn, "q[" + iq + "]"));
+    d.qd.push_back(t.input_symbol(ir::InputKind::kQd, k + bv, "qd_" + jn, "qd[" + iv + "]"));
+    d.qdd.push_back(t.input_symbol(ir::InputKind::kQdd, k + bv, "qdd_" + jn, "qdd[" + iv + "]"));
   }
   const char* xyz[] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
@@ -40,22 +91,45 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
     d.f_ext.push_back(t.input_symbol(ir::InputKind::kForce, k, std::string("f_ext_") + xyz[k], "f_ext[" + std::to_string(k) + "]"));
     d.m_ext.push_back(t.input_symbol(ir::InputKind::kMoment, k, std::string("m_ext_") + xyz[k], "m_ext[" + std::to_string(k) + "]"));
   }
-  const ChainCoordinates qf = chain_coordinates(t, d.q, d.qd, d.qdd);
+  auto joints_of = [](const std::vector<GiNaC::symbol>& v, int from) { return std::vector<GiNaC::symbol>(v.begin() + from, v.end()); };
+  const ChainCoordinates qf = chain_coordinates(t, joints_of(d.q, bq), joints_of(d.qd, bv), joints_of(d.qdd, bv));
   for (const auto& p : m.parameters)
     if (p.symbolic) t.runtime_param(p.name, p.value);
 
   const ChainGeometry g = chain_geometry(t, qf.q);
   LinkInertia in = link_inertia(t, g, opt.symbolic_inertial);
-  if (opt.regroup) regroup(in, g);
+  Body base = floating ? base_body(t) : Body{};
+  if (opt.regroup) regroup(in, g, floating ? &base : nullptr);
+
+  // The base pose (floating): frames and Jacobians go from base to world through it.
+  Frame Tb = identity_frame();
+  if (floating) Tb = {quaternion_rotation(d.q[3], d.q[4], d.q[5], d.q[6]), V3{d.q[0], d.q[1], d.q[2]}};
 
   // Transform list, and the Jacobian of every frame of it: link frames, the tool, the named frames.
   const FrameList fl = frame_list(t, g);
-  ToolJacobians tj = tool_jacobians(fl.axes, g.revolute, fl.frames[static_cast<std::size_t>(nf)], moving_joints(g, static_cast<int>(g.tool_link)));
-  d.J = tj.base;
-  d.J_tool = tj.tool;
-  for (std::size_t k = 0; k < fl.frames.size(); ++k)
-    d.J_frames.push_back(point_jacobian(fl.axes, g.revolute, fl.frames[k], moving_joints(g, fl.link_of[k])));
-  for (const Frame& f : fl.frames) d.transforms.push_back(to_matrix(f));
+  const Frame& tool_frame = fl.frames[static_cast<std::size_t>(nf)];
+  ToolJacobians tj = tool_jacobians(fl.axes, g.revolute, tool_frame, moving_joints(g, static_cast<int>(g.tool_link)));
+  if (floating) {
+    const GiNaC::matrix Jb = with_base(tj.base, tool_frame.p);
+    d.J = rotated(Jb, Tb.R);
+    d.J_tool = rotated(Jb, transpose(tool_frame.R));
+  } else {
+    d.J = tj.base;
+    d.J_tool = tj.tool;
+  }
+  for (std::size_t k = 0; k < fl.frames.size(); ++k) {
+    const GiNaC::matrix J = point_jacobian(fl.axes, g.revolute, fl.frames[k], moving_joints(g, fl.link_of[k]));
+    if (!floating) {
+      d.J_frames.push_back(J);
+      continue;
+    }
+    d.J_frames_body.push_back(with_base(J, fl.frames[k].p));
+    d.J_frames.push_back(rotated(d.J_frames_body.back(), Tb.R));
+  }
+  for (const Frame& f : fl.frames) {
+    d.transforms.push_back(to_matrix(floating ? compose(Tb, f) : f));
+    if (floating) d.transforms_body.push_back(to_matrix(f));
+  }
   for (std::size_t i = 0; i < static_cast<std::size_t>(nf); ++i) {
     d.pre.push_back(to_matrix(g.pre[i]));
     d.post.push_back(to_matrix(g.post[i]));
@@ -64,7 +138,6 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
   d.tool = to_matrix(g.tool);
 
   const V3 z3{0, 0, 0};
-  const V3 minus_g{-g.gravity[0], -g.gravity[1], -g.gravity[2]};
   const V3 ba{d.base_acc[0], d.base_acc[1], d.base_acc[2]};
   const V3 fe{d.f_ext[0], d.f_ext[1], d.f_ext[2]};
   const V3 me{d.m_ext[0], d.m_ext[1], d.m_ext[2]};
@@ -72,22 +145,45 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
 
   d.chain = chain_links(g, in);
   d.gravity = {g.gravity[0], g.gravity[1], g.gravity[2]};
-  d.M = crba(d.chain);
-  for (int i = 0; i < nf; ++i) {
-    auto u = static_cast<unsigned>(i);
-    d.M(u, u) = d.M(u, u) + in.rotor[static_cast<std::size_t>(i)];
-  }
   // The tip: the tool wrench is seen from the tool link's F through its post · tool.
   const Frame tip = compose(g.post[g.tool_link], g.tool);
   const int tl = static_cast<int>(g.tool_link);
-  d.V = rnea(d.chain, tip, qf.qd, zero, z3, z3, z3, tl);
-  d.G = rnea(d.chain, tip, zero, zero, minus_g, z3, z3, tl);
-  d.F_wrench = rnea(d.chain, tip, zero, zero, z3, fe, me, tl);
-  d.F_base = rnea(d.chain, tip, zero, zero, ba, z3, z3, tl);
-  d.tau = rnea(d.chain, tip, qf.qd, qf.qdd, minus_g, z3, z3, tl);
-  for (int i = 0; i < nf; ++i) d.tau[static_cast<std::size_t>(i)] += in.rotor[static_cast<std::size_t>(i)] * qf.qdd[static_cast<std::size_t>(i)];
-  if (d.coupled) project(d, qf.G);
+  if (!floating) {
+    const V3 minus_g{-g.gravity[0], -g.gravity[1], -g.gravity[2]};
+    d.M = crba(d.chain);
+    d.V = rnea(d.chain, tip, qf.qd, zero, z3, z3, z3, tl);
+    d.G = rnea(d.chain, tip, zero, zero, minus_g, z3, z3, tl);
+    d.F_wrench = rnea(d.chain, tip, zero, zero, z3, fe, me, tl);
+    d.F_base = rnea(d.chain, tip, zero, zero, ba, z3, z3, tl);
+    d.tau = rnea(d.chain, tip, qf.qd, qf.qdd, minus_g, z3, z3, tl);
+  } else {
+    // In base axes: gravity Rᵀg, the base origin's acceleration v̇ + ω × v (v and ω in base axes).
+    const V3 gb = mul_t(Tb.R, V3{g.gravity[0], g.gravity[1], g.gravity[2]});
+    const V3 minus_gb{-gb[0], -gb[1], -gb[2]};
+    const V3 v{d.qd[0], d.qd[1], d.qd[2]}, w{d.qd[3], d.qd[4], d.qd[5]};
+    const V3 vd{d.qdd[0], d.qdd[1], d.qdd[2]}, wd{d.qdd[3], d.qdd[4], d.qdd[5]};
+    d.M = crba(d.chain, base);
+    d.V = rnea(d.chain, tip, qf.qd, zero, BaseMotion{w, z3, cross(w, v), &base}, z3, z3, tl);
+    d.G = rnea(d.chain, tip, zero, zero, BaseMotion{z3, z3, minus_gb, &base}, z3, z3, tl);
+    d.F_wrench = rnea(d.chain, tip, zero, zero, BaseMotion{z3, z3, z3, &base}, fe, me, tl);
+    d.F_base = Vec(static_cast<std::size_t>(nf + 6), ex(0));  // base_acc is not read: the base's acceleration is qdd's
+    d.tau = rnea(d.chain, tip, qf.qd, qf.qdd, BaseMotion{w, wd, add(add(vd, cross(w, v)), minus_gb), &base}, z3, z3, tl);
+  }
+  for (int i = 0; i < nf; ++i) {
+    const auto u = static_cast<unsigned>(i + bv);
+    d.M(u, u) = d.M(u, u) + in.rotor[static_cast<std::size_t>(i)];
+    d.tau[u] += in.rotor[static_cast<std::size_t>(i)] * qf.qdd[static_cast<std::size_t>(i)];
+  }
+  if (d.coupled) {
+    // The base's coordinates are their own.
+    std::vector<std::vector<ex>> G(static_cast<std::size_t>(nf + bv), std::vector<ex>(static_cast<std::size_t>(n + bv), ex(0)));
+    for (int k = 0; k < bv; ++k) G[static_cast<std::size_t>(k)][static_cast<std::size_t>(k)] = 1;
+    for (int i = 0; i < nf; ++i)
+      for (int k = 0; k < n; ++k) G[static_cast<std::size_t>(i + bv)][static_cast<std::size_t>(k + bv)] = qf.G[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
+    project(d, G);
+  }
 
+  d.friction.resize(static_cast<std::size_t>(bv));  // the base's coordinates: none
   for (int ji : ind) {
     const model::Joint& j = m.joints[static_cast<std::size_t>(ji)];
     FrictionEx f;

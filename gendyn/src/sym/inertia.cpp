@@ -41,6 +41,34 @@ ex rotor_term(SymbolTable& t, std::size_t i) {
   return N * N * t.field(mo.rotor_inertia, jn + ".rotor_inertia");
 }
 
+namespace {
+
+// A link's inertial data as named constants, about its centre of mass in the link frame's axes.
+struct LinkData {
+  ex m;
+  V3 c;
+  M3 Ic;
+};
+
+LinkData link_data(SymbolTable& t, const model::Link& l) {
+  const std::string ln = l.name;
+  ex m = t.field(l.mass, ln + ".mass");
+  V3 c{t.field(l.com[0], ln + ".com.x"), t.field(l.com[1], ln + ".com.y"), t.field(l.com[2], ln + ".com.z")};
+  const model::Inertia& in = l.inertia;
+  ex xx = t.field(in.xx, ln + ".Ixx"), yy = t.field(in.yy, ln + ".Iyy"), zz = t.field(in.zz, ln + ".Izz"),
+     xy = t.field(in.xy, ln + ".Ixy"), xz = t.field(in.xz, ln + ".Ixz"), yz = t.field(in.yz, ln + ".Iyz");
+  M3 I{V3{xx, xy, xz}, V3{xy, yy, yz}, V3{xz, yz, zz}};
+  if (!l.inertia_about_com) I = shift(I, m, c, -1);  // to the centre of mass
+  return {m, c, I};
+}
+
+}  // namespace
+
+Body base_body(SymbolTable& t) {
+  const LinkData l = link_data(t, t.model().base_link);
+  return {l.m, scale(l.m, l.c), shift(l.Ic, l.m, l.c, +1)};
+}
+
 LinkInertia link_inertia(SymbolTable& t, const ChainGeometry& g, bool symbolic) {
   const model::RobotModel& model = t.model();
   LinkInertia r;
@@ -50,15 +78,7 @@ LinkInertia link_inertia(SymbolTable& t, const ChainGeometry& g, bool symbolic) 
       r.rotor.push_back(rotor_term(t, i));
       continue;
     }
-    const model::Link& l = model.links[i];
-    const std::string ln = l.name;
-    ex m = t.field(l.mass, ln + ".mass");
-    V3 c{t.field(l.com[0], ln + ".com.x"), t.field(l.com[1], ln + ".com.y"), t.field(l.com[2], ln + ".com.z")};
-    const model::Inertia& in = l.inertia;
-    ex xx = t.field(in.xx, ln + ".Ixx"), yy = t.field(in.yy, ln + ".Iyy"), zz = t.field(in.zz, ln + ".Izz"),
-       xy = t.field(in.xy, ln + ".Ixy"), xz = t.field(in.xz, ln + ".Ixz"), yz = t.field(in.yz, ln + ".Iyz");
-    M3 I{V3{xx, xy, xz}, V3{xy, yy, yz}, V3{xz, yz, zz}};
-    if (!l.inertia_about_com) I = shift(I, m, c, -1);  // to the centre of mass
+    const auto [m, c, I] = link_data(t, model.links[i]);
     // Into the joint frame F_i: frame i = F_i * B_i.
     const Frame& B = g.post[i];
     V3 cF = add(mul(B.R, c), B.p);

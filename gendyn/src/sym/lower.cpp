@@ -255,6 +255,7 @@ kernels::KernelSet lower(const Derivation& d, const LowerOptions& opt) {
     if (!s.core && !opt.kernels.count(chosen_as)) continue;
     if (s.independent_joints && d.coupled) continue;
     if (s.chain_only && d.tree) continue;
+    if (s.fixed_base_only && d.floating) continue;
     ir::Kernel& k = ks[s.name];
     k.name = s.name;
     KernelBuilder b(d, opt, k);

@@ -25,7 +25,8 @@ ForwardDynamics forward(KernelBuilder& b) {
     return in.kind == ir::InputKind::kQdd ? g.constant(0) : self;
   });
   r.M = b.mass_matrix();
-  r.f = ir::ldlt_factor(g, r.M, n, b.derivation().tree);  // a tree: skip the zeros between branches
+  // A tree or a floating base (the root of every branch): leaves first, skipping the zeros between branches.
+  r.f = ir::ldlt_factor(g, r.M, n, b.derivation().tree || b.derivation().floating);
   std::vector<ir::NodeId> rhs;
   for (int i = 0; i < n; ++i) rhs.push_back(g.add({b.input(ir::InputKind::kTau, i), g.neg(r.bias[static_cast<std::size_t>(i)])}));
   r.qdd = ir::ldlt_solve(g, r.f, rhs);

@@ -2,6 +2,8 @@
 // frame's Jacobian (base axes, and each in its own frame's axes), and J̇ by one forward-mode pass.
 #include "gendyn/sym/kernel_lowering.hpp"
 
+#include <array>
+
 #include "gendyn/ir/derivative.hpp"
 
 namespace gendyn::sym {
@@ -49,15 +51,18 @@ void lower_frame_jacobians(KernelBuilder& b) {
       for (unsigned c = 0; c < n; ++c) b.output("J", idx++, b(J(r, c)));
 }
 
-// Block k in frame k's axes: (R_kᵀ v; R_kᵀ ω), R_k from the transform list.
+// Block k in frame k's axes: (R_kᵀ v; R_kᵀ ω), R_k from the transform list (on a floating base,
+// from the base-axes Jacobian and the frame's rotation in the base: no quaternion).
 void lower_frame_jacobians_local(KernelBuilder& b) {
   const Derivation& d = b.derivation();
   ir::Graph& g = b.graph();
   const auto n = static_cast<unsigned>(b.dof());
   int idx = 0;
-  for (std::size_t f = 0; f < d.J_frames.size(); ++f) {
-    const GiNaC::matrix& J = d.J_frames[f];
-    const GiNaC::matrix& T = d.transforms[f];
+  const std::vector<GiNaC::matrix>& Js = d.floating ? d.J_frames_body : d.J_frames;
+  const std::vector<GiNaC::matrix>& Ts = d.floating ? d.transforms_body : d.transforms;
+  for (std::size_t f = 0; f < Js.size(); ++f) {
+    const GiNaC::matrix& J = Js[f];
+    const GiNaC::matrix& T = Ts[f];
     for (unsigned r = 0; r < 6; ++r)
       for (unsigned c = 0; c < n; ++c) {
         const unsigned base = r < 3 ? 0 : 3, rr = r - base;
@@ -68,7 +73,43 @@ void lower_frame_jacobians_local(KernelBuilder& b) {
   }
 }
 
-// J̇ = Σ_k ∂J/∂q_k q̇_k: one forward-mode pass with tangent q → q̇.
+std::vector<ir::NodeId> configuration_rate(KernelBuilder& b) {
+  ir::Graph& g = b.graph();
+  std::vector<ir::NodeId> r;
+  const int base = b.derivation().floating ? 6 : 0;
+  if (base) {
+    // ṗ = R(quat) v, and quat' = ½ quat ⊗ (ω, 0) for ω in base axes: (w ω + u × ω, −u·ω) / 2, u = (x, y, z).
+    std::vector<ir::NodeId> c;  // x, y, z, w
+    for (int k = 3; k < 7; ++k) c.push_back(b.input(ir::InputKind::kQ, k));
+    std::vector<ir::NodeId> v, w;
+    for (int k = 0; k < 3; ++k) {
+      v.push_back(b.input(ir::InputKind::kQd, k));
+      w.push_back(b.input(ir::InputKind::kQd, k + 3));
+    }
+    const auto [x, y, z, s] = std::array<ir::NodeId, 4>{c[0], c[1], c[2], c[3]};
+    const ir::NodeId two = g.constant(2), half = g.constant(0.5), one = g.constant(1);
+    auto sq = [&](ir::NodeId a, ir::NodeId b2) { return g.add({g.mul({a, a}), g.mul({b2, b2})}); };
+    auto twice = [&](ir::NodeId a, ir::NodeId b2, ir::NodeId c2, ir::NodeId d2, bool minus) {  // 2(ab ± cd)
+      const ir::NodeId cd = g.mul({c2, d2});
+      return g.mul({two, g.add({g.mul({a, b2}), minus ? g.neg(cd) : cd})});
+    };
+    const ir::NodeId R[3][3] = {{g.add({one, g.neg(g.mul({two, sq(y, z)}))}), twice(x, y, z, s, true), twice(x, z, y, s, false)},
+                                {twice(x, y, z, s, false), g.add({one, g.neg(g.mul({two, sq(x, z)}))}), twice(y, z, x, s, true)},
+                                {twice(x, z, y, s, true), twice(y, z, x, s, false), g.add({one, g.neg(g.mul({two, sq(x, y)}))})}};
+    for (int i = 0; i < 3; ++i) r.push_back(g.add({g.mul({R[i][0], v[0]}), g.mul({R[i][1], v[1]}), g.mul({R[i][2], v[2]})}));
+    const std::array<ir::NodeId, 3> u{x, y, z};
+    for (int i = 0; i < 3; ++i) {
+      const int j = (i + 1) % 3, k = (i + 2) % 3;
+      r.push_back(g.mul({half, g.add({g.mul({s, w[static_cast<std::size_t>(i)]}), g.mul({u[static_cast<std::size_t>(j)], w[static_cast<std::size_t>(k)]}),
+                                      g.neg(g.mul({u[static_cast<std::size_t>(k)], w[static_cast<std::size_t>(j)]}))})}));
+    }
+    r.push_back(g.neg(g.mul({half, g.add({g.mul({x, w[0]}), g.mul({y, w[1]}), g.mul({z, w[2]})})})));
+  }
+  for (int i = base; i < b.dof(); ++i) r.push_back(b.input(ir::InputKind::kQd, i));
+  return r;
+}
+
+// J̇ = Σ_k ∂J/∂q_k q̇_k: one forward-mode pass with tangent q → q̇ (the configuration's rate).
 void lower_jacobian_dot(KernelBuilder& b) {
   const Derivation& d = b.derivation();
   ir::Graph& g = b.graph();
@@ -79,8 +120,9 @@ void lower_jacobian_dot(KernelBuilder& b) {
     for (unsigned c = 0; c < un; ++c) J.push_back(b(d.J(r, c)));
   std::vector<ir::NodeId> qd;
   for (int i = 0; i < n; ++i) qd.push_back(b.input(ir::InputKind::kQd, i));
+  const std::vector<ir::NodeId> rate = configuration_rate(b);
   std::vector<ir::NodeId> Jd = ir::derivative(g, J, [&](const ir::Input& in) {
-    return in.kind == ir::InputKind::kQ ? qd[static_cast<std::size_t>(in.index)] : g.constant(0);
+    return in.kind == ir::InputKind::kQ ? rate[static_cast<std::size_t>(in.index)] : g.constant(0);
   });
   for (std::size_t i = 0; i < Jd.size(); ++i) b.output("Jd", static_cast<int>(i), Jd[i]);
   for (unsigned r = 0; r < 6; ++r) {

@@ -6,6 +6,13 @@ namespace gendyn::sym {
 
 Vec rnea(const std::vector<ChainLink>& chain, const Frame& tip, const Vec& qd, const Vec& qdd, const V3& a0, const V3& f_tip,
          const V3& n_tip, int tip_link) {
+  BaseMotion base;
+  base.a = a0;
+  return rnea(chain, tip, qd, qdd, base, f_tip, n_tip, tip_link);
+}
+
+Vec rnea(const std::vector<ChainLink>& chain, const Frame& tip, const Vec& qd, const Vec& qdd, const BaseMotion& base, const V3& f_tip,
+         const V3& n_tip, int tip_link) {
   const std::size_t n = chain.size();
   const auto tool = static_cast<std::size_t>(tip_link < 0 ? static_cast<int>(n) - 1 : tip_link);
   std::vector<V3> w(n), wd(n), a(n), f(n), nn(n);
@@ -15,9 +22,9 @@ Vec rnea(const std::vector<ChainLink>& chain, const Frame& tip, const Vec& qd, c
     const int parent = chain[i].parent;
     if (parent >= static_cast<int>(i)) throw std::logic_error("rnea: a link before its parent");
     const auto up = static_cast<std::size_t>(parent);
-    const V3& w_prev = parent < 0 ? zero : w[up];
-    const V3& wd_prev = parent < 0 ? zero : wd[up];
-    const V3& a_prev = parent < 0 ? a0 : a[up];
+    const V3& w_prev = parent < 0 ? base.w : w[up];
+    const V3& wd_prev = parent < 0 ? base.wd : wd[up];
+    const V3& a_prev = parent < 0 ? base.a : a[up];
     X[i] = step_of(chain[i]);
     const Body b = body_of(chain[i]);
     const M3& R = X[i].R;
@@ -45,6 +52,13 @@ Vec rnea(const std::vector<ChainLink>& chain, const Frame& tip, const Vec& qd, c
     ft[tool] = f_tool;
     nt[tool] = add(mul(tip.R, n_tip), cross(tip.p, f_tool));
   }
+  // The floating base's own force and moment, and what the links on it hand it.
+  V3 fb = zero, nb = zero;
+  if (base.body) {
+    const Body& b = *base.body;
+    fb = add(add(scale(b.m, base.a), cross(base.wd, b.h)), cross(base.w, cross(base.w, b.h)));
+    nb = add(add(mul(b.I, base.wd), cross(base.w, mul(b.I, base.w))), cross(b.h, base.a));
+  }
   Vec tau(n);
   for (std::size_t k = n; k-- > 0;) {
     ft[k] = add(f[k], ft[k]);
@@ -56,8 +70,14 @@ Vec rnea(const std::vector<ChainLink>& chain, const Frame& tip, const Vec& qd, c
       const V3 fp = mul(Xk.R, ft[k]);
       ft[up] = add(ft[up], fp);
       nt[up] = add(nt[up], add(mul(Xk.R, nt[k]), cross(Xk.p, fp)));
+    } else if (base.body) {
+      const Frame& Xk = X[k];
+      const V3 fp = mul(Xk.R, ft[k]);
+      fb = add(fb, fp);
+      nb = add(nb, add(mul(Xk.R, nt[k]), cross(Xk.p, fp)));
     }
   }
+  if (base.body) tau.insert(tau.begin(), {fb[0], fb[1], fb[2], nb[0], nb[1], nb[2]});
   return tau;
 }
 

@@ -29,7 +29,7 @@ namespace gendyn::kernels {
 struct Arg {
   const char* name;   // the generated parameter's name (an array)
   bool output;        // double* (else const double*)
-  const char* shape;  // its shape in the model's constants, row-major ("kDof, kDof"; "3")
+  const char* shape;  // its shape in the model's constants, row-major ("kDof, kDof"; "3"; q: "kNq")
   bool optional = false;  // bindings may leave it out: zeros (the base acceleration, the tool wrench)
 };
 
@@ -56,6 +56,10 @@ struct KernelSpec {
   bool chain_only = false;          // not built for a kinematic tree
   const char* eigen = nullptr;      // the Eigen overload's result type (Vector, Matrix, Jacobian), if any
   bool frame_blocks = false;        // the output holds kFrames blocks, one per frame (for comments)
+  // Not built on a floating base: the Christoffel symbols and the derivatives are of coordinates
+  // whose rates are the velocities, which the base's quaternion and twist are not; the
+  // articulated-body algorithm, the regressors and inverse kinematics are fixed-base (for now).
+  bool fixed_base_only = false;
 };
 
 // Every kernel, in the order the generator builds, reports and emits them.

@@ -37,6 +37,9 @@ struct LoadOptions {
   // Keep the URDF's whole kinematic tree below the root (legged robots, dual arms, hands) instead
   // of one chain: every moving joint is a joint, in depth-first order (file order among siblings).
   bool tree = false;
+  // How the URDF's root link moves (a URDF never says): "fixed", "floating" (a free-flying root:
+  // legged robots, humanoids), or empty for the YAML's `base:` (else fixed).
+  std::string base;
   std::string tip;   // the link the chain ends at (tree: the link whose frame is the tool frame)
   std::string root;  // the link the chain starts from (default: the URDF's root)
   // Joints off the chain locked at a position (rad or m); the others are locked at 0 (a mimic

@@ -156,6 +156,14 @@ struct NamedFrame {
   Rotation rotation{{{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}};
 };
 
+// How the root of the model moves (issue 16). kFixed: bolted to the world, the base frame is the
+// world frame. kFloating: a free-flying root body (legged robots, humanoids): its pose is the first
+// seven coordinates of q, (x, y, z) of the base origin in the world and the unit quaternion
+// (qx, qy, qz, qw) of its orientation, and its twist the first six of qd, (v; ω): the base
+// origin's velocity and the angular velocity, both in base axes (Pinocchio's free-flyer), so
+// nq = nv + 1; gravity acts through the base's orientation.
+enum class Base { kFixed, kFloating };
+
 struct RobotModel {
   std::string name;
   std::string source_file;
@@ -166,6 +174,10 @@ struct RobotModel {
   std::vector<Parameter> parameters;  // in definition order
   std::vector<Joint> joints;
   std::vector<Link> links;  // links.size() == joints.size()
+  Base base = Base::kFixed;
+  // The root body's inertial data in the base frame (Base::kFloating only; a fixed base's never
+  // moves): URDF's root link with everything fixed to it.
+  Link base_link;
   Tool tool;
   // Frames beyond the link frames and the tool (URDF: every other link rigidly attached to the
   // chain); transforms() gives them after the tool, in this order.
@@ -177,6 +189,11 @@ struct RobotModel {
   std::vector<std::string> kernels;  // then: the optional kernels it asks for
 
   int dof() const { return static_cast<int>(joints.size()); }
+  bool floating() const { return base == Base::kFloating; }
+  // The kernels' coordinates: nv velocity coordinates (the base twist, then the independent
+  // joints) and nq position coordinates (the base pose, then the same joints).
+  int nv() const { return static_cast<int>(independent_joints().size()) + (floating() ? 6 : 0); }
+  int nq() const { return nv() + (floating() ? 1 : 0); }
   // Joint i's parent joint (-1: the base).
   int parent(std::size_t i) const {
     const int p = joints[i].parent;

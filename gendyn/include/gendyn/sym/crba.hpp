@@ -9,11 +9,18 @@
 #include <vector>
 
 #include "gendyn/sym/derive.hpp"
+#include "gendyn/sym/spatial.hpp"
 
 namespace gendyn::sym {
 
 // The rigid-body mass matrix of `chain` (n x n, symmetric; links in topological order, see
 // ChainLink); rotor inertia is not included.
 GiNaC::matrix crba(const std::vector<ChainLink>& chain);
+
+// With a floating base whose own body is `base` (base frame, about its origin): (6 + n) x (6 + n),
+// the base's six coordinates (v; ω, base axes) first. Its 6 x 6 block is the whole robot's
+// composite inertia about the base origin, [[m E, −[h]×], [[h]×, I]]; the block of base row and
+// joint column j is the wrench at the base that joint j's unit acceleration needs.
+GiNaC::matrix crba(const std::vector<ChainLink>& chain, const Body& base);
 
 }  // namespace gendyn::sym

@@ -50,7 +50,13 @@ struct ChainLink {
 };
 
 struct Derivation {
-  int dof = 0;         // independent coordinates (the kernels' q)
+  int dof = 0;         // velocity coordinates nv (the kernels' qd): the floating base's six, then the independent joints
+  int nq = 0;          // position coordinates (the kernels' q): nv, or nv + 1 with a floating base (its quaternion)
+  // A floating base (model::Base::kFloating): q = (x, y, z, qx, qy, qz, qw, joints), qd = (v, ω in
+  // base axes, joints); transforms and Jacobians are in world axes, the dynamics in base axes
+  // (M and the bias do not depend on the base pose but through gravity), τ's first six rows the
+  // wrench on the base.
+  bool floating = false;
   bool coupled = false;  // some chain joints are coupled (mimic): chain, pre, post, offset have more
                          // joints than dof; the articulated-body algorithm and IK do not apply
   bool tree = false;     // the joints form a tree (ChainLink::parent): no articulated-body kernel
@@ -65,8 +71,11 @@ struct Derivation {
   // The same (base axes) for the origin of every frame of `transforms`: columns of joints that do
   // not move the frame are zero.
   std::vector<GiNaC::matrix> J_frames;
+  // Floating base: every frame's rotation in the base frame, and its Jacobian in base axes (the
+  // local-axes Jacobians need no quaternion); empty on a fixed base (the ones above are those).
+  std::vector<GiNaC::matrix> transforms_body, J_frames_body;
   std::vector<ChainLink> chain;
-  std::vector<GiNaC::ex> gravity;  // base frame
+  std::vector<GiNaC::ex> gravity;  // base frame (floating base: world frame)
   // The chain as inverse kinematics factors it: link frame i = link frame i-1 · pre[i] · motion_i ·
   // post[i], where motion_i = Rz(q_i + offset[i]) (revolute) or Tz(q_i + offset[i]) (prismatic);
   // the tool frame = link frame n · tool. pre, post and tool are constant 4x4 transforms.

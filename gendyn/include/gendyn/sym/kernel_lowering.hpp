@@ -23,6 +23,9 @@ void lower_frame_jacobians(KernelBuilder& b);
 void lower_frame_jacobians_local(KernelBuilder& b);
 void lower_jacobian_dot(KernelBuilder& b);
 std::vector<GiNaC::ex> raw_transforms(const Derivation& d);
+// dq/dt (nq nodes) at q and qd: qd itself on a fixed base; on a floating base the base origin's
+// world velocity R(quat) v and the quaternion's rate ½ quat ⊗ (ω, 0), then the joints' qd.
+std::vector<ir::NodeId> configuration_rate(KernelBuilder& b);
 std::vector<GiNaC::ex> raw_jacobian(const Derivation& d);
 std::vector<GiNaC::ex> raw_jacobian_tool(const Derivation& d);
 

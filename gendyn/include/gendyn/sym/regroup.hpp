@@ -13,7 +13,9 @@
 namespace gendyn::sym {
 
 // Regroups `in` (link inertia in the joint frames of `g`) in place, tip to base so that
-// regrouped parts move on. The rotor terms are left alone.
-void regroup(LinkInertia& in, const ChainGeometry& g);
+// regrouped parts move on. The rotor terms are left alone. A joint on the base regroups onto
+// `base`, the floating base's body (base frame, about its origin), when there is one; on a fixed
+// base its part has nothing to ride on and stays.
+void regroup(LinkInertia& in, const ChainGeometry& g, Body* base = nullptr);
 
 }  // namespace gendyn::sym

@@ -21,4 +21,17 @@ namespace gendyn::sym {
 Vec rnea(const std::vector<ChainLink>& chain, const Frame& tip, const Vec& qd, const Vec& qdd, const V3& a0, const V3& f_tip,
          const V3& n_tip, int tip_link = -1);
 
+// How the base moves, in base axes: its angular velocity w and acceleration wd, and its origin's
+// linear acceleration a (the classical one, d²p/dt² seen in base axes, gravity entering as −g).
+// A floating base is a body of its own (`body`, about the base origin): then the result leads
+// with the six rows of the wrench (f; n) the base needs, in base axes about its origin.
+struct BaseMotion {
+  V3 w{0, 0, 0}, wd{0, 0, 0}, a{0, 0, 0};
+  const Body* body = nullptr;
+};
+
+// The same for a moving base: 6 + n rows with a base body, else n.
+Vec rnea(const std::vector<ChainLink>& chain, const Frame& tip, const Vec& qd, const Vec& qdd, const BaseMotion& base, const V3& f_tip,
+         const V3& n_tip, int tip_link = -1);
+
 }  // namespace gendyn::sym

@@ -35,6 +35,8 @@ template <class Model>
 class Servo {
  public:
   static constexpr int kDof = Model::kDof;
+  // A floating base (q has its quaternion: nq = nv + 1) is not yet a plant or servo of the runtime.
+  static_assert(Model::kNq == Model::kDof, "runtime: floating-base models (kNq != kDof) are not supported yet");
   using Vec = std::array<double, kDof>;
   using Params = typename Model::Params;
 

@@ -14,6 +14,8 @@ template <class Model>
 class ForwardDynamics {
  public:
   static constexpr int kDof = Model::kDof;
+  // A floating base (q has its quaternion: nq = nv + 1) is not yet a plant or servo of the runtime.
+  static_assert(Model::kNq == Model::kDof, "runtime: floating-base models (kNq != kDof) are not supported yet");
   using Params = typename Model::Params;
 
   // qdd = M⁻¹(τ − V − G − F) with no external wrench and a still base. False if M is not

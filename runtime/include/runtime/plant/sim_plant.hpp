@@ -15,6 +15,8 @@ template <class Model>
 class SimulatedPlant {
  public:
   static constexpr int kDof = Model::kDof;
+  // A floating base (q has its quaternion: nq = nv + 1) is not yet a plant or servo of the runtime.
+  static_assert(Model::kNq == Model::kDof, "runtime: floating-base models (kNq != kDof) are not supported yet");
   using Params = typename Model::Params;
   using Vec = std::array<double, kDof>;
 
