@@ -13,10 +13,12 @@ add_library(gendyn_core STATIC
   src/sym/inertia.cpp
   src/sym/regroup.cpp
   src/sym/jacobians.cpp
+  src/sym/centroidal.cpp
   src/sym/crba.cpp
   src/sym/rnea.cpp
   src/sym/derive.cpp
   src/sym/lower.cpp
+  src/sym/lower_centroidal.cpp
   src/sym/lower_kinematics.cpp
   src/sym/lower_dynamics.cpp
   src/sym/lower_forward_dynamics.cpp

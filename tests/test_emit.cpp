@@ -50,7 +50,8 @@ TEST_CASE("generation is deterministic and carries a banner", "[emit]") {
     CHECK_THAT(a, Catch::Contains("hash: " + m.hash));
     CHECK_THAT(a, Catch::Contains(std::string("passes: ") + passes::kDefaultPipeline));
   }
-  CHECK(files == 15);  // model, umbrella, Eigen; transforms, kinematics, dynamics, inverse and forward dynamics, regressor (.hpp + .cpp)
+  // model, umbrella, Eigen; transforms, kinematics, dynamics, centroidal, inverse and forward dynamics, regressor (.hpp + .cpp)
+  CHECK(files == 17);
   fs::remove_all(dir);
 }
 

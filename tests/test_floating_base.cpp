@@ -42,7 +42,7 @@ model::RobotModel floating_model(const std::string& file, bool gravity) {
   return m;
 }
 
-// Every body (the base and each link) as the model gives it: its frame's index in transforms(),
+// Every body (each link, and a floating base) as the model gives it: its frame's index in transforms(),
 // mass, centre of mass in its frame, inertia about the centre of mass in its frame's axes.
 struct BodyData {
   std::size_t frame;
@@ -61,6 +61,7 @@ std::vector<BodyData> bodies_of(const model::RobotModel& m) {
   };
   std::vector<BodyData> r;
   for (std::size_t i = 0; i < m.links.size(); ++i) r.push_back(data(m.links[i], i));
+  if (!m.floating()) return r;  // a fixed base's body does not move
   std::size_t base = m.links.size() + 1;
   while (m.frames[base - m.links.size() - 1].name != m.base_link.name) ++base;  // the base is a named frame
   r.push_back(data(m.base_link, base));
@@ -236,6 +237,84 @@ TEST_CASE("floating base: momentum conserved in zero gravity, energy under gravi
         CHECK(worst_L < 1e-10);
         CHECK(worst_E < 1e-9);
       }
+    }
+  }
+}
+
+TEST_CASE("floating base: centroidal momentum is the bodies' momentum, and its rate the weight", "[floating][physics][centroidal]") {
+  for (const std::string& file : files()) {
+    DYNAMIC_SECTION(file) {
+      const model::RobotModel m = floating_model(file, true);
+      const gendyn_test::IrKernels k(m, {"frame_jacobians", "forward_dynamics", "center_of_mass", "centroidal_momentum"});
+      const std::vector<BodyData> bodies = bodies_of(m);
+      const Vector3d g(0, 0, -9.81);
+      const int nv = k.d.dof;
+      double mass = 0;
+      for (const BodyData& b : bodies) mass += b.m;
+      Sampler s(18);
+      double worst_h = 0, worst_rate = 0, worst_com = 0;
+      for (int trial = 0; trial < 50; ++trial) {
+        const VectorXd q = s.q(k), v = s.v(k);
+        const std::vector<double> com = k.eval(k.com, q), cm = k.eval(k.centroidal, q, v);
+        const MatrixXd A = Eigen::Map<const RowMajor>(cm.data(), 6, nv);
+        const Eigen::Map<const Eigen::Matrix<double, 6, 1>> Adqd(cm.data() + 6 * nv);
+        // The bodies' momentum (mechanics()): p, and L about the world origin moved to the centre of mass.
+        const Mechanics mech = mechanics(k, bodies, q, v, g);
+        const Vector3d c = Eigen::Map<const Vector3d>(com.data());
+        Eigen::Matrix<double, 6, 1> h;
+        h << mech.p, mech.L - c.cross(mech.p);
+        worst_h = std::max(worst_h, (A * v - h).cwiseAbs().maxCoeff() / std::max(1.0, h.cwiseAbs().maxCoeff()));
+        worst_com = std::max(worst_com, (Eigen::Map<const RowMajor>(com.data() + 3, 3, nv) * v - mech.p / mass).norm());
+        // A free-flying robot under joint torques: the only external wrench is its weight, through the centre of mass.
+        VectorXd tau = VectorXd::Zero(nv);
+        for (int i = 6; i < nv; ++i) tau(i) = s.u(s.rng);
+        const std::vector<double> a = k.eval(k.fd, q, v, tau);
+        Eigen::Matrix<double, 6, 1> rate = A * Eigen::Map<const VectorXd>(a.data(), nv) + Adqd, weight;
+        weight << mass * g, Vector3d::Zero();
+        worst_rate = std::max(worst_rate, (rate - weight).cwiseAbs().maxCoeff() / (mass * 9.81));
+      }
+      std::cout << "floating " << m.name << ": centroidal momentum " << worst_h << ", com velocity " << worst_com << ", momentum rate "
+                << worst_rate << "\n";
+      CHECK(worst_h < 1e-12);
+      CHECK(worst_com < 1e-12);
+      CHECK(worst_rate < 1e-11);
+    }
+  }
+}
+
+TEST_CASE("fixed base: centroidal momentum and centre of mass are the links'", "[physics][centroidal]") {
+  for (const bool tree : {true, false}) {
+    DYNAMIC_SECTION((tree ? "tree_solo_arm" : "ur5_ros_style")) {
+      model::LoadOptions lo;
+      lo.tree = tree;
+      const model::RobotModel m =
+          model::load_urdf(std::string(GENDYN_TEST_URDF_DIR) + (tree ? "/tree_solo_arm.urdf" : "/ur5_ros_style.urdf"), lo);
+      const gendyn_test::IrKernels k(m, {"frame_jacobians", "center_of_mass", "centroidal_momentum"});
+      const std::vector<BodyData> bodies = bodies_of(m);  // the links: a fixed base's body does not move
+      const int nv = k.d.dof;
+      double mass = 0;
+      Vector3d first = Vector3d::Zero();
+      Sampler s(19);
+      double worst = 0;
+      for (int trial = 0; trial < 50; ++trial) {
+        VectorXd q(k.d.nq), v = s.v(k);
+        for (Eigen::Index i = 0; i < q.size(); ++i) q(i) = 0.01 * s.u(s.rng);
+        const std::vector<double> com = k.eval(k.com, q), cm = k.eval(k.centroidal, q, v), T = k.eval(k.T, q);
+        const Mechanics mech = mechanics(k, bodies, q, v, Vector3d::Zero());
+        mass = 0;
+        first.setZero();
+        for (const BodyData& b : bodies) {
+          const MatrixXd pose = Eigen::Map<const RowMajor>(T.data() + 16 * b.frame, 4, 4);
+          mass += b.m;
+          first += b.m * (pose.topRightCorner<3, 1>() + pose.topLeftCorner<3, 3>() * b.c);
+        }
+        const Vector3d c = Eigen::Map<const Vector3d>(com.data());
+        Eigen::Matrix<double, 6, 1> h;
+        h << mech.p, mech.L - c.cross(mech.p);
+        worst = std::max({worst, (c - first / mass).norm(), (Eigen::Map<const RowMajor>(cm.data(), 6, nv) * v - h).cwiseAbs().maxCoeff()});
+      }
+      std::cout << "fixed " << m.name << ": centre of mass and centroidal momentum " << worst << "\n";
+      CHECK(worst < 1e-13);
     }
   }
 }

@@ -231,7 +231,13 @@ TEST_CASE("trig: phase shifts and constant offsets", "[passes][trig]") {
 }
 
 TEST_CASE("every pass is semantics-preserving, idempotent and never adds work", "[passes][random]") {
-  std::mt19937_64 rng(12345);
+  // States of their own per model, kernel and pass (FNV-1a of the three names): a new kernel does
+  // not move the others' random states.
+  auto seed_of = [](const std::string& key) {
+    std::uint64_t h = 1469598103934665603ULL;
+    for (const char c : key) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
+    return h;
+  };
   for (const auto& t : gendyn_test::all_models()) {
     auto model = model::load_model(t.yaml_path);
     const sym::Derivation d = sym::derive(model);
@@ -241,6 +247,7 @@ TEST_CASE("every pass is semantics-preserving, idempotent and never adds work", 
     for (ir::Kernel* k : ks.all()) {
       for (const auto& pass : passes::pass_table()) {
         INFO(t.name << " " << k->name << " pass " << pass.name);
+        std::mt19937_64 rng(seed_of(t.name + " " + k->name + " " + pass.name));
         // Passes run on the lowered IR and on the output of the previous pass.
         Kernel once = pass.run(*k);
         Kernel twice = pass.run(once);

@@ -3,6 +3,7 @@
 #pragma once
 // Umbrella header: every kernel of model crs_arm.
 
+#include "crs_arm_centroidal.hpp"
 #include "crs_arm_dynamics.hpp"
 #include "crs_arm_forward_dynamics.hpp"
 #include "crs_arm_inverse_dynamics.hpp"
@@ -111,6 +112,22 @@ inline constexpr KernelInfo kKernelTable[] = {
      3,
      {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"C", true, false, 2, {kDof, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { coriolis(in[0], in[1], out[0]); }},
+    {"center_of_mass",
+     "com (3): the centre of mass of the links, base axes (world axes on a floating base, whose own body is part of "
+     "it; a fixed base's is not); J (3 x kDof, row-major): its Jacobian, com velocity = J qd.",
+     3,
+     {{"q", false, false, 1, {kNq}}, {"com", true, false, 1, {3}}, {"J", true, false, 2, {3, kDof}}},
+     [](const double* const* in, double* const* out, const Params&) noexcept { center_of_mass(in[0], out[0],
+         out[1]); }},
+    {"centroidal_momentum",
+     "A (6 x kDof, row-major): the centroidal momentum matrix, (linear momentum; angular momentum about the centre of "
+     "mass) = A qd, axes as center_of_mass (the links' rigid bodies, not the motors' rotors); Adqd = dA/dt qd: the "
+     "momentum's rate = A qdd + Adqd (on a floating base the external wrenches about the centre of mass).",
+     4,
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"A", true, false, 2, {6, kDof}},
+         {"Adqd", true, false, 1, {6}}},
+     [](const double* const* in, double* const* out, const Params&) noexcept { centroidal_momentum(in[0], in[1], out[0],
+         out[1]); }},
     {"forward_dynamics",
      "qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base acceleration, no tool "
      "wrench); M factored in the kernel (LDL^T).",
@@ -160,7 +177,7 @@ inline constexpr KernelInfo kKernelTable[] = {
      [](const double* const* in, double* const* out, const Params&) noexcept { inverse_kinematics(in[0], out[0],
          out[1]); }},
 };
-inline constexpr int kNumKernels = 17;
+inline constexpr int kNumKernels = 19;
 
 // Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and
 // these functions, whatever the model.
@@ -212,6 +229,17 @@ struct Kernels {
   static void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept {
     (void)p;
     crs_arm::coriolis(q, qd, C);
+  }
+  static constexpr bool kHasCenterOfMass = true;
+  static void center_of_mass(const double* q, double* com, double* J, const Params& p) noexcept {
+    (void)p;
+    crs_arm::center_of_mass(q, com, J);
+  }
+  static constexpr bool kHasCentroidalMomentum = true;
+  static void centroidal_momentum(const double* q, const double* qd, double* A, double* Adqd,
+                                  const Params& p) noexcept {
+    (void)p;
+    crs_arm::centroidal_momentum(q, qd, A, Adqd);
   }
   static constexpr bool kHasForwardDynamics = true;
   static void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd,

@@ -122,14 +122,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   //   p.d[10] = M3*0.5*L3
   //   p.d[13] = -GRAVITY*(0.5*L2*M2 + A2*M3)
   //   p.d[14] = -M3*GRAVITY*0.5*L3
-  //   p.d[15] = GRAVITY*(0.5*L2*M2 + A2*M3)
-  //   p.d[16] = M3*0.5*L3*(A2 + A2)
-  //   p.d[17] = M3*(0.5*L3 + 0.5*L3)*A2
+  //   p.d[17] = GRAVITY*(0.5*L2*M2 + A2*M3)
+  //   p.d[18] = M3*0.5*L3*(A2 + A2)
+  //   p.d[19] = M3*(0.5*L3 + 0.5*L3)*A2
   const auto [s_T2, c_T2] = sin_cos(q[1]);
   const auto [s_T3, c_T3] = sin_cos(q[2]);
   const auto [s_T1, c_T1] = sin_cos(q[0]);
-  const double t0 = p.d[14]*s_T1;
-  const double t1 = s_T2*s_T3;
+  const double t0 = s_T2*s_T3;
+  const double t1 = p.d[14]*s_T1;
   const double t2 = (-c_T2*k_JXZ + s_T2*k_JYZ)*qd[0];
   const double t3 = c_T2*qd[0];
   const double t4 = s_T2*qd[0];
@@ -201,7 +201,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t68 = c_T2*s_T1;
   const double t69 = -k_GRAVITY*t68;
   const double t70 = c_T2*k_A2;
-  const double t71 = (k_KYZ*t30 + t66) + (t1*(k_GRAVITY*s_T1 - c_T2*k8*t67)
+  const double t71 = (k_KYZ*t30 + t66) + (t0*(k_GRAVITY*s_T1 - c_T2*k8*t67)
                                           + c_T3*(t69 + (c_T2*t70 - s_T2*s_T2*k_A2)*t67))*p.d[10];
   const double t72 = t14*t22;
   const double t73 = p.M3*s_T3;
@@ -212,38 +212,38 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t78 = c_T2*c_T2;
   const double t79 = (c_T3*(k_A2*(qd[1]*qd[1] + t78*t67) + t69)
                       - s_T3*(k_A2*qdd[1] + s_T2*(-k_GRAVITY*s_T1 + t70*t67)))*p.d[10] + (t44*k_KXZ + k_KYZ*t61);
-  const double t80 = t1 - c_T2*c_T3;
+  const double t80 = t0 - c_T2*c_T3;
   const double t81 = k_KYZ*t80 - k_KXZ*t13;
-  const double t82 = -k_KXY*t80 + p.d[1]*t13;
-  const double t83 = c_T2*qd[1];
-  const double t84 = qd[1]*s_T2;
-  const double t85 = -t83*c_T3 + t84*s_T3 + qd[2]*t80;
-  const double t86 = t14*t81 + t82*t19 - k_KXY*t85 + t84*p.d[16] + t23*t13;
+  const double t82 = qd[1]*s_T2;
+  const double t83 = -k_KXY*t80 + p.d[1]*t13;
+  const double t84 = c_T2*qd[1];
+  const double t85 = -t84*c_T3 + t82*s_T3 + qd[2]*t80;
+  const double t86 = t14*t81 + t82*p.d[18] + t83*t19 - k_KXY*t85 + t23*t13;
   const double t87 = -k_KXY*t13;
-  const double t88 = qd[2]*t13 + t83*s_T3 + c_T3*t84;
+  const double t88 = qd[2]*t13 + t84*s_T3 + c_T3*t82;
   const double t89 = t81*t22 + t87*t19 - p.d[1]*t85 - t88*k_KXY + t23*t80;
   const double t90 = c_T2*k_JXY;
   const double t91 = -k_JXY*c_T2 - p.d[0]*s_T2;
-  const double t92 = s_T2*(-t86*s_T3 + c_T2*(-t5 - t6) + k11*t84 + p.d[0]*t83 + t89*c_T3)
-      + c_T2*(qd[1]*(t90 - t91) + s_T2*(t6 + t5) + p.d[3]*(t88 + t13*t19) + t89*s_T3 + t86*c_T3);
+  const double t92 = s_T2*(-s_T3*t86 + c_T2*(-t5 - t6) + k11*t82 + p.d[0]*t84 + t89*c_T3)
+      + c_T2*(qd[1]*(t90 - t91) + s_T2*(t6 + t5) + p.d[3]*(t88 + t13*t19) + t89*s_T3 + c_T3*t86);
   const double t93 = t14*p.d[6] + (t39 + t40);
-  const double t94 = t38 + t4*p.d[16] + t93;
-  const double t95 = c_T3*t4 + s_T3*t3;
+  const double t94 = t38 + t4*p.d[18] + t93;
+  const double t95 = t59 + t57;
   const double t96 = (t46 + t47) + p.d[6]*t22;
   const double t97 = -p.d[1]*t22;
-  const double t98 = t96 + t97 - k_KXY*t95;
-  const double t99 = -t52;
-  const double t100 = t59 + t57;
-  const double t101 = c_T2*(c_T3*t94 + k_JXZ*qd[1] + p.d[3]*(t14 + t95) + s_T3*t98 + (s_T2*p.d[8] + t90)*qd[0] + t99)
-      + s_T2*(t100 + p.d[0]*t3 - p.d[8]*t3 + c_T3*t98 + t58 - s_T3*t94);
+  const double t98 = c_T3*t4 + s_T3*t3;
+  const double t99 = t96 + t97 - k_KXY*t98;
+  const double t100 = -t52;
+  const double t101 = s_T2*(-s_T3*t94 + t95 + p.d[0]*t3 - p.d[8]*t3 + c_T3*t99 + t58)
+      + c_T2*(c_T3*t94 + k_JXZ*qd[1] + p.d[3]*(t14 + t98) + s_T3*t99 + (s_T2*p.d[8] + t90)*qd[0] + t100);
   const double t102 = t38 + t93;
   const double t103 = t96 + t20 + t97;
-  const double t104 = p.d[7]*(c_T2*s_T2*c_T3 + t78*s_T3)*qd[0] + ((-t80*t40 - t82*t22) + k_KXZ*t85);
+  const double t104 = p.d[7]*(c_T2*s_T2*c_T3 + t78*s_T3)*qd[0] + ((-t80*t40 - t83*t22) + k_KXZ*t85);
   const double t105 = (t14*t87 + t13*t47) + k_KYZ*t88;
-  const double t106 = k_KYZ*t95;
+  const double t106 = k_KYZ*t98;
   const double t107 = -t73*k17*t19;
   const double t108 = (-t14*k_KYZ - k_KXZ*t22) + (qd[1]*t73*k18 + k_KXZ*t22);
-  dtau_dq[0] = -(c_T2*(-c_T3*t0 + p.d[15]*s_T1) + t1*t0);  // (0, 0)
+  dtau_dq[0] = -(t0*t1 + c_T2*(-c_T3*t1 + s_T1*p.d[17]));  // (0, 0)
   dtau_dq[1] = -(s_T2*t53 + t60);  // (0, 1)
   dtau_dq[2] = -(c_T2*((t55 + p.d[10]*t61)*k_A2 + c_T3*t62 + s_T3*t63 + t56)
                  + (-t49 - s_T3*t62 - t43 + c_T3*t63)*s_T2);  // (0, 2)
@@ -256,9 +256,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dq[8] = t66 + t79;  // (2, 2)
   dtau_dqd[0] = -t92 + (-k12 + qd[0] > 0.0 ? k_f1 : (-k12 - qd[0] > 0.0 ? k_f1 : k14));  // (0, 0)
   dtau_dqd[1] = -t101;  // (0, 1)
-  dtau_dqd[2] = -(c_T2*(t14*p.d[17] + c_T3*t102 + s_T3*t103) + s_T2*(c_T3*t103 - s_T3*t102));  // (0, 2)
-  dtau_dqd[3] = t104 + t105 + s_T2*(qd[1]*k_JYZ + t100) - k_A2*(t80*t74*t22 + (t13*t22 + t14*t80)*t76)
-      + c_T2*(-t91*qd[0] + t50 + t99);  // (1, 0)
+  dtau_dqd[2] = -((t14*p.d[19] + c_T3*t102 + s_T3*t103)*c_T2 + s_T2*(c_T3*t103 - s_T3*t102));  // (0, 2)
+  dtau_dqd[3] = t104 + t105 + s_T2*(qd[1]*k_JYZ + t95) - k_A2*(t80*t74*t22 + (t13*t22 + t14*t80)*t76)
+      + c_T2*(-t91*qd[0] + t50 + t100);  // (1, 0)
   dtau_dqd[4] = (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k16 : 0.0)) + t106 + t107 + t108;  // (1, 1)
   dtau_dqd[5] = t107;  // (1, 2)
   dtau_dqd[6] = t104 + t105;  // (2, 0)

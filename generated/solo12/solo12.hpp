@@ -3,6 +3,7 @@
 #pragma once
 // Umbrella header: every kernel of model solo12.
 
+#include "solo12_centroidal.hpp"
 #include "solo12_dynamics.hpp"
 #include "solo12_forward_dynamics.hpp"
 #include "solo12_inverse_dynamics.hpp"
@@ -106,6 +107,22 @@ inline constexpr KernelInfo kKernelTable[] = {
          {"Jdqd", true, false, 1, {6}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { jacobian_dot(in[0], in[1], out[0],
          out[1]); }},
+    {"center_of_mass",
+     "com (3): the centre of mass of the links, base axes (world axes on a floating base, whose own body is part of "
+     "it; a fixed base's is not); J (3 x kDof, row-major): its Jacobian, com velocity = J qd.",
+     3,
+     {{"q", false, false, 1, {kNq}}, {"com", true, false, 1, {3}}, {"J", true, false, 2, {3, kDof}}},
+     [](const double* const* in, double* const* out, const Params&) noexcept { center_of_mass(in[0], out[0],
+         out[1]); }},
+    {"centroidal_momentum",
+     "A (6 x kDof, row-major): the centroidal momentum matrix, (linear momentum; angular momentum about the centre of "
+     "mass) = A qd, axes as center_of_mass (the links' rigid bodies, not the motors' rotors); Adqd = dA/dt qd: the "
+     "momentum's rate = A qdd + Adqd (on a floating base the external wrenches about the centre of mass).",
+     4,
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"A", true, false, 2, {6, kDof}},
+         {"Adqd", true, false, 1, {6}}},
+     [](const double* const* in, double* const* out, const Params&) noexcept { centroidal_momentum(in[0], in[1], out[0],
+         out[1]); }},
     {"forward_dynamics",
      "qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base acceleration, no tool "
      "wrench); M factored in the kernel (LDL^T).",
@@ -115,7 +132,7 @@ inline constexpr KernelInfo kKernelTable[] = {
      [](const double* const* in, double* const* out, const Params&) noexcept { forward_dynamics(in[0], in[1], in[2],
          out[0]); }},
 };
-inline constexpr int kNumKernels = 11;
+inline constexpr int kNumKernels = 13;
 
 // Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and
 // these functions, whatever the model.
@@ -164,6 +181,17 @@ struct Kernels {
     solo12::jacobian_dot(q, qd, Jd, Jdqd);
   }
   static constexpr bool kHasCoriolis = false;
+  static constexpr bool kHasCenterOfMass = true;
+  static void center_of_mass(const double* q, double* com, double* J, const Params& p) noexcept {
+    (void)p;
+    solo12::center_of_mass(q, com, J);
+  }
+  static constexpr bool kHasCentroidalMomentum = true;
+  static void centroidal_momentum(const double* q, const double* qd, double* A, double* Adqd,
+                                  const Params& p) noexcept {
+    (void)p;
+    solo12::centroidal_momentum(q, qd, A, Adqd);
+  }
   static constexpr bool kHasForwardDynamics = true;
   static void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd,
                                const Params& p) noexcept {

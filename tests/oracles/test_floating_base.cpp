@@ -94,7 +94,7 @@ TEST_CASE("floating base: kernels agree with MuJoCo's free joint at random state
       lo.root = c.root;
       const model::RobotModel m = model::load_urdf(c.file, lo);
       REQUIRE(m.floating());
-      const gendyn_test::IrKernels k(m, {"frame_jacobians", "frame_jacobians_local", "forward_dynamics"});
+      const gendyn_test::IrKernels k(m, {"frame_jacobians", "frame_jacobians_local", "forward_dynamics", "center_of_mass", "centroidal_momentum"});
       const int nv = k.d.dof, nq = k.d.nq;
       REQUIRE(nq == nv + 1);
 
@@ -208,8 +208,22 @@ TEST_CASE("floating base: kernels agree with MuJoCo's free joint at random state
           log.add("forward_dynamics", oracle::rel_error(Eigen::Map<const VectorXd>(fd.data(), nv), acc));
           for (int i = 0; i < nmj; ++i) md->qfrc_applied[i] = 0;
         }
-        mj_kinematics(mm.get(), md.get());
-        mj_comPos(mm.get(), md.get());
+        mj_fwdPosition(mm.get(), md.get());
+        mj_fwdVelocity(mm.get(), md.get());
+        mj_subtreeVel(mm.get(), md.get());
+        // The centre of mass, its velocity and the momentum about it: MuJoCo's world-body subtree.
+        {
+          const std::vector<double> com = k.eval(k.com, q), h = k.eval(k.centroidal, q, v);
+          const MatrixXd Jc = Eigen::Map<const RowMajor>(com.data() + 3, 3, nv);
+          const MatrixXd A = Eigen::Map<const RowMajor>(h.data(), 6, nv);
+          double mass = 0;
+          for (int b = 0; b < mm->nbody; ++b) mass += mm->body_mass[b];
+          log.add("com", oracle::rel_error(Eigen::Map<const Vector3d>(com.data()), Eigen::Map<const Vector3d>(md->subtree_com)));
+          log.add("J_com", oracle::rel_error(Jc * v, Eigen::Map<const Vector3d>(md->subtree_linvel)));
+          Eigen::Matrix<double, 6, 1> hg;
+          hg << mass * Eigen::Map<const Vector3d>(md->subtree_linvel), Eigen::Map<const Vector3d>(md->subtree_angmom);
+          log.add("centroidal momentum", oracle::rel_error(A * v, hg));
+        }
 
         // Every frame that is a MuJoCo body: its pose and Jacobian (world axes, its origin), and
         // the local-axes Jacobian.

@@ -36,6 +36,8 @@ struct IrKernels {
     if (!ks["frame_jacobians"].name.empty()) J = passes::run_pipeline(ks["frame_jacobians"], pipeline);
     if (!ks["frame_jacobians_local"].name.empty()) J_local = passes::run_pipeline(ks["frame_jacobians_local"], pipeline);
     if (!ks["forward_dynamics"].name.empty()) fd = passes::run_pipeline(ks["forward_dynamics"], pipeline);
+    if (!ks["center_of_mass"].name.empty()) com = passes::run_pipeline(ks["center_of_mass"], pipeline);
+    if (!ks["centroidal_momentum"].name.empty()) centroidal = passes::run_pipeline(ks["centroidal_momentum"], pipeline);
     aba_generated = !ks["forward_dynamics_aba"].name.empty();
   }
   // `x` is qdd for the dynamics, tau for forward dynamics.
@@ -65,7 +67,7 @@ struct IrKernels {
     return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(v.data(), n, n);
   }
   gendyn::sym::Derivation d;
-  gendyn::ir::Kernel tau, M, G, T, J, J_local, fd;
+  gendyn::ir::Kernel tau, M, G, T, J, J_local, fd, com, centroidal;
   bool aba_generated = false;
 };
 

@@ -737,6 +737,12 @@ std::function<std::string(const ir::Output&)> describer(const ir::Kernel& k, con
         a == "dqdd_dqd" || a == "Minv")
       return rc(n, i);
     if (a == "Y") return rc(std::max(1, size.at(a) / n), i);
+    if (a == "A") return rc(n, i);
+    if (a == "com") return i >= 0 && i < 3 ? std::string(1, static_cast<char>('x' + i)) : "";
+    if (a == "Adqd") {
+      static const char* const kMomentum[] = {"p_x", "p_y", "p_z", "L_x", "L_y", "L_z"};
+      return i >= 0 && i < 6 ? kMomentum[i] : "";
+    }
     if (a == "Jdqd") {
       static const char* const kAxes[] = {"v_x", "v_y", "v_z", "w_x", "w_y", "w_z"};
       return i >= 0 && i < 6 ? kAxes[i] : "";

@@ -114,6 +114,23 @@ const std::vector<KernelSpec>& kernel_registry() {
        .lower = sym::lower_coriolis,
        .eigen = "Matrix",
        .fixed_base_only = true},
+      {.name = "center_of_mass",
+       .family = "centroidal",
+       .args = {{"q", false, "kNq"}, {"com", true, "3"}, {"J", true, "3, kDof"}},
+       .doc = "// com (3): the centre of mass of the links, base axes (world axes on a floating base, whose own body is\n"
+              "// part of it; a fixed base's is not); J (3 x kDof, row-major): its Jacobian, com velocity = J qd.",
+       .lower = sym::lower_center_of_mass,
+       .raw = sym::raw_center_of_mass},
+      {.name = "centroidal_momentum",
+       .family = "centroidal",
+       .args = {{"q", false, "kNq"}, {"qd", false, "kDof"}, {"A", true, "6, kDof"}, {"Adqd", true, "6"}},
+       .doc = "// A (6 x kDof, row-major): the centroidal momentum matrix, (linear momentum; angular momentum about\n"
+              "// the centre of mass) = A qd, axes as center_of_mass (the links' rigid bodies, not the motors'\n"
+              "// rotors); Adqd = dA/dt qd: the momentum's rate = A qdd + Adqd (on a floating base the external\n"
+              "// wrenches about the centre of mass).",
+       // No raw stage: expanding A_G's entries (quotients by the total mass) takes work that depends on
+       // GiNaC's term order, so whether it fits its budget would depend on memory addresses.
+       .lower = sym::lower_centroidal_momentum},
       {.name = "forward_dynamics",
        .family = "forward_dynamics",
        .args = {{"q", false, "kNq"}, {"qd", false, "kDof"}, {"tau", false, "kDof"}, {"qdd", true, "kDof"}},

@@ -84,6 +84,8 @@ void project(Derivation& d, const std::vector<std::vector<ex>>& G) {
   d.J_tool = cols(d.J_tool);
   for (GiNaC::matrix& J : d.J_frames) J = cols(J);
   for (GiNaC::matrix& J : d.J_frames_body) J = cols(J);
+  d.J_com = cols(d.J_com);
+  d.A_G = cols(d.A_G);
 }
 
 }  // namespace gendyn::sym

@@ -7,23 +7,37 @@
 
 namespace gendyn::sym {
 
+Composites composites(const std::vector<ChainLink>& chain, const Body* base) {
+  const std::size_t n = chain.size();
+  Composites r;
+  r.X.resize(n);
+  r.c.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (chain[i].parent >= static_cast<int>(i)) throw std::logic_error("crba: a link before its parent");
+    r.X[i] = step_of(chain[i]);
+    r.c[i] = body_of(chain[i]);
+  }
+  r.total = base ? *base : Body{};
+  for (std::size_t k = n; k-- > 0;) {  // fold body k into its parent
+    if (chain[k].parent >= 0) accumulate(r.c[static_cast<std::size_t>(chain[k].parent)], moved(r.c[k], r.X[k]));
+    else accumulate(r.total, moved(r.c[k], r.X[k]));
+  }
+  return r;
+}
+
+std::pair<V3, V3> unit_momentum(const ChainLink& link, const Body& c) {
+  if (link.revolute) return {V3{-c.h[1], c.h[0], 0}, V3{c.I[0][2], c.I[1][2], c.I[2][2]}};
+  return {V3{0, 0, c.m}, V3{c.h[1], -c.h[0], 0}};
+}
+
 namespace {
 
 GiNaC::matrix crba_with(const std::vector<ChainLink>& chain, const Body* base) {
   const std::size_t n = chain.size();
   const unsigned off = base ? 6 : 0;
-  std::vector<Frame> X(n);
-  std::vector<Body> c(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (chain[i].parent >= static_cast<int>(i)) throw std::logic_error("crba: a link before its parent");
-    X[i] = step_of(chain[i]);
-    c[i] = body_of(chain[i]);
-  }
-  Body total = base ? *base : Body{};
-  for (std::size_t k = n; k-- > 0;) {  // fold body k into its parent
-    if (chain[k].parent >= 0) accumulate(c[static_cast<std::size_t>(chain[k].parent)], moved(c[k], X[k]));
-    else if (base) accumulate(total, moved(c[k], X[k]));
-  }
+  const Composites cb = composites(chain, base);
+  const std::vector<Frame>& X = cb.X;
+  const Body& total = cb.total;
   GiNaC::matrix M(static_cast<unsigned>(n) + off, static_cast<unsigned>(n) + off);
   if (base) {
     const V3& h = total.h;
@@ -39,14 +53,7 @@ GiNaC::matrix crba_with(const std::vector<ChainLink>& chain, const Body* base) {
   }
   for (std::size_t i = 0; i < n; ++i) {
     // The force and moment (about F_i's origin) that a unit acceleration of joint i needs.
-    V3 f, nm;
-    if (chain[i].revolute) {
-      f = V3{-c[i].h[1], c[i].h[0], 0};
-      nm = V3{c[i].I[0][2], c[i].I[1][2], c[i].I[2][2]};
-    } else {
-      f = V3{0, 0, c[i].m};
-      nm = V3{c[i].h[1], -c[i].h[0], 0};
-    }
+    auto [f, nm] = unit_momentum(chain[i], cb.c[i]);
     auto ui = static_cast<unsigned>(i) + off;
     M(ui, ui) = chain[i].revolute ? nm[2] : f[2];
     // Seen from each ancestor j in turn: through the step of the link below it on the path.

@@ -5,6 +5,7 @@
 // named constants are numbered as they are first made.
 #include "gendyn/sym/derive.hpp"
 
+#include "gendyn/sym/centroidal.hpp"
 #include "gendyn/sym/coupling.hpp"
 #include "gendyn/sym/crba.hpp"
 #include "gendyn/sym/frames.hpp"
@@ -168,6 +169,17 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
     d.F_wrench = rnea(d.chain, tip, zero, zero, BaseMotion{z3, z3, z3, &base}, fe, me, tl);
     d.F_base = Vec(static_cast<std::size_t>(nf + 6), ex(0));  // base_acc is not read: the base's acceleration is qdd's
     d.tau = rnea(d.chain, tip, qf.qd, qf.qdd, BaseMotion{w, wd, add(add(vd, cross(w, v)), minus_gb), &base}, z3, z3, tl);
+  }
+  {
+    const Centroidal c = centroidal(d.chain, floating ? &base : nullptr);
+    const V3 com = add(Tb.p, mul(Tb.R, c.com));
+    d.com = {com[0], com[1], com[2]};
+    d.A_G = floating ? rotated(c.A, Tb.R) : c.A;
+    d.J_com = GiNaC::matrix(3, c.J_com.cols());
+    for (unsigned col = 0; col < c.J_com.cols(); ++col) {
+      const V3 v = mul(Tb.R, V3{c.J_com(0, col), c.J_com(1, col), c.J_com(2, col)});
+      for (unsigned k = 0; k < 3; ++k) d.J_com(k, col) = v[k];
+    }
   }
   for (int i = 0; i < nf; ++i) {
     const auto u = static_cast<unsigned>(i + bv);

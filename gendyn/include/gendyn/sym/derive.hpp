@@ -74,6 +74,10 @@ struct Derivation {
   // Floating base: every frame's rotation in the base frame, and its Jacobian in base axes (the
   // local-axes Jacobians need no quaternion); empty on a fixed base (the ones above are those).
   std::vector<GiNaC::matrix> transforms_body, J_frames_body;
+  // The centre of mass (world; base frame on a fixed base), its Jacobian (3 x n) and the centroidal
+  // momentum matrix A_G (6 x n: linear momentum; angular momentum about the centre of mass), same axes.
+  Vec com;
+  GiNaC::matrix J_com, A_G;
   std::vector<ChainLink> chain;
   std::vector<GiNaC::ex> gravity;  // base frame (floating base: world frame)
   // The chain as inverse kinematics factors it: link frame i = link frame i-1 · pre[i] · motion_i ·

@@ -45,6 +45,11 @@ std::vector<GiNaC::ex> raw_gravity(const Derivation& d);
 // Ṁ − 2C is skew-symmetric. Used by the coriolis kernel and the passivity regressor.
 std::vector<ir::NodeId> christoffel_coriolis(ir::Graph& g, const std::vector<ir::NodeId>& M, const std::vector<ir::NodeId>& qd);
 
+// The centroidal kernels: the centre of mass and its Jacobian; A_G and Ȧ_G q̇.
+void lower_center_of_mass(KernelBuilder& b);
+void lower_centroidal_momentum(KernelBuilder& b);
+std::vector<GiNaC::ex> raw_center_of_mass(const Derivation& d);
+
 // Forward dynamics (M and the bias, LDLᵀ in the kernel; or the articulated-body algorithm) and
 // the derivatives of inverse and forward dynamics.
 void lower_forward_dynamics(KernelBuilder& b);
