@@ -356,7 +356,7 @@ TEST_CASE("floating base: loading from a URDF and a YAML on it, and its errors",
     return std::string("no error");
   };
   CHECK_THAT(error_of("name: x\nurdf: tree_solo_arm.urdf\nbase: wobbly\n", "bad.yaml"),
-             Catch::Contains("bad.yaml:3:7: error: base: expected fixed or floating (got 'wobbly')"));
+             Catch::Contains("bad.yaml:3:7: error: base: expected fixed, floating or planar (got 'wobbly')"));
   // A floating base needs its inertia: here its root link (with nothing fixed to it) has none.
   const std::string arm = R"(<?xml version="1.0"?>
 <robot name="arm">

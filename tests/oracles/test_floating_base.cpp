@@ -259,3 +259,99 @@ TEST_CASE("floating base: kernels agree with MuJoCo's free joint at random state
     }
   }
 }
+
+// A planar base (--base planar: joints base_x, base_y along the world's axes and base_yaw, the
+// root link on it) is three ordinary joints: MuJoCo gets them written into the URDF as slide, slide
+// and hinge joints above the root, and every coordinate is the same on both sides.
+TEST_CASE("planar base: kernels agree with MuJoCo on the URDF with the three joints written out", "[oracle][mujoco][floating]") {
+  const std::string file = std::string(GENDYN_TEST_URDF_DIR) + "/tree_solo_arm.urdf";
+  model::LoadOptions lo;
+  lo.tree = true;
+  lo.base = "planar";
+  const model::RobotModel m = model::load_urdf(file, lo);
+  REQUIRE(m.joints.size() == 13);
+  REQUIRE(m.joints[2].name == "base_yaw");
+  const gendyn_test::IrKernels k(m, {"frame_jacobians", "forward_dynamics"});
+  const int n = k.d.dof;
+
+  std::ifstream in(file);
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto end = xml.find('>', xml.find("<robot"));
+  const std::string carriage = "<inertial><mass value=\"1e-12\"/><inertia ixx=\"1e-12\" iyy=\"1e-12\" izz=\"1e-12\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
+  xml.insert(end + 1, "<mujoco><compiler fusestatic=\"false\" discardvisual=\"true\"/></mujoco><link name=\"world\"/>"
+                      // MuJoCo wants mass on every moving body: 1e-12 kg carriages, which no figure below can see.
+                      "<link name=\"cx\">" + carriage + "</link><link name=\"cy\">" + carriage + "</link>"
+                      "<joint name=\"base_x\" type=\"prismatic\"><parent link=\"world\"/><child link=\"cx\"/><axis xyz=\"1 0 0\"/>"
+                      "<limit lower=\"-10\" upper=\"10\" effort=\"1\" velocity=\"1\"/></joint>"
+                      "<joint name=\"base_y\" type=\"prismatic\"><parent link=\"cx\"/><child link=\"cy\"/><axis xyz=\"0 1 0\"/>"
+                      "<limit lower=\"-10\" upper=\"10\" effort=\"1\" velocity=\"1\"/></joint>"
+                      "<joint name=\"base_yaw\" type=\"continuous\"><parent link=\"cy\"/><child link=\"base_link\"/><axis xyz=\"0 0 1\"/></joint>");
+  const fs::path copy = fs::temp_directory_path() / ("gendyn_planar_" + std::to_string(::getpid()) + ".urdf");
+  std::ofstream(copy) << xml;
+  char error[1000] = "";
+  std::unique_ptr<mjModel, MjDeleter> mm(mj_loadXML(copy.c_str(), nullptr, error, sizeof error));
+  fs::remove(copy);
+  INFO("mj_loadXML: " << error);
+  REQUIRE(mm);
+  std::unique_ptr<mjData, MjDeleter> md(mj_makeData(mm.get()));
+  mm->opt.gravity[2] = -9.81;
+  mm->opt.disableflags |= mjDSBL_CONSTRAINT | mjDSBL_CONTACT | mjDSBL_FRICTIONLOSS | mjDSBL_LIMIT;
+  for (int i = 0; i < mm->nv; ++i) mm->dof_damping[i] = mm->dof_armature[i] = 0.0;
+  REQUIRE(mm->nv == n + 1);  // MuJoCo's mimic finger is a joint of its own
+  // T: MuJoCo's velocities from the kernels' (by joint name; the mimic follows its master).
+  const std::vector<int> ind = m.independent_joints();
+  MatrixXd T = MatrixXd::Zero(mm->nv, n);
+  struct QMap {
+    int qadr, coord;
+    double a, b;  // qpos = a q[coord] + b
+  };
+  std::vector<QMap> qmap;
+  for (int j = 0; j < mm->njnt; ++j) {
+    const std::string name = mj_id2name(mm.get(), mjOBJ_JOINT, j);
+    const auto it = std::find_if(m.joints.begin(), m.joints.end(), [&](const model::Joint& mj) { return mj.name == name; });
+    REQUIRE(it != m.joints.end());
+    const model::Coupling& cp = it->coupling;
+    const int master = cp.master >= 0 ? cp.master : static_cast<int>(it - m.joints.begin());
+    const int coord = static_cast<int>(std::find(ind.begin(), ind.end(), master) - ind.begin());
+    T(mm->jnt_dofadr[j], coord) = cp.master >= 0 ? cp.multiplier : 1.0;
+    qmap.push_back({mm->jnt_qposadr[j], coord, cp.master >= 0 ? cp.multiplier : 1.0, cp.master >= 0 ? cp.offset : 0.0});
+  }
+  std::mt19937_64 rng(oracle::kSeed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  oracle::ErrorLog log("planar tree_solo_arm");
+  for (int s = 0; s < oracle::kStates; ++s) {
+    VectorXd q(n), v(n), a(n);
+    for (int i = 0; i < n; ++i) {
+      q(i) = (m.joints[static_cast<std::size_t>(ind[static_cast<std::size_t>(i)])].type == model::JointType::kPrismatic && i > 1 ? 0.01 : 1.5) * u(rng);
+      v(i) = 2 * u(rng);
+      a(i) = 5 * u(rng);
+    }
+    for (const QMap& j : qmap) md->qpos[j.qadr] = j.a * q(j.coord) + j.b;
+    const VectorXd qvel = T * v, qacc = T * a;
+    for (int i = 0; i < mm->nv; ++i) {
+      md->qvel[i] = qvel(i);
+      md->qacc[i] = qacc(i);
+    }
+    mj_inverse(mm.get(), md.get());
+    std::vector<mjtNum> dense(static_cast<std::size_t>(mm->nv * mm->nv));
+    mj_fullM(mm.get(), dense.data(), md->qM);
+    const MatrixXd Mmj = Eigen::Map<RowMajor>(dense.data(), mm->nv, mm->nv);
+    log.add("tau", oracle::rel_error(k.tau_at(q, v, a), T.transpose() * Eigen::Map<VectorXd>(md->qfrc_inverse, mm->nv)));
+    log.add("M", oracle::rel_error(k.M_at(q), T.transpose() * Mmj * T));
+    const std::vector<double> Tk = k.eval(k.T, q);
+    for (std::size_t f = 0; f < k.d.transforms.size(); ++f) {
+      const std::string fname = f < m.links.size() ? m.links[f].name : f == m.links.size() ? m.tool.name : m.frames[f - m.links.size() - 1].name;
+      const int b = mj_name2id(mm.get(), mjOBJ_BODY, fname.c_str());
+      if (b < 0) continue;
+      MatrixXd ref = MatrixXd::Identity(4, 4);
+      ref.topLeftCorner<3, 3>() = Eigen::Map<const RowMajor>(md->xmat + 9 * b, 3, 3);
+      ref.topRightCorner<3, 1>() = Eigen::Map<const Vector3d>(md->xpos + 3 * b);
+      log.add("pose", oracle::rel_error(Eigen::Map<const RowMajor>(Tk.data() + 16 * f, 4, 4), ref));
+    }
+  }
+  log.print();
+  for (const std::string& quantity : log.quantities()) {
+    INFO(quantity);
+    CHECK(log.max(quantity) < oracle::kTol);
+  }
+}

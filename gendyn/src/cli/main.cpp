@@ -156,9 +156,10 @@ int main(int argc, char** argv) {
                "the tool link, --lock makes single joints rigid");
   std::string base;
   app.add_option("--base", base,
-                 "URDF input: how the root link moves (a URDF never says): fixed (default) or floating, a free-flying base "
-                 "(legged robots, humanoids) whose pose (x, y, z, quaternion qx, qy, qz, qw) and twist lead q and qd")
-      ->check(CLI::IsMember({"fixed", "floating"}));
+                 "URDF input: how the root link moves (a URDF never says): fixed (default); floating, a free-flying base "
+                 "(legged robots, humanoids) whose pose (x, y, z, quaternion qx, qy, qz, qw) and twist lead q and qd; or planar, "
+                 "a mobile base whose x, y and yaw are three joints before the URDF's")
+      ->check(CLI::IsMember({"fixed", "floating", "planar"}));
   double snap_angles = -1.0;
   app.add_option("--root", root_link, "URDF input: the link the chain starts from (default: the URDF's root link)");
   app.add_option("--lock", locks, "URDF input: JOINT=VALUE, a joint off the chain locked at VALUE (rad or m; default 0); repeatable")

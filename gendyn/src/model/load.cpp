@@ -243,8 +243,8 @@ class Loader {
       uo.tree = v == "true";
     }
     if (const YAML::Node base = root["base"]; base && uo.base.empty()) {  // how the root link moves (--base)
-      const std::string v = scalar(base, "fixed or floating");
-      if (v != "fixed" && v != "floating") fail(base, "base: expected fixed or floating (got '" + v + "')");
+      const std::string v = scalar(base, "fixed, floating or planar");
+      if (v != "fixed" && v != "floating" && v != "planar") fail(base, "base: expected fixed, floating or planar (got '" + v + "')");
       uo.base = v;
     }
     if (const YAML::Node lock = root["lock"]) {

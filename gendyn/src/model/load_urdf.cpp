@@ -310,8 +310,10 @@ class UrdfLoader {
     if (opt_.base == "floating") {
       m.base = Base::kFloating;
       m.base_link = merged_link(base_body_, "");
+    } else if (opt_.base == "planar") {
+      add_planar_base(m);
     } else if (!opt_.base.empty() && opt_.base != "fixed") {
-      fail(robot_pos_, "URDF: base '" + opt_.base + "' (expected fixed or floating)");
+      fail(robot_pos_, "URDF: base '" + opt_.base + "' (expected fixed, floating or planar)");
     }
     report_snaps();
     m.notes.insert(m.notes.begin(), notes_.begin(), notes_.end());
@@ -632,6 +634,69 @@ class UrdfLoader {
       chain_names_.insert(j->name);
     }
     check_locks();
+  }
+
+  // A planar base (mobile manipulators): three joints before the model's, x and y along the world's
+  // axes and the yaw about its z, whose link is the root body; the first two links are massless.
+  // Everything indexed by joint or link frame moves up by three.
+  void add_planar_base(RobotModel& m) {
+    const Link root = merged_link(base_body_, "");
+    std::set<std::string> names;
+    for (const Joint& j : m.joints) names.insert(j.name);
+    auto fresh = [&](std::string n) {
+      while (names.count(n)) n += '_';
+      names.insert(n);
+      return n;
+    };
+    std::vector<Joint> joints;
+    std::vector<Link> links;
+    const char* axes[] = {"x", "y", "yaw"};
+    for (int k = 0; k < 3; ++k) {
+      Joint j;
+      j.name = fresh(std::string("base_") + axes[k]);
+      j.pos = robot_pos_;
+      j.parent = k - 1;
+      j.type = k < 2 ? JointType::kPrismatic : JointType::kRevolute;
+      j.geometry = JointGeometry::kOrigin;
+      j.dh = {number(0), number(0), number(0), number(0), number(0)};
+      for (auto& x : j.origin.xyz) x = number(0);
+      for (auto& x : j.origin.rpy) x = number(0);
+      j.origin.axis = k == 0 ? std::array<double, 3>{1, 0, 0} : k == 1 ? std::array<double, 3>{0, 1, 0} : std::array<double, 3>{0, 0, 1};
+      j.motor.gear_ratio = number(1);
+      j.motor.rotor_inertia = j.motor.torque_constant = j.motor.back_emf = j.motor.resistance = j.motor.inductance = number(0);
+      joints.push_back(j);
+      Link l;
+      if (k == 2) {
+        l = root;
+      } else {
+        l.name = j.name;  // a massless carriage
+        l.pos = robot_pos_;
+        l.mass = number(0);
+        for (auto& c : l.com) c = number(0);
+        l.inertia = {number(0), number(0), number(0), number(0), number(0), number(0)};
+      }
+      links.push_back(l);
+    }
+    for (std::size_t i = 0; i < m.joints.size(); ++i) {
+      Joint j = m.joints[i];
+      j.parent = m.parent(i) + 3;
+      if (j.coupling.master >= 0) j.coupling.master += 3;
+      for (auto& [k, a] : j.coupling.plus) k += 3;
+      joints.push_back(j);
+      links.push_back(m.links[i]);
+    }
+    m.joints = std::move(joints);
+    m.links = std::move(links);
+    if (m.tool.link > 0) m.tool.link += 3;
+    std::vector<NamedFrame> frames;
+    for (NamedFrame f : m.frames) {
+      if (f.link == 0 && f.name == root.name) continue;  // the root body's frame is now the yaw joint's link frame
+      f.link = f.link == 0 ? 3 : f.link + 3;
+      frames.push_back(f);
+    }
+    m.frames = std::move(frames);
+    notes_.push_back("planar base: joints " + m.joints[0].name + ", " + m.joints[1].name + " (prismatic along the world's x and y) and " +
+                     m.joints[2].name + " (yaw about its z, moving the root link '" + root.name + "') lead the coordinates");
   }
 
   // A floating or planar joint among the model's joints: gendyn's joints have one coordinate; a

@@ -38,7 +38,8 @@ struct LoadOptions {
   // of one chain: every moving joint is a joint, in depth-first order (file order among siblings).
   bool tree = false;
   // How the URDF's root link moves (a URDF never says): "fixed", "floating" (a free-flying root:
-  // legged robots, humanoids), or empty for the YAML's `base:` (else fixed).
+  // legged robots, humanoids), "planar" (a mobile base: joints base_x, base_y, base_yaw before the
+  // URDF's, the root link on the last), or empty for the YAML's `base:` (else fixed).
   std::string base;
   std::string tip;   // the link the chain ends at (tree: the link whose frame is the tool frame)
   std::string root;  // the link the chain starts from (default: the URDF's root)
