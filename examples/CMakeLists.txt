@@ -53,6 +53,12 @@ gendyn_example(task_space_controllers puma3_simplified)
 # dynamics on the base-parameter regressor, from a wrong initial estimate.
 gendyn_example(adaptive_controllers puma3_simplified)
 
+# A free-flying quadruped in zero gravity (issue 16): the centre of mass and the momentum must
+# not notice the legs.
+gendyn_add_model(gendyn_example_model_solo12_zero_g ${CMAKE_CURRENT_SOURCE_DIR}/floating_zero_g/solo12_zero_g.yaml
+                 NAME solo12_zero_g OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/solo12_zero_g)
+gendyn_example(floating_zero_g solo12_zero_g)
+
 # The plots of every example, from its CSV files, with matplotlib (Debian's python3-matplotlib):
 # PNG and SVG into <build>/examples/plots/; scripts/update_plots.sh puts them into docs/images/.
 if(GENDYN_BUILD_TESTS)

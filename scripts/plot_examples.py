@@ -214,8 +214,22 @@ def ur3_pick_place(d, out):
     finish(fig, axes, out, "ur3_pick_place")
 
 
+def floating_zero_g(d, out):
+    c = read(d / "motion.csv")
+    fig, axes = figure("solo12 in zero gravity: the legs swing, the base turns, the centre of mass does not notice", 3, 2.4)
+    panel(axes[0], "leg joints and the base's rotation from its start", "angle (rad)", c["t"],
+          [("FL_HFE", c["q_FL_HFE"]), ("FL_KFE", c["q_FL_KFE"]), ("HR_HFE", c["q_HR_HFE"]), ("HR_KFE", c["q_HR_KFE"]),
+           ("base rotation", c["base_angle"])])
+    panel(axes[1], "centre of mass (a straight line at constant speed)", "position (m)", c["t"],
+          [("x", c["com_x"]), ("y", c["com_y"]), ("z", c["com_z"])])
+    floor = 1e-16
+    panel(axes[2], "distance of the centre of mass from its line, and the momentum's change (relative)", "error", c["t"],
+          [("centre of mass (m)", np.maximum(c["com_line_error"], floor)), ("momentum", np.maximum(c["momentum_error"], floor))], log=True)
+    finish(fig, axes, out, "floating_zero_g")
+
+
 PLOTS = {f.__name__: f for f in (update_rate, one_link_motor, simulated_loop, puma_controllers, task_space_controllers,
-                                 adaptive_controllers, crs_arm, ur3_pick_place)}
+                                 adaptive_controllers, crs_arm, ur3_pick_place, floating_zero_g)}
 
 
 def main(argv):
