@@ -385,6 +385,13 @@ TEST_CASE("diagnostics: unsupported URDF constructs", "[diagnostics][urdf]") {
                       "(expected one of them, a --root beyond it (--root link2 --base floating: that link a free-flying base), "
                       "or --lock j2=0 to keep it at its origin)");
   }
+  SECTION("a link with a mass but no inertia") {
+    const std::string t = replace(kGoodUrdf, "<mass value=\"1.5\"/><inertia ixx=\"0.01\" iyy=\"0.04\" izz=\"0.04\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>",
+                                  "<mass value=\"1.5\"/>");
+    check_model_error(ws, "bad.urdf", t, at(t, "<inertial><origin xyz=\"0.2 0 0\"/><mass value=\"1.5\"/></inertial>", "<inertial>"),
+                      "URDF: link 'link2' has a mass but no <inertia> (expected <inertia ixx=\"...\" ixy=\"...\" ixz=\"...\" iyy=\"...\" "
+                      "iyz=\"...\" izz=\"...\"/>, zeros for a point mass; a YAML model on the URDF can give it)");
+  }
   SECTION("a planar joint on the chain") {
     const std::string t = replace(kGoodUrdf, "name=\"j1\" type=\"revolute\"", "name=\"j1\" type=\"planar\"");
     check_model_error(ws, "bad.urdf", t, at(t, "type=\"planar\"", "type"),

@@ -334,6 +334,7 @@ class UrdfLoader {
     std::array<SourcePos, 3> rpy_pos{};
   };
   std::map<std::string, OriginText> origins_;  // joint name -> its <origin> as written
+  std::map<std::string, SourcePos> no_inertia_;  // links whose <inertial> has a mass but no <inertia>
   std::map<std::string, std::pair<std::array<double, 3>, std::array<SourcePos, 3>>> inertial_rpy_;  // link -> rpy as written
   std::vector<std::string> notes_;
   // The chain: moving joints from the root to the tip, and the joints of the path that are not
@@ -438,6 +439,14 @@ class UrdfLoader {
         for (int k : e.children) {
           const XmlElem& in = elems_[static_cast<std::size_t>(k)];
           if (in.name != "inertial") continue;
+          bool mass = false, inertia = false;
+          for (int o : in.children) {
+            const XmlElem& x = elems_[static_cast<std::size_t>(o)];
+            const XmlAttr* v = x.name == "mass" ? x.attr("value") : nullptr;
+            mass = mass || (v && v->value.find_first_not_of("0.+-eE ") != std::string::npos);  // a mass that is not zero
+            inertia = inertia || x.name == "inertia";
+          }
+          if (mass && !inertia) no_inertia_[n->value] = in.pos;
           for (int o : in.children) {
             const XmlElem& org = elems_[static_cast<std::size_t>(o)];
             const XmlAttr* r = org.name == "origin" ? org.attr("rpy") : nullptr;
@@ -1081,6 +1090,10 @@ class UrdfLoader {
     for (const auto& [link, t] : body.links) {
       if (!link->inertial) continue;
       any = true;
+      // urdfdom reads a missing <inertia> as zeros: a point mass, which a CAD export never means.
+      if (auto it = no_inertia_.find(link->name); it != no_inertia_.end() && !opt_.inertia_given.count(l.name))
+        fail(it->second, "URDF: link '" + link->name + "' has a mass but no <inertia> (expected <inertia ixx=\"...\" ixy=\"...\" ixz=\"...\" "
+                         "iyy=\"...\" iyz=\"...\" izz=\"...\"/>, zeros for a point mass; a YAML model on the URDF can give it)");
       const urdf::Inertial& in = *link->inertial;
       if (in.mass < 0) fail(link_pos(link->name), "URDF: negative mass of link '" + link->name + "'");
       Isometry3d origin = to_iso(in.origin);
