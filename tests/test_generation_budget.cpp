@@ -146,7 +146,7 @@ TEST_CASE("the IK search gives up at its budget with a note and everything else 
   o.kernels = {"inverse_kinematics", "jacobian"};
   o.ik_budget = 2000;
   const GenerateResult r = generate(m, o);
-  CHECK_THAT(notes(r), Catch::Contains("ur3: no closed-form inverse kinematics: search budget exhausted after ") &&
+  CHECK_THAT(notes(r), Catch::Contains("ur3: no closed-form inverse kinematics: search budget exhausted: 2000 work units") &&
                            Catch::Contains("use the numerical solver"));
   CHECK_FALSE(find(r, "inverse_kinematics"));
   REQUIRE(find(r, "jacobian"));
@@ -218,7 +218,7 @@ TEST_CASE("IK: a general chain with a generic tool ends within the default budge
   const sym::IkPlan cut = sym::derive_ik(m, d, tight);
   CHECK_FALSE(cut.solved);
   CHECK(cut.budget_exhausted);
-  CHECK_THAT(cut.reason, Catch::StartsWith("search budget exhausted after "));
+  CHECK_THAT(cut.reason, Catch::StartsWith("search budget exhausted: 10000 work units"));
 }
 
 TEST_CASE("CLI: --time-passes lists every stage and the raw stage runs with --report only (and --ik-budget)", "[budget][cli]") {

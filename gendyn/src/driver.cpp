@@ -111,7 +111,9 @@ class RawExpander {
   struct Exhausted {};
 
   void reset(long budget) { left_ = static_cast<double>(budget); }
-  long spent(long budget) const { return budget - static_cast<long>(left_); }
+  // At most the budget: the charge that passes it depends on the order the expansion met the
+  // subexpressions in (GiNaC's term order), the total does not.
+  long spent(long budget) const { return std::min(budget, budget - static_cast<long>(left_)); }
 
   GiNaC::ex expand(const GiNaC::ex& e) { return walk(e).e; }
 

@@ -123,8 +123,9 @@ class Solver {
   void charge(long units) {
     work_ += units;
     if (work_ > opt_.budget)
-      throw Exhausted{fmt::format("search budget exhausted after {} work units (terms multiplied out; the budget is {}, "
-                                  "--ik-budget raises it)", work_, opt_.budget)};
+      // The budget, not the work at the charge that passed it: that depends on which equation the
+      // search tried first, which follows GiNaC's term order (memory addresses).
+      throw Exhausted{fmt::format("search budget exhausted: {} work units (terms multiplied out; --ik-budget raises it)", opt_.budget)};
     if (++checks_ % 64 == 0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() > opt_.max_seconds)
       throw Exhausted{fmt::format("search time limit of {} s reached after {} work units", opt_.max_seconds, work_)};
