@@ -385,6 +385,23 @@ TEST_CASE("diagnostics: unsupported URDF constructs", "[diagnostics][urdf]") {
                       "(expected one of them, a --root beyond it (--root link2 --base floating: that link a free-flying base), "
                       "or --lock j2=0 to keep it at its origin)");
   }
+  SECTION("two root links") {
+    const std::string t = replace(kGoodUrdf, "<link name=\"base\"/>", "<link name=\"base\"/>\n  <link name=\"spare\"/>");
+    check_model_error(ws, "bad.urdf", t, at(t, "<link name=\"spare\"/>", "<link"),
+                      "URDF: two root links, 'base' (3:3) and 'spare' (expected one link that is no joint's child: join 'spare' to the "
+                      "tree with a joint, or remove it)");
+  }
+  SECTION("a joint whose parent link does not exist") {
+    const std::string t = replace(kGoodUrdf, "<parent link=\"base\"/>", "<parent link=\"plinth\"/>");
+    check_model_error(ws, "bad.urdf", t, at(t, "<parent link=\"plinth\"/>", "<parent"),
+                      "URDF: joint 'j1' names parent link 'plinth', which is not a link of the robot (expected one of base, link1, link2)");
+  }
+  SECTION("a cycle of parents") {
+    const std::string t = replace(kGoodUrdf, "</robot>", "  <joint name=\"j3\" type=\"fixed\"><parent link=\"link2\"/><child link=\"base\"/></joint>\n</robot>");
+    check_model_error(ws, "bad.urdf", t, at(t, "<robot name=\"arm2\">", "<robot"),
+                      "URDF: every link is the child of a joint: the joints close a cycle (expected a tree, one root link that is no joint's "
+                      "child)");
+  }
   SECTION("a link with a mass but no inertia") {
     const std::string t = replace(kGoodUrdf, "<mass value=\"1.5\"/><inertia ixx=\"0.01\" iyy=\"0.04\" izz=\"0.04\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>",
                                   "<mass value=\"1.5\"/>");

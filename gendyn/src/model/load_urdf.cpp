@@ -422,6 +422,11 @@ class UrdfLoader {
     const XmlAttr* rn = root.attr("name");
     if (!rn) fail(root.pos, "URDF: <robot> has no name attribute");
     std::map<std::string, std::pair<std::string, SourcePos>> parent_of;  // child link -> joint
+    struct LinkRef {
+      std::string joint, role, link;  // role: parent or child
+      SourcePos pos;
+    };
+    std::vector<LinkRef> refs;
     for (int c : root.children) {
       const XmlElem& e = elems_[static_cast<std::size_t>(c)];
       if (e.name != "link" && e.name != "joint") continue;
@@ -465,6 +470,8 @@ class UrdfLoader {
       OriginText o;
       for (int k : e.children) {
         const XmlElem& a = elems_[static_cast<std::size_t>(k)];
+        if (a.name == "parent" || a.name == "child")
+          if (const XmlAttr* l = a.attr("link")) refs.push_back({n->value, a.name, l->value, a.pos});
         if (a.name == "child") {
           if (const XmlAttr* cl = a.attr("link")) {
             auto [it, fresh] = parent_of.emplace(cl->value, std::pair{n->value, e.pos});
@@ -492,6 +499,25 @@ class UrdfLoader {
       }
       origins_[n->value] = o;
     }
+    // The tree's shape, said at the element that breaks it (urdfdom would say it without a place).
+    std::string links;
+    for (const auto& [name, pos] : link_pos_) links += (links.empty() ? "" : ", ") + name;
+    for (const LinkRef& r : refs)
+      if (!link_pos_.count(r.link))
+        fail(r.pos, "URDF: joint '" + r.joint + "' names " + r.role + " link '" + r.link + "', which is not a link of the robot (expected one of " +
+                        links + ")");
+    std::vector<std::pair<SourcePos, std::string>> roots;
+    for (const auto& [name, pos] : link_pos_)
+      if (!parent_of.count(name)) roots.push_back({pos, name});
+    std::sort(roots.begin(), roots.end(), [](const auto& a, const auto& b) {
+      return a.first.line != b.first.line ? a.first.line < b.first.line : a.first.column < b.first.column;
+    });
+    if (roots.empty() && !link_pos_.empty())
+      fail(robot_pos_, "URDF: every link is the child of a joint: the joints close a cycle (expected a tree, one root link that is no "
+                       "joint's child)");
+    if (roots.size() > 1)
+      fail(roots[1].first, "URDF: two root links, '" + roots[0].second + "' (" + where(roots[0].first) + ") and '" + roots[1].second +
+                               "' (expected one link that is no joint's child: join '" + roots[1].second + "' to the tree with a joint, or remove it)");
   }
 
   // cos and sin of an angle as written; within the tolerance of a right angle, exactly 0 and ±1.
