@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -62,7 +63,10 @@ inline RightAngle nearest_right_angle(double v) {
   constexpr double kHalfPi = std::numbers::pi / 2;
   const double k = std::round(v / kHalfPi);
   static constexpr int kCos[4] = {1, 0, -1, 0}, kSin[4] = {0, 1, 0, -1};
-  const auto idx = static_cast<std::size_t>(((static_cast<long long>(k) % 4) + 4) % 4);
+  if (!std::isfinite(k)) return {std::numeric_limits<double>::infinity(), 1, 0};  // never a right angle
+  // The quadrant by fmod, exact for every double (a cast of k to an integer overflows past 2^63).
+  const double m = std::fmod(k, 4.0);
+  const auto idx = static_cast<std::size_t>(m < 0 ? m + 4 : m);
   return {std::abs(v - k * kHalfPi), kCos[idx], kSin[idx]};
 }
 
