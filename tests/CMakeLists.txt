@@ -54,6 +54,7 @@ add_executable(gendyn_tests
   main.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/model_tables.cpp
   reference/numeric_rnea.cpp
+  reference/numeric_tree.cpp
   test_model_load.cpp
   test_expr.cpp
   test_passes.cpp
@@ -77,7 +78,9 @@ add_executable(gendyn_tests
   test_registry.cpp
   test_tree_recursions.cpp
   test_tree_kernels.cpp
+  test_yaml_tree.cpp
   test_floating_base.cpp
+  test_tree_reference.cpp
   seeds/test_report.cpp
   seeds/test_scara_ts80.cpp
   seeds/test_puma3_simplified.cpp
@@ -215,7 +218,7 @@ if(GENDYN_KDL_LIBRARY AND GENDYN_KDL_INCLUDE_DIR AND MUJOCO_LIBRARY AND MUJOCO_I
     oracles/test_mujoco.cpp
     oracles/test_floating_base.cpp)
   if(GENDYN_URDFDOM_MODEL_LIBRARY AND GENDYN_URDFDOM_INCLUDE_DIR)
-    list(APPEND oracle_sources oracles/test_urdf.cpp oracles/test_urdf_chains.cpp)
+    list(APPEND oracle_sources oracles/test_urdf.cpp oracles/test_urdf_chains.cpp oracles/test_export_tree.cpp)
   else()
     message(STATUS "gendyn: urdfdom not found, oracle_tests without the URDF round trip")
   endif()

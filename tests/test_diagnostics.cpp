@@ -271,7 +271,7 @@ TEST_CASE("diagnostics: unknown keys", "[diagnostics]") {
   }
   SECTION("a key unlike any other lists the allowed ones") {
     const std::string t = kGood + "colour: red\n";
-    check_model_error(ws, t, at(t, "colour"), "unknown key 'colour' (expected one of name, convention, gravity, parameters, symbolic, joints, links, tool, kernels)");
+    check_model_error(ws, t, at(t, "colour"), "unknown key 'colour' (expected one of name, convention, gravity, parameters, symbolic, joints, links, tool, frames, kernels)");
   }
   SECTION("a key given twice") {
     const std::string t = replace(kGood, "convention: dh\n", "convention: dh\nconvention: mdh\n");

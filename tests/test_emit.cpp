@@ -448,7 +448,7 @@ TEST_CASE("matrix outputs carry their (row, col) and vector outputs their joint 
     const std::vector<int> ind = m.independent_joints();
     const int n = m.nv();  // the velocity coordinates: a floating base's six first
     std::vector<std::string> names;
-    if (m.floating()) names = {"base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"};
+    if (m.floating()) names.assign(model::kBaseTwistNames.begin(), model::kBaseTwistNames.end());
     for (int j : ind) names.push_back(m.joints[static_cast<std::size_t>(j)].name);
     const std::string dyn = slurp(s.dir / (s.name + "_dynamics.cpp")), inv = slurp(s.dir / (s.name + "_inverse_dynamics.cpp")),
                       tr = slurp(s.dir / (s.name + "_transforms.cpp"));

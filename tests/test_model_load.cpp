@@ -95,7 +95,7 @@ TEST_CASE("validation errors name the position and the problem", "[model][diagno
   std::vector<Case> cases = {
       {"unknown top-level key", g + "colour: red\n", 13, 1, "unknown key 'colour'"},
       {"a list as a key", g + "[a, b]: red\n", 13, 1, "expected a key name"},
-      {"unknown joint key", replace(g, "type: revolute, dh: {a: L1", "type: revolute, axis: 1, dh: {a: L1"), 8, 32, "unknown key 'axis'"},
+      {"unknown joint key", replace(g, "type: revolute, dh: {a: L1", "type: revolute, axle: 1, dh: {a: L1"), 8, 32, "unknown key 'axle'"},
       {"missing name", replace(g, "name: arm2\n", ""), 1, 1, "missing key 'name'"},
       {"missing mass", replace(g, "{mass: 1.5, ", "{"), 12, 5, "missing key 'mass'"},
       {"wrong table length", replace(g, "  - {mass: 1.5, com: [-0.2, 0, 0], inertia: {xx: 0.01, yy: 0.04, zz: 0.04}}\n", ""), 11, 3, "expected 2 links (one per joint), got 1"},

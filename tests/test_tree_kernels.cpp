@@ -15,6 +15,8 @@
 #include <set>
 
 #include "gendyn/driver.hpp"
+#include "gendyn/ir/graph.hpp"
+#include "gendyn/passes/pipeline.hpp"
 #include "gendyn/model/load.hpp"
 #include "support/ir_kernels.hpp"
 
@@ -44,7 +46,7 @@ TEST_CASE("tree kernels: forward dynamics, Jacobians, Coriolis and derivatives o
   const int n = d.dof;
   const auto N = static_cast<Eigen::Index>(n);
   REQUIRE(n == 9);
-  CHECK_FALSE(k.aba_generated);  // serial chains only
+  CHECK_FALSE(k.aba_generated);  // the mimic finger is coupled: M factored in the kernel only
   // The other kernels, lowered the same way.
   sym::LowerOptions opt;
   opt.kernels = {"jacobian_dot", "coriolis", "inverse_dynamics_derivatives"};
@@ -141,6 +143,77 @@ TEST_CASE("tree kernels: forward dynamics, Jacobians, Coriolis and derivatives o
   INFO("worst " << worst);
   // Two legs of three joints and an arm of three coordinates, on one torso: no joint is shared.
   CHECK(zeros == 2 * (3 * 3 + 3 * 3 + 3 * 3));
+}
+
+// The articulated-body algorithm on a tree and on a floating base (the formulation the driver
+// does not choose when it costs more, but both are in the report): it must invert inverse
+// dynamics, built by the other recursion (RNEA), at random states with unit quaternions.
+TEST_CASE("the articulated-body algorithm inverts inverse dynamics on trees and floating bases", "[tree][floating][aba]") {
+  struct Case {
+    std::string name;
+    model::RobotModel m;
+  };
+  auto urdf = [](const std::string& file, const char* base) {
+    model::LoadOptions lo;
+    lo.tree = true;
+    lo.base = base;
+    return model::load_urdf(file, lo);
+  };
+  const std::string models = GENDYN_MODELS_DIR, tests = GENDYN_TEST_URDF_DIR;
+  const std::vector<Case> cases = {
+      {"solo12 (floating tree)", model::load_model(models + "/solo12.yaml")},
+      {"dual_ur3 (fixed tree)", model::load_model(models + "/dual_ur3.yaml")},
+      {"mobile_ur3 (planar base)", model::load_model(models + "/mobile_ur3.yaml")},
+      {"ur5 chain (floating)", urdf(tests + "/ur5_ros_style.urdf", "floating")},
+  };
+  const auto pipeline = passes::parse_pipeline(passes::kDefaultPipeline);
+  for (const Case& c : cases) {
+    DYNAMIC_SECTION(c.name) {
+      const sym::Derivation d = sym::derive(c.m);
+      sym::LowerOptions lo;
+      lo.kernels = {"forward_dynamics"};
+      kernels::KernelSet ks = sym::lower(d, lo);
+      REQUIRE(!ks["forward_dynamics_aba"].name.empty());
+      const ir::Kernel aba = passes::run_pipeline(ks["forward_dynamics_aba"], pipeline);
+      const ir::Kernel tau = passes::run_pipeline(ks["inverse_dynamics"], pipeline);
+      std::map<std::string, double> params(d.params.begin(), d.params.end());
+      std::mt19937_64 rng(0xaba);
+      std::uniform_real_distribution<double> u(-1, 1);
+      std::normal_distribution<double> normal;
+      double worst = 0;
+      for (int s = 0; s < 200; ++s) {
+        VectorXd q(d.nq), qd(d.dof), qdd(d.dof);
+        for (int i = 0; i < d.nq; ++i) q(i) = 1.5 * u(rng);
+        if (d.floating) {
+          Eigen::Vector4d quat(normal(rng), normal(rng), normal(rng), normal(rng));
+          q.segment<4>(3) = quat.normalized();
+        }
+        for (int i = 0; i < d.dof; ++i) {
+          qd(i) = 2 * u(rng);
+          qdd(i) = 5 * u(rng);
+        }
+        auto eval = [&](const ir::Kernel& k, const VectorXd& x) {
+          return ir::evaluate(k, [&](const ir::Input& in) {
+            const auto i = static_cast<Eigen::Index>(in.index);
+            switch (in.kind) {
+              case ir::InputKind::kQ: return q(i);
+              case ir::InputKind::kQd: return qd(i);
+              case ir::InputKind::kQdd:
+              case ir::InputKind::kTau: return x(i);
+              case ir::InputKind::kParam: return params.at(in.name);
+              default: return 0.0;
+            }
+          });
+        };
+        const std::vector<double> t = eval(tau, qdd);
+        const std::vector<double> a = eval(aba, Eigen::Map<const VectorXd>(t.data(), d.dof));
+        const VectorXd got = Eigen::Map<const VectorXd>(a.data(), d.dof);
+        worst = std::max(worst, (got - qdd).cwiseAbs().maxCoeff() / std::max(1.0, qdd.cwiseAbs().maxCoeff()));
+      }
+      INFO(c.name << ": worst qdd " << worst);
+      CHECK(worst < 1e-10);
+    }
+  }
 }
 
 TEST_CASE("a joint that moves no inertia: no forward dynamics, a note, everything else", "[tree][urdf]") {

@@ -79,7 +79,8 @@ inline constexpr KernelInfo kKernelTable[] = {
      {{"q", false, false, 1, {kNq}}, {"G", true, false, 1, {kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { gravity(in[0], out[0]); }},
     {"jacobian",
-     "J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.",
+     "J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a floating base): "
+     "(v; w) = J qd.",
      2,
      {{"q", false, false, 1, {kNq}}, {"J", true, false, 2, {6, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { jacobian(in[0], out[0]); }},
@@ -89,8 +90,8 @@ inline constexpr KernelInfo kKernelTable[] = {
      {{"q", false, false, 1, {kNq}}, {"J", true, false, 2, {6, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { jacobian_tool(in[0], out[0]); }},
     {"frame_jacobians",
-     "J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of frame f of "
-     "transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.",
+     "J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes) Jacobian of the "
+     "origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.",
      2,
      {{"q", false, false, 1, {kNq}}, {"J", true, false, 3, {kFrames, 6, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { frame_jacobians(in[0], out[0]); }},
@@ -101,12 +102,20 @@ inline constexpr KernelInfo kKernelTable[] = {
      {{"q", false, false, 1, {kNq}}, {"J", true, false, 3, {kFrames, 6, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { frame_jacobians_local(in[0], out[0]); }},
     {"jacobian_dot",
-     "Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.",
+     "Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.",
      4,
      {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"Jd", true, false, 2, {6, kDof}},
          {"Jdqd", true, false, 1, {6}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { jacobian_dot(in[0], in[1], out[0],
          out[1]); }},
+    {"frame_jacobians_dot",
+     "Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base axes; world "
+     "axes on a floating base), so frame f's origin acceleration and angular acceleration are J_f qdd + Jdqd_f: the "
+     "term of a contact's acceleration constraint (a foot that does not move).",
+     3,
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"Jdqd", true, false, 2, {kFrames, 6}}},
+     [](const double* const* in, double* const* out, const Params&) noexcept { frame_jacobians_dot(in[0], in[1],
+         out[0]); }},
     {"coriolis",
      "C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.",
      3,
@@ -137,14 +146,17 @@ inline constexpr KernelInfo kKernelTable[] = {
      [](const double* const* in, double* const* out, const Params&) noexcept { forward_dynamics(in[0], in[1], in[2],
          out[0]); }},
     {"inverse_dynamics_derivatives",
-     "dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of inverse_dynamics at (q, qd, qdd).",
+     "dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of inverse_dynamics at (q, qd, qdd). "
+     "On a floating base column j < 6 of dtau_dq is the derivative along the base's own axis j (q (+) eps e_j: moved "
+     "along it, j < 3, or turned about it).",
      5,
      {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"qdd", false, false, 1, {kDof}},
          {"dtau_dq", true, false, 2, {kDof, kDof}}, {"dtau_dqd", true, false, 2, {kDof, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { inverse_dynamics_derivatives(in[0],
          in[1], in[2], out[0], out[1]); }},
     {"forward_dynamics_derivatives",
-     "qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and Minv = d qdd / d tau = M^-1.",
+     "qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and Minv = d qdd / d tau = M^-1; "
+     "dqdd_dq's columns as dtau_dq's.",
      7,
      {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"tau", false, false, 1, {kDof}},
          {"qdd", true, false, 1, {kDof}}, {"dqdd_dq", true, false, 2, {kDof, kDof}},
@@ -177,7 +189,7 @@ inline constexpr KernelInfo kKernelTable[] = {
      [](const double* const* in, double* const* out, const Params&) noexcept { inverse_kinematics(in[0], out[0],
          out[1]); }},
 };
-inline constexpr int kNumKernels = 19;
+inline constexpr int kNumKernels = 20;
 
 // Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and
 // these functions, whatever the model.
@@ -230,6 +242,11 @@ struct Kernels {
   static void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, const Params& p) noexcept {
     (void)p;
     crs_arm_heavy::jacobian_dot(q, qd, Jd, Jdqd);
+  }
+  static constexpr bool kHasFrameJacobiansDot = true;
+  static void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, const Params& p) noexcept {
+    (void)p;
+    crs_arm_heavy::frame_jacobians_dot(q, qd, Jdqd);
   }
   static constexpr bool kHasCoriolis = true;
   static void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept {

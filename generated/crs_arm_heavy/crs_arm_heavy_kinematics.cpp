@@ -6,7 +6,8 @@
 
 namespace crs_arm_heavy {
 
-// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
+// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
+// floating base): (v; w) = J qd.
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k_l2 = 0.254;  // l2
   constexpr double k_l3 = 0.254;  // l3
@@ -85,8 +86,9 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[17] = 1.0;  // (5, 2)
 }
 
-// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of
-// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.
+// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
+// Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
+// beyond it are zero.
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k_l2 = 0.254;  // l2
   constexpr double k_l3 = 0.254;  // l3
@@ -308,7 +310,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[71] = 1.0;  // tool (5, 2)
 }
 
-// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
+// Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k_l2 = 0.254;  // l2
   constexpr double k_l3 = 0.254;  // l3
@@ -370,6 +372,74 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[3] = t30*t0;  // w_x
   Jdqd[4] = t30*t11;  // w_y
   Jdqd[5] = 0.0;  // w_z
+}
+
+// Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
+// axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
+// J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
+void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexcept {
+  constexpr double k_l2 = 0.254;  // l2
+  constexpr double k1 = 0.50800000000000001;  // l2*2
+  constexpr double k_l3 = 0.254;  // l3
+  const auto [s_q2, c_q2] = sin_cos(q[1]);
+  const auto [s_q1, c_q1] = sin_cos(q[0]);
+  const auto [s_q3, c_q3] = sin_cos(q[2]);
+  const double t0 = s_q1*qd[0];
+  const double t1 = qd[1]*s_q2;
+  const double t2 = c_q1*qd[0];
+  const double t3 = c_q2*qd[1];
+  const double t4 = -k_l2*(s_q2*t2 + t3*s_q1);
+  const double t5 = t3*k_l2*c_q1 - k_l2*s_q2*t0;
+  const double t6 = -k_l2*s_q1;
+  const double t7 = -qd[1]*t2;
+  const double t8 = -qd[1]*t0;
+  const double t9 = s_q2*s_q3;
+  const double t10 = c_q2*c_q3;
+  const double t11 = t9 - t10;
+  const double t12 = c_q3*qd[2];
+  const double t13 = qd[2]*s_q3;
+  const double t14 = s_q2*t12 + t3*s_q3 + c_q2*t13 + c_q3*t1;
+  const double t15 = t11*t2 + t14*s_q1;
+  const double t16 = t4 + t15*k_l3;
+  const double t17 = c_q2*s_q3 + s_q2*c_q3;
+  const double t18 = -c_q2*k_l2 + t17*k_l3;
+  const double t19 = k_l2*s_q2;
+  const double t20 = t3*c_q3 - t1*s_q3 + c_q2*t12 - s_q2*t13;
+  const double t21 = qd[1]*t19 + t20*k_l3;
+  const double t22 = t16*qd[0] + qd[1]*(t0*t18 - t21*c_q1) + qd[2]*(t0*t17*k_l3 - t20*k_l3*c_q1);
+  const double t23 = t0*(t10 - t9) + t14*c_q1;
+  const double t24 = t5 - k_l3*t23;
+  const double t25 = -(t17*t2 + t20*s_q1)*qd[2]*k_l3 + qd[1]*(-t21*s_q1 - t18*t2) + t24*qd[0];
+  const double t26 = t11*s_q1;
+  const double t27 = t11*c_q1;
+  const double t28 = qd[2]*((c_q1*t23 + t26*t2 + t15*s_q1)*k_l3 - t0*k_l3*t27)
+      - qd[1]*(t24*c_q1 - (s_q2*t6 + t26*k_l3)*t2 - t0*(-k_l3*t27 + c_q1*t19) - s_q1*t16);
+  const double t29 = t7 - qd[2]*t2;
+  const double t30 = t8 - qd[2]*t0;
+  Jdqd[0] = 0.0;  // column v_x
+  Jdqd[1] = 0.0;  // column v_y
+  Jdqd[2] = 0.0;  // column v_z
+  Jdqd[3] = 0.0;  // column w_x
+  Jdqd[4] = 0.0;  // column w_y
+  Jdqd[5] = 0.0;  // column w_z
+  Jdqd[6] = -qd[1]*k_l2*(c_q2*t0 + c_q1*t1) + t4*qd[0];  // upper_arm v_x
+  Jdqd[7] = t5*qd[0] + qd[1]*(t6*t1 + c_q2*k_l2*t2);  // upper_arm v_y
+  Jdqd[8] = -qd[1]*(t3*k_l2 + s_q2*(-t0*c_q1*k1 + k1*s_q1*t2));  // upper_arm v_z
+  Jdqd[9] = t7;  // upper_arm w_x
+  Jdqd[10] = t8;  // upper_arm w_y
+  Jdqd[11] = 0.0;  // upper_arm w_z
+  Jdqd[12] = t22;  // forearm v_x
+  Jdqd[13] = t25;  // forearm v_y
+  Jdqd[14] = t28;  // forearm v_z
+  Jdqd[15] = t29;  // forearm w_x
+  Jdqd[16] = t30;  // forearm w_y
+  Jdqd[17] = 0.0;  // forearm w_z
+  Jdqd[18] = t22;  // tool v_x
+  Jdqd[19] = t25;  // tool v_y
+  Jdqd[20] = t28;  // tool v_z
+  Jdqd[21] = t29;  // tool w_x
+  Jdqd[22] = t30;  // tool w_y
+  Jdqd[23] = 0.0;  // tool w_z
 }
 
 // q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;

@@ -698,7 +698,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
 }
 
 // qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and
-// Minv = d qdd / d tau = M^-1.
+// Minv = d qdd / d tau = M^-1; dqdd_dq's columns as dtau_dq's.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).

@@ -6,7 +6,8 @@
 
 namespace dual_ur3 {
 
-// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
+// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
+// floating base): (v; w) = J qd.
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k0 = 0.35189999999999999;  // left_shoulder_lift.origin.z + left_shoulder_pan.origin.y
   constexpr double k1 = -0.24360000000000001;  // left_elbow.origin.x
@@ -316,8 +317,9 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[77] = 0.0;  // (5, 12)
 }
 
-// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of
-// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.
+// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
+// Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
+// beyond it are zero.
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k0 = 0.20000000000000001;  // left_shoulder_pan.origin.y
   constexpr double k1 = 0.35189999999999999;  // left_shoulder_lift.origin.z + left_shoulder_pan.origin.y
@@ -3418,7 +3420,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1247] = t309;  // right_tool0 (5, 12)
 }
 
-// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
+// Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k0 = 0.11235000000000001;  // left_wrist_2.origin.z
   constexpr double k1 = -0.2132;  // left_wrist_1.origin.x
@@ -3659,6 +3661,662 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[3] = -qd[5]*t97 + t131*t103 + t96*qd[6] - qd[1]*t0;  // w_x
   Jdqd[4] = t131*t3 + t35*qd[6] - qd[1]*t10 - qd[5]*t31;  // w_y
   Jdqd[5] = t48*qd[6] + t12*(-qd[2] - qd[3] - qd[4]) - qd[5]*t50;  // w_z
+}
+
+// Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
+// axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
+// J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
+void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexcept {
+  constexpr double k0 = 0.20000000000000001;  // left_shoulder_pan.origin.y
+  constexpr double k1 = -0.35189999999999999;  // -left_shoulder_pan.origin.y - left_shoulder_lift.origin.z
+  constexpr double k2 = 0.35189999999999999;  // left_shoulder_lift.origin.z + left_shoulder_pan.origin.y
+  constexpr double k3 = -0.24360000000000001;  // left_elbow.origin.x
+  constexpr double k4 = 0.15190000000000001;  // left_shoulder_lift.origin.z
+  constexpr double k5 = -0.2132;  // left_wrist_1.origin.x
+  constexpr double k6 = 0.11235000000000001;  // left_wrist_2.origin.z
+  constexpr double k7 = 0.085349999999999995;  // left_wrist_3.origin.z
+  constexpr double k8 = -0.20000000000000001;  // right_shoulder_pan.origin.y
+  constexpr double k9 = -0.35189999999999999;  // right_shoulder_pan.origin.y - right_shoulder_lift.origin.z
+  constexpr double k10 = 0.35189999999999999;  // right_shoulder_lift.origin.z - right_shoulder_pan.origin.y
+  constexpr double k11 = -0.24360000000000001;  // right_elbow.origin.x
+  constexpr double k12 = 0.15190000000000001;  // right_shoulder_lift.origin.z
+  constexpr double k13 = -0.2132;  // right_wrist_1.origin.x
+  constexpr double k14 = 0.11235000000000001;  // right_wrist_2.origin.z
+  constexpr double k15 = 0.085349999999999995;  // right_wrist_3.origin.z
+  constexpr double k16 = 0.081900000000000001;  // tool.z
+  constexpr double k17 = 0.081900000000000001;  // right_tool0.z
+  const auto [s_waist, c_waist] = sin_cos(q[0]);
+  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
+  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
+  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
+  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
+  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
+  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
+  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
+  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
+  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
+  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
+  const double t0 = s_waist*qd[0];
+  const double t1 = t0*qd[0];
+  const double t2 = c_waist*qd[0];
+  const double t3 = qd[0]*t2;
+  const double t4 = -qd[1]*t2;
+  const double t5 = -qd[1]*t0;
+  const double t6 = t0*k1;
+  const double t7 = k2*t2;
+  const double t8 = s_left_shoulder_pan*t0;
+  const double t9 = c_left_shoulder_pan*qd[1];
+  const double t10 = t9*c_waist;
+  const double t11 = -t8 + t10;
+  const double t12 = qd[2]*t11;
+  const double t13 = t9*s_waist;
+  const double t14 = s_left_shoulder_pan*t2 + t13;
+  const double t15 = t5 + qd[2]*t14;
+  const double t16 = qd[1]*s_left_shoulder_pan;
+  const double t17 = -qd[2]*t16;
+  const double t18 = qd[2]*s_left_shoulder_lift;
+  const double t19 = c_waist*t18;
+  const double t20 = c_left_shoulder_lift*t0;
+  const double t21 = t19 + t20;
+  const double t22 = -c_left_shoulder_lift*k3;
+  const double t23 = s_left_shoulder_pan*s_left_shoulder_pan;
+  const double t24 = c_waist*s_left_shoulder_lift;
+  const double t25 = c_left_shoulder_pan*s_waist;
+  const double t26 = t24 + c_left_shoulder_lift*t25;
+  const double t27 = t9*s_left_shoulder_pan*2.0;
+  const double t28 = c_left_shoulder_lift*t2;
+  const double t29 = -t18*s_waist;
+  const double t30 = c_left_shoulder_lift*qd[2];
+  const double t31 = c_waist*t30;
+  const double t32 = -t0*s_left_shoulder_lift;
+  const double t33 = t16*s_waist;
+  const double t34 = (t28 + t29)*c_left_shoulder_pan + t31 + t32 - c_left_shoulder_lift*t33;
+  const double t35 = t34*k3;
+  const double t36 = qd[1]*(t21*s_left_shoulder_pan*k3 + t10*t22)
+      - (-k3*(t18*s_waist*t23 + t26*t16) + ((s_waist*t27 + t2*t23)*c_left_shoulder_lift + c_left_shoulder_pan*t34)*k3)*
+      qd[2] - (t6 + t35)*qd[0];
+  const double t37 = c_left_shoulder_lift*c_waist;
+  const double t38 = s_left_shoulder_lift*s_waist - c_left_shoulder_pan*t37;
+  const double t39 = s_left_shoulder_lift*t2;
+  const double t40 = t30*s_waist;
+  const double t41 = t37*t16 + t21*c_left_shoulder_pan + t39 + t40;
+  const double t42 = t41*k3;
+  const double t43 = t18*k3;
+  const double t44 = ((t37*t27 + t38*t16)*k3 - k3*(c_left_shoulder_pan*t41 + t21*t23))*qd[2] - (t42 + t7)*qd[0]
+      + qd[1]*(t22*t13 + s_left_shoulder_pan*(t22*t2 + t43*s_waist));
+  const double t45 = t26*k3;
+  const double t46 = c_waist*k4;
+  const double t47 = -t0*k4;
+  const double t48 = t38*k3;
+  const double t49 = k4*s_waist;
+  const double t50 = k4*t2;
+  const double t51 = qd[1]*(-(t45 + t46)*t2 - (t47 + t35)*s_waist - t0*(t48 + t49) + (t42 + t50)*c_waist)
+      + qd[2]*(((c_waist*t26 + t38*s_waist)*t9 + s_left_shoulder_pan*(c_waist*t34 + t38*t2 + t41*s_waist))*k3
+               - t26*k3*t8);
+  const double t52 = t11*qd[3] + t4;
+  const double t53 = t14*qd[3];
+  const double t54 = -t16*qd[3];
+  const double t55 = -c_left_elbow*c_left_shoulder_lift + s_left_elbow*s_left_shoulder_lift;
+  const double t56 = s_left_shoulder_pan*t55;
+  const double t57 = k5*t56;
+  const double t58 = s_left_shoulder_pan*t22;
+  const double t59 = t57 + t58;
+  const double t60 = s_left_elbow*qd[3];
+  const double t61 = c_left_elbow*qd[3];
+  const double t62 = s_left_shoulder_pan*(c_left_elbow*t18 + s_left_elbow*t30 + c_left_shoulder_lift*t60
+                                          + t61*s_left_shoulder_lift) + t9*t55;
+  const double t63 = k5*t62;
+  const double t64 = t9*t22 + s_left_shoulder_pan*t43;
+  const double t65 = t63 + t64;
+  const double t66 = -t0*t59 + c_waist*t65;
+  const double t67 = -t26*k3;
+  const double t68 = -t37 + t25*s_left_shoulder_lift;
+  const double t69 = -c_left_elbow*t26 + s_left_elbow*t68;
+  const double t70 = k5*t69;
+  const double t71 = t67 + t70;
+  const double t72 = t65*s_waist + t59*t2;
+  const double t73 = -k3*t34;
+  const double t74 = t19 + t20 - t33*s_left_shoulder_lift + c_left_shoulder_pan*(t39 + t40);
+  const double t75 = -c_left_elbow*t34 + s_left_elbow*t74 + t60*t26 + t61*t68;
+  const double t76 = k5*t75;
+  const double t77 = t73 + t76;
+  const double t78 = -k5*t75;
+  const double t79 = t78 + t35;
+  const double t80 = qd[1]*t66 + qd[2]*(t59*t13 - t71*t16 + s_left_shoulder_pan*t72 + c_left_shoulder_pan*t77)
+      - (t79 + t6)*qd[0] + (k5*(t56*t13 + s_left_shoulder_pan*(t56*t2 + t62*s_waist) + c_left_shoulder_pan*t75)
+                            - k5*t16*t69)*qd[3];
+  const double t81 = c_left_shoulder_lift*s_waist + c_left_shoulder_pan*t24;
+  const double t82 = t28 - t24*t16 + (t31 + t32)*c_left_shoulder_pan + t29;
+  const double t83 = c_left_elbow*t41 - t38*t60 + t61*t81 + s_left_elbow*t82;
+  const double t84 = t38*c_left_elbow + s_left_elbow*t81;
+  const double t85 = k5*t84;
+  const double t86 = t48 + t85;
+  const double t87 = k5*t83;
+  const double t88 = t42 + t87;
+  const double t89 = -(k5*((t62*s_left_shoulder_pan + t9*t56)*c_waist + c_left_shoulder_pan*t83)
+                       - (t84*t16 + t56*t8)*k5)*qd[3] - qd[2]*(-t16*t86 + t10*t59 + s_left_shoulder_pan*t66
+      + c_left_shoulder_pan*t88) + qd[1]*t72 - (t7 + t88)*qd[0];
+  const double t90 = -k5*t69;
+  const double t91 = t45 + t90;
+  const double t92 = t91 + t46;
+  const double t93 = (s_left_shoulder_pan*(t71*t0 + t88*s_waist - c_waist*t77 + t86*t2)
+                      + t9*(t86*s_waist - t71*c_waist))*qd[2] + qd[1]*(-t0*(t49 + t86) - (t79 + t47)*s_waist - t92*t2
+      + c_waist*(t50 + t88)) + (-(s_left_shoulder_pan*t75 + t9*t69)*k5*c_waist
+                                + k5*(t84*t13 + s_left_shoulder_pan*(t0*t69 + t84*t2 + t83*s_waist)))*qd[3];
+  const double t94 = t12 + qd[4]*t11;
+  const double t95 = qd[4]*t14 + t15;
+  const double t96 = -qd[4]*t16 + t17;
+  const double t97 = c_left_shoulder_pan*k6;
+  const double t98 = t97 + t57 + t58;
+  const double t99 = -qd[1]*s_left_shoulder_pan*k6;
+  const double t100 = t63 + t99 + t64;
+  const double t101 = -t98*t0 + t100*c_waist;
+  const double t102 = t14*k6;
+  const double t103 = t102 + t79;
+  const double t104 = s_left_shoulder_pan*s_waist;
+  const double t105 = t104*k6;
+  const double t106 = t91 + t105;
+  const double t107 = t100*s_waist;
+  const double t108 = t98*t2;
+  const double t109 = t63 + t99;
+  const double t110 = -t104*k6;
+  const double t111 = t110 + t70;
+  const double t112 = -t14*k6;
+  const double t113 = t112 + t76;
+  const double t114 = t97 + t57;
+  const double t115 = qd[1]*t101 - (t6 + t103)*qd[0] - (c_left_shoulder_pan*t103 - t16*t106
+                                                        + (-t107 - t108)*s_left_shoulder_pan - t98*t13)*qd[2]
+      + qd[3]*(t109*t104 - t111*t16 + c_left_shoulder_pan*t113 + t114*t14);
+  const double t116 = s_left_shoulder_pan*c_waist;
+  const double t117 = -k6*t116;
+  const double t118 = t117 + t86;
+  const double t119 = k6*t8 - t10*k6;
+  const double t120 = t119 + t88;
+  const double t121 = t10*k6 - t8*k6;
+  const double t122 = -k5*t83;
+  const double t123 = t121 + t122;
+  const double t124 = -k5*t84;
+  const double t125 = k6*t116;
+  const double t126 = t124 + t125;
+  const double t127 = qd[1]*(t107 + t108) - qd[2]*(s_left_shoulder_pan*t101 + t98*t10 - t118*t16
+                                                   + c_left_shoulder_pan*t120) - (t7 + t120)*qd[0]
+      - (-t123*c_left_shoulder_pan + t114*t11 + t16*t126 + t109*t116)*qd[3];
+  const double t128 = -((t105 + t92)*t2 - c_waist*(t120 + t50) + (t118 + t49)*t0 + (t47 + t103)*s_waist)*qd[1]
+      + qd[2]*(t9*(t118*s_waist + c_waist*t106) + s_left_shoulder_pan*(c_waist*t103 - t0*t106 + t120*s_waist + t118*t2))
+      - qd[3]*(s_left_shoulder_pan*(-t0*t111 + t126*t2 + t123*s_waist + t113*c_waist)
+               + t9*(c_waist*t111 + s_waist*t126));
+  const double t129 = qd[4]*c_left_wrist_1;
+  const double t130 = t60*t81 - c_left_elbow*t82 + t38*t61 + s_left_elbow*t41;
+  const double t131 = qd[4]*s_left_wrist_1;
+  const double t132 = -c_left_elbow*t81 + s_left_elbow*t38;
+  const double t133 = t83*s_left_wrist_1 + t84*t129 + c_left_wrist_1*t130 - t131*t132;
+  const double t134 = t94 - qd[5]*t133;
+  const double t135 = s_left_elbow*t26 + c_left_elbow*t68;
+  const double t136 = s_left_elbow*t34 + t61*t26 - t60*t68 + c_left_elbow*t74;
+  const double t137 = t69*t129 + t75*s_left_wrist_1 + t131*t135 - c_left_wrist_1*t136;
+  const double t138 = t53 - qd[5]*t137;
+  const double t139 = s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift;
+  const double t140 = t9*t139 + s_left_shoulder_pan*(-t60*s_left_shoulder_lift + c_left_elbow*t30
+                                                     + c_left_shoulder_lift*t61 - s_left_elbow*t18);
+  const double t141 = t139*s_left_shoulder_pan;
+  const double t142 = t140*c_left_wrist_1 - t56*t129 - t131*t141 - t62*s_left_wrist_1;
+  const double t143 = t54 - qd[5]*t142;
+  const double t144 = -c_left_wrist_1*t135 + t69*s_left_wrist_1;
+  const double t145 = t144*k7;
+  const double t146 = t70 + t145;
+  const double t147 = t110 + t146 + t67;
+  const double t148 = t137*k7;
+  const double t149 = t73 + t148 + t113;
+  const double t150 = c_left_wrist_1*t141 - t56*s_left_wrist_1;
+  const double t151 = -t150*k7;
+  const double t152 = t151 + t97;
+  const double t153 = t57 + t152;
+  const double t154 = t58 + t153;
+  const double t155 = -t142*k7;
+  const double t156 = t99 + t155;
+  const double t157 = t63 + t156;
+  const double t158 = t64 + t157;
+  const double t159 = t154*t2 + s_waist*t158;
+  const double t160 = t112 + t148;
+  const double t161 = t110 + t145;
+  const double t162 = t110 + t146;
+  const double t163 = t148 + t113;
+  const double t164 = c_waist*t158 - t0*t154;
+  const double t165 = -t137*k7;
+  const double t166 = t165 + t102;
+  const double t167 = t79 + t166;
+  const double t168 = qd[2]*(-t16*t147 + c_left_shoulder_pan*t149 + t154*t13 + s_left_shoulder_pan*t159)
+      + qd[4]*(t152*t13 + c_left_shoulder_pan*t160 - t161*t16 + s_left_shoulder_pan*(t152*t2 + t156*s_waist))
+      + (-t16*t162 + t153*t13 + c_left_shoulder_pan*t163 + (s_waist*t157 + t153*t2)*s_left_shoulder_pan)*qd[3]
+      + qd[1]*t164 - (t6 + t167)*qd[0];
+  const double t169 = -t133*k7;
+  const double t170 = t121 + t169;
+  const double t171 = c_left_wrist_1*t132 + t84*s_left_wrist_1;
+  const double t172 = -t171*k7;
+  const double t173 = t125 + t172;
+  const double t174 = t133*k7;
+  const double t175 = t119 + t174 + t87;
+  const double t176 = t171*k7;
+  const double t177 = t117 + t176 + t85;
+  const double t178 = t120 + t174;
+  const double t179 = t176 + t118;
+  const double t180 = -(-c_left_shoulder_pan*t170 + t10*t152 + t173*t16 + s_left_shoulder_pan*(t156*c_waist - t0*t152))*
+      qd[4] - qd[3]*(s_left_shoulder_pan*(c_waist*t157 - t0*t153) + c_left_shoulder_pan*t175 - t177*t16 + t10*t153)
+      - (t7 + t178)*qd[0] + qd[1]*t159 - qd[2]*(t10*t154 - t179*t16 + c_left_shoulder_pan*t178
+                                                + s_left_shoulder_pan*t164);
+  const double t181 = -t144*k7;
+  const double t182 = t105 + t181;
+  const double t183 = (-(t92 + t182)*t2 + (t50 + t178)*c_waist - (t167 + t47)*s_waist - t0*(t179 + t49))*qd[1]
+      - qd[4]*(t9*(t161*c_waist + t173*s_waist) + s_left_shoulder_pan*
+               (-t161*t0 + c_waist*t160 + t173*t2 + t170*s_waist)) + qd[2]*
+      (t9*(-c_waist*t147 + t179*s_waist) + s_left_shoulder_pan*(t178*s_waist + t0*t147 + t179*t2 - c_waist*t149))
+      - qd[3]*(t9*(-t177*s_waist + c_waist*t162) + s_left_shoulder_pan*
+               (-s_waist*t175 - t177*t2 - t0*t162 + c_waist*t163));
+  const double t184 = qd[5]*c_left_wrist_2;
+  const double t185 = -t132*s_left_wrist_1 + t84*c_left_wrist_1;
+  const double t186 = qd[5]*s_left_wrist_2;
+  const double t187 = t10*c_left_wrist_2 + t184*t185 + (-t0*c_left_wrist_2 - c_waist*t186)*s_left_shoulder_pan
+      + (-s_left_wrist_1*t130 + t83*c_left_wrist_1 - t132*t129 - t84*t131)*s_left_wrist_2;
+  const double t188 = qd[6]*t187 + t134 + t52;
+  const double t189 = c_left_wrist_1*t69 + t135*s_left_wrist_1;
+  const double t190 = (s_left_wrist_1*t136 + t75*c_left_wrist_1 - t131*t69 + t135*t129)*s_left_wrist_2
+      + (-t186*s_waist + c_left_wrist_2*t2)*s_left_shoulder_pan + c_left_wrist_2*t13 + t189*t184;
+  const double t191 = t190*qd[6] + t138 + t95;
+  const double t192 = t56*c_left_wrist_1 + s_left_wrist_1*t141;
+  const double t193 = -(t129*t141 + t140*s_left_wrist_1 + t62*c_left_wrist_1 - t56*t131)*s_left_wrist_2
+      - c_left_shoulder_pan*t186 - t16*c_left_wrist_2 - t184*t192;
+  const double t194 = t193*qd[6] + t143 + t96;
+  const double t195 = qd[7]*t2;
+  const double t196 = t0*qd[7];
+  const double t197 = c_right_shoulder_pan*qd[7];
+  const double t198 = t197*c_waist;
+  const double t199 = t0*s_right_shoulder_pan;
+  const double t200 = t198 - t199;
+  const double t201 = t195 + t200*qd[8];
+  const double t202 = t197*s_waist;
+  const double t203 = s_right_shoulder_pan*t2 + t202;
+  const double t204 = t203*qd[8];
+  const double t205 = qd[7]*s_right_shoulder_pan;
+  const double t206 = t205*qd[8];
+  const double t207 = s_right_shoulder_pan*s_right_shoulder_pan;
+  const double t208 = s_right_shoulder_lift*qd[8];
+  const double t209 = c_right_shoulder_pan*s_waist;
+  const double t210 = -c_waist*s_right_shoulder_lift + c_right_shoulder_lift*t209;
+  const double t211 = t197*s_right_shoulder_pan*2.0;
+  const double t212 = t0*s_right_shoulder_lift;
+  const double t213 = c_right_shoulder_lift*qd[8];
+  const double t214 = -t213*c_waist;
+  const double t215 = (-t205*s_waist + c_right_shoulder_pan*t2)*c_right_shoulder_lift + t212 + t214 - t208*t209;
+  const double t216 = t208*k11;
+  const double t217 = c_waist*s_right_shoulder_pan;
+  const double t218 = t215*k11;
+  const double t219 = t0*k10;
+  const double t220 = (-(t207*t208*s_waist + t205*t210)*k11 + ((t207*t2 + t211*s_waist)*c_right_shoulder_lift
+      + t215*c_right_shoulder_pan)*k11)*qd[8] + (t216*t217 + c_right_shoulder_lift*(k11*t199 - k11*t198))*qd[7]
+      - (t218 + t219)*qd[0];
+  const double t221 = c_right_shoulder_pan*c_waist;
+  const double t222 = s_right_shoulder_lift*t2;
+  const double t223 = t213*s_waist;
+  const double t224 = c_right_shoulder_lift*(-t205*c_waist - t0*c_right_shoulder_pan) - t208*t221 + t222 + t223;
+  const double t225 = t208*c_waist;
+  const double t226 = c_right_shoulder_lift*t0;
+  const double t227 = s_right_shoulder_lift*s_waist + c_right_shoulder_lift*t221;
+  const double t228 = k11*t224;
+  const double t229 = k10*t2;
+  const double t230 = s_right_shoulder_pan*s_waist;
+  const double t231 = -qd[8]*((c_right_shoulder_pan*t224 + c_right_shoulder_lift*c_waist*t211)*k11
+                              - (t207*(t225 + t226) + t205*t227)*k11) + (t228 + t229)*qd[0]
+      + (-t203*c_right_shoulder_lift*k11 + t216*t230)*qd[7];
+  const double t232 = k12*c_waist;
+  const double t233 = -t210*k11;
+  const double t234 = k12*t2;
+  const double t235 = -t215*k11;
+  const double t236 = -t0*k12;
+  const double t237 = k11*t227;
+  const double t238 = k12*s_waist;
+  const double t239 = -((t232 + t233)*t2 - (t228 + t234)*c_waist + (t235 + t236)*s_waist + (t237 + t238)*t0)*qd[7]
+      + qd[8]*(-((t210*t0 + s_waist*t224 + t227*t2)*s_right_shoulder_pan + t227*t202)*k11
+               + k11*c_waist*(t210*t197 + t215*s_right_shoulder_pan));
+  const double t240 = t200*qd[9];
+  const double t241 = t203*qd[9] + t204;
+  const double t242 = t205*qd[9];
+  const double t243 = c_right_shoulder_lift*k11;
+  const double t244 = -t208*k11*s_right_shoulder_pan + t197*t243;
+  const double t245 = qd[9]*s_right_elbow;
+  const double t246 = qd[9]*c_right_elbow;
+  const double t247 = -s_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*c_right_elbow;
+  const double t248 = (-t213*s_right_elbow - t208*c_right_elbow - c_right_shoulder_lift*t245
+                       - t246*s_right_shoulder_lift)*s_right_shoulder_pan + t197*t247;
+  const double t249 = t248*k13;
+  const double t250 = t244 + t249;
+  const double t251 = t247*s_right_shoulder_pan;
+  const double t252 = t251*k13;
+  const double t253 = t243*s_right_shoulder_pan;
+  const double t254 = t252 + t253;
+  const double t255 = c_right_shoulder_lift*c_waist + s_right_shoulder_lift*t209;
+  const double t256 = t205*s_right_shoulder_lift;
+  const double t257 = -t226 - s_waist*t256 - t225 + c_right_shoulder_pan*(t222 + t223);
+  const double t258 = -t215*c_right_elbow + t255*t246 + t210*t245 + s_right_elbow*t257;
+  const double t259 = -t210*c_right_elbow + t255*s_right_elbow;
+  const double t260 = t235 + t258*k13;
+  const double t261 = t259*k13;
+  const double t262 = t233 + t261;
+  const double t263 = -s_waist*t250 - t254*t2;
+  const double t264 = qd[7]*(-c_waist*t250 + t254*t0) + qd[9]*
+      (-t258*c_right_shoulder_pan*k13 + (t203*t251 + t248*t230 + t205*t259)*k13)
+      - qd[8]*(-t254*t202 + t260*c_right_shoulder_pan - t205*t262 + s_right_shoulder_pan*t263) + (t260 + t0*k9)*qd[0];
+  const double t265 = c_right_shoulder_lift*s_waist - s_right_shoulder_lift*t221;
+  const double t266 = t265*s_right_elbow + t227*c_right_elbow;
+  const double t267 = c_waist*t256 + c_right_shoulder_lift*t2 - t208*s_waist + (t212 + t214)*c_right_shoulder_pan;
+  const double t268 = -t245*t227 + t267*s_right_elbow + c_right_elbow*t224 + t246*t265;
+  const double t269 = t268*k13;
+  const double t270 = t269 + t228;
+  const double t271 = t266*k13;
+  const double t272 = t237 + t271;
+  const double t273 = -qd[9]*(-k13*(t251*t199 + t205*t266) + (c_right_shoulder_pan*t268
+      + (t248*s_right_shoulder_pan + t197*t251)*c_waist)*k13) + qd[7]*t263 + (t229 + t270)*qd[0]
+      - qd[8]*(c_right_shoulder_pan*t270 + (s_right_shoulder_pan*t250 + t197*t254)*c_waist - t254*t199 - t205*t272);
+  const double t274 = -qd[9]*(-k13*t259*t199 + (t197*(t266*s_waist + c_waist*t259)
+                                                + s_right_shoulder_pan*(t258*c_waist + t266*t2 + t268*s_waist))*k13)
+      - (t197*(t262*c_waist + s_waist*t272) + (-t262*t0 + t270*s_waist + t272*t2 + t260*c_waist)*s_right_shoulder_pan)*
+      qd[8] + (c_waist*(t270 + t234) - (t232 + t233 + t261)*t2 - (t260 + t236)*s_waist - t0*(t237 + t238 + t271))*qd[7];
+  const double t275 = (t240 + t200*qd[10]) + t201;
+  const double t276 = t203*qd[10] + t196;
+  const double t277 = t206 + t205*qd[10];
+  const double t278 = qd[7]*s_right_shoulder_pan*k14;
+  const double t279 = t278 + t249;
+  const double t280 = t203*k14;
+  const double t281 = -t258*k13 + t280;
+  const double t282 = t230*k14;
+  const double t283 = t282 - k13*t259;
+  const double t284 = -c_right_shoulder_pan*k14;
+  const double t285 = t252 + t284;
+  const double t286 = t218 + t281;
+  const double t287 = t283 + t210*k11;
+  const double t288 = t285 + t253;
+  const double t289 = t279 + t244;
+  const double t290 = qd[9]*(t279*t230 + c_right_shoulder_pan*t281 - t205*t283 + t203*t285) - (t286 + t219)*qd[0]
+      + qd[8]*(-t205*t287 + t203*t288 + t230*t289 + t286*c_right_shoulder_pan) + (t288*t0 - c_waist*t289)*qd[7];
+  const double t291 = -k14*t199 + t198*k14;
+  const double t292 = t291 + t270;
+  const double t293 = t271 + t217*k14;
+  const double t294 = t237 + t293;
+  const double t295 = t269 + t291;
+  const double t296 = (t229 + t292)*qd[0] - (t289*t217 - t205*t294 + c_right_shoulder_pan*t292 + t200*t288)*qd[8]
+      - qd[9]*(t200*t285 + t295*c_right_shoulder_pan - t205*t293 + t279*t217) + qd[7]*(-s_waist*t289 - t288*t2);
+  const double t297 = k12*t0;
+  const double t298 = -c_waist*k12 + t287;
+  const double t299 = (t197*(-t294*s_waist + c_waist*t287) + s_right_shoulder_pan*
+                       (-t0*t287 - s_waist*t292 - t294*t2 + t286*c_waist))*qd[8]
+      - (t197*(-t283*c_waist + t293*s_waist) + (t295*s_waist + t283*t0 + t293*t2 - c_waist*t281)*s_right_shoulder_pan)*
+      qd[9] + qd[7]*(-(t238 + t294)*t0 + s_waist*(t297 + t286) + c_waist*(t234 + t292) + t298*t2);
+  const double t300 = c_right_wrist_1*qd[10];
+  const double t301 = t267*c_right_elbow - t245*t265 - s_right_elbow*t224 - t246*t227;
+  const double t302 = -s_right_elbow*t227 + t265*c_right_elbow;
+  const double t303 = s_right_wrist_1*qd[10];
+  const double t304 = -s_right_wrist_1*t268 - t266*t300 + t301*c_right_wrist_1 - t302*t303;
+  const double t305 = -qd[11]*t304;
+  const double t306 = t255*c_right_elbow + t210*s_right_elbow;
+  const double t307 = c_right_elbow*t257 + t215*s_right_elbow + t210*t246 - t255*t245;
+  const double t308 = -t258*s_right_wrist_1 - t300*t259 - t303*t306 + c_right_wrist_1*t307;
+  const double t309 = t308*qd[11] + t241;
+  const double t310 = c_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*s_right_elbow;
+  const double t311 = s_right_shoulder_pan*t310;
+  const double t312 = (c_right_shoulder_lift*t246 - t208*s_right_elbow + t213*c_right_elbow
+                       - t245*s_right_shoulder_lift)*s_right_shoulder_pan + t197*t310;
+  const double t313 = t251*t300 + s_right_wrist_1*t248 - t311*t303 + c_right_wrist_1*t312;
+  const double t314 = t277 + t313*qd[11];
+  const double t315 = t308*k15;
+  const double t316 = t315 + t280;
+  const double t317 = t251*s_right_wrist_1 + c_right_wrist_1*t311;
+  const double t318 = k15*t317;
+  const double t319 = t284 + t318;
+  const double t320 = k15*t313;
+  const double t321 = t320 + t278;
+  const double t322 = -s_right_wrist_1*t259 + c_right_wrist_1*t306;
+  const double t323 = k15*t322;
+  const double t324 = t323 + t282;
+  const double t325 = t279 + t320;
+  const double t326 = t244 + t325;
+  const double t327 = t288 + t318;
+  const double t328 = t286 + t315;
+  const double t329 = t323 + t287;
+  const double t330 = t315 + t281;
+  const double t331 = t285 + t318;
+  const double t332 = t283 + t323;
+  const double t333 = (c_right_shoulder_pan*t316 + t203*t319 + t230*t321 - t205*t324)*qd[10]
+      + qd[8]*(t326*t230 + t203*t327 + t328*c_right_shoulder_pan - t205*t329) - (t328 + t219)*qd[0]
+      + qd[9]*(c_right_shoulder_pan*t330 + t203*t331 + t230*t325 - t205*t332) + (-t326*c_waist + t0*t327)*qd[7];
+  const double t334 = -k15*t304;
+  const double t335 = t334 + t292;
+  const double t336 = t269 + t334 + t291;
+  const double t337 = -t266*s_right_wrist_1 + c_right_wrist_1*t302;
+  const double t338 = -k15*t337;
+  const double t339 = t338 + t293;
+  const double t340 = k15*t304;
+  const double t341 = t199*k14 - t198*k14;
+  const double t342 = t340 + t341;
+  const double t343 = k15*t337;
+  const double t344 = -k14*t217;
+  const double t345 = t343 + t344;
+  const double t346 = t338 + t294;
+  const double t347 = (t335 + t229)*qd[0] - (c_waist*(t197*t331 + t325*s_right_shoulder_pan) - t331*t199
+                                             + c_right_shoulder_pan*t336 - t205*t339)*qd[9]
+      - (c_waist*(t197*t319 + s_right_shoulder_pan*t321) - t319*t199 - c_right_shoulder_pan*t342 + t205*t345)*qd[10]
+      + qd[7]*(-t326*s_waist - t327*t2) - qd[8]*(t326*t217 - t205*t346 + t335*c_right_shoulder_pan + t200*t327);
+  const double t348 = ((c_waist*t324 + t345*s_waist)*t197 + (-t0*t324 + t345*t2 + s_waist*t342 + c_waist*t316)*
+                       s_right_shoulder_pan)*qd[10] + qd[7]*(s_waist*(t328 + t297) + (t298 + t323)*t2 - t0*(t238 + t346)
+      + (t335 + t234)*c_waist) - qd[8]*((-t328*c_waist + t335*s_waist + t0*t329 + t346*t2)*s_right_shoulder_pan
+                                        + t197*(-c_waist*t329 + t346*s_waist)) + (t197*(t332*c_waist - t339*s_waist)
+      + (c_waist*t330 - t339*t2 - t332*t0 - s_waist*t336)*s_right_shoulder_pan)*qd[9];
+  const double t349 = t266*c_right_wrist_1 + s_right_wrist_1*t302;
+  const double t350 = c_right_wrist_2*qd[11];
+  const double t351 = s_right_wrist_2*qd[11];
+  const double t352 = -t198 + t199;
+  const double t353 = t349*t350 + t351*t217 + c_right_wrist_2*t352
+      + s_right_wrist_2*(c_right_wrist_1*t268 + t302*t300 - t266*t303 + t301*s_right_wrist_1);
+  const double t354 = t275 + t305 - t353*qd[12];
+  const double t355 = c_right_wrist_1*t259 + s_right_wrist_1*t306;
+  const double t356 = t350*t355 + s_right_wrist_2*(s_right_wrist_1*t307 + t258*c_right_wrist_1 + t300*t306 - t303*t259)
+      - t351*t230 + t203*c_right_wrist_2;
+  const double t357 = t309 + t356*qd[12] + t276;
+  const double t358 = t311*s_right_wrist_1 - c_right_wrist_1*t251;
+  const double t359 = s_right_wrist_2*(s_right_wrist_1*t312 - c_right_wrist_1*t248 + t251*t303 + t311*t300)
+      + t351*c_right_shoulder_pan + t205*c_right_wrist_2 + t350*t358;
+  const double t360 = t359*qd[12] + t314 + t242;
+  const double t361 = t193*k16;
+  const double t362 = t64 + t361 + t157;
+  const double t363 = (c_left_shoulder_pan*c_left_wrist_2 - t192*s_left_wrist_2)*k16;
+  const double t364 = t363 + t58 + t153;
+  const double t365 = t190*k16;
+  const double t366 = t365 + t167;
+  const double t367 = (t104*c_left_wrist_2 + t189*s_left_wrist_2)*k16;
+  const double t368 = t182 + t367;
+  const double t369 = t363 + t152;
+  const double t370 = t365 + t166;
+  const double t371 = t156 + t361;
+  const double t372 = t368 + t90;
+  const double t373 = t363 + t153;
+  const double t374 = t361 + t157;
+  const double t375 = t78 + t365 + t166;
+  const double t376 = t363 + t151;
+  const double t377 = t165 + t365;
+  const double t378 = t155 + t361;
+  const double t379 = t181 + t367;
+  const double t380 = t91 + t368;
+  const double t381 = qd[1]*(c_waist*t362 - t0*t364) - (t6 + t366)*qd[0]
+      + qd[4]*(t368*t16 + t369*t13 - c_left_shoulder_pan*t370 + s_left_shoulder_pan*(t369*t2 + s_waist*t371))
+      + (t372*t16 + t373*t13 + (s_waist*t374 + t373*t2)*s_left_shoulder_pan - c_left_shoulder_pan*t375)*qd[3]
+      - qd[5]*(t137*t376 - t150*t377 + t378*t144 - t142*t379) + qd[2]*
+      (t14*t364 - c_left_shoulder_pan*t366 + t104*t362 + t380*t16);
+  const double t382 = c_left_wrist_2*t116 + t185*s_left_wrist_2;
+  const double t383 = t382*k16;
+  const double t384 = t125 + t383;
+  const double t385 = t124 + t172 + t384;
+  const double t386 = k16*t187;
+  const double t387 = t386 + t121;
+  const double t388 = t387 + t169 + t122;
+  const double t389 = -k16*t187 + t178;
+  const double t390 = t172 + t384;
+  const double t391 = t387 + t169;
+  const double t392 = -k16*t382;
+  const double t393 = t179 + t392;
+  const double t394 = t386 + t169;
+  const double t395 = t172 + t383;
+  const double t396 = (s_left_shoulder_pan*(-c_waist*t374 + t0*t373) - t385*t16 + c_left_shoulder_pan*t388 - t10*t373)*
+      qd[3] - (t389 + t7)*qd[0] + qd[4]*(-t16*t390 + c_left_shoulder_pan*t391 - t10*t369
+                                         + s_left_shoulder_pan*(-c_waist*t371 + t369*t0))
+      - qd[2]*(-t16*t393 + t11*t364 + t116*t362 + c_left_shoulder_pan*t389)
+      - qd[5]*(-t376*t133 + t150*t394 - t378*t171 + t142*t395) + qd[1]*(t364*t2 + s_waist*t362);
+  const double t397 = -qd[5]*(t379*t133 - t144*t394 - t137*t395 + t377*t171)
+      + qd[4]*(s_left_shoulder_pan*(c_waist*t370 - t0*t368 - s_waist*t391 - t390*t2)
+               + t9*(-s_waist*t390 + t368*c_waist)) + (c_waist*(t389 + t50) - (t366 + t47)*s_waist - (t92 + t368)*t2
+                                                       - t0*(t179 + t392 + t49))*qd[1] + qd[2]*
+      (s_left_shoulder_pan*(t389*s_waist + c_waist*t366 - t380*t0 + t393*t2) + t9*(s_waist*t393 + t380*c_waist))
+      - qd[3]*(t9*(t385*s_waist - t372*c_waist) + s_left_shoulder_pan*
+               (t385*t2 - t375*c_waist + t372*t0 + t388*s_waist));
+  const double t398 = k17*t359;
+  const double t399 = t244 + t398 + t325;
+  const double t400 = k17*(-c_right_wrist_2*c_right_shoulder_pan + s_right_wrist_2*t358) + t318;
+  const double t401 = t288 + t400;
+  const double t402 = t356*k17 + t315;
+  const double t403 = t286 + t402;
+  const double t404 = t323 + k17*(c_right_wrist_2*t230 + s_right_wrist_2*t355);
+  const double t405 = t404 + t287;
+  const double t406 = t284 + t400;
+  const double t407 = t282 + t404;
+  const double t408 = t320 + t278 + t398;
+  const double t409 = t402 + t280;
+  const double t410 = t320 + t398;
+  const double t411 = t285 + t400;
+  const double t412 = t398 + t325;
+  const double t413 = t283 + t404;
+  const double t414 = t402 + t281;
+  const double t415 = qd[7]*(-c_waist*t399 + t0*t401) - (t219 + t403)*qd[0]
+      + qd[8]*(t230*t399 + t203*t401 + c_right_shoulder_pan*t403 - t205*t405)
+      + (t203*t406 - t205*t407 + t408*t230 + c_right_shoulder_pan*t409)*qd[10]
+      + (-t402*t317 + t322*t410 + t308*t400 - t313*t404)*qd[11]
+      + ((t411*t2 + t412*s_waist)*s_right_shoulder_pan - t205*t413 + t202*t411 + c_right_shoulder_pan*t414)*qd[9];
+  const double t416 = t335 - k17*t353;
+  const double t417 = k17*t353;
+  const double t418 = t340 + t417;
+  const double t419 = t349*s_right_wrist_2 - c_right_wrist_2*t217;
+  const double t420 = k17*t419 + t343;
+  const double t421 = -k17*t419;
+  const double t422 = t421 + t346;
+  const double t423 = t341 + t417;
+  const double t424 = -k13*t268 + t423 + t340;
+  const double t425 = -t266*k13 + t420 + t344;
+  const double t426 = t420 + t344;
+  const double t427 = t423 + t340;
+  const double t428 = qd[0]*(t229 + t416) + (-t418*t317 - t313*t420 + t400*t304 + t410*t337)*qd[11]
+      - (-t205*t422 - t401*t199 + c_right_shoulder_pan*t416 + c_waist*(t197*t401 + s_right_shoulder_pan*t399))*qd[8]
+      + qd[7]*(-t401*t2 - t399*s_waist) + qd[9]*(c_right_shoulder_pan*t424 - t205*t425
+                                                 + c_waist*(-t412*s_right_shoulder_pan - t197*t411) + t411*t199)
+      + (-t408*t217 + t406*t352 - t205*t426 + c_right_shoulder_pan*t427)*qd[10];
+  const double t429 = (t197*(c_waist*t413 + t425*s_waist) + (c_waist*t414 - t0*t413 + t425*t2 + s_waist*t424)*
+                       s_right_shoulder_pan)*qd[9] - (s_right_shoulder_pan*
+                                                      (-c_waist*t403 + s_waist*t416 + t422*t2 + t0*t405)
+                                                      + t197*(-c_waist*t405 + s_waist*t422))*qd[8]
+      + qd[10]*(t197*(t407*c_waist + s_waist*t426) + (t426*t2 - t407*t0 + s_waist*t427 + c_waist*t409)*
+                s_right_shoulder_pan) - (-t308*t420 + t404*t304 - t322*t418 + t402*t337)*qd[11]
+      + ((t298 + t404)*t2 + (t297 + t403)*s_waist - t0*(t238 + t421 + t346) + c_waist*(t416 + t234))*qd[7];
+  Jdqd[0] = 0.0;  // torso v_x
+  Jdqd[1] = 0.0;  // torso v_y
+  Jdqd[2] = 0.0;  // torso v_z
+  Jdqd[3] = 0.0;  // torso w_x
+  Jdqd[4] = 0.0;  // torso w_y
+  Jdqd[5] = 0.0;  // torso w_z
+  Jdqd[6] = t1*k0;  // left_shoulder v_x
+  Jdqd[7] = -t3*k0;  // left_shoulder v_y
+  Jdqd[8] = 0.0;  // left_shoulder v_z
+  Jdqd[9] = t4;  // left_shoulder w_x
+  Jdqd[10] = t5;  // left_shoulder w_y
+  Jdqd[11] = 0.0;  // left_shoulder w_z
+  Jdqd[12] = -t6*qd[0];  // left_upper_arm v_x
+  Jdqd[13] = -t7*qd[0];  // left_upper_arm v_y
+  Jdqd[14] = 0.0;  // left_upper_arm v_z
+  Jdqd[15] = t12 + t4;  // left_upper_arm w_x
+  Jdqd[16] = t15;  // left_upper_arm w_y
+  Jdqd[17] = t17;  // left_upper_arm w_z
+  Jdqd[18] = t36;  // left_forearm v_x
+  Jdqd[19] = t44;  // left_forearm v_y
+  Jdqd[20] = t51;  // left_forearm v_z
+  Jdqd[21] = t12 + t52;  // left_forearm w_x
+  Jdqd[22] = t53 + t15;  // left_forearm w_y
+  Jdqd[23] = t54 + t17;  // left_forearm w_z
+  Jdqd[24] = t80;  // left_wrist_1 v_x
+  Jdqd[25] = t89;  // left_wrist_1 v_y
+  Jdqd[26] = t93;  // left_wrist_1 v_z
+  Jdqd[27] = t94 + t52;  // left_wrist_1 w_x
+  Jdqd[28] = t53 + t95;  // left_wrist_1 w_y
+  Jdqd[29] = t54 + t96;  // left_wrist_1 w_z
+  Jdqd[30] = t115;  // left_wrist_2 v_x
+  Jdqd[31] = t127;  // left_wrist_2 v_y
+  Jdqd[32] = t128;  // left_wrist_2 v_z
+  Jdqd[33] = t134 + t52;  // left_wrist_2 w_x
+  Jdqd[34] = t138 + t95;  // left_wrist_2 w_y
+  Jdqd[35] = t143 + t96;  // left_wrist_2 w_z
+  Jdqd[36] = t168;  // left_wrist_3 v_x
+  Jdqd[37] = t180;  // left_wrist_3 v_y
+  Jdqd[38] = t183;  // left_wrist_3 v_z
+  Jdqd[39] = t188;  // left_wrist_3 w_x
+  Jdqd[40] = t191;  // left_wrist_3 w_y
+  Jdqd[41] = t194;  // left_wrist_3 w_z
+  Jdqd[42] = t1*k8;  // right_shoulder v_x
+  Jdqd[43] = -k8*t3;  // right_shoulder v_y
+  Jdqd[44] = 0.0;  // right_shoulder v_z
+  Jdqd[45] = t195;  // right_shoulder w_x
+  Jdqd[46] = t196;  // right_shoulder w_y
+  Jdqd[47] = 0.0;  // right_shoulder w_z
+  Jdqd[48] = t1*k9;  // right_upper_arm v_x
+  Jdqd[49] = t3*k10;  // right_upper_arm v_y
+  Jdqd[50] = 0.0;  // right_upper_arm v_z
+  Jdqd[51] = t201;  // right_upper_arm w_x
+  Jdqd[52] = t204 + t196;  // right_upper_arm w_y
+  Jdqd[53] = t206;  // right_upper_arm w_z
+  Jdqd[54] = t220;  // right_forearm v_x
+  Jdqd[55] = t231;  // right_forearm v_y
+  Jdqd[56] = t239;  // right_forearm v_z
+  Jdqd[57] = t240 + t201;  // right_forearm w_x
+  Jdqd[58] = t241 + t196;  // right_forearm w_y
+  Jdqd[59] = t206 + t242;  // right_forearm w_z
+  Jdqd[60] = t264;  // right_wrist_1 v_x
+  Jdqd[61] = t273;  // right_wrist_1 v_y
+  Jdqd[62] = t274;  // right_wrist_1 v_z
+  Jdqd[63] = t275;  // right_wrist_1 w_x
+  Jdqd[64] = t241 + t276;  // right_wrist_1 w_y
+  Jdqd[65] = t277 + t242;  // right_wrist_1 w_z
+  Jdqd[66] = t290;  // right_wrist_2 v_x
+  Jdqd[67] = t296;  // right_wrist_2 v_y
+  Jdqd[68] = t299;  // right_wrist_2 v_z
+  Jdqd[69] = t275 + t305;  // right_wrist_2 w_x
+  Jdqd[70] = t309 + t276;  // right_wrist_2 w_y
+  Jdqd[71] = t314 + t242;  // right_wrist_2 w_z
+  Jdqd[72] = t333;  // right_wrist_3 v_x
+  Jdqd[73] = t347;  // right_wrist_3 v_y
+  Jdqd[74] = t348;  // right_wrist_3 v_z
+  Jdqd[75] = t354;  // right_wrist_3 w_x
+  Jdqd[76] = t357;  // right_wrist_3 w_y
+  Jdqd[77] = t360;  // right_wrist_3 w_z
+  Jdqd[78] = t381;  // left_tool0 v_x
+  Jdqd[79] = t396;  // left_tool0 v_y
+  Jdqd[80] = t397;  // left_tool0 v_z
+  Jdqd[81] = t188;  // left_tool0 w_x
+  Jdqd[82] = t191;  // left_tool0 w_y
+  Jdqd[83] = t194;  // left_tool0 w_z
+  Jdqd[84] = 0.0;  // pedestal v_x
+  Jdqd[85] = 0.0;  // pedestal v_y
+  Jdqd[86] = 0.0;  // pedestal v_z
+  Jdqd[87] = 0.0;  // pedestal w_x
+  Jdqd[88] = 0.0;  // pedestal w_y
+  Jdqd[89] = 0.0;  // pedestal w_z
+  Jdqd[90] = t415;  // right_tool0 v_x
+  Jdqd[91] = t428;  // right_tool0 v_y
+  Jdqd[92] = t429;  // right_tool0 v_z
+  Jdqd[93] = t354;  // right_tool0 w_x
+  Jdqd[94] = t357;  // right_tool0 w_y
+  Jdqd[95] = t360;  // right_tool0 w_z
 }
 
 }  // namespace dual_ur3

@@ -6,7 +6,8 @@
 
 namespace mobile_ur3 {
 
-// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
+// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
+// floating base): (v; w) = J qd.
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k0 = 0.20000000000000001;  // shoulder_pan.origin.x
   constexpr double k1 = 0.085349999999999995;  // wrist_3.origin.z
@@ -243,8 +244,9 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[53] = s_wrist_2*s_wrist_2*(t36*t36) + t18*t18 + t26*t26;  // (5, 8)
 }
 
-// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of
-// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.
+// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
+// Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
+// beyond it are zero.
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k0 = 0.20000000000000001;  // shoulder_pan.origin.x
   constexpr double k1 = -0.24360000000000001;  // elbow.origin.x
@@ -1567,7 +1569,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[539] = t119;  // tool0 (5, 8)
 }
 
-// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
+// Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k0 = 0.20000000000000001;  // shoulder_pan.origin.x
   constexpr double k1 = 0.081900000000000001;  // tool.z

@@ -17,7 +17,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
 }
 
 // qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and
-// Minv = d qdd / d tau = M^-1.
+// Minv = d qdd / d tau = M^-1; dqdd_dq's columns as dtau_dq's.
 void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
                                   double* dqdd_dqd, double* Minv) noexcept {
   (void)q;

@@ -6,7 +6,8 @@
 
 namespace one_link_motor {
 
-// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
+// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
+// floating base): (v; w) = J qd.
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
@@ -30,8 +31,9 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[5] = 1.0;  // (5, 0)
 }
 
-// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of
-// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.
+// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
+// Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
+// beyond it are zero.
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
@@ -70,7 +72,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[11] = 1.0;  // tool (5, 0)
 }
 
-// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
+// Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
@@ -89,6 +91,27 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[3] = 0.0;  // w_x
   Jdqd[4] = 0.0;  // w_y
   Jdqd[5] = 0.0;  // w_z
+}
+
+// Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
+// axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
+// J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
+void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexcept {
+  constexpr double k_L1 = 0.20000000000000001;  // L1
+  const auto [s_theta, c_theta] = sin_cos(q[0]);
+  const double t0 = qd[0]*qd[0]*k_L1;
+  Jdqd[0] = 0.0;  // load v_x
+  Jdqd[1] = 0.0;  // load v_y
+  Jdqd[2] = 0.0;  // load v_z
+  Jdqd[3] = 0.0;  // load w_x
+  Jdqd[4] = 0.0;  // load w_y
+  Jdqd[5] = 0.0;  // load w_z
+  Jdqd[6] = -t0*c_theta;  // tool v_x
+  Jdqd[7] = -t0*s_theta;  // tool v_y
+  Jdqd[8] = 0.0;  // tool v_z
+  Jdqd[9] = 0.0;  // tool w_x
+  Jdqd[10] = 0.0;  // tool w_y
+  Jdqd[11] = 0.0;  // tool w_z
 }
 
 // q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;

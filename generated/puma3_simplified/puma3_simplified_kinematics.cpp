@@ -6,7 +6,8 @@
 
 namespace puma3_simplified {
 
-// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
+// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
+// floating base): (v; w) = J qd.
 void jacobian(const double* q, double* J) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
@@ -87,8 +88,9 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[17] = 1.0;  // (5, 2)
 }
 
-// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of
-// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.
+// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
+// Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
+// beyond it are zero.
 void frame_jacobians(const double* q, double* J) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q1, c_q1] = sin_cos(q[0]);
@@ -305,7 +307,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[71] = 1.0;  // tool (5, 2)
 }
 
-// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
+// Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q1, c_q1] = sin_cos(q[0]);
@@ -366,6 +368,75 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[3] = (-qd[2] - qd[1])*t0;  // w_x
   Jdqd[4] = (qd[1] + qd[2])*t12;  // w_y
   Jdqd[5] = 0.0;  // w_z
+}
+
+// Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
+// axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
+// J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
+void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexcept {
+  const auto [s_q2, c_q2] = sin_cos(q[1]);
+  const auto [s_q1, c_q1] = sin_cos(q[0]);
+  const auto [s_q3, c_q3] = sin_cos(q[2]);
+  const double t0 = s_q1*qd[0];
+  const double t1 = c_q2*t0;
+  const double t2 = qd[1]*s_q2;
+  const double t3 = c_q1*t2;
+  const double t4 = c_q1*qd[0];
+  const double t5 = c_q2*qd[1];
+  const double t6 = -c_q2*t4 + t2*s_q1;
+  const double t7 = -qd[1]*t0;
+  const double t8 = qd[1]*t4;
+  const double t9 = c_q2*s_q3;
+  const double t10 = s_q2*c_q3;
+  const double t11 = s_q2 + t9 + t10;
+  const double t12 = -t2*s_q3;
+  const double t13 = c_q3*qd[2];
+  const double t14 = qd[2]*s_q3;
+  const double t15 = c_q2*t13 + (t5*c_q3 - s_q2*t14);
+  const double t16 = t5 + t12 + t15;
+  const double t17 = t12 + t15;
+  const double t18 = t9 + t10;
+  const double t19 = c_q2*c_q3;
+  const double t20 = s_q2*s_q3;
+  const double t21 = t0*(t19 - t20) + (s_q2*t13 + t5*s_q3 + c_q2*t14 + c_q3*t2)*c_q1;
+  const double t22 = -t1 - t3 - t21;
+  const double t23 = qd[1]*(t11*t4 + s_q1*t16) + qd[2]*(s_q1*t17 + t18*t4) - t22*qd[0];
+  const double t24 = s_q3*s_q1;
+  const double t25 = (s_q2*s_q3*t4 + (t5*t24 - t19*t4)) + (s_q2*t13*s_q1 + c_q2*t14*s_q1);
+  const double t26 = c_q3*t2*s_q1;
+  const double t27 = t6 + t25 + t26;
+  const double t28 = t27*qd[0] + qd[2]*(t0*t18 - c_q1*t17) + qd[1]*(t0*t11 - c_q1*t16);
+  const double t29 = s_q2*t24;
+  const double t30 = -t19*s_q1;
+  const double t31 = (t20 - t19)*c_q1;
+  const double t32 = qd[2]*(-(t29 + t30)*t4 + t0*t31 - s_q1*(t25 + t26) - c_q1*t21)
+      + qd[1]*(-(-c_q2*s_q1 + t29 + t30)*t4 - t0*(-t31 + c_q2*c_q1) + t22*c_q1 - s_q1*t27);
+  const double t33 = t7 - qd[2]*t0;
+  const double t34 = qd[2]*t4 + t8;
+  Jdqd[0] = 0.0;  // turntable v_x
+  Jdqd[1] = 0.0;  // turntable v_y
+  Jdqd[2] = 0.0;  // turntable v_z
+  Jdqd[3] = 0.0;  // turntable w_x
+  Jdqd[4] = 0.0;  // turntable w_y
+  Jdqd[5] = 0.0;  // turntable w_z
+  Jdqd[6] = (t1 + t3)*qd[0] + qd[1]*(s_q2*t4 + t5*s_q1);  // boom v_x
+  Jdqd[7] = qd[1]*(-t5*c_q1 + s_q2*t0) + t6*qd[0];  // boom v_y
+  Jdqd[8] = qd[1]*(c_q2*(s_q1*2.0*t4 - t0*c_q1*2.0) - t2);  // boom v_z
+  Jdqd[9] = t7;  // boom w_x
+  Jdqd[10] = t8;  // boom w_y
+  Jdqd[11] = 0.0;  // boom w_z
+  Jdqd[12] = t23;  // arm v_x
+  Jdqd[13] = t28;  // arm v_y
+  Jdqd[14] = t32;  // arm v_z
+  Jdqd[15] = t33;  // arm w_x
+  Jdqd[16] = t34;  // arm w_y
+  Jdqd[17] = 0.0;  // arm w_z
+  Jdqd[18] = t23;  // tool v_x
+  Jdqd[19] = t28;  // tool v_y
+  Jdqd[20] = t32;  // tool v_z
+  Jdqd[21] = t33;  // tool w_x
+  Jdqd[22] = t34;  // tool w_y
+  Jdqd[23] = 0.0;  // tool w_z
 }
 
 // q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;

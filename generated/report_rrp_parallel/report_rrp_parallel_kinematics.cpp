@@ -6,7 +6,8 @@
 
 namespace report_rrp_parallel {
 
-// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
+// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
+// floating base): (v; w) = J qd.
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k_A2 = 0.25;  // A2
   constexpr double k_C4 = 0.27000000000000002;  // C4
@@ -78,8 +79,9 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[17] = 0.0;  // (5, 2)
 }
 
-// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of
-// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.
+// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
+// Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
+// beyond it are zero.
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k_A2 = 0.25;  // A2
   constexpr double k_C3 = 0.040000000000000001;  // C3
@@ -293,7 +295,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[71] = 0.0;  // tool (5, 2)
 }
 
-// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
+// Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k_A2 = 0.25;  // A2
   constexpr double k_C4 = 0.27000000000000002;  // C4
@@ -342,6 +344,78 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[3] = qd[1]*t0;  // w_x
   Jdqd[4] = qd[1]*t8;  // w_y
   Jdqd[5] = 0.0;  // w_z
+}
+
+// Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
+// axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
+// J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
+void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexcept {
+  constexpr double k_A2 = 0.25;  // A2
+  constexpr double k_C3 = 0.040000000000000001;  // C3
+  constexpr double k_C4 = 0.27000000000000002;  // C4
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const double t0 = c_T1*qd[0];
+  const double t1 = qd[1]*t0;
+  const double t2 = qd[1]*s_T1*qd[0];
+  const double t3 = c_T2*qd[1];
+  const double t4 = -k_A2*(s_T2*t0 + t3*s_T1);
+  const double t5 = qd[1]*s_T2;
+  const double t6 = q[2] + k_C3;
+  const double t7 = t5*t6;
+  const double t8 = -t7*s_T1 + c_T2*(qd[2]*s_T1 + t6*t0);
+  const double t9 = t4 + t8;
+  const double t10 = s_T1*qd[0];
+  const double t11 = c_T2*t10;
+  const double t12 = c_T1*t5;
+  const double t13 = qd[2]*(-t11 - t12);
+  const double t14 = -s_T2*qd[2] - t3*t6;
+  const double t15 = s_T2*k_A2;
+  const double t16 = qd[1]*t15;
+  const double t17 = t14 + t16;
+  const double t18 = -k_A2*c_T2;
+  const double t19 = -s_T2*t6;
+  const double t20 = t18 + t19;
+  const double t21 = qd[2]*(c_T2*t0 - t5*s_T1);
+  const double t22 = c_T2*(-t10*t6 + qd[2]*c_T1) - t7*c_T1;
+  const double t23 = -k_A2*t3*c_T1 + t15*t10;
+  const double t24 = t22 + t23;
+  const double t25 = t3*qd[2];
+  const double t26 = c_T2*t6;
+  const double t27 = t26*c_T1;
+  const double t28 = -k_A2*s_T2;
+  const double t29 = t28*c_T1;
+  const double t30 = t28*s_T1;
+  const double t31 = t26*s_T1;
+  const double t32 = -s_T2*k_C4 + t18 + t19;
+  const double t33 = t14 - t3*k_C4 + t16;
+  const double t34 = k_C4*c_T2;
+  const double t35 = t34*t0 - t5*s_T1*k_C4 + t4 + t8;
+  const double t36 = t22 + t23 - (t11 + t12)*k_C4;
+  Jdqd[0] = 0.0;  // link1 v_x
+  Jdqd[1] = 0.0;  // link1 v_y
+  Jdqd[2] = 0.0;  // link1 v_z
+  Jdqd[3] = 0.0;  // link1 w_x
+  Jdqd[4] = 0.0;  // link1 w_y
+  Jdqd[5] = 0.0;  // link1 w_z
+  Jdqd[6] = 0.0;  // link2 v_x
+  Jdqd[7] = 0.0;  // link2 v_y
+  Jdqd[8] = 0.0;  // link2 v_z
+  Jdqd[9] = t1;  // link2 w_x
+  Jdqd[10] = t2;  // link2 w_y
+  Jdqd[11] = 0.0;  // link2 w_z
+  Jdqd[12] = -t9*qd[0] + t13 + qd[1]*(c_T1*t17 - t20*t10);  // link3 v_x
+  Jdqd[13] = qd[1]*(t20*t0 + s_T1*t17) + t21 + t24*qd[0];  // link3 v_y
+  Jdqd[14] = t25 + qd[1]*(c_T1*t24 + t9*s_T1 - (t27 + t29)*t10 + (t30 + t31)*t0);  // link3 v_z
+  Jdqd[15] = t1;  // link3 w_x
+  Jdqd[16] = t2;  // link3 w_y
+  Jdqd[17] = 0.0;  // link3 w_z
+  Jdqd[18] = t13 + qd[1]*(-t10*t32 + c_T1*t33) - t35*qd[0];  // tool v_x
+  Jdqd[19] = qd[1]*(t33*s_T1 + t32*t0) + t21 + qd[0]*t36;  // tool v_y
+  Jdqd[20] = t25 + qd[1]*(t35*s_T1 + (t34*s_T1 + t30 + t31)*t0 - t10*(c_T1*t34 + t27 + t29) + c_T1*t36);  // tool v_z
+  Jdqd[21] = t1;  // tool w_x
+  Jdqd[22] = t2;  // tool w_y
+  Jdqd[23] = 0.0;  // tool w_z
 }
 
 // q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;

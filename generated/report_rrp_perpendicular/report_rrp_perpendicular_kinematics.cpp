@@ -6,7 +6,8 @@
 
 namespace report_rrp_perpendicular {
 
-// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
+// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
+// floating base): (v; w) = J qd.
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k_A2 = 0.27999999999999997;  // A2
   constexpr double k_C4 = 0.23999999999999999;  // C4
@@ -74,8 +75,9 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[17] = 0.0;  // (5, 2)
 }
 
-// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of
-// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.
+// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
+// Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
+// beyond it are zero.
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k_A2 = 0.27999999999999997;  // A2
   constexpr double k_C4 = 0.23999999999999999;  // C4
@@ -286,7 +288,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[71] = 0.0;  // tool (5, 2)
 }
 
-// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
+// Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k_A2 = 0.27999999999999997;  // A2
   constexpr double k_C4 = 0.23999999999999999;  // C4
@@ -332,6 +334,77 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[3] = qd[1]*t2;  // w_x
   Jdqd[4] = qd[1]*t8;  // w_y
   Jdqd[5] = 0.0;  // w_z
+}
+
+// Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
+// axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
+// J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
+void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexcept {
+  constexpr double k_A2 = 0.27999999999999997;  // A2
+  constexpr double k_C4 = 0.23999999999999999;  // C4
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const double t0 = c_T1*qd[0];
+  const double t1 = qd[1]*t0;
+  const double t2 = qd[1]*s_T1*qd[0];
+  const double t3 = qd[1]*s_T2;
+  const double t4 = -c_T2*k_A2;
+  const double t5 = t3*s_T1*k_A2 + t4*t0;
+  const double t6 = s_T2*s_T1;
+  const double t7 = s_T2*t0;
+  const double t8 = c_T2*qd[1];
+  const double t9 = t8*s_T1;
+  const double t10 = t7 + t9;
+  const double t11 = t6*qd[2] + q[2]*t10;
+  const double t12 = t5 + t11;
+  const double t13 = s_T1*qd[0];
+  const double t14 = (-t8*c_T1 + s_T2*t13)*qd[2];
+  const double t15 = -q[2]*t3 + c_T2*qd[2];
+  const double t16 = c_T2*k_A2;
+  const double t17 = qd[1]*t16;
+  const double t18 = t15 + t17;
+  const double t19 = c_T2*q[2];
+  const double t20 = s_T2*k_A2;
+  const double t21 = t19 + t20;
+  const double t22 = q[2]*s_T2*t13;
+  const double t23 = s_T2*c_T1;
+  const double t24 = qd[2]*t23;
+  const double t25 = t8*q[2]*c_T1;
+  const double t26 = t22 - t24 - t25 - k_A2*(c_T2*t13 + c_T1*t3);
+  const double t27 = qd[2]*(-t7 - t9);
+  const double t28 = t6*q[2];
+  const double t29 = t4*s_T1;
+  const double t30 = q[2]*t23;
+  const double t31 = -qd[2]*t3;
+  const double t32 = t5 + k_C4*t10 + t11;
+  const double t33 = -qd[1]*s_T2*k_C4 + t15 + t17;
+  const double t34 = t19 + c_T2*k_C4 + t20;
+  const double t35 = t24 + t13*(t16 - s_T2*k_C4) + (t3*k_A2 + t8*k_C4)*c_T1 + t25 - t22;
+  Jdqd[0] = 0.0;  // link1 v_x
+  Jdqd[1] = 0.0;  // link1 v_y
+  Jdqd[2] = 0.0;  // link1 v_z
+  Jdqd[3] = 0.0;  // link1 w_x
+  Jdqd[4] = 0.0;  // link1 w_y
+  Jdqd[5] = 0.0;  // link1 w_z
+  Jdqd[6] = 0.0;  // link2 v_x
+  Jdqd[7] = 0.0;  // link2 v_y
+  Jdqd[8] = 0.0;  // link2 v_z
+  Jdqd[9] = t1;  // link2 w_x
+  Jdqd[10] = t2;  // link2 w_y
+  Jdqd[11] = 0.0;  // link2 w_z
+  Jdqd[12] = t12*qd[0] + t14 + qd[1]*(-t18*c_T1 + t13*t21);  // link3 v_x
+  Jdqd[13] = qd[0]*t26 + t27 + qd[1]*(-t18*s_T1 - t21*t0);  // link3 v_y
+  Jdqd[14] = -((t28 + t29)*t0 + t12*s_T1 + (c_T1*t16 - t30)*t13 - c_T1*t26)*qd[1] + t31;  // link3 v_z
+  Jdqd[15] = t1;  // link3 w_x
+  Jdqd[16] = t2;  // link3 w_y
+  Jdqd[17] = 0.0;  // link3 w_z
+  Jdqd[18] = qd[0]*t32 + t14 + qd[1]*(-t33*c_T1 + t34*t13);  // tool v_x
+  Jdqd[19] = t27 - t35*qd[0] + qd[1]*(-t34*t0 - t33*s_T1);  // tool v_y
+  Jdqd[20] = t31 - qd[1]*((t28 + t29 + t6*k_C4)*t0 + s_T1*t32 - t13*(t30 + (t4 + s_T2*k_C4)*c_T1)
+                          + t35*c_T1);  // tool v_z
+  Jdqd[21] = t1;  // tool w_x
+  Jdqd[22] = t2;  // tool w_y
+  Jdqd[23] = 0.0;  // tool w_z
 }
 
 // q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;

@@ -86,7 +86,8 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
 }
 
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
-// inverse_dynamics at (q, qd, qdd).
+// inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative
+// along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).

@@ -6,7 +6,8 @@
 
 namespace report_rrr {
 
-// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
+// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
+// floating base): (v; w) = J qd.
 void jacobian(const double* q, double* J, const Params& p) noexcept {
   (void)p;
   constexpr double k_A3 = 0.28000000000000003;  // A3
@@ -90,8 +91,9 @@ void jacobian_tool(const double* q, double* J, const Params& p) noexcept {
   J[17] = 1.0;  // (5, 2)
 }
 
-// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of
-// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.
+// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
+// Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
+// beyond it are zero.
 void frame_jacobians(const double* q, double* J, const Params& p) noexcept {
   (void)p;
   constexpr double k_A2 = 0.29999999999999999;  // A2
@@ -298,7 +300,7 @@ void frame_jacobians_local(const double* q, double* J, const Params& p) noexcept
   J[71] = 1.0;  // tool (5, 2)
 }
 
-// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
+// Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, const Params& p) noexcept {
   (void)p;
   constexpr double k_A2 = 0.29999999999999999;  // A2
@@ -358,6 +360,72 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, c
   Jdqd[3] = t27*t1;  // w_x
   Jdqd[4] = t14*t27;  // w_y
   Jdqd[5] = 0.0;  // w_z
+}
+
+// Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
+// axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
+// J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
+void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, const Params& p) noexcept {
+  (void)p;
+  constexpr double k_A2 = 0.29999999999999999;  // A2
+  constexpr double k1 = 0.59999999999999998;  // A2*2
+  constexpr double k_A3 = 0.28000000000000003;  // A3
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T3, c_T3] = sin_cos(q[2]);
+  const double t0 = c_T1*qd[0];
+  const double t1 = qd[1]*t0;
+  const double t2 = s_T1*qd[0];
+  const double t3 = qd[1]*t2;
+  const double t4 = qd[1]*s_T2;
+  const double t5 = t4*s_T1;
+  const double t6 = c_T2*qd[1];
+  const double t7 = -k_A2*(c_T2*t2 + c_T1*t4);
+  const double t8 = qd[2]*t0 + t1;
+  const double t9 = t3 + qd[2]*t2;
+  const double t10 = c_T2*s_T3 + s_T2*c_T3;
+  const double t11 = t10*k_A3 + s_T2*k_A2;
+  const double t12 = c_T2*k_A2;
+  const double t13 = c_T3*qd[2];
+  const double t14 = qd[2]*s_T3;
+  const double t15 = t6*c_T3 - t4*s_T3 + c_T2*t13 - s_T2*t14;
+  const double t16 = qd[1]*t12 + t15*k_A3;
+  const double t17 = s_T2*s_T3;
+  const double t18 = c_T2*c_T3;
+  const double t19 = t17 - t18;
+  const double t20 = s_T2*t13 + t6*s_T3 + c_T2*t14 + c_T3*t4;
+  const double t21 = t19*t0 + t20*s_T1;
+  const double t22 = -t5*k_A2 + t12*t0 - k_A3*t21;
+  const double t23 = t2*(t18 - t17) + t20*c_T1;
+  const double t24 = -k_A3*t23 + t7;
+  const double t25 = t19*c_T1;
+  const double t26 = t19*s_T1;
+  const double t27 = -(-k_A3*t2*t25 + (c_T1*t23 + t26*t0 + t21*s_T1)*k_A3)*qd[2]
+      + ((-k_A3*t26 + t12*s_T1)*t0 - (-k_A3*t25 + t12*c_T1)*t2 + t22*s_T1 + c_T1*t24)*qd[1];
+  Jdqd[0] = 0.0;  // link1 v_x
+  Jdqd[1] = 0.0;  // link1 v_y
+  Jdqd[2] = 0.0;  // link1 v_z
+  Jdqd[3] = 0.0;  // link1 w_x
+  Jdqd[4] = 0.0;  // link1 w_y
+  Jdqd[5] = 0.0;  // link1 w_z
+  Jdqd[6] = 0.0;  // link2 v_x
+  Jdqd[7] = 0.0;  // link2 v_y
+  Jdqd[8] = 0.0;  // link2 v_z
+  Jdqd[9] = t1;  // link2 w_x
+  Jdqd[10] = t3;  // link2 w_y
+  Jdqd[11] = 0.0;  // link2 w_z
+  Jdqd[12] = (-c_T2*k_A2*t0 + k_A2*t5)*qd[0] + qd[1]*(-t6*c_T1*k_A2 + s_T2*t2*k_A2);  // link3 v_x
+  Jdqd[13] = -qd[1]*(s_T2*t0 + t6*s_T1)*k_A2 + t7*qd[0];  // link3 v_y
+  Jdqd[14] = (c_T2*(-t2*k1*c_T1 + s_T1*k1*t0) - t4*k_A2)*qd[1];  // link3 v_z
+  Jdqd[15] = t8;  // link3 w_x
+  Jdqd[16] = t9;  // link3 w_y
+  Jdqd[17] = 0.0;  // link3 w_z
+  Jdqd[18] = qd[1]*(t11*t2 - c_T1*t16) + (-k_A3*t15*c_T1 + t2*t10*k_A3)*qd[2] - t22*qd[0];  // tool v_x
+  Jdqd[19] = -k_A3*(t10*t0 + t15*s_T1)*qd[2] + qd[1]*(-t11*t0 - s_T1*t16) + qd[0]*t24;  // tool v_y
+  Jdqd[20] = t27;  // tool v_z
+  Jdqd[21] = t8;  // tool w_x
+  Jdqd[22] = t9;  // tool w_y
+  Jdqd[23] = 0.0;  // tool w_z
 }
 
 // q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;

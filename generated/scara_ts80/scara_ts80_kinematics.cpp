@@ -6,7 +6,8 @@
 
 namespace scara_ts80 {
 
-// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
+// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
+// floating base): (v; w) = J qd.
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k_l1 = 0.41999999999999998;  // l1
   constexpr double k_l2 = 0.38000000000000006;  // l2
@@ -79,8 +80,9 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[23] = 1.0;  // (5, 3)
 }
 
-// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of
-// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.
+// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
+// Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
+// beyond it are zero.
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k_l1 = 0.41999999999999998;  // l1
   constexpr double k_l2 = 0.38000000000000006;  // l2
@@ -360,7 +362,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[119] = 1.0;  // tool (5, 3)
 }
 
-// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
+// Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k_l2 = 0.38000000000000006;  // l2
   constexpr double k_l1 = 0.41999999999999998;  // l1
@@ -405,6 +407,56 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[3] = 0.0;  // w_x
   Jdqd[4] = 0.0;  // w_y
   Jdqd[5] = 0.0;  // w_z
+}
+
+// Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
+// axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
+// J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
+void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexcept {
+  constexpr double k_l1 = 0.41999999999999998;  // l1
+  constexpr double k_l2 = 0.38000000000000006;  // l2
+  const auto [s_j1, c_j1] = sin_cos(q[0]);
+  const auto [s_j2, c_j2] = sin_cos(q[1]);
+  const double t0 = k_l1*qd[0];
+  const double t1 = t0*c_j1;
+  const double t2 = s_j1*qd[0];
+  const double t3 = c_j1*qd[0];
+  const double t4 = c_j2*qd[1];
+  const double t5 = qd[1]*s_j2;
+  const double t6 = k_l2*(-s_j2*t2 + c_j2*t3 + t4*c_j1 - t5*s_j1);
+  const double t7 = -(t6 + t1)*qd[0] - qd[1]*t6;
+  const double t8 = c_j2*t2 + c_j1*t5 + s_j2*t3 + t4*s_j1;
+  const double t9 = (-k_l2*t8 - t2*k_l1)*qd[0] - k_l2*qd[1]*t8;
+  Jdqd[0] = 0.0;  // inner_arm v_x
+  Jdqd[1] = 0.0;  // inner_arm v_y
+  Jdqd[2] = 0.0;  // inner_arm v_z
+  Jdqd[3] = 0.0;  // inner_arm w_x
+  Jdqd[4] = 0.0;  // inner_arm w_y
+  Jdqd[5] = 0.0;  // inner_arm w_z
+  Jdqd[6] = -qd[0]*t1;  // outer_arm v_x
+  Jdqd[7] = -t0*t2;  // outer_arm v_y
+  Jdqd[8] = 0.0;  // outer_arm v_z
+  Jdqd[9] = 0.0;  // outer_arm w_x
+  Jdqd[10] = 0.0;  // outer_arm w_y
+  Jdqd[11] = 0.0;  // outer_arm w_z
+  Jdqd[12] = t7;  // quill v_x
+  Jdqd[13] = t9;  // quill v_y
+  Jdqd[14] = 0.0;  // quill v_z
+  Jdqd[15] = 0.0;  // quill w_x
+  Jdqd[16] = 0.0;  // quill w_y
+  Jdqd[17] = 0.0;  // quill w_z
+  Jdqd[18] = t7;  // flange_load v_x
+  Jdqd[19] = t9;  // flange_load v_y
+  Jdqd[20] = 0.0;  // flange_load v_z
+  Jdqd[21] = 0.0;  // flange_load w_x
+  Jdqd[22] = 0.0;  // flange_load w_y
+  Jdqd[23] = 0.0;  // flange_load w_z
+  Jdqd[24] = t7;  // tool v_x
+  Jdqd[25] = t9;  // tool v_y
+  Jdqd[26] = 0.0;  // tool v_z
+  Jdqd[27] = 0.0;  // tool w_x
+  Jdqd[28] = 0.0;  // tool w_y
+  Jdqd[29] = 0.0;  // tool w_z
 }
 
 // q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;

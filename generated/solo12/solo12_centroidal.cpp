@@ -325,16 +325,16 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   constexpr double k98 = -0.051449999999999996;  // HR_KFE.origin.y + HR_HFE.origin.y
   constexpr double k99 = 0.0015392989530388886;  // from HR_LOWER_LEG.com.z, HR_LOWER_LEG.mass
   constexpr double k100 = 0.00054261922131716679;  // HR_LOWER_LEG.Iyy + 0.0104549*HR_LOWER_LEG.mass
-  constexpr double k101 = -0.0086740799087428981;  // from FL_LOWER_LEG.com.y, FL_LOWER_LEG.mass, FL_KFE.origin.y
-  constexpr double k102 = 0.0086740799087428998;  // from FR_UPPER_LEG.com.y, FR_UPPER_LEG.mass, FR_HFE.origin.y
-  constexpr double k103 = -2.5000027899999999;  // from FL_LOWER_LEG.mass, FR_LOWER_LEG.mass, HL_LOWER_LEG.mass
+  constexpr double k101 = -2.5000027899999999;  // from FL_LOWER_LEG.mass, FR_LOWER_LEG.mass, HL_LOWER_LEG.mass
+  constexpr double k102 = -0.0086740799087428981;  // from FL_LOWER_LEG.com.y, FL_LOWER_LEG.mass, FL_KFE.origin.y
+  constexpr double k103 = 0.0086740799087428998;  // from FR_UPPER_LEG.com.y, FR_UPPER_LEG.mass, FR_HFE.origin.y
   constexpr double k104 = -0.051449999999999996;  // -FL_KFE.origin.y - FL_HFE.origin.y
-  constexpr double k105 = -0.00053960922131716677;  // from FR_LOWER_LEG.Izz, e, FR_LOWER_LEG.mass
-  constexpr double k106 = -0.0010792184426343335;  // from FR_LOWER_LEG.Izz, e, FR_LOWER_LEG.mass
-  constexpr double k107 = 0.0010792184426343335;  // from HL_LOWER_LEG.mass, HL_LOWER_LEG.Ixx, e
+  constexpr double k105 = 0.0010792184426343335;  // from HL_LOWER_LEG.mass, HL_LOWER_LEG.Ixx, e
+  constexpr double k106 = -0.00053960922131716677;  // from FR_LOWER_LEG.Izz, e, FR_LOWER_LEG.mass
+  constexpr double k107 = -0.0010792184426343335;  // from FR_LOWER_LEG.Izz, e, FR_LOWER_LEG.mass
   constexpr double k108 = -0.79999910720099643;  // from FL_LOWER_LEG.mass, FR_LOWER_LEG.mass, HL_LOWER_LEG.mass
-  constexpr double k109 = 0.051449999999999996;  // -HR_HFE.origin.y - HR_KFE.origin.y
-  constexpr double k110 = 0.051449999999999996;  // -FR_HFE.origin.y - FR_KFE.origin.y
+  constexpr double k109 = 0.051449999999999996;  // -FR_HFE.origin.y - FR_KFE.origin.y
+  constexpr double k110 = 0.051449999999999996;  // -HR_HFE.origin.y - HR_KFE.origin.y
   constexpr double k111 = -0.051449999999999996;  // -HL_KFE.origin.y - HL_HFE.origin.y
   const auto [s_HL_HAA, c_HL_HAA] = sin_cos(q[13]);
   const auto [s_HL_KFE, c_HL_KFE] = sin_cos(q[15]);
@@ -710,507 +710,507 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t354 = t350*s_HR_HAA + (t47*t97 + t29*t101)*k96 - c_HR_HAA*k100 - (t97*t349 + t353*t101)*k8;
   const double t355 = t96*k84 - (t348*t97 + t353*t98)*k8 + k96*(t29*t98 + t38*t97);
   const double t356 = -2.0*t112;
-  const double t357 = qd[6]*s_FL_HAA;
-  const double t358 = k101*t357;
-  const double t359 = c_FL_KFE*qd[8];
-  const double t360 = k10*t359;
-  const double t361 = s_FL_KFE*qd[8];
-  const double t362 = t361*k10;
-  const double t363 = qd[7]*s_FL_HFE;
-  const double t364 = c_FL_HFE*qd[7];
-  const double t365 = -t360*s_FL_HFE - c_FL_HFE*t362 - t22*t363 - t23*t364;
-  const double t366 = c_FL_HAA*qd[6];
-  const double t367 = -s_FL_HAA*t365 - t366*t24;
-  const double t368 = t358 + t367;
-  const double t369 = (-q[5]*qd[4] + qd[5]*q[4] + q[6]*qd[3])*0.5;
-  const double t370 = (qd[5]*q[6] + qd[4]*q[3] - qd[3]*q[4])*0.5;
-  const double t371 = q[5]*t369 + t370*q[3];
-  const double t372 = (-qd[5]*q[3] + qd[4]*q[6] + q[5]*qd[3])*0.5;
-  const double t373 = q[6]*t372;
-  const double t374 = 0.5*(qd[3]*q[3] + qd[5]*q[5] + qd[4]*q[4]);
-  const double t375 = t374*q[4];
-  const double t376 = t371 + t373 - t375;
-  const double t377 = q[3]*t372;
-  const double t378 = q[4]*t369;
-  const double t379 = -q[5]*t374 + t370*q[6];
-  const double t380 = -t377 - t378 + t379;
-  const double t381 = c_FL_HAA*t365 - t24*t357;
-  const double t382 = k7*t366;
-  const double t383 = t381 + t382;
-  const double t384 = -t362*s_FL_HFE;
-  const double t385 = t360*c_FL_HFE;
-  const double t386 = t22*t364;
-  const double t387 = -t23*t363;
-  const double t388 = t384 + t385 + t386 + t387;
-  const double t389 = c_FL_HAA*t388 + (-t45 - t40)*t357;
-  const double t390 = t52*t366 + s_FL_HAA*t388;
-  const double t391 = 4.0*q[4]*t372;
-  const double t392 = 4.0*q[5]*t370;
-  const double t393 = t391 + t392;
-  const double t394 = c_HR_HAA*qd[15];
-  const double t395 = t394*k12;
-  const double t396 = s_HR_HFE*qd[16];
-  const double t397 = qd[17]*c_HR_KFE;
-  const double t398 = k8*t397;
-  const double t399 = s_HR_KFE*qd[17];
-  const double t400 = k8*t399;
-  const double t401 = c_HR_HFE*qd[16];
-  const double t402 = -t396*t18 - s_HR_HFE*t398 - c_HR_HFE*t400 - t19*t401;
-  const double t403 = s_HR_HAA*qd[15];
-  const double t404 = t402*c_HR_HAA - t403*t20;
-  const double t405 = t395 + t404;
-  const double t406 = t403*k102;
-  const double t407 = -t402*s_HR_HAA - t394*t20;
-  const double t408 = t406 + t407;
-  const double t409 = c_FR_HFE*qd[10];
-  const double t410 = t409*s_FR_KFE;
-  const double t411 = s_FR_HFE*qd[10];
-  const double t412 = c_FR_KFE*t411;
-  const double t413 = qd[11]*s_FR_KFE;
-  const double t414 = t413*c_FR_HFE;
-  const double t415 = c_FR_KFE*qd[11];
-  const double t416 = t415*s_FR_HFE;
-  const double t417 = t410 + t412 + t414 + t416;
-  const double t418 = s_FR_HAA*qd[9];
-  const double t419 = -s_FR_KFE*t411 + t409*c_FR_KFE - t413*s_FR_HFE + t415*c_FR_HFE;
-  const double t420 = (-t72 - t71)*t418 + t419*c_FR_HAA;
-  const double t421 = c_FR_HAA*qd[9];
-  const double t422 = t419*s_FR_HAA + t421*t73;
-  const double t423 = c_HR_KFE*t401 - s_HR_KFE*t396 + c_HR_HFE*t397 - s_HR_HFE*t399;
-  const double t424 = s_HR_HAA*t423 + t96*t394;
-  const double t425 = t403*(-t95 - t94) + c_HR_HAA*t423;
-  const double t426 = -s_HR_KFE*t401 - c_HR_KFE*t396 - s_HR_HFE*t397 - c_HR_HFE*t399;
-  const double t427 = t413*k5;
-  const double t428 = -t427*s_FR_HFE;
-  const double t429 = t409*t13;
-  const double t430 = t428 + t429;
-  const double t431 = c_HR_HFE*t398;
-  const double t432 = -t19*t396;
-  const double t433 = t431 + t432;
-  const double t434 = s_HL_KFE*qd[14];
-  const double t435 = t434*k3;
-  const double t436 = -s_HL_HFE*t435;
-  const double t437 = qd[13]*c_HL_HFE;
-  const double t438 = t9*t437;
-  const double t439 = t436 + t438;
-  const double t440 = qd[14]*c_HL_KFE;
-  const double t441 = t440*k3;
-  const double t442 = c_HL_HFE*t441;
-  const double t443 = s_HL_HFE*qd[13];
-  const double t444 = -t10*t443;
-  const double t445 = t442 + t444;
-  const double t446 = t384 + t386;
-  const double t447 = t385 + t387;
-  const double t448 = -s_HR_HFE*t400;
-  const double t449 = t18*t401;
-  const double t450 = t448 + t449;
-  const double t451 = -t14*t411;
-  const double t452 = t415*k5;
-  const double t453 = c_FR_HFE*t452;
-  const double t454 = t451 + t453;
-  const double t455 = t430 + t433 + t439 + t445 + t446 + t447 + t450 + t454;
-  const double t456 = s_HL_HFE*t441 + t435*c_HL_HFE + t437*t10 + t9*t443;
-  const double t457 = c_HL_HAA*qd[12];
-  const double t458 = t456*s_HL_HAA + t11*t457;
-  const double t459 = t418*k102;
-  const double t460 = -t411*t13 - c_FR_HFE*t427 - s_FR_HFE*t452 - t409*t14;
-  const double t461 = -t460*s_FR_HAA - t15*t421;
-  const double t462 = s_HL_HAA*qd[12];
-  const double t463 = t462*k101;
-  const double t464 = t406 + t458 + t459 + t358 + t367 + t461 + t463 + t407;
-  const double t465 = t448 + t431 + t432 + t449;
-  const double t466 = c_HR_HAA*t465 + (-t44 - t46)*t403;
-  const double t467 = t91*t394 + s_HR_HAA*t465;
-  const double t468 = k7*t457;
-  const double t469 = -c_HL_HAA*t456 + t462*t11;
-  const double t470 = k12*t421;
-  const double t471 = t460*c_FR_HAA - t15*t418;
-  const double t472 = t468 + t381 + t469 + t470 + t395 + t404 + t382 + t471;
-  const double t473 = t451 + t428 + t429 + t453;
-  const double t474 = t65*t421 + s_FR_HAA*t473;
-  const double t475 = c_FR_HAA*t473 + t418*(-t43 - t41);
-  const double t476 = t470 + t471;
-  const double t477 = t459 + t461;
-  const double t478 = t437*s_HL_KFE;
-  const double t479 = t443*c_HL_KFE;
-  const double t480 = t434*c_HL_HFE;
-  const double t481 = s_HL_HFE*t440;
-  const double t482 = -t478 - t479 - t480 - t481;
-  const double t483 = -s_HL_KFE*t443 - s_HL_HFE*t434 + t437*c_HL_KFE + t440*c_HL_HFE;
-  const double t484 = t483*s_HL_HAA + t86*t457;
-  const double t485 = t462*(-t84 - t85) + t483*c_HL_HAA;
-  const double t486 = t458 + t463;
-  const double t487 = t468 + t469;
-  const double t488 = t436 + t442 + t444 + t438;
-  const double t489 = t462*(-t39 - t42) + t488*c_HL_HAA;
-  const double t490 = t78*t457 + t488*s_HL_HAA;
-  const double t491 = -t361*s_FL_HFE + t364*c_FL_KFE - s_FL_KFE*t363 + c_FL_HFE*t359;
-  const double t492 = t366*t57 + t491*s_FL_HAA;
-  const double t493 = c_FL_HAA*t491 + (-t55 - t56)*t357;
-  const double t494 = c_FL_KFE*t363;
-  const double t495 = s_FL_HFE*t359;
-  const double t496 = t361*c_FL_HFE;
-  const double t497 = t364*s_FL_KFE;
-  const double t498 = t494 + t495 + t496 + t497;
-  const double t499 = qd[6]*(t368*t8 + t376*t50 + t380*t51 + t5*t383)*2.0
-      - ((t389*t8 + t5*t390 + t380*t54 + t53*t376)*2.0 + t2*t365 + t24*t393)*qd[7]
-      + (t90*t380 + t376*t89 + t5*t405 + t8*t408)*2.0*qd[15] + k103*qd[0]*t393 + qd[1]*t380*k1 - qd[2]*t376*k1
-      - (-(t2*t417 + t70*t393)*k5 + (t74*t380 + t420*t8 + t376*t75 + t5*t422)*k14)*qd[11]
-      - qd[17]*((t5*t424 + t376*t97 + t380*t98 + t8*t425)*k16 + k8*(t101*t393 + t2*t426))
-      - qd[5]*(-t38*t393 + (t5*t455 + t380*t47)*2.0 - t464*t2) - qd[16]*
-      (2.0*(t93*t376 + t466*t8 + t380*t92 + t5*t467) + t2*t402 + t20*t393)
-      + (t38*t376 + t29*t380 + t464*t8 + t5*t472)*qd[3]*2.0 - (t15*t393 + (t5*t474 + t8*t475 + t376*t66 + t380*t67)*2.0
-      + t460*t2)*qd[10] + (t5*t476 + t380*t63 + t8*t477 + t376*t64)*qd[9]*2.0
-      - qd[14]*((t83*t393 + t2*t482)*k3 + k15*(t87*t380 + t484*t5 + t376*t88 + t8*t485))
-      + (t486*t8 + t376*t77 + t5*t487 + t76*t380)*qd[12]*2.0 - qd[4]*(t2*t472 + t29*t393 + 2.0*(t47*t376 + t8*t455))
-      - ((t376*t79 + t380*t80 + t489*t8 + t5*t490)*2.0 - t11*t393 - t2*t456)*qd[13]
-      - ((t58*t380 + t5*t492 + t493*t8 + t376*t59)*k13 - k10*(t62*t393 + t2*t498))*qd[8];
-  const double t500 = 4.0*q[3]*t369;
-  const double t501 = t392 + t500;
-  const double t502 = q[6]*t369 - t374*q[3];
-  const double t503 = t370*q[4];
-  const double t504 = q[5]*t372;
-  const double t505 = t502 - t503 - t504;
-  const double t506 = t378 + t379 + t377;
-  const double t507 = -(-t104*t383 - t501*t51 + (t505*t50 + t368*t107)*2.0)*qd[6] + t505*qd[2]*k1
-      + (-t501*t67 - t104*t474 + (t506*t15 + t505*t66 + t460*t102 + t107*t475)*2.0)*qd[10]
-      - (-t487*t104 - t76*t501 + (t486*t107 + t505*t77)*2.0)*qd[12]
-      - qd[13]*(2.0*(t102*t456 + t506*t11) + t490*t104 - (t505*t79 + t107*t489)*2.0 + t501*t80)
-      + qd[17]*(-(t501*t98 + t424*t104)*k8 + (t506*t101 + t107*t425 + t505*t97 + t102*t426)*k16)
-      + qd[9]*(t104*t476 - (t107*t477 + t505*t64)*2.0 + t501*t63)
-      + qd[4]*(t505*t47 + t107*t455 + t102*t472 + t29*t506)*2.0 + qd[1]*k103*t501
-      - (-t104*t405 - t501*t90 + 2.0*(t505*t89 + t107*t408))*qd[15]
-      + (2.0*(t53*t505 + t389*t107 + t102*t365 + t506*t24) - t501*t54 - t104*t390)*qd[7]
-      - ((t102*t498 + t506*t62)*k13 - (t493*t107 + t505*t59)*k17 + k10*(t104*t492 + t501*t58))*qd[8]
-      + (-t501*t92 - t104*t467 + (t506*t20 + t505*t93 + t102*t402 + t466*t107)*2.0)*qd[16] - t506*k1*qd[0]
-      - qd[5]*(t501*t47 + (t102*t464 + t506*t38)*2.0 + t104*t455)
-      - ((t422*t104 + t74*t501)*k5 - (t420*t107 + t505*t75)*k18 + k14*(t506*t70 + t102*t417))*qd[11]
-      + (-(t484*t104 + t501*t87)*k3 + k15*(t107*t485 + t102*t482 + t506*t83 + t505*t88))*qd[14]
-      + (-2.0*(t464*t107 + t505*t38) + t104*t472 + t29*t501)*qd[3];
-  const double t508 = t502 + t504 + t503;
-  const double t509 = t391 + t500;
-  const double t510 = t375 - t373 + t371;
-  const double t511 = -qd[3]*((t112*t472 + t29*t508)*2.0 + t38*t509 + t113*t464)
-      + qd[5]*((t47*t508 + t112*t455)*2.0 - 2.0*(t464*t111 + t38*t510))
-      + (t113*t389 + t53*t509 + (t24*t510 + t111*t365 + t54*t508 + t112*t390)*2.0)*qd[7]
-      + ((t460*t111 + t112*t474 + t15*t510 + t508*t67)*2.0 + t66*t509 + t113*t475)*qd[10]
-      + (-(t510*t62 + t498*t111)*k17 + (t509*t59 + t113*t493)*k10 + k13*(t58*t508 + t112*t492))*qd[8]
-      - (t113*t408 + t89*t509 + (t90*t508 + t112*t405)*2.0)*qd[15]
-      - (t50*t509 + (t508*t51 + t112*t383)*2.0 + t113*t368)*qd[6]
-      + qd[14]*((t113*t485 + t88*t509)*k3 + k15*(t484*t112 + t83*t510 + t111*t482 + t87*t508))
-      - qd[12]*((t76*t508 + t487*t112)*2.0 + t113*t486 + t509*t77)
-      + qd[16]*(t466*t113 + (t111*t402 + t20*t510 + t508*t92 + t112*t467)*2.0 + t93*t509)
-      + ((t490*t112 + t508*t80)*2.0 - (t456*t111 + t510*t11)*2.0 + t113*t489 + t79*t509)*qd[13]
-      + ((t508*t98 + t101*t510 + t424*t112 + t111*t426)*k16 + k8*(t97*t509 + t113*t425))*qd[17]
-      + ((t75*t509 + t113*t420)*k5 + (t74*t508 + t422*t112)*k14 - k18*(t111*t417 + t70*t510))*qd[11]
-      + qd[4]*(t47*t509 + t113*t455 + (t29*t510 + t111*t472)*2.0)
-      - qd[9]*((t508*t63 + t112*t476)*2.0 + t113*t477 + t509*t64) - (t510*qd[0] + qd[1]*t508)*k1 + k103*qd[2]*t509;
-  const double t512 = t295*t366 + (qd[6]*k104 + k79*t363)*s_FL_HAA;
-  const double t513 = -(c_FL_HAA*t363 + c_FL_HFE*t357)*k79 + k82*t366;
-  const double t514 = (t464*t59 + t38*t493 + t58*t472 + t29*t492)*k80 + k84*t491
-      + (t512*t59 + t291*t492 + t513*t58 + t493*t296)*k10;
-  const double t515 = t290*qd[7];
-  const double t516 = (t472*k83 - t513*k10)*t62 + (t455*k80 + k10*t515)*t59
-      + k84*(s_FL_HAA*(-t497 - t494 - t495 - t496) + t366*t293) - k81*t357 + t498*t292 + t493*t289;
-  const double t517 = k80*(t58*t455 + t464*t62 + t498*t38 + t47*t492)
-      + (t58*t515 + t288*t492 + t498*t296 + t512*t62)*k10 + t366*k81 + k84*(t293*t357 + t498*c_FL_HAA);
-  const double t518 = t430 + t454;
-  const double t519 = t413*k35;
-  const double t520 = t415*k26;
-  const double t521 = (s_FR_HFE*t519 + t409*t143) + (-t144*t411 + c_FR_HFE*t520);
-  const double t522 = k46*t518 + t521;
-  const double t523 = (t146*t421 + s_FR_HAA*t522) + k45*t476;
-  const double t524 = t399*k35;
-  const double t525 = k26*t397;
-  const double t526 = (t128*t401 + s_HR_HFE*t524) + (c_HR_HFE*t525 - t129*t396);
-  const double t527 = t433 + t450;
-  const double t528 = t526 + k29*t527;
-  const double t529 = (t528*s_HR_HAA + t131*t394) + k25*t405;
-  const double t530 = t439 + t445;
-  const double t531 = t440*k35;
-  const double t532 = t434*k26;
-  const double t533 = (-t139*t443 + t531*c_HL_HFE) + (t437*t138 + s_HL_HFE*t532);
-  const double t534 = k41*t530 + t533;
-  const double t535 = (t457*t141 + t534*s_HL_HAA) + t487*k40;
-  const double t536 = (t523 + t529) + (k49*(t47*t472 + t29*t455) + t535);
-  const double t537 = (t415*k58 + k57*qd[11])*c_FR_KFE + t413*s_FR_KFE*k105;
-  const double t538 = c_FR_HFE*t537;
-  const double t539 = t415*2.0*s_FR_KFE;
-  const double t540 = t170*t411;
-  const double t541 = -t538 + k58*(t409*t175 + t539*s_FR_HFE) + t540;
-  const double t542 = t413*c_FR_KFE*k106 - t413*k60;
-  const double t543 = s_FR_HFE*t537 + t409*t170;
-  const double t544 = t173*t411 - t542*c_FR_HFE + t543;
-  const double t545 = -t193*t411 + t409*t192 + c_FR_HFE*t541 + s_FR_HFE*t544;
-  const double t546 = k35*t359;
-  const double t547 = t361*k26;
-  const double t548 = (c_FL_HFE*t546 - t134*t363) + (s_FL_HFE*t547 + t364*t133);
-  const double t549 = t446 + t447;
-  const double t550 = t548 + t549*k37;
-  const double t551 = (t136*t366 + t550*s_FL_HAA) + k32*t383;
-  const double t552 = t361*k53 + t361*k107*c_FL_KFE;
-  const double t553 = (k24*t359 + k55*qd[8])*c_FL_KFE + t361*s_FL_KFE*k19;
-  const double t554 = t364*t161 + s_FL_HFE*t553;
-  const double t555 = c_FL_HFE*t552 + t554 - t160*t363;
-  const double t556 = -t363*t161 + c_FL_HFE*t553;
-  const double t557 = s_FL_KFE*2.0*t359;
-  const double t558 = t556 + k19*(s_FL_HFE*t557 + t364*t165);
-  const double t559 = -t202*t363 - t200*t364 - t555*s_FL_HFE + c_FL_HFE*t558;
-  const double t560 = t434*k107*c_HL_KFE + t434*k21;
-  const double t561 = (t440*k24 + qd[14]*k23)*c_HL_KFE + t434*s_HL_KFE*k19;
-  const double t562 = s_HL_HFE*t561;
-  const double t563 = t437*t119;
-  const double t564 = t560*c_HL_HFE - t118*t443 + t562 + t563;
-  const double t565 = s_HL_KFE*t440*2.0;
-  const double t566 = c_HL_HFE*t561;
-  const double t567 = t119*t443;
-  const double t568 = (t437*t122 + s_HL_HFE*t565)*k19 + t566 - t567;
-  const double t569 = -s_HL_HFE*t564 - t437*t197 + t568*c_HL_HFE - t198*t443;
-  const double t570 = t399*k107*c_HR_KFE + t399*k52;
-  const double t571 = s_HR_KFE*t399*k19 + (k24*t397 + qd[17]*k51)*c_HR_KFE;
-  const double t572 = t150*t401 + s_HR_HFE*t571;
-  const double t573 = c_HR_HFE*t570 + t572 - t396*t152;
-  const double t574 = c_HR_HFE*t571 - t150*t396;
-  const double t575 = s_HR_KFE*2.0*t397;
-  const double t576 = t574 + (t154*t401 + t575*s_HR_HFE)*k19;
-  const double t577 = t205*t396 + t206*t401 + s_HR_HFE*t573 - c_HR_HFE*t576;
-  const double t578 = t272*t418 - t271*t357 + t536 + t403*t270 - c_FR_HAA*t545 + t551 + c_FL_HAA*t559 - t462*t273
-      + c_HL_HAA*t569 - c_HR_HAA*t577;
-  const double t579 = s_FL_HFE*t546;
-  const double t580 = c_FL_HFE*t547;
-  const double t581 = t363*t133;
-  const double t582 = t134*t364;
-  const double t583 = k37*t365 - t579 + t580 - t581 - t582;
-  const double t584 = t583*s_FL_HAA;
-  const double t585 = t366*t227;
-  const double t586 = t584 + t585;
-  const double t587 = t361*k67;
-  const double t588 = -t230*t357 - t587*c_FL_HAA;
-  const double t589 = t586 + t588;
-  const double t590 = t525*s_HR_HFE;
-  const double t591 = t128*t396;
-  const double t592 = c_HR_HFE*t524;
-  const double t593 = t129*t401;
-  const double t594 = -t590 - t591 + t592 - t593 + k29*t402;
-  const double t595 = c_HR_HAA*t594;
-  const double t596 = t219*t403;
-  const double t597 = t575*t155 + t204*t396 + t572;
-  const double t598 = -t401*t152 + t574 - s_HR_HFE*t570;
-  const double t599 = t153*t401 - t157*t396 + c_HR_HFE*t597 + s_HR_HFE*t598;
-  const double t600 = t394*t221 + t595 - t596 + t599*s_HR_HAA;
-  const double t601 = c_FL_HAA*t583;
-  const double t602 = -t552*s_FL_HFE + t556 - t160*t364;
-  const double t603 = t554 + t164*t557 + t201*t363;
-  const double t604 = s_FL_HFE*t602 + c_FL_HFE*t603 + t163*t364 - t167*t363;
-  const double t605 = t227*t357;
-  const double t606 = t601 + t604*s_FL_HAA - t605 + t223*t366;
-  const double t607 = t594*s_HR_HAA;
-  const double t608 = t219*t394;
-  const double t609 = t607 + t608;
-  const double t610 = k69*t399;
-  const double t611 = -t610*c_HR_HAA - t403*t242;
-  const double t612 = t609 + t611;
-  const double t613 = k70*t434;
-  const double t614 = -t251*t462 - c_HL_HAA*t613;
-  const double t615 = t437*t139;
-  const double t616 = t138*t443;
-  const double t617 = t615 + t616;
-  const double t618 = s_HL_HFE*t531;
-  const double t619 = t532*c_HL_HFE;
-  const double t620 = t618 - t619;
-  const double t621 = t617 + t620 + k41*t456;
-  const double t622 = t621*s_HL_HAA;
-  const double t623 = t213*t457;
-  const double t624 = t614 - t622 - t623;
-  const double t625 = t476*k31 + ((((t29*t464 + t38*t472)*k49 + t487*k33) + k39*t383) + k44*t405);
-  const double t626 = -t540 + t538 + t542*s_FR_HFE + t409*t173;
-  const double t627 = t175*t411*k105 + t539*t176 + t543;
-  const double t628 = -t411*t178 + t626*s_FR_HFE + t409*t174 + t627*c_FR_HFE;
-  const double t629 = t418*t238;
-  const double t630 = t143*t411;
-  const double t631 = t409*t144;
-  const double t632 = c_FR_HFE*t519;
-  const double t633 = s_FR_HFE*t520;
-  const double t634 = -t630 - t631 + t632 - t633 + t460*k46;
-  const double t635 = c_FR_HAA*t634;
-  const double t636 = t628*s_FR_HAA - t629 + t635 + t234*t421;
-  const double t637 = t413*k60;
-  const double t638 = -t637*c_FR_HAA - t418*t247;
-  const double t639 = t238*t421;
-  const double t640 = s_FR_HAA*t634;
-  const double t641 = t639 + t640;
-  const double t642 = t638 + t641;
-  const double t643 = t122*k24*t443 - t563 + t565*k19*c_HL_HFE - t562;
-  const double t644 = t567 + s_HL_HFE*t560 + t118*t437 - t566;
-  const double t645 = -t643*c_HL_HFE - s_HL_HFE*t644 + t125*t443 - t437*t121;
-  const double t646 = -t462*t213 + c_HL_HAA*t621;
-  const double t647 = -t645*s_HL_HAA + t646 - t209*t457;
-  const double t648 = -s_FL_HAA*t589 + t600*c_HR_HAA + t606*c_FL_HAA - t394*t260 - t267*t457 - t418*t261 - t612*s_HR_HAA
-      - t403*t258 - t263*t366 - s_HL_HAA*t624 + t625 - t268*t357 + t462*t265 + c_FR_HAA*t636 - s_FR_HAA*t642 - t257*t421
-      - t647*c_HL_HAA;
-  const double t649 = -t403*t221 - t608 + t599*c_HR_HAA - t607;
-  const double t650 = -t637*s_FR_HAA + t421*t247;
-  const double t651 = t650 - t635 + t629;
-  const double t652 = t394*t242 - t610*s_HR_HAA;
-  const double t653 = t652 + t596 - t595;
-  const double t654 = -t587*s_FL_HAA + t230*t366;
-  const double t655 = -t601 + t654 + t605;
-  const double t656 = t223*t357 - t604*c_FL_HAA + t586;
-  const double t657 = (k62*t408 + (k108*t464*t38 + t368*k63)) + (k61*t477 + k64*t486);
-  const double t658 = c_FR_HAA*t628 - t234*t418 - t640 - t639;
-  const double t659 = t518*k74 + ((t549*k72 + (t530*k75 + k108*t47*t455)) + t527*k73);
-  const double t660 = -t613*s_HL_HAA + t251*t457;
-  const double t661 = t646 + t660;
-  const double t662 = t623 + t622 - t462*t209 + c_HL_HAA*t645;
-  const double t663 = t254*t457 + c_HR_HAA*t649 - t403*t222 + t651*s_FR_HAA + t394*t244 + t653*s_HR_HAA + t655*s_FL_HAA
-      - t656*c_FL_HAA - t462*t215 + t657 + c_FR_HAA*t658 + t659 + t233*t366 + t229*t357 + t661*s_HL_HAA + t250*t421
-      - t418*t240 + c_HL_HAA*t662;
-  const double t664 = t347*t394 + s_HR_HAA*(k109*qd[15] + k97*t396);
-  const double t665 = -k97*(c_HR_HAA*t396 + c_HR_HFE*t403) + t394*k98;
-  const double t666 = k84*t423 + k96*(t98*t472 + t38*t425 + t464*t97 + t29*t424)
-      - k8*(t353*t424 + t97*t664 + t348*t425 + t665*t98);
-  const double t667 = qd[16]*t352;
-  const double t668 = -k8*(t101*t664 + t348*t426) + k84*(t426*c_HR_HAA + (t100 - t99)*t403) + (t455*t98 + t47*t424)*k99
-      + k8*(t667*t98 + t424*t349) + t394*k100 + k96*(t426*t38 + t464*t101);
-  const double t669 = k96*(t47*t425 + t97*t455 + t101*t472 + t29*t426)
-      - (t101*t665 + t97*t667 + t349*t425 + t353*t426)*k8 + k84*(t426*s_HR_HAA + t394*t101) + t403*k100;
-  const double t670 = k29*t403;
-  const double t671 = t652 - t342*t402 + c_HR_HAA*(t590 - t592 + t591 + t593) + k25*t467 + t403*(t216 + t218)
-      + k77*(t402*t38 + t464*t20) + k49*(t455*t92 + t47*t467) + t670*t20;
-  const double t672 = (t93*t455 + t466*t47 + t20*t472 + t29*t402)*k49 + t609 + t466*k25 + t611;
-  const double t673 = -t93*t670 + (t29*t467 + t464*t93 + t92*t472 + t466*t38)*k49 + k29*(t394*t92 + t467*s_HR_HAA)
-      + t526 + t342*t466;
-  const double t674 = c_FL_HFE*t602 - s_FL_HFE*t603 - t167*t364 - t163*t363;
-  const double t675 = (c_FL_HAA*t674 - t168*t357) + t551;
-  const double t676 = t675 + k49*(t47*t383 + t51*t455);
-  const double t677 = t136*t357;
-  const double t678 = t674*s_FL_HAA;
-  const double t679 = c_FL_HAA*t550;
-  const double t680 = t168*t366;
-  const double t681 = t677 + t678 - t679 - t368*k32 + t680 + k77*(t50*t455 + t368*t47);
-  const double t682 = (-s_FL_HFE*t558 - t202*t364) + (t200*t363 - t555*c_FL_HFE);
-  const double t683 = t368*k39 + t682 + (t51*t472 + t464*t50 + t368*t38 + t29*t383)*k49;
-  const double t684 = t626*c_FR_HFE - t627*s_FR_HFE - t174*t411 - t409*t178;
-  const double t685 = k45*t477 + (-t146*t418 + c_FR_HAA*t522);
-  const double t686 = (-t684*s_FR_HAA - t179*t421) + t685;
-  const double t687 = t686 + k49*(t47*t477 + t64*t455);
-  const double t688 = (s_FR_HFE*t541 + t193*t409) + (-c_FR_HFE*t544 + t192*t411);
-  const double t689 = t477*k31 + t688 + k49*(t63*t472 + t38*t477 + t464*t64 + t29*t476);
-  const double t690 = -t179*t418 + t684*c_FR_HAA;
-  const double t691 = t523 + t690 + (t47*t476 + t455*t63)*k49;
-  const double t692 = t29*k108*t472;
-  const double t693 = c_HL_HAA*t624 - t263*t357 + c_FL_HAA*t589 + t606*s_FL_HAA + t612*c_HR_HAA + s_FR_HAA*t636
-      - t265*t457 - t257*t418 + t394*t258 + t600*s_HR_HAA - t462*t267 - t647*s_HL_HAA + t659 + t261*t421 + t692
-      + c_FR_HAA*t642 + t268*t366 - t260*t403;
-  const double t694 = t649*s_HR_HAA + t250*t418 + s_HL_HAA*t662 - c_FR_HAA*t651 - c_HL_HAA*t661 + t240*t421 + t403*t244
-      - t653*c_HR_HAA - t229*t366 + t394*t222 - t655*c_FL_HAA - t656*s_FL_HAA + s_FR_HAA*t658 + t233*t357 + t254*t462
-      + t625 + t215*t457;
-  const double t695 = (-t462*t141 + t534*c_HL_HAA) + t486*k40;
-  const double t696 = (-t131*t403 + t528*c_HR_HAA) + k25*t408;
-  const double t697 = ((t695 + t549*k39) + (-t677 + t679)) + ((t518*k31 + t527*k44)
-      + (k49*(t464*t47 + t38*t455) + ((t530*k33 + k32*t368) + t696)));
-  const double t698 = t577*s_HR_HAA - s_HL_HAA*t569 + t272*t421 + t697 - t366*t271 + t685 - t457*t273 - t559*s_FL_HAA
-      + t394*t270 + s_FR_HAA*t545;
-  const double t699 = -c_HR_HFE*t598 + t153*t396 + t157*t401 + s_HR_HFE*t597;
-  const double t700 = t403*t158 - t699*c_HR_HAA;
-  const double t701 = -t644*c_HL_HFE + t443*t121 + t437*t125 + s_HL_HFE*t643;
-  const double t702 = -t462*t126 + c_HL_HAA*t701;
-  const double t703 = t536 + t675 + t700 + t690 + t702;
-  const double t704 = t394*t158 + t699*s_HR_HAA;
-  const double t705 = -t457*t126 - t701*s_HL_HAA;
-  const double t706 = t686 + t697 - t680 + t704 + t705 - t678;
-  const double t707 = (t197*t443 - t564*c_HL_HFE) + (-t568*s_HL_HFE - t437*t198);
-  const double t708 = (-s_HR_HFE*t576 - t205*t401) + (t206*t396 - c_HR_HFE*t573);
-  const double t709 = t682 + t688 + t657 + t707 + t692 + t708;
-  const double t710 = k49*(t66*t455 + t47*t475 + t460*t29 + t15*t472) + t638 + k45*t475 + t641;
-  const double t711 = k46*t418;
-  const double t712 = t521 + k46*(s_FR_HAA*t474 + t421*t67) - t711*t66 + t304*t475
-      + (t464*t66 + t38*t475 + t67*t472 + t29*t474)*k49;
-  const double t713 = t650 + t460*t305 + t303*t474 + k49*t455*t67 + (t236 + t237)*t418
-      + c_FR_HAA*(t631 + t630 - t632 + t633) + t15*(t711 + k77*t464);
-  const double t714 = t311*qd[10];
-  const double t715 = t315*t418 + (qd[9]*k88 - k85*t411)*c_FR_HAA;
-  const double t716 = t75*(t714*k5 + k86*t455) + t417*t313 + t70*(-t715*k5 + k89*t472) - t418*k87
-      + k84*(t70*t421 + s_FR_HAA*t417) + t420*t310;
-  const double t717 = t315*t421 + s_FR_HAA*(qd[9]*k110 + k85*t411);
-  const double t718 = t419*k84 + (t464*t75 + t74*t472 + t29*t422 + t420*t38)*k89
-      - (t75*t717 + t420*t316 + t422*t312 + t74*t715)*k5;
-  const double t719 = k84*(t418*t70 + c_FR_HAA*(-t416 - t410 - t414 - t412))
-      + (t422*t309 + t417*t316 + t74*t714 + t70*t717)*k5 + t421*k87 + (t74*t455 + t38*t417 + t422*t47 + t464*t70)*k86;
-  const double t720 = t326*t457 + k77*(t11*t472 + t29*t456) + t489*k40 + t614
-      + (-t456*k41 - t615 + t619 - t616 - t618)*s_HL_HAA + k49*(t79*t455 + t47*t489);
-  const double t721 = k41*t462;
-  const double t722 = -t79*t721 + t322*t489 + k49*(t464*t79 + t472*t80 + t29*t490 + t38*t489)
-      + k41*(t457*t80 + t490*s_HL_HAA) + t533;
-  const double t723 = k49*(t464*t11 + t456*t38 + t455*t80 + t490*t47) + t322*t456 - t11*t721 + t490*k40
-      + t462*(t210 + t325) + c_HL_HAA*(t617 + t620) + t660;
-  const double t724 = t700 + t529 + k49*(t47*t405 + t90*t455);
-  const double t725 = k44*t408 + t708 + (t464*t89 + t38*t408 + t90*t472 + t29*t405)*k49;
-  const double t726 = t704 + (t89*t455 + t47*t408)*k49 + t696;
-  const double t727 = (t76*t472 + t486*t38 + t29*t487 + t464*t77)*k49 + t707 + t486*k33;
-  const double t728 = k49*(t486*t47 + t77*t455) + t695 + t705;
-  const double t729 = t702 + t535 + (t47*t487 + t76*t455)*k49;
-  const double t730 = k37*t357;
-  const double t731 = -t284*t365 + (t224 + t226)*t357 + t654 + (t54*t455 + t47*t390)*k49 + t730*t24 + k32*t390
-      + (-t580 + t579 + t582 + t581)*c_FL_HAA + (t464*t24 + t38*t365)*k77;
-  const double t732 = t584 + t585 + k49*(t24*t472 + t29*t365 + t53*t455 + t47*t389) + t588 + k32*t389;
-  const double t733 = t548 - t53*t730 + t389*t284 + (t366*t54 + t390*s_FL_HAA)*k37
-      + k49*(t53*t464 + t29*t390 + t38*t389 + t54*t472);
-  const double t734 = t332*t457 + (k111*qd[12] + k91*t443)*s_HL_HAA;
-  const double t735 = c_HL_HAA*(-k91*t443 + k94*qd[12]) + t462*t332;
-  const double t736 = -(t88*t734 + t484*t336 + t333*t485 + t87*t735)*k3 + t483*k92
-      + (t484*t29 + t87*t472 + t464*t88 + t38*t485)*k90;
-  const double t737 = t481 + t478 + t479 + t480;
-  const double t738 = qd[13]*t335;
-  const double t739 = k95*(t88*t455 + t29*t482 + t83*t472 + t47*t485) + (s_HL_HAA*t737 + t330*t457)*k92
-      + (t738*t88 + t328*t485 + t336*t482 + t735*t83)*k3 - t462*k93;
-  const double t740 = -t457*k93 + (k90*t455 - t738*k3)*t87 + (t83*t734 + t333*t482)*k3 + t484*t329
-      + k92*(t462*t83 + c_HL_HAA*t737) + k95*(t38*t482 + t464*t83);
-  const double t741 = qd[8]*(t514*t2 - (t5*t516 + t380*t294)*2.0 + 2.0*(t517*t8 + t376*t299) + t298*t393)
-      + qd[5]*(t275*t393 + t578*t2 + (t5*t648 + t380*t277 + t8*t663 + t376*t276)*2.0)
-      + qd[17]*(-t666*t2 + 2.0*(t376*t351 + t8*t668 + t354*t380 + t5*t669) - t355*t393)
-      + ((t376*t345 + t671*t8)*2.0 - 2.0*(t5*t672 + t380*t346) + t393*t343 + t2*t673)*qd[16]
-      - ((t380*t279 + t676*t8 + t5*t681 + t278*t376)*2.0 + t683*t2 + t280*t393)*qd[6]
-      - qd[9]*(-2.0*(t5*t687 + t380*t302) + t300*t393 + t2*t689 + (t376*t301 + t8*t691)*2.0)
-      - ((t380*t269 + t5*t693 + t376*t255 + t694*t8)*2.0 - t2*t698 - t274*t393)*qd[4]
-      - ((t703*t8 + t376*t191)*2.0 + t208*t393 - (t5*t706 + t380*t181)*2.0 + t709*t2)*qd[3]
-      + qd[10]*(-2.0*(t380*t307 + t5*t710) + t2*t712 + t308*t393 + (t713*t8 + t306*t376)*2.0)
-      - ((t5*t716 + t380*t314)*2.0 + t318*t393 + t2*t718 - (t719*t8 + t376*t317)*2.0)*qd[11]
-      + (-(t5*t720 + t380*t327)*2.0 + t2*t722 + t323*t393 + (t723*t8 + t324*t376)*2.0)*qd[13]
-      - (2.0*(t376*t339 + t8*t724) + t2*t725 + t341*t393 - (t5*t726 + t380*t340)*2.0)*qd[15]
-      - (t319*t393 + t2*t727 - (t380*t321 + t5*t728)*2.0 + (t8*t729 + t320*t376)*2.0)*qd[12]
-      + qd[7]*((t376*t285 + t731*t8)*2.0 - (t5*t732 + t380*t282)*2.0 + t2*t733 + t287*t393)
-      - qd[14]*(t2*t736 + t338*t393 + 2.0*(t5*t739 + t337*t380 + t740*t8 + t376*t334));
-  const double t742 = -qd[8]*(t501*t294 + (t506*t298 + t107*t517 + t514*t102 + t505*t299)*2.0 + t516*t104)
-      + (t501*t181 + (t703*t107 + t709*t102 + t506*t208 + t505*t191)*2.0 + t706*t104)*qd[3]
-      + qd[9]*(2.0*(t505*t301 + t107*t691 + t102*t689 + t300*t506) + t104*t687 + t501*t302)
-      + (t501*t321 + t104*t728 + (t505*t320 + t506*t319 + t107*t729 + t102*t727)*2.0)*qd[12]
-      - ((t107*t671 + t102*t673 + t506*t343 + t505*t345)*2.0 + t501*t346 + t104*t672)*qd[16]
-      + (t501*t340 + t104*t726 + (t107*t724 + t506*t341 + t102*t725 + t505*t339)*2.0)*qd[15]
-      - (t104*t716 + (t505*t317 + t107*t719)*2.0 - (t102*t718 + t506*t318)*2.0 + t501*t314)*qd[11]
-      - (t693*t104 + t501*t269 - 2.0*(t694*t107 + t505*t255) + (t102*t698 + t506*t274)*2.0)*qd[4]
-      - (t104*t710 + t501*t307 + (t713*t107 + t102*t712 + t306*t505 + t506*t308)*2.0)*qd[10]
-      + (t354*t501 - 2.0*(t107*t668 + t505*t351) + t104*t669 + (t102*t666 + t506*t355)*2.0)*qd[17]
-      - qd[7]*((t102*t733 + t107*t731 + t505*t285 + t506*t287)*2.0 + t104*t732 + t501*t282)
-      - qd[5]*((t506*t275 + t107*t663 + t505*t276 + t102*t578)*2.0 - t104*t648 - t501*t277)
-      + (-t104*t739 - t337*t501 + (t505*t334 + t506*t338 + t740*t107 + t102*t736)*2.0)*qd[14]
-      + qd[6]*((t676*t107 + t506*t280 + t505*t278 + t102*t683)*2.0 - t501*t279 - t681*t104)
-      - (t720*t104 + t501*t327 + (t723*t107 + t506*t323 + t505*t324 + t102*t722)*2.0)*qd[13];
-  const double t743 = (2.0*(t718*t111 + t508*t314 + t318*t510 + t716*t112) - t113*t719 - t317*t509)*qd[11]
-      - qd[7]*(t113*t731 + (t111*t733 + t287*t510)*2.0 + t285*t509 - 2.0*(t508*t282 + t112*t732))
-      - qd[5]*((t277*t508 + t275*t510 + t578*t111 + t112*t648)*2.0 + t276*t509 + t113*t663)
-      + ((t337*t508 + t111*t736 + t112*t739 + t338*t510)*2.0 + t113*t740 + t334*t509)*qd[14]
-      + (t113*t676 + (t280*t510 + t683*t111 + t681*t112 + t279*t508)*2.0 + t278*t509)*qd[6]
-      + qd[4]*(t113*t694 + t509*t255 - 2.0*(t111*t698 + t510*t274) + (t693*t112 + t269*t508)*2.0)
-      + (-2.0*(t112*t728 + t321*t508) + t113*t729 + (t111*t727 + t319*t510)*2.0 + t320*t509)*qd[12]
-      + qd[3]*((t709*t111 + t208*t510)*2.0 + t113*t703 + t191*t509 - (t706*t112 + t508*t181)*2.0)
-      + (-(t112*t687 + t508*t302)*2.0 + t301*t509 + t113*t691 + (t300*t510 + t111*t689)*2.0)*qd[9]
-      - (-(t355*t510 + t666*t111)*2.0 + t351*t509 + (t112*t669 + t354*t508)*2.0 + t113*t668)*qd[17]
-      + (-2.0*(t340*t508 + t112*t726) + t113*t724 + (t510*t341 + t111*t725)*2.0 + t339*t509)*qd[15]
-      - qd[8]*((t514*t111 + t510*t298)*2.0 + t113*t517 + t299*t509 - 2.0*(t294*t508 + t516*t112))
-      - qd[13]*(t324*t509 - (t508*t327 + t720*t112)*2.0 + (t510*t323 + t111*t722)*2.0 + t723*t113)
-      - (2.0*(t510*t343 + t111*t673) + t113*t671 + t345*t509 - (t508*t346 + t112*t672)*2.0)*qd[16]
-      - ((t308*t510 + t111*t712)*2.0 - (t112*t710 + t307*t508)*2.0 + t713*t113 + t306*t509)*qd[10];
+  const double t357 = (-q[5]*qd[4] + qd[5]*q[4] + q[6]*qd[3])*0.5;
+  const double t358 = (qd[5]*q[6] + qd[4]*q[3] - qd[3]*q[4])*0.5;
+  const double t359 = q[5]*t357 + t358*q[3];
+  const double t360 = -0.5*(qd[3]*q[3] + qd[5]*q[5] + qd[4]*q[4]);
+  const double t361 = q[4]*t360;
+  const double t362 = (-qd[5]*q[3] + qd[4]*q[6] + q[5]*qd[3])*0.5;
+  const double t363 = q[6]*t362;
+  const double t364 = t359 + t361 + t363;
+  const double t365 = s_FL_KFE*qd[8];
+  const double t366 = t365*k10;
+  const double t367 = -t366*s_FL_HFE;
+  const double t368 = c_FL_KFE*qd[8];
+  const double t369 = k10*t368;
+  const double t370 = t369*c_FL_HFE;
+  const double t371 = c_FL_HFE*qd[7];
+  const double t372 = t22*t371;
+  const double t373 = qd[7]*s_FL_HFE;
+  const double t374 = -t23*t373;
+  const double t375 = t367 + t370 + t372 + t374;
+  const double t376 = qd[6]*s_FL_HAA;
+  const double t377 = c_FL_HAA*t375 + (-t45 - t40)*t376;
+  const double t378 = c_FL_HAA*qd[6];
+  const double t379 = t52*t378 + s_FL_HAA*t375;
+  const double t380 = q[3]*t362;
+  const double t381 = q[5]*t360 + t358*q[6];
+  const double t382 = q[4]*t357;
+  const double t383 = -t380 + t381 - t382;
+  const double t384 = -t369*s_FL_HFE - c_FL_HFE*t366 - t22*t373 - t23*t371;
+  const double t385 = 4.0*q[4]*t362;
+  const double t386 = 4.0*q[5]*t358;
+  const double t387 = t385 + t386;
+  const double t388 = c_HR_HFE*qd[16];
+  const double t389 = s_HR_HFE*qd[16];
+  const double t390 = qd[17]*c_HR_KFE;
+  const double t391 = s_HR_KFE*qd[17];
+  const double t392 = c_HR_KFE*t388 - s_HR_KFE*t389 + c_HR_HFE*t390 - s_HR_HFE*t391;
+  const double t393 = c_HR_HAA*qd[15];
+  const double t394 = s_HR_HAA*t392 + t96*t393;
+  const double t395 = s_HR_HAA*qd[15];
+  const double t396 = t395*(-t95 - t94) + c_HR_HAA*t392;
+  const double t397 = -s_HR_KFE*t388 - c_HR_KFE*t389 - s_HR_HFE*t390 - c_HR_HFE*t391;
+  const double t398 = qd[14]*c_HL_KFE;
+  const double t399 = t398*k3;
+  const double t400 = s_HL_KFE*qd[14];
+  const double t401 = t400*k3;
+  const double t402 = qd[13]*c_HL_HFE;
+  const double t403 = s_HL_HFE*qd[13];
+  const double t404 = s_HL_HFE*t399 + t401*c_HL_HFE + t402*t10 + t9*t403;
+  const double t405 = c_HL_HAA*qd[12];
+  const double t406 = t404*s_HL_HAA + t11*t405;
+  const double t407 = s_HL_HAA*qd[12];
+  const double t408 = t407*k102;
+  const double t409 = t406 + t408;
+  const double t410 = k7*t405;
+  const double t411 = -c_HL_HAA*t404 + t407*t11;
+  const double t412 = t410 + t411;
+  const double t413 = t402*s_HL_KFE;
+  const double t414 = t403*c_HL_KFE;
+  const double t415 = t400*c_HL_HFE;
+  const double t416 = s_HL_HFE*t398;
+  const double t417 = -t413 - t414 - t415 - t416;
+  const double t418 = -s_HL_KFE*t403 - s_HL_HFE*t400 + t402*c_HL_KFE + t398*c_HL_HFE;
+  const double t419 = t418*s_HL_HAA + t86*t405;
+  const double t420 = t407*(-t84 - t85) + t418*c_HL_HAA;
+  const double t421 = t395*k103;
+  const double t422 = s_FR_HAA*qd[9];
+  const double t423 = t422*k103;
+  const double t424 = k102*t376;
+  const double t425 = -s_FL_HAA*t384 - t378*t24;
+  const double t426 = s_FR_HFE*qd[10];
+  const double t427 = qd[11]*s_FR_KFE;
+  const double t428 = t427*k5;
+  const double t429 = c_FR_KFE*qd[11];
+  const double t430 = t429*k5;
+  const double t431 = c_FR_HFE*qd[10];
+  const double t432 = -t426*t13 - c_FR_HFE*t428 - s_FR_HFE*t430 - t431*t14;
+  const double t433 = c_FR_HAA*qd[9];
+  const double t434 = -t432*s_FR_HAA - t15*t433;
+  const double t435 = k8*t390;
+  const double t436 = k8*t391;
+  const double t437 = -t389*t18 - s_HR_HFE*t435 - c_HR_HFE*t436 - t19*t388;
+  const double t438 = -t437*s_HR_HAA - t393*t20;
+  const double t439 = t421 + t406 + t423 + t424 + t425 + t434 + t408 + t438;
+  const double t440 = c_FL_HAA*t384 - t24*t376;
+  const double t441 = k12*t433;
+  const double t442 = t393*k12;
+  const double t443 = t437*c_HR_HAA - t395*t20;
+  const double t444 = k7*t378;
+  const double t445 = t432*c_FR_HAA - t15*t422;
+  const double t446 = t410 + t440 + t411 + t441 + t442 + t443 + t444 + t445;
+  const double t447 = -t428*s_FR_HFE;
+  const double t448 = t431*t13;
+  const double t449 = t447 + t448;
+  const double t450 = c_HR_HFE*t435;
+  const double t451 = -t19*t389;
+  const double t452 = t450 + t451;
+  const double t453 = -s_HL_HFE*t401;
+  const double t454 = t9*t402;
+  const double t455 = t453 + t454;
+  const double t456 = c_HL_HFE*t399;
+  const double t457 = -t10*t403;
+  const double t458 = t456 + t457;
+  const double t459 = t367 + t372;
+  const double t460 = t370 + t374;
+  const double t461 = -s_HR_HFE*t436;
+  const double t462 = t18*t388;
+  const double t463 = t461 + t462;
+  const double t464 = -t14*t426;
+  const double t465 = c_FR_HFE*t430;
+  const double t466 = t464 + t465;
+  const double t467 = t449 + t452 + t455 + t458 + t459 + t460 + t463 + t466;
+  const double t468 = t442 + t443;
+  const double t469 = t421 + t438;
+  const double t470 = -t365*s_FL_HFE + t371*c_FL_KFE - s_FL_KFE*t373 + c_FL_HFE*t368;
+  const double t471 = t378*t57 + t470*s_FL_HAA;
+  const double t472 = c_FL_HAA*t470 + (-t55 - t56)*t376;
+  const double t473 = c_FL_KFE*t373;
+  const double t474 = s_FL_HFE*t368;
+  const double t475 = t365*c_FL_HFE;
+  const double t476 = t371*s_FL_KFE;
+  const double t477 = t473 + t474 + t475 + t476;
+  const double t478 = t453 + t456 + t457 + t454;
+  const double t479 = t407*(-t39 - t42) + t478*c_HL_HAA;
+  const double t480 = t78*t405 + t478*s_HL_HAA;
+  const double t481 = -s_FR_KFE*t426 + t431*c_FR_KFE - t427*s_FR_HFE + t429*c_FR_HFE;
+  const double t482 = (-t72 - t71)*t422 + t481*c_FR_HAA;
+  const double t483 = t481*s_FR_HAA + t433*t73;
+  const double t484 = t431*s_FR_KFE;
+  const double t485 = c_FR_KFE*t426;
+  const double t486 = t427*c_FR_HFE;
+  const double t487 = t429*s_FR_HFE;
+  const double t488 = t484 + t485 + t486 + t487;
+  const double t489 = t441 + t445;
+  const double t490 = t423 + t434;
+  const double t491 = t464 + t447 + t448 + t465;
+  const double t492 = t65*t433 + s_FR_HAA*t491;
+  const double t493 = c_FR_HAA*t491 + t422*(-t43 - t41);
+  const double t494 = t424 + t425;
+  const double t495 = t440 + t444;
+  const double t496 = t461 + t450 + t451 + t462;
+  const double t497 = c_HR_HAA*t496 + (-t44 - t46)*t395;
+  const double t498 = t91*t393 + s_HR_HAA*t496;
+  const double t499 = -((t53*t364 + t377*t8 + t5*t379 + t383*t54)*2.0 + t2*t384 + t24*t387)*qd[7]
+      - qd[17]*((t383*t98 + t5*t394 + t97*t364 + t8*t396)*k16 + k8*(t101*t387 + t2*t397)) + k101*qd[0]*t387
+      + (t409*t8 + t77*t364 + t5*t412 + t76*t383)*qd[12]*2.0 - qd[14]*
+      ((t83*t387 + t2*t417)*k3 + (t383*t87 + t419*t5 + t8*t420 + t88*t364)*k15)
+      + qd[3]*(t439*t8 + t5*t446 + t38*t364 + t383*t29)*2.0 - qd[5]*((t383*t47 + t5*t467)*2.0 - t38*t387 - t439*t2)
+      + (t89*t364 + t383*t90 + t5*t468 + t8*t469)*2.0*qd[15] - qd[8]*
+      (k13*(t5*t471 + t364*t59 + t472*t8 + t383*t58) - k10*(t62*t387 + t2*t477))
+      - ((t79*t364 + t383*t80 + t479*t8 + t5*t480)*2.0 - t11*t387 - t2*t404)*qd[13]
+      - ((t482*t8 + t75*t364 + t74*t383 + t5*t483)*k14 - (t2*t488 + t70*t387)*k5)*qd[11]
+      - qd[4]*(t2*t446 + (t8*t467 + t47*t364)*2.0 + t29*t387) + (t383*t63 + t5*t489 + t8*t490 + t64*t364)*qd[9]*2.0
+      - qd[2]*k1*t364 - (t15*t387 + (t5*t492 + t8*t493 + t66*t364 + t383*t67)*2.0 + t432*t2)*qd[10] + t383*qd[1]*k1
+      + (t494*t8 + t50*t364 + t383*t51 + t5*t495)*qd[6]*2.0 - (t2*t437 + t20*t387
+      + (t497*t8 + t5*t498 + t383*t92 + t93*t364)*2.0)*qd[16];
+  const double t500 = 4.0*q[3]*t357;
+  const double t501 = t386 + t500;
+  const double t502 = t382 + t381 + t380;
+  const double t503 = t358*q[4];
+  const double t504 = q[5]*t362;
+  const double t505 = q[6]*t357 + q[3]*t360;
+  const double t506 = -t503 - t504 + t505;
+  const double t507 = (-(t501*t98 + t394*t104)*k8 + (t101*t502 + t107*t396 + t506*t97 + t102*t397)*k16)*qd[17]
+      + ((t107*t420 + t102*t417 + t83*t502 + t506*t88)*k15 - (t419*t104 + t501*t87)*k3)*qd[14]
+      - (-t104*t468 - t501*t90 + (t89*t506 + t107*t469)*2.0)*qd[15]
+      + (2.0*(t502*t24 + t53*t506 + t377*t107 + t102*t384) - t501*t54 - t104*t379)*qd[7]
+      - ((t483*t104 + t74*t501)*k5 - k18*(t482*t107 + t506*t75) + (t502*t70 + t102*t488)*k14)*qd[11] + qd[1]*k101*t501
+      + (t29*t502 + t107*t467 + t47*t506 + t102*t446)*qd[4]*2.0
+      - qd[6]*(-t104*t495 - t501*t51 + (t506*t50 + t494*t107)*2.0)
+      - qd[5]*((t102*t439 + t38*t502)*2.0 + t501*t47 + t104*t467)
+      - (2.0*(t102*t404 + t502*t11) - (t79*t506 + t107*t479)*2.0 + t480*t104 + t501*t80)*qd[13]
+      + qd[3]*(t104*t446 - 2.0*(t38*t506 + t439*t107) + t29*t501)
+      - qd[12]*((t506*t77 + t409*t107)*2.0 - t412*t104 - t76*t501) + qd[2]*t506*k1 - t502*k1*qd[0]
+      + (-t501*t67 + 2.0*(t506*t66 + t15*t502 + t432*t102 + t107*t493) - t104*t492)*qd[10]
+      - (k10*(t104*t471 + t501*t58) + k13*(t502*t62 + t102*t477) - (t472*t107 + t506*t59)*k17)*qd[8]
+      + (-2.0*(t506*t64 + t107*t490) + t104*t489 + t501*t63)*qd[9]
+      + (-t501*t92 - t104*t498 + (t502*t20 + t93*t506 + t102*t437 + t497*t107)*2.0)*qd[16];
+  const double t508 = t385 + t500;
+  const double t509 = t504 + t503 + t505;
+  const double t510 = -t361 - t363 + t359;
+  const double t511 = ((t113*t420 + t88*t508)*k3 + k15*(t509*t87 + t419*t112 + t111*t417 + t83*t510))*qd[14]
+      - (t113*t469 + t89*t508 + 2.0*(t509*t90 + t112*t468))*qd[15]
+      + (t113*t377 + (t111*t384 + t112*t379 + t510*t24 + t509*t54)*2.0 + t53*t508)*qd[7]
+      + ((t74*t509 + t483*t112)*k14 + (t75*t508 + t113*t482)*k5 - k18*(t111*t488 + t510*t70))*qd[11]
+      + ((t480*t112 + t509*t80)*2.0 + t113*t479 + t79*t508 - 2.0*(t404*t111 + t510*t11))*qd[13]
+      - (t50*t508 + (t509*t51 + t112*t495)*2.0 + t113*t494)*qd[6]
+      + (t497*t113 + t93*t508 + (t111*t437 + t510*t20 + t112*t498 + t509*t92)*2.0)*qd[16] - (t510*qd[0] + qd[1]*t509)*k1
+      + qd[4]*(t47*t508 + t113*t467 + (t29*t510 + t111*t446)*2.0)
+      - ((t112*t446 + t29*t509)*2.0 + t38*t508 + t113*t439)*qd[3]
+      + qd[5]*(-(t439*t111 + t38*t510)*2.0 + 2.0*(t112*t467 + t509*t47))
+      - qd[12]*(t113*t409 + (t412*t112 + t76*t509)*2.0 + t508*t77)
+      + ((t432*t111 + t112*t492 + t15*t510 + t509*t67)*2.0 + t66*t508 + t113*t493)*qd[10]
+      + (-(t510*t62 + t477*t111)*k17 + (t508*t59 + t113*t472)*k10 + k13*(t509*t58 + t112*t471))*qd[8]
+      + (k8*(t97*t508 + t113*t396) + (t509*t98 + t394*t112 + t111*t397 + t101*t510)*k16)*qd[17]
+      - (t113*t490 + (t509*t63 + t112*t489)*2.0 + t508*t64)*qd[9] + k101*qd[2]*t508;
+  const double t512 = k26*t390;
+  const double t513 = t512*s_HR_HFE;
+  const double t514 = t128*t389;
+  const double t515 = t391*k35;
+  const double t516 = c_HR_HFE*t515;
+  const double t517 = t129*t388;
+  const double t518 = -t513 - t514 + t516 - t517 + k29*t437;
+  const double t519 = t518*s_HR_HAA;
+  const double t520 = t219*t393;
+  const double t521 = t519 + t520;
+  const double t522 = k69*t391;
+  const double t523 = -t522*c_HR_HAA - t395*t242;
+  const double t524 = (t93*t467 + t497*t47 + t20*t446 + t29*t437)*k49 + t521 + t497*k25 + t523;
+  const double t525 = t393*t242 - t522*s_HR_HAA;
+  const double t526 = k29*t395;
+  const double t527 = t525 - t342*t437 + c_HR_HAA*(t513 - t516 + t514 + t517) + k25*t498 + t395*(t216 + t218)
+      + k77*(t437*t38 + t439*t20) + k49*(t467*t92 + t47*t498) + t526*t20;
+  const double t528 = (t128*t388 + s_HR_HFE*t515) + (c_HR_HFE*t512 - t129*t389);
+  const double t529 = -t93*t526 + (t29*t498 + t439*t93 + t92*t446 + t497*t38)*k49 + k29*(t393*t92 + t498*s_HR_HAA)
+      + t528 + t342*t497;
+  const double t530 = k41*t407;
+  const double t531 = t398*k35;
+  const double t532 = t400*k26;
+  const double t533 = (-t139*t403 + t531*c_HL_HFE) + (t402*t138 + s_HL_HFE*t532);
+  const double t534 = -t79*t530 + t322*t479 + k49*(t439*t79 + t446*t80 + t29*t480 + t38*t479)
+      + k41*(t405*t80 + t480*s_HL_HAA) + t533;
+  const double t535 = t402*t139;
+  const double t536 = t138*t403;
+  const double t537 = t535 + t536;
+  const double t538 = s_HL_HFE*t531;
+  const double t539 = t532*c_HL_HFE;
+  const double t540 = t538 - t539;
+  const double t541 = k70*t400;
+  const double t542 = -t541*s_HL_HAA + t251*t405;
+  const double t543 = k49*(t439*t11 + t404*t38 + t467*t80 + t480*t47) + t322*t404 - t11*t530 + t480*k40
+      + t407*(t210 + t325) + c_HL_HAA*(t537 + t540) + t542;
+  const double t544 = -t251*t407 - c_HL_HAA*t541;
+  const double t545 = t326*t405 + k77*(t11*t446 + t29*t404) + t479*k40 + t544
+      + (-t404*k41 - t535 + t539 - t536 - t538)*s_HL_HAA + k49*(t79*t467 + t47*t479);
+  const double t546 = -(c_FL_HAA*t373 + c_FL_HFE*t376)*k79 + k82*t378;
+  const double t547 = t290*qd[7];
+  const double t548 = (t446*k83 - t546*k10)*t62 + (t467*k80 + k10*t547)*t59
+      + k84*(s_FL_HAA*(-t476 - t473 - t474 - t475) + t378*t293) - k81*t376 + t477*t292 + t472*t289;
+  const double t549 = t295*t378 + (qd[6]*k104 + k79*t373)*s_FL_HAA;
+  const double t550 = (t439*t59 + t38*t472 + t58*t446 + t29*t471)*k80 + k84*t470
+      + (t549*t59 + t291*t471 + t546*t58 + t472*t296)*k10;
+  const double t551 = k80*(t58*t467 + t439*t62 + t477*t38 + t47*t471)
+      + (t58*t547 + t288*t471 + t477*t296 + t549*t62)*k10 + t378*k81 + k84*(t293*t376 + t477*c_FL_HAA);
+  const double t552 = t400*k105*c_HL_KFE + t400*k21;
+  const double t553 = (t398*k24 + qd[14]*k23)*c_HL_KFE + t400*s_HL_KFE*k19;
+  const double t554 = s_HL_HFE*t553;
+  const double t555 = t402*t119;
+  const double t556 = t552*c_HL_HFE - t118*t403 + t554 + t555;
+  const double t557 = s_HL_KFE*t398*2.0;
+  const double t558 = c_HL_HFE*t553;
+  const double t559 = t119*t403;
+  const double t560 = (t402*t122 + s_HL_HFE*t557)*k19 + t558 - t559;
+  const double t561 = (t197*t403 - t556*c_HL_HFE) + (-t560*s_HL_HFE - t402*t198);
+  const double t562 = (t76*t446 + t409*t38 + t29*t412 + t439*t77)*k49 + t561 + t409*k33;
+  const double t563 = t559 + s_HL_HFE*t552 + t118*t402 - t558;
+  const double t564 = t122*k24*t403 - t555 + t557*k19*c_HL_HFE - t554;
+  const double t565 = -t563*c_HL_HFE + t403*t121 + t402*t125 + s_HL_HFE*t564;
+  const double t566 = -t407*t126 + c_HL_HAA*t565;
+  const double t567 = t455 + t458;
+  const double t568 = k41*t567 + t533;
+  const double t569 = (t405*t141 + t568*s_HL_HAA) + t412*k40;
+  const double t570 = t566 + t569 + (t47*t412 + t76*t467)*k49;
+  const double t571 = (-t407*t141 + t568*c_HL_HAA) + t409*k40;
+  const double t572 = -t405*t126 - t565*s_HL_HAA;
+  const double t573 = k49*(t409*t47 + t77*t467) + t571 + t572;
+  const double t574 = t391*k105*c_HR_KFE + t391*k52;
+  const double t575 = s_HR_KFE*t391*k19 + (k24*t390 + qd[17]*k51)*c_HR_KFE;
+  const double t576 = t150*t388 + s_HR_HFE*t575;
+  const double t577 = c_HR_HFE*t574 + t576 - t389*t152;
+  const double t578 = c_HR_HFE*t575 - t150*t389;
+  const double t579 = s_HR_KFE*2.0*t390;
+  const double t580 = t578 + (t154*t388 + t579*s_HR_HFE)*k19;
+  const double t581 = t205*t389 + t206*t388 + s_HR_HFE*t577 - c_HR_HFE*t580;
+  const double t582 = -s_HL_HFE*t556 - t402*t197 + t560*c_HL_HFE - t198*t403;
+  const double t583 = t459 + t460;
+  const double t584 = t136*t376;
+  const double t585 = k35*t368;
+  const double t586 = t365*k26;
+  const double t587 = (c_FL_HFE*t585 - t134*t373) + (s_FL_HFE*t586 + t371*t133);
+  const double t588 = t587 + t583*k37;
+  const double t589 = c_FL_HAA*t588;
+  const double t590 = t449 + t466;
+  const double t591 = t452 + t463;
+  const double t592 = t528 + k29*t591;
+  const double t593 = (-t131*t395 + t592*c_HR_HAA) + k25*t469;
+  const double t594 = ((t571 + t583*k39) + (-t584 + t589)) + ((t590*k31 + t591*k44)
+      + (k49*(t439*t47 + t38*t467) + ((t567*k33 + k32*t494) + t593)));
+  const double t595 = t427*k35;
+  const double t596 = t429*k26;
+  const double t597 = (s_FR_HFE*t595 + t431*t143) + (-t144*t426 + c_FR_HFE*t596);
+  const double t598 = k46*t590 + t597;
+  const double t599 = k45*t490 + (-t146*t422 + c_FR_HAA*t598);
+  const double t600 = t365*k53 + t365*k105*c_FL_KFE;
+  const double t601 = (k24*t368 + k55*qd[8])*c_FL_KFE + t365*s_FL_KFE*k19;
+  const double t602 = t371*t161 + s_FL_HFE*t601;
+  const double t603 = c_FL_HFE*t600 + t602 - t160*t373;
+  const double t604 = -t373*t161 + c_FL_HFE*t601;
+  const double t605 = s_FL_KFE*2.0*t368;
+  const double t606 = t604 + k19*(s_FL_HFE*t605 + t371*t165);
+  const double t607 = -t202*t373 - t200*t371 - t603*s_FL_HFE + c_FL_HFE*t606;
+  const double t608 = (t429*k58 + k57*qd[11])*c_FR_KFE + t427*s_FR_KFE*k106;
+  const double t609 = c_FR_HFE*t608;
+  const double t610 = t429*2.0*s_FR_KFE;
+  const double t611 = t170*t426;
+  const double t612 = -t609 + k58*(t431*t175 + t610*s_FR_HFE) + t611;
+  const double t613 = t427*c_FR_KFE*k107 - t427*k60;
+  const double t614 = s_FR_HFE*t608 + t431*t170;
+  const double t615 = t173*t426 - t613*c_FR_HFE + t614;
+  const double t616 = -t193*t426 + t431*t192 + c_FR_HFE*t612 + s_FR_HFE*t615;
+  const double t617 = t581*s_HR_HAA - s_HL_HAA*t582 + t272*t433 + t594 - t378*t271 + t599 - t405*t273 - t607*s_FL_HAA
+      + t393*t270 + s_FR_HAA*t616;
+  const double t618 = t537 + t540 + k41*t404;
+  const double t619 = t618*s_HL_HAA;
+  const double t620 = t213*t405;
+  const double t621 = t544 - t619 - t620;
+  const double t622 = s_FL_HFE*t585;
+  const double t623 = c_FL_HFE*t586;
+  const double t624 = t373*t133;
+  const double t625 = t134*t371;
+  const double t626 = k37*t384 - t622 + t623 - t624 - t625;
+  const double t627 = t626*s_FL_HAA;
+  const double t628 = t378*t227;
+  const double t629 = t627 + t628;
+  const double t630 = t365*k67;
+  const double t631 = -t230*t376 - t630*c_FL_HAA;
+  const double t632 = t629 + t631;
+  const double t633 = c_FL_HAA*t626;
+  const double t634 = -t600*s_FL_HFE + t604 - t160*t371;
+  const double t635 = t602 + t164*t605 + t201*t373;
+  const double t636 = s_FL_HFE*t634 + c_FL_HFE*t635 + t163*t371 - t167*t373;
+  const double t637 = t227*t376;
+  const double t638 = t633 + t636*s_FL_HAA - t637 + t223*t378;
+  const double t639 = t521 + t523;
+  const double t640 = -t611 + t609 + t613*s_FR_HFE + t431*t173;
+  const double t641 = t175*t426*k106 + t610*t176 + t614;
+  const double t642 = -t426*t178 + t640*s_FR_HFE + t431*t174 + t641*c_FR_HFE;
+  const double t643 = t422*t238;
+  const double t644 = t143*t426;
+  const double t645 = t431*t144;
+  const double t646 = c_FR_HFE*t595;
+  const double t647 = s_FR_HFE*t596;
+  const double t648 = -t644 - t645 + t646 - t647 + t432*k46;
+  const double t649 = c_FR_HAA*t648;
+  const double t650 = t642*s_FR_HAA - t643 + t649 + t234*t433;
+  const double t651 = c_HR_HAA*t518;
+  const double t652 = t219*t395;
+  const double t653 = t579*t155 + t204*t389 + t576;
+  const double t654 = -t388*t152 + t578 - s_HR_HFE*t574;
+  const double t655 = t153*t388 - t157*t389 + c_HR_HFE*t653 + s_HR_HFE*t654;
+  const double t656 = t393*t221 + t651 - t652 + t655*s_HR_HAA;
+  const double t657 = -t564*c_HL_HFE - s_HL_HFE*t563 + t125*t403 - t402*t121;
+  const double t658 = -t407*t213 + c_HL_HAA*t618;
+  const double t659 = -t657*s_HL_HAA + t658 - t209*t405;
+  const double t660 = t590*k74 + ((t583*k72 + (t567*k75 + k108*t47*t467)) + t591*k73);
+  const double t661 = t29*k108*t446;
+  const double t662 = t427*k60;
+  const double t663 = -t662*c_FR_HAA - t422*t247;
+  const double t664 = t238*t433;
+  const double t665 = s_FR_HAA*t648;
+  const double t666 = t664 + t665;
+  const double t667 = t663 + t666;
+  const double t668 = c_HL_HAA*t621 - t263*t376 + c_FL_HAA*t632 + t638*s_FL_HAA + t639*c_HR_HAA + s_FR_HAA*t650
+      - t265*t405 - t257*t422 + t393*t258 + t656*s_HR_HAA - t407*t267 - t659*s_HL_HAA + t660 + t261*t433 + t661
+      + c_FR_HAA*t667 + t268*t378 - t260*t395;
+  const double t669 = -t395*t221 - t520 + t655*c_HR_HAA - t519;
+  const double t670 = t620 + t619 - t407*t209 + c_HL_HAA*t657;
+  const double t671 = -t662*s_FR_HAA + t433*t247;
+  const double t672 = t671 - t649 + t643;
+  const double t673 = t658 + t542;
+  const double t674 = t525 + t652 - t651;
+  const double t675 = -t630*s_FL_HAA + t230*t378;
+  const double t676 = -t633 + t675 + t637;
+  const double t677 = t223*t376 - t636*c_FL_HAA + t629;
+  const double t678 = c_FR_HAA*t642 - t234*t422 - t665 - t664;
+  const double t679 = t489*k31 + ((((t29*t439 + t38*t446)*k49 + t412*k33) + k39*t495) + k44*t468);
+  const double t680 = t669*s_HR_HAA + t250*t422 + s_HL_HAA*t670 - c_FR_HAA*t672 - c_HL_HAA*t673 + t240*t433 + t395*t244
+      - t674*c_HR_HAA - t229*t378 + t393*t222 - t676*c_FL_HAA - t677*s_FL_HAA + s_FR_HAA*t678 + t233*t376 + t254*t407
+      + t679 + t215*t405;
+  const double t681 = t311*qd[10];
+  const double t682 = t315*t422 + (qd[9]*k88 - k85*t426)*c_FR_HAA;
+  const double t683 = t75*(t681*k5 + k86*t467) + t488*t313 + t70*(-t682*k5 + k89*t446) - t422*k87
+      + k84*(t70*t433 + s_FR_HAA*t488) + t482*t310;
+  const double t684 = t315*t433 + s_FR_HAA*(qd[9]*k109 + k85*t426);
+  const double t685 = t481*k84 + (t439*t75 + t74*t446 + t29*t483 + t482*t38)*k89
+      - (t75*t684 + t482*t316 + t483*t312 + t74*t682)*k5;
+  const double t686 = k84*(t422*t70 + c_FR_HAA*(-t487 - t484 - t486 - t485))
+      + (t483*t309 + t488*t316 + t74*t681 + t70*t684)*k5 + t433*k87 + (t74*t467 + t38*t488 + t483*t47 + t439*t70)*k86;
+  const double t687 = -c_HR_HFE*t654 + t153*t389 + t157*t388 + s_HR_HFE*t653;
+  const double t688 = t393*t158 + t687*s_HR_HAA;
+  const double t689 = t688 + (t89*t467 + t47*t469)*k49 + t593;
+  const double t690 = (-s_HR_HFE*t580 - t205*t388) + (t206*t389 - c_HR_HFE*t577);
+  const double t691 = k44*t469 + t690 + (t439*t89 + t38*t469 + t90*t446 + t29*t468)*k49;
+  const double t692 = t395*t158 - t687*c_HR_HAA;
+  const double t693 = (t592*s_HR_HAA + t131*t393) + k25*t468;
+  const double t694 = t692 + t693 + k49*(t47*t468 + t90*t467);
+  const double t695 = t347*t393 + s_HR_HAA*(k110*qd[15] + k97*t389);
+  const double t696 = -k97*(c_HR_HAA*t389 + c_HR_HFE*t395) + t393*k98;
+  const double t697 = k84*t392 + k96*(t98*t446 + t38*t396 + t439*t97 + t29*t394)
+      - k8*(t353*t394 + t97*t695 + t348*t396 + t696*t98);
+  const double t698 = qd[16]*t352;
+  const double t699 = -k8*(t101*t695 + t348*t397) + k84*(t397*c_HR_HAA + (t100 - t99)*t395) + (t467*t98 + t47*t394)*k99
+      + k8*(t698*t98 + t394*t349) + t393*k100 + k96*(t397*t38 + t439*t101);
+  const double t700 = k96*(t47*t396 + t97*t467 + t101*t446 + t29*t397)
+      - (t101*t696 + t97*t698 + t349*t396 + t353*t397)*k8 + k84*(t397*s_HR_HAA + t393*t101) + t395*k100;
+  const double t701 = t332*t405 + (k111*qd[12] + k91*t403)*s_HL_HAA;
+  const double t702 = c_HL_HAA*(-k91*t403 + k94*qd[12]) + t407*t332;
+  const double t703 = -(t88*t701 + t419*t336 + t333*t420 + t87*t702)*k3 + t418*k92
+      + (t419*t29 + t87*t446 + t439*t88 + t38*t420)*k90;
+  const double t704 = t416 + t413 + t414 + t415;
+  const double t705 = qd[13]*t335;
+  const double t706 = k95*(t88*t467 + t29*t417 + t83*t446 + t47*t420) + (s_HL_HAA*t704 + t330*t405)*k92
+      + (t705*t88 + t328*t420 + t336*t417 + t702*t83)*k3 - t407*k93;
+  const double t707 = -t405*k93 + (k90*t467 - t705*k3)*t87 + (t83*t701 + t333*t417)*k3 + t419*t329
+      + k92*(t407*t83 + c_HL_HAA*t704) + k95*(t38*t417 + t439*t83);
+  const double t708 = (t146*t433 + s_FR_HAA*t598) + k45*t489;
+  const double t709 = (t708 + t693) + (k49*(t47*t446 + t29*t467) + t569);
+  const double t710 = c_FL_HFE*t634 - s_FL_HFE*t635 - t167*t371 - t163*t373;
+  const double t711 = (t136*t378 + t588*s_FL_HAA) + k32*t495;
+  const double t712 = (c_FL_HAA*t710 - t168*t376) + t711;
+  const double t713 = t640*c_FR_HFE - t641*s_FR_HFE - t174*t426 - t431*t178;
+  const double t714 = -t179*t422 + t713*c_FR_HAA;
+  const double t715 = t709 + t712 + t692 + t714 + t566;
+  const double t716 = (-t713*s_FR_HAA - t179*t433) + t599;
+  const double t717 = t168*t378;
+  const double t718 = t710*s_FL_HAA;
+  const double t719 = t716 + t594 - t717 + t688 + t572 - t718;
+  const double t720 = (-s_FL_HFE*t606 - t202*t371) + (t200*t373 - t603*c_FL_HFE);
+  const double t721 = (s_FR_HFE*t612 + t193*t431) + (-c_FR_HFE*t615 + t192*t426);
+  const double t722 = (k62*t469 + (k108*t439*t38 + t494*k63)) + (k61*t490 + k64*t409);
+  const double t723 = t720 + t721 + t722 + t561 + t661 + t690;
+  const double t724 = t494*k39 + t720 + (t51*t446 + t439*t50 + t494*t38 + t29*t495)*k49;
+  const double t725 = t712 + k49*(t47*t495 + t51*t467);
+  const double t726 = t584 + t718 - t589 - t494*k32 + t717 + k77*(t50*t467 + t494*t47);
+  const double t727 = k46*t422;
+  const double t728 = t597 + k46*(s_FR_HAA*t492 + t433*t67) - t727*t66 + t304*t493
+      + (t439*t66 + t38*t493 + t67*t446 + t29*t492)*k49;
+  const double t729 = k49*(t66*t467 + t47*t493 + t432*t29 + t15*t446) + t663 + k45*t493 + t666;
+  const double t730 = t671 + t432*t305 + t303*t492 + k49*t467*t67 + (t236 + t237)*t422
+      + c_FR_HAA*(t645 + t644 - t646 + t647) + t15*(t727 + k77*t439);
+  const double t731 = t716 + k49*(t47*t490 + t64*t467);
+  const double t732 = t490*k31 + t721 + k49*(t63*t446 + t38*t490 + t439*t64 + t29*t489);
+  const double t733 = t708 + t714 + (t47*t489 + t467*t63)*k49;
+  const double t734 = -s_FL_HAA*t632 + t656*c_HR_HAA + t638*c_FL_HAA - t393*t260 - t267*t405 - t422*t261 - t639*s_HR_HAA
+      - t395*t258 - t263*t378 - s_HL_HAA*t621 + t679 - t268*t376 + t407*t265 + c_FR_HAA*t650 - s_FR_HAA*t667 - t257*t433
+      - t659*c_HL_HAA;
+  const double t735 = t254*t405 + c_HR_HAA*t669 - t395*t222 + t672*s_FR_HAA + t393*t244 + t674*s_HR_HAA + t676*s_FL_HAA
+      - t677*c_FL_HAA - t407*t215 + t722 + c_FR_HAA*t678 + t660 + t233*t378 + t229*t376 + t673*s_HL_HAA + t250*t433
+      - t422*t240 + c_HL_HAA*t670;
+  const double t736 = t272*t422 - t271*t376 + t709 + t395*t270 - c_FR_HAA*t616 + t711 + c_FL_HAA*t607 - t407*t273
+      + c_HL_HAA*t582 - c_HR_HAA*t581;
+  const double t737 = k37*t376;
+  const double t738 = t587 - t53*t737 + t377*t284 + (t378*t54 + t379*s_FL_HAA)*k37
+      + k49*(t53*t439 + t29*t379 + t38*t377 + t54*t446);
+  const double t739 = -t284*t384 + (t224 + t226)*t376 + t675 + (t54*t467 + t47*t379)*k49 + t737*t24 + k32*t379
+      + (-t623 + t622 + t625 + t624)*c_FL_HAA + (t439*t24 + t38*t384)*k77;
+  const double t740 = t627 + t628 + k49*(t24*t446 + t29*t384 + t53*t467 + t47*t377) + t631 + k32*t377;
+  const double t741 = (-2.0*(t5*t524 + t383*t346) + (t345*t364 + t527*t8)*2.0 + t387*t343 + t2*t529)*qd[16]
+      + qd[13]*(t2*t534 + t323*t387 + (t543*t8 + t324*t364)*2.0 - 2.0*(t5*t545 + t383*t327))
+      + (-2.0*(t383*t294 + t5*t548) + t550*t2 + (t551*t8 + t299*t364)*2.0 + t298*t387)*qd[8]
+      - (t319*t387 + t2*t562 + (t8*t570 + t320*t364)*2.0 - 2.0*(t383*t321 + t5*t573))*qd[12]
+      - qd[4]*(-t2*t617 + (t383*t269 + t5*t668 + t364*t255 + t680*t8)*2.0 - t274*t387)
+      - qd[11]*((t383*t314 + t5*t683)*2.0 + t318*t387 + t2*t685 - 2.0*(t686*t8 + t317*t364))
+      - (-2.0*(t5*t689 + t383*t340) + t2*t691 + t341*t387 + (t339*t364 + t8*t694)*2.0)*qd[15]
+      + (-t697*t2 + 2.0*(t8*t699 + t5*t700 + t351*t364 + t354*t383) - t355*t387)*qd[17]
+      - qd[14]*(t2*t703 + (t5*t706 + t707*t8 + t334*t364 + t383*t337)*2.0 + t338*t387)
+      - ((t715*t8 + t191*t364)*2.0 + t208*t387 - 2.0*(t383*t181 + t5*t719) + t723*t2)*qd[3]
+      - (t724*t2 + t280*t387 + (t383*t279 + t278*t364 + t725*t8 + t5*t726)*2.0)*qd[6]
+      + (t2*t728 - 2.0*(t5*t729 + t383*t307) + (t730*t8 + t306*t364)*2.0 + t308*t387)*qd[10]
+      - qd[9]*(-(t5*t731 + t383*t302)*2.0 + t300*t387 + t2*t732 + (t301*t364 + t8*t733)*2.0)
+      + qd[5]*(t275*t387 + (t5*t734 + t276*t364 + t8*t735 + t383*t277)*2.0 + t736*t2)
+      + (t2*t738 + t287*t387 + (t739*t8 + t285*t364)*2.0 - 2.0*(t5*t740 + t383*t282))*qd[7];
+  const double t742 = -qd[4]*(t668*t104 + (t102*t617 + t502*t274)*2.0 - (t506*t255 + t680*t107)*2.0 + t501*t269)
+      - (t545*t104 + t501*t327 + (t543*t107 + t502*t323 + t324*t506 + t102*t534)*2.0)*qd[13]
+      - ((t502*t343 + t107*t527 + t102*t529 + t345*t506)*2.0 + t501*t346 + t104*t524)*qd[16]
+      - (t104*t729 + (t730*t107 + t102*t728 + t308*t502 + t306*t506)*2.0 + t501*t307)*qd[10]
+      + qd[9]*(t104*t731 + t501*t302 + (t506*t301 + t107*t733 + t102*t732 + t300*t502)*2.0)
+      - (t501*t294 + 2.0*(t506*t299 + t107*t551 + t550*t102 + t502*t298) + t548*t104)*qd[8]
+      + (t501*t340 + t104*t689 + 2.0*(t506*t339 + t107*t694 + t102*t691 + t502*t341))*qd[15]
+      + qd[17]*(t354*t501 + t104*t700 + (t102*t697 + t355*t502)*2.0 - (t107*t699 + t351*t506)*2.0)
+      + (t501*t321 + t104*t573 + 2.0*(t320*t506 + t319*t502 + t107*t570 + t102*t562))*qd[12]
+      + (2.0*(t725*t107 + t278*t506 + t502*t280 + t102*t724) - t501*t279 - t726*t104)*qd[6]
+      + (t501*t181 + (t715*t107 + t208*t502 + t723*t102 + t506*t191)*2.0 + t719*t104)*qd[3]
+      - (2.0*(t102*t738 + t107*t739 + t287*t502 + t285*t506) + t104*t740 + t501*t282)*qd[7]
+      - (t104*t683 - (t102*t685 + t318*t502)*2.0 + (t506*t317 + t107*t686)*2.0 + t501*t314)*qd[11]
+      - qd[5]*(-t104*t734 + (t275*t502 + t506*t276 + t107*t735 + t102*t736)*2.0 - t501*t277)
+      + qd[14]*((t502*t338 + t707*t107 + t334*t506 + t102*t703)*2.0 - t104*t706 - t337*t501);
+  const double t743 = -(t113*t527 + (t111*t529 + t510*t343)*2.0 - (t509*t346 + t112*t524)*2.0 + t345*t508)*qd[16]
+      - qd[17]*(-2.0*(t697*t111 + t355*t510) + t351*t508 + t113*t699 + (t354*t509 + t112*t700)*2.0)
+      - qd[8]*(-2.0*(t548*t112 + t509*t294) + t113*t551 + 2.0*(t550*t111 + t510*t298) + t299*t508)
+      + (t113*t570 - 2.0*(t112*t573 + t509*t321) + (t111*t562 + t319*t510)*2.0 + t320*t508)*qd[12]
+      + (2.0*(t111*t703 + t510*t338 + t112*t706 + t337*t509) + t113*t707 + t334*t508)*qd[14]
+      - (-(t509*t282 + t112*t740)*2.0 + (t287*t510 + t111*t738)*2.0 + t113*t739 + t285*t508)*qd[7]
+      + qd[9]*(t301*t508 + t113*t733 - 2.0*(t112*t731 + t509*t302) + (t300*t510 + t111*t732)*2.0)
+      + ((t510*t341 + t111*t691)*2.0 + t113*t694 - (t112*t689 + t509*t340)*2.0 + t339*t508)*qd[15]
+      + qd[6]*(t113*t725 + t278*t508 + (t510*t280 + t724*t111 + t726*t112 + t509*t279)*2.0)
+      + qd[4]*(-2.0*(t111*t617 + t510*t274) + t113*t680 + t508*t255 + 2.0*(t668*t112 + t509*t269))
+      + (-2.0*(t719*t112 + t509*t181) + t113*t715 + t191*t508 + (t723*t111 + t208*t510)*2.0)*qd[3]
+      + (-t113*t686 - t317*t508 + 2.0*(t318*t510 + t685*t111 + t509*t314 + t683*t112))*qd[11]
+      - qd[10]*(-2.0*(t112*t729 + t509*t307) + t730*t113 + t306*t508 + (t308*t510 + t111*t728)*2.0)
+      - qd[13]*((t111*t534 + t510*t323)*2.0 + t324*t508 - 2.0*(t509*t327 + t545*t112) + t543*t113)
+      - qd[5]*(t276*t508 + 2.0*(t736*t111 + t112*t734 + t275*t510 + t509*t277) + t113*t735);
   A[0] = -t2*k0;  // (0, 0)
   A[1] = t5*k1;  // (0, 1)
   A[2] = -k1*t8;  // (0, 2)

@@ -6,7 +6,8 @@
 
 namespace solo12 {
 
-// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
+// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
+// floating base): (v; w) = J qd.
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k0 = -0.16;  // tool.z
   constexpr double k1 = -0.16;  // FL_KFE.origin.z
@@ -348,8 +349,9 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[107] = 0.0;  // (5, 17)
 }
 
-// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of
-// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.
+// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
+// Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
+// beyond it are zero.
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k0 = 0.17499999999999999;  // FL_HAA.origin.y*2
   constexpr double k1 = 0.38919999999999999;  // 2*FL_HAA.origin.x
@@ -4660,181 +4662,178 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1835] = t169;  // HR_FOOT (5, 17)
 }
 
-// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
+// Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
-  constexpr double k0 = 0.059449999999999996;  // tool.y + FL_HFE.origin.y + FL_KFE.origin.y
-  constexpr double k1 = -0.16;  // tool.z
-  constexpr double k2 = -0.16;  // FL_KFE.origin.z
-  constexpr double k3 = -0.059449999999999996;  // -FL_KFE.origin.y - FL_HFE.origin.y - tool.y
-  constexpr double k4 = 0.087499999999999994;  // FL_HAA.origin.y
+  constexpr double k0 = -0.16;  // tool.z
+  constexpr double k1 = -0.16;  // FL_KFE.origin.z
+  constexpr double k2 = 0.059449999999999996;  // tool.y + FL_HFE.origin.y + FL_KFE.origin.y
+  constexpr double k3 = 0.087499999999999994;  // FL_HAA.origin.y
+  constexpr double k4 = -0.059449999999999996;  // -FL_KFE.origin.y - FL_HFE.origin.y - tool.y
   constexpr double k5 = 0.1946;  // FL_HAA.origin.x
   constexpr double k6 = -0.045449999999999997;  // -FL_KFE.origin.y - tool.y
   constexpr double k7 = 0.045449999999999997;  // tool.y + FL_KFE.origin.y
   constexpr double k8 = -0.32000000000000001;  // tool.z*2
   constexpr double k9 = 0.0080000000000000002;  // tool.y
   constexpr double k10 = -0.32000000000000001;  // 2*tool.z
-  const auto [s_FL_HAA, c_FL_HAA] = sin_cos(q[7]);
   const auto [s_FL_KFE, c_FL_KFE] = sin_cos(q[9]);
   const auto [s_FL_HFE, c_FL_HFE] = sin_cos(q[8]);
+  const auto [s_FL_HAA, c_FL_HAA] = sin_cos(q[7]);
   const double t0 = (-qd[5]*q[3] + qd[4]*q[6] + q[5]*qd[3])*0.5;
   const double t1 = 4.0*q[4]*t0;
   const double t2 = (qd[5]*q[6] + qd[4]*q[3] - qd[3]*q[4])*0.5;
   const double t3 = 4.0*q[5]*t2;
   const double t4 = t1 + t3;
   const double t5 = -t4;
-  const double t6 = -2.0*q[6];
-  const double t7 = 0.5*(qd[3]*q[3] + qd[5]*q[5] + qd[4]*q[4]);
-  const double t8 = t7*2.0;
-  const double t9 = (-q[5]*qd[4] + qd[5]*q[4] + q[6]*qd[3])*0.5;
-  const double t10 = q[4]*t9;
-  const double t11 = q[3]*t0;
-  const double t12 = (t10 + t11)*2.0;
-  const double t13 = t2*t6 + q[5]*t8 + t12;
-  const double t14 = q[5]*t9 + t2*q[3];
-  const double t15 = t14*2.0;
-  const double t16 = -2.0*t7;
-  const double t17 = q[6]*2.0;
-  const double t18 = t15 + q[4]*t16 + t17*t0;
-  const double t19 = -q[5]*t7 + t2*q[6];
-  const double t20 = -t11 - t10 + t19;
+  const double t6 = -0.5*(qd[3]*q[3] + qd[5]*q[5] + qd[4]*q[4]);
+  const double t7 = q[5]*t6 + t2*q[6];
+  const double t8 = (-q[5]*qd[4] + qd[5]*q[4] + q[6]*qd[3])*0.5;
+  const double t9 = q[4]*t8;
+  const double t10 = q[3]*t0;
+  const double t11 = (t9 + t10)*2.0;
+  const double t12 = -2.0*t7 + t11;
+  const double t13 = q[4]*t6;
+  const double t14 = q[6]*t0;
+  const double t15 = t13 + t14;
+  const double t16 = q[5]*t8 + t2*q[3];
+  const double t17 = t16*2.0;
+  const double t18 = t15*2.0 + t17;
+  const double t19 = t16 + t13 + t14;
+  const double t20 = 2.0*t19;
   const double t21 = s_FL_KFE*s_FL_HFE;
   const double t22 = c_FL_HFE*c_FL_KFE;
-  const double t23 = -k1*c_FL_HAA*(t21 - t22);
-  const double t24 = k2*c_FL_HFE;
-  const double t25 = t23 + t24*c_FL_HAA;
-  const double t26 = k0*s_FL_HAA + t25;
-  const double t27 = q[5]*q[6];
-  const double t28 = q[4]*q[3];
-  const double t29 = t27 - t28;
-  const double t30 = c_FL_HAA*qd[6];
-  const double t31 = qd[7]*s_FL_HFE;
-  const double t32 = qd[6]*s_FL_HAA;
-  const double t33 = -t21 + t22;
-  const double t34 = c_FL_KFE*t31;
-  const double t35 = c_FL_KFE*qd[8];
-  const double t36 = s_FL_HFE*t35;
-  const double t37 = s_FL_KFE*qd[8];
-  const double t38 = t37*c_FL_HFE;
-  const double t39 = c_FL_HFE*qd[7];
-  const double t40 = t39*s_FL_KFE;
-  const double t41 = -k1*(t33*t32 + (t34 + t36 + t38 + t40)*c_FL_HAA);
-  const double t42 = -(c_FL_HAA*t31 + c_FL_HFE*t32)*k2 + t41;
-  const double t43 = t30*k0 + t42;
-  const double t44 = -k2*c_FL_HFE;
-  const double t45 = -k1*(s_FL_HAA*(-t40 - t34 - t36 - t38) + t30*t33);
-  const double t46 = (t44*t30 + k2*t31*s_FL_HAA) + t45;
-  const double t47 = t46 + k3*t32;
-  const double t48 = q[5]*q[3];
-  const double t49 = q[6]*q[4];
-  const double t50 = t48 + t49;
-  const double t51 = (t20*t26 + t29*t43)*2.0 + t47*t50*2.0;
-  const double t52 = q[6]*t0;
-  const double t53 = t7*q[4];
-  const double t54 = t14 + t52 - t53;
-  const double t55 = t54*2.0;
-  const double t56 = -k1*t33*s_FL_HAA;
-  const double t57 = t56 + t44*s_FL_HAA;
-  const double t58 = c_FL_HAA*k0;
-  const double t59 = t57 + t58 + k4;
-  const double t60 = t51 + t55*t59;
-  const double t61 = c_FL_KFE*s_FL_HFE + c_FL_HFE*s_FL_KFE;
-  const double t62 = k1*t61;
-  const double t63 = k2*s_FL_HFE;
-  const double t64 = k5 + t62 + t63;
-  const double t65 = -t37*s_FL_HFE + t39*c_FL_KFE - s_FL_KFE*t31 + c_FL_HFE*t35;
-  const double t66 = k1*t65 + t24*qd[7];
-  const double t67 = q[5]*q[5]*2.0;
-  const double t68 = -1.0 + q[4]*q[4]*2.0;
-  const double t69 = t67 + t68;
-  const double t70 = t26*t4 + (t54*t64 + t66*t50)*2.0 + t69*t43;
-  const double t71 = (t20*t64 + t66*t29)*2.0 - t69*t47 - t59*t4;
-  const double t72 = t57 + t58;
-  const double t73 = t55*t72 + t51;
-  const double t74 = t50*t32;
-  const double t75 = t62 + t63;
-  const double t76 = t20*s_FL_HAA + t54*c_FL_HAA + t29*t30;
-  const double t77 = t29*s_FL_HAA + c_FL_HAA*t50;
-  const double t78 = t57 + k7*c_FL_HAA;
-  const double t79 = t25 + k7*s_FL_HAA;
-  const double t80 = s_FL_HAA*(k6*t32 + t46) + t30*t78 + t79*t32 - c_FL_HAA*(k7*t30 + t42);
-  const double t81 = t78*s_FL_HAA - c_FL_HAA*t79;
-  const double t82 = -t74*2.0*t75 + 2.0*(t76*t75 + t66*t77) - t80*t69 - t81*t4;
-  const double t83 = t56 + c_FL_HAA*k9;
-  const double t84 = s_FL_HAA*k9 + t23;
-  const double t85 = -c_FL_HAA*(t30*k9 + t41) + t30*t83 + (-k9*t32 + t45)*s_FL_HAA + t84*t32;
-  const double t86 = s_FL_HAA*t83 - c_FL_HAA*t84;
-  const double t87 = -t74*k8*t61 - t85*t69 + k8*(t77*t65 + t76*t61) - t86*t4;
-  const double t88 = t12 + t17*t2 + q[5]*t16;
-  const double t89 = 4.0*q[3]*t9;
-  const double t90 = t3 + t89;
-  const double t91 = -t90;
-  const double t92 = q[5]*t0;
-  const double t93 = t2*q[4];
-  const double t94 = t92 + t93;
-  const double t95 = t17*t9 + q[3]*t16;
-  const double t96 = -t94*2.0 + t95;
-  const double t97 = -t96;
-  const double t98 = q[6]*q[3];
-  const double t99 = q[5]*q[4];
-  const double t100 = t98 - t99;
-  const double t101 = -2.0*t100;
-  const double t102 = q[3]*q[3]*2.0;
-  const double t103 = t67 - 1.0 + t102;
-  const double t104 = t101*t47 + (t90*t26 + t43*t103);
-  const double t105 = q[6]*t9 - t7*q[3];
-  const double t106 = t105 - t93 - t92;
-  const double t107 = -t106*2.0;
-  const double t108 = t104 + t107*t59;
-  const double t109 = t10 + t19 + t11;
-  const double t110 = t27 + t28;
-  const double t111 = (t109*t26 + t106*t64 + t66*t100 + t110*t43)*2.0;
-  const double t112 = t90*t64 + (t110*t47 + t109*t59)*2.0 + t66*t103;
-  const double t113 = t72*t107 + t104;
-  const double t114 = t90*s_FL_HAA;
-  const double t115 = t100*t32;
-  const double t116 = t30*t103;
-  const double t117 = t66*(t103*s_FL_HAA + t101*c_FL_HAA) + t75*(t114 + c_FL_HAA*t107 + t115*2.0 + t116)
-      + (t110*t80 + t109*t81)*2.0;
-  const double t118 = -c_FL_HAA*k10;
-  const double t119 = t65*(k1*t103*s_FL_HAA + t100*t118) + (t109*t86 + t85*t110)*2.0
-      + (t106*t118 + k1*(t114 + t116) + t115*k10)*t61;
-  const double t120 = t8*q[4] + t15 + t6*t0;
-  const double t121 = t95 + t94*2.0;
-  const double t122 = t1 + t89;
-  const double t123 = -t122;
-  const double t124 = t98 + t99;
-  const double t125 = t105 + t92 + t93;
-  const double t126 = t102 + t68;
-  const double t127 = (t43*t124 + t26*t125)*2.0 + t126*t47;
-  const double t128 = t122*t59 + t127;
-  const double t129 = t48 - t49;
-  const double t130 = t53 - t52 + t14;
-  const double t131 = t66*t126 + t122*t64 + 2.0*(t43*t129 + t26*t130);
-  const double t132 = -2.0*(t125*t64 + t66*t124) + (t130*t59 + t129*t47)*2.0;
-  const double t133 = t127 + t72*t122;
-  const double t134 = t124*s_FL_HAA;
-  const double t135 = t30*t124 + t125*s_FL_HAA;
-  const double t136 = t66*(t126*c_FL_HAA + t134*2.0) + (-t126*t32 + t135*2.0 + c_FL_HAA*t122)*t75
-      - 2.0*(t80*t129 + t81*t130);
-  const double t137 = k1*c_FL_HAA;
-  const double t138 = t65*(k8*t134 + t126*t137) - 2.0*(t85*t129 + t86*t130) + (t135*k8 - t126*k1*t32 + t137*t122)*t61;
-  const double t139 = c_FL_HAA*2.0;
-  const double t140 = t20*t139 - 2.0*(t29*t32 + t54*s_FL_HAA + t30*t50);
-  const double t141 = -t140;
-  const double t142 = 2.0*(t106*s_FL_HAA + t30*t100) + t90*c_FL_HAA - t103*t32;
-  const double t143 = -t142;
-  const double t144 = t125*t139 - t122*s_FL_HAA - 2.0*t124*t32 - t126*t30;
-  const double t145 = -qd[7] - qd[8];
-  const double t146 = qd[3] + qd[6];
+  const double t23 = -t21 + t22;
+  const double t24 = -k0*t23*s_FL_HAA;
+  const double t25 = -k1*c_FL_HFE;
+  const double t26 = t24 + t25*s_FL_HAA;
+  const double t27 = c_FL_HAA*k2;
+  const double t28 = t26 + t27 + k3;
+  const double t29 = q[5]*q[6];
+  const double t30 = q[4]*q[3];
+  const double t31 = t29 - t30;
+  const double t32 = c_FL_HAA*qd[6];
+  const double t33 = qd[7]*s_FL_HFE;
+  const double t34 = qd[6]*s_FL_HAA;
+  const double t35 = c_FL_KFE*t33;
+  const double t36 = c_FL_KFE*qd[8];
+  const double t37 = s_FL_HFE*t36;
+  const double t38 = s_FL_KFE*qd[8];
+  const double t39 = t38*c_FL_HFE;
+  const double t40 = c_FL_HFE*qd[7];
+  const double t41 = t40*s_FL_KFE;
+  const double t42 = -k0*(t23*t34 + (t35 + t37 + t39 + t41)*c_FL_HAA);
+  const double t43 = -(c_FL_HAA*t33 + c_FL_HFE*t34)*k1 + t42;
+  const double t44 = t32*k2 + t43;
+  const double t45 = -t10 + t7 - t9;
+  const double t46 = -k0*c_FL_HAA*(t21 - t22);
+  const double t47 = k1*c_FL_HFE;
+  const double t48 = t46 + t47*c_FL_HAA;
+  const double t49 = k2*s_FL_HAA + t48;
+  const double t50 = -k0*(s_FL_HAA*(-t41 - t35 - t37 - t39) + t32*t23);
+  const double t51 = (t25*t32 + k1*t33*s_FL_HAA) + t50;
+  const double t52 = t51 + k4*t34;
+  const double t53 = q[5]*q[3];
+  const double t54 = q[6]*q[4];
+  const double t55 = t53 + t54;
+  const double t56 = (t31*t44 + t45*t49)*2.0 + t52*t55*2.0;
+  const double t57 = t20*t28 + t56;
+  const double t58 = q[5]*q[5]*2.0;
+  const double t59 = -1.0 + q[4]*q[4]*2.0;
+  const double t60 = t58 + t59;
+  const double t61 = -t38*s_FL_HFE + t40*c_FL_KFE - s_FL_KFE*t33 + c_FL_HFE*t36;
+  const double t62 = k0*t61 + t47*qd[7];
+  const double t63 = c_FL_KFE*s_FL_HFE + c_FL_HFE*s_FL_KFE;
+  const double t64 = k0*t63;
+  const double t65 = k1*s_FL_HFE;
+  const double t66 = k5 + t64 + t65;
+  const double t67 = t49*t4 + t60*t44 + (t62*t55 + t66*t19)*2.0;
+  const double t68 = (t45*t66 + t62*t31)*2.0 - t60*t52 - t28*t4;
+  const double t69 = t26 + t27;
+  const double t70 = t20*t69 + t56;
+  const double t71 = t55*t34;
+  const double t72 = t64 + t65;
+  const double t73 = t26 + k7*c_FL_HAA;
+  const double t74 = t48 + k7*s_FL_HAA;
+  const double t75 = s_FL_HAA*(k6*t34 + t51) + t32*t73 + t74*t34 - c_FL_HAA*(k7*t32 + t43);
+  const double t76 = t73*s_FL_HAA - c_FL_HAA*t74;
+  const double t77 = t45*s_FL_HAA + t31*t32 + c_FL_HAA*t19;
+  const double t78 = t31*s_FL_HAA + c_FL_HAA*t55;
+  const double t79 = -t71*2.0*t72 - t75*t60 - t76*t4 + (t77*t72 + t62*t78)*2.0;
+  const double t80 = t24 + c_FL_HAA*k9;
+  const double t81 = s_FL_HAA*k9 + t46;
+  const double t82 = -c_FL_HAA*(t32*k9 + t42) + t32*t80 + (-k9*t34 + t50)*s_FL_HAA + t81*t34;
+  const double t83 = s_FL_HAA*t80 - c_FL_HAA*t81;
+  const double t84 = -t71*k8*t63 - t82*t60 - t83*t4 + k8*(t78*t61 + t77*t63);
+  const double t85 = t11 + t7*2.0;
+  const double t86 = 4.0*q[3]*t8;
+  const double t87 = t3 + t86;
+  const double t88 = -t87;
+  const double t89 = q[5]*t0;
+  const double t90 = t2*q[4];
+  const double t91 = t89 + t90;
+  const double t92 = q[6]*t8 + q[3]*t6;
+  const double t93 = 2.0*t92;
+  const double t94 = -t91*2.0 + t93;
+  const double t95 = -t94;
+  const double t96 = q[6]*q[3];
+  const double t97 = q[5]*q[4];
+  const double t98 = t96 - t97;
+  const double t99 = -2.0*t98;
+  const double t100 = q[3]*q[3]*2.0;
+  const double t101 = t58 - 1.0 + t100;
+  const double t102 = t99*t52 + (t87*t49 + t44*t101);
+  const double t103 = -t90 - t89 + t92;
+  const double t104 = -2.0*t103;
+  const double t105 = t102 + t28*t104;
+  const double t106 = t29 + t30;
+  const double t107 = t9 + t7 + t10;
+  const double t108 = 2.0*(t103*t66 + t62*t98 + t106*t44 + t107*t49);
+  const double t109 = t87*t66 + (t106*t52 + t107*t28)*2.0 + t62*t101;
+  const double t110 = t102 + t69*t104;
+  const double t111 = t87*s_FL_HAA;
+  const double t112 = t98*t34;
+  const double t113 = t32*t101;
+  const double t114 = t62*(t101*s_FL_HAA + t99*c_FL_HAA) + (t111 + t112*2.0 + t113 + c_FL_HAA*t104)*t72
+      + (t106*t75 + t107*t76)*2.0;
+  const double t115 = -c_FL_HAA*k10;
+  const double t116 = t61*(k0*t101*s_FL_HAA + t98*t115) + (k0*(t111 + t113) + t112*k10 + t103*t115)*t63
+      + (t107*t83 + t82*t106)*2.0;
+  const double t117 = -2.0*t15 + t17;
+  const double t118 = t93 + t91*2.0;
+  const double t119 = t1 + t86;
+  const double t120 = -t119;
+  const double t121 = t96 + t97;
+  const double t122 = t89 + t90 + t92;
+  const double t123 = t100 + t59;
+  const double t124 = (t44*t121 + t122*t49)*2.0 + t123*t52;
+  const double t125 = t119*t28 + t124;
+  const double t126 = -t13 - t14 + t16;
+  const double t127 = t53 - t54;
+  const double t128 = t62*t123 + (t126*t49 + t44*t127)*2.0 + t119*t66;
+  const double t129 = (t127*t52 + t126*t28)*2.0 - (t122*t66 + t62*t121)*2.0;
+  const double t130 = t124 + t69*t119;
+  const double t131 = t121*s_FL_HAA;
+  const double t132 = t32*t121 + t122*s_FL_HAA;
+  const double t133 = t62*(t123*c_FL_HAA + t131*2.0) + (-t123*t34 + t132*2.0 + c_FL_HAA*t119)*t72
+      - (t126*t76 + t75*t127)*2.0;
+  const double t134 = k0*c_FL_HAA;
+  const double t135 = (k8*t132 - t123*k0*t34 + t134*t119)*t63 + t61*(k8*t131 + t123*t134) - 2.0*(t82*t127 + t83*t126);
+  const double t136 = c_FL_HAA*2.0;
+  const double t137 = -(t31*t34 + t32*t55 + s_FL_HAA*t19)*2.0 + t45*t136;
+  const double t138 = -t137;
+  const double t139 = 2.0*(t32*t98 + t103*s_FL_HAA) + t87*c_FL_HAA - t101*t34;
+  const double t140 = -t139;
+  const double t141 = t122*t136 - t119*s_FL_HAA - 2.0*t121*t34 - t123*t32;
+  const double t142 = -qd[7] - qd[8];
+  const double t143 = qd[3] + qd[6];
   Jd[0] = t5;  // (0, 0)
-  Jd[1] = t13;  // (0, 1)
+  Jd[1] = t12;  // (0, 1)
   Jd[2] = t18;  // (0, 2)
-  Jd[3] = t60;  // (0, 3)
-  Jd[4] = -t70;  // (0, 4)
-  Jd[5] = -t71;  // (0, 5)
-  Jd[6] = t73;  // (0, 6)
-  Jd[7] = -t82;  // (0, 7)
-  Jd[8] = -t87;  // (0, 8)
+  Jd[3] = t57;  // (0, 3)
+  Jd[4] = -t67;  // (0, 4)
+  Jd[5] = -t68;  // (0, 5)
+  Jd[6] = t70;  // (0, 6)
+  Jd[7] = -t79;  // (0, 7)
+  Jd[8] = -t84;  // (0, 8)
   Jd[9] = 0.0;  // (0, 9)
   Jd[10] = 0.0;  // (0, 10)
   Jd[11] = 0.0;  // (0, 11)
@@ -4844,15 +4843,15 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[15] = 0.0;  // (0, 15)
   Jd[16] = 0.0;  // (0, 16)
   Jd[17] = 0.0;  // (0, 17)
-  Jd[18] = t88;  // (1, 0)
-  Jd[19] = t91;  // (1, 1)
-  Jd[20] = t97;  // (1, 2)
-  Jd[21] = t108;  // (1, 3)
-  Jd[22] = t111;  // (1, 4)
-  Jd[23] = -t112;  // (1, 5)
-  Jd[24] = t113;  // (1, 6)
-  Jd[25] = -t117;  // (1, 7)
-  Jd[26] = -t119;  // (1, 8)
+  Jd[18] = t85;  // (1, 0)
+  Jd[19] = t88;  // (1, 1)
+  Jd[20] = t95;  // (1, 2)
+  Jd[21] = t105;  // (1, 3)
+  Jd[22] = t108;  // (1, 4)
+  Jd[23] = -t109;  // (1, 5)
+  Jd[24] = t110;  // (1, 6)
+  Jd[25] = -t114;  // (1, 7)
+  Jd[26] = -t116;  // (1, 8)
   Jd[27] = 0.0;  // (1, 9)
   Jd[28] = 0.0;  // (1, 10)
   Jd[29] = 0.0;  // (1, 11)
@@ -4862,15 +4861,15 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[33] = 0.0;  // (1, 15)
   Jd[34] = 0.0;  // (1, 16)
   Jd[35] = 0.0;  // (1, 17)
-  Jd[36] = t120;  // (2, 0)
-  Jd[37] = t121;  // (2, 1)
-  Jd[38] = t123;  // (2, 2)
-  Jd[39] = -t128;  // (2, 3)
-  Jd[40] = t131;  // (2, 4)
-  Jd[41] = -t132;  // (2, 5)
-  Jd[42] = -t133;  // (2, 6)
-  Jd[43] = t136;  // (2, 7)
-  Jd[44] = t138;  // (2, 8)
+  Jd[36] = t117;  // (2, 0)
+  Jd[37] = t118;  // (2, 1)
+  Jd[38] = t120;  // (2, 2)
+  Jd[39] = -t125;  // (2, 3)
+  Jd[40] = t128;  // (2, 4)
+  Jd[41] = -t129;  // (2, 5)
+  Jd[42] = -t130;  // (2, 6)
+  Jd[43] = t133;  // (2, 7)
+  Jd[44] = t135;  // (2, 8)
   Jd[45] = 0.0;  // (2, 9)
   Jd[46] = 0.0;  // (2, 10)
   Jd[47] = 0.0;  // (2, 11)
@@ -4884,11 +4883,11 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[55] = 0.0;  // (3, 1)
   Jd[56] = 0.0;  // (3, 2)
   Jd[57] = t5;  // (3, 3)
-  Jd[58] = t13;  // (3, 4)
+  Jd[58] = t12;  // (3, 4)
   Jd[59] = t18;  // (3, 5)
   Jd[60] = t5;  // (3, 6)
-  Jd[61] = t141;  // (3, 7)
-  Jd[62] = t141;  // (3, 8)
+  Jd[61] = t138;  // (3, 7)
+  Jd[62] = t138;  // (3, 8)
   Jd[63] = 0.0;  // (3, 9)
   Jd[64] = 0.0;  // (3, 10)
   Jd[65] = 0.0;  // (3, 11)
@@ -4901,12 +4900,12 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[72] = 0.0;  // (4, 0)
   Jd[73] = 0.0;  // (4, 1)
   Jd[74] = 0.0;  // (4, 2)
-  Jd[75] = t88;  // (4, 3)
-  Jd[76] = t91;  // (4, 4)
-  Jd[77] = t97;  // (4, 5)
-  Jd[78] = t88;  // (4, 6)
-  Jd[79] = t143;  // (4, 7)
-  Jd[80] = t143;  // (4, 8)
+  Jd[75] = t85;  // (4, 3)
+  Jd[76] = t88;  // (4, 4)
+  Jd[77] = t95;  // (4, 5)
+  Jd[78] = t85;  // (4, 6)
+  Jd[79] = t140;  // (4, 7)
+  Jd[80] = t140;  // (4, 8)
   Jd[81] = 0.0;  // (4, 9)
   Jd[82] = 0.0;  // (4, 10)
   Jd[83] = 0.0;  // (4, 11)
@@ -4919,12 +4918,12 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[90] = 0.0;  // (5, 0)
   Jd[91] = 0.0;  // (5, 1)
   Jd[92] = 0.0;  // (5, 2)
-  Jd[93] = t120;  // (5, 3)
-  Jd[94] = t121;  // (5, 4)
-  Jd[95] = t123;  // (5, 5)
-  Jd[96] = t120;  // (5, 6)
-  Jd[97] = t144;  // (5, 7)
-  Jd[98] = t144;  // (5, 8)
+  Jd[93] = t117;  // (5, 3)
+  Jd[94] = t118;  // (5, 4)
+  Jd[95] = t120;  // (5, 5)
+  Jd[96] = t117;  // (5, 6)
+  Jd[97] = t141;  // (5, 7)
+  Jd[98] = t141;  // (5, 8)
   Jd[99] = 0.0;  // (5, 9)
   Jd[100] = 0.0;  // (5, 10)
   Jd[101] = 0.0;  // (5, 11)
@@ -4934,15 +4933,838 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[105] = 0.0;  // (5, 15)
   Jd[106] = 0.0;  // (5, 16)
   Jd[107] = 0.0;  // (5, 17)
-  Jdqd[0] = -qd[0]*t4 - t87*qd[8] + qd[6]*t73 + qd[1]*t13 + t60*qd[3] - qd[7]*t82 - qd[5]*t71 - t70*qd[4]
-      + t18*qd[2];  // v_x
-  Jdqd[1] = -qd[5]*t112 + qd[4]*t111 - t96*qd[2] - qd[7]*t117 + qd[3]*t108 + t113*qd[6] + t88*qd[0] - qd[1]*t90
-      - t119*qd[8];  // v_y
-  Jdqd[2] = -qd[5]*t132 + qd[4]*t131 + qd[0]*t120 - t133*qd[6] + qd[7]*t136 + t138*qd[8] - t128*qd[3] - qd[2]*t122
-      + qd[1]*t121;  // v_z
-  Jdqd[3] = qd[4]*t13 + t145*t140 + qd[5]*t18 + (-qd[3] - qd[6])*t4;  // w_x
-  Jdqd[4] = t88*t146 + t145*t142 - t90*qd[4] - qd[5]*t96;  // w_y
-  Jdqd[5] = t146*t120 - qd[5]*t122 + t121*qd[4] + t144*(qd[7] + qd[8]);  // w_z
+  Jdqd[0] = -qd[0]*t4 + t57*qd[3] - t79*qd[7] + qd[6]*t70 + qd[1]*t12 + t18*qd[2] - qd[5]*t68 - qd[4]*t67
+      - t84*qd[8];  // v_x
+  Jdqd[1] = -t116*qd[8] - qd[5]*t109 - qd[2]*t94 + qd[3]*t105 + qd[4]*t108 + qd[0]*t85 - qd[1]*t87 - t114*qd[7]
+      + t110*qd[6];  // v_y
+  Jdqd[2] = qd[1]*t118 - qd[5]*t129 - qd[6]*t130 + qd[7]*t133 - t125*qd[3] + qd[4]*t128 + t135*qd[8] + qd[0]*t117
+      - qd[2]*t119;  // v_z
+  Jdqd[3] = t142*t137 + qd[5]*t18 + (-qd[3] - qd[6])*t4 + qd[4]*t12;  // w_x
+  Jdqd[4] = t143*t85 - qd[5]*t94 - t87*qd[4] + t142*t139;  // w_y
+  Jdqd[5] = -qd[5]*t119 + qd[4]*t118 + t141*(qd[7] + qd[8]) + t143*t117;  // w_z
+}
+
+// Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
+// axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
+// J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
+void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexcept {
+  constexpr double k0 = 0.087499999999999994;  // FL_HAA.origin.y
+  constexpr double k1 = 0.38919999999999999;  // 2*FL_HAA.origin.x
+  constexpr double k2 = 0.17499999999999999;  // FL_HAA.origin.y*2
+  constexpr double k3 = 0.17499999999999999;  // 2*FL_HAA.origin.y
+  constexpr double k4 = 0.1946;  // FL_HAA.origin.x
+  constexpr double k5 = 0.38919999999999999;  // FL_HAA.origin.x*2
+  constexpr double k6 = 0.028000000000000001;  // FL_HFE.origin.y*2
+  constexpr double k7 = 0.014;  // FL_HFE.origin.y
+  constexpr double k8 = -0.051449999999999996;  // -FL_KFE.origin.y - FL_HFE.origin.y
+  constexpr double k9 = -0.16;  // FL_KFE.origin.z
+  constexpr double k10 = 0.051449999999999996;  // FL_HFE.origin.y + FL_KFE.origin.y
+  constexpr double k11 = 0.037449999999999997;  // FL_KFE.origin.y
+  constexpr double k12 = -0.32000000000000001;  // FL_KFE.origin.z*2
+  constexpr double k13 = -0.087499999999999994;  // FR_HAA.origin.y
+  constexpr double k14 = 0.38919999999999999;  // FR_HAA.origin.x*2
+  constexpr double k15 = -0.17499999999999999;  // FR_HAA.origin.y*2
+  constexpr double k16 = 0.38919999999999999;  // 2*FR_HAA.origin.x
+  constexpr double k17 = 0.1946;  // FR_HAA.origin.x
+  constexpr double k18 = -0.17499999999999999;  // 2*FR_HAA.origin.y
+  constexpr double k19 = -0.014;  // FR_HFE.origin.y
+  constexpr double k20 = -0.028000000000000001;  // FR_HFE.origin.y*2
+  constexpr double k21 = -0.028000000000000001;  // 2*FR_HFE.origin.y
+  constexpr double k22 = -0.051449999999999996;  // FR_KFE.origin.y + FR_HFE.origin.y
+  constexpr double k23 = -0.16;  // FR_KFE.origin.z
+  constexpr double k24 = 0.051449999999999996;  // -FR_HFE.origin.y - FR_KFE.origin.y
+  constexpr double k25 = -0.32000000000000001;  // FR_KFE.origin.z*2
+  constexpr double k26 = -0.037449999999999997;  // FR_KFE.origin.y
+  constexpr double k27 = -0.38919999999999999;  // 2*HL_HAA.origin.x
+  constexpr double k28 = 0.17499999999999999;  // HL_HAA.origin.y*2
+  constexpr double k29 = 0.087499999999999994;  // HL_HAA.origin.y
+  constexpr double k30 = -0.38919999999999999;  // HL_HAA.origin.x*2
+  constexpr double k31 = -0.1946;  // HL_HAA.origin.x
+  constexpr double k32 = 0.17499999999999999;  // 2*HL_HAA.origin.y
+  constexpr double k33 = 0.014;  // HL_HFE.origin.y
+  constexpr double k34 = 0.028000000000000001;  // HL_HFE.origin.y*2
+  constexpr double k35 = 0.028000000000000001;  // 2*HL_HFE.origin.y
+  constexpr double k36 = -0.16;  // HL_KFE.origin.z
+  constexpr double k37 = 0.037449999999999997;  // HL_KFE.origin.y
+  constexpr double k38 = -0.32000000000000001;  // HL_KFE.origin.z*2
+  constexpr double k39 = 0.051449999999999996;  // HL_HFE.origin.y + HL_KFE.origin.y
+  constexpr double k40 = -0.051449999999999996;  // -HL_KFE.origin.y - HL_HFE.origin.y
+  constexpr double k41 = -0.32000000000000001;  // 2*HL_KFE.origin.z
+  constexpr double k42 = -0.087499999999999994;  // HR_HAA.origin.y
+  constexpr double k43 = -0.38919999999999999;  // 2*HR_HAA.origin.x
+  constexpr double k44 = -0.17499999999999999;  // HR_HAA.origin.y*2
+  constexpr double k45 = -0.1946;  // HR_HAA.origin.x
+  constexpr double k46 = -0.17499999999999999;  // 2*HR_HAA.origin.y
+  constexpr double k47 = -0.38919999999999999;  // HR_HAA.origin.x*2
+  constexpr double k48 = -0.014;  // HR_HFE.origin.y
+  constexpr double k49 = -0.028000000000000001;  // HR_HFE.origin.y*2
+  constexpr double k50 = -0.16;  // HR_KFE.origin.z
+  constexpr double k51 = 0.051449999999999996;  // -HR_HFE.origin.y - HR_KFE.origin.y
+  constexpr double k52 = -0.051449999999999996;  // HR_KFE.origin.y + HR_HFE.origin.y
+  constexpr double k53 = -0.32000000000000001;  // HR_KFE.origin.z*2
+  constexpr double k54 = -0.037449999999999997;  // HR_KFE.origin.y
+  constexpr double k55 = -0.16;  // tool.z
+  constexpr double k56 = 0.045449999999999997;  // tool.y + FL_KFE.origin.y
+  constexpr double k57 = -0.045449999999999997;  // -FL_KFE.origin.y - tool.y
+  constexpr double k58 = 0.059449999999999996;  // tool.y + FL_HFE.origin.y + FL_KFE.origin.y
+  constexpr double k59 = -0.059449999999999996;  // -FL_KFE.origin.y - FL_HFE.origin.y - tool.y
+  constexpr double k60 = -0.32000000000000001;  // tool.z*2
+  constexpr double k61 = 0.0080000000000000002;  // tool.y
+  constexpr double k62 = -0.32000000000000001;  // 2*tool.z
+  constexpr double k63 = -0.16;  // FR_FOOT.z
+  constexpr double k64 = -0.059449999999999996;  // FR_KFE.origin.y + FR_HFE.origin.y + FR_FOOT.y
+  constexpr double k65 = 0.059449999999999996;  // -FR_FOOT.y - FR_HFE.origin.y - FR_KFE.origin.y
+  constexpr double k66 = -0.045449999999999997;  // FR_KFE.origin.y + FR_FOOT.y
+  constexpr double k67 = 0.045449999999999997;  // -FR_FOOT.y - FR_KFE.origin.y
+  constexpr double k68 = -0.32000000000000001;  // FR_FOOT.z*2
+  constexpr double k69 = -0.0080000000000000002;  // FR_FOOT.y
+  constexpr double k70 = -0.32000000000000001;  // HL_FOOT.z*2
+  constexpr double k71 = 0.0080000000000000002;  // HL_FOOT.y
+  constexpr double k72 = -0.16;  // HL_FOOT.z
+  constexpr double k73 = -0.059449999999999996;  // -HL_KFE.origin.y - HL_HFE.origin.y - HL_FOOT.y
+  constexpr double k74 = 0.059449999999999996;  // HL_FOOT.y + HL_HFE.origin.y + HL_KFE.origin.y
+  constexpr double k75 = 0.045449999999999997;  // HL_FOOT.y + HL_KFE.origin.y
+  constexpr double k76 = -0.045449999999999997;  // -HL_KFE.origin.y - HL_FOOT.y
+  constexpr double k77 = -0.32000000000000001;  // HR_FOOT.z*2
+  constexpr double k78 = -0.16;  // HR_FOOT.z
+  constexpr double k79 = -0.0080000000000000002;  // HR_FOOT.y
+  constexpr double k80 = 0.059449999999999996;  // -HR_FOOT.y - HR_HFE.origin.y - HR_KFE.origin.y
+  constexpr double k81 = -0.059449999999999996;  // HR_KFE.origin.y + HR_HFE.origin.y + HR_FOOT.y
+  constexpr double k82 = -0.045449999999999997;  // HR_KFE.origin.y + HR_FOOT.y
+  constexpr double k83 = 0.045449999999999997;  // -HR_FOOT.y - HR_KFE.origin.y
+  const auto [s_FL_HAA, c_FL_HAA] = sin_cos(q[7]);
+  const auto [s_FL_HFE, c_FL_HFE] = sin_cos(q[8]);
+  const auto [s_FR_HAA, c_FR_HAA] = sin_cos(q[10]);
+  const auto [s_FR_HFE, c_FR_HFE] = sin_cos(q[11]);
+  const auto [s_HL_HAA, c_HL_HAA] = sin_cos(q[13]);
+  const auto [s_HL_HFE, c_HL_HFE] = sin_cos(q[14]);
+  const auto [s_HR_HAA, c_HR_HAA] = sin_cos(q[16]);
+  const auto [s_HR_HFE, c_HR_HFE] = sin_cos(q[17]);
+  const auto [s_FL_KFE, c_FL_KFE] = sin_cos(q[9]);
+  const auto [s_FR_KFE, c_FR_KFE] = sin_cos(q[12]);
+  const auto [s_HL_KFE, c_HL_KFE] = sin_cos(q[15]);
+  const auto [s_HR_KFE, c_HR_KFE] = sin_cos(q[18]);
+  const double t0 = (-qd[5]*q[3] + qd[4]*q[6] + q[5]*qd[3])*0.5;
+  const double t1 = 4.0*q[4]*t0;
+  const double t2 = (qd[5]*q[6] + qd[4]*q[3] - qd[3]*q[4])*0.5;
+  const double t3 = 4.0*q[5]*t2;
+  const double t4 = t1 + t3;
+  const double t5 = q[3]*t0;
+  const double t6 = -0.5*(qd[3]*q[3] + qd[5]*q[5] + qd[4]*q[4]);
+  const double t7 = q[5]*t6 + t2*q[6];
+  const double t8 = (-q[5]*qd[4] + qd[5]*q[4] + q[6]*qd[3])*0.5;
+  const double t9 = q[4]*t8;
+  const double t10 = -t5 + t7 - t9;
+  const double t11 = q[4]*t6;
+  const double t12 = q[6]*t0;
+  const double t13 = t11 + t12;
+  const double t14 = q[5]*t8 + t2*q[3];
+  const double t15 = t14*2.0;
+  const double t16 = t13*2.0 + t15;
+  const double t17 = (t9 + t5)*2.0;
+  const double t18 = -2.0*t7 + t17;
+  const double t19 = (-qd[0]*t4 + t16*qd[2]) + qd[1]*t18;
+  const double t20 = t14 + t11 + t12;
+  const double t21 = t2*q[4];
+  const double t22 = q[5]*t0;
+  const double t23 = q[6]*t8 + q[3]*t6;
+  const double t24 = -t21 - t22 + t23;
+  const double t25 = t24*qd[3];
+  const double t26 = 4.0*q[3]*t8;
+  const double t27 = t3 + t26;
+  const double t28 = k4*t27;
+  const double t29 = t9 + t7 + t5;
+  const double t30 = k5*t24;
+  const double t31 = t17 + t7*2.0;
+  const double t32 = t22 + t21;
+  const double t33 = 2.0*t23;
+  const double t34 = -t32*2.0 + t33;
+  const double t35 = qd[0]*t31 + (-qd[2]*t34 - qd[1]*t27);
+  const double t36 = t1 + t26;
+  const double t37 = qd[3]*t36;
+  const double t38 = t33 + t32*2.0;
+  const double t39 = -2.0*t13 + t15;
+  const double t40 = qd[1]*t38 + (qd[0]*t39 - qd[2]*t36);
+  const double t41 = k4*t36;
+  const double t42 = t22 + t21 + t23;
+  const double t43 = -t42*k1;
+  const double t44 = -t11 - t12 + t14;
+  const double t45 = qd[5]*t16 + (qd[4]*t18 - qd[3]*t4);
+  const double t46 = -qd[6]*t4;
+  const double t47 = (qd[3]*t31 - qd[5]*t34) - t27*qd[4];
+  const double t48 = t47 + qd[6]*t31;
+  const double t49 = qd[6]*t39;
+  const double t50 = (qd[3]*t39 + qd[4]*t38) - qd[5]*t36;
+  const double t51 = t10*s_FL_HAA;
+  const double t52 = q[5]*q[6];
+  const double t53 = q[4]*q[3];
+  const double t54 = t52 - t53;
+  const double t55 = c_FL_HAA*qd[6];
+  const double t56 = t54*t55;
+  const double t57 = (t51 + t56)*k6;
+  const double t58 = qd[6]*s_FL_HAA;
+  const double t59 = k7*t58;
+  const double t60 = q[5]*q[3];
+  const double t61 = q[6]*q[4];
+  const double t62 = t60 + t61;
+  const double t63 = -2.0*t62;
+  const double t64 = 2.0*t20;
+  const double t65 = c_FL_HAA*k7 + k0;
+  const double t66 = q[5]*q[5]*2.0;
+  const double t67 = -1.0 + q[4]*q[4]*2.0;
+  const double t68 = t66 + t67;
+  const double t69 = t62*t58;
+  const double t70 = (t57 + t59*t63 + t64*t65)*qd[3] - qd[5]*(t10*k5 - t65*t4 + t68*t59)
+      + qd[6]*(t57 - t69*k6 + c_FL_HAA*k6*t20) - qd[4]*((t68*t55 + s_FL_HAA*t4)*k7 + k5*t20) + t19;
+  const double t71 = c_FL_HAA*t24;
+  const double t72 = t27*s_FL_HAA;
+  const double t73 = q[3]*q[3]*2.0;
+  const double t74 = t66 - 1.0 + t73;
+  const double t75 = t55*t74;
+  const double t76 = t72 + t75;
+  const double t77 = -k7*t76;
+  const double t78 = q[6]*q[3];
+  const double t79 = q[5]*q[4];
+  const double t80 = t78 - t79;
+  const double t81 = t80*t58;
+  const double t82 = t29*2.0;
+  const double t83 = t52 + t53;
+  const double t84 = -t83*2.0;
+  const double t85 = t24*2.0;
+  const double t86 = -2.0*t80;
+  const double t87 = -(t71*k6 + t77 - t81*k6)*qd[6] - qd[5]*(t82*t65 + t28 + t59*t84) - (t85*t65 + t86*t59 + t77)*qd[3]
+      + t35 + qd[4]*((t29*s_FL_HAA + t83*t55)*k6 + t30);
+  const double t88 = t44*2.0;
+  const double t89 = t60 - t61;
+  const double t90 = -t89*2.0;
+  const double t91 = t73 + t67;
+  const double t92 = t78 + t79;
+  const double t93 = t55*t92 + t42*s_FL_HAA;
+  const double t94 = k6*t93;
+  const double t95 = t91*t58;
+  const double t96 = c_FL_HAA*t36;
+  const double t97 = -qd[5]*(t88*t65 + t43 + t90*t59) - (t36*t65 - t91*t59 + t94)*qd[3]
+      + qd[4]*(t41 + k6*(t89*t55 + t44*s_FL_HAA)) + t40 - (-k7*t95 + t96*k7 + t94)*qd[6];
+  const double t98 = c_FL_HAA*2.0;
+  const double t99 = -(t54*t58 + t55*t62 + s_FL_HAA*t20)*2.0 + t10*t98;
+  const double t100 = -qd[7]*t99 + t46;
+  const double t101 = 2.0*(t55*t80 + t24*s_FL_HAA) + t27*c_FL_HAA - t74*t58;
+  const double t102 = -qd[7]*t101;
+  const double t103 = -2.0*t92;
+  const double t104 = t42*t98 + t103*t58 - t36*s_FL_HAA - t91*t55;
+  const double t105 = t104*qd[7] + t50;
+  const double t106 = qd[7]*s_FL_HFE;
+  const double t107 = -k9*c_FL_HFE*t55 + k9*t106*s_FL_HAA;
+  const double t108 = k8*t58 + t107;
+  const double t109 = t62*2.0;
+  const double t110 = -(c_FL_HAA*t106 + c_FL_HFE*t58)*k9;
+  const double t111 = t110 + k10*t55;
+  const double t112 = k9*c_FL_HFE;
+  const double t113 = t112*c_FL_HAA;
+  const double t114 = k10*s_FL_HAA + t113;
+  const double t115 = t108*t109 + (t54*t111 + t10*t114)*2.0;
+  const double t116 = k10*c_FL_HAA;
+  const double t117 = -k9*s_FL_HAA;
+  const double t118 = t117*c_FL_HFE;
+  const double t119 = t116 + k0 + t118;
+  const double t120 = t112*qd[7];
+  const double t121 = k9*s_FL_HFE;
+  const double t122 = k4 + t121;
+  const double t123 = k11*s_FL_HAA + t113;
+  const double t124 = k11*c_FL_HAA + t118;
+  const double t125 = c_FL_HAA*t123 - t124*s_FL_HAA;
+  const double t126 = t51 + t56 + c_FL_HAA*t20;
+  const double t127 = t54*s_FL_HAA + c_FL_HAA*t62;
+  const double t128 = c_FL_HFE*qd[7];
+  const double t129 = -t124*t55 - t123*t58 + (k11*t55 + t110)*c_FL_HAA - (t107 - k11*t58)*s_FL_HAA;
+  const double t130 = t116 + t118;
+  const double t131 = (t115 + t64*t119)*qd[3] + qd[5]*(-(t54*t120 + t10*t122)*2.0 + t108*t68 + t119*t4)
+      - qd[7]*(t125*t4 + k12*(t126*s_FL_HFE + t127*t128) + t129*t68 - t69*k12*s_FL_HFE)
+      - qd[4]*(t111*t68 + t114*t4 + (t62*t120 + t122*t20)*2.0) + t19 + (t115 + t64*t130)*qd[6];
+  const double t132 = qd[4]*2.0;
+  const double t133 = t111*t74;
+  const double t134 = t27*t114;
+  const double t135 = t108*t80;
+  const double t136 = c_FL_HAA*t80;
+  const double t137 = t132*(t29*t114 + t83*t111 + t80*t120 + t24*t122) - (-t133 - t134 + (t135 + t24*t119)*2.0)*qd[3]
+      + qd[7]*((-k9*t76 + k12*t71 - k12*t81)*s_FL_HFE + (t29*t125 + t83*t129)*2.0 + t128*(t117*t74 + k12*t136)) + t35
+      - qd[5]*((t83*t108 + t29*t119)*2.0 + t74*t120 + t27*t122) + qd[6]*(-2.0*(t135 + t24*t130) + t133 + t134);
+  const double t138 = t91*c_FL_HAA;
+  const double t139 = t92*s_FL_HAA;
+  const double t140 = 2.0*(t42*t114 + t111*t92) + t91*t108;
+  const double t141 = qd[7]*(s_FL_HFE*(k9*t96 - k9*t95 + k12*t93) + (k9*t138 + k12*t139)*t128
+                             + (t129*t89 + t44*t125)*2.0) - (t140 + t36*t130)*qd[6]
+      + qd[5]*(-(t108*t89 + t44*t119)*2.0 + 2.0*(t42*t122 + t92*t120)) + t40
+      + qd[4]*(t91*t120 + (t44*t114 + t111*t89)*2.0 + t36*t122) - qd[3]*(t140 + t36*t119);
+  const double t142 = t45 - qd[8]*t99 + t100;
+  const double t143 = t102 - qd[8]*t101 + t48;
+  const double t144 = t105 + t49 + t104*qd[8];
+  const double t145 = t10*k14;
+  const double t146 = k17*t27;
+  const double t147 = t24*k14;
+  const double t148 = -t42*k16;
+  const double t149 = k17*t36;
+  const double t150 = -qd[9]*t4;
+  const double t151 = qd[9]*t31;
+  const double t152 = qd[9]*t39;
+  const double t153 = c_FR_HAA*qd[9];
+  const double t154 = k19*c_FR_HAA + k13;
+  const double t155 = s_FR_HAA*qd[9];
+  const double t156 = k19*t155;
+  const double t157 = t54*t153;
+  const double t158 = t10*s_FR_HAA;
+  const double t159 = (t157 + t158)*k20;
+  const double t160 = t155*t62;
+  const double t161 = -qd[4]*(k19*(t68*t153 + s_FR_HAA*t4) + k14*t20) + (t64*t154 + t156*t63 + t159)*qd[3]
+      + qd[9]*(-k20*t160 + c_FR_HAA*k20*t20 + t159) + t19 - qd[5]*(t145 + t156*t68 - t154*t4);
+  const double t162 = t80*2.0;
+  const double t163 = t27*s_FR_HAA;
+  const double t164 = t74*t153;
+  const double t165 = t163 + t164;
+  const double t166 = k19*t165;
+  const double t167 = -2.0*t24;
+  const double t168 = c_FR_HAA*t24;
+  const double t169 = t155*t80;
+  const double t170 = (t156*t162 + t166 + t154*t167)*qd[3] - qd[5]*(t156*t84 + t154*t82 + t146)
+      + qd[9]*(-k21*t168 + t166 + k21*t169) + qd[4]*(k20*(s_FR_HAA*t29 + t83*t153) + t147) + t35;
+  const double t171 = t91*t155;
+  const double t172 = t42*s_FR_HAA + t92*t153;
+  const double t173 = k20*t172;
+  const double t174 = -qd[9]*(-k19*t171 + k19*c_FR_HAA*t36 + t173) - qd[3]*(-t156*t91 + t154*t36 + t173)
+      - qd[5]*(t148 + t156*t90 + t154*t88) + qd[4]*(t149 + k20*(t89*t153 + s_FR_HAA*t44)) + t40;
+  const double t175 = t10*c_FR_HAA*2.0 - 2.0*(s_FR_HAA*t20 + t62*t153 + t54*t155);
+  const double t176 = -t175*qd[10] + t45;
+  const double t177 = c_FR_HAA*t27 + (t80*t153 + s_FR_HAA*t24)*2.0 - t155*t74;
+  const double t178 = t151 - t177*qd[10];
+  const double t179 = t92*2.0;
+  const double t180 = -t42*2.0;
+  const double t181 = t179*t155 + s_FR_HAA*t36 + t91*t153 + t180*c_FR_HAA;
+  const double t182 = t152 - qd[10]*t181;
+  const double t183 = c_FR_HAA*k22;
+  const double t184 = -k23*c_FR_HFE;
+  const double t185 = t184*s_FR_HAA;
+  const double t186 = t183 + t185;
+  const double t187 = s_FR_HFE*qd[10];
+  const double t188 = t184*t153 + k23*s_FR_HAA*t187;
+  const double t189 = t188 + t155*k24;
+  const double t190 = -k23*(c_FR_HAA*t187 + c_FR_HFE*t155);
+  const double t191 = t190 + k22*t153;
+  const double t192 = c_FR_HAA*k23;
+  const double t193 = c_FR_HFE*t192;
+  const double t194 = s_FR_HAA*k22 + t193;
+  const double t195 = t189*t109 + 2.0*(t54*t191 + t10*t194);
+  const double t196 = k23*c_FR_HFE*qd[10];
+  const double t197 = k23*s_FR_HFE;
+  const double t198 = k17 + t197;
+  const double t199 = t183 + t185 + k13;
+  const double t200 = c_FR_HFE*qd[10];
+  const double t201 = c_FR_HAA*t62 + t54*s_FR_HAA;
+  const double t202 = t157 + t158 + c_FR_HAA*t20;
+  const double t203 = c_FR_HAA*k26 + t185;
+  const double t204 = k26*s_FR_HAA + t193;
+  const double t205 = -t203*s_FR_HAA + c_FR_HAA*t204;
+  const double t206 = -t204*t155 + c_FR_HAA*(k26*t153 + t190) - t203*t153 - (-t155*k26 + t188)*s_FR_HAA;
+  const double t207 = qd[9]*(t186*t64 + t195) - qd[5]*(-t68*t189 + (t54*t196 + t10*t198)*2.0 - t199*t4)
+      - (k25*(t200*t201 + t202*s_FR_HFE) + t205*t4 - k25*s_FR_HFE*t160 + t68*t206)*qd[10] + (t64*t199 + t195)*qd[3]
+      + t19 - qd[4]*(t68*t191 + (t198*t20 + t196*t62)*2.0 + t194*t4);
+  const double t208 = s_FR_HAA*t74;
+  const double t209 = c_FR_HAA*t80;
+  const double t210 = t191*t74;
+  const double t211 = t194*t27;
+  const double t212 = t189*t80;
+  const double t213 = -qd[5]*(t196*t74 + (t29*t199 + t83*t189)*2.0 + t198*t27)
+      + (s_FR_HFE*(-k25*t169 + k25*t168 - k23*t165) + (t205*t29 + t83*t206)*2.0 + t200*(-k23*t208 + k25*t209))*qd[10]
+      - (-t210 - t211 + (t212 + t24*t199)*2.0)*qd[3] + t132*(t196*t80 + t194*t29 + t198*t24 + t83*t191) + t35
+      + qd[9]*(t211 - 2.0*(t212 + t186*t24) + t210);
+  const double t214 = t91*t189 + (t191*t92 + t194*t42)*2.0;
+  const double t215 = s_FR_HAA*t92;
+  const double t216 = -qd[9]*(t214 + t186*t36) + ((t194*t44 + t89*t191)*2.0 + t91*t196 + t198*t36)*qd[4]
+      + qd[5]*((t196*t92 + t198*t42)*2.0 - (t89*t189 + t199*t44)*2.0) + t40 - qd[3]*(t214 + t199*t36)
+      + (t200*(t215*k25 + t91*t192) + (t205*t44 + t89*t206)*2.0 + s_FR_HFE*(t36*t192 + k25*t172 - k23*t171))*qd[10];
+  const double t217 = t176 - t175*qd[11] + t150;
+  const double t218 = -t177*qd[11] + t178 + t47;
+  const double t219 = t182 - qd[11]*t181 + t50;
+  const double t220 = t27*k31;
+  const double t221 = k30*t24;
+  const double t222 = -t42*k27;
+  const double t223 = t36*k31;
+  const double t224 = -qd[12]*t4;
+  const double t225 = qd[12]*t31;
+  const double t226 = qd[12]*t39 + t50;
+  const double t227 = s_HL_HAA*qd[12];
+  const double t228 = k33*t227;
+  const double t229 = k33*c_HL_HAA + k29;
+  const double t230 = t10*s_HL_HAA;
+  const double t231 = c_HL_HAA*qd[12];
+  const double t232 = t54*t231;
+  const double t233 = (t230 + t232)*k34;
+  const double t234 = t227*t62;
+  const double t235 = qd[5]*(-t68*t228 - t10*k27 + t229*t4) + (t64*t229 + t233 + t63*t228)*qd[3]
+      - qd[4]*(k33*(t68*t231 + s_HL_HAA*t4) + k30*t20) + (c_HL_HAA*t20*k34 + t233 - t234*k34)*qd[12] + t19;
+  const double t236 = t74*t231;
+  const double t237 = t27*s_HL_HAA;
+  const double t238 = t236 + t237;
+  const double t239 = k33*t238;
+  const double t240 = t227*t80;
+  const double t241 = c_HL_HAA*t24;
+  const double t242 = qd[3]*(t229*t167 + t239 + t162*t228) + (k35*t240 + t239 - k35*t241)*qd[12]
+      + (t221 + (t29*s_HL_HAA + t83*t231)*k34)*qd[4] - qd[5]*(t229*t82 + t84*t228 + t220) + t35;
+  const double t243 = t92*t231 + t42*s_HL_HAA;
+  const double t244 = k34*t243;
+  const double t245 = c_HL_HAA*t36;
+  const double t246 = t91*t227;
+  const double t247 = -qd[3]*(t244 + t229*t36 - t91*t228) - qd[5]*(t229*t88 + t222 + t90*t228)
+      + qd[4]*((t89*t231 + t44*s_HL_HAA)*k34 + t223) + t40 - qd[12]*(t244 + k33*t245 - t246*k33);
+  const double t248 = -t10*2.0;
+  const double t249 = c_HL_HAA*t248 + (t62*t231 + s_HL_HAA*t20 + t54*t227)*2.0;
+  const double t250 = t224 + t249*qd[13];
+  const double t251 = t27*c_HL_HAA - t227*t74 + (t80*t231 + t24*s_HL_HAA)*2.0;
+  const double t252 = -t251*qd[13] + t225;
+  const double t253 = t36*s_HL_HAA + t227*t179 + t91*t231 + t180*c_HL_HAA;
+  const double t254 = -qd[13]*t253;
+  const double t255 = s_HL_HFE*qd[13];
+  const double t256 = -(c_HL_HAA*t255 + t227*c_HL_HFE)*k36;
+  const double t257 = -k36*c_HL_HFE;
+  const double t258 = t257*s_HL_HAA;
+  const double t259 = c_HL_HAA*k37 + t258;
+  const double t260 = k36*c_HL_HFE;
+  const double t261 = c_HL_HAA*t260;
+  const double t262 = k37*s_HL_HAA + t261;
+  const double t263 = t257*t231 + k36*s_HL_HAA*t255;
+  const double t264 = -c_HL_HAA*(t256 + k37*t231) + t259*t231 + t262*t227 + (-t227*k37 + t263)*s_HL_HAA;
+  const double t265 = s_HL_HAA*t259 - t262*c_HL_HAA;
+  const double t266 = qd[13]*c_HL_HFE;
+  const double t267 = t54*s_HL_HAA + c_HL_HAA*t62;
+  const double t268 = t230 + t232 + c_HL_HAA*t20;
+  const double t269 = c_HL_HAA*k39;
+  const double t270 = t269 + t258;
+  const double t271 = k39*s_HL_HAA + t261;
+  const double t272 = k39*t231 + t256;
+  const double t273 = t227*k40 + t263;
+  const double t274 = (t10*t271 + t54*t272)*2.0 + t273*t109;
+  const double t275 = t269 + k29 + t258;
+  const double t276 = s_HL_HFE*k36;
+  const double t277 = t276 + k31;
+  const double t278 = qd[13]*t260;
+  const double t279 = -(-t68*t264 - t234*s_HL_HFE*k38 - t265*t4 + k38*(t266*t267 + s_HL_HFE*t268))*qd[13]
+      + qd[12]*(t64*t270 + t274) + qd[3]*(t64*t275 + t274) + t19
+      + qd[5]*(-2.0*(t10*t277 + t54*t278) + t275*t4 + t68*t273)
+      - qd[4]*((t278*t62 + t277*t20)*2.0 + t271*t4 + t68*t272);
+  const double t280 = t86*t273 + (t27*t271 + t272*t74);
+  const double t281 = t74*s_HL_HAA;
+  const double t282 = c_HL_HAA*t80;
+  const double t283 = qd[3]*(t280 + t275*t167) - qd[5]*(t27*t277 + (t275*t29 + t83*t273)*2.0 + t278*t74)
+      + t132*(t24*t277 + t278*t80 + t29*t271 + t83*t272) + qd[12]*(t280 + t270*t167) + t35
+      - (s_HL_HFE*(-k41*t241 + k41*t240 + k36*t238) + 2.0*(t83*t264 + t265*t29) + t266*(t281*k36 - t282*k41))*qd[13];
+  const double t284 = t91*c_HL_HAA;
+  const double t285 = t92*s_HL_HAA;
+  const double t286 = t91*t273 + (t272*t92 + t42*t271)*2.0;
+  const double t287 = qd[13]*(-2.0*(t265*t44 + t89*t264) + s_HL_HFE*(k38*t243 + k36*t245 - t246*k36)
+                              + (k36*t284 + k38*t285)*t266) + t40 + qd[4]*(t91*t278 + (t272*t89 + t44*t271)*2.0
+      + t277*t36) - qd[3]*(t286 + t275*t36) - qd[12]*(t270*t36 + t286)
+      + qd[5]*(-2.0*(t275*t44 + t89*t273) + (t42*t277 + t278*t92)*2.0);
+  const double t288 = t45 + t249*qd[14] + t250;
+  const double t289 = -t251*qd[14] + t252 + t47;
+  const double t290 = t254 - qd[14]*t253 + t226;
+  const double t291 = t27*k45;
+  const double t292 = t24*k47;
+  const double t293 = -k43*t42;
+  const double t294 = k45*t36;
+  const double t295 = -qd[15]*t4;
+  const double t296 = qd[15]*t31;
+  const double t297 = qd[15]*t39;
+  const double t298 = c_HR_HAA*qd[15];
+  const double t299 = k48*c_HR_HAA + k42;
+  const double t300 = s_HR_HAA*qd[15];
+  const double t301 = k48*t300;
+  const double t302 = t54*t298;
+  const double t303 = t10*s_HR_HAA;
+  const double t304 = (t302 + t303)*k49;
+  const double t305 = t300*t62;
+  const double t306 = -(k48*(s_HR_HAA*t4 + t68*t298) + k47*t20)*qd[4] - qd[5]*(t10*k47 - t299*t4 + t68*t301)
+      + qd[3]*(t299*t64 + t304 + t63*t301) + t19 + (t304 + c_HR_HAA*k49*t20 - t305*k49)*qd[15];
+  const double t307 = t27*s_HR_HAA;
+  const double t308 = t298*t74;
+  const double t309 = t307 + t308;
+  const double t310 = -k48*t309;
+  const double t311 = t24*c_HR_HAA;
+  const double t312 = t80*t300;
+  const double t313 = -qd[5]*(t301*t84 + t299*t82 + t291) - (t310 + t299*t85 + t86*t301)*qd[3] + t35
+      - (t310 + t311*k49 - t312*k49)*qd[15] + qd[4]*((t29*s_HR_HAA + t83*t298)*k49 + t292);
+  const double t314 = t298*t92 + t42*s_HR_HAA;
+  const double t315 = t314*k49;
+  const double t316 = c_HR_HAA*t36;
+  const double t317 = t91*t300;
+  const double t318 = -qd[5]*(t299*t88 + t90*t301 + t293) - qd[3]*(t315 - t91*t301 + t299*t36) + t40
+      + qd[4]*((t89*t298 + t44*s_HR_HAA)*k49 + t294) - (k48*t316 - k48*t317 + t315)*qd[15];
+  const double t319 = 2.0*(t54*t300 + s_HR_HAA*t20 + t298*t62) + t248*c_HR_HAA;
+  const double t320 = t295 + t319*qd[16];
+  const double t321 = (t24*s_HR_HAA + t298*t80)*2.0 - t74*t300 + t27*c_HR_HAA;
+  const double t322 = -t321*qd[16] + t296;
+  const double t323 = t103*t300 - t36*s_HR_HAA + t42*c_HR_HAA*2.0 - t91*t298;
+  const double t324 = t323*qd[16] + t50;
+  const double t325 = s_HR_HFE*k50;
+  const double t326 = t325 + k45;
+  const double t327 = c_HR_HFE*k50;
+  const double t328 = qd[16]*t327;
+  const double t329 = s_HR_HFE*qd[16];
+  const double t330 = k50*s_HR_HAA*t329 - c_HR_HFE*k50*t298;
+  const double t331 = t330 + t300*k51;
+  const double t332 = -k50*s_HR_HAA;
+  const double t333 = c_HR_HFE*t332;
+  const double t334 = c_HR_HAA*k52;
+  const double t335 = k42 + t333 + t334;
+  const double t336 = c_HR_HAA*t327;
+  const double t337 = k52*s_HR_HAA + t336;
+  const double t338 = -k50*(c_HR_HAA*t329 + c_HR_HFE*t300);
+  const double t339 = t338 + t298*k52;
+  const double t340 = t331*t109 + (t10*t337 + t54*t339)*2.0;
+  const double t341 = t333 + t334;
+  const double t342 = s_HR_HAA*t327;
+  const double t343 = t342 - c_HR_HAA*k54;
+  const double t344 = s_HR_HAA*k54 + t336;
+  const double t345 = t343*s_HR_HAA + c_HR_HAA*t344;
+  const double t346 = t332*t329 + t298*t327;
+  const double t347 = -t300*t344 + t343*t298 + c_HR_HAA*(t298*k54 + t338) + (t346 + t300*k54)*s_HR_HAA;
+  const double t348 = c_HR_HAA*t20 + t302 + t303;
+  const double t349 = c_HR_HAA*t62 + t54*s_HR_HAA;
+  const double t350 = c_HR_HFE*qd[16];
+  const double t351 = -qd[5]*((t10*t326 + t54*t328)*2.0 - t68*t331 - t335*t4) + (t64*t335 + t340)*qd[3]
+      + (t340 + t64*t341)*qd[15] - qd[4]*(t337*t4 + (t326*t20 + t62*t328)*2.0 + t68*t339) + t19
+      - (-s_HR_HFE*t305*k53 + t345*t4 + t68*t347 + k53*(s_HR_HFE*t348 + t349*t350))*qd[16];
+  const double t352 = (t74*t339 + t27*t337) + t86*t331;
+  const double t353 = t80*c_HR_HAA;
+  const double t354 = qd[15]*(t352 + t341*t167) + t132*(t83*t339 + t24*t326 + t337*t29 + t80*t328)
+      - qd[5]*((t335*t29 + t83*t331)*2.0 + t74*t328 + t27*t326)
+      + qd[16]*((k53*t353 + t74*t332)*t350 + (t83*t347 + t29*t345)*2.0 + s_HR_HFE*(-t312*k53 + k53*t311 - k50*t309))
+      + t35 + qd[3]*(t352 + t335*t167);
+  const double t355 = t92*s_HR_HAA;
+  const double t356 = t91*c_HR_HAA;
+  const double t357 = t91*t331 + (t339*t92 + t42*t337)*2.0;
+  const double t358 = ((t44*t345 + t89*t347)*2.0 + s_HR_HFE*(-k50*t317 + k50*t316 + k53*t314)
+                       + (k53*t355 + k50*t356)*t350)*qd[16] - qd[15]*(t357 + t36*t341)
+      + (t91*t328 + t326*t36 + (t89*t339 + t337*t44)*2.0)*qd[4] + t40 - (t335*t36 + t357)*qd[3]
+      - qd[5]*((t335*t44 + t89*t331)*2.0 - (t92*t328 + t42*t326)*2.0);
+  const double t359 = t45 + t320 + t319*qd[17];
+  const double t360 = t322 - qd[17]*t321 + t47;
+  const double t361 = qd[17]*t323 + t324 + t297;
+  const double t362 = c_FL_KFE*s_FL_HFE + c_FL_HFE*s_FL_KFE;
+  const double t363 = k55*t362;
+  const double t364 = t363 + t121;
+  const double t365 = s_FL_KFE*s_FL_HFE;
+  const double t366 = c_FL_HFE*c_FL_KFE;
+  const double t367 = -t365 + t366;
+  const double t368 = -k55*t367*s_FL_HAA;
+  const double t369 = t368 + t118;
+  const double t370 = t369 + k56*c_FL_HAA;
+  const double t371 = t128*s_FL_KFE;
+  const double t372 = c_FL_KFE*t106;
+  const double t373 = c_FL_KFE*qd[8];
+  const double t374 = s_FL_HFE*t373;
+  const double t375 = s_FL_KFE*qd[8];
+  const double t376 = t375*c_FL_HFE;
+  const double t377 = -k55*(s_FL_HAA*(-t371 - t372 - t374 - t376) + t55*t367);
+  const double t378 = t107 + t377;
+  const double t379 = -k55*c_FL_HAA*(t365 - t366);
+  const double t380 = t379 + t113;
+  const double t381 = t380 + k56*s_FL_HAA;
+  const double t382 = -k55*(t367*t58 + (t372 + t374 + t376 + t371)*c_FL_HAA);
+  const double t383 = t110 + t382;
+  const double t384 = t55*t370 + (k57*t58 + t378)*s_FL_HAA + t381*t58 - c_FL_HAA*(k56*t55 + t383);
+  const double t385 = s_FL_HAA*t370 - c_FL_HAA*t381;
+  const double t386 = -t375*s_FL_HFE + t128*c_FL_KFE - s_FL_KFE*t106 + c_FL_HFE*t373;
+  const double t387 = k55*t386 + t120;
+  const double t388 = k58*s_FL_HAA + t380;
+  const double t389 = t55*k58 + t383;
+  const double t390 = k4 + t363 + t121;
+  const double t391 = t378 + k59*t58;
+  const double t392 = (t54*t389 + t10*t388)*2.0 + t391*t109;
+  const double t393 = c_FL_HAA*k58;
+  const double t394 = t393 + k0 + t369;
+  const double t395 = t368 + c_FL_HAA*k61;
+  const double t396 = s_FL_HAA*k61 + t379;
+  const double t397 = -c_FL_HAA*(t55*k61 + t382) + t55*t395 + (-k61*t58 + t377)*s_FL_HAA + t396*t58;
+  const double t398 = s_FL_HAA*t395 - c_FL_HAA*t396;
+  const double t399 = t393 + t369;
+  const double t400 = -(t63*t364*t58 - t68*t384 - t385*t4 + (t126*t364 + t387*t127)*2.0)*qd[7]
+      - qd[4]*(t388*t4 + t68*t389 + (t387*t62 + t390*t20)*2.0) + (t392 + t64*t394)*qd[3]
+      - (-t69*k60*t362 - t397*t68 - t398*t4 + k60*(t127*t386 + t126*t362))*qd[8] + t19
+      - qd[5]*(-t394*t4 + (t10*t390 + t387*t54)*2.0 - t68*t391) + (t392 + t64*t399)*qd[6];
+  const double t401 = (t27*t388 + t389*t74) + t86*t391;
+  const double t402 = -(t387*(t74*s_FL_HAA + t86*c_FL_HAA) + (t72 + t75 + c_FL_HAA*t167 + t162*t58)*t364
+                        + (t83*t384 + t29*t385)*2.0)*qd[7] + t132*(t24*t390 + t387*t80 + t83*t389 + t29*t388)
+      + (t399*t167 + t401)*qd[6] - ((-t71*k62 + k55*t76 + t81*k62)*t362 + (t29*t398 + t397*t83)*2.0
+                                    + (k55*t74*s_FL_HAA - t136*k62)*t386)*qd[8] + qd[3]*(t394*t167 + t401) + t35
+      - qd[5]*((t83*t391 + t29*t394)*2.0 + t27*t390 + t387*t74);
+  const double t403 = t91*t391 + (t389*t92 + t42*t388)*2.0;
+  const double t404 = -(t394*t36 + t403)*qd[3] - qd[5]*((t89*t391 + t394*t44)*2.0 - (t42*t390 + t387*t92)*2.0)
+      + ((k60*t93 - k55*t95 + k55*t96)*t362 - 2.0*(t397*t89 + t398*t44) + (k60*t139 + k55*t138)*t386)*qd[8]
+      - (t399*t36 + t403)*qd[6] + qd[4]*(t387*t91 + (t44*t388 + t389*t89)*2.0 + t36*t390) + t40
+      + qd[7]*(-(t89*t384 + t385*t44)*2.0 + (-t95 + t93*2.0 + t96)*t364 + t387*(t138 + t179*s_FL_HAA));
+  const double t405 = s_FR_HFE*s_FR_KFE;
+  const double t406 = c_FR_HFE*c_FR_KFE;
+  const double t407 = t405 - t406;
+  const double t408 = k63*s_FR_HAA*t407;
+  const double t409 = t408 + t185;
+  const double t410 = c_FR_HAA*k64;
+  const double t411 = t409 + t410 + k13;
+  const double t412 = t200*s_FR_KFE;
+  const double t413 = c_FR_KFE*t187;
+  const double t414 = qd[11]*s_FR_KFE;
+  const double t415 = t414*c_FR_HFE;
+  const double t416 = c_FR_KFE*qd[11];
+  const double t417 = t416*s_FR_HFE;
+  const double t418 = k63*(t407*t153 + s_FR_HAA*(t412 + t413 + t415 + t417));
+  const double t419 = t188 + t418;
+  const double t420 = t419 + k65*t155;
+  const double t421 = k63*c_FR_HAA;
+  const double t422 = t421*(-t405 + t406);
+  const double t423 = t422 + t193;
+  const double t424 = t423 + s_FR_HAA*k64;
+  const double t425 = k63*(t155*t407 + c_FR_HAA*(-t417 - t412 - t415 - t413));
+  const double t426 = t190 + t425;
+  const double t427 = k64*t153 + t426;
+  const double t428 = t420*t109 + 2.0*(t10*t424 + t54*t427);
+  const double t429 = t423 + s_FR_HAA*k66;
+  const double t430 = t409 + c_FR_HAA*k66;
+  const double t431 = c_FR_HAA*t429 - t430*s_FR_HAA;
+  const double t432 = c_FR_HAA*(t426 + t153*k66) - t430*t153 - s_FR_HAA*(t419 + k67*t155) - t155*t429;
+  const double t433 = c_FR_HFE*s_FR_KFE + s_FR_HFE*c_FR_KFE;
+  const double t434 = k63*t433;
+  const double t435 = t197 + t434;
+  const double t436 = -s_FR_KFE*t187 + t200*c_FR_KFE - t414*s_FR_HFE + t416*c_FR_HFE;
+  const double t437 = t196 + k63*t436;
+  const double t438 = k17 + t197 + t434;
+  const double t439 = c_FR_HAA*k69 + t408;
+  const double t440 = t422 + s_FR_HAA*k69;
+  const double t441 = -t439*s_FR_HAA + c_FR_HAA*t440;
+  const double t442 = -s_FR_HAA*(-k69*t155 + t418) + c_FR_HAA*(k69*t153 + t425) - t155*t440 - t439*t153;
+  const double t443 = t409 + t410;
+  const double t444 = qd[3]*(t64*t411 + t428) - (t431*t4 + t68*t432 + t435*t63*t155 + 2.0*(t202*t435 + t437*t201))*
+      qd[10] - qd[4]*((t437*t62 + t438*t20)*2.0 + t427*t68 + t424*t4)
+      - qd[5]*(-t411*t4 + (t54*t437 + t10*t438)*2.0 - t420*t68) + t19
+      - (-t433*t160*k68 + t441*t4 + t68*t442 + (t202*t433 + t436*t201)*k68)*qd[11] + qd[9]*(t443*t64 + t428);
+  const double t445 = t427*t74;
+  const double t446 = t27*t424;
+  const double t447 = t420*t80;
+  const double t448 = -qd[3]*(-t445 - t446 + (t447 + t411*t24)*2.0) + t132*(t427*t83 + t24*t438 + t29*t424 + t437*t80)
+      + ((t83*t432 + t29*t431 + t437*t209)*2.0 - t208*t437 + t435*(-t164 + t86*t155 + t85*c_FR_HAA - t163))*qd[10]
+      + ((t83*t442 + t441*t29)*2.0 + t436*(-k63*t208 + k68*t209) + (-k63*t165 + k68*t168 - t169*k68)*t433)*qd[11]
+      - qd[5]*((t411*t29 + t420*t83)*2.0 + t437*t74 + t27*t438) + qd[9]*(-2.0*(t447 + t443*t24) + t445 + t446) + t35;
+  const double t449 = (t427*t92 + t42*t424)*2.0 + t420*t91;
+  const double t450 = t91*t437;
+  const double t451 = ((t89*t442 + t441*t44)*2.0 + t436*(t91*t421 + t215*k68) + (k68*t172 - k63*t171 + t421*t36)*t433)*
+      qd[11] + t40 - (t449 + t443*t36)*qd[9] + qd[10]*(c_FR_HAA*(t435*t36 + t450) - t435*t171
+                                                       + (t44*t431 + t435*t172 + t89*t432 + t215*t437)*2.0)
+      + qd[5]*((t42*t438 + t437*t92)*2.0 - (t420*t89 + t411*t44)*2.0)
+      + qd[4]*((t44*t424 + t427*t89)*2.0 + t438*t36 + t450) - qd[3]*(t449 + t411*t36);
+  const double t452 = s_HL_HFE*c_HL_KFE + s_HL_KFE*c_HL_HFE;
+  const double t453 = c_HL_HFE*c_HL_KFE;
+  const double t454 = s_HL_HFE*s_HL_KFE;
+  const double t455 = -t453 + t454;
+  const double t456 = -t455*c_HL_HAA*k72;
+  const double t457 = k71*s_HL_HAA + t456;
+  const double t458 = t455*k72*s_HL_HAA;
+  const double t459 = t458 + c_HL_HAA*k71;
+  const double t460 = c_HL_HAA*t457 - s_HL_HAA*t459;
+  const double t461 = qd[14]*c_HL_KFE;
+  const double t462 = s_HL_KFE*qd[14];
+  const double t463 = s_HL_HFE*t461 + t266*s_HL_KFE + t255*c_HL_KFE + t462*c_HL_HFE;
+  const double t464 = -k72*(t227*(-t454 + t453) + c_HL_HAA*t463);
+  const double t465 = (s_HL_HAA*t463 + t455*t231)*k72;
+  const double t466 = -t231*t459 + c_HL_HAA*(k71*t231 + t464) - s_HL_HAA*(-t227*k71 + t465) - t227*t457;
+  const double t467 = -s_HL_KFE*t255 - s_HL_HFE*t462 + t266*c_HL_KFE + t461*c_HL_HFE;
+  const double t468 = t263 + t465;
+  const double t469 = t468 + t227*k73;
+  const double t470 = t278 + t467*k72;
+  const double t471 = k72*t452;
+  const double t472 = t276 + k31 + t471;
+  const double t473 = c_HL_HAA*k74;
+  const double t474 = t458 + t258;
+  const double t475 = t473 + k29 + t474;
+  const double t476 = t261 + t456;
+  const double t477 = k74*s_HL_HAA + t476;
+  const double t478 = t464 + t256;
+  const double t479 = k74*t231 + t478;
+  const double t480 = t469*t109 + (t10*t477 + t54*t479)*2.0;
+  const double t481 = t473 + t474;
+  const double t482 = s_HL_HAA*k75 + t476;
+  const double t483 = t474 + c_HL_HAA*k75;
+  const double t484 = c_HL_HAA*t482 - t483*s_HL_HAA;
+  const double t485 = t276 + t471;
+  const double t486 = -t227*t482 - s_HL_HAA*(t468 + t227*k76) - t483*t231 + c_HL_HAA*(k75*t231 + t478);
+  const double t487 = -qd[14]*(-t234*t452*k70 + t460*t4 + t68*t466 + k70*(t467*t267 + t452*t268))
+      - qd[5]*(-t68*t469 + (t54*t470 + t10*t472)*2.0 - t475*t4) - qd[4]*((t472*t20 + t470*t62)*2.0 + t477*t4 + t68*t479)
+      + qd[12]*(t480 + t64*t481) + qd[3]*(t480 + t64*t475) + t19
+      - (t484*t4 + t227*t63*t485 + t68*t486 + 2.0*(t268*t485 + t470*t267))*qd[13];
+  const double t488 = t80*t470;
+  const double t489 = (-t74*t479 - t27*t477) + t162*t469;
+  const double t490 = t132*(t488 + t29*t477 + t472*t24 + t83*t479) - (t85*t481 + t489)*qd[12]
+      + ((t86*t227 - t236 - t237)*t485 - t281*t470 + (t29*t484 + (t488 + t24*t485)*c_HL_HAA + t83*t486)*2.0)*qd[13]
+      - qd[5]*(t27*t472 + 2.0*(t83*t469 + t29*t475) + t470*t74)
+      + (2.0*(t460*t29 + t83*t466) + (k70*t282 - t281*k72)*t467 + t452*(-k72*t238 + k70*t241 - t240*k70))*qd[14] + t35
+      - qd[3]*(t85*t475 + t489);
+  const double t491 = t91*t470;
+  const double t492 = t91*t469 + 2.0*(t92*t479 + t42*t477);
+  const double t493 = ((t89*t479 + t44*t477)*2.0 + t472*t36 + t491)*qd[4] - qd[12]*(t36*t481 + t492)
+      - qd[5]*(-2.0*(t42*t472 + t470*t92) + (t44*t475 + t89*t469)*2.0) + t40 - qd[3]*(t492 + t475*t36)
+      + qd[14]*(t467*(k70*t285 + k72*t284) + (k72*t245 - t246*k72 + k70*t243)*t452 + (t460*t44 + t89*t466)*2.0)
+      + (c_HL_HAA*(t36*t485 + t491) - t246*t485 + (t42*s_HL_HAA*t485 + t484*t44 + t89*t486
+                                                   + t92*(t470*s_HL_HAA + t231*t485))*2.0)*qd[13];
+  const double t494 = s_HR_HFE*c_HR_KFE + c_HR_HFE*s_HR_KFE;
+  const double t495 = qd[17]*c_HR_KFE;
+  const double t496 = s_HR_KFE*qd[17];
+  const double t497 = c_HR_KFE*t350 - s_HR_KFE*t329 + c_HR_HFE*t495 - s_HR_HFE*t496;
+  const double t498 = c_HR_HFE*c_HR_KFE;
+  const double t499 = s_HR_KFE*s_HR_HFE;
+  const double t500 = t498 - t499;
+  const double t501 = t500*c_HR_HAA*k78;
+  const double t502 = t501 + s_HR_HAA*k79;
+  const double t503 = t500*s_HR_HAA;
+  const double t504 = k78*t503;
+  const double t505 = t504 - k79*c_HR_HAA;
+  const double t506 = c_HR_HAA*t502 + s_HR_HAA*t505;
+  const double t507 = -s_HR_KFE*t350 - c_HR_KFE*t329 - s_HR_HFE*t495 - c_HR_HFE*t496;
+  const double t508 = (t507*c_HR_HAA + (t499 - t498)*t300)*k78;
+  const double t509 = t507*s_HR_HAA + t298*t500;
+  const double t510 = k78*t509;
+  const double t511 = t298*t505 + c_HR_HAA*(t298*k79 + t508) - t300*t502 + s_HR_HAA*(t300*k79 + t510);
+  const double t512 = -k78*t509 + t330 + k80*t300;
+  const double t513 = -k78*t503;
+  const double t514 = k81*c_HR_HAA + t333;
+  const double t515 = t513 + t514 + k42;
+  const double t516 = t494*k78;
+  const double t517 = t325 + k45 + t516;
+  const double t518 = k78*t497 + t328;
+  const double t519 = t338 + t508;
+  const double t520 = t336 + t501;
+  const double t521 = k82*s_HR_HAA + t520;
+  const double t522 = t342 + t504 + k83*c_HR_HAA;
+  const double t523 = (k82*t300 + t510 + t346)*s_HR_HAA + c_HR_HAA*(k82*t298 + t519) - t521*t300 + t298*t522;
+  const double t524 = t325 + t516;
+  const double t525 = t522*s_HR_HAA + t521*c_HR_HAA;
+  const double t526 = k81*s_HR_HAA + t520;
+  const double t527 = k81*t298 + t519;
+  const double t528 = t513 + t514;
+  const double t529 = t512*t109 + 2.0*(t54*t527 + t10*t526);
+  const double t530 = -qd[17]*(-t494*t305*k77 + (t349*t497 + t494*t348)*k77 + t506*t4 + t68*t511)
+      - qd[5]*(-t68*t512 - t515*t4 + (t10*t517 + t54*t518)*2.0)
+      - (t523*t68 + (t524*t348 + t349*t518)*2.0 + t524*t63*t300 + t525*t4)*qd[16]
+      - (t526*t4 + t68*t527 + (t518*t62 + t517*t20)*2.0)*qd[4] + (t64*t528 + t529)*qd[15] + t19
+      + qd[3]*(t64*t515 + t529);
+  const double t531 = t74*s_HR_HAA;
+  const double t532 = (-t27*t526 - t527*t74) + t162*t512;
+  const double t533 = qd[17]*(t497*(k77*t353 - t531*k78) + t494*(-t309*k78 + k77*t311 - t312*k77)
+                              + 2.0*(t83*t511 + t29*t506)) - qd[5]*(t518*t74 + (t515*t29 + t83*t512)*2.0 + t27*t517)
+      + (-t518*t531 + (-t308 + t85*c_HR_HAA + t86*t300 - t307)*t524 + (t518*t353 + t523*t83 + t29*t525)*2.0)*qd[16]
+      - (t85*t528 + t532)*qd[15] + t132*(t83*t527 + t517*t24 + t29*t526 + t518*t80) + t35 - (t532 + t85*t515)*qd[3];
+  const double t534 = t91*t512 + (t527*t92 + t42*t526)*2.0;
+  const double t535 = -(t515*t36 + t534)*qd[3] - qd[5]*((t515*t44 + t89*t512)*2.0 - 2.0*(t518*t92 + t42*t517))
+      + (t518*t356 + (t518*t355 + t523*t89 + t44*t525 + t314*t524)*2.0 + t524*(-t317 + t316))*qd[16]
+      - (t36*t528 + t534)*qd[15] + t40 + qd[4]*(t517*t36 + t91*t518 + (t89*t527 + t44*t526)*2.0)
+      + ((k77*t355 + k78*t356)*t497 + t494*(-t317*k78 + t314*k77 + k78*t316) + (t44*t506 + t89*t511)*2.0)*qd[17];
+  Jdqd[0] = qd[5]*(k0*t4 - t10*k1) + t19 + t20*(-qd[4]*k1 + qd[3]*k2);  // FL_SHOULDER v_x
+  Jdqd[1] = -k3*t25 - qd[5]*(t28 + t29*k2) + qd[4]*t30 + t35;  // FL_SHOULDER v_y
+  Jdqd[2] = -t37*k0 + t40 + t41*qd[4] - qd[5]*(t43 + t44*k2);  // FL_SHOULDER v_z
+  Jdqd[3] = t45 + t46;  // FL_SHOULDER w_x
+  Jdqd[4] = t48;  // FL_SHOULDER w_y
+  Jdqd[5] = t49 + t50;  // FL_SHOULDER w_z
+  Jdqd[6] = t70;  // FL_UPPER_LEG v_x
+  Jdqd[7] = t87;  // FL_UPPER_LEG v_y
+  Jdqd[8] = t97;  // FL_UPPER_LEG v_z
+  Jdqd[9] = t45 + t100;  // FL_UPPER_LEG w_x
+  Jdqd[10] = t102 + t48;  // FL_UPPER_LEG w_y
+  Jdqd[11] = t105 + t49;  // FL_UPPER_LEG w_z
+  Jdqd[12] = t131;  // FL_LOWER_LEG v_x
+  Jdqd[13] = t137;  // FL_LOWER_LEG v_y
+  Jdqd[14] = t141;  // FL_LOWER_LEG v_z
+  Jdqd[15] = t142;  // FL_LOWER_LEG w_x
+  Jdqd[16] = t143;  // FL_LOWER_LEG w_y
+  Jdqd[17] = t144;  // FL_LOWER_LEG w_z
+  Jdqd[18] = -qd[5]*(-k13*t4 + t145) + (k15*qd[3] - k16*qd[4])*t20 + t19;  // FR_SHOULDER v_x
+  Jdqd[19] = -qd[5]*(t146 + k15*t29) + qd[4]*t147 - k18*t25 + t35;  // FR_SHOULDER v_y
+  Jdqd[20] = -qd[5]*(t148 + k15*t44) - t37*k13 + qd[4]*t149 + t40;  // FR_SHOULDER v_z
+  Jdqd[21] = t45 + t150;  // FR_SHOULDER w_x
+  Jdqd[22] = t151 + t47;  // FR_SHOULDER w_y
+  Jdqd[23] = t152 + t50;  // FR_SHOULDER w_z
+  Jdqd[24] = t161;  // FR_UPPER_LEG v_x
+  Jdqd[25] = t170;  // FR_UPPER_LEG v_y
+  Jdqd[26] = t174;  // FR_UPPER_LEG v_z
+  Jdqd[27] = t176 + t150;  // FR_UPPER_LEG w_x
+  Jdqd[28] = t178 + t47;  // FR_UPPER_LEG w_y
+  Jdqd[29] = t182 + t50;  // FR_UPPER_LEG w_z
+  Jdqd[30] = t207;  // FR_LOWER_LEG v_x
+  Jdqd[31] = t213;  // FR_LOWER_LEG v_y
+  Jdqd[32] = t216;  // FR_LOWER_LEG v_z
+  Jdqd[33] = t217;  // FR_LOWER_LEG w_x
+  Jdqd[34] = t218;  // FR_LOWER_LEG w_y
+  Jdqd[35] = t219;  // FR_LOWER_LEG w_z
+  Jdqd[36] = (-qd[4]*k27 + k28*qd[3])*t20 - qd[5]*(-k29*t4 + t10*k30) + t19;  // HL_SHOULDER v_x
+  Jdqd[37] = -qd[5]*(k28*t29 + t220) + t221*qd[4] + t35 - t25*k32;  // HL_SHOULDER v_y
+  Jdqd[38] = -t37*k29 + t40 - qd[5]*(k28*t44 + t222) + qd[4]*t223;  // HL_SHOULDER v_z
+  Jdqd[39] = t224 + t45;  // HL_SHOULDER w_x
+  Jdqd[40] = t47 + t225;  // HL_SHOULDER w_y
+  Jdqd[41] = t226;  // HL_SHOULDER w_z
+  Jdqd[42] = t235;  // HL_UPPER_LEG v_x
+  Jdqd[43] = t242;  // HL_UPPER_LEG v_y
+  Jdqd[44] = t247;  // HL_UPPER_LEG v_z
+  Jdqd[45] = t45 + t250;  // HL_UPPER_LEG w_x
+  Jdqd[46] = t252 + t47;  // HL_UPPER_LEG w_y
+  Jdqd[47] = t254 + t226;  // HL_UPPER_LEG w_z
+  Jdqd[48] = t279;  // HL_LOWER_LEG v_x
+  Jdqd[49] = t283;  // HL_LOWER_LEG v_y
+  Jdqd[50] = t287;  // HL_LOWER_LEG v_z
+  Jdqd[51] = t288;  // HL_LOWER_LEG w_x
+  Jdqd[52] = t289;  // HL_LOWER_LEG w_y
+  Jdqd[53] = t290;  // HL_LOWER_LEG w_z
+  Jdqd[54] = t19 + qd[5]*(k42*t4 - k43*t10) + (k44*qd[3] - k43*qd[4])*t20;  // HR_SHOULDER v_x
+  Jdqd[55] = -qd[5]*(k44*t29 + t291) - k46*t25 + qd[4]*t292 + t35;  // HR_SHOULDER v_y
+  Jdqd[56] = -qd[5]*(k44*t44 + t293) - t37*k42 + qd[4]*t294 + t40;  // HR_SHOULDER v_z
+  Jdqd[57] = t45 + t295;  // HR_SHOULDER w_x
+  Jdqd[58] = t47 + t296;  // HR_SHOULDER w_y
+  Jdqd[59] = t297 + t50;  // HR_SHOULDER w_z
+  Jdqd[60] = t306;  // HR_UPPER_LEG v_x
+  Jdqd[61] = t313;  // HR_UPPER_LEG v_y
+  Jdqd[62] = t318;  // HR_UPPER_LEG v_z
+  Jdqd[63] = t45 + t320;  // HR_UPPER_LEG w_x
+  Jdqd[64] = t322 + t47;  // HR_UPPER_LEG w_y
+  Jdqd[65] = t324 + t297;  // HR_UPPER_LEG w_z
+  Jdqd[66] = t351;  // HR_LOWER_LEG v_x
+  Jdqd[67] = t354;  // HR_LOWER_LEG v_y
+  Jdqd[68] = t358;  // HR_LOWER_LEG v_z
+  Jdqd[69] = t359;  // HR_LOWER_LEG w_x
+  Jdqd[70] = t360;  // HR_LOWER_LEG w_y
+  Jdqd[71] = t361;  // HR_LOWER_LEG w_z
+  Jdqd[72] = t400;  // FL_FOOT v_x
+  Jdqd[73] = t402;  // FL_FOOT v_y
+  Jdqd[74] = t404;  // FL_FOOT v_z
+  Jdqd[75] = t142;  // FL_FOOT w_x
+  Jdqd[76] = t143;  // FL_FOOT w_y
+  Jdqd[77] = t144;  // FL_FOOT w_z
+  Jdqd[78] = t19;  // base_link v_x
+  Jdqd[79] = t35;  // base_link v_y
+  Jdqd[80] = t40;  // base_link v_z
+  Jdqd[81] = t45;  // base_link w_x
+  Jdqd[82] = t47;  // base_link w_y
+  Jdqd[83] = t50;  // base_link w_z
+  Jdqd[84] = t444;  // FR_FOOT v_x
+  Jdqd[85] = t448;  // FR_FOOT v_y
+  Jdqd[86] = t451;  // FR_FOOT v_z
+  Jdqd[87] = t217;  // FR_FOOT w_x
+  Jdqd[88] = t218;  // FR_FOOT w_y
+  Jdqd[89] = t219;  // FR_FOOT w_z
+  Jdqd[90] = t487;  // HL_FOOT v_x
+  Jdqd[91] = t490;  // HL_FOOT v_y
+  Jdqd[92] = t493;  // HL_FOOT v_z
+  Jdqd[93] = t288;  // HL_FOOT w_x
+  Jdqd[94] = t289;  // HL_FOOT w_y
+  Jdqd[95] = t290;  // HL_FOOT w_z
+  Jdqd[96] = t530;  // HR_FOOT v_x
+  Jdqd[97] = t533;  // HR_FOOT v_y
+  Jdqd[98] = t535;  // HR_FOOT v_z
+  Jdqd[99] = t359;  // HR_FOOT w_x
+  Jdqd[100] = t360;  // HR_FOOT w_y
+  Jdqd[101] = t361;  // HR_FOOT w_z
 }
 
 }  // namespace solo12

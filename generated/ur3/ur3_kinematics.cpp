@@ -6,7 +6,8 @@
 
 namespace ur3 {
 
-// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.
+// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
+// floating base): (v; w) = J qd.
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k_a3 = -0.2132;  // a3
   constexpr double k_d5 = 0.085349999999999995;  // d5
@@ -192,8 +193,9 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[35] = t20*t20 + t9*t9 + t28*t28*(s_wrist_2*s_wrist_2);  // (5, 5)
 }
 
-// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of
-// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.
+// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
+// Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
+// beyond it are zero.
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k_a2 = -0.24360000000000001;  // a2
   constexpr double k_a3 = -0.2132;  // a3
@@ -928,7 +930,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[251] = t132;  // tool (5, 5)
 }
 
-// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
+// Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k_a2 = -0.24360000000000001;  // a2
   constexpr double k_d4 = 0.11235000000000001;  // d4
@@ -1074,6 +1076,208 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jdqd[3] = t88*t1 + qd[5]*t67 - t68*qd[4];  // w_x
   Jdqd[4] = t2*t88 - t30*qd[4] + qd[5]*t28;  // w_y
   Jdqd[5] = qd[5]*t87 + qd[4]*t41;  // w_z
+}
+
+// Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
+// axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
+// J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
+void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexcept {
+  constexpr double k_a2 = -0.24360000000000001;  // a2
+  constexpr double k1 = -0.48720000000000002;  // a2*2
+  constexpr double k_a3 = -0.2132;  // a3
+  constexpr double k_d4 = 0.11235000000000001;  // d4
+  constexpr double k_d5 = 0.085349999999999995;  // d5
+  constexpr double k_d6 = 0.081900000000000001;  // d6
+  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
+  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[0]);
+  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
+  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
+  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
+  const double t0 = -k_a2*c_shoulder_lift;
+  const double t1 = c_shoulder_pan*qd[0];
+  const double t2 = qd[1]*s_shoulder_lift;
+  const double t3 = t0*t1 + t2*s_shoulder_pan*k_a2;
+  const double t4 = s_shoulder_pan*qd[0];
+  const double t5 = c_shoulder_lift*qd[1];
+  const double t6 = c_shoulder_lift*t4 + c_shoulder_pan*t2;
+  const double t7 = -k_a2*t6;
+  const double t8 = qd[1]*t1;
+  const double t9 = qd[1]*t4;
+  const double t10 = s_shoulder_lift*s_elbow;
+  const double t11 = c_shoulder_lift*c_elbow;
+  const double t12 = t10 - t11;
+  const double t13 = c_elbow*qd[2];
+  const double t14 = s_shoulder_lift*t13;
+  const double t15 = t5*s_elbow;
+  const double t16 = qd[2]*s_elbow;
+  const double t17 = c_shoulder_lift*t16;
+  const double t18 = c_elbow*t2;
+  const double t19 = t14 + t15 + t17 + t18;
+  const double t20 = t12*t1 + t19*s_shoulder_pan;
+  const double t21 = k_a3*t20;
+  const double t22 = t21 + t3;
+  const double t23 = t5*c_elbow - t2*s_elbow + c_shoulder_lift*t13 - s_shoulder_lift*t16;
+  const double t24 = c_shoulder_lift*s_elbow;
+  const double t25 = s_shoulder_lift*c_elbow;
+  const double t26 = t24 + t25;
+  const double t27 = k_a3*t23;
+  const double t28 = c_shoulder_lift*k_a2;
+  const double t29 = qd[1]*t28;
+  const double t30 = t27 + t29;
+  const double t31 = k_a3*t26;
+  const double t32 = s_shoulder_lift*k_a2;
+  const double t33 = t31 + t32;
+  const double t34 = qd[2]*(-k_a3*t23*c_shoulder_pan + k_a3*t4*t26) + qd[1]*(-t30*c_shoulder_pan + t4*t33);
+  const double t35 = t11 - t10;
+  const double t36 = t4*t35 + t19*c_shoulder_pan;
+  const double t37 = k_a3*t36;
+  const double t38 = t6*k_a2 + t37;
+  const double t39 = t26*t1 + t23*s_shoulder_pan;
+  const double t40 = -k_a3*t39*qd[2] + qd[1]*(-t1*t33 - t30*s_shoulder_pan);
+  const double t41 = t12*c_shoulder_pan;
+  const double t42 = t12*s_shoulder_pan;
+  const double t43 = k_a3*t42;
+  const double t44 = t0*s_shoulder_pan;
+  const double t45 = k_a3*t41;
+  const double t46 = -qd[2]*(-k_a3*t4*t41 + k_a3*(c_shoulder_pan*t36 + t42*t1 + t20*s_shoulder_pan))
+      - qd[1]*(s_shoulder_pan*t22 + (t43 + t44)*t1 + c_shoulder_pan*t38 - t4*(t0*c_shoulder_pan + t45));
+  const double t47 = qd[2]*t1;
+  const double t48 = t9 + qd[2]*t4;
+  const double t49 = -k_d4*qd[0];
+  const double t50 = t49*s_shoulder_pan;
+  const double t51 = t21 + t50;
+  const double t52 = t51 + t3;
+  const double t53 = k_d4*c_shoulder_pan*qd[0];
+  const double t54 = -k_a3*t36;
+  const double t55 = t54 + t7;
+  const double t56 = t53 + t55;
+  const double t57 = k_d4*c_shoulder_pan;
+  const double t58 = k_d4*s_shoulder_pan;
+  const double t59 = t58 - k_a3*t41;
+  const double t60 = t59 + c_shoulder_pan*t28;
+  const double t61 = -qd[1]*(-c_shoulder_pan*t56 + (t57 + t43 + t44)*t1 + t4*t60 + t52*s_shoulder_pan)
+      + qd[2]*(-(t57 + t43)*t1 - t4*t59 - t51*s_shoulder_pan + c_shoulder_pan*(t54 + t53));
+  const double t62 = t47 + qd[3]*t1;
+  const double t63 = t4*qd[3];
+  const double t64 = t26*s_shoulder_pan;
+  const double t65 = s_wrist_1*qd[3];
+  const double t66 = c_wrist_1*qd[3];
+  const double t67 = t64*t65 - t39*c_wrist_1 + s_wrist_1*t20 + t66*t42;
+  const double t68 = t67*k_d5;
+  const double t69 = t52 + t68;
+  const double t70 = -t14 - t15 - t17 - t18;
+  const double t71 = s_wrist_1*t23 + t35*t65 + t66*t26 - t70*c_wrist_1;
+  const double t72 = k_d5*t71;
+  const double t73 = t27 + t72;
+  const double t74 = t29 + t73;
+  const double t75 = -c_wrist_1*t35 + s_wrist_1*t26;
+  const double t76 = t75*k_d5;
+  const double t77 = t76 + t31;
+  const double t78 = t77 + t32;
+  const double t79 = t23*c_shoulder_pan + t4*(-t24 - t25);
+  const double t80 = t26*c_shoulder_pan;
+  const double t81 = s_wrist_1*t36 - t79*c_wrist_1 + t80*t65 + t66*t41;
+  const double t82 = -t81*k_d5;
+  const double t83 = t53 + t82;
+  const double t84 = t83 + t55;
+  const double t85 = -t64*c_wrist_1 + s_wrist_1*t42;
+  const double t86 = t57 + t85*k_d5;
+  const double t87 = t86 + t43;
+  const double t88 = -c_wrist_1*t80 + s_wrist_1*t41;
+  const double t89 = -k_d5*t88;
+  const double t90 = qd[2]*(-(-s_shoulder_pan*k_d4 + t45 + k_d5*t88)*t4 + t87*t1
+                            + c_shoulder_pan*(c_shoulder_pan*t49 + t81*k_d5 + t37) + s_shoulder_pan*(t51 + t68));
+  const double t91 = -qd[1]*(-c_shoulder_pan*t84 + (t87 + t44)*t1 + t69*s_shoulder_pan + t4*(t60 + t89)) - t90
+      - (t86*t1 + t4*(t58 + t89) + (t50 + t68)*s_shoulder_pan - c_shoulder_pan*t83)*qd[3];
+  const double t92 = -t81*qd[4] + t62;
+  const double t93 = -t67*qd[4] + t48;
+  const double t94 = qd[4]*t71;
+  const double t95 = qd[4]*s_wrist_2;
+  const double t96 = t64*s_wrist_1 + c_wrist_1*t42;
+  const double t97 = qd[4]*c_wrist_2;
+  const double t98 = t4*c_wrist_2 + c_shoulder_pan*t95 + t96*t97
+      + (-t65*t42 + t64*t66 + t39*s_wrist_1 + c_wrist_1*t20)*s_wrist_2;
+  const double t99 = -k_d6*t98 + t68;
+  const double t100 = t52 + t99;
+  const double t101 = s_wrist_1*t35 + c_wrist_1*t26;
+  const double t102 = t101*t97;
+  const double t103 = s_wrist_2*(c_wrist_1*t23 + t70*s_wrist_1 - t65*t26 + t35*t66);
+  const double t104 = -(t102 + t103)*k_d6;
+  const double t105 = t104 + t72;
+  const double t106 = -t67*k_d5 + t98*k_d6;
+  const double t107 = -t101*k_d6*s_wrist_2;
+  const double t108 = t76 + t107;
+  const double t109 = t96*s_wrist_2 - c_shoulder_pan*c_wrist_2;
+  const double t110 = t109*k_d6 - t85*k_d5;
+  const double t111 = t104 + t73;
+  const double t112 = t77 + t107;
+  const double t113 = t104 + t29 + t73;
+  const double t114 = t77 + t107 + t32;
+  const double t115 = t100*qd[0] - qd[4]*(t85*t105 + t106*t75 + t67*t108 + t110*t71)
+      + (-t111*c_shoulder_pan + t4*t112)*qd[2] + qd[3]*(-c_shoulder_pan*t105 + t4*t108)
+      + qd[1]*(-c_shoulder_pan*t113 + t4*t114);
+  const double t116 = c_wrist_1*t41 + s_wrist_1*t80;
+  const double t117 = -t95*s_shoulder_pan + (-t65*t41 + c_wrist_1*t36 + t79*s_wrist_1 + t80*t66)*s_wrist_2
+      + c_wrist_2*t1 + t116*t97;
+  const double t118 = t117*k_d6;
+  const double t119 = t118 + t82;
+  const double t120 = k_d6*(t116*s_wrist_2 + c_wrist_2*s_shoulder_pan) + t89;
+  const double t121 = t118 + t83;
+  const double t122 = t121 + t55;
+  const double t123 = qd[2]*(-t112*t1 - t111*s_shoulder_pan) + qd[4]*(t88*t105 + t119*t75 + t81*t108 + t120*t71)
+      + (-s_shoulder_pan*t105 - t108*t1)*qd[3] + qd[1]*(-t113*s_shoulder_pan - t114*t1) + qd[0]*t122;
+  const double t124 = -t109*k_d6;
+  const double t125 = -qd[2]*(-c_shoulder_pan*(t121 + t54) + (t59 + t120)*t4 + (t124 + t87)*t1
+                              + (t99 + t51)*s_shoulder_pan) + qd[4]*(t67*t120 - t81*t110 + t119*t85 - t106*t88)
+      - qd[3]*((t99 + t50)*s_shoulder_pan + (t58 + t120)*t4 + (t124 + t86)*t1 - t121*c_shoulder_pan)
+      + qd[1]*(-t4*(t120 + t60) + c_shoulder_pan*t122 - t100*s_shoulder_pan - (t124 + t87 + t44)*t1);
+  const double t126 = t8 + qd[5]*t117 + t92;
+  const double t127 = t63 + qd[5]*t98 + t93;
+  const double t128 = qd[5]*(-t102 - t103) + t94;
+  Jdqd[0] = 0.0;  // shoulder v_x
+  Jdqd[1] = 0.0;  // shoulder v_y
+  Jdqd[2] = 0.0;  // shoulder v_z
+  Jdqd[3] = 0.0;  // shoulder w_x
+  Jdqd[4] = 0.0;  // shoulder w_y
+  Jdqd[5] = 0.0;  // shoulder w_z
+  Jdqd[6] = t3*qd[0] + qd[1]*(s_shoulder_lift*t4*k_a2 - k_a2*t5*c_shoulder_pan);  // upper_arm v_x
+  Jdqd[7] = -k_a2*qd[1]*(s_shoulder_lift*t1 + t5*s_shoulder_pan) + t7*qd[0];  // upper_arm v_y
+  Jdqd[8] = (c_shoulder_lift*(k1*s_shoulder_pan*t1 - k1*t4*c_shoulder_pan) - k_a2*t2)*qd[1];  // upper_arm v_z
+  Jdqd[9] = t8;  // upper_arm w_x
+  Jdqd[10] = t9;  // upper_arm w_y
+  Jdqd[11] = 0.0;  // upper_arm w_z
+  Jdqd[12] = t22*qd[0] + t34;  // forearm v_x
+  Jdqd[13] = -t38*qd[0] + t40;  // forearm v_y
+  Jdqd[14] = t46;  // forearm v_z
+  Jdqd[15] = t47 + t8;  // forearm w_x
+  Jdqd[16] = t48;  // forearm w_y
+  Jdqd[17] = 0.0;  // forearm w_z
+  Jdqd[18] = t34 + t52*qd[0];  // wrist_1 v_x
+  Jdqd[19] = t56*qd[0] + t40;  // wrist_1 v_y
+  Jdqd[20] = t61;  // wrist_1 v_z
+  Jdqd[21] = t8 + t62;  // wrist_1 w_x
+  Jdqd[22] = t63 + t48;  // wrist_1 w_y
+  Jdqd[23] = 0.0;  // wrist_1 w_z
+  Jdqd[24] = t69*qd[0] + qd[1]*(-t74*c_shoulder_pan + t4*t78) + qd[3]*(-c_shoulder_pan*k_d5*t71 + t75*t4*k_d5)
+      + qd[2]*(-t73*c_shoulder_pan + t4*t77);  // wrist_2 v_x
+  Jdqd[25] = qd[1]*(-t78*t1 - t74*s_shoulder_pan) + qd[2]*(-t77*t1 - t73*s_shoulder_pan) + t84*qd[0]
+      - (s_shoulder_pan*t71 + t75*t1)*k_d5*qd[3];  // wrist_2 v_y
+  Jdqd[26] = t91;  // wrist_2 v_z
+  Jdqd[27] = t8 + t92;  // wrist_2 w_x
+  Jdqd[28] = t63 + t93;  // wrist_2 w_y
+  Jdqd[29] = t94;  // wrist_2 w_z
+  Jdqd[30] = t115;  // wrist_3 v_x
+  Jdqd[31] = t123;  // wrist_3 v_y
+  Jdqd[32] = t125;  // wrist_3 v_z
+  Jdqd[33] = t126;  // wrist_3 w_x
+  Jdqd[34] = t127;  // wrist_3 w_y
+  Jdqd[35] = t128;  // wrist_3 w_z
+  Jdqd[36] = t115;  // tool v_x
+  Jdqd[37] = t123;  // tool v_y
+  Jdqd[38] = t125;  // tool v_z
+  Jdqd[39] = t126;  // tool w_x
+  Jdqd[40] = t127;  // tool w_y
+  Jdqd[41] = t128;  // tool w_z
 }
 
 // q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;

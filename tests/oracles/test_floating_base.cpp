@@ -4,13 +4,11 @@
 // default pipeline, evaluated on the IR) from the same URDF loaded with --kinematic-tree and
 // --base floating.
 //
-// The conventions differ and are converted here, not in the generator: MuJoCo's free joint has
-// qpos (p, w, x, y, z) and qvel (ṗ in world axes, ω in body axes); gendyn's q is (p, x, y, z, w)
-// and qd (v, ω) with v = Rᵀṗ, both in base axes. So qvel = T qd with T = diag(R, E, G), G the
-// joints' map (a mimic joint is a joint of its own to MuJoCo, which ignores <mimic>), and
-// qacc = T qdd + Ṫ qd with Ṫ qd = (R(ω × v), 0, 0). Generalised forces map by virtual work:
-// τ = Tᵀ qfrc, M = Tᵀ M_mj T, the bias Tᵀ(qfrc_bias + M_mj Ṫ qd). Poses are MuJoCo's xpos/xmat of
-// the body named like each frame; Jacobians mj_jacBody's, times T.
+// The conventions differ and are converted here (tests/support/mujoco_free_joint.hpp), not in the
+// generator: qvel = T qd with T = diag(R, I, G), G the joints' map (a mimic joint is a joint of its
+// own to MuJoCo, which ignores <mimic>), and qacc = T qdd + Ṫ qd. Generalised forces map by virtual
+// work: τ = Tᵀ qfrc, M = Tᵀ M_mj T, the bias Tᵀ(qfrc_bias + M_mj Ṫ qd). Poses are MuJoCo's
+// xpos/xmat of the body named like each frame; Jacobians mj_jacBody's, times T.
 #include <catch2/catch.hpp>
 
 #include <mujoco/mujoco.h>
@@ -29,11 +27,13 @@
 #include "gendyn/model/load.hpp"
 #include "oracles/oracle_support.hpp"
 #include "support/ir_kernels.hpp"
+#include "support/mujoco_free_joint.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 namespace oracle = gendyn_test::oracle;
+namespace mujoco_free = gendyn_test::mujoco_free;
 using namespace gendyn;
 using Eigen::Matrix3d;
 using Eigen::MatrixXd;
@@ -47,26 +47,13 @@ struct MjDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
 
-// The URDF with a floating joint from MuJoCo's world (a link named `world`) to `root`, every link
-// a body: the file's own world joint made floating, or a world link added.
+// The URDF with MuJoCo's free joint above `root` (tests/support/mujoco_free_joint.hpp), in a
+// file of its own.
 std::string floating_copy(const std::string& path, const std::string& root) {
   static std::atomic<int> counter{0};
   std::ifstream in(path);
-  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto robot = xml.find("<robot");
-  REQUIRE(robot != std::string::npos);
-  const auto end = xml.find('>', robot);
-  std::string head = "<mujoco><compiler fusestatic=\"false\" discardvisual=\"true\"/></mujoco>";
-  if (const auto parent = xml.find("<parent link=\"world\"/>"); parent != std::string::npos) {
-    const auto joint = xml.rfind("<joint", parent);
-    const auto type = xml.find("type=\"fixed\"", joint);
-    REQUIRE(type < parent);
-    xml.replace(type, 12, "type=\"floating\"");
-  } else {
-    head += "<link name=\"world\"/><joint name=\"gendyn_free\" type=\"floating\"><parent link=\"world\"/><child link=\"" + root +
-            "\"/></joint>";
-  }
-  xml.insert(end + 1, head);
+  const std::string xml = mujoco_free::with_free_joint(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), root);
+  REQUIRE(!xml.empty());
   const fs::path out = fs::temp_directory_path() /
                        ("gendyn_floating_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".urdf");
   std::ofstream(out) << xml;
@@ -159,19 +146,14 @@ TEST_CASE("floating base: kernels agree with MuJoCo's free joint at random state
         // MuJoCo's state.
         const int nmj = mm->nv;
         MatrixXd T = MatrixXd::Zero(nmj, nv);
-        T.block<3, 3>(0, 0) = R;
-        T.block<3, 3>(3, 3).setIdentity();
-        for (int i = 0; i < 3; ++i) md->qpos[i] = q(i);
-        md->qpos[3] = quat.w();
-        md->qpos[4] = quat.x();
-        md->qpos[5] = quat.y();
-        md->qpos[6] = quat.z();
+        T.topLeftCorner<6, 6>() = mujoco_free::base_velocity_map(R);
+        mujoco_free::base_qpos(q.data(), md->qpos);
         for (const Map& j : joints) {
           md->qpos[j.qadr] = j.a * q(j.coord) + j.b;
           T(j.vadr, j.coord - 1) = j.a;
         }
         VectorXd Tdv = VectorXd::Zero(nmj);
-        Tdv.head<3>() = R * v.segment<3>(3).cross(v.head<3>());
+        Tdv.head<3>() = mujoco_free::base_velocity_map_rate(R, v);
         const VectorXd qvel = T * v, qacc = T * a + Tdv;
         for (int i = 0; i < nmj; ++i) {
           md->qvel[i] = qvel(i);

@@ -95,7 +95,9 @@ oracle::ErrorLog compare(const gendyn_test::KernelTable& kt, const gendyn::model
   ModelPtr m = load_mjcf(gendyn::exporter::to_mjcf(model), kt.name);
   REQUIRE(m->nq == n);
   REQUIRE(m->nv == n);
-  REQUIRE(m->nbody == n + 1);
+  // One body per link, but a planar base's massless carriages share the root link's body.
+  const int carriages = gendyn::exporter::detail::planar_base(model) ? 2 : 0;
+  REQUIRE(m->nbody == n + 1 - carriages);
   REQUIRE(m->nsite == 1);
   m->opt.disableflags |= mjDSBL_CONSTRAINT;  // no limit forces in qfrc_inverse
   DataPtr d(mj_makeData(m.get()));
@@ -118,8 +120,8 @@ oracle::ErrorLog compare(const gendyn_test::KernelTable& kt, const gendyn::model
       log.add("M", oracle::rel_error(dense, k.m));
     }
     double t_err = 0.0;
-    for (int i = 0; i < n; ++i)
-      t_err = std::max(t_err, oracle::rel_error(pose(d->xpos + 3 * (i + 1), d->xmat + 9 * (i + 1)),
+    for (int i = carriages; i < n; ++i)
+      t_err = std::max(t_err, oracle::rel_error(pose(d->xpos + 3 * (i + 1 - carriages), d->xmat + 9 * (i + 1 - carriages)),
                                                 k.frames[static_cast<std::size_t>(i)]));
     t_err = std::max(t_err, oracle::rel_error(pose(d->site_xpos, d->site_xmat),
                                               k.frames[static_cast<std::size_t>(n)]));

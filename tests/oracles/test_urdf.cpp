@@ -4,7 +4,8 @@
 // out of scope.
 //
 // Not expressible in URDF (and so not exported): gravity, the CRS-lab friction, rotor inertia
-// (armature). URDF link frames are the joint frames: frame i * after_i^-1 (see export.hpp).
+// (armature). URDF link frames are the joint frames: frame i * after_i^-1, axis z, for DH joints;
+// a joint with an explicit origin (read from URDF) keeps its link frame and axis (see export.hpp).
 
 #include <catch2/catch.hpp>
 #include <urdf_parser/urdf_parser.h>
@@ -49,6 +50,15 @@ TEST_CASE("URDF export round-trips through urdfdom", "[oracle][urdf]") {
 
       const ref::RefArm arm(model);
       std::vector<Matrix4d> origins;  // parsed joint origins, base to tool
+      // Link i's URDF frame to its model frame, and its axis there (see export.hpp).
+      std::vector<Matrix4d> offsets;
+      std::vector<Eigen::Vector3d> axes;
+      for (int i = 0; i < n; ++i) {
+        const auto& mj = model.joints[static_cast<std::size_t>(i)];
+        const bool explicit_origin = mj.geometry == gendyn::model::JointGeometry::kOrigin;
+        offsets.push_back(explicit_origin ? Matrix4d::Identity() : Matrix4d(arm.joints[static_cast<std::size_t>(i)].after));
+        axes.push_back(explicit_origin ? Eigen::Vector3d(mj.origin.axis[0], mj.origin.axis[1], mj.origin.axis[2]) : Eigen::Vector3d::UnitZ());
+      }
       for (int i = 0; i < n; ++i) {
         const auto ui = static_cast<std::size_t>(i);
         const auto& mj = model.joints[ui];
@@ -63,14 +73,14 @@ TEST_CASE("URDF export round-trips through urdfdom", "[oracle][urdf]") {
         Eigen::Matrix3d written;
         const auto& in = *link->inertial;
         written << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-        const Eigen::Matrix3d r_after = arm.joints[ui].after.topLeftCorner<3, 3>();
+        const Eigen::Matrix3d r_after = offsets[ui].topLeftCorner<3, 3>();
         const Eigen::Matrix3d want = r_after * arm.links[ui].inertia_com * r_after.transpose();
         const Eigen::Matrix3d got = io.topLeftCorner<3, 3>() * written *
                                     io.topLeftCorner<3, 3>().transpose();
         CHECK(oracle::rel_error(got, want) <= 1e-12);
         const Eigen::Vector4d com_h(arm.links[ui].com.x(), arm.links[ui].com.y(),
                                     arm.links[ui].com.z(), 1.0);
-        CHECK(oracle::rel_error(io.col(3), arm.joints[ui].after * com_h) <= 1e-12);
+        CHECK(oracle::rel_error(io.col(3), offsets[ui] * com_h) <= 1e-12);
 
         const urdf::JointConstSharedPtr joint = u->getJoint(mj.name);
         REQUIRE(joint != nullptr);
@@ -81,9 +91,9 @@ TEST_CASE("URDF export round-trips through urdfdom", "[oracle][urdf]") {
         else
           CHECK(joint->type ==
                 (mj.limits.has_position ? urdf::Joint::REVOLUTE : urdf::Joint::CONTINUOUS));
-        CHECK(joint->axis.x == 0.0);
-        CHECK(joint->axis.y == 0.0);
-        CHECK(joint->axis.z == 1.0);
+        CHECK(joint->axis.x == axes[ui].x());
+        CHECK(joint->axis.y == axes[ui].y());
+        CHECK(joint->axis.z == axes[ui].z());
         CHECK(joint->child_link_name == ml.name);
         CHECK(joint->parent_link_name ==
               (i == 0 ? model.name + "_base" : model.links[ui - 1].name));
@@ -102,14 +112,15 @@ TEST_CASE("URDF export round-trips through urdfdom", "[oracle][urdf]") {
         }
         origins.push_back(to_matrix(joint->parent_to_joint_origin_transform));
       }
-      const urdf::LinkConstSharedPtr tool = u->getLink(model.name + "_tool");
+      // Named like the tool frame, "<model>_tool" for the default name (see export.hpp).
+      const urdf::LinkConstSharedPtr tool = u->getLink(model.tool.name == "tool" ? model.name + "_tool" : model.tool.name);
       REQUIRE(tool != nullptr);
       REQUIRE(tool->parent_joint != nullptr);
       CHECK(tool->parent_joint->type == urdf::Joint::FIXED);
       origins.push_back(to_matrix(tool->parent_joint->parent_to_joint_origin_transform));
 
       // Kinematics of the parsed URDF: link frame i = prod(origin_k * motion_k(q_k)); model frame
-      // i = link frame i * after_i; the tool link frame is the tool frame.
+      // i = link frame i * X_i (offsets); the tool link frame is the tool frame.
       ref::StateSampler sampler(arm, oracle::kSeed);
       double err = 0.0;
       for (int s = 0; s < oracle::kStates; ++s) {
@@ -118,10 +129,13 @@ TEST_CASE("URDF export round-trips through urdfdom", "[oracle][urdf]") {
         Matrix4d t = Matrix4d::Identity();
         for (int i = 0; i < n; ++i) {
           const auto ui = static_cast<std::size_t>(i);
-          const Matrix4d motion =
-              arm.joints[ui].prismatic ? ref::trans_z(q(i)) : ref::rot_z(q(i));
+          Matrix4d motion = Matrix4d::Identity();
+          if (arm.joints[ui].prismatic)
+            motion.topRightCorner<3, 1>() = q(i) * axes[ui];
+          else
+            motion.topLeftCorner<3, 3>() = Eigen::AngleAxisd(q(i), axes[ui]).toRotationMatrix();
           t = t * origins[ui] * motion;
-          err = std::max(err, oracle::rel_error(t * arm.joints[ui].after, k.frames[ui]));
+          err = std::max(err, oracle::rel_error(t * offsets[ui], k.frames[ui]));
         }
         t = t * origins[static_cast<std::size_t>(n)];
         err = std::max(err, oracle::rel_error(t, k.frames[static_cast<std::size_t>(n)]));

@@ -83,7 +83,7 @@ def test_every_kernel_is_bound_by_name_with_keywords_and_zero_defaults():
     # The bindings come from the model's kernel table (gendyn's registry): every kernel, inputs by
     # position or name, the base acceleration and tool wrench optional (zeros).
     for name in ["transforms", "dynamics", "inverse_dynamics", "mass_matrix", "gravity", "jacobian", "jacobian_tool",
-                 "frame_jacobians", "frame_jacobians_local", "jacobian_dot", "coriolis", "forward_dynamics",
+                 "frame_jacobians", "frame_jacobians_local", "jacobian_dot", "frame_jacobians_dot", "coriolis", "forward_dynamics",
                  "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "regressor", "regressor_passivity"]:
         assert callable(getattr(report_rrr, name)), name
         assert getattr(report_rrr, name).__doc__.count(name + "(") >= 1

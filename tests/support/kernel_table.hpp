@@ -39,7 +39,7 @@ struct KernelTable {
   int dof = 0;     // velocity coordinates (kDof)
   int nq = 0;      // position coordinates (kNq: dof, or dof + 1 on a floating base)
   bool floating = false, tree = false;
-  int frames = 0;  // dof + 1
+  int frames = 0;  // kFrames: the link frames, the tool (at index dof on a serial chain), the named frames
   void (*transforms)(const double* q, double* T) = nullptr;
   void (*dynamics)(const double* q, const double* qd, const double* base_acc, const double* f_ext,
                    const double* m_ext, double* M, double* V, double* G, double* F) = nullptr;

@@ -290,14 +290,10 @@ int main(int argc, char** argv) {
     }
     for (const std::string& note : m.notes) std::cerr << "gendyn: note: " << note << "\n";
     if (!export_format.empty()) {
-      if (m.is_tree() || m.floating()) {  // the exporters nest one chain of bodies on a fixed base
-        std::cerr << "gendyn: error: --export: " << m.name << " is " << (m.is_tree() ? "a kinematic tree" : "on a floating base")
-                  << "; the MJCF and URDF exporters write serial chains on a fixed base only (use the original URDF with MuJoCo or KDL)\n";
-        return kExitUsage;
-      }
-      if (m.coupled())  // neither format's loaders honour a coupling (MuJoCo ignores <mimic>)
-        std::cerr << "gendyn: note: the export writes every chain joint as an independent joint; the couplings "
-                     "(mimic, coupling:) are not in it\n";
+      // Trees, floating and planar bases are exported as such (gendyn/export/export.hpp says how).
+      if (m.coupled())  // a mimic joint is a degree of freedom of its own to MuJoCo and KDL
+        std::cerr << "gendyn: note: the export writes every joint as an independent joint; mimic couplings are also "
+                     "written as MJCF joint equalities and URDF <mimic>, transmissions (coupling plus:) are not in it\n";
       std::string file = m.name + gendyn::exporter::file_extension(format);
       if (!no_write) depfile::write_with(out_dir, {{file, gendyn::exporter::to_format(m, format)}}, depfile_path, m.source_files);
       return 0;

@@ -745,6 +745,7 @@ std::function<std::string(const ir::Output&)> describer(const ir::Kernel& k, con
     }
     if (a == "Jdqd") {
       static const char* const kAxes[] = {"v_x", "v_y", "v_z", "w_x", "w_y", "w_z"};
+      if (blocks) return name_of(frames, i / 6) + " " + kAxes[i % 6];
       return i >= 0 && i < 6 ? kAxes[i] : "";
     }
     if (a == "q_sol") return fmt::format("candidate {}, {}", i / n, name_of(joints, i % n));
@@ -783,8 +784,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
   frame_names.push_back(m.tool.name);
   for (const model::NamedFrame& f : m.frames) frame_names.push_back(f.name);
   // The velocity coordinates' names (the floating base's twist first): rows and columns of M, J.
-  static const char* const kBaseTwist[] = {"base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"};
-  if (m.floating()) joint_names.assign(std::begin(kBaseTwist), std::end(kBaseTwist));
+  if (m.floating()) joint_names.assign(model::kBaseTwistNames.begin(), model::kBaseTwistNames.end());
   for (int i : ind) joint_names.push_back(m.joints[static_cast<std::size_t>(i)].name);
   const int nv = static_cast<int>(joint_names.size());
   // What each p.d[k] holds, in the parameters' names and the constants' origins.
@@ -814,8 +814,8 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
           "// normalise it (the runtime checks |q| within 1e-9 of 1 before a call).\n"
           "inline constexpr int kDof = {};\ninline constexpr int kNq = kDof + 1;\ninline constexpr bool kFloatingBase = true;\n",
           nv);
-      b += "// The position coordinates' names (q).\ninline constexpr const char* kConfigurationNames[kNq] = {\"base_x\", \"base_y\", "
-           "\"base_z\", \"base_qx\", \"base_qy\", \"base_qz\", \"base_qw\"";
+      b += "// The position coordinates' names (q).\ninline constexpr const char* kConfigurationNames[kNq] = {";
+      for (std::size_t k = 0; k < model::kBasePoseNames.size(); ++k) b += fmt::format("{}\"{}\"", k ? ", " : "", model::kBasePoseNames[k]);
       for (int i = 0; i < n; ++i) b += fmt::format(", \"{}\"", joint_names[static_cast<std::size_t>(i + 6)]);
       b += "};\n";
     } else {

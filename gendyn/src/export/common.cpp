@@ -181,8 +181,91 @@ Pose tool_pose(const model::RobotModel& m) {
   return p;
 }
 
+Pose frame_pose(const model::NamedFrame& f) {
+  Pose p;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) p.r[static_cast<std::size_t>(3 * r + c)] = f.rotation[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)];
+  p.p = f.xyz;
+  return p;
+}
+
+bool planar_base(const model::RobotModel& m) {
+  if (m.floating() || m.dof() < 3) return false;
+  for (int i = 0; i < 3; ++i)
+    if (m.parent(static_cast<std::size_t>(i)) != i - 1) return false;
+  for (std::size_t i = 3; i < m.joints.size(); ++i)
+    if (m.parent(i) == 0 || m.parent(i) == 1) return false;
+  if (joint(m, 0).type != JointType::kPrismatic || joint(m, 1).type != JointType::kPrismatic ||
+      joint(m, 2).type != JointType::kRevolute)
+    return false;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& l = m.links[i];
+    const auto& in = l.inertia;
+    if (l.mass.value != 0.0 || in.xx.value != 0.0 || in.yy.value != 0.0 || in.zz.value != 0.0 || in.xy.value != 0.0 ||
+        in.xz.value != 0.0 || in.yz.value != 0.0)
+      return false;
+  }
+  // Frames fixed to a carriage (1-based link frames 1, 2) would have no body to sit in.
+  if (m.tool_link() <= 2) return false;
+  for (const auto& f : m.frames)
+    if (f.link == 1 || f.link == 2) return false;
+  return true;
+}
+
+Pose urdf_link_offset(const model::RobotModel& m, int i) {
+  return joint(m, i).geometry == model::JointGeometry::kOrigin ? Pose{} : after(m, i);
+}
+
+std::array<double, 3> urdf_axis(const model::RobotModel& m, int i) {
+  const auto& j = joint(m, i);
+  return j.geometry == model::JointGeometry::kOrigin ? j.origin.axis : std::array<double, 3>{0, 0, 1};
+}
+
+namespace {
+
+bool name_taken(const model::RobotModel& m, const std::string& n, bool frames) {
+  for (const auto& l : m.links)
+    if (l.name == n) return true;
+  if (frames)
+    for (const auto& f : m.frames)
+      if (f.name == n) return true;
+  return false;
+}
+
+}  // namespace
+
+bool is_root_frame(const model::RobotModel& m, const model::NamedFrame& f) {
+  if (f.link != 0 || f.xyz != std::array<double, 3>{0, 0, 0} || frame_pose(f).r != Pose{}.r) return false;
+  return f.name == urdf_root_link(m);
+}
+
+std::string urdf_tool_link(const model::RobotModel& m) {
+  if (m.tool.name != "tool" && !m.tool.name.empty() && !name_taken(m, m.tool.name, false)) return m.tool.name;
+  std::string n = m.name + "_tool";
+  while (name_taken(m, n, true)) n += '_';
+  return n;
+}
+
+std::string urdf_root_link(const model::RobotModel& m) {
+  if (m.floating() && !m.base_link.name.empty()) return m.base_link.name;  // the loader keeps it apart from the links
+  const std::string tool = urdf_tool_link(m);
+  std::string n = m.name + "_base";
+  // A frame of that name at the base origin is the root itself (a URDF export read back).
+  auto clash = [&](const std::string& c) {
+    if (c == tool || name_taken(m, c, false)) return true;
+    for (const auto& f : m.frames)
+      if (f.name == c && (f.link != 0 || f.xyz != std::array<double, 3>{0, 0, 0} || frame_pose(f).r != Pose{}.r)) return true;
+    return false;
+  };
+  while (clash(n)) n += '_';
+  return n;
+}
+
 std::array<double, 9> inertia_about_com(const model::RobotModel& m, int i) {
-  const auto& l = m.links.at(static_cast<std::size_t>(i));
+  return inertia_about_com(m.links.at(static_cast<std::size_t>(i)));
+}
+
+std::array<double, 9> inertia_about_com(const model::Link& l) {
   const auto& in = l.inertia;
   Matrix3d w;
   w << in.xx.value, in.xy.value, in.xz.value, in.xy.value, in.yy.value, in.yz.value, in.xz.value,

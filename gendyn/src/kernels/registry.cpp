@@ -72,7 +72,8 @@ const std::vector<KernelSpec>& kernel_registry() {
       {.name = "jacobian",
        .family = "kinematics",
        .args = {{"q", false, "kNq"}, {"J", true, "6, kDof"}},
-       .doc = "// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes: (v; w) = J qd.",
+       .doc = "// J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a\n"
+              "// floating base): (v; w) = J qd.",
        .inertia = false,
        .lower = sym::lower_jacobian,
        .raw = sym::raw_jacobian,
@@ -88,8 +89,9 @@ const std::vector<KernelSpec>& kernel_registry() {
       {.name = "frame_jacobians",
        .family = "kinematics",
        .args = {{"q", false, "kNq"}, {"J", true, "kFrames, 6, kDof"}},
-       .doc = "// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes Jacobian of the origin of\n"
-              "// frame f of transforms() (kFrameNames, frame::NAME); columns of joints beyond it are zero.",
+       .doc = "// J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)\n"
+              "// Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints\n"
+              "// beyond it are zero.",
        .inertia = false,
        .lower = sym::lower_frame_jacobians,
        .frame_blocks = true},
@@ -104,9 +106,18 @@ const std::vector<KernelSpec>& kernel_registry() {
       {.name = "jacobian_dot",
        .family = "kinematics",
        .args = {{"q", false, "kNq"}, {"qd", false, "kDof"}, {"Jd", true, "6, kDof"}, {"Jdqd", true, "6"}},
-       .doc = "// Jd = dJ/dt (6 x kDof, base axes) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.",
+       .doc = "// Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.",
        .inertia = false,
        .lower = sym::lower_jacobian_dot},
+      {.name = "frame_jacobians_dot",
+       .family = "kinematics",
+       .args = {{"q", false, "kNq"}, {"qd", false, "kDof"}, {"Jdqd", true, "kFrames, 6"}},
+       .doc = "// Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base\n"
+              "// axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are\n"
+              "// J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).",
+       .inertia = false,
+       .lower = sym::lower_frame_jacobians_dot,
+       .frame_blocks = true},
       {.name = "coriolis",
        .family = "dynamics",
        .args = {{"q", false, "kNq"}, {"qd", false, "kDof"}, {"C", true, "kDof, kDof"}},
@@ -146,9 +157,9 @@ const std::vector<KernelSpec>& kernel_registry() {
                 {"dtau_dq", true, "kDof, kDof"},
                 {"dtau_dqd", true, "kDof, kDof"}},
        .doc = "// dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of\n"
-              "// inverse_dynamics at (q, qd, qdd).",
-       .lower = sym::lower_inverse_dynamics_derivatives,
-       .fixed_base_only = true},
+              "// inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative\n"
+              "// along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).",
+       .lower = sym::lower_inverse_dynamics_derivatives},
       {.name = "forward_dynamics_derivatives",
        .family = "forward_dynamics",
        .args = {{"q", false, "kNq"},
@@ -159,9 +170,8 @@ const std::vector<KernelSpec>& kernel_registry() {
                 {"dqdd_dqd", true, "kDof, kDof"},
                 {"Minv", true, "kDof, kDof"}},
        .doc = "// qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and\n"
-              "// Minv = d qdd / d tau = M^-1.",
-       .lower = sym::lower_forward_dynamics_derivatives,
-       .fixed_base_only = true},
+              "// Minv = d qdd / d tau = M^-1; dqdd_dq's columns as dtau_dq's.",
+       .lower = sym::lower_forward_dynamics_derivatives},
       {.name = "forward_dynamics_aba",
        .family = "forward_dynamics",
        .args = {{"q", false, "kNq"}, {"qd", false, "kDof"}, {"tau", false, "kDof"}, {"qdd", true, "kDof"}},
@@ -169,9 +179,7 @@ const std::vector<KernelSpec>& kernel_registry() {
               "// cheaper of the two as forward_dynamics).",
        .lower = sym::lower_forward_dynamics_aba,
        .alternative_of = "forward_dynamics",
-       .independent_joints = true,
-       .chain_only = true,
-       .fixed_base_only = true},
+       .independent_joints = true},
       {.name = "regressor",
        .family = "regressor",
        .args = {{"q", false, "kNq"},

@@ -160,7 +160,7 @@ class Loader {
     m.hash = detail::source_hash(text);
     if (!root.IsMap()) fail(root, "expected a mapping with keys name, joints, links (the top level of a model)");
     if (root["urdf"]) return load_on_urdf(root, text);
-    check_keys(root, {"name", "convention", "gravity", "parameters", "symbolic", "joints", "links", "tool", "kernels"});
+    check_keys(root, {"name", "convention", "gravity", "parameters", "symbolic", "joints", "links", "tool", "frames", "kernels"});
     load_kernels(root, m);
 
     const YAML::Node name = require(root, "name", "the model's name, a C++ identifier");
@@ -196,19 +196,91 @@ class Loader {
     if (links.size() != joints.size())
       fail(links, "expected " + std::to_string(joints.size()) + " links (one per joint), got " + std::to_string(links.size()));
     for (const auto& l : links) m.links.push_back(load_link(l, m.links.size()));
+    resolve_parents(joints, m);
 
     load_tool(root, m);
+    load_frames(root, m);
     return m;
   }
 
  private:
+  // A link named by `n` (a link's name, or `base`): its 1-based frame index, 0 for the base.
+  int link_index(const YAML::Node& n, const RobotModel& m, const std::string& what) {
+    const std::string name = scalar(n, "a link name or base");
+    for (std::size_t i = 0; i < m.links.size(); ++i)
+      if (m.links[i].name == name) return static_cast<int>(i) + 1;
+    if (name == "base") return 0;
+    std::string names = "base";
+    for (const Link& l : m.links) names += ", " + l.name;
+    fail(n, what + ": unknown link '" + name + "' (expected one of: " + names + ")");
+  }
+
+  // A kinematic tree: each joint's `parent:` names the link it hangs from (the link of an earlier
+  // joint, or base); without it, the link of the joint before (a serial chain).
+  void resolve_parents(const YAML::Node& joints, RobotModel& m) {
+    for (std::size_t i = 0; i < m.joints.size(); ++i) {
+      const YAML::Node p = joints[i]["parent"];
+      if (!p) continue;
+      const int link = link_index(p, m, "parent of joint '" + m.joints[i].name + "'");
+      if (link > static_cast<int>(i))
+        fail(p, "joint '" + m.joints[i].name + "' hangs from link '" + m.links[static_cast<std::size_t>(link - 1)].name +
+                    "', whose joint comes after it (expected base or the link of an earlier joint: joints are listed parents first)");
+      if (link - 1 != static_cast<int>(i) - 1 && m.convention == Convention::kDh && m.joints[i].geometry == JointGeometry::kDh)
+        fail(p, "joint '" + m.joints[i].name + "' branches off link '" + (link ? m.links[static_cast<std::size_t>(link - 1)].name : std::string("base")) +
+                    "' with a standard-DH row, whose frame sits on its one child's axis (expected convention: mdh, or origin and axis)");
+      m.joints[i].parent = link - 1;
+    }
+  }
+
+  // Frames rigidly attached to a link (feet, hands, cameras): `frames: [{name, link, xyz, rpy}]`,
+  // each a frame of transforms() and the Jacobians (NamedFrame), numbers only.
+  void load_frames(const YAML::Node& root, RobotModel& m) {
+    const YAML::Node fs = root["frames"];
+    if (!fs) return;
+    if (!fs.IsSequence()) fail(fs, "expected a list of frames {name, link, xyz, rpy}");
+    std::set<std::string> names{m.tool.name};
+    for (const Link& l : m.links) names.insert(l.name);
+    for (const YAML::Node& f : fs) {
+      if (!f.IsMap()) fail(f, "expected a frame mapping {name, link, xyz, rpy}");
+      check_keys(f, {"name", "link", "xyz", "rpy"});
+      NamedFrame nf;
+      const YAML::Node name = require(f, "name", "the frame's name, a C++ identifier");
+      nf.name = scalar(name, "a frame name");
+      if (!is_identifier(nf.name)) fail(name, "frame name '" + nf.name + "' is not a C++ identifier");
+      if (!names.insert(nf.name).second) fail(name, "duplicate frame name '" + nf.name + "' (expected a name no link, the tool or another frame has)");
+      nf.link = link_index(require(f, "link", "the link the frame is fixed to (or base)"), m, "frame '" + nf.name + "'");
+      const std::array<Quantity, 3> xyz = f["xyz"] ? vec3(f["xyz"], "frame xyz") : zero3(), rpy = f["rpy"] ? vec3(f["rpy"], "frame rpy") : zero3();
+      for (std::size_t k = 0; k < 3; ++k) {
+        if (xyz[k].depends_on_symbolic || rpy[k].depends_on_symbolic)
+          fail(f, "frame '" + nf.name + "': a frame's pose is numbers (expected no symbolic parameter)");
+        nf.xyz[k] = xyz[k].value;
+      }
+      nf.rotation = rpy_rotation(rpy[0].value, rpy[1].value, rpy[2].value);
+      m.frames.push_back(nf);
+    }
+  }
+
+  // R = Rz(yaw) Ry(pitch) Rx(roll).
+  static Rotation rpy_rotation(double r, double p, double y) {
+    const double cr = std::cos(r), sr = std::sin(r), cp = std::cos(p), sp = std::sin(p), cy = std::cos(y), sy = std::sin(y);
+    return {{{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr}, {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr}, {-sp, cp * sr, cp * cr}}};
+  }
+
   void load_tool(const YAML::Node& root, RobotModel& m) {
     if (root["tool"]) {
       const YAML::Node t = root["tool"];
       if (!t.IsMap()) fail(t, "expected a mapping with xyz and rpy");
-      check_keys(t, {"xyz", "rpy"});
+      check_keys(t, {"xyz", "rpy", "link", "name"});
       m.tool.xyz = t["xyz"] ? vec3(t["xyz"], "tool xyz") : zero3();
       m.tool.rpy = t["rpy"] ? vec3(t["rpy"], "tool rpy") : zero3();
+      if (t["link"]) {
+        m.tool.link = link_index(t["link"], m, "tool");
+        if (m.tool.link == 0) fail(t["link"], "the tool is fixed to the base (expected a moving link; use frames: for a frame on the base)");
+      }
+      if (t["name"]) {
+        m.tool.name = scalar(t["name"], "the tool frame's name");
+        if (!is_identifier(m.tool.name)) fail(t["name"], "tool name '" + m.tool.name + "' is not a C++ identifier");
+      }
     } else {
       m.tool.xyz = zero3();
       m.tool.rpy = zero3();
@@ -613,7 +685,7 @@ class Loader {
 
   Joint load_joint(const YAML::Node& n, std::size_t idx) {
     if (!n.IsMap()) fail(n, "expected a joint mapping with name, type, dh");
-    check_keys(n, {"name", "type", "dh", "limits", "friction", "motor", "mimic", "coupling"});
+    check_keys(n, {"name", "type", "parent", "dh", "origin", "axis", "limits", "friction", "motor", "mimic", "coupling"});
     Joint j;
     j.pos = pos_of(n);
     j.name = n["name"] ? scalar(n["name"], "a joint name") : "q" + std::to_string(idx + 1);
@@ -625,7 +697,30 @@ class Loader {
     else fail(type, "unknown joint type '" + t + "' (expected revolute or prismatic)");
 
     j.dh = {constant(0), constant(0), constant(0), constant(0), constant(0)};
-    if (n["dh"]) {
+    if (n["origin"] || n["axis"]) {
+      // Explicit geometry, as URDF writes it: the joint frame in the parent link's frame, and the axis.
+      if (n["dh"]) fail(n["dh"], "joint '" + j.name + "' has an origin and axis: a DH row too is ambiguous (expected one of dh or origin/axis)");
+      j.geometry = JointGeometry::kOrigin;
+      j.origin.xyz = zero3();
+      j.origin.rpy = zero3();
+      if (const YAML::Node o = n["origin"]) {
+        if (!o.IsMap()) fail(o, "expected the joint's origin as {xyz: [x, y, z], rpy: [roll, pitch, yaw]}");
+        check_keys(o, {"xyz", "rpy"});
+        if (o["xyz"]) j.origin.xyz = vec3(o["xyz"], "origin xyz");
+        if (o["rpy"]) j.origin.rpy = vec3(o["rpy"], "origin rpy");
+      }
+      if (const YAML::Node a = n["axis"]) {
+        const std::array<Quantity, 3> axis = vec3(a, "axis");
+        double norm = 0;
+        for (const Quantity& c : axis) {
+          if (c.depends_on_symbolic) fail(a, "joint '" + j.name + "': the axis is numbers (expected no symbolic parameter)");
+          norm += c.value * c.value;
+        }
+        norm = std::sqrt(norm);
+        if (!(norm > 0) || !std::isfinite(norm)) fail(a, "joint '" + j.name + "': the axis has no direction (expected a non-zero vector)");
+        for (std::size_t k = 0; k < 3; ++k) j.origin.axis[k] = axis[k].value / norm;
+      }
+    } else if (n["dh"]) {
       const YAML::Node dh = n["dh"];
       if (!dh.IsMap()) fail(dh, "expected a mapping {a, alpha, d|theta, offset}");
       if (j.type == JointType::kRevolute) {

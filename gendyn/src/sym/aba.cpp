@@ -3,6 +3,7 @@
 #include <array>
 #include <stdexcept>
 
+#include "gendyn/ir/linear_solve.hpp"
 #include "gendyn/sym/lower.hpp"
 
 namespace gendyn::sym {
@@ -98,20 +99,57 @@ class Alg {
 }  // namespace
 
 std::vector<ir::NodeId> articulated_body(const Derivation& d, ir::Graph& g, const std::vector<ir::NodeId>& applied) {
-  const std::size_t n = d.chain.size();
+  const std::size_t n = d.chain.size(), bv = d.floating ? 6 : 0;
   for (std::size_t i = 0; i < n; ++i)
-    if (d.chain[i].parent != static_cast<int>(i) - 1) throw std::logic_error("articulated_body: serial chains only");
+    if (d.chain[i].parent >= static_cast<int>(i)) throw std::logic_error("articulated_body: a link listed before its parent");
   Alg A(g);
   auto L = [&](const GiNaC::ex& e) { return lower_expr(d, e, g); };
+  auto zero6 = [&] {
+    Vec6 z;
+    z.fill(A.zero());
+    return z;
+  };
+  // Rigid-body inertia about the frame's origin: [[I, h×], [−h×, m E]].
+  auto inertia = [&](const ChainLink& cl) {
+    Mat6 I;
+    for (auto& row : I) row.fill(A.zero());
+    NodeId h0 = L(cl.h(0, 0)), h1 = L(cl.h(1, 0)), h2 = L(cl.h(2, 0)), m = L(cl.mass);
+    std::array<std::array<NodeId, 3>, 3> hx = {{{A.zero(), A.neg(h2), h1}, {h2, A.zero(), A.neg(h0)}, {A.neg(h1), h0, A.zero()}}};
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) {
+        I[r][k] = L(cl.I(static_cast<unsigned>(r), static_cast<unsigned>(k)));
+        I[r][k + 3] = hx[r][k];
+        I[r + 3][k] = A.neg(hx[r][k]);
+      }
+    for (int r = 0; r < 3; ++r) I[r + 3][r + 3] = m;
+    return I;
+  };
+  // The floating base is the root body, of six degrees of freedom: its twist (ω; v) from qd's
+  // (v, ω), its bias force less the applied wrench (τ's first six rows: force, then moment).
+  Vec6 v0 = zero6(), pA0 = zero6();
+  Mat6 IA0{};
+  if (d.floating) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      v0[k] = L(d.qd[k + 3]);
+      v0[k + 3] = L(d.qd[k]);
+    }
+    IA0 = inertia(d.base);
+    pA0 = A.crf(v0, A.mv(IA0, v0));
+    for (std::size_t k = 0; k < 3; ++k) {
+      pA0[k] = A.sub(pA0[k], applied[k + 3]);
+      pA0[k + 3] = A.sub(pA0[k + 3], applied[k]);
+    }
+  }
   std::vector<Mat6> X(n), IA(n);
   std::vector<Vec6> v(n), c(n), pA(n), U(n);
   std::vector<NodeId> Dinv(n), u(n), qd(n);
   std::vector<int> axis(n);
   for (std::size_t i = 0; i < n; ++i) {
     const ChainLink& cl = d.chain[i];
-    qd[i] = L(d.qd[i]);
+    const int parent = cl.parent;
+    qd[i] = L(d.qd[i + bv]);
     axis[i] = cl.revolute ? 2 : 5;
-    // X_i: motion vectors F_{i-1} → F_i = [[Rᵀ, 0], [−Rᵀ p×, Rᵀ]].
+    // X_i: motion vectors F_parent → F_i = [[Rᵀ, 0], [−Rᵀ p×, Rᵀ]].
     Mat6 x;
     for (auto& row : x) row.fill(A.zero());
     std::array<std::array<NodeId, 3>, 3> Rt, px;
@@ -128,36 +166,24 @@ std::vector<ir::NodeId> articulated_body(const Derivation& d, ir::Graph& g, cons
         x[r + 3][k] = A.neg(A.sum(t));
       }
     X[i] = x;
-    // Rigid-body inertia about the F_i origin: [[I, h×], [−h×, m E]].
-    Mat6 I;
-    for (auto& row : I) row.fill(A.zero());
-    NodeId h0 = L(cl.h(0, 0)), h1 = L(cl.h(1, 0)), h2 = L(cl.h(2, 0)), m = L(cl.mass);
-    std::array<std::array<NodeId, 3>, 3> hx = {{{A.zero(), A.neg(h2), h1}, {h2, A.zero(), A.neg(h0)}, {A.neg(h1), h0, A.zero()}}};
-    for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 3; ++k) {
-        I[r][k] = L(cl.I(static_cast<unsigned>(r), static_cast<unsigned>(k)));
-        I[r][k + 3] = hx[r][k];
-        I[r + 3][k] = A.neg(hx[r][k]);
-      }
-    for (int r = 0; r < 3; ++r) I[r + 3][r + 3] = m;
+    const Mat6 I = inertia(cl);
     IA[i] = I;
     // Velocity, velocity-product acceleration and bias force.
-    Vec6 s{};
-    s.fill(A.zero());
+    Vec6 s = zero6();
     s[static_cast<std::size_t>(axis[i])] = qd[i];
-    Vec6 vp{};
-    vp.fill(A.zero());
-    v[i] = A.add(i == 0 ? vp : A.mv(X[i], v[i - 1]), s);
+    const Vec6& vp = parent >= 0 ? v[static_cast<std::size_t>(parent)] : v0;
+    v[i] = A.add(A.mv(X[i], vp), s);
     c[i] = A.crm(v[i], s);
     pA[i] = A.crf(v[i], A.mv(I, v[i]));
   }
+  // Leaves first: each articulated body handed to its parent (a tree's branches meet there).
   for (std::size_t i = n; i-- > 0;) {
-    const int ax = axis[i];
+    const int ax = axis[i], parent = d.chain[i].parent;
     for (int r = 0; r < 6; ++r) U[i][static_cast<std::size_t>(r)] = IA[i][r][ax];
     NodeId D = A.sum({U[i][static_cast<std::size_t>(ax)], L(d.chain[i].rotor)});
     Dinv[i] = g.div(g.constant(1), D);
-    u[i] = A.sub(applied[i], pA[i][static_cast<std::size_t>(ax)]);
-    if (i == 0) continue;
+    u[i] = A.sub(applied[i + bv], pA[i][static_cast<std::size_t>(ax)]);
+    if (parent < 0 && !d.floating) continue;  // the fixed base takes it
     Mat6 Ia = IA[i];
     for (int r = 0; r < 6; ++r)
       for (int k = 0; k < 6; ++k)
@@ -166,23 +192,43 @@ std::vector<ir::NodeId> articulated_body(const Derivation& d, ir::Graph& g, cons
     const NodeId uD = A.mul(u[i], Dinv[i]);
     for (int r = 0; r < 6; ++r) pa[static_cast<std::size_t>(r)] = A.sum({pa[static_cast<std::size_t>(r)], A.mul(U[i][static_cast<std::size_t>(r)], uD)});
     const Mat6 up = A.tm(X[i], A.mm(Ia, X[i]));  // Xᵀ Iᵃ X
+    Mat6& IAp = parent >= 0 ? IA[static_cast<std::size_t>(parent)] : IA0;
+    Vec6& pAp = parent >= 0 ? pA[static_cast<std::size_t>(parent)] : pA0;
     for (int r = 0; r < 6; ++r)
-      for (int k = 0; k < 6; ++k) IA[i - 1][r][k] = A.sum({IA[i - 1][r][k], up[r][k]});
-    pA[i - 1] = A.add(pA[i - 1], A.mtv(X[i], pa));
+      for (int k = 0; k < 6; ++k) IAp[r][k] = A.sum({IAp[r][k], up[r][k]});
+    pAp = A.add(pAp, A.mtv(X[i], pa));
   }
-  std::vector<NodeId> qdd(n);
-  Vec6 a_prev{};
-  a_prev.fill(A.zero());
-  for (int k = 0; k < 3; ++k) a_prev[static_cast<std::size_t>(k + 3)] = A.neg(L(d.gravity[static_cast<std::size_t>(k)]));
+  // The root's acceleration less gravity's, a' = a − (0; g): the fixed base's is −(0; g); the
+  // floating base's solves its articulated inertia, Iᴬ a' = −pᴬ (LDLᵀ of the 6×6).
+  Vec6 a0 = zero6();
+  if (d.floating) {
+    std::vector<NodeId> Ia0, rhs;
+    for (int r = 0; r < 6; ++r) {
+      rhs.push_back(A.neg(pA0[static_cast<std::size_t>(r)]));
+      for (int k = 0; k < 6; ++k) Ia0.push_back(IA0[r][k]);
+    }
+    const std::vector<NodeId> sol = ir::ldlt_solve(g, ir::ldlt_factor(g, Ia0, 6), rhs);
+    for (std::size_t k = 0; k < 6; ++k) a0[k] = sol[k];
+  } else {
+    for (std::size_t k = 0; k < 3; ++k) a0[k + 3] = A.neg(L(d.gravity[k]));
+  }
+  std::vector<NodeId> qdd(n + bv);
+  std::vector<Vec6> a(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto ax = static_cast<std::size_t>(axis[i]);
-    Vec6 a = A.add(A.mv(X[i], a_prev), c[i]);
+    const int parent = d.chain[i].parent;
+    a[i] = A.add(A.mv(X[i], parent >= 0 ? a[static_cast<std::size_t>(parent)] : a0), c[i]);
     std::vector<NodeId> t{u[i]};
-    for (std::size_t r = 0; r < 6; ++r) t.push_back(A.neg(A.mul(U[i][r], a[r])));
-    qdd[i] = A.mul(A.sum(t), Dinv[i]);
-    a[ax] = A.sum({a[ax], qdd[i]});
-    a_prev = a;
+    for (std::size_t r = 0; r < 6; ++r) t.push_back(A.neg(A.mul(U[i][r], a[i][r])));
+    qdd[i + bv] = A.mul(A.sum(t), Dinv[i]);
+    a[i][ax] = A.sum({a[i][ax], qdd[i + bv]});
   }
+  // The base's (v̇, ω̇): the body-axes twist's rate is its spatial acceleration, a' + (0; Rᵀg).
+  if (d.floating)
+    for (std::size_t k = 0; k < 3; ++k) {
+      qdd[k] = A.sum({a0[k + 3], L(d.gravity_base[k])});
+      qdd[k + 3] = a0[k];
+    }
   return qdd;
 }
 

@@ -44,13 +44,13 @@ GiNaC::matrix with_base(const GiNaC::matrix& J, const V3& r) {
   return B;
 }
 
-// (R J_v; R J_ω): a Jacobian's rows in other axes.
+// (R J_1; R J_2; ...): a matrix of stacked 3-vectors (a Jacobian's rows, a CoM Jacobian) in other axes.
 GiNaC::matrix rotated(const GiNaC::matrix& J, const M3& R) {
-  GiNaC::matrix r(6, J.cols());
+  GiNaC::matrix r(J.rows(), J.cols());
   for (unsigned c = 0; c < J.cols(); ++c)
-    for (unsigned half = 0; half < 6; half += 3) {
-      const V3 v = mul(R, V3{J(half, c), J(half + 1, c), J(half + 2, c)});
-      for (unsigned k = 0; k < 3; ++k) r(half + k, c) = v[k];
+    for (unsigned block = 0; block + 3 <= J.rows(); block += 3) {
+      const V3 v = mul(R, V3{J(block, c), J(block + 1, c), J(block + 2, c)});
+      for (unsigned k = 0; k < 3; ++k) r(block + k, c) = v[k];
     }
   return r;
 }
@@ -71,12 +71,11 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
   d.coupled = m.coupled();
   d.tree = m.is_tree();
   if (floating) {
-    const char* pose[] = {"base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw"};
-    const char* twist[] = {"base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"};
-    for (int k = 0; k < 7; ++k) d.q.push_back(t.input_symbol(ir::InputKind::kQ, k, pose[k], "q[" + std::to_string(k) + "]"));
+    for (int k = 0; k < 7; ++k) d.q.push_back(t.input_symbol(ir::InputKind::kQ, k, model::kBasePoseNames[static_cast<std::size_t>(k)], "q[" + std::to_string(k) + "]"));
     for (int k = 0; k < 6; ++k) {
-      d.qd.push_back(t.input_symbol(ir::InputKind::kQd, k, std::string("qd_") + twist[k], "qd[" + std::to_string(k) + "]"));
-      d.qdd.push_back(t.input_symbol(ir::InputKind::kQdd, k, std::string("qdd_") + twist[k], "qdd[" + std::to_string(k) + "]"));
+      const std::string twist = model::kBaseTwistNames[static_cast<std::size_t>(k)];
+      d.qd.push_back(t.input_symbol(ir::InputKind::kQd, k, "qd_" + twist, "qd[" + std::to_string(k) + "]"));
+      d.qdd.push_back(t.input_symbol(ir::InputKind::kQdd, k, "qdd_" + twist, "qdd[" + std::to_string(k) + "]"));
     }
   }
   for (int k = 0; k < n; ++k) {
@@ -105,6 +104,18 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
   // The base pose (floating): frames and Jacobians go from base to world through it.
   Frame Tb = identity_frame();
   if (floating) Tb = {quaternion_rotation(d.q[3], d.q[4], d.q[5], d.q[6]), V3{d.q[0], d.q[1], d.q[2]}};
+
+  // ṗ = R(quat) v, and quat' = ½ quat ⊗ (ω, 0) for ω in base axes: (w ω + u × ω, −u·ω) / 2, u = (x, y, z).
+  if (floating) {
+    const V3 v{d.qd[0], d.qd[1], d.qd[2]}, w{d.qd[3], d.qd[4], d.qd[5]}, u{d.q[3], d.q[4], d.q[5]};
+    const V3 pd = mul(Tb.R, v), uw = cross(u, w);
+    d.q_rate.assign(pd.begin(), pd.end());
+    // Held, so that the ½ multiplies the sum once instead of being spread over its terms.
+    const auto half = [](const ex& sum) { return ex(GiNaC::dynallocate<GiNaC::mul>(GiNaC::numeric(1, 2), sum).hold()); };
+    for (unsigned k = 0; k < 3; ++k) d.q_rate.push_back(half(d.q[6] * w[k] + uw[k]));
+    d.q_rate.push_back(half(-(u[0] * w[0] + u[1] * w[1] + u[2] * w[2])));
+  }
+  for (int k = 0; k < n; ++k) d.q_rate.push_back(d.qd[static_cast<std::size_t>(k + bv)]);
 
   // Transform list, and the Jacobian of every frame of it: link frames, the tool, the named frames.
   const FrameList fl = frame_list(t, g);
@@ -160,6 +171,12 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
   } else {
     // In base axes: gravity Rᵀg, the base origin's acceleration v̇ + ω × v (v and ω in base axes).
     const V3 gb = mul_t(Tb.R, V3{g.gravity[0], g.gravity[1], g.gravity[2]});
+    d.gravity_base = {gb[0], gb[1], gb[2]};
+    d.base.mass = base.m;
+    for (unsigned r = 0; r < 3; ++r) {
+      d.base.h(r, 0) = base.h[r];
+      for (unsigned c = 0; c < 3; ++c) d.base.I(r, c) = base.I[r][c];
+    }
     const V3 minus_gb{-gb[0], -gb[1], -gb[2]};
     const V3 v{d.qd[0], d.qd[1], d.qd[2]}, w{d.qd[3], d.qd[4], d.qd[5]};
     const V3 vd{d.qdd[0], d.qdd[1], d.qdd[2]}, wd{d.qdd[3], d.qdd[4], d.qdd[5]};
@@ -175,11 +192,7 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
     const V3 com = add(Tb.p, mul(Tb.R, c.com));
     d.com = {com[0], com[1], com[2]};
     d.A_G = floating ? rotated(c.A, Tb.R) : c.A;
-    d.J_com = GiNaC::matrix(3, c.J_com.cols());
-    for (unsigned col = 0; col < c.J_com.cols(); ++col) {
-      const V3 v = mul(Tb.R, V3{c.J_com(0, col), c.J_com(1, col), c.J_com(2, col)});
-      for (unsigned k = 0; k < 3; ++k) d.J_com(k, col) = v[k];
-    }
+    d.J_com = floating ? rotated(c.J_com, Tb.R) : c.J_com;
   }
   for (int i = 0; i < nf; ++i) {
     const auto u = static_cast<unsigned>(i + bv);

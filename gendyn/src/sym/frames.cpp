@@ -90,8 +90,9 @@ ChainGeometry chain_geometry(SymbolTable& t, const std::vector<ex>& q) {
     g.revolute.push_back(rev);
     g.parent.push_back(m.parent(i));
     if (g.parent.back() >= static_cast<int>(i) || g.parent.back() < -1) throw std::logic_error("derive: a joint listed before its parent");
-    if (g.parent.back() != static_cast<int>(i) - 1 && j.geometry != model::JointGeometry::kOrigin)
-      throw std::logic_error("derive: a branch of DH joints (trees need explicit origins)");
+    // A standard-DH frame sits at its link's far end, on the next joint's axis: it has one child.
+    if (g.parent.back() != static_cast<int>(i) - 1 && j.geometry != model::JointGeometry::kOrigin && dh)
+      throw std::logic_error("derive: a branch of standard-DH joints (trees need convention mdh or explicit origins)");
     if (j.geometry == model::JointGeometry::kOrigin) {
       origin_geometry(t, g, q[i], j, rev);
       continue;

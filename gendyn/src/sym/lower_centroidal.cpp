@@ -3,8 +3,6 @@
 // q̇ held: the momentum's rate is A_G q̈ + Ȧ_G q̇).
 #include "gendyn/sym/kernel_lowering.hpp"
 
-#include "gendyn/ir/derivative.hpp"
-
 namespace gendyn::sym {
 
 void lower_center_of_mass(KernelBuilder& b) {
@@ -35,10 +33,7 @@ void lower_centroidal_momentum(KernelBuilder& b) {
     }
     h.push_back(g.add(std::move(terms)));
   }
-  const std::vector<ir::NodeId> rate = configuration_rate(b);
-  const std::vector<ir::NodeId> hd = ir::derivative(g, h, [&](const ir::Input& in) {
-    return in.kind == ir::InputKind::kQ ? rate[static_cast<std::size_t>(in.index)] : g.constant(0);
-  });
+  const std::vector<ir::NodeId> hd = rate_derivative(b, h);
   for (std::size_t r = 0; r < 6; ++r) b.output("Adqd", static_cast<int>(r), hd[r]);
 }
 

@@ -33,12 +33,14 @@ ForwardDynamics forward(KernelBuilder& b) {
   return r;
 }
 
-// ∂τ/∂q and ∂τ/∂q̇ of the nodes `tau` at fixed q̈, per column j.
-std::pair<std::vector<std::vector<ir::NodeId>>, std::vector<std::vector<ir::NodeId>>> tau_jacobians(ir::Graph& g, int n,
+// ∂τ/∂q (along each velocity coordinate's tangent: tangent_seed) and ∂τ/∂q̇ of the nodes `tau`
+// at fixed q̈, per column j.
+std::pair<std::vector<std::vector<ir::NodeId>>, std::vector<std::vector<ir::NodeId>>> tau_jacobians(KernelBuilder& b,
                                                                                                     const std::vector<ir::NodeId>& tau) {
+  ir::Graph& g = b.graph();
   std::vector<std::vector<ir::NodeId>> dq, dqd;
-  for (int j = 0; j < n; ++j) {
-    dq.push_back(ir::derivative(g, tau, ir::unit_seed(g, ir::InputKind::kQ, j)));
+  for (int j = 0; j < b.dof(); ++j) {
+    dq.push_back(ir::derivative(g, tau, tangent_seed(b, j)));
     dqd.push_back(ir::derivative(g, tau, ir::unit_seed(g, ir::InputKind::kQd, j)));
   }
   return {dq, dqd};
@@ -69,7 +71,7 @@ void lower_forward_dynamics_aba(KernelBuilder& b) {
 void lower_inverse_dynamics_derivatives(KernelBuilder& b) {
   std::vector<ir::NodeId> tau;
   for (int i = 0; i < b.dof(); ++i) tau.push_back(b.tau(i));
-  auto [dq, dqd] = tau_jacobians(b.graph(), b.dof(), tau);
+  auto [dq, dqd] = tau_jacobians(b, tau);
   matrix_outputs(b, "dtau_dq", dq);
   matrix_outputs(b, "dtau_dqd", dqd);
 }
@@ -79,7 +81,7 @@ void lower_forward_dynamics_derivatives(KernelBuilder& b) {
   ir::Graph& g = b.graph();
   const int n = b.dof();
   const ForwardDynamics f = forward(b);
-  auto [dq, dqd] = tau_jacobians(g, n, f.tau);
+  auto [dq, dqd] = tau_jacobians(b, f.tau);
   auto at_qdd = [&](const std::vector<ir::NodeId>& v) {
     return ir::substitute(g, v, [&](const ir::Input& in, ir::NodeId self) {
       return in.kind == ir::InputKind::kQdd ? f.qdd[static_cast<std::size_t>(in.index)] : self;

@@ -3,6 +3,7 @@
 #include "gendyn/sym/kernel_lowering.hpp"
 
 #include <array>
+#include <functional>
 
 #include "gendyn/ir/derivative.hpp"
 
@@ -73,40 +74,34 @@ void lower_frame_jacobians_local(KernelBuilder& b) {
   }
 }
 
-std::vector<ir::NodeId> configuration_rate(KernelBuilder& b) {
+namespace {
+
+std::vector<ir::NodeId> rate_nodes(KernelBuilder& b) {
+  std::vector<ir::NodeId> rate;
+  for (const GiNaC::ex& r : b.derivation().q_rate) rate.push_back(b(r));
+  return rate;
+}
+
+}  // namespace
+
+std::vector<ir::NodeId> rate_derivative(KernelBuilder& b, const std::vector<ir::NodeId>& f) {
   ir::Graph& g = b.graph();
-  std::vector<ir::NodeId> r;
-  const int base = b.derivation().floating ? 6 : 0;
-  if (base) {
-    // ṗ = R(quat) v, and quat' = ½ quat ⊗ (ω, 0) for ω in base axes: (w ω + u × ω, −u·ω) / 2, u = (x, y, z).
-    std::vector<ir::NodeId> c;  // x, y, z, w
-    for (int k = 3; k < 7; ++k) c.push_back(b.input(ir::InputKind::kQ, k));
-    std::vector<ir::NodeId> v, w;
-    for (int k = 0; k < 3; ++k) {
-      v.push_back(b.input(ir::InputKind::kQd, k));
-      w.push_back(b.input(ir::InputKind::kQd, k + 3));
-    }
-    const auto [x, y, z, s] = std::array<ir::NodeId, 4>{c[0], c[1], c[2], c[3]};
-    const ir::NodeId two = g.constant(2), half = g.constant(0.5), one = g.constant(1);
-    auto sq = [&](ir::NodeId a, ir::NodeId b2) { return g.add({g.mul({a, a}), g.mul({b2, b2})}); };
-    auto twice = [&](ir::NodeId a, ir::NodeId b2, ir::NodeId c2, ir::NodeId d2, bool minus) {  // 2(ab ± cd)
-      const ir::NodeId cd = g.mul({c2, d2});
-      return g.mul({two, g.add({g.mul({a, b2}), minus ? g.neg(cd) : cd})});
-    };
-    const ir::NodeId R[3][3] = {{g.add({one, g.neg(g.mul({two, sq(y, z)}))}), twice(x, y, z, s, true), twice(x, z, y, s, false)},
-                                {twice(x, y, z, s, false), g.add({one, g.neg(g.mul({two, sq(x, z)}))}), twice(y, z, x, s, true)},
-                                {twice(x, z, y, s, true), twice(y, z, x, s, false), g.add({one, g.neg(g.mul({two, sq(x, y)}))})}};
-    for (int i = 0; i < 3; ++i) r.push_back(g.add({g.mul({R[i][0], v[0]}), g.mul({R[i][1], v[1]}), g.mul({R[i][2], v[2]})}));
-    const std::array<ir::NodeId, 3> u{x, y, z};
-    for (int i = 0; i < 3; ++i) {
-      const int j = (i + 1) % 3, k = (i + 2) % 3;
-      r.push_back(g.mul({half, g.add({g.mul({s, w[static_cast<std::size_t>(i)]}), g.mul({u[static_cast<std::size_t>(j)], w[static_cast<std::size_t>(k)]}),
-                                      g.neg(g.mul({u[static_cast<std::size_t>(k)], w[static_cast<std::size_t>(j)]}))})}));
-    }
-    r.push_back(g.neg(g.mul({half, g.add({g.mul({x, w[0]}), g.mul({y, w[1]}), g.mul({z, w[2]})})})));
-  }
-  for (int i = base; i < b.dof(); ++i) r.push_back(b.input(ir::InputKind::kQd, i));
-  return r;
+  const std::vector<ir::NodeId> rate = rate_nodes(b);
+  return ir::derivative(g, f, [&](const ir::Input& in) {
+    return in.kind == ir::InputKind::kQ ? rate[static_cast<std::size_t>(in.index)] : g.constant(0);
+  });
+}
+
+std::function<ir::NodeId(const ir::Input&)> tangent_seed(KernelBuilder& b, int j) {
+  ir::Graph& g = b.graph();
+  const Derivation& d = b.derivation();
+  if (!d.floating) return ir::unit_seed(g, ir::InputKind::kQ, j);
+  if (j >= 6) return ir::unit_seed(g, ir::InputKind::kQ, j + 1);  // a joint: q has the quaternion's extra entry
+  // The base: dq/dε at q ⊕ ε e_j, the configuration's rate at the unit twist e_j.
+  const std::vector<ir::NodeId> dq = ir::substitute(g, rate_nodes(b), [&](const ir::Input& in, ir::NodeId self) {
+    return in.kind == ir::InputKind::kQd ? g.constant(in.index == j ? 1 : 0) : self;
+  });
+  return [dq, &g](const ir::Input& in) { return in.kind == ir::InputKind::kQ ? dq[static_cast<std::size_t>(in.index)] : g.constant(0); };
 }
 
 // J̇ = Σ_k ∂J/∂q_k q̇_k: one forward-mode pass with tangent q → q̇ (the configuration's rate).
@@ -120,16 +115,29 @@ void lower_jacobian_dot(KernelBuilder& b) {
     for (unsigned c = 0; c < un; ++c) J.push_back(b(d.J(r, c)));
   std::vector<ir::NodeId> qd;
   for (int i = 0; i < n; ++i) qd.push_back(b.input(ir::InputKind::kQd, i));
-  const std::vector<ir::NodeId> rate = configuration_rate(b);
-  std::vector<ir::NodeId> Jd = ir::derivative(g, J, [&](const ir::Input& in) {
-    return in.kind == ir::InputKind::kQ ? rate[static_cast<std::size_t>(in.index)] : g.constant(0);
-  });
+  const std::vector<ir::NodeId> Jd = rate_derivative(b, J);
   for (std::size_t i = 0; i < Jd.size(); ++i) b.output("Jd", static_cast<int>(i), Jd[i]);
   for (unsigned r = 0; r < 6; ++r) {
     std::vector<ir::NodeId> terms;
     for (unsigned c = 0; c < un; ++c) terms.push_back(g.mul({Jd[r * un + c], qd[c]}));
     b.output("Jdqd", static_cast<int>(r), g.add(terms));
   }
+}
+
+// J̇_f q̇ of every frame: d/dt (J_f q̇) with q̇ held, one forward-mode pass over all the frames'
+// J_f q̇ (6 each), which share their kinematics.
+void lower_frame_jacobians_dot(KernelBuilder& b) {
+  ir::Graph& g = b.graph();
+  const auto n = static_cast<unsigned>(b.dof());
+  std::vector<ir::NodeId> Jqd;
+  for (const GiNaC::matrix& J : b.derivation().J_frames)
+    for (unsigned r = 0; r < 6; ++r) {
+      std::vector<ir::NodeId> terms;
+      for (unsigned c = 0; c < n; ++c) terms.push_back(g.mul({b(J(r, c)), b.input(ir::InputKind::kQd, static_cast<int>(c))}));
+      Jqd.push_back(g.add(std::move(terms)));
+    }
+  const std::vector<ir::NodeId> d = rate_derivative(b, Jqd);
+  for (std::size_t i = 0; i < d.size(); ++i) b.output("Jdqd", static_cast<int>(i), d[i]);
 }
 
 }  // namespace gendyn::sym

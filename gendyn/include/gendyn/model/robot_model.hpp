@@ -167,6 +167,10 @@ struct NamedFrame {
 // origin's velocity and the angular velocity, both in base axes (Pinocchio's free-flyer), so
 // nq = nv + 1; gravity acts through the base's orientation.
 enum class Base { kFixed, kFloating };
+// The floating base's coordinates as the kernels, the generated headers and the reports name them:
+// its pose (the first seven of q) and its twist (the first six of qd).
+inline constexpr std::array<const char*, 7> kBasePoseNames = {"base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw"};
+inline constexpr std::array<const char*, 6> kBaseTwistNames = {"base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"};
 
 struct RobotModel {
   std::string name;

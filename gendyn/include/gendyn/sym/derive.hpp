@@ -59,8 +59,8 @@ struct Derivation {
   bool floating = false;
   bool coupled = false;  // some chain joints are coupled (mimic): chain, pre, post, offset have more
                          // joints than dof; the articulated-body algorithm and IK do not apply
-  bool tree = false;     // the joints form a tree (ChainLink::parent): no articulated-body kernel
-                         // and no closed-form IK (serial chains only, for now)
+  bool tree = false;     // the joints form a tree (ChainLink::parent): no closed-form IK (serial
+                         // chains only, for now)
   // base->link frame 1..n (every chain joint), then the tool, then the model's named frames; 4x4
   std::vector<GiNaC::matrix> transforms;
   GiNaC::matrix M;                         // n x n, reflected rotor inertia included
@@ -78,8 +78,16 @@ struct Derivation {
   // momentum matrix A_G (6 x n: linear momentum; angular momentum about the centre of mass), same axes.
   Vec com;
   GiNaC::matrix J_com, A_G;
+  // dq/dt at (q, q̇), nq entries: q̇ itself on a fixed base; on a floating base the base origin's
+  // world velocity R(quat) v and the quaternion's rate ½ quat ⊗ (ω, 0), then the joints' q̇. The
+  // tangent along which J̇ and Ȧ_G are taken.
+  Vec q_rate;
   std::vector<ChainLink> chain;
   std::vector<GiNaC::ex> gravity;  // base frame (floating base: world frame)
+  // Floating base: the base body (mass, first moment and inertia about its origin, base axes; R
+  // and p unused) and gravity in its axes, Rᵀg.
+  ChainLink base;
+  std::vector<GiNaC::ex> gravity_base;
   // The chain as inverse kinematics factors it: link frame i = link frame i-1 · pre[i] · motion_i ·
   // post[i], where motion_i = Rz(q_i + offset[i]) (revolute) or Tz(q_i + offset[i]) (prismatic);
   // the tool frame = link frame n · tool. pre, post and tool are constant 4x4 transforms.

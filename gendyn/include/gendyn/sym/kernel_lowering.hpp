@@ -4,6 +4,7 @@
 // `raw`). Kinematics in lower_kinematics.cpp, the dynamics' parts in lower_dynamics.cpp, forward
 // dynamics and the derivative kernels in lower_forward_dynamics.cpp.
 
+#include <functional>
 #include <vector>
 
 #include <ginac/ginac.h>
@@ -15,17 +16,22 @@
 namespace gendyn::sym {
 
 // Kinematics: T (4x4 per frame), the tool Jacobian in base and tool axes, every frame's Jacobian
-// in base axes and in its own, J̇ and J̇q̇.
+// in base axes and in its own, the tool's J̇ and J̇q̇, every frame's J̇q̇.
 void lower_transforms(KernelBuilder& b);
 void lower_jacobian(KernelBuilder& b);
 void lower_jacobian_tool(KernelBuilder& b);
 void lower_frame_jacobians(KernelBuilder& b);
 void lower_frame_jacobians_local(KernelBuilder& b);
 void lower_jacobian_dot(KernelBuilder& b);
+void lower_frame_jacobians_dot(KernelBuilder& b);
 std::vector<GiNaC::ex> raw_transforms(const Derivation& d);
-// dq/dt (nq nodes) at q and qd: qd itself on a fixed base; on a floating base the base origin's
-// world velocity R(quat) v and the quaternion's rate ½ quat ⊗ (ω, 0), then the joints' qd.
-std::vector<ir::NodeId> configuration_rate(KernelBuilder& b);
+// d/dt of f along the configuration's rate (Derivation::q_rate), q̇ held: Σ_k ∂f/∂q_k q̇_k in
+// one forward-mode pass. J̇ and Ȧ_G q̇ are this.
+std::vector<ir::NodeId> rate_derivative(KernelBuilder& b, const std::vector<ir::NodeId>& f);
+// The seed of ∂/∂q along velocity coordinate j (ir::derivative): a joint's own q; on a floating
+// base, for j < 6, the tangent q ⊕ ε e_j (the base moved along, or turned about, its own axis j),
+// whose dq/dε is the configuration's rate at the unit twist e_j. Columns of the derivative kernels.
+std::function<ir::NodeId(const ir::Input&)> tangent_seed(KernelBuilder& b, int j);
 std::vector<GiNaC::ex> raw_jacobian(const Derivation& d);
 std::vector<GiNaC::ex> raw_jacobian_tool(const Derivation& d);
 
