@@ -59,6 +59,13 @@ gendyn_add_model(gendyn_example_model_solo12_zero_g ${CMAKE_CURRENT_SOURCE_DIR}/
                  NAME solo12_zero_g OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/solo12_zero_g)
 gendyn_example(floating_zero_g solo12_zero_g)
 
+# The Solo-12 standing on a compliant ground, held by the whole-body controller (issue 16): the
+# plant's and the controller's kernels, and the other three feet's J̇q̇ (each foot the tool of one
+# more model, which has only its jacobian_dot).
+gendyn_add_model(gendyn_example_model_solo12_stand ${CMAKE_CURRENT_SOURCE_DIR}/quadruped_stand/solo12_stand.yaml
+                 NAME solo12_stand OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/solo12_stand)
+gendyn_example(quadruped_stand solo12_stand)
+
 # The plots of every example, from its CSV files, with matplotlib (Debian's python3-matplotlib):
 # PNG and SVG into <build>/examples/plots/; scripts/update_plots.sh puts them into docs/images/.
 if(GENDYN_BUILD_TESTS)

@@ -228,8 +228,42 @@ def floating_zero_g(d, out):
     finish(fig, axes, out, "floating_zero_g")
 
 
+def quadruped_stand(d, out):
+    m, f = read(d / "motion.csv"), read(d / "forces.csv")
+    fig, axes = figure("solo12 standing on a compliant ground, whole-body QP at 1 kHz: sway, then a lateral push", 4, 2.2)
+    t = m["t"]
+    push = t[m["push"] > 0]
+    ref = {"linestyle": "--", "color": "black"}
+    panel(axes[0], "centre of mass against its reference (relative to the start)", "position (mm)", t,
+          [("y", 1e3 * (m["com_y"] - m["com_y"][0])), ("z", 1e3 * (m["com_z"] - m["com_z"][0])),
+           ("reference", 1e3 * (m["com_ref_y"] - m["com_ref_y"][0]))], styles={"reference": ref})
+    axes[0].plot(t, 1e3 * (m["com_ref_z"] - m["com_ref_z"][0]), **ref)
+    floor = 1e-9
+    panel(axes[1], "CoM error (m), base orientation error (rad), largest foot displacement (m: the tangential springs; none slid)",
+          "error", t, [("CoM", np.maximum(m["com_error"], floor)), ("orientation", np.maximum(m["orientation_error"], floor)),
+                       ("foot displacement", np.maximum(m["foot_slip"], floor))], log=True)
+    feet = ("FL", "FR", "HL", "HR")
+    panel(axes[2], "normal forces: the ground's (lines) and the controller's (dotted)", "force (N)", f["t"],
+          [(n, f[f"fn_{n}"]) for n in feet])
+    for i, n in enumerate(feet):
+        axes[2].plot(f["t"], f[f"wbc_fn_{n}"], linestyle=":", color=f"C{i}", linewidth=1.0)
+    panel(axes[3], "|tangential| / normal force: the ground's (lines) and the controller's (dotted)", "ratio", f["t"],
+          [(n, f[f"ratio_{n}"]) for n in feet] + [("controller's μ", np.full_like(f["t"], 0.5)),
+                                                  ("its pyramid's side, μ/√2", np.full_like(f["t"], 0.5 / np.sqrt(2)))],
+          styles={"controller's μ": {"linestyle": "--", "color": "black"},
+                  "its pyramid's side, μ/√2": {"linestyle": ":", "color": "black"}})
+    for i, n in enumerate(feet):
+        axes[3].plot(f["t"], f[f"wbc_ratio_{n}"], linestyle=":", color=f"C{i}", linewidth=1.0)
+    for ax in axes:
+        if len(push):
+            ax.axvspan(push[0], push[-1] + 0.005, color="red", alpha=0.15, linewidth=0)
+    axes[0].text(push[0] if len(push) else 0, axes[0].get_ylim()[1], " push", color="red", va="top", fontsize=8)
+    finish(fig, axes, out, "quadruped_stand")
+
+
 PLOTS = {f.__name__: f for f in (update_rate, one_link_motor, simulated_loop, puma_controllers, task_space_controllers,
-                                 adaptive_controllers, crs_arm, ur3_pick_place, floating_zero_g)}
+                                 adaptive_controllers, crs_arm, ur3_pick_place, floating_zero_g,
+                                 quadruped_stand)}
 
 
 def main(argv):

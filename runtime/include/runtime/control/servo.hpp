@@ -10,17 +10,31 @@
 // where e = q_d − q and τ_id is the generated inverse dynamics (M q̈ + V + G + friction), so
 // friction compensation with the model's friction law (the CRS lab's) is part of τ_id. Every law
 // saturates the result to ±limit when a limit is given.
+//
+// A floating base (Model::kFloatingBase, q of kNq = kDof + 1 entries with the base's quaternion):
+// e = q_d ⊖ q, the configuration difference of math/configuration.hpp (the base's position and
+// rotation errors in its own axes, then the joints'), and τ's first six rows are the wrench the
+// law asks of the base, which no actuator gives: a robot on its feet gets it from its contacts
+// (control/whole_body.hpp); zero gains on the base make pd and pd_gravity joint servos. A
+// configuration whose quaternion is not of unit norm (math::valid) never reaches a kernel: the
+// command is NaN, so that the safety monitor latches its safe state on it as on any non-finite
+// command (its own check of the measured quaternion, kInvalidConfiguration, comes first), and
+// invalid_input() says why.
 
 #include <algorithm>
 #include <array>
+#include <limits>
 
 #include "runtime/control/gains.hpp"
+#include "runtime/math/configuration.hpp"
 
 namespace runtime::control {
 
-template <int N>
+// A desired point: q of NQ entries (a floating base's kNq), its velocity and acceleration of N.
+template <int N, int NQ = N>
 struct Desired {
-  std::array<double, N> q{}, qd{}, qdd{};
+  std::array<double, NQ> q{};
+  std::array<double, N> qd{}, qdd{};
 };
 
 template <int N>
@@ -34,21 +48,29 @@ enum class Law { kPd, kPdGravity, kPdFeedforward, kComputedTorque };
 template <class Model>
 class Servo {
  public:
-  static constexpr int kDof = Model::kDof;
-  // A floating base (q has its quaternion: nq = nv + 1) is not yet a plant or servo of the runtime.
-  static_assert(Model::kNq == Model::kDof, "runtime: floating-base models (kNq != kDof) are not supported yet");
+  static constexpr int kDof = Model::kDof, kNq = Model::kNq;
   using Vec = std::array<double, kDof>;
+  using Config = std::array<double, kNq>;
   using Params = typename Model::Params;
 
   Servo(Law law, Gains<kDof> gains, Params p = {}, Vec torque_limit = {}) : law_(law), gains_(gains), p_(p), limit_(torque_limit) {}
 
   void set_law(Law law) noexcept { law_ = law; }
   const Params& params() const noexcept { return p_; }
+  // The last torque() was refused its input (floating base: q or q_d not a valid configuration).
+  bool invalid_input() const noexcept { return invalid_; }
 
-  Vec torque(const Vec& q, const Vec& qd, const Desired<kDof>& d) noexcept {
-    Vec tau{}, fb{};
-    for (std::size_t i = 0; i < static_cast<std::size_t>(kDof); ++i)
-      fb[i] = gains_.kp[i] * (d.q[i] - q[i]) + gains_.kv[i] * (d.qd[i] - qd[i]);
+  Vec torque(const Config& q, const Vec& qd, const Desired<kDof, kNq>& d) noexcept {
+    Vec tau{};
+    if constexpr (math::floating_base<Model>()) {
+      invalid_ = !math::valid<Model>(q) || !math::valid<Model>(d.q);
+      if (invalid_) {
+        tau.fill(std::numeric_limits<double>::quiet_NaN());
+        return tau;
+      }
+    }
+    Vec fb = math::difference<Model>(q, d.q);
+    for (std::size_t i = 0; i < static_cast<std::size_t>(kDof); ++i) fb[i] = gains_.kp[i] * fb[i] + gains_.kv[i] * (d.qd[i] - qd[i]);
     switch (law_) {
       case Law::kPd: tau = fb; break;
       case Law::kPdGravity:
@@ -75,6 +97,7 @@ class Servo {
   Gains<kDof> gains_;
   Params p_;
   Vec limit_;
+  bool invalid_ = false;
 };
 
 }  // namespace runtime::control

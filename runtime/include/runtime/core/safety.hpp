@@ -3,7 +3,9 @@
 //
 // Each cycle, check() tests, in this order (the first failing one is the one reported):
 //   E-stop input; sensor error (the read failed, or a joint's A/D sample is in error); non-finite
-//   values (q and qd of every joint, then the commanded tau); stale sensor (a sample flagged
+//   values (q and qd of every joint); an invalid configuration (a floating base's quaternion not
+//   of unit norm, or not finite: the kernels would take it as a rotation); non-finite commanded
+//   tau; stale sensor (a sample flagged
 //   stale, the sequence counter not advancing for `stale_cycles` consecutive checks, or sample
 //   age above `max_sample_age_ns`); saturated sensor (a joint's A/D sample at its converter's
 //   range end); missed deadline (reported by the loop or the cycle); actuator fault (the last D/A
@@ -52,6 +54,7 @@ enum class SafetyFault : std::uint8_t {
   kSensorError,      // read() failed or an A/D sample is in error
   kSensorSaturated,  // an A/D sample at its converter's range end: the true value is unknown
   kActuatorFault,    // a D/A write was not delivered: the drive holds an older command
+  kInvalidConfiguration,  // a floating base's quaternion is not of unit norm (or not finite)
 };
 
 [[nodiscard]] constexpr const char* to_string(SafetyFault kind) noexcept {
@@ -67,6 +70,7 @@ enum class SafetyFault : std::uint8_t {
     case SafetyFault::kSensorError: return "sensor_error";
     case SafetyFault::kSensorSaturated: return "sensor_saturated";
     case SafetyFault::kActuatorFault: return "actuator_fault";
+    case SafetyFault::kInvalidConfiguration: return "invalid_configuration";
   }
   return "unknown";
 }
@@ -79,6 +83,7 @@ struct SafetyLimits {
   std::array<double, N> tau_max{};  // |tau| <= tau_max
   std::uint32_t stale_cycles = 3;   // watchdog: sequence unchanged this many checks -> stale
   TimeNs max_sample_age_ns = 0;     // 0 = age not checked
+  double quaternion_tolerance = 1e-9;  // |‖quat‖ − 1| allowed (math::kUnitQuaternionTolerance)
 };
 
 template <std::size_t N>
@@ -96,6 +101,9 @@ struct SafetyInput {
   std::array<bool, N> sensor_stale{};      // a sample flagged kStale (backend, StaleDetector)
   std::array<bool, N> sensor_saturated{};  // a sample kSaturated (code at the range end)
   bool actuator_failed = false;            // the last D/A write was not delivered
+  // A floating base: ‖quat‖ of the measured configuration (math::quaternion_norm), from the state
+  // estimate; 1 (the default) on a fixed base.
+  double quaternion_norm = 1.0;
 };
 
 struct SafetyEvent {
@@ -175,6 +183,8 @@ class SafetyMonitor {
       if (!std::isfinite(in.q[j])) return {SafetyFault::kNonFinite, jj, cycle, in.q[j]};
       if (!std::isfinite(in.qd[j])) return {SafetyFault::kNonFinite, jj, cycle, in.qd[j]};
     }
+    if (!(std::fabs(in.quaternion_norm - 1.0) <= limits_.quaternion_tolerance))
+      return {SafetyFault::kInvalidConfiguration, -1, cycle, in.quaternion_norm};
     for (std::size_t j = 0; j < N; ++j) {
       if (!std::isfinite(in.tau[j])) return {SafetyFault::kNonFinite, static_cast<int>(j), cycle, in.tau[j]};
     }

@@ -63,11 +63,19 @@ class FloatingPlant {
   // Advances by dt under applied forces tau held over the step. False (state unchanged) if the
   // state or an acceleration stops being finite.
   bool step(const Vec& tau, double dt) noexcept {
+    return step(tau, dt, [](const Config&, const Vec&, Vec&) noexcept {});
+  }
+  // The same with state-dependent forces on top: extra(q, v, tau_stage) adds to tau_stage (which
+  // starts as tau) the generalised forces at each RK4 stage's state — a ground's Σ J_iᵀ f_i.
+  template <class Extra>
+  bool step(const Vec& tau, double dt, Extra&& extra) noexcept {
     Config k1q, k2q, k3q, k4q, qs;
     Vec k1v, k2v, k3v, k4v, vs;
     auto stage = [&](const Config& q, const Vec& v, Config& dq, Vec& dv) {
       dq = rate(q, v);
-      call_fd(q, v, tau, dv);
+      Vec applied = tau;
+      extra(q, v, applied);
+      call_fd(q, v, applied, dv);
       for (double a : dv)
         if (!std::isfinite(a)) return false;
       return true;
