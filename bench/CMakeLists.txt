@@ -159,19 +159,44 @@ if(KDL_LIBRARY AND KDL_INCLUDE_DIR AND MUJOCO_LIBRARY AND MUJOCO_INCLUDE_DIR)
     GENDYN_BENCH_UR3_3DOF_YAML="${CMAKE_CURRENT_SOURCE_DIR}/ur3_3dof.yaml")
   gendyn_bench_flags(bench_peers)
 
-  # The floating-base quadruped against MuJoCo's free joint (KDL's trees have no floating base).
+  # The floating-base quadruped and humanoid (TALOS, 30 joints; bench/humanoid/) against MuJoCo's
+  # free joint (KDL's trees have no floating base).
   gendyn_add_model(bench_solo12_final ${models_dir}/solo12.yaml NAME solo12_final)
   gendyn_bench_flags(bench_solo12_final)
+  gendyn_add_model(bench_humanoid_final ${CMAKE_CURRENT_SOURCE_DIR}/humanoid/humanoid.yaml NAME humanoid_final)
+  gendyn_bench_flags(bench_humanoid_final)
   add_executable(bench_floating bench_floating.cpp)
-  target_link_libraries(bench_floating PRIVATE benchmark::benchmark bench_solo12_final Eigen3::Eigen ${MUJOCO_LIBRARY})
-  target_include_directories(bench_floating PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${MUJOCO_INCLUDE_DIR})
-  target_compile_definitions(bench_floating PRIVATE GENDYN_BENCH_SOLO12_URDF="${models_dir}/urdf/solo12.urdf")
+  target_link_libraries(bench_floating PRIVATE benchmark::benchmark bench_solo12_final bench_humanoid_final Eigen3::Eigen
+                        ${MUJOCO_LIBRARY})
+  target_include_directories(bench_floating PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests ${MUJOCO_INCLUDE_DIR})
+  target_compile_definitions(bench_floating PRIVATE GENDYN_BENCH_SOLO12_URDF="${models_dir}/urdf/solo12.urdf"
+                             GENDYN_BENCH_HUMANOID_URDF="${CMAKE_CURRENT_SOURCE_DIR}/humanoid/humanoid.urdf")
   gendyn_bench_flags(bench_floating)
+
+  # The dual-arm torso (a fixed-base tree of 13 joints) against KDL's tree solver and MuJoCo, on
+  # its URDF (read by urdfdom for KDL). The program includes KDL: baseline x86-64, as the glue.
+  find_library(GENDYN_BENCH_URDFDOM_LIBRARY urdfdom_model)
+  find_path(GENDYN_BENCH_URDFDOM_INCLUDE_DIR urdf_parser/urdf_parser.h)
+  if(GENDYN_BENCH_URDFDOM_LIBRARY AND GENDYN_BENCH_URDFDOM_INCLUDE_DIR)
+    gendyn_add_model(bench_dual_ur3_final ${models_dir}/dual_ur3.yaml NAME dual_ur3_final)
+    gendyn_bench_flags(bench_dual_ur3_final)
+    add_executable(bench_tree bench_tree.cpp)
+    target_link_libraries(bench_tree PRIVATE benchmark::benchmark bench_dual_ur3_final Eigen3::Eigen ${KDL_LIBRARY}
+                          ${MUJOCO_LIBRARY} ${GENDYN_BENCH_URDFDOM_LIBRARY})
+    target_include_directories(bench_tree PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${KDL_INCLUDE_DIR} ${MUJOCO_INCLUDE_DIR}
+                               ${GENDYN_BENCH_URDFDOM_INCLUDE_DIR})
+    target_compile_definitions(bench_tree PRIVATE GENDYN_BENCH_DUAL_UR3_URDF="${models_dir}/urdf/dual_ur3.urdf")
+    target_compile_options(bench_tree PRIVATE ${peers_kdl_flags} -march=x86-64)
+  endif()
 
   if(BUILD_TESTING OR GENDYN_BUILD_TESTS)
     add_test(NAME bench_peers_smoke COMMAND bench_peers --benchmark_min_time=0.01)
     add_test(NAME bench_floating_smoke COMMAND bench_floating --benchmark_min_time=0.01)
     set_tests_properties(bench_peers_smoke bench_floating_smoke PROPERTIES LABELS bench TIMEOUT 120)
+    if(TARGET bench_tree)
+      add_test(NAME bench_tree_smoke COMMAND bench_tree --benchmark_min_time=0.01)
+      set_tests_properties(bench_tree_smoke PROPERTIES LABELS bench TIMEOUT 120)
+    endif()
   endif()
 else()
   message(STATUS "bench_peers not built: needs KDL (liborocos-kdl-dev) and MuJoCo (libmujoco-dev)")

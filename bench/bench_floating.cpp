@@ -1,17 +1,19 @@
-// bench_floating: the floating-base kernels of the shipped Solo-12 quadruped (models/solo12.yaml:
-// 12 joints on a free-flying base, 19 position and 18 velocity coordinates) against MuJoCo on the
-// same URDF with a free joint, all timed in one run:
-//   gendyn   generated solo12_final kernels: inverse_dynamics; mass_matrix; the bias C(q, v) v + G
+// bench_floating: the floating-base kernels of two shipped models against MuJoCo on the same URDF
+// with a free joint, all timed in one run: the Solo-12 quadruped (models/solo12.yaml: 12 joints,
+// 19 position and 18 velocity coordinates) and the TALOS humanoid (bench/humanoid/humanoid.yaml:
+// 30 joints, 37 and 36):
+//   gendyn   generated <model>_final kernels: inverse_dynamics; mass_matrix; the bias C(q, v) v + G
 //            as inverse_dynamics at zero acceleration; forward_dynamics (LTDL in the kernel)
 //   mujoco   MuJoCo (Debian libmujoco 2.2.2), mj_loadXML of the URDF with a floating joint from the
 //            world, contacts, constraints and limits off: mj_inverse; mj_kinematics + mj_comPos +
 //            mj_crb + mj_fullM; mj_kinematics + mj_comPos + mj_comVel + mj_rne; mj_forward
-// MuJoCo's free joint has qvel = (ṗ in world axes, ω in body axes), gendyn's qd = (Rᵀṗ, ω): the
-// states are converted once before timing (qvel = T qd, qacc = T qdd + Ṫ qd, qfrc = T⁻ᵀ τ) and
-// every timed call copies its state into mjData, as a user would. KDL is not here: its tree
-// solvers have no floating base. 256 random states (unit quaternions), every iteration takes the
-// next; before timing every output is converted back and compared with gendyn's (relative
-// difference <= 1e-9, else exit status 1). The summary gives ns per call and the ratios.
+// MuJoCo's free joint has qvel = (ṗ in world axes, ω in body axes), gendyn's qd = (Rᵀṗ, ω)
+// (tests/support/mujoco_free_joint.hpp, shared with the oracle test): the states are converted
+// once before timing (qvel = T qd, qacc = T qdd + Ṫ qd, qfrc = T⁻ᵀ τ) and every timed call copies
+// its state into mjData, as a user would. KDL is not here: its tree
+// solvers have no floating base. 256 random states per model (unit quaternions), every iteration
+// takes the next; before timing every output is converted back and compared with gendyn's
+// (relative difference <= 1e-9, else exit status 1). The summary gives ns per call and the ratios.
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
 #include <unistd.h>
@@ -27,13 +29,34 @@
 #include <vector>
 
 #include "bench_common.hpp"
+#include "humanoid_final.hpp"
 #include "solo12_final.hpp"
+#include "support/mujoco_free_joint.hpp"
 
 namespace gendyn_bench {
 namespace {
 
-namespace K = solo12_final;
-constexpr int kNq = K::kNq, kNv = K::kDof;
+// One model: its generated namespace behind a type, so that Bench can be a template over it.
+#define GENDYN_BENCH_FLOATING_MODEL(TYPE, NS, NAME, URDF)                                    \
+  struct TYPE {                                                                              \
+    static constexpr const char* kName = NAME;                                               \
+    static constexpr const char* kUrdf = URDF;                                               \
+    static constexpr int kNq = NS::kNq, kNv = NS::kDof;                                      \
+    static constexpr const auto& kJointNames = NS::kJointNames;                              \
+    static void inverse_dynamics(const double* q, const double* qd, const double* qdd,       \
+                                 double* tau) noexcept {                                     \
+      NS::inverse_dynamics(q, qd, qdd, tau);                                                 \
+    }                                                                                        \
+    static void mass_matrix(const double* q, double* M) noexcept { NS::mass_matrix(q, M); }  \
+    static void forward_dynamics(const double* q, const double* qd, const double* tau,       \
+                                 double* qdd) noexcept {                                     \
+      NS::forward_dynamics(q, qd, tau, qdd);                                                 \
+    }                                                                                        \
+  }
+GENDYN_BENCH_FLOATING_MODEL(Solo12, solo12_final, "solo12", GENDYN_BENCH_SOLO12_URDF);
+GENDYN_BENCH_FLOATING_MODEL(Humanoid, humanoid_final, "humanoid", GENDYN_BENCH_HUMANOID_URDF);
+#undef GENDYN_BENCH_FLOATING_MODEL
+
 constexpr std::size_t kStates = 256;  // a power of two: cycled with a mask
 constexpr double kAgreement = 1e-9;
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -47,7 +70,55 @@ struct Mujoco {
   }
 };
 
+// The value of attribute `key` in the tag that starts at `tag` of `xml` (empty if absent).
+std::string attribute(const std::string& xml, std::size_t tag, const std::string& key) {
+  const auto end = xml.find('>', tag);
+  const auto at = xml.find(" " + key + "=\"", tag);
+  if (at == std::string::npos || at > end) return {};
+  const auto from = at + key.size() + 3;
+  return xml.substr(from, xml.find('"', from) - from);
+}
+
+// MuJoCo 2.2.2 diagonalises a full inertia tensor (products of inertia in all three planes, as
+// TALOS's) with an iterative eigen-solver (tests/oracles/test_urdf_chains.cpp): TALOS's links come
+// back off by up to 4e-7 of their tensor, which would hide any real disagreement below that. So
+// each link's principal moments and axes are set again from the URDF's tensor by Eigen's exact
+// symmetric solver; the timing is unaffected.
+bool exact_inertias(mjModel* m, const std::string& xml) {
+  for (std::size_t link = xml.find("<link "); link != std::string::npos; link = xml.find("<link ", link + 1)) {
+    const auto open_end = xml.find('>', link);
+    if (open_end == std::string::npos || xml[open_end - 1] == '/') continue;  // <link .../>: no inertia
+    const auto close = xml.find("</link>", link), tensor = xml.find("<inertia ", link);
+    if (tensor == std::string::npos || tensor > close) continue;
+    const int body = mj_name2id(m, mjOBJ_BODY, attribute(xml, link, "name").c_str());
+    if (body < 0) return false;
+    auto get = [&](const char* key) { return std::stod(attribute(xml, tensor, key)); };
+    Eigen::Matrix3d I;
+    I << get("ixx"), get("ixy"), get("ixz"), get("ixy"), get("iyy"), get("iyz"), get("ixz"), get("iyz"), get("izz");
+    // The inertial frame's rotation (URDF rpy: Rz(yaw) Ry(pitch) Rx(roll)), so I is in link axes.
+    const auto origin = xml.find("<origin ", xml.find("<inertial", link));
+    const std::string rpy = origin < tensor ? attribute(xml, origin, "rpy") : std::string();
+    double r = 0, p = 0, y = 0;
+    if (!rpy.empty()) std::sscanf(rpy.c_str(), "%lf %lf %lf", &r, &p, &y);
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(r, Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(R * I * R.transpose());
+    Eigen::Matrix3d axes = es.eigenvectors();
+    if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+    const Eigen::Quaterniond quat(axes);
+    const auto b = static_cast<std::size_t>(body);
+    for (std::size_t k = 0; k < 3; ++k) m->body_inertia[3 * b + k] = es.eigenvalues()[static_cast<Eigen::Index>(k)];
+    m->body_iquat[4 * b] = quat.w(), m->body_iquat[4 * b + 1] = quat.x();
+    m->body_iquat[4 * b + 2] = quat.y(), m->body_iquat[4 * b + 3] = quat.z();
+  }
+  return true;
+}
+
+template <class K>
 struct Bench {
+  static constexpr int kNq = K::kNq, kNv = K::kNv;
   // Per state: gendyn's q, qd, qdd, tau; MuJoCo's qpos, qvel, qacc, qfrc_applied (of that tau).
   std::vector<std::array<double, kNq>> q;
   std::vector<std::array<double, kNv>> qd, qdd, tau, qvel, qacc, qfrc;
@@ -60,17 +131,19 @@ struct Bench {
   bool setup(const std::string& urdf) {
     // The URDF with MuJoCo's world above the root: a floating joint; every link a body.
     std::ifstream in(urdf);
-    std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const auto end = xml.find('>', xml.find("<robot"));
-    xml.insert(end + 1, "<mujoco><compiler fusestatic=\"false\" discardvisual=\"true\"/></mujoco><link name=\"world\"/>"
-                        "<joint name=\"free\" type=\"floating\"><parent link=\"world\"/><child link=\"base_link\"/></joint>");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string xml = gendyn_test::mujoco_free::with_free_joint(text, "base_link");
     const auto path = std::filesystem::temp_directory_path() / ("gendyn_bench_floating_" + std::to_string(::getpid()) + ".urdf");
     std::ofstream(path) << xml;
     char err[1000] = "";
     mj.m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
     std::filesystem::remove(path);
     if (!mj.m || mj.m->nv != kNv || mj.m->jnt_type[0] != mjJNT_FREE) {
-      std::fprintf(stderr, "bench_floating: MuJoCo cannot load %s: %s\n", urdf.c_str(), err);
+      std::fprintf(stderr, "bench_floating: MuJoCo cannot load %s as the %s: %s\n", urdf.c_str(), K::kName, err);
+      return false;
+    }
+    if (!exact_inertias(mj.m, text)) {
+      std::fprintf(stderr, "bench_floating: a link of %s is not a MuJoCo body\n", urdf.c_str());
       return false;
     }
     mj.m->opt.disableflags |= mjDSBL_CONSTRAINT | mjDSBL_CONTACT | mjDSBL_FRICTIONLOSS | mjDSBL_LIMIT;
@@ -101,18 +174,16 @@ struct Bench {
       K::inverse_dynamics(qs.data(), v.data(), a.data(), t.data());
       const Eigen::Matrix3d R = quat.toRotationMatrix();
       Eigen::MatrixXd Ts = Eigen::MatrixXd::Zero(kNv, kNv);
-      Ts.block<3, 3>(0, 0) = R;
-      Ts.block<3, 3>(3, 3).setIdentity();
+      Ts.topLeftCorner<6, 6>() = gendyn_test::mujoco_free::base_velocity_map(R);
       std::array<double, kNq> pos{};
-      for (int i = 0; i < 3; ++i) pos[static_cast<std::size_t>(i)] = qs[static_cast<std::size_t>(i)];
-      pos[3] = quat.w(), pos[4] = quat.x(), pos[5] = quat.y(), pos[6] = quat.z();
+      gendyn_test::mujoco_free::base_qpos(qs.data(), pos.data());
       for (int j = 0; j < kNv - 6; ++j) {
         pos[static_cast<std::size_t>(qadr[static_cast<std::size_t>(j)])] = qs[static_cast<std::size_t>(j + 7)];
         Ts(vadr[static_cast<std::size_t>(j)], j + 6) = 1;
       }
       const Eigen::Map<const Eigen::VectorXd> ve(v.data(), kNv), ae(a.data(), kNv), te(t.data(), kNv);
       Eigen::VectorXd tdv = Eigen::VectorXd::Zero(kNv);
-      tdv.head<3>() = R * ve.segment<3>(3).cross(ve.head<3>());
+      tdv.head<3>() = gendyn_test::mujoco_free::base_velocity_map_rate(R, ve);
       std::array<double, kNv> vel{}, acc{}, frc{};
       Eigen::Map<Eigen::VectorXd>(vel.data(), kNv) = Ts * ve;
       Eigen::Map<Eigen::VectorXd>(acc.data(), kNv) = Ts * ae + tdv;
@@ -183,7 +254,7 @@ struct Bench {
     const char* names[] = {"inverse_dynamics", "mass_matrix", "bias", "forward_dynamics"};
     bool ok = true;
     for (int k = 0; k < 4; ++k) {
-      std::printf("  solo12 %-17s mujoco %.1e\n", names[k], worst[k]);
+      std::printf("  %-8s %-17s mujoco %.1e\n", K::kName, names[k], worst[k]);
       ok = ok && worst[k] <= kAgreement;
     }
     // gendyn's forward dynamics returns the drawn accelerations too.
@@ -193,9 +264,14 @@ struct Bench {
 
 const char* const kOps[] = {"inverse_dynamics", "mass_matrix", "bias", "forward_dynamics"};
 
-std::string name(const char* op, const char* impl) { return std::string("floating/solo12/") + op + "/" + impl; }
+std::string full_name(const char* model, const char* op, const char* impl) {
+  return std::string("floating/") + model + "/" + op + "/" + impl;
+}
 
-void register_all(Bench& b) {
+template <class K>
+void register_all(Bench<K>& b) {
+  constexpr int kNv = K::kNv;
+  auto name = [](const char* op, const char* impl) { return full_name(K::kName, op, impl); };
   auto loop = [](auto fn) {
     return [fn](benchmark::State& st) {
       std::size_t i = 0;
@@ -229,6 +305,16 @@ void register_all(Bench& b) {
   add(name("forward_dynamics", "mujoco"), loop([&b](std::size_t i) { b.mj_fd(i); }));
 }
 
+// Checks the model against MuJoCo and registers its benchmarks; false if it cannot be loaded or
+// disagrees. Static: the benchmarks keep a reference to it.
+template <class K>
+bool prepare() {
+  static Bench<K> b;
+  if (!b.setup(K::kUrdf) || !b.check()) return false;
+  register_all(b);
+  return true;
+}
+
 }  // namespace
 }  // namespace gendyn_bench
 
@@ -236,8 +322,6 @@ int main(int argc, char** argv) {
   using namespace gendyn_bench;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  Bench b;
-  if (!b.setup(GENDYN_BENCH_SOLO12_URDF)) return 1;
   std::printf("MuJoCo %d (Debian's SSE2 build); gendyn built %s\n", mj_version(),
 #if defined(__AVX2__)
               "with AVX2 enabled (GENDYN_BENCH_NATIVE)"
@@ -245,25 +329,27 @@ int main(int argc, char** argv) {
               "for baseline x86-64 (SSE2)"
 #endif
   );
-  std::printf("agreement over %zu random states (max |x - x_gendyn| / max(1, |x_gendyn|)):\n", kStates);
-  if (!b.check()) {
-    std::fprintf(stderr, "bench_floating: MuJoCo disagrees with gendyn beyond %.0e\n", kAgreement);
+  std::printf("agreement over %zu random states per model (max |x - x_gendyn| / max(1, |x_gendyn|)):\n", kStates);
+  if (!prepare<Solo12>() || !prepare<Humanoid>()) {
+    std::fprintf(stderr, "bench_floating: MuJoCo disagrees with gendyn beyond %.0e (or a model failed to load)\n", kAgreement);
     return 1;
   }
-  register_all(b);
   CollectingReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
+  const char* const models[] = {Solo12::kName, Humanoid::kName};
   std::printf("\nsummary: ns per call (real time), ratio = mujoco / gendyn (how many times gendyn is faster)\n");
   std::printf("%-9s %-17s %9s %9s %10s\n", "model", "operation", "gendyn", "mujoco", "mujoco/gen");
-  for (const char* op : kOps) {
-    const double g = reporter.ns(name(op, "gendyn")), mj = reporter.ns(name(op, "mujoco"));
-    std::printf("%-9s %-17s %9s %9s %10s\n", "solo12", op, fmt(g).c_str(), fmt(mj).c_str(), fmt(ratio(mj, g), "%.1f").c_str());
-  }
+  for (const char* m : models)
+    for (const char* op : kOps) {
+      const double g = reporter.ns(full_name(m, op, "gendyn")), mj = reporter.ns(full_name(m, op, "mujoco"));
+      std::printf("%-9s %-17s %9s %9s %10s\n", m, op, fmt(g).c_str(), fmt(mj).c_str(), fmt(ratio(mj, g), "%.1f").c_str());
+    }
   std::printf("\ngoal (reported, not asserted): each >= 10x faster than MuJoCo\n");
-  for (const char* op : kOps) {
-    const double r = ratio(reporter.ns(name(op, "mujoco")), reporter.ns(name(op, "gendyn")));
-    if (!std::isnan(r)) std::printf("  solo12 %-17s %6.1fx  %s\n", op, r, r >= 10 ? "met" : "not met");
-  }
+  for (const char* m : models)
+    for (const char* op : kOps) {
+      const double r = ratio(reporter.ns(full_name(m, op, "mujoco")), reporter.ns(full_name(m, op, "gendyn")));
+      if (!std::isnan(r)) std::printf("  %-8s %-17s %6.1fx  %s\n", m, op, r, r >= 10 ? "met" : "not met");
+    }
   return 0;
 }
