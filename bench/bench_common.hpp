@@ -86,6 +86,18 @@ benchmark::internal::Benchmark* add(const std::string& name, Fn&& fn) {
   return benchmark::RegisterBenchmark(name.c_str(), std::forward<Fn>(fn))->ComputeStatistics("min", &min_of);
 }
 
+// A benchmark body calling fn(i), i cycling through `states` states (a power of two), one per iteration.
+template <class Fn>
+auto cycling(std::size_t states, Fn fn) {
+  return [fn, mask = states - 1](benchmark::State& st) {
+    std::size_t i = 0;
+    for (auto _ : st) {
+      fn(i);
+      i = (i + 1) & mask;
+    }
+  };
+}
+
 // Prints as the console reporter does and keeps, for every benchmark, the real time per iteration
 // in ns of its fastest repetition (of the "min" aggregate under --benchmark_report_aggregates_only).
 class CollectingReporter : public benchmark::ConsoleReporter {

@@ -272,15 +272,7 @@ template <class K>
 void register_all(Bench<K>& b) {
   constexpr int kNv = K::kNv;
   auto name = [](const char* op, const char* impl) { return full_name(K::kName, op, impl); };
-  auto loop = [](auto fn) {
-    return [fn](benchmark::State& st) {
-      std::size_t i = 0;
-      for (auto _ : st) {
-        fn(i);
-        i = (i + 1) & (kStates - 1);
-      }
-    };
-  };
+  const auto loop = [](auto fn) { return cycling(kStates, fn); };
   static std::array<double, kNv> out, zero{};
   static std::array<double, kNv * kNv> M;
   add(name("inverse_dynamics", "gendyn"), loop([&b](std::size_t i) {

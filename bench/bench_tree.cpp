@@ -258,15 +258,7 @@ const char* const kOps[] = {"inverse_dynamics", "mass_matrix", "bias", "forward_
 std::string name(const char* op, const char* impl) { return std::string("tree/dual_ur3/") + op + "/" + impl; }
 
 void register_all(Bench& b) {
-  auto loop = [](auto fn) {
-    return [fn](benchmark::State& st) {
-      std::size_t i = 0;
-      for (auto _ : st) {
-        fn(i);
-        i = (i + 1) & (kStates - 1);
-      }
-    };
-  };
+  const auto loop = [](auto fn) { return cycling(kStates, fn); };
   static Vec out, zero{};
   static std::array<double, kN * kN> M;
   add(name("inverse_dynamics", "gendyn"), loop([&b](std::size_t i) {

@@ -377,3 +377,49 @@ TEST_CASE("floating base: loading from a URDF and a YAML on it, and its errors",
   free.base = "fixed";
   CHECK(model::load_urdf_from_string(arm, "arm.urdf", free).dof() == 1);
 }
+
+// --symbolic inertial on a floating base: the base body's ten parameters (m_0, mx_0 .. Izz_0, in
+// the base frame about its origin) are runtime inputs beside the links'. At their defaults the
+// kernels are the numeric model's; a heavier base (first moments held) weighs more on the base's
+// force rows by exactly Δm g and changes nothing else of G.
+TEST_CASE("floating base: --symbolic inertial makes the base's inertia parameters too", "[floating][symbolic]") {
+  const model::RobotModel m = model::load_model(std::string(GENDYN_MODELS_DIR) + "/solo12.yaml");
+  sym::DeriveOptions so;
+  so.symbolic_inertial = true;
+  const gendyn_test::IrKernels ks(m, {}, so), kn(m, {});
+  std::map<std::string, double> params(ks.d.params.begin(), ks.d.params.end());
+  for (const char* p : {"m_0", "mx_0", "my_0", "mz_0", "Ixx_0", "Ixy_0", "Ixz_0", "Iyy_0", "Iyz_0", "Izz_0"}) REQUIRE(params.count(p));
+  CHECK(params.at("m_0") == m.base_link.mass.value);
+  std::mt19937_64 rng(0x5b0);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double worst = 0;
+  for (int s = 0; s < 50; ++s) {
+    VectorXd q(ks.d.nq), v(ks.d.dof), a(ks.d.dof);
+    for (int i = 0; i < ks.d.nq; ++i) q(i) = u(rng);
+    q.segment<4>(3) = Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().coeffs();
+    for (int i = 0; i < ks.d.dof; ++i) v(i) = 2 * u(rng), a(i) = 5 * u(rng);
+    worst = std::max(worst, (ks.tau_at(q, v, a) - kn.tau_at(q, v, a)).cwiseAbs().maxCoeff());
+    worst = std::max(worst, (ks.M_at(q) - kn.M_at(q)).cwiseAbs().maxCoeff());
+  }
+  INFO("worst difference at the defaults " << worst);
+  CHECK(worst < 1e-12);
+  // Level base: gravity's force on it is (0, 0, m g) in its axes.
+  VectorXd q = VectorXd::Zero(ks.d.nq);
+  q(6) = 1;
+  for (int i = 7; i < ks.d.nq; ++i) q(i) = 0.3 * u(rng);
+  auto G_with = [&](double dm) {
+    std::map<std::string, double> p = params;
+    p["m_0"] += dm;
+    const std::vector<double> g = ir::evaluate(ks.G, [&](const ir::Input& in) {
+      if (in.kind == ir::InputKind::kQ) return q(in.index);
+      if (in.kind == ir::InputKind::kParam) return p.at(in.name);
+      return 0.0;
+    });
+    return VectorXd(Eigen::Map<const VectorXd>(g.data(), ks.d.dof));
+  };
+  const VectorXd dG = G_with(0.5) - G_with(0);
+  VectorXd expect = VectorXd::Zero(ks.d.dof);
+  expect(2) = 0.5 * 9.81;
+  INFO("dG " << dG.transpose());
+  CHECK((dG - expect).cwiseAbs().maxCoeff() < 1e-12);
+}

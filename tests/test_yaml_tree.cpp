@@ -132,19 +132,21 @@ TEST_CASE("YAML tree: parent, origin and axis, frames and the tool's link give t
 
 TEST_CASE("YAML tree: a modified-DH tree is the robot of its rows written as origins", "[tree][yaml]") {
   // Craig's A = Rx(α) Tx(a) Rz(θ) Tz(d) = [Rx(α); (a, −d sin α, d cos α)] · Rz(θ) for a revolute joint.
-  const char* const mdh = R"(name: mdh_tree
+  // The same links for both.
+  const char* const kLinks = R"(links:
+  - {name: l1, mass: 3, com: [0, 0, 0.1], inertia: {xx: 0.05, yy: 0.05, zz: 0.02}}
+  - {name: l2, mass: 1, com: [0.1, 0, 0], inertia: {xx: 0.001, yy: 0.01, zz: 0.01}}
+  - {name: l3, mass: 1.5, com: [0.1, 0.02, 0], inertia: {xx: 0.002, yy: 0.01, zz: 0.01, xz: 0.0005}}
+  - {name: l4, mass: 0.5, com: [0.05, 0, 0.01], inertia: {xx: 0.001, yy: 0.002, zz: 0.002}}
+)";
+  const std::string mdh = R"(name: mdh_tree
 convention: mdh
 joints:
   - {name: j1, type: revolute, dh: {d: 0.4}}
   - {name: j2, type: revolute, dh: {alpha: 1.2, a: 0.1, d: 0.05}}
   - {name: j3, type: revolute, parent: l1, dh: {alpha: -0.7, a: 0.2, d: -0.1}}
   - {name: j4, type: revolute, parent: l3, dh: {alpha: 0.4, a: 0.25}}
-links:
-  - {name: l1, mass: 3, com: [0, 0, 0.1], inertia: {xx: 0.05, yy: 0.05, zz: 0.02}}
-  - {name: l2, mass: 1, com: [0.1, 0, 0], inertia: {xx: 0.001, yy: 0.01, zz: 0.01}}
-  - {name: l3, mass: 1.5, com: [0.1, 0.02, 0], inertia: {xx: 0.002, yy: 0.01, zz: 0.01, xz: 0.0005}}
-  - {name: l4, mass: 0.5, com: [0.05, 0, 0.01], inertia: {xx: 0.001, yy: 0.002, zz: 0.002}}
-)";
+)" + std::string(kLinks);
   auto full = [](double x) {
     char b[40];
     std::snprintf(b, sizeof b, "%.17g", x);
@@ -159,13 +161,7 @@ joints:
   - {name: j1, type: revolute, )") + origin_full(0, 0, 0.4) + R"(}
   - {name: j2, type: revolute, )" + origin_full(1.2, 0.1, 0.05) + R"(}
   - {name: j3, type: revolute, parent: l1, )" + origin_full(-0.7, 0.2, -0.1) + R"(}
-  - {name: j4, type: revolute, parent: l3, )" + origin_full(0.4, 0.25, 0) + R"(}
-links:
-  - {name: l1, mass: 3, com: [0, 0, 0.1], inertia: {xx: 0.05, yy: 0.05, zz: 0.02}}
-  - {name: l2, mass: 1, com: [0.1, 0, 0], inertia: {xx: 0.001, yy: 0.01, zz: 0.01}}
-  - {name: l3, mass: 1.5, com: [0.1, 0.02, 0], inertia: {xx: 0.002, yy: 0.01, zz: 0.01, xz: 0.0005}}
-  - {name: l4, mass: 0.5, com: [0.05, 0, 0.01], inertia: {xx: 0.001, yy: 0.002, zz: 0.002}}
-)";
+  - {name: j4, type: revolute, parent: l3, )" + origin_full(0.4, 0.25, 0) + "}\n" + kLinks;
   const model::RobotModel a = model::load_model_from_string(mdh, "mdh_tree.yaml");
   const model::RobotModel b = model::load_model_from_string(explicit_form, "origin_tree.yaml");
   REQUIRE(a.is_tree());

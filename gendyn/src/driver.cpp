@@ -287,8 +287,6 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& reque
   // mass can land on a link whose own terms were cheap). Each kernel keeps the cheaper form.
   StageClock clock(opt.stage_timing);
   const passes::PipelineHooks plain_hooks = clock.wrap(opt.hooks);
-  if (opt.symbolic_inertial && m.floating())
-    throw std::invalid_argument("--symbolic inertial: the floating base's inertia is not yet a parameter (fixed-base models only)");
   sym::DeriveOptions dopt;
   dopt.symbolic_inertial = opt.symbolic_inertial;
   dopt.friction = opt.friction;

@@ -26,6 +26,25 @@ inline constexpr bool kPrismatic[kDof] = {false, false, false, false, false, fal
                                           false, false};
 // true when the joints branch (M has structural zeros between the branches).
 inline constexpr bool kKinematicTree = true;
+// M's structure (mass_matrix(), row-major as M): 1 where the kernel computes the entry, 0 where it
+// is zero at every q (stored, never computed): the two coordinates are on different branches,
+// or the geometry makes it vanish.
+inline constexpr int kMassMatrixNonzeros = 93;  // of kDof * kDof = 169
+inline constexpr unsigned char kMassMatrixStructure[kDof * kDof] = {
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,  // waist
+    1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0,  // left_shoulder_pan
+    1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0,  // left_shoulder_lift
+    1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0,  // left_elbow
+    1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0,  // left_wrist_1
+    1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0,  // left_wrist_2
+    1, 1, 1, 1, 1, 0, 1, 0, 0, 0, 0, 0, 0,  // left_wrist_3
+    1, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1,  // right_shoulder_pan
+    1, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1,  // right_shoulder_lift
+    1, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1,  // right_elbow
+    1, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1,  // right_wrist_1
+    1, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 0,  // right_wrist_2
+    1, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 0, 1,  // right_wrist_3
+};
 
 // Frame names, in transforms() order.
 inline constexpr const char* kFrameNames[kFrames] = {"torso", "left_shoulder", "left_upper_arm", "left_forearm",

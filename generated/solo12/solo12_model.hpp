@@ -38,6 +38,30 @@ inline constexpr bool kPrismatic[kDof] = {true, true, true, false, false, false,
                                           false, false, false, false, false, false, false};
 // true when the joints branch (M has structural zeros between the branches).
 inline constexpr bool kKinematicTree = true;
+// M's structure (mass_matrix(), row-major as M): 1 where the kernel computes the entry, 0 where it
+// is zero at every q (stored, never computed): the two coordinates are on different branches,
+// or the geometry makes it vanish.
+inline constexpr int kMassMatrixNonzeros = 196;  // of kDof * kDof = 324
+inline constexpr unsigned char kMassMatrixStructure[kDof * kDof] = {
+    1, 0, 0, 0, 1, 1, 0, 1, 1, 0, 1, 1, 0, 1, 1, 0, 1, 1,  // base_vx
+    0, 1, 0, 1, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,  // base_vy
+    0, 0, 1, 1, 1, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,  // base_vz
+    0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,  // base_wx
+    1, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,  // base_wy
+    1, 1, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,  // base_wz
+    0, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0,  // FL_HAA
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0,  // FL_HFE
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0,  // FL_KFE
+    0, 1, 1, 1, 1, 1, 0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 0, 0,  // FR_HAA
+    1, 1, 1, 1, 1, 1, 0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 0, 0,  // FR_HFE
+    1, 1, 1, 1, 1, 1, 0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 0, 0,  // FR_KFE
+    0, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 1, 1, 1, 0, 0, 0,  // HL_HAA
+    1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 1, 1, 1, 0, 0, 0,  // HL_HFE
+    1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 1, 1, 1, 0, 0, 0,  // HL_KFE
+    0, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1,  // HR_HAA
+    1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1,  // HR_HFE
+    1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1,  // HR_KFE
+};
 
 // Frame names, in transforms() order.
 inline constexpr const char* kFrameNames[kFrames] = {"FL_SHOULDER", "FL_UPPER_LEG", "FL_LOWER_LEG", "FR_SHOULDER",

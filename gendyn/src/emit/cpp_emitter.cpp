@@ -859,6 +859,26 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     }
     b += fmt::format("// true when the joints branch (M has structural zeros between the branches).\ninline constexpr bool kKinematicTree = {};\n",
                      m.is_tree() ? "true" : "false");
+    // A tree's M: which entries the kernel computes, as known here (the final kernel's outputs that
+    // are the constant 0 are the coordinates on different branches).
+    if (const ir::Kernel* M = ks.find("mass_matrix"); m.is_tree() && M && !M->name.empty()) {
+      std::vector<int> nonzero(static_cast<std::size_t>(nv * nv), 1);
+      for (const ir::Output& o : M->outputs)
+        if (o.array == "M" && o.index >= 0 && o.index < nv * nv) nonzero[static_cast<std::size_t>(o.index)] = M->graph.is_const(o.node, 0) ? 0 : 1;
+      int count = 0;
+      for (int x : nonzero) count += x;
+      b += fmt::format("// M's structure (mass_matrix(), row-major as M): 1 where the kernel computes the entry, 0 where it\n"
+                       "// is zero at every q (stored, never computed): the two coordinates are on different branches,\n"
+                       "// or the geometry makes it vanish.\n"
+                       "inline constexpr int kMassMatrixNonzeros = {};  // of kDof * kDof = {}\n"
+                       "inline constexpr unsigned char kMassMatrixStructure[kDof * kDof] = {{\n", count, nv * nv);
+      for (int r = 0; r < nv; ++r) {
+        b += "   ";
+        for (int c = 0; c < nv; ++c) b += fmt::format(" {},", nonzero[static_cast<std::size_t>(r * nv + c)]);
+        b += fmt::format("  // {}\n", joint_names[static_cast<std::size_t>(r)]);
+      }
+      b += "};\n";
+    }
     // Frame names and indices: links, the tool, named frames (identifiers made of the names).
     b += "\n// Frame names, in transforms() order.\ninline constexpr const char* kFrameNames[kFrames] = {";
     for (std::size_t i = 0; i < frame_names.size(); ++i) b += fmt::format("{}\"{}\"", i ? ", " : "", frame_names[i]);

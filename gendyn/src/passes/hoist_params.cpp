@@ -1,6 +1,7 @@
 #include "gendyn/passes/hoist_params.hpp"
 
 #include <map>
+#include <optional>
 
 #include "gendyn/ir/rewrite.hpp"
 
@@ -44,10 +45,14 @@ class ParamOnly {
 // In a sum or product that mixes joint-dependent and parameter-only operands, gather the
 // parameter-only ones (with constants) into one operand, so that it can be hoisted whole.
 ir::Kernel group_param_operands(const ir::Kernel& in) {
+  // One memo for the whole rebuild (the graph being built only grows, and its nodes never
+  // change): a memo per node made this quadratic, minutes on a 100k-node derivative kernel.
+  std::optional<ParamOnly> memo;
   return ir::rebuild(in, [&](const ir::RewriteCtx& c) {
     const ir::Node& n = in.graph.node(c.orig);
     if (n.op != Op::kAdd && n.op != Op::kMul) return ir::copy_node(c);
-    ParamOnly po(c.out);
+    if (!memo) memo.emplace(c.out);
+    ParamOnly& po = *memo;
     std::vector<NodeId> fixed, other;
     bool any_param = false;
     for (NodeId a : c.args) {

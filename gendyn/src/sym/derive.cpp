@@ -98,7 +98,7 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
 
   const ChainGeometry g = chain_geometry(t, qf.q);
   LinkInertia in = link_inertia(t, g, opt.symbolic_inertial);
-  Body base = floating ? base_body(t) : Body{};
+  Body base = floating ? base_body(t, opt.symbolic_inertial) : Body{};
   if (opt.regroup) regroup(in, g, floating ? &base : nullptr);
 
   // The base pose (floating): frames and Jacobians go from base to world through it.

@@ -8,10 +8,9 @@ using GiNaC::ex;
 
 namespace {
 
-// Link i's inertial parameters as runtime inputs, in frame i about its origin, moved into F_i.
-Body inertial_params(SymbolTable& t, const ChainGeometry& g, std::size_t i) {
-  const model::Link& l = t.model().links[i];
-  const std::string n = std::to_string(i + 1);
+// A link's inertial parameters as runtime inputs m_n, mx_n .. mz_n, Ixx_n .. Izz_n (suffix n), in
+// its frame about its origin.
+Body params_of(SymbolTable& t, const model::Link& l, const std::string& n) {
   double mv = l.mass.value;
   double c[3] = {l.com[0].value, l.com[1].value, l.com[2].value};
   const model::Inertia& in = l.inertia;
@@ -25,9 +24,14 @@ Body inertial_params(SymbolTable& t, const ChainGeometry& g, std::size_t i) {
   V3 h0{t.runtime_param("mx_" + n, mv * c[0]), t.runtime_param("my_" + n, mv * c[1]), t.runtime_param("mz_" + n, mv * c[2])};
   ex xx = t.runtime_param("Ixx_" + n, J[0][0]), xy = t.runtime_param("Ixy_" + n, J[0][1]), xz = t.runtime_param("Ixz_" + n, J[0][2]);
   ex yy = t.runtime_param("Iyy_" + n, J[1][1]), yz = t.runtime_param("Iyz_" + n, J[1][2]), zz = t.runtime_param("Izz_" + n, J[2][2]);
-  M3 I0{V3{xx, xy, xz}, V3{xy, yy, yz}, V3{xz, yz, zz}};
-  Body b = moved({m, h0, I0}, g.post[i]);  // F_i sees frame i through B_i
-  return {m, b.h, b.I};
+  return {m, h0, M3{V3{xx, xy, xz}, V3{xy, yy, yz}, V3{xz, yz, zz}}};
+}
+
+// Link i's, moved into F_i.
+Body inertial_params(SymbolTable& t, const ChainGeometry& g, std::size_t i) {
+  const Body b0 = params_of(t, t.model().links[i], std::to_string(i + 1));
+  Body b = moved(b0, g.post[i]);  // F_i sees frame i through B_i
+  return {b0.m, b.h, b.I};
 }
 
 }  // namespace
@@ -64,7 +68,8 @@ LinkData link_data(SymbolTable& t, const model::Link& l) {
 
 }  // namespace
 
-Body base_body(SymbolTable& t) {
+Body base_body(SymbolTable& t, bool symbolic) {
+  if (symbolic) return params_of(t, t.model().base_link, "0");  // the base frame is its link's
   const LinkData l = link_data(t, t.model().base_link);
   return {l.m, scale(l.m, l.c), shift(l.Ic, l.m, l.c, +1)};
 }

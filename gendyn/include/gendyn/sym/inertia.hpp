@@ -25,8 +25,9 @@ struct LinkInertia {
 // defaults are the model's values.
 LinkInertia link_inertia(SymbolTable& t, const ChainGeometry& g, bool symbolic);
 
-// The floating base's body (t.model().base_link) in the base frame about its origin.
-Body base_body(SymbolTable& t);
+// The floating base's body (t.model().base_link) in the base frame about its origin; with
+// `symbolic`, as runtime parameters m_0, mx_0 … Izz_0 (the base link's frame is the base frame).
+Body base_body(SymbolTable& t, bool symbolic = false);
 
 // Joint i's reflected rotor inertia N² J_m (0 without a motor or with J_m = 0).
 GiNaC::ex rotor_term(SymbolTable& t, std::size_t i);

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "runtime/math/configuration.hpp"
+
 namespace runtime::plant {
 
 template <class Model>
@@ -36,12 +38,7 @@ class FloatingPlant {
   const Vec& qd() const noexcept { return qd_; }
 
   // Finite, with a quaternion of unit norm to within `tol`: what the kernels take as a rotation.
-  static bool valid(const Config& q, double tol = 1e-9) noexcept {
-    for (double x : q)
-      if (!std::isfinite(x)) return false;
-    const double n2 = q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6];
-    return std::abs(n2 - 1.0) <= 2 * tol;
-  }
+  static bool valid(const Config& q, double tol = math::kUnitQuaternionTolerance) noexcept { return math::valid<Model>(q, tol); }
 
   // dq/dt at (q, qd).
   static Config rate(const Config& q, const Vec& v) noexcept {
