@@ -229,3 +229,16 @@ TEST_CASE("YAML tree: the example of docs/model_format.md loads as the tree it d
   CHECK(M(2, 1) == 0.0);
   CHECK(M(0, 1) != 0.0);
 }
+
+TEST_CASE("YAML tree: a frame's right angles are exact, as the tool's and a URDF's", "[tree][yaml]") {
+  const model::RobotModel m = model::load_model_from_string(
+      "name: f\njoints:\n  - {name: a, type: revolute}\nlinks:\n  - {name: la, mass: 1, inertia: {xx: 1, yy: 1, zz: 1}}\n"
+      "frames:\n  - {name: side, link: la, rpy: [0, 1.5707963267948966, -3.141592653589793]}\n  - {name: tilt, link: la, rpy: [0.3, 0, 0]}\n",
+      "f.yaml");
+  REQUIRE(m.frames.size() == 2);
+  // Ry(π/2) then Rz(−π): every entry 0 or ±1 exactly.
+  for (const auto& row : m.frames[0].rotation)
+    for (double v : row) CHECK((v == 0.0 || v == 1.0 || v == -1.0));
+  CHECK(m.frames[0].rotation[2][0] == -1.0);
+  CHECK(m.frames[1].rotation[1][1] == std::cos(0.3));  // not a right angle: as written
+}

@@ -13,6 +13,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "gendyn/kernels/registry.hpp"
 
@@ -255,14 +256,21 @@ class Loader {
           fail(f, "frame '" + nf.name + "': a frame's pose is numbers (expected no symbolic parameter)");
         nf.xyz[k] = xyz[k].value;
       }
-      nf.rotation = rpy_rotation(rpy[0].value, rpy[1].value, rpy[2].value);
+      nf.rotation = rpy_rotation(rpy[0].value, rpy[1].value, rpy[2].value, m.snap_tolerance);
       m.frames.push_back(nf);
     }
   }
 
-  // R = Rz(yaw) Ry(pitch) Rx(roll).
-  static Rotation rpy_rotation(double r, double p, double y) {
-    const double cr = std::cos(r), sr = std::sin(r), cp = std::cos(p), sp = std::sin(p), cy = std::cos(y), sy = std::sin(y);
+  // R = Rz(yaw) Ry(pitch) Rx(roll), an angle within the snap tolerance of a right angle taken as it
+  // (exact 0 and ±1 entries), as for the tool's rpy and a URDF's origins.
+  static Rotation rpy_rotation(double r, double p, double y, double snap) {
+    auto cos_sin = [snap](double v) {
+      const RightAngle a = nearest_right_angle(v);
+      return a.distance <= snap ? std::pair<double, double>(a.cos, a.sin) : std::pair<double, double>(std::cos(v), std::sin(v));
+    };
+    const auto [cr, sr] = cos_sin(r);
+    const auto [cp, sp] = cos_sin(p);
+    const auto [cy, sy] = cos_sin(y);
     return {{{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr}, {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr}, {-sp, cp * sr, cp * cr}}};
   }
 

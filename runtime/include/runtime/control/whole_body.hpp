@@ -29,6 +29,7 @@
 #include <utility>
 
 #include "runtime/math/cholesky.hpp"
+#include "runtime/math/quaternion.hpp"
 
 namespace runtime::control {
 
@@ -318,10 +319,8 @@ class WholeBodyController {
     }
     // Base orientation: ω̇ (base axes, q̈[3..5]) from the rotation error log(Rᵀ R_ref).
     {
-      const double x = in.q[3], y = in.q[4], z = in.q[5], w = in.q[6];
-      const double R[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
-                              {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
-                              {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+      const math::quat::Quat base{in.q[3], in.q[4], in.q[5], in.q[6]};
+      const math::quat::M3 R = math::quat::rotation(base);
       const V3 err = rotation_error(in.q, ref.orientation);
       for (std::size_t r = 0; r < 3; ++r) {
         double wref = 0, aref = 0;  // the references in base axes: Rᵀ ω
@@ -403,15 +402,7 @@ class WholeBodyController {
 
   // The rotation error as a base-axes rotation vector: log(R(q)ᵀ R(ref)).
   static V3 rotation_error(const Config& q, const std::array<double, 4>& ref) noexcept {
-    const double ax = -q[3], ay = -q[4], az = -q[5], aw = q[6];  // the conjugate
-    const double bx = ref[0], by = ref[1], bz = ref[2], bw = ref[3];
-    double w = aw * bw - ax * bx - ay * by - az * bz;
-    V3 v{aw * bx + bw * ax + (ay * bz - az * by), aw * by + bw * ay + (az * bx - ax * bz),
-         aw * bz + bw * az + (ax * by - ay * bx)};
-    if (w < 0) w = -w, v = {-v[0], -v[1], -v[2]};  // the shorter way round
-    const double sn = std::hypot(v[0], v[1], v[2]);
-    const double k = sn > 1e-12 ? 2 * std::atan2(sn, w) / sn : 2.0;
-    return {k * v[0], k * v[1], k * v[2]};
+    return math::quat::log(math::quat::multiply(math::quat::conjugate({q[3], q[4], q[5], q[6]}), ref));
   }
 
   // The last QP (its data and solution), for tests and diagnostics.

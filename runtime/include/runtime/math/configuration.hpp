@@ -18,6 +18,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "runtime/math/quaternion.hpp"
+
 namespace runtime::math {
 
 template <class Model>
@@ -55,53 +57,16 @@ bool valid(const Configuration<Model>& q, double tol = kUnitQuaternionTolerance)
   return std::abs(quaternion_norm<Model>(q) - 1.0) <= tol;
 }
 
-namespace detail {
-
-using Quat = std::array<double, 4>;  // x, y, z, w
-
-inline Quat multiply(const Quat& a, const Quat& b) noexcept {
-  return {a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1], a[3] * b[1] + a[1] * b[3] + a[2] * b[0] - a[0] * b[2],
-          a[3] * b[2] + a[2] * b[3] + a[0] * b[1] - a[1] * b[0], a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2]};
-}
-inline Quat conjugate(const Quat& a) noexcept { return {-a[0], -a[1], -a[2], a[3]}; }
-
-// R(quat) v for a unit quaternion, and Rᵀ v.
-inline std::array<double, 3> rotate(const Quat& q, const std::array<double, 3>& v, bool transpose) noexcept {
-  const Quat p{v[0], v[1], v[2], 0};
-  const Quat r = transpose ? multiply(multiply(conjugate(q), p), q) : multiply(multiply(q, p), conjugate(q));
-  return {r[0], r[1], r[2]};
-}
-
-// exp of the rotation vector w: the unit quaternion turning by |w| about w.
-inline Quat exp(const std::array<double, 3>& w) noexcept {
-  const double t2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2], t = std::sqrt(t2);
-  // sin(t/2)/t, by its series below 1e-4 rad (the error of two terms is t⁴/3840, below an ulp).
-  const double s = t < 1e-4 ? 0.5 - t2 / 48 : std::sin(t / 2) / t;
-  return {s * w[0], s * w[1], s * w[2], std::cos(t / 2)};
-}
-
-// log of a unit quaternion: the rotation vector, angle in [0, π].
-inline std::array<double, 3> log(Quat q) noexcept {
-  if (q[3] < 0)
-    for (double& c : q) c = -c;  // the same rotation, on the shorter arc
-  const double s = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
-  // angle / s = 2 atan2(s, w) / s, by its series 2/w (1 − s²/(3w²)) when s is tiny.
-  const double k = s < 1e-8 ? 2 / q[3] * (1 - s * s / (3 * q[3] * q[3])) : 2 * std::atan2(s, q[3]) / s;
-  return {k * q[0], k * q[1], k * q[2]};
-}
-
-}  // namespace detail
-
 // q0 ⊕ v (above); the quaternion is renormalised.
 template <class Model>
 Configuration<Model> integrate(const Configuration<Model>& q0, const Velocity<Model>& v) noexcept {
   Configuration<Model> q = q0;
   std::size_t jq = 0, jv = 0;
   if constexpr (floating_base<Model>()) {
-    const detail::Quat r0{q0[3], q0[4], q0[5], q0[6]};
-    const auto dp = detail::rotate(r0, {v[0], v[1], v[2]}, false);
+    const quat::Quat r0{q0[3], q0[4], q0[5], q0[6]};
+    const quat::V3 dp = quat::rotate(r0, {v[0], v[1], v[2]});
     for (std::size_t i = 0; i < 3; ++i) q[i] = q0[i] + dp[i];
-    detail::Quat r = detail::multiply(r0, detail::exp({v[3], v[4], v[5]}));
+    const quat::Quat r = quat::multiply(r0, quat::exp({v[3], v[4], v[5]}));
     const double n = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
     for (std::size_t i = 0; i < 4; ++i) q[3 + i] = r[i] / n;
     jq = 7, jv = 6;
@@ -116,9 +81,9 @@ Velocity<Model> difference(const Configuration<Model>& q0, const Configuration<M
   Velocity<Model> v{};
   std::size_t jq = 0, jv = 0;
   if constexpr (floating_base<Model>()) {
-    const detail::Quat r0{q0[3], q0[4], q0[5], q0[6]}, r1{q1[3], q1[4], q1[5], q1[6]};
-    const auto dp = detail::rotate(r0, {q1[0] - q0[0], q1[1] - q0[1], q1[2] - q0[2]}, true);
-    const auto w = detail::log(detail::multiply(detail::conjugate(r0), r1));
+    const quat::Quat r0{q0[3], q0[4], q0[5], q0[6]}, r1{q1[3], q1[4], q1[5], q1[6]};
+    const quat::V3 dp = quat::rotate_inverse(r0, {q1[0] - q0[0], q1[1] - q0[1], q1[2] - q0[2]});
+    const quat::V3 w = quat::log(quat::multiply(quat::conjugate(r0), r1));
     for (std::size_t i = 0; i < 3; ++i) {
       v[i] = dp[i];
       v[3 + i] = w[i];

@@ -40,19 +40,14 @@ class FloatingPlant {
   // Finite, with a quaternion of unit norm to within `tol`: what the kernels take as a rotation.
   static bool valid(const Config& q, double tol = math::kUnitQuaternionTolerance) noexcept { return math::valid<Model>(q, tol); }
 
-  // dq/dt at (q, qd).
+  // dq/dt at (q, qd): ṗ = R v, quat' = ½ quat ⊗ (ω, 0), the joints' velocities.
   static Config rate(const Config& q, const Vec& v) noexcept {
-    const double x = q[3], y = q[4], z = q[5], w = q[6];
-    const double R[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
-                            {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
-                            {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+    const math::quat::Quat r0{q[3], q[4], q[5], q[6]};
+    const math::quat::V3 pd = math::quat::rotate(r0, {v[0], v[1], v[2]});
+    const math::quat::Quat qd = math::quat::multiply(r0, {v[3], v[4], v[5], 0});
     Config r{};
-    for (int i = 0; i < 3; ++i) r[static_cast<std::size_t>(i)] = R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2];
-    const double wx = v[3], wy = v[4], wz = v[5];
-    r[3] = 0.5 * (w * wx + y * wz - z * wy);
-    r[4] = 0.5 * (w * wy + z * wx - x * wz);
-    r[5] = 0.5 * (w * wz + x * wy - y * wx);
-    r[6] = -0.5 * (x * wx + y * wy + z * wz);
+    for (std::size_t i = 0; i < 3; ++i) r[i] = pd[i];
+    for (std::size_t i = 0; i < 4; ++i) r[3 + i] = 0.5 * qd[i];
     for (std::size_t i = 7; i < static_cast<std::size_t>(kNq); ++i) r[i] = v[i - 1];
     return r;
   }
