@@ -421,7 +421,7 @@ namespace {
 Vector3d vee(const Matrix3d& w) { return {w(2, 1), w(0, 2), w(1, 0)}; }
 
 // Kinetic and potential energy from the reference's poses alone: every body's velocity by central
-// differences of its pose along the motion, rotors from the coupled joint rates.
+// differences of its pose along the motion, each rotor from its own coordinate's rate.
 struct Energies {
   double T = 0, P = 0;
 };
@@ -439,8 +439,8 @@ Energies energies_from_poses(const ref::RefTree& tree, const VectorXd& q, const 
   };
   if (tree.floating) body(tree.base, ref::base_pose(tree, q), ref::base_pose(tree, qp), ref::base_pose(tree, qm));
   for (std::size_t i = 0; i < L.size(); ++i) body(tree.links[i], L[i], Lp[i], Lm[i]);
-  const VectorXd qdf = tree.coupling * qd.tail(tree.n);
-  for (int i = 0; i < tree.nj; ++i) e.T += 0.5 * tree.joints[static_cast<std::size_t>(i)].rotor * qdf(i) * qdf(i);
+  const VectorXd rate = tree.rotor_rate * qd.tail(tree.n);  // each rotor turns with its own coordinate
+  for (int i = 0; i < tree.nj; ++i) e.T += 0.5 * tree.joints[static_cast<std::size_t>(i)].rotor * rate(i) * rate(i);
   return e;
 }
 
@@ -598,15 +598,33 @@ TEST_CASE("tree reference: equals the chain reference (numeric_rnea) on every fi
 
 TEST_CASE("tree reference: a transmission coupling (the CRS arm in motor coordinates) through the IR", "[reference][tree_reference]") {
   // No shipped model has one: joint 3 of crs_arm turned by th3m − th2m (tests/test_couplings.cpp),
-  // with the arm's friction and motors.
+  // with the arm's friction, and motors on joints 2 and 3 whose rotors turn with th2m and th3m.
   std::ifstream in(std::string(GENDYN_MODELS_DIR) + "/crs_arm.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string anchor = "  - name: q3\n";
-  const auto at = text.find(anchor);
-  REQUIRE(at != std::string::npos);
-  text.insert(at + anchor.size(), "    coupling: {q2: -1}\n");
+  auto insert_after = [&](const std::string& anchor, const std::string& line) {
+    const auto at = text.find(anchor);
+    REQUIRE(at != std::string::npos);
+    text.insert(at + anchor.size(), line);
+  };
+  insert_after("  - name: q3\n", "    coupling: {q2: -1}\n    motor: {gear_ratio: 20, rotor_inertia: 4.0e-5}\n");
+  insert_after("  - name: q2\n", "    motor: {gear_ratio: 30, rotor_inertia: 2.5e-5}\n");
   const gendyn::model::RobotModel m = gendyn::model::load_model_from_string(text, "crs_motor.yaml");
   REQUIRE(m.coupled());
+  {
+    // The rotors' kinetic energy is ½ N² J_m th_m'² per motor: M gains N² J_m on the motor's own
+    // diagonal entry and nothing off it, whatever the transmission does to the links.
+    std::string plain = text;
+    for (const char* motor : {"    motor: {gear_ratio: 20, rotor_inertia: 4.0e-5}\n", "    motor: {gear_ratio: 30, rotor_inertia: 2.5e-5}\n"})
+      plain.erase(plain.find(motor), std::string(motor).size());
+    const gendyn::model::RobotModel m_plain = gendyn::model::load_model_from_string(plain, "crs_plain.yaml");
+    const gendyn_test::IrKernels with(m, {}), without(m_plain, {});
+    const Kernels kw = on_ir(with), ko = on_ir(without);
+    const VectorXd q = VectorXd::LinSpaced(3, 0.3, -0.7);
+    MatrixXd expected = MatrixXd::Zero(3, 3);
+    expected(1, 1) = 30.0 * 30.0 * 2.5e-5;
+    expected(2, 2) = 20.0 * 20.0 * 4.0e-5;
+    CHECK((kw.M(q) - ko.M(q) - expected).cwiseAbs().maxCoeff() < 1e-15);
+  }
   const gendyn_test::IrKernels ir(m, {"frame_jacobians", "forward_dynamics", "center_of_mass", "centroidal_momentum"});
   const ref::RefTree tree(m);
   REQUIRE(tree.nv == ir.d.dof);

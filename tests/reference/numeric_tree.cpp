@@ -247,6 +247,7 @@ RefTree::RefTree(const gendyn::model::RobotModel& model)
   for (int c = 0; c < n; ++c) slot[static_cast<std::size_t>(independent[static_cast<std::size_t>(c)])] = c;
   coupling = MatrixXd::Zero(nj, n);
   coupling_offset = VectorXd::Zero(nj);
+  rotor_rate = MatrixXd::Zero(nj, n);
   for (int i = 0; i < nj; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     const gendyn::model::Joint& mj = model.joints[ui];
@@ -307,8 +308,10 @@ RefTree::RefTree(const gendyn::model::RobotModel& model)
     if (cp.master >= 0) {
       coupling(i, slot[static_cast<std::size_t>(cp.master)]) += cp.multiplier;
       coupling_offset(i) = cp.offset;
+      rotor_rate(i, slot[static_cast<std::size_t>(cp.master)]) = cp.multiplier;
     } else {
       coupling(i, slot[ui]) += 1.0;
+      rotor_rate(i, slot[ui]) = 1.0;
     }
     for (const auto& [k, c] : cp.plus) coupling(i, slot[static_cast<std::size_t>(k)]) += c;
     joints.push_back(j);
@@ -395,12 +398,20 @@ VectorXd integrate(const RefTree& tree, const VectorXd& q, const VectorXd& qd, d
 
 // ---- Dynamics ------------------------------------------------------------------------------------
 
+// The rotors' share of M over the joint coordinates: Σ N² J_m rᵢᵀ rᵢ, rᵢ the rate map of rotor i.
+static MatrixXd rotor_inertia(const RefTree& tree) {
+  MatrixXd R = MatrixXd::Zero(tree.n, tree.n);
+  for (int i = 0; i < tree.nj; ++i)
+    R += tree.joints[static_cast<std::size_t>(i)].rotor * tree.rotor_rate.row(i).transpose() * tree.rotor_rate.row(i);
+  return R;
+}
+
 VectorXd inverse_dynamics(const RefTree& tree, const VectorXd& q, const VectorXd& qd, const VectorXd& qdd) {
   const Kinematics k = kinematics(tree, q);
   VectorXd tau_f = rnea_pass(tree, k, qd, qdd, -base_gravity(tree, k)).tau_f;
-  const VectorXd qddf = tree.coupling * qdd.tail(tree.n);
-  for (int i = 0; i < tree.nj; ++i) tau_f(tree.base_dof + i) += tree.joints[static_cast<std::size_t>(i)].rotor * qddf(i);
-  return project(tree, tau_f) + friction(tree, qd);
+  VectorXd tau = project(tree, tau_f) + friction(tree, qd);
+  tau.tail(tree.n) += rotor_inertia(tree) * qdd.tail(tree.n);
+  return tau;
 }
 
 MatrixXd mass_matrix(const RefTree& tree, const VectorXd& q) {
@@ -430,7 +441,7 @@ MatrixXd mass_matrix(const RefTree& tree, const VectorXd& q) {
   for (int i = 0; i < tree.nj; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     Vector6d F = Ic[ui] * tree.joints[ui].S;
-    Mf(nb + i, nb + i) = tree.joints[ui].S.dot(F) + tree.joints[ui].rotor;
+    Mf(nb + i, nb + i) = tree.joints[ui].S.dot(F);
     int j = i;
     for (;;) {
       const auto uj = static_cast<std::size_t>(j);
@@ -447,7 +458,9 @@ MatrixXd mass_matrix(const RefTree& tree, const VectorXd& q) {
   MatrixXd G = MatrixXd::Zero(nf, tree.nv);
   G.topLeftCorner(nb, nb).setIdentity();
   G.bottomRightCorner(tree.nj, tree.n) = tree.coupling;
-  return G.transpose() * Mf * G;
+  MatrixXd M = G.transpose() * Mf * G;
+  M.bottomRightCorner(tree.n, tree.n) += rotor_inertia(tree);
+  return M;
 }
 
 VectorXd coriolis(const RefTree& tree, const VectorXd& q, const VectorXd& qd) {
@@ -556,9 +569,8 @@ double kinetic_energy(const RefTree& tree, const VectorXd& q, const VectorXd& qd
     const Vector6d v = (i < 0 ? b.base : b.link[static_cast<std::size_t>(i)]) * qd;
     e += 0.5 * v.dot(body.spatial * v);
   });
-  const VectorXd qdf = tree.coupling * qd.tail(tree.n);
-  for (int i = 0; i < tree.nj; ++i) e += 0.5 * tree.joints[static_cast<std::size_t>(i)].rotor * qdf(i) * qdf(i);
-  return e;
+  const VectorXd qj = qd.tail(tree.n);
+  return e + 0.5 * qj.dot(rotor_inertia(tree) * qj);
 }
 
 // ---- Sampler -------------------------------------------------------------------------------------

@@ -12,9 +12,10 @@
 //     Results are projected by virtual work: τ = Gᵀ τ_f, M = Gᵀ M_f G, J = J_f G, G = ∂q_f/∂q;
 //   * τ's first six rows on a floating base: the force and moment on the base (base axes, about
 //     its origin); gravity (world axes) acts through the base orientation;
-//   * rotor inertia N² J_m sits on the diagonal of M_f (every chain joint, so a mimic joint's
-//     rotor reaches M as a² N² J_m); friction acts on the independent coordinates' velocities
-//     only (a mimic joint's friction is not modelled);
+//   * rotor inertia N² J_m: a motor turns with its joint's own coordinate (a transmission moves
+//     the joint, not the motor), so it adds N² J_m to that coordinate's diagonal of M; a mimic
+//     joint's rotor turns with the joint (reaching M as a² N² J_m); friction acts on the
+//     independent coordinates' velocities only (a mimic joint's friction is not modelled);
 //   * frames, in transforms() order: the link frame of every chain joint, the tool, the named
 //     frames; poses and Jacobians in world axes (a fixed base's frame is the world), Jacobian
 //     rows (frame-origin velocity; angular velocity), columns the velocity coordinates;
@@ -84,6 +85,7 @@ struct RefTree {
   std::vector<int> independent;   // the joint of each joint coordinate
   Eigen::MatrixXd coupling;       // nj x n: q_f = coupling q_joints + coupling_offset
   Eigen::VectorXd coupling_offset;
+  Eigen::MatrixXd rotor_rate;     // nj x n: each joint's rotor turns at N (rotor_rate q̇) (its own coordinate)
   std::vector<TreeFrame> frames;  // transforms() order
   int tool_frame = 0;
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // world axes

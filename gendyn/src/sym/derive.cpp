@@ -194,11 +194,16 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
     d.A_G = floating ? rotated(c.A, Tb.R) : c.A;
     d.J_com = floating ? rotated(c.J_com, Tb.R) : c.J_com;
   }
-  for (int i = 0; i < nf; ++i) {
-    const auto u = static_cast<unsigned>(i + bv);
-    d.M(u, u) = d.M(u, u) + in.rotor[static_cast<std::size_t>(i)];
-    d.tau[u] += in.rotor[static_cast<std::size_t>(i)] * qf.qdd[static_cast<std::size_t>(i)];
-  }
+  // A motor's rotor spins with its own coordinate (N q̇ₖ): a transmission (`coupling: plus`) moves
+  // the joint, not the motor, so that rotor is added after the projection. A mimic joint has no
+  // coordinate: its rotor, if it has one, spins with the joint and is projected with the links.
+  auto add_rotor = [&](unsigned u, const ex& J, const ex& qdd) {
+    d.M(u, u) = d.M(u, u) + J;
+    d.tau[u] += J * qdd;
+  };
+  for (int i = 0; i < nf; ++i)
+    if (m.joints[static_cast<std::size_t>(i)].coupling.master >= 0)
+      add_rotor(static_cast<unsigned>(i + bv), in.rotor[static_cast<std::size_t>(i)], qf.qdd[static_cast<std::size_t>(i)]);
   if (d.coupled) {
     // The base's coordinates are their own.
     std::vector<std::vector<ex>> G(static_cast<std::size_t>(nf + bv), std::vector<ex>(static_cast<std::size_t>(n + bv), ex(0)));
@@ -206,6 +211,10 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
     for (int i = 0; i < nf; ++i)
       for (int k = 0; k < n; ++k) G[static_cast<std::size_t>(i + bv)][static_cast<std::size_t>(k + bv)] = qf.G[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
     project(d, G);
+  }
+  for (int k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(ind[static_cast<std::size_t>(k)]);
+    add_rotor(static_cast<unsigned>(k + bv), in.rotor[i], d.qdd[static_cast<std::size_t>(k + bv)]);
   }
 
   d.friction.resize(static_cast<std::size_t>(bv));  // the base's coordinates: none
