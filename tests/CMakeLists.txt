@@ -81,6 +81,7 @@ add_executable(gendyn_tests
   test_yaml_tree.cpp
   test_floating_base.cpp
   test_tree_reference.cpp
+  test_tree_regressor.cpp
   seeds/test_report.cpp
   seeds/test_scara_ts80.cpp
   seeds/test_puma3_simplified.cpp

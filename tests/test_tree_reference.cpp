@@ -689,3 +689,45 @@ TEST_CASE("tree reference: the derivative kernels against central differences of
   }
   CHECK(floating >= 1);  // the shipped quadruped has them
 }
+
+// The Coriolis matrix on trees and floating bases against the reference alone: C q̇ is its V,
+// Ṁ − 2C is skew-symmetric with Ṁ by central differences of its M along the motion (q advanced by
+// q̇: on a floating base the base moved by its own twist), and C is linear in q̇.
+TEST_CASE("tree reference: the Coriolis matrix (C q̇ = V, Ṁ − 2C skew, linear in q̇) on trees and floating bases",
+          "[reference][tree_reference][coriolis]") {
+  int floating = 0;
+  for (const gendyn_test::KernelTable& t : gendyn_test::every_model()) {
+    if (!t.tree && !t.floating) continue;
+    floating += t.floating;
+    DYNAMIC_SECTION(t.name) {
+      REQUIRE(t.has("coriolis"));
+      const gendyn::model::RobotModel model = gendyn::model::load_model(t.yaml_path);
+      const ref::RefTree tree(model);
+      ref::TreeSampler s(tree, 0xc0c0ULL);
+      const auto nv = static_cast<Eigen::Index>(tree.nv);
+      const auto n = static_cast<std::size_t>(tree.nv);
+      const double h = 1e-6;
+      auto coriolis = [&](const VectorXd& q, const VectorXd& qd) {
+        std::vector<double> c(n * n);
+        t["coriolis"](q.data(), qd.data(), c.data());
+        return row_major(c, nv, nv);
+      };
+      double w_v = 0, w_skew = 0, w_lin = 0;
+      for (int state = 0; state < 50; ++state) {
+        const VectorXd q = s.q(), qd = s.qd(), qd2 = s.qd();
+        const MatrixXd C = coriolis(q, qd);
+        w_v = std::max(w_v, ref::rel_error(C * qd, ref::coriolis(tree, q, qd)));
+        const MatrixXd Md = (ref::mass_matrix(tree, ref::integrate(tree, q, qd, h)) - ref::mass_matrix(tree, ref::integrate(tree, q, qd, -h))) / (2 * h);
+        const MatrixXd N = Md - 2 * C;
+        w_skew = std::max(w_skew, (N + N.transpose()).cwiseAbs().maxCoeff() / std::max(1.0, Md.cwiseAbs().maxCoeff()));
+        w_lin = std::max(w_lin, ref::rel_error(coriolis(q, qd + qd2), C + coriolis(q, qd2)));
+      }
+      INFO(t.name << ": V " << w_v << ", skew " << w_skew << ", linearity " << w_lin);
+      std::printf("tree reference coriolis %s: C qd - V %.1e, Mdot - 2C skew %.1e, linearity %.1e\n", t.name.c_str(), w_v, w_skew, w_lin);
+      CHECK(w_v < 1e-12);
+      CHECK(w_skew < 1e-7);
+      CHECK(w_lin < 1e-12);
+    }
+  }
+  CHECK(floating >= 1);
+}

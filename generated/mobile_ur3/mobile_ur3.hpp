@@ -109,7 +109,9 @@ inline constexpr KernelInfo kKernelTable[] = {
      [](const double* const* in, double* const* out, const Params&) noexcept { jacobian_dot(in[0], in[1], out[0],
          out[1]); }},
     {"coriolis",
-     "C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.",
+     "C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a floating "
+     "base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and the base twist's "
+     "rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.",
      3,
      {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"C", true, false, 2, {kDof, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { coriolis(in[0], in[1], out[0]); }},
@@ -157,7 +159,8 @@ inline constexpr KernelInfo kKernelTable[] = {
          in[1], in[2], out[0], out[1], out[2], out[3]); }},
     {"regressor",
      "Y (kDof x kNumBaseParams, row-major): inverse_dynamics(q, qd, qdd) = Y beta for the base parameters beta = "
-     "base_parameters(pi) (kBaseParamDefaults for the model as written).",
+     "base_parameters(pi) (kBaseParamDefaults for the model as written). On a floating base the rows and arguments are "
+     "inverse_dynamics' (base wrench first) and pi starts with the base body's own parameters (suffix _0).",
      4,
      {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"qdd", false, false, 1, {kDof}},
          {"Y", true, false, 2, {kDof, kNumBaseParams}}},
@@ -165,7 +168,7 @@ inline constexpr KernelInfo kKernelTable[] = {
          out[0]); }},
     {"regressor_passivity",
      "Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta (Slotine-Li's "
-     "regressor, on reference velocity qd_r and acceleration qdd_r).",
+     "regressor, on reference velocity qd_r and acceleration qdd_r; C the coriolis kernel's).",
      5,
      {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"qd_r", false, false, 1, {kDof}},
          {"qdd_r", false, false, 1, {kDof}}, {"Y", true, false, 2, {kDof, kNumBaseParams}}},

@@ -45,7 +45,9 @@ void gravity(const double* q, double* G) noexcept {
   G[0] = 0.0;  // theta
 }
 
-// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
+// floating base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and
+// the base twist's rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   (void)q;
   (void)qd;

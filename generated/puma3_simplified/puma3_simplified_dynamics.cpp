@@ -112,7 +112,9 @@ void gravity(const double* q, double* G) noexcept {
   G[2] = t0;  // q3
 }
 
-// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
+// floating base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and
+// the base twist's rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
   const auto [s_q2, c_q2] = sin_cos(q[1]);

@@ -128,10 +128,12 @@ inline void base_parameters(const double* pi, double* beta) noexcept {
 }
 
 // Y (kDof x kNumBaseParams, row-major): inverse_dynamics(q, qd, qdd) = Y beta for the base
-// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written).
+// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written). On a
+// floating base the rows and arguments are inverse_dynamics' (base wrench first) and pi starts with
+// the base body's own parameters (suffix _0).
 void regressor(const double* q, const double* qd, const double* qdd, double* Y) noexcept;
 // Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
-// (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r).
+// (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r; C the coriolis kernel's).
 void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r,
                          double* Y) noexcept;
 

@@ -148,7 +148,9 @@ void gravity(const double* q, double* G) noexcept {
   G[2] = -s_T2*k2*s_T1;  // D3
 }
 
-// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
+// floating base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and
+// the base twist's rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3*2
   constexpr double k1 = 0.59400000000000008;  // M3*2

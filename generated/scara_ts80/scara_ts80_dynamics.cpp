@@ -120,7 +120,9 @@ void gravity(const double* q, double* G) noexcept {
   G[3] = 0.0;  // j4
 }
 
-// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
+// floating base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and
+// the base twist's rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 2.0109599999999999;  // l1*2*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k1 = -1.0054799999999999;  // from l1, l2, m2, m3, m4

@@ -23,7 +23,9 @@ void mass_matrix(const double* q, double* M) noexcept;
 // G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
 // against gravity (N m revolute, N prismatic).
 void gravity(const double* q, double* G) noexcept;
-// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
+// floating base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and
+// the base twist's rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.
 void coriolis(const double* q, const double* qd, double* C) noexcept;
 
 }  // namespace scara_ts80

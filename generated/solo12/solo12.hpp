@@ -116,6 +116,13 @@ inline constexpr KernelInfo kKernelTable[] = {
      {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"Jdqd", true, false, 2, {kFrames, 6}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { frame_jacobians_dot(in[0], in[1],
          out[0]); }},
+    {"coriolis",
+     "C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a floating "
+     "base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and the base twist's "
+     "rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.",
+     3,
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"C", true, false, 2, {kDof, kDof}}},
+     [](const double* const* in, double* const* out, const Params&) noexcept { coriolis(in[0], in[1], out[0]); }},
     {"center_of_mass",
      "com (3): the centre of mass of the links, base axes (world axes on a floating base, whose own body is part of "
      "it; a fixed base's is not); J (3 x kDof, row-major): its Jacobian, com velocity = J qd.",
@@ -158,8 +165,25 @@ inline constexpr KernelInfo kKernelTable[] = {
          {"dqdd_dqd", true, false, 2, {kDof, kDof}}, {"Minv", true, false, 2, {kDof, kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { forward_dynamics_derivatives(in[0],
          in[1], in[2], out[0], out[1], out[2], out[3]); }},
+    {"regressor",
+     "Y (kDof x kNumBaseParams, row-major): inverse_dynamics(q, qd, qdd) = Y beta for the base parameters beta = "
+     "base_parameters(pi) (kBaseParamDefaults for the model as written). On a floating base the rows and arguments are "
+     "inverse_dynamics' (base wrench first) and pi starts with the base body's own parameters (suffix _0).",
+     4,
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"qdd", false, false, 1, {kDof}},
+         {"Y", true, false, 2, {kDof, kNumBaseParams}}},
+     [](const double* const* in, double* const* out, const Params&) noexcept { regressor(in[0], in[1], in[2],
+         out[0]); }},
+    {"regressor_passivity",
+     "Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta (Slotine-Li's "
+     "regressor, on reference velocity qd_r and acceleration qdd_r; C the coriolis kernel's).",
+     5,
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"qd_r", false, false, 1, {kDof}},
+         {"qdd_r", false, false, 1, {kDof}}, {"Y", true, false, 2, {kDof, kNumBaseParams}}},
+     [](const double* const* in, double* const* out, const Params&) noexcept { regressor_passivity(in[0], in[1], in[2],
+         in[3], out[0]); }},
 };
-inline constexpr int kNumKernels = 16;
+inline constexpr int kNumKernels = 19;
 
 // Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and
 // these functions, whatever the model.
@@ -212,7 +236,11 @@ struct Kernels {
     (void)p;
     solo12::frame_jacobians_dot(q, qd, Jdqd);
   }
-  static constexpr bool kHasCoriolis = false;
+  static constexpr bool kHasCoriolis = true;
+  static void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept {
+    (void)p;
+    solo12::coriolis(q, qd, C);
+  }
   static constexpr bool kHasCenterOfMass = true;
   static void center_of_mass(const double* q, double* com, double* J, const Params& p) noexcept {
     (void)p;
@@ -242,10 +270,25 @@ struct Kernels {
     (void)p;
     solo12::forward_dynamics_derivatives(q, qd, tau, qdd, dqdd_dq, dqdd_dqd, Minv);
   }
-  static constexpr bool kHasRegressor = false;
-  static constexpr bool kHasRegressorPassivity = false;
+  static constexpr bool kHasRegressor = true;
+  static void regressor(const double* q, const double* qd, const double* qdd, double* Y, const Params& p) noexcept {
+    (void)p;
+    solo12::regressor(q, qd, qdd, Y);
+  }
+  static constexpr bool kHasRegressorPassivity = true;
+  static void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r, double* Y,
+                                  const Params& p) noexcept {
+    (void)p;
+    solo12::regressor_passivity(q, qd, qd_r, qdd_r, Y);
+  }
   static constexpr bool kHasInverseKinematics = false;
   static constexpr const bool* kPrismatic = solo12::kPrismatic;  // per joint
+  static constexpr int kNumBaseParams = solo12::kNumBaseParams;
+  static constexpr int kNumFullParams = solo12::kNumFullParams;
+  static void base_parameters(const double* pi, double* beta) noexcept { solo12::base_parameters(pi, beta); }
+  static constexpr const char* const* kFullParamNames = solo12::kFullParamNames;
+  static constexpr const double* kFullParamDefaults = solo12::kFullParamDefaults;
+  static constexpr const double* kBaseParamDefaults = solo12::kBaseParamDefaults;
   using KernelInfo = solo12::KernelInfo;
   static constexpr int kNumKernels = solo12::kNumKernels;
   static constexpr const KernelInfo* kKernelTable = solo12::kKernelTable;

@@ -65,6 +65,12 @@ inline Jacobian jacobian_tool(const Configuration& q) noexcept {
   return J;
 }
 
+inline Matrix coriolis(const Configuration& q, const Vector& qd) noexcept {
+  Matrix C;
+  coriolis(q.data(), qd.data(), C.data());
+  return C;
+}
+
 inline Vector forward_dynamics(const Configuration& q, const Vector& qd, const Vector& tau) noexcept {
   Vector qdd;
   forward_dynamics(q.data(), qd.data(), tau.data(), qdd.data());

@@ -6,6 +6,544 @@
 
 namespace solo12 {
 
-// (none of this family's kernels was generated: see gendyn --kernels)
+// Full parameters pi: per link (frame-i axes, about the frame origin) mass m, first moment m*c
+// and inertia; then reflected rotor inertias and friction coefficients. Base parameters beta:
+// the combinations that inverse dynamics depends on, each named after the full parameter
+// it keeps (the others fold into it).
+inline constexpr int kNumFullParams = 130;
+inline constexpr int kNumBaseParams = 94;
+
+inline constexpr const char* kFullParamNames[kNumFullParams] = {
+    "Ixx_0",  // base_link inertia xx about its frame origin
+    "Ixy_0",  // base_link inertia xy about its frame origin
+    "Ixz_0",  // base_link inertia xz about its frame origin
+    "Iyz_0",  // base_link inertia yz about its frame origin
+    "Izz_0",  // base_link inertia zz about its frame origin
+    "mx_0",  // base_link first moment m*cx
+    "my_0",  // base_link first moment m*cy
+    "Ixx_1",  // FL_SHOULDER inertia xx about its frame origin
+    "Ixy_1",  // FL_SHOULDER inertia xy about its frame origin
+    "Ixz_1",  // FL_SHOULDER inertia xz about its frame origin
+    "Iyz_1",  // FL_SHOULDER inertia yz about its frame origin
+    "Izz_1",  // FL_SHOULDER inertia zz about its frame origin
+    "mx_1",  // FL_SHOULDER first moment m*cx
+    "my_1",  // FL_SHOULDER first moment m*cy
+    "Ixx_2",  // FL_UPPER_LEG inertia xx about its frame origin
+    "Ixy_2",  // FL_UPPER_LEG inertia xy about its frame origin
+    "Ixz_2",  // FL_UPPER_LEG inertia xz about its frame origin
+    "Iyz_2",  // FL_UPPER_LEG inertia yz about its frame origin
+    "Izz_2",  // FL_UPPER_LEG inertia zz about its frame origin
+    "mx_2",  // FL_UPPER_LEG first moment m*cx
+    "my_2",  // FL_UPPER_LEG first moment m*cy
+    "Ixx_3",  // FL_LOWER_LEG inertia xx about its frame origin
+    "Ixy_3",  // FL_LOWER_LEG inertia xy about its frame origin
+    "Ixz_3",  // FL_LOWER_LEG inertia xz about its frame origin
+    "Iyz_3",  // FL_LOWER_LEG inertia yz about its frame origin
+    "Izz_3",  // FL_LOWER_LEG inertia zz about its frame origin
+    "mx_3",  // FL_LOWER_LEG first moment m*cx
+    "my_3",  // FL_LOWER_LEG first moment m*cy
+    "Ixx_4",  // FR_SHOULDER inertia xx about its frame origin
+    "Ixy_4",  // FR_SHOULDER inertia xy about its frame origin
+    "Ixz_4",  // FR_SHOULDER inertia xz about its frame origin
+    "Iyz_4",  // FR_SHOULDER inertia yz about its frame origin
+    "Izz_4",  // FR_SHOULDER inertia zz about its frame origin
+    "mx_4",  // FR_SHOULDER first moment m*cx
+    "my_4",  // FR_SHOULDER first moment m*cy
+    "Ixx_5",  // FR_UPPER_LEG inertia xx about its frame origin
+    "Ixy_5",  // FR_UPPER_LEG inertia xy about its frame origin
+    "Ixz_5",  // FR_UPPER_LEG inertia xz about its frame origin
+    "Iyz_5",  // FR_UPPER_LEG inertia yz about its frame origin
+    "Izz_5",  // FR_UPPER_LEG inertia zz about its frame origin
+    "mx_5",  // FR_UPPER_LEG first moment m*cx
+    "my_5",  // FR_UPPER_LEG first moment m*cy
+    "Ixx_6",  // FR_LOWER_LEG inertia xx about its frame origin
+    "Ixy_6",  // FR_LOWER_LEG inertia xy about its frame origin
+    "Ixz_6",  // FR_LOWER_LEG inertia xz about its frame origin
+    "Iyz_6",  // FR_LOWER_LEG inertia yz about its frame origin
+    "Izz_6",  // FR_LOWER_LEG inertia zz about its frame origin
+    "mx_6",  // FR_LOWER_LEG first moment m*cx
+    "my_6",  // FR_LOWER_LEG first moment m*cy
+    "Ixx_7",  // HL_SHOULDER inertia xx about its frame origin
+    "Ixy_7",  // HL_SHOULDER inertia xy about its frame origin
+    "Ixz_7",  // HL_SHOULDER inertia xz about its frame origin
+    "Iyz_7",  // HL_SHOULDER inertia yz about its frame origin
+    "Izz_7",  // HL_SHOULDER inertia zz about its frame origin
+    "mx_7",  // HL_SHOULDER first moment m*cx
+    "my_7",  // HL_SHOULDER first moment m*cy
+    "Ixx_8",  // HL_UPPER_LEG inertia xx about its frame origin
+    "Ixy_8",  // HL_UPPER_LEG inertia xy about its frame origin
+    "Ixz_8",  // HL_UPPER_LEG inertia xz about its frame origin
+    "Iyz_8",  // HL_UPPER_LEG inertia yz about its frame origin
+    "Izz_8",  // HL_UPPER_LEG inertia zz about its frame origin
+    "mx_8",  // HL_UPPER_LEG first moment m*cx
+    "my_8",  // HL_UPPER_LEG first moment m*cy
+    "Ixx_9",  // HL_LOWER_LEG inertia xx about its frame origin
+    "Ixy_9",  // HL_LOWER_LEG inertia xy about its frame origin
+    "Ixz_9",  // HL_LOWER_LEG inertia xz about its frame origin
+    "Iyz_9",  // HL_LOWER_LEG inertia yz about its frame origin
+    "Izz_9",  // HL_LOWER_LEG inertia zz about its frame origin
+    "mx_9",  // HL_LOWER_LEG first moment m*cx
+    "my_9",  // HL_LOWER_LEG first moment m*cy
+    "Ixx_10",  // HR_SHOULDER inertia xx about its frame origin
+    "Ixy_10",  // HR_SHOULDER inertia xy about its frame origin
+    "Ixz_10",  // HR_SHOULDER inertia xz about its frame origin
+    "Iyz_10",  // HR_SHOULDER inertia yz about its frame origin
+    "Izz_10",  // HR_SHOULDER inertia zz about its frame origin
+    "mx_10",  // HR_SHOULDER first moment m*cx
+    "my_10",  // HR_SHOULDER first moment m*cy
+    "Ixx_11",  // HR_UPPER_LEG inertia xx about its frame origin
+    "Ixy_11",  // HR_UPPER_LEG inertia xy about its frame origin
+    "Ixz_11",  // HR_UPPER_LEG inertia xz about its frame origin
+    "Iyz_11",  // HR_UPPER_LEG inertia yz about its frame origin
+    "Izz_11",  // HR_UPPER_LEG inertia zz about its frame origin
+    "mx_11",  // HR_UPPER_LEG first moment m*cx
+    "my_11",  // HR_UPPER_LEG first moment m*cy
+    "Ixx_12",  // HR_LOWER_LEG inertia xx about its frame origin
+    "Ixy_12",  // HR_LOWER_LEG inertia xy about its frame origin
+    "Ixz_12",  // HR_LOWER_LEG inertia xz about its frame origin
+    "Iyz_12",  // HR_LOWER_LEG inertia yz about its frame origin
+    "Izz_12",  // HR_LOWER_LEG inertia zz about its frame origin
+    "mx_12",  // HR_LOWER_LEG first moment m*cx
+    "my_12",  // HR_LOWER_LEG first moment m*cy
+    "Iyy_0",  // base_link inertia yy about its frame origin
+    "mz_0",  // base_link first moment m*cz
+    "m_0",  // base_link mass
+    "Iyy_1",  // FL_SHOULDER inertia yy about its frame origin
+    "mz_1",  // FL_SHOULDER first moment m*cz
+    "m_1",  // FL_SHOULDER mass
+    "Iyy_2",  // FL_UPPER_LEG inertia yy about its frame origin
+    "mz_2",  // FL_UPPER_LEG first moment m*cz
+    "m_2",  // FL_UPPER_LEG mass
+    "Iyy_3",  // FL_LOWER_LEG inertia yy about its frame origin
+    "mz_3",  // FL_LOWER_LEG first moment m*cz
+    "m_3",  // FL_LOWER_LEG mass
+    "Iyy_4",  // FR_SHOULDER inertia yy about its frame origin
+    "mz_4",  // FR_SHOULDER first moment m*cz
+    "m_4",  // FR_SHOULDER mass
+    "Iyy_5",  // FR_UPPER_LEG inertia yy about its frame origin
+    "mz_5",  // FR_UPPER_LEG first moment m*cz
+    "m_5",  // FR_UPPER_LEG mass
+    "Iyy_6",  // FR_LOWER_LEG inertia yy about its frame origin
+    "mz_6",  // FR_LOWER_LEG first moment m*cz
+    "m_6",  // FR_LOWER_LEG mass
+    "Iyy_7",  // HL_SHOULDER inertia yy about its frame origin
+    "mz_7",  // HL_SHOULDER first moment m*cz
+    "m_7",  // HL_SHOULDER mass
+    "Iyy_8",  // HL_UPPER_LEG inertia yy about its frame origin
+    "mz_8",  // HL_UPPER_LEG first moment m*cz
+    "m_8",  // HL_UPPER_LEG mass
+    "Iyy_9",  // HL_LOWER_LEG inertia yy about its frame origin
+    "mz_9",  // HL_LOWER_LEG first moment m*cz
+    "m_9",  // HL_LOWER_LEG mass
+    "Iyy_10",  // HR_SHOULDER inertia yy about its frame origin
+    "mz_10",  // HR_SHOULDER first moment m*cz
+    "m_10",  // HR_SHOULDER mass
+    "Iyy_11",  // HR_UPPER_LEG inertia yy about its frame origin
+    "mz_11",  // HR_UPPER_LEG first moment m*cz
+    "m_11",  // HR_UPPER_LEG mass
+    "Iyy_12",  // HR_LOWER_LEG inertia yy about its frame origin
+    "mz_12",  // HR_LOWER_LEG first moment m*cz
+    "m_12",  // HR_LOWER_LEG mass
+};
+// The model's values.
+inline constexpr double kFullParamDefaults[kNumFullParams] = {
+    0.0057857400000000002,  // Ixx_0
+    0.0,  // Ixy_0
+    0.0,  // Ixz_0
+    0.0,  // Iyz_0
+    0.02476124,  // Izz_0
+    0.0,  // mx_0
+    0.0,  // my_0
+    4.5093845000000035e-05,  // Ixx_1
+    0.00016362015784149997,  // Ixy_1
+    0.0,  // Ixz_1
+    0.0,  // Iyz_1
+    0.0013460886243230939,  // Izz_1
+    -0.011691015784149999,  // mx_1
+    0.0014853844999999999,  // my_1
+    0.0013868999621022781,  // Ixx_2
+    -3.9595442777388939e-08,  // Ixy_2
+    1.6098528734774548e-07,  // Ixz_2
+    0.00027303087978794129,  // Iyz_2
+    8.5905210943990558e-05,  // Izz_2
+    2.0453744564999998e-06,  // mx_2
+    0.0028754860404784995,  // my_2
+    0.00054464770580470937,  // Ixx_3
+    0.0,  // Ixy_3
+    0.0,  // Ixz_3
+    3.3497340042275575e-05,  // Iyz_3
+    5.0384844875426011e-06,  // Izz_3
+    0.0,  // mx_3
+    0.0002972952667644,  // my_3
+    4.5093845000000035e-05,  // Ixx_4
+    -0.00016362015784149997,  // Ixy_4
+    0.0,  // Ixz_4
+    0.0,  // Iyz_4
+    0.0013460886243230939,  // Izz_4
+    -0.011691015784149999,  // mx_4
+    -0.0014853844999999999,  // my_4
+    0.0013868999621022781,  // Ixx_5
+    -3.9595442777388939e-08,  // Ixy_5
+    -1.6098528734774548e-07,  // Ixz_5
+    -0.00027303087978794129,  // Iyz_5
+    8.5905210943990558e-05,  // Izz_5
+    -2.0453744564999998e-06,  // mx_5
+    -0.0028754860404784995,  // my_5
+    0.00054464770580470937,  // Ixx_6
+    0.0,  // Ixy_6
+    0.0,  // Ixz_6
+    -3.3497340042275575e-05,  // Iyz_6
+    5.0384844875426011e-06,  // Izz_6
+    0.0,  // mx_6
+    -0.0002972952667644,  // my_6
+    4.5093845000000035e-05,  // Ixx_7
+    -7.0200157841499987e-05,  // Ixy_7
+    0.0,  // Ixz_7
+    0.0,  // Iyz_7
+    0.0013460886243230939,  // Izz_7
+    0.011691015784149999,  // mx_7
+    0.0014853844999999999,  // my_7
+    0.0013868999621022781,  // Ixx_8
+    -3.9595442777388939e-08,  // Ixy_8
+    1.6098528734774548e-07,  // Ixz_8
+    0.00027303087978794129,  // Iyz_8
+    8.5905210943990558e-05,  // Izz_8
+    2.0453744564999998e-06,  // mx_8
+    0.0028754860404784995,  // my_8
+    0.00054464770580470937,  // Ixx_9
+    0.0,  // Ixy_9
+    0.0,  // Ixz_9
+    3.3497340042275575e-05,  // Iyz_9
+    5.0384844875426011e-06,  // Izz_9
+    0.0,  // mx_9
+    0.0002972952667644,  // my_9
+    4.5093845000000035e-05,  // Ixx_10
+    7.0200157841499987e-05,  // Ixy_10
+    0.0,  // Ixz_10
+    0.0,  // Iyz_10
+    0.0013460886243230939,  // Izz_10
+    0.011691015784149999,  // mx_10
+    -0.0014853844999999999,  // my_10
+    0.0013868999621022781,  // Ixx_11
+    -3.9595442777388939e-08,  // Ixy_11
+    -1.6098528734774548e-07,  // Ixz_11
+    -0.00027303087978794129,  // Iyz_11
+    8.5905210943990558e-05,  // Izz_11
+    -2.0453744564999998e-06,  // mx_11
+    -0.0028754860404784995,  // my_11
+    0.00054464770580470937,  // Ixx_12
+    0.0,  // Ixy_12
+    0.0,  // Ixz_12
+    -3.3497340042275575e-05,  // Iyz_12
+    5.0384844875426011e-06,  // Izz_12
+    0.0,  // mx_12
+    -0.0002972952667644,  // my_12
+    0.019381079999999998,  // Iyy_0
+    0.0,  // mz_0
+    1.1611509099999999,  // m_0
+    0.0013320947793230939,  // Iyy_1
+    0.0,  // mz_1
+    0.14853844999999999,  // m_1
+    0.0013320948074879001,  // Iyy_2
+    -0.011691015784149999,  // mz_2
+    0.14853844999999999,  // m_2
+    0.00054261922131716679,  // Iyy_3
+    -0.0038482516772413004,  // mz_3
+    0.037636070000000001,  // m_3
+    0.0013320947793230939,  // Iyy_4
+    0.0,  // mz_4
+    0.14853844999999999,  // m_4
+    0.0013320948074879001,  // Iyy_5
+    -0.011691015784149999,  // mz_5
+    0.14853844999999999,  // m_5
+    0.00054261922131716679,  // Iyy_6
+    -0.0038482516772413004,  // mz_6
+    0.037636070000000001,  // m_6
+    0.0013320947793230939,  // Iyy_7
+    0.0,  // mz_7
+    0.14853844999999999,  // m_7
+    0.0013320948074879001,  // Iyy_8
+    -0.011691015784149999,  // mz_8
+    0.14853844999999999,  // m_8
+    0.00054261922131716679,  // Iyy_9
+    -0.0038482516772413004,  // mz_9
+    0.037636070000000001,  // m_9
+    0.0013320947793230939,  // Iyy_10
+    0.0,  // mz_10
+    0.14853844999999999,  // m_10
+    0.0013320948074879001,  // Iyy_11
+    -0.011691015784149999,  // mz_11
+    0.14853844999999999,  // m_11
+    0.00054261922131716679,  // Iyy_12
+    -0.0038482516772413004,  // mz_12
+    0.037636070000000001,  // m_12
+};
+
+// beta = K pi.
+inline constexpr const char* kBaseParamNames[kNumBaseParams] = {
+    "Ixx_0 + 0.00765625 m_1 + 0.00765625 m_2 + 0.00765625 m_3 + 0.00765625 m_4 + 0.00765625 m_5 + 0.00765625 m_6 + "
+    "0.00765625 m_7 + 0.00765625 m_8 + 0.00765625 m_9 + 0.00765625 m_10 + 0.00765625 m_11 + 0.00765625 m_12",
+    "Ixy_0 + 0.175 mx_4 - 0.175 mx_7 + 0.22482 Iyy_0 + 0.22482 Iyy_1 - 0.00851375 m_1 - 0.00851375 m_2 - 0.00851375 "
+    "m_3 + 0.22482 Iyy_4 + 0.0255413 m_4 + 0.0255413 m_5 + 0.0255413 m_6 + 0.22482 Iyy_7 + 0.0255413 m_7 + 0.0255413 "
+    "m_8 + 0.0255413 m_9 + 0.22482 Iyy_10 - 0.00851375 m_10 - 0.00851375 m_11 - 0.00851375 m_12",
+    "Ixz_0",
+    "Iyz_0",
+    "Izz_0 - Iyy_0 + 0.00765625 m_1 + 0.00765625 m_2 + 0.00765625 m_3 + 0.00765625 m_4 + 0.00765625 m_5 + 0.00765625 "
+    "m_6 + 0.00765625 m_7 + 0.00765625 m_8 + 0.00765625 m_9 + 0.00765625 m_10 + 0.00765625 m_11 + 0.00765625 m_12",
+    "mx_0 + 2 mx_7 + 2 mx_10 - 2.56937 Iyy_0 - 2.56937 Iyy_1 + 0.0973 m_1 + 0.0973 m_2 + 0.0973 m_3 - 2.56937 Iyy_4 + "
+    "0.0973 m_4 + 0.0973 m_5 + 0.0973 m_6 - 2.56937 Iyy_7 - 0.2919 m_7 - 0.2919 m_8 - 0.2919 m_9 - 2.56937 Iyy_10 - "
+    "0.2919 m_10 - 0.2919 m_11 - 0.2919 m_12",
+    "my_0 + 0.0875 m_1 + 0.0875 m_2 + 0.0875 m_3 - 0.0875 m_4 - 0.0875 m_5 - 0.0875 m_6 + 0.0875 m_7 + 0.0875 m_8 + "
+    "0.0875 m_9 - 0.0875 m_10 - 0.0875 m_11 - 0.0875 m_12",
+    "Ixx_1 + Izz_2 + 0.028 my_2 + Izz_3 + 0.1029 my_3 + 0.000196 m_2 + 0.0026471 m_3",
+    "Ixy_1",
+    "Ixz_1",
+    "Iyz_1",
+    "Izz_1 + Izz_2 + 0.028 my_2 + Izz_3 + 0.1029 my_3 - Iyy_1 + 0.000196 m_2 + 0.0026471 m_3",
+    "mx_1 + mx_4 - mx_7 - mx_10 + 2.56937 Iyy_0 + 2.56937 Iyy_1 + 0.0973 m_1 + 0.0973 m_2 + 0.0973 m_3 + 2.56937 Iyy_4 "
+    "+ 0.0973 m_4 + 0.0973 m_5 + 0.0973 m_6 + 2.56937 Iyy_7 + 0.0973 m_7 + 0.0973 m_8 + 0.0973 m_9 + 2.56937 Iyy_10 + "
+    "0.0973 m_10 + 0.0973 m_11 + 0.0973 m_12",
+    "my_1 + my_2 + my_3 + 0.014 m_2 + 0.05145 m_3",
+    "Ixx_2 - Izz_2 + 0.0256 m_3",
+    "Ixy_2",
+    "Ixz_2",
+    "Iyz_2 + 0.16 my_3 + 0.005992 m_3",
+    "mx_2",
+    "Ixx_3 - Izz_3",
+    "Ixy_3",
+    "Ixz_3",
+    "Iyz_3",
+    "mx_3",
+    "Ixx_4 + Izz_5 - 0.028 my_5 + Izz_6 - 0.1029 my_6 + 0.000196 m_5 + 0.0026471 m_6",
+    "Ixy_4",
+    "Ixz_4",
+    "Iyz_4",
+    "Izz_4 + Izz_5 - 0.028 my_5 + Izz_6 - 0.1029 my_6 - Iyy_4 + 0.000196 m_5 + 0.0026471 m_6",
+    "my_4 + my_5 + my_6 - 0.014 m_5 - 0.05145 m_6",
+    "Ixx_5 - Izz_5 + 0.0256 m_6",
+    "Ixy_5",
+    "Ixz_5",
+    "Iyz_5 + 0.16 my_6 - 0.005992 m_6",
+    "mx_5",
+    "Ixx_6 - Izz_6",
+    "Ixy_6",
+    "Ixz_6",
+    "Iyz_6",
+    "mx_6",
+    "Ixx_7 + Izz_8 + 0.028 my_8 + Izz_9 + 0.1029 my_9 + 0.000196 m_8 + 0.0026471 m_9",
+    "Ixy_7",
+    "Ixz_7",
+    "Iyz_7",
+    "Izz_7 + Izz_8 + 0.028 my_8 + Izz_9 + 0.1029 my_9 - Iyy_7 + 0.000196 m_8 + 0.0026471 m_9",
+    "my_7 + my_8 + my_9 + 0.014 m_8 + 0.05145 m_9",
+    "Ixx_8 - Izz_8 + 0.0256 m_9",
+    "Ixy_8",
+    "Ixz_8",
+    "Iyz_8 + 0.16 my_9 + 0.005992 m_9",
+    "mx_8",
+    "Ixx_9 - Izz_9",
+    "Ixy_9",
+    "Ixz_9",
+    "Iyz_9",
+    "mx_9",
+    "Ixx_10 + Izz_11 - 0.028 my_11 + Izz_12 - 0.1029 my_12 + 0.000196 m_11 + 0.0026471 m_12",
+    "Ixy_10",
+    "Ixz_10",
+    "Iyz_10",
+    "Izz_10 + Izz_11 - 0.028 my_11 + Izz_12 - 0.1029 my_12 - Iyy_10 + 0.000196 m_11 + 0.0026471 m_12",
+    "my_10 + my_11 + my_12 - 0.014 m_11 - 0.05145 m_12",
+    "Ixx_11 - Izz_11 + 0.0256 m_12",
+    "Ixy_11",
+    "Ixz_11",
+    "Iyz_11 + 0.16 my_12 - 0.005992 m_12",
+    "mx_11",
+    "Ixx_12 - Izz_12",
+    "Ixy_12",
+    "Ixz_12",
+    "Iyz_12",
+    "mx_12",
+    "mz_0",
+    "m_0 + m_1 + m_2 + m_3 + m_4 + m_5 + m_6 + m_7 + m_8 + m_9 + m_10 + m_11 + m_12",
+    "mz_1",
+    "Iyy_2 + 0.0256 m_3",
+    "mz_2 - 0.16 m_3",
+    "Iyy_3",
+    "mz_3",
+    "mz_4",
+    "Iyy_5 + 0.0256 m_6",
+    "mz_5 - 0.16 m_6",
+    "Iyy_6",
+    "mz_6",
+    "mz_7",
+    "Iyy_8 + 0.0256 m_9",
+    "mz_8 - 0.16 m_9",
+    "Iyy_9",
+    "mz_9",
+    "mz_10",
+    "Iyy_11 + 0.0256 m_12",
+    "mz_11 - 0.16 m_12",
+    "Iyy_12",
+    "mz_12",
+};
+// base_parameters(kFullParamDefaults).
+inline constexpr double kBaseParamDefaults[kNumBaseParams] =
+    {0.016036324706249997, 0.012861978822967699, 0.0, 0.0, 0.015630744706249998, -0.14699404369102406,
+     -3.0357660829594124e-18, 0.00037588290370216292, 0.00016362015784149997, 0.0, 0.0, 0.00034478290370216276,
+     0.14699404369102409, 0.0086740799087428998, 0.0022644781431582876, -3.9595442777388939e-08, 1.6098528734774548e-07,
+     0.00054611345391024531, 2.0453744564999998e-06, 0.00053960922131716677, 0.0, 0.0, 3.3497340042275575e-05, 0.0,
+     0.00037588290370216292, -0.00016362015784149997, 0.0, 0.0, 0.00034478290370216276, -0.0086740799087428998,
+     0.0022644781431582876, -3.9595442777388939e-08, -1.6098528734774548e-07, -0.00054611345391024531,
+     -2.0453744564999998e-06, 0.00053960922131716677, 0.0, 0.0, -3.3497340042275575e-05, 0.0, 0.00037588290370216292,
+     -7.0200157841499987e-05, 0.0, 0.0, 0.00034478290370216276, 0.0086740799087428998, 0.0022644781431582876,
+     -3.9595442777388939e-08, 1.6098528734774548e-07, 0.00054611345391024531, 2.0453744564999998e-06,
+     0.00053960922131716677, 0.0, 0.0, 3.3497340042275575e-05, 0.0, 0.00037588290370216292, 7.0200157841499987e-05, 0.0,
+     0.0, 0.00034478290370216276, -0.0086740799087428998, 0.0022644781431582876, -3.9595442777388939e-08,
+     -1.6098528734774548e-07, -0.00054611345391024531, -2.0453744564999998e-06, 0.00053960922131716677, 0.0, 0.0,
+     -3.3497340042275575e-05, 0.0, 0.0, 2.5000027900000004, 0.0, 0.0022955781994879001, -0.017712786984149999,
+     0.00054261922131716679, -0.0038482516772413004, 0.0, 0.0022955781994879001, -0.017712786984149999,
+     0.00054261922131716679, -0.0038482516772413004, 0.0, 0.0022955781994879001, -0.017712786984149999,
+     0.00054261922131716679, -0.0038482516772413004, 0.0, 0.0022955781994879001, -0.017712786984149999,
+     0.00054261922131716679, -0.0038482516772413004};
+
+inline void base_parameters(const double* pi, double* beta) noexcept {
+  beta[0] = pi[0] + 0.0076562499999999999*pi[96] + 0.0076562499999999999*pi[99] + 0.0076562499999999999*pi[102]
+      + 0.0076562499999999999*pi[105] + 0.0076562499999999999*pi[108] + 0.0076562499999999999*pi[111]
+      + 0.0076562499999999999*pi[114] + 0.0076562499999999999*pi[117] + 0.0076562499999999999*pi[120]
+      + 0.0076562499999999999*pi[123] + 0.0076562499999999999*pi[126] + 0.0076562499999999999*pi[129];
+  beta[1] = pi[1] + 0.17499999999999999*pi[33] - 0.17499999999999999*pi[54] + 0.22482014388499999*pi[91]
+      + 0.22482014388499999*pi[94] - 0.0085137500000000005*pi[96] - 0.0085137500000000005*pi[99]
+      - 0.0085137500000000005*pi[102] + 0.22482014388499999*pi[103] + 0.025541250000000001*pi[105]
+      + 0.025541250000000001*pi[108] + 0.025541250000000001*pi[111] + 0.22482014388499999*pi[112]
+      + 0.025541250000000001*pi[114] + 0.025541250000000001*pi[117] + 0.025541250000000001*pi[120]
+      + 0.22482014388499999*pi[121] - 0.0085137500000000005*pi[123] - 0.0085137500000000005*pi[126]
+      - 0.0085137500000000005*pi[129];
+  beta[2] = pi[2];
+  beta[3] = pi[3];
+  beta[4] = pi[4] - pi[91] + 0.0076562499999999999*pi[96] + 0.0076562499999999999*pi[99] + 0.0076562499999999999*pi[102]
+      + 0.0076562499999999999*pi[105] + 0.0076562499999999999*pi[108] + 0.0076562499999999999*pi[111]
+      + 0.0076562499999999999*pi[114] + 0.0076562499999999999*pi[117] + 0.0076562499999999999*pi[120]
+      + 0.0076562499999999999*pi[123] + 0.0076562499999999999*pi[126] + 0.0076562499999999999*pi[129];
+  beta[5] = pi[5] + 2.0*pi[54] + 2.0*pi[75] - 2.5693730729699999*pi[91] - 2.5693730729699999*pi[94]
+      + 0.097299999999999998*pi[96] + 0.097299999999999998*pi[99] + 0.097299999999999998*pi[102]
+      - 2.5693730729699999*pi[103] + 0.097299999999999998*pi[105] + 0.097299999999999998*pi[108]
+      + 0.097299999999999998*pi[111] - 2.5693730729699999*pi[112] - 0.29189999999999999*pi[114]
+      - 0.29189999999999999*pi[117] - 0.29189999999999999*pi[120] - 2.5693730729699999*pi[121]
+      - 0.29189999999999999*pi[123] - 0.29189999999999999*pi[126] - 0.29189999999999999*pi[129];
+  beta[6] = pi[6] + 0.087499999999999994*pi[96] + 0.087499999999999994*pi[99] + 0.087499999999999994*pi[102]
+      - 0.087499999999999994*pi[105] - 0.087499999999999994*pi[108] - 0.087499999999999994*pi[111]
+      + 0.087499999999999994*pi[114] + 0.087499999999999994*pi[117] + 0.087499999999999994*pi[120]
+      - 0.087499999999999994*pi[123] - 0.087499999999999994*pi[126] - 0.087499999999999994*pi[129];
+  beta[7] = pi[7] + pi[18] + 0.028000000000000001*pi[20] + pi[25] + 0.10290000000000001*pi[27]
+      + 0.00019599999999999999*pi[99] + 0.0026471024999999999*pi[102];
+  beta[8] = pi[8];
+  beta[9] = pi[9];
+  beta[10] = pi[10];
+  beta[11] = pi[11] + pi[18] + 0.028000000000000001*pi[20] + pi[25] + 0.10290000000000001*pi[27] - pi[94]
+      + 0.00019599999999999999*pi[99] + 0.0026471024999999999*pi[102];
+  beta[12] = pi[12] + pi[33] - pi[54] - pi[75] + 2.5693730729699999*pi[91] + 2.5693730729699999*pi[94]
+      + 0.097299999999999998*pi[96] + 0.097299999999999998*pi[99] + 0.097299999999999998*pi[102]
+      + 2.5693730729699999*pi[103] + 0.097299999999999998*pi[105] + 0.097299999999999998*pi[108]
+      + 0.097299999999999998*pi[111] + 2.5693730729699999*pi[112] + 0.097299999999999998*pi[114]
+      + 0.097299999999999998*pi[117] + 0.097299999999999998*pi[120] + 2.5693730729699999*pi[121]
+      + 0.097299999999999998*pi[123] + 0.097299999999999998*pi[126] + 0.097299999999999998*pi[129];
+  beta[13] = pi[13] + pi[20] + pi[27] + 0.014*pi[99] + 0.051450000000000003*pi[102];
+  beta[14] = pi[14] - pi[18] + 0.025600000000000001*pi[102];
+  beta[15] = pi[15];
+  beta[16] = pi[16];
+  beta[17] = pi[17] + 0.16*pi[27] + 0.0059919999999999999*pi[102];
+  beta[18] = pi[19];
+  beta[19] = pi[21] - pi[25];
+  beta[20] = pi[22];
+  beta[21] = pi[23];
+  beta[22] = pi[24];
+  beta[23] = pi[26];
+  beta[24] = pi[28] + pi[39] - 0.028000000000000001*pi[41] + pi[46] - 0.10290000000000001*pi[48]
+      + 0.00019599999999999999*pi[108] + 0.0026471024999999999*pi[111];
+  beta[25] = pi[29];
+  beta[26] = pi[30];
+  beta[27] = pi[31];
+  beta[28] = pi[32] + pi[39] - 0.028000000000000001*pi[41] + pi[46] - 0.10290000000000001*pi[48] - pi[103]
+      + 0.00019599999999999999*pi[108] + 0.0026471024999999999*pi[111];
+  beta[29] = pi[34] + pi[41] + pi[48] - 0.014*pi[108] - 0.051450000000000003*pi[111];
+  beta[30] = pi[35] - pi[39] + 0.025600000000000001*pi[111];
+  beta[31] = pi[36];
+  beta[32] = pi[37];
+  beta[33] = pi[38] + 0.16*pi[48] - 0.0059919999999999999*pi[111];
+  beta[34] = pi[40];
+  beta[35] = pi[42] - pi[46];
+  beta[36] = pi[43];
+  beta[37] = pi[44];
+  beta[38] = pi[45];
+  beta[39] = pi[47];
+  beta[40] = pi[49] + pi[60] + 0.028000000000000001*pi[62] + pi[67] + 0.10290000000000001*pi[69]
+      + 0.00019599999999999999*pi[117] + 0.0026471024999999999*pi[120];
+  beta[41] = pi[50];
+  beta[42] = pi[51];
+  beta[43] = pi[52];
+  beta[44] = pi[53] + pi[60] + 0.028000000000000001*pi[62] + pi[67] + 0.10290000000000001*pi[69] - pi[112]
+      + 0.00019599999999999999*pi[117] + 0.0026471024999999999*pi[120];
+  beta[45] = pi[55] + pi[62] + pi[69] + 0.014*pi[117] + 0.051450000000000003*pi[120];
+  beta[46] = pi[56] - pi[60] + 0.025600000000000001*pi[120];
+  beta[47] = pi[57];
+  beta[48] = pi[58];
+  beta[49] = pi[59] + 0.16*pi[69] + 0.0059919999999999999*pi[120];
+  beta[50] = pi[61];
+  beta[51] = pi[63] - pi[67];
+  beta[52] = pi[64];
+  beta[53] = pi[65];
+  beta[54] = pi[66];
+  beta[55] = pi[68];
+  beta[56] = pi[70] + pi[81] - 0.028000000000000001*pi[83] + pi[88] - 0.10290000000000001*pi[90]
+      + 0.00019599999999999999*pi[126] + 0.0026471024999999999*pi[129];
+  beta[57] = pi[71];
+  beta[58] = pi[72];
+  beta[59] = pi[73];
+  beta[60] = pi[74] + pi[81] - 0.028000000000000001*pi[83] + pi[88] - 0.10290000000000001*pi[90] - pi[121]
+      + 0.00019599999999999999*pi[126] + 0.0026471024999999999*pi[129];
+  beta[61] = pi[76] + pi[83] + pi[90] - 0.014*pi[126] - 0.051450000000000003*pi[129];
+  beta[62] = pi[77] - pi[81] + 0.025600000000000001*pi[129];
+  beta[63] = pi[78];
+  beta[64] = pi[79];
+  beta[65] = pi[80] + 0.16*pi[90] - 0.0059919999999999999*pi[129];
+  beta[66] = pi[82];
+  beta[67] = pi[84] - pi[88];
+  beta[68] = pi[85];
+  beta[69] = pi[86];
+  beta[70] = pi[87];
+  beta[71] = pi[89];
+  beta[72] = pi[92];
+  beta[73] = pi[93] + pi[96] + pi[99] + pi[102] + pi[105] + pi[108] + pi[111] + pi[114] + pi[117] + pi[120] + pi[123]
+      + pi[126] + pi[129];
+  beta[74] = pi[95];
+  beta[75] = pi[97] + 0.025600000000000001*pi[102];
+  beta[76] = pi[98] - 0.16*pi[102];
+  beta[77] = pi[100];
+  beta[78] = pi[101];
+  beta[79] = pi[104];
+  beta[80] = pi[106] + 0.025600000000000001*pi[111];
+  beta[81] = pi[107] - 0.16*pi[111];
+  beta[82] = pi[109];
+  beta[83] = pi[110];
+  beta[84] = pi[113];
+  beta[85] = pi[115] + 0.025600000000000001*pi[120];
+  beta[86] = pi[116] - 0.16*pi[120];
+  beta[87] = pi[118];
+  beta[88] = pi[119];
+  beta[89] = pi[122];
+  beta[90] = pi[124] + 0.025600000000000001*pi[129];
+  beta[91] = pi[125] - 0.16*pi[129];
+  beta[92] = pi[127];
+  beta[93] = pi[128];
+}
+
+// Y (kDof x kNumBaseParams, row-major): inverse_dynamics(q, qd, qdd) = Y beta for the base
+// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written). On a
+// floating base the rows and arguments are inverse_dynamics' (base wrench first) and pi starts with
+// the base body's own parameters (suffix _0).
+void regressor(const double* q, const double* qd, const double* qdd, double* Y) noexcept;
+// Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
+// (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r; C the coriolis kernel's).
+void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r,
+                         double* Y) noexcept;
 
 }  // namespace solo12

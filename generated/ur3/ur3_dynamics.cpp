@@ -512,7 +512,9 @@ void gravity(const double* q, double* G) noexcept {
   G[5] = 0.0;  // wrist_3
 }
 
-// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.
+// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
+// floating base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and
+// the base twist's rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).

@@ -121,10 +121,11 @@ const std::vector<KernelSpec>& kernel_registry() {
       {.name = "coriolis",
        .family = "dynamics",
        .args = {{"q", false, "kNq"}, {"qd", false, "kDof"}, {"C", true, "kDof, kDof"}},
-       .doc = "// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric.",
+       .doc = "// C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a\n"
+              "// floating base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and\n"
+              "// the base twist's rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.",
        .lower = sym::lower_coriolis,
-       .eigen = "Matrix",
-       .fixed_base_only = true},
+       .eigen = "Matrix"},
       {.name = "center_of_mass",
        .family = "centroidal",
        .args = {{"q", false, "kNq"}, {"com", true, "3"}, {"J", true, "3, kDof"}},
@@ -187,9 +188,10 @@ const std::vector<KernelSpec>& kernel_registry() {
                 {"qdd", false, "kDof"},
                 {"Y", true, "kDof, kNumBaseParams"}},
        .doc = "// Y (kDof x kNumBaseParams, row-major): inverse_dynamics(q, qd, qdd) = Y beta for the base\n"
-              "// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written).",
-       .independent_joints = true,
-       .fixed_base_only = true},
+              "// parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written). On a\n"
+              "// floating base the rows and arguments are inverse_dynamics' (base wrench first) and pi starts with\n"
+              "// the base body's own parameters (suffix _0).",
+       .independent_joints = true},
       {.name = "regressor_passivity",
        .family = "regressor",
        .args = {{"q", false, "kNq"},
@@ -198,10 +200,9 @@ const std::vector<KernelSpec>& kernel_registry() {
                 {"qdd_r", false, "kDof"},
                 {"Y", true, "kDof, kNumBaseParams"}},
        .doc = "// Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta\n"
-              "// (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r).",
+              "// (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r; C the coriolis kernel's).",
        .selected_with = "regressor",
-       .independent_joints = true,
-       .fixed_base_only = true},
+       .independent_joints = true},
       {.name = "inverse_kinematics",
        .family = "kinematics",
        .args = {{"target", false, "4, 4"}, {"q_sol", true, "kIkSolutions, kDof"}, {"reach", true, "kIkSolutions"}},

@@ -31,6 +31,10 @@ const char* const kAbsorbedOrder[] = {"Iyy", "mz", "m"};
 Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool friction) {
   const int n = d.dof;
   const auto un = static_cast<std::size_t>(n);
+  // A floating base's six coordinates come first and have no joint; the joints' follow.
+  const std::size_t bv = d.floating ? 6 : 0, bq = d.floating ? 7 : 0;
+  const std::vector<int> ind = m.independent_joints();
+  auto joint_of = [&](std::size_t c) -> const model::Joint& { return m.joints[static_cast<std::size_t>(ind[c - bv])]; };
   Regressor r;
   ir::Kernel full;
   full.name = "regressor";
@@ -46,11 +50,16 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
   //   M a + C(q, q̇) v + G = τ(q, 0, a) + ¼ [τ(q, q̇ + v, 0) − τ(q, q̇ − v, 0)]
   // (G cancels in the difference): three Newton–Euler passes instead of n³ Christoffel terms.
   std::vector<ir::NodeId> tau_sl, tau_cf, sl_accel;
+  // On a floating base (Hamel's equations, lower_coriolis) C(q, ν) = C_Γ(ν) − A(M ν), whose C_Γ is
+  // symmetric in its two velocities but whose A(M ν) v is not: the polarisation gives
+  // C_Γ(ν) v − ½ [A(M ν) v + A(M v) ν], so C(ν) v is it plus ½ [A(M v) ν − A(M ν) v], with the
+  // base rows of M x = τ(q, 0, x) − τ(q, 0, 0). The Christoffel form below differentiates along
+  // coordinates, so there it is the polarised one again.
   {
     std::vector<ir::NodeId> a, v, qd, plus, minus;
     const ir::NodeId zero = g.constant(0);
     for (std::size_t i = 0; i < un; ++i) {
-      const std::string& jn = m.joints[i].name, ix = "[" + std::to_string(i) + "]";
+      const std::string jn = i < bv ? model::kBaseTwistNames[i] : joint_of(i).name, ix = "[" + std::to_string(i) + "]";
       a.push_back(g.input({ir::InputKind::kQdd, static_cast<int>(i), "qdd_r_" + jn, "qdd_r" + ix}));
       v.push_back(g.input({ir::InputKind::kQdRef, static_cast<int>(i), "qd_r_" + jn, "qd_r" + ix}));
       qd.push_back(lower_expr(d, d.qd[i], g));
@@ -68,21 +77,43 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
     const std::vector<ir::NodeId> inertia = at(nullptr, &a), vp = at(&plus, nullptr), vm = at(&minus, nullptr);
     const ir::NodeId quarter = g.constant(0.25);
     for (std::size_t r = 0; r < un; ++r) tau_sl.push_back(g.add({inertia[r], g.mul({quarter, g.add({vp[r], g.neg(vm[r])})})}));
-    sl_accel = a;
-    // The same from the Christoffel symbols directly (cheaper for short chains, where the three
-    // passes cost more than the n³ terms): both are built, the driver keeps the cheaper.
-    std::vector<ir::NodeId> M;
-    for (std::size_t i = 0; i < un; ++i) {
-      for (std::size_t j = 0; j < un; ++j) M.push_back(lower_expr(d, d.M(static_cast<unsigned>(i), static_cast<unsigned>(j)), g));
-    }
-    const std::vector<ir::NodeId> C = christoffel_coriolis(g, M, qd);
-    for (std::size_t r = 0; r < un; ++r) {
-      std::vector<ir::NodeId> terms{lower_expr(d, d.G[r], g)};
-      for (std::size_t c = 0; c < un; ++c) {
-        terms.push_back(g.mul({M[r * un + c], a[c]}));
-        terms.push_back(g.mul({C[r * un + c], v[c]}));
+    if (d.floating) {
+      const std::vector<ir::NodeId> G0 = at(nullptr, nullptr), Mqd = at(nullptr, &qd), Mv = at(nullptr, &v);
+      std::vector<ir::NodeId> mu_qd, mu_v;
+      for (std::size_t r = 0; r < 6; ++r) {
+        mu_qd.push_back(g.add({Mqd[r], g.neg(G0[r])}));
+        mu_v.push_back(g.add({Mv[r], g.neg(G0[r])}));
       }
-      tau_cf.push_back(g.add(terms));
+      const std::vector<ir::NodeId> A_qd = base_coadjoint(g, mu_qd), A_v = base_coadjoint(g, mu_v);
+      const ir::NodeId half = g.constant(0.5);
+      for (std::size_t r = 0; r < 6; ++r) {
+        std::vector<ir::NodeId> terms{tau_sl[r]};
+        for (std::size_t c = 0; c < 6; ++c) {
+          terms.push_back(g.mul({half, A_v[r * 6 + c], qd[c]}));
+          terms.push_back(g.neg(g.mul({half, A_qd[r * 6 + c], v[c]})));
+        }
+        tau_sl[r] = g.add(std::move(terms));
+      }
+    }
+    sl_accel = a;
+    if (!d.floating) {
+      // The same from the Christoffel symbols directly (cheaper for short chains, where the three
+      // passes cost more than the n³ terms): both are built, the driver keeps the cheaper.
+      std::vector<ir::NodeId> M;
+      for (std::size_t i = 0; i < un; ++i) {
+        for (std::size_t j = 0; j < un; ++j) M.push_back(lower_expr(d, d.M(static_cast<unsigned>(i), static_cast<unsigned>(j)), g));
+      }
+      const std::vector<ir::NodeId> C = christoffel_coriolis(g, M, qd);
+      for (std::size_t r = 0; r < un; ++r) {
+        std::vector<ir::NodeId> terms{lower_expr(d, d.G[r], g)};
+        for (std::size_t c = 0; c < un; ++c) {
+          terms.push_back(g.mul({M[r * un + c], a[c]}));
+          terms.push_back(g.mul({C[r * un + c], v[c]}));
+        }
+        tau_cf.push_back(g.add(terms));
+      }
+    } else {
+      tau_cf = tau_sl;
     }
   }
   auto qd_node = [&](std::size_t i) { return lower_expr(d, d.qd[i], g); };
@@ -98,19 +129,21 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
     cf_cols.push_back(cf.empty() ? sl_cols.back() : std::move(cf));
   };
   // Inertial columns, in the kept order.
-  auto inertial = [&](const std::string& kind, std::size_t link) {
+  // `link` = -1: a floating base's own body (suffix 0).
+  auto inertial = [&](const std::string& kind, int link) {
     const std::string name = kind + "_" + std::to_string(link + 1);
     auto it = defaults.find(name);
     if (it == defaults.end()) throw std::logic_error("regressor: no parameter " + name);
     auto seed = [&](const ir::Input& in) { return g.constant(in.kind == ir::InputKind::kParam && in.name == name ? 1 : 0); };
     std::vector<ir::NodeId> c = ir::derivative(g, tau, seed), sl = ir::derivative(g, tau_sl, seed), cf = ir::derivative(g, tau_cf, seed);
-    const std::string& ln = m.links[link].name;
+    const std::string& ln = link < 0 ? m.base_link.name : m.links[static_cast<std::size_t>(link)].name;
     std::string about = kind == "m" ? ln + " mass" : kind[0] == 'm' ? ln + " first moment m*c" + kind.substr(1) : ln + " inertia " + kind.substr(1) + " about its frame origin";
     add_column(name, about, it->second, c, sl, cf);
   };
-  for (std::size_t l = 0; l < un; ++l)
+  const int first_body = d.floating ? -1 : 0, links = static_cast<int>(m.links.size());
+  for (int l = first_body; l < links; ++l)
     for (const char* k : kInertialOrder) inertial(k, l);
-  for (std::size_t l = 0; l < un; ++l)
+  for (int l = first_body; l < links; ++l)
     for (const char* k : kAbsorbedOrder) inertial(k, l);
   const ir::NodeId zero = g.constant(0), one = g.constant(1);
   auto unit_col = [&](std::size_t joint, ir::NodeId v) {
@@ -118,20 +151,21 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
     c[joint] = v;
     return c;
   };
-  for (std::size_t i = 0; i < un; ++i) {
-    const model::Joint& j = m.joints[i];
+  // Rotor and friction columns: per joint coordinate i, named after the joint's number.
+  for (std::size_t i = bv; i < un; ++i) {
+    const model::Joint& j = joint_of(i);
     if (j.motor.present) {
       double N = j.motor.gear_ratio.value;
-      add_column("Ia_" + std::to_string(i + 1), j.name + " reflected rotor inertia N^2 Jm", N * N * j.motor.rotor_inertia.value, unit_col(i, qdd_node(i)),
-                 unit_col(i, sl_accel[i]));
+      add_column("Ia_" + std::to_string(i - bv + 1), j.name + " reflected rotor inertia N^2 Jm", N * N * j.motor.rotor_inertia.value,
+                 unit_col(i, qdd_node(i)), unit_col(i, sl_accel[i]));
     }
   }
-  for (std::size_t i = 0; i < un && friction; ++i) {
-    const model::Joint& j = m.joints[i];
+  for (std::size_t i = bv; i < un && friction; ++i) {
+    const model::Joint& j = joint_of(i);
     if (!j.friction.present) continue;
     const model::Friction& f = j.friction;
     ir::NodeId x = qd_node(i);
-    const std::string s = std::to_string(i + 1);
+    const std::string s = std::to_string(i - bv + 1);
     // The kernels' branches: q̇ > v_b, q̇ < −v_b, else the band.
     const auto edges = friction_edges(g, x, f.has_band ? std::optional(g.constant(f.band_velocity.value, j.name + ".band_velocity")) : std::nullopt);
     // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
@@ -156,13 +190,27 @@ Regressor build_regressor(const model::RobotModel& m, const Derivation& d, bool 
   const int states = std::max(4, kStatesPerParam * static_cast<int>(P) / std::max(1, n) + 2);
   Eigen::MatrixXd W(states * n, static_cast<Eigen::Index>(P));
   for (int s = 0; s < states; ++s) {
-    std::vector<double> q(un), qd(un), qdd(un);
-    for (std::size_t i = 0; i < un; ++i) {
-      bool prismatic = m.joints[i].type == model::JointType::kPrismatic;
-      q[i] = prismatic ? 0.25 + 0.25 * u(rng) : 3.14159 * u(rng);
+    std::vector<double> q(un - bv + bq), qd(un), qdd(un);
+    if (d.floating) {
+      // Any pose (a random unit quaternion) and twist of the base.
+      double norm = 0;
+      for (std::size_t k = 0; k < 7; ++k) {
+        q[k] = u(rng);
+        if (k >= 3) norm += q[k] * q[k];
+      }
+      for (std::size_t k = 3; k < 7; ++k) q[k] /= std::sqrt(norm);
+      for (std::size_t k = 0; k < 6; ++k) {
+        qd[k] = 2 * u(rng);
+        qdd[k] = 5 * u(rng);
+      }
+    }
+    for (std::size_t i = bv; i < un; ++i) {
+      const model::Joint& j = joint_of(i);
+      const bool prismatic = j.type == model::JointType::kPrismatic;
+      q[i - bv + bq] = prismatic ? 0.25 + 0.25 * u(rng) : 3.14159 * u(rng);
       // Every friction branch must occur, or its column looks like zero: joint i's velocity is
       // positive, negative or inside the friction band in turn.
-      const model::Friction& f = m.joints[i].friction;
+      const model::Friction& f = j.friction;
       const double vb = f.present && f.has_band ? f.band_velocity.value : 0.0;
       const int mode = (s + static_cast<int>(i)) % 3;
       const double mag = vb + 0.05 + 2 * std::abs(u(rng));
