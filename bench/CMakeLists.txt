@@ -77,6 +77,13 @@ add_library(gendyn_bench_rne STATIC rne.cpp)
 target_link_libraries(gendyn_bench_rne PUBLIC gendyn::core Eigen3::Eigen)
 target_include_directories(gendyn_bench_rne PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 gendyn_bench_flags(gendyn_bench_rne)
+# Its tree equivalent (RNEA, CRBA, ABA over a kinematic tree, fixed or floating base), the numeric
+# baseline of bench_tree and bench_floating. Its interface has no vectorisable Eigen type, so it may
+# be built with -march=native while bench_tree stays baseline x86-64.
+add_library(gendyn_bench_rne_tree STATIC rne_tree.cpp)
+target_link_libraries(gendyn_bench_rne_tree PUBLIC gendyn::core Eigen3::Eigen)
+target_include_directories(gendyn_bench_rne_tree PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+gendyn_bench_flags(gendyn_bench_rne_tree)
 
 add_executable(bench_kernels bench_kernels.cpp trig_floor.cpp)
 target_link_libraries(bench_kernels PRIVATE gendyn_bench_rne benchmark::benchmark ${kernel_libs})
@@ -159,33 +166,37 @@ if(KDL_LIBRARY AND KDL_INCLUDE_DIR AND MUJOCO_LIBRARY AND MUJOCO_INCLUDE_DIR)
     GENDYN_BENCH_UR3_3DOF_YAML="${CMAKE_CURRENT_SOURCE_DIR}/ur3_3dof.yaml")
   gendyn_bench_flags(bench_peers)
 
-  # The floating-base quadruped and humanoid (TALOS, 30 joints; bench/humanoid/) against MuJoCo's
-  # free joint (KDL's trees have no floating base).
+  # The floating-base quadruped and humanoid (TALOS, 30 joints; bench/humanoid/) against the numeric
+  # tree baseline and MuJoCo's free joint (KDL's trees have no floating base).
   gendyn_add_model(bench_solo12_final ${models_dir}/solo12.yaml NAME solo12_final)
   gendyn_bench_flags(bench_solo12_final)
   gendyn_add_model(bench_humanoid_final ${CMAKE_CURRENT_SOURCE_DIR}/humanoid/humanoid.yaml NAME humanoid_final)
   gendyn_bench_flags(bench_humanoid_final)
   add_executable(bench_floating bench_floating.cpp)
-  target_link_libraries(bench_floating PRIVATE benchmark::benchmark bench_solo12_final bench_humanoid_final Eigen3::Eigen
-                        ${MUJOCO_LIBRARY})
+  target_link_libraries(bench_floating PRIVATE benchmark::benchmark gendyn_bench_rne_tree bench_solo12_final bench_humanoid_final
+                        Eigen3::Eigen ${MUJOCO_LIBRARY})
   target_include_directories(bench_floating PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests ${MUJOCO_INCLUDE_DIR})
   target_compile_definitions(bench_floating PRIVATE GENDYN_BENCH_SOLO12_URDF="${models_dir}/urdf/solo12.urdf"
-                             GENDYN_BENCH_HUMANOID_URDF="${CMAKE_CURRENT_SOURCE_DIR}/humanoid/humanoid.urdf")
+                             GENDYN_BENCH_HUMANOID_URDF="${CMAKE_CURRENT_SOURCE_DIR}/humanoid/humanoid.urdf"
+                             GENDYN_BENCH_SOLO12_YAML="${models_dir}/solo12.yaml"
+                             GENDYN_BENCH_HUMANOID_YAML="${CMAKE_CURRENT_SOURCE_DIR}/humanoid/humanoid.yaml")
   gendyn_bench_flags(bench_floating)
 
-  # The dual-arm torso (a fixed-base tree of 13 joints) against KDL's tree solver and MuJoCo, on
-  # its URDF (read by urdfdom for KDL). The program includes KDL: baseline x86-64, as the glue.
+  # The dual-arm torso (a fixed-base tree of 13 joints) against the numeric tree baseline, KDL's tree
+  # solver and MuJoCo, on its URDF (read by urdfdom for KDL). The program includes KDL: baseline
+  # x86-64, as the glue.
   find_library(GENDYN_BENCH_URDFDOM_LIBRARY urdfdom_model)
   find_path(GENDYN_BENCH_URDFDOM_INCLUDE_DIR urdf_parser/urdf_parser.h)
   if(GENDYN_BENCH_URDFDOM_LIBRARY AND GENDYN_BENCH_URDFDOM_INCLUDE_DIR)
     gendyn_add_model(bench_dual_ur3_final ${models_dir}/dual_ur3.yaml NAME dual_ur3_final)
     gendyn_bench_flags(bench_dual_ur3_final)
     add_executable(bench_tree bench_tree.cpp)
-    target_link_libraries(bench_tree PRIVATE benchmark::benchmark bench_dual_ur3_final Eigen3::Eigen ${KDL_LIBRARY}
+    target_link_libraries(bench_tree PRIVATE benchmark::benchmark gendyn_bench_rne_tree bench_dual_ur3_final Eigen3::Eigen ${KDL_LIBRARY}
                           ${MUJOCO_LIBRARY} ${GENDYN_BENCH_URDFDOM_LIBRARY})
     target_include_directories(bench_tree PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${KDL_INCLUDE_DIR} ${MUJOCO_INCLUDE_DIR}
                                ${GENDYN_BENCH_URDFDOM_INCLUDE_DIR})
-    target_compile_definitions(bench_tree PRIVATE GENDYN_BENCH_DUAL_UR3_URDF="${models_dir}/urdf/dual_ur3.urdf")
+    target_compile_definitions(bench_tree PRIVATE GENDYN_BENCH_DUAL_UR3_URDF="${models_dir}/urdf/dual_ur3.urdf"
+                               GENDYN_BENCH_DUAL_UR3_YAML="${models_dir}/dual_ur3.yaml")
     target_compile_options(bench_tree PRIVATE ${peers_kdl_flags} -march=x86-64)
   endif()
 

@@ -7,6 +7,9 @@
 //   mujoco   MuJoCo (Debian libmujoco 2.2.2), mj_loadXML of the URDF with a floating joint from the
 //            world, contacts, constraints and limits off: mj_inverse; mj_kinematics + mj_comPos +
 //            mj_crb + mj_fullM; mj_kinematics + mj_comPos + mj_comVel + mj_rne; mj_forward
+//   numeric  the numeric tree baseline (rne_tree.hpp: RNEA, CRBA, the bias by RNEA without qdd, ABA
+//            with the free base as the root, on fixed-size Eigen types, out of line) on the same
+//            model (<model>.yaml, its numbers from gendyn's loader), in gendyn's coordinates
 // MuJoCo's free joint has qvel = (ṗ in world axes, ω in body axes), gendyn's qd = (Rᵀṗ, ω)
 // (tests/support/mujoco_free_joint.hpp, shared with the oracle test): the states are converted
 // once before timing (qvel = T qd, qacc = T qdd + Ṫ qd, qfrc = T⁻ᵀ τ) and every timed call copies
@@ -25,11 +28,14 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "bench_common.hpp"
+#include "gendyn/model/load.hpp"
 #include "humanoid_final.hpp"
+#include "rne_tree.hpp"
 #include "solo12_final.hpp"
 #include "support/mujoco_free_joint.hpp"
 
@@ -37,10 +43,11 @@ namespace gendyn_bench {
 namespace {
 
 // One model: its generated namespace behind a type, so that Bench can be a template over it.
-#define GENDYN_BENCH_FLOATING_MODEL(TYPE, NS, NAME, URDF)                                    \
+#define GENDYN_BENCH_FLOATING_MODEL(TYPE, NS, NAME, URDF, YAML)                              \
   struct TYPE {                                                                              \
     static constexpr const char* kName = NAME;                                               \
     static constexpr const char* kUrdf = URDF;                                               \
+    static constexpr const char* kYaml = YAML;                                               \
     static constexpr int kNq = NS::kNq, kNv = NS::kDof;                                      \
     static constexpr const auto& kJointNames = NS::kJointNames;                              \
     static void inverse_dynamics(const double* q, const double* qd, const double* qdd,       \
@@ -53,8 +60,8 @@ namespace {
       NS::forward_dynamics(q, qd, tau, qdd);                                                 \
     }                                                                                        \
   }
-GENDYN_BENCH_FLOATING_MODEL(Solo12, solo12_final, "solo12", GENDYN_BENCH_SOLO12_URDF);
-GENDYN_BENCH_FLOATING_MODEL(Humanoid, humanoid_final, "humanoid", GENDYN_BENCH_HUMANOID_URDF);
+GENDYN_BENCH_FLOATING_MODEL(Solo12, solo12_final, "solo12", GENDYN_BENCH_SOLO12_URDF, GENDYN_BENCH_SOLO12_YAML);
+GENDYN_BENCH_FLOATING_MODEL(Humanoid, humanoid_final, "humanoid", GENDYN_BENCH_HUMANOID_URDF, GENDYN_BENCH_HUMANOID_YAML);
 #undef GENDYN_BENCH_FLOATING_MODEL
 
 constexpr std::size_t kStates = 256;  // a power of two: cycled with a mask
@@ -127,8 +134,19 @@ struct Bench {
   std::vector<Eigen::VectorXd> Tdv;
   Mujoco mj;
   std::vector<double> full;  // mj_fullM's output
+  std::unique_ptr<NumericTree> num;  // the numeric baseline
 
-  bool setup(const std::string& urdf) {
+  bool setup(const std::string& urdf, const std::string& yaml) {
+    try {
+      num = std::make_unique<NumericTree>(gendyn::model::load_model(yaml));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_floating: no numeric baseline for %s: %s\n", yaml.c_str(), e.what());
+      return false;
+    }
+    if (num->nq() != kNq || num->nv() != kNv) {
+      std::fprintf(stderr, "bench_floating: the numeric baseline of %s has nq %d, nv %d\n", yaml.c_str(), num->nq(), num->nv());
+      return false;
+    }
     // The URDF with MuJoCo's world above the root: a floating joint; every link a body.
     std::ifstream in(urdf);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -224,9 +242,9 @@ struct Bench {
     mj_forward(mj.m, mj.d);
   }
 
-  // Every MuJoCo result, converted to gendyn's coordinates, against gendyn's.
+  // Every MuJoCo result, converted to gendyn's coordinates, and every numeric one against gendyn's.
   bool check() {
-    double worst[4] = {0, 0, 0, 0};
+    double worst[4] = {0, 0, 0, 0}, worst_num[4] = {0, 0, 0, 0};
     auto err = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
       return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
     };
@@ -250,12 +268,23 @@ struct Bench {
       mj_fd(i);
       worst[3] = std::max(worst[3], err(Ts.partialPivLu().solve(Eigen::Map<const Eigen::VectorXd>(mj.d->qacc, kNv) - Tdv[i]),
                                         Eigen::Map<const Eigen::VectorXd>(qdd[i].data(), kNv)));
+      std::array<double, kNv> x{};
+      std::array<double, kNv * kNv> Mn{};
+      const auto vec = [](const std::array<double, kNv>& v) { return Eigen::Map<const Eigen::VectorXd>(v.data(), kNv); };
+      num->inverse_dynamics(q[i].data(), qd[i].data(), qdd[i].data(), x.data());
+      worst_num[0] = std::max(worst_num[0], err(vec(x), vec(tau[i])));
+      num->mass_matrix(q[i].data(), Mn.data());
+      worst_num[1] = std::max(worst_num[1], err(Eigen::Map<const RowMajor>(Mn.data(), kNv, kNv), Mg));
+      num->bias(q[i].data(), qd[i].data(), x.data());
+      worst_num[2] = std::max(worst_num[2], err(vec(x), vec(b)));
+      num->forward_dynamics(q[i].data(), qd[i].data(), tau[i].data(), x.data());
+      worst_num[3] = std::max(worst_num[3], err(vec(x), vec(f)));
     }
     const char* names[] = {"inverse_dynamics", "mass_matrix", "bias", "forward_dynamics"};
     bool ok = true;
     for (int k = 0; k < 4; ++k) {
-      std::printf("  %-8s %-17s mujoco %.1e\n", K::kName, names[k], worst[k]);
-      ok = ok && worst[k] <= kAgreement;
+      std::printf("  %-8s %-17s mujoco %.1e  numeric %.1e\n", K::kName, names[k], worst[k], worst_num[k]);
+      ok = ok && worst[k] <= kAgreement && worst_num[k] <= kAgreement;
     }
     // gendyn's forward dynamics returns the drawn accelerations too.
     return ok;
@@ -279,9 +308,17 @@ void register_all(Bench<K>& b) {
         K::inverse_dynamics(b.q[i].data(), b.qd[i].data(), b.qdd[i].data(), out.data());
         benchmark::DoNotOptimize(out);
       }));
+  add(name("inverse_dynamics", "numeric"), loop([&b](std::size_t i) {
+        b.num->inverse_dynamics(b.q[i].data(), b.qd[i].data(), b.qdd[i].data(), out.data());
+        benchmark::DoNotOptimize(out);
+      }));
   add(name("inverse_dynamics", "mujoco"), loop([&b](std::size_t i) { b.mj_id(i); }));
   add(name("mass_matrix", "gendyn"), loop([&b](std::size_t i) {
         K::mass_matrix(b.q[i].data(), M.data());
+        benchmark::DoNotOptimize(M);
+      }));
+  add(name("mass_matrix", "numeric"), loop([&b](std::size_t i) {
+        b.num->mass_matrix(b.q[i].data(), M.data());
         benchmark::DoNotOptimize(M);
       }));
   add(name("mass_matrix", "mujoco"), loop([&b](std::size_t i) { b.mj_mass(i); }));
@@ -289,9 +326,17 @@ void register_all(Bench<K>& b) {
         K::inverse_dynamics(b.q[i].data(), b.qd[i].data(), zero.data(), out.data());
         benchmark::DoNotOptimize(out);
       }));
+  add(name("bias", "numeric"), loop([&b](std::size_t i) {
+        b.num->bias(b.q[i].data(), b.qd[i].data(), out.data());
+        benchmark::DoNotOptimize(out);
+      }));
   add(name("bias", "mujoco"), loop([&b](std::size_t i) { b.mj_bias(i); }));
   add(name("forward_dynamics", "gendyn"), loop([&b](std::size_t i) {
         K::forward_dynamics(b.q[i].data(), b.qd[i].data(), b.tau[i].data(), out.data());
+        benchmark::DoNotOptimize(out);
+      }));
+  add(name("forward_dynamics", "numeric"), loop([&b](std::size_t i) {
+        b.num->forward_dynamics(b.q[i].data(), b.qd[i].data(), b.tau[i].data(), out.data());
         benchmark::DoNotOptimize(out);
       }));
   add(name("forward_dynamics", "mujoco"), loop([&b](std::size_t i) { b.mj_fd(i); }));
@@ -302,7 +347,7 @@ void register_all(Bench<K>& b) {
 template <class K>
 bool prepare() {
   static Bench<K> b;
-  if (!b.setup(K::kUrdf) || !b.check()) return false;
+  if (!b.setup(K::kUrdf, K::kYaml) || !b.check()) return false;
   register_all(b);
   return true;
 }
@@ -323,19 +368,28 @@ int main(int argc, char** argv) {
   );
   std::printf("agreement over %zu random states per model (max |x - x_gendyn| / max(1, |x_gendyn|)):\n", kStates);
   if (!prepare<Solo12>() || !prepare<Humanoid>()) {
-    std::fprintf(stderr, "bench_floating: MuJoCo disagrees with gendyn beyond %.0e (or a model failed to load)\n", kAgreement);
+    std::fprintf(stderr, "bench_floating: MuJoCo or the numeric baseline disagrees with gendyn beyond %.0e (or a model failed to load)\n",
+                 kAgreement);
     return 1;
   }
   CollectingReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   const char* const models[] = {Solo12::kName, Humanoid::kName};
-  std::printf("\nsummary: ns per call (real time), ratio = mujoco / gendyn (how many times gendyn is faster)\n");
-  std::printf("%-9s %-17s %9s %9s %10s\n", "model", "operation", "gendyn", "mujoco", "mujoco/gen");
+  std::printf("\nsummary: ns per call (real time), ratio = peer / gendyn (how many times gendyn is faster)\n");
+  std::printf("%-9s %-17s %9s %9s %9s %8s %10s\n", "model", "operation", "gendyn", "numeric", "mujoco", "num/gen", "mujoco/gen");
   for (const char* m : models)
     for (const char* op : kOps) {
-      const double g = reporter.ns(full_name(m, op, "gendyn")), mj = reporter.ns(full_name(m, op, "mujoco"));
-      std::printf("%-9s %-17s %9s %9s %10s\n", m, op, fmt(g).c_str(), fmt(mj).c_str(), fmt(ratio(mj, g), "%.1f").c_str());
+      const double g = reporter.ns(full_name(m, op, "gendyn")), n = reporter.ns(full_name(m, op, "numeric")),
+                   mj = reporter.ns(full_name(m, op, "mujoco"));
+      std::printf("%-9s %-17s %9s %9s %9s %8s %10s\n", m, op, fmt(g).c_str(), fmt(n).c_str(), fmt(mj).c_str(),
+                  fmt(ratio(n, g), "%.1f").c_str(), fmt(ratio(mj, g), "%.1f").c_str());
+    }
+  std::printf("\ngoal (reported, not asserted): each >= 3x the numeric baseline\n");
+  for (const char* m : models)
+    for (const char* op : kOps) {
+      const double r = ratio(reporter.ns(full_name(m, op, "numeric")), reporter.ns(full_name(m, op, "gendyn")));
+      if (!std::isnan(r)) std::printf("  %-8s %-17s %6.1fx  %s\n", m, op, r, r >= 3 ? "met" : "not met");
     }
   std::printf("\ngoal (reported, not asserted): each >= 10x faster than MuJoCo\n");
   for (const char* m : models)

@@ -3,6 +3,9 @@
 // the same URDF (models/urdf/dual_ur3.urdf), all timed in one run:
 //   gendyn   generated dual_ur3_final kernels: inverse_dynamics; mass_matrix; the bias C(q, v) v + G
 //            as inverse_dynamics at zero acceleration; forward_dynamics
+//   numeric  the numeric tree baseline (rne_tree.hpp: RNEA, CRBA, the bias by RNEA without qdd, ABA
+//            on fixed-size Eigen types, out of line) on the same model (dual_ur3.yaml, its numbers
+//            from gendyn's loader), built with the benchmark flags
 //   kdl      Orocos KDL 1.5.1 (Debian), a KDL::Tree built from urdfdom as kdl_parser builds it:
 //            TreeIdSolver_RNE for inverse dynamics and the bias (KDL has no tree mass matrix or
 //            forward dynamics solver)
@@ -27,11 +30,14 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "bench_common.hpp"
 #include "dual_ur3_final.hpp"
+#include "gendyn/model/load.hpp"
+#include "rne_tree.hpp"
 
 namespace gendyn_bench {
 namespace {
@@ -84,13 +90,25 @@ struct Bench {
   std::array<int, kN> mj_index{};
   std::vector<Vec> mq, mqd, mqdd, mfrc;
   std::vector<double> full;
+  // The numeric baseline.
+  std::unique_ptr<NumericTree> num;
 
   ~Bench() {
     if (d) mj_deleteData(d);
     if (m) mj_deleteModel(m);
   }
 
-  bool setup(const std::string& urdf_path) {
+  bool setup(const std::string& urdf_path, const std::string& yaml_path) {
+    try {
+      num = std::make_unique<NumericTree>(gendyn::model::load_model(yaml_path));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_tree: no numeric baseline for %s: %s\n", yaml_path.c_str(), e.what());
+      return false;
+    }
+    if (num->nv() != kN) {
+      std::fprintf(stderr, "bench_tree: the numeric baseline of %s has %d coordinates\n", yaml_path.c_str(), num->nv());
+      return false;
+    }
     std::ifstream in(urdf_path);
     std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(xml);
@@ -205,7 +223,8 @@ struct Bench {
 
   // Every peer's result, in gendyn's joint order, against gendyn's.
   bool check() {
-    double worst[6] = {0, 0, 0, 0, 0, 0};
+    constexpr int kChecks = 10;
+    double worst[kChecks] = {};
     auto err = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
       return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
     };
@@ -242,11 +261,22 @@ struct Bench {
       mj_fd(s);
       worst[5] = std::max(worst[5], err(from_mj(d->qacc), fg));
       worst[5] = std::max(worst[5], err(fg, a));
+      Vec x{};
+      std::array<double, kN * kN> Mn{};
+      num->inverse_dynamics(q[s].data(), qd[s].data(), qdd[s].data(), x.data());
+      worst[6] = std::max(worst[6], err(Eigen::Map<const Eigen::VectorXd>(x.data(), kN), t));
+      num->mass_matrix(q[s].data(), Mn.data());
+      worst[7] = std::max(worst[7], err(Eigen::Map<const RowMajor>(Mn.data(), kN, kN), Eigen::Map<const RowMajor>(M.data(), kN, kN)));
+      num->bias(q[s].data(), qd[s].data(), x.data());
+      worst[8] = std::max(worst[8], err(Eigen::Map<const Eigen::VectorXd>(x.data(), kN), bg));
+      num->forward_dynamics(q[s].data(), qd[s].data(), tau[s].data(), x.data());
+      worst[9] = std::max(worst[9], err(Eigen::Map<const Eigen::VectorXd>(x.data(), kN), fg));
     }
-    const char* names[] = {"kdl inverse_dynamics", "kdl bias", "mujoco inverse_dynamics", "mujoco mass_matrix", "mujoco bias",
-                           "mujoco forward_dynamics"};
+    const char* names[kChecks] = {"kdl inverse_dynamics", "kdl bias", "mujoco inverse_dynamics", "mujoco mass_matrix",
+                                  "mujoco bias", "mujoco forward_dynamics", "numeric inverse_dynamics",
+                                  "numeric mass_matrix", "numeric bias", "numeric forward_dynamics"};
     bool ok = true;
-    for (int k = 0; k < 6; ++k) {
+    for (int k = 0; k < kChecks; ++k) {
       std::printf("  dual_ur3 %-24s %.1e\n", names[k], worst[k]);
       ok = ok && worst[k] <= kAgreement;
     }
@@ -265,10 +295,18 @@ void register_all(Bench& b) {
         K::inverse_dynamics(b.q[i].data(), b.qd[i].data(), b.qdd[i].data(), out.data());
         benchmark::DoNotOptimize(out);
       }));
+  add(name("inverse_dynamics", "numeric"), loop([&b](std::size_t i) {
+        b.num->inverse_dynamics(b.q[i].data(), b.qd[i].data(), b.qdd[i].data(), out.data());
+        benchmark::DoNotOptimize(out);
+      }));
   add(name("inverse_dynamics", "kdl"), loop([&b](std::size_t i) { b.kdl_id(i); }));
   add(name("inverse_dynamics", "mujoco"), loop([&b](std::size_t i) { b.mj_id(i); }));
   add(name("mass_matrix", "gendyn"), loop([&b](std::size_t i) {
         K::mass_matrix(b.q[i].data(), M.data());
+        benchmark::DoNotOptimize(M);
+      }));
+  add(name("mass_matrix", "numeric"), loop([&b](std::size_t i) {
+        b.num->mass_matrix(b.q[i].data(), M.data());
         benchmark::DoNotOptimize(M);
       }));
   add(name("mass_matrix", "mujoco"), loop([&b](std::size_t i) { b.mj_mass(i); }));
@@ -276,10 +314,18 @@ void register_all(Bench& b) {
         K::inverse_dynamics(b.q[i].data(), b.qd[i].data(), zero.data(), out.data());
         benchmark::DoNotOptimize(out);
       }));
+  add(name("bias", "numeric"), loop([&b](std::size_t i) {
+        b.num->bias(b.q[i].data(), b.qd[i].data(), out.data());
+        benchmark::DoNotOptimize(out);
+      }));
   add(name("bias", "kdl"), loop([&b](std::size_t i) { b.kdl_bias(i); }));
   add(name("bias", "mujoco"), loop([&b](std::size_t i) { b.mj_bias(i); }));
   add(name("forward_dynamics", "gendyn"), loop([&b](std::size_t i) {
         K::forward_dynamics(b.q[i].data(), b.qd[i].data(), b.tau[i].data(), out.data());
+        benchmark::DoNotOptimize(out);
+      }));
+  add(name("forward_dynamics", "numeric"), loop([&b](std::size_t i) {
+        b.num->forward_dynamics(b.q[i].data(), b.qd[i].data(), b.tau[i].data(), out.data());
         benchmark::DoNotOptimize(out);
       }));
   add(name("forward_dynamics", "mujoco"), loop([&b](std::size_t i) { b.mj_fd(i); }));
@@ -293,7 +339,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   Bench b;
-  if (!b.setup(GENDYN_BENCH_DUAL_UR3_URDF)) return 1;
+  if (!b.setup(GENDYN_BENCH_DUAL_UR3_URDF, GENDYN_BENCH_DUAL_UR3_YAML)) return 1;
   std::printf("KDL 1.5.1 and MuJoCo %d (Debian builds); this program built for baseline x86-64\n", mj_version());
   std::printf("agreement over %zu random states (max |x - x_gendyn| / max(1, |x_gendyn|)):\n", kStates);
   if (!b.check()) {
@@ -305,11 +351,19 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   std::printf("\nsummary: ns per call (real time), ratio = peer / gendyn (how many times gendyn is faster)\n");
-  std::printf("%-9s %-17s %9s %9s %9s %8s %10s\n", "model", "operation", "gendyn", "kdl", "mujoco", "kdl/gen", "mujoco/gen");
+  std::printf("%-9s %-17s %9s %9s %9s %9s %8s %8s %10s\n", "model", "operation", "gendyn", "numeric", "kdl", "mujoco",
+              "num/gen", "kdl/gen", "mujoco/gen");
   for (const char* op : kOps) {
-    const double g = reporter.ns(name(op, "gendyn")), k = reporter.ns(name(op, "kdl")), mj = reporter.ns(name(op, "mujoco"));
-    std::printf("%-9s %-17s %9s %9s %9s %8s %10s\n", "dual_ur3", op, fmt(g).c_str(), fmt(k).c_str(), fmt(mj).c_str(),
-                fmt(ratio(k, g), "%.1f").c_str(), fmt(ratio(mj, g), "%.1f").c_str());
+    const double g = reporter.ns(name(op, "gendyn")), n = reporter.ns(name(op, "numeric")), k = reporter.ns(name(op, "kdl")),
+                 mj = reporter.ns(name(op, "mujoco"));
+    std::printf("%-9s %-17s %9s %9s %9s %9s %8s %8s %10s\n", "dual_ur3", op, fmt(g).c_str(), fmt(n).c_str(), fmt(k).c_str(),
+                fmt(mj).c_str(), fmt(ratio(n, g), "%.1f").c_str(), fmt(ratio(k, g), "%.1f").c_str(),
+                fmt(ratio(mj, g), "%.1f").c_str());
+  }
+  std::printf("\ngoal (reported, not asserted): each >= 3x the numeric baseline\n");
+  for (const char* op : kOps) {
+    const double r = ratio(reporter.ns(name(op, "numeric")), reporter.ns(name(op, "gendyn")));
+    if (!std::isnan(r)) std::printf("  dual_ur3 %-17s vs %-7s %6.1fx  %s\n", op, "numeric", r, r >= 3 ? "met" : "not met");
   }
   std::printf("\ngoal (reported, not asserted): each >= 10x faster than KDL and MuJoCo\n");
   for (const char* op : kOps)
