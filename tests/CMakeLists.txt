@@ -97,6 +97,38 @@ target_compile_definitions(gendyn_tests PRIVATE
 gendyn_warnings(gendyn_tests)
 catch_discover_tests(gendyn_tests)
 
+# The model header's vector sin_cos() built for each x86-64 instruction set (tests/simd/): lanes
+# and accuracy against the C library (exit 77, skipped, where the CPU lacks the set), and packed
+# arithmetic in its code (objdump), so a compiler that stopped vectorising it would be caught.
+find_program(GENDYN_OBJDUMP objdump)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND GENDYN_OBJDUMP)
+  foreach(isa sse2 avx2 avx512)
+    if(isa STREQUAL "sse2")
+      set(isa_flags -march=x86-64)
+      set(lanes 2)
+      set(reg xmm)
+    elseif(isa STREQUAL "avx2")
+      set(isa_flags -march=x86-64-v3)
+      set(lanes 4)
+      set(reg ymm)
+    else()
+      set(isa_flags -march=x86-64-v4)
+      set(lanes 8)
+      set(reg zmm)
+    endif()
+    add_executable(trig_simd_${isa} simd/trig_simd_check.cpp)
+    add_dependencies(trig_simd_${isa} gendyn_model_ur3)
+    target_include_directories(trig_simd_${isa} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gendyn/ur3)
+    target_compile_options(trig_simd_${isa} PRIVATE -O2 ${isa_flags})
+    target_compile_definitions(trig_simd_${isa} PRIVATE GENDYN_EXPECT_LANES=${lanes})
+    add_test(NAME trig_simd_${isa} COMMAND trig_simd_${isa})
+    set_tests_properties(trig_simd_${isa} PROPERTIES SKIP_RETURN_CODE 77)
+    add_test(NAME trig_simd_${isa}_packed
+             COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DEXE=$<TARGET_FILE:trig_simd_${isa}> -DREG=${reg} -DMIN=20
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_packed.cmake)
+  endforeach()
+endif()
+
 # generated/ must be what the generator produces now.
 add_test(NAME generated_is_current
          COMMAND ${CMAKE_COMMAND} -DGENDYN=$<TARGET_FILE:gendyn> -DSRC=${PROJECT_SOURCE_DIR}

@@ -1,7 +1,9 @@
 // The inline sin_cos() that every generated model header carries, against the C library.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <random>
 
@@ -50,4 +52,39 @@ TEST_CASE("generated sin_cos is exact at zero and passes non-finite values throu
   // Beyond the reduction's range it is the C library's answer.
   CHECK(ur3::sin_cos(3e7).s == std::sin(3e7));
   CHECK(ur3::sin_cos(-1e300).c == std::cos(-1e300));
+}
+
+TEST_CASE("generated sin_cos over several angles equals sin_cos angle by angle", "[emit][trig]") {
+  // This build's lanes (tests/simd/ checks each instruction set against the C library).
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> u(-50.0, 50.0);
+  double worst = 0;
+  auto compare = [&](const auto& x) {
+    const auto r = ur3::sin_cos(x);
+    for (std::size_t i = 0; i < std::size(x); ++i) {
+      const ur3::SinCos one = ur3::sin_cos(x[i]);
+      worst = std::max({worst, ulps(r.s[i], one.s), ulps(r.c[i], one.c)});
+    }
+  };
+  for (int rep = 0; rep < 2000; ++rep) {
+    double x4[4], x6[6], x9[9];
+    for (double& v : x4) v = u(rng);
+    for (double& v : x6) v = u(rng);
+    for (double& v : x9) v = u(rng);
+    compare(x4);
+    compare(x6);
+    compare(x9);
+  }
+  INFO(ur3::kTrigLanes << " lanes, worst " << worst << " ulp from the scalar sin_cos");
+  CHECK(ur3::kTrigLanes >= 1);
+  CHECK(worst <= 1.0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double odd[5] = {0.0, nan, 3e7, -1e300, 1.0};
+  const auto r = ur3::sin_cos(odd);
+  CHECK(r.s[0] == 0.0);
+  CHECK(r.c[0] == 1.0);
+  CHECK(std::isnan(r.s[1]));
+  CHECK(r.s[2] == std::sin(3e7));
+  CHECK(r.c[3] == std::cos(-1e300));
+  CHECK(r.s[4] == ur3::sin_cos(1.0).s);
 }

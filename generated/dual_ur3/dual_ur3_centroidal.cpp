@@ -20,17 +20,18 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   constexpr double k8 = 33.716400000000007;  // from torso.com.z, torso.mass, left_shoulder_pan.origin.z, ...
   constexpr double k9 = 0.00081784978207250739;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
   constexpr double k10 = -0.099693100000000007;  // from left_wrist_1.com.y, left_wrist_1.mass
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_waist, c_waist] = sin_cos(q[0]);
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4], q[5], q[7], q[8], q[9], q[10], q[11]});
+  const double s_waist = sc.s[0], c_waist = sc.c[0];
+  const double s_left_shoulder_pan = sc.s[1], c_left_shoulder_pan = sc.c[1];
+  const double s_left_shoulder_lift = sc.s[2], c_left_shoulder_lift = sc.c[2];
+  const double s_left_elbow = sc.s[3], c_left_elbow = sc.c[3];
+  const double s_left_wrist_1 = sc.s[4], c_left_wrist_1 = sc.c[4];
+  const double s_left_wrist_2 = sc.s[5], c_left_wrist_2 = sc.c[5];
+  const double s_right_shoulder_pan = sc.s[6], c_right_shoulder_pan = sc.c[6];
+  const double s_right_shoulder_lift = sc.s[7], c_right_shoulder_lift = sc.c[7];
+  const double s_right_elbow = sc.s[8], c_right_elbow = sc.c[8];
+  const double s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
+  const double s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
   const double t0 = s_right_wrist_2*k2;
   const double t1 = s_right_wrist_1*t0 + k3*c_right_wrist_1;
   const double t2 = k4*s_right_wrist_2;
@@ -234,17 +235,18 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   constexpr double k81 = -0.0054390657300000004;  // from left_wrist_2.com.y, left_wrist_2.mass
   constexpr double k82 = -0.0036768762100000004;  // from left_wrist_2.com.y, left_wrist_2.mass
   constexpr double k83 = -0.067574416325978978;  // from left_wrist_3.mass, right_wrist_3.mass
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_waist, c_waist] = sin_cos(q[0]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4], q[5], q[7], q[8], q[9], q[10], q[11]});
+  const double s_waist = sc.s[0], c_waist = sc.c[0];
+  const double s_left_shoulder_pan = sc.s[1], c_left_shoulder_pan = sc.c[1];
+  const double s_left_shoulder_lift = sc.s[2], c_left_shoulder_lift = sc.c[2];
+  const double s_left_elbow = sc.s[3], c_left_elbow = sc.c[3];
+  const double s_left_wrist_1 = sc.s[4], c_left_wrist_1 = sc.c[4];
+  const double s_left_wrist_2 = sc.s[5], c_left_wrist_2 = sc.c[5];
+  const double s_right_shoulder_pan = sc.s[6], c_right_shoulder_pan = sc.c[6];
+  const double s_right_shoulder_lift = sc.s[7], c_right_shoulder_lift = sc.c[7];
+  const double s_right_elbow = sc.s[8], c_right_elbow = sc.c[8];
+  const double s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
+  const double s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
   const double t0 = k0 + c_left_wrist_2*k1;
   const double t1 = s_left_shoulder_pan*t0;
   const double t2 = k0 + c_right_wrist_2*k1;

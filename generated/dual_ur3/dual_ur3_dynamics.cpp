@@ -114,19 +114,20 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k90 = 0.085349999999999995;  // left_wrist_3.origin.z
   constexpr double k91 = 0.081900000000000001;  // tool.z
   constexpr double k92 = -2.2204460492503131e-16;  // from right_shoulder_pan.origin.y, left_wrist_3.mass, ...
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
-  const auto [s_right_wrist_3, c_right_wrist_3] = sin_cos(q[12]);
-  const auto [s_left_wrist_3, c_left_wrist_3] = sin_cos(q[6]);
-  const auto [s_waist, c_waist] = sin_cos(q[0]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9], q[10], q[11], q[12]});
+  const double s_waist = sc.s[0], c_waist = sc.c[0];
+  const double s_left_shoulder_pan = sc.s[1], c_left_shoulder_pan = sc.c[1];
+  const double s_left_shoulder_lift = sc.s[2], c_left_shoulder_lift = sc.c[2];
+  const double s_left_elbow = sc.s[3], c_left_elbow = sc.c[3];
+  const double s_left_wrist_1 = sc.s[4], c_left_wrist_1 = sc.c[4];
+  const double s_left_wrist_2 = sc.s[5], c_left_wrist_2 = sc.c[5];
+  const double s_left_wrist_3 = sc.s[6], c_left_wrist_3 = sc.c[6];
+  const double s_right_shoulder_pan = sc.s[7], c_right_shoulder_pan = sc.c[7];
+  const double s_right_shoulder_lift = sc.s[8], c_right_shoulder_lift = sc.c[8];
+  const double s_right_elbow = sc.s[9], c_right_elbow = sc.c[9];
+  const double s_right_wrist_1 = sc.s[10], c_right_wrist_1 = sc.c[10];
+  const double s_right_wrist_2 = sc.s[11], c_right_wrist_2 = sc.c[11];
+  const double s_right_wrist_3 = sc.s[12], c_right_wrist_3 = sc.c[12];
   const double t0 = k2*c_right_wrist_1;
   const double t1 = s_right_wrist_2*t0 + k3*s_right_wrist_1 + k4;
   const double t2 = t1*c_right_elbow;
@@ -967,16 +968,17 @@ void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k58 = 0.0051606978800000005;  // from right_wrist_1.origin.x, left_wrist_2.com.y
   constexpr double k59 = 0.005896557240000001;  // from right_elbow.origin.x, left_wrist_2.com.y
   constexpr double k60 = 1.5585593646875;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5], q[7], q[8], q[9], q[10], q[11]});
+  const double s_left_shoulder_pan = sc.s[0], c_left_shoulder_pan = sc.c[0];
+  const double s_left_shoulder_lift = sc.s[1], c_left_shoulder_lift = sc.c[1];
+  const double s_left_elbow = sc.s[2], c_left_elbow = sc.c[2];
+  const double s_left_wrist_1 = sc.s[3], c_left_wrist_1 = sc.c[3];
+  const double s_left_wrist_2 = sc.s[4], c_left_wrist_2 = sc.c[4];
+  const double s_right_shoulder_pan = sc.s[5], c_right_shoulder_pan = sc.c[5];
+  const double s_right_shoulder_lift = sc.s[6], c_right_shoulder_lift = sc.c[6];
+  const double s_right_elbow = sc.s[7], c_right_elbow = sc.c[7];
+  const double s_right_wrist_1 = sc.s[8], c_right_wrist_1 = sc.c[8];
+  const double s_right_wrist_2 = sc.s[9], c_right_wrist_2 = sc.c[9];
   const double t0 = s_left_wrist_1*k1*s_left_wrist_2 + k2*c_left_wrist_1;
   const double t1 = c_left_elbow*t0;
   const double t2 = k2*s_left_wrist_1;
@@ -1403,16 +1405,17 @@ void gravity(const double* q, double* G) noexcept {
   constexpr double k7 = -0.64748680000000003;  // from right_wrist_1.origin.x, right_wrist_3.mass, ...
   constexpr double k8 = -6.3799452720000005;  // from gravity.z, left_forearm.com.z, left_forearm.mass
   constexpr double k9 = -0.099693100000000007;  // from right_wrist_1.com.y, right_wrist_1.mass
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5], q[7], q[8], q[9], q[10], q[11]});
+  const double s_left_shoulder_pan = sc.s[0], c_left_shoulder_pan = sc.c[0];
+  const double s_left_shoulder_lift = sc.s[1], c_left_shoulder_lift = sc.c[1];
+  const double s_left_elbow = sc.s[2], c_left_elbow = sc.c[2];
+  const double s_left_wrist_1 = sc.s[3], c_left_wrist_1 = sc.c[3];
+  const double s_left_wrist_2 = sc.s[4], c_left_wrist_2 = sc.c[4];
+  const double s_right_shoulder_pan = sc.s[5], c_right_shoulder_pan = sc.c[5];
+  const double s_right_shoulder_lift = sc.s[6], c_right_shoulder_lift = sc.c[6];
+  const double s_right_elbow = sc.s[7], c_right_elbow = sc.c[7];
+  const double s_right_wrist_1 = sc.s[8], c_right_wrist_1 = sc.c[8];
+  const double s_right_wrist_2 = sc.s[9], c_right_wrist_2 = sc.c[9];
   const double t0 = (s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift)*s_left_shoulder_pan*k1;
   const double t1 = s_left_shoulder_pan*(-s_left_elbow*s_left_shoulder_lift*k1 + c_left_elbow*c_left_shoulder_lift*k1);
   const double t2 = t0*s_left_wrist_1 - t1*c_left_wrist_1;
@@ -1545,16 +1548,17 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k75 = 0.2132;  // (-right_wrist_1.origin.x - right_wrist_1.origin.x)*0.5
   constexpr double k76 = -0.2132;  // 2*right_wrist_1.origin.x*0.5
   constexpr double k77 = -0.0013805502100000091;  // from right_wrist_3.Izz, left_wrist_2.Iyy, left_wrist_2.mass
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5], q[7], q[8], q[9], q[10], q[11]});
+  const double s_left_shoulder_pan = sc.s[0], c_left_shoulder_pan = sc.c[0];
+  const double s_left_shoulder_lift = sc.s[1], c_left_shoulder_lift = sc.c[1];
+  const double s_left_elbow = sc.s[2], c_left_elbow = sc.c[2];
+  const double s_left_wrist_1 = sc.s[3], c_left_wrist_1 = sc.c[3];
+  const double s_left_wrist_2 = sc.s[4], c_left_wrist_2 = sc.c[4];
+  const double s_right_shoulder_pan = sc.s[5], c_right_shoulder_pan = sc.c[5];
+  const double s_right_shoulder_lift = sc.s[6], c_right_shoulder_lift = sc.c[6];
+  const double s_right_elbow = sc.s[7], c_right_elbow = sc.c[7];
+  const double s_right_wrist_1 = sc.s[8], c_right_wrist_1 = sc.c[8];
+  const double s_right_wrist_2 = sc.s[9], c_right_wrist_2 = sc.c[9];
   const double t0 = s_right_wrist_1*s_right_wrist_2;
   const double t1 = t0*k0 + k1*c_right_wrist_1;
   const double t2 = t1*k2;

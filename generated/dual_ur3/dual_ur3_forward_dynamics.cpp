@@ -105,18 +105,19 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   constexpr double k90 = 0.30380000000000001;  // right_shoulder_lift.origin.z*2
   constexpr double k91 = 3.4612430751699996;  // from left_shoulder.mass, right_shoulder.mass, ...
   constexpr double k92 = -0.40000000000000002;  // 2*right_shoulder_pan.origin.y
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
-  const auto [s_left_wrist_3, c_left_wrist_3] = sin_cos(q[6]);
-  const auto [s_right_wrist_3, c_right_wrist_3] = sin_cos(q[12]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9], q[10], q[11], q[12]});
+  const double s_left_shoulder_pan = sc.s[0], c_left_shoulder_pan = sc.c[0];
+  const double s_left_shoulder_lift = sc.s[1], c_left_shoulder_lift = sc.c[1];
+  const double s_left_elbow = sc.s[2], c_left_elbow = sc.c[2];
+  const double s_left_wrist_1 = sc.s[3], c_left_wrist_1 = sc.c[3];
+  const double s_left_wrist_2 = sc.s[4], c_left_wrist_2 = sc.c[4];
+  const double s_left_wrist_3 = sc.s[5], c_left_wrist_3 = sc.c[5];
+  const double s_right_shoulder_pan = sc.s[6], c_right_shoulder_pan = sc.c[6];
+  const double s_right_shoulder_lift = sc.s[7], c_right_shoulder_lift = sc.c[7];
+  const double s_right_elbow = sc.s[8], c_right_elbow = sc.c[8];
+  const double s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
+  const double s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
+  const double s_right_wrist_3 = sc.s[11], c_right_wrist_3 = sc.c[11];
   const double t0 = c_left_elbow*s_left_wrist_1 + s_left_elbow*c_left_wrist_1;
   const double t1 = t0*k1*s_left_wrist_2;
   const double t2 = s_left_elbow*s_left_wrist_1;
@@ -843,18 +844,19 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   constexpr double k136 = 0.21323365564000002;  // from right_elbow.origin.x, right_forearm.com.z
   constexpr double k137 = -0.042509137840000003;  // from right_wrist_1.origin.x, right_wrist_1.com.y, ...
   constexpr double k138 = -0.12090000000000001;  // from right_wrist_2.mass, right_wrist_3.mass, ...
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_wrist_3, c_left_wrist_3] = sin_cos(q[6]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_right_wrist_3, c_right_wrist_3] = sin_cos(q[12]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9], q[10], q[11], q[12]});
+  const double s_left_shoulder_pan = sc.s[0], c_left_shoulder_pan = sc.c[0];
+  const double s_left_shoulder_lift = sc.s[1], c_left_shoulder_lift = sc.c[1];
+  const double s_left_elbow = sc.s[2], c_left_elbow = sc.c[2];
+  const double s_left_wrist_1 = sc.s[3], c_left_wrist_1 = sc.c[3];
+  const double s_left_wrist_2 = sc.s[4], c_left_wrist_2 = sc.c[4];
+  const double s_left_wrist_3 = sc.s[5], c_left_wrist_3 = sc.c[5];
+  const double s_right_shoulder_pan = sc.s[6], c_right_shoulder_pan = sc.c[6];
+  const double s_right_shoulder_lift = sc.s[7], c_right_shoulder_lift = sc.c[7];
+  const double s_right_elbow = sc.s[8], c_right_elbow = sc.c[8];
+  const double s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
+  const double s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
+  const double s_right_wrist_3 = sc.s[11], c_right_wrist_3 = sc.c[11];
   const double t0 = c_left_elbow*s_left_wrist_1 + s_left_elbow*c_left_wrist_1;
   const double t1 = t0*k1*s_left_wrist_2;
   const double t2 = s_left_elbow*s_left_wrist_1;

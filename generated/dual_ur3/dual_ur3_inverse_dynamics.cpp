@@ -75,18 +75,19 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k59 = -0.13007024;  // from left_shoulder_pan.origin.y, left_forearm.com.z
   constexpr double k60 = -1.21356753376;  // from left_upper_arm.mass, left_wrist_3.mass
   constexpr double k61 = -0.33381826576000001;  // from left_forearm.mass, left_wrist_3.mass, left_wrist_2.mass
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_right_wrist_3, c_right_wrist_3] = sin_cos(q[12]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_left_wrist_3, c_left_wrist_3] = sin_cos(q[6]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9], q[10], q[11], q[12]});
+  const double s_left_shoulder_pan = sc.s[0], c_left_shoulder_pan = sc.c[0];
+  const double s_left_shoulder_lift = sc.s[1], c_left_shoulder_lift = sc.c[1];
+  const double s_left_elbow = sc.s[2], c_left_elbow = sc.c[2];
+  const double s_left_wrist_1 = sc.s[3], c_left_wrist_1 = sc.c[3];
+  const double s_left_wrist_2 = sc.s[4], c_left_wrist_2 = sc.c[4];
+  const double s_left_wrist_3 = sc.s[5], c_left_wrist_3 = sc.c[5];
+  const double s_right_shoulder_pan = sc.s[6], c_right_shoulder_pan = sc.c[6];
+  const double s_right_shoulder_lift = sc.s[7], c_right_shoulder_lift = sc.c[7];
+  const double s_right_elbow = sc.s[8], c_right_elbow = sc.c[8];
+  const double s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
+  const double s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
+  const double s_right_wrist_3 = sc.s[11], c_right_wrist_3 = sc.c[11];
   const double t0 = c_right_shoulder_pan*qd[0];
   const double t1 = t0*k0 + qd[7]*k1;
   const double t2 = s_right_shoulder_pan*qd[0];
@@ -494,18 +495,19 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   constexpr double k105 = 0.21323365564000002;  // from right_elbow.origin.x, left_forearm.com.z
   constexpr double k106 = -0.042509137840000003;  // from right_wrist_1.origin.x, left_wrist_1.com.y, ...
   constexpr double k107 = -0.12090000000000001;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy, ...
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_wrist_3, c_left_wrist_3] = sin_cos(q[6]);
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
-  const auto [s_right_wrist_3, c_right_wrist_3] = sin_cos(q[12]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9], q[10], q[11], q[12]});
+  const double s_left_shoulder_pan = sc.s[0], c_left_shoulder_pan = sc.c[0];
+  const double s_left_shoulder_lift = sc.s[1], c_left_shoulder_lift = sc.c[1];
+  const double s_left_elbow = sc.s[2], c_left_elbow = sc.c[2];
+  const double s_left_wrist_1 = sc.s[3], c_left_wrist_1 = sc.c[3];
+  const double s_left_wrist_2 = sc.s[4], c_left_wrist_2 = sc.c[4];
+  const double s_left_wrist_3 = sc.s[5], c_left_wrist_3 = sc.c[5];
+  const double s_right_shoulder_pan = sc.s[6], c_right_shoulder_pan = sc.c[6];
+  const double s_right_shoulder_lift = sc.s[7], c_right_shoulder_lift = sc.c[7];
+  const double s_right_elbow = sc.s[8], c_right_elbow = sc.c[8];
+  const double s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
+  const double s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
+  const double s_right_wrist_3 = sc.s[11], c_right_wrist_3 = sc.c[11];
   const double t0 = qdd[0]*s_left_shoulder_pan;
   const double t1 = c_left_shoulder_pan*qd[0];
   const double t2 = qd[1]*t1;

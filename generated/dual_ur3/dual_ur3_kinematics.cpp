@@ -16,12 +16,13 @@ void jacobian(const double* q, double* J) noexcept {
   constexpr double k4 = 0.085349999999999995;  // left_wrist_3.origin.z
   constexpr double k5 = 0.081900000000000001;  // tool.z
   constexpr double k6 = 0.15190000000000001;  // left_shoulder_lift.origin.z
-  const auto [s_waist, c_waist] = sin_cos(q[0]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4], q[5]});
+  const double s_waist = sc.s[0], c_waist = sc.c[0];
+  const double s_left_shoulder_pan = sc.s[1], c_left_shoulder_pan = sc.c[1];
+  const double s_left_shoulder_lift = sc.s[2], c_left_shoulder_lift = sc.c[2];
+  const double s_left_elbow = sc.s[3], c_left_elbow = sc.c[3];
+  const double s_left_wrist_1 = sc.s[4], c_left_wrist_1 = sc.c[4];
+  const double s_left_wrist_2 = sc.s[5], c_left_wrist_2 = sc.c[5];
   const double t0 = c_left_shoulder_pan*s_waist;
   const double t1 = c_waist*s_left_shoulder_lift + c_left_shoulder_lift*t0;
   const double t2 = -c_left_shoulder_lift*c_waist + t0*s_left_shoulder_lift;
@@ -154,13 +155,14 @@ void jacobian_tool(const double* q, double* J) noexcept {
   constexpr double k4 = 0.085349999999999995;  // left_wrist_3.origin.z
   constexpr double k5 = 0.081900000000000001;  // tool.z
   constexpr double k6 = 0.15190000000000001;  // left_shoulder_lift.origin.z
-  const auto [s_waist, c_waist] = sin_cos(q[0]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_left_wrist_3, c_left_wrist_3] = sin_cos(q[6]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4], q[5], q[6]});
+  const double s_waist = sc.s[0], c_waist = sc.c[0];
+  const double s_left_shoulder_pan = sc.s[1], c_left_shoulder_pan = sc.c[1];
+  const double s_left_shoulder_lift = sc.s[2], c_left_shoulder_lift = sc.c[2];
+  const double s_left_elbow = sc.s[3], c_left_elbow = sc.c[3];
+  const double s_left_wrist_1 = sc.s[4], c_left_wrist_1 = sc.c[4];
+  const double s_left_wrist_2 = sc.s[5], c_left_wrist_2 = sc.c[5];
+  const double s_left_wrist_3 = sc.s[6], c_left_wrist_3 = sc.c[6];
   const double t0 = c_left_shoulder_pan*s_waist;
   const double t1 = c_waist*s_left_shoulder_lift + c_left_shoulder_lift*t0;
   const double t2 = -c_left_shoulder_lift*c_waist + t0*s_left_shoulder_lift;
@@ -338,17 +340,18 @@ void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k14 = 0.085349999999999995;  // right_wrist_3.origin.z
   constexpr double k15 = 0.081900000000000001;  // tool.z
   constexpr double k16 = 0.081900000000000001;  // right_tool0.z
-  const auto [s_waist, c_waist] = sin_cos(q[0]);
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4], q[5], q[7], q[8], q[9], q[10], q[11]});
+  const double s_waist = sc.s[0], c_waist = sc.c[0];
+  const double s_left_shoulder_pan = sc.s[1], c_left_shoulder_pan = sc.c[1];
+  const double s_left_shoulder_lift = sc.s[2], c_left_shoulder_lift = sc.c[2];
+  const double s_left_elbow = sc.s[3], c_left_elbow = sc.c[3];
+  const double s_left_wrist_1 = sc.s[4], c_left_wrist_1 = sc.c[4];
+  const double s_left_wrist_2 = sc.s[5], c_left_wrist_2 = sc.c[5];
+  const double s_right_shoulder_pan = sc.s[6], c_right_shoulder_pan = sc.c[6];
+  const double s_right_shoulder_lift = sc.s[7], c_right_shoulder_lift = sc.c[7];
+  const double s_right_elbow = sc.s[8], c_right_elbow = sc.c[8];
+  const double s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
+  const double s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
   const double t0 = -s_waist;
   const double t1 = k1*c_waist;
   const double t2 = k1*s_waist;
@@ -1785,19 +1788,20 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   constexpr double k14 = 0.085349999999999995;  // right_wrist_3.origin.z
   constexpr double k15 = 0.081900000000000001;  // tool.z
   constexpr double k16 = 0.081900000000000001;  // right_tool0.z
-  const auto [s_waist, c_waist] = sin_cos(q[0]);
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_left_wrist_3, c_left_wrist_3] = sin_cos(q[6]);
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
-  const auto [s_right_wrist_3, c_right_wrist_3] = sin_cos(q[12]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9], q[10], q[11], q[12]});
+  const double s_waist = sc.s[0], c_waist = sc.c[0];
+  const double s_left_shoulder_pan = sc.s[1], c_left_shoulder_pan = sc.c[1];
+  const double s_left_shoulder_lift = sc.s[2], c_left_shoulder_lift = sc.c[2];
+  const double s_left_elbow = sc.s[3], c_left_elbow = sc.c[3];
+  const double s_left_wrist_1 = sc.s[4], c_left_wrist_1 = sc.c[4];
+  const double s_left_wrist_2 = sc.s[5], c_left_wrist_2 = sc.c[5];
+  const double s_left_wrist_3 = sc.s[6], c_left_wrist_3 = sc.c[6];
+  const double s_right_shoulder_pan = sc.s[7], c_right_shoulder_pan = sc.c[7];
+  const double s_right_shoulder_lift = sc.s[8], c_right_shoulder_lift = sc.c[8];
+  const double s_right_elbow = sc.s[9], c_right_elbow = sc.c[9];
+  const double s_right_wrist_1 = sc.s[10], c_right_wrist_1 = sc.c[10];
+  const double s_right_wrist_2 = sc.s[11], c_right_wrist_2 = sc.c[11];
+  const double s_right_wrist_3 = sc.s[12], c_right_wrist_3 = sc.c[12];
   const double t0 = k0*s_waist;
   const double t1 = c_left_shoulder_pan*s_waist;
   const double t2 = c_waist*k0;
@@ -3430,12 +3434,13 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   constexpr double k5 = -0.35189999999999999;  // -left_shoulder_pan.origin.y - left_shoulder_lift.origin.z
   constexpr double k6 = 0.35189999999999999;  // left_shoulder_lift.origin.z + left_shoulder_pan.origin.y
   constexpr double k7 = 0.15190000000000001;  // left_shoulder_lift.origin.z
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_waist, c_waist] = sin_cos(q[0]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4], q[5]});
+  const double s_waist = sc.s[0], c_waist = sc.c[0];
+  const double s_left_shoulder_pan = sc.s[1], c_left_shoulder_pan = sc.c[1];
+  const double s_left_shoulder_lift = sc.s[2], c_left_shoulder_lift = sc.c[2];
+  const double s_left_elbow = sc.s[3], c_left_elbow = sc.c[3];
+  const double s_left_wrist_1 = sc.s[4], c_left_wrist_1 = sc.c[4];
+  const double s_left_wrist_2 = sc.s[5], c_left_wrist_2 = sc.c[5];
   const double t0 = c_waist*qd[0];
   const double t1 = c_left_shoulder_pan*qd[1];
   const double t2 = t1*s_waist;
@@ -3685,17 +3690,18 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   constexpr double k15 = 0.085349999999999995;  // right_wrist_3.origin.z
   constexpr double k16 = 0.081900000000000001;  // tool.z
   constexpr double k17 = 0.081900000000000001;  // right_tool0.z
-  const auto [s_waist, c_waist] = sin_cos(q[0]);
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4], q[5], q[7], q[8], q[9], q[10], q[11]});
+  const double s_waist = sc.s[0], c_waist = sc.c[0];
+  const double s_left_shoulder_pan = sc.s[1], c_left_shoulder_pan = sc.c[1];
+  const double s_left_shoulder_lift = sc.s[2], c_left_shoulder_lift = sc.c[2];
+  const double s_left_elbow = sc.s[3], c_left_elbow = sc.c[3];
+  const double s_left_wrist_1 = sc.s[4], c_left_wrist_1 = sc.c[4];
+  const double s_left_wrist_2 = sc.s[5], c_left_wrist_2 = sc.c[5];
+  const double s_right_shoulder_pan = sc.s[6], c_right_shoulder_pan = sc.c[6];
+  const double s_right_shoulder_lift = sc.s[7], c_right_shoulder_lift = sc.c[7];
+  const double s_right_elbow = sc.s[8], c_right_elbow = sc.c[8];
+  const double s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
+  const double s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
   const double t0 = s_waist*qd[0];
   const double t1 = t0*qd[0];
   const double t2 = c_waist*qd[0];

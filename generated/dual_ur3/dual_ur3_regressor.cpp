@@ -24,18 +24,19 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   constexpr double k10 = -0.2132;  // right_wrist_1.origin.x
   constexpr double k11 = 0.11235000000000001;  // right_wrist_2.origin.z
   constexpr double k12 = 0.085349999999999995;  // right_wrist_3.origin.z
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_left_wrist_3, c_left_wrist_3] = sin_cos(q[6]);
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
-  const auto [s_right_wrist_3, c_right_wrist_3] = sin_cos(q[12]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9], q[10], q[11], q[12]});
+  const double s_left_shoulder_pan = sc.s[0], c_left_shoulder_pan = sc.c[0];
+  const double s_left_shoulder_lift = sc.s[1], c_left_shoulder_lift = sc.c[1];
+  const double s_left_elbow = sc.s[2], c_left_elbow = sc.c[2];
+  const double s_left_wrist_1 = sc.s[3], c_left_wrist_1 = sc.c[3];
+  const double s_left_wrist_2 = sc.s[4], c_left_wrist_2 = sc.c[4];
+  const double s_left_wrist_3 = sc.s[5], c_left_wrist_3 = sc.c[5];
+  const double s_right_shoulder_pan = sc.s[6], c_right_shoulder_pan = sc.c[6];
+  const double s_right_shoulder_lift = sc.s[7], c_right_shoulder_lift = sc.c[7];
+  const double s_right_elbow = sc.s[8], c_right_elbow = sc.c[8];
+  const double s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
+  const double s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
+  const double s_right_wrist_3 = sc.s[11], c_right_wrist_3 = sc.c[11];
   const double t0 = s_left_shoulder_pan*qd[0];
   const double t1 = qd[1]*t0;
   const double t2 = c_left_shoulder_pan*t1;
@@ -2191,18 +2192,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   constexpr double k13 = -0.2132;  // right_wrist_1.origin.x
   constexpr double k14 = 0.11235000000000001;  // right_wrist_2.origin.z
   constexpr double k15 = 0.085349999999999995;  // right_wrist_3.origin.z
-  const auto [s_left_shoulder_pan, c_left_shoulder_pan] = sin_cos(q[1]);
-  const auto [s_left_shoulder_lift, c_left_shoulder_lift] = sin_cos(q[2]);
-  const auto [s_left_elbow, c_left_elbow] = sin_cos(q[3]);
-  const auto [s_left_wrist_1, c_left_wrist_1] = sin_cos(q[4]);
-  const auto [s_left_wrist_2, c_left_wrist_2] = sin_cos(q[5]);
-  const auto [s_left_wrist_3, c_left_wrist_3] = sin_cos(q[6]);
-  const auto [s_right_shoulder_pan, c_right_shoulder_pan] = sin_cos(q[7]);
-  const auto [s_right_shoulder_lift, c_right_shoulder_lift] = sin_cos(q[8]);
-  const auto [s_right_elbow, c_right_elbow] = sin_cos(q[9]);
-  const auto [s_right_wrist_1, c_right_wrist_1] = sin_cos(q[10]);
-  const auto [s_right_wrist_2, c_right_wrist_2] = sin_cos(q[11]);
-  const auto [s_right_wrist_3, c_right_wrist_3] = sin_cos(q[12]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9], q[10], q[11], q[12]});
+  const double s_left_shoulder_pan = sc.s[0], c_left_shoulder_pan = sc.c[0];
+  const double s_left_shoulder_lift = sc.s[1], c_left_shoulder_lift = sc.c[1];
+  const double s_left_elbow = sc.s[2], c_left_elbow = sc.c[2];
+  const double s_left_wrist_1 = sc.s[3], c_left_wrist_1 = sc.c[3];
+  const double s_left_wrist_2 = sc.s[4], c_left_wrist_2 = sc.c[4];
+  const double s_left_wrist_3 = sc.s[5], c_left_wrist_3 = sc.c[5];
+  const double s_right_shoulder_pan = sc.s[6], c_right_shoulder_pan = sc.c[6];
+  const double s_right_shoulder_lift = sc.s[7], c_right_shoulder_lift = sc.c[7];
+  const double s_right_elbow = sc.s[8], c_right_elbow = sc.c[8];
+  const double s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
+  const double s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
+  const double s_right_wrist_3 = sc.s[11], c_right_wrist_3 = sc.c[11];
   const double t0 = qd[1] + qd_r[1];
   const double t1 = qd_r[0] + qd[0];
   const double t2 = s_left_shoulder_pan*t1;

@@ -19,12 +19,13 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   constexpr double k7 = 0.014535200622106587;  // 1/(from wrist_3.mass, wrist_2.mass, wrist_1.mass, forearm.mass, ...)
   constexpr double k8 = 12.936442150000001;  // from shoulder.com.z, shoulder.mass, shoulder_lift.origin.z, ...
   constexpr double k9 = 0.00035183761273864988;  // from wrist_3.mass, wrist_2.mass, wrist_1.mass, forearm.mass, ...
-  const auto [s_base_yaw, c_base_yaw] = sin_cos(q[2]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[3]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[6]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[7]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[5]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[4]);
+  const auto sc = sin_cos({q[2], q[3], q[4], q[5], q[6], q[7]});
+  const double s_base_yaw = sc.s[0], c_base_yaw = sc.c[0];
+  const double s_shoulder_pan = sc.s[1], c_shoulder_pan = sc.c[1];
+  const double s_shoulder_lift = sc.s[2], c_shoulder_lift = sc.c[2];
+  const double s_elbow = sc.s[3], c_elbow = sc.c[3];
+  const double s_wrist_1 = sc.s[4], c_wrist_1 = sc.c[4];
+  const double s_wrist_2 = sc.s[5], c_wrist_2 = sc.c[5];
   const double t0 = k1*s_wrist_2;
   const double t1 = k0*c_wrist_1 + s_wrist_1*t0;
   const double t2 = -k1*s_wrist_2;
@@ -149,12 +150,13 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   constexpr double k51 = 0.005896557240000001;  // from elbow.origin.x, wrist_2.com.y, wrist_2.mass
   constexpr double k52 = -0.0054390657300000004;  // from wrist_2.com.y, wrist_2.mass, wrist_3.com.z
   constexpr double k53 = -0.0036768762100000004;  // from wrist_2.com.y, wrist_2.mass, wrist_3.com.z
-  const auto [s_base_yaw, c_base_yaw] = sin_cos(q[2]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[3]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[6]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[7]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[5]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[4]);
+  const auto sc = sin_cos({q[2], q[3], q[4], q[5], q[6], q[7]});
+  const double s_base_yaw = sc.s[0], c_base_yaw = sc.c[0];
+  const double s_shoulder_pan = sc.s[1], c_shoulder_pan = sc.c[1];
+  const double s_shoulder_lift = sc.s[2], c_shoulder_lift = sc.c[2];
+  const double s_elbow = sc.s[3], c_elbow = sc.c[3];
+  const double s_wrist_1 = sc.s[4], c_wrist_1 = sc.c[4];
+  const double s_wrist_2 = sc.s[5], c_wrist_2 = sc.c[5];
   const double t0 = k2*s_wrist_2;
   const double t1 = k1*c_wrist_1 + s_wrist_1*t0;
   const double t2 = -k2*s_wrist_2;

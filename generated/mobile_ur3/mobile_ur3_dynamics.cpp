@@ -76,13 +76,14 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k54 = 11.901507696000001;  // from gravity.z, elbow.origin.x, wrist_3.mass, wrist_2.mass
   constexpr double k55 = 0.081900000000000001;  // tool.z
   constexpr double k56 = 0.085349999999999995;  // wrist_3.origin.z
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[3]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[5]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[7]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[6]);
-  const auto [s_base_yaw, c_base_yaw] = sin_cos(q[2]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[8]);
+  const auto sc = sin_cos({q[2], q[3], q[4], q[5], q[6], q[7], q[8]});
+  const double s_base_yaw = sc.s[0], c_base_yaw = sc.c[0];
+  const double s_shoulder_pan = sc.s[1], c_shoulder_pan = sc.c[1];
+  const double s_shoulder_lift = sc.s[2], c_shoulder_lift = sc.c[2];
+  const double s_elbow = sc.s[3], c_elbow = sc.c[3];
+  const double s_wrist_1 = sc.s[4], c_wrist_1 = sc.c[4];
+  const double s_wrist_2 = sc.s[5], c_wrist_2 = sc.c[5];
+  const double s_wrist_3 = sc.s[6], c_wrist_3 = sc.c[6];
   const double t0 = k1*s_wrist_1;
   const double t1 = s_wrist_2*t0 + k2*c_wrist_1;
   const double t2 = s_elbow*t1;
@@ -514,12 +515,13 @@ void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k33 = 1.792938307105;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, forearm.mass, ...
   constexpr double k34 = 0.57937077334499998;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, forearm.mass, ...
   constexpr double k35 = 0.245552507585;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, wrist_2.Iyy, ...
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[7]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[6]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[5]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[4]);
-  const auto [s_base_yaw, c_base_yaw] = sin_cos(q[2]);
+  const auto sc = sin_cos({q[2], q[3], q[4], q[5], q[6], q[7]});
+  const double s_base_yaw = sc.s[0], c_base_yaw = sc.c[0];
+  const double s_shoulder_pan = sc.s[1], c_shoulder_pan = sc.c[1];
+  const double s_shoulder_lift = sc.s[2], c_shoulder_lift = sc.c[2];
+  const double s_elbow = sc.s[3], c_elbow = sc.c[3];
+  const double s_wrist_1 = sc.s[4], c_wrist_1 = sc.c[4];
+  const double s_wrist_2 = sc.s[5], c_wrist_2 = sc.c[5];
   const double t0 = c_wrist_2*k1 + k2;
   const double t1 = k1*s_wrist_2;
   const double t2 = k3*c_wrist_1 + s_wrist_1*t1;
@@ -732,10 +734,11 @@ void gravity(const double* q, double* G) noexcept {
   constexpr double k2 = 0.099693100000000007;  // from wrist_1.com.y, wrist_1.mass, wrist_3.origin.z, ...
   constexpr double k3 = -0.64748680000000003;  // from wrist_1.origin.x, wrist_3.mass, wrist_2.mass, ...
   constexpr double k4 = 11.901507696000001;  // from gravity.z, elbow.origin.x, wrist_3.mass, wrist_2.mass
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[7]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[5]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[6]);
+  const auto sc = sin_cos({q[4], q[5], q[6], q[7]});
+  const double s_shoulder_lift = sc.s[0], c_shoulder_lift = sc.c[0];
+  const double s_elbow = sc.s[1], c_elbow = sc.c[1];
+  const double s_wrist_1 = sc.s[2], c_wrist_1 = sc.c[2];
+  const double s_wrist_2 = sc.s[3], c_wrist_2 = sc.c[3];
   const double t0 = c_wrist_2*k0;
   const double t1 = -s_shoulder_lift*k1*s_elbow + c_shoulder_lift*k1*c_elbow;
   const double t2 = k1*(s_shoulder_lift*c_elbow + c_shoulder_lift*s_elbow);
@@ -809,12 +812,13 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k40 = 0.2132;  // (-wrist_1.origin.x - wrist_1.origin.x)*0.5
   constexpr double k41 = -0.2132;  // 2*wrist_1.origin.x*0.5
   constexpr double k42 = -0.0013805502100000091;  // from wrist_3.Izz, wrist_2.Iyy, wrist_2.mass, wrist_3.mass
-  const auto [s_base_yaw, c_base_yaw] = sin_cos(q[2]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[7]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[5]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[6]);
+  const auto sc = sin_cos({q[2], q[3], q[4], q[5], q[6], q[7]});
+  const double s_base_yaw = sc.s[0], c_base_yaw = sc.c[0];
+  const double s_shoulder_pan = sc.s[1], c_shoulder_pan = sc.c[1];
+  const double s_shoulder_lift = sc.s[2], c_shoulder_lift = sc.c[2];
+  const double s_elbow = sc.s[3], c_elbow = sc.c[3];
+  const double s_wrist_1 = sc.s[4], c_wrist_1 = sc.c[4];
+  const double s_wrist_2 = sc.s[5], c_wrist_2 = sc.c[5];
   const double t0 = c_wrist_2*k0 + k1;
   const double t1 = s_shoulder_pan*t0;
   const double t2 = k0*s_wrist_1;

@@ -65,13 +65,14 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   constexpr double k50 = 1.2132016000000001;  // from elbow.origin.x, wrist_3.mass, wrist_2.mass
   constexpr double k51 = 0.57937077334499998;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, forearm.mass, ...
   constexpr double k52 = 0.0067000000000000002;  // 0 + 0 + wrist_3.Izz
-  const auto [s_base_yaw, c_base_yaw] = sin_cos(q[2]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[7]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[6]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[5]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[4]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[8]);
+  const auto sc = sin_cos({q[2], q[3], q[4], q[5], q[6], q[7], q[8]});
+  const double s_base_yaw = sc.s[0], c_base_yaw = sc.c[0];
+  const double s_shoulder_pan = sc.s[1], c_shoulder_pan = sc.c[1];
+  const double s_shoulder_lift = sc.s[2], c_shoulder_lift = sc.c[2];
+  const double s_elbow = sc.s[3], c_elbow = sc.c[3];
+  const double s_wrist_1 = sc.s[4], c_wrist_1 = sc.c[4];
+  const double s_wrist_2 = sc.s[5], c_wrist_2 = sc.c[5];
+  const double s_wrist_3 = sc.s[6], c_wrist_3 = sc.c[6];
   const double t0 = c_wrist_1*s_elbow + c_elbow*s_wrist_1;
   const double t1 = c_wrist_2*k0*t0;
   const double t2 = -k0*c_wrist_1;
@@ -450,13 +451,14 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   constexpr double k74 = -0.12090000000000001;  // from wrist_2.mass, wrist_3.mass, wrist_3.Iyy, wrist_2.Izz, ...
   constexpr double k75 = -0.13036110042000001;  // from wrist_2.mass, wrist_3.mass, wrist_3.Iyy, wrist_2.Izz, ...
   constexpr double k76 = -0.0054390657300000004;  // from wrist_2.com.y, wrist_2.mass, wrist_3.com.z
-  const auto [s_base_yaw, c_base_yaw] = sin_cos(q[2]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[7]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[6]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[5]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[4]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[8]);
+  const auto sc = sin_cos({q[2], q[3], q[4], q[5], q[6], q[7], q[8]});
+  const double s_base_yaw = sc.s[0], c_base_yaw = sc.c[0];
+  const double s_shoulder_pan = sc.s[1], c_shoulder_pan = sc.c[1];
+  const double s_shoulder_lift = sc.s[2], c_shoulder_lift = sc.c[2];
+  const double s_elbow = sc.s[3], c_elbow = sc.c[3];
+  const double s_wrist_1 = sc.s[4], c_wrist_1 = sc.c[4];
+  const double s_wrist_2 = sc.s[5], c_wrist_2 = sc.c[5];
+  const double s_wrist_3 = sc.s[6], c_wrist_3 = sc.c[6];
   const double t0 = c_wrist_2*k0 + k1;
   const double t1 = -k0*c_wrist_1;
   const double t2 = k2 + k3*s_wrist_1 + s_wrist_2*t1;

@@ -15,12 +15,13 @@ void jacobian(const double* q, double* J) noexcept {
   constexpr double k3 = 0.11235000000000001;  // wrist_2.origin.z
   constexpr double k4 = 0.081900000000000001;  // tool.z
   constexpr double k5 = -0.24360000000000001;  // elbow.origin.x
-  const auto [s_base_yaw, c_base_yaw] = sin_cos(q[2]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[6]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[3]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[5]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[7]);
+  const auto sc = sin_cos({q[2], q[3], q[4], q[5], q[6], q[7]});
+  const double s_base_yaw = sc.s[0], c_base_yaw = sc.c[0];
+  const double s_shoulder_pan = sc.s[1], c_shoulder_pan = sc.c[1];
+  const double s_shoulder_lift = sc.s[2], c_shoulder_lift = sc.c[2];
+  const double s_elbow = sc.s[3], c_elbow = sc.c[3];
+  const double s_wrist_1 = sc.s[4], c_wrist_1 = sc.c[4];
+  const double s_wrist_2 = sc.s[5], c_wrist_2 = sc.c[5];
   const double t0 = s_shoulder_pan*c_base_yaw + c_shoulder_pan*s_base_yaw;
   const double t1 = s_shoulder_lift*c_elbow + c_shoulder_lift*s_elbow;
   const double t2 = t0*t1;
@@ -119,13 +120,14 @@ void jacobian_tool(const double* q, double* J) noexcept {
   constexpr double k3 = 0.085349999999999995;  // wrist_3.origin.z
   constexpr double k4 = 0.11235000000000001;  // wrist_2.origin.z
   constexpr double k5 = -0.24360000000000001;  // elbow.origin.x
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[8]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[3]);
-  const auto [s_base_yaw, c_base_yaw] = sin_cos(q[2]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[5]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[6]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[7]);
+  const auto sc = sin_cos({q[2], q[3], q[4], q[5], q[6], q[7], q[8]});
+  const double s_base_yaw = sc.s[0], c_base_yaw = sc.c[0];
+  const double s_shoulder_pan = sc.s[1], c_shoulder_pan = sc.c[1];
+  const double s_shoulder_lift = sc.s[2], c_shoulder_lift = sc.c[2];
+  const double s_elbow = sc.s[3], c_elbow = sc.c[3];
+  const double s_wrist_1 = sc.s[4], c_wrist_1 = sc.c[4];
+  const double s_wrist_2 = sc.s[5], c_wrist_2 = sc.c[5];
+  const double s_wrist_3 = sc.s[6], c_wrist_3 = sc.c[6];
   const double t0 = -s_shoulder_pan*s_base_yaw + c_shoulder_pan*c_base_yaw;
   const double t1 = s_shoulder_lift*c_elbow + c_shoulder_lift*s_elbow;
   const double t2 = t0*t1;
@@ -254,12 +256,13 @@ void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k3 = 0.11235000000000001;  // wrist_2.origin.z
   constexpr double k4 = 0.085349999999999995;  // wrist_3.origin.z
   constexpr double k5 = 0.081900000000000001;  // tool.z
-  const auto [s_base_yaw, c_base_yaw] = sin_cos(q[2]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[3]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[5]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[6]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[7]);
+  const auto sc = sin_cos({q[2], q[3], q[4], q[5], q[6], q[7]});
+  const double s_base_yaw = sc.s[0], c_base_yaw = sc.c[0];
+  const double s_shoulder_pan = sc.s[1], c_shoulder_pan = sc.c[1];
+  const double s_shoulder_lift = sc.s[2], c_shoulder_lift = sc.c[2];
+  const double s_elbow = sc.s[3], c_elbow = sc.c[3];
+  const double s_wrist_1 = sc.s[4], c_wrist_1 = sc.c[4];
+  const double s_wrist_2 = sc.s[5], c_wrist_2 = sc.c[5];
   const double t0 = s_base_yaw*k0;
   const double t1 = -t0;
   const double t2 = c_base_yaw*k0;
@@ -875,13 +878,14 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   constexpr double k3 = 0.11235000000000001;  // wrist_2.origin.z
   constexpr double k4 = 0.085349999999999995;  // wrist_3.origin.z
   constexpr double k5 = 0.081900000000000001;  // tool.z
-  const auto [s_base_yaw, c_base_yaw] = sin_cos(q[2]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[3]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[5]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[6]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[7]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[8]);
+  const auto sc = sin_cos({q[2], q[3], q[4], q[5], q[6], q[7], q[8]});
+  const double s_base_yaw = sc.s[0], c_base_yaw = sc.c[0];
+  const double s_shoulder_pan = sc.s[1], c_shoulder_pan = sc.c[1];
+  const double s_shoulder_lift = sc.s[2], c_shoulder_lift = sc.c[2];
+  const double s_elbow = sc.s[3], c_elbow = sc.c[3];
+  const double s_wrist_1 = sc.s[4], c_wrist_1 = sc.c[4];
+  const double s_wrist_2 = sc.s[5], c_wrist_2 = sc.c[5];
+  const double s_wrist_3 = sc.s[6], c_wrist_3 = sc.c[6];
   const double t0 = -s_shoulder_pan*s_base_yaw + c_shoulder_pan*c_base_yaw;
   const double t1 = s_shoulder_pan*c_base_yaw + c_shoulder_pan*s_base_yaw;
   const double t2 = s_base_yaw*k0;
@@ -1577,12 +1581,13 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   constexpr double k3 = 0.085349999999999995;  // wrist_3.origin.z
   constexpr double k4 = 0.11235000000000001;  // wrist_2.origin.z
   constexpr double k5 = -0.24360000000000001;  // elbow.origin.x
-  const auto [s_base_yaw, c_base_yaw] = sin_cos(q[2]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[7]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[3]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[5]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[6]);
+  const auto sc = sin_cos({q[2], q[3], q[4], q[5], q[6], q[7]});
+  const double s_base_yaw = sc.s[0], c_base_yaw = sc.c[0];
+  const double s_shoulder_pan = sc.s[1], c_shoulder_pan = sc.c[1];
+  const double s_shoulder_lift = sc.s[2], c_shoulder_lift = sc.c[2];
+  const double s_elbow = sc.s[3], c_elbow = sc.c[3];
+  const double s_wrist_1 = sc.s[4], c_wrist_1 = sc.c[4];
+  const double s_wrist_2 = sc.s[5], c_wrist_2 = sc.c[5];
   const double t0 = -k0*qd[2];
   const double t1 = c_shoulder_pan*qd[3];
   const double t2 = s_shoulder_pan*qd[3];

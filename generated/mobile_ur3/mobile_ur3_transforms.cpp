@@ -17,13 +17,14 @@ void transforms(const double* q, double* T) noexcept {
   constexpr double k5 = 0.11235000000000001;  // wrist_2.origin.z
   constexpr double k6 = 0.085349999999999995;  // wrist_3.origin.z
   constexpr double k7 = 0.081900000000000001;  // tool.z
-  const auto [s_base_yaw, c_base_yaw] = sin_cos(q[2]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[3]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[5]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[6]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[7]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[8]);
+  const auto sc = sin_cos({q[2], q[3], q[4], q[5], q[6], q[7], q[8]});
+  const double s_base_yaw = sc.s[0], c_base_yaw = sc.c[0];
+  const double s_shoulder_pan = sc.s[1], c_shoulder_pan = sc.c[1];
+  const double s_shoulder_lift = sc.s[2], c_shoulder_lift = sc.c[2];
+  const double s_elbow = sc.s[3], c_elbow = sc.c[3];
+  const double s_wrist_1 = sc.s[4], c_wrist_1 = sc.c[4];
+  const double s_wrist_2 = sc.s[5], c_wrist_2 = sc.c[5];
+  const double s_wrist_3 = sc.s[6], c_wrist_3 = sc.c[6];
   const double t0 = -s_shoulder_pan*s_base_yaw + c_shoulder_pan*c_base_yaw;
   const double t1 = s_shoulder_pan*c_base_yaw + c_shoulder_pan*s_base_yaw;
   const double t2 = c_base_yaw*k0;

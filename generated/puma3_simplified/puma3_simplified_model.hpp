@@ -80,6 +80,86 @@ inline SinCos sin_cos(double x) noexcept {
   return out;
 }
 
+template <std::size_t N>
+struct SinCosN {
+  double s[N], c[N];
+};
+
+// The sines and cosines of N angles at once, within the same 2 ulp: sin_cos()'s arithmetic on
+// vectors of kTrigLanes doubles, the widest the target the kernels are compiled for has (SSE2 2,
+// AVX 4, AVX-512 8; chosen at compile time, no runtime dispatch; GCC's and Clang's vector
+// extensions, elsewhere one angle at a time). A rest of at most half a vector is done one at a
+// time, which costs less than a padded vector. The quadrant comes from the rounded value's low bits,
+// as there is no packed double-to-integer conversion before AVX-512.
+#if defined(__GNUC__) && !defined(__FAST_MATH__)
+#if defined(__AVX512F__)
+inline constexpr std::size_t kTrigLanes = 8;
+#elif defined(__AVX__)
+inline constexpr std::size_t kTrigLanes = 4;
+#else
+inline constexpr std::size_t kTrigLanes = 2;
+#endif
+template <std::size_t N>
+inline SinCosN<N> sin_cos(const double (&x)[N]) noexcept {
+  using V = double __attribute__((vector_size(kTrigLanes * sizeof(double))));
+  using U = std::uint64_t __attribute__((vector_size(kTrigLanes * sizeof(double))));
+  // Vector blocks, the last one padded when more than half full; a shorter rest one at a time.
+  constexpr std::size_t kBlocks = N / kTrigLanes + (2 * (N % kTrigLanes) > kTrigLanes ? 1 : 0);
+  constexpr double kRound = 6755399441055744.0;
+  SinCosN<N> out;
+  bool wide = false;  // an angle for the standard library
+  for (std::size_t b = 0; b < kBlocks; ++b) {
+    V xv = {};
+    for (std::size_t l = 0; l < kTrigLanes && b * kTrigLanes + l < N; ++l) xv[l] = x[b * kTrigLanes + l];
+    const V ax = (V)((U)xv & 0x7fffffffffffffffULL);
+    for (std::size_t l = 0; l < kTrigLanes; ++l) wide |= !(ax[l] < 1e5);
+    const V kr = xv * 0.63661977236758134308 + kRound;
+    const V k = kr - kRound;
+    const U q = (U)kr;  // 2^51 + k in the mantissa: its low bits are k's
+    const V tail = k * 2.02226624871116645580e-21 + k * 8.47842766036889956997e-32;
+    const V r = ((xv - k * 1.57079632673412561417e+00) - k * 6.07710050630396597660e-11) - tail;
+    const V z = r * r, z2 = z * z, z4 = z2 * z2;
+    const V ps = (-1.66666666666666324348e-01 + z * 8.33333333332248946124e-03) +
+                 z2 * (-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06) +
+                 z4 * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10);
+    const V pc = (4.16666666666666019037e-02 + z * -1.38888888888741095749e-03) +
+                 z2 * (2.48015872894767294178e-05 + z * -2.75573143513906633035e-07) +
+                 z4 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11);
+    const U sb = (U)(r + (r * z) * ps), cb = (U)((1.0 - 0.5 * z) + z2 * pc);
+    const U swap = (sb ^ cb) & (0 - (q & 1));
+    const V sv = (V)((sb ^ swap) ^ ((q & 2) << 62)), cv = (V)((cb ^ swap) ^ (((q + 1) & 2) << 62));
+    for (std::size_t l = 0; l < kTrigLanes && b * kTrigLanes + l < N; ++l) {
+      out.s[b * kTrigLanes + l] = sv[l];
+      out.c[b * kTrigLanes + l] = cv[l];
+    }
+  }
+  for (std::size_t i = kBlocks * kTrigLanes; i < N; ++i) {
+    const SinCos r = sin_cos(x[i]);
+    out.s[i] = r.s;
+    out.c[i] = r.c;
+  }
+  if (wide)  // large or not finite: the standard library, as sin_cos(double) does
+    for (std::size_t i = 0; i < N; ++i)
+      if (!(std::fabs(x[i]) < 1e5)) {
+        out.s[i] = std::sin(x[i]);
+        out.c[i] = std::cos(x[i]);
+      }
+  return out;
+}
+#else
+inline constexpr std::size_t kTrigLanes = 1;
+template <std::size_t N>
+inline SinCosN<N> sin_cos(const double (&x)[N]) noexcept {
+  SinCosN<N> out;
+  for (std::size_t i = 0; i < N; ++i) {
+    const SinCos r = sin_cos(x[i]);
+    out.s[i] = r.s;
+    out.c[i] = r.c;
+  }
+  return out;
+}
+#endif
+
 // Recomputes the parameter-only terms (Params::d) after any change to a Params member; call it
 // outside the control cycle. The kernels read them instead of recomputing them each cycle.
 void update_params(Params& p) noexcept;

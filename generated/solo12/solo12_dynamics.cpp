@@ -145,18 +145,19 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k120 = -0.17018544780953568;  // from gravity.z, FL_LOWER_LEG.com.y, FL_LOWER_LEG.mass, ...
   constexpr double k121 = 0.0080000000000000002;  // tool.y
   constexpr double k122 = -0.16;  // tool.z
-  const auto [s_HL_HAA, c_HL_HAA] = sin_cos(q[13]);
-  const auto [s_HL_KFE, c_HL_KFE] = sin_cos(q[15]);
-  const auto [s_HL_HFE, c_HL_HFE] = sin_cos(q[14]);
-  const auto [s_FR_HFE, c_FR_HFE] = sin_cos(q[11]);
-  const auto [s_FR_KFE, c_FR_KFE] = sin_cos(q[12]);
-  const auto [s_FR_HAA, c_FR_HAA] = sin_cos(q[10]);
-  const auto [s_FL_HAA, c_FL_HAA] = sin_cos(q[7]);
-  const auto [s_HR_HAA, c_HR_HAA] = sin_cos(q[16]);
-  const auto [s_HR_HFE, c_HR_HFE] = sin_cos(q[17]);
-  const auto [s_HR_KFE, c_HR_KFE] = sin_cos(q[18]);
-  const auto [s_FL_KFE, c_FL_KFE] = sin_cos(q[9]);
-  const auto [s_FL_HFE, c_FL_HFE] = sin_cos(q[8]);
+  const auto sc = sin_cos({q[7], q[8], q[9], q[10], q[11], q[12], q[13], q[14], q[15], q[16], q[17], q[18]});
+  const double s_FL_HAA = sc.s[0], c_FL_HAA = sc.c[0];
+  const double s_FL_HFE = sc.s[1], c_FL_HFE = sc.c[1];
+  const double s_FL_KFE = sc.s[2], c_FL_KFE = sc.c[2];
+  const double s_FR_HAA = sc.s[3], c_FR_HAA = sc.c[3];
+  const double s_FR_HFE = sc.s[4], c_FR_HFE = sc.c[4];
+  const double s_FR_KFE = sc.s[5], c_FR_KFE = sc.c[5];
+  const double s_HL_HAA = sc.s[6], c_HL_HAA = sc.c[6];
+  const double s_HL_HFE = sc.s[7], c_HL_HFE = sc.c[7];
+  const double s_HL_KFE = sc.s[8], c_HL_KFE = sc.c[8];
+  const double s_HR_HAA = sc.s[9], c_HR_HAA = sc.c[9];
+  const double s_HR_HFE = sc.s[10], c_HR_HFE = sc.c[10];
+  const double s_HR_KFE = sc.s[11], c_HR_KFE = sc.c[11];
   const double t0 = k1 + c_HL_KFE*k2;
   const double t1 = k3 + s_HL_KFE*k2;
   const double t2 = -t0*c_HL_HFE + s_HL_HFE*t1;
@@ -1350,18 +1351,19 @@ void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k79 = 0.00054261922131716679;  // HR_LOWER_LEG.Iyy + 0.0104549*HR_LOWER_LEG.mass
   constexpr double k80 = 0.00074886977639115708;  // HR_HAA.origin.x*HR_LOWER_LEG.com.z*HR_LOWER_LEG.mass
   constexpr double k81 = 0.072840826510798456;  // from FL_SHOULDER.com.x, FL_SHOULDER.mass, FL_HAA.origin.x, ...
-  const auto [s_HL_HAA, c_HL_HAA] = sin_cos(q[13]);
-  const auto [s_HL_KFE, c_HL_KFE] = sin_cos(q[15]);
-  const auto [s_HL_HFE, c_HL_HFE] = sin_cos(q[14]);
-  const auto [s_FR_HFE, c_FR_HFE] = sin_cos(q[11]);
-  const auto [s_FR_KFE, c_FR_KFE] = sin_cos(q[12]);
-  const auto [s_FR_HAA, c_FR_HAA] = sin_cos(q[10]);
-  const auto [s_FL_HAA, c_FL_HAA] = sin_cos(q[7]);
-  const auto [s_HR_HAA, c_HR_HAA] = sin_cos(q[16]);
-  const auto [s_HR_HFE, c_HR_HFE] = sin_cos(q[17]);
-  const auto [s_HR_KFE, c_HR_KFE] = sin_cos(q[18]);
-  const auto [s_FL_KFE, c_FL_KFE] = sin_cos(q[9]);
-  const auto [s_FL_HFE, c_FL_HFE] = sin_cos(q[8]);
+  const auto sc = sin_cos({q[7], q[8], q[9], q[10], q[11], q[12], q[13], q[14], q[15], q[16], q[17], q[18]});
+  const double s_FL_HAA = sc.s[0], c_FL_HAA = sc.c[0];
+  const double s_FL_HFE = sc.s[1], c_FL_HFE = sc.c[1];
+  const double s_FL_KFE = sc.s[2], c_FL_KFE = sc.c[2];
+  const double s_FR_HAA = sc.s[3], c_FR_HAA = sc.c[3];
+  const double s_FR_HFE = sc.s[4], c_FR_HFE = sc.c[4];
+  const double s_FR_KFE = sc.s[5], c_FR_KFE = sc.c[5];
+  const double s_HL_HAA = sc.s[6], c_HL_HAA = sc.c[6];
+  const double s_HL_HFE = sc.s[7], c_HL_HFE = sc.c[7];
+  const double s_HL_KFE = sc.s[8], c_HL_KFE = sc.c[8];
+  const double s_HR_HAA = sc.s[9], c_HR_HAA = sc.c[9];
+  const double s_HR_HFE = sc.s[10], c_HR_HFE = sc.c[10];
+  const double s_HR_KFE = sc.s[11], c_HR_KFE = sc.c[11];
   const double t0 = k1 + c_HL_KFE*k2;
   const double t1 = k3 + s_HL_KFE*k2;
   const double t2 = -t0*c_HL_HFE + s_HL_HFE*t1;
@@ -2004,18 +2006,19 @@ void gravity(const double* q, double* G) noexcept {
   constexpr double k15 = 0.17018544780953571;  // from gravity.z, FR_UPPER_LEG.com.y, FR_UPPER_LEG.mass, ...
   constexpr double k16 = -0.17018544780953568;  // from gravity.z, HL_LOWER_LEG.com.y, HL_LOWER_LEG.mass, ...
   constexpr double k17 = 0.017712786984149999;  // from HL_UPPER_LEG.com.z, HL_UPPER_LEG.mass, HL_KFE.origin.z
-  const auto [s_FL_HFE, c_FL_HFE] = sin_cos(q[8]);
-  const auto [s_FL_KFE, c_FL_KFE] = sin_cos(q[9]);
-  const auto [s_FL_HAA, c_FL_HAA] = sin_cos(q[7]);
-  const auto [s_FR_HAA, c_FR_HAA] = sin_cos(q[10]);
-  const auto [s_FR_KFE, c_FR_KFE] = sin_cos(q[12]);
-  const auto [s_FR_HFE, c_FR_HFE] = sin_cos(q[11]);
-  const auto [s_HL_HAA, c_HL_HAA] = sin_cos(q[13]);
-  const auto [s_HL_HFE, c_HL_HFE] = sin_cos(q[14]);
-  const auto [s_HL_KFE, c_HL_KFE] = sin_cos(q[15]);
-  const auto [s_HR_HFE, c_HR_HFE] = sin_cos(q[17]);
-  const auto [s_HR_HAA, c_HR_HAA] = sin_cos(q[16]);
-  const auto [s_HR_KFE, c_HR_KFE] = sin_cos(q[18]);
+  const auto sc = sin_cos({q[7], q[8], q[9], q[10], q[11], q[12], q[13], q[14], q[15], q[16], q[17], q[18]});
+  const double s_FL_HAA = sc.s[0], c_FL_HAA = sc.c[0];
+  const double s_FL_HFE = sc.s[1], c_FL_HFE = sc.c[1];
+  const double s_FL_KFE = sc.s[2], c_FL_KFE = sc.c[2];
+  const double s_FR_HAA = sc.s[3], c_FR_HAA = sc.c[3];
+  const double s_FR_HFE = sc.s[4], c_FR_HFE = sc.c[4];
+  const double s_FR_KFE = sc.s[5], c_FR_KFE = sc.c[5];
+  const double s_HL_HAA = sc.s[6], c_HL_HAA = sc.c[6];
+  const double s_HL_HFE = sc.s[7], c_HL_HFE = sc.c[7];
+  const double s_HL_KFE = sc.s[8], c_HL_KFE = sc.c[8];
+  const double s_HR_HAA = sc.s[9], c_HR_HAA = sc.c[9];
+  const double s_HR_HFE = sc.s[10], c_HR_HFE = sc.c[10];
+  const double s_HR_KFE = sc.s[11], c_HR_KFE = sc.c[11];
   const double t0 = q[5]*q[3] - q[6]*q[4];
   const double t1 = q[6]*q[3] + q[5]*q[4];
   const double t2 = -1.0 + (q[4]*q[4] + q[3]*q[3])*2.0;
@@ -2198,18 +2201,19 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k96 = 0.00061572026835860806;  // FR_KFE.origin.z*FR_LOWER_LEG.com.z*FR_LOWER_LEG.mass*2*0.5
   constexpr double k97 = 0.00061572026835860806;  // HL_KFE.origin.z*HL_LOWER_LEG.com.z*HL_LOWER_LEG.mass*2*0.5
   constexpr double k98 = 0.00061572026835860806;  // HR_KFE.origin.z*HR_LOWER_LEG.com.z*HR_LOWER_LEG.mass*2*0.5
-  const auto [s_HL_HAA, c_HL_HAA] = sin_cos(q[13]);
-  const auto [s_HL_KFE, c_HL_KFE] = sin_cos(q[15]);
-  const auto [s_HL_HFE, c_HL_HFE] = sin_cos(q[14]);
-  const auto [s_FR_HAA, c_FR_HAA] = sin_cos(q[10]);
-  const auto [s_FR_HFE, c_FR_HFE] = sin_cos(q[11]);
-  const auto [s_FR_KFE, c_FR_KFE] = sin_cos(q[12]);
-  const auto [s_HR_HFE, c_HR_HFE] = sin_cos(q[17]);
-  const auto [s_HR_KFE, c_HR_KFE] = sin_cos(q[18]);
-  const auto [s_HR_HAA, c_HR_HAA] = sin_cos(q[16]);
-  const auto [s_FL_KFE, c_FL_KFE] = sin_cos(q[9]);
-  const auto [s_FL_HFE, c_FL_HFE] = sin_cos(q[8]);
-  const auto [s_FL_HAA, c_FL_HAA] = sin_cos(q[7]);
+  const auto sc = sin_cos({q[7], q[8], q[9], q[10], q[11], q[12], q[13], q[14], q[15], q[16], q[17], q[18]});
+  const double s_FL_HAA = sc.s[0], c_FL_HAA = sc.c[0];
+  const double s_FL_HFE = sc.s[1], c_FL_HFE = sc.c[1];
+  const double s_FL_KFE = sc.s[2], c_FL_KFE = sc.c[2];
+  const double s_FR_HAA = sc.s[3], c_FR_HAA = sc.c[3];
+  const double s_FR_HFE = sc.s[4], c_FR_HFE = sc.c[4];
+  const double s_FR_KFE = sc.s[5], c_FR_KFE = sc.c[5];
+  const double s_HL_HAA = sc.s[6], c_HL_HAA = sc.c[6];
+  const double s_HL_HFE = sc.s[7], c_HL_HFE = sc.c[7];
+  const double s_HL_KFE = sc.s[8], c_HL_KFE = sc.c[8];
+  const double s_HR_HAA = sc.s[9], c_HR_HAA = sc.c[9];
+  const double s_HR_HFE = sc.s[10], c_HR_HFE = sc.c[10];
+  const double s_HR_KFE = sc.s[11], c_HR_KFE = sc.c[11];
   const double t0 = c_HL_KFE*k2;
   const double t1 = k1 + t0;
   const double t2 = t1*c_HL_HFE;

@@ -131,18 +131,19 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   constexpr double k116 = -0.00037588290370216282;  // from e, HL_LOWER_LEG.mass, HL_LOWER_LEG.Izz
   constexpr double k117 = 0.015630744706250005;  // from FL_SHOULDER.com.x, FL_SHOULDER.mass, FL_HAA.origin.x
   constexpr double k118 = -2.5000027899999999;  // from FL_LOWER_LEG.mass, FR_LOWER_LEG.mass, HL_LOWER_LEG.mass
-  const auto [s_FR_KFE, c_FR_KFE] = sin_cos(q[12]);
-  const auto [s_FR_HFE, c_FR_HFE] = sin_cos(q[11]);
-  const auto [s_FL_KFE, c_FL_KFE] = sin_cos(q[9]);
-  const auto [s_FL_HFE, c_FL_HFE] = sin_cos(q[8]);
-  const auto [s_HL_KFE, c_HL_KFE] = sin_cos(q[15]);
-  const auto [s_HL_HFE, c_HL_HFE] = sin_cos(q[14]);
-  const auto [s_HR_KFE, c_HR_KFE] = sin_cos(q[18]);
-  const auto [s_HR_HFE, c_HR_HFE] = sin_cos(q[17]);
-  const auto [s_FR_HAA, c_FR_HAA] = sin_cos(q[10]);
-  const auto [s_FL_HAA, c_FL_HAA] = sin_cos(q[7]);
-  const auto [s_HL_HAA, c_HL_HAA] = sin_cos(q[13]);
-  const auto [s_HR_HAA, c_HR_HAA] = sin_cos(q[16]);
+  const auto sc = sin_cos({q[7], q[8], q[9], q[10], q[11], q[12], q[13], q[14], q[15], q[16], q[17], q[18]});
+  const double s_FL_HAA = sc.s[0], c_FL_HAA = sc.c[0];
+  const double s_FL_HFE = sc.s[1], c_FL_HFE = sc.c[1];
+  const double s_FL_KFE = sc.s[2], c_FL_KFE = sc.c[2];
+  const double s_FR_HAA = sc.s[3], c_FR_HAA = sc.c[3];
+  const double s_FR_HFE = sc.s[4], c_FR_HFE = sc.c[4];
+  const double s_FR_KFE = sc.s[5], c_FR_KFE = sc.c[5];
+  const double s_HL_HAA = sc.s[6], c_HL_HAA = sc.c[6];
+  const double s_HL_HFE = sc.s[7], c_HL_HFE = sc.c[7];
+  const double s_HL_KFE = sc.s[8], c_HL_KFE = sc.c[8];
+  const double s_HR_HAA = sc.s[9], c_HR_HAA = sc.c[9];
+  const double s_HR_HFE = sc.s[10], c_HR_HFE = sc.c[10];
+  const double s_HR_KFE = sc.s[11], c_HR_KFE = sc.c[11];
   const double t0 = c_FR_KFE*k1;
   const double t1 = k0 + t0;
   const double t2 = k2*c_FR_KFE + k3;
@@ -1234,18 +1235,19 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   constexpr double k180 = 0.028000000000000001;  // -HR_HFE.origin.y - HR_HFE.origin.y
   constexpr double k181 = -0.0010822284426343334;  // from HR_LOWER_LEG.Iyy, HR_LOWER_LEG.mass, FL_LOWER_LEG.mass, ...
   constexpr double k182 = 0.0012314405367172161;  // from HR_KFE.origin.z, FL_LOWER_LEG.com.z, FL_LOWER_LEG.mass
-  const auto [s_FR_KFE, c_FR_KFE] = sin_cos(q[12]);
-  const auto [s_FR_HFE, c_FR_HFE] = sin_cos(q[11]);
-  const auto [s_HL_KFE, c_HL_KFE] = sin_cos(q[15]);
-  const auto [s_HL_HAA, c_HL_HAA] = sin_cos(q[13]);
-  const auto [s_HL_HFE, c_HL_HFE] = sin_cos(q[14]);
-  const auto [s_FR_HAA, c_FR_HAA] = sin_cos(q[10]);
-  const auto [s_FL_HFE, c_FL_HFE] = sin_cos(q[8]);
-  const auto [s_FL_KFE, c_FL_KFE] = sin_cos(q[9]);
-  const auto [s_FL_HAA, c_FL_HAA] = sin_cos(q[7]);
-  const auto [s_HR_HFE, c_HR_HFE] = sin_cos(q[17]);
-  const auto [s_HR_KFE, c_HR_KFE] = sin_cos(q[18]);
-  const auto [s_HR_HAA, c_HR_HAA] = sin_cos(q[16]);
+  const auto sc = sin_cos({q[7], q[8], q[9], q[10], q[11], q[12], q[13], q[14], q[15], q[16], q[17], q[18]});
+  const double s_FL_HAA = sc.s[0], c_FL_HAA = sc.c[0];
+  const double s_FL_HFE = sc.s[1], c_FL_HFE = sc.c[1];
+  const double s_FL_KFE = sc.s[2], c_FL_KFE = sc.c[2];
+  const double s_FR_HAA = sc.s[3], c_FR_HAA = sc.c[3];
+  const double s_FR_HFE = sc.s[4], c_FR_HFE = sc.c[4];
+  const double s_FR_KFE = sc.s[5], c_FR_KFE = sc.c[5];
+  const double s_HL_HAA = sc.s[6], c_HL_HAA = sc.c[6];
+  const double s_HL_HFE = sc.s[7], c_HL_HFE = sc.c[7];
+  const double s_HL_KFE = sc.s[8], c_HL_KFE = sc.c[8];
+  const double s_HR_HAA = sc.s[9], c_HR_HAA = sc.c[9];
+  const double s_HR_HFE = sc.s[10], c_HR_HFE = sc.c[10];
+  const double s_HR_KFE = sc.s[11], c_HR_KFE = sc.c[11];
   const double t0 = c_FR_KFE*k1;
   const double t1 = k0 + t0;
   const double t2 = k2*c_FR_KFE + k3;

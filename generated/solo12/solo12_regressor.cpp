@@ -33,18 +33,19 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   constexpr double k19 = -0.014;  // HR_HFE.origin.y
   constexpr double k20 = -0.16;  // HR_KFE.origin.z
   constexpr double k21 = -0.037449999999999997;  // HR_KFE.origin.y
-  const auto [s_FL_HAA, c_FL_HAA] = sin_cos(q[7]);
-  const auto [s_FL_HFE, c_FL_HFE] = sin_cos(q[8]);
-  const auto [s_FL_KFE, c_FL_KFE] = sin_cos(q[9]);
-  const auto [s_FR_HAA, c_FR_HAA] = sin_cos(q[10]);
-  const auto [s_FR_HFE, c_FR_HFE] = sin_cos(q[11]);
-  const auto [s_FR_KFE, c_FR_KFE] = sin_cos(q[12]);
-  const auto [s_HL_HAA, c_HL_HAA] = sin_cos(q[13]);
-  const auto [s_HL_HFE, c_HL_HFE] = sin_cos(q[14]);
-  const auto [s_HL_KFE, c_HL_KFE] = sin_cos(q[15]);
-  const auto [s_HR_HAA, c_HR_HAA] = sin_cos(q[16]);
-  const auto [s_HR_HFE, c_HR_HFE] = sin_cos(q[17]);
-  const auto [s_HR_KFE, c_HR_KFE] = sin_cos(q[18]);
+  const auto sc = sin_cos({q[7], q[8], q[9], q[10], q[11], q[12], q[13], q[14], q[15], q[16], q[17], q[18]});
+  const double s_FL_HAA = sc.s[0], c_FL_HAA = sc.c[0];
+  const double s_FL_HFE = sc.s[1], c_FL_HFE = sc.c[1];
+  const double s_FL_KFE = sc.s[2], c_FL_KFE = sc.c[2];
+  const double s_FR_HAA = sc.s[3], c_FR_HAA = sc.c[3];
+  const double s_FR_HFE = sc.s[4], c_FR_HFE = sc.c[4];
+  const double s_FR_KFE = sc.s[5], c_FR_KFE = sc.c[5];
+  const double s_HL_HAA = sc.s[6], c_HL_HAA = sc.c[6];
+  const double s_HL_HFE = sc.s[7], c_HL_HFE = sc.c[7];
+  const double s_HL_KFE = sc.s[8], c_HL_KFE = sc.c[8];
+  const double s_HR_HAA = sc.s[9], c_HR_HAA = sc.c[9];
+  const double s_HR_HFE = sc.s[10], c_HR_HFE = sc.c[10];
+  const double s_HR_KFE = sc.s[11], c_HR_KFE = sc.c[11];
   const double t0 = qd[4]*qd[4];
   const double t1 = qd[5]*qd[5];
   const double t2 = qd[4]*qd[3];
@@ -2712,18 +2713,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   constexpr double k19 = -0.014;  // HR_HFE.origin.y
   constexpr double k20 = -0.16;  // HR_KFE.origin.z
   constexpr double k21 = -0.037449999999999997;  // HR_KFE.origin.y
-  const auto [s_FL_HAA, c_FL_HAA] = sin_cos(q[7]);
-  const auto [s_FL_HFE, c_FL_HFE] = sin_cos(q[8]);
-  const auto [s_FL_KFE, c_FL_KFE] = sin_cos(q[9]);
-  const auto [s_FR_HAA, c_FR_HAA] = sin_cos(q[10]);
-  const auto [s_FR_HFE, c_FR_HFE] = sin_cos(q[11]);
-  const auto [s_FR_KFE, c_FR_KFE] = sin_cos(q[12]);
-  const auto [s_HL_HAA, c_HL_HAA] = sin_cos(q[13]);
-  const auto [s_HL_HFE, c_HL_HFE] = sin_cos(q[14]);
-  const auto [s_HL_KFE, c_HL_KFE] = sin_cos(q[15]);
-  const auto [s_HR_HAA, c_HR_HAA] = sin_cos(q[16]);
-  const auto [s_HR_HFE, c_HR_HFE] = sin_cos(q[17]);
-  const auto [s_HR_KFE, c_HR_KFE] = sin_cos(q[18]);
+  const auto sc = sin_cos({q[7], q[8], q[9], q[10], q[11], q[12], q[13], q[14], q[15], q[16], q[17], q[18]});
+  const double s_FL_HAA = sc.s[0], c_FL_HAA = sc.c[0];
+  const double s_FL_HFE = sc.s[1], c_FL_HFE = sc.c[1];
+  const double s_FL_KFE = sc.s[2], c_FL_KFE = sc.c[2];
+  const double s_FR_HAA = sc.s[3], c_FR_HAA = sc.c[3];
+  const double s_FR_HFE = sc.s[4], c_FR_HFE = sc.c[4];
+  const double s_FR_KFE = sc.s[5], c_FR_KFE = sc.c[5];
+  const double s_HL_HAA = sc.s[6], c_HL_HAA = sc.c[6];
+  const double s_HL_HFE = sc.s[7], c_HL_HFE = sc.c[7];
+  const double s_HL_KFE = sc.s[8], c_HL_KFE = sc.c[8];
+  const double s_HR_HAA = sc.s[9], c_HR_HAA = sc.c[9];
+  const double s_HR_HFE = sc.s[10], c_HR_HFE = sc.c[10];
+  const double s_HR_KFE = sc.s[11], c_HR_KFE = sc.c[11];
   const double t0 = qd[5] - qd_r[5];
   const double t1 = t0*t0;
   const double t2 = qd[4] - qd_r[4];

@@ -53,18 +53,19 @@ void transforms(const double* q, double* T) noexcept {
   constexpr double k41 = 0.059449999999999996;  // HL_FOOT.y + HL_HFE.origin.y + HL_KFE.origin.y
   constexpr double k42 = -0.16;  // HR_FOOT.z
   constexpr double k43 = -0.059449999999999996;  // HR_KFE.origin.y + HR_HFE.origin.y + HR_FOOT.y
-  const auto [s_FL_HAA, c_FL_HAA] = sin_cos(q[7]);
-  const auto [s_FL_HFE, c_FL_HFE] = sin_cos(q[8]);
-  const auto [s_FL_KFE, c_FL_KFE] = sin_cos(q[9]);
-  const auto [s_FR_HAA, c_FR_HAA] = sin_cos(q[10]);
-  const auto [s_FR_HFE, c_FR_HFE] = sin_cos(q[11]);
-  const auto [s_FR_KFE, c_FR_KFE] = sin_cos(q[12]);
-  const auto [s_HL_HAA, c_HL_HAA] = sin_cos(q[13]);
-  const auto [s_HL_HFE, c_HL_HFE] = sin_cos(q[14]);
-  const auto [s_HL_KFE, c_HL_KFE] = sin_cos(q[15]);
-  const auto [s_HR_HAA, c_HR_HAA] = sin_cos(q[16]);
-  const auto [s_HR_HFE, c_HR_HFE] = sin_cos(q[17]);
-  const auto [s_HR_KFE, c_HR_KFE] = sin_cos(q[18]);
+  const auto sc = sin_cos({q[7], q[8], q[9], q[10], q[11], q[12], q[13], q[14], q[15], q[16], q[17], q[18]});
+  const double s_FL_HAA = sc.s[0], c_FL_HAA = sc.c[0];
+  const double s_FL_HFE = sc.s[1], c_FL_HFE = sc.c[1];
+  const double s_FL_KFE = sc.s[2], c_FL_KFE = sc.c[2];
+  const double s_FR_HAA = sc.s[3], c_FR_HAA = sc.c[3];
+  const double s_FR_HFE = sc.s[4], c_FR_HFE = sc.c[4];
+  const double s_FR_KFE = sc.s[5], c_FR_KFE = sc.c[5];
+  const double s_HL_HAA = sc.s[6], c_HL_HAA = sc.c[6];
+  const double s_HL_HFE = sc.s[7], c_HL_HFE = sc.c[7];
+  const double s_HL_KFE = sc.s[8], c_HL_KFE = sc.c[8];
+  const double s_HR_HAA = sc.s[9], c_HR_HAA = sc.c[9];
+  const double s_HR_HFE = sc.s[10], c_HR_HFE = sc.c[10];
+  const double s_HR_KFE = sc.s[11], c_HR_KFE = sc.c[11];
   const double t0 = q[5]*q[5]*2.0;
   const double t1 = -1.0 + q[4]*q[4]*2.0;
   const double t2 = t0 + t1;

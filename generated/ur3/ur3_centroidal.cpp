@@ -18,11 +18,12 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   constexpr double k6 = 0.11365573677331363;  // 1/(from wrist_3.mass, wrist_2.mass, wrist_1.mass, forearm.mass, ...)
   constexpr double k7 = 1.2968921500000001;  // from shoulder.com.y, d1, shoulder.mass, wrist_3.mass, ...
   constexpr double k8 = 0.0027511393987611527;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, ...
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[0]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4]});
+  const double s_shoulder_pan = sc.s[0], c_shoulder_pan = sc.c[0];
+  const double s_shoulder_lift = sc.s[1], c_shoulder_lift = sc.c[1];
+  const double s_elbow = sc.s[2], c_elbow = sc.c[2];
+  const double s_wrist_1 = sc.s[3], c_wrist_1 = sc.c[3];
+  const double s_wrist_2 = sc.s[4], c_wrist_2 = sc.c[4];
   const double t0 = k0*c_wrist_1*s_wrist_2 + k1*s_wrist_1 + k2;
   const double t1 = s_wrist_2*k3;
   const double t2 = s_wrist_1*t1 + k1*c_wrist_1;
@@ -122,11 +123,12 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   constexpr double k41 = 0.0134;  // wrist_3.Izz*2
   constexpr double k42 = 0.016161100420000019;  // from wrist_2.Izz, wrist_2.mass, wrist_3.mass, wrist_3.Iyy
   constexpr double k43 = -0.22731147354662726;  // from wrist_3.mass, wrist_2.mass, wrist_1.mass, forearm.mass
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[0]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4]});
+  const double s_shoulder_pan = sc.s[0], c_shoulder_pan = sc.c[0];
+  const double s_shoulder_lift = sc.s[1], c_shoulder_lift = sc.c[1];
+  const double s_elbow = sc.s[2], c_elbow = sc.c[2];
+  const double s_wrist_1 = sc.s[3], c_wrist_1 = sc.c[3];
+  const double s_wrist_2 = sc.s[4], c_wrist_2 = sc.c[4];
   const double t0 = k0 + c_wrist_2*k1;
   const double t1 = k2*c_wrist_1*s_wrist_2;
   const double t2 = k3*s_wrist_1;

@@ -69,12 +69,13 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k_d6 = 0.081900000000000001;  // d6
   constexpr double k_d5 = 0.085349999999999995;  // d5
   constexpr double k49 = -1.2132016000000001;  // from a2, wrist_3.mass, wrist_2.mass, wrist_1.mass, ...
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[5]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[0]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4], q[5]});
+  const double s_shoulder_pan = sc.s[0], c_shoulder_pan = sc.c[0];
+  const double s_shoulder_lift = sc.s[1], c_shoulder_lift = sc.c[1];
+  const double s_elbow = sc.s[2], c_elbow = sc.c[2];
+  const double s_wrist_1 = sc.s[3], c_wrist_1 = sc.c[3];
+  const double s_wrist_2 = sc.s[4], c_wrist_2 = sc.c[4];
+  const double s_wrist_3 = sc.s[5], c_wrist_3 = sc.c[5];
   const double t0 = k1*c_wrist_2;
   const double t1 = k0 + t0;
   const double t2 = k2*s_wrist_2;
@@ -366,10 +367,11 @@ void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k25 = 1.792938307105;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, forearm.mass, ...
   constexpr double k26 = 0.57937077334499998;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, forearm.mass, ...
   constexpr double k27 = 0.245552507585;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, wrist_2.Izz, ...
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4]});
+  const double s_shoulder_lift = sc.s[0], c_shoulder_lift = sc.c[0];
+  const double s_elbow = sc.s[1], c_elbow = sc.c[1];
+  const double s_wrist_1 = sc.s[2], c_wrist_1 = sc.c[2];
+  const double s_wrist_2 = sc.s[3], c_wrist_2 = sc.c[3];
   const double t0 = k1*c_wrist_2;
   const double t1 = k0 + t0;
   const double t2 = k2*s_wrist_2;
@@ -491,10 +493,11 @@ void gravity(const double* q, double* G) noexcept {
   constexpr double k3 = 0.099693100000000007;  // from wrist_1.com.z, wrist_1.mass, d5, wrist_3.mass, ...
   constexpr double k4 = 11.901507696000001;  // from gravity.z, a2, wrist_3.mass, wrist_2.mass, wrist_1.mass
   constexpr double k5 = -0.64748680000000003;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass, ...
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4]});
+  const double s_shoulder_lift = sc.s[0], c_shoulder_lift = sc.c[0];
+  const double s_elbow = sc.s[1], c_elbow = sc.c[1];
+  const double s_wrist_1 = sc.s[2], c_wrist_1 = sc.c[2];
+  const double s_wrist_2 = sc.s[3], c_wrist_2 = sc.c[3];
   const double t0 = (c_shoulder_lift*s_elbow + s_shoulder_lift*c_elbow)*k0;
   const double t1 = c_shoulder_lift*c_elbow*k0 - s_shoulder_lift*s_elbow*k0;
   const double t2 = c_wrist_1*t0 + s_wrist_1*t1;
@@ -553,10 +556,11 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k31 = -0.2132;  // (a3 + a3)*0.5
   constexpr double k32 = -0.2132;  // a3*2*0.5
   constexpr double k33 = -0.0013805502100000091;  // from wrist_3.Izz, wrist_2.Izz, wrist_2.mass, wrist_3.mass
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4]});
+  const double s_shoulder_lift = sc.s[0], c_shoulder_lift = sc.c[0];
+  const double s_elbow = sc.s[1], c_elbow = sc.c[1];
+  const double s_wrist_1 = sc.s[2], c_wrist_1 = sc.c[2];
+  const double s_wrist_2 = sc.s[3], c_wrist_2 = sc.c[3];
   const double t0 = s_wrist_1*s_wrist_2;
   const double t1 = t0*k0 + k1*c_wrist_1;
   const double t2 = t1*k2;

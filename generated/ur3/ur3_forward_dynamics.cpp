@@ -55,11 +55,12 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   constexpr double k40 = 0.10661682782000001;  // from a2, forearm.com.z, forearm.mass, d4, wrist_1.mass
   constexpr double k41 = -0.011200519785000002;  // from wrist_1.com.z, d4, wrist_1.mass, d5, wrist_3.mass
   constexpr double k42 = 0.64748680000000003;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[5]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5]});
+  const double s_shoulder_lift = sc.s[0], c_shoulder_lift = sc.c[0];
+  const double s_elbow = sc.s[1], c_elbow = sc.c[1];
+  const double s_wrist_1 = sc.s[2], c_wrist_1 = sc.c[2];
+  const double s_wrist_2 = sc.s[3], c_wrist_2 = sc.c[3];
+  const double s_wrist_3 = sc.s[4], c_wrist_3 = sc.c[4];
   const double t0 = k1*c_wrist_2;
   const double t1 = k0 + t0;
   const double t2 = k2*s_wrist_2;
@@ -322,11 +323,12 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   constexpr double k57 = 0.20750000000000002;  // from forearm.Ixx, forearm.mass, wrist_3.mass, wrist_2.mass, ...
   constexpr double k58 = -0.12090000000000001;  // from wrist_2.mass, wrist_3.mass, wrist_3.Iyy, wrist_2.Iyy, ...
   constexpr double k59 = -0.13036110042000001;  // from wrist_2.mass, wrist_3.mass, wrist_3.Iyy, wrist_2.Iyy, ...
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[5]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5]});
+  const double s_shoulder_lift = sc.s[0], c_shoulder_lift = sc.c[0];
+  const double s_elbow = sc.s[1], c_elbow = sc.c[1];
+  const double s_wrist_1 = sc.s[2], c_wrist_1 = sc.c[2];
+  const double s_wrist_2 = sc.s[3], c_wrist_2 = sc.c[3];
+  const double s_wrist_3 = sc.s[4], c_wrist_3 = sc.c[4];
   const double t0 = s_wrist_1*k1;
   const double t1 = t0*s_wrist_2 + k2*c_wrist_1;
   const double t2 = t1*k_a3;

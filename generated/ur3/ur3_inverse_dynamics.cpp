@@ -46,11 +46,12 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   constexpr double k30 = 0.245552507585;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, wrist_2.Izz, ...
   constexpr double k31 = 0.33381826576000001;  // from forearm.mass, wrist_3.mass, wrist_2.mass, wrist_1.mass, ...
   constexpr double k32 = -0.011200519785000002;  // from wrist_1.com.z, d4, wrist_1.mass, d5, wrist_3.mass
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[5]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5]});
+  const double s_shoulder_lift = sc.s[0], c_shoulder_lift = sc.c[0];
+  const double s_elbow = sc.s[1], c_elbow = sc.c[1];
+  const double s_wrist_1 = sc.s[2], c_wrist_1 = sc.c[2];
+  const double s_wrist_2 = sc.s[3], c_wrist_2 = sc.c[3];
+  const double s_wrist_3 = sc.s[4], c_wrist_3 = sc.c[4];
   const double t0 = (s_shoulder_lift*s_elbow - c_shoulder_lift*c_elbow)*qd[0];
   const double t1 = c_wrist_1*t0;
   const double t2 = (c_shoulder_lift*s_elbow + s_shoulder_lift*c_elbow)*qd[0];
@@ -211,11 +212,12 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   constexpr double k50 = -0.0054390657300000004;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, d4
   constexpr double k51 = -0.13036110042000001;  // from wrist_2.mass, wrist_3.mass, wrist_3.Iyy, wrist_2.Iyy, ...
   constexpr double k52 = 0.051978537660000004;  // from a3, d4, wrist_1.mass, wrist_3.mass, wrist_2.mass
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[5]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5]});
+  const double s_shoulder_lift = sc.s[0], c_shoulder_lift = sc.c[0];
+  const double s_elbow = sc.s[1], c_elbow = sc.c[1];
+  const double s_wrist_1 = sc.s[2], c_wrist_1 = sc.c[2];
+  const double s_wrist_2 = sc.s[3], c_wrist_2 = sc.c[3];
+  const double s_wrist_3 = sc.s[4], c_wrist_3 = sc.c[4];
   const double t0 = qd[1] + qd[2] + qd[3];
   const double t1 = t0*c_wrist_2;
   const double t2 = c_shoulder_lift*qd[0];

@@ -14,11 +14,12 @@ void jacobian(const double* q, double* J) noexcept {
   constexpr double k_d6 = 0.081900000000000001;  // d6
   constexpr double k_d4 = 0.11235000000000001;  // d4
   constexpr double k_a2 = -0.24360000000000001;  // a2
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[0]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4]});
+  const double s_shoulder_pan = sc.s[0], c_shoulder_pan = sc.c[0];
+  const double s_shoulder_lift = sc.s[1], c_shoulder_lift = sc.c[1];
+  const double s_elbow = sc.s[2], c_elbow = sc.c[2];
+  const double s_wrist_1 = sc.s[3], c_wrist_1 = sc.c[3];
+  const double s_wrist_2 = sc.s[4], c_wrist_2 = sc.c[4];
   const double t0 = s_shoulder_lift*s_elbow;
   const double t1 = c_shoulder_lift*c_elbow;
   const double t2 = t0 - t1;
@@ -94,12 +95,13 @@ void jacobian_tool(const double* q, double* J) noexcept {
   constexpr double k_d6 = 0.081900000000000001;  // d6
   constexpr double k_d4 = 0.11235000000000001;  // d4
   constexpr double k_a2 = -0.24360000000000001;  // a2
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[0]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[5]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4], q[5]});
+  const double s_shoulder_pan = sc.s[0], c_shoulder_pan = sc.c[0];
+  const double s_shoulder_lift = sc.s[1], c_shoulder_lift = sc.c[1];
+  const double s_elbow = sc.s[2], c_elbow = sc.c[2];
+  const double s_wrist_1 = sc.s[3], c_wrist_1 = sc.c[3];
+  const double s_wrist_2 = sc.s[4], c_wrist_2 = sc.c[4];
+  const double s_wrist_3 = sc.s[5], c_wrist_3 = sc.c[5];
   const double t0 = s_shoulder_lift*s_elbow;
   const double t1 = c_shoulder_lift*c_elbow;
   const double t2 = t0 - t1;
@@ -202,11 +204,12 @@ void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k_d4 = 0.11235000000000001;  // d4
   constexpr double k_d5 = 0.085349999999999995;  // d5
   constexpr double k_d6 = 0.081900000000000001;  // d6
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[0]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4]});
+  const double s_shoulder_pan = sc.s[0], c_shoulder_pan = sc.c[0];
+  const double s_shoulder_lift = sc.s[1], c_shoulder_lift = sc.c[1];
+  const double s_elbow = sc.s[2], c_elbow = sc.c[2];
+  const double s_wrist_1 = sc.s[3], c_wrist_1 = sc.c[3];
+  const double s_wrist_2 = sc.s[4], c_wrist_2 = sc.c[4];
   const double t0 = c_shoulder_lift*k_a2;
   const double t1 = s_shoulder_lift*k_a2;
   const double t2 = c_shoulder_pan*t0;
@@ -537,12 +540,13 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   constexpr double k_d4 = 0.11235000000000001;  // d4
   constexpr double k_d5 = 0.085349999999999995;  // d5
   constexpr double k_d6 = 0.081900000000000001;  // d6
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[0]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[5]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4], q[5]});
+  const double s_shoulder_pan = sc.s[0], c_shoulder_pan = sc.c[0];
+  const double s_shoulder_lift = sc.s[1], c_shoulder_lift = sc.c[1];
+  const double s_elbow = sc.s[2], c_elbow = sc.c[2];
+  const double s_wrist_1 = sc.s[3], c_wrist_1 = sc.c[3];
+  const double s_wrist_2 = sc.s[4], c_wrist_2 = sc.c[4];
+  const double s_wrist_3 = sc.s[5], c_wrist_3 = sc.c[5];
   const double t0 = c_shoulder_lift*s_shoulder_pan;
   const double t1 = c_shoulder_lift*k_a2;
   const double t2 = c_shoulder_pan*t1;
@@ -937,11 +941,12 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   constexpr double k_d6 = 0.081900000000000001;  // d6
   constexpr double k_a3 = -0.2132;  // a3
   constexpr double k_d5 = 0.085349999999999995;  // d5
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[0]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4]});
+  const double s_shoulder_pan = sc.s[0], c_shoulder_pan = sc.c[0];
+  const double s_shoulder_lift = sc.s[1], c_shoulder_lift = sc.c[1];
+  const double s_elbow = sc.s[2], c_elbow = sc.c[2];
+  const double s_wrist_1 = sc.s[3], c_wrist_1 = sc.c[3];
+  const double s_wrist_2 = sc.s[4], c_wrist_2 = sc.c[4];
   const double t0 = -k_a2*c_shoulder_lift;
   const double t1 = c_shoulder_pan*qd[0];
   const double t2 = s_shoulder_pan*qd[0];
@@ -1088,11 +1093,12 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   constexpr double k_d4 = 0.11235000000000001;  // d4
   constexpr double k_d5 = 0.085349999999999995;  // d5
   constexpr double k_d6 = 0.081900000000000001;  // d6
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[0]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4]});
+  const double s_shoulder_pan = sc.s[0], c_shoulder_pan = sc.c[0];
+  const double s_shoulder_lift = sc.s[1], c_shoulder_lift = sc.c[1];
+  const double s_elbow = sc.s[2], c_elbow = sc.c[2];
+  const double s_wrist_1 = sc.s[3], c_wrist_1 = sc.c[3];
+  const double s_wrist_2 = sc.s[4], c_wrist_2 = sc.c[4];
   const double t0 = -k_a2*c_shoulder_lift;
   const double t1 = c_shoulder_pan*qd[0];
   const double t2 = qd[1]*s_shoulder_lift;

@@ -20,11 +20,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   constexpr double k6 = -9.8100000000000005;  // gravity.z
   constexpr double k7 = 0.17069999999999999;  // 2*d5
   constexpr double k_d6 = 0.081900000000000001;  // d6
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[5]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5]});
+  const double s_shoulder_lift = sc.s[0], c_shoulder_lift = sc.c[0];
+  const double s_elbow = sc.s[1], c_elbow = sc.c[1];
+  const double s_wrist_1 = sc.s[2], c_wrist_1 = sc.c[2];
+  const double s_wrist_2 = sc.s[3], c_wrist_2 = sc.c[3];
+  const double s_wrist_3 = sc.s[4], c_wrist_3 = sc.c[4];
   const double t0 = s_shoulder_lift*qd[0];
   const double t1 = qd[1]*t0;
   const double t2 = c_shoulder_lift*t1;
@@ -648,11 +649,12 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   constexpr double k_d5 = 0.085349999999999995;  // d5
   constexpr double k10 = 0.17069999999999999;  // 2*d5
   constexpr double k_d6 = 0.081900000000000001;  // d6
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[5]);
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5]});
+  const double s_shoulder_lift = sc.s[0], c_shoulder_lift = sc.c[0];
+  const double s_elbow = sc.s[1], c_elbow = sc.c[1];
+  const double s_wrist_1 = sc.s[2], c_wrist_1 = sc.c[2];
+  const double s_wrist_2 = sc.s[3], c_wrist_2 = sc.c[3];
+  const double s_wrist_3 = sc.s[4], c_wrist_3 = sc.c[4];
   const double t0 = qd[1] + qd_r[1];
   const double t1 = qd_r[0] + qd[0];
   const double t2 = s_shoulder_lift*t1;

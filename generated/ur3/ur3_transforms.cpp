@@ -15,12 +15,13 @@ void transforms(const double* q, double* T) noexcept {
   constexpr double k_d4 = 0.11235000000000001;  // d4
   constexpr double k_d5 = 0.085349999999999995;  // d5
   constexpr double k_d6 = 0.081900000000000001;  // d6
-  const auto [s_shoulder_pan, c_shoulder_pan] = sin_cos(q[0]);
-  const auto [s_shoulder_lift, c_shoulder_lift] = sin_cos(q[1]);
-  const auto [s_elbow, c_elbow] = sin_cos(q[2]);
-  const auto [s_wrist_1, c_wrist_1] = sin_cos(q[3]);
-  const auto [s_wrist_2, c_wrist_2] = sin_cos(q[4]);
-  const auto [s_wrist_3, c_wrist_3] = sin_cos(q[5]);
+  const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4], q[5]});
+  const double s_shoulder_pan = sc.s[0], c_shoulder_pan = sc.c[0];
+  const double s_shoulder_lift = sc.s[1], c_shoulder_lift = sc.c[1];
+  const double s_elbow = sc.s[2], c_elbow = sc.c[2];
+  const double s_wrist_1 = sc.s[3], c_wrist_1 = sc.c[3];
+  const double s_wrist_2 = sc.s[4], c_wrist_2 = sc.c[4];
+  const double s_wrist_3 = sc.s[5], c_wrist_3 = sc.c[5];
   const double t0 = -c_shoulder_pan;
   const double t1 = c_shoulder_lift*c_shoulder_pan;
   const double t2 = t1*k_a2;
