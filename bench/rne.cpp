@@ -76,16 +76,7 @@ NumericRne<N>::NumericRne(const gendyn::model::RobotModel& model) {
     j.com = link_p + link_R * c;
     j.inertia = link_R * I * link_R.transpose();
 
-    if (mj.motor.present) j.rotor = mj.motor.gear_ratio.value * mj.motor.gear_ratio.value * mj.motor.rotor_inertia.value;
-    const auto& f = mj.friction;
-    j.friction = f.present;
-    j.band = f.has_band;
-    j.vp = f.viscous_pos.value;
-    j.vn = f.viscous_neg.value;
-    j.cp = f.coulomb_pos.value;
-    j.cn = f.coulomb_neg.value;
-    j.vb = f.band_velocity.value;
-    j.slope = f.band_slope.value;
+    j.drive = JointDrive::of(mj);
   }
   base_acc_ = -Eigen::Vector3d(model.gravity[0].value, model.gravity[1].value, model.gravity[2].value);
 }
@@ -136,16 +127,7 @@ void NumericRne<N>::inverse_dynamics(const double* q, const double* qd, const do
     }
     f = Fc[i] + f_next;
     n = Nc[i] + n_next + j.com.cross(Fc[i]) + p_next.cross(f_next);
-    double t = (j.prismatic ? f.z() : n.z()) + j.rotor * qdd[i];
-    if (j.friction) {
-      const double v = qd[i];
-      if (j.band) {
-        t += v - j.vb > 0.0 ? j.vp * v + j.cp : (-v - j.vb > 0.0 ? j.vn * v + j.cn : j.slope * v);
-      } else {
-        t += v > 0.0 ? j.vp * v + j.cp : (v < 0.0 ? j.vn * v + j.cn : 0.0);
-      }
-    }
-    tau[i] = t;
+    tau[i] = (j.prismatic ? f.z() : n.z()) + j.drive.rotor * qdd[i] + j.drive.friction_at(qd[i]);
   }
 }
 

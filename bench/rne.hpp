@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include "gendyn/model/robot_model.hpp"
+#include "joint_drive.hpp"
 
 namespace gendyn_bench {
 
@@ -42,10 +43,7 @@ class NumericRne {
     double mass = 0;
     Vec3 com;     // in J_i
     Mat3 inertia; // about the centre of mass, J_i axes
-    double rotor = 0;  // N^2 J_m
-    // friction (CRS lab model), see docs/model_format.md
-    bool friction = false, band = false;
-    double vp = 0, vn = 0, cp = 0, cn = 0, vb = 0, slope = 0;
+    JointDrive drive;  // rotor inertia and friction
   };
 
   std::array<Joint, N> joints_;

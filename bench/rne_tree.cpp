@@ -268,27 +268,13 @@ NumericTree::NumericTree(const gendyn::model::RobotModel& model)
     j.com = body.com;
     j.I_com = body.I_com;
 
-    if (mj.motor.present) j.rotor = mj.motor.gear_ratio.value * mj.motor.gear_ratio.value * mj.motor.rotor_inertia.value;
-    const gendyn::model::Friction& f = mj.friction;
-    j.friction = f.present;
-    j.band = f.has_band;
-    j.vp = f.viscous_pos.value;
-    j.vn = f.viscous_neg.value;
-    j.cp = f.coulomb_pos.value;
-    j.cn = f.coulomb_neg.value;
-    j.vb = f.band_velocity.value;
-    j.slope = f.band_slope.value;
+    j.drive = JointDrive::of(mj);
   }
   if (floating_) base_ = body_of(model.base_link, Pose{}).inertia;
   base_R_.setIdentity();
   base_vel_ = {Vector3d::Zero(), Vector3d::Zero()};
   base_acc_ = base_vel_;
   base_force_ = {Vector3d::Zero(), Vector3d::Zero()};
-}
-
-double NumericTree::friction_of(const Joint& j, double v) noexcept {
-  if (j.band) return v > j.vb ? j.vp * v + j.cp : (v < -j.vb ? j.vn * v + j.cn : j.slope * v);
-  return v > 0.0 ? j.vp * v + j.cp : (v < 0.0 ? j.vn * v + j.cn : 0.0);
 }
 
 void NumericTree::kinematics(const double* q) noexcept {
@@ -353,8 +339,8 @@ void NumericTree::rnea(const double* q, const double* qd, const double* qdd, dou
     const Work& w = work_[static_cast<std::size_t>(i)];
     const int k = joint_v_ + i;
     double t = j.prismatic ? w.f.f.z() : w.f.n.z();
-    if (j.friction) t += friction_of(j, qd[k]);
-    if constexpr (kAcc) t += j.rotor * qdd[k];
+    t += j.drive.friction_at(qd[k]);
+    if constexpr (kAcc) t += j.drive.rotor * qdd[k];
     tau[k] = t;
     if (j.parent >= 0)
       add_to_parent(w.R, w.p, w.f, work_[static_cast<std::size_t>(j.parent)].f);
@@ -417,7 +403,7 @@ void NumericTree::mass_matrix(const double* q, double* M) noexcept {
     const Work& wi = work_[static_cast<std::size_t>(i)];
     const Force F = times(wi.I, wi.S);
     const int ci = joint_v_ + i;
-    M[ci * nv + ci] = dot(wi.S, F) + ji.rotor;
+    M[ci * nv + ci] = dot(wi.S, F) + ji.drive.rotor;
     for (int j = ji.parent; j >= 0; j = joints_[static_cast<std::size_t>(j)].parent) {
       const int cj = joint_v_ + j;
       M[ci * nv + cj] = M[cj * nv + ci] = dot(work_[static_cast<std::size_t>(j)].S, F);
@@ -477,9 +463,9 @@ void NumericTree::forward_dynamics(const double* q, const double* qd, const doub
     Work& w = work_[static_cast<std::size_t>(i)];
     const int k = joint_v_ + i;
     w.U = times(w.IA, w.S);
-    w.D = dot(w.S, w.U) + j.rotor;
+    w.D = dot(w.S, w.U) + j.drive.rotor;
     w.u = tau[k] - dot(w.S, w.f);
-    if (j.friction) w.u -= friction_of(j, qd[k]);
+    w.u -= j.drive.friction_at(qd[k]);
     if (j.parent < 0 && !floating_) continue;  // the fixed base takes it
     // Ia = IA - U Uᵀ / D, pa = p + Ia c + U u / D.
     const double inv_d = 1.0 / w.D;

@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 
 #include "gendyn/model/robot_model.hpp"
+#include "joint_drive.hpp"
 
 namespace gendyn_bench {
 
@@ -87,9 +88,7 @@ class NumericTree {
     Inertia body;  // about the body frame's origin
     Vec3 com;      // the same body by its centre of mass and
     Mat3 I_com;    // its rotational inertia about it, for moving it to the root frame
-    double rotor = 0;  // N² J_m
-    bool friction = false, band = false;
-    double vp = 0, vn = 0, cp = 0, cn = 0, vb = 0, slope = 0;
+    JointDrive drive;  // rotor inertia and friction
   };
 
   // Per body, rewritten by every call. RNEA works in each body's own frame, as Pinocchio's rnea;
@@ -110,7 +109,6 @@ class NumericTree {
     double D = 0, u = 0;
   };
 
-  static double friction_of(const Joint& j, double v) noexcept;  // for a joint with friction
   void kinematics(const double* q) noexcept;
   // Every body's pose and motion subspace in the root frame, and (kInertia) its inertia there.
   template <bool kInertia>

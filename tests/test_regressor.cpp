@@ -13,7 +13,9 @@
 
 #include "gendyn/model/load.hpp"
 #include "reference/numeric_rnea.hpp"
+#include "support/full_params.hpp"
 #include "support/kernel_table.hpp"
+#include "support/rank.hpp"
 
 namespace {
 
@@ -25,22 +27,6 @@ namespace ref = gendyn_test::ref;
 
 constexpr std::uint64_t kSeed = 0x72656772ULL;  // "regr"
 constexpr double kTol = 1e-9;
-constexpr double kRankTol = 1e-9;
-
-// Numerical rank by modified Gram–Schmidt (twice, for stability); a column, or what remains of it
-// after projection, counts only if it is above rounding noise relative to the largest column.
-int rank_of(const MatrixXd& w) {
-  double scale = 0;
-  for (Eigen::Index k = 0; k < w.cols(); ++k) scale = std::max(scale, w.col(k).norm());
-  std::vector<VectorXd> basis;
-  for (Eigen::Index k = 0; k < w.cols(); ++k) {
-    VectorXd c = w.col(k);
-    for (int pass = 0; pass < 2; ++pass)
-      for (const VectorXd& b : basis) c -= b.dot(c) * b;
-    if (c.norm() > kRankTol * scale) basis.push_back(c / c.norm());
-  }
-  return static_cast<int>(basis.size());
-}
 
 // Joint velocities that visit every friction branch: per joint, in turn positive, negative and
 // inside the friction band (uniform random states almost never fall inside a narrow band).
@@ -63,41 +49,22 @@ struct ParamArm {
 
   ref::RefArm with(const std::vector<double>& pi) const {
     ref::RefArm arm = nominal;
-    const int n = arm.dof;
-    std::vector<double> m(static_cast<std::size_t>(n), 0);
-    std::vector<Vector3d> h(static_cast<std::size_t>(n), Vector3d::Zero());
-    std::vector<Matrix3d> io(static_cast<std::size_t>(n), Matrix3d::Zero());
+    const auto n = static_cast<std::size_t>(arm.dof);
+    gendyn_test::BodyParams b(n);
     for (std::size_t k = 0; k < names.size(); ++k) {
-      const std::string& s = names[k];
-      const std::size_t us = s.rfind('_');
-      const std::string kind = s.substr(0, us);
-      const auto i = static_cast<std::size_t>(std::stoi(s.substr(us + 1)) - 1);
+      const auto [kind, number] = gendyn_test::parse_full_param(names[k]);
+      const std::size_t i = number - 1;
       const double v = pi[k];
-      ref::RefFriction& f = arm.joints[i].friction;
-      if (kind == "m") m[i] = v;
-      else if (kind == "mx") h[i](0) = v;
-      else if (kind == "my") h[i](1) = v;
-      else if (kind == "mz") h[i](2) = v;
-      else if (kind == "Ixx") io[i](0, 0) = v;
-      else if (kind == "Iyy") io[i](1, 1) = v;
-      else if (kind == "Izz") io[i](2, 2) = v;
-      else if (kind == "Ixy") io[i](0, 1) = io[i](1, 0) = v;
-      else if (kind == "Ixz") io[i](0, 2) = io[i](2, 0) = v;
-      else if (kind == "Iyz") io[i](1, 2) = io[i](2, 1) = v;
-      else if (kind == "Ia") arm.joints[i].rotor_inertia_reflected = v;
-      else if (kind == "fv_pos") f.viscous_pos = v;
-      else if (kind == "fv_neg") f.viscous_neg = v;
-      else if (kind == "fc_pos") f.coulomb_pos = v;
-      else if (kind == "fc_neg") f.coulomb_neg = v;
-      else if (kind == "fband") f.band_slope = v;
-      else FAIL("unknown full parameter " << s);
+      if (b.set(kind, i, v)) continue;
+      if (!gendyn_test::set_joint_param(kind, v, arm.joints[i].rotor_inertia_reflected, arm.joints[i].friction))
+        FAIL("unknown full parameter " << names[k]);
     }
-    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       ref::RefLink& l = arm.links[i];
-      l.mass = m[i];
-      l.com = m[i] != 0 ? Vector3d(h[i] / m[i]) : Vector3d::Zero();  // a massless link has no first moment
+      l.mass = b.m[i];
+      l.com = b.m[i] != 0 ? Vector3d(b.h[i] / b.m[i]) : Vector3d::Zero();  // a massless link has no first moment
       // About the centre of mass: I_o − m (cᵀc E − c cᵀ).
-      l.inertia_com = io[i] - m[i] * (l.com.squaredNorm() * Matrix3d::Identity() - l.com * l.com.transpose());
+      l.inertia_com = b.io[i] - b.m[i] * (l.com.squaredNorm() * Matrix3d::Identity() - l.com * l.com.transpose());
     }
     return arm;
   }
@@ -172,8 +139,8 @@ TEST_CASE("regressor: Y beta = tau, Y K is the full regressor, beta is minimal",
       CHECK(worst_tau < kTol);
       CHECK(worst_sl < kTol);
       CHECK(worst_full < 1e-7);  // the reference's columns are differences of O(1) torques
-      CHECK(rank_of(w_base) == nb);
-      CHECK(rank_of(w_full) == nb);
+      CHECK(gendyn_test::numerical_rank(w_base) == nb);
+      CHECK(gendyn_test::numerical_rank(w_full) == nb);
     }
   }
 }

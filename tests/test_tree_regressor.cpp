@@ -15,7 +15,9 @@
 
 #include "gendyn/model/load.hpp"
 #include "reference/numeric_tree.hpp"
+#include "support/full_params.hpp"
 #include "support/kernel_table.hpp"
+#include "support/rank.hpp"
 
 namespace {
 
@@ -27,20 +29,6 @@ namespace ref = gendyn_test::ref;
 
 constexpr std::uint64_t kSeed = 0x74726567ULL;  // "treg"
 constexpr double kTol = 1e-9;
-constexpr double kRankTol = 1e-9;
-
-int rank_of(const MatrixXd& w) {
-  double scale = 0;
-  for (Eigen::Index k = 0; k < w.cols(); ++k) scale = std::max(scale, w.col(k).norm());
-  std::vector<VectorXd> basis;
-  for (Eigen::Index k = 0; k < w.cols(); ++k) {
-    VectorXd c = w.col(k);
-    for (int pass = 0; pass < 2; ++pass)
-      for (const VectorXd& b : basis) c -= b.dot(c) * b;
-    if (c.norm() > kRankTol * scale) basis.push_back(c / c.norm());
-  }
-  return static_cast<int>(basis.size());
-}
 
 Matrix3d skew(const Vector3d& v) {
   Matrix3d s;
@@ -65,42 +53,16 @@ ref::TreeBody body_from(double m, const Vector3d& h, const Matrix3d& io) {
 // floating base's body, k the k-th link / joint).
 ref::RefTree with_params(const ref::RefTree& nominal, const char* const* names, const std::vector<double>& pi) {
   ref::RefTree t = nominal;
-  const std::size_t bodies = t.links.size() + 1;
-  std::vector<double> m(bodies, 0);
-  std::vector<Vector3d> h(bodies, Vector3d::Zero());
-  std::vector<Matrix3d> io(bodies, Matrix3d::Zero());
+  gendyn_test::BodyParams b(t.links.size() + 1);
   for (std::size_t k = 0; k < pi.size(); ++k) {
-    const std::string s = names[k];
-    const std::size_t us = s.rfind('_');
-    const std::string kind = s.substr(0, us);
-    const auto i = static_cast<std::size_t>(std::stoi(s.substr(us + 1)));  // body i (0: the base)
+    const auto [kind, i] = gendyn_test::parse_full_param(names[k]);  // body i (0: the base)
     const double v = pi[k];
-    if (kind == "Ia" || kind.rfind("f", 0) == 0) {
-      ref::TreeJoint& j = t.joints[static_cast<std::size_t>(t.independent[i - 1])];
-      ref::RefFriction& f = j.friction;
-      if (kind == "Ia") j.rotor = v;
-      else if (kind == "fv_pos") f.viscous_pos = v;
-      else if (kind == "fv_neg") f.viscous_neg = v;
-      else if (kind == "fc_pos") f.coulomb_pos = v;
-      else if (kind == "fc_neg") f.coulomb_neg = v;
-      else if (kind == "fband") f.band_slope = v;
-      else FAIL("unknown full parameter " << s);
-      continue;
-    }
-    if (kind == "m") m[i] = v;
-    else if (kind == "mx") h[i](0) = v;
-    else if (kind == "my") h[i](1) = v;
-    else if (kind == "mz") h[i](2) = v;
-    else if (kind == "Ixx") io[i](0, 0) = v;
-    else if (kind == "Iyy") io[i](1, 1) = v;
-    else if (kind == "Izz") io[i](2, 2) = v;
-    else if (kind == "Ixy") io[i](0, 1) = io[i](1, 0) = v;
-    else if (kind == "Ixz") io[i](0, 2) = io[i](2, 0) = v;
-    else if (kind == "Iyz") io[i](1, 2) = io[i](2, 1) = v;
-    else FAIL("unknown full parameter " << s);
+    if (b.set(kind, i, v)) continue;
+    ref::TreeJoint& j = t.joints[static_cast<std::size_t>(t.independent[i - 1])];
+    if (!gendyn_test::set_joint_param(kind, v, j.rotor, j.friction)) FAIL("unknown full parameter " << names[k]);
   }
-  if (t.floating) t.base = body_from(m[0], h[0], io[0]);
-  for (std::size_t l = 0; l < t.links.size(); ++l) t.links[l] = body_from(m[l + 1], h[l + 1], io[l + 1]);
+  if (t.floating) t.base = body_from(b.m[0], b.h[0], b.io[0]);
+  for (std::size_t l = 0; l < t.links.size(); ++l) t.links[l] = body_from(b.m[l + 1], b.h[l + 1], b.io[l + 1]);
   return t;
 }
 
@@ -180,8 +142,8 @@ TEST_CASE("tree regressor: Y beta = tau of the tree reference, Y K is its full r
       CHECK(worst_tau < kTol);
       CHECK(worst_sl < kTol);
       CHECK(worst_full < 1e-7);  // the reference's columns are differences of O(1) forces
-      CHECK(rank_of(w_base) == nb);
-      CHECK(rank_of(w_full) == nb);
+      CHECK(gendyn_test::numerical_rank(w_base) == nb);
+      CHECK(gendyn_test::numerical_rank(w_full) == nb);
       WARN(table.name << ": " << P << " full parameters, " << nb << " base; worst |Y beta - tau| " << worst_tau
                       << ", |Y K - Y_full| " << worst_full << ", passivity regressor " << worst_sl);
     }

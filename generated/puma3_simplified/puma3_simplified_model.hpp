@@ -3,8 +3,10 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 namespace puma3_simplified {
 
@@ -88,8 +90,8 @@ struct SinCosN {
 // The sines and cosines of N angles at once, within the same 2 ulp: sin_cos()'s arithmetic on
 // vectors of kTrigLanes doubles, the widest the target the kernels are compiled for has (SSE2 2,
 // AVX 4, AVX-512 8; chosen at compile time, no runtime dispatch; GCC's and Clang's vector
-// extensions, elsewhere one angle at a time). A rest of at most half a vector is done one at a
-// time, which costs less than a padded vector. The quadrant comes from the rounded value's low bits,
+// extensions, elsewhere one angle at a time). A rest of at most half a vector goes to narrower
+// vectors, which cost less than a padded one. The quadrant comes from the rounded value's low bits,
 // as there is no packed double-to-integer conversion before AVX-512.
 #if defined(__GNUC__) && !defined(__FAST_MATH__)
 #if defined(__AVX512F__)
@@ -99,45 +101,96 @@ inline constexpr std::size_t kTrigLanes = 4;
 #else
 inline constexpr std::size_t kTrigLanes = 2;
 #endif
-template <std::size_t N>
-inline SinCosN<N> sin_cos(const double (&x)[N]) noexcept {
-  using V = double __attribute__((vector_size(kTrigLanes * sizeof(double))));
-  using U = std::uint64_t __attribute__((vector_size(kTrigLanes * sizeof(double))));
-  // Vector blocks, the last one padded when more than half full; a shorter rest one at a time.
-  constexpr std::size_t kBlocks = N / kTrigLanes + (2 * (N % kTrigLanes) > kTrigLanes ? 1 : 0);
+namespace trig_detail {
+// W doubles (V) and their bits (U) as one vector; spelled out per width, as GCC drops a vector
+// size that depends on a template parameter.
+template <std::size_t W>
+struct Lanes;
+template <>
+struct Lanes<2> {
+  typedef double V __attribute__((vector_size(16)));
+  typedef std::uint64_t U __attribute__((vector_size(16)));
+};
+template <>
+struct Lanes<4> {
+  typedef double V __attribute__((vector_size(32)));
+  typedef std::uint64_t U __attribute__((vector_size(32)));
+};
+template <>
+struct Lanes<8> {
+  typedef double V __attribute__((vector_size(64)));
+  typedef std::uint64_t U __attribute__((vector_size(64)));
+};
+
+// Angles At .. At + W − 1 of x (those below N; the other lanes are 0) as one vector, built in
+// registers: an element-wise fill goes through memory, and loading a wide vector from narrower
+// stores stalls.
+template <std::size_t W, std::size_t At, std::size_t N, std::size_t... L>
+__attribute__((always_inline)) inline typename Lanes<W>::V load(const double (&x)[N],
+    std::index_sequence<L...>) noexcept {
+  return typename Lanes<W>::V{(At + L < N ? x[At + L] : 0.0)...};
+}
+
+// sin_cos() of those angles on one vector of W lanes; `wide` is set if one is for the library.
+template <std::size_t W, std::size_t At, std::size_t N>
+__attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N>& out, bool& wide) noexcept {
+  using V = typename Lanes<W>::V;
+  using U = typename Lanes<W>::U;
   constexpr double kRound = 6755399441055744.0;
+  const V xv = load<W, At>(x, std::make_index_sequence<W>{});
+  const U small = (U)((V)((U)xv & 0x7fffffffffffffffULL) < 1e5);  // all ones where |x| < 1e5
+  for (std::size_t l = 0; l < W; ++l) wide |= small[l] == 0;
+  const V kr = xv * 0.63661977236758134308 + kRound;
+  const V k = kr - kRound;
+  const U q = (U)kr;  // 2^51 + k in the mantissa: its low bits are k's
+  const V tail = k * 2.02226624871116645580e-21 + k * 8.47842766036889956997e-32;
+  const V r = ((xv - k * 1.57079632673412561417e+00) - k * 6.07710050630396597660e-11) - tail;
+  const V z = r * r, z2 = z * z, z4 = z2 * z2;
+  const V ps = (-1.66666666666666324348e-01 + z * 8.33333333332248946124e-03) +
+               z2 * (-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06) +
+               z4 * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10);
+  const V pc = (4.16666666666666019037e-02 + z * -1.38888888888741095749e-03) +
+               z2 * (2.48015872894767294178e-05 + z * -2.75573143513906633035e-07) +
+               z4 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11);
+  const U sb = (U)(r + (r * z) * ps), cb = (U)((1.0 - 0.5 * z) + z2 * pc);
+  const U swap = (sb ^ cb) & (0 - (q & 1));
+  const V sv = (V)((sb ^ swap) ^ ((q & 2) << 62)), cv = (V)((cb ^ swap) ^ (((q + 1) & 2) << 62));
+  for (std::size_t l = 0; l < W && At + l < N; ++l) {
+    out.s[At + l] = sv[l];
+    out.c[At + l] = cv[l];
+  }
+}
+
+// The angles from At on: whole vectors of W lanes, then a padded one if the rest fills more than
+// half of it, else narrower vectors; one angle alone by sin_cos(double).
+template <std::size_t W, std::size_t At, std::size_t N>
+__attribute__((always_inline)) inline void blocks(const double (&x)[N], SinCosN<N>& out, bool& wide) noexcept {
+  constexpr std::size_t kRest = N - At;
+  if constexpr (kRest == 0) {
+    return;
+  } else if constexpr (W == 1) {
+    const SinCos r = sin_cos(x[At]);
+    out.s[At] = r.s;
+    out.c[At] = r.c;
+    wide |= !(std::fabs(x[At]) < 1e5);
+  } else if constexpr (kRest >= W) {
+    block<W, At>(x, out, wide);
+    blocks<W, At + W>(x, out, wide);
+  } else if constexpr (2 * kRest > W) {
+    block<W, At>(x, out, wide);
+  } else {
+    blocks<W / 2, At>(x, out, wide);
+  }
+}
+}  // namespace trig_detail
+
+// Inlined, so that the kernel takes its sines and cosines out of the vector registers (a call would
+// return them through memory).
+template <std::size_t N>
+__attribute__((always_inline)) inline SinCosN<N> sin_cos(const double (&x)[N]) noexcept {
   SinCosN<N> out;
-  bool wide = false;  // an angle for the standard library
-  for (std::size_t b = 0; b < kBlocks; ++b) {
-    V xv = {};
-    for (std::size_t l = 0; l < kTrigLanes && b * kTrigLanes + l < N; ++l) xv[l] = x[b * kTrigLanes + l];
-    const V ax = (V)((U)xv & 0x7fffffffffffffffULL);
-    for (std::size_t l = 0; l < kTrigLanes; ++l) wide |= !(ax[l] < 1e5);
-    const V kr = xv * 0.63661977236758134308 + kRound;
-    const V k = kr - kRound;
-    const U q = (U)kr;  // 2^51 + k in the mantissa: its low bits are k's
-    const V tail = k * 2.02226624871116645580e-21 + k * 8.47842766036889956997e-32;
-    const V r = ((xv - k * 1.57079632673412561417e+00) - k * 6.07710050630396597660e-11) - tail;
-    const V z = r * r, z2 = z * z, z4 = z2 * z2;
-    const V ps = (-1.66666666666666324348e-01 + z * 8.33333333332248946124e-03) +
-                 z2 * (-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06) +
-                 z4 * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10);
-    const V pc = (4.16666666666666019037e-02 + z * -1.38888888888741095749e-03) +
-                 z2 * (2.48015872894767294178e-05 + z * -2.75573143513906633035e-07) +
-                 z4 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11);
-    const U sb = (U)(r + (r * z) * ps), cb = (U)((1.0 - 0.5 * z) + z2 * pc);
-    const U swap = (sb ^ cb) & (0 - (q & 1));
-    const V sv = (V)((sb ^ swap) ^ ((q & 2) << 62)), cv = (V)((cb ^ swap) ^ (((q + 1) & 2) << 62));
-    for (std::size_t l = 0; l < kTrigLanes && b * kTrigLanes + l < N; ++l) {
-      out.s[b * kTrigLanes + l] = sv[l];
-      out.c[b * kTrigLanes + l] = cv[l];
-    }
-  }
-  for (std::size_t i = kBlocks * kTrigLanes; i < N; ++i) {
-    const SinCos r = sin_cos(x[i]);
-    out.s[i] = r.s;
-    out.c[i] = r.c;
-  }
+  bool wide = false;
+  trig_detail::blocks<kTrigLanes, 0>(x, out, wide);
   if (wide)  // large or not finite: the standard library, as sin_cos(double) does
     for (std::size_t i = 0; i < N; ++i)
       if (!(std::fabs(x[i]) < 1e5)) {
