@@ -15,6 +15,10 @@
 #   bench_derived     the kernels beyond M, V, G, F (Jacobians, Coriolis matrix, forward dynamics,
 #                     derivatives, regressors) against inverse dynamics and against assembling the
 #                     same result from the core kernels, for report_rrr, puma3_simplified and ur3
+#   bench_tree        the dual-arm torso dual_ur3 (a fixed-base tree) against the numeric tree
+#                     baseline, KDL's TreeIdSolver_RNE and MuJoCo
+#   bench_floating    Solo-12 and a TALOS-class humanoid on a floating base against the numeric
+#                     tree baseline and MuJoCo's free joint
 #   loop_jitter       (not Google Benchmark) the real loop on MonotonicClock at 1 kHz: wakeup
 #                     latency and period error; scripts/jitter.sh runs it beside cyclictest
 #
