@@ -439,8 +439,8 @@ Energies energies_from_poses(const ref::RefTree& tree, const VectorXd& q, const 
   };
   if (tree.floating) body(tree.base, ref::base_pose(tree, q), ref::base_pose(tree, qp), ref::base_pose(tree, qm));
   for (std::size_t i = 0; i < L.size(); ++i) body(tree.links[i], L[i], Lp[i], Lm[i]);
-  const VectorXd rate = tree.rotor_rate * qd.tail(tree.n);  // each rotor turns with its own coordinate
-  for (int i = 0; i < tree.nj; ++i) e.T += 0.5 * tree.joints[static_cast<std::size_t>(i)].rotor * rate(i) * rate(i);
+  const VectorXd qj = qd.tail(tree.n);  // each rotor turns with its own coordinate
+  e.T += 0.5 * qj.dot(ref::rotor_inertia(tree) * qj);
   return e;
 }
 

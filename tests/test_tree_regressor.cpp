@@ -21,33 +21,12 @@
 
 namespace {
 
-using Eigen::Matrix3d;
 using Eigen::MatrixXd;
-using Eigen::Vector3d;
 using Eigen::VectorXd;
 namespace ref = gendyn_test::ref;
 
 constexpr std::uint64_t kSeed = 0x74726567ULL;  // "treg"
 constexpr double kTol = 1e-9;
-
-Matrix3d skew(const Vector3d& v) {
-  Matrix3d s;
-  s << 0, -v(2), v(1), v(2), 0, -v(0), -v(1), v(0), 0;
-  return s;
-}
-
-// A body from its ten parameters in its own frame: m, h = m c, I about the frame's origin.
-ref::TreeBody body_from(double m, const Vector3d& h, const Matrix3d& io) {
-  ref::TreeBody b;
-  b.mass = m;
-  b.com = m != 0 ? Vector3d(h / m) : Vector3d::Zero();
-  b.inertia_com = io - m * (b.com.squaredNorm() * Matrix3d::Identity() - b.com * b.com.transpose());
-  b.spatial.topLeftCorner<3, 3>() = io;
-  b.spatial.topRightCorner<3, 3>() = skew(h);
-  b.spatial.bottomLeftCorner<3, 3>() = skew(h).transpose();
-  b.spatial.bottomRightCorner<3, 3>() = m * Matrix3d::Identity();
-  return b;
-}
 
 // The reference tree with the full parameter vector π (names as in kFullParamNames: suffix 0 the
 // floating base's body, k the k-th link / joint).
@@ -61,8 +40,8 @@ ref::RefTree with_params(const ref::RefTree& nominal, const char* const* names, 
     ref::TreeJoint& j = t.joints[static_cast<std::size_t>(t.independent[i - 1])];
     if (!gendyn_test::set_joint_param(kind, v, j.rotor, j.friction)) FAIL("unknown full parameter " << names[k]);
   }
-  if (t.floating) t.base = body_from(b.m[0], b.h[0], b.io[0]);
-  for (std::size_t l = 0; l < t.links.size(); ++l) t.links[l] = body_from(b.m[l + 1], b.h[l + 1], b.io[l + 1]);
+  if (t.floating) t.base = ref::body_from_parameters(b.m[0], b.h[0], b.io[0]);
+  for (std::size_t l = 0; l < t.links.size(); ++l) t.links[l] = ref::body_from_parameters(b.m[l + 1], b.h[l + 1], b.io[l + 1]);
   return t;
 }
 

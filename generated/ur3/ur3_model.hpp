@@ -176,8 +176,7 @@ __attribute__((always_inline)) inline void blocks(const double (&x)[N], SinCosN<
   } else if constexpr (W == 1) {
     const SinCos r = sin_cos(x[At]);
     out.s[At] = r.s;
-    out.c[At] = r.c;
-    wide |= !(std::fabs(x[At]) < 1e5);
+    out.c[At] = r.c;  // the library's answer already where it must be
   } else if constexpr (kRest >= W) {
     block<W, At>(x, out, wide);
     blocks<W, At + W>(x, out, wide);

@@ -83,20 +83,14 @@ Vector6d swap_halves(const Vector6d& v) {
 }
 
 TreeBody body_of(const gendyn::model::Link& l) {
-  TreeBody b;
-  b.mass = l.mass.value;
-  b.com = value3(l.com);
+  const double m = l.mass.value;
+  const Vector3d c = value3(l.com);
   const auto& in = l.inertia;
   Matrix3d written;
   written << in.xx.value, in.xy.value, in.xz.value, in.xy.value, in.yy.value, in.yz.value, in.xz.value, in.yz.value, in.zz.value;
-  const Matrix3d cc = skew(b.com);
+  const Matrix3d cc = skew(c);
   // About the origin: I_o = I_c + m [c]×[c]×ᵀ.
-  b.inertia_com = l.inertia_about_com ? written : Matrix3d(written - b.mass * cc * cc.transpose());
-  b.spatial.topLeftCorner<3, 3>() = b.inertia_com + b.mass * cc * cc.transpose();
-  b.spatial.topRightCorner<3, 3>() = b.mass * cc;
-  b.spatial.bottomLeftCorner<3, 3>() = b.mass * cc.transpose();
-  b.spatial.bottomRightCorner<3, 3>() = b.mass * Matrix3d::Identity();
-  return b;
+  return body_from_parameters(m, m * c, l.inertia_about_com ? Matrix3d(written + m * cc * cc.transpose()) : written);
 }
 
 double friction_of(const RefFriction& f, double v) {
@@ -232,6 +226,18 @@ const Matrix4d& body_pose(const Kinematics& k, int body) {
 }
 
 }  // namespace
+
+TreeBody body_from_parameters(double m, const Vector3d& h, const Matrix3d& io) {
+  TreeBody b;
+  b.mass = m;
+  b.com = m != 0 ? Vector3d(h / m) : Vector3d::Zero();  // a massless body has no first moment
+  b.inertia_com = io - m * (b.com.squaredNorm() * Matrix3d::Identity() - b.com * b.com.transpose());
+  b.spatial.topLeftCorner<3, 3>() = io;
+  b.spatial.topRightCorner<3, 3>() = skew(h);
+  b.spatial.bottomLeftCorner<3, 3>() = skew(h).transpose();
+  b.spatial.bottomRightCorner<3, 3>() = m * Matrix3d::Identity();
+  return b;
+}
 
 // ---- RefTree -------------------------------------------------------------------------------------
 
@@ -398,8 +404,7 @@ VectorXd integrate(const RefTree& tree, const VectorXd& q, const VectorXd& qd, d
 
 // ---- Dynamics ------------------------------------------------------------------------------------
 
-// The rotors' share of M over the joint coordinates: Σ N² J_m rᵢᵀ rᵢ, rᵢ the rate map of rotor i.
-static MatrixXd rotor_inertia(const RefTree& tree) {
+MatrixXd rotor_inertia(const RefTree& tree) {
   MatrixXd R = MatrixXd::Zero(tree.n, tree.n);
   for (int i = 0; i < tree.nj; ++i)
     R += tree.joints[static_cast<std::size_t>(i)].rotor * tree.rotor_rate.row(i).transpose() * tree.rotor_rate.row(i);

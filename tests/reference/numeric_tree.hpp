@@ -63,6 +63,8 @@ struct TreeBody {
   Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();  // about the COM, body axes
   Matrix6d spatial = Matrix6d::Zero();                    // about the body frame's origin
 };
+// A body from its ten inertial parameters in its own frame: m, h = m c and I about the origin.
+TreeBody body_from_parameters(double m, const Eigen::Vector3d& h, const Eigen::Matrix3d& io);
 
 // A frame of transforms(): fixed to body `body` (a joint's link; -1 the base) by `offset`.
 struct TreeFrame {
@@ -111,6 +113,8 @@ Eigen::VectorXd inverse_dynamics(const RefTree& tree, const Eigen::VectorXd& q, 
                                  const Eigen::VectorXd& qdd);
 // M by the composite-rigid-body algorithm, plus the rotors.
 Eigen::MatrixXd mass_matrix(const RefTree& tree, const Eigen::VectorXd& q);
+// The rotors' share of M over the joint coordinates (n x n): Σ N² J_m rᵢᵀ rᵢ, rᵢ = rotor_rate's row i.
+Eigen::MatrixXd rotor_inertia(const RefTree& tree);
 Eigen::VectorXd coriolis(const RefTree& tree, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
 Eigen::VectorXd gravity(const RefTree& tree, const Eigen::VectorXd& q);
 Eigen::VectorXd friction(const RefTree& tree, const Eigen::VectorXd& qd);

@@ -62,11 +62,11 @@ std::vector<GiNaC::ex> raw_mass_matrix(const Derivation& d) { return raw_mass_ma
 void lower_gravity(KernelBuilder& b) { gravity_outputs(b); }
 std::vector<GiNaC::ex> raw_gravity(const Derivation& d) { return d.G; }
 
-std::vector<ir::NodeId> christoffel_coriolis(ir::Graph& g, const std::vector<ir::NodeId>& M, const std::vector<ir::NodeId>& qd,
-                                             const std::function<std::function<ir::NodeId(const ir::Input&)>(int)>& along) {
+std::vector<ir::NodeId> christoffel_coriolis(ir::Graph& g, const std::vector<ir::NodeId>& M, const std::vector<ir::NodeId>& qd) {
   const std::size_t n = qd.size();
-  std::vector<std::vector<ir::NodeId>> dM;  // dM[i][r*n+c] = D_i M_rc, M's derivative along coordinate i
-  for (std::size_t i = 0; i < n; ++i) dM.push_back(ir::derivative(g, M, along(static_cast<int>(i))));
+  std::vector<std::vector<ir::NodeId>> dM;  // dM[i][r*n+c] = ∂M_rc/∂q_i
+  for (std::size_t i = 0; i < n; ++i)
+    dM.push_back(ir::derivative(g, M, ir::unit_seed(g, ir::InputKind::kQ, static_cast<int>(i))));
   auto at = [n](std::size_t r, std::size_t c) { return r * n + c; };
   const ir::NodeId half = g.constant(0.5);
   std::vector<ir::NodeId> C;
@@ -80,10 +80,6 @@ std::vector<ir::NodeId> christoffel_coriolis(ir::Graph& g, const std::vector<ir:
       C.push_back(g.add(terms));
     }
   return C;
-}
-
-std::vector<ir::NodeId> christoffel_coriolis(ir::Graph& g, const std::vector<ir::NodeId>& M, const std::vector<ir::NodeId>& qd) {
-  return christoffel_coriolis(g, M, qd, [&g](int i) { return ir::unit_seed(g, ir::InputKind::kQ, i); });
 }
 
 std::vector<ir::NodeId> base_coadjoint(ir::Graph& g, const std::vector<ir::NodeId>& mu) {
@@ -111,39 +107,34 @@ void lower_coriolis(KernelBuilder& b) {
   std::vector<ir::NodeId> qd;
   for (std::size_t i = 0; i < n; ++i) qd.push_back(b.input(ir::InputKind::kQd, static_cast<int>(i)));
   const std::vector<ir::NodeId> M = b.mass_matrix();
-  std::vector<ir::NodeId> C;
   if (!b.derivation().floating) {
-    C = christoffel_coriolis(g, M, qd);
-  } else {
-    // The Christoffel sum regrouped by M's symmetry: C = ½ (Ṁ + W − Wᵀ), W_rc = D_c (M q̇)_r with
-    // q̇ held. One pass along the motion over M and one per velocity coordinate over the n entries
-    // of M q̇, instead of one per coordinate over all n² of M and n³ terms.
-    std::vector<ir::NodeId> h;
-    for (std::size_t r = 0; r < n; ++r) {
-      std::vector<ir::NodeId> terms;
-      for (std::size_t c = 0; c < n; ++c) terms.push_back(g.mul({M[r * n + c], qd[c]}));
-      h.push_back(g.add(std::move(terms)));
-    }
-    const std::vector<ir::NodeId> Md = rate_derivative(b, M);
-    std::vector<std::vector<ir::NodeId>> W;  // W[c][r] = D_c h_r
-    for (std::size_t c = 0; c < n; ++c) W.push_back(ir::derivative(g, h, tangent_seed(b, static_cast<int>(c))));
-    const ir::NodeId half = g.constant(0.5);
-    for (std::size_t r = 0; r < n; ++r)
-      for (std::size_t c = 0; c < n; ++c) C.push_back(g.mul({half, g.add({Md[r * n + c], W[c][r], g.neg(W[r][c])})}));
+    const std::vector<ir::NodeId> C = christoffel_coriolis(g, M, qd);
+    for (std::size_t i = 0; i < C.size(); ++i) b.output("C", static_cast<int>(i), C[i]);
+    return;
   }
-  if (b.derivation().floating) {
-    // Hamel's equations: the base twist's coordinate fields do not commute, which adds −ad*_ν(M ν)
-    // to V; its skew part −A(μ), μ the base rows of M ν, keeps Ṁ − 2C skew.
-    std::vector<ir::NodeId> mu;
-    for (std::size_t r = 0; r < 6; ++r) {
-      std::vector<ir::NodeId> terms;
-      for (std::size_t c = 0; c < n; ++c) terms.push_back(g.mul({M[r * n + c], qd[c]}));
-      mu.push_back(g.add(std::move(terms)));
-    }
-    const std::vector<ir::NodeId> A = base_coadjoint(g, mu);
-    for (std::size_t r = 0; r < 6; ++r)
-      for (std::size_t c = 0; c < 6; ++c) C[r * n + c] = g.add({C[r * n + c], g.neg(A[r * 6 + c])});
+  // Hamel's equations. The Christoffel sum along each velocity coordinate's tangent, regrouped by
+  // M's symmetry: C_Γ = ½ (Ṁ + W − Wᵀ), W_rc = D_c (M q̇)_r with q̇ held (one pass along the motion
+  // over M and one per coordinate over the n entries of M q̇, instead of one per coordinate over
+  // all n² of M and n³ terms). The base twist's coordinate fields do not commute, which adds
+  // −ad*_ν(M ν) to V: its skew part −A(μ), μ the base rows of M q̇, keeps Ṁ − 2C skew.
+  std::vector<ir::NodeId> h;  // M q̇
+  for (std::size_t r = 0; r < n; ++r) {
+    std::vector<ir::NodeId> terms;
+    for (std::size_t c = 0; c < n; ++c) terms.push_back(g.mul({M[r * n + c], qd[c]}));
+    h.push_back(g.add(std::move(terms)));
   }
+  const std::vector<ir::NodeId> Md = rate_derivative(b, M);
+  std::vector<std::vector<ir::NodeId>> W;  // W[c][r] = D_c h_r
+  for (std::size_t c = 0; c < n; ++c) W.push_back(ir::derivative(g, h, tangent_seed(b, static_cast<int>(c))));
+  const std::vector<ir::NodeId> A = base_coadjoint(g, {h.begin(), h.begin() + 6});
+  const ir::NodeId half = g.constant(0.5);
+  std::vector<ir::NodeId> C;
+  for (std::size_t r = 0; r < n; ++r)
+    for (std::size_t c = 0; c < n; ++c) {
+      ir::NodeId x = g.mul({half, g.add({Md[r * n + c], W[c][r], g.neg(W[r][c])})});
+      if (r < 6 && c < 6) x = g.add({x, g.neg(A[r * 6 + c])});
+      C.push_back(x);
+    }
   for (std::size_t i = 0; i < C.size(); ++i) b.output("C", static_cast<int>(i), C[i]);
 }
 

@@ -50,10 +50,6 @@ std::vector<GiNaC::ex> raw_gravity(const Derivation& d);
 // velocities qd: C_kj = Σ_i ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇_i, a C with C q̇ = V for
 // which Ṁ − 2C is skew-symmetric. Used by the coriolis kernel and the passivity regressor.
 std::vector<ir::NodeId> christoffel_coriolis(ir::Graph& g, const std::vector<ir::NodeId>& M, const std::vector<ir::NodeId>& qd);
-// The same with ∂/∂q_i taken along `along(i)` (an ir::derivative seed: tangent_seed on a floating
-// base, where velocity coordinate i is not the rate of a coordinate).
-std::vector<ir::NodeId> christoffel_coriolis(ir::Graph& g, const std::vector<ir::NodeId>& M, const std::vector<ir::NodeId>& qd,
-                                             const std::function<std::function<ir::NodeId(const ir::Input&)>(int)>& along);
 // A(μ) (6×6 row-major) for a floating base's twist ν = (v; ω) in base axes: A(μ) x = ad*_x μ, i.e.
 // (A(μ) x)_i = ⟨μ, [x, e_i]⟩ with se(3)'s bracket [(v₁; ω₁), (v₂; ω₂)] = (ω₁×v₂ − ω₂×v₁; ω₁×ω₂):
 // A = [0, [μ_v×]; [μ_v×], [μ_ω×]], skew-symmetric. Hamel's equations add −A(M ν) ν to V.
