@@ -19,6 +19,9 @@
 #                     baseline, KDL's TreeIdSolver_RNE and MuJoCo
 #   bench_floating    Solo-12 and a TALOS-class humanoid on a floating base against the numeric
 #                     tree baseline and MuJoCo's free joint
+#   bench_batch       the batched kernels (gendyn --batch) of ur3, report_rrr and puma3_simplified
+#                     over 1024 states against their single-state kernels, ns per state, and how
+#                     close each comes to its operation-count bound
 #   loop_jitter       (not Google Benchmark) the real loop on MonotonicClock at 1 kHz: wakeup
 #                     latency and period error; scripts/jitter.sh runs it beside cyclictest
 #
@@ -68,7 +71,7 @@ foreach(m IN LISTS bench_models)
     gendyn_add_model(bench_${m}_alg ${models_dir}/${m}.yaml NAME ${m}_alg PASSES fold
                      EXTRA_ARGS --expand --trig-reduce --tree --no-regroup --kernels=none)
   endif()
-  gendyn_add_model(bench_${m}_final ${models_dir}/${m}.yaml NAME ${m}_final)
+  gendyn_add_model(bench_${m}_final ${models_dir}/${m}.yaml NAME ${m}_final BATCH)
   list(APPEND kernel_libs bench_${m}_alg bench_${m}_final)
 endforeach()
 foreach(lib IN LISTS kernel_libs)
@@ -114,6 +117,12 @@ target_link_libraries(bench_derived PRIVATE benchmark::benchmark gendyn::runtime
 target_include_directories(bench_derived PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gendyn_bench_flags(bench_derived)
 
+add_executable(bench_batch bench_batch.cpp)
+target_link_libraries(bench_batch PRIVATE benchmark::benchmark bench_report_rrr_final bench_puma3_simplified_final bench_ur3_final)
+target_include_directories(bench_batch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(bench_batch PRIVATE GENDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gendyn_bench_flags(bench_batch)
+
 add_executable(loop_jitter loop_jitter.cpp)
 target_link_libraries(loop_jitter PRIVATE gendyn::runtime)
 gendyn_bench_flags(loop_jitter)
@@ -125,10 +134,11 @@ if(BUILD_TESTING OR GENDYN_BUILD_TESTS)
   add_test(NAME bench_simulation_smoke COMMAND bench_simulation --benchmark_min_time=0.01)
   add_test(NAME bench_loop_smoke COMMAND bench_loop --benchmark_min_time=0.01)
   add_test(NAME bench_derived_smoke COMMAND bench_derived --benchmark_min_time=0.01)
+  add_test(NAME bench_batch_smoke COMMAND bench_batch --benchmark_min_time=0.01)
   # 0.2 s of the real loop; it only has to run all its cycles (the exit status never depends on
   # the timing). setup_realtime() is attempted; without the privileges it only warns.
   add_test(NAME loop_jitter_smoke COMMAND loop_jitter --seconds 0.2)
-  set_tests_properties(bench_kernels_smoke bench_simulation_smoke bench_loop_smoke bench_derived_smoke loop_jitter_smoke
+  set_tests_properties(bench_kernels_smoke bench_simulation_smoke bench_loop_smoke bench_derived_smoke bench_batch_smoke loop_jitter_smoke
                        PROPERTIES LABELS bench TIMEOUT 120)
 endif()
 

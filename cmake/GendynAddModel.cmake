@@ -1,5 +1,5 @@
 # gendyn_add_model(<target> <model> [NAME <name>] [NAMESPACE <ns>] [OUTPUT_DIR <dir>] [TIP <link>]
-#                  [PASSES <list>] [EXTRA_ARGS <gendyn options>...])
+#                  [PASSES <list>] [BATCH] [EXTRA_ARGS <gendyn options>...])
 #
 # Generates the kernels of <model>, a YAML model or a URDF (a file name ending in .urdf), at build
 # time into OUTPUT_DIR (default ${CMAKE_CURRENT_BINARY_DIR}/gendyn/<name>) and adds a static library
@@ -11,7 +11,8 @@
 # <name> is NAME if given, else the YAML's `name:`, else (URDF input, or a YAML on a URDF without
 # `name:`) the URDF's <robot name="...">; it names the files and the default namespace. NAME lets one
 # model be generated twice (e.g. EXTRA_ARGS --expand for the raw variant) into one program. TIP is
-# the tool link of a URDF (gendyn --tip; a YAML on a URDF says `tip:` itself). The target's
+# the tool link of a URDF (gendyn --tip; a YAML on a URDF says `tip:` itself). BATCH adds the
+# batched kernels, NAME::batch::KERNEL(n, ...) in <name>_batch.hpp (gendyn --batch). The target's
 # properties GENDYN_MODEL_NAME, GENDYN_MODEL_NAMESPACE and GENDYN_MODEL_OUTPUT_DIR say which.
 #
 # Works alike with find_package(gendyn) (the installed gendyn::gendyn) and add_subdirectory(gendyn)
@@ -20,7 +21,7 @@ include("${CMAKE_CURRENT_LIST_DIR}/GendynManifest.cmake")
 set_property(GLOBAL PROPERTY GENDYN_MODEL_FILES ${GENDYN_MODEL_FILES})
 
 function(gendyn_add_model target model)
-  cmake_parse_arguments(ARG "" "NAME;NAMESPACE;OUTPUT_DIR;PASSES;TIP" "EXTRA_ARGS" ${ARGN})
+  cmake_parse_arguments(ARG "BATCH" "NAME;NAMESPACE;OUTPUT_DIR;PASSES;TIP" "EXTRA_ARGS" ${ARGN})
   get_filename_component(model "${model}" ABSOLUTE)
   if(NOT EXISTS "${model}")
     message(FATAL_ERROR "gendyn_add_model(${target}): no model file ${model}")
@@ -48,6 +49,9 @@ function(gendyn_add_model target model)
   endif()
   if(ARG_TIP)
     list(APPEND args --tip ${ARG_TIP})
+  endif()
+  if(ARG_BATCH)
+    list(APPEND args --batch)
   endif()
   _gendyn_model_files(${ARG_NAME} files)
   list(TRANSFORM files PREPEND "${ARG_OUTPUT_DIR}/")

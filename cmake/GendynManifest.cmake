@@ -3,6 +3,8 @@
 # the test manifest_is_current keeps it so. gendyn_add_model() reads it (GendynAddModel.cmake).
 set(GENDYN_MODEL_FILES
     @NAME@.hpp
+    @NAME@_batch.cpp
+    @NAME@_batch.hpp
     @NAME@_centroidal.cpp
     @NAME@_centroidal.hpp
     @NAME@_dynamics.cpp

@@ -34,6 +34,7 @@ add_library(gendyn_core STATIC
   src/passes/hoist_params.cpp
   src/passes/count_ops.cpp
   src/passes/pipeline.cpp
+  src/emit/batch.cpp
   src/emit/cpp_emitter.cpp
   src/emit/write_files.cpp
   src/emit/wrap.cpp

@@ -261,9 +261,41 @@ def quadruped_stand(d, out):
     finish(fig, axes, out, "quadruped_stand")
 
 
+def mppi_ur3(d, out):
+    c, y = read(d / "tracking.csv"), read(d / "cycles.csv")
+    names = list(read(d / "summary.csv")["joint"][:6])
+    t, n = c["t"], len(names)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    deg = 180 / np.pi
+    err = {key: deg * np.array([c[f"{key}{j + 1}"] - c[f"q_ref{j + 1}"] for j in range(n)]) for key in ("q", "q_ff")}
+    fig, axes = figure("ur3: MPPI, 512 rollouts x 30 steps a cycle on the batched forward dynamics, 100 Hz", 6, 2.0)
+    ax = axes[0]
+    for j in range(n):
+        ax.plot(t, c[f"q{j + 1}"], color=colors[j], linewidth=1.2, label=names[j])
+        ax.plot(t, c[f"q_ref{j + 1}"], color="black", linewidth=0.7, linestyle="--")
+    ax.set_title("joint positions, gravity baseline (reference dashed)", loc="left", fontsize=9)
+    ax.set_ylabel("angle (rad)")
+    ax.legend(ncol=3, loc="best")
+    panel(axes[1], "tracking error, gravity baseline", "error (deg)", t, [(names[j], err["q"][j]) for j in range(n)])
+    panel(axes[2], "largest joint error (log scale)", "error (deg)", t,
+          [("gravity baseline", np.maximum(np.abs(err["q"]).max(axis=0), 1e-4)),
+           ("feedforward baseline", np.maximum(np.abs(err["q_ff"]).max(axis=0), 1e-4))], log=True)
+    panel(axes[3], "torque commands, gravity baseline: shoulder and elbow", "torque (N m)", t,
+          [(names[j], c[f"tau{j + 1}"]) for j in range(3)])
+    panel(axes[4], "torque commands, gravity baseline: wrists", "torque (N m)", t,
+          [(names[j], c[f"tau{j + 1}"]) for j in range(3, n)], styles={names[j]: {"color": colors[j]} for j in range(3, n)})
+    panel(axes[5], "MPPI compute per control cycle (this build, this machine; timing is not checked)", "time (ms)", y["t"],
+          [("gravity baseline", y["compute_ms"]), ("feedforward baseline", y["compute_ms_ff"]),
+           ("control period", np.full_like(y["t"], 10.0))], styles={"control period": {"linestyle": "--", "color": "black"}})
+    axes[5].set_ylim(bottom=0)
+    for ax in axes[1:5]:
+        ax.legend(ncol=3, loc="best")
+    finish(fig, axes, out, "mppi_ur3")
+
+
 PLOTS = {f.__name__: f for f in (update_rate, one_link_motor, simulated_loop, puma_controllers, task_space_controllers,
                                  adaptive_controllers, crs_arm, ur3_pick_place, floating_zero_g,
-                                 quadruped_stand)}
+                                 quadruped_stand, mppi_ur3)}
 
 
 def main(argv):

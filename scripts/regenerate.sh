@@ -8,7 +8,7 @@ cmake --build build -j"$(nproc)" --target gendyn
 for yaml in models/*.yaml; do
   name=$(basename "$yaml" .yaml)
   rm -rf "generated/$name"
-  ./build/gendyn/gendyn "$yaml" -o "generated/$name" --report=json > "generated/$name.report.json.tmp"
+  ./build/gendyn/gendyn "$yaml" -o "generated/$name" --batch --report=json > "generated/$name.report.json.tmp"
   mv "generated/$name.report.json.tmp" "generated/$name/${name}_report.json"
 done
 ./build/gendyn/gendyn --manifest > cmake/GendynManifest.cmake.tmp

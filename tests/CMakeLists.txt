@@ -9,7 +9,7 @@ set(table_includes "")
 set(table_entries "")
 foreach(yaml ${model_files})
   get_filename_component(name ${yaml} NAME_WE)
-  gendyn_add_model(gendyn_model_${name} ${yaml} NAME ${name})
+  gendyn_add_model(gendyn_model_${name} ${yaml} NAME ${name} BATCH)
   gendyn_warnings(gendyn_model_${name})
   list(APPEND model_libs gendyn_model_${name})
   string(APPEND table_includes "#include \"${name}.hpp\"\n")
@@ -34,6 +34,7 @@ foreach(yaml ${model_files})
   endforeach()
   string(APPEND sanitized_includes "#include \"${name}.hpp\"\n")
   string(APPEND sanitized_calls "  bad += sanitize::exercise<${name}::Kernels>(\"${name}\");\n")
+  string(APPEND sanitized_calls "  bad += sanitize::exercise_batch<${name}::Kernels>(\"${name}\", ${name}::batch::kKernelTable, &${name}::batch::padded);\n")
 endforeach()
 configure_file(sanitize/models.inc.in ${CMAKE_CURRENT_BINARY_DIR}/sanitize_models.inc @ONLY)
 add_executable(sanitized_kernels ${sanitized_sources})
@@ -60,6 +61,7 @@ add_executable(gendyn_tests
   test_passes.cpp
   test_emit.cpp
   test_sin_cos.cpp
+  test_batch.cpp
   test_options.cpp
   test_op_count_pins.cpp
   test_reference_self.cpp
@@ -126,6 +128,31 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND GENDYN_OBJDUMP)
     add_test(NAME trig_simd_${isa}_packed
              COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DEXE=$<TARGET_FILE:trig_simd_${isa}> -DREG=${reg} -DMIN=20
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_packed.cmake)
+    # The batched kernels for the same set (simd/batch_simd_check.cpp): UR3's whole library again,
+    # compiled for it, and its blocks' code packed on its registers.
+    add_executable(batch_simd_${isa} simd/batch_simd_check.cpp)
+    get_target_property(ur3_generated gendyn_model_ur3 SOURCES)
+    target_sources(batch_simd_${isa} PRIVATE ${ur3_generated})
+    add_dependencies(batch_simd_${isa} gendyn_model_ur3)
+    target_include_directories(batch_simd_${isa} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gendyn/ur3)
+    target_compile_options(batch_simd_${isa} PRIVATE -O2 ${isa_flags})
+    target_compile_definitions(batch_simd_${isa} PRIVATE GENDYN_EXPECT_LANES=${lanes} GENDYN_NO_EIGEN)
+    add_test(NAME batch_simd_${isa} COMMAND batch_simd_${isa})
+    set_tests_properties(batch_simd_${isa} PROPERTIES SKIP_RETURN_CODE 77)
+    add_test(NAME batch_simd_${isa}_packed
+             COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DFILE=$<TARGET_FILE:batch_simd_${isa}> -DNS=ur3 -DREG=${reg}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_batch_packed.cmake)
+  endforeach()
+endif()
+
+# Every shipped model's batched blocks, in the library the tests link (this build's target: baseline
+# x86-64 unless the build says otherwise), do their arithmetic on packed xmm vectors at least.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND GENDYN_OBJDUMP)
+  foreach(yaml ${model_files})
+    get_filename_component(name ${yaml} NAME_WE)
+    add_test(NAME batch_packed_${name}
+             COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DFILE=$<TARGET_FILE:gendyn_model_${name}> -DNS=${name} -DREG=[xyz]mm
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_batch_packed.cmake)
   endforeach()
 endif()
 

@@ -5,7 +5,7 @@ file(MAKE_DIRECTORY ${WORK})
 foreach(yaml ${models})
   get_filename_component(name ${yaml} NAME_WE)
   file(REMOVE_RECURSE ${WORK}/${name})
-  execute_process(COMMAND ${GENDYN} ${yaml} -o ${WORK}/${name} --report=json
+  execute_process(COMMAND ${GENDYN} ${yaml} -o ${WORK}/${name} --batch --report=json
                   OUTPUT_FILE ${WORK}/${name}.report.json RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "gendyn failed on ${yaml}")

@@ -50,8 +50,9 @@ TEST_CASE("generation is deterministic and carries a banner", "[emit]") {
     CHECK_THAT(a, Catch::Contains("hash: " + m.hash));
     CHECK_THAT(a, Catch::Contains(std::string("passes: ") + passes::kDefaultPipeline));
   }
-  // model, umbrella, Eigen; transforms, kinematics, dynamics, centroidal, inverse and forward dynamics, regressor (.hpp + .cpp)
-  CHECK(files == 17);
+  // model, umbrella, Eigen; transforms, kinematics, dynamics, centroidal, inverse and forward dynamics, regressor and
+  // batch (.hpp + .cpp)
+  CHECK(files == 19);
   fs::remove_all(dir);
 }
 
@@ -85,15 +86,20 @@ TEST_CASE("the CLI's --export writes MJCF or URDF, the same bytes every run, and
 TEST_CASE("kernels are flat: noexcept, no heap, no statics, named trig and constants", "[emit]") {
   auto m = model::load_model(GENDYN_MODELS_DIR "/report_rrr.yaml");
   auto r = generate(m, {});
-  for (const auto& f : r.files) {
-    if (f.name.find(".cpp") == std::string::npos) continue;
-    INFO(f.name);
-    CHECK(f.content.find("static") == std::string::npos);
-    CHECK(f.content.find("new ") == std::string::npos);
-    CHECK(f.content.find("malloc") == std::string::npos);
-    CHECK(f.content.find("std::vector") == std::string::npos);
-    CHECK(f.content.find(") noexcept {") != std::string::npos);
-  }
+  GenerateOptions with_batch;
+  with_batch.batch = true;
+  auto rb = generate(m, with_batch);
+  for (const auto* run : {&r, &rb})
+    for (const auto& f : run->files) {
+      if (f.name.find(".cpp") == std::string::npos) continue;
+      if (run == &r && f.name == "report_rrr_batch.cpp") continue;  // empty without --batch
+      INFO(f.name);
+      CHECK(f.content.find("static") == std::string::npos);
+      CHECK(f.content.find("new ") == std::string::npos);
+      CHECK(f.content.find("malloc") == std::string::npos);
+      CHECK(f.content.find("std::vector") == std::string::npos);
+      CHECK(f.content.find(") noexcept {") != std::string::npos);
+    }
   const auto& dyn = *std::find_if(r.files.begin(), r.files.end(), [](const auto& f) { return f.name == "report_rrr_dynamics.cpp"; });
   CHECK(std::regex_search(dyn.content, std::regex(R"(const auto \[s_T2, c_T2\] = sin_cos\(q\[1\]\);)")));
   GenerateOptions std_trig;

@@ -3,6 +3,7 @@
 #pragma once
 // Umbrella header: every kernel of model crs_arm.
 
+#include "crs_arm_batch.hpp"
 #include "crs_arm_centroidal.hpp"
 #include "crs_arm_dynamics.hpp"
 #include "crs_arm_forward_dynamics.hpp"

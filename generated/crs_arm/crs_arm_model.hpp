@@ -131,13 +131,15 @@ __attribute__((always_inline)) inline typename Lanes<W>::V load(const double (&x
   return typename Lanes<W>::V{(At + L < N ? x[At + L] : 0.0)...};
 }
 
-// sin_cos() of those angles on one vector of W lanes; `wide` is set if one is for the library.
-template <std::size_t W, std::size_t At, std::size_t N>
-__attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N>& out, bool& wide) noexcept {
+// sin_cos() on one vector of W angles (also the batched kernels' sin_cos); `wide` is set if one
+// is for the library.
+template <std::size_t W>
+__attribute__((always_inline)) inline void lanes(typename Lanes<W>::V xv, typename Lanes<W>::V& sv,
+                                                 typename Lanes<W>::V& cv,
+                                                 bool& wide) noexcept {
   using V = typename Lanes<W>::V;
   using U = typename Lanes<W>::U;
   constexpr double kRound = 6755399441055744.0;
-  const V xv = load<W, At>(x, std::make_index_sequence<W>{});
   const U small = (U)((V)((U)xv & 0x7fffffffffffffffULL) < 1e5);  // all ones where |x| < 1e5
   for (std::size_t l = 0; l < W; ++l) wide |= small[l] == 0;
   const V kr = xv * 0.63661977236758134308 + kRound;
@@ -154,7 +156,15 @@ __attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N
                z4 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11);
   const U sb = (U)(r + (r * z) * ps), cb = (U)((1.0 - 0.5 * z) + z2 * pc);
   const U swap = (sb ^ cb) & (0 - (q & 1));
-  const V sv = (V)((sb ^ swap) ^ ((q & 2) << 62)), cv = (V)((cb ^ swap) ^ (((q + 1) & 2) << 62));
+  sv = (V)((sb ^ swap) ^ ((q & 2) << 62));
+  cv = (V)((cb ^ swap) ^ (((q + 1) & 2) << 62));
+}
+
+// sin_cos() of the angles At .. At + W - 1 on one vector; `wide` is set if one is for the library.
+template <std::size_t W, std::size_t At, std::size_t N>
+__attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N>& out, bool& wide) noexcept {
+  typename Lanes<W>::V sv, cv;
+  lanes<W>(load<W, At>(x, std::make_index_sequence<W>{}), sv, cv, wide);
   for (std::size_t l = 0; l < W && At + l < N; ++l) {
     out.s[At + l] = sv[l];
     out.c[At + l] = cv[l];

@@ -3,6 +3,7 @@
 #pragma once
 // Umbrella header: every kernel of model crs_arm_heavy.
 
+#include "crs_arm_heavy_batch.hpp"
 #include "crs_arm_heavy_centroidal.hpp"
 #include "crs_arm_heavy_dynamics.hpp"
 #include "crs_arm_heavy_forward_dynamics.hpp"

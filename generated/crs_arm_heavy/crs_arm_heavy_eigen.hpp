@@ -5,6 +5,9 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstddef>
+
+#include "crs_arm_heavy_batch.hpp"
 
 #include "crs_arm_heavy_dynamics.hpp"
 #include "crs_arm_heavy_forward_dynamics.hpp"
@@ -77,4 +80,195 @@ inline Vector forward_dynamics(const Configuration& q, const Vector& qd, const V
   return qdd;
 }
 
+}  // namespace crs_arm_heavy
+
+namespace crs_arm_heavy {
+namespace batch {
+
+// A batch argument as an Eigen matrix: padded(n) rows (one per state), a column per entry of the
+// single-state array (column-major: its data() is the batch layout). states(n, kDof) makes one.
+using States = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
+inline States states(std::size_t n, Eigen::Index entries) { return States(static_cast<Eigen::Index>(padded(n)),
+    entries); }
+
+// The batched kernels on States: inputs of padded(n) x entries (asserted), outputs resized to that
+// when they are not (the only allocation; not for inside a control loop, then).
+inline void transforms(std::size_t n, const States& q, States& T) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  if (T.rows() != rows || T.cols() != kFrames * 4 * 4) T.resize(rows, kFrames * 4 * 4);
+  transforms(n, q.data(), T.data());
+}
+
+inline void dynamics(std::size_t n, const States& q, const States& qd, const States& base_acc, const States& f_ext,
+                     const States& m_ext, States& M, States& V, States& G, States& F) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  eigen_assert(qd.rows() == rows && qd.cols() == kDof);
+  eigen_assert(base_acc.rows() == rows && base_acc.cols() == 3);
+  eigen_assert(f_ext.rows() == rows && f_ext.cols() == 3);
+  eigen_assert(m_ext.rows() == rows && m_ext.cols() == 3);
+  if (M.rows() != rows || M.cols() != kDof * kDof) M.resize(rows, kDof * kDof);
+  if (V.rows() != rows || V.cols() != kDof) V.resize(rows, kDof);
+  if (G.rows() != rows || G.cols() != kDof) G.resize(rows, kDof);
+  if (F.rows() != rows || F.cols() != kDof) F.resize(rows, kDof);
+  dynamics(n, q.data(), qd.data(), base_acc.data(), f_ext.data(), m_ext.data(), M.data(), V.data(), G.data(), F.data());
+}
+
+inline void mass_matrix(std::size_t n, const States& q, States& M) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  if (M.rows() != rows || M.cols() != kDof * kDof) M.resize(rows, kDof * kDof);
+  mass_matrix(n, q.data(), M.data());
+}
+
+inline void gravity(std::size_t n, const States& q, States& G) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  if (G.rows() != rows || G.cols() != kDof) G.resize(rows, kDof);
+  gravity(n, q.data(), G.data());
+}
+
+inline void coriolis(std::size_t n, const States& q, const States& qd, States& C) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  eigen_assert(qd.rows() == rows && qd.cols() == kDof);
+  if (C.rows() != rows || C.cols() != kDof * kDof) C.resize(rows, kDof * kDof);
+  coriolis(n, q.data(), qd.data(), C.data());
+}
+
+inline void inverse_dynamics(std::size_t n, const States& q, const States& qd, const States& qdd, States& tau) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  eigen_assert(qd.rows() == rows && qd.cols() == kDof);
+  eigen_assert(qdd.rows() == rows && qdd.cols() == kDof);
+  if (tau.rows() != rows || tau.cols() != kDof) tau.resize(rows, kDof);
+  inverse_dynamics(n, q.data(), qd.data(), qdd.data(), tau.data());
+}
+
+inline void inverse_dynamics_derivatives(std::size_t n, const States& q, const States& qd, const States& qdd,
+                                         States& dtau_dq, States& dtau_dqd) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  eigen_assert(qd.rows() == rows && qd.cols() == kDof);
+  eigen_assert(qdd.rows() == rows && qdd.cols() == kDof);
+  if (dtau_dq.rows() != rows || dtau_dq.cols() != kDof * kDof) dtau_dq.resize(rows, kDof * kDof);
+  if (dtau_dqd.rows() != rows || dtau_dqd.cols() != kDof * kDof) dtau_dqd.resize(rows, kDof * kDof);
+  inverse_dynamics_derivatives(n, q.data(), qd.data(), qdd.data(), dtau_dq.data(), dtau_dqd.data());
+}
+
+inline void jacobian(std::size_t n, const States& q, States& J) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  if (J.rows() != rows || J.cols() != 6 * kDof) J.resize(rows, 6 * kDof);
+  jacobian(n, q.data(), J.data());
+}
+
+inline void jacobian_tool(std::size_t n, const States& q, States& J) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  if (J.rows() != rows || J.cols() != 6 * kDof) J.resize(rows, 6 * kDof);
+  jacobian_tool(n, q.data(), J.data());
+}
+
+inline void frame_jacobians(std::size_t n, const States& q, States& J) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  if (J.rows() != rows || J.cols() != kFrames * 6 * kDof) J.resize(rows, kFrames * 6 * kDof);
+  frame_jacobians(n, q.data(), J.data());
+}
+
+inline void frame_jacobians_local(std::size_t n, const States& q, States& J) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  if (J.rows() != rows || J.cols() != kFrames * 6 * kDof) J.resize(rows, kFrames * 6 * kDof);
+  frame_jacobians_local(n, q.data(), J.data());
+}
+
+inline void jacobian_dot(std::size_t n, const States& q, const States& qd, States& Jd, States& Jdqd) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  eigen_assert(qd.rows() == rows && qd.cols() == kDof);
+  if (Jd.rows() != rows || Jd.cols() != 6 * kDof) Jd.resize(rows, 6 * kDof);
+  if (Jdqd.rows() != rows || Jdqd.cols() != 6) Jdqd.resize(rows, 6);
+  jacobian_dot(n, q.data(), qd.data(), Jd.data(), Jdqd.data());
+}
+
+inline void frame_jacobians_dot(std::size_t n, const States& q, const States& qd, States& Jdqd) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  eigen_assert(qd.rows() == rows && qd.cols() == kDof);
+  if (Jdqd.rows() != rows || Jdqd.cols() != kFrames * 6) Jdqd.resize(rows, kFrames * 6);
+  frame_jacobians_dot(n, q.data(), qd.data(), Jdqd.data());
+}
+
+inline void inverse_kinematics(std::size_t n, const States& target, States& q_sol, States& reach) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(target.rows() == rows && target.cols() == 4 * 4);
+  if (q_sol.rows() != rows || q_sol.cols() != kIkSolutions * kDof) q_sol.resize(rows, kIkSolutions * kDof);
+  if (reach.rows() != rows || reach.cols() != kIkSolutions) reach.resize(rows, kIkSolutions);
+  inverse_kinematics(n, target.data(), q_sol.data(), reach.data());
+}
+
+inline void center_of_mass(std::size_t n, const States& q, States& com, States& J) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  if (com.rows() != rows || com.cols() != 3) com.resize(rows, 3);
+  if (J.rows() != rows || J.cols() != 3 * kDof) J.resize(rows, 3 * kDof);
+  center_of_mass(n, q.data(), com.data(), J.data());
+}
+
+inline void centroidal_momentum(std::size_t n, const States& q, const States& qd, States& A, States& Adqd) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  eigen_assert(qd.rows() == rows && qd.cols() == kDof);
+  if (A.rows() != rows || A.cols() != 6 * kDof) A.resize(rows, 6 * kDof);
+  if (Adqd.rows() != rows || Adqd.cols() != 6) Adqd.resize(rows, 6);
+  centroidal_momentum(n, q.data(), qd.data(), A.data(), Adqd.data());
+}
+
+inline void forward_dynamics(std::size_t n, const States& q, const States& qd, const States& tau, States& qdd) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  eigen_assert(qd.rows() == rows && qd.cols() == kDof);
+  eigen_assert(tau.rows() == rows && tau.cols() == kDof);
+  if (qdd.rows() != rows || qdd.cols() != kDof) qdd.resize(rows, kDof);
+  forward_dynamics(n, q.data(), qd.data(), tau.data(), qdd.data());
+}
+
+inline void forward_dynamics_derivatives(std::size_t n, const States& q, const States& qd, const States& tau,
+                                         States& qdd, States& dqdd_dq, States& dqdd_dqd, States& Minv) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  eigen_assert(qd.rows() == rows && qd.cols() == kDof);
+  eigen_assert(tau.rows() == rows && tau.cols() == kDof);
+  if (qdd.rows() != rows || qdd.cols() != kDof) qdd.resize(rows, kDof);
+  if (dqdd_dq.rows() != rows || dqdd_dq.cols() != kDof * kDof) dqdd_dq.resize(rows, kDof * kDof);
+  if (dqdd_dqd.rows() != rows || dqdd_dqd.cols() != kDof * kDof) dqdd_dqd.resize(rows, kDof * kDof);
+  if (Minv.rows() != rows || Minv.cols() != kDof * kDof) Minv.resize(rows, kDof * kDof);
+  forward_dynamics_derivatives(n, q.data(), qd.data(), tau.data(), qdd.data(), dqdd_dq.data(), dqdd_dqd.data(),
+                               Minv.data());
+}
+
+inline void regressor(std::size_t n, const States& q, const States& qd, const States& qdd, States& Y) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  eigen_assert(qd.rows() == rows && qd.cols() == kDof);
+  eigen_assert(qdd.rows() == rows && qdd.cols() == kDof);
+  if (Y.rows() != rows || Y.cols() != kDof * kNumBaseParams) Y.resize(rows, kDof * kNumBaseParams);
+  regressor(n, q.data(), qd.data(), qdd.data(), Y.data());
+}
+
+inline void regressor_passivity(std::size_t n, const States& q, const States& qd, const States& qd_r,
+                                const States& qdd_r, States& Y) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  eigen_assert(qd.rows() == rows && qd.cols() == kDof);
+  eigen_assert(qd_r.rows() == rows && qd_r.cols() == kDof);
+  eigen_assert(qdd_r.rows() == rows && qdd_r.cols() == kDof);
+  if (Y.rows() != rows || Y.cols() != kDof * kNumBaseParams) Y.resize(rows, kDof * kNumBaseParams);
+  regressor_passivity(n, q.data(), qd.data(), qd_r.data(), qdd_r.data(), Y.data());
+}
+
+}  // namespace batch
 }  // namespace crs_arm_heavy

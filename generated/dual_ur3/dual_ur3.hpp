@@ -3,6 +3,7 @@
 #pragma once
 // Umbrella header: every kernel of model dual_ur3.
 
+#include "dual_ur3_batch.hpp"
 #include "dual_ur3_centroidal.hpp"
 #include "dual_ur3_dynamics.hpp"
 #include "dual_ur3_forward_dynamics.hpp"

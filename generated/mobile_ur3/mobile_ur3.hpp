@@ -3,6 +3,7 @@
 #pragma once
 // Umbrella header: every kernel of model mobile_ur3.
 
+#include "mobile_ur3_batch.hpp"
 #include "mobile_ur3_centroidal.hpp"
 #include "mobile_ur3_dynamics.hpp"
 #include "mobile_ur3_forward_dynamics.hpp"

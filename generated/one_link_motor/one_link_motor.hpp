@@ -3,6 +3,7 @@
 #pragma once
 // Umbrella header: every kernel of model one_link_motor.
 
+#include "one_link_motor_batch.hpp"
 #include "one_link_motor_centroidal.hpp"
 #include "one_link_motor_dynamics.hpp"
 #include "one_link_motor_forward_dynamics.hpp"

@@ -3,6 +3,7 @@
 #pragma once
 // Umbrella header: every kernel of model puma3_simplified.
 
+#include "puma3_simplified_batch.hpp"
 #include "puma3_simplified_centroidal.hpp"
 #include "puma3_simplified_dynamics.hpp"
 #include "puma3_simplified_forward_dynamics.hpp"

@@ -3,6 +3,7 @@
 #pragma once
 // Umbrella header: every kernel of model report_rrp_parallel.
 
+#include "report_rrp_parallel_batch.hpp"
 #include "report_rrp_parallel_centroidal.hpp"
 #include "report_rrp_parallel_dynamics.hpp"
 #include "report_rrp_parallel_forward_dynamics.hpp"

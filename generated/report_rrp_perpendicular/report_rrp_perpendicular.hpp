@@ -3,6 +3,7 @@
 #pragma once
 // Umbrella header: every kernel of model report_rrp_perpendicular.
 
+#include "report_rrp_perpendicular_batch.hpp"
 #include "report_rrp_perpendicular_centroidal.hpp"
 #include "report_rrp_perpendicular_dynamics.hpp"
 #include "report_rrp_perpendicular_forward_dynamics.hpp"

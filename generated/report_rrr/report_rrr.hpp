@@ -3,6 +3,7 @@
 #pragma once
 // Umbrella header: every kernel of model report_rrr.
 
+#include "report_rrr_batch.hpp"
 #include "report_rrr_centroidal.hpp"
 #include "report_rrr_dynamics.hpp"
 #include "report_rrr_forward_dynamics.hpp"

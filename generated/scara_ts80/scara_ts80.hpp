@@ -3,6 +3,7 @@
 #pragma once
 // Umbrella header: every kernel of model scara_ts80.
 
+#include "scara_ts80_batch.hpp"
 #include "scara_ts80_centroidal.hpp"
 #include "scara_ts80_dynamics.hpp"
 #include "scara_ts80_forward_dynamics.hpp"

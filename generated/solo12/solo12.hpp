@@ -3,6 +3,7 @@
 #pragma once
 // Umbrella header: every kernel of model solo12.
 
+#include "solo12_batch.hpp"
 #include "solo12_centroidal.hpp"
 #include "solo12_dynamics.hpp"
 #include "solo12_forward_dynamics.hpp"

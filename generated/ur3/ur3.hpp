@@ -3,6 +3,7 @@
 #pragma once
 // Umbrella header: every kernel of model ur3.
 
+#include "ur3_batch.hpp"
 #include "ur3_centroidal.hpp"
 #include "ur3_dynamics.hpp"
 #include "ur3_forward_dynamics.hpp"

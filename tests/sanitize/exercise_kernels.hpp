@@ -107,4 +107,61 @@ int exercise(const char* name) {
   return bad;
 }
 
+// The batched kernels (NAME::batch::kKernelTable, the scalar table's kernels in its order, gendyn
+// --batch) at n = 1 ... 19 and 67 states, each state its own case of the five above (state i case
+// i % 5, q as above, the other inputs the case but huge angles, 3-vectors finite), in arrays of
+// exactly their layout's size (padded(n) states), so that ASan sees any access past them. Returns
+// the number of outputs of finite states (cases 0 and 4) that are not finite.
+template <class K, class BatchInfo, std::size_t N>
+int exercise_batch(const char* name, const BatchInfo (&table)[N], std::size_t (*padded)(std::size_t)) {
+  static_assert(N == static_cast<std::size_t>(K::kNumKernels));
+  const typename K::Params p{};
+  Lcg r{0xba7c4};
+  int bad = 0;
+  std::vector<std::size_t> sizes;
+  for (std::size_t n = 1; n <= 20; ++n) sizes.push_back(n == 20 ? 67 : n);
+  for (std::size_t n : sizes) {
+    const std::size_t rows = padded(n);
+    for (std::size_t k = 0; k < N; ++k) {
+      const auto& info = K::kKernelTable[k];
+      std::vector<std::vector<double>> in, out;
+      for (int a = 0; a < info.num_args; ++a) {
+        const auto& arg = info.args[a];
+        const std::size_t entries = size_of(arg);
+        std::vector<double> v(entries * rows, 0.0);
+        if (!arg.output) {
+          const std::string arg_name = arg.name;
+          std::vector<double> one(entries);
+          for (std::size_t i = 0; i < rows; ++i) {
+            const int kind = static_cast<int>(i % 5);
+            fill(one, arg_name == "q" ? kind : (arg.rank == 1 && arg.shape[0] == 3) || kind == 4 ? 0 : kind, r);
+            for (std::size_t e = 0; e < entries; ++e) v[e * rows + i] = one[e];
+          }
+        }
+        (arg.output ? out : in).push_back(std::move(v));
+      }
+      std::vector<const double*> ip;
+      std::vector<double*> op;
+      for (auto& v : in) ip.push_back(v.data());
+      for (auto& v : out) op.push_back(v.data());
+      table[k].call(n, ip.data(), op.data(), p);
+      for (const auto& res : out)
+        for (std::size_t i = 0; i < n; ++i) {
+          if (i % 5 != 0 && i % 5 != 4) continue;
+          bool finite = true;
+          for (std::size_t e = 0; e < res.size() / rows; ++e) finite = finite && std::isfinite(res[e * rows + i]);
+          if (!finite) {
+            std::printf("%s: batch::%s: non-finite output of a finite state (n %zu, state %zu)\n", name, info.name, n, i);
+            ++bad;
+          }
+        }
+    }
+  }
+  const double* no_in[16] = {};
+  double* no_out[16] = {};
+  for (std::size_t k = 0; k < N; ++k) table[k].call(0, no_in, no_out, p);  // n = 0: touches no array (all null)
+  std::printf("%s: %zu batched kernels, n = 1 ... 19 and 67\n", name, N);
+  return bad;
+}
+
 }  // namespace sanitize

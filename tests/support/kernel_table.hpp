@@ -16,8 +16,12 @@ namespace gendyn_test {
 // arrays in signature order, inputs and outputs alike.
 struct KernelFn {
   std::string name;
-  std::vector<bool> output;  // per argument
+  std::vector<bool> output;   // per argument
+  std::vector<int> entries;   // per argument: its single-state array's size
   std::function<void(const double* const* in, double* const* out)> call;
+  // The batched kernel (NAME::batch::kKernelTable): n states, arrays in the batch layout (entry k
+  // of state i at [k * padded(n) + i]).
+  std::function<void(std::size_t n, const double* const* in, double* const* out)> batch;
   template <class... A>
   void operator()(A*... args) const {
     const double* all[] = {args...};
@@ -57,6 +61,8 @@ struct KernelTable {
   int ik_solutions = 0;
   bool ik_position_only = false;
   const bool* prismatic = nullptr;
+  std::size_t (*batch_padded)(std::size_t n) = nullptr;  // NAME::batch::padded
+  std::size_t batch_lanes = 0;                           // NAME::batch::kLanes
   int num_full_params = 0, num_base_params = 0;
   const char* const* full_param_names = nullptr;
   const double* full_param_defaults = nullptr;

@@ -25,6 +25,7 @@ struct GenerateOptions {
   bool trig_reduce = false;  // and trig-reduce it (implies expand; see sym/trig_reduce.hpp)
   bool tree = false;    // emit without sharing (see emit::EmitOptions::tree)
   bool std_trig = false;  // see emit::EmitOptions::std_trig
+  bool batch = false;     // see emit::EmitOptions::batch
   bool symbolic_inertial = false;  // see sym::DeriveOptions
   bool friction = true;
   bool regroup = true;  // also try base-parameter regrouping, keep it per kernel where cheaper
@@ -75,7 +76,8 @@ struct GenerateResult {
 
 GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt);
 
-std::string report_text(const model::RobotModel& m, const std::vector<KernelReport>& r);
-std::string report_json(const model::RobotModel& m, const std::vector<KernelReport>& r);
+// `batch`: also the batched kernels' cost per state (gendyn --batch).
+std::string report_text(const model::RobotModel& m, const std::vector<KernelReport>& r, bool batch = false);
+std::string report_json(const model::RobotModel& m, const std::vector<KernelReport>& r, bool batch = false);
 
 }  // namespace gendyn

@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
   CLI::App app{"gendyn: robot description -> specialised C++ kinematics and dynamics kernels"};
   std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report, export_format, tip;
   bool time_passes = false, no_write = false, expand = false, tree = false, no_regroup = false, std_trig = false,
-       trig_reduce = false;
+       trig_reduce = false, batch = false;
   std::string name_override, symbolic, kernels = "all", depfile_path;
   bool no_friction = false;
   app.add_option("model", model_path, "model description (YAML)")->required();
@@ -141,6 +141,9 @@ int main(int argc, char** argv) {
   app.add_flag("--std-trig", std_trig,
                "call std::sin/std::cos for the joint angles (default: the inline sin_cos() emitted into the model "
                "header, within 2 ulp and faster)");
+  app.add_flag("--batch", batch,
+               "also emit NAME_batch.hpp/.cpp: every kernel over n states in one call, batch::KERNEL(n, ...), on SIMD vectors "
+               "(structure of arrays; for MPC, sampling, identification, learning)");
   app.add_flag("--no-regroup", no_regroup,
                "keep every link's own inertial parameters in the dynamics (default: regroup into base parameters, "
                "same results, fewer operations)");
@@ -303,6 +306,7 @@ int main(int argc, char** argv) {
     opt.trig_reduce = trig_reduce;
     opt.tree = tree;
     opt.std_trig = std_trig;
+    opt.batch = batch;
     opt.symbolic_inertial = symbolic == "inertial";
     opt.friction = !no_friction;
     opt.regroup = !no_regroup;
@@ -340,7 +344,7 @@ int main(int argc, char** argv) {
     for (const std::string& note : r.notes) std::cerr << "gendyn: note: " << note << "\n";
     const auto written = std::chrono::steady_clock::now();
     if (!no_write) depfile::write_with(out_dir, r.files, depfile_path, m.source_files);
-    if (want_report) std::cout << (report == "json" ? gendyn::report_json(m, r.report) : gendyn::report_text(m, r.report));
+    if (want_report) std::cout << (report == "json" ? gendyn::report_json(m, r.report, batch) : gendyn::report_text(m, r.report, batch));
     if (time_passes) {
       add_stage(want_report ? "write and report" : "write", since(written));
       // Stages (their own time, passes excluded) and passes add up to the total.

@@ -1,4 +1,5 @@
 #include "gendyn/emit/cpp_emitter.hpp"
+#include "gendyn/emit/batch.hpp"
 #include "gendyn/emit/wrap.hpp"
 #include "gendyn/kernels/registry.hpp"
 #include "gendyn/model/load.hpp"
@@ -135,11 +136,16 @@ struct BodyOptions {
   bool std_trig = false;
   std::function<std::string(const ir::Output&)> describe;  // the comment beside an output, if any
   const std::map<int, std::string>* slot_notes = nullptr;   // what p.d[k] holds, by k
+  // The batched block (NAME_batch.cpp): the same statements on vectors (Pack) of batch::kLanes states,
+  // each array input loaded once from its structure-of-arrays row (`q_1 = load(q + 1 * n, m)`),
+  // each output stored to its row; terms of constants and parameters only stay scalars.
+  bool batch = false;
 };
 
 class BodyEmitter {
  public:
-  BodyEmitter(const ir::Kernel& k, const BodyOptions& o) : k_(k), g_(k.graph), o_(o), tree_(o.tree), std_trig_(o.std_trig || o.tree) {}
+  BodyEmitter(const ir::Kernel& k, const BodyOptions& o)
+      : k_(k), g_(k.graph), o_(o), tree_(o.tree), std_trig_(o.std_trig || o.tree), batch_(o.batch) {}
 
   std::string run() {
     std::vector<NodeId> order = ir::topo_order(k_);
@@ -171,8 +177,14 @@ class BodyEmitter {
     std::set<int> slots_read;  // p.d[k] this kernel reads
     std::vector<std::int32_t> angles;  // inputs whose sine or cosine the kernel uses, in order of use
     int temp = 0;
+    std::vector<std::pair<std::pair<int, int>, std::string>> loads;  // by array (q, qd, ...) and row
+    varying_.assign(g_.size(), 0);
     for (NodeId id : order) {
       const Node& n = g_.node(id);
+      if (batch_) {
+        if (n.op == Op::kInput) varying_[id] = g_.inputs()[static_cast<std::size_t>(n.ival)].kind != ir::InputKind::kParam;
+        for (NodeId a : n.args) varying_[id] |= varying_[a];
+      }
       if (n.op == Op::kConst) {
         const std::string& label = g_.label(id);
         if (label.empty()) {
@@ -200,6 +212,12 @@ class BodyEmitter {
       if (n.op == Op::kInput) {
         const ir::Input& in = g_.inputs()[static_cast<std::size_t>(n.ival)];
         text_[id] = {in.access, kAtomP};
+        if (batch_ && varying_[id]) {  // q[1] is row 1 of q: loaded once, named q_1
+          const auto open = in.access.find('[');
+          const std::string array = in.access.substr(0, open), index = in.access.substr(open + 1, in.access.size() - open - 2);
+          text_[id] = {array + "_" + index, kAtomP};
+          loads.push_back({{static_cast<int>(in.kind), in.index}, fmt::format("  const Pack {} = load({} + {} * stride);\n", text_[id].s, array, index)});
+        }
         if (in.kind == ir::InputKind::kParam && in.access.rfind("p.d[", 0) == 0) slots_read.insert(in.index);
         continue;
       }
@@ -207,7 +225,7 @@ class BodyEmitter {
         const ir::Input& in = g_.inputs()[static_cast<std::size_t>(g_.node(n.args[0]).ival)];
         std::string name = (n.op == Op::kSin ? "s_" : "c_") + in.name;
         text_[id] = {name, kAtomP};
-        if (!std_trig_) {
+        if (!std_trig_ || batch_) {
           // Bound after the loop: every angle's sine and cosine by one sin_cos() call.
           const std::int32_t angle = g_.node(n.args[0]).ival;
           if (std::find(angles.begin(), angles.end(), angle) == angles.end()) angles.push_back(angle);
@@ -216,10 +234,10 @@ class BodyEmitter {
         trig += fmt::format("  const double {} = std::{}({});\n", name, n.op == Op::kSin ? "sin" : "cos", in.access);
         continue;
       }
-      Text t = render(n);
+      Text t = render(n, varying_[id]);
       if (!tree_ && (uses[id] > 1 || force[id] || t.s.size() > kMaxInline)) {
         std::string name = "t" + std::to_string(temp++);
-        temps += fmt::format("  const double {} = {};\n", name, t.s);
+        temps += fmt::format("  const {} {} = {};\n", varying_[id] ? "Pack" : "double", name, t.s);
         t = {name, kAtomP};
       }
       text_[id] = t;
@@ -234,9 +252,15 @@ class BodyEmitter {
     }
     for (const ir::Output& o : k_.outputs) {
       const std::string where = o_.describe ? o_.describe(o) : "";
-      outs += fmt::format("  {}[{}] = {};{}\n", o.array, o.index, text_[o.node].s, where.empty() ? "" : "  // " + where);
+      if (batch_)  // row o.index of the output
+        outs += fmt::format("  store({} + {} * stride, {});{}\n", o.array, o.index, text_[o.node].s, where.empty() ? "" : "  // " + where);
+      else
+        outs += fmt::format("  {}[{}] = {};{}\n", o.array, o.index, text_[o.node].s, where.empty() ? "" : "  // " + where);
     }
-    return consts + slots + trig + temps + outs;
+    std::sort(loads.begin(), loads.end());
+    std::string load_lines;
+    for (const auto& l : loads) load_lines += l.second;
+    return consts + slots + load_lines + trig + temps + outs;
   }
 
  private:
@@ -245,17 +269,20 @@ class BodyEmitter {
   const BodyOptions& o_;
   const bool tree_;
   const bool std_trig_;  // std::sin/std::cos instead of the model header's sin_cos()
+  const bool batch_;
   std::vector<Text> text_;
+  std::vector<char> varying_;  // batch: the node differs between states (a Pack, not a double)
 
   // The joint angles' sines and cosines: from kVectorTrigAngles angles on, the vector overload
   // for all of them (the model header's SinCosN), each bound to its name where the kernel uses it;
   // below, one sin_cos() per angle (measured: with 2 or 3 angles the vector's packing and
-  // unpacking cost more than it saves on SSE2).
+  // unpacking cost more than it saves on SSE2). A batch block takes all of its angles' vectors in
+  // one call (one test for angles the library must take).
   static constexpr std::size_t kVectorTrigAngles = 4;
   std::string sin_cos_lines(const std::vector<std::int32_t>& angles, const std::map<std::int32_t, std::pair<NodeId, NodeId>>& angle_trig) const {
     std::string r;
     auto bound = [&](NodeId id) { return g_.node(id).op == Op::kSin ? "s" : "c"; };
-    if (angles.size() < kVectorTrigAngles) {
+    if (angles.size() < kVectorTrigAngles && !batch_) {
       for (std::int32_t a : angles) {
         const auto [sin_id, cos_id] = angle_trig.at(a);
         const std::string& access = g_.inputs()[static_cast<std::size_t>(a)].access;
@@ -266,18 +293,22 @@ class BodyEmitter {
       }
       return r;
     }
+    if (angles.empty()) return r;
     // In q's order (also measured faster than the order of first use, which suits single calls).
     std::vector<std::int32_t> sorted = angles;
     std::sort(sorted.begin(), sorted.end());
     std::string list;
-    for (std::int32_t a : sorted) list += (list.empty() ? "" : ", ") + g_.inputs()[static_cast<std::size_t>(a)].access;
+    for (std::int32_t a : sorted) {  // batch: the loaded vectors (q_1, ...)
+      const NodeId angle = g_.node(angle_trig.at(a).first).args[0];
+      list += (list.empty() ? "" : ", ") + (batch_ ? text_[angle].s : g_.inputs()[static_cast<std::size_t>(a)].access);
+    }
     r = fmt::format("  const auto sc = sin_cos({{{}}});\n", list);
     for (std::size_t k = 0; k < sorted.size(); ++k) {
       const auto [sin_id, cos_id] = angle_trig.at(sorted[k]);
       std::string line;
       for (NodeId id : {sin_id, cos_id}) {
         if (!line.empty() && id == sin_id) continue;  // only one of the two is used
-        line += fmt::format("{}{} = sc.{}[{}]", line.empty() ? "  const double " : ", ", text_[id].s, bound(id), k);
+        line += fmt::format("{}{} = sc.{}[{}]", line.empty() ? (batch_ ? "  const Pack " : "  const double ") : ", ", text_[id].s, bound(id), k);
       }
       r += line + ";\n";
     }
@@ -288,7 +319,20 @@ class BodyEmitter {
   static std::string wrap(const Text& t, int min_prec) { return t.prec < min_prec ? "(" + t.s + ")" : t.s; }
   std::string at(NodeId id, int min_prec) const { return wrap(text_[id], min_prec); }
 
-  Text render(const Node& n) const {
+  // `lanes`: a batch node that varies between states, whose functions are the batch's own
+  // (sqrt, atan2, select on vectors; sin and cos by sin_cos()).
+  Text render(const Node& n, bool lanes = false) const {
+    if (lanes) {
+      switch (n.op) {
+        case Op::kSin: return {"sin_cos({" + text_[n.args[0]].s + "}).s[0]", kAtomP};
+        case Op::kCos: return {"sin_cos({" + text_[n.args[0]].s + "}).c[0]", kAtomP};
+        case Op::kSqrt: return {"sqrt(" + text_[n.args[0]].s + ")", kAtomP};
+        case Op::kAtan2: return {"atan2(" + text_[n.args[0]].s + ", " + text_[n.args[1]].s + ")", kAtomP};
+        case Op::kSelect:
+          return {"select(" + text_[n.args[0]].s + ", " + text_[n.args[1]].s + ", " + text_[n.args[2]].s + ")", kAtomP};
+        default: break;
+      }
+    }
     switch (n.op) {
       case Op::kAdd: {
         std::string s;
@@ -447,13 +491,14 @@ __attribute__((always_inline)) inline typename Lanes<W>::V load(const double (&x
   return typename Lanes<W>::V{(At + L < N ? x[At + L] : 0.0)...};
 }
 
-// sin_cos() of those angles on one vector of W lanes; `wide` is set if one is for the library.
-template <std::size_t W, std::size_t At, std::size_t N>
-__attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N>& out, bool& wide) noexcept {
+// sin_cos() on one vector of W angles (also the batched kernels' sin_cos); `wide` is set if one
+// is for the library.
+template <std::size_t W>
+__attribute__((always_inline)) inline void lanes(typename Lanes<W>::V xv, typename Lanes<W>::V& sv, typename Lanes<W>::V& cv,
+                                                 bool& wide) noexcept {
   using V = typename Lanes<W>::V;
   using U = typename Lanes<W>::U;
   constexpr double kRound = 6755399441055744.0;
-  const V xv = load<W, At>(x, std::make_index_sequence<W>{});
   const U small = (U)((V)((U)xv & 0x7fffffffffffffffULL) < 1e5);  // all ones where |x| < 1e5
   for (std::size_t l = 0; l < W; ++l) wide |= small[l] == 0;
   const V kr = xv * 0.63661977236758134308 + kRound;
@@ -461,7 +506,15 @@ __attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N
   const U q = (U)kr;  // 2^51 + k in the mantissa: its low bits are k's
 )" + sin_cos_polynomials("  ", "V", "xv") + R"(  const U sb = (U)(r + (r * z) * ps), cb = (U)((1.0 - 0.5 * z) + z2 * pc);
   const U swap = (sb ^ cb) & (0 - (q & 1));
-  const V sv = (V)((sb ^ swap) ^ ((q & 2) << 62)), cv = (V)((cb ^ swap) ^ (((q + 1) & 2) << 62));
+  sv = (V)((sb ^ swap) ^ ((q & 2) << 62));
+  cv = (V)((cb ^ swap) ^ (((q + 1) & 2) << 62));
+}
+
+// sin_cos() of the angles At .. At + W - 1 on one vector; `wide` is set if one is for the library.
+template <std::size_t W, std::size_t At, std::size_t N>
+__attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N>& out, bool& wide) noexcept {
+  typename Lanes<W>::V sv, cv;
+  lanes<W>(load<W, At>(x, std::make_index_sequence<W>{}), sv, cv, wide);
   for (std::size_t l = 0; l < W && At + l < N; ++l) {
     out.s[At + l] = sv[l];
     out.c[At + l] = cv[l];
@@ -568,6 +621,79 @@ std::string definition(const ir::Kernel& k, bool has_params, bool tree, const Em
                           zeros, entries);
   }
   return fmt::format("{}{}{} {{\n{}{}}}\n", kernel_doc(s), note, signature(s, has_params), unused, body);
+}
+
+// The batched form of kernel k: its block over kLanes states (the body on vectors) and the
+// driver that runs the blocks over the padded(n) states.
+std::string batch_definition(const ir::Kernel& k, bool has_params, BodyOptions bo) {
+  const KernelSpec& s = kernels::spec(k.name);
+  bo.batch = true;
+  const std::string body = BodyEmitter(k, bo).run();
+  std::string params, args, offset;
+  for (const kernels::Arg& a : s.args) {
+    params += fmt::format("{}{} {}", params.empty() ? "" : ", ", a.output ? "double*" : "const double*", a.name);
+    args += fmt::format("{}{}", args.empty() ? "" : ", ", a.name);
+    offset += fmt::format("{}{} + i", offset.empty() ? "" : ", ", a.name);
+  }
+  const std::string pa = has_params ? ", const Params& p" : "", pc = has_params ? ", p" : "";
+  // Inputs the block does not read, as the single-state kernel says them.
+  std::set<std::string> used;
+  for (NodeId id : ir::topo_order(k)) {
+    const Node& n = k.graph.node(id);
+    if (n.op != Op::kInput) continue;
+    const std::string& access = k.graph.inputs()[static_cast<std::size_t>(n.ival)].access;
+    used.insert(access.substr(0, access.find_first_of("[.")));
+  }
+  std::string unused;
+  for (const kernels::Arg& a : s.args)
+    if (!a.output && !used.count(a.name)) unused += fmt::format("  (void){};\n", a.name);
+  if (has_params && !used.count("p")) unused += "  (void)p;\n";
+  std::string checks;
+  auto size = [](const kernels::Arg& a) {
+    std::string sh = a.shape;
+    for (std::size_t at; (at = sh.find(", ")) != std::string::npos;) sh.replace(at, 2, " * ");
+    return "(" + sh + ") * stride";
+  };
+  for (const kernels::Arg& o : s.args) {
+    if (!o.output) continue;
+    for (const kernels::Arg& a : s.args)
+      if (&a != &o && (!a.output || &a > &o))
+        checks += fmt::format("  assert(!overlap({}, {}, {}, {}));\n", o.name, size(o), a.name, size(a));
+  }
+  std::string block = fmt::format("namespace block {{\n// {0}() on the kLanes states at the arrays' starts; rows `stride` apart.\n"
+                                  "void {0}({1}{2}, std::size_t stride) noexcept {{\n{3}{4}}}\n}}  // namespace block\n",
+                                  s.name, params, pa, unused, body);
+  std::string driver = fmt::format(
+      "{}void {}(std::size_t n, {}{}) noexcept {{\n  const std::size_t stride = padded(n);\n#ifndef NDEBUG\n{}#endif\n"
+      "  for (std::size_t i = 0; i < stride; i += kLanes) block::{}({}{}, stride);\n}}\n",
+      kernel_doc(s), s.name, params, pa, checks, s.name, offset, pc);
+  return block + "\n" + driver;
+}
+
+// batch::kKernelTable: kKernelTable's kernels in its order, each called through one signature
+// over n states (its arrays in the batch layout), for generic code (tests, bindings).
+std::string batch_kernel_table(const std::vector<const ir::Kernel*>& all, bool has_params) {
+  std::string t = "\n// kKernelTable's kernels, in its order, over n states (arrays in the layout above).\nstruct KernelInfo {\n"
+                  "  const char* name;\n"
+                  "  void (*call)(std::size_t n, const double* const* in, double* const* out, const Params& p) noexcept;\n};\n"
+                  "inline constexpr KernelInfo kKernelTable[] = {\n";
+  for (const KernelSpec& s : kernels::kernel_registry()) {
+    if (s.alternative_of || std::none_of(all.begin(), all.end(), [&](const ir::Kernel* k) { return k->name == s.name; })) continue;
+    std::string call;
+    int in = 0, out = 0;
+    for (const kernels::Arg& a : s.args) call += fmt::format(", {}[{}]", a.output ? "out" : "in", a.output ? out++ : in++);
+    t += fmt::format("    {{\"{0}\", [](std::size_t n, const double* const* in, double* const* out, const Params&{1}) noexcept {{\n"
+                     "       {0}(n{2}{3});\n     }}}},\n",
+                     s.name, has_params ? " p" : "", call, has_params ? ", p" : "");
+  }
+  return t + "};\n";
+}
+
+std::string batch_signature(const KernelSpec& s, bool has_params) {
+  std::string r = fmt::format("void {}(std::size_t n", s.name);
+  for (const kernels::Arg& a : s.args) r += fmt::format(", {} {}", a.output ? "double*" : "const double*", a.name);
+  if (has_params) r += ", const Params& p";
+  return r + ") noexcept";
 }
 
 std::string banner(const std::string& file, const model::RobotModel& m, const EmitOptions& o) {
@@ -963,7 +1089,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
 
   // Model constants and Params.
   {
-    std::string b = std::string("#pragma once\n\n") + (!opt.std_trig && !opt.tree ? "#include <cmath>\n#include <cstddef>\n#include <cstdint>\n#include <cstring>\n#include <utility>\n\n" : "") + nsp.open;
+    std::string b = std::string("#pragma once\n\n") + ((!opt.std_trig && !opt.tree) || opt.batch ? "#include <cmath>\n#include <cstddef>\n#include <cstdint>\n#include <cstring>\n#include <utility>\n\n" : "") + nsp.open;
     if (m.floating()) {
       b += fmt::format(
           "\n// A floating base: q (kNq) = (x, y, z, qx, qy, qz, qw, joints): the base origin in the world and the\n"
@@ -1068,7 +1194,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     } else {
       b += "// The model has no symbolic parameters; Params exists for generic code only.\nstruct Params {};\n";
     }
-    if (!opt.std_trig && !opt.tree) b += sin_cos_source();
+    if ((!opt.std_trig && !opt.tree) || opt.batch) b += sin_cos_source();
     b += "\n// Recomputes the parameter-only terms (Params::d) after any change to a Params member; call it\n"
          "// outside the control cycle. The kernels read them instead of recomputing them each cycle.\n"
          "void update_params(Params& p) noexcept;\n";
@@ -1108,6 +1234,35 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     c += "\n" + nsp.close;
     file(m.name + "_" + f.suffix + ".cpp", c);
   }
+  // The batched kernels (gendyn --batch): every generated kernel over n states; otherwise the two
+  // files say how to get them (the file list is the same either way).
+  {
+    std::vector<const ir::Kernel*> all;
+    for (const Family& f : fams) all.insert(all.end(), f.kernels.begin(), f.kernels.end());
+    std::string h = fmt::format("#pragma once\n\n#include <cstddef>\n\n#include \"{}_model.hpp\"\n", m.name);
+    if (opt.batch)  // their constants (kIkSolutions, kNumBaseParams, ...)
+      for (const Family& f : fams) h += fmt::format("#include \"{}_{}.hpp\"\n", m.name, f.suffix);
+    h += "\n" + nsp.open;
+    std::string c = fmt::format("#include \"{}_batch.hpp\"\n\n#include <cassert>\n#include <cmath>\n#include <cstdint>\n#include <cstring>\n\n{}",
+                                m.name, nsp.open);
+    if (!opt.batch) {
+      h += "\n// (no batched kernels: gendyn --batch generates them)\n";
+    } else {
+      h += "namespace batch {\n\n" + batch_header_source() + "\n";
+      std::string support = batch_support_source();
+      support.replace(support.find("NAMESPACE"), 9, ns);
+      c += "namespace batch {\n\n" + support;
+      for (const ir::Kernel* k : all) {
+        h += "\n" + kernel_doc(kernels::spec(k->name)) + batch_signature(kernels::spec(k->name), hp) + ";\n";
+        c += "\n" + batch_definition(*k, hp, body_options(*k));
+      }
+      h += batch_kernel_table(all, hp);
+      h += "\n}  // namespace batch\n";
+      c += "\n}  // namespace batch\n";
+    }
+    file(m.name + "_batch.hpp", h + nsp.close);
+    file(m.name + "_batch.cpp", c + nsp.close);
+  }
   // Eigen overloads, with the headers of the families that have one (the core kernels' or the
   // registry's `eigen`).
   {
@@ -1137,6 +1292,35 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
         "                     const Eigen::Vector3d& m_ext, Matrix& M, Vector& V, Vector& G, Vector& F{2}) noexcept {{\n"
         "  dynamics(q.data(), qd.data(), base_acc.data(), f_ext.data(), m_ext.data(), M.data(), V.data(), G.data(), F.data(){3});\n}}\n\n{5}{4}",
         m.name, nsp.open, pa, pc, nsp.close, optional_eigen(ks, pa, pc), eigen_includes);
+    if (opt.batch) {  // the batched kernels on Eigen matrices whose data() is the batch layout
+      std::vector<const ir::Kernel*> all;
+      for (const Family& f : fams) all.insert(all.end(), f.kernels.begin(), f.kernels.end());
+      b.insert(b.find("\n", b.find("#include <array>")) + 1, fmt::format("#include <cstddef>\n\n#include \"{}_batch.hpp\"\n", m.name));
+      std::string e = nsp.open + "namespace batch {\n\n"
+          "// A batch argument as an Eigen matrix: padded(n) rows (one per state), a column per entry of the\n"
+          "// single-state array (column-major: its data() is the batch layout). states(n, kDof) makes one.\n"
+          "using States = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;\n"
+          "inline States states(std::size_t n, Eigen::Index entries) { return States(static_cast<Eigen::Index>(padded(n)), entries); }\n\n"
+          "// The batched kernels on States: inputs of padded(n) x entries (asserted), outputs resized to that\n"
+          "// when they are not (the only allocation; not for inside a control loop, then).\n";
+      for (const ir::Kernel* k : all) {
+        const KernelSpec& s = kernels::spec(k->name);
+        std::string params, checks, args;
+        for (const kernels::Arg& a : s.args) {
+          std::string entries = a.shape;
+          for (std::size_t at; (at = entries.find(", ")) != std::string::npos;) entries.replace(at, 2, " * ");
+          params += fmt::format(", {} {}", a.output ? "States&" : "const States&", a.name);
+          if (a.output)
+            checks += fmt::format("  if ({0}.rows() != rows || {0}.cols() != {1}) {0}.resize(rows, {1});\n", a.name, entries);
+          else
+            checks += fmt::format("  eigen_assert({0}.rows() == rows && {0}.cols() == {1});\n", a.name, entries);
+          args += fmt::format(", {}.data()", a.name);
+        }
+        e += fmt::format("inline void {}(std::size_t n{}{}) {{\n  const auto rows = static_cast<Eigen::Index>(padded(n));\n{}  {}(n{}{});\n}}\n\n",
+                         s.name, params, pa, checks, s.name, args, pc);
+      }
+      b += "\n" + e + "}  // namespace batch\n" + nsp.close;
+    }
     file(m.name + "_eigen.hpp", b);
   }
   {
@@ -1158,7 +1342,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
         "  using KernelInfo = {1}::KernelInfo;\n  static constexpr int kNumKernels = {1}::kNumKernels;\n"
         "  static constexpr const KernelInfo* kKernelTable = {1}::kKernelTable;\n}};\n\n{4}",
         nsp.open, ns, pc, unused, nsp.close, optional_binding(ks, ns, pc, unused), core, kernel_table(ks, hp));
-    std::vector<std::string> headers{"model"};
+    std::vector<std::string> headers{"model", "batch"};
     headers.insert(headers.end(), kernels::families().begin(), kernels::families().end());
     std::sort(headers.begin(), headers.end());
     std::string umbrella_includes;

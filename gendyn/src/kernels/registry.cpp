@@ -250,7 +250,7 @@ const std::vector<std::string>& optional_kernels() {
 }
 
 std::vector<std::string> generated_files(const std::string& name) {
-  std::vector<std::string> files{name + ".hpp", name + "_model.hpp", name + "_eigen.hpp"};
+  std::vector<std::string> files{name + ".hpp", name + "_model.hpp", name + "_eigen.hpp", name + "_batch.hpp", name + "_batch.cpp"};
   for (const std::string& f : families()) {
     files.push_back(name + "_" + f + ".hpp");
     files.push_back(name + "_" + f + ".cpp");

@@ -28,6 +28,8 @@ struct EmitOptions {
   bool tree = false;
   // std::sin/std::cos for the joint angles instead of the model header's inline sin_cos().
   bool std_trig = false;
+  // NAME_batch.{hpp,cpp}: every kernel over n states (structure of arrays, SIMD lanes).
+  bool batch = false;
   std::vector<std::string> regrouped;  // kernels derived from regrouped (base) inertial parameters
 };
 

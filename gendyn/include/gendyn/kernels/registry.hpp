@@ -75,7 +75,8 @@ const std::vector<std::string>& families();
 // The optional kernels' names (what --kernels and the YAML's `kernels:` choose from), in order.
 const std::vector<std::string>& optional_kernels();
 
-// The files gendyn writes for a model `name`, sorted: NAME.hpp, NAME_model.hpp, NAME_eigen.hpp
+// The files gendyn writes for a model `name`, sorted: NAME.hpp, NAME_model.hpp, NAME_eigen.hpp,
+// NAME_batch.hpp and .cpp (empty without --batch)
 // and a header and source per family (every one, whichever kernels are chosen).
 std::vector<std::string> generated_files(const std::string& name);
 
