@@ -31,9 +31,14 @@ gendyn_example(simulated_loop puma3_simplified)
 gendyn_example(puma_controllers puma3_simplified)
 
 # UR3 pick-and-place (seed 004): minimum-snap cycle in the 5.7 s budget, actuator sizing.
+# BATCH: mppi_ur3 runs its rollouts through ur3::batch::forward_dynamics.
 gendyn_add_model(gendyn_example_model_ur3 ${PROJECT_SOURCE_DIR}/models/ur3.yaml
-                 NAME ur3 OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/ur3)
+                 NAME ur3 OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/gendyn/ur3 BATCH)
 gendyn_example(ur3_pick_place ur3)
+
+# Sampling-based MPC (MPPI) of the UR3 tracking a joint-space reference: K rollouts a cycle, each
+# horizon step of all of them one call of the batched forward dynamics.
+gendyn_example(mppi_ur3 ur3)
 
 # CRS arm lab (seed 003): PD + feedforward vs computed torque, friction compensated, normal and
 # heavy end-effector. The controller holds the nominal model while the plant may be the heavy

@@ -30,20 +30,42 @@ template <std::size_t N>
 struct SinCosPacks {
   Pack s[N], c[N];
 };
-// The single-state sin_cos() lane by lane, for N angles: the same polynomials within the same
-// 2 ulp; one test for angles the library must take, after all of them.
+// The single-state sin_cos() lane by lane, for N angles: the same polynomials, within the same
+// 2 ulp. `small` keeps the lanes whose angles are not for the library.
 template <std::size_t N, std::size_t... I>
-__attribute__((always_inline)) inline SinCosPacks<N> sin_cos(const Pack (&x)[N], std::index_sequence<I...>) noexcept {
+__attribute__((always_inline)) inline SinCosPacks<N> polynomials(const Pack (&x)[N], Bits& small,
+    std::index_sequence<I...>) noexcept {
   SinCosPacks<N> r;
-  bool wide = false;
-  (trig_detail::lanes<kLanes>(x[I], r.s[I], r.c[I], wide), ...);
-  if (wide)  // large or not finite: the standard library, as sin_cos(double) does
-    for (std::size_t i = 0; i < N; ++i)
-      for (std::size_t l = 0; l < kLanes; ++l)
-        if (!(std::fabs(x[i][l]) < 1e5)) {
-          r.s[i][l] = std::sin(x[i][l]);
-          r.c[i][l] = std::cos(x[i][l]);
-        }
+  ((small &= trig_detail::lanes<kLanes>(x[I], r.s[I], r.c[I])), ...);
+  return r;
+}
+// Angles of 1e5 and more, or not finite, in some lane: everything again, those lanes from the
+// standard library, as sin_cos(double) does. Out of line and rare, so that the common path keeps
+// its vectors in registers.
+template <std::size_t N>
+__attribute__((noinline, cold)) SinCosPacks<N> sin_cos_wide(const Pack (&x)[N]) noexcept {
+  Bits small = ~Bits{};
+  SinCosPacks<N> r = polynomials(x, small, std::make_index_sequence<N>{});
+  for (std::size_t i = 0; i < N; ++i)
+    for (std::size_t l = 0; l < kLanes; ++l)
+      if (!(std::fabs(x[i][l]) < 1e5)) {
+        r.s[i][l] = std::sin(x[i][l]);
+        r.c[i][l] = std::cos(x[i][l]);
+      }
+  return r;
+}
+template <std::size_t N, std::size_t... I>
+__attribute__((always_inline)) inline SinCosPacks<N> sin_cos(const Pack (&x)[N],
+    std::index_sequence<I...> in_order) noexcept {
+  Bits small = ~Bits{};
+  SinCosPacks<N> r = polynomials(x, small, in_order);
+  std::uint64_t lane[kLanes], all = ~std::uint64_t{0};
+  std::memcpy(lane, &small, sizeof small);
+  for (std::size_t l = 0; l < kLanes; ++l) all &= lane[l];
+  if (all == 0) {
+    const Pack copy[N] = {x[I]...};  // the call takes a copy: x itself stays in registers
+    r = sin_cos_wide(copy);
+  }
   return r;
 }
 template <std::size_t N>

@@ -27,13 +27,15 @@ namespace batch {
 // on the same cache sets (measured: UR3's mass matrix at n = 1024 5x slower per state than at 1000).
 // Every array holds (its single-state size) * padded(n) doubles. The kernels compute whole groups of
 // kWidth states: the padding states (i from n to padded(n)) are computed on whatever they hold and
-// their outputs are written, never read back. n = 0 does nothing. Any alignment (unaligned loads and
+// their outputs are written, never read back (give them finite values, zeros or a copy of a state,
+// where floating-point exceptions are trapped). n = 0 does nothing. Any alignment (unaligned loads and
 // stores; 64-byte alignment is a little faster). Outputs must not overlap inputs or each other (a
 // build without NDEBUG asserts it). Params, where the model has them, are the same for every state.
 //
 // kLanes (<= kWidth) states are computed at once: the widest double vector of the target the kernels
 // are compiled for (SSE2 2, AVX 4, AVX-512 8; GCC's and Clang's vector extensions, chosen at compile
-// time). Without them (another compiler, or -ffast-math) it is 1, the same code on doubles.
+// time). Without them (another compiler, or -ffast-math) it is 1, the same code on doubles. Read here,
+// kLanes is what this translation unit's flags give; the layout does not depend on it.
 inline constexpr std::size_t kWidth = 8;
 constexpr std::size_t padded(std::size_t n) noexcept {
   const std::size_t rows = (n + kWidth - 1) / kWidth * kWidth;

@@ -491,16 +491,15 @@ __attribute__((always_inline)) inline typename Lanes<W>::V load(const double (&x
   return typename Lanes<W>::V{(At + L < N ? x[At + L] : 0.0)...};
 }
 
-// sin_cos() on one vector of W angles (also the batched kernels' sin_cos); `wide` is set if one
-// is for the library.
+// sin_cos() on one vector of W angles (also the batched kernels' sin_cos); returns all ones in
+// the lanes whose angle is not for the library.
 template <std::size_t W>
-__attribute__((always_inline)) inline void lanes(typename Lanes<W>::V xv, typename Lanes<W>::V& sv, typename Lanes<W>::V& cv,
-                                                 bool& wide) noexcept {
+__attribute__((always_inline)) inline typename Lanes<W>::U lanes(typename Lanes<W>::V xv, typename Lanes<W>::V& sv,
+                                                                 typename Lanes<W>::V& cv) noexcept {
   using V = typename Lanes<W>::V;
   using U = typename Lanes<W>::U;
   constexpr double kRound = 6755399441055744.0;
   const U small = (U)((V)((U)xv & 0x7fffffffffffffffULL) < 1e5);  // all ones where |x| < 1e5
-  for (std::size_t l = 0; l < W; ++l) wide |= small[l] == 0;
   const V kr = xv * 0.63661977236758134308 + kRound;
   const V k = kr - kRound;
   const U q = (U)kr;  // 2^51 + k in the mantissa: its low bits are k's
@@ -508,13 +507,15 @@ __attribute__((always_inline)) inline void lanes(typename Lanes<W>::V xv, typena
   const U swap = (sb ^ cb) & (0 - (q & 1));
   sv = (V)((sb ^ swap) ^ ((q & 2) << 62));
   cv = (V)((cb ^ swap) ^ (((q + 1) & 2) << 62));
+  return small;
 }
 
 // sin_cos() of the angles At .. At + W - 1 on one vector; `wide` is set if one is for the library.
 template <std::size_t W, std::size_t At, std::size_t N>
 __attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N>& out, bool& wide) noexcept {
   typename Lanes<W>::V sv, cv;
-  lanes<W>(load<W, At>(x, std::make_index_sequence<W>{}), sv, cv, wide);
+  const typename Lanes<W>::U small = lanes<W>(load<W, At>(x, std::make_index_sequence<W>{}), sv, cv);
+  for (std::size_t l = 0; l < W; ++l) wide |= small[l] == 0;
   for (std::size_t l = 0; l < W && At + l < N; ++l) {
     out.s[At + l] = sv[l];
     out.c[At + l] = cv[l];
