@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "support/batch_layout.hpp"
 #include "support/kernel_table.hpp"
 #include "ur3.hpp"
 
@@ -93,19 +94,12 @@ TEST_CASE("batch: every kernel of every model over n = 1 ... 67 states equals it
           for (auto& v : states[i]) sip.push_back(v.data());
           for (auto& v : one) sop.push_back(v.data());
           f.call(sip.data(), sop.data());
-          for (std::size_t o = 0; o < one.size(); ++o) {
-            double scale = 1;
-            for (double x : one[o]) scale = std::max(scale, std::isfinite(x) ? std::fabs(x) : 0.0);
-            for (std::size_t e = 0; e < one[o].size(); ++e) {
-              const double want = one[o][e], got = out[o][e * rows + i];
-              if (std::isnan(want) && std::isnan(got)) continue;
-              const double err = std::fabs(got - want) / scale;
-              worst = std::max(worst, err);
-              if (!(err <= 1e-12)) {
-                INFO("n " << n << ", state " << i << ", output " << o << ", entry " << e << ": " << got << " vs " << want);
-                REQUIRE(err <= 1e-12);
-              }
-            }
+          const gendyn_test::BatchDifference d = gendyn_test::batch_difference(one, out, rows, i);
+          worst = std::max(worst, d.error);
+          if (!(d.error <= 1e-12)) {
+            INFO("n " << n << ", state " << i << ", output " << d.output << ", entry " << d.entry << ": "
+                      << out[d.output][d.entry * rows + i] << " vs " << one[d.output][d.entry]);
+            REQUIRE(d.error <= 1e-12);
           }
         }
       }

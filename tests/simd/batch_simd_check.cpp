@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "support/batch_layout.hpp"
 #include "ur3.hpp"
 
 int main() {
@@ -46,32 +47,20 @@ int main() {
       for (std::size_t i = 0; i < n; ++i) {
         std::vector<std::vector<double>> si, so;
         for (int a = 0, ii = 0; a < one.num_args; ++a) {
-          if (one.args[a].output) {
-            so.emplace_back(entries[static_cast<std::size_t>(a)]);
-            continue;
-          }
-          si.emplace_back(entries[static_cast<std::size_t>(a)]);
-          for (std::size_t e = 0; e < si.back().size(); ++e) si.back()[e] = in[static_cast<std::size_t>(ii)][e * rows + i];
-          ++ii;
+          if (one.args[a].output) so.emplace_back(entries[static_cast<std::size_t>(a)]);
+          else si.push_back(gendyn_test::state_of(in[static_cast<std::size_t>(ii++)], entries[static_cast<std::size_t>(a)], rows, i));
         }
         std::vector<const double*> sip;
         std::vector<double*> sop;
         for (auto& v : si) sip.push_back(v.data());
         for (auto& v : so) sop.push_back(v.data());
         one.call(sip.data(), sop.data(), ur3::Params{});
-        for (std::size_t o = 0; o < so.size(); ++o) {
-          double scale = 1;
-          for (double x : so[o]) scale = std::max(scale, std::isfinite(x) ? std::fabs(x) : 0.0);
-          for (std::size_t e = 0; e < so[o].size(); ++e) {
-            const double want = so[o][e], got = out[o][e * rows + i];
-            if (std::isnan(want) && std::isnan(got)) continue;
-            const double err = std::fabs(got - want) / scale;
-            worst = std::max(worst, err);
-            if (!(err <= 1e-12)) {
-              std::printf("batch::%s n %zu state %zu output %zu entry %zu: %.17g, single-state %.17g\n", one.name, n, i, o, e, got, want);
-              return 1;
-            }
-          }
+        const gendyn_test::BatchDifference d = gendyn_test::batch_difference(so, out, rows, i);
+        worst = std::max(worst, d.error);
+        if (!(d.error <= 1e-12)) {
+          std::printf("batch::%s n %zu state %zu output %zu entry %zu: %.17g, single-state %.17g\n", one.name, n, i, d.output, d.entry,
+                      out[d.output][d.entry * rows + i], so[d.output][d.entry]);
+          return 1;
         }
       }
     }
