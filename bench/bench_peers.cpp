@@ -85,8 +85,10 @@ States make_states(std::uint64_t seed) {
   return s;
 }
 
-// gendyn, one operation at state i (output into out). Forward dynamics goes through the runtime's
-// preallocated helper: generated `dynamics` (M, V, G, F) + in-place fixed-size Cholesky.
+// gendyn, one operation at state i (output into out). Forward dynamics is the generated
+// forward_dynamics kernel (M and the bias factored in the kernel, or the articulated-body
+// algorithm, whichever is cheaper); a model without one goes through the runtime's preallocated
+// helper: generated `dynamics` (M, V, G, F) + in-place fixed-size Cholesky.
 template <class K>
 struct Gendyn {
   static constexpr int n = K::kDof;
@@ -99,7 +101,10 @@ struct Gendyn {
     if constexpr (op == PeerOp::kInverseDynamics) K::inverse_dynamics(q, &s.qd[i * n], &s.qdd[i * n], out, p);
     if constexpr (op == PeerOp::kMassMatrix) K::mass_matrix(q, out, p);
     if constexpr (op == PeerOp::kGravity) K::gravity(q, out, p);
-    if constexpr (op == PeerOp::kForwardDynamics) return fd(q, &s.qd[i * n], &s.tau[i * n], p, out);
+    if constexpr (op == PeerOp::kForwardDynamics) {
+      if constexpr (K::kHasForwardDynamics) K::forward_dynamics(q, &s.qd[i * n], &s.tau[i * n], out, p);
+      else return fd(q, &s.qd[i * n], &s.tau[i * n], p, out);
+    }
     return true;
   }
   bool run(PeerOp op, const States& s, std::size_t i, double* out) noexcept {
