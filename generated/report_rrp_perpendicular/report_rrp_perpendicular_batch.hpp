@@ -24,7 +24,7 @@ namespace batch {
 // rows, tau: kDof rows, M: kDof * kDof rows in M's row-major order, ...). padded(n) rounds n up to a
 // multiple of kWidth = 8 states, the layout's fixed lane width (whatever vectors the target has), and
 // adds kWidth more where that is a multiple of 128 (1 KiB of doubles): rows a power of two apart fall
-// on the same cache sets (measured: UR3's mass matrix at n = 1024 5x slower per state than at 1000).
+// on the same cache sets (measured: UR3's mass matrix at n = 1024 6x slower per state than at 1000).
 // Every array holds (its single-state size) * padded(n) doubles. The kernels compute whole groups of
 // kWidth states: the padding states (i from n to padded(n)) are computed on whatever they hold and
 // their outputs are written, never read back (give them finite values, zeros or a copy of a state,
