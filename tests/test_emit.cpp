@@ -112,6 +112,17 @@ TEST_CASE("kernels are flat: noexcept, no heap, no statics, named trig and const
   CHECK(std::regex_search(dyn.content, std::regex(R"(constexpr double k\w* = -?[0-9.]+(e-?[0-9]+)?;  // \S)")));
 }
 
+TEST_CASE("the CLI refuses --batch with --tree: exit 1, nothing written", "[emit][batch]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "gendyn_batch_tree";
+  fs::remove_all(dir);
+  const std::string err = (fs::temp_directory_path() / "gendyn_batch_tree.txt").string();
+  const int rc = std::system((std::string(GENDYN_EXE) + " " GENDYN_MODELS_DIR "/report_rrr.yaml --batch --tree -o " + dir.string() + " 2> " + err).c_str());
+  CHECK(WEXITSTATUS(rc) == 1);
+  CHECK_THAT(slurp(err), Catch::Contains("--batch cannot be combined with --tree"));
+  CHECK_FALSE(fs::exists(dir));
+}
+
 TEST_CASE("the CLI's --tip picks the URDF tool link and is refused for YAML", "[emit][urdf]") {
   namespace fs = std::filesystem;
   fs::path dir = fs::temp_directory_path() / "gendyn_tip";

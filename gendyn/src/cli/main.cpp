@@ -143,7 +143,8 @@ int main(int argc, char** argv) {
                "header, within 2 ulp and faster)");
   app.add_flag("--batch", batch,
                "also emit NAME_batch.hpp/.cpp: every kernel over n states in one call, batch::KERNEL(n, ...), on SIMD vectors "
-               "(structure of arrays; for MPC, sampling, identification, learning)");
+               "(structure of arrays; for MPC, sampling, identification, learning); their sines and cosines always come from "
+               "the model header's sin_cos() polynomials, --std-trig or not");
   app.add_flag("--no-regroup", no_regroup,
                "keep every link's own inertial parameters in the dynamics (default: regroup into base parameters, "
                "same results, fewer operations)");
@@ -203,6 +204,10 @@ int main(int argc, char** argv) {
   if (want_report && report.empty()) report = "text";
   if (want_report && report != "text" && report != "json") {
     std::cerr << "gendyn: error: --report takes text or json (got '" << report << "')\n";
+    return kExitUsage;
+  }
+  if (batch && tree) {  // one expression tree per output, on vectors: GCC 12 crashes compiling it
+    std::cerr << "gendyn: error: --batch cannot be combined with --tree (the tree form is for measurements; expected one of them)\n";
     return kExitUsage;
   }
   if (!name_override.empty()) {
