@@ -137,7 +137,7 @@ struct BodyOptions {
   std::function<std::string(const ir::Output&)> describe;  // the comment beside an output, if any
   const std::map<int, std::string>* slot_notes = nullptr;   // what p.d[k] holds, by k
   // The batched block (NAME_batch.cpp): the same statements on vectors (Pack) of batch::kLanes states,
-  // each array input loaded once from its structure-of-arrays row (`q_1 = load(q + 1 * n, m)`),
+  // each array input loaded once from its structure-of-arrays row (`q_1 = load(q + 1 * stride)`),
   // each output stored to its row; terms of constants and parameters only stay scalars.
   bool batch = false;
 };
@@ -576,12 +576,47 @@ inline SinCosN<N> sin_cos(const double (&x)[N]) noexcept {
 }
 using kernels::KernelSpec;
 
+// A kernel's arrays as parameters, in signature order: "const double* q, ..., double* tau".
+std::string array_params(const KernelSpec& s) {
+  std::string r;
+  for (const kernels::Arg& a : s.args) r += fmt::format("{}{} {}", r.empty() ? "" : ", ", a.output ? "double*" : "const double*", a.name);
+  return r;
+}
+
+// The entries of one state's array, as an expression of the model's constants ("kDof * kDof").
+std::string entries_of(const kernels::Arg& a) {
+  std::string e = a.shape;
+  for (std::size_t at; (at = e.find(", ")) != std::string::npos;) e.replace(at, 2, " * ");
+  return e;
+}
+
+// The arguments of a kernel table's call through one signature: "in[0], in[1], out[0]".
+std::string table_call_args(const KernelSpec& s) {
+  std::string r;
+  int in = 0, out = 0;
+  for (const kernels::Arg& a : s.args) r += fmt::format("{}{}[{}]", r.empty() ? "" : ", ", a.output ? "out" : "in", a.output ? out++ : in++);
+  return r;
+}
+
+// `(void)x;` for every input of k's signature its body does not read (the graph may hold unused
+// ones), and for p.
+std::string unused_inputs(const ir::Kernel& k, const KernelSpec& s, bool has_params) {
+  std::set<std::string> used;
+  for (NodeId id : ir::topo_order(k)) {
+    const Node& n = k.graph.node(id);
+    if (n.op != Op::kInput) continue;
+    const std::string& access = k.graph.inputs()[static_cast<std::size_t>(n.ival)].access;
+    used.insert(access.substr(0, access.find_first_of("[.")));
+  }
+  std::string unused;
+  for (const kernels::Arg& a : s.args)
+    if (!a.output && !used.count(a.name)) unused += fmt::format("  (void){};\n", a.name);
+  if (has_params && !used.count("p")) unused += "  (void)p;\n";
+  return unused;
+}
+
 std::string signature(const KernelSpec& s, bool has_params) {
-  std::string r = fmt::format("void {}(", s.name);
-  for (std::size_t i = 0; i < s.args.size(); ++i)
-    r += fmt::format("{}{} {}", i ? ", " : "", s.args[i].output ? "double*" : "const double*", s.args[i].name);
-  if (has_params) r += ", const Params& p";
-  return r + ") noexcept";
+  return fmt::format("void {}({}{}) noexcept", s.name, array_params(s), has_params ? ", const Params& p" : "");
 }
 
 // The doc comment of a kernel (lines of "// ...", each ending in a newline): what it computes,
@@ -592,17 +627,7 @@ std::string kernel_doc(const KernelSpec& s) { return std::string(s.doc) + "\n"; 
 std::string definition(const ir::Kernel& k, bool has_params, bool tree, const EmitOptions& o, const BodyOptions& bo) {
   const KernelSpec& s = kernels::spec(k.name);
   std::string body = BodyEmitter(k, bo).run();
-  std::string unused;
-  std::set<std::string> used;
-  for (NodeId id : ir::topo_order(k)) {  // inputs the kernel reads (the graph may hold unused ones)
-    const Node& n = k.graph.node(id);
-    if (n.op != Op::kInput) continue;
-    const std::string& access = k.graph.inputs()[static_cast<std::size_t>(n.ival)].access;
-    used.insert(access.substr(0, access.find_first_of("[.")));
-  }
-  for (const kernels::Arg& a : s.args)
-    if (!a.output && !used.count(a.name)) unused += fmt::format("  (void){};\n", a.name);
-  if (has_params && !used.count("p")) unused += "  (void)p;\n";
+  const std::string unused = unused_inputs(k, s, has_params);
   std::string note;
   if (std::find(o.regrouped.begin(), o.regrouped.end(), k.name) != o.regrouped.end())
     note = "// From the inertial parameters regrouped into base parameters: the part of each link that looks the\n"
@@ -629,37 +654,15 @@ std::string definition(const ir::Kernel& k, bool has_params, bool tree, const Em
 std::string batch_definition(const ir::Kernel& k, bool has_params, BodyOptions bo) {
   const KernelSpec& s = kernels::spec(k.name);
   bo.batch = true;
-  const std::string body = BodyEmitter(k, bo).run();
-  std::string params, args, offset;
-  for (const kernels::Arg& a : s.args) {
-    params += fmt::format("{}{} {}", params.empty() ? "" : ", ", a.output ? "double*" : "const double*", a.name);
-    args += fmt::format("{}{}", args.empty() ? "" : ", ", a.name);
-    offset += fmt::format("{}{} + i", offset.empty() ? "" : ", ", a.name);
-  }
+  const std::string body = BodyEmitter(k, bo).run(), params = array_params(s), unused = unused_inputs(k, s, has_params);
   const std::string pa = has_params ? ", const Params& p" : "", pc = has_params ? ", p" : "";
-  // Inputs the block does not read, as the single-state kernel says them.
-  std::set<std::string> used;
-  for (NodeId id : ir::topo_order(k)) {
-    const Node& n = k.graph.node(id);
-    if (n.op != Op::kInput) continue;
-    const std::string& access = k.graph.inputs()[static_cast<std::size_t>(n.ival)].access;
-    used.insert(access.substr(0, access.find_first_of("[.")));
-  }
-  std::string unused;
-  for (const kernels::Arg& a : s.args)
-    if (!a.output && !used.count(a.name)) unused += fmt::format("  (void){};\n", a.name);
-  if (has_params && !used.count("p")) unused += "  (void)p;\n";
-  std::string checks;
-  auto size = [](const kernels::Arg& a) {
-    std::string sh = a.shape;
-    for (std::size_t at; (at = sh.find(", ")) != std::string::npos;) sh.replace(at, 2, " * ");
-    return "(" + sh + ") * stride";
-  };
+  std::string offset, checks;
+  for (const kernels::Arg& a : s.args) offset += fmt::format("{}{} + i", offset.empty() ? "" : ", ", a.name);
   for (const kernels::Arg& o : s.args) {
     if (!o.output) continue;
     for (const kernels::Arg& a : s.args)
       if (&a != &o && (!a.output || &a > &o))
-        checks += fmt::format("  assert(!overlap({}, {}, {}, {}));\n", o.name, size(o), a.name, size(a));
+        checks += fmt::format("  assert(!overlap({}, ({}) * stride, {}, ({}) * stride));\n", o.name, entries_of(o), a.name, entries_of(a));
   }
   std::string block = fmt::format("namespace block {{\n// {0}() on the kLanes states at the arrays' starts; rows `stride` apart.\n"
                                   "void {0}({1}{2}, std::size_t stride) noexcept {{\n{3}{4}}}\n}}  // namespace block\n",
@@ -673,28 +676,22 @@ std::string batch_definition(const ir::Kernel& k, bool has_params, BodyOptions b
 
 // batch::kKernelTable: kKernelTable's kernels in its order, each called through one signature
 // over n states (its arrays in the batch layout), for generic code (tests, bindings).
-std::string batch_kernel_table(const std::vector<const ir::Kernel*>& all, bool has_params) {
+std::string batch_kernel_table(const kernels::KernelSet& ks, bool has_params) {
   std::string t = "\n// kKernelTable's kernels, in its order, over n states (arrays in the layout above).\nstruct KernelInfo {\n"
                   "  const char* name;\n"
                   "  void (*call)(std::size_t n, const double* const* in, double* const* out, const Params& p) noexcept;\n};\n"
                   "inline constexpr KernelInfo kKernelTable[] = {\n";
   for (const KernelSpec& s : kernels::kernel_registry()) {
-    if (s.alternative_of || std::none_of(all.begin(), all.end(), [&](const ir::Kernel* k) { return k->name == s.name; })) continue;
-    std::string call;
-    int in = 0, out = 0;
-    for (const kernels::Arg& a : s.args) call += fmt::format(", {}[{}]", a.output ? "out" : "in", a.output ? out++ : in++);
+    if (s.alternative_of || !ks.find(s.name)) continue;
     t += fmt::format("    {{\"{0}\", [](std::size_t n, const double* const* in, double* const* out, const Params&{1}) noexcept {{\n"
-                     "       {0}(n{2}{3});\n     }}}},\n",
-                     s.name, has_params ? " p" : "", call, has_params ? ", p" : "");
+                     "       {0}(n, {2}{3});\n     }}}},\n",
+                     s.name, has_params ? " p" : "", table_call_args(s), has_params ? ", p" : "");
   }
   return t + "};\n";
 }
 
 std::string batch_signature(const KernelSpec& s, bool has_params) {
-  std::string r = fmt::format("void {}(std::size_t n", s.name);
-  for (const kernels::Arg& a : s.args) r += fmt::format(", {} {}", a.output ? "double*" : "const double*", a.name);
-  if (has_params) r += ", const Params& p";
-  return r + ") noexcept";
+  return fmt::format("void {}(std::size_t n, {}{}) noexcept", s.name, array_params(s), has_params ? ", const Params& p" : "");
 }
 
 std::string banner(const std::string& file, const model::RobotModel& m, const EmitOptions& o) {
@@ -798,12 +795,9 @@ std::string ik_constants(const kernels::KernelSet& ks) {
 // One static member of Kernels forwarding to the kernel `s`: on one line when it fits, else its
 // body on lines of its own.
 std::string binding_member(const KernelSpec& s, const std::string& ns, const std::string& pc, const std::string& unused) {
-  std::string params, args;
-  for (const kernels::Arg& a : s.args) {
-    params += fmt::format("{}{} {}", params.empty() ? "" : ", ", a.output ? "double*" : "const double*", a.name);
-    args += (args.empty() ? "" : ", ") + std::string(a.name);
-  }
-  const std::string head = fmt::format("  static void {}({}, const Params& p) noexcept", s.name, params);
+  std::string args;
+  for (const kernels::Arg& a : s.args) args += (args.empty() ? "" : ", ") + std::string(a.name);
+  const std::string head = fmt::format("  static void {}({}, const Params& p) noexcept", s.name, array_params(s));
   const std::string call = fmt::format("{}::{}({}{});", ns, s.name, args, pc);
   const std::string one = fmt::format("{} {{{} {} }}\n", head, unused, call);
   if (one.size() <= kMaxLine + 1) return one;
@@ -861,15 +855,14 @@ std::string kernel_table(const kernels::KernelSet& ks, bool has_params) {
     std::string doc;
     std::istringstream lines(s.doc);
     for (std::string line; std::getline(lines, line);) doc += (doc.empty() ? "" : " ") + line.substr(line.rfind("// ", 0) == 0 ? 3 : 0);
-    std::string args, call;
-    int in = 0, out = 0;
+    std::string args;
     for (const kernels::Arg& a : s.args) {
       const std::string shape = a.shape;
       const int rank = 1 + static_cast<int>(std::count(shape.begin(), shape.end(), ','));
       args += fmt::format("{}{{\"{}\", {}, {}, {}, {{{}}}}}", args.empty() ? "" : ", ", a.name, a.output ? "true" : "false",
                           a.optional ? "true" : "false", rank, shape);
-      call += fmt::format("{}{}[{}]", call.empty() ? "" : ", ", a.output ? "out" : "in", a.output ? out++ : in++);
     }
+    const std::string call = table_call_args(s);
     t += fmt::format("    {{\"{0}\",\n     \"{1}\",\n     {2},\n     {{{3}}},\n"
                      "     [](const double* const* in, double* const* out, const Params&{4}) noexcept {{ {0}({5}{6}); }}}},\n",
                      s.name, doc, s.args.size(), args, has_params ? " p" : "", call, has_params ? ", p" : "");
@@ -1237,9 +1230,9 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
   }
   // The batched kernels (gendyn --batch): every generated kernel over n states; otherwise the two
   // files say how to get them (the file list is the same either way).
+  std::vector<const ir::Kernel*> all;  // every generated kernel, in the families' order
+  for (const Family& f : fams) all.insert(all.end(), f.kernels.begin(), f.kernels.end());
   {
-    std::vector<const ir::Kernel*> all;
-    for (const Family& f : fams) all.insert(all.end(), f.kernels.begin(), f.kernels.end());
     std::string h = fmt::format("#pragma once\n\n#include <cstddef>\n\n#include \"{}_model.hpp\"\n", m.name);
     if (opt.batch)  // their constants (kIkSolutions, kNumBaseParams, ...)
       for (const Family& f : fams) h += fmt::format("#include \"{}_{}.hpp\"\n", m.name, f.suffix);
@@ -1257,7 +1250,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
         h += "\n" + kernel_doc(kernels::spec(k->name)) + batch_signature(kernels::spec(k->name), hp) + ";\n";
         c += "\n" + batch_definition(*k, hp, body_options(*k));
       }
-      h += batch_kernel_table(all, hp);
+      h += batch_kernel_table(ks, hp);
       h += "\n}  // namespace batch\n";
       c += "\n}  // namespace batch\n";
     }
@@ -1294,8 +1287,6 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
         "  dynamics(q.data(), qd.data(), base_acc.data(), f_ext.data(), m_ext.data(), M.data(), V.data(), G.data(), F.data(){3});\n}}\n\n{5}{4}",
         m.name, nsp.open, pa, pc, nsp.close, optional_eigen(ks, pa, pc), eigen_includes);
     if (opt.batch) {  // the batched kernels on Eigen matrices whose data() is the batch layout
-      std::vector<const ir::Kernel*> all;
-      for (const Family& f : fams) all.insert(all.end(), f.kernels.begin(), f.kernels.end());
       b.insert(b.find("\n", b.find("#include <array>")) + 1, fmt::format("#include <cstddef>\n\n#include \"{}_batch.hpp\"\n", m.name));
       std::string e = nsp.open + "namespace batch {\n\n"
           "// A batch argument as an Eigen matrix: padded(n) rows (one per state), a column per entry of the\n"
@@ -1308,8 +1299,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
         const KernelSpec& s = kernels::spec(k->name);
         std::string params, checks, args;
         for (const kernels::Arg& a : s.args) {
-          std::string entries = a.shape;
-          for (std::size_t at; (at = entries.find(", ")) != std::string::npos;) entries.replace(at, 2, " * ");
+          const std::string entries = entries_of(a);
           params += fmt::format(", {} {}", a.output ? "States&" : "const States&", a.name);
           if (a.output)
             checks += fmt::format("  if ({0}.rows() != rows || {0}.cols() != {1}) {0}.resize(rows, {1});\n", a.name, entries);
