@@ -1,5 +1,5 @@
 # gendyn_add_model(<target> <model> [NAME <name>] [NAMESPACE <ns>] [OUTPUT_DIR <dir>] [TIP <link>]
-#                  [PASSES <list>] [BATCH] [EXTRA_ARGS <gendyn options>...])
+#                  [PASSES <list>] [BATCH] [PRECISION double|float] [EXTRA_ARGS <gendyn options>...])
 #
 # Generates the kernels of <model>, a YAML model or a URDF (a file name ending in .urdf), at build
 # time into OUTPUT_DIR (default ${CMAKE_CURRENT_BINARY_DIR}/gendyn/<name>) and adds a static library
@@ -12,7 +12,9 @@
 # `name:`) the URDF's <robot name="...">; it names the files and the default namespace. NAME lets one
 # model be generated twice (e.g. EXTRA_ARGS --expand for the raw variant) into one program. TIP is
 # the tool link of a URDF (gendyn --tip; a YAML on a URDF says `tip:` itself). BATCH adds the
-# batched kernels, NAME::batch::KERNEL(n, ...) in <name>_batch.hpp (gendyn --batch). The target's
+# batched kernels, NAME::batch::KERNEL(n, ...) in <name>_batch.hpp (gendyn --batch). PRECISION float
+# makes every kernel take and compute floats (gendyn --precision float; the runtime's templates take
+# double kernels only, so such a model has no NAME::Kernels binding). The target's
 # properties GENDYN_MODEL_NAME, GENDYN_MODEL_NAMESPACE and GENDYN_MODEL_OUTPUT_DIR say which.
 #
 # Works alike with find_package(gendyn) (the installed gendyn::gendyn) and add_subdirectory(gendyn)
@@ -21,7 +23,7 @@ include("${CMAKE_CURRENT_LIST_DIR}/GendynManifest.cmake")
 set_property(GLOBAL PROPERTY GENDYN_MODEL_FILES ${GENDYN_MODEL_FILES})
 
 function(gendyn_add_model target model)
-  cmake_parse_arguments(ARG "BATCH" "NAME;NAMESPACE;OUTPUT_DIR;PASSES;TIP" "EXTRA_ARGS" ${ARGN})
+  cmake_parse_arguments(ARG "BATCH" "NAME;NAMESPACE;OUTPUT_DIR;PASSES;TIP;PRECISION" "EXTRA_ARGS" ${ARGN})
   get_filename_component(model "${model}" ABSOLUTE)
   if(NOT EXISTS "${model}")
     message(FATAL_ERROR "gendyn_add_model(${target}): no model file ${model}")
@@ -52,6 +54,9 @@ function(gendyn_add_model target model)
   endif()
   if(ARG_BATCH)
     list(APPEND args --batch)
+  endif()
+  if(ARG_PRECISION)
+    list(APPEND args --precision ${ARG_PRECISION})
   endif()
   _gendyn_model_files(${ARG_NAME} files)
   list(TRANSFORM files PREPEND "${ARG_OUTPUT_DIR}/")

@@ -35,6 +35,8 @@ add_library(gendyn_core STATIC
   src/passes/count_ops.cpp
   src/passes/pipeline.cpp
   src/emit/batch.cpp
+  src/emit/precision.cpp
+  src/emit/trig.cpp
   src/emit/cpp_emitter.cpp
   src/emit/write_files.cpp
   src/emit/wrap.cpp

@@ -11,8 +11,13 @@ foreach(yaml ${model_files})
   get_filename_component(name ${yaml} NAME_WE)
   gendyn_add_model(gendyn_model_${name} ${yaml} NAME ${name} BATCH)
   gendyn_warnings(gendyn_model_${name})
-  list(APPEND model_libs gendyn_model_${name})
-  string(APPEND table_includes "#include \"${name}.hpp\"\n")
+  # The float kernels (tests/test_float.cpp): the core ones and forward dynamics, single-state and
+  # batched; -Wdouble-promotion proves no double arithmetic is left in them.
+  gendyn_add_model(gendyn_model_${name}_f ${yaml} NAME ${name}_f PRECISION float BATCH EXTRA_ARGS --kernels forward_dynamics)
+  gendyn_warnings(gendyn_model_${name}_f)
+  target_compile_options(gendyn_model_${name}_f PRIVATE -Wdouble-promotion -Wconversion -Werror)
+  list(APPEND model_libs gendyn_model_${name} gendyn_model_${name}_f)
+  string(APPEND table_includes "#include \"${name}.hpp\"\n#include \"${name}_f.hpp\"\n")
   string(APPEND table_entries "      make_table(\"${name}\", \"${yaml}\", ${name}::kDof, Tag_${name}{}),\n")
   string(APPEND table_tags "GENDYN_TABLE_TAG(${name})\n")
 endforeach()
@@ -62,6 +67,7 @@ add_executable(gendyn_tests
   test_emit.cpp
   test_sin_cos.cpp
   test_batch.cpp
+  test_float.cpp
   test_options.cpp
   test_op_count_pins.cpp
   test_reference_self.cpp

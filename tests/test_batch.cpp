@@ -12,30 +12,14 @@
 
 #include "support/batch_layout.hpp"
 #include "support/kernel_table.hpp"
+#include "support/random_inputs.hpp"
 #include "ur3.hpp"
 
 namespace {
 
 using gendyn_test::KernelFn;
 using gendyn_test::KernelTable;
-
-// One random state's inputs of kernel f, in signature order (outputs empty).
-std::vector<std::vector<double>> random_inputs(const KernelTable& t, const KernelFn& f, std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-3.0, 3.0);
-  std::vector<std::vector<double>> in;
-  for (std::size_t a = 0; a < f.output.size(); ++a) {
-    if (f.output[a]) continue;
-    std::vector<double> v(static_cast<std::size_t>(f.entries[a]));
-    for (double& x : v) x = u(rng);
-    if (t.floating && static_cast<int>(v.size()) == t.nq) {  // q: the base's quaternion of unit norm
-      double norm = 0;
-      for (std::size_t k = 3; k < 7; ++k) norm += v[k] * v[k];
-      for (std::size_t k = 3; k < 7; ++k) v[k] /= std::sqrt(norm);
-    }
-    in.push_back(std::move(v));
-  }
-  return in;
-}
+using gendyn_test::random_inputs;
 
 }  // namespace
 

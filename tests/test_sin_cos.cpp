@@ -2,11 +2,14 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <iterator>
 #include <limits>
 #include <random>
 
+#include "ur3_f_model.hpp"
 #include "ur3_model.hpp"
 
 namespace {
@@ -87,4 +90,68 @@ TEST_CASE("generated sin_cos over several angles equals sin_cos angle by angle",
   CHECK(r.s[2] == std::sin(3e7));
   CHECK(r.c[3] == std::cos(-1e300));
   CHECK(r.s[4] == ur3::sin_cos(1.0).s);
+}
+
+// The float kernels' sin_cos(float) (gendyn --precision float; float arithmetic only) against the
+// double library's sine and cosine of the same float, i.e. the exact values to far below a float's
+// ulp: every 37th float in [-512, 512] (about 6e7 angles), each quadrant boundary's neighbours.
+// Every non-negative float below 512 was checked once (1.61 ulp at most, none above 2).
+TEST_CASE("float sin_cos is within 2 ulp of the exact sine and cosine below 512", "[emit][trig][float]") {
+  auto ulps_f = [](float got, double want) {
+    if (want == 0) return got == 0 ? 0.0 : INFINITY;
+    const double step = std::ldexp(1.0, std::ilogb(static_cast<float>(want)) - 23);  // a float's ulp at |want|
+    return std::fabs(static_cast<double>(got) - want) / step;
+  };
+  double worst = 0;
+  float where = 0;
+  auto check = [&](float x) {
+    const ur3_f::SinCos r = ur3_f::sin_cos(x);
+    const double e = std::max(ulps_f(r.s, std::sin(static_cast<double>(x))), ulps_f(r.c, std::cos(static_cast<double>(x))));
+    if (e > worst) {
+      worst = e;
+      where = x;
+    }
+  };
+  const std::uint32_t top = std::bit_cast<std::uint32_t>(512.0f);
+  for (std::uint32_t b = 0; b < top; b += 37) {
+    check(std::bit_cast<float>(b));
+    check(-std::bit_cast<float>(b));
+  }
+  for (int k = -325; k <= 325; ++k) {  // next to multiples of pi/4, up to 511
+    float x = static_cast<float>(k * (M_PI / 4));
+    for (int i = 0; i < 64; ++i) x = std::nextafter(x, -1e9f);
+    for (int i = 0; i < 128; ++i, x = std::nextafter(x, 1e9f))
+      if (std::fabs(x) < 512.0f) check(x);
+  }
+  INFO("worst " << worst << " ulp at " << where);
+  CHECK(worst <= 2.0);
+  CHECK(worst > 0.5);  // the polynomials are not exact: the check reads what it should
+}
+
+TEST_CASE("float sin_cos hands large and non-finite angles to the library, and its vector form agrees", "[emit][trig][float]") {
+  for (float x : {512.0f, -512.0f, 1e4f, -3e7f, 1e38f}) {
+    const ur3_f::SinCos r = ur3_f::sin_cos(x);
+    CHECK(r.s == std::sin(x));
+    CHECK(r.c == std::cos(x));
+  }
+  CHECK(std::isnan(ur3_f::sin_cos(NAN).s));
+  CHECK(std::isnan(ur3_f::sin_cos(INFINITY).c));
+  CHECK(ur3_f::sin_cos(0.0f).s == 0.0f);
+  CHECK(ur3_f::sin_cos(0.0f).c == 1.0f);
+  // All angles at once (kTrigLanes floats per vector) equal one at a time, bit for bit, at SSE2's
+  // and the vector's widths and their tails, with library angles among them.
+  std::mt19937 rng(20261224);
+  std::uniform_real_distribution<float> u(-600.0f, 600.0f);
+  for (int round = 0; round < 2000; ++round) {
+    float x[19];
+    for (float& v : x) v = u(rng);
+    if (round % 7 == 0) x[round % 19] = NAN;
+    const auto all = ur3_f::sin_cos(x);
+    for (int i = 0; i < 19; ++i) {
+      const ur3_f::SinCos one = ur3_f::sin_cos(x[i]);
+      INFO("angle " << x[i]);
+      CHECK(std::bit_cast<std::uint32_t>(all.s[i]) == std::bit_cast<std::uint32_t>(one.s));
+      CHECK(std::bit_cast<std::uint32_t>(all.c[i]) == std::bit_cast<std::uint32_t>(one.c));
+    }
+  }
 }

@@ -503,7 +503,9 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& reque
   eo.tree = opt.tree;
   eo.std_trig = opt.std_trig;
   eo.batch = opt.batch;
+  eo.precision.single = opt.single;
   if (opt.std_trig) eo.passes += " (std trig)";
+  if (opt.single) eo.passes += " (float)";
   for (const KernelReport& k : r.report)
     if (k.kernel == "forward_dynamics" && fd_regrouped ? *fd_regrouped : k.regrouped) eo.regrouped.push_back(k.kernel);
   if (opt.tree) eo.passes += " (tree form)";

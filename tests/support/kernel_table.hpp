@@ -67,6 +67,17 @@ struct KernelTable {
   const char* const* full_param_names = nullptr;
   const double* full_param_defaults = nullptr;
   const double* base_param_defaults = nullptr;
+  // The same model generated with --precision float --batch (namespace NAME_f: the core kernels and
+  // forward_dynamics), single-state and batched, by name, through its two kernel tables.
+  struct FloatFn {
+    std::vector<bool> output;  // per argument
+    std::vector<int> entries;  // per argument
+    std::function<void(const float* const* in, float* const* out)> call;
+    std::function<void(std::size_t n, const float* const* in, float* const* out)> batch;
+  };
+  std::map<std::string, FloatFn> float_kernels;
+  std::size_t (*float_batch_padded)(std::size_t n) = nullptr;
+  std::size_t float_batch_lanes = 0;
 };
 
 // Every shipped serial chain on a fixed base, in models/ order: what the chain reference

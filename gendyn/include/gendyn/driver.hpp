@@ -26,6 +26,7 @@ struct GenerateOptions {
   bool tree = false;    // emit without sharing (see emit::EmitOptions::tree)
   bool std_trig = false;  // see emit::EmitOptions::std_trig
   bool batch = false;     // see emit::EmitOptions::batch
+  bool single = false;    // float kernels (emit::EmitOptions::precision)
   bool symbolic_inertial = false;  // see sym::DeriveOptions
   bool friction = true;
   bool regroup = true;  // also try base-parameter regrouping, keep it per kernel where cheaper

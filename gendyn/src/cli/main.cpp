@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
   std::string model_path, out_dir = ".", ns, passes = gendyn::passes::kDefaultPipeline, dump_after, report, export_format, tip;
   bool time_passes = false, no_write = false, expand = false, tree = false, no_regroup = false, std_trig = false,
        trig_reduce = false, batch = false;
-  std::string name_override, symbolic, kernels = "all", depfile_path;
+  std::string name_override, symbolic, kernels = "all", depfile_path, precision = "double";
   bool no_friction = false;
   app.add_option("model", model_path, "model description (YAML)")->required();
   app.add_option("-o,--output", out_dir, "output directory (created if missing)");
@@ -145,6 +145,12 @@ int main(int argc, char** argv) {
                "also emit NAME_batch.hpp/.cpp: every kernel over n states in one call, batch::KERNEL(n, ...), on SIMD vectors "
                "(structure of arrays; for MPC, sampling, identification, learning); their sines and cosines always come from "
                "the model header's sin_cos() polynomials, --std-trig or not");
+  app.add_option("--precision", precision,
+                 "the kernels' scalar type: double, or float (every array, parameter and constant a float, sin_cos() in "
+                 "float arithmetic, batches of twice the lanes; for FPUs without double and batched use; no Kernels binding, "
+                 "as the runtime is double)")
+      ->check(CLI::IsMember({"double", "float"}))
+      ->default_str("double");
   app.add_flag("--no-regroup", no_regroup,
                "keep every link's own inertial parameters in the dynamics (default: regroup into base parameters, "
                "same results, fewer operations)");
@@ -312,6 +318,7 @@ int main(int argc, char** argv) {
     opt.tree = tree;
     opt.std_trig = std_trig;
     opt.batch = batch;
+    opt.single = precision == "float";
     opt.symbolic_inertial = symbolic == "inertial";
     opt.friction = !no_friction;
     opt.regroup = !no_regroup;

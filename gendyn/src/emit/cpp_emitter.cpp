@@ -1,5 +1,6 @@
 #include "gendyn/emit/cpp_emitter.hpp"
 #include "gendyn/emit/batch.hpp"
+#include "gendyn/emit/trig.hpp"
 #include "gendyn/emit/wrap.hpp"
 #include "gendyn/kernels/registry.hpp"
 #include "gendyn/model/load.hpp"
@@ -25,11 +26,8 @@ using ir::Op;
 
 constexpr std::size_t kMaxInline = 140;
 
-std::string literal(double v) {
-  std::string s = fmt::format("{:.17g}", v);
-  if (s.find_first_of(".en") == std::string::npos) s += ".0";
-  return s;
-}
+// A constant in a comment (or in double code).
+std::string literal(double v) { return Precision{}.literal(v); }
 
 bool is_identifier(const std::string& s) {
   if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
@@ -140,12 +138,13 @@ struct BodyOptions {
   // each array input loaded once from its structure-of-arrays row (`q_1 = load(q + 1 * stride)`),
   // each output stored to its row; terms of constants and parameters only stay scalars.
   bool batch = false;
+  Precision precision;  // the scalars' type (--precision)
 };
 
 class BodyEmitter {
  public:
   BodyEmitter(const ir::Kernel& k, const BodyOptions& o)
-      : k_(k), g_(k.graph), o_(o), tree_(o.tree), std_trig_(o.std_trig || o.tree), batch_(o.batch) {}
+      : k_(k), g_(k.graph), o_(o), tree_(o.tree), std_trig_(o.std_trig || o.tree), batch_(o.batch), real_(o.precision.real()) {}
 
   std::string run() {
     std::vector<NodeId> order = ir::topo_order(k_);
@@ -188,7 +187,7 @@ class BodyEmitter {
       if (n.op == Op::kConst) {
         const std::string& label = g_.label(id);
         if (label.empty()) {
-          const std::string lit = literal(std::fabs(n.value));
+          const std::string lit = o_.precision.literal(std::fabs(n.value));
           text_[id] = n.value < 0 ? Text{"-" + lit, kUnaryP, kAtomP} : Text{lit, kAtomP};
           continue;
         }
@@ -203,7 +202,7 @@ class BodyEmitter {
           std::string name = named ? "k_" + core : "k" + std::to_string(const_names.size());
           while (const_names.count(name)) name += "_";
           const_names.insert(name);
-          consts += fmt::format("  constexpr double {} = {};  // {}\n", name, literal(value), note.text);
+          consts += fmt::format("  constexpr {} {} = {};  // {}\n", real_, name, o_.precision.literal(value), note.text);
           it = declared.emplace(key, Declared{name, value}).first;
         }
         text_[id] = it->second.value == n.value ? Text{it->second.name, kAtomP} : Text{"-" + it->second.name, kUnaryP, kAtomP};
@@ -231,13 +230,13 @@ class BodyEmitter {
           if (std::find(angles.begin(), angles.end(), angle) == angles.end()) angles.push_back(angle);
           continue;
         }
-        trig += fmt::format("  const double {} = std::{}({});\n", name, n.op == Op::kSin ? "sin" : "cos", in.access);
+        trig += fmt::format("  const {} {} = std::{}({});\n", real_, name, n.op == Op::kSin ? "sin" : "cos", in.access);
         continue;
       }
       Text t = render(n, varying_[id]);
       if (!tree_ && (uses[id] > 1 || force[id] || t.s.size() > kMaxInline)) {
         std::string name = "t" + std::to_string(temp++);
-        temps += fmt::format("  const {} {} = {};\n", varying_[id] ? "Pack" : "double", name, t.s);
+        temps += fmt::format("  const {} {} = {};\n", varying_[id] ? "Pack" : real_, name, t.s);
         t = {name, kAtomP};
       }
       text_[id] = t;
@@ -270,6 +269,7 @@ class BodyEmitter {
   const bool tree_;
   const bool std_trig_;  // std::sin/std::cos instead of the model header's sin_cos()
   const bool batch_;
+  const std::string real_;  // "double" or "float"
   std::vector<Text> text_;
   std::vector<char> varying_;  // batch: the node differs between states (a Pack, not a double)
 
@@ -289,7 +289,7 @@ class BodyEmitter {
         if (sin_id != cos_id)
           r += fmt::format("  const auto [{}, {}] = sin_cos({});\n", text_[sin_id].s, text_[cos_id].s, access);
         else
-          r += fmt::format("  const double {} = sin_cos({}).{};\n", text_[sin_id].s, access, bound(sin_id));
+          r += fmt::format("  const {} {} = sin_cos({}).{};\n", real_, text_[sin_id].s, access, bound(sin_id));
       }
       return r;
     }
@@ -308,7 +308,7 @@ class BodyEmitter {
       std::string line;
       for (NodeId id : {sin_id, cos_id}) {
         if (!line.empty() && id == sin_id) continue;  // only one of the two is used
-        line += fmt::format("{}{} = sc.{}[{}]", line.empty() ? (batch_ ? "  const Pack " : "  const double ") : ", ", text_[id].s, bound(id), k);
+        line += fmt::format("{}{} = sc.{}[{}]", line.empty() ? "  const " + (batch_ ? std::string("Pack") : real_) + " " : ", ", text_[id].s, bound(id), k);
       }
       r += line + ";\n";
     }
@@ -367,7 +367,7 @@ class BodyEmitter {
         std::string base = at(n.args[0], kAtomP), s;
         int e = n.ival < 0 ? -n.ival : n.ival;
         for (int i = 0; i < e; ++i) s += (i ? "*" : "") + base;
-        if (n.ival < 0) return {"1.0/(" + s + ")", kMulP};
+        if (n.ival < 0) return {o_.precision.literal(1.0) + "/(" + s + ")", kMulP};
         return {s, kMulP};
       }
       case Op::kSin: return {"std::sin(" + text_[n.args[0]].s + ")", kAtomP};
@@ -375,211 +375,18 @@ class BodyEmitter {
       case Op::kSqrt: return {"std::sqrt(" + text_[n.args[0]].s + ")", kAtomP};
       case Op::kAtan2: return {"std::atan2(" + text_[n.args[0]].s + ", " + text_[n.args[1]].s + ")", kAtomP};
       case Op::kSelect:
-        return {"(" + at(n.args[0], kAddP) + " > 0.0 ? " + text_[n.args[1]].s + " : " + text_[n.args[2]].s + ")", kAtomP};
+        return {"(" + at(n.args[0], kAddP) + " > " + o_.precision.literal(0.0) + " ? " + text_[n.args[1]].s + " : " + text_[n.args[2]].s + ")", kAtomP};
       default: return {"?", kAtomP};
     }
   }
 };
 
-// The joint angles' sine and cosine, emitted into every model header: within 2 ulp of std::sin and
-// std::cos (tests/test_sin_cos.cpp). The angle is reduced by π/2 in four parts (Cody–Waite: no
-// digits lost even next to a multiple of π/2, for |x| < 1e5); the first two subtractions are exact
-// and stay in sequence, the two smallest parts are summed beside them. Both functions then come
-// from fdlibm's minimax polynomials on [−π/4, π/4], evaluated by Estrin's scheme, and the quadrant
-// picks and signs them by bit operations. Why: a kernel's critical path starts with these sines,
-// so the chain of dependent operations is kept short (about a third shorter than Horner's rule
-// with a sequential reduction), and without data-dependent branches the time does not depend on
-// the angle. Larger or non-finite angles go to the standard library, so NaN stays NaN.
-// The reduction and both polynomials, once for sin_cos(double) and once for its vector overload:
-// `x` the angle, `k` its nearest multiple of π/2, both of type `real`.
-std::string sin_cos_polynomials(const std::string& indent, const std::string& real, const std::string& x) {
-  const std::string pad(real.size() + 12, ' ');  // continuation lines under the first operand
-  std::string r;
-  auto line = [&](const std::string& text) { r += indent + text + "\n"; };
-  line("const " + real + " tail = k * 2.02226624871116645580e-21 + k * 8.47842766036889956997e-32;");
-  line("const " + real + " r = ((" + x + " - k * 1.57079632673412561417e+00) - k * 6.07710050630396597660e-11) - tail;");
-  line("const " + real + " z = r * r, z2 = z * z, z4 = z2 * z2;");
-  line("const " + real + " ps = (-1.66666666666666324348e-01 + z * 8.33333333332248946124e-03) +");
-  line(pad + "z2 * (-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06) +");
-  line(pad + "z4 * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10);");
-  line("const " + real + " pc = (4.16666666666666019037e-02 + z * -1.38888888888741095749e-03) +");
-  line(pad + "z2 * (2.48015872894767294178e-05 + z * -2.75573143513906633035e-07) +");
-  line(pad + "z4 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11);");
-  return r;
-}
-
-std::string sin_cos_source() {
-  return std::string(R"(
-struct SinCos {
-  double s, c;
-};
-
-// sin(x) and cos(x) together, within 2 ulp of std::sin/std::cos (gendyn --std-trig calls those).
-inline SinCos sin_cos(double x) noexcept {
-  if (!(std::fabs(x) < 1e5)) return {std::sin(x), std::cos(x)};
-  // k: the nearest multiple of pi/2. Adding and subtracting 1.5 * 2^52 rounds in one step; under
-  // -ffast-math that could be reassociated away, so there the (slower) truncation is used.
-#ifdef __FAST_MATH__
-  const long long quadrant = static_cast<long long>(x * 0.63661977236758134308 + std::copysign(0.5, x));
-  const double k = static_cast<double>(quadrant);
-#else
-  constexpr double kRound = 6755399441055744.0;
-  const double k = (x * 0.63661977236758134308 + kRound) - kRound;
-  const long long quadrant = static_cast<long long>(k);
-#endif
-)") + sin_cos_polynomials("  ", "double", "x") + R"(  const double s = r + (r * z) * ps;
-  const double c = (1.0 - 0.5 * z) + z2 * pc;
-  // Odd quadrants swap sine and cosine; quadrants 2, 3 negate the sine and 1, 2 the cosine.
-  std::uint64_t sb, cb;
-  std::memcpy(&sb, &s, sizeof sb);
-  std::memcpy(&cb, &c, sizeof cb);
-  const std::uint64_t q = static_cast<std::uint64_t>(quadrant);
-  const std::uint64_t swap = (sb ^ cb) & (0 - (q & 1));
-  const std::uint64_t ab = (sb ^ swap) ^ ((q & 2) << 62);
-  const std::uint64_t bb = (cb ^ swap) ^ (((q + 1) & 2) << 62);
-  SinCos out;
-  std::memcpy(&out.s, &ab, sizeof ab);
-  std::memcpy(&out.c, &bb, sizeof bb);
-  return out;
-}
-
-template <std::size_t N>
-struct SinCosN {
-  double s[N], c[N];
-};
-
-// The sines and cosines of N angles at once, within the same 2 ulp: sin_cos()'s arithmetic on
-// vectors of kTrigLanes doubles, the widest the target the kernels are compiled for has (SSE2 2,
-// AVX 4, AVX-512 8; chosen at compile time, no runtime dispatch; GCC's and Clang's vector
-// extensions, elsewhere one angle at a time). A rest of at most half a vector goes to narrower
-// vectors, which cost less than a padded one. The quadrant comes from the rounded value's low bits,
-// as there is no packed double-to-integer conversion before AVX-512.
-#if defined(__GNUC__) && !defined(__FAST_MATH__)
-#if defined(__AVX512F__)
-inline constexpr std::size_t kTrigLanes = 8;
-#elif defined(__AVX__)
-inline constexpr std::size_t kTrigLanes = 4;
-#else
-inline constexpr std::size_t kTrigLanes = 2;
-#endif
-namespace trig_detail {
-// W doubles (V) and their bits (U) as one vector; spelled out per width, as GCC drops a vector
-// size that depends on a template parameter.
-template <std::size_t W>
-struct Lanes;
-template <>
-struct Lanes<2> {
-  typedef double V __attribute__((vector_size(16)));
-  typedef std::uint64_t U __attribute__((vector_size(16)));
-};
-template <>
-struct Lanes<4> {
-  typedef double V __attribute__((vector_size(32)));
-  typedef std::uint64_t U __attribute__((vector_size(32)));
-};
-template <>
-struct Lanes<8> {
-  typedef double V __attribute__((vector_size(64)));
-  typedef std::uint64_t U __attribute__((vector_size(64)));
-};
-
-// Angles At .. At + W − 1 of x (those below N; the other lanes are 0) as one vector, built in
-// registers: an element-wise fill goes through memory, and loading a wide vector from narrower
-// stores stalls.
-template <std::size_t W, std::size_t At, std::size_t N, std::size_t... L>
-__attribute__((always_inline)) inline typename Lanes<W>::V load(const double (&x)[N], std::index_sequence<L...>) noexcept {
-  return typename Lanes<W>::V{(At + L < N ? x[At + L] : 0.0)...};
-}
-
-// sin_cos() on one vector of W angles (also the batched kernels' sin_cos); returns all ones in
-// the lanes whose angle is not for the library.
-template <std::size_t W>
-__attribute__((always_inline)) inline typename Lanes<W>::U lanes(typename Lanes<W>::V xv, typename Lanes<W>::V& sv,
-                                                                 typename Lanes<W>::V& cv) noexcept {
-  using V = typename Lanes<W>::V;
-  using U = typename Lanes<W>::U;
-  constexpr double kRound = 6755399441055744.0;
-  const U small = (U)((V)((U)xv & 0x7fffffffffffffffULL) < 1e5);  // all ones where |x| < 1e5
-  const V kr = xv * 0.63661977236758134308 + kRound;
-  const V k = kr - kRound;
-  const U q = (U)kr;  // 2^51 + k in the mantissa: its low bits are k's
-)" + sin_cos_polynomials("  ", "V", "xv") + R"(  const U sb = (U)(r + (r * z) * ps), cb = (U)((1.0 - 0.5 * z) + z2 * pc);
-  const U swap = (sb ^ cb) & (0 - (q & 1));
-  sv = (V)((sb ^ swap) ^ ((q & 2) << 62));
-  cv = (V)((cb ^ swap) ^ (((q + 1) & 2) << 62));
-  return small;
-}
-
-// sin_cos() of the angles At .. At + W - 1 on one vector; `wide` is set if one is for the library.
-template <std::size_t W, std::size_t At, std::size_t N>
-__attribute__((always_inline)) inline void block(const double (&x)[N], SinCosN<N>& out, bool& wide) noexcept {
-  typename Lanes<W>::V sv, cv;
-  const typename Lanes<W>::U small = lanes<W>(load<W, At>(x, std::make_index_sequence<W>{}), sv, cv);
-  for (std::size_t l = 0; l < W; ++l) wide |= small[l] == 0;
-  for (std::size_t l = 0; l < W && At + l < N; ++l) {
-    out.s[At + l] = sv[l];
-    out.c[At + l] = cv[l];
-  }
-}
-
-// The angles from At on: whole vectors of W lanes, then a padded one if the rest fills more than
-// half of it, else narrower vectors; one angle alone by sin_cos(double).
-template <std::size_t W, std::size_t At, std::size_t N>
-__attribute__((always_inline)) inline void blocks(const double (&x)[N], SinCosN<N>& out, bool& wide) noexcept {
-  constexpr std::size_t kRest = N - At;
-  if constexpr (kRest == 0) {
-    return;
-  } else if constexpr (W == 1) {
-    const SinCos r = sin_cos(x[At]);
-    out.s[At] = r.s;
-    out.c[At] = r.c;  // the library's answer already where it must be
-  } else if constexpr (kRest >= W) {
-    block<W, At>(x, out, wide);
-    blocks<W, At + W>(x, out, wide);
-  } else if constexpr (2 * kRest > W) {
-    block<W, At>(x, out, wide);
-  } else {
-    blocks<W / 2, At>(x, out, wide);
-  }
-}
-}  // namespace trig_detail
-
-// Inlined, so that the kernel takes its sines and cosines out of the vector registers (a call would
-// return them through memory).
-template <std::size_t N>
-__attribute__((always_inline)) inline SinCosN<N> sin_cos(const double (&x)[N]) noexcept {
-  SinCosN<N> out;
-  bool wide = false;
-  trig_detail::blocks<kTrigLanes, 0>(x, out, wide);
-  if (wide)  // large or not finite: the standard library, as sin_cos(double) does
-    for (std::size_t i = 0; i < N; ++i)
-      if (!(std::fabs(x[i]) < 1e5)) {
-        out.s[i] = std::sin(x[i]);
-        out.c[i] = std::cos(x[i]);
-      }
-  return out;
-}
-#else
-inline constexpr std::size_t kTrigLanes = 1;
-template <std::size_t N>
-inline SinCosN<N> sin_cos(const double (&x)[N]) noexcept {
-  SinCosN<N> out;
-  for (std::size_t i = 0; i < N; ++i) {
-    const SinCos r = sin_cos(x[i]);
-    out.s[i] = r.s;
-    out.c[i] = r.c;
-  }
-  return out;
-}
-#endif
-)";
-}
 using kernels::KernelSpec;
 
 // A kernel's arrays as parameters, in signature order: "const double* q, ..., double* tau".
-std::string array_params(const KernelSpec& s) {
+std::string array_params(const KernelSpec& s, const Precision& p) {
   std::string r;
-  for (const kernels::Arg& a : s.args) r += fmt::format("{}{} {}", r.empty() ? "" : ", ", a.output ? "double*" : "const double*", a.name);
+  for (const kernels::Arg& a : s.args) r += fmt::format("{}{}{}* {}", r.empty() ? "" : ", ", a.output ? "" : "const ", p.real(), a.name);
   return r;
 }
 
@@ -615,8 +422,8 @@ std::string unused_inputs(const ir::Kernel& k, const KernelSpec& s, bool has_par
   return unused;
 }
 
-std::string signature(const KernelSpec& s, bool has_params) {
-  return fmt::format("void {}({}{}) noexcept", s.name, array_params(s), has_params ? ", const Params& p" : "");
+std::string signature(const KernelSpec& s, bool has_params, const Precision& p) {
+  return fmt::format("void {}({}{}) noexcept", s.name, array_params(s, p), has_params ? ", const Params& p" : "");
 }
 
 // The doc comment of a kernel (lines of "// ...", each ending in a newline): what it computes,
@@ -646,7 +453,7 @@ std::string definition(const ir::Kernel& k, bool has_params, bool tree, const Em
                           "// to the base) is zero and costs nothing; {} of its {} entries are.\n",
                           zeros, entries);
   }
-  return fmt::format("{}{}{} {{\n{}{}}}\n", kernel_doc(s), note, signature(s, has_params), unused, body);
+  return fmt::format("{}{}{} {{\n{}{}}}\n", kernel_doc(s), note, signature(s, has_params, bo.precision), unused, body);
 }
 
 // The batched form of kernel k: its block over kLanes states (the body on vectors) and the
@@ -654,7 +461,7 @@ std::string definition(const ir::Kernel& k, bool has_params, bool tree, const Em
 std::string batch_definition(const ir::Kernel& k, bool has_params, BodyOptions bo) {
   const KernelSpec& s = kernels::spec(k.name);
   bo.batch = true;
-  const std::string body = BodyEmitter(k, bo).run(), params = array_params(s), unused = unused_inputs(k, s, has_params);
+  const std::string body = BodyEmitter(k, bo).run(), params = array_params(s, bo.precision), unused = unused_inputs(k, s, has_params);
   const std::string pa = has_params ? ", const Params& p" : "", pc = has_params ? ", p" : "";
   std::string offset, checks;
   for (const kernels::Arg& a : s.args) offset += fmt::format("{}{} + i", offset.empty() ? "" : ", ", a.name);
@@ -676,22 +483,22 @@ std::string batch_definition(const ir::Kernel& k, bool has_params, BodyOptions b
 
 // batch::kKernelTable: kKernelTable's kernels in its order, each called through one signature
 // over n states (its arrays in the batch layout), for generic code (tests, bindings).
-std::string batch_kernel_table(const kernels::KernelSet& ks, bool has_params) {
+std::string batch_kernel_table(const kernels::KernelSet& ks, bool has_params, const Precision& p) {
   std::string t = "\n// kKernelTable's kernels, in its order, over n states (arrays in the layout above).\nstruct KernelInfo {\n"
                   "  const char* name;\n"
-                  "  void (*call)(std::size_t n, const double* const* in, double* const* out, const Params& p) noexcept;\n};\n"
+                  "  void (*call)(std::size_t n, const @real@* const* in, @real@* const* out, const Params& p) noexcept;\n};\n"
                   "inline constexpr KernelInfo kKernelTable[] = {\n";
   for (const KernelSpec& s : kernels::kernel_registry()) {
     if (s.alternative_of || !ks.find(s.name)) continue;
-    t += fmt::format("    {{\"{0}\", [](std::size_t n, const double* const* in, double* const* out, const Params&{1}) noexcept {{\n"
+    t += fmt::format("    {{\"{0}\", [](std::size_t n, const @real@* const* in, @real@* const* out, const Params&{1}) noexcept {{\n"
                      "       {0}(n, {2}{3});\n     }}}},\n",
                      s.name, has_params ? " p" : "", table_call_args(s), has_params ? ", p" : "");
   }
-  return t + "};\n";
+  return p.fill(t + "};\n");
 }
 
-std::string batch_signature(const KernelSpec& s, bool has_params) {
-  return fmt::format("void {}(std::size_t n, {}{}) noexcept", s.name, array_params(s), has_params ? ", const Params& p" : "");
+std::string batch_signature(const KernelSpec& s, bool has_params, const Precision& p) {
+  return fmt::format("void {}(std::size_t n, {}{}) noexcept", s.name, array_params(s, p), has_params ? ", const Params& p" : "");
 }
 
 std::string banner(const std::string& file, const model::RobotModel& m, const EmitOptions& o) {
@@ -711,7 +518,7 @@ Namespace namespaces(const std::string& ns) {
 
 // The full and base parameter vectors of the regressor and the map between them, as constants
 // and one inline function in the regressor header.
-std::string base_parameter_table(const kernels::BaseParameters& b) {
+std::string base_parameter_table(const kernels::BaseParameters& b, const Precision& p) {
   const std::size_t P = b.full_names.size(), nb = b.base_columns.size();
   std::string s = fmt::format(
       "// Full parameters pi: per link (frame-i axes, about the frame origin) mass m, first moment m*c\n"
@@ -721,10 +528,10 @@ std::string base_parameter_table(const kernels::BaseParameters& b) {
       "inline constexpr int kNumFullParams = {};\ninline constexpr int kNumBaseParams = {};\n\n", P, nb);
   s += "inline constexpr const char* kFullParamNames[kNumFullParams] = {\n";
   for (std::size_t k = 0; k < P; ++k) s += fmt::format("    \"{}\",  // {}\n", b.full_names[k], b.full_about[k]);
-  s += "};\n// The model's values.\ninline constexpr double kFullParamDefaults[kNumFullParams] = {\n";
-  for (std::size_t k = 0; k < P; ++k) s += fmt::format("    {},  // {}\n", literal(b.full_defaults[k]), b.full_names[k]);
+  s += fmt::format("}};\n// The model's values.\ninline constexpr {} kFullParamDefaults[kNumFullParams] = {{\n", p.real());
+  for (std::size_t k = 0; k < P; ++k) s += fmt::format("    {},  // {}\n", p.literal(b.full_defaults[k]), b.full_names[k]);
   s += "};\n\n// beta = K pi.\ninline constexpr const char* kBaseParamNames[kNumBaseParams] = {\n";
-  std::string fn = "inline void base_parameters(const double* pi, double* beta) noexcept {\n";
+  std::string fn = p.fill("inline void base_parameters(const @real@* pi, @real@* beta) noexcept {\n");
   std::vector<double> defaults(nb, 0.0);
   for (std::size_t i = 0; i < nb; ++i) {
     std::string formula = b.full_names[static_cast<std::size_t>(b.base_columns[i])];
@@ -737,14 +544,14 @@ std::string base_parameter_table(const kernels::BaseParameters& b) {
       else formula += fmt::format(" {} {:.6g} {}", v < 0 ? "-" : "+", std::abs(v), b.full_names[k]);
       if (v == 1.0) code += fmt::format(" + pi[{}]", k);
       else if (v == -1.0) code += fmt::format(" - pi[{}]", k);
-      else code += fmt::format(" {} {}*pi[{}]", v < 0 ? "-" : "+", literal(std::abs(v)), k);
+      else code += fmt::format(" {} {}*pi[{}]", v < 0 ? "-" : "+", p.literal(std::abs(v)), k);
     }
     s += fmt::format("    \"{}\",\n", formula);
     fn += fmt::format("  beta[{}] = {};\n", i, code);
   }
   s += "};\n";
-  s += fmt::format("// base_parameters(kFullParamDefaults).\ninline constexpr double kBaseParamDefaults[kNumBaseParams] = {{");
-  for (std::size_t i = 0; i < nb; ++i) s += fmt::format("{}{}", i ? ", " : "", literal(defaults[i]));
+  s += fmt::format("// base_parameters(kFullParamDefaults).\ninline constexpr {} kBaseParamDefaults[kNumBaseParams] = {{", p.real());
+  for (std::size_t i = 0; i < nb; ++i) s += fmt::format("{}{}", i ? ", " : "", p.literal(defaults[i]));
   s += "};\n\n" + fn + "}\n\n";
   return s;
 }
@@ -797,7 +604,7 @@ std::string ik_constants(const kernels::KernelSet& ks) {
 std::string binding_member(const KernelSpec& s, const std::string& ns, const std::string& pc, const std::string& unused) {
   std::string args;
   for (const kernels::Arg& a : s.args) args += (args.empty() ? "" : ", ") + std::string(a.name);
-  const std::string head = fmt::format("  static void {}({}, const Params& p) noexcept", s.name, array_params(s));
+  const std::string head = fmt::format("  static void {}({}, const Params& p) noexcept", s.name, array_params(s, Precision{}));
   const std::string call = fmt::format("{}::{}({}{});", ns, s.name, args, pc);
   const std::string one = fmt::format("{} {{{} {} }}\n", head, unused, call);
   if (one.size() <= kMaxLine + 1) return one;
@@ -834,7 +641,7 @@ std::string optional_binding(const kernels::KernelSet& ks, const std::string& ns
 // The table of every generated kernel for generic code (Python bindings, loops in tests and
 // benchmarks): name, doc, arrays with their shapes, and a call through one signature; from the
 // registry, in its order.
-std::string kernel_table(const kernels::KernelSet& ks, bool has_params) {
+std::string kernel_table(const kernels::KernelSet& ks, bool has_params, const Precision& p) {
   std::size_t max_args = 0;
   for (const KernelSpec& s : kernels::kernel_registry()) max_args = std::max(max_args, s.args.size());
   std::string t = fmt::format(
@@ -845,7 +652,7 @@ std::string kernel_table(const kernels::KernelSet& ks, bool has_params) {
       "  bool optional;  // bindings may leave it out: zeros (the base acceleration, the tool wrench)\n"
       "  int rank;\n  int shape[3];\n}};\n"
       "struct KernelInfo {{\n  const char* name;\n  const char* doc;\n  int num_args;\n  KernelArg args[{}];\n"
-      "  void (*call)(const double* const* in, double* const* out, const Params& p) noexcept;\n}};\n"
+      "  void (*call)(const @real@* const* in, @real@* const* out, const Params& p) noexcept;\n}};\n"
       "inline constexpr KernelInfo kKernelTable[] = {{\n",
       max_args);
   int count = 0;
@@ -864,10 +671,10 @@ std::string kernel_table(const kernels::KernelSet& ks, bool has_params) {
     }
     const std::string call = table_call_args(s);
     t += fmt::format("    {{\"{0}\",\n     \"{1}\",\n     {2},\n     {{{3}}},\n"
-                     "     [](const double* const* in, double* const* out, const Params&{4}) noexcept {{ {0}({5}{6}); }}}},\n",
+                     "     [](const @real@* const* in, @real@* const* out, const Params&{4}) noexcept {{ {0}({5}{6}); }}}},\n",
                      s.name, doc, s.args.size(), args, has_params ? " p" : "", call, has_params ? ", p" : "");
   }
-  return t + fmt::format("}};\ninline constexpr int kNumKernels = {};\n", count);
+  return p.fill(t + fmt::format("}};\ninline constexpr int kNumKernels = {};\n", count));
 }
 
 // What a parameter-only expression computes, for a reader: the expression in the parameters'
@@ -1050,6 +857,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
                                     const std::vector<double>& derived, const kernels::KernelSet& ks, const EmitOptions& opt) {
   const std::string ns = opt.cpp_namespace.empty() ? m.name : opt.cpp_namespace;
   const Namespace nsp = namespaces(ns);
+  const Precision& real = opt.precision;
   const bool hp = !params.empty();
   // The kernels' coordinates: the independent joints (a coupled joint follows one of them).
   const std::vector<int> ind = m.independent_joints();
@@ -1076,6 +884,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     BodyOptions bo;
     bo.tree = opt.tree;
     bo.std_trig = opt.std_trig;
+    bo.precision = real;
     bo.describe = describer(k, joint_names, frame_names, slot_notes);
     bo.slot_notes = &slot_notes;
     return bo;
@@ -1175,12 +984,12 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     b += fmt::format("\n// true when the kernels take a trailing `const Params& p`.\ninline constexpr bool kHasParams = {};\n", hp ? "true" : "false");
     if (hp) {
       b += "\n// Symbolic parameters: runtime inputs of every kernel (defaults: the model's values).\nstruct Params {\n";
-      for (const auto& [name, v] : params) b += fmt::format("  double {} = {};\n", name, literal(v));
+      for (const auto& [name, v] : params) b += fmt::format("  {} {} = {};\n", real.real(), name, real.literal(v));
       if (!derived.empty()) {
-        b += fmt::format("  // Derived by update_params() from the values above; the defaults match them.\n  double d[{}] = {{\n", derived.size());
+        b += fmt::format("  // Derived by update_params() from the values above; the defaults match them.\n  {} d[{}] = {{\n", real.real(), derived.size());
         for (std::size_t i = 0; i < derived.size(); ++i) {
           auto note = slot_notes.find(static_cast<int>(i));
-          b += fmt::format("      {},  // d[{}] = {}\n", literal(derived[i]), i, note == slot_notes.end() ? "?" : note->second);
+          b += fmt::format("      {},  // d[{}] = {}\n", real.literal(derived[i]), i, note == slot_notes.end() ? "?" : note->second);
         }
         b += "  };\n";
       }
@@ -1188,7 +997,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     } else {
       b += "// The model has no symbolic parameters; Params exists for generic code only.\nstruct Params {};\n";
     }
-    if ((!opt.std_trig && !opt.tree) || opt.batch) b += sin_cos_source();
+    if ((!opt.std_trig && !opt.tree) || opt.batch) b += sin_cos_source(real);
     b += "\n// Recomputes the parameter-only terms (Params::d) after any change to a Params member; call it\n"
          "// outside the control cycle. The kernels read them instead of recomputing them each cycle.\n"
          "void update_params(Params& p) noexcept;\n";
@@ -1212,9 +1021,9 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     std::string hdr = m.name + "_" + f.suffix + ".hpp";
     std::string h = fmt::format("#pragma once\n\n#include \"{}_model.hpp\"\n\n{}\n", m.name, nsp.open);
     if (f.kernels.empty()) h += "// (none of this family's kernels was generated: see gendyn --kernels)\n";
-    if (f.suffix == "regressor" && !f.kernels.empty()) h += base_parameter_table(ks.base);
+    if (f.suffix == "regressor" && !f.kernels.empty()) h += base_parameter_table(ks.base, real);
     if (f.suffix == "kinematics") h += ik_constants(ks);
-    for (const ir::Kernel* k : f.kernels) h += kernel_doc(kernels::spec(k->name)) + signature(kernels::spec(k->name), hp) + ";\n";
+    for (const ir::Kernel* k : f.kernels) h += kernel_doc(kernels::spec(k->name)) + signature(kernels::spec(k->name), hp, real) + ";\n";
     h += "\n" + nsp.close;
     file(hdr, h);
     std::string c = fmt::format("#include \"{}\"\n\n#include <cmath>\n\n{}\n", hdr, nsp.open);
@@ -1242,15 +1051,15 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     if (!opt.batch) {
       h += "\n// (no batched kernels: gendyn --batch generates them)\n";
     } else {
-      h += "namespace batch {\n\n" + batch_header_source() + "\n";
-      std::string support = batch_support_source();
+      h += "namespace batch {\n\n" + batch_header_source(real) + "\n";
+      std::string support = batch_support_source(real);
       support.replace(support.find("NAMESPACE"), 9, ns);
       c += "namespace batch {\n\n" + support;
       for (const ir::Kernel* k : all) {
-        h += "\n" + kernel_doc(kernels::spec(k->name)) + batch_signature(kernels::spec(k->name), hp) + ";\n";
+        h += "\n" + kernel_doc(kernels::spec(k->name)) + batch_signature(kernels::spec(k->name), hp, real) + ";\n";
         c += "\n" + batch_definition(*k, hp, body_options(*k));
       }
-      h += batch_kernel_table(ks, hp);
+      h += batch_kernel_table(ks, hp, real);
       h += "\n}  // namespace batch\n";
       c += "\n}  // namespace batch\n";
     }
@@ -1269,21 +1078,21 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     for (const std::string& f : with_eigen) eigen_includes += fmt::format("#include \"{}_{}.hpp\"\n", m.name, f);
     std::string b = fmt::format(
         "#pragma once\n// Thin Eigen overloads of the array kernels.\n\n#include <Eigen/Core>\n#include <array>\n\n{6}\n{1}\n"
-        "using Vector = Eigen::Matrix<double, kDof, 1>;\n"
-        "using Configuration = Eigen::Matrix<double, kNq, 1>;  // q (Vector but on a floating base)\n"
-        "using Matrix = Eigen::Matrix<double, kDof, kDof, Eigen::RowMajor>;\n"
-        "using Transform = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;\n"
+        "using Vector = Eigen::Matrix<@real@, kDof, 1>;\n"
+        "using Configuration = Eigen::Matrix<@real@, kNq, 1>;  // q (Vector but on a floating base)\n"
+        "using Matrix = Eigen::Matrix<@real@, kDof, kDof, Eigen::RowMajor>;\n"
+        "using Transform = Eigen::Matrix<@real@, 4, 4, Eigen::RowMajor>;\n"
         "// Row-major like the kernels' buffers (a single column is the same either way; Eigen insists on ColMajor).\n"
-        "using Jacobian = Eigen::Matrix<double, 6, kDof, kDof == 1 ? Eigen::ColMajor : Eigen::RowMajor>;\n\n"
+        "using Jacobian = Eigen::Matrix<@real@, 6, kDof, kDof == 1 ? Eigen::ColMajor : Eigen::RowMajor>;\n\n"
         "inline std::array<Transform, kFrames> transforms(const Configuration& q{2}) noexcept {{\n"
-        "  std::array<Transform, kFrames> T;\n  double raw[16 * kFrames];\n  transforms(q.data(), raw{3});\n"
+        "  std::array<Transform, kFrames> T;\n  @real@ raw[16 * kFrames];\n  transforms(q.data(), raw{3});\n"
         "  for (int i = 0; i < kFrames; ++i) T[static_cast<std::size_t>(i)] = Eigen::Map<const Transform>(raw + 16 * i);\n  return T;\n}}\n\n"
         "inline Matrix mass_matrix(const Configuration& q{2}) noexcept {{\n  Matrix M;\n  mass_matrix(q.data(), M.data(){3});\n  return M;\n}}\n\n"
         "inline Vector gravity(const Configuration& q{2}) noexcept {{\n  Vector G;\n  gravity(q.data(), G.data(){3});\n  return G;\n}}\n\n"
         "inline Vector inverse_dynamics(const Configuration& q, const Vector& qd, const Vector& qdd{2}) noexcept {{\n"
         "  Vector tau;\n  inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data(){3});\n  return tau;\n}}\n\n"
-        "inline void dynamics(const Configuration& q, const Vector& qd, const Eigen::Vector3d& base_acc, const Eigen::Vector3d& f_ext,\n"
-        "                     const Eigen::Vector3d& m_ext, Matrix& M, Vector& V, Vector& G, Vector& F{2}) noexcept {{\n"
+        "inline void dynamics(const Configuration& q, const Vector& qd, const @vec3@& base_acc, const @vec3@& f_ext,\n"
+        "                     const @vec3@& m_ext, Matrix& M, Vector& V, Vector& G, Vector& F{2}) noexcept {{\n"
         "  dynamics(q.data(), qd.data(), base_acc.data(), f_ext.data(), m_ext.data(), M.data(), V.data(), G.data(), F.data(){3});\n}}\n\n{5}{4}",
         m.name, nsp.open, pa, pc, nsp.close, optional_eigen(ks, pa, pc), eigen_includes);
     if (opt.batch) {  // the batched kernels on Eigen matrices whose data() is the batch layout
@@ -1291,7 +1100,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
       std::string e = nsp.open + "namespace batch {\n\n"
           "// A batch argument as an Eigen matrix: padded(n) rows (one per state), a column per entry of the\n"
           "// single-state array (column-major: its data() is the batch layout). states(n, kDof) makes one.\n"
-          "using States = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;\n"
+          "using States = Eigen::Matrix<@real@, Eigen::Dynamic, Eigen::Dynamic>;\n"
           "inline States states(std::size_t n, Eigen::Index entries) { return States(static_cast<Eigen::Index>(padded(n)), entries); }\n\n"
           "// The batched kernels on States: inputs of padded(n) x entries (asserted), outputs resized to that\n"
           "// when they are not (the only allocation; not for inside a control loop, then).\n";
@@ -1312,6 +1121,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
       }
       b += "\n" + e + "}  // namespace batch\n" + nsp.close;
     }
+    b = real.fill(b, {{"@vec3@", real.single ? "Eigen::Vector3f" : "Eigen::Vector3d"}});
     file(m.name + "_eigen.hpp", b);
   }
   {
@@ -1321,7 +1131,9 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
     std::string core;
     for (const char* name : {"transforms", "dynamics", "inverse_dynamics", "mass_matrix", "gravity"})
       core += binding_member(kernels::spec(name), ns, pc, unused);
-    std::string binding = fmt::format(
+    std::string binding = real.single ? fmt::format(
+        "\n{}\n{}\n// No uniform binding (Kernels) for the runtime's templates: they take double kernels (gendyn --precision\n"
+        "// double).\n\n{}", nsp.open, kernel_table(ks, hp, real), nsp.close) : fmt::format(
         "\n{0}\n{7}\n// Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and\n"
         "// these functions, whatever the model.\nstruct Kernels {{\n"
         "  static constexpr int kDof = {1}::kDof;\n  static constexpr int kNq = {1}::kNq;\n"
@@ -1332,7 +1144,7 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
         "  static void update_params(Params& p) noexcept {{ {1}::update_params(p); }}\n{5}"
         "  using KernelInfo = {1}::KernelInfo;\n  static constexpr int kNumKernels = {1}::kNumKernels;\n"
         "  static constexpr const KernelInfo* kKernelTable = {1}::kKernelTable;\n}};\n\n{4}",
-        nsp.open, ns, pc, unused, nsp.close, optional_binding(ks, ns, pc, unused), core, kernel_table(ks, hp));
+        nsp.open, ns, pc, unused, nsp.close, optional_binding(ks, ns, pc, unused), core, kernel_table(ks, hp, real));
     std::vector<std::string> headers{"model", "batch"};
     headers.insert(headers.end(), kernels::families().begin(), kernels::families().end());
     std::sort(headers.begin(), headers.end());

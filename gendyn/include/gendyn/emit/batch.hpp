@@ -7,13 +7,15 @@
 
 #include <string>
 
+#include "gendyn/emit/precision.hpp"
+
 namespace gendyn::emit {
 
 // The batch header's declarations before the kernels: the layout and kLanes.
-std::string batch_header_source();
+std::string batch_header_source(const Precision& p);
 
 // The batch source's functions on vectors (in an unnamed namespace), before the blocks;
 // NAMESPACE stands for the kernels' namespace.
-std::string batch_support_source();
+std::string batch_support_source(const Precision& p);
 
 }  // namespace gendyn::emit

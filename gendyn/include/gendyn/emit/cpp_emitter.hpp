@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "gendyn/emit/precision.hpp"
 #include "gendyn/ir/graph.hpp"
 #include "gendyn/kernels/kernel_set.hpp"
 #include "gendyn/model/robot_model.hpp"
@@ -30,6 +31,9 @@ struct EmitOptions {
   bool std_trig = false;
   // NAME_batch.{hpp,cpp}: every kernel over n states (structure of arrays, SIMD lanes).
   bool batch = false;
+  // float kernels (--precision float): every array, Params member, temporary and constant a float,
+  // the model header's sin_cos() in float arithmetic; no Kernels binding (the runtime is double).
+  Precision precision;
   std::vector<std::string> regrouped;  // kernels derived from regrouped (base) inertial parameters
 };
 
