@@ -117,8 +117,14 @@ target_link_libraries(bench_derived PRIVATE benchmark::benchmark gendyn::runtime
 target_include_directories(bench_derived PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gendyn_bench_flags(bench_derived)
 
+# The float kernels of the same three models (gendyn --precision float --batch).
+foreach(m ur3 report_rrr puma3_simplified)
+  gendyn_add_model(bench_${m}_float ${models_dir}/${m}.yaml NAME ${m}_float PRECISION float BATCH)
+  gendyn_bench_flags(bench_${m}_float)
+endforeach()
 add_executable(bench_batch bench_batch.cpp)
-target_link_libraries(bench_batch PRIVATE benchmark::benchmark bench_report_rrr_final bench_puma3_simplified_final bench_ur3_final)
+target_link_libraries(bench_batch PRIVATE benchmark::benchmark bench_report_rrr_final bench_puma3_simplified_final bench_ur3_final
+  bench_report_rrr_float bench_puma3_simplified_float bench_ur3_float)
 target_include_directories(bench_batch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(bench_batch PRIVATE GENDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gendyn_bench_flags(bench_batch)

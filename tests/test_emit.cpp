@@ -123,6 +123,52 @@ TEST_CASE("the CLI refuses --batch with --tree: exit 1, nothing written", "[emit
   CHECK_FALSE(fs::exists(dir));
 }
 
+TEST_CASE("float kernels (--precision float) are float throughout: no double type, literal or call", "[emit][float]") {
+  auto m = model::load_model(GENDYN_MODELS_DIR "/solo12.yaml");  // a floating base: quaternions, the base's rows
+  GenerateOptions single;
+  single.single = true;
+  single.batch = true;
+  const auto r = generate(m, single);
+  std::size_t literals = 0;
+  for (const auto& f : r.files) {
+    INFO(f.name);
+    // Code only: a comment may say "double" (the binding's note that the runtime takes double kernels).
+    // (A comment's "//" inside a string would cut the line early: the kernel docs have none.)
+    std::string code;
+    std::istringstream lines(f.content);
+    for (std::string line; std::getline(lines, line);) code += line.substr(0, line.find("//")) + "\n";
+    code = std::regex_replace(code, std::regex(R"("[^"]*")"), "\"\"");  // and no string's text (the kernel table's docs)
+    CHECK(code.find("double") == std::string::npos);
+    // Every floating literal in code carries the suffix f (a bare 0.5 would turn a float expression double).
+    static const std::regex kBare(R"((^|[^\w.])([0-9]+\.[0-9]*([eE][-+]?[0-9]+)?|[0-9]+[eE][-+]?[0-9]+)(?![\w.]))");
+    for (auto it = std::sregex_iterator(code.begin(), code.end(), kBare); it != std::sregex_iterator(); ++it) {
+      INFO("bare literal " << (*it)[2]);
+      CHECK(false);
+    }
+    static const std::regex kSuffixed(R"([0-9]f\b)");
+    literals += static_cast<std::size_t>(std::distance(std::sregex_iterator(code.begin(), code.end(), kSuffixed), std::sregex_iterator()));
+  }
+  CHECK(literals > 100);  // the check reads code that has constants
+  const auto& model_hpp = *std::find_if(r.files.begin(), r.files.end(), [](const auto& f) { return f.name == "solo12_model.hpp"; });
+  CHECK_THAT(model_hpp.content, Catch::Contains("inline SinCos sin_cos(float x) noexcept {"));
+  CHECK_THAT(model_hpp.content, Catch::Contains("passes: fold,trig,fold,pythag,fold,factor,fold,cse (float)"));
+  const auto& umbrella = *std::find_if(r.files.begin(), r.files.end(), [](const auto& f) { return f.name == "solo12.hpp"; });
+  CHECK(umbrella.content.find("struct Kernels") == std::string::npos);  // the runtime takes double kernels only
+  const auto& batch = *std::find_if(r.files.begin(), r.files.end(), [](const auto& f) { return f.name == "solo12_batch.hpp"; });
+  CHECK_THAT(batch.content, Catch::Contains("inline constexpr std::size_t kWidth = 16;"));
+}
+
+TEST_CASE("the CLI refuses an unknown --precision: exit 1, nothing written", "[emit][float]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "gendyn_precision";
+  fs::remove_all(dir);
+  const std::string err = (fs::temp_directory_path() / "gendyn_precision.txt").string();
+  const int rc = std::system((std::string(GENDYN_EXE) + " " GENDYN_MODELS_DIR "/report_rrr.yaml --precision half -o " + dir.string() + " 2> " + err).c_str());
+  CHECK(WEXITSTATUS(rc) == 1);
+  CHECK_THAT(slurp(err), Catch::Contains("--precision: half not in {double,float}"));
+  CHECK_FALSE(fs::exists(dir));
+}
+
 TEST_CASE("the CLI's --tip picks the URDF tool link and is refused for YAML", "[emit][urdf]") {
   namespace fs = std::filesystem;
   fs::path dir = fs::temp_directory_path() / "gendyn_tip";
