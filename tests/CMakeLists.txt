@@ -37,16 +37,29 @@ foreach(yaml ${model_files})
       list(APPEND sanitized_sources ${src})
     endif()
   endforeach()
-  string(APPEND sanitized_includes "#include \"${name}.hpp\"\n")
-  string(APPEND sanitized_calls "  bad += sanitize::exercise<${name}::Kernels>(\"${name}\");\n")
-  string(APPEND sanitized_calls "  bad += sanitize::exercise_batch<${name}::Kernels>(\"${name}\", ${name}::batch::kKernelTable, &${name}::batch::padded);\n")
+  get_target_property(srcs gendyn_model_${name}_f SOURCES)  # and its float kernels
+  foreach(src ${srcs})
+    if(src MATCHES "\\.cpp$")
+      list(APPEND sanitized_sources ${src})
+    endif()
+  endforeach()
+  string(APPEND sanitized_includes "#include \"${name}.hpp\"\n#include \"${name}_f.hpp\"\n")
+  foreach(ns ${name} ${name}_f)
+    if(ns STREQUAL name)
+      set(real double)
+    else()
+      set(real float)
+    endif()
+    string(APPEND sanitized_calls "  bad += sanitize::exercise<${real}, ${ns}::Params>(\"${ns}\", ${ns}::kKernelTable);\n")
+    string(APPEND sanitized_calls "  bad += sanitize::exercise_batch<${real}, ${ns}::Params>(\"${ns}\", ${ns}::kKernelTable, ${ns}::batch::kKernelTable, &${ns}::batch::padded);\n")
+  endforeach()
 endforeach()
 configure_file(sanitize/models.inc.in ${CMAKE_CURRENT_BINARY_DIR}/sanitize_models.inc @ONLY)
 add_executable(sanitized_kernels ${sanitized_sources})
 foreach(yaml ${model_files})
   get_filename_component(name ${yaml} NAME_WE)
-  add_dependencies(sanitized_kernels gendyn_model_${name})  # the libraries own the generation rules
-  target_include_directories(sanitized_kernels PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gendyn/${name})
+  add_dependencies(sanitized_kernels gendyn_model_${name} gendyn_model_${name}_f)  # the libraries own the generation rules
+  target_include_directories(sanitized_kernels PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gendyn/${name} ${CMAKE_CURRENT_BINARY_DIR}/gendyn/${name}_f)
 endforeach()
 target_include_directories(sanitized_kernels PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(sanitized_kernels PRIVATE GENDYN_NO_EIGEN)
@@ -148,6 +161,19 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND GENDYN_OBJDUMP)
     add_test(NAME batch_simd_${isa}_packed
              COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DFILE=$<TARGET_FILE:batch_simd_${isa}> -DNS=ur3 -DREG=${reg}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_batch_packed.cmake)
+    # And UR3's float kernels (ur3_f: the core kernels and forward dynamics) on twice the lanes.
+    add_executable(batch_simd_float_${isa} simd/batch_simd_check.cpp)
+    get_target_property(ur3_f_generated gendyn_model_ur3_f SOURCES)
+    target_sources(batch_simd_float_${isa} PRIVATE ${ur3_f_generated})
+    add_dependencies(batch_simd_float_${isa} gendyn_model_ur3_f)
+    target_include_directories(batch_simd_float_${isa} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gendyn/ur3_f ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_options(batch_simd_float_${isa} PRIVATE -O2 ${isa_flags})
+    target_compile_definitions(batch_simd_float_${isa} PRIVATE GENDYN_EXPECT_LANES=${lanes} GENDYN_NO_EIGEN GENDYN_FLOAT)
+    add_test(NAME batch_simd_float_${isa} COMMAND batch_simd_float_${isa})
+    set_tests_properties(batch_simd_float_${isa} PROPERTIES SKIP_RETURN_CODE 77)
+    add_test(NAME batch_simd_float_${isa}_packed
+             COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DFILE=$<TARGET_FILE:batch_simd_float_${isa}> -DNS=ur3_f -DREG=${reg}
+                     -DTYPE=ps -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_batch_packed.cmake)
   endforeach()
 endif()
 
@@ -159,6 +185,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND GENDYN_OBJDUMP)
     add_test(NAME batch_packed_${name}
              COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DFILE=$<TARGET_FILE:gendyn_model_${name}> -DNS=${name} -DREG=[xyz]mm
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_batch_packed.cmake)
+    add_test(NAME batch_packed_${name}_f
+             COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DFILE=$<TARGET_FILE:gendyn_model_${name}_f> -DNS=${name}_f -DREG=[xyz]mm
+                     -DTYPE=ps -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_batch_packed.cmake)
   endforeach()
 endif()
 

@@ -1,6 +1,7 @@
 #pragma once
-// Calls every kernel of one generated model (through its NAME::Kernels binding) at finite random
-// states, at states holding NaN and ±Inf, and at huge angles, so that a build with ASan and
+// Calls every kernel of one generated model (through its kernel tables, NAME::kKernelTable and
+// NAME::batch::kKernelTable; double or float kernels) at finite random states, at states holding
+// NaN and ±Inf, and at huge angles, so that a build with ASan and
 // UBSan (tests/CMakeLists.txt: sanitized_kernels) sees every line of generated code run. Finite
 // inputs must give finite outputs; non-finite inputs may give anything but must not trap or
 // reach undefined behaviour (the sanitizers abort the program if they do).
@@ -24,18 +25,20 @@ struct Lcg {
 };
 
 // Fills `inputs` with one case: 0 finite random, 1 one NaN, 2 one +Inf, 3 one -Inf, 4 huge angles.
-inline void fill(std::vector<double>& v, int kind, Lcg& r) {
-  for (double& x : v) x = r.uniform(-2, 2);
+template <class Real>
+void fill(std::vector<Real>& v, int kind, Lcg& r) {
+  for (Real& x : v) x = static_cast<Real>(r.uniform(-2, 2));
   const auto at = static_cast<std::size_t>(r.uniform(0, static_cast<double>(v.size()) - 1e-9));
-  if (kind == 1) v[at] = std::numeric_limits<double>::quiet_NaN();
-  if (kind == 2) v[at] = std::numeric_limits<double>::infinity();
-  if (kind == 3) v[at] = -std::numeric_limits<double>::infinity();
+  if (kind == 1) v[at] = std::numeric_limits<Real>::quiet_NaN();
+  if (kind == 2) v[at] = std::numeric_limits<Real>::infinity();
+  if (kind == 3) v[at] = -std::numeric_limits<Real>::infinity();
   if (kind == 4)
-    for (double& x : v) x *= 1e7;
+    for (Real& x : v) x *= Real{10000000};
 }
 
-inline bool all_finite(const std::vector<double>& v) {
-  for (double x : v)
+template <class Real>
+bool all_finite(const std::vector<Real>& v) {
+  for (Real x : v)
     if (!std::isfinite(x)) return false;
   return true;
 }
@@ -47,29 +50,33 @@ inline std::size_t size_of(const auto& arg) {
 }
 
 // Returns the number of finite-input calls that produced a non-finite output. Every kernel of the
-// model's table (K::kKernelTable, written from gendyn's kernel registry), so a new kernel family
-// is exercised without a line here: q gets the case, the other joint-space inputs the case but
-// huge angles, the base acceleration and tool wrench finite values, and a pose target (inverse
-// kinematics) both the tool pose of q (reachable) and an arbitrary 4x4 (not even a rotation).
-template <class K>
-int exercise(const char* name) {
-  const typename K::Params p{};
+// model's table (NAME::kKernelTable, written from gendyn's kernel registry; its first entry is
+// transforms), so a new kernel family is exercised without a line here: q gets the case, the other
+// joint-space inputs the case but huge angles, the base acceleration and tool wrench finite values,
+// and a pose target (inverse kinematics) both the tool pose of q (reachable) and an arbitrary 4x4
+// (not even a rotation).
+template <class Real, class Params, class Info, std::size_t N>
+int exercise(const char* name, const Info (&table)[N]) {
+  const Params p{};
   Lcg r{0x5eed};
   int bad = 0;
+  const Info& transforms = table[0];
+  if (std::string(transforms.name) != "transforms") return std::printf("%s: the table does not start with transforms\n", name), 1;
   for (int trial = 0; trial < 50; ++trial) {
     const int kind = trial % 5;
-    std::vector<double> q(static_cast<std::size_t>(K::kNq)), T(16 * static_cast<std::size_t>(K::kFrames));
+    std::vector<Real> q(size_of(transforms.args[0])), T(size_of(transforms.args[1]));
     fill(q, kind, r);
-    K::transforms(q.data(), T.data(), p);
-    const std::vector<double> pose(T.end() - 16, T.end());
-    for (int k = 0; k < K::kNumKernels; ++k) {
-      const auto& info = K::kKernelTable[k];
+    const Real* tin[] = {q.data()};
+    Real* tout[] = {T.data()};
+    transforms.call(tin, tout, p);
+    const std::vector<Real> pose(T.end() - 16, T.end());
+    for (const Info& info : table) {
       for (int target = 0; target < 2; ++target) {
-        std::vector<std::vector<double>> in, out;
+        std::vector<std::vector<Real>> in, out;
         bool has_target = false;
         for (int a = 0; a < info.num_args; ++a) {
           const auto& arg = info.args[a];
-          std::vector<double> v(size_of(arg), 0.0);
+          std::vector<Real> v(size_of(arg), Real{0});
           const std::string arg_name = arg.name;
           if (arg.output) {
             out.push_back(v);
@@ -89,8 +96,8 @@ int exercise(const char* name) {
           }
         }
         if (target == 1 && !has_target) continue;
-        std::vector<const double*> ip;
-        std::vector<double*> op;
+        std::vector<const Real*> ip;
+        std::vector<Real*> op;
         for (auto& v : in) ip.push_back(v.data());
         for (auto& v : out) op.push_back(v.data());
         info.call(ip.data(), op.data(), p);
@@ -103,7 +110,7 @@ int exercise(const char* name) {
       }
     }
   }
-  std::printf("%s: %d kernels, 50 cases each\n", name, K::kNumKernels);
+  std::printf("%s: %zu kernels, 50 cases each\n", name, N);
   return bad;
 }
 
@@ -112,10 +119,9 @@ int exercise(const char* name) {
 // i % 5, q as above, the other inputs the case but huge angles, 3-vectors finite), in arrays of
 // exactly their layout's size (padded(n) states), so that ASan sees any access past them. Returns
 // the number of outputs of finite states (cases 0 and 4) that are not finite.
-template <class K, class BatchInfo, std::size_t N>
-int exercise_batch(const char* name, const BatchInfo (&table)[N], std::size_t (*padded)(std::size_t)) {
-  static_assert(N == static_cast<std::size_t>(K::kNumKernels));
-  const typename K::Params p{};
+template <class Real, class Params, class Info, class BatchInfo, std::size_t N>
+int exercise_batch(const char* name, const Info (&single)[N], const BatchInfo (&table)[N], std::size_t (*padded)(std::size_t)) {
+  const Params p{};
   Lcg r{0xba7c4};
   int bad = 0;
   std::vector<std::size_t> sizes;
@@ -123,15 +129,15 @@ int exercise_batch(const char* name, const BatchInfo (&table)[N], std::size_t (*
   for (std::size_t n : sizes) {
     const std::size_t rows = padded(n);
     for (std::size_t k = 0; k < N; ++k) {
-      const auto& info = K::kKernelTable[k];
-      std::vector<std::vector<double>> in, out;
+      const Info& info = single[k];
+      std::vector<std::vector<Real>> in, out;
       for (int a = 0; a < info.num_args; ++a) {
         const auto& arg = info.args[a];
         const std::size_t entries = size_of(arg);
-        std::vector<double> v(entries * rows, 0.0);
+        std::vector<Real> v(entries * rows, Real{0});
         if (!arg.output) {
           const std::string arg_name = arg.name;
-          std::vector<double> one(entries);
+          std::vector<Real> one(entries);
           for (std::size_t i = 0; i < rows; ++i) {
             const int kind = static_cast<int>(i % 5);
             fill(one, arg_name == "q" ? kind : (arg.rank == 1 && arg.shape[0] == 3) || kind == 4 ? 0 : kind, r);
@@ -140,8 +146,8 @@ int exercise_batch(const char* name, const BatchInfo (&table)[N], std::size_t (*
         }
         (arg.output ? out : in).push_back(std::move(v));
       }
-      std::vector<const double*> ip;
-      std::vector<double*> op;
+      std::vector<const Real*> ip;
+      std::vector<Real*> op;
       for (auto& v : in) ip.push_back(v.data());
       for (auto& v : out) op.push_back(v.data());
       table[k].call(n, ip.data(), op.data(), p);
@@ -157,8 +163,8 @@ int exercise_batch(const char* name, const BatchInfo (&table)[N], std::size_t (*
         }
     }
   }
-  const double* no_in[16] = {};
-  double* no_out[16] = {};
+  const Real* no_in[16] = {};
+  Real* no_out[16] = {};
   for (std::size_t k = 0; k < N; ++k) table[k].call(0, no_in, no_out, p);  // n = 0: touches no array (all null)
   std::printf("%s: %zu batched kernels, n = 1 ... 19 and 67\n", name, N);
   return bad;

@@ -1,8 +1,13 @@
 # Every batched block of a model (NS::batch::block::KERNEL) in a program or library (FILE) must do
-# its double arithmetic on packed vectors of REG registers (xmm, ymm, zmm): at least 95% of the
+# its double arithmetic (TYPE pd, the default; ps for float kernels) on packed vectors of REG
+# registers (xmm, ymm, zmm): at least 95% of the
 # additions, subtractions, multiplications, divisions and fused multiply-adds of every block that
 # has any packed (the rest: square roots lane by lane in inverse kinematics).
-# cmake -DOBJDUMP=... -DFILE=... -DNS=ur3 -DREG=xmm -P check_batch_packed.cmake
+# cmake -DOBJDUMP=... -DFILE=... -DNS=ur3 -DREG=xmm [-DTYPE=ps] -P check_batch_packed.cmake
+if(NOT TYPE)
+  set(TYPE pd)
+endif()
+string(REPLACE "p" "s" scalar_type "${TYPE}")  # pd -> sd, ps -> ss
 execute_process(COMMAND ${OBJDUMP} -d -C --no-show-raw-insn ${FILE} OUTPUT_VARIABLE dis RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "objdump failed on ${FILE}")
@@ -25,8 +30,8 @@ endif()
 set(bad "")
 foreach(body ${blocks})
   string(REGEX MATCH "block::[a-z_]+" name "${body}")
-  string(REGEX MATCHALL "v?(add|sub|mul|div)pd[^\n]*%${REG}|vfn?m(add|sub)[0-9]+pd[^\n]*%${REG}" packed "${body}")
-  string(REGEX MATCHALL "[ \t]v?(add|sub|mul|div)sd[ \t]|vfn?m(add|sub)[0-9]+sd" scalar "${body}")
+  string(REGEX MATCHALL "v?(add|sub|mul|div)${TYPE}[^\n]*%${REG}|vfn?m(add|sub)[0-9]+${TYPE}[^\n]*%${REG}" packed "${body}")
+  string(REGEX MATCHALL "[ \t]v?(add|sub|mul|div)${scalar_type}[ \t]|vfn?m(add|sub)[0-9]+${scalar_type}" scalar "${body}")
   list(LENGTH packed p)
   list(LENGTH scalar s)
   math(EXPR total "${p} + ${s}")

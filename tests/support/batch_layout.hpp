@@ -1,8 +1,8 @@
 #pragma once
 // The batch layout of the generated batched kernels (NAME::batch, gendyn --batch): entry e of state
 // i of an argument at [e * rows + i], rows = padded(n). What tests/test_batch.cpp and
-// tests/simd/batch_simd_check.cpp need to compare a batch with the single-state kernel: one
-// state's copy out of an argument, and the largest difference of one state's outputs.
+// tests/simd/batch_simd_check.cpp need to compare a batch with the single-state kernel: the
+// largest difference of one state's outputs.
 
 #include <algorithm>
 #include <cmath>
@@ -10,13 +10,6 @@
 #include <vector>
 
 namespace gendyn_test {
-
-// State i of a batch argument holding `entries` entries per state.
-inline std::vector<double> state_of(const std::vector<double>& batch, std::size_t entries, std::size_t rows, std::size_t i) {
-  std::vector<double> one(entries);
-  for (std::size_t e = 0; e < entries; ++e) one[e] = batch[e * rows + i];
-  return one;
-}
 
 struct BatchDifference {
   double error = 0;  // |batch - single| over the larger of 1 and the output's largest finite |entry|
