@@ -21,6 +21,8 @@
 #include "support/batch_layout.hpp"
 #include "support/kernel_table.hpp"
 #include "support/random_inputs.hpp"
+#include "ur3.hpp"
+#include "ur3_f.hpp"
 
 namespace {
 
@@ -169,4 +171,17 @@ TEST_CASE("float batch: n = 0 reads and writes nothing", "[float][batch]") {
   for (const KernelTable& t : gendyn_test::every_model())
     for (const auto& [name, f] : t.float_kernels) f.batch(0, in, out);
   SUCCEED();
+}
+
+TEST_CASE("float kernels: the README example", "[float]") {
+  // gendyn models/ur3.yaml --precision float --name ur3_f
+  const float q[ur3_f::kNq] = {0.3f, -1.2f, 1.0f, -0.5f, 1.5f, 0.2f}, qd[ur3_f::kDof] = {}, qdd[ur3_f::kDof] = {};
+  float tau[ur3_f::kDof];
+  ur3_f::inverse_dynamics(q, qd, qdd, tau);  // at rest: the gravity torques, in float arithmetic
+  double qq[ur3::kNq], G[ur3::kDof], scale = 0;
+  for (int i = 0; i < ur3::kNq; ++i) qq[i] = static_cast<double>(q[i]);
+  ur3::gravity(qq, G);
+  for (double g : G) scale = std::max(scale, std::fabs(g));
+  for (int i = 0; i < ur3::kDof; ++i) CHECK(std::fabs(static_cast<double>(tau[i]) - G[i]) <= 1e-6 * scale);
+  CHECK(scale > 1.0);  // the arm held out against gravity: torques of newton-metres
 }
