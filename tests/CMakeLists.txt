@@ -148,32 +148,33 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND GENDYN_OBJDUMP)
              COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DEXE=$<TARGET_FILE:trig_simd_${isa}> -DREG=${reg} -DMIN=20
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_packed.cmake)
     # The batched kernels for the same set (simd/batch_simd_check.cpp): UR3's whole library again,
-    # compiled for it, and its blocks' code packed on its registers.
-    add_executable(batch_simd_${isa} simd/batch_simd_check.cpp)
-    get_target_property(ur3_generated gendyn_model_ur3 SOURCES)
-    target_sources(batch_simd_${isa} PRIVATE ${ur3_generated})
-    add_dependencies(batch_simd_${isa} gendyn_model_ur3)
-    target_include_directories(batch_simd_${isa} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gendyn/ur3 ${CMAKE_CURRENT_SOURCE_DIR})
-    target_compile_options(batch_simd_${isa} PRIVATE -O2 ${isa_flags})
-    target_compile_definitions(batch_simd_${isa} PRIVATE GENDYN_EXPECT_LANES=${lanes} GENDYN_NO_EIGEN)
-    add_test(NAME batch_simd_${isa} COMMAND batch_simd_${isa})
-    set_tests_properties(batch_simd_${isa} PROPERTIES SKIP_RETURN_CODE 77)
-    add_test(NAME batch_simd_${isa}_packed
-             COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DFILE=$<TARGET_FILE:batch_simd_${isa}> -DNS=ur3 -DREG=${reg}
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_batch_packed.cmake)
-    # And UR3's float kernels (ur3_f: the core kernels and forward dynamics) on twice the lanes.
-    add_executable(batch_simd_float_${isa} simd/batch_simd_check.cpp)
-    get_target_property(ur3_f_generated gendyn_model_ur3_f SOURCES)
-    target_sources(batch_simd_float_${isa} PRIVATE ${ur3_f_generated})
-    add_dependencies(batch_simd_float_${isa} gendyn_model_ur3_f)
-    target_include_directories(batch_simd_float_${isa} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gendyn/ur3_f ${CMAKE_CURRENT_SOURCE_DIR})
-    target_compile_options(batch_simd_float_${isa} PRIVATE -O2 ${isa_flags})
-    target_compile_definitions(batch_simd_float_${isa} PRIVATE GENDYN_EXPECT_LANES=${lanes} GENDYN_NO_EIGEN GENDYN_FLOAT)
-    add_test(NAME batch_simd_float_${isa} COMMAND batch_simd_float_${isa})
-    set_tests_properties(batch_simd_float_${isa} PROPERTIES SKIP_RETURN_CODE 77)
-    add_test(NAME batch_simd_float_${isa}_packed
-             COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DFILE=$<TARGET_FILE:batch_simd_float_${isa}> -DNS=ur3_f -DREG=${reg}
-                     -DTYPE=ps -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_batch_packed.cmake)
+    # compiled for it, and its blocks' code packed on its registers; then UR3's float kernels
+    # (ur3_f: the core kernels and forward dynamics) on twice the lanes.
+    foreach(precision double float)
+      if(precision STREQUAL "double")
+        set(prog batch_simd_${isa})
+        set(lib ur3)
+        set(packed pd)
+        set(extra "")
+      else()
+        set(prog batch_simd_float_${isa})
+        set(lib ur3_f)
+        set(packed ps)
+        set(extra GENDYN_FLOAT)
+      endif()
+      add_executable(${prog} simd/batch_simd_check.cpp)
+      get_target_property(generated gendyn_model_${lib} SOURCES)
+      target_sources(${prog} PRIVATE ${generated})
+      add_dependencies(${prog} gendyn_model_${lib})
+      target_include_directories(${prog} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gendyn/${lib} ${CMAKE_CURRENT_SOURCE_DIR})
+      target_compile_options(${prog} PRIVATE -O2 ${isa_flags})
+      target_compile_definitions(${prog} PRIVATE GENDYN_EXPECT_LANES=${lanes} GENDYN_NO_EIGEN ${extra})
+      add_test(NAME ${prog} COMMAND ${prog})
+      set_tests_properties(${prog} PROPERTIES SKIP_RETURN_CODE 77)
+      add_test(NAME ${prog}_packed
+               COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DFILE=$<TARGET_FILE:${prog}> -DNS=${lib} -DREG=${reg}
+                       -DTYPE=${packed} -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_batch_packed.cmake)
+    endforeach()
   endforeach()
 endif()
 
@@ -182,12 +183,16 @@ endif()
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND GENDYN_OBJDUMP)
   foreach(yaml ${model_files})
     get_filename_component(name ${yaml} NAME_WE)
-    add_test(NAME batch_packed_${name}
-             COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DFILE=$<TARGET_FILE:gendyn_model_${name}> -DNS=${name} -DREG=[xyz]mm
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_batch_packed.cmake)
-    add_test(NAME batch_packed_${name}_f
-             COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DFILE=$<TARGET_FILE:gendyn_model_${name}_f> -DNS=${name}_f -DREG=[xyz]mm
-                     -DTYPE=ps -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_batch_packed.cmake)
+    foreach(lib ${name} ${name}_f)  # the double kernels (pd) and the float ones (ps)
+      if(lib STREQUAL name)
+        set(packed pd)
+      else()
+        set(packed ps)
+      endif()
+      add_test(NAME batch_packed_${lib}
+               COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GENDYN_OBJDUMP} -DFILE=$<TARGET_FILE:gendyn_model_${lib}> -DNS=${lib} -DREG=[xyz]mm
+                       -DTYPE=${packed} -P ${CMAKE_CURRENT_SOURCE_DIR}/simd/check_batch_packed.cmake)
+    endforeach()
   endforeach()
 endif()
 

@@ -51,33 +51,13 @@ TEST_CASE("batch: every kernel of every model over n = 1 ... 67 states equals it
         std::vector<std::vector<std::vector<double>>> states;  // [state][input]
         for (std::size_t i = 0; i < rows; ++i) states.push_back(random_inputs(t, f, rng));
         // The batch layout: entry e of state i at [e * rows + i]; outputs start as NaN.
-        std::vector<std::vector<double>> in, out;
-        for (std::size_t a = 0, k = 0; a < f.output.size(); ++a) {
-          const auto entries = static_cast<std::size_t>(f.entries[a]);
-          if (f.output[a]) {
-            out.emplace_back(entries * rows, std::nan(""));
-            continue;
-          }
-          std::vector<double> v(entries * rows);
-          for (std::size_t i = 0; i < rows; ++i)
-            for (std::size_t e = 0; e < entries; ++e) v[e * rows + i] = states[i][k][e];
-          in.push_back(std::move(v));
-          ++k;
-        }
-        std::vector<const double*> ip;
-        std::vector<double*> op;
-        for (auto& v : in) ip.push_back(v.data());
-        for (auto& v : out) op.push_back(v.data());
-        f.batch(n, ip.data(), op.data());
+        auto batch = gendyn_test::call_arrays<double>(states, f.output, f.entries, rows);
+        f.batch(n, batch.ip.data(), batch.op.data());
+        const std::vector<std::vector<double>>& out = batch.out;
         for (std::size_t i = 0; i < n; ++i) {
-          std::vector<std::vector<double>> one;
-          for (std::size_t a = 0; a < f.output.size(); ++a)
-            if (f.output[a]) one.emplace_back(static_cast<std::size_t>(f.entries[a]), 0.0);
-          std::vector<const double*> sip;
-          std::vector<double*> sop;
-          for (auto& v : states[i]) sip.push_back(v.data());
-          for (auto& v : one) sop.push_back(v.data());
-          f.call(sip.data(), sop.data());
+          auto single = gendyn_test::call_arrays<double>({states[i]}, f.output, f.entries, 0);
+          f.call(single.ip.data(), single.op.data());
+          const std::vector<std::vector<double>>& one = single.out;
           const gendyn_test::BatchDifference d = gendyn_test::batch_difference(one, out, rows, i);
           worst = std::max(worst, d.error);
           if (!(d.error <= 1e-12)) {

@@ -26,6 +26,22 @@ std::string slurp(const std::filesystem::path& p) {
   ss << in.rdbuf();
   return ss.str();
 }
+
+// Runs gendyn with `args` into a fresh output directory: its exit status, its stderr, and whether
+// the directory exists afterwards (a refused run writes nothing).
+struct Refused {
+  int status;
+  std::string err;
+  bool wrote;
+};
+Refused run_gendyn(const std::string& args, const std::string& tag) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("gendyn_" + tag);
+  fs::remove_all(dir);
+  const std::string err = (fs::temp_directory_path() / ("gendyn_" + tag + ".txt")).string();
+  const int rc = std::system((std::string(GENDYN_EXE) + " " + args + " -o " + dir.string() + " 2> " + err).c_str());
+  return {WEXITSTATUS(rc), slurp(err), fs::exists(dir)};
+}
 }  // namespace
 
 // Same input, same bytes, run to run (every model and address layout: test_determinism.cpp and
@@ -113,14 +129,10 @@ TEST_CASE("kernels are flat: noexcept, no heap, no statics, named trig and const
 }
 
 TEST_CASE("the CLI refuses --batch with --tree: exit 1, nothing written", "[emit][batch]") {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "gendyn_batch_tree";
-  fs::remove_all(dir);
-  const std::string err = (fs::temp_directory_path() / "gendyn_batch_tree.txt").string();
-  const int rc = std::system((std::string(GENDYN_EXE) + " " GENDYN_MODELS_DIR "/report_rrr.yaml --batch --tree -o " + dir.string() + " 2> " + err).c_str());
-  CHECK(WEXITSTATUS(rc) == 1);
-  CHECK_THAT(slurp(err), Catch::Contains("--batch cannot be combined with --tree"));
-  CHECK_FALSE(fs::exists(dir));
+  const Refused r = run_gendyn(GENDYN_MODELS_DIR "/report_rrr.yaml --batch --tree", "batch_tree");
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("--batch cannot be combined with --tree"));
+  CHECK_FALSE(r.wrote);
 }
 
 TEST_CASE("float kernels (--precision float) are float throughout: no double type, literal or call", "[emit][float]") {
@@ -159,14 +171,10 @@ TEST_CASE("float kernels (--precision float) are float throughout: no double typ
 }
 
 TEST_CASE("the CLI refuses an unknown --precision: exit 1, nothing written", "[emit][float]") {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "gendyn_precision";
-  fs::remove_all(dir);
-  const std::string err = (fs::temp_directory_path() / "gendyn_precision.txt").string();
-  const int rc = std::system((std::string(GENDYN_EXE) + " " GENDYN_MODELS_DIR "/report_rrr.yaml --precision half -o " + dir.string() + " 2> " + err).c_str());
-  CHECK(WEXITSTATUS(rc) == 1);
-  CHECK_THAT(slurp(err), Catch::Contains("--precision: half not in {double,float}"));
-  CHECK_FALSE(fs::exists(dir));
+  const Refused r = run_gendyn(GENDYN_MODELS_DIR "/report_rrr.yaml --precision half", "precision");
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("--precision: half not in {double,float}"));
+  CHECK_FALSE(r.wrote);
 }
 
 TEST_CASE("the CLI's --tip picks the URDF tool link and is refused for YAML", "[emit][urdf]") {

@@ -125,38 +125,13 @@ TEST_CASE("float batch: padded(n) has 16 states a group, and every kernel over n
         const std::size_t rows = t.float_batch_padded(n);
         std::vector<std::vector<std::vector<double>>> states;
         for (std::size_t i = 0; i < rows; ++i) states.push_back(gendyn_test::random_inputs(t, f, rng));
-        std::vector<std::vector<float>> in, out;
-        for (std::size_t a = 0, k = 0; a < f.output.size(); ++a) {
-          const auto entries = static_cast<std::size_t>(f.entries[a]);
-          if (f.output[a]) {
-            out.emplace_back(entries * rows, NAN);
-            continue;
-          }
-          std::vector<float> v(entries * rows);
-          for (std::size_t i = 0; i < rows; ++i)
-            for (std::size_t e = 0; e < entries; ++e) v[e * rows + i] = static_cast<float>(states[i][k][e]);
-          in.push_back(std::move(v));
-          ++k;
-        }
-        std::vector<const float*> ip;
-        std::vector<float*> op;
-        for (auto& v : in) ip.push_back(v.data());
-        for (auto& v : out) op.push_back(v.data());
-        f.batch(n, ip.data(), op.data());
-        std::vector<std::vector<double>> batch;
-        for (const auto& v : out) batch.emplace_back(v.begin(), v.end());
+        auto many = gendyn_test::call_arrays<float>(states, f.output, f.entries, rows);
+        f.batch(n, many.ip.data(), many.op.data());
+        const std::vector<std::vector<double>> batch = many.outputs();
         for (std::size_t i = 0; i < n; ++i) {
-          std::vector<std::vector<float>> one_in, one_out;
-          for (auto& v : states[i]) one_in.emplace_back(v.begin(), v.end());
-          for (std::size_t a = 0; a < f.output.size(); ++a)
-            if (f.output[a]) one_out.emplace_back(static_cast<std::size_t>(f.entries[a]), 0.0f);
-          std::vector<const float*> sip;
-          std::vector<float*> sop;
-          for (auto& v : one_in) sip.push_back(v.data());
-          for (auto& v : one_out) sop.push_back(v.data());
-          f.call(sip.data(), sop.data());
-          std::vector<std::vector<double>> one;
-          for (const auto& v : one_out) one.emplace_back(v.begin(), v.end());
+          auto single = gendyn_test::call_arrays<float>({states[i]}, f.output, f.entries, 0);
+          f.call(single.ip.data(), single.op.data());
+          const std::vector<std::vector<double>> one = single.outputs();
           worst = std::max(worst, gendyn_test::batch_difference(one, batch, rows, i).error);
         }
       }

@@ -516,13 +516,15 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& reque
   return r;
 }
 
-// The batched kernels' cost per state: the final stage's arithmetic on vectors of 2, 4 and 8 states.
+// The batched kernels' cost per state: the final stage's arithmetic on vectors of 2, 4 and 8 states
+// (SSE2, AVX2, AVX-512), twice that many for float kernels.
 namespace {
 constexpr int kBatchLanes[] = {2, 4, 8};
 double per_state(const passes::OpCount& c, int lanes) { return static_cast<double>(c.add + c.mul + c.div) / lanes; }
 }  // namespace
 
-std::string report_text(const model::RobotModel& m, const std::vector<KernelReport>& r, bool batch) {
+std::string report_text(const model::RobotModel& m, const std::vector<KernelReport>& r, bool batch, bool single) {
+  const int w = single ? 2 : 1;  // states per double's width
   std::string s = m.floating() ? fmt::format("model {} ({} joints on a floating base: {} velocity coordinates): operation counts per kernel\n",
                                              m.name, m.dof(), m.nv())
                                : fmt::format("model {} ({} DOF): operation counts per kernel\n", m.name, m.dof());
@@ -539,20 +541,21 @@ std::string report_text(const model::RobotModel& m, const std::vector<KernelRepo
       s += "forward_dynamics: " + std::string(k.formulation == "aba" ? "articulated-body algorithm (cheaper than M factored in the kernel)"
                                                                     : "M and the bias, LDL^T in the kernel (cheaper than the articulated-body algorithm)") + "\n";
   if (batch) {
-    s += "batched (--batch): per state, the final stage's add + mul + div as vector operations of SSE2 (2 states), AVX2 (4) "
-         "and AVX-512 (8)\n";
+    s += fmt::format("batched (--batch): per state, the final stage's add + mul + div as vector operations of SSE2 ({} states), "
+                     "AVX2 ({}) and AVX-512 ({})\n", kBatchLanes[0] * w, kBatchLanes[1] * w, kBatchLanes[2] * w);
     s += fmt::format("{:<18} {:>8} {:>8} {:>8}\n", "kernel", "sse2", "avx2", "avx512");
     for (const auto& k : r)
       if (k.kernel != "update_params" && !k.stages.empty() && k.stages.back().first == "final")
-        s += fmt::format("{:<18} {:>8.1f} {:>8.1f} {:>8.1f}\n", k.kernel, per_state(k.stages.back().second, kBatchLanes[0]),
-                         per_state(k.stages.back().second, kBatchLanes[1]), per_state(k.stages.back().second, kBatchLanes[2]));
+        s += fmt::format("{:<18} {:>8.1f} {:>8.1f} {:>8.1f}\n", k.kernel, per_state(k.stages.back().second, kBatchLanes[0] * w),
+                         per_state(k.stages.back().second, kBatchLanes[1] * w), per_state(k.stages.back().second, kBatchLanes[2] * w));
   }
   return s;
 }
 
 // One stage per line, so that every line is short (the generated report files keep the line
 // limit of all generated files): {"model": ..., "kernels": {KERNEL: {STAGE: {...}}}, ...}.
-std::string report_json(const model::RobotModel& m, const std::vector<KernelReport>& r, bool batch) {
+std::string report_json(const model::RobotModel& m, const std::vector<KernelReport>& r, bool batch, bool single) {
+  const int w = single ? 2 : 1;
   std::string s = fmt::format("{{\n  \"model\": \"{}\",\n  \"kernels\": {{", m.name);
   for (std::size_t i = 0; i < r.size(); ++i) {
     s += fmt::format("{}\n    \"{}\": {{", i ? "," : "", r[i].kernel);
@@ -582,13 +585,13 @@ std::string report_json(const model::RobotModel& m, const std::vector<KernelRepo
   }
   if (!line.empty()) s += "\n    " + line + "\n  ";
   s += "]";
-  if (batch) {  // {KERNEL: [per state at 2, 4, 8 lanes]}
-    s += ",\n  \"batch_ops_per_state\": {\"lanes\": [2, 4, 8]";
+  if (batch) {  // {KERNEL: [per state at 2, 4, 8 lanes]} (float: 4, 8, 16)
+    s += fmt::format(",\n  \"batch_ops_per_state\": {{\"lanes\": [{}, {}, {}]", kBatchLanes[0] * w, kBatchLanes[1] * w, kBatchLanes[2] * w);
     for (const auto& k : r)
       if (k.kernel != "update_params" && !k.stages.empty() && k.stages.back().first == "final") {
         const passes::OpCount& c = k.stages.back().second;
-        s += fmt::format(",\n    \"{}\": [{}, {}, {}]", k.kernel, per_state(c, kBatchLanes[0]), per_state(c, kBatchLanes[1]),
-                         per_state(c, kBatchLanes[2]));
+        s += fmt::format(",\n    \"{}\": [{}, {}, {}]", k.kernel, per_state(c, kBatchLanes[0] * w), per_state(c, kBatchLanes[1] * w),
+                         per_state(c, kBatchLanes[2] * w));
       }
     s += "\n  }";
   }

@@ -77,8 +77,9 @@ struct GenerateResult {
 
 GenerateResult generate(const model::RobotModel& m, const GenerateOptions& opt);
 
-// `batch`: also the batched kernels' cost per state (gendyn --batch).
-std::string report_text(const model::RobotModel& m, const std::vector<KernelReport>& r, bool batch = false);
-std::string report_json(const model::RobotModel& m, const std::vector<KernelReport>& r, bool batch = false);
+// `batch`: also the batched kernels' cost per state (gendyn --batch); `single`: float kernels, whose
+// vectors hold twice the states.
+std::string report_text(const model::RobotModel& m, const std::vector<KernelReport>& r, bool batch = false, bool single = false);
+std::string report_json(const model::RobotModel& m, const std::vector<KernelReport>& r, bool batch = false, bool single = false);
 
 }  // namespace gendyn

@@ -356,7 +356,8 @@ int main(int argc, char** argv) {
     for (const std::string& note : r.notes) std::cerr << "gendyn: note: " << note << "\n";
     const auto written = std::chrono::steady_clock::now();
     if (!no_write) depfile::write_with(out_dir, r.files, depfile_path, m.source_files);
-    if (want_report) std::cout << (report == "json" ? gendyn::report_json(m, r.report, batch) : gendyn::report_text(m, r.report, batch));
+    if (want_report) std::cout << (report == "json" ? gendyn::report_json(m, r.report, batch, precision == "float")
+                                                     : gendyn::report_text(m, r.report, batch, precision == "float"));
     if (time_passes) {
       add_stage(want_report ? "write and report" : "write", since(written));
       // Stages (their own time, passes excluded) and passes add up to the total.
