@@ -15,7 +15,8 @@
 # batched kernels, NAME::batch::KERNEL(n, ...) in <name>_batch.hpp (gendyn --batch). PRECISION float
 # makes every kernel take and compute floats (gendyn --precision float; the runtime's templates take
 # double kernels only, so such a model has no NAME::Kernels binding). The target's
-# properties GENDYN_MODEL_NAME, GENDYN_MODEL_NAMESPACE and GENDYN_MODEL_OUTPUT_DIR say which.
+# properties GENDYN_MODEL_NAME, GENDYN_MODEL_NAMESPACE, GENDYN_MODEL_OUTPUT_DIR and
+# GENDYN_MODEL_PRECISION say which.
 #
 # Works alike with find_package(gendyn) (the installed gendyn::gendyn) and add_subdirectory(gendyn)
 # (the gendyn::gendyn built alongside); GENDYN_EXECUTABLE_TARGET overrides the generator.
@@ -55,6 +56,9 @@ function(gendyn_add_model target model)
   if(ARG_BATCH)
     list(APPEND args --batch)
   endif()
+  if(ARG_PRECISION AND NOT ARG_PRECISION MATCHES "^(double|float)$")
+    message(FATAL_ERROR "gendyn_add_model(${target}): PRECISION ${ARG_PRECISION} (expected double or float)")
+  endif()
   if(ARG_PRECISION)
     list(APPEND args --precision ${ARG_PRECISION})
   endif()
@@ -86,8 +90,11 @@ function(gendyn_add_model target model)
   if(ARG_NAMESPACE)
     set(namespace ${ARG_NAMESPACE})
   endif()
+  if(NOT ARG_PRECISION)
+    set(ARG_PRECISION double)
+  endif()
   set_target_properties(${target} PROPERTIES GENDYN_MODEL_NAME ${ARG_NAME} GENDYN_MODEL_NAMESPACE ${namespace}
-                                             GENDYN_MODEL_OUTPUT_DIR "${ARG_OUTPUT_DIR}")
+                                             GENDYN_MODEL_OUTPUT_DIR "${ARG_OUTPUT_DIR}" GENDYN_MODEL_PRECISION ${ARG_PRECISION})
 endfunction()
 
 # The files gendyn writes for a model <name>, sorted as gendyn's depfile lists them (Ninja wants

@@ -68,6 +68,11 @@ function(gendyn_add_python_module target model)
   if(NOT name)
     message(FATAL_ERROR "gendyn_add_python_module(${target}): ${model} is not a target of gendyn_add_model")
   endif()
+  get_target_property(precision ${model} GENDYN_MODEL_PRECISION)
+  if(precision STREQUAL "float")  # the bindings hand NumPy float64 arrays to the kernels
+    message(FATAL_ERROR "gendyn_add_python_module(${target}): ${model} has float kernels (PRECISION float); "
+                        "the Python bindings take double kernels (expected a model without PRECISION float)")
+  endif()
   if(NOT ARG_MODULE)
     set(ARG_MODULE ${name})
   endif()
