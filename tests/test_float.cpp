@@ -121,7 +121,7 @@ TEST_CASE("float batch: padded(n) has 16 states a group, and every kernel over n
       INFO(t.name << "_f::batch::" << name);
       REQUIRE(f.batch);
       double worst = 0;
-      for (std::size_t n = 1; n <= 67; n += (n < 20 ? 1 : 7)) {
+      for (std::size_t n = 1; n <= 67; ++n) {
         const std::size_t rows = t.float_batch_padded(n);
         std::vector<std::vector<std::vector<double>>> states;
         for (std::size_t i = 0; i < rows; ++i) states.push_back(gendyn_test::random_inputs(t, f, rng));
