@@ -26,6 +26,10 @@ configure_file(support/model_tables.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/model_tab
 # The generated code of every shipped model under the strictest warnings (-Wconversion, -Wshadow,
 # -Werror) and under ASan + UBSan (float casts included), run at finite, NaN, ±Inf and huge inputs:
 # the same generated files as the model libraries above, compiled once more for this program.
+# The float kernels of three of them (a chain, the one with symbolic parameters, a tree on a planar
+# base): the same emitter paths in float. All twelve would add 85 s of compiling under the
+# sanitizers (Solo-12's float files alone 34 s), against 16 s for these.
+set(sanitized_float_models ur3 report_rrr mobile_ur3)
 set(sanitized_sources ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/main.cpp)
 set(sanitized_calls "")
 set(sanitized_includes "")
@@ -37,14 +41,19 @@ foreach(yaml ${model_files})
       list(APPEND sanitized_sources ${src})
     endif()
   endforeach()
-  get_target_property(srcs gendyn_model_${name}_f SOURCES)  # and its float kernels
-  foreach(src ${srcs})
-    if(src MATCHES "\\.cpp$")
-      list(APPEND sanitized_sources ${src})
-    endif()
-  endforeach()
-  string(APPEND sanitized_includes "#include \"${name}.hpp\"\n#include \"${name}_f.hpp\"\n")
-  foreach(ns ${name} ${name}_f)
+  set(variants ${name})
+  string(APPEND sanitized_includes "#include \"${name}.hpp\"\n")
+  if(name IN_LIST sanitized_float_models)  # and its float kernels
+    get_target_property(srcs gendyn_model_${name}_f SOURCES)
+    foreach(src ${srcs})
+      if(src MATCHES "\\.cpp$")
+        list(APPEND sanitized_sources ${src})
+      endif()
+    endforeach()
+    string(APPEND sanitized_includes "#include \"${name}_f.hpp\"\n")
+    list(APPEND variants ${name}_f)
+  endif()
+  foreach(ns ${variants})
     if(ns STREQUAL name)
       set(real double)
     else()
