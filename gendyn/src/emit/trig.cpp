@@ -19,13 +19,13 @@ namespace {
 // with a sequential reduction), and without data-dependent branches the time does not depend on
 // the angle. Larger or non-finite angles go to the standard library, so NaN stays NaN.
 //
-// The float kernels' (--precision float) use float arithmetic only, for FPUs without double: the
-// angle reduced by π/2 in four parts, the first three of 11 bits (k times each is exact for
-// |k| < 2^13) and all four subtracted in sequence, so that no digits are lost next to a multiple of
-// π/2; then Cephes' minimax polynomials for sinf and cosf on [−π/4, π/4]. For |x| < 512 the result
-// is within 2 ulp of the exact sine and cosine (1.61 ulp at most, measured on every non-negative
-// float below 512; from 581 on, a few angles exceed 2 ulp); larger or non-finite angles go to the
-// standard library's float functions.
+// The float kernels' version (--precision float) uses float arithmetic only, for FPUs without
+// double: the angle reduced by π/2 in four parts, the first three of at most 11 bits (k times each
+// is exact for |k| < 2^13) and all four subtracted in sequence, so that no digits are lost next to
+// a multiple of π/2; then Cephes' minimax polynomials for sinf and cosf on [−π/4, π/4]. For
+// |x| < 512 the result is within 2 ulp of the exact sine and cosine (1.61 ulp at most, measured on
+// every non-negative float below 512; from 581 on, a few angles exceed 2 ulp); larger or non-finite
+// angles go to the standard library's float functions.
 // The reduction and both polynomials, once for sin_cos(real) and once for its vector overload:
 // `x` the angle, `k` its nearest multiple of π/2, both of type `real`.
 std::string float_polynomials(const std::string& indent, const std::string& real, const std::string& x) {
@@ -55,7 +55,6 @@ std::string sin_cos_polynomials(const std::string& indent, const std::string& re
   line(pad + "z4 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11);");
   return r;
 }
-
 
 // Lanes<W> for each width: W reals (V) and their bits (U) as one vector.
 std::string lanes_structs(const std::string& real, const std::string& bits, std::initializer_list<int> widths) {
