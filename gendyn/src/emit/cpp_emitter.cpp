@@ -647,7 +647,7 @@ std::string kernel_table(const kernels::KernelSet& ks, bool has_params, const Pr
   std::string t = fmt::format(
       "// Every generated kernel, for generic code (gendyn_add_python_module's bindings, loops in tests and\n"
       "// benchmarks): its name, its doc comment, its arrays in signature order with their row-major shapes, and\n"
-      "// a call through one signature (inputs, then outputs, in that order). The same kernels as Kernels::.\n"
+      "// a call through one signature (inputs, then outputs, in that order).@same@\n"
       "struct KernelArg {{\n  const char* name;\n  bool output;\n"
       "  bool optional;  // bindings may leave it out: zeros (the base acceleration, the tool wrench)\n"
       "  int rank;\n  int shape[3];\n}};\n"
@@ -674,7 +674,8 @@ std::string kernel_table(const kernels::KernelSet& ks, bool has_params, const Pr
                      "     [](const @real@* const* in, @real@* const* out, const Params&{4}) noexcept {{ {0}({5}{6}); }}}},\n",
                      s.name, doc, s.args.size(), args, has_params ? " p" : "", call, has_params ? ", p" : "");
   }
-  return p.fill(t + fmt::format("}};\ninline constexpr int kNumKernels = {};\n", count));
+  return p.fill(t + fmt::format("}};\ninline constexpr int kNumKernels = {};\n", count),
+                {{"@same@", p.single ? "" : " The same kernels as Kernels::."}});
 }
 
 // What a parameter-only expression computes, for a reader: the expression in the parameters'
