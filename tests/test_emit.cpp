@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "gendyn/driver.hpp"
+#include "gendyn/emit/cpp_emitter.hpp"
 #include "gendyn/emit/wrap.hpp"
 #include "gendyn/model/load.hpp"
 
@@ -512,6 +514,25 @@ TEST_CASE("p.d slots say what they hold where they are declared, computed and re
   }
 }
 
+namespace {
+// The places of `array` that a run of zeros covers: for (int i = a; i <= b; ++i) A[i] = 0.0;  // FIRST to
+// LAST: zero, where FIRST and LAST are what the places a and b would say on lines of their own.
+std::vector<char> zero_runs(const std::string& body, const std::string& array, int size,
+                            const std::function<std::string(int)>& place) {
+  std::vector<char> in_run(static_cast<std::size_t>(size), 0);
+  const std::regex run(R"(\n  for \(int i = (\d+); i <= (\d+); \+\+i\) )" + array + R"(\[i\] = 0\.0f?;  // (.*) to (.*): zero\n)");
+  for (auto it = std::sregex_iterator(body.begin(), body.end(), run); it != std::sregex_iterator(); ++it) {
+    const int a = std::stoi((*it)[1]), b = std::stoi((*it)[2]);
+    INFO((*it)[0]);
+    CHECK(a + 5 <= b);
+    CHECK((*it)[3] == place(a));
+    CHECK((*it)[4] == place(b));
+    for (int k = a; k <= b && k < size; ++k) in_run[static_cast<std::size_t>(k)] = 1;
+  }
+  return in_run;
+}
+}  // namespace
+
 TEST_CASE("matrix outputs carry their (row, col) and vector outputs their joint or frame", "[emit][readable]") {
   for (const Shipped& s : shipped_models()) {
     INFO(s.name);
@@ -523,21 +544,34 @@ TEST_CASE("matrix outputs carry their (row, col) and vector outputs their joint 
     for (int j : ind) names.push_back(m.joints[static_cast<std::size_t>(j)].name);
     const std::string dyn = slurp(s.dir / (s.name + "_dynamics.cpp")), inv = slurp(s.dir / (s.name + "_inverse_dynamics.cpp")),
                       tr = slurp(s.dir / (s.name + "_transforms.cpp"));
-    // Every entry of M, in dynamics() and mass_matrix(): M[r*n + c] = ...;  // (r, c)
+    // Every entry of M, in dynamics() and mass_matrix(): M[r*n + c] = ...;  // (r, c), or in a run
+    // of zeros (between the branches of a tree), on exactly one of the two.
+    const auto rc = [n](int k) { return fmt::format("({}, {})", k / n, k % n); };
     for (const char* kernel : {"dynamics", "mass_matrix"}) {
       const std::string body = kernel_body(dyn, kernel);
+      const std::vector<char> in_run = zero_runs(body, "M", n * n, rc);
       for (int k = 0; k < n * n; ++k) {
         INFO(kernel << " M[" << k << "]");
-        CHECK(std::regex_search(body, std::regex(fmt::format(R"(\n  M\[{}\] = [^;]*;  // \({}, {}\)\n)", k, k / n, k % n))));
+        const bool own = std::regex_search(body, std::regex(fmt::format(R"(\n  M\[{}\] = [^;]*;  // \({}, {}\)\n)", k, k / n, k % n)));
+        CHECK(own != static_cast<bool>(in_run[static_cast<std::size_t>(k)]));
       }
     }
     // Vectors by joint name: V, G, F of dynamics(), tau of inverse_dynamics().
+    const auto joint = [&](int i) { return names[static_cast<std::size_t>(i)]; };
+    const std::string dbody = kernel_body(dyn, "dynamics"), ibody = kernel_body(inv, "inverse_dynamics");
+    for (const char* v : {"V", "G", "F"}) {
+      const std::vector<char> in_run = zero_runs(dbody, v, n, joint);
+      for (int i = 0; i < n; ++i) {
+        INFO(v << " joint " << i << " " << joint(i));
+        const bool own = std::regex_search(dbody, std::regex(fmt::format(R"(\n  {}\[{}\] = [^;]*;  // {}\n)", v, i, joint(i))));
+        CHECK(own != static_cast<bool>(in_run[static_cast<std::size_t>(i)]));
+      }
+    }
+    const std::vector<char> tau_run = zero_runs(ibody, "tau", n, joint);
     for (int i = 0; i < n; ++i) {
-      const std::string& joint = names[static_cast<std::size_t>(i)];
-      INFO("joint " << i << " " << joint);
-      for (const char* v : {"V", "G", "F"})
-        CHECK(std::regex_search(kernel_body(dyn, "dynamics"), std::regex(fmt::format(R"(\n  {}\[{}\] = [^;]*;  // {}\n)", v, i, joint))));
-      CHECK(std::regex_search(kernel_body(inv, "inverse_dynamics"), std::regex(fmt::format(R"(\n  tau\[{}\] = [^;]*;  // {}\n)", i, joint))));
+      INFO("tau joint " << i << " " << joint(i));
+      const bool own = std::regex_search(ibody, std::regex(fmt::format(R"(\n  tau\[{}\] = [^;]*;  // {}\n)", i, joint(i))));
+      CHECK(own != static_cast<bool>(tau_run[static_cast<std::size_t>(i)]));
     }
     // T by frame: T[16*f + 4*r + c] = ...;  // FRAME (r, c) for the first frame and the tool.
     const std::string tbody = kernel_body(tr, "transforms");
@@ -594,4 +628,99 @@ TEST_CASE("line wrapping moves line breaks only", "[emit][readable]") {
     }
   }
   CHECK_THAT(emit::wrap_lines(lines[1]), Catch::EndsWith(";  // (2, 1)"));
+}
+
+// Long sums and products are associated by when their operands are ready (cpp_emitter.cpp,
+// BodyEmitter::associated): eight terms ready together are added as a balanced tree (three
+// additions deep, not seven), a term that waits for a division is added last, and the emitted
+// expression computes the IR's value, signs included.
+namespace {
+// A recursive-descent reading of one emitted expression over q[i]: its value and its depth in
+// binary operations (a unary minus is free).
+struct ExprReader {
+  const std::string& s;
+  const std::vector<double>& q;
+  std::size_t i = 0;
+  void skip() {
+    while (i < s.size() && s[i] == ' ') ++i;
+  }
+  std::pair<double, int> primary() {
+    skip();
+    if (s[i] == '(') {
+      ++i;
+      auto r = sum();
+      skip();
+      ++i;  // ')'
+      return r;
+    }
+    if (s[i] == '-') {
+      ++i;
+      auto r = primary();
+      return {-r.first, r.second};
+    }
+    REQUIRE(s.compare(i, 2, "q[") == 0);
+    const std::size_t close = s.find(']', i);
+    const int k = std::stoi(s.substr(i + 2, close - i - 2));
+    i = close + 1;
+    return {q[static_cast<std::size_t>(k)], 0};
+  }
+  std::pair<double, int> product() {
+    auto r = primary();
+    for (skip(); i < s.size() && (s[i] == '*' || s[i] == '/'); skip()) {
+      const char op = s[i++];
+      const auto b = primary();
+      r = {op == '*' ? r.first * b.first : r.first / b.first, 1 + std::max(r.second, b.second)};
+    }
+    return r;
+  }
+  std::pair<double, int> sum() {
+    auto r = product();
+    for (skip(); i < s.size() && (s[i] == '+' || s[i] == '-'); skip()) {
+      const char op = s[i++];
+      const auto b = product();
+      r = {op == '+' ? r.first + b.first : r.first - b.first, 1 + std::max(r.second, b.second)};
+    }
+    return r;
+  }
+};
+}  // namespace
+
+TEST_CASE("sums and products are associated by when their operands are ready", "[emit]") {
+  std::vector<double> qv;
+  for (int i = 0; i < 8; ++i) qv.push_back(0.37 + 0.61 * i - 0.05 * i * i);
+  // Each case its own kernel, so that no operand is shared (and becomes a temporary).
+  auto emitted = [&](auto build, bool tree = false) {
+    ir::Kernel k;
+    ir::Graph& g = k.graph;
+    std::vector<ir::NodeId> q;
+    for (int i = 0; i < 8; ++i) q.push_back(g.input({ir::InputKind::kQ, i, fmt::format("q{}", i), fmt::format("q[{}]", i)}));
+    k.outputs.push_back({"y", 0, build(g, q)});
+    const std::string body = emit::emit_body(k, tree);
+    INFO(body);
+    const std::size_t at = body.find("y[0] = ");
+    REQUIRE(at != std::string::npos);
+    const std::string expr = body.substr(at + 7, body.find(';', at) - at - 7);
+    ExprReader r{expr, qv};
+    const auto [value, depth] = r.sum();
+    CHECK(r.i == expr.size());
+    const double expected = ir::evaluate(k, [&](const ir::Input& in) { return qv[static_cast<std::size_t>(in.index)]; })[0];
+    CHECK(value == Approx(expected).epsilon(1e-14));
+    return std::make_pair(expr, depth);
+  };
+  using G = ir::Graph;
+  using Q = std::vector<ir::NodeId>;
+  // Eight terms ready together: three additions deep; as a computer-algebra system prints it
+  // (--tree), left to right, seven.
+  CHECK(emitted([](G& g, const Q& q) { return g.add(q); }).second == 3);
+  CHECK(emitted([](G& g, const Q& q) { return g.add(q); }, true).second == 7);
+  CHECK(emitted([](G& g, const Q& q) { return g.mul(q); }).second == 3);
+  // A term that waits for a division is added last: the division is one operation below the top.
+  const auto late = emitted([](G& g, const Q& q) { return g.add({q[0], g.div(q[1], q[2]), q[3], q[4]}); });
+  CHECK(late.second == 3);
+  CHECK((late.first.find("+ q[1]/q[2]") == late.first.size() - 11 || late.first.rfind("q[1]/q[2] + (", 0) == 0));
+  // Signs: negated terms, all or some.
+  emitted([](G& g, const Q& q) { return g.add({g.neg(q[0]), q[1], g.neg(q[2]), q[3], g.neg(q[4])}); });
+  emitted([](G& g, const Q& q) { return g.add({g.neg(q[0]), g.neg(q[1]), g.neg(q[2]), g.neg(q[3])}); });
+  emitted([](G& g, const Q& q) { return g.mul({g.neg(q[0]), q[1], g.neg(q[2]), g.neg(q[3]), q[4]}); });
+  emitted([](G& g, const Q& q) { return g.add({g.mul({g.neg(q[0]), q[1]}), q[2], g.mul({q[3], g.neg(q[4]), q[5]})}); });
 }

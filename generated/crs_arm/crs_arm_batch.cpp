@@ -159,7 +159,7 @@ void transforms(const double* q, double* T, std::size_t stride) noexcept {
   const Pack t14 = -(-k_l2*s_q2*s_q1 + t11*k_l3);
   const Pack t15 = -t8;
   const Pack t16 = -(t4 - t3);
-  const Pack t17 = -(-c_q2*k_l2 + t8*k_l3 - k_l1);
+  const Pack t17 = -(t8*k_l3 - (c_q2*k_l2 + k_l1));
   store(T + 0 * stride, c_q1);  // column (0, 0)
   store(T + 1 * stride, 0.0);  // column (0, 1)
   store(T + 2 * stride, t0);  // column (0, 2)
@@ -304,13 +304,13 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t2 = -c_q3*k3 + k4;
   const Pack t3 = -c_q3*k1 + k2*s_q3;
   const Pack t4 = -k6*s_q3;
-  const Pack t5 = -c_q2*(c_q2*(k0 - s_q3*t0 + t1) + (t2 - t3*s_q3 + k2*(c_q3*c_q3))*s_q2) + k5
-      + ((t4 + c_q3*t3 + t1)*s_q2 - c_q2*(-k2*(s_q3*s_q3) + t2 - c_q3*t0))*s_q2;
+  const Pack t5 = k5 - c_q2*(c_q2*(k0 + t1 - s_q3*t0) + (t2 + k2*(c_q3*c_q3) - t3*s_q3)*s_q2)
+      + ((t4 + t1 + c_q3*t3)*s_q2 - c_q2*(t2 - k2*(s_q3*s_q3) - c_q3*t0))*s_q2;
   const Pack t6 = -k7*c_q3;
   const Pack t7 = -s_q3*k8;
   const Pack t8 = -k7*s_q3;
   const Pack t9 = c_q3*k8;
-  const Pack t10 = -(-c_q2*(t6 + t7 - k9) + s_q2*(t8 + t9 + k10));
+  const Pack t10 = -(-c_q2*(t6 - k9 + t7) + s_q2*(t8 + k10 + t9));
   const Pack t11 = -(s_q2*(t8 + t9) - (t6 + t7)*c_q2);
   const Pack t12 = -k3*s_q3 + k12;
   const Pack t13 = (c_q2*s_q3 + s_q2*c_q3)*qd_0;
@@ -320,34 +320,34 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t17 = s_q2*s_q3;
   const Pack t18 = c_q2*c_q3;
   const Pack t19 = (t17 - t18)*qd_0;
-  const Pack t20 = t19*k7 - t13*k8 + t14*k12;
+  const Pack t20 = t19*k7 + t14*k12 - t13*k8;
   const Pack t21 = t19*t14;
-  const Pack t22 = -t15*k2 + t16*t14 + t20*t19 - t21*k1;
+  const Pack t22 = t16*t14 - (t15*k2 + t21*k1) + t20*t19;
   const Pack t23 = -qd_1*k14 + (c_q2*k9 + s_q2*k10)*qd_0;
   const Pack t24 = c_q2*qd_0;
   const Pack t25 = (-k0*c_q2 - s_q2*k4)*qd_0 - qd_1*k9;
   const Pack t26 = s_q2*qd_0;
-  const Pack t27 = t13*k1 - k2*t19 + t14*k8;
-  const Pack t28 = -t21*k2 + t13*t20 - qd_1*k6*t24 + t27*t14;
+  const Pack t27 = t13*k1 + t14*k8 - k2*t19;
+  const Pack t28 = t13*t20 - (t21*k2 + qd_1*k6*t24) + t27*t14;
   const Pack t29 = -qd_1*k10;
   const Pack t30 = -k4*t24;
-  const Pack t31 = (t15*k13 + t22*c_q3 + t23*t24 + qd_1*(t25 - t26*k4) - s_q3*t28)*s_q2
-      - c_q2*(qd_1*(t29 + t30 + (s_q2*k0 - c_q2*k4)*qd_0) - t22*s_q3 - c_q3*t28 + t23*t26);
+  const Pack t31 = (t15*k13 + t23*t24 + qd_1*(t25 - t26*k4) + t22*c_q3 - s_q3*t28)*s_q2
+      - c_q2*(qd_1*(t29 + t30 + (s_q2*k0 - c_q2*k4)*qd_0) + t23*t26 - t22*s_q3 - c_q3*t28);
   const Pack t32 = qd_0*qd_0;
-  const Pack t33 = (k_l2*c_q3*(qd_1*qd_1 + t32*(s_q2*s_q2)) + c_q2*k_l2*t17*t32)*k15 + (-t27*t19 + (t15*k7 + t13*t16));
+  const Pack t33 = (k_l2*c_q3*(qd_1*qd_1 + t32*(s_q2*s_q2)) + c_q2*(k_l2*t32)*t17)*k15
+      + (-t27*t19 + (t15*k7 + t13*t16));
   const Pack t34 = t21*k8;
   const Pack t35 = k15*(k18*t18 - t17*k18);
   const Pack t36 = base_acc_0*s_q1 - base_acc_1*c_q1;
   const Pack t37 = -m_ext_1 + f_ext_2*k_l3;
-  const Pack t38 = -t18*t36*k15 + select(-k19 + qd_0, k20*qd_0 + k21, select(-k19 - qd_0, k22 + k23*qd_0, qd_0*k24))
-      - s_q2*t36*(-s_q3*k15 + k25) - (-c_q2*(-s_q3*m_ext_0 + c_q3*t37)
-                                      - (-s_q3*t37 + f_ext_2*k_l2 - c_q3*m_ext_0)*s_q2);
+  const Pack t38 = select(-k19 + qd_0, k20*qd_0 + k21, select(-k19 - qd_0, k22 + k23*qd_0, qd_0*k24)) - t18*k15*t36
+      - s_q2*t36*(-s_q3*k15 + k25) - (-c_q2*(-s_q3*m_ext_0 + c_q3*t37) - (f_ext_2*k_l2 - s_q3*t37 - c_q3*m_ext_0)*s_q2);
   const Pack t39 = m_ext_2 + f_ext_1*k_l3;
   const Pack t40 = base_acc_1*s_q1 + c_q1*base_acc_0;
   const Pack t41 = base_acc_2*s_q2 - c_q2*t40;
   const Pack t42 = -s_q3*t41 + c_q3*(base_acc_2*c_q2 + s_q2*t40);
-  const Pack t43 = select(qd_1 - k27, qd_1*k28 + k29, select(-qd_1 - k27, k30 + qd_1*k31, qd_1*k32))
-      + (-s_q3*f_ext_1 + c_q3*f_ext_0)*k_l2 + t39 - (k25*t41 + k15*t42);
+  const Pack t43 = select(qd_1 - k27, qd_1*k28 + k29, select(-qd_1 - k27, k30 + qd_1*k31, qd_1*k32)) + t39
+      + (-s_q3*f_ext_1 + c_q3*f_ext_0)*k_l2 - (k25*t41 + k15*t42);
   store(M + 0 * stride, t5);  // (0, 0)
   store(M + 1 * stride, t10);  // (0, 1)
   store(M + 2 * stride, t11);  // (0, 2)
@@ -358,16 +358,16 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   store(M + 7 * stride, t12);  // (2, 1)
   store(M + 8 * stride, k12);  // (2, 2)
   store(V + 0 * stride, -t31);  // q1
-  store(V + 1 * stride, -(-t13*t19*s_q3*k15 + c_q3*k15*(t19*t19 + t14*t14))*k_l2 + t33
-        + ((t25 + qd_1*k9)*s_q2 + (-(t29 + t30) + t29)*c_q2)*qd_0 + t34);  // q2
+  store(V + 1 * stride, t34 - (-t13*(s_q3*k15)*t19 + c_q3*k15*(t19*t19 + t14*t14))*k_l2
+        + ((t25 + qd_1*k9)*s_q2 + (-(t29 + t30) + t29)*c_q2)*qd_0 + t33);  // q2
   store(V + 2 * stride, t33 + t34);  // q3
   store(G + 0 * stride, 0.0);  // q1
   store(G + 1 * stride, s_q2*k17 + t35);  // q2
   store(G + 2 * stride, t35);  // q3
   store(F + 0 * stride, t38);  // q1
   store(F + 1 * stride, t43);  // q2
-  store(F + 2 * stride, select(qd_2 - k33, k34 + k35*qd_2, select(-qd_2 - k33, k36 + qd_2*k37, k38*qd_2)) - t42*k15
-        + t39);  // q3
+  store(F + 2 * stride, select(qd_2 - k33, k34 + k35*qd_2, select(-qd_2 - k33, k36 + qd_2*k37, k38*qd_2)) + t39
+        - t42*k15);  // q3
 }
 }  // namespace block
 
@@ -440,13 +440,13 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t2 = -c_q3*k3 + k4;
   const Pack t3 = -c_q3*k1 + k2*s_q3;
   const Pack t4 = -k6*s_q3;
-  const Pack t5 = -c_q2*(c_q2*(k0 - s_q3*t0 + t1) + (t2 - t3*s_q3 + k2*(c_q3*c_q3))*s_q2) + k5
-      + ((t4 + c_q3*t3 + t1)*s_q2 - c_q2*(-k2*(s_q3*s_q3) + t2 - c_q3*t0))*s_q2;
+  const Pack t5 = k5 - c_q2*(c_q2*(k0 + t1 - s_q3*t0) + (t2 + k2*(c_q3*c_q3) - t3*s_q3)*s_q2)
+      + ((t4 + t1 + c_q3*t3)*s_q2 - c_q2*(t2 - k2*(s_q3*s_q3) - c_q3*t0))*s_q2;
   const Pack t6 = -k7*c_q3;
   const Pack t7 = -s_q3*k8;
   const Pack t8 = -k7*s_q3;
   const Pack t9 = c_q3*k8;
-  const Pack t10 = -(-c_q2*(t6 + t7 - k9) + s_q2*(t8 + t9 + k10));
+  const Pack t10 = -(-c_q2*(t6 - k9 + t7) + s_q2*(t8 + k10 + t9));
   const Pack t11 = -(s_q2*(t8 + t9) - (t6 + t7)*c_q2);
   const Pack t12 = -k3*s_q3 + k12;
   store(M + 0 * stride, t5);  // (0, 0)
@@ -535,14 +535,14 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t8 = -c_q3*t7;
   const Pack t9 = s_q3*t7;
   const Pack t10 = -c_q3*k4;
-  const Pack t11 = -c_q2*(s_q2*(t2 - s_q3*t4) + (t6 + t8)*c_q2) + s_q2*(-(t2 + t9)*c_q2 + s_q2*(t6 + t10 + c_q3*t4));
+  const Pack t11 = -c_q2*(s_q2*(t2 - s_q3*t4) + (t6 + t8)*c_q2) + s_q2*(-(t2 + t9)*c_q2 + s_q2*(t6 + (t10 + c_q3*t4)));
   const Pack t12 = t3*s_q3;
-  const Pack t13 = -k4*s_q3 + t12 + t1;
+  const Pack t13 = t12 - k4*s_q3 + t1;
   const Pack t14 = -c_q3*k0 + k5;
-  const Pack t15 = -k3*(s_q3*s_q3) + t14 + t8;
-  const Pack t16 = t14 + t5 + k3*(c_q3*c_q3);
+  const Pack t15 = t14 - k3*(s_q3*s_q3) + t8;
+  const Pack t16 = t14 + k3*(c_q3*c_q3) + t5;
   const Pack t17 = t12 + k6 - t9;
-  const Pack t18 = s_q2*(c_q2*t13 + s_q2*t15 + t16*s_q2 + c_q2*t17)
+  const Pack t18 = s_q2*(c_q2*t13 + s_q2*t15 + (t16*s_q2 + c_q2*t17))
       + c_q2*(s_q2*t13 - c_q2*t15 - (t16*c_q2 - s_q2*t17));
   const Pack t19 = -k7*c_q3;
   const Pack t20 = -s_q3*k8;
@@ -554,21 +554,21 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t26 = t21 - c_q2*(s_q3*k7 - c_q3*k8);
   const Pack t27 = -t26;
   const Pack t28 = t25 + t27;
-  const Pack t29 = s_q2*(t19 + t20 - k9);
-  const Pack t30 = c_q2*(t22 + t23 + k10);
+  const Pack t29 = s_q2*(t19 - k9 + t20);
+  const Pack t30 = c_q2*(t22 + k10 + t23);
   const Pack t31 = t29 + t30;
   const Pack t32 = -0.5*qd_0;
-  const Pack t33 = -t31 + t29 + t30;
-  const Pack t34 = t21 + t27 + t24;
+  const Pack t33 = t29 + t30 - t31;
+  const Pack t34 = t21 + t24 + t27;
   const Pack t35 = (t26 + t25)*0.5;
   store(C + 0 * stride, (qd_2*t11 + qd_1*t18)*0.5);  // (0, 0)
   store(C + 1 * stride, (t18*qd_0 + t28*qd_2)*0.5 - t31*qd_1);  // (0, 1)
   store(C + 2 * stride, (qd_1*t28 + t11*qd_0)*0.5 - t26*qd_2);  // (0, 2)
   store(C + 3 * stride, t18*t32 + (t33*qd_1 + t34*qd_2)*0.5);  // (1, 0)
   store(C + 4 * stride, 0.5*(qd_2*t10 + t33*qd_0));  // (1, 1)
-  store(C + 5 * stride, k11*c_q3*qd_2 + (qd_1*t10 + t34*qd_0)*0.5);  // (1, 2)
+  store(C + 5 * stride, k11*qd_2*c_q3 + (qd_1*t10 + t34*qd_0)*0.5);  // (1, 2)
   store(C + 6 * stride, t32*t11 + qd_1*t35);  // (2, 0)
-  store(C + 7 * stride, t35*qd_0 + qd_1*c_q3*k12);  // (2, 1)
+  store(C + 7 * stride, t35*qd_0 + qd_1*k12*c_q3);  // (2, 1)
   store(C + 8 * stride, 0.0);  // (2, 2)
 }
 }  // namespace block
@@ -645,21 +645,20 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t9 = -t3*k3 - k4*t8;
   const Pack t10 = (s_q2*s_q3 - c_q2*c_q3)*qd_0;
   const Pack t11 = t5*s_q3 + c_q3*t6 + qd_2*t10;
-  const Pack t12 = t10*k4 - t3*k2 + t8*k6;
-  const Pack t13 = t2*k2 - k3*t7 + t9*t8 - t11*k5 + t12*t10;
-  const Pack t14 = t3*k5 - k3*t10 + t8*k2;
-  const Pack t15 = t3*t12 - k3*t11 + k7*(-qd_1*k_l2*t0 + k_l2*t6) + t14*t8 + t2*k4;
+  const Pack t12 = t10*k4 + t8*k6 - t3*k2;
+  const Pack t13 = t2*k2 + t9*t8 - k3*t7 + (t12*t10 - t11*k5);
+  const Pack t14 = t3*k5 + t8*k2 - k3*t10;
+  const Pack t15 = t3*t12 - k3*t11 + (k7*(-qd_1*k_l2*t0 + k_l2*t6) + t2*k4 + t14*t8);
   const Pack t16 = -qd_1*k10 + (c_q2*k11 + s_q2*k0)*qd_0;
   const Pack t17 = (-k9*c_q2 - s_q2*k1)*qd_0 - qd_1*k11;
-  const Pack t18 = -c_q2*(qd_1*t1 - t13*s_q3 - c_q3*t15 + k9*t5 + t16*t4 - qdd_1*k11 + k1*t6)
-      + (qdd_1*k0 + t16*t0 - t5*k1 + c_q3*t13 - s_q3*t15 + (t3*t8 + t7)*k12 + qd_1*t17)*s_q2 + qdd_0*k13;
+  const Pack t18 = qdd_0*k13 - c_q2*(qd_1*t1 - qdd_1*k11 + (k9*t5 + k1*t6) + t16*t4 - t13*s_q3 - c_q3*t15)
+      + (qdd_1*k0 - t5*k1 + t16*t0 + qd_1*t17 + (t3*t8 + t7)*k12 + c_q3*t13 - s_q3*t15)*s_q2;
   const Pack t19 = qd_0*qd_0;
-  const Pack t20 = (t2*k6 + ((-t14*t10 + t7*k4) + k7*(-(k_l2*qdd_1 + (k27 - c_q2*k_l2*t19)*s_q2)*s_q3
+  const Pack t20 = (t2*k6 + ((-t14*t10 + t7*k4) + k7*(-(k_l2*qdd_1 + (k27 - c_q2*(k_l2*t19))*s_q2)*s_q3
                                                       + (k27*c_q2 + k_l2*(qd_1*qd_1 + t19*(s_q2*s_q2)))*c_q3))) + t3*t9;
   const Pack t21 = t11*k2 + t20;
-  const Pack t22 = select(qd_1 - k20, qd_1*k21 + k22, select(-qd_1 - k20, k23 + qd_1*k24, qd_1*k25)) + t6*k0 - t1*t0
-      + s_q2*(t17*qd_0 + k26) + t5*k11 + k10*qdd_1 + k_l2*(-(-t3*t10*k7 + k7*t2)*s_q3 - c_q3*k7*(t10*t10 + t8*t8))
-      + t21;
+  const Pack t22 = select(qd_1 - k20, qd_1*k21 + k22, select(-qd_1 - k20, k23 + qd_1*k24, qd_1*k25)) + k10*qdd_1 + t6*k0
+      + (t5*k11 - t1*t0) + s_q2*(t17*qd_0 + k26) + k_l2*(-(-t3*k7*t10 + k7*t2)*s_q3 - c_q3*k7*(t10*t10 + t8*t8)) + t21;
   store(tau + 0 * stride, -t18 + select(-k14 + qd_0, k15*qd_0 + k16,
                                         select(-k14 - qd_0, k17 + k18*qd_0, qd_0*k19)));  // q1
   store(tau + 1 * stride, t22);  // q2
@@ -746,7 +745,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t10 = -k5*t9;
   const Pack t11 = qd_1 + qd_2;
   const Pack t12 = t11*k6;
-  const Pack t13 = t6*k4 + t10 + t12;
+  const Pack t13 = t6*k4 + t12 + t10;
   const Pack t14 = qd_1*t1;
   const Pack t15 = t14 - c_q2*qdd_0;
   const Pack t16 = t15*s_q3;
@@ -755,10 +754,10 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t19 = -t17 - t18;
   const Pack t20 = c_q3*t19;
   const Pack t21 = t16 + qd_2*t9 + t20;
-  const Pack t22 = k9*t9 - t6*k6 + t11*k10;
+  const Pack t22 = k9*t9 + t11*k10 - t6*k6;
   const Pack t23 = t6*t22;
   const Pack t24 = qdd_1 + qdd_2;
-  const Pack t25 = t13*t11 - k5*t21 + k7*(-qd_1*k_l2*t0 + k_l2*t19) + t23 + t24*k9;
+  const Pack t25 = t13*t11 - k5*t21 + (k7*(-qd_1*k_l2*t0 + k_l2*t19) + t24*k9 + t23);
   const Pack t26 = t25*s_q3;
   const Pack t27 = -t6*k5;
   const Pack t28 = -k9*t11;
@@ -766,7 +765,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t30 = t6*qd_2 + c_q3*t15;
   const Pack t31 = t30 - t19*s_q3;
   const Pack t32 = -k5*t31;
-  const Pack t33 = -t21*k4 + t24*k6 + t29*t11 + t32 + t22*t9;
+  const Pack t33 = t24*k6 + t29*t11 - t21*k4 + (t32 + t22*t9);
   const Pack t34 = c_q3*t33;
   const Pack t35 = (c_q2*k3 + s_q2*k0)*qd_0;
   const Pack t36 = -qd_1*k12 + t35;
@@ -779,21 +778,21 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t43 = -k5*t38;
   const Pack t44 = t6*k9 - t38*k6;
   const Pack t45 = t43*t11 + (t23 + t44*t9);
-  const Pack t46 = -k5*t41 - t42*k4 + t45;
+  const Pack t46 = t45 - (k5*t41 + t42*k4);
   const Pack t47 = (-s_q2*k3 + c_q2*k0)*qd_0;
   const Pack t48 = t27 + t38*k4;
   const Pack t49 = (t44*t6 + t38*t22) + t11*t48;
-  const Pack t50 = t49 + (t14 + t15)*k11 - k5*t42;
-  const Pack t51 = (qdd_1*k0 + qd_1*t4 - t26 + t34 + (t6*t11 + t31)*k11 + t37 - t15*k2
-                    - (-s_q3*t46 + t1*t47 + t37 + k1*t40 - c_q3*t50 + qd_1*k2*t1 + k2*t15))*c_q2;
-  const Pack t52 = k7*t38*t11;
+  const Pack t50 = t49 + ((t14 + t15)*k11 - k5*t42);
+  const Pack t51 = (qdd_1*k0 - t15*k2 + qd_1*t4 + t37 + (t6*t11 + t31)*k11 - t26 + t34
+                    - (t1*t47 + qd_1*k2*t1 + t37 + (k1*t40 + k2*t15) - s_q3*t46 - c_q3*t50))*c_q2;
+  const Pack t52 = k7*t11*t38;
   const Pack t53 = -qd_1*k0;
   const Pack t54 = -k2*t0;
   const Pack t55 = t53 + t54;
   const Pack t56 = -c_q3*t25 - t33*s_q3;
   const Pack t57 = t1*k1 + t54;
   const Pack t58 = t39 - t20;
-  const Pack t59 = -k4*t31 - k5*t58 + t45;
+  const Pack t59 = t45 - (k4*t31 + k5*t58);
   const Pack t60 = t49 + t32;
   const Pack t61 = k7*s_q3;
   const Pack t62 = (t6*t6 + t38*t9)*t61;
@@ -804,7 +803,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t67 = k14*c_q2;
   const Pack t68 = -c_q2*k_l2;
   const Pack t69 = (-t48*t9 - t6*t13) + (t6*t43 + t29*t38);
-  const Pack t70 = k9*t41 + ((s_q2*c_q3*(-k14 + c_q2*k15*t66) - (t67 + (c_q2*t68 + k_l2*s_q2*s_q2)*t66)*s_q3)*k7 + t69);
+  const Pack t70 = k9*t41 + ((s_q2*c_q3*(-k14 + c_q2*(k15*t66)) - (t67 + (c_q2*t68 + k_l2*s_q2*s_q2)*t66)*s_q3)*k7
+                             + t69);
   const Pack t71 = t42*k6;
   const Pack t72 = s_q2*s_q2;
   const Pack t73 = (-(k_l2*qdd_1 + s_q2*(k14 + t68*t66))*c_q3 - (t67 + k_l2*(qd_1*qd_1 + t66*t72))*s_q3)*k7
@@ -815,48 +815,49 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t77 = -k1*c_q2 + t76;
   const Pack t78 = c_q2*qd_1;
   const Pack t79 = qd_1*s_q2;
-  const Pack t80 = qd_2*t5 + t78*s_q3 + c_q3*t79;
+  const Pack t80 = qd_2*t5 + (t78*s_q3 + c_q3*t79);
   const Pack t81 = s_q2*s_q3 - c_q2*c_q3;
   const Pack t82 = -k5*t5;
   const Pack t83 = -t5*k6 + t81*k9;
-  const Pack t84 = -t78*c_q3 + t79*s_q3 + qd_2*t81;
-  const Pack t85 = -t80*k5 + t81*t22 + t82*t11 + t83*t9 - t84*k4;
+  const Pack t84 = t79*s_q3 - t78*c_q3 + qd_2*t81;
+  const Pack t85 = t82*t11 - t80*k5 + (t83*t9 - t84*k4) + t81*t22;
   const Pack t86 = -k5*t81 + t5*k4;
-  const Pack t87 = t6*t83 + t86*t11 - k5*t84 - c_q2*qd_1*k21 + t5*t22;
-  const Pack t88 = s_q2*(c_q2*t75 + qd_1*(t77 + t76) + c_q3*t85 + (t80 + t5*t11)*k11 - t87*s_q3)
-      - (qd_1*(s_q2*k1 + c_q2*k22) - s_q3*t85 + t75*s_q2 - c_q3*t87)*c_q2;
+  const Pack t87 = t6*t83 - c_q2*(qd_1*k21) + (t86*t11 - k5*t84) + t5*t22;
+  const Pack t88 = s_q2*(c_q2*t75 + qd_1*(t77 + t76) + (t80 + t5*t11)*k11 + c_q3*t85 - t87*s_q3)
+      - (qd_1*(s_q2*k1 + c_q2*k22) + t75*s_q2 - s_q3*t85 - c_q3*t87)*c_q2;
   const Pack t89 = t29 + t28;
   const Pack t90 = c_q3*t1 + s_q3*t0;
-  const Pack t91 = k10*t9 - k4*t9 + t89 - k5*t90;
+  const Pack t91 = k10*t9 - k4*t9 - k5*t90 + t89;
   const Pack t92 = (t13 + t12) + t6*k10;
-  const Pack t93 = t10 + t92 - k21*t0;
-  const Pack t94 = k24*t9 + t89 + t27;
+  const Pack t93 = t10 - k21*t0 + t92;
+  const Pack t94 = k24*t9 + t27 + t89;
   const Pack t95 = t10 + t92;
   const Pack t96 = (t29*t5 + t6*t82) + (-t13*t81 - t86*t9);
-  const Pack t97 = t80*k9 + (t84*k6 + (c_q2*s_q2*s_q3 + c_q3*t72)*k26*qd_0);
+  const Pack t97 = t80*k9 + (t84*k6 + (c_q2*s_q2*s_q3 + c_q3*t72)*(k26*qd_0));
   const Pack t98 = k6*t9 - t6*k9;
   const Pack t99 = -k6*t9 + (t90*k9 + k27*qd_1*c_q3);
-  const Pack t100 = -k28*c_q3*t11;
+  const Pack t100 = -k28*t11*c_q3;
   store(dtau_dq + 0 * stride, 0.0);  // (0, 0)
-  store(dtau_dq + 1 * stride, -(t51 + s_q2*((t52 + k7*t41)*k_l2 - s_q3*t50 + qd_1*t55 + t56 + t0*t47 - k2*t40 + k1*t15
-                                            - qdd_1*k3 + k2*t19 + qd_1*t57 + c_q3*t46)));  // (0, 1)
-  store(dtau_dq + 2 * stride, -(s_q2*(t56 + c_q3*t59 + (t52 + k7*t58)*k_l2 - t60*s_q3)
-                                - c_q2*(-t34 - t60*c_q3 - t59*s_q3 + t26)));  // (0, 2)
+  store(dtau_dq + 1 * stride, -(t51 + s_q2*((t52 + k7*t41)*k_l2
+                                            + (qd_1*t55 - qdd_1*k3 + qd_1*t57 + (t0*t47 - k2*t40 + (k1*t15 + k2*t19)))
+                                            - s_q3*t50 + (t56 + c_q3*t46))));  // (0, 1)
+  store(dtau_dq + 2 * stride, -(s_q2*(t56 + (t52 + k7*t58)*k_l2 + (c_q3*t59 - t60*s_q3))
+                                - c_q2*(t26 - t34 - t60*c_q3 - t59*s_q3)));  // (0, 2)
   store(dtau_dq + 3 * stride, 0.0);  // (1, 0)
-  store(dtau_dq + 4 * stride, k_l2*(t62 + t65) + qd_0*((t55 + t57)*s_q2 + c_q2*(t4 + t2)) + k3*t40 + t70 + t15*k0
-        + c_q2*k16 + t71);  // (1, 1)
-  store(dtau_dq + 5 * stride, t73 + t74 + k_l2*(t62 + k7*(t9*t9 + t11*t11)*s_q3 + t65
-                                                - (-t63*k7 + k7*t24)*c_q3));  // (1, 2)
+  store(dtau_dq + 4 * stride, k_l2*(t62 + t65) + qd_0*((t55 + t57)*s_q2 + c_q2*(t4 + t2))
+        + (k3*t40 + c_q2*k16 + t15*k0 + t71) + t70);  // (1, 1)
+  store(dtau_dq + 5 * stride, t73 + (t74 + k_l2*(t62 + t65 + k7*s_q3*(t9*t9 + t11*t11)
+                                                 - (-t63*k7 + k7*t24)*c_q3)));  // (1, 2)
   store(dtau_dq + 6 * stride, 0.0);  // (2, 0)
   store(dtau_dq + 7 * stride, t70 + t71);  // (2, 1)
   store(dtau_dq + 8 * stride, t73 + t74);  // (2, 2)
   store(dtau_dqd + 0 * stride, select(-k17 + qd_0, k18, select(-k17 - qd_0, k19, k20)) - t88);  // (0, 0)
-  store(dtau_dqd + 1 * stride, -(s_q2*(c_q3*t91 + t3 - s_q3*t93 + t4 - k12*t0 + k11*(t6 + t90))
-                                 - (t55 + t53 + t54 + t1*k23 - s_q3*t91 - c_q3*t93)*c_q2));  // (0, 1)
-  store(dtau_dqd + 2 * stride, -(-c_q2*(-s_q3*t94 - c_q3*t95) + s_q2*(-s_q3*t95 + t6*k25 + c_q3*t94)));  // (0, 2)
-  store(dtau_dqd + 3 * stride, t96 + c_q2*(-t55 + t53 + k2*t0) + k_l2*(t64*t81*t9 + (t5*t9 + t6*t81)*t61) + t97
-        + s_q2*(t4 + t77*qd_0 + qd_1*k3));  // (1, 0)
-  store(dtau_dqd + 4 * stride, t98 + t99 + t100 + select(qd_1 - k29, k30, select(-qd_1 - k29, k31, k32)));  // (1, 1)
+  store(dtau_dqd + 1 * stride, -(s_q2*(c_q3*t91 + (t3 - k12*t0 + t4 + k11*(t6 + t90)) - s_q3*t93)
+                                 - (t55 + t1*k23 + (t53 + t54) - s_q3*t91 - c_q3*t93)*c_q2));  // (0, 1)
+  store(dtau_dqd + 2 * stride, -(-c_q2*(-s_q3*t94 - c_q3*t95) + s_q2*(t6*k25 + c_q3*t94 - s_q3*t95)));  // (0, 2)
+  store(dtau_dqd + 3 * stride, t96 + (c_q2*(t53 + k2*t0 - t55) + s_q2*(t4 + (t77*qd_0 + qd_1*k3)) + t97
+                                      + k_l2*(t64*t81*t9 + (t5*t9 + t6*t81)*t61)));  // (1, 0)
+  store(dtau_dqd + 4 * stride, t98 + (t100 + select(qd_1 - k29, k30, select(-qd_1 - k29, k31, k32))) + t99);  // (1, 1)
   store(dtau_dqd + 5 * stride, t100);  // (1, 2)
   store(dtau_dqd + 6 * stride, t96 + t97);  // (2, 0)
   store(dtau_dqd + 7 * stride, t98 + t99);  // (2, 1)
@@ -949,10 +950,10 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t0 = s_q2*s_q3;
   const Pack t1 = c_q2*c_q3;
   const Pack t2 = t0 - t1;
-  const Pack t3 = -t2*k_l3*c_q1 + k_l2*s_q2*c_q1;
+  const Pack t3 = -t2*(k_l3*c_q1) + k_l2*s_q2*c_q1;
   const Pack t4 = t2*s_q1;
   const Pack t5 = t2*c_q1;
-  const Pack t6 = -k_l2*s_q2*s_q1 + t2*s_q1*k_l3;
+  const Pack t6 = -k_l2*s_q2*s_q1 + t2*(s_q1*k_l3);
   const Pack t7 = -t6*s_q1 + t3*c_q1;
   const Pack t8 = c_q2*s_q3 + s_q2*c_q3;
   const Pack t9 = -c_q2*k_l2 + t8*k_l3;
@@ -968,7 +969,7 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 2 * stride, 0.0);  // (0, 2)
   store(J + 3 * stride, -(t11*t6 + t12*t3));  // (1, 0)
   store(J + 4 * stride, t7*t13 + t9*t14);  // (1, 1)
-  store(J + 5 * stride, -t13*k_l3*t10 + t8*t14*k_l3);  // (1, 2)
+  store(J + 5 * stride, -t13*k_l3*t10 + t8*k_l3*t14);  // (1, 2)
   store(J + 6 * stride, t7);  // (2, 0)
   store(J + 7 * stride, 0.0);  // (2, 1)
   store(J + 8 * stride, 0.0);  // (2, 2)
@@ -1145,17 +1146,17 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t22 = t21*s_q1;
   const Pack t23 = t15*c_q1 - s_q1*t17;
   const Pack t24 = c_q1*t21;
-  const Pack t25 = t22*t16 + t23*t19 + t14*t24;
+  const Pack t25 = t22*t16 + t14*t24 + t23*t19;
   const Pack t26 = (t16*s_q1 + c_q1*t14)*k_l3;
   const Pack t27 = s_q1*t20;
   const Pack t28 = c_q1*t20;
-  const Pack t29 = -t26*t19 + t27*t16 + t28*t14;
+  const Pack t29 = t27*t16 + t28*t14 - t26*t19;
   const Pack t30 = t19*s_q1;
   const Pack t31 = t19*c_q1;
   const Pack t32 = -t30*t15 - t31*t17;
   const Pack t33 = t12 - t11;
-  const Pack t34 = t31*t24 + t23*t33 + t30*t22;
-  const Pack t35 = -t26*t33 + t27*t30 + t28*t31;
+  const Pack t34 = t31*t24 + t30*t22 + t23*t33;
+  const Pack t35 = t27*t30 + t28*t31 - t26*t33;
   const Pack t36 = s_q1*t24 - t22*c_q1;
   const Pack t37 = t28*s_q1 - t27*c_q1;
   const Pack t38 = -t19;
@@ -1181,7 +1182,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 16 * stride, 0.0);  // column (5, 1)
   store(J + 17 * stride, 0.0);  // column (5, 2)
   store(J + 18 * stride, -t1*t2 + t3*t4);  // upper_arm (0, 0)
-  store(J + 19 * stride, t3*t6 - c_q2*t7 + t8*t2);  // upper_arm (0, 1)
+  store(J + 19 * stride, t3*t6 + t8*t2 - c_q2*t7);  // upper_arm (0, 1)
   store(J + 20 * stride, 0.0);  // upper_arm (0, 2)
   store(J + 21 * stride, t4*t9 - t1*t10);  // upper_arm (1, 0)
   store(J + 22 * stride, t8*t10 + t9*t6 + s_q2*t7);  // upper_arm (1, 1)
@@ -1270,25 +1271,25 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t5 = c_q3*qd_2;
   const Pack t6 = qd_2*s_q3;
   const Pack t7 = qd_1*s_q2;
-  const Pack t8 = s_q2*t5 + t1*s_q3 + c_q2*t6 + c_q3*t7;
+  const Pack t8 = s_q2*t5 + t1*s_q3 + (c_q2*t6 + c_q3*t7);
   const Pack t9 = t4*t0 + t8*s_q1;
   const Pack t10 = -k_l2*(s_q2*t0 + t1*s_q1) + t9*k_l3;
   const Pack t11 = s_q1*qd_0;
   const Pack t12 = c_q2*s_q3 + s_q2*c_q3;
   const Pack t13 = -c_q2*k_l2 + t12*k_l3;
   const Pack t14 = k_l2*s_q2;
-  const Pack t15 = t1*c_q3 - t7*s_q3 + c_q2*t5 - s_q2*t6;
+  const Pack t15 = t1*c_q3 - t7*s_q3 + (c_q2*t5 - s_q2*t6);
   const Pack t16 = qd_1*t14 + t15*k_l3;
   const Pack t17 = t11*t13 - t16*c_q1;
-  const Pack t18 = t11*t12*k_l3 - t15*k_l3*c_q1;
+  const Pack t18 = t11*k_l3*t12 - t15*(k_l3*c_q1);
   const Pack t19 = -k_l2*s_q2;
   const Pack t20 = t11*(t3 - t2) + t8*c_q1;
-  const Pack t21 = t11*t19 + t1*k_l2*c_q1 - k_l3*t20;
+  const Pack t21 = t11*t19 + t1*(k_l2*c_q1) - k_l3*t20;
   const Pack t22 = -t16*s_q1 - t13*t0;
   const Pack t23 = -(t12*t0 + t15*s_q1)*k_l3;
   const Pack t24 = t4*c_q1;
   const Pack t25 = t4*s_q1;
-  const Pack t26 = c_q1*t21 - t11*(-k_l3*t24 + c_q1*t14) - s_q1*t10 - (t19*s_q1 + t25*k_l3)*t0;
+  const Pack t26 = c_q1*t21 - (t11*(-k_l3*t24 + c_q1*t14) + (t19*s_q1 + t25*k_l3)*t0) - s_q1*t10;
   const Pack t27 = (c_q1*t20 + t25*t0 + t9*s_q1)*k_l3 - t11*k_l3*t24;
   const Pack t28 = -t0;
   const Pack t29 = -t11;
@@ -1311,8 +1312,8 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   store(Jd + 15 * stride, 0.0);  // (5, 0)
   store(Jd + 16 * stride, 0.0);  // (5, 1)
   store(Jd + 17 * stride, 0.0);  // (5, 2)
-  store(Jdqd + 0 * stride, t10*qd_0 + qd_1*t17 + qd_2*t18);  // v_x
-  store(Jdqd + 1 * stride, qd_0*t21 + qd_1*t22 + qd_2*t23);  // v_y
+  store(Jdqd + 0 * stride, t10*qd_0 + qd_2*t18 + qd_1*t17);  // v_x
+  store(Jdqd + 1 * stride, qd_0*t21 + qd_2*t23 + qd_1*t22);  // v_y
   store(Jdqd + 2 * stride, -qd_1*t26 + qd_2*t27);  // v_z
   store(Jdqd + 3 * stride, t30*t0);  // w_x
   store(Jdqd + 4 * stride, t30*t11);  // w_y
@@ -1354,7 +1355,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t2 = c_q1*qd_0;
   const Pack t3 = c_q2*qd_1;
   const Pack t4 = -k_l2*(s_q2*t2 + t3*s_q1);
-  const Pack t5 = t3*k_l2*c_q1 - k_l2*s_q2*t0;
+  const Pack t5 = t3*(k_l2*c_q1) - k_l2*s_q2*t0;
   const Pack t6 = -k_l2*s_q1;
   const Pack t7 = -qd_1*t2;
   const Pack t8 = -qd_1*t0;
@@ -1363,22 +1364,22 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t11 = t9 - t10;
   const Pack t12 = c_q3*qd_2;
   const Pack t13 = qd_2*s_q3;
-  const Pack t14 = s_q2*t12 + t3*s_q3 + c_q2*t13 + c_q3*t1;
+  const Pack t14 = s_q2*t12 + t3*s_q3 + (c_q2*t13 + c_q3*t1);
   const Pack t15 = t11*t2 + t14*s_q1;
   const Pack t16 = t4 + t15*k_l3;
   const Pack t17 = c_q2*s_q3 + s_q2*c_q3;
   const Pack t18 = -c_q2*k_l2 + t17*k_l3;
   const Pack t19 = k_l2*s_q2;
-  const Pack t20 = t3*c_q3 - t1*s_q3 + c_q2*t12 - s_q2*t13;
+  const Pack t20 = t3*c_q3 - t1*s_q3 + (c_q2*t12 - s_q2*t13);
   const Pack t21 = qd_1*t19 + t20*k_l3;
-  const Pack t22 = t16*qd_0 + qd_1*(t0*t18 - t21*c_q1) + qd_2*(t0*t17*k_l3 - t20*k_l3*c_q1);
+  const Pack t22 = t16*qd_0 + qd_2*(t0*k_l3*t17 - t20*(k_l3*c_q1)) + qd_1*(t0*t18 - t21*c_q1);
   const Pack t23 = t0*(t10 - t9) + t14*c_q1;
   const Pack t24 = t5 - k_l3*t23;
-  const Pack t25 = -(t17*t2 + t20*s_q1)*qd_2*k_l3 + qd_1*(-t21*s_q1 - t18*t2) + t24*qd_0;
+  const Pack t25 = qd_1*(-t21*s_q1 - t18*t2) - (t17*t2 + t20*s_q1)*(qd_2*k_l3) + t24*qd_0;
   const Pack t26 = t11*s_q1;
   const Pack t27 = t11*c_q1;
   const Pack t28 = qd_2*((c_q1*t23 + t26*t2 + t15*s_q1)*k_l3 - t0*k_l3*t27)
-      - qd_1*(t24*c_q1 - (s_q2*t6 + t26*k_l3)*t2 - t0*(-k_l3*t27 + c_q1*t19) - s_q1*t16);
+      - qd_1*(t24*c_q1 - ((s_q2*t6 + t26*k_l3)*t2 + t0*(-k_l3*t27 + c_q1*t19)) - s_q1*t16);
   const Pack t29 = t7 - qd_2*t2;
   const Pack t30 = t8 - qd_2*t0;
   store(Jdqd + 0 * stride, 0.0);  // column v_x
@@ -1389,7 +1390,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   store(Jdqd + 5 * stride, 0.0);  // column w_z
   store(Jdqd + 6 * stride, -qd_1*k_l2*(c_q2*t0 + c_q1*t1) + t4*qd_0);  // upper_arm v_x
   store(Jdqd + 7 * stride, t5*qd_0 + qd_1*(t6*t1 + c_q2*k_l2*t2));  // upper_arm v_y
-  store(Jdqd + 8 * stride, -qd_1*(t3*k_l2 + s_q2*(-t0*c_q1*k1 + k1*s_q1*t2)));  // upper_arm v_z
+  store(Jdqd + 8 * stride, -qd_1*(t3*k_l2 + s_q2*(-t0*(c_q1*k1) + k1*s_q1*t2)));  // upper_arm v_z
   store(Jdqd + 9 * stride, t7);  // upper_arm w_x
   store(Jdqd + 10 * stride, t8);  // upper_arm w_y
   store(Jdqd + 11 * stride, 0.0);  // upper_arm w_z
@@ -1441,10 +1442,10 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach, std:
   const Pack t5 = atan2(t4, 0.0);
   const Pack t6 = t0 + t5;
   const Pack t7 = target_11 - k_l1;
-  const Pack t8 = -k2*target_11 + target_11*target_11 + t1 - 0.064516000000000004 + t2;
+  const Pack t8 = t2 - (k2*target_11 + 0.064516000000000004) + (target_11*target_11 + t1);
   const Pack t9 = k_l2 + t8*k3;
   const Pack t10 = 1.0/select(t3, t3, 1.0);
-  const Pack t11 = t4*t10*target_3;
+  const Pack t11 = t4*(t10*target_3);
   const Pack t12 = select(t3, t11, 1.0);
   const Pack t13 = t9*t12;
   const Pack t14 = t7*t13;
@@ -1532,7 +1533,7 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack t3 = t1*t2;
   const Pack t4 = s_q1*k2;
   const Pack t5 = t1*t4;
-  const Pack t6 = s_q2*c_q3*k0;
+  const Pack t6 = s_q2*k0*c_q3;
   const Pack t7 = -c_q2*t0;
   const Pack t8 = t6 + t7;
   const Pack t9 = (c_q2*s_q3 + s_q2*c_q3)*k4;
@@ -1618,9 +1619,9 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t17 = t15 - t16;
   const Pack t18 = -k2*c_q3;
   const Pack t19 = -s_q3*k3;
-  const Pack t20 = t18 + t19 - k4;
+  const Pack t20 = t18 - k4 + t19;
   const Pack t21 = -c_q2*t20;
-  const Pack t22 = -k2*s_q3 + c_q3*k3 + k5;
+  const Pack t22 = k5 - k2*s_q3 + c_q3*k3;
   const Pack t23 = s_q2*t22;
   const Pack t24 = t21 + t23;
   const Pack t25 = t4 + k7 + t6;
@@ -1631,13 +1632,13 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t30 = t28 + k9 - s_q3*t29;
   const Pack t31 = -c_q3*k11 + k12;
   const Pack t32 = -c_q3*k10 + k8*s_q3;
-  const Pack t33 = t31 - t32*s_q3 + k8*(c_q3*c_q3);
+  const Pack t33 = t31 + k8*(c_q3*c_q3) - t32*s_q3;
   const Pack t34 = s_q2*t30 - t33*c_q2;
-  const Pack t35 = -k8*(s_q3*s_q3) + t31 - c_q3*t29;
+  const Pack t35 = t31 - k8*(s_q3*s_q3) - c_q3*t29;
   const Pack t36 = -k13*s_q3;
   const Pack t37 = t36 + t28 + c_q3*t32;
   const Pack t38 = -s_q2*t35 - c_q2*t37;
-  const Pack t39 = -c_q2*t34 + s_q2*t38 - t2*k_l1;
+  const Pack t39 = s_q2*t38 - (c_q2*t34 + t2*k_l1);
   const Pack t40 = t2*t2;
   const Pack t41 = t36 + k15;
   const Pack t42 = t40*k6 - t41;
@@ -1653,7 +1654,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t52 = t33*s_q2 + c_q2*t30;
   const Pack t53 = s_q2*t37 - c_q2*t35;
   const Pack t54 = -c_q1*k6;
-  const Pack t55 = t13*t54 + t8*s_q1*k6;
+  const Pack t55 = t13*t54 + t8*(s_q1*k6);
   const Pack t56 = t12*s_q1;
   const Pack t57 = t14*c_q1;
   const Pack t58 = s_q1*qd_0;
@@ -1662,28 +1663,28 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t61 = t3*qd_2;
   const Pack t62 = c_q2*qd_1;
   const Pack t63 = qd_1*s_q2;
-  const Pack t64 = t59*t60 + t61*c_q2 + t0*t62 + t1*t63;
+  const Pack t64 = t59*t60 + t0*t62 + t61*c_q2 + t1*t63;
   const Pack t65 = t58*(t5 + t59*c_q3) + c_q1*t64;
   const Pack t66 = c_q1*qd_0;
   const Pack t67 = c_q2*t60;
   const Pack t68 = c_q3*t63;
-  const Pack t69 = t62*t1 - k0*(t67 + t68) - t61*s_q2;
+  const Pack t69 = t62*t1 - t61*s_q2 - k0*(t67 + t68);
   const Pack t70 = c_q3*qd_2;
-  const Pack t71 = t62*c_q3 - t63*s_q3 + c_q2*t70 - s_q2*t60;
+  const Pack t71 = t62*c_q3 - t63*s_q3 + (c_q2*t70 - s_q2*t60);
   const Pack t72 = t71*c_q1 + t58*(-t9 - t10);
   const Pack t73 = -qd_2*k0;
   const Pack t74 = t66*t7 + t64*s_q1;
   const Pack t75 = t11*t66 + t71*s_q1;
   const Pack t76 = s_q2*t70;
   const Pack t77 = t62*s_q3;
-  const Pack t78 = -t76 - t77 - t67 - t68;
+  const Pack t78 = -(t76 + t77 + (t67 + t68));
   const Pack t79 = t78*s_q1 + t17*t66;
   const Pack t80 = t17*s_q1;
   const Pack t81 = qd_1*k_l2*s_q2;
   const Pack t82 = qd_0*k16;
-  const Pack t83 = t76 + t77 + t67 + t68;
-  const Pack t84 = -k17*(t79*t2 + t14*t64 + t75*t25 + t80*t69) + t14*k0*t81 + t79*s_q2*k11 + k11*t62*t80 + c_q1*t82
-      + t72*k2 - t75*t47*k0 + (t58*t17 + t83*c_q1)*k3;
+  const Pack t83 = t76 + t77 + (t67 + t68);
+  const Pack t84 = t14*(k0*t81) + c_q1*t82 + k11*t62*t80 + t79*(s_q2*k11) + (t58*t17 + t83*c_q1)*k3
+      + (t72*k2 - t75*(t47*k0)) - k17*(t79*t2 + (t14*t64 + t80*t69) + t75*t25);
   const Pack t85 = (t18 + t19)*qd_2;
   const Pack t86 = s_q2*t85 + t62*t22;
   const Pack t87 = qd_2*(s_q3*k2 - c_q3*k3);
@@ -1691,38 +1692,39 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t89 = t86 + t88;
   const Pack t90 = qd_2*(t27 + k10*s_q3);
   const Pack t91 = t27*t70 - k8*s_q3*t60;
-  const Pack t92 = c_q3*(t90 - qd_2*k13) - t32*t60 + t91;
+  const Pack t92 = c_q3*(t90 - qd_2*k13) + (t91 - t32*t60);
   const Pack t93 = k11*qd_2*s_q3;
   const Pack t94 = qd_2*t32;
-  const Pack t95 = -k20*t70*s_q3 + t93 + t60*t29 - t94*c_q3;
-  const Pack t96 = t62*t38 + (s_q2*(-c_q2*t92 - s_q2*t95 + t37*t63 - t62*t35) - t69*k_l1);
+  const Pack t95 = t93 - k20*s_q3*t70 + t60*t29 - t94*c_q3;
+  const Pack t96 = t62*t38 + (s_q2*(t37*t63 - t62*t35 - s_q2*t95 - c_q2*t92) - t69*k_l1);
   const Pack t97 = t2*t64 + t25*t69;
-  const Pack t98 = -k20*c_q3*t60 + t93 - s_q3*t90 - t32*t70;
-  const Pack t99 = -t94*s_q3 - t70*t29 + t91;
-  const Pack t100 = t34*t63 - c_q2*(-c_q2*t98 + t33*t63 + t62*t30 + s_q2*t99);
-  const Pack t101 = k13*c_q3*qd_2;
-  const Pack t102 = t2*t69*2.0;
+  const Pack t98 = t93 - k20*c_q3*t60 - t32*t70 - s_q3*t90;
+  const Pack t99 = t91 - t70*t29 - t94*s_q3;
+  const Pack t100 = t34*t63 - c_q2*(t33*t63 + t62*t30 - c_q2*t98 + s_q2*t99);
+  const Pack t101 = k13*qd_2*c_q3;
+  const Pack t102 = t2*2.0*t69;
   const Pack t103 = t63*t22;
   const Pack t104 = s_q2*t87;
   const Pack t105 = t62*t20;
   const Pack t106 = c_q2*t85;
-  const Pack t107 = -qd_2*t84 + (t24*t66 + t89*s_q1 + (t96 - k6*t97 + t100)*c_q1 + t58*t50)*qd_0
-      + qd_1*(s_q1*t101 + (t64*t13 + t74*t25 + t40*t66 + t102*s_q1)*k6 + c_q1*(-t103 + t104 + t105 + t106) - t41*t66
-              + t58*t51 + t74*k_l1);
+  const Pack t107 = qd_1*(s_q1*t101 - t41*t66 + t58*t51 + c_q1*(t104 - t103 + (t105 + t106)) + t74*k_l1
+                          + (t64*t13 + t40*t66 + t102*s_q1 + t74*t25)*k6) - qd_2*t84
+      + (t24*t66 + t89*s_q1 + t58*t50 + (t96 + (t100 - k6*t97))*c_q1)*qd_0;
   const Pack t108 = t78*c_q1;
   const Pack t109 = -t62*k11 + t69*k17;
-  const Pack t110 = k17*(t2*t108 + t12*t64 + t72*t25) + t17*(c_q1*t109 + t58*t46) - s_q2*k11*t108
-      + (t48*t66 + t83*s_q1)*k3 - t12*k0*t81 + t82*s_q1 + t75*k2 + t72*k0*t47;
-  const Pack t111 = -qd_2*t110 - qd_1*(k6*(t25*t65 + t8*t64 + t102*c_q1) + t58*(t41 - k6*t40)
-                                       + (-t106 - t105 + t103 - t104)*s_q1 + t51*t66 + c_q1*t101 + k_l1*t65)
-      - (t50*t66 + s_q1*(-(t96 + t100) + k6*t97) - t58*t24 + c_q1*t89)*qd_0;
+  const Pack t110 = k17*(t2*t108 + t12*t64 + t72*t25) + (t82*s_q1 - t12*(k0*t81) - s_q2*k11*t108
+                                                         + (t48*t66 + t83*s_q1)*k3 + (t75*k2 + t72*(k0*t47)))
+      + t17*(c_q1*t109 + t58*t46);
+  const Pack t111 = -(qd_2*t110 + qd_1*(k6*(t25*t65 + (t8*t64 + t102*c_q1))
+                                        + (t58*(t41 - k6*t40) + ((t103 - t104 - (t106 + t105))*s_q1
+      + (t51*t66 + c_q1*t101)) + k_l1*t65)) + (t50*t66 + (c_q1*t89 - t58*t24) + s_q1*(-(t96 + t100) + k6*t97))*qd_0);
   const Pack t112 = t75*c_q1;
-  const Pack t113 = t14*t58 + t72*s_q1 + t12*t66;
-  const Pack t114 = t40*(t58*k21*c_q1 - s_q1*k21*t66) + t52*t63 + t62*t53
-      + (t92*s_q2 + t63*t35 + t62*t37 - c_q2*t95)*s_q2 - t102*k6 - c_q2*(t33*t62 + c_q2*t99 - t30*t63 + s_q2*t98);
-  const Pack t115 = -qd_2*(t56*t109 + t57*(k11*t62 - k17*t69) + t71*k3 + s_q2*(t112*k11 - t113*k11)
-                           + t2*(t113*k17 - k17*t112) + t78*k2) - qd_1*(t55*t69 + t86
-      + (k6*(t58*t13 + t8*t66 + s_q1*t65) + t74*t54)*t2 + t88) + t114*qd_0;
+  const Pack t113 = t14*t58 + t12*t66 + t72*s_q1;
+  const Pack t114 = t40*(t58*(k21*c_q1) - s_q1*k21*t66) + t52*t63 + (t62*t53 - t102*k6)
+      + (t92*s_q2 + (t63*t35 + t62*t37 - c_q2*t95))*s_q2 - c_q2*(t33*t62 - t30*t63 + c_q2*t99 + s_q2*t98);
+  const Pack t115 = t114*qd_0 - qd_2*(t56*t109 + (t71*k3 + t78*k2) + t57*(k11*t62 - k17*t69)
+                                      + s_q2*(t112*k11 - t113*k11) + t2*(t113*k17 - k17*t112))
+      - qd_1*(t55*t69 + (t86 + t88) + (k6*(t58*t13 + t8*t66 + s_q1*t65) + t74*t54)*t2);
   store(A + 0 * stride, -t2*s_q1);  // (0, 0)
   store(A + 1 * stride, -t8);  // (0, 1)
   store(A + 2 * stride, -k0*t12);  // (0, 2)
@@ -1733,17 +1735,17 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   store(A + 7 * stride, -t2);  // (2, 1)
   store(A + 8 * stride, -k0*t17);  // (2, 2)
   store(A + 9 * stride, t24*s_q1 + (-k6*t26 + t39)*c_q1);  // (3, 0)
-  store(A + 10 * stride, s_q1*t42 + t43*t13 + (t44 + t45)*c_q1);  // (3, 1)
-  store(A + 11 * stride, -(t12*k2 + (k16 + t17*t46)*s_q1 + (-t47*k0 - t25*k17)*t14 + t49*c_q1));  // (3, 2)
+  store(A + 10 * stride, s_q1*t42 + (t43*t13 + (t44 + t45)*c_q1));  // (3, 1)
+  store(A + 11 * stride, -(t12*k2 + t49*c_q1 + (-t47*k0 - t25*k17)*t14 + (k16 + t17*t46)*s_q1));  // (3, 2)
   store(A + 12 * stride, -(t50*s_q1 + t24*c_q1));  // (4, 0)
   store(A + 13 * stride, -(t51*s_q1 + t8*t43 + c_q1*t42));  // (4, 1)
-  store(A + 14 * stride, -(c_q1*(-k16 + t17*(t2*k17 - s_q2*k11)) + t49*s_q1 + t12*(k0*t47 + t25*k17)
-                           + t14*k2));  // (4, 2)
-  store(A + 15 * stride, k19 - c_q2*t52 + s_q2*t53 - t2*t2*k6);  // (5, 0)
-  store(A + 16 * stride, -(t21 + t2*t55 + t23));  // (5, 1)
-  store(A + 17 * stride, -(t11*k3 + t2*(t56*k17 - t57*k17) + s_q2*(t57*k11 - t56*k11) + t17*k2));  // (5, 2)
-  store(Adqd + 0 * stride, -qd_1*t65 + (-t2*t66 - t69*s_q1)*qd_0 + t72*t73);  // p_x
-  store(Adqd + 1 * stride, -t74*qd_1 + t75*t73 + qd_0*(-t2*t58 + c_q1*t69));  // p_y
+  store(A + 14 * stride, -(c_q1*(-k16 + t17*(t2*k17 - s_q2*k11))
+                           + (t49*s_q1 + t14*k2 + t12*(k0*t47 + t25*k17))));  // (4, 2)
+  store(A + 15 * stride, k19 - t2*k6*t2 - c_q2*t52 + s_q2*t53);  // (5, 0)
+  store(A + 16 * stride, -(t21 + t23 + t2*t55));  // (5, 1)
+  store(A + 17 * stride, -(t11*k3 + t17*k2 + t2*(t56*k17 - t57*k17) + s_q2*(t57*k11 - t56*k11)));  // (5, 2)
+  store(Adqd + 0 * stride, t72*t73 - qd_1*t65 + (-t2*t66 - t69*s_q1)*qd_0);  // p_x
+  store(Adqd + 1 * stride, t75*t73 - t74*qd_1 + qd_0*(-t2*t58 + c_q1*t69));  // p_y
   store(Adqd + 2 * stride, -qd_1*t69 + t78*t73);  // p_z
   store(Adqd + 3 * stride, t107);  // L_x
   store(Adqd + 4 * stride, t111);  // L_y
@@ -1828,48 +1830,49 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t6 = -c_q3*k7 + k8;
   const Pack t7 = -c_q3*k5 + k6*s_q3;
   const Pack t8 = -k10*s_q3;
-  const Pack t9 = -c_q2*(c_q2*(k4 - s_q3*t4 + t5) + (t6 - t7*s_q3 + k6*(c_q3*c_q3))*s_q2) + k9
-      + ((t8 + c_q3*t7 + t5)*s_q2 - c_q2*(-k6*(s_q3*s_q3) + t6 - c_q3*t4))*s_q2;
+  const Pack t9 = k9 - c_q2*(c_q2*(k4 + t5 - s_q3*t4) + (t6 + k6*(c_q3*c_q3) - t7*s_q3)*s_q2)
+      + ((t8 + t5 + c_q3*t7)*s_q2 - c_q2*(t6 - k6*(s_q3*s_q3) - c_q3*t4))*s_q2;
   const Pack t10 = 1.0/t9;
-  const Pack t11 = (-c_q2*(t0 + t1 - k2) + s_q2*(t2 + t3 + k3))*t10;
+  const Pack t11 = (-c_q2*(t0 - k2 + t1) + s_q2*(t2 + k3 + t3))*t10;
   const Pack t12 = s_q2*qd_0;
   const Pack t13 = qd_1*t12;
   const Pack t14 = (c_q2*s_q3 + s_q2*c_q3)*qd_0;
   const Pack t15 = c_q2*qd_0;
   const Pack t16 = qd_1*t15;
-  const Pack t17 = c_q3*t13 + t14*qd_2 + s_q3*t16;
+  const Pack t17 = c_q3*t13 + s_q3*t16 + t14*qd_2;
   const Pack t18 = (s_q2*s_q3 - c_q2*c_q3)*qd_0;
-  const Pack t19 = -c_q3*t16 + t13*s_q3 + qd_2*t18;
+  const Pack t19 = t13*s_q3 - c_q3*t16 + qd_2*t18;
   const Pack t20 = qd_1 + qd_2;
   const Pack t21 = -t14*k6 - k0*t20;
-  const Pack t22 = t18*k0 - t14*k1 + t20*k17;
-  const Pack t23 = -t17*k6 - k5*t19 + t21*t20 + t22*t18;
+  const Pack t22 = t18*k0 + t20*k17 - t14*k1;
+  const Pack t23 = t21*t20 - (t17*k6 + k5*t19) + t22*t18;
   const Pack t24 = -qd_1*k19 + (c_q2*k2 + s_q2*k3)*qd_0;
   const Pack t25 = (-k4*c_q2 - s_q2*k8)*qd_0 - qd_1*k2;
-  const Pack t26 = t14*k5 - k6*t18 + t20*k1;
-  const Pack t27 = -qd_1*k20*t15 + t14*t22 - k6*t19 + t26*t20;
+  const Pack t26 = t14*k5 + t20*k1 - k6*t18;
+  const Pack t27 = t14*t22 - (qd_1*k20*t15 + k6*t19) + t26*t20;
   const Pack t28 = -qd_1*k3;
   const Pack t29 = -k8*t15;
-  const Pack t30 = s_q2*(t23*c_q3 + k18*(t14*t20 + t17) + t24*t15 + qd_1*(t25 - t12*k8) - t27*s_q3)
-      - c_q2*(-c_q3*t27 + qd_1*(t28 + t29 + (s_q2*k4 - c_q2*k8)*qd_0) - t23*s_q3 + t24*t12);
+  const Pack t30 = s_q2*(t23*c_q3 + (k18*(t14*t20 + t17) + (t24*t15 + qd_1*(t25 - t12*k8))) - t27*s_q3)
+      - c_q2*(qd_1*(t28 + t29 + (s_q2*k4 - c_q2*k8)*qd_0) + t24*t12 - c_q3*t27 - t23*s_q3);
   const Pack t31 = -(select(-k11 + qd_0, k12*qd_0 + k13, select(-k11 - qd_0, k14 + k15*qd_0, qd_0*k16)) - t30) + tau_0;
   const Pack t32 = qd_0*qd_0;
   const Pack t33 = (t17*k0 + (t19*k1 + t14*t21)) + (-t26*t18
                                                     + k28*((k29*c_q2 + k_l2*(qd_1*qd_1 + t32*(s_q2*s_q2)))*c_q3
-                                                           - (k29 - c_q2*k_l2*t32)*s_q2*s_q3));
-  const Pack t34 = select(qd_1 - k21, qd_1*k22 + k23, select(-qd_1 - k21, k24 + qd_1*k25, qd_1*k26)) + s_q2*k27 + t33
+                                                           - (k29 - c_q2*(k_l2*t32))*(s_q2*s_q3)));
+  const Pack t34 = select(qd_1 - k21, qd_1*k22 + k23, select(-qd_1 - k21, k24 + qd_1*k25, qd_1*k26)) + s_q2*k27
       + ((t25 + qd_1*k2)*s_q2 + (-(t28 + t29) + t28)*c_q2)*qd_0
-      + k_l2*(t14*k28*t18*s_q3 - c_q3*k28*(t18*t18 + t20*t20));
-  const Pack t35 = t31*t11 - t34 + tau_1;
+      + k_l2*(t14*(k28*s_q3)*t18 - c_q3*k28*(t18*t18 + t20*t20)) + t33;
+  const Pack t35 = t31*t11 + (tau_1 - t34);
   const Pack t36 = t11*t9;
-  const Pack t37 = -t11*t36 + t8 + k31;
+  const Pack t37 = t8 + k31 - t11*t36;
   const Pack t38 = 1.0/t37;
   const Pack t39 = (s_q2*(t2 + t3) - (t0 + t1)*c_q2)*t10;
-  const Pack t40 = (-k7*s_q3 - t39*t36 + k17)*t38;
-  const Pack t41 = 1.0/(-t37*t40*t40 - t39*t39*t9 + k17)*(-(select(qd_2 - k32, k33 + k34*qd_2,
-      select(-qd_2 - k32, k35 + qd_2*k36, k37*qd_2)) + t33) + t31*t39 + tau_2 - t35*t40);
+  const Pack t40 = (k17 - k7*s_q3 - t39*t36)*t38;
+  const Pack t41 = 1.0/(k17 - t39*t9*t39 - t37*t40*t40)*(tau_2
+                                                         - (select(qd_2 - k32, k33 + k34*qd_2,
+      select(-qd_2 - k32, k35 + qd_2*k36, k37*qd_2)) + t33) + t31*t39 - t35*t40);
   const Pack t42 = t35*t38 - t41*t40;
-  store(qdd + 0 * stride, t11*t42 + t31*t10 + t39*t41);  // q1
+  store(qdd + 0 * stride, t11*t42 + (t31*t10 + t39*t41));  // q1
   store(qdd + 1 * stride, t42);  // q2
   store(qdd + 2 * stride, t41);  // q3
 }
@@ -1957,10 +1960,10 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t6 = -c_q3*k7 + k8;
   const Pack t7 = -c_q3*k5 + k6*s_q3;
   const Pack t8 = -k10*s_q3;
-  const Pack t9 = -c_q2*(c_q2*(k4 - s_q3*t4 + t5) + (t6 - t7*s_q3 + k6*(c_q3*c_q3))*s_q2) + k9
-      + ((t8 + c_q3*t7 + t5)*s_q2 - c_q2*(-k6*(s_q3*s_q3) + t6 - c_q3*t4))*s_q2;
+  const Pack t9 = k9 - c_q2*(c_q2*(k4 + t5 - s_q3*t4) + (t6 + k6*(c_q3*c_q3) - t7*s_q3)*s_q2)
+      + ((t8 + t5 + c_q3*t7)*s_q2 - c_q2*(t6 - k6*(s_q3*s_q3) - c_q3*t4))*s_q2;
   const Pack t10 = 1.0/t9;
-  const Pack t11 = (-c_q2*(t0 + t1 - k2) + s_q2*(t2 + t3 + k3))*t10;
+  const Pack t11 = (-c_q2*(t0 - k2 + t1) + s_q2*(t2 + k3 + t3))*t10;
   const Pack t12 = qd_1 - k11;
   const Pack t13 = -qd_1 - k11;
   const Pack t14 = c_q2*s_q3 + s_q2*c_q3;
@@ -1985,59 +1988,58 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t33 = qd_1*t18;
   const Pack t34 = t15*qd_2;
   const Pack t35 = qd_1*t16;
-  const Pack t36 = c_q3*t33 + t34 + s_q3*t35;
+  const Pack t36 = c_q3*t33 + s_q3*t35 + t34;
   const Pack t37 = -k6*t20;
   const Pack t38 = t23*k1;
-  const Pack t39 = t15*k5 + t37 + t38;
+  const Pack t39 = t15*k5 + t38 + t37;
   const Pack t40 = -t15*k6;
   const Pack t41 = -k0*t23;
   const Pack t42 = t40 + t41;
   const Pack t43 = c_q2*s_q2;
   const Pack t44 = qd_0*qd_0;
-  const Pack t45 = -k_l2*t43*t44;
+  const Pack t45 = -k_l2*t44*t43;
   const Pack t46 = k20*s_q2;
   const Pack t47 = k20*c_q2;
   const Pack t48 = s_q2*s_q2;
   const Pack t49 = t47 + k_l2*(qd_1*qd_1 + t44*t48);
   const Pack t50 = qd_2*t20;
-  const Pack t51 = t50 - c_q3*t35 + t33*s_q3;
+  const Pack t51 = t50 + (t33*s_q3 - c_q3*t35);
   const Pack t52 = t36*k0 + (-t39*t20 + (t15*t42 + ((-(t45 + t46)*s_q3 + t49*c_q3)*k17 + t51*k1)));
-  const Pack t53 = select(t12, qd_1*k12 + k13, select(t13, k14 + qd_1*k15, qd_1*k16)) + (t21*t22 - t24*c_q3)*k_l2
-      + s_q2*k19 + ((t28 + t25)*c_q2 + s_q2*(t31 + t32))*qd_0 + t52;
+  const Pack t53 = select(t12, qd_1*k12 + k13, select(t13, k14 + qd_1*k15, qd_1*k16)) + s_q2*k19
+      + ((t28 + t25)*c_q2 + s_q2*(t31 + t32))*qd_0 + (t21*t22 - t24*c_q3)*k_l2 + t52;
   const Pack t54 = -k21 + qd_0;
   const Pack t55 = -k21 - qd_0;
   const Pack t56 = k17*t23;
   const Pack t57 = t15*t56;
-  const Pack t58 = k0*t20 - t15*k1 + t23*k27;
+  const Pack t58 = k0*t20 + t23*k27 - t15*k1;
   const Pack t59 = t42*t23 + t58*t20;
-  const Pack t60 = -t36*k6 - t51*k5 + t59;
+  const Pack t60 = t59 - (t36*k6 + t51*k5);
   const Pack t61 = t15*t58;
   const Pack t62 = t39*t23 + t61;
   const Pack t63 = -qd_1*k28;
-  const Pack t64 = -k6*t51 + t62 + t16*t63;
+  const Pack t64 = t16*t63 - k6*t51 + t62;
   const Pack t65 = (c_q2*k2 + s_q2*k3)*qd_0;
   const Pack t66 = -qd_1*k29 + t65;
   const Pack t67 = t66*t16;
   const Pack t68 = qd_1*t31 + t67;
   const Pack t69 = s_q2*k4;
   const Pack t70 = qd_1*t27;
-  const Pack t71 = select(t54, k22*qd_0 + k23, select(t55, k24 + k25*qd_0, qd_0*k26))
-      - (s_q2*(k_l2*(t57 + t36*k17) - t33*k8 + c_q3*t60 - s_q3*t64 + t68)
-         - c_q2*((t69 - c_q2*k8)*qd_1*qd_0 + t70 - s_q3*t60 + t66*t18 - c_q3*t64));
-  const Pack t72 = tau_0 - t71;
-  const Pack t73 = -t53 + t72*t11 + tau_1;
+  const Pack t71 = s_q2*(k_l2*(t57 + t36*k17) + (t68 - t33*k8) + c_q3*t60 - s_q3*t64)
+      - c_q2*((t69 - c_q2*k8)*(qd_1*qd_0) + t70 + t66*t18 - s_q3*t60 - c_q3*t64);
+  const Pack t72 = tau_0 - (select(t54, k22*qd_0 + k23, select(t55, k24 + k25*qd_0, qd_0*k26)) - t71);
+  const Pack t73 = tau_1 - t53 + t72*t11;
   const Pack t74 = t11*t9;
-  const Pack t75 = -t11*t74 + t8 + k30;
+  const Pack t75 = t8 + k30 - t11*t74;
   const Pack t76 = 1.0/t75;
   const Pack t77 = (s_q2*(t2 + t3) - (t0 + t1)*c_q2)*t10;
-  const Pack t78 = (-k7*s_q3 - t77*t74 + k27)*t76;
-  const Pack t79 = 1.0/(-t75*t78*t78 - t77*t77*t9 + k27);
+  const Pack t78 = (k27 - k7*s_q3 - t77*t74)*t76;
+  const Pack t79 = 1.0/(k27 - t77*t9*t77 - t75*t78*t78);
   const Pack t80 = qd_2 - k31;
   const Pack t81 = -qd_2 - k31;
-  const Pack t82 = t79*(-t73*t78 - (select(t80, k32 + k33*qd_2, select(t81, k34 + qd_2*k35, k36*qd_2)) + t52) + tau_2
-                        + t72*t77);
+  const Pack t82 = t79*(tau_2 - (select(t80, k32 + k33*qd_2, select(t81, k34 + qd_2*k35, k36*qd_2)) + t52) + t72*t77
+                        - t73*t78);
   const Pack t83 = t73*t76 - t82*t78;
-  const Pack t84 = t11*t83 + t72*t10 + t77*t82;
+  const Pack t84 = t11*t83 + (t72*t10 + t77*t82);
   const Pack t85 = t33 - c_q2*t84;
   const Pack t86 = s_q2*t84;
   const Pack t87 = t86 + t35;
@@ -2050,7 +2052,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t94 = -k6*t88;
   const Pack t95 = t15*k0 - t88*k1;
   const Pack t96 = t94*t23 + (t61 + t95*t20);
-  const Pack t97 = -k6*t91 - t93*k5 + t96;
+  const Pack t97 = t96 - k6*t91 - t93*k5;
   const Pack t98 = t40 + t88*k5;
   const Pack t99 = (t95*t15 + t88*t58) + t23*t98;
   const Pack t100 = (t33 + t85)*k37 + t99 - k6*t93;
@@ -2059,79 +2061,80 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t103 = t82 + t83;
   const Pack t104 = -t35 - t86;
   const Pack t105 = t104*c_q3;
-  const Pack t106 = t89 + t105 + t50;
+  const Pack t106 = t89 + t50 + t105;
   const Pack t107 = t62 + k0*t103 + k17*(t104*k_l2 - qd_1*k_l2*t16) - k6*t106;
   const Pack t108 = -t104*s_q3 + t92;
   const Pack t109 = -k6*t108;
-  const Pack t110 = -t106*k5 + k1*t103 + t109 + t59;
+  const Pack t110 = k1*t103 + t59 - t106*k5 + t109;
   const Pack t111 = -c_q3*t107 - t110*s_q3;
   const Pack t112 = t18*k4 + t26;
   const Pack t113 = s_q3*t107;
   const Pack t114 = t110*c_q3;
-  const Pack t115 = s_q2*(k4*t85 + c_q3*t97 + t70 - s_q3*t100 + t16*t101 + k_l2*(k17*t91 + t102) - t83*k2 + t111
-                          + qd_1*t112 - t87*k8 + t104*k8) + c_q2*(-k8*t85 - t113 + t83*k3 + k_l2*(t57 + k17*t108) + t114
-      + t68 - (t18*t101 + t67 + k8*t33 + k8*t85 - c_q3*t100 + t87*k4 - t97*s_q3));
+  const Pack t115 = s_q2*(k4*t85 + (t70 + t16*t101 + qd_1*t112 - t83*k2) + (t104*k8 - t87*k8) - s_q3*t100
+                          + k_l2*(k17*t91 + t102) + c_q3*t97 + t111) + c_q2*
+      (t83*k3 + t68 - k8*t85 - t113 + k_l2*(t57 + k17*t108) + t114
+       - (t18*t101 + k8*t33 + t67 + k8*t85 + t87*k4 - c_q3*t100 - t97*s_q3));
   const Pack t116 = (t15*t15 + t88*t20)*t22;
   const Pack t117 = -c_q3*k38;
   const Pack t118 = t21*t117;
   const Pack t119 = (-t98*t20 - t15*t39) + (t15*t94 + t42*t88);
-  const Pack t120 = k17*(-(t47 + (k_l2*s_q2*s_q2 - c_q2*c_q2*k_l2)*t44)*s_q3 + s_q2*c_q3*(-k20 + c_q2*k39*t44))
+  const Pack t120 = k17*(-(t47 + (k_l2*s_q2*s_q2 - c_q2*k_l2*c_q2)*t44)*s_q3 + s_q2*c_q3*(-k20 + c_q2*(k39*t44)))
       + (t93*k1 + t119);
   const Pack t121 = t91*k0;
-  const Pack t122 = -(k_l2*(t116 + t118) + qd_0*((t27 + t112)*s_q2 + c_q2*(t31 + t29)) + t120 + t87*k2 + t121 + t85*k3
-                      + c_q2*k19) + t11*t115;
-  const Pack t123 = t79*(-t78*t122 - (t120 + t121) + t77*t115);
+  const Pack t122 = -(k_l2*(t116 + t118) + c_q2*k19 + qd_0*((t27 + t112)*s_q2 + c_q2*(t31 + t29)) + t87*k2 + t85*k3
+                      + t121 + t120) + t11*t115;
+  const Pack t123 = t79*(t77*t115 - (t120 + t121) - t78*t122);
   const Pack t124 = t122*t76 - t123*t78;
   const Pack t125 = t99 + t109;
   const Pack t126 = -t105 + t90;
-  const Pack t127 = -k5*t108 - k6*t126 + t96;
-  const Pack t128 = s_q2*(t111 - t125*s_q3 + c_q3*t127 + k_l2*(t102 + k17*t126))
-      - c_q2*(t113 - t114 - c_q3*t125 - t127*s_q3);
-  const Pack t129 = t108*k1 + k17*(-c_q3*(k_l2*t83 + t45 + t46) - t49*s_q3);
+  const Pack t127 = t96 - k5*t108 - k6*t126;
+  const Pack t128 = s_q2*(t111 + (k_l2*(t102 + k17*t126) - t125*s_q3 + c_q3*t127))
+      - c_q2*(t113 - c_q3*t125 - t114 - t127*s_q3);
+  const Pack t129 = t108*k1 + k17*(-c_q3*(k_l2*t83 + (t45 + t46)) - t49*s_q3);
   const Pack t130 = t126*k0 + t119;
-  const Pack t131 = -(k_l2*(t116 + t24*s_q3 - c_q3*(-t21*k17 + k17*t103) + t118) + t129 + t130) + t128*t11;
-  const Pack t132 = (-(t129 + t130) - t78*t131 + t128*t77)*t79;
+  const Pack t131 = -(k_l2*(t116 + t118 + t24*s_q3 - c_q3*(-t21*k17 + k17*t103)) + t129 + t130) + t128*t11;
+  const Pack t132 = (t128*t77 - (t129 + t130) - t78*t131)*t79;
   const Pack t133 = t131*t76 - t132*t78;
   const Pack t134 = s_q2*s_q3 - c_q2*c_q3;
   const Pack t135 = -t14*k1 + t134*k0;
   const Pack t136 = -k6*t134 + t14*k5;
   const Pack t137 = c_q2*qd_1;
   const Pack t138 = qd_1*s_q2;
-  const Pack t139 = -t137*c_q3 + t138*s_q3 + qd_2*t134;
-  const Pack t140 = t15*t135 + t136*t23 - k6*t139 + c_q2*t63 + t14*t58;
+  const Pack t139 = t138*s_q3 - t137*c_q3 + qd_2*t134;
+  const Pack t140 = t15*t135 + c_q2*t63 + (t136*t23 - k6*t139) + t14*t58;
   const Pack t141 = t66 + t65;
   const Pack t142 = -s_q2*k8;
   const Pack t143 = -k4*c_q2 + t142;
-  const Pack t144 = qd_2*t14 + t137*s_q3 + c_q3*t138;
+  const Pack t144 = qd_2*t14 + (t137*s_q3 + c_q3*t138);
   const Pack t145 = -k6*t14;
-  const Pack t146 = -t144*k6 + t134*t58 + t145*t23 + t135*t20 - t139*k5;
-  const Pack t147 = (-s_q3*t140 + c_q2*t141 + qd_1*(t143 + t142) + c_q3*t146 + (t144 + t14*t23)*k37)*s_q2
-      - c_q2*(qd_1*(t69 + c_q2*k40) - s_q3*t146 + t141*s_q2 - c_q3*t140);
+  const Pack t146 = t145*t23 - t144*k6 + (t135*t20 - t139*k5) + t134*t58;
+  const Pack t147 = (c_q2*t141 + qd_1*(t143 + t142) + (t144 + t14*t23)*k37 - s_q3*t140 + c_q3*t146)*s_q2
+      - c_q2*(qd_1*(t69 + c_q2*k40) + t141*s_q2 - s_q3*t146 - c_q3*t140);
   const Pack t148 = select(t54, k22, select(t55, k25, k26)) - t147;
   const Pack t149 = (t42*t14 + t15*t145) + (-t39*t134 - t136*t20);
-  const Pack t150 = t144*k0 + (t139*k1 + (t43*s_q3 + c_q3*t48)*k41*qd_0);
-  const Pack t151 = -t11*t148 - (t149 + c_q2*(t28 + t25 + k8*t16) + k_l2*(t117*t134*t20 + (t14*t20 + t15*t134)*t22)
-                                 + s_q2*(t31 + t143*qd_0 + t32) + t150);
-  const Pack t152 = t79*(-t151*t78 - (t149 + t150) - t77*t148);
+  const Pack t150 = t144*k0 + (t139*k1 + (t43*s_q3 + c_q3*t48)*(k41*qd_0));
+  const Pack t151 = -t11*t148 - (t149 + (c_q2*(t28 + (t25 + k8*t16)) + s_q2*(t31 + (t143*qd_0 + t32)) + t150
+                                         + k_l2*(t117*t134*t20 + (t14*t20 + t15*t134)*t22)));
+  const Pack t152 = -t79*(t151*t78 + ((t149 + t150) + t77*t148));
   const Pack t153 = t151*t76 - t152*t78;
   const Pack t154 = c_q3*t23;
   const Pack t155 = k1*t20 - t15*k0;
   const Pack t156 = c_q3*t18 + s_q3*t16;
   const Pack t157 = -k1*t20 + (t156*k0 + k10*qd_1*c_q3);
   const Pack t158 = t42 + t41;
-  const Pack t159 = k27*t20 - k5*t20 + t158 - k6*t156;
+  const Pack t159 = k27*t20 - k5*t20 - k6*t156 + t158;
   const Pack t160 = (t39 + t38) + t15*k27;
-  const Pack t161 = t37 + t160 - k28*t16;
-  const Pack t162 = s_q2*(c_q3*t159 + t30 - s_q3*t161 + t31 - k29*t16 + k37*(t15 + t156))
-      - (t27 + t25 + t26 + t18*k43 - s_q3*t159 - c_q3*t161)*c_q2;
-  const Pack t163 = -(-k42*t154 + t155 + t157 + select(t12, k12, select(t13, k15, k16))) + t11*t162;
-  const Pack t164 = t79*(-t78*t163 - (t155 + t157) + t77*t162);
+  const Pack t161 = t37 - k28*t16 + t160;
+  const Pack t162 = s_q2*(c_q3*t159 + (t30 - k29*t16 + t31 + k37*(t15 + t156)) - s_q3*t161)
+      - (t27 + t18*k43 + (t25 + t26) - s_q3*t159 - c_q3*t161)*c_q2;
+  const Pack t163 = -(select(t12, k12, select(t13, k15, k16)) - k42*t154 + t155 + t157) + t11*t162;
+  const Pack t164 = t79*(t77*t162 - (t155 + t157) - t78*t163);
   const Pack t165 = t163*t76 - t164*t78;
-  const Pack t166 = k44*t20 + t158 + t40;
+  const Pack t166 = k44*t20 + t40 + t158;
   const Pack t167 = t37 + t160;
-  const Pack t168 = -c_q2*(-s_q3*t166 - c_q3*t167) + s_q2*(-s_q3*t167 + t15*k45 + c_q3*t166);
+  const Pack t168 = -c_q2*(-s_q3*t166 - c_q3*t167) + s_q2*(t15*k45 + c_q3*t166 - s_q3*t167);
   const Pack t169 = t168*t11 + k42*t154;
-  const Pack t170 = t79*(-select(t80, k33, select(t81, k35, k36)) - t169*t78 + t168*t77);
+  const Pack t170 = t79*(t168*t77 - select(t80, k33, select(t81, k35, k36)) - t169*t78);
   const Pack t171 = t169*t76 - t170*t78;
   const Pack t172 = t79*(-t11*t78 + t77);
   const Pack t173 = t11*t76 - t78*t172;
@@ -2143,7 +2146,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(qdd + 2 * stride, t82);  // q3
   store(dqdd_dq + 0 * stride, 0.0);  // (0, 0)
   store(dqdd_dq + 1 * stride, t10*t115 + t77*t123 + t11*t124);  // (0, 1)
-  store(dqdd_dq + 2 * stride, t128*t10 + t11*t133 + t77*t132);  // (0, 2)
+  store(dqdd_dq + 2 * stride, t128*t10 + t77*t132 + t11*t133);  // (0, 2)
   store(dqdd_dq + 3 * stride, 0.0);  // (1, 0)
   store(dqdd_dq + 4 * stride, t124);  // (1, 1)
   store(dqdd_dq + 5 * stride, t133);  // (1, 2)
@@ -2151,8 +2154,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dqdd_dq + 7 * stride, t123);  // (2, 1)
   store(dqdd_dq + 8 * stride, t132);  // (2, 2)
   store(dqdd_dqd + 0 * stride, t77*t152 - t148*t10 + t11*t153);  // (0, 0)
-  store(dqdd_dqd + 1 * stride, t165*t11 + t10*t162 + t77*t164);  // (0, 1)
-  store(dqdd_dqd + 2 * stride, t170*t77 + t11*t171 + t168*t10);  // (0, 2)
+  store(dqdd_dqd + 1 * stride, t165*t11 + (t10*t162 + t77*t164));  // (0, 1)
+  store(dqdd_dqd + 2 * stride, t170*t77 + t168*t10 + t11*t171);  // (0, 2)
   store(dqdd_dqd + 3 * stride, t153);  // (1, 0)
   store(dqdd_dqd + 4 * stride, t165);  // (1, 1)
   store(dqdd_dqd + 5 * stride, t171);  // (1, 2)
@@ -2266,12 +2269,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t41 = t16*k2;
   const Pack t42 = t40*t16 - t41*t19;
   const Pack t43 = -qd_1*k_l2*t0 + k_l2*t7;
-  const Pack t44 = t18*t40 + t25*k2 + t43;
+  const Pack t44 = t18*t40 + t43 + t25*k2;
   const Pack t45 = -t23;
   const Pack t46 = -k_l3*t16;
   const Pack t47 = -k_l3*t17 + t46*t19;
   const Pack t48 = -t18*k_l3;
-  const Pack t49 = -t43 + t19*t48 - k_l3*t25;
+  const Pack t49 = t19*t48 - t43 - k_l3*t25;
   const Pack t50 = -k4 + qd_0;
   const Pack t51 = -k4 - qd_0;
   const Pack t52 = k5*s_q2;
@@ -2282,7 +2285,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t57 = t32*k2 - t18*t41;
   const Pack t58 = qd_0*qd_0;
   const Pack t59 = t53 + k_l2*(qd_1*qd_1 + t58*(s_q2*s_q2));
-  const Pack t60 = k_l2*qdd_1 - c_q2*k_l2*s_q2*t58 + t52;
+  const Pack t60 = k_l2*qdd_1 + t52 - c_q2*(k_l2*t58)*s_q2;
   const Pack t61 = t59*c_q3 - s_q3*t60;
   const Pack t62 = -t46*t16;
   const Pack t63 = (-t59*s_q3 - c_q3*t60) + t18*t48;
@@ -2325,7 +2328,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 32 * stride, t3 + t5);  // (1, 2)
   store(Y + 33 * stride, t7 + t1);  // (1, 3)
   store(Y + 34 * stride, qdd_1);  // (1, 4)
-  store(Y + 35 * stride, t52 - t13*t0 + k0*qdd_1);  // (1, 5)
+  store(Y + 35 * stride, t52 + k0*qdd_1 - t13*t0);  // (1, 5)
   store(Y + 36 * stride, t53 + (c_q2*t14 - s_q2*t15)*qd_0);  // (1, 6)
   store(Y + 37 * stride, t31);  // (1, 7)
   store(Y + 38 * stride, t54);  // (1, 8)
@@ -2333,7 +2336,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 40 * stride, t56);  // (1, 10)
   store(Y + 41 * stride, t32);  // (1, 11)
   store(Y + 42 * stride, t57 + t61 - k_l2*(c_q3*(t38 + t29) + t34));  // (1, 12)
-  store(Y + 43 * stride, -k_l2*(s_q3*(t37 + t28) + t36) + t62 + t63);  // (1, 13)
+  store(Y + 43 * stride, t62 - k_l2*(s_q3*(t37 + t28) + t36) + t63);  // (1, 13)
   store(Y + 44 * stride, 0.0);  // (1, 14)
   store(Y + 45 * stride, 0.0);  // (1, 15)
   store(Y + 46 * stride, 0.0);  // (1, 16)
@@ -2434,7 +2437,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t4 = s_q2*s_q2;
   const Pack t5 = c_q2*t3 + t4*2.0;
   const Pack t6 = qd_1*qd_r_1;
-  const Pack t7 = c_q2*s_q2*k1;
+  const Pack t7 = c_q2*k1*s_q2;
   const Pack t8 = t0*0.5;
   const Pack t9 = k_l2*s_q2;
   const Pack t10 = c_q2*k_l2;
@@ -2460,7 +2463,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t30 = s_q2*(s_q2*t28 - c_q2*t29) + c_q2*(-c_q2*t28 - s_q2*t29);
   const Pack t31 = c_q2*t22;
   const Pack t32 = t31 + t21;
-  const Pack t33 = t23*t1 + s_q2*(-t21 - t31 - t32);
+  const Pack t33 = t23*t1 - s_q2*(t21 + t31 + t32);
   const Pack t34 = qd_2*0.5;
   const Pack t35 = s_q2*s_q3 - c_q2*c_q3;
   const Pack t36 = t35*2.0;
@@ -2484,25 +2487,25 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t54 = t44*s_q3;
   const Pack t55 = -t54 + t48;
   const Pack t56 = s_q2*t53 + c_q2*t55;
-  const Pack t57 = (-s_q2*t45 + c_q2*t49 + t56)*c_q2 + s_q2*(c_q2*t53 - t50 - s_q2*t55);
+  const Pack t57 = (c_q2*t49 - s_q2*t45 + t56)*c_q2 + s_q2*(c_q2*t53 - s_q2*t55 - t50);
   const Pack t58 = -k_l2*s_q3;
-  const Pack t59 = -t45 + t58 + t52;
+  const Pack t59 = t58 - t45 + t52;
   const Pack t60 = -c_q3*k4;
-  const Pack t61 = c_q2*(s_q2*t59 - c_q2*(t47 + t54)) + s_q2*(c_q2*t59 + s_q2*(t47 + t54 + t60));
+  const Pack t61 = c_q2*(s_q2*t59 - c_q2*(t47 + t54)) + s_q2*(c_q2*t59 + s_q2*(t47 + t60 + t54));
   const Pack t62 = -c_q3*k_l3;
   const Pack t63 = -t62*s_q3;
   const Pack t64 = -k_l3*s_q3;
   const Pack t65 = -c_q3*t64;
-  const Pack t66 = t63 + t65 + t60;
+  const Pack t66 = t63 + t60 + t65;
   const Pack t67 = c_q3*t62;
   const Pack t68 = t64*s_q3;
-  const Pack t69 = t67 - t68 + t58;
+  const Pack t69 = t67 + t58 - t68;
   const Pack t70 = c_q2*t69;
   const Pack t71 = t66*s_q2 + t70;
   const Pack t72 = t63 + t65;
   const Pack t73 = s_q2*t69;
   const Pack t74 = -c_q2*t72 + t73;
-  const Pack t75 = c_q3*(-k_l2 + k6*s_q3) - t62*2.0*s_q3;
+  const Pack t75 = c_q3*(-k_l2 + k6*s_q3) - t62*(2.0*s_q3);
   const Pack t76 = t68 - t67;
   const Pack t77 = c_q2*(s_q2*t75 + t76*t3) + s_q2*(c_q2*t75 + (t76*2.0 + k4*s_q3)*s_q2);
   const Pack t78 = c_q2*(t70 + s_q2*t72 + t71) + s_q2*(t66*c_q2 - t73 - t74);
@@ -2520,18 +2523,18 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t90 = -qd_1 - k10;
   const Pack t91 = qd_2 - k11;
   const Pack t92 = -qd_2 - k11;
-  store(Y + 0 * stride, c_q2*c_q2*qdd_r_0 - t0*t2*0.5);  // (0, 0)
-  store(Y + 1 * stride, s_q2*qdd_r_0*t3 + t0*t5*0.5);  // (0, 1)
+  store(Y + 0 * stride, c_q2*qdd_r_0*c_q2 - t0*0.5*t2);  // (0, 0)
+  store(Y + 1 * stride, s_q2*qdd_r_0*t3 + t0*0.5*t5);  // (0, 1)
   store(Y + 2 * stride, -t6*s_q2 + c_q2*qdd_r_1);  // (0, 2)
   store(Y + 3 * stride, -s_q2*qdd_r_1 - c_q2*t6);  // (0, 3)
   store(Y + 4 * stride, 0.0);  // (0, 4)
-  store(Y + 5 * stride, t4*k0*qdd_r_0 + t7*t8);  // (0, 5)
+  store(Y + 5 * stride, t4*(k0*qdd_r_0) + t7*t8);  // (0, 5)
   store(Y + 6 * stride, (c_q2*t9 + s_q2*t10)*qdd_r_0 + t8*t11);  // (0, 6)
   store(Y + 7 * stride, (s_q2*t15 + t18*c_q2)*qdd_r_0 + t19*(qd_r_2*t25 + qd_r_1*t26)
         + t27*(qd_2*t25 + qd_1*t26));  // (0, 7)
-  store(Y + 8 * stride, t27*(qd_2*t30 + qd_1*t33) + (t33*qd_r_1 + qd_r_2*t30)*t19
-        + (c_q2*t32 + t24)*qdd_r_0);  // (0, 8)
-  store(Y + 9 * stride, (t34*t36 + qd_1*t35)*qd_r_1 + qd_r_2*(t37*t36 + qd_2*t35) + t40*t41);  // (0, 9)
+  store(Y + 8 * stride, t27*(qd_2*t30 + qd_1*t33) + (c_q2*t32 + t24)*qdd_r_0
+        + (t33*qd_r_1 + qd_r_2*t30)*t19);  // (0, 8)
+  store(Y + 9 * stride, (t34*t36 + qd_1*t35)*qd_r_1 + t40*t41 + qd_r_2*(t37*t36 + qd_2*t35));  // (0, 9)
   store(Y + 10 * stride, qd_r_1*(qd_1*t42 + t43*t34) + t35*t41 + qd_r_2*(qd_2*t42 + t37*t43));  // (0, 10)
   store(Y + 11 * stride, 0.0);  // (0, 11)
   store(Y + 12 * stride, qdd_r_0*(c_q2*t50 + s_q2*t56) + t27*(qd_1*t57 + qd_2*t61)
@@ -2559,17 +2562,17 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 32 * stride, c_q2*qdd_r_0);  // (1, 2)
   store(Y + 33 * stride, -s_q2*qdd_r_0);  // (1, 3)
   store(Y + 34 * stride, qdd_r_1);  // (1, 4)
-  store(Y + 35 * stride, t83*t7 + k8*s_q2 + qdd_r_1*k0);  // (1, 5)
+  store(Y + 35 * stride, t83*t7 + (k8*s_q2 + qdd_r_1*k0));  // (1, 5)
   store(Y + 36 * stride, k8*c_q2 + t83*t11);  // (1, 6)
   store(Y + 37 * stride, -t26*t82);  // (1, 7)
   store(Y + 38 * stride, -t33*t82);  // (1, 8)
   store(Y + 39 * stride, t84);  // (1, 9)
   store(Y + 40 * stride, t85);  // (1, 10)
   store(Y + 41 * stride, t41);  // (1, 11)
-  store(Y + 42 * stride, t86 + qdd_r_2*t87 + qdd_r_1*(t51 + k3) + qd_r_2*(t37*t60 + c_q3*qd_2*k9) + t83*t57
-        + qd_r_1*t34*t60);  // (1, 12)
-  store(Y + 43 * stride, -qdd_r_2*t48 + qdd_r_1*t60 - (t81*t78 + qd_2*qd_r_1*t51)*0.5
-        + qd_r_2*(-qd_1*0.5*t51 - qd_2*s_q3*k9) + t88);  // (1, 13)
+  store(Y + 42 * stride, t86 + qd_r_1*t34*t60 + (qdd_r_2*t87 + qdd_r_1*(t51 + k3)) + qd_r_2*(t37*t60 + c_q3*(qd_2*k9))
+        + t83*t57);  // (1, 12)
+  store(Y + 43 * stride, qdd_r_1*t60 - qdd_r_2*t48 + t88 + qd_r_2*(-qd_1*0.5*t51 - qd_2*k9*s_q3)
+        - (t81*t78 + qd_2*qd_r_1*t51)*0.5);  // (1, 13)
   store(Y + 44 * stride, 0.0);  // (1, 14)
   store(Y + 45 * stride, 0.0);  // (1, 15)
   store(Y + 46 * stride, 0.0);  // (1, 16)
@@ -2598,8 +2601,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 69 * stride, t84);  // (2, 9)
   store(Y + 70 * stride, t85);  // (2, 10)
   store(Y + 71 * stride, t41);  // (2, 11)
-  store(Y + 72 * stride, qdd_r_1*t87 + t86 + qdd_r_2*k3 - 0.5*(t6*t60 + t81*t61));  // (2, 12)
-  store(Y + 73 * stride, t6*t51*0.5 - qdd_r_1*t48 + t88 + t83*t77);  // (2, 13)
+  store(Y + 72 * stride, qdd_r_1*t87 + qdd_r_2*k3 + t86 - 0.5*(t6*t60 + t81*t61));  // (2, 12)
+  store(Y + 73 * stride, t6*0.5*t51 - qdd_r_1*t48 + t88 + t83*t77);  // (2, 13)
   store(Y + 74 * stride, 0.0);  // (2, 14)
   store(Y + 75 * stride, 0.0);  // (2, 15)
   store(Y + 76 * stride, 0.0);  // (2, 16)

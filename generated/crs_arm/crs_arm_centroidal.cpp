@@ -23,7 +23,7 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t3 = t1*t2;
   const double t4 = s_q1*k2;
   const double t5 = t1*t4;
-  const double t6 = s_q2*c_q3*k0;
+  const double t6 = s_q2*k0*c_q3;
   const double t7 = -c_q2*t0;
   const double t8 = t6 + t7;
   const double t9 = (c_q2*s_q3 + s_q2*c_q3)*k4;
@@ -94,9 +94,9 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t17 = t15 - t16;
   const double t18 = -k2*c_q3;
   const double t19 = -s_q3*k3;
-  const double t20 = t18 + t19 - k4;
+  const double t20 = t18 - k4 + t19;
   const double t21 = -c_q2*t20;
-  const double t22 = -k2*s_q3 + c_q3*k3 + k5;
+  const double t22 = k5 - k2*s_q3 + c_q3*k3;
   const double t23 = s_q2*t22;
   const double t24 = t21 + t23;
   const double t25 = t4 + k7 + t6;
@@ -107,13 +107,13 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t30 = t28 + k9 - s_q3*t29;
   const double t31 = -c_q3*k11 + k12;
   const double t32 = -c_q3*k10 + k8*s_q3;
-  const double t33 = t31 - t32*s_q3 + k8*(c_q3*c_q3);
+  const double t33 = t31 + k8*(c_q3*c_q3) - t32*s_q3;
   const double t34 = s_q2*t30 - t33*c_q2;
-  const double t35 = -k8*(s_q3*s_q3) + t31 - c_q3*t29;
+  const double t35 = t31 - k8*(s_q3*s_q3) - c_q3*t29;
   const double t36 = -k13*s_q3;
   const double t37 = t36 + t28 + c_q3*t32;
   const double t38 = -s_q2*t35 - c_q2*t37;
-  const double t39 = -c_q2*t34 + s_q2*t38 - t2*k_l1;
+  const double t39 = s_q2*t38 - (c_q2*t34 + t2*k_l1);
   const double t40 = t2*t2;
   const double t41 = t36 + k15;
   const double t42 = t40*k6 - t41;
@@ -129,7 +129,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t52 = t33*s_q2 + c_q2*t30;
   const double t53 = s_q2*t37 - c_q2*t35;
   const double t54 = -c_q1*k6;
-  const double t55 = t13*t54 + t8*s_q1*k6;
+  const double t55 = t13*t54 + t8*(s_q1*k6);
   const double t56 = t12*s_q1;
   const double t57 = t14*c_q1;
   const double t58 = s_q1*qd[0];
@@ -138,28 +138,28 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t61 = t3*qd[2];
   const double t62 = c_q2*qd[1];
   const double t63 = qd[1]*s_q2;
-  const double t64 = t59*t60 + t61*c_q2 + t0*t62 + t1*t63;
+  const double t64 = t59*t60 + t0*t62 + t61*c_q2 + t1*t63;
   const double t65 = t58*(t5 + t59*c_q3) + c_q1*t64;
   const double t66 = c_q1*qd[0];
   const double t67 = c_q2*t60;
   const double t68 = c_q3*t63;
-  const double t69 = t62*t1 - k0*(t67 + t68) - t61*s_q2;
+  const double t69 = t62*t1 - t61*s_q2 - k0*(t67 + t68);
   const double t70 = c_q3*qd[2];
-  const double t71 = t62*c_q3 - t63*s_q3 + c_q2*t70 - s_q2*t60;
+  const double t71 = t62*c_q3 - t63*s_q3 + (c_q2*t70 - s_q2*t60);
   const double t72 = t71*c_q1 + t58*(-t9 - t10);
   const double t73 = -qd[2]*k0;
   const double t74 = t66*t7 + t64*s_q1;
   const double t75 = t11*t66 + t71*s_q1;
   const double t76 = s_q2*t70;
   const double t77 = t62*s_q3;
-  const double t78 = -t76 - t77 - t67 - t68;
+  const double t78 = -(t76 + t77 + (t67 + t68));
   const double t79 = t78*s_q1 + t17*t66;
   const double t80 = t17*s_q1;
   const double t81 = qd[1]*k_l2*s_q2;
   const double t82 = qd[0]*k16;
-  const double t83 = t76 + t77 + t67 + t68;
-  const double t84 = -k17*(t79*t2 + t14*t64 + t75*t25 + t80*t69) + t14*k0*t81 + t79*s_q2*k11 + k11*t62*t80 + c_q1*t82
-      + t72*k2 - t75*t47*k0 + (t58*t17 + t83*c_q1)*k3;
+  const double t83 = t76 + t77 + (t67 + t68);
+  const double t84 = t14*(k0*t81) + c_q1*t82 + k11*t62*t80 + t79*(s_q2*k11) + (t58*t17 + t83*c_q1)*k3
+      + (t72*k2 - t75*(t47*k0)) - k17*(t79*t2 + (t14*t64 + t80*t69) + t75*t25);
   const double t85 = (t18 + t19)*qd[2];
   const double t86 = s_q2*t85 + t62*t22;
   const double t87 = qd[2]*(s_q3*k2 - c_q3*k3);
@@ -167,38 +167,39 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t89 = t86 + t88;
   const double t90 = qd[2]*(t27 + k10*s_q3);
   const double t91 = t27*t70 - k8*s_q3*t60;
-  const double t92 = c_q3*(t90 - qd[2]*k13) - t32*t60 + t91;
+  const double t92 = c_q3*(t90 - qd[2]*k13) + (t91 - t32*t60);
   const double t93 = k11*qd[2]*s_q3;
   const double t94 = qd[2]*t32;
-  const double t95 = -k20*t70*s_q3 + t93 + t60*t29 - t94*c_q3;
-  const double t96 = t62*t38 + (s_q2*(-c_q2*t92 - s_q2*t95 + t37*t63 - t62*t35) - t69*k_l1);
+  const double t95 = t93 - k20*s_q3*t70 + t60*t29 - t94*c_q3;
+  const double t96 = t62*t38 + (s_q2*(t37*t63 - t62*t35 - s_q2*t95 - c_q2*t92) - t69*k_l1);
   const double t97 = t2*t64 + t25*t69;
-  const double t98 = -k20*c_q3*t60 + t93 - s_q3*t90 - t32*t70;
-  const double t99 = -t94*s_q3 - t70*t29 + t91;
-  const double t100 = t34*t63 - c_q2*(-c_q2*t98 + t33*t63 + t62*t30 + s_q2*t99);
-  const double t101 = k13*c_q3*qd[2];
-  const double t102 = t2*t69*2.0;
+  const double t98 = t93 - k20*c_q3*t60 - t32*t70 - s_q3*t90;
+  const double t99 = t91 - t70*t29 - t94*s_q3;
+  const double t100 = t34*t63 - c_q2*(t33*t63 + t62*t30 - c_q2*t98 + s_q2*t99);
+  const double t101 = k13*qd[2]*c_q3;
+  const double t102 = t2*2.0*t69;
   const double t103 = t63*t22;
   const double t104 = s_q2*t87;
   const double t105 = t62*t20;
   const double t106 = c_q2*t85;
-  const double t107 = -qd[2]*t84 + (t24*t66 + t89*s_q1 + (t96 - k6*t97 + t100)*c_q1 + t58*t50)*qd[0]
-      + qd[1]*(s_q1*t101 + (t64*t13 + t74*t25 + t40*t66 + t102*s_q1)*k6 + c_q1*(-t103 + t104 + t105 + t106) - t41*t66
-               + t58*t51 + t74*k_l1);
+  const double t107 = qd[1]*(s_q1*t101 - t41*t66 + t58*t51 + c_q1*(t104 - t103 + (t105 + t106)) + t74*k_l1
+                             + (t64*t13 + t40*t66 + t102*s_q1 + t74*t25)*k6) - qd[2]*t84
+      + (t24*t66 + t89*s_q1 + t58*t50 + (t96 + (t100 - k6*t97))*c_q1)*qd[0];
   const double t108 = t78*c_q1;
   const double t109 = -t62*k11 + t69*k17;
-  const double t110 = k17*(t2*t108 + t12*t64 + t72*t25) + t17*(c_q1*t109 + t58*t46) - s_q2*k11*t108
-      + (t48*t66 + t83*s_q1)*k3 - t12*k0*t81 + t82*s_q1 + t75*k2 + t72*k0*t47;
-  const double t111 = -qd[2]*t110 - qd[1]*(k6*(t25*t65 + t8*t64 + t102*c_q1) + t58*(t41 - k6*t40)
-                                           + (-t106 - t105 + t103 - t104)*s_q1 + t51*t66 + c_q1*t101 + k_l1*t65)
-      - (t50*t66 + s_q1*(-(t96 + t100) + k6*t97) - t58*t24 + c_q1*t89)*qd[0];
+  const double t110 = k17*(t2*t108 + t12*t64 + t72*t25) + (t82*s_q1 - t12*(k0*t81) - s_q2*k11*t108
+                                                           + (t48*t66 + t83*s_q1)*k3 + (t75*k2 + t72*(k0*t47)))
+      + t17*(c_q1*t109 + t58*t46);
+  const double t111 = -qd[1]*(k6*(t25*t65 + (t8*t64 + t102*c_q1))
+                              + (t58*(t41 - k6*t40) + ((t103 - t104 - (t106 + t105))*s_q1 + (t51*t66 + c_q1*t101))
+                                 + k_l1*t65));
   const double t112 = t75*c_q1;
-  const double t113 = t14*t58 + t72*s_q1 + t12*t66;
-  const double t114 = t40*(t58*k21*c_q1 - s_q1*k21*t66) + t52*t63 + t62*t53
-      + (t92*s_q2 + t63*t35 + t62*t37 - c_q2*t95)*s_q2 - t102*k6 - c_q2*(t33*t62 + c_q2*t99 - t30*t63 + s_q2*t98);
-  const double t115 = -qd[2]*(t56*t109 + t57*(k11*t62 - k17*t69) + t71*k3 + s_q2*(t112*k11 - t113*k11)
-                              + t2*(t113*k17 - k17*t112) + t78*k2) - qd[1]*
-      (t55*t69 + t86 + (k6*(t58*t13 + t8*t66 + s_q1*t65) + t74*t54)*t2 + t88) + t114*qd[0];
+  const double t113 = t14*t58 + t12*t66 + t72*s_q1;
+  const double t114 = t40*(t58*(k21*c_q1) - s_q1*k21*t66) + t52*t63 + (t62*t53 - t102*k6)
+      + (t92*s_q2 + (t63*t35 + t62*t37 - c_q2*t95))*s_q2 - c_q2*(t33*t62 - t30*t63 + c_q2*t99 + s_q2*t98);
+  const double t115 = t114*qd[0] - qd[2]*(t56*t109 + (t71*k3 + t78*k2) + t57*(k11*t62 - k17*t69)
+                                          + s_q2*(t112*k11 - t113*k11) + t2*(t113*k17 - k17*t112))
+      - qd[1]*(t55*t69 + (t86 + t88) + (k6*(t58*t13 + t8*t66 + s_q1*t65) + t74*t54)*t2);
   A[0] = -t2*s_q1;  // (0, 0)
   A[1] = -t8;  // (0, 1)
   A[2] = -k0*t12;  // (0, 2)
@@ -209,19 +210,19 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   A[7] = -t2;  // (2, 1)
   A[8] = -k0*t17;  // (2, 2)
   A[9] = t24*s_q1 + (-k6*t26 + t39)*c_q1;  // (3, 0)
-  A[10] = s_q1*t42 + t43*t13 + (t44 + t45)*c_q1;  // (3, 1)
-  A[11] = -(t12*k2 + (k16 + t17*t46)*s_q1 + (-t47*k0 - t25*k17)*t14 + t49*c_q1);  // (3, 2)
+  A[10] = s_q1*t42 + (t43*t13 + (t44 + t45)*c_q1);  // (3, 1)
+  A[11] = -(t12*k2 + t49*c_q1 + (-t47*k0 - t25*k17)*t14 + (k16 + t17*t46)*s_q1);  // (3, 2)
   A[12] = -(t50*s_q1 + t24*c_q1);  // (4, 0)
   A[13] = -(t51*s_q1 + t8*t43 + c_q1*t42);  // (4, 1)
-  A[14] = -(c_q1*(-k16 + t17*(t2*k17 - s_q2*k11)) + t49*s_q1 + t12*(k0*t47 + t25*k17) + t14*k2);  // (4, 2)
-  A[15] = k19 - c_q2*t52 + s_q2*t53 - t2*t2*k6;  // (5, 0)
-  A[16] = -(t21 + t2*t55 + t23);  // (5, 1)
-  A[17] = -(t11*k3 + t2*(t56*k17 - t57*k17) + s_q2*(t57*k11 - t56*k11) + t17*k2);  // (5, 2)
-  Adqd[0] = -qd[1]*t65 + (-t2*t66 - t69*s_q1)*qd[0] + t72*t73;  // p_x
-  Adqd[1] = -t74*qd[1] + t75*t73 + qd[0]*(-t2*t58 + c_q1*t69);  // p_y
+  A[14] = -(c_q1*(-k16 + t17*(t2*k17 - s_q2*k11)) + (t49*s_q1 + t14*k2 + t12*(k0*t47 + t25*k17)));  // (4, 2)
+  A[15] = k19 - t2*k6*t2 - c_q2*t52 + s_q2*t53;  // (5, 0)
+  A[16] = -(t21 + t23 + t2*t55);  // (5, 1)
+  A[17] = -(t11*k3 + t17*k2 + t2*(t56*k17 - t57*k17) + s_q2*(t57*k11 - t56*k11));  // (5, 2)
+  Adqd[0] = t72*t73 - qd[1]*t65 + (-t2*t66 - t69*s_q1)*qd[0];  // p_x
+  Adqd[1] = t75*t73 - t74*qd[1] + qd[0]*(-t2*t58 + c_q1*t69);  // p_y
   Adqd[2] = -qd[1]*t69 + t78*t73;  // p_z
   Adqd[3] = t107;  // L_x
-  Adqd[4] = t111;  // L_y
+  Adqd[4] = t111 - qd[2]*t110 - (t50*t66 + (c_q1*t89 - t58*t24) + s_q1*(-(t96 + t100) + k6*t97))*qd[0];  // L_y
   Adqd[5] = t115;  // L_z
 }
 

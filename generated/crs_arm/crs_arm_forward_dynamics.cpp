@@ -61,49 +61,50 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t6 = -c_q3*k7 + k8;
   const double t7 = -c_q3*k5 + k6*s_q3;
   const double t8 = -k10*s_q3;
-  const double t9 = -c_q2*(c_q2*(k4 - s_q3*t4 + t5) + (t6 - t7*s_q3 + k6*(c_q3*c_q3))*s_q2) + k9
-      + ((t8 + c_q3*t7 + t5)*s_q2 - c_q2*(-k6*(s_q3*s_q3) + t6 - c_q3*t4))*s_q2;
+  const double t9 = k9 - c_q2*(c_q2*(k4 + t5 - s_q3*t4) + (t6 + k6*(c_q3*c_q3) - t7*s_q3)*s_q2)
+      + ((t8 + t5 + c_q3*t7)*s_q2 - c_q2*(t6 - k6*(s_q3*s_q3) - c_q3*t4))*s_q2;
   const double t10 = 1.0/t9;
-  const double t11 = (-c_q2*(t0 + t1 - k2) + s_q2*(t2 + t3 + k3))*t10;
+  const double t11 = (-c_q2*(t0 - k2 + t1) + s_q2*(t2 + k3 + t3))*t10;
   const double t12 = s_q2*qd[0];
   const double t13 = qd[1]*t12;
   const double t14 = (c_q2*s_q3 + s_q2*c_q3)*qd[0];
   const double t15 = c_q2*qd[0];
   const double t16 = qd[1]*t15;
-  const double t17 = c_q3*t13 + t14*qd[2] + s_q3*t16;
+  const double t17 = c_q3*t13 + s_q3*t16 + t14*qd[2];
   const double t18 = (s_q2*s_q3 - c_q2*c_q3)*qd[0];
-  const double t19 = -c_q3*t16 + t13*s_q3 + qd[2]*t18;
+  const double t19 = t13*s_q3 - c_q3*t16 + qd[2]*t18;
   const double t20 = qd[1] + qd[2];
   const double t21 = -t14*k6 - k0*t20;
-  const double t22 = t18*k0 - t14*k1 + t20*k17;
-  const double t23 = -t17*k6 - k5*t19 + t21*t20 + t22*t18;
+  const double t22 = t18*k0 + t20*k17 - t14*k1;
+  const double t23 = t21*t20 - (t17*k6 + k5*t19) + t22*t18;
   const double t24 = -qd[1]*k19 + (c_q2*k2 + s_q2*k3)*qd[0];
   const double t25 = (-k4*c_q2 - s_q2*k8)*qd[0] - qd[1]*k2;
-  const double t26 = t14*k5 - k6*t18 + t20*k1;
-  const double t27 = -qd[1]*k20*t15 + t14*t22 - k6*t19 + t26*t20;
+  const double t26 = t14*k5 + t20*k1 - k6*t18;
+  const double t27 = t14*t22 - (qd[1]*k20*t15 + k6*t19) + t26*t20;
   const double t28 = -qd[1]*k3;
   const double t29 = -k8*t15;
-  const double t30 = s_q2*(t23*c_q3 + k18*(t14*t20 + t17) + t24*t15 + qd[1]*(t25 - t12*k8) - t27*s_q3)
-      - c_q2*(-c_q3*t27 + qd[1]*(t28 + t29 + (s_q2*k4 - c_q2*k8)*qd[0]) - t23*s_q3 + t24*t12);
+  const double t30 = s_q2*(t23*c_q3 + (k18*(t14*t20 + t17) + (t24*t15 + qd[1]*(t25 - t12*k8))) - t27*s_q3)
+      - c_q2*(qd[1]*(t28 + t29 + (s_q2*k4 - c_q2*k8)*qd[0]) + t24*t12 - c_q3*t27 - t23*s_q3);
   const double t31 = -((-k11 + qd[0] > 0.0 ? k12*qd[0] + k13 : (-k11 - qd[0] > 0.0 ? k14 + k15*qd[0] : qd[0]*k16))
                        - t30) + tau[0];
   const double t32 = qd[0]*qd[0];
   const double t33 = (t17*k0 + (t19*k1 + t14*t21)) + (-t26*t18
                                                       + k28*((k29*c_q2 + k_l2*(qd[1]*qd[1] + t32*(s_q2*s_q2)))*c_q3
-      - (k29 - c_q2*k_l2*t32)*s_q2*s_q3));
+      - (k29 - c_q2*(k_l2*t32))*(s_q2*s_q3)));
   const double t34 = (qd[1] - k21 > 0.0 ? qd[1]*k22 + k23 : (-qd[1] - k21 > 0.0 ? k24 + qd[1]*k25 : qd[1]*k26))
-      + s_q2*k27 + t33 + ((t25 + qd[1]*k2)*s_q2 + (-(t28 + t29) + t28)*c_q2)*qd[0]
-      + k_l2*(t14*k28*t18*s_q3 - c_q3*k28*(t18*t18 + t20*t20));
-  const double t35 = t31*t11 - t34 + tau[1];
+      + s_q2*k27 + ((t25 + qd[1]*k2)*s_q2 + (-(t28 + t29) + t28)*c_q2)*qd[0]
+      + k_l2*(t14*(k28*s_q3)*t18 - c_q3*k28*(t18*t18 + t20*t20)) + t33;
+  const double t35 = t31*t11 + (tau[1] - t34);
   const double t36 = t11*t9;
-  const double t37 = -t11*t36 + t8 + k31;
+  const double t37 = t8 + k31 - t11*t36;
   const double t38 = 1.0/t37;
   const double t39 = (s_q2*(t2 + t3) - (t0 + t1)*c_q2)*t10;
-  const double t40 = (-k7*s_q3 - t39*t36 + k17)*t38;
-  const double t41 = 1.0/(-t37*t40*t40 - t39*t39*t9 + k17)*(-((qd[2] - k32 > 0.0 ? k33 + k34*qd[2]
-      : (-qd[2] - k32 > 0.0 ? k35 + qd[2]*k36 : k37*qd[2])) + t33) + t31*t39 + tau[2] - t35*t40);
+  const double t40 = (k17 - k7*s_q3 - t39*t36)*t38;
+  const double t41 = 1.0/(k17 - t39*t9*t39 - t37*t40*t40)*(tau[2]
+                                                           - ((qd[2] - k32 > 0.0 ? k33 + k34*qd[2]
+      : (-qd[2] - k32 > 0.0 ? k35 + qd[2]*k36 : k37*qd[2])) + t33) + t31*t39 - t35*t40);
   const double t42 = t35*t38 - t41*t40;
-  qdd[0] = t11*t42 + t31*t10 + t39*t41;  // q1
+  qdd[0] = t11*t42 + (t31*t10 + t39*t41);  // q1
   qdd[1] = t42;  // q2
   qdd[2] = t41;  // q3
 }
@@ -172,10 +173,10 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t6 = -c_q3*k7 + k8;
   const double t7 = -c_q3*k5 + k6*s_q3;
   const double t8 = -k10*s_q3;
-  const double t9 = -c_q2*(c_q2*(k4 - s_q3*t4 + t5) + (t6 - t7*s_q3 + k6*(c_q3*c_q3))*s_q2) + k9
-      + ((t8 + c_q3*t7 + t5)*s_q2 - c_q2*(-k6*(s_q3*s_q3) + t6 - c_q3*t4))*s_q2;
+  const double t9 = k9 - c_q2*(c_q2*(k4 + t5 - s_q3*t4) + (t6 + k6*(c_q3*c_q3) - t7*s_q3)*s_q2)
+      + ((t8 + t5 + c_q3*t7)*s_q2 - c_q2*(t6 - k6*(s_q3*s_q3) - c_q3*t4))*s_q2;
   const double t10 = 1.0/t9;
-  const double t11 = (-c_q2*(t0 + t1 - k2) + s_q2*(t2 + t3 + k3))*t10;
+  const double t11 = (-c_q2*(t0 - k2 + t1) + s_q2*(t2 + k3 + t3))*t10;
   const double t12 = qd[1] - k11;
   const double t13 = -qd[1] - k11;
   const double t14 = c_q2*s_q3 + s_q2*c_q3;
@@ -200,58 +201,58 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t33 = qd[1]*t18;
   const double t34 = t15*qd[2];
   const double t35 = qd[1]*t16;
-  const double t36 = c_q3*t33 + t34 + s_q3*t35;
+  const double t36 = c_q3*t33 + s_q3*t35 + t34;
   const double t37 = -k6*t20;
   const double t38 = t23*k1;
-  const double t39 = t15*k5 + t37 + t38;
+  const double t39 = t15*k5 + t38 + t37;
   const double t40 = -t15*k6;
   const double t41 = -k0*t23;
   const double t42 = t40 + t41;
   const double t43 = c_q2*s_q2;
   const double t44 = qd[0]*qd[0];
-  const double t45 = -k_l2*t43*t44;
+  const double t45 = -k_l2*t44*t43;
   const double t46 = k20*s_q2;
   const double t47 = k20*c_q2;
   const double t48 = s_q2*s_q2;
   const double t49 = t47 + k_l2*(qd[1]*qd[1] + t44*t48);
   const double t50 = qd[2]*t20;
-  const double t51 = t50 - c_q3*t35 + t33*s_q3;
+  const double t51 = t50 + (t33*s_q3 - c_q3*t35);
   const double t52 = t36*k0 + (-t39*t20 + (t15*t42 + ((-(t45 + t46)*s_q3 + t49*c_q3)*k17 + t51*k1)));
-  const double t53 = (t12 > 0.0 ? qd[1]*k12 + k13 : (t13 > 0.0 ? k14 + qd[1]*k15 : qd[1]*k16))
-      + (t21*t22 - t24*c_q3)*k_l2 + s_q2*k19 + ((t28 + t25)*c_q2 + s_q2*(t31 + t32))*qd[0] + t52;
+  const double t53 = (t12 > 0.0 ? qd[1]*k12 + k13 : (t13 > 0.0 ? k14 + qd[1]*k15 : qd[1]*k16)) + s_q2*k19
+      + ((t28 + t25)*c_q2 + s_q2*(t31 + t32))*qd[0] + (t21*t22 - t24*c_q3)*k_l2 + t52;
   const double t54 = -k21 + qd[0];
   const double t55 = -k21 - qd[0];
   const double t56 = k17*t23;
   const double t57 = t15*t56;
-  const double t58 = k0*t20 - t15*k1 + t23*k27;
+  const double t58 = k0*t20 + t23*k27 - t15*k1;
   const double t59 = t42*t23 + t58*t20;
-  const double t60 = -t36*k6 - t51*k5 + t59;
+  const double t60 = t59 - (t36*k6 + t51*k5);
   const double t61 = t15*t58;
   const double t62 = t39*t23 + t61;
   const double t63 = -qd[1]*k28;
-  const double t64 = -k6*t51 + t62 + t16*t63;
+  const double t64 = t16*t63 - k6*t51 + t62;
   const double t65 = (c_q2*k2 + s_q2*k3)*qd[0];
   const double t66 = -qd[1]*k29 + t65;
   const double t67 = t66*t16;
   const double t68 = qd[1]*t31 + t67;
   const double t69 = s_q2*k4;
   const double t70 = qd[1]*t27;
-  const double t71 = -(s_q2*(k_l2*(t57 + t36*k17) - t33*k8 + c_q3*t60 - s_q3*t64 + t68)
-                       - c_q2*((t69 - c_q2*k8)*qd[1]*qd[0] + t70 - s_q3*t60 + t66*t18 - c_q3*t64));
-  const double t72 = tau[0] - ((t54 > 0.0 ? k22*qd[0] + k23 : (t55 > 0.0 ? k24 + k25*qd[0] : qd[0]*k26)) + t71);
-  const double t73 = -t53 + t72*t11 + tau[1];
+  const double t71 = s_q2*(k_l2*(t57 + t36*k17) + (t68 - t33*k8) + c_q3*t60 - s_q3*t64)
+      - c_q2*((t69 - c_q2*k8)*(qd[1]*qd[0]) + t70 + t66*t18 - s_q3*t60 - c_q3*t64);
+  const double t72 = tau[0] - ((t54 > 0.0 ? k22*qd[0] + k23 : (t55 > 0.0 ? k24 + k25*qd[0] : qd[0]*k26)) - t71);
+  const double t73 = tau[1] - t53 + t72*t11;
   const double t74 = t11*t9;
-  const double t75 = -t11*t74 + t8 + k30;
+  const double t75 = t8 + k30 - t11*t74;
   const double t76 = 1.0/t75;
   const double t77 = (s_q2*(t2 + t3) - (t0 + t1)*c_q2)*t10;
-  const double t78 = (-k7*s_q3 - t77*t74 + k27)*t76;
-  const double t79 = 1.0/(-t75*t78*t78 - t77*t77*t9 + k27);
+  const double t78 = (k27 - k7*s_q3 - t77*t74)*t76;
+  const double t79 = 1.0/(k27 - t77*t9*t77 - t75*t78*t78);
   const double t80 = qd[2] - k31;
   const double t81 = -qd[2] - k31;
-  const double t82 = t79*(-t73*t78 - ((t80 > 0.0 ? k32 + k33*qd[2] : (t81 > 0.0 ? k34 + qd[2]*k35 : k36*qd[2])) + t52)
-                          + tau[2] + t72*t77);
+  const double t82 = t79*(tau[2] - ((t80 > 0.0 ? k32 + k33*qd[2] : (t81 > 0.0 ? k34 + qd[2]*k35 : k36*qd[2])) + t52)
+                          + t72*t77 - t73*t78);
   const double t83 = t73*t76 - t82*t78;
-  const double t84 = t11*t83 + t72*t10 + t77*t82;
+  const double t84 = t11*t83 + (t72*t10 + t77*t82);
   const double t85 = t33 - c_q2*t84;
   const double t86 = s_q2*t84;
   const double t87 = t86 + t35;
@@ -264,7 +265,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t94 = -k6*t88;
   const double t95 = t15*k0 - t88*k1;
   const double t96 = t94*t23 + (t61 + t95*t20);
-  const double t97 = -k6*t91 - t93*k5 + t96;
+  const double t97 = t96 - k6*t91 - t93*k5;
   const double t98 = t40 + t88*k5;
   const double t99 = (t95*t15 + t88*t58) + t23*t98;
   const double t100 = (t33 + t85)*k37 + t99 - k6*t93;
@@ -273,79 +274,80 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t103 = t82 + t83;
   const double t104 = -t35 - t86;
   const double t105 = t104*c_q3;
-  const double t106 = t89 + t105 + t50;
+  const double t106 = t89 + t50 + t105;
   const double t107 = t62 + k0*t103 + k17*(t104*k_l2 - qd[1]*k_l2*t16) - k6*t106;
   const double t108 = -t104*s_q3 + t92;
   const double t109 = -k6*t108;
-  const double t110 = -t106*k5 + k1*t103 + t109 + t59;
+  const double t110 = k1*t103 + t59 - t106*k5 + t109;
   const double t111 = -c_q3*t107 - t110*s_q3;
   const double t112 = t18*k4 + t26;
   const double t113 = s_q3*t107;
   const double t114 = t110*c_q3;
-  const double t115 = s_q2*(k4*t85 + c_q3*t97 + t70 - s_q3*t100 + t16*t101 + k_l2*(k17*t91 + t102) - t83*k2 + t111
-                            + qd[1]*t112 - t87*k8 + t104*k8) + c_q2*(-k8*t85 - t113 + t83*k3 + k_l2*(t57 + k17*t108)
-      + t114 + t68 - (t18*t101 + t67 + k8*t33 + k8*t85 - c_q3*t100 + t87*k4 - t97*s_q3));
+  const double t115 = s_q2*(k4*t85 + (t70 + t16*t101 + qd[1]*t112 - t83*k2) + (t104*k8 - t87*k8) - s_q3*t100
+                            + k_l2*(k17*t91 + t102) + c_q3*t97 + t111) + c_q2*
+      (t83*k3 + t68 - k8*t85 - t113 + k_l2*(t57 + k17*t108) + t114
+       - (t18*t101 + k8*t33 + t67 + k8*t85 + t87*k4 - c_q3*t100 - t97*s_q3));
   const double t116 = (t15*t15 + t88*t20)*t22;
   const double t117 = -c_q3*k38;
   const double t118 = t21*t117;
   const double t119 = (-t98*t20 - t15*t39) + (t15*t94 + t42*t88);
-  const double t120 = k17*(-(t47 + (k_l2*s_q2*s_q2 - c_q2*c_q2*k_l2)*t44)*s_q3 + s_q2*c_q3*(-k20 + c_q2*k39*t44))
+  const double t120 = k17*(-(t47 + (k_l2*s_q2*s_q2 - c_q2*k_l2*c_q2)*t44)*s_q3 + s_q2*c_q3*(-k20 + c_q2*(k39*t44)))
       + (t93*k1 + t119);
   const double t121 = t91*k0;
-  const double t122 = -(k_l2*(t116 + t118) + qd[0]*((t27 + t112)*s_q2 + c_q2*(t31 + t29)) + t120 + t87*k2 + t121
-                        + t85*k3 + c_q2*k19) + t11*t115;
-  const double t123 = t79*(-t78*t122 - (t120 + t121) + t77*t115);
+  const double t122 = -(k_l2*(t116 + t118) + c_q2*k19 + qd[0]*((t27 + t112)*s_q2 + c_q2*(t31 + t29)) + t87*k2 + t85*k3
+                        + t121 + t120) + t11*t115;
+  const double t123 = t79*(t77*t115 - (t120 + t121) - t78*t122);
   const double t124 = t122*t76 - t123*t78;
   const double t125 = t99 + t109;
   const double t126 = -t105 + t90;
-  const double t127 = -k5*t108 - k6*t126 + t96;
-  const double t128 = s_q2*(t111 - t125*s_q3 + c_q3*t127 + k_l2*(t102 + k17*t126))
-      - c_q2*(t113 - t114 - c_q3*t125 - t127*s_q3);
-  const double t129 = t108*k1 + k17*(-c_q3*(k_l2*t83 + t45 + t46) - t49*s_q3);
+  const double t127 = t96 - k5*t108 - k6*t126;
+  const double t128 = s_q2*(t111 + (k_l2*(t102 + k17*t126) - t125*s_q3 + c_q3*t127))
+      - c_q2*(t113 - c_q3*t125 - t114 - t127*s_q3);
+  const double t129 = t108*k1 + k17*(-c_q3*(k_l2*t83 + (t45 + t46)) - t49*s_q3);
   const double t130 = t126*k0 + t119;
-  const double t131 = -(k_l2*(t116 + t24*s_q3 - c_q3*(-t21*k17 + k17*t103) + t118) + t129 + t130) + t128*t11;
-  const double t132 = (-(t129 + t130) - t78*t131 + t128*t77)*t79;
+  const double t131 = -(k_l2*(t116 + t118 + t24*s_q3 - c_q3*(-t21*k17 + k17*t103)) + t129 + t130) + t128*t11;
+  const double t132 = (t128*t77 - (t129 + t130) - t78*t131)*t79;
   const double t133 = t131*t76 - t132*t78;
   const double t134 = s_q2*s_q3 - c_q2*c_q3;
   const double t135 = -t14*k1 + t134*k0;
   const double t136 = -k6*t134 + t14*k5;
   const double t137 = c_q2*qd[1];
   const double t138 = qd[1]*s_q2;
-  const double t139 = -t137*c_q3 + t138*s_q3 + qd[2]*t134;
-  const double t140 = t15*t135 + t136*t23 - k6*t139 + c_q2*t63 + t14*t58;
+  const double t139 = t138*s_q3 - t137*c_q3 + qd[2]*t134;
+  const double t140 = t15*t135 + c_q2*t63 + (t136*t23 - k6*t139) + t14*t58;
   const double t141 = t66 + t65;
   const double t142 = -s_q2*k8;
   const double t143 = -k4*c_q2 + t142;
-  const double t144 = qd[2]*t14 + t137*s_q3 + c_q3*t138;
+  const double t144 = qd[2]*t14 + (t137*s_q3 + c_q3*t138);
   const double t145 = -k6*t14;
-  const double t146 = -t144*k6 + t134*t58 + t145*t23 + t135*t20 - t139*k5;
-  const double t147 = (-s_q3*t140 + c_q2*t141 + qd[1]*(t143 + t142) + c_q3*t146 + (t144 + t14*t23)*k37)*s_q2
-      - c_q2*(qd[1]*(t69 + c_q2*k40) - s_q3*t146 + t141*s_q2 - c_q3*t140);
+  const double t146 = t145*t23 - t144*k6 + (t135*t20 - t139*k5) + t134*t58;
+  const double t147 = (c_q2*t141 + qd[1]*(t143 + t142) + (t144 + t14*t23)*k37 - s_q3*t140 + c_q3*t146)*s_q2
+      - c_q2*(qd[1]*(t69 + c_q2*k40) + t141*s_q2 - s_q3*t146 - c_q3*t140);
   const double t148 = (t54 > 0.0 ? k22 : (t55 > 0.0 ? k25 : k26)) - t147;
   const double t149 = (t42*t14 + t15*t145) + (-t39*t134 - t136*t20);
-  const double t150 = t144*k0 + (t139*k1 + (t43*s_q3 + c_q3*t48)*k41*qd[0]);
-  const double t151 = -t11*t148 - (t149 + c_q2*(t28 + t25 + k8*t16) + k_l2*(t117*t134*t20 + (t14*t20 + t15*t134)*t22)
-                                   + s_q2*(t31 + t143*qd[0] + t32) + t150);
-  const double t152 = t79*(-t151*t78 - (t149 + t150) - t77*t148);
+  const double t150 = t144*k0 + (t139*k1 + (t43*s_q3 + c_q3*t48)*(k41*qd[0]));
+  const double t151 = -t11*t148 - (t149 + (c_q2*(t28 + (t25 + k8*t16)) + s_q2*(t31 + (t143*qd[0] + t32)) + t150
+                                           + k_l2*(t117*t134*t20 + (t14*t20 + t15*t134)*t22)));
+  const double t152 = -t79*(t151*t78 + ((t149 + t150) + t77*t148));
   const double t153 = t151*t76 - t152*t78;
   const double t154 = c_q3*t23;
   const double t155 = k1*t20 - t15*k0;
   const double t156 = c_q3*t18 + s_q3*t16;
   const double t157 = -k1*t20 + (t156*k0 + k10*qd[1]*c_q3);
   const double t158 = t42 + t41;
-  const double t159 = k27*t20 - k5*t20 + t158 - k6*t156;
+  const double t159 = k27*t20 - k5*t20 - k6*t156 + t158;
   const double t160 = (t39 + t38) + t15*k27;
-  const double t161 = t37 + t160 - k28*t16;
-  const double t162 = s_q2*(c_q3*t159 + t30 - s_q3*t161 + t31 - k29*t16 + k37*(t15 + t156))
-      - (t27 + t25 + t26 + t18*k43 - s_q3*t159 - c_q3*t161)*c_q2;
-  const double t163 = -(-k42*t154 + t155 + t157 + (t12 > 0.0 ? k12 : (t13 > 0.0 ? k15 : k16))) + t11*t162;
-  const double t164 = t79*(-t78*t163 - (t155 + t157) + t77*t162);
+  const double t161 = t37 - k28*t16 + t160;
+  const double t162 = s_q2*(c_q3*t159 + (t30 - k29*t16 + t31 + k37*(t15 + t156)) - s_q3*t161)
+      - (t27 + t18*k43 + (t25 + t26) - s_q3*t159 - c_q3*t161)*c_q2;
+  const double t163 = -((t12 > 0.0 ? k12 : (t13 > 0.0 ? k15 : k16)) - k42*t154 + t155 + t157) + t11*t162;
+  const double t164 = t79*(t77*t162 - (t155 + t157) - t78*t163);
   const double t165 = t163*t76 - t164*t78;
-  const double t166 = k44*t20 + t158 + t40;
+  const double t166 = k44*t20 + t40 + t158;
   const double t167 = t37 + t160;
-  const double t168 = -c_q2*(-s_q3*t166 - c_q3*t167) + s_q2*(-s_q3*t167 + t15*k45 + c_q3*t166);
+  const double t168 = -c_q2*(-s_q3*t166 - c_q3*t167) + s_q2*(t15*k45 + c_q3*t166 - s_q3*t167);
   const double t169 = t168*t11 + k42*t154;
-  const double t170 = t79*(-(t80 > 0.0 ? k33 : (t81 > 0.0 ? k35 : k36)) - t169*t78 + t168*t77);
+  const double t170 = t79*(t168*t77 - (t80 > 0.0 ? k33 : (t81 > 0.0 ? k35 : k36)) - t169*t78);
   const double t171 = t169*t76 - t170*t78;
   const double t172 = t79*(-t11*t78 + t77);
   const double t173 = t11*t76 - t78*t172;
@@ -357,7 +359,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   qdd[2] = t82;  // q3
   dqdd_dq[0] = 0.0;  // (0, 0)
   dqdd_dq[1] = t10*t115 + t77*t123 + t11*t124;  // (0, 1)
-  dqdd_dq[2] = t128*t10 + t11*t133 + t77*t132;  // (0, 2)
+  dqdd_dq[2] = t128*t10 + t77*t132 + t11*t133;  // (0, 2)
   dqdd_dq[3] = 0.0;  // (1, 0)
   dqdd_dq[4] = t124;  // (1, 1)
   dqdd_dq[5] = t133;  // (1, 2)
@@ -365,8 +367,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   dqdd_dq[7] = t123;  // (2, 1)
   dqdd_dq[8] = t132;  // (2, 2)
   dqdd_dqd[0] = t77*t152 - t148*t10 + t11*t153;  // (0, 0)
-  dqdd_dqd[1] = t165*t11 + t10*t162 + t77*t164;  // (0, 1)
-  dqdd_dqd[2] = t170*t77 + t11*t171 + t168*t10;  // (0, 2)
+  dqdd_dqd[1] = t165*t11 + (t10*t162 + t77*t164);  // (0, 1)
+  dqdd_dqd[2] = t170*t77 + t168*t10 + t11*t171;  // (0, 2)
   dqdd_dqd[3] = t153;  // (1, 0)
   dqdd_dqd[4] = t165;  // (1, 1)
   dqdd_dqd[5] = t171;  // (1, 2)

@@ -159,7 +159,7 @@ void transforms(const double* q, double* T, std::size_t stride) noexcept {
   const Pack t14 = -(-k_l2*s_q2*s_q1 + t11*k_l3);
   const Pack t15 = -t8;
   const Pack t16 = -(t4 - t3);
-  const Pack t17 = -(-c_q2*k_l2 + t8*k_l3 - k_l1);
+  const Pack t17 = -(t8*k_l3 - (c_q2*k_l2 + k_l1));
   store(T + 0 * stride, c_q1);  // column (0, 0)
   store(T + 1 * stride, 0.0);  // column (0, 1)
   store(T + 2 * stride, t0);  // column (0, 2)
@@ -303,13 +303,13 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t1 = -c_q3*k0 - k1*s_q3;
   const Pack t2 = k0*s_q3 - c_q3*k1;
   const Pack t3 = -k5*s_q3;
-  const Pack t4 = c_q2*(-c_q2*(t0 - t1*s_q3 + k2) + s_q2*(-c_q3*c_q3*k0 - k3 + s_q3*t2 + c_q3*k4))
-      + (-c_q2*(c_q3*(-t1 - k4) - s_q3*s_q3*k0 + k3) + (t0 + t3 + c_q3*t2)*s_q2)*s_q2 + k6;
+  const Pack t4 = c_q2*(-c_q2*(t0 + k2 - t1*s_q3) + s_q2*(c_q3*k4 - k3 - c_q3*c_q3*k0 + s_q3*t2)) + k6
+      + (-c_q2*(c_q3*(-t1 - k4) + (k3 - s_q3*s_q3*k0)) + (t0 + t3 + c_q3*t2)*s_q2)*s_q2;
   const Pack t5 = c_q3*k8;
   const Pack t6 = -k9*s_q3;
   const Pack t7 = -s_q3*k8;
   const Pack t8 = -k9*c_q3;
-  const Pack t9 = -(s_q2*(k7 + t5 + t6) - c_q2*(-k10 + t7 + t8));
+  const Pack t9 = -(s_q2*(k7 + t5 + t6) - c_q2*(t7 - k10 + t8));
   const Pack t10 = -(-c_q2*(t7 + t8) + s_q2*(t5 + t6));
   const Pack t11 = k12 - s_q3*k4;
   const Pack t12 = (c_q2*s_q3 + s_q2*c_q3)*qd_0;
@@ -323,30 +323,29 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t20 = t19*t13;
   const Pack t21 = k9*t13 + t12*k0;
   const Pack t22 = k12*t13 - t12*k8 + k9*t19;
-  const Pack t23 = -t14*k0 - t20*k1 - t21*t13 + t19*t22;
-  const Pack t24 = -t19*k0 + t12*k1 + k8*t13;
-  const Pack t25 = t24*t13 + t12*t22 - t20*k0 - k5*qd_1*t16;
+  const Pack t23 = t19*t22 - (t14*k0 + t20*k1 + t21*t13);
+  const Pack t24 = k8*t13 - t19*k0 + t12*k1;
+  const Pack t25 = t24*t13 - (t20*k0 + k5*qd_1*t16) + t12*t22;
   const Pack t26 = s_q2*qd_0;
   const Pack t27 = (-s_q2*k3 - c_q2*k2)*qd_0 - qd_1*k10;
   const Pack t28 = -k3*t16;
   const Pack t29 = -qd_1*k7;
-  const Pack t30 = s_q2*(t14*k13 + t15*t16 + c_q3*t23 - t25*s_q3 + qd_1*(-k3*t26 + t27))
-      - c_q2*(-c_q3*t25 + t15*t26 - s_q3*t23 + qd_1*(t28 + t29 + (s_q2*k2 - c_q2*k3)*qd_0));
+  const Pack t30 = s_q2*(t14*k13 + t15*t16 + qd_1*(-k3*t26 + t27) + c_q3*t23 - t25*s_q3)
+      - c_q2*(t15*t26 + qd_1*(t28 + t29 + (s_q2*k2 - c_q2*k3)*qd_0) - s_q3*t23 - c_q3*t25);
   const Pack t31 = ((t14*k9 - t24*t19) + t20*k8) - t12*t21;
   const Pack t32 = qd_0*qd_0;
-  const Pack t33 = (k_l2*c_q3*(qd_1*qd_1 + t32*(s_q2*s_q2)) + c_q2*k_l2*t17*t32)*k16;
+  const Pack t33 = (k_l2*c_q3*(qd_1*qd_1 + t32*(s_q2*s_q2)) + c_q2*(k_l2*t32)*t17)*k16;
   const Pack t34 = (k18*t18 - t17*k18)*k16;
   const Pack t35 = base_acc_0*s_q1 - base_acc_1*c_q1;
   const Pack t36 = -m_ext_1 + f_ext_2*k_l3;
-  const Pack t37 = -s_q2*t35*(-k16*s_q3 + k19) - t18*t35*k16
-      + select(-k20 + qd_0, k21*qd_0 + k22, select(-k20 - qd_0, k23 + k24*qd_0, qd_0*k25))
-      - (-c_q2*(-s_q3*m_ext_0 + c_q3*t36) - (-s_q3*t36 + f_ext_2*k_l2 - c_q3*m_ext_0)*s_q2);
+  const Pack t37 = select(-k20 + qd_0, k21*qd_0 + k22, select(-k20 - qd_0, k23 + k24*qd_0, qd_0*k25)) - t18*k16*t35
+      - s_q2*t35*(-k16*s_q3 + k19) - (-c_q2*(-s_q3*m_ext_0 + c_q3*t36) - (f_ext_2*k_l2 - s_q3*t36 - c_q3*m_ext_0)*s_q2);
   const Pack t38 = m_ext_2 + f_ext_1*k_l3;
   const Pack t39 = base_acc_1*s_q1 + c_q1*base_acc_0;
   const Pack t40 = base_acc_2*s_q2 - c_q2*t39;
   const Pack t41 = -s_q3*t40 + c_q3*(base_acc_2*c_q2 + s_q2*t39);
-  const Pack t42 = select(qd_1 - k27, qd_1*k28 + k29, select(-qd_1 - k27, k30 + qd_1*k31, qd_1*k32))
-      + (-s_q3*f_ext_1 + c_q3*f_ext_0)*k_l2 + t38 - (k19*t40 + t41*k16);
+  const Pack t42 = select(qd_1 - k27, qd_1*k28 + k29, select(-qd_1 - k27, k30 + qd_1*k31, qd_1*k32)) + t38
+      + (-s_q3*f_ext_1 + c_q3*f_ext_0)*k_l2 - (k19*t40 + t41*k16);
   store(M + 0 * stride, t4);  // (0, 0)
   store(M + 1 * stride, t9);  // (0, 1)
   store(M + 2 * stride, t10);  // (0, 2)
@@ -357,16 +356,16 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   store(M + 7 * stride, t11);  // (2, 1)
   store(M + 8 * stride, k12);  // (2, 2)
   store(V + 0 * stride, -t30);  // q1
-  store(V + 1 * stride, t31 - k_l2*(c_q3*k16*(t19*t19 + t13*t13) - t12*k16*t19*s_q3) + t33
-        + ((t27 + k10*qd_1)*s_q2 + c_q2*(-(t28 + t29) + t29))*qd_0);  // q2
+  store(V + 1 * stride, t31 + (t33 - k_l2*(c_q3*k16*(t19*t19 + t13*t13) - t12*(k16*s_q3)*t19)
+                               + ((t27 + k10*qd_1)*s_q2 + c_q2*(-(t28 + t29) + t29))*qd_0));  // q2
   store(V + 2 * stride, t31 + t33);  // q3
   store(G + 0 * stride, 0.0);  // q1
   store(G + 1 * stride, s_q2*k17 + t34);  // q2
   store(G + 2 * stride, t34);  // q3
   store(F + 0 * stride, t37);  // q1
   store(F + 1 * stride, t42);  // q2
-  store(F + 2 * stride, select(qd_2 - k33, k34 + k35*qd_2, select(-qd_2 - k33, k36 + qd_2*k37, k38*qd_2)) - t41*k16
-        + t38);  // q3
+  store(F + 2 * stride, select(qd_2 - k33, k34 + k35*qd_2, select(-qd_2 - k33, k36 + qd_2*k37, k38*qd_2)) + t38
+        - t41*k16);  // q3
 }
 }  // namespace block
 
@@ -438,13 +437,13 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t1 = -c_q3*k0 - k1*s_q3;
   const Pack t2 = k0*s_q3 - c_q3*k1;
   const Pack t3 = -k5*s_q3;
-  const Pack t4 = c_q2*(-c_q2*(t0 - t1*s_q3 + k2) + s_q2*(-c_q3*c_q3*k0 - k3 + s_q3*t2 + c_q3*k4))
-      + (-c_q2*(c_q3*(-t1 - k4) - s_q3*s_q3*k0 + k3) + (t0 + t3 + c_q3*t2)*s_q2)*s_q2 + k6;
+  const Pack t4 = c_q2*(-c_q2*(t0 + k2 - t1*s_q3) + s_q2*(c_q3*k4 - k3 - c_q3*c_q3*k0 + s_q3*t2)) + k6
+      + (-c_q2*(c_q3*(-t1 - k4) + (k3 - s_q3*s_q3*k0)) + (t0 + t3 + c_q3*t2)*s_q2)*s_q2;
   const Pack t5 = c_q3*k8;
   const Pack t6 = -k9*s_q3;
   const Pack t7 = -s_q3*k8;
   const Pack t8 = -k9*c_q3;
-  const Pack t9 = -(s_q2*(k7 + t5 + t6) - c_q2*(-k10 + t7 + t8));
+  const Pack t9 = -(s_q2*(k7 + t5 + t6) - c_q2*(t7 - k10 + t8));
   const Pack t10 = -(-c_q2*(t7 + t8) + s_q2*(t5 + t6));
   const Pack t11 = k12 - s_q3*k4;
   store(M + 0 * stride, t4);  // (0, 0)
@@ -526,20 +525,20 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t1 = t0*s_q3;
   const Pack t2 = -c_q3*k0 - k1*s_q3;
   const Pack t3 = t2*s_q3;
-  const Pack t4 = t1 - t3 + k2;
+  const Pack t4 = t1 + k2 - t3;
   const Pack t5 = -c_q3*t2;
-  const Pack t6 = -c_q3*k3 - s_q3*s_q3*k0 + k4 + t5;
+  const Pack t6 = k4 - c_q3*k3 - s_q3*s_q3*k0 + t5;
   const Pack t7 = k0*s_q3 - c_q3*k1;
   const Pack t8 = c_q3*t7;
   const Pack t9 = t1 - k5*s_q3 + t8;
   const Pack t10 = s_q3*t7;
-  const Pack t11 = -c_q3*c_q3*k0 - k4 + t10 + c_q3*k3;
-  const Pack t12 = c_q2*(s_q2*t4 - c_q2*t6 + s_q2*t9 + c_q2*t11) + s_q2*(-(-c_q2*t4 + s_q2*t11) + s_q2*t6 + c_q2*t9);
+  const Pack t11 = c_q3*k3 - k4 - c_q3*c_q3*k0 + t10;
+  const Pack t12 = c_q2*(s_q2*t4 - c_q2*t6 + (s_q2*t9 + c_q2*t11)) + s_q2*(s_q2*t6 + c_q2*t9 - (-c_q2*t4 + s_q2*t11));
   const Pack t13 = t0 + s_q3*k1;
-  const Pack t14 = (-s_q3*s_q3*k0 + c_q3*t0) - t10;
+  const Pack t14 = (-s_q3*k0*s_q3 + c_q3*t0) - t10;
   const Pack t15 = -k5*c_q3;
   const Pack t16 = c_q2*(s_q2*(s_q3*(c_q3*k6 - k3 + t13) + t8) - c_q2*(t14 + t5))
-      + (s_q2*(t14 + c_q3*t13 + t15) - c_q2*(-t8 + t3 + (k3 - c_q3*k6)*s_q3))*s_q2;
+      + (s_q2*(t14 + (c_q3*t13 + t15)) - c_q2*(t3 - t8 + (k3 - c_q3*k6)*s_q3))*s_q2;
   const Pack t17 = -s_q3*k7;
   const Pack t18 = -k8*c_q3;
   const Pack t19 = s_q2*(t17 + t18);
@@ -550,19 +549,19 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t24 = t19 - c_q2*(k8*s_q3 - c_q3*k7);
   const Pack t25 = -t24;
   const Pack t26 = t23 + t25;
-  const Pack t27 = s_q2*(-k9 + t17 + t18);
+  const Pack t27 = s_q2*(t17 - k9 + t18);
   const Pack t28 = c_q2*(k10 + t20 + t21);
   const Pack t29 = t27 + t28;
   const Pack t30 = -0.5*qd_0;
-  const Pack t31 = t27 - t29 + t28;
-  const Pack t32 = t19 + t25 + t22;
+  const Pack t31 = t27 + t28 - t29;
+  const Pack t32 = t19 + t22 + t25;
   const Pack t33 = (t23 + t24)*0.5;
   store(C + 0 * stride, 0.5*(qd_1*t12 + qd_2*t16));  // (0, 0)
   store(C + 1 * stride, 0.5*(t26*qd_2 + t12*qd_0) - t29*qd_1);  // (0, 1)
   store(C + 2 * stride, -qd_2*t24 + (t16*qd_0 + qd_1*t26)*0.5);  // (0, 2)
   store(C + 3 * stride, t30*t12 + (qd_1*t31 + qd_2*t32)*0.5);  // (1, 0)
   store(C + 4 * stride, (qd_2*t15 + t31*qd_0)*0.5);  // (1, 1)
-  store(C + 5 * stride, (t32*qd_0 + qd_1*t15)*0.5 + c_q3*qd_2*k11);  // (1, 2)
+  store(C + 5 * stride, (t32*qd_0 + qd_1*t15)*0.5 + c_q3*(qd_2*k11));  // (1, 2)
   store(C + 6 * stride, t16*t30 + qd_1*t33);  // (2, 0)
   store(C + 7 * stride, qd_1*k12*c_q3 + t33*qd_0);  // (2, 1)
   store(C + 8 * stride, 0.0);  // (2, 2)
@@ -641,21 +640,21 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t9 = k9*t7 + t8*k10;
   const Pack t10 = t8*qd_2 + c_q3*t1 - t3*s_q3;
   const Pack t11 = k11*t7 - t8*k8 + k9*t4;
-  const Pack t12 = -k7*t5 + k8*t6 - t9*t7 - t10*k10 + t4*t11;
+  const Pack t12 = k8*t6 - t9*t7 - k7*t5 + (t4*t11 - t10*k10);
   const Pack t13 = -k12*t2 - qd_1*k13;
   const Pack t14 = -qd_1*k15 + (k14*c_q2 + s_q2*k13)*qd_0;
-  const Pack t15 = -t4*k10 + t8*k7 + k8*t7;
-  const Pack t16 = t15*t7 - t5*k10 + t8*t11 + k9*t6 + k16*(-qd_1*k_l2*t2 + k_l2*t3);
+  const Pack t15 = k8*t7 - t4*k10 + t8*k7;
+  const Pack t16 = t15*t7 - t5*k10 + (t8*t11 + (k9*t6 + k16*(-qd_1*k_l2*t2 + k_l2*t3)));
   const Pack t17 = (-s_q2*k12 - c_q2*k18)*qd_0 - qd_1*k14;
-  const Pack t18 = k6*qdd_0 - c_q2*(-t12*s_q3 + qd_1*t13 - k14*qdd_1 + t14*t0 - t16*c_q3 + t3*k12 + t1*k18)
-      + s_q2*(qd_1*t17 + t14*t2 + k13*qdd_1 - k12*t1 + t12*c_q3 - t16*s_q3 + (t8*t7 + t10)*k19);
+  const Pack t18 = k6*qdd_0 - c_q2*(qd_1*t13 - k14*qdd_1 + t14*t0 + (t3*k12 + t1*k18) - t12*s_q3 - t16*c_q3)
+      + s_q2*(qd_1*t17 + t14*t2 + (k13*qdd_1 - k12*t1) + (t8*t7 + t10)*k19 + t12*c_q3 - t16*s_q3);
   const Pack t19 = qd_0*qd_0;
-  const Pack t20 = (k16*(-(k_l2*qdd_1 + (k26 - c_q2*k_l2*t19)*s_q2)*s_q3
+  const Pack t20 = (k16*(-(k_l2*qdd_1 + (k26 - c_q2*(k_l2*t19))*s_q2)*s_q3
                          + (k26*c_q2 + k_l2*(qd_1*qd_1 + t19*(s_q2*s_q2)))*c_q3) + k11*t6) + ((k8*t5 - t8*t9) - t15*t4);
   const Pack t21 = t20 + k9*t10;
-  const Pack t22 = select(qd_1 - k20, qd_1*k21 + k22, select(-qd_1 - k20, k23 + qd_1*k24, qd_1*k25))
-      - k_l2*(c_q3*k16*(t4*t4 + t7*t7) + (t6*k16 - t8*k16*t4)*s_q3) + t21 - t2*t13 + k13*t3 + qdd_1*k15 + k14*t1
-      + (k27 + t17*qd_0)*s_q2;
+  const Pack t22 = select(qd_1 - k20, qd_1*k21 + k22, select(-qd_1 - k20, k23 + qd_1*k24, qd_1*k25)) + qdd_1*k15
+      - t2*t13 + (k13*t3 + k14*t1) + (k27 + t17*qd_0)*s_q2 - k_l2*(c_q3*k16*(t4*t4 + t7*t7) + (t6*k16 - t8*k16*t4)*s_q3)
+      + t21;
   store(tau + 0 * stride, select(-k0 + qd_0, k1*qd_0 + k2, select(-k0 - qd_0, k3 + k4*qd_0, qd_0*k5)) - t18);  // q1
   store(tau + 1 * stride, t22);  // q2
   store(tau + 2 * stride, t21 + select(qd_2 - k28, k29 + k30*qd_2,
@@ -753,16 +752,16 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t22 = c_q3*t17;
   const Pack t23 = t21 + qd_2*t7 + t22;
   const Pack t24 = k3*t8 + t10*k6;
-  const Pack t25 = t11*t7 + t19 + k5*t20 - t23*k7 - t24*t8;
+  const Pack t25 = t11*t7 + t19 + (k5*t20 - t24*t8 - t23*k7);
   const Pack t26 = c_q3*t25;
   const Pack t27 = (k1*c_q2 + s_q2*k9)*qd_0;
   const Pack t28 = -qd_1*k8 + t27;
   const Pack t29 = t28*t3;
   const Pack t30 = -t7*k6;
   const Pack t31 = k5*t8;
-  const Pack t32 = t10*k7 + t30 + t31;
+  const Pack t32 = t10*k7 + t31 + t30;
   const Pack t33 = t10*t11;
-  const Pack t34 = k3*t20 - t23*k6 + k11*(-qd_1*k_l2*t3 + k_l2*t17) + t32*t8 + t33;
+  const Pack t34 = k3*t20 + k11*(-qd_1*k_l2*t3 + k_l2*t17) - t23*k6 + (t32*t8 + t33);
   const Pack t35 = s_q3*t34;
   const Pack t36 = -t6 + t5;
   const Pack t37 = t10*k3 - t36*k5;
@@ -772,87 +771,88 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t41 = t15 + t16;
   const Pack t42 = t40 + c_q3*t41;
   const Pack t43 = s_q3*t41 + t14;
-  const Pack t44 = t39 - t42*k6 - t43*k7;
+  const Pack t44 = t39 - (t42*k6 + t43*k7);
   const Pack t45 = -t10*k6;
   const Pack t46 = t45 + t36*k7;
   const Pack t47 = (t10*t37 + t46*t8) + t36*t11;
-  const Pack t48 = t47 - t43*k6 + k10*(t12 + t13);
+  const Pack t48 = t47 + (k10*(t12 + t13) - t43*k6);
   const Pack t49 = (c_q2*k9 - s_q2*k1)*qd_0;
-  const Pack t50 = c_q2*(qd_1*t4 + t26 + t29 + k9*qdd_1 - k0*t13 + (t10*t8 + t18)*k10 - t35
-                         - (t29 - s_q3*t44 - t48*c_q3 + qd_1*t0*k0 + t0*t49 + t13*k0 + k2*t41));
+  const Pack t50 = qd_1*t4 + t29 + (k9*qdd_1 - k0*t13) + (t10*t8 + t18)*k10 + t26 - t35
+      - (t29 + (qd_1*k0*t0 + t0*t49) + (t13*k0 + k2*t41) - t48*c_q3 - s_q3*t44);
   const Pack t51 = -c_q3*t34 - t25*s_q3;
   const Pack t52 = -k0*t3;
   const Pack t53 = t52 + t0*k2;
-  const Pack t54 = k11*t36*t8;
+  const Pack t54 = k11*t8*t36;
   const Pack t55 = -qd_1*k9;
   const Pack t56 = t52 + t55;
-  const Pack t57 = t40 - t22;
-  const Pack t58 = t19 + t47;
-  const Pack t59 = -t57*k6 + t39 - k7*t18;
-  const Pack t60 = -k11*s_q3;
-  const Pack t61 = t60*(t10*t10 + t36*t7);
-  const Pack t62 = c_q3*(k13*t7);
-  const Pack t63 = t10*t62;
-  const Pack t64 = (-t24*t36 + t10*t38) + (-t10*t32 - t46*t7);
-  const Pack t65 = t64 + k3*t42;
-  const Pack t66 = qd_0*qd_0;
-  const Pack t67 = k15*c_q2;
-  const Pack t68 = -c_q2*k_l2;
-  const Pack t69 = (s_q2*c_q3*(-k15 + c_q2*k16*t66) - (t67 + (c_q2*t68 + k_l2*s_q2*s_q2)*t66)*s_q3)*k11 + t43*k5;
-  const Pack t70 = k3*t57;
-  const Pack t71 = s_q2*s_q2;
-  const Pack t72 = t64 + ((-(k_l2*qdd_1 + s_q2*(k15 + t68*t66))*c_q3 - (t67 + k_l2*(qd_1*qd_1 + t66*t71))*s_q3)*k11
+  const Pack t57 = c_q2*t50 + s_q2*(t51 + (t13*k2 - (k0*t41 + k1*qdd_1) + (t49*t3 + qd_1*t53 + (qd_1*t56 + t17*k0))
+                                           + k_l2*(k11*t42 + t54) - t48*s_q3) + c_q3*t44);
+  const Pack t58 = t40 - t22;
+  const Pack t59 = t19 + t47;
+  const Pack t60 = t39 - (t58*k6 + k7*t18);
+  const Pack t61 = -k11*s_q3;
+  const Pack t62 = t61*(t10*t10 + t36*t7);
+  const Pack t63 = c_q3*(k13*t7);
+  const Pack t64 = t10*t63;
+  const Pack t65 = (-t24*t36 + t10*t38) + (-t10*t32 - t46*t7);
+  const Pack t66 = t65 + k3*t42;
+  const Pack t67 = qd_0*qd_0;
+  const Pack t68 = k15*c_q2;
+  const Pack t69 = -c_q2*k_l2;
+  const Pack t70 = (s_q2*c_q3*(-k15 + c_q2*(k16*t67)) - (t68 + (c_q2*t69 + k_l2*s_q2*s_q2)*t67)*s_q3)*k11 + t43*k5;
+  const Pack t71 = k3*t58;
+  const Pack t72 = s_q2*s_q2;
+  const Pack t73 = t65 + ((-(k_l2*qdd_1 + s_q2*(k15 + t69*t67))*c_q3 - (t68 + k_l2*(qd_1*qd_1 + t67*t72))*s_q3)*k11
                           + k5*t18);
-  const Pack t73 = -s_q2*k0;
-  const Pack t74 = t73 - c_q2*k2;
-  const Pack t75 = c_q2*qd_1;
-  const Pack t76 = qd_1*s_q2;
-  const Pack t77 = qd_2*t9 + t75*s_q3 + c_q3*t76;
-  const Pack t78 = s_q2*s_q3 - c_q2*c_q3;
-  const Pack t79 = -t75*c_q3 + t76*s_q3 + qd_2*t78;
-  const Pack t80 = k3*t78 - t9*k5;
-  const Pack t81 = -t9*k6;
-  const Pack t82 = t78*t11 - t77*k6 - t79*k7 + t80*t7 + t8*t81;
-  const Pack t83 = t28 + t27;
-  const Pack t84 = -t78*k6 + t9*k7;
-  const Pack t85 = t10*t80 - t79*k6 + t8*t84 + t9*t11 - c_q2*k21*qd_1;
-  const Pack t86 = s_q2*((t73 + t74)*qd_1 + (t77 + t9*t8)*k10 + t82*c_q3 + c_q2*t83 - t85*s_q3)
-      - c_q2*(s_q2*t83 + qd_1*(s_q2*k2 + c_q2*k22) - t85*c_q3 - t82*s_q3);
-  const Pack t87 = t10*k4 + (t32 + t31);
-  const Pack t88 = t87 + t30 - k21*t3;
-  const Pack t89 = c_q3*t0 + s_q3*t3;
-  const Pack t90 = -t24 - k3*t8;
-  const Pack t91 = -t89*k6 - k7*t7 + t90 + k4*t7;
-  const Pack t92 = t87 + t30;
-  const Pack t93 = t90 + k25*t7 + t45;
-  const Pack t94 = (t10*t81 - t24*t9) + (t77*k3 + (k5*t79 + (-t84*t7 - t32*t78)));
-  const Pack t95 = (c_q2*s_q2*s_q3 + c_q3*t71)*qd_0*k26;
-  const Pack t96 = (-k5*t7 + (-k3*t10 + qd_1*c_q3*k27)) + k5*t7;
-  const Pack t97 = -c_q3*t8*k28;
-  const Pack t98 = k3*t89;
+  const Pack t74 = -s_q2*k0;
+  const Pack t75 = t74 - c_q2*k2;
+  const Pack t76 = c_q2*qd_1;
+  const Pack t77 = qd_1*s_q2;
+  const Pack t78 = qd_2*t9 + (t76*s_q3 + c_q3*t77);
+  const Pack t79 = s_q2*s_q3 - c_q2*c_q3;
+  const Pack t80 = t77*s_q3 - t76*c_q3 + qd_2*t79;
+  const Pack t81 = k3*t79 - t9*k5;
+  const Pack t82 = -t9*k6;
+  const Pack t83 = t79*t11 + (t8*t82 - t78*k6 + (t81*t7 - t80*k7));
+  const Pack t84 = t28 + t27;
+  const Pack t85 = -t79*k6 + t9*k7;
+  const Pack t86 = t10*t81 - c_q2*(k21*qd_1) + (t8*t85 - t80*k6) + t9*t11;
+  const Pack t87 = s_q2*((t74 + t75)*qd_1 + (t78 + t9*t8)*k10 + c_q2*t84 + t83*c_q3 - t86*s_q3)
+      - c_q2*(s_q2*t84 + qd_1*(s_q2*k2 + c_q2*k22) - t86*c_q3 - t83*s_q3);
+  const Pack t88 = t10*k4 + (t32 + t31);
+  const Pack t89 = t88 + (t30 - k21*t3);
+  const Pack t90 = c_q3*t0 + s_q3*t3;
+  const Pack t91 = -t24 - k3*t8;
+  const Pack t92 = k4*t7 - (t90*k6 + k7*t7) + t91;
+  const Pack t93 = t88 + t30;
+  const Pack t94 = t91 + (k25*t7 + t45);
+  const Pack t95 = (t10*t82 - t24*t9) + (t78*k3 + (k5*t80 + (-t85*t7 - t32*t79)));
+  const Pack t96 = (c_q2*s_q2*s_q3 + c_q3*t72)*(qd_0*k26);
+  const Pack t97 = (-k5*t7 + (-k3*t10 + qd_1*k27*c_q3)) + k5*t7;
+  const Pack t98 = -c_q3*(t8*k28);
+  const Pack t99 = k3*t90;
   store(dtau_dq + 0 * stride, 0.0);  // (0, 0)
-  store(dtau_dq + 1 * stride, -(t50 + s_q2*(t51 - k0*t41 + c_q3*t44 + t49*t3 + qd_1*t53 + k_l2*(k11*t42 + t54)
-                                            + qd_1*t56 - k1*qdd_1 + t17*k0 - t48*s_q3 + t13*k2)));  // (0, 1)
-  store(dtau_dq + 2 * stride, -(s_q2*(t51 + k_l2*(k11*t57 + t54) - t58*s_q3 + t59*c_q3)
-                                - c_q2*(-c_q3*t58 - t26 - t59*s_q3 + t35)));  // (0, 2)
+  store(dtau_dq + 1 * stride, -t57);  // (0, 1)
+  store(dtau_dq + 2 * stride, -(s_q2*(t51 + (k_l2*(k11*t58 + t54) - t59*s_q3) + t60*c_q3)
+                                - c_q2*(t35 - (c_q3*t59 + t26) - t60*s_q3)));  // (0, 2)
   store(dtau_dq + 3 * stride, 0.0);  // (1, 0)
-  store(dtau_dq + 4 * stride, k9*t13 - k_l2*(t61 + t63) + c_q2*k14 + t65 + (c_q2*(t1 + t4) + s_q2*(t53 + t56))*qd_0
-        + t69 + k1*t41);  // (1, 1)
-  store(dtau_dq + 5 * stride, t70 + t72 - (t61 + (t20*k11 - t10*k11*t7)*c_q3 + t63 + (t7*t7 + t8*t8)*t60)*
+  store(dtau_dq + 4 * stride, k9*t13 + c_q2*k14 + k1*t41 - k_l2*(t62 + t64) + (c_q2*(t1 + t4) + s_q2*(t53 + t56))*qd_0
+        + t70 + t66);  // (1, 1)
+  store(dtau_dq + 5 * stride, t71 + t73 - (t62 + t64 + (t7*t7 + t8*t8)*t61 + (t20*k11 - t10*k11*t7)*c_q3)*
         k_l2);  // (1, 2)
   store(dtau_dq + 6 * stride, 0.0);  // (2, 0)
-  store(dtau_dq + 7 * stride, t65 + t69);  // (2, 1)
-  store(dtau_dq + 8 * stride, t70 + t72);  // (2, 2)
-  store(dtau_dqd + 0 * stride, select(-k17 + qd_0, k18, select(-k17 - qd_0, k19, k20)) - t86);  // (0, 0)
-  store(dtau_dqd + 1 * stride, -(s_q2*(-s_q3*t88 + t2 + c_q3*t91 + t4 + k10*(t10 + t89) - k8*t3)
-                                 - c_q2*(t52 - c_q3*t88 - t91*s_q3 + t55 + t56 + t0*k23)));  // (0, 1)
-  store(dtau_dqd + 2 * stride, -(s_q2*(t10*k24 - s_q3*t92 + c_q3*t93) - c_q2*(-t93*s_q3 - c_q3*t92)));  // (0, 2)
-  store(dtau_dqd + 3 * stride, t94 + t95 + (t74*qd_0 + t4 + k1*qd_1)*s_q2 - (t60*(t9*t7 + t10*t78) + t78*t62)*k_l2
-        + c_q2*(-t56 + t55 + k0*t3));  // (1, 0)
-  store(dtau_dqd + 4 * stride, t96 + t97 + t98 + select(qd_1 - k29, k30, select(-qd_1 - k29, k31, k32)));  // (1, 1)
-  store(dtau_dqd + 5 * stride, t97);  // (1, 2)
-  store(dtau_dqd + 6 * stride, t94 + t95);  // (2, 0)
-  store(dtau_dqd + 7 * stride, t96 + t98);  // (2, 1)
+  store(dtau_dq + 7 * stride, t66 + t70);  // (2, 1)
+  store(dtau_dq + 8 * stride, t71 + t73);  // (2, 2)
+  store(dtau_dqd + 0 * stride, select(-k17 + qd_0, k18, select(-k17 - qd_0, k19, k20)) - t87);  // (0, 0)
+  store(dtau_dqd + 1 * stride, -(s_q2*(t2 - k8*t3 + t4 + k10*(t10 + t90) + c_q3*t92 - s_q3*t89)
+                                 - c_q2*(t52 + t55 + t0*k23 + t56 - t92*s_q3 - c_q3*t89)));  // (0, 1)
+  store(dtau_dqd + 2 * stride, -(s_q2*(t10*k24 + c_q3*t94 - s_q3*t93) - c_q2*(-t94*s_q3 - c_q3*t93)));  // (0, 2)
+  store(dtau_dqd + 3 * stride, t95 + (t96 + c_q2*(t55 + k0*t3 - t56) + (t75*qd_0 + k1*qd_1 + t4)*s_q2
+                                      - (t61*(t9*t7 + t10*t79) + t79*t63)*k_l2));  // (1, 0)
+  store(dtau_dqd + 4 * stride, t97 + (t98 + select(qd_1 - k29, k30, select(-qd_1 - k29, k31, k32)) + t99));  // (1, 1)
+  store(dtau_dqd + 5 * stride, t98);  // (1, 2)
+  store(dtau_dqd + 6 * stride, t95 + t96);  // (2, 0)
+  store(dtau_dqd + 7 * stride, t97 + t99);  // (2, 1)
   store(dtau_dqd + 8 * stride, select(qd_2 - k33, k34, select(-qd_2 - k33, k35, k36)));  // (2, 2)
 }
 }  // namespace block
@@ -942,10 +942,10 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t0 = s_q2*s_q3;
   const Pack t1 = c_q2*c_q3;
   const Pack t2 = t0 - t1;
-  const Pack t3 = -t2*k_l3*c_q1 + k_l2*s_q2*c_q1;
+  const Pack t3 = -t2*(k_l3*c_q1) + k_l2*s_q2*c_q1;
   const Pack t4 = t2*s_q1;
   const Pack t5 = t2*c_q1;
-  const Pack t6 = -k_l2*s_q2*s_q1 + t2*s_q1*k_l3;
+  const Pack t6 = -k_l2*s_q2*s_q1 + t2*(s_q1*k_l3);
   const Pack t7 = -t6*s_q1 + t3*c_q1;
   const Pack t8 = c_q2*s_q3 + s_q2*c_q3;
   const Pack t9 = -c_q2*k_l2 + t8*k_l3;
@@ -961,7 +961,7 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 2 * stride, 0.0);  // (0, 2)
   store(J + 3 * stride, -(t11*t6 + t12*t3));  // (1, 0)
   store(J + 4 * stride, t7*t13 + t9*t14);  // (1, 1)
-  store(J + 5 * stride, -t13*k_l3*t10 + t8*t14*k_l3);  // (1, 2)
+  store(J + 5 * stride, -t13*k_l3*t10 + t8*k_l3*t14);  // (1, 2)
   store(J + 6 * stride, t7);  // (2, 0)
   store(J + 7 * stride, 0.0);  // (2, 1)
   store(J + 8 * stride, 0.0);  // (2, 2)
@@ -1138,17 +1138,17 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t22 = t21*s_q1;
   const Pack t23 = t15*c_q1 - s_q1*t17;
   const Pack t24 = c_q1*t21;
-  const Pack t25 = t22*t16 + t23*t19 + t14*t24;
+  const Pack t25 = t22*t16 + t14*t24 + t23*t19;
   const Pack t26 = (t16*s_q1 + c_q1*t14)*k_l3;
   const Pack t27 = s_q1*t20;
   const Pack t28 = c_q1*t20;
-  const Pack t29 = -t26*t19 + t27*t16 + t28*t14;
+  const Pack t29 = t27*t16 + t28*t14 - t26*t19;
   const Pack t30 = t19*s_q1;
   const Pack t31 = t19*c_q1;
   const Pack t32 = -t30*t15 - t31*t17;
   const Pack t33 = t12 - t11;
-  const Pack t34 = t31*t24 + t23*t33 + t30*t22;
-  const Pack t35 = -t26*t33 + t27*t30 + t28*t31;
+  const Pack t34 = t31*t24 + t30*t22 + t23*t33;
+  const Pack t35 = t27*t30 + t28*t31 - t26*t33;
   const Pack t36 = s_q1*t24 - t22*c_q1;
   const Pack t37 = t28*s_q1 - t27*c_q1;
   const Pack t38 = -t19;
@@ -1174,7 +1174,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 16 * stride, 0.0);  // column (5, 1)
   store(J + 17 * stride, 0.0);  // column (5, 2)
   store(J + 18 * stride, -t1*t2 + t3*t4);  // upper_arm (0, 0)
-  store(J + 19 * stride, t3*t6 - c_q2*t7 + t8*t2);  // upper_arm (0, 1)
+  store(J + 19 * stride, t3*t6 + t8*t2 - c_q2*t7);  // upper_arm (0, 1)
   store(J + 20 * stride, 0.0);  // upper_arm (0, 2)
   store(J + 21 * stride, t4*t9 - t1*t10);  // upper_arm (1, 0)
   store(J + 22 * stride, t8*t10 + t9*t6 + s_q2*t7);  // upper_arm (1, 1)
@@ -1263,25 +1263,25 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t5 = c_q3*qd_2;
   const Pack t6 = qd_2*s_q3;
   const Pack t7 = qd_1*s_q2;
-  const Pack t8 = s_q2*t5 + t1*s_q3 + c_q2*t6 + c_q3*t7;
+  const Pack t8 = s_q2*t5 + t1*s_q3 + (c_q2*t6 + c_q3*t7);
   const Pack t9 = t4*t0 + t8*s_q1;
   const Pack t10 = -k_l2*(s_q2*t0 + t1*s_q1) + t9*k_l3;
   const Pack t11 = s_q1*qd_0;
   const Pack t12 = c_q2*s_q3 + s_q2*c_q3;
   const Pack t13 = -c_q2*k_l2 + t12*k_l3;
   const Pack t14 = k_l2*s_q2;
-  const Pack t15 = t1*c_q3 - t7*s_q3 + c_q2*t5 - s_q2*t6;
+  const Pack t15 = t1*c_q3 - t7*s_q3 + (c_q2*t5 - s_q2*t6);
   const Pack t16 = qd_1*t14 + t15*k_l3;
   const Pack t17 = t11*t13 - t16*c_q1;
-  const Pack t18 = t11*t12*k_l3 - t15*k_l3*c_q1;
+  const Pack t18 = t11*k_l3*t12 - t15*(k_l3*c_q1);
   const Pack t19 = -k_l2*s_q2;
   const Pack t20 = t11*(t3 - t2) + t8*c_q1;
-  const Pack t21 = t11*t19 + t1*k_l2*c_q1 - k_l3*t20;
+  const Pack t21 = t11*t19 + t1*(k_l2*c_q1) - k_l3*t20;
   const Pack t22 = -t16*s_q1 - t13*t0;
   const Pack t23 = -(t12*t0 + t15*s_q1)*k_l3;
   const Pack t24 = t4*c_q1;
   const Pack t25 = t4*s_q1;
-  const Pack t26 = c_q1*t21 - t11*(-k_l3*t24 + c_q1*t14) - s_q1*t10 - (t19*s_q1 + t25*k_l3)*t0;
+  const Pack t26 = c_q1*t21 - (t11*(-k_l3*t24 + c_q1*t14) + (t19*s_q1 + t25*k_l3)*t0) - s_q1*t10;
   const Pack t27 = (c_q1*t20 + t25*t0 + t9*s_q1)*k_l3 - t11*k_l3*t24;
   const Pack t28 = -t0;
   const Pack t29 = -t11;
@@ -1304,8 +1304,8 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   store(Jd + 15 * stride, 0.0);  // (5, 0)
   store(Jd + 16 * stride, 0.0);  // (5, 1)
   store(Jd + 17 * stride, 0.0);  // (5, 2)
-  store(Jdqd + 0 * stride, t10*qd_0 + qd_1*t17 + qd_2*t18);  // v_x
-  store(Jdqd + 1 * stride, qd_0*t21 + qd_1*t22 + qd_2*t23);  // v_y
+  store(Jdqd + 0 * stride, t10*qd_0 + qd_2*t18 + qd_1*t17);  // v_x
+  store(Jdqd + 1 * stride, qd_0*t21 + qd_2*t23 + qd_1*t22);  // v_y
   store(Jdqd + 2 * stride, -qd_1*t26 + qd_2*t27);  // v_z
   store(Jdqd + 3 * stride, t30*t0);  // w_x
   store(Jdqd + 4 * stride, t30*t11);  // w_y
@@ -1347,7 +1347,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t2 = c_q1*qd_0;
   const Pack t3 = c_q2*qd_1;
   const Pack t4 = -k_l2*(s_q2*t2 + t3*s_q1);
-  const Pack t5 = t3*k_l2*c_q1 - k_l2*s_q2*t0;
+  const Pack t5 = t3*(k_l2*c_q1) - k_l2*s_q2*t0;
   const Pack t6 = -k_l2*s_q1;
   const Pack t7 = -qd_1*t2;
   const Pack t8 = -qd_1*t0;
@@ -1356,22 +1356,22 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t11 = t9 - t10;
   const Pack t12 = c_q3*qd_2;
   const Pack t13 = qd_2*s_q3;
-  const Pack t14 = s_q2*t12 + t3*s_q3 + c_q2*t13 + c_q3*t1;
+  const Pack t14 = s_q2*t12 + t3*s_q3 + (c_q2*t13 + c_q3*t1);
   const Pack t15 = t11*t2 + t14*s_q1;
   const Pack t16 = t4 + t15*k_l3;
   const Pack t17 = c_q2*s_q3 + s_q2*c_q3;
   const Pack t18 = -c_q2*k_l2 + t17*k_l3;
   const Pack t19 = k_l2*s_q2;
-  const Pack t20 = t3*c_q3 - t1*s_q3 + c_q2*t12 - s_q2*t13;
+  const Pack t20 = t3*c_q3 - t1*s_q3 + (c_q2*t12 - s_q2*t13);
   const Pack t21 = qd_1*t19 + t20*k_l3;
-  const Pack t22 = t16*qd_0 + qd_1*(t0*t18 - t21*c_q1) + qd_2*(t0*t17*k_l3 - t20*k_l3*c_q1);
+  const Pack t22 = t16*qd_0 + qd_2*(t0*k_l3*t17 - t20*(k_l3*c_q1)) + qd_1*(t0*t18 - t21*c_q1);
   const Pack t23 = t0*(t10 - t9) + t14*c_q1;
   const Pack t24 = t5 - k_l3*t23;
-  const Pack t25 = -(t17*t2 + t20*s_q1)*qd_2*k_l3 + qd_1*(-t21*s_q1 - t18*t2) + t24*qd_0;
+  const Pack t25 = qd_1*(-t21*s_q1 - t18*t2) - (t17*t2 + t20*s_q1)*(qd_2*k_l3) + t24*qd_0;
   const Pack t26 = t11*s_q1;
   const Pack t27 = t11*c_q1;
   const Pack t28 = qd_2*((c_q1*t23 + t26*t2 + t15*s_q1)*k_l3 - t0*k_l3*t27)
-      - qd_1*(t24*c_q1 - (s_q2*t6 + t26*k_l3)*t2 - t0*(-k_l3*t27 + c_q1*t19) - s_q1*t16);
+      - qd_1*(t24*c_q1 - ((s_q2*t6 + t26*k_l3)*t2 + t0*(-k_l3*t27 + c_q1*t19)) - s_q1*t16);
   const Pack t29 = t7 - qd_2*t2;
   const Pack t30 = t8 - qd_2*t0;
   store(Jdqd + 0 * stride, 0.0);  // column v_x
@@ -1382,7 +1382,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   store(Jdqd + 5 * stride, 0.0);  // column w_z
   store(Jdqd + 6 * stride, -qd_1*k_l2*(c_q2*t0 + c_q1*t1) + t4*qd_0);  // upper_arm v_x
   store(Jdqd + 7 * stride, t5*qd_0 + qd_1*(t6*t1 + c_q2*k_l2*t2));  // upper_arm v_y
-  store(Jdqd + 8 * stride, -qd_1*(t3*k_l2 + s_q2*(-t0*c_q1*k1 + k1*s_q1*t2)));  // upper_arm v_z
+  store(Jdqd + 8 * stride, -qd_1*(t3*k_l2 + s_q2*(-t0*(c_q1*k1) + k1*s_q1*t2)));  // upper_arm v_z
   store(Jdqd + 9 * stride, t7);  // upper_arm w_x
   store(Jdqd + 10 * stride, t8);  // upper_arm w_y
   store(Jdqd + 11 * stride, 0.0);  // upper_arm w_z
@@ -1434,10 +1434,10 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach, std:
   const Pack t5 = atan2(t4, 0.0);
   const Pack t6 = t0 + t5;
   const Pack t7 = target_11 - k_l1;
-  const Pack t8 = -k2*target_11 + target_11*target_11 + t1 - 0.064516000000000004 + t2;
+  const Pack t8 = t2 - (k2*target_11 + 0.064516000000000004) + (target_11*target_11 + t1);
   const Pack t9 = k_l2 + t8*k3;
   const Pack t10 = 1.0/select(t3, t3, 1.0);
-  const Pack t11 = t4*t10*target_3;
+  const Pack t11 = t4*(t10*target_3);
   const Pack t12 = select(t3, t11, 1.0);
   const Pack t13 = t9*t12;
   const Pack t14 = t7*t13;
@@ -1520,10 +1520,10 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack s_q2 = sc.s[1], c_q2 = sc.c[1];
   const Pack s_q3 = sc.s[2], c_q3 = sc.c[2];
   const Pack t0 = -k1*s_q3 + k2;
-  const Pack t1 = k0*(-c_q2*c_q3*k1 - s_q2*t0);
+  const Pack t1 = k0*(-c_q2*k1*c_q3 - s_q2*t0);
   const Pack t2 = -c_q1*t1;
   const Pack t3 = s_q1*t1;
-  const Pack t4 = s_q2*c_q3*k1;
+  const Pack t4 = s_q2*k1*c_q3;
   const Pack t5 = -c_q2*t0;
   const Pack t6 = k0*(t4 + t5);
   const Pack t7 = (c_q2*s_q3 + s_q2*c_q3)*k4;
@@ -1590,8 +1590,8 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack s_q2 = sc.s[1], c_q2 = sc.c[1];
   const Pack s_q3 = sc.s[2], c_q3 = sc.c[2];
   const Pack t0 = -k0*s_q3 + k1;
-  const Pack t1 = -c_q2*c_q3*k0 - s_q2*t0;
-  const Pack t2 = s_q2*c_q3*k0;
+  const Pack t1 = -c_q2*k0*c_q3 - s_q2*t0;
+  const Pack t2 = s_q2*k0*c_q3;
   const Pack t3 = c_q2*t0;
   const Pack t4 = -t3;
   const Pack t5 = t2 + t4;
@@ -1609,7 +1609,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t17 = s_q2*t16;
   const Pack t18 = -s_q3*k3;
   const Pack t19 = -k4*c_q3;
-  const Pack t20 = -k5 + t18 + t19;
+  const Pack t20 = t18 - k5 + t19;
   const Pack t21 = -c_q2*t20;
   const Pack t22 = t17 + t21;
   const Pack t23 = t2 + k7 + t4;
@@ -1617,15 +1617,15 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t25 = c_q3*k8;
   const Pack t26 = t25*s_q3;
   const Pack t27 = -c_q3*k8 - k9*s_q3;
-  const Pack t28 = t26 - t27*s_q3 + k10;
+  const Pack t28 = t26 + k10 - t27*s_q3;
   const Pack t29 = k8*s_q3 - c_q3*k9;
-  const Pack t30 = -c_q3*c_q3*k8 - k11 + s_q3*t29 + c_q3*k12;
+  const Pack t30 = c_q3*k12 - k11 - c_q3*c_q3*k8 + s_q3*t29;
   const Pack t31 = s_q2*t28 + c_q2*t30;
-  const Pack t32 = c_q3*(-t27 - k12) - s_q3*s_q3*k8 + k11;
+  const Pack t32 = c_q3*(-t27 - k12) + (k11 - s_q3*s_q3*k8);
   const Pack t33 = -k14*s_q3;
   const Pack t34 = t26 + t33 + c_q3*t29;
   const Pack t35 = -s_q2*t32 - c_q2*t34;
-  const Pack t36 = -c_q2*t31 + t1*k_l1 + s_q2*t35;
+  const Pack t36 = t1*k_l1 - c_q2*t31 + s_q2*t35;
   const Pack t37 = k6*t24 + t36;
   const Pack t38 = t33 + k15;
   const Pack t39 = s_q2*t20;
@@ -1642,7 +1642,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t50 = -c_q2*t32 + s_q2*t34;
   const Pack t51 = -c_q2*t28 + s_q2*t30;
   const Pack t52 = k6*c_q1;
-  const Pack t53 = t52*t11 - k6*t6*s_q1;
+  const Pack t53 = t52*t11 - k6*s_q1*t6;
   const Pack t54 = t12*c_q1;
   const Pack t55 = t10*s_q1;
   const Pack t56 = -s_q2*k0;
@@ -1652,13 +1652,13 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t60 = t59*k0;
   const Pack t61 = qd_2*s_q3;
   const Pack t62 = qd_1*s_q2;
-  const Pack t63 = t58*c_q3*k0 + c_q2*t60 + t56*t61 + t0*t62;
+  const Pack t63 = t58*(c_q3*k0) + t56*t61 + c_q2*t60 + t0*t62;
   const Pack t64 = (t3 + c_q3*t56)*t57 + t63*c_q1;
   const Pack t65 = c_q1*qd_0;
   const Pack t66 = c_q2*t61;
   const Pack t67 = c_q3*t62;
-  const Pack t68 = -t58*t0 + s_q2*t60 + k0*(t66 + t67);
-  const Pack t69 = t58*c_q3 - t62*s_q3 + c_q2*t59 - s_q2*t61;
+  const Pack t68 = s_q2*t60 - t58*t0 + k0*(t66 + t67);
+  const Pack t69 = t58*c_q3 - t62*s_q3 + (c_q2*t59 - s_q2*t61);
   const Pack t70 = t69*c_q1 + t57*(-t7 - t8);
   const Pack t71 = -qd_2*k0;
   const Pack t72 = t63*s_q1;
@@ -1666,16 +1666,16 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t74 = t9*t65 + t69*s_q1;
   const Pack t75 = s_q2*t59;
   const Pack t76 = t58*s_q3;
-  const Pack t77 = -t75 - t76 - t66 - t67;
+  const Pack t77 = -(t75 + t76 + (t66 + t67));
   const Pack t78 = k14*t59;
-  const Pack t79 = t1*t68*2.0;
+  const Pack t79 = t1*2.0*t68;
   const Pack t80 = t58*t20;
   const Pack t81 = qd_2*(k4*s_q3 - c_q3*k3);
   const Pack t82 = t81*s_q2;
   const Pack t83 = t62*t16;
   const Pack t84 = qd_2*(t18 + t19);
   const Pack t85 = c_q2*t84;
-  const Pack t86 = t75 + t76 + t66 + t67;
+  const Pack t86 = t75 + t76 + (t66 + t67);
   const Pack t87 = k18*qd_0;
   const Pack t88 = k12*t58 + t68*k17;
   const Pack t89 = qd_1*k_l2*s_q2;
@@ -1683,32 +1683,31 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t91 = -t81*c_q2 + t62*t20;
   const Pack t92 = t90 + t91;
   const Pack t93 = qd_2*t29;
-  const Pack t94 = -s_q3*t61*k8 + t25*t59;
-  const Pack t95 = -t27*t59 - t93*s_q3 + t94;
+  const Pack t94 = -s_q3*k8*t61 + t25*t59;
+  const Pack t95 = t94 - t27*t59 - t93*s_q3;
   const Pack t96 = qd_2*(t25 + s_q3*k9);
-  const Pack t97 = c_q3*k20*t61 + s_q3*(t96 - qd_2*k12) + t59*t29;
-  const Pack t98 = (t96 - k14*qd_2)*c_q3 + t94 - t61*t29;
+  const Pack t97 = c_q3*k20*t61 + t59*t29 + s_q3*(t96 - qd_2*k12);
+  const Pack t98 = (t96 - k14*qd_2)*c_q3 + (t94 - t61*t29);
   const Pack t99 = (k12*qd_2 - k20*t59)*s_q3 + t27*t61 - t93*c_q3;
-  const Pack t100 = ((-c_q2*(-t62*t30 + s_q2*t95 + t58*t28 + c_q2*t97) + t58*t35) + t31*t62)
-      + s_q2*(-t58*t32 - t98*c_q2 + t34*t62 - s_q2*t99);
+  const Pack t100 = ((-c_q2*(t58*t28 - t62*t30 + s_q2*t95 + c_q2*t97) + t58*t35) + t31*t62)
+      + s_q2*(t34*t62 - t58*t32 - t98*c_q2 - s_q2*t99);
   const Pack t101 = t68*k_l1;
-  const Pack t102 = qd_1*(t73*k_l1 + t57*t47 + t78*s_q1 + k6*(t79*s_q1 + t63*t11 + t41*t65 + t73*t23)
-                          + (t80 + t82 - t83 + t85)*c_q1 - t38*t65) - qd_2*
-      (t74*t43 + k3*(t57*t15 + t86*c_q1) + t87*c_q1 + t15*(t88*s_q1 + t46*t65) + t77*t46*s_q1 + t70*k4
-       + t12*(-t63*k17 + k0*t89)) + qd_0*(t92*s_q1 + c_q1*(t100 + k6*(t63*t1 + t68*t23) + t101) + t22*t65
-                                          + t57*(-k6*t24 - t36));
+  const Pack t102 = qd_1*(t73*k_l1 + (t57*t47 + (t78*s_q1 - t38*t65) + (t80 + t82 + (t85 - t83))*c_q1)
+                          + k6*(t79*s_q1 + (t63*t11 + t41*t65) + t73*t23))
+      - qd_2*(t74*t43 + t87*c_q1 + t70*k4 + (k3*(t57*t15 + t86*c_q1) + t77*s_q1*t46 + t12*(-t63*k17 + k0*t89))
+              + t15*(t88*s_q1 + t46*t65)) + qd_0*(t92*s_q1 + t22*t65 + t57*(-k6*t24 - t36)
+                                                  + c_q1*(t100 + (k6*(t63*t1 + t68*t23) + t101)));
   const Pack t103 = -k17*t68 - t58*k12;
-  const Pack t104 = -qd_2*(t74*k4 + t10*(-k0*t89 + t63*k17) + t49*t70 + t15*(t57*t46 + t103*c_q1) + t87*s_q1
-                           + k3*(t44*t65 + t86*s_q1) + t77*c_q1*t48) + qd_0*
-      (-c_q1*t92 + k6*((t72 + t23*t65)*t1 + t68*s_q1*t23) + (t100 + t101)*s_q1 + t36*t65 + t57*t22)
-      - qd_1*(t78*c_q1 + t64*k_l1 + t57*(t38 - t41*k6) + t47*t65 + k6*(t64*t23 + c_q1*t79 + t63*t6)
-              + s_q1*(-t85 - t82 + t83 - t80));
+  const Pack t104 = qd_0*(t57*t22 - c_q1*t92 + k6*((t72 + t23*t65)*t1 + t68*(s_q1*t23)) + t36*t65 + (t100 + t101)*s_q1)
+      - (qd_2*(t74*k4 + t87*s_q1 + t77*c_q1*t48 + (t10*(-k0*t89 + t63*k17) + (t49*t70 + k3*(t44*t65 + t86*s_q1)))
+               + t15*(t57*t46 + t103*c_q1)) + qd_1*(t78*c_q1 + t47*t65 + s_q1*(t83 - t80 - (t85 + t82)) + t64*k_l1
+                                                    + t57*(t38 - t41*k6) + k6*(t64*t23 + (c_q1*t79 + t63*t6))));
   const Pack t105 = t74*c_q1;
-  const Pack t106 = t12*t57 + t70*s_q1 + t10*t65;
-  const Pack t107 = c_q2*(s_q2*t97 + t28*t62 + t58*t30 - c_q2*t95) + t50*t58
-      + s_q2*(t62*t32 - c_q2*t99 + t98*s_q2 + t58*t34) + t41*(k21*t57*c_q1 - s_q1*k21*t65) - k6*t79 - t51*t62;
-  const Pack t108 = -qd_1*(t90 + t1*(-k6*(t6*t65 + t57*t11 + t64*s_q1) + t73*t52) + t91 + t68*t53)
-      - (t69*k3 + t1*(t105*k17 - t106*k17) + t54*t88 + t77*k4 + t103*t55 + s_q2*(k12*t105 - t106*k12))*qd_2 + t107*qd_0;
+  const Pack t106 = t12*t57 + t10*t65 + t70*s_q1;
+  const Pack t107 = c_q2*(s_q2*t97 + (t28*t62 + t58*t30 - c_q2*t95)) + (t41*(k21*c_q1*t57 - s_q1*k21*t65) - k6*t79)
+      + (t50*t58 - t51*t62) + s_q2*(t62*t32 + t58*t34 - c_q2*t99 + t98*s_q2);
+  const Pack t108 = t107*qd_0 - qd_1*(t90 + t91 + t68*t53 + t1*(-k6*(t6*t65 + t57*t11 + t64*s_q1) + t73*t52))
+      - (t69*k3 + t77*k4 + t54*t88 + t103*t55 + t1*(t105*k17 - t106*k17) + s_q2*(k12*t105 - t106*k12))*qd_2;
   store(A + 0 * stride, t1*s_q1);  // (0, 0)
   store(A + 1 * stride, -t6);  // (0, 1)
   store(A + 2 * stride, -t10*k0);  // (0, 2)
@@ -1719,16 +1718,16 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   store(A + 7 * stride, t1);  // (2, 1)
   store(A + 8 * stride, -t15*k0);  // (2, 2)
   store(A + 9 * stride, t22*s_q1 + c_q1*t37);  // (3, 0)
-  store(A + 10 * stride, -t38*s_q1 + k_l1*t11 + (t39 + t40)*c_q1 + k6*(t11*t23 + t41*s_q1));  // (3, 1)
-  store(A + 11 * stride, -(t12*t43 + t10*k4 + c_q1*t45 + (k18 + t15*t46)*s_q1));  // (3, 2)
+  store(A + 10 * stride, k_l1*t11 - t38*s_q1 + (t39 + t40)*c_q1 + k6*(t11*t23 + t41*s_q1));  // (3, 1)
+  store(A + 11 * stride, -(t12*t43 + (t10*k4 + c_q1*t45) + (k18 + t15*t46)*s_q1));  // (3, 2)
   store(A + 12 * stride, -c_q1*t22 + s_q1*t37);  // (4, 0)
-  store(A + 13 * stride, -(-t38*c_q1 + k6*(t41*c_q1 + t6*t23) + k_l1*t6 + s_q1*t47));  // (4, 1)
-  store(A + 14 * stride, -((-k18 + t15*t48)*c_q1 + t49*t10 + t12*k4 + t45*s_q1));  // (4, 2)
-  store(A + 15 * stride, t50*s_q2 - t1*t1*k6 + k19 + c_q2*t51);  // (5, 0)
+  store(A + 13 * stride, -(k_l1*t6 - t38*c_q1 + s_q1*t47 + k6*(t41*c_q1 + t6*t23)));  // (4, 1)
+  store(A + 14 * stride, -((-k18 + t15*t48)*c_q1 + (t49*t10 + (t12*k4 + t45*s_q1))));  // (4, 2)
+  store(A + 15 * stride, t50*s_q2 + (k19 - t1*k6*t1 + c_q2*t51));  // (5, 0)
   store(A + 16 * stride, -(t17 + t21 + t1*t53));  // (5, 1)
-  store(A + 17 * stride, -(k4*t15 + (t54*k12 - t55*k12)*s_q2 + t1*(t54*k17 - k17*t55) + k3*t9));  // (5, 2)
-  store(Adqd + 0 * stride, -qd_1*t64 + (t1*t65 + t68*s_q1)*qd_0 + t70*t71);  // p_x
-  store(Adqd + 1 * stride, -qd_1*t73 + t74*t71 + (t1*t57 - t68*c_q1)*qd_0);  // p_y
+  store(A + 17 * stride, -(k4*t15 + k3*t9 + (t54*k12 - t55*k12)*s_q2 + t1*(t54*k17 - k17*t55)));  // (5, 2)
+  store(Adqd + 0 * stride, t70*t71 - qd_1*t64 + (t1*t65 + t68*s_q1)*qd_0);  // p_x
+  store(Adqd + 1 * stride, t74*t71 - qd_1*t73 + (t1*t57 - t68*c_q1)*qd_0);  // p_y
   store(Adqd + 2 * stride, t77*t71 + qd_1*t68);  // p_z
   store(Adqd + 3 * stride, t102);  // L_x
   store(Adqd + 4 * stride, t104);  // L_y
@@ -1808,51 +1807,52 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t1 = -c_q3*k0 - k1*s_q3;
   const Pack t2 = k0*s_q3 - c_q3*k1;
   const Pack t3 = -k5*s_q3;
-  const Pack t4 = c_q2*(-c_q2*(t0 - t1*s_q3 + k2) + s_q2*(-c_q3*c_q3*k0 - k3 + s_q3*t2 + c_q3*k4))
-      + (-c_q2*(c_q3*(-t1 - k4) - s_q3*s_q3*k0 + k3) + (t0 + t3 + c_q3*t2)*s_q2)*s_q2 + k6;
+  const Pack t4 = c_q2*(-c_q2*(t0 + k2 - t1*s_q3) + s_q2*(c_q3*k4 - k3 - c_q3*c_q3*k0 + s_q3*t2)) + k6
+      + (-c_q2*(c_q3*(-t1 - k4) + (k3 - s_q3*s_q3*k0)) + (t0 + t3 + c_q3*t2)*s_q2)*s_q2;
   const Pack t5 = 1.0/t4;
   const Pack t6 = -s_q3*k7;
   const Pack t7 = -k8*c_q3;
   const Pack t8 = c_q3*k7;
   const Pack t9 = -k8*s_q3;
   const Pack t10 = t5*(-c_q2*(t6 + t7) + s_q2*(t8 + t9));
-  const Pack t11 = t5*(s_q2*(k11 + t8 + t9) - c_q2*(-k12 + t6 + t7));
+  const Pack t11 = t5*(s_q2*(k11 + t8 + t9) - c_q2*(t6 - k12 + t7));
   const Pack t12 = t11*t4;
   const Pack t13 = t3 + k10 - t11*t12;
   const Pack t14 = 1.0/t13;
-  const Pack t15 = t14*(-t10*t12 + k9 - s_q3*k4);
+  const Pack t15 = t14*(k9 - s_q3*k4 - t10*t12);
   const Pack t16 = (s_q2*s_q3 - c_q2*c_q3)*qd_0;
   const Pack t17 = (c_q2*s_q3 + s_q2*c_q3)*qd_0;
   const Pack t18 = qd_1 + qd_2;
-  const Pack t19 = -t16*k0 + t17*k1 + k7*t18;
+  const Pack t19 = k7*t18 - t16*k0 + t17*k1;
   const Pack t20 = qd_0*qd_0;
   const Pack t21 = s_q2*qd_0;
   const Pack t22 = qd_1*t21;
   const Pack t23 = c_q2*qd_0;
   const Pack t24 = qd_1*t23;
-  const Pack t25 = c_q3*t22 + t17*qd_2 + s_q3*t24;
+  const Pack t25 = c_q3*t22 + s_q3*t24 + t17*qd_2;
   const Pack t26 = k8*t18 + t17*k0;
-  const Pack t27 = -c_q3*t24 + t22*s_q3 + qd_2*t16;
+  const Pack t27 = t22*s_q3 - c_q3*t24 + qd_2*t16;
   const Pack t28 = -t19*t16 + (k19*((k20*c_q2 + k_l2*(qd_1*qd_1 + t20*(s_q2*s_q2)))*c_q3
-                                    - (k20 - c_q2*k_l2*t20)*s_q2*s_q3) + ((t25*k8 - t17*t26) + k7*t27));
+                                    - (k20 - c_q2*(k_l2*t20))*(s_q2*s_q3)) + ((t25*k8 - t17*t26) + k7*t27));
   const Pack t29 = k9*t18 - t17*k7 + k8*t16;
-  const Pack t30 = -k1*t27 - t25*k0 - t26*t18 + t16*t29;
-  const Pack t31 = -k28*qd_1*t23 + t19*t18 + t17*t29 - t27*k0;
+  const Pack t30 = t16*t29 - (k1*t27 + t25*k0 + t26*t18);
+  const Pack t31 = t19*t18 - (k28*qd_1*t23 + t27*k0) + t17*t29;
   const Pack t32 = -qd_1*k29 + (k12*c_q2 + s_q2*k11)*qd_0;
   const Pack t33 = -k3*t23;
   const Pack t34 = -qd_1*k11;
   const Pack t35 = (-s_q2*k3 - c_q2*k2)*qd_0 - qd_1*k12;
-  const Pack t36 = -c_q2*(-t30*s_q3 - c_q3*t31 + t32*t21 + qd_1*(t33 + t34 + (s_q2*k2 - c_q2*k3)*qd_0))
-      + s_q2*(t32*t23 + t30*c_q3 - t31*s_q3 + qd_1*(-k3*t21 + t35) + k30*(t17*t18 + t25));
+  const Pack t36 = -c_q2*(t32*t21 + qd_1*(t33 + t34 + (s_q2*k2 - c_q2*k3)*qd_0) - t30*s_q3 - c_q3*t31)
+      + s_q2*(t32*t23 + qd_1*(-k3*t21 + t35) + k30*(t17*t18 + t25) + t30*c_q3 - t31*s_q3);
   const Pack t37 = -(select(-k22 + qd_0, k23*qd_0 + k24, select(-k22 - qd_0, k25 + k26*qd_0, qd_0*k27)) - t36) + tau_0;
-  const Pack t38 = select(qd_1 - k31, qd_1*k32 + k33, select(-qd_1 - k31, k34 + qd_1*k35, qd_1*k36)) + t28 + s_q2*k37
-      - k_l2*(c_q3*k19*(t16*t16 + t18*t18) - t17*k19*t16*s_q3) + ((t35 + k12*qd_1)*s_q2 + c_q2*(-(t33 + t34) + t34))*
-      qd_0;
-  const Pack t39 = t11*t37 + tau_1 - t38;
-  const Pack t40 = 1.0/(k9 - t15*t15*t13 - t4*t10*t10)*(-(select(qd_2 - k13, k14 + k15*qd_2,
-      select(-qd_2 - k13, k16 + qd_2*k17, k18*qd_2)) + t28) + tau_2 - t15*t39 + t37*t10);
+  const Pack t38 = select(qd_1 - k31, qd_1*k32 + k33, select(-qd_1 - k31, k34 + qd_1*k35, qd_1*k36)) + s_q2*k37
+      - k_l2*(c_q3*k19*(t16*t16 + t18*t18) - t17*(k19*s_q3)*t16)
+      + ((t35 + k12*qd_1)*s_q2 + c_q2*(-(t33 + t34) + t34))*qd_0 + t28;
+  const Pack t39 = t11*t37 + (tau_1 - t38);
+  const Pack t40 = 1.0/(k9 - t4*t10*t10 - t15*t13*t15)*(tau_2
+                                                        - (select(qd_2 - k13, k14 + k15*qd_2,
+      select(-qd_2 - k13, k16 + qd_2*k17, k18*qd_2)) + t28) + t37*t10 - t15*t39);
   const Pack t41 = t39*t14 - t15*t40;
-  store(qdd + 0 * stride, t10*t40 + t11*t41 + t37*t5);  // q1
+  store(qdd + 0 * stride, t10*t40 + t37*t5 + t11*t41);  // q1
   store(qdd + 1 * stride, t41);  // q2
   store(qdd + 2 * stride, t40);  // q3
 }
@@ -1936,20 +1936,20 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1 = c_q3*k3*s_q3;
   const Pack t2 = -c_q3*k3 - k4*s_q3;
   const Pack t3 = k3*s_q3 - c_q3*k4;
-  const Pack t4 = c_q2*(-c_q2*(t1 - t2*s_q3 + k5) + s_q2*(-c_q3*c_q3*k3 - k6 + s_q3*t3 + c_q3*k7))
-      + (-c_q2*(c_q3*(-t2 - k7) - s_q3*s_q3*k3 + k6) + (t1 + t0 + c_q3*t3)*s_q2)*s_q2 + k8;
+  const Pack t4 = c_q2*(-c_q2*(t1 + k5 - t2*s_q3) + s_q2*(c_q3*k7 - k6 - c_q3*c_q3*k3 + s_q3*t3)) + k8
+      + (-c_q2*(c_q3*(-t2 - k7) + (k6 - s_q3*s_q3*k3)) + (t1 + t0 + c_q3*t3)*s_q2)*s_q2;
   const Pack t5 = 1.0/t4;
   const Pack t6 = c_q3*k10;
   const Pack t7 = -k11*s_q3;
   const Pack t8 = -s_q3*k10;
   const Pack t9 = -k11*c_q3;
-  const Pack t10 = t5*(s_q2*(k9 + t6 + t7) - c_q2*(-k12 + t8 + t9));
+  const Pack t10 = t5*(s_q2*(k9 + t6 + t7) - c_q2*(t8 - k12 + t9));
   const Pack t11 = t10*t4;
   const Pack t12 = t0 + k2 - t10*t11;
   const Pack t13 = 1.0/t12;
   const Pack t14 = t5*(-c_q2*(t8 + t9) + s_q2*(t6 + t7));
-  const Pack t15 = t13*(-t14*t11 + k0 - s_q3*k7);
-  const Pack t16 = 1.0/(k0 - t15*t15*t12 - t4*t14*t14);
+  const Pack t15 = t13*(k0 - s_q3*k7 - t14*t11);
+  const Pack t16 = 1.0/(k0 - t4*t14*t14 - t15*t12*t15);
   const Pack t17 = -k13 + qd_0;
   const Pack t18 = -k13 - qd_0;
   const Pack t19 = c_q2*s_q3 + s_q2*c_q3;
@@ -1962,16 +1962,16 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t26 = -t25*k3;
   const Pack t27 = qd_1 + qd_2;
   const Pack t28 = k10*t27;
-  const Pack t29 = t20*k4 + t26 + t28;
+  const Pack t29 = t20*k4 + t28 + t26;
   const Pack t30 = k11*t25 + k0*t27 - t20*k10;
   const Pack t31 = t20*t30;
   const Pack t32 = t29*t27 + t31;
   const Pack t33 = qd_2*t25;
   const Pack t34 = qd_1*t21;
   const Pack t35 = qd_1*t23;
-  const Pack t36 = t33 - c_q3*t34 + t35*s_q3;
+  const Pack t36 = t33 + (t35*s_q3 - c_q3*t34);
   const Pack t37 = -k19*qd_1;
-  const Pack t38 = t32 - t36*k3 + t37*t21;
+  const Pack t38 = t32 + (t37*t21 - t36*k3);
   const Pack t39 = -k6*t23;
   const Pack t40 = t39 - qd_1*k12;
   const Pack t41 = t40 - k5*t21;
@@ -1982,8 +1982,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t46 = k11*t27 + t20*k3;
   const Pack t47 = t30*t25 - t46*t27;
   const Pack t48 = t20*qd_2;
-  const Pack t49 = c_q3*t35 + t48 + s_q3*t34;
-  const Pack t50 = t47 - t49*k3 - t36*k4;
+  const Pack t49 = c_q3*t35 + s_q3*t34 + t48;
+  const Pack t50 = t47 - (t49*k3 + t36*k4);
   const Pack t51 = k22*t27;
   const Pack t52 = t20*t51;
   const Pack t53 = -k6*t21;
@@ -1991,14 +1991,15 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t55 = t53 + t54;
   const Pack t56 = qd_1*t55;
   const Pack t57 = s_q2*k5;
-  const Pack t58 = -((-s_q3*t38 + t45 + t50*c_q3 + k_l2*(t52 + t49*k22) - t35*k6)*s_q2
-                     - c_q2*(-t50*s_q3 + t56 + t43*t23 - c_q3*t38 + qd_1*(t57 - c_q2*k6)*qd_0));
-  const Pack t59 = -(select(t17, k14*qd_0 + k15, select(t18, k16 + k17*qd_0, qd_0*k18)) + t58) + tau_0;
+  const Pack t58 = select(t17, k14*qd_0 + k15, select(t18, k16 + k17*qd_0, qd_0*k18))
+      - ((t45 - t35*k6 + k_l2*(t52 + t49*k22) - s_q3*t38 + t50*c_q3)*s_q2
+         - c_q2*(t56 + qd_1*qd_0*(t57 - c_q2*k6) + t43*t23 - t50*s_q3 - c_q3*t38));
+  const Pack t59 = -t58 + tau_0;
   const Pack t60 = qd_2 - k23;
   const Pack t61 = -qd_2 - k23;
   const Pack t62 = c_q2*s_q2;
   const Pack t63 = qd_0*qd_0;
-  const Pack t64 = -k_l2*t62*t63;
+  const Pack t64 = -k_l2*t63*t62;
   const Pack t65 = k29*s_q2;
   const Pack t66 = k29*c_q2;
   const Pack t67 = s_q2*s_q2;
@@ -2010,10 +2011,10 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t73 = (t25*t25 + t27*t27)*k22;
   const Pack t74 = k12*qd_1;
   const Pack t75 = -t55;
-  const Pack t76 = select(t70, qd_1*k31 + k32, select(t71, k33 + qd_1*k34, qd_1*k35)) + s_q2*k36 + t69
-      - k_l2*(-t72*k22*s_q3 + c_q3*t73) + qd_0*(s_q2*(t41 + t74) + c_q2*(t75 + t54));
-  const Pack t77 = t10*t59 - t76 + tau_1;
-  const Pack t78 = t16*(t59*t14 + tau_2 - (select(t60, k24 + k25*qd_2, select(t61, k26 + qd_2*k27, k28*qd_2)) + t69)
+  const Pack t76 = select(t70, qd_1*k31 + k32, select(t71, k33 + qd_1*k34, qd_1*k35)) + s_q2*k36
+      + qd_0*(s_q2*(t41 + t74) + c_q2*(t75 + t54)) - k_l2*(-t72*(k22*s_q3) + c_q3*t73) + t69;
+  const Pack t77 = t10*t59 + (tau_1 - t76);
+  const Pack t78 = t16*(t59*t14 + (tau_2 - (select(t60, k24 + k25*qd_2, select(t61, k26 + qd_2*k27, k28*qd_2)) + t69))
                         - t15*t77);
   const Pack t79 = t77*t13 - t15*t78;
   const Pack t80 = t78*t14 + t59*t5 + t10*t79;
@@ -2037,82 +2038,82 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t98 = -t20*k3;
   const Pack t99 = t98 + t83*k4;
   const Pack t100 = t99*t27 + (t20*t89 + t83*t30);
-  const Pack t101 = (t81 + t35)*k37 - t93*k3 + t100;
+  const Pack t101 = (t81 + t35)*k37 + t100 - t93*k3;
   const Pack t102 = t79 + t78;
   const Pack t103 = -t96*s_q3 + t92;
   const Pack t104 = -t103*k3;
   const Pack t105 = t96*c_q3;
   const Pack t106 = t82 + t33 + t105;
   const Pack t107 = k10*t102 + t47 + t104 - t106*k4;
-  const Pack t108 = t32 + k11*t102 - t106*k3 + (-qd_1*k_l2*t21 + t96*k_l2)*k22;
+  const Pack t108 = t32 + k11*t102 + (-qd_1*k_l2*t21 + t96*k_l2)*k22 - t106*k3;
   const Pack t109 = -t107*s_q3 - c_q3*t108;
   const Pack t110 = t107*c_q3;
   const Pack t111 = t108*s_q3;
-  const Pack t112 = s_q2*(k_l2*(k22*t87 + t88) + c_q3*t94 + t95*t21 + t96*k6 + qd_1*t97 + t56 + t81*k5 - t79*k12
-                          - s_q3*t101 - t86*k6 + t109) + c_q2*(-t81*k6 + t45 + t110 + (t103*k22 + t52)*k_l2
-      - (-c_q3*t101 + t44 - t94*s_q3 + t23*t95 + t86*k5 + t81*k6 + t35*k6) - t111 + t79*k9);
+  const Pack t112 = s_q2*(k_l2*(k22*t87 + t88) + (t95*t21 + qd_1*t97 + t56 - t79*k12 + t96*k6 + (t81*k5 - t86*k6))
+                          - s_q3*t101 + c_q3*t94 + t109) + c_q2*(t45 + t79*k9 - t81*k6 + (t103*k22 + t52)*k_l2 - t111
+      + t110 - (t44 + (t23*t95 + t35*k6) + t86*k5 + t81*k6 - c_q3*t101 - t94*s_q3));
   const Pack t113 = (-t46*t83 + t20*t90) + (-t20*t29 - t99*t25);
-  const Pack t114 = t113 + (t93*k10 + k22*(-(t66 + (k_l2*s_q2*s_q2 - c_q2*c_q2*k_l2)*t63)*s_q3
-                                           + s_q2*c_q3*(-k29 + c_q2*k38*t63)));
+  const Pack t114 = t113 + (t93*k10 + k22*(-(t66 + (k_l2*s_q2*s_q2 - c_q2*k_l2*c_q2)*t63)*s_q3
+                                           + s_q2*c_q3*(-k29 + c_q2*(k38*t63))));
   const Pack t115 = k11*t87;
   const Pack t116 = -k22*s_q3;
   const Pack t117 = t116*(t20*t20 + t83*t25);
   const Pack t118 = k39*c_q3;
   const Pack t119 = t72*t118;
-  const Pack t120 = -(t114 + t81*k9 + t115 + c_q2*k36 + t86*k12 + (c_q2*(t39 + t41) + s_q2*(t97 + t55))*qd_0
-                      - k_l2*(t117 + t119)) + t10*t112;
+  const Pack t120 = -(t114 + (t81*k9 + (c_q2*k36 + (c_q2*(t39 + t41) + s_q2*(t97 + t55))*qd_0 - k_l2*(t117 + t119))
+                              + t86*k12 + t115)) + t10*t112;
   const Pack t121 = t16*(t112*t14 - (t114 + t115) - t15*t120);
   const Pack t122 = t120*t13 - t121*t15;
   const Pack t123 = t104 + t100;
   const Pack t124 = -t105 + t84;
   const Pack t125 = t91 - t124*k3 - t103*k4;
-  const Pack t126 = -(t111 - t110 - c_q3*t123 - s_q3*t125)*c_q2
-      + (-s_q3*t123 + k_l2*(t88 + t124*k22) + c_q3*t125 + t109)*s_q2;
+  const Pack t126 = -(t111 - c_q3*t123 - t110 - s_q3*t125)*c_q2
+      + (k_l2*(t88 + t124*k22) - s_q3*t123 + c_q3*t125 + t109)*s_q2;
   const Pack t127 = t103*k10;
-  const Pack t128 = t113 + (k11*t124 + (-t68*s_q3 - c_q3*(t64 + k_l2*t79 + t65))*k22);
-  const Pack t129 = -(-k_l2*(-t73*s_q3 + c_q3*(-t72*k22 + k22*t102) + t117 + t119) + t127 + t128) + t10*t126;
-  const Pack t130 = t16*(-t15*t129 + t14*t126 - (t127 + t128));
+  const Pack t128 = t113 + (k11*t124 + (-t68*s_q3 - c_q3*(t64 + t65 + k_l2*t79))*k22);
+  const Pack t129 = -(t127 - k_l2*(t117 + t119 - t73*s_q3 + c_q3*(-t72*k22 + k22*t102)) + t128) + t10*t126;
+  const Pack t130 = t16*(t14*t126 - (t127 + t128) - t15*t129);
   const Pack t131 = t129*t13 - t15*t130;
   const Pack t132 = c_q2*qd_1;
   const Pack t133 = qd_1*s_q2;
   const Pack t134 = s_q2*s_q3 - c_q2*c_q3;
-  const Pack t135 = -t132*c_q3 + t133*s_q3 + qd_2*t134;
+  const Pack t135 = t133*s_q3 - t132*c_q3 + qd_2*t134;
   const Pack t136 = -t19*k3;
-  const Pack t137 = k10*t135 + ((t20*t136 - t46*t19) + (t62*s_q3 + c_q3*t67)*qd_0*k40);
+  const Pack t137 = k10*t135 + ((t20*t136 - t46*t19) + (t62*s_q3 + c_q3*t67)*(qd_0*k40));
   const Pack t138 = -s_q2*k6;
   const Pack t139 = t138 - c_q2*k5;
-  const Pack t140 = qd_2*t19 + t132*s_q3 + c_q3*t133;
+  const Pack t140 = qd_2*t19 + (t132*s_q3 + c_q3*t133);
   const Pack t141 = -t134*k3 + t19*k4;
   const Pack t142 = t140*k11 + (-t141*t25 - t29*t134);
   const Pack t143 = t43 + t42;
   const Pack t144 = k11*t134 - t19*k10;
-  const Pack t145 = t20*t144 + c_q2*t37 - t135*k3 + t27*t141 + t19*t30;
-  const Pack t146 = t134*t30 - t140*k3 - t135*k4 + t144*t25 + t27*t136;
+  const Pack t145 = t20*t144 + c_q2*t37 + (t27*t141 - t135*k3) + t19*t30;
+  const Pack t146 = t134*t30 + (t27*t136 - t140*k3 + (t144*t25 - t135*k4));
   const Pack t147 = -c_q2*(s_q2*t143 + qd_1*(t57 + c_q2*k41) - c_q3*t145 - t146*s_q3)
-      + s_q2*((t138 + t139)*qd_1 + (t140 + t19*t27)*k37 + t146*c_q3 - t145*s_q3 + c_q2*t143);
+      + s_q2*((t138 + t139)*qd_1 + (t140 + t19*t27)*k37 + c_q2*t143 + t146*c_q3 - t145*s_q3);
   const Pack t148 = select(t17, k14, select(t18, k17, k18)) - t147;
-  const Pack t149 = -(t137 + (t139*qd_0 + t41 + t74)*s_q2 - k_l2*(t116*(t19*t25 + t20*t134) + t134*t118*t25) + t142
-                      + c_q2*(t75 + t54 + k6*t21)) - t10*t148;
-  const Pack t150 = t16*(-t148*t14 - t15*t149 - (t137 + t142));
+  const Pack t149 = -(t137 + ((t139*qd_0 + t74 + t41)*s_q2 + c_q2*(t75 + (t54 + k6*t21))
+                              - k_l2*(t116*(t19*t25 + t20*t134) + t134*t118*t25)) + t142) - t10*t148;
+  const Pack t150 = -t16*(t148*t14 + (t137 + t142) + t15*t149);
   const Pack t151 = t149*t13 - t15*t150;
   const Pack t152 = t20*k0 + (t29 + t28);
-  const Pack t153 = t152 + t26 - k19*t21;
+  const Pack t153 = t152 + (t26 - k19*t21);
   const Pack t154 = c_q3*t23 + s_q3*t21;
   const Pack t155 = -t46 - k11*t27;
-  const Pack t156 = -t154*k3 - k4*t25 + t155 + k0*t25;
-  const Pack t157 = s_q2*(-s_q3*t153 + t40 + c_q3*t156 + t41 + k37*(t20 + t154) - k20*t21)
-      - c_q2*(t53 - c_q3*t153 - t156*s_q3 + t54 + t55 + t23*k42);
+  const Pack t156 = k0*t25 - (t154*k3 + k4*t25) + t155;
+  const Pack t157 = s_q2*(t40 - k20*t21 + t41 + k37*(t20 + t154) + c_q3*t156 - s_q3*t153)
+      - c_q2*(t53 + t54 + t23*k42 + t55 - t156*s_q3 - c_q3*t153);
   const Pack t158 = -k10*t25;
-  const Pack t159 = ((-k11*t20 + qd_1*c_q3*k43) + k11*t154) + k10*t25;
+  const Pack t159 = ((-k11*t20 + qd_1*k43*c_q3) + k11*t154) + k10*t25;
   const Pack t160 = c_q3*t27;
-  const Pack t161 = -(t158 - k44*t160 + t159 + select(t70, k31, select(t71, k34, k35))) + t10*t157;
+  const Pack t161 = -(t158 + (select(t70, k31, select(t71, k34, k35)) - k44*t160) + t159) + t10*t157;
   const Pack t162 = t16*(t14*t157 - (t158 + t159) - t15*t161);
   const Pack t163 = -t15*t162 + t161*t13;
   const Pack t164 = t152 + t26;
-  const Pack t165 = t155 + k46*t25 + t98;
-  const Pack t166 = s_q2*(t20*k45 - s_q3*t164 + c_q3*t165) - c_q2*(-t165*s_q3 - c_q3*t164);
+  const Pack t165 = t155 + (k46*t25 + t98);
+  const Pack t166 = s_q2*(t20*k45 + c_q3*t165 - s_q3*t164) - c_q2*(-t165*s_q3 - c_q3*t164);
   const Pack t167 = k44*t160 + t10*t166;
-  const Pack t168 = t16*(-select(t60, k25, select(t61, k27, k28)) - t15*t167 + t166*t14);
+  const Pack t168 = t16*(t166*t14 - select(t60, k25, select(t61, k27, k28)) - t15*t167);
   const Pack t169 = t167*t13 - t15*t168;
   const Pack t170 = t16*(t14 - t10*t15);
   const Pack t171 = -t15*t170 + t10*t13;
@@ -2124,23 +2125,23 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(qdd + 2 * stride, t78);  // q3
   store(dqdd_dq + 0 * stride, 0.0);  // (0, 0)
   store(dqdd_dq + 1 * stride, t112*t5 + t121*t14 + t10*t122);  // (0, 1)
-  store(dqdd_dq + 2 * stride, t5*t126 + t131*t10 + t14*t130);  // (0, 2)
+  store(dqdd_dq + 2 * stride, t5*t126 + t14*t130 + t131*t10);  // (0, 2)
   store(dqdd_dq + 3 * stride, 0.0);  // (1, 0)
   store(dqdd_dq + 4 * stride, t122);  // (1, 1)
   store(dqdd_dq + 5 * stride, t131);  // (1, 2)
   store(dqdd_dq + 6 * stride, 0.0);  // (2, 0)
   store(dqdd_dq + 7 * stride, t121);  // (2, 1)
   store(dqdd_dq + 8 * stride, t130);  // (2, 2)
-  store(dqdd_dqd + 0 * stride, t151*t10 - t148*t5 + t14*t150);  // (0, 0)
+  store(dqdd_dqd + 0 * stride, t151*t10 + (t14*t150 - t148*t5));  // (0, 0)
   store(dqdd_dqd + 1 * stride, t5*t157 + t162*t14 + t10*t163);  // (0, 1)
-  store(dqdd_dqd + 2 * stride, t10*t169 + t168*t14 + t166*t5);  // (0, 2)
+  store(dqdd_dqd + 2 * stride, t10*t169 + (t168*t14 + t166*t5));  // (0, 2)
   store(dqdd_dqd + 3 * stride, t151);  // (1, 0)
   store(dqdd_dqd + 4 * stride, t163);  // (1, 1)
   store(dqdd_dqd + 5 * stride, t169);  // (1, 2)
   store(dqdd_dqd + 6 * stride, t150);  // (2, 0)
   store(dqdd_dqd + 7 * stride, t162);  // (2, 1)
   store(dqdd_dqd + 8 * stride, t168);  // (2, 2)
-  store(Minv + 0 * stride, t170*t14 + t10*t171 + t5);  // (0, 0)
+  store(Minv + 0 * stride, t170*t14 + t5 + t10*t171);  // (0, 0)
   store(Minv + 1 * stride, t10*t173 - t14*t172);  // (0, 1)
   store(Minv + 2 * stride, t16*t14 - t10*t172);  // (0, 2)
   store(Minv + 3 * stride, t171);  // (1, 0)
@@ -2247,12 +2248,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t41 = t16*k2;
   const Pack t42 = t40*t16 - t41*t19;
   const Pack t43 = -qd_1*k_l2*t0 + k_l2*t7;
-  const Pack t44 = t18*t40 + t25*k2 + t43;
+  const Pack t44 = t18*t40 + t43 + t25*k2;
   const Pack t45 = -t23;
   const Pack t46 = -k_l3*t16;
   const Pack t47 = -k_l3*t17 + t46*t19;
   const Pack t48 = -t18*k_l3;
-  const Pack t49 = -t43 + t19*t48 - k_l3*t25;
+  const Pack t49 = t19*t48 - t43 - k_l3*t25;
   const Pack t50 = -k4 + qd_0;
   const Pack t51 = -k4 - qd_0;
   const Pack t52 = k5*s_q2;
@@ -2263,7 +2264,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t57 = t32*k2 - t18*t41;
   const Pack t58 = qd_0*qd_0;
   const Pack t59 = t53 + k_l2*(qd_1*qd_1 + t58*(s_q2*s_q2));
-  const Pack t60 = k_l2*qdd_1 - c_q2*k_l2*s_q2*t58 + t52;
+  const Pack t60 = k_l2*qdd_1 + t52 - c_q2*(k_l2*t58)*s_q2;
   const Pack t61 = t59*c_q3 - s_q3*t60;
   const Pack t62 = -t46*t16;
   const Pack t63 = (-t59*s_q3 - c_q3*t60) + t18*t48;
@@ -2306,7 +2307,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 32 * stride, t3 + t5);  // (1, 2)
   store(Y + 33 * stride, t7 + t1);  // (1, 3)
   store(Y + 34 * stride, qdd_1);  // (1, 4)
-  store(Y + 35 * stride, t52 - t13*t0 + k0*qdd_1);  // (1, 5)
+  store(Y + 35 * stride, t52 + k0*qdd_1 - t13*t0);  // (1, 5)
   store(Y + 36 * stride, t53 + (c_q2*t14 - s_q2*t15)*qd_0);  // (1, 6)
   store(Y + 37 * stride, t31);  // (1, 7)
   store(Y + 38 * stride, t54);  // (1, 8)
@@ -2314,7 +2315,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 40 * stride, t56);  // (1, 10)
   store(Y + 41 * stride, t32);  // (1, 11)
   store(Y + 42 * stride, t57 + t61 - k_l2*(c_q3*(t38 + t29) + t34));  // (1, 12)
-  store(Y + 43 * stride, -k_l2*(s_q3*(t37 + t28) + t36) + t62 + t63);  // (1, 13)
+  store(Y + 43 * stride, t62 - k_l2*(s_q3*(t37 + t28) + t36) + t63);  // (1, 13)
   store(Y + 44 * stride, 0.0);  // (1, 14)
   store(Y + 45 * stride, 0.0);  // (1, 15)
   store(Y + 46 * stride, 0.0);  // (1, 16)
@@ -2415,7 +2416,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t4 = s_q2*s_q2;
   const Pack t5 = c_q2*t3 + t4*2.0;
   const Pack t6 = qd_1*qd_r_1;
-  const Pack t7 = c_q2*s_q2*k1;
+  const Pack t7 = c_q2*k1*s_q2;
   const Pack t8 = t0*0.5;
   const Pack t9 = k_l2*s_q2;
   const Pack t10 = c_q2*k_l2;
@@ -2441,7 +2442,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t30 = s_q2*(s_q2*t28 - c_q2*t29) + c_q2*(-c_q2*t28 - s_q2*t29);
   const Pack t31 = c_q2*t22;
   const Pack t32 = t31 + t21;
-  const Pack t33 = t23*t1 + s_q2*(-t21 - t31 - t32);
+  const Pack t33 = t23*t1 - s_q2*(t21 + t31 + t32);
   const Pack t34 = qd_2*0.5;
   const Pack t35 = s_q2*s_q3 - c_q2*c_q3;
   const Pack t36 = t35*2.0;
@@ -2465,25 +2466,25 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t54 = t44*s_q3;
   const Pack t55 = -t54 + t48;
   const Pack t56 = s_q2*t53 + c_q2*t55;
-  const Pack t57 = (-s_q2*t45 + c_q2*t49 + t56)*c_q2 + s_q2*(c_q2*t53 - t50 - s_q2*t55);
+  const Pack t57 = (c_q2*t49 - s_q2*t45 + t56)*c_q2 + s_q2*(c_q2*t53 - s_q2*t55 - t50);
   const Pack t58 = -k_l2*s_q3;
-  const Pack t59 = -t45 + t58 + t52;
+  const Pack t59 = t58 - t45 + t52;
   const Pack t60 = -c_q3*k4;
-  const Pack t61 = c_q2*(s_q2*t59 - c_q2*(t47 + t54)) + s_q2*(c_q2*t59 + s_q2*(t47 + t54 + t60));
+  const Pack t61 = c_q2*(s_q2*t59 - c_q2*(t47 + t54)) + s_q2*(c_q2*t59 + s_q2*(t47 + t60 + t54));
   const Pack t62 = -c_q3*k_l3;
   const Pack t63 = -t62*s_q3;
   const Pack t64 = -k_l3*s_q3;
   const Pack t65 = -c_q3*t64;
-  const Pack t66 = t63 + t65 + t60;
+  const Pack t66 = t63 + t60 + t65;
   const Pack t67 = c_q3*t62;
   const Pack t68 = t64*s_q3;
-  const Pack t69 = t67 - t68 + t58;
+  const Pack t69 = t67 + t58 - t68;
   const Pack t70 = c_q2*t69;
   const Pack t71 = t66*s_q2 + t70;
   const Pack t72 = t63 + t65;
   const Pack t73 = s_q2*t69;
   const Pack t74 = -c_q2*t72 + t73;
-  const Pack t75 = c_q3*(-k_l2 + k6*s_q3) - t62*2.0*s_q3;
+  const Pack t75 = c_q3*(-k_l2 + k6*s_q3) - t62*(2.0*s_q3);
   const Pack t76 = t68 - t67;
   const Pack t77 = c_q2*(s_q2*t75 + t76*t3) + s_q2*(c_q2*t75 + (t76*2.0 + k4*s_q3)*s_q2);
   const Pack t78 = c_q2*(t70 + s_q2*t72 + t71) + s_q2*(t66*c_q2 - t73 - t74);
@@ -2501,18 +2502,18 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t90 = -qd_1 - k10;
   const Pack t91 = qd_2 - k11;
   const Pack t92 = -qd_2 - k11;
-  store(Y + 0 * stride, c_q2*c_q2*qdd_r_0 - t0*t2*0.5);  // (0, 0)
-  store(Y + 1 * stride, s_q2*qdd_r_0*t3 + t0*t5*0.5);  // (0, 1)
+  store(Y + 0 * stride, c_q2*qdd_r_0*c_q2 - t0*0.5*t2);  // (0, 0)
+  store(Y + 1 * stride, s_q2*qdd_r_0*t3 + t0*0.5*t5);  // (0, 1)
   store(Y + 2 * stride, -t6*s_q2 + c_q2*qdd_r_1);  // (0, 2)
   store(Y + 3 * stride, -s_q2*qdd_r_1 - c_q2*t6);  // (0, 3)
   store(Y + 4 * stride, 0.0);  // (0, 4)
-  store(Y + 5 * stride, t4*k0*qdd_r_0 + t7*t8);  // (0, 5)
+  store(Y + 5 * stride, t4*(k0*qdd_r_0) + t7*t8);  // (0, 5)
   store(Y + 6 * stride, (c_q2*t9 + s_q2*t10)*qdd_r_0 + t8*t11);  // (0, 6)
   store(Y + 7 * stride, (s_q2*t15 + t18*c_q2)*qdd_r_0 + t19*(qd_r_2*t25 + qd_r_1*t26)
         + t27*(qd_2*t25 + qd_1*t26));  // (0, 7)
-  store(Y + 8 * stride, t27*(qd_2*t30 + qd_1*t33) + (t33*qd_r_1 + qd_r_2*t30)*t19
-        + (c_q2*t32 + t24)*qdd_r_0);  // (0, 8)
-  store(Y + 9 * stride, (t34*t36 + qd_1*t35)*qd_r_1 + qd_r_2*(t37*t36 + qd_2*t35) + t40*t41);  // (0, 9)
+  store(Y + 8 * stride, t27*(qd_2*t30 + qd_1*t33) + (c_q2*t32 + t24)*qdd_r_0
+        + (t33*qd_r_1 + qd_r_2*t30)*t19);  // (0, 8)
+  store(Y + 9 * stride, (t34*t36 + qd_1*t35)*qd_r_1 + t40*t41 + qd_r_2*(t37*t36 + qd_2*t35));  // (0, 9)
   store(Y + 10 * stride, qd_r_1*(qd_1*t42 + t43*t34) + t35*t41 + qd_r_2*(qd_2*t42 + t37*t43));  // (0, 10)
   store(Y + 11 * stride, 0.0);  // (0, 11)
   store(Y + 12 * stride, qdd_r_0*(c_q2*t50 + s_q2*t56) + t27*(qd_1*t57 + qd_2*t61)
@@ -2540,17 +2541,17 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 32 * stride, c_q2*qdd_r_0);  // (1, 2)
   store(Y + 33 * stride, -s_q2*qdd_r_0);  // (1, 3)
   store(Y + 34 * stride, qdd_r_1);  // (1, 4)
-  store(Y + 35 * stride, t83*t7 + k8*s_q2 + qdd_r_1*k0);  // (1, 5)
+  store(Y + 35 * stride, t83*t7 + (k8*s_q2 + qdd_r_1*k0));  // (1, 5)
   store(Y + 36 * stride, k8*c_q2 + t83*t11);  // (1, 6)
   store(Y + 37 * stride, -t26*t82);  // (1, 7)
   store(Y + 38 * stride, -t33*t82);  // (1, 8)
   store(Y + 39 * stride, t84);  // (1, 9)
   store(Y + 40 * stride, t85);  // (1, 10)
   store(Y + 41 * stride, t41);  // (1, 11)
-  store(Y + 42 * stride, t86 + qdd_r_2*t87 + qdd_r_1*(t51 + k3) + qd_r_2*(t37*t60 + c_q3*qd_2*k9) + t83*t57
-        + qd_r_1*t34*t60);  // (1, 12)
-  store(Y + 43 * stride, -qdd_r_2*t48 + qdd_r_1*t60 - (t81*t78 + qd_2*qd_r_1*t51)*0.5
-        + qd_r_2*(-qd_1*0.5*t51 - qd_2*s_q3*k9) + t88);  // (1, 13)
+  store(Y + 42 * stride, t86 + qd_r_1*t34*t60 + (qdd_r_2*t87 + qdd_r_1*(t51 + k3)) + qd_r_2*(t37*t60 + c_q3*(qd_2*k9))
+        + t83*t57);  // (1, 12)
+  store(Y + 43 * stride, qdd_r_1*t60 - qdd_r_2*t48 + t88 + qd_r_2*(-qd_1*0.5*t51 - qd_2*k9*s_q3)
+        - (t81*t78 + qd_2*qd_r_1*t51)*0.5);  // (1, 13)
   store(Y + 44 * stride, 0.0);  // (1, 14)
   store(Y + 45 * stride, 0.0);  // (1, 15)
   store(Y + 46 * stride, 0.0);  // (1, 16)
@@ -2579,8 +2580,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 69 * stride, t84);  // (2, 9)
   store(Y + 70 * stride, t85);  // (2, 10)
   store(Y + 71 * stride, t41);  // (2, 11)
-  store(Y + 72 * stride, qdd_r_1*t87 + t86 + qdd_r_2*k3 - 0.5*(t6*t60 + t81*t61));  // (2, 12)
-  store(Y + 73 * stride, t6*t51*0.5 - qdd_r_1*t48 + t88 + t83*t77);  // (2, 13)
+  store(Y + 72 * stride, qdd_r_1*t87 + qdd_r_2*k3 + t86 - 0.5*(t6*t60 + t81*t61));  // (2, 12)
+  store(Y + 73 * stride, t6*0.5*t51 - qdd_r_1*t48 + t88 + t83*t77);  // (2, 13)
   store(Y + 74 * stride, 0.0);  // (2, 14)
   store(Y + 75 * stride, 0.0);  // (2, 15)
   store(Y + 76 * stride, 0.0);  // (2, 16)

@@ -18,10 +18,10 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const double t0 = -k1*s_q3 + k2;
-  const double t1 = k0*(-c_q2*c_q3*k1 - s_q2*t0);
+  const double t1 = k0*(-c_q2*k1*c_q3 - s_q2*t0);
   const double t2 = -c_q1*t1;
   const double t3 = s_q1*t1;
-  const double t4 = s_q2*c_q3*k1;
+  const double t4 = s_q2*k1*c_q3;
   const double t5 = -c_q2*t0;
   const double t6 = k0*(t4 + t5);
   const double t7 = (c_q2*s_q3 + s_q2*c_q3)*k4;
@@ -73,8 +73,8 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const auto [s_q3, c_q3] = sin_cos(q[2]);
   const auto [s_q1, c_q1] = sin_cos(q[0]);
   const double t0 = -k0*s_q3 + k1;
-  const double t1 = -c_q2*c_q3*k0 - s_q2*t0;
-  const double t2 = s_q2*c_q3*k0;
+  const double t1 = -c_q2*k0*c_q3 - s_q2*t0;
+  const double t2 = s_q2*k0*c_q3;
   const double t3 = c_q2*t0;
   const double t4 = -t3;
   const double t5 = t2 + t4;
@@ -92,7 +92,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t17 = s_q2*t16;
   const double t18 = -s_q3*k3;
   const double t19 = -k4*c_q3;
-  const double t20 = -k5 + t18 + t19;
+  const double t20 = t18 - k5 + t19;
   const double t21 = -c_q2*t20;
   const double t22 = t17 + t21;
   const double t23 = t2 + k7 + t4;
@@ -100,15 +100,15 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t25 = c_q3*k8;
   const double t26 = t25*s_q3;
   const double t27 = -c_q3*k8 - k9*s_q3;
-  const double t28 = t26 - t27*s_q3 + k10;
+  const double t28 = t26 + k10 - t27*s_q3;
   const double t29 = k8*s_q3 - c_q3*k9;
-  const double t30 = -c_q3*c_q3*k8 - k11 + s_q3*t29 + c_q3*k12;
+  const double t30 = c_q3*k12 - k11 - c_q3*c_q3*k8 + s_q3*t29;
   const double t31 = s_q2*t28 + c_q2*t30;
-  const double t32 = c_q3*(-t27 - k12) - s_q3*s_q3*k8 + k11;
+  const double t32 = c_q3*(-t27 - k12) + (k11 - s_q3*s_q3*k8);
   const double t33 = -k14*s_q3;
   const double t34 = t26 + t33 + c_q3*t29;
   const double t35 = -s_q2*t32 - c_q2*t34;
-  const double t36 = -c_q2*t31 + t1*k_l1 + s_q2*t35;
+  const double t36 = t1*k_l1 - c_q2*t31 + s_q2*t35;
   const double t37 = k6*t24 + t36;
   const double t38 = t33 + k15;
   const double t39 = s_q2*t20;
@@ -125,7 +125,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t50 = -c_q2*t32 + s_q2*t34;
   const double t51 = -c_q2*t28 + s_q2*t30;
   const double t52 = k6*c_q1;
-  const double t53 = t52*t11 - k6*t6*s_q1;
+  const double t53 = t52*t11 - k6*s_q1*t6;
   const double t54 = t12*c_q1;
   const double t55 = t10*s_q1;
   const double t56 = -s_q2*k0;
@@ -135,13 +135,13 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t60 = t59*k0;
   const double t61 = qd[2]*s_q3;
   const double t62 = qd[1]*s_q2;
-  const double t63 = t58*c_q3*k0 + c_q2*t60 + t56*t61 + t0*t62;
+  const double t63 = t58*(c_q3*k0) + t56*t61 + c_q2*t60 + t0*t62;
   const double t64 = (t3 + c_q3*t56)*t57 + t63*c_q1;
   const double t65 = c_q1*qd[0];
   const double t66 = c_q2*t61;
   const double t67 = c_q3*t62;
-  const double t68 = -t58*t0 + s_q2*t60 + k0*(t66 + t67);
-  const double t69 = t58*c_q3 - t62*s_q3 + c_q2*t59 - s_q2*t61;
+  const double t68 = s_q2*t60 - t58*t0 + k0*(t66 + t67);
+  const double t69 = t58*c_q3 - t62*s_q3 + (c_q2*t59 - s_q2*t61);
   const double t70 = t69*c_q1 + t57*(-t7 - t8);
   const double t71 = -qd[2]*k0;
   const double t72 = t63*s_q1;
@@ -149,16 +149,16 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t74 = t9*t65 + t69*s_q1;
   const double t75 = s_q2*t59;
   const double t76 = t58*s_q3;
-  const double t77 = -t75 - t76 - t66 - t67;
+  const double t77 = -(t75 + t76 + (t66 + t67));
   const double t78 = k14*t59;
-  const double t79 = t1*t68*2.0;
+  const double t79 = t1*2.0*t68;
   const double t80 = t58*t20;
   const double t81 = qd[2]*(k4*s_q3 - c_q3*k3);
   const double t82 = t81*s_q2;
   const double t83 = t62*t16;
   const double t84 = qd[2]*(t18 + t19);
   const double t85 = c_q2*t84;
-  const double t86 = t75 + t76 + t66 + t67;
+  const double t86 = t75 + t76 + (t66 + t67);
   const double t87 = k18*qd[0];
   const double t88 = k12*t58 + t68*k17;
   const double t89 = qd[1]*k_l2*s_q2;
@@ -166,33 +166,32 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t91 = -t81*c_q2 + t62*t20;
   const double t92 = t90 + t91;
   const double t93 = qd[2]*t29;
-  const double t94 = -s_q3*t61*k8 + t25*t59;
-  const double t95 = -t27*t59 - t93*s_q3 + t94;
+  const double t94 = -s_q3*k8*t61 + t25*t59;
+  const double t95 = t94 - t27*t59 - t93*s_q3;
   const double t96 = qd[2]*(t25 + s_q3*k9);
-  const double t97 = c_q3*k20*t61 + s_q3*(t96 - qd[2]*k12) + t59*t29;
-  const double t98 = (t96 - k14*qd[2])*c_q3 + t94 - t61*t29;
+  const double t97 = c_q3*k20*t61 + t59*t29 + s_q3*(t96 - qd[2]*k12);
+  const double t98 = (t96 - k14*qd[2])*c_q3 + (t94 - t61*t29);
   const double t99 = (k12*qd[2] - k20*t59)*s_q3 + t27*t61 - t93*c_q3;
-  const double t100 = ((-c_q2*(-t62*t30 + s_q2*t95 + t58*t28 + c_q2*t97) + t58*t35) + t31*t62)
-      + s_q2*(-t58*t32 - t98*c_q2 + t34*t62 - s_q2*t99);
+  const double t100 = ((-c_q2*(t58*t28 - t62*t30 + s_q2*t95 + c_q2*t97) + t58*t35) + t31*t62)
+      + s_q2*(t34*t62 - t58*t32 - t98*c_q2 - s_q2*t99);
   const double t101 = t68*k_l1;
-  const double t102 = qd[1]*(t73*k_l1 + t57*t47 + t78*s_q1 + k6*(t79*s_q1 + t63*t11 + t41*t65 + t73*t23)
-                             + (t80 + t82 - t83 + t85)*c_q1 - t38*t65) - qd[2]*
-      (t74*t43 + k3*(t57*t15 + t86*c_q1) + t87*c_q1 + t15*(t88*s_q1 + t46*t65) + t77*t46*s_q1 + t70*k4
-       + t12*(-t63*k17 + k0*t89)) + qd[0]*(t92*s_q1 + c_q1*(t100 + k6*(t63*t1 + t68*t23) + t101) + t22*t65
-                                           + t57*(-k6*t24 - t36));
+  const double t102 = qd[1]*(t73*k_l1 + (t57*t47 + (t78*s_q1 - t38*t65) + (t80 + t82 + (t85 - t83))*c_q1)
+                             + k6*(t79*s_q1 + (t63*t11 + t41*t65) + t73*t23))
+      - qd[2]*(t74*t43 + t87*c_q1 + t70*k4 + (k3*(t57*t15 + t86*c_q1) + t77*s_q1*t46 + t12*(-t63*k17 + k0*t89))
+               + t15*(t88*s_q1 + t46*t65)) + qd[0]*(t92*s_q1 + t22*t65 + t57*(-k6*t24 - t36)
+                                                    + c_q1*(t100 + (k6*(t63*t1 + t68*t23) + t101)));
   const double t103 = -k17*t68 - t58*k12;
-  const double t104 = -qd[2]*(t74*k4 + t10*(-k0*t89 + t63*k17) + t49*t70 + t15*(t57*t46 + t103*c_q1) + t87*s_q1
-                              + k3*(t44*t65 + t86*s_q1) + t77*c_q1*t48) + qd[0]*
-      (-c_q1*t92 + k6*((t72 + t23*t65)*t1 + t68*s_q1*t23) + (t100 + t101)*s_q1 + t36*t65 + t57*t22)
-      - qd[1]*(t78*c_q1 + t64*k_l1 + t57*(t38 - t41*k6) + t47*t65 + k6*(t64*t23 + c_q1*t79 + t63*t6)
-               + s_q1*(-t85 - t82 + t83 - t80));
+  const double t104 = qd[0]*(t57*t22 - c_q1*t92 + k6*((t72 + t23*t65)*t1 + t68*(s_q1*t23)) + t36*t65
+                             + (t100 + t101)*s_q1) - (qd[2]*(t74*k4 + t87*s_q1 + t77*c_q1*t48
+      + (t10*(-k0*t89 + t63*k17) + (t49*t70 + k3*(t44*t65 + t86*s_q1))) + t15*(t57*t46 + t103*c_q1))
+                                                      + qd[1]*(t78*c_q1 + t47*t65 + s_q1*(t83 - t80 - (t85 + t82))
+      + t64*k_l1 + t57*(t38 - t41*k6) + k6*(t64*t23 + (c_q1*t79 + t63*t6))));
   const double t105 = t74*c_q1;
-  const double t106 = t12*t57 + t70*s_q1 + t10*t65;
-  const double t107 = c_q2*(s_q2*t97 + t28*t62 + t58*t30 - c_q2*t95) + t50*t58
-      + s_q2*(t62*t32 - c_q2*t99 + t98*s_q2 + t58*t34) + t41*(k21*t57*c_q1 - s_q1*k21*t65) - k6*t79 - t51*t62;
-  const double t108 = -qd[1]*(t90 + t1*(-k6*(t6*t65 + t57*t11 + t64*s_q1) + t73*t52) + t91 + t68*t53)
-      - (t69*k3 + t1*(t105*k17 - t106*k17) + t54*t88 + t77*k4 + t103*t55 + s_q2*(k12*t105 - t106*k12))*qd[2]
-      + t107*qd[0];
+  const double t106 = t12*t57 + t10*t65 + t70*s_q1;
+  const double t107 = c_q2*(s_q2*t97 + (t28*t62 + t58*t30 - c_q2*t95)) + (t41*(k21*c_q1*t57 - s_q1*k21*t65) - k6*t79)
+      + (t50*t58 - t51*t62) + s_q2*(t62*t32 + t58*t34 - c_q2*t99 + t98*s_q2);
+  const double t108 = t107*qd[0] - qd[1]*(t90 + t91 + t68*t53 + t1*(-k6*(t6*t65 + t57*t11 + t64*s_q1) + t73*t52))
+      - (t69*k3 + t77*k4 + t54*t88 + t103*t55 + t1*(t105*k17 - t106*k17) + s_q2*(k12*t105 - t106*k12))*qd[2];
   A[0] = t1*s_q1;  // (0, 0)
   A[1] = -t6;  // (0, 1)
   A[2] = -t10*k0;  // (0, 2)
@@ -203,16 +202,16 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   A[7] = t1;  // (2, 1)
   A[8] = -t15*k0;  // (2, 2)
   A[9] = t22*s_q1 + c_q1*t37;  // (3, 0)
-  A[10] = -t38*s_q1 + k_l1*t11 + (t39 + t40)*c_q1 + k6*(t11*t23 + t41*s_q1);  // (3, 1)
-  A[11] = -(t12*t43 + t10*k4 + c_q1*t45 + (k18 + t15*t46)*s_q1);  // (3, 2)
+  A[10] = k_l1*t11 - t38*s_q1 + (t39 + t40)*c_q1 + k6*(t11*t23 + t41*s_q1);  // (3, 1)
+  A[11] = -(t12*t43 + (t10*k4 + c_q1*t45) + (k18 + t15*t46)*s_q1);  // (3, 2)
   A[12] = -c_q1*t22 + s_q1*t37;  // (4, 0)
-  A[13] = -(-t38*c_q1 + k6*(t41*c_q1 + t6*t23) + k_l1*t6 + s_q1*t47);  // (4, 1)
-  A[14] = -((-k18 + t15*t48)*c_q1 + t49*t10 + t12*k4 + t45*s_q1);  // (4, 2)
-  A[15] = t50*s_q2 - t1*t1*k6 + k19 + c_q2*t51;  // (5, 0)
+  A[13] = -(k_l1*t6 - t38*c_q1 + s_q1*t47 + k6*(t41*c_q1 + t6*t23));  // (4, 1)
+  A[14] = -((-k18 + t15*t48)*c_q1 + (t49*t10 + (t12*k4 + t45*s_q1)));  // (4, 2)
+  A[15] = t50*s_q2 + (k19 - t1*k6*t1 + c_q2*t51);  // (5, 0)
   A[16] = -(t17 + t21 + t1*t53);  // (5, 1)
-  A[17] = -(k4*t15 + (t54*k12 - t55*k12)*s_q2 + t1*(t54*k17 - k17*t55) + k3*t9);  // (5, 2)
-  Adqd[0] = -qd[1]*t64 + (t1*t65 + t68*s_q1)*qd[0] + t70*t71;  // p_x
-  Adqd[1] = -qd[1]*t73 + t74*t71 + (t1*t57 - t68*c_q1)*qd[0];  // p_y
+  A[17] = -(k4*t15 + k3*t9 + (t54*k12 - t55*k12)*s_q2 + t1*(t54*k17 - k17*t55));  // (5, 2)
+  Adqd[0] = t70*t71 - qd[1]*t64 + (t1*t65 + t68*s_q1)*qd[0];  // p_x
+  Adqd[1] = t74*t71 - qd[1]*t73 + (t1*t57 - t68*c_q1)*qd[0];  // p_y
   Adqd[2] = t77*t71 + qd[1]*t68;  // p_z
   Adqd[3] = t102;  // L_x
   Adqd[4] = t104;  // L_y

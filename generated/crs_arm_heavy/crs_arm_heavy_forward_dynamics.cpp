@@ -56,52 +56,53 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t1 = -c_q3*k0 - k1*s_q3;
   const double t2 = k0*s_q3 - c_q3*k1;
   const double t3 = -k5*s_q3;
-  const double t4 = c_q2*(-c_q2*(t0 - t1*s_q3 + k2) + s_q2*(-c_q3*c_q3*k0 - k3 + s_q3*t2 + c_q3*k4))
-      + (-c_q2*(c_q3*(-t1 - k4) - s_q3*s_q3*k0 + k3) + (t0 + t3 + c_q3*t2)*s_q2)*s_q2 + k6;
+  const double t4 = c_q2*(-c_q2*(t0 + k2 - t1*s_q3) + s_q2*(c_q3*k4 - k3 - c_q3*c_q3*k0 + s_q3*t2)) + k6
+      + (-c_q2*(c_q3*(-t1 - k4) + (k3 - s_q3*s_q3*k0)) + (t0 + t3 + c_q3*t2)*s_q2)*s_q2;
   const double t5 = 1.0/t4;
   const double t6 = -s_q3*k7;
   const double t7 = -k8*c_q3;
   const double t8 = c_q3*k7;
   const double t9 = -k8*s_q3;
   const double t10 = t5*(-c_q2*(t6 + t7) + s_q2*(t8 + t9));
-  const double t11 = t5*(s_q2*(k11 + t8 + t9) - c_q2*(-k12 + t6 + t7));
+  const double t11 = t5*(s_q2*(k11 + t8 + t9) - c_q2*(t6 - k12 + t7));
   const double t12 = t11*t4;
   const double t13 = t3 + k10 - t11*t12;
   const double t14 = 1.0/t13;
-  const double t15 = t14*(-t10*t12 + k9 - s_q3*k4);
+  const double t15 = t14*(k9 - s_q3*k4 - t10*t12);
   const double t16 = (s_q2*s_q3 - c_q2*c_q3)*qd[0];
   const double t17 = (c_q2*s_q3 + s_q2*c_q3)*qd[0];
   const double t18 = qd[1] + qd[2];
-  const double t19 = -t16*k0 + t17*k1 + k7*t18;
+  const double t19 = k7*t18 - t16*k0 + t17*k1;
   const double t20 = qd[0]*qd[0];
   const double t21 = s_q2*qd[0];
   const double t22 = qd[1]*t21;
   const double t23 = c_q2*qd[0];
   const double t24 = qd[1]*t23;
-  const double t25 = c_q3*t22 + t17*qd[2] + s_q3*t24;
+  const double t25 = c_q3*t22 + s_q3*t24 + t17*qd[2];
   const double t26 = k8*t18 + t17*k0;
-  const double t27 = -c_q3*t24 + t22*s_q3 + qd[2]*t16;
+  const double t27 = t22*s_q3 - c_q3*t24 + qd[2]*t16;
   const double t28 = -t19*t16 + (k19*((k20*c_q2 + k_l2*(qd[1]*qd[1] + t20*(s_q2*s_q2)))*c_q3
-                                      - (k20 - c_q2*k_l2*t20)*s_q2*s_q3) + ((t25*k8 - t17*t26) + k7*t27));
+                                      - (k20 - c_q2*(k_l2*t20))*(s_q2*s_q3)) + ((t25*k8 - t17*t26) + k7*t27));
   const double t29 = k9*t18 - t17*k7 + k8*t16;
-  const double t30 = -k1*t27 - t25*k0 - t26*t18 + t16*t29;
-  const double t31 = -k28*qd[1]*t23 + t19*t18 + t17*t29 - t27*k0;
+  const double t30 = t16*t29 - (k1*t27 + t25*k0 + t26*t18);
+  const double t31 = t19*t18 - (k28*qd[1]*t23 + t27*k0) + t17*t29;
   const double t32 = -qd[1]*k29 + (k12*c_q2 + s_q2*k11)*qd[0];
   const double t33 = -k3*t23;
   const double t34 = -qd[1]*k11;
   const double t35 = (-s_q2*k3 - c_q2*k2)*qd[0] - qd[1]*k12;
-  const double t36 = -c_q2*(-t30*s_q3 - c_q3*t31 + t32*t21 + qd[1]*(t33 + t34 + (s_q2*k2 - c_q2*k3)*qd[0]))
-      + s_q2*(t32*t23 + t30*c_q3 - t31*s_q3 + qd[1]*(-k3*t21 + t35) + k30*(t17*t18 + t25));
+  const double t36 = -c_q2*(t32*t21 + qd[1]*(t33 + t34 + (s_q2*k2 - c_q2*k3)*qd[0]) - t30*s_q3 - c_q3*t31)
+      + s_q2*(t32*t23 + qd[1]*(-k3*t21 + t35) + k30*(t17*t18 + t25) + t30*c_q3 - t31*s_q3);
   const double t37 = -((-k22 + qd[0] > 0.0 ? k23*qd[0] + k24 : (-k22 - qd[0] > 0.0 ? k25 + k26*qd[0] : qd[0]*k27))
                        - t36) + tau[0];
-  const double t38 = (qd[1] - k31 > 0.0 ? qd[1]*k32 + k33 : (-qd[1] - k31 > 0.0 ? k34 + qd[1]*k35 : qd[1]*k36)) + t28
-      + s_q2*k37 - k_l2*(c_q3*k19*(t16*t16 + t18*t18) - t17*k19*t16*s_q3)
-      + ((t35 + k12*qd[1])*s_q2 + c_q2*(-(t33 + t34) + t34))*qd[0];
-  const double t39 = t11*t37 + tau[1] - t38;
-  const double t40 = 1.0/(k9 - t15*t15*t13 - t4*t10*t10)*(-((qd[2] - k13 > 0.0 ? k14 + k15*qd[2]
-      : (-qd[2] - k13 > 0.0 ? k16 + qd[2]*k17 : k18*qd[2])) + t28) + tau[2] - t15*t39 + t37*t10);
+  const double t38 = (qd[1] - k31 > 0.0 ? qd[1]*k32 + k33 : (-qd[1] - k31 > 0.0 ? k34 + qd[1]*k35 : qd[1]*k36))
+      + s_q2*k37 - k_l2*(c_q3*k19*(t16*t16 + t18*t18) - t17*(k19*s_q3)*t16)
+      + ((t35 + k12*qd[1])*s_q2 + c_q2*(-(t33 + t34) + t34))*qd[0] + t28;
+  const double t39 = t11*t37 + (tau[1] - t38);
+  const double t40 = 1.0/(k9 - t4*t10*t10 - t15*t13*t15)*(tau[2]
+                                                          - ((qd[2] - k13 > 0.0 ? k14 + k15*qd[2]
+      : (-qd[2] - k13 > 0.0 ? k16 + qd[2]*k17 : k18*qd[2])) + t28) + t37*t10 - t15*t39);
   const double t41 = t39*t14 - t15*t40;
-  qdd[0] = t10*t40 + t11*t41 + t37*t5;  // q1
+  qdd[0] = t10*t40 + t37*t5 + t11*t41;  // q1
   qdd[1] = t41;  // q2
   qdd[2] = t40;  // q3
 }
@@ -166,20 +167,20 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1 = c_q3*k3*s_q3;
   const double t2 = -c_q3*k3 - k4*s_q3;
   const double t3 = k3*s_q3 - c_q3*k4;
-  const double t4 = c_q2*(-c_q2*(t1 - t2*s_q3 + k5) + s_q2*(-c_q3*c_q3*k3 - k6 + s_q3*t3 + c_q3*k7))
-      + (-c_q2*(c_q3*(-t2 - k7) - s_q3*s_q3*k3 + k6) + (t1 + t0 + c_q3*t3)*s_q2)*s_q2 + k8;
+  const double t4 = c_q2*(-c_q2*(t1 + k5 - t2*s_q3) + s_q2*(c_q3*k7 - k6 - c_q3*c_q3*k3 + s_q3*t3)) + k8
+      + (-c_q2*(c_q3*(-t2 - k7) + (k6 - s_q3*s_q3*k3)) + (t1 + t0 + c_q3*t3)*s_q2)*s_q2;
   const double t5 = 1.0/t4;
   const double t6 = c_q3*k10;
   const double t7 = -k11*s_q3;
   const double t8 = -s_q3*k10;
   const double t9 = -k11*c_q3;
-  const double t10 = t5*(s_q2*(k9 + t6 + t7) - c_q2*(-k12 + t8 + t9));
+  const double t10 = t5*(s_q2*(k9 + t6 + t7) - c_q2*(t8 - k12 + t9));
   const double t11 = t10*t4;
   const double t12 = t0 + k2 - t10*t11;
   const double t13 = 1.0/t12;
   const double t14 = t5*(-c_q2*(t8 + t9) + s_q2*(t6 + t7));
-  const double t15 = t13*(-t14*t11 + k0 - s_q3*k7);
-  const double t16 = 1.0/(k0 - t15*t15*t12 - t4*t14*t14);
+  const double t15 = t13*(k0 - s_q3*k7 - t14*t11);
+  const double t16 = 1.0/(k0 - t4*t14*t14 - t15*t12*t15);
   const double t17 = -k13 + qd[0];
   const double t18 = -k13 - qd[0];
   const double t19 = c_q2*s_q3 + s_q2*c_q3;
@@ -192,16 +193,16 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t26 = -t25*k3;
   const double t27 = qd[1] + qd[2];
   const double t28 = k10*t27;
-  const double t29 = t20*k4 + t26 + t28;
+  const double t29 = t20*k4 + t28 + t26;
   const double t30 = k11*t25 + k0*t27 - t20*k10;
   const double t31 = t20*t30;
   const double t32 = t29*t27 + t31;
   const double t33 = qd[2]*t25;
   const double t34 = qd[1]*t21;
   const double t35 = qd[1]*t23;
-  const double t36 = t33 - c_q3*t34 + t35*s_q3;
+  const double t36 = t33 + (t35*s_q3 - c_q3*t34);
   const double t37 = -k19*qd[1];
-  const double t38 = t32 - t36*k3 + t37*t21;
+  const double t38 = t32 + (t37*t21 - t36*k3);
   const double t39 = -k6*t23;
   const double t40 = t39 - qd[1]*k12;
   const double t41 = t40 - k5*t21;
@@ -212,8 +213,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t46 = k11*t27 + t20*k3;
   const double t47 = t30*t25 - t46*t27;
   const double t48 = t20*qd[2];
-  const double t49 = c_q3*t35 + t48 + s_q3*t34;
-  const double t50 = t47 - t49*k3 - t36*k4;
+  const double t49 = c_q3*t35 + s_q3*t34 + t48;
+  const double t50 = t47 - (t49*k3 + t36*k4);
   const double t51 = k22*t27;
   const double t52 = t20*t51;
   const double t53 = -k6*t21;
@@ -221,14 +222,14 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t55 = t53 + t54;
   const double t56 = qd[1]*t55;
   const double t57 = s_q2*k5;
-  const double t58 = (-s_q3*t38 + t45 + t50*c_q3 + k_l2*(t52 + t49*k22) - t35*k6)*s_q2
-      - c_q2*(-t50*s_q3 + t56 + t43*t23 - c_q3*t38 + qd[1]*(t57 - c_q2*k6)*qd[0]);
-  const double t59 = -((t17 > 0.0 ? k14*qd[0] + k15 : (t18 > 0.0 ? k16 + k17*qd[0] : qd[0]*k18)) - t58) + tau[0];
+  const double t58 = -((t45 - t35*k6 + k_l2*(t52 + t49*k22) - s_q3*t38 + t50*c_q3)*s_q2
+                       - c_q2*(t56 + qd[1]*qd[0]*(t57 - c_q2*k6) + t43*t23 - t50*s_q3 - c_q3*t38));
+  const double t59 = -((t17 > 0.0 ? k14*qd[0] + k15 : (t18 > 0.0 ? k16 + k17*qd[0] : qd[0]*k18)) + t58) + tau[0];
   const double t60 = qd[2] - k23;
   const double t61 = -qd[2] - k23;
   const double t62 = c_q2*s_q2;
   const double t63 = qd[0]*qd[0];
-  const double t64 = -k_l2*t62*t63;
+  const double t64 = -k_l2*t63*t62;
   const double t65 = k29*s_q2;
   const double t66 = k29*c_q2;
   const double t67 = s_q2*s_q2;
@@ -240,11 +241,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t73 = (t25*t25 + t27*t27)*k22;
   const double t74 = k12*qd[1];
   const double t75 = -t55;
-  const double t76 = (t70 > 0.0 ? qd[1]*k31 + k32 : (t71 > 0.0 ? k33 + qd[1]*k34 : qd[1]*k35)) + s_q2*k36 + t69
-      - k_l2*(-t72*k22*s_q3 + c_q3*t73) + qd[0]*(s_q2*(t41 + t74) + c_q2*(t75 + t54));
-  const double t77 = t10*t59 - t76 + tau[1];
-  const double t78 = t16*(t59*t14 + tau[2] - ((t60 > 0.0 ? k24 + k25*qd[2] : (t61 > 0.0 ? k26 + qd[2]*k27 : k28*qd[2]))
-                                              + t69) - t15*t77);
+  const double t76 = (t70 > 0.0 ? qd[1]*k31 + k32 : (t71 > 0.0 ? k33 + qd[1]*k34 : qd[1]*k35)) + s_q2*k36
+      + qd[0]*(s_q2*(t41 + t74) + c_q2*(t75 + t54)) - k_l2*(-t72*(k22*s_q3) + c_q3*t73) + t69;
+  const double t77 = t10*t59 + (tau[1] - t76);
+  const double t78 = t16*(t59*t14 + (tau[2] - ((t60 > 0.0 ? k24 + k25*qd[2] : (t61 > 0.0 ? k26 + qd[2]*k27 : k28*qd[2]))
+                                               + t69)) - t15*t77);
   const double t79 = t77*t13 - t15*t78;
   const double t80 = t78*t14 + t59*t5 + t10*t79;
   const double t81 = t35 - c_q2*t80;
@@ -267,82 +268,82 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t98 = -t20*k3;
   const double t99 = t98 + t83*k4;
   const double t100 = t99*t27 + (t20*t89 + t83*t30);
-  const double t101 = (t81 + t35)*k37 - t93*k3 + t100;
+  const double t101 = (t81 + t35)*k37 + t100 - t93*k3;
   const double t102 = t79 + t78;
   const double t103 = -t96*s_q3 + t92;
   const double t104 = -t103*k3;
   const double t105 = t96*c_q3;
   const double t106 = t82 + t33 + t105;
   const double t107 = k10*t102 + t47 + t104 - t106*k4;
-  const double t108 = t32 + k11*t102 - t106*k3 + (-qd[1]*k_l2*t21 + t96*k_l2)*k22;
+  const double t108 = t32 + k11*t102 + (-qd[1]*k_l2*t21 + t96*k_l2)*k22 - t106*k3;
   const double t109 = -t107*s_q3 - c_q3*t108;
   const double t110 = t107*c_q3;
   const double t111 = t108*s_q3;
-  const double t112 = s_q2*(k_l2*(k22*t87 + t88) + c_q3*t94 + t95*t21 + t96*k6 + qd[1]*t97 + t56 + t81*k5 - t79*k12
-                            - s_q3*t101 - t86*k6 + t109) + c_q2*(-t81*k6 + t45 + t110 + (t103*k22 + t52)*k_l2
-      - (-c_q3*t101 + t44 - t94*s_q3 + t23*t95 + t86*k5 + t81*k6 + t35*k6) - t111 + t79*k9);
+  const double t112 = s_q2*(k_l2*(k22*t87 + t88) + (t95*t21 + qd[1]*t97 + t56 - t79*k12 + t96*k6 + (t81*k5 - t86*k6))
+                            - s_q3*t101 + c_q3*t94 + t109) + c_q2*(t45 + t79*k9 - t81*k6 + (t103*k22 + t52)*k_l2 - t111
+      + t110 - (t44 + (t23*t95 + t35*k6) + t86*k5 + t81*k6 - c_q3*t101 - t94*s_q3));
   const double t113 = (-t46*t83 + t20*t90) + (-t20*t29 - t99*t25);
-  const double t114 = t113 + (t93*k10 + k22*(-(t66 + (k_l2*s_q2*s_q2 - c_q2*c_q2*k_l2)*t63)*s_q3
-                                             + s_q2*c_q3*(-k29 + c_q2*k38*t63)));
+  const double t114 = t113 + (t93*k10 + k22*(-(t66 + (k_l2*s_q2*s_q2 - c_q2*k_l2*c_q2)*t63)*s_q3
+                                             + s_q2*c_q3*(-k29 + c_q2*(k38*t63))));
   const double t115 = k11*t87;
   const double t116 = -k22*s_q3;
   const double t117 = t116*(t20*t20 + t83*t25);
   const double t118 = k39*c_q3;
   const double t119 = t72*t118;
-  const double t120 = -(t114 + t81*k9 + t115 + c_q2*k36 + t86*k12 + (c_q2*(t39 + t41) + s_q2*(t97 + t55))*qd[0]
-                        - k_l2*(t117 + t119)) + t10*t112;
+  const double t120 = -(t114 + (t81*k9 + (c_q2*k36 + (c_q2*(t39 + t41) + s_q2*(t97 + t55))*qd[0] - k_l2*(t117 + t119))
+                                + t86*k12 + t115)) + t10*t112;
   const double t121 = t16*(t112*t14 - (t114 + t115) - t15*t120);
   const double t122 = t120*t13 - t121*t15;
   const double t123 = t104 + t100;
   const double t124 = -t105 + t84;
   const double t125 = t91 - t124*k3 - t103*k4;
-  const double t126 = -(t111 - t110 - c_q3*t123 - s_q3*t125)*c_q2
-      + (-s_q3*t123 + k_l2*(t88 + t124*k22) + c_q3*t125 + t109)*s_q2;
+  const double t126 = -(t111 - c_q3*t123 - t110 - s_q3*t125)*c_q2
+      + (k_l2*(t88 + t124*k22) - s_q3*t123 + c_q3*t125 + t109)*s_q2;
   const double t127 = t103*k10;
-  const double t128 = t113 + (k11*t124 + (-t68*s_q3 - c_q3*(t64 + k_l2*t79 + t65))*k22);
-  const double t129 = -(-k_l2*(-t73*s_q3 + c_q3*(-t72*k22 + k22*t102) + t117 + t119) + t127 + t128) + t10*t126;
-  const double t130 = t16*(-t15*t129 + t14*t126 - (t127 + t128));
+  const double t128 = t113 + (k11*t124 + (-t68*s_q3 - c_q3*(t64 + t65 + k_l2*t79))*k22);
+  const double t129 = -(t127 - k_l2*(t117 + t119 - t73*s_q3 + c_q3*(-t72*k22 + k22*t102)) + t128) + t10*t126;
+  const double t130 = t16*(t14*t126 - (t127 + t128) - t15*t129);
   const double t131 = t129*t13 - t15*t130;
   const double t132 = c_q2*qd[1];
   const double t133 = qd[1]*s_q2;
   const double t134 = s_q2*s_q3 - c_q2*c_q3;
-  const double t135 = -t132*c_q3 + t133*s_q3 + qd[2]*t134;
+  const double t135 = t133*s_q3 - t132*c_q3 + qd[2]*t134;
   const double t136 = -t19*k3;
-  const double t137 = k10*t135 + ((t20*t136 - t46*t19) + (t62*s_q3 + c_q3*t67)*qd[0]*k40);
+  const double t137 = k10*t135 + ((t20*t136 - t46*t19) + (t62*s_q3 + c_q3*t67)*(qd[0]*k40));
   const double t138 = -s_q2*k6;
   const double t139 = t138 - c_q2*k5;
-  const double t140 = qd[2]*t19 + t132*s_q3 + c_q3*t133;
+  const double t140 = qd[2]*t19 + (t132*s_q3 + c_q3*t133);
   const double t141 = -t134*k3 + t19*k4;
   const double t142 = t140*k11 + (-t141*t25 - t29*t134);
   const double t143 = t43 + t42;
   const double t144 = k11*t134 - t19*k10;
-  const double t145 = t20*t144 + c_q2*t37 - t135*k3 + t27*t141 + t19*t30;
-  const double t146 = t134*t30 - t140*k3 - t135*k4 + t144*t25 + t27*t136;
+  const double t145 = t20*t144 + c_q2*t37 + (t27*t141 - t135*k3) + t19*t30;
+  const double t146 = t134*t30 + (t27*t136 - t140*k3 + (t144*t25 - t135*k4));
   const double t147 = -c_q2*(s_q2*t143 + qd[1]*(t57 + c_q2*k41) - c_q3*t145 - t146*s_q3)
-      + s_q2*((t138 + t139)*qd[1] + (t140 + t19*t27)*k37 + t146*c_q3 - t145*s_q3 + c_q2*t143);
+      + s_q2*((t138 + t139)*qd[1] + (t140 + t19*t27)*k37 + c_q2*t143 + t146*c_q3 - t145*s_q3);
   const double t148 = (t17 > 0.0 ? k14 : (t18 > 0.0 ? k17 : k18)) - t147;
-  const double t149 = -(t137 + (t139*qd[0] + t41 + t74)*s_q2 - k_l2*(t116*(t19*t25 + t20*t134) + t134*t118*t25) + t142
-                        + c_q2*(t75 + t54 + k6*t21)) - t10*t148;
-  const double t150 = t16*(-t148*t14 - t15*t149 - (t137 + t142));
+  const double t149 = -(t137 + ((t139*qd[0] + t74 + t41)*s_q2 + c_q2*(t75 + (t54 + k6*t21))
+                                - k_l2*(t116*(t19*t25 + t20*t134) + t134*t118*t25)) + t142) - t10*t148;
+  const double t150 = -t16*(t148*t14 + (t137 + t142) + t15*t149);
   const double t151 = t149*t13 - t15*t150;
   const double t152 = t20*k0 + (t29 + t28);
-  const double t153 = t152 + t26 - k19*t21;
+  const double t153 = t152 + (t26 - k19*t21);
   const double t154 = c_q3*t23 + s_q3*t21;
   const double t155 = -t46 - k11*t27;
-  const double t156 = -t154*k3 - k4*t25 + t155 + k0*t25;
-  const double t157 = s_q2*(-s_q3*t153 + t40 + c_q3*t156 + t41 + k37*(t20 + t154) - k20*t21)
-      - c_q2*(t53 - c_q3*t153 - t156*s_q3 + t54 + t55 + t23*k42);
+  const double t156 = k0*t25 - (t154*k3 + k4*t25) + t155;
+  const double t157 = s_q2*(t40 - k20*t21 + t41 + k37*(t20 + t154) + c_q3*t156 - s_q3*t153)
+      - c_q2*(t53 + t54 + t23*k42 + t55 - t156*s_q3 - c_q3*t153);
   const double t158 = -k10*t25;
-  const double t159 = ((-k11*t20 + qd[1]*c_q3*k43) + k11*t154) + k10*t25;
+  const double t159 = ((-k11*t20 + qd[1]*k43*c_q3) + k11*t154) + k10*t25;
   const double t160 = c_q3*t27;
-  const double t161 = -(t158 - k44*t160 + t159 + (t70 > 0.0 ? k31 : (t71 > 0.0 ? k34 : k35))) + t10*t157;
+  const double t161 = -(t158 + ((t70 > 0.0 ? k31 : (t71 > 0.0 ? k34 : k35)) - k44*t160) + t159) + t10*t157;
   const double t162 = t16*(t14*t157 - (t158 + t159) - t15*t161);
   const double t163 = -t15*t162 + t161*t13;
   const double t164 = t152 + t26;
-  const double t165 = t155 + k46*t25 + t98;
-  const double t166 = s_q2*(t20*k45 - s_q3*t164 + c_q3*t165) - c_q2*(-t165*s_q3 - c_q3*t164);
+  const double t165 = t155 + (k46*t25 + t98);
+  const double t166 = s_q2*(t20*k45 + c_q3*t165 - s_q3*t164) - c_q2*(-t165*s_q3 - c_q3*t164);
   const double t167 = k44*t160 + t10*t166;
-  const double t168 = t16*(-(t60 > 0.0 ? k25 : (t61 > 0.0 ? k27 : k28)) - t15*t167 + t166*t14);
+  const double t168 = t16*(t166*t14 - (t60 > 0.0 ? k25 : (t61 > 0.0 ? k27 : k28)) - t15*t167);
   const double t169 = t167*t13 - t15*t168;
   const double t170 = t16*(t14 - t10*t15);
   const double t171 = -t15*t170 + t10*t13;
@@ -354,23 +355,23 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   qdd[2] = t78;  // q3
   dqdd_dq[0] = 0.0;  // (0, 0)
   dqdd_dq[1] = t112*t5 + t121*t14 + t10*t122;  // (0, 1)
-  dqdd_dq[2] = t5*t126 + t131*t10 + t14*t130;  // (0, 2)
+  dqdd_dq[2] = t5*t126 + t14*t130 + t131*t10;  // (0, 2)
   dqdd_dq[3] = 0.0;  // (1, 0)
   dqdd_dq[4] = t122;  // (1, 1)
   dqdd_dq[5] = t131;  // (1, 2)
   dqdd_dq[6] = 0.0;  // (2, 0)
   dqdd_dq[7] = t121;  // (2, 1)
   dqdd_dq[8] = t130;  // (2, 2)
-  dqdd_dqd[0] = t151*t10 - t148*t5 + t14*t150;  // (0, 0)
+  dqdd_dqd[0] = t151*t10 + (t14*t150 - t148*t5);  // (0, 0)
   dqdd_dqd[1] = t5*t157 + t162*t14 + t10*t163;  // (0, 1)
-  dqdd_dqd[2] = t10*t169 + t168*t14 + t166*t5;  // (0, 2)
+  dqdd_dqd[2] = t10*t169 + (t168*t14 + t166*t5);  // (0, 2)
   dqdd_dqd[3] = t151;  // (1, 0)
   dqdd_dqd[4] = t163;  // (1, 1)
   dqdd_dqd[5] = t169;  // (1, 2)
   dqdd_dqd[6] = t150;  // (2, 0)
   dqdd_dqd[7] = t162;  // (2, 1)
   dqdd_dqd[8] = t168;  // (2, 2)
-  Minv[0] = t170*t14 + t10*t171 + t5;  // (0, 0)
+  Minv[0] = t170*t14 + t5 + t10*t171;  // (0, 0)
   Minv[1] = t10*t173 - t14*t172;  // (0, 1)
   Minv[2] = t16*t14 - t10*t172;  // (0, 2)
   Minv[3] = t171;  // (1, 0)

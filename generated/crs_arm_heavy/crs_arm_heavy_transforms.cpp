@@ -32,7 +32,7 @@ void transforms(const double* q, double* T) noexcept {
   const double t14 = -(-k_l2*s_q2*s_q1 + t11*k_l3);
   const double t15 = -t8;
   const double t16 = -(t4 - t3);
-  const double t17 = -(-c_q2*k_l2 + t8*k_l3 - k_l1);
+  const double t17 = -(t8*k_l3 - (c_q2*k_l2 + k_l1));
   T[0] = c_q1;  // column (0, 0)
   T[1] = 0.0;  // column (0, 1)
   T[2] = t0;  // column (0, 2)

@@ -196,7 +196,7 @@ void transforms(const double* q, double* T, std::size_t stride) noexcept {
   const Pack t16 = t8*k4;
   const Pack t17 = s_left_shoulder_pan*(-c_left_elbow*c_left_shoulder_lift + s_left_elbow*s_left_shoulder_lift);
   const Pack t18 = (s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift)*s_left_shoulder_pan;
-  const Pack t19 = -s_left_shoulder_pan*c_left_shoulder_lift*k4;
+  const Pack t19 = -s_left_shoulder_pan*k4*c_left_shoulder_lift;
   const Pack t20 = c_left_wrist_1*t11 - t12*s_left_wrist_1;
   const Pack t21 = s_left_wrist_1*t11 + t12*c_left_wrist_1;
   const Pack t22 = t13 + k5*t11;
@@ -438,7 +438,7 @@ void transforms(const double* q, double* T, std::size_t stride) noexcept {
   store(T + 164 * stride, -t70);  // right_wrist_1 (1, 0)
   store(T + 165 * stride, -t71);  // right_wrist_1 (1, 1)
   store(T + 166 * stride, t48);  // right_wrist_1 (1, 2)
-  store(T + 167 * stride, -(t61*k13 + t56 - k11*t54));  // right_wrist_1 (1, 3)
+  store(T + 167 * stride, -(t61*k13 + (t56 - k11*t54)));  // right_wrist_1 (1, 3)
   store(T + 168 * stride, -t72);  // right_wrist_1 (2, 0)
   store(T + 169 * stride, -t73);  // right_wrist_1 (2, 1)
   store(T + 170 * stride, t57);  // right_wrist_1 (2, 2)
@@ -482,7 +482,7 @@ void transforms(const double* q, double* T, std::size_t stride) noexcept {
   store(T + 208 * stride, t38);  // left_tool0 (0, 0)
   store(T + 209 * stride, t39);  // left_tool0 (0, 1)
   store(T + 210 * stride, t30);  // left_tool0 (0, 2)
-  store(T + 211 * stride, -(-k16*t30 + t31 + t40));  // left_tool0 (0, 3)
+  store(T + 211 * stride, -(t31 + t40 - k16*t30));  // left_tool0 (0, 3)
   store(T + 212 * stride, t41);  // left_tool0 (1, 0)
   store(T + 213 * stride, t42);  // left_tool0 (1, 1)
   store(T + 214 * stride, t33);  // left_tool0 (1, 2)
@@ -490,7 +490,7 @@ void transforms(const double* q, double* T, std::size_t stride) noexcept {
   store(T + 216 * stride, t44);  // left_tool0 (2, 0)
   store(T + 217 * stride, t45);  // left_tool0 (2, 1)
   store(T + 218 * stride, t36);  // left_tool0 (2, 2)
-  store(T + 219 * stride, t36*k16 + t46 + t37);  // left_tool0 (2, 3)
+  store(T + 219 * stride, t36*k16 + (t46 + t37));  // left_tool0 (2, 3)
   store(T + 220 * stride, 0.0);  // left_tool0 (3, 0)
   store(T + 221 * stride, 0.0);  // left_tool0 (3, 1)
   store(T + 222 * stride, 0.0);  // left_tool0 (3, 2)
@@ -514,15 +514,15 @@ void transforms(const double* q, double* T, std::size_t stride) noexcept {
   store(T + 240 * stride, t85);  // right_tool0 (0, 0)
   store(T + 241 * stride, t86);  // right_tool0 (0, 1)
   store(T + 242 * stride, t77);  // right_tool0 (0, 2)
-  store(T + 243 * stride, t60 - k17*t76 + t87);  // right_tool0 (0, 3)
+  store(T + 243 * stride, t60 + t87 - k17*t76);  // right_tool0 (0, 3)
   store(T + 244 * stride, t88);  // right_tool0 (1, 0)
   store(T + 245 * stride, t89);  // right_tool0 (1, 1)
   store(T + 246 * stride, t80);  // right_tool0 (1, 2)
-  store(T + 247 * stride, t80*k17 + t90 + t81);  // right_tool0 (1, 3)
+  store(T + 247 * stride, t80*k17 + (t90 + t81));  // right_tool0 (1, 3)
   store(T + 248 * stride, t91);  // right_tool0 (2, 0)
   store(T + 249 * stride, t92);  // right_tool0 (2, 1)
   store(T + 250 * stride, t83);  // right_tool0 (2, 2)
-  store(T + 251 * stride, t84 + k17*t83 + t93);  // right_tool0 (2, 3)
+  store(T + 251 * stride, t84 + t93 + k17*t83);  // right_tool0 (2, 3)
   store(T + 252 * stride, 0.0);  // right_tool0 (3, 0)
   store(T + 253 * stride, 0.0);  // right_tool0 (3, 1)
   store(T + 254 * stride, 0.0);  // right_tool0 (3, 2)
@@ -687,7 +687,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack s_right_wrist_2 = sc.s[11], c_right_wrist_2 = sc.c[11];
   const Pack s_right_wrist_3 = sc.s[12], c_right_wrist_3 = sc.c[12];
   const Pack t0 = k2*c_right_wrist_1;
-  const Pack t1 = s_right_wrist_2*t0 + k3*s_right_wrist_1 + k4;
+  const Pack t1 = s_right_wrist_2*t0 + (k3*s_right_wrist_1 + k4);
   const Pack t2 = t1*c_right_elbow;
   const Pack t3 = s_right_wrist_1*k5;
   const Pack t4 = s_right_wrist_2*t3 + k3*c_right_wrist_1;
@@ -708,7 +708,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t19 = c_left_shoulder_lift*t18;
   const Pack t20 = s_left_elbow*t12;
   const Pack t21 = c_left_elbow*t17;
-  const Pack t22 = t20 + t21 + k1;
+  const Pack t22 = t20 + k1 + t21;
   const Pack t23 = t19 + s_left_shoulder_lift*t22;
   const Pack t24 = k8*t23;
   const Pack t25 = t20 + t21;
@@ -725,14 +725,14 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t36 = k17*c_left_wrist_2;
   const Pack t37 = k16 + t36;
   const Pack t38 = t37*s_left_wrist_1;
-  const Pack t39 = -t35 + t38 + k18*c_left_wrist_2 + k19;
+  const Pack t39 = t38 + (k18*c_left_wrist_2 + k19) - t35;
   const Pack t40 = t34*s_left_wrist_1 + c_left_wrist_1*t37;
   const Pack t41 = c_left_elbow*t40;
   const Pack t42 = -s_left_elbow*t39 + t41;
   const Pack t43 = t42*s_left_shoulder_lift;
   const Pack t44 = c_left_elbow*t39;
   const Pack t45 = s_left_elbow*t40;
-  const Pack t46 = t44 + k20 + t45 + k21*c_left_wrist_2;
+  const Pack t46 = t44 + (k20 + k21*c_left_wrist_2) + t45;
   const Pack t47 = t43 + t46*c_left_shoulder_lift;
   const Pack t48 = s_left_shoulder_pan*t47;
   const Pack t49 = k22*s_right_wrist_2;
@@ -740,16 +740,16 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t51 = s_right_wrist_2*s_right_wrist_2;
   const Pack t52 = c_right_wrist_2*c_right_wrist_2;
   const Pack t53 = k25*c_right_wrist_2;
-  const Pack t54 = t51*k23 + t52*k11 + k24 + t53;
+  const Pack t54 = t51*k23 + t52*k11 + (k24 + t53);
   const Pack t55 = -t50 + c_right_wrist_1*t54;
   const Pack t56 = k27 + t53;
   const Pack t57 = t49*c_right_wrist_1;
   const Pack t58 = -s_right_wrist_1*t56 + t57;
-  const Pack t59 = -c_right_wrist_1*t55 + k26 + s_right_wrist_1*t58;
+  const Pack t59 = k26 + s_right_wrist_1*t58 - c_right_wrist_1*t55;
   const Pack t60 = s_right_wrist_1*t54 + t57;
   const Pack t61 = c_right_wrist_1*t56 + t50;
   const Pack t62 = k28*t4;
-  const Pack t63 = c_right_wrist_1*t60 - s_right_wrist_1*t61 + t62;
+  const Pack t63 = c_right_wrist_1*t60 + (t62 - s_right_wrist_1*t61);
   const Pack t64 = s_right_elbow*t59 - t63*c_right_elbow;
   const Pack t65 = c_right_wrist_1*t58 + t62 + s_right_wrist_1*t55;
   const Pack t66 = s_right_wrist_2*k5;
@@ -763,21 +763,21 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t74 = k32 + c_right_elbow*t72 + s_right_elbow*t73;
   const Pack t75 = -s_right_shoulder_lift*t71 + c_right_shoulder_lift*t74;
   const Pack t76 = k33*t10;
-  const Pack t77 = c_right_elbow*t73 - s_right_elbow*t72 + t8*k29;
+  const Pack t77 = c_right_elbow*t73 + t8*k29 - s_right_elbow*t72;
   const Pack t78 = t2 + t5;
   const Pack t79 = t78*k34;
-  const Pack t80 = t70*c_right_elbow - t64*s_right_elbow + t79;
+  const Pack t80 = t70*c_right_elbow + t79 - t64*s_right_elbow;
   const Pack t81 = c_right_shoulder_lift*t77 - s_right_shoulder_lift*t80;
   const Pack t82 = (c_right_wrist_2*k38 + k15)*s_right_wrist_2;
   const Pack t83 = c_right_wrist_1*t82;
   const Pack t84 = c_right_wrist_2*k17;
   const Pack t85 = t84 + k16;
   const Pack t86 = t85*s_right_wrist_1;
-  const Pack t87 = c_right_wrist_2*k37 - t83 + t86 + k19;
+  const Pack t87 = c_right_wrist_2*k37 + k19 + t86 - t83;
   const Pack t88 = t87*c_right_elbow;
   const Pack t89 = s_right_wrist_1*t82 + t85*c_right_wrist_1;
   const Pack t90 = s_right_elbow*t89;
-  const Pack t91 = k36*c_right_wrist_2 + t88 + k39 + t90;
+  const Pack t91 = k36*c_right_wrist_2 + k39 + t88 + t90;
   const Pack t92 = c_right_elbow*t89;
   const Pack t93 = t92 - t87*s_right_elbow;
   const Pack t94 = s_right_shoulder_lift*t93;
@@ -789,19 +789,19 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t100 = k17*s_left_wrist_2;
   const Pack t101 = t100*s_left_wrist_1;
   const Pack t102 = c_left_wrist_2*k25;
-  const Pack t103 = k10*t28 + k24 + t102 + k11*t27;
+  const Pack t103 = k10*t28 + (k24 + t102) + k11*t27;
   const Pack t104 = t101 + t103*c_left_wrist_1;
   const Pack t105 = k27 + t102;
   const Pack t106 = c_left_wrist_1*t100;
   const Pack t107 = t105*s_left_wrist_1 + t106;
-  const Pack t108 = t104*c_left_wrist_1 + k40 + s_left_wrist_1*t107;
+  const Pack t108 = t104*c_left_wrist_1 + (k40 + s_left_wrist_1*t107);
   const Pack t109 = t105*c_left_wrist_1 - t101;
   const Pack t110 = -t106 + t103*s_left_wrist_1;
   const Pack t111 = k41*t12;
-  const Pack t112 = -t109*s_left_wrist_1 + t110*c_left_wrist_1 + t111;
+  const Pack t112 = t111 - t109*s_left_wrist_1 + t110*c_left_wrist_1;
   const Pack t113 = c_left_elbow*t108 - t112*s_left_elbow;
-  const Pack t114 = t104*s_left_wrist_1 - c_left_wrist_1*t107 + t111;
-  const Pack t115 = t110*s_left_wrist_1 + c_left_wrist_1*t109 + t31;
+  const Pack t114 = t104*s_left_wrist_1 + (t111 - c_left_wrist_1*t107);
+  const Pack t115 = t110*s_left_wrist_1 + (c_left_wrist_1*t109 + t31);
   const Pack t116 = -c_left_elbow*t114 + s_left_elbow*t115;
   const Pack t117 = c_left_elbow*t113 + k42 + s_left_elbow*t116;
   const Pack t118 = s_left_elbow*t114 + c_left_elbow*t115;
@@ -812,23 +812,24 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t123 = t119 + c_left_elbow*t116 - s_left_elbow*t113;
   const Pack t124 = c_left_elbow*t118 + t26 + s_left_elbow*t120;
   const Pack t125 = c_left_shoulder_lift*t123 + t124*s_left_shoulder_lift;
-  const Pack t126 = -k0*t10 + k6*t23 + k7 + c_left_shoulder_pan*(c_left_shoulder_pan*(t24 + t33) + t48)
-      + ((-c_right_shoulder_lift*t75 + t76 - t81*s_right_shoulder_lift + k35)*s_right_shoulder_pan
-         + t95*c_right_shoulder_pan)*s_right_shoulder_pan + ((t98 + t76)*c_right_shoulder_pan + t99)*
-      c_right_shoulder_pan + (s_left_shoulder_pan*(t24 + c_left_shoulder_lift*t122 + t125*s_left_shoulder_lift + k35)
-                              + c_left_shoulder_pan*t47)*s_left_shoulder_pan;
+  const Pack t126 = k7 - k0*t10 + k6*t23 + c_left_shoulder_pan*(c_left_shoulder_pan*(t24 + t33) + t48)
+      + ((t98 + t76)*c_right_shoulder_pan + t99)*c_right_shoulder_pan
+      + ((t76 + k35 - c_right_shoulder_lift*t75 - t81*s_right_shoulder_lift)*s_right_shoulder_pan
+         + t95*c_right_shoulder_pan)*s_right_shoulder_pan + (s_left_shoulder_pan*
+      (t24 + k35 + c_left_shoulder_lift*t122 + t125*s_left_shoulder_lift) + c_left_shoulder_pan*t47)*
+      s_left_shoulder_pan;
   const Pack t127 = c_left_wrist_2*k5;
   const Pack t128 = -t18*s_left_shoulder_lift + c_left_shoulder_lift*t22;
   const Pack t129 = t46*s_left_shoulder_lift;
   const Pack t130 = c_left_shoulder_lift*t42;
   const Pack t131 = (-c_left_shoulder_pan*(k44 + t127) + s_left_shoulder_pan*t128)*k45
-      + s_left_shoulder_pan*(t125*c_left_shoulder_lift - t122*s_left_shoulder_lift + k46*t128)
-      - c_left_shoulder_pan*(k47*c_left_wrist_2 + t129 + k48 - t130);
+      - c_left_shoulder_pan*(k47*c_left_wrist_2 + k48 - t130 + t129)
+      + s_left_shoulder_pan*(t125*c_left_shoulder_lift + k46*t128 - t122*s_left_shoulder_lift);
   const Pack t132 = c_left_shoulder_pan*(k49*t23 + t33) + t48;
   const Pack t133 = t44 + t45;
   const Pack t134 = k50 + t25*k43;
   const Pack t135 = s_left_shoulder_pan*(t43 + t133*c_left_shoulder_lift)
-      + c_left_shoulder_pan*((s_left_shoulder_lift*t25 + t19)*k49 + t32 + t134);
+      + c_left_shoulder_pan*((s_left_shoulder_lift*t25 + t19)*k49 + (t32 + t134));
   const Pack t136 = c_left_elbow*t30 + t20;
   const Pack t137 = t29 + k51;
   const Pack t138 = k41*t30 + t137;
@@ -836,25 +837,26 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t140 = -t38 + t35;
   const Pack t141 = t41 + s_left_elbow*t140;
   const Pack t142 = c_left_elbow*t140 - t45;
-  const Pack t143 = ((s_left_shoulder_lift*t136 - c_left_shoulder_lift*(t13 - s_left_elbow*t30))*k49 + t138 + t139)*
+  const Pack t143 = ((s_left_shoulder_lift*t136 - c_left_shoulder_lift*(t13 - s_left_elbow*t30))*k49 + (t138 + t139))*
       c_left_shoulder_pan + s_left_shoulder_pan*(t141*s_left_shoulder_lift - c_left_shoulder_lift*t142);
   const Pack t144 = c_left_wrist_1*k5;
   const Pack t145 = s_left_elbow*s_left_wrist_1;
   const Pack t146 = c_left_elbow*s_left_wrist_1 + s_left_elbow*c_left_wrist_1;
-  const Pack t147 = -(t144*c_left_elbow + k2*t145)*c_left_shoulder_lift*c_left_wrist_2 + t146*s_left_shoulder_lift*t127;
+  const Pack t147 = -(t144*c_left_elbow + k2*t145)*(c_left_shoulder_lift*c_left_wrist_2)
+      + t146*(s_left_shoulder_lift*t127);
   const Pack t148 = s_left_wrist_1*k18*c_left_wrist_2;
-  const Pack t149 = t146*k21*c_left_wrist_2 + t36;
+  const Pack t149 = t146*(k21*c_left_wrist_2) + t36;
   const Pack t150 = k15*c_left_wrist_2 + k27;
-  const Pack t151 = t101 - c_left_wrist_1*t150 + k18*s_left_wrist_2;
+  const Pack t151 = t101 + k18*s_left_wrist_2 - c_left_wrist_1*t150;
   const Pack t152 = t150*s_left_wrist_1 + t106;
   const Pack t153 = t151*s_left_elbow - t152*c_left_elbow;
   const Pack t154 = t151*c_left_elbow + k21*s_left_wrist_2 + t152*s_left_elbow;
   const Pack t155 = (c_left_shoulder_pan*t147 + s_left_shoulder_pan*t15)*k45
-      + c_left_shoulder_pan*(k46*t147 + t148 + t149) - s_left_shoulder_pan*
-      (t153*c_left_shoulder_lift + t154*s_left_shoulder_lift + k47*s_left_wrist_2);
+      + c_left_shoulder_pan*(k46*t147 + (t148 + t149)) - s_left_shoulder_pan*
+      (t153*c_left_shoulder_lift + k47*s_left_wrist_2 + t154*s_left_shoulder_lift);
   const Pack t156 = -t155;
-  const Pack t157 = t146*k10*s_left_wrist_2;
-  const Pack t158 = (k10*t145 - c_left_elbow*c_left_wrist_1*k10)*s_left_wrist_2;
+  const Pack t157 = t146*(k10*s_left_wrist_2);
+  const Pack t158 = (k10*t145 - c_left_elbow*k10*c_left_wrist_1)*s_left_wrist_2;
   const Pack t159 = -s_left_shoulder_pan*(t157*s_left_shoulder_lift + t158*c_left_shoulder_lift)
       + c_left_shoulder_pan*k10*c_left_wrist_2;
   const Pack t160 = c_right_wrist_2*k5;
@@ -863,8 +865,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t163 = -t162;
   const Pack t164 = t91*s_right_shoulder_lift;
   const Pack t165 = k52*(c_right_shoulder_pan*(k44 + t160) - s_right_shoulder_pan*t161)
-      + (-t81*c_right_shoulder_lift + s_right_shoulder_lift*t75 + k53*t161)*s_right_shoulder_pan
-      - (t163 + t164 + k54 + c_right_wrist_2*k47)*c_right_shoulder_pan;
+      - (t163 + (k54 + c_right_wrist_2*k47) + t164)*c_right_shoulder_pan
+      + (k53*t161 - t81*c_right_shoulder_lift + s_right_shoulder_lift*t75)*s_right_shoulder_pan;
   const Pack t166 = -t165;
   const Pack t167 = -(c_right_shoulder_pan*(t98 + t10*k55) + t99);
   const Pack t168 = t78*k29 + t97;
@@ -877,26 +879,26 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t174 = t83 - t86;
   const Pack t175 = -t174*c_right_elbow + t90;
   const Pack t176 = t174*s_right_elbow + t92;
-  const Pack t177 = c_right_shoulder_pan*(t171 + k56*(t172*s_right_shoulder_lift
-                                                      + c_right_shoulder_lift*(t7 + t67*s_right_elbow)) + t173)
+  const Pack t177 = c_right_shoulder_pan*(t171 + t173 + k56*
+                                          (t172*s_right_shoulder_lift + c_right_shoulder_lift*(t7 + t67*s_right_elbow)))
       + (c_right_shoulder_lift*t175 + s_right_shoulder_lift*t176)*s_right_shoulder_pan;
   const Pack t178 = -t177;
   const Pack t179 = k27 + c_right_wrist_2*k15;
-  const Pack t180 = t50 + c_right_wrist_1*t179 + s_right_wrist_2*k58;
+  const Pack t180 = t50 + s_right_wrist_2*k58 + c_right_wrist_1*t179;
   const Pack t181 = t57 - t179*s_right_wrist_1;
-  const Pack t182 = t180*c_right_elbow + s_right_elbow*t181 + s_right_wrist_2*k59;
+  const Pack t182 = t180*c_right_elbow + s_right_wrist_2*k59 + s_right_elbow*t181;
   const Pack t183 = t180*s_right_elbow - c_right_elbow*t181;
   const Pack t184 = k2*s_right_wrist_2;
   const Pack t185 = s_right_wrist_1*c_right_elbow + c_right_wrist_1*s_right_elbow;
-  const Pack t186 = t185*s_right_shoulder_lift*t160 + c_right_wrist_2*c_right_shoulder_lift*
+  const Pack t186 = t185*(s_right_shoulder_lift*t160) + c_right_wrist_2*c_right_shoulder_lift*
       (s_right_elbow*t3 + c_right_elbow*t0);
   const Pack t187 = k36*c_right_wrist_2*t185;
-  const Pack t188 = c_right_wrist_2*s_right_wrist_1*k37 + t84;
-  const Pack t189 = (k57*s_right_wrist_2 + t182*s_right_shoulder_lift + t183*c_right_shoulder_lift)*s_right_shoulder_pan
-      - k52*(t184*s_right_shoulder_pan + t186*c_right_shoulder_pan) + c_right_shoulder_pan*(t187 + k53*t186 + t188);
-  const Pack t190 = (s_right_wrist_1*k23*s_right_elbow - c_right_wrist_1*c_right_elbow*k23)*s_right_wrist_2;
+  const Pack t188 = c_right_wrist_2*k37*s_right_wrist_1 + t84;
+  const Pack t189 = (k57*s_right_wrist_2 + t183*c_right_shoulder_lift + t182*s_right_shoulder_lift)*s_right_shoulder_pan
+      + (c_right_shoulder_pan*(t187 + t188 + k53*t186) - k52*(t184*s_right_shoulder_pan + t186*c_right_shoulder_pan));
+  const Pack t190 = (s_right_wrist_1*k23*s_right_elbow - c_right_wrist_1*k23*c_right_elbow)*s_right_wrist_2;
   const Pack t191 = s_right_wrist_2*k23*t185;
-  const Pack t192 = -(c_right_wrist_2*c_right_shoulder_pan*k23
+  const Pack t192 = -(c_right_wrist_2*k23*c_right_shoulder_pan
                       - s_right_shoulder_pan*(c_right_shoulder_lift*t190 + t191*s_right_shoulder_lift));
   const Pack t193 = (s_left_shoulder_lift*t117 - c_left_shoulder_lift*t121)*s_left_shoulder_lift + k60
       - c_left_shoulder_lift*(t123*s_left_shoulder_lift - t124*c_left_shoulder_lift);
@@ -911,7 +913,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t202 = k10*c_left_wrist_2;
   const Pack t203 = -(t148 + t36);
   const Pack t204 = -t36;
-  const Pack t205 = -(s_right_shoulder_lift*t74 + c_right_shoulder_lift*t71)*s_right_shoulder_lift + k60
+  const Pack t205 = k60 - (s_right_shoulder_lift*t74 + c_right_shoulder_lift*t71)*s_right_shoulder_lift
       + c_right_shoulder_lift*(c_right_shoulder_lift*t80 + t77*s_right_shoulder_lift);
   const Pack t206 = -(t163 + t164);
   const Pack t207 = t162 - t169*s_right_shoulder_lift;
@@ -937,7 +939,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t227 = t220*s_right_elbow + c_right_elbow*t221;
   const Pack t228 = s_right_wrist_1*t222 + c_right_wrist_1*t227;
   const Pack t229 = -t228*s_right_wrist_2;
-  const Pack t230 = t224 + qd_8 + qd_10;
+  const Pack t230 = t224 + (qd_8 + qd_10);
   const Pack t231 = c_right_wrist_2*t230;
   const Pack t232 = t229 + t231;
   const Pack t233 = qd_7*t219;
@@ -949,14 +951,14 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t239 = -c_right_wrist_1*t222;
   const Pack t240 = t238 + t239;
   const Pack t241 = qd_9*t227 + s_right_elbow*t235 + t236*c_right_elbow;
-  const Pack t242 = -c_right_wrist_1*t237 + t240*qd_10 + s_right_wrist_1*t241;
+  const Pack t242 = t240*qd_10 - c_right_wrist_1*t237 + s_right_wrist_1*t241;
   const Pack t243 = t232*qd_11 + s_right_wrist_2*t233 - t242*c_right_wrist_2;
   const Pack t244 = t243*k5;
-  const Pack t245 = t238 + t239 + qd_11;
-  const Pack t246 = t232*t245*k5;
+  const Pack t245 = t238 + qd_11 + t239;
+  const Pack t246 = t232*(t245*k5);
   const Pack t247 = t228*t228;
   const Pack t248 = t230*t230;
-  const Pack t249 = t244 + t246 + k31*(t247 + t248);
+  const Pack t249 = t244 + (t246 + k31*(t247 + t248));
   const Pack t250 = s_right_wrist_2*t230 + c_right_wrist_2*t228;
   const Pack t251 = t245*t245;
   const Pack t252 = (t250*t250 + t251)*k5;
@@ -970,26 +972,26 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t260 = t258*s_right_wrist_1;
   const Pack t261 = -c_right_wrist_1*t249;
   const Pack t262 = t227*t222 + t233;
-  const Pack t263 = t260 + t261 + t262*k4;
+  const Pack t263 = t260 + t262*k4 + t261;
   const Pack t264 = t223 - qd_8;
   const Pack t265 = t220*t220 + t264*t264;
-  const Pack t266 = (t259*c_right_elbow + t263*s_right_elbow + t265*k1)*c_right_shoulder_lift;
+  const Pack t266 = (t259*c_right_elbow + t265*k1 + t263*s_right_elbow)*c_right_shoulder_lift;
   const Pack t267 = t259*s_right_elbow;
   const Pack t268 = t220*t221 + t233;
   const Pack t269 = t263*c_right_elbow;
-  const Pack t270 = (-t267 + k1*t268 + t269)*s_right_shoulder_lift;
+  const Pack t270 = (k1*t268 - t267 + t269)*s_right_shoulder_lift;
   const Pack t271 = t264*t221;
   const Pack t272 = k3*t242;
   const Pack t273 = t236*k1 + (t271*k61 + t272);
   const Pack t274 = qd_7*qd_7;
   const Pack t275 = t225*t227;
-  const Pack t276 = (-c_right_wrist_2*t252 + k3*t240*t230) + s_right_wrist_2*t256;
+  const Pack t276 = (-c_right_wrist_2*t252 + k3*t230*t240) + s_right_wrist_2*t256;
   const Pack t277 = (t275*k4 + k4*t241) + t276;
   const Pack t278 = -c_right_shoulder_pan*(k44*t218 + t266 + t270)
       + (t273 + (s_right_shoulder_pan*s_right_shoulder_pan*t217 + t274)*k62 + t277)*s_right_shoulder_pan;
   const Pack t279 = t223*k54 + qd_7*k60;
-  const Pack t280 = t229 + t231 + qd_12;
-  const Pack t281 = -t280*(-t245*s_right_wrist_3 + t250*c_right_wrist_3)*k23;
+  const Pack t280 = t229 + (t231 + qd_12);
+  const Pack t281 = -t280*k23*(-t245*s_right_wrist_3 + t250*c_right_wrist_3);
   const Pack t282 = qd_0*qd_0;
   const Pack t283 = -k52*t217 + t282*k53;
   const Pack t284 = t265*k29 + t283*s_right_shoulder_lift;
@@ -1005,30 +1007,30 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t294 = -t271*k29 + (t275*k28 + t236*k29);
   const Pack t295 = k65*t255 + (c_right_wrist_3*t281 + k2*(c_right_wrist_2*(t289 + t228*t290 + t292 + t255*k66)
                                                            - (t293 + t294 - (t247 + t240*t240)*k66)*s_right_wrist_2));
-  const Pack t296 = -t250*qd_11 + t242*s_right_wrist_2 + c_right_wrist_2*t233;
-  const Pack t297 = ((t295 + t296*k17) + k11*t254) + t250*t245*k17;
+  const Pack t296 = c_right_wrist_2*t233 - t250*qd_11 + t242*s_right_wrist_2;
+  const Pack t297 = ((t295 + t296*k17) + k11*t254) + t250*(t245*k17);
   const Pack t298 = k67*t230 + t240*k16;
-  const Pack t299 = t280*(t245*c_right_wrist_3 + t250*s_right_wrist_3)*k23;
+  const Pack t299 = t280*k23*(t245*c_right_wrist_3 + t250*s_right_wrist_3);
   const Pack t300 = -t299*s_right_wrist_3;
-  const Pack t301 = t297 + (t298 + k24*t230)*t228 + (t253 + t257)*k66 + k16*t233 + t300;
+  const Pack t301 = t297 + ((t298 + k24*t230)*t228 + k16*t233 + t300 + (t253 + t257)*k66);
   const Pack t302 = t232*k17 + k65*t245;
-  const Pack t303 = t299*c_right_wrist_3 + k68*t243 + t232*t302
-      + (t240*t290 + s_right_wrist_1*t291 + c_right_wrist_1*t288 + t242*k66)*k5 + k22*t251 + s_right_wrist_3*t281;
+  const Pack t303 = t299*c_right_wrist_3 + (t232*t302 + k22*t251) + s_right_wrist_3*t281 + k68*t243
+      + (t240*t290 + s_right_wrist_1*t291 + c_right_wrist_1*t288 + t242*k66)*k5;
   const Pack t304 = t296*k23;
   const Pack t305 = k22*t255 + t250*(t302 + t245*k11) + t304;
-  const Pack t306 = -(t244 + t246)*k66 + t242*k24 + k16*t248 + c_right_wrist_2*t303 + k3*(t293 + t294)
-      + s_right_wrist_2*t305 - t298*t240;
+  const Pack t306 = t242*k24 + (k16*t248 - t298*t240 + k3*(t293 + t294)) - (t244 + t246)*k66 + s_right_wrist_2*t305
+      + c_right_wrist_2*t303;
   const Pack t307 = t227*k19 + t225*k69;
   const Pack t308 = t225*k19 + t227*k26;
-  const Pack t309 = (k29*t271 - t236*k29)*k64 - t301*c_right_wrist_1 + s_right_wrist_1*t306 - t227*t307
-      + (t276 + t272)*k28 + t308*t225;
+  const Pack t309 = (k29*t271 - t236*k29)*k64 - t227*t307 + t308*t225 + (t276 + t272)*k28 + s_right_wrist_1*t306
+      - t301*c_right_wrist_1;
   const Pack t310 = t264*k70 + k32*t221;
   const Pack t311 = t221*k39 + t264*k71;
-  const Pack t312 = t233*k19 + c_right_wrist_1*t306 + t301*s_right_wrist_1 + t237*k26 + t222*t307;
-  const Pack t313 = c_right_elbow*t309 - t264*t310 - t311*t221 + k29*(t277 + t272) + s_right_elbow*t312;
-  const Pack t314 = c_right_elbow*t312 + t220*t311 + k32*t235 + t233*k39 - s_right_elbow*t309;
-  const Pack t315 = (k53*(t273 + t277) + t223*(t279 + qd_7*k35) + t274*k63 + t313*s_right_shoulder_lift
-                     - c_right_shoulder_lift*t314 + k72*t217)*s_right_shoulder_pan;
+  const Pack t312 = t233*k19 + t222*t307 + t237*k26 + c_right_wrist_1*t306 + t301*s_right_wrist_1;
+  const Pack t313 = c_right_elbow*t309 + (k29*(t277 + t272) - (t264*t310 + t311*t221)) + s_right_elbow*t312;
+  const Pack t314 = c_right_elbow*t312 + (t220*t311 + t233*k39 + k32*t235) - s_right_elbow*t309;
+  const Pack t315 = (k53*(t273 + t277) + (t223*(t279 + qd_7*k35) + (t274*k63 + k72*t217)) + t313*s_right_shoulder_lift
+                     - c_right_shoulder_lift*t314)*s_right_shoulder_pan;
   const Pack t316 = c_left_shoulder_pan*qd_0;
   const Pack t317 = qd_2 + t316;
   const Pack t318 = s_left_shoulder_pan*qd_0;
@@ -1049,7 +1051,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t333 = t330 + t332;
   const Pack t334 = t323 + qd_4 + t316;
   const Pack t335 = t333*t334;
-  const Pack t336 = -qd_5 + t330 + t332;
+  const Pack t336 = t330 - qd_5 + t332;
   const Pack t337 = t336*t336;
   const Pack t338 = -t322*c_left_wrist_1 + t331*s_left_wrist_1;
   const Pack t339 = t334*s_left_wrist_2 + t338*c_left_wrist_2;
@@ -1067,7 +1069,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t351 = -t340*s_left_wrist_2;
   const Pack t352 = t346*c_left_wrist_2;
   const Pack t353 = qd_1*t318;
-  const Pack t354 = t353*c_left_wrist_2 + t349*s_left_wrist_2 + qd_5*t339;
+  const Pack t354 = t353*c_left_wrist_2 + qd_5*t339 + t349*s_left_wrist_2;
   const Pack t355 = t328*k43;
   const Pack t356 = t317*t319;
   const Pack t357 = k43*t356;
@@ -1088,39 +1090,41 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t372 = t371*k41 + s_left_elbow*t367 + c_left_elbow*t363;
   const Pack t373 = c_left_wrist_1*t372;
   const Pack t374 = t338*t334;
-  const Pack t375 = (k27*t342 + k17*t354) + (t339*k17*t336 + ((t358 + (t359 + t333*t333)*k74 + t360)*s_left_wrist_2
-      + c_left_wrist_2*(k74*t342 + t370 + t373 - t374*k74))*k5);
+  const Pack t375 = (k27*t342 + k17*t354) + (t339*(k17*t336)
+                                             + ((t358 + ((t359 + t333*t333)*k74 + t360))*s_left_wrist_2
+                                                + c_left_wrist_2*(k74*t342 + t373 + (t370 - t374*k74)))*k5);
   const Pack t376 = k10*(qd_6 + t344 - t343);
   const Pack t377 = (t339*c_left_wrist_3 + t336*s_left_wrist_3)*t376;
-  const Pack t378 = t345*t339*k11 + (t375 + c_left_wrist_3*t377);
+  const Pack t378 = t345*k11*t339 + (t375 + c_left_wrist_3*t377);
   const Pack t379 = (-t339*s_left_wrist_3 + c_left_wrist_3*t336)*t376;
   const Pack t380 = -t379*s_left_wrist_3;
   const Pack t381 = t334*k51 + t333*k16;
-  const Pack t382 = k74*(t351 + t352) + t378 + t353*k16 + t380 + t338*(k75*t334 + t381);
-  const Pack t383 = -c_left_wrist_2*t349 + qd_5*t345 + t353*s_left_wrist_2;
+  const Pack t382 = k74*(t351 + t352) + (t353*k16 + t338*(k75*t334 + t381) + t380) + t378;
+  const Pack t383 = qd_5*t345 + t353*s_left_wrist_2 - c_left_wrist_2*t349;
   const Pack t384 = t345*k17 + k65*t336;
-  const Pack t385 = k11*t383 + k22*t337 - t379*c_left_wrist_3
-      + (t372*s_left_wrist_1 - k74*t349 + t335*k74 - c_left_wrist_1*t369)*k5 - t377*s_left_wrist_3 + t345*t384;
+  const Pack t385 = k11*t383 - t377*s_left_wrist_3 + (k22*t337 + t345*t384 - t379*c_left_wrist_3)
+      + (t372*s_left_wrist_1 + t335*k74 - c_left_wrist_1*t369 - k74*t349)*k5;
   const Pack t386 = t334*t334;
   const Pack t387 = t345*t336;
   const Pack t388 = k10*t354;
-  const Pack t389 = t388 + t339*(k11*t336 + t384) + k17*t342;
-  const Pack t390 = -t385*c_left_wrist_2 + t333*t381 + t386*k77 + k74*(k2*t383 + t387*k5) + t389*s_left_wrist_2
-      + k3*(t358 + t360) + k24*t349;
+  const Pack t389 = t388 + (t339*(k11*t336 + t384) + k17*t342);
+  const Pack t390 = t333*t381 + t386*k77 + k24*t349 + k3*(t358 + t360) + k74*(k2*t383 + t387*k5) + t389*s_left_wrist_2
+      - t385*c_left_wrist_2;
   const Pack t391 = t324*k78 + t322*k19;
-  const Pack t392 = s_left_wrist_1*t382 + t341*k76 + t353*k19 + c_left_wrist_1*t390 + t391*t331;
+  const Pack t392 = s_left_wrist_1*t382 + (t341*k76 + (t353*k19 + t391*t331) + c_left_wrist_1*t390);
   const Pack t393 = t319*k20 + t317*k71;
   const Pack t394 = t324*k19 + t322*k76;
-  const Pack t395 = s_left_wrist_1*t390 + k41*(t347 + t350) - c_left_wrist_1*t382 + t322*t391 + (t355 + t357)*k4
-      - t324*t394;
-  const Pack t396 = -t317*t320 + k43*(t348 + t350) + s_left_elbow*t392 + t319*t393 + c_left_elbow*t395;
-  const Pack t397 = k32*t327 - s_left_elbow*t395 + t353*k20 + t321*t393 + c_left_elbow*t392;
+  const Pack t395 = s_left_wrist_1*t390 + (k41*(t347 + t350) + (t322*t391 + (t355 + t357)*k4 - t324*t394))
+      - c_left_wrist_1*t382;
+  const Pack t396 = t319*t393 - t317*t320 + k43*(t348 + t350) + s_left_elbow*t392 + c_left_elbow*t395;
+  const Pack t397 = k32*t327 + t353*k20 + t321*t393 - s_left_elbow*t395 + c_left_elbow*t392;
   const Pack t398 = k1*t356;
   const Pack t399 = t348 + (k1*t328 + t350);
   const Pack t400 = -(k48*t316 + qd_1*k80);
   const Pack t401 = qd_1*qd_1;
-  const Pack t402 = s_left_shoulder_pan*(t396*s_left_shoulder_lift - t397*c_left_shoulder_lift + k79*t217
-                                         + k46*(t398 + t399) + (t400 + qd_1*k35)*t316 + t401*k48);
+  const Pack t402 = s_left_shoulder_pan*(t396*s_left_shoulder_lift
+                                         + (k79*t217 + t401*k48 + (t400 + qd_1*k35)*t316 + k46*(t398 + t399))
+                                         - t397*c_left_shoulder_lift);
   const Pack t403 = t351 + k3*(t338*t333 + t353) + t352;
   const Pack t404 = t403*s_left_wrist_1;
   const Pack t405 = k3*(t386 + t359) + k2*t387 + k5*t383;
@@ -1132,32 +1136,32 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t411 = s_left_shoulder_lift*(t408 + t366*k1 + t410);
   const Pack t412 = c_left_shoulder_pan*s_left_shoulder_pan*t217;
   const Pack t413 = (k1*t361 + t409*c_left_elbow - t407*s_left_elbow)*c_left_shoulder_lift;
-  const Pack t414 = c_left_shoulder_pan*(-t411 + t412*k44 + t413)
-      + s_left_shoulder_pan*(t398 + t399 + k44*(t401 + t217*(s_left_shoulder_pan*s_left_shoulder_pan)));
-  const Pack t415 = k77*t255 + (t228*t230*k16 + ((t240*t228*k24 + (t289 + t292)*k31)
-                                                 + (c_right_wrist_2*t305 - s_right_wrist_2*t303)));
+  const Pack t414 = c_left_shoulder_pan*(t412*k44 - t411 + t413)
+      + s_left_shoulder_pan*(t398 + k44*(t401 + t217*(s_left_shoulder_pan*s_left_shoulder_pan)) + t399);
+  const Pack t415 = k77*t255 + (t228*(t230*k16) + ((t240*k24*t228 + (t289 + t292)*k31)
+                                                   + (c_right_wrist_2*t305 - s_right_wrist_2*t303)));
   const Pack t416 = ((t260 + t261)*k28 + t415) + (t308*t222 + (k4*(t285 + t287) + t237*k82));
-  const Pack t417 = (t416 + (t220*t310 + c_right_shoulder_lift*t283*k61)) + (-(t267 - t269)*k29 + k70*t235);
-  const Pack t418 = (((t385*s_left_wrist_2 + t389*c_left_wrist_2) + k3*(t370 + t373)) + (t342*k16 + t338*t333*k24))
+  const Pack t417 = (t416 + (t220*t310 + c_right_shoulder_lift*(t283*k61))) + (-(t267 - t269)*k29 + k70*t235);
+  const Pack t418 = (((t385*s_left_wrist_2 + t389*c_left_wrist_2) + k3*(t370 + t373)) + (t342*k16 + t338*k24*t333))
       + k77*t374;
   const Pack t419 = (t341*k19 - k41*(t406 - t404)) + (k4*(t364 + t368) + (t418 - t331*t394));
-  const Pack t420 = ((-t320*t321 + t419) + t327*k83) + (c_left_shoulder_lift*k1*t362 + (t408 + t410)*k43);
-  const Pack t421 = t278*k52 - t315 - t402 - t414*k45 + ((k81*qd_7 + t279)*t219 + t417 + k53*(t266 + t270))*
-      c_right_shoulder_pan + c_left_shoulder_pan*(k46*(t411 - t413) + t318*(t400 + k81*qd_1) + t420);
+  const Pack t420 = ((-t320*t321 + t419) + t327*k83) + (c_left_shoulder_lift*(k1*t362) + (t408 + t410)*k43);
+  const Pack t421 = t278*k52 - t414*k45 + ((k81*qd_7 + t279)*t219 + k53*(t266 + t270) + t417)*c_right_shoulder_pan
+      + c_left_shoulder_pan*(k46*(t411 - t413) + t318*(t400 + k81*qd_1) + t420) - t402 - t315;
   const Pack t422 = s_right_shoulder_pan*(c_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*s_right_elbow);
   const Pack t423 = t422*k86;
-  const Pack t424 = (s_right_elbow*s_right_shoulder_lift*k86 - c_right_shoulder_lift*c_right_elbow*k86)*
+  const Pack t424 = (s_right_elbow*k86*s_right_shoulder_lift - c_right_shoulder_lift*k86*c_right_elbow)*
       s_right_shoulder_pan;
   const Pack t425 = -c_right_wrist_1*t423 + s_right_wrist_1*t424;
   const Pack t426 = c_right_shoulder_pan*k85 + t160*t425;
   const Pack t427 = c_right_wrist_1*t424 + s_right_wrist_1*t423;
-  const Pack t428 = t427*c_right_wrist_2 + c_right_shoulder_pan*s_right_wrist_2*k86;
+  const Pack t428 = t427*c_right_wrist_2 + c_right_shoulder_pan*k86*s_right_wrist_2;
   const Pack t429 = -c_right_wrist_1*t426 + t3*t428;
   const Pack t430 = c_right_wrist_1*k5*t428 + c_right_shoulder_pan*k88 + s_right_wrist_1*t426;
   const Pack t431 = t429*s_right_elbow + k87*c_right_shoulder_pan - t430*c_right_elbow;
   const Pack t432 = t429*c_right_elbow + t430*s_right_elbow;
-  const Pack t433 = s_left_shoulder_pan*(-s_left_elbow*s_left_shoulder_lift*k86
-                                         + c_left_elbow*c_left_shoulder_lift*k86);
+  const Pack t433 = s_left_shoulder_pan*(-s_left_elbow*k86*s_left_shoulder_lift
+                                         + c_left_elbow*k86*c_left_shoulder_lift);
   const Pack t434 = (s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift)*s_left_shoulder_pan;
   const Pack t435 = k86*t434;
   const Pack t436 = t433*s_left_wrist_1 + t435*c_left_wrist_1;
@@ -1170,13 +1174,13 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t443 = c_left_elbow*t440 - s_left_elbow*t441;
   const Pack t444 = t66*t425 + k3*t427;
   const Pack t445 = -t422*k88;
-  const Pack t446 = t444 + k87*s_right_shoulder_lift*s_right_shoulder_pan + t445;
+  const Pack t446 = t444 + (k87*s_right_shoulder_lift*s_right_shoulder_pan + t445);
   const Pack t447 = t436*t15 + k3*t438;
   const Pack t448 = -k88*t434;
-  const Pack t449 = k87*s_left_shoulder_pan*s_left_shoulder_lift + t447 + t448;
+  const Pack t449 = k87*s_left_shoulder_pan*s_left_shoulder_lift + t448 + t447;
   const Pack t450 = (t431*s_right_shoulder_lift - t432*c_right_shoulder_lift)*s_right_shoulder_pan
-      + s_left_shoulder_pan*(t442*s_left_shoulder_lift - t443*c_left_shoulder_lift) - c_right_shoulder_pan*t446
-      - c_left_shoulder_pan*t449;
+      - (c_right_shoulder_pan*t446 + c_left_shoulder_pan*t449) + s_left_shoulder_pan*
+      (t442*s_left_shoulder_lift - t443*c_left_shoulder_lift);
   const Pack t451 = f_ext_1*s_left_wrist_3 - c_left_wrist_3*f_ext_0;
   const Pack t452 = -t451*s_left_wrist_2 + f_ext_2*c_left_wrist_2;
   const Pack t453 = c_left_wrist_2*t451 + f_ext_2*s_left_wrist_2;
@@ -1189,19 +1193,19 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t460 = k91*f_ext_1 - m_ext_0;
   const Pack t461 = f_ext_0*k91 + m_ext_1;
   const Pack t462 = f_ext_2*k90 + c_left_wrist_3*t460 + t461*s_left_wrist_3;
-  const Pack t463 = t459*s_left_wrist_2 + c_left_wrist_2*t462 + k74*t454;
+  const Pack t463 = t459*s_left_wrist_2 + (c_left_wrist_2*t462 + k74*t454);
   const Pack t464 = t460*s_left_wrist_3 - t461*c_left_wrist_3;
   const Pack t465 = t464 + k74*t453;
   const Pack t466 = t463*c_left_wrist_1 - s_left_wrist_1*t465;
-  const Pack t467 = t463*s_left_wrist_1 + c_left_wrist_1*t465 + k41*t452;
+  const Pack t467 = t463*s_left_wrist_1 + k41*t452 + c_left_wrist_1*t465;
   const Pack t468 = t452*k43 + s_left_elbow*t466 + c_left_elbow*t467;
   const Pack t469 = -c_left_elbow*t466 + s_left_elbow*t467;
   const Pack t470 = t457*k43;
   const Pack t471 = t462*s_left_wrist_2 - c_left_wrist_2*t459;
   const Pack t472 = t471 + k41*t455;
-  const Pack t473 = -(-s_left_shoulder_pan*t452 + c_left_shoulder_pan*t458)*k45
-      + (s_left_shoulder_lift*t468 + c_left_shoulder_lift*t469 + t452*k46)*s_left_shoulder_pan
-      + c_left_shoulder_pan*(-k46*t458 + t470 + t472);
+  const Pack t473 = c_left_shoulder_pan*(t470 + t472 - k46*t458)
+      - (-s_left_shoulder_pan*t452 + c_left_shoulder_pan*t458)*k45
+      + (s_left_shoulder_lift*t468 + t452*k46 + c_left_shoulder_lift*t469)*s_left_shoulder_pan;
   const Pack t474 = base_acc_1*s_waist + c_waist*base_acc_0;
   const Pack t475 = c_left_shoulder_pan*t474 - base_acc_2*s_left_shoulder_pan;
   const Pack t476 = base_acc_0*s_waist - base_acc_1*c_waist;
@@ -1213,7 +1217,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t482 = s_left_wrist_1*t479 + c_left_wrist_1*t480;
   const Pack t483 = t481*t15 + t482*k3;
   const Pack t484 = k4*t479;
-  const Pack t485 = t483 + t477*k1 + t484;
+  const Pack t485 = t483 + (t477*k1 + t484);
   const Pack t486 = -t474*s_right_shoulder_pan + base_acc_2*c_right_shoulder_pan;
   const Pack t487 = base_acc_2*s_right_shoulder_pan + t474*c_right_shoulder_pan;
   const Pack t488 = t487*s_right_shoulder_lift - t476*c_right_shoulder_lift;
@@ -1228,20 +1232,20 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t497 = c_right_wrist_1*t493 + t495*t3;
   const Pack t498 = s_right_elbow*t496 - c_right_elbow*t497;
   const Pack t499 = k44*t476;
-  const Pack t500 = c_right_elbow*t496 + t486*k1 + s_right_elbow*t497;
+  const Pack t500 = c_right_elbow*t496 + (t486*k1 + s_right_elbow*t497);
   const Pack t501 = base_acc_2*c_left_shoulder_pan + s_left_shoulder_pan*t474;
   const Pack t502 = t501*k31 + t481*t127;
   const Pack t503 = t482*c_left_wrist_2 - t501*s_left_wrist_2;
   const Pack t504 = c_left_wrist_1*t502 + t11*t503;
-  const Pack t505 = -s_left_wrist_1*t502 + k4*t501 + t144*t503;
+  const Pack t505 = k4*t501 - s_left_wrist_1*t502 + t144*t503;
   const Pack t506 = c_left_elbow*t504 + s_left_elbow*t505;
   const Pack t507 = k1*t501 - s_left_elbow*t504 + c_left_elbow*t505;
   const Pack t508 = t184*t492 + k3*t494;
   const Pack t509 = k4*t490;
-  const Pack t510 = t508 + k1*t488 + t509;
-  const Pack t511 = c_left_shoulder_pan*t485 + (c_right_shoulder_lift*t498 + t499 + s_right_shoulder_lift*t500)*
-      s_right_shoulder_pan + s_left_shoulder_pan*(t499 + c_left_shoulder_lift*t506 + s_left_shoulder_lift*t507)
-      - c_right_shoulder_pan*t510 + k92*t474;
+  const Pack t510 = t508 + (k1*t488 + t509);
+  const Pack t511 = c_left_shoulder_pan*t485 + k92*t474 - c_right_shoulder_pan*t510
+      + (c_right_shoulder_lift*t498 + t499 + s_right_shoulder_lift*t500)*s_right_shoulder_pan
+      + s_left_shoulder_pan*(t499 + c_left_shoulder_lift*t506 + s_left_shoulder_lift*t507);
   store(M + 0 * stride, t126);  // (0, 0)
   store(M + 1 * stride, t131);  // (0, 1)
   store(M + 2 * stride, t132);  // (0, 2)
@@ -1429,7 +1433,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
         + t443*s_left_shoulder_lift);  // left_shoulder_pan
   store(G + 2 * stride, -t449);  // left_shoulder_lift
   store(G + 3 * stride, -(t447 + t448));  // left_elbow
-  store(G + 4 * stride, k31*t438 + t436*k5*s_left_wrist_2);  // left_wrist_1
+  store(G + 4 * stride, k31*t438 + t436*(k5*s_left_wrist_2));  // left_wrist_1
   store(G + 5 * stride, t439*k5);  // left_wrist_2
   store(G + 6 * stride, 0.0);  // left_wrist_3
   store(G + 7 * stride, -(s_right_shoulder_pan*k89 + t431*c_right_shoulder_lift
@@ -1440,14 +1444,14 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   store(G + 11 * stride, -k5*t428);  // right_wrist_2
   store(G + 12 * stride, 0.0);  // right_wrist_3
   store(F + 0 * stride, -t473 - t511);  // waist
-  store(F + 1 * stride, s_left_shoulder_lift*(t506 + t469) + (-t507 - t468)*c_left_shoulder_lift
-        + k44*t475);  // left_shoulder_pan
+  store(F + 1 * stride, s_left_shoulder_lift*(t506 + t469) + k44*t475
+        + (-t507 - t468)*c_left_shoulder_lift);  // left_shoulder_pan
   store(F + 2 * stride, -(t470 + t472) - t485);  // left_shoulder_lift
   store(F + 3 * stride, -(t483 + t484) - t472);  // left_elbow
   store(F + 4 * stride, -t483 - t471);  // left_wrist_1
   store(F + 5 * stride, t464 + k5*t503);  // left_wrist_2
   store(F + 6 * stride, m_ext_2);  // left_wrist_3
-  store(F + 7 * stride, -t498*s_right_shoulder_lift + k44*t487 + c_right_shoulder_lift*t500);  // right_shoulder_pan
+  store(F + 7 * stride, k44*t487 - t498*s_right_shoulder_lift + c_right_shoulder_lift*t500);  // right_shoulder_pan
   store(F + 8 * stride, -t510);  // right_shoulder_lift
   store(F + 9 * stride, -(t508 + t509));  // right_elbow
   store(F + 10 * stride, -t508);  // right_wrist_1
@@ -1594,13 +1598,13 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t7 = t6*c_left_shoulder_lift;
   const Pack t8 = c_left_elbow*t5;
   const Pack t9 = s_left_elbow*t0;
-  const Pack t10 = t8 + t9 + k5;
+  const Pack t10 = t8 + k5 + t9;
   const Pack t11 = t7 + t10*s_left_shoulder_lift;
   const Pack t12 = s_right_wrist_2*k1;
   const Pack t13 = s_right_wrist_1*t12 + k2*c_right_wrist_1;
   const Pack t14 = t13*c_right_elbow;
   const Pack t15 = k4*s_right_wrist_2;
-  const Pack t16 = c_right_wrist_1*t15 + k2*s_right_wrist_1 + k3;
+  const Pack t16 = c_right_wrist_1*t15 + (k2*s_right_wrist_1 + k3);
   const Pack t17 = t14 - s_right_elbow*t16;
   const Pack t18 = c_right_shoulder_lift*t17;
   const Pack t19 = t13*s_right_elbow;
@@ -1622,11 +1626,11 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t35 = c_right_wrist_2*k17;
   const Pack t36 = t35 + k18;
   const Pack t37 = t36*s_right_wrist_1;
-  const Pack t38 = c_right_wrist_2*k14 - t34 + t37 + k19;
+  const Pack t38 = c_right_wrist_2*k14 + k19 + t37 - t34;
   const Pack t39 = t38*c_right_elbow;
   const Pack t40 = s_right_wrist_1*t33 + t36*c_right_wrist_1;
   const Pack t41 = s_right_elbow*t40;
-  const Pack t42 = k13*c_right_wrist_2 + t39 + k20 + t41;
+  const Pack t42 = k13*c_right_wrist_2 + k20 + t39 + t41;
   const Pack t43 = c_right_elbow*t40;
   const Pack t44 = t43 - t38*s_right_elbow;
   const Pack t45 = s_right_shoulder_lift*t44;
@@ -1647,31 +1651,31 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t60 = k17*c_left_wrist_2;
   const Pack t61 = k18 + t60;
   const Pack t62 = t61*s_left_wrist_1;
-  const Pack t63 = -t59 + t62 + k26*c_left_wrist_2 + k19;
+  const Pack t63 = t62 + (k26*c_left_wrist_2 + k19) - t59;
   const Pack t64 = t58*s_left_wrist_1 + c_left_wrist_1*t61;
   const Pack t65 = c_left_elbow*t64;
   const Pack t66 = -s_left_elbow*t63 + t65;
   const Pack t67 = t66*s_left_shoulder_lift;
   const Pack t68 = c_left_elbow*t63;
   const Pack t69 = s_left_elbow*t64;
-  const Pack t70 = t68 + k27 + t69 + k28*c_left_wrist_2;
+  const Pack t70 = t68 + (k27 + k28*c_left_wrist_2) + t69;
   const Pack t71 = t67 + t70*c_left_shoulder_lift;
   const Pack t72 = s_left_shoulder_pan*t71;
   const Pack t73 = k29*s_right_wrist_2;
   const Pack t74 = t73*s_right_wrist_1;
   const Pack t75 = k31*c_right_wrist_2;
-  const Pack t76 = t26*k9 + t27*k8 + k30 + t75;
+  const Pack t76 = t26*k9 + t27*k8 + (k30 + t75);
   const Pack t77 = -t74 + c_right_wrist_1*t76;
   const Pack t78 = k33 + t75;
   const Pack t79 = t73*c_right_wrist_1;
   const Pack t80 = -s_right_wrist_1*t78 + t79;
-  const Pack t81 = -c_right_wrist_1*t77 + k32 + s_right_wrist_1*t80;
+  const Pack t81 = k32 + s_right_wrist_1*t80 - c_right_wrist_1*t77;
   const Pack t82 = s_right_wrist_1*t76 + t79;
   const Pack t83 = c_right_wrist_1*t78 + t74;
   const Pack t84 = t13*k34;
-  const Pack t85 = c_right_wrist_1*t82 - s_right_wrist_1*t83 + t84;
+  const Pack t85 = c_right_wrist_1*t82 + (t84 - s_right_wrist_1*t83);
   const Pack t86 = s_right_elbow*t81 - c_right_elbow*t85;
-  const Pack t87 = c_right_wrist_1*t80 + s_right_wrist_1*t77 + t84;
+  const Pack t87 = c_right_wrist_1*t80 + t84 + s_right_wrist_1*t77;
   const Pack t88 = c_right_wrist_1*t83 + t30 + s_right_wrist_1*t82;
   const Pack t89 = s_right_elbow*t87 + t88*c_right_elbow;
   const Pack t90 = t86*c_right_elbow - t17*k35 + s_right_elbow*t89;
@@ -1680,24 +1684,24 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t93 = k36 + t91*c_right_elbow + t92*s_right_elbow;
   const Pack t94 = -t90*s_right_shoulder_lift + t93*c_right_shoulder_lift;
   const Pack t95 = t25 + c_right_elbow*t89 - t86*s_right_elbow;
-  const Pack t96 = -s_right_elbow*t91 + t92*c_right_elbow + k35*t17;
+  const Pack t96 = k35*t17 - s_right_elbow*t91 + t92*c_right_elbow;
   const Pack t97 = -t95*s_right_shoulder_lift + c_right_shoulder_lift*t96;
   const Pack t98 = k17*s_left_wrist_2;
   const Pack t99 = t98*s_left_wrist_1;
   const Pack t100 = c_left_wrist_2*k31;
-  const Pack t101 = k21*t49 + k30 + t100 + k8*t48;
+  const Pack t101 = k21*t49 + (k30 + t100) + k8*t48;
   const Pack t102 = t99 + t101*c_left_wrist_1;
   const Pack t103 = k33 + t100;
   const Pack t104 = c_left_wrist_1*t98;
   const Pack t105 = t103*s_left_wrist_1 + t104;
-  const Pack t106 = t102*c_left_wrist_1 + k40 + s_left_wrist_1*t105;
+  const Pack t106 = t102*c_left_wrist_1 + (k40 + s_left_wrist_1*t105);
   const Pack t107 = t103*c_left_wrist_1 - t99;
   const Pack t108 = k41*t0;
   const Pack t109 = -t104 + t101*s_left_wrist_1;
-  const Pack t110 = -t107*s_left_wrist_1 + t108 + t109*c_left_wrist_1;
+  const Pack t110 = t108 - t107*s_left_wrist_1 + t109*c_left_wrist_1;
   const Pack t111 = c_left_elbow*t106 - s_left_elbow*t110;
-  const Pack t112 = t102*s_left_wrist_1 + t108 - c_left_wrist_1*t105;
-  const Pack t113 = t109*s_left_wrist_1 + c_left_wrist_1*t107 + t52;
+  const Pack t112 = t102*s_left_wrist_1 + (t108 - c_left_wrist_1*t105);
+  const Pack t113 = t109*s_left_wrist_1 + (c_left_wrist_1*t107 + t52);
   const Pack t114 = -c_left_elbow*t112 + s_left_elbow*t113;
   const Pack t115 = c_left_elbow*t111 + k42 + s_left_elbow*t114;
   const Pack t116 = t6*k43;
@@ -1705,26 +1709,26 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t118 = c_left_elbow*t110 + s_left_elbow*t106;
   const Pack t119 = t116 + s_left_elbow*t117 - t118*c_left_elbow;
   const Pack t120 = t115*c_left_shoulder_lift + t119*s_left_shoulder_lift;
-  const Pack t121 = t118*s_left_elbow + c_left_elbow*t117 + t55;
+  const Pack t121 = t118*s_left_elbow + t55 + c_left_elbow*t117;
   const Pack t122 = t116 - s_left_elbow*t111 + c_left_elbow*t114;
   const Pack t123 = s_left_shoulder_lift*t121 + c_left_shoulder_lift*t122;
-  const Pack t124 = k0*t11 + (c_right_shoulder_pan*(t23 + t32) + t47)*c_right_shoulder_pan
+  const Pack t124 = k0*t11 + k38 - k39*t22 + (c_right_shoulder_pan*(t23 + t32) + t47)*c_right_shoulder_pan
       + (c_left_shoulder_pan*(t56 + t57) + t72)*c_left_shoulder_pan
-      + s_right_shoulder_pan*((-c_right_shoulder_lift*t94 + t23 - s_right_shoulder_lift*t97 + k37)*s_right_shoulder_pan
-                              + t46*c_right_shoulder_pan) + k38 - k39*t22 + s_left_shoulder_pan*
-      (s_left_shoulder_pan*(c_left_shoulder_lift*t120 + t123*s_left_shoulder_lift + t57 + k37)
+      + s_right_shoulder_pan*((t23 + k37 - c_right_shoulder_lift*t94 - s_right_shoulder_lift*t97)*s_right_shoulder_pan
+                              + t46*c_right_shoulder_pan) + s_left_shoulder_pan*
+      (s_left_shoulder_pan*(c_left_shoulder_lift*t120 + (t57 + k37) + t123*s_left_shoulder_lift)
        + c_left_shoulder_pan*t71);
   const Pack t125 = c_left_shoulder_lift*t10 - t6*s_left_shoulder_lift;
   const Pack t126 = t70*s_left_shoulder_lift;
   const Pack t127 = c_left_shoulder_lift*t66;
   const Pack t128 = (s_left_shoulder_pan*t125 - c_left_shoulder_pan*(k44 + c_left_wrist_2*k1))*k45
-      + s_left_shoulder_pan*(-t120*s_left_shoulder_lift + k46*t125 + t123*c_left_shoulder_lift)
-      - c_left_shoulder_pan*(k47*c_left_wrist_2 + t126 + k48 - t127);
+      - c_left_shoulder_pan*(k47*c_left_wrist_2 + k48 - t127 + t126)
+      + s_left_shoulder_pan*(k46*t125 - t120*s_left_shoulder_lift + t123*c_left_shoulder_lift);
   const Pack t129 = c_left_shoulder_pan*(k49*t11 + t56) + t72;
   const Pack t130 = t68 + t69;
   const Pack t131 = k50 + t54*k43;
   const Pack t132 = s_left_shoulder_pan*(t67 + t130*c_left_shoulder_lift)
-      + c_left_shoulder_pan*((t54*s_left_shoulder_lift + t7)*k49 + t131 + t53);
+      + c_left_shoulder_pan*((t54*s_left_shoulder_lift + t7)*k49 + (t131 + t53));
   const Pack t133 = c_left_elbow*t51 + t9;
   const Pack t134 = t50 + k51;
   const Pack t135 = k41*t51 + t134;
@@ -1733,25 +1737,25 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t138 = t65 + s_left_elbow*t137;
   const Pack t139 = c_left_elbow*t137 - t69;
   const Pack t140 = c_left_shoulder_pan*((s_left_shoulder_lift*t133 - c_left_shoulder_lift*(t1 - s_left_elbow*t51))*k49
-                                         + t135 + t136) + s_left_shoulder_pan*(t138*s_left_shoulder_lift
+                                         + (t135 + t136)) + s_left_shoulder_pan*(t138*s_left_shoulder_lift
       - c_left_shoulder_lift*t139);
   const Pack t141 = c_left_elbow*c_left_wrist_1;
   const Pack t142 = s_left_elbow*s_left_wrist_1;
   const Pack t143 = c_left_elbow*s_left_wrist_1 + s_left_elbow*c_left_wrist_1;
   const Pack t144 = t143*c_left_wrist_2;
-  const Pack t145 = -c_left_shoulder_lift*(t141*k1 + k4*t142)*c_left_wrist_2 + t144*s_left_shoulder_lift*k1;
+  const Pack t145 = -c_left_shoulder_lift*c_left_wrist_2*(t141*k1 + k4*t142) + t144*(s_left_shoulder_lift*k1);
   const Pack t146 = t144*k28 + t60;
   const Pack t147 = s_left_wrist_1*k26*c_left_wrist_2;
   const Pack t148 = k16*c_left_wrist_2 + k33;
-  const Pack t149 = t99 - c_left_wrist_1*t148 + k26*s_left_wrist_2;
+  const Pack t149 = t99 + k26*s_left_wrist_2 - c_left_wrist_1*t148;
   const Pack t150 = t148*s_left_wrist_1 + t104;
   const Pack t151 = t149*s_left_elbow - t150*c_left_elbow;
   const Pack t152 = t149*c_left_elbow + k28*s_left_wrist_2 + t150*s_left_elbow;
   const Pack t153 = k45*(c_left_shoulder_pan*t145 + s_left_shoulder_pan*t3)
       + c_left_shoulder_pan*(t146 + t147 + k46*t145) - s_left_shoulder_pan*
-      (t151*c_left_shoulder_lift + t152*s_left_shoulder_lift + k47*s_left_wrist_2);
+      (t151*c_left_shoulder_lift + k47*s_left_wrist_2 + t152*s_left_shoulder_lift);
   const Pack t154 = -t153;
-  const Pack t155 = t143*k21*s_left_wrist_2;
+  const Pack t155 = t143*(k21*s_left_wrist_2);
   const Pack t156 = (k21*t142 - t141*k21)*s_left_wrist_2;
   const Pack t157 = c_left_shoulder_pan*k21*c_left_wrist_2 - s_left_shoulder_pan*
       (t155*s_left_shoulder_lift + c_left_shoulder_lift*t156);
@@ -1759,9 +1763,9 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t159 = -t158;
   const Pack t160 = t42*s_right_shoulder_lift;
   const Pack t161 = t17*s_right_shoulder_lift + c_right_shoulder_lift*t21;
-  const Pack t162 = -(t159 + t160 + k52 + c_right_wrist_2*k47)*c_right_shoulder_pan
-      + s_right_shoulder_pan*(t161*k53 - c_right_shoulder_lift*t97 + s_right_shoulder_lift*t94)
-      + (c_right_shoulder_pan*(k44 + c_right_wrist_2*k1) - t161*s_right_shoulder_pan)*k54;
+  const Pack t162 = (c_right_shoulder_pan*(k44 + c_right_wrist_2*k1) - t161*s_right_shoulder_pan)*k54
+      - (t159 + (k52 + c_right_wrist_2*k47) + t160)*c_right_shoulder_pan
+      + s_right_shoulder_pan*(t161*k53 - c_right_shoulder_lift*t97 + s_right_shoulder_lift*t94);
   const Pack t163 = -t162;
   const Pack t164 = -(c_right_shoulder_pan*(t22*k55 + t32) + t47);
   const Pack t165 = k35*t24 + t31;
@@ -1774,30 +1778,30 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t171 = t34 - t37;
   const Pack t172 = -t171*c_right_elbow + t41;
   const Pack t173 = t171*s_right_elbow + t43;
-  const Pack t174 = (t168 + ((t29*s_right_elbow + t14)*c_right_shoulder_lift + s_right_shoulder_lift*t169)*k56 + t170)*
+  const Pack t174 = (t168 + t170 + ((t29*s_right_elbow + t14)*c_right_shoulder_lift + s_right_shoulder_lift*t169)*k56)*
       c_right_shoulder_pan + (c_right_shoulder_lift*t172 + s_right_shoulder_lift*t173)*s_right_shoulder_pan;
   const Pack t175 = -t174;
   const Pack t176 = c_right_wrist_1*c_right_elbow;
   const Pack t177 = s_right_wrist_1*s_right_elbow;
   const Pack t178 = s_right_wrist_1*c_right_elbow + c_right_wrist_1*s_right_elbow;
   const Pack t179 = c_right_wrist_2*t178;
-  const Pack t180 = (k4*t176 + t177*k1)*c_right_wrist_2*c_right_shoulder_lift + s_right_shoulder_lift*t179*k1;
+  const Pack t180 = (k4*t176 + t177*k1)*(c_right_wrist_2*c_right_shoulder_lift) + s_right_shoulder_lift*k1*t179;
   const Pack t181 = k13*t179;
-  const Pack t182 = c_right_wrist_2*s_right_wrist_1*k14 + t35;
+  const Pack t182 = c_right_wrist_2*k14*s_right_wrist_1 + t35;
   const Pack t183 = k33 + c_right_wrist_2*k16;
-  const Pack t184 = t74 + c_right_wrist_1*t183 + s_right_wrist_2*k58;
+  const Pack t184 = t74 + s_right_wrist_2*k58 + c_right_wrist_1*t183;
   const Pack t185 = t79 - t183*s_right_wrist_1;
-  const Pack t186 = t184*c_right_elbow + s_right_elbow*t185 + s_right_wrist_2*k59;
+  const Pack t186 = t184*c_right_elbow + s_right_wrist_2*k59 + s_right_elbow*t185;
   const Pack t187 = t184*s_right_elbow - c_right_elbow*t185;
-  const Pack t188 = -k54*(t15*s_right_shoulder_pan + c_right_shoulder_pan*t180)
-      + (k53*t180 + t181 + t182)*c_right_shoulder_pan + (k57*s_right_wrist_2 + t186*s_right_shoulder_lift
-                                                         + t187*c_right_shoulder_lift)*s_right_shoulder_pan;
+  const Pack t188 = (k53*t180 + (t181 + t182))*c_right_shoulder_pan
+      - k54*(t15*s_right_shoulder_pan + c_right_shoulder_pan*t180)
+      + (k57*s_right_wrist_2 + t187*c_right_shoulder_lift + t186*s_right_shoulder_lift)*s_right_shoulder_pan;
   const Pack t189 = (-t176*k9 + t177*k9)*s_right_wrist_2;
   const Pack t190 = s_right_wrist_2*k9*t178;
-  const Pack t191 = -(c_right_wrist_2*c_right_shoulder_pan*k9
+  const Pack t191 = -(c_right_wrist_2*k9*c_right_shoulder_pan
                       - (t189*c_right_shoulder_lift + t190*s_right_shoulder_lift)*s_right_shoulder_pan);
-  const Pack t192 = (-c_left_shoulder_lift*t119 + t115*s_left_shoulder_lift)*s_left_shoulder_lift
-      - c_left_shoulder_lift*(s_left_shoulder_lift*t122 - c_left_shoulder_lift*t121) + k60;
+  const Pack t192 = (-c_left_shoulder_lift*t119 + t115*s_left_shoulder_lift)*s_left_shoulder_lift + k60
+      - c_left_shoulder_lift*(s_left_shoulder_lift*t122 - c_left_shoulder_lift*t121);
   const Pack t193 = -t126 + t127;
   const Pack t194 = t127 - t130*s_left_shoulder_lift;
   const Pack t195 = t138*c_left_shoulder_lift + t139*s_left_shoulder_lift;
@@ -1809,8 +1813,8 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t201 = k21*c_left_wrist_2;
   const Pack t202 = -(t147 + t60);
   const Pack t203 = -t60;
-  const Pack t204 = -(t93*s_right_shoulder_lift + t90*c_right_shoulder_lift)*s_right_shoulder_lift
-      + c_right_shoulder_lift*(c_right_shoulder_lift*t95 + t96*s_right_shoulder_lift) + k60;
+  const Pack t204 = k60 - (t93*s_right_shoulder_lift + t90*c_right_shoulder_lift)*s_right_shoulder_lift
+      + c_right_shoulder_lift*(c_right_shoulder_lift*t95 + t96*s_right_shoulder_lift);
   const Pack t205 = -(t159 + t160);
   const Pack t206 = t158 - t166*s_right_shoulder_lift;
   const Pack t207 = -s_right_shoulder_lift*t172 + c_right_shoulder_lift*t173;
@@ -2039,37 +2043,38 @@ void gravity(const double* q, double* G, std::size_t stride) noexcept {
   const Pack s_right_elbow = sc.s[7], c_right_elbow = sc.c[7];
   const Pack s_right_wrist_1 = sc.s[8], c_right_wrist_1 = sc.c[8];
   const Pack s_right_wrist_2 = sc.s[9], c_right_wrist_2 = sc.c[9];
-  const Pack t0 = (s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift)*s_left_shoulder_pan*k1;
-  const Pack t1 = s_left_shoulder_pan*(-s_left_elbow*s_left_shoulder_lift*k1 + c_left_elbow*c_left_shoulder_lift*k1);
+  const Pack t0 = (s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift)*(s_left_shoulder_pan*k1);
+  const Pack t1 = s_left_shoulder_pan*(-s_left_elbow*k1*s_left_shoulder_lift + c_left_elbow*k1*c_left_shoulder_lift);
   const Pack t2 = t0*s_left_wrist_1 - t1*c_left_wrist_1;
   const Pack t3 = c_left_wrist_2*t2 + c_left_shoulder_pan*k1*s_left_wrist_2;
   const Pack t4 = t1*s_left_wrist_1 + t0*c_left_wrist_1;
-  const Pack t5 = c_left_shoulder_pan*k3 + t4*c_left_wrist_2*k2;
-  const Pack t6 = t3*s_left_wrist_1*k2 + c_left_wrist_1*t5;
-  const Pack t7 = t5*s_left_wrist_1 + c_left_shoulder_pan*k4 + k5*t3*c_left_wrist_1;
+  const Pack t5 = c_left_shoulder_pan*k3 + t4*(c_left_wrist_2*k2);
+  const Pack t6 = t3*(s_left_wrist_1*k2) + c_left_wrist_1*t5;
+  const Pack t7 = t5*s_left_wrist_1 + c_left_shoulder_pan*k4 + k5*c_left_wrist_1*t3;
   const Pack t8 = c_left_shoulder_pan*k0 + s_left_elbow*t6 + c_left_elbow*t7;
   const Pack t9 = c_left_elbow*t6 - s_left_elbow*t7;
   const Pack t10 = t4*s_left_wrist_2;
   const Pack t11 = k6*t2 + k5*t10;
   const Pack t12 = k7*t0;
-  const Pack t13 = k0*s_left_shoulder_pan*s_left_shoulder_lift + t11 + t12;
+  const Pack t13 = k0*s_left_shoulder_pan*s_left_shoulder_lift + t12 + t11;
   const Pack t14 = k1*s_right_shoulder_pan*(c_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*s_right_elbow);
-  const Pack t15 = (s_right_elbow*s_right_shoulder_lift*k1 - c_right_shoulder_lift*c_right_elbow*k1)*
+  const Pack t15 = (s_right_elbow*k1*s_right_shoulder_lift - c_right_shoulder_lift*k1*c_right_elbow)*
       s_right_shoulder_pan;
   const Pack t16 = (-c_right_wrist_1*t14 + s_right_wrist_1*t15)*k2;
   const Pack t17 = -c_right_shoulder_pan*k3 + c_right_wrist_2*t16;
   const Pack t18 = c_right_wrist_1*t15 + t14*s_right_wrist_1;
-  const Pack t19 = (t18*c_right_wrist_2 + c_right_shoulder_pan*s_right_wrist_2*k1)*k2;
+  const Pack t19 = (t18*c_right_wrist_2 + c_right_shoulder_pan*k1*s_right_wrist_2)*k2;
   const Pack t20 = -c_right_wrist_1*t17 + s_right_wrist_1*t19;
   const Pack t21 = c_right_wrist_1*t19 - c_right_shoulder_pan*k4 + s_right_wrist_1*t17;
-  const Pack t22 = t20*s_right_elbow - c_right_elbow*t21 + k0*c_right_shoulder_pan;
+  const Pack t22 = t20*s_right_elbow + k0*c_right_shoulder_pan - c_right_elbow*t21;
   const Pack t23 = s_right_elbow*t21 + t20*c_right_elbow;
   const Pack t24 = s_right_wrist_2*t16;
   const Pack t25 = t24 + t14*k7;
   const Pack t26 = k6*t18;
-  const Pack t27 = t25 + k0*s_right_shoulder_lift*s_right_shoulder_pan + t26;
-  const Pack t28 = s_left_shoulder_pan*(s_left_shoulder_lift*t8 - t9*c_left_shoulder_lift) - c_left_shoulder_pan*t13
-      + (t22*s_right_shoulder_lift - c_right_shoulder_lift*t23)*s_right_shoulder_pan - t27*c_right_shoulder_pan;
+  const Pack t27 = t25 + (k0*s_right_shoulder_lift*s_right_shoulder_pan + t26);
+  const Pack t28 = s_left_shoulder_pan*(s_left_shoulder_lift*t8 - t9*c_left_shoulder_lift)
+      - (c_left_shoulder_pan*t13 + t27*c_right_shoulder_pan) + (t22*s_right_shoulder_lift - c_right_shoulder_lift*t23)*
+      s_right_shoulder_pan;
   store(G + 0 * stride, t28);  // waist
   store(G + 1 * stride, s_left_shoulder_pan*k8 + c_left_shoulder_lift*t8
         + t9*s_left_shoulder_lift);  // left_shoulder_pan
@@ -2219,7 +2224,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t3 = s_right_wrist_2*s_right_wrist_2;
   const Pack t4 = c_right_wrist_2*c_right_wrist_2;
   const Pack t5 = k6*c_right_wrist_2;
-  const Pack t6 = t3*k3 + t4*k4 + k5 + t5;
+  const Pack t6 = t3*k3 + t4*k4 + (k5 + t5);
   const Pack t7 = s_right_wrist_1*t6;
   const Pack t8 = k7*s_right_wrist_2;
   const Pack t9 = t8*c_right_wrist_1;
@@ -2236,15 +2241,15 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t20 = c_right_wrist_1*t19;
   const Pack t21 = -s_right_wrist_1*t11 + t9;
   const Pack t22 = s_right_wrist_1*t21;
-  const Pack t23 = -t20 + k9 + t22;
+  const Pack t23 = k9 + t22 - t20;
   const Pack t24 = s_right_elbow*t23;
   const Pack t25 = -t17 + t24;
   const Pack t26 = c_right_elbow*t25;
   const Pack t27 = c_right_wrist_1*t14;
   const Pack t28 = s_right_wrist_1*t10;
-  const Pack t29 = c_right_wrist_1*s_right_wrist_2*k0 + s_right_wrist_1*k11;
+  const Pack t29 = c_right_wrist_1*k0*s_right_wrist_2 + s_right_wrist_1*k11;
   const Pack t30 = -k10*t29;
-  const Pack t31 = t27 + t28 + t30;
+  const Pack t31 = t27 + t30 + t28;
   const Pack t32 = c_right_elbow*t31;
   const Pack t33 = c_right_wrist_1*t21 + s_right_wrist_1*t19;
   const Pack t34 = t2 + t33;
@@ -2252,10 +2257,10 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t36 = t32 + t35;
   const Pack t37 = t36*s_right_elbow;
   const Pack t38 = k13*s_right_wrist_2;
-  const Pack t39 = c_right_wrist_1*t38 + k1*s_right_wrist_1 + k14;
+  const Pack t39 = c_right_wrist_1*t38 + (k1*s_right_wrist_1 + k14);
   const Pack t40 = t1*c_right_elbow;
   const Pack t41 = -s_right_elbow*t39 + t40;
-  const Pack t42 = t26 + t37 - k12*t41;
+  const Pack t42 = t26 - k12*t41 + t37;
   const Pack t43 = c_right_shoulder_lift*t42;
   const Pack t44 = c_right_elbow*t23 + s_right_elbow*t16;
   const Pack t45 = t44*c_right_elbow;
@@ -2297,18 +2302,18 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t81 = c_right_elbow*t80;
   const Pack t82 = c_right_wrist_1*t75;
   const Pack t83 = t78*s_right_wrist_1;
-  const Pack t84 = -t82 + c_right_wrist_2*k23 + t83 + k24;
+  const Pack t84 = c_right_wrist_2*k23 + k24 + t83 - t82;
   const Pack t85 = t81 - s_right_elbow*t84;
   const Pack t86 = c_right_shoulder_lift*t85;
   const Pack t87 = c_right_elbow*t84;
   const Pack t88 = s_right_elbow*t80;
-  const Pack t89 = t87 + t88 + k25*c_right_wrist_2 + k26;
+  const Pack t89 = t87 + (k25*c_right_wrist_2 + k26) + t88;
   const Pack t90 = t89*s_right_shoulder_lift;
   const Pack t91 = t86 - t90;
   const Pack t92 = t91*s_right_shoulder_pan;
-  const Pack t93 = ((-t51*c_right_shoulder_lift + t65 - s_right_shoulder_lift*t68 + t72)*s_right_shoulder_pan
-                    + c_right_shoulder_pan*t91)*s_right_shoulder_pan - t71*k27
-      + (t72*c_right_shoulder_pan + t92)*c_right_shoulder_pan;
+  const Pack t93 = ((t72 - t51*c_right_shoulder_lift - s_right_shoulder_lift*t68 + t65)*s_right_shoulder_pan
+                    + c_right_shoulder_pan*t91)*s_right_shoulder_pan + ((t72*c_right_shoulder_pan + t92)*
+      c_right_shoulder_pan - t71*k27);
   const Pack t94 = s_left_wrist_1*s_left_wrist_2;
   const Pack t95 = t94*k0 + k1*c_left_wrist_1;
   const Pack t96 = s_left_elbow*t95;
@@ -2333,7 +2338,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t115 = k22 + t114;
   const Pack t116 = t115*s_left_wrist_1;
   const Pack t117 = k31*c_left_wrist_2;
-  const Pack t118 = -t113 + t116 + t117 + k24;
+  const Pack t118 = t116 + (t117 + k24) - t113;
   const Pack t119 = c_left_elbow*t118;
   const Pack t120 = t112*s_left_wrist_1;
   const Pack t121 = c_left_wrist_1*t115;
@@ -2351,7 +2356,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t133 = s_left_wrist_2*s_left_wrist_2;
   const Pack t134 = c_left_wrist_2*k6;
   const Pack t135 = c_left_wrist_2*c_left_wrist_2;
-  const Pack t136 = k32*t133 + k5 + t134 + k4*t135;
+  const Pack t136 = k32*t133 + (k5 + t134) + k4*t135;
   const Pack t137 = t132 + t136*c_left_wrist_1;
   const Pack t138 = t137*s_left_wrist_1;
   const Pack t139 = k8 + t134;
@@ -2360,7 +2365,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t142 = t140 + t141;
   const Pack t143 = c_left_wrist_1*t142;
   const Pack t144 = k33*t95;
-  const Pack t145 = t138 - t143 + t144;
+  const Pack t145 = t138 + (t144 - t143);
   const Pack t146 = -t141;
   const Pack t147 = t136*s_left_wrist_1;
   const Pack t148 = t146 + t147;
@@ -2370,7 +2375,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t152 = c_left_wrist_1*t151;
   const Pack t153 = t97 + t99;
   const Pack t154 = k34*t153;
-  const Pack t155 = t149 + t152 + t154;
+  const Pack t155 = t149 + (t152 + t154);
   const Pack t156 = t145*s_left_elbow + c_left_elbow*t155;
   const Pack t157 = s_left_elbow*t156;
   const Pack t158 = t137*c_left_wrist_1;
@@ -2396,16 +2401,16 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t178 = t165 + t161;
   const Pack t179 = s_left_elbow*t178;
   const Pack t180 = -t167 + t168;
-  const Pack t181 = t177 + t179 + s_left_elbow*t180;
+  const Pack t181 = t177 + (t179 + s_left_elbow*t180);
   const Pack t182 = t173*c_left_shoulder_lift + s_left_shoulder_lift*t181;
   const Pack t183 = s_left_elbow*t169;
-  const Pack t184 = t177 - s_left_elbow*t166 - t183;
+  const Pack t184 = t177 - (s_left_elbow*t166 + t183);
   const Pack t185 = t178*c_left_elbow;
-  const Pack t186 = t185 + c_left_elbow*t180 - t157 + t109 + t171;
+  const Pack t186 = t185 - t157 + (c_left_elbow*t180 + t109 + t171);
   const Pack t187 = c_left_shoulder_lift*t184 + s_left_shoulder_lift*t186;
-  const Pack t188 = c_left_shoulder_pan*(c_left_shoulder_pan*(t108 + t109) + t130)
+  const Pack t188 = c_left_shoulder_pan*(c_left_shoulder_pan*(t108 + t109) + t130) + t107*k37
       + (c_left_shoulder_pan*t129 + s_left_shoulder_pan*(t108 + t182*c_left_shoulder_lift + s_left_shoulder_lift*t187))*
-      s_left_shoulder_pan + t107*k37;
+      s_left_shoulder_pan;
   const Pack t189 = c_right_wrist_2*k0;
   const Pack t190 = s_right_wrist_1*t189;
   const Pack t191 = c_right_wrist_1*c_right_wrist_2;
@@ -2424,7 +2429,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t204 = t202 + t203;
   const Pack t205 = t201 + t204;
   const Pack t206 = c_right_wrist_2*k19;
-  const Pack t207 = k40*s_right_wrist_2*s_right_wrist_2 + c_right_wrist_2*c_right_wrist_2*k20 + t206;
+  const Pack t207 = k40*s_right_wrist_2*s_right_wrist_2 + t206 + c_right_wrist_2*k20*c_right_wrist_2;
   const Pack t208 = s_right_wrist_1*t207 + t9;
   const Pack t209 = t208*c_right_elbow;
   const Pack t210 = c_right_wrist_1*t207;
@@ -2435,7 +2440,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t215 = t208*s_right_elbow;
   const Pack t216 = t212*c_right_elbow;
   const Pack t217 = s_right_wrist_2*k42;
-  const Pack t218 = t215 + t216 + t217;
+  const Pack t218 = t215 + t217 + t216;
   const Pack t219 = t214 + t218*c_right_shoulder_lift;
   const Pack t220 = t219*s_right_shoulder_pan;
   const Pack t221 = k7*c_right_wrist_2;
@@ -2445,29 +2450,28 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t225 = k6*s_right_wrist_2;
   const Pack t226 = s_right_wrist_1*t221;
   const Pack t227 = -c_right_wrist_1*t225 + t226;
-  const Pack t228 = c_right_wrist_2*s_right_wrist_1*k23;
-  const Pack t229 = c_right_wrist_1*t224 - s_right_wrist_1*t227 + t228;
+  const Pack t228 = c_right_wrist_2*k23*s_right_wrist_1;
+  const Pack t229 = c_right_wrist_1*t224 + (t228 - s_right_wrist_1*t227);
   const Pack t230 = -t226 + t223*c_right_wrist_1;
   const Pack t231 = t222 + s_right_wrist_1*t225;
   const Pack t232 = -c_right_wrist_1*t230 + s_right_wrist_1*t231;
   const Pack t233 = t229*s_right_elbow + t232*c_right_elbow;
-  const Pack t234 = s_right_wrist_1*t230 + c_right_wrist_1*t231 + t228;
-  const Pack t235 = s_right_wrist_1*t224 + c_right_wrist_1*t227 + t202;
+  const Pack t234 = s_right_wrist_1*t230 + (c_right_wrist_1*t231 + t228);
+  const Pack t235 = s_right_wrist_1*t224 + (c_right_wrist_1*t227 + t202);
   const Pack t236 = t234*c_right_elbow - t235*s_right_elbow;
   const Pack t237 = t233*c_right_elbow + s_right_elbow*t236;
   const Pack t238 = t235*c_right_elbow + t234*s_right_elbow;
   const Pack t239 = t232*s_right_elbow - t229*c_right_elbow;
-  const Pack t240 = -k12*t193 + t238*s_right_elbow + t239*c_right_elbow;
+  const Pack t240 = t238*s_right_elbow - k12*t193 + t239*c_right_elbow;
   const Pack t241 = t237*c_right_shoulder_lift - t240*s_right_shoulder_lift;
-  const Pack t242 = t238*c_right_elbow - t239*s_right_elbow + t201;
+  const Pack t242 = t238*c_right_elbow + t201 - t239*s_right_elbow;
   const Pack t243 = t236*c_right_elbow + k12*t193 - s_right_elbow*t233;
   const Pack t244 = -t242*s_right_shoulder_lift + c_right_shoulder_lift*t243;
-  const Pack t245 = c_right_shoulder_pan*(c_right_shoulder_pan*(t200 + t205) + t220)
+  const Pack t245 = c_right_shoulder_pan*(c_right_shoulder_pan*(t200 + t205) + t220) - k27*t199
       + (c_right_shoulder_pan*t219 + s_right_shoulder_pan*(t200 - t241*c_right_shoulder_lift
-                                                           - s_right_shoulder_lift*t244))*s_right_shoulder_pan
-      - k27*t199;
+                                                           - s_right_shoulder_lift*t244))*s_right_shoulder_pan;
   const Pack t246 = k46*c_left_wrist_2;
-  const Pack t247 = t123 + k45 + t119 + t246;
+  const Pack t247 = t123 + (k45 + t246) + t119;
   const Pack t248 = t247*s_left_shoulder_lift;
   const Pack t249 = -t248 + t128;
   const Pack t250 = t104 - t105;
@@ -2475,11 +2479,11 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t252 = t172 + t251;
   const Pack t253 = t252*s_left_shoulder_lift;
   const Pack t254 = k29*t102;
-  const Pack t255 = t179 + t175 + t254;
+  const Pack t255 = t179 + (t175 + t254);
   const Pack t256 = c_left_shoulder_lift*t255;
   const Pack t257 = -t253 + t256;
-  const Pack t258 = t174 + k47 + t183;
-  const Pack t259 = t157 - t185 + t251;
+  const Pack t258 = t174 + (k47 + t183);
+  const Pack t259 = t157 + t251 - t185;
   const Pack t260 = c_left_shoulder_lift*t258 + t259*s_left_shoulder_lift;
   const Pack t261 = s_left_shoulder_lift*t260;
   const Pack t262 = t255*s_left_shoulder_lift + t252*c_left_shoulder_lift;
@@ -2494,8 +2498,9 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t271 = k28*t270;
   const Pack t272 = s_left_shoulder_pan*t249;
   const Pack t273 = s_left_shoulder_pan*(c_left_shoulder_pan*t249
-                                         + s_left_shoulder_pan*(t257*s_left_shoulder_lift + t264
-      + c_left_shoulder_lift*t267 + t271)) + c_left_shoulder_pan*(c_left_shoulder_pan*t271 + t272) + k37*t270;
+                                         + s_left_shoulder_pan*(t257*s_left_shoulder_lift
+      + (c_left_shoulder_lift*t267 + t271) + t264)) + (c_left_shoulder_pan*(c_left_shoulder_pan*t271 + t272)
+                                                       + k37*t270);
   const Pack t274 = -t116 + t113;
   const Pack t275 = s_left_elbow*t274;
   const Pack t276 = t275 + t126;
@@ -2511,37 +2516,38 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t286 = t283 + c_left_shoulder_lift*t285;
   const Pack t287 = t286*k28;
   const Pack t288 = t141 - t147;
-  const Pack t289 = t162 + c_left_wrist_1*t288 + t143 - t138;
+  const Pack t289 = t162 + t143 + c_left_wrist_1*t288 - t138;
   const Pack t290 = -t152 + k33*t281;
   const Pack t291 = t146 - t140;
-  const Pack t292 = t158 + t290 - t149 - s_left_wrist_1*t291;
+  const Pack t292 = t158 + (t290 - s_left_wrist_1*t291) - t149;
   const Pack t293 = s_left_elbow*t289 + c_left_elbow*t292;
   const Pack t294 = t290 + s_left_wrist_1*t288 + t159;
   const Pack t295 = k34*t95;
-  const Pack t296 = t163 + c_left_wrist_1*t291 + t138 + t295;
+  const Pack t296 = t163 + (c_left_wrist_1*t291 + t295 + t138);
   const Pack t297 = t294*s_left_elbow + c_left_elbow*t296;
   const Pack t298 = k36*t285;
-  const Pack t299 = -t293*c_left_elbow + t297*s_left_elbow + t298;
+  const Pack t299 = t298 - t293*c_left_elbow + t297*s_left_elbow;
   const Pack t300 = -t294*c_left_elbow + s_left_elbow*t296;
   const Pack t301 = c_left_elbow*t289 - s_left_elbow*t292;
   const Pack t302 = s_left_elbow*t300 + c_left_elbow*t301;
   const Pack t303 = t299*s_left_shoulder_lift + t302*c_left_shoulder_lift;
-  const Pack t304 = c_left_elbow*t300 - s_left_elbow*t301 + t298;
+  const Pack t304 = c_left_elbow*t300 + t298 - s_left_elbow*t301;
   const Pack t305 = k29*t282;
   const Pack t306 = t293*s_left_elbow + t305 + t297*c_left_elbow;
   const Pack t307 = t304*c_left_shoulder_lift + s_left_shoulder_lift*t306;
   const Pack t308 = t280*s_left_shoulder_pan;
   const Pack t309 = s_left_shoulder_pan*(t280*c_left_shoulder_pan
                                          + s_left_shoulder_pan*(t287 + c_left_shoulder_lift*t303
-      + t307*s_left_shoulder_lift)) + t286*k37 + c_left_shoulder_pan*(t308 + c_left_shoulder_pan*(t287 + t305 + t295));
+      + t307*s_left_shoulder_lift)) + (t286*k37 + c_left_shoulder_pan*
+                                       (t308 + c_left_shoulder_pan*(t287 + (t305 + t295))));
   const Pack t310 = k7*s_left_wrist_2;
   const Pack t311 = k19*c_left_wrist_2;
-  const Pack t312 = c_left_wrist_2*c_left_wrist_2*k30 + t311 + k40*s_left_wrist_2*s_left_wrist_2;
+  const Pack t312 = c_left_wrist_2*k30*c_left_wrist_2 + t311 + k40*s_left_wrist_2*s_left_wrist_2;
   const Pack t313 = c_left_wrist_1*t310 + t312*s_left_wrist_1;
   const Pack t314 = c_left_elbow*t313;
   const Pack t315 = t312*c_left_wrist_1;
   const Pack t316 = s_left_wrist_1*t310;
-  const Pack t317 = k48*s_left_wrist_2 - t315 + t316;
+  const Pack t317 = k48*s_left_wrist_2 + t316 - t315;
   const Pack t318 = t314 - s_left_elbow*t317;
   const Pack t319 = t318*s_left_shoulder_lift;
   const Pack t320 = s_left_elbow*t313;
@@ -2577,8 +2583,8 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t350 = -s_left_wrist_1*t342 + t346;
   const Pack t351 = t349*c_left_wrist_1 + t350*s_left_wrist_1;
   const Pack t352 = t348*c_left_elbow + s_left_elbow*t351;
-  const Pack t353 = t347*s_left_wrist_1 + t344*c_left_wrist_1 + t332;
-  const Pack t354 = t349*s_left_wrist_1 + t341 - t350*c_left_wrist_1;
+  const Pack t353 = t347*s_left_wrist_1 + (t344*c_left_wrist_1 + t332);
+  const Pack t354 = t349*s_left_wrist_1 + (t341 - t350*c_left_wrist_1);
   const Pack t355 = c_left_elbow*t353 + s_left_elbow*t354;
   const Pack t356 = t340 - c_left_elbow*t352 + s_left_elbow*t355;
   const Pack t357 = s_left_elbow*t353 - c_left_elbow*t354;
@@ -2589,7 +2595,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t362 = t340 - s_left_elbow*t358 + t357*c_left_elbow;
   const Pack t363 = s_left_shoulder_lift*t361 + c_left_shoulder_lift*t362;
   const Pack t364 = c_left_shoulder_pan*(t324 + (t330 + t333 + t339)*c_left_shoulder_pan) + k37*t338
-      + (c_left_shoulder_pan*t323 + s_left_shoulder_pan*(c_left_shoulder_lift*t360 + s_left_shoulder_lift*t363 + t339))*
+      + (c_left_shoulder_pan*t323 + s_left_shoulder_pan*(c_left_shoulder_lift*t360 + t339 + s_left_shoulder_lift*t363))*
       s_left_shoulder_pan;
   const Pack t365 = t69*s_right_shoulder_lift;
   const Pack t366 = c_right_shoulder_lift*t41;
@@ -2604,11 +2610,11 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t375 = t373 + t374;
   const Pack t376 = c_right_shoulder_lift*t63;
   const Pack t377 = t61*s_right_shoulder_lift;
-  const Pack t378 = -t376 - t377 + t368 + k53;
+  const Pack t378 = t368 + k53 - t376 - t377;
   const Pack t379 = s_right_shoulder_pan*t375;
-  const Pack t380 = c_right_shoulder_pan*(-t372*s_right_shoulder_pan + c_right_shoulder_pan*2.0*t375
-                                          + t378*s_right_shoulder_pan) + (-(c_right_shoulder_pan*t372 + t379)
-      + c_right_shoulder_pan*t378 - t379)*s_right_shoulder_pan;
+  const Pack t380 = c_right_shoulder_pan*(c_right_shoulder_pan*2.0*t375 - t372*s_right_shoulder_pan
+                                          + t378*s_right_shoulder_pan) + (c_right_shoulder_pan*t378
+      - ((c_right_shoulder_pan*t372 + t379) + t379))*s_right_shoulder_pan;
   const Pack t381 = t82 - t83;
   const Pack t382 = t381*c_right_elbow;
   const Pack t383 = -t88;
@@ -2638,20 +2644,20 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t407 = c_right_wrist_1*t404 + t405*s_right_wrist_1 + t406;
   const Pack t408 = t403*c_right_elbow + t407*s_right_elbow;
   const Pack t409 = -k12*t398;
-  const Pack t410 = -t27 - t28 + t406;
-  const Pack t411 = -c_right_wrist_1*t405 + t404*s_right_wrist_1 + t33;
+  const Pack t410 = t406 - (t27 + t28);
+  const Pack t411 = t404*s_right_wrist_1 - c_right_wrist_1*t405 + t33;
   const Pack t412 = -t410*c_right_elbow + s_right_elbow*t411;
-  const Pack t413 = s_right_elbow*t408 + t409 + c_right_elbow*t412;
+  const Pack t413 = s_right_elbow*t408 + (t409 + c_right_elbow*t412);
   const Pack t414 = -t403*s_right_elbow + t407*c_right_elbow;
   const Pack t415 = t410*s_right_elbow + c_right_elbow*t411;
   const Pack t416 = t414*s_right_elbow + c_right_elbow*t415;
   const Pack t417 = -t413*s_right_shoulder_lift + c_right_shoulder_lift*t416;
-  const Pack t418 = -s_right_elbow*t415 + t414*c_right_elbow + k12*t398;
+  const Pack t418 = k12*t398 - s_right_elbow*t415 + t414*c_right_elbow;
   const Pack t419 = t392 - s_right_elbow*t412 + t408*c_right_elbow;
   const Pack t420 = c_right_shoulder_lift*t418 - s_right_shoulder_lift*t419;
-  const Pack t421 = c_right_shoulder_pan*(t389 + (t395 + t402)*c_right_shoulder_pan)
-      + (s_right_shoulder_pan*(-c_right_shoulder_lift*t417 + t402 - t420*s_right_shoulder_lift)
-         + t388*c_right_shoulder_pan)*s_right_shoulder_pan - k27*t401;
+  const Pack t421 = c_right_shoulder_pan*(t389 + (t395 + t402)*c_right_shoulder_pan) - k27*t401
+      + (s_right_shoulder_pan*(t402 - c_right_shoulder_lift*t417 - t420*s_right_shoulder_lift)
+         + t388*c_right_shoulder_pan)*s_right_shoulder_pan;
   const Pack t422 = t247*c_left_shoulder_lift;
   const Pack t423 = t127*s_left_shoulder_lift;
   const Pack t424 = t422 + t423;
@@ -2666,9 +2672,9 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t433 = t428 + t432;
   const Pack t434 = s_left_shoulder_lift*t262;
   const Pack t435 = c_left_shoulder_lift*t260;
-  const Pack t436 = t434 + t435 + t432 + k53;
-  const Pack t437 = s_left_shoulder_pan*(-t425 - (t425 + c_left_shoulder_pan*t433) + c_left_shoulder_pan*t436)
-      + c_left_shoulder_pan*(-s_left_shoulder_pan*t433 + s_left_shoulder_pan*t436 + c_left_shoulder_pan*t424*2.0);
+  const Pack t436 = t434 + (t435 + (t432 + k53));
+  const Pack t437 = s_left_shoulder_pan*(c_left_shoulder_pan*t436 - (t425 + (t425 + c_left_shoulder_pan*t433)))
+      + c_left_shoulder_pan*(c_left_shoulder_pan*2.0*t424 - s_left_shoulder_pan*t433 + s_left_shoulder_pan*t436);
   const Pack t438 = -t87 + t383;
   const Pack t439 = t86 + s_right_shoulder_lift*t438;
   const Pack t440 = t439*s_right_shoulder_pan;
@@ -2677,24 +2683,24 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t443 = t442*c_right_shoulder_lift;
   const Pack t444 = -t443 + t70;
   const Pack t445 = k18*t444;
-  const Pack t446 = t58 - t26 - t37 + t441;
+  const Pack t446 = t58 - t37 + (t441 - t26);
   const Pack t447 = -t35 - t32;
   const Pack t448 = -t24 + t17;
-  const Pack t449 = -t47 + c_right_elbow*t447 - t45 + t442*k12 - s_right_elbow*t448;
+  const Pack t449 = t442*k12 - t47 - s_right_elbow*t448 + (c_right_elbow*t447 - t45);
   const Pack t450 = -t446*s_right_shoulder_lift + t449*c_right_shoulder_lift;
-  const Pack t451 = t52 + t48 - t442*k12;
-  const Pack t452 = t58 + s_right_elbow*t447 + c_right_elbow*t448;
+  const Pack t451 = t52 - t442*k12 + t48;
+  const Pack t452 = t58 + (s_right_elbow*t447 + c_right_elbow*t448);
   const Pack t453 = -t451*s_right_shoulder_lift + c_right_shoulder_lift*t452;
   const Pack t454 = c_right_shoulder_pan*(t440 + c_right_shoulder_pan*(t441 + t445)) - k27*t444
-      + (t439*c_right_shoulder_pan + s_right_shoulder_pan*(-t450*s_right_shoulder_lift - c_right_shoulder_lift*t453
-                                                           + t445))*s_right_shoulder_pan;
+      + (t439*c_right_shoulder_pan + s_right_shoulder_pan*(t445 - t450*s_right_shoulder_lift
+                                                           - c_right_shoulder_lift*t453))*s_right_shoulder_pan;
   const Pack t455 = k56*c_left_wrist_2;
   const Pack t456 = (s_left_shoulder_pan*(k54 + c_left_wrist_2*k0) + c_left_shoulder_pan*t270)*k55
-      + s_left_shoulder_pan*(t455 + t248 + k57 - t128) + c_left_shoulder_pan*(t264 + k58*t270);
+      + s_left_shoulder_pan*(t455 + k57 - t128 + t248) + c_left_shoulder_pan*(t264 + k58*t270);
   const Pack t457 = c_left_shoulder_pan*t424;
   const Pack t458 = s_left_shoulder_pan*(-(t431*k58 + t428) - t431*k55) + t457;
-  const Pack t459 = s_left_shoulder_pan*(-t435 - t267*s_left_shoulder_lift + k59*(-t429 - t430) - t434
-                                         + c_left_shoulder_lift*t257) - t457;
+  const Pack t459 = s_left_shoulder_pan*(k59*(-t429 - t430) - t435 - t267*s_left_shoulder_lift
+                                         + (c_left_shoulder_lift*t257 - t434)) - t457;
   const Pack t460 = t458 + t459;
   const Pack t461 = t102*s_left_shoulder_lift;
   const Pack t462 = t125*c_left_shoulder_lift;
@@ -2703,7 +2709,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t464 = t429 + t461;
   const Pack t465 = t123 + t119;
   const Pack t466 = c_left_shoulder_lift*t465;
-  const Pack t467 = s_left_shoulder_pan*(-(k58*t464 + t427 + k60 + t176) - t464*k55)
+  const Pack t467 = s_left_shoulder_pan*(-(k58*t464 + (t427 + k60 + t176)) - t464*k55)
       + c_left_shoulder_pan*(t423 + t466);
   const Pack t468 = t463 + t467;
   const Pack t469 = s_left_elbow*s_left_wrist_1;
@@ -2723,11 +2729,11 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t483 = (t470*k0 + k13*t469)*c_left_wrist_2;
   const Pack t484 = t482*s_left_shoulder_lift - c_left_shoulder_lift*t483;
   const Pack t485 = c_left_shoulder_pan*s_left_wrist_2;
-  const Pack t486 = -s_left_shoulder_pan*(t481*k46 + t341 + k58*t484 + t114)
+  const Pack t486 = -s_left_shoulder_pan*(t481*k46 + (t341 + t114) + k58*t484)
       + (k13*t485 - s_left_shoulder_pan*t484)*k55;
   const Pack t487 = t311 + k8;
   const Pack t488 = c_left_wrist_1*t487;
-  const Pack t489 = t132 - t488 + k31*s_left_wrist_2;
+  const Pack t489 = t132 + k31*s_left_wrist_2 - t488;
   const Pack t490 = t489*s_left_elbow;
   const Pack t491 = t487*s_left_wrist_1 + t141;
   const Pack t492 = t491*c_left_elbow;
@@ -2737,12 +2743,12 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t496 = t491*s_left_elbow;
   const Pack t497 = t495 + k46*s_left_wrist_2 + t496;
   const Pack t498 = t497*s_left_shoulder_lift;
-  const Pack t499 = -c_left_shoulder_pan*(t494 + t498 + k56*s_left_wrist_2);
+  const Pack t499 = -c_left_shoulder_pan*(t494 + k56*s_left_wrist_2 + t498);
   const Pack t500 = -(t486 + t499);
   const Pack t501 = t329*c_left_shoulder_lift - s_left_shoulder_lift*t336;
   const Pack t502 = t322*s_left_shoulder_lift;
   const Pack t503 = t318*c_left_shoulder_lift;
-  const Pack t504 = k55*(s_left_shoulder_pan*t501 + t485*k0) - c_left_shoulder_pan*(k61*s_left_wrist_2 + t502 - t503)
+  const Pack t504 = k55*(s_left_shoulder_pan*t501 + t485*k0) - c_left_shoulder_pan*(k61*s_left_wrist_2 - t503 + t502)
       + (t501*k58 + c_left_shoulder_lift*t363 - t360*s_left_shoulder_lift)*s_left_shoulder_pan;
   const Pack t505 = t500 + t504;
   const Pack t506 = t105 - s_left_elbow*t153;
@@ -2752,7 +2758,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t510 = t276*s_left_shoulder_lift;
   const Pack t511 = c_left_shoulder_lift*t278;
   const Pack t512 = (t510 - t511)*c_left_shoulder_pan;
-  const Pack t513 = (-(k58*t509 + t508*k36 + k33*t153 + t426 + k62) - k55*t509)*s_left_shoulder_pan + t512;
+  const Pack t513 = (-(k58*t509 + (t508*k36 + (k33*t153 + (t426 + k62)))) - k55*t509)*s_left_shoulder_pan + t512;
   const Pack t514 = -t512 + s_left_shoulder_pan*((-s_left_shoulder_lift*t285 + t282*c_left_shoulder_lift)*k59
                                                  - s_left_shoulder_lift*t303 + c_left_shoulder_lift*t307);
   const Pack t515 = t513 + t514;
@@ -2764,7 +2770,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t521 = t333 + k58*t338;
   const Pack t522 = c_left_shoulder_pan*k55;
   const Pack t523 = t522*t338;
-  const Pack t524 = t324 + c_left_shoulder_pan*(t330 + t521) + t523;
+  const Pack t524 = t324 + (c_left_shoulder_pan*(t330 + t521) + t523);
   const Pack t525 = t483*s_left_shoulder_lift;
   const Pack t526 = t520*(c_left_shoulder_lift*t482 + t525);
   const Pack t527 = -s_left_shoulder_pan*(-t493*s_left_shoulder_lift + c_left_shoulder_lift*t497);
@@ -2784,7 +2790,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t541 = (-k32*t469 + k32*t470)*s_left_wrist_2;
   const Pack t542 = s_left_shoulder_pan*(t541*s_left_shoulder_lift + t518);
   const Pack t543 = t542*t517;
-  const Pack t544 = t481*c_left_shoulder_lift*k0 + t525;
+  const Pack t544 = t481*(c_left_shoulder_lift*k0) + t525;
   const Pack t545 = t544*t522;
   const Pack t546 = t495 + t496;
   const Pack t547 = t492 - t490;
@@ -2795,7 +2801,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t552 = -(t548 + t551);
   const Pack t553 = t320 + t321;
   const Pack t554 = t329*k36;
-  const Pack t555 = s_left_shoulder_pan*(t319 + c_left_shoulder_lift*t553) + c_left_shoulder_pan*(t554 + t521) + t523;
+  const Pack t555 = s_left_shoulder_pan*(t319 + c_left_shoulder_lift*t553) + (c_left_shoulder_pan*(t554 + t521) + t523);
   const Pack t556 = t552 + t555;
   const Pack t557 = t282*k36;
   const Pack t558 = c_left_shoulder_pan*(t557 + t531) + t530;
@@ -2825,7 +2831,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t580 = -t121 - t120;
   const Pack t581 = c_left_elbow*t580 + t559;
   const Pack t582 = t277 + s_left_elbow*t580;
-  const Pack t583 = c_left_shoulder_pan*(k59*(t283 - c_left_shoulder_lift*(t284 + t561)) + t144 + t557)
+  const Pack t583 = c_left_shoulder_pan*(k59*(t283 - c_left_shoulder_lift*(t284 + t561)) + (t144 + t557))
       + s_left_shoulder_pan*(-c_left_shoulder_lift*t581 + t582*s_left_shoulder_lift);
   const Pack t584 = t481*k32;
   const Pack t585 = c_left_wrist_2*t471;
@@ -2833,11 +2839,11 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t587 = t586*qd_6;
   const Pack t588 = t364*qd_0;
   const Pack t589 = -s_left_wrist_1*t111 + t346;
-  const Pack t590 = c_left_wrist_1*t111 + t343 + t117;
-  const Pack t591 = s_left_elbow*t589 + t590*c_left_elbow + t246;
+  const Pack t590 = c_left_wrist_1*t111 + t117 + t343;
+  const Pack t591 = s_left_elbow*t589 + t246 + t590*c_left_elbow;
   const Pack t592 = -c_left_elbow*t589 + t590*s_left_elbow;
   const Pack t593 = -s_left_shoulder_pan*(t455 + t591*s_left_shoulder_lift + t592*c_left_shoulder_lift);
-  const Pack t594 = -(t469*k0 + k13*t470)*c_left_shoulder_lift*s_left_wrist_2 + k13*s_left_shoulder_lift*t475;
+  const Pack t594 = -(t469*k0 + k13*t470)*(c_left_shoulder_lift*s_left_wrist_2) + k13*s_left_shoulder_lift*t475;
   const Pack t595 = k48*t94 + t310;
   const Pack t596 = t595 - k46*t475;
   const Pack t597 = (k13*t478 + c_left_shoulder_pan*t594)*k55 + c_left_shoulder_pan*(t596 + k58*t594);
@@ -2855,8 +2861,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t609 = c_right_wrist_2*s_right_shoulder_pan;
   const Pack t610 = -(t603 + t608)*c_right_shoulder_pan - t609*k3;
   const Pack t611 = -0.5*qd_12;
-  const Pack t612 = s_right_shoulder_pan*(-t86 + k63 + c_right_wrist_2*k56 + t90)
-      + c_right_shoulder_pan*(t65 + t71*k64);
+  const Pack t612 = s_right_shoulder_pan*(k63 + c_right_wrist_2*k56 - t86 + t90) + c_right_shoulder_pan*(t65 + t71*k64);
   const Pack t613 = (-t71*c_right_shoulder_pan - s_right_shoulder_pan*(k54 + t189))*k65;
   const Pack t614 = t612 + t613;
   const Pack t615 = (k13*t604 + t605*k0)*c_right_wrist_2;
@@ -2874,15 +2879,15 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t627 = c_right_shoulder_lift*t626;
   const Pack t628 = t622*c_right_elbow;
   const Pack t629 = s_right_elbow*t624;
-  const Pack t630 = t628 + t629 + t217;
+  const Pack t630 = t628 + t217 + t629;
   const Pack t631 = s_right_shoulder_lift*t630;
-  const Pack t632 = -k65*(-t617*s_right_shoulder_pan + t618)
-      - (t617*k64 + k25*c_right_wrist_2*t600 + t228 + t77)*s_right_shoulder_pan
-      + c_right_shoulder_pan*(t619 + t627 + t631);
+  const Pack t632 = c_right_shoulder_pan*(t619 + t627 + t631)
+      - (k65*(-t617*s_right_shoulder_pan + t618) + (t617*k64 + (k25*c_right_wrist_2*t600 + (t228 + t77)))*
+         s_right_shoulder_pan);
   const Pack t633 = c_right_shoulder_lift*t213;
   const Pack t634 = t218*s_right_shoulder_lift - t633;
   const Pack t635 = s_right_shoulder_lift*t193 + t197*c_right_shoulder_lift;
-  const Pack t636 = -c_right_shoulder_pan*(t619 + t634) + (-c_right_shoulder_lift*t244 + k64*t635
+  const Pack t636 = -c_right_shoulder_pan*(t619 + t634) + (k64*t635 - c_right_shoulder_lift*t244
                                                            + t241*s_right_shoulder_lift)*s_right_shoulder_pan;
   const Pack t637 = (-s_right_shoulder_pan*t635 + t618)*k65;
   const Pack t638 = -(t636 + t637);
@@ -2899,21 +2904,21 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t648 = -(t645 + t647);
   const Pack t649 = t88 - t382;
   const Pack t650 = c_right_shoulder_lift*t649;
-  const Pack t651 = -(t369 + t409 - t640*k64 + k62 - k2*t29)*s_right_shoulder_pan + (t643 + t650)*c_right_shoulder_pan;
+  const Pack t651 = -(t369 + k62 - k2*t29 + t409 - t640*k64)*s_right_shoulder_pan + (t643 + t650)*c_right_shoulder_pan;
   const Pack t652 = -(t651 + t647);
   const Pack t653 = t648 + t652;
   const Pack t654 = -s_right_shoulder_pan*(t367*k64 + t371);
   const Pack t655 = c_right_shoulder_pan*t375;
-  const Pack t656 = t655 + t367*k65*s_right_shoulder_pan;
+  const Pack t656 = t655 + t367*(k65*s_right_shoulder_pan);
   const Pack t657 = -(t654 + t656);
   const Pack t658 = t366 - t365;
-  const Pack t659 = (t51*s_right_shoulder_lift + t658*k64 - c_right_shoulder_lift*t68 + t376 + t377)*
+  const Pack t659 = (t51*s_right_shoulder_lift + t658*k64 + t377 + (t376 - c_right_shoulder_lift*t68))*
       s_right_shoulder_pan;
   const Pack t660 = t658*t646 - t655;
   const Pack t661 = -(t659 + t660);
   const Pack t662 = t657 + t661;
   const Pack t663 = -t55*s_right_shoulder_lift + t366;
-  const Pack t664 = t663*t646 - s_right_shoulder_pan*(t370 + t55*k12 + k60 - t663*k64);
+  const Pack t664 = t663*t646 - s_right_shoulder_pan*(t370 + k60 + t55*k12 - t663*k64);
   const Pack t665 = t87 + t88;
   const Pack t666 = t665*c_right_shoulder_lift;
   const Pack t667 = c_right_shoulder_pan*(t373 + t666);
@@ -2923,7 +2928,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t671 = c_right_shoulder_lift*t438;
   const Pack t672 = -t671;
   const Pack t673 = t373 + t672;
-  const Pack t674 = -c_right_shoulder_pan*t673 + (-t450*c_right_shoulder_lift + k64*t669 + s_right_shoulder_lift*t453)*
+  const Pack t674 = -c_right_shoulder_pan*t673 + (k64*t669 - t450*c_right_shoulder_lift + s_right_shoulder_lift*t453)*
       s_right_shoulder_pan;
   const Pack t675 = -(t670 + t674);
   const Pack t676 = t668 + t675;
@@ -2974,7 +2979,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t720 = t712*t717;
   const Pack t721 = -(t719 + t720);
   const Pack t722 = t391*k12;
-  const Pack t723 = c_right_shoulder_pan*(-t677*k64 + t394 + t722) + t677*t712;
+  const Pack t723 = c_right_shoulder_pan*(t394 + t722 - t677*k64) + t677*t712;
   const Pack t724 = -(t723 + t389);
   const Pack t725 = t721 + t724;
   const Pack t726 = t625 - t623;
@@ -2985,11 +2990,11 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t731 = k64*t730;
   const Pack t732 = k12*t729;
   const Pack t733 = t730*t682;
-  const Pack t734 = s_right_shoulder_pan*(s_right_shoulder_lift*t726 + t727*c_right_shoulder_lift)
-      + (t731 + t732)*c_right_shoulder_pan + t733;
+  const Pack t734 = s_right_shoulder_pan*(s_right_shoulder_lift*t726 + t727*c_right_shoulder_lift) + t733
+      + (t731 + t732)*c_right_shoulder_pan;
   const Pack t735 = -t198 + t194;
   const Pack t736 = t197*k12;
-  const Pack t737 = (-t735*k64 + t204 + t736)*c_right_shoulder_pan;
+  const Pack t737 = (t204 + t736 - t735*k64)*c_right_shoulder_pan;
   const Pack t738 = t215 + t216;
   const Pack t739 = (t214 + c_right_shoulder_lift*t738)*s_right_shoulder_pan + t712*t735;
   const Pack t740 = -(t737 + t739);
@@ -3002,7 +3007,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t747 = (c_right_shoulder_lift*t743 + s_right_shoulder_lift*t744)*s_right_shoulder_pan + t712*t746;
   const Pack t748 = -k12*t745;
   const Pack t749 = -k2*t393;
-  const Pack t750 = (-t746*k64 + t748 + t749)*c_right_shoulder_pan;
+  const Pack t750 = (t748 + t749 - t746*k64)*c_right_shoulder_pan;
   const Pack t751 = t747 + t750;
   const Pack t752 = t18 - t621;
   const Pack t753 = t629 - t752*c_right_elbow;
@@ -3019,32 +3024,32 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t763 = t195 - t196;
   const Pack t764 = t194 + s_right_shoulder_lift*t763;
   const Pack t765 = -k12*t763 + t203;
-  const Pack t766 = c_right_shoulder_pan*(t762 - t764*k64 + t765) + t712*t764;
+  const Pack t766 = c_right_shoulder_pan*(t762 + t765 - t764*k64) + t712*t764;
   const Pack t767 = -(t761 + t766);
   const Pack t768 = t757 + t767;
   const Pack t769 = c_right_wrist_2*t601;
   const Pack t770 = c_right_wrist_2*t606;
   const Pack t771 = -(t769*s_right_shoulder_lift + c_right_shoulder_lift*t770)*s_right_shoulder_pan
-      - c_right_shoulder_pan*s_right_wrist_2*k3;
-  const Pack t772 = t38*t600*s_right_shoulder_lift + t728*c_right_shoulder_lift*s_right_wrist_2;
+      - c_right_shoulder_pan*k3*s_right_wrist_2;
+  const Pack t772 = t38*s_right_shoulder_lift*t600 + t728*(c_right_shoulder_lift*s_right_wrist_2);
   const Pack t773 = t8 + t0*k41;
   const Pack t774 = -s_right_wrist_2*k25*t600 + t773;
   const Pack t775 = c_right_wrist_2*k41 - t73*c_right_wrist_1 + t226;
   const Pack t776 = t222 + t73*s_right_wrist_1;
   const Pack t777 = t775*s_right_elbow - c_right_elbow*t776;
-  const Pack t778 = t775*c_right_elbow + c_right_wrist_2*k42 + s_right_elbow*t776;
-  const Pack t779 = -k65*(t772*c_right_shoulder_pan + k13*t609) + c_right_shoulder_pan*(t772*k64 + t774)
-      + (c_right_shoulder_lift*t777 + t778*s_right_shoulder_lift + k61*c_right_wrist_2)*s_right_shoulder_pan;
+  const Pack t778 = t775*c_right_elbow + (c_right_wrist_2*k42 + s_right_elbow*t776);
+  const Pack t779 = c_right_shoulder_pan*(t772*k64 + t774) - k65*(t772*c_right_shoulder_pan + k13*t609)
+      + (c_right_shoulder_lift*t777 + k61*c_right_wrist_2 + t778*s_right_shoulder_lift)*s_right_shoulder_pan;
   const Pack t780 = -(qd_7*t610 + t771*qd_11)*0.5 + (qd_8*t688 + t708*(qd_9 + qd_10))*0.5;
   const Pack t781 = -t458 + t459;
-  const Pack t782 = t486 + t504 + t499;
+  const Pack t782 = t486 + t499 + t504;
   const Pack t783 = -t513 + t514;
   const Pack t784 = -t467 + t463;
   const Pack t785 = (t173*s_left_shoulder_lift - c_left_shoulder_lift*t181)*s_left_shoulder_lift
       - c_left_shoulder_lift*(s_left_shoulder_lift*t184 - c_left_shoulder_lift*t186);
   const Pack t786 = -(s_left_shoulder_lift*t362 - c_left_shoulder_lift*t361)*c_left_shoulder_lift
       + (t359*s_left_shoulder_lift - c_left_shoulder_lift*t356)*s_left_shoulder_lift;
-  const Pack t787 = c_left_shoulder_lift*(-t265 + t266) - t263 + t261 + (t253 - t256)*s_left_shoulder_lift;
+  const Pack t787 = c_left_shoulder_lift*(-t265 + t266) + t261 - t263 + (t253 - t256)*s_left_shoulder_lift;
   const Pack t788 = (-t299*c_left_shoulder_lift + t302*s_left_shoulder_lift)*s_left_shoulder_lift
       - (-c_left_shoulder_lift*t306 + t304*s_left_shoulder_lift)*c_left_shoulder_lift;
   const Pack t789 = -t477;
@@ -3069,271 +3074,278 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t808 = c_left_shoulder_lift*t574 + t575*s_left_shoulder_lift;
   const Pack t809 = t807 + t808;
   const Pack t810 = c_left_shoulder_lift*t584 - s_left_shoulder_lift*t585;
-  const Pack t811 = -qd_2*0.5;
-  const Pack t812 = -0.5*qd_3;
-  const Pack t813 = t811*t790 + ((t812*t805 - qd_5*0.5*t810) - qd_4*0.5*t805);
-  const Pack t814 = -0.5*qd_0;
-  const Pack t815 = t524 + t526 + t527;
-  const Pack t816 = t539 - t536;
-  const Pack t817 = t532 - t534;
-  const Pack t818 = t458 - t459;
-  const Pack t819 = -t793 + t792;
-  const Pack t820 = t796 - t795;
-  const Pack t821 = -qd_1*0.5;
-  const Pack t822 = t330 + t333;
-  const Pack t823 = t305 + t295;
-  const Pack t824 = -t483*k36;
-  const Pack t825 = t554 + t333;
-  const Pack t826 = t824 + t825;
-  const Pack t827 = t557 + t295;
-  const Pack t828 = t562 + t827;
-  const Pack t829 = -t570;
-  const Pack t830 = t554 + t577;
-  const Pack t831 = t829 + t830;
-  const Pack t832 = qd_6*0.5;
-  const Pack t833 = -k32*s_left_wrist_2;
-  const Pack t834 = t832*t833;
-  const Pack t835 = qd_5*0.5;
-  const Pack t836 = t833*t835;
-  const Pack t837 = t519*qd_0 + qd_1*t790;
-  const Pack t838 = t832*t542;
-  const Pack t839 = t536 - t539;
-  const Pack t840 = -t563 + t558;
-  const Pack t841 = t548 + t555 + t551;
-  const Pack t842 = -t463 + t467;
-  const Pack t843 = t832*t805;
-  const Pack t844 = t798 - t800;
-  const Pack t845 = -t803 + t802;
-  const Pack t846 = t793 - t792;
-  const Pack t847 = -t506*k36 + t827;
-  const Pack t848 = t825 + t550;
-  const Pack t849 = t576 + t577;
-  const Pack t850 = t542*qd_0 + qd_1*t805;
-  const Pack t851 = t850*0.5 + t836;
-  const Pack t852 = -t558 + t563;
-  const Pack t853 = -t532 + t534;
-  const Pack t854 = -t514 + t513;
-  const Pack t855 = t568 + t571 + t578;
-  const Pack t856 = t800 - t798;
-  const Pack t857 = -t807 + t808;
-  const Pack t858 = t570 + t830;
-  const Pack t859 = -t827 + t562;
-  const Pack t860 = t577 + t569;
-  const Pack t861 = t552 - t555;
-  const Pack t862 = t500 - t504;
-  const Pack t863 = -t578 + t572;
-  const Pack t864 = t593 + t597 - t598;
-  const Pack t865 = t528 - t524;
-  const Pack t866 = t795 - t796;
-  const Pack t867 = t807 - t808;
-  const Pack t868 = -t802 + t803;
-  const Pack t869 = t596 - t596;
-  const Pack t870 = t829 - t830;
-  const Pack t871 = -t825 + t824;
-  const Pack t872 = k32*s_left_wrist_2;
-  const Pack t873 = t832*t872;
-  const Pack t874 = t576 - t577;
-  const Pack t875 = t595 - t595;
-  const Pack t876 = qd_2 + qd_4 + qd_3;
-  const Pack t877 = 0.5*qd_0;
-  const Pack t878 = t836 - 0.5*t850;
-  const Pack t879 = t661 + t654 + t656;
-  const Pack t880 = t651 + t648 + t647;
-  const Pack t881 = t664 + t667 + t675;
-  const Pack t882 = -t632 + t638;
-  const Pack t883 = t612 - t614 + t613;
-  const Pack t884 = -(s_right_shoulder_lift*t416 + t413*c_right_shoulder_lift)*s_right_shoulder_lift
+  const Pack t811 = t517*t810 + qd_5*(t591*c_left_shoulder_lift - t592*s_left_shoulder_lift)
+      + (qd_0*t782 + (qd_2*t797 + (qd_3*t804 + qd_4*t809) + qd_1*t786))*0.5;
+  const Pack t812 = -qd_2*0.5;
+  const Pack t813 = -0.5*qd_3;
+  const Pack t814 = t812*t790 + ((t813*t805 - qd_5*0.5*t810) - qd_4*0.5*t805);
+  const Pack t815 = -0.5*qd_0;
+  const Pack t816 = t524 + (t526 + t527);
+  const Pack t817 = t539 - t536;
+  const Pack t818 = t532 - t534;
+  const Pack t819 = t458 - t459;
+  const Pack t820 = -t793 + t792;
+  const Pack t821 = t796 - t795;
+  const Pack t822 = -qd_1*0.5;
+  const Pack t823 = t330 + t333;
+  const Pack t824 = t305 + t295;
+  const Pack t825 = -t483*k36;
+  const Pack t826 = t554 + t333;
+  const Pack t827 = t825 + t826;
+  const Pack t828 = t557 + t295;
+  const Pack t829 = t562 + t828;
+  const Pack t830 = -t570;
+  const Pack t831 = t554 + t577;
+  const Pack t832 = t830 + t831;
+  const Pack t833 = qd_6*0.5;
+  const Pack t834 = -k32*s_left_wrist_2;
+  const Pack t835 = t833*t834;
+  const Pack t836 = qd_5*0.5;
+  const Pack t837 = t834*t836;
+  const Pack t838 = t519*qd_0 + qd_1*t790;
+  const Pack t839 = t833*t542;
+  const Pack t840 = t536 - t539;
+  const Pack t841 = -t563 + t558;
+  const Pack t842 = t548 + t551 + t555;
+  const Pack t843 = -t463 + t467;
+  const Pack t844 = t833*t805;
+  const Pack t845 = t798 - t800;
+  const Pack t846 = -t803 + t802;
+  const Pack t847 = t793 - t792;
+  const Pack t848 = -t506*k36 + t828;
+  const Pack t849 = t826 + t550;
+  const Pack t850 = t576 + t577;
+  const Pack t851 = t542*qd_0 + qd_1*t805;
+  const Pack t852 = t851*0.5 + t837;
+  const Pack t853 = -t558 + t563;
+  const Pack t854 = -t532 + t534;
+  const Pack t855 = -t514 + t513;
+  const Pack t856 = t568 + t571 + t578;
+  const Pack t857 = t800 - t798;
+  const Pack t858 = -t807 + t808;
+  const Pack t859 = t570 + t831;
+  const Pack t860 = -t828 + t562;
+  const Pack t861 = t577 + t569;
+  const Pack t862 = t552 - t555;
+  const Pack t863 = t500 - t504;
+  const Pack t864 = -t578 + t572;
+  const Pack t865 = t593 + t597 - t598;
+  const Pack t866 = t528 - t524;
+  const Pack t867 = t795 - t796;
+  const Pack t868 = t807 - t808;
+  const Pack t869 = -t802 + t803;
+  const Pack t870 = t596 - t596;
+  const Pack t871 = t830 - t831;
+  const Pack t872 = -t826 + t825;
+  const Pack t873 = k32*s_left_wrist_2;
+  const Pack t874 = t833*t873;
+  const Pack t875 = t576 - t577;
+  const Pack t876 = t595 - t595;
+  const Pack t877 = qd_2 + qd_4 + qd_3;
+  const Pack t878 = 0.5*qd_0;
+  const Pack t879 = t837 - 0.5*t851;
+  const Pack t880 = t661 + (t654 + t656);
+  const Pack t881 = t651 + t647 + t648;
+  const Pack t882 = t664 + t667 + t675;
+  const Pack t883 = -t632 + t638;
+  const Pack t884 = t612 + t613 - t614;
+  const Pack t885 = -(s_right_shoulder_lift*t416 + t413*c_right_shoulder_lift)*s_right_shoulder_lift
       + (c_right_shoulder_lift*t419 + s_right_shoulder_lift*t418)*c_right_shoulder_lift;
-  const Pack t885 = -(t67 + t66)*s_right_shoulder_lift - t64 - c_right_shoulder_lift*(t43 + t50) + t62;
-  const Pack t886 = (t446*c_right_shoulder_lift + t449*s_right_shoulder_lift)*c_right_shoulder_lift
+  const Pack t886 = t62 - c_right_shoulder_lift*(t43 + t50) - ((t67 + t66)*s_right_shoulder_lift + t64);
+  const Pack t887 = (t446*c_right_shoulder_lift + t449*s_right_shoulder_lift)*c_right_shoulder_lift
       - s_right_shoulder_lift*(t452*s_right_shoulder_lift + c_right_shoulder_lift*t451);
-  const Pack t887 = -s_right_shoulder_lift*(c_right_shoulder_lift*t240 + t237*s_right_shoulder_lift)
+  const Pack t888 = -s_right_shoulder_lift*(c_right_shoulder_lift*t240 + t237*s_right_shoulder_lift)
       + c_right_shoulder_lift*(c_right_shoulder_lift*t242 + s_right_shoulder_lift*t243);
-  const Pack t888 = -t644;
-  const Pack t889 = -t643;
-  const Pack t890 = t889 - t650;
-  const Pack t891 = t888 + t890;
-  const Pack t892 = -t631;
-  const Pack t893 = -t627;
-  const Pack t894 = -(t892 + t893);
-  const Pack t895 = -t634;
-  const Pack t896 = t894 + t895;
-  const Pack t897 = -t373;
-  const Pack t898 = -t666 + t897;
-  const Pack t899 = -t673;
-  const Pack t900 = t898 + t899;
-  const Pack t901 = -t603;
-  const Pack t902 = t901 - t608;
-  const Pack t903 = t901 + c_right_shoulder_lift*t707;
-  const Pack t904 = t611*t903;
-  const Pack t905 = 2.0*(t889 + t641);
-  const Pack t906 = t633 - s_right_shoulder_lift*t738;
-  const Pack t907 = c_right_shoulder_lift*t726;
-  const Pack t908 = -t727*s_right_shoulder_lift;
-  const Pack t909 = -(t907 + t908);
-  const Pack t910 = t906 + t909;
-  const Pack t911 = -t753*s_right_shoulder_lift;
-  const Pack t912 = c_right_shoulder_lift*t754;
-  const Pack t913 = -(t911 + t912);
-  const Pack t914 = c_right_shoulder_lift*t760 - t759*s_right_shoulder_lift;
-  const Pack t915 = t913 + t914;
-  const Pack t916 = c_right_shoulder_lift*t778;
-  const Pack t917 = -t777*s_right_shoulder_lift;
-  const Pack t918 = t916 + t917;
-  const Pack t919 = -s_right_shoulder_lift*t770 + c_right_shoulder_lift*t769;
-  const Pack t920 = -0.5*qd_8;
-  const Pack t921 = -qd_9*0.5;
-  const Pack t922 = ((t920*t902 + t921*t903) - 0.5*qd_10*t903) - 0.5*t919*qd_11;
-  const Pack t923 = t685 + t679 + t680;
-  const Pack t924 = -t695 + t692;
-  const Pack t925 = t657 + t659 + t660;
-  const Pack t926 = t699 + t703 + t700;
-  const Pack t927 = t705 - t706 + t92;
-  const Pack t928 = t888 - t890;
-  const Pack t929 = t373 - t375 + t374;
-  const Pack t930 = -t898 + t899;
-  const Pack t931 = t892 + t895 + t893;
-  const Pack t932 = -qd_7*0.5;
-  const Pack t933 = t394 + t722;
-  const Pack t934 = t718 + t933;
-  const Pack t935 = t204 + t736;
-  const Pack t936 = -t729*k12;
-  const Pack t937 = t935 + t936;
-  const Pack t938 = t762 + t765;
-  const Pack t939 = -t756;
-  const Pack t940 = t938 + t939;
-  const Pack t941 = -s_right_wrist_2*k3;
-  const Pack t942 = t709*t941;
-  const Pack t943 = qd_7*0.5;
-  const Pack t944 = 0.5*t941;
-  const Pack t945 = t944*qd_11;
-  const Pack t946 = t708*t611;
-  const Pack t947 = t701 + t702 + t440;
-  const Pack t948 = t719 + t720 + t724;
-  const Pack t949 = t670 + t668 + t674;
-  const Pack t950 = t440 + t713 - t714;
-  const Pack t951 = t740 - t734;
-  const Pack t952 = t906 + t907 + t908;
-  const Pack t953 = t898 + t373 + t672;
-  const Pack t954 = t709*t903;
-  const Pack t955 = t935 + t732;
-  const Pack t956 = k12*t716 + t933;
-  const Pack t957 = t762 + t203;
-  const Pack t958 = t957 + t762;
-  const Pack t959 = t943*t903 + t945 + t708*t814;
-  const Pack t960 = t645 + t652 + t647;
-  const Pack t961 = t681 + t683 + t684;
-  const Pack t962 = -t757 + t767;
-  const Pack t963 = t723 + t389 + t721;
-  const Pack t964 = -t751 + t747 + t750;
-  const Pack t965 = t911 + t912 + t914;
-  const Pack t966 = t642 + t890 + t643;
-  const Pack t967 = t938 + t756;
-  const Pack t968 = t718 - t933;
-  const Pack t969 = t957 + t755;
-  const Pack t970 = t636 + t637 + t632;
-  const Pack t971 = t761 + t757 + t766;
-  const Pack t972 = t690 + t691 + t695;
-  const Pack t973 = t734 + t737 + t739;
-  const Pack t974 = t916 + t917 - t918;
-  const Pack t975 = -t906 + t909;
-  const Pack t976 = -t914 + t913;
-  const Pack t977 = t894 + t634;
-  const Pack t978 = s_right_wrist_2*k3;
-  const Pack t979 = t978*t709;
-  const Pack t980 = -t938 + t939;
-  const Pack t981 = -t935 + t936;
-  const Pack t982 = -t774 + t774;
-  const Pack t983 = t762 - t957;
-  const Pack t984 = -t773 + t773;
-  const Pack t985 = t771*qd_0;
-  const Pack t986 = qd_9 + qd_8 + qd_10;
-  const Pack t987 = qd_7*t919;
-  const Pack t988 = t932*t903 + t945 + t708*t877;
-  store(C + 0 * stride, (qd_8*t93 + qd_3*t188 + t245*qd_11 + qd_2*t273 + qd_4*t309 + qd_5*t364 + qd_7*t380 + t421*qd_10
-                         + qd_1*t437 + qd_9*t454)*0.5);  // (0, 0)
-  store(C + 1 * stride, qd_1*t456 + (qd_2*t460 + qd_3*t468 + t480 + qd_5*t505 + qd_4*t515 + t516)*0.5);  // (0, 1)
-  store(C + 2 * stride, t517*t519 + qd_2*(t520*t270 + t272) + (qd_1*t460 + qd_5*t529 + qd_4*t535 + t540*qd_3
+  const Pack t889 = -t644;
+  const Pack t890 = -t643;
+  const Pack t891 = t890 - t650;
+  const Pack t892 = t889 + t891;
+  const Pack t893 = -t631;
+  const Pack t894 = -t627;
+  const Pack t895 = -(t893 + t894);
+  const Pack t896 = -t634;
+  const Pack t897 = t895 + t896;
+  const Pack t898 = -t373;
+  const Pack t899 = -t666 + t898;
+  const Pack t900 = -t673;
+  const Pack t901 = t899 + t900;
+  const Pack t902 = -t603;
+  const Pack t903 = t902 - t608;
+  const Pack t904 = t902 + c_right_shoulder_lift*t707;
+  const Pack t905 = t611*t904;
+  const Pack t906 = 2.0*(t890 + t641);
+  const Pack t907 = t633 - s_right_shoulder_lift*t738;
+  const Pack t908 = c_right_shoulder_lift*t726;
+  const Pack t909 = -t727*s_right_shoulder_lift;
+  const Pack t910 = -(t908 + t909);
+  const Pack t911 = t907 + t910;
+  const Pack t912 = -t753*s_right_shoulder_lift;
+  const Pack t913 = c_right_shoulder_lift*t754;
+  const Pack t914 = -(t912 + t913);
+  const Pack t915 = c_right_shoulder_lift*t760 - t759*s_right_shoulder_lift;
+  const Pack t916 = t914 + t915;
+  const Pack t917 = c_right_shoulder_lift*t778;
+  const Pack t918 = -t777*s_right_shoulder_lift;
+  const Pack t919 = t917 + t918;
+  const Pack t920 = -s_right_shoulder_lift*t770 + c_right_shoulder_lift*t769;
+  const Pack t921 = -0.5*qd_8;
+  const Pack t922 = -qd_9*0.5;
+  const Pack t923 = ((t921*t903 + t922*t904) - 0.5*qd_10*t904) - 0.5*qd_11*t920;
+  const Pack t924 = t685 + (t679 + t680);
+  const Pack t925 = -t695 + t692;
+  const Pack t926 = t657 + t660 + t659;
+  const Pack t927 = t699 + t700 + t703;
+  const Pack t928 = t705 + t92 - t706;
+  const Pack t929 = t889 - t891;
+  const Pack t930 = t373 + t374 - t375;
+  const Pack t931 = -t899 + t900;
+  const Pack t932 = t893 + t894 + t896;
+  const Pack t933 = -qd_7*0.5;
+  const Pack t934 = t394 + t722;
+  const Pack t935 = t718 + t934;
+  const Pack t936 = t204 + t736;
+  const Pack t937 = -t729*k12;
+  const Pack t938 = t936 + t937;
+  const Pack t939 = t762 + t765;
+  const Pack t940 = -t756;
+  const Pack t941 = t939 + t940;
+  const Pack t942 = -s_right_wrist_2*k3;
+  const Pack t943 = t709*t942;
+  const Pack t944 = qd_7*0.5;
+  const Pack t945 = 0.5*t942;
+  const Pack t946 = t945*qd_11;
+  const Pack t947 = t708*t611;
+  const Pack t948 = t701 + t440 + t702;
+  const Pack t949 = t719 + t720 + t724;
+  const Pack t950 = t670 + t668 + t674;
+  const Pack t951 = t440 + t713 - t714;
+  const Pack t952 = t740 - t734;
+  const Pack t953 = t907 + (t908 + t909);
+  const Pack t954 = t899 + (t373 + t672);
+  const Pack t955 = t709*t904;
+  const Pack t956 = t936 + t732;
+  const Pack t957 = k12*t716 + t934;
+  const Pack t958 = t762 + t203;
+  const Pack t959 = t958 + t762;
+  const Pack t960 = t944*t904 + t946 + t708*t815;
+  const Pack t961 = t645 + (t652 + t647);
+  const Pack t962 = t681 + t684 + t683;
+  const Pack t963 = -t757 + t767;
+  const Pack t964 = t723 + t389 + t721;
+  const Pack t965 = t747 + t750 - t751;
+  const Pack t966 = t912 + t913 + t915;
+  const Pack t967 = t642 + t643 + t891;
+  const Pack t968 = t939 + t756;
+  const Pack t969 = t718 - t934;
+  const Pack t970 = t958 + t755;
+  const Pack t971 = t636 + (t637 + t632);
+  const Pack t972 = t761 + t766 + t757;
+  const Pack t973 = t690 + (t691 + t695);
+  const Pack t974 = t734 + t737 + t739;
+  const Pack t975 = t917 + t918 - t919;
+  const Pack t976 = -t907 + t910;
+  const Pack t977 = -t915 + t914;
+  const Pack t978 = t895 + t634;
+  const Pack t979 = s_right_wrist_2*k3;
+  const Pack t980 = t979*t709;
+  const Pack t981 = -t939 + t940;
+  const Pack t982 = -t936 + t937;
+  const Pack t983 = -t774 + t774;
+  const Pack t984 = t762 - t958;
+  const Pack t985 = -t773 + t773;
+  const Pack t986 = t771*qd_0;
+  const Pack t987 = qd_9 + qd_8 + qd_10;
+  const Pack t988 = qd_7*t920;
+  const Pack t989 = t933*t904 + t946 + t708*t878;
+  store(C + 0 * stride, (qd_8*t93 + (qd_3*t188 + (t245*qd_11 + qd_5*t364 + qd_1*t437)) + qd_9*t454
+                         + (qd_2*t273 + qd_4*t309 + (qd_7*t380 + t421*qd_10)))*0.5);  // (0, 0)
+  store(C + 1 * stride, qd_1*t456 + (qd_2*t460 + (t480 + qd_5*t505) + t516 + (qd_3*t468 + qd_4*t515))*0.5);  // (0, 1)
+  store(C + 2 * stride, t517*t519 + qd_2*(t520*t270 + t272) + (qd_1*t460 + (qd_5*t529 + (qd_4*t535 + t540*qd_3))
       + qd_0*t273)*0.5);  // (0, 2)
   store(C + 3 * stride, ((t106*k36 + t537)*c_left_shoulder_pan + t538)*qd_3 + t543
-        + (qd_2*t540 + qd_5*t556 + qd_1*t468 + t564*qd_4 + qd_0*t188)*0.5);  // (0, 3)
-  store(C + 4 * stride, (qd_5*t579 + t564*qd_3 + qd_2*t535 + qd_0*t309 + qd_1*t515)*0.5 + qd_4*t583 + t543);  // (0, 4)
-  store(C + 5 * stride, (t556*qd_3 + qd_1*t505 + t587 + qd_4*t579 + t588 + qd_2*t529)*0.5 - qd_5*t598);  // (0, 5)
+        + (qd_2*t540 + qd_5*t556 + t564*qd_4 + qd_1*t468 + qd_0*t188)*0.5);  // (0, 3)
+  store(C + 4 * stride, (qd_5*t579 + t564*qd_3 + qd_2*t535 + qd_1*t515 + qd_0*t309)*0.5
+        + (qd_4*t583 + t543));  // (0, 4)
+  store(C + 5 * stride, (t556*qd_3 + t587 + qd_4*t579 + qd_2*t529 + qd_1*t505 + t588)*0.5 - qd_5*t598);  // (0, 5)
   store(C + 6 * stride, t599);  // (0, 6)
-  store(C + 7 * stride, t610*t611 - qd_7*t614 + (qd_0*t380 + qd_11*t639 + t653*qd_10 + t662*qd_8
+  store(C + 7 * stride, t610*t611 - qd_7*t614 + (qd_0*t380 + qd_11*t639 + (t653*qd_10 + t662*qd_8)
                                                  + t676*qd_9)*0.5);  // (0, 7)
-  store(C + 8 * stride, 0.5*(qd_10*t686 + t689 + t696*qd_11 + t697 + qd_9*t704 + t662*qd_7) - qd_8*t706);  // (0, 8)
-  store(C + 9 * stride, t710 - t714*qd_9 + (t725*qd_10 + qd_11*t741 + t454*qd_0 + t704*qd_8 + t676*qd_7)*
+  store(C + 8 * stride, 0.5*(qd_10*t686 + t689 + qd_9*t704 + t696*qd_11 + t662*qd_7 + t697) - qd_8*t706);  // (0, 8)
+  store(C + 9 * stride, t710 - t714*qd_9 + (t725*qd_10 + t704*qd_8 + qd_11*t741 + t454*qd_0 + t676*qd_7)*
         0.5);  // (0, 9)
-  store(C + 10 * stride, t710 - qd_10*t751 + (qd_11*t768 + t421*qd_0 + qd_9*t725 + qd_7*t653 + qd_8*t686)*
+  store(C + 10 * stride, t710 - qd_10*t751 + (qd_11*t768 + qd_9*t725 + qd_8*t686 + t421*qd_0 + qd_7*t653)*
         0.5);  // (0, 10)
-  store(C + 11 * stride, t771*t611 + (t696*qd_8 + t245*qd_0 + qd_10*t768 + qd_7*t639 + qd_9*t741)*0.5
-        + t779*qd_11);  // (0, 11)
+  store(C + 11 * stride, t771*t611 + t779*qd_11 + (t696*qd_8 + (qd_10*t768 + qd_9*t741) + t245*qd_0
+                                                   + qd_7*t639)*0.5);  // (0, 11)
   store(C + 12 * stride, t780);  // (0, 12)
-  store(C + 13 * stride, (t781*qd_2 + qd_5*t782 + qd_4*t783 + t784*qd_3)*0.5 - (t480 + t516)*0.5);  // (1, 0)
-  store(C + 14 * stride, (t785*qd_3 + qd_5*t786 + t787*qd_2 + qd_4*t788)*0.5);  // (1, 1)
-  store(C + 15 * stride, t517*t790 + qd_2*(-t422 + t791) + (t781*qd_0 + t787*qd_1 + t794*qd_3 + qd_5*t797 + t799*qd_4)*
-        0.5);  // (1, 2)
-  store(C + 16 * stride, t792*qd_3 + (t785*qd_1 + t784*qd_0 + qd_4*t801 + qd_5*t804 + qd_2*t794)*0.5 + t806);  // (1, 3)
-  store(C + 17 * stride, (qd_1*t788 + qd_5*t809 + qd_2*t799 + t783*qd_0 + qd_3*t801)*0.5 + t806
-        + qd_4*(c_left_shoulder_lift*t582 + s_left_shoulder_lift*t581));  // (1, 4)
-  store(C + 18 * stride, t517*t810 + (qd_0*t782 + qd_2*t797 + qd_3*t804 + qd_4*t809 + qd_1*t786)*0.5
-        + qd_5*(t591*c_left_shoulder_lift - t592*s_left_shoulder_lift));  // (1, 5)
-  store(C + 19 * stride, t813 + t479*t814);  // (1, 6)
+  store(C + 13 * stride, (t781*qd_2 + qd_5*t782 + (qd_4*t783 + t784*qd_3))*0.5 - (t480 + t516)*0.5);  // (1, 0)
+  store(C + 14 * stride, (t785*qd_3 + qd_5*t786 + qd_4*t788 + t787*qd_2)*0.5);  // (1, 1)
+  store(C + 15 * stride, t517*t790 + qd_2*(-t422 + t791)
+        + (t781*qd_0 + (t787*qd_1 + (t794*qd_3 + t799*qd_4 + qd_5*t797)))*0.5);  // (1, 2)
+  store(C + 16 * stride, t792*qd_3 + t806 + (t785*qd_1 + (qd_4*t801 + qd_2*t794 + qd_5*t804) + t784*qd_0)*
+        0.5);  // (1, 3)
+  store(C + 17 * stride, (qd_1*t788 + (qd_5*t809 + (qd_2*t799 + qd_3*t801)) + t783*qd_0)*0.5
+        + (t806 + qd_4*(c_left_shoulder_lift*t582 + s_left_shoulder_lift*t581)));  // (1, 4)
+  store(C + 18 * stride, t811);  // (1, 5)
+  store(C + 19 * stride, t814 + t479*t815);  // (1, 6)
   store(C + 20 * stride, 0.0);  // (1, 7)
   store(C + 21 * stride, 0.0);  // (1, 8)
   store(C + 22 * stride, 0.0);  // (1, 9)
   store(C + 23 * stride, 0.0);  // (1, 10)
   store(C + 24 * stride, 0.0);  // (1, 11)
   store(C + 25 * stride, 0.0);  // (1, 12)
-  store(C + 26 * stride, t814*t273 + (qd_5*t815 + t816*qd_3 + qd_4*t817 + qd_6*t519 + qd_1*t818)*0.5);  // (2, 0)
-  store(C + 27 * stride, (qd_6*t790 + t819*qd_3 + qd_5*t820 + t818*qd_0)*0.5 + t787*t821);  // (2, 1)
-  store(C + 28 * stride, (qd_5*t822 + qd_4*t823 + qd_3*t109)*0.5);  // (2, 2)
-  store(C + 29 * stride, t106*qd_3*k68 + (qd_2*t109 + qd_5*t826 + qd_4*t828 + t816*qd_0 + qd_1*t819)*0.5);  // (2, 3)
-  store(C + 30 * stride, (t144 + t557)*qd_4 + (t817*qd_0 + qd_2*t823 + qd_5*t831 + t828*qd_3)*0.5);  // (2, 4)
-  store(C + 31 * stride, (qd_4*t831 + t815*qd_0 + qd_3*t826 + qd_2*t822 + qd_1*t820)*0.5 - qd_5*t596 + t834);  // (2, 5)
-  store(C + 32 * stride, t836 + t837*0.5);  // (2, 6)
+  store(C + 26 * stride, t815*t273 + (qd_5*t816 + qd_4*t818 + (t817*qd_3 + qd_6*t519) + qd_1*t819)*0.5);  // (2, 0)
+  store(C + 27 * stride, (qd_6*t790 + t820*qd_3 + qd_5*t821 + t819*qd_0)*0.5 + t787*t822);  // (2, 1)
+  store(C + 28 * stride, (qd_5*t823 + qd_3*t109 + qd_4*t824)*0.5);  // (2, 2)
+  store(C + 29 * stride, t106*(qd_3*k68) + (qd_2*t109 + qd_5*t827 + qd_4*t829 + qd_1*t820 + t817*qd_0)*0.5);  // (2, 3)
+  store(C + 30 * stride, (t144 + t557)*qd_4 + (t818*qd_0 + (qd_2*t824 + qd_5*t832 + t829*qd_3))*0.5);  // (2, 4)
+  store(C + 31 * stride, (qd_4*t832 + qd_2*t823 + qd_3*t827 + qd_1*t821 + t816*qd_0)*0.5
+        + (t835 - qd_5*t596));  // (2, 5)
+  store(C + 32 * stride, t837 + t838*0.5);  // (2, 6)
   store(C + 33 * stride, 0.0);  // (2, 7)
   store(C + 34 * stride, 0.0);  // (2, 8)
   store(C + 35 * stride, 0.0);  // (2, 9)
   store(C + 36 * stride, 0.0);  // (2, 10)
   store(C + 37 * stride, 0.0);  // (2, 11)
   store(C + 38 * stride, 0.0);  // (2, 12)
-  store(C + 39 * stride, t838 + 0.5*(qd_2*t839 + t840*qd_4 + qd_5*t841 + t842*qd_1) + t814*t188);  // (3, 0)
-  store(C + 40 * stride, t843 + (qd_4*t844 + t842*qd_0 + qd_5*t845 + qd_2*t846)*0.5 + t785*t821);  // (3, 1)
-  store(C + 41 * stride, -qd_2*t106*k69 + (qd_4*t847 + qd_5*t848 + qd_1*t846 + t839*qd_0)*0.5);  // (3, 2)
+  store(C + 39 * stride, t839 + t815*t188 + 0.5*(qd_2*t840 + t841*qd_4 + qd_5*t842 + t843*qd_1));  // (3, 0)
+  store(C + 40 * stride, t844 + t785*t822 + (qd_4*t845 + qd_2*t847 + qd_5*t846 + t843*qd_0)*0.5);  // (3, 1)
+  store(C + 41 * stride, -qd_2*k69*t106 + (qd_4*t848 + qd_5*t849 + qd_1*t847 + t840*qd_0)*0.5);  // (3, 2)
   store(C + 42 * stride, (qd_5*t333 + qd_4*t295)*0.5);  // (3, 3)
-  store(C + 43 * stride, (t840*qd_0 + qd_3*t295 + qd_5*t849 + qd_1*t844 + qd_2*t847)*0.5 + k70*qd_4*t95);  // (3, 4)
-  store(C + 44 * stride, 0.5*(t841*qd_0 + qd_4*t849 + t848*qd_2 + qd_1*t845 + t333*qd_3) - t595*qd_5 + t834);  // (3, 5)
-  store(C + 45 * stride, t851);  // (3, 6)
+  store(C + 43 * stride, (t841*qd_0 + (qd_3*t295 + qd_5*t850 + qd_2*t848 + qd_1*t845))*0.5 + k70*qd_4*t95);  // (3, 4)
+  store(C + 44 * stride, 0.5*(t842*qd_0 + (qd_4*t850 + t333*qd_3 + t849*qd_2 + qd_1*t846))
+        + (t835 - t595*qd_5));  // (3, 5)
+  store(C + 45 * stride, t852);  // (3, 6)
   store(C + 46 * stride, 0.0);  // (3, 7)
   store(C + 47 * stride, 0.0);  // (3, 8)
   store(C + 48 * stride, 0.0);  // (3, 9)
   store(C + 49 * stride, 0.0);  // (3, 10)
   store(C + 50 * stride, 0.0);  // (3, 11)
   store(C + 51 * stride, 0.0);  // (3, 12)
-  store(C + 52 * stride, t838 + t814*t309 + (qd_3*t852 + qd_2*t853 + qd_1*t854 + qd_5*t855)*0.5);  // (4, 0)
-  store(C + 53 * stride, (t854*qd_0 + qd_3*t856 + qd_5*t857)*0.5 + t821*t788 + t843);  // (4, 1)
-  store(C + 54 * stride, t811*t823 + 0.5*(qd_5*t858 + t859*qd_3 + t853*qd_0));  // (4, 2)
-  store(C + 55 * stride, -k71*t95*qd_3 + (qd_0*t852 + qd_5*t860 + qd_1*t856 + qd_2*t859)*0.5);  // (4, 3)
-  store(C + 56 * stride, t331*t835);  // (4, 4)
-  store(C + 57 * stride, -qd_5*k7*s_left_wrist_2 + (qd_2*t858 + qd_0*t855 + qd_1*t857 + qd_4*t331 + t860*qd_3)*0.5
-        + t834);  // (4, 5)
-  store(C + 58 * stride, t851);  // (4, 6)
+  store(C + 52 * stride, t839 + t815*t309 + (qd_3*t853 + qd_2*t854 + qd_5*t856 + qd_1*t855)*0.5);  // (4, 0)
+  store(C + 53 * stride, (t855*qd_0 + (qd_3*t857 + qd_5*t858))*0.5 + (t822*t788 + t844));  // (4, 1)
+  store(C + 54 * stride, t812*t824 + 0.5*(qd_5*t859 + t860*qd_3 + t854*qd_0));  // (4, 2)
+  store(C + 55 * stride, -k71*qd_3*t95 + (qd_0*t853 + (qd_5*t861 + qd_2*t860 + qd_1*t857))*0.5);  // (4, 3)
+  store(C + 56 * stride, t331*t836);  // (4, 4)
+  store(C + 57 * stride, t835 - qd_5*k7*s_left_wrist_2 + (qd_2*t859 + (qd_4*t331 + t861*qd_3) + qd_1*t858 + qd_0*t856)*
+        0.5);  // (4, 5)
+  store(C + 58 * stride, t852);  // (4, 6)
   store(C + 59 * stride, 0.0);  // (4, 7)
   store(C + 60 * stride, 0.0);  // (4, 8)
   store(C + 61 * stride, 0.0);  // (4, 9)
   store(C + 62 * stride, 0.0);  // (4, 10)
   store(C + 63 * stride, 0.0);  // (4, 11)
   store(C + 64 * stride, 0.0);  // (4, 12)
-  store(C + 65 * stride, -0.5*(t587 + t588) + (qd_3*t861 + qd_1*t862 + t863*qd_4 + qd_5*t864 + qd_2*t865)*
+  store(C + 65 * stride, -0.5*(t587 + t588) + (qd_3*t862 + qd_5*t865 + t864*qd_4 + qd_2*t866 + qd_1*t863)*
         0.5);  // (5, 0)
-  store(C + 66 * stride, (qd_2*t866 + t810*qd_6 + qd_4*t867 + t862*qd_0 + t868*qd_3)*0.5 + t821*t786);  // (5, 1)
-  store(C + 67 * stride, t822*t811 + (t865*qd_0 + qd_5*t869 + qd_1*t866 + qd_4*t870 + t871*qd_3)*0.5 + t873);  // (5, 2)
-  store(C + 68 * stride, t333*t812 + t873 + (t861*qd_0 + qd_2*t871 + qd_1*t868 + qd_4*t874 + qd_5*t875)*0.5);  // (5, 3)
-  store(C + 69 * stride, (t874*qd_3 + qd_1*t867 + qd_2*t870 + t863*qd_0)*0.5 + t873 + qd_4*t110*k72);  // (5, 4)
-  store(C + 70 * stride, (t864*qd_0 + qd_2*t869 + t875*qd_3)*0.5);  // (5, 5)
-  store(C + 71 * stride, (qd_1*t810 + t876*t872)*0.5 + t814*t586);  // (5, 6)
+  store(C + 66 * stride, (qd_2*t867 + t869*qd_3 + (t810*qd_6 + qd_4*t868) + t863*qd_0)*0.5 + t822*t786);  // (5, 1)
+  store(C + 67 * stride, t823*t812 + t874 + (t866*qd_0 + (qd_5*t870 + qd_4*t871 + t872*qd_3 + qd_1*t867))*
+        0.5);  // (5, 2)
+  store(C + 68 * stride, t333*t813 + t874 + (t862*qd_0 + (qd_2*t872 + (qd_4*t875 + qd_5*t876) + qd_1*t869))*
+        0.5);  // (5, 3)
+  store(C + 69 * stride, (t875*qd_3 + qd_2*t871 + qd_1*t868 + t864*qd_0)*0.5 + (t874 + qd_4*k72*t110));  // (5, 4)
+  store(C + 70 * stride, (t865*qd_0 + (qd_2*t870 + t876*qd_3))*0.5);  // (5, 5)
+  store(C + 71 * stride, (qd_1*t810 + t877*t873)*0.5 + t815*t586);  // (5, 6)
   store(C + 72 * stride, 0.0);  // (5, 7)
   store(C + 73 * stride, 0.0);  // (5, 8)
   store(C + 74 * stride, 0.0);  // (5, 9)
@@ -3341,11 +3353,11 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   store(C + 76 * stride, 0.0);  // (5, 11)
   store(C + 77 * stride, 0.0);  // (5, 12)
   store(C + 78 * stride, t599);  // (6, 0)
-  store(C + 79 * stride, t877*t479 + t813);  // (6, 1)
-  store(C + 80 * stride, -0.5*t837 + t836);  // (6, 2)
-  store(C + 81 * stride, t878);  // (6, 3)
-  store(C + 82 * stride, t878);  // (6, 4)
-  store(C + 83 * stride, 0.5*(t586*qd_0 + t876*t833) + t821*t810);  // (6, 5)
+  store(C + 79 * stride, t878*t479 + t814);  // (6, 1)
+  store(C + 80 * stride, -0.5*t838 + t837);  // (6, 2)
+  store(C + 81 * stride, t879);  // (6, 3)
+  store(C + 82 * stride, t879);  // (6, 4)
+  store(C + 83 * stride, 0.5*(t586*qd_0 + t877*t834) + t822*t810);  // (6, 5)
   store(C + 84 * stride, 0.0);  // (6, 6)
   store(C + 85 * stride, 0.0);  // (6, 7)
   store(C + 86 * stride, 0.0);  // (6, 8)
@@ -3353,87 +3365,88 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   store(C + 88 * stride, 0.0);  // (6, 10)
   store(C + 89 * stride, 0.0);  // (6, 11)
   store(C + 90 * stride, 0.0);  // (6, 12)
-  store(C + 91 * stride, t814*t380 + (qd_8*t879 + t880*qd_10 + qd_9*t881 + t882*qd_11 + qd_7*t883
-                                      + qd_12*t610)*0.5);  // (7, 0)
+  store(C + 91 * stride, t815*t380 + (qd_8*t880 + (t883*qd_11 + qd_12*t610) + (t881*qd_10 + qd_7*t884) + qd_9*t882)*
+        0.5);  // (7, 0)
   store(C + 92 * stride, 0.0);  // (7, 1)
   store(C + 93 * stride, 0.0);  // (7, 2)
   store(C + 94 * stride, 0.0);  // (7, 3)
   store(C + 95 * stride, 0.0);  // (7, 4)
   store(C + 96 * stride, 0.0);  // (7, 5)
   store(C + 97 * stride, 0.0);  // (7, 6)
-  store(C + 98 * stride, (t884*qd_10 + t885*qd_8 + qd_9*t886 + t887*qd_11 + qd_0*t883)*0.5);  // (7, 7)
-  store(C + 99 * stride, 0.5*(t891*qd_10 + t896*qd_11 + qd_9*t900 + t885*qd_7 + qd_0*t879) - qd_8*t375
-        + t611*t902);  // (7, 8)
-  store(C + 100 * stride, qd_9*(t671 + t897) + t904 + (qd_7*t886 + t881*qd_0 + qd_10*t905 + t910*qd_11 + t900*qd_8)*
+  store(C + 98 * stride, (t885*qd_10 + t888*qd_11 + t886*qd_8 + qd_9*t887 + qd_0*t884)*0.5);  // (7, 7)
+  store(C + 99 * stride, 0.5*(t892*qd_10 + qd_9*t901 + t897*qd_11 + t886*qd_7 + qd_0*t880)
+        + (t611*t903 - qd_8*t375));  // (7, 8)
+  store(C + 100 * stride, qd_9*(t671 + t898) + t905 + (qd_7*t887 + (qd_10*t906 + t901*qd_8 + t911*qd_11) + t882*qd_0)*
         0.5);  // (7, 9)
-  store(C + 101 * stride, (-s_right_shoulder_lift*t743 + c_right_shoulder_lift*t744)*qd_10 + t904
-        + (t915*qd_11 + qd_8*t891 + qd_9*t905 + t880*qd_0 + t884*qd_7)*0.5);  // (7, 10)
-  store(C + 102 * stride, -t918*qd_11 + (qd_7*t887 + t915*qd_10 + t896*qd_8 + qd_9*t910 + t882*qd_0)*0.5
-        + t919*t611);  // (7, 11)
-  store(C + 103 * stride, t922 + t877*t610);  // (7, 12)
-  store(C + 104 * stride, -(t689 + t697)*0.5 + 0.5*(t923*qd_10 + t924*qd_11 + qd_7*t925 + t926*qd_9
-                                                    + qd_8*t927));  // (8, 0)
+  store(C + 101 * stride, (-s_right_shoulder_lift*t743 + c_right_shoulder_lift*t744)*qd_10 + t905
+        + (t916*qd_11 + (qd_8*t892 + qd_9*t906) + t885*qd_7 + t881*qd_0)*0.5);  // (7, 10)
+  store(C + 102 * stride, t920*t611 - t919*qd_11 + (qd_7*t888 + (t916*qd_10 + qd_9*t911 + t897*qd_8)
+                                                    + t883*qd_0)*0.5);  // (7, 11)
+  store(C + 103 * stride, t923 + t878*t610);  // (7, 12)
+  store(C + 104 * stride, -(t689 + t697)*0.5 + 0.5*(t924*qd_10 + t927*qd_9 + qd_8*t928 + t925*qd_11
+                                                    + qd_7*t926));  // (8, 0)
   store(C + 105 * stride, 0.0);  // (8, 1)
   store(C + 106 * stride, 0.0);  // (8, 2)
   store(C + 107 * stride, 0.0);  // (8, 3)
   store(C + 108 * stride, 0.0);  // (8, 4)
   store(C + 109 * stride, 0.0);  // (8, 5)
   store(C + 110 * stride, 0.0);  // (8, 6)
-  store(C + 111 * stride, (t925*qd_0 + t928*qd_10 + qd_8*t929 + qd_12*t902 + t930*qd_9 + t931*qd_11)*0.5
-        + t932*t885);  // (8, 7)
-  store(C + 112 * stride, (t205*qd_11 + t441*qd_9 + t927*qd_0 + qd_7*t929 + t395*qd_10)*0.5);  // (8, 8)
-  store(C + 113 * stride, (t934*qd_10 + t926*qd_0 + t441*qd_8 + t937*qd_11 + t930*qd_7)*0.5 + qd_9*t41*k73);  // (8, 9)
-  store(C + 114 * stride, (t940*qd_11 + t395*qd_8 + qd_9*t934 + t928*qd_7 + t923*qd_0)*0.5
+  store(C + 111 * stride, (t926*qd_0 + (t929*qd_10 + qd_12*t903 + t931*qd_9 + qd_8*t930 + t932*qd_11))*0.5
+        + t933*t886);  // (8, 7)
+  store(C + 112 * stride, (t205*qd_11 + t441*qd_9 + t395*qd_10 + qd_7*t930 + t928*qd_0)*0.5);  // (8, 8)
+  store(C + 113 * stride, (t935*qd_10 + (t441*qd_8 + t938*qd_11) + t931*qd_7 + t927*qd_0)*0.5
+        + qd_9*k73*t41);  // (8, 9)
+  store(C + 114 * stride, (t941*qd_11 + t395*qd_8 + qd_9*t935 + t929*qd_7 + t924*qd_0)*0.5
         + (t748 + t749)*qd_10);  // (8, 10)
-  store(C + 115 * stride, t942 - t774*qd_11 + 0.5*(t937*qd_9 + qd_10*t940 + qd_8*t205 + t924*qd_0
-                                                   + t931*qd_7));  // (8, 11)
-  store(C + 116 * stride, t943*t902 + t814*t688 + t945);  // (8, 12)
-  store(C + 117 * stride, t946 + t454*t814 + 0.5*(t947*qd_8 + t948*qd_10 + qd_7*t949 + qd_9*t950
-                                                  + t951*qd_11));  // (9, 0)
+  store(C + 115 * stride, t943 - t774*qd_11 + 0.5*(t938*qd_9 + qd_8*t205 + qd_10*t941 + t932*qd_7
+                                                   + t925*qd_0));  // (8, 11)
+  store(C + 116 * stride, t944*t903 + t946 + t815*t688);  // (8, 12)
+  store(C + 117 * stride, t947 + t454*t815 + 0.5*(t948*qd_8 + t949*qd_10 + qd_9*t951 + t952*qd_11
+                                                  + qd_7*t950));  // (9, 0)
   store(C + 118 * stride, 0.0);  // (9, 1)
   store(C + 119 * stride, 0.0);  // (9, 2)
   store(C + 120 * stride, 0.0);  // (9, 3)
   store(C + 121 * stride, 0.0);  // (9, 4)
   store(C + 122 * stride, 0.0);  // (9, 5)
   store(C + 123 * stride, 0.0);  // (9, 6)
-  store(C + 124 * stride, (t949*qd_0 + t952*qd_11 + qd_8*t953)*0.5 + t954 + t932*t886);  // (9, 7)
-  store(C + 125 * stride, (t955*qd_11 + t947*qd_0 + t956*qd_10 + qd_7*t953)*0.5 - qd_8*t41*k74);  // (9, 8)
-  store(C + 126 * stride, (t394*qd_10 + t204*qd_11 + t950*qd_0)*0.5);  // (9, 9)
-  store(C + 127 * stride, k75*t393*qd_10 + 0.5*(qd_9*t394 + t958*qd_11 + t948*qd_0 + t956*qd_8));  // (9, 10)
-  store(C + 128 * stride, t942 + (t955*qd_8 + t958*qd_10 + t952*qd_7 + qd_9*t204 + t951*qd_0)*0.5
-        - t773*qd_11);  // (9, 11)
-  store(C + 129 * stride, t959);  // (9, 12)
-  store(C + 130 * stride, t946 + t814*t421 + 0.5*(t960*qd_7 + qd_8*t961 + qd_11*t962 + t963*qd_9
-                                                  + t964*qd_10));  // (10, 0)
+  store(C + 124 * stride, (t950*qd_0 + (t953*qd_11 + qd_8*t954))*0.5 + (t955 + t933*t887));  // (9, 7)
+  store(C + 125 * stride, (t956*qd_11 + t957*qd_10 + qd_7*t954 + t948*qd_0)*0.5 - qd_8*k74*t41);  // (9, 8)
+  store(C + 126 * stride, (t394*qd_10 + t204*qd_11 + t951*qd_0)*0.5);  // (9, 9)
+  store(C + 127 * stride, k75*qd_10*t393 + 0.5*(qd_9*t394 + t959*qd_11 + t957*qd_8 + t949*qd_0));  // (9, 10)
+  store(C + 128 * stride, t943 - t773*qd_11 + (t956*qd_8 + (t959*qd_10 + qd_9*t204) + t953*qd_7
+                                               + t952*qd_0)*0.5);  // (9, 11)
+  store(C + 129 * stride, t960);  // (9, 12)
+  store(C + 130 * stride, t947 + t815*t421 + 0.5*(t961*qd_7
+                                                  + (qd_8*t962 + qd_11*t963 + (t964*qd_9 + t965*qd_10))));  // (10, 0)
   store(C + 131 * stride, 0.0);  // (10, 1)
   store(C + 132 * stride, 0.0);  // (10, 2)
   store(C + 133 * stride, 0.0);  // (10, 3)
   store(C + 134 * stride, 0.0);  // (10, 4)
   store(C + 135 * stride, 0.0);  // (10, 5)
   store(C + 136 * stride, 0.0);  // (10, 6)
-  store(C + 137 * stride, (t965*qd_11 + t960*qd_0 + t966*qd_8)*0.5 + t954 + t932*t884);  // (10, 7)
-  store(C + 138 * stride, (qd_0*t961 + qd_11*t967 + t966*qd_7 + qd_9*t968)*0.5 + t395*t920);  // (10, 8)
-  store(C + 139 * stride, qd_9*k76*t393 + (t968*qd_8 + t969*qd_11 + t963*qd_0)*0.5);  // (10, 9)
-  store(C + 140 * stride, 0.5*(t964*qd_0 + t203*qd_11));  // (10, 10)
-  store(C + 141 * stride, t942 + (qd_0*t962 + qd_10*t203 + qd_8*t967 + qd_9*t969 + t965*qd_7)*0.5
-        - s_right_wrist_2*k7*qd_11);  // (10, 11)
-  store(C + 142 * stride, t959);  // (10, 12)
-  store(C + 143 * stride, (t771*qd_12 + qd_7*t970 + t971*qd_10 + t972*qd_8 + qd_9*t973)*0.5 + t245*t814);  // (11, 0)
+  store(C + 137 * stride, (t966*qd_11 + t967*qd_8 + t961*qd_0)*0.5 + (t955 + t933*t885));  // (10, 7)
+  store(C + 138 * stride, (qd_0*t962 + (qd_11*t968 + qd_9*t969 + t967*qd_7))*0.5 + t395*t921);  // (10, 8)
+  store(C + 139 * stride, qd_9*k76*t393 + (t969*qd_8 + t970*qd_11 + t964*qd_0)*0.5);  // (10, 9)
+  store(C + 140 * stride, 0.5*(t965*qd_0 + t203*qd_11));  // (10, 10)
+  store(C + 141 * stride, t943 - s_right_wrist_2*(k7*qd_11) + (qd_0*t963
+      + (qd_10*t203 + qd_9*t970 + qd_8*t968 + t966*qd_7))*0.5);  // (10, 11)
+  store(C + 142 * stride, t960);  // (10, 12)
+  store(C + 143 * stride, (t771*qd_12 + t972*qd_10 + qd_9*t974 + t973*qd_8 + qd_7*t971)*0.5 + t245*t815);  // (11, 0)
   store(C + 144 * stride, 0.0);  // (11, 1)
   store(C + 145 * stride, 0.0);  // (11, 2)
   store(C + 146 * stride, 0.0);  // (11, 3)
   store(C + 147 * stride, 0.0);  // (11, 4)
   store(C + 148 * stride, 0.0);  // (11, 5)
   store(C + 149 * stride, 0.0);  // (11, 6)
-  store(C + 150 * stride, (t970*qd_0 + t974*qd_11 + t975*qd_9 + qd_12*t919 + t976*qd_10 + t977*qd_8)*0.5
-        + t932*t887);  // (11, 7)
-  store(C + 151 * stride, t979 + t920*t205 + 0.5*(t980*qd_10 + qd_9*t981 + t982*qd_11 + t972*qd_0
-                                                  + t977*qd_7));  // (11, 8)
-  store(C + 152 * stride, t921*t204 + t979 + (t981*qd_8 + t983*qd_10 + qd_0*t973 + t984*qd_11 + t975*qd_7)*
-        0.5);  // (11, 9)
-  store(C + 153 * stride, t979 + t74*k77*qd_10 + (t980*qd_8 + t983*qd_9 + t971*qd_0 + t976*qd_7)*0.5);  // (11, 10)
-  store(C + 154 * stride, (qd_7*t974 + t982*qd_8 + t984*qd_9)*0.5);  // (11, 11)
-  store(C + 155 * stride, (t985 + t978*t986 + t987)*0.5);  // (11, 12)
+  store(C + 150 * stride, (t971*qd_0 + (t975*qd_11 + qd_12*t920 + t976*qd_9 + t977*qd_10 + t978*qd_8))*0.5
+        + t933*t888);  // (11, 7)
+  store(C + 151 * stride, t980 + t921*t205 + 0.5*(t981*qd_10 + (qd_9*t982 + t983*qd_11) + t978*qd_7
+                                                  + t973*qd_0));  // (11, 8)
+  store(C + 152 * stride, t922*t204 + t980 + (t982*qd_8 + (t984*qd_10 + t985*qd_11) + t976*qd_7
+                                              + qd_0*t974)*0.5);  // (11, 9)
+  store(C + 153 * stride, t980 + t74*(k77*qd_10) + (t981*qd_8 + t984*qd_9 + t977*qd_7 + t972*qd_0)*0.5);  // (11, 10)
+  store(C + 154 * stride, (qd_7*t975 + (t983*qd_8 + t985*qd_9))*0.5);  // (11, 11)
+  store(C + 155 * stride, (t986 + (t979*t987 + t988))*0.5);  // (11, 12)
   store(C + 156 * stride, t780);  // (12, 0)
   store(C + 157 * stride, 0.0);  // (12, 1)
   store(C + 158 * stride, 0.0);  // (12, 2)
@@ -3441,11 +3454,11 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   store(C + 160 * stride, 0.0);  // (12, 4)
   store(C + 161 * stride, 0.0);  // (12, 5)
   store(C + 162 * stride, 0.0);  // (12, 6)
-  store(C + 163 * stride, t922 + t814*t610);  // (12, 7)
-  store(C + 164 * stride, t945 + t877*t688 + t932*t902);  // (12, 8)
-  store(C + 165 * stride, t988);  // (12, 9)
-  store(C + 166 * stride, t988);  // (12, 10)
-  store(C + 167 * stride, -(t985 + t987)*0.5 + t944*t986);  // (12, 11)
+  store(C + 163 * stride, t923 + t815*t610);  // (12, 7)
+  store(C + 164 * stride, t946 + t933*t903 + t878*t688);  // (12, 8)
+  store(C + 165 * stride, t989);  // (12, 9)
+  store(C + 166 * stride, t989);  // (12, 10)
+  store(C + 167 * stride, -(t986 + t988)*0.5 + t945*t987);  // (12, 11)
   store(C + 168 * stride, 0.0);  // (12, 12)
 }
 }  // namespace block
@@ -3590,42 +3603,42 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t9 = qd_7*s_right_shoulder_lift + c_right_shoulder_lift*t2;
   const Pack t10 = t8*s_right_elbow + c_right_elbow*t9;
   const Pack t11 = t0*qd_7 + qdd_0*s_right_shoulder_pan;
-  const Pack t12 = c_right_shoulder_lift*t11 + t8*qd_8 + s_right_shoulder_lift*qdd_7;
-  const Pack t13 = -c_right_shoulder_lift*qdd_7 + qd_8*t9 + s_right_shoulder_lift*t11;
+  const Pack t12 = c_right_shoulder_lift*t11 + s_right_shoulder_lift*qdd_7 + t8*qd_8;
+  const Pack t13 = qd_8*t9 - c_right_shoulder_lift*qdd_7 + s_right_shoulder_lift*t11;
   const Pack t14 = qd_9*t10 + s_right_elbow*t12 + c_right_elbow*t13;
   const Pack t15 = t8*c_right_elbow - s_right_elbow*t9;
   const Pack t16 = c_right_elbow*t12 + qd_9*t15 - s_right_elbow*t13;
   const Pack t17 = s_right_wrist_1*t10;
   const Pack t18 = -c_right_wrist_1*t15;
   const Pack t19 = t17 + t18;
-  const Pack t20 = s_right_wrist_1*t14 - t16*c_right_wrist_1 + t19*qd_10;
+  const Pack t20 = s_right_wrist_1*t14 + t19*qd_10 - t16*c_right_wrist_1;
   const Pack t21 = s_right_wrist_1*t15 + c_right_wrist_1*t10;
   const Pack t22 = -t21*s_right_wrist_2;
   const Pack t23 = -t0 + qd_9;
-  const Pack t24 = t23 + qd_8 + qd_10;
+  const Pack t24 = t23 + (qd_8 + qd_10);
   const Pack t25 = c_right_wrist_2*t24;
   const Pack t26 = t22 + t25;
-  const Pack t27 = t7*s_right_wrist_2 - t20*c_right_wrist_2 + t26*qd_11;
+  const Pack t27 = t7*s_right_wrist_2 + t26*qd_11 - t20*c_right_wrist_2;
   const Pack t28 = t27*k4;
-  const Pack t29 = t17 + t18 + qd_11;
-  const Pack t30 = t26*t29*k4;
+  const Pack t29 = t17 + qd_11 + t18;
+  const Pack t30 = t26*(t29*k4);
   const Pack t31 = t21*t21;
   const Pack t32 = t24*t24;
-  const Pack t33 = t28 + t30 + k5*(t31 + t32);
+  const Pack t33 = t28 + (t30 + k5*(t31 + t32));
   const Pack t34 = s_right_wrist_2*t24 + c_right_wrist_2*t21;
   const Pack t35 = t29*t29;
   const Pack t36 = (t34*t34 + t35)*k4;
   const Pack t37 = t36*s_right_wrist_2;
   const Pack t38 = c_right_wrist_1*t14 + t16*s_right_wrist_1;
   const Pack t39 = t21*qd_10;
-  const Pack t40 = t38 + t39 + qdd_11;
+  const Pack t40 = t38 + (t39 + qdd_11);
   const Pack t41 = t34*t26;
   const Pack t42 = k7*t40 + t41*k4;
   const Pack t43 = c_right_wrist_2*t42;
   const Pack t44 = (t19*t21 + t7)*k6 + t37 + t43;
   const Pack t45 = t23 + qd_8;
   const Pack t46 = t15*t15 + t45*t45;
-  const Pack t47 = -s_right_wrist_1*t33 - c_right_wrist_1*t44 + k8*t46;
+  const Pack t47 = k8*t46 - s_right_wrist_1*t33 - c_right_wrist_1*t44;
   const Pack t48 = -t47*s_right_elbow;
   const Pack t49 = t3 + t5;
   const Pack t50 = t8*t9 + t49;
@@ -3638,17 +3651,17 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t57 = (t48 + k9*t50 + t56)*s_right_shoulder_lift;
   const Pack t58 = t0 - qd_8;
   const Pack t59 = t8*t8 + t58*t58;
-  const Pack t60 = (t47*c_right_elbow + s_right_elbow*t55 + t59*k9)*c_right_shoulder_lift;
+  const Pack t60 = (t47*c_right_elbow + t59*k9 + s_right_elbow*t55)*c_right_shoulder_lift;
   const Pack t61 = t45*k11 + t10*k12;
-  const Pack t62 = qdd_0*c_right_shoulder_pan*k14;
+  const Pack t62 = qdd_0*k14*c_right_shoulder_pan;
   const Pack t63 = t3 + t4;
   const Pack t64 = -qd_7*k3;
   const Pack t65 = k15*s_right_shoulder_pan;
-  const Pack t66 = t62 + k3*t63 + t64*t2 + t65;
+  const Pack t66 = t62 + t65 + t64*t2 + k3*t63;
   const Pack t67 = qd_0*qd_0;
   const Pack t68 = qd_0*qd_0;
   const Pack t69 = -k14*t67 + t68*k3;
-  const Pack t70 = t59*k10 + c_right_shoulder_lift*t66 + t69*s_right_shoulder_lift;
+  const Pack t70 = t59*k10 + t69*s_right_shoulder_lift + c_right_shoulder_lift*t66;
   const Pack t71 = s_right_elbow*t70;
   const Pack t72 = s_right_shoulder_lift*t66;
   const Pack t73 = c_right_shoulder_lift*t69;
@@ -3665,16 +3678,16 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t84 = t26*k23 + k24*t29;
   const Pack t85 = t20*s_right_wrist_2;
   const Pack t86 = -t34*qd_11 + c_right_wrist_2*t7;
-  const Pack t87 = (qdd_12 + t85 + t86)*k27;
+  const Pack t87 = (qdd_12 + t86 + t85)*k27;
   const Pack t88 = t34*(t84 + t29*k25) + k26*t40 + t87;
   const Pack t89 = t38 + t39;
-  const Pack t90 = t22 + t25 + qd_12;
-  const Pack t91 = t90*(t29*c_right_wrist_3 + t34*s_right_wrist_3)*k27;
+  const Pack t90 = t22 + (t25 + qd_12);
+  const Pack t91 = t90*k27*(t29*c_right_wrist_3 + t34*s_right_wrist_3);
   const Pack t92 = -t24*k30;
-  const Pack t93 = -t90*(-t29*s_right_wrist_3 + t34*c_right_wrist_3)*k27;
-  const Pack t94 = t91*c_right_wrist_3 + (s_right_wrist_1*t78 + c_right_wrist_1*t76 + t19*t92 + t20*k30)*k4 + t26*t84
-      + k26*t35 + k31*t27 + s_right_wrist_3*t93;
-  const Pack t95 = ((t7*k21 + t21*t24*k22) + c_right_wrist_2*t88) + ((t19*t21*k28 + k29*t89) - s_right_wrist_2*t94);
+  const Pack t93 = -t90*k27*(-t29*s_right_wrist_3 + t34*c_right_wrist_3);
+  const Pack t94 = t91*c_right_wrist_3 + (t26*t84 + k26*t35) + s_right_wrist_3*t93 + k31*t27
+      + (s_right_wrist_1*t78 + t19*t92 + c_right_wrist_1*t76 + t20*k30)*k4;
+  const Pack t95 = ((t7*k21 + t21*(t24*k22)) + c_right_wrist_2*t88) + ((t19*k28*t21 + k29*t89) - s_right_wrist_2*t94);
   const Pack t96 = (k20*t52 + ((t51 + t54)*k13 + t95)) + (t16*k32 + (t71 + t75)*k8);
   const Pack t97 = k17*t12 + (t8*t83 + (k19*(-t72 + t73) + t96));
   const Pack t98 = c_left_shoulder_pan*qd_0;
@@ -3683,16 +3696,16 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t101 = c_left_shoulder_lift*t100 - qd_1*s_left_shoulder_lift;
   const Pack t102 = s_left_shoulder_lift*t99 + c_left_shoulder_lift*qdd_1 + t101*qd_2;
   const Pack t103 = qd_1*c_left_shoulder_lift + t100*s_left_shoulder_lift;
-  const Pack t104 = t103*qd_2 - c_left_shoulder_lift*t99 + qdd_1*s_left_shoulder_lift;
+  const Pack t104 = t103*qd_2 + qdd_1*s_left_shoulder_lift - c_left_shoulder_lift*t99;
   const Pack t105 = c_left_elbow*t103 + t101*s_left_elbow;
-  const Pack t106 = s_left_elbow*t102 + t104*c_left_elbow + t105*qd_3;
+  const Pack t106 = s_left_elbow*t102 + t105*qd_3 + t104*c_left_elbow;
   const Pack t107 = qdd_0*k35;
   const Pack t108 = c_left_shoulder_pan*t107;
   const Pack t109 = qd_1*t100;
   const Pack t110 = c_left_shoulder_pan*qdd_0;
   const Pack t111 = t109 - t110;
   const Pack t112 = -s_left_shoulder_pan*k15;
-  const Pack t113 = qd_1*t100*k34 + t108 - t111*k34 + t112;
+  const Pack t113 = qd_1*k34*t100 + (t108 + t112) - t111*k34;
   const Pack t114 = s_left_shoulder_lift*t113;
   const Pack t115 = t68*k34 + k35*t67;
   const Pack t116 = c_left_shoulder_lift*t115;
@@ -3708,16 +3721,16 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t126 = t122 - t125;
   const Pack t127 = t120*s_left_wrist_1;
   const Pack t128 = t105*c_left_wrist_1;
-  const Pack t129 = -qd_5 + t127 + t128;
-  const Pack t130 = t126*t129*k4;
+  const Pack t129 = t127 - qd_5 + t128;
+  const Pack t130 = t126*(t129*k4);
   const Pack t131 = t124*t124;
   const Pack t132 = t121*t121;
   const Pack t133 = qdd_3 + t110;
-  const Pack t134 = t118 + qdd_4 + t133;
+  const Pack t134 = t118 + (qdd_4 + t133);
   const Pack t135 = t127 + t128;
-  const Pack t136 = -s_left_elbow*t104 + c_left_elbow*t102 + t120*qd_3;
+  const Pack t136 = t120*qd_3 - s_left_elbow*t104 + c_left_elbow*t102;
   const Pack t137 = c_left_wrist_1*t106 + t135*qd_4 + t136*s_left_wrist_1;
-  const Pack t138 = -qd_5*t126 + t134*s_left_wrist_2 + c_left_wrist_2*t137;
+  const Pack t138 = t134*s_left_wrist_2 - qd_5*t126 + c_left_wrist_2*t137;
   const Pack t139 = t138*k4;
   const Pack t140 = t130 + k5*(t131 + t132) + t139;
   const Pack t141 = c_left_wrist_1*t140;
@@ -3728,14 +3741,14 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t146 = -t145*s_left_wrist_2;
   const Pack t147 = -t136*c_left_wrist_1;
   const Pack t148 = s_left_wrist_1*t106 + t121*qd_4;
-  const Pack t149 = t147 + t148 + qdd_5;
+  const Pack t149 = t147 + qdd_5 + t148;
   const Pack t150 = (t149 + t126*t144)*k4;
   const Pack t151 = t150*c_left_wrist_2;
-  const Pack t152 = k6*t142 + t146 + k5*t134 + t151;
+  const Pack t152 = k6*t142 + k5*t134 + t146 + t151;
   const Pack t153 = t152*s_left_wrist_1;
   const Pack t154 = t141 + t153;
   const Pack t155 = t101*k37;
-  const Pack t156 = -t114 + t116 + t103*t155 - k37*t119;
+  const Pack t156 = t116 + t103*t155 - (t114 + k37*t119);
   const Pack t157 = c_left_elbow*t156;
   const Pack t158 = qd_2 + t98;
   const Pack t159 = t103*t103 + t158*t158;
@@ -3748,11 +3761,11 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t166 = c_left_elbow*t165;
   const Pack t167 = t123 + t98;
   const Pack t168 = t167*t167 + t105*t105;
-  const Pack t169 = t152*c_left_wrist_1 - t140*s_left_wrist_1 + t168*k8;
+  const Pack t169 = t152*c_left_wrist_1 + t168*k8 - t140*s_left_wrist_1;
   const Pack t170 = s_left_elbow*t169;
   const Pack t171 = t166 + t170;
   const Pack t172 = k36*t120;
-  const Pack t173 = t157 + t161 - k36*t163 + t105*t172;
+  const Pack t173 = t157 + (t105*t172 - k36*t163) + t161;
   const Pack t174 = t173*s_left_wrist_1;
   const Pack t175 = c_left_elbow*t160 + t168*k36 + s_left_elbow*t156;
   const Pack t176 = t175*c_left_wrist_1;
@@ -3773,17 +3786,18 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t191 = t190*c_left_wrist_2;
   const Pack t192 = k47*t98 + qd_1*k48;
   const Pack t193 = qd_6 + t125 - t122;
-  const Pack t194 = -(-t144*s_left_wrist_3 + c_left_wrist_3*t129)*t193*k46;
-  const Pack t195 = (t144*c_left_wrist_3 + t129*s_left_wrist_3)*k46*t193;
+  const Pack t194 = -(-t144*s_left_wrist_3 + c_left_wrist_3*t129)*(t193*k46);
+  const Pack t195 = (t144*c_left_wrist_3 + t129*s_left_wrist_3)*(k46*t193);
   const Pack t196 = t135*t124;
-  const Pack t197 = -t194*c_left_wrist_3 + t138*k25 - t126*t186 + t195*s_left_wrist_3 + t143*k23
-      + k7*(t175*s_left_wrist_1 - k50*t137 + t196*k50 - t173*c_left_wrist_1);
+  const Pack t197 = t143*k23 - t126*t186 - t194*c_left_wrist_3 + t195*s_left_wrist_3 + t138*k25
+      + k7*(t175*s_left_wrist_1 + t196*k50 - t173*c_left_wrist_1 - k50*t137);
   const Pack t198 = t197*s_left_wrist_2;
-  const Pack t199 = k32*t106 + k9*t117 + k16*t119 - k36*t154 + t162*k38 - k37*t171 + k39*qdd_1 + k5*t177 + t104*k40
-      + t134*k21 + k29*t178 + t180 + t121*(t135*k43 + t124*k22) + (t181 + t183)*k34 + t185 + t163*k45 - t191
-      + t100*(t192 + qd_1*k49) + t198;
+  const Pack t199 = k32*t106 + (k9*t117 + (t134*k21 + t163*k45 + t180)
+                                + (k16*t119 + k39*qdd_1 + t100*(t192 + qd_1*k49) + t104*k40 + t185))
+      + t121*(t135*k43 + t124*k22) + t162*k38 + k29*t178 + k5*t177 - t191 + t198 - k36*t154 - k37*t171
+      + (t181 + t183)*k34;
   const Pack t200 = k52*t67;
-  const Pack t201 = k6*t19*t24 + k6*t20;
+  const Pack t201 = k6*t24*t19 + k6*t20;
   const Pack t202 = k8*t14 + t201;
   const Pack t203 = t58*t9;
   const Pack t204 = t45*t10;
@@ -3791,77 +3805,79 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t206 = t204*k8 + t205;
   const Pack t207 = k9*t13 + (t203*k19 + t206);
   const Pack t208 = qd_7*qd_7;
-  const Pack t209 = c_right_shoulder_pan*(k51*qdd_7 + t57 + t60 + c_right_shoulder_pan*s_right_shoulder_pan*t200)
-      - (t202 + t207 + (s_right_shoulder_pan*s_right_shoulder_pan*t67 + t208)*k51)*s_right_shoulder_pan;
+  const Pack t209 = c_right_shoulder_pan*(k51*qdd_7 + c_right_shoulder_pan*t200*s_right_shoulder_pan + t57 + t60)
+      - (t202 + (s_right_shoulder_pan*s_right_shoulder_pan*t67 + t208)*k51 + t207)*s_right_shoulder_pan;
   const Pack t210 = -k14*qdd_0*s_right_shoulder_pan + (c_right_shoulder_pan*k15 + (t0*t64 + k3*t11));
   const Pack t211 = t9*k53 + t58*k16;
   const Pack t212 = -t203*k10;
   const Pack t213 = t210 + k10*t13;
   const Pack t214 = t14*k13 + (t204*k13 + t213);
   const Pack t215 = k54*t24 + t19*k22;
-  const Pack t216 = k6*(t212 + t214) + c_right_wrist_2*t94 + t20*k28 - (t28 + t30)*k30 + k22*t32 + t88*s_right_wrist_2
-      - t215*t19;
+  const Pack t216 = k6*(t212 + t214) + (k22*t32 - t215*t19) + t20*k28 - (t28 + t30)*k30 + t88*s_right_wrist_2
+      + c_right_wrist_2*t94;
   const Pack t217 = k24*t40 + (k25*t41 + ((((t85 + t86)*k23 + c_right_wrist_3*t93) - t91*s_right_wrist_3)
-                                          + t34*t29*k23));
-  const Pack t218 = k7*(c_right_wrist_2*(t21*t92 + t89*k30 - t77 + t79)
-                        - (t212 + t214 - (t31 + t19*t19)*k30)*s_right_wrist_2);
-  const Pack t219 = t217 + (t215 + k28*t24)*t21 + (t37 + t43)*k30 + t7*k22 + t218;
+                                          + t34*(t29*k23)));
+  const Pack t218 = k7*(c_right_wrist_2*(t21*t92 - t77 + t79 + t89*k30)
+                        - (t212 - (t31 + t19*t19)*k30 + t214)*s_right_wrist_2);
+  const Pack t219 = t217 + ((t215 + k28*t24)*t21 + t7*k22 + (t37 + t43)*k30 + t218);
   const Pack t220 = t10*k11 + t45*k55;
-  const Pack t221 = k11*t52 + t16*k12 + c_right_wrist_1*t216 + s_right_wrist_1*t219 + t15*t220;
-  const Pack t222 = -t10*t220 + (t201 + t205)*k13 + t61*t45 + s_right_wrist_1*t216 + (t212 + t213)*k8
+  const Pack t221 = k11*t52 + t15*t220 + t16*k12 + c_right_wrist_1*t216 + s_right_wrist_1*t219;
+  const Pack t222 = t61*t45 - t10*t220 + (t212 + t213)*k8 + (t201 + t205)*k13 + s_right_wrist_1*t216
       - c_right_wrist_1*t219;
-  const Pack t223 = k10*(t202 + t206) + t210*k9 - t58*t83 - t211*t9 + t221*s_right_elbow + t222*c_right_elbow;
-  const Pack t224 = t49*k53 + k18*t12 - s_right_elbow*t222 + t221*c_right_elbow + t8*t211;
+  const Pack t223 = k10*(t202 + t206) + (t210*k9 - (t58*t83 + t211*t9)) + t221*s_right_elbow + t222*c_right_elbow;
+  const Pack t224 = t49*k53 + t8*t211 + k18*t12 - s_right_elbow*t222 + t221*c_right_elbow;
   const Pack t225 = t150*s_left_wrist_2 + t145*c_left_wrist_2;
   const Pack t226 = k6*t196 + k6*t137;
   const Pack t227 = t164*t167 + ((k8*t136 + t225) + t226);
   const Pack t228 = qd_1*qd_1;
   const Pack t229 = t158*t182 + k9*t102;
-  const Pack t230 = s_left_shoulder_pan*(t227 + k52*(t228 + t67*(s_left_shoulder_pan*s_left_shoulder_pan)) + t229)
-      + (t181 + qdd_1*k51 + t183 + c_left_shoulder_pan*s_left_shoulder_pan*t200)*c_left_shoulder_pan;
+  const Pack t230 = s_left_shoulder_pan*(t227 + (k52*(t228 + t67*(s_left_shoulder_pan*s_left_shoulder_pan)) + t229))
+      + (t181 + (qdd_1*k51 + c_left_shoulder_pan*t200*s_left_shoulder_pan) + t183)*c_left_shoulder_pan;
   const Pack t231 = (-qd_1*k34*t98 + c_left_shoulder_pan*k15) + k34*t99;
   const Pack t232 = (t231 + t102*k37) + t158*t155;
   const Pack t233 = t232 + t167*t172;
   const Pack t234 = s_left_shoulder_pan*t107;
   const Pack t235 = k36*t136 + t234;
   const Pack t236 = t121*t124;
-  const Pack t237 = (t187 + t188)*k23 + (t144*k23*t129 + ((t233 + t235 + (t132 + t135*t135)*k50)*s_left_wrist_2
-                                                          + c_left_wrist_2*(t174 + k50*t178 - t236*k50 + t176))*k4);
+  const Pack t237 = (t187 + t188)*k23 + (t144*(k23*t129) + ((t233 + (t132 + t135*t135)*k50 + t235)*s_left_wrist_2
+                                                            + c_left_wrist_2*(t174 - t236*k50 + t176 + k50*t178))*k4);
   const Pack t238 = (t237 + t194*s_left_wrist_3) + t195*c_left_wrist_3;
-  const Pack t239 = t149*k58 + t126*t144*k25;
+  const Pack t239 = t149*k58 + t126*k25*t144;
   const Pack t240 = t124*k21 + t135*k22;
-  const Pack t241 = (t146 + t151)*k50 + k29*t134 + t238 + t239 + t121*(k43*t124 + t240);
+  const Pack t241 = (t146 + t151)*k50 + (k29*t134 + t121*(k43*t124 + t240) + t239) + t238;
   const Pack t242 = t167*k45 + t120*k11;
-  const Pack t243 = t190*s_left_wrist_2 + t197*c_left_wrist_2 + t135*t240 + t131*k29 + k28*t137 + k6*(t233 + t235)
-      + k50*(t130 + t139);
-  const Pack t244 = k44*t106 + t241*s_left_wrist_1 + k32*t163 + t242*t105 + c_left_wrist_1*t243;
-  const Pack t245 = t120*t242 + k36*(t225 + t226) - t241*c_left_wrist_1 + s_left_wrist_1*t243 - t167*t184
-      + k8*(t232 + t234);
+  const Pack t243 = t190*s_left_wrist_2 + t197*c_left_wrist_2
+      + (t135*t240 + t131*k29 + k28*t137 + k6*(t233 + t235) + k50*(t130 + t139));
+  const Pack t244 = k44*t106 + (k32*t163 + t242*t105) + c_left_wrist_1*t243 + t241*s_left_wrist_1;
+  const Pack t245 = t120*t242 - t167*t184 + k8*(t232 + t234) + k36*(t225 + t226) + s_left_wrist_1*t243
+      - t241*c_left_wrist_1;
   const Pack t246 = t101*k41 + t158*k16;
-  const Pack t247 = -t158*t179 + t227*k37 + s_left_elbow*t244 + k9*(t231 + t234) + c_left_elbow*t245 + t101*t246;
-  const Pack t248 = k41*t119 - c_left_elbow*t244 - t103*t246 + k18*t104 + s_left_elbow*t245;
-  const Pack t249 = -c_right_shoulder_pan*((t1 + qd_7*k2)*t2 + k3*(t57 + t60) + t82 + t97 + k33*qdd_7)
-      + t199*c_left_shoulder_pan + k14*t209 + (s_right_shoulder_lift*t223 + k3*(t202 + t207)
-                                               - c_right_shoulder_lift*t224 + t208*k33 + t11*k49 + k56*t67 + t0*t1)*
-      s_right_shoulder_pan + t230*k35 + qdd_0*k57 + s_left_shoulder_pan*
-      (s_left_shoulder_lift*t247 + t99*k49 + k59*t67 + k34*(t227 + t229) - t192*t98 + t228*k47
-       + c_left_shoulder_lift*t248);
-  const Pack t250 = t67*k49;
-  const Pack t251 = qdd_1*k48 + k39*t111 - c_left_shoulder_lift*t247 + k52*(t108 + t112) + s_left_shoulder_lift*t248
-      + s_left_shoulder_pan*(c_left_shoulder_pan*t250 + qd_1*k47*qd_0);
-  const Pack t252 = ((-t198 + t178*k22) + k6*t177) + k29*t236;
-  const Pack t253 = k54*t134 + (t191 + t142*k28);
-  const Pack t254 = (((k61*t163 + t253) + (-t185 + t106*k11)) + k8*t162) + k36*t154;
-  const Pack t255 = c_right_shoulder_lift*t223 + k0*t63 + (t250*c_right_shoulder_pan + qd_7*k33*qd_0)*
-      s_right_shoulder_pan + s_right_shoulder_lift*t224 + k48*qdd_7 + k52*(t62 + t65);
-  store(tau + 0 * stride, t249);  // waist
-  store(tau + 1 * stride, -t251);  // left_shoulder_pan
-  store(tau + 2 * stride, -(k19*t117 - t180 + t171*k37 + t252 + k60*t119 + t104*k41 + t254));  // left_shoulder_lift
-  store(tau + 3 * stride, -(t252 + t254));  // left_elbow
-  store(tau + 4 * stride, -(t252 + t253));  // left_wrist_1
+  const Pack t247 = t101*t246 - t158*t179 + k9*(t231 + t234) + t227*k37 + s_left_elbow*t244 + c_left_elbow*t245;
+  const Pack t248 = k41*t119 - t103*t246 + k18*t104 - c_left_elbow*t244 + s_left_elbow*t245;
+  const Pack t249 = s_left_shoulder_pan*(s_left_shoulder_lift*t247
+                                         + (t99*k49 + (k59*t67 + t228*k47) - t192*t98 + k34*(t227 + t229))
+                                         + c_left_shoulder_lift*t248);
+  const Pack t250 = t199*c_left_shoulder_pan + qdd_0*k57 - c_right_shoulder_pan*
+      ((t1 + qd_7*k2)*t2 + k33*qdd_7 + t82 + k3*(t57 + t60) + t97) + (k14*t209 + t230*k35)
+      + (s_right_shoulder_lift*t223 + (k3*(t202 + t207) + (t208*k33 + k56*t67 + t11*k49 + t0*t1))
+         - c_right_shoulder_lift*t224)*s_right_shoulder_pan + t249;
+  const Pack t251 = t67*k49;
+  const Pack t252 = qdd_1*k48 + k52*(t108 + t112) + s_left_shoulder_pan*(c_left_shoulder_pan*t251 + qd_1*k47*qd_0)
+      + k39*t111 - c_left_shoulder_lift*t247 + s_left_shoulder_lift*t248;
+  const Pack t253 = ((-t198 + t178*k22) + k6*t177) + k29*t236;
+  const Pack t254 = k54*t134 + (t191 + t142*k28);
+  const Pack t255 = (((k61*t163 + t254) + (-t185 + t106*k11)) + k8*t162) + k36*t154;
+  const Pack t256 = c_right_shoulder_lift*t223 + (k0*t63 + k52*(t62 + t65)
+                                                  + ((t251*c_right_shoulder_pan + qd_7*k33*qd_0)*s_right_shoulder_pan
+                                                     + k48*qdd_7)) + s_right_shoulder_lift*t224;
+  store(tau + 0 * stride, t250);  // waist
+  store(tau + 1 * stride, -t252);  // left_shoulder_pan
+  store(tau + 2 * stride, -(k19*t117 + (k60*t119 - t180 + t104*k41) + t253 + t171*k37 + t255));  // left_shoulder_lift
+  store(tau + 3 * stride, -(t253 + t255));  // left_elbow
+  store(tau + 4 * stride, -(t253 + t254));  // left_wrist_1
   store(tau + 5 * stride, t238 + t239);  // left_wrist_2
   store(tau + 6 * stride, -t189*k46);  // left_wrist_3
-  store(tau + 7 * stride, -t255);  // right_shoulder_pan
+  store(tau + 7 * stride, -t256);  // right_shoulder_pan
   store(tau + 8 * stride, t82 + t97);  // right_shoulder_lift
   store(tau + 9 * stride, t96 + t81);  // right_elbow
   store(tau + 10 * stride, t95 + t80);  // right_wrist_1
@@ -4078,11 +4094,11 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t29 = s_left_wrist_1*t25 + t26*c_left_wrist_1;
   const Pack t30 = t13*s_left_wrist_1;
   const Pack t31 = t17*c_left_wrist_1;
-  const Pack t32 = -qd_5 + t30 + t31;
+  const Pack t32 = t30 - qd_5 + t31;
   const Pack t33 = (t21*t28 + t29*t32)*k2;
   const Pack t34 = k3*t5;
   const Pack t35 = t30 + t31;
-  const Pack t36 = t33*c_left_wrist_2 + (t34*t29 + t35*t8*k4);
+  const Pack t36 = t33*c_left_wrist_2 + (t34*t29 + t35*(t8*k4));
   const Pack t37 = t27*s_left_wrist_2;
   const Pack t38 = t8*c_left_wrist_2;
   const Pack t39 = t37 + t38;
@@ -4093,18 +4109,18 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t44 = t42 + t43;
   const Pack t45 = -t44*c_left_shoulder_lift + qd_2*t24;
   const Pack t46 = qd_2*t23 + t44*s_left_shoulder_lift;
-  const Pack t47 = c_left_elbow*t45 + s_left_elbow*t46 + t26*qd_3;
-  const Pack t48 = -s_left_elbow*t45 + qd_3*t25 + c_left_elbow*t46;
+  const Pack t47 = c_left_elbow*t45 + t26*qd_3 + s_left_elbow*t46;
+  const Pack t48 = qd_3*t25 - s_left_elbow*t45 + c_left_elbow*t46;
   const Pack t49 = s_left_wrist_1*t47 + qd_4*t27 - c_left_wrist_1*t48;
   const Pack t50 = t19*s_left_wrist_2;
   const Pack t51 = t5*c_left_wrist_2;
   const Pack t52 = t50 - t51;
   const Pack t53 = t52*t28;
-  const Pack t54 = (t40 + t49 + t53)*k5;
-  const Pack t55 = t48*s_left_wrist_1 + c_left_wrist_1*t47 + t29*qd_4;
+  const Pack t54 = (t40 + t53 + t49)*k5;
+  const Pack t55 = t48*s_left_wrist_1 + t29*qd_4 + c_left_wrist_1*t47;
   const Pack t56 = t54*s_left_wrist_2 + k3*t55;
   const Pack t57 = qd_1*k9;
-  const Pack t58 = (c_left_shoulder_pan*qdd_0*k7 - s_left_shoulder_pan*k8) + t8*t57;
+  const Pack t58 = (c_left_shoulder_pan*(qdd_0*k7) - s_left_shoulder_pan*k8) + t8*t57;
   const Pack t59 = t44*k9;
   const Pack t60 = qd_2 + t1;
   const Pack t61 = t60*k10;
@@ -4116,7 +4132,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t67 = k13*t8 + t25*k12;
   const Pack t68 = t8*t5;
   const Pack t69 = t29*k15 + k16*t8;
-  const Pack t70 = t55*c_left_wrist_2 - qd_5*t39 + t3*s_left_wrist_2;
+  const Pack t70 = t55*c_left_wrist_2 + (t3*s_left_wrist_2 - qd_5*t39);
   const Pack t71 = t70*k5;
   const Pack t72 = (t29*t52 + t32*t39)*k5;
   const Pack t73 = t5*k18 + t35*k15;
@@ -4142,24 +4158,24 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t93 = t88*k10 - t3*k10 - t92*s_left_shoulder_lift;
   const Pack t94 = t60*t8;
   const Pack t95 = k26*t10;
-  const Pack t96 = -t94*k26 + c_left_shoulder_lift*t92 + t95*t24;
+  const Pack t96 = t95*t24 - t94*k26 + c_left_shoulder_lift*t92;
   const Pack t97 = t8*t65;
-  const Pack t98 = t87*t26 + s_left_elbow*t93 + c_left_elbow*t96 - t97*k25;
+  const Pack t98 = t87*t26 - t97*k25 + c_left_elbow*t96 + s_left_elbow*t93;
   const Pack t99 = t13*t26 + t17*t25;
   const Pack t100 = -s_left_elbow*t96;
   const Pack t101 = c_left_elbow*t93;
   const Pack t102 = k1*t99 - k1*t3 + t100 + t101;
-  const Pack t103 = -t74*t52 - t79*c_left_wrist_3 + k22*t70 + t83*s_left_wrist_3 + t84*t29 - t85*t39
-      + k24*(t86*t29 - (t55 + t35*t8)*k17 + t98*s_left_wrist_1 - c_left_wrist_1*t102);
+  const Pack t103 = t84*t29 - t74*t52 - t85*t39 + k22*t70 - t79*c_left_wrist_3
+      + (t83*s_left_wrist_3 + k24*(t86*t29 + t98*s_left_wrist_1 - c_left_wrist_1*t102 - (t55 + t35*t8)*k17));
   const Pack t104 = t64 + k1*t48;
   const Pack t105 = t13*t8;
   const Pack t106 = k1*t65;
   const Pack t107 = (-t105*k1 + t106*t25) + t63;
   const Pack t108 = qd_5*t28 - t3*c_left_wrist_2 + t55*s_left_wrist_2;
   const Pack t109 = t28*t32 + t29*t21;
-  const Pack t110 = k21*t108 + k22*t109 + t49*k19 + t74*t21 + t85*t28;
-  const Pack t111 = t68*k14 + t35*t69 + k17*(t71 + t72) + t29*t73 + t103*c_left_wrist_2 + k27*t55 + k3*(t104 + t107)
-      + t110*s_left_wrist_2;
+  const Pack t110 = k21*t108 + (k22*t109 + t74*t21 + (t49*k19 + t85*t28));
+  const Pack t111 = t68*k14 + t35*t69 + t29*t73 + k27*t55 + k3*(t104 + t107) + k17*(t71 + t72) + t110*s_left_wrist_2
+      + t103*c_left_wrist_2;
   const Pack t112 = k28*t25 + t8*k29;
   const Pack t113 = k19*t109 + c_left_wrist_3*t83;
   const Pack t114 = t54*c_left_wrist_2;
@@ -4169,19 +4185,19 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t118 = t98*c_left_wrist_1;
   const Pack t119 = -t5*k17;
   const Pack t120 = (t79*s_left_wrist_3 + (k30*t49 + k22*(t40 + t53)))
-      + ((t116 + t117*k17 + t118 + t119*t27)*c_left_wrist_2 + ((t19*t27 + t29*t35)*k31 + t104 + t107)*s_left_wrist_2)*
+      + ((t116 + (t118 + t119*t27) + t117*k17)*c_left_wrist_2 + ((t19*t27 + t29*t35)*k31 + t107 + t104)*s_left_wrist_2)*
       k5;
   const Pack t121 = t108*k19 + t120;
   const Pack t122 = k32*t5 + t73;
-  const Pack t123 = t113 + k17*(t114 + t115) + t121 + t122*t27 + k33*t3 + t19*(k27*t8 + t69);
+  const Pack t123 = t113 + (t122*t27 + (k33*t3 + t19*(k27*t8 + t69))) + k17*(t114 + t115) + t121;
   const Pack t124 = t65*k12 + t13*k28;
-  const Pack t125 = k1*(t36 + t56) + k6*(t63 + t64) + t66*t25 + t13*t67 + s_left_wrist_1*t111 - t65*t112
-      - t123*c_left_wrist_1 + t8*t124;
+  const Pack t125 = k1*(t36 + t56) + (k6*(t63 + t64) + (t66*t25 + (t13*t67 - t65*t112) + t8*t124)) + s_left_wrist_1*t111
+      - t123*c_left_wrist_1;
   const Pack t126 = c_left_shoulder_lift*k0;
   const Pack t127 = (k34*s_left_shoulder_pan + c_left_shoulder_pan*t126)*qd_0;
   const Pack t128 = t11*k0 + t60*k35;
-  const Pack t129 = t66*t26 + c_left_wrist_1*t111 + k28*t47 + t17*t67 + t3*k29 + t123*s_left_wrist_1;
-  const Pack t130 = t3*k0 + s_left_elbow*t125 - t127*t10 - t128*t24 + k36*t45 - t129*c_left_elbow;
+  const Pack t129 = t66*t26 + (t17*t67 + t3*k29) + k28*t47 + c_left_wrist_1*t111 + t123*s_left_wrist_1;
+  const Pack t130 = t3*k0 - t127*t10 - t128*t24 + k36*t45 + s_left_elbow*t125 - t129*c_left_elbow;
   const Pack t131 = t8*k37;
   const Pack t132 = t8*k38;
   const Pack t133 = c_left_shoulder_lift*k39;
@@ -4189,25 +4205,25 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t135 = t60*k0 + t11*k39;
   const Pack t136 = k6*t65;
   const Pack t137 = (t105*k40 + t136*t25) + (k6*t48 + t56);
-  const Pack t138 = t125*c_left_elbow - t60*t134 + t23*t128 + t127*t11 + t135*t8 + (t36 + t137)*k10 + (t59 + t58)*k41
-      + s_left_elbow*t129;
+  const Pack t138 = t125*c_left_elbow + (t127*t11 - t60*t134 + t23*t128 + (t135*t8 + (t59 + t58)*k41)
+                                         + (t36 + t137)*k10) + s_left_elbow*t129;
   const Pack t139 = t60*k41;
   const Pack t140 = ((t139*t23 + k43*t62) + t36) + k41*t46;
   const Pack t141 = s_left_shoulder_lift*t91 + c_left_shoulder_lift*qdd_1 + t11*qd_2;
   const Pack t142 = s_left_elbow*t141;
   const Pack t143 = c_left_shoulder_lift*t91;
   const Pack t144 = qdd_1*s_left_shoulder_lift;
-  const Pack t145 = t10*qd_2 - t143 + t144;
+  const Pack t145 = t10*qd_2 + t144 - t143;
   const Pack t146 = t145*c_left_elbow;
-  const Pack t147 = t142 + t146 + t17*qd_3;
+  const Pack t147 = t142 + t17*qd_3 + t146;
   const Pack t148 = t42 + qdd_2;
   const Pack t149 = t148 + t43;
   const Pack t150 = t21*k22;
   const Pack t151 = qdd_3 + t43;
-  const Pack t152 = t148 + qdd_4 + t151;
+  const Pack t152 = t148 + (qdd_4 + t151);
   const Pack t153 = c_left_wrist_2*t152;
   const Pack t154 = c_left_elbow*t141;
-  const Pack t155 = -s_left_elbow*t145 + t154 + t13*qd_3;
+  const Pack t155 = t13*qd_3 - s_left_elbow*t145 + t154;
   const Pack t156 = t155*s_left_wrist_1;
   const Pack t157 = c_left_wrist_1*t147 + t35*qd_4 + t156;
   const Pack t158 = t157*s_left_wrist_2;
@@ -4217,23 +4233,23 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t162 = -t161;
   const Pack t163 = s_left_wrist_1*t147;
   const Pack t164 = t163 + t19*qd_4;
-  const Pack t165 = t162 + t164 + qdd_5;
+  const Pack t165 = t162 + qdd_5 + t164;
   const Pack t166 = t21*t85;
-  const Pack t167 = t150*t32 + k21*(t160 - qdd_6) + t165*k19 + t166;
+  const Pack t167 = t150*t32 + t166 + t165*k19 + k21*(t160 - qdd_6);
   const Pack t168 = t167*c_left_wrist_2;
   const Pack t169 = t32*t32;
   const Pack t170 = k5*(t169 + t21*t21);
   const Pack t171 = (t165 + t52*t21)*k5;
   const Pack t172 = -t170*s_left_wrist_2 + t171*c_left_wrist_2;
-  const Pack t173 = t172 + k4*t152 + k3*t19*t35;
+  const Pack t173 = t172 + (k4*t152 + k3*t19*t35);
   const Pack t174 = t173*s_left_wrist_1;
-  const Pack t175 = t52*t32*k5;
+  const Pack t175 = t52*(t32*k5);
   const Pack t176 = t152*s_left_wrist_2 + c_left_wrist_2*t157;
   const Pack t177 = t176 - qd_5*t52;
   const Pack t178 = t177*k5;
   const Pack t179 = t5*t5;
   const Pack t180 = t19*t19;
-  const Pack t181 = t175 + t178 + k4*(t179 + t180);
+  const Pack t181 = t175 + k4*(t179 + t180) + t178;
   const Pack t182 = t181*c_left_wrist_1;
   const Pack t183 = t162 + t164;
   const Pack t184 = qd_0*qd_0;
@@ -4244,15 +4260,15 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t189 = t188*s_left_shoulder_lift;
   const Pack t190 = t187 - t189;
   const Pack t191 = t11*t10;
-  const Pack t192 = -k10*t149 + t190 + t191*k10;
+  const Pack t192 = t191*k10 - k10*t149 + t190;
   const Pack t193 = t10*t10 + t60*t60;
   const Pack t194 = c_left_shoulder_lift*t188;
   const Pack t195 = t186*s_left_shoulder_lift;
-  const Pack t196 = t193*k10 + t194 + t195;
+  const Pack t196 = t193*k10 + t195 + t194;
   const Pack t197 = c_left_elbow*t192 - t196*s_left_elbow;
   const Pack t198 = t148 + t151;
   const Pack t199 = t13*t17;
-  const Pack t200 = t197 - k1*t198 + k1*t199;
+  const Pack t200 = t197 + (k1*t199 - k1*t198);
   const Pack t201 = c_left_wrist_1*t200;
   const Pack t202 = t65*t65 + t17*t17;
   const Pack t203 = t196*c_left_elbow;
@@ -4266,7 +4282,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t211 = k21*t78;
   const Pack t212 = t82*t211;
   const Pack t213 = t212*s_left_wrist_3;
-  const Pack t214 = t177*k22 - t52*t85 + k24*(-t201 + t206 - k17*t157 + t207*k17) - t210 + t213 + t169*k19;
+  const Pack t214 = t177*k22 + (t169*k19 - t52*t85 - t210 + t213) + k24*(t207*k17 - t201 + t206 - k17*t157);
   const Pack t215 = t214*s_left_wrist_2;
   const Pack t216 = t5*k15;
   const Pack t217 = t198*k40 + k6*t199 + t174 + t182;
@@ -4274,7 +4290,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t219 = -t181*s_left_wrist_1 + t173*c_left_wrist_1;
   const Pack t220 = t202*k6 + t219;
   const Pack t221 = s_left_elbow*t220;
-  const Pack t222 = k43*t149 + t218 + t191*k41 + t221;
+  const Pack t222 = k43*t149 + t191*k41 + t218 + t221;
   const Pack t223 = -t222*s_left_shoulder_lift;
   const Pack t224 = -s_left_elbow*t217 + c_left_elbow*t220;
   const Pack t225 = k41*t193 + t224;
@@ -4284,25 +4300,25 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t229 = t228 + qd_1*k45;
   const Pack t230 = t8*t229;
   const Pack t231 = qd_1*k42;
-  const Pack t232 = k29*t147 + k35*t149 - t168 + k44*qdd_1 + t145*k38 + t152*k18 - k1*(t174 + t182) + k33*t183
-      + t135*t10 + t215 + t19*(t35*k32 + t216) + k41*(t189 - t187) + t17*t124 + (t223 + t226)*k9 + t198*k11 + t227*k4
-      - k10*(t218 + t221) + t230 + t197*k40 + t8*t231;
+  const Pack t232 = k29*t147 + (k35*t149 + (k44*qdd_1 + t8*t231 + t230) + (t152*k18 + t198*k11) + t135*t10 + t145*k38
+                                + (k41*(t189 - t187) + t17*t124)) + t19*(t35*k32 + t216) + t197*k40 + k33*t183 + t227*k4
+      - t168 + t215 - k1*(t174 + t182) - k10*(t218 + t221) + (t223 + t226)*k9;
   const Pack t233 = t19*k46;
-  const Pack t234 = t233*t27 + t71 - k46*t68 + t72;
+  const Pack t234 = t233*t27 - k46*t68 + t72 + t71;
   const Pack t235 = t234*c_left_wrist_1;
   const Pack t236 = t29*t19 + t35*t27;
-  const Pack t237 = t114 + k3*t236 + t115 + t3*k4;
+  const Pack t237 = t114 + (k3*t236 + t3*k4 + t115);
   const Pack t238 = t237*s_left_wrist_1;
   const Pack t239 = t235 + t238;
   const Pack t240 = t17*t112;
   const Pack t241 = t10*k47;
-  const Pack t242 = t235 + t238 + t3*k40 + k6*t99;
+  const Pack t242 = t235 + (t3*k40 + k6*t99) + t238;
   const Pack t243 = -t17*k48;
   const Pack t244 = t97*k48 + t26*t243 - t234*s_left_wrist_1 + t237*c_left_wrist_1;
   const Pack t245 = c_left_shoulder_lift*(t24*t241 - t94*k47 - s_left_elbow*t242 + c_left_elbow*t244);
   const Pack t246 = s_left_elbow*t244;
   const Pack t247 = t242*c_left_elbow;
-  const Pack t248 = -s_left_shoulder_lift*(t246 + t3*k43 + k41*t88 + t247);
+  const Pack t248 = -s_left_shoulder_lift*(t246 + (t3*k43 + k41*t88) + t247);
   const Pack t249 = t110*c_left_wrist_2;
   const Pack t250 = t26*t124;
   const Pack t251 = t246 + t247;
@@ -4322,23 +4338,23 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t265 = t263 + t264;
   const Pack t266 = k1*t155 + t252;
   const Pack t267 = t260 + t13*t106;
-  const Pack t268 = k17*(t175 + t178) + t262 + t179*k33 + k27*t157 + t265 + k3*(t266 + t267);
+  const Pack t268 = k17*(t175 + t178) + (t262 + t179*k33 + k27*t157 + k3*(t266 + t267)) + t265;
   const Pack t269 = t268*s_left_wrist_1;
   const Pack t270 = t21*t32;
   const Pack t271 = t209*s_left_wrist_3 + c_left_wrist_3*t212;
-  const Pack t272 = t266 + t267 + (t180 + t35*t35)*k17;
+  const Pack t272 = t266 + (t267 + (t180 + t35*t35)*k17);
   const Pack t273 = t227 + t19*t119 + k17*t183;
-  const Pack t274 = t172*k17 + k33*t152 + t52*t150 + (t270 + t160)*k19 + t165*k30 + t271 + t19*t122
+  const Pack t274 = t172*k17 + (k33*t152 + t52*t150 + t19*t122 + t165*k30 + t271) + (t270 + t160)*k19
       + k5*(t272*s_left_wrist_2 + t273*c_left_wrist_2);
   const Pack t275 = t274*c_left_wrist_1;
-  const Pack t276 = k6*(t252 + t260) + t261 + k1*(t256 + t257) + t269 - t275 - t65*t124;
+  const Pack t276 = k6*(t252 + t260) + (t261 - t65*t124) + k1*(t256 + t257) - t275 + t269;
   const Pack t277 = t274*s_left_wrist_1 + t268*c_left_wrist_1;
-  const Pack t278 = k28*t147 + k29*t198 + t277 + t66*t17;
+  const Pack t278 = k28*t147 + (k29*t198 + t66*t17) + t277;
   const Pack t279 = c_left_elbow*t276 + s_left_elbow*t278;
-  const Pack t280 = -t60*t135 + k41*(t252 + t253) + k10*t258 + t259 + t279;
+  const Pack t280 = t259 - t60*t135 + k41*(t252 + t253) + k10*t258 + t279;
   const Pack t281 = c_left_elbow*t278;
   const Pack t282 = s_left_elbow*t276;
-  const Pack t283 = -t281 + k0*t149 + t282 - t10*t128 + k36*t145;
+  const Pack t283 = k0*t149 - t10*t128 + k36*t145 + t282 - t281;
   const Pack t284 = t280*s_left_shoulder_lift + c_left_shoulder_lift*t283;
   const Pack t285 = t135*t24;
   const Pack t286 = k41*t141 + t11*t139;
@@ -4347,20 +4363,19 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t289 = t100 + t101;
   const Pack t290 = t103*s_left_wrist_2;
   const Pack t291 = t116 + t118;
-  const Pack t292 = -k1*t239 + t240 + t216*t27 + (-s_left_shoulder_pan*t131 + c_left_shoulder_pan*t231)*qd_0
-      + (t245 + t248)*k9 + t45*k38 + t91*k42 + k32*t236 - t249 + k49*t185 + t250 - t251*k10
-      + k41*t92*s_left_shoulder_lift + t284 + t285 + (t286 + t258)*k9 + t287 + t288*k37 + t289*k40 + t290 + t3*k50
-      + k29*t47 + t291*k4 + t117*k33;
+  const Pack t292 = t240 + t285 + (t45*k38 + k41*s_left_shoulder_lift*t92)
+      + (t216*t27 + ((-s_left_shoulder_pan*t131 + c_left_shoulder_pan*t231)*qd_0 + (t91*k42 + (k49*t185 + t288*k37))
+                     + (t287 + t3*k50)) + t250) + k29*t47 + k32*t236 + t289*k40 + t117*k33 + t291*k4 - t249 - k1*t239
+      + t290 - t251*k10 + (t286 + t258)*k9 + (t245 + t248)*k9 + t284;
   const Pack t293 = s_left_shoulder_pan*s_left_shoulder_pan;
   const Pack t294 = s_left_shoulder_pan*s_left_shoulder_pan;
   const Pack t295 = c_left_shoulder_pan*s_left_shoulder_pan;
   const Pack t296 = t295*t185;
-  const Pack t297 = c_left_shoulder_pan*(t286 + t245 + t248 + t185*
-                                         (c_left_shoulder_pan*c_left_shoulder_pan*k51 + t293*k52)
-                                         + k51*(t288 + t185*t294) + t258) + s_left_shoulder_pan*
-      (t140 - (qdd_1*k52 + t296*k51 + t223 + t226) + t296*k53 + t137);
-  const Pack t298 = s_left_shoulder_pan*(c_left_shoulder_lift*t130 + t131*t1 + t138*s_left_shoulder_lift + t44*k42
-                                         + (t140 + t137)*k9 - t232 + t230) + c_left_shoulder_pan*t292 + t297*k7;
+  const Pack t297 = c_left_shoulder_pan*(t286 + (t185*(c_left_shoulder_pan*k51*c_left_shoulder_pan + t293*k52)
+                                                 + k51*(t288 + t185*t294)) + t258 + t245 + t248)
+      + s_left_shoulder_pan*(t140 + t296*k53 + t137 - (qdd_1*k52 + t296*k51 + t223 + t226));
+  const Pack t298 = s_left_shoulder_pan*(c_left_shoulder_lift*t130 + (t131*t1 + t44*k42 + t230 + (t140 + t137)*k9)
+                                         + t138*s_left_shoulder_lift - t232) + t297*k7 + c_left_shoulder_pan*t292;
   const Pack t299 = -t7 - t9;
   const Pack t300 = -t16;
   const Pack t301 = t299*c_left_elbow + t300;
@@ -4383,63 +4398,63 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t318 = t21*t304;
   const Pack t319 = t303*c_left_wrist_2;
   const Pack t320 = t319*t52;
-  const Pack t321 = (t317 + t318 + t320)*k5;
+  const Pack t321 = (t317 + (t318 + t320))*k5;
   const Pack t322 = t321*c_left_wrist_2;
   const Pack t323 = t19*t305 + t35*t303;
   const Pack t324 = k2*(t305*t32 + t319*t21);
   const Pack t325 = -t324*s_left_wrist_2;
-  const Pack t326 = t322 + t323*k3 + t325;
+  const Pack t326 = t322 + (t323*k3 + t325);
   const Pack t327 = t326*s_left_wrist_1;
   const Pack t328 = t315 + t316*k6 + t327;
   const Pack t329 = t243*t302 + t326*c_left_wrist_1 - s_left_wrist_1*t314;
   const Pack t330 = t11*t11 + t299*t10;
   const Pack t331 = s_left_elbow*t329;
   const Pack t332 = c_left_elbow*t328;
-  const Pack t333 = c_left_shoulder_lift*(-t222 + t191*k47 - s_left_elbow*t328 + c_left_elbow*t329)
+  const Pack t333 = c_left_shoulder_lift*(t191*k47 - s_left_elbow*t328 + c_left_elbow*t329 - t222)
       + (-(k41*t330 + t331 + t332) - t225)*s_left_shoulder_lift;
   const Pack t334 = t321*s_left_wrist_2 + t34*t305;
   const Pack t335 = t324*c_left_wrist_2 + k3*t311;
   const Pack t336 = (t136*t301 + k6*t309) + t335;
-  const Pack t337 = t334 + (t60*t299 + t307)*k41 + t336;
+  const Pack t337 = t334 + ((t60*t299 + t307)*k41 + t336);
   const Pack t338 = t299*k0;
   const Pack t339 = t301*k12;
   const Pack t340 = k19*s_left_wrist_2;
   const Pack t341 = k20*t305 + t303*t340;
   const Pack t342 = t305*t21 + t319*t32;
   const Pack t343 = t311*s_left_wrist_2 + qd_5*t319;
-  const Pack t344 = t21*t341 + t317*k19 + t319*t85 + t342*k22 + t343*k21;
+  const Pack t344 = t21*t341 + t319*t85 + t342*k22 + t317*k19 + t343*k21;
   const Pack t345 = -t82*k21;
   const Pack t346 = (t305*s_left_wrist_3 + t319*c_left_wrist_3)*t211 + t345*t304;
   const Pack t347 = k21*t76;
   const Pack t348 = t347*t304 + t208*(-t319*s_left_wrist_3 + t305*c_left_wrist_3);
-  const Pack t349 = -t194 - t195 + t330*k10;
+  const Pack t349 = t330*k10 - (t194 + t195);
   const Pack t350 = c_left_elbow*t349;
   const Pack t351 = k26*t191 + t190;
   const Pack t352 = -s_left_elbow*t351;
-  const Pack t353 = t350 + t352 + k1*t316;
+  const Pack t353 = t350 + k1*t316 + t352;
   const Pack t354 = s_left_elbow*t349 + t87*t302 + c_left_elbow*t351;
-  const Pack t355 = t346*s_left_wrist_3 - t85*t304 + k22*t312 - c_left_wrist_3*t348 + t84*t305 - t52*t341
-      + k24*(-t311*k17 + t86*t305 - t353*c_left_wrist_1 + t354*s_left_wrist_1);
+  const Pack t355 = t346*s_left_wrist_3 + (t84*t305 - t52*t341 - t85*t304) + (k22*t312 - c_left_wrist_3*t348)
+      + k24*(t354*s_left_wrist_1 - t311*k17 + (t86*t305 - t353*c_left_wrist_1));
   const Pack t356 = t106*t301;
   const Pack t357 = k10*t307;
   const Pack t358 = t299*t61;
   const Pack t359 = t357 + (t358 + k1*t309);
   const Pack t360 = t305*k15;
-  const Pack t361 = (t306 + t313)*k17 + t344*s_left_wrist_2 + t355*c_left_wrist_2 + k3*(t356 + t359) + t35*t360
-      + t305*t73 + k27*t311;
+  const Pack t361 = (t306 + t313)*k17 + (k3*(t356 + t359) + (t35*t360 + t305*t73 + k27*t311)) + t344*s_left_wrist_2
+      + t355*c_left_wrist_2;
   const Pack t362 = t354*c_left_wrist_1;
   const Pack t363 = t353*s_left_wrist_1;
-  const Pack t364 = (t318 + t320)*k22 + ((t362 + t363 + t317*k17 + t303*t119)*c_left_wrist_2
+  const Pack t364 = (t318 + t320)*k22 + ((t362 + t303*t119 + t363 + t317*k17)*c_left_wrist_2
                                          + (t356 + (t19*t303 + t35*t305)*k31 + t359)*s_left_wrist_2)*k5;
   const Pack t365 = (t342*k19 + t317*k30) + ((t348*s_left_wrist_3 + t343*k19) + c_left_wrist_3*t346);
-  const Pack t366 = t303*t122 + k17*(t322 + t325) + t364 + t365 + t19*t360;
-  const Pack t367 = t339*t17 + t66*t302 + t361*c_left_wrist_1 + s_left_wrist_1*t366 + t310*k28;
+  const Pack t366 = t303*t122 + t19*t360 + k17*(t322 + t325) + t365 + t364;
+  const Pack t367 = t339*t17 + t66*t302 + t310*k28 + t361*c_left_wrist_1 + s_left_wrist_1*t366;
   const Pack t368 = k36*t299;
   const Pack t369 = t301*k54;
-  const Pack t370 = k6*(t358 + t357) + t66*t301 + t361*s_left_wrist_1 + t369*t65 + k1*(t334 + t335) + t13*t339
+  const Pack t370 = k6*(t358 + t357) + (t66*t301 + (t369*t65 + t13*t339)) + k1*(t334 + t335) + t361*s_left_wrist_1
       - c_left_wrist_1*t366;
-  const Pack t371 = t299*t128 + t338*t11 + (t334 + t336)*k10 + s_left_elbow*t367 + t60*t368 + t370*c_left_elbow;
-  const Pack t372 = k36*t141 - t338*t10 + t370*s_left_elbow - t367*c_left_elbow - t259;
+  const Pack t371 = t299*t128 + (t338*t11 + t60*t368) + (t334 + t336)*k10 + s_left_elbow*t367 + t370*c_left_elbow;
+  const Pack t372 = k36*t141 - (t338*t10 + t259) + t370*s_left_elbow - t367*c_left_elbow;
   const Pack t373 = t10*t368;
   const Pack t374 = t362 + t363;
   const Pack t375 = t302*t124;
@@ -4451,11 +4466,10 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t381 = t355*s_left_wrist_2;
   const Pack t382 = t17*t369;
   const Pack t383 = t135*t11;
-  const Pack t384 = t323*k32 - t373 + t374*k4 + t141*k38 + t375 + t376*k41 - t377*k10 + k40*t378 + k9*t333 - k1*t379
-      - t380 + t216*t303 + t381 + k33*t317 + t310*k29 - t382 + t383;
-  const Pack t385 = k7*(c_left_shoulder_pan*t333 + s_left_shoulder_pan*t337)
-      + s_left_shoulder_pan*((t371 - t283)*s_left_shoulder_lift + c_left_shoulder_lift*(t280 + t372) + k9*t337)
-      + c_left_shoulder_pan*t384;
+  const Pack t384 = t323*k32 + (t375 + t376*k41) + (t383 - t373 + t141*k38 - t382 + t216*t303 + t310*k29) + k40*t378
+      + k33*t317 + t374*k4 - t380 - k1*t379 + t381 - t377*k10 + k9*t333;
+  const Pack t385 = k7*(c_left_shoulder_pan*t333 + s_left_shoulder_pan*t337) + c_left_shoulder_pan*t384
+      + s_left_shoulder_pan*((t371 - t283)*s_left_shoulder_lift + k9*t337 + c_left_shoulder_lift*(t280 + t372));
   const Pack t386 = -t15 + t300;
   const Pack t387 = t30 - c_left_wrist_1*t386;
   const Pack t388 = t14 + t386*s_left_wrist_1;
@@ -4473,26 +4487,26 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t400 = k3*t389 + t392 + t399;
   const Pack t401 = t400*s_left_wrist_1;
   const Pack t402 = (t52*t388 + t32*t393)*k5;
-  const Pack t403 = t396*s_left_wrist_1 + t161 + qd_4*t388;
+  const Pack t403 = t396*s_left_wrist_1 + qd_4*t388 + t161;
   const Pack t404 = -qd_5*t393 + t403*c_left_wrist_2;
   const Pack t405 = t404*k5;
   const Pack t406 = t387*t233 + t402 + t405;
   const Pack t407 = c_left_wrist_1*t406;
   const Pack t408 = t17*t386 + t13*t13;
-  const Pack t409 = t401 + t407 + k6*t408;
-  const Pack t410 = -s_left_wrist_1*t406 + t400*c_left_wrist_1 + t13*t243;
-  const Pack t411 = t224 + c_left_elbow*t409 + t410*s_left_elbow;
+  const Pack t409 = t401 + k6*t408 + t407;
+  const Pack t410 = t13*t243 - s_left_wrist_1*t406 + t400*c_left_wrist_1;
+  const Pack t411 = t224 + (c_left_elbow*t409 + t410*s_left_elbow);
   const Pack t412 = -t411*s_left_shoulder_lift + c_left_shoulder_lift*
-      (-t221 + t410*c_left_elbow - s_left_elbow*t409 - t218);
+      (t410*c_left_elbow - s_left_elbow*t409 - t221 - t218);
   const Pack t413 = (t390*c_left_wrist_3 + t388*s_left_wrist_3)*t211 + t345*t393;
   const Pack t414 = t347*t393 + t208*(c_left_wrist_3*t388 - t390*s_left_wrist_3);
   const Pack t415 = -t203;
   const Pack t416 = -t204;
-  const Pack t417 = t415 + t416 + k1*t408;
+  const Pack t417 = t415 + k1*t408 + t416;
   const Pack t418 = t197 + t13*t87;
   const Pack t419 = k20*t388 + t387*t340;
-  const Pack t420 = k22*t404 + t413*s_left_wrist_3 - t414*c_left_wrist_3
-      + k24*(-t403*k17 - c_left_wrist_1*t417 + s_left_wrist_1*t418 + t86*t388) - t85*t393 - t52*t419 + t84*t388;
+  const Pack t420 = k22*t404 + (t84*t388 - t52*t419 - t85*t393) + (t413*s_left_wrist_3 - t414*c_left_wrist_3)
+      + k24*(s_left_wrist_1*t418 - t403*k17 + (t86*t388 - c_left_wrist_1*t417));
   const Pack t421 = t420*s_left_wrist_2;
   const Pack t422 = c_left_wrist_1*t418;
   const Pack t423 = s_left_wrist_1*t417;
@@ -4504,29 +4518,29 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t429 = t415 + t416;
   const Pack t430 = t403*s_left_wrist_2 + qd_5*t390;
   const Pack t431 = t21*t388 + t390*t32;
-  const Pack t432 = t430*k21 + k22*t431 + t21*t419 + t390*t85 + k19*t397;
+  const Pack t432 = t430*k21 + (k22*t431 + t21*t419 + t390*t85 + k19*t397);
   const Pack t433 = t432*c_left_wrist_2;
-  const Pack t434 = c_left_shoulder_pan*(t387*t216 + k9*t412 + t421 + t424*k4 - t411*k10 - t426 + t427 + k33*t397
-                                         - k1*t428 + k32*t389 + t429*k40 - t433 + t155*k29);
+  const Pack t434 = c_left_shoulder_pan*(t387*t216 - t426 + t427 + k32*t389 + t155*k29 + t429*k40 + k33*t397 + t424*k4
+                                         - t433 + t421 - k1*t428 - t411*k10 + k9*t412);
   const Pack t435 = t398*s_left_wrist_2;
   const Pack t436 = t391*c_left_wrist_2 + (k3*t403 + t34*t388);
   const Pack t437 = t435 + k6*(t386*t65 + t396) + t436;
   const Pack t438 = k1*t396;
   const Pack t439 = t106*t386;
   const Pack t440 = k15*t388;
-  const Pack t441 = t432*s_left_wrist_2 + c_left_wrist_2*t420 + k3*(t438 + t439) + t388*t73 + k17*(t402 + t405)
-      + k27*t403 + t35*t440;
+  const Pack t441 = t432*s_left_wrist_2 + (k3*(t438 + t439) + (t388*t73 + t35*t440) + k27*t403) + k17*(t402 + t405)
+      + c_left_wrist_2*t420;
   const Pack t442 = (t414*s_left_wrist_3 + (k30*t397 + ((t394 + t395)*k22 + k19*t431))) + c_left_wrist_3*t413;
   const Pack t443 = t430*k19 + k5*((t438 + t439 + k31*(t19*t387 + t35*t388))*s_left_wrist_2
-                                   + (t387*t119 + t422 + k17*t397 + t423)*c_left_wrist_2);
-  const Pack t444 = (t392 + t399)*k17 + t387*t122 + t442 + t19*t440 + t443;
+                                   + (t387*t119 + t422 + t423 + k17*t397)*c_left_wrist_2);
+  const Pack t444 = (t392 + t399)*k17 + (t387*t122 + t19*t440) + t442 + t443;
   const Pack t445 = t386*k12;
-  const Pack t446 = k1*(t435 + t436) + t425*t65 + t441*s_left_wrist_1 + t66*t386 - t444*c_left_wrist_1 + t13*t445;
-  const Pack t447 = t261 + t441*c_left_wrist_1 + t17*t445 + t155*k28 + t444*s_left_wrist_1;
-  const Pack t448 = t437*k10 + c_left_elbow*t446 - t282 + s_left_elbow*t447 + t281;
+  const Pack t446 = k1*(t435 + t436) + (t425*t65 + t13*t445 + t66*t386) + t441*s_left_wrist_1 - t444*c_left_wrist_1;
+  const Pack t447 = t261 + t17*t445 + t155*k28 + t441*c_left_wrist_1 + t444*s_left_wrist_1;
+  const Pack t448 = t437*k10 + c_left_elbow*t446 + (s_left_elbow*t447 - t282) + t281;
   const Pack t449 = s_left_elbow*t446 - c_left_elbow*t447 + t279;
-  const Pack t450 = t434 + s_left_shoulder_pan*(t448*s_left_shoulder_lift + k9*t437 + t449*c_left_shoulder_lift)
-      + (c_left_shoulder_pan*t412 + s_left_shoulder_pan*t437)*k7;
+  const Pack t450 = t434 + (c_left_shoulder_pan*t412 + s_left_shoulder_pan*t437)*k7
+      + s_left_shoulder_pan*(t448*s_left_shoulder_lift + k9*t437 + t449*c_left_shoulder_lift);
   const Pack t451 = -t206;
   const Pack t452 = t451 + t201;
   const Pack t453 = t35*s_left_wrist_2;
@@ -4539,9 +4553,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t460 = (t455*t21 + t459*t32)*k2;
   const Pack t461 = -t460*s_left_wrist_2;
   const Pack t462 = t459*t19 + t35*t35;
-  const Pack t463 = t458 + t461 + k3*t462;
+  const Pack t463 = t458 + (t461 + k3*t462);
   const Pack t464 = (t32*t453 + t459*t52)*k5;
-  const Pack t465 = -t163 + t161 + t459*qd_4;
+  const Pack t465 = t459*qd_4 - t163 + t161;
   const Pack t466 = c_left_wrist_2*t465 - qd_5*t453;
   const Pack t467 = t466*k5;
   const Pack t468 = t464 + t35*t233 + t467;
@@ -4549,39 +4563,39 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t470 = t459*t21 + t455*t32;
   const Pack t471 = t459*k20 + t35*t340;
   const Pack t472 = qd_5*t455 + t465*s_left_wrist_2;
-  const Pack t473 = k19*t157 + k22*t470 + t471*t21 + t472*k21 + t455*t85;
+  const Pack t473 = k19*t157 + t455*t85 + (k22*t470 + t471*t21) + t472*k21;
   const Pack t474 = c_left_wrist_2*t473;
-  const Pack t475 = -t182 - s_left_wrist_1*t468 - t174 + c_left_wrist_1*t463;
+  const Pack t475 = c_left_wrist_1*t463 - s_left_wrist_1*t468 - t182 - t174;
   const Pack t476 = s_left_elbow*t475 + c_left_elbow*t469;
   const Pack t477 = -s_left_shoulder_lift*t476 + c_left_shoulder_lift*(c_left_elbow*t475 - s_left_elbow*t469);
   const Pack t478 = t208*(t459*c_left_wrist_3 - t455*s_left_wrist_3) + t453*t347;
   const Pack t479 = (t459*s_left_wrist_3 + t455*c_left_wrist_3)*t211 + t345*t453;
-  const Pack t480 = -t85*t453 - t471*t52 - c_left_wrist_3*t478 + k22*t466 + t479*s_left_wrist_3
-      + k24*(t459*t86 + t227 - k17*t465) + t459*t84;
+  const Pack t480 = t459*t84 - t471*t52 - t85*t453 - c_left_wrist_3*t478 + (k22*t466 + t479*s_left_wrist_3)
+      + k24*(t459*t86 + t227 - k17*t465);
   const Pack t481 = t480*s_left_wrist_2;
-  const Pack t482 = k3*(t459*t5 + t465) + t457*s_left_wrist_2 + t460*c_left_wrist_2;
-  const Pack t483 = ((t470*k19 + k5*(c_left_wrist_2*(t451 - t207*k17 + k17*t157 + t201)
-                                     + (t459 + t19)*t35*k31*s_left_wrist_2)) + t478*s_left_wrist_3)
+  const Pack t482 = k3*(t459*t5 + t465) + t460*c_left_wrist_2 + t457*s_left_wrist_2;
+  const Pack t483 = ((t470*k19 + k5*(c_left_wrist_2*(t451 - t207*k17 + t201 + k17*t157)
+                                     + (t459 + t19)*(t35*(k31*s_left_wrist_2)))) + t478*s_left_wrist_3)
       + (k22*(t454 + t456) + k30*t157);
   const Pack t484 = t479*c_left_wrist_3 + t472*k19;
   const Pack t485 = t459*k15;
-  const Pack t486 = t483 + t262 + t484 + k32*t207 + t19*t485 + (t458 + t461)*k17;
-  const Pack t487 = t35*t485 + k27*t465 + k17*(t464 + t467) + t480*c_left_wrist_2 + t459*t73 + t473*s_left_wrist_2;
-  const Pack t488 = k1*t482 - t486*c_left_wrist_1 + t487*s_left_wrist_1 + t277;
-  const Pack t489 = t486*s_left_wrist_1 + t487*c_left_wrist_1 - t269 + t275;
+  const Pack t486 = t483 + (t262 + (k32*t207 + t19*t485) + t484 + (t458 + t461)*k17);
+  const Pack t487 = t35*t485 + t459*t73 + k27*t465 + k17*(t464 + t467) + t473*s_left_wrist_2 + t480*c_left_wrist_2;
+  const Pack t488 = k1*t482 + t487*s_left_wrist_1 - t486*c_left_wrist_1 + t277;
+  const Pack t489 = t486*s_left_wrist_1 + (t487*c_left_wrist_1 + t275 - t269);
   const Pack t490 = s_left_elbow*t488 - c_left_elbow*t489;
-  const Pack t491 = t482*k10 + c_left_elbow*t488 + s_left_elbow*t489;
-  const Pack t492 = c_left_shoulder_pan*(k4*t452 - k1*t469 - t474 + t477*k9 + k32*t462 - k10*t476 + t207*k15 + k33*t157
-                                         + t481) + (t477*c_left_shoulder_pan + s_left_shoulder_pan*t482)*k7
+  const Pack t491 = t482*k10 + s_left_elbow*t489 + c_left_elbow*t488;
+  const Pack t492 = c_left_shoulder_pan*(k4*t452 + (k32*t462 + t207*k15 + k33*t157) - t474 + t481 - k1*t469 - k10*t476
+                                         + t477*k9) + (t477*c_left_shoulder_pan + s_left_shoulder_pan*t482)*k7
       + (t490*c_left_shoulder_lift + k9*t482 + s_left_shoulder_lift*t491)*s_left_shoulder_pan;
   const Pack t493 = t51 + t77;
   const Pack t494 = t21*t21 + t52*t493;
   const Pack t495 = t494*k5;
   const Pack t496 = t21*k2;
   const Pack t497 = t496*t493;
-  const Pack t498 = t172 + t495*s_left_wrist_2 + t497*c_left_wrist_2;
-  const Pack t499 = t495*c_left_wrist_2 - t254 - t255 - t497*s_left_wrist_2;
-  const Pack t500 = -t159 + t153 - t158;
+  const Pack t498 = t172 + (t495*s_left_wrist_2 + t497*c_left_wrist_2);
+  const Pack t499 = t495*c_left_wrist_2 - t497*s_left_wrist_2 - t255 - t254;
+  const Pack t500 = t153 - t159 - t158;
   const Pack t501 = (t270 + t500)*k5;
   const Pack t502 = t499*s_left_wrist_1 + t501*c_left_wrist_1;
   const Pack t503 = -t501*s_left_wrist_1 + t499*c_left_wrist_1;
@@ -4594,29 +4608,29 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t510 = -t76*k21;
   const Pack t511 = t509*t493 + t506*t510;
   const Pack t512 = t21*k19;
-  const Pack t513 = t500*k22 + t508*s_left_wrist_3 - c_left_wrist_3*t511 - t52*t512 - t166;
+  const Pack t513 = t500*k22 - (t52*t512 + t166) + (t508*s_left_wrist_3 - c_left_wrist_3*t511);
   const Pack t514 = k22*t32 + t85;
   const Pack t515 = qd_5*t493 + t176;
   const Pack t516 = t514*t493 + t21*t512 + k21*t515;
-  const Pack t517 = t513*c_left_wrist_2 + t168 + t516*s_left_wrist_2 - t215 + t501*k17;
-  const Pack t518 = ((k19*t493*t32 + t508*c_left_wrist_3) + t494*k22) + (-t273*s_left_wrist_2 + t272*c_left_wrist_2)*k5;
+  const Pack t517 = t513*c_left_wrist_2 + t501*k17 + t516*s_left_wrist_2 + (t168 - t215);
+  const Pack t518 = ((k19*t32*t493 + t508*c_left_wrist_3) + t494*k22) + (-t273*s_left_wrist_2 + t272*c_left_wrist_2)*k5;
   const Pack t519 = k19*t515 + t511*s_left_wrist_3;
-  const Pack t520 = t499*k17 + t518 + t519;
+  const Pack t520 = t499*k17 + t519 + t518;
   const Pack t521 = c_left_wrist_1*t517 + s_left_wrist_1*t520;
-  const Pack t522 = -c_left_wrist_1*t520 + k1*t498 + s_left_wrist_1*t517;
+  const Pack t522 = k1*t498 - c_left_wrist_1*t520 + s_left_wrist_1*t517;
   const Pack t523 = -c_left_elbow*t521 + s_left_elbow*t522;
-  const Pack t524 = c_left_elbow*t522 + s_left_elbow*t521 + t498*k10;
+  const Pack t524 = c_left_elbow*t522 + t498*k10 + s_left_elbow*t521;
   const Pack t525 = t513*s_left_wrist_2;
   const Pack t526 = c_left_wrist_2*t516;
   const Pack t527 = k7*(s_left_shoulder_pan*t498 + c_left_shoulder_pan*t505)
-      + s_left_shoulder_pan*(t498*k9 + t523*c_left_shoulder_lift + s_left_shoulder_lift*t524)
-      + c_left_shoulder_pan*(t525 - t502*k1 - t526 + k9*t505 + t265 - t504*k10);
+      + c_left_shoulder_pan*(t525 - t526 - t502*k1 + t265 - t504*k10 + k9*t505)
+      + s_left_shoulder_pan*(t498*k9 + t523*c_left_shoulder_lift + s_left_shoulder_lift*t524);
   const Pack t528 = t76*t211;
   const Pack t529 = (-t80 - t81)*t208;
-  const Pack t530 = t271 + t528*s_left_wrist_3 - c_left_wrist_3*t529;
+  const Pack t530 = t271 + (t528*s_left_wrist_3 - c_left_wrist_3*t529);
   const Pack t531 = c_left_shoulder_pan*s_left_wrist_2;
   const Pack t532 = t530*c_left_wrist_2;
-  const Pack t533 = t528*c_left_wrist_3 + t529*s_left_wrist_3 + t210 - t213;
+  const Pack t533 = t528*c_left_wrist_3 + t529*s_left_wrist_3 + (t210 - t213);
   const Pack t534 = t532*c_left_wrist_1 + t533*s_left_wrist_1;
   const Pack t535 = -t533*c_left_wrist_1 + t532*s_left_wrist_1;
   const Pack t536 = s_left_elbow*t534 + c_left_elbow*t535;
@@ -4630,7 +4644,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t544 = t542 + t543;
   const Pack t545 = t541*k55 + k36*t544;
   const Pack t546 = t540*qd_7 + qdd_0*s_right_shoulder_pan;
-  const Pack t547 = c_right_shoulder_lift*t546 + t539*qd_8 + s_right_shoulder_lift*qdd_7;
+  const Pack t547 = c_right_shoulder_lift*t546 + s_right_shoulder_lift*qdd_7 + t539*qd_8;
   const Pack t548 = qdd_0*c_right_shoulder_pan;
   const Pack t549 = -t548;
   const Pack t550 = qd_7*t538;
@@ -4649,21 +4663,21 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t563 = t562 + c_right_wrist_1*t556;
   const Pack t564 = -t563*s_right_wrist_2;
   const Pack t565 = -t540 + qd_9;
-  const Pack t566 = t565 + qd_8 + qd_10;
+  const Pack t566 = t565 + (qd_8 + qd_10);
   const Pack t567 = c_right_wrist_2*t566;
   const Pack t568 = t564 + t567;
   const Pack t569 = t568*k5;
   const Pack t570 = s_right_wrist_1*t556;
   const Pack t571 = c_right_wrist_1*t558;
   const Pack t572 = -t571;
-  const Pack t573 = t570 + t572 + qd_11;
+  const Pack t573 = t570 + qd_11 + t572;
   const Pack t574 = t569*t573;
   const Pack t575 = t549 + qdd_10 + t559;
   const Pack t576 = t575*s_right_wrist_2;
   const Pack t577 = s_right_elbow*t547;
   const Pack t578 = c_right_shoulder_lift*qdd_7;
   const Pack t579 = s_right_shoulder_lift*t546;
-  const Pack t580 = -t578 + qd_8*t544 + t579;
+  const Pack t580 = qd_8*t544 - t578 + t579;
   const Pack t581 = c_right_elbow*t580;
   const Pack t582 = qd_9*t556 + t577 + t581;
   const Pack t583 = s_right_wrist_1*t582;
@@ -4671,14 +4685,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t585 = t584 + qd_9*t558 - s_right_elbow*t580;
   const Pack t586 = t585*c_right_wrist_1;
   const Pack t587 = t570 + t572;
-  const Pack t588 = t583 - t586 + t587*qd_10;
+  const Pack t588 = t583 + t587*qd_10 - t586;
   const Pack t589 = t588*c_right_wrist_2;
   const Pack t590 = t568*qd_11;
-  const Pack t591 = t576 - t589 + t590;
+  const Pack t591 = t576 + t590 - t589;
   const Pack t592 = t591*k5;
   const Pack t593 = t563*t563;
   const Pack t594 = t566*t566;
-  const Pack t595 = t574 + t592 + k4*(t593 + t594);
+  const Pack t595 = t574 + k4*(t593 + t594) + t592;
   const Pack t596 = s_right_wrist_2*t566;
   const Pack t597 = c_right_wrist_2*t563;
   const Pack t598 = t596 + t597;
@@ -4687,7 +4701,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t601 = t585*s_right_wrist_1;
   const Pack t602 = c_right_wrist_1*t582 + t601;
   const Pack t603 = t563*qd_10;
-  const Pack t604 = t602 + t603 + qdd_11;
+  const Pack t604 = t602 + (t603 + qdd_11);
   const Pack t605 = k24*t604 + t598*t569;
   const Pack t606 = t600*s_right_wrist_2 + c_right_wrist_2*t605;
   const Pack t607 = (t587*t563 + t575)*k3 + t606;
@@ -4697,14 +4711,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t611 = s_right_wrist_1*t595;
   const Pack t612 = t565 + qd_8;
   const Pack t613 = t558*t558 + t612*t612;
-  const Pack t614 = -t610 - t611 + k6*t613;
+  const Pack t614 = k6*t613 - t611 - t610;
   const Pack t615 = c_right_elbow*t609 - t614*s_right_elbow;
   const Pack t616 = k41*t553 + t615;
   const Pack t617 = s_right_shoulder_lift*t616;
   const Pack t618 = s_right_elbow*t609;
   const Pack t619 = t614*c_right_elbow;
   const Pack t620 = t539*t539 + t541*t541;
-  const Pack t621 = t618 + t619 + t620*k41;
+  const Pack t621 = t618 + (t619 + t620*k41);
   const Pack t622 = t621*c_right_shoulder_lift;
   const Pack t623 = t568*k19 + k20*t573;
   const Pack t624 = t623 + t573*k22;
@@ -4712,14 +4726,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t626 = -t598*qd_11 + t625;
   const Pack t627 = t598*t624 + k58*t604 + (t626 + qdd_12)*k59;
   const Pack t628 = t568*t623;
-  const Pack t629 = t564 + t567 + qd_12;
+  const Pack t629 = t564 + (t567 + qd_12);
   const Pack t630 = -t629*k59;
   const Pack t631 = -t573*s_right_wrist_3 + t598*c_right_wrist_3;
   const Pack t632 = t630*t631;
   const Pack t633 = t632*s_right_wrist_3;
   const Pack t634 = -t566*k60;
   const Pack t635 = -qd_7*k56;
-  const Pack t636 = k56*(t549 + t550) + k63*t548 + s_right_shoulder_pan*(k8 + t635*qd_0);
+  const Pack t636 = k56*(t549 + t550) + (k63*t548 + s_right_shoulder_pan*(k8 + t635*qd_0));
   const Pack t637 = c_right_shoulder_lift*t636;
   const Pack t638 = -k63*t185 + t184*k56;
   const Pack t639 = t638*s_right_shoulder_lift;
@@ -4741,7 +4755,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t655 = t629*k59;
   const Pack t656 = t654*t655;
   const Pack t657 = t656*c_right_wrist_3;
-  const Pack t658 = t628 + t633 + k5*(t587*t634 + t647 + t651 + t588*k60) + k58*t599 + t657 + k64*t591;
+  const Pack t658 = t628 + k58*t599 + t633 + t657 + k64*t591 + k5*(t587*t634 + t647 + t651 + t588*k60);
   const Pack t659 = c_right_wrist_2*t627 - t658*s_right_wrist_2;
   const Pack t660 = c_right_wrist_1*t646;
   const Pack t661 = s_right_wrist_1*t650;
@@ -4767,9 +4781,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t681 = s_right_shoulder_lift*t680 + t667*qd_8;
   const Pack t682 = ((t667*t668 + k41*t669) + t679) + k41*t681;
   const Pack t683 = -t670*qd_8 + c_right_shoulder_lift*t680;
-  const Pack t684 = s_right_elbow*t683 + c_right_elbow*t681 + t672*qd_9;
+  const Pack t684 = s_right_elbow*t683 + t672*qd_9 + c_right_elbow*t681;
   const Pack t685 = qd_9*t671 - s_right_elbow*t681 + c_right_elbow*t683;
-  const Pack t686 = t684*s_right_wrist_1 - t685*c_right_wrist_1 + t673*qd_10;
+  const Pack t686 = t684*s_right_wrist_1 + t673*qd_10 - t685*c_right_wrist_1;
   const Pack t687 = t685*s_right_wrist_1 + t675*qd_10 + c_right_wrist_1*t684;
   const Pack t688 = c_right_wrist_2*t538;
   const Pack t689 = t688 - t675*s_right_wrist_2;
@@ -4787,10 +4801,10 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t701 = t693*k61 + t700;
   const Pack t702 = t698 + k62*t681;
   const Pack t703 = t684*k61 + t702;
-  const Pack t704 = s_right_wrist_2*t686 + c_right_wrist_2*t546 - t677*qd_11;
+  const Pack t704 = s_right_wrist_2*t686 + (c_right_wrist_2*t546 - t677*qd_11);
   const Pack t705 = t704*k59;
   const Pack t706 = k19*t689 + t673*k20;
-  const Pack t707 = t705 + t598*(t673*k22 + t706) + t624*t677 + k58*t687;
+  const Pack t707 = t705 + (t598*(t673*k22 + t706) + k58*t687 + t624*t677);
   const Pack t708 = k16*t538 + t673*k15;
   const Pack t709 = -(t629*(-t673*s_right_wrist_3 + t677*c_right_wrist_3) + t631*t689)*k59;
   const Pack t710 = t671*t556 + t546 + t672*t558;
@@ -4799,7 +4813,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t713 = c_right_shoulder_pan*k8;
   const Pack t714 = t712 + (t713 + (t540*t635 + k56*t546));
   const Pack t715 = t539*t667 + t546;
-  const Pack t716 = -t711*k62 + t714*s_right_shoulder_lift + k62*t715;
+  const Pack t716 = k62*t715 - t711*k62 + t714*s_right_shoulder_lift;
   const Pack t717 = t716*c_right_elbow;
   const Pack t718 = t670*t539 + t541*t538;
   const Pack t719 = t714*c_right_shoulder_lift - t718*k67;
@@ -4809,15 +4823,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t723 = t719*c_right_elbow + t722*k68 - t716*s_right_elbow;
   const Pack t724 = k59*(t654*t689 + (t677*s_right_wrist_3 + t673*c_right_wrist_3)*t629);
   const Pack t725 = -t573*k23;
-  const Pack t726 = -c_right_wrist_2*t686 + s_right_wrist_2*t546 + t689*qd_11;
-  const Pack t727 = t623*t689 + t709*s_right_wrist_3 + t568*t706
-      + (c_right_wrist_1*t721 - t674*k60 + t723*s_right_wrist_1 + t686*k60)*k5 + t724*c_right_wrist_3 + t725*t673
-      + k64*t726;
+  const Pack t726 = s_right_wrist_2*t546 + t689*qd_11 - c_right_wrist_2*t686;
+  const Pack t727 = t623*t689 + (t568*t706 + t725*t673) + k64*t726 + t709*s_right_wrist_3 + t724*c_right_wrist_3
+      + (c_right_wrist_1*t721 + (t686*k60 - t674*k60) + t723*s_right_wrist_1)*k5;
   const Pack t728 = (t673*t568 + t573*t689)*k5;
   const Pack t729 = t726*k5;
   const Pack t730 = k16*t566 + t587*k15;
-  const Pack t731 = k27*t686 + k3*(t701 + t703) + s_right_wrist_2*t707 - t587*t708 + k14*t538*t566
-      + c_right_wrist_2*t727 - (t728 + t729)*k60 - t730*t673;
+  const Pack t731 = k27*t686 + (k14*t538*t566 - t587*t708 - t730*t673) + k3*(t701 + t703) + s_right_wrist_2*t707
+      - (t728 + t729)*k60 + c_right_wrist_2*t727;
   const Pack t732 = t556*k12 + t612*k69;
   const Pack t733 = c_right_wrist_2*t691;
   const Pack t734 = s_right_wrist_2*t678;
@@ -4827,26 +4840,27 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t737 = s_right_wrist_1*t721;
   const Pack t738 = t723*c_right_wrist_1;
   const Pack t739 = t675*t563;
-  const Pack t740 = k24*(c_right_wrist_2*(-t737 + t738 - t736*k60 + t687*k60)
+  const Pack t740 = k24*(c_right_wrist_2*(t738 - t737 + (t687*k60 - t736*k60))
                          - s_right_wrist_2*(t701 - k70*(t739 + t673*t587) + t703));
-  const Pack t741 = t730*t675 + (t733 + t734)*k60 + t708*t563 + t735 + t736*k27 + t740 + k15*t546;
+  const Pack t741 = t730*t675 + (t708*t563 + k15*t546) + t736*k27 + (t733 + t734)*k60 + t735 + t740;
   const Pack t742 = t538*k69 + t672*k12;
-  const Pack t743 = c_right_wrist_1*t731 + t671*t732 + s_right_wrist_1*t741 + t685*k54 + t546*k12 + t742*t558;
+  const Pack t743 = c_right_wrist_1*t731 + (t671*t732 + (t546*k12 + t742*t558) + t685*k54) + s_right_wrist_1*t741;
   const Pack t744 = t538*k12;
   const Pack t745 = t672*k54 + t744;
-  const Pack t746 = -c_right_wrist_1*t741 + t538*t663 + s_right_wrist_1*t731 + t612*t745 + k6*(t700 + t702) - t742*t556
-      - t672*t732 + (t692 + t679)*k61;
+  const Pack t746 = t538*t663 + (t612*t745 - t742*t556) - t672*t732 + k6*(t700 + t702) + (t692 + t679)*k61
+      - c_right_wrist_1*t741 + s_right_wrist_1*t731;
   const Pack t747 = t538*k66;
   const Pack t748 = k36*c_right_shoulder_lift;
   const Pack t749 = t747 + t540*t748;
-  const Pack t750 = -t696*t544 + t538*t545 - t667*t697 + k41*t698 + k62*(t694 + t679) + t743*s_right_elbow
-      + t746*c_right_elbow - t541*t749;
+  const Pack t750 = t538*t545 - (t696*t544 + t541*t749) - t667*t697 + k41*t698 + k62*(t694 + t679) + t743*s_right_elbow
+      + t746*c_right_elbow;
   const Pack t751 = t566*k15;
-  const Pack t752 = -t670*t697 + k36*t683 + t546*k66 + t696*t539 - s_right_elbow*t746 + t743*c_right_elbow;
-  const Pack t753 = t539*t545 + k55*t547 + k56*(t617 + t622) + k57*t550 + t659 + k3*(-t660 + t661) + k6*(t648 + t649)
-      + t663*t558 + t575*k18 + k43*(t664 + t643) + t585*k29 + k33*t665 + t608*k61 - t540*t666 + (t682 + t694)*k56
-      + t680*k42 + t750*s_right_shoulder_lift + k62*t615 + k71*t560 + t563*(t751 + t587*k27)
-      - t752*c_right_shoulder_lift + k35*t552 + k72*qdd_7;
+  const Pack t752 = k36*t683 - t670*t697 + (t546*k66 + t696*t539) - s_right_elbow*t746 + t743*c_right_elbow;
+  const Pack t753 = t539*t545 + k35*t552 + k71*t560 + (k55*t547
+                                                       + (k57*t550 + k72*qdd_7 - t540*t666 + t680*k42 + t575*k18))
+      + (t663*t558 + k43*(t664 + t643)) + t585*k29 + t563*(t751 + t587*k27) + k6*(t648 + t649) + k33*t665
+      + k3*(-t660 + t661) + (t682 + t694)*k56 + t659 + t608*k61 + k62*t615 + k56*(t617 + t622)
+      + t750*s_right_shoulder_lift - t752*c_right_shoulder_lift;
   const Pack t754 = k6*t612;
   const Pack t755 = c_right_wrist_2*t600;
   const Pack t756 = s_right_wrist_2*t605;
@@ -4860,19 +4874,19 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t764 = -t763*c_right_wrist_1;
   const Pack t765 = t673*t563;
   const Pack t766 = t675*t587;
-  const Pack t767 = (t765 + t546 + t766)*k3 + t733 + t734;
+  const Pack t767 = (t765 + t546 + t766)*k3 + t734 + t733;
   const Pack t768 = s_right_wrist_1*t767;
   const Pack t769 = t764 + t710*k6 + t768;
   const Pack t770 = t769*c_right_elbow;
-  const Pack t771 = -t763*s_right_wrist_1 - c_right_wrist_1*t767 - t722*k48;
+  const Pack t771 = -(t763*s_right_wrist_1 + t722*k48 + c_right_wrist_1*t767);
   const Pack t772 = -t771*s_right_elbow;
   const Pack t773 = (k62*(t770 + t772) + (k55*t683 + t546*k50)) + (-t670*t545 + t539*t749);
-  const Pack t774 = s_right_shoulder_lift*(t770 + k41*t715 + t772 + t711*k43);
-  const Pack t775 = (t769*s_right_elbow + t771*c_right_elbow - t718*k47)*c_right_shoulder_lift;
+  const Pack t774 = s_right_shoulder_lift*(t770 + (k41*t715 + t711*k43) + t772);
+  const Pack t775 = (t769*s_right_elbow - t718*k47 + t771*c_right_elbow)*c_right_shoulder_lift;
   const Pack t776 = (-t727*s_right_wrist_2 + (t736*k15 + (t765 + t766)*k27))
       + ((t687*k33 + c_right_wrist_2*t707) + (-t738 + t737)*k3);
   const Pack t777 = (((k61*(t764 + t768) + (t558*t745 + t663*t671)) + t776) + t685*k29) + (t717 + t720)*k6;
-  const Pack t778 = t714*k41*s_right_shoulder_lift + t777;
+  const Pack t778 = t714*(k41*s_right_shoulder_lift) + t777;
   const Pack t779 = t540*k65;
   const Pack t780 = t779 + qd_7*k73;
   const Pack t781 = t540*t780;
@@ -4882,40 +4896,40 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t785 = (t783 + t556*t784) + t582*k61;
   const Pack t786 = t699*t544;
   const Pack t787 = t627*s_right_wrist_2;
-  const Pack t788 = -(t574 + t592)*k60 + t782 + k3*(t785 + t786) + t588*k27 + t787 + k15*t594 - t730*t587;
-  const Pack t789 = t660 - t661 + t563*t634 + t665*k60;
-  const Pack t790 = t785 + t786 - (t593 + t587*t587)*k60;
+  const Pack t788 = k3*(t785 + t786) + (k15*t594 - t730*t587) + t588*k27 - (t574 + t592)*k60 + t782 + t787;
+  const Pack t789 = t660 + t563*t634 - t661 + t665*k60;
+  const Pack t790 = t785 + (t786 - (t593 + t587*t587)*k60);
   const Pack t791 = t730*t563;
   const Pack t792 = t632*c_right_wrist_3 - t656*s_right_wrist_3;
   const Pack t793 = t568*k22;
-  const Pack t794 = k24*(c_right_wrist_2*t789 - s_right_wrist_2*t790) + t791 + t563*k27*t566 + t606*k60
-      + (t626 + t598*t573)*k19 + k20*t604 + t792 + t575*k15 + t598*t793;
+  const Pack t794 = k24*(c_right_wrist_2*t789 - s_right_wrist_2*t790) + (t626 + t598*t573)*k19
+      + (t791 + (t563*(k27*t566) + t575*k15) + t598*t793 + k20*t604 + t792 + t606*k60);
   const Pack t795 = c_right_wrist_1*t788 + t794*s_right_wrist_1;
   const Pack t796 = t558*t732;
-  const Pack t797 = k12*t560 + t585*k54 + t795 + t796;
+  const Pack t797 = k12*t560 + t796 + t585*k54 + t795;
   const Pack t798 = s_right_elbow*t797;
   const Pack t799 = c_right_wrist_1*t794;
   const Pack t800 = s_right_wrist_1*t788;
-  const Pack t801 = -t799 - t556*t732 + t663*t612 + t800 + (t786 + t783)*k6 + k61*(t761 + t757);
+  const Pack t801 = t663*t612 - t556*t732 + (t786 + t783)*k6 + k61*(t761 + t757) - t799 + t800;
   const Pack t802 = t801*c_right_elbow;
-  const Pack t803 = t798 + k62*(t758 + t762) + t714*k41 - t541*t545 + t802 - t697*t544;
+  const Pack t803 = t798 + (k62*(t758 + t762) + (t714*k41 - (t541*t545 + t697*t544))) + t802;
   const Pack t804 = t803*s_right_shoulder_lift;
   const Pack t805 = qd_7*qd_7;
   const Pack t806 = c_right_elbow*t797 - t801*s_right_elbow;
   const Pack t807 = t539*t697;
-  const Pack t808 = t552*k66 + k36*t547 + t806 + t807;
+  const Pack t808 = t552*k66 + t807 + k36*t547 + t806;
   const Pack t809 = c_right_shoulder_lift*t808;
-  const Pack t810 = (t759 + t762)*k56 - (t773 + k56*(t774 + t775) + t778 + t781
-                                         + (c_right_shoulder_pan*qd_7*k57 - t666*s_right_shoulder_pan)*qd_0) + t804
-      + t805*k72 - t809 + t546*k42 + k74*t185 + t781;
+  const Pack t810 = (t759 + t762)*k56 + (t805*k72 + k74*t185 + t546*k42 + t781)
+      - (t773 + (t781 + (c_right_shoulder_pan*(qd_7*k57) - t666*s_right_shoulder_pan)*qd_0) + k56*(t774 + t775) + t778)
+      + t804 - t809;
   const Pack t811 = c_right_shoulder_pan*s_right_shoulder_pan;
   const Pack t812 = t811*t185;
   const Pack t813 = s_right_shoulder_pan*s_right_shoulder_pan;
   const Pack t814 = s_right_shoulder_pan*s_right_shoulder_pan;
-  const Pack t815 = c_right_shoulder_pan*(t774 + (t813*k52 + k51*c_right_shoulder_pan*c_right_shoulder_pan)*t185 + t775
-                                          - (t759 + t762 + (t814*t185 + t805)*k52));
-  const Pack t816 = s_right_shoulder_pan*t753 + t810*c_right_shoulder_pan
-      + k63*((-(k52*qdd_7 + t617 + k51*t812 + t622) - (-t812*k53 + t682 + t694))*s_right_shoulder_pan + t815);
+  const Pack t815 = c_right_shoulder_pan*(t774 + ((t813*k52 + k51*c_right_shoulder_pan*c_right_shoulder_pan)*t185
+                                                  - (t759 + (t762 + (t814*t185 + t805)*k52))) + t775);
+  const Pack t816 = s_right_shoulder_pan*t753 + k63*((-(k52*qdd_7 + k51*t812 + t622 + t617) - (t682 - t812*k53 + t694))*
+                                                     s_right_shoulder_pan + t815) + t810*c_right_shoulder_pan;
   const Pack t817 = -t543 - t542;
   const Pack t818 = qd_8*t817 + t578 - t579;
   const Pack t819 = -t554;
@@ -4929,30 +4943,30 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t827 = (t823*c_right_wrist_3 + s_right_wrist_3*t824)*t655 + t825*t826;
   const Pack t828 = k59*t631;
   const Pack t829 = t630*(c_right_wrist_3*t824 - t823*s_right_wrist_3) + t828*t826;
-  const Pack t830 = s_right_elbow*t818 + t584 + t821*qd_9;
+  const Pack t830 = s_right_elbow*t818 + t821*qd_9 + t584;
   const Pack t831 = -t577;
   const Pack t832 = qd_9*t820 + c_right_elbow*t818 + t831;
   const Pack t833 = t823*qd_10 + s_right_wrist_1*t830 - c_right_wrist_1*t832;
   const Pack t834 = -t826*qd_11 - c_right_wrist_2*t833;
   const Pack t835 = t539*t817;
-  const Pack t836 = k67*t835 + t664 + t643;
+  const Pack t836 = k67*t835 + t643 + t664;
   const Pack t837 = s_right_elbow*t836;
   const Pack t838 = t817*t544 + t539*t539;
   const Pack t839 = t640 + k62*t838;
   const Pack t840 = c_right_elbow*t839;
   const Pack t841 = t821*t558 + t556*t820;
-  const Pack t842 = t837 + t840 + t841*k61;
+  const Pack t842 = t837 + t841*k61 + t840;
   const Pack t843 = k68*t558;
   const Pack t844 = t843*t820 + c_right_elbow*t836 - s_right_elbow*t839;
   const Pack t845 = k58*s_right_wrist_2;
   const Pack t846 = k20*t823 + t845*t822;
-  const Pack t847 = t827*c_right_wrist_3 - t623*t826 + t829*s_right_wrist_3 + k64*t834
-      + (c_right_wrist_1*t842 + t823*t634 + t833*k60 + t844*s_right_wrist_1)*k5 + t725*t823 + t568*t846;
-  const Pack t848 = s_right_wrist_1*t832 + c_right_wrist_1*t830 + qd_10*t822;
+  const Pack t847 = t827*c_right_wrist_3 + (t725*t823 + t568*t846 - t623*t826)
+      + (c_right_wrist_1*t842 + t823*t634 + t844*s_right_wrist_1 + t833*k60)*k5 + (t829*s_right_wrist_3 + k64*t834);
+  const Pack t848 = s_right_wrist_1*t832 + qd_10*t822 + c_right_wrist_1*t830;
   const Pack t849 = t598*t823 + t573*t824;
   const Pack t850 = s_right_wrist_2*t833 - qd_11*t824;
   const Pack t851 = k59*t850;
-  const Pack t852 = t623*t824 + k58*t848 + k22*t849 + t851 + t598*t846;
+  const Pack t852 = t623*t824 + t598*t846 + k22*t849 + k58*t848 + t851;
   const Pack t853 = t587*t822 + t563*t823;
   const Pack t854 = s_right_wrist_1*t842;
   const Pack t855 = c_right_wrist_1*t844;
@@ -4963,7 +4977,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t860 = c_right_wrist_2*t859;
   const Pack t861 = (t598*t824 + t573*t823)*k2;
   const Pack t862 = s_right_wrist_2*t861;
-  const Pack t863 = t860 + t862 + t853*k3;
+  const Pack t863 = t860 + (t862 + t853*k3);
   const Pack t864 = t863*s_right_wrist_1;
   const Pack t865 = k24*t573;
   const Pack t866 = t569*t823 + t865*t826;
@@ -4972,14 +4986,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t869 = t866 + t867*t822 + t868;
   const Pack t870 = -t869*c_right_wrist_1;
   const Pack t871 = (t857*t558 + t663*t820) + (((t858 + (t864 + t870)*k61) + k29*t832) + k6*(t837 + t840));
-  const Pack t872 = t841*k6 + t864 + t870;
+  const Pack t872 = t841*k6 + t870 + t864;
   const Pack t873 = c_right_elbow*t872;
   const Pack t874 = -k48*t558;
-  const Pack t875 = -t869*s_right_wrist_1 - c_right_wrist_1*t863 + t874*t820;
+  const Pack t875 = t874*t820 - t869*s_right_wrist_1 - c_right_wrist_1*t863;
   const Pack t876 = -s_right_elbow*t875;
   const Pack t877 = ((((-t639 - t637)*k43 + k55*t818) + t856) + t871) + k62*(t873 + t876);
-  const Pack t878 = c_right_shoulder_lift*(c_right_elbow*t875 + k47*t835 + t616 + s_right_elbow*t872)
-      + (-t621 + k41*t838 + t873 + t876)*s_right_shoulder_lift;
+  const Pack t878 = c_right_shoulder_lift*(c_right_elbow*t875 + k47*t835 + s_right_elbow*t872 + t616)
+      + (k41*t838 + t873 + t876 - t621)*s_right_shoulder_lift;
   const Pack t879 = k36*t539;
   const Pack t880 = t817*t545 + t539*t879;
   const Pack t881 = t821*k12;
@@ -4990,32 +5004,32 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t886 = (t830*k61 + t821*t784) + t885;
   const Pack t887 = ((k20*t848 - t827*s_right_wrist_3) + c_right_wrist_3*t829)
       + k24*(-s_right_wrist_2*(t884 - (t587*t823 + t563*t822)*k70 + t886)
-             + c_right_wrist_2*(t848*k60 + t855 + t634*t822 - t854));
+             + c_right_wrist_2*(t848*k60 + (t855 + t634*t822 - t854)));
   const Pack t888 = k64*t598;
   const Pack t889 = (k19*t850 + k19*t849) + (t888*t826 + t793*t824);
-  const Pack t890 = t882*t822 + t563*t883 + (t860 + t862)*k60 + t887 + t889;
-  const Pack t891 = c_right_wrist_2*t847 - t730*t823 - (t866 + t868)*k60 + s_right_wrist_2*t852 - t587*t883
-      + k3*(t884 + t886) + k27*t833;
-  const Pack t892 = t881*t558 + t732*t820 + s_right_wrist_1*t890 + c_right_wrist_1*t891 + t832*k54;
+  const Pack t890 = t882*t822 + t563*t883 + t889 + (t860 + t862)*k60 + t887;
+  const Pack t891 = c_right_wrist_2*t847 + (k27*t833 - (t730*t823 + t587*t883) + k3*(t884 + t886) - (t866 + t868)*k60
+                                            + s_right_wrist_2*t852);
+  const Pack t892 = t881*t558 + t732*t820 + t832*k54 + s_right_wrist_1*t890 + c_right_wrist_1*t891;
   const Pack t893 = t760*t823;
   const Pack t894 = s_right_wrist_2*t859 + (k3*t833 - c_right_wrist_2*t861);
-  const Pack t895 = (t884 + t885)*k6 + s_right_wrist_1*t891 + (t893 + t894)*k61 - t881*t556 - t821*t732 + t857*t612
+  const Pack t895 = (t884 + t885)*k6 + (t857*t612 - t881*t556 - t821*t732) + (t893 + t894)*k61 + s_right_wrist_1*t891
       - c_right_wrist_1*t890;
   const Pack t896 = t539*k66;
-  const Pack t897 = t892*c_right_elbow - t895*s_right_elbow + t896*t539 + k36*t818 + t817*t697;
+  const Pack t897 = t892*c_right_elbow + (t896*t539 + t817*t697 + k36*t818) - t895*s_right_elbow;
   const Pack t898 = t893 + (t821*t754 + t830*k6);
-  const Pack t899 = t539*t668 + t894 + k41*t547 + t898;
-  const Pack t900 = -t896*t544 + s_right_elbow*t892 + k62*(t894 + t898) - t807 + t895*c_right_elbow - t541*t879;
-  const Pack t901 = -c_right_shoulder_pan*(t877 + k56*t878 + t880)
-      + ((t803 - t897)*c_right_shoulder_lift + k56*t899 + s_right_shoulder_lift*(t808 + t900))*s_right_shoulder_pan
-      + k63*(-s_right_shoulder_pan*t899 + c_right_shoulder_pan*t878);
+  const Pack t899 = t539*t668 + k41*t547 + t898 + t894;
+  const Pack t900 = k62*(t894 + t898) - (t896*t544 + t541*t879 + t807) + s_right_elbow*t892 + t895*c_right_elbow;
+  const Pack t901 = k63*(-s_right_shoulder_pan*t899 + c_right_shoulder_pan*t878)
+      - c_right_shoulder_pan*(t877 + t880 + k56*t878) + ((t803 - t897)*c_right_shoulder_lift + k56*t899
+                                                         + s_right_shoulder_lift*(t808 + t900))*s_right_shoulder_pan;
   const Pack t902 = -t555 + t819;
   const Pack t903 = t571 + s_right_wrist_1*t902;
   const Pack t904 = -c_right_wrist_1*t902 + t562;
   const Pack t905 = s_right_wrist_2*t903;
   const Pack t906 = t569*t904 + t865*t905;
-  const Pack t907 = -t581 + qd_9*t902 + t831;
-  const Pack t908 = -t907*c_right_wrist_1 + t601 + t904*qd_10;
+  const Pack t907 = qd_9*t902 - t581 + t831;
+  const Pack t908 = t904*qd_10 - t907*c_right_wrist_1 + t601;
   const Pack t909 = -t905*qd_11 - c_right_wrist_2*t908;
   const Pack t910 = t909*k5;
   const Pack t911 = t903*t867 + t906 + t910;
@@ -5026,25 +5040,26 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t916 = c_right_wrist_2*t915;
   const Pack t917 = k2*(t598*t913 + t573*t904);
   const Pack t918 = s_right_wrist_2*t917;
-  const Pack t919 = k3*t912 + t916 + t918;
+  const Pack t919 = k3*t912 + t918 + t916;
   const Pack t920 = t874*t902 - s_right_wrist_1*t911 - c_right_wrist_1*t919;
   const Pack t921 = t558*t558 + t902*t556;
   const Pack t922 = s_right_wrist_1*t919;
   const Pack t923 = -c_right_wrist_1*t911;
-  const Pack t924 = t921*k6 + t922 + t923;
-  const Pack t925 = -s_right_elbow*t920 + t924*c_right_elbow - t619 - t618;
-  const Pack t926 = c_right_shoulder_lift*(t615 + t920*c_right_elbow + t924*s_right_elbow) + t925*s_right_shoulder_lift;
+  const Pack t924 = t921*k6 + t923 + t922;
+  const Pack t925 = t924*c_right_elbow - s_right_elbow*t920 - t619 - t618;
+  const Pack t926 = c_right_shoulder_lift*(t615 + (t920*c_right_elbow + t924*s_right_elbow))
+      + t925*s_right_shoulder_lift;
   const Pack t927 = -t913*qd_11 + s_right_wrist_2*t908;
   const Pack t928 = k59*t927;
   const Pack t929 = t845*t903 + k20*t904;
   const Pack t930 = t598*t904 + t573*t913;
-  const Pack t931 = k58*t914 + t928 + t598*t929 + k22*t930 + t623*t913;
+  const Pack t931 = k58*t914 + t623*t913 + (t598*t929 + k22*t930) + t928;
   const Pack t932 = (-t904*s_right_wrist_3 + t913*c_right_wrist_3)*t630 + t828*t905;
   const Pack t933 = (t913*s_right_wrist_3 + t904*c_right_wrist_3)*t655 + t825*t905;
   const Pack t934 = t645 + t921*k61;
-  const Pack t935 = -t649 + t843*t902 - t648;
-  const Pack t936 = t568*t929 + t932*s_right_wrist_3 + k64*t909 + t725*t904 + t933*c_right_wrist_3
-      + (t904*t634 + c_right_wrist_1*t934 + t908*k60 + t935*s_right_wrist_1)*k5 - t623*t905;
+  const Pack t935 = t843*t902 - t649 - t648;
+  const Pack t936 = t568*t929 + t725*t904 - t623*t905 + t932*s_right_wrist_3 + (k64*t909 + t933*c_right_wrist_3)
+      + (t904*t634 + c_right_wrist_1*t934 + t935*s_right_wrist_1 + t908*k60)*k5;
   const Pack t937 = (t751*t903 + (c_right_wrist_2*t931 + k33*t914)) - s_right_wrist_2*t936;
   const Pack t938 = t558*k54;
   const Pack t939 = t935*c_right_wrist_1;
@@ -5059,22 +5074,22 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t948 = t558*t784;
   const Pack t949 = t585*k61;
   const Pack t950 = k24*(-(t948 + t949 - (t563*t903 + t587*t904)*k70)*s_right_wrist_2
-                         + c_right_wrist_2*(t939 - t940 + t634*t903 + t914*k60))
+                         + c_right_wrist_2*(t939 + t634*t903 - t940 + t914*k60))
       + ((t913*t793 + t888*t905) + (k20*t914 + k19*t927));
   const Pack t951 = t932*c_right_wrist_3 + t950;
   const Pack t952 = k19*t930 - t933*s_right_wrist_3;
   const Pack t953 = t904*k15;
-  const Pack t954 = t882*t903 + (t916 + t918)*k60 + t951 + t952 + t953*t563;
+  const Pack t954 = t882*t903 + t953*t563 + t952 + (t916 + t918)*k60 + t951;
   const Pack t955 = t558*k12;
-  const Pack t956 = k3*(t948 + t949) + c_right_wrist_2*t936 - t953*t587 + t931*s_right_wrist_2 - t730*t904
-      - k60*(t906 + t910) + k27*t908;
-  const Pack t957 = s_right_wrist_1*t954 + t955*t558 + t907*k54 + t902*t732 + c_right_wrist_1*t956;
-  const Pack t958 = -t796 + t612*t938 + s_right_wrist_1*t956 - c_right_wrist_1*t954 - t955*t556 + (t945 + t946)*k61;
-  const Pack t959 = -t802 + t957*c_right_elbow - t798 - t958*s_right_elbow;
-  const Pack t960 = t957*s_right_elbow + k62*t947 + t806 + t958*c_right_elbow;
-  const Pack t961 = -(k56*t926 + t943 + t944)*c_right_shoulder_pan
-      + k63*(c_right_shoulder_pan*t926 - t947*s_right_shoulder_pan)
-      + s_right_shoulder_pan*(k56*t947 - c_right_shoulder_lift*t959 + t960*s_right_shoulder_lift);
+  const Pack t956 = k3*(t948 + t949) - (t953*t587 + t730*t904) + k27*t908 + t931*s_right_wrist_2 - k60*(t906 + t910)
+      + c_right_wrist_2*t936;
+  const Pack t957 = s_right_wrist_1*t954 + (t955*t558 + t902*t732 + t907*k54 + c_right_wrist_1*t956);
+  const Pack t958 = t612*t938 - t955*t556 - t796 + (t945 + t946)*k61 + s_right_wrist_1*t956 - c_right_wrist_1*t954;
+  const Pack t959 = t957*c_right_elbow - t802 - (t798 + t958*s_right_elbow);
+  const Pack t960 = t957*s_right_elbow + k62*t947 + t958*c_right_elbow + t806;
+  const Pack t961 = k63*(c_right_shoulder_pan*t926 - t947*s_right_shoulder_pan)
+      - (k56*t926 + (t943 + t944))*c_right_shoulder_pan + s_right_shoulder_pan*
+      (k56*t947 - c_right_shoulder_lift*t959 + t960*s_right_shoulder_lift);
   const Pack t962 = -t570 + t571;
   const Pack t963 = s_right_wrist_2*t962;
   const Pack t964 = t963*t865 + t569*t563;
@@ -5087,45 +5102,46 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t971 = t845*t962 + t970;
   const Pack t972 = s_right_wrist_2*t665 - t969*qd_11;
   const Pack t973 = k59*t972;
-  const Pack t974 = k58*t968 + t969*t624 + t598*(t971 + t563*k22) + t973;
+  const Pack t974 = k58*t968 + t598*(t971 + t563*k22) + t969*t624 + t973;
   const Pack t975 = t963*t825 + t655*(t563*c_right_wrist_3 + t969*s_right_wrist_3);
   const Pack t976 = t630*(t969*c_right_wrist_3 - t563*s_right_wrist_3) + t828*t963;
-  const Pack t977 = t975*c_right_wrist_3 + t971*t568 + k64*t965 + t789*k5 - t963*t623 + t976*s_right_wrist_3
-      + t725*t563;
-  const Pack t978 = -k60*(t964 + t966) - t791 + k27*t665 - t587*t967 + t974*s_right_wrist_2 + t977*c_right_wrist_2;
+  const Pack t977 = t975*c_right_wrist_3 + (t971*t568 + t725*t563 - t963*t623) + (k64*t965 + t976*s_right_wrist_3)
+      + t789*k5;
+  const Pack t978 = k27*t665 - (t791 + t587*t967) - k60*(t964 + t966) + t974*s_right_wrist_2 + t977*c_right_wrist_2;
   const Pack t979 = (t598*t969 + t563*t573)*k2;
   const Pack t980 = t569*t969 + k24*(t968 + t598*t963);
-  const Pack t981 = -c_right_wrist_2*t979 + t980*s_right_wrist_2 + k3*(t563*t566 + t665);
+  const Pack t981 = k3*(t563*t566 + t665) - c_right_wrist_2*t979 + t980*s_right_wrist_2;
   const Pack t982 = c_right_wrist_2*t980;
   const Pack t983 = s_right_wrist_2*t979;
   const Pack t984 = (((t598*t563 + t969*t573)*k19 + (t969*t793 + t963*t888)) + k20*t968)
-      + k24*(c_right_wrist_2*(t968*k60 - t647 - t651 + t634*t962) + t563*(t587 + t962)*s_right_wrist_2*k70);
+      + k24*(c_right_wrist_2*(t968*k60 - t651 + (t634*t962 - t647)) + t563*(s_right_wrist_2*k70)*(t587 + t962));
   const Pack t985 = t976*c_right_wrist_3 + (-t975*s_right_wrist_3 + k19*t972);
-  const Pack t986 = (t982 + t983)*k60 + t984 + t985 + t882*t962 + t563*t967;
+  const Pack t986 = (t982 + t983)*k60 + (t985 + (t882*t962 + t563*t967)) + t984;
   const Pack t987 = s_right_wrist_1*t978 + t981*k61 - c_right_wrist_1*t986 + t795;
-  const Pack t988 = t799 - t800 + s_right_wrist_1*t986 + c_right_wrist_1*t978;
-  const Pack t989 = t987*c_right_elbow + t981*k62 + s_right_elbow*t988;
+  const Pack t988 = t799 - t800 + (s_right_wrist_1*t986 + c_right_wrist_1*t978);
+  const Pack t989 = t987*c_right_elbow + (t981*k62 + s_right_elbow*t988);
   const Pack t990 = c_right_elbow*t988 - t987*s_right_elbow;
   const Pack t991 = t587*t962 + t563*t563;
-  const Pack t992 = t982 + k3*t991 + t983;
-  const Pack t993 = t964 + t966 + t867*t962;
-  const Pack t994 = s_right_wrist_1*t992 - t993*c_right_wrist_1 + t610 + t611;
+  const Pack t992 = t982 + (k3*t991 + t983);
+  const Pack t993 = t964 + t867*t962 + t966;
+  const Pack t994 = s_right_wrist_1*t992 + (t611 - t993*c_right_wrist_1) + t610;
   const Pack t995 = t751*t962;
   const Pack t996 = t994*k61 + t995;
-  const Pack t997 = -t993*s_right_wrist_1 + t608 - c_right_wrist_1*t992;
+  const Pack t997 = t608 - (t993*s_right_wrist_1 + c_right_wrist_1*t992);
   const Pack t998 = -s_right_elbow*t997 + t994*c_right_elbow;
   const Pack t999 = t996 + k62*t998;
   const Pack t1000 = (k3*(t647 + t651) + k27*t991) + (-t977*s_right_wrist_2 + (k33*t968 + c_right_wrist_2*t974));
   const Pack t1001 = (t994*s_right_elbow + t997*c_right_elbow)*c_right_shoulder_lift + s_right_shoulder_lift*t998;
   const Pack t1002 = (t989*s_right_shoulder_lift + k56*t981 - c_right_shoulder_lift*t990)*s_right_shoulder_pan
-      - c_right_shoulder_pan*(t999 + t1000 + t1001*k56) + k63*(t1001*c_right_shoulder_pan - t981*s_right_shoulder_pan);
+      + (k63*(t1001*c_right_shoulder_pan - t981*s_right_shoulder_pan)
+         - c_right_shoulder_pan*(t999 + t1000 + t1001*k56));
   const Pack t1003 = -t596 - t597;
   const Pack t1004 = t598*t1003 + t568*t568;
   const Pack t1005 = t1004*k5;
   const Pack t1006 = t598*k2;
   const Pack t1007 = t568*t1006;
-  const Pack t1008 = t606 + s_right_wrist_2*t1005 - c_right_wrist_2*t1007;
-  const Pack t1009 = -t756 + s_right_wrist_2*t1007 + c_right_wrist_2*t1005 + t755;
+  const Pack t1008 = t606 + (s_right_wrist_2*t1005 - c_right_wrist_2*t1007);
+  const Pack t1009 = s_right_wrist_2*t1007 + c_right_wrist_2*t1005 + t755 - t756;
   const Pack t1010 = t625 + t1003*qd_11;
   const Pack t1011 = (t1010 + t1003*t573)*k5;
   const Pack t1012 = t1009*s_right_wrist_1 - c_right_wrist_1*t1011;
@@ -5136,11 +5152,11 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1017 = (t1003*t654 + t1016*s_right_wrist_3)*k59;
   const Pack t1018 = -(t1016*c_right_wrist_3 + t1003*t631)*k59;
   const Pack t1019 = t1003*k19;
-  const Pack t1020 = t1003*t623 + c_right_wrist_3*t1017 + t1018*s_right_wrist_3 + k64*t1010 + t1019*t568;
+  const Pack t1020 = t1003*t623 + t1019*t568 + c_right_wrist_3*t1017 + t1018*s_right_wrist_3 + k64*t1010;
   const Pack t1021 = -t1020*s_right_wrist_2 - t782;
-  const Pack t1022 = -t576 - t590 + t589;
+  const Pack t1022 = t589 - (t576 + t590);
   const Pack t1023 = k59*t1022;
-  const Pack t1024 = t628 + t573*t793 + t1019*t598 + t1023;
+  const Pack t1024 = t628 + (t573*t793 + t1019*t598) + t1023;
   const Pack t1025 = t1024*c_right_wrist_2 - t787;
   const Pack t1026 = t1012*k61 + t1025;
   const Pack t1027 = t1026 + k62*t1014;
@@ -5149,18 +5165,18 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1030 = ((t1004*k22 + (t1022*k19 + t1018*c_right_wrist_3)) + t568*t1029)
       + k24*(-c_right_wrist_2*t790 - s_right_wrist_2*t789);
   const Pack t1031 = t1009*k60 + t1028 + t1030;
-  const Pack t1032 = t659 - t1011*k60 + c_right_wrist_2*t1020 + t1024*s_right_wrist_2;
+  const Pack t1032 = t659 + (t1024*s_right_wrist_2 - t1011*k60 + c_right_wrist_2*t1020);
   const Pack t1033 = s_right_wrist_1*t1031 + c_right_wrist_1*t1032;
-  const Pack t1034 = s_right_wrist_1*t1032 + t1008*k61 - c_right_wrist_1*t1031;
+  const Pack t1034 = s_right_wrist_1*t1032 + (t1008*k61 - c_right_wrist_1*t1031);
   const Pack t1035 = t1033*c_right_elbow - s_right_elbow*t1034;
   const Pack t1036 = t1008*k62 + c_right_elbow*t1034 + s_right_elbow*t1033;
   const Pack t1037 = k63*(-t1008*s_right_shoulder_pan + c_right_shoulder_pan*t1015)
-      - (t1021 + k56*t1015 + t1027)*c_right_shoulder_pan + (-c_right_shoulder_lift*t1035 + t1008*k56
+      - (t1021 + t1027 + k56*t1015)*c_right_shoulder_pan + (t1008*k56 - c_right_shoulder_lift*t1035
                                                             + t1036*s_right_shoulder_lift)*s_right_shoulder_pan;
   const Pack t1038 = t655*t631;
   const Pack t1039 = t630*(-t653 - t652);
-  const Pack t1040 = -t657 - t1038*s_right_wrist_3 - t633 + t1039*c_right_wrist_3;
-  const Pack t1041 = t1039*s_right_wrist_3 + t792 + t1038*c_right_wrist_3;
+  const Pack t1040 = t1039*c_right_wrist_3 - t633 - (t657 + t1038*s_right_wrist_3);
+  const Pack t1041 = t1039*s_right_wrist_3 + t1038*c_right_wrist_3 + t792;
   const Pack t1042 = c_right_wrist_2*t1041;
   const Pack t1043 = -c_right_wrist_1*t1040 + s_right_wrist_1*t1042;
   const Pack t1044 = s_right_wrist_1*t1040 + c_right_wrist_1*t1042;
@@ -5169,11 +5185,11 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1047 = s_right_wrist_2*t1041;
   const Pack t1048 = t185*k42;
   const Pack t1049 = k57*t185;
-  const Pack t1050 = t130*s_left_shoulder_lift + c_left_shoulder_pan*(c_left_shoulder_pan*t1048 + qd_1*k37*qd_0)
-      + (t89 + t90)*k51 + t293*t1049 - c_left_shoulder_lift*t138 + k44*t91;
+  const Pack t1050 = t130*s_left_shoulder_lift + (c_left_shoulder_pan*(c_left_shoulder_pan*t1048 + qd_1*k37*qd_0)
+                                                  + t293*t1049 + (t89 + t90)*k51 + k44*t91) - c_left_shoulder_lift*t138;
   const Pack t1051 = k43*s_left_shoulder_lift;
   const Pack t1052 = k33*t5;
-  const Pack t1053 = ((-t290 + ((t249 + t291*k3) + t49*k15)) + (t19*t8*k15 + t1052*t27)) + k27*t236;
+  const Pack t1053 = ((-t290 + ((t249 + t291*k3) + t49*k15)) + (t19*(t8*k15) + t1052*t27)) + k27*t236;
   const Pack t1054 = ((-t240 - t250) + (k1*t239 + t1053)) + (t47*k12 + k6*t289);
   const Pack t1055 = t374*k3 - t381;
   const Pack t1056 = k1*t379 + t1055;
@@ -5189,8 +5205,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1066 = -t264 - t525;
   const Pack t1067 = t1066 + k1*t502;
   const Pack t1068 = t530*s_left_wrist_2;
-  const Pack t1069 = k51*(t712 + t713) + t752*s_right_shoulder_lift + c_right_shoulder_lift*t750
-      + (t1048*c_right_shoulder_pan + qd_7*k72*qd_0)*c_right_shoulder_pan + k65*t546 + t813*t1049;
+  const Pack t1069 = k51*(t712 + t713) + t813*t1049 + (t1048*c_right_shoulder_pan + qd_7*k72*qd_0)*c_right_shoulder_pan
+      + k65*t546 + t752*s_right_shoulder_lift + c_right_shoulder_lift*t750;
   const Pack t1070 = -t1047;
   const Pack t1071 = t779 + t780;
   const Pack t1072 = s_right_shoulder_lift*s_right_shoulder_pan;
@@ -5212,7 +5228,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1088 = t1087*c_right_shoulder_lift - t1072*qd_8;
   const Pack t1089 = t1087*s_right_shoulder_lift + t1075*qd_8;
   const Pack t1090 = t1088*s_right_elbow + t1089*c_right_elbow + qd_9*t1076;
-  const Pack t1091 = -t1089*s_right_elbow + qd_9*t1077 + t1088*c_right_elbow;
+  const Pack t1091 = qd_9*t1077 - t1089*s_right_elbow + t1088*c_right_elbow;
   const Pack t1092 = t1078*qd_10 + c_right_wrist_1*t1090 + s_right_wrist_1*t1091;
   const Pack t1093 = t1086*k5 + k24*t1092;
   const Pack t1094 = c_right_wrist_2*t1093;
@@ -5223,44 +5239,46 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1099 = t1080*qd_10 + t1090*s_right_wrist_1 - c_right_wrist_1*t1091;
   const Pack t1100 = t1074*s_right_wrist_2 + t1085*qd_11 - c_right_wrist_2*t1099;
   const Pack t1101 = t1100*k5;
-  const Pack t1102 = t1097 + t1078*t867 - k46*t1098 + t1101;
+  const Pack t1102 = t1097 + (t1078*t867 - k46*t1098) + t1101;
   const Pack t1103 = -c_right_wrist_1*t1102;
   const Pack t1104 = k20*t1080 + t1085*k19;
-  const Pack t1105 = -t1082*qd_11 + t1099*s_right_wrist_2 + t1074*c_right_wrist_2;
+  const Pack t1105 = t1074*c_right_wrist_2 - t1082*qd_11 + t1099*s_right_wrist_2;
   const Pack t1106 = k59*t1105;
-  const Pack t1107 = t1082*t624 + (k22*t1080 + t1104)*t598 + k58*t1092 + t1106;
+  const Pack t1107 = t1082*t624 + ((k22*t1080 + t1104)*t598 + k58*t1092 + t1106);
   const Pack t1108 = t541*c_right_shoulder_pan;
   const Pack t1109 = t1072*t539;
   const Pack t1110 = k79*qd_0;
-  const Pack t1111 = k67*t1108 - t1109*k67 + s_right_shoulder_lift*t1110;
+  const Pack t1111 = k67*t1108 + s_right_shoulder_lift*t1110 - t1109*k67;
   const Pack t1112 = t1111*s_right_elbow;
   const Pack t1113 = t1074 + t1077*t556 + t558*t1076;
   const Pack t1114 = t1072*t544;
   const Pack t1115 = t1074 + t1075*t539;
-  const Pack t1116 = -t1114*k62 - c_right_shoulder_lift*t1110 + k62*t1115;
+  const Pack t1116 = k62*t1115 - (t1114*k62 + c_right_shoulder_lift*t1110);
   const Pack t1117 = t1116*c_right_elbow;
-  const Pack t1118 = t1112 + k61*t1113 + t1117;
+  const Pack t1118 = t1112 + t1117 + k61*t1113;
   const Pack t1119 = s_right_wrist_1*t1118;
   const Pack t1120 = c_right_shoulder_pan*t612;
-  const Pack t1121 = t1077*t843 + t1111*c_right_elbow - t1116*s_right_elbow - k68*t1120;
+  const Pack t1121 = t1077*t843 - k68*t1120 + t1111*c_right_elbow - t1116*s_right_elbow;
   const Pack t1122 = c_right_wrist_1*t1121;
   const Pack t1123 = -(t629*(t1082*c_right_wrist_3 - t1080*s_right_wrist_3) + t1085*t631)*k59;
   const Pack t1124 = ((t1080*c_right_wrist_3 + t1082*s_right_wrist_3)*t629 + t654*t1085)*k59;
-  const Pack t1125 = t1123*s_right_wrist_3 + k64*t1100 + t1085*t623 + t725*t1080 + t568*t1104 + c_right_wrist_3*t1124
-      + (c_right_wrist_1*t1118 + (t1099 + t587*c_right_shoulder_pan)*k60 + s_right_wrist_1*t1121 + t1080*t634)*k5;
+  const Pack t1125 = t1123*s_right_wrist_3 + (k64*t1100 + (t725*t1080 + t568*t1104) + t1085*t623
+                                              + (c_right_wrist_1*t1118 + t1080*t634
+                                                 + ((t1099 + t587*c_right_shoulder_pan)*k60 + s_right_wrist_1*t1121))*
+                                              k5) + c_right_wrist_3*t1124;
   const Pack t1126 = (c_right_wrist_2*t1107 + (k33*t1092 + ((k3*(t1119 - t1122) - s_right_wrist_2*t1125)
                                                             + (t1079 + t1081)*k27))) + (t751*t1078
-      + k33*t563*c_right_shoulder_pan);
+      + k33*c_right_shoulder_pan*t563);
   const Pack t1127 = c_right_shoulder_pan*k29 + k54*t1076;
   const Pack t1128 = (((t1096 + t1103)*k61 + t1126) + (t1127*t558 + t1077*t663)) + (k29*t1091 + k6*(t1112 + t1117));
-  const Pack t1129 = t1096 + k6*t1113 + t1103;
+  const Pack t1129 = t1096 + (k6*t1113 + t1103);
   const Pack t1130 = c_right_elbow*t1129;
-  const Pack t1131 = -s_right_wrist_1*t1102 + t874*t1077 - c_right_wrist_1*t1095 + k48*t1120;
+  const Pack t1131 = t874*t1077 + k48*t1120 - s_right_wrist_1*t1102 - c_right_wrist_1*t1095;
   const Pack t1132 = -t1131*s_right_elbow;
   const Pack t1133 = (((-t1072*t545 + t539*t1073) + t1128) + t1088*k55)
-      + (k62*(t1130 + t1132) + c_right_shoulder_lift*k43*t1110);
-  const Pack t1134 = (t1114*k43 + t1130 + k41*t1115 + t1132)*s_right_shoulder_lift;
-  const Pack t1135 = c_right_shoulder_lift*(s_right_elbow*t1129 + k47*t1108 + t1131*c_right_elbow - t1109*k47);
+      + (k62*(t1130 + t1132) + c_right_shoulder_lift*(k43*t1110));
+  const Pack t1134 = (t1114*k43 + k41*t1115 + t1130 + t1132)*s_right_shoulder_lift;
+  const Pack t1135 = c_right_shoulder_lift*(s_right_elbow*t1129 + (k47*t1108 - t1109*k47) + t1131*c_right_elbow);
   const Pack t1136 = qd_1*s_left_shoulder_pan;
   const Pack t1137 = s_left_shoulder_pan*c_left_shoulder_lift;
   const Pack t1138 = c_left_shoulder_pan*t11 + t60*t1137;
@@ -5285,14 +5303,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1157 = c_left_elbow*t1156 + qd_3*t1145 + s_left_elbow*t1141;
   const Pack t1158 = qd_3*t1144 - s_left_elbow*t1156 + c_left_elbow*t1141;
   const Pack t1159 = s_left_wrist_1*t1157 + qd_4*t1146 - c_left_wrist_1*t1158;
-  const Pack t1160 = (t1151 + t1155 + t1159)*k5;
+  const Pack t1160 = (t1151 + t1159 + t1155)*k5;
   const Pack t1161 = t1160*c_left_wrist_2;
   const Pack t1162 = t21*t1148 + t1147*t32;
   const Pack t1163 = t1152 - t1153;
   const Pack t1164 = k21*(t82*t1163 + t78*(t1148*s_left_wrist_3 + c_left_wrist_3*t1147));
   const Pack t1165 = -(t1163*t76 + t78*(-t1147*s_left_wrist_3 + c_left_wrist_3*t1148))*k21;
   const Pack t1166 = qd_4*t1148 + t1158*s_left_wrist_1 + c_left_wrist_1*t1157;
-  const Pack t1167 = t1166*s_left_wrist_2 + t1136*c_left_wrist_2 + qd_5*t1147;
+  const Pack t1167 = t1166*s_left_wrist_2 + (t1136*c_left_wrist_2 + qd_5*t1147);
   const Pack t1168 = (t1162*k19 + (c_left_wrist_3*t1164 + (t1151 + t1155)*k22))
       + (t1165*s_left_wrist_3 + (k30*t1159 + k19*t1167));
   const Pack t1169 = t1148*k15 + c_left_shoulder_pan*k18;
@@ -5306,57 +5324,57 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1177 = k81*qd_0;
   const Pack t1178 = t1176*k26 + s_left_shoulder_lift*t1177;
   const Pack t1179 = -s_left_elbow*t1178;
-  const Pack t1180 = t11*t1143 + t10*t1137 + t1136;
+  const Pack t1180 = t11*t1143 + t1136 + t10*t1137;
   const Pack t1181 = c_left_shoulder_lift*t1177;
   const Pack t1182 = k10*t1180 + t1181;
   const Pack t1183 = c_left_elbow*t1182;
   const Pack t1184 = k1*t1175 + t1179 + t1183;
   const Pack t1185 = s_left_wrist_1*t1184;
   const Pack t1186 = t17*t1145 + c_left_shoulder_pan*t65;
-  const Pack t1187 = s_left_elbow*t1182 + k25*t1186 + c_left_elbow*t1178;
+  const Pack t1187 = s_left_elbow*t1182 + (k25*t1186 + c_left_elbow*t1178);
   const Pack t1188 = c_left_wrist_1*t1187;
   const Pack t1189 = ((t1172 + t1173 + (t35*t1148 + t1174)*k31)*s_left_wrist_2
-                      + (-k17*t1170 + t1185 + k17*t1159 + t1188)*c_left_wrist_2)*k5;
-  const Pack t1190 = t1146*t73 + t1136*k15 + (t1150 + t1161)*k17 + t1168 + t19*t1169 + k32*t1170 + t1189;
+                      + (k17*t1159 - k17*t1170 + t1188 + t1185)*c_left_wrist_2)*k5;
+  const Pack t1190 = t1146*t73 + (t1136*k15 + t19*t1169) + k32*t1170 + (t1150 + t1161)*k17 + t1189 + t1168;
   const Pack t1191 = k20*t1148 + t1154*k19;
-  const Pack t1192 = t1191*t21 + k19*t1159 + k21*t1167 + t85*t1147 + k22*t1162;
+  const Pack t1192 = t1191*t21 + k19*t1159 + k21*t1167 + (t85*t1147 + k22*t1162);
   const Pack t1193 = (t1154*t32 + t52*t1148)*k5;
-  const Pack t1194 = t1166*c_left_wrist_2 - qd_5*t1154 - t1136*s_left_wrist_2;
+  const Pack t1194 = t1166*c_left_wrist_2 - (qd_5*t1154 + t1136*s_left_wrist_2);
   const Pack t1195 = t1194*k5;
   const Pack t1196 = t5*t1148 + c_left_shoulder_pan*t35;
-  const Pack t1197 = -t1154*t85 + t84*t1148 - t1191*t52 + k24*
-      (-t1166*k17 + t1196*k17 + s_left_wrist_1*t1187 - c_left_wrist_1*t1184) + t1194*k22 + t1164*s_left_wrist_3
+  const Pack t1197 = t84*t1148 - t1191*t52 - t1154*t85 + t1194*k22
+      + k24*(t1196*k17 - t1166*k17 + s_left_wrist_1*t1187 - c_left_wrist_1*t1184) + t1164*s_left_wrist_3
       - c_left_wrist_3*t1165;
-  const Pack t1198 = k3*(t1172 + t1173) + t1192*s_left_wrist_2 + (t1193 + t1195)*k17 + t1148*t73 + t1166*k27 + t35*t1169
-      + c_left_wrist_2*t1197 - c_left_shoulder_pan*t5*k14;
+  const Pack t1198 = k3*(t1172 + t1173) + t1166*k27 + (t1148*t73 + (t35*t1169 - c_left_shoulder_pan*k14*t5))
+      + (t1193 + t1195)*k17 + t1192*s_left_wrist_2 + c_left_wrist_2*t1197;
   const Pack t1199 = k28*t1144 + c_left_shoulder_pan*k12;
   const Pack t1200 = k3*t1166;
   const Pack t1201 = (t1149*c_left_wrist_2 + t1160*s_left_wrist_2) + k3*t1196;
   const Pack t1202 = t1144*k12 + c_left_shoulder_pan*k11;
-  const Pack t1203 = k6*(t1139 + t1142) - t1190*c_left_wrist_1 + t1198*s_left_wrist_1 - t65*t1199 + k1*(t1200 + t1201)
-      - c_left_shoulder_pan*t124 + t13*t1202 + t66*t1144;
+  const Pack t1203 = k6*(t1139 + t1142) + (t13*t1202 - t65*t1199) + (t66*t1144 - c_left_shoulder_pan*t124)
+      + k1*(t1200 + t1201) - t1190*c_left_wrist_1 + t1198*s_left_wrist_1;
   const Pack t1204 = s_left_shoulder_pan*t126 + c_left_shoulder_pan*k35;
-  const Pack t1205 = t17*t1202 + t1136*k12 + t1190*s_left_wrist_1 + t1198*c_left_wrist_1 + k28*t1157 + t66*t1145;
-  const Pack t1206 = t1136*k38 + s_left_elbow*t1203 - t10*t1204 - c_left_elbow*t1205 - t1143*t128 + k36*t1156;
+  const Pack t1205 = t17*t1202 + t1136*k12 + k28*t1157 + t66*t1145 + t1190*s_left_wrist_1 + t1198*c_left_wrist_1;
+  const Pack t1206 = t1136*k38 - t10*t1204 + k36*t1156 - t1143*t128 + s_left_elbow*t1203 - c_left_elbow*t1205;
   const Pack t1207 = t1200 + (t1201 + k6*t1171);
   const Pack t1208 = k6*t1158;
   const Pack t1209 = (k41*t1141 + t1208) + t1138*k41;
   const Pack t1210 = s_left_shoulder_pan*t133 + c_left_shoulder_pan*k0;
-  const Pack t1211 = t1137*t128 - t60*t1210 + t11*t1204 + (t1207 + t1208)*k10 - c_left_shoulder_pan*t135
+  const Pack t1211 = t1137*t128 + (t11*t1204 - t60*t1210) - c_left_shoulder_pan*t135 + (t1207 + t1208)*k10
       + c_left_elbow*t1203 + s_left_elbow*t1205;
-  const Pack t1212 = s_left_shoulder_pan*(k80*qd_0 + c_left_shoulder_lift*t1206 + k9*(t1207 + t1209)
-                                          + t1211*s_left_shoulder_lift + c_left_shoulder_pan*(-t229 + k44*t1 + t231));
+  const Pack t1212 = s_left_shoulder_pan*(k80*qd_0 + c_left_shoulder_pan*(k44*t1 + t231 - t229) + k9*(t1207 + t1209)
+                                          + c_left_shoulder_lift*t1206 + t1211*s_left_shoulder_lift);
   const Pack t1213 = 2.0*qd_0;
   const Pack t1214 = k51*t1213;
   const Pack t1215 = t1193 + (t1174 + c_left_shoulder_pan*t5)*k46 + t1195;
   const Pack t1216 = c_left_wrist_1*t1215;
   const Pack t1217 = t35*t1146;
   const Pack t1218 = t19*t1148;
-  const Pack t1219 = t1150 + k3*(t1217 + t1218 + t1136) + t1161;
+  const Pack t1219 = t1150 + k3*(t1217 + t1136 + t1218) + t1161;
   const Pack t1220 = t1219*s_left_wrist_1;
   const Pack t1221 = k6*t1175 + t1216 + t1220;
   const Pack t1222 = t1221*c_left_elbow;
-  const Pack t1223 = -s_left_wrist_1*t1215 - t1186*k48 + t1219*c_left_wrist_1;
+  const Pack t1223 = t1219*c_left_wrist_1 - (s_left_wrist_1*t1215 + t1186*k48);
   const Pack t1224 = s_left_elbow*t1223;
   const Pack t1225 = -(t1222 + k41*t1180 + t1224)*s_left_shoulder_lift;
   const Pack t1226 = c_left_shoulder_lift*(t1176*k47 + c_left_elbow*t1223 - t1221*s_left_elbow);
@@ -5369,28 +5387,29 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1233 = -k62*t1232;
   const Pack t1234 = t1230 + ((t1076*t784 - k61*t1231) + t1233);
   const Pack t1235 = t1090*k61;
-  const Pack t1236 = -t1229*t587 + s_right_wrist_2*t1107 + c_right_wrist_2*t1125 - t730*t1080 + k27*t1099
-      + k3*(t1234 + t1235) - t1098*k14 - (t1097 + t1101)*k60;
-  const Pack t1237 = c_right_wrist_2*(-t1119 + (t563*c_right_shoulder_pan + t1092)*k60 + t1122 + t1078*t634)
-      - s_right_wrist_2*(t1234 - k70*(t563*t1078 + t587*t1080) + t1235);
+  const Pack t1236 = k27*t1099 - (t1229*t587 + t1098*k14 + t730*t1080) + k3*(t1234 + t1235) - (t1097 + t1101)*k60
+      + s_right_wrist_2*t1107 + c_right_wrist_2*t1125;
+  const Pack t1237 = c_right_wrist_2*(t1078*t634 - t1119 + ((t563*c_right_shoulder_pan + t1092)*k60 + t1122))
+      - s_right_wrist_2*(t1234 + t1235 - k70*(t563*t1078 + t587*t1080));
   const Pack t1238 = (t1086*k22 + k19*t1105) + ((k20*t1092 + (t1123*c_right_wrist_3 + k24*t1237))
                                                 + k19*(t598*t1080 + t1082*t573));
   const Pack t1239 = -s_right_wrist_3*t1124;
-  const Pack t1240 = t1238 + t1074*k15 + (t1084 + t1094)*k60 + t563*(t1229 + k32*c_right_shoulder_pan) + t1239
-      + t882*t1078;
-  const Pack t1241 = t1228*t558 + t1074*k12 + c_right_wrist_1*t1236 + k54*t1091 + t1240*s_right_wrist_1 + t1077*t732;
+  const Pack t1240 = t1238 + (t1074*k15 + t563*(t1229 + k32*c_right_shoulder_pan) + t882*t1078 + t1239
+                              + (t1084 + t1094)*k60);
+  const Pack t1241 = t1228*t558 + t1074*k12 + k54*t1091 + t1077*t732 + c_right_wrist_1*t1236 + t1240*s_right_wrist_1;
   const Pack t1242 = (s_right_wrist_2*t1093 - c_right_wrist_2*t1083)
-      + (k3*t1099 + (t760*t1080 + t587*c_right_shoulder_pan*k4));
-  const Pack t1243 = -t732*t1076 - t1228*t556 - c_right_shoulder_pan*t663 + t1242*k61 + s_right_wrist_1*t1236
-      + t1127*t612 + (t1230 + t1233)*k6 - t1240*c_right_wrist_1;
-  const Pack t1244 = -t1072*t697 + t1074*k66 + t1227*t539 + k36*t1088 + t1241*c_right_elbow - s_right_elbow*t1243;
+      + (k3*t1099 + (t760*t1080 + t587*(c_right_shoulder_pan*k4)));
+  const Pack t1243 = t1127*t612 - t1228*t556 - t732*t1076 + ((t1230 + t1233)*k6 - c_right_shoulder_pan*t663) + t1242*k61
+      + s_right_wrist_1*t1236 - t1240*c_right_wrist_1;
+  const Pack t1244 = t1074*k66 + t1227*t539 + k36*t1088 - t1072*t697 + t1241*c_right_elbow - s_right_elbow*t1243;
   const Pack t1245 = k43*t1232;
   const Pack t1246 = (k40*t1231 + t754*t1076) + t1090*k6;
   const Pack t1247 = t1246 + (t1242 + t1089*k41);
-  const Pack t1248 = c_right_elbow*t1243 - t1227*t544 - c_right_shoulder_pan*t545 - t541*t1073 + t1241*s_right_elbow
-      + (t1246 + t1242)*k62 - t1075*t697;
-  const Pack t1249 = (-c_right_shoulder_lift*t1244 + (t1071 + qd_7*k42)*c_right_shoulder_pan + k56*(t1245 + t1247)
-                      + k82*qd_0 + t1248*s_right_shoulder_lift)*s_right_shoulder_pan;
+  const Pack t1248 = c_right_elbow*t1243 + ((t1246 + t1242)*k62
+                                            - (t1227*t544 + t541*t1073 + c_right_shoulder_pan*t545 + t1075*t697))
+      + t1241*s_right_elbow;
+  const Pack t1249 = ((t1071 + qd_7*k42)*c_right_shoulder_pan + k82*qd_0 + k56*(t1245 + t1247)
+                      - c_right_shoulder_lift*t1244 + t1248*s_right_shoulder_lift)*s_right_shoulder_pan;
   const Pack t1250 = t135*t1143;
   const Pack t1251 = t1145*t124;
   const Pack t1252 = t1192*c_left_wrist_2;
@@ -5402,33 +5421,34 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1258 = t1185 + t1188;
   const Pack t1259 = t10*t1210;
   const Pack t1260 = t1179 + t1183;
-  const Pack t1261 = t1250 + t1251 - t1252 + t1253 + k32*t1254 + k29*t1157 + k15*t1170 + t1255 + t1181*k43 - k10*t1256
-      + s_left_shoulder_pan*(t229 + t228 + k83*qd_1) + (t1225 + t1226)*k9 - t1257*k1 + k33*t1159 + t1258*k4 + t1259
-      + t1156*k38 + k40*t1260;
-  const Pack t1262 = -c_right_shoulder_pan*((k78*qd_7 + t1071)*s_right_shoulder_pan + t1133 + k56*(t1134 + t1135))
-      + t1212 + k7*((t1207 + t1209 + t1214*t294)*s_left_shoulder_pan + c_left_shoulder_pan*(t1225 + t295*t1214 + t1226))
-      + t1249 + k63*((t1134 + t1214*t811 + t1135)*c_right_shoulder_pan
-                     - (t1245 + t814*k52*t1213 + t1247)*s_right_shoulder_pan) + c_left_shoulder_pan*t1261;
+  const Pack t1261 = t1250 + s_left_shoulder_pan*(t229 + (t228 + k83*qd_1)) + (t1253 + (t1181*k43 + t1259 + t1156*k38))
+      + k29*t1157 + t1251 + k32*t1254 + (k15*t1170 + k33*t1159) + k40*t1260 + t1258*k4 - t1252 + t1255 - t1257*k1
+      - k10*t1256 + (t1225 + t1226)*k9;
+  const Pack t1262 = t1212 + (k7*((t1207 + (t1209 + t1214*t294))*s_left_shoulder_pan
+                                  + c_left_shoulder_pan*(t1225 + t295*t1214 + t1226)) + c_left_shoulder_pan*t1261
+                              + k63*((t1134 + t1214*t811 + t1135)*c_right_shoulder_pan
+                                     - (t1245 + t814*(k52*t1213) + t1247)*s_right_shoulder_pan)) + t1249
+      - c_right_shoulder_pan*((k78*qd_7 + t1071)*s_right_shoulder_pan + k56*(t1134 + t1135) + t1133);
   const Pack t1263 = -c_left_elbow*s_left_shoulder_lift - s_left_elbow*c_left_shoulder_lift;
   const Pack t1264 = -s_left_elbow*s_left_shoulder_lift + c_left_elbow*c_left_shoulder_lift;
   const Pack t1265 = -c_left_wrist_1*t1263 + t1264*s_left_wrist_1;
   const Pack t1266 = (qd_2 - t1)*c_left_shoulder_lift;
   const Pack t1267 = (-qd_2 + t1)*s_left_shoulder_lift;
-  const Pack t1268 = -s_left_elbow*t1266 + c_left_elbow*t1267 + qd_3*t1263;
+  const Pack t1268 = qd_3*t1263 - s_left_elbow*t1266 + c_left_elbow*t1267;
   const Pack t1269 = t1264*c_left_wrist_1 + s_left_wrist_1*t1263;
   const Pack t1270 = c_left_elbow*t1266 + t1264*qd_3 + s_left_elbow*t1267;
   const Pack t1271 = t1268*s_left_wrist_1 + t1269*qd_4 + c_left_wrist_1*t1270;
   const Pack t1272 = t1265*c_left_wrist_2;
-  const Pack t1273 = t1271*s_left_wrist_2 + t38 + qd_5*t1272;
-  const Pack t1274 = s_left_wrist_1*t1270 - t1268*c_left_wrist_1 + qd_4*t1265;
+  const Pack t1273 = t1271*s_left_wrist_2 + (t38 + qd_5*t1272);
+  const Pack t1274 = s_left_wrist_1*t1270 + qd_4*t1265 - t1268*c_left_wrist_1;
   const Pack t1275 = t1269*k20 + t1265*t340;
-  const Pack t1276 = t1273*k21 + t1272*t514 + k19*t1274 + t21*(t1269*k22 + t1275);
+  const Pack t1276 = t1273*k21 + (k19*t1274 + t21*(t1269*k22 + t1275)) + t1272*t514;
   const Pack t1277 = t1276*c_left_wrist_2;
   const Pack t1278 = t35*t1265;
   const Pack t1279 = t1269*t19;
   const Pack t1280 = t1278 + t1279;
   const Pack t1281 = t1265*s_left_wrist_2;
-  const Pack t1282 = -qd_5*t1281 + t1271*c_left_wrist_2 + t22;
+  const Pack t1282 = t22 - qd_5*t1281 + t1271*c_left_wrist_2;
   const Pack t1283 = c_left_shoulder_lift*t95;
   const Pack t1284 = -s_left_elbow*t1283;
   const Pack t1285 = t17*t1263 + t8 + t13*t1264;
@@ -5436,12 +5456,13 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1287 = t11*c_left_shoulder_lift + t8;
   const Pack t1288 = t10*t1286 + t1287*k10;
   const Pack t1289 = c_left_elbow*t1288;
-  const Pack t1290 = t1284 + k1*t1285 + t1289;
+  const Pack t1290 = t1284 + t1289 + k1*t1285;
   const Pack t1291 = c_left_elbow*t1283 + t87*t1264 + s_left_elbow*t1288;
   const Pack t1292 = t345*t1281 + (t1269*s_left_wrist_3 + t1272*c_left_wrist_3)*t211;
   const Pack t1293 = (-t1272*s_left_wrist_3 + t1269*c_left_wrist_3)*t208 + t347*t1281;
-  const Pack t1294 = -t85*t1281 + k22*t1282 + k24*(-t1290*c_left_wrist_1 + t86*t1269 + t1291*s_left_wrist_1 - t1271*k17)
-      + t1292*s_left_wrist_3 + t84*t1269 - t52*t1275 - c_left_wrist_3*t1293;
+  const Pack t1294 = t84*t1269 - t52*t1275 - t85*t1281 + k22*t1282
+      + k24*(t86*t1269 + t1291*s_left_wrist_1 - (t1290*c_left_wrist_1 + t1271*k17)) + t1292*s_left_wrist_3
+      - c_left_wrist_3*t1293;
   const Pack t1295 = s_left_wrist_2*t1294;
   const Pack t1296 = t1284 + t1289;
   const Pack t1297 = t135*c_left_shoulder_lift;
@@ -5457,24 +5478,24 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1307 = -t1306*s_left_wrist_2;
   const Pack t1308 = t1272*t52;
   const Pack t1309 = t21*t1281;
-  const Pack t1310 = (t1308 + t1309 + t1274)*k5;
+  const Pack t1310 = (t1308 + t1274 + t1309)*k5;
   const Pack t1311 = t1310*c_left_wrist_2;
   const Pack t1312 = k3*(t1278 + t8 + t1279) + t1307 + t1311;
   const Pack t1313 = t1312*s_left_wrist_1;
   const Pack t1314 = t1305 + t1313;
   const Pack t1315 = t1264*t243 - t1304*s_left_wrist_1 + t1312*c_left_wrist_1;
   const Pack t1316 = t1315*s_left_elbow;
-  const Pack t1317 = t1305 + t1313 + k6*t1285;
+  const Pack t1317 = t1305 + k6*t1285 + t1313;
   const Pack t1318 = c_left_elbow*t1317;
-  const Pack t1319 = -s_left_shoulder_lift*(t1316 + t1318 + k41*t1287 + t10*t1051)
-      + (-s_left_elbow*t1317 + t1315*c_left_elbow + c_left_shoulder_lift*t241)*c_left_shoulder_lift;
+  const Pack t1319 = -s_left_shoulder_lift*(t1316 + (k41*t1287 + t10*t1051) + t1318)
+      + (c_left_shoulder_lift*t241 - s_left_elbow*t1317 + t1315*c_left_elbow)*c_left_shoulder_lift;
   const Pack t1320 = t1264*t124;
   const Pack t1321 = t1316 + t1318;
   const Pack t1322 = t1291*c_left_wrist_1;
   const Pack t1323 = t1290*s_left_wrist_1;
   const Pack t1324 = t1322 + t1323;
-  const Pack t1325 = t216*t1265 - t1277 + t8*k84 + k32*t1280 + t1295 + t1296*k40 + t1297 - t1299 + t1301 + k33*t1274
-      + k29*t1270 - k1*t1314 + k9*t1319 + t1320 - k10*t1321 + t1266*k38 + k4*t1324;
+  const Pack t1325 = t216*t1265 + t1266*k38 + (t8*k84 + t1301) + (t1297 - t1299) + k29*t1270 + t1320 + k32*t1280
+      + (t1296*k40 + k33*t1274) + k4*t1324 - t1277 + t1295 - k1*t1314 - k10*t1321 + k9*t1319;
   const Pack t1326 = t1306*c_left_wrist_2;
   const Pack t1327 = t136*t1263 + (t1326 + k6*t1268);
   const Pack t1328 = (t1310*s_left_wrist_2 + t34*t1269) + k3*t1271;
@@ -5483,24 +5504,23 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1331 = t60*t1286;
   const Pack t1332 = (t106*t1263 + t1331) + k1*t1268;
   const Pack t1333 = t1267*k10;
-  const Pack t1334 = (t1272*t32 + t1269*t21)*k19 + ((t1332 + k31*(t1269*t35 + t19*t1265) + t1333)*s_left_wrist_2
-                                                    + (t1322 + t1323 + k17*t1274 + t1265*t119)*c_left_wrist_2)*k5;
+  const Pack t1334 = (t1272*t32 + t1269*t21)*k19 + ((t1332 + t1333 + k31*(t1269*t35 + t19*t1265))*s_left_wrist_2
+                                                    + (t1322 + t1265*t119 + k17*t1274 + t1323)*c_left_wrist_2)*k5;
   const Pack t1335 = (t1293*s_left_wrist_3 + (c_left_wrist_3*t1292 + k22*(t1308 + t1309))) + (k30*t1274 + t1273*k19);
-  const Pack t1336 = t19*t1330 + t1265*t122 + (t1307 + t1311)*k17 + t8*k15 + t1334 + t1335;
+  const Pack t1336 = t19*t1330 + t8*k15 + t1265*t122 + (t1307 + t1311)*k17 + t1334 + t1335;
   const Pack t1337 = t1263*k12;
-  const Pack t1338 = (t1332 + t1333)*k3 + c_left_wrist_2*t1294 + t35*t1330 + k17*(t1302 + t1303) + t1271*k27
-      + t1276*s_left_wrist_2 + t1269*t73;
-  const Pack t1339 = t66*t1263 + t1298*t65 - t1336*c_left_wrist_1 + t13*t1337 + k6*(t1333 + t1331) + k1*(t1326 + t1328)
-      + s_left_wrist_1*t1338;
+  const Pack t1338 = (t1332 + t1333)*k3 + t35*t1330 + (t1271*k27 + t1269*t73) + k17*(t1302 + t1303)
+      + t1276*s_left_wrist_2 + c_left_wrist_2*t1294;
+  const Pack t1339 = t66*t1263 + (t1298*t65 + t13*t1337 + k6*(t1333 + t1331)) + k1*(t1326 + t1328)
+      - t1336*c_left_wrist_1 + s_left_wrist_1*t1338;
   const Pack t1340 = k0*s_left_shoulder_lift;
-  const Pack t1341 = t1336*s_left_wrist_1 + c_left_wrist_1*t1338 + t66*t1264 + t17*t1337 + k28*t1270 + t8*k12;
-  const Pack t1342 = -c_left_shoulder_lift*t128 + t1339*s_left_elbow + k36*t1266 + t132 + t10*t1340
-      - c_left_elbow*t1341;
-  const Pack t1343 = t1339*c_left_elbow - s_left_shoulder_lift*t128 + (t1328 + t1327)*k10 - t11*t1340
-      + s_left_elbow*t1341 - t60*t1300;
+  const Pack t1341 = t1336*s_left_wrist_1 + (t66*t1264 + (t17*t1337 + t8*k12 + k28*t1270)) + c_left_wrist_1*t1338;
+  const Pack t1342 = k36*t1266 + t132 + t10*t1340 - c_left_shoulder_lift*t128 + t1339*s_left_elbow - c_left_elbow*t1341;
+  const Pack t1343 = t1339*c_left_elbow + ((t1328 + t1327)*k10 - (s_left_shoulder_lift*t128 + (t11*t1340 + t60*t1300)))
+      + s_left_elbow*t1341;
   const Pack t1344 = c_left_shoulder_pan*t1325 + k7*(c_left_shoulder_pan*t1319
                                                      + s_left_shoulder_pan*(qd_1*k53 + t1327 + t1329))
-      + s_left_shoulder_pan*(k85*qd_1 + c_left_shoulder_lift*t1342 + k86*t1 + (t1327 + t1329)*k9
+      + s_left_shoulder_pan*(k85*qd_1 + k86*t1 + (t1327 + t1329)*k9 + c_left_shoulder_lift*t1342
                              + t1343*s_left_shoulder_lift);
   const Pack t1345 = t496*s_left_wrist_2;
   const Pack t1346 = k24*c_left_wrist_2;
@@ -5525,12 +5545,12 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1365 = t1358*k5;
   const Pack t1366 = t1346*t32;
   const Pack t1367 = qd_5*s_left_wrist_2 + t453;
-  const Pack t1368 = t19*k19 + k21*t1367 + t514*s_left_wrist_2 - t21*t1357;
+  const Pack t1368 = t19*k19 + k21*t1367 - t21*t1357 + t514*s_left_wrist_2;
   const Pack t1369 = (t1365 + t1366)*k17 + ((t1368*s_left_wrist_2 + t35*k89) - t5*k14);
-  const Pack t1370 = t1362*c_left_wrist_2 + k3*t1364 + t1369;
+  const Pack t1370 = t1362*c_left_wrist_2 + (k3*t1364 + t1369);
   const Pack t1371 = t1355*c_left_wrist_1 - s_left_wrist_1*t1356;
   const Pack t1372 = (t1371*c_left_wrist_2 + t1364*s_left_wrist_2)*k5;
-  const Pack t1373 = ((t340*t32 + t1360*s_left_wrist_3) + (t52*k22*s_left_wrist_2 + k64*t21*c_left_wrist_2))
+  const Pack t1373 = ((t340*t32 + t1360*s_left_wrist_3) + (t52*(k22*s_left_wrist_2) + k64*c_left_wrist_2*t21))
       + (c_left_wrist_3*t1359 + k19*t1367);
   const Pack t1374 = -t1345*s_left_wrist_2 + t1347*c_left_wrist_2;
   const Pack t1375 = t19*k90 + (t1373 + k17*t1374);
@@ -5538,16 +5558,16 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1377 = t1348 + t1349;
   const Pack t1378 = k1*t1377;
   const Pack t1379 = (t13*k11 + (k29*t65 - t124)) + t1378;
-  const Pack t1380 = t1370*s_left_wrist_1 - t1376*c_left_wrist_1 + t11*k91 + t1379;
+  const Pack t1380 = t1370*s_left_wrist_1 + (t11*k91 + t1379) - t1376*c_left_wrist_1;
   const Pack t1381 = t17*k92;
-  const Pack t1382 = t1381 + t1376*s_left_wrist_1 + t1370*c_left_wrist_1;
-  const Pack t1383 = t1352 + t1380*c_left_elbow + s_left_elbow*t1382 + t60*k38 - t135 + t11*k35;
+  const Pack t1382 = t1381 + t1370*c_left_wrist_1 + t1376*s_left_wrist_1;
+  const Pack t1383 = t1352 + (t60*k38 + t11*k35 - t135) + t1380*c_left_elbow + s_left_elbow*t1382;
   const Pack t1384 = t1380*s_left_elbow + t10*k93 - c_left_elbow*t1382;
-  const Pack t1385 = t1348 + t1350 + t11*k47;
+  const Pack t1385 = t1348 + (t1350 + t11*k47);
   const Pack t1386 = c_left_wrist_1*t1374;
-  const Pack t1387 = t1365 + t1366 + k46*t5;
+  const Pack t1387 = t1365 + (t1366 + k46*t5);
   const Pack t1388 = -s_left_wrist_1*t1387;
-  const Pack t1389 = t1386 - k48*t65 + t1388;
+  const Pack t1389 = t1386 + (t1388 - k48*t65);
   const Pack t1390 = s_left_wrist_1*t1374 + c_left_wrist_1*t1387;
   const Pack t1391 = t1390*c_left_elbow;
   const Pack t1392 = s_left_elbow*t1389 + t1391;
@@ -5559,33 +5579,33 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1398 = -t1397 - t1390*k1;
   const Pack t1399 = -t1392*k10 + t1398;
   const Pack t1400 = t1362*s_left_wrist_2;
-  const Pack t1401 = s_left_shoulder_pan*(s_left_shoulder_lift*t1383 + c_left_shoulder_lift*t1384 + k9*t1385)
-      + k7*(s_left_shoulder_pan*t1385 + c_left_shoulder_pan*t1396)
-      + c_left_shoulder_pan*(t1371*k4 + k6*t1356 + t1396*k9 + t1399 + t1400);
+  const Pack t1401 = s_left_shoulder_pan*(s_left_shoulder_lift*t1383 + k9*t1385 + c_left_shoulder_lift*t1384)
+      + (k7*(s_left_shoulder_pan*t1385 + c_left_shoulder_pan*t1396)
+         + c_left_shoulder_pan*(t1371*k4 + k6*t1356 + t1400 + t1399 + t1396*k9));
   const Pack t1402 = t1393 + c_left_shoulder_lift*(t1394 + t1395);
-  const Pack t1403 = k24*t1353*s_left_wrist_1 + t1361;
-  const Pack t1404 = t1403*c_left_wrist_2 + t13*k94 + t1369;
+  const Pack t1403 = k24*s_left_wrist_1*t1353 + t1361;
+  const Pack t1404 = t1403*c_left_wrist_2 + (t13*k94 + t1369);
   const Pack t1405 = t1353*c_left_wrist_1;
   const Pack t1406 = (c_left_wrist_2*t1405 + t1363*s_left_wrist_2)*k5;
   const Pack t1407 = t1406 + t1375;
-  const Pack t1408 = t1404*s_left_wrist_1 - c_left_wrist_1*t1407 + t1379;
-  const Pack t1409 = t1381 + t1407*s_left_wrist_1 + t1404*c_left_wrist_1;
+  const Pack t1408 = t1404*s_left_wrist_1 + t1379 - c_left_wrist_1*t1407;
+  const Pack t1409 = t1381 + t1404*c_left_wrist_1 + t1407*s_left_wrist_1;
   const Pack t1410 = t1408*s_left_elbow - c_left_elbow*t1409;
   const Pack t1411 = t1352 + t1408*c_left_elbow + s_left_elbow*t1409;
   const Pack t1412 = t1403*s_left_wrist_2;
   const Pack t1413 = k7*(c_left_shoulder_pan*t1402 + t1351*s_left_shoulder_pan)
-      + s_left_shoulder_pan*(c_left_shoulder_lift*t1410 + s_left_shoulder_lift*t1411 + t1351*k9)
-      + c_left_shoulder_pan*(t1412 + k4*t1405 + t1399 + k9*t1402);
+      + c_left_shoulder_pan*(t1412 + k4*t1405 + t1399 + k9*t1402)
+      + s_left_shoulder_pan*(c_left_shoulder_lift*t1410 + t1351*k9 + s_left_shoulder_lift*t1411);
   const Pack t1414 = t1386 + t1388;
   const Pack t1415 = t1391 + s_left_elbow*t1414;
   const Pack t1416 = c_left_shoulder_lift*(c_left_elbow*t1414 + t1395) - s_left_shoulder_lift*t1415;
   const Pack t1417 = t1361*s_left_wrist_2;
   const Pack t1418 = c_left_wrist_2*t1361 + t1369;
   const Pack t1419 = s_left_wrist_1*t1375 + t1418*c_left_wrist_1;
-  const Pack t1420 = t1378 - c_left_wrist_1*t1375 + t1418*s_left_wrist_1;
+  const Pack t1420 = t1378 + t1418*s_left_wrist_1 - c_left_wrist_1*t1375;
   const Pack t1421 = -c_left_elbow*t1419 + s_left_elbow*t1420;
   const Pack t1422 = c_left_elbow*t1420 + t1377*k10 + s_left_elbow*t1419;
-  const Pack t1423 = c_left_shoulder_pan*(t1416*k9 - k10*t1415 + t1417 + t1398)
+  const Pack t1423 = c_left_shoulder_pan*(t1416*k9 + (t1417 + t1398 - k10*t1415))
       + (c_left_shoulder_pan*t1416 + s_left_shoulder_pan*t1377)*k7
       + s_left_shoulder_pan*(k9*t1377 + c_left_shoulder_lift*t1421 + t1422*s_left_shoulder_lift);
   const Pack t1424 = t21*k95;
@@ -5599,18 +5619,18 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1432 = -t1431*s_left_shoulder_lift + c_left_shoulder_lift*(-s_left_elbow*t1430 + c_left_elbow*t1429);
   const Pack t1433 = t208*s_left_wrist_3;
   const Pack t1434 = c_left_wrist_3*t211;
-  const Pack t1435 = s_left_wrist_3*t1433 - k23*t32 + t52*k96 - c_left_wrist_3*t1434;
+  const Pack t1435 = s_left_wrist_3*t1433 + (t52*k96 - k23*t32) - c_left_wrist_3*t1434;
   const Pack t1436 = t1435*s_left_wrist_2;
   const Pack t1437 = t1426*c_left_wrist_2;
-  const Pack t1438 = c_left_wrist_2*t1435 + k97*t52 + t1424*s_left_wrist_2;
+  const Pack t1438 = c_left_wrist_2*t1435 + (k97*t52 + t1424*s_left_wrist_2);
   const Pack t1439 = c_left_wrist_3*t1433;
   const Pack t1440 = t1434*s_left_wrist_3;
-  const Pack t1441 = t1426*k17*s_left_wrist_2 + t1439 + t1440;
-  const Pack t1442 = s_left_wrist_1*t1438 - k1*t1437 - c_left_wrist_1*t1441;
+  const Pack t1441 = t1426*(k17*s_left_wrist_2) + t1439 + t1440;
+  const Pack t1442 = s_left_wrist_1*t1438 - (k1*t1437 + c_left_wrist_1*t1441);
   const Pack t1443 = s_left_wrist_1*t1441 + c_left_wrist_1*t1438;
   const Pack t1444 = s_left_elbow*t1442 - t1443*c_left_elbow;
   const Pack t1445 = s_left_elbow*t1443 - k10*t1437 + c_left_elbow*t1442;
-  const Pack t1446 = c_left_shoulder_pan*(-t1425 + k9*t1432 - t1431*k10 - k1*t1430 + t1436)
+  const Pack t1446 = c_left_shoulder_pan*(t1436 - (t1425 + k1*t1430 + t1431*k10) + k9*t1432)
       + k7*(-s_left_shoulder_pan*t1437 + c_left_shoulder_pan*t1432)
       + s_left_shoulder_pan*(c_left_shoulder_lift*t1444 - t1437*k9 + t1445*s_left_shoulder_lift);
   const Pack t1447 = t82*k21;
@@ -5628,7 +5648,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1459 = s_right_shoulder_lift*t1458;
   const Pack t1460 = c_right_shoulder_lift*t1458;
   const Pack t1461 = qd_9*t1456 + t1459*c_right_elbow + s_right_elbow*t1460;
-  const Pack t1462 = t1460*c_right_elbow - s_right_elbow*t1459 + qd_9*t1455;
+  const Pack t1462 = t1460*c_right_elbow + qd_9*t1455 - s_right_elbow*t1459;
   const Pack t1463 = t1457*qd_10 + c_right_wrist_1*t1461 + t1462*s_right_wrist_1;
   const Pack t1464 = t1457*s_right_wrist_2;
   const Pack t1465 = c_right_wrist_2*t1457;
@@ -5639,23 +5659,23 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1470 = s_right_wrist_2*t1469;
   const Pack t1471 = t1468*t563;
   const Pack t1472 = t587*t1457;
-  const Pack t1473 = t1467 + t1470 + k3*(t1471 + t538 + t1472);
+  const Pack t1473 = t1467 + (t1470 + k3*(t1471 + t538 + t1472));
   const Pack t1474 = s_right_wrist_1*t1473;
   const Pack t1475 = t1468*t569 + t865*t1464;
-  const Pack t1476 = s_right_wrist_1*t1461 - t1462*c_right_wrist_1 + t1468*qd_10;
-  const Pack t1477 = -t1476*c_right_wrist_2 - t1464*qd_11 + t676;
+  const Pack t1476 = s_right_wrist_1*t1461 + t1468*qd_10 - t1462*c_right_wrist_1;
+  const Pack t1477 = t676 - t1464*qd_11 - t1476*c_right_wrist_2;
   const Pack t1478 = k5*t1477;
   const Pack t1479 = t1475 + t1457*t867 + t1478;
   const Pack t1480 = -c_right_wrist_1*t1479;
   const Pack t1481 = t538 + t558*t1456 + t1455*t556;
-  const Pack t1482 = t1474 + t1480 + t1481*k6;
+  const Pack t1482 = t1474 + (t1480 + t1481*k6);
   const Pack t1483 = t1482*c_right_elbow;
-  const Pack t1484 = -c_right_wrist_1*t1473 - s_right_wrist_1*t1479 + t874*t1455;
+  const Pack t1484 = t874*t1455 - s_right_wrist_1*t1479 - c_right_wrist_1*t1473;
   const Pack t1485 = -s_right_elbow*t1484;
-  const Pack t1486 = t539*s_right_shoulder_lift + c_right_shoulder_lift*t544 + t538;
+  const Pack t1486 = t539*s_right_shoulder_lift + t538 + c_right_shoulder_lift*t544;
   const Pack t1487 = c_right_shoulder_lift*t539;
-  const Pack t1488 = s_right_shoulder_lift*(t1483 + t1485 + k41*t1486)
-      + c_right_shoulder_lift*(c_right_elbow*t1484 + t1482*s_right_elbow + k47*t1487);
+  const Pack t1488 = s_right_shoulder_lift*(t1483 + k41*t1486 + t1485)
+      + c_right_shoulder_lift*(c_right_elbow*t1484 + k47*t1487 + t1482*s_right_elbow);
   const Pack t1489 = t1468*t760;
   const Pack t1490 = (t1489 + t754*t1456) + k6*t1461;
   const Pack t1491 = s_right_shoulder_lift*t668 + t1490;
@@ -5670,13 +5690,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1500 = k62*t1486;
   const Pack t1501 = t1500*c_right_elbow;
   const Pack t1502 = t1499 + t1501 + t1481*k61;
-  const Pack t1503 = t1498*c_right_elbow - t1500*s_right_elbow + t843*t1455;
-  const Pack t1504 = -t1464*t623 + t725*t1468 + k64*t1477 + c_right_wrist_3*t1495 + t1496*t568 + t1497*s_right_wrist_3
-      + k5*(c_right_wrist_1*t1502 + t1476*k60 + t1468*t634 + s_right_wrist_1*t1503);
+  const Pack t1503 = t1498*c_right_elbow + t843*t1455 - t1500*s_right_elbow;
+  const Pack t1504 = t725*t1468 + t1496*t568 - t1464*t623 + k64*t1477
+      + k5*(c_right_wrist_1*t1502 + s_right_wrist_1*t1503 + (t1476*k60 + t1468*t634)) + c_right_wrist_3*t1495
+      + t1497*s_right_wrist_3;
   const Pack t1505 = t598*t1468 + t573*t1465;
-  const Pack t1506 = -t1465*qd_11 + t1476*s_right_wrist_2 + t688;
+  const Pack t1506 = t688 - t1465*qd_11 + t1476*s_right_wrist_2;
   const Pack t1507 = k59*t1506;
-  const Pack t1508 = t623*t1465 + k22*t1505 + k58*t1463 + t1496*t598 + t1507;
+  const Pack t1508 = t623*t1465 + (k58*t1463 + t1496*t598) + (k22*t1505 + t1507);
   const Pack t1509 = c_right_wrist_1*t1503;
   const Pack t1510 = s_right_wrist_1*t1502;
   const Pack t1511 = (t1463*k33 + ((-t1504*s_right_wrist_2 + c_right_wrist_2*t1508) + k27*(t1471 + t1472)))
@@ -5692,31 +5713,31 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1520 = (-t1495*s_right_wrist_3 + ((t1464*t888 + t1465*t793)
                                                 + ((t1497*c_right_wrist_3 + t1506*k19) + t1463*k20))) + k19*t1505;
   const Pack t1521 = t1461*k61 + (t1517 + t784*t1456);
-  const Pack t1522 = k24*(-(t1521 - (t1468*t587 + t1457*t563)*k70 + t1516)*s_right_wrist_2
-                          + (-t1510 + t1509 + t1457*t634 + t1463*k60)*c_right_wrist_2);
-  const Pack t1523 = t563*t1519 + (t1467 + t1470)*k60 + t1520 + t538*k15 + t1522 + t882*t1457;
-  const Pack t1524 = k3*(t1521 + t1516) + t1508*s_right_wrist_2 + t1476*k27 + t1504*c_right_wrist_2 - t587*t1519
-      - t730*t1468 - (t1475 + t1478)*k60;
-  const Pack t1525 = (t1516 + t1517)*k6 + t1512*t612 - t1518*t556 - t732*t1456 - c_right_wrist_1*t1523
-      + (t1489 + t1492)*k61 + t1524*s_right_wrist_1;
-  const Pack t1526 = s_right_wrist_1*t1523 + t1518*t558 + t1455*t732 + t744 + t1462*k54 + t1524*c_right_wrist_1;
-  const Pack t1527 = -t541*t1494 - s_right_shoulder_lift*t697 - t1515*t544 + t1525*c_right_elbow + (t1492 + t1490)*k62
+  const Pack t1522 = k24*(-(t1521 + t1516 - (t1468*t587 + t1457*t563)*k70)*s_right_wrist_2
+                          + (t1463*k60 - t1510 + (t1509 + t1457*t634))*c_right_wrist_2);
+  const Pack t1523 = t563*t1519 + t538*k15 + t882*t1457 + (t1467 + t1470)*k60 + t1522 + t1520;
+  const Pack t1524 = k3*(t1521 + t1516) - t587*t1519 + (t1476*k27 - t730*t1468) - (t1475 + t1478)*k60
+      + t1508*s_right_wrist_2 + t1504*c_right_wrist_2;
+  const Pack t1525 = (t1516 + t1517)*k6 + t1512*t612 - t1518*t556 - t732*t1456 + (t1489 + t1492)*k61
+      + t1524*s_right_wrist_1 - c_right_wrist_1*t1523;
+  const Pack t1526 = s_right_wrist_1*t1523 + (t1518*t558 + t744 + t1462*k54 + t1455*t732 + t1524*c_right_wrist_1);
+  const Pack t1527 = (t1492 + t1490)*k62 - (t541*t1494 + t1515*t544 + s_right_shoulder_lift*t697) + t1525*c_right_elbow
       + t1526*s_right_elbow;
-  const Pack t1528 = t747 + t1526*c_right_elbow + t539*t1515 + c_right_shoulder_lift*t697 - t1525*s_right_elbow
-      + k36*t1460;
-  const Pack t1529 = (t1488*c_right_shoulder_pan - (t1491 + t1493 - qd_7*k53)*s_right_shoulder_pan)*k63
-      - c_right_shoulder_pan*(t1514 + t538*k98 + t1488*k56) + s_right_shoulder_pan*
-      (t1527*s_right_shoulder_lift + k56*(t1491 + t1493) - t1528*c_right_shoulder_lift + qd_7*k99 + t540*k86);
+  const Pack t1528 = t747 + t539*t1515 + k36*t1460 + c_right_shoulder_lift*t697 + t1526*c_right_elbow
+      - t1525*s_right_elbow;
+  const Pack t1529 = (t1488*c_right_shoulder_pan - (t1491 - qd_7*k53 + t1493)*s_right_shoulder_pan)*k63
+      - c_right_shoulder_pan*(t1514 + (t538*k98 + t1488*k56)) + s_right_shoulder_pan*
+      (t1527*s_right_shoulder_lift + (k56*(t1491 + t1493) + (qd_7*k99 + t540*k86)) - t1528*c_right_shoulder_lift);
   const Pack t1530 = t568*s_right_wrist_2 + t598*c_right_wrist_2;
   const Pack t1531 = t1530*k5 + k24*t563;
   const Pack t1532 = s_right_wrist_2*t1006;
   const Pack t1533 = (t1531*s_right_wrist_2 - t587*k46) - c_right_wrist_2*t1532;
   const Pack t1534 = -k48*t556;
-  const Pack t1535 = t544*k47 + t1533 + t1534;
-  const Pack t1536 = c_right_wrist_2*t573*k5;
+  const Pack t1535 = t544*k47 + t1534 + t1533;
+  const Pack t1536 = c_right_wrist_2*k5*t573;
   const Pack t1537 = (-t587 + qd_11)*c_right_wrist_2;
   const Pack t1538 = k5*t1537;
-  const Pack t1539 = t1536 + t1538 + k46*t566;
+  const Pack t1539 = t1536 + k46*t566 + t1538;
   const Pack t1540 = c_right_wrist_2*t1531 + s_right_wrist_2*t1532;
   const Pack t1541 = -c_right_wrist_1*t1539 + s_right_wrist_1*t1540;
   const Pack t1542 = c_right_elbow*t1541;
@@ -5727,7 +5748,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1547 = t1546*s_right_shoulder_lift;
   const Pack t1548 = c_right_elbow*t1545;
   const Pack t1549 = s_right_elbow*t1541;
-  const Pack t1550 = t1547 + c_right_shoulder_lift*(-t541*k47 + t1548 + t1549);
+  const Pack t1550 = t1547 + c_right_shoulder_lift*(t1548 - t541*k47 + t1549);
   const Pack t1551 = t1533 + t1534;
   const Pack t1552 = t1551*k62;
   const Pack t1553 = k100*t558;
@@ -5746,9 +5767,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1565 = t1564 + k102*t544;
   const Pack t1566 = (t587 - qd_11)*s_right_wrist_2;
   const Pack t1567 = k59*t1566;
-  const Pack t1568 = k58*t563 + t1567 + s_right_wrist_2*t624 + t598*t1556;
+  const Pack t1568 = k58*t563 + t1567 + t598*t1556 + s_right_wrist_2*t624;
   const Pack t1569 = (-(t1536 + t1538)*k60 + (k14*t566 + t1568*s_right_wrist_2)) + t587*k89;
-  const Pack t1570 = c_right_wrist_2*t1563 + t1565*k3 + t1569;
+  const Pack t1570 = c_right_wrist_2*t1563 + (t1565*k3 + t1569);
   const Pack t1571 = t1530*k22 + (s_right_wrist_2*t1029 + (k19*t1566
                                                            + (t1557*c_right_wrist_3 - t1555*s_right_wrist_3)));
   const Pack t1572 = t563*k103 + (t1571 + t1540*k60);
@@ -5759,31 +5780,31 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1577 = t1553 + c_right_wrist_1*t1570 + s_right_wrist_1*t1576;
   const Pack t1578 = t1533*k61;
   const Pack t1579 = (t662 + t663) + (-k69*t556 + t1578);
-  const Pack t1580 = -c_right_wrist_1*t1576 + k91*t544 + t1579 + s_right_wrist_1*t1570;
-  const Pack t1581 = t1552 + s_right_elbow*t1577 + t1580*c_right_elbow + k104*t544 + t541*k105;
+  const Pack t1580 = k91*t544 + t1579 + s_right_wrist_1*t1570 - c_right_wrist_1*t1576;
+  const Pack t1581 = t1552 + (k104*t544 + t541*k105) + s_right_elbow*t1577 + t1580*c_right_elbow;
   const Pack t1582 = t539*k93 - t1580*s_right_elbow + c_right_elbow*t1577;
   const Pack t1583 = t1568*c_right_wrist_2;
   const Pack t1584 = k61*t1541 + t1583;
   const Pack t1585 = t1584 + k62*t1546;
   const Pack t1586 = -s_right_wrist_2*t1563 + k3*(-t1573 - t1574);
-  const Pack t1587 = t1559*k40*s_right_elbow + t1586;
+  const Pack t1587 = t1559*(k40*s_right_elbow) + t1586;
   const Pack t1588 = k63*(-t1535*s_right_shoulder_pan + c_right_shoulder_pan*t1550)
-      + (t1581*s_right_shoulder_lift + t1535*k56 - t1582*c_right_shoulder_lift)*s_right_shoulder_pan
-      - c_right_shoulder_pan*(t1585 + t1587 + k56*t1550);
+      - c_right_shoulder_pan*(t1585 + t1587 + k56*t1550) + (t1581*s_right_shoulder_lift + t1535*k56
+                                                            - t1582*c_right_shoulder_lift)*s_right_shoulder_pan;
   const Pack t1589 = c_right_wrist_1*t1560;
   const Pack t1590 = k24*(-t1564*s_right_wrist_2 + c_right_wrist_2*t1589);
   const Pack t1591 = t1590 + t1572;
-  const Pack t1592 = s_right_wrist_1*t1560*k5 + t1558;
-  const Pack t1593 = c_right_wrist_2*t1592 + k106*t556 + t1569;
-  const Pack t1594 = t1591*s_right_wrist_1 + c_right_wrist_1*t1593 + t1553;
+  const Pack t1592 = s_right_wrist_1*k5*t1560 + t1558;
+  const Pack t1593 = c_right_wrist_2*t1592 + (k106*t556 + t1569);
+  const Pack t1594 = t1591*s_right_wrist_1 + (c_right_wrist_1*t1593 + t1553);
   const Pack t1595 = t1579 + s_right_wrist_1*t1593 - t1591*c_right_wrist_1;
   const Pack t1596 = t1552 + t1594*s_right_elbow + t1595*c_right_elbow;
   const Pack t1597 = -t1595*s_right_elbow + t1594*c_right_elbow;
   const Pack t1598 = t1547 + c_right_shoulder_lift*(t1548 + t1549);
   const Pack t1599 = k4*t1589 - s_right_wrist_2*t1592;
-  const Pack t1600 = (t1551*k56 + t1596*s_right_shoulder_lift - t1597*c_right_shoulder_lift)*s_right_shoulder_pan
-      - c_right_shoulder_pan*(t1585 + t1598*k56 + t1599) + k63*
-      (t1598*c_right_shoulder_pan - t1551*s_right_shoulder_pan);
+  const Pack t1600 = (t1551*k56 - t1597*c_right_shoulder_lift + t1596*s_right_shoulder_lift)*s_right_shoulder_pan
+      + (k63*(t1598*c_right_shoulder_pan - t1551*s_right_shoulder_pan)
+         - c_right_shoulder_pan*(t1585 + t1599 + t1598*k56));
   const Pack t1601 = t1543 + t1544;
   const Pack t1602 = t1542 - t1601*s_right_elbow;
   const Pack t1603 = s_right_shoulder_lift*t1602 + (t1601*c_right_elbow + t1549)*c_right_shoulder_lift;
@@ -5791,25 +5812,25 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1605 = k62*t1602 + t1604;
   const Pack t1606 = t1558*c_right_wrist_2 + t1569;
   const Pack t1607 = t1606*c_right_wrist_1 + s_right_wrist_1*t1572;
-  const Pack t1608 = -c_right_wrist_1*t1572 + t1578 + t1606*s_right_wrist_1;
+  const Pack t1608 = t1578 + t1606*s_right_wrist_1 - c_right_wrist_1*t1572;
   const Pack t1609 = t1607*s_right_elbow + k62*t1533 + c_right_elbow*t1608;
   const Pack t1610 = t1607*c_right_elbow - s_right_elbow*t1608;
-  const Pack t1611 = -(k56*t1603 + t1605 + t1584)*c_right_shoulder_pan
-      + (t1609*s_right_shoulder_lift + k56*t1533 - c_right_shoulder_lift*t1610)*s_right_shoulder_pan
-      + (c_right_shoulder_pan*t1603 - t1533*s_right_shoulder_pan)*k63;
+  const Pack t1611 = (c_right_shoulder_pan*t1603 - t1533*s_right_shoulder_pan)*k63
+      - (k56*t1603 + (t1605 + t1584))*c_right_shoulder_pan + (t1609*s_right_shoulder_lift
+      + (k56*t1533 - c_right_shoulder_lift*t1610))*s_right_shoulder_pan;
   const Pack t1612 = t573*k2;
   const Pack t1613 = t1612*c_right_wrist_2;
   const Pack t1614 = t655*c_right_wrist_3;
   const Pack t1615 = -t1614*s_right_wrist_3;
   const Pack t1616 = t655*s_right_wrist_3;
   const Pack t1617 = c_right_wrist_3*t1616;
-  const Pack t1618 = t1615 + t1612*s_right_wrist_2*k60 + t1617;
+  const Pack t1618 = t1615 + t1612*(s_right_wrist_2*k60) + t1617;
   const Pack t1619 = k107*t598;
-  const Pack t1620 = t725 + c_right_wrist_3*t1614 + s_right_wrist_3*t1616 + t568*k96;
-  const Pack t1621 = t1619*s_right_wrist_2 + c_right_wrist_2*t1620 + t568*k97;
+  const Pack t1620 = t725 + t568*k96 + c_right_wrist_3*t1614 + s_right_wrist_3*t1616;
+  const Pack t1621 = t1619*s_right_wrist_2 + t568*k97 + c_right_wrist_2*t1620;
   const Pack t1622 = s_right_wrist_1*t1618 + c_right_wrist_1*t1621;
-  const Pack t1623 = -c_right_wrist_1*t1618 + s_right_wrist_1*t1621 - t1613*k61;
-  const Pack t1624 = -t1613*k62 + t1622*s_right_elbow + c_right_elbow*t1623;
+  const Pack t1623 = s_right_wrist_1*t1621 - (c_right_wrist_1*t1618 + t1613*k61);
+  const Pack t1624 = t1622*s_right_elbow - t1613*k62 + c_right_elbow*t1623;
   const Pack t1625 = t1622*c_right_elbow - s_right_elbow*t1623;
   const Pack t1626 = t1612*s_right_wrist_2;
   const Pack t1627 = t568*k2;
@@ -5820,9 +5841,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1632 = -s_right_wrist_2*t1620 + t1619*c_right_wrist_2;
   const Pack t1633 = t1628*k61;
   const Pack t1634 = t1633 + k62*t1630;
-  const Pack t1635 = (t1624*s_right_shoulder_lift - t1613*k56 - c_right_shoulder_lift*t1625)*s_right_shoulder_pan
-      - (k56*t1631 + t1632 + t1634)*c_right_shoulder_pan + k63*
-      (t1613*s_right_shoulder_pan + c_right_shoulder_pan*t1631);
+  const Pack t1635 = (t1624*s_right_shoulder_lift - (t1613*k56 + c_right_shoulder_lift*t1625))*s_right_shoulder_pan
+      + (k63*(t1613*s_right_shoulder_pan + c_right_shoulder_pan*t1631)
+         - (k56*t1631 + (t1632 + t1634))*c_right_shoulder_pan);
   const Pack t1636 = -t631*k59;
   const Pack t1637 = t654*k59;
   const Pack t1638 = t1636*s_right_wrist_3 + t1637*c_right_wrist_3;
@@ -5868,7 +5889,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
         + c_right_shoulder_pan*t1047);  // (0, 12)
   store(dtau_dq + 13 * stride, 0.0);  // (1, 0)
   store(dtau_dq + 14 * stride, -t1050);  // (1, 1)
-  store(dtau_dq + 15 * stride, -(-c_left_shoulder_lift*t371 + t372*s_left_shoulder_lift + t284));  // (1, 2)
+  store(dtau_dq + 15 * stride, -(t372*s_left_shoulder_lift - c_left_shoulder_lift*t371 + t284));  // (1, 2)
   store(dtau_dq + 16 * stride, -(-t448*c_left_shoulder_lift + t449*s_left_shoulder_lift));  // (1, 3)
   store(dtau_dq + 17 * stride, -(-c_left_shoulder_lift*t491 + t490*s_left_shoulder_lift));  // (1, 4)
   store(dtau_dq + 18 * stride, -(t523*s_left_shoulder_lift - c_left_shoulder_lift*t524));  // (1, 5)
@@ -5880,8 +5901,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dtau_dq + 24 * stride, 0.0);  // (1, 11)
   store(dtau_dq + 25 * stride, 0.0);  // (1, 12)
   store(dtau_dq + 26 * stride, 0.0);  // (2, 0)
-  store(dtau_dq + 27 * stride, -(t251*k10 + t1051*t92 + k75*t3 - t285 - t287 + k0*t45 + t1054));  // (2, 1)
-  store(dtau_dq + 28 * stride, -(t1056 + t1058 + t376*k43 + t377*k10 + t141*k0 - t383 + t373));  // (2, 2)
+  store(dtau_dq + 27 * stride, -(t251*k10 + (t1051*t92 + (k75*t3 - t287) + (k0*t45 - t285)) + t1054));  // (2, 1)
+  store(dtau_dq + 28 * stride, -(t1056 + (t376*k43 + (t141*k0 + (t373 - t383))) + t1058 + t377*k10));  // (2, 2)
   store(dtau_dq + 29 * stride, -(t1059 + t1062 + t411*k10));  // (2, 3)
   store(dtau_dq + 30 * stride, -(t1063 + t1064 + k10*t476));  // (2, 4)
   store(dtau_dq + 31 * stride, -(t1065 + t504*k10 + t1067));  // (2, 5)
@@ -5952,7 +5973,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dtau_dq + 96 * stride, 0.0);  // (7, 5)
   store(dtau_dq + 97 * stride, 0.0);  // (7, 6)
   store(dtau_dq + 98 * stride, -t1069);  // (7, 7)
-  store(dtau_dq + 99 * stride, -(-t804 + c_right_shoulder_lift*t900 + s_right_shoulder_lift*t897 + t809));  // (7, 8)
+  store(dtau_dq + 99 * stride, -(c_right_shoulder_lift*t900 - t804 + (s_right_shoulder_lift*t897 + t809)));  // (7, 8)
   store(dtau_dq + 100 * stride, -(c_right_shoulder_lift*t960 + t959*s_right_shoulder_lift));  // (7, 9)
   store(dtau_dq + 101 * stride, -(s_right_shoulder_lift*t990 + t989*c_right_shoulder_lift));  // (7, 10)
   store(dtau_dq + 102 * stride, -(t1036*c_right_shoulder_lift + s_right_shoulder_lift*t1035));  // (7, 11)
@@ -6050,8 +6071,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dtau_dqd + 23 * stride, 0.0);  // (1, 10)
   store(dtau_dqd + 24 * stride, 0.0);  // (1, 11)
   store(dtau_dqd + 25 * stride, 0.0);  // (1, 12)
-  store(dtau_dqd + 26 * stride, -(k0*t1156 - t1250 + t1648 + t1136*k50 + t1181*k41 - t1259 + t1256*k10));  // (2, 0)
-  store(dtau_dqd + 27 * stride, -(t1650 + t8*k50 - t1301 - t1297 + k10*t1321 + k0*t1266));  // (2, 1)
+  store(dtau_dqd + 26 * stride, -(k0*t1156 + (t1136*k50 + t1181*k41) - t1259 - t1250 + t1256*k10 + t1648));  // (2, 0)
+  store(dtau_dqd + 27 * stride, -(t1650 + (t8*k50 - t1301 + k0*t1266 - t1297 + k10*t1321)));  // (2, 1)
   store(dtau_dqd + 28 * stride, -(t1651 + t1653 + t1654));  // (2, 2)
   store(dtau_dqd + 29 * stride, -(t1655 + t1652 + t1654));  // (2, 3)
   store(dtau_dqd + 30 * stride, -(t1656 + t1652 + t1415*k10));  // (2, 4)
@@ -6259,7 +6280,7 @@ void jacobian(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t18 = -t17*k4;
   const Pack t19 = t18 + c_left_shoulder_pan*k3;
   const Pack t20 = k2*t13 + t19;
-  const Pack t21 = t16 + t20 - s_left_shoulder_pan*c_left_shoulder_lift*k1;
+  const Pack t21 = t16 - s_left_shoulder_pan*k1*c_left_shoulder_lift + t20;
   const Pack t22 = t16 + t20;
   const Pack t23 = t9 + t11;
   const Pack t24 = t8 + t11;
@@ -6278,7 +6299,7 @@ void jacobian(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t37 = t35*k5;
   const Pack t38 = k3*t34 + t37;
   const Pack t39 = -t33*k4;
-  const Pack t40 = t38 + t39 - k2*t31;
+  const Pack t40 = t38 + (t39 - k2*t31);
   const Pack t41 = t38 + t39;
   const Pack t42 = t39 + t37;
   store(J + 0 * stride, -(k0*c_waist + t12));  // (0, 0)
@@ -6437,7 +6458,7 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t37 = -t36*k4;
   const Pack t38 = t37 + c_left_shoulder_pan*k3;
   const Pack t39 = k2*t31 + t38;
-  const Pack t40 = t35 + t39 - s_left_shoulder_pan*c_left_shoulder_lift*k1;
+  const Pack t40 = t35 - s_left_shoulder_pan*k1*c_left_shoulder_lift + t39;
   const Pack t41 = -s_waist*(c_waist*k6 + t13) + c_waist*(t28 + k6*s_waist);
   const Pack t42 = c_left_wrist_2*t33 + c_left_shoulder_pan*s_left_wrist_2;
   const Pack t43 = t36*s_left_wrist_3 + c_left_wrist_3*t42;
@@ -6448,7 +6469,7 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t48 = t27*k5;
   const Pack t49 = k3*t21 + t48;
   const Pack t50 = -t20*k4;
-  const Pack t51 = t49 + t50 - k2*t18;
+  const Pack t51 = t49 + (t50 - k2*t18);
   const Pack t52 = -t47*t21 + c_left_shoulder_pan*t51;
   const Pack t53 = t9 + t12;
   const Pack t54 = t4*t47 - c_left_shoulder_pan*t53;
@@ -6475,9 +6496,9 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t75 = s_left_shoulder_pan*t72 + c_left_shoulder_pan*t34;
   store(J + 0 * stride, -t14*t24 + t26*t29);  // (0, 0)
   store(J + 1 * stride, t30*t40 + t41*t43);  // (0, 1)
-  store(J + 2 * stride, t24*t44 + t43*t45 + t46*t26);  // (0, 2)
+  store(J + 2 * stride, t24*t44 + t46*t26 + t43*t45);  // (0, 2)
   store(J + 3 * stride, -(t26*t52 - t24*t54 + t43*t55));  // (0, 3)
-  store(J + 4 * stride, t58*t43 - t60*t26 + t61*t24);  // (0, 4)
+  store(J + 4 * stride, t58*t43 + (t61*t24 - t60*t26));  // (0, 4)
   store(J + 5 * stride, -(t24*t64 - t26*t66 + t43*t67));  // (0, 5)
   store(J + 6 * stride, 0.0);  // (0, 6)
   store(J + 7 * stride, 0.0);  // (0, 7)
@@ -6488,9 +6509,9 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 12 * stride, 0.0);  // (0, 12)
   store(J + 13 * stride, -(t14*t68 + t69*t29));  // (1, 0)
   store(J + 14 * stride, t41*t70 + t40*t71);  // (1, 1)
-  store(J + 15 * stride, t44*t68 + t70*t45 - t69*t46);  // (1, 2)
+  store(J + 15 * stride, t44*t68 - t69*t46 + t70*t45);  // (1, 2)
   store(J + 16 * stride, t54*t68 + t69*t52 - t70*t55);  // (1, 3)
-  store(J + 17 * stride, t61*t68 + t58*t70 + t69*t60);  // (1, 4)
+  store(J + 17 * stride, t61*t68 + t69*t60 + t58*t70);  // (1, 4)
   store(J + 18 * stride, -(t69*t66 + t70*t67 + t64*t68));  // (1, 5)
   store(J + 19 * stride, 0.0);  // (1, 6)
   store(J + 20 * stride, 0.0);  // (1, 7)
@@ -6501,9 +6522,9 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 25 * stride, 0.0);  // (1, 12)
   store(J + 26 * stride, -(t29*t11 + t14*t27));  // (2, 0)
   store(J + 27 * stride, t40*t72 + t41*t34);  // (2, 1)
-  store(J + 28 * stride, t44*t27 + t34*t45 - t46*t11);  // (2, 2)
-  store(J + 29 * stride, -t34*t55 + t54*t27 + t11*t52);  // (2, 3)
-  store(J + 30 * stride, t58*t34 + t60*t11 + t61*t27);  // (2, 4)
+  store(J + 28 * stride, t44*t27 - t46*t11 + t34*t45);  // (2, 2)
+  store(J + 29 * stride, t54*t27 + t11*t52 - t34*t55);  // (2, 3)
+  store(J + 30 * stride, t58*t34 + (t60*t11 + t61*t27));  // (2, 4)
   store(J + 31 * stride, -(t34*t67 + t64*t27 + t11*t66));  // (2, 5)
   store(J + 32 * stride, 0.0);  // (2, 6)
   store(J + 33 * stride, 0.0);  // (2, 7)
@@ -6517,7 +6538,7 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 41 * stride, t73);  // (3, 2)
   store(J + 42 * stride, t73);  // (3, 3)
   store(J + 43 * stride, t73);  // (3, 4)
-  store(J + 44 * stride, -(-t26*t6 + t24*t20 + t43*t36));  // (3, 5)
+  store(J + 44 * stride, -(t43*t36 - t26*t6 + t24*t20));  // (3, 5)
   store(J + 45 * stride, t43*t34 - t26*t11 + t24*t27);  // (3, 6)
   store(J + 46 * stride, 0.0);  // (3, 7)
   store(J + 47 * stride, 0.0);  // (3, 8)
@@ -6531,7 +6552,7 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 55 * stride, t74);  // (4, 3)
   store(J + 56 * stride, t74);  // (4, 4)
   store(J + 57 * stride, -(t36*t70 + t69*t6 + t20*t68));  // (4, 5)
-  store(J + 58 * stride, t68*t27 + t69*t11 + t34*t70);  // (4, 6)
+  store(J + 58 * stride, t68*t27 + t34*t70 + t69*t11);  // (4, 6)
   store(J + 59 * stride, 0.0);  // (4, 7)
   store(J + 60 * stride, 0.0);  // (4, 8)
   store(J + 61 * stride, 0.0);  // (4, 9)
@@ -6627,7 +6648,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t18 = t7 + t17;
   const Pack t19 = s_left_shoulder_pan*(-c_left_elbow*c_left_shoulder_lift + s_left_elbow*s_left_shoulder_lift);
   const Pack t20 = k4*t19;
-  const Pack t21 = -s_left_shoulder_pan*c_left_shoulder_lift*k2;
+  const Pack t21 = -s_left_shoulder_pan*k2*c_left_shoulder_lift;
   const Pack t22 = t20 + t21;
   const Pack t23 = -t6*k2;
   const Pack t24 = k4*t16;
@@ -6639,7 +6660,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t30 = t4*k5;
   const Pack t31 = t30 + t18;
   const Pack t32 = c_left_shoulder_pan*k5;
-  const Pack t33 = t32 + t20 + t21;
+  const Pack t33 = t32 + t21 + t20;
   const Pack t34 = -t4*k5;
   const Pack t35 = t34 + t24;
   const Pack t36 = t32 + t20;
@@ -6671,7 +6692,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t62 = t34 + t58;
   const Pack t63 = t43*k6;
   const Pack t64 = t38 + t63;
-  const Pack t65 = t37 + t63 + t28;
+  const Pack t65 = t37 + t28 + t63;
   const Pack t66 = -t43*k6;
   const Pack t67 = t39 + t66;
   const Pack t68 = c_left_wrist_2*t3 + (c_left_wrist_1*t27 - t42*s_left_wrist_1)*s_left_wrist_2;
@@ -6735,7 +6756,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t126 = t119 + t101;
   const Pack t127 = -k14*t113;
   const Pack t128 = t127 + t109;
-  const Pack t129 = t99 + t127 + t108;
+  const Pack t129 = t99 + t108 + t127;
   const Pack t130 = -k13*t74;
   const Pack t131 = k14*t113;
   const Pack t132 = t130 + t131;
@@ -6747,7 +6768,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t137 = t69*k15;
   const Pack t138 = t53 + t137;
   const Pack t139 = t70*k15;
-  const Pack t140 = t139 + t56 + t21;
+  const Pack t140 = t139 + t21 + t56;
   const Pack t141 = t139 + t56;
   const Pack t142 = t52 + t17 + t137;
   const Pack t143 = t139 + t55;
@@ -6757,7 +6778,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t147 = -k15*t68 + t64;
   const Pack t148 = t68*k15;
   const Pack t149 = t39 + t148;
-  const Pack t150 = t149 + t66 + t40;
+  const Pack t150 = t149 + (t66 + t40);
   const Pack t151 = t149 + t66;
   const Pack t152 = t66 + t148;
   const Pack t153 = t119 + k16*t135;
@@ -6770,7 +6791,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t160 = t101 + t153;
   const Pack t161 = -k16*t133 + t128;
   const Pack t162 = k16*t133 + t131;
-  const Pack t163 = -t98*k12 + t162 + t130;
+  const Pack t163 = t130 - t98*k12 + t162;
   const Pack t164 = t162 + t130;
   store(J + 0 * stride, 0.0);  // torso (0, 0)
   store(J + 1 * stride, 0.0);  // torso (0, 1)
@@ -7021,7 +7042,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 246 * stride, 0.0);  // left_forearm (0, 12)
   store(J + 247 * stride, -(t12 + t2));  // left_forearm (1, 0)
   store(J + 248 * stride, -t4*t8);  // left_forearm (1, 1)
-  store(J + 249 * stride, -c_left_shoulder_pan*t11*k2 + c_waist*t8*t9);  // left_forearm (1, 2)
+  store(J + 249 * stride, -c_left_shoulder_pan*k2*t11 + c_waist*t8*t9);  // left_forearm (1, 2)
   store(J + 250 * stride, 0.0);  // left_forearm (1, 3)
   store(J + 251 * stride, 0.0);  // left_forearm (1, 4)
   store(J + 252 * stride, 0.0);  // left_forearm (1, 5)
@@ -7034,7 +7055,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 259 * stride, 0.0);  // left_forearm (1, 12)
   store(J + 260 * stride, 0.0);  // left_forearm (2, 0)
   store(J + 261 * stride, -(t7 + t13)*s_waist + (t12 + t14)*c_waist);  // left_forearm (2, 1)
-  store(J + 262 * stride, s_left_shoulder_pan*(t6*c_waist + t11*s_waist)*k2);  // left_forearm (2, 2)
+  store(J + 262 * stride, s_left_shoulder_pan*k2*(t6*c_waist + t11*s_waist));  // left_forearm (2, 2)
   store(J + 263 * stride, 0.0);  // left_forearm (2, 3)
   store(J + 264 * stride, 0.0);  // left_forearm (2, 4)
   store(J + 265 * stride, 0.0);  // left_forearm (2, 5)
@@ -7561,7 +7582,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 786 * stride, 0.0);  // right_wrist_1 (0, 6)
   store(J + 787 * stride, -t96*c_waist);  // right_wrist_1 (0, 7)
   store(J + 788 * stride, -(t92*c_right_shoulder_pan - t96*t75));  // right_wrist_1 (0, 8)
-  store(J + 789 * stride, t93*t75*k12 - t91*c_right_shoulder_pan*k12);  // right_wrist_1 (0, 9)
+  store(J + 789 * stride, t93*(t75*k12) - t91*(c_right_shoulder_pan*k12));  // right_wrist_1 (0, 9)
   store(J + 790 * stride, 0.0);  // right_wrist_1 (0, 10)
   store(J + 791 * stride, 0.0);  // right_wrist_1 (0, 11)
   store(J + 792 * stride, 0.0);  // right_wrist_1 (0, 12)
@@ -8115,13 +8136,13 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t31 = -(t21 + t29)*s_waist + (t24 + t30)*c_waist;
   const Pack t32 = s_left_shoulder_pan*(-c_left_elbow*c_left_shoulder_lift + s_left_elbow*s_left_shoulder_lift);
   const Pack t33 = s_left_shoulder_pan*s_left_shoulder_pan;
-  const Pack t34 = -c_left_shoulder_pan*t9*k2 + c_waist*t26*t33;
-  const Pack t35 = s_left_shoulder_pan*t16*k2;
+  const Pack t34 = -c_left_shoulder_pan*k2*t9 + c_waist*t26*t33;
+  const Pack t35 = s_left_shoulder_pan*k2*t16;
   const Pack t36 = k2*(t11*c_left_shoulder_pan + t10*t33);
   const Pack t37 = s_left_elbow*t9 - c_left_elbow*t13;
   const Pack t38 = c_left_elbow*t14 + t11*s_left_elbow;
   const Pack t39 = (s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift)*s_left_shoulder_pan;
-  const Pack t40 = -t20*t4 + c_left_shoulder_pan*t32 - t5*t23;
+  const Pack t40 = c_left_shoulder_pan*t32 - t20*t4 - t5*t23;
   const Pack t41 = t37*t4 + c_left_shoulder_pan*t39 - t5*t38;
   const Pack t42 = c_left_wrist_1*t20 - t37*s_left_wrist_1;
   const Pack t43 = -k4*t23;
@@ -8132,7 +8153,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t48 = t24 + t47;
   const Pack t49 = t12 + t48;
   const Pack t50 = k4*t32;
-  const Pack t51 = -s_left_shoulder_pan*c_left_shoulder_lift*k2;
+  const Pack t51 = -s_left_shoulder_pan*k2*c_left_shoulder_lift;
   const Pack t52 = t50 + t51;
   const Pack t53 = t52*c_waist;
   const Pack t54 = -(t44 + t29)*s_waist + c_waist*(t30 + t48);
@@ -8150,13 +8171,13 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t66 = s_left_wrist_1*t20 + t37*c_left_wrist_1;
   const Pack t67 = t23*s_left_wrist_1 - t38*c_left_wrist_1;
   const Pack t68 = c_left_wrist_1*t39 - t32*s_left_wrist_1;
-  const Pack t69 = -t42*t4 + c_left_shoulder_pan*t55 - t5*t46;
+  const Pack t69 = c_left_shoulder_pan*t55 - t42*t4 - t5*t46;
   const Pack t70 = t66*s_waist;
   const Pack t71 = c_waist*t67;
   const Pack t72 = t5*t67;
   const Pack t73 = t66*t4;
   const Pack t74 = c_left_shoulder_pan*t68;
-  const Pack t75 = t72 + t73 + t74;
+  const Pack t75 = t72 + t74 + t73;
   const Pack t76 = t46*c_left_wrist_2 - t5*s_left_wrist_2;
   const Pack t77 = -k5*t4;
   const Pack t78 = t77 + t48;
@@ -8166,7 +8187,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t82 = t81 + t44;
   const Pack t83 = t8 + t82;
   const Pack t84 = c_left_shoulder_pan*k5;
-  const Pack t85 = t84 + t50 + t51;
+  const Pack t85 = t84 + t51 + t50;
   const Pack t86 = t85*s_waist;
   const Pack t87 = c_waist*t85;
   const Pack t88 = -c_waist*(t78 + t30) + (t82 + t29)*s_waist;
@@ -8186,11 +8207,11 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t102 = c_left_wrist_2*t4 + t42*s_left_wrist_2;
   const Pack t103 = t5*c_left_wrist_2 + t46*s_left_wrist_2;
   const Pack t104 = c_left_shoulder_pan*c_left_wrist_2 - t55*s_left_wrist_2;
-  const Pack t105 = -t80*t4 - t5*t76 + c_left_shoulder_pan*t89;
+  const Pack t105 = c_left_shoulder_pan*t89 - t80*t4 - t5*t76;
   const Pack t106 = -t102*s_waist + t103*c_waist;
-  const Pack t107 = t102*t4 + t5*t103 + c_left_shoulder_pan*t104;
-  const Pack t108 = -t66*t102 - t104*t68 - t103*t67;
-  const Pack t109 = -t73 - t72 - t74;
+  const Pack t107 = t102*t4 + c_left_shoulder_pan*t104 + t5*t103;
+  const Pack t108 = -(t66*t102 + t104*t68 + t103*t67);
+  const Pack t109 = -(t73 + t74 + t72);
   const Pack t110 = -t67*s_left_wrist_3 + t76*c_left_wrist_3;
   const Pack t111 = t66*k6;
   const Pack t112 = t78 + t111;
@@ -8214,7 +8235,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t130 = s_left_shoulder_pan*(-t129*c_waist + t112*s_waist);
   const Pack t131 = t5*t122 + c_left_shoulder_pan*t129;
   const Pack t132 = c_left_shoulder_pan*t112 + t122*t4;
-  const Pack t133 = t77 + t111 + t47;
+  const Pack t133 = t77 + t47 + t111;
   const Pack t134 = t93 + t128;
   const Pack t135 = s_left_shoulder_pan*(-t133*s_waist + t134*c_waist);
   const Pack t136 = t134*c_left_shoulder_pan + t5*t121;
@@ -8229,12 +8250,12 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t145 = t80*s_left_wrist_3 + c_left_wrist_3*t66;
   const Pack t146 = -t89*s_left_wrist_3 + t68*c_left_wrist_3;
   const Pack t147 = -t110*c_waist - t114*s_waist;
-  const Pack t148 = -t5*t110 + c_left_shoulder_pan*t124 + t114*t4;
+  const Pack t148 = c_left_shoulder_pan*t124 - t5*t110 + t114*t4;
   const Pack t149 = t110*t67 - t124*t68 - t114*t66;
   const Pack t150 = t124*t104 - t110*t103 + t114*t102;
   const Pack t151 = c_waist*t144 - t145*s_waist;
   const Pack t152 = t145*t4 + c_left_shoulder_pan*t146 + t5*t144;
-  const Pack t153 = -t144*t67 - t68*t146 - t66*t145;
+  const Pack t153 = -(t144*t67 + t68*t146 + t66*t145);
   const Pack t154 = t145*t102 + t104*t146 + t103*t144;
   const Pack t155 = t104*t104 + t103*t103 + t102*t102;
   const Pack t156 = c_right_shoulder_pan*c_waist;
@@ -8282,8 +8303,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t198 = t171*c_right_elbow - s_right_elbow*t166;
   const Pack t199 = s_right_shoulder_pan*(c_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*s_right_elbow);
   const Pack t200 = t184*s_waist + t178*c_waist;
-  const Pack t201 = -t178*t160 - t188*c_right_shoulder_pan + t184*t161;
-  const Pack t202 = -t197*t160 + t198*t161 + t199*c_right_shoulder_pan;
+  const Pack t201 = t184*t161 - (t178*t160 + t188*c_right_shoulder_pan);
+  const Pack t202 = t199*c_right_shoulder_pan - t197*t160 + t198*t161;
   const Pack t203 = t197*s_right_wrist_1 + t178*c_right_wrist_1;
   const Pack t204 = t184*k12;
   const Pack t205 = t204 + t179;
@@ -8301,7 +8322,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t217 = t214*t161 + c_right_shoulder_pan*t205;
   const Pack t218 = (t207*c_waist + t205*s_waist)*s_right_shoulder_pan;
   const Pack t219 = t207*c_right_shoulder_pan - t214*t160;
-  const Pack t220 = t188*t160*k12 - t178*c_right_shoulder_pan*k12;
+  const Pack t220 = t188*(t160*k12) - t178*(c_right_shoulder_pan*k12);
   const Pack t221 = s_right_shoulder_pan*k12*t200;
   const Pack t222 = (t188*t161 + t184*c_right_shoulder_pan)*k12;
   const Pack t223 = c_right_wrist_1*t198 - t184*s_right_wrist_1;
@@ -8341,11 +8362,11 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t257 = s_right_wrist_2*t209 - c_right_wrist_2*t161;
   const Pack t258 = c_right_wrist_2*t160 + t203*s_right_wrist_2;
   const Pack t259 = -c_right_wrist_2*c_right_shoulder_pan + s_right_wrist_2*t211;
-  const Pack t260 = -t160*t236 + t237*t161 + t242*c_right_shoulder_pan;
+  const Pack t260 = t242*c_right_shoulder_pan - t160*t236 + t237*t161;
   const Pack t261 = -c_waist*t258 - t257*s_waist;
-  const Pack t262 = -t257*t161 + t160*t258 - c_right_shoulder_pan*t259;
+  const Pack t262 = t160*t258 - (t257*t161 + c_right_shoulder_pan*t259);
   const Pack t263 = t225*t259 + t258*t224 + t257*t223;
-  const Pack t264 = t231 - t229 - t230;
+  const Pack t264 = t231 - t230 - t229;
   const Pack t265 = t223*s_right_wrist_3 + t237*c_right_wrist_3;
   const Pack t266 = k14*t224;
   const Pack t267 = t266 + t241;
@@ -8363,7 +8384,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t279 = t240 + t266;
   const Pack t280 = c_right_shoulder_pan*t279 + t160*t273;
   const Pack t281 = (t270*s_waist - c_waist*t279)*s_right_shoulder_pan;
-  const Pack t282 = t204 + t269 + t233;
+  const Pack t282 = t204 + t233 + t269;
   const Pack t283 = t246 + t272;
   const Pack t284 = t282*c_right_shoulder_pan + t283*t161;
   const Pack t285 = t239 + t266;
@@ -8383,21 +8404,21 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t299 = -t276;
   const Pack t300 = t268*c_waist + t265*s_waist;
   const Pack t301 = c_right_shoulder_pan*t276 + t265*t161 - t268*t160;
-  const Pack t302 = -t276*t225 - t223*t265 - t268*t224;
-  const Pack t303 = -t257*t265 - t276*t259 - t268*t258;
+  const Pack t302 = -(t276*t225 + t223*t265 + t268*t224);
+  const Pack t303 = -(t257*t265 + t276*t259 + t268*t258);
   const Pack t304 = -t298;
   const Pack t305 = s_waist*t297 - t296*c_waist;
-  const Pack t306 = t161*t297 + t296*t160 + c_right_shoulder_pan*t298;
-  const Pack t307 = -t223*t297 - t298*t225 + t296*t224;
+  const Pack t306 = t161*t297 + c_right_shoulder_pan*t298 + t296*t160;
+  const Pack t307 = t296*t224 - (t223*t297 + t298*t225);
   const Pack t308 = t296*t258 - t298*t259 - t257*t297;
-  const Pack t309 = t258*t258 + t257*t257 + t259*t259;
+  const Pack t309 = t258*t258 + t259*t259 + t257*t257;
   const Pack t310 = -k15*t102 + t112;
   const Pack t311 = t12 + t310;
   const Pack t312 = t103*k15;
   const Pack t313 = t117 + t312;
   const Pack t314 = t8 + t313;
   const Pack t315 = t104*k15;
-  const Pack t316 = t315 + t121 + t51;
+  const Pack t316 = t315 + t51 + t121;
   const Pack t317 = t316*s_waist;
   const Pack t318 = c_waist*t316;
   const Pack t319 = (t30 + t310)*c_waist - (t29 + t313)*s_waist;
@@ -8407,7 +8428,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t323 = t315 + t121;
   const Pack t324 = t102*k15;
   const Pack t325 = t97 + t324;
-  const Pack t326 = t325 + t140 + t98;
+  const Pack t326 = t325 + (t140 + t98);
   const Pack t327 = -t323*t4 + c_left_shoulder_pan*t326;
   const Pack t328 = t116 + t43 + t312;
   const Pack t329 = (s_waist*t326 - c_waist*t328)*s_left_shoulder_pan;
@@ -8438,7 +8459,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t354 = t160*t349 + t352*c_right_shoulder_pan;
   const Pack t355 = c_right_shoulder_pan*t343 + t349*t161;
   const Pack t356 = k16*t257 + t290;
-  const Pack t357 = -t184*k12 + t356 + t289;
+  const Pack t357 = t289 - t184*k12 + t356;
   const Pack t358 = t239 + t345;
   const Pack t359 = (s_waist*t357 + c_waist*t358)*s_right_shoulder_pan;
   const Pack t360 = t246 + t348;
@@ -8663,7 +8684,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 207 * stride, 0.0);  // left_upper_arm (3, 12)
   store(J + 208 * stride, t17);  // left_upper_arm (4, 0)
   store(J + 209 * stride, -c_waist*t14 + s_waist*t13);  // left_upper_arm (4, 1)
-  store(J + 210 * stride, -t5*t14 - t13*t4 + c_left_shoulder_pan*t17);  // left_upper_arm (4, 2)
+  store(J + 210 * stride, c_left_shoulder_pan*t17 - t5*t14 - t13*t4);  // left_upper_arm (4, 2)
   store(J + 211 * stride, 0.0);  // left_upper_arm (4, 3)
   store(J + 212 * stride, 0.0);  // left_upper_arm (4, 4)
   store(J + 213 * stride, 0.0);  // left_upper_arm (4, 5)
@@ -8689,7 +8710,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 233 * stride, 0.0);  // left_upper_arm (5, 12)
   store(J + 234 * stride, t20*t22 + t23*t25);  // left_forearm (0, 0)
   store(J + 235 * stride, t23*t27 + t28*t20 + t31*t32);  // left_forearm (0, 1)
-  store(J + 236 * stride, -t23*t34 + t35*t32 + t36*t20);  // left_forearm (0, 2)
+  store(J + 236 * stride, t35*t32 - t23*t34 + t36*t20);  // left_forearm (0, 2)
   store(J + 237 * stride, 0.0);  // left_forearm (0, 3)
   store(J + 238 * stride, 0.0);  // left_forearm (0, 4)
   store(J + 239 * stride, 0.0);  // left_forearm (0, 5)
@@ -8701,8 +8722,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 245 * stride, 0.0);  // left_forearm (0, 11)
   store(J + 246 * stride, 0.0);  // left_forearm (0, 12)
   store(J + 247 * stride, -t37*t22 + t38*t25);  // left_forearm (1, 0)
-  store(J + 248 * stride, t31*t39 + t38*t27 - t37*t28);  // left_forearm (1, 1)
-  store(J + 249 * stride, -t37*t36 - t38*t34 + t35*t39);  // left_forearm (1, 2)
+  store(J + 248 * stride, t31*t39 + (t38*t27 - t37*t28));  // left_forearm (1, 1)
+  store(J + 249 * stride, t35*t39 - (t37*t36 + t38*t34));  // left_forearm (1, 2)
   store(J + 250 * stride, 0.0);  // left_forearm (1, 3)
   store(J + 251 * stride, 0.0);  // left_forearm (1, 4)
   store(J + 252 * stride, 0.0);  // left_forearm (1, 5)
@@ -8714,8 +8735,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 258 * stride, 0.0);  // left_forearm (1, 11)
   store(J + 259 * stride, 0.0);  // left_forearm (1, 12)
   store(J + 260 * stride, -t5*t25 - t4*t22);  // left_forearm (2, 0)
-  store(J + 261 * stride, -t5*t27 - t28*t4 + c_left_shoulder_pan*t31);  // left_forearm (2, 1)
-  store(J + 262 * stride, -t36*t4 + t5*t34 + c_left_shoulder_pan*t35);  // left_forearm (2, 2)
+  store(J + 261 * stride, c_left_shoulder_pan*t31 - (t5*t27 + t28*t4));  // left_forearm (2, 1)
+  store(J + 262 * stride, t5*t34 - t36*t4 + c_left_shoulder_pan*t35);  // left_forearm (2, 2)
   store(J + 263 * stride, 0.0);  // left_forearm (2, 3)
   store(J + 264 * stride, 0.0);  // left_forearm (2, 4)
   store(J + 265 * stride, 0.0);  // left_forearm (2, 5)
@@ -8766,9 +8787,9 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 310 * stride, 0.0);  // left_forearm (5, 11)
   store(J + 311 * stride, 0.0);  // left_forearm (5, 12)
   store(J + 312 * stride, t42*t45 + t46*t49);  // left_wrist_1 (0, 0)
-  store(J + 313 * stride, -t42*t53 + t54*t55 - t46*t56);  // left_wrist_1 (0, 1)
-  store(J + 314 * stride, -t42*t60 + t46*t61 + t62*t55);  // left_wrist_1 (0, 2)
-  store(J + 315 * stride, -t42*t63 + t64*t46 + t65*t55);  // left_wrist_1 (0, 3)
+  store(J + 313 * stride, t54*t55 - (t42*t53 + t46*t56));  // left_wrist_1 (0, 1)
+  store(J + 314 * stride, t46*t61 - t42*t60 + t62*t55);  // left_wrist_1 (0, 2)
+  store(J + 315 * stride, t64*t46 - t42*t63 + t65*t55);  // left_wrist_1 (0, 3)
   store(J + 316 * stride, 0.0);  // left_wrist_1 (0, 4)
   store(J + 317 * stride, 0.0);  // left_wrist_1 (0, 5)
   store(J + 318 * stride, 0.0);  // left_wrist_1 (0, 6)
@@ -8779,8 +8800,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 323 * stride, 0.0);  // left_wrist_1 (0, 11)
   store(J + 324 * stride, 0.0);  // left_wrist_1 (0, 12)
   store(J + 325 * stride, -t66*t45 - t49*t67);  // left_wrist_1 (1, 0)
-  store(J + 326 * stride, t56*t67 + t54*t68 + t66*t53);  // left_wrist_1 (1, 1)
-  store(J + 327 * stride, -t61*t67 + t68*t62 + t66*t60);  // left_wrist_1 (1, 2)
+  store(J + 326 * stride, t56*t67 + t66*t53 + t54*t68);  // left_wrist_1 (1, 1)
+  store(J + 327 * stride, t66*t60 - t61*t67 + t68*t62);  // left_wrist_1 (1, 2)
   store(J + 328 * stride, t63*t66 + t68*t65 - t64*t67);  // left_wrist_1 (1, 3)
   store(J + 329 * stride, 0.0);  // left_wrist_1 (1, 4)
   store(J + 330 * stride, 0.0);  // left_wrist_1 (1, 5)
@@ -8792,9 +8813,9 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 336 * stride, 0.0);  // left_wrist_1 (1, 11)
   store(J + 337 * stride, 0.0);  // left_wrist_1 (1, 12)
   store(J + 338 * stride, -t5*t49 - t45*t4);  // left_wrist_1 (2, 0)
-  store(J + 339 * stride, t5*t56 + t54*c_left_shoulder_pan + t53*t4);  // left_wrist_1 (2, 1)
+  store(J + 339 * stride, t5*t56 + t53*t4 + t54*c_left_shoulder_pan);  // left_wrist_1 (2, 1)
   store(J + 340 * stride, t60*t4 - t5*t61 + c_left_shoulder_pan*t62);  // left_wrist_1 (2, 2)
-  store(J + 341 * stride, -t5*t64 + c_left_shoulder_pan*t65 + t63*t4);  // left_wrist_1 (2, 3)
+  store(J + 341 * stride, c_left_shoulder_pan*t65 - t5*t64 + t63*t4);  // left_wrist_1 (2, 3)
   store(J + 342 * stride, 0.0);  // left_wrist_1 (2, 4)
   store(J + 343 * stride, 0.0);  // left_wrist_1 (2, 5)
   store(J + 344 * stride, 0.0);  // left_wrist_1 (2, 6)
@@ -8844,9 +8865,9 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 388 * stride, 0.0);  // left_wrist_1 (5, 11)
   store(J + 389 * stride, 0.0);  // left_wrist_1 (5, 12)
   store(J + 390 * stride, t76*t79 + t80*t83);  // left_wrist_2 (0, 0)
-  store(J + 391 * stride, -t76*t86 - t80*t87 - t88*t89);  // left_wrist_2 (0, 1)
+  store(J + 391 * stride, -(t76*t86 + t80*t87 + t88*t89));  // left_wrist_2 (0, 1)
   store(J + 392 * stride, t90*t76 + t80*t91 + t92*t89);  // left_wrist_2 (0, 2)
-  store(J + 393 * stride, -t80*t96 + t76*t100 - t89*t101);  // left_wrist_2 (0, 3)
+  store(J + 393 * stride, t76*t100 - t80*t96 - t89*t101);  // left_wrist_2 (0, 3)
   store(J + 394 * stride, 0.0);  // left_wrist_2 (0, 4)
   store(J + 395 * stride, 0.0);  // left_wrist_2 (0, 5)
   store(J + 396 * stride, 0.0);  // left_wrist_2 (0, 6)
@@ -8857,9 +8878,9 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 401 * stride, 0.0);  // left_wrist_2 (0, 11)
   store(J + 402 * stride, 0.0);  // left_wrist_2 (0, 12)
   store(J + 403 * stride, -t102*t83 - t103*t79);  // left_wrist_2 (1, 0)
-  store(J + 404 * stride, -t88*t104 + t87*t102 + t103*t86);  // left_wrist_2 (1, 1)
-  store(J + 405 * stride, -t102*t91 - t90*t103 + t104*t92);  // left_wrist_2 (1, 2)
-  store(J + 406 * stride, -t104*t101 + t96*t102 - t103*t100);  // left_wrist_2 (1, 3)
+  store(J + 404 * stride, t87*t102 + t103*t86 - t88*t104);  // left_wrist_2 (1, 1)
+  store(J + 405 * stride, t104*t92 - (t102*t91 + t90*t103));  // left_wrist_2 (1, 2)
+  store(J + 406 * stride, t96*t102 - t103*t100 - t104*t101);  // left_wrist_2 (1, 3)
   store(J + 407 * stride, 0.0);  // left_wrist_2 (1, 4)
   store(J + 408 * stride, 0.0);  // left_wrist_2 (1, 5)
   store(J + 409 * stride, 0.0);  // left_wrist_2 (1, 6)
@@ -8870,9 +8891,9 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 414 * stride, 0.0);  // left_wrist_2 (1, 11)
   store(J + 415 * stride, 0.0);  // left_wrist_2 (1, 12)
   store(J + 416 * stride, t66*t83 + t79*t67);  // left_wrist_2 (2, 0)
-  store(J + 417 * stride, -t66*t87 - t86*t67 + t88*t68);  // left_wrist_2 (2, 1)
-  store(J + 418 * stride, t90*t67 - t68*t92 + t66*t91);  // left_wrist_2 (2, 2)
-  store(J + 419 * stride, t68*t101 - t96*t66 + t100*t67);  // left_wrist_2 (2, 3)
+  store(J + 417 * stride, t88*t68 - (t66*t87 + t86*t67));  // left_wrist_2 (2, 1)
+  store(J + 418 * stride, t90*t67 + t66*t91 - t68*t92);  // left_wrist_2 (2, 2)
+  store(J + 419 * stride, t68*t101 + (t100*t67 - t96*t66));  // left_wrist_2 (2, 3)
   store(J + 420 * stride, 0.0);  // left_wrist_2 (2, 4)
   store(J + 421 * stride, 0.0);  // left_wrist_2 (2, 5)
   store(J + 422 * stride, 0.0);  // left_wrist_2 (2, 6)
@@ -8887,7 +8908,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 431 * stride, t105);  // left_wrist_2 (3, 2)
   store(J + 432 * stride, t105);  // left_wrist_2 (3, 3)
   store(J + 433 * stride, t105);  // left_wrist_2 (3, 4)
-  store(J + 434 * stride, t76*t67 + t80*t66 - t68*t89);  // left_wrist_2 (3, 5)
+  store(J + 434 * stride, t76*t67 - t68*t89 + t80*t66);  // left_wrist_2 (3, 5)
   store(J + 435 * stride, 0.0);  // left_wrist_2 (3, 6)
   store(J + 436 * stride, 0.0);  // left_wrist_2 (3, 7)
   store(J + 437 * stride, 0.0);  // left_wrist_2 (3, 8)
@@ -8913,7 +8934,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 457 * stride, t109);  // left_wrist_2 (5, 2)
   store(J + 458 * stride, t109);  // left_wrist_2 (5, 3)
   store(J + 459 * stride, t109);  // left_wrist_2 (5, 4)
-  store(J + 460 * stride, t66*t66 + t67*t67 + t68*t68);  // left_wrist_2 (5, 5)
+  store(J + 460 * stride, t66*t66 + t68*t68 + t67*t67);  // left_wrist_2 (5, 5)
   store(J + 461 * stride, 0.0);  // left_wrist_2 (5, 6)
   store(J + 462 * stride, 0.0);  // left_wrist_2 (5, 7)
   store(J + 463 * stride, 0.0);  // left_wrist_2 (5, 8)
@@ -8922,9 +8943,9 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 466 * stride, 0.0);  // left_wrist_2 (5, 11)
   store(J + 467 * stride, 0.0);  // left_wrist_2 (5, 12)
   store(J + 468 * stride, t110*t113 - t114*t118);  // left_wrist_3 (0, 0)
-  store(J + 469 * stride, -t110*t123 + t124*t125 + t114*t126);  // left_wrist_3 (0, 1)
-  store(J + 470 * stride, t124*t130 + t114*t131 + t110*t132);  // left_wrist_3 (0, 2)
-  store(J + 471 * stride, -t124*t135 + t114*t136 + t110*t137);  // left_wrist_3 (0, 3)
+  store(J + 469 * stride, t114*t126 - t110*t123 + t124*t125);  // left_wrist_3 (0, 1)
+  store(J + 470 * stride, t124*t130 + (t114*t131 + t110*t132));  // left_wrist_3 (0, 2)
+  store(J + 471 * stride, t114*t136 + t110*t137 - t124*t135);  // left_wrist_3 (0, 3)
   store(J + 472 * stride, t114*t139 + t142*t110 - t124*t143);  // left_wrist_3 (0, 4)
   store(J + 473 * stride, 0.0);  // left_wrist_3 (0, 5)
   store(J + 474 * stride, 0.0);  // left_wrist_3 (0, 6)
@@ -8935,8 +8956,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 479 * stride, 0.0);  // left_wrist_3 (0, 11)
   store(J + 480 * stride, 0.0);  // left_wrist_3 (0, 12)
   store(J + 481 * stride, -t113*t144 - t145*t118);  // left_wrist_3 (1, 0)
-  store(J + 482 * stride, t145*t126 + t125*t146 + t123*t144);  // left_wrist_3 (1, 1)
-  store(J + 483 * stride, t145*t131 + t146*t130 - t132*t144);  // left_wrist_3 (1, 2)
+  store(J + 482 * stride, t145*t126 + t123*t144 + t125*t146);  // left_wrist_3 (1, 1)
+  store(J + 483 * stride, t145*t131 - t132*t144 + t146*t130);  // left_wrist_3 (1, 2)
   store(J + 484 * stride, t145*t136 - t137*t144 - t146*t135);  // left_wrist_3 (1, 3)
   store(J + 485 * stride, t145*t139 - t142*t144 - t146*t143);  // left_wrist_3 (1, 4)
   store(J + 486 * stride, 0.0);  // left_wrist_3 (1, 5)
@@ -8949,9 +8970,9 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 493 * stride, 0.0);  // left_wrist_3 (1, 12)
   store(J + 494 * stride, -t103*t113 - t102*t118);  // left_wrist_3 (2, 0)
   store(J + 495 * stride, t102*t126 + t103*t123 + t104*t125);  // left_wrist_3 (2, 1)
-  store(J + 496 * stride, -t103*t132 + t104*t130 + t102*t131);  // left_wrist_3 (2, 2)
+  store(J + 496 * stride, t102*t131 - t103*t132 + t104*t130);  // left_wrist_3 (2, 2)
   store(J + 497 * stride, t102*t136 - t103*t137 - t104*t135);  // left_wrist_3 (2, 3)
-  store(J + 498 * stride, -t104*t143 - t142*t103 + t102*t139);  // left_wrist_3 (2, 4)
+  store(J + 498 * stride, t102*t139 - t142*t103 - t104*t143);  // left_wrist_3 (2, 4)
   store(J + 499 * stride, 0.0);  // left_wrist_3 (2, 5)
   store(J + 500 * stride, 0.0);  // left_wrist_3 (2, 6)
   store(J + 501 * stride, 0.0);  // left_wrist_3 (2, 7)
@@ -9124,7 +9145,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 668 * stride, 0.0);  // right_upper_arm (3, 5)
   store(J + 669 * stride, 0.0);  // right_upper_arm (3, 6)
   store(J + 670 * stride, s_waist*t166 - c_waist*t169);  // right_upper_arm (3, 7)
-  store(J + 671 * stride, -t173*c_right_shoulder_pan + t166*t161 + t160*t169);  // right_upper_arm (3, 8)
+  store(J + 671 * stride, t166*t161 - t173*c_right_shoulder_pan + t160*t169);  // right_upper_arm (3, 8)
   store(J + 672 * stride, 0.0);  // right_upper_arm (3, 9)
   store(J + 673 * stride, 0.0);  // right_upper_arm (3, 10)
   store(J + 674 * stride, 0.0);  // right_upper_arm (3, 11)
@@ -9175,8 +9196,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 719 * stride, 0.0);  // right_forearm (1, 4)
   store(J + 720 * stride, 0.0);  // right_forearm (1, 5)
   store(J + 721 * stride, 0.0);  // right_forearm (1, 6)
-  store(J + 722 * stride, t199*t192 - t198*t187 + t197*t186);  // right_forearm (1, 7)
-  store(J + 723 * stride, -t199*t195 + t198*t194 + t197*t196);  // right_forearm (1, 8)
+  store(J + 722 * stride, t199*t192 + (t197*t186 - t198*t187));  // right_forearm (1, 7)
+  store(J + 723 * stride, t198*t194 - t199*t195 + t197*t196);  // right_forearm (1, 8)
   store(J + 724 * stride, 0.0);  // right_forearm (1, 9)
   store(J + 725 * stride, 0.0);  // right_forearm (1, 10)
   store(J + 726 * stride, 0.0);  // right_forearm (1, 11)
@@ -9188,7 +9209,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 732 * stride, 0.0);  // right_forearm (2, 4)
   store(J + 733 * stride, 0.0);  // right_forearm (2, 5)
   store(J + 734 * stride, 0.0);  // right_forearm (2, 6)
-  store(J + 735 * stride, -t186*t160 + c_right_shoulder_pan*t192 - t187*t161);  // right_forearm (2, 7)
+  store(J + 735 * stride, c_right_shoulder_pan*t192 - (t186*t160 + t187*t161));  // right_forearm (2, 7)
   store(J + 736 * stride, t194*t161 - t160*t196 - c_right_shoulder_pan*t195);  // right_forearm (2, 8)
   store(J + 737 * stride, 0.0);  // right_forearm (2, 9)
   store(J + 738 * stride, 0.0);  // right_forearm (2, 10)
@@ -9240,8 +9261,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 784 * stride, 0.0);  // right_wrist_1 (0, 4)
   store(J + 785 * stride, 0.0);  // right_wrist_1 (0, 5)
   store(J + 786 * stride, 0.0);  // right_wrist_1 (0, 6)
-  store(J + 787 * stride, -t210*t211 + t215*t203 - t216*t209);  // right_wrist_1 (0, 7)
-  store(J + 788 * stride, t203*t217 + t218*t211 - t219*t209);  // right_wrist_1 (0, 8)
+  store(J + 787 * stride, t215*t203 - t216*t209 - t210*t211);  // right_wrist_1 (0, 7)
+  store(J + 788 * stride, t203*t217 - t219*t209 + t218*t211);  // right_wrist_1 (0, 8)
   store(J + 789 * stride, t220*t209 + t211*t221 + t203*t222);  // right_wrist_1 (0, 9)
   store(J + 790 * stride, 0.0);  // right_wrist_1 (0, 10)
   store(J + 791 * stride, 0.0);  // right_wrist_1 (0, 11)
@@ -9254,8 +9275,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 798 * stride, 0.0);  // right_wrist_1 (1, 5)
   store(J + 799 * stride, 0.0);  // right_wrist_1 (1, 6)
   store(J + 800 * stride, t215*t224 - t223*t216 - t210*t225);  // right_wrist_1 (1, 7)
-  store(J + 801 * stride, -t219*t223 + t218*t225 + t224*t217);  // right_wrist_1 (1, 8)
-  store(J + 802 * stride, t221*t225 + t222*t224 + t220*t223);  // right_wrist_1 (1, 9)
+  store(J + 801 * stride, t224*t217 - t219*t223 + t218*t225);  // right_wrist_1 (1, 8)
+  store(J + 802 * stride, t221*t225 + t220*t223 + t222*t224);  // right_wrist_1 (1, 9)
   store(J + 803 * stride, 0.0);  // right_wrist_1 (1, 10)
   store(J + 804 * stride, 0.0);  // right_wrist_1 (1, 11)
   store(J + 805 * stride, 0.0);  // right_wrist_1 (1, 12)
@@ -9266,8 +9287,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 810 * stride, 0.0);  // right_wrist_1 (2, 4)
   store(J + 811 * stride, 0.0);  // right_wrist_1 (2, 5)
   store(J + 812 * stride, 0.0);  // right_wrist_1 (2, 6)
-  store(J + 813 * stride, -t210*c_right_shoulder_pan - t215*t160 - t216*t161);  // right_wrist_1 (2, 7)
-  store(J + 814 * stride, -t219*t161 + c_right_shoulder_pan*t218 - t160*t217);  // right_wrist_1 (2, 8)
+  store(J + 813 * stride, -(t210*c_right_shoulder_pan + (t215*t160 + t216*t161)));  // right_wrist_1 (2, 7)
+  store(J + 814 * stride, c_right_shoulder_pan*t218 - (t219*t161 + t160*t217));  // right_wrist_1 (2, 8)
   store(J + 815 * stride, t220*t161 + c_right_shoulder_pan*t221 - t222*t160);  // right_wrist_1 (2, 9)
   store(J + 816 * stride, 0.0);  // right_wrist_1 (2, 10)
   store(J + 817 * stride, 0.0);  // right_wrist_1 (2, 11)
@@ -9318,9 +9339,9 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 862 * stride, 0.0);  // right_wrist_2 (0, 4)
   store(J + 863 * stride, 0.0);  // right_wrist_2 (0, 5)
   store(J + 864 * stride, 0.0);  // right_wrist_2 (0, 6)
-  store(J + 865 * stride, -t242*t244 - t237*t248 + t249*t236);  // right_wrist_2 (0, 7)
+  store(J + 865 * stride, t249*t236 - t237*t248 - t242*t244);  // right_wrist_2 (0, 7)
   store(J + 866 * stride, t237*t250 + t251*t236 - t242*t252);  // right_wrist_2 (0, 8)
-  store(J + 867 * stride, t254*t236 + t242*t255 + t237*t256);  // right_wrist_2 (0, 9)
+  store(J + 867 * stride, t254*t236 + t237*t256 + t242*t255);  // right_wrist_2 (0, 9)
   store(J + 868 * stride, 0.0);  // right_wrist_2 (0, 10)
   store(J + 869 * stride, 0.0);  // right_wrist_2 (0, 11)
   store(J + 870 * stride, 0.0);  // right_wrist_2 (0, 12)
@@ -9331,9 +9352,9 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 875 * stride, 0.0);  // right_wrist_2 (1, 4)
   store(J + 876 * stride, 0.0);  // right_wrist_2 (1, 5)
   store(J + 877 * stride, 0.0);  // right_wrist_2 (1, 6)
-  store(J + 878 * stride, t244*t259 + t248*t257 - t249*t258);  // right_wrist_2 (1, 7)
-  store(J + 879 * stride, -t257*t250 - t251*t258 + t252*t259);  // right_wrist_2 (1, 8)
-  store(J + 880 * stride, -t255*t259 - t256*t257 - t254*t258);  // right_wrist_2 (1, 9)
+  store(J + 878 * stride, t244*t259 + (t248*t257 - t249*t258));  // right_wrist_2 (1, 7)
+  store(J + 879 * stride, t252*t259 - (t257*t250 + t251*t258));  // right_wrist_2 (1, 8)
+  store(J + 880 * stride, -(t255*t259 + (t256*t257 + t254*t258)));  // right_wrist_2 (1, 9)
   store(J + 881 * stride, 0.0);  // right_wrist_2 (1, 10)
   store(J + 882 * stride, 0.0);  // right_wrist_2 (1, 11)
   store(J + 883 * stride, 0.0);  // right_wrist_2 (1, 12)
@@ -9344,9 +9365,9 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 888 * stride, 0.0);  // right_wrist_2 (2, 4)
   store(J + 889 * stride, 0.0);  // right_wrist_2 (2, 5)
   store(J + 890 * stride, 0.0);  // right_wrist_2 (2, 6)
-  store(J + 891 * stride, -t249*t224 + t225*t244 + t248*t223);  // right_wrist_2 (2, 7)
-  store(J + 892 * stride, -t251*t224 + t252*t225 - t223*t250);  // right_wrist_2 (2, 8)
-  store(J + 893 * stride, -t255*t225 - t256*t223 - t254*t224);  // right_wrist_2 (2, 9)
+  store(J + 891 * stride, t248*t223 - t249*t224 + t225*t244);  // right_wrist_2 (2, 7)
+  store(J + 892 * stride, t252*t225 - (t251*t224 + t223*t250));  // right_wrist_2 (2, 8)
+  store(J + 893 * stride, -(t255*t225 + (t256*t223 + t254*t224)));  // right_wrist_2 (2, 9)
   store(J + 894 * stride, 0.0);  // right_wrist_2 (2, 10)
   store(J + 895 * stride, 0.0);  // right_wrist_2 (2, 11)
   store(J + 896 * stride, 0.0);  // right_wrist_2 (2, 12)
@@ -9361,7 +9382,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 905 * stride, t260);  // right_wrist_2 (3, 8)
   store(J + 906 * stride, t260);  // right_wrist_2 (3, 9)
   store(J + 907 * stride, t260);  // right_wrist_2 (3, 10)
-  store(J + 908 * stride, -t237*t223 - t224*t236 - t242*t225);  // right_wrist_2 (3, 11)
+  store(J + 908 * stride, -(t237*t223 + t242*t225 + t224*t236));  // right_wrist_2 (3, 11)
   store(J + 909 * stride, 0.0);  // right_wrist_2 (3, 12)
   store(J + 910 * stride, t259);  // right_wrist_2 (4, 0)
   store(J + 911 * stride, 0.0);  // right_wrist_2 (4, 1)
@@ -9396,10 +9417,10 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 940 * stride, 0.0);  // right_wrist_3 (0, 4)
   store(J + 941 * stride, 0.0);  // right_wrist_3 (0, 5)
   store(J + 942 * stride, 0.0);  // right_wrist_3 (0, 6)
-  store(J + 943 * stride, -t274*t265 + t275*t268 - t276*t277);  // right_wrist_3 (0, 7)
+  store(J + 943 * stride, t275*t268 - t274*t265 - t276*t277);  // right_wrist_3 (0, 7)
   store(J + 944 * stride, t268*t278 + t265*t280 + t276*t281);  // right_wrist_3 (0, 8)
   store(J + 945 * stride, t268*t284 + t286*t265 - t287*t276);  // right_wrist_3 (0, 9)
-  store(J + 946 * stride, t292*t268 - t276*t294 + t265*t295);  // right_wrist_3 (0, 10)
+  store(J + 946 * stride, t292*t268 + t265*t295 - t276*t294);  // right_wrist_3 (0, 10)
   store(J + 947 * stride, 0.0);  // right_wrist_3 (0, 11)
   store(J + 948 * stride, 0.0);  // right_wrist_3 (0, 12)
   store(J + 949 * stride, t296*t271 - t267*t297);  // right_wrist_3 (1, 0)
@@ -9409,10 +9430,10 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 953 * stride, 0.0);  // right_wrist_3 (1, 4)
   store(J + 954 * stride, 0.0);  // right_wrist_3 (1, 5)
   store(J + 955 * stride, 0.0);  // right_wrist_3 (1, 6)
-  store(J + 956 * stride, -t274*t297 - t298*t277 - t275*t296);  // right_wrist_3 (1, 7)
-  store(J + 957 * stride, t280*t297 + t298*t281 - t296*t278);  // right_wrist_3 (1, 8)
-  store(J + 958 * stride, -t287*t298 - t284*t296 + t286*t297);  // right_wrist_3 (1, 9)
-  store(J + 959 * stride, -t292*t296 - t298*t294 + t297*t295);  // right_wrist_3 (1, 10)
+  store(J + 956 * stride, -(t274*t297 + t275*t296 + t298*t277));  // right_wrist_3 (1, 7)
+  store(J + 957 * stride, t280*t297 - t296*t278 + t298*t281);  // right_wrist_3 (1, 8)
+  store(J + 958 * stride, t286*t297 - t284*t296 - t287*t298);  // right_wrist_3 (1, 9)
+  store(J + 959 * stride, t297*t295 - t292*t296 - t298*t294);  // right_wrist_3 (1, 10)
   store(J + 960 * stride, 0.0);  // right_wrist_3 (1, 11)
   store(J + 961 * stride, 0.0);  // right_wrist_3 (1, 12)
   store(J + 962 * stride, t271*t258 + t257*t267);  // right_wrist_3 (2, 0)
@@ -9422,10 +9443,10 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 966 * stride, 0.0);  // right_wrist_3 (2, 4)
   store(J + 967 * stride, 0.0);  // right_wrist_3 (2, 5)
   store(J + 968 * stride, 0.0);  // right_wrist_3 (2, 6)
-  store(J + 969 * stride, -t275*t258 + t277*t259 + t274*t257);  // right_wrist_3 (2, 7)
-  store(J + 970 * stride, -t281*t259 - t258*t278 - t257*t280);  // right_wrist_3 (2, 8)
-  store(J + 971 * stride, t287*t259 - t284*t258 - t286*t257);  // right_wrist_3 (2, 9)
-  store(J + 972 * stride, t294*t259 - t292*t258 - t257*t295);  // right_wrist_3 (2, 10)
+  store(J + 969 * stride, t274*t257 - t275*t258 + t277*t259);  // right_wrist_3 (2, 7)
+  store(J + 970 * stride, -(t281*t259 + (t258*t278 + t257*t280)));  // right_wrist_3 (2, 8)
+  store(J + 971 * stride, t287*t259 - (t284*t258 + t286*t257));  // right_wrist_3 (2, 9)
+  store(J + 972 * stride, t294*t259 - (t292*t258 + t257*t295));  // right_wrist_3 (2, 10)
   store(J + 973 * stride, 0.0);  // right_wrist_3 (2, 11)
   store(J + 974 * stride, 0.0);  // right_wrist_3 (2, 12)
   store(J + 975 * stride, t299);  // right_wrist_3 (3, 0)
@@ -9468,11 +9489,11 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 1012 * stride, t263);  // right_wrist_3 (5, 11)
   store(J + 1013 * stride, t309);  // right_wrist_3 (5, 12)
   store(J + 1014 * stride, t110*t311 - t114*t314);  // left_tool0 (0, 0)
-  store(J + 1015 * stride, -t317*t110 + t114*t318 + t124*t319);  // left_tool0 (0, 1)
+  store(J + 1015 * stride, t114*t318 - t317*t110 + t124*t319);  // left_tool0 (0, 1)
   store(J + 1016 * stride, t114*t320 + t110*t321 + t322*t124);  // left_tool0 (0, 2)
-  store(J + 1017 * stride, -t110*t327 - t329*t124 + t114*t330);  // left_tool0 (0, 3)
-  store(J + 1018 * stride, t333*t124 + t114*t335 - t336*t110);  // left_tool0 (0, 4)
-  store(J + 1019 * stride, -t339*t114 - t124*t341 + t110*t342);  // left_tool0 (0, 5)
+  store(J + 1017 * stride, t114*t330 - t110*t327 - t329*t124);  // left_tool0 (0, 3)
+  store(J + 1018 * stride, t333*t124 + (t114*t335 - t336*t110));  // left_tool0 (0, 4)
+  store(J + 1019 * stride, t110*t342 - (t339*t114 + t124*t341));  // left_tool0 (0, 5)
   store(J + 1020 * stride, 0.0);  // left_tool0 (0, 6)
   store(J + 1021 * stride, 0.0);  // left_tool0 (0, 7)
   store(J + 1022 * stride, 0.0);  // left_tool0 (0, 8)
@@ -9481,11 +9502,11 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 1025 * stride, 0.0);  // left_tool0 (0, 11)
   store(J + 1026 * stride, 0.0);  // left_tool0 (0, 12)
   store(J + 1027 * stride, -t311*t144 - t145*t314);  // left_tool0 (1, 0)
-  store(J + 1028 * stride, t146*t319 + t145*t318 + t317*t144);  // left_tool0 (1, 1)
-  store(J + 1029 * stride, t322*t146 - t321*t144 + t320*t145);  // left_tool0 (1, 2)
-  store(J + 1030 * stride, -t329*t146 + t327*t144 + t330*t145);  // left_tool0 (1, 3)
-  store(J + 1031 * stride, t333*t146 + t145*t335 + t336*t144);  // left_tool0 (1, 4)
-  store(J + 1032 * stride, -t339*t145 - t342*t144 - t146*t341);  // left_tool0 (1, 5)
+  store(J + 1028 * stride, t146*t319 + (t145*t318 + t317*t144));  // left_tool0 (1, 1)
+  store(J + 1029 * stride, t322*t146 + (t320*t145 - t321*t144));  // left_tool0 (1, 2)
+  store(J + 1030 * stride, t327*t144 + t330*t145 - t329*t146);  // left_tool0 (1, 3)
+  store(J + 1031 * stride, t333*t146 + (t145*t335 + t336*t144));  // left_tool0 (1, 4)
+  store(J + 1032 * stride, -(t339*t145 + t342*t144 + t146*t341));  // left_tool0 (1, 5)
   store(J + 1033 * stride, 0.0);  // left_tool0 (1, 6)
   store(J + 1034 * stride, 0.0);  // left_tool0 (1, 7)
   store(J + 1035 * stride, 0.0);  // left_tool0 (1, 8)
@@ -9494,11 +9515,11 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 1038 * stride, 0.0);  // left_tool0 (1, 11)
   store(J + 1039 * stride, 0.0);  // left_tool0 (1, 12)
   store(J + 1040 * stride, -t102*t314 - t103*t311);  // left_tool0 (2, 0)
-  store(J + 1041 * stride, t104*t319 + t317*t103 + t102*t318);  // left_tool0 (2, 1)
-  store(J + 1042 * stride, t322*t104 - t103*t321 + t320*t102);  // left_tool0 (2, 2)
-  store(J + 1043 * stride, -t329*t104 + t103*t327 + t330*t102);  // left_tool0 (2, 3)
-  store(J + 1044 * stride, t333*t104 + t336*t103 + t102*t335);  // left_tool0 (2, 4)
-  store(J + 1045 * stride, -t103*t342 - t339*t102 - t104*t341);  // left_tool0 (2, 5)
+  store(J + 1041 * stride, t104*t319 + (t317*t103 + t102*t318));  // left_tool0 (2, 1)
+  store(J + 1042 * stride, t322*t104 + (t320*t102 - t103*t321));  // left_tool0 (2, 2)
+  store(J + 1043 * stride, t103*t327 + t330*t102 - t329*t104);  // left_tool0 (2, 3)
+  store(J + 1044 * stride, t333*t104 + (t336*t103 + t102*t335));  // left_tool0 (2, 4)
+  store(J + 1045 * stride, -(t103*t342 + t339*t102 + t104*t341));  // left_tool0 (2, 5)
   store(J + 1046 * stride, 0.0);  // left_tool0 (2, 6)
   store(J + 1047 * stride, 0.0);  // left_tool0 (2, 7)
   store(J + 1048 * stride, 0.0);  // left_tool0 (2, 8)
@@ -9630,10 +9651,10 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 1174 * stride, 0.0);  // right_tool0 (0, 4)
   store(J + 1175 * stride, 0.0);  // right_tool0 (0, 5)
   store(J + 1176 * stride, 0.0);  // right_tool0 (0, 6)
-  store(J + 1177 * stride, -t276*t347 - t265*t350 + t351*t268);  // right_tool0 (0, 7)
-  store(J + 1178 * stride, t353*t276 + t354*t265 + t355*t268);  // right_tool0 (0, 8)
-  store(J + 1179 * stride, -t276*t359 + t361*t265 - t268*t362);  // right_tool0 (0, 9)
-  store(J + 1180 * stride, -t365*t268 - t367*t276 + t265*t368);  // right_tool0 (0, 10)
+  store(J + 1177 * stride, t351*t268 - t265*t350 - t276*t347);  // right_tool0 (0, 7)
+  store(J + 1178 * stride, t353*t276 + (t354*t265 + t355*t268));  // right_tool0 (0, 8)
+  store(J + 1179 * stride, t361*t265 - t268*t362 - t276*t359);  // right_tool0 (0, 9)
+  store(J + 1180 * stride, t265*t368 - t365*t268 - t367*t276);  // right_tool0 (0, 10)
   store(J + 1181 * stride, t369*t276 + t370*t265 - t268*t371);  // right_tool0 (0, 11)
   store(J + 1182 * stride, 0.0);  // right_tool0 (0, 12)
   store(J + 1183 * stride, t296*t344 - t346*t297);  // right_tool0 (1, 0)
@@ -9643,10 +9664,10 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 1187 * stride, 0.0);  // right_tool0 (1, 4)
   store(J + 1188 * stride, 0.0);  // right_tool0 (1, 5)
   store(J + 1189 * stride, 0.0);  // right_tool0 (1, 6)
-  store(J + 1190 * stride, -t351*t296 - t297*t350 - t298*t347);  // right_tool0 (1, 7)
+  store(J + 1190 * stride, -(t351*t296 + t297*t350 + t298*t347));  // right_tool0 (1, 7)
   store(J + 1191 * stride, t354*t297 - t355*t296 + t353*t298);  // right_tool0 (1, 8)
   store(J + 1192 * stride, t361*t297 + t296*t362 - t298*t359);  // right_tool0 (1, 9)
-  store(J + 1193 * stride, t365*t296 - t367*t298 + t368*t297);  // right_tool0 (1, 10)
+  store(J + 1193 * stride, t365*t296 + t368*t297 - t367*t298);  // right_tool0 (1, 10)
   store(J + 1194 * stride, t369*t298 + t371*t296 + t370*t297);  // right_tool0 (1, 11)
   store(J + 1195 * stride, 0.0);  // right_tool0 (1, 12)
   store(J + 1196 * stride, t257*t346 + t344*t258);  // right_tool0 (2, 0)
@@ -9656,11 +9677,11 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 1200 * stride, 0.0);  // right_tool0 (2, 4)
   store(J + 1201 * stride, 0.0);  // right_tool0 (2, 5)
   store(J + 1202 * stride, 0.0);  // right_tool0 (2, 6)
-  store(J + 1203 * stride, -t351*t258 + t347*t259 + t257*t350);  // right_tool0 (2, 7)
-  store(J + 1204 * stride, -t354*t257 - t353*t259 - t355*t258);  // right_tool0 (2, 8)
+  store(J + 1203 * stride, t257*t350 - t351*t258 + t347*t259);  // right_tool0 (2, 7)
+  store(J + 1204 * stride, -(t354*t257 + t355*t258 + t353*t259));  // right_tool0 (2, 8)
   store(J + 1205 * stride, t258*t362 - t361*t257 + t359*t259);  // right_tool0 (2, 9)
-  store(J + 1206 * stride, -t257*t368 + t367*t259 + t365*t258);  // right_tool0 (2, 10)
-  store(J + 1207 * stride, -t369*t259 - t370*t257 + t371*t258);  // right_tool0 (2, 11)
+  store(J + 1206 * stride, t365*t258 - t257*t368 + t367*t259);  // right_tool0 (2, 10)
+  store(J + 1207 * stride, t371*t258 - (t369*t259 + t370*t257));  // right_tool0 (2, 11)
   store(J + 1208 * stride, 0.0);  // right_tool0 (2, 12)
   store(J + 1209 * stride, t299);  // right_tool0 (3, 0)
   store(J + 1210 * stride, 0.0);  // right_tool0 (3, 1)
@@ -9759,7 +9780,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t11 = -t10*s_left_shoulder_lift;
   const Pack t12 = qd_1*s_left_shoulder_pan;
   const Pack t13 = t12*s_waist;
-  const Pack t14 = (t5 + t7)*c_left_shoulder_pan + t9 + t11 - c_left_shoulder_lift*t13;
+  const Pack t14 = (t5 + t7)*c_left_shoulder_pan + (t9 + t11 - c_left_shoulder_lift*t13);
   const Pack t15 = c_waist*t6;
   const Pack t16 = c_left_shoulder_lift*t10;
   const Pack t17 = s_left_shoulder_lift*t0;
@@ -9770,18 +9791,18 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t22 = c_waist*s_left_shoulder_lift + c_left_shoulder_lift*t21;
   const Pack t23 = c_left_elbow*qd_3;
   const Pack t24 = -c_left_shoulder_lift*c_waist + t21*s_left_shoulder_lift;
-  const Pack t25 = -c_left_elbow*t14 + s_left_elbow*t19 + t20*t22 + t23*t24;
+  const Pack t25 = t20*t22 + t23*t24 - c_left_elbow*t14 + s_left_elbow*t19;
   const Pack t26 = -c_left_elbow*t22 + s_left_elbow*t24;
   const Pack t27 = qd_4*c_left_wrist_1;
   const Pack t28 = qd_4*s_left_wrist_1;
   const Pack t29 = s_left_elbow*t22 + c_left_elbow*t24;
-  const Pack t30 = s_left_elbow*t14 + t23*t22 - t20*t24 + c_left_elbow*t19;
-  const Pack t31 = t26*t27 + t25*s_left_wrist_1 + t28*t29 - c_left_wrist_1*t30;
+  const Pack t30 = s_left_elbow*t14 + (t23*t22 - t20*t24) + c_left_elbow*t19;
+  const Pack t31 = t26*t27 + t28*t29 + t25*s_left_wrist_1 - c_left_wrist_1*t30;
   const Pack t32 = qd_5*s_left_wrist_2;
   const Pack t33 = c_left_wrist_1*t26 + t29*s_left_wrist_1;
   const Pack t34 = qd_5*c_left_wrist_2;
-  const Pack t35 = (s_left_wrist_1*t30 + t25*c_left_wrist_1 - t28*t26 + t29*t27)*s_left_wrist_2
-      + (-t32*s_waist + c_left_wrist_2*t0)*s_left_shoulder_pan + c_left_wrist_2*t2 + t33*t34;
+  const Pack t35 = (s_left_wrist_1*t30 + (t29*t27 - t28*t26) + t25*c_left_wrist_1)*s_left_wrist_2
+      + ((-t32*s_waist + c_left_wrist_2*t0)*s_left_shoulder_pan + c_left_wrist_2*t2 + t33*t34);
   const Pack t36 = -t31*k2 + t35*k3;
   const Pack t37 = t4 + (-k1*t25 + t36);
   const Pack t38 = t37 + t14*k4;
@@ -9789,21 +9810,21 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t40 = -c_left_shoulder_lift*k4;
   const Pack t41 = s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift;
   const Pack t42 = t41*s_left_shoulder_pan;
-  const Pack t43 = t1*t41 + s_left_shoulder_pan*(-t20*s_left_shoulder_lift + c_left_elbow*t8 + c_left_shoulder_lift*t23
-                                                 - s_left_elbow*t6);
+  const Pack t43 = t1*t41 + s_left_shoulder_pan*(c_left_elbow*t8 - t20*s_left_shoulder_lift
+                                                 + (c_left_shoulder_lift*t23 - s_left_elbow*t6));
   const Pack t44 = -c_left_elbow*c_left_shoulder_lift + s_left_elbow*s_left_shoulder_lift;
-  const Pack t45 = s_left_shoulder_pan*(c_left_elbow*t6 + s_left_elbow*t8 + c_left_shoulder_lift*t20
-                                        + t23*s_left_shoulder_lift) + t1*t44;
+  const Pack t45 = s_left_shoulder_pan*(c_left_elbow*t6 + s_left_elbow*t8
+                                        + (c_left_shoulder_lift*t20 + t23*s_left_shoulder_lift)) + t1*t44;
   const Pack t46 = s_left_shoulder_pan*t44;
   const Pack t47 = t46*c_left_wrist_1 + s_left_wrist_1*t42;
-  const Pack t48 = -(t27*t42 + t43*s_left_wrist_1 + t45*c_left_wrist_1 - t46*t28)*s_left_wrist_2
-      - c_left_shoulder_pan*t32 - t12*c_left_wrist_2 - t34*t47;
+  const Pack t48 = -((t27*t42 - t46*t28 + t43*s_left_wrist_1 + t45*c_left_wrist_1)*s_left_wrist_2
+                     + (c_left_shoulder_pan*t32 + t12*c_left_wrist_2 + t34*t47));
   const Pack t49 = t48*k3;
-  const Pack t50 = t43*c_left_wrist_1 - t46*t27 - t28*t42 - t45*s_left_wrist_1;
+  const Pack t50 = t43*c_left_wrist_1 - (t46*t27 + t28*t42) - t45*s_left_wrist_1;
   const Pack t51 = -t50*k2;
-  const Pack t52 = -qd_1*s_left_shoulder_pan*k0 + t51;
+  const Pack t52 = -qd_1*k0*s_left_shoulder_pan + t51;
   const Pack t53 = k1*t45 + t52;
-  const Pack t54 = t1*t40 + t49 + s_left_shoulder_pan*t6*k4 + t53;
+  const Pack t54 = t1*t40 + s_left_shoulder_pan*k4*t6 + t49 + t53;
   const Pack t55 = (c_left_shoulder_pan*c_left_wrist_2 - t47*s_left_wrist_2)*k3;
   const Pack t56 = c_left_wrist_1*t42 - t46*s_left_wrist_1;
   const Pack t57 = -t56*k2;
@@ -9819,7 +9840,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t67 = t22*k4 + t66;
   const Pack t68 = (t62*c_left_wrist_2 + t33*s_left_wrist_2)*k3;
   const Pack t69 = t67 + t68;
-  const Pack t70 = t12*t69 + t3*t60 - c_left_shoulder_pan*t38 + t62*t54;
+  const Pack t70 = t12*t69 + t3*t60 + t62*t54 - c_left_shoulder_pan*t38;
   const Pack t71 = t66 + t68;
   const Pack t72 = t55 + t59;
   const Pack t73 = t49 + t53;
@@ -9828,26 +9849,26 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t76 = t4 + t36;
   const Pack t77 = t55 + t58;
   const Pack t78 = t52 + t49;
-  const Pack t79 = t75*t12 - c_left_shoulder_pan*t76 + t77*t2 + s_left_shoulder_pan*(t77*t0 + s_waist*t78);
+  const Pack t79 = t75*t12 + t77*t2 + s_left_shoulder_pan*(t77*t0 + s_waist*t78) - c_left_shoulder_pan*t76;
   const Pack t80 = t55 + t57;
   const Pack t81 = t51 + t49;
   const Pack t82 = t64 + t68;
-  const Pack t83 = t31*t80 - t56*t36 + t81*t63 - t50*t82;
+  const Pack t83 = t31*t80 - t50*t82 + t81*t63 - t56*t36;
   const Pack t84 = c_waist*t12;
-  const Pack t85 = c_left_shoulder_lift*t84 + (t15 + t16)*c_left_shoulder_pan + t17 + t18;
+  const Pack t85 = c_left_shoulder_lift*t84 + (t17 + t18) + (t15 + t16)*c_left_shoulder_pan;
   const Pack t86 = c_left_shoulder_pan*c_waist;
   const Pack t87 = s_left_shoulder_lift*t86 + c_left_shoulder_lift*s_waist;
   const Pack t88 = s_left_shoulder_lift*s_waist - c_left_shoulder_lift*t86;
-  const Pack t89 = t5 - s_left_shoulder_lift*t84 + (t9 + t11)*c_left_shoulder_pan + t7;
-  const Pack t90 = c_left_elbow*t85 + t23*t87 - t88*t20 + t89*s_left_elbow;
+  const Pack t89 = t5 + t7 - s_left_shoulder_lift*t84 + (t9 + t11)*c_left_shoulder_pan;
+  const Pack t90 = c_left_elbow*t85 + (t23*t87 - t88*t20) + t89*s_left_elbow;
   const Pack t91 = c_left_elbow*t88 + s_left_elbow*t87;
   const Pack t92 = s_left_elbow*t88 - c_left_elbow*t87;
   const Pack t93 = c_left_wrist_1*t91 - t92*s_left_wrist_1;
   const Pack t94 = t1*c_waist;
   const Pack t95 = t20*t87 + t88*t23 + s_left_elbow*t85 - t89*c_left_elbow;
-  const Pack t96 = t93*t34 + t94*c_left_wrist_2 + (-t92*t27 + t90*c_left_wrist_1 - t95*s_left_wrist_1 - t28*t91)*
-      s_left_wrist_2 + (-t10*c_left_wrist_2 - c_waist*t32)*s_left_shoulder_pan;
-  const Pack t97 = -t92*t28 + t27*t91 + t95*c_left_wrist_1 + t90*s_left_wrist_1;
+  const Pack t96 = t93*t34 + (t94*c_left_wrist_2 + (-t10*c_left_wrist_2 - c_waist*t32)*s_left_shoulder_pan)
+      + (t90*c_left_wrist_1 - (t92*t27 + t28*t91) - t95*s_left_wrist_1)*s_left_wrist_2;
+  const Pack t97 = t27*t91 - t92*t28 + t95*c_left_wrist_1 + t90*s_left_wrist_1;
   const Pack t98 = s_left_shoulder_pan*t10;
   const Pack t99 = t85*k4 + (((k1*t90 - t96*k3) + t97*k2) + (k0*t98 - t94*k0));
   const Pack t100 = k6*t0 + t99;
@@ -9859,31 +9880,31 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t106 = c_left_wrist_2*t102 + t93*s_left_wrist_2;
   const Pack t107 = t88*k4 + (-k3*t106 - k0*t102);
   const Pack t108 = t105 + t107;
-  const Pack t109 = t54*t102 + c_left_shoulder_pan*t99 + t103*t60 - t108*t12;
+  const Pack t109 = t54*t102 + (t103*t60 - t108*t12) + c_left_shoulder_pan*t99;
   const Pack t110 = -t97*k2;
   const Pack t111 = t96*k3;
   const Pack t112 = (t94*k0 - t98*k0) + t111;
-  const Pack t113 = -k1*t90 + t110 + t112;
+  const Pack t113 = t110 - k1*t90 + t112;
   const Pack t114 = t106*k3;
   const Pack t115 = k0*t102 + t114;
   const Pack t116 = -t104*k2;
-  const Pack t117 = t115 + t116 - k1*t91;
-  const Pack t118 = s_left_shoulder_pan*(-c_waist*t73 + t10*t72) + c_left_shoulder_pan*t113 - t94*t72 - t12*t117;
+  const Pack t117 = t115 + (t116 - k1*t91);
+  const Pack t118 = s_left_shoulder_pan*(-c_waist*t73 + t10*t72) - (t94*t72 + t12*t117) + c_left_shoulder_pan*t113;
   const Pack t119 = t110 + t112;
   const Pack t120 = t115 + t116;
-  const Pack t121 = t119*c_left_shoulder_pan - t120*t12 - t94*t77 + s_left_shoulder_pan*(-c_waist*t78 + t77*t10);
+  const Pack t121 = t119*c_left_shoulder_pan + (s_left_shoulder_pan*(-c_waist*t78 + t77*t10) - (t120*t12 + t94*t77));
   const Pack t122 = t116 + t114;
   const Pack t123 = t110 + t111;
   const Pack t124 = t50*t122 - t80*t97 - t81*t104 + t56*t123;
-  const Pack t125 = -(t38 - t10*k7)*s_waist + c_waist*(k7*t0 + t99) - (t67 + c_waist*k7 + t68)*t0
-      - t10*(t105 + t107 + k7*s_waist);
+  const Pack t125 = c_waist*(k7*t0 + t99) - ((t38 - t10*k7)*s_waist
+                                             + ((t67 + (c_waist*k7 + t68))*t0 + t10*(t105 + k7*s_waist + t107)));
   const Pack t126 = t1*(t108*s_waist + c_waist*t69) + s_left_shoulder_pan*
-      (t108*t0 + t38*c_waist + s_waist*t99 - t10*t69);
-  const Pack t127 = s_left_shoulder_pan*(t117*t0 + t71*t10 - t37*c_waist + s_waist*t113)
+      (t108*t0 - t10*t69 + t38*c_waist + s_waist*t99);
+  const Pack t127 = s_left_shoulder_pan*(t117*t0 + t71*t10 + s_waist*t113 - t37*c_waist)
       + t1*(-t71*c_waist + s_waist*t117);
-  const Pack t128 = s_left_shoulder_pan*(-t120*t0 - t119*s_waist - t10*t75 + c_waist*t76)
+  const Pack t128 = s_left_shoulder_pan*(c_waist*t76 - (t120*t0 + t10*t75 + t119*s_waist))
       + t1*(-t120*s_waist + t75*c_waist);
-  const Pack t129 = -t123*t63 - t31*t122 + t36*t104 + t82*t97;
+  const Pack t129 = t82*t97 - t31*t122 - t123*t63 + t36*t104;
   const Pack t130 = -t12;
   const Pack t131 = qd_2 + qd_4 + qd_3;
   store(Jd + 0 * stride, -t39);  // (0, 0)
@@ -9964,12 +9985,12 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   store(Jd + 75 * stride, 0.0);  // (5, 10)
   store(Jd + 76 * stride, 0.0);  // (5, 11)
   store(Jd + 77 * stride, 0.0);  // (5, 12)
-  store(Jdqd + 0 * stride, qd_2*t70 + t79*qd_4 - t39*qd_0 - qd_5*t83 + qd_3*t74 + qd_1*t61);  // v_x
-  store(Jdqd + 1 * stride, t118*qd_3 + qd_1*t101 + t121*qd_4 - qd_0*t100 - qd_2*t109 - qd_5*t124);  // v_y
-  store(Jdqd + 2 * stride, qd_1*t125 + t128*qd_4 - qd_3*t127 - qd_5*t129 + qd_2*t126);  // v_z
-  store(Jdqd + 3 * stride, -qd_5*t97 + t131*t103 + t96*qd_6 - qd_1*t0);  // w_x
-  store(Jdqd + 4 * stride, t131*t3 + t35*qd_6 - qd_1*t10 - qd_5*t31);  // w_y
-  store(Jdqd + 5 * stride, t48*qd_6 + t12*(-qd_2 - qd_3 - qd_4) - qd_5*t50);  // w_z
+  store(Jdqd + 0 * stride, qd_2*t70 + qd_3*t74 + (t79*qd_4 + (qd_1*t61 - qd_5*t83) - t39*qd_0));  // v_x
+  store(Jdqd + 1 * stride, t118*qd_3 + (qd_1*t101 - qd_5*t124) + t121*qd_4 - qd_0*t100 - qd_2*t109);  // v_y
+  store(Jdqd + 2 * stride, qd_1*t125 - qd_3*t127 + (t128*qd_4 - qd_5*t129) + qd_2*t126);  // v_z
+  store(Jdqd + 3 * stride, t131*t103 - qd_1*t0 - qd_5*t97 + t96*qd_6);  // w_x
+  store(Jdqd + 4 * stride, t131*t3 - qd_1*t10 - qd_5*t31 + t35*qd_6);  // w_y
+  store(Jdqd + 5 * stride, t48*qd_6 - (t12*(qd_2 + qd_3 + qd_4) + qd_5*t50));  // w_z
 }
 }  // namespace block
 
@@ -10070,36 +10091,36 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t24 = c_waist*s_left_shoulder_lift;
   const Pack t25 = c_left_shoulder_pan*s_waist;
   const Pack t26 = t24 + c_left_shoulder_lift*t25;
-  const Pack t27 = t9*s_left_shoulder_pan*2.0;
+  const Pack t27 = t9*(s_left_shoulder_pan*2.0);
   const Pack t28 = c_left_shoulder_lift*t2;
   const Pack t29 = -t18*s_waist;
   const Pack t30 = c_left_shoulder_lift*qd_2;
   const Pack t31 = c_waist*t30;
   const Pack t32 = -t0*s_left_shoulder_lift;
   const Pack t33 = t16*s_waist;
-  const Pack t34 = (t28 + t29)*c_left_shoulder_pan + t31 + t32 - c_left_shoulder_lift*t33;
+  const Pack t34 = (t28 + t29)*c_left_shoulder_pan + (t31 + t32 - c_left_shoulder_lift*t33);
   const Pack t35 = t34*k3;
-  const Pack t36 = qd_1*(t21*s_left_shoulder_pan*k3 + t10*t22)
+  const Pack t36 = qd_1*(t21*(s_left_shoulder_pan*k3) + t10*t22) - (t6 + t35)*qd_0
       - (-k3*(t18*s_waist*t23 + t26*t16) + ((s_waist*t27 + t2*t23)*c_left_shoulder_lift + c_left_shoulder_pan*t34)*k3)*
-      qd_2 - (t6 + t35)*qd_0;
+      qd_2;
   const Pack t37 = c_left_shoulder_lift*c_waist;
   const Pack t38 = s_left_shoulder_lift*s_waist - c_left_shoulder_pan*t37;
   const Pack t39 = s_left_shoulder_lift*t2;
   const Pack t40 = t30*s_waist;
-  const Pack t41 = t37*t16 + t21*c_left_shoulder_pan + t39 + t40;
+  const Pack t41 = t37*t16 + t39 + t40 + t21*c_left_shoulder_pan;
   const Pack t42 = t41*k3;
   const Pack t43 = t18*k3;
-  const Pack t44 = ((t37*t27 + t38*t16)*k3 - k3*(c_left_shoulder_pan*t41 + t21*t23))*qd_2 - (t42 + t7)*qd_0
-      + qd_1*(t22*t13 + s_left_shoulder_pan*(t22*t2 + t43*s_waist));
+  const Pack t44 = ((t37*t27 + t38*t16)*k3 - k3*(c_left_shoulder_pan*t41 + t21*t23))*qd_2
+      + (qd_1*(t22*t13 + s_left_shoulder_pan*(t22*t2 + t43*s_waist)) - (t42 + t7)*qd_0);
   const Pack t45 = t26*k3;
   const Pack t46 = c_waist*k4;
   const Pack t47 = -t0*k4;
   const Pack t48 = t38*k3;
   const Pack t49 = k4*s_waist;
   const Pack t50 = k4*t2;
-  const Pack t51 = qd_1*(-(t45 + t46)*t2 - (t47 + t35)*s_waist - t0*(t48 + t49) + (t42 + t50)*c_waist)
+  const Pack t51 = qd_1*((t42 + t50)*c_waist - ((t45 + t46)*t2 + t0*(t48 + t49) + (t47 + t35)*s_waist))
       + qd_2*(((c_waist*t26 + t38*s_waist)*t9 + s_left_shoulder_pan*(c_waist*t34 + t38*t2 + t41*s_waist))*k3
-              - t26*k3*t8);
+              - t26*(k3*t8));
   const Pack t52 = t11*qd_3 + t4;
   const Pack t53 = t14*qd_3;
   const Pack t54 = -t16*qd_3;
@@ -10110,8 +10131,8 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t59 = t57 + t58;
   const Pack t60 = s_left_elbow*qd_3;
   const Pack t61 = c_left_elbow*qd_3;
-  const Pack t62 = s_left_shoulder_pan*(c_left_elbow*t18 + s_left_elbow*t30 + c_left_shoulder_lift*t60
-                                        + t61*s_left_shoulder_lift) + t9*t55;
+  const Pack t62 = s_left_shoulder_pan*(c_left_elbow*t18 + s_left_elbow*t30
+                                        + (c_left_shoulder_lift*t60 + t61*s_left_shoulder_lift)) + t9*t55;
   const Pack t63 = k5*t62;
   const Pack t64 = t9*t22 + s_left_shoulder_pan*t43;
   const Pack t65 = t63 + t64;
@@ -10124,38 +10145,39 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t72 = t65*s_waist + t59*t2;
   const Pack t73 = -k3*t34;
   const Pack t74 = t19 + t20 - t33*s_left_shoulder_lift + c_left_shoulder_pan*(t39 + t40);
-  const Pack t75 = -c_left_elbow*t34 + s_left_elbow*t74 + t60*t26 + t61*t68;
+  const Pack t75 = t60*t26 + t61*t68 - c_left_elbow*t34 + s_left_elbow*t74;
   const Pack t76 = k5*t75;
   const Pack t77 = t73 + t76;
   const Pack t78 = -k5*t75;
   const Pack t79 = t78 + t35;
-  const Pack t80 = qd_1*t66 + qd_2*(t59*t13 - t71*t16 + s_left_shoulder_pan*t72 + c_left_shoulder_pan*t77)
-      - (t79 + t6)*qd_0 + (k5*(t56*t13 + s_left_shoulder_pan*(t56*t2 + t62*s_waist) + c_left_shoulder_pan*t75)
-                           - k5*t16*t69)*qd_3;
+  const Pack t80 = qd_1*t66 - (t79 + t6)*qd_0 + qd_2*(t59*t13 - t71*t16 + s_left_shoulder_pan*t72
+                                                      + c_left_shoulder_pan*t77) + (k5*
+      (t56*t13 + s_left_shoulder_pan*(t56*t2 + t62*s_waist) + c_left_shoulder_pan*t75) - k5*t16*t69)*qd_3;
   const Pack t81 = c_left_shoulder_lift*s_waist + c_left_shoulder_pan*t24;
-  const Pack t82 = t28 - t24*t16 + (t31 + t32)*c_left_shoulder_pan + t29;
-  const Pack t83 = c_left_elbow*t41 - t38*t60 + t61*t81 + s_left_elbow*t82;
+  const Pack t82 = t28 - t24*t16 + t29 + (t31 + t32)*c_left_shoulder_pan;
+  const Pack t83 = c_left_elbow*t41 + (t61*t81 - t38*t60) + s_left_elbow*t82;
   const Pack t84 = t38*c_left_elbow + s_left_elbow*t81;
   const Pack t85 = k5*t84;
   const Pack t86 = t48 + t85;
   const Pack t87 = k5*t83;
   const Pack t88 = t42 + t87;
-  const Pack t89 = -(k5*((t62*s_left_shoulder_pan + t9*t56)*c_waist + c_left_shoulder_pan*t83) - (t84*t16 + t56*t8)*k5)*
-      qd_3 - qd_2*(-t16*t86 + t10*t59 + s_left_shoulder_pan*t66 + c_left_shoulder_pan*t88) + qd_1*t72 - (t7 + t88)*qd_0;
+  const Pack t89 = qd_1*t72 - (t7 + t88)*qd_0 - (k5*((t62*s_left_shoulder_pan + t9*t56)*c_waist
+                                                     + c_left_shoulder_pan*t83) - (t84*t16 + t56*t8)*k5)*qd_3
+      - qd_2*(t10*t59 - t16*t86 + s_left_shoulder_pan*t66 + c_left_shoulder_pan*t88);
   const Pack t90 = -k5*t69;
   const Pack t91 = t45 + t90;
   const Pack t92 = t91 + t46;
-  const Pack t93 = (s_left_shoulder_pan*(t71*t0 + t88*s_waist - c_waist*t77 + t86*t2) + t9*(t86*s_waist - t71*c_waist))*
-      qd_2 + qd_1*(-t0*(t49 + t86) - (t79 + t47)*s_waist - t92*t2 + c_waist*(t50 + t88))
-      + (-(s_left_shoulder_pan*t75 + t9*t69)*k5*c_waist + k5*(t84*t13
-      + s_left_shoulder_pan*(t0*t69 + t84*t2 + t83*s_waist)))*qd_3;
+  const Pack t93 = (s_left_shoulder_pan*(t71*t0 + t86*t2 + t88*s_waist - c_waist*t77) + t9*(t86*s_waist - t71*c_waist))*
+      qd_2 + (qd_1*(c_waist*(t50 + t88) - (t0*(t49 + t86) + t92*t2 + (t79 + t47)*s_waist))
+              + (-(s_left_shoulder_pan*t75 + t9*t69)*(k5*c_waist) + k5*
+                 (t84*t13 + s_left_shoulder_pan*(t0*t69 + t84*t2 + t83*s_waist)))*qd_3);
   const Pack t94 = t12 + qd_4*t11;
   const Pack t95 = qd_4*t14 + t15;
   const Pack t96 = -qd_4*t16 + t17;
   const Pack t97 = c_left_shoulder_pan*k6;
-  const Pack t98 = t97 + t57 + t58;
-  const Pack t99 = -qd_1*s_left_shoulder_pan*k6;
-  const Pack t100 = t63 + t99 + t64;
+  const Pack t98 = t97 + t58 + t57;
+  const Pack t99 = -qd_1*k6*s_left_shoulder_pan;
+  const Pack t100 = t63 + (t99 + t64);
   const Pack t101 = -t98*t0 + t100*c_waist;
   const Pack t102 = t14*k6;
   const Pack t103 = t102 + t79;
@@ -10170,9 +10192,8 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t112 = -t14*k6;
   const Pack t113 = t112 + t76;
   const Pack t114 = t97 + t57;
-  const Pack t115 = qd_1*t101 - (t6 + t103)*qd_0 - (c_left_shoulder_pan*t103 - t16*t106
-                                                    + (-t107 - t108)*s_left_shoulder_pan - t98*t13)*qd_2
-      + qd_3*(t109*t104 - t111*t16 + c_left_shoulder_pan*t113 + t114*t14);
+  const Pack t115 = qd_1*t101 - (t6 + t103)*qd_0 + qd_3*(t109*t104 + (t114*t14 - t111*t16) + c_left_shoulder_pan*t113)
+      - (c_left_shoulder_pan*t103 + ((-t107 - t108)*s_left_shoulder_pan - (t16*t106 + t98*t13)))*qd_2;
   const Pack t116 = s_left_shoulder_pan*c_waist;
   const Pack t117 = -k6*t116;
   const Pack t118 = t117 + t86;
@@ -10184,34 +10205,36 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t124 = -k5*t84;
   const Pack t125 = k6*t116;
   const Pack t126 = t124 + t125;
-  const Pack t127 = qd_1*(t107 + t108) - qd_2*(s_left_shoulder_pan*t101 + t98*t10 - t118*t16 + c_left_shoulder_pan*t120)
-      - (t7 + t120)*qd_0 - (-t123*c_left_shoulder_pan + t114*t11 + t16*t126 + t109*t116)*qd_3;
-  const Pack t128 = -((t105 + t92)*t2 - c_waist*(t120 + t50) + (t118 + t49)*t0 + (t47 + t103)*s_waist)*qd_1
-      + qd_2*(t9*(t118*s_waist + c_waist*t106) + s_left_shoulder_pan*(c_waist*t103 - t0*t106 + t120*s_waist + t118*t2))
-      - qd_3*(s_left_shoulder_pan*(-t0*t111 + t126*t2 + t123*s_waist + t113*c_waist)
-              + t9*(c_waist*t111 + s_waist*t126));
+  const Pack t127 = qd_1*(t107 + t108) - (t7 + t120)*qd_0 - (t114*t11 + t16*t126 + t109*t116
+      - t123*c_left_shoulder_pan)*qd_3 - qd_2*(s_left_shoulder_pan*t101 + (t98*t10 - t118*t16)
+                                               + c_left_shoulder_pan*t120);
+  const Pack t128 = qd_2*(t9*(t118*s_waist + c_waist*t106) + s_left_shoulder_pan*
+                          (c_waist*t103 + (t118*t2 - t0*t106) + t120*s_waist))
+      - (((t105 + t92)*t2 + (t118 + t49)*t0 - c_waist*(t120 + t50) + (t47 + t103)*s_waist)*qd_1
+         + qd_3*(s_left_shoulder_pan*(t126*t2 - t0*t111 + t123*s_waist + t113*c_waist)
+                 + t9*(c_waist*t111 + s_waist*t126)));
   const Pack t129 = qd_4*c_left_wrist_1;
-  const Pack t130 = t60*t81 - c_left_elbow*t82 + t38*t61 + s_left_elbow*t41;
+  const Pack t130 = t60*t81 + t38*t61 - c_left_elbow*t82 + s_left_elbow*t41;
   const Pack t131 = qd_4*s_left_wrist_1;
   const Pack t132 = -c_left_elbow*t81 + s_left_elbow*t38;
-  const Pack t133 = t83*s_left_wrist_1 + t84*t129 + c_left_wrist_1*t130 - t131*t132;
+  const Pack t133 = t83*s_left_wrist_1 + (t84*t129 - t131*t132) + c_left_wrist_1*t130;
   const Pack t134 = t94 - qd_5*t133;
   const Pack t135 = s_left_elbow*t26 + c_left_elbow*t68;
-  const Pack t136 = s_left_elbow*t34 + t61*t26 - t60*t68 + c_left_elbow*t74;
-  const Pack t137 = t69*t129 + t75*s_left_wrist_1 + t131*t135 - c_left_wrist_1*t136;
+  const Pack t136 = s_left_elbow*t34 + (t61*t26 - t60*t68) + c_left_elbow*t74;
+  const Pack t137 = t69*t129 + t131*t135 + t75*s_left_wrist_1 - c_left_wrist_1*t136;
   const Pack t138 = t53 - qd_5*t137;
   const Pack t139 = s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift;
-  const Pack t140 = t9*t139 + s_left_shoulder_pan*(-t60*s_left_shoulder_lift + c_left_elbow*t30
-                                                   + c_left_shoulder_lift*t61 - s_left_elbow*t18);
+  const Pack t140 = t9*t139 + s_left_shoulder_pan*(c_left_elbow*t30 - t60*s_left_shoulder_lift
+                                                   + (c_left_shoulder_lift*t61 - s_left_elbow*t18));
   const Pack t141 = t139*s_left_shoulder_pan;
-  const Pack t142 = t140*c_left_wrist_1 - t56*t129 - t131*t141 - t62*s_left_wrist_1;
+  const Pack t142 = t140*c_left_wrist_1 - (t56*t129 + t131*t141) - t62*s_left_wrist_1;
   const Pack t143 = t54 - qd_5*t142;
   const Pack t144 = -c_left_wrist_1*t135 + t69*s_left_wrist_1;
   const Pack t145 = t144*k7;
   const Pack t146 = t70 + t145;
-  const Pack t147 = t110 + t146 + t67;
+  const Pack t147 = t110 + t67 + t146;
   const Pack t148 = t137*k7;
-  const Pack t149 = t73 + t148 + t113;
+  const Pack t149 = t73 + t113 + t148;
   const Pack t150 = c_left_wrist_1*t141 - t56*s_left_wrist_1;
   const Pack t151 = -t150*k7;
   const Pack t152 = t151 + t97;
@@ -10230,45 +10253,49 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t165 = -t137*k7;
   const Pack t166 = t165 + t102;
   const Pack t167 = t79 + t166;
-  const Pack t168 = qd_2*(-t16*t147 + c_left_shoulder_pan*t149 + t154*t13 + s_left_shoulder_pan*t159)
-      + qd_4*(t152*t13 + c_left_shoulder_pan*t160 - t161*t16 + s_left_shoulder_pan*(t152*t2 + t156*s_waist))
-      + (-t16*t162 + t153*t13 + c_left_shoulder_pan*t163 + (s_waist*t157 + t153*t2)*s_left_shoulder_pan)*qd_3
-      + qd_1*t164 - (t6 + t167)*qd_0;
+  const Pack t168 = qd_2*(t154*t13 - t16*t147 + c_left_shoulder_pan*t149 + s_left_shoulder_pan*t159)
+      + (qd_1*t164 - (t6 + t167)*qd_0) + (qd_4*(t152*t13 - t161*t16 + c_left_shoulder_pan*t160
+                                                + s_left_shoulder_pan*(t152*t2 + t156*s_waist))
+                                          + (t153*t13 - t16*t162 + c_left_shoulder_pan*t163
+                                             + (s_waist*t157 + t153*t2)*s_left_shoulder_pan)*qd_3);
   const Pack t169 = -t133*k7;
   const Pack t170 = t121 + t169;
   const Pack t171 = c_left_wrist_1*t132 + t84*s_left_wrist_1;
   const Pack t172 = -t171*k7;
   const Pack t173 = t125 + t172;
   const Pack t174 = t133*k7;
-  const Pack t175 = t119 + t174 + t87;
+  const Pack t175 = t119 + t87 + t174;
   const Pack t176 = t171*k7;
-  const Pack t177 = t117 + t176 + t85;
+  const Pack t177 = t117 + t85 + t176;
   const Pack t178 = t120 + t174;
   const Pack t179 = t176 + t118;
-  const Pack t180 = -(-c_left_shoulder_pan*t170 + t10*t152 + t173*t16 + s_left_shoulder_pan*(t156*c_waist - t0*t152))*
-      qd_4 - qd_3*(s_left_shoulder_pan*(c_waist*t157 - t0*t153) + c_left_shoulder_pan*t175 - t177*t16 + t10*t153)
-      - (t7 + t178)*qd_0 + qd_1*t159 - qd_2*(t10*t154 - t179*t16 + c_left_shoulder_pan*t178 + s_left_shoulder_pan*t164);
+  const Pack t180 = qd_1*t159 - (t7 + t178)*qd_0 - ((t10*t152 + t173*t16 - c_left_shoulder_pan*t170
+                                                     + s_left_shoulder_pan*(t156*c_waist - t0*t152))*qd_4
+                                                    + qd_3*(s_left_shoulder_pan*(c_waist*t157 - t0*t153)
+                                                            + (c_left_shoulder_pan*t175 + (t10*t153 - t177*t16))))
+      - qd_2*(t10*t154 - t179*t16 + c_left_shoulder_pan*t178 + s_left_shoulder_pan*t164);
   const Pack t181 = -t144*k7;
   const Pack t182 = t105 + t181;
-  const Pack t183 = (-(t92 + t182)*t2 + (t50 + t178)*c_waist - (t167 + t47)*s_waist - t0*(t179 + t49))*qd_1
-      - qd_4*(t9*(t161*c_waist + t173*s_waist) + s_left_shoulder_pan*(-t161*t0 + c_waist*t160 + t173*t2 + t170*s_waist))
-      + qd_2*(t9*(-c_waist*t147 + t179*s_waist) + s_left_shoulder_pan*(t178*s_waist + t0*t147 + t179*t2 - c_waist*t149))
-      - qd_3*(t9*(-t177*s_waist + c_waist*t162) + s_left_shoulder_pan*
-              (-s_waist*t175 - t177*t2 - t0*t162 + c_waist*t163));
+  const Pack t183 = ((t50 + t178)*c_waist - ((t92 + t182)*t2 + t0*(t179 + t49)) - (t167 + t47)*s_waist)*qd_1
+      - qd_4*(t9*(t161*c_waist + t173*s_waist) + s_left_shoulder_pan*(t173*t2 - t161*t0 + c_waist*t160 + t170*s_waist))
+      + (qd_2*(t9*(-c_waist*t147 + t179*s_waist) + s_left_shoulder_pan*
+               (t178*s_waist + (t0*t147 + t179*t2) - c_waist*t149)) - qd_3*
+         (t9*(-t177*s_waist + c_waist*t162) + s_left_shoulder_pan*
+          (c_waist*t163 - (s_waist*t175 + (t177*t2 + t0*t162)))));
   const Pack t184 = qd_5*c_left_wrist_2;
   const Pack t185 = -t132*s_left_wrist_1 + t84*c_left_wrist_1;
   const Pack t186 = qd_5*s_left_wrist_2;
-  const Pack t187 = t10*c_left_wrist_2 + t184*t185 + (-t0*c_left_wrist_2 - c_waist*t186)*s_left_shoulder_pan
-      + (-s_left_wrist_1*t130 + t83*c_left_wrist_1 - t132*t129 - t84*t131)*s_left_wrist_2;
-  const Pack t188 = qd_6*t187 + t134 + t52;
+  const Pack t187 = t10*c_left_wrist_2 + (-t0*c_left_wrist_2 - c_waist*t186)*s_left_shoulder_pan + t184*t185
+      + (t83*c_left_wrist_1 - (s_left_wrist_1*t130 + (t132*t129 + t84*t131)))*s_left_wrist_2;
+  const Pack t188 = qd_6*t187 + (t134 + t52);
   const Pack t189 = c_left_wrist_1*t69 + t135*s_left_wrist_1;
-  const Pack t190 = (s_left_wrist_1*t136 + t75*c_left_wrist_1 - t131*t69 + t135*t129)*s_left_wrist_2
-      + (-t186*s_waist + c_left_wrist_2*t2)*s_left_shoulder_pan + c_left_wrist_2*t13 + t189*t184;
-  const Pack t191 = t190*qd_6 + t138 + t95;
+  const Pack t190 = (s_left_wrist_1*t136 + (t135*t129 - t131*t69) + t75*c_left_wrist_1)*s_left_wrist_2
+      + ((-t186*s_waist + c_left_wrist_2*t2)*s_left_shoulder_pan + c_left_wrist_2*t13 + t189*t184);
+  const Pack t191 = t190*qd_6 + (t138 + t95);
   const Pack t192 = t56*c_left_wrist_1 + s_left_wrist_1*t141;
-  const Pack t193 = -(t129*t141 + t140*s_left_wrist_1 + t62*c_left_wrist_1 - t56*t131)*s_left_wrist_2
-      - c_left_shoulder_pan*t186 - t16*c_left_wrist_2 - t184*t192;
-  const Pack t194 = t193*qd_6 + t143 + t96;
+  const Pack t193 = -((t129*t141 - t56*t131 + t140*s_left_wrist_1 + t62*c_left_wrist_1)*s_left_wrist_2
+                      + (c_left_shoulder_pan*t186 + t16*c_left_wrist_2 + t184*t192));
+  const Pack t194 = t193*qd_6 + (t143 + t96);
   const Pack t195 = qd_7*t2;
   const Pack t196 = t0*qd_7;
   const Pack t197 = c_right_shoulder_pan*qd_7;
@@ -10285,31 +10312,31 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t208 = s_right_shoulder_lift*qd_8;
   const Pack t209 = c_right_shoulder_pan*s_waist;
   const Pack t210 = -c_waist*s_right_shoulder_lift + c_right_shoulder_lift*t209;
-  const Pack t211 = t197*s_right_shoulder_pan*2.0;
+  const Pack t211 = t197*(s_right_shoulder_pan*2.0);
   const Pack t212 = t0*s_right_shoulder_lift;
   const Pack t213 = c_right_shoulder_lift*qd_8;
   const Pack t214 = -t213*c_waist;
-  const Pack t215 = (-t205*s_waist + c_right_shoulder_pan*t2)*c_right_shoulder_lift + t212 + t214 - t208*t209;
+  const Pack t215 = (-t205*s_waist + c_right_shoulder_pan*t2)*c_right_shoulder_lift + (t212 + t214 - t208*t209);
   const Pack t216 = t208*k11;
   const Pack t217 = c_waist*s_right_shoulder_pan;
   const Pack t218 = t215*k11;
   const Pack t219 = t0*k10;
-  const Pack t220 = (-(t207*t208*s_waist + t205*t210)*k11 + ((t207*t2 + t211*s_waist)*c_right_shoulder_lift
-      + t215*c_right_shoulder_pan)*k11)*qd_8 + (t216*t217 + c_right_shoulder_lift*(k11*t199 - k11*t198))*qd_7
-      - (t218 + t219)*qd_0;
+  const Pack t220 = (-(t207*s_waist*t208 + t205*t210)*k11 + ((t207*t2 + t211*s_waist)*c_right_shoulder_lift
+      + t215*c_right_shoulder_pan)*k11)*qd_8 + ((t216*t217 + c_right_shoulder_lift*(k11*t199 - k11*t198))*qd_7
+                                                - (t218 + t219)*qd_0);
   const Pack t221 = c_right_shoulder_pan*c_waist;
   const Pack t222 = s_right_shoulder_lift*t2;
   const Pack t223 = t213*s_waist;
-  const Pack t224 = c_right_shoulder_lift*(-t205*c_waist - t0*c_right_shoulder_pan) - t208*t221 + t222 + t223;
+  const Pack t224 = c_right_shoulder_lift*(-t205*c_waist - t0*c_right_shoulder_pan) + (t222 - t208*t221 + t223);
   const Pack t225 = t208*c_waist;
   const Pack t226 = c_right_shoulder_lift*t0;
   const Pack t227 = s_right_shoulder_lift*s_waist + c_right_shoulder_lift*t221;
   const Pack t228 = k11*t224;
   const Pack t229 = k10*t2;
   const Pack t230 = s_right_shoulder_pan*s_waist;
-  const Pack t231 = -qd_8*((c_right_shoulder_pan*t224 + c_right_shoulder_lift*c_waist*t211)*k11
-                           - (t207*(t225 + t226) + t205*t227)*k11) + (t228 + t229)*qd_0
-      + (-t203*c_right_shoulder_lift*k11 + t216*t230)*qd_7;
+  const Pack t231 = (t228 + t229)*qd_0 + (-t203*(c_right_shoulder_lift*k11) + t216*t230)*qd_7
+      - qd_8*((c_right_shoulder_pan*t224 + c_right_shoulder_lift*c_waist*t211)*k11
+              - (t207*(t225 + t226) + t205*t227)*k11);
   const Pack t232 = k12*c_waist;
   const Pack t233 = -t210*k11;
   const Pack t234 = k12*t2;
@@ -10317,19 +10344,19 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t236 = -t0*k12;
   const Pack t237 = k11*t227;
   const Pack t238 = k12*s_waist;
-  const Pack t239 = -((t232 + t233)*t2 - (t228 + t234)*c_waist + (t235 + t236)*s_waist + (t237 + t238)*t0)*qd_7
-      + qd_8*(-((t210*t0 + s_waist*t224 + t227*t2)*s_right_shoulder_pan + t227*t202)*k11
+  const Pack t239 = -((t232 + t233)*t2 + (t237 + t238)*t0 - (t228 + t234)*c_waist + (t235 + t236)*s_waist)*qd_7
+      + qd_8*(-((t210*t0 + t227*t2 + s_waist*t224)*s_right_shoulder_pan + t227*t202)*k11
               + k11*c_waist*(t210*t197 + t215*s_right_shoulder_pan));
   const Pack t240 = t200*qd_9;
   const Pack t241 = t203*qd_9 + t204;
   const Pack t242 = t205*qd_9;
   const Pack t243 = c_right_shoulder_lift*k11;
-  const Pack t244 = -t208*k11*s_right_shoulder_pan + t197*t243;
+  const Pack t244 = -t208*(k11*s_right_shoulder_pan) + t197*t243;
   const Pack t245 = qd_9*s_right_elbow;
   const Pack t246 = qd_9*c_right_elbow;
   const Pack t247 = -s_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*c_right_elbow;
-  const Pack t248 = (-t213*s_right_elbow - t208*c_right_elbow - c_right_shoulder_lift*t245
-                     - t246*s_right_shoulder_lift)*s_right_shoulder_pan + t197*t247;
+  const Pack t248 = -(t213*s_right_elbow + t208*c_right_elbow
+                      + (c_right_shoulder_lift*t245 + t246*s_right_shoulder_lift))*s_right_shoulder_pan + t197*t247;
   const Pack t249 = t248*k13;
   const Pack t250 = t244 + t249;
   const Pack t251 = t247*s_right_shoulder_pan;
@@ -10338,37 +10365,38 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t254 = t252 + t253;
   const Pack t255 = c_right_shoulder_lift*c_waist + s_right_shoulder_lift*t209;
   const Pack t256 = t205*s_right_shoulder_lift;
-  const Pack t257 = -t226 - s_waist*t256 - t225 + c_right_shoulder_pan*(t222 + t223);
-  const Pack t258 = -t215*c_right_elbow + t255*t246 + t210*t245 + s_right_elbow*t257;
+  const Pack t257 = c_right_shoulder_pan*(t222 + t223) - (t226 + t225 + s_waist*t256);
+  const Pack t258 = t255*t246 + t210*t245 - t215*c_right_elbow + s_right_elbow*t257;
   const Pack t259 = -t210*c_right_elbow + t255*s_right_elbow;
   const Pack t260 = t235 + t258*k13;
   const Pack t261 = t259*k13;
   const Pack t262 = t233 + t261;
   const Pack t263 = -s_waist*t250 - t254*t2;
-  const Pack t264 = qd_7*(-c_waist*t250 + t254*t0) + qd_9*(-t258*c_right_shoulder_pan*k13
-                                                           + (t203*t251 + t248*t230 + t205*t259)*k13)
-      - qd_8*(-t254*t202 + t260*c_right_shoulder_pan - t205*t262 + s_right_shoulder_pan*t263) + (t260 + t0*k9)*qd_0;
+  const Pack t264 = qd_7*(-c_waist*t250 + t254*t0) + qd_9*(-t258*(c_right_shoulder_pan*k13)
+                                                           + (t203*t251 + t205*t259 + t248*t230)*k13)
+      + (t260 + t0*k9)*qd_0 - qd_8*(t260*c_right_shoulder_pan - (t254*t202 + t205*t262) + s_right_shoulder_pan*t263);
   const Pack t265 = c_right_shoulder_lift*s_waist - s_right_shoulder_lift*t221;
   const Pack t266 = t265*s_right_elbow + t227*c_right_elbow;
-  const Pack t267 = c_waist*t256 + c_right_shoulder_lift*t2 - t208*s_waist + (t212 + t214)*c_right_shoulder_pan;
-  const Pack t268 = -t245*t227 + t267*s_right_elbow + c_right_elbow*t224 + t246*t265;
+  const Pack t267 = c_waist*t256 + (c_right_shoulder_lift*t2 - t208*s_waist) + (t212 + t214)*c_right_shoulder_pan;
+  const Pack t268 = t246*t265 - t245*t227 + t267*s_right_elbow + c_right_elbow*t224;
   const Pack t269 = t268*k13;
   const Pack t270 = t269 + t228;
   const Pack t271 = t266*k13;
   const Pack t272 = t237 + t271;
-  const Pack t273 = -qd_9*(-k13*(t251*t199 + t205*t266) + (c_right_shoulder_pan*t268
-                                                           + (t248*s_right_shoulder_pan + t197*t251)*c_waist)*k13)
-      + qd_7*t263 + (t229 + t270)*qd_0 - qd_8*(c_right_shoulder_pan*t270
-                                               + (s_right_shoulder_pan*t250 + t197*t254)*c_waist - t254*t199
-                                               - t205*t272);
-  const Pack t274 = -qd_9*(-k13*t259*t199 + (t197*(t266*s_waist + c_waist*t259)
-                                             + s_right_shoulder_pan*(t258*c_waist + t266*t2 + t268*s_waist))*k13)
-      - (t197*(t262*c_waist + s_waist*t272) + (-t262*t0 + t270*s_waist + t272*t2 + t260*c_waist)*s_right_shoulder_pan)*
-      qd_8 + (c_waist*(t270 + t234) - (t232 + t233 + t261)*t2 - (t260 + t236)*s_waist - t0*(t237 + t238 + t271))*qd_7;
+  const Pack t273 = qd_7*t263 + (t229 + t270)*qd_0 - qd_9*(-k13*(t251*t199 + t205*t266)
+                                                           + (c_right_shoulder_pan*t268 + (t248*s_right_shoulder_pan
+      + t197*t251)*c_waist)*k13) - qd_8*(c_right_shoulder_pan*t270 - (t254*t199 + t205*t272)
+                                         + (s_right_shoulder_pan*t250 + t197*t254)*c_waist);
+  const Pack t274 = (c_waist*(t270 + t234) - ((t232 + t233 + t261)*t2 + t0*(t237 + t238 + t271))
+                     - (t260 + t236)*s_waist)*qd_7 - qd_9*(-k13*t199*t259
+                                                           + (t197*(t266*s_waist + c_waist*t259)
+      + s_right_shoulder_pan*(t258*c_waist + t266*t2 + t268*s_waist))*k13)
+      - (t197*(t262*c_waist + s_waist*t272) + (t272*t2 - t262*t0 + t270*s_waist + t260*c_waist)*s_right_shoulder_pan)*
+      qd_8;
   const Pack t275 = (t240 + t200*qd_10) + t201;
   const Pack t276 = t203*qd_10 + t196;
   const Pack t277 = t206 + t205*qd_10;
-  const Pack t278 = qd_7*s_right_shoulder_pan*k14;
+  const Pack t278 = qd_7*k14*s_right_shoulder_pan;
   const Pack t279 = t278 + t249;
   const Pack t280 = t203*k14;
   const Pack t281 = -t258*k13 + t280;
@@ -10380,36 +10408,39 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t287 = t283 + t210*k11;
   const Pack t288 = t285 + t253;
   const Pack t289 = t279 + t244;
-  const Pack t290 = qd_9*(t279*t230 + c_right_shoulder_pan*t281 - t205*t283 + t203*t285) - (t286 + t219)*qd_0
-      + qd_8*(-t205*t287 + t203*t288 + t230*t289 + t286*c_right_shoulder_pan) + (t288*t0 - c_waist*t289)*qd_7;
+  const Pack t290 = qd_9*(t279*t230 + (t203*t285 - t205*t283) + c_right_shoulder_pan*t281)
+      + (t288*t0 - c_waist*t289)*qd_7 - (t286 + t219)*qd_0 + qd_8*
+      (t203*t288 - t205*t287 + t230*t289 + t286*c_right_shoulder_pan);
   const Pack t291 = -k14*t199 + t198*k14;
   const Pack t292 = t291 + t270;
   const Pack t293 = t271 + t217*k14;
   const Pack t294 = t237 + t293;
   const Pack t295 = t269 + t291;
-  const Pack t296 = (t229 + t292)*qd_0 - (t289*t217 - t205*t294 + c_right_shoulder_pan*t292 + t200*t288)*qd_8
-      - qd_9*(t200*t285 + t295*c_right_shoulder_pan - t205*t293 + t279*t217) + qd_7*(-s_waist*t289 - t288*t2);
+  const Pack t296 = (t229 + t292)*qd_0 + qd_7*(-s_waist*t289 - t288*t2)
+      - qd_9*(t200*t285 - t205*t293 + t279*t217 + t295*c_right_shoulder_pan)
+      - (t289*t217 + (t200*t288 - t205*t294) + c_right_shoulder_pan*t292)*qd_8;
   const Pack t297 = k12*t0;
   const Pack t298 = -c_waist*k12 + t287;
   const Pack t299 = (t197*(-t294*s_waist + c_waist*t287) + s_right_shoulder_pan*
-                     (-t0*t287 - s_waist*t292 - t294*t2 + t286*c_waist))*qd_8
-      - (t197*(-t283*c_waist + t293*s_waist) + (t295*s_waist + t283*t0 + t293*t2 - c_waist*t281)*s_right_shoulder_pan)*
-      qd_9 + qd_7*(-(t238 + t294)*t0 + s_waist*(t297 + t286) + c_waist*(t234 + t292) + t298*t2);
+                     (t286*c_waist - (t0*t287 + t294*t2 + s_waist*t292)))*qd_8
+      + (qd_7*(t298*t2 - (t238 + t294)*t0 + s_waist*(t297 + t286) + c_waist*(t234 + t292))
+         - (t197*(-t283*c_waist + t293*s_waist) + (t295*s_waist + (t283*t0 + t293*t2) - c_waist*t281)*
+            s_right_shoulder_pan)*qd_9);
   const Pack t300 = c_right_wrist_1*qd_10;
-  const Pack t301 = t267*c_right_elbow - t245*t265 - s_right_elbow*t224 - t246*t227;
+  const Pack t301 = t267*c_right_elbow - (t245*t265 + t246*t227) - s_right_elbow*t224;
   const Pack t302 = -s_right_elbow*t227 + t265*c_right_elbow;
   const Pack t303 = s_right_wrist_1*qd_10;
-  const Pack t304 = -s_right_wrist_1*t268 - t266*t300 + t301*c_right_wrist_1 - t302*t303;
+  const Pack t304 = t301*c_right_wrist_1 - (s_right_wrist_1*t268 + (t266*t300 + t302*t303));
   const Pack t305 = -qd_11*t304;
   const Pack t306 = t255*c_right_elbow + t210*s_right_elbow;
-  const Pack t307 = c_right_elbow*t257 + t215*s_right_elbow + t210*t246 - t255*t245;
-  const Pack t308 = -t258*s_right_wrist_1 - t300*t259 - t303*t306 + c_right_wrist_1*t307;
+  const Pack t307 = c_right_elbow*t257 + (t210*t246 - t255*t245) + t215*s_right_elbow;
+  const Pack t308 = c_right_wrist_1*t307 - (t258*s_right_wrist_1 + (t300*t259 + t303*t306));
   const Pack t309 = t308*qd_11 + t241;
   const Pack t310 = c_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*s_right_elbow;
   const Pack t311 = s_right_shoulder_pan*t310;
-  const Pack t312 = (c_right_shoulder_lift*t246 - t208*s_right_elbow + t213*c_right_elbow - t245*s_right_shoulder_lift)*
-      s_right_shoulder_pan + t197*t310;
-  const Pack t313 = t251*t300 + s_right_wrist_1*t248 - t311*t303 + c_right_wrist_1*t312;
+  const Pack t312 = (c_right_shoulder_lift*t246 - t208*s_right_elbow
+                     + (t213*c_right_elbow - t245*s_right_shoulder_lift))*s_right_shoulder_pan + t197*t310;
+  const Pack t313 = t251*t300 - t311*t303 + s_right_wrist_1*t248 + c_right_wrist_1*t312;
   const Pack t314 = t277 + t313*qd_11;
   const Pack t315 = t308*k15;
   const Pack t316 = t315 + t280;
@@ -10429,12 +10460,13 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t330 = t315 + t281;
   const Pack t331 = t285 + t318;
   const Pack t332 = t283 + t323;
-  const Pack t333 = (c_right_shoulder_pan*t316 + t203*t319 + t230*t321 - t205*t324)*qd_10
-      + qd_8*(t326*t230 + t203*t327 + t328*c_right_shoulder_pan - t205*t329) - (t328 + t219)*qd_0
-      + qd_9*(c_right_shoulder_pan*t330 + t203*t331 + t230*t325 - t205*t332) + (-t326*c_waist + t0*t327)*qd_7;
+  const Pack t333 = (c_right_shoulder_pan*t316 + (t203*t319 - t205*t324 + t230*t321))*qd_10
+      + qd_8*(t326*t230 + (t203*t327 - t205*t329) + t328*c_right_shoulder_pan)
+      + ((-t326*c_waist + t0*t327)*qd_7 - (t328 + t219)*qd_0 + qd_9*
+         (c_right_shoulder_pan*t330 + (t203*t331 - t205*t332 + t230*t325)));
   const Pack t334 = -k15*t304;
   const Pack t335 = t334 + t292;
-  const Pack t336 = t269 + t334 + t291;
+  const Pack t336 = t269 + t291 + t334;
   const Pack t337 = -t266*s_right_wrist_1 + c_right_wrist_1*t302;
   const Pack t338 = -k15*t337;
   const Pack t339 = t338 + t293;
@@ -10445,31 +10477,31 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t344 = -k14*t217;
   const Pack t345 = t343 + t344;
   const Pack t346 = t338 + t294;
-  const Pack t347 = (t335 + t229)*qd_0 - (c_waist*(t197*t331 + t325*s_right_shoulder_pan) - t331*t199
-                                          + c_right_shoulder_pan*t336 - t205*t339)*qd_9
-      - (c_waist*(t197*t319 + s_right_shoulder_pan*t321) - t319*t199 - c_right_shoulder_pan*t342 + t205*t345)*qd_10
-      + qd_7*(-t326*s_waist - t327*t2) - qd_8*(t326*t217 - t205*t346 + t335*c_right_shoulder_pan + t200*t327);
-  const Pack t348 = ((c_waist*t324 + t345*s_waist)*t197 + (-t0*t324 + t345*t2 + s_waist*t342 + c_waist*t316)*
-                     s_right_shoulder_pan)*qd_10 + qd_7*(s_waist*(t328 + t297) + (t298 + t323)*t2 - t0*(t238 + t346)
-                                                         + (t335 + t234)*c_waist) - qd_8*
-      ((-t328*c_waist + t335*s_waist + t0*t329 + t346*t2)*s_right_shoulder_pan + t197*(-c_waist*t329 + t346*s_waist))
-      + (t197*(t332*c_waist - t339*s_waist) + (c_waist*t330 - t339*t2 - t332*t0 - s_waist*t336)*s_right_shoulder_pan)*
-      qd_9;
+  const Pack t347 = (t335 + t229)*qd_0 + qd_7*(-t326*s_waist - t327*t2)
+      - qd_8*(t326*t217 + (t200*t327 - t205*t346) + t335*c_right_shoulder_pan)
+      - (c_waist*(t197*t331 + t325*s_right_shoulder_pan) - (t331*t199 + t205*t339) + c_right_shoulder_pan*t336)*qd_9
+      - (c_waist*(t197*t319 + s_right_shoulder_pan*t321) + (t205*t345 - t319*t199) - c_right_shoulder_pan*t342)*qd_10;
+  const Pack t348 = ((c_waist*t324 + t345*s_waist)*t197 + (t345*t2 - t0*t324 + s_waist*t342 + c_waist*t316)*
+                     s_right_shoulder_pan)*qd_10 + qd_7*(s_waist*(t328 + t297) + ((t298 + t323)*t2 - t0*(t238 + t346))
+                                                         + (t335 + t234)*c_waist) + ((t197*(t332*c_waist - t339*s_waist)
+      + (c_waist*t330 - (t339*t2 + t332*t0) - s_waist*t336)*s_right_shoulder_pan)*qd_9
+      - qd_8*((t0*t329 + t346*t2 - t328*c_waist + t335*s_waist)*s_right_shoulder_pan
+              + t197*(-c_waist*t329 + t346*s_waist)));
   const Pack t349 = t266*c_right_wrist_1 + s_right_wrist_1*t302;
   const Pack t350 = c_right_wrist_2*qd_11;
   const Pack t351 = s_right_wrist_2*qd_11;
   const Pack t352 = -t198 + t199;
-  const Pack t353 = t349*t350 + t351*t217 + c_right_wrist_2*t352
-      + s_right_wrist_2*(c_right_wrist_1*t268 + t302*t300 - t266*t303 + t301*s_right_wrist_1);
+  const Pack t353 = t349*t350 + (t351*t217 + c_right_wrist_2*t352)
+      + s_right_wrist_2*(c_right_wrist_1*t268 + (t302*t300 - t266*t303) + t301*s_right_wrist_1);
   const Pack t354 = t275 + t305 - t353*qd_12;
   const Pack t355 = c_right_wrist_1*t259 + s_right_wrist_1*t306;
-  const Pack t356 = t350*t355 + s_right_wrist_2*(s_right_wrist_1*t307 + t258*c_right_wrist_1 + t300*t306 - t303*t259)
-      - t351*t230 + t203*c_right_wrist_2;
-  const Pack t357 = t309 + t356*qd_12 + t276;
+  const Pack t356 = t350*t355 + (t203*c_right_wrist_2 - t351*t230)
+      + s_right_wrist_2*(s_right_wrist_1*t307 + (t300*t306 - t303*t259) + t258*c_right_wrist_1);
+  const Pack t357 = t309 + t276 + t356*qd_12;
   const Pack t358 = t311*s_right_wrist_1 - c_right_wrist_1*t251;
-  const Pack t359 = s_right_wrist_2*(s_right_wrist_1*t312 - c_right_wrist_1*t248 + t251*t303 + t311*t300)
-      + t351*c_right_shoulder_pan + t205*c_right_wrist_2 + t350*t358;
-  const Pack t360 = t359*qd_12 + t314 + t242;
+  const Pack t359 = s_right_wrist_2*(s_right_wrist_1*t312 + (t251*t303 + t311*t300) - c_right_wrist_1*t248)
+      + (t351*c_right_shoulder_pan + t205*c_right_wrist_2 + t350*t358);
+  const Pack t360 = t359*qd_12 + (t314 + t242);
   const Pack t361 = t193*k16;
   const Pack t362 = t64 + t361 + t157;
   const Pack t363 = (c_left_shoulder_pan*c_left_wrist_2 - t192*s_left_wrist_2)*k16;
@@ -10484,24 +10516,24 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t372 = t368 + t90;
   const Pack t373 = t363 + t153;
   const Pack t374 = t361 + t157;
-  const Pack t375 = t78 + t365 + t166;
+  const Pack t375 = t78 + t166 + t365;
   const Pack t376 = t363 + t151;
   const Pack t377 = t165 + t365;
   const Pack t378 = t155 + t361;
   const Pack t379 = t181 + t367;
   const Pack t380 = t91 + t368;
   const Pack t381 = qd_1*(c_waist*t362 - t0*t364) - (t6 + t366)*qd_0
-      + qd_4*(t368*t16 + t369*t13 - c_left_shoulder_pan*t370 + s_left_shoulder_pan*(t369*t2 + s_waist*t371))
-      + (t372*t16 + t373*t13 + (s_waist*t374 + t373*t2)*s_left_shoulder_pan - c_left_shoulder_pan*t375)*qd_3
-      - qd_5*(t137*t376 - t150*t377 + t378*t144 - t142*t379) + qd_2*
-      (t14*t364 - c_left_shoulder_pan*t366 + t104*t362 + t380*t16);
+      - qd_5*(t137*t376 - t142*t379 + t378*t144 - t150*t377) + qd_2*
+      (t14*t364 + t380*t16 + t104*t362 - c_left_shoulder_pan*t366)
+      + (qd_4*(t368*t16 + t369*t13 - c_left_shoulder_pan*t370 + s_left_shoulder_pan*(t369*t2 + s_waist*t371))
+         + (t372*t16 + t373*t13 + (s_waist*t374 + t373*t2)*s_left_shoulder_pan - c_left_shoulder_pan*t375)*qd_3);
   const Pack t382 = c_left_wrist_2*t116 + t185*s_left_wrist_2;
   const Pack t383 = t382*k16;
   const Pack t384 = t125 + t383;
   const Pack t385 = t124 + t172 + t384;
   const Pack t386 = k16*t187;
   const Pack t387 = t386 + t121;
-  const Pack t388 = t387 + t169 + t122;
+  const Pack t388 = t387 + (t169 + t122);
   const Pack t389 = -k16*t187 + t178;
   const Pack t390 = t172 + t384;
   const Pack t391 = t387 + t169;
@@ -10509,18 +10541,20 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t393 = t179 + t392;
   const Pack t394 = t386 + t169;
   const Pack t395 = t172 + t383;
-  const Pack t396 = (s_left_shoulder_pan*(-c_waist*t374 + t0*t373) - t385*t16 + c_left_shoulder_pan*t388 - t10*t373)*
-      qd_3 - (t389 + t7)*qd_0 + qd_4*(-t16*t390 + c_left_shoulder_pan*t391 - t10*t369
-                                      + s_left_shoulder_pan*(-c_waist*t371 + t369*t0))
-      - qd_2*(-t16*t393 + t11*t364 + t116*t362 + c_left_shoulder_pan*t389)
-      - qd_5*(-t376*t133 + t150*t394 - t378*t171 + t142*t395) + qd_1*(t364*t2 + s_waist*t362);
-  const Pack t397 = -qd_5*(t379*t133 - t144*t394 - t137*t395 + t377*t171)
-      + qd_4*(s_left_shoulder_pan*(c_waist*t370 - t0*t368 - s_waist*t391 - t390*t2) + t9*(-s_waist*t390 + t368*c_waist))
-      + (c_waist*(t389 + t50) - (t366 + t47)*s_waist - (t92 + t368)*t2 - t0*(t179 + t392 + t49))*qd_1
-      + qd_2*(s_left_shoulder_pan*(t389*s_waist + c_waist*t366 - t380*t0 + t393*t2) + t9*(s_waist*t393 + t380*c_waist))
-      - qd_3*(t9*(t385*s_waist - t372*c_waist) + s_left_shoulder_pan*(t385*t2 - t375*c_waist + t372*t0 + t388*s_waist));
+  const Pack t396 = (s_left_shoulder_pan*(-c_waist*t374 + t0*t373) - (t385*t16 + t10*t373) + c_left_shoulder_pan*t388)*
+      qd_3 - qd_5*(t142*t395 - t376*t133 - t378*t171 + t150*t394)
+      + (qd_1*(t364*t2 + s_waist*t362) - (t389 + t7)*qd_0 - qd_2*
+         (t11*t364 - t16*t393 + t116*t362 + c_left_shoulder_pan*t389)
+         + qd_4*(s_left_shoulder_pan*(-c_waist*t371 + t369*t0) - (t16*t390 + t10*t369) + c_left_shoulder_pan*t391));
+  const Pack t397 = (c_waist*(t389 + t50) - ((t92 + t368)*t2 + t0*(t179 + t49 + t392)) - (t366 + t47)*s_waist)*qd_1
+      - qd_5*(t379*t133 - t137*t395 - t144*t394 + t377*t171) + qd_4*
+      (s_left_shoulder_pan*(c_waist*t370 - (t0*t368 + t390*t2) - s_waist*t391) + t9*(-s_waist*t390 + t368*c_waist))
+      + (qd_2*(s_left_shoulder_pan*(t389*s_waist + (t393*t2 - t380*t0) + c_waist*t366)
+               + t9*(s_waist*t393 + t380*c_waist)) - qd_3*(t9*(t385*s_waist - t372*c_waist)
+                                                           + s_left_shoulder_pan*(t385*t2 + t372*t0 - t375*c_waist
+      + t388*s_waist)));
   const Pack t398 = k17*t359;
-  const Pack t399 = t244 + t398 + t325;
+  const Pack t399 = t244 + t325 + t398;
   const Pack t400 = k17*(-c_right_wrist_2*c_right_shoulder_pan + s_right_wrist_2*t358) + t318;
   const Pack t401 = t288 + t400;
   const Pack t402 = t356*k17 + t315;
@@ -10537,10 +10571,10 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t413 = t283 + t404;
   const Pack t414 = t402 + t281;
   const Pack t415 = qd_7*(-c_waist*t399 + t0*t401) - (t219 + t403)*qd_0
-      + qd_8*(t230*t399 + t203*t401 + c_right_shoulder_pan*t403 - t205*t405)
-      + (t203*t406 - t205*t407 + t408*t230 + c_right_shoulder_pan*t409)*qd_10
-      + (-t402*t317 + t322*t410 + t308*t400 - t313*t404)*qd_11 + ((t411*t2 + t412*s_waist)*s_right_shoulder_pan
-      - t205*t413 + t202*t411 + c_right_shoulder_pan*t414)*qd_9;
+      + (t322*t410 + (t308*t400 - t313*t404) - t402*t317)*qd_11
+      + ((t411*t2 + t412*s_waist)*s_right_shoulder_pan + (t202*t411 - t205*t413) + c_right_shoulder_pan*t414)*qd_9
+      + (qd_8*(t230*t399 + (t203*t401 - t205*t405) + c_right_shoulder_pan*t403)
+         + (t203*t406 - t205*t407 + t408*t230 + c_right_shoulder_pan*t409)*qd_10);
   const Pack t416 = t335 - k17*t353;
   const Pack t417 = k17*t353;
   const Pack t418 = t340 + t417;
@@ -10549,22 +10583,21 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t421 = -k17*t419;
   const Pack t422 = t421 + t346;
   const Pack t423 = t341 + t417;
-  const Pack t424 = -k13*t268 + t423 + t340;
-  const Pack t425 = -t266*k13 + t420 + t344;
+  const Pack t424 = t340 - k13*t268 + t423;
+  const Pack t425 = t344 - t266*k13 + t420;
   const Pack t426 = t420 + t344;
   const Pack t427 = t423 + t340;
-  const Pack t428 = qd_0*(t229 + t416) + (-t418*t317 - t313*t420 + t400*t304 + t410*t337)*qd_11
-      - (-t205*t422 - t401*t199 + c_right_shoulder_pan*t416 + c_waist*(t197*t401 + s_right_shoulder_pan*t399))*qd_8
-      + qd_7*(-t401*t2 - t399*s_waist) + qd_9*(c_right_shoulder_pan*t424 - t205*t425
-                                               + c_waist*(-t412*s_right_shoulder_pan - t197*t411) + t411*t199)
-      + (-t408*t217 + t406*t352 - t205*t426 + c_right_shoulder_pan*t427)*qd_10;
-  const Pack t429 = (t197*(c_waist*t413 + t425*s_waist) + (c_waist*t414 - t0*t413 + t425*t2 + s_waist*t424)*
-                     s_right_shoulder_pan)*qd_9 - (s_right_shoulder_pan*
-                                                   (-c_waist*t403 + s_waist*t416 + t422*t2 + t0*t405)
-                                                   + t197*(-c_waist*t405 + s_waist*t422))*qd_8
-      + qd_10*(t197*(t407*c_waist + s_waist*t426) + (t426*t2 - t407*t0 + s_waist*t427 + c_waist*t409)*
-               s_right_shoulder_pan) - (-t308*t420 + t404*t304 - t322*t418 + t402*t337)*qd_11
-      + ((t298 + t404)*t2 + (t297 + t403)*s_waist - t0*(t238 + t421 + t346) + c_waist*(t416 + t234))*qd_7;
+  const Pack t428 = qd_0*(t229 + t416) + qd_7*(-t401*t2 - t399*s_waist)
+      + (t400*t304 - t313*t420 + t410*t337 - t418*t317)*qd_11 - (c_right_shoulder_pan*t416 - (t205*t422 + t401*t199)
+      + c_waist*(t197*t401 + s_right_shoulder_pan*t399))*qd_8 + (qd_9*
+      (c_right_shoulder_pan*t424 + (t411*t199 - t205*t425 + c_waist*(-t412*s_right_shoulder_pan - t197*t411)))
+      + (t406*t352 - t205*t426 - t408*t217 + c_right_shoulder_pan*t427)*qd_10);
+  const Pack t429 = (t197*(c_waist*t413 + t425*s_waist) + (c_waist*t414 + (t425*t2 - t0*t413) + s_waist*t424)*
+                     s_right_shoulder_pan)*qd_9 + (((t298 + t404)*t2 - t0*(t238 + t346 + t421) + c_waist*(t416 + t234)
+                                                    + (t297 + t403)*s_waist)*qd_7 - (t404*t304 - t308*t420 - t322*t418
+      + t402*t337)*qd_11 - (s_right_shoulder_pan*(s_waist*t416 + (t422*t2 + t0*t405) - c_waist*t403)
+                            + t197*(-c_waist*t405 + s_waist*t422))*qd_8) + qd_10*
+      (t197*(t407*c_waist + s_waist*t426) + (t426*t2 - t407*t0 + s_waist*t427 + c_waist*t409)*s_right_shoulder_pan);
   store(Jdqd + 0 * stride, 0.0);  // torso v_x
   store(Jdqd + 1 * stride, 0.0);  // torso v_y
   store(Jdqd + 2 * stride, 0.0);  // torso v_z
@@ -10716,7 +10749,7 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack t0 = s_right_wrist_2*k2;
   const Pack t1 = s_right_wrist_1*t0 + k3*c_right_wrist_1;
   const Pack t2 = k4*s_right_wrist_2;
-  const Pack t3 = c_right_wrist_1*t2 + k3*s_right_wrist_1 + k5;
+  const Pack t3 = c_right_wrist_1*t2 + (k3*s_right_wrist_1 + k5);
   const Pack t4 = t1*c_right_elbow - s_right_elbow*t3;
   const Pack t5 = c_right_shoulder_lift*t4;
   const Pack t6 = k3*s_left_wrist_1 + k5 + k4*c_left_wrist_1*s_left_wrist_2;
@@ -10728,7 +10761,7 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack t12 = -t11*s_right_shoulder_lift;
   const Pack t13 = -c_left_elbow*t8 + s_left_elbow*t6;
   const Pack t14 = c_left_shoulder_lift*t13;
-  const Pack t15 = k1 + t5 + t10 + t12 + t14;
+  const Pack t15 = k1 + t5 + t14 + (t10 + t12);
   const Pack t16 = k7 + c_left_wrist_2*k2;
   const Pack t17 = s_left_shoulder_pan*t16;
   const Pack t18 = k7 + c_right_wrist_2*k2;
@@ -10782,7 +10815,7 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack t66 = t65*s_right_wrist_1 - c_right_wrist_1*t64;
   store(com + 0 * stride, t25);  // x
   store(com + 1 * stride, t26);  // y
-  store(com + 2 * stride, (t28 + k8 + t29 - t30 + t31)*k0);  // z
+  store(com + 2 * stride, (t28 + k8 + t31 + t29 - t30)*k0);  // z
   store(J + 0 * stride, -t26);  // (0, 0)
   store(J + 1 * stride, -t32*t33);  // (0, 1)
   store(J + 2 * stride, -k0*(t35*t9 - t36*t13));  // (0, 2)
@@ -10967,7 +11000,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t4 = s_right_wrist_2*k1;
   const Pack t5 = s_right_wrist_1*t4 + k2*c_right_wrist_1;
   const Pack t6 = k3*s_right_wrist_2;
-  const Pack t7 = c_right_wrist_1*t6 + k2*s_right_wrist_1 + k4;
+  const Pack t7 = c_right_wrist_1*t6 + (k2*s_right_wrist_1 + k4);
   const Pack t8 = t5*c_right_elbow - s_right_elbow*t7;
   const Pack t9 = t5*s_right_elbow;
   const Pack t10 = t7*c_right_elbow;
@@ -10991,7 +11024,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t28 = t11*s_right_shoulder_lift;
   const Pack t29 = -t28;
   const Pack t30 = c_left_shoulder_lift*t22;
-  const Pack t31 = k6 + t26 + t27 + t29 + t30;
+  const Pack t31 = k6 + t26 + t30 + (t27 + t29);
   const Pack t32 = t25*s_waist + t31*c_waist;
   const Pack t33 = s_left_shoulder_pan*t23;
   const Pack t34 = c_left_shoulder_pan*t0;
@@ -11087,22 +11120,22 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t124 = t121*s_right_wrist_1;
   const Pack t125 = s_right_wrist_2*s_right_wrist_2;
   const Pack t126 = c_right_wrist_2*c_right_wrist_2;
-  const Pack t127 = t125*k13 + t126*k14 + k15 + t119;
+  const Pack t127 = t125*k13 + t126*k14 + (k15 + t119);
   const Pack t128 = -t124 + c_right_wrist_1*t127;
   const Pack t129 = t5*k16;
-  const Pack t130 = c_right_wrist_1*t123 + s_right_wrist_1*t128 + t129;
+  const Pack t130 = c_right_wrist_1*t123 + t129 + s_right_wrist_1*t128;
   const Pack t131 = c_right_wrist_1*t120 + t124;
   const Pack t132 = -k17*(c_right_wrist_1*t4 + s_right_wrist_1*k7);
   const Pack t133 = s_right_wrist_1*t127 + t122;
   const Pack t134 = c_right_wrist_1*t131 + t132 + s_right_wrist_1*t133;
   const Pack t135 = s_right_elbow*t130 + t134*c_right_elbow;
-  const Pack t136 = -c_right_wrist_1*t128 + k18 + s_right_wrist_1*t123;
-  const Pack t137 = c_right_wrist_1*t133 - s_right_wrist_1*t131 + t129;
+  const Pack t136 = k18 + s_right_wrist_1*t123 - c_right_wrist_1*t128;
+  const Pack t137 = c_right_wrist_1*t133 + (t129 - s_right_wrist_1*t131);
   const Pack t138 = s_right_elbow*t136 - c_right_elbow*t137;
   const Pack t139 = t118 + c_right_elbow*t135 - t138*s_right_elbow;
   const Pack t140 = c_right_elbow*t136 + s_right_elbow*t137;
   const Pack t141 = -t134*s_right_elbow + c_right_elbow*t130;
-  const Pack t142 = -s_right_elbow*t140 + t141*c_right_elbow + k19*t8;
+  const Pack t142 = k19*t8 - s_right_elbow*t140 + t141*c_right_elbow;
   const Pack t143 = c_right_shoulder_lift*t139 + t142*s_right_shoulder_lift;
   const Pack t144 = k20 + t140*c_right_elbow + t141*s_right_elbow;
   const Pack t145 = t138*c_right_elbow - t8*k19 + s_right_elbow*t135;
@@ -11116,50 +11149,50 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t153 = c_left_wrist_1*t150;
   const Pack t154 = s_left_wrist_2*s_left_wrist_2;
   const Pack t155 = c_left_wrist_2*c_left_wrist_2;
-  const Pack t156 = k23*t154 + k15 + t148 + k14*t155;
+  const Pack t156 = k23*t154 + (k15 + t148) + k14*t155;
   const Pack t157 = -t153 + t156*s_left_wrist_1;
   const Pack t158 = k24*t19;
-  const Pack t159 = -t152*s_left_wrist_1 + t157*c_left_wrist_1 + t158;
+  const Pack t159 = t158 - t152*s_left_wrist_1 + t157*c_left_wrist_1;
   const Pack t160 = t151 + t156*c_left_wrist_1;
   const Pack t161 = t149*s_left_wrist_1 + t153;
-  const Pack t162 = t160*c_left_wrist_1 + k25 + s_left_wrist_1*t161;
+  const Pack t162 = t160*c_left_wrist_1 + (k25 + s_left_wrist_1*t161);
   const Pack t163 = -s_left_elbow*t159 + c_left_elbow*t162;
   const Pack t164 = t22*k26;
-  const Pack t165 = t160*s_left_wrist_1 + t158 - c_left_wrist_1*t161;
+  const Pack t165 = t160*s_left_wrist_1 + (t158 - c_left_wrist_1*t161);
   const Pack t166 = k27*(t14 + t15);
-  const Pack t167 = t157*s_left_wrist_1 + c_left_wrist_1*t152 + t166;
+  const Pack t167 = t157*s_left_wrist_1 + (c_left_wrist_1*t152 + t166);
   const Pack t168 = -c_left_elbow*t165 + t167*s_left_elbow;
-  const Pack t169 = -t163*s_left_elbow + t164 + c_left_elbow*t168;
+  const Pack t169 = t164 - t163*s_left_elbow + c_left_elbow*t168;
   const Pack t170 = t167*c_left_elbow + s_left_elbow*t165;
   const Pack t171 = c_left_elbow*t159 + s_left_elbow*t162;
   const Pack t172 = (t17 + t20)*k28;
-  const Pack t173 = c_left_elbow*t170 + s_left_elbow*t171 + t172;
+  const Pack t173 = c_left_elbow*t170 + t172 + s_left_elbow*t171;
   const Pack t174 = t169*s_left_shoulder_lift - t173*c_left_shoulder_lift;
   const Pack t175 = k29 + s_left_elbow*t168 + t163*c_left_elbow;
   const Pack t176 = t164 - c_left_elbow*t171 + s_left_elbow*t170;
   const Pack t177 = s_left_shoulder_lift*t175 - t176*c_left_shoulder_lift;
-  const Pack t178 = -k21*t23 + t174*s_left_shoulder_lift + t177*c_left_shoulder_lift;
+  const Pack t178 = t174*s_left_shoulder_lift - k21*t23 + t177*c_left_shoulder_lift;
   const Pack t179 = -t26 + t28;
   const Pack t180 = (c_left_wrist_2*k35 + k36)*s_left_wrist_2;
   const Pack t181 = k37 + k22*c_left_wrist_2;
-  const Pack t182 = -t180*c_left_wrist_1 + t181*s_left_wrist_1 + k38*c_left_wrist_2 + k39;
+  const Pack t182 = t181*s_left_wrist_1 + (k38*c_left_wrist_2 + k39) - t180*c_left_wrist_1;
   const Pack t183 = t180*s_left_wrist_1 + c_left_wrist_1*t181;
-  const Pack t184 = c_left_elbow*t182 + k40 + s_left_elbow*t183 + k41*c_left_wrist_2;
+  const Pack t184 = c_left_elbow*t182 + (k40 + k41*c_left_wrist_2) + s_left_elbow*t183;
   const Pack t185 = -s_left_elbow*t182 + c_left_elbow*t183;
-  const Pack t186 = k34*c_left_wrist_2 + t184*s_left_shoulder_lift + k42 - c_left_shoulder_lift*t185;
+  const Pack t186 = k34*c_left_wrist_2 + k42 - c_left_shoulder_lift*t185 + t184*s_left_shoulder_lift;
   const Pack t187 = c_left_shoulder_pan*t186;
   const Pack t188 = (c_right_wrist_2*k43 + k36)*s_right_wrist_2;
   const Pack t189 = c_right_wrist_2*k22 + k37;
   const Pack t190 = s_right_wrist_1*t188 + t189*c_right_wrist_1;
-  const Pack t191 = c_right_wrist_2*k44 - c_right_wrist_1*t188 + t189*s_right_wrist_1 + k39;
+  const Pack t191 = c_right_wrist_2*k44 + k39 + t189*s_right_wrist_1 - c_right_wrist_1*t188;
   const Pack t192 = c_right_elbow*t190 - t191*s_right_elbow;
-  const Pack t193 = k45*c_right_wrist_2 + t191*c_right_elbow + k46 + s_right_elbow*t190;
-  const Pack t194 = -c_right_shoulder_lift*t192 + t193*s_right_shoulder_lift + k47 + c_right_wrist_2*k34;
+  const Pack t193 = k45*c_right_wrist_2 + k46 + t191*c_right_elbow + s_right_elbow*t190;
+  const Pack t194 = k47 + c_right_wrist_2*k34 - c_right_shoulder_lift*t192 + t193*s_right_shoulder_lift;
   const Pack t195 = t194*c_right_shoulder_pan;
-  const Pack t196 = -t147*s_right_shoulder_pan + s_left_shoulder_pan*t178 - k30*t179 - t79*k31 + k32*t94 - t35*k33
-      + t187 + t195;
+  const Pack t196 = k32*t94 - k30*t179 - t79*k31 + t195 + (t187 - t35*k33) - t147*s_right_shoulder_pan
+      + s_left_shoulder_pan*t178;
   const Pack t197 = -t33;
-  const Pack t198 = t50 + k48 + t51 + t197 + t34;
+  const Pack t198 = t50 + k48 + t34 + t51 + t197;
   const Pack t199 = t198*k49;
   const Pack t200 = t199 + k50;
   const Pack t201 = c_right_shoulder_lift*t193;
@@ -11170,33 +11203,33 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t206 = k14*t125 + t126*k13;
   const Pack t207 = t206 + t132;
   const Pack t208 = t118 + t207;
-  const Pack t209 = t205 + t208 + k52;
+  const Pack t209 = t205 + (t208 + k52);
   const Pack t210 = -t204 + s_right_shoulder_pan*t209;
   const Pack t211 = c_left_shoulder_lift*t175 + t176*s_left_shoulder_lift;
   const Pack t212 = t94*k53;
   const Pack t213 = c_left_shoulder_lift*t169 + t173*s_left_shoulder_lift;
-  const Pack t214 = c_left_shoulder_lift*t211 + t212 + s_left_shoulder_lift*t213 + k54;
+  const Pack t214 = c_left_shoulder_lift*t211 + (t212 + k54) + s_left_shoulder_lift*t213;
   const Pack t215 = t185*s_left_shoulder_lift + t184*c_left_shoulder_lift;
   const Pack t216 = s_left_shoulder_pan*t215;
   const Pack t217 = c_left_shoulder_pan*t214 - t216;
   const Pack t218 = t203*s_right_shoulder_pan;
   const Pack t219 = -t145*s_right_shoulder_lift + t144*c_right_shoulder_lift;
   const Pack t220 = -t139*s_right_shoulder_lift + c_right_shoulder_lift*t142;
-  const Pack t221 = -c_right_shoulder_lift*t219 + t205 - s_right_shoulder_lift*t220 + k54;
+  const Pack t221 = t205 + k54 - c_right_shoulder_lift*t219 - s_right_shoulder_lift*t220;
   const Pack t222 = -t218 + t221*c_right_shoulder_pan;
   const Pack t223 = c_left_shoulder_pan*t215;
   const Pack t224 = k23*t155 + k14*t154;
   const Pack t225 = t224 + t166;
   const Pack t226 = t225 + k52;
-  const Pack t227 = t226 + t212 + t172;
+  const Pack t227 = t226 + t172 + t212;
   const Pack t228 = -t223 + s_left_shoulder_pan*t227;
-  const Pack t229 = t210*c_right_shoulder_pan + k30*t105 + s_left_shoulder_pan*t217 - s_right_shoulder_pan*t222
-      - c_left_shoulder_pan*t228 + t93*k32;
+  const Pack t229 = t210*c_right_shoulder_pan + (k30*t105 + t93*k32) - c_left_shoulder_pan*t228
+      + s_left_shoulder_pan*t217 - s_right_shoulder_pan*t222;
   const Pack t230 = c_left_shoulder_lift*t213 + k21*t23 - t211*s_left_shoulder_lift;
   const Pack t231 = c_left_shoulder_pan*t230;
   const Pack t232 = s_left_shoulder_pan*t186;
-  const Pack t233 = t231 + t232 + t93*k33;
-  const Pack t234 = -t174*c_left_shoulder_lift + t177*s_left_shoulder_lift + k55;
+  const Pack t233 = t231 + (t232 + t93*k33);
+  const Pack t234 = k55 - t174*c_left_shoulder_lift + t177*s_left_shoulder_lift;
   const Pack t235 = t93*k49;
   const Pack t236 = t198*k57;
   const Pack t237 = t226 + t172;
@@ -11220,18 +11253,18 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t255 = -t253 + t254;
   const Pack t256 = t224 + k60;
   const Pack t257 = t32*k61;
-  const Pack t258 = t238 + t252 + t77*k62;
+  const Pack t258 = t238 + t77*k62 + t252;
   const Pack t259 = t257 + t258*k1;
   const Pack t260 = c_left_shoulder_pan*k62 + t245 + t249;
   const Pack t261 = t198*k61;
   const Pack t262 = c_left_wrist_2*t47 + t45*s_left_wrist_2;
   const Pack t263 = t199 + k63;
   const Pack t264 = k57*t105;
-  const Pack t265 = -t146*s_right_shoulder_lift + c_right_shoulder_lift*t143 + k55;
+  const Pack t265 = k55 - t146*s_right_shoulder_lift + c_right_shoulder_lift*t143;
   const Pack t266 = t117 - c_right_shoulder_lift*t220 + s_right_shoulder_lift*t219;
   const Pack t267 = c_right_shoulder_pan*t266;
   const Pack t268 = t194*s_right_shoulder_pan;
-  const Pack t269 = -k31*t105 + t267 + t268;
+  const Pack t269 = t268 - k31*t105 + t267;
   const Pack t270 = c_waist*k64;
   const Pack t271 = t254 + t270;
   const Pack t272 = t208 + k52;
@@ -11249,8 +11282,8 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t284 = t206 + k60;
   const Pack t285 = t270 - t82*k19 + t86*k16;
   const Pack t286 = t254 + t285;
-  const Pack t287 = t273 + t91*k67 - k16*t86 + t274;
-  const Pack t288 = -c_right_shoulder_pan*k67 + t281 + t278;
+  const Pack t287 = t273 + t91*k67 + t274 - k16*t86;
+  const Pack t288 = t278 - c_right_shoulder_pan*k67 + t281;
   const Pack t289 = t288*k1 + t261;
   const Pack t290 = t60*s_right_wrist_2 - c_right_wrist_2*t63;
   const Pack t291 = k58*s_waist;
@@ -11261,7 +11294,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t296 = t293 + t295;
   const Pack t297 = t294 + k24*t41;
   const Pack t298 = t291 + t297;
-  const Pack t299 = -k62*t47 + t291 + t297;
+  const Pack t299 = t291 - k62*t47 + t297;
   const Pack t300 = t299*k1 + k61*t65;
   const Pack t301 = t77*c_left_wrist_2 + t75*s_left_wrist_2;
   const Pack t302 = s_waist*k64;
@@ -11270,15 +11303,15 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t305 = t292 + t304;
   const Pack t306 = t57*k16;
   const Pack t307 = t304 + t306;
-  const Pack t308 = t304 + t306 + t63*k67;
+  const Pack t308 = t304 + t63*k67 + t306;
   const Pack t309 = t308*k1 + k66*t65;
   const Pack t310 = c_right_wrist_2*t91 + s_right_wrist_2*t89;
   const Pack t311 = c_right_shoulder_pan*t209 + t218;
   const Pack t312 = t221*s_right_shoulder_pan + t204;
   const Pack t313 = c_left_shoulder_pan*t227 + t216;
   const Pack t314 = s_left_shoulder_pan*t214 + t223;
-  const Pack t315 = c_right_shoulder_pan*t311 + s_right_shoulder_pan*t312 + k69 + c_left_shoulder_pan*t313
-      + (t65*t65 + t32*t32)*k49 + s_left_shoulder_pan*t314 + t94*k70 - k71*t179;
+  const Pack t315 = c_right_shoulder_pan*t311 + (k69 + t94*k70 - k71*t179) + c_left_shoulder_pan*t313
+      + (t65*t65 + t32*t32)*k49 + s_right_shoulder_pan*t312 + s_left_shoulder_pan*t314;
   const Pack t316 = t254 - t243;
   const Pack t317 = c_left_shoulder_pan*c_left_wrist_2 - t102*s_left_wrist_2;
   const Pack t318 = -t201 - t202;
@@ -11292,20 +11325,20 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t326 = t325*s_right_shoulder_lift;
   const Pack t327 = c_right_shoulder_lift*qd_8;
   const Pack t328 = -t327*c_waist;
-  const Pack t329 = c_waist*t322 + c_right_shoulder_lift*t323 - t324*s_waist + (t326 + t328)*c_right_shoulder_pan;
+  const Pack t329 = c_waist*t322 + (c_right_shoulder_lift*t323 - t324*s_waist) + (t326 + t328)*c_right_shoulder_pan;
   const Pack t330 = s_right_shoulder_lift*t323;
   const Pack t331 = t327*s_waist;
-  const Pack t332 = c_right_shoulder_lift*(-t321*c_waist - t325*c_right_shoulder_pan) - t324*t53 + t330 + t331;
+  const Pack t332 = c_right_shoulder_lift*(-t321*c_waist - t325*c_right_shoulder_pan) + (t330 - t324*t53 + t331);
   const Pack t333 = qd_9*c_right_elbow;
-  const Pack t334 = -t320*t54 + t329*s_right_elbow + c_right_elbow*t332 + t333*t55;
+  const Pack t334 = t333*t55 - t320*t54 + t329*s_right_elbow + c_right_elbow*t332;
   const Pack t335 = c_right_wrist_2*qd_11;
   const Pack t336 = t335*k1 + k7*qd_10;
   const Pack t337 = c_right_wrist_1*qd_10;
   const Pack t338 = s_right_wrist_1*t336 + t337*t4;
   const Pack t339 = s_right_wrist_1*qd_10;
   const Pack t340 = c_right_wrist_1*(k2*qd_10 + k3*t335) + t339*t4;
-  const Pack t341 = t329*c_right_elbow - t320*t55 - s_right_elbow*t332 - t333*t54;
-  const Pack t342 = t5*t334 + t57*t338 + t58*t340 + t341*t7;
+  const Pack t341 = t329*c_right_elbow - (t320*t55 + t333*t54) - s_right_elbow*t332;
+  const Pack t342 = t5*t334 + (t57*t338 + t58*t340) + t341*t7;
   const Pack t343 = qd_5*c_left_wrist_2;
   const Pack t344 = qd_4*c_left_wrist_1;
   const Pack t345 = qd_1*s_left_shoulder_pan;
@@ -11316,46 +11349,46 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t350 = s_left_shoulder_lift*t323;
   const Pack t351 = c_left_shoulder_lift*qd_2;
   const Pack t352 = t351*s_waist;
-  const Pack t353 = c_left_shoulder_lift*t346 + (t348 + t349)*c_left_shoulder_pan + t350 + t352;
+  const Pack t353 = c_left_shoulder_lift*t346 + (t350 + t352) + (t348 + t349)*c_left_shoulder_pan;
   const Pack t354 = c_left_elbow*qd_3;
   const Pack t355 = s_left_elbow*qd_3;
   const Pack t356 = c_left_shoulder_lift*t323;
   const Pack t357 = c_waist*t351;
   const Pack t358 = -t325*s_left_shoulder_lift;
   const Pack t359 = -t347*s_waist;
-  const Pack t360 = t356 - s_left_shoulder_lift*t346 + (t357 + t358)*c_left_shoulder_pan + t359;
-  const Pack t361 = c_left_elbow*t353 + t354*t38 - t39*t355 + t360*s_left_elbow;
+  const Pack t360 = t356 + t359 - s_left_shoulder_lift*t346 + (t357 + t358)*c_left_shoulder_pan;
+  const Pack t361 = c_left_elbow*t353 + (t354*t38 - t39*t355) + t360*s_left_elbow;
   const Pack t362 = t355*t38 + t39*t354 + s_left_elbow*t353 - t360*c_left_elbow;
   const Pack t363 = qd_4*s_left_wrist_1;
-  const Pack t364 = -t42*t344 + t361*c_left_wrist_1 - t362*s_left_wrist_1 - t363*t41;
+  const Pack t364 = t361*c_left_wrist_1 - (t42*t344 + t363*t41) - t362*s_left_wrist_1;
   const Pack t365 = c_left_shoulder_pan*qd_1;
   const Pack t366 = t365*c_waist;
   const Pack t367 = qd_5*s_left_wrist_2;
-  const Pack t368 = s_left_shoulder_pan*(t325*s_left_wrist_2 - c_waist*t343) + c_left_wrist_2*t364 - t366*s_left_wrist_2
-      - t45*t367;
-  const Pack t369 = -t42*t363 + t344*t41 + t362*c_left_wrist_1 + t361*s_left_wrist_1;
+  const Pack t368 = s_left_shoulder_pan*(t325*s_left_wrist_2 - c_waist*t343) - t366*s_left_wrist_2 - t45*t367
+      + c_left_wrist_2*t364;
+  const Pack t369 = t344*t41 - t42*t363 + t362*c_left_wrist_1 + t361*s_left_wrist_1;
   const Pack t370 = k2*t364 + (t44*t343 + t369*s_left_wrist_2)*k1;
   const Pack t371 = t4*qd_11;
   const Pack t372 = c_right_shoulder_pan*t371;
   const Pack t373 = c_right_shoulder_pan*qd_7;
   const Pack t374 = t12*t373;
-  const Pack t375 = -t5*t320 - t333*t7 + t338*c_right_elbow - s_right_elbow*t340;
+  const Pack t375 = t338*c_right_elbow - (t5*t320 + t333*t7) - s_right_elbow*t340;
   const Pack t376 = t5*t333 - t320*t7 + c_right_elbow*t340 + t338*s_right_elbow;
-  const Pack t377 = s_right_shoulder_lift*t375 + c_right_shoulder_lift*t376 - t324*t11 + t327*t8;
+  const Pack t377 = s_right_shoulder_lift*t375 + (t327*t8 - t324*t11) + c_right_shoulder_lift*t376;
   const Pack t378 = t377*s_right_shoulder_pan;
   const Pack t379 = t372 + (t374 + t378);
   const Pack t380 = t321*t2;
   const Pack t381 = t79*t325 + (t379 + t380)*c_waist;
   const Pack t382 = (qd_4*k7 + t343*k1)*s_left_wrist_1 + t18*t344;
   const Pack t383 = c_left_wrist_1*(k3*t343 + k2*qd_4) + t18*t363;
-  const Pack t384 = t362*t16 - t382*t41 - t361*t19 + t42*t383;
+  const Pack t384 = t362*t16 + (t42*t383 - t382*t41) - t361*t19;
   const Pack t385 = s_right_wrist_2*qd_11;
   const Pack t386 = t325*s_right_shoulder_pan;
-  const Pack t387 = c_right_wrist_1*t334 + t58*t337 - t57*t339 + t341*s_right_wrist_1;
-  const Pack t388 = -t60*t385 + (t373*s_right_wrist_2 + t335*s_right_shoulder_pan)*c_waist - s_right_wrist_2*t386
+  const Pack t387 = c_right_wrist_1*t334 + (t58*t337 - t57*t339) + t341*s_right_wrist_1;
+  const Pack t388 = (t373*s_right_wrist_2 + t335*s_right_shoulder_pan)*c_waist - s_right_wrist_2*t386 - t60*t385
       + c_right_wrist_2*t387;
   const Pack t389 = -t347*t22;
-  const Pack t390 = s_left_elbow*t383 + t355*t19 + t354*t16 - c_left_elbow*t382;
+  const Pack t390 = s_left_elbow*t383 + (t355*t19 + t354*t16) - c_left_elbow*t382;
   const Pack t391 = c_left_shoulder_lift*t390;
   const Pack t392 = t389 + t391;
   const Pack t393 = s_right_shoulder_lift*t376;
@@ -11365,330 +11398,344 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t397 = t324*t8;
   const Pack t398 = (-t395 + t396) - t397;
   const Pack t399 = t351*t21;
-  const Pack t400 = t354*t19 + c_left_elbow*t383 + s_left_elbow*t382 - t355*t16;
+  const Pack t400 = t354*t19 - t355*t16 + c_left_elbow*t383 + s_left_elbow*t382;
   const Pack t401 = t400*s_left_shoulder_lift;
   const Pack t402 = t399 + t401;
-  const Pack t403 = t392 + t394 + t398 + t402;
-  const Pack t404 = -s_left_shoulder_lift*t390 - t351*t22 + t400*c_left_shoulder_lift - t347*t21;
+  const Pack t403 = t392 + t394 + t402 + t398;
+  const Pack t404 = t400*c_left_shoulder_lift - (s_left_shoulder_lift*t390 + (t351*t22 + t347*t21));
   const Pack t405 = c_left_shoulder_pan*t404 - t345*t23;
   const Pack t406 = -t12*t321 + t377*c_right_shoulder_pan;
   const Pack t407 = -t371*s_right_shoulder_pan + t373*t2;
   const Pack t408 = qd_5*t18;
   const Pack t409 = -s_left_shoulder_pan*t408 + t365*t0;
-  const Pack t410 = t405 + t406 + t407 + t409;
-  const Pack t411 = -t31*t325 + t403*c_waist + t410*s_waist + t25*t323;
-  const Pack t412 = t329*t11 + t55*t376 + t8*t332 + t54*t375;
+  const Pack t410 = t405 + (t407 + t409) + t406;
+  const Pack t411 = t25*t323 - t31*t325 + t403*c_waist + t410*s_waist;
+  const Pack t412 = t329*t11 + t8*t332 + t55*t376 + t54*t375;
   const Pack t413 = t365*t23;
   const Pack t414 = t345*t0;
   const Pack t415 = s_left_shoulder_pan*t404;
   const Pack t416 = c_left_shoulder_pan*t408;
-  const Pack t417 = t413 + t414 + t415 + t416;
+  const Pack t417 = t413 + (t414 + t416) + t415;
   const Pack t418 = t417*c_waist + t325*(t197 + t34);
-  const Pack t419 = -s_right_wrist_1*t334 - t57*t337 + t341*c_right_wrist_1 - t58*t339;
+  const Pack t419 = t341*c_right_wrist_1 - (s_right_wrist_1*t334 + (t57*t337 + t58*t339));
   const Pack t420 = (s_right_wrist_2*t419 + t335*t61)*k1 + k7*t387;
-  const Pack t421 = t360*t21 - t39*t390 + t400*t38 - t353*t22;
-  const Pack t422 = -c_right_shoulder_lift*t325 - s_waist*t322 - t324*c_waist + c_right_shoulder_pan*(t330 + t331);
-  const Pack t423 = (-t321*s_waist + c_right_shoulder_pan*t323)*c_right_shoulder_lift + t326 + t328 - t324*t81;
-  const Pack t424 = t82*t375 - t83*t376 - t11*t422 + t423*t8;
-  const Pack t425 = -t374 - t380 - t378 - t372;
-  const Pack t426 = t79*t323 + t425*s_waist;
-  const Pack t427 = t345*s_waist;
-  const Pack t428 = (t356 + t359)*c_left_shoulder_pan + t357 + t358 - c_left_shoulder_lift*t427;
-  const Pack t429 = t348 + t349 - t427*s_left_shoulder_lift + c_left_shoulder_pan*(t350 + t352);
-  const Pack t430 = s_left_elbow*t428 + t354*t68 - t355*t69 + c_left_elbow*t429;
-  const Pack t431 = -c_left_elbow*t428 + s_left_elbow*t429 + t355*t68 + t354*t69;
-  const Pack t432 = t71*t383 + t16*t430 + t431*t19 + t382*t72;
-  const Pack t433 = -t423*c_right_elbow + t83*t333 + t82*t320 + s_right_elbow*t422;
-  const Pack t434 = c_right_elbow*t422 + t423*s_right_elbow + t82*t333 - t83*t320;
-  const Pack t435 = -t433*s_right_wrist_1 - t337*t86 - t339*t85 + c_right_wrist_1*t434;
-  const Pack t436 = s_right_wrist_1*t434 + t433*c_right_wrist_1 + t337*t85 - t339*t86;
-  const Pack t437 = k3*(t88*t335 + t435*s_right_wrist_2) + k2*t436;
-  const Pack t438 = -t410*c_waist + t403*s_waist + t25*t325 + t31*t323;
-  const Pack t439 = t433*t5 + t7*t434 + t338*t86 + t85*t340;
-  const Pack t440 = t72*t344 + t431*s_left_wrist_1 + t363*t71 - c_left_wrist_1*t430;
-  const Pack t441 = s_left_wrist_1*t430 + t431*c_left_wrist_1 - t363*t72 + t71*t344;
-  const Pack t442 = (t74*t343 + t440*s_left_wrist_2)*k1 + k2*t441;
-  const Pack t443 = t68*t390 + t22*t428 + t400*t69 + t21*t429;
-  const Pack t444 = t365*s_waist;
-  const Pack t445 = -t75*t367 + c_left_wrist_2*t441 - s_left_wrist_2*t444
-      + s_left_shoulder_pan*(-t343*s_waist - s_left_wrist_2*t323);
-  const Pack t446 = t373*s_waist;
-  const Pack t447 = s_right_shoulder_pan*t323;
-  const Pack t448 = -t446 - t447;
-  const Pack t449 = c_right_wrist_2*t436 - t385*t89 + t448*s_right_wrist_2 - t335*t91;
-  const Pack t450 = t35*t323 + t417*s_waist;
-  const Pack t451 = (t394 + t398)*s_right_shoulder_pan + t373*t106;
-  const Pack t452 = (c_right_shoulder_lift*t333 - t324*s_right_elbow + t327*c_right_elbow - t320*s_right_shoulder_lift)*
-      s_right_shoulder_pan + t373*t110;
-  const Pack t453 = (-t327*s_right_elbow - t324*c_right_elbow - c_right_shoulder_lift*t320
-                     - t333*s_right_shoulder_lift)*s_right_shoulder_pan + t373*t108;
-  const Pack t454 = s_right_wrist_1*t452 - c_right_wrist_1*t453 + t109*t339 + t111*t337;
-  const Pack t455 = -t321*s_right_wrist_2 + c_right_wrist_2*t454 - t385*t113 + c_right_shoulder_pan*t335;
-  const Pack t456 = t405 + t409;
-  const Pack t457 = (t399 + t389 + t391 + t401)*s_left_shoulder_pan + t365*t94;
-  const Pack t458 = t406 + t407;
-  const Pack t459 = t109*t337 + s_right_wrist_1*t453 - t111*t339 + c_right_wrist_1*t452;
-  const Pack t460 = k2*t454 + k3*(s_right_wrist_2*t459 + t335*t114);
-  const Pack t461 = t365*t98 + s_left_shoulder_pan*(-t355*s_left_shoulder_lift + c_left_elbow*t351
-                                                    + c_left_shoulder_lift*t354 - s_left_elbow*t347);
-  const Pack t462 = s_left_shoulder_pan*(c_left_elbow*t347 + s_left_elbow*t351 + c_left_shoulder_lift*t355
-                                         + t354*s_left_shoulder_lift) + t365*t96;
-  const Pack t463 = t344*t99 + t461*s_left_wrist_1 + t462*c_left_wrist_1 - t97*t363;
-  const Pack t464 = t461*c_left_wrist_1 - t97*t344 - t363*t99 - t462*s_left_wrist_1;
-  const Pack t465 = t463*k7 + (t101*t343 + t464*s_left_wrist_2)*k1;
-  const Pack t466 = c_left_shoulder_pan*t343 - t367*t102 + t463*c_left_wrist_2 - t345*s_left_wrist_2;
-  const Pack t467 = -t5*t453 + t111*t340 + t7*t452 - t109*t338;
-  const Pack t468 = t462*t19 + t383*t99 + t97*t382 + t461*t16;
-  const Pack t469 = t373*c_waist;
-  const Pack t470 = t60*t335 + t385*t63 + c_right_wrist_2*(-t469 + t386) + s_right_wrist_2*t387;
-  const Pack t471 = t423*k19;
-  const Pack t472 = t325*k64;
-  const Pack t473 = t447 + t446;
-  const Pack t474 = t471 + t472 - t433*k16 + t473*k67;
-  const Pack t475 = -t414 - t413 - t416 + t379 - t415 + t380;
-  const Pack t476 = -t324*k19*s_right_shoulder_pan + t373*t277;
-  const Pack t477 = t453*k16;
-  const Pack t478 = qd_7*s_right_shoulder_pan*k67 + t476 + t477;
-  const Pack t479 = t45*t343 + t366*c_left_wrist_2 + t364*s_left_wrist_2
-      + (-t325*c_left_wrist_2 - c_waist*t367)*s_left_shoulder_pan;
-  const Pack t480 = t428*k26;
-  const Pack t481 = t325*k72;
-  const Pack t482 = -k24*t431 + t481;
-  const Pack t483 = (s_left_shoulder_pan*t323 + t444)*k62 + t480 + t482;
-  const Pack t484 = k24*t462;
-  const Pack t485 = t365*t244 + s_left_shoulder_pan*t347*k26;
-  const Pack t486 = t484 - qd_1*s_left_shoulder_pan*k62 + t485;
-  const Pack t487 = t335*s_right_wrist_2;
-  const Pack t488 = k73*t487;
-  const Pack t489 = c_right_wrist_2*t385;
-  const Pack t490 = -t489*k74;
-  const Pack t491 = t488 + t490;
-  const Pack t492 = k12*t385;
-  const Pack t493 = k75*t385*s_right_wrist_2 + c_right_wrist_2*(k36*qd_11 + t335*k43);
-  const Pack t494 = t476 + t477;
-  const Pack t495 = t475*k49;
-  const Pack t496 = t325*k65;
-  const Pack t497 = -t423*k19 + t496 + t433*k16;
-  const Pack t498 = t411*k57;
-  const Pack t499 = -t284*t386 + c_waist*(t491*s_right_shoulder_pan + t373*t284) + t492*t61 + t286*t460 + t437*t283
-      + t189*t419 + t60*t493 + (t494 + t495)*t90 + t188*t387 + t115*(t497 + t498);
-  const Pack t500 = c_right_wrist_1*t492 + s_right_wrist_1*t493 + t337*t188 - t189*t339;
-  const Pack t501 = t339*t188 - c_right_wrist_1*t493 + s_right_wrist_1*t492 + t385*k77 + t189*t337;
-  const Pack t502 = -t191*t320 + t500*s_right_elbow + t385*k76 + t333*t190 + t501*c_right_elbow;
-  const Pack t503 = -t191*t333 - t320*t190 - t501*s_right_elbow + t500*c_right_elbow;
-  const Pack t504 = -k17*(c_right_wrist_1*t336 + t6*t339);
-  const Pack t505 = t490 + t504;
-  const Pack t506 = k9*t376;
-  const Pack t507 = t488 + t506;
-  const Pack t508 = t505 + t507;
-  const Pack t509 = t270*t451 + t502*t54 + k63*t424 - t55*t503 + t193*t332
-      + c_waist*(-t508*s_right_shoulder_pan - t373*t272) + (t411*t107 + t32*t451)*k57 + t107*t496 - t329*t192
-      + t272*t386 + (t198*t424 + t475*t84)*k49;
-  const Pack t510 = t345*t215;
-  const Pack t511 = k27*t383;
-  const Pack t512 = t343*s_left_wrist_2;
-  const Pack t513 = t512*k73;
-  const Pack t514 = t511 + t513;
-  const Pack t515 = k28*t400;
-  const Pack t516 = t514 + t515;
-  const Pack t517 = t367*c_left_wrist_2;
-  const Pack t518 = -k78*t517;
-  const Pack t519 = t392 + t402;
-  const Pack t520 = t519*k53;
-  const Pack t521 = t516 + t518 + t520;
-  const Pack t522 = k12*t367;
-  const Pack t523 = t367*k75*s_left_wrist_2 + (t343*k35 + qd_5*k36)*c_left_wrist_2;
-  const Pack t524 = c_left_wrist_1*t522 + t180*t344 - t363*t181 + t523*s_left_wrist_1;
-  const Pack t525 = s_left_wrist_1*t522 - t523*c_left_wrist_1 + t180*t363 + t181*t344 + k79*t367;
-  const Pack t526 = t524*c_left_elbow - s_left_elbow*t525 - t355*t183 - t182*t354;
-  const Pack t527 = -t182*t355 + k80*t367 + c_left_elbow*t525 + t354*t183 + t524*s_left_elbow;
-  const Pack t528 = t351*t185 + s_left_shoulder_lift*t526 + t527*c_left_shoulder_lift - t184*t347;
-  const Pack t529 = c_left_shoulder_pan*t528;
-  const Pack t530 = t373*t203;
-  const Pack t531 = k12*c_right_wrist_2*qd_11;
-  const Pack t532 = s_right_wrist_1*t531;
-  const Pack t533 = k81*t385;
-  const Pack t534 = t121*t337;
-  const Pack t535 = t532 + c_right_wrist_1*t533 + t534 - t339*t120;
-  const Pack t536 = k74*t487 - k73*t489 + t533;
-  const Pack t537 = c_right_wrist_1*t531 - t121*t339;
-  const Pack t538 = t337*t127 + t536*s_right_wrist_1 + t537;
-  const Pack t539 = c_right_wrist_1*t535 + t504 - t131*t339 + s_right_wrist_1*t538 + t337*t133;
-  const Pack t540 = -t532 - t339*t127 - t534 + c_right_wrist_1*t536;
-  const Pack t541 = -t337*t120 - s_right_wrist_1*t533 + t537;
-  const Pack t542 = t338*k16;
-  const Pack t543 = t540*s_right_wrist_1 + c_right_wrist_1*t541 + t337*t128 - t339*t123 + t542;
-  const Pack t544 = -t134*t333 - t539*s_right_elbow + t543*c_right_elbow - t320*t130;
-  const Pack t545 = -s_right_wrist_1*t535 - t339*t133 - t131*t337 + c_right_wrist_1*t538 + t542;
-  const Pack t546 = s_right_wrist_1*t541 - t540*c_right_wrist_1 + t339*t128 + t337*t123;
-  const Pack t547 = s_right_elbow*t545 + t333*t137 - t320*t136 + t546*c_right_elbow;
-  const Pack t548 = t141*t333 + t544*s_right_elbow + c_right_elbow*t547 - t320*t140;
-  const Pack t549 = t539*c_right_elbow + t543*s_right_elbow - t134*t320 + t333*t130;
-  const Pack t550 = -c_right_elbow*t545 + t320*t137 + t333*t136 + s_right_elbow*t546;
-  const Pack t551 = s_right_elbow*t549 - k19*t375 + t333*t135 - t320*t138 + c_right_elbow*t550;
-  const Pack t552 = c_right_shoulder_lift*t548 - t144*t324 - s_right_shoulder_lift*t551 - t145*t327;
-  const Pack t553 = t397 + t393 + t395 - t396;
-  const Pack t554 = k51*t553;
-  const Pack t555 = -s_right_elbow*t550 + t506 - t320*t135 - t333*t138 + c_right_elbow*t549;
-  const Pack t556 = -s_right_elbow*t547 + k19*t375 - t333*t140 - t141*t320 + t544*c_right_elbow;
-  const Pack t557 = -t142*t324 - t327*t139 - t555*s_right_shoulder_lift + t556*c_right_shoulder_lift;
-  const Pack t558 = -c_right_shoulder_lift*t552 + t324*t219 - t327*t220 + t554 - t557*s_right_shoulder_lift;
-  const Pack t559 = t324*t193;
-  const Pack t560 = s_right_shoulder_lift*t503;
-  const Pack t561 = t502*c_right_shoulder_lift;
-  const Pack t562 = t327*t192;
-  const Pack t563 = -t559 + t560 + t561 + t562;
-  const Pack t564 = t563*s_right_shoulder_pan;
-  const Pack t565 = s_left_shoulder_pan*t528;
-  const Pack t566 = t150*t344;
-  const Pack t567 = t367*k81;
-  const Pack t568 = qd_5*k22*c_left_wrist_2;
-  const Pack t569 = s_left_wrist_1*t568;
-  const Pack t570 = -t566 + t567*c_left_wrist_1 - t569 - t149*t363;
-  const Pack t571 = t363*t150;
-  const Pack t572 = c_left_wrist_1*t568;
-  const Pack t573 = t567 - k73*t517 + k78*t512;
-  const Pack t574 = t571 - t572 + t156*t344 + s_left_wrist_1*t573;
-  const Pack t575 = k24*t382;
-  const Pack t576 = -t152*t344 - t157*t363 - t570*s_left_wrist_1 + t574*c_left_wrist_1 + t575;
-  const Pack t577 = t572 + t149*t344 - t571 + t567*s_left_wrist_1;
-  const Pack t578 = t569 - t156*t363 + t566 + c_left_wrist_1*t573;
-  const Pack t579 = t577*s_left_wrist_1 + t578*c_left_wrist_1 - t160*t363 + t344*t161;
-  const Pack t580 = -s_left_elbow*t576 - t354*t159 + t579*c_left_elbow - t355*t162;
-  const Pack t581 = -t577*c_left_wrist_1 + t578*s_left_wrist_1 + t160*t344 + t575 + t363*t161;
-  const Pack t582 = t570*c_left_wrist_1 - t363*t152 + t157*t344 + t574*s_left_wrist_1 + t511;
-  const Pack t583 = -c_left_elbow*t581 + t165*t355 + t167*t354 + t582*s_left_elbow;
-  const Pack t584 = k26*t390;
-  const Pack t585 = -s_left_elbow*t580 + c_left_elbow*t583 - t355*t168 - t163*t354 + t584;
-  const Pack t586 = c_left_elbow*t576 - t159*t355 + t354*t162 + t579*s_left_elbow;
-  const Pack t587 = t582*c_left_elbow - t167*t355 + t165*t354 + s_left_elbow*t581;
-  const Pack t588 = -t355*t170 + t586*s_left_elbow + t515 + t354*t171 + c_left_elbow*t587;
-  const Pack t589 = c_left_shoulder_lift*t585 + s_left_shoulder_lift*t588 - t169*t347 + t173*t351;
-  const Pack t590 = -t586*c_left_elbow + s_left_elbow*t587 + t584 + t355*t171 + t354*t170;
-  const Pack t591 = s_left_elbow*t583 - t163*t355 + c_left_elbow*t580 + t354*t168;
-  const Pack t592 = t590*s_left_shoulder_lift - t347*t175 + t176*t351 + t591*c_left_shoulder_lift;
-  const Pack t593 = t520 + t589*s_left_shoulder_lift - t211*t347 + t351*t213 + c_left_shoulder_lift*t592;
-  const Pack t594 = t365*t215;
-  const Pack t595 = t505 + t554 + t507;
-  const Pack t596 = t563*c_right_shoulder_pan;
-  const Pack t597 = t321*t203;
-  const Pack t598 = -c_left_shoulder_pan*(t510 + s_left_shoulder_pan*t521 - t529 + t365*t227) + t228*t345
-      - (-t530 + c_right_shoulder_pan*t558 - t321*t221 - t564)*s_right_shoulder_pan + k30*t458 - t321*t210
-      + s_left_shoulder_pan*(-t565 + c_left_shoulder_pan*t593 - t594 - t345*t214) - t373*t222
-      + c_right_shoulder_pan*(t373*t209 + s_right_shoulder_pan*t595 - t596 + t597) + t365*t217 + k32*t456;
-  const Pack t599 = t327*t142 - t324*t139 + c_right_shoulder_lift*t555 + t556*s_right_shoulder_lift;
-  const Pack t600 = t144*t327 + c_right_shoulder_lift*t551 - t145*t324 + s_right_shoulder_lift*t548;
-  const Pack t601 = t377*k8;
-  const Pack t602 = -c_left_shoulder_lift*t588 + t169*t351 + t173*t347 + t585*s_left_shoulder_lift;
-  const Pack t603 = -c_left_shoulder_lift*t590 + t351*t175 + t176*t347 + t591*s_left_shoulder_lift;
-  const Pack t604 = -c_left_shoulder_lift*t526 + k82*t367 + t527*s_left_shoulder_lift + t184*t351 + t185*t347;
-  const Pack t605 = c_left_shoulder_pan*t604;
-  const Pack t606 = t327*t193 + t324*t192 + k82*t385 + t502*s_right_shoulder_lift - c_right_shoulder_lift*t503;
-  const Pack t607 = -t321*t194 + t606*c_right_shoulder_pan;
-  const Pack t608 = t345*t186;
-  const Pack t609 = -s_right_shoulder_pan*(t599*s_right_shoulder_lift + c_right_shoulder_lift*t600 - t146*t324 + t601
-                                           + t327*t143) + t519*k32 + s_left_shoulder_pan*
-      (t602*s_left_shoulder_lift + c_left_shoulder_lift*t603 + t174*t351 - k21*t404 - t177*t347) + t605 - k31*t425
-      - k30*t553 - t417*k33 - t373*t147 + t365*t178 + t607 - t608;
-  const Pack t610 = t488 + t505;
-  const Pack t611 = t471 + t472;
-  const Pack t612 = (t469 - t386)*t276 + t87*(t476 + t495) + k57*(t411*t112 + t32*t467) + t500*t58 - t191*t334
-      + t341*t190 - t57*t501 + t63*t610 + t439*t280 - t467*t275 - t112*t611;
-  const Pack t613 = -t324*t143 - t146*t327 + c_right_shoulder_lift*t599 - t600*s_right_shoulder_lift;
-  const Pack t614 = -t557*c_right_shoulder_lift + s_right_shoulder_lift*t552 + t324*t220 + t327*t219 + t601;
-  const Pack t615 = t606*s_right_shoulder_pan - t321*t266 + t373*t194 + t614*c_right_shoulder_pan - k31*t458;
-  const Pack t616 = k63*t426 - t613*s_waist + (t198*t426 + t475*t80)*k49 + t615*c_waist + k57*(t32*t458 + t411*t105)
-      - t265*t323 + t325*(-t267 - t268 + k31*t105);
-  const Pack t617 = k23*qd_6;
-  const Pack t618 = t516 + t518;
-  const Pack t619 = t238*t457 + t527*t39 + k56*t443 - t38*t526 + t481*t95 + t366*t237 - t360*t185
-      + s_left_shoulder_pan*(c_waist*t618 - t325*t237) + k49*(t411*t95 + t475*t70 + t198*t443 + t32*t457) + t184*t353;
-  const Pack t620 = t481 + t480;
-  const Pack t621 = t514 + t518;
-  const Pack t622 = t182*t361 + t41*t525 + t362*t183 + t243*t468 + t100*t620 + t485*t73 + t366*t248 + t432*t246
-      + k49*(t475*t73 + t32*t468 + t198*t432 + t411*t100) + t524*t42 + s_left_shoulder_pan*(c_waist*t621 - t248*t325);
-  const Pack t623 = t480 + t482;
-  const Pack t624 = t518 + t513;
-  const Pack t625 = t484 + t485;
-  const Pack t626 = t103*(-t623 + t498) - t523*t45 + t442*t251 + t181*t369 + t465*t255 - t180*t364
-      + s_left_shoulder_pan*(t624*c_waist - t325*t256) + t76*(t495 + t625) + t44*t522 + t366*t256;
-  const Pack t627 = t589*c_left_shoulder_lift - t347*t213 + k21*t404 - t351*t211 - t592*s_left_shoulder_lift;
-  const Pack t628 = k33*t456 + t627*c_left_shoulder_pan - t230*t345 + s_left_shoulder_pan*t604 + t365*t186;
-  const Pack t629 = -t602*c_left_shoulder_lift + s_left_shoulder_lift*t603 + t177*t351 + t174*t347;
-  const Pack t630 = qd_1*(c_waist*t628 + t234*t323 - k56*t450 + t629*s_waist + t325*(-t231 - t93*k33 - t232)
-                          + k57*(t475*t66 + t198*t450) + (t411*t93 + t32*t456)*k49);
-  const Pack t631 = -(k12*t470 + k3*(t116*t474 + t455*t287) + k10*t419 + k66*(t32*t455 + t411*t116) + t289*t449
-                      + (t475*k61 + t478*k1)*t92)*qd_11 - qd_5*(k10*t369
-      + k61*(t198*t445 + t475*t78 + t32*t466 + t411*t104) + t479*k22
-      + (t104*t483 + t78*t486 + t466*t258 + t445*t260)*k1) + t499*qd_10 - t470*qd_12*k13 - t509*qd_8
-      + (t196*t323 + t200*t438 + t325*t229 - t598*c_waist + t609*s_waist + t495*t65)*qd_0 + t612*qd_9 - qd_7*t616
-      + t479*t617 + t619*qd_2 + t622*qd_3 + qd_4*t626 - t630;
-  const Pack t632 = k64*t323;
-  const Pack t633 = t82*t502 + t302*t451 + t448*t272 - t412*k63 + t83*t503 + t192*t422 + t423*t193
-      + k57*(t107*t438 + t475*t56 + t451*t65 + t198*t412) + t107*t632 - t508*t91;
-  const Pack t634 = t335*t89 + s_right_wrist_2*t436 - t385*t91 + t473*c_right_wrist_2;
-  const Pack t635 = k13*qd_12;
-  const Pack t636 = k19*t332;
-  const Pack t637 = t334*k16 + t636;
-  const Pack t638 = t632 + t637;
-  const Pack t639 = -t435*t189 + t491*t91 - t420*t282 - t493*t89 + t460*t307 + t473*t284 - t494*t62 - t88*t492
-      + k57*(t115*t438 + t198*t420 + t460*t65 + t475*t62) - t436*t188 + t115*t638;
-  const Pack t640 = k58*t323;
-  const Pack t641 = s_left_shoulder_pan*(-t237*t323 - s_waist*t618) - t291*t457 + t527*t68 - t640*t95 + t526*t69
-      + t185*t429 - t237*t444 + t184*t428 + k57*(t457*t65 + t438*t95) + t241*t421 + t40*t495;
-  const Pack t642 = -k67*t386 + t632 + t637 + t373*c_waist*k67;
-  const Pack t643 = t441*s_left_wrist_2 + (-t367*s_waist + c_left_wrist_2*t323)*s_left_shoulder_pan
-      + c_left_wrist_2*t444 + t75*t343;
-  const Pack t644 = t353*k26 + t640;
-  const Pack t645 = k24*t361;
-  const Pack t646 = t644 + t645;
-  const Pack t647 = -t370*t250 + t440*t181 - t180*t441 - t465*t298 + k57*(t46*t475 + t465*t65 + t198*t370 + t103*t438)
-      - t46*t625 + s_left_shoulder_pan*(t256*t323 + t624*s_waist) - t103*t646 + t74*t522 + t256*t444 - t523*t75;
-  const Pack t648 = s_left_shoulder_pan*t325*k62 + t644 - t366*k62 + t645;
-  const Pack t649 = t636 + t632;
-  const Pack t650 = t112*t649 + t433*t191 + t501*t86 + t279*t342 + t91*t610 + k49*(t198*t342 + t475*t59) - t500*t85
-      - t434*t190 + k57*(t467*t65 + t112*t438) + t476*t59 + t467*t304 + t473*t276;
-  const Pack t651 = -t430*t183 + t468*t295 + t182*t431 + s_left_shoulder_pan*(s_waist*t621 + t248*t323) + t485*t43
-      - t524*t71 + t72*t525 + t248*t444 + t384*t246 + t100*t644 + (t468*t65 + t198*t384 + t475*t43 + t100*t438)*k49;
-  const Pack t652 = -qd_8*t633 - qd_1*(t325*t234 + s_waist*t628 - t629*c_waist + t233*t323
-                                       + (t418*t198 + t65*t456 + t36*t475 + t93*t438)*k49 + t418*k56) + t634*t635
-      + t639*qd_10 - qd_2*t641 - qd_7*(t269*t323 - t325*t265 + t615*s_waist + k57*(t458*t65 + t438*t105) + k63*t381
-                                       + t613*c_waist + (t198*t381 + t475*t52)*k49)
-      - ((t478*t64 + t288*t388 + t308*t455 + t116*t642)*k1 + (t64*t475 + t198*t388)*k61 + (t116*t438 + t455*t65)*k66
-         + t634*k22 + t435*k68)*qd_11 - (t229*t323 - t325*t196 + c_waist*t609 + t411*t200 + t32*t495 + t598*s_waist)*
-      qd_0 + t643*t617 + qd_4*t647 - qd_5*((k1*t648 + t438*k61)*t104 + t643*k22 + t300*t466 + t440*k10
-                                           + k66*(t198*t368 + t48*t475) + k3*(t368*t260 + t48*t486)) + qd_9*t650
-      + t651*qd_3;
-  const Pack t653 = t76*t646 + (t76*t438 + t442*t65 + t32*t370 + t411*t46)*k49 + t253*t370 + t624*c_left_shoulder_pan
-      - t345*t256 + t464*t181 + t623*t46 + t101*t522 + t442*t298 + t180*t463 + t523*t102;
-  const Pack t654 = -t463*s_left_wrist_2 - c_left_shoulder_pan*t367 - t345*c_left_wrist_2 - t343*t102;
-  const Pack t655 = s_right_wrist_2*t454 + t385*c_right_shoulder_pan + t321*c_right_wrist_2 + t335*t113;
-  const Pack t656 = t594 + t565;
-  const Pack t657 = t365*t314 - t313*t345 + t373*t312 + c_left_shoulder_pan*
-      (c_left_shoulder_pan*t521 + t656 - t345*t227) + c_right_shoulder_pan*
-      (t564 + c_right_shoulder_pan*t595 + t530 - t321*t209) - t321*t311 + (t411*t32 + t438*t65)*k83 - k71*t553
-      + t519*k70 + s_left_shoulder_pan*(s_left_shoulder_pan*t593 + t365*t214 - t510 + t529)
-      + s_right_shoulder_pan*(t373*t221 + t596 + t558*s_right_shoulder_pan - t597);
-  const Pack t658 = qd_2*(-t345*t237 + c_left_shoulder_pan*t618 + k49*(t438*t70 + t411*t40 + t32*t421 + t443*t65)
-                          + t481*t40 + t640*t70 + t656 + t238*t421 + t291*t443);
-  const Pack t659 = t437*t307 + t188*t454 + t493*t113 + (t437*t65 + t90*t438 + t411*t62 + t420*t32)*k57
-      + t491*c_right_shoulder_pan - t321*t284 + t90*t638 + t497*t62 + t420*t285 + t189*t459 + t492*t114;
-  const Pack t660 = -t508*c_right_shoulder_pan + t632*t84 + t302*t424 + t373*t318 + t321*t272
-      + k57*(t438*t84 + t32*t412 + t424*t65 + t411*t56) + t496*t56 + (-t561 + t559 - t562 - t560)*s_right_shoulder_pan
-      + t270*t412;
-  const Pack t661 = -t36*t325*k33 - t605 + t627*s_left_shoulder_pan + (t411*t36 + t450*t65 + t438*t66 + t418*t32)*k49
-      + t608 + k33*(t418*c_waist + t450*s_waist + t66*t323) + t365*t230;
-  const Pack t662 = (t649 + k57*t438)*t87 + c_right_shoulder_pan*t610 + t111*t500 + t452*t190 + t191*t453 + t501*t109
-      + (t32*t342 + t411*t59)*k49 - t321*t276 + t275*t342 + t439*t305 + t611*t59;
-  const Pack t663 = -t373*t266 - k31*(t325*t52 + t80*t323 + t426*s_waist) + k49*(t32*t381 + t411*t52) + c_waist*t381*k31
-      - t614*s_right_shoulder_pan + (t426*t65 + t438*t80)*k57 + t607;
-  const Pack t664 = t524*t99 + t296*t432 + t384*t316 - t248*t345 + t43*(-t620 + t498) + c_left_shoulder_pan*t621
-      + t461*t183 - t97*t525 - t462*t182 + (t644 + t438*k49)*t73;
-  const Pack t665 = t653*qd_4 - qd_5*(t464*k10 + (t65*t445 + t438*t78 + t32*t368 + t411*t48)*k61 + t654*k22
-                                      + (t368*t258 + t48*t483 + t299*t445 + t78*t648)*k1) + t654*t617
-      + (k10*t459 + (t411*t64 + t32*t388)*k61 + (t308*t449 + t92*t642 + t287*t388 + t64*t474)*k1 + k12*t655
-         + (t92*t438 + t65*t449)*k66)*qd_11 + t657*qd_0 + t658 - t659*qd_10 + t660*qd_8 + qd_1*t661 + t655*t635
-      - qd_9*t662 + t663*qd_7 + t664*qd_3;
+  const Pack t421 = t360*t21 - t353*t22 - t39*t390 + t400*t38;
+  const Pack t422 = qd_9*t342 + t384*qd_3 + (qd_8*t412 - qd_2*t421) + qd_5*k1*t368 + k3*qd_11*t388 - qd_4*t370
+      - (t418*qd_1 + t420*qd_10) - qd_7*t381 - t411*qd_0;
+  const Pack t423 = c_right_shoulder_pan*(t330 + t331) - (c_right_shoulder_lift*t325 + t324*c_waist + s_waist*t322);
+  const Pack t424 = (-t321*s_waist + c_right_shoulder_pan*t323)*c_right_shoulder_lift + (t326 + t328 - t324*t81);
+  const Pack t425 = t82*t375 + (t424*t8 - t11*t423) - t83*t376;
+  const Pack t426 = -(t374 + (t380 + t372) + t378);
+  const Pack t427 = t79*t323 + t426*s_waist;
+  const Pack t428 = t345*s_waist;
+  const Pack t429 = (t356 + t359)*c_left_shoulder_pan + (t357 + t358 - c_left_shoulder_lift*t428);
+  const Pack t430 = t348 + t349 - t428*s_left_shoulder_lift + c_left_shoulder_pan*(t350 + t352);
+  const Pack t431 = s_left_elbow*t429 + (t354*t68 - t355*t69) + c_left_elbow*t430;
+  const Pack t432 = t355*t68 + t354*t69 - c_left_elbow*t429 + s_left_elbow*t430;
+  const Pack t433 = t71*t383 + t382*t72 + t16*t431 + t432*t19;
+  const Pack t434 = t83*t333 + t82*t320 - t424*c_right_elbow + s_right_elbow*t423;
+  const Pack t435 = c_right_elbow*t423 + (t82*t333 - t83*t320) + t424*s_right_elbow;
+  const Pack t436 = c_right_wrist_1*t435 - (t434*s_right_wrist_1 + (t337*t86 + t339*t85));
+  const Pack t437 = s_right_wrist_1*t435 + (t337*t85 - t339*t86) + t434*c_right_wrist_1;
+  const Pack t438 = k3*(t88*t335 + t436*s_right_wrist_2) + k2*t437;
+  const Pack t439 = t403*s_waist + (t25*t325 + t31*t323) - t410*c_waist;
+  const Pack t440 = t434*t5 + (t338*t86 + t85*t340) + t7*t435;
+  const Pack t441 = t72*t344 + t363*t71 + t432*s_left_wrist_1 - c_left_wrist_1*t431;
+  const Pack t442 = s_left_wrist_1*t431 + (t71*t344 - t363*t72) + t432*c_left_wrist_1;
+  const Pack t443 = (t74*t343 + t441*s_left_wrist_2)*k1 + k2*t442;
+  const Pack t444 = t68*t390 + (t22*t429 + t21*t430) + t400*t69;
+  const Pack t445 = t365*s_waist;
+  const Pack t446 = s_left_shoulder_pan*(-t343*s_waist - s_left_wrist_2*t323) - s_left_wrist_2*t445 - t75*t367
+      + c_left_wrist_2*t442;
+  const Pack t447 = t373*s_waist;
+  const Pack t448 = s_right_shoulder_pan*t323;
+  const Pack t449 = -t447 - t448;
+  const Pack t450 = c_right_wrist_2*t437 + (t449*s_right_wrist_2 - t335*t91 - t385*t89);
+  const Pack t451 = t35*t323 + t417*s_waist;
+  const Pack t452 = t425*qd_8 - qd_3*t433 - (t440*qd_9 + qd_2*t444) + qd_7*t427 - (t438*qd_10 + t443*qd_4)
+      + ((qd_5*t446 + qd_11*t450)*k1 - qd_1*t451) - t439*qd_0;
+  const Pack t453 = (t394 + t398)*s_right_shoulder_pan + t373*t106;
+  const Pack t454 = (c_right_shoulder_lift*t333 - t324*s_right_elbow
+                     + (t327*c_right_elbow - t320*s_right_shoulder_lift))*s_right_shoulder_pan + t373*t110;
+  const Pack t455 = -(t327*s_right_elbow + t324*c_right_elbow
+                      + (c_right_shoulder_lift*t320 + t333*s_right_shoulder_lift))*s_right_shoulder_pan + t373*t108;
+  const Pack t456 = s_right_wrist_1*t454 + (t109*t339 + t111*t337) - c_right_wrist_1*t455;
+  const Pack t457 = c_right_shoulder_pan*t335 - t321*s_right_wrist_2 - t385*t113 + c_right_wrist_2*t456;
+  const Pack t458 = t405 + t409;
+  const Pack t459 = (t399 + t389 + t391 + t401)*s_left_shoulder_pan + t365*t94;
+  const Pack t460 = t406 + t407;
+  const Pack t461 = t109*t337 - t111*t339 + s_right_wrist_1*t455 + c_right_wrist_1*t454;
+  const Pack t462 = k2*t456 + k3*(s_right_wrist_2*t461 + t335*t114);
+  const Pack t463 = t365*t98 + s_left_shoulder_pan*(c_left_elbow*t351 - t355*s_left_shoulder_lift
+                                                    + (c_left_shoulder_lift*t354 - s_left_elbow*t347));
+  const Pack t464 = s_left_shoulder_pan*(c_left_elbow*t347 + s_left_elbow*t351
+                                         + (c_left_shoulder_lift*t355 + t354*s_left_shoulder_lift)) + t365*t96;
+  const Pack t465 = t344*t99 - t97*t363 + t463*s_left_wrist_1 + t464*c_left_wrist_1;
+  const Pack t466 = t463*c_left_wrist_1 - (t97*t344 + t363*t99) - t464*s_left_wrist_1;
+  const Pack t467 = t465*k7 + (t101*t343 + t466*s_left_wrist_2)*k1;
+  const Pack t468 = c_left_shoulder_pan*t343 - t345*s_left_wrist_2 - t367*t102 + t465*c_left_wrist_2;
+  const Pack t469 = t111*t340 - t109*t338 - t5*t455 + t7*t454;
+  const Pack t470 = t464*t19 + (t383*t99 + t97*t382) + t463*t16;
+  const Pack t471 = t373*c_waist;
+  const Pack t472 = t60*t335 + (t385*t63 + c_right_wrist_2*(-t471 + t386)) + s_right_wrist_2*t387;
+  const Pack t473 = t424*k19;
+  const Pack t474 = t325*k64;
+  const Pack t475 = t448 + t447;
+  const Pack t476 = t473 + (t474 + t475*k67) - t434*k16;
+  const Pack t477 = t380 - (t414 + t416) - t413 - t415 + t379;
+  const Pack t478 = -t324*(k19*s_right_shoulder_pan) + t373*t277;
+  const Pack t479 = t455*k16;
+  const Pack t480 = qd_7*k67*s_right_shoulder_pan + t478 + t479;
+  const Pack t481 = t45*t343 + (t366*c_left_wrist_2 + (-t325*c_left_wrist_2 - c_waist*t367)*s_left_shoulder_pan)
+      + t364*s_left_wrist_2;
+  const Pack t482 = t429*k26;
+  const Pack t483 = t325*k72;
+  const Pack t484 = -k24*t432 + t483;
+  const Pack t485 = (s_left_shoulder_pan*t323 + t445)*k62 + t482 + t484;
+  const Pack t486 = k24*t464;
+  const Pack t487 = t365*t244 + s_left_shoulder_pan*k26*t347;
+  const Pack t488 = t486 + (t487 - qd_1*k62*s_left_shoulder_pan);
+  const Pack t489 = t335*s_right_wrist_2;
+  const Pack t490 = k73*t489;
+  const Pack t491 = c_right_wrist_2*t385;
+  const Pack t492 = -t491*k74;
+  const Pack t493 = t490 + t492;
+  const Pack t494 = k12*t385;
+  const Pack t495 = k75*s_right_wrist_2*t385 + c_right_wrist_2*(k36*qd_11 + t335*k43);
+  const Pack t496 = t478 + t479;
+  const Pack t497 = t477*k49;
+  const Pack t498 = t325*k65;
+  const Pack t499 = t498 - t424*k19 + t434*k16;
+  const Pack t500 = t411*k57;
+  const Pack t501 = c_waist*(t493*s_right_shoulder_pan + t373*t284) - t284*t386 + t494*t61 + t60*t495 + t189*t419
+      + t188*t387 + t286*t462 + t438*t283 + (t496 + t497)*t90 + t115*(t499 + t500);
+  const Pack t502 = c_right_wrist_1*t494 - t189*t339 + t337*t188 + s_right_wrist_1*t495;
+  const Pack t503 = t339*t188 + t189*t337 + (s_right_wrist_1*t494 + t385*k77) - c_right_wrist_1*t495;
+  const Pack t504 = t385*k76 - t191*t320 + t333*t190 + t502*s_right_elbow + t503*c_right_elbow;
+  const Pack t505 = t502*c_right_elbow - (t191*t333 + t320*t190 + t503*s_right_elbow);
+  const Pack t506 = -k17*(c_right_wrist_1*t336 + t6*t339);
+  const Pack t507 = t492 + t506;
+  const Pack t508 = k9*t376;
+  const Pack t509 = t490 + t508;
+  const Pack t510 = t507 + t509;
+  const Pack t511 = t270*t453 + (t504*t54 + t107*t498 + k63*t425 + (t193*t332 - t329*t192 + t272*t386 - t55*t505)
+                                 + c_waist*(-t510*s_right_shoulder_pan - t373*t272)) + (t198*t425 + t477*t84)*k49
+      + (t411*t107 + t32*t453)*k57;
+  const Pack t512 = t345*t215;
+  const Pack t513 = k27*t383;
+  const Pack t514 = t343*s_left_wrist_2;
+  const Pack t515 = t514*k73;
+  const Pack t516 = t513 + t515;
+  const Pack t517 = k28*t400;
+  const Pack t518 = t516 + t517;
+  const Pack t519 = t367*c_left_wrist_2;
+  const Pack t520 = -k78*t519;
+  const Pack t521 = t392 + t402;
+  const Pack t522 = t521*k53;
+  const Pack t523 = t518 + t520 + t522;
+  const Pack t524 = k12*t367;
+  const Pack t525 = t367*(k75*s_left_wrist_2) + (t343*k35 + qd_5*k36)*c_left_wrist_2;
+  const Pack t526 = c_left_wrist_1*t524 - t363*t181 + t180*t344 + t525*s_left_wrist_1;
+  const Pack t527 = s_left_wrist_1*t524 + k79*t367 + t181*t344 + t180*t363 - t525*c_left_wrist_1;
+  const Pack t528 = t526*c_left_elbow - (t355*t183 + t182*t354) - s_left_elbow*t527;
+  const Pack t529 = k80*t367 - t182*t355 + t354*t183 + c_left_elbow*t527 + t526*s_left_elbow;
+  const Pack t530 = t351*t185 - t184*t347 + s_left_shoulder_lift*t528 + t529*c_left_shoulder_lift;
+  const Pack t531 = c_left_shoulder_pan*t530;
+  const Pack t532 = t373*t203;
+  const Pack t533 = k12*qd_11*c_right_wrist_2;
+  const Pack t534 = s_right_wrist_1*t533;
+  const Pack t535 = k81*t385;
+  const Pack t536 = t121*t337;
+  const Pack t537 = t534 + t536 + c_right_wrist_1*t535 - t339*t120;
+  const Pack t538 = k74*t489 + t535 - k73*t491;
+  const Pack t539 = c_right_wrist_1*t533 - t121*t339;
+  const Pack t540 = t337*t127 + t539 + t538*s_right_wrist_1;
+  const Pack t541 = c_right_wrist_1*t537 - t131*t339 + t506 + t337*t133 + s_right_wrist_1*t540;
+  const Pack t542 = c_right_wrist_1*t538 - (t534 + t536 + t339*t127);
+  const Pack t543 = t539 - (t337*t120 + s_right_wrist_1*t535);
+  const Pack t544 = t338*k16;
+  const Pack t545 = t542*s_right_wrist_1 + t337*t128 + (c_right_wrist_1*t543 - t339*t123 + t544);
+  const Pack t546 = t545*c_right_elbow - (t134*t333 + t320*t130 + t541*s_right_elbow);
+  const Pack t547 = t544 - (s_right_wrist_1*t537 + t131*t337) - t339*t133 + c_right_wrist_1*t540;
+  const Pack t548 = s_right_wrist_1*t543 + t337*t123 + t339*t128 - t542*c_right_wrist_1;
+  const Pack t549 = s_right_elbow*t547 + (t333*t137 - t320*t136 + t548*c_right_elbow);
+  const Pack t550 = t141*t333 - t320*t140 + c_right_elbow*t549 + t546*s_right_elbow;
+  const Pack t551 = t541*c_right_elbow + (t333*t130 - t134*t320) + t545*s_right_elbow;
+  const Pack t552 = t320*t137 + t333*t136 + s_right_elbow*t548 - c_right_elbow*t547;
+  const Pack t553 = s_right_elbow*t551 + (t333*t135 - k19*t375 - t320*t138 + c_right_elbow*t552);
+  const Pack t554 = c_right_shoulder_lift*t550 - (t144*t324 + t145*t327) - s_right_shoulder_lift*t553;
+  const Pack t555 = t397 + t395 + t393 - t396;
+  const Pack t556 = k51*t555;
+  const Pack t557 = t508 - t320*t135 - t333*t138 - s_right_elbow*t552 + c_right_elbow*t551;
+  const Pack t558 = k19*t375 - t333*t140 - t141*t320 - s_right_elbow*t549 + t546*c_right_elbow;
+  const Pack t559 = t558*c_right_shoulder_lift - (t142*t324 + t327*t139 + t557*s_right_shoulder_lift);
+  const Pack t560 = t324*t219 + t556 - t327*t220 - c_right_shoulder_lift*t554 - t559*s_right_shoulder_lift;
+  const Pack t561 = t324*t193;
+  const Pack t562 = s_right_shoulder_lift*t505;
+  const Pack t563 = t504*c_right_shoulder_lift;
+  const Pack t564 = t327*t192;
+  const Pack t565 = t564 - t561 + t562 + t563;
+  const Pack t566 = t565*s_right_shoulder_pan;
+  const Pack t567 = s_left_shoulder_pan*t530;
+  const Pack t568 = t150*t344;
+  const Pack t569 = t367*k81;
+  const Pack t570 = qd_5*k22*c_left_wrist_2;
+  const Pack t571 = s_left_wrist_1*t570;
+  const Pack t572 = t569*c_left_wrist_1 - (t568 + t571) - t149*t363;
+  const Pack t573 = t363*t150;
+  const Pack t574 = c_left_wrist_1*t570;
+  const Pack t575 = t569 - k73*t519 + k78*t514;
+  const Pack t576 = t573 - t574 + t156*t344 + s_left_wrist_1*t575;
+  const Pack t577 = k24*t382;
+  const Pack t578 = t577 - (t152*t344 + t572*s_left_wrist_1) - t157*t363 + t576*c_left_wrist_1;
+  const Pack t579 = t574 - t573 + t149*t344 + t569*s_left_wrist_1;
+  const Pack t580 = t571 + t568 - t156*t363 + c_left_wrist_1*t575;
+  const Pack t581 = t579*s_left_wrist_1 + t344*t161 - t160*t363 + t580*c_left_wrist_1;
+  const Pack t582 = t581*c_left_elbow - (t354*t159 + t355*t162) - s_left_elbow*t578;
+  const Pack t583 = t363*t161 - t579*c_left_wrist_1 + t577 + t160*t344 + t580*s_left_wrist_1;
+  const Pack t584 = t572*c_left_wrist_1 - t363*t152 + t513 + t157*t344 + t576*s_left_wrist_1;
+  const Pack t585 = t165*t355 + t167*t354 - c_left_elbow*t583 + t584*s_left_elbow;
+  const Pack t586 = k26*t390;
+  const Pack t587 = t586 - t355*t168 - t163*t354 - s_left_elbow*t582 + c_left_elbow*t585;
+  const Pack t588 = c_left_elbow*t578 + (t354*t162 - t159*t355 + t581*s_left_elbow);
+  const Pack t589 = t584*c_left_elbow + (t165*t354 - t167*t355) + s_left_elbow*t583;
+  const Pack t590 = t517 - t355*t170 + t354*t171 + t588*s_left_elbow + c_left_elbow*t589;
+  const Pack t591 = c_left_shoulder_lift*t587 + (t173*t351 - t169*t347) + s_left_shoulder_lift*t590;
+  const Pack t592 = t586 + t355*t171 + t354*t170 - t588*c_left_elbow + s_left_elbow*t589;
+  const Pack t593 = s_left_elbow*t585 + (t354*t168 - t163*t355 + c_left_elbow*t582);
+  const Pack t594 = t592*s_left_shoulder_lift + (t176*t351 - t347*t175) + t593*c_left_shoulder_lift;
+  const Pack t595 = t522 - t211*t347 + t351*t213 + t591*s_left_shoulder_lift + c_left_shoulder_lift*t594;
+  const Pack t596 = t365*t215;
+  const Pack t597 = t507 + t509 + t556;
+  const Pack t598 = t565*c_right_shoulder_pan;
+  const Pack t599 = t321*t203;
+  const Pack t600 = t228*t345 - t321*t210 + k30*t460 + k32*t458
+      - c_left_shoulder_pan*(t512 + t365*t227 + s_left_shoulder_pan*t523 - t531)
+      + c_right_shoulder_pan*(t373*t209 + t599 + s_right_shoulder_pan*t597 - t598) - t373*t222 + t365*t217
+      - (c_right_shoulder_pan*t560 - (t532 + t566 + t321*t221))*s_right_shoulder_pan
+      + s_left_shoulder_pan*(c_left_shoulder_pan*t595 - (t567 + t596 + t345*t214));
+  const Pack t601 = t327*t142 - t324*t139 + c_right_shoulder_lift*t557 + t558*s_right_shoulder_lift;
+  const Pack t602 = t144*t327 - t145*t324 + c_right_shoulder_lift*t553 + s_right_shoulder_lift*t550;
+  const Pack t603 = t377*k8;
+  const Pack t604 = t169*t351 + t173*t347 - c_left_shoulder_lift*t590 + t587*s_left_shoulder_lift;
+  const Pack t605 = t351*t175 + t176*t347 - c_left_shoulder_lift*t592 + t593*s_left_shoulder_lift;
+  const Pack t606 = k82*t367 + t185*t347 + t184*t351 - c_left_shoulder_lift*t528 + t529*s_left_shoulder_lift;
+  const Pack t607 = c_left_shoulder_pan*t606;
+  const Pack t608 = t327*t193 + (t324*t192 + k82*t385) + t504*s_right_shoulder_lift - c_right_shoulder_lift*t505;
+  const Pack t609 = -t321*t194 + t608*c_right_shoulder_pan;
+  const Pack t610 = t345*t186;
+  const Pack t611 = t521*k32 - t610 - k30*t555 + t607 - (k31*t426 + t417*k33) + t609 - t373*t147 + t365*t178
+      - s_right_shoulder_pan*(t601*s_right_shoulder_lift + (t603 - t146*t324 + t327*t143) + c_right_shoulder_lift*t602)
+      + s_left_shoulder_pan*(t604*s_left_shoulder_lift + (t174*t351 - k21*t404 - t177*t347)
+                             + c_left_shoulder_lift*t605);
+  const Pack t612 = t490 + t507;
+  const Pack t613 = t473 + t474;
+  const Pack t614 = (t471 - t386)*t276 + t502*t58 - t191*t334 + t63*t612
+      + (t341*t190 - (t57*t503 + t112*t613) - t469*t275) + t440*t280 + t87*(t478 + t497) + k57*(t411*t112 + t32*t469);
+  const Pack t615 = c_right_shoulder_lift*t601 - (t324*t143 + t146*t327) - t602*s_right_shoulder_lift;
+  const Pack t616 = t324*t220 + t603 + t327*t219 - t559*c_right_shoulder_lift + s_right_shoulder_lift*t554;
+  const Pack t617 = t608*s_right_shoulder_pan + t373*t194 - k31*t460 - t321*t266 + t616*c_right_shoulder_pan;
+  const Pack t618 = qd_7*(k63*t427 + (t198*t427 + t477*t80)*k49 - t265*t323 + k57*(t32*t460 + t411*t105)
+                          + t325*(k31*t105 - t268 - t267) - t615*s_waist + t617*c_waist);
+  const Pack t619 = k23*qd_6;
+  const Pack t620 = t518 + t520;
+  const Pack t621 = t238*t459 + (t529*t39 - t38*t528 + (t483*t95 + (t366*t237 - t360*t185 + t184*t353)) + k56*t444)
+      + s_left_shoulder_pan*(c_waist*t620 - t325*t237) + k49*(t411*t95 + (t477*t70 + (t198*t444 + t32*t459)));
+  const Pack t622 = t483 + t482;
+  const Pack t623 = t516 + t520;
+  const Pack t624 = t182*t361 + t526*t42 + (t100*t622 + t487*t73) + (t41*t527 + t366*t248 + t362*t183 + t243*t470)
+      + s_left_shoulder_pan*(c_waist*t623 - t248*t325) + t433*t246
+      + k49*(t477*t73 + (t32*t470 + t198*t433) + t411*t100);
+  const Pack t625 = t482 + t484;
+  const Pack t626 = t520 + t515;
+  const Pack t627 = t486 + t487;
+  const Pack t628 = t103*(-t625 + t500) + (s_left_shoulder_pan*(t626*c_waist - t325*t256) + t366*t256 - t525*t45
+                                           + t44*t524 + t181*t369 - t180*t364 + t443*t251 + t467*t255
+                                           + t76*(t497 + t627));
+  const Pack t629 = t591*c_left_shoulder_lift + (k21*t404 - t347*t213 - t351*t211) - t594*s_left_shoulder_lift;
+  const Pack t630 = k33*t458 + (s_left_shoulder_pan*t606 + t365*t186) - t230*t345 + t629*c_left_shoulder_pan;
+  const Pack t631 = t177*t351 + t174*t347 - t604*c_left_shoulder_lift + s_left_shoulder_lift*t605;
+  const Pack t632 = c_waist*t630 + (t234*t323 + (k57*(t477*t66 + t198*t451) - k56*t451) + (t411*t93 + t32*t458)*k49
+                                    - t325*(t231 + (t93*k33 + t232)) + t631*s_waist);
+  const Pack t633 = t481*t619 - t472*(qd_12*k13) - (k12*t472 + k10*t419 + (k3*(t116*t476 + t457*t287) + t289*t450)
+                                                    + (t477*k61 + t480*k1)*t92 + k66*(t32*t457 + t411*t116))*qd_11
+      + qd_4*t628 + (t621*qd_2 + t624*qd_3) + (t501*qd_10 - qd_5*
+                                               (k10*t369 + t481*k22 + (t104*t485 + t78*t488 + t468*t258 + t446*t260)*k1
+                                                + k61*(t198*t446 + t32*t468 + t477*t78 + t411*t104))
+                                               + (t614*qd_9 - t511*qd_8)) - t618 - qd_1*t632
+      + (t196*t323 + (t200*t439 + t497*t65) + t325*t229 + t611*s_waist - t600*c_waist)*qd_0;
+  const Pack t634 = k64*t323;
+  const Pack t635 = t82*t504 + t107*t634 + (t449*t272 + t192*t423 + t424*t193 + t83*t505) - (t412*k63 + t510*t91)
+      + t302*t453 + k57*(t107*t439 + (t477*t56 + (t453*t65 + t198*t412)));
+  const Pack t636 = t335*t89 + (t475*c_right_wrist_2 - t385*t91) + s_right_wrist_2*t437;
+  const Pack t637 = k13*qd_12;
+  const Pack t638 = k19*t332;
+  const Pack t639 = t334*k16 + t638;
+  const Pack t640 = t634 + t639;
+  const Pack t641 = t493*t91 + t475*t284 - t495*t89 - t88*t494 - t496*t62 - t436*t189 + (t115*t640 - t437*t188)
+      + t462*t307 - t420*t282 + k57*(t115*t439 + (t198*t420 + t462*t65 + t477*t62));
+  const Pack t642 = k58*t323;
+  const Pack t643 = s_left_shoulder_pan*(-t237*t323 - s_waist*t620)
+      + (t529*t68 + (t185*t430 - t237*t445 + t184*t429 - t642*t95) + t528*t69) + (t241*t421 - t291*t459) + t40*t497
+      + k57*(t459*t65 + t439*t95);
+  const Pack t644 = t634 + t373*(c_waist*k67) - k67*t386 + t639;
+  const Pack t645 = t442*s_left_wrist_2 + ((-t367*s_waist + c_left_wrist_2*t323)*s_left_shoulder_pan
+                                           + c_left_wrist_2*t445 + t75*t343);
+  const Pack t646 = t353*k26 + t642;
+  const Pack t647 = k24*t361;
+  const Pack t648 = t646 + t647;
+  const Pack t649 = t441*t181 - t180*t442 + (s_left_shoulder_pan*(t256*t323 + t626*s_waist) + t256*t445 + t74*t524
+                                             - t525*t75 - t46*t627 - t103*t648) - t467*t298 - t370*t250
+      + k57*(t46*t477 + t467*t65 + t198*t370 + t103*t439);
+  const Pack t650 = s_left_shoulder_pan*k62*t325 - t366*k62 + t646 + t647;
+  const Pack t651 = t638 + t634;
+  const Pack t652 = t112*t651 + t475*t276 + t478*t59 + (t434*t191 + (t503*t86 - t502*t85))
+      + (t91*t612 - t435*t190 + t469*t304) + t279*t342 + k49*(t198*t342 + t477*t59) + k57*(t469*t65 + t112*t439);
+  const Pack t653 = t100*t646 - t431*t183 + (t72*t527 - t526*t71) + (t470*t295 + (t182*t432 + (t487*t43 + t248*t445)))
+      + s_left_shoulder_pan*(s_waist*t623 + t248*t323) + t384*t246 + (t470*t65 + t198*t384 + t477*t43 + t100*t439)*k49;
+  const Pack t654 = t636*t637 + t645*t619 - qd_8*t635 + t653*qd_3
+      + (qd_9*t652 - qd_5*((k1*t650 + t439*k61)*t104 + (t645*k22 + t441*k10 + t300*t468 + k3*(t368*t260 + t48*t488)
+                                                        + k66*(t198*t368 + t48*t477)))) + (t641*qd_10 - qd_2*t643
+      + (qd_4*t649 - ((t480*t64 + t308*t457 + t116*t644 + t288*t388)*k1 + (t636*k22 + t436*k68)
+                      + (t64*t477 + t198*t388)*k61 + (t116*t439 + t457*t65)*k66)*qd_11))
+      - qd_1*(t325*t234 + t418*k56 + (t418*t198 + t65*t458 + t36*t477 + t93*t439)*k49 + t233*t323 - t631*c_waist
+              + s_waist*t630) - qd_7*(t269*t323 + (t198*t381 + t477*t52)*k49
+                                      + (k63*t381 - t325*t265 + k57*(t460*t65 + t439*t105)) + t615*c_waist
+                                      + t617*s_waist) - (t229*t323 + (t411*t200 + t32*t497 - t325*t196) + c_waist*t611
+                                                         + t600*s_waist)*qd_0;
+  const Pack t655 = t76*t648 + t180*t465 + (t626*c_left_shoulder_pan - t345*t256 + t101*t524 + t525*t102 + t466*t181)
+      + t625*t46 + t253*t370 + t443*t298 + (t76*t439 + (t443*t65 + t32*t370) + t411*t46)*k49;
+  const Pack t656 = -(t465*s_left_wrist_2 + (c_left_shoulder_pan*t367 + t345*c_left_wrist_2 + t343*t102));
+  const Pack t657 = s_right_wrist_2*t456 + (t385*c_right_shoulder_pan + t321*c_right_wrist_2 + t335*t113);
+  const Pack t658 = t596 + t567;
+  const Pack t659 = t365*t314 + (t521*k70 - k71*t555 - (t313*t345 + t321*t311)
+                                 + c_left_shoulder_pan*(c_left_shoulder_pan*t523 - t345*t227 + t658)
+                                 + c_right_shoulder_pan*(t566 + (t532 - t321*t209) + c_right_shoulder_pan*t597)
+                                 + (t411*t32 + t439*t65)*k83) + t373*t312 + s_left_shoulder_pan*
+      (s_left_shoulder_pan*t595 + (t365*t214 + (t531 - t512))) + s_right_shoulder_pan*
+      (t373*t221 + (t598 - t599) + t560*s_right_shoulder_pan);
+  const Pack t660 = t483*t40 - t345*t237 + t642*t70 + c_left_shoulder_pan*t620 + (t238*t421 + t291*t444) + t658
+      + k49*(t439*t70 + (t32*t421 + t444*t65) + t411*t40);
+  const Pack t661 = t438*t307 + (t188*t456 + (t495*t113 + (t493*c_right_shoulder_pan - t321*t284) + t494*t114)
+                                 + t189*t461 + t499*t62 + t90*t640) + t420*t285
+      + (t438*t65 + t420*t32 + t90*t439 + t411*t62)*k57;
+  const Pack t662 = t634*t84 + t321*t272 + t498*t56 + t373*t318 - t510*c_right_shoulder_pan + (t302*t425 + t270*t412)
+      + (t561 - t564 - t563 - t562)*s_right_shoulder_pan + k57*(t439*t84 + (t32*t412 + t425*t65) + t411*t56);
+  const Pack t663 = t610 - t36*(t325*k33) - t607 + k33*(t418*c_waist + t66*t323 + t451*s_waist) + t365*t230
+      + (t411*t36 + (t451*t65 + t418*t32) + t439*t66)*k49 + t629*s_left_shoulder_pan;
+  const Pack t664 = (t651 + k57*t439)*t87 + (c_right_shoulder_pan*t612 + t613*t59
+                                             + (t111*t502 - t321*t276 + (t454*t190 + t191*t455 + t503*t109)) + t275*t342
+                                             + t440*t305) + (t32*t342 + t411*t59)*k49;
+  const Pack t665 = c_waist*k31*t381 - t373*t266 + (t609 - k31*(t325*t52 + t80*t323 + t427*s_waist))
+      + (k49*(t32*t381 + t411*t52) + (t427*t65 + t439*t80)*k57) - t616*s_right_shoulder_pan;
+  const Pack t666 = t526*t99 - t464*t182 + (t463*t183 - t248*t345 - t97*t527) + c_left_shoulder_pan*t623 + t296*t433
+      + t384*t316 + t43*(-t622 + t500) + (t646 + t439*k49)*t73;
+  const Pack t667 = t655*qd_4 + (t656*t619 + t657*t637) + t666*qd_3 + t665*qd_7
+      + ((k10*t461 + k12*t657 + (t308*t450 + (t92*t644 + t64*t476) + t287*t388)*k1 + (t411*t64 + t32*t388)*k61
+          + (t92*t439 + t65*t450)*k66)*qd_11 - qd_5*(t466*k10 + t656*k22
+                                                     + (t368*t258 + (t48*t485 + t78*t650) + t299*t446)*k1
+                                                     + (t65*t446 + t32*t368 + t439*t78 + t411*t48)*k61)
+         + (qd_2*t660 - t661*qd_10) + (t662*qd_8 - qd_9*t664 + qd_1*t663)) + t659*qd_0;
   store(A + 0 * stride, -t32);  // (0, 0)
   store(A + 1 * stride, -t36);  // (0, 1)
   store(A + 2 * stride, -t40);  // (0, 2)
@@ -11729,58 +11776,56 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   store(A + 37 * stride, t116*k1);  // (2, 11)
   store(A + 38 * stride, 0.0);  // (2, 12)
   store(A + 39 * stride, s_waist*t196 + t200*t65 - c_waist*t229);  // (3, 0)
-  store(A + 40 * stride, -(t233*c_waist + t234*s_waist + t32*t235 + (-k56 + t236)*t66));  // (3, 1)
-  store(A + 41 * stride, t184*t39 + t237*t47 - t185*t38 + t95*t240 + t241*t70);  // (3, 2)
-  store(A + 42 * stride, t100*(t243 + t239) + t247*t73 + t248*t47 + t42*t183 + t182*t41);  // (3, 3)
-  store(A + 43 * stride, t76*t251 - t45*t180 + t103*t255 + t44*t181 + t47*t256);  // (3, 4)
-  store(A + 44 * stride, -(t104*t259 + t78*(k1*t260 + t261) + t262*k22 + k10*t44));  // (3, 5)
+  store(A + 40 * stride, -(t233*c_waist + (t234*s_waist + (t32*t235 + (-k56 + t236)*t66))));  // (3, 1)
+  store(A + 41 * stride, t184*t39 + (t237*t47 - t185*t38) + t241*t70 + t95*t240);  // (3, 2)
+  store(A + 42 * stride, t100*(t243 + t239) + (t247*t73 + (t248*t47 + (t42*t183 + t182*t41))));  // (3, 3)
+  store(A + 43 * stride, t76*t251 + (t47*t256 - t45*t180 + t44*t181) + t103*t255);  // (3, 4)
+  store(A + 44 * stride, -(t104*t259 + (t78*(k1*t260 + t261) + (t262*k22 + k10*t44))));  // (3, 5)
   store(A + 45 * stride, k23*t262);  // (3, 6)
   store(A + 46 * stride, -(t263*t80 + t32*t264 - s_waist*t265 + t269*c_waist));  // (3, 7)
-  store(A + 47 * stride, -(t107*t271 + t193*t54 + t263*t84 - t55*t192 - t272*t63));  // (3, 8)
-  store(A + 48 * stride, t58*t190 - t57*t191 + t112*(t254 - t275) + t276*t63 + t280*t87);  // (3, 9)
-  store(A + 49 * stride, t189*t61 + t90*t283 + t60*t188 + t284*t63 + t115*t286);  // (3, 10)
-  store(A + 50 * stride, -(t116*(t32*k66 + k3*t287) + k10*t61 + t92*t289 + k12*t290));  // (3, 11)
+  store(A + 47 * stride, -(t107*t271 + (t193*t54 - t55*t192 - t272*t63 + t263*t84)));  // (3, 8)
+  store(A + 48 * stride, t58*t190 - t57*t191 + t276*t63 + t280*t87 + t112*(t254 - t275));  // (3, 9)
+  store(A + 49 * stride, t189*t61 + t284*t63 + t60*t188 + t90*t283 + t115*t286);  // (3, 10)
+  store(A + 50 * stride, -(t116*(t32*k66 + k3*t287) + (k10*t61 + k12*t290 + t92*t289)));  // (3, 11)
   store(A + 51 * stride, -k13*t290);  // (3, 12)
-  store(A + 52 * stride, -(s_waist*t229 + c_waist*t196 + t32*t200));  // (4, 0)
+  store(A + 52 * stride, -(s_waist*t229 + (c_waist*t196 + t32*t200)));  // (4, 0)
   store(A + 53 * stride, -(t36*t241 + t235*t65 - c_waist*t234 + t233*s_waist));  // (4, 1)
-  store(A + 54 * stride, -(t184*t68 + t95*(-t291 + t292) - t77*t237 + t185*t69 + t241*t40));  // (4, 2)
-  store(A + 55 * stride, t77*t248 + t247*t43 + t182*t72 - t71*t183 + t100*t296);  // (4, 3)
-  store(A + 56 * stride, t181*t74 + k57*(t198*t46 + t103*t65) - t103*t298 - t46*t250 - t180*t75 + t77*t256);  // (4, 4)
-  store(A + 57 * stride, -(t104*t300 + k10*t74 + t48*(k3*t260 + t198*k66) + t301*k22));  // (4, 5)
+  store(A + 54 * stride, -(t184*t68 + (t185*t69 - t77*t237) + t241*t40 + t95*(-t291 + t292)));  // (4, 2)
+  store(A + 55 * stride, t77*t248 + (t182*t72 - t71*t183) + t247*t43 + t100*t296);  // (4, 3)
+  store(A + 56 * stride, t181*t74 + t77*t256 - t180*t75 - t103*t298 - t46*t250 + k57*(t198*t46 + t103*t65));  // (4, 4)
+  store(A + 57 * stride, -(t104*t300 + (k10*t74 + t301*k22 + t48*(k3*t260 + t198*k66))));  // (4, 5)
   store(A + 58 * stride, k23*t301);  // (4, 6)
   store(A + 59 * stride, -(t264*t65 + t263*t52 + c_waist*t265 + t269*s_waist));  // (4, 7)
-  store(A + 60 * stride, -(t107*t303 + (t236 - k63)*t56 - t91*t272 + t83*t192 + t82*t193));  // (4, 8)
-  store(A + 61 * stride, t112*t305 - t85*t190 + t59*t280 + t191*t86 + t91*t276);  // (4, 9)
-  store(A + 62 * stride, t91*t284 + (t292 + t307)*t115 - t188*t89 - t189*t88 + (-t282 + t236)*t62);  // (4, 10)
-  store(A + 63 * stride, -(k68*t88 + t116*t309 + t64*t289 + t310*k22));  // (4, 11)
+  store(A + 60 * stride, -(t107*t303 + ((t236 - k63)*t56 + (t83*t192 - t91*t272 + t82*t193))));  // (4, 8)
+  store(A + 61 * stride, t112*t305 + (t191*t86 - t85*t190 + t91*t276 + t59*t280));  // (4, 9)
+  store(A + 62 * stride, t91*t284 - t188*t89 - t189*t88 + (-t282 + t236)*t62 + (t292 + t307)*t115);  // (4, 10)
+  store(A + 63 * stride, -(k68*t88 + t310*k22 + t64*t289 + t116*t309));  // (4, 11)
   store(A + 64 * stride, t310*k13);  // (4, 12)
   store(A + 65 * stride, t315);  // (5, 0)
-  store(A + 66 * stride, s_left_shoulder_pan*t230 + (c_waist*k33 + t239)*t36 - t187
-        + t66*(k33*s_waist + t293));  // (5, 1)
-  store(A + 67 * stride, (t291 + t293)*t70 + t240*t40 + c_left_shoulder_pan*t237 + t216);  // (5, 2)
-  store(A + 68 * stride, -t182*t97 + t183*t99 + t296*t73 + t43*t316 + c_left_shoulder_pan*t248);  // (5, 3)
-  store(A + 69 * stride, t253*t46 + k49*(t76*t65 + t32*t46) + t180*t102 + t101*t181 + c_left_shoulder_pan*t256
-        + t76*t298);  // (5, 4)
+  store(A + 66 * stride, s_left_shoulder_pan*t230 + ((c_waist*k33 + t239)*t36 - t187
+                                                     + t66*(k33*s_waist + t293)));  // (5, 1)
+  store(A + 67 * stride, (t291 + t293)*t70 + (c_left_shoulder_pan*t237 + t216) + t240*t40);  // (5, 2)
+  store(A + 68 * stride, t183*t99 - t182*t97 + c_left_shoulder_pan*t248 + t296*t73 + t43*t316);  // (5, 3)
+  store(A + 69 * stride, t253*t46 + (t180*t102 + c_left_shoulder_pan*t256 + t101*t181) + t76*t298
+        + k49*(t76*t65 + t32*t46));  // (5, 4)
   store(A + 70 * stride, -(t101*k10 + t317*k22 + t48*t259 + t300*t78));  // (5, 5)
   store(A + 71 * stride, t317*k23);  // (5, 6)
-  store(A + 72 * stride, (-k31*s_waist + t292)*t80 - s_right_shoulder_pan*t266 + (c_waist*k31 + t239)*t52
-        + t195);  // (5, 7)
-  store(A + 73 * stride, t303*t84 + t56*t271 - c_right_shoulder_pan*t272 + s_right_shoulder_pan*t318);  // (5, 8)
-  store(A + 74 * stride, -(c_right_shoulder_pan*t276 + t191*t109 + t305*t87 + t111*t190
+  store(A + 72 * stride, (-k31*s_waist + t292)*t80 + t195 + (c_waist*k31 + t239)*t52
+        - s_right_shoulder_pan*t266);  // (5, 7)
+  store(A + 73 * stride, t303*t84 + (s_right_shoulder_pan*t318 - c_right_shoulder_pan*t272) + t56*t271);  // (5, 8)
+  store(A + 74 * stride, -(c_right_shoulder_pan*t276 + (t191*t109 + t111*t190) + t305*t87
                            + t59*(t275 + t239)));  // (5, 9)
-  store(A + 75 * stride, -(t188*t113 + t90*t307 + k57*(t32*t62 + t90*t65) + c_right_shoulder_pan*t284 + t189*t114
-                           + t285*t62));  // (5, 10)
-  store(A + 76 * stride, t64*(t257 + t287*k1) + t92*t309 + k12*t319 + k10*t114);  // (5, 11)
+  store(A + 75 * stride, -(t188*t113 + c_right_shoulder_pan*t284 + t189*t114 + t90*t307 + t285*t62
+                           + k57*(t32*t62 + t90*t65)));  // (5, 10)
+  store(A + 76 * stride, t64*(t257 + t287*k1) + (k12*t319 + k10*t114) + t92*t309);  // (5, 11)
   store(A + 77 * stride, k13*t319);  // (5, 12)
-  store(Adqd + 0 * stride, qd_9*t342 + qd_5*t368*k1 - qd_4*t370 - qd_7*t381 + t384*qd_3 + k3*qd_11*t388 - t411*qd_0
-        + qd_8*t412 - t418*qd_1 - t420*qd_10 - qd_2*t421);  // p_x
-  store(Adqd + 1 * stride, t424*qd_8 + qd_7*t426 - qd_3*t432 - t437*qd_10 - t438*qd_0 - t439*qd_9 - t442*qd_4
-        - qd_2*t443 + (qd_5*t445 + qd_11*t449)*k1 - qd_1*t450);  // p_y
-  store(Adqd + 2 * stride, qd_8*t451 + t455*qd_11*k1 - qd_1*t456 + qd_2*t457 + qd_7*t458 - qd_10*t460 - t465*qd_4
-        + qd_5*k3*t466 - qd_9*t467 + qd_3*t468);  // p_z
-  store(Adqd + 3 * stride, t631);  // L_x
-  store(Adqd + 4 * stride, t652);  // L_y
-  store(Adqd + 5 * stride, t665);  // L_z
+  store(Adqd + 0 * stride, t422);  // p_x
+  store(Adqd + 1 * stride, t452);  // p_y
+  store(Adqd + 2 * stride, qd_8*t453 + (t457*(qd_11*k1) + (qd_3*t470 - qd_9*t469) + qd_5*k3*t468 + qd_2*t459)
+        - (qd_10*t462 + t467*qd_4) + (qd_7*t460 - qd_1*t458));  // p_z
+  store(Adqd + 3 * stride, t633);  // L_x
+  store(Adqd + 4 * stride, t654);  // L_y
+  store(Adqd + 5 * stride, t667);  // L_z
 }
 }  // namespace block
 
@@ -11948,7 +11993,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
   const Pack s_right_wrist_3 = sc.s[11], c_right_wrist_3 = sc.c[11];
   const Pack t0 = c_left_elbow*s_left_wrist_1 + s_left_elbow*c_left_wrist_1;
-  const Pack t1 = t0*k1*s_left_wrist_2;
+  const Pack t1 = t0*(k1*s_left_wrist_2);
   const Pack t2 = s_left_elbow*s_left_wrist_1;
   const Pack t3 = c_left_elbow*c_left_wrist_1;
   const Pack t4 = (k1*t2 - t3*k1)*s_left_wrist_2;
@@ -11975,7 +12020,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t24 = t23 + qd_4 + t7;
   const Pack t25 = -t13*c_left_wrist_1 + t17*s_left_wrist_1;
   const Pack t26 = t24*s_left_wrist_2 + t25*c_left_wrist_2;
-  const Pack t27 = s_left_wrist_2*t21 + t22*c_left_wrist_2 + qd_5*t26;
+  const Pack t27 = s_left_wrist_2*t21 + (t22*c_left_wrist_2 + qd_5*t26);
   const Pack t28 = t27*k1;
   const Pack t29 = tau_6 + t28;
   const Pack t30 = c_right_wrist_1*c_right_elbow;
@@ -11983,12 +12028,12 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t32 = (-t30*k2 + t31*k2)*s_right_wrist_2;
   const Pack t33 = s_right_wrist_1*c_right_elbow + c_right_wrist_1*s_right_elbow;
   const Pack t34 = s_right_wrist_2*k2*t33;
-  const Pack t35 = c_right_wrist_2*c_right_shoulder_pan*k2 - (t32*c_right_shoulder_lift + t34*s_right_shoulder_lift)*
+  const Pack t35 = c_right_wrist_2*k2*c_right_shoulder_pan - (t32*c_right_shoulder_lift + t34*s_right_shoulder_lift)*
       s_right_shoulder_pan;
   const Pack t36 = t35*k3;
   const Pack t37 = c_right_shoulder_pan*qd_0;
   const Pack t38 = -t37 + qd_9;
-  const Pack t39 = t38 + qd_8 + qd_10;
+  const Pack t39 = t38 + (qd_8 + qd_10);
   const Pack t40 = s_right_shoulder_pan*qd_0;
   const Pack t41 = c_right_shoulder_lift*qd_7 - t40*s_right_shoulder_lift;
   const Pack t42 = qd_7*s_right_shoulder_lift + c_right_shoulder_lift*t40;
@@ -12004,9 +12049,9 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t52 = -c_right_wrist_1*t43;
   const Pack t53 = t51 + t52;
   const Pack t54 = qd_9*t44 + s_right_elbow*t48 + t49*c_right_elbow;
-  const Pack t55 = -c_right_wrist_1*t50 + t53*qd_10 + s_right_wrist_1*t54;
+  const Pack t55 = t53*qd_10 - c_right_wrist_1*t50 + s_right_wrist_1*t54;
   const Pack t56 = qd_7*t40;
-  const Pack t57 = -t46*qd_11 + t55*s_right_wrist_2 + c_right_wrist_2*t56;
+  const Pack t57 = c_right_wrist_2*t56 - t46*qd_11 + t55*s_right_wrist_2;
   const Pack t58 = tau_12 - t57*k2;
   const Pack t59 = k4*s_left_wrist_1;
   const Pack t60 = k6*s_left_wrist_2;
@@ -12015,25 +12060,25 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t63 = c_left_elbow*t62;
   const Pack t64 = s_left_wrist_1*k7*s_left_wrist_2 + k4*c_left_wrist_1;
   const Pack t65 = s_left_elbow*t64;
-  const Pack t66 = t63 + t65 + k8;
+  const Pack t66 = t63 + k8 + t65;
   const Pack t67 = c_left_elbow*t64;
   const Pack t68 = -t67 + s_left_elbow*t62;
   const Pack t69 = c_left_shoulder_lift*t66 - t68*s_left_shoulder_lift;
   const Pack t70 = t0*c_left_wrist_2;
-  const Pack t71 = -c_left_shoulder_lift*(t3*k7 + k6*t2)*c_left_wrist_2 + t70*s_left_shoulder_lift*k7;
+  const Pack t71 = -c_left_shoulder_lift*c_left_wrist_2*(t3*k7 + k6*t2) + t70*(s_left_shoulder_lift*k7);
   const Pack t72 = k12*c_left_wrist_2;
   const Pack t73 = t70*k11 + t72;
   const Pack t74 = s_left_wrist_1*k13*c_left_wrist_2;
   const Pack t75 = k12*s_left_wrist_2;
   const Pack t76 = t75*s_left_wrist_1;
   const Pack t77 = k15*c_left_wrist_2 + k16;
-  const Pack t78 = t76 - c_left_wrist_1*t77 + k13*s_left_wrist_2;
+  const Pack t78 = t76 + k13*s_left_wrist_2 - c_left_wrist_1*t77;
   const Pack t79 = c_left_wrist_1*t75;
   const Pack t80 = t77*s_left_wrist_1 + t79;
   const Pack t81 = t78*s_left_elbow - t80*c_left_elbow;
   const Pack t82 = t78*c_left_elbow + k11*s_left_wrist_2 + t80*s_left_elbow;
   const Pack t83 = k10*(c_left_shoulder_pan*t71 + s_left_shoulder_pan*t60) + c_left_shoulder_pan*(t73 + t74 + k14*t71)
-      - s_left_shoulder_pan*(t81*c_left_shoulder_lift + t82*s_left_shoulder_lift + k17*s_left_wrist_2);
+      - s_left_shoulder_pan*(t81*c_left_shoulder_lift + k17*s_left_wrist_2 + t82*s_left_shoulder_lift);
   const Pack t84 = t83*k18;
   const Pack t85 = -t81*s_left_shoulder_lift + c_left_shoulder_lift*t82;
   const Pack t86 = k19*c_left_wrist_2;
@@ -12067,17 +12112,17 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t114 = t96*(t99 - t87*t113);
   const Pack t115 = t114*t95;
   const Pack t116 = k27 + t109*k23;
-  const Pack t117 = -t115*t114 + k27 + t108 - t112*t113;
+  const Pack t117 = k27 - t112*t113 + t108 - t115*t114;
   const Pack t118 = 1.0/t117;
-  const Pack t119 = (-t115*t104 + t116 + t108 - t112*t103)*t118;
+  const Pack t119 = (t116 + t108 - t112*t103 - t115*t104)*t118;
   const Pack t120 = t117*t119;
-  const Pack t121 = -t104*t105 + t108 + t111 - t102*t103 - t119*t120;
+  const Pack t121 = t108 + t111 - t102*t103 - t104*t105 - t119*t120;
   const Pack t122 = 1.0/t121;
   const Pack t123 = (c_left_wrist_2*k28 + k15)*s_left_wrist_2;
   const Pack t124 = t123*c_left_wrist_1;
   const Pack t125 = k29 + t72;
   const Pack t126 = t125*s_left_wrist_1;
-  const Pack t127 = -t124 + t126 + k13*c_left_wrist_2 + k30;
+  const Pack t127 = t126 + (k13*c_left_wrist_2 + k30) - t124;
   const Pack t128 = t123*s_left_wrist_1 + c_left_wrist_1*t125;
   const Pack t129 = c_left_elbow*t128;
   const Pack t130 = -s_left_elbow*t127 + t129;
@@ -12090,19 +12135,19 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t137 = t129 + s_left_elbow*t136;
   const Pack t138 = c_left_elbow*t136 - t133;
   const Pack t139 = -t6*t88;
-  const Pack t140 = -t87*t84 + s_left_shoulder_pan*(t137*s_left_shoulder_lift - c_left_shoulder_lift*t138)
-      + c_left_shoulder_pan*((s_left_shoulder_lift*t100 - c_left_shoulder_lift*(t67 - s_left_elbow*t97))*k31 + t98
-                             + t101 + t93) + t139;
+  const Pack t140 = s_left_shoulder_pan*(t137*s_left_shoulder_lift - c_left_shoulder_lift*t138)
+      + c_left_shoulder_pan*((s_left_shoulder_lift*t100 - c_left_shoulder_lift*(t67 - s_left_elbow*t97))*k31
+                             + (t98 + t93 + t101)) + t139 - t87*t84;
   const Pack t141 = t96*t140;
   const Pack t142 = s_left_shoulder_pan*(t131 + t134*c_left_shoulder_lift)
-      + c_left_shoulder_pan*((t109*s_left_shoulder_lift + t135)*k31 + t116 + t107) - t115*t141 - t112*t84 + t139;
+      + c_left_shoulder_pan*((t109*s_left_shoulder_lift + t135)*k31 + (t116 + t107)) + t139 - t112*t84 - t115*t141;
   const Pack t143 = t118*t142;
   const Pack t144 = t111 + t107;
   const Pack t145 = t135 + t66*s_left_shoulder_lift;
-  const Pack t146 = t132 + k32 + t133 + k11*c_left_wrist_2;
+  const Pack t146 = t132 + (k32 + k11*c_left_wrist_2) + t133;
   const Pack t147 = t131 + t146*c_left_shoulder_lift;
   const Pack t148 = s_left_shoulder_pan*t147;
-  const Pack t149 = t122*(-t143*t120 - t141*t105 + c_left_shoulder_pan*(t144 + k31*t145) - t102*t84 + t148 + t139);
+  const Pack t149 = t122*(c_left_shoulder_pan*(t144 + k31*t145) + t139 + t148 - t102*t84 - t141*t105 - t143*t120);
   const Pack t150 = c_left_shoulder_lift*t130;
   const Pack t151 = -s_left_shoulder_lift*t4 + c_left_shoulder_lift*t1;
   const Pack t152 = k0*t151;
@@ -12110,25 +12155,25 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t154 = t150 + t153;
   const Pack t155 = t146*s_left_shoulder_lift;
   const Pack t156 = k18*t85;
-  const Pack t157 = (t156*t87 + t137*c_left_shoulder_lift + t153 + t138*s_left_shoulder_lift)*t96;
-  const Pack t158 = t118*(t154 + t156*t112 - t134*s_left_shoulder_lift - t115*t157);
-  const Pack t159 = t122*(t154 - t155 - t158*t120 + t156*t102 - t157*t105);
+  const Pack t157 = (t156*t87 + (t137*c_left_shoulder_lift + t153 + t138*s_left_shoulder_lift))*t96;
+  const Pack t158 = t118*(t154 - t134*s_left_shoulder_lift + t156*t112 - t115*t157);
+  const Pack t159 = t122*(t154 - t155 + t156*t102 - t157*t105 - t158*t120);
   const Pack t160 = t121*t159;
   const Pack t161 = t95*t157;
   const Pack t162 = t158*t117;
   const Pack t163 = c_left_wrist_2*k34;
-  const Pack t164 = k1*t91 + k33 + t163 + k20*t90;
+  const Pack t164 = k1*t91 + (k33 + t163) + k20*t90;
   const Pack t165 = t76 + t164*c_left_wrist_1;
   const Pack t166 = k16 + t163;
   const Pack t167 = t166*s_left_wrist_1 + t79;
-  const Pack t168 = t165*c_left_wrist_1 + k35 + s_left_wrist_1*t167;
+  const Pack t168 = t165*c_left_wrist_1 + (k35 + s_left_wrist_1*t167);
   const Pack t169 = t166*c_left_wrist_1 - t76;
   const Pack t170 = k22*t64;
   const Pack t171 = -t79 + t164*s_left_wrist_1;
-  const Pack t172 = -t169*s_left_wrist_1 + t170 + t171*c_left_wrist_1;
+  const Pack t172 = t170 - t169*s_left_wrist_1 + t171*c_left_wrist_1;
   const Pack t173 = c_left_elbow*t168 - s_left_elbow*t172;
-  const Pack t174 = t165*s_left_wrist_1 + t170 - c_left_wrist_1*t167;
-  const Pack t175 = t171*s_left_wrist_1 + c_left_wrist_1*t169 + t106;
+  const Pack t174 = t165*s_left_wrist_1 + (t170 - c_left_wrist_1*t167);
+  const Pack t175 = t171*s_left_wrist_1 + (c_left_wrist_1*t169 + t106);
   const Pack t176 = -c_left_elbow*t174 + s_left_elbow*t175;
   const Pack t177 = c_left_elbow*t173 + k36 + s_left_elbow*t176;
   const Pack t178 = t68*k23;
@@ -12136,24 +12181,24 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t180 = c_left_elbow*t172 + s_left_elbow*t168;
   const Pack t181 = t178 + s_left_elbow*t179 - t180*c_left_elbow;
   const Pack t182 = t177*c_left_shoulder_lift + t181*s_left_shoulder_lift;
-  const Pack t183 = t180*s_left_elbow + c_left_elbow*t179 + t110;
+  const Pack t183 = t180*s_left_elbow + t110 + c_left_elbow*t179;
   const Pack t184 = t178 - s_left_elbow*t173 + c_left_elbow*t176;
   const Pack t185 = s_left_shoulder_lift*t183 + c_left_shoulder_lift*t184;
-  const Pack t186 = (s_left_shoulder_pan*t69 - c_left_shoulder_pan*(k9 + c_left_wrist_2*k7))*k10 + t84*t85 - t149*t160
-      + t6*t151 - t141*t161 - t162*t143 + s_left_shoulder_pan*(-t182*s_left_shoulder_lift + k14*t69
-      + t185*c_left_shoulder_lift) - c_left_shoulder_pan*(k17*c_left_wrist_2 + t155 + k37 - t150);
-  const Pack t187 = -t158*t162 + (-c_left_shoulder_lift*t181 + t177*s_left_shoulder_lift)*s_left_shoulder_lift
-      - t159*t160 - t161*t157 - t152*t151 - c_left_shoulder_lift*(s_left_shoulder_lift*t184 - c_left_shoulder_lift*t183)
-      - t156*t85 + k38;
+  const Pack t186 = (s_left_shoulder_pan*t69 - c_left_shoulder_pan*(k9 + c_left_wrist_2*k7))*k10 + t6*t151
+      - c_left_shoulder_pan*(k17*c_left_wrist_2 + k37 - t150 + t155) + t84*t85 - t141*t161
+      + s_left_shoulder_pan*(k14*t69 - t182*s_left_shoulder_lift + t185*c_left_shoulder_lift) - t162*t143 - t149*t160;
+  const Pack t187 = (-c_left_shoulder_lift*t181 + t177*s_left_shoulder_lift)*s_left_shoulder_lift
+      + (k38 - t152*t151 - t156*t85 - t161*t157) - c_left_shoulder_lift*
+      (s_left_shoulder_lift*t184 - c_left_shoulder_lift*t183) - t158*t162 - t159*t160;
   const Pack t188 = 1.0/t187;
   const Pack t189 = t186*t188;
-  const Pack t190 = -qd_5 + t16 + t18;
+  const Pack t190 = t16 - qd_5 + t18;
   const Pack t191 = t24*c_left_wrist_2;
   const Pack t192 = t25*s_left_wrist_2;
   const Pack t193 = qd_6 + t191 - t192;
-  const Pack t194 = (t26*c_left_wrist_3 + t190*s_left_wrist_3)*k1*t193;
+  const Pack t194 = (t26*c_left_wrist_3 + t190*s_left_wrist_3)*(k1*t193);
   const Pack t195 = t192 - t191;
-  const Pack t196 = -t15*c_left_wrist_1 + s_left_wrist_1*t20 + t25*qd_4;
+  const Pack t196 = t25*qd_4 - t15*c_left_wrist_1 + s_left_wrist_1*t20;
   const Pack t197 = qd_2 + t7;
   const Pack t198 = t197*t10;
   const Pack t199 = (t11*k23 + c_left_shoulder_pan*k39) + k23*t198;
@@ -12166,12 +12211,12 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t206 = qd_0*qd_0;
   const Pack t207 = qd_0*qd_0;
   const Pack t208 = t206*k14 + k10*t207;
-  const Pack t209 = t204*k23 + c_left_shoulder_lift*t205 + t208*s_left_shoulder_lift;
+  const Pack t209 = t204*k23 + (c_left_shoulder_lift*t205 + t208*s_left_shoulder_lift);
   const Pack t210 = -s_left_elbow*t209;
   const Pack t211 = s_left_shoulder_lift*t205;
   const Pack t212 = c_left_shoulder_lift*t208;
   const Pack t213 = t10*t12 + t22;
-  const Pack t214 = -t211 + t212 + t213*k23;
+  const Pack t214 = t212 - t211 + t213*k23;
   const Pack t215 = c_left_elbow*t214;
   const Pack t216 = t13*t17 + t22;
   const Pack t217 = t210 + t215 + k22*t216;
@@ -12180,23 +12225,23 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t220 = t200*t200 + t17*t17;
   const Pack t221 = t220*k22 + c_left_elbow*t209 + s_left_elbow*t214;
   const Pack t222 = c_left_wrist_1*t221;
-  const Pack t223 = ((t26*k12*t190 + ((t27*k12 + t194*c_left_wrist_3) + t195*t26*k20)) + k16*t196)
-      + ((t199 + t202 + (t203 + t19*t19)*k40)*s_left_wrist_2 + (t218 + k40*t196 - t219*k40 + t222)*c_left_wrist_2)*k7;
-  const Pack t224 = -(-t26*s_left_wrist_3 + c_left_wrist_3*t190)*t193*k1;
+  const Pack t223 = ((t26*(k12*t190) + ((t27*k12 + t194*c_left_wrist_3) + t195*k20*t26)) + k16*t196)
+      + ((t199 + t202 + (t203 + t19*t19)*k40)*s_left_wrist_2 + (t218 - t219*k40 + t222 + k40*t196)*c_left_wrist_2)*k7;
+  const Pack t224 = -(-t26*s_left_wrist_3 + c_left_wrist_3*t190)*(t193*k1);
   const Pack t225 = t224*s_left_wrist_3;
   const Pack t226 = tau_5 - (t223 + t225);
   const Pack t227 = t195*k12 + k42*t190;
   const Pack t228 = t19*t24;
   const Pack t229 = t190*t190;
-  const Pack t230 = -qd_5*t195 + c_left_wrist_2*t21 - t22*s_left_wrist_2;
-  const Pack t231 = -t224*c_left_wrist_3 - t195*t227 + t194*s_left_wrist_3
-      + k6*(-c_left_wrist_1*t217 + t221*s_left_wrist_1 + t228*k40 - k40*t21) + t229*k12 + k20*t230;
+  const Pack t230 = c_left_wrist_2*t21 - (qd_5*t195 + t22*s_left_wrist_2);
+  const Pack t231 = t229*k12 - t195*t227 - t224*c_left_wrist_3 + t194*s_left_wrist_3 + k20*t230
+      + k6*(t228*k40 - c_left_wrist_1*t217 + t221*s_left_wrist_1 - k40*t21);
   const Pack t232 = t231*s_left_wrist_2;
-  const Pack t233 = t28 + t26*(k20*t190 + t227) + k12*t196;
+  const Pack t233 = t28 + (t26*(k20*t190 + t227) + k12*t196);
   const Pack t234 = t233*c_left_wrist_2;
   const Pack t235 = t218 + t222;
-  const Pack t236 = ((k41*t219 - t232) + t196*k29) + (t234 + ((-c_left_wrist_2*t29 + k4*t235) + t25*t19*k33));
-  const Pack t237 = tau_4 + t22*k21 + t226*t86 + t236;
+  const Pack t236 = ((k41*t219 - t232) + t196*k29) + (t234 + ((-c_left_wrist_2*t29 + k4*t235) + t25*k33*t19));
+  const Pack t237 = tau_4 + t22*k21 + t236 + t226*t86;
   const Pack t238 = t210 + t215;
   const Pack t239 = k7*(t229 + t26*t26);
   const Pack t240 = -t239*s_left_wrist_2;
@@ -12204,16 +12249,16 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t242 = c_left_wrist_2*t241;
   const Pack t243 = t240 + k4*(t25*t19 + t22) + t242;
   const Pack t244 = t243*s_left_wrist_1;
-  const Pack t245 = t195*t190*k7;
+  const Pack t245 = t195*(t190*k7);
   const Pack t246 = k7*t230;
   const Pack t247 = t24*t24;
-  const Pack t248 = t245 + t246 + k43*(t247 + t203);
+  const Pack t248 = t245 + k43*(t247 + t203) + t246;
   const Pack t249 = c_left_wrist_1*t248;
   const Pack t250 = t244 + t249;
   const Pack t251 = t200*k30 + t13*k44;
   const Pack t252 = t17*t251;
   const Pack t253 = (k5*t238 + t236) + (k22*t250 + (t20*k30 - t252));
-  const Pack t254 = t226*t113 + tau_3 - t114*t237 + t253 + t22*k27;
+  const Pack t254 = t226*t113 + (tau_3 + t22*k27) + t253 - t114*t237;
   const Pack t255 = t197*k32 + t10*k45;
   const Pack t256 = t255*t12;
   const Pack t257 = t211 - t212;
@@ -12222,7 +12267,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t260 = t220*k5 + t243*c_left_wrist_1 - s_left_wrist_1*t248;
   const Pack t261 = t260*s_left_elbow;
   const Pack t262 = t259 + t261;
-  const Pack t263 = t22*k26 - t254*t119 - t256 + k32*t14 + tau_2 + t226*t103 + k46*t257 + t253 + t262*k23 - t104*t237;
+  const Pack t263 = t22*k26 + tau_2 + k46*t257 - t256 + k32*t14 + t262*k23 + t226*t103 + t253 - t104*t237 - t254*t119;
   const Pack t264 = t207*k48;
   const Pack t265 = t239*c_left_wrist_2 + t241*s_left_wrist_2;
   const Pack t266 = k5*t201 + t265;
@@ -12230,18 +12275,17 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t268 = k5*t15 + t267;
   const Pack t269 = t10*k32 + t197*k50;
   const Pack t270 = t24*k21 + t19*k29;
-  const Pack t271 = t22*k29 + t223 + t25*(k51*t24 + t270) + t225 + k40*(t240 + t242);
+  const Pack t271 = t22*k29 + t25*(k51*t24 + t270) + t225 + k40*(t240 + t242) + t223;
   const Pack t272 = t200*k52 + t13*k30;
-  const Pack t273 = (t245 + t246)*k40 + t19*t270 + t247*k41 + t233*s_left_wrist_2 + k33*t21 + t231*c_left_wrist_2
-      + k4*(t199 + t202);
-  const Pack t274 = -c_left_wrist_1*t271 + t13*t272 + k5*t199 + k22*(t267 + t265) + t273*s_left_wrist_1 - t200*t251;
-  const Pack t275 = t22*k30 + t273*c_left_wrist_1 + t20*k44 + t272*t17 + s_left_wrist_1*t271;
-  const Pack t276 = (t266 + t268)*k23 - t197*t255 + c_left_shoulder_pan*k49 + t10*t269 + c_left_elbow*t274
+  const Pack t273 = (t245 + t246)*k40 + (t19*t270 + t247*k41 + k33*t21 + k4*(t199 + t202)) + t233*s_left_wrist_2
+      + t231*c_left_wrist_2;
+  const Pack t274 = t13*t272 - t200*t251 + k5*t199 + k22*(t267 + t265) + t273*s_left_wrist_1 - c_left_wrist_1*t271;
+  const Pack t275 = t22*k30 + t272*t17 + t20*k44 + t273*c_left_wrist_1 + s_left_wrist_1*t271;
+  const Pack t276 = (t266 + t268)*k23 + (c_left_shoulder_pan*k49 - t197*t255 + t10*t269) + c_left_elbow*t274
       + s_left_elbow*t275;
-  const Pack t277 = -c_left_elbow*t275 + t22*k53 + s_left_elbow*t274 + k54*t14 - t12*t269;
-  const Pack t278 = -t237*t157 - t158*t254 - t156*t226 + t152*t29 - t159*t263
-      + s_left_shoulder_pan*(k47 + c_left_shoulder_pan*t264) + tau_1 - c_left_shoulder_lift*t276
-      + t277*s_left_shoulder_lift;
+  const Pack t277 = t22*k53 + k54*t14 - t12*t269 - c_left_elbow*t275 + s_left_elbow*t274;
+  const Pack t278 = t152*t29 + (s_left_shoulder_pan*(k47 + c_left_shoulder_pan*t264) + tau_1) - t156*t226 - t237*t157
+      - t158*t254 + (t277*s_left_shoulder_lift - c_left_shoulder_lift*t276) - t159*t263;
   const Pack t279 = t37 - qd_8;
   const Pack t280 = t279*k55 + k54*t42;
   const Pack t281 = t38 + qd_8;
@@ -12251,11 +12295,11 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t285 = t283 + t284;
   const Pack t286 = t285*qd_11 + s_right_wrist_2*t56 - t55*c_right_wrist_2;
   const Pack t287 = t286*k7;
-  const Pack t288 = t51 + t52 + qd_11;
-  const Pack t289 = t285*t288*k7;
+  const Pack t288 = t51 + qd_11 + t52;
+  const Pack t289 = t285*(t288*k7);
   const Pack t290 = t45*t45;
   const Pack t291 = t39*t39;
-  const Pack t292 = t287 + t289 + k43*(t290 + t291);
+  const Pack t292 = t287 + (t289 + k43*(t290 + t291));
   const Pack t293 = t288*t288;
   const Pack t294 = (t46*t46 + t293)*k7;
   const Pack t295 = t294*s_right_wrist_2;
@@ -12269,10 +12313,10 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t303 = t300*s_right_wrist_1;
   const Pack t304 = -c_right_wrist_1*t292;
   const Pack t305 = t44*t43 + t56;
-  const Pack t306 = t303 + t304 + t305*k5;
+  const Pack t306 = t303 + t305*k5 + t304;
   const Pack t307 = t306*c_right_elbow;
-  const Pack t308 = t283 + t284 + qd_12;
-  const Pack t309 = t308*(t288*c_right_wrist_3 + t46*s_right_wrist_3)*k2;
+  const Pack t308 = t283 + (t284 + qd_12);
+  const Pack t309 = t308*k2*(t288*c_right_wrist_3 + t46*s_right_wrist_3);
   const Pack t310 = t285*k12 + k42*t288;
   const Pack t311 = -t39*k59;
   const Pack t312 = k39*s_right_shoulder_pan;
@@ -12283,246 +12327,248 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t317 = t313 - t315 + k56*t316;
   const Pack t318 = t317*c_right_elbow;
   const Pack t319 = t41*t41 + t279*t279;
-  const Pack t320 = t319*k56 + c_right_shoulder_lift*t312 + t314*s_right_shoulder_lift;
+  const Pack t320 = t319*k56 + (c_right_shoulder_lift*t312 + t314*s_right_shoulder_lift);
   const Pack t321 = s_right_elbow*t320;
   const Pack t322 = t305*k60 + t318 + t321;
-  const Pack t323 = -t317*s_right_elbow + k60*t282 + c_right_elbow*t320;
-  const Pack t324 = -t308*(-t288*s_right_wrist_3 + t46*c_right_wrist_3)*k2;
-  const Pack t325 = t309*c_right_wrist_3 + k57*t286 + t285*t310 + k58*t293
-      + (t53*t311 + c_right_wrist_1*t322 + t55*k59 + s_right_wrist_1*t323)*k7 + s_right_wrist_3*t324;
+  const Pack t323 = k60*t282 - t317*s_right_elbow + c_right_elbow*t320;
+  const Pack t324 = -t308*k2*(-t288*s_right_wrist_3 + t46*c_right_wrist_3);
+  const Pack t325 = t309*c_right_wrist_3 + (t285*t310 + k58*t293) + s_right_wrist_3*t324 + k57*t286
+      + (t53*t311 + c_right_wrist_1*t322 + s_right_wrist_1*t323 + t55*k59)*k7;
   const Pack t326 = c_right_wrist_1*t323;
   const Pack t327 = s_right_wrist_1*t322;
   const Pack t328 = k58*t297 + t46*(t310 + t288*k20) + t57*k2;
-  const Pack t329 = -s_right_wrist_2*t325 + ((t53*t45*k33 + t45*t39*k29)
+  const Pack t329 = -s_right_wrist_2*t325 + ((t53*k33*t45 + t45*(t39*k29))
                                              + (k4*(-t326 + t327) + (k41*t297 + c_right_wrist_2*t328)));
   const Pack t330 = t281*k30 + t44*k64;
   const Pack t331 = ((t329 + t50*k63) + (t318 + t321)*k5) + ((t303 + t304)*k60 + t330*t43);
   const Pack t332 = (t41*t280 + ((t302 + t307)*k56 + t331)) + (k55*t48 + (-t313 + t315)*k46);
   const Pack t333 = t37*k66 + qd_7*k38;
-  const Pack t334 = (t301*c_right_elbow + t306*s_right_elbow + t319*k8)*c_right_shoulder_lift;
+  const Pack t334 = (t301*c_right_elbow + t319*k8 + t306*s_right_elbow)*c_right_shoulder_lift;
   const Pack t335 = (t302 + k8*t316 + t307)*s_right_shoulder_lift;
   const Pack t336 = k8*t198 + t268;
   const Pack t337 = t266 + k8*t11;
   const Pack t338 = k37*t7 + qd_1*k68;
   const Pack t339 = qd_1*qd_1;
-  const Pack t340 = (c_left_shoulder_lift*t277 + k67*t207 + k14*(t336 + t337) + t276*s_left_shoulder_lift
-                     + (-t338 + qd_1*k48)*t7 + t339*k37)*s_left_shoulder_pan;
+  const Pack t340 = (c_left_shoulder_lift*t277 + (k67*t207 + t339*k37 + (-t338 + qd_1*k48)*t7 + k14*(t336 + t337))
+                     + t276*s_left_shoulder_lift)*s_left_shoulder_pan;
   const Pack t341 = k9*t207;
-  const Pack t342 = c_left_shoulder_lift*(-s_left_elbow*t258 + k8*t204 + t260*c_left_elbow);
+  const Pack t342 = c_left_shoulder_lift*(k8*t204 - s_left_elbow*t258 + t260*c_left_elbow);
   const Pack t343 = -(t259 + t213*k8 + t261)*s_left_shoulder_lift;
-  const Pack t344 = c_left_shoulder_pan*(c_left_shoulder_pan*s_left_shoulder_pan*t341 + t342 + t343)
+  const Pack t344 = c_left_shoulder_pan*(c_left_shoulder_pan*t341*s_left_shoulder_pan + t342 + t343)
       + s_left_shoulder_pan*(t336 + k9*(t339 + t207*(s_left_shoulder_pan*s_left_shoulder_pan)) + t337);
-  const Pack t345 = t14*k53 + (t342 + t343)*k14 - t262*k23 + k41*t196 + t235*k43 + k8*t257 + t256 + t9*(t338 + k69*qd_1)
-      - k22*t250 + t238*k70 + t25*(t19*k51 + t24*k29) + t252 + k63*t20 + t232 - t234;
+  const Pack t345 = t14*k53 + (k8*t257 + t9*(t338 + k69*qd_1)) + t256 + t252 + k63*t20 + t238*k70
+      + t25*(t19*k51 + t24*k29) + k41*t196 + t235*k43 - t234 - k22*t250 + t232 - t262*k23 + (t342 + t343)*k14;
   const Pack t346 = t279*t42;
   const Pack t347 = t281*t44;
   const Pack t348 = k4*t55;
   const Pack t349 = (t347*k5 + k5*t54) + t348;
   const Pack t350 = t346*k46 + (t49*k8 + t349);
   const Pack t351 = qd_7*qd_7;
-  const Pack t352 = (-c_right_wrist_2*t294 + k4*t53*t39) + s_right_wrist_2*t298;
+  const Pack t352 = (-c_right_wrist_2*t294 + k4*t39*t53) + s_right_wrist_2*t298;
   const Pack t353 = -(t350 + (s_right_shoulder_pan*s_right_shoulder_pan*t207 + t351)*k71 + t352)*s_right_shoulder_pan
-      + c_right_shoulder_pan*(t334 + c_right_shoulder_pan*s_right_shoulder_pan*t341 + t335);
+      + c_right_shoulder_pan*(t334 + c_right_shoulder_pan*t341*s_right_shoulder_pan + t335);
   const Pack t354 = c_right_shoulder_pan*k39 - t346*k56;
   const Pack t355 = k60*t54 + t354;
   const Pack t356 = t49*k56;
   const Pack t357 = t347*k60 + t356;
   const Pack t358 = k72*t39 + t53*k29;
-  const Pack t359 = c_right_wrist_2*t325 - (t287 + t289)*k59 + t55*k33 + k29*t291 + s_right_wrist_2*t328
-      + k4*(t355 + t357) - t358*t53;
+  const Pack t359 = c_right_wrist_2*t325 + (t55*k33 + (k29*t291 - t358*t53) + k4*(t355 + t357) - (t287 + t289)*k59
+                                            + s_right_wrist_2*t328);
   const Pack t360 = t44*k30 + t281*k73;
-  const Pack t361 = (k42*t297 - t309*s_right_wrist_3) + k6*(c_right_wrist_2*(-t327 + t326 + t45*t311 + t297*k59)
+  const Pack t361 = (k42*t297 - t309*s_right_wrist_3) + k6*(c_right_wrist_2*(t45*t311 - t327 + t326 + t297*k59)
                                                             - (t355 + t357 - (t290 + t53*t53)*k59)*s_right_wrist_2);
-  const Pack t362 = t361 + (k20*t296 + ((t57*k12 + c_right_wrist_3*t324) + t46*t288*k12));
-  const Pack t363 = (t358 + k33*t39)*t45 + (t295 + t299)*k59 + t362 + k29*t56;
-  const Pack t364 = s_right_wrist_1*t359 + (t354 + t356)*k5 - t44*t360 + (t352 + t348)*k60 - c_right_wrist_1*t363
-      + t330*t281;
-  const Pack t365 = s_right_wrist_1*t363 + t56*k30 + c_right_wrist_1*t359 + t50*k64 + t43*t360;
+  const Pack t362 = t361 + (k20*t296 + ((t57*k12 + c_right_wrist_3*t324) + t46*(t288*k12)));
+  const Pack t363 = (t358 + k33*t39)*t45 + k29*t56 + (t295 + t299)*k59 + t362;
+  const Pack t364 = s_right_wrist_1*t359 + ((t354 + t356)*k5 - t44*t360 + t330*t281 + (t352 + t348)*k60)
+      - c_right_wrist_1*t363;
+  const Pack t365 = s_right_wrist_1*t363 + (t56*k30 + t43*t360 + t50*k64 + c_right_wrist_1*t359);
   const Pack t366 = t42*k74 + t279*k50;
-  const Pack t367 = c_right_elbow*t364 + s_right_elbow*t365 - t279*t280 - t366*t42 + k49*c_right_shoulder_pan
-      + k56*(t352 + t349);
-  const Pack t368 = c_right_elbow*t365 + t41*t366 - s_right_elbow*t364 + k54*t48 + t56*k74;
-  const Pack t369 = s_right_shoulder_pan*(t367*s_right_shoulder_lift - c_right_shoulder_lift*t368
-                                          + t37*(t333 + qd_7*k48) + k62*(t350 + t352) + t351*k75 + k76*t207);
-  const Pack t370 = c_right_wrist_2*k12;
-  const Pack t371 = c_right_wrist_2*k19;
-  const Pack t372 = s_right_wrist_2*s_right_wrist_2;
-  const Pack t373 = c_right_wrist_2*c_right_wrist_2;
-  const Pack t374 = k20*t372 + t373*k2;
-  const Pack t375 = c_right_wrist_2*k2;
-  const Pack t376 = t374 - t375*c_right_wrist_2;
-  const Pack t377 = t376 + k21;
-  const Pack t378 = -t370*t371 + t377;
-  const Pack t379 = 1.0/t378;
-  const Pack t380 = s_right_wrist_2*k7;
-  const Pack t381 = c_right_wrist_1*t380 + s_right_wrist_1*k43;
-  const Pack t382 = s_right_wrist_1*t380 + k4*c_right_wrist_1;
-  const Pack t383 = t382*c_right_elbow;
-  const Pack t384 = t382*s_right_elbow;
-  const Pack t385 = -t384 + t381*c_right_elbow;
-  const Pack t386 = -k56*t385;
-  const Pack t387 = -t381*k60;
-  const Pack t388 = (c_right_wrist_2*k78 + k15)*s_right_wrist_2;
-  const Pack t389 = c_right_wrist_1*t388;
-  const Pack t390 = c_right_wrist_2*k12;
-  const Pack t391 = t390 + k29;
-  const Pack t392 = t391*s_right_wrist_1;
-  const Pack t393 = t389 - t392;
-  const Pack t394 = s_right_wrist_1*t388 + t391*c_right_wrist_1;
-  const Pack t395 = s_right_elbow*t394;
-  const Pack t396 = -t393*c_right_elbow + t395;
-  const Pack t397 = c_right_elbow*t394;
-  const Pack t398 = t393*s_right_elbow + t397;
-  const Pack t399 = c_right_shoulder_pan*(t374 + ((t381*s_right_elbow + t383)*c_right_shoulder_lift
-                                                  + s_right_shoulder_lift*t385)*k77 + t386 + k21 + t387)
-      + (c_right_shoulder_lift*t396 + s_right_shoulder_lift*t398)*s_right_shoulder_pan;
-  const Pack t400 = k6*s_right_wrist_2;
-  const Pack t401 = c_right_wrist_2*t33;
-  const Pack t402 = (k6*t30 + t31*k7)*c_right_wrist_2*c_right_shoulder_lift + s_right_shoulder_lift*t401*k7;
-  const Pack t403 = k79*t401;
-  const Pack t404 = c_right_wrist_2*s_right_wrist_1*k80 + t390;
-  const Pack t405 = k58*s_right_wrist_2;
-  const Pack t406 = t405*s_right_wrist_1;
-  const Pack t407 = k16 + c_right_wrist_2*k15;
-  const Pack t408 = t406 + c_right_wrist_1*t407 + s_right_wrist_2*k82;
-  const Pack t409 = t405*c_right_wrist_1;
-  const Pack t410 = t409 - t407*s_right_wrist_1;
-  const Pack t411 = t408*c_right_elbow + s_right_elbow*t410 + s_right_wrist_2*k83;
-  const Pack t412 = t408*s_right_elbow - c_right_elbow*t410;
-  const Pack t413 = -k61*(t400*s_right_shoulder_pan + c_right_shoulder_pan*t402)
-      + (k62*t402 + t403 + t404)*c_right_shoulder_pan + (k81*s_right_wrist_2 + t411*s_right_shoulder_lift
-                                                         + t412*c_right_shoulder_lift)*s_right_shoulder_pan;
-  const Pack t414 = k18*t413;
-  const Pack t415 = t36*t375;
-  const Pack t416 = t379*(-t399 + t370*t414 + t415);
-  const Pack t417 = t404*k18;
-  const Pack t418 = t377 + t387;
-  const Pack t419 = t379*(-t370*t417 + t418);
-  const Pack t420 = t378*t419;
-  const Pack t421 = c_right_wrist_1*t400 + k4*s_right_wrist_1 + k5;
-  const Pack t422 = t421*c_right_elbow;
-  const Pack t423 = t384 + t422;
-  const Pack t424 = -k84*t381;
-  const Pack t425 = k27 + t424;
-  const Pack t426 = k56*t423 + t425;
-  const Pack t427 = t383 - s_right_elbow*t421;
-  const Pack t428 = c_right_shoulder_lift*t427;
-  const Pack t429 = c_right_wrist_2*k80 - t389 + t392 + k30;
-  const Pack t430 = t397 - t429*s_right_elbow;
-  const Pack t431 = s_right_shoulder_lift*t430;
-  const Pack t432 = t429*c_right_elbow;
-  const Pack t433 = t432 + t395;
-  const Pack t434 = -t416*t420 + t414*t404 - (c_right_shoulder_pan*
-                                              (t426 + t374 + (t428 - t423*s_right_shoulder_lift)*k77)
-                                              + (t431 + c_right_shoulder_lift*t433)*s_right_shoulder_pan) + t415;
-  const Pack t435 = -t404*t417 + t376 - t419*t420 + t425;
-  const Pack t436 = 1.0/t435;
-  const Pack t437 = t434*t436;
-  const Pack t438 = t362 + tau_11;
-  const Pack t439 = -c_right_wrist_2*t58;
-  const Pack t440 = t439 + t438*t371 - (k21*t56 + t329) + tau_10;
-  const Pack t441 = tau_9 + t417*t438 + t439 - t419*t440 - (k27*t56 + t331);
-  const Pack t442 = k85*t423;
-  const Pack t443 = t442 + (t424 + k26);
-  const Pack t444 = t403 + t404;
-  const Pack t445 = k18*t444;
-  const Pack t446 = t379*(t418 + t386 - t370*t445);
-  const Pack t447 = t378*t446;
-  const Pack t448 = t436*(t426 + t376 - t445*t404 - t420*t446);
-  const Pack t449 = t435*t448;
-  const Pack t450 = t376 + t443 - t445*t444 - t447*t446 - t448*t449;
-  const Pack t451 = 1.0/t450;
-  const Pack t452 = t384 + k8 + t422;
-  const Pack t453 = -t428 + t452*s_right_shoulder_lift;
-  const Pack t454 = t374 + t443;
-  const Pack t455 = k79*c_right_wrist_2 + t432 + k74 + t395;
-  const Pack t456 = c_right_shoulder_lift*t455 + t431;
-  const Pack t457 = t456*s_right_shoulder_pan;
-  const Pack t458 = t451*(-t437*t449 + t414*t444 - t416*t447 + t415 - (c_right_shoulder_pan*(t453*k86 + t454) + t457));
-  const Pack t459 = t445*t438 + t439 + tau_8 - (t332 + k26*t56) - t440*t446 - t448*t441;
-  const Pack t460 = -t412*s_right_shoulder_lift + t411*c_right_shoulder_lift;
-  const Pack t461 = k18*t460;
-  const Pack t462 = c_right_shoulder_lift*t34 - t32*s_right_shoulder_lift;
-  const Pack t463 = t462*k3;
-  const Pack t464 = k34*c_right_wrist_2;
-  const Pack t465 = t372*k2 + t373*k20 + k33 + t464;
-  const Pack t466 = -t406 + c_right_wrist_1*t465;
-  const Pack t467 = k16 + t464;
-  const Pack t468 = -s_right_wrist_1*t467 + t409;
-  const Pack t469 = -c_right_wrist_1*t466 + k64 + s_right_wrist_1*t468;
-  const Pack t470 = s_right_wrist_1*t465 + t409;
-  const Pack t471 = c_right_wrist_1*t467 + t406;
-  const Pack t472 = t382*k60;
-  const Pack t473 = c_right_wrist_1*t470 - s_right_wrist_1*t471 + t472;
-  const Pack t474 = c_right_elbow*t469 + s_right_elbow*t473;
-  const Pack t475 = c_right_wrist_1*t471 + t424 + s_right_wrist_1*t470;
-  const Pack t476 = c_right_wrist_1*t468 + s_right_wrist_1*t466 + t472;
-  const Pack t477 = -t475*s_right_elbow + c_right_elbow*t476;
-  const Pack t478 = k54 + t474*c_right_elbow + t477*s_right_elbow;
-  const Pack t479 = s_right_elbow*t469 - c_right_elbow*t473;
-  const Pack t480 = s_right_elbow*t476 + t475*c_right_elbow;
-  const Pack t481 = t479*c_right_elbow - t427*k56 + s_right_elbow*t480;
-  const Pack t482 = t375*t463;
-  const Pack t483 = t379*(-s_right_shoulder_lift*t396 - t370*t461 + t482 + c_right_shoulder_lift*t398);
-  const Pack t484 = t378*t483;
-  const Pack t485 = c_right_shoulder_lift*t430;
-  const Pack t486 = t436*(-t420*t483 - t461*t404 + t482 + t485 - t433*s_right_shoulder_lift);
-  const Pack t487 = t435*t486;
-  const Pack t488 = -t485;
-  const Pack t489 = t455*s_right_shoulder_lift;
-  const Pack t490 = (-(t488 + t489) - t447*t483 + t482 - t486*t449 - t461*t444)*t451;
-  const Pack t491 = t490*t450;
-  const Pack t492 = t442 + c_right_elbow*t480 - t479*s_right_elbow;
-  const Pack t493 = -s_right_elbow*t474 + t477*c_right_elbow + k56*t427;
-  const Pack t494 = -t461*t460 - t462*t463 - (t478*s_right_shoulder_lift + t481*c_right_shoulder_lift)*
-      s_right_shoulder_lift - t483*t484 - t487*t486 - t491*t490
-      + c_right_shoulder_lift*(c_right_shoulder_lift*t492 + t493*s_right_shoulder_lift) + k38;
-  const Pack t495 = 1.0/t494;
-  const Pack t496 = t427*s_right_shoulder_lift + c_right_shoulder_lift*t452;
-  const Pack t497 = -t492*s_right_shoulder_lift + c_right_shoulder_lift*t493;
-  const Pack t498 = -t481*s_right_shoulder_lift + t478*c_right_shoulder_lift;
-  const Pack t499 = -(t488 + t489 + k66 + c_right_wrist_2*k17)*c_right_shoulder_pan
-      + s_right_shoulder_pan*(t496*k62 - c_right_shoulder_lift*t497 + s_right_shoulder_lift*t498)
-      + (c_right_shoulder_pan*(k9 + c_right_wrist_2*k7) - t496*s_right_shoulder_pan)*k61;
-  const Pack t500 = t495*(-t416*t484 - t491*t458 - t487*t437 + t414*t460 - t36*t462 - t499);
-  const Pack t501 = t58*t463 + s_right_shoulder_pan*(k87 + t264*c_right_shoulder_pan) - t490*t459 - t486*t441
-      + t367*c_right_shoulder_lift + t461*t438 + tau_7 + s_right_shoulder_lift*t368 - t440*t483;
-  const Pack t502 = -t6*t29 + t36*t58 - t189*t278 + t226*t84 - t254*t143
-      - (-c_right_shoulder_pan*(t332 + (k65*qd_7 + t333)*t40 + k62*(t334 + t335)) + t340 + k10*t344
-         + c_left_shoulder_pan*t345 + k61*t353 + t369) + tau_0 - t437*t441 - t416*t440 - t458*t459 - t414*t438
-      - t500*t501 - t263*t149 - t141*t237;
-  const Pack t503 = k89*t145;
-  const Pack t504 = k90*t453;
-  const Pack t505 = s_right_shoulder_pan*((-c_right_shoulder_lift*t498 + t504 - s_right_shoulder_lift*t497 + k48)*
-                                          s_right_shoulder_pan + t456*c_right_shoulder_pan);
-  const Pack t506 = k88*t145 - t416*t416*t378 - t435*t437*t437
-      + c_left_shoulder_pan*(c_left_shoulder_pan*(t144 + t503) + t148) + t505 + k91 - t141*t141*t95 - t36*t35
-      - t414*t413 + (c_right_shoulder_pan*(t504 + t454) + t457)*c_right_shoulder_pan - t494*t500*t500 - t83*t84
-      - t117*t143*t143 - t189*t189*t187 - t121*t149*t149 - k92*t453 - t5*t6
-      + s_left_shoulder_pan*(s_left_shoulder_pan*(c_left_shoulder_lift*t182 + t185*s_left_shoulder_lift + t503 + k48)
-                             + c_left_shoulder_pan*t147) - t458*t458*t450;
-  const Pack t507 = t502*(1.0/t506);
-  const Pack t508 = -t189*t507 + t278*t188;
-  const Pack t509 = t122*t263 - t149*t507 - t508*t159;
-  const Pack t510 = -t119*t509 - t143*t507 - t158*t508 + t254*t118;
-  const Pack t511 = -t508*t157 + t96*t237 - t141*t507 - t510*t114 - t104*t509;
-  const Pack t512 = -t500*t507 + t501*t495;
-  const Pack t513 = t451*t459 - t490*t512 - t458*t507;
-  const Pack t514 = -t512*t486 - t437*t507 - t448*t513 + t436*t441;
-  const Pack t515 = t379*t440 - t513*t446 - t416*t507 - t419*t514 - t512*t483;
-  store(qdd + 0 * stride, t507);  // waist
-  store(qdd + 1 * stride, t508);  // left_shoulder_pan
-  store(qdd + 2 * stride, t509);  // left_shoulder_lift
-  store(qdd + 3 * stride, t510);  // left_elbow
-  store(qdd + 4 * stride, t511);  // left_wrist_1
-  store(qdd + 5 * stride, -t156*t508 + t226*k18 + t511*t86 + t84*t507 + t509*t103 + t510*t113);  // left_wrist_2
-  store(qdd + 6 * stride, t508*t152 + (-t509 - t511 - t510)*c_left_wrist_2 + k0*t29 - t6*t507);  // left_wrist_3
-  store(qdd + 7 * stride, t512);  // right_shoulder_pan
-  store(qdd + 8 * stride, t513);  // right_shoulder_lift
-  store(qdd + 9 * stride, t514);  // right_elbow
-  store(qdd + 10 * stride, t515);  // right_wrist_1
-  store(qdd + 11 * stride, t445*t513 + t515*t371 + k18*t438 + t417*t514 + t461*t512 - t414*t507);  // right_wrist_2
-  store(qdd + 12 * stride, t58*k3 + t36*t507 + (-t514 - t513 - t515)*c_right_wrist_2 + t512*t463);  // right_wrist_3
+  const Pack t367 = c_right_elbow*t364 + (k49*c_right_shoulder_pan - t279*t280 - t366*t42 + k56*(t352 + t349))
+      + s_right_elbow*t365;
+  const Pack t368 = c_right_elbow*t365 + (t41*t366 + t56*k74 + k54*t48) - s_right_elbow*t364;
+  const Pack t369 = s_right_shoulder_pan*(t367*s_right_shoulder_lift
+                                          + (t37*(t333 + qd_7*k48) + (t351*k75 + k76*t207) + k62*(t350 + t352))
+                                          - c_right_shoulder_lift*t368);
+  const Pack t370 = -(k61*t353 - c_right_shoulder_pan*(t332 + ((k65*qd_7 + t333)*t40 + k62*(t334 + t335)))
+                      + (k10*t344 + c_left_shoulder_pan*t345) + (t340 + t369));
+  const Pack t371 = c_right_wrist_2*k12;
+  const Pack t372 = c_right_wrist_2*k19;
+  const Pack t373 = s_right_wrist_2*s_right_wrist_2;
+  const Pack t374 = c_right_wrist_2*c_right_wrist_2;
+  const Pack t375 = k20*t373 + t374*k2;
+  const Pack t376 = c_right_wrist_2*k2;
+  const Pack t377 = t375 - t376*c_right_wrist_2;
+  const Pack t378 = t377 + k21;
+  const Pack t379 = -t371*t372 + t378;
+  const Pack t380 = 1.0/t379;
+  const Pack t381 = s_right_wrist_2*k7;
+  const Pack t382 = c_right_wrist_1*t381 + s_right_wrist_1*k43;
+  const Pack t383 = s_right_wrist_1*t381 + k4*c_right_wrist_1;
+  const Pack t384 = t383*c_right_elbow;
+  const Pack t385 = t383*s_right_elbow;
+  const Pack t386 = -t385 + t382*c_right_elbow;
+  const Pack t387 = -k56*t386;
+  const Pack t388 = -t382*k60;
+  const Pack t389 = (c_right_wrist_2*k78 + k15)*s_right_wrist_2;
+  const Pack t390 = c_right_wrist_1*t389;
+  const Pack t391 = c_right_wrist_2*k12;
+  const Pack t392 = t391 + k29;
+  const Pack t393 = t392*s_right_wrist_1;
+  const Pack t394 = t390 - t393;
+  const Pack t395 = s_right_wrist_1*t389 + t392*c_right_wrist_1;
+  const Pack t396 = s_right_elbow*t395;
+  const Pack t397 = -t394*c_right_elbow + t396;
+  const Pack t398 = c_right_elbow*t395;
+  const Pack t399 = t394*s_right_elbow + t398;
+  const Pack t400 = c_right_shoulder_pan*(t375 + k21 + t388 + t387
+                                          + ((t382*s_right_elbow + t384)*c_right_shoulder_lift
+                                             + s_right_shoulder_lift*t386)*k77) + (c_right_shoulder_lift*t397
+      + s_right_shoulder_lift*t399)*s_right_shoulder_pan;
+  const Pack t401 = k6*s_right_wrist_2;
+  const Pack t402 = c_right_wrist_2*t33;
+  const Pack t403 = (k6*t30 + t31*k7)*(c_right_wrist_2*c_right_shoulder_lift) + s_right_shoulder_lift*k7*t402;
+  const Pack t404 = k79*t402;
+  const Pack t405 = c_right_wrist_2*k80*s_right_wrist_1 + t391;
+  const Pack t406 = k58*s_right_wrist_2;
+  const Pack t407 = t406*s_right_wrist_1;
+  const Pack t408 = k16 + c_right_wrist_2*k15;
+  const Pack t409 = t407 + s_right_wrist_2*k82 + c_right_wrist_1*t408;
+  const Pack t410 = t406*c_right_wrist_1;
+  const Pack t411 = t410 - t408*s_right_wrist_1;
+  const Pack t412 = t409*c_right_elbow + s_right_wrist_2*k83 + s_right_elbow*t411;
+  const Pack t413 = t409*s_right_elbow - c_right_elbow*t411;
+  const Pack t414 = (k62*t403 + (t404 + t405))*c_right_shoulder_pan
+      - k61*(t401*s_right_shoulder_pan + c_right_shoulder_pan*t403)
+      + (k81*s_right_wrist_2 + t413*c_right_shoulder_lift + t412*s_right_shoulder_lift)*s_right_shoulder_pan;
+  const Pack t415 = k18*t414;
+  const Pack t416 = t36*t376;
+  const Pack t417 = t380*(t416 - t400 + t371*t415);
+  const Pack t418 = t405*k18;
+  const Pack t419 = t378 + t388;
+  const Pack t420 = t380*(-t371*t418 + t419);
+  const Pack t421 = t379*t420;
+  const Pack t422 = c_right_wrist_1*t401 + (k4*s_right_wrist_1 + k5);
+  const Pack t423 = t422*c_right_elbow;
+  const Pack t424 = t385 + t423;
+  const Pack t425 = -k84*t382;
+  const Pack t426 = k27 + t425;
+  const Pack t427 = k56*t424 + t426;
+  const Pack t428 = t384 - s_right_elbow*t422;
+  const Pack t429 = c_right_shoulder_lift*t428;
+  const Pack t430 = c_right_wrist_2*k80 + k30 + t393 - t390;
+  const Pack t431 = t398 - t430*s_right_elbow;
+  const Pack t432 = s_right_shoulder_lift*t431;
+  const Pack t433 = t430*c_right_elbow;
+  const Pack t434 = t433 + t396;
+  const Pack t435 = t415*t405 + (t416 - (c_right_shoulder_pan*(t427 + t375 + (t429 - t424*s_right_shoulder_lift)*k77)
+                                         + (t432 + c_right_shoulder_lift*t434)*s_right_shoulder_pan)) - t417*t421;
+  const Pack t436 = t377 - t405*t418 + t426 - t420*t421;
+  const Pack t437 = 1.0/t436;
+  const Pack t438 = t435*t437;
+  const Pack t439 = t362 + tau_11;
+  const Pack t440 = -c_right_wrist_2*t58;
+  const Pack t441 = t440 + tau_10 + t439*t372 - (k21*t56 + t329);
+  const Pack t442 = tau_9 + t440 + t418*t439 - t420*t441 - (k27*t56 + t331);
+  const Pack t443 = k85*t424;
+  const Pack t444 = t443 + (t425 + k26);
+  const Pack t445 = t404 + t405;
+  const Pack t446 = k18*t445;
+  const Pack t447 = t380*(t419 + t387 - t371*t446);
+  const Pack t448 = t379*t447;
+  const Pack t449 = t437*(t427 + t377 - t446*t405 - t421*t447);
+  const Pack t450 = t436*t449;
+  const Pack t451 = t377 + t444 - t446*t445 - t448*t447 - t449*t450;
+  const Pack t452 = 1.0/t451;
+  const Pack t453 = t385 + k8 + t423;
+  const Pack t454 = -t429 + t453*s_right_shoulder_lift;
+  const Pack t455 = t375 + t444;
+  const Pack t456 = k79*c_right_wrist_2 + k74 + t433 + t396;
+  const Pack t457 = c_right_shoulder_lift*t456 + t432;
+  const Pack t458 = t457*s_right_shoulder_pan;
+  const Pack t459 = t452*(t415*t445 + (t416 - (c_right_shoulder_pan*(t454*k86 + t455) + t458)) - t417*t448 - t438*t450);
+  const Pack t460 = t446*t439 + (t440 + tau_8) - t441*t447 - (t332 + k26*t56) - t449*t442;
+  const Pack t461 = -t413*s_right_shoulder_lift + t412*c_right_shoulder_lift;
+  const Pack t462 = k18*t461;
+  const Pack t463 = c_right_shoulder_lift*t34 - t32*s_right_shoulder_lift;
+  const Pack t464 = t463*k3;
+  const Pack t465 = k34*c_right_wrist_2;
+  const Pack t466 = t373*k2 + t374*k20 + (k33 + t465);
+  const Pack t467 = -t407 + c_right_wrist_1*t466;
+  const Pack t468 = k16 + t465;
+  const Pack t469 = -s_right_wrist_1*t468 + t410;
+  const Pack t470 = k64 + s_right_wrist_1*t469 - c_right_wrist_1*t467;
+  const Pack t471 = s_right_wrist_1*t466 + t410;
+  const Pack t472 = c_right_wrist_1*t468 + t407;
+  const Pack t473 = t383*k60;
+  const Pack t474 = c_right_wrist_1*t471 + (t473 - s_right_wrist_1*t472);
+  const Pack t475 = c_right_elbow*t470 + s_right_elbow*t474;
+  const Pack t476 = c_right_wrist_1*t472 + t425 + s_right_wrist_1*t471;
+  const Pack t477 = c_right_wrist_1*t469 + t473 + s_right_wrist_1*t467;
+  const Pack t478 = -t476*s_right_elbow + c_right_elbow*t477;
+  const Pack t479 = k54 + t475*c_right_elbow + t478*s_right_elbow;
+  const Pack t480 = s_right_elbow*t470 - c_right_elbow*t474;
+  const Pack t481 = s_right_elbow*t477 + t476*c_right_elbow;
+  const Pack t482 = t480*c_right_elbow - t428*k56 + s_right_elbow*t481;
+  const Pack t483 = t376*t464;
+  const Pack t484 = t380*(t483 - s_right_shoulder_lift*t397 + c_right_shoulder_lift*t399 - t371*t462);
+  const Pack t485 = t379*t484;
+  const Pack t486 = c_right_shoulder_lift*t431;
+  const Pack t487 = t437*(t483 + t486 - t434*s_right_shoulder_lift - t462*t405 - t421*t484);
+  const Pack t488 = t436*t487;
+  const Pack t489 = -t486;
+  const Pack t490 = t456*s_right_shoulder_lift;
+  const Pack t491 = (t483 - (t489 + t490) - t462*t445 - t448*t484 - t487*t450)*t452;
+  const Pack t492 = t491*t451;
+  const Pack t493 = t443 + c_right_elbow*t481 - t480*s_right_elbow;
+  const Pack t494 = k56*t428 - s_right_elbow*t475 + t478*c_right_elbow;
+  const Pack t495 = k38 - t463*t464 - t462*t461 - t484*t485 - (t479*s_right_shoulder_lift + t482*c_right_shoulder_lift)*
+      s_right_shoulder_lift + c_right_shoulder_lift*(c_right_shoulder_lift*t493 + t494*s_right_shoulder_lift)
+      - t488*t487 - t492*t491;
+  const Pack t496 = 1.0/t495;
+  const Pack t497 = t428*s_right_shoulder_lift + c_right_shoulder_lift*t453;
+  const Pack t498 = -t493*s_right_shoulder_lift + c_right_shoulder_lift*t494;
+  const Pack t499 = -t482*s_right_shoulder_lift + t479*c_right_shoulder_lift;
+  const Pack t500 = (c_right_shoulder_pan*(k9 + c_right_wrist_2*k7) - t497*s_right_shoulder_pan)*k61
+      - (t489 + (k66 + c_right_wrist_2*k17) + t490)*c_right_shoulder_pan
+      + s_right_shoulder_pan*(t497*k62 - c_right_shoulder_lift*t498 + s_right_shoulder_lift*t499);
+  const Pack t501 = t496*(t415*t461 - t36*t463 - t417*t485 - t488*t438 - t500 - t492*t459);
+  const Pack t502 = t58*t464 + (s_right_shoulder_pan*(k87 + t264*c_right_shoulder_pan) + tau_7) + t462*t439 - t441*t484
+      + t367*c_right_shoulder_lift + s_right_shoulder_lift*t368 - t487*t442 - t491*t460;
+  const Pack t503 = tau_0 - t6*t29 + t36*t58 - t415*t439 + t226*t84 - t417*t441 - t141*t237 - t254*t143 - t438*t442
+      - t263*t149 - t459*t460 + t370 - t189*t278 - t501*t502;
+  const Pack t504 = k89*t145;
+  const Pack t505 = k90*t454;
+  const Pack t506 = s_right_shoulder_pan*((t505 + k48 - c_right_shoulder_lift*t499 - s_right_shoulder_lift*t498)*
+                                          s_right_shoulder_pan + t457*c_right_shoulder_pan);
+  const Pack t507 = k88*t145 + k91 - k92*t454 - (t36*t35 + t5*t6)
+      + c_left_shoulder_pan*(c_left_shoulder_pan*(t144 + t504) + t148) - t83*t84
+      + ((c_right_shoulder_pan*(t505 + t455) + t458)*c_right_shoulder_pan - t415*t414) - t417*t379*t417 - t141*t95*t141
+      - t436*t438*t438 - t117*t143*t143 + (t506 + s_left_shoulder_pan*
+                                           (s_left_shoulder_pan*(c_left_shoulder_lift*t182 + (t504 + k48)
+      + t185*s_left_shoulder_lift) + c_left_shoulder_pan*t147)) - t121*t149*t149 - t459*t451*t459 - t495*t501*t501
+      - t189*t187*t189;
+  const Pack t508 = t503*(1.0/t507);
+  const Pack t509 = -t189*t508 + t278*t188;
+  const Pack t510 = t122*t263 - t149*t508 - t509*t159;
+  const Pack t511 = t254*t118 - t143*t508 - t158*t509 - t119*t510;
+  const Pack t512 = t96*t237 - t141*t508 - t509*t157 - t104*t510 - t511*t114;
+  const Pack t513 = -t501*t508 + t502*t496;
+  const Pack t514 = t452*t460 - t459*t508 - t491*t513;
+  const Pack t515 = t437*t442 - t438*t508 - t513*t487 - t449*t514;
+  const Pack t516 = t380*t441 - t417*t508 - t513*t484 - t514*t447 - t420*t515;
+  store(qdd + 0 * stride, t508);  // waist
+  store(qdd + 1 * stride, t509);  // left_shoulder_pan
+  store(qdd + 2 * stride, t510);  // left_shoulder_lift
+  store(qdd + 3 * stride, t511);  // left_elbow
+  store(qdd + 4 * stride, t512);  // left_wrist_1
+  store(qdd + 5 * stride, t226*k18 + t84*t508 - t156*t509 + t510*t103 + t511*t113 + t512*t86);  // left_wrist_2
+  store(qdd + 6 * stride, t509*t152 + (k0*t29 - t6*t508) - (t510 + t511 + t512)*c_left_wrist_2);  // left_wrist_3
+  store(qdd + 7 * stride, t513);  // right_shoulder_pan
+  store(qdd + 8 * stride, t514);  // right_shoulder_lift
+  store(qdd + 9 * stride, t515);  // right_elbow
+  store(qdd + 10 * stride, t516);  // right_wrist_1
+  store(qdd + 11 * stride, t446*t514 + (k18*t439 - t415*t508 + t462*t513) + t418*t515 + t516*t372);  // right_wrist_2
+  store(qdd + 12 * stride, t58*k3 + t36*t508 + t513*t464 - (t515 + t514 + t516)*c_right_wrist_2);  // right_wrist_3
 }
 }  // namespace block
 
@@ -12733,7 +12779,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
   const Pack s_right_wrist_3 = sc.s[11], c_right_wrist_3 = sc.c[11];
   const Pack t0 = c_left_elbow*s_left_wrist_1 + s_left_elbow*c_left_wrist_1;
-  const Pack t1 = t0*k1*s_left_wrist_2;
+  const Pack t1 = t0*(k1*s_left_wrist_2);
   const Pack t2 = s_left_elbow*s_left_wrist_1;
   const Pack t3 = c_left_elbow*c_left_wrist_1;
   const Pack t4 = (k1*t2 - t3*k1)*s_left_wrist_2;
@@ -12775,11 +12821,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t39 = t38*c_left_wrist_2;
   const Pack t40 = t35 + t39;
   const Pack t41 = qd_5*t40;
-  const Pack t42 = s_left_wrist_2*t31 + t32*c_left_wrist_2 + t41;
+  const Pack t42 = s_left_wrist_2*t31 + (t32*c_left_wrist_2 + t41);
   const Pack t43 = t42*k1;
   const Pack t44 = tau_6 + t43;
   const Pack t45 = t42*k2;
-  const Pack t46 = -qd_5 + t22 + t26;
+  const Pack t46 = t22 - qd_5 + t26;
   const Pack t47 = -t40*s_left_wrist_3 + c_left_wrist_3*t46;
   const Pack t48 = t34*c_left_wrist_2;
   const Pack t49 = t38*s_left_wrist_2;
@@ -12798,7 +12844,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t62 = k2*t46;
   const Pack t63 = t59 + (t60*t61 + t62*t40);
   const Pack t64 = t38*qd_4;
-  const Pack t65 = -t21*c_left_wrist_1 + s_left_wrist_1*t30 + t64;
+  const Pack t65 = t64 - t21*c_left_wrist_1 + s_left_wrist_1*t30;
   const Pack t66 = -t34*k4;
   const Pack t67 = t38*t66;
   const Pack t68 = -s_left_shoulder_pan*k5;
@@ -12809,7 +12855,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t73 = c_left_shoulder_lift*t72;
   const Pack t74 = t10*t15;
   const Pack t75 = t73 + t74*k6;
-  const Pack t76 = -t69 + t32*k6 + t75;
+  const Pack t76 = t32*k6 - t69 + t75;
   const Pack t77 = t25*t25;
   const Pack t78 = t33 + t7;
   const Pack t79 = t78*t78;
@@ -12826,7 +12872,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t90 = t17*t25;
   const Pack t91 = k9*t90;
   const Pack t92 = c_left_elbow*t76;
-  const Pack t93 = t89 + k9*t32 + t91 + t92;
+  const Pack t93 = t89 + (k9*t32 + t91 + t92);
   const Pack t94 = s_left_wrist_1*t93;
   const Pack t95 = t81*k6;
   const Pack t96 = c_left_shoulder_pan*k5;
@@ -12837,11 +12883,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t101 = t100 + k9*t21;
   const Pack t102 = t38*t38;
   const Pack t103 = k4*t102 + k4*(t27*t27);
-  const Pack t104 = (t63 + (c_left_wrist_2*(k4*t65 + t67 + t88 + t94) + (t99 + t101 + t103)*s_left_wrist_2)*k10)
+  const Pack t104 = (t63 + (c_left_wrist_2*(k4*t65 + t94 + (t67 + t88)) + (t99 + t101 + t103)*s_left_wrist_2)*k10)
       + k11*t65;
   const Pack t105 = -(t45 + t104) + tau_5;
   const Pack t106 = t0*c_left_wrist_2;
-  const Pack t107 = -c_left_shoulder_lift*(t3*k10 + k12*t2)*c_left_wrist_2 + t106*s_left_shoulder_lift*k10;
+  const Pack t107 = -c_left_shoulder_lift*c_left_wrist_2*(t3*k10 + k12*t2) + t106*(s_left_shoulder_lift*k10);
   const Pack t108 = k12*s_left_wrist_2;
   const Pack t109 = k2*c_left_wrist_2;
   const Pack t110 = t106*k13 + t109;
@@ -12849,25 +12895,25 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t112 = k2*s_left_wrist_2;
   const Pack t113 = t112*s_left_wrist_1;
   const Pack t114 = k15*c_left_wrist_2 + k11;
-  const Pack t115 = t113 - c_left_wrist_1*t114 + k14*s_left_wrist_2;
+  const Pack t115 = t113 + k14*s_left_wrist_2 - c_left_wrist_1*t114;
   const Pack t116 = c_left_wrist_1*t112;
   const Pack t117 = t114*s_left_wrist_1 + t116;
   const Pack t118 = t115*s_left_elbow - t117*c_left_elbow;
   const Pack t119 = t115*c_left_elbow + k13*s_left_wrist_2 + t117*s_left_elbow;
   const Pack t120 = k8*(c_left_shoulder_pan*t107 + s_left_shoulder_pan*t108)
       + c_left_shoulder_pan*(t110 + t111 + k7*t107) - s_left_shoulder_pan*
-      (t118*c_left_shoulder_lift + t119*s_left_shoulder_lift + k16*s_left_wrist_2);
+      (t118*c_left_shoulder_lift + k16*s_left_wrist_2 + t119*s_left_shoulder_lift);
   const Pack t121 = t120*k17;
   const Pack t122 = c_right_wrist_1*c_right_elbow;
   const Pack t123 = s_right_wrist_2*(s_right_wrist_1*k18*s_right_elbow - t122*k18);
   const Pack t124 = s_right_wrist_1*c_right_elbow + c_right_wrist_1*s_right_elbow;
   const Pack t125 = s_right_wrist_2*k18*t124;
-  const Pack t126 = c_right_wrist_2*c_right_shoulder_pan*k18
+  const Pack t126 = c_right_wrist_2*k18*c_right_shoulder_pan
       - s_right_shoulder_pan*(c_right_shoulder_lift*t123 + t125*s_right_shoulder_lift);
   const Pack t127 = t126*k19;
   const Pack t128 = c_right_shoulder_pan*qd_0;
   const Pack t129 = -t128 + qd_9;
-  const Pack t130 = t129 + qd_8 + qd_10;
+  const Pack t130 = t129 + (qd_8 + qd_10);
   const Pack t131 = s_right_wrist_2*t130;
   const Pack t132 = s_right_shoulder_pan*qd_0;
   const Pack t133 = c_right_shoulder_lift*qd_7 - t132*s_right_shoulder_lift;
@@ -12898,35 +12944,35 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t158 = t157*qd_10;
   const Pack t159 = qd_9*t142;
   const Pack t160 = t159 + s_right_elbow*t150 + t152*c_right_elbow;
-  const Pack t161 = -c_right_wrist_1*t153 + t158 + s_right_wrist_1*t160;
+  const Pack t161 = t158 - c_right_wrist_1*t153 + s_right_wrist_1*t160;
   const Pack t162 = qd_7*t132;
-  const Pack t163 = t146 + t161*s_right_wrist_2 + c_right_wrist_2*t162;
+  const Pack t163 = t146 + c_right_wrist_2*t162 + t161*s_right_wrist_2;
   const Pack t164 = tau_12 - t163*k18;
   const Pack t165 = c_right_wrist_2*k10;
   const Pack t166 = s_right_wrist_1*k10;
-  const Pack t167 = t124*s_right_shoulder_lift*t165 + c_right_wrist_2*c_right_shoulder_lift*
+  const Pack t167 = t124*(s_right_shoulder_lift*t165) + c_right_wrist_2*c_right_shoulder_lift*
       (k12*t122 + s_right_elbow*t166);
   const Pack t168 = k21*c_right_wrist_2*t124;
   const Pack t169 = c_right_wrist_2*k2;
-  const Pack t170 = c_right_wrist_2*s_right_wrist_1*k22 + t169;
+  const Pack t170 = c_right_wrist_2*k22*s_right_wrist_1 + t169;
   const Pack t171 = k24*s_right_wrist_2;
   const Pack t172 = t171*s_right_wrist_1;
   const Pack t173 = k11 + c_right_wrist_2*k15;
-  const Pack t174 = t172 + c_right_wrist_1*t173 + s_right_wrist_2*k25;
+  const Pack t174 = t172 + s_right_wrist_2*k25 + c_right_wrist_1*t173;
   const Pack t175 = t171*c_right_wrist_1;
   const Pack t176 = t175 - t173*s_right_wrist_1;
-  const Pack t177 = t174*c_right_elbow + s_right_elbow*t176 + s_right_wrist_2*k26;
+  const Pack t177 = t174*c_right_elbow + s_right_wrist_2*k26 + s_right_elbow*t176;
   const Pack t178 = t174*s_right_elbow - c_right_elbow*t176;
   const Pack t179 = k12*s_right_wrist_2;
-  const Pack t180 = (k20*t167 + t168 + t170)*c_right_shoulder_pan
-      + (k23*s_right_wrist_2 + t177*s_right_shoulder_lift + t178*c_right_shoulder_lift)*s_right_shoulder_pan
-      - k27*(t179*s_right_shoulder_pan + c_right_shoulder_pan*t167);
+  const Pack t180 = (k20*t167 + (t168 + t170))*c_right_shoulder_pan
+      - k27*(t179*s_right_shoulder_pan + c_right_shoulder_pan*t167)
+      + (k23*s_right_wrist_2 + t178*c_right_shoulder_lift + t177*s_right_shoulder_lift)*s_right_shoulder_pan;
   const Pack t181 = k17*t180;
   const Pack t182 = -t143*s_right_wrist_2;
   const Pack t183 = c_right_wrist_2*t130;
-  const Pack t184 = t182 + t183 + qd_12;
+  const Pack t184 = t182 + (t183 + qd_12);
   const Pack t185 = -t184*k18;
-  const Pack t186 = t154 + t156 + qd_11;
+  const Pack t186 = t154 + qd_11 + t156;
   const Pack t187 = -t186*s_right_wrist_3 + t145*c_right_wrist_3;
   const Pack t188 = t185*t187;
   const Pack t189 = t186*c_right_wrist_3;
@@ -12961,7 +13007,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t218 = c_right_shoulder_lift*t211;
   const Pack t219 = t133*t137;
   const Pack t220 = -t218 + k28*t219;
-  const Pack t221 = t217 + t220 + k28*t162;
+  const Pack t221 = t217 + k28*t162 + t220;
   const Pack t222 = t138*t138;
   const Pack t223 = t203*t203;
   const Pack t224 = t222*k29 + t223*k29;
@@ -12973,7 +13019,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t230 = t216*s_right_elbow;
   const Pack t231 = t142*t138;
   const Pack t232 = t231*k29;
-  const Pack t233 = t229 + k29*t162 + t230 + t232;
+  const Pack t233 = t229 + (k29*t162 + t232) + t230;
   const Pack t234 = s_right_wrist_1*t233;
   const Pack t235 = t143*qd_10;
   const Pack t236 = t235 + s_right_wrist_1*t153 + c_right_wrist_1*t160;
@@ -12991,7 +13037,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t247 = t246 + k33;
   const Pack t248 = -t240*t241 + t247;
   const Pack t249 = 1.0/t248;
-  const Pack t250 = c_right_wrist_1*s_right_wrist_2*k10 + s_right_wrist_1*k34;
+  const Pack t250 = c_right_wrist_1*k10*s_right_wrist_2 + s_right_wrist_1*k34;
   const Pack t251 = s_right_wrist_2*t166 + k35*c_right_wrist_1;
   const Pack t252 = s_right_elbow*t251;
   const Pack t253 = c_right_elbow*t250 - t252;
@@ -13002,7 +13048,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t258 = k17*t257;
   const Pack t259 = t249*(t254 + t256 - t240*t258);
   const Pack t260 = t195*k2 + k31*t186;
-  const Pack t261 = t145*t260 + t145*t186*k3;
+  const Pack t261 = t145*t260 + t145*(t186*k3);
   const Pack t262 = k24*t236 + t261 + t163*k18;
   const Pack t263 = t130*k37;
   const Pack t264 = t157*t143;
@@ -13015,21 +13061,21 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t271 = t195*qd_11;
   const Pack t272 = t271 + s_right_wrist_2*t162 - t161*c_right_wrist_2;
   const Pack t273 = t157*t227;
-  const Pack t274 = t270 + k39*t272 + (c_right_wrist_1*t233 + t273 + s_right_wrist_1*t225 + t161*k30)*k10;
+  const Pack t274 = t270 + (k39*t272 + (c_right_wrist_1*t233 + t273 + s_right_wrist_1*t225 + t161*k30)*k10);
   const Pack t275 = k36*t236 + (c_right_wrist_2*t262 + (t265 + (k35*(t234 - t226) - t274*s_right_wrist_2)));
-  const Pack t276 = t239 + t238*t241 - (t275 + k33*t162) + tau_10;
+  const Pack t276 = t239 + tau_10 + t238*t241 - (t275 + k33*t162);
   const Pack t277 = t170*k17;
   const Pack t278 = -k41*t250;
   const Pack t279 = k40 + t278;
   const Pack t280 = t249*(-t240*t277 + t256);
   const Pack t281 = t248*t280;
-  const Pack t282 = -t170*t277 + t246 + t279 - t281*t280;
+  const Pack t282 = t246 - t170*t277 + t279 - t281*t280;
   const Pack t283 = 1.0/t282;
-  const Pack t284 = c_right_wrist_1*t179 + k35*s_right_wrist_1 + k42;
+  const Pack t284 = c_right_wrist_1*t179 + (k35*s_right_wrist_1 + k42);
   const Pack t285 = t284*c_right_elbow;
   const Pack t286 = t285 + t252;
   const Pack t287 = t286*k28 + t279;
-  const Pack t288 = t283*(-t281*t259 - t170*t258 + t246 + t287);
+  const Pack t288 = t283*(t246 - t170*t258 + t287 - t281*t259);
   const Pack t289 = t203*k43;
   const Pack t290 = t289 + t142*k44;
   const Pack t291 = t290*t138;
@@ -13046,25 +13092,25 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t302 = t145*t292;
   const Pack t303 = t302 + k12*t236;
   const Pack t304 = t303*c_right_wrist_2;
-  const Pack t305 = t299 + t301 + k35*t162 + t304;
+  const Pack t305 = t299 + k35*t162 + t301 + t304;
   const Pack t306 = s_right_wrist_1*t305;
   const Pack t307 = t275 + (t291 + ((t153*k45 + k42*(t229 + t230)) + (t298 + t306)*k29));
-  const Pack t308 = -(k40*t162 + t307) + tau_9 + t239 + t277*t238 - t276*t280;
+  const Pack t308 = tau_9 + t239 + t277*t238 - (k40*t162 + t307) - t276*t280;
   const Pack t309 = t231*k42;
-  const Pack t310 = t298 + k42*t162 + t309 + t306;
+  const Pack t310 = t298 + (k42*t162 + t309) + t306;
   const Pack t311 = c_right_elbow*t310;
   const Pack t312 = t222*k42 + k42*t223;
-  const Pack t313 = -c_right_wrist_1*t305 + t312 - t297*s_right_wrist_1;
+  const Pack t313 = t312 - c_right_wrist_1*t305 - t297*s_right_wrist_1;
   const Pack t314 = -s_right_elbow*t313;
   const Pack t315 = t200*k47 + k48*t137;
   const Pack t316 = t133*t315;
   const Pack t317 = (t307 + k28*(t311 + t314)) + (t316 + (k47*t150 + (-t217 + t218)*k49));
-  const Pack t318 = t239 - t259*t276 - t288*t308 + t238*t258 + tau_8 - (k46*t162 + t317);
+  const Pack t318 = t239 + tau_8 + t238*t258 - t259*t276 - (k46*t162 + t317) - t288*t308;
   const Pack t319 = t286*k50;
   const Pack t320 = (t278 + k46) + t319;
   const Pack t321 = t248*t259;
   const Pack t322 = t288*t282;
-  const Pack t323 = t320 - t259*t321 + t246 - t288*t322 - t257*t258;
+  const Pack t323 = t320 + (t246 - t257*t258) - t259*t321 - t288*t322;
   const Pack t324 = 1.0/t323;
   const Pack t325 = t244 + t320;
   const Pack t326 = c_right_elbow*t251;
@@ -13076,11 +13122,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t332 = c_right_wrist_1*t331;
   const Pack t333 = t169 + k37;
   const Pack t334 = t333*s_right_wrist_1;
-  const Pack t335 = c_right_wrist_2*k22 - t332 + t334 + k43;
+  const Pack t335 = c_right_wrist_2*k22 + k43 + t334 - t332;
   const Pack t336 = t335*c_right_elbow;
   const Pack t337 = s_right_wrist_1*t331 + t333*c_right_wrist_1;
   const Pack t338 = s_right_elbow*t337;
-  const Pack t339 = k21*c_right_wrist_2 + t336 + k54 + t338;
+  const Pack t339 = k21*c_right_wrist_2 + k54 + t336 + t338;
   const Pack t340 = c_right_elbow*t337;
   const Pack t341 = t340 - t335*s_right_elbow;
   const Pack t342 = s_right_shoulder_lift*t341;
@@ -13089,24 +13135,23 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t345 = t332 - t334;
   const Pack t346 = -t345*c_right_elbow + t338;
   const Pack t347 = t345*s_right_elbow + t340;
-  const Pack t348 = (t244 + (c_right_shoulder_lift*(t326 + s_right_elbow*t250) + t253*s_right_shoulder_lift)*k55 + t254
-                     + k33 + t255)*c_right_shoulder_pan + (c_right_shoulder_lift*t346 + s_right_shoulder_lift*t347)*
-      s_right_shoulder_pan;
+  const Pack t348 = (t244 + k33 + t255 + t254 + (c_right_shoulder_lift*(t326 + s_right_elbow*t250)
+                                                 + t253*s_right_shoulder_lift)*k55)*c_right_shoulder_pan
+      + (c_right_shoulder_lift*t346 + s_right_shoulder_lift*t347)*s_right_shoulder_pan;
   const Pack t349 = t127*t245;
-  const Pack t350 = (-t348 + t240*t181 + t349)*t249;
+  const Pack t350 = (t349 - t348 + t240*t181)*t249;
   const Pack t351 = t336 + t338;
-  const Pack t352 = t170*t181 + t349 - t281*t350 - (c_right_shoulder_pan*
-                                                    (t244 + (t328 - t286*s_right_shoulder_lift)*k55 + t287)
-                                                    + (t342 + c_right_shoulder_lift*t351)*s_right_shoulder_pan);
+  const Pack t352 = t170*t181 + (t349 - (c_right_shoulder_pan*(t244 + t287 + (t328 - t286*s_right_shoulder_lift)*k55)
+                                         + (t342 + c_right_shoulder_lift*t351)*s_right_shoulder_pan)) - t281*t350;
   const Pack t353 = t283*t352;
-  const Pack t354 = t324*(-((t325 + t330*k52)*c_right_shoulder_pan + t344) - t350*t321 - t322*t353 + t349 + t181*t257);
+  const Pack t354 = t324*(t349 - ((t325 + t330*k52)*c_right_shoulder_pan + t344) + t181*t257 - t350*t321 - t322*t353);
   const Pack t355 = k35*s_left_wrist_1;
   const Pack t356 = t108*c_left_wrist_1;
   const Pack t357 = t355 + k42 + t356;
   const Pack t358 = c_left_elbow*t357;
   const Pack t359 = s_left_wrist_1*k10*s_left_wrist_2 + k35*c_left_wrist_1;
   const Pack t360 = s_left_elbow*t359;
-  const Pack t361 = t358 + t360 + k51;
+  const Pack t361 = t358 + k51 + t360;
   const Pack t362 = c_left_elbow*t359;
   const Pack t363 = -t362 + s_left_elbow*t357;
   const Pack t364 = c_left_shoulder_lift*t361 - t363*s_left_shoulder_lift;
@@ -13142,17 +13187,17 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t394 = t376*(t379 - t367*t393);
   const Pack t395 = t394*t375;
   const Pack t396 = k40 + t389*k6;
-  const Pack t397 = -t395*t394 + k40 + t388 - t392*t393;
+  const Pack t397 = k40 - t392*t393 + t388 - t395*t394;
   const Pack t398 = 1.0/t397;
-  const Pack t399 = (-t395*t384 + t396 + t388 - t392*t383)*t398;
+  const Pack t399 = (t396 + t388 - t392*t383 - t395*t384)*t398;
   const Pack t400 = t397*t399;
-  const Pack t401 = -t384*t385 + t388 + t391 - t382*t383 - t399*t400;
+  const Pack t401 = t388 + t391 - t382*t383 - t384*t385 - t399*t400;
   const Pack t402 = 1.0/t401;
   const Pack t403 = (c_left_wrist_2*k59 + k15)*s_left_wrist_2;
   const Pack t404 = t403*c_left_wrist_1;
   const Pack t405 = k37 + t109;
   const Pack t406 = t405*s_left_wrist_1;
-  const Pack t407 = -t404 + t406 + k14*c_left_wrist_2 + k43;
+  const Pack t407 = t406 + (k14*c_left_wrist_2 + k43) - t404;
   const Pack t408 = t403*s_left_wrist_1 + c_left_wrist_1*t405;
   const Pack t409 = c_left_elbow*t408;
   const Pack t410 = -s_left_elbow*t407 + t409;
@@ -13165,19 +13210,19 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t417 = t409 + s_left_elbow*t416;
   const Pack t418 = c_left_elbow*t416 - t413;
   const Pack t419 = -t6*t368;
-  const Pack t420 = -t367*t121 + s_left_shoulder_pan*(t417*s_left_shoulder_lift - c_left_shoulder_lift*t418)
-      + c_left_shoulder_pan*((s_left_shoulder_lift*t380 - c_left_shoulder_lift*(t362 - s_left_elbow*t377))*k60 + t378
-                             + t381 + t373) + t419;
+  const Pack t420 = s_left_shoulder_pan*(t417*s_left_shoulder_lift - c_left_shoulder_lift*t418)
+      + c_left_shoulder_pan*((s_left_shoulder_lift*t380 - c_left_shoulder_lift*(t362 - s_left_elbow*t377))*k60
+                             + (t378 + t373 + t381)) + t419 - t367*t121;
   const Pack t421 = t376*t420;
   const Pack t422 = s_left_shoulder_pan*(t411 + t414*c_left_shoulder_lift)
-      + c_left_shoulder_pan*((t389*s_left_shoulder_lift + t415)*k60 + t396 + t387) - t395*t421 - t392*t121 + t419;
+      + c_left_shoulder_pan*((t389*s_left_shoulder_lift + t415)*k60 + (t396 + t387)) + t419 - t392*t121 - t395*t421;
   const Pack t423 = t398*t422;
   const Pack t424 = t391 + t387;
   const Pack t425 = t415 + t361*s_left_shoulder_lift;
-  const Pack t426 = t412 + k61 + t413 + k13*c_left_wrist_2;
+  const Pack t426 = t412 + (k61 + k13*c_left_wrist_2) + t413;
   const Pack t427 = t411 + t426*c_left_shoulder_lift;
   const Pack t428 = s_left_shoulder_pan*t427;
-  const Pack t429 = t402*(-t423*t400 - t421*t385 + c_left_shoulder_pan*(t424 + k60*t425) - t382*t121 + t428 + t419);
+  const Pack t429 = t402*(c_left_shoulder_pan*(t424 + k60*t425) + t419 + t428 - t382*t121 - t421*t385 - t423*t400);
   const Pack t430 = c_left_shoulder_lift*t410;
   const Pack t431 = -s_left_shoulder_lift*t4 + c_left_shoulder_lift*t1;
   const Pack t432 = k0*t431;
@@ -13185,25 +13230,25 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t434 = t430 + t433;
   const Pack t435 = t426*s_left_shoulder_lift;
   const Pack t436 = k17*t365;
-  const Pack t437 = (t436*t367 + t417*c_left_shoulder_lift + t433 + t418*s_left_shoulder_lift)*t376;
-  const Pack t438 = t398*(t434 + t436*t392 - t414*s_left_shoulder_lift - t395*t437);
-  const Pack t439 = t402*(t434 - t435 - t438*t400 + t436*t382 - t437*t385);
+  const Pack t437 = (t436*t367 + (t417*c_left_shoulder_lift + t433 + t418*s_left_shoulder_lift))*t376;
+  const Pack t438 = t398*(t434 - t414*s_left_shoulder_lift + t436*t392 - t395*t437);
+  const Pack t439 = t402*(t434 - t435 + t436*t382 - t437*t385 - t438*t400);
   const Pack t440 = t401*t439;
   const Pack t441 = t375*t437;
   const Pack t442 = t438*t397;
   const Pack t443 = c_left_wrist_2*k62;
-  const Pack t444 = k1*t371 + k38 + t443 + k3*t370;
+  const Pack t444 = k1*t371 + (k38 + t443) + k3*t370;
   const Pack t445 = t113 + t444*c_left_wrist_1;
   const Pack t446 = k11 + t443;
   const Pack t447 = t446*s_left_wrist_1 + t116;
-  const Pack t448 = t445*c_left_wrist_1 + k63 + s_left_wrist_1*t447;
+  const Pack t448 = t445*c_left_wrist_1 + (k63 + s_left_wrist_1*t447);
   const Pack t449 = t446*c_left_wrist_1 - t113;
   const Pack t450 = k9*t359;
   const Pack t451 = -t116 + t444*s_left_wrist_1;
-  const Pack t452 = -t449*s_left_wrist_1 + t450 + t451*c_left_wrist_1;
+  const Pack t452 = t450 - t449*s_left_wrist_1 + t451*c_left_wrist_1;
   const Pack t453 = c_left_elbow*t448 - s_left_elbow*t452;
-  const Pack t454 = t445*s_left_wrist_1 + t450 - c_left_wrist_1*t447;
-  const Pack t455 = t451*s_left_wrist_1 + c_left_wrist_1*t449 + t386;
+  const Pack t454 = t445*s_left_wrist_1 + (t450 - c_left_wrist_1*t447);
+  const Pack t455 = t451*s_left_wrist_1 + (c_left_wrist_1*t449 + t386);
   const Pack t456 = -c_left_elbow*t454 + s_left_elbow*t455;
   const Pack t457 = c_left_elbow*t453 + k64 + s_left_elbow*t456;
   const Pack t458 = t363*k6;
@@ -13211,16 +13256,15 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t460 = c_left_elbow*t452 + s_left_elbow*t448;
   const Pack t461 = t458 + s_left_elbow*t459 - t460*c_left_elbow;
   const Pack t462 = t457*c_left_shoulder_lift + t461*s_left_shoulder_lift;
-  const Pack t463 = t460*s_left_elbow + c_left_elbow*t459 + t390;
+  const Pack t463 = t460*s_left_elbow + t390 + c_left_elbow*t459;
   const Pack t464 = t458 - s_left_elbow*t453 + c_left_elbow*t456;
   const Pack t465 = s_left_shoulder_lift*t463 + c_left_shoulder_lift*t464;
-  const Pack t466 = (s_left_shoulder_pan*t364 - c_left_shoulder_pan*(k56 + c_left_wrist_2*k10))*k8 + t121*t365
-      - t429*t440 + t6*t431 - t421*t441 - t442*t423 + s_left_shoulder_pan*
-      (-t462*s_left_shoulder_lift + k7*t364 + t465*c_left_shoulder_lift)
-      - c_left_shoulder_pan*(k16*c_left_wrist_2 + t435 + k65 - t430);
-  const Pack t467 = -t438*t442 + (-c_left_shoulder_lift*t461 + t457*s_left_shoulder_lift)*s_left_shoulder_lift
-      - t439*t440 - t441*t437 - t432*t431 - c_left_shoulder_lift*(s_left_shoulder_lift*t464 - c_left_shoulder_lift*t463)
-      - t436*t365 + k66;
+  const Pack t466 = (s_left_shoulder_pan*t364 - c_left_shoulder_pan*(k56 + c_left_wrist_2*k10))*k8 + t6*t431
+      - c_left_shoulder_pan*(k16*c_left_wrist_2 + k65 - t430 + t435) + t121*t365 - t421*t441
+      + s_left_shoulder_pan*(k7*t364 - t462*s_left_shoulder_lift + t465*c_left_shoulder_lift) - t442*t423 - t429*t440;
+  const Pack t467 = (-c_left_shoulder_lift*t461 + t457*s_left_shoulder_lift)*s_left_shoulder_lift
+      + (k66 - t432*t431 - t436*t365 - t441*t437) - c_left_shoulder_lift*
+      (s_left_shoulder_lift*t464 - c_left_shoulder_lift*t463) - t438*t442 - t439*t440;
   const Pack t468 = 1.0/t467;
   const Pack t469 = t466*t468;
   const Pack t470 = t38*t27;
@@ -13229,7 +13273,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t473 = t60*k2 + k31*t46;
   const Pack t474 = t40*t473;
   const Pack t475 = t61*t46 + t474;
-  const Pack t476 = t475 + t43 + k2*t65;
+  const Pack t476 = t475 + k2*t65 + t43;
   const Pack t477 = t476*c_left_wrist_2;
   const Pack t478 = t58*s_left_wrist_3;
   const Pack t479 = t46*t46;
@@ -13238,8 +13282,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t482 = t27*t34;
   const Pack t483 = t482*k4;
   const Pack t484 = -qd_5*t60;
-  const Pack t485 = t484 + c_left_wrist_2*t31 - t32*s_left_wrist_2;
-  const Pack t486 = t481 + k12*(-c_left_wrist_1*t93 + t483 - k4*t31 + t87*s_left_wrist_1) + k3*t485;
+  const Pack t485 = t484 - t32*s_left_wrist_2 + c_left_wrist_2*t31;
+  const Pack t486 = t481 + k3*t485 + k12*(t483 - c_left_wrist_1*t93 + t87*s_left_wrist_1 - k4*t31);
   const Pack t487 = t486*s_left_wrist_2;
   const Pack t488 = (t470*k38 + (t38*t471 + (t472*k35 + t65*k37))) + ((-c_left_wrist_2*t44 + t477) - t487);
   const Pack t489 = k10*t485;
@@ -13255,7 +13299,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t499 = t490*t40;
   const Pack t500 = t499 + t65*k10;
   const Pack t501 = t500*c_left_wrist_2;
-  const Pack t502 = t496 + t498 + k35*t32 + t501;
+  const Pack t502 = t496 + k35*t32 + t498 + t501;
   const Pack t503 = t502*s_left_wrist_1;
   const Pack t504 = t495 + t503;
   const Pack t505 = t78*k43 + t17*k67;
@@ -13263,19 +13307,19 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t507 = t89 + t92;
   const Pack t508 = ((t488 + (t30*k43 + k9*t504)) - t506) + k42*t507;
   const Pack t509 = tau_4 + t32*k33 + t488 + t105*t366;
-  const Pack t510 = t105*t393 + tau_3 + t508 - t394*t509 + t32*k40;
+  const Pack t510 = t105*t393 + (tau_3 + t32*k40) + t508 - t394*t509;
   const Pack t511 = t81*k61 + t10*k68;
   const Pack t512 = t511*t15;
   const Pack t513 = -t73;
   const Pack t514 = t69 + t513;
   const Pack t515 = k42*t90;
-  const Pack t516 = k42*t32 + t495 + t515 + t503;
+  const Pack t516 = k42*t32 + t515 + t495 + t503;
   const Pack t517 = c_left_elbow*t516;
   const Pack t518 = k42*t79 + k42*t77;
   const Pack t519 = t518 + t502*c_left_wrist_1 - t494*s_left_wrist_1;
   const Pack t520 = t519*s_left_elbow;
   const Pack t521 = t517 + t520;
-  const Pack t522 = t32*k46 - t399*t510 - t512 + k61*t20 + tau_2 + t105*t383 + t508 - t384*t509 + k49*t514 + t521*k6;
+  const Pack t522 = t32*k46 + tau_2 + k49*t514 - t512 + k61*t20 + t521*k6 + t105*t383 + t508 - t384*t509 - t399*t510;
   const Pack t523 = t71*k70;
   const Pack t524 = c_left_shoulder_pan*t523;
   const Pack t525 = t10*k61 + t81*k72;
@@ -13287,95 +13331,95 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t531 = t17*t530;
   const Pack t532 = t531 - t78*t505;
   const Pack t533 = t34*k33 + t27*k37;
-  const Pack t534 = t38*t533 + t38*k74*t34;
-  const Pack t535 = t45 + t534 + t32*k37 + k4*(t498 + t501) + t104;
+  const Pack t534 = t38*t533 + t38*(k74*t34);
+  const Pack t535 = t45 + (t534 + t32*k37) + k4*(t498 + t501) + t104;
   const Pack t536 = t27*t533;
   const Pack t537 = t536 + t492*k36;
-  const Pack t538 = t486*c_left_wrist_2 + t537 + k38*t31 + k35*(t99 + t101) + t476*s_left_wrist_2 + k4*(t489 + t491);
-  const Pack t539 = k9*(t528 + t529) + t532 - t535*c_left_wrist_1 + t538*s_left_wrist_1 + k42*(t100 + t97);
+  const Pack t538 = t486*c_left_wrist_2 + (t537 + k38*t31 + k35*(t99 + t101) + t476*s_left_wrist_2 + k4*(t489 + t491));
+  const Pack t539 = k9*(t528 + t529) + (t532 + k42*(t100 + t97)) + t538*s_left_wrist_1 - t535*c_left_wrist_1;
   const Pack t540 = t530*t25;
-  const Pack t541 = t538*c_left_wrist_1 + t535*s_left_wrist_1 + t32*k43 + t30*k67 + t540;
+  const Pack t541 = t538*c_left_wrist_1 + (t32*k43 + t540 + t30*k67) + t535*s_left_wrist_1;
   const Pack t542 = t32*k71 + k48*t20 + t526 + t539*s_left_elbow - c_left_elbow*t541;
   const Pack t543 = t10*t525;
   const Pack t544 = -t81*t511 + t543;
   const Pack t545 = k42*t21 + t529;
   const Pack t546 = k42*t78;
   const Pack t547 = t528 + t17*t546;
-  const Pack t548 = t544 + c_left_shoulder_pan*k75 + s_left_elbow*t541 + t539*c_left_elbow + (t545 + t547)*k6;
-  const Pack t549 = -t439*t522 - t437*t509 - t438*t510 + t432*t44 + s_left_shoulder_pan*(k69 + t524) + tau_1
-      + t542*s_left_shoulder_lift - t436*t105 - t548*c_left_shoulder_lift;
+  const Pack t548 = t544 + c_left_shoulder_pan*k75 + (t545 + t547)*k6 + s_left_elbow*t541 + t539*c_left_elbow;
+  const Pack t549 = t432*t44 + (s_left_shoulder_pan*(k69 + t524) + tau_1) - t436*t105 - t437*t509 - t438*t510
+      + (t542*s_left_shoulder_lift - t548*c_left_shoulder_lift) - t439*t522;
   const Pack t550 = -t178*s_right_shoulder_lift + t177*c_right_shoulder_lift;
   const Pack t551 = k17*t550;
   const Pack t552 = c_right_shoulder_lift*t125 - s_right_shoulder_lift*t123;
   const Pack t553 = k19*t552;
   const Pack t554 = t245*t553;
-  const Pack t555 = t249*(-s_right_shoulder_lift*t346 - t240*t551 + t554 + c_right_shoulder_lift*t347);
+  const Pack t555 = t249*(t554 - s_right_shoulder_lift*t346 + c_right_shoulder_lift*t347 - t240*t551);
   const Pack t556 = t248*t555;
   const Pack t557 = c_right_shoulder_lift*t341;
   const Pack t558 = -t557;
   const Pack t559 = t339*s_right_shoulder_lift;
-  const Pack t560 = t283*(-t281*t555 - t551*t170 + t557 + t554 - t351*s_right_shoulder_lift);
-  const Pack t561 = t324*(-(t558 + t559) - t560*t322 - t551*t257 - t321*t555 + t554);
+  const Pack t560 = t283*(t557 + t554 - t351*s_right_shoulder_lift - t551*t170 - t281*t555);
+  const Pack t561 = t324*(t554 - (t558 + t559) - t551*t257 - t321*t555 - t560*t322);
   const Pack t562 = t323*t561;
   const Pack t563 = t560*t282;
   const Pack t564 = k62*c_right_wrist_2;
   const Pack t565 = k11 + t564;
   const Pack t566 = c_right_wrist_1*t565 + t172;
-  const Pack t567 = t242*k18 + t243*k3 + k38 + t564;
+  const Pack t567 = t242*k18 + t243*k3 + (k38 + t564);
   const Pack t568 = s_right_wrist_1*t567 + t175;
-  const Pack t569 = c_right_wrist_1*t566 + s_right_wrist_1*t568 + t278;
+  const Pack t569 = c_right_wrist_1*t566 + t278 + s_right_wrist_1*t568;
   const Pack t570 = -s_right_wrist_1*t565 + t175;
   const Pack t571 = k29*t251;
   const Pack t572 = -t172 + c_right_wrist_1*t567;
   const Pack t573 = c_right_wrist_1*t570 + t571 + s_right_wrist_1*t572;
   const Pack t574 = c_right_elbow*t569 + s_right_elbow*t573;
-  const Pack t575 = -c_right_wrist_1*t572 + k44 + s_right_wrist_1*t570;
-  const Pack t576 = c_right_wrist_1*t568 - s_right_wrist_1*t566 + t571;
+  const Pack t575 = k44 + s_right_wrist_1*t570 - c_right_wrist_1*t572;
+  const Pack t576 = c_right_wrist_1*t568 + (t571 - s_right_wrist_1*t566);
   const Pack t577 = s_right_elbow*t575 - t576*c_right_elbow;
   const Pack t578 = t319 + t574*c_right_elbow - t577*s_right_elbow;
   const Pack t579 = c_right_elbow*t573 - s_right_elbow*t569;
   const Pack t580 = t576*s_right_elbow + c_right_elbow*t575;
-  const Pack t581 = t579*c_right_elbow - s_right_elbow*t580 + k28*t327;
+  const Pack t581 = t579*c_right_elbow + k28*t327 - s_right_elbow*t580;
   const Pack t582 = -s_right_shoulder_lift*t578 + t581*c_right_shoulder_lift;
   const Pack t583 = c_right_shoulder_lift*t329 + s_right_shoulder_lift*t327;
-  const Pack t584 = t577*c_right_elbow + t574*s_right_elbow - k28*t327;
+  const Pack t584 = t577*c_right_elbow - k28*t327 + t574*s_right_elbow;
   const Pack t585 = t579*s_right_elbow + k48 + c_right_elbow*t580;
   const Pack t586 = -t584*s_right_shoulder_lift + c_right_shoulder_lift*t585;
-  const Pack t587 = s_right_shoulder_pan*(-t582*c_right_shoulder_lift + k20*t583 + t586*s_right_shoulder_lift)
-      - (t558 + t559 + k76 + c_right_wrist_2*k16)*c_right_shoulder_pan
-      + k27*(c_right_shoulder_pan*(k56 + t165) - t583*s_right_shoulder_pan);
-  const Pack t588 = -t551*t550 - t560*t563 - t562*t561 - s_right_shoulder_lift*
-      (t584*c_right_shoulder_lift + t585*s_right_shoulder_lift) - t552*t553 - t556*t555 + k66
-      + c_right_shoulder_lift*(c_right_shoulder_lift*t578 + t581*s_right_shoulder_lift);
+  const Pack t587 = s_right_shoulder_pan*(k20*t583 - t582*c_right_shoulder_lift + t586*s_right_shoulder_lift)
+      + (k27*(c_right_shoulder_pan*(k56 + t165) - t583*s_right_shoulder_pan)
+         - (t558 + (k76 + c_right_wrist_2*k16) + t559)*c_right_shoulder_pan);
+  const Pack t588 = k66 - t552*t553 - t551*t550 - t556*t555 - s_right_shoulder_lift*
+      (t584*c_right_shoulder_lift + t585*s_right_shoulder_lift)
+      + c_right_shoulder_lift*(c_right_shoulder_lift*t578 + t581*s_right_shoulder_lift) - t560*t563 - t562*t561;
   const Pack t589 = 1.0/t588;
-  const Pack t590 = (-t350*t556 - t562*t354 - t563*t353 - t587 + t181*t550 - t127*t552)*t589;
+  const Pack t590 = (t181*t550 - t127*t552 - t350*t556 - t563*t353 - t587 - t562*t354)*t589;
   const Pack t591 = k77*t130 + t157*k37;
   const Pack t592 = k37*t294 - t591*t157;
-  const Pack t593 = s_right_wrist_2*t262 + t592 + t274*c_right_wrist_2 + t161*k38 + k35*(t205 + t209)
-      - (t293 + t296)*k30;
+  const Pack t593 = s_right_wrist_2*t262 + (t592 + t161*k38 + k35*(t205 + t209)) - (t293 + t296)*k30
+      + t274*c_right_wrist_2;
   const Pack t594 = t591*t143;
-  const Pack t595 = t143*k38*t130 + (t198 + t594);
-  const Pack t596 = t595 + (t301 + t304)*k30 + k37*t162 + t237;
+  const Pack t595 = t143*(k38*t130) + (t198 + t594);
+  const Pack t596 = t595 + ((t301 + t304)*k30 + k37*t162) + t237;
   const Pack t597 = t142*k43 + t203*k78;
   const Pack t598 = -t142*t597 + t290*t203;
   const Pack t599 = t303*s_right_wrist_2 + k35*t161;
   const Pack t600 = k35*t130;
   const Pack t601 = c_right_wrist_2*t300;
   const Pack t602 = t600*t157 - t601;
-  const Pack t603 = s_right_wrist_1*t593 - c_right_wrist_1*t596 + t598 + (t202 + t208)*k42 + (t599 + t602)*k29;
+  const Pack t603 = s_right_wrist_1*t593 + (t598 + (t202 + t208)*k42 + (t599 + t602)*k29) - c_right_wrist_1*t596;
   const Pack t604 = t138*t597;
-  const Pack t605 = s_right_wrist_1*t596 + t162*k43 + c_right_wrist_1*t593 + t153*k44 + t604;
+  const Pack t605 = s_right_wrist_1*t596 + (t162*k43 + t604 + t153*k44 + c_right_wrist_1*t593);
   const Pack t606 = t137*k54 + t200*k72;
   const Pack t607 = -t200*t315 - t606*t137;
   const Pack t608 = t599 + k42*t160;
   const Pack t609 = k42*t203;
   const Pack t610 = t609*t142 + t602;
-  const Pack t611 = t603*c_right_elbow + s_right_elbow*t605 + t607 + k75*c_right_shoulder_pan + (t608 + t610)*k28;
+  const Pack t611 = t603*c_right_elbow + (t607 + k75*c_right_shoulder_pan + (t608 + t610)*k28) + s_right_elbow*t605;
   const Pack t612 = t523*c_right_shoulder_pan;
   const Pack t613 = t133*t606;
-  const Pack t614 = t605*c_right_elbow + t613 - s_right_elbow*t603 + k48*t150 + t162*k54;
-  const Pack t615 = c_right_shoulder_lift*t611 + s_right_shoulder_pan*(k79 + t612) + t164*t553 - t318*t561 + tau_7
-      + s_right_shoulder_lift*t614 - t560*t308 - t276*t555 + t551*t238;
+  const Pack t614 = t605*c_right_elbow + (t613 + t162*k54 + k48*t150) - s_right_elbow*t603;
+  const Pack t615 = c_right_shoulder_lift*t611 + (s_right_shoulder_pan*(k79 + t612) + tau_7 + t164*t553 + t551*t238
+                                                  - t276*t555) + s_right_shoulder_lift*t614 - t560*t308 - t318*t561;
   const Pack t616 = qd_7*qd_7;
   const Pack t617 = t128*k76;
   const Pack t618 = t617 + qd_7*k66;
@@ -13394,58 +13438,59 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t631 = k51*t213 + k51*t210;
   const Pack t632 = c_right_shoulder_lift*(s_right_elbow*t310 + t631 + c_right_elbow*t313);
   const Pack t633 = k51*t219;
-  const Pack t634 = (t633 + t311 + k51*t162 + t314)*s_right_shoulder_lift;
+  const Pack t634 = (t633 + k51*t162 + t311 + t314)*s_right_shoulder_lift;
   const Pack t635 = k56*t71;
   const Pack t636 = s_left_shoulder_pan*s_left_shoulder_pan;
   const Pack t637 = (t625 + k56*t629) + t635*t636;
   const Pack t638 = t84*k51 + k51*t82;
   const Pack t639 = (t638 - s_left_elbow*t516 + t519*c_left_elbow)*c_left_shoulder_lift;
   const Pack t640 = t74*k51;
-  const Pack t641 = -s_left_shoulder_lift*(t517 + t640 + t32*k51 + t520);
+  const Pack t641 = -s_left_shoulder_lift*(t517 + (t640 + t32*k51) + t520);
   const Pack t642 = c_left_shoulder_pan*s_left_shoulder_pan;
   const Pack t643 = t642*t635;
   const Pack t644 = t9*t628;
   const Pack t645 = t34*k37;
   const Pack t646 = t644 + ((t512 + t470*k74) + (t38*t645 + t506));
-  const Pack t647 = c_left_shoulder_pan*(t20*k71 + k7*(t639 + t641) + k36*t65 - t477 + t472*k34 + k51*t514 + t507*k85
-                                         - k9*t504 + t646 + k45*t30 - t521*k6 + t487 + k86*t32);
+  const Pack t647 = c_left_shoulder_pan*(t20*k71 + (k51*t514 + k86*t32) + k45*t30 + t507*k85 + k36*t65 + t646 + t472*k34
+                                         - t477 - k9*t504 + t487 - t521*k6 + k7*(t639 + t641));
   const Pack t648 = c_right_shoulder_pan*s_right_shoulder_pan;
   const Pack t649 = t635*t648;
   const Pack t650 = s_right_shoulder_pan*s_right_shoulder_pan*k87;
   const Pack t651 = (t616*k87 + t650*t71) + t623;
-  const Pack t652 = (t620 - c_right_shoulder_lift*t614 + t611*s_right_shoulder_lift + k20*(t621 + t623) + t149*k70)*
-      s_right_shoulder_pan + (t542*c_left_shoulder_lift + t548*s_left_shoulder_lift + k7*(t625 + t626) - t628*t7
-                              + t630)*s_left_shoulder_pan - c_right_shoulder_pan*
-      (t618*t132 + k20*(t632 + t634) + k84*t162 + t317) + (s_left_shoulder_pan*(t626 + t637)
-                                                           + c_left_shoulder_pan*(t639 + t641 + t643))*k8 + t647
-      + k27*(c_right_shoulder_pan*(t649 + t632 + t634) - s_right_shoulder_pan*(t621 + t651));
-  const Pack t653 = -t6*t44 + t105*t121 + t127*t164 - t181*t238 - t318*t354 - t308*t353 - t469*t549 - t429*t522
-      - t590*t615 - t423*t510 + tau_0 - t350*t276 - t421*t509 - t652;
+  const Pack t652 = (t620 + t149*k70 + k20*(t621 + t623) - c_right_shoulder_lift*t614 + t611*s_right_shoulder_lift)*
+      s_right_shoulder_pan + (t542*c_left_shoulder_lift + (k7*(t625 + t626) + (t630 - t628*t7))
+                              + t548*s_left_shoulder_lift)*s_left_shoulder_pan
+      + (t647 - c_right_shoulder_pan*(t618*t132 + k84*t162 + k20*(t632 + t634) + t317)
+         + ((s_left_shoulder_pan*(t626 + t637) + c_left_shoulder_pan*(t639 + t643 + t641))*k8
+            + k27*(c_right_shoulder_pan*(t649 + t632 + t634) - s_right_shoulder_pan*(t621 + t651))));
+  const Pack t653 = tau_0 - t6*t44 + t127*t164 - t181*t238 + t105*t121 - t421*t509 - t350*t276 - t423*t510 - t308*t353
+      - t429*t522 - t318*t354 - t652 - t469*t549 - t590*t615;
   const Pack t654 = k90*t330;
   const Pack t655 = s_right_shoulder_pan*(t343*c_right_shoulder_pan
-                                          + s_right_shoulder_pan*(-t582*s_right_shoulder_lift + t654
-      - c_right_shoulder_lift*t586 + k70));
+                                          + s_right_shoulder_pan*(t654 + k70 - t582*s_right_shoulder_lift
+      - c_right_shoulder_lift*t586));
   const Pack t656 = k91*t425;
-  const Pack t657 = -k88*t330 - t282*t353*t353 - t180*t181 - t127*t126 + k89*t425 + t655
-      + c_left_shoulder_pan*(c_left_shoulder_pan*(t424 + t656) + t428) + k92 - t421*t421*t375 - t248*t350*t350
-      - t120*t121 - t397*t423*t423 - t469*t469*t467 - t401*t429*t429 - t5*t6 - t323*t354*t354
-      + s_left_shoulder_pan*(s_left_shoulder_pan*(c_left_shoulder_lift*t462 + t465*s_left_shoulder_lift + t656 + k70)
-                             + c_left_shoulder_pan*t427) + ((t325 + t654)*c_right_shoulder_pan + t344)*
-      c_right_shoulder_pan - t588*t590*t590;
+  const Pack t657 = k92 - k88*t330 + k89*t425 - (t127*t126 + t5*t6) - t180*t181
+      + ((t325 + t654)*c_right_shoulder_pan + t344)*c_right_shoulder_pan
+      + (c_left_shoulder_pan*(c_left_shoulder_pan*(t424 + t656) + t428) - t120*t121) - t421*t375*t421 - t248*t350*t350
+      - t282*t353*t353 - t397*t423*t423 + (t655 + s_left_shoulder_pan*
+                                           (s_left_shoulder_pan*(c_left_shoulder_lift*t462 + (t656 + k70)
+      + t465*s_left_shoulder_lift) + c_left_shoulder_pan*t427)) - t401*t429*t429 - t323*t354*t354 - t469*t467*t469
+      - t588*t590*t590;
   const Pack t658 = 1.0/t657;
   const Pack t659 = t653*t658;
   const Pack t660 = -t469*t659 + t468*t549;
-  const Pack t661 = t402*t522 - t439*t660 - t429*t659;
-  const Pack t662 = -t399*t661 + t398*t510 - t438*t660 - t423*t659;
-  const Pack t663 = t376*t509 - t384*t661 - t394*t662 - t421*t659 - t437*t660;
-  const Pack t664 = -t436*t660 + t366*t663 + t661*t383 + t105*k17 + t393*t662 + t121*t659;
-  const Pack t665 = c_left_wrist_2*(-t663 - t661 - t662) + t432*t660 + k0*t44 - t6*t659;
+  const Pack t661 = t402*t522 - t429*t659 - t439*t660;
+  const Pack t662 = t398*t510 - t423*t659 - t438*t660 - t399*t661;
+  const Pack t663 = t376*t509 - t421*t659 - t437*t660 - t384*t661 - t394*t662;
+  const Pack t664 = t105*k17 + t121*t659 - t436*t660 + t661*t383 + t393*t662 + t366*t663;
+  const Pack t665 = t432*t660 + (k0*t44 - t6*t659) - c_left_wrist_2*(t663 + (t661 + t662));
   const Pack t666 = t589*t615 - t590*t659;
-  const Pack t667 = -t659*t354 + t324*t318 - t666*t561;
-  const Pack t668 = -t288*t667 + t283*t308 - t560*t666 - t659*t353;
+  const Pack t667 = t324*t318 - t659*t354 - t666*t561;
+  const Pack t668 = t283*t308 - t659*t353 - t560*t666 - t288*t667;
   const Pack t669 = t249*t276 - t350*t659 - t666*t555 - t259*t667 - t668*t280;
-  const Pack t670 = t667*t258 + k17*t238 + t551*t666 + t669*t241 + t277*t668 - t181*t659;
-  const Pack t671 = t164*k19 + c_right_wrist_2*(-t667 - t669 - t668) + t666*t553 + t127*t659;
+  const Pack t670 = t667*t258 + (k17*t238 - t181*t659 + t551*t666) + t277*t668 + t669*t241;
+  const Pack t671 = t164*k19 + t127*t659 + t666*t553 - c_right_wrist_2*(t667 + t668 + t669);
   const Pack t672 = -t9*s_left_wrist_2;
   const Pack t673 = c_left_shoulder_lift*t7;
   const Pack t674 = s_left_shoulder_lift*t7;
@@ -13461,10 +13506,10 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t684 = s_left_elbow*t682 + t676*qd_3 + t683*c_left_elbow;
   const Pack t685 = qd_3*t675 - t683*s_left_elbow + c_left_elbow*t682;
   const Pack t686 = s_left_wrist_1*t675 + t676*c_left_wrist_1;
-  const Pack t687 = c_left_wrist_1*t684 + t685*s_left_wrist_1 + t686*qd_4;
+  const Pack t687 = c_left_wrist_1*t684 + t686*qd_4 + t685*s_left_wrist_1;
   const Pack t688 = s_left_shoulder_pan*t659;
   const Pack t689 = -t8 - t688;
-  const Pack t690 = qd_5*t678 + s_left_wrist_2*t687 - t689*c_left_wrist_2;
+  const Pack t690 = qd_5*t678 - t689*c_left_wrist_2 + s_left_wrist_2*t687;
   const Pack t691 = k2*t690;
   const Pack t692 = t677*s_left_wrist_2;
   const Pack t693 = t9*c_left_wrist_2;
@@ -13476,19 +13521,19 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t699 = -c_left_shoulder_pan*k5;
   const Pack t700 = -s_left_shoulder_pan*k8*t659;
   const Pack t701 = t8 + t688;
-  const Pack t702 = t699 + t700 - k7*t701 + k7*t8;
-  const Pack t703 = t698*k6 - t702*s_left_shoulder_lift - t689*k6;
+  const Pack t702 = t699 + k7*t8 + t700 - k7*t701;
+  const Pack t703 = t698*k6 - t689*k6 - t702*s_left_shoulder_lift;
   const Pack t704 = t81*t9;
   const Pack t705 = k58*t15;
-  const Pack t706 = t702*c_left_shoulder_lift - t704*k58 + t705*t674;
+  const Pack t706 = t702*c_left_shoulder_lift + (t705*t674 - t704*k58);
   const Pack t707 = t696*t676 - t697*k57 + s_left_elbow*t703 + t706*c_left_elbow;
   const Pack t708 = c_left_wrist_1*t707;
   const Pack t709 = -t706*s_left_elbow;
   const Pack t710 = c_left_elbow*t703;
   const Pack t711 = t17*t676 + t25*t675;
-  const Pack t712 = t709 - k9*t689 + t710 + k9*t711;
+  const Pack t712 = t709 + (k9*t711 - k9*t689) + t710;
   const Pack t713 = s_left_wrist_1*t712;
-  const Pack t714 = s_left_wrist_1*t684 - t685*c_left_wrist_1 + qd_4*t677;
+  const Pack t714 = s_left_wrist_1*t684 + qd_4*t677 - t685*c_left_wrist_1;
   const Pack t715 = t714 + t38*t9;
   const Pack t716 = k6*t682;
   const Pack t717 = t716 + k9*t685;
@@ -13501,8 +13546,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t724 = (-t718*k9 + t98*t675) + t723;
   const Pack t725 = t678*t46 + t686*t40;
   const Pack t726 = (t694*t56 + (c_left_wrist_3*t678 + t686*s_left_wrist_3)*t51)*k1;
-  const Pack t727 = k10*(c_left_wrist_2*(t708 + t713 + t715*k4 + t66*t677)
-                         + (t717 + (t38*t677 + t686*t27)*k93 + t724)*s_left_wrist_2)
+  const Pack t727 = k10*(c_left_wrist_2*(t708 + t66*t677 + t713 + t715*k4)
+                         + (t717 + ((t38*t677 + t686*t27)*k93 + t724))*s_left_wrist_2)
       + ((k2*t725 + c_left_wrist_3*t726) + k11*t714);
   const Pack t728 = t692 + t693;
   const Pack t729 = t40*t728;
@@ -13515,84 +13560,85 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t736 = t735*c_left_wrist_2;
   const Pack t737 = (t729 + t730 + t714)*k10;
   const Pack t738 = k35*t34;
-  const Pack t739 = t737*s_left_wrist_2 + ((t738*t686 + t27*t9*k34) + k35*t687);
+  const Pack t739 = t737*s_left_wrist_2 + ((t738*t686 + t27*(t9*k34)) + k35*t687);
   const Pack t740 = t736 + ((t718*k85 + t546*t675) + t739);
   const Pack t741 = k95*t9 + t675*k43;
   const Pack t742 = t9*t34;
   const Pack t743 = t686*k37 + k77*t9;
   const Pack t744 = k2*t728 + t686*k31;
-  const Pack t745 = k1*t690 + k3*t725 + k2*t714 + t744*t40 + t473*t678;
-  const Pack t746 = c_left_wrist_2*t687 + t689*s_left_wrist_2 - qd_5*t728;
+  const Pack t745 = k1*t690 + (k3*t725 + t744*t40 + t473*t678 + k2*t714);
+  const Pack t746 = c_left_wrist_2*t687 + (t689*s_left_wrist_2 - qd_5*t728);
   const Pack t747 = t746*k10;
   const Pack t748 = (t686*t60 + t46*t728)*k10;
   const Pack t749 = k97*t46;
   const Pack t750 = k4*t34;
-  const Pack t751 = k3*t746 - t744*t60 - t695*c_left_wrist_3 + t726*s_left_wrist_3 + t749*t686 - t473*t728
-      + k12*(s_left_wrist_1*t707 + t750*t686 - (t27*t9 + t687)*k4 - c_left_wrist_1*t712);
-  const Pack t752 = t742*k96 + t27*t743 + k38*t687 + t745*s_left_wrist_2 + k4*(t747 + t748) + t686*t533
-      + t751*c_left_wrist_2 + k35*(t717 + t724);
+  const Pack t751 = k3*t746 + (t749*t686 - t744*t60 - t473*t728 - t695*c_left_wrist_3 + t726*s_left_wrist_3)
+      + k12*(s_left_wrist_1*t707 + t750*t686 - c_left_wrist_1*t712 - (t27*t9 + t687)*k4);
+  const Pack t752 = t742*k96 + t27*t743 + t686*t533 + k38*t687 + k35*(t717 + t724) + t745*s_left_wrist_2
+      + k4*(t747 + t748) + t751*c_left_wrist_2;
   const Pack t753 = k74*t34 + t533;
   const Pack t754 = t737*c_left_wrist_2;
   const Pack t755 = -t735*s_left_wrist_2;
-  const Pack t756 = k36*t689 + t753*t677 + t691 + t731 + t38*(k38*t9 + t743) + (t754 + t755)*k4;
+  const Pack t756 = k36*t689 + (t753*t677 + t38*(k38*t9 + t743)) + t691 + (t754 + t755)*k4 + t731;
   const Pack t757 = k67*t675 + t9*k45;
-  const Pack t758 = k42*(t716 + t723) + t530*t675 + t17*t741 + k9*(t736 + t739) + t752*s_left_wrist_1
-      - c_left_wrist_1*t756 - t78*t757 + t9*t505;
-  const Pack t759 = k67*t684 + t530*t676 + t752*c_left_wrist_1 + t25*t741 + s_left_wrist_1*t756 + t689*k45;
+  const Pack t758 = k42*(t716 + t723) + (t530*t675 + (t17*t741 - t78*t757) + t9*t505) + k9*(t736 + t739)
+      + t752*s_left_wrist_1 - c_left_wrist_1*t756;
+  const Pack t759 = k67*t684 + (t530*t676 + t25*t741 + t689*k45) + t752*c_left_wrist_1 + s_left_wrist_1*t756;
   const Pack t760 = t9*k71;
   const Pack t761 = c_left_shoulder_lift*k68;
   const Pack t762 = t760 + t761*t7;
   const Pack t763 = c_left_shoulder_lift*k61;
   const Pack t764 = (k98*s_left_shoulder_pan + c_left_shoulder_pan*t763)*qd_0;
-  const Pack t765 = (t734 + t740)*k6 + k51*(t721 + t720) + c_left_elbow*t758 + s_left_elbow*t759 - t81*t762 + t673*t525
-      + t764*t10 + t511*t9;
-  const Pack t766 = -t764*t15 + k48*t683 - t525*t674 - c_left_elbow*t759 + s_left_elbow*t758 + t689*k61;
+  const Pack t765 = (t734 + t740)*k6 + (k51*(t721 + t720) + (t764*t10 - t81*t762 + t673*t525 + t511*t9))
+      + c_left_elbow*t758 + s_left_elbow*t759;
+  const Pack t766 = t689*k61 - (t764*t15 + t525*t674) + k48*t683 - c_left_elbow*t759 + s_left_elbow*t758;
   const Pack t767 = t751*s_left_wrist_2;
   const Pack t768 = t686*t38 + t27*t677;
   const Pack t769 = t745*c_left_wrist_2;
   const Pack t770 = t708 + t713;
-  const Pack t771 = (-t767 + k38*t768) + ((t769 + ((t733*c_left_wrist_2 + (t38*t9*k37 + t471*t677)) + k35*t770))
+  const Pack t771 = (-t767 + k38*t768) + ((t769 + ((t733*c_left_wrist_2 + (t38*(t9*k37) + t471*t677)) + k35*t770))
                                           + t714*k37);
   const Pack t772 = t689*k77 + t771 - t366*t732;
   const Pack t773 = t709 + t710;
   const Pack t774 = t25*t757;
   const Pack t775 = t676*t505;
-  const Pack t776 = k35*t768 + t754 + t689*k34 + t755;
+  const Pack t776 = k35*t768 + t755 + t689*k34 + t754;
   const Pack t777 = t776*s_left_wrist_1;
   const Pack t778 = t38*k100;
-  const Pack t779 = t778*t677 + t747 - k100*t742 + t748;
+  const Pack t779 = t778*t677 - k100*t742 + t748 + t747;
   const Pack t780 = c_left_wrist_1*t779;
   const Pack t781 = t777 + t780;
   const Pack t782 = k42*t773 + ((((-t774 - t775) + k9*t781) + k43*t684) + t771);
-  const Pack t783 = -t772*t394 - t732*t393 + t689*k99 + t782;
+  const Pack t783 = t689*k99 - t732*t393 + t782 - t772*t394;
   const Pack t784 = s_left_shoulder_pan*s_left_shoulder_pan;
   const Pack t785 = k101*t71;
   const Pack t786 = k49*s_left_shoulder_lift;
   const Pack t787 = -t25*k102;
   const Pack t788 = t697*k102 + t676*t787 - s_left_wrist_1*t779 + t776*c_left_wrist_1;
   const Pack t789 = t788*s_left_elbow;
-  const Pack t790 = t689*k85 + t777 + k42*t711 + t780;
+  const Pack t790 = t689*k85 + k42*t711 + t777 + t780;
   const Pack t791 = c_left_elbow*t790;
   const Pack t792 = t789 + t791;
   const Pack t793 = t511*t674;
   const Pack t794 = t15*t762;
-  const Pack t795 = -t772*t384 + t702*t786 + t792*k6 + t683*k61 - t732*t383 + t689*k103 - t793 - t794 - t399*t783
-      + t782;
-  const Pack t796 = -t765*c_left_shoulder_lift + t766*s_left_shoulder_lift + c_left_shoulder_pan*(t524 + qd_1*k65*qd_0)
-      + k56*(t699 + t700) + t436*t732 - t438*t783 + t784*t785 - t772*t437 - t795*t439 + k104*t701 - t733*t432;
-  const Pack t797 = s_left_shoulder_lift*t701 + c_left_shoulder_lift*t660 + t11;
+  const Pack t795 = t702*t786 + (t689*k103 - (t793 + t794)) + t683*k61 + t792*k6 - t732*t383 + t782 - t772*t384
+      - t399*t783;
+  const Pack t796 = t766*s_left_shoulder_lift - t765*c_left_shoulder_lift
+      + (c_left_shoulder_pan*(t524 + qd_1*k65*qd_0) + t784*t785 + k56*(t699 + t700) + k104*t701 - t733*t432 + t436*t732
+         - t772*t437 - t438*t783) - t795*t439;
+  const Pack t797 = s_left_shoulder_lift*t701 + t11 + c_left_shoulder_lift*t660;
   const Pack t798 = t797*c_left_elbow;
   const Pack t799 = s_left_shoulder_lift*t660;
   const Pack t800 = c_left_shoulder_lift*t701;
   const Pack t801 = t799 + t19 - t800;
-  const Pack t802 = t798 - s_left_elbow*t801 + t18;
+  const Pack t802 = t798 + t18 - s_left_elbow*t801;
   const Pack t803 = t797*s_left_elbow;
   const Pack t804 = c_left_elbow*t801;
-  const Pack t805 = t803 + t804 + t29;
+  const Pack t805 = t803 + t29 + t804;
   const Pack t806 = t805*s_left_wrist_1;
   const Pack t807 = t802*c_left_wrist_1;
   const Pack t808 = t806 - t807;
-  const Pack t809 = t664 + t808 + t64;
+  const Pack t809 = t664 + t64 + t808;
   const Pack t810 = t809*k10 + t499;
   const Pack t811 = t810*s_left_wrist_2;
   const Pack t812 = t802*s_left_wrist_1;
@@ -13602,7 +13648,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t816 = t797*k51 + t815;
   const Pack t817 = t15*k105;
   const Pack t818 = c_left_shoulder_lift*(t674*t817 - t704*k105 + t788*c_left_elbow - s_left_elbow*t790);
-  const Pack t819 = -(k51*t698 + t789 + t689*k49 + t791)*s_left_shoulder_lift;
+  const Pack t819 = -(k51*t698 + t689*k49 + t789 + t791)*s_left_shoulder_lift;
   const Pack t820 = t680 + t661;
   const Pack t821 = t820 + t662;
   const Pack t822 = t679 + t821 + t663;
@@ -13611,18 +13657,18 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t825 = s_left_shoulder_lift*t824;
   const Pack t826 = -t825;
   const Pack t827 = t679 + t820;
-  const Pack t828 = t826 - k6*t827 + t75;
+  const Pack t828 = t826 + t75 - k6*t827;
   const Pack t829 = s_left_elbow*t828;
   const Pack t830 = c_left_shoulder_lift*t824;
   const Pack t831 = t85 + t830;
   const Pack t832 = c_left_elbow*t831;
-  const Pack t833 = t829 + t80 + t832;
+  const Pack t833 = t829 + (t80 + t832);
   const Pack t834 = t679 + t821;
   const Pack t835 = c_left_elbow*t828 - s_left_elbow*t831;
-  const Pack t836 = -k9*t834 + t835 + t91;
+  const Pack t836 = t91 - k9*t834 + t835;
   const Pack t837 = t833*c_left_wrist_1 + s_left_wrist_1*t836;
   const Pack t838 = t808 + t64;
-  const Pack t839 = t837 + t67 + k4*t838;
+  const Pack t839 = t837 + (t67 + k4*t838);
   const Pack t840 = (-t8*k7 + t719*s_left_shoulder_pan) + k7*t701;
   const Pack t841 = t840 + t797*k6;
   const Pack t842 = t99 + k9*t802;
@@ -13630,34 +13676,35 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t844 = t813*s_left_wrist_2;
   const Pack t845 = c_left_wrist_2*t822;
   const Pack t846 = t844 - t845;
-  const Pack t847 = k36*t822 + k11*t809 + t823*k4 + t534 + (c_left_wrist_2*t839 + t843*s_left_wrist_2)*k10 + t63
-      + (t846 + t41)*k2;
+  const Pack t847 = k36*t822 + (t534 + t63) + k11*t809 + (t846 + t41)*k2 + t823*k4
+      + (c_left_wrist_2*t839 + t843*s_left_wrist_2)*k10;
   const Pack t848 = c_left_wrist_1*t847;
   const Pack t849 = t822*s_left_wrist_2 + c_left_wrist_2*t813;
   const Pack t850 = t849 + t484;
   const Pack t851 = c_left_wrist_1*t836;
   const Pack t852 = t833*s_left_wrist_1;
-  const Pack t853 = t481 + t850*k3 + k12*(-t851 + t483 - k4*t813 + t852);
+  const Pack t853 = t481 + t850*k3 + k12*(t483 + t852 - t851 - k4*t813);
   const Pack t854 = t853*c_left_wrist_2;
-  const Pack t855 = (-t665 + t846 + t41)*k1 + t475 + t809*k2;
+  const Pack t855 = (t41 - t665 + t846)*k1 + (t475 + t809*k2);
   const Pack t856 = t855*s_left_wrist_2;
   const Pack t857 = t854 + t856;
   const Pack t858 = t850*k10;
-  const Pack t859 = t857 + k4*(t858 + t491) + k38*t813 + t537 + k35*(t841 + t842);
+  const Pack t859 = t857 + (k4*(t858 + t491) + (k38*t813 + t537 + k35*(t841 + t842)));
   const Pack t860 = s_left_wrist_1*t859;
-  const Pack t861 = (t528 + t814)*k9 + t532 - t848 + k42*(t841 + t97) + t860;
+  const Pack t861 = (t528 + t814)*k9 + (t532 + k42*(t841 + t97)) - t848 + t860;
   const Pack t862 = t861*s_left_elbow;
   const Pack t863 = c_left_wrist_1*t859 + s_left_wrist_1*t847;
-  const Pack t864 = t863 + t805*k67 + k45*t834 + t540;
+  const Pack t864 = t863 + (t805*k67 + t540 + k45*t834);
   const Pack t865 = c_left_elbow*t864;
-  const Pack t866 = t862 + k48*t801 + k61*t827 - t865 + t526;
+  const Pack t866 = t862 + (k48*t801 + t526 + k61*t827) - t865;
   const Pack t867 = t861*c_left_elbow + s_left_elbow*t864;
-  const Pack t868 = t544 + k51*(t840 + t96) + t867 + k6*(t815 + t547);
+  const Pack t868 = t544 + k51*(t840 + t96) + k6*(t815 + t547) + t867;
   const Pack t869 = c_left_shoulder_lift*t866 + s_left_shoulder_lift*t868;
   const Pack t870 = t9*k65;
-  const Pack t871 = (t816 + t625)*k7 + t774 + (t818 + t819)*k7 + t645*t677 + t683*k71 + t869 + t701*k70 + k74*t768
-      + k45*t684 + t689*k46 + t775 + t773*k85 + k36*t715 + t702*k51*s_left_shoulder_lift + t767 - t792*k6 - k9*t781
-      + t793 - t9*t870 + t794 + k34*t770 + t630 - t769;
+  const Pack t871 = (t816 + t625)*k7 + (t774 + t645*t677 + (t793 + (t794 - t9*t870 + t630)) + t775 + k74*t768 + t701*k70
+                                        + t689*k46 + t683*k71 + t702*(k51*s_left_shoulder_lift) + k45*t684 + t773*k85
+                                        + k36*t715 + k34*t770 - t769 + t767 - k9*t781) - t792*k6 + (t818 + t819)*k7
+      + t869;
   const Pack t872 = t734 + (t624*t673 + k49*t722);
   const Pack t873 = t740 + k51*t682;
   const Pack t874 = t858 + t493;
@@ -13666,25 +13713,28 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t877 = t876 + t518;
   const Pack t878 = t875*s_left_wrist_1;
   const Pack t879 = c_left_wrist_1*t874;
-  const Pack t880 = t515 + k85*t834 + t878 + t879;
+  const Pack t880 = t515 + k85*t834 + t879 + t878;
   const Pack t881 = t877*c_left_elbow - s_left_elbow*t880;
   const Pack t882 = t638 + t881;
   const Pack t883 = c_left_shoulder_lift*t882;
   const Pack t884 = c_left_elbow*t880;
   const Pack t885 = t877*s_left_elbow;
-  const Pack t886 = t884 + t885 + t640 + k49*t827;
+  const Pack t886 = t884 + (t640 + k49*t827) + t885;
   const Pack t887 = -s_left_shoulder_lift*t886;
   const Pack t888 = t853*s_left_wrist_2;
   const Pack t889 = t855*c_left_wrist_2;
-  const Pack t890 = t805*k45 + k104*t660 + t827*k72 + t822*k33 + k73*t834 + k36*t838 + (t883 + t887)*k7 + t801*k71
-      + t888 - k9*(t878 + t879) + t835*k85 + t646 + t837*k34 + t32*k70 + (t825 + t513)*k51 - k6*(t884 + t885) - t889;
-  const Pack t891 = s_left_shoulder_pan*(-(t660*k87 + t883 + t887 + t643) + t872 + k106*t642*t71 + t873)
-      + c_left_shoulder_pan*(t818 + t816 + t819 + t637 + t71*(c_left_shoulder_pan*c_left_shoulder_pan*k56 + t784*k87));
-  const Pack t892 = c_left_shoulder_pan*t871 + (t681*k70 + (t872 + t873)*k7 + c_left_shoulder_lift*t766 + t870*t7 - t890
-                                                + t765*s_left_shoulder_lift + t644)*s_left_shoulder_pan + k8*t891;
-  const Pack t893 = (-t732*t121 + t733*t6 - t469*t796 - t423*t783 - t421*t772 - t795*t429 - t892)*t658;
+  const Pack t890 = t805*k45 + (k104*t660 + (t646 + t32*k70) + t801*k71 + t827*k72 + (t825 + t513)*k51) + k73*t834
+      + t822*k33 + t835*k85 + k36*t838 + t837*k34 - t889 + t888 - k9*(t878 + t879) - k6*(t884 + t885)
+      + (t883 + t887)*k7;
+  const Pack t891 = s_left_shoulder_pan*(t872 + k106*t71*t642 + t873 - (t660*k87 + t643 + t887 + t883))
+      + c_left_shoulder_pan*(t818 + (t816 + (t637 + t71*(c_left_shoulder_pan*k56*c_left_shoulder_pan + t784*k87)))
+                             + t819);
+  const Pack t892 = c_left_shoulder_pan*t871 + k8*t891 + (t681*k70 + (t870*t7 + t644) + (t872 + t873)*k7
+                                                          + c_left_shoulder_lift*t766 + t765*s_left_shoulder_lift
+                                                          - t890)*s_left_shoulder_pan;
+  const Pack t893 = (t733*t6 - t732*t121 - t421*t772 - t423*t783 - t795*t429 - t469*t796 - t892)*t658;
   const Pack t894 = -t13 - t14;
-  const Pack t895 = -t799 + t800 + t894*qd_2;
+  const Pack t895 = t894*qd_2 - t799 + t800;
   const Pack t896 = -t24;
   const Pack t897 = t894*c_left_elbow + t896;
   const Pack t898 = t546*t897;
@@ -13697,10 +13747,10 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t905 = -c_left_wrist_1*t897 + s_left_wrist_1*t901;
   const Pack t906 = t905*s_left_wrist_2;
   const Pack t907 = t40*t906;
-  const Pack t908 = -t900*c_left_wrist_1 + qd_4*t905 + t903*s_left_wrist_1;
+  const Pack t908 = qd_4*t905 - t900*c_left_wrist_1 + t903*s_left_wrist_1;
   const Pack t909 = t905*c_left_wrist_2;
   const Pack t910 = t909*t60;
-  const Pack t911 = (t907 + t908 + t910)*k10;
+  const Pack t911 = (t907 + t910 + t908)*k10;
   const Pack t912 = (k35*t904 + t738*t902) + t911*s_left_wrist_2;
   const Pack t913 = k94*(t902*t46 + t909*t40);
   const Pack t914 = t913*c_left_wrist_2;
@@ -13709,16 +13759,16 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t917 = -qd_5*t906 + c_left_wrist_2*t904;
   const Pack t918 = t917*k10;
   const Pack t919 = (t46*t906 + t60*t902)*k10;
-  const Pack t920 = t918 + t919 + t905*t778;
+  const Pack t920 = t918 + (t919 + t905*t778);
   const Pack t921 = c_left_wrist_2*t911;
   const Pack t922 = t38*t902 + t27*t905;
   const Pack t923 = -t913*s_left_wrist_2;
-  const Pack t924 = t921 + t922*k35 + t923;
+  const Pack t924 = t921 + (t922*k35 + t923);
   const Pack t925 = t787*t901 - t920*s_left_wrist_1 + t924*c_left_wrist_1;
   const Pack t926 = t920*c_left_wrist_1;
   const Pack t927 = t924*s_left_wrist_1;
   const Pack t928 = t25*t897 + t17*t901;
-  const Pack t929 = t926 + t927 + t928*k42;
+  const Pack t929 = t926 + t928*k42 + t927;
   const Pack t930 = c_left_elbow*t929;
   const Pack t931 = t10*t10 + t894*t15;
   const Pack t932 = t925*s_left_elbow;
@@ -13730,39 +13780,38 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t937 = qd_5*t909 + t904*s_left_wrist_2;
   const Pack t938 = k31*t902 + t905*t112;
   const Pack t939 = t902*t40 + t909*t46;
-  const Pack t940 = k1*t937 + t40*t938 + k2*t908 + t909*t473 + t939*k3;
+  const Pack t940 = k1*t937 + (t40*t938 + t909*t473 + t939*k3 + k2*t908);
   const Pack t941 = -t56*k1;
   const Pack t942 = (t902*s_left_wrist_3 + t909*c_left_wrist_3)*t57 + t941*t906;
-  const Pack t943 = t73 + t826 + k58*t74;
-  const Pack t944 = -t83 + t931*k6 - t830;
+  const Pack t943 = t73 + k58*t74 + t826;
+  const Pack t944 = t931*k6 - t83 - t830;
   const Pack t945 = t696*t901 + c_left_elbow*t943 + s_left_elbow*t944;
   const Pack t946 = c_left_elbow*t944;
   const Pack t947 = -s_left_elbow*t943;
   const Pack t948 = k9*t928 + t946 + t947;
   const Pack t949 = k1*t47;
   const Pack t950 = t949*t906 + t52*(-t909*s_left_wrist_3 + t902*c_left_wrist_3);
-  const Pack t951 = t942*s_left_wrist_3 - t473*t906 + t917*k3
-      + k12*(s_left_wrist_1*t945 - t948*c_left_wrist_1 - k4*t904 + t750*t902) - c_left_wrist_3*t950 + t749*t902
-      - t60*t938;
-  const Pack t952 = k35*(t934 + t935) + (t918 + t919)*k4 + t27*t936 + t902*t533 + t940*s_left_wrist_2
-      + t951*c_left_wrist_2 + k38*t904;
+  const Pack t951 = t942*s_left_wrist_3 + (t749*t902 - t60*t938 - t473*t906) - c_left_wrist_3*t950 + t917*k3
+      + k12*(s_left_wrist_1*t945 + t750*t902 - t948*c_left_wrist_1 - k4*t904);
+  const Pack t952 = k35*(t934 + t935) + (t27*t936 + t902*t533) + k38*t904 + (t918 + t919)*k4 + t940*s_left_wrist_2
+      + t951*c_left_wrist_2;
   const Pack t953 = t897*k43;
   const Pack t954 = c_left_wrist_1*t945;
   const Pack t955 = t948*s_left_wrist_1;
   const Pack t956 = (t939*k2 + k11*t908) + ((t907 + t910)*k3
-                                            + ((t954 + k4*t908 + t955 + t905*t66)*c_left_wrist_2
-                                               + (t934 + (t38*t905 + t27*t902)*k93 + t935)*s_left_wrist_2)*k10);
+                                            + ((t954 + t905*t66 + t955 + k4*t908)*c_left_wrist_2
+                                               + (t934 + ((t38*t905 + t27*t902)*k93 + t935))*s_left_wrist_2)*k10);
   const Pack t957 = t937*k2 + t956;
   const Pack t958 = t950*s_left_wrist_3 + c_left_wrist_3*t942;
-  const Pack t959 = t905*t753 + t957 + (t921 + t923)*k4 + t958 + t38*t936;
-  const Pack t960 = t952*c_left_wrist_1 + t953*t25 + t530*t901 + t903*k67 + t959*s_left_wrist_1;
+  const Pack t959 = t905*t753 + t38*t936 + t958 + (t921 + t923)*k4 + t957;
+  const Pack t960 = t952*c_left_wrist_1 + (t953*t25 + t530*t901 + t903*k67) + t959*s_left_wrist_1;
   const Pack t961 = t894*k61;
   const Pack t962 = t897*k44;
-  const Pack t963 = t530*t897 + t962*t78 + t17*t953 + k9*(t914 + t912) + k42*t935 - t959*c_left_wrist_1
-      + t952*s_left_wrist_1;
+  const Pack t963 = t530*t897 + (t962*t78 + t17*t953) + k42*t935 + k9*(t914 + t912) + t952*s_left_wrist_1
+      - t959*c_left_wrist_1;
   const Pack t964 = k48*t894;
-  const Pack t965 = s_left_elbow*t960 + t894*t525 + t961*t10 + (t898 + t915)*k6 + c_left_elbow*t963 + t81*t964;
-  const Pack t966 = -t961*t15 + k48*t797 - c_left_elbow*t960 + s_left_elbow*t963 - t543;
+  const Pack t965 = s_left_elbow*t960 + (t894*t525 + (t961*t10 + t81*t964) + (t898 + t915)*k6) + c_left_elbow*t963;
+  const Pack t966 = k48*t797 - (t961*t15 + t543) - c_left_elbow*t960 + s_left_elbow*t963;
   const Pack t967 = c_left_wrist_2*t940;
   const Pack t968 = t946 + t947;
   const Pack t969 = t951*s_left_wrist_2;
@@ -13774,21 +13823,20 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t975 = t954 + t955;
   const Pack t976 = t25*t962;
   const Pack t977 = t511*t10;
-  const Pack t978 = -t967 + t968*k85 + t969 + k36*t908 + t922*k74 + k51*t970 - t971 - k9*t972 + k7*t933 + t973
-      + t903*k45 - t974*k6 + t645*t905 + k34*t975 - t976 + t797*k71 + t977;
-  const Pack t979 = (s_left_shoulder_pan*t916 + c_left_shoulder_pan*t933)*k8
-      + s_left_shoulder_pan*(k7*t916 + s_left_shoulder_lift*(-t866 + t965) + c_left_shoulder_lift*(t966 + t868))
-      + c_left_shoulder_pan*t978;
+  const Pack t978 = t968*k85 + (t922*k74 + (t977 - t971 - t976 + t973 + t645*t905) + t797*k71 + k51*t970 + t903*k45)
+      + k36*t908 + k34*t975 - t967 + t969 - k9*t972 - t974*k6 + k7*t933;
+  const Pack t979 = (s_left_shoulder_pan*t916 + c_left_shoulder_pan*t933)*k8 + c_left_shoulder_pan*t978
+      + s_left_shoulder_pan*(k7*t916 + s_left_shoulder_lift*(-t866 + t965) + c_left_shoulder_lift*(t966 + t868));
   const Pack t980 = t957 + t958;
   const Pack t981 = -t937*k1;
   const Pack t982 = (-t969 + (t908*k37 + t471*t905)) + (((t922*k38 + t981*c_left_wrist_2) + t967) + k35*t975);
   const Pack t983 = t982 - t366*t980;
   const Pack t984 = k9*t972 + ((t903*k43 + k42*t968) + (t982 + (t976 - t973)));
-  const Pack t985 = -t983*t394 + t984 - t393*t980;
-  const Pack t986 = -t399*t985 - t983*t384 + t797*k61 - t383*t980 + k49*t970 + t984 - t977 + t971 + t974*k6;
-  const Pack t987 = s_left_shoulder_lift*t966 + t869 - t981*t432 - t438*t985 - t983*t437 - t986*t439 + t436*t980
-      - c_left_shoulder_lift*t965;
-  const Pack t988 = (-t979 - t121*t980 + t6*t981 - t985*t423 - t986*t429 - t421*t983 - t469*t987)*t658;
+  const Pack t985 = t984 - t393*t980 - t983*t394;
+  const Pack t986 = t797*k61 + (t971 - t977) + k49*t970 + t974*k6 - t383*t980 + t984 - t983*t384 - t399*t985;
+  const Pack t987 = s_left_shoulder_lift*t966 + (t436*t980 - t981*t432 - t983*t437 - t438*t985)
+      - c_left_shoulder_lift*t965 + (t869 - t986*t439);
+  const Pack t988 = (t6*t981 - t121*t980 - t421*t983 - t985*t423 - t986*t429 - t469*t987 - t979)*t658;
   const Pack t989 = -t23 + t896;
   const Pack t990 = t22 - c_left_wrist_1*t989;
   const Pack t991 = t990*s_left_wrist_2;
@@ -13803,7 +13851,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1000 = -t829;
   const Pack t1001 = -t832;
   const Pack t1002 = t25*t989 + t17*t17;
-  const Pack t1003 = t1000 + t1001 + k9*t1002;
+  const Pack t1003 = t1000 + (t1001 + k9*t1002);
   const Pack t1004 = t1003*s_left_wrist_1;
   const Pack t1005 = qd_3*t989 - t804 + t899;
   const Pack t1006 = t990*qd_4 + t812 - t1005*c_left_wrist_1;
@@ -13812,7 +13860,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1009 = t949*t991 + t52*(c_left_wrist_3*t995 - t993*s_left_wrist_3);
   const Pack t1010 = t807 + qd_4*t995 + t1005*s_left_wrist_1;
   const Pack t1011 = t1010*s_left_wrist_2 + qd_5*t993;
-  const Pack t1012 = ((t990*t66 + t999 + t1004 + k4*t1006)*c_left_wrist_2
+  const Pack t1012 = ((t990*t66 + t1004 + t999 + k4*t1006)*c_left_wrist_2
                       + (t1007 + k93*(t38*t990 + t27*t995) + t1008)*s_left_wrist_2)*k10
       + ((t1009*s_left_wrist_3 + t1011*k2) + k11*t1006);
   const Pack t1013 = (t993*c_left_wrist_3 + t995*s_left_wrist_3)*t57 + t941*t991;
@@ -13820,13 +13868,13 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1015 = t997 + t1014;
   const Pack t1016 = t999 + t1004;
   const Pack t1017 = k31*t995 + t990*t112;
-  const Pack t1018 = t1011*k1 + k2*t1006 + k3*t996 + t40*t1017 + t993*t473;
+  const Pack t1018 = t1011*k1 + (k2*t1006 + (k3*t996 + t40*t1017 + t993*t473));
   const Pack t1019 = t1018*c_left_wrist_2;
   const Pack t1020 = -t1011*k1;
   const Pack t1021 = t990*t27 + t38*t995;
   const Pack t1022 = -qd_5*t991 + c_left_wrist_2*t1010;
-  const Pack t1023 = t1013*s_left_wrist_3 - t1009*c_left_wrist_3 - t473*t991 + t1022*k3 - t60*t1017 + t749*t995
-      + k12*(t998*s_left_wrist_1 - k4*t1010 + t750*t995 - t1003*c_left_wrist_1);
+  const Pack t1023 = t1013*s_left_wrist_3 + (t749*t995 - t60*t1017 - t473*t991) - t1009*c_left_wrist_3 + t1022*k3
+      + k12*(t998*s_left_wrist_1 - k4*t1010 + (t750*t995 - t1003*c_left_wrist_1));
   const Pack t1024 = t1023*s_left_wrist_2;
   const Pack t1025 = ((k35*t1016 + t1019) + ((t1020*c_left_wrist_2 + (k38*t1021 - t1024)) + t990*t471)) + t1006*k37;
   const Pack t1026 = -t1015*t366 + t1025;
@@ -13837,7 +13885,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1031 = t1030*c_left_wrist_2;
   const Pack t1032 = (t993*t40 + t46*t995)*k94;
   const Pack t1033 = -t1032*s_left_wrist_2;
-  const Pack t1034 = t1031 + k35*t1021 + t1033;
+  const Pack t1034 = t1031 + (k35*t1021 + t1033);
   const Pack t1035 = s_left_wrist_1*t1034;
   const Pack t1036 = (t60*t995 + t46*t991)*k10;
   const Pack t1037 = t1022*k10;
@@ -13846,37 +13894,37 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1040 = t1035 + t1039;
   const Pack t1041 = t1000 + t1001;
   const Pack t1042 = (t1028 - t1029) + ((k9*t1040 + t1025) + (k42*t1041 + t802*k43));
-  const Pack t1043 = -t1015*t393 - t1026*t394 + t1042;
-  const Pack t1044 = -s_left_wrist_1*t1038 + c_left_wrist_1*t1034 + t17*t787;
-  const Pack t1045 = t1035 + t1039 + k42*t1002;
+  const Pack t1043 = t1042 - (t1015*t393 + t1026*t394);
+  const Pack t1044 = t17*t787 - s_left_wrist_1*t1038 + c_left_wrist_1*t1034;
+  const Pack t1045 = t1035 + k42*t1002 + t1039;
   const Pack t1046 = t1044*s_left_elbow + c_left_elbow*t1045 + t881;
-  const Pack t1047 = -t1015*t383 - t1026*t384 - t1043*t399 + k6*t1046 + t1042;
+  const Pack t1047 = k6*t1046 - (t1015*t383 + t1026*t384) + t1042 - t1043*t399;
   const Pack t1048 = t738*t995 + t1030*s_left_wrist_2;
   const Pack t1049 = t1032*c_left_wrist_2 + k35*t1010;
-  const Pack t1050 = t1048 + k42*(t989*t78 + t1005) + t1049;
+  const Pack t1050 = t1048 + (k42*(t989*t78 + t1005) + t1049);
   const Pack t1051 = k37*t995;
-  const Pack t1052 = t990*t753 + t997 + t38*t1051 + (t1031 + t1033)*k4 + t1014;
-  const Pack t1053 = k35*(t1007 + t1008) + c_left_wrist_2*t1023 + (t1036 + t1037)*k4 + t995*t533 + t1018*s_left_wrist_2
-      + k38*t1010 + t27*t1051;
+  const Pack t1052 = t990*t753 + t38*t1051 + t997 + (t1031 + t1033)*k4 + t1014;
+  const Pack t1053 = k35*(t1007 + t1008) + (t995*t533 + t27*t1051) + k38*t1010 + (t1036 + t1037)*k4
+      + t1018*s_left_wrist_2 + c_left_wrist_2*t1023;
   const Pack t1054 = t989*k43;
-  const Pack t1055 = -t1052*c_left_wrist_1 + t1053*s_left_wrist_1 + k9*(t1048 + t1049) + t1027*t78 + t530*t989
-      + t17*t1054;
-  const Pack t1056 = t802*k67 + t531 + t1053*c_left_wrist_1 + t1052*s_left_wrist_1 + t25*t1054;
-  const Pack t1057 = c_left_elbow*t1055 + t865 + t1050*k6 + s_left_elbow*t1056 - t862;
+  const Pack t1055 = t1053*s_left_wrist_1 + (k9*(t1048 + t1049) + (t1027*t78 + t17*t1054 + t530*t989))
+      - t1052*c_left_wrist_1;
+  const Pack t1056 = t802*k67 + (t531 + t25*t1054) + t1053*c_left_wrist_1 + t1052*s_left_wrist_1;
+  const Pack t1057 = c_left_elbow*t1055 + t1050*k6 + t865 + (s_left_elbow*t1056 - t862);
   const Pack t1058 = s_left_elbow*t1055 - c_left_elbow*t1056 + t867;
-  const Pack t1059 = (-s_left_elbow*t1045 - t884 - t885 + t1044*c_left_elbow)*c_left_shoulder_lift
+  const Pack t1059 = (t1044*c_left_elbow - s_left_elbow*t1045 - t884 - t885)*c_left_shoulder_lift
       - s_left_shoulder_lift*t1046;
-  const Pack t1060 = c_left_shoulder_pan*(t990*t645 + t1059*k7 + k36*t1006 + t1024 - t1019 + t1041*k85 + k34*t1016
-                                          - t1028 - k9*t1040 + t1029 + k74*t1021 + t802*k45 - k6*t1046);
-  const Pack t1061 = s_left_shoulder_pan*(t1050*k7 + s_left_shoulder_lift*t1057 + c_left_shoulder_lift*t1058) + t1060
-      + (s_left_shoulder_pan*t1050 + c_left_shoulder_pan*t1059)*k8;
-  const Pack t1062 = -t1026*t437 - c_left_shoulder_lift*t1057 + t1058*s_left_shoulder_lift + t436*t1015 - t438*t1043
-      - t1020*t432 - t439*t1047;
-  const Pack t1063 = (-t1043*t423 + t1020*t6 - t1015*t121 - t429*t1047 - t1061 - t421*t1026 - t469*t1062)*t658;
+  const Pack t1060 = c_left_shoulder_pan*(t990*t645 - t1028 + t1029 + k74*t1021 + t802*k45 + t1041*k85 + k36*t1006
+                                          + k34*t1016 - t1019 + t1024 - k9*t1040 - k6*t1046 + t1059*k7);
+  const Pack t1061 = s_left_shoulder_pan*(t1050*k7 + s_left_shoulder_lift*t1057 + c_left_shoulder_lift*t1058)
+      + (t1060 + (s_left_shoulder_pan*t1050 + c_left_shoulder_pan*t1059)*k8);
+  const Pack t1062 = t436*t1015 - t1020*t432 - t1026*t437 - c_left_shoulder_lift*t1057
+      + (t1058*s_left_shoulder_lift - t438*t1043) - t439*t1047;
+  const Pack t1063 = (t1020*t6 - t1015*t121 - t421*t1026 - t1043*t423 - t429*t1047 - t1061 - t469*t1062)*t658;
   const Pack t1064 = t27*s_left_wrist_2;
   const Pack t1065 = t36 - t37;
   const Pack t1066 = (t46*t1064 + t1065*t60)*k10;
-  const Pack t1067 = t807 - t806 + t1065*qd_4;
+  const Pack t1067 = t807 + t1065*qd_4 - t806;
   const Pack t1068 = t1067*c_left_wrist_2 - qd_5*t1064;
   const Pack t1069 = t1068*k10;
   const Pack t1070 = t1066 + t27*t778 + t1069;
@@ -13888,50 +13936,50 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1076 = (t1072*t40 + t1065*t46)*k94;
   const Pack t1077 = -t1076*s_left_wrist_2;
   const Pack t1078 = t1065*t38 + t27*t27;
-  const Pack t1079 = t1075 + t1077 + k35*t1078;
-  const Pack t1080 = t876 + t1070*c_left_wrist_1 + t1079*s_left_wrist_1;
+  const Pack t1079 = t1075 + (t1077 + k35*t1078);
+  const Pack t1080 = t876 + (t1070*c_left_wrist_1 + t1079*s_left_wrist_1);
   const Pack t1081 = t1065*k31 + t27*t112;
   const Pack t1082 = t52*(t1065*c_left_wrist_3 - t1072*s_left_wrist_3) + t1064*t949;
   const Pack t1083 = (t1065*s_left_wrist_3 + t1072*c_left_wrist_3)*t57 + t941*t1064;
-  const Pack t1084 = -t473*t1064 - t1081*t60 - c_left_wrist_3*t1082 + t1068*k3 + k12*(t837 + t1065*t750 - t1067*k4)
-      + t1083*s_left_wrist_3 + t1065*t749;
+  const Pack t1084 = t1065*t749 - t1081*t60 - t473*t1064 - c_left_wrist_3*t1082 + t1083*s_left_wrist_3 + t1068*k3
+      + k12*(t837 + (t1065*t750 - t1067*k4));
   const Pack t1085 = t1084*s_left_wrist_2;
   const Pack t1086 = -t852;
   const Pack t1087 = t1086 + t851;
   const Pack t1088 = t1065*t40 + t1072*t46;
   const Pack t1089 = qd_5*t1072 + t1067*s_left_wrist_2;
-  const Pack t1090 = k3*t1088 + k1*t1089 + t1081*t40 + t1072*t473 + k2*t813;
+  const Pack t1090 = k3*t1088 + t1081*t40 + t1072*t473 + k2*t813 + k1*t1089;
   const Pack t1091 = t1090*c_left_wrist_2;
   const Pack t1092 = -t1089*k1;
   const Pack t1093 = (-t1085 + k36*t482) + ((k38*t1078 + t1087*k35) + ((k37*t813 + t1091) + t1092*c_left_wrist_2));
   const Pack t1094 = k9*t1080 + t1093;
   const Pack t1095 = t1088*k2 + (t1089*k2 + t1082*s_left_wrist_3);
-  const Pack t1096 = (k3*(t1071 + t1073) + ((t1065 + t38)*t27*k93*s_left_wrist_2
-                                            + (k4*t813 + t1086 + t851 - t482*k4)*c_left_wrist_2)*k10)
+  const Pack t1096 = (k3*(t1071 + t1073) + ((t1065 + t38)*(t27*(k93*s_left_wrist_2))
+                                            + (k4*t813 + (t1086 - t482*k4) + t851)*c_left_wrist_2)*k10)
       + (t1083*c_left_wrist_3 + k11*t813);
   const Pack t1097 = t1095 + t1096;
   const Pack t1098 = -t366*t1097 + t1093;
   const Pack t1099 = t1094 - t393*t1097 - t394*t1098;
-  const Pack t1100 = -t1070*s_left_wrist_1 + t1079*c_left_wrist_1 - t879 - t878;
+  const Pack t1100 = t1079*c_left_wrist_1 - t1070*s_left_wrist_1 - t879 - t878;
   const Pack t1101 = s_left_elbow*t1100 + t1080*c_left_elbow;
   const Pack t1102 = -s_left_shoulder_lift*t1101 + c_left_shoulder_lift*(c_left_elbow*t1100 - s_left_elbow*t1080);
   const Pack t1103 = k35*(t1067 + t1065*t34) + t1076*c_left_wrist_2 + t1074*s_left_wrist_2;
   const Pack t1104 = t1065*k37;
-  const Pack t1105 = (t1075 + t1077)*k4 + t536 + t1095 + k74*t482 + t38*t1104 + t1096;
-  const Pack t1106 = t1084*c_left_wrist_2 + t27*t1104 + t1067*k38 + t1090*s_left_wrist_2 + k4*(t1066 + t1069)
-      + t1065*t533;
-  const Pack t1107 = -t860 + s_left_wrist_1*t1105 + c_left_wrist_1*t1106 + t848;
-  const Pack t1108 = t863 + k9*t1103 - c_left_wrist_1*t1105 + t1106*s_left_wrist_1;
+  const Pack t1105 = (t1075 + t1077)*k4 + (t536 + (k74*t482 + t38*t1104)) + t1095 + t1096;
+  const Pack t1106 = t1084*c_left_wrist_2 + k4*(t1066 + t1069)
+      + (t27*t1104 + t1065*t533 + t1067*k38 + t1090*s_left_wrist_2);
+  const Pack t1107 = s_left_wrist_1*t1105 - t860 + (c_left_wrist_1*t1106 + t848);
+  const Pack t1108 = t863 + (k9*t1103 + t1106*s_left_wrist_1 - c_left_wrist_1*t1105);
   const Pack t1109 = s_left_elbow*t1107 + t1103*k6 + c_left_elbow*t1108;
   const Pack t1110 = s_left_elbow*t1108 - c_left_elbow*t1107;
   const Pack t1111 = (c_left_shoulder_pan*t1102 + t1103*s_left_shoulder_pan)*k8
-      + c_left_shoulder_pan*(k7*t1102 - k9*t1080 + t1085 - t1091 + k74*t1078 + k36*t813 + t482*k37 + t1087*k34
-                             - k6*t1101) + (t1109*s_left_shoulder_lift + t1110*c_left_shoulder_lift + t1103*k7)*
-      s_left_shoulder_pan;
-  const Pack t1112 = -t384*t1098 + t1094 + k6*t1101 - t383*t1097 - t1099*t399;
-  const Pack t1113 = -t438*t1099 - c_left_shoulder_lift*t1109 + t436*t1097 + t1110*s_left_shoulder_lift - t1092*t432
-      - t437*t1098 - t439*t1112;
-  const Pack t1114 = (-t1099*t423 - t1111 + t6*t1092 - t469*t1113 - t429*t1112 - t421*t1098 - t121*t1097)*t658;
+      + c_left_shoulder_pan*(k7*t1102 + (t1085 + (k74*t1078 + t482*k37 + k36*t813 + t1087*k34 - t1091) - k9*t1080
+                                         - k6*t1101)) + (t1109*s_left_shoulder_lift
+                                                         + (t1110*c_left_shoulder_lift + t1103*k7))*s_left_shoulder_pan;
+  const Pack t1112 = t1094 - t383*t1097 - t384*t1098 + k6*t1101 - t1099*t399;
+  const Pack t1113 = t436*t1097 - t1092*t432 - t437*t1098 - t438*t1099 + t1110*s_left_shoulder_lift
+      - c_left_shoulder_lift*t1109 - t439*t1112;
+  const Pack t1114 = (t6*t1092 - t121*t1097 - t421*t1098 - t1099*t423 - t429*t1112 - t1111 - t469*t1113)*t658;
   const Pack t1115 = t48 + t50;
   const Pack t1116 = qd_5*t1115 + t849;
   const Pack t1117 = -k1*t1116;
@@ -13949,55 +13997,56 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1129 = t40*k2;
   const Pack t1130 = t1128*t1115 + t40*t1129 + k1*t1116;
   const Pack t1131 = c_left_wrist_2*t1130;
-  const Pack t1132 = -t844 - t41 + t845;
-  const Pack t1133 = t1132*k3 + t1120*s_left_wrist_3 - c_left_wrist_3*t1125 - t60*t1129 - t474;
+  const Pack t1132 = t845 - t41 - t844;
+  const Pack t1133 = t1132*k3 + (t1120*s_left_wrist_3 - (t60*t1129 + t474) - c_left_wrist_3*t1125);
   const Pack t1134 = t1133*s_left_wrist_2;
   const Pack t1135 = (t1131 - t856) + ((-t1134 - t854) + c_left_wrist_2*t1117);
   const Pack t1136 = -t1127*t366 + t1135;
   const Pack t1137 = t1121*k10;
   const Pack t1138 = t40*k94;
   const Pack t1139 = t1138*t1115;
-  const Pack t1140 = t1137*c_left_wrist_2 - t527 - t1139*s_left_wrist_2 - t811;
+  const Pack t1140 = t1137*c_left_wrist_2 - t1139*s_left_wrist_2 - t527 - t811;
   const Pack t1141 = t1132 + t40*t46;
   const Pack t1142 = t1141*k10;
   const Pack t1143 = t1140*s_left_wrist_1 + c_left_wrist_1*t1142;
   const Pack t1144 = k9*t1143 + t1135;
-  const Pack t1145 = -t394*t1136 - t1127*t393 + t1144;
+  const Pack t1145 = t1144 - t1127*t393 - t394*t1136;
   const Pack t1146 = -s_left_wrist_1*t1142 + t1140*c_left_wrist_1;
   const Pack t1147 = s_left_elbow*t1146 + c_left_elbow*t1143;
-  const Pack t1148 = -t384*t1136 + t1147*k6 - t399*t1145 - t1127*t383 + t1144;
-  const Pack t1149 = t823 + t1137*s_left_wrist_2 + t1139*c_left_wrist_2;
+  const Pack t1148 = t1147*k6 - t1127*t383 + t1144 - t384*t1136 - t399*t1145;
+  const Pack t1149 = t823 + (t1137*s_left_wrist_2 + t1139*c_left_wrist_2);
   const Pack t1150 = c_left_shoulder_lift*(-s_left_elbow*t1143 + c_left_elbow*t1146) - t1147*s_left_shoulder_lift;
-  const Pack t1151 = t1133*c_left_wrist_2 + t1130*s_left_wrist_2 + k15*t1141 - t888 + t889;
-  const Pack t1152 = t1140*k4 + t1122 + t1126;
+  const Pack t1151 = t1133*c_left_wrist_2 + k15*t1141 + t1130*s_left_wrist_2 + t889 - t888;
+  const Pack t1152 = t1140*k4 + t1126 + t1122;
   const Pack t1153 = c_left_wrist_1*t1151 + s_left_wrist_1*t1152;
   const Pack t1154 = k9*t1149 + s_left_wrist_1*t1151 - c_left_wrist_1*t1152;
   const Pack t1155 = t1149*k6 + s_left_elbow*t1153 + t1154*c_left_elbow;
   const Pack t1156 = s_left_elbow*t1154 - c_left_elbow*t1153;
   const Pack t1157 = (s_left_shoulder_pan*t1149 + t1150*c_left_shoulder_pan)*k8
-      + (t857 + t1134 - t1131 + t1150*k7 - t1147*k6 - k9*t1143)*c_left_shoulder_pan
-      + s_left_shoulder_pan*(s_left_shoulder_lift*t1155 + t1156*c_left_shoulder_lift + t1149*k7);
-  const Pack t1158 = t1156*s_left_shoulder_lift + t436*t1127 - c_left_shoulder_lift*t1155 - t438*t1145 - t1148*t439
-      - t437*t1136 - t432*t1117;
-  const Pack t1159 = t658*(t6*t1117 - t423*t1145 - t1127*t121 - t1148*t429 - t421*t1136 - t1157 - t1158*t469);
+      + (t857 + (t1134 - t1131) - k9*t1143 - t1147*k6 + t1150*k7)*c_left_shoulder_pan
+      + s_left_shoulder_pan*(s_left_shoulder_lift*t1155 + t1149*k7 + t1156*c_left_shoulder_lift);
+  const Pack t1158 = t1156*s_left_shoulder_lift + (t436*t1127 - t432*t1117 - t437*t1136 - t438*t1145)
+      - c_left_shoulder_lift*t1155 - t1148*t439;
+  const Pack t1159 = t658*(t6*t1117 - t1127*t121 - t421*t1136 - t423*t1145 - t1148*t429 - t1157 - t1158*t469);
   const Pack t1160 = t47*t57;
   const Pack t1161 = (-t54 - t55)*t52;
-  const Pack t1162 = t1160*c_left_wrist_3 + t1161*s_left_wrist_3 + t480 - t478;
-  const Pack t1163 = t59 + t1160*s_left_wrist_3 - c_left_wrist_3*t1161;
+  const Pack t1162 = t1160*c_left_wrist_3 + t1161*s_left_wrist_3 + (t480 - t478);
+  const Pack t1163 = t59 + (t1160*s_left_wrist_3 - c_left_wrist_3*t1161);
   const Pack t1164 = -t1163*s_left_wrist_2;
   const Pack t1165 = t1164 - t1162*t366;
-  const Pack t1166 = -t1162*t393 + t1164 - t1165*t394;
+  const Pack t1166 = t1164 - t1162*t393 - t1165*t394;
   const Pack t1167 = t1163*c_left_wrist_2;
   const Pack t1168 = t1167*c_left_wrist_1 + t1162*s_left_wrist_1;
   const Pack t1169 = -t1162*c_left_wrist_1 + t1167*s_left_wrist_1;
   const Pack t1170 = s_left_elbow*t1168 + c_left_elbow*t1169;
-  const Pack t1171 = -t1162*t383 - t1165*t384 + t1164 - t1166*t399;
+  const Pack t1171 = t1164 - t1162*t383 - t1165*t384 - t1166*t399;
   const Pack t1172 = -c_left_elbow*t1168 + s_left_elbow*t1169;
-  const Pack t1173 = t436*t1162 - t1165*t437 - t438*t1166 - c_left_shoulder_lift*t1170 - t439*t1171
-      + t1172*s_left_shoulder_lift;
+  const Pack t1173 = t436*t1162 - t1165*t437 - t438*t1166 - c_left_shoulder_lift*t1170 + t1172*s_left_shoulder_lift
+      - t439*t1171;
   const Pack t1174 = c_left_shoulder_pan*s_left_wrist_2;
-  const Pack t1175 = -t1173*t469 - t429*t1171 - t421*t1165 - t1166*t423 - t1162*t121
-      - (t1163*t1174 + s_left_shoulder_pan*(t1170*s_left_shoulder_lift + c_left_shoulder_lift*t1172));
+  const Pack t1175 = -(t1173*t469 + (t429*t1171 + (t421*t1165 + t1162*t121 + t1166*t423
+                                                   + (t1163*t1174 + s_left_shoulder_pan*
+                                                      (t1170*s_left_shoulder_lift + c_left_shoulder_lift*t1172)))));
   const Pack t1176 = t1175*t658;
   const Pack t1177 = -k27*t659;
   const Pack t1178 = t1177*s_right_shoulder_pan;
@@ -14008,21 +14057,21 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1183 = t1182*t137;
   const Pack t1184 = t128*c_right_shoulder_lift;
   const Pack t1185 = t133*t1184 + t1179;
-  const Pack t1186 = t1181*s_right_shoulder_lift - t1183*k28 + k28*t1185;
+  const Pack t1186 = t1181*s_right_shoulder_lift + (k28*t1185 - t1183*k28);
   const Pack t1187 = t1186*c_right_elbow;
   const Pack t1188 = t1182*t133 + t200*t132;
   const Pack t1189 = c_right_shoulder_lift*t1181 - t1188*k50;
   const Pack t1190 = s_right_elbow*t1189;
   const Pack t1191 = -s_right_elbow*t1184 - t1182*c_right_elbow;
   const Pack t1192 = -t1182*s_right_elbow + c_right_elbow*t1184;
-  const Pack t1193 = t1179 + t1191*t142 + t1192*t138;
-  const Pack t1194 = t1187 + t1190 + t1193*k29;
+  const Pack t1193 = t1179 + (t1191*t142 + t1192*t138);
+  const Pack t1194 = t1187 + t1193*k29 + t1190;
   const Pack t1195 = s_right_wrist_1*t1194;
   const Pack t1196 = c_right_shoulder_pan*t659;
   const Pack t1197 = t1196 - t162;
   const Pack t1198 = t1184*qd_8 + t1197*s_right_shoulder_lift;
   const Pack t1199 = -t1182*qd_8 + t1197*c_right_shoulder_lift;
-  const Pack t1200 = c_right_elbow*t1198 + t1199*s_right_elbow + t1192*qd_9;
+  const Pack t1200 = c_right_elbow*t1198 + t1192*qd_9 + t1199*s_right_elbow;
   const Pack t1201 = s_right_wrist_1*t1191 + t1192*c_right_wrist_1;
   const Pack t1202 = qd_9*t1191 + t1199*c_right_elbow - s_right_elbow*t1198;
   const Pack t1203 = c_right_wrist_1*t1200 + t1201*qd_10 + t1202*s_right_wrist_1;
@@ -14044,11 +14093,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1219 = t1218 - t1201*s_right_wrist_2;
   const Pack t1220 = -(t184*(-t1211*s_right_wrist_3 + t1217*c_right_wrist_3) + t187*t1219)*k18;
   const Pack t1221 = t195*t1217 + t145*t1219;
-  const Pack t1222 = k12*(c_right_wrist_2*(-t1195 + t1203*k30 - t1204*k30 + t1207)
-                          - (t1209 - k108*(t1210 + t1211*t157) + t1215)*s_right_wrist_2)
+  const Pack t1222 = k12*(c_right_wrist_2*(t1203*k30 - t1204*k30 - t1195 + t1207)
+                          - (t1209 + (t1215 - k108*(t1210 + t1211*t157)))*s_right_wrist_2)
       + ((t1220*c_right_wrist_3 + t1221*k3) + (t186*t1217 + t145*t1211)*k2);
   const Pack t1223 = s_right_wrist_1*t1200 + t1211*qd_10 - c_right_wrist_1*t1202;
-  const Pack t1224 = t1179*c_right_wrist_2 + t1223*s_right_wrist_2 - t1217*qd_11;
+  const Pack t1224 = t1179*c_right_wrist_2 - t1217*qd_11 + t1223*s_right_wrist_2;
   const Pack t1225 = k18*(t191*t1219 + (t1217*s_right_wrist_3 + t1211*c_right_wrist_3)*t184);
   const Pack t1226 = t1224*k2 + (t1203*k31 - t1225*s_right_wrist_3);
   const Pack t1227 = t1222 + t1226;
@@ -14060,7 +14109,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1233 = t1201*t157;
   const Pack t1234 = (t1211*t186 + t145*t1217)*k94;
   const Pack t1235 = s_right_wrist_2*t1234;
-  const Pack t1236 = t1231 + k35*(t1179 + t1232 + t1233) + t1235;
+  const Pack t1236 = t1231 + (k35*(t1179 + (t1232 + t1233)) + t1235);
   const Pack t1237 = t1236*s_right_wrist_1;
   const Pack t1238 = (t1211*t195 + t186*t1219)*k10;
   const Pack t1239 = t1179*s_right_wrist_2 + t1219*qd_11 - c_right_wrist_2*t1223;
@@ -14070,53 +14119,53 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1243 = k2*t1219 + t1211*k31;
   const Pack t1244 = t1211*t130 + t157*t132;
   const Pack t1245 = -t186*k97;
-  const Pack t1246 = k39*t1239 + t260*t1219 + t1220*s_right_wrist_3 + t195*t1243
-      + (s_right_wrist_1*t1206 + c_right_wrist_1*t1194 - t1244*k30 + t1223*k30)*k10 + t1225*c_right_wrist_3
-      + t1245*t1211;
+  const Pack t1246 = k39*t1239 + (t260*t1219 + (t195*t1243 + t1245*t1211) + t1220*s_right_wrist_3
+                                  + t1225*c_right_wrist_3) + (s_right_wrist_1*t1206 + c_right_wrist_1*t1194
+      + (t1223*k30 - t1244*k30))*k10;
   const Pack t1247 = t260 + t186*k3;
   const Pack t1248 = t1224*k18;
-  const Pack t1249 = t1203*k24 + t145*(t1211*k3 + t1243) + t1247*t1217 + t1248;
+  const Pack t1249 = t1203*k24 + (t145*(t1211*k3 + t1243) + t1247*t1217) + t1248;
   const Pack t1250 = ((t1204*k37 - t1246*s_right_wrist_2) + (t1203*k36 + (t1232 + t1233)*k38))
       + (c_right_wrist_2*t1249 + k35*(t1195 - t1207));
   const Pack t1251 = (((t1187 + t1190)*k42 + (t138*t1229 + t290*t1191)) + t1202*k45) + ((t1237 + t1242)*k29 + t1250);
-  const Pack t1252 = -t1236*c_right_wrist_1 - s_right_wrist_1*t1241 - t1205*k102;
+  const Pack t1252 = -(t1236*c_right_wrist_1 + t1205*k102 + s_right_wrist_1*t1241);
   const Pack t1253 = -s_right_elbow*t1252;
   const Pack t1254 = t1193*k42 + t1237 + t1242;
   const Pack t1255 = t1254*c_right_elbow;
-  const Pack t1256 = k51*t1181*s_right_shoulder_lift + ((t1251 + k28*(t1253 + t1255)) + t1179*k46);
+  const Pack t1256 = k51*s_right_shoulder_lift*t1181 + ((t1251 + k28*(t1253 + t1255)) + t1179*k46);
   const Pack t1257 = t132*k54;
   const Pack t1258 = k48*c_right_shoulder_lift;
   const Pack t1259 = t1257 + t128*t1258;
   const Pack t1260 = t1199*k47 + (-t1182*t315 + t133*t1259);
   const Pack t1261 = c_right_wrist_2*t1248;
   const Pack t1262 = t1227*t241 + t1261 - (t1179*k33 + t1250);
-  const Pack t1263 = t1227*t277 - (t1251 + t1179*k40) + t1261 - t280*t1262;
-  const Pack t1264 = t1227*t258 - (t1256 + t1260) - t259*t1262 + t1261 - t1263*t288;
+  const Pack t1263 = t1227*t277 + t1261 - (t1251 + t1179*k40) - t280*t1262;
+  const Pack t1264 = t1227*t258 + t1261 - t259*t1262 - (t1256 + t1260) - t1263*t288;
   const Pack t1265 = k77*t132 + t1211*k37;
-  const Pack t1266 = t591*t1201 + t1179*k37 + t1265*t143 + t1204*k38 + t1222 + (t1231 + t1235)*k30 + t1226;
+  const Pack t1266 = t591*t1201 + t1265*t143 + t1204*k38 + t1179*k37 + t1226 + (t1231 + t1235)*k30 + t1222;
   const Pack t1267 = t132*k78 + t1192*k43;
-  const Pack t1268 = -(t1238 + t1240)*k30 - t157*t1265 + k96*t132*t130 + k35*(t1209 + t1215) + k38*t1223
-      + s_right_wrist_2*t1249 - t591*t1211 + t1246*c_right_wrist_2;
-  const Pack t1269 = t1179*k43 + t1202*k44 + t1191*t597 + s_right_wrist_1*t1266 + t1267*t138 + t1268*c_right_wrist_1;
+  const Pack t1268 = k96*t132*t130 - t157*t1265 - t591*t1211 + k35*(t1209 + t1215) + k38*t1223 - (t1238 + t1240)*k30
+      + s_right_wrist_2*t1249 + t1246*c_right_wrist_2;
+  const Pack t1269 = t1179*k43 + (t1191*t597 + t1267*t138) + t1202*k44 + t1268*c_right_wrist_1 + s_right_wrist_1*t1266;
   const Pack t1270 = k35*t1223 + ((k35*t1244 - c_right_wrist_2*t1234) + s_right_wrist_2*t1230);
-  const Pack t1271 = k42*t1215 + t1268*s_right_wrist_1 + k29*t1270 + t132*t290 + t203*t1229 - t1267*t142
-      - c_right_wrist_1*t1266 - t1192*t597;
+  const Pack t1271 = k42*t1215 + (t132*t290 + (t203*t1229 - t1267*t142) - t1192*t597) + k29*t1270
+      + t1268*s_right_wrist_1 - c_right_wrist_1*t1266;
   const Pack t1272 = c_right_shoulder_lift*k54;
   const Pack t1273 = qd_0*(c_right_shoulder_pan*t1272 + k98*s_right_shoulder_pan);
-  const Pack t1274 = t1269*c_right_elbow - t1182*t606 + k48*t1199 - t1271*s_right_elbow + t1179*k54 + t1273*t133;
+  const Pack t1274 = t1269*c_right_elbow + (t1273*t133 - t1182*t606 + t1179*k54 + k48*t1199) - t1271*s_right_elbow;
   const Pack t1275 = t1270 + t1200*k42;
   const Pack t1276 = t1208*k42;
-  const Pack t1277 = t1269*s_right_elbow - t1273*t137 + k28*(t1275 + t1276) + t132*t315 + t1271*c_right_elbow
-      - t1184*t606 + (t1214 + t1212)*k51 - t200*t1259;
+  const Pack t1277 = t1269*s_right_elbow + (t132*t315 - (t1273*t137 + t200*t1259) - t1184*t606 + (t1214 + t1212)*k51
+                                            + k28*(t1275 + t1276)) + t1271*c_right_elbow;
   const Pack t1278 = s_right_shoulder_pan*s_right_shoulder_pan;
-  const Pack t1279 = -t1248*t553 - t1264*t561 + s_right_shoulder_lift*t1274 + t1179*k76 - t560*t1263
-      + k56*(t199 + t1178) + (t612 + qd_7*k80*qd_0)*c_right_shoulder_pan + c_right_shoulder_lift*t1277 - t555*t1262
-      + t1227*t551 + t1278*t785;
+  const Pack t1279 = t1179*k76 + ((t612 + qd_7*k80*qd_0)*c_right_shoulder_pan + t1278*t785) + k56*(t199 + t1178)
+      - t1248*t553 + t1227*t551 - t555*t1262 + s_right_shoulder_lift*t1274 + c_right_shoulder_lift*t1277 - t560*t1263
+      - t1264*t561;
   const Pack t1280 = t1179*s_right_shoulder_lift;
   const Pack t1281 = t666*c_right_shoulder_lift;
   const Pack t1282 = t151 + t1280 - t1281;
   const Pack t1283 = t1282*c_right_elbow;
-  const Pack t1284 = t666*s_right_shoulder_lift + t1179*c_right_shoulder_lift + t148;
+  const Pack t1284 = t666*s_right_shoulder_lift + t148 + t1179*c_right_shoulder_lift;
   const Pack t1285 = s_right_elbow*t1284;
   const Pack t1286 = t1283 + t159 + t1285;
   const Pack t1287 = t235 + c_right_wrist_1*t1286;
@@ -14126,17 +14175,17 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1291 = t1287 + t1290;
   const Pack t1292 = -t1196 + t162;
   const Pack t1293 = t1292 + t667;
-  const Pack t1294 = t669 + t1293 + t668;
-  const Pack t1295 = t670 + t1287 + t1290;
+  const Pack t1294 = t669 + (t1293 + t668);
+  const Pack t1295 = t670 + t1290 + t1287;
   const Pack t1296 = t302 + k12*t1295;
   const Pack t1297 = t301 + t1296*c_right_wrist_2;
   const Pack t1298 = k35*t1294 + t299 + t1297;
   const Pack t1299 = c_right_wrist_1*t1289;
   const Pack t1300 = s_right_wrist_1*t1286;
-  const Pack t1301 = -t1299 + t1300 + t158;
+  const Pack t1301 = t158 - t1299 + t1300;
   const Pack t1302 = c_right_wrist_2*t1301;
   const Pack t1303 = t1294*s_right_wrist_2;
-  const Pack t1304 = -t1302 + t271 + t1303;
+  const Pack t1304 = t271 + t1303 - t1302;
   const Pack t1305 = t1304*k10;
   const Pack t1306 = t295 + t1305;
   const Pack t1307 = s_right_wrist_1*t1298 - t1306*c_right_wrist_1;
@@ -14144,16 +14193,16 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1309 = t309 + t1308*k42 + t1307;
   const Pack t1310 = t1306*s_right_wrist_1;
   const Pack t1311 = c_right_wrist_1*t1298;
-  const Pack t1312 = -t1310 + t312 - t1311;
+  const Pack t1312 = t312 - t1310 - t1311;
   const Pack t1313 = t1309*c_right_elbow - s_right_elbow*t1312;
   const Pack t1314 = ((t1184*t622 + k51*t1213) + k51*t1198) + t1276;
-  const Pack t1315 = t633 + t1313 + k51*t1293;
+  const Pack t1315 = t633 + k51*t1293 + t1313;
   const Pack t1316 = s_right_shoulder_lift*t1315;
   const Pack t1317 = t1309*s_right_elbow;
   const Pack t1318 = t1312*c_right_elbow;
-  const Pack t1319 = t1317 + t631 + t1318;
+  const Pack t1319 = t1317 + (t631 + t1318);
   const Pack t1320 = t1319*c_right_shoulder_lift;
-  const Pack t1321 = k20*t1292 - k20*t162 + c_right_shoulder_pan*k27*t659 + t215;
+  const Pack t1321 = k20*t1292 + (t215 - k20*t162 + c_right_shoulder_pan*k27*t659);
   const Pack t1322 = c_right_shoulder_lift*t1321;
   const Pack t1323 = t214 + t1322;
   const Pack t1324 = s_right_elbow*t1323;
@@ -14162,56 +14211,56 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1327 = t1326*c_right_elbow;
   const Pack t1328 = t132*k76;
   const Pack t1329 = s_right_wrist_2*t1301 + c_right_wrist_2*t1294;
-  const Pack t1330 = k24*t1295 + (t146 + t671 + t1329)*k18 + t261;
+  const Pack t1330 = k24*t1295 + t261 + (t146 + t671 + t1329)*k18;
   const Pack t1331 = c_right_elbow*t1323 - t1326*s_right_elbow;
   const Pack t1332 = t224 + t1331;
   const Pack t1333 = s_right_wrist_1*t1332;
-  const Pack t1334 = t1324 + t1308*k29 + t1327 + t232;
+  const Pack t1334 = t1324 + t232 + t1308*k29 + t1327;
   const Pack t1335 = t1334*c_right_wrist_1;
-  const Pack t1336 = t270 + (t1301*k30 + t273 + t1333 + t1335)*k10 + k39*t1304;
+  const Pack t1336 = t270 + k39*t1304 + (t1301*k30 + t1335 + (t273 + t1333))*k10;
   const Pack t1337 = c_right_wrist_2*t1330 - t1336*s_right_wrist_2;
   const Pack t1338 = -t1325;
   const Pack t1339 = c_right_wrist_1*t1332;
   const Pack t1340 = t1334*s_right_wrist_1;
-  const Pack t1341 = t316 + t265 + k101*t162 + k36*t1291 + k47*t1284 + t1294*k33 + t1307*k29 + k28*t1313 + t291
-      + k20*(t1275 + t1314) + k20*(t1316 + t1320) + (t1324 + t1327)*k42 + k109*t1308 - t128*t1328 + t1337 + t1197*k70
-      - c_right_shoulder_lift*t1274 + (t1338 + t218)*k49 + t666*k80 + s_right_shoulder_lift*t1277 + t1289*k45
-      + k35*(-t1339 + t1340) + t1293*k72;
-  const Pack t1342 = s_right_shoulder_lift*(t1253 + k51*t1185 + t1183*k49 + t1255);
+  const Pack t1341 = t316 + (k101*t162 - t128*t1328) + t291 + t265 + t1197*k70 + t666*k80 + k47*t1284 + t1293*k72
+      + (t1338 + t218)*k49 + k109*t1308 + t1289*k45 + (t1294*k33 + (t1324 + t1327)*k42) + k36*t1291
+      + k35*(-t1339 + t1340) + k20*(t1275 + t1314) + t1337 + t1307*k29 + k28*t1313 - c_right_shoulder_lift*t1274
+      + s_right_shoulder_lift*t1277 + k20*(t1316 + t1320);
+  const Pack t1342 = s_right_shoulder_lift*(t1253 + (k51*t1185 + t1183*k49) + t1255);
   const Pack t1343 = c_right_shoulder_lift*(t1254*s_right_elbow - t1188*k105 + c_right_elbow*t1252);
   const Pack t1344 = t1282*k28 + t1180;
   const Pack t1345 = k29*t1286 + t1344;
   const Pack t1346 = t207 + t1345;
-  const Pack t1347 = t1339 - t1340 + t1291*k30 + t228;
-  const Pack t1348 = t1297*k30 + t1294*k37 + t595 + k12*(-t1346*s_right_wrist_2 + t1347*c_right_wrist_2) + k31*t1295
-      + (t146 + t1329)*k2;
+  const Pack t1347 = t1339 + t228 - t1340 + t1291*k30;
+  const Pack t1348 = t1297*k30 + (t1294*k37 + t595 + k31*t1295 + (t146 + t1329)*k2)
+      + k12*(-t1346*s_right_wrist_2 + t1347*c_right_wrist_2);
   const Pack t1349 = c_right_wrist_2*t1336;
   const Pack t1350 = s_right_wrist_2*t1330;
-  const Pack t1351 = t592 + t1349 + k38*t1301 + t1350 - k30*(t293 + t1305) + k35*(t205 + t1345);
+  const Pack t1351 = t592 + k38*t1301 + k35*(t205 + t1345) - k30*(t293 + t1305) + t1349 + t1350;
   const Pack t1352 = t1348*s_right_wrist_1 + c_right_wrist_1*t1351;
-  const Pack t1353 = t1308*k43 + t1289*k44 + t1352 + t604;
+  const Pack t1353 = t1308*k43 + t604 + t1289*k44 + t1352;
   const Pack t1354 = s_right_elbow*t1353;
   const Pack t1355 = t1296*s_right_wrist_2;
   const Pack t1356 = k35*t1301 + t1355;
   const Pack t1357 = t1356 + k42*t1286;
   const Pack t1358 = t1348*c_right_wrist_1;
   const Pack t1359 = s_right_wrist_1*t1351;
-  const Pack t1360 = t598 - t1358 + t1359 + (t202 + t1344)*k42 + k29*(t1356 + t602);
+  const Pack t1360 = t598 + (t202 + t1344)*k42 + k29*(t1356 + t602) - t1358 + t1359;
   const Pack t1361 = t1360*c_right_elbow;
-  const Pack t1362 = t1354 + (t610 + t1357)*k28 + k51*t1181 + t1361 + t607;
+  const Pack t1362 = t1354 + ((t610 + t1357)*k28 + (k51*t1181 + t607)) + t1361;
   const Pack t1363 = s_right_shoulder_lift*t1362;
   const Pack t1364 = t1282*k51 + t1357;
   const Pack t1365 = c_right_elbow*t1353 - t1360*s_right_elbow;
-  const Pack t1366 = t1293*k54 + t1365 + t613 + k48*t1284;
+  const Pack t1366 = t1293*k54 + t613 + k48*t1284 + t1365;
   const Pack t1367 = c_right_shoulder_lift*t1366;
-  const Pack t1368 = -(t1256 + (t1342 + t1343)*k20 + t1260 + t619
-                       + (c_right_shoulder_pan*qd_7*k101 - t1328*s_right_shoulder_pan)*qd_0) + t620 + t1363
-      + k20*(t623 + t1364) + t1179*k70 - t1367;
-  const Pack t1369 = c_right_shoulder_pan*((t1278*k87 + k56*c_right_shoulder_pan*c_right_shoulder_pan)*t71 + t1342
-                                           + t1343 - (t651 + t1364)) + (-(t1275 - k106*t648*t71 + t1314)
-      - (t666*k87 + t649 + t1316 + t1320))*s_right_shoulder_pan;
-  const Pack t1370 = -t1264*t354 - t1263*t353 - t590*t1279 - t127*t1248 - t1227*t181
-      - (t1341*s_right_shoulder_pan + c_right_shoulder_pan*t1368 + k27*t1369) - t350*t1262;
+  const Pack t1368 = t620 + t1179*k70 + k20*(t623 + t1364) - (t1256
+      + ((t1342 + t1343)*k20 + (t1260 + (t619 + (c_right_shoulder_pan*(qd_7*k101) - t1328*s_right_shoulder_pan)*qd_0))))
+      + (t1363 - t1367);
+  const Pack t1369 = c_right_shoulder_pan*((t1278*k87 + k56*c_right_shoulder_pan*c_right_shoulder_pan)*t71
+                                           - (t651 + t1364) + t1342 + t1343) + (-(t1275 + (t1314 - k106*t71*t648))
+      - (t666*k87 + t649 + t1320 + t1316))*s_right_shoulder_pan;
+  const Pack t1370 = -(t1264*t354 + (t1263*t353 + (t127*t1248 + t1227*t181 + t350*t1262)) + t590*t1279
+                       + (t1341*s_right_shoulder_pan + c_right_shoulder_pan*t1368 + k27*t1369));
   const Pack t1371 = t1370*t658;
   const Pack t1372 = -t140;
   const Pack t1373 = -t136 - t135;
@@ -14232,11 +14281,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1388 = c_right_wrist_3*t1381 + k2*t1387;
   const Pack t1389 = k39*t145;
   const Pack t1390 = t133*t1373;
-  const Pack t1391 = t1338 + k50*t1390 + t218;
+  const Pack t1391 = t1338 + (k50*t1390 + t218);
   const Pack t1392 = t1373*t137 + t133*t133;
-  const Pack t1393 = t1322 + k28*t1392 + t212;
+  const Pack t1393 = t1322 + (k28*t1392 + t212);
   const Pack t1394 = k107*t138;
-  const Pack t1395 = c_right_elbow*t1391 - t1393*s_right_elbow + t1394*t1374;
+  const Pack t1395 = c_right_elbow*t1391 + t1394*t1374 - t1393*s_right_elbow;
   const Pack t1396 = c_right_wrist_1*t1395;
   const Pack t1397 = t1375*t138 + t142*t1374;
   const Pack t1398 = s_right_elbow*t1391;
@@ -14250,29 +14299,29 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1406 = t145*t1378 + t186*t1377;
   const Pack t1407 = -t191*k18;
   const Pack t1408 = (t1378*c_right_wrist_3 + s_right_wrist_3*t1377)*t192 + t1407*t1380;
-  const Pack t1409 = k12*(c_right_wrist_2*(t1396 - t1401 + t227*t1376 + t1402*k30)
-                          - s_right_wrist_2*(t1404 + t1405 - (t157*t1378 + t143*t1376)*k108))
+  const Pack t1409 = k12*(c_right_wrist_2*(t1396 + t227*t1376 - t1401 + t1402*k30)
+                          - s_right_wrist_2*(t1404 - (t157*t1378 + t143*t1376)*k108 + t1405))
       + (k2*t1406 + (-t1408*s_right_wrist_3 + k31*t1402));
   const Pack t1410 = (t1389*t1380 + t196*t1377) + t1409;
   const Pack t1411 = t1388 + t1410;
   const Pack t1412 = k18*t1387;
   const Pack t1413 = k36*t1402;
   const Pack t1414 = k31*t1378 + t171*t1376;
-  const Pack t1415 = t260*t1377 + t1412 + k24*t1402 + k3*t1406 + t145*t1414;
+  const Pack t1415 = t260*t1377 + t145*t1414 + k3*t1406 + k24*t1402 + t1412;
   const Pack t1416 = -t1380*qd_11 - c_right_wrist_2*t1386;
-  const Pack t1417 = k39*t1416 + t1408*c_right_wrist_3 + (c_right_wrist_1*t1400 + s_right_wrist_1*t1395 + t1378*t227
-                                                          + t1386*k30)*k10 - t260*t1380 + t1381*s_right_wrist_3
-      + t1245*t1378 + t195*t1414;
+  const Pack t1417 = k39*t1416 + (t1408*c_right_wrist_3 + (t1245*t1378 + t195*t1414 - t260*t1380)
+                                  + t1381*s_right_wrist_3) + (c_right_wrist_1*t1400 + t1378*t227 + s_right_wrist_1*t1395
+      + t1386*k30)*k10;
   const Pack t1418 = t157*t1376 + t143*t1378;
   const Pack t1419 = (k35*(-t1396 + t1401) + (c_right_wrist_2*t1415 + (-s_right_wrist_2*t1417 + t1418*k38)))
       + t263*t1376;
   const Pack t1420 = c_right_wrist_2*t1412;
-  const Pack t1421 = -(t1413 + t1419) + t1411*t241 + t1420;
+  const Pack t1421 = t1411*t241 + t1420 - (t1413 + t1419);
   const Pack t1422 = t292*t1377 + k12*(t1402 + t145*t1380);
   const Pack t1423 = c_right_wrist_2*t1422;
   const Pack t1424 = (t145*t1377 + t186*t1378)*k94;
   const Pack t1425 = s_right_wrist_2*t1424;
-  const Pack t1426 = t1423 + t1425 + t1418*k35;
+  const Pack t1426 = t1423 + (t1425 + t1418*k35);
   const Pack t1427 = t1426*s_right_wrist_1;
   const Pack t1428 = k12*t186;
   const Pack t1429 = t292*t1378 + t1428*t1380;
@@ -14283,58 +14332,58 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1434 = (t1427 + t1433)*k29 + t1419;
   const Pack t1435 = t1375*k44;
   const Pack t1436 = ((t1413 + (t1435*t138 + t290*t1374)) + (t1398 + t1399)*k42) + k45*t1384;
-  const Pack t1437 = -t1421*t280 - (t1434 + t1436) + t1411*t277 + t1420;
+  const Pack t1437 = t1411*t277 + t1420 - (t1434 + t1436) - t1421*t280;
   const Pack t1438 = -k102*t138;
-  const Pack t1439 = -t1426*c_right_wrist_1 + t1438*t1374 - t1432*s_right_wrist_1;
+  const Pack t1439 = t1438*t1374 - t1432*s_right_wrist_1 - t1426*c_right_wrist_1;
   const Pack t1440 = -t1439*s_right_elbow;
-  const Pack t1441 = t1397*k42 + t1427 + t1433;
+  const Pack t1441 = t1397*k42 + t1433 + t1427;
   const Pack t1442 = c_right_elbow*t1441;
   const Pack t1443 = k48*t133;
   const Pack t1444 = (k28*(t1440 + t1442) + t1436) + (k47*t1382 + (t1373*t315 + t133*t1443));
   const Pack t1445 = (-t1322 - t212)*k49 + t1434;
-  const Pack t1446 = -t1437*t288 - t1421*t259 + t1411*t258 - (t1444 + t1445) + t1420;
+  const Pack t1446 = t1411*t258 + t1420 - t1421*t259 - (t1444 + t1445) - t1437*t288;
   const Pack t1447 = t133*k54;
   const Pack t1448 = t1378*k37;
-  const Pack t1449 = k35*(t1404 + t1405) + k38*t1386 + c_right_wrist_2*t1417 + s_right_wrist_2*t1415 - t591*t1378
-      - (t1429 + t1431)*k30 - t157*t1448;
+  const Pack t1449 = k35*(t1404 + t1405) - (t591*t1378 + t157*t1448) + k38*t1386 + s_right_wrist_2*t1415
+      - (t1429 + t1431)*k30 + c_right_wrist_2*t1417;
   const Pack t1450 = -c_right_wrist_2*t1424 + k35*t1386;
   const Pack t1451 = t600*t1378 + s_right_wrist_2*t1422;
   const Pack t1452 = t1375*k43;
   const Pack t1453 = t591 + k38*t130;
-  const Pack t1454 = t1388 + t1410 + t1453*t1376 + t143*t1448 + (t1423 + t1425)*k30;
-  const Pack t1455 = t1449*s_right_wrist_1 + (t1450 + t1451)*k29 - t1452*t142 - t1375*t597 + t1435*t203
-      - c_right_wrist_1*t1454 + t1403*k42;
+  const Pack t1454 = t1388 + (t1453*t1376 + t143*t1448) + (t1423 + t1425)*k30 + t1410;
+  const Pack t1455 = t1449*s_right_wrist_1 + ((t1450 + t1451)*k29 + (t1435*t203 - t1452*t142 - t1375*t597 + t1403*k42))
+      - c_right_wrist_1*t1454;
   const Pack t1456 = (t1375*t609 + t1450) + t1451;
   const Pack t1457 = t1385*k42;
-  const Pack t1458 = t1452*t138 + k44*t1384 + t1449*c_right_wrist_1 + t597*t1374 + t1454*s_right_wrist_1;
-  const Pack t1459 = -t1447*t137 - t613 + c_right_elbow*t1455 + k28*(t1456 + t1457) - t200*t1443 + t1458*s_right_elbow;
-  const Pack t1460 = t1458*c_right_elbow - s_right_elbow*t1455 + t1447*t133 + t1373*t606 + k48*t1382;
-  const Pack t1461 = t551*t1411 - t1412*t553 - t1446*t561 - t1363 - t1421*t555 + t1367 + t1459*c_right_shoulder_lift
-      + s_right_shoulder_lift*t1460 - t1437*t560;
-  const Pack t1462 = s_right_shoulder_lift*(t1440 + t1442 + k51*t1392 - t1319)
-      + c_right_shoulder_lift*(t1439*c_right_elbow + s_right_elbow*t1441 + k105*t1390 + t1315);
-  const Pack t1463 = t133*t622 + t1456 + k51*t1284 + t1457;
-  const Pack t1464 = -c_right_shoulder_pan*(t1444 + t1445 + t1462*k20)
-      + s_right_shoulder_pan*(s_right_shoulder_lift*(t1459 + t1366) + c_right_shoulder_lift*(t1362 - t1460) + k20*t1463)
-      + (t1462*c_right_shoulder_pan - s_right_shoulder_pan*t1463)*k27;
-  const Pack t1465 = (-t590*t1461 - t127*t1412 - t1411*t181 - t1446*t354 - t1464 - t1437*t353 - t1421*t350)*t658;
+  const Pack t1458 = t1452*t138 + t597*t1374 + k44*t1384 + t1449*c_right_wrist_1 + t1454*s_right_wrist_1;
+  const Pack t1459 = k28*(t1456 + t1457) - (t1447*t137 + t200*t1443 + t613) + c_right_elbow*t1455 + t1458*s_right_elbow;
+  const Pack t1460 = t1458*c_right_elbow + (t1447*t133 + t1373*t606 + k48*t1382) - s_right_elbow*t1455;
+  const Pack t1461 = t551*t1411 - t1412*t553 - t1421*t555 - t1363 + (t1367 + t1459*c_right_shoulder_lift)
+      + (s_right_shoulder_lift*t1460 - t1437*t560) - t1446*t561;
+  const Pack t1462 = s_right_shoulder_lift*(t1440 + k51*t1392 + t1442 - t1319)
+      + c_right_shoulder_lift*(t1439*c_right_elbow + k105*t1390 + s_right_elbow*t1441 + t1315);
+  const Pack t1463 = t133*t622 + k51*t1284 + t1457 + t1456;
+  const Pack t1464 = (t1462*c_right_shoulder_pan - s_right_shoulder_pan*t1463)*k27
+      - c_right_shoulder_pan*(t1444 + t1445 + t1462*k20) + s_right_shoulder_pan*
+      (s_right_shoulder_lift*(t1459 + t1366) + k20*t1463 + c_right_shoulder_lift*(t1362 - t1460));
+  const Pack t1465 = -(t590*t1461 + (t127*t1412 + t1411*t181 + t1421*t350 + t1437*t353 + t1446*t354) + t1464)*t658;
   const Pack t1466 = -t141 + t1372;
   const Pack t1467 = t155 + s_right_wrist_1*t1466;
   const Pack t1468 = c_right_wrist_2*t1467;
   const Pack t1469 = t1383 + qd_9*t1466 - t1283;
   const Pack t1470 = -c_right_wrist_1*t1466 + t139;
-  const Pack t1471 = -c_right_wrist_1*t1469 + t1290 + t1470*qd_10;
+  const Pack t1471 = t1470*qd_10 - c_right_wrist_1*t1469 + t1290;
   const Pack t1472 = -t1468*qd_11 + t1471*s_right_wrist_2;
   const Pack t1473 = t1472*k18;
   const Pack t1474 = t1473*c_right_wrist_2;
   const Pack t1475 = t171*t1467 + k31*t1470;
   const Pack t1476 = t145*t1470 + t186*t1468;
   const Pack t1477 = t1467*qd_10 + t1299 + s_right_wrist_1*t1469;
-  const Pack t1478 = t1473 + t145*t1475 + k3*t1476 + t260*t1468 + k24*t1477;
+  const Pack t1478 = t1473 + (t145*t1475 + k3*t1476 + t260*t1468 + k24*t1477);
   const Pack t1479 = t138*t138 + t1466*t142;
   const Pack t1480 = t1331 + t1479*k29;
   const Pack t1481 = s_right_wrist_1*t1480;
-  const Pack t1482 = -t1327 + t1394*t1466 - t1324;
+  const Pack t1482 = t1394*t1466 - t1324 - t1327;
   const Pack t1483 = c_right_wrist_1*t1482;
   const Pack t1484 = t143*t1470 + t157*t1467;
   const Pack t1485 = c_right_wrist_2*t1478 + ((t1481 - t1483)*k35 + (t263*t1467 + k38*t1484));
@@ -14342,14 +14391,14 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1487 = (-t1470*s_right_wrist_3 + t1468*c_right_wrist_3)*t185 + t1379*t1486;
   const Pack t1488 = -t1486*qd_11 - t1471*c_right_wrist_2;
   const Pack t1489 = (t1468*s_right_wrist_3 + t1470*c_right_wrist_3)*t192 + t1407*t1486;
-  const Pack t1490 = t195*t1475 + t1487*s_right_wrist_3 + k39*t1488 + t1245*t1470 + t1489*c_right_wrist_3 - t260*t1486
+  const Pack t1490 = t195*t1475 + t1245*t1470 - t260*t1486 + t1487*s_right_wrist_3 + t1489*c_right_wrist_3 + k39*t1488
       + (s_right_wrist_1*t1482 + t1470*t227 + c_right_wrist_1*t1480 + t1471*k30)*k10;
   const Pack t1491 = k36*t1477 - t1490*s_right_wrist_2;
   const Pack t1492 = (t1468*t196 + t1389*t1486) + (t1487*c_right_wrist_3 + k31*t1477);
   const Pack t1493 = t138*t204;
   const Pack t1494 = t1289*k29;
-  const Pack t1495 = t1472*k2 + k12*(-s_right_wrist_2*(t1493 + t1494 - (t143*t1467 + t157*t1470)*k108)
-                                     + c_right_wrist_2*(t227*t1467 - t1481 + t1483 + t1477*k30));
+  const Pack t1495 = t1472*k2 + k12*(-s_right_wrist_2*(t1493 - (t143*t1467 + t157*t1470)*k108 + t1494)
+                                     + c_right_wrist_2*(t227*t1467 + t1483 - t1481 + t1477*k30));
   const Pack t1496 = (k2*t1476 - t1489*s_right_wrist_3) + t1495;
   const Pack t1497 = t1492 + t1496;
   const Pack t1498 = t1474 - (t1485 + t1491) + t1497*t241;
@@ -14361,37 +14410,37 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1504 = t292*t1470 + t1428*t1486;
   const Pack t1505 = k10*t1488;
   const Pack t1506 = t1467*t1430 + t1504 + t1505;
-  const Pack t1507 = t1438*t1466 - c_right_wrist_1*t1503 - t1506*s_right_wrist_1;
+  const Pack t1507 = t1438*t1466 - t1506*s_right_wrist_1 - c_right_wrist_1*t1503;
   const Pack t1508 = -c_right_wrist_1*t1506;
   const Pack t1509 = t1503*s_right_wrist_1;
   const Pack t1510 = t1508 + t1479*k42 + t1509;
-  const Pack t1511 = -t1318 - s_right_elbow*t1507 + t1510*c_right_elbow - t1317;
+  const Pack t1511 = t1510*c_right_elbow - s_right_elbow*t1507 - t1318 - t1317;
   const Pack t1512 = t138*k44;
   const Pack t1513 = (k42*t1331 + (t138*t1512 + t1466*t290)) + ((t1508 + t1509)*k29 + (t1469*k45 + t1491));
   const Pack t1514 = t1511*k28 + t1513;
-  const Pack t1515 = t1474 - (t1485 + t1513) + t277*t1497 - t280*t1498;
-  const Pack t1516 = -t259*t1498 + t1474 + t1497*t258 - (t1514 + t1485) - t288*t1515;
+  const Pack t1515 = t1474 + t277*t1497 - (t1485 + t1513) - t280*t1498;
+  const Pack t1516 = t1474 + t1497*t258 - t259*t1498 - (t1514 + t1485) - t288*t1515;
   const Pack t1517 = t138*k43;
   const Pack t1518 = t1470*k37;
-  const Pack t1519 = t1490*c_right_wrist_2 - t1518*t157 + s_right_wrist_2*t1478 + k35*(t1493 + t1494) - t591*t1470
-      - (t1504 + t1505)*k30 + t1471*k38;
-  const Pack t1520 = (t1500 + t1502)*k30 + t1453*t1467 + t1492 + t1518*t143 + t1496;
-  const Pack t1521 = t1517*t138 + t1469*k44 + c_right_wrist_1*t1519 + t1466*t597 + s_right_wrist_1*t1520;
+  const Pack t1519 = t1490*c_right_wrist_2 - (t1504 + t1505)*k30
+      + (k35*(t1493 + t1494) - (t1518*t157 + t591*t1470) + t1471*k38 + s_right_wrist_2*t1478);
+  const Pack t1520 = (t1500 + t1502)*k30 + (t1453*t1467 + t1518*t143 + t1492) + t1496;
+  const Pack t1521 = t1517*t138 + t1466*t597 + t1469*k44 + c_right_wrist_1*t1519 + s_right_wrist_1*t1520;
   const Pack t1522 = -c_right_wrist_2*t1499;
   const Pack t1523 = (k35*t1471 + t600*t1470) + s_right_wrist_2*t1501;
-  const Pack t1524 = -t604 + s_right_wrist_1*t1519 + (t1522 + t1523)*k29 + t203*t1512 - t1517*t142
+  const Pack t1524 = t203*t1512 - t1517*t142 - t604 + (t1522 + t1523)*k29 + s_right_wrist_1*t1519
       - c_right_wrist_1*t1520;
-  const Pack t1525 = -t1361 - t1354 + t1521*c_right_elbow - t1524*s_right_elbow;
+  const Pack t1525 = t1521*c_right_elbow - t1524*s_right_elbow - (t1361 + t1354);
   const Pack t1526 = t1522 + (t1289 + t203*t138)*k42 + t1523;
-  const Pack t1527 = k28*t1526 + t1524*c_right_elbow + t1365 + t1521*s_right_elbow;
-  const Pack t1528 = -t1516*t561 + t1525*s_right_shoulder_lift + c_right_shoulder_lift*t1527 - t560*t1515 - t1473*t553
-      - t555*t1498 + t551*t1497;
+  const Pack t1527 = k28*t1526 + t1524*c_right_elbow + t1521*s_right_elbow + t1365;
+  const Pack t1528 = t1525*s_right_shoulder_lift + (t551*t1497 - t1473*t553 - t555*t1498 - t560*t1515)
+      + c_right_shoulder_lift*t1527 - t1516*t561;
   const Pack t1529 = t1511*s_right_shoulder_lift + c_right_shoulder_lift*
-      (t1313 + t1510*s_right_elbow + c_right_elbow*t1507);
+      (t1313 + (t1510*s_right_elbow + c_right_elbow*t1507));
   const Pack t1530 = (c_right_shoulder_pan*t1529 - s_right_shoulder_pan*t1526)*k27
-      + s_right_shoulder_pan*(-t1525*c_right_shoulder_lift + k20*t1526 + s_right_shoulder_lift*t1527)
-      - (t1514 + t1485 + k20*t1529)*c_right_shoulder_pan;
-  const Pack t1531 = (-t590*t1528 - t1497*t181 - t1515*t353 - t350*t1498 - t1516*t354 - t127*t1473 - t1530)*t658;
+      - (t1514 + t1485 + k20*t1529)*c_right_shoulder_pan + s_right_shoulder_pan*
+      (k20*t1526 - t1525*c_right_shoulder_lift + s_right_shoulder_lift*t1527);
+  const Pack t1531 = -(t590*t1528 + (t1497*t181 + t127*t1473 + t350*t1498 + t1515*t353 + t1516*t354) + t1530)*t658;
   const Pack t1532 = -t154 + t155;
   const Pack t1533 = s_right_wrist_2*t1532;
   const Pack t1534 = c_right_wrist_2*t1532;
@@ -14399,8 +14448,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1536 = t1291*s_right_wrist_2 - t1534*qd_11;
   const Pack t1537 = t1532*qd_10 + t1299 - t1300;
   const Pack t1538 = (-t1535*s_right_wrist_3 + t1536*k2) + (k12*
-                                                            (c_right_wrist_2*(-t1335 + t1537*k30 - t1333 + t227*t1532)
-      + t143*(t157 + t1532)*s_right_wrist_2*k108) + (t1534*t196 + t1533*t1389));
+                                                            (c_right_wrist_2*(t227*t1532 - t1335 - t1333 + t1537*k30)
+      + t143*(s_right_wrist_2*k108)*(t157 + t1532)) + (t1534*t196 + t1533*t1389));
   const Pack t1539 = t185*(t1534*c_right_wrist_3 - t143*s_right_wrist_3) + t1379*t1533;
   const Pack t1540 = (t145*t143 + t1534*t186)*k2 + (t1539*c_right_wrist_3 + k31*t1537);
   const Pack t1541 = t1538 + t1540;
@@ -14408,55 +14457,55 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1543 = k31*t143;
   const Pack t1544 = t171*t1532 + t1543;
   const Pack t1545 = -t1533*qd_11 - t1291*c_right_wrist_2;
-  const Pack t1546 = t1535*c_right_wrist_3 + t1544*t195 - t1533*t260 + t1347*k10 + k39*t1545 + t1539*s_right_wrist_3
-      + t1245*t143;
+  const Pack t1546 = t1535*c_right_wrist_3 + (t1544*t195 + t1245*t143 - t1533*t260) + t1539*s_right_wrist_3 + k39*t1545
+      + t1347*k10;
   const Pack t1547 = t1536*k18;
-  const Pack t1548 = k24*t1537 + t1534*t1247 + t145*(t1544 + t143*k3) + t1547;
+  const Pack t1548 = k24*t1537 + (t1534*t1247 + t145*(t1544 + t143*k3)) + t1547;
   const Pack t1549 = t157*t1532 + t143*t143;
   const Pack t1550 = (-s_right_wrist_2*t1546 + (c_right_wrist_2*t1548 + t263*t1532)) + k38*t1549;
   const Pack t1551 = c_right_wrist_2*t1547;
-  const Pack t1552 = -(t1542 + t1550) + t1541*t241 + t1551;
+  const Pack t1552 = t1551 - (t1542 + t1550) + t1541*t241;
   const Pack t1553 = k12*(t1537 + t145*t1533) + t292*t1534;
   const Pack t1554 = c_right_wrist_2*t1553;
   const Pack t1555 = (t145*t1534 + t143*t186)*k94;
   const Pack t1556 = s_right_wrist_2*t1555;
-  const Pack t1557 = t1554 + k35*t1549 + t1556;
+  const Pack t1557 = t1554 + (k35*t1549 + t1556);
   const Pack t1558 = t1545*k10;
   const Pack t1559 = t1533*t1428 + t292*t143;
-  const Pack t1560 = t1558 + t1559 + t1430*t1532;
-  const Pack t1561 = -c_right_wrist_1*t1557 - s_right_wrist_1*t1560 + t1307;
-  const Pack t1562 = t1310 - c_right_wrist_1*t1560 + t1311 + s_right_wrist_1*t1557;
+  const Pack t1560 = t1558 + (t1559 + t1430*t1532);
+  const Pack t1561 = t1307 - (c_right_wrist_1*t1557 + s_right_wrist_1*t1560);
+  const Pack t1562 = t1310 - c_right_wrist_1*t1560 + s_right_wrist_1*t1557 + t1311;
   const Pack t1563 = -t1561*s_right_elbow + c_right_elbow*t1562;
   const Pack t1564 = t1542 + k28*t1563;
   const Pack t1565 = k29*t1562 + t1550;
-  const Pack t1566 = -(t1542 + t1565) - t1552*t280 + t277*t1541 + t1551;
-  const Pack t1567 = t1541*t258 - t259*t1552 - (t1564 + t1565) - t1566*t288 + t1551;
+  const Pack t1566 = t277*t1541 + t1551 - (t1542 + t1565) - t1552*t280;
+  const Pack t1567 = t1541*t258 + t1551 - t259*t1552 - (t1564 + t1565) - t1566*t288;
   const Pack t1568 = s_right_shoulder_lift*t1563 + c_right_shoulder_lift*(t1561*c_right_elbow + s_right_elbow*t1562);
-  const Pack t1569 = -c_right_wrist_2*t1555 + s_right_wrist_2*t1553 + (t1291 + t143*t130)*k35;
+  const Pack t1569 = (t1291 + t143*t130)*k35 - c_right_wrist_2*t1555 + s_right_wrist_2*t1553;
   const Pack t1570 = t143*k37;
-  const Pack t1571 = s_right_wrist_2*t1548 + c_right_wrist_2*t1546 - t594 + t1291*k38 - t157*t1570
-      - (t1558 + t1559)*k30;
-  const Pack t1572 = t1538 + (t1554 + t1556)*k30 + t1540 + t1453*t1532 + t143*t1570;
+  const Pack t1571 = s_right_wrist_2*t1548 + (t1291*k38 - (t594 + t157*t1570)) - (t1558 + t1559)*k30
+      + c_right_wrist_2*t1546;
+  const Pack t1572 = t1538 + ((t1554 + t1556)*k30 + (t1540 + (t1453*t1532 + t143*t1570)));
   const Pack t1573 = t1358 - t1359 + c_right_wrist_1*t1571 + s_right_wrist_1*t1572;
-  const Pack t1574 = t1569*k29 - c_right_wrist_1*t1572 + s_right_wrist_1*t1571 + t1352;
+  const Pack t1574 = t1569*k29 + s_right_wrist_1*t1571 - c_right_wrist_1*t1572 + t1352;
   const Pack t1575 = c_right_elbow*t1573 - t1574*s_right_elbow;
-  const Pack t1576 = s_right_elbow*t1573 + t1574*c_right_elbow + k28*t1569;
+  const Pack t1576 = s_right_elbow*t1573 + k28*t1569 + t1574*c_right_elbow;
   const Pack t1577 = (c_right_shoulder_pan*t1568 - s_right_shoulder_pan*t1569)*k27
-      - c_right_shoulder_pan*(k20*t1568 + t1564 + t1565) + (-c_right_shoulder_lift*t1575 + s_right_shoulder_lift*t1576
-                                                            + k20*t1569)*s_right_shoulder_pan;
-  const Pack t1578 = -t560*t1566 + t551*t1541 + c_right_shoulder_lift*t1576 + s_right_shoulder_lift*t1575 - t1567*t561
-      - t1552*t555 - t553*t1547;
-  const Pack t1579 = (-t181*t1541 - t1567*t354 - t350*t1552 - t1566*t353 - t1577 - t590*t1578 - t127*t1547)*t658;
+      - c_right_shoulder_pan*(k20*t1568 + (t1564 + t1565)) + (k20*t1569 - c_right_shoulder_lift*t1575
+      + s_right_shoulder_lift*t1576)*s_right_shoulder_pan;
+  const Pack t1578 = t551*t1541 - t553*t1547 - t1552*t555 - t560*t1566 + s_right_shoulder_lift*t1575
+      + c_right_shoulder_lift*t1576 - t1567*t561;
+  const Pack t1579 = -(t181*t1541 + t127*t1547 + t350*t1552 + t1566*t353 + t1567*t354 + t1577 + t590*t1578)*t658;
   const Pack t1580 = -t131 - t144;
   const Pack t1581 = t195*t184;
   const Pack t1582 = (t1580*t191 + t1581*s_right_wrist_3)*k18;
   const Pack t1583 = -(t1581*c_right_wrist_3 + t1580*t187)*k18;
   const Pack t1584 = t1329 + t1580*qd_11;
   const Pack t1585 = t1580*k2;
-  const Pack t1586 = t1580*t260 + c_right_wrist_3*t1582 + t1583*s_right_wrist_3 + k39*t1584 + t1585*t195;
-  const Pack t1587 = -t1303 + t1302 - t271;
+  const Pack t1586 = t1580*t260 + t1585*t195 + c_right_wrist_3*t1582 + t1583*s_right_wrist_3 + k39*t1584;
+  const Pack t1587 = t1302 - (t1303 + t271);
   const Pack t1588 = t1587*k18;
-  const Pack t1589 = t267 + t186*t196 + t1588 + t1585*t145;
+  const Pack t1589 = t267 + (t186*t196 + t1585*t145) + t1588;
   const Pack t1590 = (-t1349 - s_right_wrist_2*t1586) + (c_right_wrist_2*t1589 - t1350);
   const Pack t1591 = t1584 + t1580*t186;
   const Pack t1592 = t1591*k10;
@@ -14464,15 +14513,15 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1594 = t195*t1593;
   const Pack t1595 = t145*t1580 + t195*t195;
   const Pack t1596 = t1595*k10;
-  const Pack t1597 = -t1355 + s_right_wrist_2*t1594 + c_right_wrist_2*t1596 + t601;
+  const Pack t1597 = s_right_wrist_2*t1594 + c_right_wrist_2*t1596 + t601 - t1355;
   const Pack t1598 = -c_right_wrist_1*t1592 + s_right_wrist_1*t1597;
   const Pack t1599 = t1590 + k29*t1598;
   const Pack t1600 = -c_right_wrist_1*t1597 - s_right_wrist_1*t1592;
   const Pack t1601 = c_right_elbow*t1598 - t1600*s_right_elbow;
   const Pack t1602 = k28*t1601;
   const Pack t1603 = s_right_shoulder_lift*t1601 + c_right_shoulder_lift*(s_right_elbow*t1598 + t1600*c_right_elbow);
-  const Pack t1604 = s_right_wrist_2*t1596 + t1297 - c_right_wrist_2*t1594;
-  const Pack t1605 = k110*t1591 + c_right_wrist_2*t1586 + t1337 + s_right_wrist_2*t1589;
+  const Pack t1604 = s_right_wrist_2*t1596 - c_right_wrist_2*t1594 + t1297;
+  const Pack t1605 = k110*t1591 + s_right_wrist_2*t1589 + c_right_wrist_2*t1586 + t1337;
   const Pack t1606 = -s_right_wrist_3*t1582 + ((t1587*k2 + t1595*k3) + t1583*c_right_wrist_3);
   const Pack t1607 = k12*(-t1347*s_right_wrist_2 - c_right_wrist_2*t1346) + t195*t197;
   const Pack t1608 = t1597*k30 + t1606 + t1607;
@@ -14480,21 +14529,21 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1610 = s_right_wrist_1*t1608 + c_right_wrist_1*t1605;
   const Pack t1611 = -s_right_elbow*t1609 + c_right_elbow*t1610;
   const Pack t1612 = s_right_elbow*t1610 + k28*t1604 + t1609*c_right_elbow;
-  const Pack t1613 = -c_right_shoulder_pan*(t1599 + t1602 + k20*t1603)
-      + k27*(c_right_shoulder_pan*t1603 - t1604*s_right_shoulder_pan)
-      + s_right_shoulder_pan*(-t1611*c_right_shoulder_lift + k20*t1604 + t1612*s_right_shoulder_lift);
+  const Pack t1613 = k27*(c_right_shoulder_pan*t1603 - t1604*s_right_shoulder_pan)
+      - c_right_shoulder_pan*(t1599 + t1602 + k20*t1603) + s_right_shoulder_pan*
+      (k20*t1604 - t1611*c_right_shoulder_lift + t1612*s_right_shoulder_lift);
   const Pack t1614 = t1606 + t1607;
   const Pack t1615 = c_right_wrist_2*t1588;
-  const Pack t1616 = t1614*t241 - t1590 + t1615;
-  const Pack t1617 = -t1599 + t1615 - t280*t1616 + t277*t1614;
-  const Pack t1618 = -t288*t1617 - t259*t1616 - (t1599 + t1602) + t1614*t258 + t1615;
-  const Pack t1619 = t1612*c_right_shoulder_lift - t1618*t561 + t1611*s_right_shoulder_lift - t1588*t553 - t560*t1617
-      + t551*t1614 - t555*t1616;
-  const Pack t1620 = (-t1613 - t181*t1614 - t1618*t354 - t350*t1616 - t1619*t590 - t1617*t353 - t127*t1588)*t658;
+  const Pack t1616 = t1614*t241 + (t1615 - t1590);
+  const Pack t1617 = t1615 - t1599 + t277*t1614 - t280*t1616;
+  const Pack t1618 = t1614*t258 + t1615 - t259*t1616 - (t1599 + t1602) - t288*t1617;
+  const Pack t1619 = t1612*c_right_shoulder_lift + t1611*s_right_shoulder_lift
+      + (t551*t1614 - t1588*t553 - t555*t1616 - t560*t1617) - t1618*t561;
+  const Pack t1620 = -(t1613 + (t181*t1614 + t127*t1588 + t350*t1616 + t1617*t353 + t1618*t354) + t1619*t590)*t658;
   const Pack t1621 = t192*t187;
   const Pack t1622 = t185*(-t190 - t189);
-  const Pack t1623 = -t266 - t1621*s_right_wrist_3 - t268 + t1622*c_right_wrist_3;
-  const Pack t1624 = t1622*s_right_wrist_3 + t194 + t1621*c_right_wrist_3;
+  const Pack t1623 = t1622*c_right_wrist_3 - t268 - (t266 + t1621*s_right_wrist_3);
+  const Pack t1624 = t1622*s_right_wrist_3 + t1621*c_right_wrist_3 + t194;
   const Pack t1625 = s_right_wrist_2*t1624;
   const Pack t1626 = t1623*t241 + t1625;
   const Pack t1627 = t277*t1623 + t1625 - t1626*t280;
@@ -14503,12 +14552,12 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1630 = s_right_wrist_1*t1623 + c_right_wrist_1*t1628;
   const Pack t1631 = -s_right_elbow*t1629 + t1630*c_right_elbow;
   const Pack t1632 = s_right_elbow*t1630 + c_right_elbow*t1629;
-  const Pack t1633 = -t288*t1627 + t1625 + t1623*t258 - t259*t1626;
-  const Pack t1634 = t1631*s_right_shoulder_lift - t1626*t555 + t551*t1623 - t560*t1627 - t1633*t561
-      + t1632*c_right_shoulder_lift;
-  const Pack t1635 = -t350*t1626 - t1627*t353 - t181*t1623 - (s_right_shoulder_pan*
-      (-t1631*c_right_shoulder_lift + t1632*s_right_shoulder_lift) + c_right_shoulder_pan*t1625) - t1633*t354
-      - t1634*t590;
+  const Pack t1633 = t1625 + t1623*t258 - t259*t1626 - t288*t1627;
+  const Pack t1634 = t1631*s_right_shoulder_lift + (t551*t1623 - t1626*t555 - t560*t1627) + t1632*c_right_shoulder_lift
+      - t1633*t561;
+  const Pack t1635 = -(t350*t1626 + t181*t1623 + t1627*t353 + (s_right_shoulder_pan*
+      (-t1631*c_right_shoulder_lift + t1632*s_right_shoulder_lift) + c_right_shoulder_pan*t1625) + t1633*t354
+                       + t1634*t590);
   const Pack t1636 = t1635*t658;
   const Pack t1637 = t468*t796 - t469*t893;
   const Pack t1638 = t468*t987 - t469*t988;
@@ -14522,11 +14571,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1646 = t469*t1579;
   const Pack t1647 = t469*t1620;
   const Pack t1648 = t1636*t469;
-  const Pack t1649 = -t429*t893 - t439*t1637 + t402*t795;
-  const Pack t1650 = t402*t986 - t1638*t439 - t429*t988;
-  const Pack t1651 = t402*t1047 - t439*t1639 - t429*t1063;
-  const Pack t1652 = -t429*t1114 - t439*t1640 + t402*t1112;
-  const Pack t1653 = -t1159*t429 + t402*t1148 - t439*t1641;
+  const Pack t1649 = t402*t795 - t429*t893 - t439*t1637;
+  const Pack t1650 = t402*t986 - t429*t988 - t1638*t439;
+  const Pack t1651 = t402*t1047 - t429*t1063 - t439*t1639;
+  const Pack t1652 = t402*t1112 - t429*t1114 - t439*t1640;
+  const Pack t1653 = t402*t1148 - t1159*t429 - t439*t1641;
   const Pack t1654 = t402*t1171 - t1176*t429 - t439*t1642;
   const Pack t1655 = t1643*t439 - t429*t1371;
   const Pack t1656 = t1644*t439 - t1465*t429;
@@ -14534,30 +14583,30 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1658 = t439*t1646 - t1579*t429;
   const Pack t1659 = -t1620*t429 + t439*t1647;
   const Pack t1660 = -t1636*t429 + t1648*t439;
-  const Pack t1661 = t783*t398 - t399*t1649 - t438*t1637 - t423*t893;
-  const Pack t1662 = t985*t398 - t423*t988 - t399*t1650 - t438*t1638;
-  const Pack t1663 = -t423*t1063 + t1043*t398 - t438*t1639 - t399*t1651;
-  const Pack t1664 = t1099*t398 - t1652*t399 - t423*t1114 - t438*t1640;
-  const Pack t1665 = -t1159*t423 - t438*t1641 - t1653*t399 + t398*t1145;
-  const Pack t1666 = -t438*t1642 + t1166*t398 - t1176*t423 - t1654*t399;
-  const Pack t1667 = -t423*t1371 - t1655*t399 + t438*t1643;
+  const Pack t1661 = t783*t398 - t423*t893 - t438*t1637 - t399*t1649;
+  const Pack t1662 = t985*t398 - t423*t988 - t438*t1638 - t399*t1650;
+  const Pack t1663 = t1043*t398 - t423*t1063 - t438*t1639 - t399*t1651;
+  const Pack t1664 = t1099*t398 - t423*t1114 - t438*t1640 - t1652*t399;
+  const Pack t1665 = t398*t1145 - t1159*t423 - t438*t1641 - t1653*t399;
+  const Pack t1666 = t1166*t398 - t1176*t423 - t438*t1642 - t1654*t399;
+  const Pack t1667 = t438*t1643 - t423*t1371 - t1655*t399;
   const Pack t1668 = t438*t1644 - t1465*t423 - t399*t1656;
-  const Pack t1669 = -t1531*t423 - t399*t1657 + t438*t1645;
+  const Pack t1669 = t438*t1645 - t1531*t423 - t399*t1657;
   const Pack t1670 = t438*t1646 - t1579*t423 - t1658*t399;
-  const Pack t1671 = t438*t1647 - t399*t1659 - t1620*t423;
-  const Pack t1672 = -t1660*t399 - t1636*t423 + t438*t1648;
-  const Pack t1673 = -t384*t1649 - t421*t893 - t437*t1637 + t772*t376 - t394*t1661;
-  const Pack t1674 = -t384*t1650 + t983*t376 - t1662*t394 - t421*t988 - t1638*t437;
-  const Pack t1675 = -t384*t1651 - t421*t1063 - t394*t1663 + t1026*t376 - t437*t1639;
-  const Pack t1676 = -t437*t1640 + t376*t1098 - t1652*t384 - t394*t1664 - t421*t1114;
-  const Pack t1677 = -t1653*t384 + t376*t1136 - t1159*t421 - t437*t1641 - t1665*t394;
-  const Pack t1678 = -t394*t1666 + t1165*t376 - t437*t1642 - t1176*t421 - t1654*t384;
-  const Pack t1679 = -t394*t1667 + t1643*t437 - t1655*t384 - t421*t1371;
-  const Pack t1680 = -t421*t1465 - t384*t1656 - t394*t1668 + t1644*t437;
-  const Pack t1681 = -t394*t1669 - t384*t1657 + t437*t1645 - t421*t1531;
-  const Pack t1682 = -t1670*t394 - t421*t1579 + t1646*t437 - t1658*t384;
-  const Pack t1683 = -t394*t1671 - t421*t1620 + t437*t1647 - t384*t1659;
-  const Pack t1684 = -t1636*t421 + t1648*t437 - t1660*t384 - t394*t1672;
+  const Pack t1671 = t438*t1647 - t1620*t423 - t399*t1659;
+  const Pack t1672 = t438*t1648 - t1636*t423 - t1660*t399;
+  const Pack t1673 = t772*t376 - t421*t893 - t437*t1637 - t384*t1649 - t394*t1661;
+  const Pack t1674 = t983*t376 - t421*t988 - t1638*t437 - t384*t1650 - t1662*t394;
+  const Pack t1675 = t1026*t376 - t421*t1063 - t437*t1639 - t384*t1651 - t394*t1663;
+  const Pack t1676 = t376*t1098 - t421*t1114 - t437*t1640 - t1652*t384 - t394*t1664;
+  const Pack t1677 = t376*t1136 - t1159*t421 - t437*t1641 - t1653*t384 - t1665*t394;
+  const Pack t1678 = t1165*t376 - t1176*t421 - t437*t1642 - t1654*t384 - t394*t1666;
+  const Pack t1679 = t1643*t437 - t421*t1371 - t1655*t384 - t394*t1667;
+  const Pack t1680 = t1644*t437 - t421*t1465 - t384*t1656 - t394*t1668;
+  const Pack t1681 = t437*t1645 - t421*t1531 - t384*t1657 - t394*t1669;
+  const Pack t1682 = t1646*t437 - t421*t1579 - t1658*t384 - t1670*t394;
+  const Pack t1683 = t437*t1647 - t421*t1620 - t384*t1659 - t394*t1671;
+  const Pack t1684 = t1648*t437 - t1636*t421 - t1660*t384 - t394*t1672;
   const Pack t1685 = t590*t893;
   const Pack t1686 = t590*t988;
   const Pack t1687 = t590*t1063;
@@ -14576,36 +14625,36 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1700 = t1688*t561 - t1114*t354;
   const Pack t1701 = -t1159*t354 + t1689*t561;
   const Pack t1702 = -t1176*t354 + t1690*t561;
-  const Pack t1703 = -t1691*t561 + t324*t1264 - t1371*t354;
-  const Pack t1704 = t324*t1446 - t1692*t561 - t1465*t354;
-  const Pack t1705 = t324*t1516 - t1693*t561 - t1531*t354;
-  const Pack t1706 = -t1694*t561 - t1579*t354 + t1567*t324;
-  const Pack t1707 = -t1620*t354 + t324*t1618 - t1695*t561;
-  const Pack t1708 = -t561*t1696 + t1633*t324 - t1636*t354;
-  const Pack t1709 = -t288*t1697 + t560*t1685 - t893*t353;
-  const Pack t1710 = -t288*t1698 + t560*t1686 - t988*t353;
-  const Pack t1711 = -t288*t1699 + t1687*t560 - t1063*t353;
+  const Pack t1703 = t324*t1264 - t1371*t354 - t1691*t561;
+  const Pack t1704 = t324*t1446 - t1465*t354 - t1692*t561;
+  const Pack t1705 = t324*t1516 - t1531*t354 - t1693*t561;
+  const Pack t1706 = t1567*t324 - t1579*t354 - t1694*t561;
+  const Pack t1707 = t324*t1618 - t1620*t354 - t1695*t561;
+  const Pack t1708 = t1633*t324 - t1636*t354 - t561*t1696;
+  const Pack t1709 = t560*t1685 - t893*t353 - t288*t1697;
+  const Pack t1710 = t560*t1686 - t988*t353 - t288*t1698;
+  const Pack t1711 = t1687*t560 - t1063*t353 - t288*t1699;
   const Pack t1712 = t560*t1688 - t1114*t353 - t1700*t288;
-  const Pack t1713 = -t288*t1701 + t560*t1689 - t1159*t353;
-  const Pack t1714 = -t1176*t353 + t560*t1690 - t288*t1702;
+  const Pack t1713 = t560*t1689 - t1159*t353 - t288*t1701;
+  const Pack t1714 = t560*t1690 - t1176*t353 - t288*t1702;
   const Pack t1715 = t283*t1263 - t1371*t353 - t1691*t560 - t288*t1703;
-  const Pack t1716 = -t560*t1692 - t288*t1704 - t1465*t353 + t1437*t283;
-  const Pack t1717 = -t288*t1705 - t560*t1693 - t1531*t353 + t283*t1515;
-  const Pack t1718 = -t1579*t353 - t560*t1694 + t283*t1566 - t288*t1706;
+  const Pack t1716 = t1437*t283 - t1465*t353 - t560*t1692 - t288*t1704;
+  const Pack t1717 = t283*t1515 - t1531*t353 - t560*t1693 - t288*t1705;
+  const Pack t1718 = t283*t1566 - t1579*t353 - t560*t1694 - t288*t1706;
   const Pack t1719 = t283*t1617 - t1620*t353 - t560*t1695 - t1707*t288;
-  const Pack t1720 = t283*t1627 - t1636*t353 - t288*t1708 - t560*t1696;
-  const Pack t1721 = -t350*t893 - t259*t1697 - t1709*t280 + t1685*t555;
-  const Pack t1722 = -t259*t1698 - t350*t988 + t1686*t555 - t1710*t280;
-  const Pack t1723 = -t1711*t280 - t259*t1699 + t1687*t555 - t350*t1063;
-  const Pack t1724 = -t1700*t259 - t350*t1114 + t1688*t555 - t1712*t280;
-  const Pack t1725 = -t1713*t280 - t1159*t350 + t1689*t555 - t259*t1701;
-  const Pack t1726 = -t1714*t280 - t1176*t350 + t1690*t555 - t259*t1702;
-  const Pack t1727 = -t1715*t280 - t259*t1703 - t1691*t555 - t350*t1371 + t249*t1262;
-  const Pack t1728 = -t350*t1465 + t1421*t249 - t259*t1704 - t1692*t555 - t1716*t280;
-  const Pack t1729 = t249*t1498 - t1717*t280 - t1693*t555 - t1531*t350 - t259*t1705;
-  const Pack t1730 = -t1718*t280 + t249*t1552 - t1694*t555 - t259*t1706 - t350*t1579;
-  const Pack t1731 = -t259*t1707 + t249*t1616 - t1719*t280 - t1620*t350 - t1695*t555;
-  const Pack t1732 = t249*t1626 - t259*t1708 - t555*t1696 - t1720*t280 - t1636*t350;
+  const Pack t1720 = t283*t1627 - t1636*t353 - t560*t1696 - t288*t1708;
+  const Pack t1721 = t1685*t555 - t350*t893 - t259*t1697 - t1709*t280;
+  const Pack t1722 = t1686*t555 - t350*t988 - t259*t1698 - t1710*t280;
+  const Pack t1723 = t1687*t555 - t350*t1063 - t259*t1699 - t1711*t280;
+  const Pack t1724 = t1688*t555 - t350*t1114 - t1700*t259 - t1712*t280;
+  const Pack t1725 = t1689*t555 - t1159*t350 - t259*t1701 - t1713*t280;
+  const Pack t1726 = t1690*t555 - t1176*t350 - t259*t1702 - t1714*t280;
+  const Pack t1727 = t249*t1262 - t350*t1371 - t1691*t555 - t259*t1703 - t1715*t280;
+  const Pack t1728 = t1421*t249 - t350*t1465 - t1692*t555 - t259*t1704 - t1716*t280;
+  const Pack t1729 = t249*t1498 - t1531*t350 - t1693*t555 - t259*t1705 - t1717*t280;
+  const Pack t1730 = t249*t1552 - t350*t1579 - t1694*t555 - t259*t1706 - t1718*t280;
+  const Pack t1731 = t249*t1616 - t1620*t350 - t1695*t555 - t259*t1707 - t1719*t280;
+  const Pack t1732 = t249*t1626 - t1636*t350 - t555*t1696 - t259*t1708 - t1720*t280;
   const Pack t1733 = qd_1*s_left_shoulder_pan;
   const Pack t1734 = s_left_shoulder_pan*c_left_shoulder_lift;
   const Pack t1735 = s_left_shoulder_pan*s_left_shoulder_lift;
@@ -14630,7 +14679,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1754 = qd_3*t1736 - s_left_elbow*t1751 + c_left_elbow*t1752;
   const Pack t1755 = s_left_wrist_1*t1753 + qd_4*t1739 - c_left_wrist_1*t1754;
   const Pack t1756 = qd_4*t1738 + t1754*s_left_wrist_1 + c_left_wrist_1*t1753;
-  const Pack t1757 = t1756*s_left_wrist_2 + t1733*c_left_wrist_2 + qd_5*t1740;
+  const Pack t1757 = t1756*s_left_wrist_2 + (t1733*c_left_wrist_2 + qd_5*t1740);
   const Pack t1758 = (t1741*k2 + (c_left_wrist_3*t1745 + (t1746 + t1748)*k3))
       + (t1749*s_left_wrist_3 + (k11*t1755 + k2*t1757));
   const Pack t1759 = t78*t1736 + c_left_shoulder_pan*t17;
@@ -14646,29 +14695,29 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1769 = k112*qd_0;
   const Pack t1770 = t1768*k58 + s_left_shoulder_lift*t1769;
   const Pack t1771 = -s_left_elbow*t1770;
-  const Pack t1772 = t10*t1735 + t15*t1734 + t1733;
+  const Pack t1772 = t10*t1735 + t1733 + t15*t1734;
   const Pack t1773 = c_left_shoulder_lift*t1769;
   const Pack t1774 = k6*t1772 + t1773;
   const Pack t1775 = c_left_elbow*t1774;
   const Pack t1776 = k9*t1767 + t1771 + t1775;
   const Pack t1777 = s_left_wrist_1*t1776;
   const Pack t1778 = t25*t1737 + c_left_shoulder_pan*t78;
-  const Pack t1779 = s_left_elbow*t1774 + k57*t1778 + c_left_elbow*t1770;
+  const Pack t1779 = s_left_elbow*t1774 + (k57*t1778 + c_left_elbow*t1770);
   const Pack t1780 = c_left_wrist_1*t1779;
   const Pack t1781 = ((t1760 + t1764 + (t27*t1738 + t1765)*k93)*s_left_wrist_2
-                      + (-k4*t1766 + t1777 + k4*t1755 + t1780)*c_left_wrist_2)*k10;
+                      + (k4*t1755 - k4*t1766 + t1780 + t1777)*c_left_wrist_2)*k10;
   const Pack t1782 = t1758 + t1781;
   const Pack t1783 = t1777 + t1780;
   const Pack t1784 = k31*t1738 + t1747*k2;
-  const Pack t1785 = t1784*t40 + k2*t1755 + k1*t1757 + t473*t1740 + k3*t1741;
+  const Pack t1785 = t1784*t40 + k2*t1755 + k1*t1757 + (t473*t1740 + k3*t1741);
   const Pack t1786 = t1785*c_left_wrist_2;
   const Pack t1787 = t27*t1739;
   const Pack t1788 = t38*t1738;
   const Pack t1789 = t1787 + t1788;
   const Pack t1790 = t34*t1738 + c_left_shoulder_pan*t27;
-  const Pack t1791 = t1756*c_left_wrist_2 - qd_5*t1747 - t1733*s_left_wrist_2;
-  const Pack t1792 = -t1747*t473 + t749*t1738 - t1784*t60 + k12*
-      (-t1756*k4 + t1790*k4 + s_left_wrist_1*t1779 - c_left_wrist_1*t1776) + t1791*k3 + t1745*s_left_wrist_3
+  const Pack t1791 = t1756*c_left_wrist_2 - (qd_5*t1747 + t1733*s_left_wrist_2);
+  const Pack t1792 = t749*t1738 - t1784*t60 - t1747*t473 + t1791*k3
+      + k12*(t1790*k4 - t1756*k4 + s_left_wrist_1*t1779 - c_left_wrist_1*t1776) + t1745*s_left_wrist_3
       - c_left_wrist_3*t1749;
   const Pack t1793 = t1792*s_left_wrist_2;
   const Pack t1794 = -k1*t1757;
@@ -14685,41 +14734,43 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1805 = t1804*c_right_shoulder_lift - t1798*qd_8;
   const Pack t1806 = t1804*s_right_shoulder_lift + t1797*qd_8;
   const Pack t1807 = t1805*s_right_elbow + t1806*c_right_elbow + qd_9*t1799;
-  const Pack t1808 = -t1806*s_right_elbow + qd_9*t1800 + t1805*c_right_elbow;
+  const Pack t1808 = qd_9*t1800 - t1806*s_right_elbow + t1805*c_right_elbow;
   const Pack t1809 = t1803*qd_10 + t1807*s_right_wrist_1 - c_right_wrist_1*t1808;
   const Pack t1810 = qd_7*s_right_shoulder_pan;
-  const Pack t1811 = -t1802*qd_11 + t1809*s_right_wrist_2 + t1810*c_right_wrist_2;
+  const Pack t1811 = t1810*c_right_wrist_2 - t1802*qd_11 + t1809*s_right_wrist_2;
   const Pack t1812 = k18*t1811;
   const Pack t1813 = c_right_wrist_2*t1812;
   const Pack t1814 = -c_right_wrist_2*c_right_shoulder_pan - t1801*s_right_wrist_2;
   const Pack t1815 = k31*t1803 + t1814*k2;
   const Pack t1816 = t1801*qd_10 + c_right_wrist_1*t1807 + s_right_wrist_1*t1808;
-  const Pack t1817 = t1802*t1247 + (k3*t1803 + t1815)*t145 + k24*t1816 + t1812;
+  const Pack t1817 = t1802*t1247 + ((k3*t1803 + t1815)*t145 + k24*t1816 + t1812);
   const Pack t1818 = t200*c_right_shoulder_pan;
   const Pack t1819 = t1798*t133;
   const Pack t1820 = k113*qd_0;
-  const Pack t1821 = k50*t1818 - t1819*k50 + s_right_shoulder_lift*t1820;
+  const Pack t1821 = k50*t1818 + s_right_shoulder_lift*t1820 - t1819*k50;
   const Pack t1822 = t1821*s_right_elbow;
   const Pack t1823 = t1810 + t1800*t142 + t138*t1799;
   const Pack t1824 = t1798*t137;
   const Pack t1825 = t1810 + t1797*t133;
-  const Pack t1826 = -t1824*k28 - c_right_shoulder_lift*t1820 + k28*t1825;
+  const Pack t1826 = k28*t1825 - (t1824*k28 + c_right_shoulder_lift*t1820);
   const Pack t1827 = t1826*c_right_elbow;
-  const Pack t1828 = t1822 + k29*t1823 + t1827;
+  const Pack t1828 = t1822 + t1827 + k29*t1823;
   const Pack t1829 = s_right_wrist_1*t1828;
   const Pack t1830 = c_right_shoulder_pan*t203;
-  const Pack t1831 = t1800*t1394 + t1821*c_right_elbow - t1826*s_right_elbow - k107*t1830;
+  const Pack t1831 = t1800*t1394 - k107*t1830 + t1821*c_right_elbow - t1826*s_right_elbow;
   const Pack t1832 = c_right_wrist_1*t1831;
   const Pack t1833 = -(t184*(t1802*c_right_wrist_3 - t1803*s_right_wrist_3) + t1814*t187)*k18;
   const Pack t1834 = t1810*s_right_wrist_2 + t1814*qd_11 - c_right_wrist_2*t1809;
   const Pack t1835 = ((t1803*c_right_wrist_3 + t1802*s_right_wrist_3)*t184 + t191*t1814)*k18;
-  const Pack t1836 = t1833*s_right_wrist_3 + k39*t1834 + t1814*t260 + t1245*t1803 + t195*t1815 + c_right_wrist_3*t1835
-      + (c_right_wrist_1*t1828 + (t1809 + t157*c_right_shoulder_pan)*k30 + s_right_wrist_1*t1831 + t1803*t227)*k10;
+  const Pack t1836 = t1833*s_right_wrist_3 + (k39*t1834 + (t1245*t1803 + t195*t1815) + t1814*t260
+                                              + (c_right_wrist_1*t1828 + t1803*t227
+                                                 + ((t1809 + t157*c_right_shoulder_pan)*k30 + s_right_wrist_1*t1831))*
+                                              k10) + c_right_wrist_3*t1835;
   const Pack t1837 = t157*t1801;
   const Pack t1838 = t143*t1803;
   const Pack t1839 = (c_right_wrist_2*t1817 + (k36*t1816 + ((k35*(t1829 - t1832) - s_right_wrist_2*t1836)
                                                             + (t1837 + t1838)*k38))) + (t263*t1801
-      + k36*t143*c_right_shoulder_pan);
+      + k36*c_right_shoulder_pan*t143);
   const Pack t1840 = t1802*t195 + t145*t1814;
   const Pack t1841 = t1806*k28;
   const Pack t1842 = c_right_shoulder_pan*t142;
@@ -14727,13 +14778,13 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1844 = -k28*t1843;
   const Pack t1845 = t1841 + ((t1799*t204 - k29*t1842) + t1844);
   const Pack t1846 = t1807*k29;
-  const Pack t1847 = c_right_wrist_2*(-t1829 + (t143*c_right_shoulder_pan + t1816)*k30 + t1832 + t1801*t227)
-      - s_right_wrist_2*(t1845 - k108*(t143*t1801 + t157*t1803) + t1846);
+  const Pack t1847 = c_right_wrist_2*(t1801*t227 - t1829 + ((t143*c_right_shoulder_pan + t1816)*k30 + t1832))
+      - s_right_wrist_2*(t1845 + t1846 - k108*(t143*t1801 + t157*t1803));
   const Pack t1848 = (t1840*k3 + k2*t1811) + ((k31*t1816 + (t1833*c_right_wrist_3 + k12*t1847))
                                               + k2*(t145*t1803 + t1802*t186));
   const Pack t1849 = -s_right_wrist_3*t1835;
   const Pack t1850 = t1848 + t1849;
-  const Pack t1851 = t1813 - (t1839 + t1810*k33) + t1850*t241;
+  const Pack t1851 = t1813 + t1850*t241 - (t1839 + t1810*k33);
   const Pack t1852 = (t145*t1802 + t186*t1803)*k94;
   const Pack t1853 = t1852*s_right_wrist_2;
   const Pack t1854 = t1840*k10 + k12*t1816;
@@ -14743,11 +14794,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1858 = (t195*t1803 + t186*t1814)*k10;
   const Pack t1859 = c_right_shoulder_pan*t130;
   const Pack t1860 = t1834*k10;
-  const Pack t1861 = t1858 + t1801*t1430 - k100*t1859 + t1860;
+  const Pack t1861 = t1858 + (t1801*t1430 - k100*t1859) + t1860;
   const Pack t1862 = -c_right_wrist_1*t1861;
   const Pack t1863 = c_right_shoulder_pan*k45 + k44*t1799;
   const Pack t1864 = (((t1857 + t1862)*k29 + t1839) + (t1863*t138 + t1800*t290)) + (k45*t1808 + k42*(t1822 + t1827));
-  const Pack t1865 = t1813 - (t1864 + t1810*k40) + t1850*t277 - t1851*t280;
+  const Pack t1865 = t1813 + t1850*t277 - t1851*t280 - (t1864 + t1810*k40);
   const Pack t1866 = k67*t1736 + c_left_shoulder_pan*k43;
   const Pack t1867 = t25*t1866;
   const Pack t1868 = t1737*t505;
@@ -14758,92 +14809,94 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1873 = c_left_wrist_1*t1872;
   const Pack t1874 = (t40*t1740 + t1738*t46)*k94;
   const Pack t1875 = -t1874*s_left_wrist_2;
-  const Pack t1876 = (t1746 + t1748 + t1755)*k10;
+  const Pack t1876 = (t1746 + t1755 + t1748)*k10;
   const Pack t1877 = t1876*c_left_wrist_2;
-  const Pack t1878 = t1875 + k35*(t1787 + t1788 + t1733) + t1877;
+  const Pack t1878 = t1875 + k35*(t1787 + t1733 + t1788) + t1877;
   const Pack t1879 = t1878*s_left_wrist_1;
   const Pack t1880 = t1873 + t1879;
   const Pack t1881 = (-t1867 - t1868) + ((k42*t1869 + t1795) + (t1880*k9 + t1753*k43));
-  const Pack t1882 = -t1796*t394 - t393*t1782 + t1881 + k40*t1733;
+  const Pack t1882 = k40*t1733 - t393*t1782 - t1796*t394 + t1881;
   const Pack t1883 = t511*t1735;
   const Pack t1884 = s_left_shoulder_pan*t761 + c_left_shoulder_pan*k61;
   const Pack t1885 = t15*t1884;
   const Pack t1886 = k42*t1767 + t1873 + t1879;
   const Pack t1887 = t1886*c_left_elbow;
-  const Pack t1888 = -s_left_wrist_1*t1872 - t1778*k102 + t1878*c_left_wrist_1;
+  const Pack t1888 = t1878*c_left_wrist_1 - (s_left_wrist_1*t1872 + t1778*k102);
   const Pack t1889 = s_left_elbow*t1888;
   const Pack t1890 = t1887 + t1889;
-  const Pack t1891 = k61*t1751 - t1883 + t1733*k46 - t1796*t384 + t1773*k51 + t1881 - t399*t1882 - t1885 + t1890*k6
-      - t383*t1782;
+  const Pack t1891 = k61*t1751 + (t1733*k46 + t1773*k51) - t1885 - t1883 + t1890*k6 - t383*t1782 - t1796*t384 + t1881
+      - t399*t1882;
   const Pack t1892 = 2.0*qd_0;
   const Pack t1893 = k70*t1892;
   const Pack t1894 = t1738*k37 + c_left_shoulder_pan*k33;
-  const Pack t1895 = t1739*t533 + t1733*k37 + (t1875 + t1877)*k4 + t1758 + t38*t1894 + k74*t1766 + t1781;
-  const Pack t1896 = k35*(t1760 + t1764) + t1785*s_left_wrist_2 + (t1870 + t1871)*k4 + t1738*t533 + t1756*k38
-      + t27*t1894 + c_left_wrist_2*t1792 - c_left_shoulder_pan*t34*k96;
+  const Pack t1895 = t1739*t533 + (t1733*k37 + t38*t1894) + k74*t1766 + (t1875 + t1877)*k4 + t1781 + t1758;
+  const Pack t1896 = k35*(t1760 + t1764) + t1756*k38 + (t1738*t533 + (t27*t1894 - c_left_shoulder_pan*k96*t34))
+      + (t1870 + t1871)*k4 + t1785*s_left_wrist_2 + c_left_wrist_2*t1792;
   const Pack t1897 = k35*t1756;
   const Pack t1898 = (t1874*c_left_wrist_2 + t1876*s_left_wrist_2) + k35*t1790;
   const Pack t1899 = t1736*k43 + c_left_shoulder_pan*k73;
-  const Pack t1900 = k42*(t1762 + t1763) - t1895*c_left_wrist_1 + t1896*s_left_wrist_1 - t78*t1866 + k9*(t1897 + t1898)
-      - c_left_shoulder_pan*t505 + t17*t1899 + t530*t1736;
+  const Pack t1900 = k42*(t1762 + t1763) + (t17*t1899 - t78*t1866) + (t530*t1736 - c_left_shoulder_pan*t505)
+      + k9*(t1897 + t1898) - t1895*c_left_wrist_1 + t1896*s_left_wrist_1;
   const Pack t1901 = s_left_shoulder_pan*t763 + c_left_shoulder_pan*k72;
-  const Pack t1902 = t25*t1899 + t1733*k43 + t1895*s_left_wrist_1 + t1896*c_left_wrist_1 + k67*t1753 + t530*t1737;
-  const Pack t1903 = t1733*k71 + s_left_elbow*t1900 - t15*t1901 - c_left_elbow*t1902 - t1735*t525 + k48*t1751;
+  const Pack t1902 = t25*t1899 + t1733*k43 + k67*t1753 + t530*t1737 + t1895*s_left_wrist_1 + t1896*c_left_wrist_1;
+  const Pack t1903 = t1733*k71 - t15*t1901 + k48*t1751 - t1735*t525 + s_left_elbow*t1900 - c_left_elbow*t1902;
   const Pack t1904 = t1897 + (t1898 + k42*t1759);
   const Pack t1905 = k42*t1754;
-  const Pack t1906 = t1734*t525 - t81*t1884 + t10*t1901 + (t1904 + t1905)*k6 - c_left_shoulder_pan*t511
+  const Pack t1906 = t1734*t525 + (t10*t1901 - t81*t1884) - c_left_shoulder_pan*t511 + (t1904 + t1905)*k6
       + c_left_elbow*t1900 + s_left_elbow*t1902;
-  const Pack t1907 = -t438*t1882 - t439*t1891 + t642*t1893 - t1796*t437 + t1903*s_left_shoulder_lift
-      - c_left_shoulder_lift*t1906 + t436*t1782 - t432*t1794;
+  const Pack t1907 = t642*t1893 - t432*t1794 + t436*t1782 - t1796*t437 - t438*t1882
+      + (t1903*s_left_shoulder_lift - c_left_shoulder_lift*t1906) - t439*t1891;
   const Pack t1908 = c_right_shoulder_pan*k47 + s_right_shoulder_pan*t1258;
-  const Pack t1909 = t1857 + k42*t1823 + t1862;
+  const Pack t1909 = t1857 + (k42*t1823 + t1862);
   const Pack t1910 = c_right_elbow*t1909;
-  const Pack t1911 = -s_right_wrist_1*t1861 + t1438*t1800 - c_right_wrist_1*t1856 + k102*t1830;
+  const Pack t1911 = t1438*t1800 + k102*t1830 - s_right_wrist_1*t1861 - c_right_wrist_1*t1856;
   const Pack t1912 = -t1911*s_right_elbow;
   const Pack t1913 = (((-t1798*t315 + t133*t1908) + t1864) + t1805*k47)
-      + (k28*(t1910 + t1912) + c_right_shoulder_lift*k49*t1820);
-  const Pack t1914 = -t259*t1851 - (t1913 + t1810*k46) + t1813 - t288*t1865 + t1850*t258;
+      + (k28*(t1910 + t1912) + c_right_shoulder_lift*(k49*t1820));
+  const Pack t1914 = t1813 + t1850*t258 - t259*t1851 - t288*t1865 - (t1913 + t1810*k46);
   const Pack t1915 = t617 + t618;
-  const Pack t1916 = (t1824*k49 + t1910 + k51*t1825 + t1912)*s_right_shoulder_lift;
-  const Pack t1917 = c_right_shoulder_lift*(s_right_elbow*t1909 + k105*t1818 + t1911*c_right_elbow - t1819*k105);
+  const Pack t1916 = (t1824*k49 + k51*t1825 + t1910 + t1912)*s_right_shoulder_lift;
+  const Pack t1917 = c_right_shoulder_lift*(s_right_elbow*t1909 + (k105*t1818 - t1819*k105) + t1911*c_right_elbow);
   const Pack t1918 = (k51*t1752 + t1905) + t1761*k51;
-  const Pack t1919 = s_left_shoulder_pan*(k114*qd_0 + c_left_shoulder_lift*t1903 + k7*(t1904 + t1918)
-                                          + t1906*s_left_shoulder_lift + c_left_shoulder_pan*
-                                          (-t628 + k104*t7 + qd_1*k70));
+  const Pack t1919 = s_left_shoulder_pan*(k114*qd_0 + c_left_shoulder_pan*(k104*t7 + qd_1*k70 - t628)
+                                          + k7*(t1904 + t1918) + c_left_shoulder_lift*t1903
+                                          + t1906*s_left_shoulder_lift);
   const Pack t1920 = k56*t1892;
   const Pack t1921 = -(t1887 + k51*t1772 + t1889)*s_left_shoulder_lift;
   const Pack t1922 = c_left_shoulder_lift*(t1768*k105 + c_left_elbow*t1888 - t1886*s_left_elbow);
   const Pack t1923 = c_right_shoulder_pan*k72 + t1272*s_right_shoulder_pan;
   const Pack t1924 = t1799*k43 + k109*c_right_shoulder_pan;
   const Pack t1925 = c_right_shoulder_pan*k33 + t1803*k37;
-  const Pack t1926 = -t1925*t157 + s_right_wrist_2*t1817 + c_right_wrist_2*t1836 - t591*t1803 + k38*t1809
-      + k35*(t1845 + t1846) - t1859*k96 - (t1858 + t1860)*k30;
-  const Pack t1927 = t1848 + t1810*k37 + (t1853 + t1855)*k30 + t143*(t1925 + k74*c_right_shoulder_pan) + t1849
-      + t1453*t1801;
-  const Pack t1928 = t1924*t138 + t1810*k43 + c_right_wrist_1*t1926 + k44*t1808 + t1927*s_right_wrist_1 + t1800*t597;
+  const Pack t1926 = k38*t1809 - (t1925*t157 + t1859*k96 + t591*t1803) + k35*(t1845 + t1846) - (t1858 + t1860)*k30
+      + s_right_wrist_2*t1817 + c_right_wrist_2*t1836;
+  const Pack t1927 = t1848 + (t1810*k37 + t143*(t1925 + k74*c_right_shoulder_pan) + t1453*t1801 + t1849
+                              + (t1853 + t1855)*k30);
+  const Pack t1928 = t1924*t138 + t1810*k43 + k44*t1808 + t1800*t597 + c_right_wrist_1*t1926 + t1927*s_right_wrist_1;
   const Pack t1929 = (s_right_wrist_2*t1854 - c_right_wrist_2*t1852)
-      + (k35*t1809 + (t600*t1803 + t157*c_right_shoulder_pan*k34));
-  const Pack t1930 = -t597*t1799 - t1924*t142 - c_right_shoulder_pan*t290 + t1929*k29 + s_right_wrist_1*t1926
-      + t1863*t203 + (t1841 + t1844)*k42 - t1927*c_right_wrist_1;
-  const Pack t1931 = -t1798*t606 + t1810*k54 + t1923*t133 + k48*t1805 + t1928*c_right_elbow - s_right_elbow*t1930;
+      + (k35*t1809 + (t600*t1803 + t157*(c_right_shoulder_pan*k34)));
+  const Pack t1930 = t1863*t203 - t1924*t142 - t597*t1799 + ((t1841 + t1844)*k42 - c_right_shoulder_pan*t290)
+      + t1929*k29 + s_right_wrist_1*t1926 - t1927*c_right_wrist_1;
+  const Pack t1931 = t1810*k54 + t1923*t133 + k48*t1805 - t1798*t606 + t1928*c_right_elbow - s_right_elbow*t1930;
   const Pack t1932 = k49*t1843;
   const Pack t1933 = (k85*t1842 + t609*t1799) + t1807*k42;
   const Pack t1934 = t1933 + (t1929 + t1806*k51);
-  const Pack t1935 = c_right_elbow*t1930 - t1923*t137 - c_right_shoulder_pan*t315 - t200*t1908 + t1928*s_right_elbow
-      + (t1933 + t1929)*k28 - t1797*t606;
-  const Pack t1936 = (-c_right_shoulder_lift*t1931 + (t1915 + qd_7*k70)*c_right_shoulder_pan + k20*(t1932 + t1934)
-                      + k115*qd_0 + t1935*s_right_shoulder_lift)*s_right_shoulder_pan;
-  const Pack t1937 = t1883 + t1868 - t1786 + t1867 + k74*t1789 + k45*t1753 + k37*t1766 + t1793 + t1773*k49 - k6*t1890
-      + s_left_shoulder_pan*(t628 + t627 + k86*qd_1) + (t1921 + t1922)*k7 - t1880*k9 + k36*t1755 + t1783*k34 + t1885
-      + t1751*k71 + k85*t1869;
-  const Pack t1938 = -c_right_shoulder_pan*((k84*qd_7 + t1915)*s_right_shoulder_pan + t1913 + k20*(t1916 + t1917))
-      + t1919 + k8*((t1904 + t1918 + t1920*t636)*s_left_shoulder_pan + c_left_shoulder_pan*(t1921 + t642*t1920 + t1922))
-      + t1936 + c_left_shoulder_pan*t1937 + ((t1916 + t1920*t648 + t1917)*c_right_shoulder_pan
-                                             - s_right_shoulder_pan*(t1932 + t650*t1892 + t1934))*k27;
-  const Pack t1939 = -t1851*t555 + c_right_shoulder_lift*t1935 - t1812*t553 + t1893*t648 + t1850*t551 - t1914*t561
-      + s_right_shoulder_lift*t1931 - t560*t1865;
-  const Pack t1940 = -t1796*t421 - t350*t1851 - t1865*t353 - t469*t1907 - t121*t1782 - t1914*t354 - t1850*t181 - t1938
-      - t590*t1939 - t127*t1812 - t429*t1891 - t423*t1882 + t6*t1794;
+  const Pack t1935 = c_right_elbow*t1930 + ((t1933 + t1929)*k28
+                                            - (t1923*t137 + t200*t1908 + c_right_shoulder_pan*t315 + t1797*t606))
+      + t1928*s_right_elbow;
+  const Pack t1936 = ((t1915 + qd_7*k70)*c_right_shoulder_pan + k115*qd_0 + k20*(t1932 + t1934)
+                      - c_right_shoulder_lift*t1931 + t1935*s_right_shoulder_lift)*s_right_shoulder_pan;
+  const Pack t1937 = t1883 + s_left_shoulder_pan*(t628 + (t627 + k86*qd_1)) + (t1867 + (t1773*k49 + t1885 + t1751*k71))
+      + k45*t1753 + t1868 + k74*t1789 + (k37*t1766 + k36*t1755) + k85*t1869 + t1783*k34 - t1786 + t1793 - t1880*k9
+      - k6*t1890 + (t1921 + t1922)*k7;
+  const Pack t1938 = t1919 + (k8*((t1904 + (t1918 + t1920*t636))*s_left_shoulder_pan
+                                  + c_left_shoulder_pan*(t1921 + t642*t1920 + t1922)) + c_left_shoulder_pan*t1937
+                              + ((t1916 + t1920*t648 + t1917)*c_right_shoulder_pan
+                                 - s_right_shoulder_pan*(t1932 + t650*t1892 + t1934))*k27) + t1936
+      - c_right_shoulder_pan*((k84*qd_7 + t1915)*s_right_shoulder_pan + k20*(t1916 + t1917) + t1913);
+  const Pack t1939 = t1893*t648 - t1812*t553 + t1850*t551 - t1851*t555 + c_right_shoulder_lift*t1935
+      + s_right_shoulder_lift*t1931 - t560*t1865 - t1914*t561;
+  const Pack t1940 = t6*t1794 - t127*t1812 - t121*t1782 - t1850*t181 - t1796*t421 - t350*t1851 - t423*t1882 - t429*t1891
+      - t1865*t353 - t1914*t354 - t1938 - t469*t1907 - t590*t1939;
   const Pack t1941 = t1940*t658;
   const Pack t1942 = -c_left_elbow*s_left_shoulder_lift - s_left_elbow*c_left_shoulder_lift;
   const Pack t1943 = -s_left_elbow*s_left_shoulder_lift + c_left_elbow*c_left_shoulder_lift;
@@ -14858,7 +14911,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1952 = t81*t1951;
   const Pack t1953 = (qd_2 - t7)*c_left_shoulder_lift;
   const Pack t1954 = (-qd_2 + t7)*s_left_shoulder_lift;
-  const Pack t1955 = -s_left_elbow*t1953 + c_left_elbow*t1954 + qd_3*t1942;
+  const Pack t1955 = qd_3*t1942 - s_left_elbow*t1953 + c_left_elbow*t1954;
   const Pack t1956 = (t98*t1942 + t1952) + k9*t1955;
   const Pack t1957 = t1954*k6;
   const Pack t1958 = c_left_shoulder_lift*t705;
@@ -14869,14 +14922,14 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1963 = -s_left_elbow*t1958;
   const Pack t1964 = t25*t1942 + t9 + t17*t1943;
   const Pack t1965 = c_left_elbow*t1960;
-  const Pack t1966 = t1963 + k9*t1964 + t1965;
+  const Pack t1966 = t1963 + t1965 + k9*t1964;
   const Pack t1967 = t1966*s_left_wrist_1;
   const Pack t1968 = c_left_elbow*t1953 + t1943*qd_3 + s_left_elbow*t1954;
-  const Pack t1969 = s_left_wrist_1*t1968 - t1955*c_left_wrist_1 + qd_4*t1944;
-  const Pack t1970 = k3*(t1949 + t1950) + ((t1956 + k93*(t1946*t27 + t38*t1944) + t1957)*s_left_wrist_2
-                                           + (t1962 + t1967 + k4*t1969 + t1944*t66)*c_left_wrist_2)*k10;
+  const Pack t1969 = s_left_wrist_1*t1968 + qd_4*t1944 - t1955*c_left_wrist_1;
+  const Pack t1970 = k3*(t1949 + t1950) + ((t1956 + t1957 + k93*(t1946*t27 + t38*t1944))*s_left_wrist_2
+                                           + (t1962 + t1944*t66 + k4*t1969 + t1967)*c_left_wrist_2)*k10;
   const Pack t1971 = t1955*s_left_wrist_1 + t1946*qd_4 + c_left_wrist_1*t1968;
-  const Pack t1972 = t1971*s_left_wrist_2 + t693 + qd_5*t1947;
+  const Pack t1972 = t1971*s_left_wrist_2 + (t693 + qd_5*t1947);
   const Pack t1973 = (c_left_wrist_3*t1948 + ((t1947*t46 + t1946*t40)*k2 + t1970)) + (k11*t1969 + t1972*k2);
   const Pack t1974 = (-t1947*s_left_wrist_3 + t1946*c_left_wrist_3)*t52 + t949*t1945;
   const Pack t1975 = t1974*s_left_wrist_3;
@@ -14885,16 +14938,17 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1978 = t1946*t38;
   const Pack t1979 = t1977 + t1978;
   const Pack t1980 = t1946*k31 + t1944*t112;
-  const Pack t1981 = t1972*k1 + t1947*t1128 + k2*t1969 + t40*(t1946*k3 + t1980);
+  const Pack t1981 = t1972*k1 + (k2*t1969 + t40*(t1946*k3 + t1980)) + t1947*t1128;
   const Pack t1982 = t1981*c_left_wrist_2;
   const Pack t1983 = t1962 + t1967;
   const Pack t1984 = -t1972*k1;
-  const Pack t1985 = -qd_5*t1945 + t1971*c_left_wrist_2 + t672;
-  const Pack t1986 = -t473*t1945 + k3*t1985 + k12*(-t1966*c_left_wrist_1 + t750*t1946 + t1961*s_left_wrist_1 - t1971*k4)
-      + t1948*s_left_wrist_3 + t749*t1946 - t60*t1980 - c_left_wrist_3*t1974;
+  const Pack t1985 = t672 - qd_5*t1945 + t1971*c_left_wrist_2;
+  const Pack t1986 = t749*t1946 - t60*t1980 - t473*t1945 + k3*t1985
+      + k12*(t750*t1946 + t1961*s_left_wrist_1 - (t1966*c_left_wrist_1 + t1971*k4)) + t1948*s_left_wrist_3
+      - c_left_wrist_3*t1974;
   const Pack t1987 = s_left_wrist_2*t1986;
   const Pack t1988 = (k38*t1979 + t471*t1944) + ((t1982 + (k35*t1983 + t1984*c_left_wrist_2)) + (-t1987 + k37*t1969));
-  const Pack t1989 = t9*k33 - t1976*t366 + t1988;
+  const Pack t1989 = t9*k33 + t1988 - t1976*t366;
   const Pack t1990 = t1963 + t1965;
   const Pack t1991 = t1943*t505;
   const Pack t1992 = t1942*k44;
@@ -14905,7 +14959,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1997 = t1996*c_left_wrist_1;
   const Pack t1998 = k94*(t1946*t46 + t1947*t40);
   const Pack t1999 = -t1998*s_left_wrist_2;
-  const Pack t2000 = (t1949 + t1950 + t1969)*k10;
+  const Pack t2000 = (t1949 + t1969 + t1950)*k10;
   const Pack t2001 = t2000*c_left_wrist_2;
   const Pack t2002 = k35*(t1977 + t9 + t1978) + t1999 + t2001;
   const Pack t2003 = t2002*s_left_wrist_1;
@@ -14917,37 +14971,38 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2009 = t511*c_left_shoulder_lift;
   const Pack t2010 = t1943*t787 - t1996*s_left_wrist_1 + t2002*c_left_wrist_1;
   const Pack t2011 = t2010*s_left_elbow;
-  const Pack t2012 = t1997 + t2003 + k42*t1964;
+  const Pack t2012 = t1997 + k42*t1964 + t2003;
   const Pack t2013 = c_left_elbow*t2012;
   const Pack t2014 = t2011 + t2013;
-  const Pack t2015 = t9*k46 - t1976*t383 - t399*t2006 - t2008 - t384*t1989 - t2009 + t2005 + k6*t2014 + k61*t1953;
+  const Pack t2015 = t9*k46 - t2008 + k61*t1953 - t2009 + k6*t2014 - t1976*t383 - t384*t1989 + t2005 - t399*t2006;
   const Pack t2016 = t1946*k37;
-  const Pack t2017 = (t1956 + t1957)*k35 + c_left_wrist_2*t1986 + t27*t2016 + k4*(t1994 + t1995) + t1971*k38
-      + t1981*s_left_wrist_2 + t1946*t533;
-  const Pack t2018 = t1973 + t38*t2016 + t1944*t753 + t1975 + (t1999 + t2001)*k4 + t9*k37;
+  const Pack t2017 = (t1956 + t1957)*k35 + t27*t2016 + (t1971*k38 + t1946*t533) + k4*(t1994 + t1995)
+      + t1981*s_left_wrist_2 + c_left_wrist_2*t1986;
+  const Pack t2018 = t1973 + (t38*t2016 + t9*k37 + t1944*t753 + t1975 + (t1999 + t2001)*k4);
   const Pack t2019 = t1942*k43;
-  const Pack t2020 = c_left_wrist_1*t2017 + t2018*s_left_wrist_1 + t530*t1943 + t25*t2019 + k67*t1968 + t9*k43;
+  const Pack t2020 = c_left_wrist_1*t2017 + (t530*t1943 + (t25*t2019 + t9*k43 + k67*t1968)) + t2018*s_left_wrist_1;
   const Pack t2021 = (t2000*s_left_wrist_2 + t738*t1946) + k35*t1971;
   const Pack t2022 = t1998*c_left_wrist_2;
   const Pack t2023 = t546*t1942 + (t2022 + k42*t1955);
   const Pack t2024 = k61*s_left_shoulder_lift;
-  const Pack t2025 = t530*t1942 + t1992*t78 + t17*t2019 - t2018*c_left_wrist_1 + k42*(t1957 + t1952)
-      + k9*(t2022 + t2021) + s_left_wrist_1*t2017;
-  const Pack t2026 = s_left_elbow*t2020 - s_left_shoulder_lift*t525 + (t2021 + t2023)*k6 - t10*t2024
-      + t2025*c_left_elbow - t81*t2007;
-  const Pack t2027 = t2025*s_left_elbow - c_left_shoulder_lift*t525 + k48*t1953 + t760 + t15*t2024 - c_left_elbow*t2020;
-  const Pack t2028 = -t2015*t439 - t2026*c_left_shoulder_lift - t1989*t437 - t438*t2006 + t436*t1976 - t432*t1984
-      + t2027*s_left_shoulder_lift;
+  const Pack t2025 = t530*t1942 + (t1992*t78 + t17*t2019 + k42*(t1957 + t1952)) + k9*(t2022 + t2021)
+      + s_left_wrist_1*t2017 - t2018*c_left_wrist_1;
+  const Pack t2026 = s_left_elbow*t2020 + ((t2021 + t2023)*k6 - (s_left_shoulder_lift*t525 + (t10*t2024 + t81*t2007)))
+      + t2025*c_left_elbow;
+  const Pack t2027 = t2025*s_left_elbow + (k48*t1953 + t760 + t15*t2024 - c_left_shoulder_lift*t525)
+      - c_left_elbow*t2020;
+  const Pack t2028 = t436*t1976 - t432*t1984 - t1989*t437 - t2026*c_left_shoulder_lift
+      + (t2027*s_left_shoulder_lift - t438*t2006) - t2015*t439;
   const Pack t2029 = t2023 + (t2021 + t1954*k51);
   const Pack t2030 = t81*t786;
-  const Pack t2031 = -s_left_shoulder_lift*(t2011 + t2013 + k51*t1959 + t15*t786)
-      + (-s_left_elbow*t2012 + t2010*c_left_elbow + c_left_shoulder_lift*t817)*c_left_shoulder_lift;
-  const Pack t2032 = t645*t1944 - t1982 + t9*k118 + k74*t1979 + t1987 + t1990*k85 + t2009 - t1993 + t2008 + k36*t1969
-      + k45*t1968 - k9*t2004 + k7*t2031 + t1991 - k6*t2014 + t1953*k71 + k34*t1983;
+  const Pack t2031 = -s_left_shoulder_lift*(t2011 + (k51*t1959 + t15*t786) + t2013)
+      + (c_left_shoulder_lift*t817 - s_left_elbow*t2012 + t2010*c_left_elbow)*c_left_shoulder_lift;
+  const Pack t2032 = t645*t1944 + t1953*k71 + (t9*k118 + t2008) + (t2009 - t1993) + k45*t1968 + t1991 + k74*t1979
+      + (t1990*k85 + k36*t1969) + k34*t1983 - t1982 + t1987 - k9*t2004 - k6*t2014 + k7*t2031;
   const Pack t2033 = s_left_shoulder_pan*(k116*qd_1 + k117*t7 + k7*(t2029 + t2030) + t2026*s_left_shoulder_lift
-                                          + t2027*c_left_shoulder_lift) + (s_left_shoulder_pan*
-      (t2029 + t2030 + qd_1*k106) + c_left_shoulder_pan*t2031)*k8 + c_left_shoulder_pan*t2032;
-  const Pack t2034 = t658*(-t469*t2028 - t2033 - t2015*t429 - t1976*t121 - t421*t1989 + t6*t1984 - t423*t2006);
+                                          + t2027*c_left_shoulder_lift) + ((s_left_shoulder_pan*
+      (t2029 + (t2030 + qd_1*k106)) + c_left_shoulder_pan*t2031)*k8 + c_left_shoulder_pan*t2032);
+  const Pack t2034 = t658*(t6*t1984 - t1976*t121 - t421*t1989 - t423*t2006 - t2015*t429 - t2033 - t469*t2028);
   const Pack t2035 = k57*t78;
   const Pack t2036 = t81*k58;
   const Pack t2037 = t2035 + t2036*c_left_elbow;
@@ -14966,10 +15021,10 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2050 = -t2047*s_left_wrist_2 + t2049*c_left_wrist_2;
   const Pack t2051 = t2039*k10;
   const Pack t2052 = t2048*t46;
-  const Pack t2053 = t2051 + t2052 + k100*t34;
+  const Pack t2053 = t2051 + (t2052 + k100*t34);
   const Pack t2054 = s_left_wrist_1*t2050 + c_left_wrist_1*t2053;
   const Pack t2055 = qd_5*s_left_wrist_2 + t1064;
-  const Pack t2056 = t38*k2 + k1*t2055 + t1128*s_left_wrist_2 - t40*t109;
+  const Pack t2056 = t38*k2 + k1*t2055 - t40*t109 + t1128*s_left_wrist_2;
   const Pack t2057 = t2056*c_left_wrist_2;
   const Pack t2058 = -k1*t2055;
   const Pack t2059 = t2057 + t2058*c_left_wrist_2;
@@ -14978,22 +15033,22 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2062 = t17*k120;
   const Pack t2063 = t10*k119 + t2062;
   const Pack t2064 = (t2045*c_left_wrist_2 + t2063*s_left_wrist_2)*k10;
-  const Pack t2065 = ((t112*t46 + t2041*s_left_wrist_3) + (t60*k3*s_left_wrist_2 + k39*t40*c_left_wrist_2))
+  const Pack t2065 = ((t112*t46 + t2041*s_left_wrist_3) + (t60*(k3*s_left_wrist_2) + k39*c_left_wrist_2*t40))
       + (c_left_wrist_3*t2040 + k2*t2055);
   const Pack t2066 = t2065 + t38*k11;
   const Pack t2067 = t2064 + t2066;
-  const Pack t2068 = t2046 - t2067*t366 + t2059;
-  const Pack t2069 = -t2067*t393 + t2061 - t2068*t394;
+  const Pack t2068 = t2046 + t2059 - t2067*t366;
+  const Pack t2069 = t2061 - t2067*t393 - t2068*t394;
   const Pack t2070 = c_left_wrist_1*t2050;
   const Pack t2071 = -s_left_wrist_1*t2053;
-  const Pack t2072 = t2070 - k102*t78 + t2071;
+  const Pack t2072 = t2070 + (t2071 - k102*t78);
   const Pack t2073 = t2054*c_left_elbow;
   const Pack t2074 = s_left_elbow*t2072 + t2073;
   const Pack t2075 = t2074*k6;
-  const Pack t2076 = t2061 - t2069*t399 - t2068*t384 + t2075 - t2067*t383;
+  const Pack t2076 = t2061 + t2075 - t2067*t383 - t2068*t384 - t2069*t399;
   const Pack t2077 = t2058*t6;
   const Pack t2078 = (t2051 + t2052)*k4 + ((t2056*s_left_wrist_2 + t27*k121) - t34*k96);
-  const Pack t2079 = t2043*c_left_wrist_2 + k35*t2063 + t2078;
+  const Pack t2079 = t2043*c_left_wrist_2 + (k35*t2063 + t2078);
   const Pack t2080 = t38*k122 + (t2065 + k4*t2050);
   const Pack t2081 = t2064 + t2080;
   const Pack t2082 = t2047*c_left_wrist_2 + t2049*s_left_wrist_2;
@@ -15001,51 +15056,51 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2084 = t2082 + t2083;
   const Pack t2085 = k9*t2084;
   const Pack t2086 = (t17*k73 + (k45*t78 - t505)) + t2085;
-  const Pack t2087 = t2079*s_left_wrist_1 - t2081*c_left_wrist_1 + t10*k123 + t2086;
+  const Pack t2087 = t2079*s_left_wrist_1 + (t10*k123 + t2086) - t2081*c_left_wrist_1;
   const Pack t2088 = t25*k125;
-  const Pack t2089 = t2088 + t2081*s_left_wrist_1 + t2079*c_left_wrist_1;
+  const Pack t2089 = t2088 + t2079*c_left_wrist_1 + t2081*s_left_wrist_1;
   const Pack t2090 = t2087*s_left_elbow + t15*k124 - c_left_elbow*t2089;
   const Pack t2091 = t2083 - t17*k102;
   const Pack t2092 = t2082 + t2091;
   const Pack t2093 = t2092*k6;
-  const Pack t2094 = t2093 + t2087*c_left_elbow + s_left_elbow*t2089 + t81*k71 - t511 + t10*k72;
+  const Pack t2094 = t2093 + (t81*k71 + t10*k72 - t511) + t2087*c_left_elbow + s_left_elbow*t2089;
   const Pack t2095 = -t2058*t432;
-  const Pack t2096 = t436*t2067 + t2090*s_left_shoulder_lift - t2068*t437 - c_left_shoulder_lift*t2094 - t439*t2076
-      + t2095 - t438*t2069;
-  const Pack t2097 = t2082 + t2091 + t10*k105;
+  const Pack t2096 = t436*t2067 + t2095 - t2068*t437 - t438*t2069 + t2090*s_left_shoulder_lift
+      - (c_left_shoulder_lift*t2094 + t439*t2076);
+  const Pack t2097 = t2082 + (t2091 + t10*k105);
   const Pack t2098 = -t2074*s_left_shoulder_lift;
   const Pack t2099 = t2072*c_left_elbow;
   const Pack t2100 = -s_left_elbow*t2054;
   const Pack t2101 = t2098 + c_left_shoulder_lift*(t2099 + t81*k105 + t2100);
   const Pack t2102 = -t2057 - t2054*k9;
   const Pack t2103 = -t2074*k6 + t2102;
-  const Pack t2104 = s_left_shoulder_pan*(s_left_shoulder_lift*t2094 + c_left_shoulder_lift*t2090 + k7*t2097)
-      + k8*(s_left_shoulder_pan*t2097 + c_left_shoulder_pan*t2101)
-      + c_left_shoulder_pan*(t2045*k34 + k42*t2038 + t2101*k7 + t2103 + t2044);
-  const Pack t2105 = (-t2076*t429 + t2077 - t2068*t421 - t469*t2096 - t2067*t121 - t2069*t423 - t2104)*t658;
+  const Pack t2104 = s_left_shoulder_pan*(s_left_shoulder_lift*t2094 + k7*t2097 + c_left_shoulder_lift*t2090)
+      + (k8*(s_left_shoulder_pan*t2097 + c_left_shoulder_pan*t2101)
+         + c_left_shoulder_pan*(t2045*k34 + k42*t2038 + t2044 + t2103 + t2101*k7));
+  const Pack t2105 = (t2077 - t2067*t121 - t2068*t421 - t2069*t423 - t2076*t429 - t2104 - t469*t2096)*t658;
   const Pack t2106 = t2035*c_left_wrist_1;
   const Pack t2107 = (c_left_wrist_2*t2106 + t2062*s_left_wrist_2)*k10;
   const Pack t2108 = t2107 + t2066;
-  const Pack t2109 = k12*t2035*s_left_wrist_1 + t2042;
+  const Pack t2109 = k12*s_left_wrist_1*t2035 + t2042;
   const Pack t2110 = t2109*s_left_wrist_2;
   const Pack t2111 = k35*t2106 - t2110;
-  const Pack t2112 = -t2108*t366 + t2111 + t2059;
-  const Pack t2113 = t2109*c_left_wrist_2 + t17*k126 + t2078;
+  const Pack t2112 = t2111 + t2059 - t2108*t366;
+  const Pack t2113 = t2109*c_left_wrist_2 + (t17*k126 + t2078);
   const Pack t2114 = t2107 + t2080;
-  const Pack t2115 = t2113*s_left_wrist_1 - c_left_wrist_1*t2114 + t2086;
-  const Pack t2116 = t2088 + t2114*s_left_wrist_1 + t2113*c_left_wrist_1;
+  const Pack t2115 = t2113*s_left_wrist_1 + t2086 - c_left_wrist_1*t2114;
+  const Pack t2116 = t2088 + t2113*c_left_wrist_1 + t2114*s_left_wrist_1;
   const Pack t2117 = t2093 + t2115*c_left_elbow + s_left_elbow*t2116;
   const Pack t2118 = t2115*s_left_elbow - c_left_elbow*t2116;
   const Pack t2119 = t2111 + t2060;
-  const Pack t2120 = -t2112*t394 + t2119 - t2108*t393;
-  const Pack t2121 = t2119 - t2108*t383 + t2075 - t399*t2120 - t2112*t384;
-  const Pack t2122 = -t2112*t437 - c_left_shoulder_lift*t2117 + t436*t2108 + s_left_shoulder_lift*t2118 - t439*t2121
-      - t438*t2120 + t2095;
+  const Pack t2120 = t2119 - t2108*t393 - t2112*t394;
+  const Pack t2121 = t2119 + t2075 - t2108*t383 - t2112*t384 - t399*t2120;
+  const Pack t2122 = t436*t2108 + t2095 - t2112*t437 - t438*t2120 + s_left_shoulder_lift*t2118
+      - c_left_shoulder_lift*t2117 - t439*t2121;
   const Pack t2123 = t2098 + c_left_shoulder_lift*(t2099 + t2100);
   const Pack t2124 = k8*(c_left_shoulder_pan*t2123 + t2092*s_left_shoulder_pan)
-      + s_left_shoulder_pan*(c_left_shoulder_lift*t2118 + s_left_shoulder_lift*t2117 + t2092*k7)
-      + c_left_shoulder_pan*(t2110 + k34*t2106 + t2103 + k7*t2123);
-  const Pack t2125 = (-t2112*t421 + t2077 - t2108*t121 - t469*t2122 - t429*t2121 - t423*t2120 - t2124)*t658;
+      + c_left_shoulder_pan*(t2110 + k34*t2106 + t2103 + k7*t2123)
+      + s_left_shoulder_pan*(c_left_shoulder_lift*t2118 + t2092*k7 + s_left_shoulder_lift*t2117);
+  const Pack t2125 = (t2077 - t2108*t121 - t2112*t421 - t423*t2120 - t429*t2121 - t2124 - t469*t2122)*t658;
   const Pack t2126 = t2042*s_left_wrist_2;
   const Pack t2127 = -t2126;
   const Pack t2128 = t2127 + t2059 - t366*t2066;
@@ -15053,19 +15108,19 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2130 = t2129 - t393*t2066 - t2128*t394;
   const Pack t2131 = t2070 + t2071;
   const Pack t2132 = t2073 + s_left_elbow*t2131;
-  const Pack t2133 = -t2128*t384 - t2130*t399 + t2132*k6 + t2129 - t2066*t383;
+  const Pack t2133 = t2132*k6 + t2129 - t2066*t383 - t2128*t384 - t2130*t399;
   const Pack t2134 = c_left_wrist_2*t2042 + t2078;
   const Pack t2135 = s_left_wrist_1*t2080 + t2134*c_left_wrist_1;
-  const Pack t2136 = t2085 - c_left_wrist_1*t2080 + t2134*s_left_wrist_1;
+  const Pack t2136 = t2085 + t2134*s_left_wrist_1 - c_left_wrist_1*t2080;
   const Pack t2137 = -c_left_elbow*t2135 + s_left_elbow*t2136;
   const Pack t2138 = c_left_elbow*t2136 + t2084*k6 + s_left_elbow*t2135;
-  const Pack t2139 = -t2128*t437 + s_left_shoulder_lift*t2137 - t2130*t438 + t436*t2066 - t2133*t439
-      - c_left_shoulder_lift*t2138 + t2095;
+  const Pack t2139 = t436*t2066 + t2095 - t2128*t437 - t2130*t438 + s_left_shoulder_lift*t2137
+      - c_left_shoulder_lift*t2138 - t2133*t439;
   const Pack t2140 = c_left_shoulder_lift*(c_left_elbow*t2131 + t2100) - s_left_shoulder_lift*t2132;
-  const Pack t2141 = c_left_shoulder_pan*(t2140*k7 - k6*t2132 + t2126 + t2102)
+  const Pack t2141 = c_left_shoulder_pan*(t2140*k7 + (t2126 + t2102 - k6*t2132))
       + (c_left_shoulder_pan*t2140 + s_left_shoulder_pan*t2084)*k8
       + s_left_shoulder_pan*(k7*t2084 + c_left_shoulder_lift*t2137 + t2138*s_left_shoulder_lift);
-  const Pack t2142 = (-t2133*t429 + t2077 - t121*t2066 - t2128*t421 - t2130*t423 - t469*t2139 - t2141)*t658;
+  const Pack t2142 = (t2077 - t121*t2066 - t2128*t421 - t2130*t423 - t2133*t429 - t2141 - t469*t2139)*t658;
   const Pack t2143 = t52*s_left_wrist_3;
   const Pack t2144 = c_left_wrist_3*t2143;
   const Pack t2145 = c_left_wrist_3*t57;
@@ -15080,43 +15135,44 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2154 = t40*k127;
   const Pack t2155 = t2154*c_left_wrist_2;
   const Pack t2156 = -t40*k1;
-  const Pack t2157 = s_left_wrist_3*t2143 - k97*t46 + t60*k128 - c_left_wrist_3*t2145;
+  const Pack t2157 = s_left_wrist_3*t2143 + (t60*k128 - k97*t46) - c_left_wrist_3*t2145;
   const Pack t2158 = t2157*s_left_wrist_2;
   const Pack t2159 = t2155 + (c_left_wrist_2*t2156 - t2158);
   const Pack t2160 = k9*t2152 + t2159;
   const Pack t2161 = t2159 - t366*t2147;
-  const Pack t2162 = -t2161*t394 - t2147*t393 + t2160;
-  const Pack t2163 = -t2147*t383 + t2153*k6 + t2160 - t399*t2162 - t2161*t384;
+  const Pack t2162 = t2160 - t2147*t393 - t2161*t394;
+  const Pack t2163 = t2153*k6 - t2147*t383 + t2160 - t2161*t384 - t399*t2162;
   const Pack t2164 = -t2153*s_left_shoulder_lift + c_left_shoulder_lift*(-s_left_elbow*t2152 + c_left_elbow*t2151);
   const Pack t2165 = t2148*c_left_wrist_2;
-  const Pack t2166 = c_left_wrist_2*t2157 - k62*t60 + t2154*s_left_wrist_2;
-  const Pack t2167 = t2148*k4*s_left_wrist_2 + t2144 + t2146;
-  const Pack t2168 = s_left_wrist_1*t2166 - k9*t2165 - c_left_wrist_1*t2167;
+  const Pack t2166 = c_left_wrist_2*t2157 + (t2154*s_left_wrist_2 - k62*t60);
+  const Pack t2167 = t2148*(k4*s_left_wrist_2) + t2144 + t2146;
+  const Pack t2168 = s_left_wrist_1*t2166 - (k9*t2165 + c_left_wrist_1*t2167);
   const Pack t2169 = s_left_wrist_1*t2167 + c_left_wrist_1*t2166;
   const Pack t2170 = s_left_elbow*t2168 - t2169*c_left_elbow;
   const Pack t2171 = s_left_elbow*t2169 - k6*t2165 + c_left_elbow*t2168;
-  const Pack t2172 = c_left_shoulder_pan*(-t2155 + k7*t2164 - t2153*k6 - k9*t2152 + t2158)
+  const Pack t2172 = c_left_shoulder_pan*(t2158 - (t2155 + k9*t2152 + t2153*k6) + k7*t2164)
       + k8*(-s_left_shoulder_pan*t2165 + c_left_shoulder_pan*t2164)
       + s_left_shoulder_pan*(c_left_shoulder_lift*t2170 - t2165*k7 + t2171*s_left_shoulder_lift);
-  const Pack t2173 = -t438*t2162 + t436*t2147 + t2170*s_left_shoulder_lift - t2161*t437 - t439*t2163
-      - t2171*c_left_shoulder_lift - t432*t2156;
-  const Pack t2174 = (-t429*t2163 - t2172 - t2161*t421 - t469*t2173 - t2147*t121 + t6*t2156 - t2162*t423)*t658;
+  const Pack t2173 = t436*t2147 - t432*t2156 - t2161*t437 - t438*t2162 + t2170*s_left_shoulder_lift
+      - t2171*c_left_shoulder_lift - t439*t2163;
+  const Pack t2174 = (t6*t2156 - t2147*t121 - t2161*t421 - t2162*t423 - t2172 - t429*t2163 - t469*t2173)*t658;
   const Pack t2175 = t56*k1;
   const Pack t2176 = -c_left_wrist_3*t1124 + t2175*s_left_wrist_3;
   const Pack t2177 = -t2176*s_left_wrist_2;
   const Pack t2178 = c_left_wrist_3*t2175 + t1124*s_left_wrist_3;
   const Pack t2179 = t2177 - t366*t2178;
-  const Pack t2180 = -t394*t2179 + t2177 - t2178*t393;
-  const Pack t2181 = t2177 - t384*t2179 - t399*t2180 - t2178*t383;
+  const Pack t2180 = t2177 - t2178*t393 - t394*t2179;
+  const Pack t2181 = t2177 - t2178*t383 - t384*t2179 - t399*t2180;
   const Pack t2182 = t2176*c_left_wrist_2;
   const Pack t2183 = -c_left_wrist_1*t2178 + t2182*s_left_wrist_1;
   const Pack t2184 = t2182*c_left_wrist_1 + t2178*s_left_wrist_1;
   const Pack t2185 = c_left_elbow*t2183 + t2184*s_left_elbow;
   const Pack t2186 = -t2184*c_left_elbow + s_left_elbow*t2183;
-  const Pack t2187 = -t438*t2180 + t436*t2178 - t437*t2179 - t2181*t439 - c_left_shoulder_lift*t2185
-      + s_left_shoulder_lift*t2186;
-  const Pack t2188 = -t2181*t429 - t421*t2179 - t2178*t121 - t423*t2180 - t469*t2187
-      - (t2176*t1174 + (c_left_shoulder_lift*t2186 + s_left_shoulder_lift*t2185)*s_left_shoulder_pan);
+  const Pack t2187 = t436*t2178 - t437*t2179 - t438*t2180 - c_left_shoulder_lift*t2185 + s_left_shoulder_lift*t2186
+      - t2181*t439;
+  const Pack t2188 = -(t2181*t429 + (t421*t2179 + t2178*t121 + t423*t2180
+                                     + (t2176*t1174 + (c_left_shoulder_lift*t2186 + s_left_shoulder_lift*t2185)*
+                                        s_left_shoulder_pan)) + t469*t2187);
   const Pack t2189 = t2188*t658;
   const Pack t2190 = -s_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*c_right_elbow;
   const Pack t2191 = c_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*s_right_elbow;
@@ -15130,47 +15186,48 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2199 = c_right_shoulder_lift*t133;
   const Pack t2200 = k50*t2199;
   const Pack t2201 = s_right_elbow*t2200;
-  const Pack t2202 = t133*s_right_shoulder_lift + c_right_shoulder_lift*t137 + t132;
+  const Pack t2202 = t133*s_right_shoulder_lift + t132 + c_right_shoulder_lift*t137;
   const Pack t2203 = k28*t2202;
   const Pack t2204 = t2203*c_right_elbow;
   const Pack t2205 = t132 + t138*t2191 + t2190*t142;
   const Pack t2206 = t2201 + t2204 + t2205*k29;
   const Pack t2207 = s_right_wrist_1*t2206;
-  const Pack t2208 = t2200*c_right_elbow - t2203*s_right_elbow + t1394*t2190;
+  const Pack t2208 = t2200*c_right_elbow + t1394*t2190 - t2203*s_right_elbow;
   const Pack t2209 = c_right_wrist_1*t2208;
   const Pack t2210 = t128 + qd_8;
   const Pack t2211 = s_right_shoulder_lift*t2210;
   const Pack t2212 = c_right_shoulder_lift*t2210;
   const Pack t2213 = qd_9*t2191 + t2211*c_right_elbow + s_right_elbow*t2212;
-  const Pack t2214 = t2212*c_right_elbow - s_right_elbow*t2211 + qd_9*t2190;
+  const Pack t2214 = t2212*c_right_elbow + qd_9*t2190 - s_right_elbow*t2211;
   const Pack t2215 = t2192*qd_10 + c_right_wrist_1*t2213 + t2214*s_right_wrist_1;
   const Pack t2216 = t201*s_right_shoulder_lift;
   const Pack t2217 = k28*t2211;
   const Pack t2218 = t2217 + (t2213*k29 + t204*t2191);
-  const Pack t2219 = -t2198*s_right_wrist_3 + k12*((-t2207 + t2209 + t2192*t227 + t2215*k30)*c_right_wrist_2
-                                                   - (-(t2196*t157 + t2192*t143)*k108 + t2216 + t2218)*s_right_wrist_2);
+  const Pack t2219 = -t2198*s_right_wrist_3 + k12*((t2215*k30 - t2207 + (t2209 + t2192*t227))*c_right_wrist_2
+                                                   - (t2216 + t2218 - (t2196*t157 + t2192*t143)*k108)*s_right_wrist_2);
   const Pack t2220 = t185*(-t2196*s_right_wrist_3 + t2194*c_right_wrist_3) + t1379*t2193;
-  const Pack t2221 = s_right_wrist_1*t2213 - t2214*c_right_wrist_1 + t2196*qd_10;
-  const Pack t2222 = -t2194*qd_11 + t2221*s_right_wrist_2 + t1218;
+  const Pack t2221 = s_right_wrist_1*t2213 + t2196*qd_10 - t2214*c_right_wrist_1;
+  const Pack t2222 = t1218 - t2194*qd_11 + t2221*s_right_wrist_2;
   const Pack t2223 = (k2*t2197 + t2219) + ((t2220*c_right_wrist_3 + t2222*k2) + t2215*k31);
   const Pack t2224 = t2195 + t2223;
-  const Pack t2225 = -t2221*c_right_wrist_2 - t2193*qd_11 + t1216;
+  const Pack t2225 = t1216 - t2193*qd_11 - t2221*c_right_wrist_2;
   const Pack t2226 = t2196*k31 + t171*t2192;
-  const Pack t2227 = -t2193*t260 + t1245*t2196 + k39*t2225 + c_right_wrist_3*t2198 + t2226*t195 + t2220*s_right_wrist_3
-      + k10*(c_right_wrist_1*t2206 + t2221*k30 + t2196*t227 + s_right_wrist_1*t2208);
+  const Pack t2227 = t1245*t2196 + t2226*t195 - t2193*t260 + k39*t2225
+      + k10*(c_right_wrist_1*t2206 + s_right_wrist_1*t2208 + (t2221*k30 + t2196*t227)) + c_right_wrist_3*t2198
+      + t2220*s_right_wrist_3;
   const Pack t2228 = k18*t2222;
-  const Pack t2229 = t260*t2194 + k3*t2197 + k24*t2215 + t2226*t145 + t2228;
+  const Pack t2229 = t260*t2194 + (k24*t2215 + t2226*t145) + (k3*t2197 + t2228);
   const Pack t2230 = t2196*t143;
   const Pack t2231 = t157*t2192;
   const Pack t2232 = (t2215*k36 + ((-t2227*s_right_wrist_2 + c_right_wrist_2*t2229) + k38*(t2230 + t2231)))
       + (k35*(-t2209 + t2207) + t263*t2192);
   const Pack t2233 = c_right_wrist_2*t2228;
-  const Pack t2234 = -(t2232 + t132*k33) + t2233 + t2224*t241;
+  const Pack t2234 = t2233 + t2224*t241 - (t2232 + t132*k33);
   const Pack t2235 = k12*(t2215 + t145*t2193) + t292*t2194;
   const Pack t2236 = c_right_wrist_2*t2235;
   const Pack t2237 = (t2196*t186 + t145*t2194)*k94;
   const Pack t2238 = s_right_wrist_2*t2237;
-  const Pack t2239 = t2236 + t2238 + k35*(t2230 + t132 + t2231);
+  const Pack t2239 = t2236 + (t2238 + k35*(t2230 + t132 + t2231));
   const Pack t2240 = s_right_wrist_1*t2239;
   const Pack t2241 = t2196*t292 + t1428*t2193;
   const Pack t2242 = k10*t2225;
@@ -15178,42 +15235,42 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2244 = -c_right_wrist_1*t2243;
   const Pack t2245 = k44*t2191;
   const Pack t2246 = (t2240 + t2244)*k29 + (((t2232 + (t2190*t290 + t2245*t138)) + (t2201 + t2204)*k42) + t2214*k45);
-  const Pack t2247 = -t2234*t280 + t277*t2224 + t2233 - (k40*t132 + t2246);
-  const Pack t2248 = t2240 + t2244 + t2205*k42;
+  const Pack t2247 = t277*t2224 + t2233 - t2234*t280 - (k40*t132 + t2246);
+  const Pack t2248 = t2240 + (t2244 + t2205*k42);
   const Pack t2249 = t2248*c_right_elbow;
-  const Pack t2250 = -c_right_wrist_1*t2239 - s_right_wrist_1*t2243 + t1438*t2190;
+  const Pack t2250 = t1438*t2190 - s_right_wrist_1*t2243 - c_right_wrist_1*t2239;
   const Pack t2251 = -s_right_elbow*t2250;
   const Pack t2252 = k48*s_right_shoulder_lift;
   const Pack t2253 = (t2249 + t2251)*k28 + ((c_right_shoulder_lift*k47*t2210
                                              + (t133*t2252 + c_right_shoulder_lift*t315)) + t2246);
-  const Pack t2254 = t2224*t258 - t2247*t288 - (t132*k46 + t2253) - t259*t2234 + t2233;
+  const Pack t2254 = t2224*t258 + t2233 - t259*t2234 - t2247*t288 - (t132*k46 + t2253);
   const Pack t2255 = t2196*k37;
-  const Pack t2256 = k35*(t2216 + t2218) + t2229*s_right_wrist_2 + t2221*k38 + t2227*c_right_wrist_2 - t157*t2255
-      - t591*t2196 - (t2241 + t2242)*k30;
+  const Pack t2256 = k35*(t2216 + t2218) - t591*t2196 + (t2221*k38 - t157*t2255) - (t2241 + t2242)*k30
+      + t2229*s_right_wrist_2 + t2227*c_right_wrist_2;
   const Pack t2257 = k43*t2191;
-  const Pack t2258 = t143*t2255 + t2195 + (t2236 + t2238)*k30 + t132*k37 + t2223 + t1453*t2192;
-  const Pack t2259 = c_right_wrist_1*t2256 + t2257*t138 + t2190*t597 + s_right_wrist_1*t2258 + t1228 + t2214*k44;
+  const Pack t2258 = t143*t2255 + t132*k37 + t1453*t2192 + t2195 + (t2236 + t2238)*k30 + t2223;
+  const Pack t2259 = c_right_wrist_1*t2256 + (t2257*t138 + t1228 + t2214*k44 + t2190*t597) + s_right_wrist_1*t2258;
   const Pack t2260 = s_right_shoulder_lift*k54;
   const Pack t2261 = t2196*t600;
   const Pack t2262 = (s_right_wrist_2*t2235 - c_right_wrist_2*t2237) + k35*t2221;
-  const Pack t2263 = s_right_wrist_1*t2256 + (t2216 + t2217)*k42 + t2245*t203 - t2257*t142 - t597*t2191
-      + (t2261 + t2262)*k29 - c_right_wrist_1*t2258;
-  const Pack t2264 = t2259*c_right_elbow + t1257 + t133*t2260 + c_right_shoulder_lift*t606 + t2210*t1258
+  const Pack t2263 = s_right_wrist_1*t2256 + ((t2216 + t2217)*k42 + t2245*t203 - t2257*t142 - t597*t2191
+                                              + (t2261 + t2262)*k29) - c_right_wrist_1*t2258;
+  const Pack t2264 = t2259*c_right_elbow + (t1257 + t2210*t1258 + t133*t2260 + c_right_shoulder_lift*t606)
       - s_right_elbow*t2263;
   const Pack t2265 = (t2261 + t609*t2191) + k42*t2213;
-  const Pack t2266 = -t200*t2252 - s_right_shoulder_lift*t606 - t2260*t137 + (t2262 + t2265)*k28 + c_right_elbow*t2263
+  const Pack t2266 = (t2262 + t2265)*k28 - (t200*t2252 + t2260*t137 + s_right_shoulder_lift*t606) + c_right_elbow*t2263
       + s_right_elbow*t2259;
-  const Pack t2267 = t2264*s_right_shoulder_lift - t560*t2247 - t553*t2228 + t2266*c_right_shoulder_lift - t2254*t561
-      - t2234*t555 + t551*t2224;
+  const Pack t2267 = t2264*s_right_shoulder_lift + (t551*t2224 - t553*t2228 - t2234*t555) + t2266*c_right_shoulder_lift
+      - t560*t2247 - t2254*t561;
   const Pack t2268 = s_right_shoulder_lift*t622 + t2265;
   const Pack t2269 = t2262 + k51*t2211;
-  const Pack t2270 = s_right_shoulder_lift*(t2249 + t2251 + k51*t2202)
-      + c_right_shoulder_lift*(c_right_elbow*t2250 + t2248*s_right_elbow + k105*t2199);
-  const Pack t2271 = (k20*(t2268 + t2269) + qd_7*k129 + t2266*s_right_shoulder_lift - t2264*c_right_shoulder_lift
-                      + t128*k117)*s_right_shoulder_pan + (t2270*c_right_shoulder_pan
-                                                           - (t2268 + t2269 - qd_7*k106)*s_right_shoulder_pan)*k27
+  const Pack t2270 = s_right_shoulder_lift*(t2249 + k51*t2202 + t2251)
+      + c_right_shoulder_lift*(c_right_elbow*t2250 + k105*t2199 + t2248*s_right_elbow);
+  const Pack t2271 = (k20*(t2268 + t2269) + (qd_7*k129 + t128*k117) + t2266*s_right_shoulder_lift
+                      - t2264*c_right_shoulder_lift)*s_right_shoulder_pan
+      + (t2270*c_right_shoulder_pan - (t2268 - qd_7*k106 + t2269)*s_right_shoulder_pan)*k27
       - c_right_shoulder_pan*(t132*k130 + t2270*k20 + t2253);
-  const Pack t2272 = (-t181*t2224 - t2234*t350 - t127*t2228 - t2254*t354 - t590*t2267 - t2247*t353 - t2271)*t658;
+  const Pack t2272 = -(t181*t2224 + t127*t2228 + t2234*t350 + t2247*t353 + t2271 + t2254*t354 + t590*t2267)*t658;
   const Pack t2273 = (t157 - qd_11)*s_right_wrist_2;
   const Pack t2274 = t184*s_right_wrist_2;
   const Pack t2275 = -(t2274*c_right_wrist_3 + c_right_wrist_2*t187)*k18;
@@ -15235,15 +15292,15 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2291 = c_right_wrist_2*t2290;
   const Pack t2292 = -t157 + qd_11;
   const Pack t2293 = ((t2276*c_right_wrist_3 + (c_right_wrist_2*t260 + t195*t169)) + t2275*s_right_wrist_3)
-      + k39*t2292*c_right_wrist_2;
+      + k39*c_right_wrist_2*t2292;
   const Pack t2294 = t2293 + k10*(s_right_wrist_1*t2284 - c_right_wrist_1*t2281);
   const Pack t2295 = -s_right_wrist_2*t2294 + k35*(-t2282 - t2285);
-  const Pack t2296 = t2280*k85*s_right_elbow + t2295;
-  const Pack t2297 = k24*t143 + t2290 + s_right_wrist_2*t1247 + t145*t169;
+  const Pack t2296 = t2280*(k85*s_right_elbow) + t2295;
+  const Pack t2297 = k24*t143 + t2290 + t145*t169 + s_right_wrist_2*t1247;
   const Pack t2298 = t2297*c_right_wrist_2;
   const Pack t2299 = t2292*t165;
   const Pack t2300 = t186*t165;
-  const Pack t2301 = t2299 + t2300 + k100*t130;
+  const Pack t2301 = t2299 + k100*t130 + t2300;
   const Pack t2302 = t2277*k10 + k12*t143;
   const Pack t2303 = s_right_wrist_2*t1593;
   const Pack t2304 = c_right_wrist_2*t2302 + s_right_wrist_2*t2303;
@@ -15253,39 +15310,39 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2308 = t2289*t277 + t2291 - (t2296 + t2306) - t2307*t280;
   const Pack t2309 = (t2302*s_right_wrist_2 - t157*k100) - c_right_wrist_2*t2303;
   const Pack t2310 = -k102*t142;
-  const Pack t2311 = t137*k105 + t2309 + t2310;
+  const Pack t2311 = t137*k105 + t2310 + t2309;
   const Pack t2312 = t2304*k30 + (t2278 + t143*k133);
   const Pack t2313 = t2312 + t2288;
   const Pack t2314 = k134*t138;
   const Pack t2315 = (-(t2299 + t2300)*k30 + t157*k121) + (k96*t130 + t2297*s_right_wrist_2);
-  const Pack t2316 = c_right_wrist_2*t2294 + t2315 + t2287*k35;
+  const Pack t2316 = c_right_wrist_2*t2294 + (t2315 + t2287*k35);
   const Pack t2317 = s_right_wrist_1*t2313 + t2314 + c_right_wrist_1*t2316;
   const Pack t2318 = t2309*k29;
   const Pack t2319 = (t289 + t290) + (-k78*t142 + t2318);
-  const Pack t2320 = -c_right_wrist_1*t2313 + k123*t137 + t2319 + t2316*s_right_wrist_1;
+  const Pack t2320 = k123*t137 + t2319 - c_right_wrist_1*t2313 + t2316*s_right_wrist_1;
   const Pack t2321 = t133*k124 + c_right_elbow*t2317 - s_right_elbow*t2320;
   const Pack t2322 = t2309 + t2310;
   const Pack t2323 = t2322*k28;
-  const Pack t2324 = t2323 + k135*t137 + s_right_elbow*t2317 + c_right_elbow*t2320 + t200*k136;
+  const Pack t2324 = t2323 + (k135*t137 + t200*k136) + s_right_elbow*t2317 + c_right_elbow*t2320;
   const Pack t2325 = s_right_elbow*t2305;
   const Pack t2326 = -t2301*s_right_wrist_1;
   const Pack t2327 = -c_right_wrist_1*t2304;
-  const Pack t2328 = -k102*t203 + t2326 + t2327;
+  const Pack t2328 = t2326 - k102*t203 + t2327;
   const Pack t2329 = c_right_elbow*t2328;
   const Pack t2330 = c_right_elbow*t2305;
   const Pack t2331 = t2330 - s_right_elbow*t2328;
   const Pack t2332 = t2331*s_right_shoulder_lift;
-  const Pack t2333 = c_right_shoulder_lift*(-t200*k105 + t2325 + t2329) + t2332;
+  const Pack t2333 = c_right_shoulder_lift*(t2325 - t200*k105 + t2329) + t2332;
   const Pack t2334 = t2306 + t2331*k28;
   const Pack t2335 = (t2311*k20 - t2321*c_right_shoulder_lift + s_right_shoulder_lift*t2324)*s_right_shoulder_pan
-      + k27*(t2333*c_right_shoulder_pan - t2311*s_right_shoulder_pan)
-      - c_right_shoulder_pan*(t2296 + t2333*k20 + t2334);
-  const Pack t2336 = t2289*t258 - t288*t2308 - (t2296 + t2334) - t2307*t259 + t2291;
+      + (k27*(t2333*c_right_shoulder_pan - t2311*s_right_shoulder_pan)
+         - c_right_shoulder_pan*(t2296 + t2334 + t2333*k20));
+  const Pack t2336 = t2289*t258 + t2291 - (t2296 + t2334) - t2307*t259 - t288*t2308;
   const Pack t2337 = -t2290*t553;
-  const Pack t2338 = -t560*t2308 - t2336*t561 + t2321*s_right_shoulder_lift - t2307*t555 + c_right_shoulder_lift*t2324
-      + t2337 + t2289*t551;
+  const Pack t2338 = t2337 + t2289*t551 - t2307*t555 - t560*t2308 - t2336*t561
+      + (t2321*s_right_shoulder_lift + c_right_shoulder_lift*t2324);
   const Pack t2339 = -t127*t2290;
-  const Pack t2340 = (-t2308*t353 - t2335 - t2338*t590 - t2289*t181 - t2307*t350 - t2336*t354 + t2339)*t658;
+  const Pack t2340 = (t2339 - t2289*t181 - t2307*t350 - t2308*t353 - t2336*t354 - t2335 - t2338*t590)*t658;
   const Pack t2341 = c_right_wrist_1*t2283;
   const Pack t2342 = k12*(-t2286*s_right_wrist_2 + c_right_wrist_2*t2341);
   const Pack t2343 = t2342 + t2279;
@@ -15294,92 +15351,91 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2346 = t2291 + t2343*t241 - (t2298 + t2345);
   const Pack t2347 = t2342 + t2312;
   const Pack t2348 = k137*t142 + t2315 + c_right_wrist_2*t2344;
-  const Pack t2349 = -c_right_wrist_1*t2347 + t2319 + s_right_wrist_1*t2348;
+  const Pack t2349 = t2319 - c_right_wrist_1*t2347 + s_right_wrist_1*t2348;
   const Pack t2350 = s_right_wrist_1*t2347 + t2314 + c_right_wrist_1*t2348;
   const Pack t2351 = c_right_elbow*t2349 + t2323 + t2350*s_right_elbow;
-  const Pack t2352 = -(t2306 + t2345) + t277*t2343 + t2291 - t2346*t280;
+  const Pack t2352 = t277*t2343 + t2291 - (t2306 + t2345) - t2346*t280;
   const Pack t2353 = -s_right_elbow*t2349 + t2350*c_right_elbow;
-  const Pack t2354 = -t2346*t259 + t2343*t258 + t2291 - (t2334 + t2345) - t2352*t288;
-  const Pack t2355 = -t2346*t555 + c_right_shoulder_lift*t2351 - t2352*t560 + s_right_shoulder_lift*t2353 + t2337
-      - t2354*t561 + t551*t2343;
+  const Pack t2354 = t2343*t258 + t2291 - (t2334 + t2345) - t2346*t259 - t2352*t288;
+  const Pack t2355 = t2337 + t551*t2343 - t2346*t555 - t2352*t560 + s_right_shoulder_lift*t2353
+      + c_right_shoulder_lift*t2351 - t2354*t561;
   const Pack t2356 = t2332 + c_right_shoulder_lift*(t2325 + t2329);
-  const Pack t2357 = s_right_shoulder_pan*(t2322*k20 + s_right_shoulder_lift*t2351 - c_right_shoulder_lift*t2353)
-      - (k20*t2356 + t2334 + t2345)*c_right_shoulder_pan + (-t2322*s_right_shoulder_pan + t2356*c_right_shoulder_pan)*
-      k27;
-  const Pack t2358 = (-t2355*t590 - t2343*t181 - t2357 + t2339 - t2352*t353 - t2346*t350 - t2354*t354)*t658;
+  const Pack t2357 = s_right_shoulder_pan*(t2322*k20 - c_right_shoulder_lift*t2353 + s_right_shoulder_lift*t2351)
+      + ((-t2322*s_right_shoulder_pan + t2356*c_right_shoulder_pan)*k27
+         - (k20*t2356 + (t2334 + t2345))*c_right_shoulder_pan);
+  const Pack t2358 = (t2339 - t2343*t181 - t2346*t350 - t2352*t353 - t2354*t354 - t2357 - t2355*t590)*t658;
   const Pack t2359 = -t2293*s_right_wrist_2;
   const Pack t2360 = t2279*t241 + t2291 - (t2359 + t2298);
   const Pack t2361 = t2306 + t2359;
-  const Pack t2362 = -t2360*t280 + t2279*t277 + t2291 - t2361;
+  const Pack t2362 = t2279*t277 + t2291 - t2361 - t2360*t280;
   const Pack t2363 = t2326 + t2327;
   const Pack t2364 = t2330 - s_right_elbow*t2363;
   const Pack t2365 = k28*t2364;
-  const Pack t2366 = -t2360*t259 - t288*t2362 + t2291 + t2279*t258 - (t2361 + t2365);
+  const Pack t2366 = t2291 + t2279*t258 - (t2361 + t2365) - t2360*t259 - t288*t2362;
   const Pack t2367 = t2315 + c_right_wrist_2*t2293;
-  const Pack t2368 = -c_right_wrist_1*t2312 + t2318 + t2367*s_right_wrist_1;
+  const Pack t2368 = t2318 - c_right_wrist_1*t2312 + t2367*s_right_wrist_1;
   const Pack t2369 = s_right_wrist_1*t2312 + c_right_wrist_1*t2367;
   const Pack t2370 = -s_right_elbow*t2368 + t2369*c_right_elbow;
   const Pack t2371 = k28*t2309 + t2369*s_right_elbow + c_right_elbow*t2368;
-  const Pack t2372 = -t2360*t555 + t2370*s_right_shoulder_lift - t2366*t561 + t551*t2279 + t2337
-      + c_right_shoulder_lift*t2371 - t560*t2362;
+  const Pack t2372 = t551*t2279 + t2337 - t2360*t555 - t560*t2362 + t2370*s_right_shoulder_lift
+      + c_right_shoulder_lift*t2371 - t2366*t561;
   const Pack t2373 = s_right_shoulder_lift*t2364 + c_right_shoulder_lift*(t2325 + c_right_elbow*t2363);
-  const Pack t2374 = -c_right_shoulder_pan*(k20*t2373 + t2361 + t2365)
-      + (t2373*c_right_shoulder_pan - t2309*s_right_shoulder_pan)*k27
-      + s_right_shoulder_pan*(t2371*s_right_shoulder_lift - c_right_shoulder_lift*t2370 + k20*t2309);
-  const Pack t2375 = (-t2366*t354 - t2372*t590 - t2374 - t2360*t350 + t2339 - t2279*t181 - t353*t2362)*t658;
+  const Pack t2374 = (t2373*c_right_shoulder_pan - t2309*s_right_shoulder_pan)*k27
+      - c_right_shoulder_pan*(k20*t2373 + (t2361 + t2365)) + s_right_shoulder_pan*
+      (t2371*s_right_shoulder_lift + k20*t2309 - c_right_shoulder_lift*t2370);
+  const Pack t2375 = (t2339 - t2279*t181 - t2360*t350 - t353*t2362 - t2366*t354 - t2374 - t2372*t590)*t658;
   const Pack t2376 = -t145*k18;
   const Pack t2377 = t192*c_right_wrist_3;
   const Pack t2378 = t192*s_right_wrist_3;
-  const Pack t2379 = t1245 + c_right_wrist_3*t2377 + s_right_wrist_3*t2378 + t195*k128;
+  const Pack t2379 = t1245 + t195*k128 + c_right_wrist_3*t2377 + s_right_wrist_3*t2378;
   const Pack t2380 = k138*t145;
   const Pack t2381 = -s_right_wrist_2*t2379 + t2380*c_right_wrist_2;
   const Pack t2382 = -t2377*s_right_wrist_3;
   const Pack t2383 = c_right_wrist_3*t2378;
   const Pack t2384 = t2382 + t2383;
   const Pack t2385 = c_right_wrist_2*t2376;
-  const Pack t2386 = -t2381 + t2384*t241 + t2385;
+  const Pack t2386 = t2384*t241 + t2385 - t2381;
   const Pack t2387 = t186*k94;
   const Pack t2388 = t2387*s_right_wrist_2;
   const Pack t2389 = t195*k94;
   const Pack t2390 = t2388*s_right_wrist_1 - c_right_wrist_1*t2389;
   const Pack t2391 = t2390*k29;
-  const Pack t2392 = t2385 - t2386*t280 - (t2391 + t2381) + t2384*t277;
+  const Pack t2392 = t2385 + t2384*t277 - (t2391 + t2381) - t2386*t280;
   const Pack t2393 = -s_right_wrist_1*t2389 - c_right_wrist_1*t2388;
   const Pack t2394 = t2390*c_right_elbow - s_right_elbow*t2393;
   const Pack t2395 = t2391 + k28*t2394;
-  const Pack t2396 = -t2386*t259 + t2385 - t2392*t288 + t2384*t258 - (t2381 + t2395);
+  const Pack t2396 = t2385 + t2384*t258 - (t2381 + t2395) - t2386*t259 - t2392*t288;
   const Pack t2397 = t2387*c_right_wrist_2;
-  const Pack t2398 = t2382 + t2387*s_right_wrist_2*k30 + t2383;
-  const Pack t2399 = t2380*s_right_wrist_2 + c_right_wrist_2*t2379 - t195*k62;
+  const Pack t2398 = t2382 + t2387*(s_right_wrist_2*k30) + t2383;
+  const Pack t2399 = t2380*s_right_wrist_2 - t195*k62 + c_right_wrist_2*t2379;
   const Pack t2400 = s_right_wrist_1*t2398 + c_right_wrist_1*t2399;
-  const Pack t2401 = -c_right_wrist_1*t2398 + s_right_wrist_1*t2399 - t2397*k29;
-  const Pack t2402 = -t2397*k28 + t2400*s_right_elbow + c_right_elbow*t2401;
+  const Pack t2401 = s_right_wrist_1*t2399 - (c_right_wrist_1*t2398 + t2397*k29);
+  const Pack t2402 = t2400*s_right_elbow - t2397*k28 + c_right_elbow*t2401;
   const Pack t2403 = t2400*c_right_elbow - s_right_elbow*t2401;
   const Pack t2404 = (s_right_elbow*t2390 + t2393*c_right_elbow)*c_right_shoulder_lift + s_right_shoulder_lift*t2394;
-  const Pack t2405 = (t2402*s_right_shoulder_lift - t2397*k20 - c_right_shoulder_lift*t2403)*s_right_shoulder_pan
-      - (k20*t2404 + t2381 + t2395)*c_right_shoulder_pan + k27*
-      (t2397*s_right_shoulder_pan + c_right_shoulder_pan*t2404);
-  const Pack t2406 = -t2376*t553 + t2384*t551 + s_right_shoulder_lift*t2403 - t2386*t555 - t2396*t561
-      + c_right_shoulder_lift*t2402 - t2392*t560;
-  const Pack t2407 = (-t127*t2376 - t2396*t354 - t2386*t350 - t2405 - t2384*t181 - t2406*t590 - t2392*t353)*t658;
+  const Pack t2405 = (t2402*s_right_shoulder_lift - (t2397*k20 + c_right_shoulder_lift*t2403))*s_right_shoulder_pan
+      + (k27*(t2397*s_right_shoulder_pan + c_right_shoulder_pan*t2404)
+         - (k20*t2404 + (t2381 + t2395))*c_right_shoulder_pan);
+  const Pack t2406 = t2384*t551 - t2376*t553 - t2386*t555 - t2392*t560 + s_right_shoulder_lift*t2403
+      + c_right_shoulder_lift*t2402 - t2396*t561;
+  const Pack t2407 = -(t127*t2376 + t2384*t181 + t2386*t350 + t2392*t353 + t2405 + t2396*t354 + t2406*t590)*t658;
   const Pack t2408 = -t187*k18;
   const Pack t2409 = t191*k18;
   const Pack t2410 = t2408*c_right_wrist_3 - t2409*s_right_wrist_3;
   const Pack t2411 = t2408*s_right_wrist_3 + t2409*c_right_wrist_3;
   const Pack t2412 = t2411*s_right_wrist_2;
   const Pack t2413 = t2410*t241 + t2412;
-  const Pack t2414 = -t2413*t280 + t277*t2410 + t2412;
-  const Pack t2415 = -t2413*t259 + t2410*t258 - t2414*t288 + t2412;
+  const Pack t2414 = t277*t2410 + t2412 - t2413*t280;
+  const Pack t2415 = t2410*t258 + t2412 - t2413*t259 - t2414*t288;
   const Pack t2416 = t2411*c_right_wrist_2;
   const Pack t2417 = t2416*s_right_wrist_1 - c_right_wrist_1*t2410;
   const Pack t2418 = s_right_wrist_1*t2410 + c_right_wrist_1*t2416;
   const Pack t2419 = t2417*c_right_elbow + s_right_elbow*t2418;
   const Pack t2420 = -t2417*s_right_elbow + c_right_elbow*t2418;
-  const Pack t2421 = t551*t2410 - t2415*t561 - t2413*t555 + c_right_shoulder_lift*t2419 + s_right_shoulder_lift*t2420
-      - t560*t2414;
-  const Pack t2422 = -t2413*t350 - t2414*t353 - t2421*t590 - t2410*t181
-      - ((-c_right_shoulder_lift*t2420 + t2419*s_right_shoulder_lift)*s_right_shoulder_pan + c_right_shoulder_pan*t2412)
-      - t2415*t354;
+  const Pack t2421 = t551*t2410 - t2413*t555 - t560*t2414 + c_right_shoulder_lift*t2419 + s_right_shoulder_lift*t2420
+      - t2415*t561;
+  const Pack t2422 = -(t2413*t350 + t2410*t181 + t2414*t353 + ((-c_right_shoulder_lift*t2420
+      + t2419*s_right_shoulder_lift)*s_right_shoulder_pan + c_right_shoulder_pan*t2412) + t2415*t354 + t2421*t590);
   const Pack t2423 = t2422*t658;
   const Pack t2424 = -t469*t1941 + t1907*t468;
   const Pack t2425 = t468*t2028 - t469*t2034;
@@ -15394,45 +15450,45 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2434 = t2375*t469;
   const Pack t2435 = t469*t2407;
   const Pack t2436 = t2423*t469;
-  const Pack t2437 = -t429*t1941 + t402*t1891 - t2424*t439;
-  const Pack t2438 = -t439*t2425 - t2034*t429 + t402*t2015;
+  const Pack t2437 = t402*t1891 - t429*t1941 - t2424*t439;
+  const Pack t2438 = t402*t2015 - t2034*t429 - t439*t2425;
   const Pack t2439 = t402*t2076 - t2105*t429 - t439*t2426;
   const Pack t2440 = t402*t2121 - t2125*t429 - t2427*t439;
   const Pack t2441 = t402*t2133 - t2142*t429 - t2428*t439;
-  const Pack t2442 = -t429*t2174 - t2429*t439 + t402*t2163;
-  const Pack t2443 = -t439*t2430 - t2189*t429 + t402*t2181;
+  const Pack t2442 = t402*t2163 - t429*t2174 - t2429*t439;
+  const Pack t2443 = t402*t2181 - t2189*t429 - t439*t2430;
   const Pack t2444 = -t429*t2272 + t439*t2431;
   const Pack t2445 = t439*t2432 - t2340*t429;
   const Pack t2446 = -t429*t2358 + t439*t2433;
   const Pack t2447 = -t2375*t429 + t439*t2434;
   const Pack t2448 = t2435*t439 - t2407*t429;
   const Pack t2449 = -t2423*t429 + t2436*t439;
-  const Pack t2450 = -t438*t2424 - t423*t1941 - t2437*t399 + t1882*t398;
-  const Pack t2451 = -t438*t2425 - t2438*t399 + t398*t2006 - t2034*t423;
-  const Pack t2452 = -t438*t2426 + t2069*t398 - t2105*t423 - t2439*t399;
-  const Pack t2453 = -t438*t2427 - t2125*t423 - t2440*t399 + t2120*t398;
-  const Pack t2454 = -t2142*t423 - t2428*t438 - t2441*t399 + t2130*t398;
-  const Pack t2455 = t2162*t398 - t2429*t438 - t2174*t423 - t2442*t399;
-  const Pack t2456 = -t399*t2443 + t2180*t398 - t438*t2430 - t2189*t423;
-  const Pack t2457 = -t2272*t423 - t399*t2444 + t438*t2431;
-  const Pack t2458 = -t2445*t399 + t438*t2432 - t2340*t423;
-  const Pack t2459 = t438*t2433 - t2446*t399 - t2358*t423;
-  const Pack t2460 = -t2375*t423 + t438*t2434 - t399*t2447;
-  const Pack t2461 = t2435*t438 - t399*t2448 - t2407*t423;
-  const Pack t2462 = -t399*t2449 - t2423*t423 + t438*t2436;
-  const Pack t2463 = -t2450*t394 - t2424*t437 - t421*t1941 - t2437*t384 + t1796*t376;
-  const Pack t2464 = -t421*t2034 + t376*t1989 - t394*t2451 - t2438*t384 - t2425*t437;
-  const Pack t2465 = -t437*t2426 - t2439*t384 - t421*t2105 - t2452*t394 + t2068*t376;
-  const Pack t2466 = -t421*t2125 - t2427*t437 + t2112*t376 - t2440*t384 - t2453*t394;
-  const Pack t2467 = t2128*t376 - t2441*t384 - t394*t2454 - t2428*t437 - t2142*t421;
-  const Pack t2468 = -t394*t2455 - t2442*t384 - t2429*t437 + t2161*t376 - t421*t2174;
-  const Pack t2469 = -t421*t2189 - t384*t2443 - t394*t2456 - t437*t2430 + t376*t2179;
-  const Pack t2470 = -t384*t2444 - t2457*t394 - t421*t2272 + t437*t2431;
-  const Pack t2471 = -t394*t2458 - t2445*t384 + t2432*t437 - t2340*t421;
-  const Pack t2472 = -t421*t2358 - t394*t2459 - t2446*t384 + t2433*t437;
-  const Pack t2473 = -t2375*t421 + t437*t2434 - t384*t2447 - t394*t2460;
-  const Pack t2474 = -t421*t2407 - t384*t2448 + t2435*t437 - t2461*t394;
-  const Pack t2475 = -t384*t2449 - t2423*t421 - t394*t2462 + t2436*t437;
+  const Pack t2450 = t1882*t398 - t423*t1941 - t438*t2424 - t2437*t399;
+  const Pack t2451 = t398*t2006 - t2034*t423 - t438*t2425 - t2438*t399;
+  const Pack t2452 = t2069*t398 - t2105*t423 - t438*t2426 - t2439*t399;
+  const Pack t2453 = t2120*t398 - t2125*t423 - t438*t2427 - t2440*t399;
+  const Pack t2454 = t2130*t398 - t2142*t423 - t2428*t438 - t2441*t399;
+  const Pack t2455 = t2162*t398 - t2174*t423 - t2429*t438 - t2442*t399;
+  const Pack t2456 = t2180*t398 - t2189*t423 - t438*t2430 - t399*t2443;
+  const Pack t2457 = t438*t2431 - t2272*t423 - t399*t2444;
+  const Pack t2458 = t438*t2432 - t2340*t423 - t2445*t399;
+  const Pack t2459 = t438*t2433 - t2358*t423 - t2446*t399;
+  const Pack t2460 = t438*t2434 - t2375*t423 - t399*t2447;
+  const Pack t2461 = t2435*t438 - t2407*t423 - t399*t2448;
+  const Pack t2462 = t438*t2436 - t2423*t423 - t399*t2449;
+  const Pack t2463 = t1796*t376 - t421*t1941 - t2424*t437 - t2437*t384 - t2450*t394;
+  const Pack t2464 = t376*t1989 - t421*t2034 - t2425*t437 - t2438*t384 - t394*t2451;
+  const Pack t2465 = t2068*t376 - t421*t2105 - t437*t2426 - t2439*t384 - t2452*t394;
+  const Pack t2466 = t2112*t376 - t421*t2125 - t2427*t437 - t2440*t384 - t2453*t394;
+  const Pack t2467 = t2128*t376 - t2142*t421 - t2428*t437 - t2441*t384 - t394*t2454;
+  const Pack t2468 = t2161*t376 - t421*t2174 - t2429*t437 - t2442*t384 - t394*t2455;
+  const Pack t2469 = t376*t2179 - t421*t2189 - t437*t2430 - t384*t2443 - t394*t2456;
+  const Pack t2470 = t437*t2431 - t421*t2272 - t384*t2444 - t2457*t394;
+  const Pack t2471 = t2432*t437 - t2340*t421 - t2445*t384 - t394*t2458;
+  const Pack t2472 = t2433*t437 - t421*t2358 - t2446*t384 - t394*t2459;
+  const Pack t2473 = t437*t2434 - t2375*t421 - t384*t2447 - t394*t2460;
+  const Pack t2474 = t2435*t437 - t421*t2407 - t384*t2448 - t2461*t394;
+  const Pack t2475 = t2436*t437 - t2423*t421 - t384*t2449 - t394*t2462;
   const Pack t2476 = t589*t1939 - t590*t1941;
   const Pack t2477 = t2034*t590;
   const Pack t2478 = t2105*t590;
@@ -15453,71 +15509,71 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2493 = t561*t2480 - t2142*t354;
   const Pack t2494 = -t2174*t354 + t2481*t561;
   const Pack t2495 = t561*t2482 - t2189*t354;
-  const Pack t2496 = -t2483*t561 - t2272*t354 + t2254*t324;
-  const Pack t2497 = -t2484*t561 + t2336*t324 - t2340*t354;
+  const Pack t2496 = t2254*t324 - t2272*t354 - t2483*t561;
+  const Pack t2497 = t2336*t324 - t2340*t354 - t2484*t561;
   const Pack t2498 = t2354*t324 - t2358*t354 - t2485*t561;
-  const Pack t2499 = -t2375*t354 - t2486*t561 + t324*t2366;
-  const Pack t2500 = -t2487*t561 - t2407*t354 + t324*t2396;
+  const Pack t2499 = t324*t2366 - t2375*t354 - t2486*t561;
+  const Pack t2500 = t324*t2396 - t2407*t354 - t2487*t561;
   const Pack t2501 = t2415*t324 - t2423*t354 - t2488*t561;
-  const Pack t2502 = -t2476*t560 + t283*t1865 - t1941*t353 - t288*t2489;
-  const Pack t2503 = -t288*t2490 - t2034*t353 + t560*t2477;
-  const Pack t2504 = -t2105*t353 + t560*t2478 - t2491*t288;
-  const Pack t2505 = -t2125*t353 + t560*t2479 - t288*t2492;
-  const Pack t2506 = -t2142*t353 + t560*t2480 - t2493*t288;
-  const Pack t2507 = -t2174*t353 + t560*t2481 - t2494*t288;
-  const Pack t2508 = -t2189*t353 + t560*t2482 - t2495*t288;
-  const Pack t2509 = -t560*t2483 + t283*t2247 - t2272*t353 - t288*t2496;
-  const Pack t2510 = -t2340*t353 + t283*t2308 - t2484*t560 - t288*t2497;
-  const Pack t2511 = -t2358*t353 + t2352*t283 - t2498*t288 - t560*t2485;
-  const Pack t2512 = t283*t2362 - t288*t2499 - t2375*t353 - t560*t2486;
-  const Pack t2513 = t2392*t283 - t2407*t353 - t288*t2500 - t560*t2487;
-  const Pack t2514 = t283*t2414 - t2423*t353 - t288*t2501 - t560*t2488;
-  const Pack t2515 = -t350*t1941 - t259*t2489 + t249*t1851 - t2476*t555 - t2502*t280;
-  const Pack t2516 = t2477*t555 - t2503*t280 - t259*t2490 - t350*t2034;
-  const Pack t2517 = -t2491*t259 - t2504*t280 + t2478*t555 - t2105*t350;
-  const Pack t2518 = -t2505*t280 - t259*t2492 - t350*t2125 + t2479*t555;
-  const Pack t2519 = -t2493*t259 - t2506*t280 + t555*t2480 - t2142*t350;
-  const Pack t2520 = -t2507*t280 + t2481*t555 - t2494*t259 - t350*t2174;
-  const Pack t2521 = -t2508*t280 - t2495*t259 - t2189*t350 + t555*t2482;
-  const Pack t2522 = -t2483*t555 + t2234*t249 - t350*t2272 - t2509*t280 - t259*t2496;
-  const Pack t2523 = -t259*t2497 - t2340*t350 - t2484*t555 - t2510*t280 + t2307*t249;
-  const Pack t2524 = -t2498*t259 - t2511*t280 - t2485*t555 - t350*t2358 + t2346*t249;
-  const Pack t2525 = -t2486*t555 + t2360*t249 - t2375*t350 - t259*t2499 - t2512*t280;
-  const Pack t2526 = -t350*t2407 - t259*t2500 - t2513*t280 - t2487*t555 + t2386*t249;
-  const Pack t2527 = -t2514*t280 + t2413*t249 - t259*t2501 - t2488*t555 - t2423*t350;
+  const Pack t2502 = t283*t1865 - t1941*t353 - t2476*t560 - t288*t2489;
+  const Pack t2503 = t560*t2477 - t2034*t353 - t288*t2490;
+  const Pack t2504 = t560*t2478 - t2105*t353 - t2491*t288;
+  const Pack t2505 = t560*t2479 - t2125*t353 - t288*t2492;
+  const Pack t2506 = t560*t2480 - t2142*t353 - t2493*t288;
+  const Pack t2507 = t560*t2481 - t2174*t353 - t2494*t288;
+  const Pack t2508 = t560*t2482 - t2189*t353 - t2495*t288;
+  const Pack t2509 = t283*t2247 - t2272*t353 - t560*t2483 - t288*t2496;
+  const Pack t2510 = t283*t2308 - t2340*t353 - t2484*t560 - t288*t2497;
+  const Pack t2511 = t2352*t283 - t2358*t353 - t560*t2485 - t2498*t288;
+  const Pack t2512 = t283*t2362 - t2375*t353 - t560*t2486 - t288*t2499;
+  const Pack t2513 = t2392*t283 - t2407*t353 - t560*t2487 - t288*t2500;
+  const Pack t2514 = t283*t2414 - t2423*t353 - t560*t2488 - t288*t2501;
+  const Pack t2515 = t249*t1851 - t350*t1941 - t2476*t555 - t259*t2489 - t2502*t280;
+  const Pack t2516 = t2477*t555 - t350*t2034 - t259*t2490 - t2503*t280;
+  const Pack t2517 = t2478*t555 - t2105*t350 - t2491*t259 - t2504*t280;
+  const Pack t2518 = t2479*t555 - t350*t2125 - t259*t2492 - t2505*t280;
+  const Pack t2519 = t555*t2480 - t2142*t350 - t2493*t259 - t2506*t280;
+  const Pack t2520 = t2481*t555 - t350*t2174 - t2494*t259 - t2507*t280;
+  const Pack t2521 = t555*t2482 - t2189*t350 - t2495*t259 - t2508*t280;
+  const Pack t2522 = t2234*t249 - t350*t2272 - t2483*t555 - t259*t2496 - t2509*t280;
+  const Pack t2523 = t2307*t249 - t2340*t350 - t2484*t555 - t259*t2497 - t2510*t280;
+  const Pack t2524 = t2346*t249 - t350*t2358 - t2485*t555 - t2498*t259 - t2511*t280;
+  const Pack t2525 = t2360*t249 - t2375*t350 - t2486*t555 - t259*t2499 - t2512*t280;
+  const Pack t2526 = t2386*t249 - t350*t2407 - t2487*t555 - t259*t2500 - t2513*t280;
+  const Pack t2527 = t2413*t249 - t2423*t350 - t2488*t555 - t259*t2501 - t2514*t280;
   const Pack t2528 = -t2273;
   const Pack t2529 = t469*t658;
   const Pack t2530 = -t2529;
   const Pack t2531 = (-t429 + t469*t439)*t658;
   const Pack t2532 = -t438 + t439*t399;
-  const Pack t2533 = (-t469*t2532 - t423 + t399*t429)*t658;
+  const Pack t2533 = (t399*t429 - t423 - t469*t2532)*t658;
   const Pack t2534 = t394*t399 - t384;
-  const Pack t2535 = -t2534*t439 - t437 + t438*t394;
-  const Pack t2536 = t658*(t394*t423 - t2535*t469 - t421 - t2534*t429);
+  const Pack t2535 = t438*t394 - t437 - t2534*t439;
+  const Pack t2536 = t658*(t394*t423 - t421 - t2534*t429 - t2535*t469);
   const Pack t2537 = -t394*t366 + t393;
-  const Pack t2538 = -t2537*t399 - t384*t366 + t383;
-  const Pack t2539 = -t439*t2538 - t438*t2537 + k111*t365 - t366*t437;
-  const Pack t2540 = t658*(-t2538*t429 - t469*t2539 - t2537*t423 + t121 - t421*t366);
+  const Pack t2538 = t383 - t384*t366 - t2537*t399;
+  const Pack t2539 = k111*t365 - t366*t437 - t438*t2537 - t439*t2538;
+  const Pack t2540 = t658*(t121 - t421*t366 - t2537*t423 - t2538*t429 - t469*t2539);
   const Pack t2541 = (-1.0 + t394)*c_left_wrist_2;
   const Pack t2542 = c_left_wrist_2*(-1.0 + t384) - t399*t2541;
-  const Pack t2543 = -t439*t2542 - t438*t2541 + t437*c_left_wrist_2 + t432;
-  const Pack t2544 = (-t429*t2542 - t2541*t423 - k0*t5 + t421*c_left_wrist_2 - t469*t2543)*t658;
+  const Pack t2543 = t437*c_left_wrist_2 + t432 - t438*t2541 - t439*t2542;
+  const Pack t2544 = (t421*c_left_wrist_2 - k0*t5 - t2541*t423 - t429*t2542 - t469*t2543)*t658;
   const Pack t2545 = t590*t658;
   const Pack t2546 = -t2545;
   const Pack t2547 = (t590*t561 - t354)*t658;
   const Pack t2548 = t288*t561 - t560;
-  const Pack t2549 = (-t590*t2548 - t353 + t288*t354)*t658;
+  const Pack t2549 = (t288*t354 - t353 - t590*t2548)*t658;
   const Pack t2550 = t288*t280 - t259;
-  const Pack t2551 = -t555 - t2550*t561 + t560*t280;
-  const Pack t2552 = (-t350 - t2550*t354 + t280*t353 - t590*t2551)*t658;
+  const Pack t2551 = t560*t280 - t555 - t2550*t561;
+  const Pack t2552 = (t280*t353 - t350 - t2550*t354 - t590*t2551)*t658;
   const Pack t2553 = t277 - t241*t280;
-  const Pack t2554 = -t288*t2553 - t259*t241 + t258;
-  const Pack t2555 = -t560*t2553 + t551 - t555*t241 - t561*t2554;
-  const Pack t2556 = (t180*k111 - t2555*t590 - t350*t241 - t2554*t354 - t2553*t353)*t658;
+  const Pack t2554 = t258 - t259*t241 - t288*t2553;
+  const Pack t2555 = t551 - t555*t241 - t560*t2553 - t561*t2554;
+  const Pack t2556 = (t180*k111 - t350*t241 - t2553*t353 - t2554*t354 - t2555*t590)*t658;
   const Pack t2557 = c_right_wrist_2*(-1.0 + t280);
   const Pack t2558 = -t288*t2557 + c_right_wrist_2*(t259 - 1.0);
-  const Pack t2559 = c_right_wrist_2*t555 - t560*t2557 - t2558*t561 + t553;
-  const Pack t2560 = (t127 - t2559*t590 - t2557*t353 + c_right_wrist_2*t350 - t2558*t354)*t658;
+  const Pack t2559 = c_right_wrist_2*t555 + t553 - t560*t2557 - t2558*t561;
+  const Pack t2560 = (t127 + c_right_wrist_2*t350 - t2557*t353 - t2558*t354 - t2559*t590)*t658;
   const Pack t2561 = t468 + t2529*t469;
   const Pack t2562 = -t469*t2531 - t439*t468;
   const Pack t2563 = -t469*t2533 + t468*t2532;
@@ -15533,10 +15589,10 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2573 = t2529*t439 - t429*t658;
   const Pack t2574 = t2529*t429 - t2561*t439;
   const Pack t2575 = t402 - t429*t2531 - t439*t2562;
-  const Pack t2576 = -t402*t399 - t429*t2533 - t2563*t439;
-  const Pack t2577 = -t2564*t439 + t402*t2534 - t2536*t429;
-  const Pack t2578 = -t2565*t439 + t402*t2538 - t429*t2540;
-  const Pack t2579 = -t439*t2566 + t402*t2542 - t429*t2544;
+  const Pack t2576 = -(t402*t399 + t429*t2533 + t2563*t439);
+  const Pack t2577 = t402*t2534 - t2536*t429 - t2564*t439;
+  const Pack t2578 = t402*t2538 - t429*t2540 - t2565*t439;
+  const Pack t2579 = t402*t2542 - t429*t2544 - t439*t2566;
   const Pack t2580 = -t439*t2567 + t2545*t429;
   const Pack t2581 = t2568*t439 - t429*t2547;
   const Pack t2582 = t439*t2569 - t429*t2549;
@@ -15544,31 +15600,31 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2584 = -t2556*t429 + t2571*t439;
   const Pack t2585 = t2572*t439 - t2560*t429;
   const Pack t2586 = t2529*t438 - t423*t658 - t2573*t399;
-  const Pack t2587 = -t2574*t399 - t438*t2561 + t2529*t423;
-  const Pack t2588 = -t438*t2562 - t399*t2575 - t2531*t423;
-  const Pack t2589 = -t399*t2576 - t423*t2533 + t398 - t438*t2563;
-  const Pack t2590 = -t2536*t423 - t394*t398 - t2564*t438 - t399*t2577;
-  const Pack t2591 = -t399*t2578 + t2537*t398 - t438*t2565 - t423*t2540;
-  const Pack t2592 = t2541*t398 - t438*t2566 - t2544*t423 - t2579*t399;
+  const Pack t2587 = t2529*t423 - t438*t2561 - t2574*t399;
+  const Pack t2588 = -(t438*t2562 + t2531*t423 + t399*t2575);
+  const Pack t2589 = t398 - t423*t2533 - t438*t2563 - t399*t2576;
+  const Pack t2590 = -(t2536*t423 + t394*t398 + t2564*t438 + t399*t2577);
+  const Pack t2591 = t2537*t398 - t423*t2540 - t438*t2565 - t399*t2578;
+  const Pack t2592 = t2541*t398 - t2544*t423 - t438*t2566 - t2579*t399;
   const Pack t2593 = t2545*t423 - t438*t2567 - t399*t2580;
-  const Pack t2594 = -t2581*t399 - t423*t2547 + t2568*t438;
-  const Pack t2595 = -t2582*t399 + t438*t2569 - t423*t2549;
-  const Pack t2596 = -t2583*t399 + t438*t2570 - t423*t2552;
-  const Pack t2597 = t438*t2571 - t2584*t399 - t2556*t423;
-  const Pack t2598 = t2572*t438 - t399*t2585 - t2560*t423;
-  const Pack t2599 = -t2573*t384 - t421*t658 + t2529*t437 - t2586*t394;
-  const Pack t2600 = -t2587*t394 - t2574*t384 - t2561*t437 + t2529*t421;
-  const Pack t2601 = -t437*t2562 - t421*t2531 - t384*t2575 - t394*t2588;
-  const Pack t2602 = -t421*t2533 - t384*t2576 - t2563*t437 - t394*t2589;
-  const Pack t2603 = -t2564*t437 + t376 - t384*t2577 - t421*t2536 - t2590*t394;
-  const Pack t2604 = t376*t366 - t421*t2540 - t394*t2591 - t384*t2578 - t2565*t437;
-  const Pack t2605 = -t376*c_left_wrist_2 - t437*t2566 - t421*t2544 - t394*t2592 - t2579*t384;
-  const Pack t2606 = -t384*t2580 - t437*t2567 + t2545*t421 - t394*t2593;
-  const Pack t2607 = -t2581*t384 - t421*t2547 - t2594*t394 + t2568*t437;
-  const Pack t2608 = -t421*t2549 + t2569*t437 - t394*t2595 - t2582*t384;
-  const Pack t2609 = t2570*t437 - t394*t2596 - t2583*t384 - t421*t2552;
-  const Pack t2610 = -t421*t2556 + t2571*t437 - t2597*t394 - t2584*t384;
-  const Pack t2611 = -t421*t2560 + t2572*t437 - t394*t2598 - t384*t2585;
+  const Pack t2594 = t2568*t438 - t423*t2547 - t2581*t399;
+  const Pack t2595 = t438*t2569 - t423*t2549 - t2582*t399;
+  const Pack t2596 = t438*t2570 - t423*t2552 - t2583*t399;
+  const Pack t2597 = t438*t2571 - t2556*t423 - t2584*t399;
+  const Pack t2598 = t2572*t438 - t2560*t423 - t399*t2585;
+  const Pack t2599 = t2529*t437 - t421*t658 - t2573*t384 - t2586*t394;
+  const Pack t2600 = t2529*t421 - t2561*t437 - t2574*t384 - t2587*t394;
+  const Pack t2601 = -(t437*t2562 + t421*t2531 + t384*t2575 + t394*t2588);
+  const Pack t2602 = -(t421*t2533 + t2563*t437 + t384*t2576 + t394*t2589);
+  const Pack t2603 = t376 - t421*t2536 - t2564*t437 - t384*t2577 - t2590*t394;
+  const Pack t2604 = t376*t366 - t421*t2540 - t2565*t437 - t384*t2578 - t394*t2591;
+  const Pack t2605 = -(t376*c_left_wrist_2 + t421*t2544 + t437*t2566 + t2579*t384 + t394*t2592);
+  const Pack t2606 = t2545*t421 - t437*t2567 - t384*t2580 - t394*t2593;
+  const Pack t2607 = t2568*t437 - t421*t2547 - t2581*t384 - t2594*t394;
+  const Pack t2608 = t2569*t437 - t421*t2549 - t2582*t384 - t394*t2595;
+  const Pack t2609 = t2570*t437 - t421*t2552 - t2583*t384 - t394*t2596;
+  const Pack t2610 = t2571*t437 - t421*t2556 - t2584*t384 - t2597*t394;
+  const Pack t2611 = t2572*t437 - t421*t2560 - t384*t2585 - t394*t2598;
   const Pack t2612 = t2529*t590;
   const Pack t2613 = t590*t2531;
   const Pack t2614 = t590*t2533;
@@ -15589,37 +15645,37 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2629 = -t2540*t354 + t2616*t561;
   const Pack t2630 = -t2544*t354 + t2617*t561;
   const Pack t2631 = t2545*t354 - t2618*t561;
-  const Pack t2632 = -t2547*t354 - t2619*t561 + t324;
-  const Pack t2633 = -t2620*t561 - t288*t324 - t2549*t354;
+  const Pack t2632 = t324 - t2547*t354 - t2619*t561;
+  const Pack t2633 = -(t2620*t561 + (t288*t324 + t2549*t354));
   const Pack t2634 = t324*t2550 - t354*t2552 - t2621*t561;
-  const Pack t2635 = -t2622*t561 - t2556*t354 + t324*t2554;
+  const Pack t2635 = t324*t2554 - t2556*t354 - t2622*t561;
   const Pack t2636 = t2558*t324 - t2560*t354 - t2623*t561;
-  const Pack t2637 = -t658*t353 + t2545*t560 - t2624*t288;
-  const Pack t2638 = -t2625*t288 - t560*t2612 + t2529*t353;
-  const Pack t2639 = t560*t2613 - t288*t2626 - t2531*t353;
+  const Pack t2637 = t2545*t560 - t658*t353 - t2624*t288;
+  const Pack t2638 = t2529*t353 - t560*t2612 - t2625*t288;
+  const Pack t2639 = t560*t2613 - t2531*t353 - t288*t2626;
   const Pack t2640 = t560*t2614 - t2533*t353 - t288*t2627;
   const Pack t2641 = t560*t2615 - t2536*t353 - t2628*t288;
-  const Pack t2642 = t560*t2616 - t2629*t288 - t2540*t353;
-  const Pack t2643 = t560*t2617 - t288*t2630 - t2544*t353;
-  const Pack t2644 = -t560*t2618 - t2631*t288 + t2545*t353;
-  const Pack t2645 = -t2547*t353 - t288*t2632 - t560*t2619;
-  const Pack t2646 = t283 - t288*t2633 - t560*t2620 - t2549*t353;
-  const Pack t2647 = -t560*t2621 - t288*t2634 - t353*t2552 - t283*t280;
-  const Pack t2648 = t283*t2553 - t2556*t353 - t2635*t288 - t560*t2622;
-  const Pack t2649 = -t2560*t353 - t2636*t288 - t2623*t560 + t283*t2557;
-  const Pack t2650 = -t350*t658 - t2637*t280 + t2545*t555 - t2624*t259;
-  const Pack t2651 = -t2638*t280 + t2529*t350 - t2612*t555 - t259*t2625;
-  const Pack t2652 = -t259*t2626 - t2639*t280 + t2613*t555 - t350*t2531;
-  const Pack t2653 = t555*t2614 - t259*t2627 - t350*t2533 - t2640*t280;
-  const Pack t2654 = -t350*t2536 + t2615*t555 - t259*t2628 - t2641*t280;
-  const Pack t2655 = -t2642*t280 - t259*t2629 - t350*t2540 + t2616*t555;
-  const Pack t2656 = -t2643*t280 - t259*t2630 + t2617*t555 - t350*t2544;
-  const Pack t2657 = -t2631*t259 - t2618*t555 + t2545*t350 - t2644*t280;
-  const Pack t2658 = -t350*t2547 - t259*t2632 - t2645*t280 - t2619*t555;
-  const Pack t2659 = -t2646*t280 - t259*t2633 - t2620*t555 - t350*t2549;
-  const Pack t2660 = -t2647*t280 + t249 - t350*t2552 - t2621*t555 - t259*t2634;
-  const Pack t2661 = -t259*t2635 - t2622*t555 - t350*t2556 + t249*t241 - t280*t2648;
-  const Pack t2662 = -t350*t2560 - c_right_wrist_2*t249 - t2649*t280 - t2623*t555 - t259*t2636;
+  const Pack t2642 = t560*t2616 - t2540*t353 - t2629*t288;
+  const Pack t2643 = t560*t2617 - t2544*t353 - t288*t2630;
+  const Pack t2644 = t2545*t353 - t560*t2618 - t2631*t288;
+  const Pack t2645 = -(t2547*t353 + t560*t2619 + t288*t2632);
+  const Pack t2646 = t283 - t2549*t353 - t560*t2620 - t288*t2633;
+  const Pack t2647 = -(t560*t2621 + (t353*t2552 + t283*t280) + t288*t2634);
+  const Pack t2648 = t283*t2553 - t2556*t353 - t560*t2622 - t2635*t288;
+  const Pack t2649 = t283*t2557 - t2560*t353 - t2623*t560 - t2636*t288;
+  const Pack t2650 = t2545*t555 - t350*t658 - t2624*t259 - t2637*t280;
+  const Pack t2651 = t2529*t350 - t2612*t555 - t259*t2625 - t2638*t280;
+  const Pack t2652 = t2613*t555 - t350*t2531 - t259*t2626 - t2639*t280;
+  const Pack t2653 = t555*t2614 - t350*t2533 - t259*t2627 - t2640*t280;
+  const Pack t2654 = t2615*t555 - t350*t2536 - t259*t2628 - t2641*t280;
+  const Pack t2655 = t2616*t555 - t350*t2540 - t259*t2629 - t2642*t280;
+  const Pack t2656 = t2617*t555 - t350*t2544 - t259*t2630 - t2643*t280;
+  const Pack t2657 = t2545*t350 - t2618*t555 - t2631*t259 - t2644*t280;
+  const Pack t2658 = -(t350*t2547 + t2619*t555 + t259*t2632 + t2645*t280);
+  const Pack t2659 = -(t2646*t280 + (t259*t2633 + (t2620*t555 + t350*t2549)));
+  const Pack t2660 = t249 - t350*t2552 - t2621*t555 - t259*t2634 - t2647*t280;
+  const Pack t2661 = t249*t241 - t350*t2556 - t2622*t555 - t259*t2635 - t280*t2648;
+  const Pack t2662 = -(t350*t2560 + c_right_wrist_2*t249 + t2623*t555 + t259*t2636 + t2649*t280);
   store(qdd + 0 * stride, t659);  // waist
   store(qdd + 1 * stride, t660);  // left_shoulder_pan
   store(qdd + 2 * stride, t661);  // left_shoulder_lift
@@ -15699,31 +15755,33 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dqdd_dq + 63 * stride, t1683);  // (4, 11)
   store(dqdd_dq + 64 * stride, t1684);  // (4, 12)
   store(dqdd_dq + 65 * stride, 0.0);  // (5, 0)
-  store(dqdd_dq + 66 * stride, t1673*t366 + t383*t1649 - t436*t1637 + t121*t893 + t393*t1661 + t732*k111);  // (5, 1)
-  store(dqdd_dq + 67 * stride, -t436*t1638 + t121*t988 + t1662*t393 + t366*t1674 + k111*t980 + t1650*t383);  // (5, 2)
-  store(dqdd_dq + 68 * stride, t1675*t366 + t1015*k111 + t393*t1663 + t1651*t383 - t436*t1639 + t121*t1063);  // (5, 3)
-  store(dqdd_dq + 69 * stride, t121*t1114 + t393*t1664 + t1676*t366 + k111*t1097 + t1652*t383 - t436*t1640);  // (5, 4)
-  store(dqdd_dq + 70 * stride, -t436*t1641 + t366*t1677 + t1159*t121 + t1653*t383 + t1665*t393 + t1127*k111);  // (5, 5)
-  store(dqdd_dq + 71 * stride, -t436*t1642 + t1176*t121 + t1678*t366 + t1162*k111 + t393*t1666 + t1654*t383);  // (5, 6)
-  store(dqdd_dq + 72 * stride, t393*t1667 + t436*t1643 + t121*t1371 + t1655*t383 + t1679*t366);  // (5, 7)
-  store(dqdd_dq + 73 * stride, t1656*t383 + t1465*t121 + t393*t1668 + t436*t1644 + t1680*t366);  // (5, 8)
-  store(dqdd_dq + 74 * stride, t1531*t121 + t393*t1669 + t1657*t383 + t1681*t366 + t436*t1645);  // (5, 9)
-  store(dqdd_dq + 75 * stride, t436*t1646 + t1682*t366 + t1658*t383 + t1670*t393 + t1579*t121);  // (5, 10)
-  store(dqdd_dq + 76 * stride, t1620*t121 + t1659*t383 + t436*t1647 + t366*t1683 + t1671*t393);  // (5, 11)
-  store(dqdd_dq + 77 * stride, t1660*t383 + t366*t1684 + t436*t1648 + t393*t1672 + t1636*t121);  // (5, 12)
+  store(dqdd_dq + 66 * stride, t1673*t366 + (t383*t1649 + (t121*t893 + t732*k111 - t436*t1637)
+                                             + t393*t1661));  // (5, 1)
+  store(dqdd_dq + 67 * stride, t121*t988 + k111*t980 - t436*t1638 + t1650*t383 + t1662*t393 + t366*t1674);  // (5, 2)
+  store(dqdd_dq + 68 * stride, t1675*t366 + (t1015*k111 + t121*t1063 - t436*t1639 + t1651*t383
+                                             + t393*t1663));  // (5, 3)
+  store(dqdd_dq + 69 * stride, t121*t1114 + k111*t1097 - t436*t1640 + t1652*t383 + t393*t1664 + t1676*t366);  // (5, 4)
+  store(dqdd_dq + 70 * stride, t1159*t121 + t1127*k111 - t436*t1641 + t1653*t383 + t1665*t393 + t366*t1677);  // (5, 5)
+  store(dqdd_dq + 71 * stride, t1176*t121 + t1162*k111 - t436*t1642 + t1654*t383 + t393*t1666 + t1678*t366);  // (5, 6)
+  store(dqdd_dq + 72 * stride, t393*t1667 + (t436*t1643 + t121*t1371 + t1655*t383) + t1679*t366);  // (5, 7)
+  store(dqdd_dq + 73 * stride, t1656*t383 + (t1465*t121 + t436*t1644) + t393*t1668 + t1680*t366);  // (5, 8)
+  store(dqdd_dq + 74 * stride, t1531*t121 + t436*t1645 + t1657*t383 + t393*t1669 + t1681*t366);  // (5, 9)
+  store(dqdd_dq + 75 * stride, t436*t1646 + t1579*t121 + t1658*t383 + t1670*t393 + t1682*t366);  // (5, 10)
+  store(dqdd_dq + 76 * stride, t1620*t121 + t436*t1647 + t1659*t383 + t1671*t393 + t366*t1683);  // (5, 11)
+  store(dqdd_dq + 77 * stride, t1660*t383 + (t436*t1648 + t1636*t121) + t393*t1672 + t366*t1684);  // (5, 12)
   store(dqdd_dq + 78 * stride, 0.0);  // (6, 0)
-  store(dqdd_dq + 79 * stride, t432*t1637 - t6*t893 + (-t1649 - t1661 - t1673)*c_left_wrist_2 + t690);  // (6, 1)
-  store(dqdd_dq + 80 * stride, t1638*t432 + t937 + (-t1674 - t1650 - t1662)*c_left_wrist_2 - t6*t988);  // (6, 2)
-  store(dqdd_dq + 81 * stride, (-t1651 - t1663 - t1675)*c_left_wrist_2 + t1011 + t432*t1639 - t6*t1063);  // (6, 3)
-  store(dqdd_dq + 82 * stride, -t6*t1114 + t1089 + t432*t1640 + (-t1664 - t1676 - t1652)*c_left_wrist_2);  // (6, 4)
-  store(dqdd_dq + 83 * stride, t432*t1641 + (-t1653 - t1665 - t1677)*c_left_wrist_2 - t1159*t6 + t1116);  // (6, 5)
-  store(dqdd_dq + 84 * stride, t432*t1642 - t1176*t6 + c_left_wrist_2*(-t1654 - t1666 - t1678));  // (6, 6)
-  store(dqdd_dq + 85 * stride, -t6*t1371 - t1643*t432 + c_left_wrist_2*(-t1679 - t1667 - t1655));  // (6, 7)
-  store(dqdd_dq + 86 * stride, (-t1668 - t1656 - t1680)*c_left_wrist_2 - t6*t1465 - t1644*t432);  // (6, 8)
-  store(dqdd_dq + 87 * stride, -t1531*t6 - t432*t1645 + (-t1657 - t1681 - t1669)*c_left_wrist_2);  // (6, 9)
-  store(dqdd_dq + 88 * stride, -t1579*t6 - t1646*t432 + (-t1682 - t1658 - t1670)*c_left_wrist_2);  // (6, 10)
-  store(dqdd_dq + 89 * stride, -t1620*t6 - t432*t1647 + c_left_wrist_2*(-t1671 - t1659 - t1683));  // (6, 11)
-  store(dqdd_dq + 90 * stride, -t1648*t432 - t1636*t6 + (-t1672 - t1684 - t1660)*c_left_wrist_2);  // (6, 12)
+  store(dqdd_dq + 79 * stride, t432*t1637 + (t690 - t6*t893) - (t1649 + t1661 + t1673)*c_left_wrist_2);  // (6, 1)
+  store(dqdd_dq + 80 * stride, t1638*t432 + (t937 - t6*t988) - (t1674 + (t1650 + t1662))*c_left_wrist_2);  // (6, 2)
+  store(dqdd_dq + 81 * stride, t1011 - t6*t1063 + t432*t1639 - (t1651 + t1663 + t1675)*c_left_wrist_2);  // (6, 3)
+  store(dqdd_dq + 82 * stride, t1089 - t6*t1114 + t432*t1640 - (t1664 + t1652 + t1676)*c_left_wrist_2);  // (6, 4)
+  store(dqdd_dq + 83 * stride, t432*t1641 + (t1116 - t1159*t6) - (t1653 + t1665 + t1677)*c_left_wrist_2);  // (6, 5)
+  store(dqdd_dq + 84 * stride, t432*t1642 - t1176*t6 - c_left_wrist_2*(t1654 + t1666 + t1678));  // (6, 6)
+  store(dqdd_dq + 85 * stride, -(t6*t1371 + t1643*t432 + c_left_wrist_2*(t1679 + (t1667 + t1655))));  // (6, 7)
+  store(dqdd_dq + 86 * stride, -((t1668 + t1656 + t1680)*c_left_wrist_2 + (t6*t1465 + t1644*t432)));  // (6, 8)
+  store(dqdd_dq + 87 * stride, -(t1531*t6 + t432*t1645 + (t1657 + t1669 + t1681)*c_left_wrist_2));  // (6, 9)
+  store(dqdd_dq + 88 * stride, -(t1579*t6 + t1646*t432 + (t1682 + (t1658 + t1670))*c_left_wrist_2));  // (6, 10)
+  store(dqdd_dq + 89 * stride, -(t1620*t6 + t432*t1647 + c_left_wrist_2*(t1671 + t1659 + t1683)));  // (6, 11)
+  store(dqdd_dq + 90 * stride, -(t1648*t432 + t1636*t6 + (t1672 + t1660 + t1684)*c_left_wrist_2));  // (6, 12)
   store(dqdd_dq + 91 * stride, 0.0);  // (7, 0)
   store(dqdd_dq + 92 * stride, -t1685);  // (7, 1)
   store(dqdd_dq + 93 * stride, -t1686);  // (7, 2)
@@ -15777,38 +15835,38 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dqdd_dq + 141 * stride, t1731);  // (10, 11)
   store(dqdd_dq + 142 * stride, t1732);  // (10, 12)
   store(dqdd_dq + 143 * stride, 0.0);  // (11, 0)
-  store(dqdd_dq + 144 * stride, -t181*t893 + t1721*t241 + t1697*t258 - t551*t1685 + t277*t1709);  // (11, 1)
-  store(dqdd_dq + 145 * stride, t1710*t277 + t1722*t241 + t1698*t258 - t181*t988 - t551*t1686);  // (11, 2)
-  store(dqdd_dq + 146 * stride, t1699*t258 + t1723*t241 + t277*t1711 - t1687*t551 - t181*t1063);  // (11, 3)
-  store(dqdd_dq + 147 * stride, t277*t1712 - t551*t1688 + t1700*t258 + t1724*t241 - t181*t1114);  // (11, 4)
-  store(dqdd_dq + 148 * stride, t1701*t258 + t1725*t241 - t551*t1689 - t1159*t181 + t277*t1713);  // (11, 5)
-  store(dqdd_dq + 149 * stride, t1702*t258 + t277*t1714 - t551*t1690 + t1726*t241 - t1176*t181);  // (11, 6)
-  store(dqdd_dq + 150 * stride, t1715*t277 + t1227*k17 - t181*t1371 + t1703*t258 + t1691*t551 + t1727*t241);  // (11, 7)
-  store(dqdd_dq + 151 * stride, t1704*t258 + t1728*t241 + t551*t1692 + t1411*k17 + t1716*t277 - t1465*t181);  // (11, 8)
-  store(dqdd_dq + 152 * stride, k17*t1497 + t1729*t241 + t277*t1717 + t551*t1693 - t1531*t181 + t1705*t258);  // (11, 9)
-  store(dqdd_dq + 153 * stride, -t1579*t181 + t1730*t241 + k17*t1541 + t277*t1718 + t1706*t258
-        + t551*t1694);  // (11, 10)
-  store(dqdd_dq + 154 * stride, t1707*t258 + k17*t1614 + t1731*t241 + t277*t1719 - t1620*t181
-        + t551*t1695);  // (11, 11)
-  store(dqdd_dq + 155 * stride, -t1636*t181 + t1732*t241 + t1708*t258 + t551*t1696 + k17*t1623
-        + t277*t1720);  // (11, 12)
+  store(dqdd_dq + 144 * stride, t1697*t258 - (t181*t893 + t551*t1685) + t277*t1709 + t1721*t241);  // (11, 1)
+  store(dqdd_dq + 145 * stride, t1710*t277 + (t1698*t258 - (t181*t988 + t551*t1686)) + t1722*t241);  // (11, 2)
+  store(dqdd_dq + 146 * stride, t1699*t258 - (t1687*t551 + t181*t1063) + t277*t1711 + t1723*t241);  // (11, 3)
+  store(dqdd_dq + 147 * stride, t277*t1712 + (t1700*t258 - (t551*t1688 + t181*t1114)) + t1724*t241);  // (11, 4)
+  store(dqdd_dq + 148 * stride, t1701*t258 - (t551*t1689 + t1159*t181) + t277*t1713 + t1725*t241);  // (11, 5)
+  store(dqdd_dq + 149 * stride, t1702*t258 - (t551*t1690 + t1176*t181) + t277*t1714 + t1726*t241);  // (11, 6)
+  store(dqdd_dq + 150 * stride, t1715*t277 + (t1227*k17 - t181*t1371 + t1691*t551 + t1703*t258)
+        + t1727*t241);  // (11, 7)
+  store(dqdd_dq + 151 * stride, t1704*t258 + (t551*t1692 + (t1411*k17 - t1465*t181)) + t1716*t277
+        + t1728*t241);  // (11, 8)
+  store(dqdd_dq + 152 * stride, k17*t1497 - t1531*t181 + t551*t1693 + t1705*t258 + t277*t1717 + t1729*t241);  // (11, 9)
+  store(dqdd_dq + 153 * stride, k17*t1541 - t1579*t181 + t551*t1694 + t1706*t258 + t277*t1718
+        + t1730*t241);  // (11, 10)
+  store(dqdd_dq + 154 * stride, t1707*t258 + (k17*t1614 - t1620*t181 + t551*t1695) + t277*t1719
+        + t1731*t241);  // (11, 11)
+  store(dqdd_dq + 155 * stride, k17*t1623 - t1636*t181 + t551*t1696 + t1708*t258 + t277*t1720
+        + t1732*t241);  // (11, 12)
   store(dqdd_dq + 156 * stride, 0.0);  // (12, 0)
-  store(dqdd_dq + 157 * stride, t127*t893 - t1685*t553 + c_right_wrist_2*(-t1721 - t1709 - t1697));  // (12, 1)
-  store(dqdd_dq + 158 * stride, -t1686*t553 + t127*t988 + (-t1722 - t1710 - t1698)*c_right_wrist_2);  // (12, 2)
-  store(dqdd_dq + 159 * stride, -t1687*t553 + t127*t1063 + c_right_wrist_2*(-t1711 - t1699 - t1723));  // (12, 3)
-  store(dqdd_dq + 160 * stride, (-t1724 - t1712 - t1700)*c_right_wrist_2 - t1688*t553 + t127*t1114);  // (12, 4)
-  store(dqdd_dq + 161 * stride, -t1689*t553 + c_right_wrist_2*(-t1713 - t1725 - t1701) + t1159*t127);  // (12, 5)
-  store(dqdd_dq + 162 * stride, t127*t1176 + (-t1714 - t1702 - t1726)*c_right_wrist_2 - t1690*t553);  // (12, 6)
-  store(dqdd_dq + 163 * stride, -t1224 + t1691*t553 + t127*t1371
-        + c_right_wrist_2*(-t1703 - t1727 - t1715));  // (12, 7)
-  store(dqdd_dq + 164 * stride, t1692*t553 - t1387 + c_right_wrist_2*(-t1716 - t1728 - t1704) + t127*t1465);  // (12, 8)
-  store(dqdd_dq + 165 * stride, -t1472 + t1693*t553 + t127*t1531
-        + c_right_wrist_2*(-t1717 - t1705 - t1729));  // (12, 9)
-  store(dqdd_dq + 166 * stride, c_right_wrist_2*(-t1718 - t1730 - t1706) - t1536 + t127*t1579
-        + t1694*t553);  // (12, 10)
-  store(dqdd_dq + 167 * stride, t1695*t553 - t1587 + t127*t1620
-        + (-t1731 - t1719 - t1707)*c_right_wrist_2);  // (12, 11)
-  store(dqdd_dq + 168 * stride, t553*t1696 + t1636*t127 + c_right_wrist_2*(-t1720 - t1732 - t1708));  // (12, 12)
+  store(dqdd_dq + 157 * stride, t127*t893 - t1685*t553 - c_right_wrist_2*(t1721 + (t1709 + t1697)));  // (12, 1)
+  store(dqdd_dq + 158 * stride, t127*t988 - t1686*t553 - (t1722 + (t1710 + t1698))*c_right_wrist_2);  // (12, 2)
+  store(dqdd_dq + 159 * stride, t127*t1063 - t1687*t553 - c_right_wrist_2*(t1711 + t1699 + t1723));  // (12, 3)
+  store(dqdd_dq + 160 * stride, t127*t1114 - t1688*t553 - (t1724 + (t1712 + t1700))*c_right_wrist_2);  // (12, 4)
+  store(dqdd_dq + 161 * stride, t1159*t127 - t1689*t553 - c_right_wrist_2*(t1713 + t1701 + t1725));  // (12, 5)
+  store(dqdd_dq + 162 * stride, t127*t1176 - t1690*t553 - (t1714 + t1702 + t1726)*c_right_wrist_2);  // (12, 6)
+  store(dqdd_dq + 163 * stride, t127*t1371 - t1224 + t1691*t553 - c_right_wrist_2*(t1703 + t1715 + t1727));  // (12, 7)
+  store(dqdd_dq + 164 * stride, t1692*t553 + (t127*t1465 - t1387)
+        - c_right_wrist_2*(t1716 + t1704 + t1728));  // (12, 8)
+  store(dqdd_dq + 165 * stride, t127*t1531 - t1472 + t1693*t553 - c_right_wrist_2*(t1717 + t1705 + t1729));  // (12, 9)
+  store(dqdd_dq + 166 * stride, t127*t1579 - t1536 + t1694*t553 - c_right_wrist_2*(t1718 + t1706 + t1730));  // (12, 10)
+  store(dqdd_dq + 167 * stride, t1695*t553 + (t127*t1620 - t1587)
+        - (t1731 + (t1719 + t1707))*c_right_wrist_2);  // (12, 11)
+  store(dqdd_dq + 168 * stride, t553*t1696 + t1636*t127 - c_right_wrist_2*(t1720 + t1708 + t1732));  // (12, 12)
   store(dqdd_dqd + 0 * stride, t1941);  // (0, 0)
   store(dqdd_dqd + 1 * stride, t2034);  // (0, 1)
   store(dqdd_dqd + 2 * stride, t2105);  // (0, 2)
@@ -15874,33 +15932,35 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dqdd_dqd + 62 * stride, t2473);  // (4, 10)
   store(dqdd_dqd + 63 * stride, t2474);  // (4, 11)
   store(dqdd_dqd + 64 * stride, t2475);  // (4, 12)
-  store(dqdd_dqd + 65 * stride, t2450*t393 + t366*t2463 + t2437*t383 + t121*t1941 - t436*t2424 + k111*t1782);  // (5, 0)
-  store(dqdd_dqd + 66 * stride, t393*t2451 + t366*t2464 + t2438*t383 - t436*t2425 + t2034*t121 + t1976*k111);  // (5, 1)
-  store(dqdd_dqd + 67 * stride, t2105*t121 + t366*t2465 + t2439*t383 - t436*t2426 + t2452*t393 + t2067*k111);  // (5, 2)
-  store(dqdd_dqd + 68 * stride, t2125*t121 - t436*t2427 + t2466*t366 + t2440*t383 + t2453*t393 + t2108*k111);  // (5, 3)
-  store(dqdd_dqd + 69 * stride, -t436*t2428 + t2142*t121 + k111*t2066 + t393*t2454 + t2467*t366
-        + t2441*t383);  // (5, 4)
-  store(dqdd_dqd + 70 * stride, t2147*k111 + t2442*t383 + t2455*t393 - t436*t2429 + t366*t2468 + t2174*t121);  // (5, 5)
-  store(dqdd_dqd + 71 * stride, t366*t2469 - t436*t2430 + t2189*t121 + t2178*k111 + t383*t2443 + t393*t2456);  // (5, 6)
-  store(dqdd_dqd + 72 * stride, t2272*t121 + t436*t2431 + t366*t2470 + t2444*t383 + t2457*t393);  // (5, 7)
-  store(dqdd_dqd + 73 * stride, t393*t2458 + t436*t2432 + t2340*t121 + t366*t2471 + t2445*t383);  // (5, 8)
-  store(dqdd_dqd + 74 * stride, t2446*t383 + t2358*t121 + t2459*t393 + t2472*t366 + t436*t2433);  // (5, 9)
-  store(dqdd_dqd + 75 * stride, t393*t2460 + t366*t2473 + t2375*t121 + t2447*t383 + t436*t2434);  // (5, 10)
-  store(dqdd_dqd + 76 * stride, t2407*t121 + t2474*t366 + t2448*t383 + t2435*t436 + t2461*t393);  // (5, 11)
-  store(dqdd_dqd + 77 * stride, t2423*t121 + t2449*t383 + t366*t2475 + t436*t2436 + t2462*t393);  // (5, 12)
-  store(dqdd_dqd + 78 * stride, t2424*t432 + c_left_wrist_2*(-t2437 - t2450 - t2463) + t1757 - t6*t1941);  // (6, 0)
-  store(dqdd_dqd + 79 * stride, t2425*t432 + t1972 - t2034*t6 + (-t2438 - t2464 - t2451)*c_left_wrist_2);  // (6, 1)
-  store(dqdd_dqd + 80 * stride, t432*t2426 + (-t2439 - t2452 - t2465)*c_left_wrist_2 - t2105*t6 + t2055);  // (6, 2)
-  store(dqdd_dqd + 81 * stride, (-t2466 - t2440 - t2453)*c_left_wrist_2 + t2427*t432 - t2125*t6 + t2055);  // (6, 3)
-  store(dqdd_dqd + 82 * stride, c_left_wrist_2*(-t2441 - t2454 - t2467) + t2428*t432 + t2055 - t2142*t6);  // (6, 4)
-  store(dqdd_dqd + 83 * stride, (-t2468 - t2442 - t2455)*c_left_wrist_2 - t6*t2174 + t40 + t2429*t432);  // (6, 5)
-  store(dqdd_dqd + 84 * stride, t432*t2430 + (-t2456 - t2443 - t2469)*c_left_wrist_2 - t2189*t6);  // (6, 6)
-  store(dqdd_dqd + 85 * stride, -t6*t2272 - t432*t2431 + (-t2470 - t2457 - t2444)*c_left_wrist_2);  // (6, 7)
-  store(dqdd_dqd + 86 * stride, -t2432*t432 - t2340*t6 + (-t2471 - t2458 - t2445)*c_left_wrist_2);  // (6, 8)
-  store(dqdd_dqd + 87 * stride, -t6*t2358 + (-t2446 - t2472 - t2459)*c_left_wrist_2 - t2433*t432);  // (6, 9)
-  store(dqdd_dqd + 88 * stride, -t432*t2434 - t2375*t6 + (-t2460 - t2447 - t2473)*c_left_wrist_2);  // (6, 10)
-  store(dqdd_dqd + 89 * stride, -t2435*t432 - t2407*t6 + c_left_wrist_2*(-t2474 - t2461 - t2448));  // (6, 11)
-  store(dqdd_dqd + 90 * stride, -t2423*t6 + (-t2475 - t2449 - t2462)*c_left_wrist_2 - t2436*t432);  // (6, 12)
+  store(dqdd_dqd + 65 * stride, t2450*t393 + (t2437*t383 + (t121*t1941 + k111*t1782 - t436*t2424))
+        + t366*t2463);  // (5, 0)
+  store(dqdd_dqd + 66 * stride, t393*t2451 + (t2438*t383 + (t2034*t121 + t1976*k111 - t436*t2425))
+        + t366*t2464);  // (5, 1)
+  store(dqdd_dqd + 67 * stride, t2105*t121 + t2067*k111 - t436*t2426 + t2439*t383 + t2452*t393 + t366*t2465);  // (5, 2)
+  store(dqdd_dqd + 68 * stride, t2125*t121 + t2108*k111 - t436*t2427 + t2440*t383 + t2453*t393 + t2466*t366);  // (5, 3)
+  store(dqdd_dqd + 69 * stride, t2142*t121 + k111*t2066 - t436*t2428 + t2441*t383 + t393*t2454 + t2467*t366);  // (5, 4)
+  store(dqdd_dqd + 70 * stride, t2147*k111 + t2174*t121 - t436*t2429 + t2442*t383 + t2455*t393 + t366*t2468);  // (5, 5)
+  store(dqdd_dqd + 71 * stride, t366*t2469 + (t2189*t121 + t2178*k111 - t436*t2430 + t383*t2443
+                                              + t393*t2456));  // (5, 6)
+  store(dqdd_dqd + 72 * stride, t2272*t121 + t436*t2431 + t2444*t383 + t2457*t393 + t366*t2470);  // (5, 7)
+  store(dqdd_dqd + 73 * stride, t393*t2458 + (t436*t2432 + t2340*t121 + t2445*t383) + t366*t2471);  // (5, 8)
+  store(dqdd_dqd + 74 * stride, t2446*t383 + (t2358*t121 + t436*t2433) + t2459*t393 + t2472*t366);  // (5, 9)
+  store(dqdd_dqd + 75 * stride, t393*t2460 + (t2375*t121 + t436*t2434 + t2447*t383) + t366*t2473);  // (5, 10)
+  store(dqdd_dqd + 76 * stride, t2407*t121 + t2435*t436 + t2448*t383 + t2461*t393 + t2474*t366);  // (5, 11)
+  store(dqdd_dqd + 77 * stride, t2423*t121 + t436*t2436 + t2449*t383 + t2462*t393 + t366*t2475);  // (5, 12)
+  store(dqdd_dqd + 78 * stride, t2424*t432 + (t1757 - t6*t1941) - c_left_wrist_2*(t2437 + t2450 + t2463));  // (6, 0)
+  store(dqdd_dqd + 79 * stride, t2425*t432 + (t1972 - t2034*t6) - (t2438 + t2451 + t2464)*c_left_wrist_2);  // (6, 1)
+  store(dqdd_dqd + 80 * stride, t432*t2426 + (t2055 - t2105*t6) - (t2439 + t2452 + t2465)*c_left_wrist_2);  // (6, 2)
+  store(dqdd_dqd + 81 * stride, t2427*t432 + (t2055 - t2125*t6) - (t2466 + (t2440 + t2453))*c_left_wrist_2);  // (6, 3)
+  store(dqdd_dqd + 82 * stride, t2428*t432 + (t2055 - t2142*t6) - c_left_wrist_2*(t2441 + t2454 + t2467));  // (6, 4)
+  store(dqdd_dqd + 83 * stride, t40 - t6*t2174 + t2429*t432 - (t2468 + (t2442 + t2455))*c_left_wrist_2);  // (6, 5)
+  store(dqdd_dqd + 84 * stride, t432*t2430 - t2189*t6 - (t2456 + t2443 + t2469)*c_left_wrist_2);  // (6, 6)
+  store(dqdd_dqd + 85 * stride, -(t6*t2272 + t432*t2431 + (t2470 + (t2457 + t2444))*c_left_wrist_2));  // (6, 7)
+  store(dqdd_dqd + 86 * stride, -(t2432*t432 + t2340*t6 + (t2471 + (t2458 + t2445))*c_left_wrist_2));  // (6, 8)
+  store(dqdd_dqd + 87 * stride, -(t6*t2358 + t2433*t432 + (t2446 + t2459 + t2472)*c_left_wrist_2));  // (6, 9)
+  store(dqdd_dqd + 88 * stride, -(t432*t2434 + t2375*t6 + (t2460 + t2447 + t2473)*c_left_wrist_2));  // (6, 10)
+  store(dqdd_dqd + 89 * stride, -(t2435*t432 + t2407*t6 + c_left_wrist_2*(t2474 + (t2461 + t2448))));  // (6, 11)
+  store(dqdd_dqd + 90 * stride, -(t2423*t6 + t2436*t432 + (t2475 + (t2449 + t2462))*c_left_wrist_2));  // (6, 12)
   store(dqdd_dqd + 91 * stride, t2476);  // (7, 0)
   store(dqdd_dqd + 92 * stride, -t2477);  // (7, 1)
   store(dqdd_dqd + 93 * stride, -t2478);  // (7, 2)
@@ -15953,45 +16013,43 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dqdd_dqd + 140 * stride, t2525);  // (10, 10)
   store(dqdd_dqd + 141 * stride, t2526);  // (10, 11)
   store(dqdd_dqd + 142 * stride, t2527);  // (10, 12)
-  store(dqdd_dqd + 143 * stride, t1850*k17 + t2489*t258 + t277*t2502 + t2476*t551 + t2515*t241
-        - t181*t1941);  // (11, 0)
-  store(dqdd_dqd + 144 * stride, -t2034*t181 + t2516*t241 + t277*t2503 - t551*t2477 + t2490*t258);  // (11, 1)
-  store(dqdd_dqd + 145 * stride, t277*t2504 - t551*t2478 + t2491*t258 - t2105*t181 + t2517*t241);  // (11, 2)
-  store(dqdd_dqd + 146 * stride, -t2125*t181 + t277*t2505 + t2518*t241 - t2479*t551 + t2492*t258);  // (11, 3)
-  store(dqdd_dqd + 147 * stride, -t2142*t181 + t2519*t241 - t551*t2480 + t2506*t277 + t2493*t258);  // (11, 4)
-  store(dqdd_dqd + 148 * stride, -t2174*t181 + t2494*t258 + t2520*t241 - t551*t2481 + t277*t2507);  // (11, 5)
-  store(dqdd_dqd + 149 * stride, t241*t2521 + t2495*t258 - t551*t2482 - t2189*t181 + t277*t2508);  // (11, 6)
+  store(dqdd_dqd + 143 * stride, t1850*k17 - t181*t1941 + t2476*t551 + t2489*t258 + t277*t2502
+        + t2515*t241);  // (11, 0)
+  store(dqdd_dqd + 144 * stride, t2490*t258 - (t2034*t181 + t551*t2477) + t277*t2503 + t2516*t241);  // (11, 1)
+  store(dqdd_dqd + 145 * stride, t277*t2504 + (t2491*t258 - (t551*t2478 + t2105*t181)) + t2517*t241);  // (11, 2)
+  store(dqdd_dqd + 146 * stride, t2492*t258 - (t2125*t181 + t2479*t551) + t277*t2505 + t2518*t241);  // (11, 3)
+  store(dqdd_dqd + 147 * stride, t2493*t258 - (t2142*t181 + t551*t2480) + t2506*t277 + t2519*t241);  // (11, 4)
+  store(dqdd_dqd + 148 * stride, t2494*t258 - (t2174*t181 + t551*t2481) + t277*t2507 + t2520*t241);  // (11, 5)
+  store(dqdd_dqd + 149 * stride, t241*t2521 + (t2495*t258 - (t551*t2482 + t2189*t181) + t277*t2508));  // (11, 6)
   store(dqdd_dqd + 150 * stride, k17*t2224 - t2272*t181 + t551*t2483 + t2496*t258 + t2509*t277
         + t2522*t241);  // (11, 7)
-  store(dqdd_dqd + 151 * stride, t2289*k17 + t2497*t258 + t2510*t277 + t2523*t241 - t2340*t181
-        + t2484*t551);  // (11, 8)
-  store(dqdd_dqd + 152 * stride, t2498*t258 + k17*t2343 + t2485*t551 + t277*t2511 + t2524*t241
-        - t2358*t181);  // (11, 9)
-  store(dqdd_dqd + 153 * stride, t277*t2512 + t2499*t258 - t2375*t181 + t2525*t241 + t2279*k17
-        + t551*t2486);  // (11, 10)
-  store(dqdd_dqd + 154 * stride, t2384*k17 + t551*t2487 + t2526*t241 + t2513*t277 + t2500*t258
-        - t2407*t181);  // (11, 11)
-  store(dqdd_dqd + 155 * stride, -t2423*t181 + t551*t2488 + t2527*t241 + t2501*t258 + t2514*t277
-        + k17*t2410);  // (11, 12)
-  store(dqdd_dqd + 156 * stride, t2476*t553 + c_right_wrist_2*(-t2502 - t2489 - t2515) - t1811
-        + t127*t1941);  // (12, 0)
-  store(dqdd_dqd + 157 * stride, t127*t2034 - t2477*t553 + c_right_wrist_2*(-t2503 - t2516 - t2490));  // (12, 1)
-  store(dqdd_dqd + 158 * stride, -t2478*t553 + t127*t2105 + c_right_wrist_2*(-t2504 - t2491 - t2517));  // (12, 2)
-  store(dqdd_dqd + 159 * stride, (-t2492 - t2505 - t2518)*c_right_wrist_2 - t2479*t553 + t127*t2125);  // (12, 3)
-  store(dqdd_dqd + 160 * stride, c_right_wrist_2*(-t2519 - t2493 - t2506) - t553*t2480 + t2142*t127);  // (12, 4)
-  store(dqdd_dqd + 161 * stride, -t2481*t553 + (-t2520 - t2507 - t2494)*c_right_wrist_2 + t127*t2174);  // (12, 5)
-  store(dqdd_dqd + 162 * stride, -t553*t2482 + c_right_wrist_2*(-t2521 - t2495 - t2508) + t127*t2189);  // (12, 6)
-  store(dqdd_dqd + 163 * stride, c_right_wrist_2*(-t2522 - t2496 - t2509) + t2483*t553 + t127*t2272
-        - t2222);  // (12, 7)
-  store(dqdd_dqd + 164 * stride, c_right_wrist_2*(-t2497 - t2510 - t2523) + t2528 + t2484*t553
-        + t2340*t127);  // (12, 8)
-  store(dqdd_dqd + 165 * stride, t2528 + t127*t2358 + (-t2511 - t2498 - t2524)*c_right_wrist_2
-        + t2485*t553);  // (12, 9)
-  store(dqdd_dqd + 166 * stride, (-t2512 - t2525 - t2499)*c_right_wrist_2 + t2528 + t2486*t553
-        + t2375*t127);  // (12, 10)
-  store(dqdd_dqd + 167 * stride, t145 + t2487*t553 + t127*t2407
-        + c_right_wrist_2*(-t2526 - t2500 - t2513));  // (12, 11)
-  store(dqdd_dqd + 168 * stride, c_right_wrist_2*(-t2501 - t2527 - t2514) + t2488*t553 + t127*t2423);  // (12, 12)
+  store(dqdd_dqd + 151 * stride, t2289*k17 - t2340*t181 + t2484*t551 + t2497*t258 + t2510*t277
+        + t2523*t241);  // (11, 8)
+  store(dqdd_dqd + 152 * stride, t2498*t258 + (k17*t2343 - t2358*t181 + t2485*t551) + t277*t2511
+        + t2524*t241);  // (11, 9)
+  store(dqdd_dqd + 153 * stride, t277*t2512 + (t2499*t258 + (t2279*k17 - t2375*t181 + t551*t2486))
+        + t2525*t241);  // (11, 10)
+  store(dqdd_dqd + 154 * stride, t2384*k17 - t2407*t181 + t551*t2487 + t2500*t258 + t2513*t277
+        + t2526*t241);  // (11, 11)
+  store(dqdd_dqd + 155 * stride, k17*t2410 - t2423*t181 + t551*t2488 + t2501*t258 + t2514*t277
+        + t2527*t241);  // (11, 12)
+  store(dqdd_dqd + 156 * stride, t2476*t553 + (t127*t1941 - t1811)
+        - c_right_wrist_2*(t2502 + t2489 + t2515));  // (12, 0)
+  store(dqdd_dqd + 157 * stride, t127*t2034 - t2477*t553 - c_right_wrist_2*(t2503 + t2490 + t2516));  // (12, 1)
+  store(dqdd_dqd + 158 * stride, t127*t2105 - t2478*t553 - c_right_wrist_2*(t2504 + t2491 + t2517));  // (12, 2)
+  store(dqdd_dqd + 159 * stride, t127*t2125 - t2479*t553 - (t2492 + t2505 + t2518)*c_right_wrist_2);  // (12, 3)
+  store(dqdd_dqd + 160 * stride, t2142*t127 - t553*t2480 - c_right_wrist_2*(t2519 + (t2493 + t2506)));  // (12, 4)
+  store(dqdd_dqd + 161 * stride, t127*t2174 - t2481*t553 - (t2520 + (t2507 + t2494))*c_right_wrist_2);  // (12, 5)
+  store(dqdd_dqd + 162 * stride, t127*t2189 - t553*t2482 - c_right_wrist_2*(t2521 + (t2495 + t2508)));  // (12, 6)
+  store(dqdd_dqd + 163 * stride, t2483*t553 + (t127*t2272 - t2222)
+        - c_right_wrist_2*(t2522 + (t2496 + t2509)));  // (12, 7)
+  store(dqdd_dqd + 164 * stride, t2528 + t2340*t127 + t2484*t553 - c_right_wrist_2*(t2497 + t2510 + t2523));  // (12, 8)
+  store(dqdd_dqd + 165 * stride, t2528 + t127*t2358 + t2485*t553 - (t2511 + t2498 + t2524)*c_right_wrist_2);  // (12, 9)
+  store(dqdd_dqd + 166 * stride, t2528 + t2375*t127 + t2486*t553
+        - (t2512 + t2499 + t2525)*c_right_wrist_2);  // (12, 10)
+  store(dqdd_dqd + 167 * stride, t145 + t127*t2407 + t2487*t553
+        - c_right_wrist_2*(t2526 + (t2500 + t2513)));  // (12, 11)
+  store(dqdd_dqd + 168 * stride, t2488*t553 + t127*t2423 - c_right_wrist_2*(t2501 + t2514 + t2527));  // (12, 12)
   store(Minv + 0 * stride, t658);  // (0, 0)
   store(Minv + 1 * stride, t2530);  // (0, 1)
   store(Minv + 2 * stride, t2531);  // (0, 2)
@@ -16057,32 +16115,32 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(Minv + 62 * stride, t2609);  // (4, 10)
   store(Minv + 63 * stride, t2610);  // (4, 11)
   store(Minv + 64 * stride, t2611);  // (4, 12)
-  store(Minv + 65 * stride, t121*t658 + t436*t2529 + t366*t2599 + t2586*t393 + t2573*t383);  // (5, 0)
-  store(Minv + 66 * stride, t2574*t383 - t2529*t121 + t366*t2600 - t436*t2561 + t2587*t393);  // (5, 1)
-  store(Minv + 67 * stride, t2575*t383 - t436*t2562 + t393*t2588 + t2531*t121 + t366*t2601);  // (5, 2)
-  store(Minv + 68 * stride, t383*t2576 + t121*t2533 - t436*t2563 + t2589*t393 + t366*t2602);  // (5, 3)
-  store(Minv + 69 * stride, t2590*t393 - t2564*t436 + t2577*t383 + t2536*t121 + t366*t2603);  // (5, 4)
-  store(Minv + 70 * stride, t121*t2540 + t2604*t366 + k17 - t436*t2565 + t393*t2591 + t2578*t383);  // (5, 5)
-  store(Minv + 71 * stride, t2544*t121 - t436*t2566 + t366*t2605 + t2579*t383 + t2592*t393);  // (5, 6)
-  store(Minv + 72 * stride, t2593*t393 - t436*t2567 + t2580*t383 - t2545*t121 + t2606*t366);  // (5, 7)
-  store(Minv + 73 * stride, t436*t2568 + t2581*t383 + t366*t2607 + t2594*t393 + t121*t2547);  // (5, 8)
-  store(Minv + 74 * stride, t2595*t393 + t436*t2569 + t2582*t383 + t121*t2549 + t2608*t366);  // (5, 9)
-  store(Minv + 75 * stride, t393*t2596 + t436*t2570 + t2609*t366 + t121*t2552 + t2583*t383);  // (5, 10)
-  store(Minv + 76 * stride, t2597*t393 + t2584*t383 + t2556*t121 + t366*t2610 + t436*t2571);  // (5, 11)
-  store(Minv + 77 * stride, t2598*t393 + t2560*t121 + t2585*t383 + t2611*t366 + t436*t2572);  // (5, 12)
-  store(Minv + 78 * stride, (-t2573 - t2599 - t2586)*c_left_wrist_2 - t6*t658 - t2529*t432);  // (6, 0)
-  store(Minv + 79 * stride, (-t2587 - t2600 - t2574)*c_left_wrist_2 + t2561*t432 + t2529*t6);  // (6, 1)
-  store(Minv + 80 * stride, t432*t2562 - t6*t2531 + (-t2575 - t2601 - t2588)*c_left_wrist_2);  // (6, 2)
-  store(Minv + 81 * stride, c_left_wrist_2*(-t2576 - t2589 - t2602) - t6*t2533 + t2563*t432);  // (6, 3)
-  store(Minv + 82 * stride, -t6*t2536 + (-t2603 - t2590 - t2577)*c_left_wrist_2 + t2564*t432);  // (6, 4)
-  store(Minv + 83 * stride, -t6*t2540 + t2565*t432 + (-t2578 - t2591 - t2604)*c_left_wrist_2);  // (6, 5)
-  store(Minv + 84 * stride, t432*t2566 + k0 - t6*t2544 + (-t2579 - t2592 - t2605)*c_left_wrist_2);  // (6, 6)
-  store(Minv + 85 * stride, t2545*t6 + (-t2606 - t2593 - t2580)*c_left_wrist_2 + t432*t2567);  // (6, 7)
-  store(Minv + 86 * stride, -t2568*t432 + c_left_wrist_2*(-t2581 - t2607 - t2594) - t6*t2547);  // (6, 8)
-  store(Minv + 87 * stride, -t2569*t432 - t6*t2549 + (-t2582 - t2595 - t2608)*c_left_wrist_2);  // (6, 9)
-  store(Minv + 88 * stride, -t2570*t432 - t6*t2552 + (-t2596 - t2609 - t2583)*c_left_wrist_2);  // (6, 10)
-  store(Minv + 89 * stride, -t2556*t6 + c_left_wrist_2*(-t2597 - t2610 - t2584) - t2571*t432);  // (6, 11)
-  store(Minv + 90 * stride, -t2560*t6 + c_left_wrist_2*(-t2598 - t2585 - t2611) - t2572*t432);  // (6, 12)
+  store(Minv + 65 * stride, t121*t658 + t436*t2529 + t2573*t383 + t2586*t393 + t366*t2599);  // (5, 0)
+  store(Minv + 66 * stride, t2574*t383 - (t2529*t121 + t436*t2561) + t2587*t393 + t366*t2600);  // (5, 1)
+  store(Minv + 67 * stride, t2575*t383 + (t2531*t121 - t436*t2562) + t393*t2588 + t366*t2601);  // (5, 2)
+  store(Minv + 68 * stride, t383*t2576 + (t121*t2533 - t436*t2563) + t2589*t393 + t366*t2602);  // (5, 3)
+  store(Minv + 69 * stride, t2590*t393 + (t2536*t121 - t2564*t436 + t2577*t383) + t366*t2603);  // (5, 4)
+  store(Minv + 70 * stride, t121*t2540 + k17 - t436*t2565 + t2578*t383 + t393*t2591 + t2604*t366);  // (5, 5)
+  store(Minv + 71 * stride, t2544*t121 - t436*t2566 + t2579*t383 + t2592*t393 + t366*t2605);  // (5, 6)
+  store(Minv + 72 * stride, t2593*t393 + (t2580*t383 - (t436*t2567 + t2545*t121)) + t2606*t366);  // (5, 7)
+  store(Minv + 73 * stride, t436*t2568 + t121*t2547 + t2581*t383 + t2594*t393 + t366*t2607);  // (5, 8)
+  store(Minv + 74 * stride, t2595*t393 + (t436*t2569 + t121*t2549 + t2582*t383) + t2608*t366);  // (5, 9)
+  store(Minv + 75 * stride, t393*t2596 + (t436*t2570 + t121*t2552 + t2583*t383) + t2609*t366);  // (5, 10)
+  store(Minv + 76 * stride, t2597*t393 + (t2584*t383 + (t2556*t121 + t436*t2571)) + t366*t2610);  // (5, 11)
+  store(Minv + 77 * stride, t2598*t393 + (t2560*t121 + t436*t2572 + t2585*t383) + t2611*t366);  // (5, 12)
+  store(Minv + 78 * stride, -((t2573 + t2586 + t2599)*c_left_wrist_2 + (t6*t658 + t2529*t432)));  // (6, 0)
+  store(Minv + 79 * stride, t2561*t432 + t2529*t6 - (t2587 + t2574 + t2600)*c_left_wrist_2);  // (6, 1)
+  store(Minv + 80 * stride, t432*t2562 - t6*t2531 - (t2575 + t2588 + t2601)*c_left_wrist_2);  // (6, 2)
+  store(Minv + 81 * stride, t2563*t432 - t6*t2533 - c_left_wrist_2*(t2576 + t2589 + t2602));  // (6, 3)
+  store(Minv + 82 * stride, t2564*t432 - t6*t2536 - (t2603 + (t2590 + t2577))*c_left_wrist_2);  // (6, 4)
+  store(Minv + 83 * stride, t2565*t432 - t6*t2540 - (t2578 + t2591 + t2604)*c_left_wrist_2);  // (6, 5)
+  store(Minv + 84 * stride, t432*t2566 + (k0 - t6*t2544) - (t2579 + t2592 + t2605)*c_left_wrist_2);  // (6, 6)
+  store(Minv + 85 * stride, t2545*t6 + t432*t2567 - (t2606 + (t2593 + t2580))*c_left_wrist_2);  // (6, 7)
+  store(Minv + 86 * stride, -(t2568*t432 + t6*t2547 + c_left_wrist_2*(t2581 + t2594 + t2607)));  // (6, 8)
+  store(Minv + 87 * stride, -(t2569*t432 + t6*t2549 + (t2582 + t2595 + t2608)*c_left_wrist_2));  // (6, 9)
+  store(Minv + 88 * stride, -(t2570*t432 + t6*t2552 + (t2596 + t2583 + t2609)*c_left_wrist_2));  // (6, 10)
+  store(Minv + 89 * stride, -(t2556*t6 + t2571*t432 + c_left_wrist_2*(t2597 + t2584 + t2610)));  // (6, 11)
+  store(Minv + 90 * stride, -(t2560*t6 + t2572*t432 + c_left_wrist_2*(t2598 + t2585 + t2611)));  // (6, 12)
   store(Minv + 91 * stride, t2546);  // (7, 0)
   store(Minv + 92 * stride, t2612);  // (7, 1)
   store(Minv + 93 * stride, -t2613);  // (7, 2)
@@ -16135,32 +16193,32 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(Minv + 140 * stride, t2660);  // (10, 10)
   store(Minv + 141 * stride, t2661);  // (10, 11)
   store(Minv + 142 * stride, t2662);  // (10, 12)
-  store(Minv + 143 * stride, t277*t2637 + t2624*t258 + t2650*t241 - t181*t658 - t2545*t551);  // (11, 0)
-  store(Minv + 144 * stride, t551*t2612 + t2638*t277 + t2625*t258 + t2529*t181 + t2651*t241);  // (11, 1)
-  store(Minv + 145 * stride, -t2531*t181 + t2626*t258 - t551*t2613 + t241*t2652 + t277*t2639);  // (11, 2)
-  store(Minv + 146 * stride, t277*t2640 + t2653*t241 - t551*t2614 + t2627*t258 - t181*t2533);  // (11, 3)
-  store(Minv + 147 * stride, -t551*t2615 + t2641*t277 - t2536*t181 + t2654*t241 + t2628*t258);  // (11, 4)
-  store(Minv + 148 * stride, t2629*t258 + t241*t2655 - t181*t2540 - t551*t2616 + t277*t2642);  // (11, 5)
-  store(Minv + 149 * stride, -t2544*t181 + t277*t2643 - t551*t2617 + t2656*t241 + t2630*t258);  // (11, 6)
-  store(Minv + 150 * stride, t277*t2644 + t551*t2618 + t2545*t181 + t2657*t241 + t2631*t258);  // (11, 7)
-  store(Minv + 151 * stride, t2619*t551 - t181*t2547 + t2658*t241 + t2632*t258 + t2645*t277);  // (11, 8)
-  store(Minv + 152 * stride, t551*t2620 + t277*t2646 + t2659*t241 - t181*t2549 + t2633*t258);  // (11, 9)
-  store(Minv + 153 * stride, t2660*t241 + t551*t2621 - t181*t2552 + t2647*t277 + t2634*t258);  // (11, 10)
-  store(Minv + 154 * stride, -t2556*t181 + t551*t2622 + t277*t2648 + t2661*t241 + k17 + t2635*t258);  // (11, 11)
-  store(Minv + 155 * stride, t2623*t551 + t2662*t241 - t2560*t181 + t2636*t258 + t2649*t277);  // (11, 12)
-  store(Minv + 156 * stride, c_right_wrist_2*(-t2637 - t2650 - t2624) + t127*t658 - t2545*t553);  // (12, 0)
-  store(Minv + 157 * stride, -t127*t2529 + c_right_wrist_2*(-t2625 - t2651 - t2638) + t2612*t553);  // (12, 1)
-  store(Minv + 158 * stride, t127*t2531 + c_right_wrist_2*(-t2626 - t2652 - t2639) - t2613*t553);  // (12, 2)
-  store(Minv + 159 * stride, t127*t2533 + c_right_wrist_2*(-t2640 - t2653 - t2627) - t553*t2614);  // (12, 3)
-  store(Minv + 160 * stride, t127*t2536 + c_right_wrist_2*(-t2654 - t2628 - t2641) - t2615*t553);  // (12, 4)
-  store(Minv + 161 * stride, (-t2655 - t2629 - t2642)*c_right_wrist_2 + t127*t2540 - t2616*t553);  // (12, 5)
-  store(Minv + 162 * stride, c_right_wrist_2*(-t2656 - t2630 - t2643) + t127*t2544 - t2617*t553);  // (12, 6)
-  store(Minv + 163 * stride, t2618*t553 - t2545*t127 + c_right_wrist_2*(-t2631 - t2657 - t2644));  // (12, 7)
-  store(Minv + 164 * stride, t2619*t553 + c_right_wrist_2*(-t2645 - t2658 - t2632) + t127*t2547);  // (12, 8)
-  store(Minv + 165 * stride, c_right_wrist_2*(-t2646 - t2659 - t2633) + t2620*t553 + t127*t2549);  // (12, 9)
-  store(Minv + 166 * stride, t127*t2552 + c_right_wrist_2*(-t2634 - t2647 - t2660) + t2621*t553);  // (12, 10)
-  store(Minv + 167 * stride, c_right_wrist_2*(-t2648 - t2661 - t2635) + t2622*t553 + t127*t2556);  // (12, 11)
-  store(Minv + 168 * stride, t127*t2560 + t2623*t553 + c_right_wrist_2*(-t2649 - t2662 - t2636) + k19);  // (12, 12)
+  store(Minv + 143 * stride, t277*t2637 + (t2624*t258 - (t181*t658 + t2545*t551)) + t2650*t241);  // (11, 0)
+  store(Minv + 144 * stride, t551*t2612 + t2529*t181 + t2625*t258 + t2638*t277 + t2651*t241);  // (11, 1)
+  store(Minv + 145 * stride, t2626*t258 - (t2531*t181 + t551*t2613) + t277*t2639 + t241*t2652);  // (11, 2)
+  store(Minv + 146 * stride, t277*t2640 + (t2627*t258 - (t551*t2614 + t181*t2533)) + t2653*t241);  // (11, 3)
+  store(Minv + 147 * stride, t2628*t258 - (t551*t2615 + t2536*t181) + t2641*t277 + t2654*t241);  // (11, 4)
+  store(Minv + 148 * stride, t2629*t258 - (t181*t2540 + t551*t2616) + t277*t2642 + t241*t2655);  // (11, 5)
+  store(Minv + 149 * stride, t2630*t258 - (t2544*t181 + t551*t2617) + t277*t2643 + t2656*t241);  // (11, 6)
+  store(Minv + 150 * stride, t277*t2644 + (t551*t2618 + t2545*t181 + t2631*t258) + t2657*t241);  // (11, 7)
+  store(Minv + 151 * stride, t2619*t551 - t181*t2547 + t2632*t258 + t2645*t277 + t2658*t241);  // (11, 8)
+  store(Minv + 152 * stride, t551*t2620 - t181*t2549 + t2633*t258 + t277*t2646 + t2659*t241);  // (11, 9)
+  store(Minv + 153 * stride, t2660*t241 + (t551*t2621 - t181*t2552 + t2634*t258 + t2647*t277));  // (11, 10)
+  store(Minv + 154 * stride, k17 - t2556*t181 + t551*t2622 + t2635*t258 + t277*t2648 + t2661*t241);  // (11, 11)
+  store(Minv + 155 * stride, t2623*t551 - t2560*t181 + t2636*t258 + t2649*t277 + t2662*t241);  // (11, 12)
+  store(Minv + 156 * stride, t127*t658 - t2545*t553 - c_right_wrist_2*(t2637 + t2624 + t2650));  // (12, 0)
+  store(Minv + 157 * stride, t2612*t553 - t127*t2529 - c_right_wrist_2*(t2625 + t2638 + t2651));  // (12, 1)
+  store(Minv + 158 * stride, t127*t2531 - t2613*t553 - c_right_wrist_2*(t2626 + t2639 + t2652));  // (12, 2)
+  store(Minv + 159 * stride, t127*t2533 - t553*t2614 - c_right_wrist_2*(t2640 + t2627 + t2653));  // (12, 3)
+  store(Minv + 160 * stride, t127*t2536 - t2615*t553 - c_right_wrist_2*(t2654 + (t2628 + t2641)));  // (12, 4)
+  store(Minv + 161 * stride, t127*t2540 - t2616*t553 - (t2655 + (t2629 + t2642))*c_right_wrist_2);  // (12, 5)
+  store(Minv + 162 * stride, t127*t2544 - t2617*t553 - c_right_wrist_2*(t2656 + (t2630 + t2643)));  // (12, 6)
+  store(Minv + 163 * stride, t2618*t553 - t2545*t127 - c_right_wrist_2*(t2631 + t2644 + t2657));  // (12, 7)
+  store(Minv + 164 * stride, t2619*t553 + t127*t2547 - c_right_wrist_2*(t2645 + t2632 + t2658));  // (12, 8)
+  store(Minv + 165 * stride, t2620*t553 + t127*t2549 - c_right_wrist_2*(t2646 + t2633 + t2659));  // (12, 9)
+  store(Minv + 166 * stride, t127*t2552 + t2621*t553 - c_right_wrist_2*(t2634 + t2647 + t2660));  // (12, 10)
+  store(Minv + 167 * stride, t2622*t553 + t127*t2556 - c_right_wrist_2*(t2648 + t2635 + t2661));  // (12, 11)
+  store(Minv + 168 * stride, t127*t2560 + k19 + t2623*t553 - c_right_wrist_2*(t2649 + t2636 + t2662));  // (12, 12)
 }
 }  // namespace block
 
@@ -16280,7 +16338,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t17 = c_left_shoulder_lift*t0 - qd_1*s_left_shoulder_lift;
   const Pack t18 = qd_1*c_left_shoulder_lift + t0*s_left_shoulder_lift;
   const Pack t19 = t17*t18;
-  const Pack t20 = t18*qd_2 - c_left_shoulder_lift*t5 + qdd_1*s_left_shoulder_lift;
+  const Pack t20 = t18*qd_2 + qdd_1*s_left_shoulder_lift - c_left_shoulder_lift*t5;
   const Pack t21 = qd_2 + t3;
   const Pack t22 = t21*t17;
   const Pack t23 = s_left_shoulder_lift*t22;
@@ -16307,7 +16365,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t44 = qdd_0*k0;
   const Pack t45 = c_left_shoulder_pan*t44;
   const Pack t46 = -s_left_shoulder_pan*k2;
-  const Pack t47 = qd_1*t0*k1 + t45 - t7*k1 + t46;
+  const Pack t47 = qd_1*k1*t0 + (t45 + t46) - t7*k1;
   const Pack t48 = s_left_shoulder_lift*t47;
   const Pack t49 = qd_0*qd_0;
   const Pack t50 = t49*k1 + t15;
@@ -16327,12 +16385,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t63 = t50*s_left_shoulder_lift;
   const Pack t64 = c_left_shoulder_lift*t47;
   const Pack t65 = t63 + t64;
-  const Pack t66 = -s_left_shoulder_pan*(-t59*k1 - t60) + (s_left_shoulder_pan*t59 + c_left_shoulder_pan*(t61 - t62))*k0
+  const Pack t66 = (s_left_shoulder_pan*t59 + c_left_shoulder_pan*(t61 - t62))*k0 - s_left_shoulder_pan*(-t59*k1 - t60)
       + c_left_shoulder_pan*(t65 - (t62 - t61)*k1);
   const Pack t67 = -s_left_elbow*t18 + t17*c_left_elbow;
   const Pack t68 = c_left_elbow*t18 + t17*s_left_elbow;
   const Pack t69 = t67*t68;
-  const Pack t70 = s_left_elbow*t24 + t20*c_left_elbow + t68*qd_3;
+  const Pack t70 = s_left_elbow*t24 + t68*qd_3 + t20*c_left_elbow;
   const Pack t71 = qd_2 + qd_3;
   const Pack t72 = t71 + t3;
   const Pack t73 = t67*t72;
@@ -16340,7 +16398,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t75 = s_left_elbow*t70 - t74;
   const Pack t76 = s_left_elbow*t73;
   const Pack t77 = t76 + c_left_elbow*t70;
-  const Pack t78 = -s_left_elbow*t20 + c_left_elbow*t24 + t67*qd_3;
+  const Pack t78 = t67*qd_3 - s_left_elbow*t20 + c_left_elbow*t24;
   const Pack t79 = t78 + t73;
   const Pack t80 = t68*t72;
   const Pack t81 = t80 + t70;
@@ -16372,7 +16430,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t107 = c_left_elbow*t105 + s_left_elbow*t106;
   const Pack t108 = -t107*k3;
   const Pack t109 = t17*k3;
-  const Pack t110 = -t48 + t51 + t18*t109 - k3*t35;
+  const Pack t110 = t51 + t18*t109 - (t48 + k3*t35);
   const Pack t111 = c_left_elbow*t110;
   const Pack t112 = (t18*t18 + t21*t21)*k3 + t63 + t64;
   const Pack t113 = -s_left_elbow*t112;
@@ -16386,7 +16444,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t121 = s_left_elbow*t118;
   const Pack t122 = (t108 + t114 - (-t115 + t116)*k1)*c_left_shoulder_pan
       + (c_left_shoulder_pan*(t115 - t116) + s_left_shoulder_pan*t79)*k0
-      - s_left_shoulder_pan*(-s_left_shoulder_lift*t120 - k1*t79 - c_left_shoulder_lift*t121);
+      + s_left_shoulder_pan*(s_left_shoulder_lift*t120 + (k1*t79 + c_left_shoulder_lift*t121));
   const Pack t123 = c_left_elbow*t112;
   const Pack t124 = s_left_elbow*t110;
   const Pack t125 = t123 + t124;
@@ -16398,8 +16456,8 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t131 = t87 - t70;
   const Pack t132 = t131*k3 - t121;
   const Pack t133 = c_left_shoulder_pan*(t125 + t128 - (-t129 + t130)*k1)
-      - (-t131*k1 - c_left_shoulder_lift*t119 - t132*s_left_shoulder_lift)*s_left_shoulder_pan
-      + (t131*s_left_shoulder_pan + c_left_shoulder_pan*(t129 - t130))*k0;
+      + (t131*s_left_shoulder_pan + c_left_shoulder_pan*(t129 - t130))*k0
+      + (t131*k1 + c_left_shoulder_lift*t119 + t132*s_left_shoulder_lift)*s_left_shoulder_pan;
   const Pack t134 = t67*s_left_wrist_1;
   const Pack t135 = t68*c_left_wrist_1;
   const Pack t136 = t134 + t135;
@@ -16430,7 +16488,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t161 = t138*t138;
   const Pack t162 = t160 + t161;
   const Pack t163 = -t147;
-  const Pack t164 = t34 + qdd_4 + t89;
+  const Pack t164 = t34 + (qdd_4 + t89);
   const Pack t165 = -t164;
   const Pack t166 = t163 + t165;
   const Pack t167 = -t166*s_left_wrist_1;
@@ -16457,7 +16515,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t188 = t123 + (t72*t72 + t68*t68)*k4 + t124;
   const Pack t189 = t188*s_left_wrist_1;
   const Pack t190 = k4*t67;
-  const Pack t191 = t111 + t113 - k4*t90 + t68*t190;
+  const Pack t191 = t111 + (t68*t190 - k4*t90) + t113;
   const Pack t192 = t191*c_left_wrist_1;
   const Pack t193 = -(-t189 + t192);
   const Pack t194 = t159 + t168;
@@ -16476,10 +16534,10 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t207 = c_left_wrist_1*t204;
   const Pack t208 = k4*t206 + t207;
   const Pack t209 = -t205*c_left_elbow - s_left_elbow*t208;
-  const Pack t210 = c_left_elbow*t208 - t205*s_left_elbow + k3*t206;
+  const Pack t210 = c_left_elbow*t208 + (k3*t206 - t205*s_left_elbow);
   const Pack t211 = c_left_shoulder_pan*(t193 + t199 - k1*(t200 - t201))
-      - s_left_shoulder_pan*(t209*c_left_shoulder_lift - t210*s_left_shoulder_lift - k1*t206)
-      + (s_left_shoulder_pan*t206 + c_left_shoulder_pan*(-t200 + t201))*k0;
+      + (s_left_shoulder_pan*t206 + c_left_shoulder_pan*(-t200 + t201))*k0
+      - s_left_shoulder_pan*(t209*c_left_shoulder_lift - k1*t206 - t210*s_left_shoulder_lift);
   const Pack t212 = t168 + t161;
   const Pack t213 = t163 + t164;
   const Pack t214 = c_left_wrist_1*t212 + t213*s_left_wrist_1;
@@ -16493,17 +16551,17 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t222 = c_left_shoulder_lift*(-s_left_elbow*t214 + c_left_elbow*t215);
   const Pack t223 = -k4*t214;
   const Pack t224 = k4*t154 - t205;
-  const Pack t225 = -s_left_elbow*t207 + c_left_elbow*t224 + t154*k3;
+  const Pack t225 = t154*k3 - s_left_elbow*t207 + c_left_elbow*t224;
   const Pack t226 = -s_left_elbow*t224 - c_left_elbow*t207;
-  const Pack t227 = (t220 - (t221 - t222)*k1 + t223)*c_left_shoulder_pan
-      - s_left_shoulder_pan*(-s_left_shoulder_lift*t225 + c_left_shoulder_lift*t226 - k1*t154)
-      + k0*(s_left_shoulder_pan*t154 + c_left_shoulder_pan*(-t221 + t222));
+  const Pack t227 = (t220 + t223 - (t221 - t222)*k1)*c_left_shoulder_pan
+      + k0*(s_left_shoulder_pan*t154 + c_left_shoulder_pan*(-t221 + t222))
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t226 - (s_left_shoulder_lift*t225 + k1*t154));
   const Pack t228 = t138*s_left_wrist_2;
   const Pack t229 = t139*c_left_wrist_2;
   const Pack t230 = t228 - t229;
-  const Pack t231 = -qd_5*t230 + t164*s_left_wrist_2 + c_left_wrist_2*t137;
+  const Pack t231 = t164*s_left_wrist_2 - qd_5*t230 + c_left_wrist_2*t137;
   const Pack t232 = t139*s_left_wrist_2 + t138*c_left_wrist_2;
-  const Pack t233 = -qd_5 + t134 + t135;
+  const Pack t233 = t134 - qd_5 + t135;
   const Pack t234 = t232*t233;
   const Pack t235 = t234*c_left_wrist_2;
   const Pack t236 = t231*s_left_wrist_2 - t235;
@@ -16532,7 +16590,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t259 = t257*c_left_elbow - s_left_elbow*t256;
   const Pack t260 = -t250*s_left_wrist_2 + t245*c_left_wrist_2;
   const Pack t261 = t231 - t244;
-  const Pack t262 = t148 + t149 + qdd_5;
+  const Pack t262 = t148 + qdd_5 + t149;
   const Pack t263 = -t262 + t239;
   const Pack t264 = t233*t233;
   const Pack t265 = -t252;
@@ -16561,13 +16619,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t288 = s_left_elbow*t285 + c_left_elbow*t286;
   const Pack t289 = t244*s_left_wrist_2 + t235;
   const Pack t290 = -k5*t137;
-  const Pack t291 = t136*k5*t139 + (t189 - t192);
+  const Pack t291 = t136*(k5*t139) + (t189 - t192);
   const Pack t292 = t290 + t291;
   const Pack t293 = t292*s_left_wrist_2;
   const Pack t294 = t293 - t250*k5;
-  const Pack t295 = -t138*t139*k5 + t217 + k5*t150 + t218;
+  const Pack t295 = t217 - t138*(t139*k5) + t218 + k5*t150;
   const Pack t296 = t295*s_left_wrist_2;
-  const Pack t297 = t202 + t203 + (t138*t138 + t136*t136)*k5;
+  const Pack t297 = t202 + (t138*t138 + t136*t136)*k5 + t203;
   const Pack t298 = -t297*c_left_wrist_2;
   const Pack t299 = t296 + t298;
   const Pack t300 = t264 + t253;
@@ -16575,10 +16633,10 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t302 = t300*c_left_wrist_2 + t301*s_left_wrist_2;
   const Pack t303 = t299 + k5*t302;
   const Pack t304 = t300*s_left_wrist_2 - t301*c_left_wrist_2;
-  const Pack t305 = -t294*s_left_wrist_1 - c_left_wrist_1*t303 + k4*t304;
+  const Pack t305 = k4*t304 - t294*s_left_wrist_1 - c_left_wrist_1*t303;
   const Pack t306 = s_left_wrist_1*t303 - c_left_wrist_1*t294;
   const Pack t307 = -s_left_elbow*t305 + c_left_elbow*t306;
-  const Pack t308 = t304*k3 + c_left_elbow*t305 + s_left_elbow*t306;
+  const Pack t308 = t304*k3 + s_left_elbow*t306 + c_left_elbow*t305;
   const Pack t309 = -t250*s_left_wrist_1 + c_left_wrist_1*t302;
   const Pack t310 = t250*c_left_wrist_1 + s_left_wrist_1*t302;
   const Pack t311 = s_left_elbow*t309 + c_left_elbow*t310;
@@ -16587,9 +16645,9 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t314 = t292*c_left_wrist_2;
   const Pack t315 = t314 - t311*k3;
   const Pack t316 = -k4*t310;
-  const Pack t317 = -s_left_shoulder_pan*(c_left_shoulder_lift*t307 - s_left_shoulder_lift*t308 - t304*k1)
-      + k0*(t304*s_left_shoulder_pan + c_left_shoulder_pan*(-t312 + t313))
-      + c_left_shoulder_pan*(t315 - (t312 - t313)*k1 + t316);
+  const Pack t317 = k0*(t304*s_left_shoulder_pan + c_left_shoulder_pan*(-t312 + t313))
+      + c_left_shoulder_pan*(t315 + t316 - (t312 - t313)*k1) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t307 - t304*k1 - s_left_shoulder_lift*t308);
   const Pack t318 = -t264 + t265;
   const Pack t319 = t318*s_left_wrist_2 + t275;
   const Pack t320 = t245*c_left_wrist_1 + s_left_wrist_1*t319;
@@ -16604,17 +16662,17 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t329 = t328 + k5*t319;
   const Pack t330 = -t245*k5 + t314;
   const Pack t331 = s_left_wrist_1*t329 - c_left_wrist_1*t330;
-  const Pack t332 = -c_left_wrist_1*t329 + k4*t325 - s_left_wrist_1*t330;
+  const Pack t332 = k4*t325 - s_left_wrist_1*t330 - c_left_wrist_1*t329;
   const Pack t333 = s_left_elbow*t331 + t325*k3 + c_left_elbow*t332;
   const Pack t334 = -s_left_elbow*t332 + c_left_elbow*t331;
   const Pack t335 = -k4*t320;
   const Pack t336 = -t322*k3 + t335;
   const Pack t337 = -t293;
   const Pack t338 = k0*(c_left_shoulder_pan*(-t323 + t324) + s_left_shoulder_pan*t325)
-      - s_left_shoulder_pan*(-t333*s_left_shoulder_lift - t325*k1 + c_left_shoulder_lift*t334)
-      + (t336 + t337 - (t323 - t324)*k1)*c_left_shoulder_pan;
+      + (t336 + t337 - (t323 - t324)*k1)*c_left_shoulder_pan - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t334 - t325*k1 - t333*s_left_shoulder_lift);
   const Pack t339 = -t232*s_left_wrist_3 + c_left_wrist_3*t233;
-  const Pack t340 = t231*c_left_wrist_3 + t339*qd_6 - t262*s_left_wrist_3;
+  const Pack t340 = t231*c_left_wrist_3 + (t339*qd_6 - t262*s_left_wrist_3);
   const Pack t341 = t232*c_left_wrist_3 + t233*s_left_wrist_3;
   const Pack t342 = qd_6 + t229 - t228;
   const Pack t343 = t341*t342;
@@ -16637,7 +16695,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t360 = -t359;
   const Pack t361 = -t340;
   const Pack t362 = t360 + t361;
-  const Pack t363 = t231*s_left_wrist_3 + t341*qd_6 + t262*c_left_wrist_3;
+  const Pack t363 = t231*s_left_wrist_3 + (t341*qd_6 + t262*c_left_wrist_3);
   const Pack t364 = t363 + t343;
   const Pack t365 = -t362*s_left_wrist_3 + c_left_wrist_3*t364;
   const Pack t366 = t358*c_left_wrist_2 - t365*s_left_wrist_2;
@@ -16695,28 +16753,28 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t418 = t416*s_left_elbow + c_left_elbow*t417;
   const Pack t419 = t418*s_left_shoulder_lift;
   const Pack t420 = c_left_shoulder_lift*(-s_left_elbow*t417 + t416*c_left_elbow);
-  const Pack t421 = t296 - t231*k6 + t230*t233*k6 + t298;
+  const Pack t421 = t296 + (t230*(t233*k6) + t298 - t231*k6);
   const Pack t422 = -t421*s_left_wrist_3;
   const Pack t423 = t364*k6 + t422;
   const Pack t424 = -t423*s_left_wrist_2;
   const Pack t425 = t424 - k4*t417;
-  const Pack t426 = (t234 + t248)*k6 + t326 + t327;
+  const Pack t426 = (t234 + t248)*k6 + (t326 + t327);
   const Pack t427 = (t230*t230 + t232*t232)*k6 + t290 + t291;
   const Pack t428 = t426*s_left_wrist_3 + t427*c_left_wrist_3;
   const Pack t429 = (t413 + t383)*k6 + t428;
   const Pack t430 = t429*c_left_wrist_2;
   const Pack t431 = -t418*k3 + t430;
   const Pack t432 = -t364*c_left_wrist_2 + s_left_wrist_2*t414;
-  const Pack t433 = -t412*k5 + t429*s_left_wrist_2 + t423*c_left_wrist_2;
+  const Pack t433 = t423*c_left_wrist_2 - t412*k5 + t429*s_left_wrist_2;
   const Pack t434 = c_left_wrist_3*t421;
   const Pack t435 = t434 + k5*t415;
   const Pack t436 = -c_left_wrist_1*t433 + s_left_wrist_1*t435;
-  const Pack t437 = -s_left_wrist_1*t433 + k4*t432 - c_left_wrist_1*t435;
+  const Pack t437 = k4*t432 - c_left_wrist_1*t435 - s_left_wrist_1*t433;
   const Pack t438 = c_left_elbow*t436 - t437*s_left_elbow;
   const Pack t439 = t437*c_left_elbow + t432*k3 + s_left_elbow*t436;
-  const Pack t440 = c_left_shoulder_pan*(-k1*(t419 - t420) + t425 + t431)
-      - s_left_shoulder_pan*(-t432*k1 + c_left_shoulder_lift*t438 - t439*s_left_shoulder_lift)
-      + k0*(c_left_shoulder_pan*(t420 - t419) + s_left_shoulder_pan*t432);
+  const Pack t440 = c_left_shoulder_pan*(t425 + t431 - k1*(t419 - t420))
+      + k0*(c_left_shoulder_pan*(t420 - t419) + s_left_shoulder_pan*t432)
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t438 - t432*k1 - t439*s_left_shoulder_lift);
   const Pack t441 = t373 + t355;
   const Pack t442 = t395 + c_left_wrist_3*t441;
   const Pack t443 = t359 + t340;
@@ -16732,10 +16790,10 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t453 = -t434 + t443*k6;
   const Pack t454 = -(-c_left_wrist_3*t426 + t427*s_left_wrist_3);
   const Pack t455 = (t391 + t444)*k6 + t454;
-  const Pack t456 = -t442*k5 + c_left_wrist_2*t453 + s_left_wrist_2*t455;
+  const Pack t456 = c_left_wrist_2*t453 - t442*k5 + s_left_wrist_2*t455;
   const Pack t457 = k5*t446 + t422;
   const Pack t458 = -t456*c_left_wrist_1 + s_left_wrist_1*t457;
-  const Pack t459 = -c_left_wrist_1*t457 + k4*t452 - t456*s_left_wrist_1;
+  const Pack t459 = k4*t452 - c_left_wrist_1*t457 - t456*s_left_wrist_1;
   const Pack t460 = s_left_elbow*t458 + t452*k3 + c_left_elbow*t459;
   const Pack t461 = -s_left_elbow*t459 + c_left_elbow*t458;
   const Pack t462 = c_left_wrist_2*t455;
@@ -16743,8 +16801,8 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t464 = -t453*s_left_wrist_2;
   const Pack t465 = -t448*k4 + t464;
   const Pack t466 = k0*(c_left_shoulder_pan*(-t450 + t451) + s_left_shoulder_pan*t452)
-      - s_left_shoulder_pan*(-s_left_shoulder_lift*t460 + c_left_shoulder_lift*t461 - k1*t452)
-      + c_left_shoulder_pan*(t463 + t465 - (t450 - t451)*k1);
+      + c_left_shoulder_pan*(t463 + t465 - (t450 - t451)*k1) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t461 - k1*t452 - s_left_shoulder_lift*t460);
   const Pack t467 = s_right_shoulder_pan*qd_0;
   const Pack t468 = qd_7*t467;
   const Pack t469 = c_right_shoulder_pan*t468;
@@ -16768,14 +16826,14 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t487 = t485*t486;
   const Pack t488 = t487*s_right_shoulder_lift;
   const Pack t489 = c_right_shoulder_lift*qd_7 - t467*s_right_shoulder_lift;
-  const Pack t490 = c_right_shoulder_lift*t472 + t489*qd_8 + s_right_shoulder_lift*qdd_7;
+  const Pack t490 = c_right_shoulder_lift*t472 + s_right_shoulder_lift*qdd_7 + t489*qd_8;
   const Pack t491 = t489*t486;
   const Pack t492 = t489*t489;
   const Pack t493 = t486*t486;
   const Pack t494 = -t492 + t493;
   const Pack t495 = t485*t489;
   const Pack t496 = t495 - t490;
-  const Pack t497 = -c_right_shoulder_lift*qdd_7 + qd_8*t486 + s_right_shoulder_lift*t472;
+  const Pack t497 = qd_8*t486 - c_right_shoulder_lift*qdd_7 + s_right_shoulder_lift*t472;
   const Pack t498 = -t497;
   const Pack t499 = t498 + t487;
   const Pack t500 = qdd_8 + t468;
@@ -16798,9 +16856,9 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t517 = -qd_7*k8;
   const Pack t518 = t515 + (t516 + (t470*t517 + k8*t472));
   const Pack t519 = t518*s_right_shoulder_lift;
-  const Pack t520 = qdd_0*c_right_shoulder_pan*k7;
+  const Pack t520 = qdd_0*k7*c_right_shoulder_pan;
   const Pack t521 = k2*s_right_shoulder_pan;
-  const Pack t522 = t520 + k8*t474 + t517*t467 + t521;
+  const Pack t522 = t520 + t521 + t517*t467 + k8*t474;
   const Pack t523 = s_right_shoulder_lift*t522;
   const Pack t524 = -k7*t14 + t49*k8;
   const Pack t525 = c_right_shoulder_lift*t524;
@@ -16862,14 +16920,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t581 = t579*c_right_elbow;
   const Pack t582 = k9*t576 + t581;
   const Pack t583 = -t574*k9;
-  const Pack t584 = (t489*t489 + t485*t485)*k9 + t530 + t531;
+  const Pack t584 = (t489*t489 + t485*t485)*k9 + t531 + t530;
   const Pack t585 = s_right_elbow*t584;
   const Pack t586 = t523 - t525 + k9*t502;
   const Pack t587 = c_right_elbow*t586;
   const Pack t588 = t585 + t587;
-  const Pack t589 = -k7*(-c_right_shoulder_pan*t575 + t576*s_right_shoulder_pan)
-      + s_right_shoulder_pan*(t580*c_right_shoulder_lift + k8*t576 + s_right_shoulder_lift*t582)
-      - (k8*t575 + t583 + t588)*c_right_shoulder_pan;
+  const Pack t589 = s_right_shoulder_pan*(t580*c_right_shoulder_lift + k8*t576 + s_right_shoulder_lift*t582)
+      - (k7*(-c_right_shoulder_pan*t575 + t576*s_right_shoulder_pan) + (k8*t575 + (t583 + t588))*c_right_shoulder_pan);
   const Pack t590 = -t553 + t561;
   const Pack t591 = -t543;
   const Pack t592 = t591 + t557;
@@ -16881,18 +16938,17 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t598 = -s_right_elbow*t586;
   const Pack t599 = t597 + t598;
   const Pack t600 = -k9*t593;
-  const Pack t601 = -k7*(-c_right_shoulder_pan*t594 + t595*s_right_shoulder_pan)
-      + s_right_shoulder_pan*(s_right_shoulder_lift*t596 + k8*t595 + c_right_shoulder_lift*t581)
-      - c_right_shoulder_pan*(t599 + k8*t594 + t600);
+  const Pack t601 = s_right_shoulder_pan*(s_right_shoulder_lift*t596 + (k8*t595 + c_right_shoulder_lift*t581))
+      - (k7*(-c_right_shoulder_pan*t594 + t595*s_right_shoulder_pan) + c_right_shoulder_pan*(t599 + t600 + k8*t594));
   const Pack t602 = s_right_wrist_1*t535;
   const Pack t603 = -c_right_wrist_1*t538;
   const Pack t604 = t602 + t603;
   const Pack t605 = s_right_wrist_1*t538 + c_right_wrist_1*t535;
   const Pack t606 = t604*t605;
-  const Pack t607 = t533 + qd_8 + qd_10;
+  const Pack t607 = t533 + (qd_8 + qd_10);
   const Pack t608 = t605*t607;
   const Pack t609 = c_right_wrist_1*t608;
-  const Pack t610 = s_right_wrist_1*t547 - t539*c_right_wrist_1 + t604*qd_10;
+  const Pack t610 = s_right_wrist_1*t547 + t604*qd_10 - t539*c_right_wrist_1;
   const Pack t611 = -t609 + t610*s_right_wrist_1;
   const Pack t612 = s_right_wrist_1*t608;
   const Pack t613 = -c_right_wrist_1*t610 - t612;
@@ -16945,13 +17001,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t660 = s_right_wrist_1*t657 + c_right_wrist_1*t655;
   const Pack t661 = -t659*c_right_elbow + s_right_elbow*t660;
   const Pack t662 = -t661*s_right_shoulder_lift + c_right_shoulder_lift*(c_right_elbow*t660 + s_right_elbow*t659);
-  const Pack t663 = (t534*t535*k10 + t578) + t547*k10;
+  const Pack t663 = (t534*k10*t535 + t578) + t547*k10;
   const Pack t664 = t577 + t663;
   const Pack t665 = t664*s_right_wrist_1;
   const Pack t666 = t664*c_right_wrist_1;
   const Pack t667 = t666 - (t649 - t608)*k10;
   const Pack t668 = t665*c_right_elbow + t667*s_right_elbow;
-  const Pack t669 = t667*c_right_elbow - t665*s_right_elbow + k9*t619;
+  const Pack t669 = t667*c_right_elbow + (k9*t619 - t665*s_right_elbow);
   const Pack t670 = -(-t658 + t656)*k10;
   const Pack t671 = -t661*k9 + t670;
   const Pack t672 = k10*(t538*t538 + t534*t534) + t597 + t598;
@@ -16959,13 +17015,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t674 = t558*k10 + t585 + t587;
   const Pack t675 = c_right_wrist_1*t674;
   const Pack t676 = t673 + t675;
-  const Pack t677 = -k7*(s_right_shoulder_pan*t619 - t662*c_right_shoulder_pan)
-      + (t668*c_right_shoulder_lift + t669*s_right_shoulder_lift + k8*t619)*s_right_shoulder_pan
-      - c_right_shoulder_pan*(t662*k8 + t671 + t676);
+  const Pack t677 = (t668*c_right_shoulder_lift + k8*t619 + t669*s_right_shoulder_lift)*s_right_shoulder_pan
+      - (k7*(s_right_shoulder_pan*t619 - t662*c_right_shoulder_pan) + c_right_shoulder_pan*(t662*k8 + (t671 + t676)));
   const Pack t678 = -t621*k10 - t665;
   const Pack t679 = t678*s_right_elbow + t666*c_right_elbow;
   const Pack t680 = t630 - t620;
-  const Pack t681 = -t666*s_right_elbow + k9*t680 + t678*c_right_elbow;
+  const Pack t681 = k9*t680 - t666*s_right_elbow + t678*c_right_elbow;
   const Pack t682 = t606 + t635;
   const Pack t683 = t633 - t626;
   const Pack t684 = t682*c_right_wrist_1 + t683*s_right_wrist_1;
@@ -16980,15 +17035,15 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t693 = -(t691 - t692);
   const Pack t694 = t693 - (t685 - t686)*k10;
   const Pack t695 = s_right_shoulder_pan*(c_right_shoulder_lift*t679 + k8*t680 + t681*s_right_shoulder_lift)
-      - (t680*s_right_shoulder_pan - t689*c_right_shoulder_pan)*k7 - c_right_shoulder_pan*(t690 + t694 + k8*t689);
+      - ((t680*s_right_shoulder_pan - t689*c_right_shoulder_pan)*k7 + c_right_shoulder_pan*(t690 + t694 + k8*t689));
   const Pack t696 = s_right_wrist_2*t607 + c_right_wrist_2*t605;
-  const Pack t697 = t602 + t603 + qd_11;
+  const Pack t697 = t602 + qd_11 + t603;
   const Pack t698 = t696*t697;
   const Pack t699 = s_right_wrist_2*t698;
   const Pack t700 = -t605*s_right_wrist_2;
   const Pack t701 = c_right_wrist_2*t607;
   const Pack t702 = t700 + t701;
-  const Pack t703 = t635*s_right_wrist_2 - t610*c_right_wrist_2 + t702*qd_11;
+  const Pack t703 = t635*s_right_wrist_2 + t702*qd_11 - t610*c_right_wrist_2;
   const Pack t704 = t699 - c_right_wrist_2*t703;
   const Pack t705 = t696*t702;
   const Pack t706 = -t704*c_right_wrist_1 - s_right_wrist_1*t705;
@@ -17015,7 +17070,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t727 = t697*t697;
   const Pack t728 = -t712;
   const Pack t729 = t727 + t728;
-  const Pack t730 = t616 + t617 + qdd_11;
+  const Pack t730 = t616 + (t617 + qdd_11);
   const Pack t731 = t705 + t730;
   const Pack t732 = t731*s_right_wrist_2;
   const Pack t733 = c_right_wrist_2*t729 + t732;
@@ -17050,7 +17105,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t762 = t727 + t713;
   const Pack t763 = t732 + c_right_wrist_2*t762;
   const Pack t764 = -t607*k11;
-  const Pack t765 = t605*t764 + t618*k11 - t691 + t692;
+  const Pack t765 = t605*t764 - t691 + t692 + t618*k11;
   const Pack t766 = s_right_wrist_2*t765;
   const Pack t767 = t577 - (t605*t605 + t604*t604)*k11 + t663;
   const Pack t768 = c_right_wrist_2*t767;
@@ -17064,7 +17119,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t776 = s_right_wrist_2*t762;
   const Pack t777 = c_right_wrist_1*t770 - k10*(t735 + t776) + t774*s_right_wrist_1;
   const Pack t778 = t734 - t776;
-  const Pack t779 = -t775*s_right_elbow + t777*c_right_elbow + t778*k9;
+  const Pack t779 = t778*k9 - t775*s_right_elbow + t777*c_right_elbow;
   const Pack t780 = t777*s_right_elbow + t775*c_right_elbow;
   const Pack t781 = s_right_wrist_1*t720 + c_right_wrist_1*t763;
   const Pack t782 = c_right_wrist_1*t720;
@@ -17075,8 +17130,8 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t787 = -t785*k9;
   const Pack t788 = c_right_wrist_2*t772;
   const Pack t789 = -(t783 - t782)*k10 + t788;
-  const Pack t790 = s_right_shoulder_pan*(s_right_shoulder_lift*t779 + c_right_shoulder_lift*t780 + t778*k8)
-      - k7*(-c_right_shoulder_pan*t786 + t778*s_right_shoulder_pan) - c_right_shoulder_pan*(t787 + k8*t786 + t789);
+  const Pack t790 = s_right_shoulder_pan*(s_right_shoulder_lift*t779 + t778*k8 + c_right_shoulder_lift*t780)
+      - (k7*(-c_right_shoulder_pan*t786 + t778*s_right_shoulder_pan) + c_right_shoulder_pan*(t787 + t789 + k8*t786));
   const Pack t791 = t737 - t703;
   const Pack t792 = c_right_wrist_1*t791;
   const Pack t793 = t743 + t728;
@@ -17098,16 +17153,15 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t809 = t791*k11 + t788;
   const Pack t810 = c_right_wrist_1*t808 - (t747 - t800)*k10 + s_right_wrist_1*t809;
   const Pack t811 = s_right_wrist_1*t808 - c_right_wrist_1*t809;
-  const Pack t812 = c_right_elbow*t810 + t801*k9 - s_right_elbow*t811;
+  const Pack t812 = c_right_elbow*t810 + (t801*k9 - s_right_elbow*t811);
   const Pack t813 = s_right_elbow*t810 + c_right_elbow*t811;
-  const Pack t814 = -k7*(-t799*c_right_shoulder_pan + t801*s_right_shoulder_pan)
-      - c_right_shoulder_pan*(t802 + t799*k8 + t804) + (t801*k8 + s_right_shoulder_lift*t812
-                                                        + c_right_shoulder_lift*t813)*s_right_shoulder_pan;
+  const Pack t814 = (t801*k8 + s_right_shoulder_lift*t812 + c_right_shoulder_lift*t813)*s_right_shoulder_pan
+      - (k7*(-t799*c_right_shoulder_pan + t801*s_right_shoulder_pan) + c_right_shoulder_pan*(t802 + t804 + t799*k8));
   const Pack t815 = t697*c_right_wrist_3 + t696*s_right_wrist_3;
   const Pack t816 = -t697*s_right_wrist_3 + t696*c_right_wrist_3;
   const Pack t817 = t815*t816;
-  const Pack t818 = -t703*c_right_wrist_3 + t730*s_right_wrist_3 + t815*qd_12;
-  const Pack t819 = t700 + t701 + qd_12;
+  const Pack t818 = t730*s_right_wrist_3 + t815*qd_12 - t703*c_right_wrist_3;
+  const Pack t819 = t700 + (t701 + qd_12);
   const Pack t820 = t819*t816;
   const Pack t821 = t820*s_right_wrist_3;
   const Pack t822 = -t818*c_right_wrist_3 - t821;
@@ -17123,7 +17177,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t832 = t815*t815;
   const Pack t833 = -t832;
   const Pack t834 = t831 + t833;
-  const Pack t835 = t703*s_right_wrist_3 + t730*c_right_wrist_3 + t816*qd_12;
+  const Pack t835 = t703*s_right_wrist_3 + (t730*c_right_wrist_3 + t816*qd_12);
   const Pack t836 = t835 + t820;
   const Pack t837 = t819*t815;
   const Pack t838 = t818 + t837;
@@ -17135,7 +17189,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t844 = c_right_wrist_1*t841 + s_right_wrist_1*t842;
   const Pack t845 = -s_right_elbow*t843 + t844*c_right_elbow;
   const Pack t846 = t844*s_right_elbow + c_right_elbow*t843;
-  const Pack t847 = qdd_12 + t717 + t718;
+  const Pack t847 = qdd_12 + t718 + t717;
   const Pack t848 = -t847;
   const Pack t849 = t817 + t848;
   const Pack t850 = t819*t819;
@@ -17171,7 +17225,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t880 = -c_right_wrist_1*t877 + s_right_wrist_1*t878;
   const Pack t881 = t879*s_right_elbow + c_right_elbow*t880;
   const Pack t882 = -s_right_elbow*t880 + t879*c_right_elbow;
-  const Pack t883 = k12*t702*t697 + t766 + t768 - k12*t703;
+  const Pack t883 = k12*t697*t702 + t768 - k12*t703 + t766;
   const Pack t884 = t883*c_right_wrist_3;
   const Pack t885 = t847 + t864;
   const Pack t886 = t832 + t850;
@@ -17181,7 +17235,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t890 = -t886*s_right_wrist_3 + t885*c_right_wrist_3;
   const Pack t891 = t883*s_right_wrist_3;
   const Pack t892 = t891 - k12*t836;
-  const Pack t893 = t749*k12 - t806 + t805;
+  const Pack t893 = t749*k12 + t805 - t806;
   const Pack t894 = t675 + k12*(t702*t702 + t696*t696) + t771;
   const Pack t895 = -t893*s_right_wrist_3 + t894*c_right_wrist_3;
   const Pack t896 = t895 - t887*k12;
@@ -17189,7 +17243,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t898 = s_right_wrist_1*t889 - c_right_wrist_1*t897;
   const Pack t899 = t887*s_right_wrist_2;
   const Pack t900 = c_right_wrist_2*t836;
-  const Pack t901 = s_right_wrist_1*t897 + c_right_wrist_1*t889 - k10*(t899 - t900);
+  const Pack t901 = s_right_wrist_1*t897 + (c_right_wrist_1*t889 - k10*(t899 - t900));
   const Pack t902 = t898*c_right_elbow + t901*s_right_elbow;
   const Pack t903 = -t899 + t900;
   const Pack t904 = t901*c_right_elbow + k9*t903 - t898*s_right_elbow;
@@ -17203,7 +17257,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t912 = t892*s_right_wrist_2 + t896*c_right_wrist_2;
   const Pack t913 = t912 - k9*t909;
   const Pack t914 = s_right_shoulder_pan*(t902*c_right_shoulder_lift + k8*t903 + t904*s_right_shoulder_lift)
-      - k7*(-t910*c_right_shoulder_pan + s_right_shoulder_pan*t903) - c_right_shoulder_pan*(k8*t910 + t911 + t913);
+      - (k7*(-t910*c_right_shoulder_pan + s_right_shoulder_pan*t903) + c_right_shoulder_pan*(k8*t910 + (t911 + t913)));
   const Pack t915 = t847 + t817;
   const Pack t916 = -t831 + t851;
   const Pack t917 = -s_right_wrist_3*t915 + c_right_wrist_3*t916;
@@ -17228,14 +17282,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t936 = t935 - t925*k9;
   const Pack t937 = -t891;
   const Pack t938 = t920*k11 + t937;
-  const Pack t939 = t917*k11 + t931*s_right_wrist_2 - c_right_wrist_2*t933;
+  const Pack t939 = t917*k11 - c_right_wrist_2*t933 + t931*s_right_wrist_2;
   const Pack t940 = s_right_wrist_1*t938 - c_right_wrist_1*t939;
-  const Pack t941 = c_right_wrist_1*t938 + s_right_wrist_1*t939 - k10*(-t928 + t927);
+  const Pack t941 = c_right_wrist_1*t938 - k10*(-t928 + t927) + s_right_wrist_1*t939;
   const Pack t942 = k9*t929 - s_right_elbow*t940 + t941*c_right_elbow;
   const Pack t943 = t941*s_right_elbow + c_right_elbow*t940;
-  const Pack t944 = -k7*(-t926*c_right_shoulder_pan + s_right_shoulder_pan*t929)
-      - (k8*t926 + t932 + t936)*c_right_shoulder_pan + s_right_shoulder_pan*
-      (s_right_shoulder_lift*t942 + k8*t929 + c_right_shoulder_lift*t943);
+  const Pack t944 = s_right_shoulder_pan*(s_right_shoulder_lift*t942 + (k8*t929 + c_right_shoulder_lift*t943))
+      - (k7*(-t926*c_right_shoulder_pan + s_right_shoulder_pan*t929) + (k8*t926 + (t932 + t936))*c_right_shoulder_pan);
   const Pack t945 = c_left_shoulder_lift*t22;
   const Pack t946 = c_right_shoulder_lift*t487;
   store(Y + 0 * stride, qdd_0);  // (0, 0)
@@ -17324,10 +17377,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
         s_right_shoulder_pan);  // (0, 53)
   store(Y + 54 * stride, -c_right_shoulder_pan*t501 + (-t495*c_right_shoulder_lift - t488)*
         s_right_shoulder_pan);  // (0, 54)
-  store(Y + 55 * stride, -k7*(-c_right_shoulder_pan*t513 + t514*s_right_shoulder_pan)
-        + s_right_shoulder_pan*(k8*t514 + t519) - (k8*t513 + t526)*c_right_shoulder_pan);  // (0, 55)
-  store(Y + 56 * stride, -k7*(s_right_shoulder_pan*t527 - c_right_shoulder_pan*t528)
-        + (k8*t527 + t529)*s_right_shoulder_pan - (t532 + k8*t528)*c_right_shoulder_pan);  // (0, 56)
+  store(Y + 55 * stride, s_right_shoulder_pan*(k8*t514 + t519)
+        - k7*(-c_right_shoulder_pan*t513 + t514*s_right_shoulder_pan)
+        - (k8*t513 + t526)*c_right_shoulder_pan);  // (0, 55)
+  store(Y + 56 * stride, (k8*t527 + t529)*s_right_shoulder_pan
+        - k7*(s_right_shoulder_pan*t527 - c_right_shoulder_pan*t528)
+        - (t532 + k8*t528)*c_right_shoulder_pan);  // (0, 56)
   store(Y + 57 * stride, (c_right_shoulder_lift*t540 + t542*s_right_shoulder_lift)*s_right_shoulder_pan
         + c_right_shoulder_pan*t543);  // (0, 57)
   store(Y + 58 * stride, (t550*s_right_shoulder_lift + c_right_shoulder_lift*t551)*s_right_shoulder_pan
@@ -18530,15 +18585,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t28 = t27*k0;
   const Pack t29 = t1*t1;
   const Pack t30 = t29*k0;
-  const Pack t31 = -(k0*(s_left_shoulder_pan*t6*t10 + (t21 + t23)*c_left_shoulder_pan) - t28*c_left_shoulder_pan)
-      - c_left_shoulder_pan*t30 + (s_left_shoulder_pan*t13*t2 + c_left_shoulder_pan*(t19 + t22))*k0;
+  const Pack t31 = (s_left_shoulder_pan*t13*t2 + c_left_shoulder_pan*(t19 + t22))*k0 - c_left_shoulder_pan*t30
+      - (k0*(s_left_shoulder_pan*t6*t10 + (t21 + t23)*c_left_shoulder_pan) - t28*c_left_shoulder_pan);
   const Pack t32 = qdd_r_1*k0;
   const Pack t33 = t6*t10;
   const Pack t34 = t10*t10;
   const Pack t35 = t13*t2;
   const Pack t36 = t2*t2;
-  const Pack t37 = -(t28*s_left_shoulder_pan + (-c_left_shoulder_pan*t33 + s_left_shoulder_pan*(-t34 + t24))*k0)
-      + (-c_left_shoulder_pan*t35 + s_left_shoulder_pan*(t20 - t36))*k0 + s_left_shoulder_pan*t30;
+  const Pack t37 = (-c_left_shoulder_pan*t35 + s_left_shoulder_pan*(t20 - t36))*k0 + s_left_shoulder_pan*t30
+      - (t28*s_left_shoulder_pan + (-c_left_shoulder_pan*t33 + s_left_shoulder_pan*(-t34 + t24))*k0);
   const Pack t38 = qd_r_2 + qd_2;
   const Pack t39 = s_left_shoulder_lift*t2 + c_left_shoulder_lift*t0;
   const Pack t40 = -c_left_shoulder_lift*t14 + t38*t39;
@@ -18555,7 +18610,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t51 = t6 + t49;
   const Pack t52 = t51*t46;
   const Pack t53 = s_left_shoulder_lift*t52;
-  const Pack t54 = -s_left_shoulder_pan*(c_left_shoulder_lift*t40 + t44) + c_left_shoulder_pan*t45
+  const Pack t54 = c_left_shoulder_pan*t45 - s_left_shoulder_pan*(c_left_shoulder_lift*t40 + t44)
       - (c_left_shoulder_pan*t48 - s_left_shoulder_pan*(c_left_shoulder_lift*t50 + t53));
   const Pack t55 = -t16*c_left_shoulder_lift + qdd_r_1*s_left_shoulder_lift;
   const Pack t56 = t16*s_left_shoulder_lift + qdd_r_1*c_left_shoulder_lift;
@@ -18574,7 +18629,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t69 = t46*t46;
   const Pack t70 = t47*t47;
   const Pack t71 = t69 - t70;
-  const Pack t72 = -(-t59*s_left_shoulder_lift + c_left_shoulder_lift*t61)*s_left_shoulder_pan + c_left_shoulder_pan*t64
+  const Pack t72 = c_left_shoulder_pan*t64 - (-t59*s_left_shoulder_lift + c_left_shoulder_lift*t61)*s_left_shoulder_pan
       - (-(c_left_shoulder_lift*t66 - t68*s_left_shoulder_lift)*s_left_shoulder_pan + c_left_shoulder_pan*t71);
   const Pack t73 = qdd_r_2 + t17;
   const Pack t74 = t73*c_left_shoulder_lift;
@@ -18591,9 +18646,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t85 = -t62 + t84;
   const Pack t86 = -t58;
   const Pack t87 = t86 + t40;
-  const Pack t88 = -(c_left_shoulder_pan*t76 - s_left_shoulder_pan*
-                     (-s_left_shoulder_lift*t78 + c_left_shoulder_lift*t81))
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t83 - t85*s_left_shoulder_lift) + c_left_shoulder_pan*t87;
+  const Pack t88 = c_left_shoulder_pan*t87 - s_left_shoulder_pan*(c_left_shoulder_lift*t83 - t85*s_left_shoulder_lift)
+      - (c_left_shoulder_pan*t76 - s_left_shoulder_pan*(-s_left_shoulder_lift*t78 + c_left_shoulder_lift*t81));
   const Pack t89 = t73*s_left_shoulder_lift;
   const Pack t90 = t70 - t77;
   const Pack t91 = t79 + t48;
@@ -18601,11 +18655,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t93 = t82 + t45;
   const Pack t94 = -t84 + t63;
   const Pack t95 = -t43 + t60;
-  const Pack t96 = -(-s_left_shoulder_pan*(c_left_shoulder_lift*t90 - s_left_shoulder_lift*t91)
-                     + c_left_shoulder_pan*t92) - (-t93*s_left_shoulder_lift + c_left_shoulder_lift*t94)*
-      s_left_shoulder_pan + c_left_shoulder_pan*t95;
-  const Pack t97 = t73*c_left_shoulder_pan + 0.25*(-(t25 - s_left_shoulder_pan*(-t53 + c_left_shoulder_lift*t67)) + t26
-                                                   - s_left_shoulder_pan*(-t44 + t58*c_left_shoulder_lift));
+  const Pack t96 = c_left_shoulder_pan*t95 - (-t93*s_left_shoulder_lift + c_left_shoulder_lift*t94)*s_left_shoulder_pan
+      - (-s_left_shoulder_pan*(c_left_shoulder_lift*t90 - s_left_shoulder_lift*t91) + c_left_shoulder_pan*t92);
+  const Pack t97 = t73*c_left_shoulder_pan + 0.25*(t26 - s_left_shoulder_pan*(-t44 + t58*c_left_shoulder_lift)
+                                                   - (t25 - s_left_shoulder_pan*(-t53 + c_left_shoulder_lift*t67)));
   const Pack t98 = -s_left_shoulder_pan*k2;
   const Pack t99 = k1*t17 + t98;
   const Pack t100 = s_left_shoulder_lift*t99;
@@ -18619,8 +18672,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t108 = -t106 + t107;
   const Pack t109 = c_left_shoulder_pan*k2;
   const Pack t110 = -t109*s_left_shoulder_lift;
-  const Pack t111 = c_left_shoulder_pan*(-(-t101 + t103)*k3 + t108)
-      + (c_left_shoulder_pan*(t101 - t103) + s_left_shoulder_pan*t66)*k0 - s_left_shoulder_pan*(t110 - t66*k3);
+  const Pack t111 = c_left_shoulder_pan*(-(-t101 + t103)*k3 + t108) - s_left_shoulder_pan*(t110 - t66*k3)
+      + (c_left_shoulder_pan*(t101 - t103) + s_left_shoulder_pan*t66)*k0;
   const Pack t112 = t1*t1;
   const Pack t113 = t30 + t112*k3;
   const Pack t114 = c_left_shoulder_lift*t113;
@@ -18628,13 +18681,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t116 = (t63 + t84)*c_left_shoulder_lift;
   const Pack t117 = t45 + t3;
   const Pack t118 = s_left_shoulder_lift*t117;
-  const Pack t119 = -t111 + c_left_shoulder_pan*(t115 - k3*(-t116 + t118)) - s_left_shoulder_pan*(t110 - k3*t61)
-      + k0*(c_left_shoulder_pan*(-t118 + t116) + s_left_shoulder_pan*t61);
+  const Pack t119 = c_left_shoulder_pan*(t115 - k3*(-t116 + t118)) - s_left_shoulder_pan*(t110 - k3*t61)
+      + k0*(c_left_shoulder_pan*(-t118 + t116) + s_left_shoulder_pan*t61) - t111;
   const Pack t120 = t16*k1;
   const Pack t121 = t109 + t120;
   const Pack t122 = -t121*s_left_shoulder_lift;
   const Pack t123 = (t89*c_left_shoulder_pan + s_left_shoulder_pan*t56)*k0 + c_left_shoulder_pan*(t100 + t89*k3)
-      + 0.25*t119 - s_left_shoulder_pan*(-k3*t56 + t122);
+      - s_left_shoulder_pan*(-k3*t56 + t122) + 0.25*t119;
   const Pack t124 = c_left_shoulder_lift*t99;
   const Pack t125 = c_left_shoulder_lift*t121;
   const Pack t126 = t105*s_left_shoulder_lift;
@@ -18651,9 +18704,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t136 = (t62 + t84)*s_left_shoulder_lift;
   const Pack t137 = s_left_shoulder_lift*t113;
   const Pack t138 = t127 + t137;
-  const Pack t139 = -t133 - s_left_shoulder_pan*(t131 - k3*t134)
-      + (s_left_shoulder_pan*t134 + c_left_shoulder_pan*(t135 - t136))*k0
-      + c_left_shoulder_pan*(-(-t135 + t136)*k3 + t138);
+  const Pack t139 = (s_left_shoulder_pan*t134 + c_left_shoulder_pan*(t135 - t136))*k0
+      - s_left_shoulder_pan*(t131 - k3*t134) + c_left_shoulder_pan*(-(-t135 + t136)*k3 + t138) - t133;
   const Pack t140 = (-s_left_shoulder_pan*t55 + c_left_shoulder_pan*t74)*k0 + c_left_shoulder_pan*(t74*k3 + t124)
       - s_left_shoulder_pan*(-t125 + k3*t55) + 0.25*t139;
   const Pack t141 = -s_left_elbow*t39 + t41*c_left_elbow;
@@ -18678,9 +18730,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t160 = c_left_elbow*t153 + t159;
   const Pack t161 = t154*t152;
   const Pack t162 = t141*t146;
-  const Pack t163 = -s_left_shoulder_pan*(c_left_shoulder_lift*t148 - t150*s_left_shoulder_lift)
-      - (-s_left_shoulder_pan*(-s_left_shoulder_lift*t158 + c_left_shoulder_lift*t160) + c_left_shoulder_pan*t161)
-      + c_left_shoulder_pan*t162;
+  const Pack t163 = c_left_shoulder_pan*t162 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t148 - t150*s_left_shoulder_lift) - (-s_left_shoulder_pan*
+      (-s_left_shoulder_lift*t158 + c_left_shoulder_lift*t160) + c_left_shoulder_pan*t161);
   const Pack t164 = s_left_elbow*t56 + c_left_elbow*t55;
   const Pack t165 = c_left_elbow*t164;
   const Pack t166 = s_left_elbow*t164;
@@ -18705,9 +18757,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t185 = t141*t141;
   const Pack t186 = t146*t146;
   const Pack t187 = t185 - t186;
-  const Pack t188 = -(-s_left_shoulder_pan*(t174*c_left_shoulder_lift - t175*s_left_shoulder_lift)
-                      + c_left_shoulder_pan*t178) - (c_left_shoulder_lift*t183 - s_left_shoulder_lift*t184)*
-      s_left_shoulder_pan + c_left_shoulder_pan*t187;
+  const Pack t188 = c_left_shoulder_pan*t187 - (c_left_shoulder_lift*t183 - s_left_shoulder_lift*t184)*
+      s_left_shoulder_pan - (-s_left_shoulder_pan*(t174*c_left_shoulder_lift - t175*s_left_shoulder_lift)
+                             + c_left_shoulder_pan*t178);
   const Pack t189 = t73 + qdd_r_3;
   const Pack t190 = s_left_elbow*t189;
   const Pack t191 = t190*s_left_shoulder_lift;
@@ -18730,9 +18782,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t208 = t206*c_left_elbow + s_left_elbow*t204;
   const Pack t209 = -t179;
   const Pack t210 = t209 + t147;
-  const Pack t211 = -(c_left_shoulder_pan*t197 - s_left_shoulder_pan*
-                      (-t202*s_left_shoulder_lift + t203*c_left_shoulder_lift))
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t207 - s_left_shoulder_lift*t208) + c_left_shoulder_pan*t210;
+  const Pack t211 = c_left_shoulder_pan*t210 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t207 - s_left_shoulder_lift*t208) - (c_left_shoulder_pan*t197
+      - s_left_shoulder_pan*(-t202*s_left_shoulder_lift + t203*c_left_shoulder_lift));
   const Pack t212 = t193*s_left_shoulder_lift;
   const Pack t213 = c_left_shoulder_lift*t190;
   const Pack t214 = -t212 - t213;
@@ -18757,15 +18809,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t231 = t157 + s_left_elbow*t172;
   const Pack t232 = -t145 + t179*c_left_elbow;
   const Pack t233 = t179*s_left_elbow + t149;
-  const Pack t234 = -(-s_left_shoulder_pan*(t230*c_left_shoulder_lift - s_left_shoulder_lift*t231) + t25) + t26
-      - s_left_shoulder_pan*(t232*c_left_shoulder_lift - t233*s_left_shoulder_lift);
+  const Pack t234 = t26 - s_left_shoulder_pan*(t232*c_left_shoulder_lift - t233*s_left_shoulder_lift)
+      - (-s_left_shoulder_pan*(t230*c_left_shoulder_lift - s_left_shoulder_lift*t231) + t25);
   const Pack t235 = t205 + t186;
   const Pack t236 = t162 + t3;
   const Pack t237 = s_left_elbow*t235 + t236*c_left_elbow;
-  const Pack t238 = k4*(t42*t42 + t39*t39) + t127 + t137;
+  const Pack t238 = k4*(t42*t42 + t39*t39) + (t127 + t137);
   const Pack t239 = -s_left_elbow*t238;
   const Pack t240 = -t107;
-  const Pack t241 = t117*k4 + t240 + t114;
+  const Pack t241 = t117*k4 + (t240 + t114);
   const Pack t242 = c_left_elbow*t241;
   const Pack t243 = -(t239 + t242);
   const Pack t244 = -t237*k4 + t243;
@@ -18776,27 +18828,27 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t249 = c_left_elbow*t247 + s_left_elbow*t248;
   const Pack t250 = t249*s_left_shoulder_lift;
   const Pack t251 = (-s_left_elbow*t247 + c_left_elbow*t248)*c_left_shoulder_lift;
-  const Pack t252 = t240 + t102*k4 + t106;
+  const Pack t252 = t240 + t106 + t102*k4;
   const Pack t253 = t126 + t127 + (t51*t51 + t47*t47)*k4;
   const Pack t254 = t252*c_left_elbow - s_left_elbow*t253;
   const Pack t255 = -t254;
   const Pack t256 = -t249*k4;
   const Pack t257 = t65*k4;
-  const Pack t258 = t51*t46*k4 + t109;
+  const Pack t258 = t51*k4*t46 + t109;
   const Pack t259 = t257 + t258;
   const Pack t260 = s_left_elbow*t259;
   const Pack t261 = c_left_elbow*t259;
   const Pack t262 = t261 + t171*k4;
   const Pack t263 = k0*(c_left_shoulder_pan*(-t250 + t251) + s_left_shoulder_pan*t171)
-      + c_left_shoulder_pan*(-(-t251 + t250)*k3 + t255 + t256) - (-c_left_shoulder_lift*t260 - t262*s_left_shoulder_lift
-      - t171*k3)*s_left_shoulder_pan;
-  const Pack t264 = t60*k4 + (t109 + t41*t42*k4);
+      + c_left_shoulder_pan*(t255 + t256 - (-t251 + t250)*k3) + (c_left_shoulder_lift*t260 + t171*k3
+      + t262*s_left_shoulder_lift)*s_left_shoulder_pan;
+  const Pack t264 = t60*k4 + (t109 + t41*(t42*k4));
   const Pack t265 = s_left_elbow*t264;
   const Pack t266 = c_left_elbow*t264;
   const Pack t267 = k4*t182 + t266;
   const Pack t268 = c_left_shoulder_pan*(t244 - (-t245 + t246)*k3)
-      + (s_left_shoulder_pan*t182 + c_left_shoulder_pan*(-t246 + t245))*k0 - t263
-      - s_left_shoulder_pan*(-t265*c_left_shoulder_lift - k3*t182 - s_left_shoulder_lift*t267);
+      + (s_left_shoulder_pan*t182 + c_left_shoulder_pan*(-t246 + t245))*k0
+      + s_left_shoulder_pan*(t265*c_left_shoulder_lift + k3*t182 + s_left_shoulder_lift*t267) - t263;
   const Pack t269 = -s_left_elbow*t124;
   const Pack t270 = -t73*k4 - t100;
   const Pack t271 = c_left_elbow*t270;
@@ -18807,9 +18859,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t276 = s_left_elbow*t275;
   const Pack t277 = c_left_elbow*t275;
   const Pack t278 = t277 + k4*t167;
-  const Pack t279 = 0.25*t268 + c_left_shoulder_pan*(t273 - k3*t214)
-      + (s_left_shoulder_pan*t167 + c_left_shoulder_pan*(t213 + t212))*k0
-      - s_left_shoulder_pan*(-c_left_shoulder_lift*t276 - k3*t167 - t278*s_left_shoulder_lift);
+  const Pack t279 = 0.25*t268 + (c_left_shoulder_pan*(t273 - k3*t214)
+                                 + (s_left_shoulder_pan*t167 + c_left_shoulder_pan*(t213 + t212))*k0
+                                 + s_left_shoulder_pan*(c_left_shoulder_lift*t276 + k3*t167
+                                                        + t278*s_left_shoulder_lift));
   const Pack t280 = s_left_elbow*t270 + c_left_elbow*t124;
   const Pack t281 = t280 - s_left_elbow*k4*t189;
   const Pack t282 = t196 - t153;
@@ -18822,9 +18875,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t289 = t252*s_left_elbow;
   const Pack t290 = c_left_elbow*t253;
   const Pack t291 = t289 + t290;
-  const Pack t292 = -s_left_shoulder_pan*(-t283*s_left_shoulder_lift - c_left_shoulder_lift*t261 - k3*t282)
+  const Pack t292 = s_left_shoulder_pan*(t283*s_left_shoulder_lift + (c_left_shoulder_lift*t261 + k3*t282))
       + (c_left_shoulder_pan*(t285 - t287) + s_left_shoulder_pan*t282)*k0
-      + c_left_shoulder_pan*(t288 - (-t285 + t287)*k3 + t291);
+      + c_left_shoulder_pan*(t288 + t291 - (-t285 + t287)*k3);
   const Pack t293 = -t147 + t209;
   const Pack t294 = -t265 + t293*k4;
   const Pack t295 = t185 + t205;
@@ -18835,23 +18888,23 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t300 = -k4*t296 + t299;
   const Pack t301 = s_left_shoulder_lift*t296;
   const Pack t302 = c_left_shoulder_lift*(t220 - s_left_elbow*t295);
-  const Pack t303 = -t292 - s_left_shoulder_pan*(-c_left_shoulder_lift*t266 - s_left_shoulder_lift*t294 - t293*k3)
+  const Pack t303 = s_left_shoulder_pan*(c_left_shoulder_lift*t266 + t293*k3 + s_left_shoulder_lift*t294)
       + c_left_shoulder_pan*(t300 - (t301 - t302)*k3) + (c_left_shoulder_pan*(t302 - t301) + s_left_shoulder_pan*t293)*
-      k0;
+      k0 - t292;
   const Pack t304 = -t276 - k4*t164;
-  const Pack t305 = c_left_shoulder_pan*(-(t191 - t194)*k3 + t281) + t303*0.25
+  const Pack t305 = c_left_shoulder_pan*(-(t191 - t194)*k3 + t281)
       + (c_left_shoulder_pan*t195 - s_left_shoulder_pan*t164)*k0
-      - s_left_shoulder_pan*(-t304*s_left_shoulder_lift + k3*t164 - c_left_shoulder_lift*t277);
+      - s_left_shoulder_pan*(k3*t164 - c_left_shoulder_lift*t277 - t304*s_left_shoulder_lift) + t303*0.25;
   const Pack t306 = c_left_wrist_1*t152;
   const Pack t307 = t154*s_left_wrist_1;
   const Pack t308 = t306 + t307;
   const Pack t309 = s_left_wrist_1*t152 - t154*c_left_wrist_1;
   const Pack t310 = t308*t309;
   const Pack t311 = qd_4 - qd_r_4;
-  const Pack t312 = t311 + t51 + t151;
+  const Pack t312 = t311 + t151 + t51;
   const Pack t313 = t309*t312;
   const Pack t314 = t313*s_left_wrist_1;
-  const Pack t315 = t170*s_left_wrist_1 + c_left_wrist_1*t153 + t308*t311;
+  const Pack t315 = t170*s_left_wrist_1 + t308*t311 + c_left_wrist_1*t153;
   const Pack t316 = -t314 + c_left_wrist_1*t315;
   const Pack t317 = t313*c_left_wrist_1;
   const Pack t318 = t317 + s_left_wrist_1*t315;
@@ -18863,8 +18916,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t324 = -t141*c_left_wrist_1 + t146*s_left_wrist_1;
   const Pack t325 = t323*t324;
   const Pack t326 = qd_4 + qd_r_4;
-  const Pack t327 = t181*s_left_wrist_1 + c_left_wrist_1*t147 + t323*t326;
-  const Pack t328 = t42 + t142 + t326;
+  const Pack t327 = t181*s_left_wrist_1 + t323*t326 + c_left_wrist_1*t147;
+  const Pack t328 = t42 + (t142 + t326);
   const Pack t329 = t328*t324;
   const Pack t330 = c_left_wrist_1*t329;
   const Pack t331 = s_left_wrist_1*t327 + t330;
@@ -18872,9 +18925,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t333 = c_left_wrist_1*t327 - t332;
   const Pack t334 = -s_left_elbow*t331 + c_left_elbow*t333;
   const Pack t335 = s_left_elbow*t333 + c_left_elbow*t331;
-  const Pack t336 = -(-c_left_shoulder_pan*t310 - s_left_shoulder_pan*
-                      (-s_left_shoulder_lift*t319 + t320*c_left_shoulder_lift)) - c_left_shoulder_pan*t325
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t334 - t335*s_left_shoulder_lift);
+  const Pack t336 = -((-c_left_shoulder_pan*t310 - s_left_shoulder_pan*
+                       (-s_left_shoulder_lift*t319 + t320*c_left_shoulder_lift))
+                      + (c_left_shoulder_pan*t325 + s_left_shoulder_pan*
+                         (c_left_shoulder_lift*t334 - t335*s_left_shoulder_lift)));
   const Pack t337 = c_left_wrist_1*t164 + s_left_wrist_1*t167;
   const Pack t338 = c_left_wrist_1*t337;
   const Pack t339 = s_left_wrist_1*t337;
@@ -18891,7 +18945,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t350 = -t349;
   const Pack t351 = t309*t309;
   const Pack t352 = t350 + t351;
-  const Pack t353 = s_left_wrist_1*t153 - c_left_wrist_1*t170 + t311*t309;
+  const Pack t353 = s_left_wrist_1*t153 + t311*t309 - c_left_wrist_1*t170;
   const Pack t354 = t313 + t353;
   const Pack t355 = t308*t312;
   const Pack t356 = -t355;
@@ -18913,9 +18967,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t372 = t323*t323;
   const Pack t373 = -t372;
   const Pack t374 = t371 + t373;
-  const Pack t375 = -(c_left_shoulder_pan*t352 - (-t360*s_left_shoulder_lift + c_left_shoulder_lift*t361)*
-                      s_left_shoulder_pan) - (-s_left_shoulder_lift*t369 + c_left_shoulder_lift*t370)*
-      s_left_shoulder_pan + c_left_shoulder_pan*t374;
+  const Pack t375 = c_left_shoulder_pan*t374 - (-s_left_shoulder_lift*t369 + c_left_shoulder_lift*t370)*
+      s_left_shoulder_pan - (c_left_shoulder_pan*t352 - (-t360*s_left_shoulder_lift + c_left_shoulder_lift*t361)*
+                             s_left_shoulder_pan);
   const Pack t376 = t363 + t327;
   const Pack t377 = t328*t328;
   const Pack t378 = -t377 + t371;
@@ -18941,7 +18995,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t398 = c_left_shoulder_pan*t376 - (-t385*s_left_shoulder_lift + c_left_shoulder_lift*t386)*
       s_left_shoulder_pan - (-s_left_shoulder_pan*(c_left_shoulder_lift*t395 - s_left_shoulder_lift*t396)
                              + c_left_shoulder_pan*t397);
-  const Pack t399 = t73 + qdd_r_3 + qdd_r_4;
+  const Pack t399 = t73 + (qdd_r_3 + qdd_r_4);
   const Pack t400 = t399*s_left_wrist_1;
   const Pack t401 = c_left_elbow*t400;
   const Pack t402 = t399*c_left_wrist_1;
@@ -18969,9 +19023,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t424 = -t422*s_left_wrist_1 - c_left_wrist_1*t421;
   const Pack t425 = c_left_elbow*t423 - t424*s_left_elbow;
   const Pack t426 = t424*c_left_elbow + s_left_elbow*t423;
-  const Pack t427 = c_left_shoulder_pan*t412 - (c_left_shoulder_pan*t414
-                                                - s_left_shoulder_pan*(-t419*s_left_shoulder_lift
-      + c_left_shoulder_lift*t420)) - s_left_shoulder_pan*(t425*c_left_shoulder_lift - t426*s_left_shoulder_lift);
+  const Pack t427 = c_left_shoulder_pan*t412 - s_left_shoulder_pan*
+      (t425*c_left_shoulder_lift - t426*s_left_shoulder_lift) - (c_left_shoulder_pan*t414
+      - s_left_shoulder_pan*(-t419*s_left_shoulder_lift + c_left_shoulder_lift*t420));
   const Pack t428 = -t403 - t401;
   const Pack t429 = s_left_shoulder_lift*t408;
   const Pack t430 = -t330 + t362*s_left_wrist_1;
@@ -18984,11 +19038,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t437 = -s_left_elbow*t434 + t435*c_left_elbow;
   const Pack t438 = t26 - s_left_shoulder_pan*(-t432*s_left_shoulder_lift + c_left_shoulder_lift*t433)
       - (t25 - s_left_shoulder_pan*(-t436*s_left_shoulder_lift + c_left_shoulder_lift*t437));
-  const Pack t439 = k5*t167 + t120 + t274;
+  const Pack t439 = k5*t167 + (t120 + t274);
   const Pack t440 = t439*s_left_wrist_1;
   const Pack t441 = t439*c_left_wrist_1;
   const Pack t442 = -k5*t344 + t441;
-  const Pack t443 = -s_left_elbow*t440 - k4*t344 + c_left_elbow*t442;
+  const Pack t443 = c_left_elbow*t442 - (s_left_elbow*t440 + k4*t344);
   const Pack t444 = -c_left_elbow*t440 - s_left_elbow*t442;
   const Pack t445 = t407 - t406;
   const Pack t446 = t445*s_left_shoulder_lift;
@@ -18997,7 +19051,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t449 = c_left_wrist_1*t448;
   const Pack t450 = t280*s_left_wrist_1;
   const Pack t451 = -(t449 - t450);
-  const Pack t452 = t451 + k5*t399*c_left_wrist_1;
+  const Pack t452 = t451 + k5*c_left_wrist_1*t399;
   const Pack t453 = t452 - t445*k4;
   const Pack t454 = -t329 + t411;
   const Pack t455 = t377 + t372;
@@ -19013,21 +19067,21 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t465 = -(-t462 + t464);
   const Pack t466 = -k5*t456 + t465;
   const Pack t467 = t466 - t458*k4;
-  const Pack t468 = t141*k5*t143 + k5*t181;
+  const Pack t468 = t141*(k5*t143) + k5*t181;
   const Pack t469 = t468 + t264;
   const Pack t470 = s_left_wrist_1*t469;
   const Pack t471 = c_left_wrist_1*t469;
   const Pack t472 = k5*t454 + t471;
   const Pack t473 = -c_left_elbow*t470 - t472*s_left_elbow;
   const Pack t474 = t454*k4 - s_left_elbow*t470 + t472*c_left_elbow;
-  const Pack t475 = (k5*t170 + k5*t154*t155) + t258;
+  const Pack t475 = (k5*t170 + k5*t155*t154) + t258;
   const Pack t476 = t257 + t475;
   const Pack t477 = t476*c_left_wrist_1;
   const Pack t478 = t413 - t313;
   const Pack t479 = t477 + k5*t478;
   const Pack t480 = t476*s_left_wrist_1;
   const Pack t481 = -t479*s_left_elbow - c_left_elbow*t480;
-  const Pack t482 = t479*c_left_elbow - s_left_elbow*t480 + t478*k4;
+  const Pack t482 = t479*c_left_elbow + (t478*k4 - s_left_elbow*t480);
   const Pack t483 = t349 + t387;
   const Pack t484 = c_left_wrist_1*t483 + t391;
   const Pack t485 = t393 + s_left_wrist_1*t483;
@@ -19041,25 +19095,25 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t493 = -t492;
   const Pack t494 = -(t490 + t493) - k5*t485;
   const Pack t495 = -t487*k4;
-  const Pack t496 = -s_left_shoulder_pan*(c_left_shoulder_lift*t481 - t482*s_left_shoulder_lift - t478*k3)
-      + (c_left_shoulder_pan*(t486 - t488) + s_left_shoulder_pan*t478)*k0
-      + c_left_shoulder_pan*(t494 + t495 - (t488 - t486)*k3);
+  const Pack t496 = (c_left_shoulder_pan*(t486 - t488) + s_left_shoulder_pan*t478)*k0
+      + c_left_shoulder_pan*(t494 + t495 - (t488 - t486)*k3) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t481 - t478*k3 - t482*s_left_shoulder_lift);
   const Pack t497 = (s_left_shoulder_pan*t454 + c_left_shoulder_pan*(-t459 + t460))*k0
-      + c_left_shoulder_pan*(-(-t460 + t459)*k3 + t467) - (-t454*k3 + c_left_shoulder_lift*t473
+      + c_left_shoulder_pan*(-(-t460 + t459)*k3 + t467) - (c_left_shoulder_lift*t473 - t454*k3
                                                            - t474*s_left_shoulder_lift)*s_left_shoulder_pan - t496;
-  const Pack t498 = -s_left_shoulder_pan*(-s_left_shoulder_lift*t443 + k3*t344 + c_left_shoulder_lift*t444)
-      + (-s_left_shoulder_pan*t344 + c_left_shoulder_pan*(-t446 + t447))*k0
-      + (-k3*(t446 - t447) + t453)*c_left_shoulder_pan + 0.25*t497;
+  const Pack t498 = (-s_left_shoulder_pan*t344 + c_left_shoulder_pan*(-t446 + t447))*k0
+      + (-k3*(t446 - t447) + t453)*c_left_shoulder_pan - s_left_shoulder_pan*
+      (k3*t344 - s_left_shoulder_lift*t443 + c_left_shoulder_lift*t444) + 0.25*t497;
   const Pack t499 = -t440 - k5*t337;
   const Pack t500 = -s_left_elbow*t499 - c_left_elbow*t441;
-  const Pack t501 = -k4*t337 - s_left_elbow*t441 + c_left_elbow*t499;
+  const Pack t501 = c_left_elbow*t499 - (k4*t337 + s_left_elbow*t441);
   const Pack t502 = t448*s_left_wrist_1;
   const Pack t503 = t280*c_left_wrist_1;
   const Pack t504 = t502 + t503;
-  const Pack t505 = -k5*t399*s_left_wrist_1 + t504;
+  const Pack t505 = -k5*s_left_wrist_1*t399 + t504;
   const Pack t506 = t505 - k4*t404;
   const Pack t507 = -t470 + k5*t364;
-  const Pack t508 = -s_left_elbow*t471 + k4*t364 + c_left_elbow*t507;
+  const Pack t508 = k4*t364 - s_left_elbow*t471 + c_left_elbow*t507;
   const Pack t509 = -s_left_elbow*t507 - c_left_elbow*t471;
   const Pack t510 = t371 + t377;
   const Pack t511 = t82 + t379;
@@ -19086,25 +19140,25 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t532 = c_left_shoulder_lift*(c_left_elbow*t529 - t527*s_left_elbow);
   const Pack t533 = t530*s_left_shoulder_lift;
   const Pack t534 = k5*t357 - t480;
-  const Pack t535 = c_left_elbow*t534 - t477*s_left_elbow + t357*k4;
+  const Pack t535 = c_left_elbow*t534 + (t357*k4 - t477*s_left_elbow);
   const Pack t536 = -t477*c_left_elbow - s_left_elbow*t534;
   const Pack t537 = c_left_shoulder_pan*(t528 + t531 - k3*(-t532 + t533))
       + k0*(c_left_shoulder_pan*(-t533 + t532) + s_left_shoulder_pan*t357)
-      - (-t535*s_left_shoulder_lift - t357*k3 + c_left_shoulder_lift*t536)*s_left_shoulder_pan;
-  const Pack t538 = -s_left_shoulder_pan*(-t508*s_left_shoulder_lift - k3*t364 + c_left_shoulder_lift*t509)
-      + c_left_shoulder_pan*(t519 - k3*(t520 - t521)) - t537 + (s_left_shoulder_pan*t364
-      + (t521 - t520)*c_left_shoulder_pan)*k0;
-  const Pack t539 = -s_left_shoulder_pan*(c_left_shoulder_lift*t500 + k3*t337 - s_left_shoulder_lift*t501)
-      + c_left_shoulder_pan*(t506 - (t405 - t409)*k3) + (c_left_shoulder_pan*t410 - s_left_shoulder_pan*t337)*k0
-      + 0.25*t538;
+      - (c_left_shoulder_lift*t536 - (t535*s_left_shoulder_lift + t357*k3))*s_left_shoulder_pan;
+  const Pack t538 = c_left_shoulder_pan*(t519 - k3*(t520 - t521))
+      + (s_left_shoulder_pan*t364 + (t521 - t520)*c_left_shoulder_pan)*k0
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t509 - (t508*s_left_shoulder_lift + k3*t364)) - t537;
+  const Pack t539 = c_left_shoulder_pan*(t506 - (t405 - t409)*k3)
+      + (c_left_shoulder_pan*t410 - s_left_shoulder_pan*t337)*k0
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t500 + k3*t337 - s_left_shoulder_lift*t501) + 0.25*t538;
   const Pack t540 = t399*s_left_wrist_2 + c_left_wrist_2*t337;
   const Pack t541 = t540*s_left_wrist_2;
   const Pack t542 = qd_5 + qd_r_5;
   const Pack t543 = t324*s_left_wrist_2;
   const Pack t544 = t328*c_left_wrist_2;
   const Pack t545 = t543 - t544;
-  const Pack t546 = -t542*t545 + c_left_wrist_2*t327 - t3*s_left_wrist_2;
-  const Pack t547 = -t542 + t321 + t322;
+  const Pack t546 = c_left_wrist_2*t327 - (t542*t545 + t3*s_left_wrist_2);
+  const Pack t547 = t321 - t542 + t322;
   const Pack t548 = t328*s_left_wrist_2 + c_left_wrist_2*t324;
   const Pack t549 = t547*t548;
   const Pack t550 = t549*s_left_wrist_2;
@@ -19116,13 +19170,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t556 = c_left_elbow*t554 + t553*s_left_elbow;
   const Pack t557 = t309*c_left_wrist_2 + t312*s_left_wrist_2;
   const Pack t558 = qd_5 - qd_r_5;
-  const Pack t559 = -t558 + t306 + t307;
+  const Pack t559 = t306 - t558 + t307;
   const Pack t560 = t557*t559;
   const Pack t561 = s_left_wrist_2*t560;
   const Pack t562 = t309*s_left_wrist_2;
   const Pack t563 = t312*c_left_wrist_2;
   const Pack t564 = t562 - t563;
-  const Pack t565 = t315*c_left_wrist_2 - t564*t558 - t11*s_left_wrist_2;
+  const Pack t565 = t315*c_left_wrist_2 - (t564*t558 + t11*s_left_wrist_2);
   const Pack t566 = -t561 - c_left_wrist_2*t565;
   const Pack t567 = t564*t557;
   const Pack t568 = -c_left_wrist_1*t566 + t567*s_left_wrist_1;
@@ -19133,9 +19187,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t573 = s_left_wrist_2*t565 - t572;
   const Pack t574 = c_left_wrist_2*t549;
   const Pack t575 = -t574 + t546*s_left_wrist_2;
-  const Pack t576 = -(c_left_shoulder_lift*t555 - t556*s_left_shoulder_lift)*s_left_shoulder_pan
-      - (-(c_left_shoulder_lift*t570 - s_left_shoulder_lift*t571)*s_left_shoulder_pan + c_left_shoulder_pan*t573)
-      + c_left_shoulder_pan*t575;
+  const Pack t576 = c_left_shoulder_pan*t575 - (c_left_shoulder_lift*t555 - t556*s_left_shoulder_lift)*
+      s_left_shoulder_pan - (-(c_left_shoulder_lift*t570 - s_left_shoulder_lift*t571)*s_left_shoulder_pan
+                             + c_left_shoulder_pan*t573);
   const Pack t577 = t540*c_left_wrist_2;
   const Pack t578 = t577*s_left_wrist_1;
   const Pack t579 = t577*c_left_wrist_1;
@@ -19148,7 +19202,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t586 = t547*t545;
   const Pack t587 = t586 + t546;
   const Pack t588 = -t549;
-  const Pack t589 = t327*s_left_wrist_2 + t542*t548 + c_left_wrist_2*t3;
+  const Pack t589 = t327*s_left_wrist_2 + (t542*t548 + c_left_wrist_2*t3);
   const Pack t590 = t588 + t589;
   const Pack t591 = t587*c_left_wrist_2 - t590*s_left_wrist_2;
   const Pack t592 = t11*c_left_wrist_2 + t558*t557;
@@ -19177,10 +19231,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t615 = -t613*c_left_wrist_1 - t609*s_left_wrist_1;
   const Pack t616 = c_left_elbow*t614 - t615*s_left_elbow;
   const Pack t617 = s_left_elbow*t614 + t615*c_left_elbow;
-  const Pack t618 = c_left_shoulder_pan*t591 - (c_left_shoulder_pan*t599
-                                                - (c_left_shoulder_lift*t607 - s_left_shoulder_lift*t608)*
-                                                s_left_shoulder_pan) - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t616 - s_left_shoulder_lift*t617);
+  const Pack t618 = c_left_shoulder_pan*t591 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t616 - s_left_shoulder_lift*t617) - (c_left_shoulder_pan*t599
+      - (c_left_shoulder_lift*t607 - s_left_shoulder_lift*t608)*s_left_shoulder_pan);
   const Pack t619 = t584*c_left_wrist_2 + t541;
   const Pack t620 = c_left_wrist_1*t619;
   const Pack t621 = s_left_wrist_1*t619;
@@ -19210,9 +19263,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t645 = s_left_wrist_1*t642 - t643*c_left_wrist_1;
   const Pack t646 = -s_left_elbow*t644 + t645*c_left_elbow;
   const Pack t647 = s_left_elbow*t645 + c_left_elbow*t644;
-  const Pack t648 = -(-s_left_shoulder_pan*(-s_left_shoulder_lift*t634 + c_left_shoulder_lift*t635)
-                      + c_left_shoulder_pan*t636) + c_left_shoulder_pan*t641
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t646 - s_left_shoulder_lift*t647);
+  const Pack t648 = c_left_shoulder_pan*t641 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t646 - s_left_shoulder_lift*t647) - (-s_left_shoulder_pan*
+      (-s_left_shoulder_lift*t634 + c_left_shoulder_lift*t635) + c_left_shoulder_pan*t636);
   const Pack t649 = t624*c_left_wrist_2;
   const Pack t650 = t649*c_left_wrist_1;
   const Pack t651 = t540*s_left_wrist_1;
@@ -19272,9 +19325,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t703 = c_left_elbow*t701 + s_left_elbow*t702;
   const Pack t704 = -s_left_elbow*t701 + c_left_elbow*t702;
   const Pack t705 = t586*s_left_wrist_2 + t574;
-  const Pack t706 = -s_left_shoulder_pan*(-t697*s_left_shoulder_lift + c_left_shoulder_lift*t698)
-      - (c_left_shoulder_pan*t699 - s_left_shoulder_pan*(-s_left_shoulder_lift*t703 + t704*c_left_shoulder_lift))
-      + c_left_shoulder_pan*t705;
+  const Pack t706 = c_left_shoulder_pan*t705 - s_left_shoulder_pan*
+      (-t697*s_left_shoulder_lift + c_left_shoulder_lift*t698) - (c_left_shoulder_pan*t699
+      - s_left_shoulder_pan*(-s_left_shoulder_lift*t703 + t704*c_left_shoulder_lift));
   const Pack t707 = -t439*c_left_wrist_2;
   const Pack t708 = t502 + t503 + k6*t344;
   const Pack t709 = t708*s_left_wrist_2;
@@ -19284,9 +19337,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t713 = t712*s_left_wrist_2;
   const Pack t714 = -t584*k6 + t713;
   const Pack t715 = t711*s_left_wrist_1 - c_left_wrist_1*t714;
-  const Pack t716 = -t649*k5 - s_left_wrist_1*t714 - t711*c_left_wrist_1;
+  const Pack t716 = -(t649*k5 + s_left_wrist_1*t714 + t711*c_left_wrist_1);
   const Pack t717 = c_left_elbow*t715 - s_left_elbow*t716;
-  const Pack t718 = c_left_elbow*t716 + s_left_elbow*t715 - t649*k4;
+  const Pack t718 = c_left_elbow*t716 - t649*k4 + s_left_elbow*t715;
   const Pack t719 = t661 + t662;
   const Pack t720 = t658 + t659;
   const Pack t721 = c_left_shoulder_lift*(-t719*s_left_elbow + c_left_elbow*t720);
@@ -19301,23 +19354,23 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t730 = c_left_shoulder_lift*(-s_left_elbow*t728 + t729*c_left_elbow);
   const Pack t731 = t729*s_left_elbow + c_left_elbow*t728;
   const Pack t732 = t731*s_left_shoulder_lift;
-  const Pack t733 = t515 + t516 + t365*k6 - t328*k6*t324;
+  const Pack t733 = t515 - t328*k6*t324 + t516 + t365*k6;
   const Pack t734 = t733*s_left_wrist_2;
-  const Pack t735 = (t324*t324 + t323*t323)*k6 + t468 + t264;
+  const Pack t735 = (t324*t324 + t323*t323)*k6 + t264 + t468;
   const Pack t736 = -c_left_wrist_2*t735;
   const Pack t737 = t734 + t736;
   const Pack t738 = t737 + k6*t727;
   const Pack t739 = (-k6*t327 - t464) + t462;
-  const Pack t740 = t323*t328*k6;
+  const Pack t740 = t323*(t328*k6);
   const Pack t741 = t739 + t740;
   const Pack t742 = t741*s_left_wrist_2;
   const Pack t743 = -t590*k6 + t742;
-  const Pack t744 = -c_left_wrist_1*t738 - t743*s_left_wrist_1 + k5*t726;
+  const Pack t744 = k5*t726 - c_left_wrist_1*t738 - t743*s_left_wrist_1;
   const Pack t745 = s_left_wrist_1*t738 - t743*c_left_wrist_1;
-  const Pack t746 = t726*k4 + c_left_elbow*t744 + s_left_elbow*t745;
+  const Pack t746 = t726*k4 + s_left_elbow*t745 + c_left_elbow*t744;
   const Pack t747 = -s_left_elbow*t744 + t745*c_left_elbow;
   const Pack t748 = -k6*t315;
-  const Pack t749 = t308*k6*t312 + (-t490 + t492);
+  const Pack t749 = t308*(k6*t312) + (-t490 + t492);
   const Pack t750 = t748 + t749;
   const Pack t751 = t750*s_left_wrist_2;
   const Pack t752 = -t596*k6 + t751;
@@ -19327,14 +19380,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t756 = t754*s_left_wrist_2 + c_left_wrist_2*t755;
   const Pack t757 = t257 + k6*(t308*t308 + t309*t309) + t475;
   const Pack t758 = -t757*c_left_wrist_2;
-  const Pack t759 = t522 + t523 + k6*t353 - t309*t312*k6;
+  const Pack t759 = t522 - t309*(t312*k6) + t523 + k6*t353;
   const Pack t760 = s_left_wrist_2*t759;
   const Pack t761 = t758 + t760;
   const Pack t762 = t756*k6 + t761;
   const Pack t763 = -c_left_wrist_1*t752 + s_left_wrist_1*t762;
   const Pack t764 = -t754*c_left_wrist_2 + t755*s_left_wrist_2;
-  const Pack t765 = -c_left_wrist_1*t762 - s_left_wrist_1*t752 + k5*t764;
-  const Pack t766 = s_left_elbow*t763 + c_left_elbow*t765 + t764*k4;
+  const Pack t765 = k5*t764 - s_left_wrist_1*t752 - c_left_wrist_1*t762;
+  const Pack t766 = s_left_elbow*t763 + t764*k4 + c_left_elbow*t765;
   const Pack t767 = -s_left_elbow*t765 + c_left_elbow*t763;
   const Pack t768 = t756*c_left_wrist_1 - t596*s_left_wrist_1;
   const Pack t769 = t596*c_left_wrist_1 + t756*s_left_wrist_1;
@@ -19344,29 +19397,29 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t773 = t750*c_left_wrist_2;
   const Pack t774 = -k4*t771 + t773;
   const Pack t775 = -t769*k5;
-  const Pack t776 = -(-t766*s_left_shoulder_lift + c_left_shoulder_lift*t767 - t764*k3)*s_left_shoulder_pan
-      + (s_left_shoulder_pan*t764 + c_left_shoulder_pan*(t770 - t772))*k0
-      + c_left_shoulder_pan*(-k3*(t772 - t770) + t774 + t775);
+  const Pack t776 = (s_left_shoulder_pan*t764 + c_left_shoulder_pan*(t770 - t772))*k0
+      + c_left_shoulder_pan*(t774 + t775 - k3*(t772 - t770)) - (c_left_shoulder_lift*t767 - t764*k3
+      - t766*s_left_shoulder_lift)*s_left_shoulder_pan;
   const Pack t777 = t741*c_left_wrist_2;
   const Pack t778 = t777 - k5*t728;
   const Pack t779 = -t731*k4 + t778;
   const Pack t780 = k0*(s_left_shoulder_pan*t726 + c_left_shoulder_pan*(t730 - t732))
-      - s_left_shoulder_pan*(-t746*s_left_shoulder_lift - t726*k3 + c_left_shoulder_lift*t747) - t776
-      + c_left_shoulder_pan*(t779 - (t732 - t730)*k3);
+      + c_left_shoulder_pan*(t779 - (t732 - t730)*k3) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t747 - (t746*s_left_shoulder_lift + t726*k3)) - t776;
   const Pack t781 = t712*c_left_wrist_2;
   const Pack t782 = -t719*k5 + t781;
   const Pack t783 = -t722*k4 + t782;
-  const Pack t784 = -s_left_shoulder_pan*(c_left_shoulder_lift*t717 - t718*s_left_shoulder_lift + t649*k3)
-      + (c_left_shoulder_pan*(t721 - t723) - t649*s_left_shoulder_pan)*k0 + 0.25*t780
-      + c_left_shoulder_pan*(t783 - (t723 - t721)*k3);
+  const Pack t784 = (c_left_shoulder_pan*(t721 - t723) - t649*s_left_shoulder_pan)*k0
+      + c_left_shoulder_pan*(t783 - (t723 - t721)*k3) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t717 + t649*k3 - t718*s_left_shoulder_lift) + 0.25*t780;
   const Pack t785 = t439*s_left_wrist_2;
   const Pack t786 = t708*c_left_wrist_2;
   const Pack t787 = t785 + t786;
   const Pack t788 = t649*k6 + t787;
   const Pack t789 = -t540*k6 + t781;
-  const Pack t790 = k5*t625 - t788*c_left_wrist_1 - t789*s_left_wrist_1;
+  const Pack t790 = k5*t625 - t789*s_left_wrist_1 - t788*c_left_wrist_1;
   const Pack t791 = t788*s_left_wrist_1 - t789*c_left_wrist_1;
-  const Pack t792 = c_left_elbow*t790 + s_left_elbow*t791 + t625*k4;
+  const Pack t792 = c_left_elbow*t790 + t625*k4 + s_left_elbow*t791;
   const Pack t793 = c_left_elbow*t791 - s_left_elbow*t790;
   const Pack t794 = -t639 + t638;
   const Pack t795 = -t794*c_left_wrist_2 + t670;
@@ -19376,10 +19429,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t799 = t797 + t798;
   const Pack t800 = t667 + t794*s_left_wrist_2;
   const Pack t801 = t799 + k6*t800;
-  const Pack t802 = -s_left_wrist_1*t796 + k5*t795 - t801*c_left_wrist_1;
+  const Pack t802 = k5*t795 - s_left_wrist_1*t796 - t801*c_left_wrist_1;
   const Pack t803 = t801*s_left_wrist_1 - c_left_wrist_1*t796;
   const Pack t804 = -t802*s_left_elbow + t803*c_left_elbow;
-  const Pack t805 = t802*c_left_elbow + t803*s_left_elbow + t795*k4;
+  const Pack t805 = t802*c_left_elbow + (t803*s_left_elbow + t795*k4);
   const Pack t806 = t587*c_left_wrist_1 + s_left_wrist_1*t800;
   const Pack t807 = -t587*s_left_wrist_1 + c_left_wrist_1*t800;
   const Pack t808 = c_left_elbow*t806 + s_left_elbow*t807;
@@ -19405,15 +19458,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t828 = t826 + t827;
   const Pack t829 = t815*k6 + t828;
   const Pack t830 = -t825*c_left_wrist_1 + s_left_wrist_1*t829;
-  const Pack t831 = -c_left_wrist_1*t829 - t825*s_left_wrist_1 + k5*t821;
+  const Pack t831 = k5*t821 - t825*s_left_wrist_1 - c_left_wrist_1*t829;
   const Pack t832 = t830*s_left_elbow + t821*k4 + t831*c_left_elbow;
   const Pack t833 = -s_left_elbow*t831 + t830*c_left_elbow;
   const Pack t834 = (c_left_shoulder_pan*(-t819 + t820) + s_left_shoulder_pan*t821)*k0
       + c_left_shoulder_pan*(t823 + t824 - k3*(-t820 + t819)) - s_left_shoulder_pan*
-      (-t821*k3 - t832*s_left_shoulder_lift + c_left_shoulder_lift*t833);
-  const Pack t835 = -s_left_shoulder_pan*(-t795*k3 + c_left_shoulder_lift*t804 - t805*s_left_shoulder_lift)
-      + k0*(c_left_shoulder_pan*(-t809 + t810) + s_left_shoulder_pan*t795)
-      + c_left_shoulder_pan*(-(-t810 + t809)*k3 + t813) - t834;
+      (c_left_shoulder_lift*t833 - t821*k3 - t832*s_left_shoulder_lift);
+  const Pack t835 = k0*(c_left_shoulder_pan*(-t809 + t810) + s_left_shoulder_pan*t795)
+      + c_left_shoulder_pan*(-(-t810 + t809)*k3 + t813) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t804 - t795*k3 - t805*s_left_shoulder_lift) - t834;
   const Pack t836 = t650 - t651;
   const Pack t837 = t654 + t653;
   const Pack t838 = c_left_shoulder_lift*(c_left_elbow*t836 - s_left_elbow*t837);
@@ -19422,9 +19475,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t841 = -t713;
   const Pack t842 = -k5*t837 + t841;
   const Pack t843 = t842 - k4*t839;
-  const Pack t844 = -(-s_left_shoulder_lift*t792 + c_left_shoulder_lift*t793 - t625*k3)*s_left_shoulder_pan + 0.25*t835
-      + c_left_shoulder_pan*(-(-t838 + t840)*k3 + t843) + (c_left_shoulder_pan*(-t840 + t838)
-                                                           + t625*s_left_shoulder_pan)*k0;
+  const Pack t844 = c_left_shoulder_pan*(-(-t838 + t840)*k3 + t843)
+      + (c_left_shoulder_pan*(-t840 + t838) + t625*s_left_shoulder_pan)*k0
+      - (c_left_shoulder_lift*t793 - t625*k3 - s_left_shoulder_lift*t792)*s_left_shoulder_pan + 0.25*t835;
   const Pack t845 = c_left_wrist_3*t548 + t547*s_left_wrist_3;
   const Pack t846 = c_left_wrist_3*t547 - t548*s_left_wrist_3;
   const Pack t847 = t845*t846;
@@ -19432,7 +19485,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t849 = t544 + t848 - t543;
   const Pack t850 = t845*t849;
   const Pack t851 = t850*s_left_wrist_3;
-  const Pack t852 = -t365*s_left_wrist_3 + t546*c_left_wrist_3 + t848*t846;
+  const Pack t852 = t848*t846 - t365*s_left_wrist_3 + t546*c_left_wrist_3;
   const Pack t853 = t851 - t852*c_left_wrist_3;
   const Pack t854 = -t847*c_left_wrist_2 - t853*s_left_wrist_2;
   const Pack t855 = -t847*s_left_wrist_2 + t853*c_left_wrist_2;
@@ -19447,7 +19500,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t864 = t862*t863;
   const Pack t865 = qd_6 - qd_r_6;
   const Pack t866 = t865*t862 - t353*s_left_wrist_3 + c_left_wrist_3*t565;
-  const Pack t867 = -t562 + t563 + t865;
+  const Pack t867 = t563 + t865 - t562;
   const Pack t868 = t867*t863;
   const Pack t869 = t868*s_left_wrist_3;
   const Pack t870 = -t866*c_left_wrist_3 + t869;
@@ -19477,7 +19530,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t892 = t867*t862;
   const Pack t893 = -t892;
   const Pack t894 = t891 + t893;
-  const Pack t895 = c_left_wrist_3*t353 + t565*s_left_wrist_3 + t865*t863;
+  const Pack t895 = c_left_wrist_3*t353 + t865*t863 + t565*s_left_wrist_3;
   const Pack t896 = t868 + t895;
   const Pack t897 = t894*c_left_wrist_3 + t896*s_left_wrist_3;
   const Pack t898 = t896*c_left_wrist_3 - t894*s_left_wrist_3;
@@ -19499,7 +19552,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t914 = -t913;
   const Pack t915 = -t852;
   const Pack t916 = t914 + t915;
-  const Pack t917 = t845*t848 + t546*s_left_wrist_3 + t365*c_left_wrist_3;
+  const Pack t917 = t845*t848 + t365*c_left_wrist_3 + t546*s_left_wrist_3;
   const Pack t918 = t850 + t917;
   const Pack t919 = -t916*s_left_wrist_3 + t918*c_left_wrist_3;
   const Pack t920 = c_left_wrist_2*t912 - t919*s_left_wrist_2;
@@ -19509,9 +19562,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t924 = t922*s_left_wrist_1 - t921*c_left_wrist_1;
   const Pack t925 = -s_left_elbow*t923 + c_left_elbow*t924;
   const Pack t926 = c_left_elbow*t923 + s_left_elbow*t924;
-  const Pack t927 = -(-s_left_shoulder_pan*(-t906*s_left_shoulder_lift + c_left_shoulder_lift*t907)
-                      + t908*c_left_shoulder_pan) + c_left_shoulder_pan*t920
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t925 - t926*s_left_shoulder_lift);
+  const Pack t927 = c_left_shoulder_pan*t920 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t925 - t926*s_left_shoulder_lift) - (-s_left_shoulder_pan*
+      (-t906*s_left_shoulder_lift + c_left_shoulder_lift*t907) + t908*c_left_shoulder_pan);
   const Pack t928 = t624*c_left_wrist_3 + t540*s_left_wrist_3;
   const Pack t929 = t928*c_left_wrist_3 + t886;
   const Pack t930 = t929*s_left_wrist_2;
@@ -19552,10 +19605,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t965 = -s_left_wrist_1*t961 - t963*c_left_wrist_1;
   const Pack t966 = c_left_elbow*t964 - s_left_elbow*t965;
   const Pack t967 = s_left_elbow*t964 + c_left_elbow*t965;
-  const Pack t968 = t945*c_left_shoulder_pan - (-s_left_shoulder_pan*
-                                                (-s_left_shoulder_lift*t958 + c_left_shoulder_lift*t959)
-                                                + c_left_shoulder_pan*t960) - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t966 - s_left_shoulder_lift*t967);
+  const Pack t968 = t945*c_left_shoulder_pan - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t966 - s_left_shoulder_lift*t967) - (-s_left_shoulder_pan*
+      (-s_left_shoulder_lift*t958 + c_left_shoulder_lift*t959) + c_left_shoulder_pan*t960);
   const Pack t969 = t882*s_left_wrist_2;
   const Pack t970 = t582 - qdd_r_6 + t583;
   const Pack t971 = t970*c_left_wrist_3;
@@ -19609,9 +19661,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1019 = c_left_elbow*t1017 - s_left_elbow*t1018;
   const Pack t1020 = s_left_elbow*t1017 + c_left_elbow*t1018;
   const Pack t1021 = -t1012*s_left_wrist_2 + t1013*c_left_wrist_2;
-  const Pack t1022 = -s_left_shoulder_pan*(c_left_shoulder_lift*t1006 - t1007*s_left_shoulder_lift)
-      + t1008*c_left_shoulder_pan - (-(c_left_shoulder_lift*t1019 - t1020*s_left_shoulder_lift)*s_left_shoulder_pan
-                                     + c_left_shoulder_pan*t1021);
+  const Pack t1022 = t1008*c_left_shoulder_pan - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t1006 - t1007*s_left_shoulder_lift)
+      - (-(c_left_shoulder_lift*t1019 - t1020*s_left_shoulder_lift)*s_left_shoulder_pan + c_left_shoulder_pan*t1021);
   const Pack t1023 = t970*s_left_wrist_2;
   const Pack t1024 = s_left_wrist_1*t1023;
   const Pack t1025 = c_left_wrist_1*t1023;
@@ -19633,26 +19685,26 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1041 = c_left_elbow*t1039 - s_left_elbow*t1040;
   const Pack t1042 = s_left_elbow*t1039 + c_left_elbow*t1040;
   const Pack t1043 = -c_left_wrist_2*t594 - t1037*s_left_wrist_2;
-  const Pack t1044 = -s_left_shoulder_pan*(-t1033*s_left_shoulder_lift + c_left_shoulder_lift*t1034)
-      + c_left_shoulder_pan*t1035 - (-s_left_shoulder_pan*(c_left_shoulder_lift*t1041 - t1042*s_left_shoulder_lift)
-                                     + c_left_shoulder_pan*t1043);
+  const Pack t1044 = c_left_shoulder_pan*t1035 - s_left_shoulder_pan*
+      (-t1033*s_left_shoulder_lift + c_left_shoulder_lift*t1034)
+      - (-s_left_shoulder_pan*(c_left_shoulder_lift*t1041 - t1042*s_left_shoulder_lift) + c_left_shoulder_pan*t1043);
   const Pack t1045 = t970*c_left_wrist_2;
   const Pack t1046 = -t993 + t994;
   const Pack t1047 = t584*k7 + t785 + t786;
   const Pack t1048 = c_left_wrist_3*t712 + t1047*s_left_wrist_3;
   const Pack t1049 = t1048 + t974*k7;
-  const Pack t1050 = -t540*k7 + t707 + t709;
+  const Pack t1050 = t707 - t540*k7 + t709;
   const Pack t1051 = -t1050*s_left_wrist_3;
   const Pack t1052 = t928*k7 + t1051;
-  const Pack t1053 = t1049*s_left_wrist_2 - k6*t971 + t1052*c_left_wrist_2;
+  const Pack t1053 = t1049*s_left_wrist_2 + (t1052*c_left_wrist_2 - k6*t971);
   const Pack t1054 = t1050*c_left_wrist_3;
   const Pack t1055 = t984 + t985;
   const Pack t1056 = t1054 + t1055*k6;
-  const Pack t1057 = k5*t1046 - t1053*s_left_wrist_1 - t1056*c_left_wrist_1;
+  const Pack t1057 = k5*t1046 - t1056*c_left_wrist_1 - t1053*s_left_wrist_1;
   const Pack t1058 = -t1053*c_left_wrist_1 + t1056*s_left_wrist_1;
   const Pack t1059 = -s_left_elbow*t1057 + c_left_elbow*t1058;
   const Pack t1060 = k4*t1046 + s_left_elbow*t1058 + c_left_elbow*t1057;
-  const Pack t1061 = t758 - k7*t565 + t760 + t564*t559*k7;
+  const Pack t1061 = t758 + t564*(t559*k7) - k7*t565 + t760;
   const Pack t1062 = t1061*s_left_wrist_3;
   const Pack t1063 = -t1062;
   const Pack t1064 = t1063 + t896*k7;
@@ -19660,7 +19712,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1066 = t948 + t901;
   const Pack t1067 = c_left_wrist_3*t1066;
   const Pack t1068 = (t564*t564 + t557*t557)*k7 + t748 + t749;
-  const Pack t1069 = (t594 + t560)*k7 + t826 + t827;
+  const Pack t1069 = (t594 + t560)*k7 + t827 + t826;
   const Pack t1070 = c_left_wrist_3*t1068 + t1069*s_left_wrist_3;
   const Pack t1071 = (t1067 + t954)*k7 + t1070;
   const Pack t1072 = c_left_wrist_2*t1071;
@@ -19677,25 +19729,25 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1083 = t1061*c_left_wrist_3;
   const Pack t1084 = t1083 + k6*t1074;
   const Pack t1085 = -t896*c_left_wrist_2 + t1073*s_left_wrist_2;
-  const Pack t1086 = t1071*s_left_wrist_2 - t1075*k6 + t1064*c_left_wrist_2;
-  const Pack t1087 = -t1084*c_left_wrist_1 + k5*t1085 - t1086*s_left_wrist_1;
+  const Pack t1086 = t1071*s_left_wrist_2 + (t1064*c_left_wrist_2 - t1075*k6);
+  const Pack t1087 = k5*t1085 - t1084*c_left_wrist_1 - t1086*s_left_wrist_1;
   const Pack t1088 = t1084*s_left_wrist_1 - c_left_wrist_1*t1086;
   const Pack t1089 = c_left_elbow*t1087 + t1085*k4 + t1088*s_left_elbow;
   const Pack t1090 = -s_left_elbow*t1087 + t1088*c_left_elbow;
-  const Pack t1091 = c_left_shoulder_pan*(t1077 - k3*(-t1079 + t1081) + t1082)
-      - s_left_shoulder_pan*(-t1089*s_left_shoulder_lift - k3*t1085 + c_left_shoulder_lift*t1090)
-      + (s_left_shoulder_pan*t1085 + c_left_shoulder_pan*(t1079 - t1081))*k0;
-  const Pack t1092 = (t545*t545 + t548*t548)*k7 + t739 + t740;
+  const Pack t1091 = c_left_shoulder_pan*(t1077 + t1082 - k3*(-t1079 + t1081))
+      + (s_left_shoulder_pan*t1085 + c_left_shoulder_pan*(t1079 - t1081))*k0
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t1090 - k3*t1085 - t1089*s_left_shoulder_lift);
+  const Pack t1092 = (t545*t545 + t548*t548)*k7 + t740 + t739;
   const Pack t1093 = t797 + t798 + (t589 + t549)*k7;
   const Pack t1094 = c_left_wrist_3*t1092 + t1093*s_left_wrist_3;
   const Pack t1095 = t911 + t941;
   const Pack t1096 = c_left_wrist_3*t1095;
   const Pack t1097 = t1094 + (t1096 + t962)*k7;
-  const Pack t1098 = t734 - t546*k7 + t547*t545*k7 + t736;
+  const Pack t1098 = t734 + (t547*k7*t545 + t736 - t546*k7);
   const Pack t1099 = -t1098*s_left_wrist_3;
   const Pack t1100 = t1099 + t918*k7;
   const Pack t1101 = t939 - t1095*s_left_wrist_3;
-  const Pack t1102 = t1097*s_left_wrist_2 + t1100*c_left_wrist_2 - t1101*k6;
+  const Pack t1102 = t1097*s_left_wrist_2 + (t1100*c_left_wrist_2 - t1101*k6);
   const Pack t1103 = -t1096 - t962;
   const Pack t1104 = c_left_wrist_2*t1103 + t918*s_left_wrist_2;
   const Pack t1105 = c_left_wrist_3*t1098;
@@ -19703,7 +19755,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1107 = -t1102*c_left_wrist_1 + t1106*s_left_wrist_1;
   const Pack t1108 = -t918*c_left_wrist_2 + s_left_wrist_2*t1103;
   const Pack t1109 = k5*t1108 - t1106*c_left_wrist_1 - t1102*s_left_wrist_1;
-  const Pack t1110 = s_left_elbow*t1107 + c_left_elbow*t1109 + t1108*k4;
+  const Pack t1110 = s_left_elbow*t1107 + t1108*k4 + c_left_elbow*t1109;
   const Pack t1111 = -s_left_elbow*t1109 + c_left_elbow*t1107;
   const Pack t1112 = c_left_wrist_1*t1101 + s_left_wrist_1*t1104;
   const Pack t1113 = -t1101*s_left_wrist_1 + c_left_wrist_1*t1104;
@@ -19713,9 +19765,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1117 = -t1100*s_left_wrist_2 + t1097*c_left_wrist_2;
   const Pack t1118 = t1117 - t1112*k5;
   const Pack t1119 = t1118 - t1114*k4;
-  const Pack t1120 = -t1091 - (-s_left_shoulder_lift*t1110 - k3*t1108 + c_left_shoulder_lift*t1111)*s_left_shoulder_pan
-      + (c_left_shoulder_pan*(-t1115 + t1116) + s_left_shoulder_pan*t1108)*k0
-      + c_left_shoulder_pan*(-(-t1116 + t1115)*k3 + t1119);
+  const Pack t1120 = (c_left_shoulder_pan*(-t1115 + t1116) + s_left_shoulder_pan*t1108)*k0
+      + c_left_shoulder_pan*(-(-t1116 + t1115)*k3 + t1119) - (c_left_shoulder_lift*t1111 - k3*t1108
+      - s_left_shoulder_lift*t1110)*s_left_shoulder_pan - t1091;
   const Pack t1121 = t1055*s_left_wrist_1 + t987;
   const Pack t1122 = t1055*c_left_wrist_1 - t989;
   const Pack t1123 = c_left_elbow*t1121 + s_left_elbow*t1122;
@@ -19724,9 +19776,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1126 = -k4*t1123 + t1125;
   const Pack t1127 = c_left_shoulder_lift*(c_left_elbow*t1122 - s_left_elbow*t1121);
   const Pack t1128 = s_left_shoulder_lift*t1123;
-  const Pack t1129 = -s_left_shoulder_pan*(-k3*t1046 + t1059*c_left_shoulder_lift - t1060*s_left_shoulder_lift)
-      + 0.25*t1120 + c_left_shoulder_pan*(t1126 - (-t1127 + t1128)*k3)
-      + (s_left_shoulder_pan*t1046 + c_left_shoulder_pan*(t1127 - t1128))*k0;
+  const Pack t1129 = c_left_shoulder_pan*(t1126 - (-t1127 + t1128)*k3)
+      + (s_left_shoulder_pan*t1046 + c_left_shoulder_pan*(t1127 - t1128))*k0
+      - s_left_shoulder_pan*(t1059*c_left_shoulder_lift - k3*t1046 - t1060*s_left_shoulder_lift) + 0.25*t1120;
   const Pack t1130 = -t972 + t969;
   const Pack t1131 = t977 + c_left_wrist_1*t1130;
   const Pack t1132 = t1130*s_left_wrist_1 + t975;
@@ -19739,13 +19791,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1139 = t1137*c_left_wrist_2 - t1138*s_left_wrist_2;
   const Pack t1140 = t1139 - k5*t1132;
   const Pack t1141 = -t1134*k4 + t1140;
-  const Pack t1142 = t1137*s_left_wrist_2 + t1138*c_left_wrist_2 + k6*t974;
+  const Pack t1142 = t1137*s_left_wrist_2 + (t1138*c_left_wrist_2 + k6*t974);
   const Pack t1143 = k6*t1130 + t1051;
   const Pack t1144 = -t1142*c_left_wrist_1 + s_left_wrist_1*t1143;
   const Pack t1145 = -t981 + t982;
-  const Pack t1146 = -c_left_wrist_1*t1143 - t1142*s_left_wrist_1 + k5*t1145;
+  const Pack t1146 = k5*t1145 - c_left_wrist_1*t1143 - t1142*s_left_wrist_1;
   const Pack t1147 = t1144*c_left_elbow - s_left_elbow*t1146;
-  const Pack t1148 = t1144*s_left_elbow + c_left_elbow*t1146 + t1145*k4;
+  const Pack t1148 = t1144*s_left_elbow + t1145*k4 + c_left_elbow*t1146;
   const Pack t1149 = t852 + t913;
   const Pack t1150 = t909 + t940;
   const Pack t1151 = t1150*s_left_wrist_3;
@@ -19783,11 +19835,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1183 = t1068*s_left_wrist_3;
   const Pack t1184 = -(t1182 + t1183) + (t1015 + t1175)*k7;
   const Pack t1185 = t1174*c_left_wrist_3 + t1011;
-  const Pack t1186 = t1181*c_left_wrist_2 + t1184*s_left_wrist_2 - t1185*k6;
+  const Pack t1186 = t1181*c_left_wrist_2 - t1185*k6 + t1184*s_left_wrist_2;
   const Pack t1187 = k5*t1177 - c_left_wrist_1*t1179 - t1186*s_left_wrist_1;
   const Pack t1188 = s_left_wrist_1*t1179 - t1186*c_left_wrist_1;
   const Pack t1189 = -s_left_elbow*t1187 + c_left_elbow*t1188;
-  const Pack t1190 = s_left_elbow*t1188 + t1187*c_left_elbow + t1177*k4;
+  const Pack t1190 = s_left_elbow*t1188 + t1177*k4 + t1187*c_left_elbow;
   const Pack t1191 = s_left_wrist_1*t1178 + t1185*c_left_wrist_1;
   const Pack t1192 = c_left_wrist_1*t1178 - t1185*s_left_wrist_1;
   const Pack t1193 = c_left_elbow*t1191 + s_left_elbow*t1192;
@@ -19797,15 +19849,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1197 = t1196 - k5*t1191;
   const Pack t1198 = -k4*t1193 + t1197;
   const Pack t1199 = t1184*c_left_wrist_2;
-  const Pack t1200 = -s_left_shoulder_pan*(c_left_shoulder_lift*t1189 - t1177*k3 - t1190*s_left_shoulder_lift)
-      + k0*(c_left_shoulder_pan*(-t1194 + t1195) + s_left_shoulder_pan*t1177)
-      + c_left_shoulder_pan*(-k3*(-t1195 + t1194) + t1198 + t1199);
-  const Pack t1201 = -s_left_shoulder_pan*(-t1163*s_left_shoulder_lift - k3*t1161 + c_left_shoulder_lift*t1164)
-      + c_left_shoulder_pan*(t1170 - (-t1171 + t1172)*k3) + k0*
-      (s_left_shoulder_pan*t1161 + c_left_shoulder_pan*(-t1172 + t1171)) - t1200;
+  const Pack t1200 = k0*(c_left_shoulder_pan*(-t1194 + t1195) + s_left_shoulder_pan*t1177)
+      + c_left_shoulder_pan*(t1198 + t1199 - k3*(-t1195 + t1194))
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t1189 - t1177*k3 - t1190*s_left_shoulder_lift);
+  const Pack t1201 = c_left_shoulder_pan*(t1170 - (-t1171 + t1172)*k3)
+      + k0*(s_left_shoulder_pan*t1161 + c_left_shoulder_pan*(-t1172 + t1171))
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t1164 - k3*t1161 - t1163*s_left_shoulder_lift) - t1200;
   const Pack t1202 = c_left_shoulder_pan*(-(-t1133 + t1135)*k3 + t1141)
-      - s_left_shoulder_pan*(t1147*c_left_shoulder_lift - s_left_shoulder_lift*t1148 - t1145*k3)
-      + (s_left_shoulder_pan*t1145 + c_left_shoulder_pan*(t1133 - t1135))*k0 + 0.25*t1201;
+      + (s_left_shoulder_pan*t1145 + c_left_shoulder_pan*(t1133 - t1135))*k0
+      - s_left_shoulder_pan*(t1147*c_left_shoulder_lift - t1145*k3 - s_left_shoulder_lift*t1148) + 0.25*t1201;
   const Pack t1203 = qd_7 - qd_r_7;
   const Pack t1204 = t5*c_right_shoulder_pan;
   const Pack t1205 = t1203*t1204;
@@ -19825,8 +19877,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1219 = -t1208;
   const Pack t1220 = -t1215;
   const Pack t1221 = -t1212;
-  const Pack t1222 = -(-c_right_shoulder_pan*(t1218 + t1218) + (t1219 + t1219)*s_right_shoulder_pan)
-      - c_right_shoulder_pan*(t1220 + t1220) + (t1221 + t1221)*s_right_shoulder_pan;
+  const Pack t1222 = (t1221 + t1221)*s_right_shoulder_pan - c_right_shoulder_pan*(t1220 + t1220)
+      - (-c_right_shoulder_pan*(t1218 + t1218) + (t1219 + t1219)*s_right_shoulder_pan);
   const Pack t1223 = c_right_shoulder_pan*qdd_r_0;
   const Pack t1224 = t1210*t1210;
   const Pack t1225 = t1211*t1211;
@@ -19839,16 +19891,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1232 = t1204*t1204;
   const Pack t1233 = t27*k8;
   const Pack t1234 = t29*k8;
-  const Pack t1235 = -k8*(-t1214*t1210*s_right_shoulder_pan - c_right_shoulder_pan*(t1231 + t1225))
-      - (-k8*(-t1204*t1207*s_right_shoulder_pan - c_right_shoulder_pan*(t1228 + t1232)) - c_right_shoulder_pan*t1233)
-      - t1234*c_right_shoulder_pan;
+  const Pack t1235 = -(k8*(-t1214*s_right_shoulder_pan*t1210 - c_right_shoulder_pan*(t1231 + t1225))
+                       + t1234*c_right_shoulder_pan + (-k8*(-t1204*s_right_shoulder_pan*t1207
+                                                            - c_right_shoulder_pan*(t1228 + t1232))
+                                                       - c_right_shoulder_pan*t1233));
   const Pack t1236 = qdd_r_7*k8;
   const Pack t1237 = t1204*t1207;
   const Pack t1238 = t1214*t1210;
-  const Pack t1239 = t1234*s_right_shoulder_pan - (t1233*s_right_shoulder_pan
-                                                   - k8*(t1237*c_right_shoulder_pan + (t1228 + t1227)*
-                                                         s_right_shoulder_pan)) - k8*((t1224 + t1225)*
-      s_right_shoulder_pan + c_right_shoulder_pan*t1238);
+  const Pack t1239 = t1234*s_right_shoulder_pan - k8*((t1224 + t1225)*s_right_shoulder_pan + c_right_shoulder_pan*t1238)
+      - (t1233*s_right_shoulder_pan - k8*(t1237*c_right_shoulder_pan + (t1228 + t1227)*s_right_shoulder_pan));
   const Pack t1240 = c_right_shoulder_lift*t1217 + qdd_r_7*s_right_shoulder_lift;
   const Pack t1241 = t1203*s_right_shoulder_lift + c_right_shoulder_lift*t1207;
   const Pack t1242 = -t1207*s_right_shoulder_lift + t1203*c_right_shoulder_lift;
@@ -19866,8 +19917,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1254 = t1252*t1253;
   const Pack t1255 = s_right_shoulder_lift*t1254;
   const Pack t1256 = t1253*t1250;
-  const Pack t1257 = -(t1243*c_right_shoulder_pan + (t1247 + c_right_shoulder_lift*t1248)*s_right_shoulder_pan)
-      + s_right_shoulder_pan*(c_right_shoulder_lift*t1251 + t1255) + t1256*c_right_shoulder_pan;
+  const Pack t1257 = s_right_shoulder_pan*(c_right_shoulder_lift*t1251 + t1255) + t1256*c_right_shoulder_pan
+      - (t1243*c_right_shoulder_pan + (t1247 + c_right_shoulder_lift*t1248)*s_right_shoulder_pan);
   const Pack t1258 = s_right_shoulder_lift*t1240;
   const Pack t1259 = -qdd_r_7*c_right_shoulder_lift + s_right_shoulder_lift*t1217;
   const Pack t1260 = t1249*t1253 + t1215*s_right_shoulder_lift;
@@ -19902,9 +19953,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1286 = t1245*t1245;
   const Pack t1287 = -t1286;
   const Pack t1288 = t1287 + t1268;
-  const Pack t1289 = -c_right_shoulder_pan*t1279 + (s_right_shoulder_lift*t1282 + c_right_shoulder_lift*t1283)*
-      s_right_shoulder_pan - (-t1284*c_right_shoulder_pan + (t1285*c_right_shoulder_lift + t1288*s_right_shoulder_lift)*
-                              s_right_shoulder_pan);
+  const Pack t1289 = (s_right_shoulder_lift*t1282 + c_right_shoulder_lift*t1283)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1279 - (-t1284*c_right_shoulder_pan
+                                      + (t1285*c_right_shoulder_lift + t1288*s_right_shoulder_lift)*
+                                      s_right_shoulder_pan);
   const Pack t1290 = t1281 + t1266;
   const Pack t1291 = t1256 + t1221;
   const Pack t1292 = -t1254;
@@ -19940,13 +19992,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1317 = k10*t112 - k8*t29;
   const Pack t1318 = c_right_shoulder_lift*t1317;
   const Pack t1319 = -(t1313 + t1318);
-  const Pack t1320 = -k8*(-c_right_shoulder_pan*t1305 + s_right_shoulder_pan*t1306)
-      + (k10*t1306 + t1307)*s_right_shoulder_pan - t1316 - (t1319 + k10*t1305)*c_right_shoulder_pan;
+  const Pack t1320 = (k10*t1306 + t1307)*s_right_shoulder_pan
+      - k8*(-c_right_shoulder_pan*t1305 + s_right_shoulder_pan*t1306) - (t1319 + k10*t1305)*c_right_shoulder_pan
+      - t1316;
   const Pack t1321 = k11*t1223 + t1311;
   const Pack t1322 = t1321*s_right_shoulder_lift;
   const Pack t1323 = (t1303 + k10*t1259)*s_right_shoulder_pan
-      - k8*(t1259*s_right_shoulder_pan - c_right_shoulder_pan*t1299) + 0.25*t1320
-      - (t1322 + t1277*k10*s_right_shoulder_lift)*c_right_shoulder_pan;
+      - k8*(t1259*s_right_shoulder_pan - c_right_shoulder_pan*t1299)
+      - (t1322 + t1277*(k10*s_right_shoulder_lift))*c_right_shoulder_pan + 0.25*t1320;
   const Pack t1324 = c_right_shoulder_lift*t1302;
   const Pack t1325 = c_right_shoulder_lift*(t1304 + t1212) - (t1265 + t1280)*s_right_shoulder_lift;
   const Pack t1326 = -t1263 + t1251;
@@ -19958,13 +20011,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1332 = t1327 + t1331;
   const Pack t1333 = t1301*c_right_shoulder_lift;
   const Pack t1334 = t1248 - t1274;
-  const Pack t1335 = -(k10*t1330 + t1332)*c_right_shoulder_pan + (t1333 + t1334*k10)*s_right_shoulder_pan
+  const Pack t1335 = (t1333 + t1334*k10)*s_right_shoulder_pan - (k10*t1330 + t1332)*c_right_shoulder_pan
       - k8*(t1334*s_right_shoulder_pan - t1330*c_right_shoulder_pan);
-  const Pack t1336 = -(-c_right_shoulder_pan*t1325 + s_right_shoulder_pan*t1326)*k8
-      - c_right_shoulder_pan*(t1329 + k10*t1325) - t1335 + (k10*t1326 + t1333)*s_right_shoulder_pan;
+  const Pack t1336 = (k10*t1326 + t1333)*s_right_shoulder_pan
+      - (-c_right_shoulder_pan*t1325 + s_right_shoulder_pan*t1326)*k8 - c_right_shoulder_pan*(t1329 + k10*t1325)
+      - t1335;
   const Pack t1337 = c_right_shoulder_lift*t1321;
-  const Pack t1338 = -k8*(s_right_shoulder_pan*t1240 - c_right_shoulder_pan*t1278)
-      + (t1324 + k10*t1240)*s_right_shoulder_pan + t1336*0.25 - (t1337 + k10*t1278)*c_right_shoulder_pan;
+  const Pack t1338 = (t1324 + k10*t1240)*s_right_shoulder_pan
+      - k8*(s_right_shoulder_pan*t1240 - c_right_shoulder_pan*t1278) - (t1337 + k10*t1278)*c_right_shoulder_pan
+      + t1336*0.25;
   const Pack t1339 = -s_right_elbow*t1259 + c_right_elbow*t1240;
   const Pack t1340 = c_right_elbow*t1339;
   const Pack t1341 = s_right_elbow*t1339;
@@ -19972,7 +20027,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1343 = s_right_elbow*t1242 + t1241*c_right_elbow;
   const Pack t1344 = t1342*t1343;
   const Pack t1345 = -qd_r_9 + qd_9;
-  const Pack t1346 = -s_right_elbow*t1271 + c_right_elbow*t1248 + t1342*t1345;
+  const Pack t1346 = c_right_elbow*t1248 - s_right_elbow*t1271 + t1342*t1345;
   const Pack t1347 = -t1204;
   const Pack t1348 = t1244 + t1345;
   const Pack t1349 = t1347 + t1348;
@@ -19994,9 +20049,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1365 = c_right_elbow*t1360;
   const Pack t1366 = -t1363*s_right_elbow - t1365;
   const Pack t1367 = t1355*t1362;
-  const Pack t1368 = -(c_right_shoulder_pan*t1344 + (c_right_shoulder_lift*t1352 + s_right_shoulder_lift*t1354)*
-                       s_right_shoulder_pan) + (c_right_shoulder_lift*t1364 + s_right_shoulder_lift*t1366)*
-      s_right_shoulder_pan + t1367*c_right_shoulder_pan;
+  const Pack t1368 = (c_right_shoulder_lift*t1364 + s_right_shoulder_lift*t1366)*s_right_shoulder_pan
+      + t1367*c_right_shoulder_pan - (c_right_shoulder_pan*t1344
+                                      + (c_right_shoulder_lift*t1352 + s_right_shoulder_lift*t1354)*
+                                      s_right_shoulder_pan);
   const Pack t1369 = t1343*t1343;
   const Pack t1370 = t1342*t1342;
   const Pack t1371 = t1369 - t1370;
@@ -20019,9 +20075,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1388 = -t1363 + t1387;
   const Pack t1389 = t1385*c_right_elbow + t1388*s_right_elbow;
   const Pack t1390 = -s_right_elbow*t1385 + t1388*c_right_elbow;
-  const Pack t1391 = -(-t1371*c_right_shoulder_pan + s_right_shoulder_pan*
-                       (s_right_shoulder_lift*t1378 + t1379*c_right_shoulder_lift)) - t1382*c_right_shoulder_pan
-      + (c_right_shoulder_lift*t1389 + t1390*s_right_shoulder_lift)*s_right_shoulder_pan;
+  const Pack t1391 = (c_right_shoulder_lift*t1389 + t1390*s_right_shoulder_lift)*s_right_shoulder_pan
+      - t1382*c_right_shoulder_pan - (-t1371*c_right_shoulder_pan
+                                      + s_right_shoulder_pan*(s_right_shoulder_lift*t1378
+      + t1379*c_right_shoulder_lift));
   const Pack t1392 = c_right_elbow*t1259 + s_right_elbow*t1240;
   const Pack t1393 = -t1392*c_right_elbow - t1341;
   const Pack t1394 = -t1340 + t1392*s_right_elbow;
@@ -20043,10 +20100,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1410 = -t1406 + t1409*c_right_elbow;
   const Pack t1411 = t1405*c_right_elbow;
   const Pack t1412 = t1409*s_right_elbow + t1411;
-  const Pack t1413 = -t1395*c_right_shoulder_pan + s_right_shoulder_pan*
-      (s_right_shoulder_lift*t1401 + c_right_shoulder_lift*t1403)
-      - (-c_right_shoulder_pan*t1404 + (t1410*s_right_shoulder_lift + t1412*c_right_shoulder_lift)*
-         s_right_shoulder_pan);
+  const Pack t1413 = s_right_shoulder_pan*(s_right_shoulder_lift*t1401 + c_right_shoulder_lift*t1403)
+      - t1395*c_right_shoulder_pan - (-c_right_shoulder_pan*t1404
+                                      + (t1410*s_right_shoulder_lift + t1412*c_right_shoulder_lift)*
+                                      s_right_shoulder_pan);
   const Pack t1414 = t1277 + qdd_r_9;
   const Pack t1415 = s_right_elbow*t1414;
   const Pack t1416 = -s_right_shoulder_lift*t1415;
@@ -20063,9 +20120,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1427 = t1425*c_right_elbow - s_right_elbow*t1426;
   const Pack t1428 = c_right_elbow*t1426 + t1425*s_right_elbow;
   const Pack t1429 = t1350 + t1376;
-  const Pack t1430 = -t1420*c_right_shoulder_pan + s_right_shoulder_pan*
-      (t1423*c_right_shoulder_lift + t1424*s_right_shoulder_lift)
-      - ((s_right_shoulder_lift*t1427 + t1428*c_right_shoulder_lift)*s_right_shoulder_pan - t1429*c_right_shoulder_pan);
+  const Pack t1430 = s_right_shoulder_pan*(t1423*c_right_shoulder_lift + t1424*s_right_shoulder_lift)
+      - t1420*c_right_shoulder_pan - ((s_right_shoulder_lift*t1427 + t1428*c_right_shoulder_lift)*s_right_shoulder_pan
+                                      - t1429*c_right_shoulder_pan);
   const Pack t1431 = c_right_shoulder_lift*t1415;
   const Pack t1432 = t1417*s_right_shoulder_lift;
   const Pack t1433 = c_right_elbow*t1386 + t1361;
@@ -20085,33 +20142,33 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1446 = -t1444*k12;
   const Pack t1447 = t1327 + t1331 + (t1245*t1245 + t1242*t1242)*k12;
   const Pack t1448 = t1447*s_right_elbow;
-  const Pack t1449 = t1312 + t1285*k12 - t1315;
+  const Pack t1449 = t1312 - t1315 + t1285*k12;
   const Pack t1450 = t1449*c_right_elbow;
   const Pack t1451 = t1448 + t1450;
   const Pack t1452 = t1350 + t1375;
-  const Pack t1453 = -t1241*k12*t1245;
+  const Pack t1453 = -t1241*(k12*t1245);
   const Pack t1454 = t1301 + k12*t1271;
   const Pack t1455 = t1453 + t1454;
   const Pack t1456 = c_right_elbow*t1455;
   const Pack t1457 = k12*t1452 + t1456;
   const Pack t1458 = s_right_elbow*t1455;
-  const Pack t1459 = -c_right_shoulder_pan*(k10*t1445 + t1446 + t1451)
-      + (t1457*s_right_shoulder_lift + k10*t1452 + t1458*c_right_shoulder_lift)*s_right_shoulder_pan
-      - k8*(-t1445*c_right_shoulder_pan + t1452*s_right_shoulder_pan);
+  const Pack t1459 = (t1457*s_right_shoulder_lift + (k10*t1452 + t1458*c_right_shoulder_lift))*s_right_shoulder_pan
+      - c_right_shoulder_pan*(k10*t1445 + (t1446 + t1451)) - k8*
+      (-t1445*c_right_shoulder_pan + t1452*s_right_shoulder_pan);
   const Pack t1460 = t1312 - t1318 + t1283*k12;
   const Pack t1461 = c_right_elbow*t1460;
-  const Pack t1462 = k12*(t1250*t1250 + t1252*t1252) + t1327 + t1328;
+  const Pack t1462 = k12*(t1250*t1250 + t1252*t1252) + (t1327 + t1328);
   const Pack t1463 = s_right_elbow*t1462;
   const Pack t1464 = t1461 + t1463;
   const Pack t1465 = t1464 - t1440*k12;
-  const Pack t1466 = t1260*k12 - t1252*t1253*k12;
+  const Pack t1466 = t1260*k12 - t1252*k12*t1253;
   const Pack t1467 = t1301 + t1466;
   const Pack t1468 = c_right_elbow*t1467;
   const Pack t1469 = k12*t1442 + t1468;
   const Pack t1470 = s_right_elbow*t1467;
-  const Pack t1471 = -k8*(-c_right_shoulder_pan*t1441 + t1442*s_right_shoulder_pan) - t1459
-      - (t1465 + k10*t1441)*c_right_shoulder_pan + (t1469*s_right_shoulder_lift + c_right_shoulder_lift*t1470
-                                                    + k10*t1442)*s_right_shoulder_pan;
+  const Pack t1471 = (t1469*s_right_shoulder_lift + (c_right_shoulder_lift*t1470 + k10*t1442))*s_right_shoulder_pan
+      - (k8*(-c_right_shoulder_pan*t1441 + t1442*s_right_shoulder_pan) + (t1465 + k10*t1441)*c_right_shoulder_pan)
+      - t1459;
   const Pack t1472 = s_right_elbow*t1337;
   const Pack t1473 = t1322 + t1277*k12;
   const Pack t1474 = t1473*c_right_elbow;
@@ -20122,9 +20179,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1479 = c_right_elbow*t1478;
   const Pack t1480 = t1392*k12 + t1479;
   const Pack t1481 = s_right_elbow*t1478;
-  const Pack t1482 = -(-c_right_shoulder_pan*t1438 + t1392*s_right_shoulder_pan)*k8 + t1471*0.25
-      - (t1476 + k10*t1438)*c_right_shoulder_pan + (k10*t1392 + t1480*s_right_shoulder_lift
-                                                    + t1481*c_right_shoulder_lift)*s_right_shoulder_pan;
+  const Pack t1482 = (k10*t1392 + t1481*c_right_shoulder_lift + t1480*s_right_shoulder_lift)*s_right_shoulder_pan
+      - ((-c_right_shoulder_pan*t1438 + t1392*s_right_shoulder_pan)*k8 + (t1476 + k10*t1438)*c_right_shoulder_pan)
+      + t1471*0.25;
   const Pack t1483 = -t1367;
   const Pack t1484 = t1212 + t1483;
   const Pack t1485 = -t1381 + t1399;
@@ -20146,18 +20203,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1501 = -t1499*s_right_shoulder_lift + c_right_shoulder_lift*(t1498*c_right_elbow + s_right_elbow*t1497);
   const Pack t1502 = t1346 + t1372;
   const Pack t1503 = k12*t1502 - t1458;
-  const Pack t1504 = -c_right_shoulder_pan*(t1496 + t1500 + k10*t1501)
-      - k8*(-c_right_shoulder_pan*t1501 + s_right_shoulder_pan*t1502)
-      + (c_right_shoulder_lift*t1456 + s_right_shoulder_lift*t1503 + k10*t1502)*s_right_shoulder_pan;
-  const Pack t1505 = -c_right_shoulder_pan*(k10*t1487 + t1491)
-      + (t1493*s_right_shoulder_lift + k10*t1492 + c_right_shoulder_lift*t1468)*s_right_shoulder_pan
-      - k8*(-c_right_shoulder_pan*t1487 + t1492*s_right_shoulder_pan) - t1504;
+  const Pack t1504 = (c_right_shoulder_lift*t1456 + k10*t1502 + s_right_shoulder_lift*t1503)*s_right_shoulder_pan
+      - (c_right_shoulder_pan*(t1496 + t1500 + k10*t1501) + k8*
+         (-c_right_shoulder_pan*t1501 + s_right_shoulder_pan*t1502));
+  const Pack t1505 = (t1493*s_right_shoulder_lift + (k10*t1492 + c_right_shoulder_lift*t1468))*s_right_shoulder_pan
+      - c_right_shoulder_pan*(k10*t1487 + t1491) - k8*(-c_right_shoulder_pan*t1487 + t1492*s_right_shoulder_pan)
+      - t1504;
   const Pack t1506 = -t1481 + k12*t1339;
   const Pack t1507 = c_right_elbow*t1337 - s_right_elbow*t1473;
   const Pack t1508 = t1507 - k12*t1415;
-  const Pack t1509 = 0.25*t1505 - k8*(-t1419*c_right_shoulder_pan + t1339*s_right_shoulder_pan)
-      + s_right_shoulder_pan*(c_right_shoulder_lift*t1479 + k10*t1339 + s_right_shoulder_lift*t1506)
-      - c_right_shoulder_pan*(k10*t1419 + t1508);
+  const Pack t1509 = 0.25*t1505 + (s_right_shoulder_pan*(c_right_shoulder_lift*t1479 + k10*t1339
+                                                         + s_right_shoulder_lift*t1506) - k8*
+                                   (-t1419*c_right_shoulder_pan + t1339*s_right_shoulder_pan)
+                                   - c_right_shoulder_pan*(k10*t1419 + t1508));
   const Pack t1510 = t1355*c_right_wrist_1 + s_right_wrist_1*t1362;
   const Pack t1511 = t1355*s_right_wrist_1;
   const Pack t1512 = -c_right_wrist_1*t1362;
@@ -20169,7 +20227,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1518 = t1516 + t1517;
   const Pack t1519 = t1515*t1518;
   const Pack t1520 = -qd_r_10 + qd_10;
-  const Pack t1521 = t1347 + t1520 + t1348;
+  const Pack t1521 = t1347 + (t1520 + t1348);
   const Pack t1522 = t1521*t1515;
   const Pack t1523 = s_right_wrist_1*t1522;
   const Pack t1524 = t1520*t1518 + s_right_wrist_1*t1375 - c_right_wrist_1*t1346;
@@ -20179,19 +20237,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1528 = t1525*c_right_elbow + s_right_elbow*t1527;
   const Pack t1529 = c_right_elbow*t1527 - t1525*s_right_elbow;
   const Pack t1530 = qd_r_10 + qd_10;
-  const Pack t1531 = t1530 + t1356 + t1358;
+  const Pack t1531 = t1530 + t1358 + t1356;
   const Pack t1532 = t1510*t1531;
   const Pack t1533 = s_right_wrist_1*t1532;
-  const Pack t1534 = -c_right_wrist_1*t1363 + t1530*t1513 + s_right_wrist_1*t1383;
+  const Pack t1534 = t1530*t1513 - c_right_wrist_1*t1363 + s_right_wrist_1*t1383;
   const Pack t1535 = -t1533 - c_right_wrist_1*t1534;
   const Pack t1536 = c_right_wrist_1*t1532;
   const Pack t1537 = s_right_wrist_1*t1534 - t1536;
   const Pack t1538 = t1535*c_right_elbow + t1537*s_right_elbow;
   const Pack t1539 = -t1535*s_right_elbow + t1537*c_right_elbow;
-  const Pack t1540 = -t1514*c_right_shoulder_pan - (-c_right_shoulder_pan*t1519
-                                                    + s_right_shoulder_pan*(c_right_shoulder_lift*t1528
-      + s_right_shoulder_lift*t1529)) + (c_right_shoulder_lift*t1538 + s_right_shoulder_lift*t1539)*
-      s_right_shoulder_pan;
+  const Pack t1540 = (c_right_shoulder_lift*t1538 + s_right_shoulder_lift*t1539)*s_right_shoulder_pan
+      - t1514*c_right_shoulder_pan - (-c_right_shoulder_pan*t1519
+                                      + s_right_shoulder_pan*(c_right_shoulder_lift*t1528
+      + s_right_shoulder_lift*t1529));
   const Pack t1541 = s_right_wrist_1*t1392 - c_right_wrist_1*t1339;
   const Pack t1542 = t1541*s_right_wrist_1;
   const Pack t1543 = t1541*c_right_wrist_1;
@@ -20231,7 +20289,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1575 = t1543 + t1573*s_right_wrist_1;
   const Pack t1576 = c_right_elbow*t1574 + s_right_elbow*t1575;
   const Pack t1577 = -s_right_elbow*t1574 + c_right_elbow*t1575;
-  const Pack t1578 = t1277 + qdd_r_9 + qdd_r_10;
+  const Pack t1578 = t1277 + (qdd_r_9 + qdd_r_10);
   const Pack t1579 = s_right_wrist_1*t1578;
   const Pack t1580 = t1579*s_right_elbow;
   const Pack t1581 = c_right_wrist_1*t1578;
@@ -20263,8 +20321,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1607 = -t1534;
   const Pack t1608 = t1546 + t1607;
   const Pack t1609 = (c_right_shoulder_lift*t1595 + s_right_shoulder_lift*t1596)*s_right_shoulder_pan
-      - (-c_right_shoulder_pan*t1598 + (t1605*c_right_shoulder_lift + t1606*s_right_shoulder_lift)*s_right_shoulder_pan)
-      - t1608*c_right_shoulder_pan;
+      - t1608*c_right_shoulder_pan - (-c_right_shoulder_pan*t1598
+                                      + (t1605*c_right_shoulder_lift + t1606*s_right_shoulder_lift)*
+                                      s_right_shoulder_pan);
   const Pack t1610 = t1580 - t1582;
   const Pack t1611 = t1610*s_right_shoulder_lift;
   const Pack t1612 = c_right_shoulder_lift*t1587;
@@ -20286,9 +20345,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1628 = t1626*s_right_wrist_1 + t1625*c_right_wrist_1;
   const Pack t1629 = c_right_elbow*t1627 + t1628*s_right_elbow;
   const Pack t1630 = t1628*c_right_elbow - s_right_elbow*t1627;
-  const Pack t1631 = -((c_right_shoulder_lift*t1618 + t1619*s_right_shoulder_lift)*s_right_shoulder_pan
-                       - t1621*c_right_shoulder_pan) - c_right_shoulder_pan*t1623
-      + (c_right_shoulder_lift*t1629 + s_right_shoulder_lift*t1630)*s_right_shoulder_pan;
+  const Pack t1631 = (c_right_shoulder_lift*t1629 + s_right_shoulder_lift*t1630)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1623 - ((c_right_shoulder_lift*t1618 + t1619*s_right_shoulder_lift)*s_right_shoulder_pan
+                                      - t1621*c_right_shoulder_pan);
   const Pack t1632 = -t1558*c_right_wrist_1 + t1523;
   const Pack t1633 = t1526 + t1558*s_right_wrist_1;
   const Pack t1634 = -s_right_elbow*t1632 + t1633*c_right_elbow;
@@ -20297,8 +20356,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1637 = s_right_wrist_1*t1546 + t1536;
   const Pack t1638 = c_right_elbow*t1636 + s_right_elbow*t1637;
   const Pack t1639 = -s_right_elbow*t1636 + c_right_elbow*t1637;
-  const Pack t1640 = -(t1230 + (t1634*s_right_shoulder_lift + t1635*c_right_shoulder_lift)*s_right_shoulder_pan) + t1229
-      + s_right_shoulder_pan*(c_right_shoulder_lift*t1638 + t1639*s_right_shoulder_lift);
+  const Pack t1640 = t1229 + s_right_shoulder_pan*(c_right_shoulder_lift*t1638 + t1639*s_right_shoulder_lift)
+      - (t1230 + (t1634*s_right_shoulder_lift + t1635*c_right_shoulder_lift)*s_right_shoulder_pan);
   const Pack t1641 = t1461 + t1396*k13 + t1463;
   const Pack t1642 = c_right_wrist_1*t1641;
   const Pack t1643 = (t1362*t1362 + t1359*t1359)*k13 + t1488 + t1489;
@@ -20314,19 +20373,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1653 = -c_right_elbow*t1651 + s_right_elbow*t1652;
   const Pack t1654 = t1650 - t1653*k12;
   const Pack t1655 = c_right_shoulder_lift*(s_right_elbow*t1651 + t1652*c_right_elbow) - t1653*s_right_shoulder_lift;
-  const Pack t1656 = k13*t1383 + (t1466 + t1355*k13*t1359);
+  const Pack t1656 = k13*t1383 + (t1466 + t1355*(k13*t1359));
   const Pack t1657 = t1301 + t1656;
   const Pack t1658 = c_right_wrist_1*t1657;
   const Pack t1659 = -k13*(t1622 - t1532) + t1658;
   const Pack t1660 = s_right_wrist_1*t1657;
   const Pack t1661 = s_right_elbow*t1659 + t1660*c_right_elbow;
   const Pack t1662 = k12*t1549 - s_right_elbow*t1660 + c_right_elbow*t1659;
-  const Pack t1663 = t1453 + (t1343*k13*t1349 + t1375*k13);
+  const Pack t1663 = t1453 + (t1343*(k13*t1349) + t1375*k13);
   const Pack t1664 = t1663 + t1454;
   const Pack t1665 = c_right_wrist_1*t1664;
   const Pack t1666 = t1665 - k13*(-t1522 + t1620);
   const Pack t1667 = s_right_wrist_1*t1664;
-  const Pack t1668 = k12*t1561 + t1666*c_right_elbow - t1667*s_right_elbow;
+  const Pack t1668 = k12*t1561 - t1667*s_right_elbow + t1666*c_right_elbow;
   const Pack t1669 = t1667*c_right_elbow + t1666*s_right_elbow;
   const Pack t1670 = t1494 + k13*(t1349*t1349 + t1342*t1342) + t1495;
   const Pack t1671 = t1670*s_right_wrist_1;
@@ -20344,35 +20403,36 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1683 = -(t1678 - t1679)*k13;
   const Pack t1684 = t1683 - t1681*k12;
   const Pack t1685 = (t1668*s_right_shoulder_lift + k10*t1561 + c_right_shoulder_lift*t1669)*s_right_shoulder_pan
-      - c_right_shoulder_pan*(t1674 + k10*t1682 + t1684) - k8*(t1561*s_right_shoulder_pan - c_right_shoulder_pan*t1682);
-  const Pack t1686 = -c_right_shoulder_pan*(t1654 + k10*t1655)
-      + s_right_shoulder_pan*(c_right_shoulder_lift*t1661 + k10*t1549 + s_right_shoulder_lift*t1662)
-      - k8*(-c_right_shoulder_pan*t1655 + s_right_shoulder_pan*t1549) - t1685;
+      - (c_right_shoulder_pan*(t1674 + t1684 + k10*t1682) + k8*
+         (t1561*s_right_shoulder_pan - c_right_shoulder_pan*t1682));
+  const Pack t1686 = s_right_shoulder_pan*(c_right_shoulder_lift*t1661 + k10*t1549 + s_right_shoulder_lift*t1662)
+      - (c_right_shoulder_pan*(t1654 + k10*t1655) + k8*(-c_right_shoulder_pan*t1655 + s_right_shoulder_pan*t1549))
+      - t1685;
   const Pack t1687 = t1477 + t1302 + t1392*k13;
   const Pack t1688 = s_right_wrist_1*t1687;
   const Pack t1689 = c_right_wrist_1*t1687;
   const Pack t1690 = t1573*k13 + t1689;
   const Pack t1691 = t1688*c_right_elbow + s_right_elbow*t1690;
-  const Pack t1692 = t1573*k12 + t1690*c_right_elbow - t1688*s_right_elbow;
+  const Pack t1692 = t1573*k12 - t1688*s_right_elbow + t1690*c_right_elbow;
   const Pack t1693 = t1586 + t1585;
   const Pack t1694 = -t1611 + t1693*c_right_shoulder_lift;
   const Pack t1695 = s_right_wrist_1*t1507;
-  const Pack t1696 = t1472 + t1474 + k13*t1414;
+  const Pack t1696 = t1472 + k13*t1414 + t1474;
   const Pack t1697 = c_right_wrist_1*t1696;
   const Pack t1698 = t1695 + t1697;
-  const Pack t1699 = c_right_wrist_1*t1578*k13 + t1698;
+  const Pack t1699 = c_right_wrist_1*k13*t1578 + t1698;
   const Pack t1700 = -t1610*k12 + t1699;
-  const Pack t1701 = 0.25*t1686 + (c_right_shoulder_lift*t1691 + k10*t1573 + s_right_shoulder_lift*t1692)*
-      s_right_shoulder_pan - k8*(t1573*s_right_shoulder_pan - c_right_shoulder_pan*t1694)
-      - c_right_shoulder_pan*(t1700 + k10*t1694);
+  const Pack t1701 = 0.25*t1686 + ((c_right_shoulder_lift*t1691 + k10*t1573 + s_right_shoulder_lift*t1692)*
+                                   s_right_shoulder_pan - (k8*(t1573*s_right_shoulder_pan - c_right_shoulder_pan*t1694)
+                                                           + c_right_shoulder_pan*(t1700 + k10*t1694)));
   const Pack t1702 = -t1541*k13 - t1688;
   const Pack t1703 = c_right_elbow*t1689 + s_right_elbow*t1702;
-  const Pack t1704 = -t1541*k12 + t1702*c_right_elbow - s_right_elbow*t1689;
+  const Pack t1704 = t1702*c_right_elbow - (t1541*k12 + s_right_elbow*t1689);
   const Pack t1705 = t1584 - t1693*s_right_shoulder_lift;
   const Pack t1706 = s_right_wrist_1*t1696;
   const Pack t1707 = c_right_wrist_1*t1507;
   const Pack t1708 = -(t1706 - t1707);
-  const Pack t1709 = t1708 - s_right_wrist_1*t1578*k13;
+  const Pack t1709 = t1708 - s_right_wrist_1*k13*t1578;
   const Pack t1710 = t1709 - t1693*k12;
   const Pack t1711 = t1514 + t1212;
   const Pack t1712 = t1590 - t1554;
@@ -20384,7 +20444,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1718 = -t1717*s_right_shoulder_lift + c_right_shoulder_lift*(c_right_elbow*t1713 + t1716*s_right_elbow);
   const Pack t1719 = -t1546 + t1607;
   const Pack t1720 = -t1660 - t1547*k13;
-  const Pack t1721 = t1720*c_right_elbow + k12*t1719 - s_right_elbow*t1658;
+  const Pack t1721 = t1720*c_right_elbow + (k12*t1719 - s_right_elbow*t1658);
   const Pack t1722 = c_right_elbow*t1658 + t1720*s_right_elbow;
   const Pack t1723 = -t1558 + t1597;
   const Pack t1724 = -t1568 + t1600;
@@ -20403,20 +20463,20 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1737 = t1736 - t1730*k12;
   const Pack t1738 = -t1667 - k13*t1559;
   const Pack t1739 = t1665*c_right_elbow + t1738*s_right_elbow;
-  const Pack t1740 = -t1665*s_right_elbow + t1738*c_right_elbow + k12*t1723;
-  const Pack t1741 = -(t1723*s_right_shoulder_pan - t1731*c_right_shoulder_pan)*k8
-      - (t1735 + t1737 + k10*t1731)*c_right_shoulder_pan + (c_right_shoulder_lift*t1739 + k10*t1723
-                                                            + t1740*s_right_shoulder_lift)*s_right_shoulder_pan;
+  const Pack t1740 = k12*t1723 - t1665*s_right_elbow + t1738*c_right_elbow;
+  const Pack t1741 = (c_right_shoulder_lift*t1739 + k10*t1723 + t1740*s_right_shoulder_lift)*s_right_shoulder_pan
+      - ((t1723*s_right_shoulder_pan - t1731*c_right_shoulder_pan)*k8
+         + (t1735 + t1737 + k10*t1731)*c_right_shoulder_pan);
   const Pack t1742 = c_right_wrist_1*t1643;
   const Pack t1743 = s_right_wrist_1*t1641;
   const Pack t1744 = -(-t1742 + t1743);
   const Pack t1745 = t1744 - k13*(t1714 - t1715);
   const Pack t1746 = -t1717*k12 + t1745;
-  const Pack t1747 = -k8*(-c_right_shoulder_pan*t1718 + t1719*s_right_shoulder_pan)
-      + s_right_shoulder_pan*(k10*t1719 + s_right_shoulder_lift*t1721 + c_right_shoulder_lift*t1722) - t1741
-      - c_right_shoulder_pan*(t1746 + k10*t1718);
-  const Pack t1748 = s_right_shoulder_pan*(-t1541*k10 + c_right_shoulder_lift*t1703 + t1704*s_right_shoulder_lift)
-      - k8*(-c_right_shoulder_pan*t1705 - t1541*s_right_shoulder_pan) - (t1710 + k10*t1705)*c_right_shoulder_pan
+  const Pack t1747 = s_right_shoulder_pan*(k10*t1719 + s_right_shoulder_lift*t1721 + c_right_shoulder_lift*t1722)
+      - (k8*(-c_right_shoulder_pan*t1718 + t1719*s_right_shoulder_pan) + c_right_shoulder_pan*(t1746 + k10*t1718))
+      - t1741;
+  const Pack t1748 = s_right_shoulder_pan*(c_right_shoulder_lift*t1703 - t1541*k10 + t1704*s_right_shoulder_lift)
+      - (k8*(-c_right_shoulder_pan*t1705 - t1541*s_right_shoulder_pan) + (t1710 + k10*t1705)*c_right_shoulder_pan)
       + 0.25*t1747;
   const Pack t1749 = -t1541*c_right_wrist_2 + t1578*s_right_wrist_2;
   const Pack t1750 = s_right_wrist_2*t1749;
@@ -20428,7 +20488,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1756 = -t1510*s_right_wrist_2;
   const Pack t1757 = c_right_wrist_2*t1531;
   const Pack t1758 = t1756 + t1757;
-  const Pack t1759 = -c_right_wrist_2*t1534 + s_right_wrist_2*t1212 + t1751*t1758;
+  const Pack t1759 = s_right_wrist_2*t1212 + t1751*t1758 - c_right_wrist_2*t1534;
   const Pack t1760 = t1755 + t1759*s_right_wrist_2;
   const Pack t1761 = t1753*t1758;
   const Pack t1762 = t1754*s_right_wrist_2;
@@ -20446,7 +20506,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1774 = t1773 + t1516 + t1517;
   const Pack t1775 = t1774*t1771;
   const Pack t1776 = s_right_wrist_2*t1775;
-  const Pack t1777 = s_right_wrist_2*t1208 - c_right_wrist_2*t1524 + t1773*t1770;
+  const Pack t1777 = s_right_wrist_2*t1208 + t1773*t1770 - c_right_wrist_2*t1524;
   const Pack t1778 = t1776 - c_right_wrist_2*t1777;
   const Pack t1779 = -s_right_wrist_1*t1772 - c_right_wrist_1*t1778;
   const Pack t1780 = -c_right_wrist_1*t1772 + t1778*s_right_wrist_1;
@@ -20454,9 +20514,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1782 = c_right_elbow*t1780 - s_right_elbow*t1779;
   const Pack t1783 = c_right_wrist_2*t1775;
   const Pack t1784 = t1777*s_right_wrist_2 + t1783;
-  const Pack t1785 = -c_right_shoulder_pan*t1760 + s_right_shoulder_pan*
-      (s_right_shoulder_lift*t1766 + c_right_shoulder_lift*t1767)
-      - (s_right_shoulder_pan*(c_right_shoulder_lift*t1781 + s_right_shoulder_lift*t1782) - c_right_shoulder_pan*t1784);
+  const Pack t1785 = s_right_shoulder_pan*(s_right_shoulder_lift*t1766 + c_right_shoulder_lift*t1767)
+      - c_right_shoulder_pan*t1760 - (s_right_shoulder_pan*(c_right_shoulder_lift*t1781 + s_right_shoulder_lift*t1782)
+                                      - c_right_shoulder_pan*t1784);
   const Pack t1786 = c_right_wrist_2*t1749;
   const Pack t1787 = c_right_wrist_1*t1786;
   const Pack t1788 = s_right_wrist_1*t1786;
@@ -20472,7 +20532,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1798 = -t1796*c_right_elbow + s_right_elbow*t1795;
   const Pack t1799 = t1774*t1770;
   const Pack t1800 = t1777 + t1799;
-  const Pack t1801 = -t1773*t1771 + c_right_wrist_2*t1208 + s_right_wrist_2*t1524;
+  const Pack t1801 = c_right_wrist_2*t1208 - t1773*t1771 + s_right_wrist_2*t1524;
   const Pack t1802 = -t1775 + t1801;
   const Pack t1803 = t1800*c_right_wrist_2 + s_right_wrist_2*t1802;
   const Pack t1804 = t1771*t1771;
@@ -20488,7 +20548,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1814 = -t1812 + t1813;
   const Pack t1815 = t1752*t1758;
   const Pack t1816 = t1759 + t1815;
-  const Pack t1817 = -t1753*t1751 + s_right_wrist_2*t1534 + c_right_wrist_2*t1212;
+  const Pack t1817 = c_right_wrist_2*t1212 - t1753*t1751 + s_right_wrist_2*t1534;
   const Pack t1818 = t1817 - t1754;
   const Pack t1819 = s_right_wrist_2*t1816 - c_right_wrist_2*t1818;
   const Pack t1820 = c_right_wrist_1*t1814 + t1819*s_right_wrist_1;
@@ -20496,12 +20556,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1822 = s_right_elbow*t1820 + c_right_elbow*t1821;
   const Pack t1823 = c_right_elbow*t1820 - s_right_elbow*t1821;
   const Pack t1824 = s_right_wrist_2*t1818 + c_right_wrist_2*t1816;
-  const Pack t1825 = -(-c_right_shoulder_pan*t1803 + s_right_shoulder_pan*
-                       (t1810*s_right_shoulder_lift + t1811*c_right_shoulder_lift))
-      + (c_right_shoulder_lift*t1822 + s_right_shoulder_lift*t1823)*s_right_shoulder_pan - c_right_shoulder_pan*t1824;
+  const Pack t1825 = (c_right_shoulder_lift*t1822 + s_right_shoulder_lift*t1823)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1824 - (-c_right_shoulder_pan*t1803
+                                      + s_right_shoulder_pan*(t1810*s_right_shoulder_lift
+      + t1811*c_right_shoulder_lift));
   const Pack t1826 = t1786 + s_right_wrist_2*t1793;
   const Pack t1827 = s_right_wrist_1*t1749;
-  const Pack t1828 = t1571 + t1572 + qdd_r_11;
+  const Pack t1828 = t1571 + qdd_r_11 + t1572;
   const Pack t1829 = c_right_wrist_2*t1828;
   const Pack t1830 = c_right_wrist_1*t1829;
   const Pack t1831 = t1827 + t1830;
@@ -20542,9 +20603,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1866 = -t1863*s_right_elbow + t1864*c_right_elbow;
   const Pack t1867 = t1857*s_right_wrist_2;
   const Pack t1868 = t1856*c_right_wrist_2 + t1867;
-  const Pack t1869 = -(-c_right_shoulder_pan*t1844 + (s_right_shoulder_lift*t1852 + c_right_shoulder_lift*t1853)*
-                       s_right_shoulder_pan) + s_right_shoulder_pan*(c_right_shoulder_lift*t1865
-      + t1866*s_right_shoulder_lift) - c_right_shoulder_pan*t1868;
+  const Pack t1869 = s_right_shoulder_pan*(c_right_shoulder_lift*t1865 + t1866*s_right_shoulder_lift)
+      - c_right_shoulder_pan*t1868 - (-c_right_shoulder_pan*t1844
+                                      + (s_right_shoulder_lift*t1852 + c_right_shoulder_lift*t1853)*
+                                      s_right_shoulder_pan);
   const Pack t1870 = s_right_wrist_1*t1838;
   const Pack t1871 = c_right_wrist_1*t1793;
   const Pack t1872 = t1870 + t1871;
@@ -20578,10 +20640,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1900 = t1896*s_right_wrist_1 - c_right_wrist_1*t1898;
   const Pack t1901 = t1899*c_right_elbow - t1900*s_right_elbow;
   const Pack t1902 = t1900*c_right_elbow + t1899*s_right_elbow;
-  const Pack t1903 = -c_right_shoulder_pan*t1883 - (-c_right_shoulder_pan*t1888
-                                                    + s_right_shoulder_pan*(c_right_shoulder_lift*t1894
-      + t1895*s_right_shoulder_lift)) + (t1901*s_right_shoulder_lift + c_right_shoulder_lift*t1902)*
-      s_right_shoulder_pan;
+  const Pack t1903 = (t1901*s_right_shoulder_lift + c_right_shoulder_lift*t1902)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1883 - (-c_right_shoulder_pan*t1888
+                                      + s_right_shoulder_pan*(c_right_shoulder_lift*t1894
+      + t1895*s_right_shoulder_lift));
   const Pack t1904 = -t1762 - c_right_wrist_2*t1815;
   const Pack t1905 = s_right_wrist_1*t1548 - c_right_wrist_1*t1904;
   const Pack t1906 = t1904*s_right_wrist_1 + c_right_wrist_1*t1548;
@@ -20595,8 +20657,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1914 = -t1783 + t1799*s_right_wrist_2;
   const Pack t1915 = s_right_wrist_2*t1815 - t1755;
   const Pack t1916 = (c_right_shoulder_lift*t1907 + s_right_shoulder_lift*t1908)*s_right_shoulder_pan
-      - ((c_right_shoulder_lift*t1912 + t1913*s_right_shoulder_lift)*s_right_shoulder_pan - c_right_shoulder_pan*t1914)
-      - c_right_shoulder_pan*t1915;
+      - c_right_shoulder_pan*t1915 - ((c_right_shoulder_lift*t1912 + t1913*s_right_shoulder_lift)*s_right_shoulder_pan
+                                      - c_right_shoulder_pan*t1914);
   const Pack t1917 = s_right_wrist_1*t1828;
   const Pack t1918 = c_right_wrist_1*t1828;
   const Pack t1919 = c_right_elbow*t1917 + s_right_elbow*t1918;
@@ -20625,21 +20687,21 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1942 = -s_right_shoulder_lift*t1940 + c_right_shoulder_lift*(t1938*c_right_elbow + s_right_elbow*t1939);
   const Pack t1943 = t1930*s_right_wrist_2;
   const Pack t1944 = -t1943 + t1847;
-  const Pack t1945 = t1663 - (t1518*t1518 + t1515*t1515)*k14 + t1454;
+  const Pack t1945 = t1663 + (t1454 - (t1518*t1518 + t1515*t1515)*k14);
   const Pack t1946 = c_right_wrist_2*t1945;
-  const Pack t1947 = t1733 - t1732 + t1934*t1515 + t1560*k14;
+  const Pack t1947 = t1733 + t1934*t1515 - t1732 + t1560*k14;
   const Pack t1948 = s_right_wrist_2*t1947;
   const Pack t1949 = t1946 + t1948;
   const Pack t1950 = t1931*k14 + t1949;
   const Pack t1951 = s_right_wrist_2*t1936;
   const Pack t1952 = t1802*k14 + t1951;
-  const Pack t1953 = -k13*(t1943 + t1848) + c_right_wrist_1*t1950 + t1952*s_right_wrist_1;
+  const Pack t1953 = c_right_wrist_1*t1950 - k13*(t1943 + t1848) + t1952*s_right_wrist_1;
   const Pack t1954 = -c_right_wrist_1*t1952 + s_right_wrist_1*t1950;
-  const Pack t1955 = k12*t1944 + c_right_elbow*t1953 - t1954*s_right_elbow;
+  const Pack t1955 = k12*t1944 - t1954*s_right_elbow + c_right_elbow*t1953;
   const Pack t1956 = t1954*c_right_elbow + s_right_elbow*t1953;
-  const Pack t1957 = -(t1933 + t1941 + t1942*k10)*c_right_shoulder_pan
-      + (t1955*s_right_shoulder_lift + k10*t1944 + c_right_shoulder_lift*t1956)*s_right_shoulder_pan
-      - k8*(s_right_shoulder_pan*t1944 - t1942*c_right_shoulder_pan);
+  const Pack t1957 = (t1955*s_right_shoulder_lift + k10*t1944 + c_right_shoulder_lift*t1956)*s_right_shoulder_pan
+      - ((t1933 + t1941 + t1942*k10)*c_right_shoulder_pan + k8*
+         (s_right_shoulder_pan*t1944 - t1942*c_right_shoulder_pan));
   const Pack t1958 = t1812 + t1855;
   const Pack t1959 = t1958*c_right_wrist_2 + t1867;
   const Pack t1960 = s_right_wrist_1*t1959;
@@ -20659,19 +20721,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1974 = -t1973 + t1858;
   const Pack t1975 = t1301 - (t1510*t1510 + t1513*t1513)*k14 + t1656;
   const Pack t1976 = t1975*c_right_wrist_2;
-  const Pack t1977 = t1510*t1966 - t1743 + t1548*k14 + t1742;
+  const Pack t1977 = t1510*t1966 - t1743 + t1742 + t1548*k14;
   const Pack t1978 = s_right_wrist_2*t1977;
   const Pack t1979 = t1976 + t1978;
   const Pack t1980 = t1959*k14 + t1979;
   const Pack t1981 = s_right_wrist_2*t1968;
   const Pack t1982 = t1981 + t1818*k14;
-  const Pack t1983 = t1980*c_right_wrist_1 + s_right_wrist_1*t1982 - (t1859 + t1973)*k13;
+  const Pack t1983 = t1980*c_right_wrist_1 + (s_right_wrist_1*t1982 - (t1859 + t1973)*k13);
   const Pack t1984 = t1980*s_right_wrist_1 - c_right_wrist_1*t1982;
   const Pack t1985 = s_right_elbow*t1983 + t1984*c_right_elbow;
-  const Pack t1986 = -t1984*s_right_elbow + k12*t1974 + c_right_elbow*t1983;
-  const Pack t1987 = -t1957 - (t1971 + t1972*k10)*c_right_shoulder_pan
-      - (-t1972*c_right_shoulder_pan + t1974*s_right_shoulder_pan)*k8
-      + (c_right_shoulder_lift*t1985 + t1986*s_right_shoulder_lift + k10*t1974)*s_right_shoulder_pan;
+  const Pack t1986 = k12*t1974 - t1984*s_right_elbow + c_right_elbow*t1983;
+  const Pack t1987 = (c_right_shoulder_lift*t1985 + k10*t1974 + t1986*s_right_shoulder_lift)*s_right_shoulder_pan
+      - ((t1971 + t1972*k10)*c_right_shoulder_pan + (-t1972*c_right_shoulder_pan + t1974*s_right_shoulder_pan)*k8)
+      - t1957;
   const Pack t1988 = t1707 + t1573*k14 - t1706;
   const Pack t1989 = s_right_wrist_2*t1988;
   const Pack t1990 = c_right_wrist_2*t1687;
@@ -20680,12 +20742,12 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1993 = t1921*s_right_wrist_2;
   const Pack t1994 = t1993 + t1793*k14;
   const Pack t1995 = s_right_wrist_1*t1992 - c_right_wrist_1*t1994;
-  const Pack t1996 = c_right_wrist_1*t1992 + s_right_wrist_1*t1994 + t1829*k13;
-  const Pack t1997 = -s_right_elbow*t1995 + t1996*c_right_elbow + k12*t1829;
+  const Pack t1996 = c_right_wrist_1*t1992 + (s_right_wrist_1*t1994 + t1829*k13);
+  const Pack t1997 = k12*t1829 - s_right_elbow*t1995 + t1996*c_right_elbow;
   const Pack t1998 = t1996*s_right_elbow + c_right_elbow*t1995;
-  const Pack t1999 = -c_right_shoulder_pan*(t1927 + k10*t1928) + 0.25*t1987
-      - k8*(t1829*s_right_shoulder_pan - c_right_shoulder_pan*t1928)
-      + s_right_shoulder_pan*(k10*t1829 + s_right_shoulder_lift*t1997 + c_right_shoulder_lift*t1998);
+  const Pack t1999 = s_right_shoulder_pan*(k10*t1829 + c_right_shoulder_lift*t1998 + s_right_shoulder_lift*t1997)
+      - (c_right_shoulder_pan*(t1927 + k10*t1928) + k8*(t1829*s_right_shoulder_pan - c_right_shoulder_pan*t1928))
+      + 0.25*t1987;
   const Pack t2000 = t1834 - t1832;
   const Pack t2001 = t1830 - t1827;
   const Pack t2002 = -c_right_elbow*t2000 + s_right_elbow*t2001;
@@ -20715,7 +20777,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2026 = t1845 - t1777;
   const Pack t2027 = t1937 + t2026*k14;
   const Pack t2028 = s_right_wrist_1*t2025 - c_right_wrist_1*t2027;
-  const Pack t2029 = -k13*(-t2019 + t1890) + c_right_wrist_1*t2025 + s_right_wrist_1*t2027;
+  const Pack t2029 = c_right_wrist_1*t2025 - k13*(-t2019 + t1890) + s_right_wrist_1*t2027;
   const Pack t2030 = k12*t2020 - s_right_elbow*t2028 + t2029*c_right_elbow;
   const Pack t2031 = c_right_elbow*t2028 + t2029*s_right_elbow;
   const Pack t2032 = -t1951;
@@ -20728,34 +20790,35 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2039 = -k12*t2037 + t2038;
   const Pack t2040 = c_right_shoulder_lift*(t2033*c_right_elbow + t2036*s_right_elbow) - s_right_shoulder_lift*t2037;
   const Pack t2041 = (t2030*s_right_shoulder_lift + k10*t2020 + c_right_shoulder_lift*t2031)*s_right_shoulder_pan
-      - (t2032 + t2039 + t2040*k10)*c_right_shoulder_pan - k8*(t2020*s_right_shoulder_pan - t2040*c_right_shoulder_pan);
+      - ((t2032 + t2039 + t2040*k10)*c_right_shoulder_pan + k8*
+         (t2020*s_right_shoulder_pan - t2040*c_right_shoulder_pan));
   const Pack t2042 = t1969 + t2011*k14;
   const Pack t2043 = c_right_wrist_2*t1977;
   const Pack t2044 = t1975*s_right_wrist_2;
   const Pack t2045 = t2043 - t2044;
   const Pack t2046 = t2010*k14 + t2045;
   const Pack t2047 = -c_right_wrist_1*t2042 + s_right_wrist_1*t2046;
-  const Pack t2048 = s_right_wrist_1*t2042 + c_right_wrist_1*t2046 - (t1897 - t2008)*k13;
-  const Pack t2049 = -t2047*s_right_elbow + t2009*k12 + t2048*c_right_elbow;
+  const Pack t2048 = s_right_wrist_1*t2042 - (t1897 - t2008)*k13 + c_right_wrist_1*t2046;
+  const Pack t2049 = t2009*k12 - t2047*s_right_elbow + t2048*c_right_elbow;
   const Pack t2050 = t2048*s_right_elbow + t2047*c_right_elbow;
   const Pack t2051 = -t1981;
   const Pack t2052 = -(t2013 - t2014)*k13 + t2051;
   const Pack t2053 = -t2016*k12 + t2052;
-  const Pack t2054 = -k8*(t2009*s_right_shoulder_pan - c_right_shoulder_pan*t2017) - t2041
-      + (t2049*s_right_shoulder_lift + c_right_shoulder_lift*t2050 + t2009*k10)*s_right_shoulder_pan
-      - (k10*t2017 + t2053)*c_right_shoulder_pan;
+  const Pack t2054 = (t2049*s_right_shoulder_lift + (c_right_shoulder_lift*t2050 + t2009*k10))*s_right_shoulder_pan
+      - (k8*(t2009*s_right_shoulder_pan - c_right_shoulder_pan*t2017) + (k10*t2017 + t2053)*c_right_shoulder_pan)
+      - t2041;
   const Pack t2055 = s_right_wrist_2*t1687;
   const Pack t2056 = c_right_wrist_2*t1988;
   const Pack t2057 = -t2055 + t2056;
   const Pack t2058 = t2057 + t1829*k14;
   const Pack t2059 = -k14*t1749 + t1922;
   const Pack t2060 = s_right_wrist_1*t2058 - c_right_wrist_1*t2059;
-  const Pack t2061 = -k13*t1838 + c_right_wrist_1*t2058 + s_right_wrist_1*t2059;
-  const Pack t2062 = -t2060*s_right_elbow + t2061*c_right_elbow - k12*t1838;
+  const Pack t2061 = s_right_wrist_1*t2059 - k13*t1838 + c_right_wrist_1*t2058;
+  const Pack t2062 = t2061*c_right_elbow - (t2060*s_right_elbow + k12*t1838);
   const Pack t2063 = t2061*s_right_elbow + t2060*c_right_elbow;
-  const Pack t2064 = -k8*(-c_right_shoulder_pan*t2003 - s_right_shoulder_pan*t1838)
-      - (t2006 + k10*t2003)*c_right_shoulder_pan + 0.25*t2054 + (-k10*t1838 + s_right_shoulder_lift*t2062
-      + c_right_shoulder_lift*t2063)*s_right_shoulder_pan;
+  const Pack t2064 = (c_right_shoulder_lift*t2063 - k10*t1838 + s_right_shoulder_lift*t2062)*s_right_shoulder_pan
+      - (k8*(-c_right_shoulder_pan*t2003 - s_right_shoulder_pan*t1838) + (t2006 + k10*t2003)*c_right_shoulder_pan)
+      + 0.25*t2054;
   const Pack t2065 = s_right_wrist_3*t1828 - c_right_wrist_3*t1749;
   const Pack t2066 = t2065*c_right_wrist_3;
   const Pack t2067 = c_right_wrist_2*t2066;
@@ -20766,7 +20829,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2072 = t2070*s_right_elbow + t2069*c_right_elbow;
   const Pack t2073 = s_right_wrist_2*t2066;
   const Pack t2074 = qd_r_12 + qd_12;
-  const Pack t2075 = t1756 + t2074 + t1757;
+  const Pack t2075 = t1756 + (t2074 + t1757);
   const Pack t2076 = -t1752*s_right_wrist_3 + t1753*c_right_wrist_3;
   const Pack t2077 = t2075*t2076;
   const Pack t2078 = t2077*s_right_wrist_3;
@@ -20783,7 +20846,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2089 = t2087*c_right_elbow + s_right_elbow*t2088;
   const Pack t2090 = c_right_elbow*t2088 - t2087*s_right_elbow;
   const Pack t2091 = -qd_r_12 + qd_12;
-  const Pack t2092 = t1768 + t1769 + t2091;
+  const Pack t2092 = t1768 + t2091 + t1769;
   const Pack t2093 = c_right_wrist_3*t1771 - t1774*s_right_wrist_3;
   const Pack t2094 = t2092*t2093;
   const Pack t2095 = t2094*s_right_wrist_3;
@@ -20799,10 +20862,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2105 = s_right_wrist_1*t2102 - t2103*c_right_wrist_1;
   const Pack t2106 = s_right_elbow*t2104 + c_right_elbow*t2105;
   const Pack t2107 = t2104*c_right_elbow - s_right_elbow*t2105;
-  const Pack t2108 = -c_right_shoulder_pan*t2083 + s_right_shoulder_pan*
-      (c_right_shoulder_lift*t2089 + t2090*s_right_shoulder_lift)
-      - (-t2100*c_right_shoulder_pan + (c_right_shoulder_lift*t2106 + s_right_shoulder_lift*t2107)*
-         s_right_shoulder_pan);
+  const Pack t2108 = s_right_shoulder_pan*(c_right_shoulder_lift*t2089 + t2090*s_right_shoulder_lift)
+      - c_right_shoulder_pan*t2083 - (-t2100*c_right_shoulder_pan
+                                      + (c_right_shoulder_lift*t2106 + s_right_shoulder_lift*t2107)*
+                                      s_right_shoulder_pan);
   const Pack t2109 = s_right_wrist_3*t1749 + c_right_wrist_3*t1828;
   const Pack t2110 = -t2109*c_right_wrist_3 + t2068;
   const Pack t2111 = c_right_wrist_2*t2110;
@@ -20812,7 +20875,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2115 = -s_right_elbow*t2113 + t2114*c_right_elbow;
   const Pack t2116 = c_right_elbow*t2113 + s_right_elbow*t2114;
   const Pack t2117 = t2110*s_right_wrist_2;
-  const Pack t2118 = t1548*c_right_wrist_3 + t1759*s_right_wrist_3 + t2076*t2074;
+  const Pack t2118 = t1548*c_right_wrist_3 + t2076*t2074 + t1759*s_right_wrist_3;
   const Pack t2119 = t2118 + t2077;
   const Pack t2120 = t2075*t2079;
   const Pack t2121 = t2080 + t2120;
@@ -20830,7 +20893,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2133 = s_right_wrist_2*t2127 + t2126*c_right_wrist_2;
   const Pack t2134 = t2096*t2092;
   const Pack t2135 = t2134 + t2097;
-  const Pack t2136 = t1777*s_right_wrist_3 + c_right_wrist_3*t1560 + t2091*t2093;
+  const Pack t2136 = t1777*s_right_wrist_3 + (c_right_wrist_3*t1560 + t2091*t2093);
   const Pack t2137 = t2136 + t2094;
   const Pack t2138 = c_right_wrist_3*t2135 + s_right_wrist_3*t2137;
   const Pack t2139 = -c_right_wrist_3*t2137 + s_right_wrist_3*t2135;
@@ -20894,9 +20957,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2195 = -t2193*s_right_elbow + t2194*c_right_elbow;
   const Pack t2196 = t2193*c_right_elbow + t2194*s_right_elbow;
   const Pack t2197 = s_right_wrist_2*t2191 + c_right_wrist_2*t2190;
-  const Pack t2198 = -((t2180*s_right_shoulder_lift + c_right_shoulder_lift*t2181)*s_right_shoulder_pan
-                       - t2182*c_right_shoulder_pan) + (t2195*s_right_shoulder_lift + c_right_shoulder_lift*t2196)*
-      s_right_shoulder_pan - t2197*c_right_shoulder_pan;
+  const Pack t2198 = (t2195*s_right_shoulder_lift + c_right_shoulder_lift*t2196)*s_right_shoulder_pan
+      - t2197*c_right_shoulder_pan - ((t2180*s_right_shoulder_lift + c_right_shoulder_lift*t2181)*s_right_shoulder_pan
+                                      - t2182*c_right_shoulder_pan);
   const Pack t2199 = s_right_wrist_2*t2156;
   const Pack t2200 = -t2199;
   const Pack t2201 = t2109*c_right_wrist_2;
@@ -20926,9 +20989,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2225 = t2223*c_right_elbow - s_right_elbow*t2224;
   const Pack t2226 = t2223*s_right_elbow + c_right_elbow*t2224;
   const Pack t2227 = c_right_wrist_2*t2220 + s_right_wrist_2*t2219;
-  const Pack t2228 = -((c_right_shoulder_lift*t2213 + t2214*s_right_shoulder_lift)*s_right_shoulder_pan
-                       - c_right_shoulder_pan*t2215) + (t2225*s_right_shoulder_lift + c_right_shoulder_lift*t2226)*
-      s_right_shoulder_pan - t2227*c_right_shoulder_pan;
+  const Pack t2228 = (t2225*s_right_shoulder_lift + c_right_shoulder_lift*t2226)*s_right_shoulder_pan
+      - t2227*c_right_shoulder_pan - ((c_right_shoulder_lift*t2213 + t2214*s_right_shoulder_lift)*s_right_shoulder_pan
+                                      - c_right_shoulder_pan*t2215);
   const Pack t2229 = t2152*s_right_wrist_1;
   const Pack t2230 = t2109*s_right_wrist_2;
   const Pack t2231 = c_right_wrist_2*t2156;
@@ -20961,9 +21024,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2258 = s_right_wrist_1*t2256 - c_right_wrist_1*t2255;
   const Pack t2259 = c_right_elbow*t2257 - t2258*s_right_elbow;
   const Pack t2260 = t2258*c_right_elbow + s_right_elbow*t2257;
-  const Pack t2261 = -(-c_right_shoulder_pan*t2246 + s_right_shoulder_pan*
-                       (s_right_shoulder_lift*t2251 + c_right_shoulder_lift*t2252)) - c_right_shoulder_pan*t2254
-      + s_right_shoulder_pan*(t2259*s_right_shoulder_lift + c_right_shoulder_lift*t2260);
+  const Pack t2261 = s_right_shoulder_pan*(t2259*s_right_shoulder_lift + c_right_shoulder_lift*t2260)
+      - c_right_shoulder_pan*t2254 - (-c_right_shoulder_pan*t2246
+                                      + s_right_shoulder_pan*(s_right_shoulder_lift*t2251
+      + c_right_shoulder_lift*t2252));
   const Pack t2262 = t2185 + t2123;
   const Pack t2263 = t1817 + t2216;
   const Pack t2264 = t2262*c_right_wrist_3 + s_right_wrist_3*t2263;
@@ -20992,46 +21056,46 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2287 = t2278*s_right_wrist_2;
   const Pack t2288 = c_right_wrist_2*t2137;
   const Pack t2289 = -t2287 + t2288;
-  const Pack t2290 = t1946 - k15*t1777 + k15*t1774*t1770 + t1948;
+  const Pack t2290 = t1946 + k15*t1774*t1770 - k15*t1777 + t1948;
   const Pack t2291 = t2290*s_right_wrist_3;
   const Pack t2292 = t2291 - k15*t2137;
-  const Pack t2293 = k15*t1889 - t2022 + t2021;
-  const Pack t2294 = k15*(t1771*t1771 + t1770*t1770) + t1935 + t1673;
+  const Pack t2293 = k15*t1889 + t2021 - t2022;
+  const Pack t2294 = k15*(t1771*t1771 + t1770*t1770) + t1673 + t1935;
   const Pack t2295 = -t2293*s_right_wrist_3 + c_right_wrist_3*t2294;
   const Pack t2296 = t2295 - k15*t2278;
   const Pack t2297 = t2292*s_right_wrist_2 + c_right_wrist_2*t2296;
   const Pack t2298 = -(t2280 - t2282)*k13;
   const Pack t2299 = -k12*t2285 + t2298;
-  const Pack t2300 = t2296*s_right_wrist_2 - t2292*c_right_wrist_2 + t2281*k14;
+  const Pack t2300 = t2296*s_right_wrist_2 + (t2281*k14 - t2292*c_right_wrist_2);
   const Pack t2301 = t2290*c_right_wrist_3;
   const Pack t2302 = t2301 + t2279*k14;
-  const Pack t2303 = t2300*s_right_wrist_1 + c_right_wrist_1*t2302 - k13*(t2287 - t2288);
+  const Pack t2303 = t2300*s_right_wrist_1 + (c_right_wrist_1*t2302 - k13*(t2287 - t2288));
   const Pack t2304 = s_right_wrist_1*t2302 - t2300*c_right_wrist_1;
-  const Pack t2305 = t2303*c_right_elbow - t2304*s_right_elbow + k12*t2289;
+  const Pack t2305 = t2303*c_right_elbow + k12*t2289 - t2304*s_right_elbow;
   const Pack t2306 = t2303*s_right_elbow + t2304*c_right_elbow;
-  const Pack t2307 = -k8*(-t2286*c_right_shoulder_pan + t2289*s_right_shoulder_pan)
-      - c_right_shoulder_pan*(t2297 + t2286*k10 + t2299) + (k10*t2289 + s_right_shoulder_lift*t2305
-                                                            + t2306*c_right_shoulder_lift)*s_right_shoulder_pan;
-  const Pack t2308 = t1976 - k15*t1759 + k15*t1752*t1758 + t1978;
+  const Pack t2307 = (k10*t2289 + t2306*c_right_shoulder_lift + s_right_shoulder_lift*t2305)*s_right_shoulder_pan
+      - (k8*(-t2286*c_right_shoulder_pan + t2289*s_right_shoulder_pan)
+         + c_right_shoulder_pan*(t2297 + t2299 + t2286*k10));
+  const Pack t2308 = t1976 + k15*t1752*t1758 - k15*t1759 + t1978;
   const Pack t2309 = c_right_wrist_3*t2308;
   const Pack t2310 = t2309 + t2268*k14;
   const Pack t2311 = s_right_wrist_3*t2308;
   const Pack t2312 = -k15*t2119 + t2311;
-  const Pack t2313 = -t2043 + t2044 + t1896*k15;
+  const Pack t2313 = t2044 - t2043 + t1896*k15;
   const Pack t2314 = t1965 + (t1753*t1753 + t1758*t1758)*k15 + t1967;
   const Pack t2315 = -t2313*s_right_wrist_3 + t2314*c_right_wrist_3;
   const Pack t2316 = -k15*t2264 + t2315;
-  const Pack t2317 = -c_right_wrist_2*t2312 + s_right_wrist_2*t2316 + t2270*k14;
-  const Pack t2318 = -(-t2266 + t2265)*k13 + c_right_wrist_1*t2310 + t2317*s_right_wrist_1;
+  const Pack t2317 = t2270*k14 - c_right_wrist_2*t2312 + s_right_wrist_2*t2316;
+  const Pack t2318 = c_right_wrist_1*t2310 - (-t2266 + t2265)*k13 + t2317*s_right_wrist_1;
   const Pack t2319 = -c_right_wrist_1*t2317 + s_right_wrist_1*t2310;
   const Pack t2320 = s_right_elbow*t2318 + c_right_elbow*t2319;
   const Pack t2321 = t2267*k12 + c_right_elbow*t2318 - s_right_elbow*t2319;
   const Pack t2322 = c_right_wrist_2*t2316 + s_right_wrist_2*t2312;
   const Pack t2323 = -(-t2271 + t2269)*k13 + t2322;
   const Pack t2324 = -k12*t2274 + t2323;
-  const Pack t2325 = -k8*(t2267*s_right_shoulder_pan - t2275*c_right_shoulder_pan) - t2307
-      + s_right_shoulder_pan*(t2320*c_right_shoulder_lift + t2321*s_right_shoulder_lift + k10*t2267)
-      - c_right_shoulder_pan*(k10*t2275 + t2324);
+  const Pack t2325 = s_right_shoulder_pan*(t2320*c_right_shoulder_lift + k10*t2267 + t2321*s_right_shoulder_lift)
+      - (k8*(t2267*s_right_shoulder_pan - t2275*c_right_shoulder_pan) + c_right_shoulder_pan*(k10*t2275 + t2324))
+      - t2307;
   const Pack t2326 = t2231 + t2230;
   const Pack t2327 = t2326*s_right_wrist_1;
   const Pack t2328 = t2234 - t2327;
@@ -21039,25 +21103,25 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2330 = -c_right_elbow*t2328 + s_right_elbow*t2329;
   const Pack t2331 = c_right_shoulder_lift*(s_right_elbow*t2328 + c_right_elbow*t2329) - t2330*s_right_shoulder_lift;
   const Pack t2332 = t2201 + t2200;
-  const Pack t2333 = t1989 + t1990 - k15*t1749;
+  const Pack t2333 = t1989 + (t1990 - k15*t1749);
   const Pack t2334 = t2333*c_right_wrist_3;
   const Pack t2335 = t2334 + t2326*k14;
   const Pack t2336 = t2333*s_right_wrist_3;
   const Pack t2337 = t2336 - k15*t2109;
-  const Pack t2338 = t2055 - t2056 + k15*t1793;
+  const Pack t2338 = t2055 + k15*t1793 - t2056;
   const Pack t2339 = t1921*c_right_wrist_3 - t2338*s_right_wrist_3;
   const Pack t2340 = -k15*t2156 + t2339;
-  const Pack t2341 = -c_right_wrist_2*t2337 + t2152*k14 + s_right_wrist_2*t2340;
+  const Pack t2341 = t2152*k14 - c_right_wrist_2*t2337 + s_right_wrist_2*t2340;
   const Pack t2342 = s_right_wrist_1*t2335 - c_right_wrist_1*t2341;
-  const Pack t2343 = s_right_wrist_1*t2341 + c_right_wrist_1*t2335 - k13*(t2202 + t2199);
-  const Pack t2344 = -s_right_elbow*t2342 + t2343*c_right_elbow + k12*t2332;
+  const Pack t2343 = s_right_wrist_1*t2341 + (c_right_wrist_1*t2335 - k13*(t2202 + t2199));
+  const Pack t2344 = k12*t2332 - s_right_elbow*t2342 + t2343*c_right_elbow;
   const Pack t2345 = s_right_elbow*t2343 + t2342*c_right_elbow;
   const Pack t2346 = t2337*s_right_wrist_2 + c_right_wrist_2*t2340;
   const Pack t2347 = t2346 - k13*(t2235 + t2327);
   const Pack t2348 = t2347 - t2330*k12;
-  const Pack t2349 = 0.25*t2325 - k8*(-c_right_shoulder_pan*t2331 + s_right_shoulder_pan*t2332)
-      + (s_right_shoulder_lift*t2344 + k10*t2332 + t2345*c_right_shoulder_lift)*s_right_shoulder_pan
-      - c_right_shoulder_pan*(k10*t2331 + t2348);
+  const Pack t2349 = 0.25*t2325 + ((s_right_shoulder_lift*t2344 + (k10*t2332 + t2345*c_right_shoulder_lift))*
+                                   s_right_shoulder_pan - (k8*(-c_right_shoulder_pan*t2331 + s_right_shoulder_pan*t2332)
+                                                           + c_right_shoulder_pan*(k10*t2331 + t2348)));
   const Pack t2350 = t2154 + t2153;
   const Pack t2351 = s_right_wrist_1*t2350;
   const Pack t2352 = -t2351 + t2160;
@@ -21071,12 +21135,12 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2360 = t2359 - (t2351 + t2159)*k13;
   const Pack t2361 = -t2354*k12 + t2360;
   const Pack t2362 = t2165 - t2166;
-  const Pack t2363 = -c_right_wrist_2*t2358 + s_right_wrist_2*t2357 - k14*t2156;
+  const Pack t2363 = s_right_wrist_2*t2357 - (c_right_wrist_2*t2358 + k14*t2156);
   const Pack t2364 = -t2336;
   const Pack t2365 = t2364 + t2350*k14;
   const Pack t2366 = -c_right_wrist_1*t2363 + s_right_wrist_1*t2365;
   const Pack t2367 = c_right_wrist_1*t2365 - (t2164 + t2166)*k13 + s_right_wrist_1*t2363;
-  const Pack t2368 = -s_right_elbow*t2366 + c_right_elbow*t2367 + k12*t2362;
+  const Pack t2368 = k12*t2362 - s_right_elbow*t2366 + c_right_elbow*t2367;
   const Pack t2369 = c_right_elbow*t2366 + s_right_elbow*t2367;
   const Pack t2370 = t2171 - t2140;
   const Pack t2371 = t2099 + t1801;
@@ -21098,18 +21162,18 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2387 = -(t2385 + t2386) - k15*t2372;
   const Pack t2388 = c_right_wrist_2*t2387;
   const Pack t2389 = -t2380*k12 + t2388;
-  const Pack t2390 = t2375*k14 + s_right_wrist_2*t2387 - t2382*c_right_wrist_2;
+  const Pack t2390 = t2375*k14 - t2382*c_right_wrist_2 + s_right_wrist_2*t2387;
   const Pack t2391 = t2374*k14 - t2291;
   const Pack t2392 = c_right_wrist_2*t2373;
   const Pack t2393 = s_right_wrist_2*t2372;
-  const Pack t2394 = t2390*s_right_wrist_1 + c_right_wrist_1*t2391 - (-t2392 + t2393)*k13;
+  const Pack t2394 = t2390*s_right_wrist_1 + (c_right_wrist_1*t2391 - (-t2392 + t2393)*k13);
   const Pack t2395 = s_right_wrist_1*t2391 - t2390*c_right_wrist_1;
   const Pack t2396 = s_right_elbow*t2394 + c_right_elbow*t2395;
   const Pack t2397 = -t2393 + t2392;
   const Pack t2398 = t2397*k12 - s_right_elbow*t2395 + c_right_elbow*t2394;
-  const Pack t2399 = -(k10*t2381 + t2384 + t2389)*c_right_shoulder_pan
-      + (c_right_shoulder_lift*t2396 + s_right_shoulder_lift*t2398 + k10*t2397)*s_right_shoulder_pan
-      - k8*(t2397*s_right_shoulder_pan - c_right_shoulder_pan*t2381);
+  const Pack t2399 = (c_right_shoulder_lift*t2396 + k10*t2397 + s_right_shoulder_lift*t2398)*s_right_shoulder_pan
+      - ((k10*t2381 + (t2384 + t2389))*c_right_shoulder_pan + k8*
+         (t2397*s_right_shoulder_pan - c_right_shoulder_pan*t2381));
   const Pack t2400 = -t2120 + t2189;
   const Pack t2401 = c_right_wrist_2*t2400;
   const Pack t2402 = t2082 + t1817;
@@ -21130,84 +21194,94 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2417 = t2309 - k15*t2400;
   const Pack t2418 = -(t2313*c_right_wrist_3 + t2314*s_right_wrist_3);
   const Pack t2419 = t2418 - k15*t2404;
-  const Pack t2420 = -c_right_wrist_2*t2417 + t2409*k14 + s_right_wrist_2*t2419;
+  const Pack t2420 = t2409*k14 - c_right_wrist_2*t2417 + s_right_wrist_2*t2419;
   const Pack t2421 = s_right_wrist_1*t2416 - c_right_wrist_1*t2420;
-  const Pack t2422 = s_right_wrist_1*t2420 + c_right_wrist_1*t2416 - k13*(t2405 - t2401);
-  const Pack t2423 = -t2421*s_right_elbow + c_right_elbow*t2422 + k12*t2406;
+  const Pack t2422 = s_right_wrist_1*t2420 + (c_right_wrist_1*t2416 - k13*(t2405 - t2401));
+  const Pack t2423 = k12*t2406 - t2421*s_right_elbow + c_right_elbow*t2422;
   const Pack t2424 = t2421*c_right_elbow + s_right_elbow*t2422;
   const Pack t2425 = t2417*s_right_wrist_2 + c_right_wrist_2*t2419;
   const Pack t2426 = -k13*(-t2410 + t2408) + t2425;
   const Pack t2427 = -t2413*k12 + t2426;
-  const Pack t2428 = -t2399 - k8*(t2406*s_right_shoulder_pan - c_right_shoulder_pan*t2414)
-      + (k10*t2406 + t2423*s_right_shoulder_lift + c_right_shoulder_lift*t2424)*s_right_shoulder_pan
-      - c_right_shoulder_pan*(k10*t2414 + t2427);
-  const Pack t2429 = -c_right_shoulder_pan*(k10*t2355 + t2361)
-      + (k10*t2362 + t2368*s_right_shoulder_lift + c_right_shoulder_lift*t2369)*s_right_shoulder_pan + 0.25*t2428
-      - (-c_right_shoulder_pan*t2355 + s_right_shoulder_pan*t2362)*k8;
+  const Pack t2428 = (k10*t2406 + c_right_shoulder_lift*t2424 + t2423*s_right_shoulder_lift)*s_right_shoulder_pan
+      - (k8*(t2406*s_right_shoulder_pan - c_right_shoulder_pan*t2414) + c_right_shoulder_pan*(k10*t2414 + t2427))
+      - t2399;
+  const Pack t2429 = (k10*t2362 + c_right_shoulder_lift*t2369 + t2368*s_right_shoulder_lift)*s_right_shoulder_pan
+      - (c_right_shoulder_pan*(k10*t2355 + t2361) + (-c_right_shoulder_pan*t2355 + s_right_shoulder_pan*t2362)*k8)
+      + 0.25*t2428;
   const Pack t2430 = c_left_shoulder_lift*t52;
   const Pack t2431 = t43*c_left_shoulder_lift;
   const Pack t2432 = c_left_shoulder_lift*t55 + s_left_shoulder_lift*t56
-      + 0.25*(t59*c_left_shoulder_lift - (t68*c_left_shoulder_lift + t66*s_left_shoulder_lift)
-              + s_left_shoulder_lift*t61);
-  const Pack t2433 = c_left_shoulder_lift*t166 + 0.25*(s_left_shoulder_lift*t148 + t150*c_left_shoulder_lift
-                                                       - (c_left_shoulder_lift*t158 + s_left_shoulder_lift*t160))
-      + s_left_shoulder_lift*t165;
-  const Pack t2434 = 0.25*(s_left_shoulder_lift*t183 - (c_left_shoulder_lift*t175 + t174*s_left_shoulder_lift)
-                           + c_left_shoulder_lift*t184) + s_left_shoulder_lift*t168 + c_left_shoulder_lift*t169;
-  const Pack t2435 = -s_left_shoulder_lift*t276 + (c_left_shoulder_lift*t267 - t265*s_left_shoulder_lift
-                                                   - (c_left_shoulder_lift*t262 - t260*s_left_shoulder_lift))*0.25
-      + c_left_shoulder_lift*t278;
-  const Pack t2436 = -t277*s_left_shoulder_lift + t304*c_left_shoulder_lift
+      + 0.25*(t59*c_left_shoulder_lift + s_left_shoulder_lift*t61
+              - (t68*c_left_shoulder_lift + t66*s_left_shoulder_lift));
+  const Pack t2433 = c_left_shoulder_lift*t166 + s_left_shoulder_lift*t165
+      + 0.25*(s_left_shoulder_lift*t148 + t150*c_left_shoulder_lift
+              - (c_left_shoulder_lift*t158 + s_left_shoulder_lift*t160));
+  const Pack t2434 = 0.25*(s_left_shoulder_lift*t183 + c_left_shoulder_lift*t184
+                           - (c_left_shoulder_lift*t175 + t174*s_left_shoulder_lift))
+      + (s_left_shoulder_lift*t168 + c_left_shoulder_lift*t169);
+  const Pack t2435 = c_left_shoulder_lift*t278 - s_left_shoulder_lift*t276
+      + (c_left_shoulder_lift*t267 - t265*s_left_shoulder_lift - (c_left_shoulder_lift*t262
+      - t260*s_left_shoulder_lift))*0.25;
+  const Pack t2436 = t304*c_left_shoulder_lift - t277*s_left_shoulder_lift
       + 0.25*(c_left_shoulder_lift*t294 - s_left_shoulder_lift*t266
               - (-s_left_shoulder_lift*t261 + t283*c_left_shoulder_lift));
   const Pack t2437 = (c_left_shoulder_lift*t335 + t334*s_left_shoulder_lift
-                      - (t320*s_left_shoulder_lift + c_left_shoulder_lift*t319))*0.25 + c_left_shoulder_lift*t341
-      + t340*s_left_shoulder_lift;
-  const Pack t2438 = (-(t361*s_left_shoulder_lift + t360*c_left_shoulder_lift) + s_left_shoulder_lift*t370
-                      + c_left_shoulder_lift*t369)*0.25 + t348*s_left_shoulder_lift + t347*c_left_shoulder_lift;
-  const Pack t2439 = 0.25*(-(s_left_shoulder_lift*t420 + c_left_shoulder_lift*t419) + c_left_shoulder_lift*t426
-                           + t425*s_left_shoulder_lift) + t428*s_left_shoulder_lift + t409;
-  const Pack t2440 = c_left_shoulder_lift*t443 + (s_left_shoulder_lift*t473 + c_left_shoulder_lift*t474
-                                                  - (s_left_shoulder_lift*t481 + t482*c_left_shoulder_lift))*0.25
-      + s_left_shoulder_lift*t444;
+                      - (t320*s_left_shoulder_lift + c_left_shoulder_lift*t319))*0.25
+      + (c_left_shoulder_lift*t341 + t340*s_left_shoulder_lift);
+  const Pack t2438 = (s_left_shoulder_lift*t370 + c_left_shoulder_lift*t369
+                      - (t361*s_left_shoulder_lift + t360*c_left_shoulder_lift))*0.25
+      + (t348*s_left_shoulder_lift + t347*c_left_shoulder_lift);
+  const Pack t2439 = 0.25*(c_left_shoulder_lift*t426 + t425*s_left_shoulder_lift
+                           - (s_left_shoulder_lift*t420 + c_left_shoulder_lift*t419))
+      + (t428*s_left_shoulder_lift + t409);
+  const Pack t2440 = c_left_shoulder_lift*t443 + s_left_shoulder_lift*t444
+      + (s_left_shoulder_lift*t473 + c_left_shoulder_lift*t474 - (s_left_shoulder_lift*t481
+      + t482*c_left_shoulder_lift))*0.25;
   const Pack t2441 = s_left_shoulder_lift*t500 + c_left_shoulder_lift*t501
       + (s_left_shoulder_lift*t509 + c_left_shoulder_lift*t508 - (s_left_shoulder_lift*t536
       + t535*c_left_shoulder_lift))*0.25;
   const Pack t2442 = 0.25*(c_left_shoulder_lift*t556 + s_left_shoulder_lift*t555
-                           - (s_left_shoulder_lift*t570 + c_left_shoulder_lift*t571)) + c_left_shoulder_lift*t581
-      + s_left_shoulder_lift*t580;
-  const Pack t2443 = 0.25*(-(c_left_shoulder_lift*t608 + t607*s_left_shoulder_lift) + t616*s_left_shoulder_lift
-                           + c_left_shoulder_lift*t617) + t622*s_left_shoulder_lift + c_left_shoulder_lift*t623;
-  const Pack t2444 = c_left_shoulder_lift*t657 + 0.25*(c_left_shoulder_lift*t647
-                                                       - (s_left_shoulder_lift*t635 + c_left_shoulder_lift*t634)
-                                                       + s_left_shoulder_lift*t646) + s_left_shoulder_lift*t656;
+                           - (s_left_shoulder_lift*t570 + c_left_shoulder_lift*t571))
+      + (c_left_shoulder_lift*t581 + s_left_shoulder_lift*t580);
+  const Pack t2443 = 0.25*(t616*s_left_shoulder_lift + c_left_shoulder_lift*t617
+                           - (c_left_shoulder_lift*t608 + t607*s_left_shoulder_lift))
+      + (t622*s_left_shoulder_lift + c_left_shoulder_lift*t623);
+  const Pack t2444 = c_left_shoulder_lift*t657 + s_left_shoulder_lift*t656
+      + 0.25*(c_left_shoulder_lift*t647 + s_left_shoulder_lift*t646
+              - (s_left_shoulder_lift*t635 + c_left_shoulder_lift*t634));
   const Pack t2445 = 0.25*(c_left_shoulder_lift*t677 + s_left_shoulder_lift*t676
-                           - (t685*s_left_shoulder_lift + c_left_shoulder_lift*t686)) + s_left_shoulder_lift*t664
-      + t665*c_left_shoulder_lift;
-  const Pack t2446 = 0.25*(-(c_left_shoulder_lift*t703 + t704*s_left_shoulder_lift) + c_left_shoulder_lift*t697
-                           + t698*s_left_shoulder_lift) + s_left_shoulder_lift*t693 + t692*c_left_shoulder_lift;
-  const Pack t2447 = 0.25*(-(c_left_shoulder_lift*t766 + s_left_shoulder_lift*t767) + t747*s_left_shoulder_lift
-                           + t746*c_left_shoulder_lift) + c_left_shoulder_lift*t718 + s_left_shoulder_lift*t717;
-  const Pack t2448 = t793*s_left_shoulder_lift + 0.25*(t805*c_left_shoulder_lift
-                                                       - (c_left_shoulder_lift*t832 + s_left_shoulder_lift*t833)
-                                                       + t804*s_left_shoulder_lift) + c_left_shoulder_lift*t792;
-  const Pack t2449 = 0.25*(-(c_left_shoulder_lift*t878 + t877*s_left_shoulder_lift) + c_left_shoulder_lift*t860
-                           + t861*s_left_shoulder_lift) + c_left_shoulder_lift*t889 + t890*s_left_shoulder_lift;
+                           - (t685*s_left_shoulder_lift + c_left_shoulder_lift*t686))
+      + (s_left_shoulder_lift*t664 + t665*c_left_shoulder_lift);
+  const Pack t2446 = 0.25*(c_left_shoulder_lift*t697 + t698*s_left_shoulder_lift
+                           - (c_left_shoulder_lift*t703 + t704*s_left_shoulder_lift))
+      + (s_left_shoulder_lift*t693 + t692*c_left_shoulder_lift);
+  const Pack t2447 = 0.25*(t747*s_left_shoulder_lift + t746*c_left_shoulder_lift
+                           - (c_left_shoulder_lift*t766 + s_left_shoulder_lift*t767))
+      + (c_left_shoulder_lift*t718 + s_left_shoulder_lift*t717);
+  const Pack t2448 = t793*s_left_shoulder_lift + c_left_shoulder_lift*t792
+      + 0.25*(t805*c_left_shoulder_lift + t804*s_left_shoulder_lift
+              - (c_left_shoulder_lift*t832 + s_left_shoulder_lift*t833));
+  const Pack t2449 = 0.25*(c_left_shoulder_lift*t860 + t861*s_left_shoulder_lift
+                           - (c_left_shoulder_lift*t878 + t877*s_left_shoulder_lift))
+      + (c_left_shoulder_lift*t889 + t890*s_left_shoulder_lift);
   const Pack t2450 = 0.25*(c_left_shoulder_lift*t926 + s_left_shoulder_lift*t925
-                           - (t907*s_left_shoulder_lift + t906*c_left_shoulder_lift)) + t935*s_left_shoulder_lift
-      + c_left_shoulder_lift*t936;
-  const Pack t2451 = 0.25*(-(s_left_shoulder_lift*t959 + c_left_shoulder_lift*t958) + c_left_shoulder_lift*t967
-                           + t966*s_left_shoulder_lift) + t979*c_left_shoulder_lift + s_left_shoulder_lift*t980;
-  const Pack t2452 = c_left_shoulder_lift*t991 + 0.25*(-(c_left_shoulder_lift*t1020 + s_left_shoulder_lift*t1019)
-                                                       + t1007*c_left_shoulder_lift + t1006*s_left_shoulder_lift)
-      + t992*s_left_shoulder_lift;
+                           - (t907*s_left_shoulder_lift + t906*c_left_shoulder_lift))
+      + (t935*s_left_shoulder_lift + c_left_shoulder_lift*t936);
+  const Pack t2451 = 0.25*(c_left_shoulder_lift*t967 + t966*s_left_shoulder_lift
+                           - (s_left_shoulder_lift*t959 + c_left_shoulder_lift*t958))
+      + (t979*c_left_shoulder_lift + s_left_shoulder_lift*t980);
+  const Pack t2452 = c_left_shoulder_lift*t991 + t992*s_left_shoulder_lift
+      + 0.25*(t1007*c_left_shoulder_lift + t1006*s_left_shoulder_lift
+              - (c_left_shoulder_lift*t1020 + s_left_shoulder_lift*t1019));
   const Pack t2453 = s_left_shoulder_lift*t1026 + c_left_shoulder_lift*t1027
-      + 0.25*(s_left_shoulder_lift*t1034 - (t1042*c_left_shoulder_lift + s_left_shoulder_lift*t1041)
-              + c_left_shoulder_lift*t1033);
-  const Pack t2454 = 0.25*(-(s_left_shoulder_lift*t1090 + c_left_shoulder_lift*t1089) + t1111*s_left_shoulder_lift
-                           + c_left_shoulder_lift*t1110) + t1060*c_left_shoulder_lift + t1059*s_left_shoulder_lift;
-  const Pack t2455 = 0.25*(-(c_left_shoulder_lift*t1190 + t1189*s_left_shoulder_lift) + t1163*c_left_shoulder_lift
-                           + s_left_shoulder_lift*t1164) + c_left_shoulder_lift*t1148 + t1147*s_left_shoulder_lift;
+      + 0.25*(s_left_shoulder_lift*t1034 + c_left_shoulder_lift*t1033
+              - (t1042*c_left_shoulder_lift + s_left_shoulder_lift*t1041));
+  const Pack t2454 = 0.25*(t1111*s_left_shoulder_lift + c_left_shoulder_lift*t1110
+                           - (s_left_shoulder_lift*t1090 + c_left_shoulder_lift*t1089))
+      + (t1060*c_left_shoulder_lift + t1059*s_left_shoulder_lift);
+  const Pack t2455 = 0.25*(t1163*c_left_shoulder_lift + s_left_shoulder_lift*t1164
+                           - (c_left_shoulder_lift*t1190 + t1189*s_left_shoulder_lift))
+      + (c_left_shoulder_lift*t1148 + t1147*s_left_shoulder_lift);
   const Pack t2456 = 0.25*(t82 + t11);
   const Pack t2457 = 0.25*(t200 + t162);
   const Pack t2458 = 0.25*(-t178 + t187);
@@ -21231,79 +21305,85 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2476 = 0.25*(t1035 - t1043) - t1045;
   const Pack t2477 = c_right_shoulder_lift*t1254;
   const Pack t2478 = c_right_shoulder_lift*t1246;
-  const Pack t2479 = -s_right_shoulder_lift*t1259 + c_right_shoulder_lift*t1240
+  const Pack t2479 = c_right_shoulder_lift*t1240 - s_right_shoulder_lift*t1259
       + 0.25*(t1262*s_right_shoulder_lift - c_right_shoulder_lift*t1264
               - (t1273*s_right_shoulder_lift - c_right_shoulder_lift*t1275));
   const Pack t2480 = c_right_shoulder_lift*t1341 + t1340*s_right_shoulder_lift
-      + 0.25*(-c_right_shoulder_lift*t1366 + s_right_shoulder_lift*t1364
+      + 0.25*(s_right_shoulder_lift*t1364 - c_right_shoulder_lift*t1366
               - (s_right_shoulder_lift*t1352 - c_right_shoulder_lift*t1354));
-  const Pack t2481 = -c_right_shoulder_lift*t1394 + t1393*s_right_shoulder_lift
-      + 0.25*(-c_right_shoulder_lift*t1390 - (-c_right_shoulder_lift*t1378 + t1379*s_right_shoulder_lift)
-              + s_right_shoulder_lift*t1389);
-  const Pack t2482 = t1431 + t1432 + 0.25*(-c_right_shoulder_lift*t1401 + s_right_shoulder_lift*t1403
+  const Pack t2481 = t1393*s_right_shoulder_lift - c_right_shoulder_lift*t1394
+      + 0.25*(s_right_shoulder_lift*t1389 - c_right_shoulder_lift*t1390
+              - (-c_right_shoulder_lift*t1378 + t1379*s_right_shoulder_lift));
+  const Pack t2482 = t1431 + t1432 + 0.25*(s_right_shoulder_lift*t1403 - c_right_shoulder_lift*t1401
                                            - (t1412*s_right_shoulder_lift - t1410*c_right_shoulder_lift));
-  const Pack t2483 = t1416 + 0.25*(-(-c_right_shoulder_lift*t1427 + t1428*s_right_shoulder_lift)
-                                   - c_right_shoulder_lift*t1424 + t1423*s_right_shoulder_lift) + t1418;
-  const Pack t2484 = -t1480*c_right_shoulder_lift + 0.25*(-c_right_shoulder_lift*t1469
-                                                          - (t1458*s_right_shoulder_lift - t1457*c_right_shoulder_lift)
-                                                          + t1470*s_right_shoulder_lift) + t1481*s_right_shoulder_lift;
+  const Pack t2483 = t1416 + t1418 + 0.25*(t1423*s_right_shoulder_lift - c_right_shoulder_lift*t1424
+                                           - (-c_right_shoulder_lift*t1427 + t1428*s_right_shoulder_lift));
+  const Pack t2484 = t1481*s_right_shoulder_lift - t1480*c_right_shoulder_lift
+      + 0.25*(t1470*s_right_shoulder_lift - c_right_shoulder_lift*t1469
+              - (t1458*s_right_shoulder_lift - t1457*c_right_shoulder_lift));
   const Pack t2485 = s_right_shoulder_lift*t1479 - c_right_shoulder_lift*t1506
-      + 0.25*(-(t1456*s_right_shoulder_lift - c_right_shoulder_lift*t1503) + s_right_shoulder_lift*t1468
-              - c_right_shoulder_lift*t1493);
-  const Pack t2486 = -c_right_shoulder_lift*t1544 + t1545*s_right_shoulder_lift
-      + 0.25*(-(-c_right_shoulder_lift*t1529 + t1528*s_right_shoulder_lift) - c_right_shoulder_lift*t1539
-              + s_right_shoulder_lift*t1538);
+      + 0.25*(s_right_shoulder_lift*t1468 - c_right_shoulder_lift*t1493
+              - (t1456*s_right_shoulder_lift - c_right_shoulder_lift*t1503));
+  const Pack t2486 = t1545*s_right_shoulder_lift - c_right_shoulder_lift*t1544
+      + 0.25*(s_right_shoulder_lift*t1538 - c_right_shoulder_lift*t1539
+              - (-c_right_shoulder_lift*t1529 + t1528*s_right_shoulder_lift));
   const Pack t2487 = t1576*s_right_shoulder_lift - t1577*c_right_shoulder_lift
-      + 0.25*(-(-c_right_shoulder_lift*t1564 + t1565*s_right_shoulder_lift) + t1553*s_right_shoulder_lift
-              - t1552*c_right_shoulder_lift);
+      + 0.25*(t1553*s_right_shoulder_lift - t1552*c_right_shoulder_lift
+              - (-c_right_shoulder_lift*t1564 + t1565*s_right_shoulder_lift));
   const Pack t2488 = t1583*s_right_shoulder_lift - t1612 + 0.25*
-      (-(-c_right_shoulder_lift*t1606 + t1605*s_right_shoulder_lift) - c_right_shoulder_lift*t1596
-       + s_right_shoulder_lift*t1595);
-  const Pack t2489 = 0.25*(-(s_right_shoulder_lift*t1618 - t1619*c_right_shoulder_lift) + s_right_shoulder_lift*t1629
-                           - c_right_shoulder_lift*t1630) + t1588 - t1610*c_right_shoulder_lift;
+      (s_right_shoulder_lift*t1595 - c_right_shoulder_lift*t1596
+       - (-c_right_shoulder_lift*t1606 + t1605*s_right_shoulder_lift));
+  const Pack t2489 = 0.25*(s_right_shoulder_lift*t1629 - c_right_shoulder_lift*t1630
+                           - (s_right_shoulder_lift*t1618 - t1619*c_right_shoulder_lift))
+      + (t1588 - t1610*c_right_shoulder_lift);
   const Pack t2490 = (s_right_shoulder_lift*t1661 - c_right_shoulder_lift*t1662
-                      - (s_right_shoulder_lift*t1669 - t1668*c_right_shoulder_lift))*0.25 + s_right_shoulder_lift*t1691
-      - c_right_shoulder_lift*t1692;
-  const Pack t2491 = 0.25*(-(s_right_shoulder_lift*t1739 - t1740*c_right_shoulder_lift) + s_right_shoulder_lift*t1722
-                           - c_right_shoulder_lift*t1721) - c_right_shoulder_lift*t1704 + t1703*s_right_shoulder_lift;
-  const Pack t2492 = 0.25*(-c_right_shoulder_lift*t1766 + s_right_shoulder_lift*t1767
-                           - (t1781*s_right_shoulder_lift - c_right_shoulder_lift*t1782)) - t1789*c_right_shoulder_lift
-      + s_right_shoulder_lift*t1790;
-  const Pack t2493 = 0.25*(-(-t1810*c_right_shoulder_lift + t1811*s_right_shoulder_lift) + t1822*s_right_shoulder_lift
-                           - c_right_shoulder_lift*t1823) + s_right_shoulder_lift*t1798 - c_right_shoulder_lift*t1797;
-  const Pack t2494 = s_right_shoulder_lift*t1837 + 0.25*(t1865*s_right_shoulder_lift
-                                                         - (s_right_shoulder_lift*t1853 - c_right_shoulder_lift*t1852)
-                                                         - c_right_shoulder_lift*t1866) - c_right_shoulder_lift*t1836;
-  const Pack t2495 = -c_right_shoulder_lift*t1877 + 0.25*(s_right_shoulder_lift*t1902 - c_right_shoulder_lift*t1901
-                                                          - (-t1895*c_right_shoulder_lift
-      + t1894*s_right_shoulder_lift)) + t1876*s_right_shoulder_lift;
-  const Pack t2496 = 0.25*(-c_right_shoulder_lift*t1908 + s_right_shoulder_lift*t1907
-                           - (-c_right_shoulder_lift*t1913 + s_right_shoulder_lift*t1912)) + t1919*s_right_shoulder_lift
-      - c_right_shoulder_lift*t1920;
+                      - (s_right_shoulder_lift*t1669 - t1668*c_right_shoulder_lift))*0.25
+      + (s_right_shoulder_lift*t1691 - c_right_shoulder_lift*t1692);
+  const Pack t2491 = 0.25*(s_right_shoulder_lift*t1722 - c_right_shoulder_lift*t1721
+                           - (s_right_shoulder_lift*t1739 - t1740*c_right_shoulder_lift))
+      + (t1703*s_right_shoulder_lift - c_right_shoulder_lift*t1704);
+  const Pack t2492 = 0.25*(s_right_shoulder_lift*t1767 - c_right_shoulder_lift*t1766
+                           - (t1781*s_right_shoulder_lift - c_right_shoulder_lift*t1782))
+      + (s_right_shoulder_lift*t1790 - t1789*c_right_shoulder_lift);
+  const Pack t2493 = 0.25*(t1822*s_right_shoulder_lift - c_right_shoulder_lift*t1823
+                           - (-t1810*c_right_shoulder_lift + t1811*s_right_shoulder_lift))
+      + (s_right_shoulder_lift*t1798 - c_right_shoulder_lift*t1797);
+  const Pack t2494 = s_right_shoulder_lift*t1837 - c_right_shoulder_lift*t1836
+      + 0.25*(t1865*s_right_shoulder_lift - c_right_shoulder_lift*t1866
+              - (s_right_shoulder_lift*t1853 - c_right_shoulder_lift*t1852));
+  const Pack t2495 = t1876*s_right_shoulder_lift - c_right_shoulder_lift*t1877
+      + 0.25*(s_right_shoulder_lift*t1902 - c_right_shoulder_lift*t1901
+              - (-t1895*c_right_shoulder_lift + t1894*s_right_shoulder_lift));
+  const Pack t2496 = 0.25*(s_right_shoulder_lift*t1907 - c_right_shoulder_lift*t1908
+                           - (-c_right_shoulder_lift*t1913 + s_right_shoulder_lift*t1912))
+      + (t1919*s_right_shoulder_lift - c_right_shoulder_lift*t1920);
   const Pack t2497 = t1998*s_right_shoulder_lift - c_right_shoulder_lift*t1997
-      + 0.25*(-c_right_shoulder_lift*t1986 + s_right_shoulder_lift*t1985
+      + 0.25*(s_right_shoulder_lift*t1985 - c_right_shoulder_lift*t1986
               - (-c_right_shoulder_lift*t1955 + s_right_shoulder_lift*t1956));
-  const Pack t2498 = 0.25*(s_right_shoulder_lift*t2050 - (-c_right_shoulder_lift*t2030 + s_right_shoulder_lift*t2031)
-                           - c_right_shoulder_lift*t2049) - c_right_shoulder_lift*t2062 + s_right_shoulder_lift*t2063;
-  const Pack t2499 = (-(-c_right_shoulder_lift*t2107 + t2106*s_right_shoulder_lift) - c_right_shoulder_lift*t2090
-                      + s_right_shoulder_lift*t2089)*0.25 - c_right_shoulder_lift*t2071 + t2072*s_right_shoulder_lift;
-  const Pack t2500 = 0.25*(-c_right_shoulder_lift*t2132 + s_right_shoulder_lift*t2131
-                           - (t2147*s_right_shoulder_lift - c_right_shoulder_lift*t2148)) - c_right_shoulder_lift*t2115
-      + t2116*s_right_shoulder_lift;
+  const Pack t2498 = 0.25*(s_right_shoulder_lift*t2050 - c_right_shoulder_lift*t2049
+                           - (-c_right_shoulder_lift*t2030 + s_right_shoulder_lift*t2031))
+      + (s_right_shoulder_lift*t2063 - c_right_shoulder_lift*t2062);
+  const Pack t2499 = (s_right_shoulder_lift*t2089 - c_right_shoulder_lift*t2090
+                      - (-c_right_shoulder_lift*t2107 + t2106*s_right_shoulder_lift))*0.25
+      + (t2072*s_right_shoulder_lift - c_right_shoulder_lift*t2071);
+  const Pack t2500 = 0.25*(s_right_shoulder_lift*t2131 - c_right_shoulder_lift*t2132
+                           - (t2147*s_right_shoulder_lift - c_right_shoulder_lift*t2148))
+      + (t2116*s_right_shoulder_lift - c_right_shoulder_lift*t2115);
   const Pack t2501 = s_right_shoulder_lift*t2163 - c_right_shoulder_lift*t2162
       + 0.25*(s_right_shoulder_lift*t2196 - c_right_shoulder_lift*t2195
               - (-c_right_shoulder_lift*t2180 + t2181*s_right_shoulder_lift));
-  const Pack t2502 = -t2237*c_right_shoulder_lift + t2238*s_right_shoulder_lift
-      + 0.25*(-t2225*c_right_shoulder_lift - (s_right_shoulder_lift*t2213 - c_right_shoulder_lift*t2214)
-              + s_right_shoulder_lift*t2226);
-  const Pack t2503 = -t2242*c_right_shoulder_lift + t2243*s_right_shoulder_lift
-      + 0.25*(s_right_shoulder_lift*t2260 - (s_right_shoulder_lift*t2252 - c_right_shoulder_lift*t2251)
-              - c_right_shoulder_lift*t2259);
-  const Pack t2504 = -c_right_shoulder_lift*t2344 + t2345*s_right_shoulder_lift
-      + (-(t2306*s_right_shoulder_lift - c_right_shoulder_lift*t2305) + t2320*s_right_shoulder_lift
-         - c_right_shoulder_lift*t2321)*0.25;
-  const Pack t2505 = 0.25*(-t2423*c_right_shoulder_lift - (t2396*s_right_shoulder_lift - c_right_shoulder_lift*t2398)
-                           + s_right_shoulder_lift*t2424) + s_right_shoulder_lift*t2369 - c_right_shoulder_lift*t2368;
+  const Pack t2502 = t2238*s_right_shoulder_lift - t2237*c_right_shoulder_lift
+      + 0.25*(s_right_shoulder_lift*t2226 - t2225*c_right_shoulder_lift
+              - (s_right_shoulder_lift*t2213 - c_right_shoulder_lift*t2214));
+  const Pack t2503 = t2243*s_right_shoulder_lift - t2242*c_right_shoulder_lift
+      + 0.25*(s_right_shoulder_lift*t2260 - c_right_shoulder_lift*t2259
+              - (s_right_shoulder_lift*t2252 - c_right_shoulder_lift*t2251));
+  const Pack t2504 = t2345*s_right_shoulder_lift - c_right_shoulder_lift*t2344
+      + (t2320*s_right_shoulder_lift - c_right_shoulder_lift*t2321
+         - (t2306*s_right_shoulder_lift - c_right_shoulder_lift*t2305))*0.25;
+  const Pack t2505 = 0.25*(s_right_shoulder_lift*t2424 - t2423*c_right_shoulder_lift
+                           - (t2396*s_right_shoulder_lift - c_right_shoulder_lift*t2398))
+      + (s_right_shoulder_lift*t2369 - c_right_shoulder_lift*t2368);
   const Pack t2506 = 0.25*(t1219 + t1212);
   const Pack t2507 = (t1483 + t1344)*0.25;
   const Pack t2508 = 0.25*(-t1371 + t1382);
@@ -21326,17 +21406,17 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t2525 = (-t2215 + t2227)*0.25 + t2203;
   const Pack t2526 = t2244 + 0.25*(-t2246 + t2254);
   store(Y + 0 * stride, qdd_r_0);  // (0, 0)
-  store(Y + 1 * stride, 0.25*(t4 - (t9 + t12) + t15) + t16*s_left_shoulder_pan);  // (0, 1)
+  store(Y + 1 * stride, 0.25*(t4 + t15 - (t9 + t12)) + t16*s_left_shoulder_pan);  // (0, 1)
   store(Y + 2 * stride, t18);  // (0, 2)
-  store(Y + 3 * stride, -s_left_shoulder_pan*qdd_r_1 + c_left_shoulder_pan*0.25*(t20 + t21));  // (0, 3)
+  store(Y + 3 * stride, -s_left_shoulder_pan*qdd_r_1 + c_left_shoulder_pan*(0.25*(t20 + t21)));  // (0, 3)
   store(Y + 4 * stride, -c_left_shoulder_pan*qdd_r_1 + 0.25*s_left_shoulder_pan*
-        (-(t20 + t22) - (-(t23 + t24) + t23) + t22));  // (0, 4)
-  store(Y + 5 * stride, 0.25*(-(t9 + t25) + t26 + t15));  // (0, 5)
+        (t22 - (t20 + t22) - (-(t23 + t24) + t23)));  // (0, 4)
+  store(Y + 5 * stride, 0.25*(t26 + t15 - (t9 + t25)));  // (0, 5)
   store(Y + 6 * stride, 0.25*t31 + s_left_shoulder_pan*t32);  // (0, 6)
   store(Y + 7 * stride, 0.25*t37 + c_left_shoulder_pan*t32);  // (0, 7)
   store(Y + 8 * stride, 0.25*t54 - s_left_shoulder_pan*c_left_shoulder_lift*t55);  // (0, 8)
   store(Y + 9 * stride, -s_left_shoulder_pan*(c_left_shoulder_lift*t56 - t57) + t72*0.25);  // (0, 9)
-  store(Y + 10 * stride, -t74*s_left_shoulder_pan + c_left_shoulder_pan*t55 + 0.25*t88);  // (0, 10)
+  store(Y + 10 * stride, c_left_shoulder_pan*t55 - t74*s_left_shoulder_pan + 0.25*t88);  // (0, 10)
   store(Y + 11 * stride, c_left_shoulder_pan*t56 + t89*s_left_shoulder_pan + 0.25*t96);  // (0, 11)
   store(Y + 12 * stride, t97);  // (0, 12)
   store(Y + 13 * stride, t123);  // (0, 13)
@@ -21345,8 +21425,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
         s_left_shoulder_pan);  // (0, 15)
   store(Y + 16 * stride, -(c_left_shoulder_lift*t168 - s_left_shoulder_lift*t169)*s_left_shoulder_pan
         + 0.25*t188);  // (0, 16)
-  store(Y + 17 * stride, -t195*s_left_shoulder_pan + c_left_shoulder_pan*t164 + 0.25*t211);  // (0, 17)
-  store(Y + 18 * stride, -s_left_shoulder_pan*t214 + c_left_shoulder_pan*t167 + 0.25*t229);  // (0, 18)
+  store(Y + 17 * stride, c_left_shoulder_pan*t164 - t195*s_left_shoulder_pan + 0.25*t211);  // (0, 17)
+  store(Y + 18 * stride, c_left_shoulder_pan*t167 - s_left_shoulder_pan*t214 + 0.25*t229);  // (0, 18)
   store(Y + 19 * stride, 0.25*t234 + c_left_shoulder_pan*t189);  // (0, 19)
   store(Y + 20 * stride, t279);  // (0, 20)
   store(Y + 21 * stride, t305);  // (0, 21)
@@ -21354,48 +21434,51 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
         (c_left_shoulder_lift*t340 - t341*s_left_shoulder_lift));  // (0, 22)
   store(Y + 23 * stride, -s_left_shoulder_pan*(-t347*s_left_shoulder_lift + c_left_shoulder_lift*t348)
         + 0.25*t375);  // (0, 23)
-  store(Y + 24 * stride, 0.25*t398 - t410*s_left_shoulder_pan + c_left_shoulder_pan*t337);  // (0, 24)
-  store(Y + 25 * stride, t427*0.25 - s_left_shoulder_pan*(c_left_shoulder_lift*t428 - t429)
-        - c_left_shoulder_pan*t344);  // (0, 25)
+  store(Y + 24 * stride, 0.25*t398 + (c_left_shoulder_pan*t337 - t410*s_left_shoulder_pan));  // (0, 24)
+  store(Y + 25 * stride, t427*0.25 - (s_left_shoulder_pan*(c_left_shoulder_lift*t428 - t429)
+                                      + c_left_shoulder_pan*t344));  // (0, 25)
   store(Y + 26 * stride, c_left_shoulder_pan*t399 + 0.25*t438);  // (0, 26)
   store(Y + 27 * stride, t498);  // (0, 27)
   store(Y + 28 * stride, t539);  // (0, 28)
-  store(Y + 29 * stride, c_left_shoulder_pan*t541 + 0.25*t576
-        - s_left_shoulder_pan*(c_left_shoulder_lift*t580 - s_left_shoulder_lift*t581));  // (0, 29)
-  store(Y + 30 * stride, c_left_shoulder_pan*t585 + 0.25*t618
-        - s_left_shoulder_pan*(c_left_shoulder_lift*t622 - t623*s_left_shoulder_lift));  // (0, 30)
-  store(Y + 31 * stride, c_left_shoulder_pan*t625 + 0.25*t648
-        - s_left_shoulder_pan*(c_left_shoulder_lift*t656 - s_left_shoulder_lift*t657));  // (0, 31)
+  store(Y + 29 * stride, c_left_shoulder_pan*t541 - s_left_shoulder_pan*
+        (c_left_shoulder_lift*t580 - s_left_shoulder_lift*t581) + 0.25*t576);  // (0, 29)
+  store(Y + 30 * stride, c_left_shoulder_pan*t585 - s_left_shoulder_pan*
+        (c_left_shoulder_lift*t622 - t623*s_left_shoulder_lift) + 0.25*t618);  // (0, 30)
+  store(Y + 31 * stride, c_left_shoulder_pan*t625 - s_left_shoulder_pan*
+        (c_left_shoulder_lift*t656 - s_left_shoulder_lift*t657) + 0.25*t648);  // (0, 31)
   store(Y + 32 * stride, c_left_shoulder_pan*t649 - (c_left_shoulder_lift*t664 - t665*s_left_shoulder_lift)*
         s_left_shoulder_pan + 0.25*t689);  // (0, 32)
   store(Y + 33 * stride, -s_left_shoulder_pan*(-t692*s_left_shoulder_lift + c_left_shoulder_lift*t693)
         + 0.25*t706);  // (0, 33)
   store(Y + 34 * stride, t784);  // (0, 34)
   store(Y + 35 * stride, t844);  // (0, 35)
-  store(Y + 36 * stride, 0.25*t879 + c_left_shoulder_pan*t884
-        - (-s_left_shoulder_lift*t889 + c_left_shoulder_lift*t890)*s_left_shoulder_pan);  // (0, 36)
-  store(Y + 37 * stride, 0.25*t927 - c_left_shoulder_pan*t930
-        - s_left_shoulder_pan*(c_left_shoulder_lift*t935 - t936*s_left_shoulder_lift));  // (0, 37)
-  store(Y + 38 * stride, t968*0.25 - (-t979*s_left_shoulder_lift + c_left_shoulder_lift*t980)*s_left_shoulder_pan
-        + c_left_shoulder_pan*t983);  // (0, 38)
-  store(Y + 39 * stride, -s_left_shoulder_pan*(-s_left_shoulder_lift*t991 + c_left_shoulder_lift*t992)
-        + c_left_shoulder_pan*t995 + 0.25*t1022);  // (0, 39)
-  store(Y + 40 * stride, -s_left_shoulder_pan*(c_left_shoulder_lift*t1026 - s_left_shoulder_lift*t1027) + 0.25*t1044
-        - c_left_shoulder_pan*t1045);  // (0, 40)
+  store(Y + 36 * stride, 0.25*t879 + (c_left_shoulder_pan*t884
+                                      - (-s_left_shoulder_lift*t889 + c_left_shoulder_lift*t890)*
+                                      s_left_shoulder_pan));  // (0, 36)
+  store(Y + 37 * stride, 0.25*t927 - (c_left_shoulder_pan*t930
+                                      + s_left_shoulder_pan*(c_left_shoulder_lift*t935
+      - t936*s_left_shoulder_lift)));  // (0, 37)
+  store(Y + 38 * stride, t968*0.25 + (c_left_shoulder_pan*t983
+                                      - (-t979*s_left_shoulder_lift + c_left_shoulder_lift*t980)*
+                                      s_left_shoulder_pan));  // (0, 38)
+  store(Y + 39 * stride, c_left_shoulder_pan*t995 - s_left_shoulder_pan*
+        (-s_left_shoulder_lift*t991 + c_left_shoulder_lift*t992) + 0.25*t1022);  // (0, 39)
+  store(Y + 40 * stride, 0.25*t1044 - (s_left_shoulder_pan*(c_left_shoulder_lift*t1026 - s_left_shoulder_lift*t1027)
+                                       + c_left_shoulder_pan*t1045));  // (0, 40)
   store(Y + 41 * stride, t1129);  // (0, 41)
   store(Y + 42 * stride, t1202);  // (0, 42)
-  store(Y + 43 * stride, 0.25*(-(t1206 + t1209) + t1213 + t1216) + t1217*s_right_shoulder_pan);  // (0, 43)
-  store(Y + 44 * stride, 0.25*t1222 + s_right_shoulder_pan*t1223*2.0);  // (0, 44)
+  store(Y + 43 * stride, 0.25*(t1213 + t1216 - (t1206 + t1209)) + t1217*s_right_shoulder_pan);  // (0, 43)
+  store(Y + 44 * stride, 0.25*t1222 + s_right_shoulder_pan*2.0*t1223);  // (0, 44)
   store(Y + 45 * stride, qdd_r_7*s_right_shoulder_pan + 0.25*c_right_shoulder_pan*
         (t1224 - (t1224 + t1226) - (-(t1227 - t1228) + t1227)));  // (0, 45)
   store(Y + 46 * stride, 0.25*(t1228 + t1226)*s_right_shoulder_pan + qdd_r_7*c_right_shoulder_pan);  // (0, 46)
-  store(Y + 47 * stride, 0.25*(t1229 - (t1230 + t1206) + t1216));  // (0, 47)
+  store(Y + 47 * stride, 0.25*(t1229 + t1216 - (t1230 + t1206)));  // (0, 47)
   store(Y + 48 * stride, 0.25*t1235 + t1236*s_right_shoulder_pan);  // (0, 48)
   store(Y + 49 * stride, 0.25*t1239 + t1236*c_right_shoulder_pan);  // (0, 49)
   store(Y + 50 * stride, c_right_shoulder_lift*s_right_shoulder_pan*t1240 + 0.25*t1257);  // (0, 50)
   store(Y + 51 * stride, s_right_shoulder_pan*(-t1258 - c_right_shoulder_lift*t1259) + 0.25*t1276);  // (0, 51)
-  store(Y + 52 * stride, -c_right_shoulder_pan*t1240 + t1278*s_right_shoulder_pan + 0.25*t1289);  // (0, 52)
-  store(Y + 53 * stride, c_right_shoulder_pan*t1259 + 0.25*t1298 - t1299*s_right_shoulder_pan);  // (0, 53)
+  store(Y + 52 * stride, t1278*s_right_shoulder_pan - c_right_shoulder_pan*t1240 + 0.25*t1289);  // (0, 52)
+  store(Y + 53 * stride, c_right_shoulder_pan*t1259 - t1299*s_right_shoulder_pan + 0.25*t1298);  // (0, 53)
   store(Y + 54 * stride, t1300 - t1277*c_right_shoulder_pan);  // (0, 54)
   store(Y + 55 * stride, t1323);  // (0, 55)
   store(Y + 56 * stride, t1338);  // (0, 56)
@@ -21403,8 +21486,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
         + 0.25*t1368);  // (0, 57)
   store(Y + 58 * stride, 0.25*t1391 + s_right_shoulder_pan*
         (c_right_shoulder_lift*t1393 + t1394*s_right_shoulder_lift));  // (0, 58)
-  store(Y + 59 * stride, -c_right_shoulder_pan*t1339 + 0.25*t1413 + t1419*s_right_shoulder_pan);  // (0, 59)
-  store(Y + 60 * stride, 0.25*t1430 + t1392*c_right_shoulder_pan + (-t1431 - t1432)*s_right_shoulder_pan);  // (0, 60)
+  store(Y + 59 * stride, t1419*s_right_shoulder_pan - c_right_shoulder_pan*t1339 + 0.25*t1413);  // (0, 59)
+  store(Y + 60 * stride, 0.25*t1430 + (t1392*c_right_shoulder_pan + (-t1431 - t1432)*s_right_shoulder_pan));  // (0, 60)
   store(Y + 61 * stride, 0.25*t1437 - c_right_shoulder_pan*t1414);  // (0, 61)
   store(Y + 62 * stride, t1482);  // (0, 62)
   store(Y + 63 * stride, t1509);  // (0, 63)
@@ -21417,14 +21500,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 68 * stride, 0.25*t1640 - c_right_shoulder_pan*t1578);  // (0, 68)
   store(Y + 69 * stride, t1701);  // (0, 69)
   store(Y + 70 * stride, t1748);  // (0, 70)
-  store(Y + 71 * stride, -c_right_shoulder_pan*t1750 + 0.25*t1785
-        + (t1789*s_right_shoulder_lift + c_right_shoulder_lift*t1790)*s_right_shoulder_pan);  // (0, 71)
-  store(Y + 72 * stride, (s_right_shoulder_lift*t1797 + c_right_shoulder_lift*t1798)*s_right_shoulder_pan + 0.25*t1825
-        - t1826*c_right_shoulder_pan);  // (0, 72)
+  store(Y + 71 * stride, (t1789*s_right_shoulder_lift + c_right_shoulder_lift*t1790)*s_right_shoulder_pan
+        - c_right_shoulder_pan*t1750 + 0.25*t1785);  // (0, 71)
+  store(Y + 72 * stride, (s_right_shoulder_lift*t1797 + c_right_shoulder_lift*t1798)*s_right_shoulder_pan
+        - t1826*c_right_shoulder_pan + 0.25*t1825);  // (0, 72)
   store(Y + 73 * stride, (s_right_shoulder_lift*t1836 + c_right_shoulder_lift*t1837)*s_right_shoulder_pan
         - c_right_shoulder_pan*t1838 + 0.25*t1869);  // (0, 73)
-  store(Y + 74 * stride, -c_right_shoulder_pan*t1829 + (c_right_shoulder_lift*t1876 + t1877*s_right_shoulder_lift)*
-        s_right_shoulder_pan + 0.25*t1903);  // (0, 74)
+  store(Y + 74 * stride, (c_right_shoulder_lift*t1876 + t1877*s_right_shoulder_lift)*s_right_shoulder_pan
+        - c_right_shoulder_pan*t1829 + 0.25*t1903);  // (0, 74)
   store(Y + 75 * stride, 0.25*t1916 + (c_right_shoulder_lift*t1919 + s_right_shoulder_lift*t1920)*
         s_right_shoulder_pan);  // (0, 75)
   store(Y + 76 * stride, t1999);  // (0, 76)
@@ -21435,46 +21518,46 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
         - c_right_shoulder_pan*t2117 + 0.25*t2150);  // (0, 79)
   store(Y + 80 * stride, (t2162*s_right_shoulder_lift + c_right_shoulder_lift*t2163)*s_right_shoulder_pan
         - c_right_shoulder_pan*t2167 + 0.25*t2198);  // (0, 80)
-  store(Y + 81 * stride, -c_right_shoulder_pan*t2203 + 0.25*t2228
-        + s_right_shoulder_pan*(t2237*s_right_shoulder_lift + c_right_shoulder_lift*t2238));  // (0, 81)
+  store(Y + 81 * stride, s_right_shoulder_pan*(t2237*s_right_shoulder_lift + c_right_shoulder_lift*t2238)
+        - c_right_shoulder_pan*t2203 + 0.25*t2228);  // (0, 81)
   store(Y + 82 * stride, (t2242*s_right_shoulder_lift + t2243*c_right_shoulder_lift)*s_right_shoulder_pan
         - t2244*c_right_shoulder_pan + 0.25*t2261);  // (0, 82)
   store(Y + 83 * stride, t2349);  // (0, 83)
   store(Y + 84 * stride, t2429);  // (0, 84)
   store(Y + 85 * stride, 0.0);  // (1, 0)
   store(Y + 86 * stride, (t33 - t35)*0.25);  // (1, 1)
-  store(Y + 87 * stride, 0.25*(-(-t23 + t34) - t22 + t36));  // (1, 2)
+  store(Y + 87 * stride, 0.25*(t36 - t22 - (-t23 + t34)));  // (1, 2)
   store(Y + 88 * stride, -t16);  // (1, 3)
   store(Y + 89 * stride, -t17);  // (1, 4)
   store(Y + 90 * stride, qdd_r_1);  // (1, 5)
   store(Y + 91 * stride, t109 + t16*k0);  // (1, 6)
   store(Y + 92 * stride, k0*t17 + t98);  // (1, 7)
-  store(Y + 93 * stride, 0.25*(t40*s_left_shoulder_lift - (-t2430 + s_left_shoulder_lift*t50) - t2431)
+  store(Y + 93 * stride, 0.25*(t40*s_left_shoulder_lift - t2431 - (-t2430 + s_left_shoulder_lift*t50))
         + t57);  // (1, 8)
   store(Y + 94 * stride, t2432);  // (1, 9)
   store(Y + 95 * stride, t89 + 0.25*(t83*s_left_shoulder_lift + t85*c_left_shoulder_lift
                                      - (t81*s_left_shoulder_lift + c_left_shoulder_lift*t78)));  // (1, 10)
-  store(Y + 96 * stride, (s_left_shoulder_lift*t94 - (t130 + t90*s_left_shoulder_lift) + t135)*0.25 + t74);  // (1, 11)
+  store(Y + 96 * stride, (s_left_shoulder_lift*t94 + t135 - (t130 + t90*s_left_shoulder_lift))*0.25 + t74);  // (1, 11)
   store(Y + 97 * stride, 0.25*(t58*s_left_shoulder_lift + t2431 - (s_left_shoulder_lift*t67 + t2430)));  // (1, 12)
   store(Y + 98 * stride, t125);  // (1, 13)
   store(Y + 99 * stride, t122);  // (1, 14)
   store(Y + 100 * stride, t2433);  // (1, 15)
   store(Y + 101 * stride, t2434);  // (1, 16)
-  store(Y + 102 * stride, 0.25*(c_left_shoulder_lift*t208 - (c_left_shoulder_lift*t202 + t203*s_left_shoulder_lift)
-                                + s_left_shoulder_lift*t207) + t213 + t212);  // (1, 17)
+  store(Y + 102 * stride, 0.25*(c_left_shoulder_lift*t208 + s_left_shoulder_lift*t207
+                                - (c_left_shoulder_lift*t202 + t203*s_left_shoulder_lift)) + (t213 + t212));  // (1, 17)
   store(Y + 103 * stride, t192 + t194 + 0.25*(c_left_shoulder_lift*t221 + t219*s_left_shoulder_lift
                                               - (c_left_shoulder_lift*t227 + t225*s_left_shoulder_lift)));  // (1, 18)
-  store(Y + 104 * stride, 0.25*(-(c_left_shoulder_lift*t231 + t230*s_left_shoulder_lift) + t233*c_left_shoulder_lift
-                                + t232*s_left_shoulder_lift));  // (1, 19)
+  store(Y + 104 * stride, 0.25*(t233*c_left_shoulder_lift + t232*s_left_shoulder_lift
+                                - (c_left_shoulder_lift*t231 + t230*s_left_shoulder_lift)));  // (1, 19)
   store(Y + 105 * stride, t2435);  // (1, 20)
   store(Y + 106 * stride, t2436);  // (1, 21)
   store(Y + 107 * stride, t2437);  // (1, 22)
   store(Y + 108 * stride, t2438);  // (1, 23)
-  store(Y + 109 * stride, 0.25*(-(s_left_shoulder_lift*t395 + c_left_shoulder_lift*t396) + t385*c_left_shoulder_lift
-                                + t386*s_left_shoulder_lift) + t447 + t429);  // (1, 24)
+  store(Y + 109 * stride, 0.25*(t385*c_left_shoulder_lift + t386*s_left_shoulder_lift
+                                - (s_left_shoulder_lift*t395 + c_left_shoulder_lift*t396)) + (t447 + t429));  // (1, 24)
   store(Y + 110 * stride, t2439);  // (1, 25)
-  store(Y + 111 * stride, 0.25*(-(s_left_shoulder_lift*t437 + t436*c_left_shoulder_lift) + s_left_shoulder_lift*t433
-                                + t432*c_left_shoulder_lift));  // (1, 26)
+  store(Y + 111 * stride, 0.25*(s_left_shoulder_lift*t433 + t432*c_left_shoulder_lift
+                                - (s_left_shoulder_lift*t437 + t436*c_left_shoulder_lift)));  // (1, 26)
   store(Y + 112 * stride, t2440);  // (1, 27)
   store(Y + 113 * stride, t2441);  // (1, 28)
   store(Y + 114 * stride, t2442);  // (1, 29)
@@ -21730,7 +21813,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 364 * stride, t2464);  // (4, 24)
   store(Y + 365 * stride, t2465);  // (4, 25)
   store(Y + 366 * stride, t2466);  // (4, 26)
-  store(Y + 367 * stride, t451 + 0.25*(t490 + t465 + t493));  // (4, 27)
+  store(Y + 367 * stride, t451 + 0.25*(t490 + t493 + t465));  // (4, 27)
   store(Y + 368 * stride, 0.25*(t517 - t524) + t504);  // (4, 28)
   store(Y + 369 * stride, t2467);  // (4, 29)
   store(Y + 370 * stride, t2468);  // (4, 30)
@@ -21912,10 +21995,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 546 * stride, 0.25*(t864 + t937));  // (6, 36)
   store(Y + 547 * stride, 0.25*(t900 - t899 - (-t909 + t910)));  // (6, 37)
   store(Y + 548 * stride, t880 + t881 + 0.25*(t892 + t891 - (t915 + t913)));  // (6, 38)
-  store(Y + 549 * stride, -t928 + 0.25*(-(t917 - t850) - t868 + t895));  // (6, 39)
-  store(Y + 550 * stride, 0.25*(t592 + t672 + t593) - t970);  // (6, 40)
+  store(Y + 549 * stride, -t928 + 0.25*(t895 - t868 - (t917 - t850)));  // (6, 39)
+  store(Y + 550 * stride, 0.25*(t592 + t593 + t672) - t970);  // (6, 40)
   store(Y + 551 * stride, t1048 + 0.25*(t1094 - t1070));  // (6, 41)
-  store(Y + 552 * stride, t1136 + 0.25*(t1157 + t1182 + t1183));  // (6, 42)
+  store(Y + 552 * stride, t1136 + 0.25*(t1157 + (t1182 + t1183)));  // (6, 42)
   store(Y + 553 * stride, 0.0);  // (6, 43)
   store(Y + 554 * stride, 0.0);  // (6, 44)
   store(Y + 555 * stride, 0.0);  // (6, 45)
@@ -22011,29 +22094,28 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 645 * stride, 0.25*(t1251*s_right_shoulder_lift - t2477 - (s_right_shoulder_lift*t1248 - t2478))
         + t1258);  // (7, 50)
   store(Y + 646 * stride, t2479);  // (7, 51)
-  store(Y + 647 * stride, t1299 + (-(-t1288*c_right_shoulder_lift + t1285*s_right_shoulder_lift)
-                                   - c_right_shoulder_lift*t1282 + t1283*s_right_shoulder_lift)*0.25);  // (7, 52)
-  store(Y + 648 * stride, t1278 + (-c_right_shoulder_lift*t1291
-                                   - (-c_right_shoulder_lift*t1297 + s_right_shoulder_lift*t1296)
-                                   + t1290*s_right_shoulder_lift)*0.25);  // (7, 53)
-  store(Y + 649 * stride, 0.25*(-s_right_shoulder_lift*t1263 - (-t1274*s_right_shoulder_lift + t2478)
-                                + t2477));  // (7, 54)
+  store(Y + 647 * stride, t1299 + (t1283*s_right_shoulder_lift - c_right_shoulder_lift*t1282
+                                   - (-t1288*c_right_shoulder_lift + t1285*s_right_shoulder_lift))*0.25);  // (7, 52)
+  store(Y + 648 * stride, t1278 + (t1290*s_right_shoulder_lift - c_right_shoulder_lift*t1291
+                                   - (-c_right_shoulder_lift*t1297 + s_right_shoulder_lift*t1296))*0.25);  // (7, 53)
+  store(Y + 649 * stride, 0.25*(t2477 - s_right_shoulder_lift*t1263
+                                - (-t1274*s_right_shoulder_lift + t2478)));  // (7, 54)
   store(Y + 650 * stride, -t1324);  // (7, 55)
   store(Y + 651 * stride, t1303);  // (7, 56)
   store(Y + 652 * stride, t2480);  // (7, 57)
   store(Y + 653 * stride, t2481);  // (7, 58)
   store(Y + 654 * stride, t2482);  // (7, 59)
   store(Y + 655 * stride, t2483);  // (7, 60)
-  store(Y + 656 * stride, (-(-c_right_shoulder_lift*t1435 + t1436*s_right_shoulder_lift) + t1433*s_right_shoulder_lift
-                           - c_right_shoulder_lift*t1434)*0.25);  // (7, 61)
+  store(Y + 656 * stride, (t1433*s_right_shoulder_lift - c_right_shoulder_lift*t1434
+                           - (-c_right_shoulder_lift*t1435 + t1436*s_right_shoulder_lift))*0.25);  // (7, 61)
   store(Y + 657 * stride, t2484);  // (7, 62)
   store(Y + 658 * stride, t2485);  // (7, 63)
   store(Y + 659 * stride, t2486);  // (7, 64)
   store(Y + 660 * stride, t2487);  // (7, 65)
   store(Y + 661 * stride, t2488);  // (7, 66)
   store(Y + 662 * stride, t2489);  // (7, 67)
-  store(Y + 663 * stride, 0.25*(t1638*s_right_shoulder_lift - (-c_right_shoulder_lift*t1634
-      + t1635*s_right_shoulder_lift) - c_right_shoulder_lift*t1639));  // (7, 68)
+  store(Y + 663 * stride, 0.25*(t1638*s_right_shoulder_lift - c_right_shoulder_lift*t1639
+                                - (-c_right_shoulder_lift*t1634 + t1635*s_right_shoulder_lift)));  // (7, 68)
   store(Y + 664 * stride, t2490);  // (7, 69)
   store(Y + 665 * stride, t2491);  // (7, 70)
   store(Y + 666 * stride, t2492);  // (7, 71)
@@ -22105,7 +22187,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 732 * stride, 0.25*(-t1284 + t1279) + t1240);  // (8, 52)
   store(Y + 733 * stride, 0.25*(t1293 - t1295) - t1259);  // (8, 53)
   store(Y + 734 * stride, t1277 + t2506);  // (8, 54)
-  store(Y + 735 * stride, t1322 + 0.25*(t1313 + t1319 + t1315));  // (8, 55)
+  store(Y + 735 * stride, t1322 + 0.25*(t1313 + t1315 + t1319));  // (8, 55)
   store(Y + 736 * stride, 0.25*(t1329 - t1332) + t1337);  // (8, 56)
   store(Y + 737 * stride, t2507);  // (8, 57)
   store(Y + 738 * stride, t2508);  // (8, 58)
@@ -22290,7 +22372,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 917 * stride, t2515);  // (10, 67)
   store(Y + 918 * stride, t2516);  // (10, 68)
   store(Y + 919 * stride, 0.25*(t1645 - t1674) + t1698);  // (10, 69)
-  store(Y + 920 * stride, (t1744 + t1732 + t1734)*0.25 + t1708);  // (10, 70)
+  store(Y + 920 * stride, (t1744 + (t1732 + t1734))*0.25 + t1708);  // (10, 70)
   store(Y + 921 * stride, t2517);  // (10, 71)
   store(Y + 922 * stride, t2518);  // (10, 72)
   store(Y + 923 * stride, t2519);  // (10, 73)
@@ -22474,7 +22556,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 1101 * stride, -t2109 + 0.25*(-t2204 + t2220));  // (12, 81)
   store(Y + 1102 * stride, t2151 + 0.25*(t1817 + t2168));  // (12, 82)
   store(Y + 1103 * stride, 0.25*(t2315 - t2295) + t2339);  // (12, 83)
-  store(Y + 1104 * stride, t2356 + 0.25*(t2385 + t2418 + t2386));  // (12, 84)
+  store(Y + 1104 * stride, t2356 + 0.25*(t2385 + t2386 + t2418));  // (12, 84)
 }
 }  // namespace block
 

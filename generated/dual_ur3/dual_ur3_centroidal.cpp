@@ -35,7 +35,7 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t0 = s_right_wrist_2*k2;
   const double t1 = s_right_wrist_1*t0 + k3*c_right_wrist_1;
   const double t2 = k4*s_right_wrist_2;
-  const double t3 = c_right_wrist_1*t2 + k3*s_right_wrist_1 + k5;
+  const double t3 = c_right_wrist_1*t2 + (k3*s_right_wrist_1 + k5);
   const double t4 = t1*c_right_elbow - s_right_elbow*t3;
   const double t5 = c_right_shoulder_lift*t4;
   const double t6 = k3*s_left_wrist_1 + k5 + k4*c_left_wrist_1*s_left_wrist_2;
@@ -47,7 +47,7 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t12 = -t11*s_right_shoulder_lift;
   const double t13 = -c_left_elbow*t8 + s_left_elbow*t6;
   const double t14 = c_left_shoulder_lift*t13;
-  const double t15 = k1 + t5 + t10 + t12 + t14;
+  const double t15 = k1 + t5 + t14 + (t10 + t12);
   const double t16 = k7 + c_left_wrist_2*k2;
   const double t17 = s_left_shoulder_pan*t16;
   const double t18 = k7 + c_right_wrist_2*k2;
@@ -101,7 +101,7 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t66 = t65*s_right_wrist_1 - c_right_wrist_1*t64;
   com[0] = t25;  // x
   com[1] = t26;  // y
-  com[2] = (t28 + k8 + t29 - t30 + t31)*k0;  // z
+  com[2] = (t28 + k8 + t31 + t29 - t30)*k0;  // z
   J[0] = -t26;  // (0, 0)
   J[1] = -t32*t33;  // (0, 1)
   J[2] = -k0*(t35*t9 - t36*t13);  // (0, 2)
@@ -254,7 +254,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t4 = s_right_wrist_2*k1;
   const double t5 = s_right_wrist_1*t4 + k2*c_right_wrist_1;
   const double t6 = k3*s_right_wrist_2;
-  const double t7 = c_right_wrist_1*t6 + k2*s_right_wrist_1 + k4;
+  const double t7 = c_right_wrist_1*t6 + (k2*s_right_wrist_1 + k4);
   const double t8 = t5*c_right_elbow - s_right_elbow*t7;
   const double t9 = t5*s_right_elbow;
   const double t10 = t7*c_right_elbow;
@@ -278,7 +278,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t28 = t11*s_right_shoulder_lift;
   const double t29 = -t28;
   const double t30 = c_left_shoulder_lift*t22;
-  const double t31 = k6 + t26 + t27 + t29 + t30;
+  const double t31 = k6 + t26 + t30 + (t27 + t29);
   const double t32 = t25*s_waist + t31*c_waist;
   const double t33 = s_left_shoulder_pan*t23;
   const double t34 = c_left_shoulder_pan*t0;
@@ -374,22 +374,22 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t124 = t121*s_right_wrist_1;
   const double t125 = s_right_wrist_2*s_right_wrist_2;
   const double t126 = c_right_wrist_2*c_right_wrist_2;
-  const double t127 = t125*k13 + t126*k14 + k15 + t119;
+  const double t127 = t125*k13 + t126*k14 + (k15 + t119);
   const double t128 = -t124 + c_right_wrist_1*t127;
   const double t129 = t5*k16;
-  const double t130 = c_right_wrist_1*t123 + s_right_wrist_1*t128 + t129;
+  const double t130 = c_right_wrist_1*t123 + t129 + s_right_wrist_1*t128;
   const double t131 = c_right_wrist_1*t120 + t124;
   const double t132 = -k17*(c_right_wrist_1*t4 + s_right_wrist_1*k7);
   const double t133 = s_right_wrist_1*t127 + t122;
   const double t134 = c_right_wrist_1*t131 + t132 + s_right_wrist_1*t133;
   const double t135 = s_right_elbow*t130 + t134*c_right_elbow;
-  const double t136 = -c_right_wrist_1*t128 + k18 + s_right_wrist_1*t123;
-  const double t137 = c_right_wrist_1*t133 - s_right_wrist_1*t131 + t129;
+  const double t136 = k18 + s_right_wrist_1*t123 - c_right_wrist_1*t128;
+  const double t137 = c_right_wrist_1*t133 + (t129 - s_right_wrist_1*t131);
   const double t138 = s_right_elbow*t136 - c_right_elbow*t137;
   const double t139 = t118 + c_right_elbow*t135 - t138*s_right_elbow;
   const double t140 = c_right_elbow*t136 + s_right_elbow*t137;
   const double t141 = -t134*s_right_elbow + c_right_elbow*t130;
-  const double t142 = -s_right_elbow*t140 + t141*c_right_elbow + k19*t8;
+  const double t142 = k19*t8 - s_right_elbow*t140 + t141*c_right_elbow;
   const double t143 = c_right_shoulder_lift*t139 + t142*s_right_shoulder_lift;
   const double t144 = k20 + t140*c_right_elbow + t141*s_right_elbow;
   const double t145 = t138*c_right_elbow - t8*k19 + s_right_elbow*t135;
@@ -403,50 +403,50 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t153 = c_left_wrist_1*t150;
   const double t154 = s_left_wrist_2*s_left_wrist_2;
   const double t155 = c_left_wrist_2*c_left_wrist_2;
-  const double t156 = k23*t154 + k15 + t148 + k14*t155;
+  const double t156 = k23*t154 + (k15 + t148) + k14*t155;
   const double t157 = -t153 + t156*s_left_wrist_1;
   const double t158 = k24*t19;
-  const double t159 = -t152*s_left_wrist_1 + t157*c_left_wrist_1 + t158;
+  const double t159 = t158 - t152*s_left_wrist_1 + t157*c_left_wrist_1;
   const double t160 = t151 + t156*c_left_wrist_1;
   const double t161 = t149*s_left_wrist_1 + t153;
-  const double t162 = t160*c_left_wrist_1 + k25 + s_left_wrist_1*t161;
+  const double t162 = t160*c_left_wrist_1 + (k25 + s_left_wrist_1*t161);
   const double t163 = -s_left_elbow*t159 + c_left_elbow*t162;
   const double t164 = t22*k26;
-  const double t165 = t160*s_left_wrist_1 + t158 - c_left_wrist_1*t161;
+  const double t165 = t160*s_left_wrist_1 + (t158 - c_left_wrist_1*t161);
   const double t166 = k27*(t14 + t15);
-  const double t167 = t157*s_left_wrist_1 + c_left_wrist_1*t152 + t166;
+  const double t167 = t157*s_left_wrist_1 + (c_left_wrist_1*t152 + t166);
   const double t168 = -c_left_elbow*t165 + t167*s_left_elbow;
-  const double t169 = -t163*s_left_elbow + t164 + c_left_elbow*t168;
+  const double t169 = t164 - t163*s_left_elbow + c_left_elbow*t168;
   const double t170 = t167*c_left_elbow + s_left_elbow*t165;
   const double t171 = c_left_elbow*t159 + s_left_elbow*t162;
   const double t172 = (t17 + t20)*k28;
-  const double t173 = c_left_elbow*t170 + s_left_elbow*t171 + t172;
+  const double t173 = c_left_elbow*t170 + t172 + s_left_elbow*t171;
   const double t174 = t169*s_left_shoulder_lift - t173*c_left_shoulder_lift;
   const double t175 = k29 + s_left_elbow*t168 + t163*c_left_elbow;
   const double t176 = t164 - c_left_elbow*t171 + s_left_elbow*t170;
   const double t177 = s_left_shoulder_lift*t175 - t176*c_left_shoulder_lift;
-  const double t178 = -k21*t23 + t174*s_left_shoulder_lift + t177*c_left_shoulder_lift;
+  const double t178 = t174*s_left_shoulder_lift - k21*t23 + t177*c_left_shoulder_lift;
   const double t179 = -t26 + t28;
   const double t180 = (c_left_wrist_2*k35 + k36)*s_left_wrist_2;
   const double t181 = k37 + k22*c_left_wrist_2;
-  const double t182 = -t180*c_left_wrist_1 + t181*s_left_wrist_1 + k38*c_left_wrist_2 + k39;
+  const double t182 = t181*s_left_wrist_1 + (k38*c_left_wrist_2 + k39) - t180*c_left_wrist_1;
   const double t183 = t180*s_left_wrist_1 + c_left_wrist_1*t181;
-  const double t184 = c_left_elbow*t182 + k40 + s_left_elbow*t183 + k41*c_left_wrist_2;
+  const double t184 = c_left_elbow*t182 + (k40 + k41*c_left_wrist_2) + s_left_elbow*t183;
   const double t185 = -s_left_elbow*t182 + c_left_elbow*t183;
-  const double t186 = k34*c_left_wrist_2 + t184*s_left_shoulder_lift + k42 - c_left_shoulder_lift*t185;
+  const double t186 = k34*c_left_wrist_2 + k42 - c_left_shoulder_lift*t185 + t184*s_left_shoulder_lift;
   const double t187 = c_left_shoulder_pan*t186;
   const double t188 = (c_right_wrist_2*k43 + k36)*s_right_wrist_2;
   const double t189 = c_right_wrist_2*k22 + k37;
   const double t190 = s_right_wrist_1*t188 + t189*c_right_wrist_1;
-  const double t191 = c_right_wrist_2*k44 - c_right_wrist_1*t188 + t189*s_right_wrist_1 + k39;
+  const double t191 = c_right_wrist_2*k44 + k39 + t189*s_right_wrist_1 - c_right_wrist_1*t188;
   const double t192 = c_right_elbow*t190 - t191*s_right_elbow;
-  const double t193 = k45*c_right_wrist_2 + t191*c_right_elbow + k46 + s_right_elbow*t190;
-  const double t194 = -c_right_shoulder_lift*t192 + t193*s_right_shoulder_lift + k47 + c_right_wrist_2*k34;
+  const double t193 = k45*c_right_wrist_2 + k46 + t191*c_right_elbow + s_right_elbow*t190;
+  const double t194 = k47 + c_right_wrist_2*k34 - c_right_shoulder_lift*t192 + t193*s_right_shoulder_lift;
   const double t195 = t194*c_right_shoulder_pan;
-  const double t196 = -t147*s_right_shoulder_pan + s_left_shoulder_pan*t178 - k30*t179 - t79*k31 + k32*t94 - t35*k33
-      + t187 + t195;
+  const double t196 = k32*t94 - k30*t179 - t79*k31 + t195 + (t187 - t35*k33) - t147*s_right_shoulder_pan
+      + s_left_shoulder_pan*t178;
   const double t197 = -t33;
-  const double t198 = t50 + k48 + t51 + t197 + t34;
+  const double t198 = t50 + k48 + t34 + t51 + t197;
   const double t199 = t198*k49;
   const double t200 = t199 + k50;
   const double t201 = c_right_shoulder_lift*t193;
@@ -457,33 +457,33 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t206 = k14*t125 + t126*k13;
   const double t207 = t206 + t132;
   const double t208 = t118 + t207;
-  const double t209 = t205 + t208 + k52;
+  const double t209 = t205 + (t208 + k52);
   const double t210 = -t204 + s_right_shoulder_pan*t209;
   const double t211 = c_left_shoulder_lift*t175 + t176*s_left_shoulder_lift;
   const double t212 = t94*k53;
   const double t213 = c_left_shoulder_lift*t169 + t173*s_left_shoulder_lift;
-  const double t214 = c_left_shoulder_lift*t211 + t212 + s_left_shoulder_lift*t213 + k54;
+  const double t214 = c_left_shoulder_lift*t211 + (t212 + k54) + s_left_shoulder_lift*t213;
   const double t215 = t185*s_left_shoulder_lift + t184*c_left_shoulder_lift;
   const double t216 = s_left_shoulder_pan*t215;
   const double t217 = c_left_shoulder_pan*t214 - t216;
   const double t218 = t203*s_right_shoulder_pan;
   const double t219 = -t145*s_right_shoulder_lift + t144*c_right_shoulder_lift;
   const double t220 = -t139*s_right_shoulder_lift + c_right_shoulder_lift*t142;
-  const double t221 = -c_right_shoulder_lift*t219 + t205 - s_right_shoulder_lift*t220 + k54;
+  const double t221 = t205 + k54 - c_right_shoulder_lift*t219 - s_right_shoulder_lift*t220;
   const double t222 = -t218 + t221*c_right_shoulder_pan;
   const double t223 = c_left_shoulder_pan*t215;
   const double t224 = k23*t155 + k14*t154;
   const double t225 = t224 + t166;
   const double t226 = t225 + k52;
-  const double t227 = t226 + t212 + t172;
+  const double t227 = t226 + t172 + t212;
   const double t228 = -t223 + s_left_shoulder_pan*t227;
-  const double t229 = t210*c_right_shoulder_pan + k30*t105 + s_left_shoulder_pan*t217 - s_right_shoulder_pan*t222
-      - c_left_shoulder_pan*t228 + t93*k32;
+  const double t229 = t210*c_right_shoulder_pan + (k30*t105 + t93*k32) - c_left_shoulder_pan*t228
+      + s_left_shoulder_pan*t217 - s_right_shoulder_pan*t222;
   const double t230 = c_left_shoulder_lift*t213 + k21*t23 - t211*s_left_shoulder_lift;
   const double t231 = c_left_shoulder_pan*t230;
   const double t232 = s_left_shoulder_pan*t186;
-  const double t233 = t231 + t232 + t93*k33;
-  const double t234 = -t174*c_left_shoulder_lift + t177*s_left_shoulder_lift + k55;
+  const double t233 = t231 + (t232 + t93*k33);
+  const double t234 = k55 - t174*c_left_shoulder_lift + t177*s_left_shoulder_lift;
   const double t235 = t93*k49;
   const double t236 = t198*k57;
   const double t237 = t226 + t172;
@@ -507,18 +507,18 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t255 = -t253 + t254;
   const double t256 = t224 + k60;
   const double t257 = t32*k61;
-  const double t258 = t238 + t252 + t77*k62;
+  const double t258 = t238 + t77*k62 + t252;
   const double t259 = t257 + t258*k1;
   const double t260 = c_left_shoulder_pan*k62 + t245 + t249;
   const double t261 = t198*k61;
   const double t262 = c_left_wrist_2*t47 + t45*s_left_wrist_2;
   const double t263 = t199 + k63;
   const double t264 = k57*t105;
-  const double t265 = -t146*s_right_shoulder_lift + c_right_shoulder_lift*t143 + k55;
+  const double t265 = k55 - t146*s_right_shoulder_lift + c_right_shoulder_lift*t143;
   const double t266 = t117 - c_right_shoulder_lift*t220 + s_right_shoulder_lift*t219;
   const double t267 = c_right_shoulder_pan*t266;
   const double t268 = t194*s_right_shoulder_pan;
-  const double t269 = -k31*t105 + t267 + t268;
+  const double t269 = t268 - k31*t105 + t267;
   const double t270 = c_waist*k64;
   const double t271 = t254 + t270;
   const double t272 = t208 + k52;
@@ -536,8 +536,8 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t284 = t206 + k60;
   const double t285 = t270 - t82*k19 + t86*k16;
   const double t286 = t254 + t285;
-  const double t287 = t273 + t91*k67 - k16*t86 + t274;
-  const double t288 = -c_right_shoulder_pan*k67 + t281 + t278;
+  const double t287 = t273 + t91*k67 + t274 - k16*t86;
+  const double t288 = t278 - c_right_shoulder_pan*k67 + t281;
   const double t289 = t288*k1 + t261;
   const double t290 = t60*s_right_wrist_2 - c_right_wrist_2*t63;
   const double t291 = k58*s_waist;
@@ -548,7 +548,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t296 = t293 + t295;
   const double t297 = t294 + k24*t41;
   const double t298 = t291 + t297;
-  const double t299 = -k62*t47 + t291 + t297;
+  const double t299 = t291 - k62*t47 + t297;
   const double t300 = t299*k1 + k61*t65;
   const double t301 = t77*c_left_wrist_2 + t75*s_left_wrist_2;
   const double t302 = s_waist*k64;
@@ -557,15 +557,15 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t305 = t292 + t304;
   const double t306 = t57*k16;
   const double t307 = t304 + t306;
-  const double t308 = t304 + t306 + t63*k67;
+  const double t308 = t304 + t63*k67 + t306;
   const double t309 = t308*k1 + k66*t65;
   const double t310 = c_right_wrist_2*t91 + s_right_wrist_2*t89;
   const double t311 = c_right_shoulder_pan*t209 + t218;
   const double t312 = t221*s_right_shoulder_pan + t204;
   const double t313 = c_left_shoulder_pan*t227 + t216;
   const double t314 = s_left_shoulder_pan*t214 + t223;
-  const double t315 = c_right_shoulder_pan*t311 + s_right_shoulder_pan*t312 + k69 + c_left_shoulder_pan*t313
-      + (t65*t65 + t32*t32)*k49 + s_left_shoulder_pan*t314 + t94*k70 - k71*t179;
+  const double t315 = c_right_shoulder_pan*t311 + (k69 + t94*k70 - k71*t179) + c_left_shoulder_pan*t313
+      + (t65*t65 + t32*t32)*k49 + s_right_shoulder_pan*t312 + s_left_shoulder_pan*t314;
   const double t316 = t254 - t243;
   const double t317 = c_left_shoulder_pan*c_left_wrist_2 - t102*s_left_wrist_2;
   const double t318 = -t201 - t202;
@@ -579,20 +579,20 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t326 = t325*s_right_shoulder_lift;
   const double t327 = c_right_shoulder_lift*qd[8];
   const double t328 = -t327*c_waist;
-  const double t329 = c_waist*t322 + c_right_shoulder_lift*t323 - t324*s_waist + (t326 + t328)*c_right_shoulder_pan;
+  const double t329 = c_waist*t322 + (c_right_shoulder_lift*t323 - t324*s_waist) + (t326 + t328)*c_right_shoulder_pan;
   const double t330 = s_right_shoulder_lift*t323;
   const double t331 = t327*s_waist;
-  const double t332 = c_right_shoulder_lift*(-t321*c_waist - t325*c_right_shoulder_pan) - t324*t53 + t330 + t331;
+  const double t332 = c_right_shoulder_lift*(-t321*c_waist - t325*c_right_shoulder_pan) + (t330 - t324*t53 + t331);
   const double t333 = qd[9]*c_right_elbow;
-  const double t334 = -t320*t54 + t329*s_right_elbow + c_right_elbow*t332 + t333*t55;
+  const double t334 = t333*t55 - t320*t54 + t329*s_right_elbow + c_right_elbow*t332;
   const double t335 = c_right_wrist_2*qd[11];
   const double t336 = t335*k1 + k7*qd[10];
   const double t337 = c_right_wrist_1*qd[10];
   const double t338 = s_right_wrist_1*t336 + t337*t4;
   const double t339 = s_right_wrist_1*qd[10];
   const double t340 = c_right_wrist_1*(k2*qd[10] + k3*t335) + t339*t4;
-  const double t341 = t329*c_right_elbow - t320*t55 - s_right_elbow*t332 - t333*t54;
-  const double t342 = t5*t334 + t57*t338 + t58*t340 + t341*t7;
+  const double t341 = t329*c_right_elbow - (t320*t55 + t333*t54) - s_right_elbow*t332;
+  const double t342 = t5*t334 + (t57*t338 + t58*t340) + t341*t7;
   const double t343 = qd[5]*c_left_wrist_2;
   const double t344 = qd[4]*c_left_wrist_1;
   const double t345 = qd[1]*s_left_shoulder_pan;
@@ -603,46 +603,46 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t350 = s_left_shoulder_lift*t323;
   const double t351 = c_left_shoulder_lift*qd[2];
   const double t352 = t351*s_waist;
-  const double t353 = c_left_shoulder_lift*t346 + (t348 + t349)*c_left_shoulder_pan + t350 + t352;
+  const double t353 = c_left_shoulder_lift*t346 + (t350 + t352) + (t348 + t349)*c_left_shoulder_pan;
   const double t354 = c_left_elbow*qd[3];
   const double t355 = s_left_elbow*qd[3];
   const double t356 = c_left_shoulder_lift*t323;
   const double t357 = c_waist*t351;
   const double t358 = -t325*s_left_shoulder_lift;
   const double t359 = -t347*s_waist;
-  const double t360 = t356 - s_left_shoulder_lift*t346 + (t357 + t358)*c_left_shoulder_pan + t359;
-  const double t361 = c_left_elbow*t353 + t354*t38 - t39*t355 + t360*s_left_elbow;
+  const double t360 = t356 + t359 - s_left_shoulder_lift*t346 + (t357 + t358)*c_left_shoulder_pan;
+  const double t361 = c_left_elbow*t353 + (t354*t38 - t39*t355) + t360*s_left_elbow;
   const double t362 = t355*t38 + t39*t354 + s_left_elbow*t353 - t360*c_left_elbow;
   const double t363 = qd[4]*s_left_wrist_1;
-  const double t364 = -t42*t344 + t361*c_left_wrist_1 - t362*s_left_wrist_1 - t363*t41;
+  const double t364 = t361*c_left_wrist_1 - (t42*t344 + t363*t41) - t362*s_left_wrist_1;
   const double t365 = c_left_shoulder_pan*qd[1];
   const double t366 = t365*c_waist;
   const double t367 = qd[5]*s_left_wrist_2;
-  const double t368 = s_left_shoulder_pan*(t325*s_left_wrist_2 - c_waist*t343) + c_left_wrist_2*t364
-      - t366*s_left_wrist_2 - t45*t367;
-  const double t369 = -t42*t363 + t344*t41 + t362*c_left_wrist_1 + t361*s_left_wrist_1;
+  const double t368 = s_left_shoulder_pan*(t325*s_left_wrist_2 - c_waist*t343) - t366*s_left_wrist_2 - t45*t367
+      + c_left_wrist_2*t364;
+  const double t369 = t344*t41 - t42*t363 + t362*c_left_wrist_1 + t361*s_left_wrist_1;
   const double t370 = k2*t364 + (t44*t343 + t369*s_left_wrist_2)*k1;
   const double t371 = t4*qd[11];
   const double t372 = c_right_shoulder_pan*t371;
   const double t373 = c_right_shoulder_pan*qd[7];
   const double t374 = t12*t373;
-  const double t375 = -t5*t320 - t333*t7 + t338*c_right_elbow - s_right_elbow*t340;
+  const double t375 = t338*c_right_elbow - (t5*t320 + t333*t7) - s_right_elbow*t340;
   const double t376 = t5*t333 - t320*t7 + c_right_elbow*t340 + t338*s_right_elbow;
-  const double t377 = s_right_shoulder_lift*t375 + c_right_shoulder_lift*t376 - t324*t11 + t327*t8;
+  const double t377 = s_right_shoulder_lift*t375 + (t327*t8 - t324*t11) + c_right_shoulder_lift*t376;
   const double t378 = t377*s_right_shoulder_pan;
   const double t379 = t372 + (t374 + t378);
   const double t380 = t321*t2;
   const double t381 = t79*t325 + (t379 + t380)*c_waist;
   const double t382 = (qd[4]*k7 + t343*k1)*s_left_wrist_1 + t18*t344;
   const double t383 = c_left_wrist_1*(k3*t343 + k2*qd[4]) + t18*t363;
-  const double t384 = t362*t16 - t382*t41 - t361*t19 + t42*t383;
+  const double t384 = t362*t16 + (t42*t383 - t382*t41) - t361*t19;
   const double t385 = s_right_wrist_2*qd[11];
   const double t386 = t325*s_right_shoulder_pan;
-  const double t387 = c_right_wrist_1*t334 + t58*t337 - t57*t339 + t341*s_right_wrist_1;
-  const double t388 = -t60*t385 + (t373*s_right_wrist_2 + t335*s_right_shoulder_pan)*c_waist - s_right_wrist_2*t386
+  const double t387 = c_right_wrist_1*t334 + (t58*t337 - t57*t339) + t341*s_right_wrist_1;
+  const double t388 = (t373*s_right_wrist_2 + t335*s_right_shoulder_pan)*c_waist - s_right_wrist_2*t386 - t60*t385
       + c_right_wrist_2*t387;
   const double t389 = -t347*t22;
-  const double t390 = s_left_elbow*t383 + t355*t19 + t354*t16 - c_left_elbow*t382;
+  const double t390 = s_left_elbow*t383 + (t355*t19 + t354*t16) - c_left_elbow*t382;
   const double t391 = c_left_shoulder_lift*t390;
   const double t392 = t389 + t391;
   const double t393 = s_right_shoulder_lift*t376;
@@ -652,334 +652,346 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t397 = t324*t8;
   const double t398 = (-t395 + t396) - t397;
   const double t399 = t351*t21;
-  const double t400 = t354*t19 + c_left_elbow*t383 + s_left_elbow*t382 - t355*t16;
+  const double t400 = t354*t19 - t355*t16 + c_left_elbow*t383 + s_left_elbow*t382;
   const double t401 = t400*s_left_shoulder_lift;
   const double t402 = t399 + t401;
-  const double t403 = t392 + t394 + t398 + t402;
-  const double t404 = -s_left_shoulder_lift*t390 - t351*t22 + t400*c_left_shoulder_lift - t347*t21;
+  const double t403 = t392 + t394 + t402 + t398;
+  const double t404 = t400*c_left_shoulder_lift - (s_left_shoulder_lift*t390 + (t351*t22 + t347*t21));
   const double t405 = c_left_shoulder_pan*t404 - t345*t23;
   const double t406 = -t12*t321 + t377*c_right_shoulder_pan;
   const double t407 = -t371*s_right_shoulder_pan + t373*t2;
   const double t408 = qd[5]*t18;
   const double t409 = -s_left_shoulder_pan*t408 + t365*t0;
-  const double t410 = t405 + t406 + t407 + t409;
-  const double t411 = -t31*t325 + t403*c_waist + t410*s_waist + t25*t323;
-  const double t412 = t329*t11 + t55*t376 + t8*t332 + t54*t375;
+  const double t410 = t405 + (t407 + t409) + t406;
+  const double t411 = t25*t323 - t31*t325 + t403*c_waist + t410*s_waist;
+  const double t412 = t329*t11 + t8*t332 + t55*t376 + t54*t375;
   const double t413 = t365*t23;
   const double t414 = t345*t0;
   const double t415 = s_left_shoulder_pan*t404;
   const double t416 = c_left_shoulder_pan*t408;
-  const double t417 = t413 + t414 + t415 + t416;
+  const double t417 = t413 + (t414 + t416) + t415;
   const double t418 = t417*c_waist + t325*(t197 + t34);
-  const double t419 = -s_right_wrist_1*t334 - t57*t337 + t341*c_right_wrist_1 - t58*t339;
+  const double t419 = t341*c_right_wrist_1 - (s_right_wrist_1*t334 + (t57*t337 + t58*t339));
   const double t420 = (s_right_wrist_2*t419 + t335*t61)*k1 + k7*t387;
-  const double t421 = t360*t21 - t39*t390 + t400*t38 - t353*t22;
-  const double t422 = qd[9]*t342 + qd[5]*t368*k1 - qd[4]*t370 - qd[7]*t381 + t384*qd[3] + k3*qd[11]*t388 - t411*qd[0]
-      + qd[8]*t412 - t418*qd[1] - t420*qd[10] - qd[2]*t421;
-  const double t423 = -c_right_shoulder_lift*t325 - s_waist*t322 - t324*c_waist + c_right_shoulder_pan*(t330 + t331);
-  const double t424 = (-t321*s_waist + c_right_shoulder_pan*t323)*c_right_shoulder_lift + t326 + t328 - t324*t81;
-  const double t425 = t82*t375 - t83*t376 - t11*t423 + t424*t8;
-  const double t426 = -t374 - t380 - t378 - t372;
+  const double t421 = t360*t21 - t353*t22 - t39*t390 + t400*t38;
+  const double t422 = qd[9]*t342 + t384*qd[3] + (qd[8]*t412 - qd[2]*t421) + qd[5]*k1*t368 + k3*qd[11]*t388 - qd[4]*t370
+      - (t418*qd[1] + t420*qd[10]) - qd[7]*t381 - t411*qd[0];
+  const double t423 = c_right_shoulder_pan*(t330 + t331) - (c_right_shoulder_lift*t325 + t324*c_waist + s_waist*t322);
+  const double t424 = (-t321*s_waist + c_right_shoulder_pan*t323)*c_right_shoulder_lift + (t326 + t328 - t324*t81);
+  const double t425 = t82*t375 + (t424*t8 - t11*t423) - t83*t376;
+  const double t426 = -(t374 + (t380 + t372) + t378);
   const double t427 = t79*t323 + t426*s_waist;
   const double t428 = t345*s_waist;
-  const double t429 = (t356 + t359)*c_left_shoulder_pan + t357 + t358 - c_left_shoulder_lift*t428;
+  const double t429 = (t356 + t359)*c_left_shoulder_pan + (t357 + t358 - c_left_shoulder_lift*t428);
   const double t430 = t348 + t349 - t428*s_left_shoulder_lift + c_left_shoulder_pan*(t350 + t352);
-  const double t431 = s_left_elbow*t429 + t354*t68 - t355*t69 + c_left_elbow*t430;
-  const double t432 = -c_left_elbow*t429 + s_left_elbow*t430 + t355*t68 + t354*t69;
-  const double t433 = t71*t383 + t16*t431 + t432*t19 + t382*t72;
-  const double t434 = -t424*c_right_elbow + t83*t333 + t82*t320 + s_right_elbow*t423;
-  const double t435 = c_right_elbow*t423 + t424*s_right_elbow + t82*t333 - t83*t320;
-  const double t436 = -t434*s_right_wrist_1 - t337*t86 - t339*t85 + c_right_wrist_1*t435;
-  const double t437 = s_right_wrist_1*t435 + t434*c_right_wrist_1 + t337*t85 - t339*t86;
+  const double t431 = s_left_elbow*t429 + (t354*t68 - t355*t69) + c_left_elbow*t430;
+  const double t432 = t355*t68 + t354*t69 - c_left_elbow*t429 + s_left_elbow*t430;
+  const double t433 = t71*t383 + t382*t72 + t16*t431 + t432*t19;
+  const double t434 = t83*t333 + t82*t320 - t424*c_right_elbow + s_right_elbow*t423;
+  const double t435 = c_right_elbow*t423 + (t82*t333 - t83*t320) + t424*s_right_elbow;
+  const double t436 = c_right_wrist_1*t435 - (t434*s_right_wrist_1 + (t337*t86 + t339*t85));
+  const double t437 = s_right_wrist_1*t435 + (t337*t85 - t339*t86) + t434*c_right_wrist_1;
   const double t438 = k3*(t88*t335 + t436*s_right_wrist_2) + k2*t437;
-  const double t439 = -t410*c_waist + t403*s_waist + t25*t325 + t31*t323;
-  const double t440 = t434*t5 + t7*t435 + t338*t86 + t85*t340;
-  const double t441 = t72*t344 + t432*s_left_wrist_1 + t363*t71 - c_left_wrist_1*t431;
-  const double t442 = s_left_wrist_1*t431 + t432*c_left_wrist_1 - t363*t72 + t71*t344;
+  const double t439 = t403*s_waist + (t25*t325 + t31*t323) - t410*c_waist;
+  const double t440 = t434*t5 + (t338*t86 + t85*t340) + t7*t435;
+  const double t441 = t72*t344 + t363*t71 + t432*s_left_wrist_1 - c_left_wrist_1*t431;
+  const double t442 = s_left_wrist_1*t431 + (t71*t344 - t363*t72) + t432*c_left_wrist_1;
   const double t443 = (t74*t343 + t441*s_left_wrist_2)*k1 + k2*t442;
-  const double t444 = t68*t390 + t22*t429 + t400*t69 + t21*t430;
+  const double t444 = t68*t390 + (t22*t429 + t21*t430) + t400*t69;
   const double t445 = t365*s_waist;
-  const double t446 = -t75*t367 + c_left_wrist_2*t442 - s_left_wrist_2*t445
-      + s_left_shoulder_pan*(-t343*s_waist - s_left_wrist_2*t323);
+  const double t446 = s_left_shoulder_pan*(-t343*s_waist - s_left_wrist_2*t323) - s_left_wrist_2*t445 - t75*t367
+      + c_left_wrist_2*t442;
   const double t447 = t373*s_waist;
   const double t448 = s_right_shoulder_pan*t323;
   const double t449 = -t447 - t448;
-  const double t450 = c_right_wrist_2*t437 - t385*t89 + t449*s_right_wrist_2 - t335*t91;
+  const double t450 = c_right_wrist_2*t437 + (t449*s_right_wrist_2 - t335*t91 - t385*t89);
   const double t451 = t35*t323 + t417*s_waist;
-  const double t452 = t425*qd[8] + qd[7]*t427 - qd[3]*t433 - t438*qd[10] - t439*qd[0] - t440*qd[9] - t443*qd[4]
-      - qd[2]*t444 + (qd[5]*t446 + qd[11]*t450)*k1 - qd[1]*t451;
+  const double t452 = t425*qd[8] - qd[3]*t433 - (t440*qd[9] + qd[2]*t444) + qd[7]*t427 - (t438*qd[10] + t443*qd[4])
+      + ((qd[5]*t446 + qd[11]*t450)*k1 - qd[1]*t451) - t439*qd[0];
   const double t453 = (t394 + t398)*s_right_shoulder_pan + t373*t106;
-  const double t454 = (c_right_shoulder_lift*t333 - t324*s_right_elbow + t327*c_right_elbow
-                       - t320*s_right_shoulder_lift)*s_right_shoulder_pan + t373*t110;
-  const double t455 = (-t327*s_right_elbow - t324*c_right_elbow - c_right_shoulder_lift*t320
-                       - t333*s_right_shoulder_lift)*s_right_shoulder_pan + t373*t108;
-  const double t456 = s_right_wrist_1*t454 - c_right_wrist_1*t455 + t109*t339 + t111*t337;
-  const double t457 = -t321*s_right_wrist_2 + c_right_wrist_2*t456 - t385*t113 + c_right_shoulder_pan*t335;
+  const double t454 = (c_right_shoulder_lift*t333 - t324*s_right_elbow
+                       + (t327*c_right_elbow - t320*s_right_shoulder_lift))*s_right_shoulder_pan + t373*t110;
+  const double t455 = -(t327*s_right_elbow + t324*c_right_elbow
+                        + (c_right_shoulder_lift*t320 + t333*s_right_shoulder_lift))*s_right_shoulder_pan + t373*t108;
+  const double t456 = s_right_wrist_1*t454 + (t109*t339 + t111*t337) - c_right_wrist_1*t455;
+  const double t457 = c_right_shoulder_pan*t335 - t321*s_right_wrist_2 - t385*t113 + c_right_wrist_2*t456;
   const double t458 = t405 + t409;
   const double t459 = (t399 + t389 + t391 + t401)*s_left_shoulder_pan + t365*t94;
   const double t460 = t406 + t407;
-  const double t461 = t109*t337 + s_right_wrist_1*t455 - t111*t339 + c_right_wrist_1*t454;
+  const double t461 = t109*t337 - t111*t339 + s_right_wrist_1*t455 + c_right_wrist_1*t454;
   const double t462 = k2*t456 + k3*(s_right_wrist_2*t461 + t335*t114);
-  const double t463 = t365*t98 + s_left_shoulder_pan*(-t355*s_left_shoulder_lift + c_left_elbow*t351
-                                                      + c_left_shoulder_lift*t354 - s_left_elbow*t347);
-  const double t464 = s_left_shoulder_pan*(c_left_elbow*t347 + s_left_elbow*t351 + c_left_shoulder_lift*t355
-                                           + t354*s_left_shoulder_lift) + t365*t96;
-  const double t465 = t344*t99 + t463*s_left_wrist_1 + t464*c_left_wrist_1 - t97*t363;
-  const double t466 = t463*c_left_wrist_1 - t97*t344 - t363*t99 - t464*s_left_wrist_1;
+  const double t463 = t365*t98 + s_left_shoulder_pan*(c_left_elbow*t351 - t355*s_left_shoulder_lift
+                                                      + (c_left_shoulder_lift*t354 - s_left_elbow*t347));
+  const double t464 = s_left_shoulder_pan*(c_left_elbow*t347 + s_left_elbow*t351
+                                           + (c_left_shoulder_lift*t355 + t354*s_left_shoulder_lift)) + t365*t96;
+  const double t465 = t344*t99 - t97*t363 + t463*s_left_wrist_1 + t464*c_left_wrist_1;
+  const double t466 = t463*c_left_wrist_1 - (t97*t344 + t363*t99) - t464*s_left_wrist_1;
   const double t467 = t465*k7 + (t101*t343 + t466*s_left_wrist_2)*k1;
-  const double t468 = c_left_shoulder_pan*t343 - t367*t102 + t465*c_left_wrist_2 - t345*s_left_wrist_2;
-  const double t469 = -t5*t455 + t111*t340 + t7*t454 - t109*t338;
-  const double t470 = t464*t19 + t383*t99 + t97*t382 + t463*t16;
-  const double t471 = t373*c_waist;
-  const double t472 = t60*t335 + t385*t63 + c_right_wrist_2*(-t471 + t386) + s_right_wrist_2*t387;
-  const double t473 = t424*k19;
-  const double t474 = t325*k64;
-  const double t475 = t448 + t447;
-  const double t476 = t473 + t474 - t434*k16 + t475*k67;
-  const double t477 = -t414 - t413 - t416 + t379 - t415 + t380;
-  const double t478 = -t324*k19*s_right_shoulder_pan + t373*t277;
-  const double t479 = t455*k16;
-  const double t480 = qd[7]*s_right_shoulder_pan*k67 + t478 + t479;
-  const double t481 = t45*t343 + t366*c_left_wrist_2 + t364*s_left_wrist_2
-      + (-t325*c_left_wrist_2 - c_waist*t367)*s_left_shoulder_pan;
-  const double t482 = t429*k26;
-  const double t483 = t325*k72;
-  const double t484 = -k24*t432 + t483;
-  const double t485 = (s_left_shoulder_pan*t323 + t445)*k62 + t482 + t484;
-  const double t486 = k24*t464;
-  const double t487 = t365*t244 + s_left_shoulder_pan*t347*k26;
-  const double t488 = t486 - qd[1]*s_left_shoulder_pan*k62 + t487;
-  const double t489 = t335*s_right_wrist_2;
-  const double t490 = k73*t489;
-  const double t491 = c_right_wrist_2*t385;
-  const double t492 = -t491*k74;
-  const double t493 = t490 + t492;
-  const double t494 = k12*t385;
-  const double t495 = k75*t385*s_right_wrist_2 + c_right_wrist_2*(k36*qd[11] + t335*k43);
-  const double t496 = t478 + t479;
-  const double t497 = t477*k49;
-  const double t498 = t325*k65;
-  const double t499 = -t424*k19 + t498 + t434*k16;
-  const double t500 = t411*k57;
-  const double t501 = -t284*t386 + c_waist*(t493*s_right_shoulder_pan + t373*t284) + t494*t61 + t286*t462 + t438*t283
-      + t189*t419 + t60*t495 + (t496 + t497)*t90 + t188*t387 + t115*(t499 + t500);
-  const double t502 = c_right_wrist_1*t494 + s_right_wrist_1*t495 + t337*t188 - t189*t339;
-  const double t503 = t339*t188 - c_right_wrist_1*t495 + s_right_wrist_1*t494 + t385*k77 + t189*t337;
-  const double t504 = -t191*t320 + t502*s_right_elbow + t385*k76 + t333*t190 + t503*c_right_elbow;
-  const double t505 = -t191*t333 - t320*t190 - t503*s_right_elbow + t502*c_right_elbow;
-  const double t506 = -k17*(c_right_wrist_1*t336 + t6*t339);
-  const double t507 = t492 + t506;
-  const double t508 = k9*t376;
-  const double t509 = t490 + t508;
-  const double t510 = t507 + t509;
-  const double t511 = t270*t453 + t504*t54 + k63*t425 - t55*t505 + t193*t332
-      + c_waist*(-t510*s_right_shoulder_pan - t373*t272) + (t411*t107 + t32*t453)*k57 + t107*t498 - t329*t192
-      + t272*t386 + (t198*t425 + t477*t84)*k49;
-  const double t512 = t345*t215;
-  const double t513 = k27*t383;
-  const double t514 = t343*s_left_wrist_2;
-  const double t515 = t514*k73;
-  const double t516 = t513 + t515;
-  const double t517 = k28*t400;
-  const double t518 = t516 + t517;
-  const double t519 = t367*c_left_wrist_2;
-  const double t520 = -k78*t519;
-  const double t521 = t392 + t402;
-  const double t522 = t521*k53;
-  const double t523 = t518 + t520 + t522;
-  const double t524 = k12*t367;
-  const double t525 = t367*k75*s_left_wrist_2 + (t343*k35 + qd[5]*k36)*c_left_wrist_2;
-  const double t526 = c_left_wrist_1*t524 + t180*t344 - t363*t181 + t525*s_left_wrist_1;
-  const double t527 = s_left_wrist_1*t524 - t525*c_left_wrist_1 + t180*t363 + t181*t344 + k79*t367;
-  const double t528 = t526*c_left_elbow - s_left_elbow*t527 - t355*t183 - t182*t354;
-  const double t529 = -t182*t355 + k80*t367 + c_left_elbow*t527 + t354*t183 + t526*s_left_elbow;
-  const double t530 = t351*t185 + s_left_shoulder_lift*t528 + t529*c_left_shoulder_lift - t184*t347;
-  const double t531 = c_left_shoulder_pan*t530;
-  const double t532 = t373*t203;
-  const double t533 = k12*c_right_wrist_2*qd[11];
-  const double t534 = s_right_wrist_1*t533;
-  const double t535 = k81*t385;
-  const double t536 = t121*t337;
-  const double t537 = t534 + c_right_wrist_1*t535 + t536 - t339*t120;
-  const double t538 = k74*t489 - k73*t491 + t535;
-  const double t539 = c_right_wrist_1*t533 - t121*t339;
-  const double t540 = t337*t127 + t538*s_right_wrist_1 + t539;
-  const double t541 = c_right_wrist_1*t537 + t506 - t131*t339 + s_right_wrist_1*t540 + t337*t133;
-  const double t542 = -t534 - t339*t127 - t536 + c_right_wrist_1*t538;
-  const double t543 = -t337*t120 - s_right_wrist_1*t535 + t539;
-  const double t544 = t338*k16;
-  const double t545 = t542*s_right_wrist_1 + c_right_wrist_1*t543 + t337*t128 - t339*t123 + t544;
-  const double t546 = -t134*t333 - t541*s_right_elbow + t545*c_right_elbow - t320*t130;
-  const double t547 = -s_right_wrist_1*t537 - t339*t133 - t131*t337 + c_right_wrist_1*t540 + t544;
-  const double t548 = s_right_wrist_1*t543 - t542*c_right_wrist_1 + t339*t128 + t337*t123;
-  const double t549 = s_right_elbow*t547 + t333*t137 - t320*t136 + t548*c_right_elbow;
-  const double t550 = t141*t333 + t546*s_right_elbow + c_right_elbow*t549 - t320*t140;
-  const double t551 = t541*c_right_elbow + t545*s_right_elbow - t134*t320 + t333*t130;
-  const double t552 = -c_right_elbow*t547 + t320*t137 + t333*t136 + s_right_elbow*t548;
-  const double t553 = s_right_elbow*t551 - k19*t375 + t333*t135 - t320*t138 + c_right_elbow*t552;
-  const double t554 = c_right_shoulder_lift*t550 - t144*t324 - s_right_shoulder_lift*t553 - t145*t327;
-  const double t555 = t397 + t393 + t395 - t396;
-  const double t556 = k51*t555;
-  const double t557 = -s_right_elbow*t552 + t508 - t320*t135 - t333*t138 + c_right_elbow*t551;
-  const double t558 = -s_right_elbow*t549 + k19*t375 - t333*t140 - t141*t320 + t546*c_right_elbow;
-  const double t559 = -t142*t324 - t327*t139 - t557*s_right_shoulder_lift + t558*c_right_shoulder_lift;
-  const double t560 = -c_right_shoulder_lift*t554 + t324*t219 - t327*t220 + t556 - t559*s_right_shoulder_lift;
-  const double t561 = t324*t193;
-  const double t562 = s_right_shoulder_lift*t505;
-  const double t563 = t504*c_right_shoulder_lift;
-  const double t564 = t327*t192;
-  const double t565 = -t561 + t562 + t563 + t564;
-  const double t566 = t565*s_right_shoulder_pan;
-  const double t567 = s_left_shoulder_pan*t530;
-  const double t568 = t150*t344;
-  const double t569 = t367*k81;
-  const double t570 = qd[5]*k22*c_left_wrist_2;
-  const double t571 = s_left_wrist_1*t570;
-  const double t572 = -t568 + t569*c_left_wrist_1 - t571 - t149*t363;
-  const double t573 = t363*t150;
-  const double t574 = c_left_wrist_1*t570;
-  const double t575 = t569 - k73*t519 + k78*t514;
-  const double t576 = t573 - t574 + t156*t344 + s_left_wrist_1*t575;
-  const double t577 = k24*t382;
-  const double t578 = -t152*t344 - t157*t363 - t572*s_left_wrist_1 + t576*c_left_wrist_1 + t577;
-  const double t579 = t574 + t149*t344 - t573 + t569*s_left_wrist_1;
-  const double t580 = t571 - t156*t363 + t568 + c_left_wrist_1*t575;
-  const double t581 = t579*s_left_wrist_1 + t580*c_left_wrist_1 - t160*t363 + t344*t161;
-  const double t582 = -s_left_elbow*t578 - t354*t159 + t581*c_left_elbow - t355*t162;
-  const double t583 = -t579*c_left_wrist_1 + t580*s_left_wrist_1 + t160*t344 + t577 + t363*t161;
-  const double t584 = t572*c_left_wrist_1 - t363*t152 + t157*t344 + t576*s_left_wrist_1 + t513;
-  const double t585 = -c_left_elbow*t583 + t165*t355 + t167*t354 + t584*s_left_elbow;
-  const double t586 = k26*t390;
-  const double t587 = -s_left_elbow*t582 + c_left_elbow*t585 - t355*t168 - t163*t354 + t586;
-  const double t588 = c_left_elbow*t578 - t159*t355 + t354*t162 + t581*s_left_elbow;
-  const double t589 = t584*c_left_elbow - t167*t355 + t165*t354 + s_left_elbow*t583;
-  const double t590 = -t355*t170 + t588*s_left_elbow + t517 + t354*t171 + c_left_elbow*t589;
-  const double t591 = c_left_shoulder_lift*t587 + s_left_shoulder_lift*t590 - t169*t347 + t173*t351;
-  const double t592 = -t588*c_left_elbow + s_left_elbow*t589 + t586 + t355*t171 + t354*t170;
-  const double t593 = s_left_elbow*t585 - t163*t355 + c_left_elbow*t582 + t354*t168;
-  const double t594 = t592*s_left_shoulder_lift - t347*t175 + t176*t351 + t593*c_left_shoulder_lift;
-  const double t595 = t522 + t591*s_left_shoulder_lift - t211*t347 + t351*t213 + c_left_shoulder_lift*t594;
-  const double t596 = t365*t215;
-  const double t597 = t507 + t556 + t509;
-  const double t598 = t565*c_right_shoulder_pan;
-  const double t599 = t321*t203;
-  const double t600 = -c_left_shoulder_pan*(t512 + s_left_shoulder_pan*t523 - t531 + t365*t227) + t228*t345
-      - (-t532 + c_right_shoulder_pan*t560 - t321*t221 - t566)*s_right_shoulder_pan + k30*t460 - t321*t210
-      + s_left_shoulder_pan*(-t567 + c_left_shoulder_pan*t595 - t596 - t345*t214) - t373*t222
-      + c_right_shoulder_pan*(t373*t209 + s_right_shoulder_pan*t597 - t598 + t599) + t365*t217 + k32*t458;
-  const double t601 = t327*t142 - t324*t139 + c_right_shoulder_lift*t557 + t558*s_right_shoulder_lift;
-  const double t602 = t144*t327 + c_right_shoulder_lift*t553 - t145*t324 + s_right_shoulder_lift*t550;
-  const double t603 = t377*k8;
-  const double t604 = -c_left_shoulder_lift*t590 + t169*t351 + t173*t347 + t587*s_left_shoulder_lift;
-  const double t605 = -c_left_shoulder_lift*t592 + t351*t175 + t176*t347 + t593*s_left_shoulder_lift;
-  const double t606 = -c_left_shoulder_lift*t528 + k82*t367 + t529*s_left_shoulder_lift + t184*t351 + t185*t347;
-  const double t607 = c_left_shoulder_pan*t606;
-  const double t608 = t327*t193 + t324*t192 + k82*t385 + t504*s_right_shoulder_lift - c_right_shoulder_lift*t505;
-  const double t609 = -t321*t194 + t608*c_right_shoulder_pan;
-  const double t610 = t345*t186;
-  const double t611 = -s_right_shoulder_pan*(t601*s_right_shoulder_lift + c_right_shoulder_lift*t602 - t146*t324 + t603
-                                             + t327*t143) + t521*k32 + s_left_shoulder_pan*
-      (t604*s_left_shoulder_lift + c_left_shoulder_lift*t605 + t174*t351 - k21*t404 - t177*t347) + t607 - k31*t426
-      - k30*t555 - t417*k33 - t373*t147 + t365*t178 + t609 - t610;
-  const double t612 = t490 + t507;
-  const double t613 = t473 + t474;
-  const double t614 = (t471 - t386)*t276 + t87*(t478 + t497) + k57*(t411*t112 + t32*t469) + t502*t58 - t191*t334
-      + t341*t190 - t57*t503 + t63*t612 + t440*t280 - t469*t275 - t112*t613;
-  const double t615 = -t324*t143 - t146*t327 + c_right_shoulder_lift*t601 - t602*s_right_shoulder_lift;
-  const double t616 = -t559*c_right_shoulder_lift + s_right_shoulder_lift*t554 + t324*t220 + t327*t219 + t603;
-  const double t617 = t608*s_right_shoulder_pan - t321*t266 + t373*t194 + t616*c_right_shoulder_pan - k31*t460;
-  const double t618 = k63*t427 - t615*s_waist + (t198*t427 + t477*t80)*k49 + t617*c_waist + k57*(t32*t460 + t411*t105)
-      - t265*t323 + t325*(-t267 - t268 + k31*t105);
-  const double t619 = k23*qd[6];
-  const double t620 = t518 + t520;
-  const double t621 = t238*t459 + t529*t39 + k56*t444 - t38*t528 + t483*t95 + t366*t237 - t360*t185
-      + s_left_shoulder_pan*(c_waist*t620 - t325*t237) + k49*(t411*t95 + t477*t70 + t198*t444 + t32*t459) + t184*t353;
-  const double t622 = t483 + t482;
-  const double t623 = t516 + t520;
-  const double t624 = t182*t361 + t41*t527 + t362*t183 + t243*t470 + t100*t622 + t487*t73 + t366*t248 + t433*t246
-      + k49*(t477*t73 + t32*t470 + t198*t433 + t411*t100) + t526*t42 + s_left_shoulder_pan*(c_waist*t623 - t248*t325);
-  const double t625 = t482 + t484;
-  const double t626 = t520 + t515;
-  const double t627 = t486 + t487;
-  const double t628 = t103*(-t625 + t500) - t525*t45 + t443*t251 + t181*t369 + t467*t255 - t180*t364
-      + s_left_shoulder_pan*(t626*c_waist - t325*t256) + t76*(t497 + t627) + t44*t524 + t366*t256;
-  const double t629 = t591*c_left_shoulder_lift - t347*t213 + k21*t404 - t351*t211 - t594*s_left_shoulder_lift;
-  const double t630 = k33*t458 + t629*c_left_shoulder_pan - t230*t345 + s_left_shoulder_pan*t606 + t365*t186;
-  const double t631 = -t604*c_left_shoulder_lift + s_left_shoulder_lift*t605 + t177*t351 + t174*t347;
-  const double t632 = qd[1]*(c_waist*t630 + t234*t323 - k56*t451 + t631*s_waist + t325*(-t231 - t93*k33 - t232)
-                             + k57*(t477*t66 + t198*t451) + (t411*t93 + t32*t458)*k49);
-  const double t633 = -(k12*t472 + k3*(t116*t476 + t457*t287) + k10*t419 + k66*(t32*t457 + t411*t116) + t289*t450
-                        + (t477*k61 + t480*k1)*t92)*qd[11] - qd[5]*(k10*t369
-      + k61*(t198*t446 + t477*t78 + t32*t468 + t411*t104) + t481*k22
-      + (t104*t485 + t78*t488 + t468*t258 + t446*t260)*k1) + t501*qd[10] - t472*qd[12]*k13 - t511*qd[8]
-      + (t196*t323 + t200*t439 + t325*t229 - t600*c_waist + t611*s_waist + t497*t65)*qd[0] + t614*qd[9] - qd[7]*t618
-      + t481*t619 + t621*qd[2] + t624*qd[3] + qd[4]*t628 - t632;
-  const double t634 = k64*t323;
-  const double t635 = t82*t504 + t302*t453 + t449*t272 - t412*k63 + t83*t505 + t192*t423 + t424*t193
-      + k57*(t107*t439 + t477*t56 + t453*t65 + t198*t412) + t107*t634 - t510*t91;
-  const double t636 = t335*t89 + s_right_wrist_2*t437 - t385*t91 + t475*c_right_wrist_2;
-  const double t637 = k13*qd[12];
-  const double t638 = k19*t332;
-  const double t639 = t334*k16 + t638;
-  const double t640 = t634 + t639;
-  const double t641 = -t436*t189 + t493*t91 - t420*t282 - t495*t89 + t462*t307 + t475*t284 - t496*t62 - t88*t494
-      + k57*(t115*t439 + t198*t420 + t462*t65 + t477*t62) - t437*t188 + t115*t640;
-  const double t642 = k58*t323;
-  const double t643 = s_left_shoulder_pan*(-t237*t323 - s_waist*t620) - t291*t459 + t529*t68 - t642*t95 + t528*t69
-      + t185*t430 - t237*t445 + t184*t429 + k57*(t459*t65 + t439*t95) + t241*t421 + t40*t497;
-  const double t644 = -k67*t386 + t634 + t639 + t373*c_waist*k67;
-  const double t645 = t442*s_left_wrist_2 + (-t367*s_waist + c_left_wrist_2*t323)*s_left_shoulder_pan
-      + c_left_wrist_2*t445 + t75*t343;
-  const double t646 = t353*k26 + t642;
-  const double t647 = k24*t361;
-  const double t648 = t646 + t647;
-  const double t649 = -t370*t250 + t441*t181 - t180*t442 - t467*t298 + k57*(t46*t477 + t467*t65 + t198*t370 + t103*t439)
-      - t46*t627 + s_left_shoulder_pan*(t256*t323 + t626*s_waist) - t103*t648 + t74*t524 + t256*t445 - t525*t75;
-  const double t650 = s_left_shoulder_pan*t325*k62 + t646 - t366*k62 + t647;
-  const double t651 = t638 + t634;
-  const double t652 = t112*t651 + t434*t191 + t503*t86 + t279*t342 + t91*t612 + k49*(t198*t342 + t477*t59) - t502*t85
-      - t435*t190 + k57*(t469*t65 + t112*t439) + t478*t59 + t469*t304 + t475*t276;
-  const double t653 = -t431*t183 + t470*t295 + t182*t432 + s_left_shoulder_pan*(s_waist*t623 + t248*t323) + t487*t43
-      - t526*t71 + t72*t527 + t248*t445 + t384*t246 + t100*t646 + (t470*t65 + t198*t384 + t477*t43 + t100*t439)*k49;
-  const double t654 = -qd[8]*t635 - qd[1]*(t325*t234 + s_waist*t630 - t631*c_waist + t233*t323
-                                           + (t418*t198 + t65*t458 + t36*t477 + t93*t439)*k49 + t418*k56) + t636*t637
-      + t641*qd[10] - qd[2]*t643 - qd[7]*(t269*t323 - t325*t265 + t617*s_waist + k57*(t460*t65 + t439*t105) + k63*t381
-                                          + t615*c_waist + (t198*t381 + t477*t52)*k49)
-      - ((t480*t64 + t288*t388 + t308*t457 + t116*t644)*k1 + (t64*t477 + t198*t388)*k61 + (t116*t439 + t457*t65)*k66
-         + t636*k22 + t436*k68)*qd[11] - (t229*t323 - t325*t196 + c_waist*t611 + t411*t200 + t32*t497 + t600*s_waist)*
-      qd[0] + t645*t619 + qd[4]*t649 - qd[5]*((k1*t650 + t439*k61)*t104 + t645*k22 + t300*t468 + t441*k10
-                                              + k66*(t198*t368 + t48*t477) + k3*(t368*t260 + t48*t488)) + qd[9]*t652
-      + t653*qd[3];
-  const double t655 = t76*t648 + (t76*t439 + t443*t65 + t32*t370 + t411*t46)*k49 + t253*t370 + t626*c_left_shoulder_pan
-      - t345*t256 + t466*t181 + t625*t46 + t101*t524 + t443*t298 + t180*t465 + t525*t102;
-  const double t656 = -t465*s_left_wrist_2 - c_left_shoulder_pan*t367 - t345*c_left_wrist_2 - t343*t102;
-  const double t657 = s_right_wrist_2*t456 + t385*c_right_shoulder_pan + t321*c_right_wrist_2 + t335*t113;
-  const double t658 = t596 + t567;
-  const double t659 = t365*t314 - t313*t345 + t373*t312 + c_left_shoulder_pan*
-      (c_left_shoulder_pan*t523 + t658 - t345*t227) + c_right_shoulder_pan*
-      (t566 + c_right_shoulder_pan*t597 + t532 - t321*t209) - t321*t311 + (t411*t32 + t439*t65)*k83 - k71*t555
-      + t521*k70 + s_left_shoulder_pan*(s_left_shoulder_pan*t595 + t365*t214 - t512 + t531)
-      + s_right_shoulder_pan*(t373*t221 + t598 + t560*s_right_shoulder_pan - t599);
-  const double t660 = qd[2]*(-t345*t237 + c_left_shoulder_pan*t620 + k49*(t439*t70 + t411*t40 + t32*t421 + t444*t65)
-                             + t483*t40 + t642*t70 + t658 + t238*t421 + t291*t444);
-  const double t661 = t438*t307 + t188*t456 + t495*t113 + (t438*t65 + t90*t439 + t411*t62 + t420*t32)*k57
-      + t493*c_right_shoulder_pan - t321*t284 + t90*t640 + t499*t62 + t420*t285 + t189*t461 + t494*t114;
-  const double t662 = -t510*c_right_shoulder_pan + t634*t84 + t302*t425 + t373*t318 + t321*t272
-      + k57*(t439*t84 + t32*t412 + t425*t65 + t411*t56) + t498*t56 + (-t563 + t561 - t564 - t562)*s_right_shoulder_pan
-      + t270*t412;
-  const double t663 = -t36*t325*k33 - t607 + t629*s_left_shoulder_pan + (t411*t36 + t451*t65 + t439*t66 + t418*t32)*k49
-      + t610 + k33*(t418*c_waist + t451*s_waist + t66*t323) + t365*t230;
-  const double t664 = (t651 + k57*t439)*t87 + c_right_shoulder_pan*t612 + t111*t502 + t454*t190 + t191*t455 + t503*t109
-      + (t32*t342 + t411*t59)*k49 - t321*t276 + t275*t342 + t440*t305 + t613*t59;
-  const double t665 = -t373*t266 - k31*(t325*t52 + t80*t323 + t427*s_waist) + k49*(t32*t381 + t411*t52)
-      + c_waist*t381*k31 - t616*s_right_shoulder_pan + (t427*t65 + t439*t80)*k57 + t609;
-  const double t666 = t526*t99 + t296*t433 + t384*t316 - t248*t345 + t43*(-t622 + t500) + c_left_shoulder_pan*t623
-      + t463*t183 - t97*t527 - t464*t182 + (t646 + t439*k49)*t73;
-  const double t667 = t655*qd[4] - qd[5]*(t466*k10 + (t65*t446 + t439*t78 + t32*t368 + t411*t48)*k61 + t656*k22
-                                          + (t368*t258 + t48*t485 + t299*t446 + t78*t650)*k1) + t656*t619
-      + (k10*t461 + (t411*t64 + t32*t388)*k61 + (t308*t450 + t92*t644 + t287*t388 + t64*t476)*k1 + k12*t657
-         + (t92*t439 + t65*t450)*k66)*qd[11] + t659*qd[0] + t660 - t661*qd[10] + t662*qd[8] + qd[1]*t663 + t657*t637
-      - qd[9]*t664 + t665*qd[7] + t666*qd[3];
+  const double t468 = c_left_shoulder_pan*t343 - t345*s_left_wrist_2 - t367*t102 + t465*c_left_wrist_2;
+  const double t469 = t111*t340 - t109*t338 - t5*t455 + t7*t454;
+  const double t470 = t464*t19 + (t383*t99 + t97*t382) + t463*t16;
+  const double t471 = qd[8]*t453 + (t457*(qd[11]*k1) + (qd[3]*t470 - qd[9]*t469) + qd[5]*k3*t468 + qd[2]*t459)
+      - (qd[10]*t462 + t467*qd[4]) + (qd[7]*t460 - qd[1]*t458);
+  const double t472 = t373*c_waist;
+  const double t473 = t60*t335 + (t385*t63 + c_right_wrist_2*(-t472 + t386)) + s_right_wrist_2*t387;
+  const double t474 = t424*k19;
+  const double t475 = t325*k64;
+  const double t476 = t448 + t447;
+  const double t477 = t474 + (t475 + t476*k67) - t434*k16;
+  const double t478 = t380 - (t414 + t416) - t413 - t415 + t379;
+  const double t479 = -t324*(k19*s_right_shoulder_pan) + t373*t277;
+  const double t480 = t455*k16;
+  const double t481 = qd[7]*k67*s_right_shoulder_pan + t479 + t480;
+  const double t482 = t45*t343 + (t366*c_left_wrist_2 + (-t325*c_left_wrist_2 - c_waist*t367)*s_left_shoulder_pan)
+      + t364*s_left_wrist_2;
+  const double t483 = t429*k26;
+  const double t484 = t325*k72;
+  const double t485 = -k24*t432 + t484;
+  const double t486 = (s_left_shoulder_pan*t323 + t445)*k62 + t483 + t485;
+  const double t487 = k24*t464;
+  const double t488 = t365*t244 + s_left_shoulder_pan*k26*t347;
+  const double t489 = t487 + (t488 - qd[1]*k62*s_left_shoulder_pan);
+  const double t490 = t335*s_right_wrist_2;
+  const double t491 = k73*t490;
+  const double t492 = c_right_wrist_2*t385;
+  const double t493 = -t492*k74;
+  const double t494 = t491 + t493;
+  const double t495 = k12*t385;
+  const double t496 = k75*s_right_wrist_2*t385 + c_right_wrist_2*(k36*qd[11] + t335*k43);
+  const double t497 = t479 + t480;
+  const double t498 = t478*k49;
+  const double t499 = t325*k65;
+  const double t500 = t499 - t424*k19 + t434*k16;
+  const double t501 = t411*k57;
+  const double t502 = c_waist*(t494*s_right_shoulder_pan + t373*t284) - t284*t386 + t495*t61 + t60*t496 + t189*t419
+      + t188*t387 + t286*t462 + t438*t283 + (t497 + t498)*t90 + t115*(t500 + t501);
+  const double t503 = c_right_wrist_1*t495 - t189*t339 + t337*t188 + s_right_wrist_1*t496;
+  const double t504 = t339*t188 + t189*t337 + (s_right_wrist_1*t495 + t385*k77) - c_right_wrist_1*t496;
+  const double t505 = t385*k76 - t191*t320 + t333*t190 + t503*s_right_elbow + t504*c_right_elbow;
+  const double t506 = t503*c_right_elbow - (t191*t333 + t320*t190 + t504*s_right_elbow);
+  const double t507 = -k17*(c_right_wrist_1*t336 + t6*t339);
+  const double t508 = t493 + t507;
+  const double t509 = k9*t376;
+  const double t510 = t491 + t509;
+  const double t511 = t508 + t510;
+  const double t512 = t270*t453 + (t505*t54 + t107*t499 + k63*t425 + (t193*t332 - t329*t192 + t272*t386 - t55*t506)
+                                   + c_waist*(-t511*s_right_shoulder_pan - t373*t272)) + (t198*t425 + t478*t84)*k49
+      + (t411*t107 + t32*t453)*k57;
+  const double t513 = t345*t215;
+  const double t514 = k27*t383;
+  const double t515 = t343*s_left_wrist_2;
+  const double t516 = t515*k73;
+  const double t517 = t514 + t516;
+  const double t518 = k28*t400;
+  const double t519 = t517 + t518;
+  const double t520 = t367*c_left_wrist_2;
+  const double t521 = -k78*t520;
+  const double t522 = t392 + t402;
+  const double t523 = t522*k53;
+  const double t524 = t519 + t521 + t523;
+  const double t525 = k12*t367;
+  const double t526 = t367*(k75*s_left_wrist_2) + (t343*k35 + qd[5]*k36)*c_left_wrist_2;
+  const double t527 = c_left_wrist_1*t525 - t363*t181 + t180*t344 + t526*s_left_wrist_1;
+  const double t528 = s_left_wrist_1*t525 + k79*t367 + t181*t344 + t180*t363 - t526*c_left_wrist_1;
+  const double t529 = t527*c_left_elbow - (t355*t183 + t182*t354) - s_left_elbow*t528;
+  const double t530 = k80*t367 - t182*t355 + t354*t183 + c_left_elbow*t528 + t527*s_left_elbow;
+  const double t531 = t351*t185 - t184*t347 + s_left_shoulder_lift*t529 + t530*c_left_shoulder_lift;
+  const double t532 = c_left_shoulder_pan*t531;
+  const double t533 = t373*t203;
+  const double t534 = k12*qd[11]*c_right_wrist_2;
+  const double t535 = s_right_wrist_1*t534;
+  const double t536 = k81*t385;
+  const double t537 = t121*t337;
+  const double t538 = t535 + t537 + c_right_wrist_1*t536 - t339*t120;
+  const double t539 = k74*t490 + t536 - k73*t492;
+  const double t540 = c_right_wrist_1*t534 - t121*t339;
+  const double t541 = t337*t127 + t540 + t539*s_right_wrist_1;
+  const double t542 = c_right_wrist_1*t538 - t131*t339 + t507 + t337*t133 + s_right_wrist_1*t541;
+  const double t543 = c_right_wrist_1*t539 - (t535 + t537 + t339*t127);
+  const double t544 = t540 - (t337*t120 + s_right_wrist_1*t536);
+  const double t545 = t338*k16;
+  const double t546 = t543*s_right_wrist_1 + t337*t128 + (c_right_wrist_1*t544 - t339*t123 + t545);
+  const double t547 = t546*c_right_elbow - (t134*t333 + t320*t130 + t542*s_right_elbow);
+  const double t548 = t545 - (s_right_wrist_1*t538 + t131*t337) - t339*t133 + c_right_wrist_1*t541;
+  const double t549 = s_right_wrist_1*t544 + t337*t123 + t339*t128 - t543*c_right_wrist_1;
+  const double t550 = s_right_elbow*t548 + (t333*t137 - t320*t136 + t549*c_right_elbow);
+  const double t551 = t141*t333 - t320*t140 + c_right_elbow*t550 + t547*s_right_elbow;
+  const double t552 = t542*c_right_elbow + (t333*t130 - t134*t320) + t546*s_right_elbow;
+  const double t553 = t320*t137 + t333*t136 + s_right_elbow*t549 - c_right_elbow*t548;
+  const double t554 = s_right_elbow*t552 + (t333*t135 - k19*t375 - t320*t138 + c_right_elbow*t553);
+  const double t555 = c_right_shoulder_lift*t551 - (t144*t324 + t145*t327) - s_right_shoulder_lift*t554;
+  const double t556 = t397 + t395 + t393 - t396;
+  const double t557 = k51*t556;
+  const double t558 = t509 - t320*t135 - t333*t138 - s_right_elbow*t553 + c_right_elbow*t552;
+  const double t559 = k19*t375 - t333*t140 - t141*t320 - s_right_elbow*t550 + t547*c_right_elbow;
+  const double t560 = t559*c_right_shoulder_lift - (t142*t324 + t327*t139 + t558*s_right_shoulder_lift);
+  const double t561 = t324*t219 + t557 - t327*t220 - c_right_shoulder_lift*t555 - t560*s_right_shoulder_lift;
+  const double t562 = t324*t193;
+  const double t563 = s_right_shoulder_lift*t506;
+  const double t564 = t505*c_right_shoulder_lift;
+  const double t565 = t327*t192;
+  const double t566 = t565 - t562 + t563 + t564;
+  const double t567 = t566*s_right_shoulder_pan;
+  const double t568 = s_left_shoulder_pan*t531;
+  const double t569 = t150*t344;
+  const double t570 = t367*k81;
+  const double t571 = qd[5]*k22*c_left_wrist_2;
+  const double t572 = s_left_wrist_1*t571;
+  const double t573 = t570*c_left_wrist_1 - (t569 + t572) - t149*t363;
+  const double t574 = t363*t150;
+  const double t575 = c_left_wrist_1*t571;
+  const double t576 = t570 - k73*t520 + k78*t515;
+  const double t577 = t574 - t575 + t156*t344 + s_left_wrist_1*t576;
+  const double t578 = k24*t382;
+  const double t579 = t578 - (t152*t344 + t573*s_left_wrist_1) - t157*t363 + t577*c_left_wrist_1;
+  const double t580 = t575 - t574 + t149*t344 + t570*s_left_wrist_1;
+  const double t581 = t572 + t569 - t156*t363 + c_left_wrist_1*t576;
+  const double t582 = t580*s_left_wrist_1 + t344*t161 - t160*t363 + t581*c_left_wrist_1;
+  const double t583 = t582*c_left_elbow - (t354*t159 + t355*t162) - s_left_elbow*t579;
+  const double t584 = t363*t161 - t580*c_left_wrist_1 + t578 + t160*t344 + t581*s_left_wrist_1;
+  const double t585 = t573*c_left_wrist_1 - t363*t152 + t514 + t157*t344 + t577*s_left_wrist_1;
+  const double t586 = t165*t355 + t167*t354 - c_left_elbow*t584 + t585*s_left_elbow;
+  const double t587 = k26*t390;
+  const double t588 = t587 - t355*t168 - t163*t354 - s_left_elbow*t583 + c_left_elbow*t586;
+  const double t589 = c_left_elbow*t579 + (t354*t162 - t159*t355 + t582*s_left_elbow);
+  const double t590 = t585*c_left_elbow + (t165*t354 - t167*t355) + s_left_elbow*t584;
+  const double t591 = t518 - t355*t170 + t354*t171 + t589*s_left_elbow + c_left_elbow*t590;
+  const double t592 = c_left_shoulder_lift*t588 + (t173*t351 - t169*t347) + s_left_shoulder_lift*t591;
+  const double t593 = t587 + t355*t171 + t354*t170 - t589*c_left_elbow + s_left_elbow*t590;
+  const double t594 = s_left_elbow*t586 + (t354*t168 - t163*t355 + c_left_elbow*t583);
+  const double t595 = t593*s_left_shoulder_lift + (t176*t351 - t347*t175) + t594*c_left_shoulder_lift;
+  const double t596 = t523 - t211*t347 + t351*t213 + t592*s_left_shoulder_lift + c_left_shoulder_lift*t595;
+  const double t597 = t365*t215;
+  const double t598 = t508 + t510 + t557;
+  const double t599 = t566*c_right_shoulder_pan;
+  const double t600 = t321*t203;
+  const double t601 = t228*t345 - t321*t210 + k30*t460 + k32*t458
+      - c_left_shoulder_pan*(t513 + t365*t227 + s_left_shoulder_pan*t524 - t532)
+      + c_right_shoulder_pan*(t373*t209 + t600 + s_right_shoulder_pan*t598 - t599) - t373*t222 + t365*t217
+      - (c_right_shoulder_pan*t561 - (t533 + t567 + t321*t221))*s_right_shoulder_pan
+      + s_left_shoulder_pan*(c_left_shoulder_pan*t596 - (t568 + t597 + t345*t214));
+  const double t602 = t327*t142 - t324*t139 + c_right_shoulder_lift*t558 + t559*s_right_shoulder_lift;
+  const double t603 = t144*t327 - t145*t324 + c_right_shoulder_lift*t554 + s_right_shoulder_lift*t551;
+  const double t604 = t377*k8;
+  const double t605 = t169*t351 + t173*t347 - c_left_shoulder_lift*t591 + t588*s_left_shoulder_lift;
+  const double t606 = t351*t175 + t176*t347 - c_left_shoulder_lift*t593 + t594*s_left_shoulder_lift;
+  const double t607 = k82*t367 + t185*t347 + t184*t351 - c_left_shoulder_lift*t529 + t530*s_left_shoulder_lift;
+  const double t608 = c_left_shoulder_pan*t607;
+  const double t609 = t327*t193 + (t324*t192 + k82*t385) + t505*s_right_shoulder_lift - c_right_shoulder_lift*t506;
+  const double t610 = -t321*t194 + t609*c_right_shoulder_pan;
+  const double t611 = t345*t186;
+  const double t612 = t522*k32 - t611 - k30*t556 + t608 - (k31*t426 + t417*k33) + t610 - t373*t147 + t365*t178
+      - s_right_shoulder_pan*(t602*s_right_shoulder_lift + (t604 - t146*t324 + t327*t143) + c_right_shoulder_lift*t603)
+      + s_left_shoulder_pan*(t605*s_left_shoulder_lift + (t174*t351 - k21*t404 - t177*t347)
+                             + c_left_shoulder_lift*t606);
+  const double t613 = t491 + t508;
+  const double t614 = t474 + t475;
+  const double t615 = (t472 - t386)*t276 + t503*t58 - t191*t334 + t63*t613
+      + (t341*t190 - (t57*t504 + t112*t614) - t469*t275) + t440*t280 + t87*(t479 + t498) + k57*(t411*t112 + t32*t469);
+  const double t616 = c_right_shoulder_lift*t602 - (t324*t143 + t146*t327) - t603*s_right_shoulder_lift;
+  const double t617 = t324*t220 + t604 + t327*t219 - t560*c_right_shoulder_lift + s_right_shoulder_lift*t555;
+  const double t618 = t609*s_right_shoulder_pan + t373*t194 - k31*t460 - t321*t266 + t617*c_right_shoulder_pan;
+  const double t619 = qd[7]*(k63*t427 + (t198*t427 + t478*t80)*k49 - t265*t323 + k57*(t32*t460 + t411*t105)
+                             + t325*(k31*t105 - t268 - t267) - t616*s_waist + t618*c_waist);
+  const double t620 = k23*qd[6];
+  const double t621 = t519 + t521;
+  const double t622 = t238*t459 + (t530*t39 - t38*t529 + (t484*t95 + (t366*t237 - t360*t185 + t184*t353)) + k56*t444)
+      + s_left_shoulder_pan*(c_waist*t621 - t325*t237) + k49*(t411*t95 + (t478*t70 + (t198*t444 + t32*t459)));
+  const double t623 = t484 + t483;
+  const double t624 = t517 + t521;
+  const double t625 = t182*t361 + t527*t42 + (t100*t623 + t488*t73) + (t41*t528 + t366*t248 + t362*t183 + t243*t470)
+      + s_left_shoulder_pan*(c_waist*t624 - t248*t325) + t433*t246
+      + k49*(t478*t73 + (t32*t470 + t198*t433) + t411*t100);
+  const double t626 = t483 + t485;
+  const double t627 = t521 + t516;
+  const double t628 = t487 + t488;
+  const double t629 = t103*(-t626 + t501) + (s_left_shoulder_pan*(t627*c_waist - t325*t256) + t366*t256 - t526*t45
+                                             + t44*t525 + t181*t369 - t180*t364 + t443*t251 + t467*t255
+                                             + t76*(t498 + t628));
+  const double t630 = t592*c_left_shoulder_lift + (k21*t404 - t347*t213 - t351*t211) - t595*s_left_shoulder_lift;
+  const double t631 = k33*t458 + (s_left_shoulder_pan*t607 + t365*t186) - t230*t345 + t630*c_left_shoulder_pan;
+  const double t632 = t177*t351 + t174*t347 - t605*c_left_shoulder_lift + s_left_shoulder_lift*t606;
+  const double t633 = c_waist*t631 + (t234*t323 + (k57*(t478*t66 + t198*t451) - k56*t451) + (t411*t93 + t32*t458)*k49
+                                      - t325*(t231 + (t93*k33 + t232)) + t632*s_waist);
+  const double t634 = t482*t620 - t473*(qd[12]*k13) - (k12*t473 + k10*t419 + (k3*(t116*t477 + t457*t287) + t289*t450)
+                                                       + (t478*k61 + t481*k1)*t92 + k66*(t32*t457 + t411*t116))*qd[11]
+      + qd[4]*t629 + (t622*qd[2] + t625*qd[3]) + (t502*qd[10] - qd[5]*
+                                                  (k10*t369 + t482*k22 + (t104*t486 + t78*t489 + t468*t258 + t446*t260)*
+                                                   k1 + k61*(t198*t446 + t32*t468 + t478*t78 + t411*t104))
+                                                  + (t615*qd[9] - t512*qd[8])) - t619 - qd[1]*t633
+      + (t196*t323 + (t200*t439 + t498*t65) + t325*t229 + t612*s_waist - t601*c_waist)*qd[0];
+  const double t635 = k64*t323;
+  const double t636 = t82*t505 + t107*t635 + (t449*t272 + t192*t423 + t424*t193 + t83*t506) - (t412*k63 + t511*t91)
+      + t302*t453 + k57*(t107*t439 + (t478*t56 + (t453*t65 + t198*t412)));
+  const double t637 = t335*t89 + (t476*c_right_wrist_2 - t385*t91) + s_right_wrist_2*t437;
+  const double t638 = k13*qd[12];
+  const double t639 = k19*t332;
+  const double t640 = t334*k16 + t639;
+  const double t641 = t635 + t640;
+  const double t642 = t494*t91 + t476*t284 - t496*t89 - t88*t495 - t497*t62 - t436*t189 + (t115*t641 - t437*t188)
+      + t462*t307 - t420*t282 + k57*(t115*t439 + (t198*t420 + t462*t65 + t478*t62));
+  const double t643 = k58*t323;
+  const double t644 = s_left_shoulder_pan*(-t237*t323 - s_waist*t621)
+      + (t530*t68 + (t185*t430 - t237*t445 + t184*t429 - t643*t95) + t529*t69) + (t241*t421 - t291*t459) + t40*t498
+      + k57*(t459*t65 + t439*t95);
+  const double t645 = t635 + t373*(c_waist*k67) - k67*t386 + t640;
+  const double t646 = -((t481*t64 + t308*t457 + t116*t645 + t288*t388)*k1 + (t637*k22 + t436*k68)
+                        + (t64*t478 + t198*t388)*k61 + (t116*t439 + t457*t65)*k66)*qd[11];
+  const double t647 = t442*s_left_wrist_2 + ((-t367*s_waist + c_left_wrist_2*t323)*s_left_shoulder_pan
+                                             + c_left_wrist_2*t445 + t75*t343);
+  const double t648 = t353*k26 + t643;
+  const double t649 = k24*t361;
+  const double t650 = t648 + t649;
+  const double t651 = t441*t181 - t180*t442 + (s_left_shoulder_pan*(t256*t323 + t627*s_waist) + t256*t445 + t74*t525
+                                               - t526*t75 - t46*t628 - t103*t650) - t467*t298 - t370*t250
+      + k57*(t46*t478 + t467*t65 + t198*t370 + t103*t439);
+  const double t652 = s_left_shoulder_pan*k62*t325 - t366*k62 + t648 + t649;
+  const double t653 = t639 + t635;
+  const double t654 = t112*t653 + t476*t276 + t479*t59 + (t434*t191 + (t504*t86 - t503*t85))
+      + (t91*t613 - t435*t190 + t469*t304) + t279*t342 + k49*(t198*t342 + t478*t59) + k57*(t469*t65 + t112*t439);
+  const double t655 = t100*t648 - t431*t183 + (t72*t528 - t527*t71) + (t470*t295 + (t182*t432 + (t488*t43 + t248*t445)))
+      + s_left_shoulder_pan*(s_waist*t624 + t248*t323) + t384*t246 + (t470*t65 + t198*t384 + t478*t43 + t100*t439)*k49;
+  const double t656 = t637*t638 + t647*t620 - qd[8]*t636 + t655*qd[3]
+      + (qd[9]*t654 - qd[5]*((k1*t652 + t439*k61)*t104 + (t647*k22 + t441*k10 + t300*t468 + k3*(t368*t260 + t48*t489)
+                                                          + k66*(t198*t368 + t48*t478))))
+      + (t642*qd[10] - qd[2]*t644 + (t646 + qd[4]*t651)) - qd[1]*
+      (t325*t234 + t418*k56 + (t418*t198 + t65*t458 + t36*t478 + t93*t439)*k49 + t233*t323 - t632*c_waist
+       + s_waist*t631) - qd[7]*(t269*t323 + (t198*t381 + t478*t52)*k49
+                                + (k63*t381 - t325*t265 + k57*(t460*t65 + t439*t105)) + t616*c_waist + t618*s_waist)
+      - (t229*t323 + (t411*t200 + t32*t498 - t325*t196) + c_waist*t612 + t601*s_waist)*qd[0];
+  const double t657 = t76*t650 + t180*t465 + (t627*c_left_shoulder_pan - t345*t256 + t101*t525 + t526*t102 + t466*t181)
+      + t626*t46 + t253*t370 + t443*t298 + (t76*t439 + (t443*t65 + t32*t370) + t411*t46)*k49;
+  const double t658 = -(t465*s_left_wrist_2 + (c_left_shoulder_pan*t367 + t345*c_left_wrist_2 + t343*t102));
+  const double t659 = s_right_wrist_2*t456 + (t385*c_right_shoulder_pan + t321*c_right_wrist_2 + t335*t113);
+  const double t660 = t597 + t568;
+  const double t661 = t365*t314 + (t522*k70 - k71*t556 - (t313*t345 + t321*t311)
+                                   + c_left_shoulder_pan*(c_left_shoulder_pan*t524 - t345*t227 + t660)
+                                   + c_right_shoulder_pan*(t567 + (t533 - t321*t209) + c_right_shoulder_pan*t598)
+                                   + (t411*t32 + t439*t65)*k83) + t373*t312 + s_left_shoulder_pan*
+      (s_left_shoulder_pan*t596 + (t365*t214 + (t532 - t513))) + s_right_shoulder_pan*
+      (t373*t221 + (t599 - t600) + t561*s_right_shoulder_pan);
+  const double t662 = t484*t40 - t345*t237 + t643*t70 + c_left_shoulder_pan*t621 + (t238*t421 + t291*t444) + t660
+      + k49*(t439*t70 + (t32*t421 + t444*t65) + t411*t40);
+  const double t663 = t438*t307 + (t188*t456 + (t496*t113 + (t494*c_right_shoulder_pan - t321*t284) + t495*t114)
+                                   + t189*t461 + t500*t62 + t90*t641) + t420*t285
+      + (t438*t65 + t420*t32 + t90*t439 + t411*t62)*k57;
+  const double t664 = t635*t84 + t321*t272 + t499*t56 + t373*t318 - t511*c_right_shoulder_pan + (t302*t425 + t270*t412)
+      + (t562 - t565 - t564 - t563)*s_right_shoulder_pan + k57*(t439*t84 + (t32*t412 + t425*t65) + t411*t56);
+  const double t665 = t611 - t36*(t325*k33) - t608 + k33*(t418*c_waist + t66*t323 + t451*s_waist) + t365*t230
+      + (t411*t36 + (t451*t65 + t418*t32) + t439*t66)*k49 + t630*s_left_shoulder_pan;
+  const double t666 = (t653 + k57*t439)*t87 + (c_right_shoulder_pan*t613 + t614*t59
+                                               + (t111*t503 - t321*t276 + (t454*t190 + t191*t455 + t504*t109))
+                                               + t275*t342 + t440*t305) + (t32*t342 + t411*t59)*k49;
+  const double t667 = c_waist*k31*t381 - t373*t266 + (t610 - k31*(t325*t52 + t80*t323 + t427*s_waist))
+      + (k49*(t32*t381 + t411*t52) + (t427*t65 + t439*t80)*k57) - t617*s_right_shoulder_pan;
+  const double t668 = t527*t99 - t464*t182 + (t463*t183 - t248*t345 - t97*t528) + c_left_shoulder_pan*t624 + t296*t433
+      + t384*t316 + t43*(-t623 + t501) + (t648 + t439*k49)*t73;
+  const double t669 = t657*qd[4] + (t658*t620 + t659*t638) + t668*qd[3] + t667*qd[7]
+      + ((k10*t461 + k12*t659 + (t308*t450 + (t92*t645 + t64*t477) + t287*t388)*k1 + (t411*t64 + t32*t388)*k61
+          + (t92*t439 + t65*t450)*k66)*qd[11] - qd[5]*(t466*k10 + t658*k22
+                                                       + (t368*t258 + (t48*t486 + t78*t652) + t299*t446)*k1
+                                                       + (t65*t446 + t32*t368 + t439*t78 + t411*t48)*k61)
+         + (qd[2]*t662 - t663*qd[10]) + (t664*qd[8] - qd[9]*t666 + qd[1]*t665)) + t661*qd[0];
   A[0] = -t32;  // (0, 0)
   A[1] = -t36;  // (0, 1)
   A[2] = -t40;  // (0, 2)
@@ -1020,52 +1032,51 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   A[37] = t116*k1;  // (2, 11)
   A[38] = 0.0;  // (2, 12)
   A[39] = s_waist*t196 + t200*t65 - c_waist*t229;  // (3, 0)
-  A[40] = -(t233*c_waist + t234*s_waist + t32*t235 + (-k56 + t236)*t66);  // (3, 1)
-  A[41] = t184*t39 + t237*t47 - t185*t38 + t95*t240 + t241*t70;  // (3, 2)
-  A[42] = t100*(t243 + t239) + t247*t73 + t248*t47 + t42*t183 + t182*t41;  // (3, 3)
-  A[43] = t76*t251 - t45*t180 + t103*t255 + t44*t181 + t47*t256;  // (3, 4)
-  A[44] = -(t104*t259 + t78*(k1*t260 + t261) + t262*k22 + k10*t44);  // (3, 5)
+  A[40] = -(t233*c_waist + (t234*s_waist + (t32*t235 + (-k56 + t236)*t66)));  // (3, 1)
+  A[41] = t184*t39 + (t237*t47 - t185*t38) + t241*t70 + t95*t240;  // (3, 2)
+  A[42] = t100*(t243 + t239) + (t247*t73 + (t248*t47 + (t42*t183 + t182*t41)));  // (3, 3)
+  A[43] = t76*t251 + (t47*t256 - t45*t180 + t44*t181) + t103*t255;  // (3, 4)
+  A[44] = -(t104*t259 + (t78*(k1*t260 + t261) + (t262*k22 + k10*t44)));  // (3, 5)
   A[45] = k23*t262;  // (3, 6)
   A[46] = -(t263*t80 + t32*t264 - s_waist*t265 + t269*c_waist);  // (3, 7)
-  A[47] = -(t107*t271 + t193*t54 + t263*t84 - t55*t192 - t272*t63);  // (3, 8)
-  A[48] = t58*t190 - t57*t191 + t112*(t254 - t275) + t276*t63 + t280*t87;  // (3, 9)
-  A[49] = t189*t61 + t90*t283 + t60*t188 + t284*t63 + t115*t286;  // (3, 10)
-  A[50] = -(t116*(t32*k66 + k3*t287) + k10*t61 + t92*t289 + k12*t290);  // (3, 11)
+  A[47] = -(t107*t271 + (t193*t54 - t55*t192 - t272*t63 + t263*t84));  // (3, 8)
+  A[48] = t58*t190 - t57*t191 + t276*t63 + t280*t87 + t112*(t254 - t275);  // (3, 9)
+  A[49] = t189*t61 + t284*t63 + t60*t188 + t90*t283 + t115*t286;  // (3, 10)
+  A[50] = -(t116*(t32*k66 + k3*t287) + (k10*t61 + k12*t290 + t92*t289));  // (3, 11)
   A[51] = -k13*t290;  // (3, 12)
-  A[52] = -(s_waist*t229 + c_waist*t196 + t32*t200);  // (4, 0)
+  A[52] = -(s_waist*t229 + (c_waist*t196 + t32*t200));  // (4, 0)
   A[53] = -(t36*t241 + t235*t65 - c_waist*t234 + t233*s_waist);  // (4, 1)
-  A[54] = -(t184*t68 + t95*(-t291 + t292) - t77*t237 + t185*t69 + t241*t40);  // (4, 2)
-  A[55] = t77*t248 + t247*t43 + t182*t72 - t71*t183 + t100*t296;  // (4, 3)
-  A[56] = t181*t74 + k57*(t198*t46 + t103*t65) - t103*t298 - t46*t250 - t180*t75 + t77*t256;  // (4, 4)
-  A[57] = -(t104*t300 + k10*t74 + t48*(k3*t260 + t198*k66) + t301*k22);  // (4, 5)
+  A[54] = -(t184*t68 + (t185*t69 - t77*t237) + t241*t40 + t95*(-t291 + t292));  // (4, 2)
+  A[55] = t77*t248 + (t182*t72 - t71*t183) + t247*t43 + t100*t296;  // (4, 3)
+  A[56] = t181*t74 + t77*t256 - t180*t75 - t103*t298 - t46*t250 + k57*(t198*t46 + t103*t65);  // (4, 4)
+  A[57] = -(t104*t300 + (k10*t74 + t301*k22 + t48*(k3*t260 + t198*k66)));  // (4, 5)
   A[58] = k23*t301;  // (4, 6)
   A[59] = -(t264*t65 + t263*t52 + c_waist*t265 + t269*s_waist);  // (4, 7)
-  A[60] = -(t107*t303 + (t236 - k63)*t56 - t91*t272 + t83*t192 + t82*t193);  // (4, 8)
-  A[61] = t112*t305 - t85*t190 + t59*t280 + t191*t86 + t91*t276;  // (4, 9)
-  A[62] = t91*t284 + (t292 + t307)*t115 - t188*t89 - t189*t88 + (-t282 + t236)*t62;  // (4, 10)
-  A[63] = -(k68*t88 + t116*t309 + t64*t289 + t310*k22);  // (4, 11)
+  A[60] = -(t107*t303 + ((t236 - k63)*t56 + (t83*t192 - t91*t272 + t82*t193)));  // (4, 8)
+  A[61] = t112*t305 + (t191*t86 - t85*t190 + t91*t276 + t59*t280);  // (4, 9)
+  A[62] = t91*t284 - t188*t89 - t189*t88 + (-t282 + t236)*t62 + (t292 + t307)*t115;  // (4, 10)
+  A[63] = -(k68*t88 + t310*k22 + t64*t289 + t116*t309);  // (4, 11)
   A[64] = t310*k13;  // (4, 12)
   A[65] = t315;  // (5, 0)
-  A[66] = s_left_shoulder_pan*t230 + (c_waist*k33 + t239)*t36 - t187 + t66*(k33*s_waist + t293);  // (5, 1)
-  A[67] = (t291 + t293)*t70 + t240*t40 + c_left_shoulder_pan*t237 + t216;  // (5, 2)
-  A[68] = -t182*t97 + t183*t99 + t296*t73 + t43*t316 + c_left_shoulder_pan*t248;  // (5, 3)
-  A[69] = t253*t46 + k49*(t76*t65 + t32*t46) + t180*t102 + t101*t181 + c_left_shoulder_pan*t256 + t76*t298;  // (5, 4)
+  A[66] = s_left_shoulder_pan*t230 + ((c_waist*k33 + t239)*t36 - t187 + t66*(k33*s_waist + t293));  // (5, 1)
+  A[67] = (t291 + t293)*t70 + (c_left_shoulder_pan*t237 + t216) + t240*t40;  // (5, 2)
+  A[68] = t183*t99 - t182*t97 + c_left_shoulder_pan*t248 + t296*t73 + t43*t316;  // (5, 3)
+  A[69] = t253*t46 + (t180*t102 + c_left_shoulder_pan*t256 + t101*t181) + t76*t298 + k49*(t76*t65 + t32*t46);  // (5, 4)
   A[70] = -(t101*k10 + t317*k22 + t48*t259 + t300*t78);  // (5, 5)
   A[71] = t317*k23;  // (5, 6)
-  A[72] = (-k31*s_waist + t292)*t80 - s_right_shoulder_pan*t266 + (c_waist*k31 + t239)*t52 + t195;  // (5, 7)
-  A[73] = t303*t84 + t56*t271 - c_right_shoulder_pan*t272 + s_right_shoulder_pan*t318;  // (5, 8)
-  A[74] = -(c_right_shoulder_pan*t276 + t191*t109 + t305*t87 + t111*t190 + t59*(t275 + t239));  // (5, 9)
-  A[75] = -(t188*t113 + t90*t307 + k57*(t32*t62 + t90*t65) + c_right_shoulder_pan*t284 + t189*t114
-            + t285*t62);  // (5, 10)
-  A[76] = t64*(t257 + t287*k1) + t92*t309 + k12*t319 + k10*t114;  // (5, 11)
+  A[72] = (-k31*s_waist + t292)*t80 + t195 + (c_waist*k31 + t239)*t52 - s_right_shoulder_pan*t266;  // (5, 7)
+  A[73] = t303*t84 + (s_right_shoulder_pan*t318 - c_right_shoulder_pan*t272) + t56*t271;  // (5, 8)
+  A[74] = -(c_right_shoulder_pan*t276 + (t191*t109 + t111*t190) + t305*t87 + t59*(t275 + t239));  // (5, 9)
+  A[75] = -(t188*t113 + c_right_shoulder_pan*t284 + t189*t114 + t90*t307 + t285*t62
+            + k57*(t32*t62 + t90*t65));  // (5, 10)
+  A[76] = t64*(t257 + t287*k1) + (k12*t319 + k10*t114) + t92*t309;  // (5, 11)
   A[77] = k13*t319;  // (5, 12)
   Adqd[0] = t422;  // p_x
   Adqd[1] = t452;  // p_y
-  Adqd[2] = qd[8]*t453 + t457*qd[11]*k1 - qd[1]*t458 + qd[2]*t459 + qd[7]*t460 - qd[10]*t462 - t467*qd[4]
-      + qd[5]*k3*t468 - qd[9]*t469 + qd[3]*t470;  // p_z
-  Adqd[3] = t633;  // L_x
-  Adqd[4] = t654;  // L_y
-  Adqd[5] = t667;  // L_z
+  Adqd[2] = t471;  // p_z
+  Adqd[3] = t634;  // L_x
+  Adqd[4] = t656;  // L_y
+  Adqd[5] = t669;  // L_z
 }
 
 }  // namespace dual_ur3

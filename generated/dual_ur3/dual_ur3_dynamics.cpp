@@ -129,7 +129,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double s_right_wrist_2 = sc.s[11], c_right_wrist_2 = sc.c[11];
   const double s_right_wrist_3 = sc.s[12], c_right_wrist_3 = sc.c[12];
   const double t0 = k2*c_right_wrist_1;
-  const double t1 = s_right_wrist_2*t0 + k3*s_right_wrist_1 + k4;
+  const double t1 = s_right_wrist_2*t0 + (k3*s_right_wrist_1 + k4);
   const double t2 = t1*c_right_elbow;
   const double t3 = s_right_wrist_1*k5;
   const double t4 = s_right_wrist_2*t3 + k3*c_right_wrist_1;
@@ -150,7 +150,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t19 = c_left_shoulder_lift*t18;
   const double t20 = s_left_elbow*t12;
   const double t21 = c_left_elbow*t17;
-  const double t22 = t20 + t21 + k1;
+  const double t22 = t20 + k1 + t21;
   const double t23 = t19 + s_left_shoulder_lift*t22;
   const double t24 = k8*t23;
   const double t25 = t20 + t21;
@@ -167,14 +167,14 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t36 = k17*c_left_wrist_2;
   const double t37 = k16 + t36;
   const double t38 = t37*s_left_wrist_1;
-  const double t39 = -t35 + t38 + k18*c_left_wrist_2 + k19;
+  const double t39 = t38 + (k18*c_left_wrist_2 + k19) - t35;
   const double t40 = t34*s_left_wrist_1 + c_left_wrist_1*t37;
   const double t41 = c_left_elbow*t40;
   const double t42 = -s_left_elbow*t39 + t41;
   const double t43 = t42*s_left_shoulder_lift;
   const double t44 = c_left_elbow*t39;
   const double t45 = s_left_elbow*t40;
-  const double t46 = t44 + k20 + t45 + k21*c_left_wrist_2;
+  const double t46 = t44 + (k20 + k21*c_left_wrist_2) + t45;
   const double t47 = t43 + t46*c_left_shoulder_lift;
   const double t48 = s_left_shoulder_pan*t47;
   const double t49 = k22*s_right_wrist_2;
@@ -182,16 +182,16 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t51 = s_right_wrist_2*s_right_wrist_2;
   const double t52 = c_right_wrist_2*c_right_wrist_2;
   const double t53 = k25*c_right_wrist_2;
-  const double t54 = t51*k23 + t52*k11 + k24 + t53;
+  const double t54 = t51*k23 + t52*k11 + (k24 + t53);
   const double t55 = -t50 + c_right_wrist_1*t54;
   const double t56 = k27 + t53;
   const double t57 = t49*c_right_wrist_1;
   const double t58 = -s_right_wrist_1*t56 + t57;
-  const double t59 = -c_right_wrist_1*t55 + k26 + s_right_wrist_1*t58;
+  const double t59 = k26 + s_right_wrist_1*t58 - c_right_wrist_1*t55;
   const double t60 = s_right_wrist_1*t54 + t57;
   const double t61 = c_right_wrist_1*t56 + t50;
   const double t62 = k28*t4;
-  const double t63 = c_right_wrist_1*t60 - s_right_wrist_1*t61 + t62;
+  const double t63 = c_right_wrist_1*t60 + (t62 - s_right_wrist_1*t61);
   const double t64 = s_right_elbow*t59 - t63*c_right_elbow;
   const double t65 = c_right_wrist_1*t58 + t62 + s_right_wrist_1*t55;
   const double t66 = s_right_wrist_2*k5;
@@ -205,21 +205,21 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t74 = k32 + c_right_elbow*t72 + s_right_elbow*t73;
   const double t75 = -s_right_shoulder_lift*t71 + c_right_shoulder_lift*t74;
   const double t76 = k33*t10;
-  const double t77 = c_right_elbow*t73 - s_right_elbow*t72 + t8*k29;
+  const double t77 = c_right_elbow*t73 + t8*k29 - s_right_elbow*t72;
   const double t78 = t2 + t5;
   const double t79 = t78*k34;
-  const double t80 = t70*c_right_elbow - t64*s_right_elbow + t79;
+  const double t80 = t70*c_right_elbow + t79 - t64*s_right_elbow;
   const double t81 = c_right_shoulder_lift*t77 - s_right_shoulder_lift*t80;
   const double t82 = (c_right_wrist_2*k38 + k15)*s_right_wrist_2;
   const double t83 = c_right_wrist_1*t82;
   const double t84 = c_right_wrist_2*k17;
   const double t85 = t84 + k16;
   const double t86 = t85*s_right_wrist_1;
-  const double t87 = c_right_wrist_2*k37 - t83 + t86 + k19;
+  const double t87 = c_right_wrist_2*k37 + k19 + t86 - t83;
   const double t88 = t87*c_right_elbow;
   const double t89 = s_right_wrist_1*t82 + t85*c_right_wrist_1;
   const double t90 = s_right_elbow*t89;
-  const double t91 = k36*c_right_wrist_2 + t88 + k39 + t90;
+  const double t91 = k36*c_right_wrist_2 + k39 + t88 + t90;
   const double t92 = c_right_elbow*t89;
   const double t93 = t92 - t87*s_right_elbow;
   const double t94 = s_right_shoulder_lift*t93;
@@ -231,19 +231,19 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t100 = k17*s_left_wrist_2;
   const double t101 = t100*s_left_wrist_1;
   const double t102 = c_left_wrist_2*k25;
-  const double t103 = k10*t28 + k24 + t102 + k11*t27;
+  const double t103 = k10*t28 + (k24 + t102) + k11*t27;
   const double t104 = t101 + t103*c_left_wrist_1;
   const double t105 = k27 + t102;
   const double t106 = c_left_wrist_1*t100;
   const double t107 = t105*s_left_wrist_1 + t106;
-  const double t108 = t104*c_left_wrist_1 + k40 + s_left_wrist_1*t107;
+  const double t108 = t104*c_left_wrist_1 + (k40 + s_left_wrist_1*t107);
   const double t109 = t105*c_left_wrist_1 - t101;
   const double t110 = -t106 + t103*s_left_wrist_1;
   const double t111 = k41*t12;
-  const double t112 = -t109*s_left_wrist_1 + t110*c_left_wrist_1 + t111;
+  const double t112 = t111 - t109*s_left_wrist_1 + t110*c_left_wrist_1;
   const double t113 = c_left_elbow*t108 - t112*s_left_elbow;
-  const double t114 = t104*s_left_wrist_1 - c_left_wrist_1*t107 + t111;
-  const double t115 = t110*s_left_wrist_1 + c_left_wrist_1*t109 + t31;
+  const double t114 = t104*s_left_wrist_1 + (t111 - c_left_wrist_1*t107);
+  const double t115 = t110*s_left_wrist_1 + (c_left_wrist_1*t109 + t31);
   const double t116 = -c_left_elbow*t114 + s_left_elbow*t115;
   const double t117 = c_left_elbow*t113 + k42 + s_left_elbow*t116;
   const double t118 = s_left_elbow*t114 + c_left_elbow*t115;
@@ -254,23 +254,24 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t123 = t119 + c_left_elbow*t116 - s_left_elbow*t113;
   const double t124 = c_left_elbow*t118 + t26 + s_left_elbow*t120;
   const double t125 = c_left_shoulder_lift*t123 + t124*s_left_shoulder_lift;
-  const double t126 = -k0*t10 + k6*t23 + k7 + c_left_shoulder_pan*(c_left_shoulder_pan*(t24 + t33) + t48)
-      + ((-c_right_shoulder_lift*t75 + t76 - t81*s_right_shoulder_lift + k35)*s_right_shoulder_pan
-         + t95*c_right_shoulder_pan)*s_right_shoulder_pan + ((t98 + t76)*c_right_shoulder_pan + t99)*
-      c_right_shoulder_pan + (s_left_shoulder_pan*(t24 + c_left_shoulder_lift*t122 + t125*s_left_shoulder_lift + k35)
-                              + c_left_shoulder_pan*t47)*s_left_shoulder_pan;
+  const double t126 = k7 - k0*t10 + k6*t23 + c_left_shoulder_pan*(c_left_shoulder_pan*(t24 + t33) + t48)
+      + ((t98 + t76)*c_right_shoulder_pan + t99)*c_right_shoulder_pan
+      + ((t76 + k35 - c_right_shoulder_lift*t75 - t81*s_right_shoulder_lift)*s_right_shoulder_pan
+         + t95*c_right_shoulder_pan)*s_right_shoulder_pan + (s_left_shoulder_pan*
+      (t24 + k35 + c_left_shoulder_lift*t122 + t125*s_left_shoulder_lift) + c_left_shoulder_pan*t47)*
+      s_left_shoulder_pan;
   const double t127 = c_left_wrist_2*k5;
   const double t128 = -t18*s_left_shoulder_lift + c_left_shoulder_lift*t22;
   const double t129 = t46*s_left_shoulder_lift;
   const double t130 = c_left_shoulder_lift*t42;
   const double t131 = (-c_left_shoulder_pan*(k44 + t127) + s_left_shoulder_pan*t128)*k45
-      + s_left_shoulder_pan*(t125*c_left_shoulder_lift - t122*s_left_shoulder_lift + k46*t128)
-      - c_left_shoulder_pan*(k47*c_left_wrist_2 + t129 + k48 - t130);
+      - c_left_shoulder_pan*(k47*c_left_wrist_2 + k48 - t130 + t129)
+      + s_left_shoulder_pan*(t125*c_left_shoulder_lift + k46*t128 - t122*s_left_shoulder_lift);
   const double t132 = c_left_shoulder_pan*(k49*t23 + t33) + t48;
   const double t133 = t44 + t45;
   const double t134 = k50 + t25*k43;
   const double t135 = s_left_shoulder_pan*(t43 + t133*c_left_shoulder_lift)
-      + c_left_shoulder_pan*((s_left_shoulder_lift*t25 + t19)*k49 + t32 + t134);
+      + c_left_shoulder_pan*((s_left_shoulder_lift*t25 + t19)*k49 + (t32 + t134));
   const double t136 = c_left_elbow*t30 + t20;
   const double t137 = t29 + k51;
   const double t138 = k41*t30 + t137;
@@ -278,26 +279,26 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t140 = -t38 + t35;
   const double t141 = t41 + s_left_elbow*t140;
   const double t142 = c_left_elbow*t140 - t45;
-  const double t143 = ((s_left_shoulder_lift*t136 - c_left_shoulder_lift*(t13 - s_left_elbow*t30))*k49 + t138 + t139)*
+  const double t143 = ((s_left_shoulder_lift*t136 - c_left_shoulder_lift*(t13 - s_left_elbow*t30))*k49 + (t138 + t139))*
       c_left_shoulder_pan + s_left_shoulder_pan*(t141*s_left_shoulder_lift - c_left_shoulder_lift*t142);
   const double t144 = c_left_wrist_1*k5;
   const double t145 = s_left_elbow*s_left_wrist_1;
   const double t146 = c_left_elbow*s_left_wrist_1 + s_left_elbow*c_left_wrist_1;
-  const double t147 = -(t144*c_left_elbow + k2*t145)*c_left_shoulder_lift*c_left_wrist_2
-      + t146*s_left_shoulder_lift*t127;
+  const double t147 = -(t144*c_left_elbow + k2*t145)*(c_left_shoulder_lift*c_left_wrist_2)
+      + t146*(s_left_shoulder_lift*t127);
   const double t148 = s_left_wrist_1*k18*c_left_wrist_2;
-  const double t149 = t146*k21*c_left_wrist_2 + t36;
+  const double t149 = t146*(k21*c_left_wrist_2) + t36;
   const double t150 = k15*c_left_wrist_2 + k27;
-  const double t151 = t101 - c_left_wrist_1*t150 + k18*s_left_wrist_2;
+  const double t151 = t101 + k18*s_left_wrist_2 - c_left_wrist_1*t150;
   const double t152 = t150*s_left_wrist_1 + t106;
   const double t153 = t151*s_left_elbow - t152*c_left_elbow;
   const double t154 = t151*c_left_elbow + k21*s_left_wrist_2 + t152*s_left_elbow;
   const double t155 = (c_left_shoulder_pan*t147 + s_left_shoulder_pan*t15)*k45
-      + c_left_shoulder_pan*(k46*t147 + t148 + t149) - s_left_shoulder_pan*
-      (t153*c_left_shoulder_lift + t154*s_left_shoulder_lift + k47*s_left_wrist_2);
+      + c_left_shoulder_pan*(k46*t147 + (t148 + t149)) - s_left_shoulder_pan*
+      (t153*c_left_shoulder_lift + k47*s_left_wrist_2 + t154*s_left_shoulder_lift);
   const double t156 = -t155;
-  const double t157 = t146*k10*s_left_wrist_2;
-  const double t158 = (k10*t145 - c_left_elbow*c_left_wrist_1*k10)*s_left_wrist_2;
+  const double t157 = t146*(k10*s_left_wrist_2);
+  const double t158 = (k10*t145 - c_left_elbow*k10*c_left_wrist_1)*s_left_wrist_2;
   const double t159 = -s_left_shoulder_pan*(t157*s_left_shoulder_lift + t158*c_left_shoulder_lift)
       + c_left_shoulder_pan*k10*c_left_wrist_2;
   const double t160 = c_right_wrist_2*k5;
@@ -306,8 +307,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t163 = -t162;
   const double t164 = t91*s_right_shoulder_lift;
   const double t165 = k52*(c_right_shoulder_pan*(k44 + t160) - s_right_shoulder_pan*t161)
-      + (-t81*c_right_shoulder_lift + s_right_shoulder_lift*t75 + k53*t161)*s_right_shoulder_pan
-      - (t163 + t164 + k54 + c_right_wrist_2*k47)*c_right_shoulder_pan;
+      - (t163 + (k54 + c_right_wrist_2*k47) + t164)*c_right_shoulder_pan
+      + (k53*t161 - t81*c_right_shoulder_lift + s_right_shoulder_lift*t75)*s_right_shoulder_pan;
   const double t166 = -t165;
   const double t167 = -(c_right_shoulder_pan*(t98 + t10*k55) + t99);
   const double t168 = t78*k29 + t97;
@@ -320,27 +321,28 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t174 = t83 - t86;
   const double t175 = -t174*c_right_elbow + t90;
   const double t176 = t174*s_right_elbow + t92;
-  const double t177 = c_right_shoulder_pan*(t171 + k56*(t172*s_right_shoulder_lift
-                                                        + c_right_shoulder_lift*(t7 + t67*s_right_elbow)) + t173)
-      + (c_right_shoulder_lift*t175 + s_right_shoulder_lift*t176)*s_right_shoulder_pan;
+  const double t177 = c_right_shoulder_pan*(t171 + t173 + k56*
+                                            (t172*s_right_shoulder_lift + c_right_shoulder_lift*
+                                             (t7 + t67*s_right_elbow))) + (c_right_shoulder_lift*t175
+      + s_right_shoulder_lift*t176)*s_right_shoulder_pan;
   const double t178 = -t177;
   const double t179 = k27 + c_right_wrist_2*k15;
-  const double t180 = t50 + c_right_wrist_1*t179 + s_right_wrist_2*k58;
+  const double t180 = t50 + s_right_wrist_2*k58 + c_right_wrist_1*t179;
   const double t181 = t57 - t179*s_right_wrist_1;
-  const double t182 = t180*c_right_elbow + s_right_elbow*t181 + s_right_wrist_2*k59;
+  const double t182 = t180*c_right_elbow + s_right_wrist_2*k59 + s_right_elbow*t181;
   const double t183 = t180*s_right_elbow - c_right_elbow*t181;
   const double t184 = k2*s_right_wrist_2;
   const double t185 = s_right_wrist_1*c_right_elbow + c_right_wrist_1*s_right_elbow;
-  const double t186 = t185*s_right_shoulder_lift*t160 + c_right_wrist_2*c_right_shoulder_lift*
+  const double t186 = t185*(s_right_shoulder_lift*t160) + c_right_wrist_2*c_right_shoulder_lift*
       (s_right_elbow*t3 + c_right_elbow*t0);
   const double t187 = k36*c_right_wrist_2*t185;
-  const double t188 = c_right_wrist_2*s_right_wrist_1*k37 + t84;
-  const double t189 = (k57*s_right_wrist_2 + t182*s_right_shoulder_lift + t183*c_right_shoulder_lift)*
-      s_right_shoulder_pan - k52*(t184*s_right_shoulder_pan + t186*c_right_shoulder_pan)
-      + c_right_shoulder_pan*(t187 + k53*t186 + t188);
-  const double t190 = (s_right_wrist_1*k23*s_right_elbow - c_right_wrist_1*c_right_elbow*k23)*s_right_wrist_2;
+  const double t188 = c_right_wrist_2*k37*s_right_wrist_1 + t84;
+  const double t189 = (k57*s_right_wrist_2 + t183*c_right_shoulder_lift + t182*s_right_shoulder_lift)*
+      s_right_shoulder_pan + (c_right_shoulder_pan*(t187 + t188 + k53*t186)
+                              - k52*(t184*s_right_shoulder_pan + t186*c_right_shoulder_pan));
+  const double t190 = (s_right_wrist_1*k23*s_right_elbow - c_right_wrist_1*k23*c_right_elbow)*s_right_wrist_2;
   const double t191 = s_right_wrist_2*k23*t185;
-  const double t192 = -(c_right_wrist_2*c_right_shoulder_pan*k23
+  const double t192 = -(c_right_wrist_2*k23*c_right_shoulder_pan
                         - s_right_shoulder_pan*(c_right_shoulder_lift*t190 + t191*s_right_shoulder_lift));
   const double t193 = (s_left_shoulder_lift*t117 - c_left_shoulder_lift*t121)*s_left_shoulder_lift + k60
       - c_left_shoulder_lift*(t123*s_left_shoulder_lift - t124*c_left_shoulder_lift);
@@ -355,7 +357,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t202 = k10*c_left_wrist_2;
   const double t203 = -(t148 + t36);
   const double t204 = -t36;
-  const double t205 = -(s_right_shoulder_lift*t74 + c_right_shoulder_lift*t71)*s_right_shoulder_lift + k60
+  const double t205 = k60 - (s_right_shoulder_lift*t74 + c_right_shoulder_lift*t71)*s_right_shoulder_lift
       + c_right_shoulder_lift*(c_right_shoulder_lift*t80 + t77*s_right_shoulder_lift);
   const double t206 = -(t163 + t164);
   const double t207 = t162 - t169*s_right_shoulder_lift;
@@ -381,7 +383,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t227 = t220*s_right_elbow + c_right_elbow*t221;
   const double t228 = s_right_wrist_1*t222 + c_right_wrist_1*t227;
   const double t229 = -t228*s_right_wrist_2;
-  const double t230 = t224 + qd[8] + qd[10];
+  const double t230 = t224 + (qd[8] + qd[10]);
   const double t231 = c_right_wrist_2*t230;
   const double t232 = t229 + t231;
   const double t233 = qd[7]*t219;
@@ -393,14 +395,14 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t239 = -c_right_wrist_1*t222;
   const double t240 = t238 + t239;
   const double t241 = qd[9]*t227 + s_right_elbow*t235 + t236*c_right_elbow;
-  const double t242 = -c_right_wrist_1*t237 + t240*qd[10] + s_right_wrist_1*t241;
+  const double t242 = t240*qd[10] - c_right_wrist_1*t237 + s_right_wrist_1*t241;
   const double t243 = t232*qd[11] + s_right_wrist_2*t233 - t242*c_right_wrist_2;
   const double t244 = t243*k5;
-  const double t245 = t238 + t239 + qd[11];
-  const double t246 = t232*t245*k5;
+  const double t245 = t238 + qd[11] + t239;
+  const double t246 = t232*(t245*k5);
   const double t247 = t228*t228;
   const double t248 = t230*t230;
-  const double t249 = t244 + t246 + k31*(t247 + t248);
+  const double t249 = t244 + (t246 + k31*(t247 + t248));
   const double t250 = s_right_wrist_2*t230 + c_right_wrist_2*t228;
   const double t251 = t245*t245;
   const double t252 = (t250*t250 + t251)*k5;
@@ -414,26 +416,26 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t260 = t258*s_right_wrist_1;
   const double t261 = -c_right_wrist_1*t249;
   const double t262 = t227*t222 + t233;
-  const double t263 = t260 + t261 + t262*k4;
+  const double t263 = t260 + t262*k4 + t261;
   const double t264 = t223 - qd[8];
   const double t265 = t220*t220 + t264*t264;
-  const double t266 = (t259*c_right_elbow + t263*s_right_elbow + t265*k1)*c_right_shoulder_lift;
+  const double t266 = (t259*c_right_elbow + t265*k1 + t263*s_right_elbow)*c_right_shoulder_lift;
   const double t267 = t259*s_right_elbow;
   const double t268 = t220*t221 + t233;
   const double t269 = t263*c_right_elbow;
-  const double t270 = (-t267 + k1*t268 + t269)*s_right_shoulder_lift;
+  const double t270 = (k1*t268 - t267 + t269)*s_right_shoulder_lift;
   const double t271 = t264*t221;
   const double t272 = k3*t242;
   const double t273 = t236*k1 + (t271*k61 + t272);
   const double t274 = qd[7]*qd[7];
   const double t275 = t225*t227;
-  const double t276 = (-c_right_wrist_2*t252 + k3*t240*t230) + s_right_wrist_2*t256;
+  const double t276 = (-c_right_wrist_2*t252 + k3*t230*t240) + s_right_wrist_2*t256;
   const double t277 = (t275*k4 + k4*t241) + t276;
   const double t278 = -c_right_shoulder_pan*(k44*t218 + t266 + t270)
       + (t273 + (s_right_shoulder_pan*s_right_shoulder_pan*t217 + t274)*k62 + t277)*s_right_shoulder_pan;
   const double t279 = t223*k54 + qd[7]*k60;
-  const double t280 = t229 + t231 + qd[12];
-  const double t281 = -t280*(-t245*s_right_wrist_3 + t250*c_right_wrist_3)*k23;
+  const double t280 = t229 + (t231 + qd[12]);
+  const double t281 = -t280*k23*(-t245*s_right_wrist_3 + t250*c_right_wrist_3);
   const double t282 = qd[0]*qd[0];
   const double t283 = -k52*t217 + t282*k53;
   const double t284 = t265*k29 + t283*s_right_shoulder_lift;
@@ -450,30 +452,30 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t295 = k65*t255 + (c_right_wrist_3*t281 + k2*
                                   (c_right_wrist_2*(t289 + t228*t290 + t292 + t255*k66)
                                    - (t293 + t294 - (t247 + t240*t240)*k66)*s_right_wrist_2));
-  const double t296 = -t250*qd[11] + t242*s_right_wrist_2 + c_right_wrist_2*t233;
-  const double t297 = ((t295 + t296*k17) + k11*t254) + t250*t245*k17;
+  const double t296 = c_right_wrist_2*t233 - t250*qd[11] + t242*s_right_wrist_2;
+  const double t297 = ((t295 + t296*k17) + k11*t254) + t250*(t245*k17);
   const double t298 = k67*t230 + t240*k16;
-  const double t299 = t280*(t245*c_right_wrist_3 + t250*s_right_wrist_3)*k23;
+  const double t299 = t280*k23*(t245*c_right_wrist_3 + t250*s_right_wrist_3);
   const double t300 = -t299*s_right_wrist_3;
-  const double t301 = t297 + (t298 + k24*t230)*t228 + (t253 + t257)*k66 + k16*t233 + t300;
+  const double t301 = t297 + ((t298 + k24*t230)*t228 + k16*t233 + t300 + (t253 + t257)*k66);
   const double t302 = t232*k17 + k65*t245;
-  const double t303 = t299*c_right_wrist_3 + k68*t243 + t232*t302
-      + (t240*t290 + s_right_wrist_1*t291 + c_right_wrist_1*t288 + t242*k66)*k5 + k22*t251 + s_right_wrist_3*t281;
+  const double t303 = t299*c_right_wrist_3 + (t232*t302 + k22*t251) + s_right_wrist_3*t281 + k68*t243
+      + (t240*t290 + s_right_wrist_1*t291 + c_right_wrist_1*t288 + t242*k66)*k5;
   const double t304 = t296*k23;
   const double t305 = k22*t255 + t250*(t302 + t245*k11) + t304;
-  const double t306 = -(t244 + t246)*k66 + t242*k24 + k16*t248 + c_right_wrist_2*t303 + k3*(t293 + t294)
-      + s_right_wrist_2*t305 - t298*t240;
+  const double t306 = t242*k24 + (k16*t248 - t298*t240 + k3*(t293 + t294)) - (t244 + t246)*k66 + s_right_wrist_2*t305
+      + c_right_wrist_2*t303;
   const double t307 = t227*k19 + t225*k69;
   const double t308 = t225*k19 + t227*k26;
-  const double t309 = (k29*t271 - t236*k29)*k64 - t301*c_right_wrist_1 + s_right_wrist_1*t306 - t227*t307
-      + (t276 + t272)*k28 + t308*t225;
+  const double t309 = (k29*t271 - t236*k29)*k64 - t227*t307 + t308*t225 + (t276 + t272)*k28 + s_right_wrist_1*t306
+      - t301*c_right_wrist_1;
   const double t310 = t264*k70 + k32*t221;
   const double t311 = t221*k39 + t264*k71;
-  const double t312 = t233*k19 + c_right_wrist_1*t306 + t301*s_right_wrist_1 + t237*k26 + t222*t307;
-  const double t313 = c_right_elbow*t309 - t264*t310 - t311*t221 + k29*(t277 + t272) + s_right_elbow*t312;
-  const double t314 = c_right_elbow*t312 + t220*t311 + k32*t235 + t233*k39 - s_right_elbow*t309;
-  const double t315 = (k53*(t273 + t277) + t223*(t279 + qd[7]*k35) + t274*k63 + t313*s_right_shoulder_lift
-                       - c_right_shoulder_lift*t314 + k72*t217)*s_right_shoulder_pan;
+  const double t312 = t233*k19 + t222*t307 + t237*k26 + c_right_wrist_1*t306 + t301*s_right_wrist_1;
+  const double t313 = c_right_elbow*t309 + (k29*(t277 + t272) - (t264*t310 + t311*t221)) + s_right_elbow*t312;
+  const double t314 = c_right_elbow*t312 + (t220*t311 + t233*k39 + k32*t235) - s_right_elbow*t309;
+  const double t315 = (k53*(t273 + t277) + (t223*(t279 + qd[7]*k35) + (t274*k63 + k72*t217))
+                       + t313*s_right_shoulder_lift - c_right_shoulder_lift*t314)*s_right_shoulder_pan;
   const double t316 = c_left_shoulder_pan*qd[0];
   const double t317 = qd[2] + t316;
   const double t318 = s_left_shoulder_pan*qd[0];
@@ -494,7 +496,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t333 = t330 + t332;
   const double t334 = t323 + qd[4] + t316;
   const double t335 = t333*t334;
-  const double t336 = -qd[5] + t330 + t332;
+  const double t336 = t330 - qd[5] + t332;
   const double t337 = t336*t336;
   const double t338 = -t322*c_left_wrist_1 + t331*s_left_wrist_1;
   const double t339 = t334*s_left_wrist_2 + t338*c_left_wrist_2;
@@ -512,7 +514,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t351 = -t340*s_left_wrist_2;
   const double t352 = t346*c_left_wrist_2;
   const double t353 = qd[1]*t318;
-  const double t354 = t353*c_left_wrist_2 + t349*s_left_wrist_2 + qd[5]*t339;
+  const double t354 = t353*c_left_wrist_2 + qd[5]*t339 + t349*s_left_wrist_2;
   const double t355 = t328*k43;
   const double t356 = t317*t319;
   const double t357 = k43*t356;
@@ -533,40 +535,41 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t372 = t371*k41 + s_left_elbow*t367 + c_left_elbow*t363;
   const double t373 = c_left_wrist_1*t372;
   const double t374 = t338*t334;
-  const double t375 = (k27*t342 + k17*t354) + (t339*k17*t336
-                                               + ((t358 + (t359 + t333*t333)*k74 + t360)*s_left_wrist_2
-                                                  + c_left_wrist_2*(k74*t342 + t370 + t373 - t374*k74))*k5);
+  const double t375 = (k27*t342 + k17*t354) + (t339*(k17*t336)
+                                               + ((t358 + ((t359 + t333*t333)*k74 + t360))*s_left_wrist_2
+                                                  + c_left_wrist_2*(k74*t342 + t373 + (t370 - t374*k74)))*k5);
   const double t376 = k10*(qd[6] + t344 - t343);
   const double t377 = (t339*c_left_wrist_3 + t336*s_left_wrist_3)*t376;
-  const double t378 = t345*t339*k11 + (t375 + c_left_wrist_3*t377);
+  const double t378 = t345*k11*t339 + (t375 + c_left_wrist_3*t377);
   const double t379 = (-t339*s_left_wrist_3 + c_left_wrist_3*t336)*t376;
   const double t380 = -t379*s_left_wrist_3;
   const double t381 = t334*k51 + t333*k16;
-  const double t382 = k74*(t351 + t352) + t378 + t353*k16 + t380 + t338*(k75*t334 + t381);
-  const double t383 = -c_left_wrist_2*t349 + qd[5]*t345 + t353*s_left_wrist_2;
+  const double t382 = k74*(t351 + t352) + (t353*k16 + t338*(k75*t334 + t381) + t380) + t378;
+  const double t383 = qd[5]*t345 + t353*s_left_wrist_2 - c_left_wrist_2*t349;
   const double t384 = t345*k17 + k65*t336;
-  const double t385 = k11*t383 + k22*t337 - t379*c_left_wrist_3
-      + (t372*s_left_wrist_1 - k74*t349 + t335*k74 - c_left_wrist_1*t369)*k5 - t377*s_left_wrist_3 + t345*t384;
+  const double t385 = k11*t383 - t377*s_left_wrist_3 + (k22*t337 + t345*t384 - t379*c_left_wrist_3)
+      + (t372*s_left_wrist_1 + t335*k74 - c_left_wrist_1*t369 - k74*t349)*k5;
   const double t386 = t334*t334;
   const double t387 = t345*t336;
   const double t388 = k10*t354;
-  const double t389 = t388 + t339*(k11*t336 + t384) + k17*t342;
-  const double t390 = -t385*c_left_wrist_2 + t333*t381 + t386*k77 + k74*(k2*t383 + t387*k5) + t389*s_left_wrist_2
-      + k3*(t358 + t360) + k24*t349;
+  const double t389 = t388 + (t339*(k11*t336 + t384) + k17*t342);
+  const double t390 = t333*t381 + t386*k77 + k24*t349 + k3*(t358 + t360) + k74*(k2*t383 + t387*k5) + t389*s_left_wrist_2
+      - t385*c_left_wrist_2;
   const double t391 = t324*k78 + t322*k19;
-  const double t392 = s_left_wrist_1*t382 + t341*k76 + t353*k19 + c_left_wrist_1*t390 + t391*t331;
+  const double t392 = s_left_wrist_1*t382 + (t341*k76 + (t353*k19 + t391*t331) + c_left_wrist_1*t390);
   const double t393 = t319*k20 + t317*k71;
   const double t394 = t324*k19 + t322*k76;
-  const double t395 = s_left_wrist_1*t390 + k41*(t347 + t350) - c_left_wrist_1*t382 + t322*t391 + (t355 + t357)*k4
-      - t324*t394;
-  const double t396 = -t317*t320 + k43*(t348 + t350) + s_left_elbow*t392 + t319*t393 + c_left_elbow*t395;
-  const double t397 = k32*t327 - s_left_elbow*t395 + t353*k20 + t321*t393 + c_left_elbow*t392;
+  const double t395 = s_left_wrist_1*t390 + (k41*(t347 + t350) + (t322*t391 + (t355 + t357)*k4 - t324*t394))
+      - c_left_wrist_1*t382;
+  const double t396 = t319*t393 - t317*t320 + k43*(t348 + t350) + s_left_elbow*t392 + c_left_elbow*t395;
+  const double t397 = k32*t327 + t353*k20 + t321*t393 - s_left_elbow*t395 + c_left_elbow*t392;
   const double t398 = k1*t356;
   const double t399 = t348 + (k1*t328 + t350);
   const double t400 = -(k48*t316 + qd[1]*k80);
   const double t401 = qd[1]*qd[1];
-  const double t402 = s_left_shoulder_pan*(t396*s_left_shoulder_lift - t397*c_left_shoulder_lift + k79*t217
-                                           + k46*(t398 + t399) + (t400 + qd[1]*k35)*t316 + t401*k48);
+  const double t402 = s_left_shoulder_pan*(t396*s_left_shoulder_lift
+                                           + (k79*t217 + t401*k48 + (t400 + qd[1]*k35)*t316 + k46*(t398 + t399))
+                                           - t397*c_left_shoulder_lift);
   const double t403 = t351 + k3*(t338*t333 + t353) + t352;
   const double t404 = t403*s_left_wrist_1;
   const double t405 = k3*(t386 + t359) + k2*t387 + k5*t383;
@@ -578,32 +581,32 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t411 = s_left_shoulder_lift*(t408 + t366*k1 + t410);
   const double t412 = c_left_shoulder_pan*s_left_shoulder_pan*t217;
   const double t413 = (k1*t361 + t409*c_left_elbow - t407*s_left_elbow)*c_left_shoulder_lift;
-  const double t414 = c_left_shoulder_pan*(-t411 + t412*k44 + t413)
-      + s_left_shoulder_pan*(t398 + t399 + k44*(t401 + t217*(s_left_shoulder_pan*s_left_shoulder_pan)));
-  const double t415 = k77*t255 + (t228*t230*k16 + ((t240*t228*k24 + (t289 + t292)*k31)
-                                                   + (c_right_wrist_2*t305 - s_right_wrist_2*t303)));
+  const double t414 = c_left_shoulder_pan*(t412*k44 - t411 + t413)
+      + s_left_shoulder_pan*(t398 + k44*(t401 + t217*(s_left_shoulder_pan*s_left_shoulder_pan)) + t399);
+  const double t415 = k77*t255 + (t228*(t230*k16) + ((t240*k24*t228 + (t289 + t292)*k31)
+                                                     + (c_right_wrist_2*t305 - s_right_wrist_2*t303)));
   const double t416 = ((t260 + t261)*k28 + t415) + (t308*t222 + (k4*(t285 + t287) + t237*k82));
-  const double t417 = (t416 + (t220*t310 + c_right_shoulder_lift*t283*k61)) + (-(t267 - t269)*k29 + k70*t235);
-  const double t418 = (((t385*s_left_wrist_2 + t389*c_left_wrist_2) + k3*(t370 + t373)) + (t342*k16 + t338*t333*k24))
+  const double t417 = (t416 + (t220*t310 + c_right_shoulder_lift*(t283*k61))) + (-(t267 - t269)*k29 + k70*t235);
+  const double t418 = (((t385*s_left_wrist_2 + t389*c_left_wrist_2) + k3*(t370 + t373)) + (t342*k16 + t338*k24*t333))
       + k77*t374;
   const double t419 = (t341*k19 - k41*(t406 - t404)) + (k4*(t364 + t368) + (t418 - t331*t394));
-  const double t420 = ((-t320*t321 + t419) + t327*k83) + (c_left_shoulder_lift*k1*t362 + (t408 + t410)*k43);
-  const double t421 = t278*k52 - t315 - t402 - t414*k45 + ((k81*qd[7] + t279)*t219 + t417 + k53*(t266 + t270))*
-      c_right_shoulder_pan + c_left_shoulder_pan*(k46*(t411 - t413) + t318*(t400 + k81*qd[1]) + t420);
+  const double t420 = ((-t320*t321 + t419) + t327*k83) + (c_left_shoulder_lift*(k1*t362) + (t408 + t410)*k43);
+  const double t421 = t278*k52 - t414*k45 + ((k81*qd[7] + t279)*t219 + k53*(t266 + t270) + t417)*c_right_shoulder_pan
+      + c_left_shoulder_pan*(k46*(t411 - t413) + t318*(t400 + k81*qd[1]) + t420) - t402 - t315;
   const double t422 = s_right_shoulder_pan*(c_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*s_right_elbow);
   const double t423 = t422*k86;
-  const double t424 = (s_right_elbow*s_right_shoulder_lift*k86 - c_right_shoulder_lift*c_right_elbow*k86)*
+  const double t424 = (s_right_elbow*k86*s_right_shoulder_lift - c_right_shoulder_lift*k86*c_right_elbow)*
       s_right_shoulder_pan;
   const double t425 = -c_right_wrist_1*t423 + s_right_wrist_1*t424;
   const double t426 = c_right_shoulder_pan*k85 + t160*t425;
   const double t427 = c_right_wrist_1*t424 + s_right_wrist_1*t423;
-  const double t428 = t427*c_right_wrist_2 + c_right_shoulder_pan*s_right_wrist_2*k86;
+  const double t428 = t427*c_right_wrist_2 + c_right_shoulder_pan*k86*s_right_wrist_2;
   const double t429 = -c_right_wrist_1*t426 + t3*t428;
   const double t430 = c_right_wrist_1*k5*t428 + c_right_shoulder_pan*k88 + s_right_wrist_1*t426;
   const double t431 = t429*s_right_elbow + k87*c_right_shoulder_pan - t430*c_right_elbow;
   const double t432 = t429*c_right_elbow + t430*s_right_elbow;
-  const double t433 = s_left_shoulder_pan*(-s_left_elbow*s_left_shoulder_lift*k86
-                                           + c_left_elbow*c_left_shoulder_lift*k86);
+  const double t433 = s_left_shoulder_pan*(-s_left_elbow*k86*s_left_shoulder_lift
+                                           + c_left_elbow*k86*c_left_shoulder_lift);
   const double t434 = (s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift)*s_left_shoulder_pan;
   const double t435 = k86*t434;
   const double t436 = t433*s_left_wrist_1 + t435*c_left_wrist_1;
@@ -616,13 +619,13 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t443 = c_left_elbow*t440 - s_left_elbow*t441;
   const double t444 = t66*t425 + k3*t427;
   const double t445 = -t422*k88;
-  const double t446 = t444 + k87*s_right_shoulder_lift*s_right_shoulder_pan + t445;
+  const double t446 = t444 + (k87*s_right_shoulder_lift*s_right_shoulder_pan + t445);
   const double t447 = t436*t15 + k3*t438;
   const double t448 = -k88*t434;
-  const double t449 = k87*s_left_shoulder_pan*s_left_shoulder_lift + t447 + t448;
+  const double t449 = k87*s_left_shoulder_pan*s_left_shoulder_lift + t448 + t447;
   const double t450 = (t431*s_right_shoulder_lift - t432*c_right_shoulder_lift)*s_right_shoulder_pan
-      + s_left_shoulder_pan*(t442*s_left_shoulder_lift - t443*c_left_shoulder_lift) - c_right_shoulder_pan*t446
-      - c_left_shoulder_pan*t449;
+      - (c_right_shoulder_pan*t446 + c_left_shoulder_pan*t449) + s_left_shoulder_pan*
+      (t442*s_left_shoulder_lift - t443*c_left_shoulder_lift);
   const double t451 = f_ext[1]*s_left_wrist_3 - c_left_wrist_3*f_ext[0];
   const double t452 = -t451*s_left_wrist_2 + f_ext[2]*c_left_wrist_2;
   const double t453 = c_left_wrist_2*t451 + f_ext[2]*s_left_wrist_2;
@@ -635,19 +638,19 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t460 = k91*f_ext[1] - m_ext[0];
   const double t461 = f_ext[0]*k91 + m_ext[1];
   const double t462 = f_ext[2]*k90 + c_left_wrist_3*t460 + t461*s_left_wrist_3;
-  const double t463 = t459*s_left_wrist_2 + c_left_wrist_2*t462 + k74*t454;
+  const double t463 = t459*s_left_wrist_2 + (c_left_wrist_2*t462 + k74*t454);
   const double t464 = t460*s_left_wrist_3 - t461*c_left_wrist_3;
   const double t465 = t464 + k74*t453;
   const double t466 = t463*c_left_wrist_1 - s_left_wrist_1*t465;
-  const double t467 = t463*s_left_wrist_1 + c_left_wrist_1*t465 + k41*t452;
+  const double t467 = t463*s_left_wrist_1 + k41*t452 + c_left_wrist_1*t465;
   const double t468 = t452*k43 + s_left_elbow*t466 + c_left_elbow*t467;
   const double t469 = -c_left_elbow*t466 + s_left_elbow*t467;
   const double t470 = t457*k43;
   const double t471 = t462*s_left_wrist_2 - c_left_wrist_2*t459;
   const double t472 = t471 + k41*t455;
-  const double t473 = -(-s_left_shoulder_pan*t452 + c_left_shoulder_pan*t458)*k45
-      + (s_left_shoulder_lift*t468 + c_left_shoulder_lift*t469 + t452*k46)*s_left_shoulder_pan
-      + c_left_shoulder_pan*(-k46*t458 + t470 + t472);
+  const double t473 = c_left_shoulder_pan*(t470 + t472 - k46*t458)
+      - (-s_left_shoulder_pan*t452 + c_left_shoulder_pan*t458)*k45
+      + (s_left_shoulder_lift*t468 + t452*k46 + c_left_shoulder_lift*t469)*s_left_shoulder_pan;
   const double t474 = base_acc[1]*s_waist + c_waist*base_acc[0];
   const double t475 = c_left_shoulder_pan*t474 - base_acc[2]*s_left_shoulder_pan;
   const double t476 = base_acc[0]*s_waist - base_acc[1]*c_waist;
@@ -659,7 +662,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t482 = s_left_wrist_1*t479 + c_left_wrist_1*t480;
   const double t483 = t481*t15 + t482*k3;
   const double t484 = k4*t479;
-  const double t485 = t483 + t477*k1 + t484;
+  const double t485 = t483 + (t477*k1 + t484);
   const double t486 = -t474*s_right_shoulder_pan + base_acc[2]*c_right_shoulder_pan;
   const double t487 = base_acc[2]*s_right_shoulder_pan + t474*c_right_shoulder_pan;
   const double t488 = t487*s_right_shoulder_lift - t476*c_right_shoulder_lift;
@@ -674,20 +677,20 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t497 = c_right_wrist_1*t493 + t495*t3;
   const double t498 = s_right_elbow*t496 - c_right_elbow*t497;
   const double t499 = k44*t476;
-  const double t500 = c_right_elbow*t496 + t486*k1 + s_right_elbow*t497;
+  const double t500 = c_right_elbow*t496 + (t486*k1 + s_right_elbow*t497);
   const double t501 = base_acc[2]*c_left_shoulder_pan + s_left_shoulder_pan*t474;
   const double t502 = t501*k31 + t481*t127;
   const double t503 = t482*c_left_wrist_2 - t501*s_left_wrist_2;
   const double t504 = c_left_wrist_1*t502 + t11*t503;
-  const double t505 = -s_left_wrist_1*t502 + k4*t501 + t144*t503;
+  const double t505 = k4*t501 - s_left_wrist_1*t502 + t144*t503;
   const double t506 = c_left_elbow*t504 + s_left_elbow*t505;
   const double t507 = k1*t501 - s_left_elbow*t504 + c_left_elbow*t505;
   const double t508 = t184*t492 + k3*t494;
   const double t509 = k4*t490;
-  const double t510 = t508 + k1*t488 + t509;
-  const double t511 = c_left_shoulder_pan*t485 + (c_right_shoulder_lift*t498 + t499 + s_right_shoulder_lift*t500)*
-      s_right_shoulder_pan + s_left_shoulder_pan*(t499 + c_left_shoulder_lift*t506 + s_left_shoulder_lift*t507)
-      - c_right_shoulder_pan*t510 + k92*t474;
+  const double t510 = t508 + (k1*t488 + t509);
+  const double t511 = c_left_shoulder_pan*t485 + k92*t474 - c_right_shoulder_pan*t510
+      + (c_right_shoulder_lift*t498 + t499 + s_right_shoulder_lift*t500)*s_right_shoulder_pan
+      + s_left_shoulder_pan*(t499 + c_left_shoulder_lift*t506 + s_left_shoulder_lift*t507);
   M[0] = t126;  // (0, 0)
   M[1] = t131;  // (0, 1)
   M[2] = t132;  // (0, 2)
@@ -708,12 +711,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[17] = t196;  // (1, 4)
   M[18] = t197;  // (1, 5)
   M[19] = t198;  // (1, 6)
-  M[20] = 0.0;  // (1, 7)
-  M[21] = 0.0;  // (1, 8)
-  M[22] = 0.0;  // (1, 9)
-  M[23] = 0.0;  // (1, 10)
-  M[24] = 0.0;  // (1, 11)
-  M[25] = 0.0;  // (1, 12)
+  for (int i = 20; i <= 25; ++i) M[i] = 0.0;  // (1, 7) to (1, 12): zero
   M[26] = t132;  // (2, 0)
   M[27] = t194;  // (2, 1)
   M[28] = t33;  // (2, 2)
@@ -721,12 +719,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[30] = t200;  // (2, 4)
   M[31] = t201;  // (2, 5)
   M[32] = t202;  // (2, 6)
-  M[33] = 0.0;  // (2, 7)
-  M[34] = 0.0;  // (2, 8)
-  M[35] = 0.0;  // (2, 9)
-  M[36] = 0.0;  // (2, 10)
-  M[37] = 0.0;  // (2, 11)
-  M[38] = 0.0;  // (2, 12)
+  for (int i = 33; i <= 38; ++i) M[i] = 0.0;  // (2, 7) to (2, 12): zero
   M[39] = t135;  // (3, 0)
   M[40] = t195;  // (3, 1)
   M[41] = t199;  // (3, 2)
@@ -734,12 +727,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[43] = t138;  // (3, 4)
   M[44] = t203;  // (3, 5)
   M[45] = t202;  // (3, 6)
-  M[46] = 0.0;  // (3, 7)
-  M[47] = 0.0;  // (3, 8)
-  M[48] = 0.0;  // (3, 9)
-  M[49] = 0.0;  // (3, 10)
-  M[50] = 0.0;  // (3, 11)
-  M[51] = 0.0;  // (3, 12)
+  for (int i = 46; i <= 51; ++i) M[i] = 0.0;  // (3, 7) to (3, 12): zero
   M[52] = t143;  // (4, 0)
   M[53] = t196;  // (4, 1)
   M[54] = t200;  // (4, 2)
@@ -747,25 +735,14 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[56] = t137;  // (4, 4)
   M[57] = t204;  // (4, 5)
   M[58] = t202;  // (4, 6)
-  M[59] = 0.0;  // (4, 7)
-  M[60] = 0.0;  // (4, 8)
-  M[61] = 0.0;  // (4, 9)
-  M[62] = 0.0;  // (4, 10)
-  M[63] = 0.0;  // (4, 11)
-  M[64] = 0.0;  // (4, 12)
+  for (int i = 59; i <= 64; ++i) M[i] = 0.0;  // (4, 7) to (4, 12): zero
   M[65] = t156;  // (5, 0)
   M[66] = t197;  // (5, 1)
   M[67] = t201;  // (5, 2)
   M[68] = t203;  // (5, 3)
   M[69] = t204;  // (5, 4)
   M[70] = k27;  // (5, 5)
-  M[71] = 0.0;  // (5, 6)
-  M[72] = 0.0;  // (5, 7)
-  M[73] = 0.0;  // (5, 8)
-  M[74] = 0.0;  // (5, 9)
-  M[75] = 0.0;  // (5, 10)
-  M[76] = 0.0;  // (5, 11)
-  M[77] = 0.0;  // (5, 12)
+  for (int i = 71; i <= 77; ++i) M[i] = 0.0;  // (5, 6) to (5, 12): zero
   M[78] = t159;  // (6, 0)
   M[79] = t198;  // (6, 1)
   M[80] = t202;  // (6, 2)
@@ -773,19 +750,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[82] = t202;  // (6, 4)
   M[83] = 0.0;  // (6, 5)
   M[84] = k10;  // (6, 6)
-  M[85] = 0.0;  // (6, 7)
-  M[86] = 0.0;  // (6, 8)
-  M[87] = 0.0;  // (6, 9)
-  M[88] = 0.0;  // (6, 10)
-  M[89] = 0.0;  // (6, 11)
-  M[90] = 0.0;  // (6, 12)
+  for (int i = 85; i <= 90; ++i) M[i] = 0.0;  // (6, 7) to (6, 12): zero
   M[91] = t166;  // (7, 0)
-  M[92] = 0.0;  // (7, 1)
-  M[93] = 0.0;  // (7, 2)
-  M[94] = 0.0;  // (7, 3)
-  M[95] = 0.0;  // (7, 4)
-  M[96] = 0.0;  // (7, 5)
-  M[97] = 0.0;  // (7, 6)
+  for (int i = 92; i <= 97; ++i) M[i] = 0.0;  // (7, 1) to (7, 6): zero
   M[98] = t205;  // (7, 7)
   M[99] = t206;  // (7, 8)
   M[100] = t207;  // (7, 9)
@@ -793,12 +760,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[102] = t209;  // (7, 11)
   M[103] = t210;  // (7, 12)
   M[104] = t167;  // (8, 0)
-  M[105] = 0.0;  // (8, 1)
-  M[106] = 0.0;  // (8, 2)
-  M[107] = 0.0;  // (8, 3)
-  M[108] = 0.0;  // (8, 4)
-  M[109] = 0.0;  // (8, 5)
-  M[110] = 0.0;  // (8, 6)
+  for (int i = 105; i <= 110; ++i) M[i] = 0.0;  // (8, 1) to (8, 6): zero
   M[111] = t206;  // (8, 7)
   M[112] = t98;  // (8, 8)
   M[113] = t211;  // (8, 9)
@@ -806,12 +768,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[115] = t213;  // (8, 11)
   M[116] = t214;  // (8, 12)
   M[117] = t170;  // (9, 0)
-  M[118] = 0.0;  // (9, 1)
-  M[119] = 0.0;  // (9, 2)
-  M[120] = 0.0;  // (9, 3)
-  M[121] = 0.0;  // (9, 4)
-  M[122] = 0.0;  // (9, 5)
-  M[123] = 0.0;  // (9, 6)
+  for (int i = 118; i <= 123; ++i) M[i] = 0.0;  // (9, 1) to (9, 6): zero
   M[124] = t207;  // (9, 7)
   M[125] = t211;  // (9, 8)
   M[126] = k50 + t97;  // (9, 9)
@@ -819,12 +776,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[128] = t215;  // (9, 11)
   M[129] = t214;  // (9, 12)
   M[130] = t178;  // (10, 0)
-  M[131] = 0.0;  // (10, 1)
-  M[132] = 0.0;  // (10, 2)
-  M[133] = 0.0;  // (10, 3)
-  M[134] = 0.0;  // (10, 4)
-  M[135] = 0.0;  // (10, 5)
-  M[136] = 0.0;  // (10, 6)
+  for (int i = 131; i <= 136; ++i) M[i] = 0.0;  // (10, 1) to (10, 6): zero
   M[137] = t208;  // (10, 7)
   M[138] = t212;  // (10, 8)
   M[139] = t171;  // (10, 9)
@@ -832,12 +784,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[141] = t216;  // (10, 11)
   M[142] = t214;  // (10, 12)
   M[143] = t189;  // (11, 0)
-  M[144] = 0.0;  // (11, 1)
-  M[145] = 0.0;  // (11, 2)
-  M[146] = 0.0;  // (11, 3)
-  M[147] = 0.0;  // (11, 4)
-  M[148] = 0.0;  // (11, 5)
-  M[149] = 0.0;  // (11, 6)
+  for (int i = 144; i <= 149; ++i) M[i] = 0.0;  // (11, 1) to (11, 6): zero
   M[150] = t209;  // (11, 7)
   M[151] = t213;  // (11, 8)
   M[152] = t215;  // (11, 9)
@@ -845,12 +792,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[154] = k27;  // (11, 11)
   M[155] = 0.0;  // (11, 12)
   M[156] = t192;  // (12, 0)
-  M[157] = 0.0;  // (12, 1)
-  M[158] = 0.0;  // (12, 2)
-  M[159] = 0.0;  // (12, 3)
-  M[160] = 0.0;  // (12, 4)
-  M[161] = 0.0;  // (12, 5)
-  M[162] = 0.0;  // (12, 6)
+  for (int i = 157; i <= 162; ++i) M[i] = 0.0;  // (12, 1) to (12, 6): zero
   M[163] = t210;  // (12, 7)
   M[164] = t214;  // (12, 8)
   M[165] = t214;  // (12, 9)
@@ -874,7 +816,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   G[1] = c_left_shoulder_lift*t442 + s_left_shoulder_pan*k89 + t443*s_left_shoulder_lift;  // left_shoulder_pan
   G[2] = -t449;  // left_shoulder_lift
   G[3] = -(t447 + t448);  // left_elbow
-  G[4] = k31*t438 + t436*k5*s_left_wrist_2;  // left_wrist_1
+  G[4] = k31*t438 + t436*(k5*s_left_wrist_2);  // left_wrist_1
   G[5] = t439*k5;  // left_wrist_2
   G[6] = 0.0;  // left_wrist_3
   G[7] = -(s_right_shoulder_pan*k89 + t431*c_right_shoulder_lift + t432*s_right_shoulder_lift);  // right_shoulder_pan
@@ -884,13 +826,13 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   G[11] = -k5*t428;  // right_wrist_2
   G[12] = 0.0;  // right_wrist_3
   F[0] = -t473 - t511;  // waist
-  F[1] = s_left_shoulder_lift*(t506 + t469) + (-t507 - t468)*c_left_shoulder_lift + k44*t475;  // left_shoulder_pan
+  F[1] = s_left_shoulder_lift*(t506 + t469) + k44*t475 + (-t507 - t468)*c_left_shoulder_lift;  // left_shoulder_pan
   F[2] = -(t470 + t472) - t485;  // left_shoulder_lift
   F[3] = -(t483 + t484) - t472;  // left_elbow
   F[4] = -t483 - t471;  // left_wrist_1
   F[5] = t464 + k5*t503;  // left_wrist_2
   F[6] = m_ext[2];  // left_wrist_3
-  F[7] = -t498*s_right_shoulder_lift + k44*t487 + c_right_shoulder_lift*t500;  // right_shoulder_pan
+  F[7] = k44*t487 - t498*s_right_shoulder_lift + c_right_shoulder_lift*t500;  // right_shoulder_pan
   F[8] = -t510;  // right_shoulder_lift
   F[9] = -(t508 + t509);  // right_elbow
   F[10] = -t508;  // right_wrist_1
@@ -989,13 +931,13 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t7 = t6*c_left_shoulder_lift;
   const double t8 = c_left_elbow*t5;
   const double t9 = s_left_elbow*t0;
-  const double t10 = t8 + t9 + k5;
+  const double t10 = t8 + k5 + t9;
   const double t11 = t7 + t10*s_left_shoulder_lift;
   const double t12 = s_right_wrist_2*k1;
   const double t13 = s_right_wrist_1*t12 + k2*c_right_wrist_1;
   const double t14 = t13*c_right_elbow;
   const double t15 = k4*s_right_wrist_2;
-  const double t16 = c_right_wrist_1*t15 + k2*s_right_wrist_1 + k3;
+  const double t16 = c_right_wrist_1*t15 + (k2*s_right_wrist_1 + k3);
   const double t17 = t14 - s_right_elbow*t16;
   const double t18 = c_right_shoulder_lift*t17;
   const double t19 = t13*s_right_elbow;
@@ -1017,11 +959,11 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t35 = c_right_wrist_2*k17;
   const double t36 = t35 + k18;
   const double t37 = t36*s_right_wrist_1;
-  const double t38 = c_right_wrist_2*k14 - t34 + t37 + k19;
+  const double t38 = c_right_wrist_2*k14 + k19 + t37 - t34;
   const double t39 = t38*c_right_elbow;
   const double t40 = s_right_wrist_1*t33 + t36*c_right_wrist_1;
   const double t41 = s_right_elbow*t40;
-  const double t42 = k13*c_right_wrist_2 + t39 + k20 + t41;
+  const double t42 = k13*c_right_wrist_2 + k20 + t39 + t41;
   const double t43 = c_right_elbow*t40;
   const double t44 = t43 - t38*s_right_elbow;
   const double t45 = s_right_shoulder_lift*t44;
@@ -1042,31 +984,31 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t60 = k17*c_left_wrist_2;
   const double t61 = k18 + t60;
   const double t62 = t61*s_left_wrist_1;
-  const double t63 = -t59 + t62 + k26*c_left_wrist_2 + k19;
+  const double t63 = t62 + (k26*c_left_wrist_2 + k19) - t59;
   const double t64 = t58*s_left_wrist_1 + c_left_wrist_1*t61;
   const double t65 = c_left_elbow*t64;
   const double t66 = -s_left_elbow*t63 + t65;
   const double t67 = t66*s_left_shoulder_lift;
   const double t68 = c_left_elbow*t63;
   const double t69 = s_left_elbow*t64;
-  const double t70 = t68 + k27 + t69 + k28*c_left_wrist_2;
+  const double t70 = t68 + (k27 + k28*c_left_wrist_2) + t69;
   const double t71 = t67 + t70*c_left_shoulder_lift;
   const double t72 = s_left_shoulder_pan*t71;
   const double t73 = k29*s_right_wrist_2;
   const double t74 = t73*s_right_wrist_1;
   const double t75 = k31*c_right_wrist_2;
-  const double t76 = t26*k9 + t27*k8 + k30 + t75;
+  const double t76 = t26*k9 + t27*k8 + (k30 + t75);
   const double t77 = -t74 + c_right_wrist_1*t76;
   const double t78 = k33 + t75;
   const double t79 = t73*c_right_wrist_1;
   const double t80 = -s_right_wrist_1*t78 + t79;
-  const double t81 = -c_right_wrist_1*t77 + k32 + s_right_wrist_1*t80;
+  const double t81 = k32 + s_right_wrist_1*t80 - c_right_wrist_1*t77;
   const double t82 = s_right_wrist_1*t76 + t79;
   const double t83 = c_right_wrist_1*t78 + t74;
   const double t84 = t13*k34;
-  const double t85 = c_right_wrist_1*t82 - s_right_wrist_1*t83 + t84;
+  const double t85 = c_right_wrist_1*t82 + (t84 - s_right_wrist_1*t83);
   const double t86 = s_right_elbow*t81 - c_right_elbow*t85;
-  const double t87 = c_right_wrist_1*t80 + s_right_wrist_1*t77 + t84;
+  const double t87 = c_right_wrist_1*t80 + t84 + s_right_wrist_1*t77;
   const double t88 = c_right_wrist_1*t83 + t30 + s_right_wrist_1*t82;
   const double t89 = s_right_elbow*t87 + t88*c_right_elbow;
   const double t90 = t86*c_right_elbow - t17*k35 + s_right_elbow*t89;
@@ -1075,24 +1017,24 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t93 = k36 + t91*c_right_elbow + t92*s_right_elbow;
   const double t94 = -t90*s_right_shoulder_lift + t93*c_right_shoulder_lift;
   const double t95 = t25 + c_right_elbow*t89 - t86*s_right_elbow;
-  const double t96 = -s_right_elbow*t91 + t92*c_right_elbow + k35*t17;
+  const double t96 = k35*t17 - s_right_elbow*t91 + t92*c_right_elbow;
   const double t97 = -t95*s_right_shoulder_lift + c_right_shoulder_lift*t96;
   const double t98 = k17*s_left_wrist_2;
   const double t99 = t98*s_left_wrist_1;
   const double t100 = c_left_wrist_2*k31;
-  const double t101 = k21*t49 + k30 + t100 + k8*t48;
+  const double t101 = k21*t49 + (k30 + t100) + k8*t48;
   const double t102 = t99 + t101*c_left_wrist_1;
   const double t103 = k33 + t100;
   const double t104 = c_left_wrist_1*t98;
   const double t105 = t103*s_left_wrist_1 + t104;
-  const double t106 = t102*c_left_wrist_1 + k40 + s_left_wrist_1*t105;
+  const double t106 = t102*c_left_wrist_1 + (k40 + s_left_wrist_1*t105);
   const double t107 = t103*c_left_wrist_1 - t99;
   const double t108 = k41*t0;
   const double t109 = -t104 + t101*s_left_wrist_1;
-  const double t110 = -t107*s_left_wrist_1 + t108 + t109*c_left_wrist_1;
+  const double t110 = t108 - t107*s_left_wrist_1 + t109*c_left_wrist_1;
   const double t111 = c_left_elbow*t106 - s_left_elbow*t110;
-  const double t112 = t102*s_left_wrist_1 + t108 - c_left_wrist_1*t105;
-  const double t113 = t109*s_left_wrist_1 + c_left_wrist_1*t107 + t52;
+  const double t112 = t102*s_left_wrist_1 + (t108 - c_left_wrist_1*t105);
+  const double t113 = t109*s_left_wrist_1 + (c_left_wrist_1*t107 + t52);
   const double t114 = -c_left_elbow*t112 + s_left_elbow*t113;
   const double t115 = c_left_elbow*t111 + k42 + s_left_elbow*t114;
   const double t116 = t6*k43;
@@ -1100,26 +1042,26 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t118 = c_left_elbow*t110 + s_left_elbow*t106;
   const double t119 = t116 + s_left_elbow*t117 - t118*c_left_elbow;
   const double t120 = t115*c_left_shoulder_lift + t119*s_left_shoulder_lift;
-  const double t121 = t118*s_left_elbow + c_left_elbow*t117 + t55;
+  const double t121 = t118*s_left_elbow + t55 + c_left_elbow*t117;
   const double t122 = t116 - s_left_elbow*t111 + c_left_elbow*t114;
   const double t123 = s_left_shoulder_lift*t121 + c_left_shoulder_lift*t122;
-  const double t124 = k0*t11 + (c_right_shoulder_pan*(t23 + t32) + t47)*c_right_shoulder_pan
+  const double t124 = k0*t11 + k38 - k39*t22 + (c_right_shoulder_pan*(t23 + t32) + t47)*c_right_shoulder_pan
       + (c_left_shoulder_pan*(t56 + t57) + t72)*c_left_shoulder_pan
-      + s_right_shoulder_pan*((-c_right_shoulder_lift*t94 + t23 - s_right_shoulder_lift*t97 + k37)*s_right_shoulder_pan
-                              + t46*c_right_shoulder_pan) + k38 - k39*t22 + s_left_shoulder_pan*
-      (s_left_shoulder_pan*(c_left_shoulder_lift*t120 + t123*s_left_shoulder_lift + t57 + k37)
+      + s_right_shoulder_pan*((t23 + k37 - c_right_shoulder_lift*t94 - s_right_shoulder_lift*t97)*s_right_shoulder_pan
+                              + t46*c_right_shoulder_pan) + s_left_shoulder_pan*
+      (s_left_shoulder_pan*(c_left_shoulder_lift*t120 + (t57 + k37) + t123*s_left_shoulder_lift)
        + c_left_shoulder_pan*t71);
   const double t125 = c_left_shoulder_lift*t10 - t6*s_left_shoulder_lift;
   const double t126 = t70*s_left_shoulder_lift;
   const double t127 = c_left_shoulder_lift*t66;
   const double t128 = (s_left_shoulder_pan*t125 - c_left_shoulder_pan*(k44 + c_left_wrist_2*k1))*k45
-      + s_left_shoulder_pan*(-t120*s_left_shoulder_lift + k46*t125 + t123*c_left_shoulder_lift)
-      - c_left_shoulder_pan*(k47*c_left_wrist_2 + t126 + k48 - t127);
+      - c_left_shoulder_pan*(k47*c_left_wrist_2 + k48 - t127 + t126)
+      + s_left_shoulder_pan*(k46*t125 - t120*s_left_shoulder_lift + t123*c_left_shoulder_lift);
   const double t129 = c_left_shoulder_pan*(k49*t11 + t56) + t72;
   const double t130 = t68 + t69;
   const double t131 = k50 + t54*k43;
   const double t132 = s_left_shoulder_pan*(t67 + t130*c_left_shoulder_lift)
-      + c_left_shoulder_pan*((t54*s_left_shoulder_lift + t7)*k49 + t131 + t53);
+      + c_left_shoulder_pan*((t54*s_left_shoulder_lift + t7)*k49 + (t131 + t53));
   const double t133 = c_left_elbow*t51 + t9;
   const double t134 = t50 + k51;
   const double t135 = k41*t51 + t134;
@@ -1128,25 +1070,25 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t138 = t65 + s_left_elbow*t137;
   const double t139 = c_left_elbow*t137 - t69;
   const double t140 = c_left_shoulder_pan*((s_left_shoulder_lift*t133 - c_left_shoulder_lift*(t1 - s_left_elbow*t51))*
-                                           k49 + t135 + t136) + s_left_shoulder_pan*
+                                           k49 + (t135 + t136)) + s_left_shoulder_pan*
       (t138*s_left_shoulder_lift - c_left_shoulder_lift*t139);
   const double t141 = c_left_elbow*c_left_wrist_1;
   const double t142 = s_left_elbow*s_left_wrist_1;
   const double t143 = c_left_elbow*s_left_wrist_1 + s_left_elbow*c_left_wrist_1;
   const double t144 = t143*c_left_wrist_2;
-  const double t145 = -c_left_shoulder_lift*(t141*k1 + k4*t142)*c_left_wrist_2 + t144*s_left_shoulder_lift*k1;
+  const double t145 = -c_left_shoulder_lift*c_left_wrist_2*(t141*k1 + k4*t142) + t144*(s_left_shoulder_lift*k1);
   const double t146 = t144*k28 + t60;
   const double t147 = s_left_wrist_1*k26*c_left_wrist_2;
   const double t148 = k16*c_left_wrist_2 + k33;
-  const double t149 = t99 - c_left_wrist_1*t148 + k26*s_left_wrist_2;
+  const double t149 = t99 + k26*s_left_wrist_2 - c_left_wrist_1*t148;
   const double t150 = t148*s_left_wrist_1 + t104;
   const double t151 = t149*s_left_elbow - t150*c_left_elbow;
   const double t152 = t149*c_left_elbow + k28*s_left_wrist_2 + t150*s_left_elbow;
   const double t153 = k45*(c_left_shoulder_pan*t145 + s_left_shoulder_pan*t3)
       + c_left_shoulder_pan*(t146 + t147 + k46*t145) - s_left_shoulder_pan*
-      (t151*c_left_shoulder_lift + t152*s_left_shoulder_lift + k47*s_left_wrist_2);
+      (t151*c_left_shoulder_lift + k47*s_left_wrist_2 + t152*s_left_shoulder_lift);
   const double t154 = -t153;
-  const double t155 = t143*k21*s_left_wrist_2;
+  const double t155 = t143*(k21*s_left_wrist_2);
   const double t156 = (k21*t142 - t141*k21)*s_left_wrist_2;
   const double t157 = c_left_shoulder_pan*k21*c_left_wrist_2
       - s_left_shoulder_pan*(t155*s_left_shoulder_lift + c_left_shoulder_lift*t156);
@@ -1154,9 +1096,9 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t159 = -t158;
   const double t160 = t42*s_right_shoulder_lift;
   const double t161 = t17*s_right_shoulder_lift + c_right_shoulder_lift*t21;
-  const double t162 = -(t159 + t160 + k52 + c_right_wrist_2*k47)*c_right_shoulder_pan
-      + s_right_shoulder_pan*(t161*k53 - c_right_shoulder_lift*t97 + s_right_shoulder_lift*t94)
-      + (c_right_shoulder_pan*(k44 + c_right_wrist_2*k1) - t161*s_right_shoulder_pan)*k54;
+  const double t162 = (c_right_shoulder_pan*(k44 + c_right_wrist_2*k1) - t161*s_right_shoulder_pan)*k54
+      - (t159 + (k52 + c_right_wrist_2*k47) + t160)*c_right_shoulder_pan
+      + s_right_shoulder_pan*(t161*k53 - c_right_shoulder_lift*t97 + s_right_shoulder_lift*t94);
   const double t163 = -t162;
   const double t164 = -(c_right_shoulder_pan*(t22*k55 + t32) + t47);
   const double t165 = k35*t24 + t31;
@@ -1169,31 +1111,31 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t171 = t34 - t37;
   const double t172 = -t171*c_right_elbow + t41;
   const double t173 = t171*s_right_elbow + t43;
-  const double t174 = (t168 + ((t29*s_right_elbow + t14)*c_right_shoulder_lift + s_right_shoulder_lift*t169)*k56
-                       + t170)*c_right_shoulder_pan + (c_right_shoulder_lift*t172 + s_right_shoulder_lift*t173)*
+  const double t174 = (t168 + t170 + ((t29*s_right_elbow + t14)*c_right_shoulder_lift + s_right_shoulder_lift*t169)*
+                       k56)*c_right_shoulder_pan + (c_right_shoulder_lift*t172 + s_right_shoulder_lift*t173)*
       s_right_shoulder_pan;
   const double t175 = -t174;
   const double t176 = c_right_wrist_1*c_right_elbow;
   const double t177 = s_right_wrist_1*s_right_elbow;
   const double t178 = s_right_wrist_1*c_right_elbow + c_right_wrist_1*s_right_elbow;
   const double t179 = c_right_wrist_2*t178;
-  const double t180 = (k4*t176 + t177*k1)*c_right_wrist_2*c_right_shoulder_lift + s_right_shoulder_lift*t179*k1;
+  const double t180 = (k4*t176 + t177*k1)*(c_right_wrist_2*c_right_shoulder_lift) + s_right_shoulder_lift*k1*t179;
   const double t181 = k13*t179;
-  const double t182 = c_right_wrist_2*s_right_wrist_1*k14 + t35;
+  const double t182 = c_right_wrist_2*k14*s_right_wrist_1 + t35;
   const double t183 = k33 + c_right_wrist_2*k16;
-  const double t184 = t74 + c_right_wrist_1*t183 + s_right_wrist_2*k58;
+  const double t184 = t74 + s_right_wrist_2*k58 + c_right_wrist_1*t183;
   const double t185 = t79 - t183*s_right_wrist_1;
-  const double t186 = t184*c_right_elbow + s_right_elbow*t185 + s_right_wrist_2*k59;
+  const double t186 = t184*c_right_elbow + s_right_wrist_2*k59 + s_right_elbow*t185;
   const double t187 = t184*s_right_elbow - c_right_elbow*t185;
-  const double t188 = -k54*(t15*s_right_shoulder_pan + c_right_shoulder_pan*t180)
-      + (k53*t180 + t181 + t182)*c_right_shoulder_pan + (k57*s_right_wrist_2 + t186*s_right_shoulder_lift
-                                                         + t187*c_right_shoulder_lift)*s_right_shoulder_pan;
+  const double t188 = (k53*t180 + (t181 + t182))*c_right_shoulder_pan
+      - k54*(t15*s_right_shoulder_pan + c_right_shoulder_pan*t180)
+      + (k57*s_right_wrist_2 + t187*c_right_shoulder_lift + t186*s_right_shoulder_lift)*s_right_shoulder_pan;
   const double t189 = (-t176*k9 + t177*k9)*s_right_wrist_2;
   const double t190 = s_right_wrist_2*k9*t178;
-  const double t191 = -(c_right_wrist_2*c_right_shoulder_pan*k9
+  const double t191 = -(c_right_wrist_2*k9*c_right_shoulder_pan
                         - (t189*c_right_shoulder_lift + t190*s_right_shoulder_lift)*s_right_shoulder_pan);
-  const double t192 = (-c_left_shoulder_lift*t119 + t115*s_left_shoulder_lift)*s_left_shoulder_lift
-      - c_left_shoulder_lift*(s_left_shoulder_lift*t122 - c_left_shoulder_lift*t121) + k60;
+  const double t192 = (-c_left_shoulder_lift*t119 + t115*s_left_shoulder_lift)*s_left_shoulder_lift + k60
+      - c_left_shoulder_lift*(s_left_shoulder_lift*t122 - c_left_shoulder_lift*t121);
   const double t193 = -t126 + t127;
   const double t194 = t127 - t130*s_left_shoulder_lift;
   const double t195 = t138*c_left_shoulder_lift + t139*s_left_shoulder_lift;
@@ -1205,8 +1147,8 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t201 = k21*c_left_wrist_2;
   const double t202 = -(t147 + t60);
   const double t203 = -t60;
-  const double t204 = -(t93*s_right_shoulder_lift + t90*c_right_shoulder_lift)*s_right_shoulder_lift
-      + c_right_shoulder_lift*(c_right_shoulder_lift*t95 + t96*s_right_shoulder_lift) + k60;
+  const double t204 = k60 - (t93*s_right_shoulder_lift + t90*c_right_shoulder_lift)*s_right_shoulder_lift
+      + c_right_shoulder_lift*(c_right_shoulder_lift*t95 + t96*s_right_shoulder_lift);
   const double t205 = -(t159 + t160);
   const double t206 = t158 - t166*s_right_shoulder_lift;
   const double t207 = -s_right_shoulder_lift*t172 + c_right_shoulder_lift*t173;
@@ -1238,12 +1180,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[17] = t195;  // (1, 4)
   M[18] = t196;  // (1, 5)
   M[19] = t197;  // (1, 6)
-  M[20] = 0.0;  // (1, 7)
-  M[21] = 0.0;  // (1, 8)
-  M[22] = 0.0;  // (1, 9)
-  M[23] = 0.0;  // (1, 10)
-  M[24] = 0.0;  // (1, 11)
-  M[25] = 0.0;  // (1, 12)
+  for (int i = 20; i <= 25; ++i) M[i] = 0.0;  // (1, 7) to (1, 12): zero
   M[26] = t129;  // (2, 0)
   M[27] = t193;  // (2, 1)
   M[28] = t56;  // (2, 2)
@@ -1251,12 +1188,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[30] = t199;  // (2, 4)
   M[31] = t200;  // (2, 5)
   M[32] = t201;  // (2, 6)
-  M[33] = 0.0;  // (2, 7)
-  M[34] = 0.0;  // (2, 8)
-  M[35] = 0.0;  // (2, 9)
-  M[36] = 0.0;  // (2, 10)
-  M[37] = 0.0;  // (2, 11)
-  M[38] = 0.0;  // (2, 12)
+  for (int i = 33; i <= 38; ++i) M[i] = 0.0;  // (2, 7) to (2, 12): zero
   M[39] = t132;  // (3, 0)
   M[40] = t194;  // (3, 1)
   M[41] = t198;  // (3, 2)
@@ -1264,12 +1196,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[43] = t135;  // (3, 4)
   M[44] = t202;  // (3, 5)
   M[45] = t201;  // (3, 6)
-  M[46] = 0.0;  // (3, 7)
-  M[47] = 0.0;  // (3, 8)
-  M[48] = 0.0;  // (3, 9)
-  M[49] = 0.0;  // (3, 10)
-  M[50] = 0.0;  // (3, 11)
-  M[51] = 0.0;  // (3, 12)
+  for (int i = 46; i <= 51; ++i) M[i] = 0.0;  // (3, 7) to (3, 12): zero
   M[52] = t140;  // (4, 0)
   M[53] = t195;  // (4, 1)
   M[54] = t199;  // (4, 2)
@@ -1277,25 +1204,14 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[56] = t134;  // (4, 4)
   M[57] = t203;  // (4, 5)
   M[58] = t201;  // (4, 6)
-  M[59] = 0.0;  // (4, 7)
-  M[60] = 0.0;  // (4, 8)
-  M[61] = 0.0;  // (4, 9)
-  M[62] = 0.0;  // (4, 10)
-  M[63] = 0.0;  // (4, 11)
-  M[64] = 0.0;  // (4, 12)
+  for (int i = 59; i <= 64; ++i) M[i] = 0.0;  // (4, 7) to (4, 12): zero
   M[65] = t154;  // (5, 0)
   M[66] = t196;  // (5, 1)
   M[67] = t200;  // (5, 2)
   M[68] = t202;  // (5, 3)
   M[69] = t203;  // (5, 4)
   M[70] = k33;  // (5, 5)
-  M[71] = 0.0;  // (5, 6)
-  M[72] = 0.0;  // (5, 7)
-  M[73] = 0.0;  // (5, 8)
-  M[74] = 0.0;  // (5, 9)
-  M[75] = 0.0;  // (5, 10)
-  M[76] = 0.0;  // (5, 11)
-  M[77] = 0.0;  // (5, 12)
+  for (int i = 71; i <= 77; ++i) M[i] = 0.0;  // (5, 6) to (5, 12): zero
   M[78] = t157;  // (6, 0)
   M[79] = t197;  // (6, 1)
   M[80] = t201;  // (6, 2)
@@ -1303,19 +1219,9 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[82] = t201;  // (6, 4)
   M[83] = 0.0;  // (6, 5)
   M[84] = k21;  // (6, 6)
-  M[85] = 0.0;  // (6, 7)
-  M[86] = 0.0;  // (6, 8)
-  M[87] = 0.0;  // (6, 9)
-  M[88] = 0.0;  // (6, 10)
-  M[89] = 0.0;  // (6, 11)
-  M[90] = 0.0;  // (6, 12)
+  for (int i = 85; i <= 90; ++i) M[i] = 0.0;  // (6, 7) to (6, 12): zero
   M[91] = t163;  // (7, 0)
-  M[92] = 0.0;  // (7, 1)
-  M[93] = 0.0;  // (7, 2)
-  M[94] = 0.0;  // (7, 3)
-  M[95] = 0.0;  // (7, 4)
-  M[96] = 0.0;  // (7, 5)
-  M[97] = 0.0;  // (7, 6)
+  for (int i = 92; i <= 97; ++i) M[i] = 0.0;  // (7, 1) to (7, 6): zero
   M[98] = t204;  // (7, 7)
   M[99] = t205;  // (7, 8)
   M[100] = t206;  // (7, 9)
@@ -1323,12 +1229,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[102] = t208;  // (7, 11)
   M[103] = t209;  // (7, 12)
   M[104] = t164;  // (8, 0)
-  M[105] = 0.0;  // (8, 1)
-  M[106] = 0.0;  // (8, 2)
-  M[107] = 0.0;  // (8, 3)
-  M[108] = 0.0;  // (8, 4)
-  M[109] = 0.0;  // (8, 5)
-  M[110] = 0.0;  // (8, 6)
+  for (int i = 105; i <= 110; ++i) M[i] = 0.0;  // (8, 1) to (8, 6): zero
   M[111] = t205;  // (8, 7)
   M[112] = t32;  // (8, 8)
   M[113] = t210;  // (8, 9)
@@ -1336,12 +1237,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[115] = t212;  // (8, 11)
   M[116] = t213;  // (8, 12)
   M[117] = t167;  // (9, 0)
-  M[118] = 0.0;  // (9, 1)
-  M[119] = 0.0;  // (9, 2)
-  M[120] = 0.0;  // (9, 3)
-  M[121] = 0.0;  // (9, 4)
-  M[122] = 0.0;  // (9, 5)
-  M[123] = 0.0;  // (9, 6)
+  for (int i = 118; i <= 123; ++i) M[i] = 0.0;  // (9, 1) to (9, 6): zero
   M[124] = t206;  // (9, 7)
   M[125] = t210;  // (9, 8)
   M[126] = k50 + t31;  // (9, 9)
@@ -1349,12 +1245,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[128] = t214;  // (9, 11)
   M[129] = t213;  // (9, 12)
   M[130] = t175;  // (10, 0)
-  M[131] = 0.0;  // (10, 1)
-  M[132] = 0.0;  // (10, 2)
-  M[133] = 0.0;  // (10, 3)
-  M[134] = 0.0;  // (10, 4)
-  M[135] = 0.0;  // (10, 5)
-  M[136] = 0.0;  // (10, 6)
+  for (int i = 131; i <= 136; ++i) M[i] = 0.0;  // (10, 1) to (10, 6): zero
   M[137] = t207;  // (10, 7)
   M[138] = t211;  // (10, 8)
   M[139] = t168;  // (10, 9)
@@ -1362,12 +1253,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[141] = t215;  // (10, 11)
   M[142] = t213;  // (10, 12)
   M[143] = t188;  // (11, 0)
-  M[144] = 0.0;  // (11, 1)
-  M[145] = 0.0;  // (11, 2)
-  M[146] = 0.0;  // (11, 3)
-  M[147] = 0.0;  // (11, 4)
-  M[148] = 0.0;  // (11, 5)
-  M[149] = 0.0;  // (11, 6)
+  for (int i = 144; i <= 149; ++i) M[i] = 0.0;  // (11, 1) to (11, 6): zero
   M[150] = t208;  // (11, 7)
   M[151] = t212;  // (11, 8)
   M[152] = t214;  // (11, 9)
@@ -1375,12 +1261,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[154] = k33;  // (11, 11)
   M[155] = 0.0;  // (11, 12)
   M[156] = t191;  // (12, 0)
-  M[157] = 0.0;  // (12, 1)
-  M[158] = 0.0;  // (12, 2)
-  M[159] = 0.0;  // (12, 3)
-  M[160] = 0.0;  // (12, 4)
-  M[161] = 0.0;  // (12, 5)
-  M[162] = 0.0;  // (12, 6)
+  for (int i = 157; i <= 162; ++i) M[i] = 0.0;  // (12, 1) to (12, 6): zero
   M[163] = t209;  // (12, 7)
   M[164] = t213;  // (12, 8)
   M[165] = t213;  // (12, 9)
@@ -1416,38 +1297,39 @@ void gravity(const double* q, double* G) noexcept {
   const double s_right_elbow = sc.s[7], c_right_elbow = sc.c[7];
   const double s_right_wrist_1 = sc.s[8], c_right_wrist_1 = sc.c[8];
   const double s_right_wrist_2 = sc.s[9], c_right_wrist_2 = sc.c[9];
-  const double t0 = (s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift)*s_left_shoulder_pan*k1;
-  const double t1 = s_left_shoulder_pan*(-s_left_elbow*s_left_shoulder_lift*k1 + c_left_elbow*c_left_shoulder_lift*k1);
+  const double t0 = (s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift)*(s_left_shoulder_pan*k1);
+  const double t1 = s_left_shoulder_pan*(-s_left_elbow*k1*s_left_shoulder_lift + c_left_elbow*k1*c_left_shoulder_lift);
   const double t2 = t0*s_left_wrist_1 - t1*c_left_wrist_1;
   const double t3 = c_left_wrist_2*t2 + c_left_shoulder_pan*k1*s_left_wrist_2;
   const double t4 = t1*s_left_wrist_1 + t0*c_left_wrist_1;
-  const double t5 = c_left_shoulder_pan*k3 + t4*c_left_wrist_2*k2;
-  const double t6 = t3*s_left_wrist_1*k2 + c_left_wrist_1*t5;
-  const double t7 = t5*s_left_wrist_1 + c_left_shoulder_pan*k4 + k5*t3*c_left_wrist_1;
+  const double t5 = c_left_shoulder_pan*k3 + t4*(c_left_wrist_2*k2);
+  const double t6 = t3*(s_left_wrist_1*k2) + c_left_wrist_1*t5;
+  const double t7 = t5*s_left_wrist_1 + c_left_shoulder_pan*k4 + k5*c_left_wrist_1*t3;
   const double t8 = c_left_shoulder_pan*k0 + s_left_elbow*t6 + c_left_elbow*t7;
   const double t9 = c_left_elbow*t6 - s_left_elbow*t7;
   const double t10 = t4*s_left_wrist_2;
   const double t11 = k6*t2 + k5*t10;
   const double t12 = k7*t0;
-  const double t13 = k0*s_left_shoulder_pan*s_left_shoulder_lift + t11 + t12;
+  const double t13 = k0*s_left_shoulder_pan*s_left_shoulder_lift + t12 + t11;
   const double t14 = k1*s_right_shoulder_pan*(c_right_elbow*s_right_shoulder_lift
                                               + c_right_shoulder_lift*s_right_elbow);
-  const double t15 = (s_right_elbow*s_right_shoulder_lift*k1 - c_right_shoulder_lift*c_right_elbow*k1)*
+  const double t15 = (s_right_elbow*k1*s_right_shoulder_lift - c_right_shoulder_lift*k1*c_right_elbow)*
       s_right_shoulder_pan;
   const double t16 = (-c_right_wrist_1*t14 + s_right_wrist_1*t15)*k2;
   const double t17 = -c_right_shoulder_pan*k3 + c_right_wrist_2*t16;
   const double t18 = c_right_wrist_1*t15 + t14*s_right_wrist_1;
-  const double t19 = (t18*c_right_wrist_2 + c_right_shoulder_pan*s_right_wrist_2*k1)*k2;
+  const double t19 = (t18*c_right_wrist_2 + c_right_shoulder_pan*k1*s_right_wrist_2)*k2;
   const double t20 = -c_right_wrist_1*t17 + s_right_wrist_1*t19;
   const double t21 = c_right_wrist_1*t19 - c_right_shoulder_pan*k4 + s_right_wrist_1*t17;
-  const double t22 = t20*s_right_elbow - c_right_elbow*t21 + k0*c_right_shoulder_pan;
+  const double t22 = t20*s_right_elbow + k0*c_right_shoulder_pan - c_right_elbow*t21;
   const double t23 = s_right_elbow*t21 + t20*c_right_elbow;
   const double t24 = s_right_wrist_2*t16;
   const double t25 = t24 + t14*k7;
   const double t26 = k6*t18;
-  const double t27 = t25 + k0*s_right_shoulder_lift*s_right_shoulder_pan + t26;
-  const double t28 = s_left_shoulder_pan*(s_left_shoulder_lift*t8 - t9*c_left_shoulder_lift) - c_left_shoulder_pan*t13
-      + (t22*s_right_shoulder_lift - c_right_shoulder_lift*t23)*s_right_shoulder_pan - t27*c_right_shoulder_pan;
+  const double t27 = t25 + (k0*s_right_shoulder_lift*s_right_shoulder_pan + t26);
+  const double t28 = s_left_shoulder_pan*(s_left_shoulder_lift*t8 - t9*c_left_shoulder_lift)
+      - (c_left_shoulder_pan*t13 + t27*c_right_shoulder_pan) + (t22*s_right_shoulder_lift - c_right_shoulder_lift*t23)*
+      s_right_shoulder_pan;
   G[0] = t28;  // waist
   G[1] = s_left_shoulder_pan*k8 + c_left_shoulder_lift*t8 + t9*s_left_shoulder_lift;  // left_shoulder_pan
   G[2] = -t13;  // left_shoulder_lift
@@ -1565,7 +1447,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t3 = s_right_wrist_2*s_right_wrist_2;
   const double t4 = c_right_wrist_2*c_right_wrist_2;
   const double t5 = k6*c_right_wrist_2;
-  const double t6 = t3*k3 + t4*k4 + k5 + t5;
+  const double t6 = t3*k3 + t4*k4 + (k5 + t5);
   const double t7 = s_right_wrist_1*t6;
   const double t8 = k7*s_right_wrist_2;
   const double t9 = t8*c_right_wrist_1;
@@ -1582,15 +1464,15 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t20 = c_right_wrist_1*t19;
   const double t21 = -s_right_wrist_1*t11 + t9;
   const double t22 = s_right_wrist_1*t21;
-  const double t23 = -t20 + k9 + t22;
+  const double t23 = k9 + t22 - t20;
   const double t24 = s_right_elbow*t23;
   const double t25 = -t17 + t24;
   const double t26 = c_right_elbow*t25;
   const double t27 = c_right_wrist_1*t14;
   const double t28 = s_right_wrist_1*t10;
-  const double t29 = c_right_wrist_1*s_right_wrist_2*k0 + s_right_wrist_1*k11;
+  const double t29 = c_right_wrist_1*k0*s_right_wrist_2 + s_right_wrist_1*k11;
   const double t30 = -k10*t29;
-  const double t31 = t27 + t28 + t30;
+  const double t31 = t27 + t30 + t28;
   const double t32 = c_right_elbow*t31;
   const double t33 = c_right_wrist_1*t21 + s_right_wrist_1*t19;
   const double t34 = t2 + t33;
@@ -1598,10 +1480,10 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t36 = t32 + t35;
   const double t37 = t36*s_right_elbow;
   const double t38 = k13*s_right_wrist_2;
-  const double t39 = c_right_wrist_1*t38 + k1*s_right_wrist_1 + k14;
+  const double t39 = c_right_wrist_1*t38 + (k1*s_right_wrist_1 + k14);
   const double t40 = t1*c_right_elbow;
   const double t41 = -s_right_elbow*t39 + t40;
-  const double t42 = t26 + t37 - k12*t41;
+  const double t42 = t26 - k12*t41 + t37;
   const double t43 = c_right_shoulder_lift*t42;
   const double t44 = c_right_elbow*t23 + s_right_elbow*t16;
   const double t45 = t44*c_right_elbow;
@@ -1643,18 +1525,18 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t81 = c_right_elbow*t80;
   const double t82 = c_right_wrist_1*t75;
   const double t83 = t78*s_right_wrist_1;
-  const double t84 = -t82 + c_right_wrist_2*k23 + t83 + k24;
+  const double t84 = c_right_wrist_2*k23 + k24 + t83 - t82;
   const double t85 = t81 - s_right_elbow*t84;
   const double t86 = c_right_shoulder_lift*t85;
   const double t87 = c_right_elbow*t84;
   const double t88 = s_right_elbow*t80;
-  const double t89 = t87 + t88 + k25*c_right_wrist_2 + k26;
+  const double t89 = t87 + (k25*c_right_wrist_2 + k26) + t88;
   const double t90 = t89*s_right_shoulder_lift;
   const double t91 = t86 - t90;
   const double t92 = t91*s_right_shoulder_pan;
-  const double t93 = ((-t51*c_right_shoulder_lift + t65 - s_right_shoulder_lift*t68 + t72)*s_right_shoulder_pan
-                      + c_right_shoulder_pan*t91)*s_right_shoulder_pan - t71*k27
-      + (t72*c_right_shoulder_pan + t92)*c_right_shoulder_pan;
+  const double t93 = ((t72 - t51*c_right_shoulder_lift - s_right_shoulder_lift*t68 + t65)*s_right_shoulder_pan
+                      + c_right_shoulder_pan*t91)*s_right_shoulder_pan + ((t72*c_right_shoulder_pan + t92)*
+      c_right_shoulder_pan - t71*k27);
   const double t94 = s_left_wrist_1*s_left_wrist_2;
   const double t95 = t94*k0 + k1*c_left_wrist_1;
   const double t96 = s_left_elbow*t95;
@@ -1679,7 +1561,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t115 = k22 + t114;
   const double t116 = t115*s_left_wrist_1;
   const double t117 = k31*c_left_wrist_2;
-  const double t118 = -t113 + t116 + t117 + k24;
+  const double t118 = t116 + (t117 + k24) - t113;
   const double t119 = c_left_elbow*t118;
   const double t120 = t112*s_left_wrist_1;
   const double t121 = c_left_wrist_1*t115;
@@ -1697,7 +1579,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t133 = s_left_wrist_2*s_left_wrist_2;
   const double t134 = c_left_wrist_2*k6;
   const double t135 = c_left_wrist_2*c_left_wrist_2;
-  const double t136 = k32*t133 + k5 + t134 + k4*t135;
+  const double t136 = k32*t133 + (k5 + t134) + k4*t135;
   const double t137 = t132 + t136*c_left_wrist_1;
   const double t138 = t137*s_left_wrist_1;
   const double t139 = k8 + t134;
@@ -1706,7 +1588,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t142 = t140 + t141;
   const double t143 = c_left_wrist_1*t142;
   const double t144 = k33*t95;
-  const double t145 = t138 - t143 + t144;
+  const double t145 = t138 + (t144 - t143);
   const double t146 = -t141;
   const double t147 = t136*s_left_wrist_1;
   const double t148 = t146 + t147;
@@ -1716,7 +1598,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t152 = c_left_wrist_1*t151;
   const double t153 = t97 + t99;
   const double t154 = k34*t153;
-  const double t155 = t149 + t152 + t154;
+  const double t155 = t149 + (t152 + t154);
   const double t156 = t145*s_left_elbow + c_left_elbow*t155;
   const double t157 = s_left_elbow*t156;
   const double t158 = t137*c_left_wrist_1;
@@ -1742,16 +1624,16 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t178 = t165 + t161;
   const double t179 = s_left_elbow*t178;
   const double t180 = -t167 + t168;
-  const double t181 = t177 + t179 + s_left_elbow*t180;
+  const double t181 = t177 + (t179 + s_left_elbow*t180);
   const double t182 = t173*c_left_shoulder_lift + s_left_shoulder_lift*t181;
   const double t183 = s_left_elbow*t169;
-  const double t184 = t177 - s_left_elbow*t166 - t183;
+  const double t184 = t177 - (s_left_elbow*t166 + t183);
   const double t185 = t178*c_left_elbow;
-  const double t186 = t185 + c_left_elbow*t180 - t157 + t109 + t171;
+  const double t186 = t185 - t157 + (c_left_elbow*t180 + t109 + t171);
   const double t187 = c_left_shoulder_lift*t184 + s_left_shoulder_lift*t186;
-  const double t188 = c_left_shoulder_pan*(c_left_shoulder_pan*(t108 + t109) + t130)
+  const double t188 = c_left_shoulder_pan*(c_left_shoulder_pan*(t108 + t109) + t130) + t107*k37
       + (c_left_shoulder_pan*t129 + s_left_shoulder_pan*(t108 + t182*c_left_shoulder_lift + s_left_shoulder_lift*t187))*
-      s_left_shoulder_pan + t107*k37;
+      s_left_shoulder_pan;
   const double t189 = c_right_wrist_2*k0;
   const double t190 = s_right_wrist_1*t189;
   const double t191 = c_right_wrist_1*c_right_wrist_2;
@@ -1770,7 +1652,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t204 = t202 + t203;
   const double t205 = t201 + t204;
   const double t206 = c_right_wrist_2*k19;
-  const double t207 = k40*s_right_wrist_2*s_right_wrist_2 + c_right_wrist_2*c_right_wrist_2*k20 + t206;
+  const double t207 = k40*s_right_wrist_2*s_right_wrist_2 + t206 + c_right_wrist_2*k20*c_right_wrist_2;
   const double t208 = s_right_wrist_1*t207 + t9;
   const double t209 = t208*c_right_elbow;
   const double t210 = c_right_wrist_1*t207;
@@ -1781,7 +1663,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t215 = t208*s_right_elbow;
   const double t216 = t212*c_right_elbow;
   const double t217 = s_right_wrist_2*k42;
-  const double t218 = t215 + t216 + t217;
+  const double t218 = t215 + t217 + t216;
   const double t219 = t214 + t218*c_right_shoulder_lift;
   const double t220 = t219*s_right_shoulder_pan;
   const double t221 = k7*c_right_wrist_2;
@@ -1791,29 +1673,28 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t225 = k6*s_right_wrist_2;
   const double t226 = s_right_wrist_1*t221;
   const double t227 = -c_right_wrist_1*t225 + t226;
-  const double t228 = c_right_wrist_2*s_right_wrist_1*k23;
-  const double t229 = c_right_wrist_1*t224 - s_right_wrist_1*t227 + t228;
+  const double t228 = c_right_wrist_2*k23*s_right_wrist_1;
+  const double t229 = c_right_wrist_1*t224 + (t228 - s_right_wrist_1*t227);
   const double t230 = -t226 + t223*c_right_wrist_1;
   const double t231 = t222 + s_right_wrist_1*t225;
   const double t232 = -c_right_wrist_1*t230 + s_right_wrist_1*t231;
   const double t233 = t229*s_right_elbow + t232*c_right_elbow;
-  const double t234 = s_right_wrist_1*t230 + c_right_wrist_1*t231 + t228;
-  const double t235 = s_right_wrist_1*t224 + c_right_wrist_1*t227 + t202;
+  const double t234 = s_right_wrist_1*t230 + (c_right_wrist_1*t231 + t228);
+  const double t235 = s_right_wrist_1*t224 + (c_right_wrist_1*t227 + t202);
   const double t236 = t234*c_right_elbow - t235*s_right_elbow;
   const double t237 = t233*c_right_elbow + s_right_elbow*t236;
   const double t238 = t235*c_right_elbow + t234*s_right_elbow;
   const double t239 = t232*s_right_elbow - t229*c_right_elbow;
-  const double t240 = -k12*t193 + t238*s_right_elbow + t239*c_right_elbow;
+  const double t240 = t238*s_right_elbow - k12*t193 + t239*c_right_elbow;
   const double t241 = t237*c_right_shoulder_lift - t240*s_right_shoulder_lift;
-  const double t242 = t238*c_right_elbow - t239*s_right_elbow + t201;
+  const double t242 = t238*c_right_elbow + t201 - t239*s_right_elbow;
   const double t243 = t236*c_right_elbow + k12*t193 - s_right_elbow*t233;
   const double t244 = -t242*s_right_shoulder_lift + c_right_shoulder_lift*t243;
-  const double t245 = c_right_shoulder_pan*(c_right_shoulder_pan*(t200 + t205) + t220)
+  const double t245 = c_right_shoulder_pan*(c_right_shoulder_pan*(t200 + t205) + t220) - k27*t199
       + (c_right_shoulder_pan*t219 + s_right_shoulder_pan*(t200 - t241*c_right_shoulder_lift
-                                                           - s_right_shoulder_lift*t244))*s_right_shoulder_pan
-      - k27*t199;
+                                                           - s_right_shoulder_lift*t244))*s_right_shoulder_pan;
   const double t246 = k46*c_left_wrist_2;
-  const double t247 = t123 + k45 + t119 + t246;
+  const double t247 = t123 + (k45 + t246) + t119;
   const double t248 = t247*s_left_shoulder_lift;
   const double t249 = -t248 + t128;
   const double t250 = t104 - t105;
@@ -1821,11 +1702,11 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t252 = t172 + t251;
   const double t253 = t252*s_left_shoulder_lift;
   const double t254 = k29*t102;
-  const double t255 = t179 + t175 + t254;
+  const double t255 = t179 + (t175 + t254);
   const double t256 = c_left_shoulder_lift*t255;
   const double t257 = -t253 + t256;
-  const double t258 = t174 + k47 + t183;
-  const double t259 = t157 - t185 + t251;
+  const double t258 = t174 + (k47 + t183);
+  const double t259 = t157 + t251 - t185;
   const double t260 = c_left_shoulder_lift*t258 + t259*s_left_shoulder_lift;
   const double t261 = s_left_shoulder_lift*t260;
   const double t262 = t255*s_left_shoulder_lift + t252*c_left_shoulder_lift;
@@ -1840,8 +1721,9 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t271 = k28*t270;
   const double t272 = s_left_shoulder_pan*t249;
   const double t273 = s_left_shoulder_pan*(c_left_shoulder_pan*t249
-                                           + s_left_shoulder_pan*(t257*s_left_shoulder_lift + t264
-      + c_left_shoulder_lift*t267 + t271)) + c_left_shoulder_pan*(c_left_shoulder_pan*t271 + t272) + k37*t270;
+                                           + s_left_shoulder_pan*(t257*s_left_shoulder_lift
+      + (c_left_shoulder_lift*t267 + t271) + t264)) + (c_left_shoulder_pan*(c_left_shoulder_pan*t271 + t272)
+                                                       + k37*t270);
   const double t274 = -t116 + t113;
   const double t275 = s_left_elbow*t274;
   const double t276 = t275 + t126;
@@ -1857,37 +1739,38 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t286 = t283 + c_left_shoulder_lift*t285;
   const double t287 = t286*k28;
   const double t288 = t141 - t147;
-  const double t289 = t162 + c_left_wrist_1*t288 + t143 - t138;
+  const double t289 = t162 + t143 + c_left_wrist_1*t288 - t138;
   const double t290 = -t152 + k33*t281;
   const double t291 = t146 - t140;
-  const double t292 = t158 + t290 - t149 - s_left_wrist_1*t291;
+  const double t292 = t158 + (t290 - s_left_wrist_1*t291) - t149;
   const double t293 = s_left_elbow*t289 + c_left_elbow*t292;
   const double t294 = t290 + s_left_wrist_1*t288 + t159;
   const double t295 = k34*t95;
-  const double t296 = t163 + c_left_wrist_1*t291 + t138 + t295;
+  const double t296 = t163 + (c_left_wrist_1*t291 + t295 + t138);
   const double t297 = t294*s_left_elbow + c_left_elbow*t296;
   const double t298 = k36*t285;
-  const double t299 = -t293*c_left_elbow + t297*s_left_elbow + t298;
+  const double t299 = t298 - t293*c_left_elbow + t297*s_left_elbow;
   const double t300 = -t294*c_left_elbow + s_left_elbow*t296;
   const double t301 = c_left_elbow*t289 - s_left_elbow*t292;
   const double t302 = s_left_elbow*t300 + c_left_elbow*t301;
   const double t303 = t299*s_left_shoulder_lift + t302*c_left_shoulder_lift;
-  const double t304 = c_left_elbow*t300 - s_left_elbow*t301 + t298;
+  const double t304 = c_left_elbow*t300 + t298 - s_left_elbow*t301;
   const double t305 = k29*t282;
   const double t306 = t293*s_left_elbow + t305 + t297*c_left_elbow;
   const double t307 = t304*c_left_shoulder_lift + s_left_shoulder_lift*t306;
   const double t308 = t280*s_left_shoulder_pan;
   const double t309 = s_left_shoulder_pan*(t280*c_left_shoulder_pan
                                            + s_left_shoulder_pan*(t287 + c_left_shoulder_lift*t303
-      + t307*s_left_shoulder_lift)) + t286*k37 + c_left_shoulder_pan*(t308 + c_left_shoulder_pan*(t287 + t305 + t295));
+      + t307*s_left_shoulder_lift)) + (t286*k37 + c_left_shoulder_pan*
+                                       (t308 + c_left_shoulder_pan*(t287 + (t305 + t295))));
   const double t310 = k7*s_left_wrist_2;
   const double t311 = k19*c_left_wrist_2;
-  const double t312 = c_left_wrist_2*c_left_wrist_2*k30 + t311 + k40*s_left_wrist_2*s_left_wrist_2;
+  const double t312 = c_left_wrist_2*k30*c_left_wrist_2 + t311 + k40*s_left_wrist_2*s_left_wrist_2;
   const double t313 = c_left_wrist_1*t310 + t312*s_left_wrist_1;
   const double t314 = c_left_elbow*t313;
   const double t315 = t312*c_left_wrist_1;
   const double t316 = s_left_wrist_1*t310;
-  const double t317 = k48*s_left_wrist_2 - t315 + t316;
+  const double t317 = k48*s_left_wrist_2 + t316 - t315;
   const double t318 = t314 - s_left_elbow*t317;
   const double t319 = t318*s_left_shoulder_lift;
   const double t320 = s_left_elbow*t313;
@@ -1923,8 +1806,8 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t350 = -s_left_wrist_1*t342 + t346;
   const double t351 = t349*c_left_wrist_1 + t350*s_left_wrist_1;
   const double t352 = t348*c_left_elbow + s_left_elbow*t351;
-  const double t353 = t347*s_left_wrist_1 + t344*c_left_wrist_1 + t332;
-  const double t354 = t349*s_left_wrist_1 + t341 - t350*c_left_wrist_1;
+  const double t353 = t347*s_left_wrist_1 + (t344*c_left_wrist_1 + t332);
+  const double t354 = t349*s_left_wrist_1 + (t341 - t350*c_left_wrist_1);
   const double t355 = c_left_elbow*t353 + s_left_elbow*t354;
   const double t356 = t340 - c_left_elbow*t352 + s_left_elbow*t355;
   const double t357 = s_left_elbow*t353 - c_left_elbow*t354;
@@ -1935,7 +1818,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t362 = t340 - s_left_elbow*t358 + t357*c_left_elbow;
   const double t363 = s_left_shoulder_lift*t361 + c_left_shoulder_lift*t362;
   const double t364 = c_left_shoulder_pan*(t324 + (t330 + t333 + t339)*c_left_shoulder_pan) + k37*t338
-      + (c_left_shoulder_pan*t323 + s_left_shoulder_pan*(c_left_shoulder_lift*t360 + s_left_shoulder_lift*t363 + t339))*
+      + (c_left_shoulder_pan*t323 + s_left_shoulder_pan*(c_left_shoulder_lift*t360 + t339 + s_left_shoulder_lift*t363))*
       s_left_shoulder_pan;
   const double t365 = t69*s_right_shoulder_lift;
   const double t366 = c_right_shoulder_lift*t41;
@@ -1950,11 +1833,11 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t375 = t373 + t374;
   const double t376 = c_right_shoulder_lift*t63;
   const double t377 = t61*s_right_shoulder_lift;
-  const double t378 = -t376 - t377 + t368 + k53;
+  const double t378 = t368 + k53 - t376 - t377;
   const double t379 = s_right_shoulder_pan*t375;
-  const double t380 = c_right_shoulder_pan*(-t372*s_right_shoulder_pan + c_right_shoulder_pan*2.0*t375
-                                            + t378*s_right_shoulder_pan) + (-(c_right_shoulder_pan*t372 + t379)
-      + c_right_shoulder_pan*t378 - t379)*s_right_shoulder_pan;
+  const double t380 = c_right_shoulder_pan*(c_right_shoulder_pan*2.0*t375 - t372*s_right_shoulder_pan
+                                            + t378*s_right_shoulder_pan) + (c_right_shoulder_pan*t378
+      - ((c_right_shoulder_pan*t372 + t379) + t379))*s_right_shoulder_pan;
   const double t381 = t82 - t83;
   const double t382 = t381*c_right_elbow;
   const double t383 = -t88;
@@ -1984,20 +1867,20 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t407 = c_right_wrist_1*t404 + t405*s_right_wrist_1 + t406;
   const double t408 = t403*c_right_elbow + t407*s_right_elbow;
   const double t409 = -k12*t398;
-  const double t410 = -t27 - t28 + t406;
-  const double t411 = -c_right_wrist_1*t405 + t404*s_right_wrist_1 + t33;
+  const double t410 = t406 - (t27 + t28);
+  const double t411 = t404*s_right_wrist_1 - c_right_wrist_1*t405 + t33;
   const double t412 = -t410*c_right_elbow + s_right_elbow*t411;
-  const double t413 = s_right_elbow*t408 + t409 + c_right_elbow*t412;
+  const double t413 = s_right_elbow*t408 + (t409 + c_right_elbow*t412);
   const double t414 = -t403*s_right_elbow + t407*c_right_elbow;
   const double t415 = t410*s_right_elbow + c_right_elbow*t411;
   const double t416 = t414*s_right_elbow + c_right_elbow*t415;
   const double t417 = -t413*s_right_shoulder_lift + c_right_shoulder_lift*t416;
-  const double t418 = -s_right_elbow*t415 + t414*c_right_elbow + k12*t398;
+  const double t418 = k12*t398 - s_right_elbow*t415 + t414*c_right_elbow;
   const double t419 = t392 - s_right_elbow*t412 + t408*c_right_elbow;
   const double t420 = c_right_shoulder_lift*t418 - s_right_shoulder_lift*t419;
-  const double t421 = c_right_shoulder_pan*(t389 + (t395 + t402)*c_right_shoulder_pan)
-      + (s_right_shoulder_pan*(-c_right_shoulder_lift*t417 + t402 - t420*s_right_shoulder_lift)
-         + t388*c_right_shoulder_pan)*s_right_shoulder_pan - k27*t401;
+  const double t421 = c_right_shoulder_pan*(t389 + (t395 + t402)*c_right_shoulder_pan) - k27*t401
+      + (s_right_shoulder_pan*(t402 - c_right_shoulder_lift*t417 - t420*s_right_shoulder_lift)
+         + t388*c_right_shoulder_pan)*s_right_shoulder_pan;
   const double t422 = t247*c_left_shoulder_lift;
   const double t423 = t127*s_left_shoulder_lift;
   const double t424 = t422 + t423;
@@ -2012,9 +1895,9 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t433 = t428 + t432;
   const double t434 = s_left_shoulder_lift*t262;
   const double t435 = c_left_shoulder_lift*t260;
-  const double t436 = t434 + t435 + t432 + k53;
-  const double t437 = s_left_shoulder_pan*(-t425 - (t425 + c_left_shoulder_pan*t433) + c_left_shoulder_pan*t436)
-      + c_left_shoulder_pan*(-s_left_shoulder_pan*t433 + s_left_shoulder_pan*t436 + c_left_shoulder_pan*t424*2.0);
+  const double t436 = t434 + (t435 + (t432 + k53));
+  const double t437 = s_left_shoulder_pan*(c_left_shoulder_pan*t436 - (t425 + (t425 + c_left_shoulder_pan*t433)))
+      + c_left_shoulder_pan*(c_left_shoulder_pan*2.0*t424 - s_left_shoulder_pan*t433 + s_left_shoulder_pan*t436);
   const double t438 = -t87 + t383;
   const double t439 = t86 + s_right_shoulder_lift*t438;
   const double t440 = t439*s_right_shoulder_pan;
@@ -2023,760 +1906,707 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t443 = t442*c_right_shoulder_lift;
   const double t444 = -t443 + t70;
   const double t445 = k18*t444;
-  const double t446 = t58 - t26 - t37 + t441;
+  const double t446 = t58 - t37 + (t441 - t26);
   const double t447 = -t35 - t32;
   const double t448 = -t24 + t17;
-  const double t449 = -t47 + c_right_elbow*t447 - t45 + t442*k12 - s_right_elbow*t448;
+  const double t449 = t442*k12 - t47 - s_right_elbow*t448 + (c_right_elbow*t447 - t45);
   const double t450 = -t446*s_right_shoulder_lift + t449*c_right_shoulder_lift;
-  const double t451 = t52 + t48 - t442*k12;
-  const double t452 = t58 + s_right_elbow*t447 + c_right_elbow*t448;
+  const double t451 = t52 - t442*k12 + t48;
+  const double t452 = t58 + (s_right_elbow*t447 + c_right_elbow*t448);
   const double t453 = -t451*s_right_shoulder_lift + c_right_shoulder_lift*t452;
   const double t454 = c_right_shoulder_pan*(t440 + c_right_shoulder_pan*(t441 + t445)) - k27*t444
-      + (t439*c_right_shoulder_pan + s_right_shoulder_pan*(-t450*s_right_shoulder_lift - c_right_shoulder_lift*t453
-                                                           + t445))*s_right_shoulder_pan;
-  const double t455 = k56*c_left_wrist_2;
-  const double t456 = (s_left_shoulder_pan*(k54 + c_left_wrist_2*k0) + c_left_shoulder_pan*t270)*k55
-      + s_left_shoulder_pan*(t455 + t248 + k57 - t128) + c_left_shoulder_pan*(t264 + k58*t270);
-  const double t457 = c_left_shoulder_pan*t424;
-  const double t458 = s_left_shoulder_pan*(-(t431*k58 + t428) - t431*k55) + t457;
-  const double t459 = s_left_shoulder_pan*(-t435 - t267*s_left_shoulder_lift + k59*(-t429 - t430) - t434
-                                           + c_left_shoulder_lift*t257) - t457;
-  const double t460 = t458 + t459;
-  const double t461 = t102*s_left_shoulder_lift;
-  const double t462 = t125*c_left_shoulder_lift;
-  const double t463 = s_left_shoulder_pan*(c_left_shoulder_lift*t187 + k59*(c_left_shoulder_lift*t106 - t461)
-                                           - t182*s_left_shoulder_lift) - c_left_shoulder_pan*(-t462 + t423);
-  const double t464 = t429 + t461;
-  const double t465 = t123 + t119;
-  const double t466 = c_left_shoulder_lift*t465;
-  const double t467 = s_left_shoulder_pan*(-(k58*t464 + t427 + k60 + t176) - t464*k55)
-      + c_left_shoulder_pan*(t423 + t466);
-  const double t468 = t463 + t467;
-  const double t469 = s_left_elbow*s_left_wrist_1;
-  const double t470 = c_left_elbow*c_left_wrist_1;
-  const double t471 = k32*t469 - t470*k32;
-  const double t472 = t471*s_left_wrist_2;
-  const double t473 = c_left_shoulder_lift*t472;
-  const double t474 = c_left_elbow*s_left_wrist_1 + s_left_elbow*c_left_wrist_1;
-  const double t475 = t474*s_left_wrist_2;
-  const double t476 = k32*t475;
-  const double t477 = t476*s_left_shoulder_lift;
-  const double t478 = s_left_shoulder_pan*c_left_wrist_2;
-  const double t479 = -c_left_shoulder_pan*(t473 + t477) - t478*k32;
-  const double t480 = t479*qd[6];
-  const double t481 = t474*c_left_wrist_2;
-  const double t482 = t481*k0;
-  const double t483 = (t470*k0 + k13*t469)*c_left_wrist_2;
-  const double t484 = t482*s_left_shoulder_lift - c_left_shoulder_lift*t483;
-  const double t485 = c_left_shoulder_pan*s_left_wrist_2;
-  const double t486 = -s_left_shoulder_pan*(t481*k46 + t341 + k58*t484 + t114)
-      + (k13*t485 - s_left_shoulder_pan*t484)*k55;
-  const double t487 = t311 + k8;
-  const double t488 = c_left_wrist_1*t487;
-  const double t489 = t132 - t488 + k31*s_left_wrist_2;
-  const double t490 = t489*s_left_elbow;
-  const double t491 = t487*s_left_wrist_1 + t141;
-  const double t492 = t491*c_left_elbow;
-  const double t493 = t490 - t492;
-  const double t494 = t493*c_left_shoulder_lift;
-  const double t495 = t489*c_left_elbow;
-  const double t496 = t491*s_left_elbow;
-  const double t497 = t495 + k46*s_left_wrist_2 + t496;
-  const double t498 = t497*s_left_shoulder_lift;
-  const double t499 = -c_left_shoulder_pan*(t494 + t498 + k56*s_left_wrist_2);
-  const double t500 = -(t486 + t499);
-  const double t501 = t329*c_left_shoulder_lift - s_left_shoulder_lift*t336;
-  const double t502 = t322*s_left_shoulder_lift;
-  const double t503 = t318*c_left_shoulder_lift;
-  const double t504 = k55*(s_left_shoulder_pan*t501 + t485*k0) - c_left_shoulder_pan*(k61*s_left_wrist_2 + t502 - t503)
-      + (t501*k58 + c_left_shoulder_lift*t363 - t360*s_left_shoulder_lift)*s_left_shoulder_pan;
-  const double t505 = t500 + t504;
-  const double t506 = t105 - s_left_elbow*t153;
-  const double t507 = c_left_elbow*t153;
-  const double t508 = t96 + t507;
-  const double t509 = -t506*c_left_shoulder_lift + t508*s_left_shoulder_lift;
-  const double t510 = t276*s_left_shoulder_lift;
-  const double t511 = c_left_shoulder_lift*t278;
-  const double t512 = (t510 - t511)*c_left_shoulder_pan;
-  const double t513 = (-(k58*t509 + t508*k36 + k33*t153 + t426 + k62) - k55*t509)*s_left_shoulder_pan + t512;
-  const double t514 = -t512 + s_left_shoulder_pan*((-s_left_shoulder_lift*t285 + t282*c_left_shoulder_lift)*k59
+      + (t439*c_right_shoulder_pan + s_right_shoulder_pan*(t445 - t450*s_right_shoulder_lift
+                                                           - c_right_shoulder_lift*t453))*s_right_shoulder_pan;
+  const double t455 = (qd[8]*t93 + (qd[3]*t188 + (t245*qd[11] + qd[5]*t364 + qd[1]*t437)) + qd[9]*t454
+                       + (qd[2]*t273 + qd[4]*t309 + (qd[7]*t380 + t421*qd[10])))*0.5;
+  const double t456 = k56*c_left_wrist_2;
+  const double t457 = (s_left_shoulder_pan*(k54 + c_left_wrist_2*k0) + c_left_shoulder_pan*t270)*k55
+      + s_left_shoulder_pan*(t456 + k57 - t128 + t248) + c_left_shoulder_pan*(t264 + k58*t270);
+  const double t458 = c_left_shoulder_pan*t424;
+  const double t459 = s_left_shoulder_pan*(-(t431*k58 + t428) - t431*k55) + t458;
+  const double t460 = s_left_shoulder_pan*(k59*(-t429 - t430) - t435 - t267*s_left_shoulder_lift
+                                           + (c_left_shoulder_lift*t257 - t434)) - t458;
+  const double t461 = t459 + t460;
+  const double t462 = t102*s_left_shoulder_lift;
+  const double t463 = t125*c_left_shoulder_lift;
+  const double t464 = s_left_shoulder_pan*(c_left_shoulder_lift*t187 + k59*(c_left_shoulder_lift*t106 - t462)
+                                           - t182*s_left_shoulder_lift) - c_left_shoulder_pan*(-t463 + t423);
+  const double t465 = t429 + t462;
+  const double t466 = t123 + t119;
+  const double t467 = c_left_shoulder_lift*t466;
+  const double t468 = s_left_shoulder_pan*(-(k58*t465 + (t427 + k60 + t176)) - t465*k55)
+      + c_left_shoulder_pan*(t423 + t467);
+  const double t469 = t464 + t468;
+  const double t470 = s_left_elbow*s_left_wrist_1;
+  const double t471 = c_left_elbow*c_left_wrist_1;
+  const double t472 = k32*t470 - t471*k32;
+  const double t473 = t472*s_left_wrist_2;
+  const double t474 = c_left_shoulder_lift*t473;
+  const double t475 = c_left_elbow*s_left_wrist_1 + s_left_elbow*c_left_wrist_1;
+  const double t476 = t475*s_left_wrist_2;
+  const double t477 = k32*t476;
+  const double t478 = t477*s_left_shoulder_lift;
+  const double t479 = s_left_shoulder_pan*c_left_wrist_2;
+  const double t480 = -c_left_shoulder_pan*(t474 + t478) - t479*k32;
+  const double t481 = t480*qd[6];
+  const double t482 = t475*c_left_wrist_2;
+  const double t483 = t482*k0;
+  const double t484 = (t471*k0 + k13*t470)*c_left_wrist_2;
+  const double t485 = t483*s_left_shoulder_lift - c_left_shoulder_lift*t484;
+  const double t486 = c_left_shoulder_pan*s_left_wrist_2;
+  const double t487 = -s_left_shoulder_pan*(t482*k46 + (t341 + t114) + k58*t485)
+      + (k13*t486 - s_left_shoulder_pan*t485)*k55;
+  const double t488 = t311 + k8;
+  const double t489 = c_left_wrist_1*t488;
+  const double t490 = t132 + k31*s_left_wrist_2 - t489;
+  const double t491 = t490*s_left_elbow;
+  const double t492 = t488*s_left_wrist_1 + t141;
+  const double t493 = t492*c_left_elbow;
+  const double t494 = t491 - t493;
+  const double t495 = t494*c_left_shoulder_lift;
+  const double t496 = t490*c_left_elbow;
+  const double t497 = t492*s_left_elbow;
+  const double t498 = t496 + k46*s_left_wrist_2 + t497;
+  const double t499 = t498*s_left_shoulder_lift;
+  const double t500 = -c_left_shoulder_pan*(t495 + k56*s_left_wrist_2 + t499);
+  const double t501 = -(t487 + t500);
+  const double t502 = t329*c_left_shoulder_lift - s_left_shoulder_lift*t336;
+  const double t503 = t322*s_left_shoulder_lift;
+  const double t504 = t318*c_left_shoulder_lift;
+  const double t505 = k55*(s_left_shoulder_pan*t502 + t486*k0) - c_left_shoulder_pan*(k61*s_left_wrist_2 - t504 + t503)
+      + (t502*k58 + c_left_shoulder_lift*t363 - t360*s_left_shoulder_lift)*s_left_shoulder_pan;
+  const double t506 = t501 + t505;
+  const double t507 = t105 - s_left_elbow*t153;
+  const double t508 = c_left_elbow*t153;
+  const double t509 = t96 + t508;
+  const double t510 = -t507*c_left_shoulder_lift + t509*s_left_shoulder_lift;
+  const double t511 = t276*s_left_shoulder_lift;
+  const double t512 = c_left_shoulder_lift*t278;
+  const double t513 = (t511 - t512)*c_left_shoulder_pan;
+  const double t514 = (-(k58*t510 + (t509*k36 + (k33*t153 + (t426 + k62)))) - k55*t510)*s_left_shoulder_pan + t513;
+  const double t515 = -t513 + s_left_shoulder_pan*((-s_left_shoulder_lift*t285 + t282*c_left_shoulder_lift)*k59
                                                    - s_left_shoulder_lift*t303 + c_left_shoulder_lift*t307);
-  const double t515 = t513 + t514;
-  const double t516 = t437*qd[0];
-  const double t517 = -0.5*qd[6];
-  const double t518 = c_left_shoulder_lift*t476;
-  const double t519 = s_left_shoulder_pan*(-s_left_shoulder_lift*t472 + t518);
-  const double t520 = c_left_shoulder_pan*k59;
-  const double t521 = t333 + k58*t338;
-  const double t522 = c_left_shoulder_pan*k55;
-  const double t523 = t522*t338;
-  const double t524 = t324 + c_left_shoulder_pan*(t330 + t521) + t523;
-  const double t525 = t483*s_left_shoulder_lift;
-  const double t526 = t520*(c_left_shoulder_lift*t482 + t525);
-  const double t527 = -s_left_shoulder_pan*(-t493*s_left_shoulder_lift + c_left_shoulder_lift*t497);
-  const double t528 = -(t526 + t527);
-  const double t529 = t524 + t528;
-  const double t530 = t308 + t522*t286;
-  const double t531 = t286*k58 + t295;
-  const double t532 = t530 + (t305 + t531)*c_left_shoulder_pan;
-  const double t533 = t506*s_left_shoulder_lift;
-  const double t534 = t308 + (c_left_shoulder_lift*t508 + t533)*t520;
-  const double t535 = t532 + t534;
-  const double t536 = (t268 + t103)*t520 + s_left_shoulder_pan*(-s_left_shoulder_lift*t465 + t128);
-  const double t537 = k58*t107;
-  const double t538 = t522*t107 + t130;
-  const double t539 = c_left_shoulder_pan*(t537 + t109) + t538;
-  const double t540 = t536 + t539;
-  const double t541 = (-k32*t469 + k32*t470)*s_left_wrist_2;
-  const double t542 = s_left_shoulder_pan*(t541*s_left_shoulder_lift + t518);
-  const double t543 = t542*t517;
-  const double t544 = t481*c_left_shoulder_lift*k0 + t525;
-  const double t545 = t544*t522;
-  const double t546 = t495 + t496;
-  const double t547 = t492 - t490;
-  const double t548 = t545 - s_left_shoulder_pan*(c_left_shoulder_lift*t546 + s_left_shoulder_lift*t547);
-  const double t549 = t544*k58;
-  const double t550 = t483*k36;
-  const double t551 = c_left_shoulder_pan*(t549 + t550);
-  const double t552 = -(t548 + t551);
-  const double t553 = t320 + t321;
-  const double t554 = t329*k36;
-  const double t555 = s_left_shoulder_pan*(t319 + c_left_shoulder_lift*t553) + c_left_shoulder_pan*(t554 + t521) + t523;
-  const double t556 = t552 + t555;
-  const double t557 = t282*k36;
-  const double t558 = c_left_shoulder_pan*(t557 + t531) + t530;
-  const double t559 = -t275;
-  const double t560 = t559 - t126;
-  const double t561 = -t96;
-  const double t562 = t506*k36;
-  const double t563 = s_left_shoulder_pan*(-c_left_shoulder_lift*t560 + t279)
-      + c_left_shoulder_pan*(k59*(-c_left_shoulder_lift*(-t507 + t561) + t533) + t562);
-  const double t564 = t558 + t563;
-  const double t565 = t488 + t150;
-  const double t566 = -c_left_elbow*t565 + t496;
-  const double t567 = t492 + s_left_elbow*t565;
-  const double t568 = -s_left_shoulder_pan*(c_left_shoulder_lift*t566 + s_left_shoulder_lift*t567);
-  const double t569 = t327*k31;
-  const double t570 = t569 + t550;
-  const double t571 = t545 + c_left_shoulder_pan*(t570 + t549);
-  const double t572 = -(t568 + t571);
-  const double t573 = t315 - t316;
-  const double t574 = s_left_elbow*t573 + t314;
-  const double t575 = t573*c_left_elbow - t320;
-  const double t576 = t327*k48;
-  const double t577 = t576 + t331;
-  const double t578 = s_left_shoulder_pan*(t574*s_left_shoulder_lift - c_left_shoulder_lift*t575)
-      + c_left_shoulder_pan*(t554 + t577 + k59*(-(t334 + t335)*c_left_shoulder_lift + t337));
-  const double t579 = t572 + t578;
-  const double t580 = -t121 - t120;
-  const double t581 = c_left_elbow*t580 + t559;
-  const double t582 = t277 + s_left_elbow*t580;
-  const double t583 = c_left_shoulder_pan*(k59*(t283 - c_left_shoulder_lift*(t284 + t561)) + t144 + t557)
-      + s_left_shoulder_pan*(-c_left_shoulder_lift*t581 + t582*s_left_shoulder_lift);
-  const double t584 = t481*k32;
-  const double t585 = c_left_wrist_2*t471;
-  const double t586 = -k32*t485 - s_left_shoulder_pan*(t584*s_left_shoulder_lift + c_left_shoulder_lift*t585);
-  const double t587 = t586*qd[6];
-  const double t588 = t364*qd[0];
-  const double t589 = -s_left_wrist_1*t111 + t346;
-  const double t590 = c_left_wrist_1*t111 + t343 + t117;
-  const double t591 = s_left_elbow*t589 + t590*c_left_elbow + t246;
-  const double t592 = -c_left_elbow*t589 + t590*s_left_elbow;
-  const double t593 = -s_left_shoulder_pan*(t455 + t591*s_left_shoulder_lift + t592*c_left_shoulder_lift);
-  const double t594 = -(t469*k0 + k13*t470)*c_left_shoulder_lift*s_left_wrist_2 + k13*s_left_shoulder_lift*t475;
-  const double t595 = k48*t94 + t310;
-  const double t596 = t595 - k46*t475;
-  const double t597 = (k13*t478 + c_left_shoulder_pan*t594)*k55 + c_left_shoulder_pan*(t596 + k58*t594);
-  const double t598 = t593 + t597;
-  const double t599 = (qd[5]*t586 + qd[1]*t479)*0.5 - 0.5*(t542*(qd[4] + qd[3]) + qd[2]*t519);
-  const double t600 = s_right_wrist_1*c_right_elbow + c_right_wrist_1*s_right_elbow;
-  const double t601 = k3*t600;
-  const double t602 = s_right_wrist_2*t601;
-  const double t603 = t602*s_right_shoulder_lift;
-  const double t604 = c_right_wrist_1*c_right_elbow;
-  const double t605 = s_right_wrist_1*s_right_elbow;
-  const double t606 = -t604*k3 + t605*k3;
-  const double t607 = t606*s_right_wrist_2;
-  const double t608 = t607*c_right_shoulder_lift;
-  const double t609 = c_right_wrist_2*s_right_shoulder_pan;
-  const double t610 = -(t603 + t608)*c_right_shoulder_pan - t609*k3;
-  const double t611 = -0.5*qd[12];
-  const double t612 = s_right_shoulder_pan*(-t86 + k63 + c_right_wrist_2*k56 + t90)
+  const double t516 = t514 + t515;
+  const double t517 = t437*qd[0];
+  const double t518 = -0.5*qd[6];
+  const double t519 = c_left_shoulder_lift*t477;
+  const double t520 = s_left_shoulder_pan*(-s_left_shoulder_lift*t473 + t519);
+  const double t521 = c_left_shoulder_pan*k59;
+  const double t522 = t333 + k58*t338;
+  const double t523 = c_left_shoulder_pan*k55;
+  const double t524 = t523*t338;
+  const double t525 = t324 + (c_left_shoulder_pan*(t330 + t522) + t524);
+  const double t526 = t484*s_left_shoulder_lift;
+  const double t527 = t521*(c_left_shoulder_lift*t483 + t526);
+  const double t528 = -s_left_shoulder_pan*(-t494*s_left_shoulder_lift + c_left_shoulder_lift*t498);
+  const double t529 = -(t527 + t528);
+  const double t530 = t525 + t529;
+  const double t531 = t308 + t523*t286;
+  const double t532 = t286*k58 + t295;
+  const double t533 = t531 + (t305 + t532)*c_left_shoulder_pan;
+  const double t534 = t507*s_left_shoulder_lift;
+  const double t535 = t308 + (c_left_shoulder_lift*t509 + t534)*t521;
+  const double t536 = t533 + t535;
+  const double t537 = (t268 + t103)*t521 + s_left_shoulder_pan*(-s_left_shoulder_lift*t466 + t128);
+  const double t538 = k58*t107;
+  const double t539 = t523*t107 + t130;
+  const double t540 = c_left_shoulder_pan*(t538 + t109) + t539;
+  const double t541 = t537 + t540;
+  const double t542 = (-k32*t470 + k32*t471)*s_left_wrist_2;
+  const double t543 = s_left_shoulder_pan*(t542*s_left_shoulder_lift + t519);
+  const double t544 = t543*t518;
+  const double t545 = t482*(c_left_shoulder_lift*k0) + t526;
+  const double t546 = t545*t523;
+  const double t547 = t496 + t497;
+  const double t548 = t493 - t491;
+  const double t549 = t546 - s_left_shoulder_pan*(c_left_shoulder_lift*t547 + s_left_shoulder_lift*t548);
+  const double t550 = t545*k58;
+  const double t551 = t484*k36;
+  const double t552 = c_left_shoulder_pan*(t550 + t551);
+  const double t553 = -(t549 + t552);
+  const double t554 = t320 + t321;
+  const double t555 = t329*k36;
+  const double t556 = s_left_shoulder_pan*(t319 + c_left_shoulder_lift*t554)
+      + (c_left_shoulder_pan*(t555 + t522) + t524);
+  const double t557 = t553 + t556;
+  const double t558 = t282*k36;
+  const double t559 = c_left_shoulder_pan*(t558 + t532) + t531;
+  const double t560 = -t275;
+  const double t561 = t560 - t126;
+  const double t562 = -t96;
+  const double t563 = t507*k36;
+  const double t564 = s_left_shoulder_pan*(-c_left_shoulder_lift*t561 + t279)
+      + c_left_shoulder_pan*(k59*(-c_left_shoulder_lift*(-t508 + t562) + t534) + t563);
+  const double t565 = t559 + t564;
+  const double t566 = t489 + t150;
+  const double t567 = -c_left_elbow*t566 + t497;
+  const double t568 = t493 + s_left_elbow*t566;
+  const double t569 = -s_left_shoulder_pan*(c_left_shoulder_lift*t567 + s_left_shoulder_lift*t568);
+  const double t570 = t327*k31;
+  const double t571 = t570 + t551;
+  const double t572 = t546 + c_left_shoulder_pan*(t571 + t550);
+  const double t573 = -(t569 + t572);
+  const double t574 = t315 - t316;
+  const double t575 = s_left_elbow*t574 + t314;
+  const double t576 = t574*c_left_elbow - t320;
+  const double t577 = t327*k48;
+  const double t578 = t577 + t331;
+  const double t579 = s_left_shoulder_pan*(t575*s_left_shoulder_lift - c_left_shoulder_lift*t576)
+      + c_left_shoulder_pan*(t555 + t578 + k59*(-(t334 + t335)*c_left_shoulder_lift + t337));
+  const double t580 = t573 + t579;
+  const double t581 = -t121 - t120;
+  const double t582 = c_left_elbow*t581 + t560;
+  const double t583 = t277 + s_left_elbow*t581;
+  const double t584 = c_left_shoulder_pan*(k59*(t283 - c_left_shoulder_lift*(t284 + t562)) + (t144 + t558))
+      + s_left_shoulder_pan*(-c_left_shoulder_lift*t582 + t583*s_left_shoulder_lift);
+  const double t585 = t482*k32;
+  const double t586 = c_left_wrist_2*t472;
+  const double t587 = -k32*t486 - s_left_shoulder_pan*(t585*s_left_shoulder_lift + c_left_shoulder_lift*t586);
+  const double t588 = t587*qd[6];
+  const double t589 = t364*qd[0];
+  const double t590 = -s_left_wrist_1*t111 + t346;
+  const double t591 = c_left_wrist_1*t111 + t117 + t343;
+  const double t592 = s_left_elbow*t590 + t246 + t591*c_left_elbow;
+  const double t593 = -c_left_elbow*t590 + t591*s_left_elbow;
+  const double t594 = -s_left_shoulder_pan*(t456 + t592*s_left_shoulder_lift + t593*c_left_shoulder_lift);
+  const double t595 = -(t470*k0 + k13*t471)*(c_left_shoulder_lift*s_left_wrist_2) + k13*s_left_shoulder_lift*t476;
+  const double t596 = k48*t94 + t310;
+  const double t597 = t596 - k46*t476;
+  const double t598 = (k13*t479 + c_left_shoulder_pan*t595)*k55 + c_left_shoulder_pan*(t597 + k58*t595);
+  const double t599 = t594 + t598;
+  const double t600 = (qd[5]*t587 + qd[1]*t480)*0.5 - 0.5*(t543*(qd[4] + qd[3]) + qd[2]*t520);
+  const double t601 = s_right_wrist_1*c_right_elbow + c_right_wrist_1*s_right_elbow;
+  const double t602 = k3*t601;
+  const double t603 = s_right_wrist_2*t602;
+  const double t604 = t603*s_right_shoulder_lift;
+  const double t605 = c_right_wrist_1*c_right_elbow;
+  const double t606 = s_right_wrist_1*s_right_elbow;
+  const double t607 = -t605*k3 + t606*k3;
+  const double t608 = t607*s_right_wrist_2;
+  const double t609 = t608*c_right_shoulder_lift;
+  const double t610 = c_right_wrist_2*s_right_shoulder_pan;
+  const double t611 = -(t604 + t609)*c_right_shoulder_pan - t610*k3;
+  const double t612 = -0.5*qd[12];
+  const double t613 = s_right_shoulder_pan*(k63 + c_right_wrist_2*k56 - t86 + t90)
       + c_right_shoulder_pan*(t65 + t71*k64);
-  const double t613 = (-t71*c_right_shoulder_pan - s_right_shoulder_pan*(k54 + t189))*k65;
-  const double t614 = t612 + t613;
-  const double t615 = (k13*t604 + t605*k0)*c_right_wrist_2;
-  const double t616 = t600*t189;
-  const double t617 = c_right_shoulder_lift*t615 + s_right_shoulder_lift*t616;
-  const double t618 = t38*c_right_shoulder_pan;
-  const double t619 = k61*s_right_wrist_2;
-  const double t620 = k8 + t206;
-  const double t621 = c_right_wrist_1*t620;
-  const double t622 = t211 + t621;
-  const double t623 = t622*s_right_elbow;
-  const double t624 = t9 - t620*s_right_wrist_1;
-  const double t625 = c_right_elbow*t624;
-  const double t626 = t623 - t625;
-  const double t627 = c_right_shoulder_lift*t626;
-  const double t628 = t622*c_right_elbow;
-  const double t629 = s_right_elbow*t624;
-  const double t630 = t628 + t629 + t217;
-  const double t631 = s_right_shoulder_lift*t630;
-  const double t632 = -k65*(-t617*s_right_shoulder_pan + t618)
-      - (t617*k64 + k25*c_right_wrist_2*t600 + t228 + t77)*s_right_shoulder_pan
-      + c_right_shoulder_pan*(t619 + t627 + t631);
-  const double t633 = c_right_shoulder_lift*t213;
-  const double t634 = t218*s_right_shoulder_lift - t633;
-  const double t635 = s_right_shoulder_lift*t193 + t197*c_right_shoulder_lift;
-  const double t636 = -c_right_shoulder_pan*(t619 + t634) + (-c_right_shoulder_lift*t244 + k64*t635
+  const double t614 = (-t71*c_right_shoulder_pan - s_right_shoulder_pan*(k54 + t189))*k65;
+  const double t615 = t613 + t614;
+  const double t616 = (k13*t605 + t606*k0)*c_right_wrist_2;
+  const double t617 = t601*t189;
+  const double t618 = c_right_shoulder_lift*t616 + s_right_shoulder_lift*t617;
+  const double t619 = t38*c_right_shoulder_pan;
+  const double t620 = k61*s_right_wrist_2;
+  const double t621 = k8 + t206;
+  const double t622 = c_right_wrist_1*t621;
+  const double t623 = t211 + t622;
+  const double t624 = t623*s_right_elbow;
+  const double t625 = t9 - t621*s_right_wrist_1;
+  const double t626 = c_right_elbow*t625;
+  const double t627 = t624 - t626;
+  const double t628 = c_right_shoulder_lift*t627;
+  const double t629 = t623*c_right_elbow;
+  const double t630 = s_right_elbow*t625;
+  const double t631 = t629 + t217 + t630;
+  const double t632 = s_right_shoulder_lift*t631;
+  const double t633 = c_right_shoulder_pan*(t620 + t628 + t632)
+      - (k65*(-t618*s_right_shoulder_pan + t619) + (t618*k64 + (k25*c_right_wrist_2*t601 + (t228 + t77)))*
+         s_right_shoulder_pan);
+  const double t634 = c_right_shoulder_lift*t213;
+  const double t635 = t218*s_right_shoulder_lift - t634;
+  const double t636 = s_right_shoulder_lift*t193 + t197*c_right_shoulder_lift;
+  const double t637 = -c_right_shoulder_pan*(t620 + t635) + (k64*t636 - c_right_shoulder_lift*t244
       + t241*s_right_shoulder_lift)*s_right_shoulder_pan;
-  const double t637 = (-s_right_shoulder_pan*t635 + t618)*k65;
-  const double t638 = -(t636 + t637);
-  const double t639 = t632 + t638;
-  const double t640 = s_right_shoulder_lift*t398 + c_right_shoulder_lift*t391;
-  const double t641 = c_right_shoulder_lift*t384;
-  const double t642 = -t641;
-  const double t643 = s_right_shoulder_lift*t386;
-  const double t644 = t642 + t643;
-  const double t645 = (k64*t640 - t420*c_right_shoulder_lift + s_right_shoulder_lift*t417)*s_right_shoulder_pan
-      - c_right_shoulder_pan*t644;
-  const double t646 = -k65*s_right_shoulder_pan;
-  const double t647 = t640*t646;
-  const double t648 = -(t645 + t647);
-  const double t649 = t88 - t382;
-  const double t650 = c_right_shoulder_lift*t649;
-  const double t651 = -(t369 + t409 - t640*k64 + k62 - k2*t29)*s_right_shoulder_pan
-      + (t643 + t650)*c_right_shoulder_pan;
-  const double t652 = -(t651 + t647);
-  const double t653 = t648 + t652;
-  const double t654 = -s_right_shoulder_pan*(t367*k64 + t371);
-  const double t655 = c_right_shoulder_pan*t375;
-  const double t656 = t655 + t367*k65*s_right_shoulder_pan;
-  const double t657 = -(t654 + t656);
-  const double t658 = t366 - t365;
-  const double t659 = (t51*s_right_shoulder_lift + t658*k64 - c_right_shoulder_lift*t68 + t376 + t377)*
+  const double t638 = (-s_right_shoulder_pan*t636 + t619)*k65;
+  const double t639 = -(t637 + t638);
+  const double t640 = t633 + t639;
+  const double t641 = s_right_shoulder_lift*t398 + c_right_shoulder_lift*t391;
+  const double t642 = c_right_shoulder_lift*t384;
+  const double t643 = -t642;
+  const double t644 = s_right_shoulder_lift*t386;
+  const double t645 = t643 + t644;
+  const double t646 = (k64*t641 - t420*c_right_shoulder_lift + s_right_shoulder_lift*t417)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t645;
+  const double t647 = -k65*s_right_shoulder_pan;
+  const double t648 = t641*t647;
+  const double t649 = -(t646 + t648);
+  const double t650 = t88 - t382;
+  const double t651 = c_right_shoulder_lift*t650;
+  const double t652 = -(t369 + k62 - k2*t29 + t409 - t641*k64)*s_right_shoulder_pan
+      + (t644 + t651)*c_right_shoulder_pan;
+  const double t653 = -(t652 + t648);
+  const double t654 = t649 + t653;
+  const double t655 = -s_right_shoulder_pan*(t367*k64 + t371);
+  const double t656 = c_right_shoulder_pan*t375;
+  const double t657 = t656 + t367*(k65*s_right_shoulder_pan);
+  const double t658 = -(t655 + t657);
+  const double t659 = t366 - t365;
+  const double t660 = (t51*s_right_shoulder_lift + t659*k64 + t377 + (t376 - c_right_shoulder_lift*t68))*
       s_right_shoulder_pan;
-  const double t660 = t658*t646 - t655;
-  const double t661 = -(t659 + t660);
-  const double t662 = t657 + t661;
-  const double t663 = -t55*s_right_shoulder_lift + t366;
-  const double t664 = t663*t646 - s_right_shoulder_pan*(t370 + t55*k12 + k60 - t663*k64);
-  const double t665 = t87 + t88;
-  const double t666 = t665*c_right_shoulder_lift;
-  const double t667 = c_right_shoulder_pan*(t373 + t666);
-  const double t668 = -(t664 + t667);
-  const double t669 = t442*s_right_shoulder_lift + t366;
-  const double t670 = t646*t669;
-  const double t671 = c_right_shoulder_lift*t438;
-  const double t672 = -t671;
-  const double t673 = t373 + t672;
-  const double t674 = -c_right_shoulder_pan*t673 + (-t450*c_right_shoulder_lift + k64*t669
-                                                    + s_right_shoulder_lift*t453)*s_right_shoulder_pan;
-  const double t675 = -(t670 + t674);
-  const double t676 = t668 + t675;
-  const double t677 = -t400 + t399;
-  const double t678 = c_right_shoulder_pan*k66;
-  const double t679 = t677*t678;
-  const double t680 = (-t649*s_right_shoulder_lift + t387)*s_right_shoulder_pan;
-  const double t681 = -(t679 + t680);
-  const double t682 = -k65*c_right_shoulder_pan;
-  const double t683 = t401*t682 + t389;
-  const double t684 = (t395 + k64*t401)*c_right_shoulder_pan;
-  const double t685 = -(t683 + t684);
-  const double t686 = t681 + t685;
-  const double t687 = c_right_shoulder_lift*t602;
-  const double t688 = s_right_shoulder_pan*(-t607*s_right_shoulder_lift + t687);
-  const double t689 = qd[12]*t688;
-  const double t690 = t220 + t199*t682;
-  const double t691 = (k64*t199 + t205)*c_right_shoulder_pan;
-  const double t692 = -(t690 + t691);
-  const double t693 = c_right_shoulder_pan*k67;
-  const double t694 = c_right_shoulder_lift*t616;
-  const double t695 = s_right_shoulder_pan*(c_right_shoulder_lift*t630 - s_right_shoulder_lift*t626)
-      + t693*(-s_right_shoulder_lift*t615 + t694);
-  const double t696 = t692 + t695;
-  const double t697 = qd[0]*t93;
-  const double t698 = -t70;
-  const double t699 = (t698 - c_right_shoulder_lift*t55)*t678;
-  const double t700 = (t86 - t665*s_right_shoulder_lift)*s_right_shoulder_pan;
-  const double t701 = -(t699 + t700);
-  const double t702 = c_right_shoulder_pan*(t441 + k64*t444) + t444*t682;
-  const double t703 = -(t702 + t440);
-  const double t704 = t701 + t703;
-  const double t705 = t71*t693;
-  const double t706 = t705 + t92;
-  const double t707 = (t604*k3 - t605*k3)*s_right_wrist_2;
-  const double t708 = (t687 + s_right_shoulder_lift*t707)*s_right_shoulder_pan;
-  const double t709 = qd[12]*0.5;
-  const double t710 = t708*t709;
-  const double t711 = t698 + t443;
-  const double t712 = c_right_shoulder_pan*k65;
-  const double t713 = c_right_shoulder_pan*(-t711*k64 + t59) + t711*t712;
-  const double t714 = t440 + t713;
-  const double t715 = -t390;
-  const double t716 = t715 - t40;
-  const double t717 = s_right_shoulder_lift*t716 + t399;
-  const double t718 = -k12*t716;
-  const double t719 = t389 + (-t717*k64 + t718)*c_right_shoulder_pan;
-  const double t720 = t712*t717;
-  const double t721 = -(t719 + t720);
-  const double t722 = t391*k12;
-  const double t723 = c_right_shoulder_pan*(-t677*k64 + t394 + t722) + t677*t712;
-  const double t724 = -(t723 + t389);
-  const double t725 = t721 + t724;
-  const double t726 = t625 - t623;
-  const double t727 = t628 + t629;
-  const double t728 = t604*k0 + k13*t605;
-  const double t729 = t728*c_right_wrist_2;
-  const double t730 = t694 + t729*s_right_shoulder_lift;
-  const double t731 = k64*t730;
-  const double t732 = k12*t729;
-  const double t733 = t730*t682;
-  const double t734 = s_right_shoulder_pan*(s_right_shoulder_lift*t726 + t727*c_right_shoulder_lift)
-      + (t731 + t732)*c_right_shoulder_pan + t733;
-  const double t735 = -t198 + t194;
-  const double t736 = t197*k12;
-  const double t737 = (-t735*k64 + t204 + t736)*c_right_shoulder_pan;
-  const double t738 = t215 + t216;
-  const double t739 = (t214 + c_right_shoulder_lift*t738)*s_right_shoulder_pan + t712*t735;
-  const double t740 = -(t737 + t739);
-  const double t741 = t734 + t740;
-  const double t742 = -t76 - t79;
-  const double t743 = -c_right_elbow*t742 + t385;
-  const double t744 = t382 + s_right_elbow*t742;
-  const double t745 = c_right_elbow*t393 + t715;
-  const double t746 = c_right_shoulder_lift*(t396 + s_right_elbow*t393) + s_right_shoulder_lift*t745;
-  const double t747 = (c_right_shoulder_lift*t743 + s_right_shoulder_lift*t744)*s_right_shoulder_pan + t712*t746;
-  const double t748 = -k12*t745;
-  const double t749 = -k2*t393;
-  const double t750 = (-t746*k64 + t748 + t749)*c_right_shoulder_pan;
-  const double t751 = t747 + t750;
-  const double t752 = t18 - t621;
-  const double t753 = t629 - t752*c_right_elbow;
-  const double t754 = t625 + s_right_elbow*t752;
-  const double t755 = t191*k23;
-  const double t756 = t755 + t732;
-  const double t757 = s_right_shoulder_pan*(t753*c_right_shoulder_lift + t754*s_right_shoulder_lift) + t733
-      + (t731 + t756)*c_right_shoulder_pan;
-  const double t758 = t18 + t210;
-  const double t759 = t215 - c_right_elbow*t758;
-  const double t760 = s_right_elbow*t758 + t209;
-  const double t761 = (t759*c_right_shoulder_lift + t760*s_right_shoulder_lift)*s_right_shoulder_pan;
-  const double t762 = t191*k41;
-  const double t763 = t195 - t196;
-  const double t764 = t194 + s_right_shoulder_lift*t763;
-  const double t765 = -k12*t763 + t203;
-  const double t766 = c_right_shoulder_pan*(t762 - t764*k64 + t765) + t712*t764;
-  const double t767 = -(t761 + t766);
-  const double t768 = t757 + t767;
-  const double t769 = c_right_wrist_2*t601;
-  const double t770 = c_right_wrist_2*t606;
-  const double t771 = -(t769*s_right_shoulder_lift + c_right_shoulder_lift*t770)*s_right_shoulder_pan
-      - c_right_shoulder_pan*s_right_wrist_2*k3;
-  const double t772 = t38*t600*s_right_shoulder_lift + t728*c_right_shoulder_lift*s_right_wrist_2;
-  const double t773 = t8 + t0*k41;
-  const double t774 = -s_right_wrist_2*k25*t600 + t773;
-  const double t775 = c_right_wrist_2*k41 - t73*c_right_wrist_1 + t226;
-  const double t776 = t222 + t73*s_right_wrist_1;
-  const double t777 = t775*s_right_elbow - c_right_elbow*t776;
-  const double t778 = t775*c_right_elbow + c_right_wrist_2*k42 + s_right_elbow*t776;
-  const double t779 = -k65*(t772*c_right_shoulder_pan + k13*t609) + c_right_shoulder_pan*(t772*k64 + t774)
-      + (c_right_shoulder_lift*t777 + t778*s_right_shoulder_lift + k61*c_right_wrist_2)*s_right_shoulder_pan;
-  const double t780 = -(qd[7]*t610 + t771*qd[11])*0.5 + (qd[8]*t688 + t708*(qd[9] + qd[10]))*0.5;
-  const double t781 = -t458 + t459;
-  const double t782 = t486 + t504 + t499;
-  const double t783 = -t513 + t514;
-  const double t784 = -t467 + t463;
-  const double t785 = (t173*s_left_shoulder_lift - c_left_shoulder_lift*t181)*s_left_shoulder_lift
+  const double t661 = t659*t647 - t656;
+  const double t662 = -(t660 + t661);
+  const double t663 = t658 + t662;
+  const double t664 = -t55*s_right_shoulder_lift + t366;
+  const double t665 = t664*t647 - s_right_shoulder_pan*(t370 + k60 + t55*k12 - t664*k64);
+  const double t666 = t87 + t88;
+  const double t667 = t666*c_right_shoulder_lift;
+  const double t668 = c_right_shoulder_pan*(t373 + t667);
+  const double t669 = -(t665 + t668);
+  const double t670 = t442*s_right_shoulder_lift + t366;
+  const double t671 = t647*t670;
+  const double t672 = c_right_shoulder_lift*t438;
+  const double t673 = -t672;
+  const double t674 = t373 + t673;
+  const double t675 = -c_right_shoulder_pan*t674 + (k64*t670 - t450*c_right_shoulder_lift + s_right_shoulder_lift*t453)*
+      s_right_shoulder_pan;
+  const double t676 = -(t671 + t675);
+  const double t677 = t669 + t676;
+  const double t678 = -t400 + t399;
+  const double t679 = c_right_shoulder_pan*k66;
+  const double t680 = t678*t679;
+  const double t681 = (-t650*s_right_shoulder_lift + t387)*s_right_shoulder_pan;
+  const double t682 = -(t680 + t681);
+  const double t683 = -k65*c_right_shoulder_pan;
+  const double t684 = t401*t683 + t389;
+  const double t685 = (t395 + k64*t401)*c_right_shoulder_pan;
+  const double t686 = -(t684 + t685);
+  const double t687 = t682 + t686;
+  const double t688 = c_right_shoulder_lift*t603;
+  const double t689 = s_right_shoulder_pan*(-t608*s_right_shoulder_lift + t688);
+  const double t690 = qd[12]*t689;
+  const double t691 = t220 + t199*t683;
+  const double t692 = (k64*t199 + t205)*c_right_shoulder_pan;
+  const double t693 = -(t691 + t692);
+  const double t694 = c_right_shoulder_pan*k67;
+  const double t695 = c_right_shoulder_lift*t617;
+  const double t696 = s_right_shoulder_pan*(c_right_shoulder_lift*t631 - s_right_shoulder_lift*t627)
+      + t694*(-s_right_shoulder_lift*t616 + t695);
+  const double t697 = t693 + t696;
+  const double t698 = qd[0]*t93;
+  const double t699 = -t70;
+  const double t700 = (t699 - c_right_shoulder_lift*t55)*t679;
+  const double t701 = (t86 - t666*s_right_shoulder_lift)*s_right_shoulder_pan;
+  const double t702 = -(t700 + t701);
+  const double t703 = c_right_shoulder_pan*(t441 + k64*t444) + t444*t683;
+  const double t704 = -(t703 + t440);
+  const double t705 = t702 + t704;
+  const double t706 = t71*t694;
+  const double t707 = t706 + t92;
+  const double t708 = (t605*k3 - t606*k3)*s_right_wrist_2;
+  const double t709 = (t688 + s_right_shoulder_lift*t708)*s_right_shoulder_pan;
+  const double t710 = qd[12]*0.5;
+  const double t711 = t709*t710;
+  const double t712 = t699 + t443;
+  const double t713 = c_right_shoulder_pan*k65;
+  const double t714 = c_right_shoulder_pan*(-t712*k64 + t59) + t712*t713;
+  const double t715 = t440 + t714;
+  const double t716 = -t390;
+  const double t717 = t716 - t40;
+  const double t718 = s_right_shoulder_lift*t717 + t399;
+  const double t719 = -k12*t717;
+  const double t720 = t389 + (-t718*k64 + t719)*c_right_shoulder_pan;
+  const double t721 = t713*t718;
+  const double t722 = -(t720 + t721);
+  const double t723 = t391*k12;
+  const double t724 = c_right_shoulder_pan*(t394 + t723 - t678*k64) + t678*t713;
+  const double t725 = -(t724 + t389);
+  const double t726 = t722 + t725;
+  const double t727 = t626 - t624;
+  const double t728 = t629 + t630;
+  const double t729 = t605*k0 + k13*t606;
+  const double t730 = t729*c_right_wrist_2;
+  const double t731 = t695 + t730*s_right_shoulder_lift;
+  const double t732 = k64*t731;
+  const double t733 = k12*t730;
+  const double t734 = t731*t683;
+  const double t735 = s_right_shoulder_pan*(s_right_shoulder_lift*t727 + t728*c_right_shoulder_lift) + t734
+      + (t732 + t733)*c_right_shoulder_pan;
+  const double t736 = -t198 + t194;
+  const double t737 = t197*k12;
+  const double t738 = (t204 + t737 - t736*k64)*c_right_shoulder_pan;
+  const double t739 = t215 + t216;
+  const double t740 = (t214 + c_right_shoulder_lift*t739)*s_right_shoulder_pan + t713*t736;
+  const double t741 = -(t738 + t740);
+  const double t742 = t735 + t741;
+  const double t743 = -t76 - t79;
+  const double t744 = -c_right_elbow*t743 + t385;
+  const double t745 = t382 + s_right_elbow*t743;
+  const double t746 = c_right_elbow*t393 + t716;
+  const double t747 = c_right_shoulder_lift*(t396 + s_right_elbow*t393) + s_right_shoulder_lift*t746;
+  const double t748 = (c_right_shoulder_lift*t744 + s_right_shoulder_lift*t745)*s_right_shoulder_pan + t713*t747;
+  const double t749 = -k12*t746;
+  const double t750 = -k2*t393;
+  const double t751 = (t749 + t750 - t747*k64)*c_right_shoulder_pan;
+  const double t752 = t748 + t751;
+  const double t753 = t18 - t622;
+  const double t754 = t630 - t753*c_right_elbow;
+  const double t755 = t626 + s_right_elbow*t753;
+  const double t756 = t191*k23;
+  const double t757 = t756 + t733;
+  const double t758 = s_right_shoulder_pan*(t754*c_right_shoulder_lift + t755*s_right_shoulder_lift) + t734
+      + (t732 + t757)*c_right_shoulder_pan;
+  const double t759 = t18 + t210;
+  const double t760 = t215 - c_right_elbow*t759;
+  const double t761 = s_right_elbow*t759 + t209;
+  const double t762 = (t760*c_right_shoulder_lift + t761*s_right_shoulder_lift)*s_right_shoulder_pan;
+  const double t763 = t191*k41;
+  const double t764 = t195 - t196;
+  const double t765 = t194 + s_right_shoulder_lift*t764;
+  const double t766 = -k12*t764 + t203;
+  const double t767 = c_right_shoulder_pan*(t763 + t766 - t765*k64) + t713*t765;
+  const double t768 = -(t762 + t767);
+  const double t769 = t758 + t768;
+  const double t770 = c_right_wrist_2*t602;
+  const double t771 = c_right_wrist_2*t607;
+  const double t772 = -(t770*s_right_shoulder_lift + c_right_shoulder_lift*t771)*s_right_shoulder_pan
+      - c_right_shoulder_pan*k3*s_right_wrist_2;
+  const double t773 = t38*s_right_shoulder_lift*t601 + t729*(c_right_shoulder_lift*s_right_wrist_2);
+  const double t774 = t8 + t0*k41;
+  const double t775 = -s_right_wrist_2*k25*t601 + t774;
+  const double t776 = c_right_wrist_2*k41 - t73*c_right_wrist_1 + t226;
+  const double t777 = t222 + t73*s_right_wrist_1;
+  const double t778 = t776*s_right_elbow - c_right_elbow*t777;
+  const double t779 = t776*c_right_elbow + (c_right_wrist_2*k42 + s_right_elbow*t777);
+  const double t780 = c_right_shoulder_pan*(t773*k64 + t775) - k65*(t773*c_right_shoulder_pan + k13*t610)
+      + (c_right_shoulder_lift*t778 + k61*c_right_wrist_2 + t779*s_right_shoulder_lift)*s_right_shoulder_pan;
+  const double t781 = -(qd[7]*t611 + t772*qd[11])*0.5 + (qd[8]*t689 + t709*(qd[9] + qd[10]))*0.5;
+  const double t782 = -t459 + t460;
+  const double t783 = t487 + t500 + t505;
+  const double t784 = -t514 + t515;
+  const double t785 = -t468 + t464;
+  const double t786 = (t173*s_left_shoulder_lift - c_left_shoulder_lift*t181)*s_left_shoulder_lift
       - c_left_shoulder_lift*(s_left_shoulder_lift*t184 - c_left_shoulder_lift*t186);
-  const double t786 = -(s_left_shoulder_lift*t362 - c_left_shoulder_lift*t361)*c_left_shoulder_lift
+  const double t787 = -(s_left_shoulder_lift*t362 - c_left_shoulder_lift*t361)*c_left_shoulder_lift
       + (t359*s_left_shoulder_lift - c_left_shoulder_lift*t356)*s_left_shoulder_lift;
-  const double t787 = c_left_shoulder_lift*(-t265 + t266) - t263 + t261 + (t253 - t256)*s_left_shoulder_lift;
-  const double t788 = (-t299*c_left_shoulder_lift + t302*s_left_shoulder_lift)*s_left_shoulder_lift
+  const double t788 = c_left_shoulder_lift*(-t265 + t266) + t261 - t263 + (t253 - t256)*s_left_shoulder_lift;
+  const double t789 = (-t299*c_left_shoulder_lift + t302*s_left_shoulder_lift)*s_left_shoulder_lift
       - (-c_left_shoulder_lift*t306 + t304*s_left_shoulder_lift)*c_left_shoulder_lift;
-  const double t789 = -t477;
-  const double t790 = -t473 + t789;
-  const double t791 = -t423;
-  const double t792 = t791 + t462;
-  const double t793 = t791 - t466;
-  const double t794 = t792 + t793;
-  const double t795 = -t498 - t494;
-  const double t796 = t503 - t502;
-  const double t797 = t795 + t796;
-  const double t798 = t511 - t510;
-  const double t799 = t798*2.0;
-  const double t800 = t511 + s_left_shoulder_lift*t560;
-  const double t801 = t800 + t798;
-  const double t802 = t503 - s_left_shoulder_lift*t553;
-  const double t803 = -t546*s_left_shoulder_lift + c_left_shoulder_lift*t547;
-  const double t804 = t802 + t803;
-  const double t805 = c_left_shoulder_lift*t541 + t789;
-  const double t806 = t517*t805;
-  const double t807 = c_left_shoulder_lift*t567 - s_left_shoulder_lift*t566;
-  const double t808 = c_left_shoulder_lift*t574 + t575*s_left_shoulder_lift;
-  const double t809 = t807 + t808;
-  const double t810 = c_left_shoulder_lift*t584 - s_left_shoulder_lift*t585;
-  const double t811 = t517*t810 + (qd[0]*t782 + qd[2]*t797 + qd[3]*t804 + qd[4]*t809 + qd[1]*t786)*0.5
-      + qd[5]*(t591*c_left_shoulder_lift - t592*s_left_shoulder_lift);
-  const double t812 = -qd[2]*0.5;
-  const double t813 = -0.5*qd[3];
-  const double t814 = t812*t790 + ((t813*t805 - qd[5]*0.5*t810) - qd[4]*0.5*t805);
-  const double t815 = -0.5*qd[0];
-  const double t816 = t524 + t526 + t527;
-  const double t817 = t539 - t536;
-  const double t818 = t532 - t534;
-  const double t819 = t458 - t459;
-  const double t820 = -t793 + t792;
-  const double t821 = t796 - t795;
-  const double t822 = -qd[1]*0.5;
-  const double t823 = t330 + t333;
-  const double t824 = t305 + t295;
-  const double t825 = -t483*k36;
-  const double t826 = t554 + t333;
-  const double t827 = t825 + t826;
-  const double t828 = t557 + t295;
-  const double t829 = t562 + t828;
-  const double t830 = -t570;
-  const double t831 = t554 + t577;
-  const double t832 = t830 + t831;
-  const double t833 = qd[6]*0.5;
-  const double t834 = -k32*s_left_wrist_2;
-  const double t835 = t833*t834;
-  const double t836 = qd[5]*0.5;
-  const double t837 = t834*t836;
-  const double t838 = t519*qd[0] + qd[1]*t790;
-  const double t839 = t833*t542;
-  const double t840 = t536 - t539;
-  const double t841 = -t563 + t558;
-  const double t842 = t548 + t555 + t551;
-  const double t843 = -t463 + t467;
-  const double t844 = t833*t805;
-  const double t845 = t798 - t800;
-  const double t846 = -t803 + t802;
-  const double t847 = t793 - t792;
-  const double t848 = -t506*k36 + t828;
-  const double t849 = t826 + t550;
-  const double t850 = t576 + t577;
-  const double t851 = t542*qd[0] + qd[1]*t805;
-  const double t852 = t851*0.5 + t837;
-  const double t853 = -t558 + t563;
-  const double t854 = -t532 + t534;
-  const double t855 = -t514 + t513;
-  const double t856 = t568 + t571 + t578;
-  const double t857 = t800 - t798;
-  const double t858 = -t807 + t808;
-  const double t859 = t570 + t831;
-  const double t860 = -t828 + t562;
-  const double t861 = t577 + t569;
-  const double t862 = t552 - t555;
-  const double t863 = t500 - t504;
-  const double t864 = -t578 + t572;
-  const double t865 = t593 + t597 - t598;
-  const double t866 = t528 - t524;
-  const double t867 = t795 - t796;
-  const double t868 = t807 - t808;
-  const double t869 = -t802 + t803;
-  const double t870 = t596 - t596;
-  const double t871 = t830 - t831;
-  const double t872 = -t826 + t825;
-  const double t873 = k32*s_left_wrist_2;
-  const double t874 = t833*t873;
-  const double t875 = t576 - t577;
-  const double t876 = t595 - t595;
-  const double t877 = qd[2] + qd[4] + qd[3];
-  const double t878 = 0.5*qd[0];
-  const double t879 = t837 - 0.5*t851;
-  const double t880 = t661 + t654 + t656;
-  const double t881 = t651 + t648 + t647;
-  const double t882 = t664 + t667 + t675;
-  const double t883 = -t632 + t638;
-  const double t884 = t612 - t614 + t613;
-  const double t885 = -(s_right_shoulder_lift*t416 + t413*c_right_shoulder_lift)*s_right_shoulder_lift
+  const double t790 = -t478;
+  const double t791 = -t474 + t790;
+  const double t792 = -t423;
+  const double t793 = t792 + t463;
+  const double t794 = t792 - t467;
+  const double t795 = t793 + t794;
+  const double t796 = -t499 - t495;
+  const double t797 = t504 - t503;
+  const double t798 = t796 + t797;
+  const double t799 = t512 - t511;
+  const double t800 = t799*2.0;
+  const double t801 = t512 + s_left_shoulder_lift*t561;
+  const double t802 = t801 + t799;
+  const double t803 = t504 - s_left_shoulder_lift*t554;
+  const double t804 = -t547*s_left_shoulder_lift + c_left_shoulder_lift*t548;
+  const double t805 = t803 + t804;
+  const double t806 = c_left_shoulder_lift*t542 + t790;
+  const double t807 = t518*t806;
+  const double t808 = c_left_shoulder_lift*t568 - s_left_shoulder_lift*t567;
+  const double t809 = c_left_shoulder_lift*t575 + t576*s_left_shoulder_lift;
+  const double t810 = t808 + t809;
+  const double t811 = (qd[1]*t789 + (qd[5]*t810 + (qd[2]*t800 + qd[3]*t802)) + t784*qd[0])*0.5
+      + (t807 + qd[4]*(c_left_shoulder_lift*t583 + s_left_shoulder_lift*t582));
+  const double t812 = c_left_shoulder_lift*t585 - s_left_shoulder_lift*t586;
+  const double t813 = t518*t812 + qd[5]*(t592*c_left_shoulder_lift - t593*s_left_shoulder_lift)
+      + (qd[0]*t783 + (qd[2]*t798 + (qd[3]*t805 + qd[4]*t810) + qd[1]*t787))*0.5;
+  const double t814 = -qd[2]*0.5;
+  const double t815 = -0.5*qd[3];
+  const double t816 = t814*t791 + ((t815*t806 - qd[5]*0.5*t812) - qd[4]*0.5*t806);
+  const double t817 = -0.5*qd[0];
+  const double t818 = t525 + (t527 + t528);
+  const double t819 = t540 - t537;
+  const double t820 = t533 - t535;
+  const double t821 = t459 - t460;
+  const double t822 = -t794 + t793;
+  const double t823 = t797 - t796;
+  const double t824 = -qd[1]*0.5;
+  const double t825 = t330 + t333;
+  const double t826 = t305 + t295;
+  const double t827 = -t484*k36;
+  const double t828 = t555 + t333;
+  const double t829 = t827 + t828;
+  const double t830 = t558 + t295;
+  const double t831 = t563 + t830;
+  const double t832 = -t571;
+  const double t833 = t555 + t578;
+  const double t834 = t832 + t833;
+  const double t835 = qd[6]*0.5;
+  const double t836 = -k32*s_left_wrist_2;
+  const double t837 = t835*t836;
+  const double t838 = qd[5]*0.5;
+  const double t839 = t836*t838;
+  const double t840 = t520*qd[0] + qd[1]*t791;
+  const double t841 = t835*t543;
+  const double t842 = t537 - t540;
+  const double t843 = -t564 + t559;
+  const double t844 = t549 + t552 + t556;
+  const double t845 = -t464 + t468;
+  const double t846 = t835*t806;
+  const double t847 = t799 - t801;
+  const double t848 = -t804 + t803;
+  const double t849 = t794 - t793;
+  const double t850 = -t507*k36 + t830;
+  const double t851 = t828 + t551;
+  const double t852 = t577 + t578;
+  const double t853 = t543*qd[0] + qd[1]*t806;
+  const double t854 = t853*0.5 + t839;
+  const double t855 = -t559 + t564;
+  const double t856 = -t533 + t535;
+  const double t857 = -t515 + t514;
+  const double t858 = t569 + t572 + t579;
+  const double t859 = t801 - t799;
+  const double t860 = -t808 + t809;
+  const double t861 = t571 + t833;
+  const double t862 = -t830 + t563;
+  const double t863 = t578 + t570;
+  const double t864 = t553 - t556;
+  const double t865 = t501 - t505;
+  const double t866 = -t579 + t573;
+  const double t867 = t594 + t598 - t599;
+  const double t868 = t529 - t525;
+  const double t869 = t796 - t797;
+  const double t870 = t808 - t809;
+  const double t871 = -t803 + t804;
+  const double t872 = t597 - t597;
+  const double t873 = t832 - t833;
+  const double t874 = -t828 + t827;
+  const double t875 = k32*s_left_wrist_2;
+  const double t876 = t835*t875;
+  const double t877 = t577 - t578;
+  const double t878 = t596 - t596;
+  const double t879 = qd[2] + qd[4] + qd[3];
+  const double t880 = 0.5*qd[0];
+  const double t881 = t839 - 0.5*t853;
+  const double t882 = t662 + (t655 + t657);
+  const double t883 = t652 + t648 + t649;
+  const double t884 = t665 + t668 + t676;
+  const double t885 = -t633 + t639;
+  const double t886 = t613 + t614 - t615;
+  const double t887 = -(s_right_shoulder_lift*t416 + t413*c_right_shoulder_lift)*s_right_shoulder_lift
       + (c_right_shoulder_lift*t419 + s_right_shoulder_lift*t418)*c_right_shoulder_lift;
-  const double t886 = -(t67 + t66)*s_right_shoulder_lift - t64 - c_right_shoulder_lift*(t43 + t50) + t62;
-  const double t887 = (t446*c_right_shoulder_lift + t449*s_right_shoulder_lift)*c_right_shoulder_lift
+  const double t888 = t62 - c_right_shoulder_lift*(t43 + t50) - ((t67 + t66)*s_right_shoulder_lift + t64);
+  const double t889 = (t446*c_right_shoulder_lift + t449*s_right_shoulder_lift)*c_right_shoulder_lift
       - s_right_shoulder_lift*(t452*s_right_shoulder_lift + c_right_shoulder_lift*t451);
-  const double t888 = -s_right_shoulder_lift*(c_right_shoulder_lift*t240 + t237*s_right_shoulder_lift)
+  const double t890 = -s_right_shoulder_lift*(c_right_shoulder_lift*t240 + t237*s_right_shoulder_lift)
       + c_right_shoulder_lift*(c_right_shoulder_lift*t242 + s_right_shoulder_lift*t243);
-  const double t889 = -t644;
-  const double t890 = -t643;
-  const double t891 = t890 - t650;
-  const double t892 = t889 + t891;
-  const double t893 = -t631;
-  const double t894 = -t627;
-  const double t895 = -(t893 + t894);
-  const double t896 = -t634;
-  const double t897 = t895 + t896;
-  const double t898 = -t373;
-  const double t899 = -t666 + t898;
-  const double t900 = -t673;
-  const double t901 = t899 + t900;
-  const double t902 = -t603;
-  const double t903 = t902 - t608;
-  const double t904 = t902 + c_right_shoulder_lift*t707;
-  const double t905 = t611*t904;
-  const double t906 = 2.0*(t890 + t641);
-  const double t907 = t633 - s_right_shoulder_lift*t738;
-  const double t908 = c_right_shoulder_lift*t726;
-  const double t909 = -t727*s_right_shoulder_lift;
-  const double t910 = -(t908 + t909);
-  const double t911 = t907 + t910;
-  const double t912 = -t753*s_right_shoulder_lift;
-  const double t913 = c_right_shoulder_lift*t754;
-  const double t914 = -(t912 + t913);
-  const double t915 = c_right_shoulder_lift*t760 - t759*s_right_shoulder_lift;
-  const double t916 = t914 + t915;
-  const double t917 = (-s_right_shoulder_lift*t743 + c_right_shoulder_lift*t744)*qd[10] + t905
-      + (t916*qd[11] + qd[8]*t892 + qd[9]*t906 + t881*qd[0] + t885*qd[7])*0.5;
-  const double t918 = c_right_shoulder_lift*t778;
-  const double t919 = -t777*s_right_shoulder_lift;
-  const double t920 = t918 + t919;
-  const double t921 = -s_right_shoulder_lift*t770 + c_right_shoulder_lift*t769;
-  const double t922 = -0.5*qd[8];
-  const double t923 = -qd[9]*0.5;
-  const double t924 = ((t922*t903 + t923*t904) - 0.5*qd[10]*t904) - 0.5*t921*qd[11];
-  const double t925 = t685 + t679 + t680;
-  const double t926 = -t695 + t692;
-  const double t927 = t657 + t659 + t660;
-  const double t928 = t699 + t703 + t700;
-  const double t929 = t705 - t706 + t92;
-  const double t930 = t889 - t891;
-  const double t931 = t373 - t375 + t374;
-  const double t932 = -t899 + t900;
-  const double t933 = t893 + t896 + t894;
-  const double t934 = -qd[7]*0.5;
-  const double t935 = t394 + t722;
-  const double t936 = t718 + t935;
-  const double t937 = t204 + t736;
-  const double t938 = -t729*k12;
-  const double t939 = t937 + t938;
-  const double t940 = t762 + t765;
-  const double t941 = -t756;
-  const double t942 = t940 + t941;
-  const double t943 = -s_right_wrist_2*k3;
-  const double t944 = t709*t943;
-  const double t945 = qd[7]*0.5;
-  const double t946 = 0.5*t943;
-  const double t947 = t946*qd[11];
-  const double t948 = t708*t611;
-  const double t949 = t701 + t702 + t440;
-  const double t950 = t719 + t720 + t724;
-  const double t951 = t670 + t668 + t674;
-  const double t952 = t440 + t713 - t714;
-  const double t953 = t740 - t734;
-  const double t954 = t907 + t908 + t909;
-  const double t955 = t899 + t373 + t672;
-  const double t956 = t709*t904;
-  const double t957 = t937 + t732;
-  const double t958 = k12*t716 + t935;
-  const double t959 = t762 + t203;
-  const double t960 = t959 + t762;
-  const double t961 = t945*t904 + t947 + t708*t815;
-  const double t962 = t645 + t652 + t647;
-  const double t963 = t681 + t683 + t684;
-  const double t964 = -t757 + t767;
-  const double t965 = t723 + t389 + t721;
-  const double t966 = -t751 + t747 + t750;
-  const double t967 = t912 + t913 + t915;
-  const double t968 = t642 + t891 + t643;
-  const double t969 = t940 + t756;
-  const double t970 = t718 - t935;
-  const double t971 = t959 + t755;
-  const double t972 = t636 + t637 + t632;
-  const double t973 = t761 + t757 + t766;
-  const double t974 = t690 + t691 + t695;
-  const double t975 = t734 + t737 + t739;
-  const double t976 = t918 + t919 - t920;
-  const double t977 = -t907 + t910;
-  const double t978 = -t915 + t914;
-  const double t979 = t895 + t634;
-  const double t980 = s_right_wrist_2*k3;
-  const double t981 = t980*t709;
-  const double t982 = -t940 + t941;
-  const double t983 = -t937 + t938;
-  const double t984 = -t774 + t774;
-  const double t985 = t762 - t959;
-  const double t986 = -t773 + t773;
-  const double t987 = t771*qd[0];
-  const double t988 = qd[9] + qd[8] + qd[10];
-  const double t989 = qd[7]*t921;
-  const double t990 = t934*t904 + t947 + t708*t878;
-  C[0] = (qd[8]*t93 + qd[3]*t188 + t245*qd[11] + qd[2]*t273 + qd[4]*t309 + qd[5]*t364 + qd[7]*t380 + t421*qd[10]
-          + qd[1]*t437 + qd[9]*t454)*0.5;  // (0, 0)
-  C[1] = qd[1]*t456 + (qd[2]*t460 + qd[3]*t468 + t480 + qd[5]*t505 + qd[4]*t515 + t516)*0.5;  // (0, 1)
-  C[2] = t517*t519 + qd[2]*(t520*t270 + t272) + (qd[1]*t460 + qd[5]*t529 + qd[4]*t535 + t540*qd[3]
-                                                 + qd[0]*t273)*0.5;  // (0, 2)
-  C[3] = ((t106*k36 + t537)*c_left_shoulder_pan + t538)*qd[3] + t543
-      + (qd[2]*t540 + qd[5]*t556 + qd[1]*t468 + t564*qd[4] + qd[0]*t188)*0.5;  // (0, 3)
-  C[4] = (qd[5]*t579 + t564*qd[3] + qd[2]*t535 + qd[0]*t309 + qd[1]*t515)*0.5 + qd[4]*t583 + t543;  // (0, 4)
-  C[5] = (t556*qd[3] + qd[1]*t505 + t587 + qd[4]*t579 + t588 + qd[2]*t529)*0.5 - qd[5]*t598;  // (0, 5)
-  C[6] = t599;  // (0, 6)
-  C[7] = t610*t611 - qd[7]*t614 + (qd[0]*t380 + qd[11]*t639 + t653*qd[10] + t662*qd[8] + t676*qd[9])*0.5;  // (0, 7)
-  C[8] = 0.5*(qd[10]*t686 + t689 + t696*qd[11] + t697 + qd[9]*t704 + t662*qd[7]) - qd[8]*t706;  // (0, 8)
-  C[9] = t710 - t714*qd[9] + (t725*qd[10] + qd[11]*t741 + t454*qd[0] + t704*qd[8] + t676*qd[7])*0.5;  // (0, 9)
-  C[10] = t710 - qd[10]*t751 + (qd[11]*t768 + t421*qd[0] + qd[9]*t725 + qd[7]*t653 + qd[8]*t686)*0.5;  // (0, 10)
-  C[11] = t771*t611 + (t696*qd[8] + t245*qd[0] + qd[10]*t768 + qd[7]*t639 + qd[9]*t741)*0.5 + t779*qd[11];  // (0, 11)
-  C[12] = t780;  // (0, 12)
-  C[13] = (t781*qd[2] + qd[5]*t782 + qd[4]*t783 + t784*qd[3])*0.5 - (t480 + t516)*0.5;  // (1, 0)
-  C[14] = (t785*qd[3] + qd[5]*t786 + t787*qd[2] + qd[4]*t788)*0.5;  // (1, 1)
-  C[15] = t517*t790 + qd[2]*(-t422 + t791) + (t781*qd[0] + t787*qd[1] + t794*qd[3] + qd[5]*t797
-                                              + t799*qd[4])*0.5;  // (1, 2)
-  C[16] = t792*qd[3] + (t785*qd[1] + t784*qd[0] + qd[4]*t801 + qd[5]*t804 + qd[2]*t794)*0.5 + t806;  // (1, 3)
-  C[17] = (qd[1]*t788 + qd[5]*t809 + qd[2]*t799 + t783*qd[0] + qd[3]*t801)*0.5 + t806
-      + qd[4]*(c_left_shoulder_lift*t582 + s_left_shoulder_lift*t581);  // (1, 4)
-  C[18] = t811;  // (1, 5)
-  C[19] = t814 + t479*t815;  // (1, 6)
-  C[20] = 0.0;  // (1, 7)
-  C[21] = 0.0;  // (1, 8)
-  C[22] = 0.0;  // (1, 9)
-  C[23] = 0.0;  // (1, 10)
-  C[24] = 0.0;  // (1, 11)
-  C[25] = 0.0;  // (1, 12)
-  C[26] = t815*t273 + (qd[5]*t816 + t817*qd[3] + qd[4]*t818 + qd[6]*t519 + qd[1]*t819)*0.5;  // (2, 0)
-  C[27] = (qd[6]*t790 + t820*qd[3] + qd[5]*t821 + t819*qd[0])*0.5 + t787*t822;  // (2, 1)
-  C[28] = (qd[5]*t823 + qd[4]*t824 + qd[3]*t109)*0.5;  // (2, 2)
-  C[29] = t106*qd[3]*k68 + (qd[2]*t109 + qd[5]*t827 + qd[4]*t829 + t817*qd[0] + qd[1]*t820)*0.5;  // (2, 3)
-  C[30] = (t144 + t557)*qd[4] + (t818*qd[0] + qd[2]*t824 + qd[5]*t832 + t829*qd[3])*0.5;  // (2, 4)
-  C[31] = (qd[4]*t832 + t816*qd[0] + qd[3]*t827 + qd[2]*t823 + qd[1]*t821)*0.5 - qd[5]*t596 + t835;  // (2, 5)
-  C[32] = t837 + t838*0.5;  // (2, 6)
-  C[33] = 0.0;  // (2, 7)
-  C[34] = 0.0;  // (2, 8)
-  C[35] = 0.0;  // (2, 9)
-  C[36] = 0.0;  // (2, 10)
-  C[37] = 0.0;  // (2, 11)
-  C[38] = 0.0;  // (2, 12)
-  C[39] = t839 + 0.5*(qd[2]*t840 + t841*qd[4] + qd[5]*t842 + t843*qd[1]) + t815*t188;  // (3, 0)
-  C[40] = t844 + (qd[4]*t845 + t843*qd[0] + qd[5]*t846 + qd[2]*t847)*0.5 + t785*t822;  // (3, 1)
-  C[41] = -qd[2]*t106*k69 + (qd[4]*t848 + qd[5]*t849 + qd[1]*t847 + t840*qd[0])*0.5;  // (3, 2)
+  const double t891 = -t645;
+  const double t892 = -t644;
+  const double t893 = t892 - t651;
+  const double t894 = t891 + t893;
+  const double t895 = -t632;
+  const double t896 = -t628;
+  const double t897 = -(t895 + t896);
+  const double t898 = -t635;
+  const double t899 = t897 + t898;
+  const double t900 = -t373;
+  const double t901 = -t667 + t900;
+  const double t902 = -t674;
+  const double t903 = t901 + t902;
+  const double t904 = -t604;
+  const double t905 = t904 - t609;
+  const double t906 = t904 + c_right_shoulder_lift*t708;
+  const double t907 = t612*t906;
+  const double t908 = 2.0*(t892 + t642);
+  const double t909 = t634 - s_right_shoulder_lift*t739;
+  const double t910 = c_right_shoulder_lift*t727;
+  const double t911 = -t728*s_right_shoulder_lift;
+  const double t912 = -(t910 + t911);
+  const double t913 = t909 + t912;
+  const double t914 = -t754*s_right_shoulder_lift;
+  const double t915 = c_right_shoulder_lift*t755;
+  const double t916 = -(t914 + t915);
+  const double t917 = c_right_shoulder_lift*t761 - t760*s_right_shoulder_lift;
+  const double t918 = t916 + t917;
+  const double t919 = (-s_right_shoulder_lift*t744 + c_right_shoulder_lift*t745)*qd[10] + t907
+      + (t918*qd[11] + (qd[8]*t894 + qd[9]*t908) + t887*qd[7] + t883*qd[0])*0.5;
+  const double t920 = c_right_shoulder_lift*t779;
+  const double t921 = -t778*s_right_shoulder_lift;
+  const double t922 = t920 + t921;
+  const double t923 = -s_right_shoulder_lift*t771 + c_right_shoulder_lift*t770;
+  const double t924 = -0.5*qd[8];
+  const double t925 = -qd[9]*0.5;
+  const double t926 = ((t924*t905 + t925*t906) - 0.5*qd[10]*t906) - 0.5*qd[11]*t923;
+  const double t927 = t686 + (t680 + t681);
+  const double t928 = -t696 + t693;
+  const double t929 = t658 + t661 + t660;
+  const double t930 = t700 + t701 + t704;
+  const double t931 = t706 + t92 - t707;
+  const double t932 = t891 - t893;
+  const double t933 = t373 + t374 - t375;
+  const double t934 = -t901 + t902;
+  const double t935 = t895 + t896 + t898;
+  const double t936 = -qd[7]*0.5;
+  const double t937 = t394 + t723;
+  const double t938 = t719 + t937;
+  const double t939 = t204 + t737;
+  const double t940 = -t730*k12;
+  const double t941 = t939 + t940;
+  const double t942 = t763 + t766;
+  const double t943 = -t757;
+  const double t944 = t942 + t943;
+  const double t945 = -s_right_wrist_2*k3;
+  const double t946 = t710*t945;
+  const double t947 = qd[7]*0.5;
+  const double t948 = 0.5*t945;
+  const double t949 = t948*qd[11];
+  const double t950 = t709*t612;
+  const double t951 = t702 + t440 + t703;
+  const double t952 = t720 + t721 + t725;
+  const double t953 = t671 + t669 + t675;
+  const double t954 = t440 + t714 - t715;
+  const double t955 = t741 - t735;
+  const double t956 = t909 + (t910 + t911);
+  const double t957 = t901 + (t373 + t673);
+  const double t958 = t710*t906;
+  const double t959 = t939 + t733;
+  const double t960 = k12*t717 + t937;
+  const double t961 = t763 + t203;
+  const double t962 = t961 + t763;
+  const double t963 = t947*t906 + t949 + t709*t817;
+  const double t964 = t646 + (t653 + t648);
+  const double t965 = t682 + t685 + t684;
+  const double t966 = -t758 + t768;
+  const double t967 = t724 + t389 + t722;
+  const double t968 = t748 + t751 - t752;
+  const double t969 = t914 + t915 + t917;
+  const double t970 = t643 + t644 + t893;
+  const double t971 = t942 + t757;
+  const double t972 = t719 - t937;
+  const double t973 = t961 + t756;
+  const double t974 = t637 + (t638 + t633);
+  const double t975 = t762 + t767 + t758;
+  const double t976 = t691 + (t692 + t696);
+  const double t977 = t735 + t738 + t740;
+  const double t978 = t920 + t921 - t922;
+  const double t979 = -t909 + t912;
+  const double t980 = -t917 + t916;
+  const double t981 = t897 + t635;
+  const double t982 = s_right_wrist_2*k3;
+  const double t983 = t982*t710;
+  const double t984 = -t942 + t943;
+  const double t985 = -t939 + t940;
+  const double t986 = -t775 + t775;
+  const double t987 = t763 - t961;
+  const double t988 = -t774 + t774;
+  const double t989 = t772*qd[0];
+  const double t990 = qd[9] + qd[8] + qd[10];
+  const double t991 = qd[7]*t923;
+  const double t992 = t936*t906 + t949 + t709*t880;
+  C[0] = t455;  // (0, 0)
+  C[1] = qd[1]*t457 + (qd[2]*t461 + (t481 + qd[5]*t506) + t517 + (qd[3]*t469 + qd[4]*t516))*0.5;  // (0, 1)
+  C[2] = t518*t520 + qd[2]*(t521*t270 + t272) + (qd[1]*t461 + (qd[5]*t530 + (qd[4]*t536 + t541*qd[3])) + qd[0]*t273)*
+      0.5;  // (0, 2)
+  C[3] = ((t106*k36 + t538)*c_left_shoulder_pan + t539)*qd[3] + t544
+      + (qd[2]*t541 + qd[5]*t557 + t565*qd[4] + qd[1]*t469 + qd[0]*t188)*0.5;  // (0, 3)
+  C[4] = (qd[5]*t580 + t565*qd[3] + qd[2]*t536 + qd[1]*t516 + qd[0]*t309)*0.5 + (qd[4]*t584 + t544);  // (0, 4)
+  C[5] = (t557*qd[3] + t588 + qd[4]*t580 + qd[2]*t530 + qd[1]*t506 + t589)*0.5 - qd[5]*t599;  // (0, 5)
+  C[6] = t600;  // (0, 6)
+  C[7] = t611*t612 - qd[7]*t615 + (qd[0]*t380 + qd[11]*t640 + (t654*qd[10] + t663*qd[8]) + t677*qd[9])*0.5;  // (0, 7)
+  C[8] = 0.5*(qd[10]*t687 + t690 + qd[9]*t705 + t697*qd[11] + t663*qd[7] + t698) - qd[8]*t707;  // (0, 8)
+  C[9] = t711 - t715*qd[9] + (t726*qd[10] + t705*qd[8] + qd[11]*t742 + t454*qd[0] + t677*qd[7])*0.5;  // (0, 9)
+  C[10] = t711 - qd[10]*t752 + (qd[11]*t769 + qd[9]*t726 + qd[8]*t687 + t421*qd[0] + qd[7]*t654)*0.5;  // (0, 10)
+  C[11] = t772*t612 + t780*qd[11] + (t697*qd[8] + (qd[10]*t769 + qd[9]*t742) + t245*qd[0] + qd[7]*t640)*0.5;  // (0, 11)
+  C[12] = t781;  // (0, 12)
+  C[13] = (t782*qd[2] + qd[5]*t783 + (qd[4]*t784 + t785*qd[3]))*0.5 - (t481 + t517)*0.5;  // (1, 0)
+  C[14] = (t786*qd[3] + qd[5]*t787 + qd[4]*t789 + t788*qd[2])*0.5;  // (1, 1)
+  C[15] = t518*t791 + qd[2]*(-t422 + t792) + (t782*qd[0]
+                                              + (t788*qd[1] + (t795*qd[3] + t800*qd[4] + qd[5]*t798)))*0.5;  // (1, 2)
+  C[16] = t793*qd[3] + t807 + (t786*qd[1] + (qd[4]*t802 + qd[2]*t795 + qd[5]*t805) + t785*qd[0])*0.5;  // (1, 3)
+  C[17] = t811;  // (1, 4)
+  C[18] = t813;  // (1, 5)
+  C[19] = t816 + t480*t817;  // (1, 6)
+  for (int i = 20; i <= 25; ++i) C[i] = 0.0;  // (1, 7) to (1, 12): zero
+  C[26] = t817*t273 + (qd[5]*t818 + qd[4]*t820 + (t819*qd[3] + qd[6]*t520) + qd[1]*t821)*0.5;  // (2, 0)
+  C[27] = (qd[6]*t791 + t822*qd[3] + qd[5]*t823 + t821*qd[0])*0.5 + t788*t824;  // (2, 1)
+  C[28] = (qd[5]*t825 + qd[3]*t109 + qd[4]*t826)*0.5;  // (2, 2)
+  C[29] = t106*(qd[3]*k68) + (qd[2]*t109 + qd[5]*t829 + qd[4]*t831 + qd[1]*t822 + t819*qd[0])*0.5;  // (2, 3)
+  C[30] = (t144 + t558)*qd[4] + (t820*qd[0] + (qd[2]*t826 + qd[5]*t834 + t831*qd[3]))*0.5;  // (2, 4)
+  C[31] = (qd[4]*t834 + qd[2]*t825 + qd[3]*t829 + qd[1]*t823 + t818*qd[0])*0.5 + (t837 - qd[5]*t597);  // (2, 5)
+  C[32] = t839 + t840*0.5;  // (2, 6)
+  for (int i = 33; i <= 38; ++i) C[i] = 0.0;  // (2, 7) to (2, 12): zero
+  C[39] = t841 + t817*t188 + 0.5*(qd[2]*t842 + t843*qd[4] + qd[5]*t844 + t845*qd[1]);  // (3, 0)
+  C[40] = t846 + t786*t824 + (qd[4]*t847 + qd[2]*t849 + qd[5]*t848 + t845*qd[0])*0.5;  // (3, 1)
+  C[41] = -qd[2]*k69*t106 + (qd[4]*t850 + qd[5]*t851 + qd[1]*t849 + t842*qd[0])*0.5;  // (3, 2)
   C[42] = (qd[5]*t333 + qd[4]*t295)*0.5;  // (3, 3)
-  C[43] = (t841*qd[0] + qd[3]*t295 + qd[5]*t850 + qd[1]*t845 + qd[2]*t848)*0.5 + k70*qd[4]*t95;  // (3, 4)
-  C[44] = 0.5*(t842*qd[0] + qd[4]*t850 + t849*qd[2] + qd[1]*t846 + t333*qd[3]) - t595*qd[5] + t835;  // (3, 5)
-  C[45] = t852;  // (3, 6)
-  C[46] = 0.0;  // (3, 7)
-  C[47] = 0.0;  // (3, 8)
-  C[48] = 0.0;  // (3, 9)
-  C[49] = 0.0;  // (3, 10)
-  C[50] = 0.0;  // (3, 11)
-  C[51] = 0.0;  // (3, 12)
-  C[52] = t839 + t815*t309 + (qd[3]*t853 + qd[2]*t854 + qd[1]*t855 + qd[5]*t856)*0.5;  // (4, 0)
-  C[53] = (t855*qd[0] + qd[3]*t857 + qd[5]*t858)*0.5 + t822*t788 + t844;  // (4, 1)
-  C[54] = t812*t824 + 0.5*(qd[5]*t859 + t860*qd[3] + t854*qd[0]);  // (4, 2)
-  C[55] = -k71*t95*qd[3] + (qd[0]*t853 + qd[5]*t861 + qd[1]*t857 + qd[2]*t860)*0.5;  // (4, 3)
-  C[56] = t331*t836;  // (4, 4)
-  C[57] = -qd[5]*k7*s_left_wrist_2 + (qd[2]*t859 + qd[0]*t856 + qd[1]*t858 + qd[4]*t331 + t861*qd[3])*0.5
-      + t835;  // (4, 5)
-  C[58] = t852;  // (4, 6)
-  C[59] = 0.0;  // (4, 7)
-  C[60] = 0.0;  // (4, 8)
-  C[61] = 0.0;  // (4, 9)
-  C[62] = 0.0;  // (4, 10)
-  C[63] = 0.0;  // (4, 11)
-  C[64] = 0.0;  // (4, 12)
-  C[65] = -0.5*(t587 + t588) + (qd[3]*t862 + qd[1]*t863 + t864*qd[4] + qd[5]*t865 + qd[2]*t866)*0.5;  // (5, 0)
-  C[66] = (qd[2]*t867 + t810*qd[6] + qd[4]*t868 + t863*qd[0] + t869*qd[3])*0.5 + t822*t786;  // (5, 1)
-  C[67] = t823*t812 + (t866*qd[0] + qd[5]*t870 + qd[1]*t867 + qd[4]*t871 + t872*qd[3])*0.5 + t874;  // (5, 2)
-  C[68] = t333*t813 + t874 + (t862*qd[0] + qd[2]*t872 + qd[1]*t869 + qd[4]*t875 + qd[5]*t876)*0.5;  // (5, 3)
-  C[69] = (t875*qd[3] + qd[1]*t868 + qd[2]*t871 + t864*qd[0])*0.5 + t874 + qd[4]*t110*k72;  // (5, 4)
-  C[70] = (t865*qd[0] + qd[2]*t870 + t876*qd[3])*0.5;  // (5, 5)
-  C[71] = (qd[1]*t810 + t877*t873)*0.5 + t815*t586;  // (5, 6)
-  C[72] = 0.0;  // (5, 7)
-  C[73] = 0.0;  // (5, 8)
-  C[74] = 0.0;  // (5, 9)
-  C[75] = 0.0;  // (5, 10)
-  C[76] = 0.0;  // (5, 11)
-  C[77] = 0.0;  // (5, 12)
-  C[78] = t599;  // (6, 0)
-  C[79] = t878*t479 + t814;  // (6, 1)
-  C[80] = -0.5*t838 + t837;  // (6, 2)
-  C[81] = t879;  // (6, 3)
-  C[82] = t879;  // (6, 4)
-  C[83] = 0.5*(t586*qd[0] + t877*t834) + t822*t810;  // (6, 5)
-  C[84] = 0.0;  // (6, 6)
-  C[85] = 0.0;  // (6, 7)
-  C[86] = 0.0;  // (6, 8)
-  C[87] = 0.0;  // (6, 9)
-  C[88] = 0.0;  // (6, 10)
-  C[89] = 0.0;  // (6, 11)
-  C[90] = 0.0;  // (6, 12)
-  C[91] = t815*t380 + (qd[8]*t880 + t881*qd[10] + qd[9]*t882 + t883*qd[11] + qd[7]*t884 + qd[12]*t610)*0.5;  // (7, 0)
-  C[92] = 0.0;  // (7, 1)
-  C[93] = 0.0;  // (7, 2)
-  C[94] = 0.0;  // (7, 3)
-  C[95] = 0.0;  // (7, 4)
-  C[96] = 0.0;  // (7, 5)
-  C[97] = 0.0;  // (7, 6)
-  C[98] = (t885*qd[10] + t886*qd[8] + qd[9]*t887 + t888*qd[11] + qd[0]*t884)*0.5;  // (7, 7)
-  C[99] = 0.5*(t892*qd[10] + t897*qd[11] + qd[9]*t901 + t886*qd[7] + qd[0]*t880) - qd[8]*t375 + t611*t903;  // (7, 8)
-  C[100] = qd[9]*(t671 + t898) + t905 + (qd[7]*t887 + t882*qd[0] + qd[10]*t906 + t911*qd[11] + t901*qd[8])*
+  C[43] = (t843*qd[0] + (qd[3]*t295 + qd[5]*t852 + qd[2]*t850 + qd[1]*t847))*0.5 + k70*qd[4]*t95;  // (3, 4)
+  C[44] = 0.5*(t844*qd[0] + (qd[4]*t852 + t333*qd[3] + t851*qd[2] + qd[1]*t848)) + (t837 - t596*qd[5]);  // (3, 5)
+  C[45] = t854;  // (3, 6)
+  for (int i = 46; i <= 51; ++i) C[i] = 0.0;  // (3, 7) to (3, 12): zero
+  C[52] = t841 + t817*t309 + (qd[3]*t855 + qd[2]*t856 + qd[5]*t858 + qd[1]*t857)*0.5;  // (4, 0)
+  C[53] = (t857*qd[0] + (qd[3]*t859 + qd[5]*t860))*0.5 + (t824*t789 + t846);  // (4, 1)
+  C[54] = t814*t826 + 0.5*(qd[5]*t861 + t862*qd[3] + t856*qd[0]);  // (4, 2)
+  C[55] = -k71*qd[3]*t95 + (qd[0]*t855 + (qd[5]*t863 + qd[2]*t862 + qd[1]*t859))*0.5;  // (4, 3)
+  C[56] = t331*t838;  // (4, 4)
+  C[57] = t837 - qd[5]*k7*s_left_wrist_2 + (qd[2]*t861 + (qd[4]*t331 + t863*qd[3]) + qd[1]*t860
+                                            + qd[0]*t858)*0.5;  // (4, 5)
+  C[58] = t854;  // (4, 6)
+  for (int i = 59; i <= 64; ++i) C[i] = 0.0;  // (4, 7) to (4, 12): zero
+  C[65] = -0.5*(t588 + t589) + (qd[3]*t864 + qd[5]*t867 + t866*qd[4] + qd[2]*t868 + qd[1]*t865)*0.5;  // (5, 0)
+  C[66] = (qd[2]*t869 + t871*qd[3] + (t812*qd[6] + qd[4]*t870) + t865*qd[0])*0.5 + t824*t787;  // (5, 1)
+  C[67] = t825*t814 + t876 + (t868*qd[0] + (qd[5]*t872 + qd[4]*t873 + t874*qd[3] + qd[1]*t869))*0.5;  // (5, 2)
+  C[68] = t333*t815 + t876 + (t864*qd[0] + (qd[2]*t874 + (qd[4]*t877 + qd[5]*t878) + qd[1]*t871))*0.5;  // (5, 3)
+  C[69] = (t877*qd[3] + qd[2]*t873 + qd[1]*t870 + t866*qd[0])*0.5 + (t876 + qd[4]*k72*t110);  // (5, 4)
+  C[70] = (t867*qd[0] + (qd[2]*t872 + t878*qd[3]))*0.5;  // (5, 5)
+  C[71] = (qd[1]*t812 + t879*t875)*0.5 + t817*t587;  // (5, 6)
+  for (int i = 72; i <= 77; ++i) C[i] = 0.0;  // (5, 7) to (5, 12): zero
+  C[78] = t600;  // (6, 0)
+  C[79] = t880*t480 + t816;  // (6, 1)
+  C[80] = -0.5*t840 + t839;  // (6, 2)
+  C[81] = t881;  // (6, 3)
+  C[82] = t881;  // (6, 4)
+  C[83] = 0.5*(t587*qd[0] + t879*t836) + t824*t812;  // (6, 5)
+  for (int i = 84; i <= 90; ++i) C[i] = 0.0;  // (6, 6) to (6, 12): zero
+  C[91] = t817*t380 + (qd[8]*t882 + (t885*qd[11] + qd[12]*t611) + (t883*qd[10] + qd[7]*t886) + qd[9]*t884)*
+      0.5;  // (7, 0)
+  for (int i = 92; i <= 97; ++i) C[i] = 0.0;  // (7, 1) to (7, 6): zero
+  C[98] = (t887*qd[10] + t890*qd[11] + t888*qd[8] + qd[9]*t889 + qd[0]*t886)*0.5;  // (7, 7)
+  C[99] = 0.5*(t894*qd[10] + qd[9]*t903 + t899*qd[11] + t888*qd[7] + qd[0]*t882) + (t612*t905 - qd[8]*t375);  // (7, 8)
+  C[100] = qd[9]*(t672 + t900) + t907 + (qd[7]*t889 + (qd[10]*t908 + t903*qd[8] + t913*qd[11]) + t884*qd[0])*
       0.5;  // (7, 9)
-  C[101] = t917;  // (7, 10)
-  C[102] = -t920*qd[11] + (qd[7]*t888 + t916*qd[10] + t897*qd[8] + qd[9]*t911 + t883*qd[0])*0.5 + t921*t611;  // (7, 11)
-  C[103] = t924 + t878*t610;  // (7, 12)
-  C[104] = -(t689 + t697)*0.5 + 0.5*(t925*qd[10] + t926*qd[11] + qd[7]*t927 + t928*qd[9] + qd[8]*t929);  // (8, 0)
-  C[105] = 0.0;  // (8, 1)
-  C[106] = 0.0;  // (8, 2)
-  C[107] = 0.0;  // (8, 3)
-  C[108] = 0.0;  // (8, 4)
-  C[109] = 0.0;  // (8, 5)
-  C[110] = 0.0;  // (8, 6)
-  C[111] = (t927*qd[0] + t930*qd[10] + qd[8]*t931 + qd[12]*t903 + t932*qd[9] + t933*qd[11])*0.5 + t934*t886;  // (8, 7)
-  C[112] = (t205*qd[11] + t441*qd[9] + t929*qd[0] + qd[7]*t931 + t395*qd[10])*0.5;  // (8, 8)
-  C[113] = (t936*qd[10] + t928*qd[0] + t441*qd[8] + t939*qd[11] + t932*qd[7])*0.5 + qd[9]*t41*k73;  // (8, 9)
-  C[114] = (t942*qd[11] + t395*qd[8] + qd[9]*t936 + t930*qd[7] + t925*qd[0])*0.5 + (t748 + t749)*qd[10];  // (8, 10)
-  C[115] = t944 - t774*qd[11] + 0.5*(t939*qd[9] + qd[10]*t942 + qd[8]*t205 + t926*qd[0] + t933*qd[7]);  // (8, 11)
-  C[116] = t945*t903 + t815*t688 + t947;  // (8, 12)
-  C[117] = t948 + t454*t815 + 0.5*(t949*qd[8] + t950*qd[10] + qd[7]*t951 + qd[9]*t952 + t953*qd[11]);  // (9, 0)
-  C[118] = 0.0;  // (9, 1)
-  C[119] = 0.0;  // (9, 2)
-  C[120] = 0.0;  // (9, 3)
-  C[121] = 0.0;  // (9, 4)
-  C[122] = 0.0;  // (9, 5)
-  C[123] = 0.0;  // (9, 6)
-  C[124] = (t951*qd[0] + t954*qd[11] + qd[8]*t955)*0.5 + t956 + t934*t887;  // (9, 7)
-  C[125] = (t957*qd[11] + t949*qd[0] + t958*qd[10] + qd[7]*t955)*0.5 - qd[8]*t41*k74;  // (9, 8)
-  C[126] = (t394*qd[10] + t204*qd[11] + t952*qd[0])*0.5;  // (9, 9)
-  C[127] = k75*t393*qd[10] + 0.5*(qd[9]*t394 + t960*qd[11] + t950*qd[0] + t958*qd[8]);  // (9, 10)
-  C[128] = t944 + (t957*qd[8] + t960*qd[10] + t954*qd[7] + qd[9]*t204 + t953*qd[0])*0.5 - t773*qd[11];  // (9, 11)
-  C[129] = t961;  // (9, 12)
-  C[130] = t948 + t815*t421 + 0.5*(t962*qd[7] + qd[8]*t963 + qd[11]*t964 + t965*qd[9] + t966*qd[10]);  // (10, 0)
-  C[131] = 0.0;  // (10, 1)
-  C[132] = 0.0;  // (10, 2)
-  C[133] = 0.0;  // (10, 3)
-  C[134] = 0.0;  // (10, 4)
-  C[135] = 0.0;  // (10, 5)
-  C[136] = 0.0;  // (10, 6)
-  C[137] = (t967*qd[11] + t962*qd[0] + t968*qd[8])*0.5 + t956 + t934*t885;  // (10, 7)
-  C[138] = (qd[0]*t963 + qd[11]*t969 + t968*qd[7] + qd[9]*t970)*0.5 + t395*t922;  // (10, 8)
-  C[139] = qd[9]*k76*t393 + (t970*qd[8] + t971*qd[11] + t965*qd[0])*0.5;  // (10, 9)
-  C[140] = 0.5*(t966*qd[0] + t203*qd[11]);  // (10, 10)
-  C[141] = t944 + (qd[0]*t964 + qd[10]*t203 + qd[8]*t969 + qd[9]*t971 + t967*qd[7])*0.5
-      - s_right_wrist_2*k7*qd[11];  // (10, 11)
-  C[142] = t961;  // (10, 12)
-  C[143] = (t771*qd[12] + qd[7]*t972 + t973*qd[10] + t974*qd[8] + qd[9]*t975)*0.5 + t245*t815;  // (11, 0)
-  C[144] = 0.0;  // (11, 1)
-  C[145] = 0.0;  // (11, 2)
-  C[146] = 0.0;  // (11, 3)
-  C[147] = 0.0;  // (11, 4)
-  C[148] = 0.0;  // (11, 5)
-  C[149] = 0.0;  // (11, 6)
-  C[150] = (t972*qd[0] + t976*qd[11] + t977*qd[9] + qd[12]*t921 + t978*qd[10] + t979*qd[8])*0.5 + t934*t888;  // (11, 7)
-  C[151] = t981 + t922*t205 + 0.5*(t982*qd[10] + qd[9]*t983 + t984*qd[11] + t974*qd[0] + t979*qd[7]);  // (11, 8)
-  C[152] = t923*t204 + t981 + (t983*qd[8] + t985*qd[10] + qd[0]*t975 + t986*qd[11] + t977*qd[7])*0.5;  // (11, 9)
-  C[153] = t981 + t74*k77*qd[10] + (t982*qd[8] + t985*qd[9] + t973*qd[0] + t978*qd[7])*0.5;  // (11, 10)
-  C[154] = (qd[7]*t976 + t984*qd[8] + t986*qd[9])*0.5;  // (11, 11)
-  C[155] = (t987 + t980*t988 + t989)*0.5;  // (11, 12)
-  C[156] = t780;  // (12, 0)
-  C[157] = 0.0;  // (12, 1)
-  C[158] = 0.0;  // (12, 2)
-  C[159] = 0.0;  // (12, 3)
-  C[160] = 0.0;  // (12, 4)
-  C[161] = 0.0;  // (12, 5)
-  C[162] = 0.0;  // (12, 6)
-  C[163] = t924 + t815*t610;  // (12, 7)
-  C[164] = t947 + t878*t688 + t934*t903;  // (12, 8)
-  C[165] = t990;  // (12, 9)
-  C[166] = t990;  // (12, 10)
-  C[167] = -(t987 + t989)*0.5 + t946*t988;  // (12, 11)
+  C[101] = t919;  // (7, 10)
+  C[102] = t923*t612 - t922*qd[11] + (qd[7]*t890 + (t918*qd[10] + qd[9]*t913 + t899*qd[8]) + t885*qd[0])*
+      0.5;  // (7, 11)
+  C[103] = t926 + t880*t611;  // (7, 12)
+  C[104] = -(t690 + t698)*0.5 + 0.5*(t927*qd[10] + t930*qd[9] + qd[8]*t931 + t928*qd[11] + qd[7]*t929);  // (8, 0)
+  for (int i = 105; i <= 110; ++i) C[i] = 0.0;  // (8, 1) to (8, 6): zero
+  C[111] = (t929*qd[0] + (t932*qd[10] + qd[12]*t905 + t934*qd[9] + qd[8]*t933 + t935*qd[11]))*0.5
+      + t936*t888;  // (8, 7)
+  C[112] = (t205*qd[11] + t441*qd[9] + t395*qd[10] + qd[7]*t933 + t931*qd[0])*0.5;  // (8, 8)
+  C[113] = (t938*qd[10] + (t441*qd[8] + t941*qd[11]) + t934*qd[7] + t930*qd[0])*0.5 + qd[9]*k73*t41;  // (8, 9)
+  C[114] = (t944*qd[11] + t395*qd[8] + qd[9]*t938 + t932*qd[7] + t927*qd[0])*0.5 + (t749 + t750)*qd[10];  // (8, 10)
+  C[115] = t946 - t775*qd[11] + 0.5*(t941*qd[9] + qd[8]*t205 + qd[10]*t944 + t935*qd[7] + t928*qd[0]);  // (8, 11)
+  C[116] = t947*t905 + t949 + t817*t689;  // (8, 12)
+  C[117] = t950 + t454*t817 + 0.5*(t951*qd[8] + t952*qd[10] + qd[9]*t954 + t955*qd[11] + qd[7]*t953);  // (9, 0)
+  for (int i = 118; i <= 123; ++i) C[i] = 0.0;  // (9, 1) to (9, 6): zero
+  C[124] = (t953*qd[0] + (t956*qd[11] + qd[8]*t957))*0.5 + (t958 + t936*t889);  // (9, 7)
+  C[125] = (t959*qd[11] + t960*qd[10] + qd[7]*t957 + t951*qd[0])*0.5 - qd[8]*k74*t41;  // (9, 8)
+  C[126] = (t394*qd[10] + t204*qd[11] + t954*qd[0])*0.5;  // (9, 9)
+  C[127] = k75*qd[10]*t393 + 0.5*(qd[9]*t394 + t962*qd[11] + t960*qd[8] + t952*qd[0]);  // (9, 10)
+  C[128] = t946 - t774*qd[11] + (t959*qd[8] + (t962*qd[10] + qd[9]*t204) + t956*qd[7] + t955*qd[0])*0.5;  // (9, 11)
+  C[129] = t963;  // (9, 12)
+  C[130] = t950 + t817*t421 + 0.5*(t964*qd[7] + (qd[8]*t965 + qd[11]*t966 + (t967*qd[9] + t968*qd[10])));  // (10, 0)
+  for (int i = 131; i <= 136; ++i) C[i] = 0.0;  // (10, 1) to (10, 6): zero
+  C[137] = (t969*qd[11] + t970*qd[8] + t964*qd[0])*0.5 + (t958 + t936*t887);  // (10, 7)
+  C[138] = (qd[0]*t965 + (qd[11]*t971 + qd[9]*t972 + t970*qd[7]))*0.5 + t395*t924;  // (10, 8)
+  C[139] = qd[9]*k76*t393 + (t972*qd[8] + t973*qd[11] + t967*qd[0])*0.5;  // (10, 9)
+  C[140] = 0.5*(t968*qd[0] + t203*qd[11]);  // (10, 10)
+  C[141] = t946 - s_right_wrist_2*(k7*qd[11]) + (qd[0]*t966
+                                                 + (qd[10]*t203 + qd[9]*t973 + qd[8]*t971 + t969*qd[7]))*
+      0.5;  // (10, 11)
+  C[142] = t963;  // (10, 12)
+  C[143] = (t772*qd[12] + t975*qd[10] + qd[9]*t977 + t976*qd[8] + qd[7]*t974)*0.5 + t245*t817;  // (11, 0)
+  for (int i = 144; i <= 149; ++i) C[i] = 0.0;  // (11, 1) to (11, 6): zero
+  C[150] = (t974*qd[0] + (t978*qd[11] + qd[12]*t923 + t979*qd[9] + t980*qd[10] + t981*qd[8]))*0.5
+      + t936*t890;  // (11, 7)
+  C[151] = t983 + t924*t205 + 0.5*(t984*qd[10] + (qd[9]*t985 + t986*qd[11]) + t981*qd[7] + t976*qd[0]);  // (11, 8)
+  C[152] = t925*t204 + t983 + (t985*qd[8] + (t987*qd[10] + t988*qd[11]) + t979*qd[7] + qd[0]*t977)*0.5;  // (11, 9)
+  C[153] = t983 + t74*(k77*qd[10]) + (t984*qd[8] + t987*qd[9] + t980*qd[7] + t975*qd[0])*0.5;  // (11, 10)
+  C[154] = (qd[7]*t978 + (t986*qd[8] + t988*qd[9]))*0.5;  // (11, 11)
+  C[155] = (t989 + (t982*t990 + t991))*0.5;  // (11, 12)
+  C[156] = t781;  // (12, 0)
+  for (int i = 157; i <= 162; ++i) C[i] = 0.0;  // (12, 1) to (12, 6): zero
+  C[163] = t926 + t817*t611;  // (12, 7)
+  C[164] = t949 + t936*t905 + t880*t689;  // (12, 8)
+  C[165] = t992;  // (12, 9)
+  C[166] = t992;  // (12, 10)
+  C[167] = -(t989 + t991)*0.5 + t948*t990;  // (12, 11)
   C[168] = 0.0;  // (12, 12)
 }
 

@@ -119,7 +119,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
   const double s_right_wrist_3 = sc.s[11], c_right_wrist_3 = sc.c[11];
   const double t0 = c_left_elbow*s_left_wrist_1 + s_left_elbow*c_left_wrist_1;
-  const double t1 = t0*k1*s_left_wrist_2;
+  const double t1 = t0*(k1*s_left_wrist_2);
   const double t2 = s_left_elbow*s_left_wrist_1;
   const double t3 = c_left_elbow*c_left_wrist_1;
   const double t4 = (k1*t2 - t3*k1)*s_left_wrist_2;
@@ -146,7 +146,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t24 = t23 + qd[4] + t7;
   const double t25 = -t13*c_left_wrist_1 + t17*s_left_wrist_1;
   const double t26 = t24*s_left_wrist_2 + t25*c_left_wrist_2;
-  const double t27 = s_left_wrist_2*t21 + t22*c_left_wrist_2 + qd[5]*t26;
+  const double t27 = s_left_wrist_2*t21 + (t22*c_left_wrist_2 + qd[5]*t26);
   const double t28 = t27*k1;
   const double t29 = tau[6] + t28;
   const double t30 = c_right_wrist_1*c_right_elbow;
@@ -154,12 +154,12 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t32 = (-t30*k2 + t31*k2)*s_right_wrist_2;
   const double t33 = s_right_wrist_1*c_right_elbow + c_right_wrist_1*s_right_elbow;
   const double t34 = s_right_wrist_2*k2*t33;
-  const double t35 = c_right_wrist_2*c_right_shoulder_pan*k2
+  const double t35 = c_right_wrist_2*k2*c_right_shoulder_pan
       - (t32*c_right_shoulder_lift + t34*s_right_shoulder_lift)*s_right_shoulder_pan;
   const double t36 = t35*k3;
   const double t37 = c_right_shoulder_pan*qd[0];
   const double t38 = -t37 + qd[9];
-  const double t39 = t38 + qd[8] + qd[10];
+  const double t39 = t38 + (qd[8] + qd[10]);
   const double t40 = s_right_shoulder_pan*qd[0];
   const double t41 = c_right_shoulder_lift*qd[7] - t40*s_right_shoulder_lift;
   const double t42 = qd[7]*s_right_shoulder_lift + c_right_shoulder_lift*t40;
@@ -175,9 +175,9 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t52 = -c_right_wrist_1*t43;
   const double t53 = t51 + t52;
   const double t54 = qd[9]*t44 + s_right_elbow*t48 + t49*c_right_elbow;
-  const double t55 = -c_right_wrist_1*t50 + t53*qd[10] + s_right_wrist_1*t54;
+  const double t55 = t53*qd[10] - c_right_wrist_1*t50 + s_right_wrist_1*t54;
   const double t56 = qd[7]*t40;
-  const double t57 = -t46*qd[11] + t55*s_right_wrist_2 + c_right_wrist_2*t56;
+  const double t57 = c_right_wrist_2*t56 - t46*qd[11] + t55*s_right_wrist_2;
   const double t58 = tau[12] - t57*k2;
   const double t59 = k4*s_left_wrist_1;
   const double t60 = k6*s_left_wrist_2;
@@ -186,25 +186,25 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t63 = c_left_elbow*t62;
   const double t64 = s_left_wrist_1*k7*s_left_wrist_2 + k4*c_left_wrist_1;
   const double t65 = s_left_elbow*t64;
-  const double t66 = t63 + t65 + k8;
+  const double t66 = t63 + k8 + t65;
   const double t67 = c_left_elbow*t64;
   const double t68 = -t67 + s_left_elbow*t62;
   const double t69 = c_left_shoulder_lift*t66 - t68*s_left_shoulder_lift;
   const double t70 = t0*c_left_wrist_2;
-  const double t71 = -c_left_shoulder_lift*(t3*k7 + k6*t2)*c_left_wrist_2 + t70*s_left_shoulder_lift*k7;
+  const double t71 = -c_left_shoulder_lift*c_left_wrist_2*(t3*k7 + k6*t2) + t70*(s_left_shoulder_lift*k7);
   const double t72 = k12*c_left_wrist_2;
   const double t73 = t70*k11 + t72;
   const double t74 = s_left_wrist_1*k13*c_left_wrist_2;
   const double t75 = k12*s_left_wrist_2;
   const double t76 = t75*s_left_wrist_1;
   const double t77 = k15*c_left_wrist_2 + k16;
-  const double t78 = t76 - c_left_wrist_1*t77 + k13*s_left_wrist_2;
+  const double t78 = t76 + k13*s_left_wrist_2 - c_left_wrist_1*t77;
   const double t79 = c_left_wrist_1*t75;
   const double t80 = t77*s_left_wrist_1 + t79;
   const double t81 = t78*s_left_elbow - t80*c_left_elbow;
   const double t82 = t78*c_left_elbow + k11*s_left_wrist_2 + t80*s_left_elbow;
   const double t83 = k10*(c_left_shoulder_pan*t71 + s_left_shoulder_pan*t60) + c_left_shoulder_pan*(t73 + t74 + k14*t71)
-      - s_left_shoulder_pan*(t81*c_left_shoulder_lift + t82*s_left_shoulder_lift + k17*s_left_wrist_2);
+      - s_left_shoulder_pan*(t81*c_left_shoulder_lift + k17*s_left_wrist_2 + t82*s_left_shoulder_lift);
   const double t84 = t83*k18;
   const double t85 = -t81*s_left_shoulder_lift + c_left_shoulder_lift*t82;
   const double t86 = k19*c_left_wrist_2;
@@ -238,17 +238,17 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t114 = t96*(t99 - t87*t113);
   const double t115 = t114*t95;
   const double t116 = k27 + t109*k23;
-  const double t117 = -t115*t114 + k27 + t108 - t112*t113;
+  const double t117 = k27 - t112*t113 + t108 - t115*t114;
   const double t118 = 1.0/t117;
-  const double t119 = (-t115*t104 + t116 + t108 - t112*t103)*t118;
+  const double t119 = (t116 + t108 - t112*t103 - t115*t104)*t118;
   const double t120 = t117*t119;
-  const double t121 = -t104*t105 + t108 + t111 - t102*t103 - t119*t120;
+  const double t121 = t108 + t111 - t102*t103 - t104*t105 - t119*t120;
   const double t122 = 1.0/t121;
   const double t123 = (c_left_wrist_2*k28 + k15)*s_left_wrist_2;
   const double t124 = t123*c_left_wrist_1;
   const double t125 = k29 + t72;
   const double t126 = t125*s_left_wrist_1;
-  const double t127 = -t124 + t126 + k13*c_left_wrist_2 + k30;
+  const double t127 = t126 + (k13*c_left_wrist_2 + k30) - t124;
   const double t128 = t123*s_left_wrist_1 + c_left_wrist_1*t125;
   const double t129 = c_left_elbow*t128;
   const double t130 = -s_left_elbow*t127 + t129;
@@ -261,19 +261,19 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t137 = t129 + s_left_elbow*t136;
   const double t138 = c_left_elbow*t136 - t133;
   const double t139 = -t6*t88;
-  const double t140 = -t87*t84 + s_left_shoulder_pan*(t137*s_left_shoulder_lift - c_left_shoulder_lift*t138)
-      + c_left_shoulder_pan*((s_left_shoulder_lift*t100 - c_left_shoulder_lift*(t67 - s_left_elbow*t97))*k31 + t98
-                             + t101 + t93) + t139;
+  const double t140 = s_left_shoulder_pan*(t137*s_left_shoulder_lift - c_left_shoulder_lift*t138)
+      + c_left_shoulder_pan*((s_left_shoulder_lift*t100 - c_left_shoulder_lift*(t67 - s_left_elbow*t97))*k31
+                             + (t98 + t93 + t101)) + t139 - t87*t84;
   const double t141 = t96*t140;
   const double t142 = s_left_shoulder_pan*(t131 + t134*c_left_shoulder_lift)
-      + c_left_shoulder_pan*((t109*s_left_shoulder_lift + t135)*k31 + t116 + t107) - t115*t141 - t112*t84 + t139;
+      + c_left_shoulder_pan*((t109*s_left_shoulder_lift + t135)*k31 + (t116 + t107)) + t139 - t112*t84 - t115*t141;
   const double t143 = t118*t142;
   const double t144 = t111 + t107;
   const double t145 = t135 + t66*s_left_shoulder_lift;
-  const double t146 = t132 + k32 + t133 + k11*c_left_wrist_2;
+  const double t146 = t132 + (k32 + k11*c_left_wrist_2) + t133;
   const double t147 = t131 + t146*c_left_shoulder_lift;
   const double t148 = s_left_shoulder_pan*t147;
-  const double t149 = t122*(-t143*t120 - t141*t105 + c_left_shoulder_pan*(t144 + k31*t145) - t102*t84 + t148 + t139);
+  const double t149 = t122*(c_left_shoulder_pan*(t144 + k31*t145) + t139 + t148 - t102*t84 - t141*t105 - t143*t120);
   const double t150 = c_left_shoulder_lift*t130;
   const double t151 = -s_left_shoulder_lift*t4 + c_left_shoulder_lift*t1;
   const double t152 = k0*t151;
@@ -281,25 +281,25 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t154 = t150 + t153;
   const double t155 = t146*s_left_shoulder_lift;
   const double t156 = k18*t85;
-  const double t157 = (t156*t87 + t137*c_left_shoulder_lift + t153 + t138*s_left_shoulder_lift)*t96;
-  const double t158 = t118*(t154 + t156*t112 - t134*s_left_shoulder_lift - t115*t157);
-  const double t159 = t122*(t154 - t155 - t158*t120 + t156*t102 - t157*t105);
+  const double t157 = (t156*t87 + (t137*c_left_shoulder_lift + t153 + t138*s_left_shoulder_lift))*t96;
+  const double t158 = t118*(t154 - t134*s_left_shoulder_lift + t156*t112 - t115*t157);
+  const double t159 = t122*(t154 - t155 + t156*t102 - t157*t105 - t158*t120);
   const double t160 = t121*t159;
   const double t161 = t95*t157;
   const double t162 = t158*t117;
   const double t163 = c_left_wrist_2*k34;
-  const double t164 = k1*t91 + k33 + t163 + k20*t90;
+  const double t164 = k1*t91 + (k33 + t163) + k20*t90;
   const double t165 = t76 + t164*c_left_wrist_1;
   const double t166 = k16 + t163;
   const double t167 = t166*s_left_wrist_1 + t79;
-  const double t168 = t165*c_left_wrist_1 + k35 + s_left_wrist_1*t167;
+  const double t168 = t165*c_left_wrist_1 + (k35 + s_left_wrist_1*t167);
   const double t169 = t166*c_left_wrist_1 - t76;
   const double t170 = k22*t64;
   const double t171 = -t79 + t164*s_left_wrist_1;
-  const double t172 = -t169*s_left_wrist_1 + t170 + t171*c_left_wrist_1;
+  const double t172 = t170 - t169*s_left_wrist_1 + t171*c_left_wrist_1;
   const double t173 = c_left_elbow*t168 - s_left_elbow*t172;
-  const double t174 = t165*s_left_wrist_1 + t170 - c_left_wrist_1*t167;
-  const double t175 = t171*s_left_wrist_1 + c_left_wrist_1*t169 + t106;
+  const double t174 = t165*s_left_wrist_1 + (t170 - c_left_wrist_1*t167);
+  const double t175 = t171*s_left_wrist_1 + (c_left_wrist_1*t169 + t106);
   const double t176 = -c_left_elbow*t174 + s_left_elbow*t175;
   const double t177 = c_left_elbow*t173 + k36 + s_left_elbow*t176;
   const double t178 = t68*k23;
@@ -307,24 +307,24 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t180 = c_left_elbow*t172 + s_left_elbow*t168;
   const double t181 = t178 + s_left_elbow*t179 - t180*c_left_elbow;
   const double t182 = t177*c_left_shoulder_lift + t181*s_left_shoulder_lift;
-  const double t183 = t180*s_left_elbow + c_left_elbow*t179 + t110;
+  const double t183 = t180*s_left_elbow + t110 + c_left_elbow*t179;
   const double t184 = t178 - s_left_elbow*t173 + c_left_elbow*t176;
   const double t185 = s_left_shoulder_lift*t183 + c_left_shoulder_lift*t184;
-  const double t186 = (s_left_shoulder_pan*t69 - c_left_shoulder_pan*(k9 + c_left_wrist_2*k7))*k10 + t84*t85 - t149*t160
-      + t6*t151 - t141*t161 - t162*t143 + s_left_shoulder_pan*(-t182*s_left_shoulder_lift + k14*t69
-      + t185*c_left_shoulder_lift) - c_left_shoulder_pan*(k17*c_left_wrist_2 + t155 + k37 - t150);
-  const double t187 = -t158*t162 + (-c_left_shoulder_lift*t181 + t177*s_left_shoulder_lift)*s_left_shoulder_lift
-      - t159*t160 - t161*t157 - t152*t151 - c_left_shoulder_lift*(s_left_shoulder_lift*t184 - c_left_shoulder_lift*t183)
-      - t156*t85 + k38;
+  const double t186 = (s_left_shoulder_pan*t69 - c_left_shoulder_pan*(k9 + c_left_wrist_2*k7))*k10 + t6*t151
+      - c_left_shoulder_pan*(k17*c_left_wrist_2 + k37 - t150 + t155) + t84*t85 - t141*t161
+      + s_left_shoulder_pan*(k14*t69 - t182*s_left_shoulder_lift + t185*c_left_shoulder_lift) - t162*t143 - t149*t160;
+  const double t187 = (-c_left_shoulder_lift*t181 + t177*s_left_shoulder_lift)*s_left_shoulder_lift
+      + (k38 - t152*t151 - t156*t85 - t161*t157) - c_left_shoulder_lift*
+      (s_left_shoulder_lift*t184 - c_left_shoulder_lift*t183) - t158*t162 - t159*t160;
   const double t188 = 1.0/t187;
   const double t189 = t186*t188;
-  const double t190 = -qd[5] + t16 + t18;
+  const double t190 = t16 - qd[5] + t18;
   const double t191 = t24*c_left_wrist_2;
   const double t192 = t25*s_left_wrist_2;
   const double t193 = qd[6] + t191 - t192;
-  const double t194 = (t26*c_left_wrist_3 + t190*s_left_wrist_3)*k1*t193;
+  const double t194 = (t26*c_left_wrist_3 + t190*s_left_wrist_3)*(k1*t193);
   const double t195 = t192 - t191;
-  const double t196 = -t15*c_left_wrist_1 + s_left_wrist_1*t20 + t25*qd[4];
+  const double t196 = t25*qd[4] - t15*c_left_wrist_1 + s_left_wrist_1*t20;
   const double t197 = qd[2] + t7;
   const double t198 = t197*t10;
   const double t199 = (t11*k23 + c_left_shoulder_pan*k39) + k23*t198;
@@ -337,12 +337,12 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t206 = qd[0]*qd[0];
   const double t207 = qd[0]*qd[0];
   const double t208 = t206*k14 + k10*t207;
-  const double t209 = t204*k23 + c_left_shoulder_lift*t205 + t208*s_left_shoulder_lift;
+  const double t209 = t204*k23 + (c_left_shoulder_lift*t205 + t208*s_left_shoulder_lift);
   const double t210 = -s_left_elbow*t209;
   const double t211 = s_left_shoulder_lift*t205;
   const double t212 = c_left_shoulder_lift*t208;
   const double t213 = t10*t12 + t22;
-  const double t214 = -t211 + t212 + t213*k23;
+  const double t214 = t212 - t211 + t213*k23;
   const double t215 = c_left_elbow*t214;
   const double t216 = t13*t17 + t22;
   const double t217 = t210 + t215 + k22*t216;
@@ -351,23 +351,23 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t220 = t200*t200 + t17*t17;
   const double t221 = t220*k22 + c_left_elbow*t209 + s_left_elbow*t214;
   const double t222 = c_left_wrist_1*t221;
-  const double t223 = ((t26*k12*t190 + ((t27*k12 + t194*c_left_wrist_3) + t195*t26*k20)) + k16*t196)
-      + ((t199 + t202 + (t203 + t19*t19)*k40)*s_left_wrist_2 + (t218 + k40*t196 - t219*k40 + t222)*c_left_wrist_2)*k7;
-  const double t224 = -(-t26*s_left_wrist_3 + c_left_wrist_3*t190)*t193*k1;
+  const double t223 = ((t26*(k12*t190) + ((t27*k12 + t194*c_left_wrist_3) + t195*k20*t26)) + k16*t196)
+      + ((t199 + t202 + (t203 + t19*t19)*k40)*s_left_wrist_2 + (t218 - t219*k40 + t222 + k40*t196)*c_left_wrist_2)*k7;
+  const double t224 = -(-t26*s_left_wrist_3 + c_left_wrist_3*t190)*(t193*k1);
   const double t225 = t224*s_left_wrist_3;
   const double t226 = tau[5] - (t223 + t225);
   const double t227 = t195*k12 + k42*t190;
   const double t228 = t19*t24;
   const double t229 = t190*t190;
-  const double t230 = -qd[5]*t195 + c_left_wrist_2*t21 - t22*s_left_wrist_2;
-  const double t231 = -t224*c_left_wrist_3 - t195*t227 + t194*s_left_wrist_3
-      + k6*(-c_left_wrist_1*t217 + t221*s_left_wrist_1 + t228*k40 - k40*t21) + t229*k12 + k20*t230;
+  const double t230 = c_left_wrist_2*t21 - (qd[5]*t195 + t22*s_left_wrist_2);
+  const double t231 = t229*k12 - t195*t227 - t224*c_left_wrist_3 + t194*s_left_wrist_3 + k20*t230
+      + k6*(t228*k40 - c_left_wrist_1*t217 + t221*s_left_wrist_1 - k40*t21);
   const double t232 = t231*s_left_wrist_2;
-  const double t233 = t28 + t26*(k20*t190 + t227) + k12*t196;
+  const double t233 = t28 + (t26*(k20*t190 + t227) + k12*t196);
   const double t234 = t233*c_left_wrist_2;
   const double t235 = t218 + t222;
-  const double t236 = ((k41*t219 - t232) + t196*k29) + (t234 + ((-c_left_wrist_2*t29 + k4*t235) + t25*t19*k33));
-  const double t237 = tau[4] + t22*k21 + t226*t86 + t236;
+  const double t236 = ((k41*t219 - t232) + t196*k29) + (t234 + ((-c_left_wrist_2*t29 + k4*t235) + t25*k33*t19));
+  const double t237 = tau[4] + t22*k21 + t236 + t226*t86;
   const double t238 = t210 + t215;
   const double t239 = k7*(t229 + t26*t26);
   const double t240 = -t239*s_left_wrist_2;
@@ -375,16 +375,16 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t242 = c_left_wrist_2*t241;
   const double t243 = t240 + k4*(t25*t19 + t22) + t242;
   const double t244 = t243*s_left_wrist_1;
-  const double t245 = t195*t190*k7;
+  const double t245 = t195*(t190*k7);
   const double t246 = k7*t230;
   const double t247 = t24*t24;
-  const double t248 = t245 + t246 + k43*(t247 + t203);
+  const double t248 = t245 + k43*(t247 + t203) + t246;
   const double t249 = c_left_wrist_1*t248;
   const double t250 = t244 + t249;
   const double t251 = t200*k30 + t13*k44;
   const double t252 = t17*t251;
   const double t253 = (k5*t238 + t236) + (k22*t250 + (t20*k30 - t252));
-  const double t254 = t226*t113 + tau[3] - t114*t237 + t253 + t22*k27;
+  const double t254 = t226*t113 + (tau[3] + t22*k27) + t253 - t114*t237;
   const double t255 = t197*k32 + t10*k45;
   const double t256 = t255*t12;
   const double t257 = t211 - t212;
@@ -393,8 +393,8 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t260 = t220*k5 + t243*c_left_wrist_1 - s_left_wrist_1*t248;
   const double t261 = t260*s_left_elbow;
   const double t262 = t259 + t261;
-  const double t263 = t22*k26 - t254*t119 - t256 + k32*t14 + tau[2] + t226*t103 + k46*t257 + t253 + t262*k23
-      - t104*t237;
+  const double t263 = t22*k26 + tau[2] + k46*t257 - t256 + k32*t14 + t262*k23 + t226*t103 + t253 - t104*t237
+      - t254*t119;
   const double t264 = t207*k48;
   const double t265 = t239*c_left_wrist_2 + t241*s_left_wrist_2;
   const double t266 = k5*t201 + t265;
@@ -402,18 +402,17 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t268 = k5*t15 + t267;
   const double t269 = t10*k32 + t197*k50;
   const double t270 = t24*k21 + t19*k29;
-  const double t271 = t22*k29 + t223 + t25*(k51*t24 + t270) + t225 + k40*(t240 + t242);
+  const double t271 = t22*k29 + t25*(k51*t24 + t270) + t225 + k40*(t240 + t242) + t223;
   const double t272 = t200*k52 + t13*k30;
-  const double t273 = (t245 + t246)*k40 + t19*t270 + t247*k41 + t233*s_left_wrist_2 + k33*t21 + t231*c_left_wrist_2
-      + k4*(t199 + t202);
-  const double t274 = -c_left_wrist_1*t271 + t13*t272 + k5*t199 + k22*(t267 + t265) + t273*s_left_wrist_1 - t200*t251;
-  const double t275 = t22*k30 + t273*c_left_wrist_1 + t20*k44 + t272*t17 + s_left_wrist_1*t271;
-  const double t276 = (t266 + t268)*k23 - t197*t255 + c_left_shoulder_pan*k49 + t10*t269 + c_left_elbow*t274
+  const double t273 = (t245 + t246)*k40 + (t19*t270 + t247*k41 + k33*t21 + k4*(t199 + t202)) + t233*s_left_wrist_2
+      + t231*c_left_wrist_2;
+  const double t274 = t13*t272 - t200*t251 + k5*t199 + k22*(t267 + t265) + t273*s_left_wrist_1 - c_left_wrist_1*t271;
+  const double t275 = t22*k30 + t272*t17 + t20*k44 + t273*c_left_wrist_1 + s_left_wrist_1*t271;
+  const double t276 = (t266 + t268)*k23 + (c_left_shoulder_pan*k49 - t197*t255 + t10*t269) + c_left_elbow*t274
       + s_left_elbow*t275;
-  const double t277 = -c_left_elbow*t275 + t22*k53 + s_left_elbow*t274 + k54*t14 - t12*t269;
-  const double t278 = -t237*t157 - t158*t254 - t156*t226 + t152*t29 - t159*t263
-      + s_left_shoulder_pan*(k47 + c_left_shoulder_pan*t264) + tau[1] - c_left_shoulder_lift*t276
-      + t277*s_left_shoulder_lift;
+  const double t277 = t22*k53 + k54*t14 - t12*t269 - c_left_elbow*t275 + s_left_elbow*t274;
+  const double t278 = t152*t29 + (s_left_shoulder_pan*(k47 + c_left_shoulder_pan*t264) + tau[1]) - t156*t226 - t237*t157
+      - t158*t254 + (t277*s_left_shoulder_lift - c_left_shoulder_lift*t276) - t159*t263;
   const double t279 = t37 - qd[8];
   const double t280 = t279*k55 + k54*t42;
   const double t281 = t38 + qd[8];
@@ -423,11 +422,11 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t285 = t283 + t284;
   const double t286 = t285*qd[11] + s_right_wrist_2*t56 - t55*c_right_wrist_2;
   const double t287 = t286*k7;
-  const double t288 = t51 + t52 + qd[11];
-  const double t289 = t285*t288*k7;
+  const double t288 = t51 + qd[11] + t52;
+  const double t289 = t285*(t288*k7);
   const double t290 = t45*t45;
   const double t291 = t39*t39;
-  const double t292 = t287 + t289 + k43*(t290 + t291);
+  const double t292 = t287 + (t289 + k43*(t290 + t291));
   const double t293 = t288*t288;
   const double t294 = (t46*t46 + t293)*k7;
   const double t295 = t294*s_right_wrist_2;
@@ -441,10 +440,10 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t303 = t300*s_right_wrist_1;
   const double t304 = -c_right_wrist_1*t292;
   const double t305 = t44*t43 + t56;
-  const double t306 = t303 + t304 + t305*k5;
+  const double t306 = t303 + t305*k5 + t304;
   const double t307 = t306*c_right_elbow;
-  const double t308 = t283 + t284 + qd[12];
-  const double t309 = t308*(t288*c_right_wrist_3 + t46*s_right_wrist_3)*k2;
+  const double t308 = t283 + (t284 + qd[12]);
+  const double t309 = t308*k2*(t288*c_right_wrist_3 + t46*s_right_wrist_3);
   const double t310 = t285*k12 + k42*t288;
   const double t311 = -t39*k59;
   const double t312 = k39*s_right_shoulder_pan;
@@ -455,247 +454,249 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t317 = t313 - t315 + k56*t316;
   const double t318 = t317*c_right_elbow;
   const double t319 = t41*t41 + t279*t279;
-  const double t320 = t319*k56 + c_right_shoulder_lift*t312 + t314*s_right_shoulder_lift;
+  const double t320 = t319*k56 + (c_right_shoulder_lift*t312 + t314*s_right_shoulder_lift);
   const double t321 = s_right_elbow*t320;
   const double t322 = t305*k60 + t318 + t321;
-  const double t323 = -t317*s_right_elbow + k60*t282 + c_right_elbow*t320;
-  const double t324 = -t308*(-t288*s_right_wrist_3 + t46*c_right_wrist_3)*k2;
-  const double t325 = t309*c_right_wrist_3 + k57*t286 + t285*t310 + k58*t293
-      + (t53*t311 + c_right_wrist_1*t322 + t55*k59 + s_right_wrist_1*t323)*k7 + s_right_wrist_3*t324;
+  const double t323 = k60*t282 - t317*s_right_elbow + c_right_elbow*t320;
+  const double t324 = -t308*k2*(-t288*s_right_wrist_3 + t46*c_right_wrist_3);
+  const double t325 = t309*c_right_wrist_3 + (t285*t310 + k58*t293) + s_right_wrist_3*t324 + k57*t286
+      + (t53*t311 + c_right_wrist_1*t322 + s_right_wrist_1*t323 + t55*k59)*k7;
   const double t326 = c_right_wrist_1*t323;
   const double t327 = s_right_wrist_1*t322;
   const double t328 = k58*t297 + t46*(t310 + t288*k20) + t57*k2;
-  const double t329 = -s_right_wrist_2*t325 + ((t53*t45*k33 + t45*t39*k29)
+  const double t329 = -s_right_wrist_2*t325 + ((t53*k33*t45 + t45*(t39*k29))
                                                + (k4*(-t326 + t327) + (k41*t297 + c_right_wrist_2*t328)));
   const double t330 = t281*k30 + t44*k64;
   const double t331 = ((t329 + t50*k63) + (t318 + t321)*k5) + ((t303 + t304)*k60 + t330*t43);
   const double t332 = (t41*t280 + ((t302 + t307)*k56 + t331)) + (k55*t48 + (-t313 + t315)*k46);
   const double t333 = t37*k66 + qd[7]*k38;
-  const double t334 = (t301*c_right_elbow + t306*s_right_elbow + t319*k8)*c_right_shoulder_lift;
+  const double t334 = (t301*c_right_elbow + t319*k8 + t306*s_right_elbow)*c_right_shoulder_lift;
   const double t335 = (t302 + k8*t316 + t307)*s_right_shoulder_lift;
   const double t336 = k8*t198 + t268;
   const double t337 = t266 + k8*t11;
   const double t338 = k37*t7 + qd[1]*k68;
   const double t339 = qd[1]*qd[1];
-  const double t340 = (c_left_shoulder_lift*t277 + k67*t207 + k14*(t336 + t337) + t276*s_left_shoulder_lift
-                       + (-t338 + qd[1]*k48)*t7 + t339*k37)*s_left_shoulder_pan;
+  const double t340 = (c_left_shoulder_lift*t277 + (k67*t207 + t339*k37 + (-t338 + qd[1]*k48)*t7 + k14*(t336 + t337))
+                       + t276*s_left_shoulder_lift)*s_left_shoulder_pan;
   const double t341 = k9*t207;
-  const double t342 = c_left_shoulder_lift*(-s_left_elbow*t258 + k8*t204 + t260*c_left_elbow);
+  const double t342 = c_left_shoulder_lift*(k8*t204 - s_left_elbow*t258 + t260*c_left_elbow);
   const double t343 = -(t259 + t213*k8 + t261)*s_left_shoulder_lift;
-  const double t344 = c_left_shoulder_pan*(c_left_shoulder_pan*s_left_shoulder_pan*t341 + t342 + t343)
+  const double t344 = c_left_shoulder_pan*(c_left_shoulder_pan*t341*s_left_shoulder_pan + t342 + t343)
       + s_left_shoulder_pan*(t336 + k9*(t339 + t207*(s_left_shoulder_pan*s_left_shoulder_pan)) + t337);
-  const double t345 = t14*k53 + (t342 + t343)*k14 - t262*k23 + k41*t196 + t235*k43 + k8*t257 + t256
-      + t9*(t338 + k69*qd[1]) - k22*t250 + t238*k70 + t25*(t19*k51 + t24*k29) + t252 + k63*t20 + t232 - t234;
+  const double t345 = t14*k53 + (k8*t257 + t9*(t338 + k69*qd[1])) + t256 + t252 + k63*t20 + t238*k70
+      + t25*(t19*k51 + t24*k29) + k41*t196 + t235*k43 - t234 - k22*t250 + t232 - t262*k23 + (t342 + t343)*k14;
   const double t346 = t279*t42;
   const double t347 = t281*t44;
   const double t348 = k4*t55;
   const double t349 = (t347*k5 + k5*t54) + t348;
   const double t350 = t346*k46 + (t49*k8 + t349);
   const double t351 = qd[7]*qd[7];
-  const double t352 = (-c_right_wrist_2*t294 + k4*t53*t39) + s_right_wrist_2*t298;
+  const double t352 = (-c_right_wrist_2*t294 + k4*t39*t53) + s_right_wrist_2*t298;
   const double t353 = -(t350 + (s_right_shoulder_pan*s_right_shoulder_pan*t207 + t351)*k71 + t352)*s_right_shoulder_pan
-      + c_right_shoulder_pan*(t334 + c_right_shoulder_pan*s_right_shoulder_pan*t341 + t335);
+      + c_right_shoulder_pan*(t334 + c_right_shoulder_pan*t341*s_right_shoulder_pan + t335);
   const double t354 = c_right_shoulder_pan*k39 - t346*k56;
   const double t355 = k60*t54 + t354;
   const double t356 = t49*k56;
   const double t357 = t347*k60 + t356;
   const double t358 = k72*t39 + t53*k29;
-  const double t359 = c_right_wrist_2*t325 - (t287 + t289)*k59 + t55*k33 + k29*t291 + s_right_wrist_2*t328
-      + k4*(t355 + t357) - t358*t53;
+  const double t359 = c_right_wrist_2*t325 + (t55*k33 + (k29*t291 - t358*t53) + k4*(t355 + t357) - (t287 + t289)*k59
+                                              + s_right_wrist_2*t328);
   const double t360 = t44*k30 + t281*k73;
   const double t361 = (k42*t297 - t309*s_right_wrist_3) + k6*
-      (c_right_wrist_2*(-t327 + t326 + t45*t311 + t297*k59) - (t355 + t357 - (t290 + t53*t53)*k59)*s_right_wrist_2);
-  const double t362 = t361 + (k20*t296 + ((t57*k12 + c_right_wrist_3*t324) + t46*t288*k12));
-  const double t363 = (t358 + k33*t39)*t45 + (t295 + t299)*k59 + t362 + k29*t56;
-  const double t364 = s_right_wrist_1*t359 + (t354 + t356)*k5 - t44*t360 + (t352 + t348)*k60 - c_right_wrist_1*t363
-      + t330*t281;
-  const double t365 = s_right_wrist_1*t363 + t56*k30 + c_right_wrist_1*t359 + t50*k64 + t43*t360;
+      (c_right_wrist_2*(t45*t311 - t327 + t326 + t297*k59) - (t355 + t357 - (t290 + t53*t53)*k59)*s_right_wrist_2);
+  const double t362 = t361 + (k20*t296 + ((t57*k12 + c_right_wrist_3*t324) + t46*(t288*k12)));
+  const double t363 = (t358 + k33*t39)*t45 + k29*t56 + (t295 + t299)*k59 + t362;
+  const double t364 = s_right_wrist_1*t359 + ((t354 + t356)*k5 - t44*t360 + t330*t281 + (t352 + t348)*k60)
+      - c_right_wrist_1*t363;
+  const double t365 = s_right_wrist_1*t363 + (t56*k30 + t43*t360 + t50*k64 + c_right_wrist_1*t359);
   const double t366 = t42*k74 + t279*k50;
-  const double t367 = c_right_elbow*t364 + s_right_elbow*t365 - t279*t280 - t366*t42 + k49*c_right_shoulder_pan
-      + k56*(t352 + t349);
-  const double t368 = c_right_elbow*t365 + t41*t366 - s_right_elbow*t364 + k54*t48 + t56*k74;
-  const double t369 = s_right_shoulder_pan*(t367*s_right_shoulder_lift - c_right_shoulder_lift*t368
-                                            + t37*(t333 + qd[7]*k48) + k62*(t350 + t352) + t351*k75 + k76*t207);
-  const double t370 = c_right_wrist_2*k12;
-  const double t371 = c_right_wrist_2*k19;
-  const double t372 = s_right_wrist_2*s_right_wrist_2;
-  const double t373 = c_right_wrist_2*c_right_wrist_2;
-  const double t374 = k20*t372 + t373*k2;
-  const double t375 = c_right_wrist_2*k2;
-  const double t376 = t374 - t375*c_right_wrist_2;
-  const double t377 = t376 + k21;
-  const double t378 = -t370*t371 + t377;
-  const double t379 = 1.0/t378;
-  const double t380 = s_right_wrist_2*k7;
-  const double t381 = c_right_wrist_1*t380 + s_right_wrist_1*k43;
-  const double t382 = s_right_wrist_1*t380 + k4*c_right_wrist_1;
-  const double t383 = t382*c_right_elbow;
-  const double t384 = t382*s_right_elbow;
-  const double t385 = -t384 + t381*c_right_elbow;
-  const double t386 = -k56*t385;
-  const double t387 = -t381*k60;
-  const double t388 = (c_right_wrist_2*k78 + k15)*s_right_wrist_2;
-  const double t389 = c_right_wrist_1*t388;
-  const double t390 = c_right_wrist_2*k12;
-  const double t391 = t390 + k29;
-  const double t392 = t391*s_right_wrist_1;
-  const double t393 = t389 - t392;
-  const double t394 = s_right_wrist_1*t388 + t391*c_right_wrist_1;
-  const double t395 = s_right_elbow*t394;
-  const double t396 = -t393*c_right_elbow + t395;
-  const double t397 = c_right_elbow*t394;
-  const double t398 = t393*s_right_elbow + t397;
-  const double t399 = c_right_shoulder_pan*(t374 + ((t381*s_right_elbow + t383)*c_right_shoulder_lift
-                                                    + s_right_shoulder_lift*t385)*k77 + t386 + k21 + t387)
-      + (c_right_shoulder_lift*t396 + s_right_shoulder_lift*t398)*s_right_shoulder_pan;
-  const double t400 = k6*s_right_wrist_2;
-  const double t401 = c_right_wrist_2*t33;
-  const double t402 = (k6*t30 + t31*k7)*c_right_wrist_2*c_right_shoulder_lift + s_right_shoulder_lift*t401*k7;
-  const double t403 = k79*t401;
-  const double t404 = c_right_wrist_2*s_right_wrist_1*k80 + t390;
-  const double t405 = k58*s_right_wrist_2;
-  const double t406 = t405*s_right_wrist_1;
-  const double t407 = k16 + c_right_wrist_2*k15;
-  const double t408 = t406 + c_right_wrist_1*t407 + s_right_wrist_2*k82;
-  const double t409 = t405*c_right_wrist_1;
-  const double t410 = t409 - t407*s_right_wrist_1;
-  const double t411 = t408*c_right_elbow + s_right_elbow*t410 + s_right_wrist_2*k83;
-  const double t412 = t408*s_right_elbow - c_right_elbow*t410;
-  const double t413 = -k61*(t400*s_right_shoulder_pan + c_right_shoulder_pan*t402)
-      + (k62*t402 + t403 + t404)*c_right_shoulder_pan + (k81*s_right_wrist_2 + t411*s_right_shoulder_lift
-                                                         + t412*c_right_shoulder_lift)*s_right_shoulder_pan;
-  const double t414 = k18*t413;
-  const double t415 = t36*t375;
-  const double t416 = t379*(-t399 + t370*t414 + t415);
-  const double t417 = t404*k18;
-  const double t418 = t377 + t387;
-  const double t419 = t379*(-t370*t417 + t418);
-  const double t420 = t378*t419;
-  const double t421 = c_right_wrist_1*t400 + k4*s_right_wrist_1 + k5;
-  const double t422 = t421*c_right_elbow;
-  const double t423 = t384 + t422;
-  const double t424 = -k84*t381;
-  const double t425 = k27 + t424;
-  const double t426 = k56*t423 + t425;
-  const double t427 = t383 - s_right_elbow*t421;
-  const double t428 = c_right_shoulder_lift*t427;
-  const double t429 = c_right_wrist_2*k80 - t389 + t392 + k30;
-  const double t430 = t397 - t429*s_right_elbow;
-  const double t431 = s_right_shoulder_lift*t430;
-  const double t432 = t429*c_right_elbow;
-  const double t433 = t432 + t395;
-  const double t434 = -t416*t420 + t414*t404 - (c_right_shoulder_pan*
-                                                (t426 + t374 + (t428 - t423*s_right_shoulder_lift)*k77)
-                                                + (t431 + c_right_shoulder_lift*t433)*s_right_shoulder_pan) + t415;
-  const double t435 = -t404*t417 + t376 - t419*t420 + t425;
-  const double t436 = 1.0/t435;
-  const double t437 = t434*t436;
-  const double t438 = t362 + tau[11];
-  const double t439 = -c_right_wrist_2*t58;
-  const double t440 = t439 + t438*t371 - (k21*t56 + t329) + tau[10];
-  const double t441 = tau[9] + t417*t438 + t439 - t419*t440 - (k27*t56 + t331);
-  const double t442 = k85*t423;
-  const double t443 = t442 + (t424 + k26);
-  const double t444 = t403 + t404;
-  const double t445 = k18*t444;
-  const double t446 = t379*(t418 + t386 - t370*t445);
-  const double t447 = t378*t446;
-  const double t448 = t436*(t426 + t376 - t445*t404 - t420*t446);
-  const double t449 = t435*t448;
-  const double t450 = t376 + t443 - t445*t444 - t447*t446 - t448*t449;
-  const double t451 = 1.0/t450;
-  const double t452 = t384 + k8 + t422;
-  const double t453 = -t428 + t452*s_right_shoulder_lift;
-  const double t454 = t374 + t443;
-  const double t455 = k79*c_right_wrist_2 + t432 + k74 + t395;
-  const double t456 = c_right_shoulder_lift*t455 + t431;
-  const double t457 = t456*s_right_shoulder_pan;
-  const double t458 = t451*(-t437*t449 + t414*t444 - t416*t447 + t415
-                            - (c_right_shoulder_pan*(t453*k86 + t454) + t457));
-  const double t459 = t445*t438 + t439 + tau[8] - (t332 + k26*t56) - t440*t446 - t448*t441;
-  const double t460 = -t412*s_right_shoulder_lift + t411*c_right_shoulder_lift;
-  const double t461 = k18*t460;
-  const double t462 = c_right_shoulder_lift*t34 - t32*s_right_shoulder_lift;
-  const double t463 = t462*k3;
-  const double t464 = k34*c_right_wrist_2;
-  const double t465 = t372*k2 + t373*k20 + k33 + t464;
-  const double t466 = -t406 + c_right_wrist_1*t465;
-  const double t467 = k16 + t464;
-  const double t468 = -s_right_wrist_1*t467 + t409;
-  const double t469 = -c_right_wrist_1*t466 + k64 + s_right_wrist_1*t468;
-  const double t470 = s_right_wrist_1*t465 + t409;
-  const double t471 = c_right_wrist_1*t467 + t406;
-  const double t472 = t382*k60;
-  const double t473 = c_right_wrist_1*t470 - s_right_wrist_1*t471 + t472;
-  const double t474 = c_right_elbow*t469 + s_right_elbow*t473;
-  const double t475 = c_right_wrist_1*t471 + t424 + s_right_wrist_1*t470;
-  const double t476 = c_right_wrist_1*t468 + s_right_wrist_1*t466 + t472;
-  const double t477 = -t475*s_right_elbow + c_right_elbow*t476;
-  const double t478 = k54 + t474*c_right_elbow + t477*s_right_elbow;
-  const double t479 = s_right_elbow*t469 - c_right_elbow*t473;
-  const double t480 = s_right_elbow*t476 + t475*c_right_elbow;
-  const double t481 = t479*c_right_elbow - t427*k56 + s_right_elbow*t480;
-  const double t482 = t375*t463;
-  const double t483 = t379*(-s_right_shoulder_lift*t396 - t370*t461 + t482 + c_right_shoulder_lift*t398);
-  const double t484 = t378*t483;
-  const double t485 = c_right_shoulder_lift*t430;
-  const double t486 = t436*(-t420*t483 - t461*t404 + t482 + t485 - t433*s_right_shoulder_lift);
-  const double t487 = t435*t486;
-  const double t488 = -t485;
-  const double t489 = t455*s_right_shoulder_lift;
-  const double t490 = (-(t488 + t489) - t447*t483 + t482 - t486*t449 - t461*t444)*t451;
-  const double t491 = t490*t450;
-  const double t492 = t442 + c_right_elbow*t480 - t479*s_right_elbow;
-  const double t493 = -s_right_elbow*t474 + t477*c_right_elbow + k56*t427;
-  const double t494 = -t461*t460 - t462*t463 - (t478*s_right_shoulder_lift + t481*c_right_shoulder_lift)*
-      s_right_shoulder_lift - t483*t484 - t487*t486 - t491*t490
-      + c_right_shoulder_lift*(c_right_shoulder_lift*t492 + t493*s_right_shoulder_lift) + k38;
-  const double t495 = 1.0/t494;
-  const double t496 = t427*s_right_shoulder_lift + c_right_shoulder_lift*t452;
-  const double t497 = -t492*s_right_shoulder_lift + c_right_shoulder_lift*t493;
-  const double t498 = -t481*s_right_shoulder_lift + t478*c_right_shoulder_lift;
-  const double t499 = -(t488 + t489 + k66 + c_right_wrist_2*k17)*c_right_shoulder_pan
-      + s_right_shoulder_pan*(t496*k62 - c_right_shoulder_lift*t497 + s_right_shoulder_lift*t498)
-      + (c_right_shoulder_pan*(k9 + c_right_wrist_2*k7) - t496*s_right_shoulder_pan)*k61;
-  const double t500 = t495*(-t416*t484 - t491*t458 - t487*t437 + t414*t460 - t36*t462 - t499);
-  const double t501 = t58*t463 + s_right_shoulder_pan*(k87 + t264*c_right_shoulder_pan) - t490*t459 - t486*t441
-      + t367*c_right_shoulder_lift + t461*t438 + tau[7] + s_right_shoulder_lift*t368 - t440*t483;
-  const double t502 = -t6*t29 + t36*t58 - t189*t278 + t226*t84 - t254*t143
-      - (-c_right_shoulder_pan*(t332 + (k65*qd[7] + t333)*t40 + k62*(t334 + t335)) + t340 + k10*t344
-         + c_left_shoulder_pan*t345 + k61*t353 + t369) + tau[0] - t437*t441 - t416*t440 - t458*t459 - t414*t438
-      - t500*t501 - t263*t149 - t141*t237;
-  const double t503 = k89*t145;
-  const double t504 = k90*t453;
-  const double t505 = s_right_shoulder_pan*((-c_right_shoulder_lift*t498 + t504 - s_right_shoulder_lift*t497 + k48)*
-                                            s_right_shoulder_pan + t456*c_right_shoulder_pan);
-  const double t506 = k88*t145 - t416*t416*t378 - t435*t437*t437
-      + c_left_shoulder_pan*(c_left_shoulder_pan*(t144 + t503) + t148) + t505 + k91 - t141*t141*t95 - t36*t35
-      - t414*t413 + (c_right_shoulder_pan*(t504 + t454) + t457)*c_right_shoulder_pan - t494*t500*t500 - t83*t84
-      - t117*t143*t143 - t189*t189*t187 - t121*t149*t149 - k92*t453 - t5*t6
-      + s_left_shoulder_pan*(s_left_shoulder_pan*(c_left_shoulder_lift*t182 + t185*s_left_shoulder_lift + t503 + k48)
-                             + c_left_shoulder_pan*t147) - t458*t458*t450;
-  const double t507 = t502*(1.0/t506);
-  const double t508 = -t189*t507 + t278*t188;
-  const double t509 = t122*t263 - t149*t507 - t508*t159;
-  const double t510 = -t119*t509 - t143*t507 - t158*t508 + t254*t118;
-  const double t511 = -t508*t157 + t96*t237 - t141*t507 - t510*t114 - t104*t509;
-  const double t512 = -t500*t507 + t501*t495;
-  const double t513 = t451*t459 - t490*t512 - t458*t507;
-  const double t514 = -t512*t486 - t437*t507 - t448*t513 + t436*t441;
-  const double t515 = t379*t440 - t513*t446 - t416*t507 - t419*t514 - t512*t483;
-  qdd[0] = t507;  // waist
-  qdd[1] = t508;  // left_shoulder_pan
-  qdd[2] = t509;  // left_shoulder_lift
-  qdd[3] = t510;  // left_elbow
-  qdd[4] = t511;  // left_wrist_1
-  qdd[5] = -t156*t508 + t226*k18 + t511*t86 + t84*t507 + t509*t103 + t510*t113;  // left_wrist_2
-  qdd[6] = t508*t152 + (-t509 - t511 - t510)*c_left_wrist_2 + k0*t29 - t6*t507;  // left_wrist_3
-  qdd[7] = t512;  // right_shoulder_pan
-  qdd[8] = t513;  // right_shoulder_lift
-  qdd[9] = t514;  // right_elbow
-  qdd[10] = t515;  // right_wrist_1
-  qdd[11] = t445*t513 + t515*t371 + k18*t438 + t417*t514 + t461*t512 - t414*t507;  // right_wrist_2
-  qdd[12] = t58*k3 + t36*t507 + (-t514 - t513 - t515)*c_right_wrist_2 + t512*t463;  // right_wrist_3
+  const double t367 = c_right_elbow*t364 + (k49*c_right_shoulder_pan - t279*t280 - t366*t42 + k56*(t352 + t349))
+      + s_right_elbow*t365;
+  const double t368 = c_right_elbow*t365 + (t41*t366 + t56*k74 + k54*t48) - s_right_elbow*t364;
+  const double t369 = s_right_shoulder_pan*(t367*s_right_shoulder_lift
+                                            + (t37*(t333 + qd[7]*k48) + (t351*k75 + k76*t207) + k62*(t350 + t352))
+                                            - c_right_shoulder_lift*t368);
+  const double t370 = k61*t353 - c_right_shoulder_pan*(t332 + ((k65*qd[7] + t333)*t40 + k62*(t334 + t335)))
+      + (k10*t344 + c_left_shoulder_pan*t345) + (t340 + t369);
+  const double t371 = c_right_wrist_2*k12;
+  const double t372 = c_right_wrist_2*k19;
+  const double t373 = s_right_wrist_2*s_right_wrist_2;
+  const double t374 = c_right_wrist_2*c_right_wrist_2;
+  const double t375 = k20*t373 + t374*k2;
+  const double t376 = c_right_wrist_2*k2;
+  const double t377 = t375 - t376*c_right_wrist_2;
+  const double t378 = t377 + k21;
+  const double t379 = -t371*t372 + t378;
+  const double t380 = 1.0/t379;
+  const double t381 = s_right_wrist_2*k7;
+  const double t382 = c_right_wrist_1*t381 + s_right_wrist_1*k43;
+  const double t383 = s_right_wrist_1*t381 + k4*c_right_wrist_1;
+  const double t384 = t383*c_right_elbow;
+  const double t385 = t383*s_right_elbow;
+  const double t386 = -t385 + t382*c_right_elbow;
+  const double t387 = -k56*t386;
+  const double t388 = -t382*k60;
+  const double t389 = (c_right_wrist_2*k78 + k15)*s_right_wrist_2;
+  const double t390 = c_right_wrist_1*t389;
+  const double t391 = c_right_wrist_2*k12;
+  const double t392 = t391 + k29;
+  const double t393 = t392*s_right_wrist_1;
+  const double t394 = t390 - t393;
+  const double t395 = s_right_wrist_1*t389 + t392*c_right_wrist_1;
+  const double t396 = s_right_elbow*t395;
+  const double t397 = -t394*c_right_elbow + t396;
+  const double t398 = c_right_elbow*t395;
+  const double t399 = t394*s_right_elbow + t398;
+  const double t400 = c_right_shoulder_pan*(t375 + k21 + t388 + t387
+                                            + ((t382*s_right_elbow + t384)*c_right_shoulder_lift
+                                               + s_right_shoulder_lift*t386)*k77) + (c_right_shoulder_lift*t397
+      + s_right_shoulder_lift*t399)*s_right_shoulder_pan;
+  const double t401 = k6*s_right_wrist_2;
+  const double t402 = c_right_wrist_2*t33;
+  const double t403 = (k6*t30 + t31*k7)*(c_right_wrist_2*c_right_shoulder_lift) + s_right_shoulder_lift*k7*t402;
+  const double t404 = k79*t402;
+  const double t405 = c_right_wrist_2*k80*s_right_wrist_1 + t391;
+  const double t406 = k58*s_right_wrist_2;
+  const double t407 = t406*s_right_wrist_1;
+  const double t408 = k16 + c_right_wrist_2*k15;
+  const double t409 = t407 + s_right_wrist_2*k82 + c_right_wrist_1*t408;
+  const double t410 = t406*c_right_wrist_1;
+  const double t411 = t410 - t408*s_right_wrist_1;
+  const double t412 = t409*c_right_elbow + s_right_wrist_2*k83 + s_right_elbow*t411;
+  const double t413 = t409*s_right_elbow - c_right_elbow*t411;
+  const double t414 = (k62*t403 + (t404 + t405))*c_right_shoulder_pan
+      - k61*(t401*s_right_shoulder_pan + c_right_shoulder_pan*t403)
+      + (k81*s_right_wrist_2 + t413*c_right_shoulder_lift + t412*s_right_shoulder_lift)*s_right_shoulder_pan;
+  const double t415 = k18*t414;
+  const double t416 = t36*t376;
+  const double t417 = t380*(t416 - t400 + t371*t415);
+  const double t418 = t405*k18;
+  const double t419 = t378 + t388;
+  const double t420 = t380*(-t371*t418 + t419);
+  const double t421 = t379*t420;
+  const double t422 = c_right_wrist_1*t401 + (k4*s_right_wrist_1 + k5);
+  const double t423 = t422*c_right_elbow;
+  const double t424 = t385 + t423;
+  const double t425 = -k84*t382;
+  const double t426 = k27 + t425;
+  const double t427 = k56*t424 + t426;
+  const double t428 = t384 - s_right_elbow*t422;
+  const double t429 = c_right_shoulder_lift*t428;
+  const double t430 = c_right_wrist_2*k80 + k30 + t393 - t390;
+  const double t431 = t398 - t430*s_right_elbow;
+  const double t432 = s_right_shoulder_lift*t431;
+  const double t433 = t430*c_right_elbow;
+  const double t434 = t433 + t396;
+  const double t435 = t415*t405 + (t416 - (c_right_shoulder_pan*(t427 + t375 + (t429 - t424*s_right_shoulder_lift)*k77)
+                                           + (t432 + c_right_shoulder_lift*t434)*s_right_shoulder_pan)) - t417*t421;
+  const double t436 = t377 - t405*t418 + t426 - t420*t421;
+  const double t437 = 1.0/t436;
+  const double t438 = t435*t437;
+  const double t439 = t362 + tau[11];
+  const double t440 = -c_right_wrist_2*t58;
+  const double t441 = t440 + tau[10] + t439*t372 - (k21*t56 + t329);
+  const double t442 = tau[9] + t440 + t418*t439 - t420*t441 - (k27*t56 + t331);
+  const double t443 = k85*t424;
+  const double t444 = t443 + (t425 + k26);
+  const double t445 = t404 + t405;
+  const double t446 = k18*t445;
+  const double t447 = t380*(t419 + t387 - t371*t446);
+  const double t448 = t379*t447;
+  const double t449 = t437*(t427 + t377 - t446*t405 - t421*t447);
+  const double t450 = t436*t449;
+  const double t451 = t377 + t444 - t446*t445 - t448*t447 - t449*t450;
+  const double t452 = 1.0/t451;
+  const double t453 = t385 + k8 + t423;
+  const double t454 = -t429 + t453*s_right_shoulder_lift;
+  const double t455 = t375 + t444;
+  const double t456 = k79*c_right_wrist_2 + k74 + t433 + t396;
+  const double t457 = c_right_shoulder_lift*t456 + t432;
+  const double t458 = t457*s_right_shoulder_pan;
+  const double t459 = t452*(t415*t445 + (t416 - (c_right_shoulder_pan*(t454*k86 + t455) + t458)) - t417*t448
+                            - t438*t450);
+  const double t460 = t446*t439 + (t440 + tau[8]) - t441*t447 - (t332 + k26*t56) - t449*t442;
+  const double t461 = -t413*s_right_shoulder_lift + t412*c_right_shoulder_lift;
+  const double t462 = k18*t461;
+  const double t463 = c_right_shoulder_lift*t34 - t32*s_right_shoulder_lift;
+  const double t464 = t463*k3;
+  const double t465 = k34*c_right_wrist_2;
+  const double t466 = t373*k2 + t374*k20 + (k33 + t465);
+  const double t467 = -t407 + c_right_wrist_1*t466;
+  const double t468 = k16 + t465;
+  const double t469 = -s_right_wrist_1*t468 + t410;
+  const double t470 = k64 + s_right_wrist_1*t469 - c_right_wrist_1*t467;
+  const double t471 = s_right_wrist_1*t466 + t410;
+  const double t472 = c_right_wrist_1*t468 + t407;
+  const double t473 = t383*k60;
+  const double t474 = c_right_wrist_1*t471 + (t473 - s_right_wrist_1*t472);
+  const double t475 = c_right_elbow*t470 + s_right_elbow*t474;
+  const double t476 = c_right_wrist_1*t472 + t425 + s_right_wrist_1*t471;
+  const double t477 = c_right_wrist_1*t469 + t473 + s_right_wrist_1*t467;
+  const double t478 = -t476*s_right_elbow + c_right_elbow*t477;
+  const double t479 = k54 + t475*c_right_elbow + t478*s_right_elbow;
+  const double t480 = s_right_elbow*t470 - c_right_elbow*t474;
+  const double t481 = s_right_elbow*t477 + t476*c_right_elbow;
+  const double t482 = t480*c_right_elbow - t428*k56 + s_right_elbow*t481;
+  const double t483 = t376*t464;
+  const double t484 = t380*(t483 - s_right_shoulder_lift*t397 + c_right_shoulder_lift*t399 - t371*t462);
+  const double t485 = t379*t484;
+  const double t486 = c_right_shoulder_lift*t431;
+  const double t487 = t437*(t483 + t486 - t434*s_right_shoulder_lift - t462*t405 - t421*t484);
+  const double t488 = t436*t487;
+  const double t489 = -t486;
+  const double t490 = t456*s_right_shoulder_lift;
+  const double t491 = (t483 - (t489 + t490) - t462*t445 - t448*t484 - t487*t450)*t452;
+  const double t492 = t491*t451;
+  const double t493 = t443 + c_right_elbow*t481 - t480*s_right_elbow;
+  const double t494 = k56*t428 - s_right_elbow*t475 + t478*c_right_elbow;
+  const double t495 = k38 - t463*t464 - t462*t461 - t484*t485
+      - (t479*s_right_shoulder_lift + t482*c_right_shoulder_lift)*s_right_shoulder_lift
+      + c_right_shoulder_lift*(c_right_shoulder_lift*t493 + t494*s_right_shoulder_lift) - t488*t487 - t492*t491;
+  const double t496 = 1.0/t495;
+  const double t497 = t428*s_right_shoulder_lift + c_right_shoulder_lift*t453;
+  const double t498 = -t493*s_right_shoulder_lift + c_right_shoulder_lift*t494;
+  const double t499 = -t482*s_right_shoulder_lift + t479*c_right_shoulder_lift;
+  const double t500 = (c_right_shoulder_pan*(k9 + c_right_wrist_2*k7) - t497*s_right_shoulder_pan)*k61
+      - (t489 + (k66 + c_right_wrist_2*k17) + t490)*c_right_shoulder_pan
+      + s_right_shoulder_pan*(t497*k62 - c_right_shoulder_lift*t498 + s_right_shoulder_lift*t499);
+  const double t501 = t496*(t415*t461 - t36*t463 - t417*t485 - t488*t438 - t500 - t492*t459);
+  const double t502 = t58*t464 + (s_right_shoulder_pan*(k87 + t264*c_right_shoulder_pan) + tau[7]) + t462*t439
+      - t441*t484 + t367*c_right_shoulder_lift + s_right_shoulder_lift*t368 - t487*t442 - t491*t460;
+  const double t503 = tau[0] - t6*t29 + t36*t58 - t415*t439 + t226*t84 - t417*t441 - t141*t237 - t254*t143 - t438*t442
+      - t263*t149 - t459*t460 - t370 - t189*t278 - t501*t502;
+  const double t504 = k89*t145;
+  const double t505 = k90*t454;
+  const double t506 = s_right_shoulder_pan*((t505 + k48 - c_right_shoulder_lift*t499 - s_right_shoulder_lift*t498)*
+                                            s_right_shoulder_pan + t457*c_right_shoulder_pan);
+  const double t507 = k88*t145 + k91 - k92*t454 - (t36*t35 + t5*t6)
+      + c_left_shoulder_pan*(c_left_shoulder_pan*(t144 + t504) + t148) - t83*t84
+      + ((c_right_shoulder_pan*(t505 + t455) + t458)*c_right_shoulder_pan - t415*t414) - t417*t379*t417 - t141*t95*t141
+      - t436*t438*t438 - t117*t143*t143 + (t506 + s_left_shoulder_pan*
+                                           (s_left_shoulder_pan*(c_left_shoulder_lift*t182 + (t504 + k48)
+      + t185*s_left_shoulder_lift) + c_left_shoulder_pan*t147)) - t121*t149*t149 - t459*t451*t459 - t495*t501*t501
+      - t189*t187*t189;
+  const double t508 = t503*(1.0/t507);
+  const double t509 = -t189*t508 + t278*t188;
+  const double t510 = t122*t263 - t149*t508 - t509*t159;
+  const double t511 = t254*t118 - t143*t508 - t158*t509 - t119*t510;
+  const double t512 = t96*t237 - t141*t508 - t509*t157 - t104*t510 - t511*t114;
+  const double t513 = -t501*t508 + t502*t496;
+  const double t514 = t452*t460 - t459*t508 - t491*t513;
+  const double t515 = t437*t442 - t438*t508 - t513*t487 - t449*t514;
+  const double t516 = t380*t441 - t417*t508 - t513*t484 - t514*t447 - t420*t515;
+  qdd[0] = t508;  // waist
+  qdd[1] = t509;  // left_shoulder_pan
+  qdd[2] = t510;  // left_shoulder_lift
+  qdd[3] = t511;  // left_elbow
+  qdd[4] = t512;  // left_wrist_1
+  qdd[5] = t226*k18 + t84*t508 - t156*t509 + t510*t103 + t511*t113 + t512*t86;  // left_wrist_2
+  qdd[6] = t509*t152 + (k0*t29 - t6*t508) - (t510 + t511 + t512)*c_left_wrist_2;  // left_wrist_3
+  qdd[7] = t513;  // right_shoulder_pan
+  qdd[8] = t514;  // right_shoulder_lift
+  qdd[9] = t515;  // right_elbow
+  qdd[10] = t516;  // right_wrist_1
+  qdd[11] = t446*t514 + (k18*t439 - t415*t508 + t462*t513) + t418*t515 + t516*t372;  // right_wrist_2
+  qdd[12] = t58*k3 + t36*t508 + t513*t464 - (t515 + t514 + t516)*c_right_wrist_2;  // right_wrist_3
 }
 
 // qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and
@@ -858,7 +859,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
   const double s_right_wrist_3 = sc.s[11], c_right_wrist_3 = sc.c[11];
   const double t0 = c_left_elbow*s_left_wrist_1 + s_left_elbow*c_left_wrist_1;
-  const double t1 = t0*k1*s_left_wrist_2;
+  const double t1 = t0*(k1*s_left_wrist_2);
   const double t2 = s_left_elbow*s_left_wrist_1;
   const double t3 = c_left_elbow*c_left_wrist_1;
   const double t4 = (k1*t2 - t3*k1)*s_left_wrist_2;
@@ -900,11 +901,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t39 = t38*c_left_wrist_2;
   const double t40 = t35 + t39;
   const double t41 = qd[5]*t40;
-  const double t42 = s_left_wrist_2*t31 + t32*c_left_wrist_2 + t41;
+  const double t42 = s_left_wrist_2*t31 + (t32*c_left_wrist_2 + t41);
   const double t43 = t42*k1;
   const double t44 = tau[6] + t43;
   const double t45 = t42*k2;
-  const double t46 = -qd[5] + t22 + t26;
+  const double t46 = t22 - qd[5] + t26;
   const double t47 = -t40*s_left_wrist_3 + c_left_wrist_3*t46;
   const double t48 = t34*c_left_wrist_2;
   const double t49 = t38*s_left_wrist_2;
@@ -923,7 +924,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t62 = k2*t46;
   const double t63 = t59 + (t60*t61 + t62*t40);
   const double t64 = t38*qd[4];
-  const double t65 = -t21*c_left_wrist_1 + s_left_wrist_1*t30 + t64;
+  const double t65 = t64 - t21*c_left_wrist_1 + s_left_wrist_1*t30;
   const double t66 = -t34*k4;
   const double t67 = t38*t66;
   const double t68 = -s_left_shoulder_pan*k5;
@@ -934,7 +935,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t73 = c_left_shoulder_lift*t72;
   const double t74 = t10*t15;
   const double t75 = t73 + t74*k6;
-  const double t76 = -t69 + t32*k6 + t75;
+  const double t76 = t32*k6 - t69 + t75;
   const double t77 = t25*t25;
   const double t78 = t33 + t7;
   const double t79 = t78*t78;
@@ -951,7 +952,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t90 = t17*t25;
   const double t91 = k9*t90;
   const double t92 = c_left_elbow*t76;
-  const double t93 = t89 + k9*t32 + t91 + t92;
+  const double t93 = t89 + (k9*t32 + t91 + t92);
   const double t94 = s_left_wrist_1*t93;
   const double t95 = t81*k6;
   const double t96 = c_left_shoulder_pan*k5;
@@ -962,11 +963,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t101 = t100 + k9*t21;
   const double t102 = t38*t38;
   const double t103 = k4*t102 + k4*(t27*t27);
-  const double t104 = (t63 + (c_left_wrist_2*(k4*t65 + t67 + t88 + t94) + (t99 + t101 + t103)*s_left_wrist_2)*k10)
+  const double t104 = (t63 + (c_left_wrist_2*(k4*t65 + t94 + (t67 + t88)) + (t99 + t101 + t103)*s_left_wrist_2)*k10)
       + k11*t65;
   const double t105 = -(t45 + t104) + tau[5];
   const double t106 = t0*c_left_wrist_2;
-  const double t107 = -c_left_shoulder_lift*(t3*k10 + k12*t2)*c_left_wrist_2 + t106*s_left_shoulder_lift*k10;
+  const double t107 = -c_left_shoulder_lift*c_left_wrist_2*(t3*k10 + k12*t2) + t106*(s_left_shoulder_lift*k10);
   const double t108 = k12*s_left_wrist_2;
   const double t109 = k2*c_left_wrist_2;
   const double t110 = t106*k13 + t109;
@@ -974,25 +975,25 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t112 = k2*s_left_wrist_2;
   const double t113 = t112*s_left_wrist_1;
   const double t114 = k15*c_left_wrist_2 + k11;
-  const double t115 = t113 - c_left_wrist_1*t114 + k14*s_left_wrist_2;
+  const double t115 = t113 + k14*s_left_wrist_2 - c_left_wrist_1*t114;
   const double t116 = c_left_wrist_1*t112;
   const double t117 = t114*s_left_wrist_1 + t116;
   const double t118 = t115*s_left_elbow - t117*c_left_elbow;
   const double t119 = t115*c_left_elbow + k13*s_left_wrist_2 + t117*s_left_elbow;
   const double t120 = k8*(c_left_shoulder_pan*t107 + s_left_shoulder_pan*t108)
       + c_left_shoulder_pan*(t110 + t111 + k7*t107) - s_left_shoulder_pan*
-      (t118*c_left_shoulder_lift + t119*s_left_shoulder_lift + k16*s_left_wrist_2);
+      (t118*c_left_shoulder_lift + k16*s_left_wrist_2 + t119*s_left_shoulder_lift);
   const double t121 = t120*k17;
   const double t122 = c_right_wrist_1*c_right_elbow;
   const double t123 = s_right_wrist_2*(s_right_wrist_1*k18*s_right_elbow - t122*k18);
   const double t124 = s_right_wrist_1*c_right_elbow + c_right_wrist_1*s_right_elbow;
   const double t125 = s_right_wrist_2*k18*t124;
-  const double t126 = c_right_wrist_2*c_right_shoulder_pan*k18
+  const double t126 = c_right_wrist_2*k18*c_right_shoulder_pan
       - s_right_shoulder_pan*(c_right_shoulder_lift*t123 + t125*s_right_shoulder_lift);
   const double t127 = t126*k19;
   const double t128 = c_right_shoulder_pan*qd[0];
   const double t129 = -t128 + qd[9];
-  const double t130 = t129 + qd[8] + qd[10];
+  const double t130 = t129 + (qd[8] + qd[10]);
   const double t131 = s_right_wrist_2*t130;
   const double t132 = s_right_shoulder_pan*qd[0];
   const double t133 = c_right_shoulder_lift*qd[7] - t132*s_right_shoulder_lift;
@@ -1023,35 +1024,35 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t158 = t157*qd[10];
   const double t159 = qd[9]*t142;
   const double t160 = t159 + s_right_elbow*t150 + t152*c_right_elbow;
-  const double t161 = -c_right_wrist_1*t153 + t158 + s_right_wrist_1*t160;
+  const double t161 = t158 - c_right_wrist_1*t153 + s_right_wrist_1*t160;
   const double t162 = qd[7]*t132;
-  const double t163 = t146 + t161*s_right_wrist_2 + c_right_wrist_2*t162;
+  const double t163 = t146 + c_right_wrist_2*t162 + t161*s_right_wrist_2;
   const double t164 = tau[12] - t163*k18;
   const double t165 = c_right_wrist_2*k10;
   const double t166 = s_right_wrist_1*k10;
-  const double t167 = t124*s_right_shoulder_lift*t165 + c_right_wrist_2*c_right_shoulder_lift*
+  const double t167 = t124*(s_right_shoulder_lift*t165) + c_right_wrist_2*c_right_shoulder_lift*
       (k12*t122 + s_right_elbow*t166);
   const double t168 = k21*c_right_wrist_2*t124;
   const double t169 = c_right_wrist_2*k2;
-  const double t170 = c_right_wrist_2*s_right_wrist_1*k22 + t169;
+  const double t170 = c_right_wrist_2*k22*s_right_wrist_1 + t169;
   const double t171 = k24*s_right_wrist_2;
   const double t172 = t171*s_right_wrist_1;
   const double t173 = k11 + c_right_wrist_2*k15;
-  const double t174 = t172 + c_right_wrist_1*t173 + s_right_wrist_2*k25;
+  const double t174 = t172 + s_right_wrist_2*k25 + c_right_wrist_1*t173;
   const double t175 = t171*c_right_wrist_1;
   const double t176 = t175 - t173*s_right_wrist_1;
-  const double t177 = t174*c_right_elbow + s_right_elbow*t176 + s_right_wrist_2*k26;
+  const double t177 = t174*c_right_elbow + s_right_wrist_2*k26 + s_right_elbow*t176;
   const double t178 = t174*s_right_elbow - c_right_elbow*t176;
   const double t179 = k12*s_right_wrist_2;
-  const double t180 = (k20*t167 + t168 + t170)*c_right_shoulder_pan
-      + (k23*s_right_wrist_2 + t177*s_right_shoulder_lift + t178*c_right_shoulder_lift)*s_right_shoulder_pan
-      - k27*(t179*s_right_shoulder_pan + c_right_shoulder_pan*t167);
+  const double t180 = (k20*t167 + (t168 + t170))*c_right_shoulder_pan
+      - k27*(t179*s_right_shoulder_pan + c_right_shoulder_pan*t167)
+      + (k23*s_right_wrist_2 + t178*c_right_shoulder_lift + t177*s_right_shoulder_lift)*s_right_shoulder_pan;
   const double t181 = k17*t180;
   const double t182 = -t143*s_right_wrist_2;
   const double t183 = c_right_wrist_2*t130;
-  const double t184 = t182 + t183 + qd[12];
+  const double t184 = t182 + (t183 + qd[12]);
   const double t185 = -t184*k18;
-  const double t186 = t154 + t156 + qd[11];
+  const double t186 = t154 + qd[11] + t156;
   const double t187 = -t186*s_right_wrist_3 + t145*c_right_wrist_3;
   const double t188 = t185*t187;
   const double t189 = t186*c_right_wrist_3;
@@ -1086,7 +1087,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t218 = c_right_shoulder_lift*t211;
   const double t219 = t133*t137;
   const double t220 = -t218 + k28*t219;
-  const double t221 = t217 + t220 + k28*t162;
+  const double t221 = t217 + k28*t162 + t220;
   const double t222 = t138*t138;
   const double t223 = t203*t203;
   const double t224 = t222*k29 + t223*k29;
@@ -1098,7 +1099,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t230 = t216*s_right_elbow;
   const double t231 = t142*t138;
   const double t232 = t231*k29;
-  const double t233 = t229 + k29*t162 + t230 + t232;
+  const double t233 = t229 + (k29*t162 + t232) + t230;
   const double t234 = s_right_wrist_1*t233;
   const double t235 = t143*qd[10];
   const double t236 = t235 + s_right_wrist_1*t153 + c_right_wrist_1*t160;
@@ -1116,7 +1117,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t247 = t246 + k33;
   const double t248 = -t240*t241 + t247;
   const double t249 = 1.0/t248;
-  const double t250 = c_right_wrist_1*s_right_wrist_2*k10 + s_right_wrist_1*k34;
+  const double t250 = c_right_wrist_1*k10*s_right_wrist_2 + s_right_wrist_1*k34;
   const double t251 = s_right_wrist_2*t166 + k35*c_right_wrist_1;
   const double t252 = s_right_elbow*t251;
   const double t253 = c_right_elbow*t250 - t252;
@@ -1127,7 +1128,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t258 = k17*t257;
   const double t259 = t249*(t254 + t256 - t240*t258);
   const double t260 = t195*k2 + k31*t186;
-  const double t261 = t145*t260 + t145*t186*k3;
+  const double t261 = t145*t260 + t145*(t186*k3);
   const double t262 = k24*t236 + t261 + t163*k18;
   const double t263 = t130*k37;
   const double t264 = t157*t143;
@@ -1140,21 +1141,21 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t271 = t195*qd[11];
   const double t272 = t271 + s_right_wrist_2*t162 - t161*c_right_wrist_2;
   const double t273 = t157*t227;
-  const double t274 = t270 + k39*t272 + (c_right_wrist_1*t233 + t273 + s_right_wrist_1*t225 + t161*k30)*k10;
+  const double t274 = t270 + (k39*t272 + (c_right_wrist_1*t233 + t273 + s_right_wrist_1*t225 + t161*k30)*k10);
   const double t275 = k36*t236 + (c_right_wrist_2*t262 + (t265 + (k35*(t234 - t226) - t274*s_right_wrist_2)));
-  const double t276 = t239 + t238*t241 - (t275 + k33*t162) + tau[10];
+  const double t276 = t239 + tau[10] + t238*t241 - (t275 + k33*t162);
   const double t277 = t170*k17;
   const double t278 = -k41*t250;
   const double t279 = k40 + t278;
   const double t280 = t249*(-t240*t277 + t256);
   const double t281 = t248*t280;
-  const double t282 = -t170*t277 + t246 + t279 - t281*t280;
+  const double t282 = t246 - t170*t277 + t279 - t281*t280;
   const double t283 = 1.0/t282;
-  const double t284 = c_right_wrist_1*t179 + k35*s_right_wrist_1 + k42;
+  const double t284 = c_right_wrist_1*t179 + (k35*s_right_wrist_1 + k42);
   const double t285 = t284*c_right_elbow;
   const double t286 = t285 + t252;
   const double t287 = t286*k28 + t279;
-  const double t288 = t283*(-t281*t259 - t170*t258 + t246 + t287);
+  const double t288 = t283*(t246 - t170*t258 + t287 - t281*t259);
   const double t289 = t203*k43;
   const double t290 = t289 + t142*k44;
   const double t291 = t290*t138;
@@ -1171,25 +1172,25 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t302 = t145*t292;
   const double t303 = t302 + k12*t236;
   const double t304 = t303*c_right_wrist_2;
-  const double t305 = t299 + t301 + k35*t162 + t304;
+  const double t305 = t299 + k35*t162 + t301 + t304;
   const double t306 = s_right_wrist_1*t305;
   const double t307 = t275 + (t291 + ((t153*k45 + k42*(t229 + t230)) + (t298 + t306)*k29));
-  const double t308 = -(k40*t162 + t307) + tau[9] + t239 + t277*t238 - t276*t280;
+  const double t308 = tau[9] + t239 + t277*t238 - (k40*t162 + t307) - t276*t280;
   const double t309 = t231*k42;
-  const double t310 = t298 + k42*t162 + t309 + t306;
+  const double t310 = t298 + (k42*t162 + t309) + t306;
   const double t311 = c_right_elbow*t310;
   const double t312 = t222*k42 + k42*t223;
-  const double t313 = -c_right_wrist_1*t305 + t312 - t297*s_right_wrist_1;
+  const double t313 = t312 - c_right_wrist_1*t305 - t297*s_right_wrist_1;
   const double t314 = -s_right_elbow*t313;
   const double t315 = t200*k47 + k48*t137;
   const double t316 = t133*t315;
   const double t317 = (t307 + k28*(t311 + t314)) + (t316 + (k47*t150 + (-t217 + t218)*k49));
-  const double t318 = t239 - t259*t276 - t288*t308 + t238*t258 + tau[8] - (k46*t162 + t317);
+  const double t318 = t239 + tau[8] + t238*t258 - t259*t276 - (k46*t162 + t317) - t288*t308;
   const double t319 = t286*k50;
   const double t320 = (t278 + k46) + t319;
   const double t321 = t248*t259;
   const double t322 = t288*t282;
-  const double t323 = t320 - t259*t321 + t246 - t288*t322 - t257*t258;
+  const double t323 = t320 + (t246 - t257*t258) - t259*t321 - t288*t322;
   const double t324 = 1.0/t323;
   const double t325 = t244 + t320;
   const double t326 = c_right_elbow*t251;
@@ -1201,11 +1202,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t332 = c_right_wrist_1*t331;
   const double t333 = t169 + k37;
   const double t334 = t333*s_right_wrist_1;
-  const double t335 = c_right_wrist_2*k22 - t332 + t334 + k43;
+  const double t335 = c_right_wrist_2*k22 + k43 + t334 - t332;
   const double t336 = t335*c_right_elbow;
   const double t337 = s_right_wrist_1*t331 + t333*c_right_wrist_1;
   const double t338 = s_right_elbow*t337;
-  const double t339 = k21*c_right_wrist_2 + t336 + k54 + t338;
+  const double t339 = k21*c_right_wrist_2 + k54 + t336 + t338;
   const double t340 = c_right_elbow*t337;
   const double t341 = t340 - t335*s_right_elbow;
   const double t342 = s_right_shoulder_lift*t341;
@@ -1214,25 +1215,23 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t345 = t332 - t334;
   const double t346 = -t345*c_right_elbow + t338;
   const double t347 = t345*s_right_elbow + t340;
-  const double t348 = (t244 + (c_right_shoulder_lift*(t326 + s_right_elbow*t250) + t253*s_right_shoulder_lift)*k55
-                       + t254 + k33 + t255)*c_right_shoulder_pan + (c_right_shoulder_lift*t346
-      + s_right_shoulder_lift*t347)*s_right_shoulder_pan;
+  const double t348 = (t244 + k33 + t255 + t254 + (c_right_shoulder_lift*(t326 + s_right_elbow*t250)
+                                                   + t253*s_right_shoulder_lift)*k55)*c_right_shoulder_pan
+      + (c_right_shoulder_lift*t346 + s_right_shoulder_lift*t347)*s_right_shoulder_pan;
   const double t349 = t127*t245;
-  const double t350 = (-t348 + t240*t181 + t349)*t249;
+  const double t350 = (t349 - t348 + t240*t181)*t249;
   const double t351 = t336 + t338;
-  const double t352 = t170*t181 + t349 - t281*t350 - (c_right_shoulder_pan*
-                                                      (t244 + (t328 - t286*s_right_shoulder_lift)*k55 + t287)
-                                                      + (t342 + c_right_shoulder_lift*t351)*s_right_shoulder_pan);
+  const double t352 = t170*t181 + (t349 - (c_right_shoulder_pan*(t244 + t287 + (t328 - t286*s_right_shoulder_lift)*k55)
+                                           + (t342 + c_right_shoulder_lift*t351)*s_right_shoulder_pan)) - t281*t350;
   const double t353 = t283*t352;
-  const double t354 = t324*(-((t325 + t330*k52)*c_right_shoulder_pan + t344) - t350*t321 - t322*t353 + t349
-                            + t181*t257);
+  const double t354 = t324*(t349 - ((t325 + t330*k52)*c_right_shoulder_pan + t344) + t181*t257 - t350*t321 - t322*t353);
   const double t355 = k35*s_left_wrist_1;
   const double t356 = t108*c_left_wrist_1;
   const double t357 = t355 + k42 + t356;
   const double t358 = c_left_elbow*t357;
   const double t359 = s_left_wrist_1*k10*s_left_wrist_2 + k35*c_left_wrist_1;
   const double t360 = s_left_elbow*t359;
-  const double t361 = t358 + t360 + k51;
+  const double t361 = t358 + k51 + t360;
   const double t362 = c_left_elbow*t359;
   const double t363 = -t362 + s_left_elbow*t357;
   const double t364 = c_left_shoulder_lift*t361 - t363*s_left_shoulder_lift;
@@ -1268,17 +1267,17 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t394 = t376*(t379 - t367*t393);
   const double t395 = t394*t375;
   const double t396 = k40 + t389*k6;
-  const double t397 = -t395*t394 + k40 + t388 - t392*t393;
+  const double t397 = k40 - t392*t393 + t388 - t395*t394;
   const double t398 = 1.0/t397;
-  const double t399 = (-t395*t384 + t396 + t388 - t392*t383)*t398;
+  const double t399 = (t396 + t388 - t392*t383 - t395*t384)*t398;
   const double t400 = t397*t399;
-  const double t401 = -t384*t385 + t388 + t391 - t382*t383 - t399*t400;
+  const double t401 = t388 + t391 - t382*t383 - t384*t385 - t399*t400;
   const double t402 = 1.0/t401;
   const double t403 = (c_left_wrist_2*k59 + k15)*s_left_wrist_2;
   const double t404 = t403*c_left_wrist_1;
   const double t405 = k37 + t109;
   const double t406 = t405*s_left_wrist_1;
-  const double t407 = -t404 + t406 + k14*c_left_wrist_2 + k43;
+  const double t407 = t406 + (k14*c_left_wrist_2 + k43) - t404;
   const double t408 = t403*s_left_wrist_1 + c_left_wrist_1*t405;
   const double t409 = c_left_elbow*t408;
   const double t410 = -s_left_elbow*t407 + t409;
@@ -1291,19 +1290,19 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t417 = t409 + s_left_elbow*t416;
   const double t418 = c_left_elbow*t416 - t413;
   const double t419 = -t6*t368;
-  const double t420 = -t367*t121 + s_left_shoulder_pan*(t417*s_left_shoulder_lift - c_left_shoulder_lift*t418)
-      + c_left_shoulder_pan*((s_left_shoulder_lift*t380 - c_left_shoulder_lift*(t362 - s_left_elbow*t377))*k60 + t378
-                             + t381 + t373) + t419;
+  const double t420 = s_left_shoulder_pan*(t417*s_left_shoulder_lift - c_left_shoulder_lift*t418)
+      + c_left_shoulder_pan*((s_left_shoulder_lift*t380 - c_left_shoulder_lift*(t362 - s_left_elbow*t377))*k60
+                             + (t378 + t373 + t381)) + t419 - t367*t121;
   const double t421 = t376*t420;
   const double t422 = s_left_shoulder_pan*(t411 + t414*c_left_shoulder_lift)
-      + c_left_shoulder_pan*((t389*s_left_shoulder_lift + t415)*k60 + t396 + t387) - t395*t421 - t392*t121 + t419;
+      + c_left_shoulder_pan*((t389*s_left_shoulder_lift + t415)*k60 + (t396 + t387)) + t419 - t392*t121 - t395*t421;
   const double t423 = t398*t422;
   const double t424 = t391 + t387;
   const double t425 = t415 + t361*s_left_shoulder_lift;
-  const double t426 = t412 + k61 + t413 + k13*c_left_wrist_2;
+  const double t426 = t412 + (k61 + k13*c_left_wrist_2) + t413;
   const double t427 = t411 + t426*c_left_shoulder_lift;
   const double t428 = s_left_shoulder_pan*t427;
-  const double t429 = t402*(-t423*t400 - t421*t385 + c_left_shoulder_pan*(t424 + k60*t425) - t382*t121 + t428 + t419);
+  const double t429 = t402*(c_left_shoulder_pan*(t424 + k60*t425) + t419 + t428 - t382*t121 - t421*t385 - t423*t400);
   const double t430 = c_left_shoulder_lift*t410;
   const double t431 = -s_left_shoulder_lift*t4 + c_left_shoulder_lift*t1;
   const double t432 = k0*t431;
@@ -1311,25 +1310,25 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t434 = t430 + t433;
   const double t435 = t426*s_left_shoulder_lift;
   const double t436 = k17*t365;
-  const double t437 = (t436*t367 + t417*c_left_shoulder_lift + t433 + t418*s_left_shoulder_lift)*t376;
-  const double t438 = t398*(t434 + t436*t392 - t414*s_left_shoulder_lift - t395*t437);
-  const double t439 = t402*(t434 - t435 - t438*t400 + t436*t382 - t437*t385);
+  const double t437 = (t436*t367 + (t417*c_left_shoulder_lift + t433 + t418*s_left_shoulder_lift))*t376;
+  const double t438 = t398*(t434 - t414*s_left_shoulder_lift + t436*t392 - t395*t437);
+  const double t439 = t402*(t434 - t435 + t436*t382 - t437*t385 - t438*t400);
   const double t440 = t401*t439;
   const double t441 = t375*t437;
   const double t442 = t438*t397;
   const double t443 = c_left_wrist_2*k62;
-  const double t444 = k1*t371 + k38 + t443 + k3*t370;
+  const double t444 = k1*t371 + (k38 + t443) + k3*t370;
   const double t445 = t113 + t444*c_left_wrist_1;
   const double t446 = k11 + t443;
   const double t447 = t446*s_left_wrist_1 + t116;
-  const double t448 = t445*c_left_wrist_1 + k63 + s_left_wrist_1*t447;
+  const double t448 = t445*c_left_wrist_1 + (k63 + s_left_wrist_1*t447);
   const double t449 = t446*c_left_wrist_1 - t113;
   const double t450 = k9*t359;
   const double t451 = -t116 + t444*s_left_wrist_1;
-  const double t452 = -t449*s_left_wrist_1 + t450 + t451*c_left_wrist_1;
+  const double t452 = t450 - t449*s_left_wrist_1 + t451*c_left_wrist_1;
   const double t453 = c_left_elbow*t448 - s_left_elbow*t452;
-  const double t454 = t445*s_left_wrist_1 + t450 - c_left_wrist_1*t447;
-  const double t455 = t451*s_left_wrist_1 + c_left_wrist_1*t449 + t386;
+  const double t454 = t445*s_left_wrist_1 + (t450 - c_left_wrist_1*t447);
+  const double t455 = t451*s_left_wrist_1 + (c_left_wrist_1*t449 + t386);
   const double t456 = -c_left_elbow*t454 + s_left_elbow*t455;
   const double t457 = c_left_elbow*t453 + k64 + s_left_elbow*t456;
   const double t458 = t363*k6;
@@ -1337,16 +1336,15 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t460 = c_left_elbow*t452 + s_left_elbow*t448;
   const double t461 = t458 + s_left_elbow*t459 - t460*c_left_elbow;
   const double t462 = t457*c_left_shoulder_lift + t461*s_left_shoulder_lift;
-  const double t463 = t460*s_left_elbow + c_left_elbow*t459 + t390;
+  const double t463 = t460*s_left_elbow + t390 + c_left_elbow*t459;
   const double t464 = t458 - s_left_elbow*t453 + c_left_elbow*t456;
   const double t465 = s_left_shoulder_lift*t463 + c_left_shoulder_lift*t464;
-  const double t466 = (s_left_shoulder_pan*t364 - c_left_shoulder_pan*(k56 + c_left_wrist_2*k10))*k8 + t121*t365
-      - t429*t440 + t6*t431 - t421*t441 - t442*t423 + s_left_shoulder_pan*
-      (-t462*s_left_shoulder_lift + k7*t364 + t465*c_left_shoulder_lift)
-      - c_left_shoulder_pan*(k16*c_left_wrist_2 + t435 + k65 - t430);
-  const double t467 = -t438*t442 + (-c_left_shoulder_lift*t461 + t457*s_left_shoulder_lift)*s_left_shoulder_lift
-      - t439*t440 - t441*t437 - t432*t431 - c_left_shoulder_lift*(s_left_shoulder_lift*t464 - c_left_shoulder_lift*t463)
-      - t436*t365 + k66;
+  const double t466 = (s_left_shoulder_pan*t364 - c_left_shoulder_pan*(k56 + c_left_wrist_2*k10))*k8 + t6*t431
+      - c_left_shoulder_pan*(k16*c_left_wrist_2 + k65 - t430 + t435) + t121*t365 - t421*t441
+      + s_left_shoulder_pan*(k7*t364 - t462*s_left_shoulder_lift + t465*c_left_shoulder_lift) - t442*t423 - t429*t440;
+  const double t467 = (-c_left_shoulder_lift*t461 + t457*s_left_shoulder_lift)*s_left_shoulder_lift
+      + (k66 - t432*t431 - t436*t365 - t441*t437) - c_left_shoulder_lift*
+      (s_left_shoulder_lift*t464 - c_left_shoulder_lift*t463) - t438*t442 - t439*t440;
   const double t468 = 1.0/t467;
   const double t469 = t466*t468;
   const double t470 = t38*t27;
@@ -1355,7 +1353,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t473 = t60*k2 + k31*t46;
   const double t474 = t40*t473;
   const double t475 = t61*t46 + t474;
-  const double t476 = t475 + t43 + k2*t65;
+  const double t476 = t475 + k2*t65 + t43;
   const double t477 = t476*c_left_wrist_2;
   const double t478 = t58*s_left_wrist_3;
   const double t479 = t46*t46;
@@ -1364,8 +1362,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t482 = t27*t34;
   const double t483 = t482*k4;
   const double t484 = -qd[5]*t60;
-  const double t485 = t484 + c_left_wrist_2*t31 - t32*s_left_wrist_2;
-  const double t486 = t481 + k12*(-c_left_wrist_1*t93 + t483 - k4*t31 + t87*s_left_wrist_1) + k3*t485;
+  const double t485 = t484 - t32*s_left_wrist_2 + c_left_wrist_2*t31;
+  const double t486 = t481 + k3*t485 + k12*(t483 - c_left_wrist_1*t93 + t87*s_left_wrist_1 - k4*t31);
   const double t487 = t486*s_left_wrist_2;
   const double t488 = (t470*k38 + (t38*t471 + (t472*k35 + t65*k37))) + ((-c_left_wrist_2*t44 + t477) - t487);
   const double t489 = k10*t485;
@@ -1381,7 +1379,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t499 = t490*t40;
   const double t500 = t499 + t65*k10;
   const double t501 = t500*c_left_wrist_2;
-  const double t502 = t496 + t498 + k35*t32 + t501;
+  const double t502 = t496 + k35*t32 + t498 + t501;
   const double t503 = t502*s_left_wrist_1;
   const double t504 = t495 + t503;
   const double t505 = t78*k43 + t17*k67;
@@ -1389,19 +1387,19 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t507 = t89 + t92;
   const double t508 = ((t488 + (t30*k43 + k9*t504)) - t506) + k42*t507;
   const double t509 = tau[4] + t32*k33 + t488 + t105*t366;
-  const double t510 = t105*t393 + tau[3] + t508 - t394*t509 + t32*k40;
+  const double t510 = t105*t393 + (tau[3] + t32*k40) + t508 - t394*t509;
   const double t511 = t81*k61 + t10*k68;
   const double t512 = t511*t15;
   const double t513 = -t73;
   const double t514 = t69 + t513;
   const double t515 = k42*t90;
-  const double t516 = k42*t32 + t495 + t515 + t503;
+  const double t516 = k42*t32 + t515 + t495 + t503;
   const double t517 = c_left_elbow*t516;
   const double t518 = k42*t79 + k42*t77;
   const double t519 = t518 + t502*c_left_wrist_1 - t494*s_left_wrist_1;
   const double t520 = t519*s_left_elbow;
   const double t521 = t517 + t520;
-  const double t522 = t32*k46 - t399*t510 - t512 + k61*t20 + tau[2] + t105*t383 + t508 - t384*t509 + k49*t514 + t521*k6;
+  const double t522 = t32*k46 + tau[2] + k49*t514 - t512 + k61*t20 + t521*k6 + t105*t383 + t508 - t384*t509 - t399*t510;
   const double t523 = t71*k70;
   const double t524 = c_left_shoulder_pan*t523;
   const double t525 = t10*k61 + t81*k72;
@@ -1413,95 +1411,96 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t531 = t17*t530;
   const double t532 = t531 - t78*t505;
   const double t533 = t34*k33 + t27*k37;
-  const double t534 = t38*t533 + t38*k74*t34;
-  const double t535 = t45 + t534 + t32*k37 + k4*(t498 + t501) + t104;
+  const double t534 = t38*t533 + t38*(k74*t34);
+  const double t535 = t45 + (t534 + t32*k37) + k4*(t498 + t501) + t104;
   const double t536 = t27*t533;
   const double t537 = t536 + t492*k36;
-  const double t538 = t486*c_left_wrist_2 + t537 + k38*t31 + k35*(t99 + t101) + t476*s_left_wrist_2 + k4*(t489 + t491);
-  const double t539 = k9*(t528 + t529) + t532 - t535*c_left_wrist_1 + t538*s_left_wrist_1 + k42*(t100 + t97);
+  const double t538 = t486*c_left_wrist_2 + (t537 + k38*t31 + k35*(t99 + t101) + t476*s_left_wrist_2
+                                             + k4*(t489 + t491));
+  const double t539 = k9*(t528 + t529) + (t532 + k42*(t100 + t97)) + t538*s_left_wrist_1 - t535*c_left_wrist_1;
   const double t540 = t530*t25;
-  const double t541 = t538*c_left_wrist_1 + t535*s_left_wrist_1 + t32*k43 + t30*k67 + t540;
+  const double t541 = t538*c_left_wrist_1 + (t32*k43 + t540 + t30*k67) + t535*s_left_wrist_1;
   const double t542 = t32*k71 + k48*t20 + t526 + t539*s_left_elbow - c_left_elbow*t541;
   const double t543 = t10*t525;
   const double t544 = -t81*t511 + t543;
   const double t545 = k42*t21 + t529;
   const double t546 = k42*t78;
   const double t547 = t528 + t17*t546;
-  const double t548 = t544 + c_left_shoulder_pan*k75 + s_left_elbow*t541 + t539*c_left_elbow + (t545 + t547)*k6;
-  const double t549 = -t439*t522 - t437*t509 - t438*t510 + t432*t44 + s_left_shoulder_pan*(k69 + t524) + tau[1]
-      + t542*s_left_shoulder_lift - t436*t105 - t548*c_left_shoulder_lift;
+  const double t548 = t544 + c_left_shoulder_pan*k75 + (t545 + t547)*k6 + s_left_elbow*t541 + t539*c_left_elbow;
+  const double t549 = t432*t44 + (s_left_shoulder_pan*(k69 + t524) + tau[1]) - t436*t105 - t437*t509 - t438*t510
+      + (t542*s_left_shoulder_lift - t548*c_left_shoulder_lift) - t439*t522;
   const double t550 = -t178*s_right_shoulder_lift + t177*c_right_shoulder_lift;
   const double t551 = k17*t550;
   const double t552 = c_right_shoulder_lift*t125 - s_right_shoulder_lift*t123;
   const double t553 = k19*t552;
   const double t554 = t245*t553;
-  const double t555 = t249*(-s_right_shoulder_lift*t346 - t240*t551 + t554 + c_right_shoulder_lift*t347);
+  const double t555 = t249*(t554 - s_right_shoulder_lift*t346 + c_right_shoulder_lift*t347 - t240*t551);
   const double t556 = t248*t555;
   const double t557 = c_right_shoulder_lift*t341;
   const double t558 = -t557;
   const double t559 = t339*s_right_shoulder_lift;
-  const double t560 = t283*(-t281*t555 - t551*t170 + t557 + t554 - t351*s_right_shoulder_lift);
-  const double t561 = t324*(-(t558 + t559) - t560*t322 - t551*t257 - t321*t555 + t554);
+  const double t560 = t283*(t557 + t554 - t351*s_right_shoulder_lift - t551*t170 - t281*t555);
+  const double t561 = t324*(t554 - (t558 + t559) - t551*t257 - t321*t555 - t560*t322);
   const double t562 = t323*t561;
   const double t563 = t560*t282;
   const double t564 = k62*c_right_wrist_2;
   const double t565 = k11 + t564;
   const double t566 = c_right_wrist_1*t565 + t172;
-  const double t567 = t242*k18 + t243*k3 + k38 + t564;
+  const double t567 = t242*k18 + t243*k3 + (k38 + t564);
   const double t568 = s_right_wrist_1*t567 + t175;
-  const double t569 = c_right_wrist_1*t566 + s_right_wrist_1*t568 + t278;
+  const double t569 = c_right_wrist_1*t566 + t278 + s_right_wrist_1*t568;
   const double t570 = -s_right_wrist_1*t565 + t175;
   const double t571 = k29*t251;
   const double t572 = -t172 + c_right_wrist_1*t567;
   const double t573 = c_right_wrist_1*t570 + t571 + s_right_wrist_1*t572;
   const double t574 = c_right_elbow*t569 + s_right_elbow*t573;
-  const double t575 = -c_right_wrist_1*t572 + k44 + s_right_wrist_1*t570;
-  const double t576 = c_right_wrist_1*t568 - s_right_wrist_1*t566 + t571;
+  const double t575 = k44 + s_right_wrist_1*t570 - c_right_wrist_1*t572;
+  const double t576 = c_right_wrist_1*t568 + (t571 - s_right_wrist_1*t566);
   const double t577 = s_right_elbow*t575 - t576*c_right_elbow;
   const double t578 = t319 + t574*c_right_elbow - t577*s_right_elbow;
   const double t579 = c_right_elbow*t573 - s_right_elbow*t569;
   const double t580 = t576*s_right_elbow + c_right_elbow*t575;
-  const double t581 = t579*c_right_elbow - s_right_elbow*t580 + k28*t327;
+  const double t581 = t579*c_right_elbow + k28*t327 - s_right_elbow*t580;
   const double t582 = -s_right_shoulder_lift*t578 + t581*c_right_shoulder_lift;
   const double t583 = c_right_shoulder_lift*t329 + s_right_shoulder_lift*t327;
-  const double t584 = t577*c_right_elbow + t574*s_right_elbow - k28*t327;
+  const double t584 = t577*c_right_elbow - k28*t327 + t574*s_right_elbow;
   const double t585 = t579*s_right_elbow + k48 + c_right_elbow*t580;
   const double t586 = -t584*s_right_shoulder_lift + c_right_shoulder_lift*t585;
-  const double t587 = s_right_shoulder_pan*(-t582*c_right_shoulder_lift + k20*t583 + t586*s_right_shoulder_lift)
-      - (t558 + t559 + k76 + c_right_wrist_2*k16)*c_right_shoulder_pan
-      + k27*(c_right_shoulder_pan*(k56 + t165) - t583*s_right_shoulder_pan);
-  const double t588 = -t551*t550 - t560*t563 - t562*t561 - s_right_shoulder_lift*
-      (t584*c_right_shoulder_lift + t585*s_right_shoulder_lift) - t552*t553 - t556*t555 + k66
-      + c_right_shoulder_lift*(c_right_shoulder_lift*t578 + t581*s_right_shoulder_lift);
+  const double t587 = s_right_shoulder_pan*(k20*t583 - t582*c_right_shoulder_lift + t586*s_right_shoulder_lift)
+      + (k27*(c_right_shoulder_pan*(k56 + t165) - t583*s_right_shoulder_pan)
+         - (t558 + (k76 + c_right_wrist_2*k16) + t559)*c_right_shoulder_pan);
+  const double t588 = k66 - t552*t553 - t551*t550 - t556*t555
+      - s_right_shoulder_lift*(t584*c_right_shoulder_lift + t585*s_right_shoulder_lift)
+      + c_right_shoulder_lift*(c_right_shoulder_lift*t578 + t581*s_right_shoulder_lift) - t560*t563 - t562*t561;
   const double t589 = 1.0/t588;
-  const double t590 = (-t350*t556 - t562*t354 - t563*t353 - t587 + t181*t550 - t127*t552)*t589;
+  const double t590 = (t181*t550 - t127*t552 - t350*t556 - t563*t353 - t587 - t562*t354)*t589;
   const double t591 = k77*t130 + t157*k37;
   const double t592 = k37*t294 - t591*t157;
-  const double t593 = s_right_wrist_2*t262 + t592 + t274*c_right_wrist_2 + t161*k38 + k35*(t205 + t209)
-      - (t293 + t296)*k30;
+  const double t593 = s_right_wrist_2*t262 + (t592 + t161*k38 + k35*(t205 + t209)) - (t293 + t296)*k30
+      + t274*c_right_wrist_2;
   const double t594 = t591*t143;
-  const double t595 = t143*k38*t130 + (t198 + t594);
-  const double t596 = t595 + (t301 + t304)*k30 + k37*t162 + t237;
+  const double t595 = t143*(k38*t130) + (t198 + t594);
+  const double t596 = t595 + ((t301 + t304)*k30 + k37*t162) + t237;
   const double t597 = t142*k43 + t203*k78;
   const double t598 = -t142*t597 + t290*t203;
   const double t599 = t303*s_right_wrist_2 + k35*t161;
   const double t600 = k35*t130;
   const double t601 = c_right_wrist_2*t300;
   const double t602 = t600*t157 - t601;
-  const double t603 = s_right_wrist_1*t593 - c_right_wrist_1*t596 + t598 + (t202 + t208)*k42 + (t599 + t602)*k29;
+  const double t603 = s_right_wrist_1*t593 + (t598 + (t202 + t208)*k42 + (t599 + t602)*k29) - c_right_wrist_1*t596;
   const double t604 = t138*t597;
-  const double t605 = s_right_wrist_1*t596 + t162*k43 + c_right_wrist_1*t593 + t153*k44 + t604;
+  const double t605 = s_right_wrist_1*t596 + (t162*k43 + t604 + t153*k44 + c_right_wrist_1*t593);
   const double t606 = t137*k54 + t200*k72;
   const double t607 = -t200*t315 - t606*t137;
   const double t608 = t599 + k42*t160;
   const double t609 = k42*t203;
   const double t610 = t609*t142 + t602;
-  const double t611 = t603*c_right_elbow + s_right_elbow*t605 + t607 + k75*c_right_shoulder_pan + (t608 + t610)*k28;
+  const double t611 = t603*c_right_elbow + (t607 + k75*c_right_shoulder_pan + (t608 + t610)*k28) + s_right_elbow*t605;
   const double t612 = t523*c_right_shoulder_pan;
   const double t613 = t133*t606;
-  const double t614 = t605*c_right_elbow + t613 - s_right_elbow*t603 + k48*t150 + t162*k54;
-  const double t615 = c_right_shoulder_lift*t611 + s_right_shoulder_pan*(k79 + t612) + t164*t553 - t318*t561 + tau[7]
-      + s_right_shoulder_lift*t614 - t560*t308 - t276*t555 + t551*t238;
+  const double t614 = t605*c_right_elbow + (t613 + t162*k54 + k48*t150) - s_right_elbow*t603;
+  const double t615 = c_right_shoulder_lift*t611 + (s_right_shoulder_pan*(k79 + t612) + tau[7] + t164*t553 + t551*t238
+                                                    - t276*t555) + s_right_shoulder_lift*t614 - t560*t308 - t318*t561;
   const double t616 = qd[7]*qd[7];
   const double t617 = t128*k76;
   const double t618 = t617 + qd[7]*k66;
@@ -1520,58 +1519,59 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t631 = k51*t213 + k51*t210;
   const double t632 = c_right_shoulder_lift*(s_right_elbow*t310 + t631 + c_right_elbow*t313);
   const double t633 = k51*t219;
-  const double t634 = (t633 + t311 + k51*t162 + t314)*s_right_shoulder_lift;
+  const double t634 = (t633 + k51*t162 + t311 + t314)*s_right_shoulder_lift;
   const double t635 = k56*t71;
   const double t636 = s_left_shoulder_pan*s_left_shoulder_pan;
   const double t637 = (t625 + k56*t629) + t635*t636;
   const double t638 = t84*k51 + k51*t82;
   const double t639 = (t638 - s_left_elbow*t516 + t519*c_left_elbow)*c_left_shoulder_lift;
   const double t640 = t74*k51;
-  const double t641 = -s_left_shoulder_lift*(t517 + t640 + t32*k51 + t520);
+  const double t641 = -s_left_shoulder_lift*(t517 + (t640 + t32*k51) + t520);
   const double t642 = c_left_shoulder_pan*s_left_shoulder_pan;
   const double t643 = t642*t635;
   const double t644 = t9*t628;
   const double t645 = t34*k37;
   const double t646 = t644 + ((t512 + t470*k74) + (t38*t645 + t506));
-  const double t647 = c_left_shoulder_pan*(t20*k71 + k7*(t639 + t641) + k36*t65 - t477 + t472*k34 + k51*t514 + t507*k85
-                                           - k9*t504 + t646 + k45*t30 - t521*k6 + t487 + k86*t32);
+  const double t647 = c_left_shoulder_pan*(t20*k71 + (k51*t514 + k86*t32) + k45*t30 + t507*k85 + k36*t65 + t646
+                                           + t472*k34 - t477 - k9*t504 + t487 - t521*k6 + k7*(t639 + t641));
   const double t648 = c_right_shoulder_pan*s_right_shoulder_pan;
   const double t649 = t635*t648;
   const double t650 = s_right_shoulder_pan*s_right_shoulder_pan*k87;
   const double t651 = (t616*k87 + t650*t71) + t623;
-  const double t652 = (t620 - c_right_shoulder_lift*t614 + t611*s_right_shoulder_lift + k20*(t621 + t623) + t149*k70)*
-      s_right_shoulder_pan + (t542*c_left_shoulder_lift + t548*s_left_shoulder_lift + k7*(t625 + t626) - t628*t7
-                              + t630)*s_left_shoulder_pan - c_right_shoulder_pan*
-      (t618*t132 + k20*(t632 + t634) + k84*t162 + t317) + (s_left_shoulder_pan*(t626 + t637)
-                                                           + c_left_shoulder_pan*(t639 + t641 + t643))*k8 + t647
-      + k27*(c_right_shoulder_pan*(t649 + t632 + t634) - s_right_shoulder_pan*(t621 + t651));
-  const double t653 = -t6*t44 + t105*t121 + t127*t164 - t181*t238 - t318*t354 - t308*t353 - t469*t549 - t429*t522
-      - t590*t615 - t423*t510 + tau[0] - t350*t276 - t421*t509 - t652;
+  const double t652 = (t620 + t149*k70 + k20*(t621 + t623) - c_right_shoulder_lift*t614 + t611*s_right_shoulder_lift)*
+      s_right_shoulder_pan + (t542*c_left_shoulder_lift + (k7*(t625 + t626) + (t630 - t628*t7))
+                              + t548*s_left_shoulder_lift)*s_left_shoulder_pan
+      + (t647 - c_right_shoulder_pan*(t618*t132 + k84*t162 + k20*(t632 + t634) + t317)
+         + ((s_left_shoulder_pan*(t626 + t637) + c_left_shoulder_pan*(t639 + t643 + t641))*k8
+            + k27*(c_right_shoulder_pan*(t649 + t632 + t634) - s_right_shoulder_pan*(t621 + t651))));
+  const double t653 = tau[0] - t6*t44 + t127*t164 - t181*t238 + t105*t121 - t421*t509 - t350*t276 - t423*t510
+      - t308*t353 - t429*t522 - t318*t354 - t652 - t469*t549 - t590*t615;
   const double t654 = k90*t330;
   const double t655 = s_right_shoulder_pan*(t343*c_right_shoulder_pan
-                                            + s_right_shoulder_pan*(-t582*s_right_shoulder_lift + t654
-      - c_right_shoulder_lift*t586 + k70));
+                                            + s_right_shoulder_pan*(t654 + k70 - t582*s_right_shoulder_lift
+      - c_right_shoulder_lift*t586));
   const double t656 = k91*t425;
-  const double t657 = -k88*t330 - t282*t353*t353 - t180*t181 - t127*t126 + k89*t425 + t655
-      + c_left_shoulder_pan*(c_left_shoulder_pan*(t424 + t656) + t428) + k92 - t421*t421*t375 - t248*t350*t350
-      - t120*t121 - t397*t423*t423 - t469*t469*t467 - t401*t429*t429 - t5*t6 - t323*t354*t354
-      + s_left_shoulder_pan*(s_left_shoulder_pan*(c_left_shoulder_lift*t462 + t465*s_left_shoulder_lift + t656 + k70)
-                             + c_left_shoulder_pan*t427) + ((t325 + t654)*c_right_shoulder_pan + t344)*
-      c_right_shoulder_pan - t588*t590*t590;
+  const double t657 = k92 - k88*t330 + k89*t425 - (t127*t126 + t5*t6) - t180*t181
+      + ((t325 + t654)*c_right_shoulder_pan + t344)*c_right_shoulder_pan
+      + (c_left_shoulder_pan*(c_left_shoulder_pan*(t424 + t656) + t428) - t120*t121) - t421*t375*t421 - t248*t350*t350
+      - t282*t353*t353 - t397*t423*t423 + (t655 + s_left_shoulder_pan*
+                                           (s_left_shoulder_pan*(c_left_shoulder_lift*t462 + (t656 + k70)
+      + t465*s_left_shoulder_lift) + c_left_shoulder_pan*t427)) - t401*t429*t429 - t323*t354*t354 - t469*t467*t469
+      - t588*t590*t590;
   const double t658 = 1.0/t657;
   const double t659 = t653*t658;
   const double t660 = -t469*t659 + t468*t549;
-  const double t661 = t402*t522 - t439*t660 - t429*t659;
-  const double t662 = -t399*t661 + t398*t510 - t438*t660 - t423*t659;
-  const double t663 = t376*t509 - t384*t661 - t394*t662 - t421*t659 - t437*t660;
-  const double t664 = -t436*t660 + t366*t663 + t661*t383 + t105*k17 + t393*t662 + t121*t659;
-  const double t665 = c_left_wrist_2*(-t663 - t661 - t662) + t432*t660 + k0*t44 - t6*t659;
+  const double t661 = t402*t522 - t429*t659 - t439*t660;
+  const double t662 = t398*t510 - t423*t659 - t438*t660 - t399*t661;
+  const double t663 = t376*t509 - t421*t659 - t437*t660 - t384*t661 - t394*t662;
+  const double t664 = t105*k17 + t121*t659 - t436*t660 + t661*t383 + t393*t662 + t366*t663;
+  const double t665 = t432*t660 + (k0*t44 - t6*t659) - c_left_wrist_2*(t663 + (t661 + t662));
   const double t666 = t589*t615 - t590*t659;
-  const double t667 = -t659*t354 + t324*t318 - t666*t561;
-  const double t668 = -t288*t667 + t283*t308 - t560*t666 - t659*t353;
+  const double t667 = t324*t318 - t659*t354 - t666*t561;
+  const double t668 = t283*t308 - t659*t353 - t560*t666 - t288*t667;
   const double t669 = t249*t276 - t350*t659 - t666*t555 - t259*t667 - t668*t280;
-  const double t670 = t667*t258 + k17*t238 + t551*t666 + t669*t241 + t277*t668 - t181*t659;
-  const double t671 = t164*k19 + c_right_wrist_2*(-t667 - t669 - t668) + t666*t553 + t127*t659;
+  const double t670 = t667*t258 + (k17*t238 - t181*t659 + t551*t666) + t277*t668 + t669*t241;
+  const double t671 = t164*k19 + t127*t659 + t666*t553 - c_right_wrist_2*(t667 + t668 + t669);
   const double t672 = -t9*s_left_wrist_2;
   const double t673 = c_left_shoulder_lift*t7;
   const double t674 = s_left_shoulder_lift*t7;
@@ -1587,10 +1587,10 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t684 = s_left_elbow*t682 + t676*qd[3] + t683*c_left_elbow;
   const double t685 = qd[3]*t675 - t683*s_left_elbow + c_left_elbow*t682;
   const double t686 = s_left_wrist_1*t675 + t676*c_left_wrist_1;
-  const double t687 = c_left_wrist_1*t684 + t685*s_left_wrist_1 + t686*qd[4];
+  const double t687 = c_left_wrist_1*t684 + t686*qd[4] + t685*s_left_wrist_1;
   const double t688 = s_left_shoulder_pan*t659;
   const double t689 = -t8 - t688;
-  const double t690 = qd[5]*t678 + s_left_wrist_2*t687 - t689*c_left_wrist_2;
+  const double t690 = qd[5]*t678 - t689*c_left_wrist_2 + s_left_wrist_2*t687;
   const double t691 = k2*t690;
   const double t692 = t677*s_left_wrist_2;
   const double t693 = t9*c_left_wrist_2;
@@ -1602,19 +1602,19 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t699 = -c_left_shoulder_pan*k5;
   const double t700 = -s_left_shoulder_pan*k8*t659;
   const double t701 = t8 + t688;
-  const double t702 = t699 + t700 - k7*t701 + k7*t8;
-  const double t703 = t698*k6 - t702*s_left_shoulder_lift - t689*k6;
+  const double t702 = t699 + k7*t8 + t700 - k7*t701;
+  const double t703 = t698*k6 - t689*k6 - t702*s_left_shoulder_lift;
   const double t704 = t81*t9;
   const double t705 = k58*t15;
-  const double t706 = t702*c_left_shoulder_lift - t704*k58 + t705*t674;
+  const double t706 = t702*c_left_shoulder_lift + (t705*t674 - t704*k58);
   const double t707 = t696*t676 - t697*k57 + s_left_elbow*t703 + t706*c_left_elbow;
   const double t708 = c_left_wrist_1*t707;
   const double t709 = -t706*s_left_elbow;
   const double t710 = c_left_elbow*t703;
   const double t711 = t17*t676 + t25*t675;
-  const double t712 = t709 - k9*t689 + t710 + k9*t711;
+  const double t712 = t709 + (k9*t711 - k9*t689) + t710;
   const double t713 = s_left_wrist_1*t712;
-  const double t714 = s_left_wrist_1*t684 - t685*c_left_wrist_1 + qd[4]*t677;
+  const double t714 = s_left_wrist_1*t684 + qd[4]*t677 - t685*c_left_wrist_1;
   const double t715 = t714 + t38*t9;
   const double t716 = k6*t682;
   const double t717 = t716 + k9*t685;
@@ -1627,8 +1627,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t724 = (-t718*k9 + t98*t675) + t723;
   const double t725 = t678*t46 + t686*t40;
   const double t726 = (t694*t56 + (c_left_wrist_3*t678 + t686*s_left_wrist_3)*t51)*k1;
-  const double t727 = k10*(c_left_wrist_2*(t708 + t713 + t715*k4 + t66*t677)
-                           + (t717 + (t38*t677 + t686*t27)*k93 + t724)*s_left_wrist_2)
+  const double t727 = k10*(c_left_wrist_2*(t708 + t66*t677 + t713 + t715*k4)
+                           + (t717 + ((t38*t677 + t686*t27)*k93 + t724))*s_left_wrist_2)
       + ((k2*t725 + c_left_wrist_3*t726) + k11*t714);
   const double t728 = t692 + t693;
   const double t729 = t40*t728;
@@ -1641,85 +1641,85 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t736 = t735*c_left_wrist_2;
   const double t737 = (t729 + t730 + t714)*k10;
   const double t738 = k35*t34;
-  const double t739 = t737*s_left_wrist_2 + ((t738*t686 + t27*t9*k34) + k35*t687);
+  const double t739 = t737*s_left_wrist_2 + ((t738*t686 + t27*(t9*k34)) + k35*t687);
   const double t740 = t736 + ((t718*k85 + t546*t675) + t739);
   const double t741 = k95*t9 + t675*k43;
   const double t742 = t9*t34;
   const double t743 = t686*k37 + k77*t9;
   const double t744 = k2*t728 + t686*k31;
-  const double t745 = k1*t690 + k3*t725 + k2*t714 + t744*t40 + t473*t678;
-  const double t746 = c_left_wrist_2*t687 + t689*s_left_wrist_2 - qd[5]*t728;
+  const double t745 = k1*t690 + (k3*t725 + t744*t40 + t473*t678 + k2*t714);
+  const double t746 = c_left_wrist_2*t687 + (t689*s_left_wrist_2 - qd[5]*t728);
   const double t747 = t746*k10;
   const double t748 = (t686*t60 + t46*t728)*k10;
   const double t749 = k97*t46;
   const double t750 = k4*t34;
-  const double t751 = k3*t746 - t744*t60 - t695*c_left_wrist_3 + t726*s_left_wrist_3 + t749*t686 - t473*t728
-      + k12*(s_left_wrist_1*t707 + t750*t686 - (t27*t9 + t687)*k4 - c_left_wrist_1*t712);
-  const double t752 = t742*k96 + t27*t743 + k38*t687 + t745*s_left_wrist_2 + k4*(t747 + t748) + t686*t533
-      + t751*c_left_wrist_2 + k35*(t717 + t724);
+  const double t751 = k3*t746 + (t749*t686 - t744*t60 - t473*t728 - t695*c_left_wrist_3 + t726*s_left_wrist_3)
+      + k12*(s_left_wrist_1*t707 + t750*t686 - c_left_wrist_1*t712 - (t27*t9 + t687)*k4);
+  const double t752 = t742*k96 + t27*t743 + t686*t533 + k38*t687 + k35*(t717 + t724) + t745*s_left_wrist_2
+      + k4*(t747 + t748) + t751*c_left_wrist_2;
   const double t753 = k74*t34 + t533;
   const double t754 = t737*c_left_wrist_2;
   const double t755 = -t735*s_left_wrist_2;
-  const double t756 = k36*t689 + t753*t677 + t691 + t731 + t38*(k38*t9 + t743) + (t754 + t755)*k4;
+  const double t756 = k36*t689 + (t753*t677 + t38*(k38*t9 + t743)) + t691 + (t754 + t755)*k4 + t731;
   const double t757 = k67*t675 + t9*k45;
-  const double t758 = k42*(t716 + t723) + t530*t675 + t17*t741 + k9*(t736 + t739) + t752*s_left_wrist_1
-      - c_left_wrist_1*t756 - t78*t757 + t9*t505;
-  const double t759 = k67*t684 + t530*t676 + t752*c_left_wrist_1 + t25*t741 + s_left_wrist_1*t756 + t689*k45;
+  const double t758 = k42*(t716 + t723) + (t530*t675 + (t17*t741 - t78*t757) + t9*t505) + k9*(t736 + t739)
+      + t752*s_left_wrist_1 - c_left_wrist_1*t756;
+  const double t759 = k67*t684 + (t530*t676 + t25*t741 + t689*k45) + t752*c_left_wrist_1 + s_left_wrist_1*t756;
   const double t760 = t9*k71;
   const double t761 = c_left_shoulder_lift*k68;
   const double t762 = t760 + t761*t7;
   const double t763 = c_left_shoulder_lift*k61;
   const double t764 = (k98*s_left_shoulder_pan + c_left_shoulder_pan*t763)*qd[0];
-  const double t765 = (t734 + t740)*k6 + k51*(t721 + t720) + c_left_elbow*t758 + s_left_elbow*t759 - t81*t762
-      + t673*t525 + t764*t10 + t511*t9;
-  const double t766 = -t764*t15 + k48*t683 - t525*t674 - c_left_elbow*t759 + s_left_elbow*t758 + t689*k61;
+  const double t765 = (t734 + t740)*k6 + (k51*(t721 + t720) + (t764*t10 - t81*t762 + t673*t525 + t511*t9))
+      + c_left_elbow*t758 + s_left_elbow*t759;
+  const double t766 = t689*k61 - (t764*t15 + t525*t674) + k48*t683 - c_left_elbow*t759 + s_left_elbow*t758;
   const double t767 = t751*s_left_wrist_2;
   const double t768 = t686*t38 + t27*t677;
   const double t769 = t745*c_left_wrist_2;
   const double t770 = t708 + t713;
-  const double t771 = (-t767 + k38*t768) + ((t769 + ((t733*c_left_wrist_2 + (t38*t9*k37 + t471*t677)) + k35*t770))
+  const double t771 = (-t767 + k38*t768) + ((t769 + ((t733*c_left_wrist_2 + (t38*(t9*k37) + t471*t677)) + k35*t770))
                                             + t714*k37);
   const double t772 = t689*k77 + t771 - t366*t732;
   const double t773 = t709 + t710;
   const double t774 = t25*t757;
   const double t775 = t676*t505;
-  const double t776 = k35*t768 + t754 + t689*k34 + t755;
+  const double t776 = k35*t768 + t755 + t689*k34 + t754;
   const double t777 = t776*s_left_wrist_1;
   const double t778 = t38*k100;
-  const double t779 = t778*t677 + t747 - k100*t742 + t748;
+  const double t779 = t778*t677 - k100*t742 + t748 + t747;
   const double t780 = c_left_wrist_1*t779;
   const double t781 = t777 + t780;
   const double t782 = k42*t773 + ((((-t774 - t775) + k9*t781) + k43*t684) + t771);
-  const double t783 = -t772*t394 - t732*t393 + t689*k99 + t782;
+  const double t783 = t689*k99 - t732*t393 + t782 - t772*t394;
   const double t784 = s_left_shoulder_pan*s_left_shoulder_pan;
   const double t785 = k101*t71;
   const double t786 = k49*s_left_shoulder_lift;
   const double t787 = -t25*k102;
   const double t788 = t697*k102 + t676*t787 - s_left_wrist_1*t779 + t776*c_left_wrist_1;
   const double t789 = t788*s_left_elbow;
-  const double t790 = t689*k85 + t777 + k42*t711 + t780;
+  const double t790 = t689*k85 + k42*t711 + t777 + t780;
   const double t791 = c_left_elbow*t790;
   const double t792 = t789 + t791;
   const double t793 = t511*t674;
   const double t794 = t15*t762;
-  const double t795 = -t772*t384 + t702*t786 + t792*k6 + t683*k61 - t732*t383 + t689*k103 - t793 - t794 - t399*t783
-      + t782;
-  const double t796 = -t765*c_left_shoulder_lift + t766*s_left_shoulder_lift
-      + c_left_shoulder_pan*(t524 + qd[1]*k65*qd[0]) + k56*(t699 + t700) + t436*t732 - t438*t783 + t784*t785 - t772*t437
-      - t795*t439 + k104*t701 - t733*t432;
-  const double t797 = s_left_shoulder_lift*t701 + c_left_shoulder_lift*t660 + t11;
+  const double t795 = t702*t786 + (t689*k103 - (t793 + t794)) + t683*k61 + t792*k6 - t732*t383 + t782 - t772*t384
+      - t399*t783;
+  const double t796 = t766*s_left_shoulder_lift - t765*c_left_shoulder_lift
+      + (c_left_shoulder_pan*(t524 + qd[1]*k65*qd[0]) + t784*t785 + k56*(t699 + t700) + k104*t701 - t733*t432
+         + t436*t732 - t772*t437 - t438*t783) - t795*t439;
+  const double t797 = s_left_shoulder_lift*t701 + t11 + c_left_shoulder_lift*t660;
   const double t798 = t797*c_left_elbow;
   const double t799 = s_left_shoulder_lift*t660;
   const double t800 = c_left_shoulder_lift*t701;
   const double t801 = t799 + t19 - t800;
-  const double t802 = t798 - s_left_elbow*t801 + t18;
+  const double t802 = t798 + t18 - s_left_elbow*t801;
   const double t803 = t797*s_left_elbow;
   const double t804 = c_left_elbow*t801;
-  const double t805 = t803 + t804 + t29;
+  const double t805 = t803 + t29 + t804;
   const double t806 = t805*s_left_wrist_1;
   const double t807 = t802*c_left_wrist_1;
   const double t808 = t806 - t807;
-  const double t809 = t664 + t808 + t64;
+  const double t809 = t664 + t64 + t808;
   const double t810 = t809*k10 + t499;
   const double t811 = t810*s_left_wrist_2;
   const double t812 = t802*s_left_wrist_1;
@@ -1729,7 +1729,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t816 = t797*k51 + t815;
   const double t817 = t15*k105;
   const double t818 = c_left_shoulder_lift*(t674*t817 - t704*k105 + t788*c_left_elbow - s_left_elbow*t790);
-  const double t819 = -(k51*t698 + t789 + t689*k49 + t791)*s_left_shoulder_lift;
+  const double t819 = -(k51*t698 + t689*k49 + t789 + t791)*s_left_shoulder_lift;
   const double t820 = t680 + t661;
   const double t821 = t820 + t662;
   const double t822 = t679 + t821 + t663;
@@ -1738,18 +1738,18 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t825 = s_left_shoulder_lift*t824;
   const double t826 = -t825;
   const double t827 = t679 + t820;
-  const double t828 = t826 - k6*t827 + t75;
+  const double t828 = t826 + t75 - k6*t827;
   const double t829 = s_left_elbow*t828;
   const double t830 = c_left_shoulder_lift*t824;
   const double t831 = t85 + t830;
   const double t832 = c_left_elbow*t831;
-  const double t833 = t829 + t80 + t832;
+  const double t833 = t829 + (t80 + t832);
   const double t834 = t679 + t821;
   const double t835 = c_left_elbow*t828 - s_left_elbow*t831;
-  const double t836 = -k9*t834 + t835 + t91;
+  const double t836 = t91 - k9*t834 + t835;
   const double t837 = t833*c_left_wrist_1 + s_left_wrist_1*t836;
   const double t838 = t808 + t64;
-  const double t839 = t837 + t67 + k4*t838;
+  const double t839 = t837 + (t67 + k4*t838);
   const double t840 = (-t8*k7 + t719*s_left_shoulder_pan) + k7*t701;
   const double t841 = t840 + t797*k6;
   const double t842 = t99 + k9*t802;
@@ -1757,34 +1757,35 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t844 = t813*s_left_wrist_2;
   const double t845 = c_left_wrist_2*t822;
   const double t846 = t844 - t845;
-  const double t847 = k36*t822 + k11*t809 + t823*k4 + t534 + (c_left_wrist_2*t839 + t843*s_left_wrist_2)*k10 + t63
-      + (t846 + t41)*k2;
+  const double t847 = k36*t822 + (t534 + t63) + k11*t809 + (t846 + t41)*k2 + t823*k4
+      + (c_left_wrist_2*t839 + t843*s_left_wrist_2)*k10;
   const double t848 = c_left_wrist_1*t847;
   const double t849 = t822*s_left_wrist_2 + c_left_wrist_2*t813;
   const double t850 = t849 + t484;
   const double t851 = c_left_wrist_1*t836;
   const double t852 = t833*s_left_wrist_1;
-  const double t853 = t481 + t850*k3 + k12*(-t851 + t483 - k4*t813 + t852);
+  const double t853 = t481 + t850*k3 + k12*(t483 + t852 - t851 - k4*t813);
   const double t854 = t853*c_left_wrist_2;
-  const double t855 = (-t665 + t846 + t41)*k1 + t475 + t809*k2;
+  const double t855 = (t41 - t665 + t846)*k1 + (t475 + t809*k2);
   const double t856 = t855*s_left_wrist_2;
   const double t857 = t854 + t856;
   const double t858 = t850*k10;
-  const double t859 = t857 + k4*(t858 + t491) + k38*t813 + t537 + k35*(t841 + t842);
+  const double t859 = t857 + (k4*(t858 + t491) + (k38*t813 + t537 + k35*(t841 + t842)));
   const double t860 = s_left_wrist_1*t859;
-  const double t861 = (t528 + t814)*k9 + t532 - t848 + k42*(t841 + t97) + t860;
+  const double t861 = (t528 + t814)*k9 + (t532 + k42*(t841 + t97)) - t848 + t860;
   const double t862 = t861*s_left_elbow;
   const double t863 = c_left_wrist_1*t859 + s_left_wrist_1*t847;
-  const double t864 = t863 + t805*k67 + k45*t834 + t540;
+  const double t864 = t863 + (t805*k67 + t540 + k45*t834);
   const double t865 = c_left_elbow*t864;
-  const double t866 = t862 + k48*t801 + k61*t827 - t865 + t526;
+  const double t866 = t862 + (k48*t801 + t526 + k61*t827) - t865;
   const double t867 = t861*c_left_elbow + s_left_elbow*t864;
-  const double t868 = t544 + k51*(t840 + t96) + t867 + k6*(t815 + t547);
+  const double t868 = t544 + k51*(t840 + t96) + k6*(t815 + t547) + t867;
   const double t869 = c_left_shoulder_lift*t866 + s_left_shoulder_lift*t868;
   const double t870 = t9*k65;
-  const double t871 = (t816 + t625)*k7 + t774 + (t818 + t819)*k7 + t645*t677 + t683*k71 + t869 + t701*k70 + k74*t768
-      + k45*t684 + t689*k46 + t775 + t773*k85 + k36*t715 + t702*k51*s_left_shoulder_lift + t767 - t792*k6 - k9*t781
-      + t793 - t9*t870 + t794 + k34*t770 + t630 - t769;
+  const double t871 = (t816 + t625)*k7 + (t774 + t645*t677 + (t793 + (t794 - t9*t870 + t630)) + t775 + k74*t768
+                                          + t701*k70 + t689*k46 + t683*k71 + t702*(k51*s_left_shoulder_lift) + k45*t684
+                                          + t773*k85 + k36*t715 + k34*t770 - t769 + t767 - k9*t781) - t792*k6
+      + (t818 + t819)*k7 + t869;
   const double t872 = t734 + (t624*t673 + k49*t722);
   const double t873 = t740 + k51*t682;
   const double t874 = t858 + t493;
@@ -1793,26 +1794,28 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t877 = t876 + t518;
   const double t878 = t875*s_left_wrist_1;
   const double t879 = c_left_wrist_1*t874;
-  const double t880 = t515 + k85*t834 + t878 + t879;
+  const double t880 = t515 + k85*t834 + t879 + t878;
   const double t881 = t877*c_left_elbow - s_left_elbow*t880;
   const double t882 = t638 + t881;
   const double t883 = c_left_shoulder_lift*t882;
   const double t884 = c_left_elbow*t880;
   const double t885 = t877*s_left_elbow;
-  const double t886 = t884 + t885 + t640 + k49*t827;
+  const double t886 = t884 + (t640 + k49*t827) + t885;
   const double t887 = -s_left_shoulder_lift*t886;
   const double t888 = t853*s_left_wrist_2;
   const double t889 = t855*c_left_wrist_2;
-  const double t890 = t805*k45 + k104*t660 + t827*k72 + t822*k33 + k73*t834 + k36*t838 + (t883 + t887)*k7 + t801*k71
-      + t888 - k9*(t878 + t879) + t835*k85 + t646 + t837*k34 + t32*k70 + (t825 + t513)*k51 - k6*(t884 + t885) - t889;
-  const double t891 = s_left_shoulder_pan*(-(t660*k87 + t883 + t887 + t643) + t872 + k106*t642*t71 + t873)
-      + c_left_shoulder_pan*(t818 + t816 + t819 + t637 + t71*(c_left_shoulder_pan*c_left_shoulder_pan*k56 + t784*k87));
-  const double t892 = c_left_shoulder_pan*t871 + (t681*k70 + (t872 + t873)*k7 + c_left_shoulder_lift*t766 + t870*t7
-                                                  - t890 + t765*s_left_shoulder_lift + t644)*s_left_shoulder_pan
-      + k8*t891;
-  const double t893 = (-t732*t121 + t733*t6 - t469*t796 - t423*t783 - t421*t772 - t795*t429 - t892)*t658;
+  const double t890 = t805*k45 + (k104*t660 + (t646 + t32*k70) + t801*k71 + t827*k72 + (t825 + t513)*k51) + k73*t834
+      + t822*k33 + t835*k85 + k36*t838 + t837*k34 - t889 + t888 - k9*(t878 + t879) - k6*(t884 + t885)
+      + (t883 + t887)*k7;
+  const double t891 = s_left_shoulder_pan*(t872 + k106*t71*t642 + t873 - (t660*k87 + t643 + t887 + t883))
+      + c_left_shoulder_pan*(t818 + (t816 + (t637 + t71*(c_left_shoulder_pan*k56*c_left_shoulder_pan + t784*k87)))
+                             + t819);
+  const double t892 = c_left_shoulder_pan*t871 + k8*t891 + (t681*k70 + (t870*t7 + t644) + (t872 + t873)*k7
+                                                            + c_left_shoulder_lift*t766 + t765*s_left_shoulder_lift
+                                                            - t890)*s_left_shoulder_pan;
+  const double t893 = (t733*t6 - t732*t121 - t421*t772 - t423*t783 - t795*t429 - t469*t796 - t892)*t658;
   const double t894 = -t13 - t14;
-  const double t895 = -t799 + t800 + t894*qd[2];
+  const double t895 = t894*qd[2] - t799 + t800;
   const double t896 = -t24;
   const double t897 = t894*c_left_elbow + t896;
   const double t898 = t546*t897;
@@ -1825,10 +1828,10 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t905 = -c_left_wrist_1*t897 + s_left_wrist_1*t901;
   const double t906 = t905*s_left_wrist_2;
   const double t907 = t40*t906;
-  const double t908 = -t900*c_left_wrist_1 + qd[4]*t905 + t903*s_left_wrist_1;
+  const double t908 = qd[4]*t905 - t900*c_left_wrist_1 + t903*s_left_wrist_1;
   const double t909 = t905*c_left_wrist_2;
   const double t910 = t909*t60;
-  const double t911 = (t907 + t908 + t910)*k10;
+  const double t911 = (t907 + t910 + t908)*k10;
   const double t912 = (k35*t904 + t738*t902) + t911*s_left_wrist_2;
   const double t913 = k94*(t902*t46 + t909*t40);
   const double t914 = t913*c_left_wrist_2;
@@ -1837,16 +1840,16 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t917 = -qd[5]*t906 + c_left_wrist_2*t904;
   const double t918 = t917*k10;
   const double t919 = (t46*t906 + t60*t902)*k10;
-  const double t920 = t918 + t919 + t905*t778;
+  const double t920 = t918 + (t919 + t905*t778);
   const double t921 = c_left_wrist_2*t911;
   const double t922 = t38*t902 + t27*t905;
   const double t923 = -t913*s_left_wrist_2;
-  const double t924 = t921 + t922*k35 + t923;
+  const double t924 = t921 + (t922*k35 + t923);
   const double t925 = t787*t901 - t920*s_left_wrist_1 + t924*c_left_wrist_1;
   const double t926 = t920*c_left_wrist_1;
   const double t927 = t924*s_left_wrist_1;
   const double t928 = t25*t897 + t17*t901;
-  const double t929 = t926 + t927 + t928*k42;
+  const double t929 = t926 + t928*k42 + t927;
   const double t930 = c_left_elbow*t929;
   const double t931 = t10*t10 + t894*t15;
   const double t932 = t925*s_left_elbow;
@@ -1858,39 +1861,38 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t937 = qd[5]*t909 + t904*s_left_wrist_2;
   const double t938 = k31*t902 + t905*t112;
   const double t939 = t902*t40 + t909*t46;
-  const double t940 = k1*t937 + t40*t938 + k2*t908 + t909*t473 + t939*k3;
+  const double t940 = k1*t937 + (t40*t938 + t909*t473 + t939*k3 + k2*t908);
   const double t941 = -t56*k1;
   const double t942 = (t902*s_left_wrist_3 + t909*c_left_wrist_3)*t57 + t941*t906;
-  const double t943 = t73 + t826 + k58*t74;
-  const double t944 = -t83 + t931*k6 - t830;
+  const double t943 = t73 + k58*t74 + t826;
+  const double t944 = t931*k6 - t83 - t830;
   const double t945 = t696*t901 + c_left_elbow*t943 + s_left_elbow*t944;
   const double t946 = c_left_elbow*t944;
   const double t947 = -s_left_elbow*t943;
   const double t948 = k9*t928 + t946 + t947;
   const double t949 = k1*t47;
   const double t950 = t949*t906 + t52*(-t909*s_left_wrist_3 + t902*c_left_wrist_3);
-  const double t951 = t942*s_left_wrist_3 - t473*t906 + t917*k3
-      + k12*(s_left_wrist_1*t945 - t948*c_left_wrist_1 - k4*t904 + t750*t902) - c_left_wrist_3*t950 + t749*t902
-      - t60*t938;
-  const double t952 = k35*(t934 + t935) + (t918 + t919)*k4 + t27*t936 + t902*t533 + t940*s_left_wrist_2
-      + t951*c_left_wrist_2 + k38*t904;
+  const double t951 = t942*s_left_wrist_3 + (t749*t902 - t60*t938 - t473*t906) - c_left_wrist_3*t950 + t917*k3
+      + k12*(s_left_wrist_1*t945 + t750*t902 - t948*c_left_wrist_1 - k4*t904);
+  const double t952 = k35*(t934 + t935) + (t27*t936 + t902*t533) + k38*t904 + (t918 + t919)*k4 + t940*s_left_wrist_2
+      + t951*c_left_wrist_2;
   const double t953 = t897*k43;
   const double t954 = c_left_wrist_1*t945;
   const double t955 = t948*s_left_wrist_1;
   const double t956 = (t939*k2 + k11*t908) + ((t907 + t910)*k3
-                                              + ((t954 + k4*t908 + t955 + t905*t66)*c_left_wrist_2
-                                                 + (t934 + (t38*t905 + t27*t902)*k93 + t935)*s_left_wrist_2)*k10);
+                                              + ((t954 + t905*t66 + t955 + k4*t908)*c_left_wrist_2
+                                                 + (t934 + ((t38*t905 + t27*t902)*k93 + t935))*s_left_wrist_2)*k10);
   const double t957 = t937*k2 + t956;
   const double t958 = t950*s_left_wrist_3 + c_left_wrist_3*t942;
-  const double t959 = t905*t753 + t957 + (t921 + t923)*k4 + t958 + t38*t936;
-  const double t960 = t952*c_left_wrist_1 + t953*t25 + t530*t901 + t903*k67 + t959*s_left_wrist_1;
+  const double t959 = t905*t753 + t38*t936 + t958 + (t921 + t923)*k4 + t957;
+  const double t960 = t952*c_left_wrist_1 + (t953*t25 + t530*t901 + t903*k67) + t959*s_left_wrist_1;
   const double t961 = t894*k61;
   const double t962 = t897*k44;
-  const double t963 = t530*t897 + t962*t78 + t17*t953 + k9*(t914 + t912) + k42*t935 - t959*c_left_wrist_1
-      + t952*s_left_wrist_1;
+  const double t963 = t530*t897 + (t962*t78 + t17*t953) + k42*t935 + k9*(t914 + t912) + t952*s_left_wrist_1
+      - t959*c_left_wrist_1;
   const double t964 = k48*t894;
-  const double t965 = s_left_elbow*t960 + t894*t525 + t961*t10 + (t898 + t915)*k6 + c_left_elbow*t963 + t81*t964;
-  const double t966 = -t961*t15 + k48*t797 - c_left_elbow*t960 + s_left_elbow*t963 - t543;
+  const double t965 = s_left_elbow*t960 + (t894*t525 + (t961*t10 + t81*t964) + (t898 + t915)*k6) + c_left_elbow*t963;
+  const double t966 = k48*t797 - (t961*t15 + t543) - c_left_elbow*t960 + s_left_elbow*t963;
   const double t967 = c_left_wrist_2*t940;
   const double t968 = t946 + t947;
   const double t969 = t951*s_left_wrist_2;
@@ -1902,21 +1904,20 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t975 = t954 + t955;
   const double t976 = t25*t962;
   const double t977 = t511*t10;
-  const double t978 = -t967 + t968*k85 + t969 + k36*t908 + t922*k74 + k51*t970 - t971 - k9*t972 + k7*t933 + t973
-      + t903*k45 - t974*k6 + t645*t905 + k34*t975 - t976 + t797*k71 + t977;
-  const double t979 = (s_left_shoulder_pan*t916 + c_left_shoulder_pan*t933)*k8
-      + s_left_shoulder_pan*(k7*t916 + s_left_shoulder_lift*(-t866 + t965) + c_left_shoulder_lift*(t966 + t868))
-      + c_left_shoulder_pan*t978;
+  const double t978 = t968*k85 + (t922*k74 + (t977 - t971 - t976 + t973 + t645*t905) + t797*k71 + k51*t970 + t903*k45)
+      + k36*t908 + k34*t975 - t967 + t969 - k9*t972 - t974*k6 + k7*t933;
+  const double t979 = (s_left_shoulder_pan*t916 + c_left_shoulder_pan*t933)*k8 + c_left_shoulder_pan*t978
+      + s_left_shoulder_pan*(k7*t916 + s_left_shoulder_lift*(-t866 + t965) + c_left_shoulder_lift*(t966 + t868));
   const double t980 = t957 + t958;
   const double t981 = -t937*k1;
   const double t982 = (-t969 + (t908*k37 + t471*t905)) + (((t922*k38 + t981*c_left_wrist_2) + t967) + k35*t975);
   const double t983 = t982 - t366*t980;
   const double t984 = k9*t972 + ((t903*k43 + k42*t968) + (t982 + (t976 - t973)));
-  const double t985 = -t983*t394 + t984 - t393*t980;
-  const double t986 = -t399*t985 - t983*t384 + t797*k61 - t383*t980 + k49*t970 + t984 - t977 + t971 + t974*k6;
-  const double t987 = s_left_shoulder_lift*t966 + t869 - t981*t432 - t438*t985 - t983*t437 - t986*t439 + t436*t980
-      - c_left_shoulder_lift*t965;
-  const double t988 = (-t979 - t121*t980 + t6*t981 - t985*t423 - t986*t429 - t421*t983 - t469*t987)*t658;
+  const double t985 = t984 - t393*t980 - t983*t394;
+  const double t986 = t797*k61 + (t971 - t977) + k49*t970 + t974*k6 - t383*t980 + t984 - t983*t384 - t399*t985;
+  const double t987 = s_left_shoulder_lift*t966 + (t436*t980 - t981*t432 - t983*t437 - t438*t985)
+      - c_left_shoulder_lift*t965 + (t869 - t986*t439);
+  const double t988 = (t6*t981 - t121*t980 - t421*t983 - t985*t423 - t986*t429 - t469*t987 - t979)*t658;
   const double t989 = -t23 + t896;
   const double t990 = t22 - c_left_wrist_1*t989;
   const double t991 = t990*s_left_wrist_2;
@@ -1931,7 +1932,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1000 = -t829;
   const double t1001 = -t832;
   const double t1002 = t25*t989 + t17*t17;
-  const double t1003 = t1000 + t1001 + k9*t1002;
+  const double t1003 = t1000 + (t1001 + k9*t1002);
   const double t1004 = t1003*s_left_wrist_1;
   const double t1005 = qd[3]*t989 - t804 + t899;
   const double t1006 = t990*qd[4] + t812 - t1005*c_left_wrist_1;
@@ -1940,7 +1941,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1009 = t949*t991 + t52*(c_left_wrist_3*t995 - t993*s_left_wrist_3);
   const double t1010 = t807 + qd[4]*t995 + t1005*s_left_wrist_1;
   const double t1011 = t1010*s_left_wrist_2 + qd[5]*t993;
-  const double t1012 = ((t990*t66 + t999 + t1004 + k4*t1006)*c_left_wrist_2
+  const double t1012 = ((t990*t66 + t1004 + t999 + k4*t1006)*c_left_wrist_2
                         + (t1007 + k93*(t38*t990 + t27*t995) + t1008)*s_left_wrist_2)*k10
       + ((t1009*s_left_wrist_3 + t1011*k2) + k11*t1006);
   const double t1013 = (t993*c_left_wrist_3 + t995*s_left_wrist_3)*t57 + t941*t991;
@@ -1948,13 +1949,13 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1015 = t997 + t1014;
   const double t1016 = t999 + t1004;
   const double t1017 = k31*t995 + t990*t112;
-  const double t1018 = t1011*k1 + k2*t1006 + k3*t996 + t40*t1017 + t993*t473;
+  const double t1018 = t1011*k1 + (k2*t1006 + (k3*t996 + t40*t1017 + t993*t473));
   const double t1019 = t1018*c_left_wrist_2;
   const double t1020 = -t1011*k1;
   const double t1021 = t990*t27 + t38*t995;
   const double t1022 = -qd[5]*t991 + c_left_wrist_2*t1010;
-  const double t1023 = t1013*s_left_wrist_3 - t1009*c_left_wrist_3 - t473*t991 + t1022*k3 - t60*t1017 + t749*t995
-      + k12*(t998*s_left_wrist_1 - k4*t1010 + t750*t995 - t1003*c_left_wrist_1);
+  const double t1023 = t1013*s_left_wrist_3 + (t749*t995 - t60*t1017 - t473*t991) - t1009*c_left_wrist_3 + t1022*k3
+      + k12*(t998*s_left_wrist_1 - k4*t1010 + (t750*t995 - t1003*c_left_wrist_1));
   const double t1024 = t1023*s_left_wrist_2;
   const double t1025 = ((k35*t1016 + t1019) + ((t1020*c_left_wrist_2 + (k38*t1021 - t1024)) + t990*t471)) + t1006*k37;
   const double t1026 = -t1015*t366 + t1025;
@@ -1965,7 +1966,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1031 = t1030*c_left_wrist_2;
   const double t1032 = (t993*t40 + t46*t995)*k94;
   const double t1033 = -t1032*s_left_wrist_2;
-  const double t1034 = t1031 + k35*t1021 + t1033;
+  const double t1034 = t1031 + (k35*t1021 + t1033);
   const double t1035 = s_left_wrist_1*t1034;
   const double t1036 = (t60*t995 + t46*t991)*k10;
   const double t1037 = t1022*k10;
@@ -1974,37 +1975,37 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1040 = t1035 + t1039;
   const double t1041 = t1000 + t1001;
   const double t1042 = (t1028 - t1029) + ((k9*t1040 + t1025) + (k42*t1041 + t802*k43));
-  const double t1043 = -t1015*t393 - t1026*t394 + t1042;
-  const double t1044 = -s_left_wrist_1*t1038 + c_left_wrist_1*t1034 + t17*t787;
-  const double t1045 = t1035 + t1039 + k42*t1002;
+  const double t1043 = t1042 - (t1015*t393 + t1026*t394);
+  const double t1044 = t17*t787 - s_left_wrist_1*t1038 + c_left_wrist_1*t1034;
+  const double t1045 = t1035 + k42*t1002 + t1039;
   const double t1046 = t1044*s_left_elbow + c_left_elbow*t1045 + t881;
-  const double t1047 = -t1015*t383 - t1026*t384 - t1043*t399 + k6*t1046 + t1042;
+  const double t1047 = k6*t1046 - (t1015*t383 + t1026*t384) + t1042 - t1043*t399;
   const double t1048 = t738*t995 + t1030*s_left_wrist_2;
   const double t1049 = t1032*c_left_wrist_2 + k35*t1010;
-  const double t1050 = t1048 + k42*(t989*t78 + t1005) + t1049;
+  const double t1050 = t1048 + (k42*(t989*t78 + t1005) + t1049);
   const double t1051 = k37*t995;
-  const double t1052 = t990*t753 + t997 + t38*t1051 + (t1031 + t1033)*k4 + t1014;
-  const double t1053 = k35*(t1007 + t1008) + c_left_wrist_2*t1023 + (t1036 + t1037)*k4 + t995*t533
-      + t1018*s_left_wrist_2 + k38*t1010 + t27*t1051;
+  const double t1052 = t990*t753 + t38*t1051 + t997 + (t1031 + t1033)*k4 + t1014;
+  const double t1053 = k35*(t1007 + t1008) + (t995*t533 + t27*t1051) + k38*t1010 + (t1036 + t1037)*k4
+      + t1018*s_left_wrist_2 + c_left_wrist_2*t1023;
   const double t1054 = t989*k43;
-  const double t1055 = -t1052*c_left_wrist_1 + t1053*s_left_wrist_1 + k9*(t1048 + t1049) + t1027*t78 + t530*t989
-      + t17*t1054;
-  const double t1056 = t802*k67 + t531 + t1053*c_left_wrist_1 + t1052*s_left_wrist_1 + t25*t1054;
-  const double t1057 = c_left_elbow*t1055 + t865 + t1050*k6 + s_left_elbow*t1056 - t862;
+  const double t1055 = t1053*s_left_wrist_1 + (k9*(t1048 + t1049) + (t1027*t78 + t17*t1054 + t530*t989))
+      - t1052*c_left_wrist_1;
+  const double t1056 = t802*k67 + (t531 + t25*t1054) + t1053*c_left_wrist_1 + t1052*s_left_wrist_1;
+  const double t1057 = c_left_elbow*t1055 + t1050*k6 + t865 + (s_left_elbow*t1056 - t862);
   const double t1058 = s_left_elbow*t1055 - c_left_elbow*t1056 + t867;
-  const double t1059 = (-s_left_elbow*t1045 - t884 - t885 + t1044*c_left_elbow)*c_left_shoulder_lift
+  const double t1059 = (t1044*c_left_elbow - s_left_elbow*t1045 - t884 - t885)*c_left_shoulder_lift
       - s_left_shoulder_lift*t1046;
-  const double t1060 = c_left_shoulder_pan*(t990*t645 + t1059*k7 + k36*t1006 + t1024 - t1019 + t1041*k85 + k34*t1016
-                                            - t1028 - k9*t1040 + t1029 + k74*t1021 + t802*k45 - k6*t1046);
-  const double t1061 = s_left_shoulder_pan*(t1050*k7 + s_left_shoulder_lift*t1057 + c_left_shoulder_lift*t1058) + t1060
-      + (s_left_shoulder_pan*t1050 + c_left_shoulder_pan*t1059)*k8;
-  const double t1062 = -t1026*t437 - c_left_shoulder_lift*t1057 + t1058*s_left_shoulder_lift + t436*t1015 - t438*t1043
-      - t1020*t432 - t439*t1047;
-  const double t1063 = (-t1043*t423 + t1020*t6 - t1015*t121 - t429*t1047 - t1061 - t421*t1026 - t469*t1062)*t658;
+  const double t1060 = c_left_shoulder_pan*(t990*t645 - t1028 + t1029 + k74*t1021 + t802*k45 + t1041*k85 + k36*t1006
+                                            + k34*t1016 - t1019 + t1024 - k9*t1040 - k6*t1046 + t1059*k7);
+  const double t1061 = s_left_shoulder_pan*(t1050*k7 + s_left_shoulder_lift*t1057 + c_left_shoulder_lift*t1058)
+      + (t1060 + (s_left_shoulder_pan*t1050 + c_left_shoulder_pan*t1059)*k8);
+  const double t1062 = t436*t1015 - t1020*t432 - t1026*t437 - c_left_shoulder_lift*t1057
+      + (t1058*s_left_shoulder_lift - t438*t1043) - t439*t1047;
+  const double t1063 = (t1020*t6 - t1015*t121 - t421*t1026 - t1043*t423 - t429*t1047 - t1061 - t469*t1062)*t658;
   const double t1064 = t27*s_left_wrist_2;
   const double t1065 = t36 - t37;
   const double t1066 = (t46*t1064 + t1065*t60)*k10;
-  const double t1067 = t807 - t806 + t1065*qd[4];
+  const double t1067 = t807 + t1065*qd[4] - t806;
   const double t1068 = t1067*c_left_wrist_2 - qd[5]*t1064;
   const double t1069 = t1068*k10;
   const double t1070 = t1066 + t27*t778 + t1069;
@@ -2016,50 +2017,50 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1076 = (t1072*t40 + t1065*t46)*k94;
   const double t1077 = -t1076*s_left_wrist_2;
   const double t1078 = t1065*t38 + t27*t27;
-  const double t1079 = t1075 + t1077 + k35*t1078;
-  const double t1080 = t876 + t1070*c_left_wrist_1 + t1079*s_left_wrist_1;
+  const double t1079 = t1075 + (t1077 + k35*t1078);
+  const double t1080 = t876 + (t1070*c_left_wrist_1 + t1079*s_left_wrist_1);
   const double t1081 = t1065*k31 + t27*t112;
   const double t1082 = t52*(t1065*c_left_wrist_3 - t1072*s_left_wrist_3) + t1064*t949;
   const double t1083 = (t1065*s_left_wrist_3 + t1072*c_left_wrist_3)*t57 + t941*t1064;
-  const double t1084 = -t473*t1064 - t1081*t60 - c_left_wrist_3*t1082 + t1068*k3 + k12*(t837 + t1065*t750 - t1067*k4)
-      + t1083*s_left_wrist_3 + t1065*t749;
+  const double t1084 = t1065*t749 - t1081*t60 - t473*t1064 - c_left_wrist_3*t1082 + t1083*s_left_wrist_3 + t1068*k3
+      + k12*(t837 + (t1065*t750 - t1067*k4));
   const double t1085 = t1084*s_left_wrist_2;
   const double t1086 = -t852;
   const double t1087 = t1086 + t851;
   const double t1088 = t1065*t40 + t1072*t46;
   const double t1089 = qd[5]*t1072 + t1067*s_left_wrist_2;
-  const double t1090 = k3*t1088 + k1*t1089 + t1081*t40 + t1072*t473 + k2*t813;
+  const double t1090 = k3*t1088 + t1081*t40 + t1072*t473 + k2*t813 + k1*t1089;
   const double t1091 = t1090*c_left_wrist_2;
   const double t1092 = -t1089*k1;
   const double t1093 = (-t1085 + k36*t482) + ((k38*t1078 + t1087*k35) + ((k37*t813 + t1091) + t1092*c_left_wrist_2));
   const double t1094 = k9*t1080 + t1093;
   const double t1095 = t1088*k2 + (t1089*k2 + t1082*s_left_wrist_3);
-  const double t1096 = (k3*(t1071 + t1073) + ((t1065 + t38)*t27*k93*s_left_wrist_2
-                                              + (k4*t813 + t1086 + t851 - t482*k4)*c_left_wrist_2)*k10)
+  const double t1096 = (k3*(t1071 + t1073) + ((t1065 + t38)*(t27*(k93*s_left_wrist_2))
+                                              + (k4*t813 + (t1086 - t482*k4) + t851)*c_left_wrist_2)*k10)
       + (t1083*c_left_wrist_3 + k11*t813);
   const double t1097 = t1095 + t1096;
   const double t1098 = -t366*t1097 + t1093;
   const double t1099 = t1094 - t393*t1097 - t394*t1098;
-  const double t1100 = -t1070*s_left_wrist_1 + t1079*c_left_wrist_1 - t879 - t878;
+  const double t1100 = t1079*c_left_wrist_1 - t1070*s_left_wrist_1 - t879 - t878;
   const double t1101 = s_left_elbow*t1100 + t1080*c_left_elbow;
   const double t1102 = -s_left_shoulder_lift*t1101 + c_left_shoulder_lift*(c_left_elbow*t1100 - s_left_elbow*t1080);
   const double t1103 = k35*(t1067 + t1065*t34) + t1076*c_left_wrist_2 + t1074*s_left_wrist_2;
   const double t1104 = t1065*k37;
-  const double t1105 = (t1075 + t1077)*k4 + t536 + t1095 + k74*t482 + t38*t1104 + t1096;
-  const double t1106 = t1084*c_left_wrist_2 + t27*t1104 + t1067*k38 + t1090*s_left_wrist_2 + k4*(t1066 + t1069)
-      + t1065*t533;
-  const double t1107 = -t860 + s_left_wrist_1*t1105 + c_left_wrist_1*t1106 + t848;
-  const double t1108 = t863 + k9*t1103 - c_left_wrist_1*t1105 + t1106*s_left_wrist_1;
+  const double t1105 = (t1075 + t1077)*k4 + (t536 + (k74*t482 + t38*t1104)) + t1095 + t1096;
+  const double t1106 = t1084*c_left_wrist_2 + k4*(t1066 + t1069)
+      + (t27*t1104 + t1065*t533 + t1067*k38 + t1090*s_left_wrist_2);
+  const double t1107 = s_left_wrist_1*t1105 - t860 + (c_left_wrist_1*t1106 + t848);
+  const double t1108 = t863 + (k9*t1103 + t1106*s_left_wrist_1 - c_left_wrist_1*t1105);
   const double t1109 = s_left_elbow*t1107 + t1103*k6 + c_left_elbow*t1108;
   const double t1110 = s_left_elbow*t1108 - c_left_elbow*t1107;
   const double t1111 = (c_left_shoulder_pan*t1102 + t1103*s_left_shoulder_pan)*k8
-      + c_left_shoulder_pan*(k7*t1102 - k9*t1080 + t1085 - t1091 + k74*t1078 + k36*t813 + t482*k37 + t1087*k34
-                             - k6*t1101) + (t1109*s_left_shoulder_lift + t1110*c_left_shoulder_lift + t1103*k7)*
-      s_left_shoulder_pan;
-  const double t1112 = -t384*t1098 + t1094 + k6*t1101 - t383*t1097 - t1099*t399;
-  const double t1113 = -t438*t1099 - c_left_shoulder_lift*t1109 + t436*t1097 + t1110*s_left_shoulder_lift - t1092*t432
-      - t437*t1098 - t439*t1112;
-  const double t1114 = (-t1099*t423 - t1111 + t6*t1092 - t469*t1113 - t429*t1112 - t421*t1098 - t121*t1097)*t658;
+      + c_left_shoulder_pan*(k7*t1102 + (t1085 + (k74*t1078 + t482*k37 + k36*t813 + t1087*k34 - t1091) - k9*t1080
+                                         - k6*t1101)) + (t1109*s_left_shoulder_lift
+                                                         + (t1110*c_left_shoulder_lift + t1103*k7))*s_left_shoulder_pan;
+  const double t1112 = t1094 - t383*t1097 - t384*t1098 + k6*t1101 - t1099*t399;
+  const double t1113 = t436*t1097 - t1092*t432 - t437*t1098 - t438*t1099 + t1110*s_left_shoulder_lift
+      - c_left_shoulder_lift*t1109 - t439*t1112;
+  const double t1114 = (t6*t1092 - t121*t1097 - t421*t1098 - t1099*t423 - t429*t1112 - t1111 - t469*t1113)*t658;
   const double t1115 = t48 + t50;
   const double t1116 = qd[5]*t1115 + t849;
   const double t1117 = -k1*t1116;
@@ -2077,55 +2078,56 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1129 = t40*k2;
   const double t1130 = t1128*t1115 + t40*t1129 + k1*t1116;
   const double t1131 = c_left_wrist_2*t1130;
-  const double t1132 = -t844 - t41 + t845;
-  const double t1133 = t1132*k3 + t1120*s_left_wrist_3 - c_left_wrist_3*t1125 - t60*t1129 - t474;
+  const double t1132 = t845 - t41 - t844;
+  const double t1133 = t1132*k3 + (t1120*s_left_wrist_3 - (t60*t1129 + t474) - c_left_wrist_3*t1125);
   const double t1134 = t1133*s_left_wrist_2;
   const double t1135 = (t1131 - t856) + ((-t1134 - t854) + c_left_wrist_2*t1117);
   const double t1136 = -t1127*t366 + t1135;
   const double t1137 = t1121*k10;
   const double t1138 = t40*k94;
   const double t1139 = t1138*t1115;
-  const double t1140 = t1137*c_left_wrist_2 - t527 - t1139*s_left_wrist_2 - t811;
+  const double t1140 = t1137*c_left_wrist_2 - t1139*s_left_wrist_2 - t527 - t811;
   const double t1141 = t1132 + t40*t46;
   const double t1142 = t1141*k10;
   const double t1143 = t1140*s_left_wrist_1 + c_left_wrist_1*t1142;
   const double t1144 = k9*t1143 + t1135;
-  const double t1145 = -t394*t1136 - t1127*t393 + t1144;
+  const double t1145 = t1144 - t1127*t393 - t394*t1136;
   const double t1146 = -s_left_wrist_1*t1142 + t1140*c_left_wrist_1;
   const double t1147 = s_left_elbow*t1146 + c_left_elbow*t1143;
-  const double t1148 = -t384*t1136 + t1147*k6 - t399*t1145 - t1127*t383 + t1144;
-  const double t1149 = t823 + t1137*s_left_wrist_2 + t1139*c_left_wrist_2;
+  const double t1148 = t1147*k6 - t1127*t383 + t1144 - t384*t1136 - t399*t1145;
+  const double t1149 = t823 + (t1137*s_left_wrist_2 + t1139*c_left_wrist_2);
   const double t1150 = c_left_shoulder_lift*(-s_left_elbow*t1143 + c_left_elbow*t1146) - t1147*s_left_shoulder_lift;
-  const double t1151 = t1133*c_left_wrist_2 + t1130*s_left_wrist_2 + k15*t1141 - t888 + t889;
-  const double t1152 = t1140*k4 + t1122 + t1126;
+  const double t1151 = t1133*c_left_wrist_2 + k15*t1141 + t1130*s_left_wrist_2 + t889 - t888;
+  const double t1152 = t1140*k4 + t1126 + t1122;
   const double t1153 = c_left_wrist_1*t1151 + s_left_wrist_1*t1152;
   const double t1154 = k9*t1149 + s_left_wrist_1*t1151 - c_left_wrist_1*t1152;
   const double t1155 = t1149*k6 + s_left_elbow*t1153 + t1154*c_left_elbow;
   const double t1156 = s_left_elbow*t1154 - c_left_elbow*t1153;
   const double t1157 = (s_left_shoulder_pan*t1149 + t1150*c_left_shoulder_pan)*k8
-      + (t857 + t1134 - t1131 + t1150*k7 - t1147*k6 - k9*t1143)*c_left_shoulder_pan
-      + s_left_shoulder_pan*(s_left_shoulder_lift*t1155 + t1156*c_left_shoulder_lift + t1149*k7);
-  const double t1158 = t1156*s_left_shoulder_lift + t436*t1127 - c_left_shoulder_lift*t1155 - t438*t1145 - t1148*t439
-      - t437*t1136 - t432*t1117;
-  const double t1159 = t658*(t6*t1117 - t423*t1145 - t1127*t121 - t1148*t429 - t421*t1136 - t1157 - t1158*t469);
+      + (t857 + (t1134 - t1131) - k9*t1143 - t1147*k6 + t1150*k7)*c_left_shoulder_pan
+      + s_left_shoulder_pan*(s_left_shoulder_lift*t1155 + t1149*k7 + t1156*c_left_shoulder_lift);
+  const double t1158 = t1156*s_left_shoulder_lift + (t436*t1127 - t432*t1117 - t437*t1136 - t438*t1145)
+      - c_left_shoulder_lift*t1155 - t1148*t439;
+  const double t1159 = t658*(t6*t1117 - t1127*t121 - t421*t1136 - t423*t1145 - t1148*t429 - t1157 - t1158*t469);
   const double t1160 = t47*t57;
   const double t1161 = (-t54 - t55)*t52;
-  const double t1162 = t1160*c_left_wrist_3 + t1161*s_left_wrist_3 + t480 - t478;
-  const double t1163 = t59 + t1160*s_left_wrist_3 - c_left_wrist_3*t1161;
+  const double t1162 = t1160*c_left_wrist_3 + t1161*s_left_wrist_3 + (t480 - t478);
+  const double t1163 = t59 + (t1160*s_left_wrist_3 - c_left_wrist_3*t1161);
   const double t1164 = -t1163*s_left_wrist_2;
   const double t1165 = t1164 - t1162*t366;
-  const double t1166 = -t1162*t393 + t1164 - t1165*t394;
+  const double t1166 = t1164 - t1162*t393 - t1165*t394;
   const double t1167 = t1163*c_left_wrist_2;
   const double t1168 = t1167*c_left_wrist_1 + t1162*s_left_wrist_1;
   const double t1169 = -t1162*c_left_wrist_1 + t1167*s_left_wrist_1;
   const double t1170 = s_left_elbow*t1168 + c_left_elbow*t1169;
-  const double t1171 = -t1162*t383 - t1165*t384 + t1164 - t1166*t399;
+  const double t1171 = t1164 - t1162*t383 - t1165*t384 - t1166*t399;
   const double t1172 = -c_left_elbow*t1168 + s_left_elbow*t1169;
-  const double t1173 = t436*t1162 - t1165*t437 - t438*t1166 - c_left_shoulder_lift*t1170 - t439*t1171
-      + t1172*s_left_shoulder_lift;
+  const double t1173 = t436*t1162 - t1165*t437 - t438*t1166 - c_left_shoulder_lift*t1170 + t1172*s_left_shoulder_lift
+      - t439*t1171;
   const double t1174 = c_left_shoulder_pan*s_left_wrist_2;
-  const double t1175 = -t1173*t469 - t429*t1171 - t421*t1165 - t1166*t423 - t1162*t121
-      - (t1163*t1174 + s_left_shoulder_pan*(t1170*s_left_shoulder_lift + c_left_shoulder_lift*t1172));
+  const double t1175 = -(t1173*t469 + (t429*t1171 + (t421*t1165 + t1162*t121 + t1166*t423
+                                                     + (t1163*t1174 + s_left_shoulder_pan*
+                                                        (t1170*s_left_shoulder_lift + c_left_shoulder_lift*t1172)))));
   const double t1176 = t1175*t658;
   const double t1177 = -k27*t659;
   const double t1178 = t1177*s_right_shoulder_pan;
@@ -2136,21 +2138,21 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1183 = t1182*t137;
   const double t1184 = t128*c_right_shoulder_lift;
   const double t1185 = t133*t1184 + t1179;
-  const double t1186 = t1181*s_right_shoulder_lift - t1183*k28 + k28*t1185;
+  const double t1186 = t1181*s_right_shoulder_lift + (k28*t1185 - t1183*k28);
   const double t1187 = t1186*c_right_elbow;
   const double t1188 = t1182*t133 + t200*t132;
   const double t1189 = c_right_shoulder_lift*t1181 - t1188*k50;
   const double t1190 = s_right_elbow*t1189;
   const double t1191 = -s_right_elbow*t1184 - t1182*c_right_elbow;
   const double t1192 = -t1182*s_right_elbow + c_right_elbow*t1184;
-  const double t1193 = t1179 + t1191*t142 + t1192*t138;
-  const double t1194 = t1187 + t1190 + t1193*k29;
+  const double t1193 = t1179 + (t1191*t142 + t1192*t138);
+  const double t1194 = t1187 + t1193*k29 + t1190;
   const double t1195 = s_right_wrist_1*t1194;
   const double t1196 = c_right_shoulder_pan*t659;
   const double t1197 = t1196 - t162;
   const double t1198 = t1184*qd[8] + t1197*s_right_shoulder_lift;
   const double t1199 = -t1182*qd[8] + t1197*c_right_shoulder_lift;
-  const double t1200 = c_right_elbow*t1198 + t1199*s_right_elbow + t1192*qd[9];
+  const double t1200 = c_right_elbow*t1198 + t1192*qd[9] + t1199*s_right_elbow;
   const double t1201 = s_right_wrist_1*t1191 + t1192*c_right_wrist_1;
   const double t1202 = qd[9]*t1191 + t1199*c_right_elbow - s_right_elbow*t1198;
   const double t1203 = c_right_wrist_1*t1200 + t1201*qd[10] + t1202*s_right_wrist_1;
@@ -2172,11 +2174,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1219 = t1218 - t1201*s_right_wrist_2;
   const double t1220 = -(t184*(-t1211*s_right_wrist_3 + t1217*c_right_wrist_3) + t187*t1219)*k18;
   const double t1221 = t195*t1217 + t145*t1219;
-  const double t1222 = k12*(c_right_wrist_2*(-t1195 + t1203*k30 - t1204*k30 + t1207)
-                            - (t1209 - k108*(t1210 + t1211*t157) + t1215)*s_right_wrist_2)
+  const double t1222 = k12*(c_right_wrist_2*(t1203*k30 - t1204*k30 - t1195 + t1207)
+                            - (t1209 + (t1215 - k108*(t1210 + t1211*t157)))*s_right_wrist_2)
       + ((t1220*c_right_wrist_3 + t1221*k3) + (t186*t1217 + t145*t1211)*k2);
   const double t1223 = s_right_wrist_1*t1200 + t1211*qd[10] - c_right_wrist_1*t1202;
-  const double t1224 = t1179*c_right_wrist_2 + t1223*s_right_wrist_2 - t1217*qd[11];
+  const double t1224 = t1179*c_right_wrist_2 - t1217*qd[11] + t1223*s_right_wrist_2;
   const double t1225 = k18*(t191*t1219 + (t1217*s_right_wrist_3 + t1211*c_right_wrist_3)*t184);
   const double t1226 = t1224*k2 + (t1203*k31 - t1225*s_right_wrist_3);
   const double t1227 = t1222 + t1226;
@@ -2188,7 +2190,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1233 = t1201*t157;
   const double t1234 = (t1211*t186 + t145*t1217)*k94;
   const double t1235 = s_right_wrist_2*t1234;
-  const double t1236 = t1231 + k35*(t1179 + t1232 + t1233) + t1235;
+  const double t1236 = t1231 + (k35*(t1179 + (t1232 + t1233)) + t1235);
   const double t1237 = t1236*s_right_wrist_1;
   const double t1238 = (t1211*t195 + t186*t1219)*k10;
   const double t1239 = t1179*s_right_wrist_2 + t1219*qd[11] - c_right_wrist_2*t1223;
@@ -2198,53 +2200,54 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1243 = k2*t1219 + t1211*k31;
   const double t1244 = t1211*t130 + t157*t132;
   const double t1245 = -t186*k97;
-  const double t1246 = k39*t1239 + t260*t1219 + t1220*s_right_wrist_3 + t195*t1243
-      + (s_right_wrist_1*t1206 + c_right_wrist_1*t1194 - t1244*k30 + t1223*k30)*k10 + t1225*c_right_wrist_3
-      + t1245*t1211;
+  const double t1246 = k39*t1239 + (t260*t1219 + (t195*t1243 + t1245*t1211) + t1220*s_right_wrist_3
+                                    + t1225*c_right_wrist_3) + (s_right_wrist_1*t1206 + c_right_wrist_1*t1194
+      + (t1223*k30 - t1244*k30))*k10;
   const double t1247 = t260 + t186*k3;
   const double t1248 = t1224*k18;
-  const double t1249 = t1203*k24 + t145*(t1211*k3 + t1243) + t1247*t1217 + t1248;
+  const double t1249 = t1203*k24 + (t145*(t1211*k3 + t1243) + t1247*t1217) + t1248;
   const double t1250 = ((t1204*k37 - t1246*s_right_wrist_2) + (t1203*k36 + (t1232 + t1233)*k38))
       + (c_right_wrist_2*t1249 + k35*(t1195 - t1207));
   const double t1251 = (((t1187 + t1190)*k42 + (t138*t1229 + t290*t1191)) + t1202*k45) + ((t1237 + t1242)*k29 + t1250);
-  const double t1252 = -t1236*c_right_wrist_1 - s_right_wrist_1*t1241 - t1205*k102;
+  const double t1252 = -(t1236*c_right_wrist_1 + t1205*k102 + s_right_wrist_1*t1241);
   const double t1253 = -s_right_elbow*t1252;
   const double t1254 = t1193*k42 + t1237 + t1242;
   const double t1255 = t1254*c_right_elbow;
-  const double t1256 = k51*t1181*s_right_shoulder_lift + ((t1251 + k28*(t1253 + t1255)) + t1179*k46);
+  const double t1256 = k51*s_right_shoulder_lift*t1181 + ((t1251 + k28*(t1253 + t1255)) + t1179*k46);
   const double t1257 = t132*k54;
   const double t1258 = k48*c_right_shoulder_lift;
   const double t1259 = t1257 + t128*t1258;
   const double t1260 = t1199*k47 + (-t1182*t315 + t133*t1259);
   const double t1261 = c_right_wrist_2*t1248;
   const double t1262 = t1227*t241 + t1261 - (t1179*k33 + t1250);
-  const double t1263 = t1227*t277 - (t1251 + t1179*k40) + t1261 - t280*t1262;
-  const double t1264 = t1227*t258 - (t1256 + t1260) - t259*t1262 + t1261 - t1263*t288;
+  const double t1263 = t1227*t277 + t1261 - (t1251 + t1179*k40) - t280*t1262;
+  const double t1264 = t1227*t258 + t1261 - t259*t1262 - (t1256 + t1260) - t1263*t288;
   const double t1265 = k77*t132 + t1211*k37;
-  const double t1266 = t591*t1201 + t1179*k37 + t1265*t143 + t1204*k38 + t1222 + (t1231 + t1235)*k30 + t1226;
+  const double t1266 = t591*t1201 + t1265*t143 + t1204*k38 + t1179*k37 + t1226 + (t1231 + t1235)*k30 + t1222;
   const double t1267 = t132*k78 + t1192*k43;
-  const double t1268 = -(t1238 + t1240)*k30 - t157*t1265 + k96*t132*t130 + k35*(t1209 + t1215) + k38*t1223
-      + s_right_wrist_2*t1249 - t591*t1211 + t1246*c_right_wrist_2;
-  const double t1269 = t1179*k43 + t1202*k44 + t1191*t597 + s_right_wrist_1*t1266 + t1267*t138 + t1268*c_right_wrist_1;
+  const double t1268 = k96*t132*t130 - t157*t1265 - t591*t1211 + k35*(t1209 + t1215) + k38*t1223 - (t1238 + t1240)*k30
+      + s_right_wrist_2*t1249 + t1246*c_right_wrist_2;
+  const double t1269 = t1179*k43 + (t1191*t597 + t1267*t138) + t1202*k44 + t1268*c_right_wrist_1
+      + s_right_wrist_1*t1266;
   const double t1270 = k35*t1223 + ((k35*t1244 - c_right_wrist_2*t1234) + s_right_wrist_2*t1230);
-  const double t1271 = k42*t1215 + t1268*s_right_wrist_1 + k29*t1270 + t132*t290 + t203*t1229 - t1267*t142
-      - c_right_wrist_1*t1266 - t1192*t597;
+  const double t1271 = k42*t1215 + (t132*t290 + (t203*t1229 - t1267*t142) - t1192*t597) + k29*t1270
+      + t1268*s_right_wrist_1 - c_right_wrist_1*t1266;
   const double t1272 = c_right_shoulder_lift*k54;
   const double t1273 = qd[0]*(c_right_shoulder_pan*t1272 + k98*s_right_shoulder_pan);
-  const double t1274 = t1269*c_right_elbow - t1182*t606 + k48*t1199 - t1271*s_right_elbow + t1179*k54 + t1273*t133;
+  const double t1274 = t1269*c_right_elbow + (t1273*t133 - t1182*t606 + t1179*k54 + k48*t1199) - t1271*s_right_elbow;
   const double t1275 = t1270 + t1200*k42;
   const double t1276 = t1208*k42;
-  const double t1277 = t1269*s_right_elbow - t1273*t137 + k28*(t1275 + t1276) + t132*t315 + t1271*c_right_elbow
-      - t1184*t606 + (t1214 + t1212)*k51 - t200*t1259;
+  const double t1277 = t1269*s_right_elbow + (t132*t315 - (t1273*t137 + t200*t1259) - t1184*t606 + (t1214 + t1212)*k51
+                                              + k28*(t1275 + t1276)) + t1271*c_right_elbow;
   const double t1278 = s_right_shoulder_pan*s_right_shoulder_pan;
-  const double t1279 = -t1248*t553 - t1264*t561 + s_right_shoulder_lift*t1274 + t1179*k76 - t560*t1263
-      + k56*(t199 + t1178) + (t612 + qd[7]*k80*qd[0])*c_right_shoulder_pan + c_right_shoulder_lift*t1277 - t555*t1262
-      + t1227*t551 + t1278*t785;
+  const double t1279 = t1179*k76 + ((t612 + qd[7]*k80*qd[0])*c_right_shoulder_pan + t1278*t785) + k56*(t199 + t1178)
+      - t1248*t553 + t1227*t551 - t555*t1262 + s_right_shoulder_lift*t1274 + c_right_shoulder_lift*t1277 - t560*t1263
+      - t1264*t561;
   const double t1280 = t1179*s_right_shoulder_lift;
   const double t1281 = t666*c_right_shoulder_lift;
   const double t1282 = t151 + t1280 - t1281;
   const double t1283 = t1282*c_right_elbow;
-  const double t1284 = t666*s_right_shoulder_lift + t1179*c_right_shoulder_lift + t148;
+  const double t1284 = t666*s_right_shoulder_lift + t148 + t1179*c_right_shoulder_lift;
   const double t1285 = s_right_elbow*t1284;
   const double t1286 = t1283 + t159 + t1285;
   const double t1287 = t235 + c_right_wrist_1*t1286;
@@ -2254,17 +2257,17 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1291 = t1287 + t1290;
   const double t1292 = -t1196 + t162;
   const double t1293 = t1292 + t667;
-  const double t1294 = t669 + t1293 + t668;
-  const double t1295 = t670 + t1287 + t1290;
+  const double t1294 = t669 + (t1293 + t668);
+  const double t1295 = t670 + t1290 + t1287;
   const double t1296 = t302 + k12*t1295;
   const double t1297 = t301 + t1296*c_right_wrist_2;
   const double t1298 = k35*t1294 + t299 + t1297;
   const double t1299 = c_right_wrist_1*t1289;
   const double t1300 = s_right_wrist_1*t1286;
-  const double t1301 = -t1299 + t1300 + t158;
+  const double t1301 = t158 - t1299 + t1300;
   const double t1302 = c_right_wrist_2*t1301;
   const double t1303 = t1294*s_right_wrist_2;
-  const double t1304 = -t1302 + t271 + t1303;
+  const double t1304 = t271 + t1303 - t1302;
   const double t1305 = t1304*k10;
   const double t1306 = t295 + t1305;
   const double t1307 = s_right_wrist_1*t1298 - t1306*c_right_wrist_1;
@@ -2272,16 +2275,16 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1309 = t309 + t1308*k42 + t1307;
   const double t1310 = t1306*s_right_wrist_1;
   const double t1311 = c_right_wrist_1*t1298;
-  const double t1312 = -t1310 + t312 - t1311;
+  const double t1312 = t312 - t1310 - t1311;
   const double t1313 = t1309*c_right_elbow - s_right_elbow*t1312;
   const double t1314 = ((t1184*t622 + k51*t1213) + k51*t1198) + t1276;
-  const double t1315 = t633 + t1313 + k51*t1293;
+  const double t1315 = t633 + k51*t1293 + t1313;
   const double t1316 = s_right_shoulder_lift*t1315;
   const double t1317 = t1309*s_right_elbow;
   const double t1318 = t1312*c_right_elbow;
-  const double t1319 = t1317 + t631 + t1318;
+  const double t1319 = t1317 + (t631 + t1318);
   const double t1320 = t1319*c_right_shoulder_lift;
-  const double t1321 = k20*t1292 - k20*t162 + c_right_shoulder_pan*k27*t659 + t215;
+  const double t1321 = k20*t1292 + (t215 - k20*t162 + c_right_shoulder_pan*k27*t659);
   const double t1322 = c_right_shoulder_lift*t1321;
   const double t1323 = t214 + t1322;
   const double t1324 = s_right_elbow*t1323;
@@ -2290,56 +2293,56 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1327 = t1326*c_right_elbow;
   const double t1328 = t132*k76;
   const double t1329 = s_right_wrist_2*t1301 + c_right_wrist_2*t1294;
-  const double t1330 = k24*t1295 + (t146 + t671 + t1329)*k18 + t261;
+  const double t1330 = k24*t1295 + t261 + (t146 + t671 + t1329)*k18;
   const double t1331 = c_right_elbow*t1323 - t1326*s_right_elbow;
   const double t1332 = t224 + t1331;
   const double t1333 = s_right_wrist_1*t1332;
-  const double t1334 = t1324 + t1308*k29 + t1327 + t232;
+  const double t1334 = t1324 + t232 + t1308*k29 + t1327;
   const double t1335 = t1334*c_right_wrist_1;
-  const double t1336 = t270 + (t1301*k30 + t273 + t1333 + t1335)*k10 + k39*t1304;
+  const double t1336 = t270 + k39*t1304 + (t1301*k30 + t1335 + (t273 + t1333))*k10;
   const double t1337 = c_right_wrist_2*t1330 - t1336*s_right_wrist_2;
   const double t1338 = -t1325;
   const double t1339 = c_right_wrist_1*t1332;
   const double t1340 = t1334*s_right_wrist_1;
-  const double t1341 = t316 + t265 + k101*t162 + k36*t1291 + k47*t1284 + t1294*k33 + t1307*k29 + k28*t1313 + t291
-      + k20*(t1275 + t1314) + k20*(t1316 + t1320) + (t1324 + t1327)*k42 + k109*t1308 - t128*t1328 + t1337 + t1197*k70
-      - c_right_shoulder_lift*t1274 + (t1338 + t218)*k49 + t666*k80 + s_right_shoulder_lift*t1277 + t1289*k45
-      + k35*(-t1339 + t1340) + t1293*k72;
-  const double t1342 = s_right_shoulder_lift*(t1253 + k51*t1185 + t1183*k49 + t1255);
+  const double t1341 = t316 + (k101*t162 - t128*t1328) + t291 + t265 + t1197*k70 + t666*k80 + k47*t1284 + t1293*k72
+      + (t1338 + t218)*k49 + k109*t1308 + t1289*k45 + (t1294*k33 + (t1324 + t1327)*k42) + k36*t1291
+      + k35*(-t1339 + t1340) + k20*(t1275 + t1314) + t1337 + t1307*k29 + k28*t1313 - c_right_shoulder_lift*t1274
+      + s_right_shoulder_lift*t1277 + k20*(t1316 + t1320);
+  const double t1342 = s_right_shoulder_lift*(t1253 + (k51*t1185 + t1183*k49) + t1255);
   const double t1343 = c_right_shoulder_lift*(t1254*s_right_elbow - t1188*k105 + c_right_elbow*t1252);
   const double t1344 = t1282*k28 + t1180;
   const double t1345 = k29*t1286 + t1344;
   const double t1346 = t207 + t1345;
-  const double t1347 = t1339 - t1340 + t1291*k30 + t228;
-  const double t1348 = t1297*k30 + t1294*k37 + t595 + k12*(-t1346*s_right_wrist_2 + t1347*c_right_wrist_2) + k31*t1295
-      + (t146 + t1329)*k2;
+  const double t1347 = t1339 + t228 - t1340 + t1291*k30;
+  const double t1348 = t1297*k30 + (t1294*k37 + t595 + k31*t1295 + (t146 + t1329)*k2)
+      + k12*(-t1346*s_right_wrist_2 + t1347*c_right_wrist_2);
   const double t1349 = c_right_wrist_2*t1336;
   const double t1350 = s_right_wrist_2*t1330;
-  const double t1351 = t592 + t1349 + k38*t1301 + t1350 - k30*(t293 + t1305) + k35*(t205 + t1345);
+  const double t1351 = t592 + k38*t1301 + k35*(t205 + t1345) - k30*(t293 + t1305) + t1349 + t1350;
   const double t1352 = t1348*s_right_wrist_1 + c_right_wrist_1*t1351;
-  const double t1353 = t1308*k43 + t1289*k44 + t1352 + t604;
+  const double t1353 = t1308*k43 + t604 + t1289*k44 + t1352;
   const double t1354 = s_right_elbow*t1353;
   const double t1355 = t1296*s_right_wrist_2;
   const double t1356 = k35*t1301 + t1355;
   const double t1357 = t1356 + k42*t1286;
   const double t1358 = t1348*c_right_wrist_1;
   const double t1359 = s_right_wrist_1*t1351;
-  const double t1360 = t598 - t1358 + t1359 + (t202 + t1344)*k42 + k29*(t1356 + t602);
+  const double t1360 = t598 + (t202 + t1344)*k42 + k29*(t1356 + t602) - t1358 + t1359;
   const double t1361 = t1360*c_right_elbow;
-  const double t1362 = t1354 + (t610 + t1357)*k28 + k51*t1181 + t1361 + t607;
+  const double t1362 = t1354 + ((t610 + t1357)*k28 + (k51*t1181 + t607)) + t1361;
   const double t1363 = s_right_shoulder_lift*t1362;
   const double t1364 = t1282*k51 + t1357;
   const double t1365 = c_right_elbow*t1353 - t1360*s_right_elbow;
-  const double t1366 = t1293*k54 + t1365 + t613 + k48*t1284;
+  const double t1366 = t1293*k54 + t613 + k48*t1284 + t1365;
   const double t1367 = c_right_shoulder_lift*t1366;
-  const double t1368 = -(t1256 + (t1342 + t1343)*k20 + t1260 + t619
-                         + (c_right_shoulder_pan*qd[7]*k101 - t1328*s_right_shoulder_pan)*qd[0]) + t620 + t1363
-      + k20*(t623 + t1364) + t1179*k70 - t1367;
-  const double t1369 = c_right_shoulder_pan*((t1278*k87 + k56*c_right_shoulder_pan*c_right_shoulder_pan)*t71 + t1342
-                                             + t1343 - (t651 + t1364)) + (-(t1275 - k106*t648*t71 + t1314)
-      - (t666*k87 + t649 + t1316 + t1320))*s_right_shoulder_pan;
-  const double t1370 = -t1264*t354 - t1263*t353 - t590*t1279 - t127*t1248 - t1227*t181
-      - (t1341*s_right_shoulder_pan + c_right_shoulder_pan*t1368 + k27*t1369) - t350*t1262;
+  const double t1368 = t620 + t1179*k70 + k20*(t623 + t1364)
+      - (t1256 + ((t1342 + t1343)*k20 + (t1260 + (t619 + (c_right_shoulder_pan*(qd[7]*k101)
+                                                          - t1328*s_right_shoulder_pan)*qd[0])))) + (t1363 - t1367);
+  const double t1369 = c_right_shoulder_pan*((t1278*k87 + k56*c_right_shoulder_pan*c_right_shoulder_pan)*t71
+                                             - (t651 + t1364) + t1342 + t1343) + (-(t1275 + (t1314 - k106*t71*t648))
+      - (t666*k87 + t649 + t1320 + t1316))*s_right_shoulder_pan;
+  const double t1370 = -(t1264*t354 + (t1263*t353 + (t127*t1248 + t1227*t181 + t350*t1262)) + t590*t1279
+                         + (t1341*s_right_shoulder_pan + c_right_shoulder_pan*t1368 + k27*t1369));
   const double t1371 = t1370*t658;
   const double t1372 = -t140;
   const double t1373 = -t136 - t135;
@@ -2360,11 +2363,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1388 = c_right_wrist_3*t1381 + k2*t1387;
   const double t1389 = k39*t145;
   const double t1390 = t133*t1373;
-  const double t1391 = t1338 + k50*t1390 + t218;
+  const double t1391 = t1338 + (k50*t1390 + t218);
   const double t1392 = t1373*t137 + t133*t133;
-  const double t1393 = t1322 + k28*t1392 + t212;
+  const double t1393 = t1322 + (k28*t1392 + t212);
   const double t1394 = k107*t138;
-  const double t1395 = c_right_elbow*t1391 - t1393*s_right_elbow + t1394*t1374;
+  const double t1395 = c_right_elbow*t1391 + t1394*t1374 - t1393*s_right_elbow;
   const double t1396 = c_right_wrist_1*t1395;
   const double t1397 = t1375*t138 + t142*t1374;
   const double t1398 = s_right_elbow*t1391;
@@ -2378,29 +2381,29 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1406 = t145*t1378 + t186*t1377;
   const double t1407 = -t191*k18;
   const double t1408 = (t1378*c_right_wrist_3 + s_right_wrist_3*t1377)*t192 + t1407*t1380;
-  const double t1409 = k12*(c_right_wrist_2*(t1396 - t1401 + t227*t1376 + t1402*k30)
-                            - s_right_wrist_2*(t1404 + t1405 - (t157*t1378 + t143*t1376)*k108))
+  const double t1409 = k12*(c_right_wrist_2*(t1396 + t227*t1376 - t1401 + t1402*k30)
+                            - s_right_wrist_2*(t1404 - (t157*t1378 + t143*t1376)*k108 + t1405))
       + (k2*t1406 + (-t1408*s_right_wrist_3 + k31*t1402));
   const double t1410 = (t1389*t1380 + t196*t1377) + t1409;
   const double t1411 = t1388 + t1410;
   const double t1412 = k18*t1387;
   const double t1413 = k36*t1402;
   const double t1414 = k31*t1378 + t171*t1376;
-  const double t1415 = t260*t1377 + t1412 + k24*t1402 + k3*t1406 + t145*t1414;
+  const double t1415 = t260*t1377 + t145*t1414 + k3*t1406 + k24*t1402 + t1412;
   const double t1416 = -t1380*qd[11] - c_right_wrist_2*t1386;
-  const double t1417 = k39*t1416 + t1408*c_right_wrist_3 + (c_right_wrist_1*t1400 + s_right_wrist_1*t1395 + t1378*t227
-                                                            + t1386*k30)*k10 - t260*t1380 + t1381*s_right_wrist_3
-      + t1245*t1378 + t195*t1414;
+  const double t1417 = k39*t1416 + (t1408*c_right_wrist_3 + (t1245*t1378 + t195*t1414 - t260*t1380)
+                                    + t1381*s_right_wrist_3) + (c_right_wrist_1*t1400 + t1378*t227
+      + s_right_wrist_1*t1395 + t1386*k30)*k10;
   const double t1418 = t157*t1376 + t143*t1378;
   const double t1419 = (k35*(-t1396 + t1401) + (c_right_wrist_2*t1415 + (-s_right_wrist_2*t1417 + t1418*k38)))
       + t263*t1376;
   const double t1420 = c_right_wrist_2*t1412;
-  const double t1421 = -(t1413 + t1419) + t1411*t241 + t1420;
+  const double t1421 = t1411*t241 + t1420 - (t1413 + t1419);
   const double t1422 = t292*t1377 + k12*(t1402 + t145*t1380);
   const double t1423 = c_right_wrist_2*t1422;
   const double t1424 = (t145*t1377 + t186*t1378)*k94;
   const double t1425 = s_right_wrist_2*t1424;
-  const double t1426 = t1423 + t1425 + t1418*k35;
+  const double t1426 = t1423 + (t1425 + t1418*k35);
   const double t1427 = t1426*s_right_wrist_1;
   const double t1428 = k12*t186;
   const double t1429 = t292*t1378 + t1428*t1380;
@@ -2411,59 +2414,60 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1434 = (t1427 + t1433)*k29 + t1419;
   const double t1435 = t1375*k44;
   const double t1436 = ((t1413 + (t1435*t138 + t290*t1374)) + (t1398 + t1399)*k42) + k45*t1384;
-  const double t1437 = -t1421*t280 - (t1434 + t1436) + t1411*t277 + t1420;
+  const double t1437 = t1411*t277 + t1420 - (t1434 + t1436) - t1421*t280;
   const double t1438 = -k102*t138;
-  const double t1439 = -t1426*c_right_wrist_1 + t1438*t1374 - t1432*s_right_wrist_1;
+  const double t1439 = t1438*t1374 - t1432*s_right_wrist_1 - t1426*c_right_wrist_1;
   const double t1440 = -t1439*s_right_elbow;
-  const double t1441 = t1397*k42 + t1427 + t1433;
+  const double t1441 = t1397*k42 + t1433 + t1427;
   const double t1442 = c_right_elbow*t1441;
   const double t1443 = k48*t133;
   const double t1444 = (k28*(t1440 + t1442) + t1436) + (k47*t1382 + (t1373*t315 + t133*t1443));
   const double t1445 = (-t1322 - t212)*k49 + t1434;
-  const double t1446 = -t1437*t288 - t1421*t259 + t1411*t258 - (t1444 + t1445) + t1420;
+  const double t1446 = t1411*t258 + t1420 - t1421*t259 - (t1444 + t1445) - t1437*t288;
   const double t1447 = t133*k54;
   const double t1448 = t1378*k37;
-  const double t1449 = k35*(t1404 + t1405) + k38*t1386 + c_right_wrist_2*t1417 + s_right_wrist_2*t1415 - t591*t1378
-      - (t1429 + t1431)*k30 - t157*t1448;
+  const double t1449 = k35*(t1404 + t1405) - (t591*t1378 + t157*t1448) + k38*t1386 + s_right_wrist_2*t1415
+      - (t1429 + t1431)*k30 + c_right_wrist_2*t1417;
   const double t1450 = -c_right_wrist_2*t1424 + k35*t1386;
   const double t1451 = t600*t1378 + s_right_wrist_2*t1422;
   const double t1452 = t1375*k43;
   const double t1453 = t591 + k38*t130;
-  const double t1454 = t1388 + t1410 + t1453*t1376 + t143*t1448 + (t1423 + t1425)*k30;
-  const double t1455 = t1449*s_right_wrist_1 + (t1450 + t1451)*k29 - t1452*t142 - t1375*t597 + t1435*t203
-      - c_right_wrist_1*t1454 + t1403*k42;
+  const double t1454 = t1388 + (t1453*t1376 + t143*t1448) + (t1423 + t1425)*k30 + t1410;
+  const double t1455 = t1449*s_right_wrist_1 + ((t1450 + t1451)*k29
+                                                + (t1435*t203 - t1452*t142 - t1375*t597 + t1403*k42))
+      - c_right_wrist_1*t1454;
   const double t1456 = (t1375*t609 + t1450) + t1451;
   const double t1457 = t1385*k42;
-  const double t1458 = t1452*t138 + k44*t1384 + t1449*c_right_wrist_1 + t597*t1374 + t1454*s_right_wrist_1;
-  const double t1459 = -t1447*t137 - t613 + c_right_elbow*t1455 + k28*(t1456 + t1457) - t200*t1443
+  const double t1458 = t1452*t138 + t597*t1374 + k44*t1384 + t1449*c_right_wrist_1 + t1454*s_right_wrist_1;
+  const double t1459 = k28*(t1456 + t1457) - (t1447*t137 + t200*t1443 + t613) + c_right_elbow*t1455
       + t1458*s_right_elbow;
-  const double t1460 = t1458*c_right_elbow - s_right_elbow*t1455 + t1447*t133 + t1373*t606 + k48*t1382;
-  const double t1461 = t551*t1411 - t1412*t553 - t1446*t561 - t1363 - t1421*t555 + t1367 + t1459*c_right_shoulder_lift
-      + s_right_shoulder_lift*t1460 - t1437*t560;
-  const double t1462 = s_right_shoulder_lift*(t1440 + t1442 + k51*t1392 - t1319)
-      + c_right_shoulder_lift*(t1439*c_right_elbow + s_right_elbow*t1441 + k105*t1390 + t1315);
-  const double t1463 = t133*t622 + t1456 + k51*t1284 + t1457;
-  const double t1464 = -c_right_shoulder_pan*(t1444 + t1445 + t1462*k20)
-      + s_right_shoulder_pan*(s_right_shoulder_lift*(t1459 + t1366) + c_right_shoulder_lift*(t1362 - t1460) + k20*t1463)
-      + (t1462*c_right_shoulder_pan - s_right_shoulder_pan*t1463)*k27;
-  const double t1465 = (-t590*t1461 - t127*t1412 - t1411*t181 - t1446*t354 - t1464 - t1437*t353 - t1421*t350)*t658;
+  const double t1460 = t1458*c_right_elbow + (t1447*t133 + t1373*t606 + k48*t1382) - s_right_elbow*t1455;
+  const double t1461 = t551*t1411 - t1412*t553 - t1421*t555 - t1363 + (t1367 + t1459*c_right_shoulder_lift)
+      + (s_right_shoulder_lift*t1460 - t1437*t560) - t1446*t561;
+  const double t1462 = s_right_shoulder_lift*(t1440 + k51*t1392 + t1442 - t1319)
+      + c_right_shoulder_lift*(t1439*c_right_elbow + k105*t1390 + s_right_elbow*t1441 + t1315);
+  const double t1463 = t133*t622 + k51*t1284 + t1457 + t1456;
+  const double t1464 = (t1462*c_right_shoulder_pan - s_right_shoulder_pan*t1463)*k27
+      - c_right_shoulder_pan*(t1444 + t1445 + t1462*k20) + s_right_shoulder_pan*
+      (s_right_shoulder_lift*(t1459 + t1366) + k20*t1463 + c_right_shoulder_lift*(t1362 - t1460));
+  const double t1465 = -(t590*t1461 + (t127*t1412 + t1411*t181 + t1421*t350 + t1437*t353 + t1446*t354) + t1464)*t658;
   const double t1466 = -t141 + t1372;
   const double t1467 = t155 + s_right_wrist_1*t1466;
   const double t1468 = c_right_wrist_2*t1467;
   const double t1469 = t1383 + qd[9]*t1466 - t1283;
   const double t1470 = -c_right_wrist_1*t1466 + t139;
-  const double t1471 = -c_right_wrist_1*t1469 + t1290 + t1470*qd[10];
+  const double t1471 = t1470*qd[10] - c_right_wrist_1*t1469 + t1290;
   const double t1472 = -t1468*qd[11] + t1471*s_right_wrist_2;
   const double t1473 = t1472*k18;
   const double t1474 = t1473*c_right_wrist_2;
   const double t1475 = t171*t1467 + k31*t1470;
   const double t1476 = t145*t1470 + t186*t1468;
   const double t1477 = t1467*qd[10] + t1299 + s_right_wrist_1*t1469;
-  const double t1478 = t1473 + t145*t1475 + k3*t1476 + t260*t1468 + k24*t1477;
+  const double t1478 = t1473 + (t145*t1475 + k3*t1476 + t260*t1468 + k24*t1477);
   const double t1479 = t138*t138 + t1466*t142;
   const double t1480 = t1331 + t1479*k29;
   const double t1481 = s_right_wrist_1*t1480;
-  const double t1482 = -t1327 + t1394*t1466 - t1324;
+  const double t1482 = t1394*t1466 - t1324 - t1327;
   const double t1483 = c_right_wrist_1*t1482;
   const double t1484 = t143*t1470 + t157*t1467;
   const double t1485 = c_right_wrist_2*t1478 + ((t1481 - t1483)*k35 + (t263*t1467 + k38*t1484));
@@ -2471,14 +2475,14 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1487 = (-t1470*s_right_wrist_3 + t1468*c_right_wrist_3)*t185 + t1379*t1486;
   const double t1488 = -t1486*qd[11] - t1471*c_right_wrist_2;
   const double t1489 = (t1468*s_right_wrist_3 + t1470*c_right_wrist_3)*t192 + t1407*t1486;
-  const double t1490 = t195*t1475 + t1487*s_right_wrist_3 + k39*t1488 + t1245*t1470 + t1489*c_right_wrist_3 - t260*t1486
+  const double t1490 = t195*t1475 + t1245*t1470 - t260*t1486 + t1487*s_right_wrist_3 + t1489*c_right_wrist_3 + k39*t1488
       + (s_right_wrist_1*t1482 + t1470*t227 + c_right_wrist_1*t1480 + t1471*k30)*k10;
   const double t1491 = k36*t1477 - t1490*s_right_wrist_2;
   const double t1492 = (t1468*t196 + t1389*t1486) + (t1487*c_right_wrist_3 + k31*t1477);
   const double t1493 = t138*t204;
   const double t1494 = t1289*k29;
-  const double t1495 = t1472*k2 + k12*(-s_right_wrist_2*(t1493 + t1494 - (t143*t1467 + t157*t1470)*k108)
-                                       + c_right_wrist_2*(t227*t1467 - t1481 + t1483 + t1477*k30));
+  const double t1495 = t1472*k2 + k12*(-s_right_wrist_2*(t1493 - (t143*t1467 + t157*t1470)*k108 + t1494)
+                                       + c_right_wrist_2*(t227*t1467 + t1483 - t1481 + t1477*k30));
   const double t1496 = (k2*t1476 - t1489*s_right_wrist_3) + t1495;
   const double t1497 = t1492 + t1496;
   const double t1498 = t1474 - (t1485 + t1491) + t1497*t241;
@@ -2490,37 +2494,37 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1504 = t292*t1470 + t1428*t1486;
   const double t1505 = k10*t1488;
   const double t1506 = t1467*t1430 + t1504 + t1505;
-  const double t1507 = t1438*t1466 - c_right_wrist_1*t1503 - t1506*s_right_wrist_1;
+  const double t1507 = t1438*t1466 - t1506*s_right_wrist_1 - c_right_wrist_1*t1503;
   const double t1508 = -c_right_wrist_1*t1506;
   const double t1509 = t1503*s_right_wrist_1;
   const double t1510 = t1508 + t1479*k42 + t1509;
-  const double t1511 = -t1318 - s_right_elbow*t1507 + t1510*c_right_elbow - t1317;
+  const double t1511 = t1510*c_right_elbow - s_right_elbow*t1507 - t1318 - t1317;
   const double t1512 = t138*k44;
   const double t1513 = (k42*t1331 + (t138*t1512 + t1466*t290)) + ((t1508 + t1509)*k29 + (t1469*k45 + t1491));
   const double t1514 = t1511*k28 + t1513;
-  const double t1515 = t1474 - (t1485 + t1513) + t277*t1497 - t280*t1498;
-  const double t1516 = -t259*t1498 + t1474 + t1497*t258 - (t1514 + t1485) - t288*t1515;
+  const double t1515 = t1474 + t277*t1497 - (t1485 + t1513) - t280*t1498;
+  const double t1516 = t1474 + t1497*t258 - t259*t1498 - (t1514 + t1485) - t288*t1515;
   const double t1517 = t138*k43;
   const double t1518 = t1470*k37;
-  const double t1519 = t1490*c_right_wrist_2 - t1518*t157 + s_right_wrist_2*t1478 + k35*(t1493 + t1494) - t591*t1470
-      - (t1504 + t1505)*k30 + t1471*k38;
-  const double t1520 = (t1500 + t1502)*k30 + t1453*t1467 + t1492 + t1518*t143 + t1496;
-  const double t1521 = t1517*t138 + t1469*k44 + c_right_wrist_1*t1519 + t1466*t597 + s_right_wrist_1*t1520;
+  const double t1519 = t1490*c_right_wrist_2 - (t1504 + t1505)*k30
+      + (k35*(t1493 + t1494) - (t1518*t157 + t591*t1470) + t1471*k38 + s_right_wrist_2*t1478);
+  const double t1520 = (t1500 + t1502)*k30 + (t1453*t1467 + t1518*t143 + t1492) + t1496;
+  const double t1521 = t1517*t138 + t1466*t597 + t1469*k44 + c_right_wrist_1*t1519 + s_right_wrist_1*t1520;
   const double t1522 = -c_right_wrist_2*t1499;
   const double t1523 = (k35*t1471 + t600*t1470) + s_right_wrist_2*t1501;
-  const double t1524 = -t604 + s_right_wrist_1*t1519 + (t1522 + t1523)*k29 + t203*t1512 - t1517*t142
+  const double t1524 = t203*t1512 - t1517*t142 - t604 + (t1522 + t1523)*k29 + s_right_wrist_1*t1519
       - c_right_wrist_1*t1520;
-  const double t1525 = -t1361 - t1354 + t1521*c_right_elbow - t1524*s_right_elbow;
+  const double t1525 = t1521*c_right_elbow - t1524*s_right_elbow - (t1361 + t1354);
   const double t1526 = t1522 + (t1289 + t203*t138)*k42 + t1523;
-  const double t1527 = k28*t1526 + t1524*c_right_elbow + t1365 + t1521*s_right_elbow;
-  const double t1528 = -t1516*t561 + t1525*s_right_shoulder_lift + c_right_shoulder_lift*t1527 - t560*t1515 - t1473*t553
-      - t555*t1498 + t551*t1497;
+  const double t1527 = k28*t1526 + t1524*c_right_elbow + t1521*s_right_elbow + t1365;
+  const double t1528 = t1525*s_right_shoulder_lift + (t551*t1497 - t1473*t553 - t555*t1498 - t560*t1515)
+      + c_right_shoulder_lift*t1527 - t1516*t561;
   const double t1529 = t1511*s_right_shoulder_lift + c_right_shoulder_lift*
-      (t1313 + t1510*s_right_elbow + c_right_elbow*t1507);
+      (t1313 + (t1510*s_right_elbow + c_right_elbow*t1507));
   const double t1530 = (c_right_shoulder_pan*t1529 - s_right_shoulder_pan*t1526)*k27
-      + s_right_shoulder_pan*(-t1525*c_right_shoulder_lift + k20*t1526 + s_right_shoulder_lift*t1527)
-      - (t1514 + t1485 + k20*t1529)*c_right_shoulder_pan;
-  const double t1531 = (-t590*t1528 - t1497*t181 - t1515*t353 - t350*t1498 - t1516*t354 - t127*t1473 - t1530)*t658;
+      - (t1514 + t1485 + k20*t1529)*c_right_shoulder_pan + s_right_shoulder_pan*
+      (k20*t1526 - t1525*c_right_shoulder_lift + s_right_shoulder_lift*t1527);
+  const double t1531 = -(t590*t1528 + (t1497*t181 + t127*t1473 + t350*t1498 + t1515*t353 + t1516*t354) + t1530)*t658;
   const double t1532 = -t154 + t155;
   const double t1533 = s_right_wrist_2*t1532;
   const double t1534 = c_right_wrist_2*t1532;
@@ -2528,7 +2532,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1536 = t1291*s_right_wrist_2 - t1534*qd[11];
   const double t1537 = t1532*qd[10] + t1299 - t1300;
   const double t1538 = (-t1535*s_right_wrist_3 + t1536*k2) + (k12*
-      (c_right_wrist_2*(-t1335 + t1537*k30 - t1333 + t227*t1532) + t143*(t157 + t1532)*s_right_wrist_2*k108)
+      (c_right_wrist_2*(t227*t1532 - t1335 - t1333 + t1537*k30) + t143*(s_right_wrist_2*k108)*(t157 + t1532))
       + (t1534*t196 + t1533*t1389));
   const double t1539 = t185*(t1534*c_right_wrist_3 - t143*s_right_wrist_3) + t1379*t1533;
   const double t1540 = (t145*t143 + t1534*t186)*k2 + (t1539*c_right_wrist_3 + k31*t1537);
@@ -2537,55 +2541,55 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1543 = k31*t143;
   const double t1544 = t171*t1532 + t1543;
   const double t1545 = -t1533*qd[11] - t1291*c_right_wrist_2;
-  const double t1546 = t1535*c_right_wrist_3 + t1544*t195 - t1533*t260 + t1347*k10 + k39*t1545 + t1539*s_right_wrist_3
-      + t1245*t143;
+  const double t1546 = t1535*c_right_wrist_3 + (t1544*t195 + t1245*t143 - t1533*t260) + t1539*s_right_wrist_3
+      + k39*t1545 + t1347*k10;
   const double t1547 = t1536*k18;
-  const double t1548 = k24*t1537 + t1534*t1247 + t145*(t1544 + t143*k3) + t1547;
+  const double t1548 = k24*t1537 + (t1534*t1247 + t145*(t1544 + t143*k3)) + t1547;
   const double t1549 = t157*t1532 + t143*t143;
   const double t1550 = (-s_right_wrist_2*t1546 + (c_right_wrist_2*t1548 + t263*t1532)) + k38*t1549;
   const double t1551 = c_right_wrist_2*t1547;
-  const double t1552 = -(t1542 + t1550) + t1541*t241 + t1551;
+  const double t1552 = t1551 - (t1542 + t1550) + t1541*t241;
   const double t1553 = k12*(t1537 + t145*t1533) + t292*t1534;
   const double t1554 = c_right_wrist_2*t1553;
   const double t1555 = (t145*t1534 + t143*t186)*k94;
   const double t1556 = s_right_wrist_2*t1555;
-  const double t1557 = t1554 + k35*t1549 + t1556;
+  const double t1557 = t1554 + (k35*t1549 + t1556);
   const double t1558 = t1545*k10;
   const double t1559 = t1533*t1428 + t292*t143;
-  const double t1560 = t1558 + t1559 + t1430*t1532;
-  const double t1561 = -c_right_wrist_1*t1557 - s_right_wrist_1*t1560 + t1307;
-  const double t1562 = t1310 - c_right_wrist_1*t1560 + t1311 + s_right_wrist_1*t1557;
+  const double t1560 = t1558 + (t1559 + t1430*t1532);
+  const double t1561 = t1307 - (c_right_wrist_1*t1557 + s_right_wrist_1*t1560);
+  const double t1562 = t1310 - c_right_wrist_1*t1560 + s_right_wrist_1*t1557 + t1311;
   const double t1563 = -t1561*s_right_elbow + c_right_elbow*t1562;
   const double t1564 = t1542 + k28*t1563;
   const double t1565 = k29*t1562 + t1550;
-  const double t1566 = -(t1542 + t1565) - t1552*t280 + t277*t1541 + t1551;
-  const double t1567 = t1541*t258 - t259*t1552 - (t1564 + t1565) - t1566*t288 + t1551;
+  const double t1566 = t277*t1541 + t1551 - (t1542 + t1565) - t1552*t280;
+  const double t1567 = t1541*t258 + t1551 - t259*t1552 - (t1564 + t1565) - t1566*t288;
   const double t1568 = s_right_shoulder_lift*t1563 + c_right_shoulder_lift*(t1561*c_right_elbow + s_right_elbow*t1562);
-  const double t1569 = -c_right_wrist_2*t1555 + s_right_wrist_2*t1553 + (t1291 + t143*t130)*k35;
+  const double t1569 = (t1291 + t143*t130)*k35 - c_right_wrist_2*t1555 + s_right_wrist_2*t1553;
   const double t1570 = t143*k37;
-  const double t1571 = s_right_wrist_2*t1548 + c_right_wrist_2*t1546 - t594 + t1291*k38 - t157*t1570
-      - (t1558 + t1559)*k30;
-  const double t1572 = t1538 + (t1554 + t1556)*k30 + t1540 + t1453*t1532 + t143*t1570;
+  const double t1571 = s_right_wrist_2*t1548 + (t1291*k38 - (t594 + t157*t1570)) - (t1558 + t1559)*k30
+      + c_right_wrist_2*t1546;
+  const double t1572 = t1538 + ((t1554 + t1556)*k30 + (t1540 + (t1453*t1532 + t143*t1570)));
   const double t1573 = t1358 - t1359 + c_right_wrist_1*t1571 + s_right_wrist_1*t1572;
-  const double t1574 = t1569*k29 - c_right_wrist_1*t1572 + s_right_wrist_1*t1571 + t1352;
+  const double t1574 = t1569*k29 + s_right_wrist_1*t1571 - c_right_wrist_1*t1572 + t1352;
   const double t1575 = c_right_elbow*t1573 - t1574*s_right_elbow;
-  const double t1576 = s_right_elbow*t1573 + t1574*c_right_elbow + k28*t1569;
+  const double t1576 = s_right_elbow*t1573 + k28*t1569 + t1574*c_right_elbow;
   const double t1577 = (c_right_shoulder_pan*t1568 - s_right_shoulder_pan*t1569)*k27
-      - c_right_shoulder_pan*(k20*t1568 + t1564 + t1565) + (-c_right_shoulder_lift*t1575 + s_right_shoulder_lift*t1576
-                                                            + k20*t1569)*s_right_shoulder_pan;
-  const double t1578 = -t560*t1566 + t551*t1541 + c_right_shoulder_lift*t1576 + s_right_shoulder_lift*t1575 - t1567*t561
-      - t1552*t555 - t553*t1547;
-  const double t1579 = (-t181*t1541 - t1567*t354 - t350*t1552 - t1566*t353 - t1577 - t590*t1578 - t127*t1547)*t658;
+      - c_right_shoulder_pan*(k20*t1568 + (t1564 + t1565)) + (k20*t1569 - c_right_shoulder_lift*t1575
+      + s_right_shoulder_lift*t1576)*s_right_shoulder_pan;
+  const double t1578 = t551*t1541 - t553*t1547 - t1552*t555 - t560*t1566 + s_right_shoulder_lift*t1575
+      + c_right_shoulder_lift*t1576 - t1567*t561;
+  const double t1579 = -(t181*t1541 + t127*t1547 + t350*t1552 + t1566*t353 + t1567*t354 + t1577 + t590*t1578)*t658;
   const double t1580 = -t131 - t144;
   const double t1581 = t195*t184;
   const double t1582 = (t1580*t191 + t1581*s_right_wrist_3)*k18;
   const double t1583 = -(t1581*c_right_wrist_3 + t1580*t187)*k18;
   const double t1584 = t1329 + t1580*qd[11];
   const double t1585 = t1580*k2;
-  const double t1586 = t1580*t260 + c_right_wrist_3*t1582 + t1583*s_right_wrist_3 + k39*t1584 + t1585*t195;
-  const double t1587 = -t1303 + t1302 - t271;
+  const double t1586 = t1580*t260 + t1585*t195 + c_right_wrist_3*t1582 + t1583*s_right_wrist_3 + k39*t1584;
+  const double t1587 = t1302 - (t1303 + t271);
   const double t1588 = t1587*k18;
-  const double t1589 = t267 + t186*t196 + t1588 + t1585*t145;
+  const double t1589 = t267 + (t186*t196 + t1585*t145) + t1588;
   const double t1590 = (-t1349 - s_right_wrist_2*t1586) + (c_right_wrist_2*t1589 - t1350);
   const double t1591 = t1584 + t1580*t186;
   const double t1592 = t1591*k10;
@@ -2593,15 +2597,15 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1594 = t195*t1593;
   const double t1595 = t145*t1580 + t195*t195;
   const double t1596 = t1595*k10;
-  const double t1597 = -t1355 + s_right_wrist_2*t1594 + c_right_wrist_2*t1596 + t601;
+  const double t1597 = s_right_wrist_2*t1594 + c_right_wrist_2*t1596 + t601 - t1355;
   const double t1598 = -c_right_wrist_1*t1592 + s_right_wrist_1*t1597;
   const double t1599 = t1590 + k29*t1598;
   const double t1600 = -c_right_wrist_1*t1597 - s_right_wrist_1*t1592;
   const double t1601 = c_right_elbow*t1598 - t1600*s_right_elbow;
   const double t1602 = k28*t1601;
   const double t1603 = s_right_shoulder_lift*t1601 + c_right_shoulder_lift*(s_right_elbow*t1598 + t1600*c_right_elbow);
-  const double t1604 = s_right_wrist_2*t1596 + t1297 - c_right_wrist_2*t1594;
-  const double t1605 = k110*t1591 + c_right_wrist_2*t1586 + t1337 + s_right_wrist_2*t1589;
+  const double t1604 = s_right_wrist_2*t1596 - c_right_wrist_2*t1594 + t1297;
+  const double t1605 = k110*t1591 + s_right_wrist_2*t1589 + c_right_wrist_2*t1586 + t1337;
   const double t1606 = -s_right_wrist_3*t1582 + ((t1587*k2 + t1595*k3) + t1583*c_right_wrist_3);
   const double t1607 = k12*(-t1347*s_right_wrist_2 - c_right_wrist_2*t1346) + t195*t197;
   const double t1608 = t1597*k30 + t1606 + t1607;
@@ -2609,21 +2613,21 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1610 = s_right_wrist_1*t1608 + c_right_wrist_1*t1605;
   const double t1611 = -s_right_elbow*t1609 + c_right_elbow*t1610;
   const double t1612 = s_right_elbow*t1610 + k28*t1604 + t1609*c_right_elbow;
-  const double t1613 = -c_right_shoulder_pan*(t1599 + t1602 + k20*t1603)
-      + k27*(c_right_shoulder_pan*t1603 - t1604*s_right_shoulder_pan)
-      + s_right_shoulder_pan*(-t1611*c_right_shoulder_lift + k20*t1604 + t1612*s_right_shoulder_lift);
+  const double t1613 = k27*(c_right_shoulder_pan*t1603 - t1604*s_right_shoulder_pan)
+      - c_right_shoulder_pan*(t1599 + t1602 + k20*t1603) + s_right_shoulder_pan*
+      (k20*t1604 - t1611*c_right_shoulder_lift + t1612*s_right_shoulder_lift);
   const double t1614 = t1606 + t1607;
   const double t1615 = c_right_wrist_2*t1588;
-  const double t1616 = t1614*t241 - t1590 + t1615;
-  const double t1617 = -t1599 + t1615 - t280*t1616 + t277*t1614;
-  const double t1618 = -t288*t1617 - t259*t1616 - (t1599 + t1602) + t1614*t258 + t1615;
-  const double t1619 = t1612*c_right_shoulder_lift - t1618*t561 + t1611*s_right_shoulder_lift - t1588*t553 - t560*t1617
-      + t551*t1614 - t555*t1616;
-  const double t1620 = (-t1613 - t181*t1614 - t1618*t354 - t350*t1616 - t1619*t590 - t1617*t353 - t127*t1588)*t658;
+  const double t1616 = t1614*t241 + (t1615 - t1590);
+  const double t1617 = t1615 - t1599 + t277*t1614 - t280*t1616;
+  const double t1618 = t1614*t258 + t1615 - t259*t1616 - (t1599 + t1602) - t288*t1617;
+  const double t1619 = t1612*c_right_shoulder_lift + t1611*s_right_shoulder_lift
+      + (t551*t1614 - t1588*t553 - t555*t1616 - t560*t1617) - t1618*t561;
+  const double t1620 = -(t1613 + (t181*t1614 + t127*t1588 + t350*t1616 + t1617*t353 + t1618*t354) + t1619*t590)*t658;
   const double t1621 = t192*t187;
   const double t1622 = t185*(-t190 - t189);
-  const double t1623 = -t266 - t1621*s_right_wrist_3 - t268 + t1622*c_right_wrist_3;
-  const double t1624 = t1622*s_right_wrist_3 + t194 + t1621*c_right_wrist_3;
+  const double t1623 = t1622*c_right_wrist_3 - t268 - (t266 + t1621*s_right_wrist_3);
+  const double t1624 = t1622*s_right_wrist_3 + t1621*c_right_wrist_3 + t194;
   const double t1625 = s_right_wrist_2*t1624;
   const double t1626 = t1623*t241 + t1625;
   const double t1627 = t277*t1623 + t1625 - t1626*t280;
@@ -2632,12 +2636,12 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1630 = s_right_wrist_1*t1623 + c_right_wrist_1*t1628;
   const double t1631 = -s_right_elbow*t1629 + t1630*c_right_elbow;
   const double t1632 = s_right_elbow*t1630 + c_right_elbow*t1629;
-  const double t1633 = -t288*t1627 + t1625 + t1623*t258 - t259*t1626;
-  const double t1634 = t1631*s_right_shoulder_lift - t1626*t555 + t551*t1623 - t560*t1627 - t1633*t561
-      + t1632*c_right_shoulder_lift;
-  const double t1635 = -t350*t1626 - t1627*t353 - t181*t1623
-      - (s_right_shoulder_pan*(-t1631*c_right_shoulder_lift + t1632*s_right_shoulder_lift) + c_right_shoulder_pan*t1625)
-      - t1633*t354 - t1634*t590;
+  const double t1633 = t1625 + t1623*t258 - t259*t1626 - t288*t1627;
+  const double t1634 = t1631*s_right_shoulder_lift + (t551*t1623 - t1626*t555 - t560*t1627)
+      + t1632*c_right_shoulder_lift - t1633*t561;
+  const double t1635 = -(t350*t1626 + t181*t1623 + t1627*t353
+                         + (s_right_shoulder_pan*(-t1631*c_right_shoulder_lift + t1632*s_right_shoulder_lift)
+                            + c_right_shoulder_pan*t1625) + t1633*t354 + t1634*t590);
   const double t1636 = t1635*t658;
   const double t1637 = t468*t796 - t469*t893;
   const double t1638 = t468*t987 - t469*t988;
@@ -2651,11 +2655,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1646 = t469*t1579;
   const double t1647 = t469*t1620;
   const double t1648 = t1636*t469;
-  const double t1649 = -t429*t893 - t439*t1637 + t402*t795;
-  const double t1650 = t402*t986 - t1638*t439 - t429*t988;
-  const double t1651 = t402*t1047 - t439*t1639 - t429*t1063;
-  const double t1652 = -t429*t1114 - t439*t1640 + t402*t1112;
-  const double t1653 = -t1159*t429 + t402*t1148 - t439*t1641;
+  const double t1649 = t402*t795 - t429*t893 - t439*t1637;
+  const double t1650 = t402*t986 - t429*t988 - t1638*t439;
+  const double t1651 = t402*t1047 - t429*t1063 - t439*t1639;
+  const double t1652 = t402*t1112 - t429*t1114 - t439*t1640;
+  const double t1653 = t402*t1148 - t1159*t429 - t439*t1641;
   const double t1654 = t402*t1171 - t1176*t429 - t439*t1642;
   const double t1655 = t1643*t439 - t429*t1371;
   const double t1656 = t1644*t439 - t1465*t429;
@@ -2663,30 +2667,30 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1658 = t439*t1646 - t1579*t429;
   const double t1659 = -t1620*t429 + t439*t1647;
   const double t1660 = -t1636*t429 + t1648*t439;
-  const double t1661 = t783*t398 - t399*t1649 - t438*t1637 - t423*t893;
-  const double t1662 = t985*t398 - t423*t988 - t399*t1650 - t438*t1638;
-  const double t1663 = -t423*t1063 + t1043*t398 - t438*t1639 - t399*t1651;
-  const double t1664 = t1099*t398 - t1652*t399 - t423*t1114 - t438*t1640;
-  const double t1665 = -t1159*t423 - t438*t1641 - t1653*t399 + t398*t1145;
-  const double t1666 = -t438*t1642 + t1166*t398 - t1176*t423 - t1654*t399;
-  const double t1667 = -t423*t1371 - t1655*t399 + t438*t1643;
+  const double t1661 = t783*t398 - t423*t893 - t438*t1637 - t399*t1649;
+  const double t1662 = t985*t398 - t423*t988 - t438*t1638 - t399*t1650;
+  const double t1663 = t1043*t398 - t423*t1063 - t438*t1639 - t399*t1651;
+  const double t1664 = t1099*t398 - t423*t1114 - t438*t1640 - t1652*t399;
+  const double t1665 = t398*t1145 - t1159*t423 - t438*t1641 - t1653*t399;
+  const double t1666 = t1166*t398 - t1176*t423 - t438*t1642 - t1654*t399;
+  const double t1667 = t438*t1643 - t423*t1371 - t1655*t399;
   const double t1668 = t438*t1644 - t1465*t423 - t399*t1656;
-  const double t1669 = -t1531*t423 - t399*t1657 + t438*t1645;
+  const double t1669 = t438*t1645 - t1531*t423 - t399*t1657;
   const double t1670 = t438*t1646 - t1579*t423 - t1658*t399;
-  const double t1671 = t438*t1647 - t399*t1659 - t1620*t423;
-  const double t1672 = -t1660*t399 - t1636*t423 + t438*t1648;
-  const double t1673 = -t384*t1649 - t421*t893 - t437*t1637 + t772*t376 - t394*t1661;
-  const double t1674 = -t384*t1650 + t983*t376 - t1662*t394 - t421*t988 - t1638*t437;
-  const double t1675 = -t384*t1651 - t421*t1063 - t394*t1663 + t1026*t376 - t437*t1639;
-  const double t1676 = -t437*t1640 + t376*t1098 - t1652*t384 - t394*t1664 - t421*t1114;
-  const double t1677 = -t1653*t384 + t376*t1136 - t1159*t421 - t437*t1641 - t1665*t394;
-  const double t1678 = -t394*t1666 + t1165*t376 - t437*t1642 - t1176*t421 - t1654*t384;
-  const double t1679 = -t394*t1667 + t1643*t437 - t1655*t384 - t421*t1371;
-  const double t1680 = -t421*t1465 - t384*t1656 - t394*t1668 + t1644*t437;
-  const double t1681 = -t394*t1669 - t384*t1657 + t437*t1645 - t421*t1531;
-  const double t1682 = -t1670*t394 - t421*t1579 + t1646*t437 - t1658*t384;
-  const double t1683 = -t394*t1671 - t421*t1620 + t437*t1647 - t384*t1659;
-  const double t1684 = -t1636*t421 + t1648*t437 - t1660*t384 - t394*t1672;
+  const double t1671 = t438*t1647 - t1620*t423 - t399*t1659;
+  const double t1672 = t438*t1648 - t1636*t423 - t1660*t399;
+  const double t1673 = t772*t376 - t421*t893 - t437*t1637 - t384*t1649 - t394*t1661;
+  const double t1674 = t983*t376 - t421*t988 - t1638*t437 - t384*t1650 - t1662*t394;
+  const double t1675 = t1026*t376 - t421*t1063 - t437*t1639 - t384*t1651 - t394*t1663;
+  const double t1676 = t376*t1098 - t421*t1114 - t437*t1640 - t1652*t384 - t394*t1664;
+  const double t1677 = t376*t1136 - t1159*t421 - t437*t1641 - t1653*t384 - t1665*t394;
+  const double t1678 = t1165*t376 - t1176*t421 - t437*t1642 - t1654*t384 - t394*t1666;
+  const double t1679 = t1643*t437 - t421*t1371 - t1655*t384 - t394*t1667;
+  const double t1680 = t1644*t437 - t421*t1465 - t384*t1656 - t394*t1668;
+  const double t1681 = t437*t1645 - t421*t1531 - t384*t1657 - t394*t1669;
+  const double t1682 = t1646*t437 - t421*t1579 - t1658*t384 - t1670*t394;
+  const double t1683 = t437*t1647 - t421*t1620 - t384*t1659 - t394*t1671;
+  const double t1684 = t1648*t437 - t1636*t421 - t1660*t384 - t394*t1672;
   const double t1685 = t590*t893;
   const double t1686 = t590*t988;
   const double t1687 = t590*t1063;
@@ -2705,36 +2709,36 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1700 = t1688*t561 - t1114*t354;
   const double t1701 = -t1159*t354 + t1689*t561;
   const double t1702 = -t1176*t354 + t1690*t561;
-  const double t1703 = -t1691*t561 + t324*t1264 - t1371*t354;
-  const double t1704 = t324*t1446 - t1692*t561 - t1465*t354;
-  const double t1705 = t324*t1516 - t1693*t561 - t1531*t354;
-  const double t1706 = -t1694*t561 - t1579*t354 + t1567*t324;
-  const double t1707 = -t1620*t354 + t324*t1618 - t1695*t561;
-  const double t1708 = -t561*t1696 + t1633*t324 - t1636*t354;
-  const double t1709 = -t288*t1697 + t560*t1685 - t893*t353;
-  const double t1710 = -t288*t1698 + t560*t1686 - t988*t353;
-  const double t1711 = -t288*t1699 + t1687*t560 - t1063*t353;
+  const double t1703 = t324*t1264 - t1371*t354 - t1691*t561;
+  const double t1704 = t324*t1446 - t1465*t354 - t1692*t561;
+  const double t1705 = t324*t1516 - t1531*t354 - t1693*t561;
+  const double t1706 = t1567*t324 - t1579*t354 - t1694*t561;
+  const double t1707 = t324*t1618 - t1620*t354 - t1695*t561;
+  const double t1708 = t1633*t324 - t1636*t354 - t561*t1696;
+  const double t1709 = t560*t1685 - t893*t353 - t288*t1697;
+  const double t1710 = t560*t1686 - t988*t353 - t288*t1698;
+  const double t1711 = t1687*t560 - t1063*t353 - t288*t1699;
   const double t1712 = t560*t1688 - t1114*t353 - t1700*t288;
-  const double t1713 = -t288*t1701 + t560*t1689 - t1159*t353;
-  const double t1714 = -t1176*t353 + t560*t1690 - t288*t1702;
+  const double t1713 = t560*t1689 - t1159*t353 - t288*t1701;
+  const double t1714 = t560*t1690 - t1176*t353 - t288*t1702;
   const double t1715 = t283*t1263 - t1371*t353 - t1691*t560 - t288*t1703;
-  const double t1716 = -t560*t1692 - t288*t1704 - t1465*t353 + t1437*t283;
-  const double t1717 = -t288*t1705 - t560*t1693 - t1531*t353 + t283*t1515;
-  const double t1718 = -t1579*t353 - t560*t1694 + t283*t1566 - t288*t1706;
+  const double t1716 = t1437*t283 - t1465*t353 - t560*t1692 - t288*t1704;
+  const double t1717 = t283*t1515 - t1531*t353 - t560*t1693 - t288*t1705;
+  const double t1718 = t283*t1566 - t1579*t353 - t560*t1694 - t288*t1706;
   const double t1719 = t283*t1617 - t1620*t353 - t560*t1695 - t1707*t288;
-  const double t1720 = t283*t1627 - t1636*t353 - t288*t1708 - t560*t1696;
-  const double t1721 = -t350*t893 - t259*t1697 - t1709*t280 + t1685*t555;
-  const double t1722 = -t259*t1698 - t350*t988 + t1686*t555 - t1710*t280;
-  const double t1723 = -t1711*t280 - t259*t1699 + t1687*t555 - t350*t1063;
-  const double t1724 = -t1700*t259 - t350*t1114 + t1688*t555 - t1712*t280;
-  const double t1725 = -t1713*t280 - t1159*t350 + t1689*t555 - t259*t1701;
-  const double t1726 = -t1714*t280 - t1176*t350 + t1690*t555 - t259*t1702;
-  const double t1727 = -t1715*t280 - t259*t1703 - t1691*t555 - t350*t1371 + t249*t1262;
-  const double t1728 = -t350*t1465 + t1421*t249 - t259*t1704 - t1692*t555 - t1716*t280;
-  const double t1729 = t249*t1498 - t1717*t280 - t1693*t555 - t1531*t350 - t259*t1705;
-  const double t1730 = -t1718*t280 + t249*t1552 - t1694*t555 - t259*t1706 - t350*t1579;
-  const double t1731 = -t259*t1707 + t249*t1616 - t1719*t280 - t1620*t350 - t1695*t555;
-  const double t1732 = t249*t1626 - t259*t1708 - t555*t1696 - t1720*t280 - t1636*t350;
+  const double t1720 = t283*t1627 - t1636*t353 - t560*t1696 - t288*t1708;
+  const double t1721 = t1685*t555 - t350*t893 - t259*t1697 - t1709*t280;
+  const double t1722 = t1686*t555 - t350*t988 - t259*t1698 - t1710*t280;
+  const double t1723 = t1687*t555 - t350*t1063 - t259*t1699 - t1711*t280;
+  const double t1724 = t1688*t555 - t350*t1114 - t1700*t259 - t1712*t280;
+  const double t1725 = t1689*t555 - t1159*t350 - t259*t1701 - t1713*t280;
+  const double t1726 = t1690*t555 - t1176*t350 - t259*t1702 - t1714*t280;
+  const double t1727 = t249*t1262 - t350*t1371 - t1691*t555 - t259*t1703 - t1715*t280;
+  const double t1728 = t1421*t249 - t350*t1465 - t1692*t555 - t259*t1704 - t1716*t280;
+  const double t1729 = t249*t1498 - t1531*t350 - t1693*t555 - t259*t1705 - t1717*t280;
+  const double t1730 = t249*t1552 - t350*t1579 - t1694*t555 - t259*t1706 - t1718*t280;
+  const double t1731 = t249*t1616 - t1620*t350 - t1695*t555 - t259*t1707 - t1719*t280;
+  const double t1732 = t249*t1626 - t1636*t350 - t555*t1696 - t259*t1708 - t1720*t280;
   const double t1733 = qd[1]*s_left_shoulder_pan;
   const double t1734 = s_left_shoulder_pan*c_left_shoulder_lift;
   const double t1735 = s_left_shoulder_pan*s_left_shoulder_lift;
@@ -2759,7 +2763,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1754 = qd[3]*t1736 - s_left_elbow*t1751 + c_left_elbow*t1752;
   const double t1755 = s_left_wrist_1*t1753 + qd[4]*t1739 - c_left_wrist_1*t1754;
   const double t1756 = qd[4]*t1738 + t1754*s_left_wrist_1 + c_left_wrist_1*t1753;
-  const double t1757 = t1756*s_left_wrist_2 + t1733*c_left_wrist_2 + qd[5]*t1740;
+  const double t1757 = t1756*s_left_wrist_2 + (t1733*c_left_wrist_2 + qd[5]*t1740);
   const double t1758 = (t1741*k2 + (c_left_wrist_3*t1745 + (t1746 + t1748)*k3))
       + (t1749*s_left_wrist_3 + (k11*t1755 + k2*t1757));
   const double t1759 = t78*t1736 + c_left_shoulder_pan*t17;
@@ -2775,29 +2779,29 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1769 = k112*qd[0];
   const double t1770 = t1768*k58 + s_left_shoulder_lift*t1769;
   const double t1771 = -s_left_elbow*t1770;
-  const double t1772 = t10*t1735 + t15*t1734 + t1733;
+  const double t1772 = t10*t1735 + t1733 + t15*t1734;
   const double t1773 = c_left_shoulder_lift*t1769;
   const double t1774 = k6*t1772 + t1773;
   const double t1775 = c_left_elbow*t1774;
   const double t1776 = k9*t1767 + t1771 + t1775;
   const double t1777 = s_left_wrist_1*t1776;
   const double t1778 = t25*t1737 + c_left_shoulder_pan*t78;
-  const double t1779 = s_left_elbow*t1774 + k57*t1778 + c_left_elbow*t1770;
+  const double t1779 = s_left_elbow*t1774 + (k57*t1778 + c_left_elbow*t1770);
   const double t1780 = c_left_wrist_1*t1779;
   const double t1781 = ((t1760 + t1764 + (t27*t1738 + t1765)*k93)*s_left_wrist_2
-                        + (-k4*t1766 + t1777 + k4*t1755 + t1780)*c_left_wrist_2)*k10;
+                        + (k4*t1755 - k4*t1766 + t1780 + t1777)*c_left_wrist_2)*k10;
   const double t1782 = t1758 + t1781;
   const double t1783 = t1777 + t1780;
   const double t1784 = k31*t1738 + t1747*k2;
-  const double t1785 = t1784*t40 + k2*t1755 + k1*t1757 + t473*t1740 + k3*t1741;
+  const double t1785 = t1784*t40 + k2*t1755 + k1*t1757 + (t473*t1740 + k3*t1741);
   const double t1786 = t1785*c_left_wrist_2;
   const double t1787 = t27*t1739;
   const double t1788 = t38*t1738;
   const double t1789 = t1787 + t1788;
   const double t1790 = t34*t1738 + c_left_shoulder_pan*t27;
-  const double t1791 = t1756*c_left_wrist_2 - qd[5]*t1747 - t1733*s_left_wrist_2;
-  const double t1792 = -t1747*t473 + t749*t1738 - t1784*t60 + k12*
-      (-t1756*k4 + t1790*k4 + s_left_wrist_1*t1779 - c_left_wrist_1*t1776) + t1791*k3 + t1745*s_left_wrist_3
+  const double t1791 = t1756*c_left_wrist_2 - (qd[5]*t1747 + t1733*s_left_wrist_2);
+  const double t1792 = t749*t1738 - t1784*t60 - t1747*t473 + t1791*k3
+      + k12*(t1790*k4 - t1756*k4 + s_left_wrist_1*t1779 - c_left_wrist_1*t1776) + t1745*s_left_wrist_3
       - c_left_wrist_3*t1749;
   const double t1793 = t1792*s_left_wrist_2;
   const double t1794 = -k1*t1757;
@@ -2814,40 +2818,42 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1805 = t1804*c_right_shoulder_lift - t1798*qd[8];
   const double t1806 = t1804*s_right_shoulder_lift + t1797*qd[8];
   const double t1807 = t1805*s_right_elbow + t1806*c_right_elbow + qd[9]*t1799;
-  const double t1808 = -t1806*s_right_elbow + qd[9]*t1800 + t1805*c_right_elbow;
+  const double t1808 = qd[9]*t1800 - t1806*s_right_elbow + t1805*c_right_elbow;
   const double t1809 = t1803*qd[10] + t1807*s_right_wrist_1 - c_right_wrist_1*t1808;
   const double t1810 = qd[7]*s_right_shoulder_pan;
-  const double t1811 = -t1802*qd[11] + t1809*s_right_wrist_2 + t1810*c_right_wrist_2;
+  const double t1811 = t1810*c_right_wrist_2 - t1802*qd[11] + t1809*s_right_wrist_2;
   const double t1812 = k18*t1811;
   const double t1813 = c_right_wrist_2*t1812;
   const double t1814 = -c_right_wrist_2*c_right_shoulder_pan - t1801*s_right_wrist_2;
   const double t1815 = k31*t1803 + t1814*k2;
   const double t1816 = t1801*qd[10] + c_right_wrist_1*t1807 + s_right_wrist_1*t1808;
-  const double t1817 = t1802*t1247 + (k3*t1803 + t1815)*t145 + k24*t1816 + t1812;
+  const double t1817 = t1802*t1247 + ((k3*t1803 + t1815)*t145 + k24*t1816 + t1812);
   const double t1818 = t200*c_right_shoulder_pan;
   const double t1819 = t1798*t133;
   const double t1820 = k113*qd[0];
-  const double t1821 = k50*t1818 - t1819*k50 + s_right_shoulder_lift*t1820;
+  const double t1821 = k50*t1818 + s_right_shoulder_lift*t1820 - t1819*k50;
   const double t1822 = t1821*s_right_elbow;
   const double t1823 = t1810 + t1800*t142 + t138*t1799;
   const double t1824 = t1798*t137;
   const double t1825 = t1810 + t1797*t133;
-  const double t1826 = -t1824*k28 - c_right_shoulder_lift*t1820 + k28*t1825;
+  const double t1826 = k28*t1825 - (t1824*k28 + c_right_shoulder_lift*t1820);
   const double t1827 = t1826*c_right_elbow;
-  const double t1828 = t1822 + k29*t1823 + t1827;
+  const double t1828 = t1822 + t1827 + k29*t1823;
   const double t1829 = s_right_wrist_1*t1828;
   const double t1830 = c_right_shoulder_pan*t203;
-  const double t1831 = t1800*t1394 + t1821*c_right_elbow - t1826*s_right_elbow - k107*t1830;
+  const double t1831 = t1800*t1394 - k107*t1830 + t1821*c_right_elbow - t1826*s_right_elbow;
   const double t1832 = c_right_wrist_1*t1831;
   const double t1833 = -(t184*(t1802*c_right_wrist_3 - t1803*s_right_wrist_3) + t1814*t187)*k18;
   const double t1834 = t1810*s_right_wrist_2 + t1814*qd[11] - c_right_wrist_2*t1809;
   const double t1835 = ((t1803*c_right_wrist_3 + t1802*s_right_wrist_3)*t184 + t191*t1814)*k18;
-  const double t1836 = t1833*s_right_wrist_3 + k39*t1834 + t1814*t260 + t1245*t1803 + t195*t1815 + c_right_wrist_3*t1835
-      + (c_right_wrist_1*t1828 + (t1809 + t157*c_right_shoulder_pan)*k30 + s_right_wrist_1*t1831 + t1803*t227)*k10;
+  const double t1836 = t1833*s_right_wrist_3 + (k39*t1834 + (t1245*t1803 + t195*t1815) + t1814*t260
+                                                + (c_right_wrist_1*t1828 + t1803*t227
+                                                   + ((t1809 + t157*c_right_shoulder_pan)*k30 + s_right_wrist_1*t1831))*
+                                                k10) + c_right_wrist_3*t1835;
   const double t1837 = t157*t1801;
   const double t1838 = t143*t1803;
   const double t1839 = (c_right_wrist_2*t1817 + (k36*t1816 + ((k35*(t1829 - t1832) - s_right_wrist_2*t1836)
-      + (t1837 + t1838)*k38))) + (t263*t1801 + k36*t143*c_right_shoulder_pan);
+      + (t1837 + t1838)*k38))) + (t263*t1801 + k36*c_right_shoulder_pan*t143);
   const double t1840 = t1802*t195 + t145*t1814;
   const double t1841 = t1806*k28;
   const double t1842 = c_right_shoulder_pan*t142;
@@ -2855,13 +2861,13 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1844 = -k28*t1843;
   const double t1845 = t1841 + ((t1799*t204 - k29*t1842) + t1844);
   const double t1846 = t1807*k29;
-  const double t1847 = c_right_wrist_2*(-t1829 + (t143*c_right_shoulder_pan + t1816)*k30 + t1832 + t1801*t227)
-      - s_right_wrist_2*(t1845 - k108*(t143*t1801 + t157*t1803) + t1846);
+  const double t1847 = c_right_wrist_2*(t1801*t227 - t1829 + ((t143*c_right_shoulder_pan + t1816)*k30 + t1832))
+      - s_right_wrist_2*(t1845 + t1846 - k108*(t143*t1801 + t157*t1803));
   const double t1848 = (t1840*k3 + k2*t1811) + ((k31*t1816 + (t1833*c_right_wrist_3 + k12*t1847))
                                                 + k2*(t145*t1803 + t1802*t186));
   const double t1849 = -s_right_wrist_3*t1835;
   const double t1850 = t1848 + t1849;
-  const double t1851 = t1813 - (t1839 + t1810*k33) + t1850*t241;
+  const double t1851 = t1813 + t1850*t241 - (t1839 + t1810*k33);
   const double t1852 = (t145*t1802 + t186*t1803)*k94;
   const double t1853 = t1852*s_right_wrist_2;
   const double t1854 = t1840*k10 + k12*t1816;
@@ -2871,11 +2877,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1858 = (t195*t1803 + t186*t1814)*k10;
   const double t1859 = c_right_shoulder_pan*t130;
   const double t1860 = t1834*k10;
-  const double t1861 = t1858 + t1801*t1430 - k100*t1859 + t1860;
+  const double t1861 = t1858 + (t1801*t1430 - k100*t1859) + t1860;
   const double t1862 = -c_right_wrist_1*t1861;
   const double t1863 = c_right_shoulder_pan*k45 + k44*t1799;
   const double t1864 = (((t1857 + t1862)*k29 + t1839) + (t1863*t138 + t1800*t290)) + (k45*t1808 + k42*(t1822 + t1827));
-  const double t1865 = t1813 - (t1864 + t1810*k40) + t1850*t277 - t1851*t280;
+  const double t1865 = t1813 + t1850*t277 - t1851*t280 - (t1864 + t1810*k40);
   const double t1866 = k67*t1736 + c_left_shoulder_pan*k43;
   const double t1867 = t25*t1866;
   const double t1868 = t1737*t505;
@@ -2886,92 +2892,94 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1873 = c_left_wrist_1*t1872;
   const double t1874 = (t40*t1740 + t1738*t46)*k94;
   const double t1875 = -t1874*s_left_wrist_2;
-  const double t1876 = (t1746 + t1748 + t1755)*k10;
+  const double t1876 = (t1746 + t1755 + t1748)*k10;
   const double t1877 = t1876*c_left_wrist_2;
-  const double t1878 = t1875 + k35*(t1787 + t1788 + t1733) + t1877;
+  const double t1878 = t1875 + k35*(t1787 + t1733 + t1788) + t1877;
   const double t1879 = t1878*s_left_wrist_1;
   const double t1880 = t1873 + t1879;
   const double t1881 = (-t1867 - t1868) + ((k42*t1869 + t1795) + (t1880*k9 + t1753*k43));
-  const double t1882 = -t1796*t394 - t393*t1782 + t1881 + k40*t1733;
+  const double t1882 = k40*t1733 - t393*t1782 - t1796*t394 + t1881;
   const double t1883 = t511*t1735;
   const double t1884 = s_left_shoulder_pan*t761 + c_left_shoulder_pan*k61;
   const double t1885 = t15*t1884;
   const double t1886 = k42*t1767 + t1873 + t1879;
   const double t1887 = t1886*c_left_elbow;
-  const double t1888 = -s_left_wrist_1*t1872 - t1778*k102 + t1878*c_left_wrist_1;
+  const double t1888 = t1878*c_left_wrist_1 - (s_left_wrist_1*t1872 + t1778*k102);
   const double t1889 = s_left_elbow*t1888;
   const double t1890 = t1887 + t1889;
-  const double t1891 = k61*t1751 - t1883 + t1733*k46 - t1796*t384 + t1773*k51 + t1881 - t399*t1882 - t1885 + t1890*k6
-      - t383*t1782;
+  const double t1891 = k61*t1751 + (t1733*k46 + t1773*k51) - t1885 - t1883 + t1890*k6 - t383*t1782 - t1796*t384 + t1881
+      - t399*t1882;
   const double t1892 = 2.0*qd[0];
   const double t1893 = k70*t1892;
   const double t1894 = t1738*k37 + c_left_shoulder_pan*k33;
-  const double t1895 = t1739*t533 + t1733*k37 + (t1875 + t1877)*k4 + t1758 + t38*t1894 + k74*t1766 + t1781;
-  const double t1896 = k35*(t1760 + t1764) + t1785*s_left_wrist_2 + (t1870 + t1871)*k4 + t1738*t533 + t1756*k38
-      + t27*t1894 + c_left_wrist_2*t1792 - c_left_shoulder_pan*t34*k96;
+  const double t1895 = t1739*t533 + (t1733*k37 + t38*t1894) + k74*t1766 + (t1875 + t1877)*k4 + t1781 + t1758;
+  const double t1896 = k35*(t1760 + t1764) + t1756*k38 + (t1738*t533 + (t27*t1894 - c_left_shoulder_pan*k96*t34))
+      + (t1870 + t1871)*k4 + t1785*s_left_wrist_2 + c_left_wrist_2*t1792;
   const double t1897 = k35*t1756;
   const double t1898 = (t1874*c_left_wrist_2 + t1876*s_left_wrist_2) + k35*t1790;
   const double t1899 = t1736*k43 + c_left_shoulder_pan*k73;
-  const double t1900 = k42*(t1762 + t1763) - t1895*c_left_wrist_1 + t1896*s_left_wrist_1 - t78*t1866
-      + k9*(t1897 + t1898) - c_left_shoulder_pan*t505 + t17*t1899 + t530*t1736;
+  const double t1900 = k42*(t1762 + t1763) + (t17*t1899 - t78*t1866) + (t530*t1736 - c_left_shoulder_pan*t505)
+      + k9*(t1897 + t1898) - t1895*c_left_wrist_1 + t1896*s_left_wrist_1;
   const double t1901 = s_left_shoulder_pan*t763 + c_left_shoulder_pan*k72;
-  const double t1902 = t25*t1899 + t1733*k43 + t1895*s_left_wrist_1 + t1896*c_left_wrist_1 + k67*t1753 + t530*t1737;
-  const double t1903 = t1733*k71 + s_left_elbow*t1900 - t15*t1901 - c_left_elbow*t1902 - t1735*t525 + k48*t1751;
+  const double t1902 = t25*t1899 + t1733*k43 + k67*t1753 + t530*t1737 + t1895*s_left_wrist_1 + t1896*c_left_wrist_1;
+  const double t1903 = t1733*k71 - t15*t1901 + k48*t1751 - t1735*t525 + s_left_elbow*t1900 - c_left_elbow*t1902;
   const double t1904 = t1897 + (t1898 + k42*t1759);
   const double t1905 = k42*t1754;
-  const double t1906 = t1734*t525 - t81*t1884 + t10*t1901 + (t1904 + t1905)*k6 - c_left_shoulder_pan*t511
+  const double t1906 = t1734*t525 + (t10*t1901 - t81*t1884) - c_left_shoulder_pan*t511 + (t1904 + t1905)*k6
       + c_left_elbow*t1900 + s_left_elbow*t1902;
-  const double t1907 = -t438*t1882 - t439*t1891 + t642*t1893 - t1796*t437 + t1903*s_left_shoulder_lift
-      - c_left_shoulder_lift*t1906 + t436*t1782 - t432*t1794;
+  const double t1907 = t642*t1893 - t432*t1794 + t436*t1782 - t1796*t437 - t438*t1882
+      + (t1903*s_left_shoulder_lift - c_left_shoulder_lift*t1906) - t439*t1891;
   const double t1908 = c_right_shoulder_pan*k47 + s_right_shoulder_pan*t1258;
-  const double t1909 = t1857 + k42*t1823 + t1862;
+  const double t1909 = t1857 + (k42*t1823 + t1862);
   const double t1910 = c_right_elbow*t1909;
-  const double t1911 = -s_right_wrist_1*t1861 + t1438*t1800 - c_right_wrist_1*t1856 + k102*t1830;
+  const double t1911 = t1438*t1800 + k102*t1830 - s_right_wrist_1*t1861 - c_right_wrist_1*t1856;
   const double t1912 = -t1911*s_right_elbow;
   const double t1913 = (((-t1798*t315 + t133*t1908) + t1864) + t1805*k47)
-      + (k28*(t1910 + t1912) + c_right_shoulder_lift*k49*t1820);
-  const double t1914 = -t259*t1851 - (t1913 + t1810*k46) + t1813 - t288*t1865 + t1850*t258;
+      + (k28*(t1910 + t1912) + c_right_shoulder_lift*(k49*t1820));
+  const double t1914 = t1813 + t1850*t258 - t259*t1851 - t288*t1865 - (t1913 + t1810*k46);
   const double t1915 = t617 + t618;
-  const double t1916 = (t1824*k49 + t1910 + k51*t1825 + t1912)*s_right_shoulder_lift;
-  const double t1917 = c_right_shoulder_lift*(s_right_elbow*t1909 + k105*t1818 + t1911*c_right_elbow - t1819*k105);
+  const double t1916 = (t1824*k49 + k51*t1825 + t1910 + t1912)*s_right_shoulder_lift;
+  const double t1917 = c_right_shoulder_lift*(s_right_elbow*t1909 + (k105*t1818 - t1819*k105) + t1911*c_right_elbow);
   const double t1918 = (k51*t1752 + t1905) + t1761*k51;
-  const double t1919 = k114*qd[0] + c_left_shoulder_lift*t1903 + k7*(t1904 + t1918) + t1906*s_left_shoulder_lift
-      + c_left_shoulder_pan*(-t628 + k104*t7 + qd[1]*k70);
+  const double t1919 = s_left_shoulder_pan*(k114*qd[0] + c_left_shoulder_pan*(k104*t7 + qd[1]*k70 - t628)
+                                            + k7*(t1904 + t1918) + c_left_shoulder_lift*t1903
+                                            + t1906*s_left_shoulder_lift);
   const double t1920 = k56*t1892;
   const double t1921 = -(t1887 + k51*t1772 + t1889)*s_left_shoulder_lift;
   const double t1922 = c_left_shoulder_lift*(t1768*k105 + c_left_elbow*t1888 - t1886*s_left_elbow);
   const double t1923 = c_right_shoulder_pan*k72 + t1272*s_right_shoulder_pan;
   const double t1924 = t1799*k43 + k109*c_right_shoulder_pan;
   const double t1925 = c_right_shoulder_pan*k33 + t1803*k37;
-  const double t1926 = -t1925*t157 + s_right_wrist_2*t1817 + c_right_wrist_2*t1836 - t591*t1803 + k38*t1809
-      + k35*(t1845 + t1846) - t1859*k96 - (t1858 + t1860)*k30;
-  const double t1927 = t1848 + t1810*k37 + (t1853 + t1855)*k30 + t143*(t1925 + k74*c_right_shoulder_pan) + t1849
-      + t1453*t1801;
-  const double t1928 = t1924*t138 + t1810*k43 + c_right_wrist_1*t1926 + k44*t1808 + t1927*s_right_wrist_1 + t1800*t597;
+  const double t1926 = k38*t1809 - (t1925*t157 + t1859*k96 + t591*t1803) + k35*(t1845 + t1846) - (t1858 + t1860)*k30
+      + s_right_wrist_2*t1817 + c_right_wrist_2*t1836;
+  const double t1927 = t1848 + (t1810*k37 + t143*(t1925 + k74*c_right_shoulder_pan) + t1453*t1801 + t1849
+                                + (t1853 + t1855)*k30);
+  const double t1928 = t1924*t138 + t1810*k43 + k44*t1808 + t1800*t597 + c_right_wrist_1*t1926 + t1927*s_right_wrist_1;
   const double t1929 = (s_right_wrist_2*t1854 - c_right_wrist_2*t1852)
-      + (k35*t1809 + (t600*t1803 + t157*c_right_shoulder_pan*k34));
-  const double t1930 = -t597*t1799 - t1924*t142 - c_right_shoulder_pan*t290 + t1929*k29 + s_right_wrist_1*t1926
-      + t1863*t203 + (t1841 + t1844)*k42 - t1927*c_right_wrist_1;
-  const double t1931 = -t1798*t606 + t1810*k54 + t1923*t133 + k48*t1805 + t1928*c_right_elbow - s_right_elbow*t1930;
+      + (k35*t1809 + (t600*t1803 + t157*(c_right_shoulder_pan*k34)));
+  const double t1930 = t1863*t203 - t1924*t142 - t597*t1799 + ((t1841 + t1844)*k42 - c_right_shoulder_pan*t290)
+      + t1929*k29 + s_right_wrist_1*t1926 - t1927*c_right_wrist_1;
+  const double t1931 = t1810*k54 + t1923*t133 + k48*t1805 - t1798*t606 + t1928*c_right_elbow - s_right_elbow*t1930;
   const double t1932 = k49*t1843;
   const double t1933 = (k85*t1842 + t609*t1799) + t1807*k42;
   const double t1934 = t1933 + (t1929 + t1806*k51);
-  const double t1935 = c_right_elbow*t1930 - t1923*t137 - c_right_shoulder_pan*t315 - t200*t1908 + t1928*s_right_elbow
-      + (t1933 + t1929)*k28 - t1797*t606;
-  const double t1936 = (-c_right_shoulder_lift*t1931 + (t1915 + qd[7]*k70)*c_right_shoulder_pan + k20*(t1932 + t1934)
-                        + k115*qd[0] + t1935*s_right_shoulder_lift)*s_right_shoulder_pan;
-  const double t1937 = t1883 + t1868 - t1786 + t1867 + k74*t1789 + k45*t1753 + k37*t1766 + t1793 + t1773*k49 - k6*t1890
-      + s_left_shoulder_pan*(t628 + t627 + k86*qd[1]) + (t1921 + t1922)*k7 - t1880*k9 + k36*t1755 + t1783*k34 + t1885
-      + t1751*k71 + k85*t1869;
-  const double t1938 = -c_right_shoulder_pan*((k84*qd[7] + t1915)*s_right_shoulder_pan + t1913 + k20*(t1916 + t1917))
-      + s_left_shoulder_pan*t1919 + k8*((t1904 + t1918 + t1920*t636)*s_left_shoulder_pan
-                                        + c_left_shoulder_pan*(t1921 + t642*t1920 + t1922)) + t1936
-      + c_left_shoulder_pan*t1937 + ((t1916 + t1920*t648 + t1917)*c_right_shoulder_pan
-                                     - s_right_shoulder_pan*(t1932 + t650*t1892 + t1934))*k27;
-  const double t1939 = -t1851*t555 + c_right_shoulder_lift*t1935 - t1812*t553 + t1893*t648 + t1850*t551 - t1914*t561
-      + s_right_shoulder_lift*t1931 - t560*t1865;
-  const double t1940 = -t1796*t421 - t350*t1851 - t1865*t353 - t469*t1907 - t121*t1782 - t1914*t354 - t1850*t181 - t1938
-      - t590*t1939 - t127*t1812 - t429*t1891 - t423*t1882 + t6*t1794;
+  const double t1935 = c_right_elbow*t1930 + ((t1933 + t1929)*k28
+                                              - (t1923*t137 + t200*t1908 + c_right_shoulder_pan*t315 + t1797*t606))
+      + t1928*s_right_elbow;
+  const double t1936 = ((t1915 + qd[7]*k70)*c_right_shoulder_pan + k115*qd[0] + k20*(t1932 + t1934)
+                        - c_right_shoulder_lift*t1931 + t1935*s_right_shoulder_lift)*s_right_shoulder_pan;
+  const double t1937 = t1883 + s_left_shoulder_pan*(t628 + (t627 + k86*qd[1]))
+      + (t1867 + (t1773*k49 + t1885 + t1751*k71)) + k45*t1753 + t1868 + k74*t1789 + (k37*t1766 + k36*t1755) + k85*t1869
+      + t1783*k34 - t1786 + t1793 - t1880*k9 - k6*t1890 + (t1921 + t1922)*k7;
+  const double t1938 = t1919 + (k8*((t1904 + (t1918 + t1920*t636))*s_left_shoulder_pan
+                                    + c_left_shoulder_pan*(t1921 + t642*t1920 + t1922)) + c_left_shoulder_pan*t1937
+                                + ((t1916 + t1920*t648 + t1917)*c_right_shoulder_pan
+                                   - s_right_shoulder_pan*(t1932 + t650*t1892 + t1934))*k27) + t1936
+      - c_right_shoulder_pan*((k84*qd[7] + t1915)*s_right_shoulder_pan + k20*(t1916 + t1917) + t1913);
+  const double t1939 = t1893*t648 - t1812*t553 + t1850*t551 - t1851*t555 + c_right_shoulder_lift*t1935
+      + s_right_shoulder_lift*t1931 - t560*t1865 - t1914*t561;
+  const double t1940 = t6*t1794 - t127*t1812 - t121*t1782 - t1850*t181 - t1796*t421 - t350*t1851 - t423*t1882
+      - t429*t1891 - t1865*t353 - t1914*t354 - t1938 - t469*t1907 - t590*t1939;
   const double t1941 = t1940*t658;
   const double t1942 = -c_left_elbow*s_left_shoulder_lift - s_left_elbow*c_left_shoulder_lift;
   const double t1943 = -s_left_elbow*s_left_shoulder_lift + c_left_elbow*c_left_shoulder_lift;
@@ -2986,7 +2994,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1952 = t81*t1951;
   const double t1953 = (qd[2] - t7)*c_left_shoulder_lift;
   const double t1954 = (-qd[2] + t7)*s_left_shoulder_lift;
-  const double t1955 = -s_left_elbow*t1953 + c_left_elbow*t1954 + qd[3]*t1942;
+  const double t1955 = qd[3]*t1942 - s_left_elbow*t1953 + c_left_elbow*t1954;
   const double t1956 = (t98*t1942 + t1952) + k9*t1955;
   const double t1957 = t1954*k6;
   const double t1958 = c_left_shoulder_lift*t705;
@@ -2997,14 +3005,14 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1963 = -s_left_elbow*t1958;
   const double t1964 = t25*t1942 + t9 + t17*t1943;
   const double t1965 = c_left_elbow*t1960;
-  const double t1966 = t1963 + k9*t1964 + t1965;
+  const double t1966 = t1963 + t1965 + k9*t1964;
   const double t1967 = t1966*s_left_wrist_1;
   const double t1968 = c_left_elbow*t1953 + t1943*qd[3] + s_left_elbow*t1954;
-  const double t1969 = s_left_wrist_1*t1968 - t1955*c_left_wrist_1 + qd[4]*t1944;
-  const double t1970 = k3*(t1949 + t1950) + ((t1956 + k93*(t1946*t27 + t38*t1944) + t1957)*s_left_wrist_2
-                                             + (t1962 + t1967 + k4*t1969 + t1944*t66)*c_left_wrist_2)*k10;
+  const double t1969 = s_left_wrist_1*t1968 + qd[4]*t1944 - t1955*c_left_wrist_1;
+  const double t1970 = k3*(t1949 + t1950) + ((t1956 + t1957 + k93*(t1946*t27 + t38*t1944))*s_left_wrist_2
+                                             + (t1962 + t1944*t66 + k4*t1969 + t1967)*c_left_wrist_2)*k10;
   const double t1971 = t1955*s_left_wrist_1 + t1946*qd[4] + c_left_wrist_1*t1968;
-  const double t1972 = t1971*s_left_wrist_2 + t693 + qd[5]*t1947;
+  const double t1972 = t1971*s_left_wrist_2 + (t693 + qd[5]*t1947);
   const double t1973 = (c_left_wrist_3*t1948 + ((t1947*t46 + t1946*t40)*k2 + t1970)) + (k11*t1969 + t1972*k2);
   const double t1974 = (-t1947*s_left_wrist_3 + t1946*c_left_wrist_3)*t52 + t949*t1945;
   const double t1975 = t1974*s_left_wrist_3;
@@ -3013,17 +3021,17 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1978 = t1946*t38;
   const double t1979 = t1977 + t1978;
   const double t1980 = t1946*k31 + t1944*t112;
-  const double t1981 = t1972*k1 + t1947*t1128 + k2*t1969 + t40*(t1946*k3 + t1980);
+  const double t1981 = t1972*k1 + (k2*t1969 + t40*(t1946*k3 + t1980)) + t1947*t1128;
   const double t1982 = t1981*c_left_wrist_2;
   const double t1983 = t1962 + t1967;
   const double t1984 = -t1972*k1;
-  const double t1985 = -qd[5]*t1945 + t1971*c_left_wrist_2 + t672;
-  const double t1986 = -t473*t1945 + k3*t1985 + k12*(-t1966*c_left_wrist_1 + t750*t1946 + t1961*s_left_wrist_1
-                                                     - t1971*k4) + t1948*s_left_wrist_3 + t749*t1946 - t60*t1980
+  const double t1985 = t672 - qd[5]*t1945 + t1971*c_left_wrist_2;
+  const double t1986 = t749*t1946 - t60*t1980 - t473*t1945 + k3*t1985
+      + k12*(t750*t1946 + t1961*s_left_wrist_1 - (t1966*c_left_wrist_1 + t1971*k4)) + t1948*s_left_wrist_3
       - c_left_wrist_3*t1974;
   const double t1987 = s_left_wrist_2*t1986;
   const double t1988 = (k38*t1979 + t471*t1944) + ((t1982 + (k35*t1983 + t1984*c_left_wrist_2)) + (-t1987 + k37*t1969));
-  const double t1989 = t9*k33 - t1976*t366 + t1988;
+  const double t1989 = t9*k33 + t1988 - t1976*t366;
   const double t1990 = t1963 + t1965;
   const double t1991 = t1943*t505;
   const double t1992 = t1942*k44;
@@ -3034,7 +3042,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1997 = t1996*c_left_wrist_1;
   const double t1998 = k94*(t1946*t46 + t1947*t40);
   const double t1999 = -t1998*s_left_wrist_2;
-  const double t2000 = (t1949 + t1950 + t1969)*k10;
+  const double t2000 = (t1949 + t1969 + t1950)*k10;
   const double t2001 = t2000*c_left_wrist_2;
   const double t2002 = k35*(t1977 + t9 + t1978) + t1999 + t2001;
   const double t2003 = t2002*s_left_wrist_1;
@@ -3046,38 +3054,38 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2009 = t511*c_left_shoulder_lift;
   const double t2010 = t1943*t787 - t1996*s_left_wrist_1 + t2002*c_left_wrist_1;
   const double t2011 = t2010*s_left_elbow;
-  const double t2012 = t1997 + t2003 + k42*t1964;
+  const double t2012 = t1997 + k42*t1964 + t2003;
   const double t2013 = c_left_elbow*t2012;
   const double t2014 = t2011 + t2013;
-  const double t2015 = t9*k46 - t1976*t383 - t399*t2006 - t2008 - t384*t1989 - t2009 + t2005 + k6*t2014 + k61*t1953;
+  const double t2015 = t9*k46 - t2008 + k61*t1953 - t2009 + k6*t2014 - t1976*t383 - t384*t1989 + t2005 - t399*t2006;
   const double t2016 = t1946*k37;
-  const double t2017 = (t1956 + t1957)*k35 + c_left_wrist_2*t1986 + t27*t2016 + k4*(t1994 + t1995) + t1971*k38
-      + t1981*s_left_wrist_2 + t1946*t533;
-  const double t2018 = t1973 + t38*t2016 + t1944*t753 + t1975 + (t1999 + t2001)*k4 + t9*k37;
+  const double t2017 = (t1956 + t1957)*k35 + t27*t2016 + (t1971*k38 + t1946*t533) + k4*(t1994 + t1995)
+      + t1981*s_left_wrist_2 + c_left_wrist_2*t1986;
+  const double t2018 = t1973 + (t38*t2016 + t9*k37 + t1944*t753 + t1975 + (t1999 + t2001)*k4);
   const double t2019 = t1942*k43;
-  const double t2020 = c_left_wrist_1*t2017 + t2018*s_left_wrist_1 + t530*t1943 + t25*t2019 + k67*t1968 + t9*k43;
+  const double t2020 = c_left_wrist_1*t2017 + (t530*t1943 + (t25*t2019 + t9*k43 + k67*t1968)) + t2018*s_left_wrist_1;
   const double t2021 = (t2000*s_left_wrist_2 + t738*t1946) + k35*t1971;
   const double t2022 = t1998*c_left_wrist_2;
   const double t2023 = t546*t1942 + (t2022 + k42*t1955);
   const double t2024 = k61*s_left_shoulder_lift;
-  const double t2025 = t530*t1942 + t1992*t78 + t17*t2019 - t2018*c_left_wrist_1 + k42*(t1957 + t1952)
-      + k9*(t2022 + t2021) + s_left_wrist_1*t2017;
-  const double t2026 = s_left_elbow*t2020 - s_left_shoulder_lift*t525 + (t2021 + t2023)*k6 - t10*t2024
-      + t2025*c_left_elbow - t81*t2007;
-  const double t2027 = t2025*s_left_elbow - c_left_shoulder_lift*t525 + k48*t1953 + t760 + t15*t2024
+  const double t2025 = t530*t1942 + (t1992*t78 + t17*t2019 + k42*(t1957 + t1952)) + k9*(t2022 + t2021)
+      + s_left_wrist_1*t2017 - t2018*c_left_wrist_1;
+  const double t2026 = s_left_elbow*t2020 + ((t2021 + t2023)*k6 - (s_left_shoulder_lift*t525 + (t10*t2024 + t81*t2007)))
+      + t2025*c_left_elbow;
+  const double t2027 = t2025*s_left_elbow + (k48*t1953 + t760 + t15*t2024 - c_left_shoulder_lift*t525)
       - c_left_elbow*t2020;
-  const double t2028 = -t2015*t439 - t2026*c_left_shoulder_lift - t1989*t437 - t438*t2006 + t436*t1976 - t432*t1984
-      + t2027*s_left_shoulder_lift;
+  const double t2028 = t436*t1976 - t432*t1984 - t1989*t437 - t2026*c_left_shoulder_lift
+      + (t2027*s_left_shoulder_lift - t438*t2006) - t2015*t439;
   const double t2029 = t2023 + (t2021 + t1954*k51);
   const double t2030 = t81*t786;
-  const double t2031 = -s_left_shoulder_lift*(t2011 + t2013 + k51*t1959 + t15*t786)
-      + (-s_left_elbow*t2012 + t2010*c_left_elbow + c_left_shoulder_lift*t817)*c_left_shoulder_lift;
-  const double t2032 = t645*t1944 - t1982 + t9*k118 + k74*t1979 + t1987 + t1990*k85 + t2009 - t1993 + t2008 + k36*t1969
-      + k45*t1968 - k9*t2004 + k7*t2031 + t1991 - k6*t2014 + t1953*k71 + k34*t1983;
+  const double t2031 = -s_left_shoulder_lift*(t2011 + (k51*t1959 + t15*t786) + t2013)
+      + (c_left_shoulder_lift*t817 - s_left_elbow*t2012 + t2010*c_left_elbow)*c_left_shoulder_lift;
+  const double t2032 = t645*t1944 + t1953*k71 + (t9*k118 + t2008) + (t2009 - t1993) + k45*t1968 + t1991 + k74*t1979
+      + (t1990*k85 + k36*t1969) + k34*t1983 - t1982 + t1987 - k9*t2004 - k6*t2014 + k7*t2031;
   const double t2033 = s_left_shoulder_pan*(k116*qd[1] + k117*t7 + k7*(t2029 + t2030) + t2026*s_left_shoulder_lift
-                                            + t2027*c_left_shoulder_lift) + (s_left_shoulder_pan*
-      (t2029 + t2030 + qd[1]*k106) + c_left_shoulder_pan*t2031)*k8 + c_left_shoulder_pan*t2032;
-  const double t2034 = t658*(-t469*t2028 - t2033 - t2015*t429 - t1976*t121 - t421*t1989 + t6*t1984 - t423*t2006);
+                                            + t2027*c_left_shoulder_lift) + ((s_left_shoulder_pan*
+      (t2029 + (t2030 + qd[1]*k106)) + c_left_shoulder_pan*t2031)*k8 + c_left_shoulder_pan*t2032);
+  const double t2034 = t658*(t6*t1984 - t1976*t121 - t421*t1989 - t423*t2006 - t2015*t429 - t2033 - t469*t2028);
   const double t2035 = k57*t78;
   const double t2036 = t81*k58;
   const double t2037 = t2035 + t2036*c_left_elbow;
@@ -3096,10 +3104,10 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2050 = -t2047*s_left_wrist_2 + t2049*c_left_wrist_2;
   const double t2051 = t2039*k10;
   const double t2052 = t2048*t46;
-  const double t2053 = t2051 + t2052 + k100*t34;
+  const double t2053 = t2051 + (t2052 + k100*t34);
   const double t2054 = s_left_wrist_1*t2050 + c_left_wrist_1*t2053;
   const double t2055 = qd[5]*s_left_wrist_2 + t1064;
-  const double t2056 = t38*k2 + k1*t2055 + t1128*s_left_wrist_2 - t40*t109;
+  const double t2056 = t38*k2 + k1*t2055 - t40*t109 + t1128*s_left_wrist_2;
   const double t2057 = t2056*c_left_wrist_2;
   const double t2058 = -k1*t2055;
   const double t2059 = t2057 + t2058*c_left_wrist_2;
@@ -3108,22 +3116,22 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2062 = t17*k120;
   const double t2063 = t10*k119 + t2062;
   const double t2064 = (t2045*c_left_wrist_2 + t2063*s_left_wrist_2)*k10;
-  const double t2065 = ((t112*t46 + t2041*s_left_wrist_3) + (t60*k3*s_left_wrist_2 + k39*t40*c_left_wrist_2))
+  const double t2065 = ((t112*t46 + t2041*s_left_wrist_3) + (t60*(k3*s_left_wrist_2) + k39*c_left_wrist_2*t40))
       + (c_left_wrist_3*t2040 + k2*t2055);
   const double t2066 = t2065 + t38*k11;
   const double t2067 = t2064 + t2066;
-  const double t2068 = t2046 - t2067*t366 + t2059;
-  const double t2069 = -t2067*t393 + t2061 - t2068*t394;
+  const double t2068 = t2046 + t2059 - t2067*t366;
+  const double t2069 = t2061 - t2067*t393 - t2068*t394;
   const double t2070 = c_left_wrist_1*t2050;
   const double t2071 = -s_left_wrist_1*t2053;
-  const double t2072 = t2070 - k102*t78 + t2071;
+  const double t2072 = t2070 + (t2071 - k102*t78);
   const double t2073 = t2054*c_left_elbow;
   const double t2074 = s_left_elbow*t2072 + t2073;
   const double t2075 = t2074*k6;
-  const double t2076 = t2061 - t2069*t399 - t2068*t384 + t2075 - t2067*t383;
+  const double t2076 = t2061 + t2075 - t2067*t383 - t2068*t384 - t2069*t399;
   const double t2077 = t2058*t6;
   const double t2078 = (t2051 + t2052)*k4 + ((t2056*s_left_wrist_2 + t27*k121) - t34*k96);
-  const double t2079 = t2043*c_left_wrist_2 + k35*t2063 + t2078;
+  const double t2079 = t2043*c_left_wrist_2 + (k35*t2063 + t2078);
   const double t2080 = t38*k122 + (t2065 + k4*t2050);
   const double t2081 = t2064 + t2080;
   const double t2082 = t2047*c_left_wrist_2 + t2049*s_left_wrist_2;
@@ -3131,51 +3139,51 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2084 = t2082 + t2083;
   const double t2085 = k9*t2084;
   const double t2086 = (t17*k73 + (k45*t78 - t505)) + t2085;
-  const double t2087 = t2079*s_left_wrist_1 - t2081*c_left_wrist_1 + t10*k123 + t2086;
+  const double t2087 = t2079*s_left_wrist_1 + (t10*k123 + t2086) - t2081*c_left_wrist_1;
   const double t2088 = t25*k125;
-  const double t2089 = t2088 + t2081*s_left_wrist_1 + t2079*c_left_wrist_1;
+  const double t2089 = t2088 + t2079*c_left_wrist_1 + t2081*s_left_wrist_1;
   const double t2090 = t2087*s_left_elbow + t15*k124 - c_left_elbow*t2089;
   const double t2091 = t2083 - t17*k102;
   const double t2092 = t2082 + t2091;
   const double t2093 = t2092*k6;
-  const double t2094 = t2093 + t2087*c_left_elbow + s_left_elbow*t2089 + t81*k71 - t511 + t10*k72;
+  const double t2094 = t2093 + (t81*k71 + t10*k72 - t511) + t2087*c_left_elbow + s_left_elbow*t2089;
   const double t2095 = -t2058*t432;
-  const double t2096 = t436*t2067 + t2090*s_left_shoulder_lift - t2068*t437 - c_left_shoulder_lift*t2094 - t439*t2076
-      + t2095 - t438*t2069;
-  const double t2097 = t2082 + t2091 + t10*k105;
+  const double t2096 = t436*t2067 + t2095 - t2068*t437 - t438*t2069 + t2090*s_left_shoulder_lift
+      - (c_left_shoulder_lift*t2094 + t439*t2076);
+  const double t2097 = t2082 + (t2091 + t10*k105);
   const double t2098 = -t2074*s_left_shoulder_lift;
   const double t2099 = t2072*c_left_elbow;
   const double t2100 = -s_left_elbow*t2054;
   const double t2101 = t2098 + c_left_shoulder_lift*(t2099 + t81*k105 + t2100);
   const double t2102 = -t2057 - t2054*k9;
   const double t2103 = -t2074*k6 + t2102;
-  const double t2104 = s_left_shoulder_pan*(s_left_shoulder_lift*t2094 + c_left_shoulder_lift*t2090 + k7*t2097)
-      + k8*(s_left_shoulder_pan*t2097 + c_left_shoulder_pan*t2101)
-      + c_left_shoulder_pan*(t2045*k34 + k42*t2038 + t2101*k7 + t2103 + t2044);
-  const double t2105 = (-t2076*t429 + t2077 - t2068*t421 - t469*t2096 - t2067*t121 - t2069*t423 - t2104)*t658;
+  const double t2104 = s_left_shoulder_pan*(s_left_shoulder_lift*t2094 + k7*t2097 + c_left_shoulder_lift*t2090)
+      + (k8*(s_left_shoulder_pan*t2097 + c_left_shoulder_pan*t2101)
+         + c_left_shoulder_pan*(t2045*k34 + k42*t2038 + t2044 + t2103 + t2101*k7));
+  const double t2105 = (t2077 - t2067*t121 - t2068*t421 - t2069*t423 - t2076*t429 - t2104 - t469*t2096)*t658;
   const double t2106 = t2035*c_left_wrist_1;
   const double t2107 = (c_left_wrist_2*t2106 + t2062*s_left_wrist_2)*k10;
   const double t2108 = t2107 + t2066;
-  const double t2109 = k12*t2035*s_left_wrist_1 + t2042;
+  const double t2109 = k12*s_left_wrist_1*t2035 + t2042;
   const double t2110 = t2109*s_left_wrist_2;
   const double t2111 = k35*t2106 - t2110;
-  const double t2112 = -t2108*t366 + t2111 + t2059;
-  const double t2113 = t2109*c_left_wrist_2 + t17*k126 + t2078;
+  const double t2112 = t2111 + t2059 - t2108*t366;
+  const double t2113 = t2109*c_left_wrist_2 + (t17*k126 + t2078);
   const double t2114 = t2107 + t2080;
-  const double t2115 = t2113*s_left_wrist_1 - c_left_wrist_1*t2114 + t2086;
-  const double t2116 = t2088 + t2114*s_left_wrist_1 + t2113*c_left_wrist_1;
+  const double t2115 = t2113*s_left_wrist_1 + t2086 - c_left_wrist_1*t2114;
+  const double t2116 = t2088 + t2113*c_left_wrist_1 + t2114*s_left_wrist_1;
   const double t2117 = t2093 + t2115*c_left_elbow + s_left_elbow*t2116;
   const double t2118 = t2115*s_left_elbow - c_left_elbow*t2116;
   const double t2119 = t2111 + t2060;
-  const double t2120 = -t2112*t394 + t2119 - t2108*t393;
-  const double t2121 = t2119 - t2108*t383 + t2075 - t399*t2120 - t2112*t384;
-  const double t2122 = -t2112*t437 - c_left_shoulder_lift*t2117 + t436*t2108 + s_left_shoulder_lift*t2118 - t439*t2121
-      - t438*t2120 + t2095;
+  const double t2120 = t2119 - t2108*t393 - t2112*t394;
+  const double t2121 = t2119 + t2075 - t2108*t383 - t2112*t384 - t399*t2120;
+  const double t2122 = t436*t2108 + t2095 - t2112*t437 - t438*t2120 + s_left_shoulder_lift*t2118
+      - c_left_shoulder_lift*t2117 - t439*t2121;
   const double t2123 = t2098 + c_left_shoulder_lift*(t2099 + t2100);
   const double t2124 = k8*(c_left_shoulder_pan*t2123 + t2092*s_left_shoulder_pan)
-      + s_left_shoulder_pan*(c_left_shoulder_lift*t2118 + s_left_shoulder_lift*t2117 + t2092*k7)
-      + c_left_shoulder_pan*(t2110 + k34*t2106 + t2103 + k7*t2123);
-  const double t2125 = (-t2112*t421 + t2077 - t2108*t121 - t469*t2122 - t429*t2121 - t423*t2120 - t2124)*t658;
+      + c_left_shoulder_pan*(t2110 + k34*t2106 + t2103 + k7*t2123)
+      + s_left_shoulder_pan*(c_left_shoulder_lift*t2118 + t2092*k7 + s_left_shoulder_lift*t2117);
+  const double t2125 = (t2077 - t2108*t121 - t2112*t421 - t423*t2120 - t429*t2121 - t2124 - t469*t2122)*t658;
   const double t2126 = t2042*s_left_wrist_2;
   const double t2127 = -t2126;
   const double t2128 = t2127 + t2059 - t366*t2066;
@@ -3183,19 +3191,19 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2130 = t2129 - t393*t2066 - t2128*t394;
   const double t2131 = t2070 + t2071;
   const double t2132 = t2073 + s_left_elbow*t2131;
-  const double t2133 = -t2128*t384 - t2130*t399 + t2132*k6 + t2129 - t2066*t383;
+  const double t2133 = t2132*k6 + t2129 - t2066*t383 - t2128*t384 - t2130*t399;
   const double t2134 = c_left_wrist_2*t2042 + t2078;
   const double t2135 = s_left_wrist_1*t2080 + t2134*c_left_wrist_1;
-  const double t2136 = t2085 - c_left_wrist_1*t2080 + t2134*s_left_wrist_1;
+  const double t2136 = t2085 + t2134*s_left_wrist_1 - c_left_wrist_1*t2080;
   const double t2137 = -c_left_elbow*t2135 + s_left_elbow*t2136;
   const double t2138 = c_left_elbow*t2136 + t2084*k6 + s_left_elbow*t2135;
-  const double t2139 = -t2128*t437 + s_left_shoulder_lift*t2137 - t2130*t438 + t436*t2066 - t2133*t439
-      - c_left_shoulder_lift*t2138 + t2095;
+  const double t2139 = t436*t2066 + t2095 - t2128*t437 - t2130*t438 + s_left_shoulder_lift*t2137
+      - c_left_shoulder_lift*t2138 - t2133*t439;
   const double t2140 = c_left_shoulder_lift*(c_left_elbow*t2131 + t2100) - s_left_shoulder_lift*t2132;
-  const double t2141 = c_left_shoulder_pan*(t2140*k7 - k6*t2132 + t2126 + t2102)
+  const double t2141 = c_left_shoulder_pan*(t2140*k7 + (t2126 + t2102 - k6*t2132))
       + (c_left_shoulder_pan*t2140 + s_left_shoulder_pan*t2084)*k8
       + s_left_shoulder_pan*(k7*t2084 + c_left_shoulder_lift*t2137 + t2138*s_left_shoulder_lift);
-  const double t2142 = (-t2133*t429 + t2077 - t121*t2066 - t2128*t421 - t2130*t423 - t469*t2139 - t2141)*t658;
+  const double t2142 = (t2077 - t121*t2066 - t2128*t421 - t2130*t423 - t2133*t429 - t2141 - t469*t2139)*t658;
   const double t2143 = t52*s_left_wrist_3;
   const double t2144 = c_left_wrist_3*t2143;
   const double t2145 = c_left_wrist_3*t57;
@@ -3210,43 +3218,44 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2154 = t40*k127;
   const double t2155 = t2154*c_left_wrist_2;
   const double t2156 = -t40*k1;
-  const double t2157 = s_left_wrist_3*t2143 - k97*t46 + t60*k128 - c_left_wrist_3*t2145;
+  const double t2157 = s_left_wrist_3*t2143 + (t60*k128 - k97*t46) - c_left_wrist_3*t2145;
   const double t2158 = t2157*s_left_wrist_2;
   const double t2159 = t2155 + (c_left_wrist_2*t2156 - t2158);
   const double t2160 = k9*t2152 + t2159;
   const double t2161 = t2159 - t366*t2147;
-  const double t2162 = -t2161*t394 - t2147*t393 + t2160;
-  const double t2163 = -t2147*t383 + t2153*k6 + t2160 - t399*t2162 - t2161*t384;
+  const double t2162 = t2160 - t2147*t393 - t2161*t394;
+  const double t2163 = t2153*k6 - t2147*t383 + t2160 - t2161*t384 - t399*t2162;
   const double t2164 = -t2153*s_left_shoulder_lift + c_left_shoulder_lift*(-s_left_elbow*t2152 + c_left_elbow*t2151);
   const double t2165 = t2148*c_left_wrist_2;
-  const double t2166 = c_left_wrist_2*t2157 - k62*t60 + t2154*s_left_wrist_2;
-  const double t2167 = t2148*k4*s_left_wrist_2 + t2144 + t2146;
-  const double t2168 = s_left_wrist_1*t2166 - k9*t2165 - c_left_wrist_1*t2167;
+  const double t2166 = c_left_wrist_2*t2157 + (t2154*s_left_wrist_2 - k62*t60);
+  const double t2167 = t2148*(k4*s_left_wrist_2) + t2144 + t2146;
+  const double t2168 = s_left_wrist_1*t2166 - (k9*t2165 + c_left_wrist_1*t2167);
   const double t2169 = s_left_wrist_1*t2167 + c_left_wrist_1*t2166;
   const double t2170 = s_left_elbow*t2168 - t2169*c_left_elbow;
   const double t2171 = s_left_elbow*t2169 - k6*t2165 + c_left_elbow*t2168;
-  const double t2172 = c_left_shoulder_pan*(-t2155 + k7*t2164 - t2153*k6 - k9*t2152 + t2158)
+  const double t2172 = c_left_shoulder_pan*(t2158 - (t2155 + k9*t2152 + t2153*k6) + k7*t2164)
       + k8*(-s_left_shoulder_pan*t2165 + c_left_shoulder_pan*t2164)
       + s_left_shoulder_pan*(c_left_shoulder_lift*t2170 - t2165*k7 + t2171*s_left_shoulder_lift);
-  const double t2173 = -t438*t2162 + t436*t2147 + t2170*s_left_shoulder_lift - t2161*t437 - t439*t2163
-      - t2171*c_left_shoulder_lift - t432*t2156;
-  const double t2174 = (-t429*t2163 - t2172 - t2161*t421 - t469*t2173 - t2147*t121 + t6*t2156 - t2162*t423)*t658;
+  const double t2173 = t436*t2147 - t432*t2156 - t2161*t437 - t438*t2162 + t2170*s_left_shoulder_lift
+      - t2171*c_left_shoulder_lift - t439*t2163;
+  const double t2174 = (t6*t2156 - t2147*t121 - t2161*t421 - t2162*t423 - t2172 - t429*t2163 - t469*t2173)*t658;
   const double t2175 = t56*k1;
   const double t2176 = -c_left_wrist_3*t1124 + t2175*s_left_wrist_3;
   const double t2177 = -t2176*s_left_wrist_2;
   const double t2178 = c_left_wrist_3*t2175 + t1124*s_left_wrist_3;
   const double t2179 = t2177 - t366*t2178;
-  const double t2180 = -t394*t2179 + t2177 - t2178*t393;
-  const double t2181 = t2177 - t384*t2179 - t399*t2180 - t2178*t383;
+  const double t2180 = t2177 - t2178*t393 - t394*t2179;
+  const double t2181 = t2177 - t2178*t383 - t384*t2179 - t399*t2180;
   const double t2182 = t2176*c_left_wrist_2;
   const double t2183 = -c_left_wrist_1*t2178 + t2182*s_left_wrist_1;
   const double t2184 = t2182*c_left_wrist_1 + t2178*s_left_wrist_1;
   const double t2185 = c_left_elbow*t2183 + t2184*s_left_elbow;
   const double t2186 = -t2184*c_left_elbow + s_left_elbow*t2183;
-  const double t2187 = -t438*t2180 + t436*t2178 - t437*t2179 - t2181*t439 - c_left_shoulder_lift*t2185
-      + s_left_shoulder_lift*t2186;
-  const double t2188 = -t2181*t429 - t421*t2179 - t2178*t121 - t423*t2180 - t469*t2187
-      - (t2176*t1174 + (c_left_shoulder_lift*t2186 + s_left_shoulder_lift*t2185)*s_left_shoulder_pan);
+  const double t2187 = t436*t2178 - t437*t2179 - t438*t2180 - c_left_shoulder_lift*t2185 + s_left_shoulder_lift*t2186
+      - t2181*t439;
+  const double t2188 = -(t2181*t429 + (t421*t2179 + t2178*t121 + t423*t2180
+                                       + (t2176*t1174 + (c_left_shoulder_lift*t2186 + s_left_shoulder_lift*t2185)*
+                                          s_left_shoulder_pan)) + t469*t2187);
   const double t2189 = t2188*t658;
   const double t2190 = -s_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*c_right_elbow;
   const double t2191 = c_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*s_right_elbow;
@@ -3260,48 +3269,49 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2199 = c_right_shoulder_lift*t133;
   const double t2200 = k50*t2199;
   const double t2201 = s_right_elbow*t2200;
-  const double t2202 = t133*s_right_shoulder_lift + c_right_shoulder_lift*t137 + t132;
+  const double t2202 = t133*s_right_shoulder_lift + t132 + c_right_shoulder_lift*t137;
   const double t2203 = k28*t2202;
   const double t2204 = t2203*c_right_elbow;
   const double t2205 = t132 + t138*t2191 + t2190*t142;
   const double t2206 = t2201 + t2204 + t2205*k29;
   const double t2207 = s_right_wrist_1*t2206;
-  const double t2208 = t2200*c_right_elbow - t2203*s_right_elbow + t1394*t2190;
+  const double t2208 = t2200*c_right_elbow + t1394*t2190 - t2203*s_right_elbow;
   const double t2209 = c_right_wrist_1*t2208;
   const double t2210 = t128 + qd[8];
   const double t2211 = s_right_shoulder_lift*t2210;
   const double t2212 = c_right_shoulder_lift*t2210;
   const double t2213 = qd[9]*t2191 + t2211*c_right_elbow + s_right_elbow*t2212;
-  const double t2214 = t2212*c_right_elbow - s_right_elbow*t2211 + qd[9]*t2190;
+  const double t2214 = t2212*c_right_elbow + qd[9]*t2190 - s_right_elbow*t2211;
   const double t2215 = t2192*qd[10] + c_right_wrist_1*t2213 + t2214*s_right_wrist_1;
   const double t2216 = t201*s_right_shoulder_lift;
   const double t2217 = k28*t2211;
   const double t2218 = t2217 + (t2213*k29 + t204*t2191);
-  const double t2219 = -t2198*s_right_wrist_3 + k12*((-t2207 + t2209 + t2192*t227 + t2215*k30)*c_right_wrist_2
-                                                     - (-(t2196*t157 + t2192*t143)*k108 + t2216 + t2218)*
+  const double t2219 = -t2198*s_right_wrist_3 + k12*((t2215*k30 - t2207 + (t2209 + t2192*t227))*c_right_wrist_2
+                                                     - (t2216 + t2218 - (t2196*t157 + t2192*t143)*k108)*
                                                      s_right_wrist_2);
   const double t2220 = t185*(-t2196*s_right_wrist_3 + t2194*c_right_wrist_3) + t1379*t2193;
-  const double t2221 = s_right_wrist_1*t2213 - t2214*c_right_wrist_1 + t2196*qd[10];
-  const double t2222 = -t2194*qd[11] + t2221*s_right_wrist_2 + t1218;
+  const double t2221 = s_right_wrist_1*t2213 + t2196*qd[10] - t2214*c_right_wrist_1;
+  const double t2222 = t1218 - t2194*qd[11] + t2221*s_right_wrist_2;
   const double t2223 = (k2*t2197 + t2219) + ((t2220*c_right_wrist_3 + t2222*k2) + t2215*k31);
   const double t2224 = t2195 + t2223;
-  const double t2225 = -t2221*c_right_wrist_2 - t2193*qd[11] + t1216;
+  const double t2225 = t1216 - t2193*qd[11] - t2221*c_right_wrist_2;
   const double t2226 = t2196*k31 + t171*t2192;
-  const double t2227 = -t2193*t260 + t1245*t2196 + k39*t2225 + c_right_wrist_3*t2198 + t2226*t195
-      + t2220*s_right_wrist_3 + k10*(c_right_wrist_1*t2206 + t2221*k30 + t2196*t227 + s_right_wrist_1*t2208);
+  const double t2227 = t1245*t2196 + t2226*t195 - t2193*t260 + k39*t2225
+      + k10*(c_right_wrist_1*t2206 + s_right_wrist_1*t2208 + (t2221*k30 + t2196*t227)) + c_right_wrist_3*t2198
+      + t2220*s_right_wrist_3;
   const double t2228 = k18*t2222;
-  const double t2229 = t260*t2194 + k3*t2197 + k24*t2215 + t2226*t145 + t2228;
+  const double t2229 = t260*t2194 + (k24*t2215 + t2226*t145) + (k3*t2197 + t2228);
   const double t2230 = t2196*t143;
   const double t2231 = t157*t2192;
   const double t2232 = (t2215*k36 + ((-t2227*s_right_wrist_2 + c_right_wrist_2*t2229) + k38*(t2230 + t2231)))
       + (k35*(-t2209 + t2207) + t263*t2192);
   const double t2233 = c_right_wrist_2*t2228;
-  const double t2234 = -(t2232 + t132*k33) + t2233 + t2224*t241;
+  const double t2234 = t2233 + t2224*t241 - (t2232 + t132*k33);
   const double t2235 = k12*(t2215 + t145*t2193) + t292*t2194;
   const double t2236 = c_right_wrist_2*t2235;
   const double t2237 = (t2196*t186 + t145*t2194)*k94;
   const double t2238 = s_right_wrist_2*t2237;
-  const double t2239 = t2236 + t2238 + k35*(t2230 + t132 + t2231);
+  const double t2239 = t2236 + (t2238 + k35*(t2230 + t132 + t2231));
   const double t2240 = s_right_wrist_1*t2239;
   const double t2241 = t2196*t292 + t1428*t2193;
   const double t2242 = k10*t2225;
@@ -3309,41 +3319,42 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2244 = -c_right_wrist_1*t2243;
   const double t2245 = k44*t2191;
   const double t2246 = (t2240 + t2244)*k29 + (((t2232 + (t2190*t290 + t2245*t138)) + (t2201 + t2204)*k42) + t2214*k45);
-  const double t2247 = -t2234*t280 + t277*t2224 + t2233 - (k40*t132 + t2246);
-  const double t2248 = t2240 + t2244 + t2205*k42;
+  const double t2247 = t277*t2224 + t2233 - t2234*t280 - (k40*t132 + t2246);
+  const double t2248 = t2240 + (t2244 + t2205*k42);
   const double t2249 = t2248*c_right_elbow;
-  const double t2250 = -c_right_wrist_1*t2239 - s_right_wrist_1*t2243 + t1438*t2190;
+  const double t2250 = t1438*t2190 - s_right_wrist_1*t2243 - c_right_wrist_1*t2239;
   const double t2251 = -s_right_elbow*t2250;
   const double t2252 = k48*s_right_shoulder_lift;
   const double t2253 = (t2249 + t2251)*k28 + ((c_right_shoulder_lift*k47*t2210
                                                + (t133*t2252 + c_right_shoulder_lift*t315)) + t2246);
-  const double t2254 = t2224*t258 - t2247*t288 - (t132*k46 + t2253) - t259*t2234 + t2233;
+  const double t2254 = t2224*t258 + t2233 - t259*t2234 - t2247*t288 - (t132*k46 + t2253);
   const double t2255 = t2196*k37;
-  const double t2256 = k35*(t2216 + t2218) + t2229*s_right_wrist_2 + t2221*k38 + t2227*c_right_wrist_2 - t157*t2255
-      - t591*t2196 - (t2241 + t2242)*k30;
+  const double t2256 = k35*(t2216 + t2218) - t591*t2196 + (t2221*k38 - t157*t2255) - (t2241 + t2242)*k30
+      + t2229*s_right_wrist_2 + t2227*c_right_wrist_2;
   const double t2257 = k43*t2191;
-  const double t2258 = t143*t2255 + t2195 + (t2236 + t2238)*k30 + t132*k37 + t2223 + t1453*t2192;
-  const double t2259 = c_right_wrist_1*t2256 + t2257*t138 + t2190*t597 + s_right_wrist_1*t2258 + t1228 + t2214*k44;
+  const double t2258 = t143*t2255 + t132*k37 + t1453*t2192 + t2195 + (t2236 + t2238)*k30 + t2223;
+  const double t2259 = c_right_wrist_1*t2256 + (t2257*t138 + t1228 + t2214*k44 + t2190*t597) + s_right_wrist_1*t2258;
   const double t2260 = s_right_shoulder_lift*k54;
   const double t2261 = t2196*t600;
   const double t2262 = (s_right_wrist_2*t2235 - c_right_wrist_2*t2237) + k35*t2221;
-  const double t2263 = s_right_wrist_1*t2256 + (t2216 + t2217)*k42 + t2245*t203 - t2257*t142 - t597*t2191
-      + (t2261 + t2262)*k29 - c_right_wrist_1*t2258;
-  const double t2264 = t2259*c_right_elbow + t1257 + t133*t2260 + c_right_shoulder_lift*t606 + t2210*t1258
+  const double t2263 = s_right_wrist_1*t2256 + ((t2216 + t2217)*k42 + t2245*t203 - t2257*t142 - t597*t2191
+                                                + (t2261 + t2262)*k29) - c_right_wrist_1*t2258;
+  const double t2264 = t2259*c_right_elbow + (t1257 + t2210*t1258 + t133*t2260 + c_right_shoulder_lift*t606)
       - s_right_elbow*t2263;
   const double t2265 = (t2261 + t609*t2191) + k42*t2213;
-  const double t2266 = -t200*t2252 - s_right_shoulder_lift*t606 - t2260*t137 + (t2262 + t2265)*k28 + c_right_elbow*t2263
-      + s_right_elbow*t2259;
-  const double t2267 = t2264*s_right_shoulder_lift - t560*t2247 - t553*t2228 + t2266*c_right_shoulder_lift - t2254*t561
-      - t2234*t555 + t551*t2224;
+  const double t2266 = (t2262 + t2265)*k28 - (t200*t2252 + t2260*t137 + s_right_shoulder_lift*t606)
+      + c_right_elbow*t2263 + s_right_elbow*t2259;
+  const double t2267 = t2264*s_right_shoulder_lift + (t551*t2224 - t553*t2228 - t2234*t555)
+      + t2266*c_right_shoulder_lift - t560*t2247 - t2254*t561;
   const double t2268 = s_right_shoulder_lift*t622 + t2265;
   const double t2269 = t2262 + k51*t2211;
-  const double t2270 = s_right_shoulder_lift*(t2249 + t2251 + k51*t2202)
-      + c_right_shoulder_lift*(c_right_elbow*t2250 + t2248*s_right_elbow + k105*t2199);
-  const double t2271 = (k20*(t2268 + t2269) + qd[7]*k129 + t2266*s_right_shoulder_lift - t2264*c_right_shoulder_lift
-                        + t128*k117)*s_right_shoulder_pan + (t2270*c_right_shoulder_pan
-      - (t2268 + t2269 - qd[7]*k106)*s_right_shoulder_pan)*k27 - c_right_shoulder_pan*(t132*k130 + t2270*k20 + t2253);
-  const double t2272 = (-t181*t2224 - t2234*t350 - t127*t2228 - t2254*t354 - t590*t2267 - t2247*t353 - t2271)*t658;
+  const double t2270 = s_right_shoulder_lift*(t2249 + k51*t2202 + t2251)
+      + c_right_shoulder_lift*(c_right_elbow*t2250 + k105*t2199 + t2248*s_right_elbow);
+  const double t2271 = (k20*(t2268 + t2269) + (qd[7]*k129 + t128*k117) + t2266*s_right_shoulder_lift
+                        - t2264*c_right_shoulder_lift)*s_right_shoulder_pan
+      + (t2270*c_right_shoulder_pan - (t2268 - qd[7]*k106 + t2269)*s_right_shoulder_pan)*k27
+      - c_right_shoulder_pan*(t132*k130 + t2270*k20 + t2253);
+  const double t2272 = -(t181*t2224 + t127*t2228 + t2234*t350 + t2247*t353 + t2271 + t2254*t354 + t590*t2267)*t658;
   const double t2273 = (t157 - qd[11])*s_right_wrist_2;
   const double t2274 = t184*s_right_wrist_2;
   const double t2275 = -(t2274*c_right_wrist_3 + c_right_wrist_2*t187)*k18;
@@ -3365,15 +3376,15 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2291 = c_right_wrist_2*t2290;
   const double t2292 = -t157 + qd[11];
   const double t2293 = ((t2276*c_right_wrist_3 + (c_right_wrist_2*t260 + t195*t169)) + t2275*s_right_wrist_3)
-      + k39*t2292*c_right_wrist_2;
+      + k39*c_right_wrist_2*t2292;
   const double t2294 = t2293 + k10*(s_right_wrist_1*t2284 - c_right_wrist_1*t2281);
   const double t2295 = -s_right_wrist_2*t2294 + k35*(-t2282 - t2285);
-  const double t2296 = t2280*k85*s_right_elbow + t2295;
-  const double t2297 = k24*t143 + t2290 + s_right_wrist_2*t1247 + t145*t169;
+  const double t2296 = t2280*(k85*s_right_elbow) + t2295;
+  const double t2297 = k24*t143 + t2290 + t145*t169 + s_right_wrist_2*t1247;
   const double t2298 = t2297*c_right_wrist_2;
   const double t2299 = t2292*t165;
   const double t2300 = t186*t165;
-  const double t2301 = t2299 + t2300 + k100*t130;
+  const double t2301 = t2299 + k100*t130 + t2300;
   const double t2302 = t2277*k10 + k12*t143;
   const double t2303 = s_right_wrist_2*t1593;
   const double t2304 = c_right_wrist_2*t2302 + s_right_wrist_2*t2303;
@@ -3383,39 +3394,39 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2308 = t2289*t277 + t2291 - (t2296 + t2306) - t2307*t280;
   const double t2309 = (t2302*s_right_wrist_2 - t157*k100) - c_right_wrist_2*t2303;
   const double t2310 = -k102*t142;
-  const double t2311 = t137*k105 + t2309 + t2310;
+  const double t2311 = t137*k105 + t2310 + t2309;
   const double t2312 = t2304*k30 + (t2278 + t143*k133);
   const double t2313 = t2312 + t2288;
   const double t2314 = k134*t138;
   const double t2315 = (-(t2299 + t2300)*k30 + t157*k121) + (k96*t130 + t2297*s_right_wrist_2);
-  const double t2316 = c_right_wrist_2*t2294 + t2315 + t2287*k35;
+  const double t2316 = c_right_wrist_2*t2294 + (t2315 + t2287*k35);
   const double t2317 = s_right_wrist_1*t2313 + t2314 + c_right_wrist_1*t2316;
   const double t2318 = t2309*k29;
   const double t2319 = (t289 + t290) + (-k78*t142 + t2318);
-  const double t2320 = -c_right_wrist_1*t2313 + k123*t137 + t2319 + t2316*s_right_wrist_1;
+  const double t2320 = k123*t137 + t2319 - c_right_wrist_1*t2313 + t2316*s_right_wrist_1;
   const double t2321 = t133*k124 + c_right_elbow*t2317 - s_right_elbow*t2320;
   const double t2322 = t2309 + t2310;
   const double t2323 = t2322*k28;
-  const double t2324 = t2323 + k135*t137 + s_right_elbow*t2317 + c_right_elbow*t2320 + t200*k136;
+  const double t2324 = t2323 + (k135*t137 + t200*k136) + s_right_elbow*t2317 + c_right_elbow*t2320;
   const double t2325 = s_right_elbow*t2305;
   const double t2326 = -t2301*s_right_wrist_1;
   const double t2327 = -c_right_wrist_1*t2304;
-  const double t2328 = -k102*t203 + t2326 + t2327;
+  const double t2328 = t2326 - k102*t203 + t2327;
   const double t2329 = c_right_elbow*t2328;
   const double t2330 = c_right_elbow*t2305;
   const double t2331 = t2330 - s_right_elbow*t2328;
   const double t2332 = t2331*s_right_shoulder_lift;
-  const double t2333 = c_right_shoulder_lift*(-t200*k105 + t2325 + t2329) + t2332;
+  const double t2333 = c_right_shoulder_lift*(t2325 - t200*k105 + t2329) + t2332;
   const double t2334 = t2306 + t2331*k28;
   const double t2335 = (t2311*k20 - t2321*c_right_shoulder_lift + s_right_shoulder_lift*t2324)*s_right_shoulder_pan
-      + k27*(t2333*c_right_shoulder_pan - t2311*s_right_shoulder_pan)
-      - c_right_shoulder_pan*(t2296 + t2333*k20 + t2334);
-  const double t2336 = t2289*t258 - t288*t2308 - (t2296 + t2334) - t2307*t259 + t2291;
+      + (k27*(t2333*c_right_shoulder_pan - t2311*s_right_shoulder_pan)
+         - c_right_shoulder_pan*(t2296 + t2334 + t2333*k20));
+  const double t2336 = t2289*t258 + t2291 - (t2296 + t2334) - t2307*t259 - t288*t2308;
   const double t2337 = -t2290*t553;
-  const double t2338 = -t560*t2308 - t2336*t561 + t2321*s_right_shoulder_lift - t2307*t555 + c_right_shoulder_lift*t2324
-      + t2337 + t2289*t551;
+  const double t2338 = t2337 + t2289*t551 - t2307*t555 - t560*t2308 - t2336*t561
+      + (t2321*s_right_shoulder_lift + c_right_shoulder_lift*t2324);
   const double t2339 = -t127*t2290;
-  const double t2340 = (-t2308*t353 - t2335 - t2338*t590 - t2289*t181 - t2307*t350 - t2336*t354 + t2339)*t658;
+  const double t2340 = (t2339 - t2289*t181 - t2307*t350 - t2308*t353 - t2336*t354 - t2335 - t2338*t590)*t658;
   const double t2341 = c_right_wrist_1*t2283;
   const double t2342 = k12*(-t2286*s_right_wrist_2 + c_right_wrist_2*t2341);
   const double t2343 = t2342 + t2279;
@@ -3424,92 +3435,92 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2346 = t2291 + t2343*t241 - (t2298 + t2345);
   const double t2347 = t2342 + t2312;
   const double t2348 = k137*t142 + t2315 + c_right_wrist_2*t2344;
-  const double t2349 = -c_right_wrist_1*t2347 + t2319 + s_right_wrist_1*t2348;
+  const double t2349 = t2319 - c_right_wrist_1*t2347 + s_right_wrist_1*t2348;
   const double t2350 = s_right_wrist_1*t2347 + t2314 + c_right_wrist_1*t2348;
   const double t2351 = c_right_elbow*t2349 + t2323 + t2350*s_right_elbow;
-  const double t2352 = -(t2306 + t2345) + t277*t2343 + t2291 - t2346*t280;
+  const double t2352 = t277*t2343 + t2291 - (t2306 + t2345) - t2346*t280;
   const double t2353 = -s_right_elbow*t2349 + t2350*c_right_elbow;
-  const double t2354 = -t2346*t259 + t2343*t258 + t2291 - (t2334 + t2345) - t2352*t288;
-  const double t2355 = -t2346*t555 + c_right_shoulder_lift*t2351 - t2352*t560 + s_right_shoulder_lift*t2353 + t2337
-      - t2354*t561 + t551*t2343;
+  const double t2354 = t2343*t258 + t2291 - (t2334 + t2345) - t2346*t259 - t2352*t288;
+  const double t2355 = t2337 + t551*t2343 - t2346*t555 - t2352*t560 + s_right_shoulder_lift*t2353
+      + c_right_shoulder_lift*t2351 - t2354*t561;
   const double t2356 = t2332 + c_right_shoulder_lift*(t2325 + t2329);
-  const double t2357 = s_right_shoulder_pan*(t2322*k20 + s_right_shoulder_lift*t2351 - c_right_shoulder_lift*t2353)
-      - (k20*t2356 + t2334 + t2345)*c_right_shoulder_pan + (-t2322*s_right_shoulder_pan + t2356*c_right_shoulder_pan)*
-      k27;
-  const double t2358 = (-t2355*t590 - t2343*t181 - t2357 + t2339 - t2352*t353 - t2346*t350 - t2354*t354)*t658;
+  const double t2357 = s_right_shoulder_pan*(t2322*k20 - c_right_shoulder_lift*t2353 + s_right_shoulder_lift*t2351)
+      + ((-t2322*s_right_shoulder_pan + t2356*c_right_shoulder_pan)*k27
+         - (k20*t2356 + (t2334 + t2345))*c_right_shoulder_pan);
+  const double t2358 = (t2339 - t2343*t181 - t2346*t350 - t2352*t353 - t2354*t354 - t2357 - t2355*t590)*t658;
   const double t2359 = -t2293*s_right_wrist_2;
   const double t2360 = t2279*t241 + t2291 - (t2359 + t2298);
   const double t2361 = t2306 + t2359;
-  const double t2362 = -t2360*t280 + t2279*t277 + t2291 - t2361;
+  const double t2362 = t2279*t277 + t2291 - t2361 - t2360*t280;
   const double t2363 = t2326 + t2327;
   const double t2364 = t2330 - s_right_elbow*t2363;
   const double t2365 = k28*t2364;
-  const double t2366 = -t2360*t259 - t288*t2362 + t2291 + t2279*t258 - (t2361 + t2365);
+  const double t2366 = t2291 + t2279*t258 - (t2361 + t2365) - t2360*t259 - t288*t2362;
   const double t2367 = t2315 + c_right_wrist_2*t2293;
-  const double t2368 = -c_right_wrist_1*t2312 + t2318 + t2367*s_right_wrist_1;
+  const double t2368 = t2318 - c_right_wrist_1*t2312 + t2367*s_right_wrist_1;
   const double t2369 = s_right_wrist_1*t2312 + c_right_wrist_1*t2367;
   const double t2370 = -s_right_elbow*t2368 + t2369*c_right_elbow;
   const double t2371 = k28*t2309 + t2369*s_right_elbow + c_right_elbow*t2368;
-  const double t2372 = -t2360*t555 + t2370*s_right_shoulder_lift - t2366*t561 + t551*t2279 + t2337
-      + c_right_shoulder_lift*t2371 - t560*t2362;
+  const double t2372 = t551*t2279 + t2337 - t2360*t555 - t560*t2362 + t2370*s_right_shoulder_lift
+      + c_right_shoulder_lift*t2371 - t2366*t561;
   const double t2373 = s_right_shoulder_lift*t2364 + c_right_shoulder_lift*(t2325 + c_right_elbow*t2363);
-  const double t2374 = -c_right_shoulder_pan*(k20*t2373 + t2361 + t2365)
-      + (t2373*c_right_shoulder_pan - t2309*s_right_shoulder_pan)*k27
-      + s_right_shoulder_pan*(t2371*s_right_shoulder_lift - c_right_shoulder_lift*t2370 + k20*t2309);
-  const double t2375 = (-t2366*t354 - t2372*t590 - t2374 - t2360*t350 + t2339 - t2279*t181 - t353*t2362)*t658;
+  const double t2374 = (t2373*c_right_shoulder_pan - t2309*s_right_shoulder_pan)*k27
+      - c_right_shoulder_pan*(k20*t2373 + (t2361 + t2365)) + s_right_shoulder_pan*
+      (t2371*s_right_shoulder_lift + k20*t2309 - c_right_shoulder_lift*t2370);
+  const double t2375 = (t2339 - t2279*t181 - t2360*t350 - t353*t2362 - t2366*t354 - t2374 - t2372*t590)*t658;
   const double t2376 = -t145*k18;
   const double t2377 = t192*c_right_wrist_3;
   const double t2378 = t192*s_right_wrist_3;
-  const double t2379 = t1245 + c_right_wrist_3*t2377 + s_right_wrist_3*t2378 + t195*k128;
+  const double t2379 = t1245 + t195*k128 + c_right_wrist_3*t2377 + s_right_wrist_3*t2378;
   const double t2380 = k138*t145;
   const double t2381 = -s_right_wrist_2*t2379 + t2380*c_right_wrist_2;
   const double t2382 = -t2377*s_right_wrist_3;
   const double t2383 = c_right_wrist_3*t2378;
   const double t2384 = t2382 + t2383;
   const double t2385 = c_right_wrist_2*t2376;
-  const double t2386 = -t2381 + t2384*t241 + t2385;
+  const double t2386 = t2384*t241 + t2385 - t2381;
   const double t2387 = t186*k94;
   const double t2388 = t2387*s_right_wrist_2;
   const double t2389 = t195*k94;
   const double t2390 = t2388*s_right_wrist_1 - c_right_wrist_1*t2389;
   const double t2391 = t2390*k29;
-  const double t2392 = t2385 - t2386*t280 - (t2391 + t2381) + t2384*t277;
+  const double t2392 = t2385 + t2384*t277 - (t2391 + t2381) - t2386*t280;
   const double t2393 = -s_right_wrist_1*t2389 - c_right_wrist_1*t2388;
   const double t2394 = t2390*c_right_elbow - s_right_elbow*t2393;
   const double t2395 = t2391 + k28*t2394;
-  const double t2396 = -t2386*t259 + t2385 - t2392*t288 + t2384*t258 - (t2381 + t2395);
+  const double t2396 = t2385 + t2384*t258 - (t2381 + t2395) - t2386*t259 - t2392*t288;
   const double t2397 = t2387*c_right_wrist_2;
-  const double t2398 = t2382 + t2387*s_right_wrist_2*k30 + t2383;
-  const double t2399 = t2380*s_right_wrist_2 + c_right_wrist_2*t2379 - t195*k62;
+  const double t2398 = t2382 + t2387*(s_right_wrist_2*k30) + t2383;
+  const double t2399 = t2380*s_right_wrist_2 - t195*k62 + c_right_wrist_2*t2379;
   const double t2400 = s_right_wrist_1*t2398 + c_right_wrist_1*t2399;
-  const double t2401 = -c_right_wrist_1*t2398 + s_right_wrist_1*t2399 - t2397*k29;
-  const double t2402 = -t2397*k28 + t2400*s_right_elbow + c_right_elbow*t2401;
+  const double t2401 = s_right_wrist_1*t2399 - (c_right_wrist_1*t2398 + t2397*k29);
+  const double t2402 = t2400*s_right_elbow - t2397*k28 + c_right_elbow*t2401;
   const double t2403 = t2400*c_right_elbow - s_right_elbow*t2401;
   const double t2404 = (s_right_elbow*t2390 + t2393*c_right_elbow)*c_right_shoulder_lift + s_right_shoulder_lift*t2394;
-  const double t2405 = (t2402*s_right_shoulder_lift - t2397*k20 - c_right_shoulder_lift*t2403)*s_right_shoulder_pan
-      - (k20*t2404 + t2381 + t2395)*c_right_shoulder_pan + k27*
-      (t2397*s_right_shoulder_pan + c_right_shoulder_pan*t2404);
-  const double t2406 = -t2376*t553 + t2384*t551 + s_right_shoulder_lift*t2403 - t2386*t555 - t2396*t561
-      + c_right_shoulder_lift*t2402 - t2392*t560;
-  const double t2407 = (-t127*t2376 - t2396*t354 - t2386*t350 - t2405 - t2384*t181 - t2406*t590 - t2392*t353)*t658;
+  const double t2405 = (t2402*s_right_shoulder_lift - (t2397*k20 + c_right_shoulder_lift*t2403))*s_right_shoulder_pan
+      + (k27*(t2397*s_right_shoulder_pan + c_right_shoulder_pan*t2404)
+         - (k20*t2404 + (t2381 + t2395))*c_right_shoulder_pan);
+  const double t2406 = t2384*t551 - t2376*t553 - t2386*t555 - t2392*t560 + s_right_shoulder_lift*t2403
+      + c_right_shoulder_lift*t2402 - t2396*t561;
+  const double t2407 = -(t127*t2376 + t2384*t181 + t2386*t350 + t2392*t353 + t2405 + t2396*t354 + t2406*t590)*t658;
   const double t2408 = -t187*k18;
   const double t2409 = t191*k18;
   const double t2410 = t2408*c_right_wrist_3 - t2409*s_right_wrist_3;
   const double t2411 = t2408*s_right_wrist_3 + t2409*c_right_wrist_3;
   const double t2412 = t2411*s_right_wrist_2;
   const double t2413 = t2410*t241 + t2412;
-  const double t2414 = -t2413*t280 + t277*t2410 + t2412;
-  const double t2415 = -t2413*t259 + t2410*t258 - t2414*t288 + t2412;
+  const double t2414 = t277*t2410 + t2412 - t2413*t280;
+  const double t2415 = t2410*t258 + t2412 - t2413*t259 - t2414*t288;
   const double t2416 = t2411*c_right_wrist_2;
   const double t2417 = t2416*s_right_wrist_1 - c_right_wrist_1*t2410;
   const double t2418 = s_right_wrist_1*t2410 + c_right_wrist_1*t2416;
   const double t2419 = t2417*c_right_elbow + s_right_elbow*t2418;
   const double t2420 = -t2417*s_right_elbow + c_right_elbow*t2418;
-  const double t2421 = t551*t2410 - t2415*t561 - t2413*t555 + c_right_shoulder_lift*t2419 + s_right_shoulder_lift*t2420
-      - t560*t2414;
-  const double t2422 = -t2413*t350 - t2414*t353 - t2421*t590 - t2410*t181
-      - ((-c_right_shoulder_lift*t2420 + t2419*s_right_shoulder_lift)*s_right_shoulder_pan + c_right_shoulder_pan*t2412)
-      - t2415*t354;
+  const double t2421 = t551*t2410 - t2413*t555 - t560*t2414 + c_right_shoulder_lift*t2419 + s_right_shoulder_lift*t2420
+      - t2415*t561;
+  const double t2422 = -(t2413*t350 + t2410*t181 + t2414*t353
+                         + ((-c_right_shoulder_lift*t2420 + t2419*s_right_shoulder_lift)*s_right_shoulder_pan
+                            + c_right_shoulder_pan*t2412) + t2415*t354 + t2421*t590);
   const double t2423 = t2422*t658;
   const double t2424 = -t469*t1941 + t1907*t468;
   const double t2425 = t468*t2028 - t469*t2034;
@@ -3524,45 +3535,45 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2434 = t2375*t469;
   const double t2435 = t469*t2407;
   const double t2436 = t2423*t469;
-  const double t2437 = -t429*t1941 + t402*t1891 - t2424*t439;
-  const double t2438 = -t439*t2425 - t2034*t429 + t402*t2015;
+  const double t2437 = t402*t1891 - t429*t1941 - t2424*t439;
+  const double t2438 = t402*t2015 - t2034*t429 - t439*t2425;
   const double t2439 = t402*t2076 - t2105*t429 - t439*t2426;
   const double t2440 = t402*t2121 - t2125*t429 - t2427*t439;
   const double t2441 = t402*t2133 - t2142*t429 - t2428*t439;
-  const double t2442 = -t429*t2174 - t2429*t439 + t402*t2163;
-  const double t2443 = -t439*t2430 - t2189*t429 + t402*t2181;
+  const double t2442 = t402*t2163 - t429*t2174 - t2429*t439;
+  const double t2443 = t402*t2181 - t2189*t429 - t439*t2430;
   const double t2444 = -t429*t2272 + t439*t2431;
   const double t2445 = t439*t2432 - t2340*t429;
   const double t2446 = -t429*t2358 + t439*t2433;
   const double t2447 = -t2375*t429 + t439*t2434;
   const double t2448 = t2435*t439 - t2407*t429;
   const double t2449 = -t2423*t429 + t2436*t439;
-  const double t2450 = -t438*t2424 - t423*t1941 - t2437*t399 + t1882*t398;
-  const double t2451 = -t438*t2425 - t2438*t399 + t398*t2006 - t2034*t423;
-  const double t2452 = -t438*t2426 + t2069*t398 - t2105*t423 - t2439*t399;
-  const double t2453 = -t438*t2427 - t2125*t423 - t2440*t399 + t2120*t398;
-  const double t2454 = -t2142*t423 - t2428*t438 - t2441*t399 + t2130*t398;
-  const double t2455 = t2162*t398 - t2429*t438 - t2174*t423 - t2442*t399;
-  const double t2456 = -t399*t2443 + t2180*t398 - t438*t2430 - t2189*t423;
-  const double t2457 = -t2272*t423 - t399*t2444 + t438*t2431;
-  const double t2458 = -t2445*t399 + t438*t2432 - t2340*t423;
-  const double t2459 = t438*t2433 - t2446*t399 - t2358*t423;
-  const double t2460 = -t2375*t423 + t438*t2434 - t399*t2447;
-  const double t2461 = t2435*t438 - t399*t2448 - t2407*t423;
-  const double t2462 = -t399*t2449 - t2423*t423 + t438*t2436;
-  const double t2463 = -t2450*t394 - t2424*t437 - t421*t1941 - t2437*t384 + t1796*t376;
-  const double t2464 = -t421*t2034 + t376*t1989 - t394*t2451 - t2438*t384 - t2425*t437;
-  const double t2465 = -t437*t2426 - t2439*t384 - t421*t2105 - t2452*t394 + t2068*t376;
-  const double t2466 = -t421*t2125 - t2427*t437 + t2112*t376 - t2440*t384 - t2453*t394;
-  const double t2467 = t2128*t376 - t2441*t384 - t394*t2454 - t2428*t437 - t2142*t421;
-  const double t2468 = -t394*t2455 - t2442*t384 - t2429*t437 + t2161*t376 - t421*t2174;
-  const double t2469 = -t421*t2189 - t384*t2443 - t394*t2456 - t437*t2430 + t376*t2179;
-  const double t2470 = -t384*t2444 - t2457*t394 - t421*t2272 + t437*t2431;
-  const double t2471 = -t394*t2458 - t2445*t384 + t2432*t437 - t2340*t421;
-  const double t2472 = -t421*t2358 - t394*t2459 - t2446*t384 + t2433*t437;
-  const double t2473 = -t2375*t421 + t437*t2434 - t384*t2447 - t394*t2460;
-  const double t2474 = -t421*t2407 - t384*t2448 + t2435*t437 - t2461*t394;
-  const double t2475 = -t384*t2449 - t2423*t421 - t394*t2462 + t2436*t437;
+  const double t2450 = t1882*t398 - t423*t1941 - t438*t2424 - t2437*t399;
+  const double t2451 = t398*t2006 - t2034*t423 - t438*t2425 - t2438*t399;
+  const double t2452 = t2069*t398 - t2105*t423 - t438*t2426 - t2439*t399;
+  const double t2453 = t2120*t398 - t2125*t423 - t438*t2427 - t2440*t399;
+  const double t2454 = t2130*t398 - t2142*t423 - t2428*t438 - t2441*t399;
+  const double t2455 = t2162*t398 - t2174*t423 - t2429*t438 - t2442*t399;
+  const double t2456 = t2180*t398 - t2189*t423 - t438*t2430 - t399*t2443;
+  const double t2457 = t438*t2431 - t2272*t423 - t399*t2444;
+  const double t2458 = t438*t2432 - t2340*t423 - t2445*t399;
+  const double t2459 = t438*t2433 - t2358*t423 - t2446*t399;
+  const double t2460 = t438*t2434 - t2375*t423 - t399*t2447;
+  const double t2461 = t2435*t438 - t2407*t423 - t399*t2448;
+  const double t2462 = t438*t2436 - t2423*t423 - t399*t2449;
+  const double t2463 = t1796*t376 - t421*t1941 - t2424*t437 - t2437*t384 - t2450*t394;
+  const double t2464 = t376*t1989 - t421*t2034 - t2425*t437 - t2438*t384 - t394*t2451;
+  const double t2465 = t2068*t376 - t421*t2105 - t437*t2426 - t2439*t384 - t2452*t394;
+  const double t2466 = t2112*t376 - t421*t2125 - t2427*t437 - t2440*t384 - t2453*t394;
+  const double t2467 = t2128*t376 - t2142*t421 - t2428*t437 - t2441*t384 - t394*t2454;
+  const double t2468 = t2161*t376 - t421*t2174 - t2429*t437 - t2442*t384 - t394*t2455;
+  const double t2469 = t376*t2179 - t421*t2189 - t437*t2430 - t384*t2443 - t394*t2456;
+  const double t2470 = t437*t2431 - t421*t2272 - t384*t2444 - t2457*t394;
+  const double t2471 = t2432*t437 - t2340*t421 - t2445*t384 - t394*t2458;
+  const double t2472 = t2433*t437 - t421*t2358 - t2446*t384 - t394*t2459;
+  const double t2473 = t437*t2434 - t2375*t421 - t384*t2447 - t394*t2460;
+  const double t2474 = t2435*t437 - t421*t2407 - t384*t2448 - t2461*t394;
+  const double t2475 = t2436*t437 - t2423*t421 - t384*t2449 - t394*t2462;
   const double t2476 = t589*t1939 - t590*t1941;
   const double t2477 = t2034*t590;
   const double t2478 = t2105*t590;
@@ -3583,71 +3594,71 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2493 = t561*t2480 - t2142*t354;
   const double t2494 = -t2174*t354 + t2481*t561;
   const double t2495 = t561*t2482 - t2189*t354;
-  const double t2496 = -t2483*t561 - t2272*t354 + t2254*t324;
-  const double t2497 = -t2484*t561 + t2336*t324 - t2340*t354;
+  const double t2496 = t2254*t324 - t2272*t354 - t2483*t561;
+  const double t2497 = t2336*t324 - t2340*t354 - t2484*t561;
   const double t2498 = t2354*t324 - t2358*t354 - t2485*t561;
-  const double t2499 = -t2375*t354 - t2486*t561 + t324*t2366;
-  const double t2500 = -t2487*t561 - t2407*t354 + t324*t2396;
+  const double t2499 = t324*t2366 - t2375*t354 - t2486*t561;
+  const double t2500 = t324*t2396 - t2407*t354 - t2487*t561;
   const double t2501 = t2415*t324 - t2423*t354 - t2488*t561;
-  const double t2502 = -t2476*t560 + t283*t1865 - t1941*t353 - t288*t2489;
-  const double t2503 = -t288*t2490 - t2034*t353 + t560*t2477;
-  const double t2504 = -t2105*t353 + t560*t2478 - t2491*t288;
-  const double t2505 = -t2125*t353 + t560*t2479 - t288*t2492;
-  const double t2506 = -t2142*t353 + t560*t2480 - t2493*t288;
-  const double t2507 = -t2174*t353 + t560*t2481 - t2494*t288;
-  const double t2508 = -t2189*t353 + t560*t2482 - t2495*t288;
-  const double t2509 = -t560*t2483 + t283*t2247 - t2272*t353 - t288*t2496;
-  const double t2510 = -t2340*t353 + t283*t2308 - t2484*t560 - t288*t2497;
-  const double t2511 = -t2358*t353 + t2352*t283 - t2498*t288 - t560*t2485;
-  const double t2512 = t283*t2362 - t288*t2499 - t2375*t353 - t560*t2486;
-  const double t2513 = t2392*t283 - t2407*t353 - t288*t2500 - t560*t2487;
-  const double t2514 = t283*t2414 - t2423*t353 - t288*t2501 - t560*t2488;
-  const double t2515 = -t350*t1941 - t259*t2489 + t249*t1851 - t2476*t555 - t2502*t280;
-  const double t2516 = t2477*t555 - t2503*t280 - t259*t2490 - t350*t2034;
-  const double t2517 = -t2491*t259 - t2504*t280 + t2478*t555 - t2105*t350;
-  const double t2518 = -t2505*t280 - t259*t2492 - t350*t2125 + t2479*t555;
-  const double t2519 = -t2493*t259 - t2506*t280 + t555*t2480 - t2142*t350;
-  const double t2520 = -t2507*t280 + t2481*t555 - t2494*t259 - t350*t2174;
-  const double t2521 = -t2508*t280 - t2495*t259 - t2189*t350 + t555*t2482;
-  const double t2522 = -t2483*t555 + t2234*t249 - t350*t2272 - t2509*t280 - t259*t2496;
-  const double t2523 = -t259*t2497 - t2340*t350 - t2484*t555 - t2510*t280 + t2307*t249;
-  const double t2524 = -t2498*t259 - t2511*t280 - t2485*t555 - t350*t2358 + t2346*t249;
-  const double t2525 = -t2486*t555 + t2360*t249 - t2375*t350 - t259*t2499 - t2512*t280;
-  const double t2526 = -t350*t2407 - t259*t2500 - t2513*t280 - t2487*t555 + t2386*t249;
-  const double t2527 = -t2514*t280 + t2413*t249 - t259*t2501 - t2488*t555 - t2423*t350;
+  const double t2502 = t283*t1865 - t1941*t353 - t2476*t560 - t288*t2489;
+  const double t2503 = t560*t2477 - t2034*t353 - t288*t2490;
+  const double t2504 = t560*t2478 - t2105*t353 - t2491*t288;
+  const double t2505 = t560*t2479 - t2125*t353 - t288*t2492;
+  const double t2506 = t560*t2480 - t2142*t353 - t2493*t288;
+  const double t2507 = t560*t2481 - t2174*t353 - t2494*t288;
+  const double t2508 = t560*t2482 - t2189*t353 - t2495*t288;
+  const double t2509 = t283*t2247 - t2272*t353 - t560*t2483 - t288*t2496;
+  const double t2510 = t283*t2308 - t2340*t353 - t2484*t560 - t288*t2497;
+  const double t2511 = t2352*t283 - t2358*t353 - t560*t2485 - t2498*t288;
+  const double t2512 = t283*t2362 - t2375*t353 - t560*t2486 - t288*t2499;
+  const double t2513 = t2392*t283 - t2407*t353 - t560*t2487 - t288*t2500;
+  const double t2514 = t283*t2414 - t2423*t353 - t560*t2488 - t288*t2501;
+  const double t2515 = t249*t1851 - t350*t1941 - t2476*t555 - t259*t2489 - t2502*t280;
+  const double t2516 = t2477*t555 - t350*t2034 - t259*t2490 - t2503*t280;
+  const double t2517 = t2478*t555 - t2105*t350 - t2491*t259 - t2504*t280;
+  const double t2518 = t2479*t555 - t350*t2125 - t259*t2492 - t2505*t280;
+  const double t2519 = t555*t2480 - t2142*t350 - t2493*t259 - t2506*t280;
+  const double t2520 = t2481*t555 - t350*t2174 - t2494*t259 - t2507*t280;
+  const double t2521 = t555*t2482 - t2189*t350 - t2495*t259 - t2508*t280;
+  const double t2522 = t2234*t249 - t350*t2272 - t2483*t555 - t259*t2496 - t2509*t280;
+  const double t2523 = t2307*t249 - t2340*t350 - t2484*t555 - t259*t2497 - t2510*t280;
+  const double t2524 = t2346*t249 - t350*t2358 - t2485*t555 - t2498*t259 - t2511*t280;
+  const double t2525 = t2360*t249 - t2375*t350 - t2486*t555 - t259*t2499 - t2512*t280;
+  const double t2526 = t2386*t249 - t350*t2407 - t2487*t555 - t259*t2500 - t2513*t280;
+  const double t2527 = t2413*t249 - t2423*t350 - t2488*t555 - t259*t2501 - t2514*t280;
   const double t2528 = -t2273;
   const double t2529 = t469*t658;
   const double t2530 = -t2529;
   const double t2531 = (-t429 + t469*t439)*t658;
   const double t2532 = -t438 + t439*t399;
-  const double t2533 = (-t469*t2532 - t423 + t399*t429)*t658;
+  const double t2533 = (t399*t429 - t423 - t469*t2532)*t658;
   const double t2534 = t394*t399 - t384;
-  const double t2535 = -t2534*t439 - t437 + t438*t394;
-  const double t2536 = t658*(t394*t423 - t2535*t469 - t421 - t2534*t429);
+  const double t2535 = t438*t394 - t437 - t2534*t439;
+  const double t2536 = t658*(t394*t423 - t421 - t2534*t429 - t2535*t469);
   const double t2537 = -t394*t366 + t393;
-  const double t2538 = -t2537*t399 - t384*t366 + t383;
-  const double t2539 = -t439*t2538 - t438*t2537 + k111*t365 - t366*t437;
-  const double t2540 = t658*(-t2538*t429 - t469*t2539 - t2537*t423 + t121 - t421*t366);
+  const double t2538 = t383 - t384*t366 - t2537*t399;
+  const double t2539 = k111*t365 - t366*t437 - t438*t2537 - t439*t2538;
+  const double t2540 = t658*(t121 - t421*t366 - t2537*t423 - t2538*t429 - t469*t2539);
   const double t2541 = (-1.0 + t394)*c_left_wrist_2;
   const double t2542 = c_left_wrist_2*(-1.0 + t384) - t399*t2541;
-  const double t2543 = -t439*t2542 - t438*t2541 + t437*c_left_wrist_2 + t432;
-  const double t2544 = (-t429*t2542 - t2541*t423 - k0*t5 + t421*c_left_wrist_2 - t469*t2543)*t658;
+  const double t2543 = t437*c_left_wrist_2 + t432 - t438*t2541 - t439*t2542;
+  const double t2544 = (t421*c_left_wrist_2 - k0*t5 - t2541*t423 - t429*t2542 - t469*t2543)*t658;
   const double t2545 = t590*t658;
   const double t2546 = -t2545;
   const double t2547 = (t590*t561 - t354)*t658;
   const double t2548 = t288*t561 - t560;
-  const double t2549 = (-t590*t2548 - t353 + t288*t354)*t658;
+  const double t2549 = (t288*t354 - t353 - t590*t2548)*t658;
   const double t2550 = t288*t280 - t259;
-  const double t2551 = -t555 - t2550*t561 + t560*t280;
-  const double t2552 = (-t350 - t2550*t354 + t280*t353 - t590*t2551)*t658;
+  const double t2551 = t560*t280 - t555 - t2550*t561;
+  const double t2552 = (t280*t353 - t350 - t2550*t354 - t590*t2551)*t658;
   const double t2553 = t277 - t241*t280;
-  const double t2554 = -t288*t2553 - t259*t241 + t258;
-  const double t2555 = -t560*t2553 + t551 - t555*t241 - t561*t2554;
-  const double t2556 = (t180*k111 - t2555*t590 - t350*t241 - t2554*t354 - t2553*t353)*t658;
+  const double t2554 = t258 - t259*t241 - t288*t2553;
+  const double t2555 = t551 - t555*t241 - t560*t2553 - t561*t2554;
+  const double t2556 = (t180*k111 - t350*t241 - t2553*t353 - t2554*t354 - t2555*t590)*t658;
   const double t2557 = c_right_wrist_2*(-1.0 + t280);
   const double t2558 = -t288*t2557 + c_right_wrist_2*(t259 - 1.0);
-  const double t2559 = c_right_wrist_2*t555 - t560*t2557 - t2558*t561 + t553;
-  const double t2560 = (t127 - t2559*t590 - t2557*t353 + c_right_wrist_2*t350 - t2558*t354)*t658;
+  const double t2559 = c_right_wrist_2*t555 + t553 - t560*t2557 - t2558*t561;
+  const double t2560 = (t127 + c_right_wrist_2*t350 - t2557*t353 - t2558*t354 - t2559*t590)*t658;
   const double t2561 = t468 + t2529*t469;
   const double t2562 = -t469*t2531 - t439*t468;
   const double t2563 = -t469*t2533 + t468*t2532;
@@ -3663,10 +3674,10 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2573 = t2529*t439 - t429*t658;
   const double t2574 = t2529*t429 - t2561*t439;
   const double t2575 = t402 - t429*t2531 - t439*t2562;
-  const double t2576 = -t402*t399 - t429*t2533 - t2563*t439;
-  const double t2577 = -t2564*t439 + t402*t2534 - t2536*t429;
-  const double t2578 = -t2565*t439 + t402*t2538 - t429*t2540;
-  const double t2579 = -t439*t2566 + t402*t2542 - t429*t2544;
+  const double t2576 = -(t402*t399 + t429*t2533 + t2563*t439);
+  const double t2577 = t402*t2534 - t2536*t429 - t2564*t439;
+  const double t2578 = t402*t2538 - t429*t2540 - t2565*t439;
+  const double t2579 = t402*t2542 - t429*t2544 - t439*t2566;
   const double t2580 = -t439*t2567 + t2545*t429;
   const double t2581 = t2568*t439 - t429*t2547;
   const double t2582 = t439*t2569 - t429*t2549;
@@ -3674,31 +3685,31 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2584 = -t2556*t429 + t2571*t439;
   const double t2585 = t2572*t439 - t2560*t429;
   const double t2586 = t2529*t438 - t423*t658 - t2573*t399;
-  const double t2587 = -t2574*t399 - t438*t2561 + t2529*t423;
-  const double t2588 = -t438*t2562 - t399*t2575 - t2531*t423;
-  const double t2589 = -t399*t2576 - t423*t2533 + t398 - t438*t2563;
-  const double t2590 = -t2536*t423 - t394*t398 - t2564*t438 - t399*t2577;
-  const double t2591 = -t399*t2578 + t2537*t398 - t438*t2565 - t423*t2540;
-  const double t2592 = t2541*t398 - t438*t2566 - t2544*t423 - t2579*t399;
+  const double t2587 = t2529*t423 - t438*t2561 - t2574*t399;
+  const double t2588 = -(t438*t2562 + t2531*t423 + t399*t2575);
+  const double t2589 = t398 - t423*t2533 - t438*t2563 - t399*t2576;
+  const double t2590 = -(t2536*t423 + t394*t398 + t2564*t438 + t399*t2577);
+  const double t2591 = t2537*t398 - t423*t2540 - t438*t2565 - t399*t2578;
+  const double t2592 = t2541*t398 - t2544*t423 - t438*t2566 - t2579*t399;
   const double t2593 = t2545*t423 - t438*t2567 - t399*t2580;
-  const double t2594 = -t2581*t399 - t423*t2547 + t2568*t438;
-  const double t2595 = -t2582*t399 + t438*t2569 - t423*t2549;
-  const double t2596 = -t2583*t399 + t438*t2570 - t423*t2552;
-  const double t2597 = t438*t2571 - t2584*t399 - t2556*t423;
-  const double t2598 = t2572*t438 - t399*t2585 - t2560*t423;
-  const double t2599 = -t2573*t384 - t421*t658 + t2529*t437 - t2586*t394;
-  const double t2600 = -t2587*t394 - t2574*t384 - t2561*t437 + t2529*t421;
-  const double t2601 = -t437*t2562 - t421*t2531 - t384*t2575 - t394*t2588;
-  const double t2602 = -t421*t2533 - t384*t2576 - t2563*t437 - t394*t2589;
-  const double t2603 = -t2564*t437 + t376 - t384*t2577 - t421*t2536 - t2590*t394;
-  const double t2604 = t376*t366 - t421*t2540 - t394*t2591 - t384*t2578 - t2565*t437;
-  const double t2605 = -t376*c_left_wrist_2 - t437*t2566 - t421*t2544 - t394*t2592 - t2579*t384;
-  const double t2606 = -t384*t2580 - t437*t2567 + t2545*t421 - t394*t2593;
-  const double t2607 = -t2581*t384 - t421*t2547 - t2594*t394 + t2568*t437;
-  const double t2608 = -t421*t2549 + t2569*t437 - t394*t2595 - t2582*t384;
-  const double t2609 = t2570*t437 - t394*t2596 - t2583*t384 - t421*t2552;
-  const double t2610 = -t421*t2556 + t2571*t437 - t2597*t394 - t2584*t384;
-  const double t2611 = -t421*t2560 + t2572*t437 - t394*t2598 - t384*t2585;
+  const double t2594 = t2568*t438 - t423*t2547 - t2581*t399;
+  const double t2595 = t438*t2569 - t423*t2549 - t2582*t399;
+  const double t2596 = t438*t2570 - t423*t2552 - t2583*t399;
+  const double t2597 = t438*t2571 - t2556*t423 - t2584*t399;
+  const double t2598 = t2572*t438 - t2560*t423 - t399*t2585;
+  const double t2599 = t2529*t437 - t421*t658 - t2573*t384 - t2586*t394;
+  const double t2600 = t2529*t421 - t2561*t437 - t2574*t384 - t2587*t394;
+  const double t2601 = -(t437*t2562 + t421*t2531 + t384*t2575 + t394*t2588);
+  const double t2602 = -(t421*t2533 + t2563*t437 + t384*t2576 + t394*t2589);
+  const double t2603 = t376 - t421*t2536 - t2564*t437 - t384*t2577 - t2590*t394;
+  const double t2604 = t376*t366 - t421*t2540 - t2565*t437 - t384*t2578 - t394*t2591;
+  const double t2605 = -(t376*c_left_wrist_2 + t421*t2544 + t437*t2566 + t2579*t384 + t394*t2592);
+  const double t2606 = t2545*t421 - t437*t2567 - t384*t2580 - t394*t2593;
+  const double t2607 = t2568*t437 - t421*t2547 - t2581*t384 - t2594*t394;
+  const double t2608 = t2569*t437 - t421*t2549 - t2582*t384 - t394*t2595;
+  const double t2609 = t2570*t437 - t421*t2552 - t2583*t384 - t394*t2596;
+  const double t2610 = t2571*t437 - t421*t2556 - t2584*t384 - t2597*t394;
+  const double t2611 = t2572*t437 - t421*t2560 - t384*t2585 - t394*t2598;
   const double t2612 = t2529*t590;
   const double t2613 = t590*t2531;
   const double t2614 = t590*t2533;
@@ -3719,37 +3730,37 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2629 = -t2540*t354 + t2616*t561;
   const double t2630 = -t2544*t354 + t2617*t561;
   const double t2631 = t2545*t354 - t2618*t561;
-  const double t2632 = -t2547*t354 - t2619*t561 + t324;
-  const double t2633 = -t2620*t561 - t288*t324 - t2549*t354;
+  const double t2632 = t324 - t2547*t354 - t2619*t561;
+  const double t2633 = -(t2620*t561 + (t288*t324 + t2549*t354));
   const double t2634 = t324*t2550 - t354*t2552 - t2621*t561;
-  const double t2635 = -t2622*t561 - t2556*t354 + t324*t2554;
+  const double t2635 = t324*t2554 - t2556*t354 - t2622*t561;
   const double t2636 = t2558*t324 - t2560*t354 - t2623*t561;
-  const double t2637 = -t658*t353 + t2545*t560 - t2624*t288;
-  const double t2638 = -t2625*t288 - t560*t2612 + t2529*t353;
-  const double t2639 = t560*t2613 - t288*t2626 - t2531*t353;
+  const double t2637 = t2545*t560 - t658*t353 - t2624*t288;
+  const double t2638 = t2529*t353 - t560*t2612 - t2625*t288;
+  const double t2639 = t560*t2613 - t2531*t353 - t288*t2626;
   const double t2640 = t560*t2614 - t2533*t353 - t288*t2627;
   const double t2641 = t560*t2615 - t2536*t353 - t2628*t288;
-  const double t2642 = t560*t2616 - t2629*t288 - t2540*t353;
-  const double t2643 = t560*t2617 - t288*t2630 - t2544*t353;
-  const double t2644 = -t560*t2618 - t2631*t288 + t2545*t353;
-  const double t2645 = -t2547*t353 - t288*t2632 - t560*t2619;
-  const double t2646 = t283 - t288*t2633 - t560*t2620 - t2549*t353;
-  const double t2647 = -t560*t2621 - t288*t2634 - t353*t2552 - t283*t280;
-  const double t2648 = t283*t2553 - t2556*t353 - t2635*t288 - t560*t2622;
-  const double t2649 = -t2560*t353 - t2636*t288 - t2623*t560 + t283*t2557;
-  const double t2650 = -t350*t658 - t2637*t280 + t2545*t555 - t2624*t259;
-  const double t2651 = -t2638*t280 + t2529*t350 - t2612*t555 - t259*t2625;
-  const double t2652 = -t259*t2626 - t2639*t280 + t2613*t555 - t350*t2531;
-  const double t2653 = t555*t2614 - t259*t2627 - t350*t2533 - t2640*t280;
-  const double t2654 = -t350*t2536 + t2615*t555 - t259*t2628 - t2641*t280;
-  const double t2655 = -t2642*t280 - t259*t2629 - t350*t2540 + t2616*t555;
-  const double t2656 = -t2643*t280 - t259*t2630 + t2617*t555 - t350*t2544;
-  const double t2657 = -t2631*t259 - t2618*t555 + t2545*t350 - t2644*t280;
-  const double t2658 = -t350*t2547 - t259*t2632 - t2645*t280 - t2619*t555;
-  const double t2659 = -t2646*t280 - t259*t2633 - t2620*t555 - t350*t2549;
-  const double t2660 = -t2647*t280 + t249 - t350*t2552 - t2621*t555 - t259*t2634;
-  const double t2661 = -t259*t2635 - t2622*t555 - t350*t2556 + t249*t241 - t280*t2648;
-  const double t2662 = -t350*t2560 - c_right_wrist_2*t249 - t2649*t280 - t2623*t555 - t259*t2636;
+  const double t2642 = t560*t2616 - t2540*t353 - t2629*t288;
+  const double t2643 = t560*t2617 - t2544*t353 - t288*t2630;
+  const double t2644 = t2545*t353 - t560*t2618 - t2631*t288;
+  const double t2645 = -(t2547*t353 + t560*t2619 + t288*t2632);
+  const double t2646 = t283 - t2549*t353 - t560*t2620 - t288*t2633;
+  const double t2647 = -(t560*t2621 + (t353*t2552 + t283*t280) + t288*t2634);
+  const double t2648 = t283*t2553 - t2556*t353 - t560*t2622 - t2635*t288;
+  const double t2649 = t283*t2557 - t2560*t353 - t2623*t560 - t2636*t288;
+  const double t2650 = t2545*t555 - t350*t658 - t2624*t259 - t2637*t280;
+  const double t2651 = t2529*t350 - t2612*t555 - t259*t2625 - t2638*t280;
+  const double t2652 = t2613*t555 - t350*t2531 - t259*t2626 - t2639*t280;
+  const double t2653 = t555*t2614 - t350*t2533 - t259*t2627 - t2640*t280;
+  const double t2654 = t2615*t555 - t350*t2536 - t259*t2628 - t2641*t280;
+  const double t2655 = t2616*t555 - t350*t2540 - t259*t2629 - t2642*t280;
+  const double t2656 = t2617*t555 - t350*t2544 - t259*t2630 - t2643*t280;
+  const double t2657 = t2545*t350 - t2618*t555 - t2631*t259 - t2644*t280;
+  const double t2658 = -(t350*t2547 + t2619*t555 + t259*t2632 + t2645*t280);
+  const double t2659 = -(t2646*t280 + (t259*t2633 + (t2620*t555 + t350*t2549)));
+  const double t2660 = t249 - t350*t2552 - t2621*t555 - t259*t2634 - t2647*t280;
+  const double t2661 = t249*t241 - t350*t2556 - t2622*t555 - t259*t2635 - t280*t2648;
+  const double t2662 = -(t350*t2560 + c_right_wrist_2*t249 + t2623*t555 + t259*t2636 + t2649*t280);
   qdd[0] = t659;  // waist
   qdd[1] = t660;  // left_shoulder_pan
   qdd[2] = t661;  // left_shoulder_lift
@@ -3829,31 +3840,31 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   dqdd_dq[63] = t1683;  // (4, 11)
   dqdd_dq[64] = t1684;  // (4, 12)
   dqdd_dq[65] = 0.0;  // (5, 0)
-  dqdd_dq[66] = t1673*t366 + t383*t1649 - t436*t1637 + t121*t893 + t393*t1661 + t732*k111;  // (5, 1)
-  dqdd_dq[67] = -t436*t1638 + t121*t988 + t1662*t393 + t366*t1674 + k111*t980 + t1650*t383;  // (5, 2)
-  dqdd_dq[68] = t1675*t366 + t1015*k111 + t393*t1663 + t1651*t383 - t436*t1639 + t121*t1063;  // (5, 3)
-  dqdd_dq[69] = t121*t1114 + t393*t1664 + t1676*t366 + k111*t1097 + t1652*t383 - t436*t1640;  // (5, 4)
-  dqdd_dq[70] = -t436*t1641 + t366*t1677 + t1159*t121 + t1653*t383 + t1665*t393 + t1127*k111;  // (5, 5)
-  dqdd_dq[71] = -t436*t1642 + t1176*t121 + t1678*t366 + t1162*k111 + t393*t1666 + t1654*t383;  // (5, 6)
-  dqdd_dq[72] = t393*t1667 + t436*t1643 + t121*t1371 + t1655*t383 + t1679*t366;  // (5, 7)
-  dqdd_dq[73] = t1656*t383 + t1465*t121 + t393*t1668 + t436*t1644 + t1680*t366;  // (5, 8)
-  dqdd_dq[74] = t1531*t121 + t393*t1669 + t1657*t383 + t1681*t366 + t436*t1645;  // (5, 9)
-  dqdd_dq[75] = t436*t1646 + t1682*t366 + t1658*t383 + t1670*t393 + t1579*t121;  // (5, 10)
-  dqdd_dq[76] = t1620*t121 + t1659*t383 + t436*t1647 + t366*t1683 + t1671*t393;  // (5, 11)
-  dqdd_dq[77] = t1660*t383 + t366*t1684 + t436*t1648 + t393*t1672 + t1636*t121;  // (5, 12)
+  dqdd_dq[66] = t1673*t366 + (t383*t1649 + (t121*t893 + t732*k111 - t436*t1637) + t393*t1661);  // (5, 1)
+  dqdd_dq[67] = t121*t988 + k111*t980 - t436*t1638 + t1650*t383 + t1662*t393 + t366*t1674;  // (5, 2)
+  dqdd_dq[68] = t1675*t366 + (t1015*k111 + t121*t1063 - t436*t1639 + t1651*t383 + t393*t1663);  // (5, 3)
+  dqdd_dq[69] = t121*t1114 + k111*t1097 - t436*t1640 + t1652*t383 + t393*t1664 + t1676*t366;  // (5, 4)
+  dqdd_dq[70] = t1159*t121 + t1127*k111 - t436*t1641 + t1653*t383 + t1665*t393 + t366*t1677;  // (5, 5)
+  dqdd_dq[71] = t1176*t121 + t1162*k111 - t436*t1642 + t1654*t383 + t393*t1666 + t1678*t366;  // (5, 6)
+  dqdd_dq[72] = t393*t1667 + (t436*t1643 + t121*t1371 + t1655*t383) + t1679*t366;  // (5, 7)
+  dqdd_dq[73] = t1656*t383 + (t1465*t121 + t436*t1644) + t393*t1668 + t1680*t366;  // (5, 8)
+  dqdd_dq[74] = t1531*t121 + t436*t1645 + t1657*t383 + t393*t1669 + t1681*t366;  // (5, 9)
+  dqdd_dq[75] = t436*t1646 + t1579*t121 + t1658*t383 + t1670*t393 + t1682*t366;  // (5, 10)
+  dqdd_dq[76] = t1620*t121 + t436*t1647 + t1659*t383 + t1671*t393 + t366*t1683;  // (5, 11)
+  dqdd_dq[77] = t1660*t383 + (t436*t1648 + t1636*t121) + t393*t1672 + t366*t1684;  // (5, 12)
   dqdd_dq[78] = 0.0;  // (6, 0)
-  dqdd_dq[79] = t432*t1637 - t6*t893 + (-t1649 - t1661 - t1673)*c_left_wrist_2 + t690;  // (6, 1)
-  dqdd_dq[80] = t1638*t432 + t937 + (-t1674 - t1650 - t1662)*c_left_wrist_2 - t6*t988;  // (6, 2)
-  dqdd_dq[81] = (-t1651 - t1663 - t1675)*c_left_wrist_2 + t1011 + t432*t1639 - t6*t1063;  // (6, 3)
-  dqdd_dq[82] = -t6*t1114 + t1089 + t432*t1640 + (-t1664 - t1676 - t1652)*c_left_wrist_2;  // (6, 4)
-  dqdd_dq[83] = t432*t1641 + (-t1653 - t1665 - t1677)*c_left_wrist_2 - t1159*t6 + t1116;  // (6, 5)
-  dqdd_dq[84] = t432*t1642 - t1176*t6 + c_left_wrist_2*(-t1654 - t1666 - t1678);  // (6, 6)
-  dqdd_dq[85] = -t6*t1371 - t1643*t432 + c_left_wrist_2*(-t1679 - t1667 - t1655);  // (6, 7)
-  dqdd_dq[86] = (-t1668 - t1656 - t1680)*c_left_wrist_2 - t6*t1465 - t1644*t432;  // (6, 8)
-  dqdd_dq[87] = -t1531*t6 - t432*t1645 + (-t1657 - t1681 - t1669)*c_left_wrist_2;  // (6, 9)
-  dqdd_dq[88] = -t1579*t6 - t1646*t432 + (-t1682 - t1658 - t1670)*c_left_wrist_2;  // (6, 10)
-  dqdd_dq[89] = -t1620*t6 - t432*t1647 + c_left_wrist_2*(-t1671 - t1659 - t1683);  // (6, 11)
-  dqdd_dq[90] = -t1648*t432 - t1636*t6 + (-t1672 - t1684 - t1660)*c_left_wrist_2;  // (6, 12)
+  dqdd_dq[79] = t432*t1637 + (t690 - t6*t893) - (t1649 + t1661 + t1673)*c_left_wrist_2;  // (6, 1)
+  dqdd_dq[80] = t1638*t432 + (t937 - t6*t988) - (t1674 + (t1650 + t1662))*c_left_wrist_2;  // (6, 2)
+  dqdd_dq[81] = t1011 - t6*t1063 + t432*t1639 - (t1651 + t1663 + t1675)*c_left_wrist_2;  // (6, 3)
+  dqdd_dq[82] = t1089 - t6*t1114 + t432*t1640 - (t1664 + t1652 + t1676)*c_left_wrist_2;  // (6, 4)
+  dqdd_dq[83] = t432*t1641 + (t1116 - t1159*t6) - (t1653 + t1665 + t1677)*c_left_wrist_2;  // (6, 5)
+  dqdd_dq[84] = t432*t1642 - t1176*t6 - c_left_wrist_2*(t1654 + t1666 + t1678);  // (6, 6)
+  dqdd_dq[85] = -(t6*t1371 + t1643*t432 + c_left_wrist_2*(t1679 + (t1667 + t1655)));  // (6, 7)
+  dqdd_dq[86] = -((t1668 + t1656 + t1680)*c_left_wrist_2 + (t6*t1465 + t1644*t432));  // (6, 8)
+  dqdd_dq[87] = -(t1531*t6 + t432*t1645 + (t1657 + t1669 + t1681)*c_left_wrist_2);  // (6, 9)
+  dqdd_dq[88] = -(t1579*t6 + t1646*t432 + (t1682 + (t1658 + t1670))*c_left_wrist_2);  // (6, 10)
+  dqdd_dq[89] = -(t1620*t6 + t432*t1647 + c_left_wrist_2*(t1671 + t1659 + t1683));  // (6, 11)
+  dqdd_dq[90] = -(t1648*t432 + t1636*t6 + (t1672 + t1660 + t1684)*c_left_wrist_2);  // (6, 12)
   dqdd_dq[91] = 0.0;  // (7, 0)
   dqdd_dq[92] = -t1685;  // (7, 1)
   dqdd_dq[93] = -t1686;  // (7, 2)
@@ -3907,31 +3918,31 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   dqdd_dq[141] = t1731;  // (10, 11)
   dqdd_dq[142] = t1732;  // (10, 12)
   dqdd_dq[143] = 0.0;  // (11, 0)
-  dqdd_dq[144] = -t181*t893 + t1721*t241 + t1697*t258 - t551*t1685 + t277*t1709;  // (11, 1)
-  dqdd_dq[145] = t1710*t277 + t1722*t241 + t1698*t258 - t181*t988 - t551*t1686;  // (11, 2)
-  dqdd_dq[146] = t1699*t258 + t1723*t241 + t277*t1711 - t1687*t551 - t181*t1063;  // (11, 3)
-  dqdd_dq[147] = t277*t1712 - t551*t1688 + t1700*t258 + t1724*t241 - t181*t1114;  // (11, 4)
-  dqdd_dq[148] = t1701*t258 + t1725*t241 - t551*t1689 - t1159*t181 + t277*t1713;  // (11, 5)
-  dqdd_dq[149] = t1702*t258 + t277*t1714 - t551*t1690 + t1726*t241 - t1176*t181;  // (11, 6)
-  dqdd_dq[150] = t1715*t277 + t1227*k17 - t181*t1371 + t1703*t258 + t1691*t551 + t1727*t241;  // (11, 7)
-  dqdd_dq[151] = t1704*t258 + t1728*t241 + t551*t1692 + t1411*k17 + t1716*t277 - t1465*t181;  // (11, 8)
-  dqdd_dq[152] = k17*t1497 + t1729*t241 + t277*t1717 + t551*t1693 - t1531*t181 + t1705*t258;  // (11, 9)
-  dqdd_dq[153] = -t1579*t181 + t1730*t241 + k17*t1541 + t277*t1718 + t1706*t258 + t551*t1694;  // (11, 10)
-  dqdd_dq[154] = t1707*t258 + k17*t1614 + t1731*t241 + t277*t1719 - t1620*t181 + t551*t1695;  // (11, 11)
-  dqdd_dq[155] = -t1636*t181 + t1732*t241 + t1708*t258 + t551*t1696 + k17*t1623 + t277*t1720;  // (11, 12)
+  dqdd_dq[144] = t1697*t258 - (t181*t893 + t551*t1685) + t277*t1709 + t1721*t241;  // (11, 1)
+  dqdd_dq[145] = t1710*t277 + (t1698*t258 - (t181*t988 + t551*t1686)) + t1722*t241;  // (11, 2)
+  dqdd_dq[146] = t1699*t258 - (t1687*t551 + t181*t1063) + t277*t1711 + t1723*t241;  // (11, 3)
+  dqdd_dq[147] = t277*t1712 + (t1700*t258 - (t551*t1688 + t181*t1114)) + t1724*t241;  // (11, 4)
+  dqdd_dq[148] = t1701*t258 - (t551*t1689 + t1159*t181) + t277*t1713 + t1725*t241;  // (11, 5)
+  dqdd_dq[149] = t1702*t258 - (t551*t1690 + t1176*t181) + t277*t1714 + t1726*t241;  // (11, 6)
+  dqdd_dq[150] = t1715*t277 + (t1227*k17 - t181*t1371 + t1691*t551 + t1703*t258) + t1727*t241;  // (11, 7)
+  dqdd_dq[151] = t1704*t258 + (t551*t1692 + (t1411*k17 - t1465*t181)) + t1716*t277 + t1728*t241;  // (11, 8)
+  dqdd_dq[152] = k17*t1497 - t1531*t181 + t551*t1693 + t1705*t258 + t277*t1717 + t1729*t241;  // (11, 9)
+  dqdd_dq[153] = k17*t1541 - t1579*t181 + t551*t1694 + t1706*t258 + t277*t1718 + t1730*t241;  // (11, 10)
+  dqdd_dq[154] = t1707*t258 + (k17*t1614 - t1620*t181 + t551*t1695) + t277*t1719 + t1731*t241;  // (11, 11)
+  dqdd_dq[155] = k17*t1623 - t1636*t181 + t551*t1696 + t1708*t258 + t277*t1720 + t1732*t241;  // (11, 12)
   dqdd_dq[156] = 0.0;  // (12, 0)
-  dqdd_dq[157] = t127*t893 - t1685*t553 + c_right_wrist_2*(-t1721 - t1709 - t1697);  // (12, 1)
-  dqdd_dq[158] = -t1686*t553 + t127*t988 + (-t1722 - t1710 - t1698)*c_right_wrist_2;  // (12, 2)
-  dqdd_dq[159] = -t1687*t553 + t127*t1063 + c_right_wrist_2*(-t1711 - t1699 - t1723);  // (12, 3)
-  dqdd_dq[160] = (-t1724 - t1712 - t1700)*c_right_wrist_2 - t1688*t553 + t127*t1114;  // (12, 4)
-  dqdd_dq[161] = -t1689*t553 + c_right_wrist_2*(-t1713 - t1725 - t1701) + t1159*t127;  // (12, 5)
-  dqdd_dq[162] = t127*t1176 + (-t1714 - t1702 - t1726)*c_right_wrist_2 - t1690*t553;  // (12, 6)
-  dqdd_dq[163] = -t1224 + t1691*t553 + t127*t1371 + c_right_wrist_2*(-t1703 - t1727 - t1715);  // (12, 7)
-  dqdd_dq[164] = t1692*t553 - t1387 + c_right_wrist_2*(-t1716 - t1728 - t1704) + t127*t1465;  // (12, 8)
-  dqdd_dq[165] = -t1472 + t1693*t553 + t127*t1531 + c_right_wrist_2*(-t1717 - t1705 - t1729);  // (12, 9)
-  dqdd_dq[166] = c_right_wrist_2*(-t1718 - t1730 - t1706) - t1536 + t127*t1579 + t1694*t553;  // (12, 10)
-  dqdd_dq[167] = t1695*t553 - t1587 + t127*t1620 + (-t1731 - t1719 - t1707)*c_right_wrist_2;  // (12, 11)
-  dqdd_dq[168] = t553*t1696 + t1636*t127 + c_right_wrist_2*(-t1720 - t1732 - t1708);  // (12, 12)
+  dqdd_dq[157] = t127*t893 - t1685*t553 - c_right_wrist_2*(t1721 + (t1709 + t1697));  // (12, 1)
+  dqdd_dq[158] = t127*t988 - t1686*t553 - (t1722 + (t1710 + t1698))*c_right_wrist_2;  // (12, 2)
+  dqdd_dq[159] = t127*t1063 - t1687*t553 - c_right_wrist_2*(t1711 + t1699 + t1723);  // (12, 3)
+  dqdd_dq[160] = t127*t1114 - t1688*t553 - (t1724 + (t1712 + t1700))*c_right_wrist_2;  // (12, 4)
+  dqdd_dq[161] = t1159*t127 - t1689*t553 - c_right_wrist_2*(t1713 + t1701 + t1725);  // (12, 5)
+  dqdd_dq[162] = t127*t1176 - t1690*t553 - (t1714 + t1702 + t1726)*c_right_wrist_2;  // (12, 6)
+  dqdd_dq[163] = t127*t1371 - t1224 + t1691*t553 - c_right_wrist_2*(t1703 + t1715 + t1727);  // (12, 7)
+  dqdd_dq[164] = t1692*t553 + (t127*t1465 - t1387) - c_right_wrist_2*(t1716 + t1704 + t1728);  // (12, 8)
+  dqdd_dq[165] = t127*t1531 - t1472 + t1693*t553 - c_right_wrist_2*(t1717 + t1705 + t1729);  // (12, 9)
+  dqdd_dq[166] = t127*t1579 - t1536 + t1694*t553 - c_right_wrist_2*(t1718 + t1706 + t1730);  // (12, 10)
+  dqdd_dq[167] = t1695*t553 + (t127*t1620 - t1587) - (t1731 + (t1719 + t1707))*c_right_wrist_2;  // (12, 11)
+  dqdd_dq[168] = t553*t1696 + t1636*t127 - c_right_wrist_2*(t1720 + t1708 + t1732);  // (12, 12)
   dqdd_dqd[0] = t1941;  // (0, 0)
   dqdd_dqd[1] = t2034;  // (0, 1)
   dqdd_dqd[2] = t2105;  // (0, 2)
@@ -3997,32 +4008,32 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   dqdd_dqd[62] = t2473;  // (4, 10)
   dqdd_dqd[63] = t2474;  // (4, 11)
   dqdd_dqd[64] = t2475;  // (4, 12)
-  dqdd_dqd[65] = t2450*t393 + t366*t2463 + t2437*t383 + t121*t1941 - t436*t2424 + k111*t1782;  // (5, 0)
-  dqdd_dqd[66] = t393*t2451 + t366*t2464 + t2438*t383 - t436*t2425 + t2034*t121 + t1976*k111;  // (5, 1)
-  dqdd_dqd[67] = t2105*t121 + t366*t2465 + t2439*t383 - t436*t2426 + t2452*t393 + t2067*k111;  // (5, 2)
-  dqdd_dqd[68] = t2125*t121 - t436*t2427 + t2466*t366 + t2440*t383 + t2453*t393 + t2108*k111;  // (5, 3)
-  dqdd_dqd[69] = -t436*t2428 + t2142*t121 + k111*t2066 + t393*t2454 + t2467*t366 + t2441*t383;  // (5, 4)
-  dqdd_dqd[70] = t2147*k111 + t2442*t383 + t2455*t393 - t436*t2429 + t366*t2468 + t2174*t121;  // (5, 5)
-  dqdd_dqd[71] = t366*t2469 - t436*t2430 + t2189*t121 + t2178*k111 + t383*t2443 + t393*t2456;  // (5, 6)
-  dqdd_dqd[72] = t2272*t121 + t436*t2431 + t366*t2470 + t2444*t383 + t2457*t393;  // (5, 7)
-  dqdd_dqd[73] = t393*t2458 + t436*t2432 + t2340*t121 + t366*t2471 + t2445*t383;  // (5, 8)
-  dqdd_dqd[74] = t2446*t383 + t2358*t121 + t2459*t393 + t2472*t366 + t436*t2433;  // (5, 9)
-  dqdd_dqd[75] = t393*t2460 + t366*t2473 + t2375*t121 + t2447*t383 + t436*t2434;  // (5, 10)
-  dqdd_dqd[76] = t2407*t121 + t2474*t366 + t2448*t383 + t2435*t436 + t2461*t393;  // (5, 11)
-  dqdd_dqd[77] = t2423*t121 + t2449*t383 + t366*t2475 + t436*t2436 + t2462*t393;  // (5, 12)
-  dqdd_dqd[78] = t2424*t432 + c_left_wrist_2*(-t2437 - t2450 - t2463) + t1757 - t6*t1941;  // (6, 0)
-  dqdd_dqd[79] = t2425*t432 + t1972 - t2034*t6 + (-t2438 - t2464 - t2451)*c_left_wrist_2;  // (6, 1)
-  dqdd_dqd[80] = t432*t2426 + (-t2439 - t2452 - t2465)*c_left_wrist_2 - t2105*t6 + t2055;  // (6, 2)
-  dqdd_dqd[81] = (-t2466 - t2440 - t2453)*c_left_wrist_2 + t2427*t432 - t2125*t6 + t2055;  // (6, 3)
-  dqdd_dqd[82] = c_left_wrist_2*(-t2441 - t2454 - t2467) + t2428*t432 + t2055 - t2142*t6;  // (6, 4)
-  dqdd_dqd[83] = (-t2468 - t2442 - t2455)*c_left_wrist_2 - t6*t2174 + t40 + t2429*t432;  // (6, 5)
-  dqdd_dqd[84] = t432*t2430 + (-t2456 - t2443 - t2469)*c_left_wrist_2 - t2189*t6;  // (6, 6)
-  dqdd_dqd[85] = -t6*t2272 - t432*t2431 + (-t2470 - t2457 - t2444)*c_left_wrist_2;  // (6, 7)
-  dqdd_dqd[86] = -t2432*t432 - t2340*t6 + (-t2471 - t2458 - t2445)*c_left_wrist_2;  // (6, 8)
-  dqdd_dqd[87] = -t6*t2358 + (-t2446 - t2472 - t2459)*c_left_wrist_2 - t2433*t432;  // (6, 9)
-  dqdd_dqd[88] = -t432*t2434 - t2375*t6 + (-t2460 - t2447 - t2473)*c_left_wrist_2;  // (6, 10)
-  dqdd_dqd[89] = -t2435*t432 - t2407*t6 + c_left_wrist_2*(-t2474 - t2461 - t2448);  // (6, 11)
-  dqdd_dqd[90] = -t2423*t6 + (-t2475 - t2449 - t2462)*c_left_wrist_2 - t2436*t432;  // (6, 12)
+  dqdd_dqd[65] = t2450*t393 + (t2437*t383 + (t121*t1941 + k111*t1782 - t436*t2424)) + t366*t2463;  // (5, 0)
+  dqdd_dqd[66] = t393*t2451 + (t2438*t383 + (t2034*t121 + t1976*k111 - t436*t2425)) + t366*t2464;  // (5, 1)
+  dqdd_dqd[67] = t2105*t121 + t2067*k111 - t436*t2426 + t2439*t383 + t2452*t393 + t366*t2465;  // (5, 2)
+  dqdd_dqd[68] = t2125*t121 + t2108*k111 - t436*t2427 + t2440*t383 + t2453*t393 + t2466*t366;  // (5, 3)
+  dqdd_dqd[69] = t2142*t121 + k111*t2066 - t436*t2428 + t2441*t383 + t393*t2454 + t2467*t366;  // (5, 4)
+  dqdd_dqd[70] = t2147*k111 + t2174*t121 - t436*t2429 + t2442*t383 + t2455*t393 + t366*t2468;  // (5, 5)
+  dqdd_dqd[71] = t366*t2469 + (t2189*t121 + t2178*k111 - t436*t2430 + t383*t2443 + t393*t2456);  // (5, 6)
+  dqdd_dqd[72] = t2272*t121 + t436*t2431 + t2444*t383 + t2457*t393 + t366*t2470;  // (5, 7)
+  dqdd_dqd[73] = t393*t2458 + (t436*t2432 + t2340*t121 + t2445*t383) + t366*t2471;  // (5, 8)
+  dqdd_dqd[74] = t2446*t383 + (t2358*t121 + t436*t2433) + t2459*t393 + t2472*t366;  // (5, 9)
+  dqdd_dqd[75] = t393*t2460 + (t2375*t121 + t436*t2434 + t2447*t383) + t366*t2473;  // (5, 10)
+  dqdd_dqd[76] = t2407*t121 + t2435*t436 + t2448*t383 + t2461*t393 + t2474*t366;  // (5, 11)
+  dqdd_dqd[77] = t2423*t121 + t436*t2436 + t2449*t383 + t2462*t393 + t366*t2475;  // (5, 12)
+  dqdd_dqd[78] = t2424*t432 + (t1757 - t6*t1941) - c_left_wrist_2*(t2437 + t2450 + t2463);  // (6, 0)
+  dqdd_dqd[79] = t2425*t432 + (t1972 - t2034*t6) - (t2438 + t2451 + t2464)*c_left_wrist_2;  // (6, 1)
+  dqdd_dqd[80] = t432*t2426 + (t2055 - t2105*t6) - (t2439 + t2452 + t2465)*c_left_wrist_2;  // (6, 2)
+  dqdd_dqd[81] = t2427*t432 + (t2055 - t2125*t6) - (t2466 + (t2440 + t2453))*c_left_wrist_2;  // (6, 3)
+  dqdd_dqd[82] = t2428*t432 + (t2055 - t2142*t6) - c_left_wrist_2*(t2441 + t2454 + t2467);  // (6, 4)
+  dqdd_dqd[83] = t40 - t6*t2174 + t2429*t432 - (t2468 + (t2442 + t2455))*c_left_wrist_2;  // (6, 5)
+  dqdd_dqd[84] = t432*t2430 - t2189*t6 - (t2456 + t2443 + t2469)*c_left_wrist_2;  // (6, 6)
+  dqdd_dqd[85] = -(t6*t2272 + t432*t2431 + (t2470 + (t2457 + t2444))*c_left_wrist_2);  // (6, 7)
+  dqdd_dqd[86] = -(t2432*t432 + t2340*t6 + (t2471 + (t2458 + t2445))*c_left_wrist_2);  // (6, 8)
+  dqdd_dqd[87] = -(t6*t2358 + t2433*t432 + (t2446 + t2459 + t2472)*c_left_wrist_2);  // (6, 9)
+  dqdd_dqd[88] = -(t432*t2434 + t2375*t6 + (t2460 + t2447 + t2473)*c_left_wrist_2);  // (6, 10)
+  dqdd_dqd[89] = -(t2435*t432 + t2407*t6 + c_left_wrist_2*(t2474 + (t2461 + t2448)));  // (6, 11)
+  dqdd_dqd[90] = -(t2423*t6 + t2436*t432 + (t2475 + (t2449 + t2462))*c_left_wrist_2);  // (6, 12)
   dqdd_dqd[91] = t2476;  // (7, 0)
   dqdd_dqd[92] = -t2477;  // (7, 1)
   dqdd_dqd[93] = -t2478;  // (7, 2)
@@ -4075,32 +4086,32 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   dqdd_dqd[140] = t2525;  // (10, 10)
   dqdd_dqd[141] = t2526;  // (10, 11)
   dqdd_dqd[142] = t2527;  // (10, 12)
-  dqdd_dqd[143] = t1850*k17 + t2489*t258 + t277*t2502 + t2476*t551 + t2515*t241 - t181*t1941;  // (11, 0)
-  dqdd_dqd[144] = -t2034*t181 + t2516*t241 + t277*t2503 - t551*t2477 + t2490*t258;  // (11, 1)
-  dqdd_dqd[145] = t277*t2504 - t551*t2478 + t2491*t258 - t2105*t181 + t2517*t241;  // (11, 2)
-  dqdd_dqd[146] = -t2125*t181 + t277*t2505 + t2518*t241 - t2479*t551 + t2492*t258;  // (11, 3)
-  dqdd_dqd[147] = -t2142*t181 + t2519*t241 - t551*t2480 + t2506*t277 + t2493*t258;  // (11, 4)
-  dqdd_dqd[148] = -t2174*t181 + t2494*t258 + t2520*t241 - t551*t2481 + t277*t2507;  // (11, 5)
-  dqdd_dqd[149] = t241*t2521 + t2495*t258 - t551*t2482 - t2189*t181 + t277*t2508;  // (11, 6)
+  dqdd_dqd[143] = t1850*k17 - t181*t1941 + t2476*t551 + t2489*t258 + t277*t2502 + t2515*t241;  // (11, 0)
+  dqdd_dqd[144] = t2490*t258 - (t2034*t181 + t551*t2477) + t277*t2503 + t2516*t241;  // (11, 1)
+  dqdd_dqd[145] = t277*t2504 + (t2491*t258 - (t551*t2478 + t2105*t181)) + t2517*t241;  // (11, 2)
+  dqdd_dqd[146] = t2492*t258 - (t2125*t181 + t2479*t551) + t277*t2505 + t2518*t241;  // (11, 3)
+  dqdd_dqd[147] = t2493*t258 - (t2142*t181 + t551*t2480) + t2506*t277 + t2519*t241;  // (11, 4)
+  dqdd_dqd[148] = t2494*t258 - (t2174*t181 + t551*t2481) + t277*t2507 + t2520*t241;  // (11, 5)
+  dqdd_dqd[149] = t241*t2521 + (t2495*t258 - (t551*t2482 + t2189*t181) + t277*t2508);  // (11, 6)
   dqdd_dqd[150] = k17*t2224 - t2272*t181 + t551*t2483 + t2496*t258 + t2509*t277 + t2522*t241;  // (11, 7)
-  dqdd_dqd[151] = t2289*k17 + t2497*t258 + t2510*t277 + t2523*t241 - t2340*t181 + t2484*t551;  // (11, 8)
-  dqdd_dqd[152] = t2498*t258 + k17*t2343 + t2485*t551 + t277*t2511 + t2524*t241 - t2358*t181;  // (11, 9)
-  dqdd_dqd[153] = t277*t2512 + t2499*t258 - t2375*t181 + t2525*t241 + t2279*k17 + t551*t2486;  // (11, 10)
-  dqdd_dqd[154] = t2384*k17 + t551*t2487 + t2526*t241 + t2513*t277 + t2500*t258 - t2407*t181;  // (11, 11)
-  dqdd_dqd[155] = -t2423*t181 + t551*t2488 + t2527*t241 + t2501*t258 + t2514*t277 + k17*t2410;  // (11, 12)
-  dqdd_dqd[156] = t2476*t553 + c_right_wrist_2*(-t2502 - t2489 - t2515) - t1811 + t127*t1941;  // (12, 0)
-  dqdd_dqd[157] = t127*t2034 - t2477*t553 + c_right_wrist_2*(-t2503 - t2516 - t2490);  // (12, 1)
-  dqdd_dqd[158] = -t2478*t553 + t127*t2105 + c_right_wrist_2*(-t2504 - t2491 - t2517);  // (12, 2)
-  dqdd_dqd[159] = (-t2492 - t2505 - t2518)*c_right_wrist_2 - t2479*t553 + t127*t2125;  // (12, 3)
-  dqdd_dqd[160] = c_right_wrist_2*(-t2519 - t2493 - t2506) - t553*t2480 + t2142*t127;  // (12, 4)
-  dqdd_dqd[161] = -t2481*t553 + (-t2520 - t2507 - t2494)*c_right_wrist_2 + t127*t2174;  // (12, 5)
-  dqdd_dqd[162] = -t553*t2482 + c_right_wrist_2*(-t2521 - t2495 - t2508) + t127*t2189;  // (12, 6)
-  dqdd_dqd[163] = c_right_wrist_2*(-t2522 - t2496 - t2509) + t2483*t553 + t127*t2272 - t2222;  // (12, 7)
-  dqdd_dqd[164] = c_right_wrist_2*(-t2497 - t2510 - t2523) + t2528 + t2484*t553 + t2340*t127;  // (12, 8)
-  dqdd_dqd[165] = t2528 + t127*t2358 + (-t2511 - t2498 - t2524)*c_right_wrist_2 + t2485*t553;  // (12, 9)
-  dqdd_dqd[166] = (-t2512 - t2525 - t2499)*c_right_wrist_2 + t2528 + t2486*t553 + t2375*t127;  // (12, 10)
-  dqdd_dqd[167] = t145 + t2487*t553 + t127*t2407 + c_right_wrist_2*(-t2526 - t2500 - t2513);  // (12, 11)
-  dqdd_dqd[168] = c_right_wrist_2*(-t2501 - t2527 - t2514) + t2488*t553 + t127*t2423;  // (12, 12)
+  dqdd_dqd[151] = t2289*k17 - t2340*t181 + t2484*t551 + t2497*t258 + t2510*t277 + t2523*t241;  // (11, 8)
+  dqdd_dqd[152] = t2498*t258 + (k17*t2343 - t2358*t181 + t2485*t551) + t277*t2511 + t2524*t241;  // (11, 9)
+  dqdd_dqd[153] = t277*t2512 + (t2499*t258 + (t2279*k17 - t2375*t181 + t551*t2486)) + t2525*t241;  // (11, 10)
+  dqdd_dqd[154] = t2384*k17 - t2407*t181 + t551*t2487 + t2500*t258 + t2513*t277 + t2526*t241;  // (11, 11)
+  dqdd_dqd[155] = k17*t2410 - t2423*t181 + t551*t2488 + t2501*t258 + t2514*t277 + t2527*t241;  // (11, 12)
+  dqdd_dqd[156] = t2476*t553 + (t127*t1941 - t1811) - c_right_wrist_2*(t2502 + t2489 + t2515);  // (12, 0)
+  dqdd_dqd[157] = t127*t2034 - t2477*t553 - c_right_wrist_2*(t2503 + t2490 + t2516);  // (12, 1)
+  dqdd_dqd[158] = t127*t2105 - t2478*t553 - c_right_wrist_2*(t2504 + t2491 + t2517);  // (12, 2)
+  dqdd_dqd[159] = t127*t2125 - t2479*t553 - (t2492 + t2505 + t2518)*c_right_wrist_2;  // (12, 3)
+  dqdd_dqd[160] = t2142*t127 - t553*t2480 - c_right_wrist_2*(t2519 + (t2493 + t2506));  // (12, 4)
+  dqdd_dqd[161] = t127*t2174 - t2481*t553 - (t2520 + (t2507 + t2494))*c_right_wrist_2;  // (12, 5)
+  dqdd_dqd[162] = t127*t2189 - t553*t2482 - c_right_wrist_2*(t2521 + (t2495 + t2508));  // (12, 6)
+  dqdd_dqd[163] = t2483*t553 + (t127*t2272 - t2222) - c_right_wrist_2*(t2522 + (t2496 + t2509));  // (12, 7)
+  dqdd_dqd[164] = t2528 + t2340*t127 + t2484*t553 - c_right_wrist_2*(t2497 + t2510 + t2523);  // (12, 8)
+  dqdd_dqd[165] = t2528 + t127*t2358 + t2485*t553 - (t2511 + t2498 + t2524)*c_right_wrist_2;  // (12, 9)
+  dqdd_dqd[166] = t2528 + t2375*t127 + t2486*t553 - (t2512 + t2499 + t2525)*c_right_wrist_2;  // (12, 10)
+  dqdd_dqd[167] = t145 + t127*t2407 + t2487*t553 - c_right_wrist_2*(t2526 + (t2500 + t2513));  // (12, 11)
+  dqdd_dqd[168] = t2488*t553 + t127*t2423 - c_right_wrist_2*(t2501 + t2514 + t2527);  // (12, 12)
   Minv[0] = t658;  // (0, 0)
   Minv[1] = t2530;  // (0, 1)
   Minv[2] = t2531;  // (0, 2)
@@ -4166,32 +4177,32 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   Minv[62] = t2609;  // (4, 10)
   Minv[63] = t2610;  // (4, 11)
   Minv[64] = t2611;  // (4, 12)
-  Minv[65] = t121*t658 + t436*t2529 + t366*t2599 + t2586*t393 + t2573*t383;  // (5, 0)
-  Minv[66] = t2574*t383 - t2529*t121 + t366*t2600 - t436*t2561 + t2587*t393;  // (5, 1)
-  Minv[67] = t2575*t383 - t436*t2562 + t393*t2588 + t2531*t121 + t366*t2601;  // (5, 2)
-  Minv[68] = t383*t2576 + t121*t2533 - t436*t2563 + t2589*t393 + t366*t2602;  // (5, 3)
-  Minv[69] = t2590*t393 - t2564*t436 + t2577*t383 + t2536*t121 + t366*t2603;  // (5, 4)
-  Minv[70] = t121*t2540 + t2604*t366 + k17 - t436*t2565 + t393*t2591 + t2578*t383;  // (5, 5)
-  Minv[71] = t2544*t121 - t436*t2566 + t366*t2605 + t2579*t383 + t2592*t393;  // (5, 6)
-  Minv[72] = t2593*t393 - t436*t2567 + t2580*t383 - t2545*t121 + t2606*t366;  // (5, 7)
-  Minv[73] = t436*t2568 + t2581*t383 + t366*t2607 + t2594*t393 + t121*t2547;  // (5, 8)
-  Minv[74] = t2595*t393 + t436*t2569 + t2582*t383 + t121*t2549 + t2608*t366;  // (5, 9)
-  Minv[75] = t393*t2596 + t436*t2570 + t2609*t366 + t121*t2552 + t2583*t383;  // (5, 10)
-  Minv[76] = t2597*t393 + t2584*t383 + t2556*t121 + t366*t2610 + t436*t2571;  // (5, 11)
-  Minv[77] = t2598*t393 + t2560*t121 + t2585*t383 + t2611*t366 + t436*t2572;  // (5, 12)
-  Minv[78] = (-t2573 - t2599 - t2586)*c_left_wrist_2 - t6*t658 - t2529*t432;  // (6, 0)
-  Minv[79] = (-t2587 - t2600 - t2574)*c_left_wrist_2 + t2561*t432 + t2529*t6;  // (6, 1)
-  Minv[80] = t432*t2562 - t6*t2531 + (-t2575 - t2601 - t2588)*c_left_wrist_2;  // (6, 2)
-  Minv[81] = c_left_wrist_2*(-t2576 - t2589 - t2602) - t6*t2533 + t2563*t432;  // (6, 3)
-  Minv[82] = -t6*t2536 + (-t2603 - t2590 - t2577)*c_left_wrist_2 + t2564*t432;  // (6, 4)
-  Minv[83] = -t6*t2540 + t2565*t432 + (-t2578 - t2591 - t2604)*c_left_wrist_2;  // (6, 5)
-  Minv[84] = t432*t2566 + k0 - t6*t2544 + (-t2579 - t2592 - t2605)*c_left_wrist_2;  // (6, 6)
-  Minv[85] = t2545*t6 + (-t2606 - t2593 - t2580)*c_left_wrist_2 + t432*t2567;  // (6, 7)
-  Minv[86] = -t2568*t432 + c_left_wrist_2*(-t2581 - t2607 - t2594) - t6*t2547;  // (6, 8)
-  Minv[87] = -t2569*t432 - t6*t2549 + (-t2582 - t2595 - t2608)*c_left_wrist_2;  // (6, 9)
-  Minv[88] = -t2570*t432 - t6*t2552 + (-t2596 - t2609 - t2583)*c_left_wrist_2;  // (6, 10)
-  Minv[89] = -t2556*t6 + c_left_wrist_2*(-t2597 - t2610 - t2584) - t2571*t432;  // (6, 11)
-  Minv[90] = -t2560*t6 + c_left_wrist_2*(-t2598 - t2585 - t2611) - t2572*t432;  // (6, 12)
+  Minv[65] = t121*t658 + t436*t2529 + t2573*t383 + t2586*t393 + t366*t2599;  // (5, 0)
+  Minv[66] = t2574*t383 - (t2529*t121 + t436*t2561) + t2587*t393 + t366*t2600;  // (5, 1)
+  Minv[67] = t2575*t383 + (t2531*t121 - t436*t2562) + t393*t2588 + t366*t2601;  // (5, 2)
+  Minv[68] = t383*t2576 + (t121*t2533 - t436*t2563) + t2589*t393 + t366*t2602;  // (5, 3)
+  Minv[69] = t2590*t393 + (t2536*t121 - t2564*t436 + t2577*t383) + t366*t2603;  // (5, 4)
+  Minv[70] = t121*t2540 + k17 - t436*t2565 + t2578*t383 + t393*t2591 + t2604*t366;  // (5, 5)
+  Minv[71] = t2544*t121 - t436*t2566 + t2579*t383 + t2592*t393 + t366*t2605;  // (5, 6)
+  Minv[72] = t2593*t393 + (t2580*t383 - (t436*t2567 + t2545*t121)) + t2606*t366;  // (5, 7)
+  Minv[73] = t436*t2568 + t121*t2547 + t2581*t383 + t2594*t393 + t366*t2607;  // (5, 8)
+  Minv[74] = t2595*t393 + (t436*t2569 + t121*t2549 + t2582*t383) + t2608*t366;  // (5, 9)
+  Minv[75] = t393*t2596 + (t436*t2570 + t121*t2552 + t2583*t383) + t2609*t366;  // (5, 10)
+  Minv[76] = t2597*t393 + (t2584*t383 + (t2556*t121 + t436*t2571)) + t366*t2610;  // (5, 11)
+  Minv[77] = t2598*t393 + (t2560*t121 + t436*t2572 + t2585*t383) + t2611*t366;  // (5, 12)
+  Minv[78] = -((t2573 + t2586 + t2599)*c_left_wrist_2 + (t6*t658 + t2529*t432));  // (6, 0)
+  Minv[79] = t2561*t432 + t2529*t6 - (t2587 + t2574 + t2600)*c_left_wrist_2;  // (6, 1)
+  Minv[80] = t432*t2562 - t6*t2531 - (t2575 + t2588 + t2601)*c_left_wrist_2;  // (6, 2)
+  Minv[81] = t2563*t432 - t6*t2533 - c_left_wrist_2*(t2576 + t2589 + t2602);  // (6, 3)
+  Minv[82] = t2564*t432 - t6*t2536 - (t2603 + (t2590 + t2577))*c_left_wrist_2;  // (6, 4)
+  Minv[83] = t2565*t432 - t6*t2540 - (t2578 + t2591 + t2604)*c_left_wrist_2;  // (6, 5)
+  Minv[84] = t432*t2566 + (k0 - t6*t2544) - (t2579 + t2592 + t2605)*c_left_wrist_2;  // (6, 6)
+  Minv[85] = t2545*t6 + t432*t2567 - (t2606 + (t2593 + t2580))*c_left_wrist_2;  // (6, 7)
+  Minv[86] = -(t2568*t432 + t6*t2547 + c_left_wrist_2*(t2581 + t2594 + t2607));  // (6, 8)
+  Minv[87] = -(t2569*t432 + t6*t2549 + (t2582 + t2595 + t2608)*c_left_wrist_2);  // (6, 9)
+  Minv[88] = -(t2570*t432 + t6*t2552 + (t2596 + t2583 + t2609)*c_left_wrist_2);  // (6, 10)
+  Minv[89] = -(t2556*t6 + t2571*t432 + c_left_wrist_2*(t2597 + t2584 + t2610));  // (6, 11)
+  Minv[90] = -(t2560*t6 + t2572*t432 + c_left_wrist_2*(t2598 + t2585 + t2611));  // (6, 12)
   Minv[91] = t2546;  // (7, 0)
   Minv[92] = t2612;  // (7, 1)
   Minv[93] = -t2613;  // (7, 2)
@@ -4244,32 +4255,32 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   Minv[140] = t2660;  // (10, 10)
   Minv[141] = t2661;  // (10, 11)
   Minv[142] = t2662;  // (10, 12)
-  Minv[143] = t277*t2637 + t2624*t258 + t2650*t241 - t181*t658 - t2545*t551;  // (11, 0)
-  Minv[144] = t551*t2612 + t2638*t277 + t2625*t258 + t2529*t181 + t2651*t241;  // (11, 1)
-  Minv[145] = -t2531*t181 + t2626*t258 - t551*t2613 + t241*t2652 + t277*t2639;  // (11, 2)
-  Minv[146] = t277*t2640 + t2653*t241 - t551*t2614 + t2627*t258 - t181*t2533;  // (11, 3)
-  Minv[147] = -t551*t2615 + t2641*t277 - t2536*t181 + t2654*t241 + t2628*t258;  // (11, 4)
-  Minv[148] = t2629*t258 + t241*t2655 - t181*t2540 - t551*t2616 + t277*t2642;  // (11, 5)
-  Minv[149] = -t2544*t181 + t277*t2643 - t551*t2617 + t2656*t241 + t2630*t258;  // (11, 6)
-  Minv[150] = t277*t2644 + t551*t2618 + t2545*t181 + t2657*t241 + t2631*t258;  // (11, 7)
-  Minv[151] = t2619*t551 - t181*t2547 + t2658*t241 + t2632*t258 + t2645*t277;  // (11, 8)
-  Minv[152] = t551*t2620 + t277*t2646 + t2659*t241 - t181*t2549 + t2633*t258;  // (11, 9)
-  Minv[153] = t2660*t241 + t551*t2621 - t181*t2552 + t2647*t277 + t2634*t258;  // (11, 10)
-  Minv[154] = -t2556*t181 + t551*t2622 + t277*t2648 + t2661*t241 + k17 + t2635*t258;  // (11, 11)
-  Minv[155] = t2623*t551 + t2662*t241 - t2560*t181 + t2636*t258 + t2649*t277;  // (11, 12)
-  Minv[156] = c_right_wrist_2*(-t2637 - t2650 - t2624) + t127*t658 - t2545*t553;  // (12, 0)
-  Minv[157] = -t127*t2529 + c_right_wrist_2*(-t2625 - t2651 - t2638) + t2612*t553;  // (12, 1)
-  Minv[158] = t127*t2531 + c_right_wrist_2*(-t2626 - t2652 - t2639) - t2613*t553;  // (12, 2)
-  Minv[159] = t127*t2533 + c_right_wrist_2*(-t2640 - t2653 - t2627) - t553*t2614;  // (12, 3)
-  Minv[160] = t127*t2536 + c_right_wrist_2*(-t2654 - t2628 - t2641) - t2615*t553;  // (12, 4)
-  Minv[161] = (-t2655 - t2629 - t2642)*c_right_wrist_2 + t127*t2540 - t2616*t553;  // (12, 5)
-  Minv[162] = c_right_wrist_2*(-t2656 - t2630 - t2643) + t127*t2544 - t2617*t553;  // (12, 6)
-  Minv[163] = t2618*t553 - t2545*t127 + c_right_wrist_2*(-t2631 - t2657 - t2644);  // (12, 7)
-  Minv[164] = t2619*t553 + c_right_wrist_2*(-t2645 - t2658 - t2632) + t127*t2547;  // (12, 8)
-  Minv[165] = c_right_wrist_2*(-t2646 - t2659 - t2633) + t2620*t553 + t127*t2549;  // (12, 9)
-  Minv[166] = t127*t2552 + c_right_wrist_2*(-t2634 - t2647 - t2660) + t2621*t553;  // (12, 10)
-  Minv[167] = c_right_wrist_2*(-t2648 - t2661 - t2635) + t2622*t553 + t127*t2556;  // (12, 11)
-  Minv[168] = t127*t2560 + t2623*t553 + c_right_wrist_2*(-t2649 - t2662 - t2636) + k19;  // (12, 12)
+  Minv[143] = t277*t2637 + (t2624*t258 - (t181*t658 + t2545*t551)) + t2650*t241;  // (11, 0)
+  Minv[144] = t551*t2612 + t2529*t181 + t2625*t258 + t2638*t277 + t2651*t241;  // (11, 1)
+  Minv[145] = t2626*t258 - (t2531*t181 + t551*t2613) + t277*t2639 + t241*t2652;  // (11, 2)
+  Minv[146] = t277*t2640 + (t2627*t258 - (t551*t2614 + t181*t2533)) + t2653*t241;  // (11, 3)
+  Minv[147] = t2628*t258 - (t551*t2615 + t2536*t181) + t2641*t277 + t2654*t241;  // (11, 4)
+  Minv[148] = t2629*t258 - (t181*t2540 + t551*t2616) + t277*t2642 + t241*t2655;  // (11, 5)
+  Minv[149] = t2630*t258 - (t2544*t181 + t551*t2617) + t277*t2643 + t2656*t241;  // (11, 6)
+  Minv[150] = t277*t2644 + (t551*t2618 + t2545*t181 + t2631*t258) + t2657*t241;  // (11, 7)
+  Minv[151] = t2619*t551 - t181*t2547 + t2632*t258 + t2645*t277 + t2658*t241;  // (11, 8)
+  Minv[152] = t551*t2620 - t181*t2549 + t2633*t258 + t277*t2646 + t2659*t241;  // (11, 9)
+  Minv[153] = t2660*t241 + (t551*t2621 - t181*t2552 + t2634*t258 + t2647*t277);  // (11, 10)
+  Minv[154] = k17 - t2556*t181 + t551*t2622 + t2635*t258 + t277*t2648 + t2661*t241;  // (11, 11)
+  Minv[155] = t2623*t551 - t2560*t181 + t2636*t258 + t2649*t277 + t2662*t241;  // (11, 12)
+  Minv[156] = t127*t658 - t2545*t553 - c_right_wrist_2*(t2637 + t2624 + t2650);  // (12, 0)
+  Minv[157] = t2612*t553 - t127*t2529 - c_right_wrist_2*(t2625 + t2638 + t2651);  // (12, 1)
+  Minv[158] = t127*t2531 - t2613*t553 - c_right_wrist_2*(t2626 + t2639 + t2652);  // (12, 2)
+  Minv[159] = t127*t2533 - t553*t2614 - c_right_wrist_2*(t2640 + t2627 + t2653);  // (12, 3)
+  Minv[160] = t127*t2536 - t2615*t553 - c_right_wrist_2*(t2654 + (t2628 + t2641));  // (12, 4)
+  Minv[161] = t127*t2540 - t2616*t553 - (t2655 + (t2629 + t2642))*c_right_wrist_2;  // (12, 5)
+  Minv[162] = t127*t2544 - t2617*t553 - c_right_wrist_2*(t2656 + (t2630 + t2643));  // (12, 6)
+  Minv[163] = t2618*t553 - t2545*t127 - c_right_wrist_2*(t2631 + t2644 + t2657);  // (12, 7)
+  Minv[164] = t2619*t553 + t127*t2547 - c_right_wrist_2*(t2645 + t2632 + t2658);  // (12, 8)
+  Minv[165] = t2620*t553 + t127*t2549 - c_right_wrist_2*(t2646 + t2633 + t2659);  // (12, 9)
+  Minv[166] = t127*t2552 + t2621*t553 - c_right_wrist_2*(t2634 + t2647 + t2660);  // (12, 10)
+  Minv[167] = t2622*t553 + t127*t2556 - c_right_wrist_2*(t2648 + t2635 + t2661);  // (12, 11)
+  Minv[168] = t127*t2560 + k19 + t2623*t553 - c_right_wrist_2*(t2649 + t2636 + t2662);  // (12, 12)
 }
 
 }  // namespace dual_ur3

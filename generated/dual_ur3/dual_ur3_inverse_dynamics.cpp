@@ -100,42 +100,42 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t9 = qd[7]*s_right_shoulder_lift + c_right_shoulder_lift*t2;
   const double t10 = t8*s_right_elbow + c_right_elbow*t9;
   const double t11 = t0*qd[7] + qdd[0]*s_right_shoulder_pan;
-  const double t12 = c_right_shoulder_lift*t11 + t8*qd[8] + s_right_shoulder_lift*qdd[7];
-  const double t13 = -c_right_shoulder_lift*qdd[7] + qd[8]*t9 + s_right_shoulder_lift*t11;
+  const double t12 = c_right_shoulder_lift*t11 + s_right_shoulder_lift*qdd[7] + t8*qd[8];
+  const double t13 = qd[8]*t9 - c_right_shoulder_lift*qdd[7] + s_right_shoulder_lift*t11;
   const double t14 = qd[9]*t10 + s_right_elbow*t12 + c_right_elbow*t13;
   const double t15 = t8*c_right_elbow - s_right_elbow*t9;
   const double t16 = c_right_elbow*t12 + qd[9]*t15 - s_right_elbow*t13;
   const double t17 = s_right_wrist_1*t10;
   const double t18 = -c_right_wrist_1*t15;
   const double t19 = t17 + t18;
-  const double t20 = s_right_wrist_1*t14 - t16*c_right_wrist_1 + t19*qd[10];
+  const double t20 = s_right_wrist_1*t14 + t19*qd[10] - t16*c_right_wrist_1;
   const double t21 = s_right_wrist_1*t15 + c_right_wrist_1*t10;
   const double t22 = -t21*s_right_wrist_2;
   const double t23 = -t0 + qd[9];
-  const double t24 = t23 + qd[8] + qd[10];
+  const double t24 = t23 + (qd[8] + qd[10]);
   const double t25 = c_right_wrist_2*t24;
   const double t26 = t22 + t25;
-  const double t27 = t7*s_right_wrist_2 - t20*c_right_wrist_2 + t26*qd[11];
+  const double t27 = t7*s_right_wrist_2 + t26*qd[11] - t20*c_right_wrist_2;
   const double t28 = t27*k4;
-  const double t29 = t17 + t18 + qd[11];
-  const double t30 = t26*t29*k4;
+  const double t29 = t17 + qd[11] + t18;
+  const double t30 = t26*(t29*k4);
   const double t31 = t21*t21;
   const double t32 = t24*t24;
-  const double t33 = t28 + t30 + k5*(t31 + t32);
+  const double t33 = t28 + (t30 + k5*(t31 + t32));
   const double t34 = s_right_wrist_2*t24 + c_right_wrist_2*t21;
   const double t35 = t29*t29;
   const double t36 = (t34*t34 + t35)*k4;
   const double t37 = t36*s_right_wrist_2;
   const double t38 = c_right_wrist_1*t14 + t16*s_right_wrist_1;
   const double t39 = t21*qd[10];
-  const double t40 = t38 + t39 + qdd[11];
+  const double t40 = t38 + (t39 + qdd[11]);
   const double t41 = t34*t26;
   const double t42 = k7*t40 + t41*k4;
   const double t43 = c_right_wrist_2*t42;
   const double t44 = (t19*t21 + t7)*k6 + t37 + t43;
   const double t45 = t23 + qd[8];
   const double t46 = t15*t15 + t45*t45;
-  const double t47 = -s_right_wrist_1*t33 - c_right_wrist_1*t44 + k8*t46;
+  const double t47 = k8*t46 - s_right_wrist_1*t33 - c_right_wrist_1*t44;
   const double t48 = -t47*s_right_elbow;
   const double t49 = t3 + t5;
   const double t50 = t8*t9 + t49;
@@ -148,17 +148,17 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t57 = (t48 + k9*t50 + t56)*s_right_shoulder_lift;
   const double t58 = t0 - qd[8];
   const double t59 = t8*t8 + t58*t58;
-  const double t60 = (t47*c_right_elbow + s_right_elbow*t55 + t59*k9)*c_right_shoulder_lift;
+  const double t60 = (t47*c_right_elbow + t59*k9 + s_right_elbow*t55)*c_right_shoulder_lift;
   const double t61 = t45*k11 + t10*k12;
-  const double t62 = qdd[0]*c_right_shoulder_pan*k14;
+  const double t62 = qdd[0]*k14*c_right_shoulder_pan;
   const double t63 = t3 + t4;
   const double t64 = -qd[7]*k3;
   const double t65 = k15*s_right_shoulder_pan;
-  const double t66 = t62 + k3*t63 + t64*t2 + t65;
+  const double t66 = t62 + t65 + t64*t2 + k3*t63;
   const double t67 = qd[0]*qd[0];
   const double t68 = qd[0]*qd[0];
   const double t69 = -k14*t67 + t68*k3;
-  const double t70 = t59*k10 + c_right_shoulder_lift*t66 + t69*s_right_shoulder_lift;
+  const double t70 = t59*k10 + t69*s_right_shoulder_lift + c_right_shoulder_lift*t66;
   const double t71 = s_right_elbow*t70;
   const double t72 = s_right_shoulder_lift*t66;
   const double t73 = c_right_shoulder_lift*t69;
@@ -175,16 +175,16 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t84 = t26*k23 + k24*t29;
   const double t85 = t20*s_right_wrist_2;
   const double t86 = -t34*qd[11] + c_right_wrist_2*t7;
-  const double t87 = (qdd[12] + t85 + t86)*k27;
+  const double t87 = (qdd[12] + t86 + t85)*k27;
   const double t88 = t34*(t84 + t29*k25) + k26*t40 + t87;
   const double t89 = t38 + t39;
-  const double t90 = t22 + t25 + qd[12];
-  const double t91 = t90*(t29*c_right_wrist_3 + t34*s_right_wrist_3)*k27;
+  const double t90 = t22 + (t25 + qd[12]);
+  const double t91 = t90*k27*(t29*c_right_wrist_3 + t34*s_right_wrist_3);
   const double t92 = -t24*k30;
-  const double t93 = -t90*(-t29*s_right_wrist_3 + t34*c_right_wrist_3)*k27;
-  const double t94 = t91*c_right_wrist_3 + (s_right_wrist_1*t78 + c_right_wrist_1*t76 + t19*t92 + t20*k30)*k4 + t26*t84
-      + k26*t35 + k31*t27 + s_right_wrist_3*t93;
-  const double t95 = ((t7*k21 + t21*t24*k22) + c_right_wrist_2*t88) + ((t19*t21*k28 + k29*t89) - s_right_wrist_2*t94);
+  const double t93 = -t90*k27*(-t29*s_right_wrist_3 + t34*c_right_wrist_3);
+  const double t94 = t91*c_right_wrist_3 + (t26*t84 + k26*t35) + s_right_wrist_3*t93 + k31*t27
+      + (s_right_wrist_1*t78 + t19*t92 + c_right_wrist_1*t76 + t20*k30)*k4;
+  const double t95 = ((t7*k21 + t21*(t24*k22)) + c_right_wrist_2*t88) + ((t19*k28*t21 + k29*t89) - s_right_wrist_2*t94);
   const double t96 = (k20*t52 + ((t51 + t54)*k13 + t95)) + (t16*k32 + (t71 + t75)*k8);
   const double t97 = k17*t12 + (t8*t83 + (k19*(-t72 + t73) + t96));
   const double t98 = c_left_shoulder_pan*qd[0];
@@ -193,16 +193,16 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t101 = c_left_shoulder_lift*t100 - qd[1]*s_left_shoulder_lift;
   const double t102 = s_left_shoulder_lift*t99 + c_left_shoulder_lift*qdd[1] + t101*qd[2];
   const double t103 = qd[1]*c_left_shoulder_lift + t100*s_left_shoulder_lift;
-  const double t104 = t103*qd[2] - c_left_shoulder_lift*t99 + qdd[1]*s_left_shoulder_lift;
+  const double t104 = t103*qd[2] + qdd[1]*s_left_shoulder_lift - c_left_shoulder_lift*t99;
   const double t105 = c_left_elbow*t103 + t101*s_left_elbow;
-  const double t106 = s_left_elbow*t102 + t104*c_left_elbow + t105*qd[3];
+  const double t106 = s_left_elbow*t102 + t105*qd[3] + t104*c_left_elbow;
   const double t107 = qdd[0]*k35;
   const double t108 = c_left_shoulder_pan*t107;
   const double t109 = qd[1]*t100;
   const double t110 = c_left_shoulder_pan*qdd[0];
   const double t111 = t109 - t110;
   const double t112 = -s_left_shoulder_pan*k15;
-  const double t113 = qd[1]*t100*k34 + t108 - t111*k34 + t112;
+  const double t113 = qd[1]*k34*t100 + (t108 + t112) - t111*k34;
   const double t114 = s_left_shoulder_lift*t113;
   const double t115 = t68*k34 + k35*t67;
   const double t116 = c_left_shoulder_lift*t115;
@@ -218,16 +218,16 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t126 = t122 - t125;
   const double t127 = t120*s_left_wrist_1;
   const double t128 = t105*c_left_wrist_1;
-  const double t129 = -qd[5] + t127 + t128;
-  const double t130 = t126*t129*k4;
+  const double t129 = t127 - qd[5] + t128;
+  const double t130 = t126*(t129*k4);
   const double t131 = t124*t124;
   const double t132 = t121*t121;
   const double t133 = qdd[3] + t110;
-  const double t134 = t118 + qdd[4] + t133;
+  const double t134 = t118 + (qdd[4] + t133);
   const double t135 = t127 + t128;
-  const double t136 = -s_left_elbow*t104 + c_left_elbow*t102 + t120*qd[3];
+  const double t136 = t120*qd[3] - s_left_elbow*t104 + c_left_elbow*t102;
   const double t137 = c_left_wrist_1*t106 + t135*qd[4] + t136*s_left_wrist_1;
-  const double t138 = -qd[5]*t126 + t134*s_left_wrist_2 + c_left_wrist_2*t137;
+  const double t138 = t134*s_left_wrist_2 - qd[5]*t126 + c_left_wrist_2*t137;
   const double t139 = t138*k4;
   const double t140 = t130 + k5*(t131 + t132) + t139;
   const double t141 = c_left_wrist_1*t140;
@@ -238,14 +238,14 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t146 = -t145*s_left_wrist_2;
   const double t147 = -t136*c_left_wrist_1;
   const double t148 = s_left_wrist_1*t106 + t121*qd[4];
-  const double t149 = t147 + t148 + qdd[5];
+  const double t149 = t147 + qdd[5] + t148;
   const double t150 = (t149 + t126*t144)*k4;
   const double t151 = t150*c_left_wrist_2;
-  const double t152 = k6*t142 + t146 + k5*t134 + t151;
+  const double t152 = k6*t142 + k5*t134 + t146 + t151;
   const double t153 = t152*s_left_wrist_1;
   const double t154 = t141 + t153;
   const double t155 = t101*k37;
-  const double t156 = -t114 + t116 + t103*t155 - k37*t119;
+  const double t156 = t116 + t103*t155 - (t114 + k37*t119);
   const double t157 = c_left_elbow*t156;
   const double t158 = qd[2] + t98;
   const double t159 = t103*t103 + t158*t158;
@@ -258,11 +258,11 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t166 = c_left_elbow*t165;
   const double t167 = t123 + t98;
   const double t168 = t167*t167 + t105*t105;
-  const double t169 = t152*c_left_wrist_1 - t140*s_left_wrist_1 + t168*k8;
+  const double t169 = t152*c_left_wrist_1 + t168*k8 - t140*s_left_wrist_1;
   const double t170 = s_left_elbow*t169;
   const double t171 = t166 + t170;
   const double t172 = k36*t120;
-  const double t173 = t157 + t161 - k36*t163 + t105*t172;
+  const double t173 = t157 + (t105*t172 - k36*t163) + t161;
   const double t174 = t173*s_left_wrist_1;
   const double t175 = c_left_elbow*t160 + t168*k36 + s_left_elbow*t156;
   const double t176 = t175*c_left_wrist_1;
@@ -283,17 +283,18 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t191 = t190*c_left_wrist_2;
   const double t192 = k47*t98 + qd[1]*k48;
   const double t193 = qd[6] + t125 - t122;
-  const double t194 = -(-t144*s_left_wrist_3 + c_left_wrist_3*t129)*t193*k46;
-  const double t195 = (t144*c_left_wrist_3 + t129*s_left_wrist_3)*k46*t193;
+  const double t194 = -(-t144*s_left_wrist_3 + c_left_wrist_3*t129)*(t193*k46);
+  const double t195 = (t144*c_left_wrist_3 + t129*s_left_wrist_3)*(k46*t193);
   const double t196 = t135*t124;
-  const double t197 = -t194*c_left_wrist_3 + t138*k25 - t126*t186 + t195*s_left_wrist_3 + t143*k23
-      + k7*(t175*s_left_wrist_1 - k50*t137 + t196*k50 - t173*c_left_wrist_1);
+  const double t197 = t143*k23 - t126*t186 - t194*c_left_wrist_3 + t195*s_left_wrist_3 + t138*k25
+      + k7*(t175*s_left_wrist_1 + t196*k50 - t173*c_left_wrist_1 - k50*t137);
   const double t198 = t197*s_left_wrist_2;
-  const double t199 = k32*t106 + k9*t117 + k16*t119 - k36*t154 + t162*k38 - k37*t171 + k39*qdd[1] + k5*t177 + t104*k40
-      + t134*k21 + k29*t178 + t180 + t121*(t135*k43 + t124*k22) + (t181 + t183)*k34 + t185 + t163*k45 - t191
-      + t100*(t192 + qd[1]*k49) + t198;
+  const double t199 = k32*t106 + (k9*t117 + (t134*k21 + t163*k45 + t180)
+                                  + (k16*t119 + k39*qdd[1] + t100*(t192 + qd[1]*k49) + t104*k40 + t185))
+      + t121*(t135*k43 + t124*k22) + t162*k38 + k29*t178 + k5*t177 - t191 + t198 - k36*t154 - k37*t171
+      + (t181 + t183)*k34;
   const double t200 = k52*t67;
-  const double t201 = k6*t19*t24 + k6*t20;
+  const double t201 = k6*t24*t19 + k6*t20;
   const double t202 = k8*t14 + t201;
   const double t203 = t58*t9;
   const double t204 = t45*t10;
@@ -301,77 +302,79 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t206 = t204*k8 + t205;
   const double t207 = k9*t13 + (t203*k19 + t206);
   const double t208 = qd[7]*qd[7];
-  const double t209 = c_right_shoulder_pan*(k51*qdd[7] + t57 + t60 + c_right_shoulder_pan*s_right_shoulder_pan*t200)
-      - (t202 + t207 + (s_right_shoulder_pan*s_right_shoulder_pan*t67 + t208)*k51)*s_right_shoulder_pan;
+  const double t209 = c_right_shoulder_pan*(k51*qdd[7] + c_right_shoulder_pan*t200*s_right_shoulder_pan + t57 + t60)
+      - (t202 + (s_right_shoulder_pan*s_right_shoulder_pan*t67 + t208)*k51 + t207)*s_right_shoulder_pan;
   const double t210 = -k14*qdd[0]*s_right_shoulder_pan + (c_right_shoulder_pan*k15 + (t0*t64 + k3*t11));
   const double t211 = t9*k53 + t58*k16;
   const double t212 = -t203*k10;
   const double t213 = t210 + k10*t13;
   const double t214 = t14*k13 + (t204*k13 + t213);
   const double t215 = k54*t24 + t19*k22;
-  const double t216 = k6*(t212 + t214) + c_right_wrist_2*t94 + t20*k28 - (t28 + t30)*k30 + k22*t32 + t88*s_right_wrist_2
-      - t215*t19;
+  const double t216 = k6*(t212 + t214) + (k22*t32 - t215*t19) + t20*k28 - (t28 + t30)*k30 + t88*s_right_wrist_2
+      + c_right_wrist_2*t94;
   const double t217 = k24*t40 + (k25*t41 + ((((t85 + t86)*k23 + c_right_wrist_3*t93) - t91*s_right_wrist_3)
-                                            + t34*t29*k23));
-  const double t218 = k7*(c_right_wrist_2*(t21*t92 + t89*k30 - t77 + t79)
-                          - (t212 + t214 - (t31 + t19*t19)*k30)*s_right_wrist_2);
-  const double t219 = t217 + (t215 + k28*t24)*t21 + (t37 + t43)*k30 + t7*k22 + t218;
+                                            + t34*(t29*k23)));
+  const double t218 = k7*(c_right_wrist_2*(t21*t92 - t77 + t79 + t89*k30)
+                          - (t212 - (t31 + t19*t19)*k30 + t214)*s_right_wrist_2);
+  const double t219 = t217 + ((t215 + k28*t24)*t21 + t7*k22 + (t37 + t43)*k30 + t218);
   const double t220 = t10*k11 + t45*k55;
-  const double t221 = k11*t52 + t16*k12 + c_right_wrist_1*t216 + s_right_wrist_1*t219 + t15*t220;
-  const double t222 = -t10*t220 + (t201 + t205)*k13 + t61*t45 + s_right_wrist_1*t216 + (t212 + t213)*k8
+  const double t221 = k11*t52 + t15*t220 + t16*k12 + c_right_wrist_1*t216 + s_right_wrist_1*t219;
+  const double t222 = t61*t45 - t10*t220 + (t212 + t213)*k8 + (t201 + t205)*k13 + s_right_wrist_1*t216
       - c_right_wrist_1*t219;
-  const double t223 = k10*(t202 + t206) + t210*k9 - t58*t83 - t211*t9 + t221*s_right_elbow + t222*c_right_elbow;
-  const double t224 = t49*k53 + k18*t12 - s_right_elbow*t222 + t221*c_right_elbow + t8*t211;
+  const double t223 = k10*(t202 + t206) + (t210*k9 - (t58*t83 + t211*t9)) + t221*s_right_elbow + t222*c_right_elbow;
+  const double t224 = t49*k53 + t8*t211 + k18*t12 - s_right_elbow*t222 + t221*c_right_elbow;
   const double t225 = t150*s_left_wrist_2 + t145*c_left_wrist_2;
   const double t226 = k6*t196 + k6*t137;
   const double t227 = t164*t167 + ((k8*t136 + t225) + t226);
   const double t228 = qd[1]*qd[1];
   const double t229 = t158*t182 + k9*t102;
-  const double t230 = s_left_shoulder_pan*(t227 + k52*(t228 + t67*(s_left_shoulder_pan*s_left_shoulder_pan)) + t229)
-      + (t181 + qdd[1]*k51 + t183 + c_left_shoulder_pan*s_left_shoulder_pan*t200)*c_left_shoulder_pan;
+  const double t230 = s_left_shoulder_pan*(t227 + (k52*(t228 + t67*(s_left_shoulder_pan*s_left_shoulder_pan)) + t229))
+      + (t181 + (qdd[1]*k51 + c_left_shoulder_pan*t200*s_left_shoulder_pan) + t183)*c_left_shoulder_pan;
   const double t231 = (-qd[1]*k34*t98 + c_left_shoulder_pan*k15) + k34*t99;
   const double t232 = (t231 + t102*k37) + t158*t155;
   const double t233 = t232 + t167*t172;
   const double t234 = s_left_shoulder_pan*t107;
   const double t235 = k36*t136 + t234;
   const double t236 = t121*t124;
-  const double t237 = (t187 + t188)*k23 + (t144*k23*t129 + ((t233 + t235 + (t132 + t135*t135)*k50)*s_left_wrist_2
-                                                            + c_left_wrist_2*(t174 + k50*t178 - t236*k50 + t176))*k4);
+  const double t237 = (t187 + t188)*k23 + (t144*(k23*t129) + ((t233 + (t132 + t135*t135)*k50 + t235)*s_left_wrist_2
+      + c_left_wrist_2*(t174 - t236*k50 + t176 + k50*t178))*k4);
   const double t238 = (t237 + t194*s_left_wrist_3) + t195*c_left_wrist_3;
-  const double t239 = t149*k58 + t126*t144*k25;
+  const double t239 = t149*k58 + t126*k25*t144;
   const double t240 = t124*k21 + t135*k22;
-  const double t241 = (t146 + t151)*k50 + k29*t134 + t238 + t239 + t121*(k43*t124 + t240);
+  const double t241 = (t146 + t151)*k50 + (k29*t134 + t121*(k43*t124 + t240) + t239) + t238;
   const double t242 = t167*k45 + t120*k11;
-  const double t243 = t190*s_left_wrist_2 + t197*c_left_wrist_2 + t135*t240 + t131*k29 + k28*t137 + k6*(t233 + t235)
-      + k50*(t130 + t139);
-  const double t244 = k44*t106 + t241*s_left_wrist_1 + k32*t163 + t242*t105 + c_left_wrist_1*t243;
-  const double t245 = t120*t242 + k36*(t225 + t226) - t241*c_left_wrist_1 + s_left_wrist_1*t243 - t167*t184
-      + k8*(t232 + t234);
+  const double t243 = t190*s_left_wrist_2 + t197*c_left_wrist_2
+      + (t135*t240 + t131*k29 + k28*t137 + k6*(t233 + t235) + k50*(t130 + t139));
+  const double t244 = k44*t106 + (k32*t163 + t242*t105) + c_left_wrist_1*t243 + t241*s_left_wrist_1;
+  const double t245 = t120*t242 - t167*t184 + k8*(t232 + t234) + k36*(t225 + t226) + s_left_wrist_1*t243
+      - t241*c_left_wrist_1;
   const double t246 = t101*k41 + t158*k16;
-  const double t247 = -t158*t179 + t227*k37 + s_left_elbow*t244 + k9*(t231 + t234) + c_left_elbow*t245 + t101*t246;
-  const double t248 = k41*t119 - c_left_elbow*t244 - t103*t246 + k18*t104 + s_left_elbow*t245;
-  const double t249 = -c_right_shoulder_pan*((t1 + qd[7]*k2)*t2 + k3*(t57 + t60) + t82 + t97 + k33*qdd[7])
-      + t199*c_left_shoulder_pan + k14*t209 + (s_right_shoulder_lift*t223 + k3*(t202 + t207)
-                                               - c_right_shoulder_lift*t224 + t208*k33 + t11*k49 + k56*t67 + t0*t1)*
-      s_right_shoulder_pan + t230*k35 + qdd[0]*k57 + s_left_shoulder_pan*
-      (s_left_shoulder_lift*t247 + t99*k49 + k59*t67 + k34*(t227 + t229) - t192*t98 + t228*k47
-       + c_left_shoulder_lift*t248);
-  const double t250 = t67*k49;
-  const double t251 = qdd[1]*k48 + k39*t111 - c_left_shoulder_lift*t247 + k52*(t108 + t112) + s_left_shoulder_lift*t248
-      + s_left_shoulder_pan*(c_left_shoulder_pan*t250 + qd[1]*k47*qd[0]);
-  const double t252 = ((-t198 + t178*k22) + k6*t177) + k29*t236;
-  const double t253 = k54*t134 + (t191 + t142*k28);
-  const double t254 = (((k61*t163 + t253) + (-t185 + t106*k11)) + k8*t162) + k36*t154;
-  const double t255 = c_right_shoulder_lift*t223 + k0*t63 + (t250*c_right_shoulder_pan + qd[7]*k33*qd[0])*
-      s_right_shoulder_pan + s_right_shoulder_lift*t224 + k48*qdd[7] + k52*(t62 + t65);
-  tau[0] = t249;  // waist
-  tau[1] = -t251;  // left_shoulder_pan
-  tau[2] = -(k19*t117 - t180 + t171*k37 + t252 + k60*t119 + t104*k41 + t254);  // left_shoulder_lift
-  tau[3] = -(t252 + t254);  // left_elbow
-  tau[4] = -(t252 + t253);  // left_wrist_1
+  const double t247 = t101*t246 - t158*t179 + k9*(t231 + t234) + t227*k37 + s_left_elbow*t244 + c_left_elbow*t245;
+  const double t248 = k41*t119 - t103*t246 + k18*t104 - c_left_elbow*t244 + s_left_elbow*t245;
+  const double t249 = s_left_shoulder_pan*(s_left_shoulder_lift*t247
+                                           + (t99*k49 + (k59*t67 + t228*k47) - t192*t98 + k34*(t227 + t229))
+                                           + c_left_shoulder_lift*t248);
+  const double t250 = t199*c_left_shoulder_pan + qdd[0]*k57 - c_right_shoulder_pan*
+      ((t1 + qd[7]*k2)*t2 + k33*qdd[7] + t82 + k3*(t57 + t60) + t97) + (k14*t209 + t230*k35)
+      + (s_right_shoulder_lift*t223 + (k3*(t202 + t207) + (t208*k33 + k56*t67 + t11*k49 + t0*t1))
+         - c_right_shoulder_lift*t224)*s_right_shoulder_pan + t249;
+  const double t251 = t67*k49;
+  const double t252 = qdd[1]*k48 + k52*(t108 + t112) + s_left_shoulder_pan*(c_left_shoulder_pan*t251 + qd[1]*k47*qd[0])
+      + k39*t111 - c_left_shoulder_lift*t247 + s_left_shoulder_lift*t248;
+  const double t253 = ((-t198 + t178*k22) + k6*t177) + k29*t236;
+  const double t254 = k54*t134 + (t191 + t142*k28);
+  const double t255 = (((k61*t163 + t254) + (-t185 + t106*k11)) + k8*t162) + k36*t154;
+  const double t256 = c_right_shoulder_lift*t223 + (k0*t63 + k52*(t62 + t65)
+                                                    + ((t251*c_right_shoulder_pan + qd[7]*k33*qd[0])*
+                                                       s_right_shoulder_pan + k48*qdd[7])) + s_right_shoulder_lift*t224;
+  tau[0] = t250;  // waist
+  tau[1] = -t252;  // left_shoulder_pan
+  tau[2] = -(k19*t117 + (k60*t119 - t180 + t104*k41) + t253 + t171*k37 + t255);  // left_shoulder_lift
+  tau[3] = -(t253 + t255);  // left_elbow
+  tau[4] = -(t253 + t254);  // left_wrist_1
   tau[5] = t238 + t239;  // left_wrist_2
   tau[6] = -t189*k46;  // left_wrist_3
-  tau[7] = -t255;  // right_shoulder_pan
+  tau[7] = -t256;  // right_shoulder_pan
   tau[8] = t82 + t97;  // right_shoulder_lift
   tau[9] = t96 + t81;  // right_elbow
   tau[10] = t95 + t80;  // right_wrist_1
@@ -540,11 +543,11 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t29 = s_left_wrist_1*t25 + t26*c_left_wrist_1;
   const double t30 = t13*s_left_wrist_1;
   const double t31 = t17*c_left_wrist_1;
-  const double t32 = -qd[5] + t30 + t31;
+  const double t32 = t30 - qd[5] + t31;
   const double t33 = (t21*t28 + t29*t32)*k2;
   const double t34 = k3*t5;
   const double t35 = t30 + t31;
-  const double t36 = t33*c_left_wrist_2 + (t34*t29 + t35*t8*k4);
+  const double t36 = t33*c_left_wrist_2 + (t34*t29 + t35*(t8*k4));
   const double t37 = t27*s_left_wrist_2;
   const double t38 = t8*c_left_wrist_2;
   const double t39 = t37 + t38;
@@ -555,18 +558,18 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t44 = t42 + t43;
   const double t45 = -t44*c_left_shoulder_lift + qd[2]*t24;
   const double t46 = qd[2]*t23 + t44*s_left_shoulder_lift;
-  const double t47 = c_left_elbow*t45 + s_left_elbow*t46 + t26*qd[3];
-  const double t48 = -s_left_elbow*t45 + qd[3]*t25 + c_left_elbow*t46;
+  const double t47 = c_left_elbow*t45 + t26*qd[3] + s_left_elbow*t46;
+  const double t48 = qd[3]*t25 - s_left_elbow*t45 + c_left_elbow*t46;
   const double t49 = s_left_wrist_1*t47 + qd[4]*t27 - c_left_wrist_1*t48;
   const double t50 = t19*s_left_wrist_2;
   const double t51 = t5*c_left_wrist_2;
   const double t52 = t50 - t51;
   const double t53 = t52*t28;
-  const double t54 = (t40 + t49 + t53)*k5;
-  const double t55 = t48*s_left_wrist_1 + c_left_wrist_1*t47 + t29*qd[4];
+  const double t54 = (t40 + t53 + t49)*k5;
+  const double t55 = t48*s_left_wrist_1 + t29*qd[4] + c_left_wrist_1*t47;
   const double t56 = t54*s_left_wrist_2 + k3*t55;
   const double t57 = qd[1]*k9;
-  const double t58 = (c_left_shoulder_pan*qdd[0]*k7 - s_left_shoulder_pan*k8) + t8*t57;
+  const double t58 = (c_left_shoulder_pan*(qdd[0]*k7) - s_left_shoulder_pan*k8) + t8*t57;
   const double t59 = t44*k9;
   const double t60 = qd[2] + t1;
   const double t61 = t60*k10;
@@ -578,7 +581,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t67 = k13*t8 + t25*k12;
   const double t68 = t8*t5;
   const double t69 = t29*k15 + k16*t8;
-  const double t70 = t55*c_left_wrist_2 - qd[5]*t39 + t3*s_left_wrist_2;
+  const double t70 = t55*c_left_wrist_2 + (t3*s_left_wrist_2 - qd[5]*t39);
   const double t71 = t70*k5;
   const double t72 = (t29*t52 + t32*t39)*k5;
   const double t73 = t5*k18 + t35*k15;
@@ -604,24 +607,24 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t93 = t88*k10 - t3*k10 - t92*s_left_shoulder_lift;
   const double t94 = t60*t8;
   const double t95 = k26*t10;
-  const double t96 = -t94*k26 + c_left_shoulder_lift*t92 + t95*t24;
+  const double t96 = t95*t24 - t94*k26 + c_left_shoulder_lift*t92;
   const double t97 = t8*t65;
-  const double t98 = t87*t26 + s_left_elbow*t93 + c_left_elbow*t96 - t97*k25;
+  const double t98 = t87*t26 - t97*k25 + c_left_elbow*t96 + s_left_elbow*t93;
   const double t99 = t13*t26 + t17*t25;
   const double t100 = -s_left_elbow*t96;
   const double t101 = c_left_elbow*t93;
   const double t102 = k1*t99 - k1*t3 + t100 + t101;
-  const double t103 = -t74*t52 - t79*c_left_wrist_3 + k22*t70 + t83*s_left_wrist_3 + t84*t29 - t85*t39
-      + k24*(t86*t29 - (t55 + t35*t8)*k17 + t98*s_left_wrist_1 - c_left_wrist_1*t102);
+  const double t103 = t84*t29 - t74*t52 - t85*t39 + k22*t70 - t79*c_left_wrist_3
+      + (t83*s_left_wrist_3 + k24*(t86*t29 + t98*s_left_wrist_1 - c_left_wrist_1*t102 - (t55 + t35*t8)*k17));
   const double t104 = t64 + k1*t48;
   const double t105 = t13*t8;
   const double t106 = k1*t65;
   const double t107 = (-t105*k1 + t106*t25) + t63;
   const double t108 = qd[5]*t28 - t3*c_left_wrist_2 + t55*s_left_wrist_2;
   const double t109 = t28*t32 + t29*t21;
-  const double t110 = k21*t108 + k22*t109 + t49*k19 + t74*t21 + t85*t28;
-  const double t111 = t68*k14 + t35*t69 + k17*(t71 + t72) + t29*t73 + t103*c_left_wrist_2 + k27*t55 + k3*(t104 + t107)
-      + t110*s_left_wrist_2;
+  const double t110 = k21*t108 + (k22*t109 + t74*t21 + (t49*k19 + t85*t28));
+  const double t111 = t68*k14 + t35*t69 + t29*t73 + k27*t55 + k3*(t104 + t107) + k17*(t71 + t72) + t110*s_left_wrist_2
+      + t103*c_left_wrist_2;
   const double t112 = k28*t25 + t8*k29;
   const double t113 = k19*t109 + c_left_wrist_3*t83;
   const double t114 = t54*c_left_wrist_2;
@@ -631,19 +634,19 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t118 = t98*c_left_wrist_1;
   const double t119 = -t5*k17;
   const double t120 = (t79*s_left_wrist_3 + (k30*t49 + k22*(t40 + t53)))
-      + ((t116 + t117*k17 + t118 + t119*t27)*c_left_wrist_2 + ((t19*t27 + t29*t35)*k31 + t104 + t107)*s_left_wrist_2)*
+      + ((t116 + (t118 + t119*t27) + t117*k17)*c_left_wrist_2 + ((t19*t27 + t29*t35)*k31 + t107 + t104)*s_left_wrist_2)*
       k5;
   const double t121 = t108*k19 + t120;
   const double t122 = k32*t5 + t73;
-  const double t123 = t113 + k17*(t114 + t115) + t121 + t122*t27 + k33*t3 + t19*(k27*t8 + t69);
+  const double t123 = t113 + (t122*t27 + (k33*t3 + t19*(k27*t8 + t69))) + k17*(t114 + t115) + t121;
   const double t124 = t65*k12 + t13*k28;
-  const double t125 = k1*(t36 + t56) + k6*(t63 + t64) + t66*t25 + t13*t67 + s_left_wrist_1*t111 - t65*t112
-      - t123*c_left_wrist_1 + t8*t124;
+  const double t125 = k1*(t36 + t56) + (k6*(t63 + t64) + (t66*t25 + (t13*t67 - t65*t112) + t8*t124))
+      + s_left_wrist_1*t111 - t123*c_left_wrist_1;
   const double t126 = c_left_shoulder_lift*k0;
   const double t127 = (k34*s_left_shoulder_pan + c_left_shoulder_pan*t126)*qd[0];
   const double t128 = t11*k0 + t60*k35;
-  const double t129 = t66*t26 + c_left_wrist_1*t111 + k28*t47 + t17*t67 + t3*k29 + t123*s_left_wrist_1;
-  const double t130 = t3*k0 + s_left_elbow*t125 - t127*t10 - t128*t24 + k36*t45 - t129*c_left_elbow;
+  const double t129 = t66*t26 + (t17*t67 + t3*k29) + k28*t47 + c_left_wrist_1*t111 + t123*s_left_wrist_1;
+  const double t130 = t3*k0 - t127*t10 - t128*t24 + k36*t45 + s_left_elbow*t125 - t129*c_left_elbow;
   const double t131 = t8*k37;
   const double t132 = t8*k38;
   const double t133 = c_left_shoulder_lift*k39;
@@ -651,25 +654,25 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t135 = t60*k0 + t11*k39;
   const double t136 = k6*t65;
   const double t137 = (t105*k40 + t136*t25) + (k6*t48 + t56);
-  const double t138 = t125*c_left_elbow - t60*t134 + t23*t128 + t127*t11 + t135*t8 + (t36 + t137)*k10 + (t59 + t58)*k41
-      + s_left_elbow*t129;
+  const double t138 = t125*c_left_elbow + (t127*t11 - t60*t134 + t23*t128 + (t135*t8 + (t59 + t58)*k41)
+                                           + (t36 + t137)*k10) + s_left_elbow*t129;
   const double t139 = t60*k41;
   const double t140 = ((t139*t23 + k43*t62) + t36) + k41*t46;
   const double t141 = s_left_shoulder_lift*t91 + c_left_shoulder_lift*qdd[1] + t11*qd[2];
   const double t142 = s_left_elbow*t141;
   const double t143 = c_left_shoulder_lift*t91;
   const double t144 = qdd[1]*s_left_shoulder_lift;
-  const double t145 = t10*qd[2] - t143 + t144;
+  const double t145 = t10*qd[2] + t144 - t143;
   const double t146 = t145*c_left_elbow;
-  const double t147 = t142 + t146 + t17*qd[3];
+  const double t147 = t142 + t17*qd[3] + t146;
   const double t148 = t42 + qdd[2];
   const double t149 = t148 + t43;
   const double t150 = t21*k22;
   const double t151 = qdd[3] + t43;
-  const double t152 = t148 + qdd[4] + t151;
+  const double t152 = t148 + (qdd[4] + t151);
   const double t153 = c_left_wrist_2*t152;
   const double t154 = c_left_elbow*t141;
-  const double t155 = -s_left_elbow*t145 + t154 + t13*qd[3];
+  const double t155 = t13*qd[3] - s_left_elbow*t145 + t154;
   const double t156 = t155*s_left_wrist_1;
   const double t157 = c_left_wrist_1*t147 + t35*qd[4] + t156;
   const double t158 = t157*s_left_wrist_2;
@@ -679,23 +682,23 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t162 = -t161;
   const double t163 = s_left_wrist_1*t147;
   const double t164 = t163 + t19*qd[4];
-  const double t165 = t162 + t164 + qdd[5];
+  const double t165 = t162 + qdd[5] + t164;
   const double t166 = t21*t85;
-  const double t167 = t150*t32 + k21*(t160 - qdd[6]) + t165*k19 + t166;
+  const double t167 = t150*t32 + t166 + t165*k19 + k21*(t160 - qdd[6]);
   const double t168 = t167*c_left_wrist_2;
   const double t169 = t32*t32;
   const double t170 = k5*(t169 + t21*t21);
   const double t171 = (t165 + t52*t21)*k5;
   const double t172 = -t170*s_left_wrist_2 + t171*c_left_wrist_2;
-  const double t173 = t172 + k4*t152 + k3*t19*t35;
+  const double t173 = t172 + (k4*t152 + k3*t19*t35);
   const double t174 = t173*s_left_wrist_1;
-  const double t175 = t52*t32*k5;
+  const double t175 = t52*(t32*k5);
   const double t176 = t152*s_left_wrist_2 + c_left_wrist_2*t157;
   const double t177 = t176 - qd[5]*t52;
   const double t178 = t177*k5;
   const double t179 = t5*t5;
   const double t180 = t19*t19;
-  const double t181 = t175 + t178 + k4*(t179 + t180);
+  const double t181 = t175 + k4*(t179 + t180) + t178;
   const double t182 = t181*c_left_wrist_1;
   const double t183 = t162 + t164;
   const double t184 = qd[0]*qd[0];
@@ -706,15 +709,15 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t189 = t188*s_left_shoulder_lift;
   const double t190 = t187 - t189;
   const double t191 = t11*t10;
-  const double t192 = -k10*t149 + t190 + t191*k10;
+  const double t192 = t191*k10 - k10*t149 + t190;
   const double t193 = t10*t10 + t60*t60;
   const double t194 = c_left_shoulder_lift*t188;
   const double t195 = t186*s_left_shoulder_lift;
-  const double t196 = t193*k10 + t194 + t195;
+  const double t196 = t193*k10 + t195 + t194;
   const double t197 = c_left_elbow*t192 - t196*s_left_elbow;
   const double t198 = t148 + t151;
   const double t199 = t13*t17;
-  const double t200 = t197 - k1*t198 + k1*t199;
+  const double t200 = t197 + (k1*t199 - k1*t198);
   const double t201 = c_left_wrist_1*t200;
   const double t202 = t65*t65 + t17*t17;
   const double t203 = t196*c_left_elbow;
@@ -728,7 +731,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t211 = k21*t78;
   const double t212 = t82*t211;
   const double t213 = t212*s_left_wrist_3;
-  const double t214 = t177*k22 - t52*t85 + k24*(-t201 + t206 - k17*t157 + t207*k17) - t210 + t213 + t169*k19;
+  const double t214 = t177*k22 + (t169*k19 - t52*t85 - t210 + t213) + k24*(t207*k17 - t201 + t206 - k17*t157);
   const double t215 = t214*s_left_wrist_2;
   const double t216 = t5*k15;
   const double t217 = t198*k40 + k6*t199 + t174 + t182;
@@ -736,7 +739,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t219 = -t181*s_left_wrist_1 + t173*c_left_wrist_1;
   const double t220 = t202*k6 + t219;
   const double t221 = s_left_elbow*t220;
-  const double t222 = k43*t149 + t218 + t191*k41 + t221;
+  const double t222 = k43*t149 + t191*k41 + t218 + t221;
   const double t223 = -t222*s_left_shoulder_lift;
   const double t224 = -s_left_elbow*t217 + c_left_elbow*t220;
   const double t225 = k41*t193 + t224;
@@ -746,25 +749,25 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t229 = t228 + qd[1]*k45;
   const double t230 = t8*t229;
   const double t231 = qd[1]*k42;
-  const double t232 = k29*t147 + k35*t149 - t168 + k44*qdd[1] + t145*k38 + t152*k18 - k1*(t174 + t182) + k33*t183
-      + t135*t10 + t215 + t19*(t35*k32 + t216) + k41*(t189 - t187) + t17*t124 + (t223 + t226)*k9 + t198*k11 + t227*k4
-      - k10*(t218 + t221) + t230 + t197*k40 + t8*t231;
+  const double t232 = k29*t147 + (k35*t149 + (k44*qdd[1] + t8*t231 + t230) + (t152*k18 + t198*k11) + t135*t10 + t145*k38
+                                  + (k41*(t189 - t187) + t17*t124)) + t19*(t35*k32 + t216) + t197*k40 + k33*t183
+      + t227*k4 - t168 + t215 - k1*(t174 + t182) - k10*(t218 + t221) + (t223 + t226)*k9;
   const double t233 = t19*k46;
-  const double t234 = t233*t27 + t71 - k46*t68 + t72;
+  const double t234 = t233*t27 - k46*t68 + t72 + t71;
   const double t235 = t234*c_left_wrist_1;
   const double t236 = t29*t19 + t35*t27;
-  const double t237 = t114 + k3*t236 + t115 + t3*k4;
+  const double t237 = t114 + (k3*t236 + t3*k4 + t115);
   const double t238 = t237*s_left_wrist_1;
   const double t239 = t235 + t238;
   const double t240 = t17*t112;
   const double t241 = t10*k47;
-  const double t242 = t235 + t238 + t3*k40 + k6*t99;
+  const double t242 = t235 + (t3*k40 + k6*t99) + t238;
   const double t243 = -t17*k48;
   const double t244 = t97*k48 + t26*t243 - t234*s_left_wrist_1 + t237*c_left_wrist_1;
   const double t245 = c_left_shoulder_lift*(t24*t241 - t94*k47 - s_left_elbow*t242 + c_left_elbow*t244);
   const double t246 = s_left_elbow*t244;
   const double t247 = t242*c_left_elbow;
-  const double t248 = -s_left_shoulder_lift*(t246 + t3*k43 + k41*t88 + t247);
+  const double t248 = -s_left_shoulder_lift*(t246 + (t3*k43 + k41*t88) + t247);
   const double t249 = t110*c_left_wrist_2;
   const double t250 = t26*t124;
   const double t251 = t246 + t247;
@@ -784,23 +787,23 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t265 = t263 + t264;
   const double t266 = k1*t155 + t252;
   const double t267 = t260 + t13*t106;
-  const double t268 = k17*(t175 + t178) + t262 + t179*k33 + k27*t157 + t265 + k3*(t266 + t267);
+  const double t268 = k17*(t175 + t178) + (t262 + t179*k33 + k27*t157 + k3*(t266 + t267)) + t265;
   const double t269 = t268*s_left_wrist_1;
   const double t270 = t21*t32;
   const double t271 = t209*s_left_wrist_3 + c_left_wrist_3*t212;
-  const double t272 = t266 + t267 + (t180 + t35*t35)*k17;
+  const double t272 = t266 + (t267 + (t180 + t35*t35)*k17);
   const double t273 = t227 + t19*t119 + k17*t183;
-  const double t274 = t172*k17 + k33*t152 + t52*t150 + (t270 + t160)*k19 + t165*k30 + t271 + t19*t122
+  const double t274 = t172*k17 + (k33*t152 + t52*t150 + t19*t122 + t165*k30 + t271) + (t270 + t160)*k19
       + k5*(t272*s_left_wrist_2 + t273*c_left_wrist_2);
   const double t275 = t274*c_left_wrist_1;
-  const double t276 = k6*(t252 + t260) + t261 + k1*(t256 + t257) + t269 - t275 - t65*t124;
+  const double t276 = k6*(t252 + t260) + (t261 - t65*t124) + k1*(t256 + t257) - t275 + t269;
   const double t277 = t274*s_left_wrist_1 + t268*c_left_wrist_1;
-  const double t278 = k28*t147 + k29*t198 + t277 + t66*t17;
+  const double t278 = k28*t147 + (k29*t198 + t66*t17) + t277;
   const double t279 = c_left_elbow*t276 + s_left_elbow*t278;
-  const double t280 = -t60*t135 + k41*(t252 + t253) + k10*t258 + t259 + t279;
+  const double t280 = t259 - t60*t135 + k41*(t252 + t253) + k10*t258 + t279;
   const double t281 = c_left_elbow*t278;
   const double t282 = s_left_elbow*t276;
-  const double t283 = -t281 + k0*t149 + t282 - t10*t128 + k36*t145;
+  const double t283 = k0*t149 - t10*t128 + k36*t145 + t282 - t281;
   const double t284 = t280*s_left_shoulder_lift + c_left_shoulder_lift*t283;
   const double t285 = t135*t24;
   const double t286 = k41*t141 + t11*t139;
@@ -809,20 +812,19 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t289 = t100 + t101;
   const double t290 = t103*s_left_wrist_2;
   const double t291 = t116 + t118;
-  const double t292 = -k1*t239 + t240 + t216*t27 + (-s_left_shoulder_pan*t131 + c_left_shoulder_pan*t231)*qd[0]
-      + (t245 + t248)*k9 + t45*k38 + t91*k42 + k32*t236 - t249 + k49*t185 + t250 - t251*k10
-      + k41*t92*s_left_shoulder_lift + t284 + t285 + (t286 + t258)*k9 + t287 + t288*k37 + t289*k40 + t290 + t3*k50
-      + k29*t47 + t291*k4 + t117*k33;
+  const double t292 = t240 + t285 + (t45*k38 + k41*s_left_shoulder_lift*t92)
+      + (t216*t27 + ((-s_left_shoulder_pan*t131 + c_left_shoulder_pan*t231)*qd[0] + (t91*k42 + (k49*t185 + t288*k37))
+                     + (t287 + t3*k50)) + t250) + k29*t47 + k32*t236 + t289*k40 + t117*k33 + t291*k4 - t249 - k1*t239
+      + t290 - t251*k10 + (t286 + t258)*k9 + (t245 + t248)*k9 + t284;
   const double t293 = s_left_shoulder_pan*s_left_shoulder_pan;
   const double t294 = s_left_shoulder_pan*s_left_shoulder_pan;
   const double t295 = c_left_shoulder_pan*s_left_shoulder_pan;
   const double t296 = t295*t185;
-  const double t297 = c_left_shoulder_pan*(t286 + t245 + t248
-                                           + t185*(c_left_shoulder_pan*c_left_shoulder_pan*k51 + t293*k52)
-                                           + k51*(t288 + t185*t294) + t258) + s_left_shoulder_pan*
-      (t140 - (qdd[1]*k52 + t296*k51 + t223 + t226) + t296*k53 + t137);
-  const double t298 = s_left_shoulder_pan*(c_left_shoulder_lift*t130 + t131*t1 + t138*s_left_shoulder_lift + t44*k42
-                                           + (t140 + t137)*k9 - t232 + t230) + c_left_shoulder_pan*t292 + t297*k7;
+  const double t297 = c_left_shoulder_pan*(t286 + (t185*(c_left_shoulder_pan*k51*c_left_shoulder_pan + t293*k52)
+                                                   + k51*(t288 + t185*t294)) + t258 + t245 + t248)
+      + s_left_shoulder_pan*(t140 + t296*k53 + t137 - (qdd[1]*k52 + t296*k51 + t223 + t226));
+  const double t298 = s_left_shoulder_pan*(c_left_shoulder_lift*t130 + (t131*t1 + t44*k42 + t230 + (t140 + t137)*k9)
+                                           + t138*s_left_shoulder_lift - t232) + t297*k7 + c_left_shoulder_pan*t292;
   const double t299 = -t7 - t9;
   const double t300 = -t16;
   const double t301 = t299*c_left_elbow + t300;
@@ -845,63 +847,63 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t318 = t21*t304;
   const double t319 = t303*c_left_wrist_2;
   const double t320 = t319*t52;
-  const double t321 = (t317 + t318 + t320)*k5;
+  const double t321 = (t317 + (t318 + t320))*k5;
   const double t322 = t321*c_left_wrist_2;
   const double t323 = t19*t305 + t35*t303;
   const double t324 = k2*(t305*t32 + t319*t21);
   const double t325 = -t324*s_left_wrist_2;
-  const double t326 = t322 + t323*k3 + t325;
+  const double t326 = t322 + (t323*k3 + t325);
   const double t327 = t326*s_left_wrist_1;
   const double t328 = t315 + t316*k6 + t327;
   const double t329 = t243*t302 + t326*c_left_wrist_1 - s_left_wrist_1*t314;
   const double t330 = t11*t11 + t299*t10;
   const double t331 = s_left_elbow*t329;
   const double t332 = c_left_elbow*t328;
-  const double t333 = c_left_shoulder_lift*(-t222 + t191*k47 - s_left_elbow*t328 + c_left_elbow*t329)
+  const double t333 = c_left_shoulder_lift*(t191*k47 - s_left_elbow*t328 + c_left_elbow*t329 - t222)
       + (-(k41*t330 + t331 + t332) - t225)*s_left_shoulder_lift;
   const double t334 = t321*s_left_wrist_2 + t34*t305;
   const double t335 = t324*c_left_wrist_2 + k3*t311;
   const double t336 = (t136*t301 + k6*t309) + t335;
-  const double t337 = t334 + (t60*t299 + t307)*k41 + t336;
+  const double t337 = t334 + ((t60*t299 + t307)*k41 + t336);
   const double t338 = t299*k0;
   const double t339 = t301*k12;
   const double t340 = k19*s_left_wrist_2;
   const double t341 = k20*t305 + t303*t340;
   const double t342 = t305*t21 + t319*t32;
   const double t343 = t311*s_left_wrist_2 + qd[5]*t319;
-  const double t344 = t21*t341 + t317*k19 + t319*t85 + t342*k22 + t343*k21;
+  const double t344 = t21*t341 + t319*t85 + t342*k22 + t317*k19 + t343*k21;
   const double t345 = -t82*k21;
   const double t346 = (t305*s_left_wrist_3 + t319*c_left_wrist_3)*t211 + t345*t304;
   const double t347 = k21*t76;
   const double t348 = t347*t304 + t208*(-t319*s_left_wrist_3 + t305*c_left_wrist_3);
-  const double t349 = -t194 - t195 + t330*k10;
+  const double t349 = t330*k10 - (t194 + t195);
   const double t350 = c_left_elbow*t349;
   const double t351 = k26*t191 + t190;
   const double t352 = -s_left_elbow*t351;
-  const double t353 = t350 + t352 + k1*t316;
+  const double t353 = t350 + k1*t316 + t352;
   const double t354 = s_left_elbow*t349 + t87*t302 + c_left_elbow*t351;
-  const double t355 = t346*s_left_wrist_3 - t85*t304 + k22*t312 - c_left_wrist_3*t348 + t84*t305 - t52*t341
-      + k24*(-t311*k17 + t86*t305 - t353*c_left_wrist_1 + t354*s_left_wrist_1);
+  const double t355 = t346*s_left_wrist_3 + (t84*t305 - t52*t341 - t85*t304) + (k22*t312 - c_left_wrist_3*t348)
+      + k24*(t354*s_left_wrist_1 - t311*k17 + (t86*t305 - t353*c_left_wrist_1));
   const double t356 = t106*t301;
   const double t357 = k10*t307;
   const double t358 = t299*t61;
   const double t359 = t357 + (t358 + k1*t309);
   const double t360 = t305*k15;
-  const double t361 = (t306 + t313)*k17 + t344*s_left_wrist_2 + t355*c_left_wrist_2 + k3*(t356 + t359) + t35*t360
-      + t305*t73 + k27*t311;
+  const double t361 = (t306 + t313)*k17 + (k3*(t356 + t359) + (t35*t360 + t305*t73 + k27*t311)) + t344*s_left_wrist_2
+      + t355*c_left_wrist_2;
   const double t362 = t354*c_left_wrist_1;
   const double t363 = t353*s_left_wrist_1;
-  const double t364 = (t318 + t320)*k22 + ((t362 + t363 + t317*k17 + t303*t119)*c_left_wrist_2
+  const double t364 = (t318 + t320)*k22 + ((t362 + t303*t119 + t363 + t317*k17)*c_left_wrist_2
                                            + (t356 + (t19*t303 + t35*t305)*k31 + t359)*s_left_wrist_2)*k5;
   const double t365 = (t342*k19 + t317*k30) + ((t348*s_left_wrist_3 + t343*k19) + c_left_wrist_3*t346);
-  const double t366 = t303*t122 + k17*(t322 + t325) + t364 + t365 + t19*t360;
-  const double t367 = t339*t17 + t66*t302 + t361*c_left_wrist_1 + s_left_wrist_1*t366 + t310*k28;
+  const double t366 = t303*t122 + t19*t360 + k17*(t322 + t325) + t365 + t364;
+  const double t367 = t339*t17 + t66*t302 + t310*k28 + t361*c_left_wrist_1 + s_left_wrist_1*t366;
   const double t368 = k36*t299;
   const double t369 = t301*k54;
-  const double t370 = k6*(t358 + t357) + t66*t301 + t361*s_left_wrist_1 + t369*t65 + k1*(t334 + t335) + t13*t339
+  const double t370 = k6*(t358 + t357) + (t66*t301 + (t369*t65 + t13*t339)) + k1*(t334 + t335) + t361*s_left_wrist_1
       - c_left_wrist_1*t366;
-  const double t371 = t299*t128 + t338*t11 + (t334 + t336)*k10 + s_left_elbow*t367 + t60*t368 + t370*c_left_elbow;
-  const double t372 = k36*t141 - t338*t10 + t370*s_left_elbow - t367*c_left_elbow - t259;
+  const double t371 = t299*t128 + (t338*t11 + t60*t368) + (t334 + t336)*k10 + s_left_elbow*t367 + t370*c_left_elbow;
+  const double t372 = k36*t141 - (t338*t10 + t259) + t370*s_left_elbow - t367*c_left_elbow;
   const double t373 = t10*t368;
   const double t374 = t362 + t363;
   const double t375 = t302*t124;
@@ -913,11 +915,10 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t381 = t355*s_left_wrist_2;
   const double t382 = t17*t369;
   const double t383 = t135*t11;
-  const double t384 = t323*k32 - t373 + t374*k4 + t141*k38 + t375 + t376*k41 - t377*k10 + k40*t378 + k9*t333 - k1*t379
-      - t380 + t216*t303 + t381 + k33*t317 + t310*k29 - t382 + t383;
-  const double t385 = k7*(c_left_shoulder_pan*t333 + s_left_shoulder_pan*t337)
-      + s_left_shoulder_pan*((t371 - t283)*s_left_shoulder_lift + c_left_shoulder_lift*(t280 + t372) + k9*t337)
-      + c_left_shoulder_pan*t384;
+  const double t384 = t323*k32 + (t375 + t376*k41) + (t383 - t373 + t141*k38 - t382 + t216*t303 + t310*k29) + k40*t378
+      + k33*t317 + t374*k4 - t380 - k1*t379 + t381 - t377*k10 + k9*t333;
+  const double t385 = k7*(c_left_shoulder_pan*t333 + s_left_shoulder_pan*t337) + c_left_shoulder_pan*t384
+      + s_left_shoulder_pan*((t371 - t283)*s_left_shoulder_lift + k9*t337 + c_left_shoulder_lift*(t280 + t372));
   const double t386 = -t15 + t300;
   const double t387 = t30 - c_left_wrist_1*t386;
   const double t388 = t14 + t386*s_left_wrist_1;
@@ -935,26 +936,26 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t400 = k3*t389 + t392 + t399;
   const double t401 = t400*s_left_wrist_1;
   const double t402 = (t52*t388 + t32*t393)*k5;
-  const double t403 = t396*s_left_wrist_1 + t161 + qd[4]*t388;
+  const double t403 = t396*s_left_wrist_1 + qd[4]*t388 + t161;
   const double t404 = -qd[5]*t393 + t403*c_left_wrist_2;
   const double t405 = t404*k5;
   const double t406 = t387*t233 + t402 + t405;
   const double t407 = c_left_wrist_1*t406;
   const double t408 = t17*t386 + t13*t13;
-  const double t409 = t401 + t407 + k6*t408;
-  const double t410 = -s_left_wrist_1*t406 + t400*c_left_wrist_1 + t13*t243;
-  const double t411 = t224 + c_left_elbow*t409 + t410*s_left_elbow;
+  const double t409 = t401 + k6*t408 + t407;
+  const double t410 = t13*t243 - s_left_wrist_1*t406 + t400*c_left_wrist_1;
+  const double t411 = t224 + (c_left_elbow*t409 + t410*s_left_elbow);
   const double t412 = -t411*s_left_shoulder_lift + c_left_shoulder_lift*
-      (-t221 + t410*c_left_elbow - s_left_elbow*t409 - t218);
+      (t410*c_left_elbow - s_left_elbow*t409 - t221 - t218);
   const double t413 = (t390*c_left_wrist_3 + t388*s_left_wrist_3)*t211 + t345*t393;
   const double t414 = t347*t393 + t208*(c_left_wrist_3*t388 - t390*s_left_wrist_3);
   const double t415 = -t203;
   const double t416 = -t204;
-  const double t417 = t415 + t416 + k1*t408;
+  const double t417 = t415 + k1*t408 + t416;
   const double t418 = t197 + t13*t87;
   const double t419 = k20*t388 + t387*t340;
-  const double t420 = k22*t404 + t413*s_left_wrist_3 - t414*c_left_wrist_3
-      + k24*(-t403*k17 - c_left_wrist_1*t417 + s_left_wrist_1*t418 + t86*t388) - t85*t393 - t52*t419 + t84*t388;
+  const double t420 = k22*t404 + (t84*t388 - t52*t419 - t85*t393) + (t413*s_left_wrist_3 - t414*c_left_wrist_3)
+      + k24*(s_left_wrist_1*t418 - t403*k17 + (t86*t388 - c_left_wrist_1*t417));
   const double t421 = t420*s_left_wrist_2;
   const double t422 = c_left_wrist_1*t418;
   const double t423 = s_left_wrist_1*t417;
@@ -966,29 +967,29 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t429 = t415 + t416;
   const double t430 = t403*s_left_wrist_2 + qd[5]*t390;
   const double t431 = t21*t388 + t390*t32;
-  const double t432 = t430*k21 + k22*t431 + t21*t419 + t390*t85 + k19*t397;
+  const double t432 = t430*k21 + (k22*t431 + t21*t419 + t390*t85 + k19*t397);
   const double t433 = t432*c_left_wrist_2;
-  const double t434 = c_left_shoulder_pan*(t387*t216 + k9*t412 + t421 + t424*k4 - t411*k10 - t426 + t427 + k33*t397
-                                           - k1*t428 + k32*t389 + t429*k40 - t433 + t155*k29);
+  const double t434 = c_left_shoulder_pan*(t387*t216 - t426 + t427 + k32*t389 + t155*k29 + t429*k40 + k33*t397 + t424*k4
+                                           - t433 + t421 - k1*t428 - t411*k10 + k9*t412);
   const double t435 = t398*s_left_wrist_2;
   const double t436 = t391*c_left_wrist_2 + (k3*t403 + t34*t388);
   const double t437 = t435 + k6*(t386*t65 + t396) + t436;
   const double t438 = k1*t396;
   const double t439 = t106*t386;
   const double t440 = k15*t388;
-  const double t441 = t432*s_left_wrist_2 + c_left_wrist_2*t420 + k3*(t438 + t439) + t388*t73 + k17*(t402 + t405)
-      + k27*t403 + t35*t440;
+  const double t441 = t432*s_left_wrist_2 + (k3*(t438 + t439) + (t388*t73 + t35*t440) + k27*t403) + k17*(t402 + t405)
+      + c_left_wrist_2*t420;
   const double t442 = (t414*s_left_wrist_3 + (k30*t397 + ((t394 + t395)*k22 + k19*t431))) + c_left_wrist_3*t413;
   const double t443 = t430*k19 + k5*((t438 + t439 + k31*(t19*t387 + t35*t388))*s_left_wrist_2
-                                     + (t387*t119 + t422 + k17*t397 + t423)*c_left_wrist_2);
-  const double t444 = (t392 + t399)*k17 + t387*t122 + t442 + t19*t440 + t443;
+                                     + (t387*t119 + t422 + t423 + k17*t397)*c_left_wrist_2);
+  const double t444 = (t392 + t399)*k17 + (t387*t122 + t19*t440) + t442 + t443;
   const double t445 = t386*k12;
-  const double t446 = k1*(t435 + t436) + t425*t65 + t441*s_left_wrist_1 + t66*t386 - t444*c_left_wrist_1 + t13*t445;
-  const double t447 = t261 + t441*c_left_wrist_1 + t17*t445 + t155*k28 + t444*s_left_wrist_1;
-  const double t448 = t437*k10 + c_left_elbow*t446 - t282 + s_left_elbow*t447 + t281;
+  const double t446 = k1*(t435 + t436) + (t425*t65 + t13*t445 + t66*t386) + t441*s_left_wrist_1 - t444*c_left_wrist_1;
+  const double t447 = t261 + t17*t445 + t155*k28 + t441*c_left_wrist_1 + t444*s_left_wrist_1;
+  const double t448 = t437*k10 + c_left_elbow*t446 + (s_left_elbow*t447 - t282) + t281;
   const double t449 = s_left_elbow*t446 - c_left_elbow*t447 + t279;
-  const double t450 = t434 + s_left_shoulder_pan*(t448*s_left_shoulder_lift + k9*t437 + t449*c_left_shoulder_lift)
-      + (c_left_shoulder_pan*t412 + s_left_shoulder_pan*t437)*k7;
+  const double t450 = t434 + (c_left_shoulder_pan*t412 + s_left_shoulder_pan*t437)*k7
+      + s_left_shoulder_pan*(t448*s_left_shoulder_lift + k9*t437 + t449*c_left_shoulder_lift);
   const double t451 = -t206;
   const double t452 = t451 + t201;
   const double t453 = t35*s_left_wrist_2;
@@ -1001,9 +1002,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t460 = (t455*t21 + t459*t32)*k2;
   const double t461 = -t460*s_left_wrist_2;
   const double t462 = t459*t19 + t35*t35;
-  const double t463 = t458 + t461 + k3*t462;
+  const double t463 = t458 + (t461 + k3*t462);
   const double t464 = (t32*t453 + t459*t52)*k5;
-  const double t465 = -t163 + t161 + t459*qd[4];
+  const double t465 = t459*qd[4] - t163 + t161;
   const double t466 = c_left_wrist_2*t465 - qd[5]*t453;
   const double t467 = t466*k5;
   const double t468 = t464 + t35*t233 + t467;
@@ -1011,39 +1012,39 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t470 = t459*t21 + t455*t32;
   const double t471 = t459*k20 + t35*t340;
   const double t472 = qd[5]*t455 + t465*s_left_wrist_2;
-  const double t473 = k19*t157 + k22*t470 + t471*t21 + t472*k21 + t455*t85;
+  const double t473 = k19*t157 + t455*t85 + (k22*t470 + t471*t21) + t472*k21;
   const double t474 = c_left_wrist_2*t473;
-  const double t475 = -t182 - s_left_wrist_1*t468 - t174 + c_left_wrist_1*t463;
+  const double t475 = c_left_wrist_1*t463 - s_left_wrist_1*t468 - t182 - t174;
   const double t476 = s_left_elbow*t475 + c_left_elbow*t469;
   const double t477 = -s_left_shoulder_lift*t476 + c_left_shoulder_lift*(c_left_elbow*t475 - s_left_elbow*t469);
   const double t478 = t208*(t459*c_left_wrist_3 - t455*s_left_wrist_3) + t453*t347;
   const double t479 = (t459*s_left_wrist_3 + t455*c_left_wrist_3)*t211 + t345*t453;
-  const double t480 = -t85*t453 - t471*t52 - c_left_wrist_3*t478 + k22*t466 + t479*s_left_wrist_3
-      + k24*(t459*t86 + t227 - k17*t465) + t459*t84;
+  const double t480 = t459*t84 - t471*t52 - t85*t453 - c_left_wrist_3*t478 + (k22*t466 + t479*s_left_wrist_3)
+      + k24*(t459*t86 + t227 - k17*t465);
   const double t481 = t480*s_left_wrist_2;
-  const double t482 = k3*(t459*t5 + t465) + t457*s_left_wrist_2 + t460*c_left_wrist_2;
-  const double t483 = ((t470*k19 + k5*(c_left_wrist_2*(t451 - t207*k17 + k17*t157 + t201)
-                                       + (t459 + t19)*t35*k31*s_left_wrist_2)) + t478*s_left_wrist_3)
+  const double t482 = k3*(t459*t5 + t465) + t460*c_left_wrist_2 + t457*s_left_wrist_2;
+  const double t483 = ((t470*k19 + k5*(c_left_wrist_2*(t451 - t207*k17 + t201 + k17*t157)
+                                       + (t459 + t19)*(t35*(k31*s_left_wrist_2)))) + t478*s_left_wrist_3)
       + (k22*(t454 + t456) + k30*t157);
   const double t484 = t479*c_left_wrist_3 + t472*k19;
   const double t485 = t459*k15;
-  const double t486 = t483 + t262 + t484 + k32*t207 + t19*t485 + (t458 + t461)*k17;
-  const double t487 = t35*t485 + k27*t465 + k17*(t464 + t467) + t480*c_left_wrist_2 + t459*t73 + t473*s_left_wrist_2;
-  const double t488 = k1*t482 - t486*c_left_wrist_1 + t487*s_left_wrist_1 + t277;
-  const double t489 = t486*s_left_wrist_1 + t487*c_left_wrist_1 - t269 + t275;
+  const double t486 = t483 + (t262 + (k32*t207 + t19*t485) + t484 + (t458 + t461)*k17);
+  const double t487 = t35*t485 + t459*t73 + k27*t465 + k17*(t464 + t467) + t473*s_left_wrist_2 + t480*c_left_wrist_2;
+  const double t488 = k1*t482 + t487*s_left_wrist_1 - t486*c_left_wrist_1 + t277;
+  const double t489 = t486*s_left_wrist_1 + (t487*c_left_wrist_1 + t275 - t269);
   const double t490 = s_left_elbow*t488 - c_left_elbow*t489;
-  const double t491 = t482*k10 + c_left_elbow*t488 + s_left_elbow*t489;
-  const double t492 = c_left_shoulder_pan*(k4*t452 - k1*t469 - t474 + t477*k9 + k32*t462 - k10*t476 + t207*k15
-                                           + k33*t157 + t481) + (t477*c_left_shoulder_pan + s_left_shoulder_pan*t482)*k7
+  const double t491 = t482*k10 + s_left_elbow*t489 + c_left_elbow*t488;
+  const double t492 = c_left_shoulder_pan*(k4*t452 + (k32*t462 + t207*k15 + k33*t157) - t474 + t481 - k1*t469 - k10*t476
+                                           + t477*k9) + (t477*c_left_shoulder_pan + s_left_shoulder_pan*t482)*k7
       + (t490*c_left_shoulder_lift + k9*t482 + s_left_shoulder_lift*t491)*s_left_shoulder_pan;
   const double t493 = t51 + t77;
   const double t494 = t21*t21 + t52*t493;
   const double t495 = t494*k5;
   const double t496 = t21*k2;
   const double t497 = t496*t493;
-  const double t498 = t172 + t495*s_left_wrist_2 + t497*c_left_wrist_2;
-  const double t499 = t495*c_left_wrist_2 - t254 - t255 - t497*s_left_wrist_2;
-  const double t500 = -t159 + t153 - t158;
+  const double t498 = t172 + (t495*s_left_wrist_2 + t497*c_left_wrist_2);
+  const double t499 = t495*c_left_wrist_2 - t497*s_left_wrist_2 - t255 - t254;
+  const double t500 = t153 - t159 - t158;
   const double t501 = (t270 + t500)*k5;
   const double t502 = t499*s_left_wrist_1 + t501*c_left_wrist_1;
   const double t503 = -t501*s_left_wrist_1 + t499*c_left_wrist_1;
@@ -1056,30 +1057,30 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t510 = -t76*k21;
   const double t511 = t509*t493 + t506*t510;
   const double t512 = t21*k19;
-  const double t513 = t500*k22 + t508*s_left_wrist_3 - c_left_wrist_3*t511 - t52*t512 - t166;
+  const double t513 = t500*k22 - (t52*t512 + t166) + (t508*s_left_wrist_3 - c_left_wrist_3*t511);
   const double t514 = k22*t32 + t85;
   const double t515 = qd[5]*t493 + t176;
   const double t516 = t514*t493 + t21*t512 + k21*t515;
-  const double t517 = t513*c_left_wrist_2 + t168 + t516*s_left_wrist_2 - t215 + t501*k17;
-  const double t518 = ((k19*t493*t32 + t508*c_left_wrist_3) + t494*k22)
+  const double t517 = t513*c_left_wrist_2 + t501*k17 + t516*s_left_wrist_2 + (t168 - t215);
+  const double t518 = ((k19*t32*t493 + t508*c_left_wrist_3) + t494*k22)
       + (-t273*s_left_wrist_2 + t272*c_left_wrist_2)*k5;
   const double t519 = k19*t515 + t511*s_left_wrist_3;
-  const double t520 = t499*k17 + t518 + t519;
+  const double t520 = t499*k17 + t519 + t518;
   const double t521 = c_left_wrist_1*t517 + s_left_wrist_1*t520;
-  const double t522 = -c_left_wrist_1*t520 + k1*t498 + s_left_wrist_1*t517;
+  const double t522 = k1*t498 - c_left_wrist_1*t520 + s_left_wrist_1*t517;
   const double t523 = -c_left_elbow*t521 + s_left_elbow*t522;
-  const double t524 = c_left_elbow*t522 + s_left_elbow*t521 + t498*k10;
+  const double t524 = c_left_elbow*t522 + t498*k10 + s_left_elbow*t521;
   const double t525 = t513*s_left_wrist_2;
   const double t526 = c_left_wrist_2*t516;
   const double t527 = k7*(s_left_shoulder_pan*t498 + c_left_shoulder_pan*t505)
-      + s_left_shoulder_pan*(t498*k9 + t523*c_left_shoulder_lift + s_left_shoulder_lift*t524)
-      + c_left_shoulder_pan*(t525 - t502*k1 - t526 + k9*t505 + t265 - t504*k10);
+      + c_left_shoulder_pan*(t525 - t526 - t502*k1 + t265 - t504*k10 + k9*t505)
+      + s_left_shoulder_pan*(t498*k9 + t523*c_left_shoulder_lift + s_left_shoulder_lift*t524);
   const double t528 = t76*t211;
   const double t529 = (-t80 - t81)*t208;
-  const double t530 = t271 + t528*s_left_wrist_3 - c_left_wrist_3*t529;
+  const double t530 = t271 + (t528*s_left_wrist_3 - c_left_wrist_3*t529);
   const double t531 = c_left_shoulder_pan*s_left_wrist_2;
   const double t532 = t530*c_left_wrist_2;
-  const double t533 = t528*c_left_wrist_3 + t529*s_left_wrist_3 + t210 - t213;
+  const double t533 = t528*c_left_wrist_3 + t529*s_left_wrist_3 + (t210 - t213);
   const double t534 = t532*c_left_wrist_1 + t533*s_left_wrist_1;
   const double t535 = -t533*c_left_wrist_1 + t532*s_left_wrist_1;
   const double t536 = s_left_elbow*t534 + c_left_elbow*t535;
@@ -1093,7 +1094,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t544 = t542 + t543;
   const double t545 = t541*k55 + k36*t544;
   const double t546 = t540*qd[7] + qdd[0]*s_right_shoulder_pan;
-  const double t547 = c_right_shoulder_lift*t546 + t539*qd[8] + s_right_shoulder_lift*qdd[7];
+  const double t547 = c_right_shoulder_lift*t546 + s_right_shoulder_lift*qdd[7] + t539*qd[8];
   const double t548 = qdd[0]*c_right_shoulder_pan;
   const double t549 = -t548;
   const double t550 = qd[7]*t538;
@@ -1112,21 +1113,21 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t563 = t562 + c_right_wrist_1*t556;
   const double t564 = -t563*s_right_wrist_2;
   const double t565 = -t540 + qd[9];
-  const double t566 = t565 + qd[8] + qd[10];
+  const double t566 = t565 + (qd[8] + qd[10]);
   const double t567 = c_right_wrist_2*t566;
   const double t568 = t564 + t567;
   const double t569 = t568*k5;
   const double t570 = s_right_wrist_1*t556;
   const double t571 = c_right_wrist_1*t558;
   const double t572 = -t571;
-  const double t573 = t570 + t572 + qd[11];
+  const double t573 = t570 + qd[11] + t572;
   const double t574 = t569*t573;
   const double t575 = t549 + qdd[10] + t559;
   const double t576 = t575*s_right_wrist_2;
   const double t577 = s_right_elbow*t547;
   const double t578 = c_right_shoulder_lift*qdd[7];
   const double t579 = s_right_shoulder_lift*t546;
-  const double t580 = -t578 + qd[8]*t544 + t579;
+  const double t580 = qd[8]*t544 - t578 + t579;
   const double t581 = c_right_elbow*t580;
   const double t582 = qd[9]*t556 + t577 + t581;
   const double t583 = s_right_wrist_1*t582;
@@ -1134,14 +1135,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t585 = t584 + qd[9]*t558 - s_right_elbow*t580;
   const double t586 = t585*c_right_wrist_1;
   const double t587 = t570 + t572;
-  const double t588 = t583 - t586 + t587*qd[10];
+  const double t588 = t583 + t587*qd[10] - t586;
   const double t589 = t588*c_right_wrist_2;
   const double t590 = t568*qd[11];
-  const double t591 = t576 - t589 + t590;
+  const double t591 = t576 + t590 - t589;
   const double t592 = t591*k5;
   const double t593 = t563*t563;
   const double t594 = t566*t566;
-  const double t595 = t574 + t592 + k4*(t593 + t594);
+  const double t595 = t574 + k4*(t593 + t594) + t592;
   const double t596 = s_right_wrist_2*t566;
   const double t597 = c_right_wrist_2*t563;
   const double t598 = t596 + t597;
@@ -1150,7 +1151,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t601 = t585*s_right_wrist_1;
   const double t602 = c_right_wrist_1*t582 + t601;
   const double t603 = t563*qd[10];
-  const double t604 = t602 + t603 + qdd[11];
+  const double t604 = t602 + (t603 + qdd[11]);
   const double t605 = k24*t604 + t598*t569;
   const double t606 = t600*s_right_wrist_2 + c_right_wrist_2*t605;
   const double t607 = (t587*t563 + t575)*k3 + t606;
@@ -1160,14 +1161,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t611 = s_right_wrist_1*t595;
   const double t612 = t565 + qd[8];
   const double t613 = t558*t558 + t612*t612;
-  const double t614 = -t610 - t611 + k6*t613;
+  const double t614 = k6*t613 - t611 - t610;
   const double t615 = c_right_elbow*t609 - t614*s_right_elbow;
   const double t616 = k41*t553 + t615;
   const double t617 = s_right_shoulder_lift*t616;
   const double t618 = s_right_elbow*t609;
   const double t619 = t614*c_right_elbow;
   const double t620 = t539*t539 + t541*t541;
-  const double t621 = t618 + t619 + t620*k41;
+  const double t621 = t618 + (t619 + t620*k41);
   const double t622 = t621*c_right_shoulder_lift;
   const double t623 = t568*k19 + k20*t573;
   const double t624 = t623 + t573*k22;
@@ -1175,14 +1176,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t626 = -t598*qd[11] + t625;
   const double t627 = t598*t624 + k58*t604 + (t626 + qdd[12])*k59;
   const double t628 = t568*t623;
-  const double t629 = t564 + t567 + qd[12];
+  const double t629 = t564 + (t567 + qd[12]);
   const double t630 = -t629*k59;
   const double t631 = -t573*s_right_wrist_3 + t598*c_right_wrist_3;
   const double t632 = t630*t631;
   const double t633 = t632*s_right_wrist_3;
   const double t634 = -t566*k60;
   const double t635 = -qd[7]*k56;
-  const double t636 = k56*(t549 + t550) + k63*t548 + s_right_shoulder_pan*(k8 + t635*qd[0]);
+  const double t636 = k56*(t549 + t550) + (k63*t548 + s_right_shoulder_pan*(k8 + t635*qd[0]));
   const double t637 = c_right_shoulder_lift*t636;
   const double t638 = -k63*t185 + t184*k56;
   const double t639 = t638*s_right_shoulder_lift;
@@ -1204,7 +1205,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t655 = t629*k59;
   const double t656 = t654*t655;
   const double t657 = t656*c_right_wrist_3;
-  const double t658 = t628 + t633 + k5*(t587*t634 + t647 + t651 + t588*k60) + k58*t599 + t657 + k64*t591;
+  const double t658 = t628 + k58*t599 + t633 + t657 + k64*t591 + k5*(t587*t634 + t647 + t651 + t588*k60);
   const double t659 = c_right_wrist_2*t627 - t658*s_right_wrist_2;
   const double t660 = c_right_wrist_1*t646;
   const double t661 = s_right_wrist_1*t650;
@@ -1230,9 +1231,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t681 = s_right_shoulder_lift*t680 + t667*qd[8];
   const double t682 = ((t667*t668 + k41*t669) + t679) + k41*t681;
   const double t683 = -t670*qd[8] + c_right_shoulder_lift*t680;
-  const double t684 = s_right_elbow*t683 + c_right_elbow*t681 + t672*qd[9];
+  const double t684 = s_right_elbow*t683 + t672*qd[9] + c_right_elbow*t681;
   const double t685 = qd[9]*t671 - s_right_elbow*t681 + c_right_elbow*t683;
-  const double t686 = t684*s_right_wrist_1 - t685*c_right_wrist_1 + t673*qd[10];
+  const double t686 = t684*s_right_wrist_1 + t673*qd[10] - t685*c_right_wrist_1;
   const double t687 = t685*s_right_wrist_1 + t675*qd[10] + c_right_wrist_1*t684;
   const double t688 = c_right_wrist_2*t538;
   const double t689 = t688 - t675*s_right_wrist_2;
@@ -1250,10 +1251,10 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t701 = t693*k61 + t700;
   const double t702 = t698 + k62*t681;
   const double t703 = t684*k61 + t702;
-  const double t704 = s_right_wrist_2*t686 + c_right_wrist_2*t546 - t677*qd[11];
+  const double t704 = s_right_wrist_2*t686 + (c_right_wrist_2*t546 - t677*qd[11]);
   const double t705 = t704*k59;
   const double t706 = k19*t689 + t673*k20;
-  const double t707 = t705 + t598*(t673*k22 + t706) + t624*t677 + k58*t687;
+  const double t707 = t705 + (t598*(t673*k22 + t706) + k58*t687 + t624*t677);
   const double t708 = k16*t538 + t673*k15;
   const double t709 = -(t629*(-t673*s_right_wrist_3 + t677*c_right_wrist_3) + t631*t689)*k59;
   const double t710 = t671*t556 + t546 + t672*t558;
@@ -1262,7 +1263,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t713 = c_right_shoulder_pan*k8;
   const double t714 = t712 + (t713 + (t540*t635 + k56*t546));
   const double t715 = t539*t667 + t546;
-  const double t716 = -t711*k62 + t714*s_right_shoulder_lift + k62*t715;
+  const double t716 = k62*t715 - t711*k62 + t714*s_right_shoulder_lift;
   const double t717 = t716*c_right_elbow;
   const double t718 = t670*t539 + t541*t538;
   const double t719 = t714*c_right_shoulder_lift - t718*k67;
@@ -1272,15 +1273,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t723 = t719*c_right_elbow + t722*k68 - t716*s_right_elbow;
   const double t724 = k59*(t654*t689 + (t677*s_right_wrist_3 + t673*c_right_wrist_3)*t629);
   const double t725 = -t573*k23;
-  const double t726 = -c_right_wrist_2*t686 + s_right_wrist_2*t546 + t689*qd[11];
-  const double t727 = t623*t689 + t709*s_right_wrist_3 + t568*t706
-      + (c_right_wrist_1*t721 - t674*k60 + t723*s_right_wrist_1 + t686*k60)*k5 + t724*c_right_wrist_3 + t725*t673
-      + k64*t726;
+  const double t726 = s_right_wrist_2*t546 + t689*qd[11] - c_right_wrist_2*t686;
+  const double t727 = t623*t689 + (t568*t706 + t725*t673) + k64*t726 + t709*s_right_wrist_3 + t724*c_right_wrist_3
+      + (c_right_wrist_1*t721 + (t686*k60 - t674*k60) + t723*s_right_wrist_1)*k5;
   const double t728 = (t673*t568 + t573*t689)*k5;
   const double t729 = t726*k5;
   const double t730 = k16*t566 + t587*k15;
-  const double t731 = k27*t686 + k3*(t701 + t703) + s_right_wrist_2*t707 - t587*t708 + k14*t538*t566
-      + c_right_wrist_2*t727 - (t728 + t729)*k60 - t730*t673;
+  const double t731 = k27*t686 + (k14*t538*t566 - t587*t708 - t730*t673) + k3*(t701 + t703) + s_right_wrist_2*t707
+      - (t728 + t729)*k60 + c_right_wrist_2*t727;
   const double t732 = t556*k12 + t612*k69;
   const double t733 = c_right_wrist_2*t691;
   const double t734 = s_right_wrist_2*t678;
@@ -1290,26 +1290,27 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t737 = s_right_wrist_1*t721;
   const double t738 = t723*c_right_wrist_1;
   const double t739 = t675*t563;
-  const double t740 = k24*(c_right_wrist_2*(-t737 + t738 - t736*k60 + t687*k60)
+  const double t740 = k24*(c_right_wrist_2*(t738 - t737 + (t687*k60 - t736*k60))
                            - s_right_wrist_2*(t701 - k70*(t739 + t673*t587) + t703));
-  const double t741 = t730*t675 + (t733 + t734)*k60 + t708*t563 + t735 + t736*k27 + t740 + k15*t546;
+  const double t741 = t730*t675 + (t708*t563 + k15*t546) + t736*k27 + (t733 + t734)*k60 + t735 + t740;
   const double t742 = t538*k69 + t672*k12;
-  const double t743 = c_right_wrist_1*t731 + t671*t732 + s_right_wrist_1*t741 + t685*k54 + t546*k12 + t742*t558;
+  const double t743 = c_right_wrist_1*t731 + (t671*t732 + (t546*k12 + t742*t558) + t685*k54) + s_right_wrist_1*t741;
   const double t744 = t538*k12;
   const double t745 = t672*k54 + t744;
-  const double t746 = -c_right_wrist_1*t741 + t538*t663 + s_right_wrist_1*t731 + t612*t745 + k6*(t700 + t702)
-      - t742*t556 - t672*t732 + (t692 + t679)*k61;
+  const double t746 = t538*t663 + (t612*t745 - t742*t556) - t672*t732 + k6*(t700 + t702) + (t692 + t679)*k61
+      - c_right_wrist_1*t741 + s_right_wrist_1*t731;
   const double t747 = t538*k66;
   const double t748 = k36*c_right_shoulder_lift;
   const double t749 = t747 + t540*t748;
-  const double t750 = -t696*t544 + t538*t545 - t667*t697 + k41*t698 + k62*(t694 + t679) + t743*s_right_elbow
-      + t746*c_right_elbow - t541*t749;
+  const double t750 = t538*t545 - (t696*t544 + t541*t749) - t667*t697 + k41*t698 + k62*(t694 + t679)
+      + t743*s_right_elbow + t746*c_right_elbow;
   const double t751 = t566*k15;
-  const double t752 = -t670*t697 + k36*t683 + t546*k66 + t696*t539 - s_right_elbow*t746 + t743*c_right_elbow;
-  const double t753 = t539*t545 + k55*t547 + k56*(t617 + t622) + k57*t550 + t659 + k3*(-t660 + t661) + k6*(t648 + t649)
-      + t663*t558 + t575*k18 + k43*(t664 + t643) + t585*k29 + k33*t665 + t608*k61 - t540*t666 + (t682 + t694)*k56
-      + t680*k42 + t750*s_right_shoulder_lift + k62*t615 + k71*t560 + t563*(t751 + t587*k27)
-      - t752*c_right_shoulder_lift + k35*t552 + k72*qdd[7];
+  const double t752 = k36*t683 - t670*t697 + (t546*k66 + t696*t539) - s_right_elbow*t746 + t743*c_right_elbow;
+  const double t753 = t539*t545 + k35*t552 + k71*t560 + (k55*t547
+                                                         + (k57*t550 + k72*qdd[7] - t540*t666 + t680*k42 + t575*k18))
+      + (t663*t558 + k43*(t664 + t643)) + t585*k29 + t563*(t751 + t587*k27) + k6*(t648 + t649) + k33*t665
+      + k3*(-t660 + t661) + (t682 + t694)*k56 + t659 + t608*k61 + k62*t615 + k56*(t617 + t622)
+      + t750*s_right_shoulder_lift - t752*c_right_shoulder_lift;
   const double t754 = k6*t612;
   const double t755 = c_right_wrist_2*t600;
   const double t756 = s_right_wrist_2*t605;
@@ -1323,19 +1324,19 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t764 = -t763*c_right_wrist_1;
   const double t765 = t673*t563;
   const double t766 = t675*t587;
-  const double t767 = (t765 + t546 + t766)*k3 + t733 + t734;
+  const double t767 = (t765 + t546 + t766)*k3 + t734 + t733;
   const double t768 = s_right_wrist_1*t767;
   const double t769 = t764 + t710*k6 + t768;
   const double t770 = t769*c_right_elbow;
-  const double t771 = -t763*s_right_wrist_1 - c_right_wrist_1*t767 - t722*k48;
+  const double t771 = -(t763*s_right_wrist_1 + t722*k48 + c_right_wrist_1*t767);
   const double t772 = -t771*s_right_elbow;
   const double t773 = (k62*(t770 + t772) + (k55*t683 + t546*k50)) + (-t670*t545 + t539*t749);
-  const double t774 = s_right_shoulder_lift*(t770 + k41*t715 + t772 + t711*k43);
-  const double t775 = (t769*s_right_elbow + t771*c_right_elbow - t718*k47)*c_right_shoulder_lift;
+  const double t774 = s_right_shoulder_lift*(t770 + (k41*t715 + t711*k43) + t772);
+  const double t775 = (t769*s_right_elbow - t718*k47 + t771*c_right_elbow)*c_right_shoulder_lift;
   const double t776 = (-t727*s_right_wrist_2 + (t736*k15 + (t765 + t766)*k27))
       + ((t687*k33 + c_right_wrist_2*t707) + (-t738 + t737)*k3);
   const double t777 = (((k61*(t764 + t768) + (t558*t745 + t663*t671)) + t776) + t685*k29) + (t717 + t720)*k6;
-  const double t778 = t714*k41*s_right_shoulder_lift + t777;
+  const double t778 = t714*(k41*s_right_shoulder_lift) + t777;
   const double t779 = t540*k65;
   const double t780 = t779 + qd[7]*k73;
   const double t781 = t540*t780;
@@ -1345,40 +1346,41 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t785 = (t783 + t556*t784) + t582*k61;
   const double t786 = t699*t544;
   const double t787 = t627*s_right_wrist_2;
-  const double t788 = -(t574 + t592)*k60 + t782 + k3*(t785 + t786) + t588*k27 + t787 + k15*t594 - t730*t587;
-  const double t789 = t660 - t661 + t563*t634 + t665*k60;
-  const double t790 = t785 + t786 - (t593 + t587*t587)*k60;
+  const double t788 = k3*(t785 + t786) + (k15*t594 - t730*t587) + t588*k27 - (t574 + t592)*k60 + t782 + t787;
+  const double t789 = t660 + t563*t634 - t661 + t665*k60;
+  const double t790 = t785 + (t786 - (t593 + t587*t587)*k60);
   const double t791 = t730*t563;
   const double t792 = t632*c_right_wrist_3 - t656*s_right_wrist_3;
   const double t793 = t568*k22;
-  const double t794 = k24*(c_right_wrist_2*t789 - s_right_wrist_2*t790) + t791 + t563*k27*t566 + t606*k60
-      + (t626 + t598*t573)*k19 + k20*t604 + t792 + t575*k15 + t598*t793;
+  const double t794 = k24*(c_right_wrist_2*t789 - s_right_wrist_2*t790) + (t626 + t598*t573)*k19
+      + (t791 + (t563*(k27*t566) + t575*k15) + t598*t793 + k20*t604 + t792 + t606*k60);
   const double t795 = c_right_wrist_1*t788 + t794*s_right_wrist_1;
   const double t796 = t558*t732;
-  const double t797 = k12*t560 + t585*k54 + t795 + t796;
+  const double t797 = k12*t560 + t796 + t585*k54 + t795;
   const double t798 = s_right_elbow*t797;
   const double t799 = c_right_wrist_1*t794;
   const double t800 = s_right_wrist_1*t788;
-  const double t801 = -t799 - t556*t732 + t663*t612 + t800 + (t786 + t783)*k6 + k61*(t761 + t757);
+  const double t801 = t663*t612 - t556*t732 + (t786 + t783)*k6 + k61*(t761 + t757) - t799 + t800;
   const double t802 = t801*c_right_elbow;
-  const double t803 = t798 + k62*(t758 + t762) + t714*k41 - t541*t545 + t802 - t697*t544;
+  const double t803 = t798 + (k62*(t758 + t762) + (t714*k41 - (t541*t545 + t697*t544))) + t802;
   const double t804 = t803*s_right_shoulder_lift;
   const double t805 = qd[7]*qd[7];
   const double t806 = c_right_elbow*t797 - t801*s_right_elbow;
   const double t807 = t539*t697;
-  const double t808 = t552*k66 + k36*t547 + t806 + t807;
+  const double t808 = t552*k66 + t807 + k36*t547 + t806;
   const double t809 = c_right_shoulder_lift*t808;
-  const double t810 = (t759 + t762)*k56 - (t773 + k56*(t774 + t775) + t778 + t781
-                                           + (c_right_shoulder_pan*qd[7]*k57 - t666*s_right_shoulder_pan)*qd[0]) + t804
-      + t805*k72 - t809 + t546*k42 + k74*t185 + t781;
+  const double t810 = (t759 + t762)*k56 + (t805*k72 + k74*t185 + t546*k42 + t781)
+      - (t773 + (t781 + (c_right_shoulder_pan*(qd[7]*k57) - t666*s_right_shoulder_pan)*qd[0]) + k56*(t774 + t775)
+         + t778) + t804 - t809;
   const double t811 = c_right_shoulder_pan*s_right_shoulder_pan;
   const double t812 = t811*t185;
   const double t813 = s_right_shoulder_pan*s_right_shoulder_pan;
   const double t814 = s_right_shoulder_pan*s_right_shoulder_pan;
-  const double t815 = c_right_shoulder_pan*(t774 + (t813*k52 + k51*c_right_shoulder_pan*c_right_shoulder_pan)*t185
-                                            + t775 - (t759 + t762 + (t814*t185 + t805)*k52));
-  const double t816 = s_right_shoulder_pan*t753 + t810*c_right_shoulder_pan
-      + k63*((-(k52*qdd[7] + t617 + k51*t812 + t622) - (-t812*k53 + t682 + t694))*s_right_shoulder_pan + t815);
+  const double t815 = c_right_shoulder_pan*(t774 + ((t813*k52 + k51*c_right_shoulder_pan*c_right_shoulder_pan)*t185
+                                                    - (t759 + (t762 + (t814*t185 + t805)*k52))) + t775);
+  const double t816 = s_right_shoulder_pan*t753 + k63*((-(k52*qdd[7] + k51*t812 + t622 + t617)
+                                                        - (t682 - t812*k53 + t694))*s_right_shoulder_pan + t815)
+      + t810*c_right_shoulder_pan;
   const double t817 = -t543 - t542;
   const double t818 = qd[8]*t817 + t578 - t579;
   const double t819 = -t554;
@@ -1392,30 +1394,30 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t827 = (t823*c_right_wrist_3 + s_right_wrist_3*t824)*t655 + t825*t826;
   const double t828 = k59*t631;
   const double t829 = t630*(c_right_wrist_3*t824 - t823*s_right_wrist_3) + t828*t826;
-  const double t830 = s_right_elbow*t818 + t584 + t821*qd[9];
+  const double t830 = s_right_elbow*t818 + t821*qd[9] + t584;
   const double t831 = -t577;
   const double t832 = qd[9]*t820 + c_right_elbow*t818 + t831;
   const double t833 = t823*qd[10] + s_right_wrist_1*t830 - c_right_wrist_1*t832;
   const double t834 = -t826*qd[11] - c_right_wrist_2*t833;
   const double t835 = t539*t817;
-  const double t836 = k67*t835 + t664 + t643;
+  const double t836 = k67*t835 + t643 + t664;
   const double t837 = s_right_elbow*t836;
   const double t838 = t817*t544 + t539*t539;
   const double t839 = t640 + k62*t838;
   const double t840 = c_right_elbow*t839;
   const double t841 = t821*t558 + t556*t820;
-  const double t842 = t837 + t840 + t841*k61;
+  const double t842 = t837 + t841*k61 + t840;
   const double t843 = k68*t558;
   const double t844 = t843*t820 + c_right_elbow*t836 - s_right_elbow*t839;
   const double t845 = k58*s_right_wrist_2;
   const double t846 = k20*t823 + t845*t822;
-  const double t847 = t827*c_right_wrist_3 - t623*t826 + t829*s_right_wrist_3 + k64*t834
-      + (c_right_wrist_1*t842 + t823*t634 + t833*k60 + t844*s_right_wrist_1)*k5 + t725*t823 + t568*t846;
-  const double t848 = s_right_wrist_1*t832 + c_right_wrist_1*t830 + qd[10]*t822;
+  const double t847 = t827*c_right_wrist_3 + (t725*t823 + t568*t846 - t623*t826)
+      + (c_right_wrist_1*t842 + t823*t634 + t844*s_right_wrist_1 + t833*k60)*k5 + (t829*s_right_wrist_3 + k64*t834);
+  const double t848 = s_right_wrist_1*t832 + qd[10]*t822 + c_right_wrist_1*t830;
   const double t849 = t598*t823 + t573*t824;
   const double t850 = s_right_wrist_2*t833 - qd[11]*t824;
   const double t851 = k59*t850;
-  const double t852 = t623*t824 + k58*t848 + k22*t849 + t851 + t598*t846;
+  const double t852 = t623*t824 + t598*t846 + k22*t849 + k58*t848 + t851;
   const double t853 = t587*t822 + t563*t823;
   const double t854 = s_right_wrist_1*t842;
   const double t855 = c_right_wrist_1*t844;
@@ -1426,7 +1428,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t860 = c_right_wrist_2*t859;
   const double t861 = (t598*t824 + t573*t823)*k2;
   const double t862 = s_right_wrist_2*t861;
-  const double t863 = t860 + t862 + t853*k3;
+  const double t863 = t860 + (t862 + t853*k3);
   const double t864 = t863*s_right_wrist_1;
   const double t865 = k24*t573;
   const double t866 = t569*t823 + t865*t826;
@@ -1435,14 +1437,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t869 = t866 + t867*t822 + t868;
   const double t870 = -t869*c_right_wrist_1;
   const double t871 = (t857*t558 + t663*t820) + (((t858 + (t864 + t870)*k61) + k29*t832) + k6*(t837 + t840));
-  const double t872 = t841*k6 + t864 + t870;
+  const double t872 = t841*k6 + t870 + t864;
   const double t873 = c_right_elbow*t872;
   const double t874 = -k48*t558;
-  const double t875 = -t869*s_right_wrist_1 - c_right_wrist_1*t863 + t874*t820;
+  const double t875 = t874*t820 - t869*s_right_wrist_1 - c_right_wrist_1*t863;
   const double t876 = -s_right_elbow*t875;
   const double t877 = ((((-t639 - t637)*k43 + k55*t818) + t856) + t871) + k62*(t873 + t876);
-  const double t878 = c_right_shoulder_lift*(c_right_elbow*t875 + k47*t835 + t616 + s_right_elbow*t872)
-      + (-t621 + k41*t838 + t873 + t876)*s_right_shoulder_lift;
+  const double t878 = c_right_shoulder_lift*(c_right_elbow*t875 + k47*t835 + s_right_elbow*t872 + t616)
+      + (k41*t838 + t873 + t876 - t621)*s_right_shoulder_lift;
   const double t879 = k36*t539;
   const double t880 = t817*t545 + t539*t879;
   const double t881 = t821*k12;
@@ -1453,32 +1455,32 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t886 = (t830*k61 + t821*t784) + t885;
   const double t887 = ((k20*t848 - t827*s_right_wrist_3) + c_right_wrist_3*t829)
       + k24*(-s_right_wrist_2*(t884 - (t587*t823 + t563*t822)*k70 + t886)
-             + c_right_wrist_2*(t848*k60 + t855 + t634*t822 - t854));
+             + c_right_wrist_2*(t848*k60 + (t855 + t634*t822 - t854)));
   const double t888 = k64*t598;
   const double t889 = (k19*t850 + k19*t849) + (t888*t826 + t793*t824);
-  const double t890 = t882*t822 + t563*t883 + (t860 + t862)*k60 + t887 + t889;
-  const double t891 = c_right_wrist_2*t847 - t730*t823 - (t866 + t868)*k60 + s_right_wrist_2*t852 - t587*t883
-      + k3*(t884 + t886) + k27*t833;
-  const double t892 = t881*t558 + t732*t820 + s_right_wrist_1*t890 + c_right_wrist_1*t891 + t832*k54;
+  const double t890 = t882*t822 + t563*t883 + t889 + (t860 + t862)*k60 + t887;
+  const double t891 = c_right_wrist_2*t847 + (k27*t833 - (t730*t823 + t587*t883) + k3*(t884 + t886) - (t866 + t868)*k60
+                                              + s_right_wrist_2*t852);
+  const double t892 = t881*t558 + t732*t820 + t832*k54 + s_right_wrist_1*t890 + c_right_wrist_1*t891;
   const double t893 = t760*t823;
   const double t894 = s_right_wrist_2*t859 + (k3*t833 - c_right_wrist_2*t861);
-  const double t895 = (t884 + t885)*k6 + s_right_wrist_1*t891 + (t893 + t894)*k61 - t881*t556 - t821*t732 + t857*t612
+  const double t895 = (t884 + t885)*k6 + (t857*t612 - t881*t556 - t821*t732) + (t893 + t894)*k61 + s_right_wrist_1*t891
       - c_right_wrist_1*t890;
   const double t896 = t539*k66;
-  const double t897 = t892*c_right_elbow - t895*s_right_elbow + t896*t539 + k36*t818 + t817*t697;
+  const double t897 = t892*c_right_elbow + (t896*t539 + t817*t697 + k36*t818) - t895*s_right_elbow;
   const double t898 = t893 + (t821*t754 + t830*k6);
-  const double t899 = t539*t668 + t894 + k41*t547 + t898;
-  const double t900 = -t896*t544 + s_right_elbow*t892 + k62*(t894 + t898) - t807 + t895*c_right_elbow - t541*t879;
-  const double t901 = -c_right_shoulder_pan*(t877 + k56*t878 + t880)
-      + ((t803 - t897)*c_right_shoulder_lift + k56*t899 + s_right_shoulder_lift*(t808 + t900))*s_right_shoulder_pan
-      + k63*(-s_right_shoulder_pan*t899 + c_right_shoulder_pan*t878);
+  const double t899 = t539*t668 + k41*t547 + t898 + t894;
+  const double t900 = k62*(t894 + t898) - (t896*t544 + t541*t879 + t807) + s_right_elbow*t892 + t895*c_right_elbow;
+  const double t901 = k63*(-s_right_shoulder_pan*t899 + c_right_shoulder_pan*t878)
+      - c_right_shoulder_pan*(t877 + t880 + k56*t878) + ((t803 - t897)*c_right_shoulder_lift + k56*t899
+                                                         + s_right_shoulder_lift*(t808 + t900))*s_right_shoulder_pan;
   const double t902 = -t555 + t819;
   const double t903 = t571 + s_right_wrist_1*t902;
   const double t904 = -c_right_wrist_1*t902 + t562;
   const double t905 = s_right_wrist_2*t903;
   const double t906 = t569*t904 + t865*t905;
-  const double t907 = -t581 + qd[9]*t902 + t831;
-  const double t908 = -t907*c_right_wrist_1 + t601 + t904*qd[10];
+  const double t907 = qd[9]*t902 - t581 + t831;
+  const double t908 = t904*qd[10] - t907*c_right_wrist_1 + t601;
   const double t909 = -t905*qd[11] - c_right_wrist_2*t908;
   const double t910 = t909*k5;
   const double t911 = t903*t867 + t906 + t910;
@@ -1489,26 +1491,26 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t916 = c_right_wrist_2*t915;
   const double t917 = k2*(t598*t913 + t573*t904);
   const double t918 = s_right_wrist_2*t917;
-  const double t919 = k3*t912 + t916 + t918;
+  const double t919 = k3*t912 + t918 + t916;
   const double t920 = t874*t902 - s_right_wrist_1*t911 - c_right_wrist_1*t919;
   const double t921 = t558*t558 + t902*t556;
   const double t922 = s_right_wrist_1*t919;
   const double t923 = -c_right_wrist_1*t911;
-  const double t924 = t921*k6 + t922 + t923;
-  const double t925 = -s_right_elbow*t920 + t924*c_right_elbow - t619 - t618;
-  const double t926 = c_right_shoulder_lift*(t615 + t920*c_right_elbow + t924*s_right_elbow)
+  const double t924 = t921*k6 + t923 + t922;
+  const double t925 = t924*c_right_elbow - s_right_elbow*t920 - t619 - t618;
+  const double t926 = c_right_shoulder_lift*(t615 + (t920*c_right_elbow + t924*s_right_elbow))
       + t925*s_right_shoulder_lift;
   const double t927 = -t913*qd[11] + s_right_wrist_2*t908;
   const double t928 = k59*t927;
   const double t929 = t845*t903 + k20*t904;
   const double t930 = t598*t904 + t573*t913;
-  const double t931 = k58*t914 + t928 + t598*t929 + k22*t930 + t623*t913;
+  const double t931 = k58*t914 + t623*t913 + (t598*t929 + k22*t930) + t928;
   const double t932 = (-t904*s_right_wrist_3 + t913*c_right_wrist_3)*t630 + t828*t905;
   const double t933 = (t913*s_right_wrist_3 + t904*c_right_wrist_3)*t655 + t825*t905;
   const double t934 = t645 + t921*k61;
-  const double t935 = -t649 + t843*t902 - t648;
-  const double t936 = t568*t929 + t932*s_right_wrist_3 + k64*t909 + t725*t904 + t933*c_right_wrist_3
-      + (t904*t634 + c_right_wrist_1*t934 + t908*k60 + t935*s_right_wrist_1)*k5 - t623*t905;
+  const double t935 = t843*t902 - t649 - t648;
+  const double t936 = t568*t929 + t725*t904 - t623*t905 + t932*s_right_wrist_3 + (k64*t909 + t933*c_right_wrist_3)
+      + (t904*t634 + c_right_wrist_1*t934 + t935*s_right_wrist_1 + t908*k60)*k5;
   const double t937 = (t751*t903 + (c_right_wrist_2*t931 + k33*t914)) - s_right_wrist_2*t936;
   const double t938 = t558*k54;
   const double t939 = t935*c_right_wrist_1;
@@ -1523,22 +1525,22 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t948 = t558*t784;
   const double t949 = t585*k61;
   const double t950 = k24*(-(t948 + t949 - (t563*t903 + t587*t904)*k70)*s_right_wrist_2
-                           + c_right_wrist_2*(t939 - t940 + t634*t903 + t914*k60))
+                           + c_right_wrist_2*(t939 + t634*t903 - t940 + t914*k60))
       + ((t913*t793 + t888*t905) + (k20*t914 + k19*t927));
   const double t951 = t932*c_right_wrist_3 + t950;
   const double t952 = k19*t930 - t933*s_right_wrist_3;
   const double t953 = t904*k15;
-  const double t954 = t882*t903 + (t916 + t918)*k60 + t951 + t952 + t953*t563;
+  const double t954 = t882*t903 + t953*t563 + t952 + (t916 + t918)*k60 + t951;
   const double t955 = t558*k12;
-  const double t956 = k3*(t948 + t949) + c_right_wrist_2*t936 - t953*t587 + t931*s_right_wrist_2 - t730*t904
-      - k60*(t906 + t910) + k27*t908;
-  const double t957 = s_right_wrist_1*t954 + t955*t558 + t907*k54 + t902*t732 + c_right_wrist_1*t956;
-  const double t958 = -t796 + t612*t938 + s_right_wrist_1*t956 - c_right_wrist_1*t954 - t955*t556 + (t945 + t946)*k61;
-  const double t959 = -t802 + t957*c_right_elbow - t798 - t958*s_right_elbow;
-  const double t960 = t957*s_right_elbow + k62*t947 + t806 + t958*c_right_elbow;
-  const double t961 = -(k56*t926 + t943 + t944)*c_right_shoulder_pan
-      + k63*(c_right_shoulder_pan*t926 - t947*s_right_shoulder_pan)
-      + s_right_shoulder_pan*(k56*t947 - c_right_shoulder_lift*t959 + t960*s_right_shoulder_lift);
+  const double t956 = k3*(t948 + t949) - (t953*t587 + t730*t904) + k27*t908 + t931*s_right_wrist_2 - k60*(t906 + t910)
+      + c_right_wrist_2*t936;
+  const double t957 = s_right_wrist_1*t954 + (t955*t558 + t902*t732 + t907*k54 + c_right_wrist_1*t956);
+  const double t958 = t612*t938 - t955*t556 - t796 + (t945 + t946)*k61 + s_right_wrist_1*t956 - c_right_wrist_1*t954;
+  const double t959 = t957*c_right_elbow - t802 - (t798 + t958*s_right_elbow);
+  const double t960 = t957*s_right_elbow + k62*t947 + t958*c_right_elbow + t806;
+  const double t961 = k63*(c_right_shoulder_pan*t926 - t947*s_right_shoulder_pan)
+      - (k56*t926 + (t943 + t944))*c_right_shoulder_pan + s_right_shoulder_pan*
+      (k56*t947 - c_right_shoulder_lift*t959 + t960*s_right_shoulder_lift);
   const double t962 = -t570 + t571;
   const double t963 = s_right_wrist_2*t962;
   const double t964 = t963*t865 + t569*t563;
@@ -1551,45 +1553,46 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t971 = t845*t962 + t970;
   const double t972 = s_right_wrist_2*t665 - t969*qd[11];
   const double t973 = k59*t972;
-  const double t974 = k58*t968 + t969*t624 + t598*(t971 + t563*k22) + t973;
+  const double t974 = k58*t968 + t598*(t971 + t563*k22) + t969*t624 + t973;
   const double t975 = t963*t825 + t655*(t563*c_right_wrist_3 + t969*s_right_wrist_3);
   const double t976 = t630*(t969*c_right_wrist_3 - t563*s_right_wrist_3) + t828*t963;
-  const double t977 = t975*c_right_wrist_3 + t971*t568 + k64*t965 + t789*k5 - t963*t623 + t976*s_right_wrist_3
-      + t725*t563;
-  const double t978 = -k60*(t964 + t966) - t791 + k27*t665 - t587*t967 + t974*s_right_wrist_2 + t977*c_right_wrist_2;
+  const double t977 = t975*c_right_wrist_3 + (t971*t568 + t725*t563 - t963*t623) + (k64*t965 + t976*s_right_wrist_3)
+      + t789*k5;
+  const double t978 = k27*t665 - (t791 + t587*t967) - k60*(t964 + t966) + t974*s_right_wrist_2 + t977*c_right_wrist_2;
   const double t979 = (t598*t969 + t563*t573)*k2;
   const double t980 = t569*t969 + k24*(t968 + t598*t963);
-  const double t981 = -c_right_wrist_2*t979 + t980*s_right_wrist_2 + k3*(t563*t566 + t665);
+  const double t981 = k3*(t563*t566 + t665) - c_right_wrist_2*t979 + t980*s_right_wrist_2;
   const double t982 = c_right_wrist_2*t980;
   const double t983 = s_right_wrist_2*t979;
   const double t984 = (((t598*t563 + t969*t573)*k19 + (t969*t793 + t963*t888)) + k20*t968)
-      + k24*(c_right_wrist_2*(t968*k60 - t647 - t651 + t634*t962) + t563*(t587 + t962)*s_right_wrist_2*k70);
+      + k24*(c_right_wrist_2*(t968*k60 - t651 + (t634*t962 - t647)) + t563*(s_right_wrist_2*k70)*(t587 + t962));
   const double t985 = t976*c_right_wrist_3 + (-t975*s_right_wrist_3 + k19*t972);
-  const double t986 = (t982 + t983)*k60 + t984 + t985 + t882*t962 + t563*t967;
+  const double t986 = (t982 + t983)*k60 + (t985 + (t882*t962 + t563*t967)) + t984;
   const double t987 = s_right_wrist_1*t978 + t981*k61 - c_right_wrist_1*t986 + t795;
-  const double t988 = t799 - t800 + s_right_wrist_1*t986 + c_right_wrist_1*t978;
-  const double t989 = t987*c_right_elbow + t981*k62 + s_right_elbow*t988;
+  const double t988 = t799 - t800 + (s_right_wrist_1*t986 + c_right_wrist_1*t978);
+  const double t989 = t987*c_right_elbow + (t981*k62 + s_right_elbow*t988);
   const double t990 = c_right_elbow*t988 - t987*s_right_elbow;
   const double t991 = t587*t962 + t563*t563;
-  const double t992 = t982 + k3*t991 + t983;
-  const double t993 = t964 + t966 + t867*t962;
-  const double t994 = s_right_wrist_1*t992 - t993*c_right_wrist_1 + t610 + t611;
+  const double t992 = t982 + (k3*t991 + t983);
+  const double t993 = t964 + t867*t962 + t966;
+  const double t994 = s_right_wrist_1*t992 + (t611 - t993*c_right_wrist_1) + t610;
   const double t995 = t751*t962;
   const double t996 = t994*k61 + t995;
-  const double t997 = -t993*s_right_wrist_1 + t608 - c_right_wrist_1*t992;
+  const double t997 = t608 - (t993*s_right_wrist_1 + c_right_wrist_1*t992);
   const double t998 = -s_right_elbow*t997 + t994*c_right_elbow;
   const double t999 = t996 + k62*t998;
   const double t1000 = (k3*(t647 + t651) + k27*t991) + (-t977*s_right_wrist_2 + (k33*t968 + c_right_wrist_2*t974));
   const double t1001 = (t994*s_right_elbow + t997*c_right_elbow)*c_right_shoulder_lift + s_right_shoulder_lift*t998;
   const double t1002 = (t989*s_right_shoulder_lift + k56*t981 - c_right_shoulder_lift*t990)*s_right_shoulder_pan
-      - c_right_shoulder_pan*(t999 + t1000 + t1001*k56) + k63*(t1001*c_right_shoulder_pan - t981*s_right_shoulder_pan);
+      + (k63*(t1001*c_right_shoulder_pan - t981*s_right_shoulder_pan)
+         - c_right_shoulder_pan*(t999 + t1000 + t1001*k56));
   const double t1003 = -t596 - t597;
   const double t1004 = t598*t1003 + t568*t568;
   const double t1005 = t1004*k5;
   const double t1006 = t598*k2;
   const double t1007 = t568*t1006;
-  const double t1008 = t606 + s_right_wrist_2*t1005 - c_right_wrist_2*t1007;
-  const double t1009 = -t756 + s_right_wrist_2*t1007 + c_right_wrist_2*t1005 + t755;
+  const double t1008 = t606 + (s_right_wrist_2*t1005 - c_right_wrist_2*t1007);
+  const double t1009 = s_right_wrist_2*t1007 + c_right_wrist_2*t1005 + t755 - t756;
   const double t1010 = t625 + t1003*qd[11];
   const double t1011 = (t1010 + t1003*t573)*k5;
   const double t1012 = t1009*s_right_wrist_1 - c_right_wrist_1*t1011;
@@ -1600,11 +1603,11 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1017 = (t1003*t654 + t1016*s_right_wrist_3)*k59;
   const double t1018 = -(t1016*c_right_wrist_3 + t1003*t631)*k59;
   const double t1019 = t1003*k19;
-  const double t1020 = t1003*t623 + c_right_wrist_3*t1017 + t1018*s_right_wrist_3 + k64*t1010 + t1019*t568;
+  const double t1020 = t1003*t623 + t1019*t568 + c_right_wrist_3*t1017 + t1018*s_right_wrist_3 + k64*t1010;
   const double t1021 = -t1020*s_right_wrist_2 - t782;
-  const double t1022 = -t576 - t590 + t589;
+  const double t1022 = t589 - (t576 + t590);
   const double t1023 = k59*t1022;
-  const double t1024 = t628 + t573*t793 + t1019*t598 + t1023;
+  const double t1024 = t628 + (t573*t793 + t1019*t598) + t1023;
   const double t1025 = t1024*c_right_wrist_2 - t787;
   const double t1026 = t1012*k61 + t1025;
   const double t1027 = t1026 + k62*t1014;
@@ -1613,18 +1616,18 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1030 = ((t1004*k22 + (t1022*k19 + t1018*c_right_wrist_3)) + t568*t1029)
       + k24*(-c_right_wrist_2*t790 - s_right_wrist_2*t789);
   const double t1031 = t1009*k60 + t1028 + t1030;
-  const double t1032 = t659 - t1011*k60 + c_right_wrist_2*t1020 + t1024*s_right_wrist_2;
+  const double t1032 = t659 + (t1024*s_right_wrist_2 - t1011*k60 + c_right_wrist_2*t1020);
   const double t1033 = s_right_wrist_1*t1031 + c_right_wrist_1*t1032;
-  const double t1034 = s_right_wrist_1*t1032 + t1008*k61 - c_right_wrist_1*t1031;
+  const double t1034 = s_right_wrist_1*t1032 + (t1008*k61 - c_right_wrist_1*t1031);
   const double t1035 = t1033*c_right_elbow - s_right_elbow*t1034;
   const double t1036 = t1008*k62 + c_right_elbow*t1034 + s_right_elbow*t1033;
   const double t1037 = k63*(-t1008*s_right_shoulder_pan + c_right_shoulder_pan*t1015)
-      - (t1021 + k56*t1015 + t1027)*c_right_shoulder_pan + (-c_right_shoulder_lift*t1035 + t1008*k56
+      - (t1021 + t1027 + k56*t1015)*c_right_shoulder_pan + (t1008*k56 - c_right_shoulder_lift*t1035
                                                             + t1036*s_right_shoulder_lift)*s_right_shoulder_pan;
   const double t1038 = t655*t631;
   const double t1039 = t630*(-t653 - t652);
-  const double t1040 = -t657 - t1038*s_right_wrist_3 - t633 + t1039*c_right_wrist_3;
-  const double t1041 = t1039*s_right_wrist_3 + t792 + t1038*c_right_wrist_3;
+  const double t1040 = t1039*c_right_wrist_3 - t633 - (t657 + t1038*s_right_wrist_3);
+  const double t1041 = t1039*s_right_wrist_3 + t1038*c_right_wrist_3 + t792;
   const double t1042 = c_right_wrist_2*t1041;
   const double t1043 = -c_right_wrist_1*t1040 + s_right_wrist_1*t1042;
   const double t1044 = s_right_wrist_1*t1040 + c_right_wrist_1*t1042;
@@ -1633,11 +1636,12 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1047 = s_right_wrist_2*t1041;
   const double t1048 = t185*k42;
   const double t1049 = k57*t185;
-  const double t1050 = t130*s_left_shoulder_lift + c_left_shoulder_pan*(c_left_shoulder_pan*t1048 + qd[1]*k37*qd[0])
-      + (t89 + t90)*k51 + t293*t1049 - c_left_shoulder_lift*t138 + k44*t91;
+  const double t1050 = t130*s_left_shoulder_lift + (c_left_shoulder_pan*(c_left_shoulder_pan*t1048 + qd[1]*k37*qd[0])
+                                                    + t293*t1049 + (t89 + t90)*k51 + k44*t91)
+      - c_left_shoulder_lift*t138;
   const double t1051 = k43*s_left_shoulder_lift;
   const double t1052 = k33*t5;
-  const double t1053 = ((-t290 + ((t249 + t291*k3) + t49*k15)) + (t19*t8*k15 + t1052*t27)) + k27*t236;
+  const double t1053 = ((-t290 + ((t249 + t291*k3) + t49*k15)) + (t19*(t8*k15) + t1052*t27)) + k27*t236;
   const double t1054 = ((-t240 - t250) + (k1*t239 + t1053)) + (t47*k12 + k6*t289);
   const double t1055 = t374*k3 - t381;
   const double t1056 = k1*t379 + t1055;
@@ -1653,8 +1657,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1066 = -t264 - t525;
   const double t1067 = t1066 + k1*t502;
   const double t1068 = t530*s_left_wrist_2;
-  const double t1069 = k51*(t712 + t713) + t752*s_right_shoulder_lift + c_right_shoulder_lift*t750
-      + (t1048*c_right_shoulder_pan + qd[7]*k72*qd[0])*c_right_shoulder_pan + k65*t546 + t813*t1049;
+  const double t1069 = k51*(t712 + t713) + t813*t1049 + (t1048*c_right_shoulder_pan + qd[7]*k72*qd[0])*
+      c_right_shoulder_pan + k65*t546 + t752*s_right_shoulder_lift + c_right_shoulder_lift*t750;
   const double t1070 = -t1047;
   const double t1071 = t779 + t780;
   const double t1072 = s_right_shoulder_lift*s_right_shoulder_pan;
@@ -1676,7 +1680,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1088 = t1087*c_right_shoulder_lift - t1072*qd[8];
   const double t1089 = t1087*s_right_shoulder_lift + t1075*qd[8];
   const double t1090 = t1088*s_right_elbow + t1089*c_right_elbow + qd[9]*t1076;
-  const double t1091 = -t1089*s_right_elbow + qd[9]*t1077 + t1088*c_right_elbow;
+  const double t1091 = qd[9]*t1077 - t1089*s_right_elbow + t1088*c_right_elbow;
   const double t1092 = t1078*qd[10] + c_right_wrist_1*t1090 + s_right_wrist_1*t1091;
   const double t1093 = t1086*k5 + k24*t1092;
   const double t1094 = c_right_wrist_2*t1093;
@@ -1687,43 +1691,45 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1099 = t1080*qd[10] + t1090*s_right_wrist_1 - c_right_wrist_1*t1091;
   const double t1100 = t1074*s_right_wrist_2 + t1085*qd[11] - c_right_wrist_2*t1099;
   const double t1101 = t1100*k5;
-  const double t1102 = t1097 + t1078*t867 - k46*t1098 + t1101;
+  const double t1102 = t1097 + (t1078*t867 - k46*t1098) + t1101;
   const double t1103 = -c_right_wrist_1*t1102;
   const double t1104 = k20*t1080 + t1085*k19;
-  const double t1105 = -t1082*qd[11] + t1099*s_right_wrist_2 + t1074*c_right_wrist_2;
+  const double t1105 = t1074*c_right_wrist_2 - t1082*qd[11] + t1099*s_right_wrist_2;
   const double t1106 = k59*t1105;
-  const double t1107 = t1082*t624 + (k22*t1080 + t1104)*t598 + k58*t1092 + t1106;
+  const double t1107 = t1082*t624 + ((k22*t1080 + t1104)*t598 + k58*t1092 + t1106);
   const double t1108 = t541*c_right_shoulder_pan;
   const double t1109 = t1072*t539;
   const double t1110 = k79*qd[0];
-  const double t1111 = k67*t1108 - t1109*k67 + s_right_shoulder_lift*t1110;
+  const double t1111 = k67*t1108 + s_right_shoulder_lift*t1110 - t1109*k67;
   const double t1112 = t1111*s_right_elbow;
   const double t1113 = t1074 + t1077*t556 + t558*t1076;
   const double t1114 = t1072*t544;
   const double t1115 = t1074 + t1075*t539;
-  const double t1116 = -t1114*k62 - c_right_shoulder_lift*t1110 + k62*t1115;
+  const double t1116 = k62*t1115 - (t1114*k62 + c_right_shoulder_lift*t1110);
   const double t1117 = t1116*c_right_elbow;
-  const double t1118 = t1112 + k61*t1113 + t1117;
+  const double t1118 = t1112 + t1117 + k61*t1113;
   const double t1119 = s_right_wrist_1*t1118;
   const double t1120 = c_right_shoulder_pan*t612;
-  const double t1121 = t1077*t843 + t1111*c_right_elbow - t1116*s_right_elbow - k68*t1120;
+  const double t1121 = t1077*t843 - k68*t1120 + t1111*c_right_elbow - t1116*s_right_elbow;
   const double t1122 = c_right_wrist_1*t1121;
   const double t1123 = -(t629*(t1082*c_right_wrist_3 - t1080*s_right_wrist_3) + t1085*t631)*k59;
   const double t1124 = ((t1080*c_right_wrist_3 + t1082*s_right_wrist_3)*t629 + t654*t1085)*k59;
-  const double t1125 = t1123*s_right_wrist_3 + k64*t1100 + t1085*t623 + t725*t1080 + t568*t1104 + c_right_wrist_3*t1124
-      + (c_right_wrist_1*t1118 + (t1099 + t587*c_right_shoulder_pan)*k60 + s_right_wrist_1*t1121 + t1080*t634)*k5;
+  const double t1125 = t1123*s_right_wrist_3 + (k64*t1100 + (t725*t1080 + t568*t1104) + t1085*t623
+                                                + (c_right_wrist_1*t1118 + t1080*t634
+                                                   + ((t1099 + t587*c_right_shoulder_pan)*k60 + s_right_wrist_1*t1121))*
+                                                k5) + c_right_wrist_3*t1124;
   const double t1126 = (c_right_wrist_2*t1107 + (k33*t1092 + ((k3*(t1119 - t1122) - s_right_wrist_2*t1125)
-      + (t1079 + t1081)*k27))) + (t751*t1078 + k33*t563*c_right_shoulder_pan);
+      + (t1079 + t1081)*k27))) + (t751*t1078 + k33*c_right_shoulder_pan*t563);
   const double t1127 = c_right_shoulder_pan*k29 + k54*t1076;
   const double t1128 = (((t1096 + t1103)*k61 + t1126) + (t1127*t558 + t1077*t663)) + (k29*t1091 + k6*(t1112 + t1117));
-  const double t1129 = t1096 + k6*t1113 + t1103;
+  const double t1129 = t1096 + (k6*t1113 + t1103);
   const double t1130 = c_right_elbow*t1129;
-  const double t1131 = -s_right_wrist_1*t1102 + t874*t1077 - c_right_wrist_1*t1095 + k48*t1120;
+  const double t1131 = t874*t1077 + k48*t1120 - s_right_wrist_1*t1102 - c_right_wrist_1*t1095;
   const double t1132 = -t1131*s_right_elbow;
   const double t1133 = (((-t1072*t545 + t539*t1073) + t1128) + t1088*k55)
-      + (k62*(t1130 + t1132) + c_right_shoulder_lift*k43*t1110);
-  const double t1134 = (t1114*k43 + t1130 + k41*t1115 + t1132)*s_right_shoulder_lift;
-  const double t1135 = c_right_shoulder_lift*(s_right_elbow*t1129 + k47*t1108 + t1131*c_right_elbow - t1109*k47);
+      + (k62*(t1130 + t1132) + c_right_shoulder_lift*(k43*t1110));
+  const double t1134 = (t1114*k43 + k41*t1115 + t1130 + t1132)*s_right_shoulder_lift;
+  const double t1135 = c_right_shoulder_lift*(s_right_elbow*t1129 + (k47*t1108 - t1109*k47) + t1131*c_right_elbow);
   const double t1136 = qd[1]*s_left_shoulder_pan;
   const double t1137 = s_left_shoulder_pan*c_left_shoulder_lift;
   const double t1138 = c_left_shoulder_pan*t11 + t60*t1137;
@@ -1748,14 +1754,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1157 = c_left_elbow*t1156 + qd[3]*t1145 + s_left_elbow*t1141;
   const double t1158 = qd[3]*t1144 - s_left_elbow*t1156 + c_left_elbow*t1141;
   const double t1159 = s_left_wrist_1*t1157 + qd[4]*t1146 - c_left_wrist_1*t1158;
-  const double t1160 = (t1151 + t1155 + t1159)*k5;
+  const double t1160 = (t1151 + t1159 + t1155)*k5;
   const double t1161 = t1160*c_left_wrist_2;
   const double t1162 = t21*t1148 + t1147*t32;
   const double t1163 = t1152 - t1153;
   const double t1164 = k21*(t82*t1163 + t78*(t1148*s_left_wrist_3 + c_left_wrist_3*t1147));
   const double t1165 = -(t1163*t76 + t78*(-t1147*s_left_wrist_3 + c_left_wrist_3*t1148))*k21;
   const double t1166 = qd[4]*t1148 + t1158*s_left_wrist_1 + c_left_wrist_1*t1157;
-  const double t1167 = t1166*s_left_wrist_2 + t1136*c_left_wrist_2 + qd[5]*t1147;
+  const double t1167 = t1166*s_left_wrist_2 + (t1136*c_left_wrist_2 + qd[5]*t1147);
   const double t1168 = (t1162*k19 + (c_left_wrist_3*t1164 + (t1151 + t1155)*k22))
       + (t1165*s_left_wrist_3 + (k30*t1159 + k19*t1167));
   const double t1169 = t1148*k15 + c_left_shoulder_pan*k18;
@@ -1769,57 +1775,57 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1177 = k81*qd[0];
   const double t1178 = t1176*k26 + s_left_shoulder_lift*t1177;
   const double t1179 = -s_left_elbow*t1178;
-  const double t1180 = t11*t1143 + t10*t1137 + t1136;
+  const double t1180 = t11*t1143 + t1136 + t10*t1137;
   const double t1181 = c_left_shoulder_lift*t1177;
   const double t1182 = k10*t1180 + t1181;
   const double t1183 = c_left_elbow*t1182;
   const double t1184 = k1*t1175 + t1179 + t1183;
   const double t1185 = s_left_wrist_1*t1184;
   const double t1186 = t17*t1145 + c_left_shoulder_pan*t65;
-  const double t1187 = s_left_elbow*t1182 + k25*t1186 + c_left_elbow*t1178;
+  const double t1187 = s_left_elbow*t1182 + (k25*t1186 + c_left_elbow*t1178);
   const double t1188 = c_left_wrist_1*t1187;
   const double t1189 = ((t1172 + t1173 + (t35*t1148 + t1174)*k31)*s_left_wrist_2
-                        + (-k17*t1170 + t1185 + k17*t1159 + t1188)*c_left_wrist_2)*k5;
-  const double t1190 = t1146*t73 + t1136*k15 + (t1150 + t1161)*k17 + t1168 + t19*t1169 + k32*t1170 + t1189;
+                        + (k17*t1159 - k17*t1170 + t1188 + t1185)*c_left_wrist_2)*k5;
+  const double t1190 = t1146*t73 + (t1136*k15 + t19*t1169) + k32*t1170 + (t1150 + t1161)*k17 + t1189 + t1168;
   const double t1191 = k20*t1148 + t1154*k19;
-  const double t1192 = t1191*t21 + k19*t1159 + k21*t1167 + t85*t1147 + k22*t1162;
+  const double t1192 = t1191*t21 + k19*t1159 + k21*t1167 + (t85*t1147 + k22*t1162);
   const double t1193 = (t1154*t32 + t52*t1148)*k5;
-  const double t1194 = t1166*c_left_wrist_2 - qd[5]*t1154 - t1136*s_left_wrist_2;
+  const double t1194 = t1166*c_left_wrist_2 - (qd[5]*t1154 + t1136*s_left_wrist_2);
   const double t1195 = t1194*k5;
   const double t1196 = t5*t1148 + c_left_shoulder_pan*t35;
-  const double t1197 = -t1154*t85 + t84*t1148 - t1191*t52 + k24*
-      (-t1166*k17 + t1196*k17 + s_left_wrist_1*t1187 - c_left_wrist_1*t1184) + t1194*k22 + t1164*s_left_wrist_3
+  const double t1197 = t84*t1148 - t1191*t52 - t1154*t85 + t1194*k22
+      + k24*(t1196*k17 - t1166*k17 + s_left_wrist_1*t1187 - c_left_wrist_1*t1184) + t1164*s_left_wrist_3
       - c_left_wrist_3*t1165;
-  const double t1198 = k3*(t1172 + t1173) + t1192*s_left_wrist_2 + (t1193 + t1195)*k17 + t1148*t73 + t1166*k27
-      + t35*t1169 + c_left_wrist_2*t1197 - c_left_shoulder_pan*t5*k14;
+  const double t1198 = k3*(t1172 + t1173) + t1166*k27 + (t1148*t73 + (t35*t1169 - c_left_shoulder_pan*k14*t5))
+      + (t1193 + t1195)*k17 + t1192*s_left_wrist_2 + c_left_wrist_2*t1197;
   const double t1199 = k28*t1144 + c_left_shoulder_pan*k12;
   const double t1200 = k3*t1166;
   const double t1201 = (t1149*c_left_wrist_2 + t1160*s_left_wrist_2) + k3*t1196;
   const double t1202 = t1144*k12 + c_left_shoulder_pan*k11;
-  const double t1203 = k6*(t1139 + t1142) - t1190*c_left_wrist_1 + t1198*s_left_wrist_1 - t65*t1199 + k1*(t1200 + t1201)
-      - c_left_shoulder_pan*t124 + t13*t1202 + t66*t1144;
+  const double t1203 = k6*(t1139 + t1142) + (t13*t1202 - t65*t1199) + (t66*t1144 - c_left_shoulder_pan*t124)
+      + k1*(t1200 + t1201) - t1190*c_left_wrist_1 + t1198*s_left_wrist_1;
   const double t1204 = s_left_shoulder_pan*t126 + c_left_shoulder_pan*k35;
-  const double t1205 = t17*t1202 + t1136*k12 + t1190*s_left_wrist_1 + t1198*c_left_wrist_1 + k28*t1157 + t66*t1145;
-  const double t1206 = t1136*k38 + s_left_elbow*t1203 - t10*t1204 - c_left_elbow*t1205 - t1143*t128 + k36*t1156;
+  const double t1205 = t17*t1202 + t1136*k12 + k28*t1157 + t66*t1145 + t1190*s_left_wrist_1 + t1198*c_left_wrist_1;
+  const double t1206 = t1136*k38 - t10*t1204 + k36*t1156 - t1143*t128 + s_left_elbow*t1203 - c_left_elbow*t1205;
   const double t1207 = t1200 + (t1201 + k6*t1171);
   const double t1208 = k6*t1158;
   const double t1209 = (k41*t1141 + t1208) + t1138*k41;
   const double t1210 = s_left_shoulder_pan*t133 + c_left_shoulder_pan*k0;
-  const double t1211 = t1137*t128 - t60*t1210 + t11*t1204 + (t1207 + t1208)*k10 - c_left_shoulder_pan*t135
+  const double t1211 = t1137*t128 + (t11*t1204 - t60*t1210) - c_left_shoulder_pan*t135 + (t1207 + t1208)*k10
       + c_left_elbow*t1203 + s_left_elbow*t1205;
-  const double t1212 = s_left_shoulder_pan*(k80*qd[0] + c_left_shoulder_lift*t1206 + k9*(t1207 + t1209)
-                                            + t1211*s_left_shoulder_lift + c_left_shoulder_pan*(-t229 + k44*t1 + t231));
+  const double t1212 = s_left_shoulder_pan*(k80*qd[0] + c_left_shoulder_pan*(k44*t1 + t231 - t229) + k9*(t1207 + t1209)
+                                            + c_left_shoulder_lift*t1206 + t1211*s_left_shoulder_lift);
   const double t1213 = 2.0*qd[0];
   const double t1214 = k51*t1213;
   const double t1215 = t1193 + (t1174 + c_left_shoulder_pan*t5)*k46 + t1195;
   const double t1216 = c_left_wrist_1*t1215;
   const double t1217 = t35*t1146;
   const double t1218 = t19*t1148;
-  const double t1219 = t1150 + k3*(t1217 + t1218 + t1136) + t1161;
+  const double t1219 = t1150 + k3*(t1217 + t1136 + t1218) + t1161;
   const double t1220 = t1219*s_left_wrist_1;
   const double t1221 = k6*t1175 + t1216 + t1220;
   const double t1222 = t1221*c_left_elbow;
-  const double t1223 = -s_left_wrist_1*t1215 - t1186*k48 + t1219*c_left_wrist_1;
+  const double t1223 = t1219*c_left_wrist_1 - (s_left_wrist_1*t1215 + t1186*k48);
   const double t1224 = s_left_elbow*t1223;
   const double t1225 = -(t1222 + k41*t1180 + t1224)*s_left_shoulder_lift;
   const double t1226 = c_left_shoulder_lift*(t1176*k47 + c_left_elbow*t1223 - t1221*s_left_elbow);
@@ -1832,28 +1838,29 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1233 = -k62*t1232;
   const double t1234 = t1230 + ((t1076*t784 - k61*t1231) + t1233);
   const double t1235 = t1090*k61;
-  const double t1236 = -t1229*t587 + s_right_wrist_2*t1107 + c_right_wrist_2*t1125 - t730*t1080 + k27*t1099
-      + k3*(t1234 + t1235) - t1098*k14 - (t1097 + t1101)*k60;
-  const double t1237 = c_right_wrist_2*(-t1119 + (t563*c_right_shoulder_pan + t1092)*k60 + t1122 + t1078*t634)
-      - s_right_wrist_2*(t1234 - k70*(t563*t1078 + t587*t1080) + t1235);
+  const double t1236 = k27*t1099 - (t1229*t587 + t1098*k14 + t730*t1080) + k3*(t1234 + t1235) - (t1097 + t1101)*k60
+      + s_right_wrist_2*t1107 + c_right_wrist_2*t1125;
+  const double t1237 = c_right_wrist_2*(t1078*t634 - t1119 + ((t563*c_right_shoulder_pan + t1092)*k60 + t1122))
+      - s_right_wrist_2*(t1234 + t1235 - k70*(t563*t1078 + t587*t1080));
   const double t1238 = (t1086*k22 + k19*t1105) + ((k20*t1092 + (t1123*c_right_wrist_3 + k24*t1237))
                                                   + k19*(t598*t1080 + t1082*t573));
   const double t1239 = -s_right_wrist_3*t1124;
-  const double t1240 = t1238 + t1074*k15 + (t1084 + t1094)*k60 + t563*(t1229 + k32*c_right_shoulder_pan) + t1239
-      + t882*t1078;
-  const double t1241 = t1228*t558 + t1074*k12 + c_right_wrist_1*t1236 + k54*t1091 + t1240*s_right_wrist_1 + t1077*t732;
+  const double t1240 = t1238 + (t1074*k15 + t563*(t1229 + k32*c_right_shoulder_pan) + t882*t1078 + t1239
+                                + (t1084 + t1094)*k60);
+  const double t1241 = t1228*t558 + t1074*k12 + k54*t1091 + t1077*t732 + c_right_wrist_1*t1236 + t1240*s_right_wrist_1;
   const double t1242 = (s_right_wrist_2*t1093 - c_right_wrist_2*t1083)
-      + (k3*t1099 + (t760*t1080 + t587*c_right_shoulder_pan*k4));
-  const double t1243 = -t732*t1076 - t1228*t556 - c_right_shoulder_pan*t663 + t1242*k61 + s_right_wrist_1*t1236
-      + t1127*t612 + (t1230 + t1233)*k6 - t1240*c_right_wrist_1;
-  const double t1244 = -t1072*t697 + t1074*k66 + t1227*t539 + k36*t1088 + t1241*c_right_elbow - s_right_elbow*t1243;
+      + (k3*t1099 + (t760*t1080 + t587*(c_right_shoulder_pan*k4)));
+  const double t1243 = t1127*t612 - t1228*t556 - t732*t1076 + ((t1230 + t1233)*k6 - c_right_shoulder_pan*t663)
+      + t1242*k61 + s_right_wrist_1*t1236 - t1240*c_right_wrist_1;
+  const double t1244 = t1074*k66 + t1227*t539 + k36*t1088 - t1072*t697 + t1241*c_right_elbow - s_right_elbow*t1243;
   const double t1245 = k43*t1232;
   const double t1246 = (k40*t1231 + t754*t1076) + t1090*k6;
   const double t1247 = t1246 + (t1242 + t1089*k41);
-  const double t1248 = c_right_elbow*t1243 - t1227*t544 - c_right_shoulder_pan*t545 - t541*t1073 + t1241*s_right_elbow
-      + (t1246 + t1242)*k62 - t1075*t697;
-  const double t1249 = (-c_right_shoulder_lift*t1244 + (t1071 + qd[7]*k42)*c_right_shoulder_pan + k56*(t1245 + t1247)
-                        + k82*qd[0] + t1248*s_right_shoulder_lift)*s_right_shoulder_pan;
+  const double t1248 = c_right_elbow*t1243 + ((t1246 + t1242)*k62
+                                              - (t1227*t544 + t541*t1073 + c_right_shoulder_pan*t545 + t1075*t697))
+      + t1241*s_right_elbow;
+  const double t1249 = ((t1071 + qd[7]*k42)*c_right_shoulder_pan + k82*qd[0] + k56*(t1245 + t1247)
+                        - c_right_shoulder_lift*t1244 + t1248*s_right_shoulder_lift)*s_right_shoulder_pan;
   const double t1250 = t135*t1143;
   const double t1251 = t1145*t124;
   const double t1252 = t1192*c_left_wrist_2;
@@ -1865,33 +1872,34 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1258 = t1185 + t1188;
   const double t1259 = t10*t1210;
   const double t1260 = t1179 + t1183;
-  const double t1261 = t1250 + t1251 - t1252 + t1253 + k32*t1254 + k29*t1157 + k15*t1170 + t1255 + t1181*k43 - k10*t1256
-      + s_left_shoulder_pan*(t229 + t228 + k83*qd[1]) + (t1225 + t1226)*k9 - t1257*k1 + k33*t1159 + t1258*k4 + t1259
-      + t1156*k38 + k40*t1260;
-  const double t1262 = -c_right_shoulder_pan*((k78*qd[7] + t1071)*s_right_shoulder_pan + t1133 + k56*(t1134 + t1135))
-      + t1212 + k7*((t1207 + t1209 + t1214*t294)*s_left_shoulder_pan + c_left_shoulder_pan*(t1225 + t295*t1214 + t1226))
-      + t1249 + k63*((t1134 + t1214*t811 + t1135)*c_right_shoulder_pan
-                     - (t1245 + t814*k52*t1213 + t1247)*s_right_shoulder_pan) + c_left_shoulder_pan*t1261;
+  const double t1261 = t1250 + s_left_shoulder_pan*(t229 + (t228 + k83*qd[1]))
+      + (t1253 + (t1181*k43 + t1259 + t1156*k38)) + k29*t1157 + t1251 + k32*t1254 + (k15*t1170 + k33*t1159) + k40*t1260
+      + t1258*k4 - t1252 + t1255 - t1257*k1 - k10*t1256 + (t1225 + t1226)*k9;
+  const double t1262 = t1212 + (k7*((t1207 + (t1209 + t1214*t294))*s_left_shoulder_pan
+                                    + c_left_shoulder_pan*(t1225 + t295*t1214 + t1226)) + c_left_shoulder_pan*t1261
+                                + k63*((t1134 + t1214*t811 + t1135)*c_right_shoulder_pan
+                                       - (t1245 + t814*(k52*t1213) + t1247)*s_right_shoulder_pan)) + t1249
+      - c_right_shoulder_pan*((k78*qd[7] + t1071)*s_right_shoulder_pan + k56*(t1134 + t1135) + t1133);
   const double t1263 = -c_left_elbow*s_left_shoulder_lift - s_left_elbow*c_left_shoulder_lift;
   const double t1264 = -s_left_elbow*s_left_shoulder_lift + c_left_elbow*c_left_shoulder_lift;
   const double t1265 = -c_left_wrist_1*t1263 + t1264*s_left_wrist_1;
   const double t1266 = (qd[2] - t1)*c_left_shoulder_lift;
   const double t1267 = (-qd[2] + t1)*s_left_shoulder_lift;
-  const double t1268 = -s_left_elbow*t1266 + c_left_elbow*t1267 + qd[3]*t1263;
+  const double t1268 = qd[3]*t1263 - s_left_elbow*t1266 + c_left_elbow*t1267;
   const double t1269 = t1264*c_left_wrist_1 + s_left_wrist_1*t1263;
   const double t1270 = c_left_elbow*t1266 + t1264*qd[3] + s_left_elbow*t1267;
   const double t1271 = t1268*s_left_wrist_1 + t1269*qd[4] + c_left_wrist_1*t1270;
   const double t1272 = t1265*c_left_wrist_2;
-  const double t1273 = t1271*s_left_wrist_2 + t38 + qd[5]*t1272;
-  const double t1274 = s_left_wrist_1*t1270 - t1268*c_left_wrist_1 + qd[4]*t1265;
+  const double t1273 = t1271*s_left_wrist_2 + (t38 + qd[5]*t1272);
+  const double t1274 = s_left_wrist_1*t1270 + qd[4]*t1265 - t1268*c_left_wrist_1;
   const double t1275 = t1269*k20 + t1265*t340;
-  const double t1276 = t1273*k21 + t1272*t514 + k19*t1274 + t21*(t1269*k22 + t1275);
+  const double t1276 = t1273*k21 + (k19*t1274 + t21*(t1269*k22 + t1275)) + t1272*t514;
   const double t1277 = t1276*c_left_wrist_2;
   const double t1278 = t35*t1265;
   const double t1279 = t1269*t19;
   const double t1280 = t1278 + t1279;
   const double t1281 = t1265*s_left_wrist_2;
-  const double t1282 = -qd[5]*t1281 + t1271*c_left_wrist_2 + t22;
+  const double t1282 = t22 - qd[5]*t1281 + t1271*c_left_wrist_2;
   const double t1283 = c_left_shoulder_lift*t95;
   const double t1284 = -s_left_elbow*t1283;
   const double t1285 = t17*t1263 + t8 + t13*t1264;
@@ -1899,12 +1907,12 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1287 = t11*c_left_shoulder_lift + t8;
   const double t1288 = t10*t1286 + t1287*k10;
   const double t1289 = c_left_elbow*t1288;
-  const double t1290 = t1284 + k1*t1285 + t1289;
+  const double t1290 = t1284 + t1289 + k1*t1285;
   const double t1291 = c_left_elbow*t1283 + t87*t1264 + s_left_elbow*t1288;
   const double t1292 = t345*t1281 + (t1269*s_left_wrist_3 + t1272*c_left_wrist_3)*t211;
   const double t1293 = (-t1272*s_left_wrist_3 + t1269*c_left_wrist_3)*t208 + t347*t1281;
-  const double t1294 = -t85*t1281 + k22*t1282 + k24*(-t1290*c_left_wrist_1 + t86*t1269 + t1291*s_left_wrist_1
-                                                     - t1271*k17) + t1292*s_left_wrist_3 + t84*t1269 - t52*t1275
+  const double t1294 = t84*t1269 - t52*t1275 - t85*t1281 + k22*t1282
+      + k24*(t86*t1269 + t1291*s_left_wrist_1 - (t1290*c_left_wrist_1 + t1271*k17)) + t1292*s_left_wrist_3
       - c_left_wrist_3*t1293;
   const double t1295 = s_left_wrist_2*t1294;
   const double t1296 = t1284 + t1289;
@@ -1921,24 +1929,24 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1307 = -t1306*s_left_wrist_2;
   const double t1308 = t1272*t52;
   const double t1309 = t21*t1281;
-  const double t1310 = (t1308 + t1309 + t1274)*k5;
+  const double t1310 = (t1308 + t1274 + t1309)*k5;
   const double t1311 = t1310*c_left_wrist_2;
   const double t1312 = k3*(t1278 + t8 + t1279) + t1307 + t1311;
   const double t1313 = t1312*s_left_wrist_1;
   const double t1314 = t1305 + t1313;
   const double t1315 = t1264*t243 - t1304*s_left_wrist_1 + t1312*c_left_wrist_1;
   const double t1316 = t1315*s_left_elbow;
-  const double t1317 = t1305 + t1313 + k6*t1285;
+  const double t1317 = t1305 + k6*t1285 + t1313;
   const double t1318 = c_left_elbow*t1317;
-  const double t1319 = -s_left_shoulder_lift*(t1316 + t1318 + k41*t1287 + t10*t1051)
-      + (-s_left_elbow*t1317 + t1315*c_left_elbow + c_left_shoulder_lift*t241)*c_left_shoulder_lift;
+  const double t1319 = -s_left_shoulder_lift*(t1316 + (k41*t1287 + t10*t1051) + t1318)
+      + (c_left_shoulder_lift*t241 - s_left_elbow*t1317 + t1315*c_left_elbow)*c_left_shoulder_lift;
   const double t1320 = t1264*t124;
   const double t1321 = t1316 + t1318;
   const double t1322 = t1291*c_left_wrist_1;
   const double t1323 = t1290*s_left_wrist_1;
   const double t1324 = t1322 + t1323;
-  const double t1325 = t216*t1265 - t1277 + t8*k84 + k32*t1280 + t1295 + t1296*k40 + t1297 - t1299 + t1301 + k33*t1274
-      + k29*t1270 - k1*t1314 + k9*t1319 + t1320 - k10*t1321 + t1266*k38 + k4*t1324;
+  const double t1325 = t216*t1265 + t1266*k38 + (t8*k84 + t1301) + (t1297 - t1299) + k29*t1270 + t1320 + k32*t1280
+      + (t1296*k40 + k33*t1274) + k4*t1324 - t1277 + t1295 - k1*t1314 - k10*t1321 + k9*t1319;
   const double t1326 = t1306*c_left_wrist_2;
   const double t1327 = t136*t1263 + (t1326 + k6*t1268);
   const double t1328 = (t1310*s_left_wrist_2 + t34*t1269) + k3*t1271;
@@ -1947,24 +1955,25 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1331 = t60*t1286;
   const double t1332 = (t106*t1263 + t1331) + k1*t1268;
   const double t1333 = t1267*k10;
-  const double t1334 = (t1272*t32 + t1269*t21)*k19 + ((t1332 + k31*(t1269*t35 + t19*t1265) + t1333)*s_left_wrist_2
-                                                      + (t1322 + t1323 + k17*t1274 + t1265*t119)*c_left_wrist_2)*k5;
+  const double t1334 = (t1272*t32 + t1269*t21)*k19 + ((t1332 + t1333 + k31*(t1269*t35 + t19*t1265))*s_left_wrist_2
+                                                      + (t1322 + t1265*t119 + k17*t1274 + t1323)*c_left_wrist_2)*k5;
   const double t1335 = (t1293*s_left_wrist_3 + (c_left_wrist_3*t1292 + k22*(t1308 + t1309))) + (k30*t1274 + t1273*k19);
-  const double t1336 = t19*t1330 + t1265*t122 + (t1307 + t1311)*k17 + t8*k15 + t1334 + t1335;
+  const double t1336 = t19*t1330 + t8*k15 + t1265*t122 + (t1307 + t1311)*k17 + t1334 + t1335;
   const double t1337 = t1263*k12;
-  const double t1338 = (t1332 + t1333)*k3 + c_left_wrist_2*t1294 + t35*t1330 + k17*(t1302 + t1303) + t1271*k27
-      + t1276*s_left_wrist_2 + t1269*t73;
-  const double t1339 = t66*t1263 + t1298*t65 - t1336*c_left_wrist_1 + t13*t1337 + k6*(t1333 + t1331)
-      + k1*(t1326 + t1328) + s_left_wrist_1*t1338;
+  const double t1338 = (t1332 + t1333)*k3 + t35*t1330 + (t1271*k27 + t1269*t73) + k17*(t1302 + t1303)
+      + t1276*s_left_wrist_2 + c_left_wrist_2*t1294;
+  const double t1339 = t66*t1263 + (t1298*t65 + t13*t1337 + k6*(t1333 + t1331)) + k1*(t1326 + t1328)
+      - t1336*c_left_wrist_1 + s_left_wrist_1*t1338;
   const double t1340 = k0*s_left_shoulder_lift;
-  const double t1341 = t1336*s_left_wrist_1 + c_left_wrist_1*t1338 + t66*t1264 + t17*t1337 + k28*t1270 + t8*k12;
-  const double t1342 = -c_left_shoulder_lift*t128 + t1339*s_left_elbow + k36*t1266 + t132 + t10*t1340
+  const double t1341 = t1336*s_left_wrist_1 + (t66*t1264 + (t17*t1337 + t8*k12 + k28*t1270)) + c_left_wrist_1*t1338;
+  const double t1342 = k36*t1266 + t132 + t10*t1340 - c_left_shoulder_lift*t128 + t1339*s_left_elbow
       - c_left_elbow*t1341;
-  const double t1343 = t1339*c_left_elbow - s_left_shoulder_lift*t128 + (t1328 + t1327)*k10 - t11*t1340
-      + s_left_elbow*t1341 - t60*t1300;
+  const double t1343 = t1339*c_left_elbow + ((t1328 + t1327)*k10
+                                             - (s_left_shoulder_lift*t128 + (t11*t1340 + t60*t1300)))
+      + s_left_elbow*t1341;
   const double t1344 = c_left_shoulder_pan*t1325 + k7*(c_left_shoulder_pan*t1319
                                                        + s_left_shoulder_pan*(qd[1]*k53 + t1327 + t1329))
-      + s_left_shoulder_pan*(k85*qd[1] + c_left_shoulder_lift*t1342 + k86*t1 + (t1327 + t1329)*k9
+      + s_left_shoulder_pan*(k85*qd[1] + k86*t1 + (t1327 + t1329)*k9 + c_left_shoulder_lift*t1342
                              + t1343*s_left_shoulder_lift);
   const double t1345 = t496*s_left_wrist_2;
   const double t1346 = k24*c_left_wrist_2;
@@ -1989,12 +1998,12 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1365 = t1358*k5;
   const double t1366 = t1346*t32;
   const double t1367 = qd[5]*s_left_wrist_2 + t453;
-  const double t1368 = t19*k19 + k21*t1367 + t514*s_left_wrist_2 - t21*t1357;
+  const double t1368 = t19*k19 + k21*t1367 - t21*t1357 + t514*s_left_wrist_2;
   const double t1369 = (t1365 + t1366)*k17 + ((t1368*s_left_wrist_2 + t35*k89) - t5*k14);
-  const double t1370 = t1362*c_left_wrist_2 + k3*t1364 + t1369;
+  const double t1370 = t1362*c_left_wrist_2 + (k3*t1364 + t1369);
   const double t1371 = t1355*c_left_wrist_1 - s_left_wrist_1*t1356;
   const double t1372 = (t1371*c_left_wrist_2 + t1364*s_left_wrist_2)*k5;
-  const double t1373 = ((t340*t32 + t1360*s_left_wrist_3) + (t52*k22*s_left_wrist_2 + k64*t21*c_left_wrist_2))
+  const double t1373 = ((t340*t32 + t1360*s_left_wrist_3) + (t52*(k22*s_left_wrist_2) + k64*c_left_wrist_2*t21))
       + (c_left_wrist_3*t1359 + k19*t1367);
   const double t1374 = -t1345*s_left_wrist_2 + t1347*c_left_wrist_2;
   const double t1375 = t19*k90 + (t1373 + k17*t1374);
@@ -2002,16 +2011,16 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1377 = t1348 + t1349;
   const double t1378 = k1*t1377;
   const double t1379 = (t13*k11 + (k29*t65 - t124)) + t1378;
-  const double t1380 = t1370*s_left_wrist_1 - t1376*c_left_wrist_1 + t11*k91 + t1379;
+  const double t1380 = t1370*s_left_wrist_1 + (t11*k91 + t1379) - t1376*c_left_wrist_1;
   const double t1381 = t17*k92;
-  const double t1382 = t1381 + t1376*s_left_wrist_1 + t1370*c_left_wrist_1;
-  const double t1383 = t1352 + t1380*c_left_elbow + s_left_elbow*t1382 + t60*k38 - t135 + t11*k35;
+  const double t1382 = t1381 + t1370*c_left_wrist_1 + t1376*s_left_wrist_1;
+  const double t1383 = t1352 + (t60*k38 + t11*k35 - t135) + t1380*c_left_elbow + s_left_elbow*t1382;
   const double t1384 = t1380*s_left_elbow + t10*k93 - c_left_elbow*t1382;
-  const double t1385 = t1348 + t1350 + t11*k47;
+  const double t1385 = t1348 + (t1350 + t11*k47);
   const double t1386 = c_left_wrist_1*t1374;
-  const double t1387 = t1365 + t1366 + k46*t5;
+  const double t1387 = t1365 + (t1366 + k46*t5);
   const double t1388 = -s_left_wrist_1*t1387;
-  const double t1389 = t1386 - k48*t65 + t1388;
+  const double t1389 = t1386 + (t1388 - k48*t65);
   const double t1390 = s_left_wrist_1*t1374 + c_left_wrist_1*t1387;
   const double t1391 = t1390*c_left_elbow;
   const double t1392 = s_left_elbow*t1389 + t1391;
@@ -2023,33 +2032,33 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1398 = -t1397 - t1390*k1;
   const double t1399 = -t1392*k10 + t1398;
   const double t1400 = t1362*s_left_wrist_2;
-  const double t1401 = s_left_shoulder_pan*(s_left_shoulder_lift*t1383 + c_left_shoulder_lift*t1384 + k9*t1385)
-      + k7*(s_left_shoulder_pan*t1385 + c_left_shoulder_pan*t1396)
-      + c_left_shoulder_pan*(t1371*k4 + k6*t1356 + t1396*k9 + t1399 + t1400);
+  const double t1401 = s_left_shoulder_pan*(s_left_shoulder_lift*t1383 + k9*t1385 + c_left_shoulder_lift*t1384)
+      + (k7*(s_left_shoulder_pan*t1385 + c_left_shoulder_pan*t1396)
+         + c_left_shoulder_pan*(t1371*k4 + k6*t1356 + t1400 + t1399 + t1396*k9));
   const double t1402 = t1393 + c_left_shoulder_lift*(t1394 + t1395);
-  const double t1403 = k24*t1353*s_left_wrist_1 + t1361;
-  const double t1404 = t1403*c_left_wrist_2 + t13*k94 + t1369;
+  const double t1403 = k24*s_left_wrist_1*t1353 + t1361;
+  const double t1404 = t1403*c_left_wrist_2 + (t13*k94 + t1369);
   const double t1405 = t1353*c_left_wrist_1;
   const double t1406 = (c_left_wrist_2*t1405 + t1363*s_left_wrist_2)*k5;
   const double t1407 = t1406 + t1375;
-  const double t1408 = t1404*s_left_wrist_1 - c_left_wrist_1*t1407 + t1379;
-  const double t1409 = t1381 + t1407*s_left_wrist_1 + t1404*c_left_wrist_1;
+  const double t1408 = t1404*s_left_wrist_1 + t1379 - c_left_wrist_1*t1407;
+  const double t1409 = t1381 + t1404*c_left_wrist_1 + t1407*s_left_wrist_1;
   const double t1410 = t1408*s_left_elbow - c_left_elbow*t1409;
   const double t1411 = t1352 + t1408*c_left_elbow + s_left_elbow*t1409;
   const double t1412 = t1403*s_left_wrist_2;
   const double t1413 = k7*(c_left_shoulder_pan*t1402 + t1351*s_left_shoulder_pan)
-      + s_left_shoulder_pan*(c_left_shoulder_lift*t1410 + s_left_shoulder_lift*t1411 + t1351*k9)
-      + c_left_shoulder_pan*(t1412 + k4*t1405 + t1399 + k9*t1402);
+      + c_left_shoulder_pan*(t1412 + k4*t1405 + t1399 + k9*t1402)
+      + s_left_shoulder_pan*(c_left_shoulder_lift*t1410 + t1351*k9 + s_left_shoulder_lift*t1411);
   const double t1414 = t1386 + t1388;
   const double t1415 = t1391 + s_left_elbow*t1414;
   const double t1416 = c_left_shoulder_lift*(c_left_elbow*t1414 + t1395) - s_left_shoulder_lift*t1415;
   const double t1417 = t1361*s_left_wrist_2;
   const double t1418 = c_left_wrist_2*t1361 + t1369;
   const double t1419 = s_left_wrist_1*t1375 + t1418*c_left_wrist_1;
-  const double t1420 = t1378 - c_left_wrist_1*t1375 + t1418*s_left_wrist_1;
+  const double t1420 = t1378 + t1418*s_left_wrist_1 - c_left_wrist_1*t1375;
   const double t1421 = -c_left_elbow*t1419 + s_left_elbow*t1420;
   const double t1422 = c_left_elbow*t1420 + t1377*k10 + s_left_elbow*t1419;
-  const double t1423 = c_left_shoulder_pan*(t1416*k9 - k10*t1415 + t1417 + t1398)
+  const double t1423 = c_left_shoulder_pan*(t1416*k9 + (t1417 + t1398 - k10*t1415))
       + (c_left_shoulder_pan*t1416 + s_left_shoulder_pan*t1377)*k7
       + s_left_shoulder_pan*(k9*t1377 + c_left_shoulder_lift*t1421 + t1422*s_left_shoulder_lift);
   const double t1424 = t21*k95;
@@ -2063,18 +2072,18 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1432 = -t1431*s_left_shoulder_lift + c_left_shoulder_lift*(-s_left_elbow*t1430 + c_left_elbow*t1429);
   const double t1433 = t208*s_left_wrist_3;
   const double t1434 = c_left_wrist_3*t211;
-  const double t1435 = s_left_wrist_3*t1433 - k23*t32 + t52*k96 - c_left_wrist_3*t1434;
+  const double t1435 = s_left_wrist_3*t1433 + (t52*k96 - k23*t32) - c_left_wrist_3*t1434;
   const double t1436 = t1435*s_left_wrist_2;
   const double t1437 = t1426*c_left_wrist_2;
-  const double t1438 = c_left_wrist_2*t1435 + k97*t52 + t1424*s_left_wrist_2;
+  const double t1438 = c_left_wrist_2*t1435 + (k97*t52 + t1424*s_left_wrist_2);
   const double t1439 = c_left_wrist_3*t1433;
   const double t1440 = t1434*s_left_wrist_3;
-  const double t1441 = t1426*k17*s_left_wrist_2 + t1439 + t1440;
-  const double t1442 = s_left_wrist_1*t1438 - k1*t1437 - c_left_wrist_1*t1441;
+  const double t1441 = t1426*(k17*s_left_wrist_2) + t1439 + t1440;
+  const double t1442 = s_left_wrist_1*t1438 - (k1*t1437 + c_left_wrist_1*t1441);
   const double t1443 = s_left_wrist_1*t1441 + c_left_wrist_1*t1438;
   const double t1444 = s_left_elbow*t1442 - t1443*c_left_elbow;
   const double t1445 = s_left_elbow*t1443 - k10*t1437 + c_left_elbow*t1442;
-  const double t1446 = c_left_shoulder_pan*(-t1425 + k9*t1432 - t1431*k10 - k1*t1430 + t1436)
+  const double t1446 = c_left_shoulder_pan*(t1436 - (t1425 + k1*t1430 + t1431*k10) + k9*t1432)
       + k7*(-s_left_shoulder_pan*t1437 + c_left_shoulder_pan*t1432)
       + s_left_shoulder_pan*(c_left_shoulder_lift*t1444 - t1437*k9 + t1445*s_left_shoulder_lift);
   const double t1447 = t82*k21;
@@ -2092,7 +2101,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1459 = s_right_shoulder_lift*t1458;
   const double t1460 = c_right_shoulder_lift*t1458;
   const double t1461 = qd[9]*t1456 + t1459*c_right_elbow + s_right_elbow*t1460;
-  const double t1462 = t1460*c_right_elbow - s_right_elbow*t1459 + qd[9]*t1455;
+  const double t1462 = t1460*c_right_elbow + qd[9]*t1455 - s_right_elbow*t1459;
   const double t1463 = t1457*qd[10] + c_right_wrist_1*t1461 + t1462*s_right_wrist_1;
   const double t1464 = t1457*s_right_wrist_2;
   const double t1465 = c_right_wrist_2*t1457;
@@ -2103,23 +2112,23 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1470 = s_right_wrist_2*t1469;
   const double t1471 = t1468*t563;
   const double t1472 = t587*t1457;
-  const double t1473 = t1467 + t1470 + k3*(t1471 + t538 + t1472);
+  const double t1473 = t1467 + (t1470 + k3*(t1471 + t538 + t1472));
   const double t1474 = s_right_wrist_1*t1473;
   const double t1475 = t1468*t569 + t865*t1464;
-  const double t1476 = s_right_wrist_1*t1461 - t1462*c_right_wrist_1 + t1468*qd[10];
-  const double t1477 = -t1476*c_right_wrist_2 - t1464*qd[11] + t676;
+  const double t1476 = s_right_wrist_1*t1461 + t1468*qd[10] - t1462*c_right_wrist_1;
+  const double t1477 = t676 - t1464*qd[11] - t1476*c_right_wrist_2;
   const double t1478 = k5*t1477;
   const double t1479 = t1475 + t1457*t867 + t1478;
   const double t1480 = -c_right_wrist_1*t1479;
   const double t1481 = t538 + t558*t1456 + t1455*t556;
-  const double t1482 = t1474 + t1480 + t1481*k6;
+  const double t1482 = t1474 + (t1480 + t1481*k6);
   const double t1483 = t1482*c_right_elbow;
-  const double t1484 = -c_right_wrist_1*t1473 - s_right_wrist_1*t1479 + t874*t1455;
+  const double t1484 = t874*t1455 - s_right_wrist_1*t1479 - c_right_wrist_1*t1473;
   const double t1485 = -s_right_elbow*t1484;
-  const double t1486 = t539*s_right_shoulder_lift + c_right_shoulder_lift*t544 + t538;
+  const double t1486 = t539*s_right_shoulder_lift + t538 + c_right_shoulder_lift*t544;
   const double t1487 = c_right_shoulder_lift*t539;
-  const double t1488 = s_right_shoulder_lift*(t1483 + t1485 + k41*t1486)
-      + c_right_shoulder_lift*(c_right_elbow*t1484 + t1482*s_right_elbow + k47*t1487);
+  const double t1488 = s_right_shoulder_lift*(t1483 + k41*t1486 + t1485)
+      + c_right_shoulder_lift*(c_right_elbow*t1484 + k47*t1487 + t1482*s_right_elbow);
   const double t1489 = t1468*t760;
   const double t1490 = (t1489 + t754*t1456) + k6*t1461;
   const double t1491 = s_right_shoulder_lift*t668 + t1490;
@@ -2134,13 +2143,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1500 = k62*t1486;
   const double t1501 = t1500*c_right_elbow;
   const double t1502 = t1499 + t1501 + t1481*k61;
-  const double t1503 = t1498*c_right_elbow - t1500*s_right_elbow + t843*t1455;
-  const double t1504 = -t1464*t623 + t725*t1468 + k64*t1477 + c_right_wrist_3*t1495 + t1496*t568 + t1497*s_right_wrist_3
-      + k5*(c_right_wrist_1*t1502 + t1476*k60 + t1468*t634 + s_right_wrist_1*t1503);
+  const double t1503 = t1498*c_right_elbow + t843*t1455 - t1500*s_right_elbow;
+  const double t1504 = t725*t1468 + t1496*t568 - t1464*t623 + k64*t1477
+      + k5*(c_right_wrist_1*t1502 + s_right_wrist_1*t1503 + (t1476*k60 + t1468*t634)) + c_right_wrist_3*t1495
+      + t1497*s_right_wrist_3;
   const double t1505 = t598*t1468 + t573*t1465;
-  const double t1506 = -t1465*qd[11] + t1476*s_right_wrist_2 + t688;
+  const double t1506 = t688 - t1465*qd[11] + t1476*s_right_wrist_2;
   const double t1507 = k59*t1506;
-  const double t1508 = t623*t1465 + k22*t1505 + k58*t1463 + t1496*t598 + t1507;
+  const double t1508 = t623*t1465 + (k58*t1463 + t1496*t598) + (k22*t1505 + t1507);
   const double t1509 = c_right_wrist_1*t1503;
   const double t1510 = s_right_wrist_1*t1502;
   const double t1511 = (t1463*k33 + ((-t1504*s_right_wrist_2 + c_right_wrist_2*t1508) + k27*(t1471 + t1472)))
@@ -2156,31 +2166,31 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1520 = (-t1495*s_right_wrist_3 + ((t1464*t888 + t1465*t793)
                                                   + ((t1497*c_right_wrist_3 + t1506*k19) + t1463*k20))) + k19*t1505;
   const double t1521 = t1461*k61 + (t1517 + t784*t1456);
-  const double t1522 = k24*(-(t1521 - (t1468*t587 + t1457*t563)*k70 + t1516)*s_right_wrist_2
-                            + (-t1510 + t1509 + t1457*t634 + t1463*k60)*c_right_wrist_2);
-  const double t1523 = t563*t1519 + (t1467 + t1470)*k60 + t1520 + t538*k15 + t1522 + t882*t1457;
-  const double t1524 = k3*(t1521 + t1516) + t1508*s_right_wrist_2 + t1476*k27 + t1504*c_right_wrist_2 - t587*t1519
-      - t730*t1468 - (t1475 + t1478)*k60;
-  const double t1525 = (t1516 + t1517)*k6 + t1512*t612 - t1518*t556 - t732*t1456 - c_right_wrist_1*t1523
-      + (t1489 + t1492)*k61 + t1524*s_right_wrist_1;
-  const double t1526 = s_right_wrist_1*t1523 + t1518*t558 + t1455*t732 + t744 + t1462*k54 + t1524*c_right_wrist_1;
-  const double t1527 = -t541*t1494 - s_right_shoulder_lift*t697 - t1515*t544 + t1525*c_right_elbow + (t1492 + t1490)*k62
-      + t1526*s_right_elbow;
-  const double t1528 = t747 + t1526*c_right_elbow + t539*t1515 + c_right_shoulder_lift*t697 - t1525*s_right_elbow
-      + k36*t1460;
-  const double t1529 = (t1488*c_right_shoulder_pan - (t1491 + t1493 - qd[7]*k53)*s_right_shoulder_pan)*k63
-      - c_right_shoulder_pan*(t1514 + t538*k98 + t1488*k56) + s_right_shoulder_pan*
-      (t1527*s_right_shoulder_lift + k56*(t1491 + t1493) - t1528*c_right_shoulder_lift + qd[7]*k99 + t540*k86);
+  const double t1522 = k24*(-(t1521 + t1516 - (t1468*t587 + t1457*t563)*k70)*s_right_wrist_2
+                            + (t1463*k60 - t1510 + (t1509 + t1457*t634))*c_right_wrist_2);
+  const double t1523 = t563*t1519 + t538*k15 + t882*t1457 + (t1467 + t1470)*k60 + t1522 + t1520;
+  const double t1524 = k3*(t1521 + t1516) - t587*t1519 + (t1476*k27 - t730*t1468) - (t1475 + t1478)*k60
+      + t1508*s_right_wrist_2 + t1504*c_right_wrist_2;
+  const double t1525 = (t1516 + t1517)*k6 + t1512*t612 - t1518*t556 - t732*t1456 + (t1489 + t1492)*k61
+      + t1524*s_right_wrist_1 - c_right_wrist_1*t1523;
+  const double t1526 = s_right_wrist_1*t1523 + (t1518*t558 + t744 + t1462*k54 + t1455*t732 + t1524*c_right_wrist_1);
+  const double t1527 = (t1492 + t1490)*k62 - (t541*t1494 + t1515*t544 + s_right_shoulder_lift*t697)
+      + t1525*c_right_elbow + t1526*s_right_elbow;
+  const double t1528 = t747 + t539*t1515 + k36*t1460 + c_right_shoulder_lift*t697 + t1526*c_right_elbow
+      - t1525*s_right_elbow;
+  const double t1529 = (t1488*c_right_shoulder_pan - (t1491 - qd[7]*k53 + t1493)*s_right_shoulder_pan)*k63
+      - c_right_shoulder_pan*(t1514 + (t538*k98 + t1488*k56)) + s_right_shoulder_pan*
+      (t1527*s_right_shoulder_lift + (k56*(t1491 + t1493) + (qd[7]*k99 + t540*k86)) - t1528*c_right_shoulder_lift);
   const double t1530 = t568*s_right_wrist_2 + t598*c_right_wrist_2;
   const double t1531 = t1530*k5 + k24*t563;
   const double t1532 = s_right_wrist_2*t1006;
   const double t1533 = (t1531*s_right_wrist_2 - t587*k46) - c_right_wrist_2*t1532;
   const double t1534 = -k48*t556;
-  const double t1535 = t544*k47 + t1533 + t1534;
-  const double t1536 = c_right_wrist_2*t573*k5;
+  const double t1535 = t544*k47 + t1534 + t1533;
+  const double t1536 = c_right_wrist_2*k5*t573;
   const double t1537 = (-t587 + qd[11])*c_right_wrist_2;
   const double t1538 = k5*t1537;
-  const double t1539 = t1536 + t1538 + k46*t566;
+  const double t1539 = t1536 + k46*t566 + t1538;
   const double t1540 = c_right_wrist_2*t1531 + s_right_wrist_2*t1532;
   const double t1541 = -c_right_wrist_1*t1539 + s_right_wrist_1*t1540;
   const double t1542 = c_right_elbow*t1541;
@@ -2191,7 +2201,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1547 = t1546*s_right_shoulder_lift;
   const double t1548 = c_right_elbow*t1545;
   const double t1549 = s_right_elbow*t1541;
-  const double t1550 = t1547 + c_right_shoulder_lift*(-t541*k47 + t1548 + t1549);
+  const double t1550 = t1547 + c_right_shoulder_lift*(t1548 - t541*k47 + t1549);
   const double t1551 = t1533 + t1534;
   const double t1552 = t1551*k62;
   const double t1553 = k100*t558;
@@ -2210,9 +2220,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1565 = t1564 + k102*t544;
   const double t1566 = (t587 - qd[11])*s_right_wrist_2;
   const double t1567 = k59*t1566;
-  const double t1568 = k58*t563 + t1567 + s_right_wrist_2*t624 + t598*t1556;
+  const double t1568 = k58*t563 + t1567 + t598*t1556 + s_right_wrist_2*t624;
   const double t1569 = (-(t1536 + t1538)*k60 + (k14*t566 + t1568*s_right_wrist_2)) + t587*k89;
-  const double t1570 = c_right_wrist_2*t1563 + t1565*k3 + t1569;
+  const double t1570 = c_right_wrist_2*t1563 + (t1565*k3 + t1569);
   const double t1571 = t1530*k22 + (s_right_wrist_2*t1029 + (k19*t1566
       + (t1557*c_right_wrist_3 - t1555*s_right_wrist_3)));
   const double t1572 = t563*k103 + (t1571 + t1540*k60);
@@ -2223,31 +2233,31 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1577 = t1553 + c_right_wrist_1*t1570 + s_right_wrist_1*t1576;
   const double t1578 = t1533*k61;
   const double t1579 = (t662 + t663) + (-k69*t556 + t1578);
-  const double t1580 = -c_right_wrist_1*t1576 + k91*t544 + t1579 + s_right_wrist_1*t1570;
-  const double t1581 = t1552 + s_right_elbow*t1577 + t1580*c_right_elbow + k104*t544 + t541*k105;
+  const double t1580 = k91*t544 + t1579 + s_right_wrist_1*t1570 - c_right_wrist_1*t1576;
+  const double t1581 = t1552 + (k104*t544 + t541*k105) + s_right_elbow*t1577 + t1580*c_right_elbow;
   const double t1582 = t539*k93 - t1580*s_right_elbow + c_right_elbow*t1577;
   const double t1583 = t1568*c_right_wrist_2;
   const double t1584 = k61*t1541 + t1583;
   const double t1585 = t1584 + k62*t1546;
   const double t1586 = -s_right_wrist_2*t1563 + k3*(-t1573 - t1574);
-  const double t1587 = t1559*k40*s_right_elbow + t1586;
+  const double t1587 = t1559*(k40*s_right_elbow) + t1586;
   const double t1588 = k63*(-t1535*s_right_shoulder_pan + c_right_shoulder_pan*t1550)
-      + (t1581*s_right_shoulder_lift + t1535*k56 - t1582*c_right_shoulder_lift)*s_right_shoulder_pan
-      - c_right_shoulder_pan*(t1585 + t1587 + k56*t1550);
+      - c_right_shoulder_pan*(t1585 + t1587 + k56*t1550) + (t1581*s_right_shoulder_lift + t1535*k56
+                                                            - t1582*c_right_shoulder_lift)*s_right_shoulder_pan;
   const double t1589 = c_right_wrist_1*t1560;
   const double t1590 = k24*(-t1564*s_right_wrist_2 + c_right_wrist_2*t1589);
   const double t1591 = t1590 + t1572;
-  const double t1592 = s_right_wrist_1*t1560*k5 + t1558;
-  const double t1593 = c_right_wrist_2*t1592 + k106*t556 + t1569;
-  const double t1594 = t1591*s_right_wrist_1 + c_right_wrist_1*t1593 + t1553;
+  const double t1592 = s_right_wrist_1*k5*t1560 + t1558;
+  const double t1593 = c_right_wrist_2*t1592 + (k106*t556 + t1569);
+  const double t1594 = t1591*s_right_wrist_1 + (c_right_wrist_1*t1593 + t1553);
   const double t1595 = t1579 + s_right_wrist_1*t1593 - t1591*c_right_wrist_1;
   const double t1596 = t1552 + t1594*s_right_elbow + t1595*c_right_elbow;
   const double t1597 = -t1595*s_right_elbow + t1594*c_right_elbow;
   const double t1598 = t1547 + c_right_shoulder_lift*(t1548 + t1549);
   const double t1599 = k4*t1589 - s_right_wrist_2*t1592;
-  const double t1600 = (t1551*k56 + t1596*s_right_shoulder_lift - t1597*c_right_shoulder_lift)*s_right_shoulder_pan
-      - c_right_shoulder_pan*(t1585 + t1598*k56 + t1599) + k63*
-      (t1598*c_right_shoulder_pan - t1551*s_right_shoulder_pan);
+  const double t1600 = (t1551*k56 - t1597*c_right_shoulder_lift + t1596*s_right_shoulder_lift)*s_right_shoulder_pan
+      + (k63*(t1598*c_right_shoulder_pan - t1551*s_right_shoulder_pan)
+         - c_right_shoulder_pan*(t1585 + t1599 + t1598*k56));
   const double t1601 = t1543 + t1544;
   const double t1602 = t1542 - t1601*s_right_elbow;
   const double t1603 = s_right_shoulder_lift*t1602 + (t1601*c_right_elbow + t1549)*c_right_shoulder_lift;
@@ -2255,25 +2265,25 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1605 = k62*t1602 + t1604;
   const double t1606 = t1558*c_right_wrist_2 + t1569;
   const double t1607 = t1606*c_right_wrist_1 + s_right_wrist_1*t1572;
-  const double t1608 = -c_right_wrist_1*t1572 + t1578 + t1606*s_right_wrist_1;
+  const double t1608 = t1578 + t1606*s_right_wrist_1 - c_right_wrist_1*t1572;
   const double t1609 = t1607*s_right_elbow + k62*t1533 + c_right_elbow*t1608;
   const double t1610 = t1607*c_right_elbow - s_right_elbow*t1608;
-  const double t1611 = -(k56*t1603 + t1605 + t1584)*c_right_shoulder_pan
-      + (t1609*s_right_shoulder_lift + k56*t1533 - c_right_shoulder_lift*t1610)*s_right_shoulder_pan
-      + (c_right_shoulder_pan*t1603 - t1533*s_right_shoulder_pan)*k63;
+  const double t1611 = (c_right_shoulder_pan*t1603 - t1533*s_right_shoulder_pan)*k63
+      - (k56*t1603 + (t1605 + t1584))*c_right_shoulder_pan + (t1609*s_right_shoulder_lift
+      + (k56*t1533 - c_right_shoulder_lift*t1610))*s_right_shoulder_pan;
   const double t1612 = t573*k2;
   const double t1613 = t1612*c_right_wrist_2;
   const double t1614 = t655*c_right_wrist_3;
   const double t1615 = -t1614*s_right_wrist_3;
   const double t1616 = t655*s_right_wrist_3;
   const double t1617 = c_right_wrist_3*t1616;
-  const double t1618 = t1615 + t1612*s_right_wrist_2*k60 + t1617;
+  const double t1618 = t1615 + t1612*(s_right_wrist_2*k60) + t1617;
   const double t1619 = k107*t598;
-  const double t1620 = t725 + c_right_wrist_3*t1614 + s_right_wrist_3*t1616 + t568*k96;
-  const double t1621 = t1619*s_right_wrist_2 + c_right_wrist_2*t1620 + t568*k97;
+  const double t1620 = t725 + t568*k96 + c_right_wrist_3*t1614 + s_right_wrist_3*t1616;
+  const double t1621 = t1619*s_right_wrist_2 + t568*k97 + c_right_wrist_2*t1620;
   const double t1622 = s_right_wrist_1*t1618 + c_right_wrist_1*t1621;
-  const double t1623 = -c_right_wrist_1*t1618 + s_right_wrist_1*t1621 - t1613*k61;
-  const double t1624 = -t1613*k62 + t1622*s_right_elbow + c_right_elbow*t1623;
+  const double t1623 = s_right_wrist_1*t1621 - (c_right_wrist_1*t1618 + t1613*k61);
+  const double t1624 = t1622*s_right_elbow - t1613*k62 + c_right_elbow*t1623;
   const double t1625 = t1622*c_right_elbow - s_right_elbow*t1623;
   const double t1626 = t1612*s_right_wrist_2;
   const double t1627 = t568*k2;
@@ -2284,9 +2294,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t1632 = -s_right_wrist_2*t1620 + t1619*c_right_wrist_2;
   const double t1633 = t1628*k61;
   const double t1634 = t1633 + k62*t1630;
-  const double t1635 = (t1624*s_right_shoulder_lift - t1613*k56 - c_right_shoulder_lift*t1625)*s_right_shoulder_pan
-      - (k56*t1631 + t1632 + t1634)*c_right_shoulder_pan + k63*
-      (t1613*s_right_shoulder_pan + c_right_shoulder_pan*t1631);
+  const double t1635 = (t1624*s_right_shoulder_lift - (t1613*k56 + c_right_shoulder_lift*t1625))*s_right_shoulder_pan
+      + (k63*(t1613*s_right_shoulder_pan + c_right_shoulder_pan*t1631)
+         - (k56*t1631 + (t1632 + t1634))*c_right_shoulder_pan);
   const double t1636 = -t631*k59;
   const double t1637 = t654*k59;
   const double t1638 = t1636*s_right_wrist_3 + t1637*c_right_wrist_3;
@@ -2331,154 +2341,81 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
       + c_right_shoulder_pan*t1047;  // (0, 12)
   dtau_dq[13] = 0.0;  // (1, 0)
   dtau_dq[14] = -t1050;  // (1, 1)
-  dtau_dq[15] = -(-c_left_shoulder_lift*t371 + t372*s_left_shoulder_lift + t284);  // (1, 2)
+  dtau_dq[15] = -(t372*s_left_shoulder_lift - c_left_shoulder_lift*t371 + t284);  // (1, 2)
   dtau_dq[16] = -(-t448*c_left_shoulder_lift + t449*s_left_shoulder_lift);  // (1, 3)
   dtau_dq[17] = -(-c_left_shoulder_lift*t491 + t490*s_left_shoulder_lift);  // (1, 4)
   dtau_dq[18] = -(t523*s_left_shoulder_lift - c_left_shoulder_lift*t524);  // (1, 5)
   dtau_dq[19] = -(-c_left_shoulder_lift*t536 + t537*s_left_shoulder_lift);  // (1, 6)
-  dtau_dq[20] = 0.0;  // (1, 7)
-  dtau_dq[21] = 0.0;  // (1, 8)
-  dtau_dq[22] = 0.0;  // (1, 9)
-  dtau_dq[23] = 0.0;  // (1, 10)
-  dtau_dq[24] = 0.0;  // (1, 11)
-  dtau_dq[25] = 0.0;  // (1, 12)
-  dtau_dq[26] = 0.0;  // (2, 0)
-  dtau_dq[27] = -(t251*k10 + t1051*t92 + k75*t3 - t285 - t287 + k0*t45 + t1054);  // (2, 1)
-  dtau_dq[28] = -(t1056 + t1058 + t376*k43 + t377*k10 + t141*k0 - t383 + t373);  // (2, 2)
+  for (int i = 20; i <= 26; ++i) dtau_dq[i] = 0.0;  // (1, 7) to (2, 0): zero
+  dtau_dq[27] = -(t251*k10 + (t1051*t92 + (k75*t3 - t287) + (k0*t45 - t285)) + t1054);  // (2, 1)
+  dtau_dq[28] = -(t1056 + (t376*k43 + (t141*k0 + (t373 - t383))) + t1058 + t377*k10);  // (2, 2)
   dtau_dq[29] = -(t1059 + t1062 + t411*k10);  // (2, 3)
   dtau_dq[30] = -(t1063 + t1064 + k10*t476);  // (2, 4)
   dtau_dq[31] = -(t1065 + t504*k10 + t1067);  // (2, 5)
   dtau_dq[32] = t1068;  // (2, 6)
-  dtau_dq[33] = 0.0;  // (2, 7)
-  dtau_dq[34] = 0.0;  // (2, 8)
-  dtau_dq[35] = 0.0;  // (2, 9)
-  dtau_dq[36] = 0.0;  // (2, 10)
-  dtau_dq[37] = 0.0;  // (2, 11)
-  dtau_dq[38] = 0.0;  // (2, 12)
-  dtau_dq[39] = 0.0;  // (3, 0)
+  for (int i = 33; i <= 39; ++i) dtau_dq[i] = 0.0;  // (2, 7) to (3, 0): zero
   dtau_dq[40] = -(k76*t3 + t1054);  // (3, 1)
   dtau_dq[41] = -(t1056 + t1058);  // (3, 2)
   dtau_dq[42] = -(t1059 + t1062);  // (3, 3)
   dtau_dq[43] = -(t1063 + t1064);  // (3, 4)
   dtau_dq[44] = -(t1065 + t1067);  // (3, 5)
   dtau_dq[45] = t1068;  // (3, 6)
-  dtau_dq[46] = 0.0;  // (3, 7)
-  dtau_dq[47] = 0.0;  // (3, 8)
-  dtau_dq[48] = 0.0;  // (3, 9)
-  dtau_dq[49] = 0.0;  // (3, 10)
-  dtau_dq[50] = 0.0;  // (3, 11)
-  dtau_dq[51] = 0.0;  // (3, 12)
-  dtau_dq[52] = 0.0;  // (4, 0)
+  for (int i = 46; i <= 52; ++i) dtau_dq[i] = 0.0;  // (3, 7) to (4, 0): zero
   dtau_dq[53] = -(k16*t3 + t1053);  // (4, 1)
   dtau_dq[54] = -(t1057 + t1055);  // (4, 2)
   dtau_dq[55] = -(t1060 + t1061);  // (4, 3)
   dtau_dq[56] = -t1063;  // (4, 4)
   dtau_dq[57] = -(t1066 + t1065);  // (4, 5)
   dtau_dq[58] = t1068;  // (4, 6)
-  dtau_dq[59] = 0.0;  // (4, 7)
-  dtau_dq[60] = 0.0;  // (4, 8)
-  dtau_dq[61] = 0.0;  // (4, 9)
-  dtau_dq[62] = 0.0;  // (4, 10)
-  dtau_dq[63] = 0.0;  // (4, 11)
-  dtau_dq[64] = 0.0;  // (4, 12)
-  dtau_dq[65] = 0.0;  // (5, 0)
+  for (int i = 59; i <= 65; ++i) dtau_dq[i] = 0.0;  // (4, 7) to (5, 0): zero
   dtau_dq[66] = t113 + t121;  // (5, 1)
   dtau_dq[67] = t364 + t365;  // (5, 2)
   dtau_dq[68] = t442 + t443;  // (5, 3)
   dtau_dq[69] = t483 + t484;  // (5, 4)
   dtau_dq[70] = t518 + t519;  // (5, 5)
   dtau_dq[71] = t533;  // (5, 6)
-  dtau_dq[72] = 0.0;  // (5, 7)
-  dtau_dq[73] = 0.0;  // (5, 8)
-  dtau_dq[74] = 0.0;  // (5, 9)
-  dtau_dq[75] = 0.0;  // (5, 10)
-  dtau_dq[76] = 0.0;  // (5, 11)
-  dtau_dq[77] = 0.0;  // (5, 12)
-  dtau_dq[78] = 0.0;  // (6, 0)
+  for (int i = 72; i <= 78; ++i) dtau_dq[i] = 0.0;  // (5, 7) to (6, 0): zero
   dtau_dq[79] = -t108*k21;  // (6, 1)
   dtau_dq[80] = -t343*k21;  // (6, 2)
   dtau_dq[81] = -t430*k21;  // (6, 3)
   dtau_dq[82] = -t472*k21;  // (6, 4)
   dtau_dq[83] = -k21*t515;  // (6, 5)
-  dtau_dq[84] = 0.0;  // (6, 6)
-  dtau_dq[85] = 0.0;  // (6, 7)
-  dtau_dq[86] = 0.0;  // (6, 8)
-  dtau_dq[87] = 0.0;  // (6, 9)
-  dtau_dq[88] = 0.0;  // (6, 10)
-  dtau_dq[89] = 0.0;  // (6, 11)
-  dtau_dq[90] = 0.0;  // (6, 12)
-  dtau_dq[91] = 0.0;  // (7, 0)
-  dtau_dq[92] = 0.0;  // (7, 1)
-  dtau_dq[93] = 0.0;  // (7, 2)
-  dtau_dq[94] = 0.0;  // (7, 3)
-  dtau_dq[95] = 0.0;  // (7, 4)
-  dtau_dq[96] = 0.0;  // (7, 5)
-  dtau_dq[97] = 0.0;  // (7, 6)
+  for (int i = 84; i <= 97; ++i) dtau_dq[i] = 0.0;  // (6, 6) to (7, 6): zero
   dtau_dq[98] = -t1069;  // (7, 7)
-  dtau_dq[99] = -(-t804 + c_right_shoulder_lift*t900 + s_right_shoulder_lift*t897 + t809);  // (7, 8)
+  dtau_dq[99] = -(c_right_shoulder_lift*t900 - t804 + (s_right_shoulder_lift*t897 + t809));  // (7, 8)
   dtau_dq[100] = -(c_right_shoulder_lift*t960 + t959*s_right_shoulder_lift);  // (7, 9)
   dtau_dq[101] = -(s_right_shoulder_lift*t990 + t989*c_right_shoulder_lift);  // (7, 10)
   dtau_dq[102] = -(t1036*c_right_shoulder_lift + s_right_shoulder_lift*t1035);  // (7, 11)
   dtau_dq[103] = -(t1045*s_right_shoulder_lift + t1046*c_right_shoulder_lift);  // (7, 12)
-  dtau_dq[104] = 0.0;  // (8, 0)
-  dtau_dq[105] = 0.0;  // (8, 1)
-  dtau_dq[106] = 0.0;  // (8, 2)
-  dtau_dq[107] = 0.0;  // (8, 3)
-  dtau_dq[108] = 0.0;  // (8, 4)
-  dtau_dq[109] = 0.0;  // (8, 5)
-  dtau_dq[110] = 0.0;  // (8, 6)
+  for (int i = 104; i <= 110; ++i) dtau_dq[i] = 0.0;  // (8, 0) to (8, 6): zero
   dtau_dq[111] = t773 + t778;  // (8, 7)
   dtau_dq[112] = t877 + t880;  // (8, 8)
   dtau_dq[113] = t943 + t944;  // (8, 9)
   dtau_dq[114] = t999 + t1000;  // (8, 10)
   dtau_dq[115] = t1021 + t1027;  // (8, 11)
   dtau_dq[116] = t1070;  // (8, 12)
-  dtau_dq[117] = 0.0;  // (9, 0)
-  dtau_dq[118] = 0.0;  // (9, 1)
-  dtau_dq[119] = 0.0;  // (9, 2)
-  dtau_dq[120] = 0.0;  // (9, 3)
-  dtau_dq[121] = 0.0;  // (9, 4)
-  dtau_dq[122] = 0.0;  // (9, 5)
-  dtau_dq[123] = 0.0;  // (9, 6)
+  for (int i = 117; i <= 123; ++i) dtau_dq[i] = 0.0;  // (9, 0) to (9, 6): zero
   dtau_dq[124] = k77*t546 + t777;  // (9, 7)
   dtau_dq[125] = t856 + t871;  // (9, 8)
   dtau_dq[126] = t944 + t942;  // (9, 9)
   dtau_dq[127] = t1000 + t996;  // (9, 10)
   dtau_dq[128] = t1021 + t1026;  // (9, 11)
   dtau_dq[129] = t1070;  // (9, 12)
-  dtau_dq[130] = 0.0;  // (10, 0)
-  dtau_dq[131] = 0.0;  // (10, 1)
-  dtau_dq[132] = 0.0;  // (10, 2)
-  dtau_dq[133] = 0.0;  // (10, 3)
-  dtau_dq[134] = 0.0;  // (10, 4)
-  dtau_dq[135] = 0.0;  // (10, 5)
-  dtau_dq[136] = 0.0;  // (10, 6)
+  for (int i = 130; i <= 136; ++i) dtau_dq[i] = 0.0;  // (10, 0) to (10, 6): zero
   dtau_dq[137] = t546*k18 + t776;  // (10, 7)
   dtau_dq[138] = t858 + t856;  // (10, 8)
   dtau_dq[139] = t937 + t941;  // (10, 9)
   dtau_dq[140] = t1000 + t995;  // (10, 10)
   dtau_dq[141] = t1021 + t1025;  // (10, 11)
   dtau_dq[142] = t1070;  // (10, 12)
-  dtau_dq[143] = 0.0;  // (11, 0)
-  dtau_dq[144] = 0.0;  // (11, 1)
-  dtau_dq[145] = 0.0;  // (11, 2)
-  dtau_dq[146] = 0.0;  // (11, 3)
-  dtau_dq[147] = 0.0;  // (11, 4)
-  dtau_dq[148] = 0.0;  // (11, 5)
-  dtau_dq[149] = 0.0;  // (11, 6)
+  for (int i = 143; i <= 149; ++i) dtau_dq[i] = 0.0;  // (11, 0) to (11, 6): zero
   dtau_dq[150] = -(t735 + t740);  // (11, 7)
   dtau_dq[151] = -(t887 + t889);  // (11, 8)
   dtau_dq[152] = -(t951 + t952);  // (11, 9)
   dtau_dq[153] = -(t984 + t985);  // (11, 10)
   dtau_dq[154] = -(t1028 + t1030);  // (11, 11)
   dtau_dq[155] = -t1040;  // (11, 12)
-  dtau_dq[156] = 0.0;  // (12, 0)
-  dtau_dq[157] = 0.0;  // (12, 1)
-  dtau_dq[158] = 0.0;  // (12, 2)
-  dtau_dq[159] = 0.0;  // (12, 3)
-  dtau_dq[160] = 0.0;  // (12, 4)
-  dtau_dq[161] = 0.0;  // (12, 5)
-  dtau_dq[162] = 0.0;  // (12, 6)
+  for (int i = 156; i <= 162; ++i) dtau_dq[i] = 0.0;  // (12, 0) to (12, 6): zero
   dtau_dq[163] = t705;  // (12, 7)
   dtau_dq[164] = t851;  // (12, 8)
   dtau_dq[165] = t928;  // (12, 9)
@@ -2506,25 +2443,15 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[17] = -(s_left_shoulder_lift*t1421 - c_left_shoulder_lift*t1422);  // (1, 4)
   dtau_dqd[18] = -(t1444*s_left_shoulder_lift - t1445*c_left_shoulder_lift);  // (1, 5)
   dtau_dqd[19] = -(-c_left_shoulder_lift*t1454 + s_left_shoulder_lift*t1453);  // (1, 6)
-  dtau_dqd[20] = 0.0;  // (1, 7)
-  dtau_dqd[21] = 0.0;  // (1, 8)
-  dtau_dqd[22] = 0.0;  // (1, 9)
-  dtau_dqd[23] = 0.0;  // (1, 10)
-  dtau_dqd[24] = 0.0;  // (1, 11)
-  dtau_dqd[25] = 0.0;  // (1, 12)
-  dtau_dqd[26] = -(k0*t1156 - t1250 + t1648 + t1136*k50 + t1181*k41 - t1259 + t1256*k10);  // (2, 0)
-  dtau_dqd[27] = -(t1650 + t8*k50 - t1301 - t1297 + k10*t1321 + k0*t1266);  // (2, 1)
+  for (int i = 20; i <= 25; ++i) dtau_dqd[i] = 0.0;  // (1, 7) to (1, 12): zero
+  dtau_dqd[26] = -(k0*t1156 + (t1136*k50 + t1181*k41) - t1259 - t1250 + t1256*k10 + t1648);  // (2, 0)
+  dtau_dqd[27] = -(t1650 + (t8*k50 - t1301 + k0*t1266 - t1297 + k10*t1321));  // (2, 1)
   dtau_dqd[28] = -(t1651 + t1653 + t1654);  // (2, 2)
   dtau_dqd[29] = -(t1655 + t1652 + t1654);  // (2, 3)
   dtau_dqd[30] = -(t1656 + t1652 + t1415*k10);  // (2, 4)
   dtau_dqd[31] = -(t1657 + t1431*k10 + t1658);  // (2, 5)
   dtau_dqd[32] = t1659;  // (2, 6)
-  dtau_dqd[33] = 0.0;  // (2, 7)
-  dtau_dqd[34] = 0.0;  // (2, 8)
-  dtau_dqd[35] = 0.0;  // (2, 9)
-  dtau_dqd[36] = 0.0;  // (2, 10)
-  dtau_dqd[37] = 0.0;  // (2, 11)
-  dtau_dqd[38] = 0.0;  // (2, 12)
+  for (int i = 33; i <= 38; ++i) dtau_dqd[i] = 0.0;  // (2, 7) to (2, 12): zero
   dtau_dqd[39] = -(t1648 + k77*t1136);  // (3, 0)
   dtau_dqd[40] = -(k77*t8 + t1650);  // (3, 1)
   dtau_dqd[41] = -(t1651 + t1653);  // (3, 2)
@@ -2532,12 +2459,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[43] = -(t1656 + t1652);  // (3, 4)
   dtau_dqd[44] = -(t1657 + t1658);  // (3, 5)
   dtau_dqd[45] = t1659;  // (3, 6)
-  dtau_dqd[46] = 0.0;  // (3, 7)
-  dtau_dqd[47] = 0.0;  // (3, 8)
-  dtau_dqd[48] = 0.0;  // (3, 9)
-  dtau_dqd[49] = 0.0;  // (3, 10)
-  dtau_dqd[50] = 0.0;  // (3, 11)
-  dtau_dqd[51] = 0.0;  // (3, 12)
+  for (int i = 46; i <= 51; ++i) dtau_dqd[i] = 0.0;  // (3, 7) to (3, 12): zero
   dtau_dqd[52] = -(t1136*k18 + t1647);  // (4, 0)
   dtau_dqd[53] = -(t8*k18 + t1649);  // (4, 1)
   dtau_dqd[54] = -(t1651 + t1397);  // (4, 2)
@@ -2545,12 +2467,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[56] = -(t1656 + t1397);  // (4, 4)
   dtau_dqd[57] = -t1658;  // (4, 5)
   dtau_dqd[58] = t1659;  // (4, 6)
-  dtau_dqd[59] = 0.0;  // (4, 7)
-  dtau_dqd[60] = 0.0;  // (4, 8)
-  dtau_dqd[61] = 0.0;  // (4, 9)
-  dtau_dqd[62] = 0.0;  // (4, 10)
-  dtau_dqd[63] = 0.0;  // (4, 11)
-  dtau_dqd[64] = 0.0;  // (4, 12)
+  for (int i = 59; i <= 64; ++i) dtau_dqd[i] = 0.0;  // (4, 7) to (4, 12): zero
   dtau_dqd[65] = t1168 + t1189;  // (5, 0)
   dtau_dqd[66] = t1334 + t1335;  // (5, 1)
   dtau_dqd[67] = t1372 + t1660;  // (5, 2)
@@ -2558,32 +2475,16 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[69] = t1660;  // (5, 4)
   dtau_dqd[70] = t1439 + t1440;  // (5, 5)
   dtau_dqd[71] = t1450;  // (5, 6)
-  dtau_dqd[72] = 0.0;  // (5, 7)
-  dtau_dqd[73] = 0.0;  // (5, 8)
-  dtau_dqd[74] = 0.0;  // (5, 9)
-  dtau_dqd[75] = 0.0;  // (5, 10)
-  dtau_dqd[76] = 0.0;  // (5, 11)
-  dtau_dqd[77] = 0.0;  // (5, 12)
+  for (int i = 72; i <= 77; ++i) dtau_dqd[i] = 0.0;  // (5, 7) to (5, 12): zero
   dtau_dqd[78] = -k21*t1167;  // (6, 0)
   dtau_dqd[79] = -t1273*k21;  // (6, 1)
   dtau_dqd[80] = t1661;  // (6, 2)
   dtau_dqd[81] = t1661;  // (6, 3)
   dtau_dqd[82] = t1661;  // (6, 4)
   dtau_dqd[83] = -t21*k21;  // (6, 5)
-  dtau_dqd[84] = 0.0;  // (6, 6)
-  dtau_dqd[85] = 0.0;  // (6, 7)
-  dtau_dqd[86] = 0.0;  // (6, 8)
-  dtau_dqd[87] = 0.0;  // (6, 9)
-  dtau_dqd[88] = 0.0;  // (6, 10)
-  dtau_dqd[89] = 0.0;  // (6, 11)
-  dtau_dqd[90] = 0.0;  // (6, 12)
+  for (int i = 84; i <= 90; ++i) dtau_dqd[i] = 0.0;  // (6, 6) to (6, 12): zero
   dtau_dqd[91] = -(c_right_shoulder_lift*t1248 + t1646*t811 + s_right_shoulder_lift*t1244);  // (7, 0)
-  dtau_dqd[92] = 0.0;  // (7, 1)
-  dtau_dqd[93] = 0.0;  // (7, 2)
-  dtau_dqd[94] = 0.0;  // (7, 3)
-  dtau_dqd[95] = 0.0;  // (7, 4)
-  dtau_dqd[96] = 0.0;  // (7, 5)
-  dtau_dqd[97] = 0.0;  // (7, 6)
+  for (int i = 92; i <= 97; ++i) dtau_dqd[i] = 0.0;  // (7, 1) to (7, 6): zero
   dtau_dqd[98] = -(t1528*s_right_shoulder_lift + t1527*c_right_shoulder_lift);  // (7, 7)
   dtau_dqd[99] = -(t1581*c_right_shoulder_lift + t1582*s_right_shoulder_lift);  // (7, 8)
   dtau_dqd[100] = -(t1597*s_right_shoulder_lift + c_right_shoulder_lift*t1596);  // (7, 9)
@@ -2591,12 +2492,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[102] = -(s_right_shoulder_lift*t1625 + c_right_shoulder_lift*t1624);  // (7, 11)
   dtau_dqd[103] = -(c_right_shoulder_lift*t1644 + s_right_shoulder_lift*t1643);  // (7, 12)
   dtau_dqd[104] = t1133 + t1074*k50;  // (8, 0)
-  dtau_dqd[105] = 0.0;  // (8, 1)
-  dtau_dqd[106] = 0.0;  // (8, 2)
-  dtau_dqd[107] = 0.0;  // (8, 3)
-  dtau_dqd[108] = 0.0;  // (8, 4)
-  dtau_dqd[109] = 0.0;  // (8, 5)
-  dtau_dqd[110] = 0.0;  // (8, 6)
+  for (int i = 105; i <= 110; ++i) dtau_dqd[i] = 0.0;  // (8, 1) to (8, 6): zero
   dtau_dqd[111] = t1514 + t538*k50;  // (8, 7)
   dtau_dqd[112] = t1585 + t1587;  // (8, 8)
   dtau_dqd[113] = t1585 + t1599;  // (8, 9)
@@ -2604,12 +2500,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[115] = t1632 + t1634;  // (8, 11)
   dtau_dqd[116] = t1662;  // (8, 12)
   dtau_dqd[117] = t1128 + t1074*k77;  // (9, 0)
-  dtau_dqd[118] = 0.0;  // (9, 1)
-  dtau_dqd[119] = 0.0;  // (9, 2)
-  dtau_dqd[120] = 0.0;  // (9, 3)
-  dtau_dqd[121] = 0.0;  // (9, 4)
-  dtau_dqd[122] = 0.0;  // (9, 5)
-  dtau_dqd[123] = 0.0;  // (9, 6)
+  for (int i = 118; i <= 123; ++i) dtau_dqd[i] = 0.0;  // (9, 1) to (9, 6): zero
   dtau_dqd[124] = k77*t538 + t1513;  // (9, 7)
   dtau_dqd[125] = t1587 + t1584;  // (9, 8)
   dtau_dqd[126] = t1599 + t1584;  // (9, 9)
@@ -2617,12 +2508,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[128] = t1633 + t1632;  // (9, 11)
   dtau_dqd[129] = t1662;  // (9, 12)
   dtau_dqd[130] = t1126 + t1074*k18;  // (10, 0)
-  dtau_dqd[131] = 0.0;  // (10, 1)
-  dtau_dqd[132] = 0.0;  // (10, 2)
-  dtau_dqd[133] = 0.0;  // (10, 3)
-  dtau_dqd[134] = 0.0;  // (10, 4)
-  dtau_dqd[135] = 0.0;  // (10, 5)
-  dtau_dqd[136] = 0.0;  // (10, 6)
+  for (int i = 131; i <= 136; ++i) dtau_dqd[i] = 0.0;  // (10, 1) to (10, 6): zero
   dtau_dqd[137] = t1511 + t538*k18;  // (10, 7)
   dtau_dqd[138] = t1586 + t1583;  // (10, 8)
   dtau_dqd[139] = t1583 + t1599;  // (10, 9)
@@ -2630,12 +2516,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[141] = t1632;  // (10, 11)
   dtau_dqd[142] = t1662;  // (10, 12)
   dtau_dqd[143] = -(t1238 + t1239);  // (11, 0)
-  dtau_dqd[144] = 0.0;  // (11, 1)
-  dtau_dqd[145] = 0.0;  // (11, 2)
-  dtau_dqd[146] = 0.0;  // (11, 3)
-  dtau_dqd[147] = 0.0;  // (11, 4)
-  dtau_dqd[148] = 0.0;  // (11, 5)
-  dtau_dqd[149] = 0.0;  // (11, 6)
+  for (int i = 144; i <= 149; ++i) dtau_dqd[i] = 0.0;  // (11, 1) to (11, 6): zero
   dtau_dqd[150] = -(t1520 + t1522);  // (11, 7)
   dtau_dqd[151] = -(t1663 + t1575);  // (11, 8)
   dtau_dqd[152] = -(t1663 + t1590);  // (11, 9)
@@ -2643,12 +2524,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[154] = -(t1615 + t1617);  // (11, 11)
   dtau_dqd[155] = -t1640;  // (11, 12)
   dtau_dqd[156] = t1106;  // (12, 0)
-  dtau_dqd[157] = 0.0;  // (12, 1)
-  dtau_dqd[158] = 0.0;  // (12, 2)
-  dtau_dqd[159] = 0.0;  // (12, 3)
-  dtau_dqd[160] = 0.0;  // (12, 4)
-  dtau_dqd[161] = 0.0;  // (12, 5)
-  dtau_dqd[162] = 0.0;  // (12, 6)
+  for (int i = 157; i <= 162; ++i) dtau_dqd[i] = 0.0;  // (12, 1) to (12, 6): zero
   dtau_dqd[163] = t1507;  // (12, 7)
   dtau_dqd[164] = t1567;  // (12, 8)
   dtau_dqd[165] = t1567;  // (12, 9)

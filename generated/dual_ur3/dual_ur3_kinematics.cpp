@@ -44,7 +44,7 @@ void jacobian(const double* q, double* J) noexcept {
   const double t18 = -t17*k4;
   const double t19 = t18 + c_left_shoulder_pan*k3;
   const double t20 = k2*t13 + t19;
-  const double t21 = t16 + t20 - s_left_shoulder_pan*c_left_shoulder_lift*k1;
+  const double t21 = t16 - s_left_shoulder_pan*k1*c_left_shoulder_lift + t20;
   const double t22 = t16 + t20;
   const double t23 = t9 + t11;
   const double t24 = t8 + t11;
@@ -63,7 +63,7 @@ void jacobian(const double* q, double* J) noexcept {
   const double t37 = t35*k5;
   const double t38 = k3*t34 + t37;
   const double t39 = -t33*k4;
-  const double t40 = t38 + t39 - k2*t31;
+  const double t40 = t38 + (t39 - k2*t31);
   const double t41 = t38 + t39;
   const double t42 = t39 + t37;
   J[0] = -(k0*c_waist + t12);  // (0, 0)
@@ -72,65 +72,34 @@ void jacobian(const double* q, double* J) noexcept {
   J[3] = t4*t22 - c_left_shoulder_pan*t23;  // (0, 3)
   J[4] = -c_left_shoulder_pan*t24 + t4*t25;  // (0, 4)
   J[5] = -(-t17*t26 + t27*t6);  // (0, 5)
-  J[6] = 0.0;  // (0, 6)
-  J[7] = 0.0;  // (0, 7)
-  J[8] = 0.0;  // (0, 8)
-  J[9] = 0.0;  // (0, 9)
-  J[10] = 0.0;  // (0, 10)
-  J[11] = 0.0;  // (0, 11)
-  J[12] = 0.0;  // (0, 12)
+  for (int i = 6; i <= 12; ++i) J[i] = 0.0;  // (0, 6) to (0, 12): zero
   J[13] = -(t36 + k0*s_waist);  // (1, 0)
   J[14] = t21*s_waist;  // (1, 1)
   J[15] = -(c_left_shoulder_pan*t36 + t21*t34);  // (1, 2)
   J[16] = -t22*t34 + c_left_shoulder_pan*t40;  // (1, 3)
   J[17] = c_left_shoulder_pan*t41 - t25*t34;  // (1, 4)
   J[18] = -(t17*t42 - t27*t33);  // (1, 5)
-  J[19] = 0.0;  // (1, 6)
-  J[20] = 0.0;  // (1, 7)
-  J[21] = 0.0;  // (1, 8)
-  J[22] = 0.0;  // (1, 9)
-  J[23] = 0.0;  // (1, 10)
-  J[24] = 0.0;  // (1, 11)
-  J[25] = 0.0;  // (1, 12)
-  J[26] = 0.0;  // (2, 0)
+  for (int i = 19; i <= 26; ++i) J[i] = 0.0;  // (1, 6) to (2, 0): zero
   J[27] = -s_waist*(c_waist*k6 + t12) + c_waist*(t36 + k6*s_waist);  // (2, 1)
   J[28] = s_left_shoulder_pan*(t36*s_waist + c_waist*t12);  // (2, 2)
   J[29] = -s_left_shoulder_pan*(-t23*c_waist + s_waist*t40);  // (2, 3)
   J[30] = s_left_shoulder_pan*(-t41*s_waist + t24*c_waist);  // (2, 4)
   J[31] = -(t33*t26 - t6*t42);  // (2, 5)
-  J[32] = 0.0;  // (2, 6)
-  J[33] = 0.0;  // (2, 7)
-  J[34] = 0.0;  // (2, 8)
-  J[35] = 0.0;  // (2, 9)
-  J[36] = 0.0;  // (2, 10)
-  J[37] = 0.0;  // (2, 11)
-  J[38] = 0.0;  // (2, 12)
-  J[39] = 0.0;  // (3, 0)
+  for (int i = 32; i <= 39; ++i) J[i] = 0.0;  // (2, 6) to (3, 0): zero
   J[40] = -s_waist;  // (3, 1)
   J[41] = t34;  // (3, 2)
   J[42] = t34;  // (3, 3)
   J[43] = t34;  // (3, 4)
   J[44] = -t33;  // (3, 5)
   J[45] = t35;  // (3, 6)
-  J[46] = 0.0;  // (3, 7)
-  J[47] = 0.0;  // (3, 8)
-  J[48] = 0.0;  // (3, 9)
-  J[49] = 0.0;  // (3, 10)
-  J[50] = 0.0;  // (3, 11)
-  J[51] = 0.0;  // (3, 12)
-  J[52] = 0.0;  // (4, 0)
+  for (int i = 46; i <= 52; ++i) J[i] = 0.0;  // (3, 7) to (4, 0): zero
   J[53] = c_waist;  // (4, 1)
   J[54] = t4;  // (4, 2)
   J[55] = t4;  // (4, 3)
   J[56] = t4;  // (4, 4)
   J[57] = -t6;  // (4, 5)
   J[58] = t10;  // (4, 6)
-  J[59] = 0.0;  // (4, 7)
-  J[60] = 0.0;  // (4, 8)
-  J[61] = 0.0;  // (4, 9)
-  J[62] = 0.0;  // (4, 10)
-  J[63] = 0.0;  // (4, 11)
-  J[64] = 0.0;  // (4, 12)
+  for (int i = 59; i <= 64; ++i) J[i] = 0.0;  // (4, 7) to (4, 12): zero
   J[65] = 1.0;  // (5, 0)
   J[66] = 0.0;  // (5, 1)
   J[67] = c_left_shoulder_pan;  // (5, 2)
@@ -138,12 +107,7 @@ void jacobian(const double* q, double* J) noexcept {
   J[69] = c_left_shoulder_pan;  // (5, 4)
   J[70] = -t17;  // (5, 5)
   J[71] = t15;  // (5, 6)
-  J[72] = 0.0;  // (5, 7)
-  J[73] = 0.0;  // (5, 8)
-  J[74] = 0.0;  // (5, 9)
-  J[75] = 0.0;  // (5, 10)
-  J[76] = 0.0;  // (5, 11)
-  J[77] = 0.0;  // (5, 12)
+  for (int i = 72; i <= 77; ++i) J[i] = 0.0;  // (5, 7) to (5, 12): zero
 }
 
 // J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
@@ -203,7 +167,7 @@ void jacobian_tool(const double* q, double* J) noexcept {
   const double t37 = -t36*k4;
   const double t38 = t37 + c_left_shoulder_pan*k3;
   const double t39 = k2*t31 + t38;
-  const double t40 = t35 + t39 - s_left_shoulder_pan*c_left_shoulder_lift*k1;
+  const double t40 = t35 - s_left_shoulder_pan*k1*c_left_shoulder_lift + t39;
   const double t41 = -s_waist*(c_waist*k6 + t13) + c_waist*(t28 + k6*s_waist);
   const double t42 = c_left_wrist_2*t33 + c_left_shoulder_pan*s_left_wrist_2;
   const double t43 = t36*s_left_wrist_3 + c_left_wrist_3*t42;
@@ -214,7 +178,7 @@ void jacobian_tool(const double* q, double* J) noexcept {
   const double t48 = t27*k5;
   const double t49 = k3*t21 + t48;
   const double t50 = -t20*k4;
-  const double t51 = t49 + t50 - k2*t18;
+  const double t51 = t49 + (t50 - k2*t18);
   const double t52 = -t47*t21 + c_left_shoulder_pan*t51;
   const double t53 = t9 + t12;
   const double t54 = t4*t47 - c_left_shoulder_pan*t53;
@@ -241,69 +205,41 @@ void jacobian_tool(const double* q, double* J) noexcept {
   const double t75 = s_left_shoulder_pan*t72 + c_left_shoulder_pan*t34;
   J[0] = -t14*t24 + t26*t29;  // (0, 0)
   J[1] = t30*t40 + t41*t43;  // (0, 1)
-  J[2] = t24*t44 + t43*t45 + t46*t26;  // (0, 2)
+  J[2] = t24*t44 + t46*t26 + t43*t45;  // (0, 2)
   J[3] = -(t26*t52 - t24*t54 + t43*t55);  // (0, 3)
-  J[4] = t58*t43 - t60*t26 + t61*t24;  // (0, 4)
+  J[4] = t58*t43 + (t61*t24 - t60*t26);  // (0, 4)
   J[5] = -(t24*t64 - t26*t66 + t43*t67);  // (0, 5)
-  J[6] = 0.0;  // (0, 6)
-  J[7] = 0.0;  // (0, 7)
-  J[8] = 0.0;  // (0, 8)
-  J[9] = 0.0;  // (0, 9)
-  J[10] = 0.0;  // (0, 10)
-  J[11] = 0.0;  // (0, 11)
-  J[12] = 0.0;  // (0, 12)
+  for (int i = 6; i <= 12; ++i) J[i] = 0.0;  // (0, 6) to (0, 12): zero
   J[13] = -(t14*t68 + t69*t29);  // (1, 0)
   J[14] = t41*t70 + t40*t71;  // (1, 1)
-  J[15] = t44*t68 + t70*t45 - t69*t46;  // (1, 2)
+  J[15] = t44*t68 - t69*t46 + t70*t45;  // (1, 2)
   J[16] = t54*t68 + t69*t52 - t70*t55;  // (1, 3)
-  J[17] = t61*t68 + t58*t70 + t69*t60;  // (1, 4)
+  J[17] = t61*t68 + t69*t60 + t58*t70;  // (1, 4)
   J[18] = -(t69*t66 + t70*t67 + t64*t68);  // (1, 5)
-  J[19] = 0.0;  // (1, 6)
-  J[20] = 0.0;  // (1, 7)
-  J[21] = 0.0;  // (1, 8)
-  J[22] = 0.0;  // (1, 9)
-  J[23] = 0.0;  // (1, 10)
-  J[24] = 0.0;  // (1, 11)
-  J[25] = 0.0;  // (1, 12)
+  for (int i = 19; i <= 25; ++i) J[i] = 0.0;  // (1, 6) to (1, 12): zero
   J[26] = -(t29*t11 + t14*t27);  // (2, 0)
   J[27] = t40*t72 + t41*t34;  // (2, 1)
-  J[28] = t44*t27 + t34*t45 - t46*t11;  // (2, 2)
-  J[29] = -t34*t55 + t54*t27 + t11*t52;  // (2, 3)
-  J[30] = t58*t34 + t60*t11 + t61*t27;  // (2, 4)
+  J[28] = t44*t27 - t46*t11 + t34*t45;  // (2, 2)
+  J[29] = t54*t27 + t11*t52 - t34*t55;  // (2, 3)
+  J[30] = t58*t34 + (t60*t11 + t61*t27);  // (2, 4)
   J[31] = -(t34*t67 + t64*t27 + t11*t66);  // (2, 5)
-  J[32] = 0.0;  // (2, 6)
-  J[33] = 0.0;  // (2, 7)
-  J[34] = 0.0;  // (2, 8)
-  J[35] = 0.0;  // (2, 9)
-  J[36] = 0.0;  // (2, 10)
-  J[37] = 0.0;  // (2, 11)
-  J[38] = 0.0;  // (2, 12)
+  for (int i = 32; i <= 38; ++i) J[i] = 0.0;  // (2, 6) to (2, 12): zero
   J[39] = t43;  // (3, 0)
   J[40] = -(t26*c_waist + t24*s_waist);  // (3, 1)
   J[41] = t73;  // (3, 2)
   J[42] = t73;  // (3, 3)
   J[43] = t73;  // (3, 4)
-  J[44] = -(-t26*t6 + t24*t20 + t43*t36);  // (3, 5)
+  J[44] = -(t43*t36 - t26*t6 + t24*t20);  // (3, 5)
   J[45] = t43*t34 - t26*t11 + t24*t27;  // (3, 6)
-  J[46] = 0.0;  // (3, 7)
-  J[47] = 0.0;  // (3, 8)
-  J[48] = 0.0;  // (3, 9)
-  J[49] = 0.0;  // (3, 10)
-  J[50] = 0.0;  // (3, 11)
-  J[51] = 0.0;  // (3, 12)
+  for (int i = 46; i <= 51; ++i) J[i] = 0.0;  // (3, 7) to (3, 12): zero
   J[52] = t70;  // (4, 0)
   J[53] = -(-t69*c_waist + t68*s_waist);  // (4, 1)
   J[54] = t74;  // (4, 2)
   J[55] = t74;  // (4, 3)
   J[56] = t74;  // (4, 4)
   J[57] = -(t36*t70 + t69*t6 + t20*t68);  // (4, 5)
-  J[58] = t68*t27 + t69*t11 + t34*t70;  // (4, 6)
-  J[59] = 0.0;  // (4, 7)
-  J[60] = 0.0;  // (4, 8)
-  J[61] = 0.0;  // (4, 9)
-  J[62] = 0.0;  // (4, 10)
-  J[63] = 0.0;  // (4, 11)
-  J[64] = 0.0;  // (4, 12)
+  J[58] = t68*t27 + t34*t70 + t69*t11;  // (4, 6)
+  for (int i = 59; i <= 64; ++i) J[i] = 0.0;  // (4, 7) to (4, 12): zero
   J[65] = t34;  // (5, 0)
   J[66] = -(-t11*c_waist + t27*s_waist);  // (5, 1)
   J[67] = t75;  // (5, 2)
@@ -311,12 +247,7 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[69] = t75;  // (5, 4)
   J[70] = -(t11*t6 + t34*t36 + t20*t27);  // (5, 5)
   J[71] = t27*t27 + t34*t34 + t11*t11;  // (5, 6)
-  J[72] = 0.0;  // (5, 7)
-  J[73] = 0.0;  // (5, 8)
-  J[74] = 0.0;  // (5, 9)
-  J[75] = 0.0;  // (5, 10)
-  J[76] = 0.0;  // (5, 11)
-  J[77] = 0.0;  // (5, 12)
+  for (int i = 72; i <= 77; ++i) J[i] = 0.0;  // (5, 7) to (5, 12): zero
 }
 
 // J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
@@ -373,7 +304,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t18 = t7 + t17;
   const double t19 = s_left_shoulder_pan*(-c_left_elbow*c_left_shoulder_lift + s_left_elbow*s_left_shoulder_lift);
   const double t20 = k4*t19;
-  const double t21 = -s_left_shoulder_pan*c_left_shoulder_lift*k2;
+  const double t21 = -s_left_shoulder_pan*k2*c_left_shoulder_lift;
   const double t22 = t20 + t21;
   const double t23 = -t6*k2;
   const double t24 = k4*t16;
@@ -385,7 +316,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t30 = t4*k5;
   const double t31 = t30 + t18;
   const double t32 = c_left_shoulder_pan*k5;
-  const double t33 = t32 + t20 + t21;
+  const double t33 = t32 + t21 + t20;
   const double t34 = -t4*k5;
   const double t35 = t34 + t24;
   const double t36 = t32 + t20;
@@ -417,7 +348,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t62 = t34 + t58;
   const double t63 = t43*k6;
   const double t64 = t38 + t63;
-  const double t65 = t37 + t63 + t28;
+  const double t65 = t37 + t28 + t63;
   const double t66 = -t43*k6;
   const double t67 = t39 + t66;
   const double t68 = c_left_wrist_2*t3 + (c_left_wrist_1*t27 - t42*s_left_wrist_1)*s_left_wrist_2;
@@ -481,7 +412,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t126 = t119 + t101;
   const double t127 = -k14*t113;
   const double t128 = t127 + t109;
-  const double t129 = t99 + t127 + t108;
+  const double t129 = t99 + t108 + t127;
   const double t130 = -k13*t74;
   const double t131 = k14*t113;
   const double t132 = t130 + t131;
@@ -493,7 +424,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t137 = t69*k15;
   const double t138 = t53 + t137;
   const double t139 = t70*k15;
-  const double t140 = t139 + t56 + t21;
+  const double t140 = t139 + t21 + t56;
   const double t141 = t139 + t56;
   const double t142 = t52 + t17 + t137;
   const double t143 = t139 + t55;
@@ -503,7 +434,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t147 = -k15*t68 + t64;
   const double t148 = t68*k15;
   const double t149 = t39 + t148;
-  const double t150 = t149 + t66 + t40;
+  const double t150 = t149 + (t66 + t40);
   const double t151 = t149 + t66;
   const double t152 = t66 + t148;
   const double t153 = t119 + k16*t135;
@@ -516,541 +447,153 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t160 = t101 + t153;
   const double t161 = -k16*t133 + t128;
   const double t162 = k16*t133 + t131;
-  const double t163 = -t98*k12 + t162 + t130;
+  const double t163 = t130 - t98*k12 + t162;
   const double t164 = t162 + t130;
-  J[0] = 0.0;  // torso (0, 0)
-  J[1] = 0.0;  // torso (0, 1)
-  J[2] = 0.0;  // torso (0, 2)
-  J[3] = 0.0;  // torso (0, 3)
-  J[4] = 0.0;  // torso (0, 4)
-  J[5] = 0.0;  // torso (0, 5)
-  J[6] = 0.0;  // torso (0, 6)
-  J[7] = 0.0;  // torso (0, 7)
-  J[8] = 0.0;  // torso (0, 8)
-  J[9] = 0.0;  // torso (0, 9)
-  J[10] = 0.0;  // torso (0, 10)
-  J[11] = 0.0;  // torso (0, 11)
-  J[12] = 0.0;  // torso (0, 12)
-  J[13] = 0.0;  // torso (1, 0)
-  J[14] = 0.0;  // torso (1, 1)
-  J[15] = 0.0;  // torso (1, 2)
-  J[16] = 0.0;  // torso (1, 3)
-  J[17] = 0.0;  // torso (1, 4)
-  J[18] = 0.0;  // torso (1, 5)
-  J[19] = 0.0;  // torso (1, 6)
-  J[20] = 0.0;  // torso (1, 7)
-  J[21] = 0.0;  // torso (1, 8)
-  J[22] = 0.0;  // torso (1, 9)
-  J[23] = 0.0;  // torso (1, 10)
-  J[24] = 0.0;  // torso (1, 11)
-  J[25] = 0.0;  // torso (1, 12)
-  J[26] = 0.0;  // torso (2, 0)
-  J[27] = 0.0;  // torso (2, 1)
-  J[28] = 0.0;  // torso (2, 2)
-  J[29] = 0.0;  // torso (2, 3)
-  J[30] = 0.0;  // torso (2, 4)
-  J[31] = 0.0;  // torso (2, 5)
-  J[32] = 0.0;  // torso (2, 6)
-  J[33] = 0.0;  // torso (2, 7)
-  J[34] = 0.0;  // torso (2, 8)
-  J[35] = 0.0;  // torso (2, 9)
-  J[36] = 0.0;  // torso (2, 10)
-  J[37] = 0.0;  // torso (2, 11)
-  J[38] = 0.0;  // torso (2, 12)
-  J[39] = 0.0;  // torso (3, 0)
-  J[40] = 0.0;  // torso (3, 1)
-  J[41] = 0.0;  // torso (3, 2)
-  J[42] = 0.0;  // torso (3, 3)
-  J[43] = 0.0;  // torso (3, 4)
-  J[44] = 0.0;  // torso (3, 5)
-  J[45] = 0.0;  // torso (3, 6)
-  J[46] = 0.0;  // torso (3, 7)
-  J[47] = 0.0;  // torso (3, 8)
-  J[48] = 0.0;  // torso (3, 9)
-  J[49] = 0.0;  // torso (3, 10)
-  J[50] = 0.0;  // torso (3, 11)
-  J[51] = 0.0;  // torso (3, 12)
-  J[52] = 0.0;  // torso (4, 0)
-  J[53] = 0.0;  // torso (4, 1)
-  J[54] = 0.0;  // torso (4, 2)
-  J[55] = 0.0;  // torso (4, 3)
-  J[56] = 0.0;  // torso (4, 4)
-  J[57] = 0.0;  // torso (4, 5)
-  J[58] = 0.0;  // torso (4, 6)
-  J[59] = 0.0;  // torso (4, 7)
-  J[60] = 0.0;  // torso (4, 8)
-  J[61] = 0.0;  // torso (4, 9)
-  J[62] = 0.0;  // torso (4, 10)
-  J[63] = 0.0;  // torso (4, 11)
-  J[64] = 0.0;  // torso (4, 12)
+  for (int i = 0; i <= 64; ++i) J[i] = 0.0;  // torso (0, 0) to torso (4, 12): zero
   J[65] = 1.0;  // torso (5, 0)
-  J[66] = 0.0;  // torso (5, 1)
-  J[67] = 0.0;  // torso (5, 2)
-  J[68] = 0.0;  // torso (5, 3)
-  J[69] = 0.0;  // torso (5, 4)
-  J[70] = 0.0;  // torso (5, 5)
-  J[71] = 0.0;  // torso (5, 6)
-  J[72] = 0.0;  // torso (5, 7)
-  J[73] = 0.0;  // torso (5, 8)
-  J[74] = 0.0;  // torso (5, 9)
-  J[75] = 0.0;  // torso (5, 10)
-  J[76] = 0.0;  // torso (5, 11)
-  J[77] = 0.0;  // torso (5, 12)
+  for (int i = 66; i <= 77; ++i) J[i] = 0.0;  // torso (5, 1) to torso (5, 12): zero
   J[78] = -c_waist*k0;  // left_shoulder (0, 0)
-  J[79] = 0.0;  // left_shoulder (0, 1)
-  J[80] = 0.0;  // left_shoulder (0, 2)
-  J[81] = 0.0;  // left_shoulder (0, 3)
-  J[82] = 0.0;  // left_shoulder (0, 4)
-  J[83] = 0.0;  // left_shoulder (0, 5)
-  J[84] = 0.0;  // left_shoulder (0, 6)
-  J[85] = 0.0;  // left_shoulder (0, 7)
-  J[86] = 0.0;  // left_shoulder (0, 8)
-  J[87] = 0.0;  // left_shoulder (0, 9)
-  J[88] = 0.0;  // left_shoulder (0, 10)
-  J[89] = 0.0;  // left_shoulder (0, 11)
-  J[90] = 0.0;  // left_shoulder (0, 12)
+  for (int i = 79; i <= 90; ++i) J[i] = 0.0;  // left_shoulder (0, 1) to left_shoulder (0, 12): zero
   J[91] = -k0*s_waist;  // left_shoulder (1, 0)
-  J[92] = 0.0;  // left_shoulder (1, 1)
-  J[93] = 0.0;  // left_shoulder (1, 2)
-  J[94] = 0.0;  // left_shoulder (1, 3)
-  J[95] = 0.0;  // left_shoulder (1, 4)
-  J[96] = 0.0;  // left_shoulder (1, 5)
-  J[97] = 0.0;  // left_shoulder (1, 6)
-  J[98] = 0.0;  // left_shoulder (1, 7)
-  J[99] = 0.0;  // left_shoulder (1, 8)
-  J[100] = 0.0;  // left_shoulder (1, 9)
-  J[101] = 0.0;  // left_shoulder (1, 10)
-  J[102] = 0.0;  // left_shoulder (1, 11)
-  J[103] = 0.0;  // left_shoulder (1, 12)
-  J[104] = 0.0;  // left_shoulder (2, 0)
-  J[105] = 0.0;  // left_shoulder (2, 1)
-  J[106] = 0.0;  // left_shoulder (2, 2)
-  J[107] = 0.0;  // left_shoulder (2, 3)
-  J[108] = 0.0;  // left_shoulder (2, 4)
-  J[109] = 0.0;  // left_shoulder (2, 5)
-  J[110] = 0.0;  // left_shoulder (2, 6)
-  J[111] = 0.0;  // left_shoulder (2, 7)
-  J[112] = 0.0;  // left_shoulder (2, 8)
-  J[113] = 0.0;  // left_shoulder (2, 9)
-  J[114] = 0.0;  // left_shoulder (2, 10)
-  J[115] = 0.0;  // left_shoulder (2, 11)
-  J[116] = 0.0;  // left_shoulder (2, 12)
-  J[117] = 0.0;  // left_shoulder (3, 0)
+  for (int i = 92; i <= 117; ++i) J[i] = 0.0;  // left_shoulder (1, 1) to left_shoulder (3, 0): zero
   J[118] = t0;  // left_shoulder (3, 1)
-  J[119] = 0.0;  // left_shoulder (3, 2)
-  J[120] = 0.0;  // left_shoulder (3, 3)
-  J[121] = 0.0;  // left_shoulder (3, 4)
-  J[122] = 0.0;  // left_shoulder (3, 5)
-  J[123] = 0.0;  // left_shoulder (3, 6)
-  J[124] = 0.0;  // left_shoulder (3, 7)
-  J[125] = 0.0;  // left_shoulder (3, 8)
-  J[126] = 0.0;  // left_shoulder (3, 9)
-  J[127] = 0.0;  // left_shoulder (3, 10)
-  J[128] = 0.0;  // left_shoulder (3, 11)
-  J[129] = 0.0;  // left_shoulder (3, 12)
-  J[130] = 0.0;  // left_shoulder (4, 0)
+  for (int i = 119; i <= 130; ++i) J[i] = 0.0;  // left_shoulder (3, 2) to left_shoulder (4, 0): zero
   J[131] = c_waist;  // left_shoulder (4, 1)
-  J[132] = 0.0;  // left_shoulder (4, 2)
-  J[133] = 0.0;  // left_shoulder (4, 3)
-  J[134] = 0.0;  // left_shoulder (4, 4)
-  J[135] = 0.0;  // left_shoulder (4, 5)
-  J[136] = 0.0;  // left_shoulder (4, 6)
-  J[137] = 0.0;  // left_shoulder (4, 7)
-  J[138] = 0.0;  // left_shoulder (4, 8)
-  J[139] = 0.0;  // left_shoulder (4, 9)
-  J[140] = 0.0;  // left_shoulder (4, 10)
-  J[141] = 0.0;  // left_shoulder (4, 11)
-  J[142] = 0.0;  // left_shoulder (4, 12)
+  for (int i = 132; i <= 142; ++i) J[i] = 0.0;  // left_shoulder (4, 2) to left_shoulder (4, 12): zero
   J[143] = 1.0;  // left_shoulder (5, 0)
-  J[144] = 0.0;  // left_shoulder (5, 1)
-  J[145] = 0.0;  // left_shoulder (5, 2)
-  J[146] = 0.0;  // left_shoulder (5, 3)
-  J[147] = 0.0;  // left_shoulder (5, 4)
-  J[148] = 0.0;  // left_shoulder (5, 5)
-  J[149] = 0.0;  // left_shoulder (5, 6)
-  J[150] = 0.0;  // left_shoulder (5, 7)
-  J[151] = 0.0;  // left_shoulder (5, 8)
-  J[152] = 0.0;  // left_shoulder (5, 9)
-  J[153] = 0.0;  // left_shoulder (5, 10)
-  J[154] = 0.0;  // left_shoulder (5, 11)
-  J[155] = 0.0;  // left_shoulder (5, 12)
+  for (int i = 144; i <= 155; ++i) J[i] = 0.0;  // left_shoulder (5, 1) to left_shoulder (5, 12): zero
   J[156] = -t1;  // left_upper_arm (0, 0)
-  J[157] = 0.0;  // left_upper_arm (0, 1)
-  J[158] = 0.0;  // left_upper_arm (0, 2)
-  J[159] = 0.0;  // left_upper_arm (0, 3)
-  J[160] = 0.0;  // left_upper_arm (0, 4)
-  J[161] = 0.0;  // left_upper_arm (0, 5)
-  J[162] = 0.0;  // left_upper_arm (0, 6)
-  J[163] = 0.0;  // left_upper_arm (0, 7)
-  J[164] = 0.0;  // left_upper_arm (0, 8)
-  J[165] = 0.0;  // left_upper_arm (0, 9)
-  J[166] = 0.0;  // left_upper_arm (0, 10)
-  J[167] = 0.0;  // left_upper_arm (0, 11)
-  J[168] = 0.0;  // left_upper_arm (0, 12)
+  for (int i = 157; i <= 168; ++i) J[i] = 0.0;  // left_upper_arm (0, 1) to left_upper_arm (0, 12): zero
   J[169] = -t2;  // left_upper_arm (1, 0)
-  J[170] = 0.0;  // left_upper_arm (1, 1)
-  J[171] = 0.0;  // left_upper_arm (1, 2)
-  J[172] = 0.0;  // left_upper_arm (1, 3)
-  J[173] = 0.0;  // left_upper_arm (1, 4)
-  J[174] = 0.0;  // left_upper_arm (1, 5)
-  J[175] = 0.0;  // left_upper_arm (1, 6)
-  J[176] = 0.0;  // left_upper_arm (1, 7)
-  J[177] = 0.0;  // left_upper_arm (1, 8)
-  J[178] = 0.0;  // left_upper_arm (1, 9)
-  J[179] = 0.0;  // left_upper_arm (1, 10)
-  J[180] = 0.0;  // left_upper_arm (1, 11)
-  J[181] = 0.0;  // left_upper_arm (1, 12)
-  J[182] = 0.0;  // left_upper_arm (2, 0)
-  J[183] = 0.0;  // left_upper_arm (2, 1)
-  J[184] = 0.0;  // left_upper_arm (2, 2)
-  J[185] = 0.0;  // left_upper_arm (2, 3)
-  J[186] = 0.0;  // left_upper_arm (2, 4)
-  J[187] = 0.0;  // left_upper_arm (2, 5)
-  J[188] = 0.0;  // left_upper_arm (2, 6)
-  J[189] = 0.0;  // left_upper_arm (2, 7)
-  J[190] = 0.0;  // left_upper_arm (2, 8)
-  J[191] = 0.0;  // left_upper_arm (2, 9)
-  J[192] = 0.0;  // left_upper_arm (2, 10)
-  J[193] = 0.0;  // left_upper_arm (2, 11)
-  J[194] = 0.0;  // left_upper_arm (2, 12)
-  J[195] = 0.0;  // left_upper_arm (3, 0)
+  for (int i = 170; i <= 195; ++i) J[i] = 0.0;  // left_upper_arm (1, 1) to left_upper_arm (3, 0): zero
   J[196] = t0;  // left_upper_arm (3, 1)
   J[197] = t3;  // left_upper_arm (3, 2)
-  J[198] = 0.0;  // left_upper_arm (3, 3)
-  J[199] = 0.0;  // left_upper_arm (3, 4)
-  J[200] = 0.0;  // left_upper_arm (3, 5)
-  J[201] = 0.0;  // left_upper_arm (3, 6)
-  J[202] = 0.0;  // left_upper_arm (3, 7)
-  J[203] = 0.0;  // left_upper_arm (3, 8)
-  J[204] = 0.0;  // left_upper_arm (3, 9)
-  J[205] = 0.0;  // left_upper_arm (3, 10)
-  J[206] = 0.0;  // left_upper_arm (3, 11)
-  J[207] = 0.0;  // left_upper_arm (3, 12)
-  J[208] = 0.0;  // left_upper_arm (4, 0)
+  for (int i = 198; i <= 208; ++i) J[i] = 0.0;  // left_upper_arm (3, 3) to left_upper_arm (4, 0): zero
   J[209] = c_waist;  // left_upper_arm (4, 1)
   J[210] = t4;  // left_upper_arm (4, 2)
-  J[211] = 0.0;  // left_upper_arm (4, 3)
-  J[212] = 0.0;  // left_upper_arm (4, 4)
-  J[213] = 0.0;  // left_upper_arm (4, 5)
-  J[214] = 0.0;  // left_upper_arm (4, 6)
-  J[215] = 0.0;  // left_upper_arm (4, 7)
-  J[216] = 0.0;  // left_upper_arm (4, 8)
-  J[217] = 0.0;  // left_upper_arm (4, 9)
-  J[218] = 0.0;  // left_upper_arm (4, 10)
-  J[219] = 0.0;  // left_upper_arm (4, 11)
-  J[220] = 0.0;  // left_upper_arm (4, 12)
+  for (int i = 211; i <= 220; ++i) J[i] = 0.0;  // left_upper_arm (4, 3) to left_upper_arm (4, 12): zero
   J[221] = 1.0;  // left_upper_arm (5, 0)
   J[222] = 0.0;  // left_upper_arm (5, 1)
   J[223] = c_left_shoulder_pan;  // left_upper_arm (5, 2)
-  J[224] = 0.0;  // left_upper_arm (5, 3)
-  J[225] = 0.0;  // left_upper_arm (5, 4)
-  J[226] = 0.0;  // left_upper_arm (5, 5)
-  J[227] = 0.0;  // left_upper_arm (5, 6)
-  J[228] = 0.0;  // left_upper_arm (5, 7)
-  J[229] = 0.0;  // left_upper_arm (5, 8)
-  J[230] = 0.0;  // left_upper_arm (5, 9)
-  J[231] = 0.0;  // left_upper_arm (5, 10)
-  J[232] = 0.0;  // left_upper_arm (5, 11)
-  J[233] = 0.0;  // left_upper_arm (5, 12)
+  for (int i = 224; i <= 233; ++i) J[i] = 0.0;  // left_upper_arm (5, 3) to left_upper_arm (5, 12): zero
   J[234] = -(t1 + t7);  // left_forearm (0, 0)
   J[235] = -t8*t3;  // left_forearm (0, 1)
   J[236] = -k2*(t6*c_left_shoulder_pan + t5*t9);  // left_forearm (0, 2)
-  J[237] = 0.0;  // left_forearm (0, 3)
-  J[238] = 0.0;  // left_forearm (0, 4)
-  J[239] = 0.0;  // left_forearm (0, 5)
-  J[240] = 0.0;  // left_forearm (0, 6)
-  J[241] = 0.0;  // left_forearm (0, 7)
-  J[242] = 0.0;  // left_forearm (0, 8)
-  J[243] = 0.0;  // left_forearm (0, 9)
-  J[244] = 0.0;  // left_forearm (0, 10)
-  J[245] = 0.0;  // left_forearm (0, 11)
-  J[246] = 0.0;  // left_forearm (0, 12)
+  for (int i = 237; i <= 246; ++i) J[i] = 0.0;  // left_forearm (0, 3) to left_forearm (0, 12): zero
   J[247] = -(t12 + t2);  // left_forearm (1, 0)
   J[248] = -t4*t8;  // left_forearm (1, 1)
-  J[249] = -c_left_shoulder_pan*t11*k2 + c_waist*t8*t9;  // left_forearm (1, 2)
-  J[250] = 0.0;  // left_forearm (1, 3)
-  J[251] = 0.0;  // left_forearm (1, 4)
-  J[252] = 0.0;  // left_forearm (1, 5)
-  J[253] = 0.0;  // left_forearm (1, 6)
-  J[254] = 0.0;  // left_forearm (1, 7)
-  J[255] = 0.0;  // left_forearm (1, 8)
-  J[256] = 0.0;  // left_forearm (1, 9)
-  J[257] = 0.0;  // left_forearm (1, 10)
-  J[258] = 0.0;  // left_forearm (1, 11)
-  J[259] = 0.0;  // left_forearm (1, 12)
-  J[260] = 0.0;  // left_forearm (2, 0)
+  J[249] = -c_left_shoulder_pan*k2*t11 + c_waist*t8*t9;  // left_forearm (1, 2)
+  for (int i = 250; i <= 260; ++i) J[i] = 0.0;  // left_forearm (1, 3) to left_forearm (2, 0): zero
   J[261] = -(t7 + t13)*s_waist + (t12 + t14)*c_waist;  // left_forearm (2, 1)
-  J[262] = s_left_shoulder_pan*(t6*c_waist + t11*s_waist)*k2;  // left_forearm (2, 2)
-  J[263] = 0.0;  // left_forearm (2, 3)
-  J[264] = 0.0;  // left_forearm (2, 4)
-  J[265] = 0.0;  // left_forearm (2, 5)
-  J[266] = 0.0;  // left_forearm (2, 6)
-  J[267] = 0.0;  // left_forearm (2, 7)
-  J[268] = 0.0;  // left_forearm (2, 8)
-  J[269] = 0.0;  // left_forearm (2, 9)
-  J[270] = 0.0;  // left_forearm (2, 10)
-  J[271] = 0.0;  // left_forearm (2, 11)
-  J[272] = 0.0;  // left_forearm (2, 12)
-  J[273] = 0.0;  // left_forearm (3, 0)
+  J[262] = s_left_shoulder_pan*k2*(t6*c_waist + t11*s_waist);  // left_forearm (2, 2)
+  for (int i = 263; i <= 273; ++i) J[i] = 0.0;  // left_forearm (2, 3) to left_forearm (3, 0): zero
   J[274] = t0;  // left_forearm (3, 1)
   J[275] = t3;  // left_forearm (3, 2)
   J[276] = t3;  // left_forearm (3, 3)
-  J[277] = 0.0;  // left_forearm (3, 4)
-  J[278] = 0.0;  // left_forearm (3, 5)
-  J[279] = 0.0;  // left_forearm (3, 6)
-  J[280] = 0.0;  // left_forearm (3, 7)
-  J[281] = 0.0;  // left_forearm (3, 8)
-  J[282] = 0.0;  // left_forearm (3, 9)
-  J[283] = 0.0;  // left_forearm (3, 10)
-  J[284] = 0.0;  // left_forearm (3, 11)
-  J[285] = 0.0;  // left_forearm (3, 12)
-  J[286] = 0.0;  // left_forearm (4, 0)
+  for (int i = 277; i <= 286; ++i) J[i] = 0.0;  // left_forearm (3, 4) to left_forearm (4, 0): zero
   J[287] = c_waist;  // left_forearm (4, 1)
   J[288] = t4;  // left_forearm (4, 2)
   J[289] = t4;  // left_forearm (4, 3)
-  J[290] = 0.0;  // left_forearm (4, 4)
-  J[291] = 0.0;  // left_forearm (4, 5)
-  J[292] = 0.0;  // left_forearm (4, 6)
-  J[293] = 0.0;  // left_forearm (4, 7)
-  J[294] = 0.0;  // left_forearm (4, 8)
-  J[295] = 0.0;  // left_forearm (4, 9)
-  J[296] = 0.0;  // left_forearm (4, 10)
-  J[297] = 0.0;  // left_forearm (4, 11)
-  J[298] = 0.0;  // left_forearm (4, 12)
+  for (int i = 290; i <= 298; ++i) J[i] = 0.0;  // left_forearm (4, 4) to left_forearm (4, 12): zero
   J[299] = 1.0;  // left_forearm (5, 0)
   J[300] = 0.0;  // left_forearm (5, 1)
   J[301] = c_left_shoulder_pan;  // left_forearm (5, 2)
   J[302] = c_left_shoulder_pan;  // left_forearm (5, 3)
-  J[303] = 0.0;  // left_forearm (5, 4)
-  J[304] = 0.0;  // left_forearm (5, 5)
-  J[305] = 0.0;  // left_forearm (5, 6)
-  J[306] = 0.0;  // left_forearm (5, 7)
-  J[307] = 0.0;  // left_forearm (5, 8)
-  J[308] = 0.0;  // left_forearm (5, 9)
-  J[309] = 0.0;  // left_forearm (5, 10)
-  J[310] = 0.0;  // left_forearm (5, 11)
-  J[311] = 0.0;  // left_forearm (5, 12)
+  for (int i = 303; i <= 311; ++i) J[i] = 0.0;  // left_forearm (5, 4) to left_forearm (5, 12): zero
   J[312] = -(t1 + t18);  // left_wrist_1 (0, 0)
   J[313] = t22*c_waist;  // left_wrist_1 (0, 1)
   J[314] = t4*t22 + c_left_shoulder_pan*t25;  // left_wrist_1 (0, 2)
   J[315] = k4*(c_left_shoulder_pan*t16 + t4*t19);  // left_wrist_1 (0, 3)
-  J[316] = 0.0;  // left_wrist_1 (0, 4)
-  J[317] = 0.0;  // left_wrist_1 (0, 5)
-  J[318] = 0.0;  // left_wrist_1 (0, 6)
-  J[319] = 0.0;  // left_wrist_1 (0, 7)
-  J[320] = 0.0;  // left_wrist_1 (0, 8)
-  J[321] = 0.0;  // left_wrist_1 (0, 9)
-  J[322] = 0.0;  // left_wrist_1 (0, 10)
-  J[323] = 0.0;  // left_wrist_1 (0, 11)
-  J[324] = 0.0;  // left_wrist_1 (0, 12)
+  for (int i = 316; i <= 324; ++i) J[i] = 0.0;  // left_wrist_1 (0, 4) to left_wrist_1 (0, 12): zero
   J[325] = -(t2 + t29);  // left_wrist_1 (1, 0)
   J[326] = t22*s_waist;  // left_wrist_1 (1, 1)
   J[327] = -(c_left_shoulder_pan*t29 + t22*t3);  // left_wrist_1 (1, 2)
   J[328] = -k4*(c_left_shoulder_pan*t27 + t19*t3);  // left_wrist_1 (1, 3)
-  J[329] = 0.0;  // left_wrist_1 (1, 4)
-  J[330] = 0.0;  // left_wrist_1 (1, 5)
-  J[331] = 0.0;  // left_wrist_1 (1, 6)
-  J[332] = 0.0;  // left_wrist_1 (1, 7)
-  J[333] = 0.0;  // left_wrist_1 (1, 8)
-  J[334] = 0.0;  // left_wrist_1 (1, 9)
-  J[335] = 0.0;  // left_wrist_1 (1, 10)
-  J[336] = 0.0;  // left_wrist_1 (1, 11)
-  J[337] = 0.0;  // left_wrist_1 (1, 12)
-  J[338] = 0.0;  // left_wrist_1 (2, 0)
+  for (int i = 329; i <= 338; ++i) J[i] = 0.0;  // left_wrist_1 (1, 4) to left_wrist_1 (2, 0): zero
   J[339] = -(t18 + t13)*s_waist + c_waist*(t14 + t29);  // left_wrist_1 (2, 1)
   J[340] = s_left_shoulder_pan*(-c_waist*t25 + t29*s_waist);  // left_wrist_1 (2, 2)
   J[341] = s_left_shoulder_pan*(k4*s_waist*t27 - k4*c_waist*t16);  // left_wrist_1 (2, 3)
-  J[342] = 0.0;  // left_wrist_1 (2, 4)
-  J[343] = 0.0;  // left_wrist_1 (2, 5)
-  J[344] = 0.0;  // left_wrist_1 (2, 6)
-  J[345] = 0.0;  // left_wrist_1 (2, 7)
-  J[346] = 0.0;  // left_wrist_1 (2, 8)
-  J[347] = 0.0;  // left_wrist_1 (2, 9)
-  J[348] = 0.0;  // left_wrist_1 (2, 10)
-  J[349] = 0.0;  // left_wrist_1 (2, 11)
-  J[350] = 0.0;  // left_wrist_1 (2, 12)
-  J[351] = 0.0;  // left_wrist_1 (3, 0)
+  for (int i = 342; i <= 351; ++i) J[i] = 0.0;  // left_wrist_1 (2, 4) to left_wrist_1 (3, 0): zero
   J[352] = t0;  // left_wrist_1 (3, 1)
   J[353] = t3;  // left_wrist_1 (3, 2)
   J[354] = t3;  // left_wrist_1 (3, 3)
   J[355] = t3;  // left_wrist_1 (3, 4)
-  J[356] = 0.0;  // left_wrist_1 (3, 5)
-  J[357] = 0.0;  // left_wrist_1 (3, 6)
-  J[358] = 0.0;  // left_wrist_1 (3, 7)
-  J[359] = 0.0;  // left_wrist_1 (3, 8)
-  J[360] = 0.0;  // left_wrist_1 (3, 9)
-  J[361] = 0.0;  // left_wrist_1 (3, 10)
-  J[362] = 0.0;  // left_wrist_1 (3, 11)
-  J[363] = 0.0;  // left_wrist_1 (3, 12)
-  J[364] = 0.0;  // left_wrist_1 (4, 0)
+  for (int i = 356; i <= 364; ++i) J[i] = 0.0;  // left_wrist_1 (3, 5) to left_wrist_1 (4, 0): zero
   J[365] = c_waist;  // left_wrist_1 (4, 1)
   J[366] = t4;  // left_wrist_1 (4, 2)
   J[367] = t4;  // left_wrist_1 (4, 3)
   J[368] = t4;  // left_wrist_1 (4, 4)
-  J[369] = 0.0;  // left_wrist_1 (4, 5)
-  J[370] = 0.0;  // left_wrist_1 (4, 6)
-  J[371] = 0.0;  // left_wrist_1 (4, 7)
-  J[372] = 0.0;  // left_wrist_1 (4, 8)
-  J[373] = 0.0;  // left_wrist_1 (4, 9)
-  J[374] = 0.0;  // left_wrist_1 (4, 10)
-  J[375] = 0.0;  // left_wrist_1 (4, 11)
-  J[376] = 0.0;  // left_wrist_1 (4, 12)
+  for (int i = 369; i <= 376; ++i) J[i] = 0.0;  // left_wrist_1 (4, 5) to left_wrist_1 (4, 12): zero
   J[377] = 1.0;  // left_wrist_1 (5, 0)
   J[378] = 0.0;  // left_wrist_1 (5, 1)
   J[379] = c_left_shoulder_pan;  // left_wrist_1 (5, 2)
   J[380] = c_left_shoulder_pan;  // left_wrist_1 (5, 3)
   J[381] = c_left_shoulder_pan;  // left_wrist_1 (5, 4)
-  J[382] = 0.0;  // left_wrist_1 (5, 5)
-  J[383] = 0.0;  // left_wrist_1 (5, 6)
-  J[384] = 0.0;  // left_wrist_1 (5, 7)
-  J[385] = 0.0;  // left_wrist_1 (5, 8)
-  J[386] = 0.0;  // left_wrist_1 (5, 9)
-  J[387] = 0.0;  // left_wrist_1 (5, 10)
-  J[388] = 0.0;  // left_wrist_1 (5, 11)
-  J[389] = 0.0;  // left_wrist_1 (5, 12)
+  for (int i = 382; i <= 389; ++i) J[i] = 0.0;  // left_wrist_1 (5, 5) to left_wrist_1 (5, 12): zero
   J[390] = -(t1 + t31);  // left_wrist_2 (0, 0)
   J[391] = c_waist*t33;  // left_wrist_2 (0, 1)
   J[392] = -(-t4*t33 + c_left_shoulder_pan*t31);  // left_wrist_2 (0, 2)
   J[393] = c_left_shoulder_pan*t35 + t36*t4;  // left_wrist_2 (0, 3)
-  J[394] = 0.0;  // left_wrist_2 (0, 4)
-  J[395] = 0.0;  // left_wrist_2 (0, 5)
-  J[396] = 0.0;  // left_wrist_2 (0, 6)
-  J[397] = 0.0;  // left_wrist_2 (0, 7)
-  J[398] = 0.0;  // left_wrist_2 (0, 8)
-  J[399] = 0.0;  // left_wrist_2 (0, 9)
-  J[400] = 0.0;  // left_wrist_2 (0, 10)
-  J[401] = 0.0;  // left_wrist_2 (0, 11)
-  J[402] = 0.0;  // left_wrist_2 (0, 12)
+  for (int i = 394; i <= 402; ++i) J[i] = 0.0;  // left_wrist_2 (0, 4) to left_wrist_2 (0, 12): zero
   J[403] = -(t38 + t2);  // left_wrist_2 (1, 0)
   J[404] = t33*s_waist;  // left_wrist_2 (1, 1)
   J[405] = -(c_left_shoulder_pan*t38 + t33*t3);  // left_wrist_2 (1, 2)
   J[406] = -(-c_left_shoulder_pan*t41 + t36*t3);  // left_wrist_2 (1, 3)
-  J[407] = 0.0;  // left_wrist_2 (1, 4)
-  J[408] = 0.0;  // left_wrist_2 (1, 5)
-  J[409] = 0.0;  // left_wrist_2 (1, 6)
-  J[410] = 0.0;  // left_wrist_2 (1, 7)
-  J[411] = 0.0;  // left_wrist_2 (1, 8)
-  J[412] = 0.0;  // left_wrist_2 (1, 9)
-  J[413] = 0.0;  // left_wrist_2 (1, 10)
-  J[414] = 0.0;  // left_wrist_2 (1, 11)
-  J[415] = 0.0;  // left_wrist_2 (1, 12)
-  J[416] = 0.0;  // left_wrist_2 (2, 0)
+  for (int i = 407; i <= 416; ++i) J[i] = 0.0;  // left_wrist_2 (1, 4) to left_wrist_2 (2, 0): zero
   J[417] = -(-c_waist*(t38 + t14) + (t31 + t13)*s_waist);  // left_wrist_2 (2, 1)
   J[418] = s_left_shoulder_pan*(t38*s_waist + t31*c_waist);  // left_wrist_2 (2, 2)
   J[419] = -s_left_shoulder_pan*(t41*s_waist + c_waist*t35);  // left_wrist_2 (2, 3)
-  J[420] = 0.0;  // left_wrist_2 (2, 4)
-  J[421] = 0.0;  // left_wrist_2 (2, 5)
-  J[422] = 0.0;  // left_wrist_2 (2, 6)
-  J[423] = 0.0;  // left_wrist_2 (2, 7)
-  J[424] = 0.0;  // left_wrist_2 (2, 8)
-  J[425] = 0.0;  // left_wrist_2 (2, 9)
-  J[426] = 0.0;  // left_wrist_2 (2, 10)
-  J[427] = 0.0;  // left_wrist_2 (2, 11)
-  J[428] = 0.0;  // left_wrist_2 (2, 12)
-  J[429] = 0.0;  // left_wrist_2 (3, 0)
+  for (int i = 420; i <= 429; ++i) J[i] = 0.0;  // left_wrist_2 (2, 4) to left_wrist_2 (3, 0): zero
   J[430] = t0;  // left_wrist_2 (3, 1)
   J[431] = t3;  // left_wrist_2 (3, 2)
   J[432] = t3;  // left_wrist_2 (3, 3)
   J[433] = t3;  // left_wrist_2 (3, 4)
   J[434] = t44;  // left_wrist_2 (3, 5)
-  J[435] = 0.0;  // left_wrist_2 (3, 6)
-  J[436] = 0.0;  // left_wrist_2 (3, 7)
-  J[437] = 0.0;  // left_wrist_2 (3, 8)
-  J[438] = 0.0;  // left_wrist_2 (3, 9)
-  J[439] = 0.0;  // left_wrist_2 (3, 10)
-  J[440] = 0.0;  // left_wrist_2 (3, 11)
-  J[441] = 0.0;  // left_wrist_2 (3, 12)
-  J[442] = 0.0;  // left_wrist_2 (4, 0)
+  for (int i = 435; i <= 442; ++i) J[i] = 0.0;  // left_wrist_2 (3, 6) to left_wrist_2 (4, 0): zero
   J[443] = c_waist;  // left_wrist_2 (4, 1)
   J[444] = t4;  // left_wrist_2 (4, 2)
   J[445] = t4;  // left_wrist_2 (4, 3)
   J[446] = t4;  // left_wrist_2 (4, 4)
   J[447] = t47;  // left_wrist_2 (4, 5)
-  J[448] = 0.0;  // left_wrist_2 (4, 6)
-  J[449] = 0.0;  // left_wrist_2 (4, 7)
-  J[450] = 0.0;  // left_wrist_2 (4, 8)
-  J[451] = 0.0;  // left_wrist_2 (4, 9)
-  J[452] = 0.0;  // left_wrist_2 (4, 10)
-  J[453] = 0.0;  // left_wrist_2 (4, 11)
-  J[454] = 0.0;  // left_wrist_2 (4, 12)
+  for (int i = 448; i <= 454; ++i) J[i] = 0.0;  // left_wrist_2 (4, 6) to left_wrist_2 (4, 12): zero
   J[455] = 1.0;  // left_wrist_2 (5, 0)
   J[456] = 0.0;  // left_wrist_2 (5, 1)
   J[457] = c_left_shoulder_pan;  // left_wrist_2 (5, 2)
   J[458] = c_left_shoulder_pan;  // left_wrist_2 (5, 3)
   J[459] = c_left_shoulder_pan;  // left_wrist_2 (5, 4)
   J[460] = t50;  // left_wrist_2 (5, 5)
-  J[461] = 0.0;  // left_wrist_2 (5, 6)
-  J[462] = 0.0;  // left_wrist_2 (5, 7)
-  J[463] = 0.0;  // left_wrist_2 (5, 8)
-  J[464] = 0.0;  // left_wrist_2 (5, 9)
-  J[465] = 0.0;  // left_wrist_2 (5, 10)
-  J[466] = 0.0;  // left_wrist_2 (5, 11)
-  J[467] = 0.0;  // left_wrist_2 (5, 12)
+  for (int i = 461; i <= 467; ++i) J[i] = 0.0;  // left_wrist_2 (5, 6) to left_wrist_2 (5, 12): zero
   J[468] = -(t1 + t53);  // left_wrist_3 (0, 0)
   J[469] = c_waist*t57;  // left_wrist_3 (0, 1)
   J[470] = t4*t57 + c_left_shoulder_pan*t60;  // left_wrist_3 (0, 2)
   J[471] = t61*c_left_shoulder_pan + t4*t56;  // left_wrist_3 (0, 3)
   J[472] = c_left_shoulder_pan*t62 + t4*t55;  // left_wrist_3 (0, 4)
-  J[473] = 0.0;  // left_wrist_3 (0, 5)
-  J[474] = 0.0;  // left_wrist_3 (0, 6)
-  J[475] = 0.0;  // left_wrist_3 (0, 7)
-  J[476] = 0.0;  // left_wrist_3 (0, 8)
-  J[477] = 0.0;  // left_wrist_3 (0, 9)
-  J[478] = 0.0;  // left_wrist_3 (0, 10)
-  J[479] = 0.0;  // left_wrist_3 (0, 11)
-  J[480] = 0.0;  // left_wrist_3 (0, 12)
+  for (int i = 473; i <= 480; ++i) J[i] = 0.0;  // left_wrist_3 (0, 5) to left_wrist_3 (0, 12): zero
   J[481] = -(t64 + t2);  // left_wrist_3 (1, 0)
   J[482] = t57*s_waist;  // left_wrist_3 (1, 1)
   J[483] = -(c_left_shoulder_pan*t64 + t57*t3);  // left_wrist_3 (1, 2)
   J[484] = -(t56*t3 + c_left_shoulder_pan*t65);  // left_wrist_3 (1, 3)
   J[485] = -(-c_left_shoulder_pan*t67 + t55*t3);  // left_wrist_3 (1, 4)
-  J[486] = 0.0;  // left_wrist_3 (1, 5)
-  J[487] = 0.0;  // left_wrist_3 (1, 6)
-  J[488] = 0.0;  // left_wrist_3 (1, 7)
-  J[489] = 0.0;  // left_wrist_3 (1, 8)
-  J[490] = 0.0;  // left_wrist_3 (1, 9)
-  J[491] = 0.0;  // left_wrist_3 (1, 10)
-  J[492] = 0.0;  // left_wrist_3 (1, 11)
-  J[493] = 0.0;  // left_wrist_3 (1, 12)
-  J[494] = 0.0;  // left_wrist_3 (2, 0)
+  for (int i = 486; i <= 494; ++i) J[i] = 0.0;  // left_wrist_3 (1, 5) to left_wrist_3 (2, 0): zero
   J[495] = -s_waist*(t53 + t13) + c_waist*(t64 + t14);  // left_wrist_3 (2, 1)
   J[496] = s_left_shoulder_pan*(-t60*c_waist + t64*s_waist);  // left_wrist_3 (2, 2)
   J[497] = -s_left_shoulder_pan*(-t65*s_waist + t61*c_waist);  // left_wrist_3 (2, 3)
   J[498] = -s_left_shoulder_pan*(s_waist*t67 + t62*c_waist);  // left_wrist_3 (2, 4)
-  J[499] = 0.0;  // left_wrist_3 (2, 5)
-  J[500] = 0.0;  // left_wrist_3 (2, 6)
-  J[501] = 0.0;  // left_wrist_3 (2, 7)
-  J[502] = 0.0;  // left_wrist_3 (2, 8)
-  J[503] = 0.0;  // left_wrist_3 (2, 9)
-  J[504] = 0.0;  // left_wrist_3 (2, 10)
-  J[505] = 0.0;  // left_wrist_3 (2, 11)
-  J[506] = 0.0;  // left_wrist_3 (2, 12)
-  J[507] = 0.0;  // left_wrist_3 (3, 0)
+  for (int i = 499; i <= 507; ++i) J[i] = 0.0;  // left_wrist_3 (2, 5) to left_wrist_3 (3, 0): zero
   J[508] = t0;  // left_wrist_3 (3, 1)
   J[509] = t3;  // left_wrist_3 (3, 2)
   J[510] = t3;  // left_wrist_3 (3, 3)
   J[511] = t3;  // left_wrist_3 (3, 4)
   J[512] = t44;  // left_wrist_3 (3, 5)
   J[513] = t68;  // left_wrist_3 (3, 6)
-  J[514] = 0.0;  // left_wrist_3 (3, 7)
-  J[515] = 0.0;  // left_wrist_3 (3, 8)
-  J[516] = 0.0;  // left_wrist_3 (3, 9)
-  J[517] = 0.0;  // left_wrist_3 (3, 10)
-  J[518] = 0.0;  // left_wrist_3 (3, 11)
-  J[519] = 0.0;  // left_wrist_3 (3, 12)
-  J[520] = 0.0;  // left_wrist_3 (4, 0)
+  for (int i = 514; i <= 520; ++i) J[i] = 0.0;  // left_wrist_3 (3, 7) to left_wrist_3 (4, 0): zero
   J[521] = c_waist;  // left_wrist_3 (4, 1)
   J[522] = t4;  // left_wrist_3 (4, 2)
   J[523] = t4;  // left_wrist_3 (4, 3)
   J[524] = t4;  // left_wrist_3 (4, 4)
   J[525] = t47;  // left_wrist_3 (4, 5)
   J[526] = t69;  // left_wrist_3 (4, 6)
-  J[527] = 0.0;  // left_wrist_3 (4, 7)
-  J[528] = 0.0;  // left_wrist_3 (4, 8)
-  J[529] = 0.0;  // left_wrist_3 (4, 9)
-  J[530] = 0.0;  // left_wrist_3 (4, 10)
-  J[531] = 0.0;  // left_wrist_3 (4, 11)
-  J[532] = 0.0;  // left_wrist_3 (4, 12)
+  for (int i = 527; i <= 532; ++i) J[i] = 0.0;  // left_wrist_3 (4, 7) to left_wrist_3 (4, 12): zero
   J[533] = 1.0;  // left_wrist_3 (5, 0)
   J[534] = 0.0;  // left_wrist_3 (5, 1)
   J[535] = c_left_shoulder_pan;  // left_wrist_3 (5, 2)
@@ -1058,71 +601,13 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[537] = c_left_shoulder_pan;  // left_wrist_3 (5, 4)
   J[538] = t50;  // left_wrist_3 (5, 5)
   J[539] = t70;  // left_wrist_3 (5, 6)
-  J[540] = 0.0;  // left_wrist_3 (5, 7)
-  J[541] = 0.0;  // left_wrist_3 (5, 8)
-  J[542] = 0.0;  // left_wrist_3 (5, 9)
-  J[543] = 0.0;  // left_wrist_3 (5, 10)
-  J[544] = 0.0;  // left_wrist_3 (5, 11)
-  J[545] = 0.0;  // left_wrist_3 (5, 12)
+  for (int i = 540; i <= 545; ++i) J[i] = 0.0;  // left_wrist_3 (5, 7) to left_wrist_3 (5, 12): zero
   J[546] = -c_waist*k7;  // right_shoulder (0, 0)
-  J[547] = 0.0;  // right_shoulder (0, 1)
-  J[548] = 0.0;  // right_shoulder (0, 2)
-  J[549] = 0.0;  // right_shoulder (0, 3)
-  J[550] = 0.0;  // right_shoulder (0, 4)
-  J[551] = 0.0;  // right_shoulder (0, 5)
-  J[552] = 0.0;  // right_shoulder (0, 6)
-  J[553] = 0.0;  // right_shoulder (0, 7)
-  J[554] = 0.0;  // right_shoulder (0, 8)
-  J[555] = 0.0;  // right_shoulder (0, 9)
-  J[556] = 0.0;  // right_shoulder (0, 10)
-  J[557] = 0.0;  // right_shoulder (0, 11)
-  J[558] = 0.0;  // right_shoulder (0, 12)
+  for (int i = 547; i <= 558; ++i) J[i] = 0.0;  // right_shoulder (0, 1) to right_shoulder (0, 12): zero
   J[559] = -k7*s_waist;  // right_shoulder (1, 0)
-  J[560] = 0.0;  // right_shoulder (1, 1)
-  J[561] = 0.0;  // right_shoulder (1, 2)
-  J[562] = 0.0;  // right_shoulder (1, 3)
-  J[563] = 0.0;  // right_shoulder (1, 4)
-  J[564] = 0.0;  // right_shoulder (1, 5)
-  J[565] = 0.0;  // right_shoulder (1, 6)
-  J[566] = 0.0;  // right_shoulder (1, 7)
-  J[567] = 0.0;  // right_shoulder (1, 8)
-  J[568] = 0.0;  // right_shoulder (1, 9)
-  J[569] = 0.0;  // right_shoulder (1, 10)
-  J[570] = 0.0;  // right_shoulder (1, 11)
-  J[571] = 0.0;  // right_shoulder (1, 12)
-  J[572] = 0.0;  // right_shoulder (2, 0)
-  J[573] = 0.0;  // right_shoulder (2, 1)
-  J[574] = 0.0;  // right_shoulder (2, 2)
-  J[575] = 0.0;  // right_shoulder (2, 3)
-  J[576] = 0.0;  // right_shoulder (2, 4)
-  J[577] = 0.0;  // right_shoulder (2, 5)
-  J[578] = 0.0;  // right_shoulder (2, 6)
-  J[579] = 0.0;  // right_shoulder (2, 7)
-  J[580] = 0.0;  // right_shoulder (2, 8)
-  J[581] = 0.0;  // right_shoulder (2, 9)
-  J[582] = 0.0;  // right_shoulder (2, 10)
-  J[583] = 0.0;  // right_shoulder (2, 11)
-  J[584] = 0.0;  // right_shoulder (2, 12)
-  J[585] = 0.0;  // right_shoulder (3, 0)
-  J[586] = 0.0;  // right_shoulder (3, 1)
-  J[587] = 0.0;  // right_shoulder (3, 2)
-  J[588] = 0.0;  // right_shoulder (3, 3)
-  J[589] = 0.0;  // right_shoulder (3, 4)
-  J[590] = 0.0;  // right_shoulder (3, 5)
-  J[591] = 0.0;  // right_shoulder (3, 6)
+  for (int i = 560; i <= 591; ++i) J[i] = 0.0;  // right_shoulder (1, 1) to right_shoulder (3, 6): zero
   J[592] = s_waist;  // right_shoulder (3, 7)
-  J[593] = 0.0;  // right_shoulder (3, 8)
-  J[594] = 0.0;  // right_shoulder (3, 9)
-  J[595] = 0.0;  // right_shoulder (3, 10)
-  J[596] = 0.0;  // right_shoulder (3, 11)
-  J[597] = 0.0;  // right_shoulder (3, 12)
-  J[598] = 0.0;  // right_shoulder (4, 0)
-  J[599] = 0.0;  // right_shoulder (4, 1)
-  J[600] = 0.0;  // right_shoulder (4, 2)
-  J[601] = 0.0;  // right_shoulder (4, 3)
-  J[602] = 0.0;  // right_shoulder (4, 4)
-  J[603] = 0.0;  // right_shoulder (4, 5)
-  J[604] = 0.0;  // right_shoulder (4, 6)
+  for (int i = 593; i <= 604; ++i) J[i] = 0.0;  // right_shoulder (3, 8) to right_shoulder (4, 6): zero
   J[605] = t71;  // right_shoulder (4, 7)
   J[606] = 0.0;  // right_shoulder (4, 8)
   J[607] = 0.0;  // right_shoulder (4, 9)
@@ -1130,77 +615,14 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[609] = 0.0;  // right_shoulder (4, 11)
   J[610] = 0.0;  // right_shoulder (4, 12)
   J[611] = 1.0;  // right_shoulder (5, 0)
-  J[612] = 0.0;  // right_shoulder (5, 1)
-  J[613] = 0.0;  // right_shoulder (5, 2)
-  J[614] = 0.0;  // right_shoulder (5, 3)
-  J[615] = 0.0;  // right_shoulder (5, 4)
-  J[616] = 0.0;  // right_shoulder (5, 5)
-  J[617] = 0.0;  // right_shoulder (5, 6)
-  J[618] = 0.0;  // right_shoulder (5, 7)
-  J[619] = 0.0;  // right_shoulder (5, 8)
-  J[620] = 0.0;  // right_shoulder (5, 9)
-  J[621] = 0.0;  // right_shoulder (5, 10)
-  J[622] = 0.0;  // right_shoulder (5, 11)
-  J[623] = 0.0;  // right_shoulder (5, 12)
+  for (int i = 612; i <= 623; ++i) J[i] = 0.0;  // right_shoulder (5, 1) to right_shoulder (5, 12): zero
   J[624] = t72;  // right_upper_arm (0, 0)
-  J[625] = 0.0;  // right_upper_arm (0, 1)
-  J[626] = 0.0;  // right_upper_arm (0, 2)
-  J[627] = 0.0;  // right_upper_arm (0, 3)
-  J[628] = 0.0;  // right_upper_arm (0, 4)
-  J[629] = 0.0;  // right_upper_arm (0, 5)
-  J[630] = 0.0;  // right_upper_arm (0, 6)
-  J[631] = 0.0;  // right_upper_arm (0, 7)
-  J[632] = 0.0;  // right_upper_arm (0, 8)
-  J[633] = 0.0;  // right_upper_arm (0, 9)
-  J[634] = 0.0;  // right_upper_arm (0, 10)
-  J[635] = 0.0;  // right_upper_arm (0, 11)
-  J[636] = 0.0;  // right_upper_arm (0, 12)
+  for (int i = 625; i <= 636; ++i) J[i] = 0.0;  // right_upper_arm (0, 1) to right_upper_arm (0, 12): zero
   J[637] = t73;  // right_upper_arm (1, 0)
-  J[638] = 0.0;  // right_upper_arm (1, 1)
-  J[639] = 0.0;  // right_upper_arm (1, 2)
-  J[640] = 0.0;  // right_upper_arm (1, 3)
-  J[641] = 0.0;  // right_upper_arm (1, 4)
-  J[642] = 0.0;  // right_upper_arm (1, 5)
-  J[643] = 0.0;  // right_upper_arm (1, 6)
-  J[644] = 0.0;  // right_upper_arm (1, 7)
-  J[645] = 0.0;  // right_upper_arm (1, 8)
-  J[646] = 0.0;  // right_upper_arm (1, 9)
-  J[647] = 0.0;  // right_upper_arm (1, 10)
-  J[648] = 0.0;  // right_upper_arm (1, 11)
-  J[649] = 0.0;  // right_upper_arm (1, 12)
-  J[650] = 0.0;  // right_upper_arm (2, 0)
-  J[651] = 0.0;  // right_upper_arm (2, 1)
-  J[652] = 0.0;  // right_upper_arm (2, 2)
-  J[653] = 0.0;  // right_upper_arm (2, 3)
-  J[654] = 0.0;  // right_upper_arm (2, 4)
-  J[655] = 0.0;  // right_upper_arm (2, 5)
-  J[656] = 0.0;  // right_upper_arm (2, 6)
-  J[657] = 0.0;  // right_upper_arm (2, 7)
-  J[658] = 0.0;  // right_upper_arm (2, 8)
-  J[659] = 0.0;  // right_upper_arm (2, 9)
-  J[660] = 0.0;  // right_upper_arm (2, 10)
-  J[661] = 0.0;  // right_upper_arm (2, 11)
-  J[662] = 0.0;  // right_upper_arm (2, 12)
-  J[663] = 0.0;  // right_upper_arm (3, 0)
-  J[664] = 0.0;  // right_upper_arm (3, 1)
-  J[665] = 0.0;  // right_upper_arm (3, 2)
-  J[666] = 0.0;  // right_upper_arm (3, 3)
-  J[667] = 0.0;  // right_upper_arm (3, 4)
-  J[668] = 0.0;  // right_upper_arm (3, 5)
-  J[669] = 0.0;  // right_upper_arm (3, 6)
+  for (int i = 638; i <= 669; ++i) J[i] = 0.0;  // right_upper_arm (1, 1) to right_upper_arm (3, 6): zero
   J[670] = s_waist;  // right_upper_arm (3, 7)
   J[671] = t74;  // right_upper_arm (3, 8)
-  J[672] = 0.0;  // right_upper_arm (3, 9)
-  J[673] = 0.0;  // right_upper_arm (3, 10)
-  J[674] = 0.0;  // right_upper_arm (3, 11)
-  J[675] = 0.0;  // right_upper_arm (3, 12)
-  J[676] = 0.0;  // right_upper_arm (4, 0)
-  J[677] = 0.0;  // right_upper_arm (4, 1)
-  J[678] = 0.0;  // right_upper_arm (4, 2)
-  J[679] = 0.0;  // right_upper_arm (4, 3)
-  J[680] = 0.0;  // right_upper_arm (4, 4)
-  J[681] = 0.0;  // right_upper_arm (4, 5)
-  J[682] = 0.0;  // right_upper_arm (4, 6)
+  for (int i = 672; i <= 682; ++i) J[i] = 0.0;  // right_upper_arm (3, 9) to right_upper_arm (4, 6): zero
   J[683] = t71;  // right_upper_arm (4, 7)
   J[684] = t75;  // right_upper_arm (4, 8)
   J[685] = 0.0;  // right_upper_arm (4, 9)
@@ -1208,25 +630,14 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[687] = 0.0;  // right_upper_arm (4, 11)
   J[688] = 0.0;  // right_upper_arm (4, 12)
   J[689] = 1.0;  // right_upper_arm (5, 0)
-  J[690] = 0.0;  // right_upper_arm (5, 1)
-  J[691] = 0.0;  // right_upper_arm (5, 2)
-  J[692] = 0.0;  // right_upper_arm (5, 3)
-  J[693] = 0.0;  // right_upper_arm (5, 4)
-  J[694] = 0.0;  // right_upper_arm (5, 5)
-  J[695] = 0.0;  // right_upper_arm (5, 6)
-  J[696] = 0.0;  // right_upper_arm (5, 7)
+  for (int i = 690; i <= 696; ++i) J[i] = 0.0;  // right_upper_arm (5, 1) to right_upper_arm (5, 7): zero
   J[697] = t76;  // right_upper_arm (5, 8)
   J[698] = 0.0;  // right_upper_arm (5, 9)
   J[699] = 0.0;  // right_upper_arm (5, 10)
   J[700] = 0.0;  // right_upper_arm (5, 11)
   J[701] = 0.0;  // right_upper_arm (5, 12)
   J[702] = -(t77 + t80);  // right_forearm (0, 0)
-  J[703] = 0.0;  // right_forearm (0, 1)
-  J[704] = 0.0;  // right_forearm (0, 2)
-  J[705] = 0.0;  // right_forearm (0, 3)
-  J[706] = 0.0;  // right_forearm (0, 4)
-  J[707] = 0.0;  // right_forearm (0, 5)
-  J[708] = 0.0;  // right_forearm (0, 6)
+  for (int i = 703; i <= 708; ++i) J[i] = 0.0;  // right_forearm (0, 1) to right_forearm (0, 6): zero
   J[709] = -t81*t74;  // right_forearm (0, 7)
   J[710] = k10*(c_right_shoulder_pan*t79 + t82*t78);  // right_forearm (0, 8)
   J[711] = 0.0;  // right_forearm (0, 9)
@@ -1234,51 +645,17 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[713] = 0.0;  // right_forearm (0, 11)
   J[714] = 0.0;  // right_forearm (0, 12)
   J[715] = t73 + t85;  // right_forearm (1, 0)
-  J[716] = 0.0;  // right_forearm (1, 1)
-  J[717] = 0.0;  // right_forearm (1, 2)
-  J[718] = 0.0;  // right_forearm (1, 3)
-  J[719] = 0.0;  // right_forearm (1, 4)
-  J[720] = 0.0;  // right_forearm (1, 5)
-  J[721] = 0.0;  // right_forearm (1, 6)
+  for (int i = 716; i <= 721; ++i) J[i] = 0.0;  // right_forearm (1, 1) to right_forearm (1, 6): zero
   J[722] = -t81*t75;  // right_forearm (1, 7)
   J[723] = -k10*(t82*t83 + c_right_shoulder_pan*t84);  // right_forearm (1, 8)
-  J[724] = 0.0;  // right_forearm (1, 9)
-  J[725] = 0.0;  // right_forearm (1, 10)
-  J[726] = 0.0;  // right_forearm (1, 11)
-  J[727] = 0.0;  // right_forearm (1, 12)
-  J[728] = 0.0;  // right_forearm (2, 0)
-  J[729] = 0.0;  // right_forearm (2, 1)
-  J[730] = 0.0;  // right_forearm (2, 2)
-  J[731] = 0.0;  // right_forearm (2, 3)
-  J[732] = 0.0;  // right_forearm (2, 4)
-  J[733] = 0.0;  // right_forearm (2, 5)
-  J[734] = 0.0;  // right_forearm (2, 6)
+  for (int i = 724; i <= 734; ++i) J[i] = 0.0;  // right_forearm (1, 9) to right_forearm (2, 6): zero
   J[735] = -(-c_waist*(t86 + t85) + (t87 + t88)*s_waist);  // right_forearm (2, 7)
   J[736] = (-k10*s_waist*t84 + k10*c_waist*t79)*s_right_shoulder_pan;  // right_forearm (2, 8)
-  J[737] = 0.0;  // right_forearm (2, 9)
-  J[738] = 0.0;  // right_forearm (2, 10)
-  J[739] = 0.0;  // right_forearm (2, 11)
-  J[740] = 0.0;  // right_forearm (2, 12)
-  J[741] = 0.0;  // right_forearm (3, 0)
-  J[742] = 0.0;  // right_forearm (3, 1)
-  J[743] = 0.0;  // right_forearm (3, 2)
-  J[744] = 0.0;  // right_forearm (3, 3)
-  J[745] = 0.0;  // right_forearm (3, 4)
-  J[746] = 0.0;  // right_forearm (3, 5)
-  J[747] = 0.0;  // right_forearm (3, 6)
+  for (int i = 737; i <= 747; ++i) J[i] = 0.0;  // right_forearm (2, 9) to right_forearm (3, 6): zero
   J[748] = s_waist;  // right_forearm (3, 7)
   J[749] = t74;  // right_forearm (3, 8)
   J[750] = t74;  // right_forearm (3, 9)
-  J[751] = 0.0;  // right_forearm (3, 10)
-  J[752] = 0.0;  // right_forearm (3, 11)
-  J[753] = 0.0;  // right_forearm (3, 12)
-  J[754] = 0.0;  // right_forearm (4, 0)
-  J[755] = 0.0;  // right_forearm (4, 1)
-  J[756] = 0.0;  // right_forearm (4, 2)
-  J[757] = 0.0;  // right_forearm (4, 3)
-  J[758] = 0.0;  // right_forearm (4, 4)
-  J[759] = 0.0;  // right_forearm (4, 5)
-  J[760] = 0.0;  // right_forearm (4, 6)
+  for (int i = 751; i <= 760; ++i) J[i] = 0.0;  // right_forearm (3, 10) to right_forearm (4, 6): zero
   J[761] = t71;  // right_forearm (4, 7)
   J[762] = t75;  // right_forearm (4, 8)
   J[763] = t75;  // right_forearm (4, 9)
@@ -1286,77 +663,35 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[765] = 0.0;  // right_forearm (4, 11)
   J[766] = 0.0;  // right_forearm (4, 12)
   J[767] = 1.0;  // right_forearm (5, 0)
-  J[768] = 0.0;  // right_forearm (5, 1)
-  J[769] = 0.0;  // right_forearm (5, 2)
-  J[770] = 0.0;  // right_forearm (5, 3)
-  J[771] = 0.0;  // right_forearm (5, 4)
-  J[772] = 0.0;  // right_forearm (5, 5)
-  J[773] = 0.0;  // right_forearm (5, 6)
-  J[774] = 0.0;  // right_forearm (5, 7)
+  for (int i = 768; i <= 774; ++i) J[i] = 0.0;  // right_forearm (5, 1) to right_forearm (5, 7): zero
   J[775] = t76;  // right_forearm (5, 8)
   J[776] = t76;  // right_forearm (5, 9)
   J[777] = 0.0;  // right_forearm (5, 10)
   J[778] = 0.0;  // right_forearm (5, 11)
   J[779] = 0.0;  // right_forearm (5, 12)
   J[780] = t92 + t72;  // right_wrist_1 (0, 0)
-  J[781] = 0.0;  // right_wrist_1 (0, 1)
-  J[782] = 0.0;  // right_wrist_1 (0, 2)
-  J[783] = 0.0;  // right_wrist_1 (0, 3)
-  J[784] = 0.0;  // right_wrist_1 (0, 4)
-  J[785] = 0.0;  // right_wrist_1 (0, 5)
-  J[786] = 0.0;  // right_wrist_1 (0, 6)
+  for (int i = 781; i <= 786; ++i) J[i] = 0.0;  // right_wrist_1 (0, 1) to right_wrist_1 (0, 6): zero
   J[787] = -t96*c_waist;  // right_wrist_1 (0, 7)
   J[788] = -(t92*c_right_shoulder_pan - t96*t75);  // right_wrist_1 (0, 8)
-  J[789] = t93*t75*k12 - t91*c_right_shoulder_pan*k12;  // right_wrist_1 (0, 9)
+  J[789] = t93*(t75*k12) - t91*(c_right_shoulder_pan*k12);  // right_wrist_1 (0, 9)
   J[790] = 0.0;  // right_wrist_1 (0, 10)
   J[791] = 0.0;  // right_wrist_1 (0, 11)
   J[792] = 0.0;  // right_wrist_1 (0, 12)
   J[793] = t73 + t100;  // right_wrist_1 (1, 0)
-  J[794] = 0.0;  // right_wrist_1 (1, 1)
-  J[795] = 0.0;  // right_wrist_1 (1, 2)
-  J[796] = 0.0;  // right_wrist_1 (1, 3)
-  J[797] = 0.0;  // right_wrist_1 (1, 4)
-  J[798] = 0.0;  // right_wrist_1 (1, 5)
-  J[799] = 0.0;  // right_wrist_1 (1, 6)
+  for (int i = 794; i <= 799; ++i) J[i] = 0.0;  // right_wrist_1 (1, 1) to right_wrist_1 (1, 6): zero
   J[800] = -t96*s_waist;  // right_wrist_1 (1, 7)
   J[801] = -(t96*t74 + c_right_shoulder_pan*t100);  // right_wrist_1 (1, 8)
   J[802] = -(t93*t74 + t98*c_right_shoulder_pan)*k12;  // right_wrist_1 (1, 9)
-  J[803] = 0.0;  // right_wrist_1 (1, 10)
-  J[804] = 0.0;  // right_wrist_1 (1, 11)
-  J[805] = 0.0;  // right_wrist_1 (1, 12)
-  J[806] = 0.0;  // right_wrist_1 (2, 0)
-  J[807] = 0.0;  // right_wrist_1 (2, 1)
-  J[808] = 0.0;  // right_wrist_1 (2, 2)
-  J[809] = 0.0;  // right_wrist_1 (2, 3)
-  J[810] = 0.0;  // right_wrist_1 (2, 4)
-  J[811] = 0.0;  // right_wrist_1 (2, 5)
-  J[812] = 0.0;  // right_wrist_1 (2, 6)
+  for (int i = 803; i <= 812; ++i) J[i] = 0.0;  // right_wrist_1 (1, 10) to right_wrist_1 (2, 6): zero
   J[813] = c_waist*(t86 + t100) - (t92 + t88)*s_waist;  // right_wrist_1 (2, 7)
   J[814] = -(t92*c_waist + t100*s_waist)*s_right_shoulder_pan;  // right_wrist_1 (2, 8)
   J[815] = -s_right_shoulder_pan*k12*(t98*s_waist + t91*c_waist);  // right_wrist_1 (2, 9)
-  J[816] = 0.0;  // right_wrist_1 (2, 10)
-  J[817] = 0.0;  // right_wrist_1 (2, 11)
-  J[818] = 0.0;  // right_wrist_1 (2, 12)
-  J[819] = 0.0;  // right_wrist_1 (3, 0)
-  J[820] = 0.0;  // right_wrist_1 (3, 1)
-  J[821] = 0.0;  // right_wrist_1 (3, 2)
-  J[822] = 0.0;  // right_wrist_1 (3, 3)
-  J[823] = 0.0;  // right_wrist_1 (3, 4)
-  J[824] = 0.0;  // right_wrist_1 (3, 5)
-  J[825] = 0.0;  // right_wrist_1 (3, 6)
+  for (int i = 816; i <= 825; ++i) J[i] = 0.0;  // right_wrist_1 (2, 10) to right_wrist_1 (3, 6): zero
   J[826] = s_waist;  // right_wrist_1 (3, 7)
   J[827] = t74;  // right_wrist_1 (3, 8)
   J[828] = t74;  // right_wrist_1 (3, 9)
   J[829] = t74;  // right_wrist_1 (3, 10)
-  J[830] = 0.0;  // right_wrist_1 (3, 11)
-  J[831] = 0.0;  // right_wrist_1 (3, 12)
-  J[832] = 0.0;  // right_wrist_1 (4, 0)
-  J[833] = 0.0;  // right_wrist_1 (4, 1)
-  J[834] = 0.0;  // right_wrist_1 (4, 2)
-  J[835] = 0.0;  // right_wrist_1 (4, 3)
-  J[836] = 0.0;  // right_wrist_1 (4, 4)
-  J[837] = 0.0;  // right_wrist_1 (4, 5)
-  J[838] = 0.0;  // right_wrist_1 (4, 6)
+  for (int i = 830; i <= 838; ++i) J[i] = 0.0;  // right_wrist_1 (3, 11) to right_wrist_1 (4, 6): zero
   J[839] = t71;  // right_wrist_1 (4, 7)
   J[840] = t75;  // right_wrist_1 (4, 8)
   J[841] = t75;  // right_wrist_1 (4, 9)
@@ -1364,25 +699,14 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[843] = 0.0;  // right_wrist_1 (4, 11)
   J[844] = 0.0;  // right_wrist_1 (4, 12)
   J[845] = 1.0;  // right_wrist_1 (5, 0)
-  J[846] = 0.0;  // right_wrist_1 (5, 1)
-  J[847] = 0.0;  // right_wrist_1 (5, 2)
-  J[848] = 0.0;  // right_wrist_1 (5, 3)
-  J[849] = 0.0;  // right_wrist_1 (5, 4)
-  J[850] = 0.0;  // right_wrist_1 (5, 5)
-  J[851] = 0.0;  // right_wrist_1 (5, 6)
-  J[852] = 0.0;  // right_wrist_1 (5, 7)
+  for (int i = 846; i <= 852; ++i) J[i] = 0.0;  // right_wrist_1 (5, 1) to right_wrist_1 (5, 7): zero
   J[853] = t76;  // right_wrist_1 (5, 8)
   J[854] = t76;  // right_wrist_1 (5, 9)
   J[855] = t76;  // right_wrist_1 (5, 10)
   J[856] = 0.0;  // right_wrist_1 (5, 11)
   J[857] = 0.0;  // right_wrist_1 (5, 12)
   J[858] = -t104;  // right_wrist_2 (0, 0)
-  J[859] = 0.0;  // right_wrist_2 (0, 1)
-  J[860] = 0.0;  // right_wrist_2 (0, 2)
-  J[861] = 0.0;  // right_wrist_2 (0, 3)
-  J[862] = 0.0;  // right_wrist_2 (0, 4)
-  J[863] = 0.0;  // right_wrist_2 (0, 5)
-  J[864] = 0.0;  // right_wrist_2 (0, 6)
+  for (int i = 859; i <= 864; ++i) J[i] = 0.0;  // right_wrist_2 (0, 1) to right_wrist_2 (0, 6): zero
   J[865] = -t107*c_waist;  // right_wrist_2 (0, 7)
   J[866] = t103*c_right_shoulder_pan + t107*t75;  // right_wrist_2 (0, 8)
   J[867] = t102*c_right_shoulder_pan + t106*t75;  // right_wrist_2 (0, 9)
@@ -1390,51 +714,21 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[869] = 0.0;  // right_wrist_2 (0, 11)
   J[870] = 0.0;  // right_wrist_2 (0, 12)
   J[871] = t73 + t109;  // right_wrist_2 (1, 0)
-  J[872] = 0.0;  // right_wrist_2 (1, 1)
-  J[873] = 0.0;  // right_wrist_2 (1, 2)
-  J[874] = 0.0;  // right_wrist_2 (1, 3)
-  J[875] = 0.0;  // right_wrist_2 (1, 4)
-  J[876] = 0.0;  // right_wrist_2 (1, 5)
-  J[877] = 0.0;  // right_wrist_2 (1, 6)
+  for (int i = 872; i <= 877; ++i) J[i] = 0.0;  // right_wrist_2 (1, 1) to right_wrist_2 (1, 6): zero
   J[878] = -t107*s_waist;  // right_wrist_2 (1, 7)
   J[879] = -(t107*t74 + c_right_shoulder_pan*t109);  // right_wrist_2 (1, 8)
   J[880] = -(c_right_shoulder_pan*t110 + t106*t74);  // right_wrist_2 (1, 9)
-  J[881] = 0.0;  // right_wrist_2 (1, 10)
-  J[882] = 0.0;  // right_wrist_2 (1, 11)
-  J[883] = 0.0;  // right_wrist_2 (1, 12)
-  J[884] = 0.0;  // right_wrist_2 (2, 0)
-  J[885] = 0.0;  // right_wrist_2 (2, 1)
-  J[886] = 0.0;  // right_wrist_2 (2, 2)
-  J[887] = 0.0;  // right_wrist_2 (2, 3)
-  J[888] = 0.0;  // right_wrist_2 (2, 4)
-  J[889] = 0.0;  // right_wrist_2 (2, 5)
-  J[890] = 0.0;  // right_wrist_2 (2, 6)
+  for (int i = 881; i <= 890; ++i) J[i] = 0.0;  // right_wrist_2 (1, 10) to right_wrist_2 (2, 6): zero
   J[891] = c_waist*(t86 + t109) + s_waist*t111;  // right_wrist_2 (2, 7)
   J[892] = (-s_waist*t109 + t103*c_waist)*s_right_shoulder_pan;  // right_wrist_2 (2, 8)
   J[893] = -(-t102*c_waist + t110*s_waist)*s_right_shoulder_pan;  // right_wrist_2 (2, 9)
-  J[894] = 0.0;  // right_wrist_2 (2, 10)
-  J[895] = 0.0;  // right_wrist_2 (2, 11)
-  J[896] = 0.0;  // right_wrist_2 (2, 12)
-  J[897] = 0.0;  // right_wrist_2 (3, 0)
-  J[898] = 0.0;  // right_wrist_2 (3, 1)
-  J[899] = 0.0;  // right_wrist_2 (3, 2)
-  J[900] = 0.0;  // right_wrist_2 (3, 3)
-  J[901] = 0.0;  // right_wrist_2 (3, 4)
-  J[902] = 0.0;  // right_wrist_2 (3, 5)
-  J[903] = 0.0;  // right_wrist_2 (3, 6)
+  for (int i = 894; i <= 903; ++i) J[i] = 0.0;  // right_wrist_2 (2, 10) to right_wrist_2 (3, 6): zero
   J[904] = s_waist;  // right_wrist_2 (3, 7)
   J[905] = t74;  // right_wrist_2 (3, 8)
   J[906] = t74;  // right_wrist_2 (3, 9)
   J[907] = t74;  // right_wrist_2 (3, 10)
   J[908] = t114;  // right_wrist_2 (3, 11)
-  J[909] = 0.0;  // right_wrist_2 (3, 12)
-  J[910] = 0.0;  // right_wrist_2 (4, 0)
-  J[911] = 0.0;  // right_wrist_2 (4, 1)
-  J[912] = 0.0;  // right_wrist_2 (4, 2)
-  J[913] = 0.0;  // right_wrist_2 (4, 3)
-  J[914] = 0.0;  // right_wrist_2 (4, 4)
-  J[915] = 0.0;  // right_wrist_2 (4, 5)
-  J[916] = 0.0;  // right_wrist_2 (4, 6)
+  for (int i = 909; i <= 916; ++i) J[i] = 0.0;  // right_wrist_2 (3, 12) to right_wrist_2 (4, 6): zero
   J[917] = t71;  // right_wrist_2 (4, 7)
   J[918] = t75;  // right_wrist_2 (4, 8)
   J[919] = t75;  // right_wrist_2 (4, 9)
@@ -1442,25 +736,14 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[921] = t116;  // right_wrist_2 (4, 11)
   J[922] = 0.0;  // right_wrist_2 (4, 12)
   J[923] = 1.0;  // right_wrist_2 (5, 0)
-  J[924] = 0.0;  // right_wrist_2 (5, 1)
-  J[925] = 0.0;  // right_wrist_2 (5, 2)
-  J[926] = 0.0;  // right_wrist_2 (5, 3)
-  J[927] = 0.0;  // right_wrist_2 (5, 4)
-  J[928] = 0.0;  // right_wrist_2 (5, 5)
-  J[929] = 0.0;  // right_wrist_2 (5, 6)
-  J[930] = 0.0;  // right_wrist_2 (5, 7)
+  for (int i = 924; i <= 930; ++i) J[i] = 0.0;  // right_wrist_2 (5, 1) to right_wrist_2 (5, 7): zero
   J[931] = t76;  // right_wrist_2 (5, 8)
   J[932] = t76;  // right_wrist_2 (5, 9)
   J[933] = t76;  // right_wrist_2 (5, 10)
   J[934] = t118;  // right_wrist_2 (5, 11)
   J[935] = 0.0;  // right_wrist_2 (5, 12)
   J[936] = -(t119 + t104);  // right_wrist_3 (0, 0)
-  J[937] = 0.0;  // right_wrist_3 (0, 1)
-  J[938] = 0.0;  // right_wrist_3 (0, 2)
-  J[939] = 0.0;  // right_wrist_3 (0, 3)
-  J[940] = 0.0;  // right_wrist_3 (0, 4)
-  J[941] = 0.0;  // right_wrist_3 (0, 5)
-  J[942] = 0.0;  // right_wrist_3 (0, 6)
+  for (int i = 937; i <= 942; ++i) J[i] = 0.0;  // right_wrist_3 (0, 1) to right_wrist_3 (0, 6): zero
   J[943] = -c_waist*t121;  // right_wrist_3 (0, 7)
   J[944] = c_right_shoulder_pan*t122 + t75*t121;  // right_wrist_3 (0, 8)
   J[945] = t123*c_right_shoulder_pan + t124*t75;  // right_wrist_3 (0, 9)
@@ -1468,51 +751,24 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[947] = 0.0;  // right_wrist_3 (0, 11)
   J[948] = 0.0;  // right_wrist_3 (0, 12)
   J[949] = t73 + t128;  // right_wrist_3 (1, 0)
-  J[950] = 0.0;  // right_wrist_3 (1, 1)
-  J[951] = 0.0;  // right_wrist_3 (1, 2)
-  J[952] = 0.0;  // right_wrist_3 (1, 3)
-  J[953] = 0.0;  // right_wrist_3 (1, 4)
-  J[954] = 0.0;  // right_wrist_3 (1, 5)
-  J[955] = 0.0;  // right_wrist_3 (1, 6)
+  for (int i = 950; i <= 955; ++i) J[i] = 0.0;  // right_wrist_3 (1, 1) to right_wrist_3 (1, 6): zero
   J[956] = -t121*s_waist;  // right_wrist_3 (1, 7)
   J[957] = -(t121*t74 + c_right_shoulder_pan*t128);  // right_wrist_3 (1, 8)
   J[958] = -(t129*c_right_shoulder_pan + t124*t74);  // right_wrist_3 (1, 9)
   J[959] = -(t125*t74 - c_right_shoulder_pan*t132);  // right_wrist_3 (1, 10)
-  J[960] = 0.0;  // right_wrist_3 (1, 11)
-  J[961] = 0.0;  // right_wrist_3 (1, 12)
-  J[962] = 0.0;  // right_wrist_3 (2, 0)
-  J[963] = 0.0;  // right_wrist_3 (2, 1)
-  J[964] = 0.0;  // right_wrist_3 (2, 2)
-  J[965] = 0.0;  // right_wrist_3 (2, 3)
-  J[966] = 0.0;  // right_wrist_3 (2, 4)
-  J[967] = 0.0;  // right_wrist_3 (2, 5)
-  J[968] = 0.0;  // right_wrist_3 (2, 6)
+  for (int i = 960; i <= 968; ++i) J[i] = 0.0;  // right_wrist_3 (1, 11) to right_wrist_3 (2, 6): zero
   J[969] = c_waist*(t86 + t128) + (t119 + t111)*s_waist;  // right_wrist_3 (2, 7)
   J[970] = -(t128*s_waist - c_waist*t122)*s_right_shoulder_pan;  // right_wrist_3 (2, 8)
   J[971] = (-t129*s_waist + t123*c_waist)*s_right_shoulder_pan;  // right_wrist_3 (2, 9)
   J[972] = s_right_shoulder_pan*(t132*s_waist + c_waist*t126);  // right_wrist_3 (2, 10)
-  J[973] = 0.0;  // right_wrist_3 (2, 11)
-  J[974] = 0.0;  // right_wrist_3 (2, 12)
-  J[975] = 0.0;  // right_wrist_3 (3, 0)
-  J[976] = 0.0;  // right_wrist_3 (3, 1)
-  J[977] = 0.0;  // right_wrist_3 (3, 2)
-  J[978] = 0.0;  // right_wrist_3 (3, 3)
-  J[979] = 0.0;  // right_wrist_3 (3, 4)
-  J[980] = 0.0;  // right_wrist_3 (3, 5)
-  J[981] = 0.0;  // right_wrist_3 (3, 6)
+  for (int i = 973; i <= 981; ++i) J[i] = 0.0;  // right_wrist_3 (2, 11) to right_wrist_3 (3, 6): zero
   J[982] = s_waist;  // right_wrist_3 (3, 7)
   J[983] = t74;  // right_wrist_3 (3, 8)
   J[984] = t74;  // right_wrist_3 (3, 9)
   J[985] = t74;  // right_wrist_3 (3, 10)
   J[986] = t114;  // right_wrist_3 (3, 11)
   J[987] = t134;  // right_wrist_3 (3, 12)
-  J[988] = 0.0;  // right_wrist_3 (4, 0)
-  J[989] = 0.0;  // right_wrist_3 (4, 1)
-  J[990] = 0.0;  // right_wrist_3 (4, 2)
-  J[991] = 0.0;  // right_wrist_3 (4, 3)
-  J[992] = 0.0;  // right_wrist_3 (4, 4)
-  J[993] = 0.0;  // right_wrist_3 (4, 5)
-  J[994] = 0.0;  // right_wrist_3 (4, 6)
+  for (int i = 988; i <= 994; ++i) J[i] = 0.0;  // right_wrist_3 (4, 0) to right_wrist_3 (4, 6): zero
   J[995] = t71;  // right_wrist_3 (4, 7)
   J[996] = t75;  // right_wrist_3 (4, 8)
   J[997] = t75;  // right_wrist_3 (4, 9)
@@ -1520,13 +776,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[999] = t116;  // right_wrist_3 (4, 11)
   J[1000] = t135;  // right_wrist_3 (4, 12)
   J[1001] = 1.0;  // right_wrist_3 (5, 0)
-  J[1002] = 0.0;  // right_wrist_3 (5, 1)
-  J[1003] = 0.0;  // right_wrist_3 (5, 2)
-  J[1004] = 0.0;  // right_wrist_3 (5, 3)
-  J[1005] = 0.0;  // right_wrist_3 (5, 4)
-  J[1006] = 0.0;  // right_wrist_3 (5, 5)
-  J[1007] = 0.0;  // right_wrist_3 (5, 6)
-  J[1008] = 0.0;  // right_wrist_3 (5, 7)
+  for (int i = 1002; i <= 1008; ++i) J[i] = 0.0;  // right_wrist_3 (5, 1) to right_wrist_3 (5, 7): zero
   J[1009] = t76;  // right_wrist_3 (5, 8)
   J[1010] = t76;  // right_wrist_3 (5, 9)
   J[1011] = t76;  // right_wrist_3 (5, 10)
@@ -1538,65 +788,34 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1017] = t4*t141 - c_left_shoulder_pan*t142;  // left_tool0 (0, 3)
   J[1018] = t4*t143 - c_left_shoulder_pan*t144;  // left_tool0 (0, 4)
   J[1019] = -(t145*t46 - t49*t146);  // left_tool0 (0, 5)
-  J[1020] = 0.0;  // left_tool0 (0, 6)
-  J[1021] = 0.0;  // left_tool0 (0, 7)
-  J[1022] = 0.0;  // left_tool0 (0, 8)
-  J[1023] = 0.0;  // left_tool0 (0, 9)
-  J[1024] = 0.0;  // left_tool0 (0, 10)
-  J[1025] = 0.0;  // left_tool0 (0, 11)
-  J[1026] = 0.0;  // left_tool0 (0, 12)
+  for (int i = 1020; i <= 1026; ++i) J[i] = 0.0;  // left_tool0 (0, 6) to left_tool0 (0, 12): zero
   J[1027] = -(t2 + t147);  // left_tool0 (1, 0)
   J[1028] = t140*s_waist;  // left_tool0 (1, 1)
   J[1029] = -(c_left_shoulder_pan*t147 + t140*t3);  // left_tool0 (1, 2)
   J[1030] = -t141*t3 + c_left_shoulder_pan*t150;  // left_tool0 (1, 3)
   J[1031] = c_left_shoulder_pan*t151 - t143*t3;  // left_tool0 (1, 4)
   J[1032] = -(t49*t152 - t145*t43);  // left_tool0 (1, 5)
-  J[1033] = 0.0;  // left_tool0 (1, 6)
-  J[1034] = 0.0;  // left_tool0 (1, 7)
-  J[1035] = 0.0;  // left_tool0 (1, 8)
-  J[1036] = 0.0;  // left_tool0 (1, 9)
-  J[1037] = 0.0;  // left_tool0 (1, 10)
-  J[1038] = 0.0;  // left_tool0 (1, 11)
-  J[1039] = 0.0;  // left_tool0 (1, 12)
-  J[1040] = 0.0;  // left_tool0 (2, 0)
+  for (int i = 1033; i <= 1040; ++i) J[i] = 0.0;  // left_tool0 (1, 6) to left_tool0 (2, 0): zero
   J[1041] = (t14 + t147)*c_waist - (t13 + t138)*s_waist;  // left_tool0 (2, 1)
   J[1042] = (c_waist*t138 + t147*s_waist)*s_left_shoulder_pan;  // left_tool0 (2, 2)
   J[1043] = -(s_waist*t150 - c_waist*t142)*s_left_shoulder_pan;  // left_tool0 (2, 3)
   J[1044] = s_left_shoulder_pan*(-t151*s_waist + c_waist*t144);  // left_tool0 (2, 4)
   J[1045] = -(-t46*t152 + t43*t146);  // left_tool0 (2, 5)
-  J[1046] = 0.0;  // left_tool0 (2, 6)
-  J[1047] = 0.0;  // left_tool0 (2, 7)
-  J[1048] = 0.0;  // left_tool0 (2, 8)
-  J[1049] = 0.0;  // left_tool0 (2, 9)
-  J[1050] = 0.0;  // left_tool0 (2, 10)
-  J[1051] = 0.0;  // left_tool0 (2, 11)
-  J[1052] = 0.0;  // left_tool0 (2, 12)
-  J[1053] = 0.0;  // left_tool0 (3, 0)
+  for (int i = 1046; i <= 1053; ++i) J[i] = 0.0;  // left_tool0 (2, 6) to left_tool0 (3, 0): zero
   J[1054] = t0;  // left_tool0 (3, 1)
   J[1055] = t3;  // left_tool0 (3, 2)
   J[1056] = t3;  // left_tool0 (3, 3)
   J[1057] = t3;  // left_tool0 (3, 4)
   J[1058] = t44;  // left_tool0 (3, 5)
   J[1059] = t68;  // left_tool0 (3, 6)
-  J[1060] = 0.0;  // left_tool0 (3, 7)
-  J[1061] = 0.0;  // left_tool0 (3, 8)
-  J[1062] = 0.0;  // left_tool0 (3, 9)
-  J[1063] = 0.0;  // left_tool0 (3, 10)
-  J[1064] = 0.0;  // left_tool0 (3, 11)
-  J[1065] = 0.0;  // left_tool0 (3, 12)
-  J[1066] = 0.0;  // left_tool0 (4, 0)
+  for (int i = 1060; i <= 1066; ++i) J[i] = 0.0;  // left_tool0 (3, 7) to left_tool0 (4, 0): zero
   J[1067] = c_waist;  // left_tool0 (4, 1)
   J[1068] = t4;  // left_tool0 (4, 2)
   J[1069] = t4;  // left_tool0 (4, 3)
   J[1070] = t4;  // left_tool0 (4, 4)
   J[1071] = t47;  // left_tool0 (4, 5)
   J[1072] = t69;  // left_tool0 (4, 6)
-  J[1073] = 0.0;  // left_tool0 (4, 7)
-  J[1074] = 0.0;  // left_tool0 (4, 8)
-  J[1075] = 0.0;  // left_tool0 (4, 9)
-  J[1076] = 0.0;  // left_tool0 (4, 10)
-  J[1077] = 0.0;  // left_tool0 (4, 11)
-  J[1078] = 0.0;  // left_tool0 (4, 12)
+  for (int i = 1073; i <= 1078; ++i) J[i] = 0.0;  // left_tool0 (4, 7) to left_tool0 (4, 12): zero
   J[1079] = 1.0;  // left_tool0 (5, 0)
   J[1080] = 0.0;  // left_tool0 (5, 1)
   J[1081] = c_left_shoulder_pan;  // left_tool0 (5, 2)
@@ -1604,97 +823,9 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1083] = c_left_shoulder_pan;  // left_tool0 (5, 4)
   J[1084] = t50;  // left_tool0 (5, 5)
   J[1085] = t70;  // left_tool0 (5, 6)
-  J[1086] = 0.0;  // left_tool0 (5, 7)
-  J[1087] = 0.0;  // left_tool0 (5, 8)
-  J[1088] = 0.0;  // left_tool0 (5, 9)
-  J[1089] = 0.0;  // left_tool0 (5, 10)
-  J[1090] = 0.0;  // left_tool0 (5, 11)
-  J[1091] = 0.0;  // left_tool0 (5, 12)
-  J[1092] = 0.0;  // pedestal (0, 0)
-  J[1093] = 0.0;  // pedestal (0, 1)
-  J[1094] = 0.0;  // pedestal (0, 2)
-  J[1095] = 0.0;  // pedestal (0, 3)
-  J[1096] = 0.0;  // pedestal (0, 4)
-  J[1097] = 0.0;  // pedestal (0, 5)
-  J[1098] = 0.0;  // pedestal (0, 6)
-  J[1099] = 0.0;  // pedestal (0, 7)
-  J[1100] = 0.0;  // pedestal (0, 8)
-  J[1101] = 0.0;  // pedestal (0, 9)
-  J[1102] = 0.0;  // pedestal (0, 10)
-  J[1103] = 0.0;  // pedestal (0, 11)
-  J[1104] = 0.0;  // pedestal (0, 12)
-  J[1105] = 0.0;  // pedestal (1, 0)
-  J[1106] = 0.0;  // pedestal (1, 1)
-  J[1107] = 0.0;  // pedestal (1, 2)
-  J[1108] = 0.0;  // pedestal (1, 3)
-  J[1109] = 0.0;  // pedestal (1, 4)
-  J[1110] = 0.0;  // pedestal (1, 5)
-  J[1111] = 0.0;  // pedestal (1, 6)
-  J[1112] = 0.0;  // pedestal (1, 7)
-  J[1113] = 0.0;  // pedestal (1, 8)
-  J[1114] = 0.0;  // pedestal (1, 9)
-  J[1115] = 0.0;  // pedestal (1, 10)
-  J[1116] = 0.0;  // pedestal (1, 11)
-  J[1117] = 0.0;  // pedestal (1, 12)
-  J[1118] = 0.0;  // pedestal (2, 0)
-  J[1119] = 0.0;  // pedestal (2, 1)
-  J[1120] = 0.0;  // pedestal (2, 2)
-  J[1121] = 0.0;  // pedestal (2, 3)
-  J[1122] = 0.0;  // pedestal (2, 4)
-  J[1123] = 0.0;  // pedestal (2, 5)
-  J[1124] = 0.0;  // pedestal (2, 6)
-  J[1125] = 0.0;  // pedestal (2, 7)
-  J[1126] = 0.0;  // pedestal (2, 8)
-  J[1127] = 0.0;  // pedestal (2, 9)
-  J[1128] = 0.0;  // pedestal (2, 10)
-  J[1129] = 0.0;  // pedestal (2, 11)
-  J[1130] = 0.0;  // pedestal (2, 12)
-  J[1131] = 0.0;  // pedestal (3, 0)
-  J[1132] = 0.0;  // pedestal (3, 1)
-  J[1133] = 0.0;  // pedestal (3, 2)
-  J[1134] = 0.0;  // pedestal (3, 3)
-  J[1135] = 0.0;  // pedestal (3, 4)
-  J[1136] = 0.0;  // pedestal (3, 5)
-  J[1137] = 0.0;  // pedestal (3, 6)
-  J[1138] = 0.0;  // pedestal (3, 7)
-  J[1139] = 0.0;  // pedestal (3, 8)
-  J[1140] = 0.0;  // pedestal (3, 9)
-  J[1141] = 0.0;  // pedestal (3, 10)
-  J[1142] = 0.0;  // pedestal (3, 11)
-  J[1143] = 0.0;  // pedestal (3, 12)
-  J[1144] = 0.0;  // pedestal (4, 0)
-  J[1145] = 0.0;  // pedestal (4, 1)
-  J[1146] = 0.0;  // pedestal (4, 2)
-  J[1147] = 0.0;  // pedestal (4, 3)
-  J[1148] = 0.0;  // pedestal (4, 4)
-  J[1149] = 0.0;  // pedestal (4, 5)
-  J[1150] = 0.0;  // pedestal (4, 6)
-  J[1151] = 0.0;  // pedestal (4, 7)
-  J[1152] = 0.0;  // pedestal (4, 8)
-  J[1153] = 0.0;  // pedestal (4, 9)
-  J[1154] = 0.0;  // pedestal (4, 10)
-  J[1155] = 0.0;  // pedestal (4, 11)
-  J[1156] = 0.0;  // pedestal (4, 12)
-  J[1157] = 0.0;  // pedestal (5, 0)
-  J[1158] = 0.0;  // pedestal (5, 1)
-  J[1159] = 0.0;  // pedestal (5, 2)
-  J[1160] = 0.0;  // pedestal (5, 3)
-  J[1161] = 0.0;  // pedestal (5, 4)
-  J[1162] = 0.0;  // pedestal (5, 5)
-  J[1163] = 0.0;  // pedestal (5, 6)
-  J[1164] = 0.0;  // pedestal (5, 7)
-  J[1165] = 0.0;  // pedestal (5, 8)
-  J[1166] = 0.0;  // pedestal (5, 9)
-  J[1167] = 0.0;  // pedestal (5, 10)
-  J[1168] = 0.0;  // pedestal (5, 11)
-  J[1169] = 0.0;  // pedestal (5, 12)
+  for (int i = 1086; i <= 1169; ++i) J[i] = 0.0;  // left_tool0 (5, 7) to pedestal (5, 12): zero
   J[1170] = -(t104 + t153);  // right_tool0 (0, 0)
-  J[1171] = 0.0;  // right_tool0 (0, 1)
-  J[1172] = 0.0;  // right_tool0 (0, 2)
-  J[1173] = 0.0;  // right_tool0 (0, 3)
-  J[1174] = 0.0;  // right_tool0 (0, 4)
-  J[1175] = 0.0;  // right_tool0 (0, 5)
-  J[1176] = 0.0;  // right_tool0 (0, 6)
+  for (int i = 1171; i <= 1176; ++i) J[i] = 0.0;  // right_tool0 (0, 1) to right_tool0 (0, 6): zero
   J[1177] = -c_waist*t155;  // right_tool0 (0, 7)
   J[1178] = t75*t155 + t156*c_right_shoulder_pan;  // right_tool0 (0, 8)
   J[1179] = c_right_shoulder_pan*t157 + t75*t158;  // right_tool0 (0, 9)
@@ -1702,51 +833,26 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1181] = -t153*t118 + t116*t154;  // right_tool0 (0, 11)
   J[1182] = 0.0;  // right_tool0 (0, 12)
   J[1183] = t73 + t161;  // right_tool0 (1, 0)
-  J[1184] = 0.0;  // right_tool0 (1, 1)
-  J[1185] = 0.0;  // right_tool0 (1, 2)
-  J[1186] = 0.0;  // right_tool0 (1, 3)
-  J[1187] = 0.0;  // right_tool0 (1, 4)
-  J[1188] = 0.0;  // right_tool0 (1, 5)
-  J[1189] = 0.0;  // right_tool0 (1, 6)
+  for (int i = 1184; i <= 1189; ++i) J[i] = 0.0;  // right_tool0 (1, 1) to right_tool0 (1, 6): zero
   J[1190] = -t155*s_waist;  // right_tool0 (1, 7)
   J[1191] = -(c_right_shoulder_pan*t161 + t155*t74);  // right_tool0 (1, 8)
   J[1192] = -t158*t74 + c_right_shoulder_pan*t163;  // right_tool0 (1, 9)
   J[1193] = c_right_shoulder_pan*t164 - t159*t74;  // right_tool0 (1, 10)
   J[1194] = t113*t154 - t162*t118;  // right_tool0 (1, 11)
-  J[1195] = 0.0;  // right_tool0 (1, 12)
-  J[1196] = 0.0;  // right_tool0 (2, 0)
-  J[1197] = 0.0;  // right_tool0 (2, 1)
-  J[1198] = 0.0;  // right_tool0 (2, 2)
-  J[1199] = 0.0;  // right_tool0 (2, 3)
-  J[1200] = 0.0;  // right_tool0 (2, 4)
-  J[1201] = 0.0;  // right_tool0 (2, 5)
-  J[1202] = 0.0;  // right_tool0 (2, 6)
+  for (int i = 1195; i <= 1202; ++i) J[i] = 0.0;  // right_tool0 (1, 12) to right_tool0 (2, 6): zero
   J[1203] = c_waist*(t86 + t161) + s_waist*(t153 + t111);  // right_tool0 (2, 7)
   J[1204] = -(-t156*c_waist + t161*s_waist)*s_right_shoulder_pan;  // right_tool0 (2, 8)
   J[1205] = (s_waist*t163 + c_waist*t157)*s_right_shoulder_pan;  // right_tool0 (2, 9)
   J[1206] = (s_waist*t164 + c_waist*t160)*s_right_shoulder_pan;  // right_tool0 (2, 10)
   J[1207] = -(t113*t153 - t162*t116);  // right_tool0 (2, 11)
-  J[1208] = 0.0;  // right_tool0 (2, 12)
-  J[1209] = 0.0;  // right_tool0 (3, 0)
-  J[1210] = 0.0;  // right_tool0 (3, 1)
-  J[1211] = 0.0;  // right_tool0 (3, 2)
-  J[1212] = 0.0;  // right_tool0 (3, 3)
-  J[1213] = 0.0;  // right_tool0 (3, 4)
-  J[1214] = 0.0;  // right_tool0 (3, 5)
-  J[1215] = 0.0;  // right_tool0 (3, 6)
+  for (int i = 1208; i <= 1215; ++i) J[i] = 0.0;  // right_tool0 (2, 12) to right_tool0 (3, 6): zero
   J[1216] = s_waist;  // right_tool0 (3, 7)
   J[1217] = t74;  // right_tool0 (3, 8)
   J[1218] = t74;  // right_tool0 (3, 9)
   J[1219] = t74;  // right_tool0 (3, 10)
   J[1220] = t114;  // right_tool0 (3, 11)
   J[1221] = t134;  // right_tool0 (3, 12)
-  J[1222] = 0.0;  // right_tool0 (4, 0)
-  J[1223] = 0.0;  // right_tool0 (4, 1)
-  J[1224] = 0.0;  // right_tool0 (4, 2)
-  J[1225] = 0.0;  // right_tool0 (4, 3)
-  J[1226] = 0.0;  // right_tool0 (4, 4)
-  J[1227] = 0.0;  // right_tool0 (4, 5)
-  J[1228] = 0.0;  // right_tool0 (4, 6)
+  for (int i = 1222; i <= 1228; ++i) J[i] = 0.0;  // right_tool0 (4, 0) to right_tool0 (4, 6): zero
   J[1229] = t71;  // right_tool0 (4, 7)
   J[1230] = t75;  // right_tool0 (4, 8)
   J[1231] = t75;  // right_tool0 (4, 9)
@@ -1754,13 +860,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1233] = t116;  // right_tool0 (4, 11)
   J[1234] = t135;  // right_tool0 (4, 12)
   J[1235] = 1.0;  // right_tool0 (5, 0)
-  J[1236] = 0.0;  // right_tool0 (5, 1)
-  J[1237] = 0.0;  // right_tool0 (5, 2)
-  J[1238] = 0.0;  // right_tool0 (5, 3)
-  J[1239] = 0.0;  // right_tool0 (5, 4)
-  J[1240] = 0.0;  // right_tool0 (5, 5)
-  J[1241] = 0.0;  // right_tool0 (5, 6)
-  J[1242] = 0.0;  // right_tool0 (5, 7)
+  for (int i = 1236; i <= 1242; ++i) J[i] = 0.0;  // right_tool0 (5, 1) to right_tool0 (5, 7): zero
   J[1243] = t76;  // right_tool0 (5, 8)
   J[1244] = t76;  // right_tool0 (5, 9)
   J[1245] = t76;  // right_tool0 (5, 10)
@@ -1836,13 +936,13 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t31 = -(t21 + t29)*s_waist + (t24 + t30)*c_waist;
   const double t32 = s_left_shoulder_pan*(-c_left_elbow*c_left_shoulder_lift + s_left_elbow*s_left_shoulder_lift);
   const double t33 = s_left_shoulder_pan*s_left_shoulder_pan;
-  const double t34 = -c_left_shoulder_pan*t9*k2 + c_waist*t26*t33;
-  const double t35 = s_left_shoulder_pan*t16*k2;
+  const double t34 = -c_left_shoulder_pan*k2*t9 + c_waist*t26*t33;
+  const double t35 = s_left_shoulder_pan*k2*t16;
   const double t36 = k2*(t11*c_left_shoulder_pan + t10*t33);
   const double t37 = s_left_elbow*t9 - c_left_elbow*t13;
   const double t38 = c_left_elbow*t14 + t11*s_left_elbow;
   const double t39 = (s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift)*s_left_shoulder_pan;
-  const double t40 = -t20*t4 + c_left_shoulder_pan*t32 - t5*t23;
+  const double t40 = c_left_shoulder_pan*t32 - t20*t4 - t5*t23;
   const double t41 = t37*t4 + c_left_shoulder_pan*t39 - t5*t38;
   const double t42 = c_left_wrist_1*t20 - t37*s_left_wrist_1;
   const double t43 = -k4*t23;
@@ -1853,7 +953,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t48 = t24 + t47;
   const double t49 = t12 + t48;
   const double t50 = k4*t32;
-  const double t51 = -s_left_shoulder_pan*c_left_shoulder_lift*k2;
+  const double t51 = -s_left_shoulder_pan*k2*c_left_shoulder_lift;
   const double t52 = t50 + t51;
   const double t53 = t52*c_waist;
   const double t54 = -(t44 + t29)*s_waist + c_waist*(t30 + t48);
@@ -1871,13 +971,13 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t66 = s_left_wrist_1*t20 + t37*c_left_wrist_1;
   const double t67 = t23*s_left_wrist_1 - t38*c_left_wrist_1;
   const double t68 = c_left_wrist_1*t39 - t32*s_left_wrist_1;
-  const double t69 = -t42*t4 + c_left_shoulder_pan*t55 - t5*t46;
+  const double t69 = c_left_shoulder_pan*t55 - t42*t4 - t5*t46;
   const double t70 = t66*s_waist;
   const double t71 = c_waist*t67;
   const double t72 = t5*t67;
   const double t73 = t66*t4;
   const double t74 = c_left_shoulder_pan*t68;
-  const double t75 = t72 + t73 + t74;
+  const double t75 = t72 + t74 + t73;
   const double t76 = t46*c_left_wrist_2 - t5*s_left_wrist_2;
   const double t77 = -k5*t4;
   const double t78 = t77 + t48;
@@ -1887,7 +987,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t82 = t81 + t44;
   const double t83 = t8 + t82;
   const double t84 = c_left_shoulder_pan*k5;
-  const double t85 = t84 + t50 + t51;
+  const double t85 = t84 + t51 + t50;
   const double t86 = t85*s_waist;
   const double t87 = c_waist*t85;
   const double t88 = -c_waist*(t78 + t30) + (t82 + t29)*s_waist;
@@ -1907,11 +1007,11 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t102 = c_left_wrist_2*t4 + t42*s_left_wrist_2;
   const double t103 = t5*c_left_wrist_2 + t46*s_left_wrist_2;
   const double t104 = c_left_shoulder_pan*c_left_wrist_2 - t55*s_left_wrist_2;
-  const double t105 = -t80*t4 - t5*t76 + c_left_shoulder_pan*t89;
+  const double t105 = c_left_shoulder_pan*t89 - t80*t4 - t5*t76;
   const double t106 = -t102*s_waist + t103*c_waist;
-  const double t107 = t102*t4 + t5*t103 + c_left_shoulder_pan*t104;
-  const double t108 = -t66*t102 - t104*t68 - t103*t67;
-  const double t109 = -t73 - t72 - t74;
+  const double t107 = t102*t4 + c_left_shoulder_pan*t104 + t5*t103;
+  const double t108 = -(t66*t102 + t104*t68 + t103*t67);
+  const double t109 = -(t73 + t74 + t72);
   const double t110 = -t67*s_left_wrist_3 + t76*c_left_wrist_3;
   const double t111 = t66*k6;
   const double t112 = t78 + t111;
@@ -1935,7 +1035,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t130 = s_left_shoulder_pan*(-t129*c_waist + t112*s_waist);
   const double t131 = t5*t122 + c_left_shoulder_pan*t129;
   const double t132 = c_left_shoulder_pan*t112 + t122*t4;
-  const double t133 = t77 + t111 + t47;
+  const double t133 = t77 + t47 + t111;
   const double t134 = t93 + t128;
   const double t135 = s_left_shoulder_pan*(-t133*s_waist + t134*c_waist);
   const double t136 = t134*c_left_shoulder_pan + t5*t121;
@@ -1950,12 +1050,12 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t145 = t80*s_left_wrist_3 + c_left_wrist_3*t66;
   const double t146 = -t89*s_left_wrist_3 + t68*c_left_wrist_3;
   const double t147 = -t110*c_waist - t114*s_waist;
-  const double t148 = -t5*t110 + c_left_shoulder_pan*t124 + t114*t4;
+  const double t148 = c_left_shoulder_pan*t124 - t5*t110 + t114*t4;
   const double t149 = t110*t67 - t124*t68 - t114*t66;
   const double t150 = t124*t104 - t110*t103 + t114*t102;
   const double t151 = c_waist*t144 - t145*s_waist;
   const double t152 = t145*t4 + c_left_shoulder_pan*t146 + t5*t144;
-  const double t153 = -t144*t67 - t68*t146 - t66*t145;
+  const double t153 = -(t144*t67 + t68*t146 + t66*t145);
   const double t154 = t145*t102 + t104*t146 + t103*t144;
   const double t155 = t104*t104 + t103*t103 + t102*t102;
   const double t156 = c_right_shoulder_pan*c_waist;
@@ -2003,8 +1103,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t198 = t171*c_right_elbow - s_right_elbow*t166;
   const double t199 = s_right_shoulder_pan*(c_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*s_right_elbow);
   const double t200 = t184*s_waist + t178*c_waist;
-  const double t201 = -t178*t160 - t188*c_right_shoulder_pan + t184*t161;
-  const double t202 = -t197*t160 + t198*t161 + t199*c_right_shoulder_pan;
+  const double t201 = t184*t161 - (t178*t160 + t188*c_right_shoulder_pan);
+  const double t202 = t199*c_right_shoulder_pan - t197*t160 + t198*t161;
   const double t203 = t197*s_right_wrist_1 + t178*c_right_wrist_1;
   const double t204 = t184*k12;
   const double t205 = t204 + t179;
@@ -2022,7 +1122,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t217 = t214*t161 + c_right_shoulder_pan*t205;
   const double t218 = (t207*c_waist + t205*s_waist)*s_right_shoulder_pan;
   const double t219 = t207*c_right_shoulder_pan - t214*t160;
-  const double t220 = t188*t160*k12 - t178*c_right_shoulder_pan*k12;
+  const double t220 = t188*(t160*k12) - t178*(c_right_shoulder_pan*k12);
   const double t221 = s_right_shoulder_pan*k12*t200;
   const double t222 = (t188*t161 + t184*c_right_shoulder_pan)*k12;
   const double t223 = c_right_wrist_1*t198 - t184*s_right_wrist_1;
@@ -2062,11 +1162,11 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t257 = s_right_wrist_2*t209 - c_right_wrist_2*t161;
   const double t258 = c_right_wrist_2*t160 + t203*s_right_wrist_2;
   const double t259 = -c_right_wrist_2*c_right_shoulder_pan + s_right_wrist_2*t211;
-  const double t260 = -t160*t236 + t237*t161 + t242*c_right_shoulder_pan;
+  const double t260 = t242*c_right_shoulder_pan - t160*t236 + t237*t161;
   const double t261 = -c_waist*t258 - t257*s_waist;
-  const double t262 = -t257*t161 + t160*t258 - c_right_shoulder_pan*t259;
+  const double t262 = t160*t258 - (t257*t161 + c_right_shoulder_pan*t259);
   const double t263 = t225*t259 + t258*t224 + t257*t223;
-  const double t264 = t231 - t229 - t230;
+  const double t264 = t231 - t230 - t229;
   const double t265 = t223*s_right_wrist_3 + t237*c_right_wrist_3;
   const double t266 = k14*t224;
   const double t267 = t266 + t241;
@@ -2084,7 +1184,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t279 = t240 + t266;
   const double t280 = c_right_shoulder_pan*t279 + t160*t273;
   const double t281 = (t270*s_waist - c_waist*t279)*s_right_shoulder_pan;
-  const double t282 = t204 + t269 + t233;
+  const double t282 = t204 + t233 + t269;
   const double t283 = t246 + t272;
   const double t284 = t282*c_right_shoulder_pan + t283*t161;
   const double t285 = t239 + t266;
@@ -2104,21 +1204,21 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t299 = -t276;
   const double t300 = t268*c_waist + t265*s_waist;
   const double t301 = c_right_shoulder_pan*t276 + t265*t161 - t268*t160;
-  const double t302 = -t276*t225 - t223*t265 - t268*t224;
-  const double t303 = -t257*t265 - t276*t259 - t268*t258;
+  const double t302 = -(t276*t225 + t223*t265 + t268*t224);
+  const double t303 = -(t257*t265 + t276*t259 + t268*t258);
   const double t304 = -t298;
   const double t305 = s_waist*t297 - t296*c_waist;
-  const double t306 = t161*t297 + t296*t160 + c_right_shoulder_pan*t298;
-  const double t307 = -t223*t297 - t298*t225 + t296*t224;
+  const double t306 = t161*t297 + c_right_shoulder_pan*t298 + t296*t160;
+  const double t307 = t296*t224 - (t223*t297 + t298*t225);
   const double t308 = t296*t258 - t298*t259 - t257*t297;
-  const double t309 = t258*t258 + t257*t257 + t259*t259;
+  const double t309 = t258*t258 + t259*t259 + t257*t257;
   const double t310 = -k15*t102 + t112;
   const double t311 = t12 + t310;
   const double t312 = t103*k15;
   const double t313 = t117 + t312;
   const double t314 = t8 + t313;
   const double t315 = t104*k15;
-  const double t316 = t315 + t121 + t51;
+  const double t316 = t315 + t51 + t121;
   const double t317 = t316*s_waist;
   const double t318 = c_waist*t316;
   const double t319 = (t30 + t310)*c_waist - (t29 + t313)*s_waist;
@@ -2128,7 +1228,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t323 = t315 + t121;
   const double t324 = t102*k15;
   const double t325 = t97 + t324;
-  const double t326 = t325 + t140 + t98;
+  const double t326 = t325 + (t140 + t98);
   const double t327 = -t323*t4 + c_left_shoulder_pan*t326;
   const double t328 = t116 + t43 + t312;
   const double t329 = (s_waist*t326 - c_waist*t328)*s_left_shoulder_pan;
@@ -2159,7 +1259,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t354 = t160*t349 + t352*c_right_shoulder_pan;
   const double t355 = c_right_shoulder_pan*t343 + t349*t161;
   const double t356 = k16*t257 + t290;
-  const double t357 = -t184*k12 + t356 + t289;
+  const double t357 = t289 - t184*k12 + t356;
   const double t358 = t239 + t345;
   const double t359 = (s_waist*t357 + c_waist*t358)*s_right_shoulder_pan;
   const double t360 = t246 + t348;
@@ -2174,513 +1274,155 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t369 = t223*t345 - t356*t224;
   const double t370 = -t345*t225 + t224*t348;
   const double t371 = t223*t348 - t356*t225;
-  J[0] = 0.0;  // torso (0, 0)
-  J[1] = 0.0;  // torso (0, 1)
-  J[2] = 0.0;  // torso (0, 2)
-  J[3] = 0.0;  // torso (0, 3)
-  J[4] = 0.0;  // torso (0, 4)
-  J[5] = 0.0;  // torso (0, 5)
-  J[6] = 0.0;  // torso (0, 6)
-  J[7] = 0.0;  // torso (0, 7)
-  J[8] = 0.0;  // torso (0, 8)
-  J[9] = 0.0;  // torso (0, 9)
-  J[10] = 0.0;  // torso (0, 10)
-  J[11] = 0.0;  // torso (0, 11)
-  J[12] = 0.0;  // torso (0, 12)
-  J[13] = 0.0;  // torso (1, 0)
-  J[14] = 0.0;  // torso (1, 1)
-  J[15] = 0.0;  // torso (1, 2)
-  J[16] = 0.0;  // torso (1, 3)
-  J[17] = 0.0;  // torso (1, 4)
-  J[18] = 0.0;  // torso (1, 5)
-  J[19] = 0.0;  // torso (1, 6)
-  J[20] = 0.0;  // torso (1, 7)
-  J[21] = 0.0;  // torso (1, 8)
-  J[22] = 0.0;  // torso (1, 9)
-  J[23] = 0.0;  // torso (1, 10)
-  J[24] = 0.0;  // torso (1, 11)
-  J[25] = 0.0;  // torso (1, 12)
-  J[26] = 0.0;  // torso (2, 0)
-  J[27] = 0.0;  // torso (2, 1)
-  J[28] = 0.0;  // torso (2, 2)
-  J[29] = 0.0;  // torso (2, 3)
-  J[30] = 0.0;  // torso (2, 4)
-  J[31] = 0.0;  // torso (2, 5)
-  J[32] = 0.0;  // torso (2, 6)
-  J[33] = 0.0;  // torso (2, 7)
-  J[34] = 0.0;  // torso (2, 8)
-  J[35] = 0.0;  // torso (2, 9)
-  J[36] = 0.0;  // torso (2, 10)
-  J[37] = 0.0;  // torso (2, 11)
-  J[38] = 0.0;  // torso (2, 12)
-  J[39] = 0.0;  // torso (3, 0)
-  J[40] = 0.0;  // torso (3, 1)
-  J[41] = 0.0;  // torso (3, 2)
-  J[42] = 0.0;  // torso (3, 3)
-  J[43] = 0.0;  // torso (3, 4)
-  J[44] = 0.0;  // torso (3, 5)
-  J[45] = 0.0;  // torso (3, 6)
-  J[46] = 0.0;  // torso (3, 7)
-  J[47] = 0.0;  // torso (3, 8)
-  J[48] = 0.0;  // torso (3, 9)
-  J[49] = 0.0;  // torso (3, 10)
-  J[50] = 0.0;  // torso (3, 11)
-  J[51] = 0.0;  // torso (3, 12)
-  J[52] = 0.0;  // torso (4, 0)
-  J[53] = 0.0;  // torso (4, 1)
-  J[54] = 0.0;  // torso (4, 2)
-  J[55] = 0.0;  // torso (4, 3)
-  J[56] = 0.0;  // torso (4, 4)
-  J[57] = 0.0;  // torso (4, 5)
-  J[58] = 0.0;  // torso (4, 6)
-  J[59] = 0.0;  // torso (4, 7)
-  J[60] = 0.0;  // torso (4, 8)
-  J[61] = 0.0;  // torso (4, 9)
-  J[62] = 0.0;  // torso (4, 10)
-  J[63] = 0.0;  // torso (4, 11)
-  J[64] = 0.0;  // torso (4, 12)
+  for (int i = 0; i <= 64; ++i) J[i] = 0.0;  // torso (0, 0) to torso (4, 12): zero
   J[65] = 1.0;  // torso (5, 0)
-  J[66] = 0.0;  // torso (5, 1)
-  J[67] = 0.0;  // torso (5, 2)
-  J[68] = 0.0;  // torso (5, 3)
-  J[69] = 0.0;  // torso (5, 4)
-  J[70] = 0.0;  // torso (5, 5)
-  J[71] = 0.0;  // torso (5, 6)
-  J[72] = 0.0;  // torso (5, 7)
-  J[73] = 0.0;  // torso (5, 8)
-  J[74] = 0.0;  // torso (5, 9)
-  J[75] = 0.0;  // torso (5, 10)
-  J[76] = 0.0;  // torso (5, 11)
-  J[77] = 0.0;  // torso (5, 12)
+  for (int i = 66; i <= 77; ++i) J[i] = 0.0;  // torso (5, 1) to torso (5, 12): zero
   J[78] = -t0*t1 - t2*t3;  // left_shoulder (0, 0)
-  J[79] = 0.0;  // left_shoulder (0, 1)
-  J[80] = 0.0;  // left_shoulder (0, 2)
-  J[81] = 0.0;  // left_shoulder (0, 3)
-  J[82] = 0.0;  // left_shoulder (0, 4)
-  J[83] = 0.0;  // left_shoulder (0, 5)
-  J[84] = 0.0;  // left_shoulder (0, 6)
-  J[85] = 0.0;  // left_shoulder (0, 7)
-  J[86] = 0.0;  // left_shoulder (0, 8)
-  J[87] = 0.0;  // left_shoulder (0, 9)
-  J[88] = 0.0;  // left_shoulder (0, 10)
-  J[89] = 0.0;  // left_shoulder (0, 11)
-  J[90] = 0.0;  // left_shoulder (0, 12)
+  for (int i = 79; i <= 90; ++i) J[i] = 0.0;  // left_shoulder (0, 1) to left_shoulder (0, 12): zero
   J[91] = t2*t4 + t5*t0;  // left_shoulder (1, 0)
-  J[92] = 0.0;  // left_shoulder (1, 1)
-  J[93] = 0.0;  // left_shoulder (1, 2)
-  J[94] = 0.0;  // left_shoulder (1, 3)
-  J[95] = 0.0;  // left_shoulder (1, 4)
-  J[96] = 0.0;  // left_shoulder (1, 5)
-  J[97] = 0.0;  // left_shoulder (1, 6)
-  J[98] = 0.0;  // left_shoulder (1, 7)
-  J[99] = 0.0;  // left_shoulder (1, 8)
-  J[100] = 0.0;  // left_shoulder (1, 9)
-  J[101] = 0.0;  // left_shoulder (1, 10)
-  J[102] = 0.0;  // left_shoulder (1, 11)
-  J[103] = 0.0;  // left_shoulder (1, 12)
+  for (int i = 92; i <= 103; ++i) J[i] = 0.0;  // left_shoulder (1, 1) to left_shoulder (1, 12): zero
   J[104] = -t0*c_waist + t2*s_waist;  // left_shoulder (2, 0)
-  J[105] = 0.0;  // left_shoulder (2, 1)
-  J[106] = 0.0;  // left_shoulder (2, 2)
-  J[107] = 0.0;  // left_shoulder (2, 3)
-  J[108] = 0.0;  // left_shoulder (2, 4)
-  J[109] = 0.0;  // left_shoulder (2, 5)
-  J[110] = 0.0;  // left_shoulder (2, 6)
-  J[111] = 0.0;  // left_shoulder (2, 7)
-  J[112] = 0.0;  // left_shoulder (2, 8)
-  J[113] = 0.0;  // left_shoulder (2, 9)
-  J[114] = 0.0;  // left_shoulder (2, 10)
-  J[115] = 0.0;  // left_shoulder (2, 11)
-  J[116] = 0.0;  // left_shoulder (2, 12)
+  for (int i = 105; i <= 116; ++i) J[i] = 0.0;  // left_shoulder (2, 1) to left_shoulder (2, 12): zero
   J[117] = -s_left_shoulder_pan;  // left_shoulder (3, 0)
   J[118] = -s_waist*t3 + c_waist*t1;  // left_shoulder (3, 1)
-  J[119] = 0.0;  // left_shoulder (3, 2)
-  J[120] = 0.0;  // left_shoulder (3, 3)
-  J[121] = 0.0;  // left_shoulder (3, 4)
-  J[122] = 0.0;  // left_shoulder (3, 5)
-  J[123] = 0.0;  // left_shoulder (3, 6)
-  J[124] = 0.0;  // left_shoulder (3, 7)
-  J[125] = 0.0;  // left_shoulder (3, 8)
-  J[126] = 0.0;  // left_shoulder (3, 9)
-  J[127] = 0.0;  // left_shoulder (3, 10)
-  J[128] = 0.0;  // left_shoulder (3, 11)
-  J[129] = 0.0;  // left_shoulder (3, 12)
+  for (int i = 119; i <= 129; ++i) J[i] = 0.0;  // left_shoulder (3, 2) to left_shoulder (3, 12): zero
   J[130] = -c_left_shoulder_pan;  // left_shoulder (4, 0)
   J[131] = t6 - t7;  // left_shoulder (4, 1)
-  J[132] = 0.0;  // left_shoulder (4, 2)
-  J[133] = 0.0;  // left_shoulder (4, 3)
-  J[134] = 0.0;  // left_shoulder (4, 4)
-  J[135] = 0.0;  // left_shoulder (4, 5)
-  J[136] = 0.0;  // left_shoulder (4, 6)
-  J[137] = 0.0;  // left_shoulder (4, 7)
-  J[138] = 0.0;  // left_shoulder (4, 8)
-  J[139] = 0.0;  // left_shoulder (4, 9)
-  J[140] = 0.0;  // left_shoulder (4, 10)
-  J[141] = 0.0;  // left_shoulder (4, 11)
-  J[142] = 0.0;  // left_shoulder (4, 12)
-  J[143] = 0.0;  // left_shoulder (5, 0)
+  for (int i = 132; i <= 143; ++i) J[i] = 0.0;  // left_shoulder (4, 2) to left_shoulder (5, 0): zero
   J[144] = 1.0;  // left_shoulder (5, 1)
-  J[145] = 0.0;  // left_shoulder (5, 2)
-  J[146] = 0.0;  // left_shoulder (5, 3)
-  J[147] = 0.0;  // left_shoulder (5, 4)
-  J[148] = 0.0;  // left_shoulder (5, 5)
-  J[149] = 0.0;  // left_shoulder (5, 6)
-  J[150] = 0.0;  // left_shoulder (5, 7)
-  J[151] = 0.0;  // left_shoulder (5, 8)
-  J[152] = 0.0;  // left_shoulder (5, 9)
-  J[153] = 0.0;  // left_shoulder (5, 10)
-  J[154] = 0.0;  // left_shoulder (5, 11)
-  J[155] = 0.0;  // left_shoulder (5, 12)
+  for (int i = 145; i <= 155; ++i) J[i] = 0.0;  // left_shoulder (5, 2) to left_shoulder (5, 12): zero
   J[156] = t8*t9 - t11*t12;  // left_upper_arm (0, 0)
-  J[157] = 0.0;  // left_upper_arm (0, 1)
-  J[158] = 0.0;  // left_upper_arm (0, 2)
-  J[159] = 0.0;  // left_upper_arm (0, 3)
-  J[160] = 0.0;  // left_upper_arm (0, 4)
-  J[161] = 0.0;  // left_upper_arm (0, 5)
-  J[162] = 0.0;  // left_upper_arm (0, 6)
-  J[163] = 0.0;  // left_upper_arm (0, 7)
-  J[164] = 0.0;  // left_upper_arm (0, 8)
-  J[165] = 0.0;  // left_upper_arm (0, 9)
-  J[166] = 0.0;  // left_upper_arm (0, 10)
-  J[167] = 0.0;  // left_upper_arm (0, 11)
-  J[168] = 0.0;  // left_upper_arm (0, 12)
+  for (int i = 157; i <= 168; ++i) J[i] = 0.0;  // left_upper_arm (0, 1) to left_upper_arm (0, 12): zero
   J[169] = t8*t13 + t12*t14;  // left_upper_arm (1, 0)
-  J[170] = 0.0;  // left_upper_arm (1, 1)
-  J[171] = 0.0;  // left_upper_arm (1, 2)
-  J[172] = 0.0;  // left_upper_arm (1, 3)
-  J[173] = 0.0;  // left_upper_arm (1, 4)
-  J[174] = 0.0;  // left_upper_arm (1, 5)
-  J[175] = 0.0;  // left_upper_arm (1, 6)
-  J[176] = 0.0;  // left_upper_arm (1, 7)
-  J[177] = 0.0;  // left_upper_arm (1, 8)
-  J[178] = 0.0;  // left_upper_arm (1, 9)
-  J[179] = 0.0;  // left_upper_arm (1, 10)
-  J[180] = 0.0;  // left_upper_arm (1, 11)
-  J[181] = 0.0;  // left_upper_arm (1, 12)
+  for (int i = 170; i <= 181; ++i) J[i] = 0.0;  // left_upper_arm (1, 1) to left_upper_arm (1, 12): zero
   J[182] = -t8*t4 - t5*t12;  // left_upper_arm (2, 0)
-  J[183] = 0.0;  // left_upper_arm (2, 1)
-  J[184] = 0.0;  // left_upper_arm (2, 2)
-  J[185] = 0.0;  // left_upper_arm (2, 3)
-  J[186] = 0.0;  // left_upper_arm (2, 4)
-  J[187] = 0.0;  // left_upper_arm (2, 5)
-  J[188] = 0.0;  // left_upper_arm (2, 6)
-  J[189] = 0.0;  // left_upper_arm (2, 7)
-  J[190] = 0.0;  // left_upper_arm (2, 8)
-  J[191] = 0.0;  // left_upper_arm (2, 9)
-  J[192] = 0.0;  // left_upper_arm (2, 10)
-  J[193] = 0.0;  // left_upper_arm (2, 11)
-  J[194] = 0.0;  // left_upper_arm (2, 12)
+  for (int i = 183; i <= 194; ++i) J[i] = 0.0;  // left_upper_arm (2, 1) to left_upper_arm (2, 12): zero
   J[195] = -t15;  // left_upper_arm (3, 0)
   J[196] = t16;  // left_upper_arm (3, 1)
   J[197] = t11*t5 - c_left_shoulder_pan*t15 - t9*t4;  // left_upper_arm (3, 2)
-  J[198] = 0.0;  // left_upper_arm (3, 3)
-  J[199] = 0.0;  // left_upper_arm (3, 4)
-  J[200] = 0.0;  // left_upper_arm (3, 5)
-  J[201] = 0.0;  // left_upper_arm (3, 6)
-  J[202] = 0.0;  // left_upper_arm (3, 7)
-  J[203] = 0.0;  // left_upper_arm (3, 8)
-  J[204] = 0.0;  // left_upper_arm (3, 9)
-  J[205] = 0.0;  // left_upper_arm (3, 10)
-  J[206] = 0.0;  // left_upper_arm (3, 11)
-  J[207] = 0.0;  // left_upper_arm (3, 12)
+  for (int i = 198; i <= 207; ++i) J[i] = 0.0;  // left_upper_arm (3, 3) to left_upper_arm (3, 12): zero
   J[208] = t17;  // left_upper_arm (4, 0)
   J[209] = -c_waist*t14 + s_waist*t13;  // left_upper_arm (4, 1)
-  J[210] = -t5*t14 - t13*t4 + c_left_shoulder_pan*t17;  // left_upper_arm (4, 2)
-  J[211] = 0.0;  // left_upper_arm (4, 3)
-  J[212] = 0.0;  // left_upper_arm (4, 4)
-  J[213] = 0.0;  // left_upper_arm (4, 5)
-  J[214] = 0.0;  // left_upper_arm (4, 6)
-  J[215] = 0.0;  // left_upper_arm (4, 7)
-  J[216] = 0.0;  // left_upper_arm (4, 8)
-  J[217] = 0.0;  // left_upper_arm (4, 9)
-  J[218] = 0.0;  // left_upper_arm (4, 10)
-  J[219] = 0.0;  // left_upper_arm (4, 11)
-  J[220] = 0.0;  // left_upper_arm (4, 12)
+  J[210] = c_left_shoulder_pan*t17 - t5*t14 - t13*t4;  // left_upper_arm (4, 2)
+  for (int i = 211; i <= 220; ++i) J[i] = 0.0;  // left_upper_arm (4, 3) to left_upper_arm (4, 12): zero
   J[221] = c_left_shoulder_pan;  // left_upper_arm (5, 0)
   J[222] = t18;  // left_upper_arm (5, 1)
   J[223] = t19;  // left_upper_arm (5, 2)
-  J[224] = 0.0;  // left_upper_arm (5, 3)
-  J[225] = 0.0;  // left_upper_arm (5, 4)
-  J[226] = 0.0;  // left_upper_arm (5, 5)
-  J[227] = 0.0;  // left_upper_arm (5, 6)
-  J[228] = 0.0;  // left_upper_arm (5, 7)
-  J[229] = 0.0;  // left_upper_arm (5, 8)
-  J[230] = 0.0;  // left_upper_arm (5, 9)
-  J[231] = 0.0;  // left_upper_arm (5, 10)
-  J[232] = 0.0;  // left_upper_arm (5, 11)
-  J[233] = 0.0;  // left_upper_arm (5, 12)
+  for (int i = 224; i <= 233; ++i) J[i] = 0.0;  // left_upper_arm (5, 3) to left_upper_arm (5, 12): zero
   J[234] = t20*t22 + t23*t25;  // left_forearm (0, 0)
   J[235] = t23*t27 + t28*t20 + t31*t32;  // left_forearm (0, 1)
-  J[236] = -t23*t34 + t35*t32 + t36*t20;  // left_forearm (0, 2)
-  J[237] = 0.0;  // left_forearm (0, 3)
-  J[238] = 0.0;  // left_forearm (0, 4)
-  J[239] = 0.0;  // left_forearm (0, 5)
-  J[240] = 0.0;  // left_forearm (0, 6)
-  J[241] = 0.0;  // left_forearm (0, 7)
-  J[242] = 0.0;  // left_forearm (0, 8)
-  J[243] = 0.0;  // left_forearm (0, 9)
-  J[244] = 0.0;  // left_forearm (0, 10)
-  J[245] = 0.0;  // left_forearm (0, 11)
-  J[246] = 0.0;  // left_forearm (0, 12)
+  J[236] = t35*t32 - t23*t34 + t36*t20;  // left_forearm (0, 2)
+  for (int i = 237; i <= 246; ++i) J[i] = 0.0;  // left_forearm (0, 3) to left_forearm (0, 12): zero
   J[247] = -t37*t22 + t38*t25;  // left_forearm (1, 0)
-  J[248] = t31*t39 + t38*t27 - t37*t28;  // left_forearm (1, 1)
-  J[249] = -t37*t36 - t38*t34 + t35*t39;  // left_forearm (1, 2)
-  J[250] = 0.0;  // left_forearm (1, 3)
-  J[251] = 0.0;  // left_forearm (1, 4)
-  J[252] = 0.0;  // left_forearm (1, 5)
-  J[253] = 0.0;  // left_forearm (1, 6)
-  J[254] = 0.0;  // left_forearm (1, 7)
-  J[255] = 0.0;  // left_forearm (1, 8)
-  J[256] = 0.0;  // left_forearm (1, 9)
-  J[257] = 0.0;  // left_forearm (1, 10)
-  J[258] = 0.0;  // left_forearm (1, 11)
-  J[259] = 0.0;  // left_forearm (1, 12)
+  J[248] = t31*t39 + (t38*t27 - t37*t28);  // left_forearm (1, 1)
+  J[249] = t35*t39 - (t37*t36 + t38*t34);  // left_forearm (1, 2)
+  for (int i = 250; i <= 259; ++i) J[i] = 0.0;  // left_forearm (1, 3) to left_forearm (1, 12): zero
   J[260] = -t5*t25 - t4*t22;  // left_forearm (2, 0)
-  J[261] = -t5*t27 - t28*t4 + c_left_shoulder_pan*t31;  // left_forearm (2, 1)
-  J[262] = -t36*t4 + t5*t34 + c_left_shoulder_pan*t35;  // left_forearm (2, 2)
-  J[263] = 0.0;  // left_forearm (2, 3)
-  J[264] = 0.0;  // left_forearm (2, 4)
-  J[265] = 0.0;  // left_forearm (2, 5)
-  J[266] = 0.0;  // left_forearm (2, 6)
-  J[267] = 0.0;  // left_forearm (2, 7)
-  J[268] = 0.0;  // left_forearm (2, 8)
-  J[269] = 0.0;  // left_forearm (2, 9)
-  J[270] = 0.0;  // left_forearm (2, 10)
-  J[271] = 0.0;  // left_forearm (2, 11)
-  J[272] = 0.0;  // left_forearm (2, 12)
+  J[261] = c_left_shoulder_pan*t31 - (t5*t27 + t28*t4);  // left_forearm (2, 1)
+  J[262] = t5*t34 - t36*t4 + c_left_shoulder_pan*t35;  // left_forearm (2, 2)
+  for (int i = 263; i <= 272; ++i) J[i] = 0.0;  // left_forearm (2, 3) to left_forearm (2, 12): zero
   J[273] = t32;  // left_forearm (3, 0)
   J[274] = -c_waist*t23 + s_waist*t20;  // left_forearm (3, 1)
   J[275] = t40;  // left_forearm (3, 2)
   J[276] = t40;  // left_forearm (3, 3)
-  J[277] = 0.0;  // left_forearm (3, 4)
-  J[278] = 0.0;  // left_forearm (3, 5)
-  J[279] = 0.0;  // left_forearm (3, 6)
-  J[280] = 0.0;  // left_forearm (3, 7)
-  J[281] = 0.0;  // left_forearm (3, 8)
-  J[282] = 0.0;  // left_forearm (3, 9)
-  J[283] = 0.0;  // left_forearm (3, 10)
-  J[284] = 0.0;  // left_forearm (3, 11)
-  J[285] = 0.0;  // left_forearm (3, 12)
+  for (int i = 277; i <= 285; ++i) J[i] = 0.0;  // left_forearm (3, 4) to left_forearm (3, 12): zero
   J[286] = t39;  // left_forearm (4, 0)
   J[287] = -t37*s_waist - t38*c_waist;  // left_forearm (4, 1)
   J[288] = t41;  // left_forearm (4, 2)
   J[289] = t41;  // left_forearm (4, 3)
-  J[290] = 0.0;  // left_forearm (4, 4)
-  J[291] = 0.0;  // left_forearm (4, 5)
-  J[292] = 0.0;  // left_forearm (4, 6)
-  J[293] = 0.0;  // left_forearm (4, 7)
-  J[294] = 0.0;  // left_forearm (4, 8)
-  J[295] = 0.0;  // left_forearm (4, 9)
-  J[296] = 0.0;  // left_forearm (4, 10)
-  J[297] = 0.0;  // left_forearm (4, 11)
-  J[298] = 0.0;  // left_forearm (4, 12)
+  for (int i = 290; i <= 298; ++i) J[i] = 0.0;  // left_forearm (4, 4) to left_forearm (4, 12): zero
   J[299] = c_left_shoulder_pan;  // left_forearm (5, 0)
   J[300] = t18;  // left_forearm (5, 1)
   J[301] = t19;  // left_forearm (5, 2)
   J[302] = t19;  // left_forearm (5, 3)
-  J[303] = 0.0;  // left_forearm (5, 4)
-  J[304] = 0.0;  // left_forearm (5, 5)
-  J[305] = 0.0;  // left_forearm (5, 6)
-  J[306] = 0.0;  // left_forearm (5, 7)
-  J[307] = 0.0;  // left_forearm (5, 8)
-  J[308] = 0.0;  // left_forearm (5, 9)
-  J[309] = 0.0;  // left_forearm (5, 10)
-  J[310] = 0.0;  // left_forearm (5, 11)
-  J[311] = 0.0;  // left_forearm (5, 12)
+  for (int i = 303; i <= 311; ++i) J[i] = 0.0;  // left_forearm (5, 4) to left_forearm (5, 12): zero
   J[312] = t42*t45 + t46*t49;  // left_wrist_1 (0, 0)
-  J[313] = -t42*t53 + t54*t55 - t46*t56;  // left_wrist_1 (0, 1)
-  J[314] = -t42*t60 + t46*t61 + t62*t55;  // left_wrist_1 (0, 2)
-  J[315] = -t42*t63 + t64*t46 + t65*t55;  // left_wrist_1 (0, 3)
-  J[316] = 0.0;  // left_wrist_1 (0, 4)
-  J[317] = 0.0;  // left_wrist_1 (0, 5)
-  J[318] = 0.0;  // left_wrist_1 (0, 6)
-  J[319] = 0.0;  // left_wrist_1 (0, 7)
-  J[320] = 0.0;  // left_wrist_1 (0, 8)
-  J[321] = 0.0;  // left_wrist_1 (0, 9)
-  J[322] = 0.0;  // left_wrist_1 (0, 10)
-  J[323] = 0.0;  // left_wrist_1 (0, 11)
-  J[324] = 0.0;  // left_wrist_1 (0, 12)
+  J[313] = t54*t55 - (t42*t53 + t46*t56);  // left_wrist_1 (0, 1)
+  J[314] = t46*t61 - t42*t60 + t62*t55;  // left_wrist_1 (0, 2)
+  J[315] = t64*t46 - t42*t63 + t65*t55;  // left_wrist_1 (0, 3)
+  for (int i = 316; i <= 324; ++i) J[i] = 0.0;  // left_wrist_1 (0, 4) to left_wrist_1 (0, 12): zero
   J[325] = -t66*t45 - t49*t67;  // left_wrist_1 (1, 0)
-  J[326] = t56*t67 + t54*t68 + t66*t53;  // left_wrist_1 (1, 1)
-  J[327] = -t61*t67 + t68*t62 + t66*t60;  // left_wrist_1 (1, 2)
+  J[326] = t56*t67 + t66*t53 + t54*t68;  // left_wrist_1 (1, 1)
+  J[327] = t66*t60 - t61*t67 + t68*t62;  // left_wrist_1 (1, 2)
   J[328] = t63*t66 + t68*t65 - t64*t67;  // left_wrist_1 (1, 3)
-  J[329] = 0.0;  // left_wrist_1 (1, 4)
-  J[330] = 0.0;  // left_wrist_1 (1, 5)
-  J[331] = 0.0;  // left_wrist_1 (1, 6)
-  J[332] = 0.0;  // left_wrist_1 (1, 7)
-  J[333] = 0.0;  // left_wrist_1 (1, 8)
-  J[334] = 0.0;  // left_wrist_1 (1, 9)
-  J[335] = 0.0;  // left_wrist_1 (1, 10)
-  J[336] = 0.0;  // left_wrist_1 (1, 11)
-  J[337] = 0.0;  // left_wrist_1 (1, 12)
+  for (int i = 329; i <= 337; ++i) J[i] = 0.0;  // left_wrist_1 (1, 4) to left_wrist_1 (1, 12): zero
   J[338] = -t5*t49 - t45*t4;  // left_wrist_1 (2, 0)
-  J[339] = t5*t56 + t54*c_left_shoulder_pan + t53*t4;  // left_wrist_1 (2, 1)
+  J[339] = t5*t56 + t53*t4 + t54*c_left_shoulder_pan;  // left_wrist_1 (2, 1)
   J[340] = t60*t4 - t5*t61 + c_left_shoulder_pan*t62;  // left_wrist_1 (2, 2)
-  J[341] = -t5*t64 + c_left_shoulder_pan*t65 + t63*t4;  // left_wrist_1 (2, 3)
-  J[342] = 0.0;  // left_wrist_1 (2, 4)
-  J[343] = 0.0;  // left_wrist_1 (2, 5)
-  J[344] = 0.0;  // left_wrist_1 (2, 6)
-  J[345] = 0.0;  // left_wrist_1 (2, 7)
-  J[346] = 0.0;  // left_wrist_1 (2, 8)
-  J[347] = 0.0;  // left_wrist_1 (2, 9)
-  J[348] = 0.0;  // left_wrist_1 (2, 10)
-  J[349] = 0.0;  // left_wrist_1 (2, 11)
-  J[350] = 0.0;  // left_wrist_1 (2, 12)
+  J[341] = c_left_shoulder_pan*t65 - t5*t64 + t63*t4;  // left_wrist_1 (2, 3)
+  for (int i = 342; i <= 350; ++i) J[i] = 0.0;  // left_wrist_1 (2, 4) to left_wrist_1 (2, 12): zero
   J[351] = t55;  // left_wrist_1 (3, 0)
   J[352] = -t46*c_waist + t42*s_waist;  // left_wrist_1 (3, 1)
   J[353] = t69;  // left_wrist_1 (3, 2)
   J[354] = t69;  // left_wrist_1 (3, 3)
   J[355] = t69;  // left_wrist_1 (3, 4)
-  J[356] = 0.0;  // left_wrist_1 (3, 5)
-  J[357] = 0.0;  // left_wrist_1 (3, 6)
-  J[358] = 0.0;  // left_wrist_1 (3, 7)
-  J[359] = 0.0;  // left_wrist_1 (3, 8)
-  J[360] = 0.0;  // left_wrist_1 (3, 9)
-  J[361] = 0.0;  // left_wrist_1 (3, 10)
-  J[362] = 0.0;  // left_wrist_1 (3, 11)
-  J[363] = 0.0;  // left_wrist_1 (3, 12)
+  for (int i = 356; i <= 363; ++i) J[i] = 0.0;  // left_wrist_1 (3, 5) to left_wrist_1 (3, 12): zero
   J[364] = t68;  // left_wrist_1 (4, 0)
   J[365] = -t70 + t71;  // left_wrist_1 (4, 1)
   J[366] = t75;  // left_wrist_1 (4, 2)
   J[367] = t75;  // left_wrist_1 (4, 3)
   J[368] = t75;  // left_wrist_1 (4, 4)
-  J[369] = 0.0;  // left_wrist_1 (4, 5)
-  J[370] = 0.0;  // left_wrist_1 (4, 6)
-  J[371] = 0.0;  // left_wrist_1 (4, 7)
-  J[372] = 0.0;  // left_wrist_1 (4, 8)
-  J[373] = 0.0;  // left_wrist_1 (4, 9)
-  J[374] = 0.0;  // left_wrist_1 (4, 10)
-  J[375] = 0.0;  // left_wrist_1 (4, 11)
-  J[376] = 0.0;  // left_wrist_1 (4, 12)
+  for (int i = 369; i <= 376; ++i) J[i] = 0.0;  // left_wrist_1 (4, 5) to left_wrist_1 (4, 12): zero
   J[377] = c_left_shoulder_pan;  // left_wrist_1 (5, 0)
   J[378] = t18;  // left_wrist_1 (5, 1)
   J[379] = t19;  // left_wrist_1 (5, 2)
   J[380] = t19;  // left_wrist_1 (5, 3)
   J[381] = t19;  // left_wrist_1 (5, 4)
-  J[382] = 0.0;  // left_wrist_1 (5, 5)
-  J[383] = 0.0;  // left_wrist_1 (5, 6)
-  J[384] = 0.0;  // left_wrist_1 (5, 7)
-  J[385] = 0.0;  // left_wrist_1 (5, 8)
-  J[386] = 0.0;  // left_wrist_1 (5, 9)
-  J[387] = 0.0;  // left_wrist_1 (5, 10)
-  J[388] = 0.0;  // left_wrist_1 (5, 11)
-  J[389] = 0.0;  // left_wrist_1 (5, 12)
+  for (int i = 382; i <= 389; ++i) J[i] = 0.0;  // left_wrist_1 (5, 5) to left_wrist_1 (5, 12): zero
   J[390] = t76*t79 + t80*t83;  // left_wrist_2 (0, 0)
-  J[391] = -t76*t86 - t80*t87 - t88*t89;  // left_wrist_2 (0, 1)
+  J[391] = -(t76*t86 + t80*t87 + t88*t89);  // left_wrist_2 (0, 1)
   J[392] = t90*t76 + t80*t91 + t92*t89;  // left_wrist_2 (0, 2)
-  J[393] = -t80*t96 + t76*t100 - t89*t101;  // left_wrist_2 (0, 3)
-  J[394] = 0.0;  // left_wrist_2 (0, 4)
-  J[395] = 0.0;  // left_wrist_2 (0, 5)
-  J[396] = 0.0;  // left_wrist_2 (0, 6)
-  J[397] = 0.0;  // left_wrist_2 (0, 7)
-  J[398] = 0.0;  // left_wrist_2 (0, 8)
-  J[399] = 0.0;  // left_wrist_2 (0, 9)
-  J[400] = 0.0;  // left_wrist_2 (0, 10)
-  J[401] = 0.0;  // left_wrist_2 (0, 11)
-  J[402] = 0.0;  // left_wrist_2 (0, 12)
+  J[393] = t76*t100 - t80*t96 - t89*t101;  // left_wrist_2 (0, 3)
+  for (int i = 394; i <= 402; ++i) J[i] = 0.0;  // left_wrist_2 (0, 4) to left_wrist_2 (0, 12): zero
   J[403] = -t102*t83 - t103*t79;  // left_wrist_2 (1, 0)
-  J[404] = -t88*t104 + t87*t102 + t103*t86;  // left_wrist_2 (1, 1)
-  J[405] = -t102*t91 - t90*t103 + t104*t92;  // left_wrist_2 (1, 2)
-  J[406] = -t104*t101 + t96*t102 - t103*t100;  // left_wrist_2 (1, 3)
-  J[407] = 0.0;  // left_wrist_2 (1, 4)
-  J[408] = 0.0;  // left_wrist_2 (1, 5)
-  J[409] = 0.0;  // left_wrist_2 (1, 6)
-  J[410] = 0.0;  // left_wrist_2 (1, 7)
-  J[411] = 0.0;  // left_wrist_2 (1, 8)
-  J[412] = 0.0;  // left_wrist_2 (1, 9)
-  J[413] = 0.0;  // left_wrist_2 (1, 10)
-  J[414] = 0.0;  // left_wrist_2 (1, 11)
-  J[415] = 0.0;  // left_wrist_2 (1, 12)
+  J[404] = t87*t102 + t103*t86 - t88*t104;  // left_wrist_2 (1, 1)
+  J[405] = t104*t92 - (t102*t91 + t90*t103);  // left_wrist_2 (1, 2)
+  J[406] = t96*t102 - t103*t100 - t104*t101;  // left_wrist_2 (1, 3)
+  for (int i = 407; i <= 415; ++i) J[i] = 0.0;  // left_wrist_2 (1, 4) to left_wrist_2 (1, 12): zero
   J[416] = t66*t83 + t79*t67;  // left_wrist_2 (2, 0)
-  J[417] = -t66*t87 - t86*t67 + t88*t68;  // left_wrist_2 (2, 1)
-  J[418] = t90*t67 - t68*t92 + t66*t91;  // left_wrist_2 (2, 2)
-  J[419] = t68*t101 - t96*t66 + t100*t67;  // left_wrist_2 (2, 3)
-  J[420] = 0.0;  // left_wrist_2 (2, 4)
-  J[421] = 0.0;  // left_wrist_2 (2, 5)
-  J[422] = 0.0;  // left_wrist_2 (2, 6)
-  J[423] = 0.0;  // left_wrist_2 (2, 7)
-  J[424] = 0.0;  // left_wrist_2 (2, 8)
-  J[425] = 0.0;  // left_wrist_2 (2, 9)
-  J[426] = 0.0;  // left_wrist_2 (2, 10)
-  J[427] = 0.0;  // left_wrist_2 (2, 11)
-  J[428] = 0.0;  // left_wrist_2 (2, 12)
+  J[417] = t88*t68 - (t66*t87 + t86*t67);  // left_wrist_2 (2, 1)
+  J[418] = t90*t67 + t66*t91 - t68*t92;  // left_wrist_2 (2, 2)
+  J[419] = t68*t101 + (t100*t67 - t96*t66);  // left_wrist_2 (2, 3)
+  for (int i = 420; i <= 428; ++i) J[i] = 0.0;  // left_wrist_2 (2, 4) to left_wrist_2 (2, 12): zero
   J[429] = t89;  // left_wrist_2 (3, 0)
   J[430] = t80*s_waist - t76*c_waist;  // left_wrist_2 (3, 1)
   J[431] = t105;  // left_wrist_2 (3, 2)
   J[432] = t105;  // left_wrist_2 (3, 3)
   J[433] = t105;  // left_wrist_2 (3, 4)
-  J[434] = t76*t67 + t80*t66 - t68*t89;  // left_wrist_2 (3, 5)
-  J[435] = 0.0;  // left_wrist_2 (3, 6)
-  J[436] = 0.0;  // left_wrist_2 (3, 7)
-  J[437] = 0.0;  // left_wrist_2 (3, 8)
-  J[438] = 0.0;  // left_wrist_2 (3, 9)
-  J[439] = 0.0;  // left_wrist_2 (3, 10)
-  J[440] = 0.0;  // left_wrist_2 (3, 11)
-  J[441] = 0.0;  // left_wrist_2 (3, 12)
+  J[434] = t76*t67 - t68*t89 + t80*t66;  // left_wrist_2 (3, 5)
+  for (int i = 435; i <= 441; ++i) J[i] = 0.0;  // left_wrist_2 (3, 6) to left_wrist_2 (3, 12): zero
   J[442] = t104;  // left_wrist_2 (4, 0)
   J[443] = t106;  // left_wrist_2 (4, 1)
   J[444] = t107;  // left_wrist_2 (4, 2)
   J[445] = t107;  // left_wrist_2 (4, 3)
   J[446] = t107;  // left_wrist_2 (4, 4)
   J[447] = t108;  // left_wrist_2 (4, 5)
-  J[448] = 0.0;  // left_wrist_2 (4, 6)
-  J[449] = 0.0;  // left_wrist_2 (4, 7)
-  J[450] = 0.0;  // left_wrist_2 (4, 8)
-  J[451] = 0.0;  // left_wrist_2 (4, 9)
-  J[452] = 0.0;  // left_wrist_2 (4, 10)
-  J[453] = 0.0;  // left_wrist_2 (4, 11)
-  J[454] = 0.0;  // left_wrist_2 (4, 12)
+  for (int i = 448; i <= 454; ++i) J[i] = 0.0;  // left_wrist_2 (4, 6) to left_wrist_2 (4, 12): zero
   J[455] = -t68;  // left_wrist_2 (5, 0)
   J[456] = t70 - t71;  // left_wrist_2 (5, 1)
   J[457] = t109;  // left_wrist_2 (5, 2)
   J[458] = t109;  // left_wrist_2 (5, 3)
   J[459] = t109;  // left_wrist_2 (5, 4)
-  J[460] = t66*t66 + t67*t67 + t68*t68;  // left_wrist_2 (5, 5)
-  J[461] = 0.0;  // left_wrist_2 (5, 6)
-  J[462] = 0.0;  // left_wrist_2 (5, 7)
-  J[463] = 0.0;  // left_wrist_2 (5, 8)
-  J[464] = 0.0;  // left_wrist_2 (5, 9)
-  J[465] = 0.0;  // left_wrist_2 (5, 10)
-  J[466] = 0.0;  // left_wrist_2 (5, 11)
-  J[467] = 0.0;  // left_wrist_2 (5, 12)
+  J[460] = t66*t66 + t68*t68 + t67*t67;  // left_wrist_2 (5, 5)
+  for (int i = 461; i <= 467; ++i) J[i] = 0.0;  // left_wrist_2 (5, 6) to left_wrist_2 (5, 12): zero
   J[468] = t110*t113 - t114*t118;  // left_wrist_3 (0, 0)
-  J[469] = -t110*t123 + t124*t125 + t114*t126;  // left_wrist_3 (0, 1)
-  J[470] = t124*t130 + t114*t131 + t110*t132;  // left_wrist_3 (0, 2)
-  J[471] = -t124*t135 + t114*t136 + t110*t137;  // left_wrist_3 (0, 3)
+  J[469] = t114*t126 - t110*t123 + t124*t125;  // left_wrist_3 (0, 1)
+  J[470] = t124*t130 + (t114*t131 + t110*t132);  // left_wrist_3 (0, 2)
+  J[471] = t114*t136 + t110*t137 - t124*t135;  // left_wrist_3 (0, 3)
   J[472] = t114*t139 + t142*t110 - t124*t143;  // left_wrist_3 (0, 4)
-  J[473] = 0.0;  // left_wrist_3 (0, 5)
-  J[474] = 0.0;  // left_wrist_3 (0, 6)
-  J[475] = 0.0;  // left_wrist_3 (0, 7)
-  J[476] = 0.0;  // left_wrist_3 (0, 8)
-  J[477] = 0.0;  // left_wrist_3 (0, 9)
-  J[478] = 0.0;  // left_wrist_3 (0, 10)
-  J[479] = 0.0;  // left_wrist_3 (0, 11)
-  J[480] = 0.0;  // left_wrist_3 (0, 12)
+  for (int i = 473; i <= 480; ++i) J[i] = 0.0;  // left_wrist_3 (0, 5) to left_wrist_3 (0, 12): zero
   J[481] = -t113*t144 - t145*t118;  // left_wrist_3 (1, 0)
-  J[482] = t145*t126 + t125*t146 + t123*t144;  // left_wrist_3 (1, 1)
-  J[483] = t145*t131 + t146*t130 - t132*t144;  // left_wrist_3 (1, 2)
+  J[482] = t145*t126 + t123*t144 + t125*t146;  // left_wrist_3 (1, 1)
+  J[483] = t145*t131 - t132*t144 + t146*t130;  // left_wrist_3 (1, 2)
   J[484] = t145*t136 - t137*t144 - t146*t135;  // left_wrist_3 (1, 3)
   J[485] = t145*t139 - t142*t144 - t146*t143;  // left_wrist_3 (1, 4)
-  J[486] = 0.0;  // left_wrist_3 (1, 5)
-  J[487] = 0.0;  // left_wrist_3 (1, 6)
-  J[488] = 0.0;  // left_wrist_3 (1, 7)
-  J[489] = 0.0;  // left_wrist_3 (1, 8)
-  J[490] = 0.0;  // left_wrist_3 (1, 9)
-  J[491] = 0.0;  // left_wrist_3 (1, 10)
-  J[492] = 0.0;  // left_wrist_3 (1, 11)
-  J[493] = 0.0;  // left_wrist_3 (1, 12)
+  for (int i = 486; i <= 493; ++i) J[i] = 0.0;  // left_wrist_3 (1, 5) to left_wrist_3 (1, 12): zero
   J[494] = -t103*t113 - t102*t118;  // left_wrist_3 (2, 0)
   J[495] = t102*t126 + t103*t123 + t104*t125;  // left_wrist_3 (2, 1)
-  J[496] = -t103*t132 + t104*t130 + t102*t131;  // left_wrist_3 (2, 2)
+  J[496] = t102*t131 - t103*t132 + t104*t130;  // left_wrist_3 (2, 2)
   J[497] = t102*t136 - t103*t137 - t104*t135;  // left_wrist_3 (2, 3)
-  J[498] = -t104*t143 - t142*t103 + t102*t139;  // left_wrist_3 (2, 4)
-  J[499] = 0.0;  // left_wrist_3 (2, 5)
-  J[500] = 0.0;  // left_wrist_3 (2, 6)
-  J[501] = 0.0;  // left_wrist_3 (2, 7)
-  J[502] = 0.0;  // left_wrist_3 (2, 8)
-  J[503] = 0.0;  // left_wrist_3 (2, 9)
-  J[504] = 0.0;  // left_wrist_3 (2, 10)
-  J[505] = 0.0;  // left_wrist_3 (2, 11)
-  J[506] = 0.0;  // left_wrist_3 (2, 12)
+  J[498] = t102*t139 - t142*t103 - t104*t143;  // left_wrist_3 (2, 4)
+  for (int i = 499; i <= 506; ++i) J[i] = 0.0;  // left_wrist_3 (2, 5) to left_wrist_3 (2, 12): zero
   J[507] = t124;  // left_wrist_3 (3, 0)
   J[508] = t147;  // left_wrist_3 (3, 1)
   J[509] = t148;  // left_wrist_3 (3, 2)
@@ -2688,12 +1430,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[511] = t148;  // left_wrist_3 (3, 4)
   J[512] = t149;  // left_wrist_3 (3, 5)
   J[513] = t150;  // left_wrist_3 (3, 6)
-  J[514] = 0.0;  // left_wrist_3 (3, 7)
-  J[515] = 0.0;  // left_wrist_3 (3, 8)
-  J[516] = 0.0;  // left_wrist_3 (3, 9)
-  J[517] = 0.0;  // left_wrist_3 (3, 10)
-  J[518] = 0.0;  // left_wrist_3 (3, 11)
-  J[519] = 0.0;  // left_wrist_3 (3, 12)
+  for (int i = 514; i <= 519; ++i) J[i] = 0.0;  // left_wrist_3 (3, 7) to left_wrist_3 (3, 12): zero
   J[520] = t146;  // left_wrist_3 (4, 0)
   J[521] = t151;  // left_wrist_3 (4, 1)
   J[522] = t152;  // left_wrist_3 (4, 2)
@@ -2701,12 +1438,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[524] = t152;  // left_wrist_3 (4, 4)
   J[525] = t153;  // left_wrist_3 (4, 5)
   J[526] = t154;  // left_wrist_3 (4, 6)
-  J[527] = 0.0;  // left_wrist_3 (4, 7)
-  J[528] = 0.0;  // left_wrist_3 (4, 8)
-  J[529] = 0.0;  // left_wrist_3 (4, 9)
-  J[530] = 0.0;  // left_wrist_3 (4, 10)
-  J[531] = 0.0;  // left_wrist_3 (4, 11)
-  J[532] = 0.0;  // left_wrist_3 (4, 12)
+  for (int i = 527; i <= 532; ++i) J[i] = 0.0;  // left_wrist_3 (4, 7) to left_wrist_3 (4, 12): zero
   J[533] = t104;  // left_wrist_3 (5, 0)
   J[534] = t106;  // left_wrist_3 (5, 1)
   J[535] = t107;  // left_wrist_3 (5, 2)
@@ -2714,58 +1446,15 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[537] = t107;  // left_wrist_3 (5, 4)
   J[538] = t108;  // left_wrist_3 (5, 5)
   J[539] = t155;  // left_wrist_3 (5, 6)
-  J[540] = 0.0;  // left_wrist_3 (5, 7)
-  J[541] = 0.0;  // left_wrist_3 (5, 8)
-  J[542] = 0.0;  // left_wrist_3 (5, 9)
-  J[543] = 0.0;  // left_wrist_3 (5, 10)
-  J[544] = 0.0;  // left_wrist_3 (5, 11)
-  J[545] = 0.0;  // left_wrist_3 (5, 12)
+  for (int i = 540; i <= 545; ++i) J[i] = 0.0;  // left_wrist_3 (5, 7) to left_wrist_3 (5, 12): zero
   J[546] = -t156*t157 - t158*t159;  // right_shoulder (0, 0)
-  J[547] = 0.0;  // right_shoulder (0, 1)
-  J[548] = 0.0;  // right_shoulder (0, 2)
-  J[549] = 0.0;  // right_shoulder (0, 3)
-  J[550] = 0.0;  // right_shoulder (0, 4)
-  J[551] = 0.0;  // right_shoulder (0, 5)
-  J[552] = 0.0;  // right_shoulder (0, 6)
-  J[553] = 0.0;  // right_shoulder (0, 7)
-  J[554] = 0.0;  // right_shoulder (0, 8)
-  J[555] = 0.0;  // right_shoulder (0, 9)
-  J[556] = 0.0;  // right_shoulder (0, 10)
-  J[557] = 0.0;  // right_shoulder (0, 11)
-  J[558] = 0.0;  // right_shoulder (0, 12)
+  for (int i = 547; i <= 558; ++i) J[i] = 0.0;  // right_shoulder (0, 1) to right_shoulder (0, 12): zero
   J[559] = t158*t160 + t157*t161;  // right_shoulder (1, 0)
-  J[560] = 0.0;  // right_shoulder (1, 1)
-  J[561] = 0.0;  // right_shoulder (1, 2)
-  J[562] = 0.0;  // right_shoulder (1, 3)
-  J[563] = 0.0;  // right_shoulder (1, 4)
-  J[564] = 0.0;  // right_shoulder (1, 5)
-  J[565] = 0.0;  // right_shoulder (1, 6)
-  J[566] = 0.0;  // right_shoulder (1, 7)
-  J[567] = 0.0;  // right_shoulder (1, 8)
-  J[568] = 0.0;  // right_shoulder (1, 9)
-  J[569] = 0.0;  // right_shoulder (1, 10)
-  J[570] = 0.0;  // right_shoulder (1, 11)
-  J[571] = 0.0;  // right_shoulder (1, 12)
+  for (int i = 560; i <= 571; ++i) J[i] = 0.0;  // right_shoulder (1, 1) to right_shoulder (1, 12): zero
   J[572] = t158*c_waist - t157*s_waist;  // right_shoulder (2, 0)
-  J[573] = 0.0;  // right_shoulder (2, 1)
-  J[574] = 0.0;  // right_shoulder (2, 2)
-  J[575] = 0.0;  // right_shoulder (2, 3)
-  J[576] = 0.0;  // right_shoulder (2, 4)
-  J[577] = 0.0;  // right_shoulder (2, 5)
-  J[578] = 0.0;  // right_shoulder (2, 6)
-  J[579] = 0.0;  // right_shoulder (2, 7)
-  J[580] = 0.0;  // right_shoulder (2, 8)
-  J[581] = 0.0;  // right_shoulder (2, 9)
-  J[582] = 0.0;  // right_shoulder (2, 10)
-  J[583] = 0.0;  // right_shoulder (2, 11)
-  J[584] = 0.0;  // right_shoulder (2, 12)
+  for (int i = 573; i <= 584; ++i) J[i] = 0.0;  // right_shoulder (2, 1) to right_shoulder (2, 12): zero
   J[585] = s_right_shoulder_pan;  // right_shoulder (3, 0)
-  J[586] = 0.0;  // right_shoulder (3, 1)
-  J[587] = 0.0;  // right_shoulder (3, 2)
-  J[588] = 0.0;  // right_shoulder (3, 3)
-  J[589] = 0.0;  // right_shoulder (3, 4)
-  J[590] = 0.0;  // right_shoulder (3, 5)
-  J[591] = 0.0;  // right_shoulder (3, 6)
+  for (int i = 586; i <= 591; ++i) J[i] = 0.0;  // right_shoulder (3, 1) to right_shoulder (3, 6): zero
   J[592] = t156*s_waist - c_waist*t159;  // right_shoulder (3, 7)
   J[593] = 0.0;  // right_shoulder (3, 8)
   J[594] = 0.0;  // right_shoulder (3, 9)
@@ -2773,25 +1462,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[596] = 0.0;  // right_shoulder (3, 11)
   J[597] = 0.0;  // right_shoulder (3, 12)
   J[598] = c_right_shoulder_pan;  // right_shoulder (4, 0)
-  J[599] = 0.0;  // right_shoulder (4, 1)
-  J[600] = 0.0;  // right_shoulder (4, 2)
-  J[601] = 0.0;  // right_shoulder (4, 3)
-  J[602] = 0.0;  // right_shoulder (4, 4)
-  J[603] = 0.0;  // right_shoulder (4, 5)
-  J[604] = 0.0;  // right_shoulder (4, 6)
+  for (int i = 599; i <= 604; ++i) J[i] = 0.0;  // right_shoulder (4, 1) to right_shoulder (4, 6): zero
   J[605] = t162 - t163;  // right_shoulder (4, 7)
-  J[606] = 0.0;  // right_shoulder (4, 8)
-  J[607] = 0.0;  // right_shoulder (4, 9)
-  J[608] = 0.0;  // right_shoulder (4, 10)
-  J[609] = 0.0;  // right_shoulder (4, 11)
-  J[610] = 0.0;  // right_shoulder (4, 12)
-  J[611] = 0.0;  // right_shoulder (5, 0)
-  J[612] = 0.0;  // right_shoulder (5, 1)
-  J[613] = 0.0;  // right_shoulder (5, 2)
-  J[614] = 0.0;  // right_shoulder (5, 3)
-  J[615] = 0.0;  // right_shoulder (5, 4)
-  J[616] = 0.0;  // right_shoulder (5, 5)
-  J[617] = 0.0;  // right_shoulder (5, 6)
+  for (int i = 606; i <= 617; ++i) J[i] = 0.0;  // right_shoulder (4, 8) to right_shoulder (5, 6): zero
   J[618] = 1.0;  // right_shoulder (5, 7)
   J[619] = 0.0;  // right_shoulder (5, 8)
   J[620] = 0.0;  // right_shoulder (5, 9)
@@ -2799,64 +1472,21 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[622] = 0.0;  // right_shoulder (5, 11)
   J[623] = 0.0;  // right_shoulder (5, 12)
   J[624] = t164*t166 + t167*t169;  // right_upper_arm (0, 0)
-  J[625] = 0.0;  // right_upper_arm (0, 1)
-  J[626] = 0.0;  // right_upper_arm (0, 2)
-  J[627] = 0.0;  // right_upper_arm (0, 3)
-  J[628] = 0.0;  // right_upper_arm (0, 4)
-  J[629] = 0.0;  // right_upper_arm (0, 5)
-  J[630] = 0.0;  // right_upper_arm (0, 6)
-  J[631] = 0.0;  // right_upper_arm (0, 7)
-  J[632] = 0.0;  // right_upper_arm (0, 8)
-  J[633] = 0.0;  // right_upper_arm (0, 9)
-  J[634] = 0.0;  // right_upper_arm (0, 10)
-  J[635] = 0.0;  // right_upper_arm (0, 11)
-  J[636] = 0.0;  // right_upper_arm (0, 12)
+  for (int i = 625; i <= 636; ++i) J[i] = 0.0;  // right_upper_arm (0, 1) to right_upper_arm (0, 12): zero
   J[637] = t171*t164 - t172*t167;  // right_upper_arm (1, 0)
-  J[638] = 0.0;  // right_upper_arm (1, 1)
-  J[639] = 0.0;  // right_upper_arm (1, 2)
-  J[640] = 0.0;  // right_upper_arm (1, 3)
-  J[641] = 0.0;  // right_upper_arm (1, 4)
-  J[642] = 0.0;  // right_upper_arm (1, 5)
-  J[643] = 0.0;  // right_upper_arm (1, 6)
-  J[644] = 0.0;  // right_upper_arm (1, 7)
-  J[645] = 0.0;  // right_upper_arm (1, 8)
-  J[646] = 0.0;  // right_upper_arm (1, 9)
-  J[647] = 0.0;  // right_upper_arm (1, 10)
-  J[648] = 0.0;  // right_upper_arm (1, 11)
-  J[649] = 0.0;  // right_upper_arm (1, 12)
+  for (int i = 638; i <= 649; ++i) J[i] = 0.0;  // right_upper_arm (1, 1) to right_upper_arm (1, 12): zero
   J[650] = t167*t160 + t164*t161;  // right_upper_arm (2, 0)
-  J[651] = 0.0;  // right_upper_arm (2, 1)
-  J[652] = 0.0;  // right_upper_arm (2, 2)
-  J[653] = 0.0;  // right_upper_arm (2, 3)
-  J[654] = 0.0;  // right_upper_arm (2, 4)
-  J[655] = 0.0;  // right_upper_arm (2, 5)
-  J[656] = 0.0;  // right_upper_arm (2, 6)
-  J[657] = 0.0;  // right_upper_arm (2, 7)
-  J[658] = 0.0;  // right_upper_arm (2, 8)
-  J[659] = 0.0;  // right_upper_arm (2, 9)
-  J[660] = 0.0;  // right_upper_arm (2, 10)
-  J[661] = 0.0;  // right_upper_arm (2, 11)
-  J[662] = 0.0;  // right_upper_arm (2, 12)
+  for (int i = 651; i <= 662; ++i) J[i] = 0.0;  // right_upper_arm (2, 1) to right_upper_arm (2, 12): zero
   J[663] = t173;  // right_upper_arm (3, 0)
-  J[664] = 0.0;  // right_upper_arm (3, 1)
-  J[665] = 0.0;  // right_upper_arm (3, 2)
-  J[666] = 0.0;  // right_upper_arm (3, 3)
-  J[667] = 0.0;  // right_upper_arm (3, 4)
-  J[668] = 0.0;  // right_upper_arm (3, 5)
-  J[669] = 0.0;  // right_upper_arm (3, 6)
+  for (int i = 664; i <= 669; ++i) J[i] = 0.0;  // right_upper_arm (3, 1) to right_upper_arm (3, 6): zero
   J[670] = s_waist*t166 - c_waist*t169;  // right_upper_arm (3, 7)
-  J[671] = -t173*c_right_shoulder_pan + t166*t161 + t160*t169;  // right_upper_arm (3, 8)
+  J[671] = t166*t161 - t173*c_right_shoulder_pan + t160*t169;  // right_upper_arm (3, 8)
   J[672] = 0.0;  // right_upper_arm (3, 9)
   J[673] = 0.0;  // right_upper_arm (3, 10)
   J[674] = 0.0;  // right_upper_arm (3, 11)
   J[675] = 0.0;  // right_upper_arm (3, 12)
   J[676] = -t174;  // right_upper_arm (4, 0)
-  J[677] = 0.0;  // right_upper_arm (4, 1)
-  J[678] = 0.0;  // right_upper_arm (4, 2)
-  J[679] = 0.0;  // right_upper_arm (4, 3)
-  J[680] = 0.0;  // right_upper_arm (4, 4)
-  J[681] = 0.0;  // right_upper_arm (4, 5)
-  J[682] = 0.0;  // right_upper_arm (4, 6)
+  for (int i = 677; i <= 682; ++i) J[i] = 0.0;  // right_upper_arm (4, 1) to right_upper_arm (4, 6): zero
   J[683] = t171*s_waist + t172*c_waist;  // right_upper_arm (4, 7)
   J[684] = t174*c_right_shoulder_pan + t171*t161 - t172*t160;  // right_upper_arm (4, 8)
   J[685] = 0.0;  // right_upper_arm (4, 9)
@@ -2864,12 +1494,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[687] = 0.0;  // right_upper_arm (4, 11)
   J[688] = 0.0;  // right_upper_arm (4, 12)
   J[689] = t175;  // right_upper_arm (5, 0)
-  J[690] = 0.0;  // right_upper_arm (5, 1)
-  J[691] = 0.0;  // right_upper_arm (5, 2)
-  J[692] = 0.0;  // right_upper_arm (5, 3)
-  J[693] = 0.0;  // right_upper_arm (5, 4)
-  J[694] = 0.0;  // right_upper_arm (5, 5)
-  J[695] = 0.0;  // right_upper_arm (5, 6)
+  for (int i = 690; i <= 695; ++i) J[i] = 0.0;  // right_upper_arm (5, 1) to right_upper_arm (5, 6): zero
   J[696] = t176;  // right_upper_arm (5, 7)
   J[697] = t177;  // right_upper_arm (5, 8)
   J[698] = 0.0;  // right_upper_arm (5, 9)
@@ -2877,12 +1502,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[700] = 0.0;  // right_upper_arm (5, 11)
   J[701] = 0.0;  // right_upper_arm (5, 12)
   J[702] = -t178*t180 - t183*t184;  // right_forearm (0, 0)
-  J[703] = 0.0;  // right_forearm (0, 1)
-  J[704] = 0.0;  // right_forearm (0, 2)
-  J[705] = 0.0;  // right_forearm (0, 3)
-  J[706] = 0.0;  // right_forearm (0, 4)
-  J[707] = 0.0;  // right_forearm (0, 5)
-  J[708] = 0.0;  // right_forearm (0, 6)
+  for (int i = 703; i <= 708; ++i) J[i] = 0.0;  // right_forearm (0, 1) to right_forearm (0, 6): zero
   J[709] = t178*t186 - t184*t187 - t188*t192;  // right_forearm (0, 7)
   J[710] = t184*t194 + t188*t195 + t178*t196;  // right_forearm (0, 8)
   J[711] = 0.0;  // right_forearm (0, 9)
@@ -2890,38 +1510,23 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[713] = 0.0;  // right_forearm (0, 11)
   J[714] = 0.0;  // right_forearm (0, 12)
   J[715] = -t197*t180 - t183*t198;  // right_forearm (1, 0)
-  J[716] = 0.0;  // right_forearm (1, 1)
-  J[717] = 0.0;  // right_forearm (1, 2)
-  J[718] = 0.0;  // right_forearm (1, 3)
-  J[719] = 0.0;  // right_forearm (1, 4)
-  J[720] = 0.0;  // right_forearm (1, 5)
-  J[721] = 0.0;  // right_forearm (1, 6)
-  J[722] = t199*t192 - t198*t187 + t197*t186;  // right_forearm (1, 7)
-  J[723] = -t199*t195 + t198*t194 + t197*t196;  // right_forearm (1, 8)
+  for (int i = 716; i <= 721; ++i) J[i] = 0.0;  // right_forearm (1, 1) to right_forearm (1, 6): zero
+  J[722] = t199*t192 + (t197*t186 - t198*t187);  // right_forearm (1, 7)
+  J[723] = t198*t194 - t199*t195 + t197*t196;  // right_forearm (1, 8)
   J[724] = 0.0;  // right_forearm (1, 9)
   J[725] = 0.0;  // right_forearm (1, 10)
   J[726] = 0.0;  // right_forearm (1, 11)
   J[727] = 0.0;  // right_forearm (1, 12)
   J[728] = -t183*t161 + t160*t180;  // right_forearm (2, 0)
-  J[729] = 0.0;  // right_forearm (2, 1)
-  J[730] = 0.0;  // right_forearm (2, 2)
-  J[731] = 0.0;  // right_forearm (2, 3)
-  J[732] = 0.0;  // right_forearm (2, 4)
-  J[733] = 0.0;  // right_forearm (2, 5)
-  J[734] = 0.0;  // right_forearm (2, 6)
-  J[735] = -t186*t160 + c_right_shoulder_pan*t192 - t187*t161;  // right_forearm (2, 7)
+  for (int i = 729; i <= 734; ++i) J[i] = 0.0;  // right_forearm (2, 1) to right_forearm (2, 6): zero
+  J[735] = c_right_shoulder_pan*t192 - (t186*t160 + t187*t161);  // right_forearm (2, 7)
   J[736] = t194*t161 - t160*t196 - c_right_shoulder_pan*t195;  // right_forearm (2, 8)
   J[737] = 0.0;  // right_forearm (2, 9)
   J[738] = 0.0;  // right_forearm (2, 10)
   J[739] = 0.0;  // right_forearm (2, 11)
   J[740] = 0.0;  // right_forearm (2, 12)
   J[741] = t188;  // right_forearm (3, 0)
-  J[742] = 0.0;  // right_forearm (3, 1)
-  J[743] = 0.0;  // right_forearm (3, 2)
-  J[744] = 0.0;  // right_forearm (3, 3)
-  J[745] = 0.0;  // right_forearm (3, 4)
-  J[746] = 0.0;  // right_forearm (3, 5)
-  J[747] = 0.0;  // right_forearm (3, 6)
+  for (int i = 742; i <= 747; ++i) J[i] = 0.0;  // right_forearm (3, 1) to right_forearm (3, 6): zero
   J[748] = t200;  // right_forearm (3, 7)
   J[749] = t201;  // right_forearm (3, 8)
   J[750] = t201;  // right_forearm (3, 9)
@@ -2929,12 +1534,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[752] = 0.0;  // right_forearm (3, 11)
   J[753] = 0.0;  // right_forearm (3, 12)
   J[754] = -t199;  // right_forearm (4, 0)
-  J[755] = 0.0;  // right_forearm (4, 1)
-  J[756] = 0.0;  // right_forearm (4, 2)
-  J[757] = 0.0;  // right_forearm (4, 3)
-  J[758] = 0.0;  // right_forearm (4, 4)
-  J[759] = 0.0;  // right_forearm (4, 5)
-  J[760] = 0.0;  // right_forearm (4, 6)
+  for (int i = 755; i <= 760; ++i) J[i] = 0.0;  // right_forearm (4, 1) to right_forearm (4, 6): zero
   J[761] = t198*s_waist + t197*c_waist;  // right_forearm (4, 7)
   J[762] = t202;  // right_forearm (4, 8)
   J[763] = t202;  // right_forearm (4, 9)
@@ -2942,12 +1542,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[765] = 0.0;  // right_forearm (4, 11)
   J[766] = 0.0;  // right_forearm (4, 12)
   J[767] = t175;  // right_forearm (5, 0)
-  J[768] = 0.0;  // right_forearm (5, 1)
-  J[769] = 0.0;  // right_forearm (5, 2)
-  J[770] = 0.0;  // right_forearm (5, 3)
-  J[771] = 0.0;  // right_forearm (5, 4)
-  J[772] = 0.0;  // right_forearm (5, 5)
-  J[773] = 0.0;  // right_forearm (5, 6)
+  for (int i = 768; i <= 773; ++i) J[i] = 0.0;  // right_forearm (5, 1) to right_forearm (5, 6): zero
   J[774] = t176;  // right_forearm (5, 7)
   J[775] = t177;  // right_forearm (5, 8)
   J[776] = t177;  // right_forearm (5, 9)
@@ -2955,51 +1550,31 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[778] = 0.0;  // right_forearm (5, 11)
   J[779] = 0.0;  // right_forearm (5, 12)
   J[780] = -t203*t206 + t208*t209;  // right_wrist_1 (0, 0)
-  J[781] = 0.0;  // right_wrist_1 (0, 1)
-  J[782] = 0.0;  // right_wrist_1 (0, 2)
-  J[783] = 0.0;  // right_wrist_1 (0, 3)
-  J[784] = 0.0;  // right_wrist_1 (0, 4)
-  J[785] = 0.0;  // right_wrist_1 (0, 5)
-  J[786] = 0.0;  // right_wrist_1 (0, 6)
-  J[787] = -t210*t211 + t215*t203 - t216*t209;  // right_wrist_1 (0, 7)
-  J[788] = t203*t217 + t218*t211 - t219*t209;  // right_wrist_1 (0, 8)
+  for (int i = 781; i <= 786; ++i) J[i] = 0.0;  // right_wrist_1 (0, 1) to right_wrist_1 (0, 6): zero
+  J[787] = t215*t203 - t216*t209 - t210*t211;  // right_wrist_1 (0, 7)
+  J[788] = t203*t217 - t219*t209 + t218*t211;  // right_wrist_1 (0, 8)
   J[789] = t220*t209 + t211*t221 + t203*t222;  // right_wrist_1 (0, 9)
   J[790] = 0.0;  // right_wrist_1 (0, 10)
   J[791] = 0.0;  // right_wrist_1 (0, 11)
   J[792] = 0.0;  // right_wrist_1 (0, 12)
   J[793] = t223*t208 - t224*t206;  // right_wrist_1 (1, 0)
-  J[794] = 0.0;  // right_wrist_1 (1, 1)
-  J[795] = 0.0;  // right_wrist_1 (1, 2)
-  J[796] = 0.0;  // right_wrist_1 (1, 3)
-  J[797] = 0.0;  // right_wrist_1 (1, 4)
-  J[798] = 0.0;  // right_wrist_1 (1, 5)
-  J[799] = 0.0;  // right_wrist_1 (1, 6)
+  for (int i = 794; i <= 799; ++i) J[i] = 0.0;  // right_wrist_1 (1, 1) to right_wrist_1 (1, 6): zero
   J[800] = t215*t224 - t223*t216 - t210*t225;  // right_wrist_1 (1, 7)
-  J[801] = -t219*t223 + t218*t225 + t224*t217;  // right_wrist_1 (1, 8)
-  J[802] = t221*t225 + t222*t224 + t220*t223;  // right_wrist_1 (1, 9)
+  J[801] = t224*t217 - t219*t223 + t218*t225;  // right_wrist_1 (1, 8)
+  J[802] = t221*t225 + t220*t223 + t222*t224;  // right_wrist_1 (1, 9)
   J[803] = 0.0;  // right_wrist_1 (1, 10)
   J[804] = 0.0;  // right_wrist_1 (1, 11)
   J[805] = 0.0;  // right_wrist_1 (1, 12)
   J[806] = t160*t206 + t208*t161;  // right_wrist_1 (2, 0)
-  J[807] = 0.0;  // right_wrist_1 (2, 1)
-  J[808] = 0.0;  // right_wrist_1 (2, 2)
-  J[809] = 0.0;  // right_wrist_1 (2, 3)
-  J[810] = 0.0;  // right_wrist_1 (2, 4)
-  J[811] = 0.0;  // right_wrist_1 (2, 5)
-  J[812] = 0.0;  // right_wrist_1 (2, 6)
-  J[813] = -t210*c_right_shoulder_pan - t215*t160 - t216*t161;  // right_wrist_1 (2, 7)
-  J[814] = -t219*t161 + c_right_shoulder_pan*t218 - t160*t217;  // right_wrist_1 (2, 8)
+  for (int i = 807; i <= 812; ++i) J[i] = 0.0;  // right_wrist_1 (2, 1) to right_wrist_1 (2, 6): zero
+  J[813] = -(t210*c_right_shoulder_pan + (t215*t160 + t216*t161));  // right_wrist_1 (2, 7)
+  J[814] = c_right_shoulder_pan*t218 - (t219*t161 + t160*t217);  // right_wrist_1 (2, 8)
   J[815] = t220*t161 + c_right_shoulder_pan*t221 - t222*t160;  // right_wrist_1 (2, 9)
   J[816] = 0.0;  // right_wrist_1 (2, 10)
   J[817] = 0.0;  // right_wrist_1 (2, 11)
   J[818] = 0.0;  // right_wrist_1 (2, 12)
   J[819] = -t211;  // right_wrist_1 (3, 0)
-  J[820] = 0.0;  // right_wrist_1 (3, 1)
-  J[821] = 0.0;  // right_wrist_1 (3, 2)
-  J[822] = 0.0;  // right_wrist_1 (3, 3)
-  J[823] = 0.0;  // right_wrist_1 (3, 4)
-  J[824] = 0.0;  // right_wrist_1 (3, 5)
-  J[825] = 0.0;  // right_wrist_1 (3, 6)
+  for (int i = 820; i <= 825; ++i) J[i] = 0.0;  // right_wrist_1 (3, 1) to right_wrist_1 (3, 6): zero
   J[826] = t203*c_waist + s_waist*t209;  // right_wrist_1 (3, 7)
   J[827] = t226;  // right_wrist_1 (3, 8)
   J[828] = t226;  // right_wrist_1 (3, 9)
@@ -3007,12 +1582,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[830] = 0.0;  // right_wrist_1 (3, 11)
   J[831] = 0.0;  // right_wrist_1 (3, 12)
   J[832] = -t225;  // right_wrist_1 (4, 0)
-  J[833] = 0.0;  // right_wrist_1 (4, 1)
-  J[834] = 0.0;  // right_wrist_1 (4, 2)
-  J[835] = 0.0;  // right_wrist_1 (4, 3)
-  J[836] = 0.0;  // right_wrist_1 (4, 4)
-  J[837] = 0.0;  // right_wrist_1 (4, 5)
-  J[838] = 0.0;  // right_wrist_1 (4, 6)
+  for (int i = 833; i <= 838; ++i) J[i] = 0.0;  // right_wrist_1 (4, 1) to right_wrist_1 (4, 6): zero
   J[839] = t227 + t228;  // right_wrist_1 (4, 7)
   J[840] = t232;  // right_wrist_1 (4, 8)
   J[841] = t232;  // right_wrist_1 (4, 9)
@@ -3020,12 +1590,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[843] = 0.0;  // right_wrist_1 (4, 11)
   J[844] = 0.0;  // right_wrist_1 (4, 12)
   J[845] = t175;  // right_wrist_1 (5, 0)
-  J[846] = 0.0;  // right_wrist_1 (5, 1)
-  J[847] = 0.0;  // right_wrist_1 (5, 2)
-  J[848] = 0.0;  // right_wrist_1 (5, 3)
-  J[849] = 0.0;  // right_wrist_1 (5, 4)
-  J[850] = 0.0;  // right_wrist_1 (5, 5)
-  J[851] = 0.0;  // right_wrist_1 (5, 6)
+  for (int i = 846; i <= 851; ++i) J[i] = 0.0;  // right_wrist_1 (5, 1) to right_wrist_1 (5, 6): zero
   J[852] = t176;  // right_wrist_1 (5, 7)
   J[853] = t177;  // right_wrist_1 (5, 8)
   J[854] = t177;  // right_wrist_1 (5, 9)
@@ -3033,64 +1598,39 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[856] = 0.0;  // right_wrist_1 (5, 11)
   J[857] = 0.0;  // right_wrist_1 (5, 12)
   J[858] = -t235*t236 - t237*t241;  // right_wrist_2 (0, 0)
-  J[859] = 0.0;  // right_wrist_2 (0, 1)
-  J[860] = 0.0;  // right_wrist_2 (0, 2)
-  J[861] = 0.0;  // right_wrist_2 (0, 3)
-  J[862] = 0.0;  // right_wrist_2 (0, 4)
-  J[863] = 0.0;  // right_wrist_2 (0, 5)
-  J[864] = 0.0;  // right_wrist_2 (0, 6)
-  J[865] = -t242*t244 - t237*t248 + t249*t236;  // right_wrist_2 (0, 7)
+  for (int i = 859; i <= 864; ++i) J[i] = 0.0;  // right_wrist_2 (0, 1) to right_wrist_2 (0, 6): zero
+  J[865] = t249*t236 - t237*t248 - t242*t244;  // right_wrist_2 (0, 7)
   J[866] = t237*t250 + t251*t236 - t242*t252;  // right_wrist_2 (0, 8)
-  J[867] = t254*t236 + t242*t255 + t237*t256;  // right_wrist_2 (0, 9)
+  J[867] = t254*t236 + t237*t256 + t242*t255;  // right_wrist_2 (0, 9)
   J[868] = 0.0;  // right_wrist_2 (0, 10)
   J[869] = 0.0;  // right_wrist_2 (0, 11)
   J[870] = 0.0;  // right_wrist_2 (0, 12)
   J[871] = t257*t241 + t235*t258;  // right_wrist_2 (1, 0)
-  J[872] = 0.0;  // right_wrist_2 (1, 1)
-  J[873] = 0.0;  // right_wrist_2 (1, 2)
-  J[874] = 0.0;  // right_wrist_2 (1, 3)
-  J[875] = 0.0;  // right_wrist_2 (1, 4)
-  J[876] = 0.0;  // right_wrist_2 (1, 5)
-  J[877] = 0.0;  // right_wrist_2 (1, 6)
-  J[878] = t244*t259 + t248*t257 - t249*t258;  // right_wrist_2 (1, 7)
-  J[879] = -t257*t250 - t251*t258 + t252*t259;  // right_wrist_2 (1, 8)
-  J[880] = -t255*t259 - t256*t257 - t254*t258;  // right_wrist_2 (1, 9)
+  for (int i = 872; i <= 877; ++i) J[i] = 0.0;  // right_wrist_2 (1, 1) to right_wrist_2 (1, 6): zero
+  J[878] = t244*t259 + (t248*t257 - t249*t258);  // right_wrist_2 (1, 7)
+  J[879] = t252*t259 - (t257*t250 + t251*t258);  // right_wrist_2 (1, 8)
+  J[880] = -(t255*t259 + (t256*t257 + t254*t258));  // right_wrist_2 (1, 9)
   J[881] = 0.0;  // right_wrist_2 (1, 10)
   J[882] = 0.0;  // right_wrist_2 (1, 11)
   J[883] = 0.0;  // right_wrist_2 (1, 12)
   J[884] = t235*t224 + t223*t241;  // right_wrist_2 (2, 0)
-  J[885] = 0.0;  // right_wrist_2 (2, 1)
-  J[886] = 0.0;  // right_wrist_2 (2, 2)
-  J[887] = 0.0;  // right_wrist_2 (2, 3)
-  J[888] = 0.0;  // right_wrist_2 (2, 4)
-  J[889] = 0.0;  // right_wrist_2 (2, 5)
-  J[890] = 0.0;  // right_wrist_2 (2, 6)
-  J[891] = -t249*t224 + t225*t244 + t248*t223;  // right_wrist_2 (2, 7)
-  J[892] = -t251*t224 + t252*t225 - t223*t250;  // right_wrist_2 (2, 8)
-  J[893] = -t255*t225 - t256*t223 - t254*t224;  // right_wrist_2 (2, 9)
+  for (int i = 885; i <= 890; ++i) J[i] = 0.0;  // right_wrist_2 (2, 1) to right_wrist_2 (2, 6): zero
+  J[891] = t248*t223 - t249*t224 + t225*t244;  // right_wrist_2 (2, 7)
+  J[892] = t252*t225 - (t251*t224 + t223*t250);  // right_wrist_2 (2, 8)
+  J[893] = -(t255*t225 + (t256*t223 + t254*t224));  // right_wrist_2 (2, 9)
   J[894] = 0.0;  // right_wrist_2 (2, 10)
   J[895] = 0.0;  // right_wrist_2 (2, 11)
   J[896] = 0.0;  // right_wrist_2 (2, 12)
   J[897] = -t242;  // right_wrist_2 (3, 0)
-  J[898] = 0.0;  // right_wrist_2 (3, 1)
-  J[899] = 0.0;  // right_wrist_2 (3, 2)
-  J[900] = 0.0;  // right_wrist_2 (3, 3)
-  J[901] = 0.0;  // right_wrist_2 (3, 4)
-  J[902] = 0.0;  // right_wrist_2 (3, 5)
-  J[903] = 0.0;  // right_wrist_2 (3, 6)
+  for (int i = 898; i <= 903; ++i) J[i] = 0.0;  // right_wrist_2 (3, 1) to right_wrist_2 (3, 6): zero
   J[904] = t237*s_waist + c_waist*t236;  // right_wrist_2 (3, 7)
   J[905] = t260;  // right_wrist_2 (3, 8)
   J[906] = t260;  // right_wrist_2 (3, 9)
   J[907] = t260;  // right_wrist_2 (3, 10)
-  J[908] = -t237*t223 - t224*t236 - t242*t225;  // right_wrist_2 (3, 11)
+  J[908] = -(t237*t223 + t242*t225 + t224*t236);  // right_wrist_2 (3, 11)
   J[909] = 0.0;  // right_wrist_2 (3, 12)
   J[910] = t259;  // right_wrist_2 (4, 0)
-  J[911] = 0.0;  // right_wrist_2 (4, 1)
-  J[912] = 0.0;  // right_wrist_2 (4, 2)
-  J[913] = 0.0;  // right_wrist_2 (4, 3)
-  J[914] = 0.0;  // right_wrist_2 (4, 4)
-  J[915] = 0.0;  // right_wrist_2 (4, 5)
-  J[916] = 0.0;  // right_wrist_2 (4, 6)
+  for (int i = 911; i <= 916; ++i) J[i] = 0.0;  // right_wrist_2 (4, 1) to right_wrist_2 (4, 6): zero
   J[917] = t261;  // right_wrist_2 (4, 7)
   J[918] = t262;  // right_wrist_2 (4, 8)
   J[919] = t262;  // right_wrist_2 (4, 9)
@@ -3098,12 +1638,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[921] = t263;  // right_wrist_2 (4, 11)
   J[922] = 0.0;  // right_wrist_2 (4, 12)
   J[923] = t225;  // right_wrist_2 (5, 0)
-  J[924] = 0.0;  // right_wrist_2 (5, 1)
-  J[925] = 0.0;  // right_wrist_2 (5, 2)
-  J[926] = 0.0;  // right_wrist_2 (5, 3)
-  J[927] = 0.0;  // right_wrist_2 (5, 4)
-  J[928] = 0.0;  // right_wrist_2 (5, 5)
-  J[929] = 0.0;  // right_wrist_2 (5, 6)
+  for (int i = 924; i <= 929; ++i) J[i] = 0.0;  // right_wrist_2 (5, 1) to right_wrist_2 (5, 6): zero
   J[930] = -t227 - t228;  // right_wrist_2 (5, 7)
   J[931] = t264;  // right_wrist_2 (5, 8)
   J[932] = t264;  // right_wrist_2 (5, 9)
@@ -3111,51 +1646,31 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[934] = t225*t225 + t224*t224 + t223*t223;  // right_wrist_2 (5, 11)
   J[935] = 0.0;  // right_wrist_2 (5, 12)
   J[936] = -t265*t267 - t268*t271;  // right_wrist_3 (0, 0)
-  J[937] = 0.0;  // right_wrist_3 (0, 1)
-  J[938] = 0.0;  // right_wrist_3 (0, 2)
-  J[939] = 0.0;  // right_wrist_3 (0, 3)
-  J[940] = 0.0;  // right_wrist_3 (0, 4)
-  J[941] = 0.0;  // right_wrist_3 (0, 5)
-  J[942] = 0.0;  // right_wrist_3 (0, 6)
-  J[943] = -t274*t265 + t275*t268 - t276*t277;  // right_wrist_3 (0, 7)
+  for (int i = 937; i <= 942; ++i) J[i] = 0.0;  // right_wrist_3 (0, 1) to right_wrist_3 (0, 6): zero
+  J[943] = t275*t268 - t274*t265 - t276*t277;  // right_wrist_3 (0, 7)
   J[944] = t268*t278 + t265*t280 + t276*t281;  // right_wrist_3 (0, 8)
   J[945] = t268*t284 + t286*t265 - t287*t276;  // right_wrist_3 (0, 9)
-  J[946] = t292*t268 - t276*t294 + t265*t295;  // right_wrist_3 (0, 10)
+  J[946] = t292*t268 + t265*t295 - t276*t294;  // right_wrist_3 (0, 10)
   J[947] = 0.0;  // right_wrist_3 (0, 11)
   J[948] = 0.0;  // right_wrist_3 (0, 12)
   J[949] = t296*t271 - t267*t297;  // right_wrist_3 (1, 0)
-  J[950] = 0.0;  // right_wrist_3 (1, 1)
-  J[951] = 0.0;  // right_wrist_3 (1, 2)
-  J[952] = 0.0;  // right_wrist_3 (1, 3)
-  J[953] = 0.0;  // right_wrist_3 (1, 4)
-  J[954] = 0.0;  // right_wrist_3 (1, 5)
-  J[955] = 0.0;  // right_wrist_3 (1, 6)
-  J[956] = -t274*t297 - t298*t277 - t275*t296;  // right_wrist_3 (1, 7)
-  J[957] = t280*t297 + t298*t281 - t296*t278;  // right_wrist_3 (1, 8)
-  J[958] = -t287*t298 - t284*t296 + t286*t297;  // right_wrist_3 (1, 9)
-  J[959] = -t292*t296 - t298*t294 + t297*t295;  // right_wrist_3 (1, 10)
+  for (int i = 950; i <= 955; ++i) J[i] = 0.0;  // right_wrist_3 (1, 1) to right_wrist_3 (1, 6): zero
+  J[956] = -(t274*t297 + t275*t296 + t298*t277);  // right_wrist_3 (1, 7)
+  J[957] = t280*t297 - t296*t278 + t298*t281;  // right_wrist_3 (1, 8)
+  J[958] = t286*t297 - t284*t296 - t287*t298;  // right_wrist_3 (1, 9)
+  J[959] = t297*t295 - t292*t296 - t298*t294;  // right_wrist_3 (1, 10)
   J[960] = 0.0;  // right_wrist_3 (1, 11)
   J[961] = 0.0;  // right_wrist_3 (1, 12)
   J[962] = t271*t258 + t257*t267;  // right_wrist_3 (2, 0)
-  J[963] = 0.0;  // right_wrist_3 (2, 1)
-  J[964] = 0.0;  // right_wrist_3 (2, 2)
-  J[965] = 0.0;  // right_wrist_3 (2, 3)
-  J[966] = 0.0;  // right_wrist_3 (2, 4)
-  J[967] = 0.0;  // right_wrist_3 (2, 5)
-  J[968] = 0.0;  // right_wrist_3 (2, 6)
-  J[969] = -t275*t258 + t277*t259 + t274*t257;  // right_wrist_3 (2, 7)
-  J[970] = -t281*t259 - t258*t278 - t257*t280;  // right_wrist_3 (2, 8)
-  J[971] = t287*t259 - t284*t258 - t286*t257;  // right_wrist_3 (2, 9)
-  J[972] = t294*t259 - t292*t258 - t257*t295;  // right_wrist_3 (2, 10)
+  for (int i = 963; i <= 968; ++i) J[i] = 0.0;  // right_wrist_3 (2, 1) to right_wrist_3 (2, 6): zero
+  J[969] = t274*t257 - t275*t258 + t277*t259;  // right_wrist_3 (2, 7)
+  J[970] = -(t281*t259 + (t258*t278 + t257*t280));  // right_wrist_3 (2, 8)
+  J[971] = t287*t259 - (t284*t258 + t286*t257);  // right_wrist_3 (2, 9)
+  J[972] = t294*t259 - (t292*t258 + t257*t295);  // right_wrist_3 (2, 10)
   J[973] = 0.0;  // right_wrist_3 (2, 11)
   J[974] = 0.0;  // right_wrist_3 (2, 12)
   J[975] = t299;  // right_wrist_3 (3, 0)
-  J[976] = 0.0;  // right_wrist_3 (3, 1)
-  J[977] = 0.0;  // right_wrist_3 (3, 2)
-  J[978] = 0.0;  // right_wrist_3 (3, 3)
-  J[979] = 0.0;  // right_wrist_3 (3, 4)
-  J[980] = 0.0;  // right_wrist_3 (3, 5)
-  J[981] = 0.0;  // right_wrist_3 (3, 6)
+  for (int i = 976; i <= 981; ++i) J[i] = 0.0;  // right_wrist_3 (3, 1) to right_wrist_3 (3, 6): zero
   J[982] = t300;  // right_wrist_3 (3, 7)
   J[983] = t301;  // right_wrist_3 (3, 8)
   J[984] = t301;  // right_wrist_3 (3, 9)
@@ -3163,12 +1678,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[986] = t302;  // right_wrist_3 (3, 11)
   J[987] = t303;  // right_wrist_3 (3, 12)
   J[988] = t304;  // right_wrist_3 (4, 0)
-  J[989] = 0.0;  // right_wrist_3 (4, 1)
-  J[990] = 0.0;  // right_wrist_3 (4, 2)
-  J[991] = 0.0;  // right_wrist_3 (4, 3)
-  J[992] = 0.0;  // right_wrist_3 (4, 4)
-  J[993] = 0.0;  // right_wrist_3 (4, 5)
-  J[994] = 0.0;  // right_wrist_3 (4, 6)
+  for (int i = 989; i <= 994; ++i) J[i] = 0.0;  // right_wrist_3 (4, 1) to right_wrist_3 (4, 6): zero
   J[995] = t305;  // right_wrist_3 (4, 7)
   J[996] = t306;  // right_wrist_3 (4, 8)
   J[997] = t306;  // right_wrist_3 (4, 9)
@@ -3176,12 +1686,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[999] = t307;  // right_wrist_3 (4, 11)
   J[1000] = t308;  // right_wrist_3 (4, 12)
   J[1001] = t259;  // right_wrist_3 (5, 0)
-  J[1002] = 0.0;  // right_wrist_3 (5, 1)
-  J[1003] = 0.0;  // right_wrist_3 (5, 2)
-  J[1004] = 0.0;  // right_wrist_3 (5, 3)
-  J[1005] = 0.0;  // right_wrist_3 (5, 4)
-  J[1006] = 0.0;  // right_wrist_3 (5, 5)
-  J[1007] = 0.0;  // right_wrist_3 (5, 6)
+  for (int i = 1002; i <= 1007; ++i) J[i] = 0.0;  // right_wrist_3 (5, 1) to right_wrist_3 (5, 6): zero
   J[1008] = t261;  // right_wrist_3 (5, 7)
   J[1009] = t262;  // right_wrist_3 (5, 8)
   J[1010] = t262;  // right_wrist_3 (5, 9)
@@ -3189,44 +1694,26 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1012] = t263;  // right_wrist_3 (5, 11)
   J[1013] = t309;  // right_wrist_3 (5, 12)
   J[1014] = t110*t311 - t114*t314;  // left_tool0 (0, 0)
-  J[1015] = -t317*t110 + t114*t318 + t124*t319;  // left_tool0 (0, 1)
+  J[1015] = t114*t318 - t317*t110 + t124*t319;  // left_tool0 (0, 1)
   J[1016] = t114*t320 + t110*t321 + t322*t124;  // left_tool0 (0, 2)
-  J[1017] = -t110*t327 - t329*t124 + t114*t330;  // left_tool0 (0, 3)
-  J[1018] = t333*t124 + t114*t335 - t336*t110;  // left_tool0 (0, 4)
-  J[1019] = -t339*t114 - t124*t341 + t110*t342;  // left_tool0 (0, 5)
-  J[1020] = 0.0;  // left_tool0 (0, 6)
-  J[1021] = 0.0;  // left_tool0 (0, 7)
-  J[1022] = 0.0;  // left_tool0 (0, 8)
-  J[1023] = 0.0;  // left_tool0 (0, 9)
-  J[1024] = 0.0;  // left_tool0 (0, 10)
-  J[1025] = 0.0;  // left_tool0 (0, 11)
-  J[1026] = 0.0;  // left_tool0 (0, 12)
+  J[1017] = t114*t330 - t110*t327 - t329*t124;  // left_tool0 (0, 3)
+  J[1018] = t333*t124 + (t114*t335 - t336*t110);  // left_tool0 (0, 4)
+  J[1019] = t110*t342 - (t339*t114 + t124*t341);  // left_tool0 (0, 5)
+  for (int i = 1020; i <= 1026; ++i) J[i] = 0.0;  // left_tool0 (0, 6) to left_tool0 (0, 12): zero
   J[1027] = -t311*t144 - t145*t314;  // left_tool0 (1, 0)
-  J[1028] = t146*t319 + t145*t318 + t317*t144;  // left_tool0 (1, 1)
-  J[1029] = t322*t146 - t321*t144 + t320*t145;  // left_tool0 (1, 2)
-  J[1030] = -t329*t146 + t327*t144 + t330*t145;  // left_tool0 (1, 3)
-  J[1031] = t333*t146 + t145*t335 + t336*t144;  // left_tool0 (1, 4)
-  J[1032] = -t339*t145 - t342*t144 - t146*t341;  // left_tool0 (1, 5)
-  J[1033] = 0.0;  // left_tool0 (1, 6)
-  J[1034] = 0.0;  // left_tool0 (1, 7)
-  J[1035] = 0.0;  // left_tool0 (1, 8)
-  J[1036] = 0.0;  // left_tool0 (1, 9)
-  J[1037] = 0.0;  // left_tool0 (1, 10)
-  J[1038] = 0.0;  // left_tool0 (1, 11)
-  J[1039] = 0.0;  // left_tool0 (1, 12)
+  J[1028] = t146*t319 + (t145*t318 + t317*t144);  // left_tool0 (1, 1)
+  J[1029] = t322*t146 + (t320*t145 - t321*t144);  // left_tool0 (1, 2)
+  J[1030] = t327*t144 + t330*t145 - t329*t146;  // left_tool0 (1, 3)
+  J[1031] = t333*t146 + (t145*t335 + t336*t144);  // left_tool0 (1, 4)
+  J[1032] = -(t339*t145 + t342*t144 + t146*t341);  // left_tool0 (1, 5)
+  for (int i = 1033; i <= 1039; ++i) J[i] = 0.0;  // left_tool0 (1, 6) to left_tool0 (1, 12): zero
   J[1040] = -t102*t314 - t103*t311;  // left_tool0 (2, 0)
-  J[1041] = t104*t319 + t317*t103 + t102*t318;  // left_tool0 (2, 1)
-  J[1042] = t322*t104 - t103*t321 + t320*t102;  // left_tool0 (2, 2)
-  J[1043] = -t329*t104 + t103*t327 + t330*t102;  // left_tool0 (2, 3)
-  J[1044] = t333*t104 + t336*t103 + t102*t335;  // left_tool0 (2, 4)
-  J[1045] = -t103*t342 - t339*t102 - t104*t341;  // left_tool0 (2, 5)
-  J[1046] = 0.0;  // left_tool0 (2, 6)
-  J[1047] = 0.0;  // left_tool0 (2, 7)
-  J[1048] = 0.0;  // left_tool0 (2, 8)
-  J[1049] = 0.0;  // left_tool0 (2, 9)
-  J[1050] = 0.0;  // left_tool0 (2, 10)
-  J[1051] = 0.0;  // left_tool0 (2, 11)
-  J[1052] = 0.0;  // left_tool0 (2, 12)
+  J[1041] = t104*t319 + (t317*t103 + t102*t318);  // left_tool0 (2, 1)
+  J[1042] = t322*t104 + (t320*t102 - t103*t321);  // left_tool0 (2, 2)
+  J[1043] = t103*t327 + t330*t102 - t329*t104;  // left_tool0 (2, 3)
+  J[1044] = t333*t104 + (t336*t103 + t102*t335);  // left_tool0 (2, 4)
+  J[1045] = -(t103*t342 + t339*t102 + t104*t341);  // left_tool0 (2, 5)
+  for (int i = 1046; i <= 1052; ++i) J[i] = 0.0;  // left_tool0 (2, 6) to left_tool0 (2, 12): zero
   J[1053] = t124;  // left_tool0 (3, 0)
   J[1054] = t147;  // left_tool0 (3, 1)
   J[1055] = t148;  // left_tool0 (3, 2)
@@ -3234,12 +1721,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1057] = t148;  // left_tool0 (3, 4)
   J[1058] = t149;  // left_tool0 (3, 5)
   J[1059] = t150;  // left_tool0 (3, 6)
-  J[1060] = 0.0;  // left_tool0 (3, 7)
-  J[1061] = 0.0;  // left_tool0 (3, 8)
-  J[1062] = 0.0;  // left_tool0 (3, 9)
-  J[1063] = 0.0;  // left_tool0 (3, 10)
-  J[1064] = 0.0;  // left_tool0 (3, 11)
-  J[1065] = 0.0;  // left_tool0 (3, 12)
+  for (int i = 1060; i <= 1065; ++i) J[i] = 0.0;  // left_tool0 (3, 7) to left_tool0 (3, 12): zero
   J[1066] = t146;  // left_tool0 (4, 0)
   J[1067] = t151;  // left_tool0 (4, 1)
   J[1068] = t152;  // left_tool0 (4, 2)
@@ -3247,12 +1729,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1070] = t152;  // left_tool0 (4, 4)
   J[1071] = t153;  // left_tool0 (4, 5)
   J[1072] = t154;  // left_tool0 (4, 6)
-  J[1073] = 0.0;  // left_tool0 (4, 7)
-  J[1074] = 0.0;  // left_tool0 (4, 8)
-  J[1075] = 0.0;  // left_tool0 (4, 9)
-  J[1076] = 0.0;  // left_tool0 (4, 10)
-  J[1077] = 0.0;  // left_tool0 (4, 11)
-  J[1078] = 0.0;  // left_tool0 (4, 12)
+  for (int i = 1073; i <= 1078; ++i) J[i] = 0.0;  // left_tool0 (4, 7) to left_tool0 (4, 12): zero
   J[1079] = t104;  // left_tool0 (5, 0)
   J[1080] = t106;  // left_tool0 (5, 1)
   J[1081] = t107;  // left_tool0 (5, 2)
@@ -3260,136 +1737,33 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1083] = t107;  // left_tool0 (5, 4)
   J[1084] = t108;  // left_tool0 (5, 5)
   J[1085] = t155;  // left_tool0 (5, 6)
-  J[1086] = 0.0;  // left_tool0 (5, 7)
-  J[1087] = 0.0;  // left_tool0 (5, 8)
-  J[1088] = 0.0;  // left_tool0 (5, 9)
-  J[1089] = 0.0;  // left_tool0 (5, 10)
-  J[1090] = 0.0;  // left_tool0 (5, 11)
-  J[1091] = 0.0;  // left_tool0 (5, 12)
-  J[1092] = 0.0;  // pedestal (0, 0)
-  J[1093] = 0.0;  // pedestal (0, 1)
-  J[1094] = 0.0;  // pedestal (0, 2)
-  J[1095] = 0.0;  // pedestal (0, 3)
-  J[1096] = 0.0;  // pedestal (0, 4)
-  J[1097] = 0.0;  // pedestal (0, 5)
-  J[1098] = 0.0;  // pedestal (0, 6)
-  J[1099] = 0.0;  // pedestal (0, 7)
-  J[1100] = 0.0;  // pedestal (0, 8)
-  J[1101] = 0.0;  // pedestal (0, 9)
-  J[1102] = 0.0;  // pedestal (0, 10)
-  J[1103] = 0.0;  // pedestal (0, 11)
-  J[1104] = 0.0;  // pedestal (0, 12)
-  J[1105] = 0.0;  // pedestal (1, 0)
-  J[1106] = 0.0;  // pedestal (1, 1)
-  J[1107] = 0.0;  // pedestal (1, 2)
-  J[1108] = 0.0;  // pedestal (1, 3)
-  J[1109] = 0.0;  // pedestal (1, 4)
-  J[1110] = 0.0;  // pedestal (1, 5)
-  J[1111] = 0.0;  // pedestal (1, 6)
-  J[1112] = 0.0;  // pedestal (1, 7)
-  J[1113] = 0.0;  // pedestal (1, 8)
-  J[1114] = 0.0;  // pedestal (1, 9)
-  J[1115] = 0.0;  // pedestal (1, 10)
-  J[1116] = 0.0;  // pedestal (1, 11)
-  J[1117] = 0.0;  // pedestal (1, 12)
-  J[1118] = 0.0;  // pedestal (2, 0)
-  J[1119] = 0.0;  // pedestal (2, 1)
-  J[1120] = 0.0;  // pedestal (2, 2)
-  J[1121] = 0.0;  // pedestal (2, 3)
-  J[1122] = 0.0;  // pedestal (2, 4)
-  J[1123] = 0.0;  // pedestal (2, 5)
-  J[1124] = 0.0;  // pedestal (2, 6)
-  J[1125] = 0.0;  // pedestal (2, 7)
-  J[1126] = 0.0;  // pedestal (2, 8)
-  J[1127] = 0.0;  // pedestal (2, 9)
-  J[1128] = 0.0;  // pedestal (2, 10)
-  J[1129] = 0.0;  // pedestal (2, 11)
-  J[1130] = 0.0;  // pedestal (2, 12)
-  J[1131] = 0.0;  // pedestal (3, 0)
-  J[1132] = 0.0;  // pedestal (3, 1)
-  J[1133] = 0.0;  // pedestal (3, 2)
-  J[1134] = 0.0;  // pedestal (3, 3)
-  J[1135] = 0.0;  // pedestal (3, 4)
-  J[1136] = 0.0;  // pedestal (3, 5)
-  J[1137] = 0.0;  // pedestal (3, 6)
-  J[1138] = 0.0;  // pedestal (3, 7)
-  J[1139] = 0.0;  // pedestal (3, 8)
-  J[1140] = 0.0;  // pedestal (3, 9)
-  J[1141] = 0.0;  // pedestal (3, 10)
-  J[1142] = 0.0;  // pedestal (3, 11)
-  J[1143] = 0.0;  // pedestal (3, 12)
-  J[1144] = 0.0;  // pedestal (4, 0)
-  J[1145] = 0.0;  // pedestal (4, 1)
-  J[1146] = 0.0;  // pedestal (4, 2)
-  J[1147] = 0.0;  // pedestal (4, 3)
-  J[1148] = 0.0;  // pedestal (4, 4)
-  J[1149] = 0.0;  // pedestal (4, 5)
-  J[1150] = 0.0;  // pedestal (4, 6)
-  J[1151] = 0.0;  // pedestal (4, 7)
-  J[1152] = 0.0;  // pedestal (4, 8)
-  J[1153] = 0.0;  // pedestal (4, 9)
-  J[1154] = 0.0;  // pedestal (4, 10)
-  J[1155] = 0.0;  // pedestal (4, 11)
-  J[1156] = 0.0;  // pedestal (4, 12)
-  J[1157] = 0.0;  // pedestal (5, 0)
-  J[1158] = 0.0;  // pedestal (5, 1)
-  J[1159] = 0.0;  // pedestal (5, 2)
-  J[1160] = 0.0;  // pedestal (5, 3)
-  J[1161] = 0.0;  // pedestal (5, 4)
-  J[1162] = 0.0;  // pedestal (5, 5)
-  J[1163] = 0.0;  // pedestal (5, 6)
-  J[1164] = 0.0;  // pedestal (5, 7)
-  J[1165] = 0.0;  // pedestal (5, 8)
-  J[1166] = 0.0;  // pedestal (5, 9)
-  J[1167] = 0.0;  // pedestal (5, 10)
-  J[1168] = 0.0;  // pedestal (5, 11)
-  J[1169] = 0.0;  // pedestal (5, 12)
+  for (int i = 1086; i <= 1169; ++i) J[i] = 0.0;  // left_tool0 (5, 7) to pedestal (5, 12): zero
   J[1170] = -t268*t344 - t346*t265;  // right_tool0 (0, 0)
-  J[1171] = 0.0;  // right_tool0 (0, 1)
-  J[1172] = 0.0;  // right_tool0 (0, 2)
-  J[1173] = 0.0;  // right_tool0 (0, 3)
-  J[1174] = 0.0;  // right_tool0 (0, 4)
-  J[1175] = 0.0;  // right_tool0 (0, 5)
-  J[1176] = 0.0;  // right_tool0 (0, 6)
-  J[1177] = -t276*t347 - t265*t350 + t351*t268;  // right_tool0 (0, 7)
-  J[1178] = t353*t276 + t354*t265 + t355*t268;  // right_tool0 (0, 8)
-  J[1179] = -t276*t359 + t361*t265 - t268*t362;  // right_tool0 (0, 9)
-  J[1180] = -t365*t268 - t367*t276 + t265*t368;  // right_tool0 (0, 10)
+  for (int i = 1171; i <= 1176; ++i) J[i] = 0.0;  // right_tool0 (0, 1) to right_tool0 (0, 6): zero
+  J[1177] = t351*t268 - t265*t350 - t276*t347;  // right_tool0 (0, 7)
+  J[1178] = t353*t276 + (t354*t265 + t355*t268);  // right_tool0 (0, 8)
+  J[1179] = t361*t265 - t268*t362 - t276*t359;  // right_tool0 (0, 9)
+  J[1180] = t265*t368 - t365*t268 - t367*t276;  // right_tool0 (0, 10)
   J[1181] = t369*t276 + t370*t265 - t268*t371;  // right_tool0 (0, 11)
   J[1182] = 0.0;  // right_tool0 (0, 12)
   J[1183] = t296*t344 - t346*t297;  // right_tool0 (1, 0)
-  J[1184] = 0.0;  // right_tool0 (1, 1)
-  J[1185] = 0.0;  // right_tool0 (1, 2)
-  J[1186] = 0.0;  // right_tool0 (1, 3)
-  J[1187] = 0.0;  // right_tool0 (1, 4)
-  J[1188] = 0.0;  // right_tool0 (1, 5)
-  J[1189] = 0.0;  // right_tool0 (1, 6)
-  J[1190] = -t351*t296 - t297*t350 - t298*t347;  // right_tool0 (1, 7)
+  for (int i = 1184; i <= 1189; ++i) J[i] = 0.0;  // right_tool0 (1, 1) to right_tool0 (1, 6): zero
+  J[1190] = -(t351*t296 + t297*t350 + t298*t347);  // right_tool0 (1, 7)
   J[1191] = t354*t297 - t355*t296 + t353*t298;  // right_tool0 (1, 8)
   J[1192] = t361*t297 + t296*t362 - t298*t359;  // right_tool0 (1, 9)
-  J[1193] = t365*t296 - t367*t298 + t368*t297;  // right_tool0 (1, 10)
+  J[1193] = t365*t296 + t368*t297 - t367*t298;  // right_tool0 (1, 10)
   J[1194] = t369*t298 + t371*t296 + t370*t297;  // right_tool0 (1, 11)
   J[1195] = 0.0;  // right_tool0 (1, 12)
   J[1196] = t257*t346 + t344*t258;  // right_tool0 (2, 0)
-  J[1197] = 0.0;  // right_tool0 (2, 1)
-  J[1198] = 0.0;  // right_tool0 (2, 2)
-  J[1199] = 0.0;  // right_tool0 (2, 3)
-  J[1200] = 0.0;  // right_tool0 (2, 4)
-  J[1201] = 0.0;  // right_tool0 (2, 5)
-  J[1202] = 0.0;  // right_tool0 (2, 6)
-  J[1203] = -t351*t258 + t347*t259 + t257*t350;  // right_tool0 (2, 7)
-  J[1204] = -t354*t257 - t353*t259 - t355*t258;  // right_tool0 (2, 8)
+  for (int i = 1197; i <= 1202; ++i) J[i] = 0.0;  // right_tool0 (2, 1) to right_tool0 (2, 6): zero
+  J[1203] = t257*t350 - t351*t258 + t347*t259;  // right_tool0 (2, 7)
+  J[1204] = -(t354*t257 + t355*t258 + t353*t259);  // right_tool0 (2, 8)
   J[1205] = t258*t362 - t361*t257 + t359*t259;  // right_tool0 (2, 9)
-  J[1206] = -t257*t368 + t367*t259 + t365*t258;  // right_tool0 (2, 10)
-  J[1207] = -t369*t259 - t370*t257 + t371*t258;  // right_tool0 (2, 11)
+  J[1206] = t365*t258 - t257*t368 + t367*t259;  // right_tool0 (2, 10)
+  J[1207] = t371*t258 - (t369*t259 + t370*t257);  // right_tool0 (2, 11)
   J[1208] = 0.0;  // right_tool0 (2, 12)
   J[1209] = t299;  // right_tool0 (3, 0)
-  J[1210] = 0.0;  // right_tool0 (3, 1)
-  J[1211] = 0.0;  // right_tool0 (3, 2)
-  J[1212] = 0.0;  // right_tool0 (3, 3)
-  J[1213] = 0.0;  // right_tool0 (3, 4)
-  J[1214] = 0.0;  // right_tool0 (3, 5)
-  J[1215] = 0.0;  // right_tool0 (3, 6)
+  for (int i = 1210; i <= 1215; ++i) J[i] = 0.0;  // right_tool0 (3, 1) to right_tool0 (3, 6): zero
   J[1216] = t300;  // right_tool0 (3, 7)
   J[1217] = t301;  // right_tool0 (3, 8)
   J[1218] = t301;  // right_tool0 (3, 9)
@@ -3397,12 +1771,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1220] = t302;  // right_tool0 (3, 11)
   J[1221] = t303;  // right_tool0 (3, 12)
   J[1222] = t304;  // right_tool0 (4, 0)
-  J[1223] = 0.0;  // right_tool0 (4, 1)
-  J[1224] = 0.0;  // right_tool0 (4, 2)
-  J[1225] = 0.0;  // right_tool0 (4, 3)
-  J[1226] = 0.0;  // right_tool0 (4, 4)
-  J[1227] = 0.0;  // right_tool0 (4, 5)
-  J[1228] = 0.0;  // right_tool0 (4, 6)
+  for (int i = 1223; i <= 1228; ++i) J[i] = 0.0;  // right_tool0 (4, 1) to right_tool0 (4, 6): zero
   J[1229] = t305;  // right_tool0 (4, 7)
   J[1230] = t306;  // right_tool0 (4, 8)
   J[1231] = t306;  // right_tool0 (4, 9)
@@ -3410,12 +1779,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1233] = t307;  // right_tool0 (4, 11)
   J[1234] = t308;  // right_tool0 (4, 12)
   J[1235] = t259;  // right_tool0 (5, 0)
-  J[1236] = 0.0;  // right_tool0 (5, 1)
-  J[1237] = 0.0;  // right_tool0 (5, 2)
-  J[1238] = 0.0;  // right_tool0 (5, 3)
-  J[1239] = 0.0;  // right_tool0 (5, 4)
-  J[1240] = 0.0;  // right_tool0 (5, 5)
-  J[1241] = 0.0;  // right_tool0 (5, 6)
+  for (int i = 1236; i <= 1241; ++i) J[i] = 0.0;  // right_tool0 (5, 1) to right_tool0 (5, 6): zero
   J[1242] = t261;  // right_tool0 (5, 7)
   J[1243] = t262;  // right_tool0 (5, 8)
   J[1244] = t262;  // right_tool0 (5, 9)
@@ -3455,7 +1819,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t11 = -t10*s_left_shoulder_lift;
   const double t12 = qd[1]*s_left_shoulder_pan;
   const double t13 = t12*s_waist;
-  const double t14 = (t5 + t7)*c_left_shoulder_pan + t9 + t11 - c_left_shoulder_lift*t13;
+  const double t14 = (t5 + t7)*c_left_shoulder_pan + (t9 + t11 - c_left_shoulder_lift*t13);
   const double t15 = c_waist*t6;
   const double t16 = c_left_shoulder_lift*t10;
   const double t17 = s_left_shoulder_lift*t0;
@@ -3466,18 +1830,18 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t22 = c_waist*s_left_shoulder_lift + c_left_shoulder_lift*t21;
   const double t23 = c_left_elbow*qd[3];
   const double t24 = -c_left_shoulder_lift*c_waist + t21*s_left_shoulder_lift;
-  const double t25 = -c_left_elbow*t14 + s_left_elbow*t19 + t20*t22 + t23*t24;
+  const double t25 = t20*t22 + t23*t24 - c_left_elbow*t14 + s_left_elbow*t19;
   const double t26 = -c_left_elbow*t22 + s_left_elbow*t24;
   const double t27 = qd[4]*c_left_wrist_1;
   const double t28 = qd[4]*s_left_wrist_1;
   const double t29 = s_left_elbow*t22 + c_left_elbow*t24;
-  const double t30 = s_left_elbow*t14 + t23*t22 - t20*t24 + c_left_elbow*t19;
-  const double t31 = t26*t27 + t25*s_left_wrist_1 + t28*t29 - c_left_wrist_1*t30;
+  const double t30 = s_left_elbow*t14 + (t23*t22 - t20*t24) + c_left_elbow*t19;
+  const double t31 = t26*t27 + t28*t29 + t25*s_left_wrist_1 - c_left_wrist_1*t30;
   const double t32 = qd[5]*s_left_wrist_2;
   const double t33 = c_left_wrist_1*t26 + t29*s_left_wrist_1;
   const double t34 = qd[5]*c_left_wrist_2;
-  const double t35 = (s_left_wrist_1*t30 + t25*c_left_wrist_1 - t28*t26 + t29*t27)*s_left_wrist_2
-      + (-t32*s_waist + c_left_wrist_2*t0)*s_left_shoulder_pan + c_left_wrist_2*t2 + t33*t34;
+  const double t35 = (s_left_wrist_1*t30 + (t29*t27 - t28*t26) + t25*c_left_wrist_1)*s_left_wrist_2
+      + ((-t32*s_waist + c_left_wrist_2*t0)*s_left_shoulder_pan + c_left_wrist_2*t2 + t33*t34);
   const double t36 = -t31*k2 + t35*k3;
   const double t37 = t4 + (-k1*t25 + t36);
   const double t38 = t37 + t14*k4;
@@ -3485,21 +1849,21 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t40 = -c_left_shoulder_lift*k4;
   const double t41 = s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift;
   const double t42 = t41*s_left_shoulder_pan;
-  const double t43 = t1*t41 + s_left_shoulder_pan*(-t20*s_left_shoulder_lift + c_left_elbow*t8
-                                                   + c_left_shoulder_lift*t23 - s_left_elbow*t6);
+  const double t43 = t1*t41 + s_left_shoulder_pan*(c_left_elbow*t8 - t20*s_left_shoulder_lift
+                                                   + (c_left_shoulder_lift*t23 - s_left_elbow*t6));
   const double t44 = -c_left_elbow*c_left_shoulder_lift + s_left_elbow*s_left_shoulder_lift;
-  const double t45 = s_left_shoulder_pan*(c_left_elbow*t6 + s_left_elbow*t8 + c_left_shoulder_lift*t20
-                                          + t23*s_left_shoulder_lift) + t1*t44;
+  const double t45 = s_left_shoulder_pan*(c_left_elbow*t6 + s_left_elbow*t8
+                                          + (c_left_shoulder_lift*t20 + t23*s_left_shoulder_lift)) + t1*t44;
   const double t46 = s_left_shoulder_pan*t44;
   const double t47 = t46*c_left_wrist_1 + s_left_wrist_1*t42;
-  const double t48 = -(t27*t42 + t43*s_left_wrist_1 + t45*c_left_wrist_1 - t46*t28)*s_left_wrist_2
-      - c_left_shoulder_pan*t32 - t12*c_left_wrist_2 - t34*t47;
+  const double t48 = -((t27*t42 - t46*t28 + t43*s_left_wrist_1 + t45*c_left_wrist_1)*s_left_wrist_2
+                       + (c_left_shoulder_pan*t32 + t12*c_left_wrist_2 + t34*t47));
   const double t49 = t48*k3;
-  const double t50 = t43*c_left_wrist_1 - t46*t27 - t28*t42 - t45*s_left_wrist_1;
+  const double t50 = t43*c_left_wrist_1 - (t46*t27 + t28*t42) - t45*s_left_wrist_1;
   const double t51 = -t50*k2;
-  const double t52 = -qd[1]*s_left_shoulder_pan*k0 + t51;
+  const double t52 = -qd[1]*k0*s_left_shoulder_pan + t51;
   const double t53 = k1*t45 + t52;
-  const double t54 = t1*t40 + t49 + s_left_shoulder_pan*t6*k4 + t53;
+  const double t54 = t1*t40 + s_left_shoulder_pan*k4*t6 + t49 + t53;
   const double t55 = (c_left_shoulder_pan*c_left_wrist_2 - t47*s_left_wrist_2)*k3;
   const double t56 = c_left_wrist_1*t42 - t46*s_left_wrist_1;
   const double t57 = -t56*k2;
@@ -3515,7 +1879,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t67 = t22*k4 + t66;
   const double t68 = (t62*c_left_wrist_2 + t33*s_left_wrist_2)*k3;
   const double t69 = t67 + t68;
-  const double t70 = t12*t69 + t3*t60 - c_left_shoulder_pan*t38 + t62*t54;
+  const double t70 = t12*t69 + t3*t60 + t62*t54 - c_left_shoulder_pan*t38;
   const double t71 = t66 + t68;
   const double t72 = t55 + t59;
   const double t73 = t49 + t53;
@@ -3524,26 +1888,26 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t76 = t4 + t36;
   const double t77 = t55 + t58;
   const double t78 = t52 + t49;
-  const double t79 = t75*t12 - c_left_shoulder_pan*t76 + t77*t2 + s_left_shoulder_pan*(t77*t0 + s_waist*t78);
+  const double t79 = t75*t12 + t77*t2 + s_left_shoulder_pan*(t77*t0 + s_waist*t78) - c_left_shoulder_pan*t76;
   const double t80 = t55 + t57;
   const double t81 = t51 + t49;
   const double t82 = t64 + t68;
-  const double t83 = t31*t80 - t56*t36 + t81*t63 - t50*t82;
+  const double t83 = t31*t80 - t50*t82 + t81*t63 - t56*t36;
   const double t84 = c_waist*t12;
-  const double t85 = c_left_shoulder_lift*t84 + (t15 + t16)*c_left_shoulder_pan + t17 + t18;
+  const double t85 = c_left_shoulder_lift*t84 + (t17 + t18) + (t15 + t16)*c_left_shoulder_pan;
   const double t86 = c_left_shoulder_pan*c_waist;
   const double t87 = s_left_shoulder_lift*t86 + c_left_shoulder_lift*s_waist;
   const double t88 = s_left_shoulder_lift*s_waist - c_left_shoulder_lift*t86;
-  const double t89 = t5 - s_left_shoulder_lift*t84 + (t9 + t11)*c_left_shoulder_pan + t7;
-  const double t90 = c_left_elbow*t85 + t23*t87 - t88*t20 + t89*s_left_elbow;
+  const double t89 = t5 + t7 - s_left_shoulder_lift*t84 + (t9 + t11)*c_left_shoulder_pan;
+  const double t90 = c_left_elbow*t85 + (t23*t87 - t88*t20) + t89*s_left_elbow;
   const double t91 = c_left_elbow*t88 + s_left_elbow*t87;
   const double t92 = s_left_elbow*t88 - c_left_elbow*t87;
   const double t93 = c_left_wrist_1*t91 - t92*s_left_wrist_1;
   const double t94 = t1*c_waist;
   const double t95 = t20*t87 + t88*t23 + s_left_elbow*t85 - t89*c_left_elbow;
-  const double t96 = t93*t34 + t94*c_left_wrist_2 + (-t92*t27 + t90*c_left_wrist_1 - t95*s_left_wrist_1 - t28*t91)*
-      s_left_wrist_2 + (-t10*c_left_wrist_2 - c_waist*t32)*s_left_shoulder_pan;
-  const double t97 = -t92*t28 + t27*t91 + t95*c_left_wrist_1 + t90*s_left_wrist_1;
+  const double t96 = t93*t34 + (t94*c_left_wrist_2 + (-t10*c_left_wrist_2 - c_waist*t32)*s_left_shoulder_pan)
+      + (t90*c_left_wrist_1 - (t92*t27 + t28*t91) - t95*s_left_wrist_1)*s_left_wrist_2;
+  const double t97 = t27*t91 - t92*t28 + t95*c_left_wrist_1 + t90*s_left_wrist_1;
   const double t98 = s_left_shoulder_pan*t10;
   const double t99 = t85*k4 + (((k1*t90 - t96*k3) + t97*k2) + (k0*t98 - t94*k0));
   const double t100 = k6*t0 + t99;
@@ -3555,31 +1919,31 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t106 = c_left_wrist_2*t102 + t93*s_left_wrist_2;
   const double t107 = t88*k4 + (-k3*t106 - k0*t102);
   const double t108 = t105 + t107;
-  const double t109 = t54*t102 + c_left_shoulder_pan*t99 + t103*t60 - t108*t12;
+  const double t109 = t54*t102 + (t103*t60 - t108*t12) + c_left_shoulder_pan*t99;
   const double t110 = -t97*k2;
   const double t111 = t96*k3;
   const double t112 = (t94*k0 - t98*k0) + t111;
-  const double t113 = -k1*t90 + t110 + t112;
+  const double t113 = t110 - k1*t90 + t112;
   const double t114 = t106*k3;
   const double t115 = k0*t102 + t114;
   const double t116 = -t104*k2;
-  const double t117 = t115 + t116 - k1*t91;
-  const double t118 = s_left_shoulder_pan*(-c_waist*t73 + t10*t72) + c_left_shoulder_pan*t113 - t94*t72 - t12*t117;
+  const double t117 = t115 + (t116 - k1*t91);
+  const double t118 = s_left_shoulder_pan*(-c_waist*t73 + t10*t72) - (t94*t72 + t12*t117) + c_left_shoulder_pan*t113;
   const double t119 = t110 + t112;
   const double t120 = t115 + t116;
-  const double t121 = t119*c_left_shoulder_pan - t120*t12 - t94*t77 + s_left_shoulder_pan*(-c_waist*t78 + t77*t10);
+  const double t121 = t119*c_left_shoulder_pan + (s_left_shoulder_pan*(-c_waist*t78 + t77*t10) - (t120*t12 + t94*t77));
   const double t122 = t116 + t114;
   const double t123 = t110 + t111;
   const double t124 = t50*t122 - t80*t97 - t81*t104 + t56*t123;
-  const double t125 = -(t38 - t10*k7)*s_waist + c_waist*(k7*t0 + t99) - (t67 + c_waist*k7 + t68)*t0
-      - t10*(t105 + t107 + k7*s_waist);
+  const double t125 = c_waist*(k7*t0 + t99) - ((t38 - t10*k7)*s_waist
+                                               + ((t67 + (c_waist*k7 + t68))*t0 + t10*(t105 + k7*s_waist + t107)));
   const double t126 = t1*(t108*s_waist + c_waist*t69) + s_left_shoulder_pan*
-      (t108*t0 + t38*c_waist + s_waist*t99 - t10*t69);
-  const double t127 = s_left_shoulder_pan*(t117*t0 + t71*t10 - t37*c_waist + s_waist*t113)
+      (t108*t0 - t10*t69 + t38*c_waist + s_waist*t99);
+  const double t127 = s_left_shoulder_pan*(t117*t0 + t71*t10 + s_waist*t113 - t37*c_waist)
       + t1*(-t71*c_waist + s_waist*t117);
-  const double t128 = s_left_shoulder_pan*(-t120*t0 - t119*s_waist - t10*t75 + c_waist*t76)
+  const double t128 = s_left_shoulder_pan*(c_waist*t76 - (t120*t0 + t10*t75 + t119*s_waist))
       + t1*(-t120*s_waist + t75*c_waist);
-  const double t129 = -t123*t63 - t31*t122 + t36*t104 + t82*t97;
+  const double t129 = t82*t97 - t31*t122 - t123*t63 + t36*t104;
   const double t130 = -t12;
   const double t131 = qd[2] + qd[4] + qd[3];
   Jd[0] = -t39;  // (0, 0)
@@ -3588,84 +1952,46 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[3] = t74;  // (0, 3)
   Jd[4] = t79;  // (0, 4)
   Jd[5] = -t83;  // (0, 5)
-  Jd[6] = 0.0;  // (0, 6)
-  Jd[7] = 0.0;  // (0, 7)
-  Jd[8] = 0.0;  // (0, 8)
-  Jd[9] = 0.0;  // (0, 9)
-  Jd[10] = 0.0;  // (0, 10)
-  Jd[11] = 0.0;  // (0, 11)
-  Jd[12] = 0.0;  // (0, 12)
+  for (int i = 6; i <= 12; ++i) Jd[i] = 0.0;  // (0, 6) to (0, 12): zero
   Jd[13] = -t100;  // (1, 0)
   Jd[14] = t101;  // (1, 1)
   Jd[15] = -t109;  // (1, 2)
   Jd[16] = t118;  // (1, 3)
   Jd[17] = t121;  // (1, 4)
   Jd[18] = -t124;  // (1, 5)
-  Jd[19] = 0.0;  // (1, 6)
-  Jd[20] = 0.0;  // (1, 7)
-  Jd[21] = 0.0;  // (1, 8)
-  Jd[22] = 0.0;  // (1, 9)
-  Jd[23] = 0.0;  // (1, 10)
-  Jd[24] = 0.0;  // (1, 11)
-  Jd[25] = 0.0;  // (1, 12)
-  Jd[26] = 0.0;  // (2, 0)
+  for (int i = 19; i <= 26; ++i) Jd[i] = 0.0;  // (1, 6) to (2, 0): zero
   Jd[27] = t125;  // (2, 1)
   Jd[28] = t126;  // (2, 2)
   Jd[29] = -t127;  // (2, 3)
   Jd[30] = t128;  // (2, 4)
   Jd[31] = -t129;  // (2, 5)
-  Jd[32] = 0.0;  // (2, 6)
-  Jd[33] = 0.0;  // (2, 7)
-  Jd[34] = 0.0;  // (2, 8)
-  Jd[35] = 0.0;  // (2, 9)
-  Jd[36] = 0.0;  // (2, 10)
-  Jd[37] = 0.0;  // (2, 11)
-  Jd[38] = 0.0;  // (2, 12)
-  Jd[39] = 0.0;  // (3, 0)
+  for (int i = 32; i <= 39; ++i) Jd[i] = 0.0;  // (2, 6) to (3, 0): zero
   Jd[40] = -t0;  // (3, 1)
   Jd[41] = t103;  // (3, 2)
   Jd[42] = t103;  // (3, 3)
   Jd[43] = t103;  // (3, 4)
   Jd[44] = -t97;  // (3, 5)
   Jd[45] = t96;  // (3, 6)
-  Jd[46] = 0.0;  // (3, 7)
-  Jd[47] = 0.0;  // (3, 8)
-  Jd[48] = 0.0;  // (3, 9)
-  Jd[49] = 0.0;  // (3, 10)
-  Jd[50] = 0.0;  // (3, 11)
-  Jd[51] = 0.0;  // (3, 12)
-  Jd[52] = 0.0;  // (4, 0)
+  for (int i = 46; i <= 52; ++i) Jd[i] = 0.0;  // (3, 7) to (4, 0): zero
   Jd[53] = -t10;  // (4, 1)
   Jd[54] = t3;  // (4, 2)
   Jd[55] = t3;  // (4, 3)
   Jd[56] = t3;  // (4, 4)
   Jd[57] = -t31;  // (4, 5)
   Jd[58] = t35;  // (4, 6)
-  Jd[59] = 0.0;  // (4, 7)
-  Jd[60] = 0.0;  // (4, 8)
-  Jd[61] = 0.0;  // (4, 9)
-  Jd[62] = 0.0;  // (4, 10)
-  Jd[63] = 0.0;  // (4, 11)
-  Jd[64] = 0.0;  // (4, 12)
-  Jd[65] = 0.0;  // (5, 0)
-  Jd[66] = 0.0;  // (5, 1)
+  for (int i = 59; i <= 66; ++i) Jd[i] = 0.0;  // (4, 7) to (5, 1): zero
   Jd[67] = t130;  // (5, 2)
   Jd[68] = t130;  // (5, 3)
   Jd[69] = t130;  // (5, 4)
   Jd[70] = -t50;  // (5, 5)
   Jd[71] = t48;  // (5, 6)
-  Jd[72] = 0.0;  // (5, 7)
-  Jd[73] = 0.0;  // (5, 8)
-  Jd[74] = 0.0;  // (5, 9)
-  Jd[75] = 0.0;  // (5, 10)
-  Jd[76] = 0.0;  // (5, 11)
-  Jd[77] = 0.0;  // (5, 12)
-  Jdqd[0] = qd[2]*t70 + t79*qd[4] - t39*qd[0] - qd[5]*t83 + qd[3]*t74 + qd[1]*t61;  // v_x
-  Jdqd[1] = t118*qd[3] + qd[1]*t101 + t121*qd[4] - qd[0]*t100 - qd[2]*t109 - qd[5]*t124;  // v_y
-  Jdqd[2] = qd[1]*t125 + t128*qd[4] - qd[3]*t127 - qd[5]*t129 + qd[2]*t126;  // v_z
-  Jdqd[3] = -qd[5]*t97 + t131*t103 + t96*qd[6] - qd[1]*t0;  // w_x
-  Jdqd[4] = t131*t3 + t35*qd[6] - qd[1]*t10 - qd[5]*t31;  // w_y
-  Jdqd[5] = t48*qd[6] + t12*(-qd[2] - qd[3] - qd[4]) - qd[5]*t50;  // w_z
+  for (int i = 72; i <= 77; ++i) Jd[i] = 0.0;  // (5, 7) to (5, 12): zero
+  Jdqd[0] = qd[2]*t70 + qd[3]*t74 + (t79*qd[4] + (qd[1]*t61 - qd[5]*t83) - t39*qd[0]);  // v_x
+  Jdqd[1] = t118*qd[3] + (qd[1]*t101 - qd[5]*t124) + t121*qd[4] - qd[0]*t100 - qd[2]*t109;  // v_y
+  Jdqd[2] = qd[1]*t125 - qd[3]*t127 + (t128*qd[4] - qd[5]*t129) + qd[2]*t126;  // v_z
+  Jdqd[3] = t131*t103 - qd[1]*t0 - qd[5]*t97 + t96*qd[6];  // w_x
+  Jdqd[4] = t131*t3 - qd[1]*t10 - qd[5]*t31 + t35*qd[6];  // w_y
+  Jdqd[5] = t48*qd[6] - (t12*(qd[2] + qd[3] + qd[4]) + qd[5]*t50);  // w_z
 }
 
 // Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
@@ -3729,36 +2055,36 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t24 = c_waist*s_left_shoulder_lift;
   const double t25 = c_left_shoulder_pan*s_waist;
   const double t26 = t24 + c_left_shoulder_lift*t25;
-  const double t27 = t9*s_left_shoulder_pan*2.0;
+  const double t27 = t9*(s_left_shoulder_pan*2.0);
   const double t28 = c_left_shoulder_lift*t2;
   const double t29 = -t18*s_waist;
   const double t30 = c_left_shoulder_lift*qd[2];
   const double t31 = c_waist*t30;
   const double t32 = -t0*s_left_shoulder_lift;
   const double t33 = t16*s_waist;
-  const double t34 = (t28 + t29)*c_left_shoulder_pan + t31 + t32 - c_left_shoulder_lift*t33;
+  const double t34 = (t28 + t29)*c_left_shoulder_pan + (t31 + t32 - c_left_shoulder_lift*t33);
   const double t35 = t34*k3;
-  const double t36 = qd[1]*(t21*s_left_shoulder_pan*k3 + t10*t22)
+  const double t36 = qd[1]*(t21*(s_left_shoulder_pan*k3) + t10*t22) - (t6 + t35)*qd[0]
       - (-k3*(t18*s_waist*t23 + t26*t16) + ((s_waist*t27 + t2*t23)*c_left_shoulder_lift + c_left_shoulder_pan*t34)*k3)*
-      qd[2] - (t6 + t35)*qd[0];
+      qd[2];
   const double t37 = c_left_shoulder_lift*c_waist;
   const double t38 = s_left_shoulder_lift*s_waist - c_left_shoulder_pan*t37;
   const double t39 = s_left_shoulder_lift*t2;
   const double t40 = t30*s_waist;
-  const double t41 = t37*t16 + t21*c_left_shoulder_pan + t39 + t40;
+  const double t41 = t37*t16 + t39 + t40 + t21*c_left_shoulder_pan;
   const double t42 = t41*k3;
   const double t43 = t18*k3;
-  const double t44 = ((t37*t27 + t38*t16)*k3 - k3*(c_left_shoulder_pan*t41 + t21*t23))*qd[2] - (t42 + t7)*qd[0]
-      + qd[1]*(t22*t13 + s_left_shoulder_pan*(t22*t2 + t43*s_waist));
+  const double t44 = ((t37*t27 + t38*t16)*k3 - k3*(c_left_shoulder_pan*t41 + t21*t23))*qd[2]
+      + (qd[1]*(t22*t13 + s_left_shoulder_pan*(t22*t2 + t43*s_waist)) - (t42 + t7)*qd[0]);
   const double t45 = t26*k3;
   const double t46 = c_waist*k4;
   const double t47 = -t0*k4;
   const double t48 = t38*k3;
   const double t49 = k4*s_waist;
   const double t50 = k4*t2;
-  const double t51 = qd[1]*(-(t45 + t46)*t2 - (t47 + t35)*s_waist - t0*(t48 + t49) + (t42 + t50)*c_waist)
+  const double t51 = qd[1]*((t42 + t50)*c_waist - ((t45 + t46)*t2 + t0*(t48 + t49) + (t47 + t35)*s_waist))
       + qd[2]*(((c_waist*t26 + t38*s_waist)*t9 + s_left_shoulder_pan*(c_waist*t34 + t38*t2 + t41*s_waist))*k3
-               - t26*k3*t8);
+               - t26*(k3*t8));
   const double t52 = t11*qd[3] + t4;
   const double t53 = t14*qd[3];
   const double t54 = -t16*qd[3];
@@ -3769,8 +2095,8 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t59 = t57 + t58;
   const double t60 = s_left_elbow*qd[3];
   const double t61 = c_left_elbow*qd[3];
-  const double t62 = s_left_shoulder_pan*(c_left_elbow*t18 + s_left_elbow*t30 + c_left_shoulder_lift*t60
-                                          + t61*s_left_shoulder_lift) + t9*t55;
+  const double t62 = s_left_shoulder_pan*(c_left_elbow*t18 + s_left_elbow*t30
+                                          + (c_left_shoulder_lift*t60 + t61*s_left_shoulder_lift)) + t9*t55;
   const double t63 = k5*t62;
   const double t64 = t9*t22 + s_left_shoulder_pan*t43;
   const double t65 = t63 + t64;
@@ -3783,39 +2109,40 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t72 = t65*s_waist + t59*t2;
   const double t73 = -k3*t34;
   const double t74 = t19 + t20 - t33*s_left_shoulder_lift + c_left_shoulder_pan*(t39 + t40);
-  const double t75 = -c_left_elbow*t34 + s_left_elbow*t74 + t60*t26 + t61*t68;
+  const double t75 = t60*t26 + t61*t68 - c_left_elbow*t34 + s_left_elbow*t74;
   const double t76 = k5*t75;
   const double t77 = t73 + t76;
   const double t78 = -k5*t75;
   const double t79 = t78 + t35;
-  const double t80 = qd[1]*t66 + qd[2]*(t59*t13 - t71*t16 + s_left_shoulder_pan*t72 + c_left_shoulder_pan*t77)
-      - (t79 + t6)*qd[0] + (k5*(t56*t13 + s_left_shoulder_pan*(t56*t2 + t62*s_waist) + c_left_shoulder_pan*t75)
-                            - k5*t16*t69)*qd[3];
+  const double t80 = qd[1]*t66 - (t79 + t6)*qd[0] + qd[2]*(t59*t13 - t71*t16 + s_left_shoulder_pan*t72
+                                                           + c_left_shoulder_pan*t77) + (k5*
+      (t56*t13 + s_left_shoulder_pan*(t56*t2 + t62*s_waist) + c_left_shoulder_pan*t75) - k5*t16*t69)*qd[3];
   const double t81 = c_left_shoulder_lift*s_waist + c_left_shoulder_pan*t24;
-  const double t82 = t28 - t24*t16 + (t31 + t32)*c_left_shoulder_pan + t29;
-  const double t83 = c_left_elbow*t41 - t38*t60 + t61*t81 + s_left_elbow*t82;
+  const double t82 = t28 - t24*t16 + t29 + (t31 + t32)*c_left_shoulder_pan;
+  const double t83 = c_left_elbow*t41 + (t61*t81 - t38*t60) + s_left_elbow*t82;
   const double t84 = t38*c_left_elbow + s_left_elbow*t81;
   const double t85 = k5*t84;
   const double t86 = t48 + t85;
   const double t87 = k5*t83;
   const double t88 = t42 + t87;
-  const double t89 = -(k5*((t62*s_left_shoulder_pan + t9*t56)*c_waist + c_left_shoulder_pan*t83)
-                       - (t84*t16 + t56*t8)*k5)*qd[3] - qd[2]*(-t16*t86 + t10*t59 + s_left_shoulder_pan*t66
-      + c_left_shoulder_pan*t88) + qd[1]*t72 - (t7 + t88)*qd[0];
+  const double t89 = qd[1]*t72 - (t7 + t88)*qd[0] - (k5*((t62*s_left_shoulder_pan + t9*t56)*c_waist
+                                                         + c_left_shoulder_pan*t83) - (t84*t16 + t56*t8)*k5)*qd[3]
+      - qd[2]*(t10*t59 - t16*t86 + s_left_shoulder_pan*t66 + c_left_shoulder_pan*t88);
   const double t90 = -k5*t69;
   const double t91 = t45 + t90;
   const double t92 = t91 + t46;
-  const double t93 = (s_left_shoulder_pan*(t71*t0 + t88*s_waist - c_waist*t77 + t86*t2)
-                      + t9*(t86*s_waist - t71*c_waist))*qd[2] + qd[1]*(-t0*(t49 + t86) - (t79 + t47)*s_waist - t92*t2
-      + c_waist*(t50 + t88)) + (-(s_left_shoulder_pan*t75 + t9*t69)*k5*c_waist
-                                + k5*(t84*t13 + s_left_shoulder_pan*(t0*t69 + t84*t2 + t83*s_waist)))*qd[3];
+  const double t93 = (s_left_shoulder_pan*(t71*t0 + t86*t2 + t88*s_waist - c_waist*t77)
+                      + t9*(t86*s_waist - t71*c_waist))*qd[2] + (qd[1]*
+      (c_waist*(t50 + t88) - (t0*(t49 + t86) + t92*t2 + (t79 + t47)*s_waist))
+      + (-(s_left_shoulder_pan*t75 + t9*t69)*(k5*c_waist) + k5*
+         (t84*t13 + s_left_shoulder_pan*(t0*t69 + t84*t2 + t83*s_waist)))*qd[3]);
   const double t94 = t12 + qd[4]*t11;
   const double t95 = qd[4]*t14 + t15;
   const double t96 = -qd[4]*t16 + t17;
   const double t97 = c_left_shoulder_pan*k6;
-  const double t98 = t97 + t57 + t58;
-  const double t99 = -qd[1]*s_left_shoulder_pan*k6;
-  const double t100 = t63 + t99 + t64;
+  const double t98 = t97 + t58 + t57;
+  const double t99 = -qd[1]*k6*s_left_shoulder_pan;
+  const double t100 = t63 + (t99 + t64);
   const double t101 = -t98*t0 + t100*c_waist;
   const double t102 = t14*k6;
   const double t103 = t102 + t79;
@@ -3830,9 +2157,9 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t112 = -t14*k6;
   const double t113 = t112 + t76;
   const double t114 = t97 + t57;
-  const double t115 = qd[1]*t101 - (t6 + t103)*qd[0] - (c_left_shoulder_pan*t103 - t16*t106
-                                                        + (-t107 - t108)*s_left_shoulder_pan - t98*t13)*qd[2]
-      + qd[3]*(t109*t104 - t111*t16 + c_left_shoulder_pan*t113 + t114*t14);
+  const double t115 = qd[1]*t101 - (t6 + t103)*qd[0] + qd[3]*
+      (t109*t104 + (t114*t14 - t111*t16) + c_left_shoulder_pan*t113)
+      - (c_left_shoulder_pan*t103 + ((-t107 - t108)*s_left_shoulder_pan - (t16*t106 + t98*t13)))*qd[2];
   const double t116 = s_left_shoulder_pan*c_waist;
   const double t117 = -k6*t116;
   const double t118 = t117 + t86;
@@ -3844,35 +2171,36 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t124 = -k5*t84;
   const double t125 = k6*t116;
   const double t126 = t124 + t125;
-  const double t127 = qd[1]*(t107 + t108) - qd[2]*(s_left_shoulder_pan*t101 + t98*t10 - t118*t16
-                                                   + c_left_shoulder_pan*t120) - (t7 + t120)*qd[0]
-      - (-t123*c_left_shoulder_pan + t114*t11 + t16*t126 + t109*t116)*qd[3];
-  const double t128 = -((t105 + t92)*t2 - c_waist*(t120 + t50) + (t118 + t49)*t0 + (t47 + t103)*s_waist)*qd[1]
-      + qd[2]*(t9*(t118*s_waist + c_waist*t106) + s_left_shoulder_pan*(c_waist*t103 - t0*t106 + t120*s_waist + t118*t2))
-      - qd[3]*(s_left_shoulder_pan*(-t0*t111 + t126*t2 + t123*s_waist + t113*c_waist)
-               + t9*(c_waist*t111 + s_waist*t126));
+  const double t127 = qd[1]*(t107 + t108) - (t7 + t120)*qd[0]
+      - (t114*t11 + t16*t126 + t109*t116 - t123*c_left_shoulder_pan)*qd[3]
+      - qd[2]*(s_left_shoulder_pan*t101 + (t98*t10 - t118*t16) + c_left_shoulder_pan*t120);
+  const double t128 = qd[2]*(t9*(t118*s_waist + c_waist*t106)
+                             + s_left_shoulder_pan*(c_waist*t103 + (t118*t2 - t0*t106) + t120*s_waist))
+      - (((t105 + t92)*t2 + (t118 + t49)*t0 - c_waist*(t120 + t50) + (t47 + t103)*s_waist)*qd[1]
+         + qd[3]*(s_left_shoulder_pan*(t126*t2 - t0*t111 + t123*s_waist + t113*c_waist)
+                  + t9*(c_waist*t111 + s_waist*t126)));
   const double t129 = qd[4]*c_left_wrist_1;
-  const double t130 = t60*t81 - c_left_elbow*t82 + t38*t61 + s_left_elbow*t41;
+  const double t130 = t60*t81 + t38*t61 - c_left_elbow*t82 + s_left_elbow*t41;
   const double t131 = qd[4]*s_left_wrist_1;
   const double t132 = -c_left_elbow*t81 + s_left_elbow*t38;
-  const double t133 = t83*s_left_wrist_1 + t84*t129 + c_left_wrist_1*t130 - t131*t132;
+  const double t133 = t83*s_left_wrist_1 + (t84*t129 - t131*t132) + c_left_wrist_1*t130;
   const double t134 = t94 - qd[5]*t133;
   const double t135 = s_left_elbow*t26 + c_left_elbow*t68;
-  const double t136 = s_left_elbow*t34 + t61*t26 - t60*t68 + c_left_elbow*t74;
-  const double t137 = t69*t129 + t75*s_left_wrist_1 + t131*t135 - c_left_wrist_1*t136;
+  const double t136 = s_left_elbow*t34 + (t61*t26 - t60*t68) + c_left_elbow*t74;
+  const double t137 = t69*t129 + t131*t135 + t75*s_left_wrist_1 - c_left_wrist_1*t136;
   const double t138 = t53 - qd[5]*t137;
   const double t139 = s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift;
-  const double t140 = t9*t139 + s_left_shoulder_pan*(-t60*s_left_shoulder_lift + c_left_elbow*t30
-                                                     + c_left_shoulder_lift*t61 - s_left_elbow*t18);
+  const double t140 = t9*t139 + s_left_shoulder_pan*(c_left_elbow*t30 - t60*s_left_shoulder_lift
+                                                     + (c_left_shoulder_lift*t61 - s_left_elbow*t18));
   const double t141 = t139*s_left_shoulder_pan;
-  const double t142 = t140*c_left_wrist_1 - t56*t129 - t131*t141 - t62*s_left_wrist_1;
+  const double t142 = t140*c_left_wrist_1 - (t56*t129 + t131*t141) - t62*s_left_wrist_1;
   const double t143 = t54 - qd[5]*t142;
   const double t144 = -c_left_wrist_1*t135 + t69*s_left_wrist_1;
   const double t145 = t144*k7;
   const double t146 = t70 + t145;
-  const double t147 = t110 + t146 + t67;
+  const double t147 = t110 + t67 + t146;
   const double t148 = t137*k7;
-  const double t149 = t73 + t148 + t113;
+  const double t149 = t73 + t113 + t148;
   const double t150 = c_left_wrist_1*t141 - t56*s_left_wrist_1;
   const double t151 = -t150*k7;
   const double t152 = t151 + t97;
@@ -3891,47 +2219,49 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t165 = -t137*k7;
   const double t166 = t165 + t102;
   const double t167 = t79 + t166;
-  const double t168 = qd[2]*(-t16*t147 + c_left_shoulder_pan*t149 + t154*t13 + s_left_shoulder_pan*t159)
-      + qd[4]*(t152*t13 + c_left_shoulder_pan*t160 - t161*t16 + s_left_shoulder_pan*(t152*t2 + t156*s_waist))
-      + (-t16*t162 + t153*t13 + c_left_shoulder_pan*t163 + (s_waist*t157 + t153*t2)*s_left_shoulder_pan)*qd[3]
-      + qd[1]*t164 - (t6 + t167)*qd[0];
+  const double t168 = qd[2]*(t154*t13 - t16*t147 + c_left_shoulder_pan*t149 + s_left_shoulder_pan*t159)
+      + (qd[1]*t164 - (t6 + t167)*qd[0]) + (qd[4]*(t152*t13 - t161*t16 + c_left_shoulder_pan*t160
+                                                   + s_left_shoulder_pan*(t152*t2 + t156*s_waist))
+                                            + (t153*t13 - t16*t162 + c_left_shoulder_pan*t163
+                                               + (s_waist*t157 + t153*t2)*s_left_shoulder_pan)*qd[3]);
   const double t169 = -t133*k7;
   const double t170 = t121 + t169;
   const double t171 = c_left_wrist_1*t132 + t84*s_left_wrist_1;
   const double t172 = -t171*k7;
   const double t173 = t125 + t172;
   const double t174 = t133*k7;
-  const double t175 = t119 + t174 + t87;
+  const double t175 = t119 + t87 + t174;
   const double t176 = t171*k7;
-  const double t177 = t117 + t176 + t85;
+  const double t177 = t117 + t85 + t176;
   const double t178 = t120 + t174;
   const double t179 = t176 + t118;
-  const double t180 = -(-c_left_shoulder_pan*t170 + t10*t152 + t173*t16 + s_left_shoulder_pan*(t156*c_waist - t0*t152))*
-      qd[4] - qd[3]*(s_left_shoulder_pan*(c_waist*t157 - t0*t153) + c_left_shoulder_pan*t175 - t177*t16 + t10*t153)
-      - (t7 + t178)*qd[0] + qd[1]*t159 - qd[2]*(t10*t154 - t179*t16 + c_left_shoulder_pan*t178
-                                                + s_left_shoulder_pan*t164);
+  const double t180 = qd[1]*t159 - (t7 + t178)*qd[0] - ((t10*t152 + t173*t16 - c_left_shoulder_pan*t170
+                                                         + s_left_shoulder_pan*(t156*c_waist - t0*t152))*qd[4]
+                                                        + qd[3]*(s_left_shoulder_pan*(c_waist*t157 - t0*t153)
+      + (c_left_shoulder_pan*t175 + (t10*t153 - t177*t16)))) - qd[2]*
+      (t10*t154 - t179*t16 + c_left_shoulder_pan*t178 + s_left_shoulder_pan*t164);
   const double t181 = -t144*k7;
   const double t182 = t105 + t181;
-  const double t183 = (-(t92 + t182)*t2 + (t50 + t178)*c_waist - (t167 + t47)*s_waist - t0*(t179 + t49))*qd[1]
-      - qd[4]*(t9*(t161*c_waist + t173*s_waist) + s_left_shoulder_pan*
-               (-t161*t0 + c_waist*t160 + t173*t2 + t170*s_waist)) + qd[2]*
-      (t9*(-c_waist*t147 + t179*s_waist) + s_left_shoulder_pan*(t178*s_waist + t0*t147 + t179*t2 - c_waist*t149))
-      - qd[3]*(t9*(-t177*s_waist + c_waist*t162) + s_left_shoulder_pan*
-               (-s_waist*t175 - t177*t2 - t0*t162 + c_waist*t163));
+  const double t183 = ((t50 + t178)*c_waist - ((t92 + t182)*t2 + t0*(t179 + t49)) - (t167 + t47)*s_waist)*qd[1]
+      - qd[4]*(t9*(t161*c_waist + t173*s_waist) + s_left_shoulder_pan*(t173*t2 - t161*t0 + c_waist*t160 + t170*s_waist))
+      + (qd[2]*(t9*(-c_waist*t147 + t179*s_waist) + s_left_shoulder_pan*
+                (t178*s_waist + (t0*t147 + t179*t2) - c_waist*t149))
+         - qd[3]*(t9*(-t177*s_waist + c_waist*t162) + s_left_shoulder_pan*
+                  (c_waist*t163 - (s_waist*t175 + (t177*t2 + t0*t162)))));
   const double t184 = qd[5]*c_left_wrist_2;
   const double t185 = -t132*s_left_wrist_1 + t84*c_left_wrist_1;
   const double t186 = qd[5]*s_left_wrist_2;
-  const double t187 = t10*c_left_wrist_2 + t184*t185 + (-t0*c_left_wrist_2 - c_waist*t186)*s_left_shoulder_pan
-      + (-s_left_wrist_1*t130 + t83*c_left_wrist_1 - t132*t129 - t84*t131)*s_left_wrist_2;
-  const double t188 = qd[6]*t187 + t134 + t52;
+  const double t187 = t10*c_left_wrist_2 + (-t0*c_left_wrist_2 - c_waist*t186)*s_left_shoulder_pan + t184*t185
+      + (t83*c_left_wrist_1 - (s_left_wrist_1*t130 + (t132*t129 + t84*t131)))*s_left_wrist_2;
+  const double t188 = qd[6]*t187 + (t134 + t52);
   const double t189 = c_left_wrist_1*t69 + t135*s_left_wrist_1;
-  const double t190 = (s_left_wrist_1*t136 + t75*c_left_wrist_1 - t131*t69 + t135*t129)*s_left_wrist_2
-      + (-t186*s_waist + c_left_wrist_2*t2)*s_left_shoulder_pan + c_left_wrist_2*t13 + t189*t184;
-  const double t191 = t190*qd[6] + t138 + t95;
+  const double t190 = (s_left_wrist_1*t136 + (t135*t129 - t131*t69) + t75*c_left_wrist_1)*s_left_wrist_2
+      + ((-t186*s_waist + c_left_wrist_2*t2)*s_left_shoulder_pan + c_left_wrist_2*t13 + t189*t184);
+  const double t191 = t190*qd[6] + (t138 + t95);
   const double t192 = t56*c_left_wrist_1 + s_left_wrist_1*t141;
-  const double t193 = -(t129*t141 + t140*s_left_wrist_1 + t62*c_left_wrist_1 - t56*t131)*s_left_wrist_2
-      - c_left_shoulder_pan*t186 - t16*c_left_wrist_2 - t184*t192;
-  const double t194 = t193*qd[6] + t143 + t96;
+  const double t193 = -((t129*t141 - t56*t131 + t140*s_left_wrist_1 + t62*c_left_wrist_1)*s_left_wrist_2
+                        + (c_left_shoulder_pan*t186 + t16*c_left_wrist_2 + t184*t192));
+  const double t194 = t193*qd[6] + (t143 + t96);
   const double t195 = qd[7]*t2;
   const double t196 = t0*qd[7];
   const double t197 = c_right_shoulder_pan*qd[7];
@@ -3948,31 +2278,31 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t208 = s_right_shoulder_lift*qd[8];
   const double t209 = c_right_shoulder_pan*s_waist;
   const double t210 = -c_waist*s_right_shoulder_lift + c_right_shoulder_lift*t209;
-  const double t211 = t197*s_right_shoulder_pan*2.0;
+  const double t211 = t197*(s_right_shoulder_pan*2.0);
   const double t212 = t0*s_right_shoulder_lift;
   const double t213 = c_right_shoulder_lift*qd[8];
   const double t214 = -t213*c_waist;
-  const double t215 = (-t205*s_waist + c_right_shoulder_pan*t2)*c_right_shoulder_lift + t212 + t214 - t208*t209;
+  const double t215 = (-t205*s_waist + c_right_shoulder_pan*t2)*c_right_shoulder_lift + (t212 + t214 - t208*t209);
   const double t216 = t208*k11;
   const double t217 = c_waist*s_right_shoulder_pan;
   const double t218 = t215*k11;
   const double t219 = t0*k10;
-  const double t220 = (-(t207*t208*s_waist + t205*t210)*k11 + ((t207*t2 + t211*s_waist)*c_right_shoulder_lift
-      + t215*c_right_shoulder_pan)*k11)*qd[8] + (t216*t217 + c_right_shoulder_lift*(k11*t199 - k11*t198))*qd[7]
-      - (t218 + t219)*qd[0];
+  const double t220 = (-(t207*s_waist*t208 + t205*t210)*k11 + ((t207*t2 + t211*s_waist)*c_right_shoulder_lift
+      + t215*c_right_shoulder_pan)*k11)*qd[8] + ((t216*t217 + c_right_shoulder_lift*(k11*t199 - k11*t198))*qd[7]
+                                                 - (t218 + t219)*qd[0]);
   const double t221 = c_right_shoulder_pan*c_waist;
   const double t222 = s_right_shoulder_lift*t2;
   const double t223 = t213*s_waist;
-  const double t224 = c_right_shoulder_lift*(-t205*c_waist - t0*c_right_shoulder_pan) - t208*t221 + t222 + t223;
+  const double t224 = c_right_shoulder_lift*(-t205*c_waist - t0*c_right_shoulder_pan) + (t222 - t208*t221 + t223);
   const double t225 = t208*c_waist;
   const double t226 = c_right_shoulder_lift*t0;
   const double t227 = s_right_shoulder_lift*s_waist + c_right_shoulder_lift*t221;
   const double t228 = k11*t224;
   const double t229 = k10*t2;
   const double t230 = s_right_shoulder_pan*s_waist;
-  const double t231 = -qd[8]*((c_right_shoulder_pan*t224 + c_right_shoulder_lift*c_waist*t211)*k11
-                              - (t207*(t225 + t226) + t205*t227)*k11) + (t228 + t229)*qd[0]
-      + (-t203*c_right_shoulder_lift*k11 + t216*t230)*qd[7];
+  const double t231 = (t228 + t229)*qd[0] + (-t203*(c_right_shoulder_lift*k11) + t216*t230)*qd[7]
+      - qd[8]*((c_right_shoulder_pan*t224 + c_right_shoulder_lift*c_waist*t211)*k11
+               - (t207*(t225 + t226) + t205*t227)*k11);
   const double t232 = k12*c_waist;
   const double t233 = -t210*k11;
   const double t234 = k12*t2;
@@ -3980,19 +2310,19 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t236 = -t0*k12;
   const double t237 = k11*t227;
   const double t238 = k12*s_waist;
-  const double t239 = -((t232 + t233)*t2 - (t228 + t234)*c_waist + (t235 + t236)*s_waist + (t237 + t238)*t0)*qd[7]
-      + qd[8]*(-((t210*t0 + s_waist*t224 + t227*t2)*s_right_shoulder_pan + t227*t202)*k11
+  const double t239 = -((t232 + t233)*t2 + (t237 + t238)*t0 - (t228 + t234)*c_waist + (t235 + t236)*s_waist)*qd[7]
+      + qd[8]*(-((t210*t0 + t227*t2 + s_waist*t224)*s_right_shoulder_pan + t227*t202)*k11
                + k11*c_waist*(t210*t197 + t215*s_right_shoulder_pan));
   const double t240 = t200*qd[9];
   const double t241 = t203*qd[9] + t204;
   const double t242 = t205*qd[9];
   const double t243 = c_right_shoulder_lift*k11;
-  const double t244 = -t208*k11*s_right_shoulder_pan + t197*t243;
+  const double t244 = -t208*(k11*s_right_shoulder_pan) + t197*t243;
   const double t245 = qd[9]*s_right_elbow;
   const double t246 = qd[9]*c_right_elbow;
   const double t247 = -s_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*c_right_elbow;
-  const double t248 = (-t213*s_right_elbow - t208*c_right_elbow - c_right_shoulder_lift*t245
-                       - t246*s_right_shoulder_lift)*s_right_shoulder_pan + t197*t247;
+  const double t248 = -(t213*s_right_elbow + t208*c_right_elbow
+                        + (c_right_shoulder_lift*t245 + t246*s_right_shoulder_lift))*s_right_shoulder_pan + t197*t247;
   const double t249 = t248*k13;
   const double t250 = t244 + t249;
   const double t251 = t247*s_right_shoulder_pan;
@@ -4001,35 +2331,36 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t254 = t252 + t253;
   const double t255 = c_right_shoulder_lift*c_waist + s_right_shoulder_lift*t209;
   const double t256 = t205*s_right_shoulder_lift;
-  const double t257 = -t226 - s_waist*t256 - t225 + c_right_shoulder_pan*(t222 + t223);
-  const double t258 = -t215*c_right_elbow + t255*t246 + t210*t245 + s_right_elbow*t257;
+  const double t257 = c_right_shoulder_pan*(t222 + t223) - (t226 + t225 + s_waist*t256);
+  const double t258 = t255*t246 + t210*t245 - t215*c_right_elbow + s_right_elbow*t257;
   const double t259 = -t210*c_right_elbow + t255*s_right_elbow;
   const double t260 = t235 + t258*k13;
   const double t261 = t259*k13;
   const double t262 = t233 + t261;
   const double t263 = -s_waist*t250 - t254*t2;
   const double t264 = qd[7]*(-c_waist*t250 + t254*t0) + qd[9]*
-      (-t258*c_right_shoulder_pan*k13 + (t203*t251 + t248*t230 + t205*t259)*k13)
-      - qd[8]*(-t254*t202 + t260*c_right_shoulder_pan - t205*t262 + s_right_shoulder_pan*t263) + (t260 + t0*k9)*qd[0];
+      (-t258*(c_right_shoulder_pan*k13) + (t203*t251 + t205*t259 + t248*t230)*k13) + (t260 + t0*k9)*qd[0]
+      - qd[8]*(t260*c_right_shoulder_pan - (t254*t202 + t205*t262) + s_right_shoulder_pan*t263);
   const double t265 = c_right_shoulder_lift*s_waist - s_right_shoulder_lift*t221;
   const double t266 = t265*s_right_elbow + t227*c_right_elbow;
-  const double t267 = c_waist*t256 + c_right_shoulder_lift*t2 - t208*s_waist + (t212 + t214)*c_right_shoulder_pan;
-  const double t268 = -t245*t227 + t267*s_right_elbow + c_right_elbow*t224 + t246*t265;
+  const double t267 = c_waist*t256 + (c_right_shoulder_lift*t2 - t208*s_waist) + (t212 + t214)*c_right_shoulder_pan;
+  const double t268 = t246*t265 - t245*t227 + t267*s_right_elbow + c_right_elbow*t224;
   const double t269 = t268*k13;
   const double t270 = t269 + t228;
   const double t271 = t266*k13;
   const double t272 = t237 + t271;
-  const double t273 = -qd[9]*(-k13*(t251*t199 + t205*t266) + (c_right_shoulder_pan*t268
-      + (t248*s_right_shoulder_pan + t197*t251)*c_waist)*k13) + qd[7]*t263 + (t229 + t270)*qd[0]
-      - qd[8]*(c_right_shoulder_pan*t270 + (s_right_shoulder_pan*t250 + t197*t254)*c_waist - t254*t199 - t205*t272);
-  const double t274 = -qd[9]*(-k13*t259*t199 + (t197*(t266*s_waist + c_waist*t259)
-                                                + s_right_shoulder_pan*(t258*c_waist + t266*t2 + t268*s_waist))*k13)
-      - (t197*(t262*c_waist + s_waist*t272) + (-t262*t0 + t270*s_waist + t272*t2 + t260*c_waist)*s_right_shoulder_pan)*
-      qd[8] + (c_waist*(t270 + t234) - (t232 + t233 + t261)*t2 - (t260 + t236)*s_waist - t0*(t237 + t238 + t271))*qd[7];
+  const double t273 = qd[7]*t263 + (t229 + t270)*qd[0] - qd[9]*
+      (-k13*(t251*t199 + t205*t266) + (c_right_shoulder_pan*t268 + (t248*s_right_shoulder_pan + t197*t251)*c_waist)*k13)
+      - qd[8]*(c_right_shoulder_pan*t270 - (t254*t199 + t205*t272) + (s_right_shoulder_pan*t250 + t197*t254)*c_waist);
+  const double t274 = (c_waist*(t270 + t234) - ((t232 + t233 + t261)*t2 + t0*(t237 + t238 + t271))
+                       - (t260 + t236)*s_waist)*qd[7] - qd[9]*(-k13*t199*t259
+      + (t197*(t266*s_waist + c_waist*t259) + s_right_shoulder_pan*(t258*c_waist + t266*t2 + t268*s_waist))*k13)
+      - (t197*(t262*c_waist + s_waist*t272) + (t272*t2 - t262*t0 + t270*s_waist + t260*c_waist)*s_right_shoulder_pan)*
+      qd[8];
   const double t275 = (t240 + t200*qd[10]) + t201;
   const double t276 = t203*qd[10] + t196;
   const double t277 = t206 + t205*qd[10];
-  const double t278 = qd[7]*s_right_shoulder_pan*k14;
+  const double t278 = qd[7]*k14*s_right_shoulder_pan;
   const double t279 = t278 + t249;
   const double t280 = t203*k14;
   const double t281 = -t258*k13 + t280;
@@ -4041,36 +2372,39 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t287 = t283 + t210*k11;
   const double t288 = t285 + t253;
   const double t289 = t279 + t244;
-  const double t290 = qd[9]*(t279*t230 + c_right_shoulder_pan*t281 - t205*t283 + t203*t285) - (t286 + t219)*qd[0]
-      + qd[8]*(-t205*t287 + t203*t288 + t230*t289 + t286*c_right_shoulder_pan) + (t288*t0 - c_waist*t289)*qd[7];
+  const double t290 = qd[9]*(t279*t230 + (t203*t285 - t205*t283) + c_right_shoulder_pan*t281)
+      + (t288*t0 - c_waist*t289)*qd[7] - (t286 + t219)*qd[0] + qd[8]*
+      (t203*t288 - t205*t287 + t230*t289 + t286*c_right_shoulder_pan);
   const double t291 = -k14*t199 + t198*k14;
   const double t292 = t291 + t270;
   const double t293 = t271 + t217*k14;
   const double t294 = t237 + t293;
   const double t295 = t269 + t291;
-  const double t296 = (t229 + t292)*qd[0] - (t289*t217 - t205*t294 + c_right_shoulder_pan*t292 + t200*t288)*qd[8]
-      - qd[9]*(t200*t285 + t295*c_right_shoulder_pan - t205*t293 + t279*t217) + qd[7]*(-s_waist*t289 - t288*t2);
+  const double t296 = (t229 + t292)*qd[0] + qd[7]*(-s_waist*t289 - t288*t2)
+      - qd[9]*(t200*t285 - t205*t293 + t279*t217 + t295*c_right_shoulder_pan)
+      - (t289*t217 + (t200*t288 - t205*t294) + c_right_shoulder_pan*t292)*qd[8];
   const double t297 = k12*t0;
   const double t298 = -c_waist*k12 + t287;
   const double t299 = (t197*(-t294*s_waist + c_waist*t287) + s_right_shoulder_pan*
-                       (-t0*t287 - s_waist*t292 - t294*t2 + t286*c_waist))*qd[8]
-      - (t197*(-t283*c_waist + t293*s_waist) + (t295*s_waist + t283*t0 + t293*t2 - c_waist*t281)*s_right_shoulder_pan)*
-      qd[9] + qd[7]*(-(t238 + t294)*t0 + s_waist*(t297 + t286) + c_waist*(t234 + t292) + t298*t2);
+                       (t286*c_waist - (t0*t287 + t294*t2 + s_waist*t292)))*qd[8]
+      + (qd[7]*(t298*t2 - (t238 + t294)*t0 + s_waist*(t297 + t286) + c_waist*(t234 + t292))
+         - (t197*(-t283*c_waist + t293*s_waist) + (t295*s_waist + (t283*t0 + t293*t2) - c_waist*t281)*
+            s_right_shoulder_pan)*qd[9]);
   const double t300 = c_right_wrist_1*qd[10];
-  const double t301 = t267*c_right_elbow - t245*t265 - s_right_elbow*t224 - t246*t227;
+  const double t301 = t267*c_right_elbow - (t245*t265 + t246*t227) - s_right_elbow*t224;
   const double t302 = -s_right_elbow*t227 + t265*c_right_elbow;
   const double t303 = s_right_wrist_1*qd[10];
-  const double t304 = -s_right_wrist_1*t268 - t266*t300 + t301*c_right_wrist_1 - t302*t303;
+  const double t304 = t301*c_right_wrist_1 - (s_right_wrist_1*t268 + (t266*t300 + t302*t303));
   const double t305 = -qd[11]*t304;
   const double t306 = t255*c_right_elbow + t210*s_right_elbow;
-  const double t307 = c_right_elbow*t257 + t215*s_right_elbow + t210*t246 - t255*t245;
-  const double t308 = -t258*s_right_wrist_1 - t300*t259 - t303*t306 + c_right_wrist_1*t307;
+  const double t307 = c_right_elbow*t257 + (t210*t246 - t255*t245) + t215*s_right_elbow;
+  const double t308 = c_right_wrist_1*t307 - (t258*s_right_wrist_1 + (t300*t259 + t303*t306));
   const double t309 = t308*qd[11] + t241;
   const double t310 = c_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*s_right_elbow;
   const double t311 = s_right_shoulder_pan*t310;
-  const double t312 = (c_right_shoulder_lift*t246 - t208*s_right_elbow + t213*c_right_elbow
-                       - t245*s_right_shoulder_lift)*s_right_shoulder_pan + t197*t310;
-  const double t313 = t251*t300 + s_right_wrist_1*t248 - t311*t303 + c_right_wrist_1*t312;
+  const double t312 = (c_right_shoulder_lift*t246 - t208*s_right_elbow
+                       + (t213*c_right_elbow - t245*s_right_shoulder_lift))*s_right_shoulder_pan + t197*t310;
+  const double t313 = t251*t300 - t311*t303 + s_right_wrist_1*t248 + c_right_wrist_1*t312;
   const double t314 = t277 + t313*qd[11];
   const double t315 = t308*k15;
   const double t316 = t315 + t280;
@@ -4090,12 +2424,13 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t330 = t315 + t281;
   const double t331 = t285 + t318;
   const double t332 = t283 + t323;
-  const double t333 = (c_right_shoulder_pan*t316 + t203*t319 + t230*t321 - t205*t324)*qd[10]
-      + qd[8]*(t326*t230 + t203*t327 + t328*c_right_shoulder_pan - t205*t329) - (t328 + t219)*qd[0]
-      + qd[9]*(c_right_shoulder_pan*t330 + t203*t331 + t230*t325 - t205*t332) + (-t326*c_waist + t0*t327)*qd[7];
+  const double t333 = (c_right_shoulder_pan*t316 + (t203*t319 - t205*t324 + t230*t321))*qd[10]
+      + qd[8]*(t326*t230 + (t203*t327 - t205*t329) + t328*c_right_shoulder_pan)
+      + ((-t326*c_waist + t0*t327)*qd[7] - (t328 + t219)*qd[0] + qd[9]*
+         (c_right_shoulder_pan*t330 + (t203*t331 - t205*t332 + t230*t325)));
   const double t334 = -k15*t304;
   const double t335 = t334 + t292;
-  const double t336 = t269 + t334 + t291;
+  const double t336 = t269 + t291 + t334;
   const double t337 = -t266*s_right_wrist_1 + c_right_wrist_1*t302;
   const double t338 = -k15*t337;
   const double t339 = t338 + t293;
@@ -4106,30 +2441,31 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t344 = -k14*t217;
   const double t345 = t343 + t344;
   const double t346 = t338 + t294;
-  const double t347 = (t335 + t229)*qd[0] - (c_waist*(t197*t331 + t325*s_right_shoulder_pan) - t331*t199
-                                             + c_right_shoulder_pan*t336 - t205*t339)*qd[9]
-      - (c_waist*(t197*t319 + s_right_shoulder_pan*t321) - t319*t199 - c_right_shoulder_pan*t342 + t205*t345)*qd[10]
-      + qd[7]*(-t326*s_waist - t327*t2) - qd[8]*(t326*t217 - t205*t346 + t335*c_right_shoulder_pan + t200*t327);
-  const double t348 = ((c_waist*t324 + t345*s_waist)*t197 + (-t0*t324 + t345*t2 + s_waist*t342 + c_waist*t316)*
-                       s_right_shoulder_pan)*qd[10] + qd[7]*(s_waist*(t328 + t297) + (t298 + t323)*t2 - t0*(t238 + t346)
-      + (t335 + t234)*c_waist) - qd[8]*((-t328*c_waist + t335*s_waist + t0*t329 + t346*t2)*s_right_shoulder_pan
-                                        + t197*(-c_waist*t329 + t346*s_waist)) + (t197*(t332*c_waist - t339*s_waist)
-      + (c_waist*t330 - t339*t2 - t332*t0 - s_waist*t336)*s_right_shoulder_pan)*qd[9];
+  const double t347 = (t335 + t229)*qd[0] + qd[7]*(-t326*s_waist - t327*t2)
+      - qd[8]*(t326*t217 + (t200*t327 - t205*t346) + t335*c_right_shoulder_pan)
+      - (c_waist*(t197*t331 + t325*s_right_shoulder_pan) - (t331*t199 + t205*t339) + c_right_shoulder_pan*t336)*qd[9]
+      - (c_waist*(t197*t319 + s_right_shoulder_pan*t321) + (t205*t345 - t319*t199) - c_right_shoulder_pan*t342)*qd[10];
+  const double t348 = ((c_waist*t324 + t345*s_waist)*t197 + (t345*t2 - t0*t324 + s_waist*t342 + c_waist*t316)*
+                       s_right_shoulder_pan)*qd[10] + qd[7]*(s_waist*(t328 + t297)
+      + ((t298 + t323)*t2 - t0*(t238 + t346)) + (t335 + t234)*c_waist)
+      + ((t197*(t332*c_waist - t339*s_waist) + (c_waist*t330 - (t339*t2 + t332*t0) - s_waist*t336)*
+          s_right_shoulder_pan)*qd[9] - qd[8]*((t0*t329 + t346*t2 - t328*c_waist + t335*s_waist)*s_right_shoulder_pan
+                                               + t197*(-c_waist*t329 + t346*s_waist)));
   const double t349 = t266*c_right_wrist_1 + s_right_wrist_1*t302;
   const double t350 = c_right_wrist_2*qd[11];
   const double t351 = s_right_wrist_2*qd[11];
   const double t352 = -t198 + t199;
-  const double t353 = t349*t350 + t351*t217 + c_right_wrist_2*t352
-      + s_right_wrist_2*(c_right_wrist_1*t268 + t302*t300 - t266*t303 + t301*s_right_wrist_1);
+  const double t353 = t349*t350 + (t351*t217 + c_right_wrist_2*t352)
+      + s_right_wrist_2*(c_right_wrist_1*t268 + (t302*t300 - t266*t303) + t301*s_right_wrist_1);
   const double t354 = t275 + t305 - t353*qd[12];
   const double t355 = c_right_wrist_1*t259 + s_right_wrist_1*t306;
-  const double t356 = t350*t355 + s_right_wrist_2*(s_right_wrist_1*t307 + t258*c_right_wrist_1 + t300*t306 - t303*t259)
-      - t351*t230 + t203*c_right_wrist_2;
-  const double t357 = t309 + t356*qd[12] + t276;
+  const double t356 = t350*t355 + (t203*c_right_wrist_2 - t351*t230)
+      + s_right_wrist_2*(s_right_wrist_1*t307 + (t300*t306 - t303*t259) + t258*c_right_wrist_1);
+  const double t357 = t309 + t276 + t356*qd[12];
   const double t358 = t311*s_right_wrist_1 - c_right_wrist_1*t251;
-  const double t359 = s_right_wrist_2*(s_right_wrist_1*t312 - c_right_wrist_1*t248 + t251*t303 + t311*t300)
-      + t351*c_right_shoulder_pan + t205*c_right_wrist_2 + t350*t358;
-  const double t360 = t359*qd[12] + t314 + t242;
+  const double t359 = s_right_wrist_2*(s_right_wrist_1*t312 + (t251*t303 + t311*t300) - c_right_wrist_1*t248)
+      + (t351*c_right_shoulder_pan + t205*c_right_wrist_2 + t350*t358);
+  const double t360 = t359*qd[12] + (t314 + t242);
   const double t361 = t193*k16;
   const double t362 = t64 + t361 + t157;
   const double t363 = (c_left_shoulder_pan*c_left_wrist_2 - t192*s_left_wrist_2)*k16;
@@ -4144,24 +2480,24 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t372 = t368 + t90;
   const double t373 = t363 + t153;
   const double t374 = t361 + t157;
-  const double t375 = t78 + t365 + t166;
+  const double t375 = t78 + t166 + t365;
   const double t376 = t363 + t151;
   const double t377 = t165 + t365;
   const double t378 = t155 + t361;
   const double t379 = t181 + t367;
   const double t380 = t91 + t368;
   const double t381 = qd[1]*(c_waist*t362 - t0*t364) - (t6 + t366)*qd[0]
-      + qd[4]*(t368*t16 + t369*t13 - c_left_shoulder_pan*t370 + s_left_shoulder_pan*(t369*t2 + s_waist*t371))
-      + (t372*t16 + t373*t13 + (s_waist*t374 + t373*t2)*s_left_shoulder_pan - c_left_shoulder_pan*t375)*qd[3]
-      - qd[5]*(t137*t376 - t150*t377 + t378*t144 - t142*t379) + qd[2]*
-      (t14*t364 - c_left_shoulder_pan*t366 + t104*t362 + t380*t16);
+      - qd[5]*(t137*t376 - t142*t379 + t378*t144 - t150*t377) + qd[2]*
+      (t14*t364 + t380*t16 + t104*t362 - c_left_shoulder_pan*t366)
+      + (qd[4]*(t368*t16 + t369*t13 - c_left_shoulder_pan*t370 + s_left_shoulder_pan*(t369*t2 + s_waist*t371))
+         + (t372*t16 + t373*t13 + (s_waist*t374 + t373*t2)*s_left_shoulder_pan - c_left_shoulder_pan*t375)*qd[3]);
   const double t382 = c_left_wrist_2*t116 + t185*s_left_wrist_2;
   const double t383 = t382*k16;
   const double t384 = t125 + t383;
   const double t385 = t124 + t172 + t384;
   const double t386 = k16*t187;
   const double t387 = t386 + t121;
-  const double t388 = t387 + t169 + t122;
+  const double t388 = t387 + (t169 + t122);
   const double t389 = -k16*t187 + t178;
   const double t390 = t172 + t384;
   const double t391 = t387 + t169;
@@ -4169,20 +2505,19 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t393 = t179 + t392;
   const double t394 = t386 + t169;
   const double t395 = t172 + t383;
-  const double t396 = (s_left_shoulder_pan*(-c_waist*t374 + t0*t373) - t385*t16 + c_left_shoulder_pan*t388 - t10*t373)*
-      qd[3] - (t389 + t7)*qd[0] + qd[4]*(-t16*t390 + c_left_shoulder_pan*t391 - t10*t369
-                                         + s_left_shoulder_pan*(-c_waist*t371 + t369*t0))
-      - qd[2]*(-t16*t393 + t11*t364 + t116*t362 + c_left_shoulder_pan*t389)
-      - qd[5]*(-t376*t133 + t150*t394 - t378*t171 + t142*t395) + qd[1]*(t364*t2 + s_waist*t362);
-  const double t397 = -qd[5]*(t379*t133 - t144*t394 - t137*t395 + t377*t171)
-      + qd[4]*(s_left_shoulder_pan*(c_waist*t370 - t0*t368 - s_waist*t391 - t390*t2)
-               + t9*(-s_waist*t390 + t368*c_waist)) + (c_waist*(t389 + t50) - (t366 + t47)*s_waist - (t92 + t368)*t2
-                                                       - t0*(t179 + t392 + t49))*qd[1] + qd[2]*
-      (s_left_shoulder_pan*(t389*s_waist + c_waist*t366 - t380*t0 + t393*t2) + t9*(s_waist*t393 + t380*c_waist))
-      - qd[3]*(t9*(t385*s_waist - t372*c_waist) + s_left_shoulder_pan*
-               (t385*t2 - t375*c_waist + t372*t0 + t388*s_waist));
+  const double t396 = (s_left_shoulder_pan*(-c_waist*t374 + t0*t373) - (t385*t16 + t10*t373)
+                       + c_left_shoulder_pan*t388)*qd[3] - qd[5]*(t142*t395 - t376*t133 - t378*t171 + t150*t394)
+      + (qd[1]*(t364*t2 + s_waist*t362) - (t389 + t7)*qd[0] - qd[2]*
+         (t11*t364 - t16*t393 + t116*t362 + c_left_shoulder_pan*t389)
+         + qd[4]*(s_left_shoulder_pan*(-c_waist*t371 + t369*t0) - (t16*t390 + t10*t369) + c_left_shoulder_pan*t391));
+  const double t397 = (c_waist*(t389 + t50) - ((t92 + t368)*t2 + t0*(t179 + t49 + t392)) - (t366 + t47)*s_waist)*qd[1]
+      - qd[5]*(t379*t133 - t137*t395 - t144*t394 + t377*t171) + qd[4]*
+      (s_left_shoulder_pan*(c_waist*t370 - (t0*t368 + t390*t2) - s_waist*t391) + t9*(-s_waist*t390 + t368*c_waist))
+      + (qd[2]*(s_left_shoulder_pan*(t389*s_waist + (t393*t2 - t380*t0) + c_waist*t366)
+                + t9*(s_waist*t393 + t380*c_waist)) - qd[3]*(t9*(t385*s_waist - t372*c_waist)
+      + s_left_shoulder_pan*(t385*t2 + t372*t0 - t375*c_waist + t388*s_waist)));
   const double t398 = k17*t359;
-  const double t399 = t244 + t398 + t325;
+  const double t399 = t244 + t325 + t398;
   const double t400 = k17*(-c_right_wrist_2*c_right_shoulder_pan + s_right_wrist_2*t358) + t318;
   const double t401 = t288 + t400;
   const double t402 = t356*k17 + t315;
@@ -4199,10 +2534,10 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t413 = t283 + t404;
   const double t414 = t402 + t281;
   const double t415 = qd[7]*(-c_waist*t399 + t0*t401) - (t219 + t403)*qd[0]
-      + qd[8]*(t230*t399 + t203*t401 + c_right_shoulder_pan*t403 - t205*t405)
-      + (t203*t406 - t205*t407 + t408*t230 + c_right_shoulder_pan*t409)*qd[10]
-      + (-t402*t317 + t322*t410 + t308*t400 - t313*t404)*qd[11]
-      + ((t411*t2 + t412*s_waist)*s_right_shoulder_pan - t205*t413 + t202*t411 + c_right_shoulder_pan*t414)*qd[9];
+      + (t322*t410 + (t308*t400 - t313*t404) - t402*t317)*qd[11]
+      + ((t411*t2 + t412*s_waist)*s_right_shoulder_pan + (t202*t411 - t205*t413) + c_right_shoulder_pan*t414)*qd[9]
+      + (qd[8]*(t230*t399 + (t203*t401 - t205*t405) + c_right_shoulder_pan*t403)
+         + (t203*t406 - t205*t407 + t408*t230 + c_right_shoulder_pan*t409)*qd[10]);
   const double t416 = t335 - k17*t353;
   const double t417 = k17*t353;
   const double t418 = t340 + t417;
@@ -4211,28 +2546,24 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t421 = -k17*t419;
   const double t422 = t421 + t346;
   const double t423 = t341 + t417;
-  const double t424 = -k13*t268 + t423 + t340;
-  const double t425 = -t266*k13 + t420 + t344;
+  const double t424 = t340 - k13*t268 + t423;
+  const double t425 = t344 - t266*k13 + t420;
   const double t426 = t420 + t344;
   const double t427 = t423 + t340;
-  const double t428 = qd[0]*(t229 + t416) + (-t418*t317 - t313*t420 + t400*t304 + t410*t337)*qd[11]
-      - (-t205*t422 - t401*t199 + c_right_shoulder_pan*t416 + c_waist*(t197*t401 + s_right_shoulder_pan*t399))*qd[8]
-      + qd[7]*(-t401*t2 - t399*s_waist) + qd[9]*(c_right_shoulder_pan*t424 - t205*t425
-                                                 + c_waist*(-t412*s_right_shoulder_pan - t197*t411) + t411*t199)
-      + (-t408*t217 + t406*t352 - t205*t426 + c_right_shoulder_pan*t427)*qd[10];
-  const double t429 = (t197*(c_waist*t413 + t425*s_waist) + (c_waist*t414 - t0*t413 + t425*t2 + s_waist*t424)*
-                       s_right_shoulder_pan)*qd[9] - (s_right_shoulder_pan*
-                                                      (-c_waist*t403 + s_waist*t416 + t422*t2 + t0*t405)
-                                                      + t197*(-c_waist*t405 + s_waist*t422))*qd[8]
+  const double t428 = qd[0]*(t229 + t416) + qd[7]*(-t401*t2 - t399*s_waist)
+      + (t400*t304 - t313*t420 + t410*t337 - t418*t317)*qd[11] - (c_right_shoulder_pan*t416 - (t205*t422 + t401*t199)
+      + c_waist*(t197*t401 + s_right_shoulder_pan*t399))*qd[8] + (qd[9]*
+      (c_right_shoulder_pan*t424 + (t411*t199 - t205*t425 + c_waist*(-t412*s_right_shoulder_pan - t197*t411)))
+      + (t406*t352 - t205*t426 - t408*t217 + c_right_shoulder_pan*t427)*qd[10]);
+  const double t429 = (t197*(c_waist*t413 + t425*s_waist) + (c_waist*t414 + (t425*t2 - t0*t413) + s_waist*t424)*
+                       s_right_shoulder_pan)*qd[9] + (((t298 + t404)*t2 - t0*(t238 + t346 + t421)
+                                                       + c_waist*(t416 + t234) + (t297 + t403)*s_waist)*qd[7]
+                                                      - (t404*t304 - t308*t420 - t322*t418 + t402*t337)*qd[11]
+                                                      - (s_right_shoulder_pan*(s_waist*t416 + (t422*t2 + t0*t405)
+      - c_waist*t403) + t197*(-c_waist*t405 + s_waist*t422))*qd[8])
       + qd[10]*(t197*(t407*c_waist + s_waist*t426) + (t426*t2 - t407*t0 + s_waist*t427 + c_waist*t409)*
-                s_right_shoulder_pan) - (-t308*t420 + t404*t304 - t322*t418 + t402*t337)*qd[11]
-      + ((t298 + t404)*t2 + (t297 + t403)*s_waist - t0*(t238 + t421 + t346) + c_waist*(t416 + t234))*qd[7];
-  Jdqd[0] = 0.0;  // torso v_x
-  Jdqd[1] = 0.0;  // torso v_y
-  Jdqd[2] = 0.0;  // torso v_z
-  Jdqd[3] = 0.0;  // torso w_x
-  Jdqd[4] = 0.0;  // torso w_y
-  Jdqd[5] = 0.0;  // torso w_z
+                s_right_shoulder_pan);
+  for (int i = 0; i <= 5; ++i) Jdqd[i] = 0.0;  // torso v_x to torso w_z: zero
   Jdqd[6] = t1*k0;  // left_shoulder v_x
   Jdqd[7] = -t3*k0;  // left_shoulder v_y
   Jdqd[8] = 0.0;  // left_shoulder v_z
@@ -4311,12 +2642,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   Jdqd[81] = t188;  // left_tool0 w_x
   Jdqd[82] = t191;  // left_tool0 w_y
   Jdqd[83] = t194;  // left_tool0 w_z
-  Jdqd[84] = 0.0;  // pedestal v_x
-  Jdqd[85] = 0.0;  // pedestal v_y
-  Jdqd[86] = 0.0;  // pedestal v_z
-  Jdqd[87] = 0.0;  // pedestal w_x
-  Jdqd[88] = 0.0;  // pedestal w_y
-  Jdqd[89] = 0.0;  // pedestal w_z
+  for (int i = 84; i <= 89; ++i) Jdqd[i] = 0.0;  // pedestal v_x to pedestal w_z: zero
   Jdqd[90] = t415;  // right_tool0 v_x
   Jdqd[91] = t428;  // right_tool0 v_y
   Jdqd[92] = t429;  // right_tool0 v_z

@@ -57,7 +57,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t17 = c_left_shoulder_lift*t0 - qd[1]*s_left_shoulder_lift;
   const double t18 = qd[1]*c_left_shoulder_lift + t0*s_left_shoulder_lift;
   const double t19 = t17*t18;
-  const double t20 = t18*qd[2] - c_left_shoulder_lift*t5 + qdd[1]*s_left_shoulder_lift;
+  const double t20 = t18*qd[2] + qdd[1]*s_left_shoulder_lift - c_left_shoulder_lift*t5;
   const double t21 = qd[2] + t3;
   const double t22 = t21*t17;
   const double t23 = s_left_shoulder_lift*t22;
@@ -84,7 +84,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t44 = qdd[0]*k0;
   const double t45 = c_left_shoulder_pan*t44;
   const double t46 = -s_left_shoulder_pan*k2;
-  const double t47 = qd[1]*t0*k1 + t45 - t7*k1 + t46;
+  const double t47 = qd[1]*k1*t0 + (t45 + t46) - t7*k1;
   const double t48 = s_left_shoulder_lift*t47;
   const double t49 = qd[0]*qd[0];
   const double t50 = t49*k1 + t15;
@@ -104,12 +104,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t63 = t50*s_left_shoulder_lift;
   const double t64 = c_left_shoulder_lift*t47;
   const double t65 = t63 + t64;
-  const double t66 = -s_left_shoulder_pan*(-t59*k1 - t60) + (s_left_shoulder_pan*t59 + c_left_shoulder_pan*(t61 - t62))*
-      k0 + c_left_shoulder_pan*(t65 - (t62 - t61)*k1);
+  const double t66 = (s_left_shoulder_pan*t59 + c_left_shoulder_pan*(t61 - t62))*k0
+      - s_left_shoulder_pan*(-t59*k1 - t60) + c_left_shoulder_pan*(t65 - (t62 - t61)*k1);
   const double t67 = -s_left_elbow*t18 + t17*c_left_elbow;
   const double t68 = c_left_elbow*t18 + t17*s_left_elbow;
   const double t69 = t67*t68;
-  const double t70 = s_left_elbow*t24 + t20*c_left_elbow + t68*qd[3];
+  const double t70 = s_left_elbow*t24 + t68*qd[3] + t20*c_left_elbow;
   const double t71 = qd[2] + qd[3];
   const double t72 = t71 + t3;
   const double t73 = t67*t72;
@@ -117,7 +117,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t75 = s_left_elbow*t70 - t74;
   const double t76 = s_left_elbow*t73;
   const double t77 = t76 + c_left_elbow*t70;
-  const double t78 = -s_left_elbow*t20 + c_left_elbow*t24 + t67*qd[3];
+  const double t78 = t67*qd[3] - s_left_elbow*t20 + c_left_elbow*t24;
   const double t79 = t78 + t73;
   const double t80 = t68*t72;
   const double t81 = t80 + t70;
@@ -149,7 +149,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t107 = c_left_elbow*t105 + s_left_elbow*t106;
   const double t108 = -t107*k3;
   const double t109 = t17*k3;
-  const double t110 = -t48 + t51 + t18*t109 - k3*t35;
+  const double t110 = t51 + t18*t109 - (t48 + k3*t35);
   const double t111 = c_left_elbow*t110;
   const double t112 = (t18*t18 + t21*t21)*k3 + t63 + t64;
   const double t113 = -s_left_elbow*t112;
@@ -163,7 +163,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t121 = s_left_elbow*t118;
   const double t122 = (t108 + t114 - (-t115 + t116)*k1)*c_left_shoulder_pan
       + (c_left_shoulder_pan*(t115 - t116) + s_left_shoulder_pan*t79)*k0
-      - s_left_shoulder_pan*(-s_left_shoulder_lift*t120 - k1*t79 - c_left_shoulder_lift*t121);
+      + s_left_shoulder_pan*(s_left_shoulder_lift*t120 + (k1*t79 + c_left_shoulder_lift*t121));
   const double t123 = c_left_elbow*t112;
   const double t124 = s_left_elbow*t110;
   const double t125 = t123 + t124;
@@ -175,8 +175,8 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t131 = t87 - t70;
   const double t132 = t131*k3 - t121;
   const double t133 = c_left_shoulder_pan*(t125 + t128 - (-t129 + t130)*k1)
-      - (-t131*k1 - c_left_shoulder_lift*t119 - t132*s_left_shoulder_lift)*s_left_shoulder_pan
-      + (t131*s_left_shoulder_pan + c_left_shoulder_pan*(t129 - t130))*k0;
+      + (t131*s_left_shoulder_pan + c_left_shoulder_pan*(t129 - t130))*k0
+      + (t131*k1 + c_left_shoulder_lift*t119 + t132*s_left_shoulder_lift)*s_left_shoulder_pan;
   const double t134 = t67*s_left_wrist_1;
   const double t135 = t68*c_left_wrist_1;
   const double t136 = t134 + t135;
@@ -207,7 +207,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t161 = t138*t138;
   const double t162 = t160 + t161;
   const double t163 = -t147;
-  const double t164 = t34 + qdd[4] + t89;
+  const double t164 = t34 + (qdd[4] + t89);
   const double t165 = -t164;
   const double t166 = t163 + t165;
   const double t167 = -t166*s_left_wrist_1;
@@ -234,7 +234,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t188 = t123 + (t72*t72 + t68*t68)*k4 + t124;
   const double t189 = t188*s_left_wrist_1;
   const double t190 = k4*t67;
-  const double t191 = t111 + t113 - k4*t90 + t68*t190;
+  const double t191 = t111 + (t68*t190 - k4*t90) + t113;
   const double t192 = t191*c_left_wrist_1;
   const double t193 = -(-t189 + t192);
   const double t194 = t159 + t168;
@@ -253,10 +253,10 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t207 = c_left_wrist_1*t204;
   const double t208 = k4*t206 + t207;
   const double t209 = -t205*c_left_elbow - s_left_elbow*t208;
-  const double t210 = c_left_elbow*t208 - t205*s_left_elbow + k3*t206;
+  const double t210 = c_left_elbow*t208 + (k3*t206 - t205*s_left_elbow);
   const double t211 = c_left_shoulder_pan*(t193 + t199 - k1*(t200 - t201))
-      - s_left_shoulder_pan*(t209*c_left_shoulder_lift - t210*s_left_shoulder_lift - k1*t206)
-      + (s_left_shoulder_pan*t206 + c_left_shoulder_pan*(-t200 + t201))*k0;
+      + (s_left_shoulder_pan*t206 + c_left_shoulder_pan*(-t200 + t201))*k0
+      - s_left_shoulder_pan*(t209*c_left_shoulder_lift - k1*t206 - t210*s_left_shoulder_lift);
   const double t212 = t168 + t161;
   const double t213 = t163 + t164;
   const double t214 = c_left_wrist_1*t212 + t213*s_left_wrist_1;
@@ -270,17 +270,17 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t222 = c_left_shoulder_lift*(-s_left_elbow*t214 + c_left_elbow*t215);
   const double t223 = -k4*t214;
   const double t224 = k4*t154 - t205;
-  const double t225 = -s_left_elbow*t207 + c_left_elbow*t224 + t154*k3;
+  const double t225 = t154*k3 - s_left_elbow*t207 + c_left_elbow*t224;
   const double t226 = -s_left_elbow*t224 - c_left_elbow*t207;
-  const double t227 = (t220 - (t221 - t222)*k1 + t223)*c_left_shoulder_pan
-      - s_left_shoulder_pan*(-s_left_shoulder_lift*t225 + c_left_shoulder_lift*t226 - k1*t154)
-      + k0*(s_left_shoulder_pan*t154 + c_left_shoulder_pan*(-t221 + t222));
+  const double t227 = (t220 + t223 - (t221 - t222)*k1)*c_left_shoulder_pan
+      + k0*(s_left_shoulder_pan*t154 + c_left_shoulder_pan*(-t221 + t222))
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t226 - (s_left_shoulder_lift*t225 + k1*t154));
   const double t228 = t138*s_left_wrist_2;
   const double t229 = t139*c_left_wrist_2;
   const double t230 = t228 - t229;
-  const double t231 = -qd[5]*t230 + t164*s_left_wrist_2 + c_left_wrist_2*t137;
+  const double t231 = t164*s_left_wrist_2 - qd[5]*t230 + c_left_wrist_2*t137;
   const double t232 = t139*s_left_wrist_2 + t138*c_left_wrist_2;
-  const double t233 = -qd[5] + t134 + t135;
+  const double t233 = t134 - qd[5] + t135;
   const double t234 = t232*t233;
   const double t235 = t234*c_left_wrist_2;
   const double t236 = t231*s_left_wrist_2 - t235;
@@ -309,7 +309,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t259 = t257*c_left_elbow - s_left_elbow*t256;
   const double t260 = -t250*s_left_wrist_2 + t245*c_left_wrist_2;
   const double t261 = t231 - t244;
-  const double t262 = t148 + t149 + qdd[5];
+  const double t262 = t148 + qdd[5] + t149;
   const double t263 = -t262 + t239;
   const double t264 = t233*t233;
   const double t265 = -t252;
@@ -338,13 +338,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t288 = s_left_elbow*t285 + c_left_elbow*t286;
   const double t289 = t244*s_left_wrist_2 + t235;
   const double t290 = -k5*t137;
-  const double t291 = t136*k5*t139 + (t189 - t192);
+  const double t291 = t136*(k5*t139) + (t189 - t192);
   const double t292 = t290 + t291;
   const double t293 = t292*s_left_wrist_2;
   const double t294 = t293 - t250*k5;
-  const double t295 = -t138*t139*k5 + t217 + k5*t150 + t218;
+  const double t295 = t217 - t138*(t139*k5) + t218 + k5*t150;
   const double t296 = t295*s_left_wrist_2;
-  const double t297 = t202 + t203 + (t138*t138 + t136*t136)*k5;
+  const double t297 = t202 + (t138*t138 + t136*t136)*k5 + t203;
   const double t298 = -t297*c_left_wrist_2;
   const double t299 = t296 + t298;
   const double t300 = t264 + t253;
@@ -352,10 +352,10 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t302 = t300*c_left_wrist_2 + t301*s_left_wrist_2;
   const double t303 = t299 + k5*t302;
   const double t304 = t300*s_left_wrist_2 - t301*c_left_wrist_2;
-  const double t305 = -t294*s_left_wrist_1 - c_left_wrist_1*t303 + k4*t304;
+  const double t305 = k4*t304 - t294*s_left_wrist_1 - c_left_wrist_1*t303;
   const double t306 = s_left_wrist_1*t303 - c_left_wrist_1*t294;
   const double t307 = -s_left_elbow*t305 + c_left_elbow*t306;
-  const double t308 = t304*k3 + c_left_elbow*t305 + s_left_elbow*t306;
+  const double t308 = t304*k3 + s_left_elbow*t306 + c_left_elbow*t305;
   const double t309 = -t250*s_left_wrist_1 + c_left_wrist_1*t302;
   const double t310 = t250*c_left_wrist_1 + s_left_wrist_1*t302;
   const double t311 = s_left_elbow*t309 + c_left_elbow*t310;
@@ -364,9 +364,9 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t314 = t292*c_left_wrist_2;
   const double t315 = t314 - t311*k3;
   const double t316 = -k4*t310;
-  const double t317 = -s_left_shoulder_pan*(c_left_shoulder_lift*t307 - s_left_shoulder_lift*t308 - t304*k1)
-      + k0*(t304*s_left_shoulder_pan + c_left_shoulder_pan*(-t312 + t313))
-      + c_left_shoulder_pan*(t315 - (t312 - t313)*k1 + t316);
+  const double t317 = k0*(t304*s_left_shoulder_pan + c_left_shoulder_pan*(-t312 + t313))
+      + c_left_shoulder_pan*(t315 + t316 - (t312 - t313)*k1) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t307 - t304*k1 - s_left_shoulder_lift*t308);
   const double t318 = -t264 + t265;
   const double t319 = t318*s_left_wrist_2 + t275;
   const double t320 = t245*c_left_wrist_1 + s_left_wrist_1*t319;
@@ -381,17 +381,17 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t329 = t328 + k5*t319;
   const double t330 = -t245*k5 + t314;
   const double t331 = s_left_wrist_1*t329 - c_left_wrist_1*t330;
-  const double t332 = -c_left_wrist_1*t329 + k4*t325 - s_left_wrist_1*t330;
+  const double t332 = k4*t325 - s_left_wrist_1*t330 - c_left_wrist_1*t329;
   const double t333 = s_left_elbow*t331 + t325*k3 + c_left_elbow*t332;
   const double t334 = -s_left_elbow*t332 + c_left_elbow*t331;
   const double t335 = -k4*t320;
   const double t336 = -t322*k3 + t335;
   const double t337 = -t293;
   const double t338 = k0*(c_left_shoulder_pan*(-t323 + t324) + s_left_shoulder_pan*t325)
-      - s_left_shoulder_pan*(-t333*s_left_shoulder_lift - t325*k1 + c_left_shoulder_lift*t334)
-      + (t336 + t337 - (t323 - t324)*k1)*c_left_shoulder_pan;
+      + (t336 + t337 - (t323 - t324)*k1)*c_left_shoulder_pan - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t334 - t325*k1 - t333*s_left_shoulder_lift);
   const double t339 = -t232*s_left_wrist_3 + c_left_wrist_3*t233;
-  const double t340 = t231*c_left_wrist_3 + t339*qd[6] - t262*s_left_wrist_3;
+  const double t340 = t231*c_left_wrist_3 + (t339*qd[6] - t262*s_left_wrist_3);
   const double t341 = t232*c_left_wrist_3 + t233*s_left_wrist_3;
   const double t342 = qd[6] + t229 - t228;
   const double t343 = t341*t342;
@@ -414,7 +414,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t360 = -t359;
   const double t361 = -t340;
   const double t362 = t360 + t361;
-  const double t363 = t231*s_left_wrist_3 + t341*qd[6] + t262*c_left_wrist_3;
+  const double t363 = t231*s_left_wrist_3 + (t341*qd[6] + t262*c_left_wrist_3);
   const double t364 = t363 + t343;
   const double t365 = -t362*s_left_wrist_3 + c_left_wrist_3*t364;
   const double t366 = t358*c_left_wrist_2 - t365*s_left_wrist_2;
@@ -472,28 +472,28 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t418 = t416*s_left_elbow + c_left_elbow*t417;
   const double t419 = t418*s_left_shoulder_lift;
   const double t420 = c_left_shoulder_lift*(-s_left_elbow*t417 + t416*c_left_elbow);
-  const double t421 = t296 - t231*k6 + t230*t233*k6 + t298;
+  const double t421 = t296 + (t230*(t233*k6) + t298 - t231*k6);
   const double t422 = -t421*s_left_wrist_3;
   const double t423 = t364*k6 + t422;
   const double t424 = -t423*s_left_wrist_2;
   const double t425 = t424 - k4*t417;
-  const double t426 = (t234 + t248)*k6 + t326 + t327;
+  const double t426 = (t234 + t248)*k6 + (t326 + t327);
   const double t427 = (t230*t230 + t232*t232)*k6 + t290 + t291;
   const double t428 = t426*s_left_wrist_3 + t427*c_left_wrist_3;
   const double t429 = (t413 + t383)*k6 + t428;
   const double t430 = t429*c_left_wrist_2;
   const double t431 = -t418*k3 + t430;
   const double t432 = -t364*c_left_wrist_2 + s_left_wrist_2*t414;
-  const double t433 = -t412*k5 + t429*s_left_wrist_2 + t423*c_left_wrist_2;
+  const double t433 = t423*c_left_wrist_2 - t412*k5 + t429*s_left_wrist_2;
   const double t434 = c_left_wrist_3*t421;
   const double t435 = t434 + k5*t415;
   const double t436 = -c_left_wrist_1*t433 + s_left_wrist_1*t435;
-  const double t437 = -s_left_wrist_1*t433 + k4*t432 - c_left_wrist_1*t435;
+  const double t437 = k4*t432 - c_left_wrist_1*t435 - s_left_wrist_1*t433;
   const double t438 = c_left_elbow*t436 - t437*s_left_elbow;
   const double t439 = t437*c_left_elbow + t432*k3 + s_left_elbow*t436;
-  const double t440 = c_left_shoulder_pan*(-k1*(t419 - t420) + t425 + t431)
-      - s_left_shoulder_pan*(-t432*k1 + c_left_shoulder_lift*t438 - t439*s_left_shoulder_lift)
-      + k0*(c_left_shoulder_pan*(t420 - t419) + s_left_shoulder_pan*t432);
+  const double t440 = c_left_shoulder_pan*(t425 + t431 - k1*(t419 - t420))
+      + k0*(c_left_shoulder_pan*(t420 - t419) + s_left_shoulder_pan*t432)
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t438 - t432*k1 - t439*s_left_shoulder_lift);
   const double t441 = t373 + t355;
   const double t442 = t395 + c_left_wrist_3*t441;
   const double t443 = t359 + t340;
@@ -509,10 +509,10 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t453 = -t434 + t443*k6;
   const double t454 = -(-c_left_wrist_3*t426 + t427*s_left_wrist_3);
   const double t455 = (t391 + t444)*k6 + t454;
-  const double t456 = -t442*k5 + c_left_wrist_2*t453 + s_left_wrist_2*t455;
+  const double t456 = c_left_wrist_2*t453 - t442*k5 + s_left_wrist_2*t455;
   const double t457 = k5*t446 + t422;
   const double t458 = -t456*c_left_wrist_1 + s_left_wrist_1*t457;
-  const double t459 = -c_left_wrist_1*t457 + k4*t452 - t456*s_left_wrist_1;
+  const double t459 = k4*t452 - c_left_wrist_1*t457 - t456*s_left_wrist_1;
   const double t460 = s_left_elbow*t458 + t452*k3 + c_left_elbow*t459;
   const double t461 = -s_left_elbow*t459 + c_left_elbow*t458;
   const double t462 = c_left_wrist_2*t455;
@@ -520,8 +520,8 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t464 = -t453*s_left_wrist_2;
   const double t465 = -t448*k4 + t464;
   const double t466 = k0*(c_left_shoulder_pan*(-t450 + t451) + s_left_shoulder_pan*t452)
-      - s_left_shoulder_pan*(-s_left_shoulder_lift*t460 + c_left_shoulder_lift*t461 - k1*t452)
-      + c_left_shoulder_pan*(t463 + t465 - (t450 - t451)*k1);
+      + c_left_shoulder_pan*(t463 + t465 - (t450 - t451)*k1) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t461 - k1*t452 - s_left_shoulder_lift*t460);
   const double t467 = s_right_shoulder_pan*qd[0];
   const double t468 = qd[7]*t467;
   const double t469 = c_right_shoulder_pan*t468;
@@ -545,14 +545,14 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t487 = t485*t486;
   const double t488 = t487*s_right_shoulder_lift;
   const double t489 = c_right_shoulder_lift*qd[7] - t467*s_right_shoulder_lift;
-  const double t490 = c_right_shoulder_lift*t472 + t489*qd[8] + s_right_shoulder_lift*qdd[7];
+  const double t490 = c_right_shoulder_lift*t472 + s_right_shoulder_lift*qdd[7] + t489*qd[8];
   const double t491 = t489*t486;
   const double t492 = t489*t489;
   const double t493 = t486*t486;
   const double t494 = -t492 + t493;
   const double t495 = t485*t489;
   const double t496 = t495 - t490;
-  const double t497 = -c_right_shoulder_lift*qdd[7] + qd[8]*t486 + s_right_shoulder_lift*t472;
+  const double t497 = qd[8]*t486 - c_right_shoulder_lift*qdd[7] + s_right_shoulder_lift*t472;
   const double t498 = -t497;
   const double t499 = t498 + t487;
   const double t500 = qdd[8] + t468;
@@ -575,9 +575,9 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t517 = -qd[7]*k8;
   const double t518 = t515 + (t516 + (t470*t517 + k8*t472));
   const double t519 = t518*s_right_shoulder_lift;
-  const double t520 = qdd[0]*c_right_shoulder_pan*k7;
+  const double t520 = qdd[0]*k7*c_right_shoulder_pan;
   const double t521 = k2*s_right_shoulder_pan;
-  const double t522 = t520 + k8*t474 + t517*t467 + t521;
+  const double t522 = t520 + t521 + t517*t467 + k8*t474;
   const double t523 = s_right_shoulder_lift*t522;
   const double t524 = -k7*t14 + t49*k8;
   const double t525 = c_right_shoulder_lift*t524;
@@ -639,14 +639,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t581 = t579*c_right_elbow;
   const double t582 = k9*t576 + t581;
   const double t583 = -t574*k9;
-  const double t584 = (t489*t489 + t485*t485)*k9 + t530 + t531;
+  const double t584 = (t489*t489 + t485*t485)*k9 + t531 + t530;
   const double t585 = s_right_elbow*t584;
   const double t586 = t523 - t525 + k9*t502;
   const double t587 = c_right_elbow*t586;
   const double t588 = t585 + t587;
-  const double t589 = -k7*(-c_right_shoulder_pan*t575 + t576*s_right_shoulder_pan)
-      + s_right_shoulder_pan*(t580*c_right_shoulder_lift + k8*t576 + s_right_shoulder_lift*t582)
-      - (k8*t575 + t583 + t588)*c_right_shoulder_pan;
+  const double t589 = s_right_shoulder_pan*(t580*c_right_shoulder_lift + k8*t576 + s_right_shoulder_lift*t582)
+      - (k7*(-c_right_shoulder_pan*t575 + t576*s_right_shoulder_pan) + (k8*t575 + (t583 + t588))*c_right_shoulder_pan);
   const double t590 = -t553 + t561;
   const double t591 = -t543;
   const double t592 = t591 + t557;
@@ -658,18 +657,17 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t598 = -s_right_elbow*t586;
   const double t599 = t597 + t598;
   const double t600 = -k9*t593;
-  const double t601 = -k7*(-c_right_shoulder_pan*t594 + t595*s_right_shoulder_pan)
-      + s_right_shoulder_pan*(s_right_shoulder_lift*t596 + k8*t595 + c_right_shoulder_lift*t581)
-      - c_right_shoulder_pan*(t599 + k8*t594 + t600);
+  const double t601 = s_right_shoulder_pan*(s_right_shoulder_lift*t596 + (k8*t595 + c_right_shoulder_lift*t581))
+      - (k7*(-c_right_shoulder_pan*t594 + t595*s_right_shoulder_pan) + c_right_shoulder_pan*(t599 + t600 + k8*t594));
   const double t602 = s_right_wrist_1*t535;
   const double t603 = -c_right_wrist_1*t538;
   const double t604 = t602 + t603;
   const double t605 = s_right_wrist_1*t538 + c_right_wrist_1*t535;
   const double t606 = t604*t605;
-  const double t607 = t533 + qd[8] + qd[10];
+  const double t607 = t533 + (qd[8] + qd[10]);
   const double t608 = t605*t607;
   const double t609 = c_right_wrist_1*t608;
-  const double t610 = s_right_wrist_1*t547 - t539*c_right_wrist_1 + t604*qd[10];
+  const double t610 = s_right_wrist_1*t547 + t604*qd[10] - t539*c_right_wrist_1;
   const double t611 = -t609 + t610*s_right_wrist_1;
   const double t612 = s_right_wrist_1*t608;
   const double t613 = -c_right_wrist_1*t610 - t612;
@@ -722,13 +720,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t660 = s_right_wrist_1*t657 + c_right_wrist_1*t655;
   const double t661 = -t659*c_right_elbow + s_right_elbow*t660;
   const double t662 = -t661*s_right_shoulder_lift + c_right_shoulder_lift*(c_right_elbow*t660 + s_right_elbow*t659);
-  const double t663 = (t534*t535*k10 + t578) + t547*k10;
+  const double t663 = (t534*k10*t535 + t578) + t547*k10;
   const double t664 = t577 + t663;
   const double t665 = t664*s_right_wrist_1;
   const double t666 = t664*c_right_wrist_1;
   const double t667 = t666 - (t649 - t608)*k10;
   const double t668 = t665*c_right_elbow + t667*s_right_elbow;
-  const double t669 = t667*c_right_elbow - t665*s_right_elbow + k9*t619;
+  const double t669 = t667*c_right_elbow + (k9*t619 - t665*s_right_elbow);
   const double t670 = -(-t658 + t656)*k10;
   const double t671 = -t661*k9 + t670;
   const double t672 = k10*(t538*t538 + t534*t534) + t597 + t598;
@@ -736,13 +734,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t674 = t558*k10 + t585 + t587;
   const double t675 = c_right_wrist_1*t674;
   const double t676 = t673 + t675;
-  const double t677 = -k7*(s_right_shoulder_pan*t619 - t662*c_right_shoulder_pan)
-      + (t668*c_right_shoulder_lift + t669*s_right_shoulder_lift + k8*t619)*s_right_shoulder_pan
-      - c_right_shoulder_pan*(t662*k8 + t671 + t676);
+  const double t677 = (t668*c_right_shoulder_lift + k8*t619 + t669*s_right_shoulder_lift)*s_right_shoulder_pan
+      - (k7*(s_right_shoulder_pan*t619 - t662*c_right_shoulder_pan) + c_right_shoulder_pan*(t662*k8 + (t671 + t676)));
   const double t678 = -t621*k10 - t665;
   const double t679 = t678*s_right_elbow + t666*c_right_elbow;
   const double t680 = t630 - t620;
-  const double t681 = -t666*s_right_elbow + k9*t680 + t678*c_right_elbow;
+  const double t681 = k9*t680 - t666*s_right_elbow + t678*c_right_elbow;
   const double t682 = t606 + t635;
   const double t683 = t633 - t626;
   const double t684 = t682*c_right_wrist_1 + t683*s_right_wrist_1;
@@ -757,15 +754,15 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t693 = -(t691 - t692);
   const double t694 = t693 - (t685 - t686)*k10;
   const double t695 = s_right_shoulder_pan*(c_right_shoulder_lift*t679 + k8*t680 + t681*s_right_shoulder_lift)
-      - (t680*s_right_shoulder_pan - t689*c_right_shoulder_pan)*k7 - c_right_shoulder_pan*(t690 + t694 + k8*t689);
+      - ((t680*s_right_shoulder_pan - t689*c_right_shoulder_pan)*k7 + c_right_shoulder_pan*(t690 + t694 + k8*t689));
   const double t696 = s_right_wrist_2*t607 + c_right_wrist_2*t605;
-  const double t697 = t602 + t603 + qd[11];
+  const double t697 = t602 + qd[11] + t603;
   const double t698 = t696*t697;
   const double t699 = s_right_wrist_2*t698;
   const double t700 = -t605*s_right_wrist_2;
   const double t701 = c_right_wrist_2*t607;
   const double t702 = t700 + t701;
-  const double t703 = t635*s_right_wrist_2 - t610*c_right_wrist_2 + t702*qd[11];
+  const double t703 = t635*s_right_wrist_2 + t702*qd[11] - t610*c_right_wrist_2;
   const double t704 = t699 - c_right_wrist_2*t703;
   const double t705 = t696*t702;
   const double t706 = -t704*c_right_wrist_1 - s_right_wrist_1*t705;
@@ -792,7 +789,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t727 = t697*t697;
   const double t728 = -t712;
   const double t729 = t727 + t728;
-  const double t730 = t616 + t617 + qdd[11];
+  const double t730 = t616 + (t617 + qdd[11]);
   const double t731 = t705 + t730;
   const double t732 = t731*s_right_wrist_2;
   const double t733 = c_right_wrist_2*t729 + t732;
@@ -827,7 +824,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t762 = t727 + t713;
   const double t763 = t732 + c_right_wrist_2*t762;
   const double t764 = -t607*k11;
-  const double t765 = t605*t764 + t618*k11 - t691 + t692;
+  const double t765 = t605*t764 - t691 + t692 + t618*k11;
   const double t766 = s_right_wrist_2*t765;
   const double t767 = t577 - (t605*t605 + t604*t604)*k11 + t663;
   const double t768 = c_right_wrist_2*t767;
@@ -841,7 +838,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t776 = s_right_wrist_2*t762;
   const double t777 = c_right_wrist_1*t770 - k10*(t735 + t776) + t774*s_right_wrist_1;
   const double t778 = t734 - t776;
-  const double t779 = -t775*s_right_elbow + t777*c_right_elbow + t778*k9;
+  const double t779 = t778*k9 - t775*s_right_elbow + t777*c_right_elbow;
   const double t780 = t777*s_right_elbow + t775*c_right_elbow;
   const double t781 = s_right_wrist_1*t720 + c_right_wrist_1*t763;
   const double t782 = c_right_wrist_1*t720;
@@ -852,8 +849,8 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t787 = -t785*k9;
   const double t788 = c_right_wrist_2*t772;
   const double t789 = -(t783 - t782)*k10 + t788;
-  const double t790 = s_right_shoulder_pan*(s_right_shoulder_lift*t779 + c_right_shoulder_lift*t780 + t778*k8)
-      - k7*(-c_right_shoulder_pan*t786 + t778*s_right_shoulder_pan) - c_right_shoulder_pan*(t787 + k8*t786 + t789);
+  const double t790 = s_right_shoulder_pan*(s_right_shoulder_lift*t779 + t778*k8 + c_right_shoulder_lift*t780)
+      - (k7*(-c_right_shoulder_pan*t786 + t778*s_right_shoulder_pan) + c_right_shoulder_pan*(t787 + t789 + k8*t786));
   const double t791 = t737 - t703;
   const double t792 = c_right_wrist_1*t791;
   const double t793 = t743 + t728;
@@ -875,16 +872,15 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t809 = t791*k11 + t788;
   const double t810 = c_right_wrist_1*t808 - (t747 - t800)*k10 + s_right_wrist_1*t809;
   const double t811 = s_right_wrist_1*t808 - c_right_wrist_1*t809;
-  const double t812 = c_right_elbow*t810 + t801*k9 - s_right_elbow*t811;
+  const double t812 = c_right_elbow*t810 + (t801*k9 - s_right_elbow*t811);
   const double t813 = s_right_elbow*t810 + c_right_elbow*t811;
-  const double t814 = -k7*(-t799*c_right_shoulder_pan + t801*s_right_shoulder_pan)
-      - c_right_shoulder_pan*(t802 + t799*k8 + t804) + (t801*k8 + s_right_shoulder_lift*t812
-                                                        + c_right_shoulder_lift*t813)*s_right_shoulder_pan;
+  const double t814 = (t801*k8 + s_right_shoulder_lift*t812 + c_right_shoulder_lift*t813)*s_right_shoulder_pan
+      - (k7*(-t799*c_right_shoulder_pan + t801*s_right_shoulder_pan) + c_right_shoulder_pan*(t802 + t804 + t799*k8));
   const double t815 = t697*c_right_wrist_3 + t696*s_right_wrist_3;
   const double t816 = -t697*s_right_wrist_3 + t696*c_right_wrist_3;
   const double t817 = t815*t816;
-  const double t818 = -t703*c_right_wrist_3 + t730*s_right_wrist_3 + t815*qd[12];
-  const double t819 = t700 + t701 + qd[12];
+  const double t818 = t730*s_right_wrist_3 + t815*qd[12] - t703*c_right_wrist_3;
+  const double t819 = t700 + (t701 + qd[12]);
   const double t820 = t819*t816;
   const double t821 = t820*s_right_wrist_3;
   const double t822 = -t818*c_right_wrist_3 - t821;
@@ -900,7 +896,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t832 = t815*t815;
   const double t833 = -t832;
   const double t834 = t831 + t833;
-  const double t835 = t703*s_right_wrist_3 + t730*c_right_wrist_3 + t816*qd[12];
+  const double t835 = t703*s_right_wrist_3 + (t730*c_right_wrist_3 + t816*qd[12]);
   const double t836 = t835 + t820;
   const double t837 = t819*t815;
   const double t838 = t818 + t837;
@@ -912,7 +908,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t844 = c_right_wrist_1*t841 + s_right_wrist_1*t842;
   const double t845 = -s_right_elbow*t843 + t844*c_right_elbow;
   const double t846 = t844*s_right_elbow + c_right_elbow*t843;
-  const double t847 = qdd[12] + t717 + t718;
+  const double t847 = qdd[12] + t718 + t717;
   const double t848 = -t847;
   const double t849 = t817 + t848;
   const double t850 = t819*t819;
@@ -948,7 +944,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t880 = -c_right_wrist_1*t877 + s_right_wrist_1*t878;
   const double t881 = t879*s_right_elbow + c_right_elbow*t880;
   const double t882 = -s_right_elbow*t880 + t879*c_right_elbow;
-  const double t883 = k12*t702*t697 + t766 + t768 - k12*t703;
+  const double t883 = k12*t697*t702 + t768 - k12*t703 + t766;
   const double t884 = t883*c_right_wrist_3;
   const double t885 = t847 + t864;
   const double t886 = t832 + t850;
@@ -958,7 +954,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t890 = -t886*s_right_wrist_3 + t885*c_right_wrist_3;
   const double t891 = t883*s_right_wrist_3;
   const double t892 = t891 - k12*t836;
-  const double t893 = t749*k12 - t806 + t805;
+  const double t893 = t749*k12 + t805 - t806;
   const double t894 = t675 + k12*(t702*t702 + t696*t696) + t771;
   const double t895 = -t893*s_right_wrist_3 + t894*c_right_wrist_3;
   const double t896 = t895 - t887*k12;
@@ -966,7 +962,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t898 = s_right_wrist_1*t889 - c_right_wrist_1*t897;
   const double t899 = t887*s_right_wrist_2;
   const double t900 = c_right_wrist_2*t836;
-  const double t901 = s_right_wrist_1*t897 + c_right_wrist_1*t889 - k10*(t899 - t900);
+  const double t901 = s_right_wrist_1*t897 + (c_right_wrist_1*t889 - k10*(t899 - t900));
   const double t902 = t898*c_right_elbow + t901*s_right_elbow;
   const double t903 = -t899 + t900;
   const double t904 = t901*c_right_elbow + k9*t903 - t898*s_right_elbow;
@@ -980,7 +976,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t912 = t892*s_right_wrist_2 + t896*c_right_wrist_2;
   const double t913 = t912 - k9*t909;
   const double t914 = s_right_shoulder_pan*(t902*c_right_shoulder_lift + k8*t903 + t904*s_right_shoulder_lift)
-      - k7*(-t910*c_right_shoulder_pan + s_right_shoulder_pan*t903) - c_right_shoulder_pan*(k8*t910 + t911 + t913);
+      - (k7*(-t910*c_right_shoulder_pan + s_right_shoulder_pan*t903) + c_right_shoulder_pan*(k8*t910 + (t911 + t913)));
   const double t915 = t847 + t817;
   const double t916 = -t831 + t851;
   const double t917 = -s_right_wrist_3*t915 + c_right_wrist_3*t916;
@@ -1005,14 +1001,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t936 = t935 - t925*k9;
   const double t937 = -t891;
   const double t938 = t920*k11 + t937;
-  const double t939 = t917*k11 + t931*s_right_wrist_2 - c_right_wrist_2*t933;
+  const double t939 = t917*k11 - c_right_wrist_2*t933 + t931*s_right_wrist_2;
   const double t940 = s_right_wrist_1*t938 - c_right_wrist_1*t939;
-  const double t941 = c_right_wrist_1*t938 + s_right_wrist_1*t939 - k10*(-t928 + t927);
+  const double t941 = c_right_wrist_1*t938 - k10*(-t928 + t927) + s_right_wrist_1*t939;
   const double t942 = k9*t929 - s_right_elbow*t940 + t941*c_right_elbow;
   const double t943 = t941*s_right_elbow + c_right_elbow*t940;
-  const double t944 = -k7*(-t926*c_right_shoulder_pan + s_right_shoulder_pan*t929)
-      - (k8*t926 + t932 + t936)*c_right_shoulder_pan + s_right_shoulder_pan*
-      (s_right_shoulder_lift*t942 + k8*t929 + c_right_shoulder_lift*t943);
+  const double t944 = s_right_shoulder_pan*(s_right_shoulder_lift*t942 + (k8*t929 + c_right_shoulder_lift*t943))
+      - (k7*(-t926*c_right_shoulder_pan + s_right_shoulder_pan*t929) + (k8*t926 + (t932 + t936))*c_right_shoulder_pan);
   const double t945 = c_left_shoulder_lift*t22;
   const double t946 = c_right_shoulder_lift*t487;
   Y[0] = qdd[0];  // (0, 0)
@@ -1098,9 +1093,9 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[53] = -c_right_shoulder_pan*t508 + (c_right_shoulder_lift*t509 + t511*s_right_shoulder_lift)*
       s_right_shoulder_pan;  // (0, 53)
   Y[54] = -c_right_shoulder_pan*t501 + (-t495*c_right_shoulder_lift - t488)*s_right_shoulder_pan;  // (0, 54)
-  Y[55] = -k7*(-c_right_shoulder_pan*t513 + t514*s_right_shoulder_pan) + s_right_shoulder_pan*(k8*t514 + t519)
+  Y[55] = s_right_shoulder_pan*(k8*t514 + t519) - k7*(-c_right_shoulder_pan*t513 + t514*s_right_shoulder_pan)
       - (k8*t513 + t526)*c_right_shoulder_pan;  // (0, 55)
-  Y[56] = -k7*(s_right_shoulder_pan*t527 - c_right_shoulder_pan*t528) + (k8*t527 + t529)*s_right_shoulder_pan
+  Y[56] = (k8*t527 + t529)*s_right_shoulder_pan - k7*(s_right_shoulder_pan*t527 - c_right_shoulder_pan*t528)
       - (t532 + k8*t528)*c_right_shoulder_pan;  // (0, 56)
   Y[57] = (c_right_shoulder_lift*t540 + t542*s_right_shoulder_lift)*s_right_shoulder_pan
       + c_right_shoulder_pan*t543;  // (0, 57)
@@ -1193,56 +1188,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[125] = t409*s_left_shoulder_lift + c_left_shoulder_lift*t408;  // (1, 40)
   Y[126] = c_left_shoulder_lift*t439 + s_left_shoulder_lift*t438;  // (1, 41)
   Y[127] = s_left_shoulder_lift*t461 + c_left_shoulder_lift*t460;  // (1, 42)
-  Y[128] = 0.0;  // (1, 43)
-  Y[129] = 0.0;  // (1, 44)
-  Y[130] = 0.0;  // (1, 45)
-  Y[131] = 0.0;  // (1, 46)
-  Y[132] = 0.0;  // (1, 47)
-  Y[133] = 0.0;  // (1, 48)
-  Y[134] = 0.0;  // (1, 49)
-  Y[135] = 0.0;  // (1, 50)
-  Y[136] = 0.0;  // (1, 51)
-  Y[137] = 0.0;  // (1, 52)
-  Y[138] = 0.0;  // (1, 53)
-  Y[139] = 0.0;  // (1, 54)
-  Y[140] = 0.0;  // (1, 55)
-  Y[141] = 0.0;  // (1, 56)
-  Y[142] = 0.0;  // (1, 57)
-  Y[143] = 0.0;  // (1, 58)
-  Y[144] = 0.0;  // (1, 59)
-  Y[145] = 0.0;  // (1, 60)
-  Y[146] = 0.0;  // (1, 61)
-  Y[147] = 0.0;  // (1, 62)
-  Y[148] = 0.0;  // (1, 63)
-  Y[149] = 0.0;  // (1, 64)
-  Y[150] = 0.0;  // (1, 65)
-  Y[151] = 0.0;  // (1, 66)
-  Y[152] = 0.0;  // (1, 67)
-  Y[153] = 0.0;  // (1, 68)
-  Y[154] = 0.0;  // (1, 69)
-  Y[155] = 0.0;  // (1, 70)
-  Y[156] = 0.0;  // (1, 71)
-  Y[157] = 0.0;  // (1, 72)
-  Y[158] = 0.0;  // (1, 73)
-  Y[159] = 0.0;  // (1, 74)
-  Y[160] = 0.0;  // (1, 75)
-  Y[161] = 0.0;  // (1, 76)
-  Y[162] = 0.0;  // (1, 77)
-  Y[163] = 0.0;  // (1, 78)
-  Y[164] = 0.0;  // (1, 79)
-  Y[165] = 0.0;  // (1, 80)
-  Y[166] = 0.0;  // (1, 81)
-  Y[167] = 0.0;  // (1, 82)
-  Y[168] = 0.0;  // (1, 83)
-  Y[169] = 0.0;  // (1, 84)
-  Y[170] = 0.0;  // (2, 0)
-  Y[171] = 0.0;  // (2, 1)
-  Y[172] = 0.0;  // (2, 2)
-  Y[173] = 0.0;  // (2, 3)
-  Y[174] = 0.0;  // (2, 4)
-  Y[175] = 0.0;  // (2, 5)
-  Y[176] = 0.0;  // (2, 6)
-  Y[177] = 0.0;  // (2, 7)
+  for (int i = 128; i <= 177; ++i) Y[i] = 0.0;  // (1, 43) to (2, 7): zero
   Y[178] = t19;  // (2, 8)
   Y[179] = t30;  // (2, 9)
   Y[180] = t38;  // (2, 10)
@@ -1278,63 +1224,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[210] = t410;  // (2, 40)
   Y[211] = t425 + t431;  // (2, 41)
   Y[212] = t463 + t465;  // (2, 42)
-  Y[213] = 0.0;  // (2, 43)
-  Y[214] = 0.0;  // (2, 44)
-  Y[215] = 0.0;  // (2, 45)
-  Y[216] = 0.0;  // (2, 46)
-  Y[217] = 0.0;  // (2, 47)
-  Y[218] = 0.0;  // (2, 48)
-  Y[219] = 0.0;  // (2, 49)
-  Y[220] = 0.0;  // (2, 50)
-  Y[221] = 0.0;  // (2, 51)
-  Y[222] = 0.0;  // (2, 52)
-  Y[223] = 0.0;  // (2, 53)
-  Y[224] = 0.0;  // (2, 54)
-  Y[225] = 0.0;  // (2, 55)
-  Y[226] = 0.0;  // (2, 56)
-  Y[227] = 0.0;  // (2, 57)
-  Y[228] = 0.0;  // (2, 58)
-  Y[229] = 0.0;  // (2, 59)
-  Y[230] = 0.0;  // (2, 60)
-  Y[231] = 0.0;  // (2, 61)
-  Y[232] = 0.0;  // (2, 62)
-  Y[233] = 0.0;  // (2, 63)
-  Y[234] = 0.0;  // (2, 64)
-  Y[235] = 0.0;  // (2, 65)
-  Y[236] = 0.0;  // (2, 66)
-  Y[237] = 0.0;  // (2, 67)
-  Y[238] = 0.0;  // (2, 68)
-  Y[239] = 0.0;  // (2, 69)
-  Y[240] = 0.0;  // (2, 70)
-  Y[241] = 0.0;  // (2, 71)
-  Y[242] = 0.0;  // (2, 72)
-  Y[243] = 0.0;  // (2, 73)
-  Y[244] = 0.0;  // (2, 74)
-  Y[245] = 0.0;  // (2, 75)
-  Y[246] = 0.0;  // (2, 76)
-  Y[247] = 0.0;  // (2, 77)
-  Y[248] = 0.0;  // (2, 78)
-  Y[249] = 0.0;  // (2, 79)
-  Y[250] = 0.0;  // (2, 80)
-  Y[251] = 0.0;  // (2, 81)
-  Y[252] = 0.0;  // (2, 82)
-  Y[253] = 0.0;  // (2, 83)
-  Y[254] = 0.0;  // (2, 84)
-  Y[255] = 0.0;  // (3, 0)
-  Y[256] = 0.0;  // (3, 1)
-  Y[257] = 0.0;  // (3, 2)
-  Y[258] = 0.0;  // (3, 3)
-  Y[259] = 0.0;  // (3, 4)
-  Y[260] = 0.0;  // (3, 5)
-  Y[261] = 0.0;  // (3, 6)
-  Y[262] = 0.0;  // (3, 7)
-  Y[263] = 0.0;  // (3, 8)
-  Y[264] = 0.0;  // (3, 9)
-  Y[265] = 0.0;  // (3, 10)
-  Y[266] = 0.0;  // (3, 11)
-  Y[267] = 0.0;  // (3, 12)
-  Y[268] = 0.0;  // (3, 13)
-  Y[269] = 0.0;  // (3, 14)
+  for (int i = 213; i <= 269; ++i) Y[i] = 0.0;  // (2, 43) to (3, 14): zero
   Y[270] = t69;  // (3, 15)
   Y[271] = t86;  // (3, 16)
   Y[272] = t88;  // (3, 17)
@@ -1363,70 +1253,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[295] = t410;  // (3, 40)
   Y[296] = t425 + t430;  // (3, 41)
   Y[297] = t465 + t462;  // (3, 42)
-  Y[298] = 0.0;  // (3, 43)
-  Y[299] = 0.0;  // (3, 44)
-  Y[300] = 0.0;  // (3, 45)
-  Y[301] = 0.0;  // (3, 46)
-  Y[302] = 0.0;  // (3, 47)
-  Y[303] = 0.0;  // (3, 48)
-  Y[304] = 0.0;  // (3, 49)
-  Y[305] = 0.0;  // (3, 50)
-  Y[306] = 0.0;  // (3, 51)
-  Y[307] = 0.0;  // (3, 52)
-  Y[308] = 0.0;  // (3, 53)
-  Y[309] = 0.0;  // (3, 54)
-  Y[310] = 0.0;  // (3, 55)
-  Y[311] = 0.0;  // (3, 56)
-  Y[312] = 0.0;  // (3, 57)
-  Y[313] = 0.0;  // (3, 58)
-  Y[314] = 0.0;  // (3, 59)
-  Y[315] = 0.0;  // (3, 60)
-  Y[316] = 0.0;  // (3, 61)
-  Y[317] = 0.0;  // (3, 62)
-  Y[318] = 0.0;  // (3, 63)
-  Y[319] = 0.0;  // (3, 64)
-  Y[320] = 0.0;  // (3, 65)
-  Y[321] = 0.0;  // (3, 66)
-  Y[322] = 0.0;  // (3, 67)
-  Y[323] = 0.0;  // (3, 68)
-  Y[324] = 0.0;  // (3, 69)
-  Y[325] = 0.0;  // (3, 70)
-  Y[326] = 0.0;  // (3, 71)
-  Y[327] = 0.0;  // (3, 72)
-  Y[328] = 0.0;  // (3, 73)
-  Y[329] = 0.0;  // (3, 74)
-  Y[330] = 0.0;  // (3, 75)
-  Y[331] = 0.0;  // (3, 76)
-  Y[332] = 0.0;  // (3, 77)
-  Y[333] = 0.0;  // (3, 78)
-  Y[334] = 0.0;  // (3, 79)
-  Y[335] = 0.0;  // (3, 80)
-  Y[336] = 0.0;  // (3, 81)
-  Y[337] = 0.0;  // (3, 82)
-  Y[338] = 0.0;  // (3, 83)
-  Y[339] = 0.0;  // (3, 84)
-  Y[340] = 0.0;  // (4, 0)
-  Y[341] = 0.0;  // (4, 1)
-  Y[342] = 0.0;  // (4, 2)
-  Y[343] = 0.0;  // (4, 3)
-  Y[344] = 0.0;  // (4, 4)
-  Y[345] = 0.0;  // (4, 5)
-  Y[346] = 0.0;  // (4, 6)
-  Y[347] = 0.0;  // (4, 7)
-  Y[348] = 0.0;  // (4, 8)
-  Y[349] = 0.0;  // (4, 9)
-  Y[350] = 0.0;  // (4, 10)
-  Y[351] = 0.0;  // (4, 11)
-  Y[352] = 0.0;  // (4, 12)
-  Y[353] = 0.0;  // (4, 13)
-  Y[354] = 0.0;  // (4, 14)
-  Y[355] = 0.0;  // (4, 15)
-  Y[356] = 0.0;  // (4, 16)
-  Y[357] = 0.0;  // (4, 17)
-  Y[358] = 0.0;  // (4, 18)
-  Y[359] = 0.0;  // (4, 19)
-  Y[360] = 0.0;  // (4, 20)
-  Y[361] = 0.0;  // (4, 21)
+  for (int i = 298; i <= 361; ++i) Y[i] = 0.0;  // (3, 43) to (4, 21): zero
   Y[362] = t163;  // (4, 22)
   Y[363] = t162;  // (4, 23)
   Y[364] = t175;  // (4, 24)
@@ -1448,77 +1275,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[380] = t410;  // (4, 40)
   Y[381] = t424 + t430;  // (4, 41)
   Y[382] = t462 + t464;  // (4, 42)
-  Y[383] = 0.0;  // (4, 43)
-  Y[384] = 0.0;  // (4, 44)
-  Y[385] = 0.0;  // (4, 45)
-  Y[386] = 0.0;  // (4, 46)
-  Y[387] = 0.0;  // (4, 47)
-  Y[388] = 0.0;  // (4, 48)
-  Y[389] = 0.0;  // (4, 49)
-  Y[390] = 0.0;  // (4, 50)
-  Y[391] = 0.0;  // (4, 51)
-  Y[392] = 0.0;  // (4, 52)
-  Y[393] = 0.0;  // (4, 53)
-  Y[394] = 0.0;  // (4, 54)
-  Y[395] = 0.0;  // (4, 55)
-  Y[396] = 0.0;  // (4, 56)
-  Y[397] = 0.0;  // (4, 57)
-  Y[398] = 0.0;  // (4, 58)
-  Y[399] = 0.0;  // (4, 59)
-  Y[400] = 0.0;  // (4, 60)
-  Y[401] = 0.0;  // (4, 61)
-  Y[402] = 0.0;  // (4, 62)
-  Y[403] = 0.0;  // (4, 63)
-  Y[404] = 0.0;  // (4, 64)
-  Y[405] = 0.0;  // (4, 65)
-  Y[406] = 0.0;  // (4, 66)
-  Y[407] = 0.0;  // (4, 67)
-  Y[408] = 0.0;  // (4, 68)
-  Y[409] = 0.0;  // (4, 69)
-  Y[410] = 0.0;  // (4, 70)
-  Y[411] = 0.0;  // (4, 71)
-  Y[412] = 0.0;  // (4, 72)
-  Y[413] = 0.0;  // (4, 73)
-  Y[414] = 0.0;  // (4, 74)
-  Y[415] = 0.0;  // (4, 75)
-  Y[416] = 0.0;  // (4, 76)
-  Y[417] = 0.0;  // (4, 77)
-  Y[418] = 0.0;  // (4, 78)
-  Y[419] = 0.0;  // (4, 79)
-  Y[420] = 0.0;  // (4, 80)
-  Y[421] = 0.0;  // (4, 81)
-  Y[422] = 0.0;  // (4, 82)
-  Y[423] = 0.0;  // (4, 83)
-  Y[424] = 0.0;  // (4, 84)
-  Y[425] = 0.0;  // (5, 0)
-  Y[426] = 0.0;  // (5, 1)
-  Y[427] = 0.0;  // (5, 2)
-  Y[428] = 0.0;  // (5, 3)
-  Y[429] = 0.0;  // (5, 4)
-  Y[430] = 0.0;  // (5, 5)
-  Y[431] = 0.0;  // (5, 6)
-  Y[432] = 0.0;  // (5, 7)
-  Y[433] = 0.0;  // (5, 8)
-  Y[434] = 0.0;  // (5, 9)
-  Y[435] = 0.0;  // (5, 10)
-  Y[436] = 0.0;  // (5, 11)
-  Y[437] = 0.0;  // (5, 12)
-  Y[438] = 0.0;  // (5, 13)
-  Y[439] = 0.0;  // (5, 14)
-  Y[440] = 0.0;  // (5, 15)
-  Y[441] = 0.0;  // (5, 16)
-  Y[442] = 0.0;  // (5, 17)
-  Y[443] = 0.0;  // (5, 18)
-  Y[444] = 0.0;  // (5, 19)
-  Y[445] = 0.0;  // (5, 20)
-  Y[446] = 0.0;  // (5, 21)
-  Y[447] = 0.0;  // (5, 22)
-  Y[448] = 0.0;  // (5, 23)
-  Y[449] = 0.0;  // (5, 24)
-  Y[450] = 0.0;  // (5, 25)
-  Y[451] = 0.0;  // (5, 26)
-  Y[452] = 0.0;  // (5, 27)
-  Y[453] = 0.0;  // (5, 28)
+  for (int i = 383; i <= 453; ++i) Y[i] = 0.0;  // (4, 43) to (5, 28): zero
   Y[454] = t239;  // (5, 29)
   Y[455] = t255;  // (5, 30)
   Y[456] = t261;  // (5, 31)
@@ -1533,84 +1290,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[465] = t405;  // (5, 40)
   Y[466] = t434;  // (5, 41)
   Y[467] = t422;  // (5, 42)
-  Y[468] = 0.0;  // (5, 43)
-  Y[469] = 0.0;  // (5, 44)
-  Y[470] = 0.0;  // (5, 45)
-  Y[471] = 0.0;  // (5, 46)
-  Y[472] = 0.0;  // (5, 47)
-  Y[473] = 0.0;  // (5, 48)
-  Y[474] = 0.0;  // (5, 49)
-  Y[475] = 0.0;  // (5, 50)
-  Y[476] = 0.0;  // (5, 51)
-  Y[477] = 0.0;  // (5, 52)
-  Y[478] = 0.0;  // (5, 53)
-  Y[479] = 0.0;  // (5, 54)
-  Y[480] = 0.0;  // (5, 55)
-  Y[481] = 0.0;  // (5, 56)
-  Y[482] = 0.0;  // (5, 57)
-  Y[483] = 0.0;  // (5, 58)
-  Y[484] = 0.0;  // (5, 59)
-  Y[485] = 0.0;  // (5, 60)
-  Y[486] = 0.0;  // (5, 61)
-  Y[487] = 0.0;  // (5, 62)
-  Y[488] = 0.0;  // (5, 63)
-  Y[489] = 0.0;  // (5, 64)
-  Y[490] = 0.0;  // (5, 65)
-  Y[491] = 0.0;  // (5, 66)
-  Y[492] = 0.0;  // (5, 67)
-  Y[493] = 0.0;  // (5, 68)
-  Y[494] = 0.0;  // (5, 69)
-  Y[495] = 0.0;  // (5, 70)
-  Y[496] = 0.0;  // (5, 71)
-  Y[497] = 0.0;  // (5, 72)
-  Y[498] = 0.0;  // (5, 73)
-  Y[499] = 0.0;  // (5, 74)
-  Y[500] = 0.0;  // (5, 75)
-  Y[501] = 0.0;  // (5, 76)
-  Y[502] = 0.0;  // (5, 77)
-  Y[503] = 0.0;  // (5, 78)
-  Y[504] = 0.0;  // (5, 79)
-  Y[505] = 0.0;  // (5, 80)
-  Y[506] = 0.0;  // (5, 81)
-  Y[507] = 0.0;  // (5, 82)
-  Y[508] = 0.0;  // (5, 83)
-  Y[509] = 0.0;  // (5, 84)
-  Y[510] = 0.0;  // (6, 0)
-  Y[511] = 0.0;  // (6, 1)
-  Y[512] = 0.0;  // (6, 2)
-  Y[513] = 0.0;  // (6, 3)
-  Y[514] = 0.0;  // (6, 4)
-  Y[515] = 0.0;  // (6, 5)
-  Y[516] = 0.0;  // (6, 6)
-  Y[517] = 0.0;  // (6, 7)
-  Y[518] = 0.0;  // (6, 8)
-  Y[519] = 0.0;  // (6, 9)
-  Y[520] = 0.0;  // (6, 10)
-  Y[521] = 0.0;  // (6, 11)
-  Y[522] = 0.0;  // (6, 12)
-  Y[523] = 0.0;  // (6, 13)
-  Y[524] = 0.0;  // (6, 14)
-  Y[525] = 0.0;  // (6, 15)
-  Y[526] = 0.0;  // (6, 16)
-  Y[527] = 0.0;  // (6, 17)
-  Y[528] = 0.0;  // (6, 18)
-  Y[529] = 0.0;  // (6, 19)
-  Y[530] = 0.0;  // (6, 20)
-  Y[531] = 0.0;  // (6, 21)
-  Y[532] = 0.0;  // (6, 22)
-  Y[533] = 0.0;  // (6, 23)
-  Y[534] = 0.0;  // (6, 24)
-  Y[535] = 0.0;  // (6, 25)
-  Y[536] = 0.0;  // (6, 26)
-  Y[537] = 0.0;  // (6, 27)
-  Y[538] = 0.0;  // (6, 28)
-  Y[539] = 0.0;  // (6, 29)
-  Y[540] = 0.0;  // (6, 30)
-  Y[541] = 0.0;  // (6, 31)
-  Y[542] = 0.0;  // (6, 32)
-  Y[543] = 0.0;  // (6, 33)
-  Y[544] = 0.0;  // (6, 34)
-  Y[545] = 0.0;  // (6, 35)
+  for (int i = 468; i <= 545; ++i) Y[i] = 0.0;  // (5, 43) to (6, 35): zero
   Y[546] = t376;  // (6, 36)
   Y[547] = -(t356 - t355);  // (6, 37)
   Y[548] = -(t359 + t361);  // (6, 38)
@@ -1618,91 +1298,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[550] = -t377;  // (6, 40)
   Y[551] = t428;  // (6, 41)
   Y[552] = t454;  // (6, 42)
-  Y[553] = 0.0;  // (6, 43)
-  Y[554] = 0.0;  // (6, 44)
-  Y[555] = 0.0;  // (6, 45)
-  Y[556] = 0.0;  // (6, 46)
-  Y[557] = 0.0;  // (6, 47)
-  Y[558] = 0.0;  // (6, 48)
-  Y[559] = 0.0;  // (6, 49)
-  Y[560] = 0.0;  // (6, 50)
-  Y[561] = 0.0;  // (6, 51)
-  Y[562] = 0.0;  // (6, 52)
-  Y[563] = 0.0;  // (6, 53)
-  Y[564] = 0.0;  // (6, 54)
-  Y[565] = 0.0;  // (6, 55)
-  Y[566] = 0.0;  // (6, 56)
-  Y[567] = 0.0;  // (6, 57)
-  Y[568] = 0.0;  // (6, 58)
-  Y[569] = 0.0;  // (6, 59)
-  Y[570] = 0.0;  // (6, 60)
-  Y[571] = 0.0;  // (6, 61)
-  Y[572] = 0.0;  // (6, 62)
-  Y[573] = 0.0;  // (6, 63)
-  Y[574] = 0.0;  // (6, 64)
-  Y[575] = 0.0;  // (6, 65)
-  Y[576] = 0.0;  // (6, 66)
-  Y[577] = 0.0;  // (6, 67)
-  Y[578] = 0.0;  // (6, 68)
-  Y[579] = 0.0;  // (6, 69)
-  Y[580] = 0.0;  // (6, 70)
-  Y[581] = 0.0;  // (6, 71)
-  Y[582] = 0.0;  // (6, 72)
-  Y[583] = 0.0;  // (6, 73)
-  Y[584] = 0.0;  // (6, 74)
-  Y[585] = 0.0;  // (6, 75)
-  Y[586] = 0.0;  // (6, 76)
-  Y[587] = 0.0;  // (6, 77)
-  Y[588] = 0.0;  // (6, 78)
-  Y[589] = 0.0;  // (6, 79)
-  Y[590] = 0.0;  // (6, 80)
-  Y[591] = 0.0;  // (6, 81)
-  Y[592] = 0.0;  // (6, 82)
-  Y[593] = 0.0;  // (6, 83)
-  Y[594] = 0.0;  // (6, 84)
-  Y[595] = 0.0;  // (7, 0)
-  Y[596] = 0.0;  // (7, 1)
-  Y[597] = 0.0;  // (7, 2)
-  Y[598] = 0.0;  // (7, 3)
-  Y[599] = 0.0;  // (7, 4)
-  Y[600] = 0.0;  // (7, 5)
-  Y[601] = 0.0;  // (7, 6)
-  Y[602] = 0.0;  // (7, 7)
-  Y[603] = 0.0;  // (7, 8)
-  Y[604] = 0.0;  // (7, 9)
-  Y[605] = 0.0;  // (7, 10)
-  Y[606] = 0.0;  // (7, 11)
-  Y[607] = 0.0;  // (7, 12)
-  Y[608] = 0.0;  // (7, 13)
-  Y[609] = 0.0;  // (7, 14)
-  Y[610] = 0.0;  // (7, 15)
-  Y[611] = 0.0;  // (7, 16)
-  Y[612] = 0.0;  // (7, 17)
-  Y[613] = 0.0;  // (7, 18)
-  Y[614] = 0.0;  // (7, 19)
-  Y[615] = 0.0;  // (7, 20)
-  Y[616] = 0.0;  // (7, 21)
-  Y[617] = 0.0;  // (7, 22)
-  Y[618] = 0.0;  // (7, 23)
-  Y[619] = 0.0;  // (7, 24)
-  Y[620] = 0.0;  // (7, 25)
-  Y[621] = 0.0;  // (7, 26)
-  Y[622] = 0.0;  // (7, 27)
-  Y[623] = 0.0;  // (7, 28)
-  Y[624] = 0.0;  // (7, 29)
-  Y[625] = 0.0;  // (7, 30)
-  Y[626] = 0.0;  // (7, 31)
-  Y[627] = 0.0;  // (7, 32)
-  Y[628] = 0.0;  // (7, 33)
-  Y[629] = 0.0;  // (7, 34)
-  Y[630] = 0.0;  // (7, 35)
-  Y[631] = 0.0;  // (7, 36)
-  Y[632] = 0.0;  // (7, 37)
-  Y[633] = 0.0;  // (7, 38)
-  Y[634] = 0.0;  // (7, 39)
-  Y[635] = 0.0;  // (7, 40)
-  Y[636] = 0.0;  // (7, 41)
-  Y[637] = 0.0;  // (7, 42)
+  for (int i = 553; i <= 637; ++i) Y[i] = 0.0;  // (6, 43) to (7, 42): zero
   Y[638] = t483;  // (7, 43)
   Y[639] = -t482 + t477;  // (7, 44)
   Y[640] = t476 + t472;  // (7, 45)
@@ -1745,56 +1341,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[677] = -t882*c_right_shoulder_lift + t881*s_right_shoulder_lift;  // (7, 82)
   Y[678] = t902*s_right_shoulder_lift - t904*c_right_shoulder_lift;  // (7, 83)
   Y[679] = -c_right_shoulder_lift*t942 + s_right_shoulder_lift*t943;  // (7, 84)
-  Y[680] = 0.0;  // (8, 0)
-  Y[681] = 0.0;  // (8, 1)
-  Y[682] = 0.0;  // (8, 2)
-  Y[683] = 0.0;  // (8, 3)
-  Y[684] = 0.0;  // (8, 4)
-  Y[685] = 0.0;  // (8, 5)
-  Y[686] = 0.0;  // (8, 6)
-  Y[687] = 0.0;  // (8, 7)
-  Y[688] = 0.0;  // (8, 8)
-  Y[689] = 0.0;  // (8, 9)
-  Y[690] = 0.0;  // (8, 10)
-  Y[691] = 0.0;  // (8, 11)
-  Y[692] = 0.0;  // (8, 12)
-  Y[693] = 0.0;  // (8, 13)
-  Y[694] = 0.0;  // (8, 14)
-  Y[695] = 0.0;  // (8, 15)
-  Y[696] = 0.0;  // (8, 16)
-  Y[697] = 0.0;  // (8, 17)
-  Y[698] = 0.0;  // (8, 18)
-  Y[699] = 0.0;  // (8, 19)
-  Y[700] = 0.0;  // (8, 20)
-  Y[701] = 0.0;  // (8, 21)
-  Y[702] = 0.0;  // (8, 22)
-  Y[703] = 0.0;  // (8, 23)
-  Y[704] = 0.0;  // (8, 24)
-  Y[705] = 0.0;  // (8, 25)
-  Y[706] = 0.0;  // (8, 26)
-  Y[707] = 0.0;  // (8, 27)
-  Y[708] = 0.0;  // (8, 28)
-  Y[709] = 0.0;  // (8, 29)
-  Y[710] = 0.0;  // (8, 30)
-  Y[711] = 0.0;  // (8, 31)
-  Y[712] = 0.0;  // (8, 32)
-  Y[713] = 0.0;  // (8, 33)
-  Y[714] = 0.0;  // (8, 34)
-  Y[715] = 0.0;  // (8, 35)
-  Y[716] = 0.0;  // (8, 36)
-  Y[717] = 0.0;  // (8, 37)
-  Y[718] = 0.0;  // (8, 38)
-  Y[719] = 0.0;  // (8, 39)
-  Y[720] = 0.0;  // (8, 40)
-  Y[721] = 0.0;  // (8, 41)
-  Y[722] = 0.0;  // (8, 42)
-  Y[723] = 0.0;  // (8, 43)
-  Y[724] = 0.0;  // (8, 44)
-  Y[725] = 0.0;  // (8, 45)
-  Y[726] = 0.0;  // (8, 46)
-  Y[727] = 0.0;  // (8, 47)
-  Y[728] = 0.0;  // (8, 48)
-  Y[729] = 0.0;  // (8, 49)
+  for (int i = 680; i <= 729; ++i) Y[i] = 0.0;  // (8, 0) to (8, 49): zero
   Y[730] = t512;  // (8, 50)
   Y[731] = t494;  // (8, 51)
   Y[732] = t506;  // (8, 52)
@@ -1830,63 +1377,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[762] = t876;  // (8, 82)
   Y[763] = t911 + t913;  // (8, 83)
   Y[764] = t932 + t936;  // (8, 84)
-  Y[765] = 0.0;  // (9, 0)
-  Y[766] = 0.0;  // (9, 1)
-  Y[767] = 0.0;  // (9, 2)
-  Y[768] = 0.0;  // (9, 3)
-  Y[769] = 0.0;  // (9, 4)
-  Y[770] = 0.0;  // (9, 5)
-  Y[771] = 0.0;  // (9, 6)
-  Y[772] = 0.0;  // (9, 7)
-  Y[773] = 0.0;  // (9, 8)
-  Y[774] = 0.0;  // (9, 9)
-  Y[775] = 0.0;  // (9, 10)
-  Y[776] = 0.0;  // (9, 11)
-  Y[777] = 0.0;  // (9, 12)
-  Y[778] = 0.0;  // (9, 13)
-  Y[779] = 0.0;  // (9, 14)
-  Y[780] = 0.0;  // (9, 15)
-  Y[781] = 0.0;  // (9, 16)
-  Y[782] = 0.0;  // (9, 17)
-  Y[783] = 0.0;  // (9, 18)
-  Y[784] = 0.0;  // (9, 19)
-  Y[785] = 0.0;  // (9, 20)
-  Y[786] = 0.0;  // (9, 21)
-  Y[787] = 0.0;  // (9, 22)
-  Y[788] = 0.0;  // (9, 23)
-  Y[789] = 0.0;  // (9, 24)
-  Y[790] = 0.0;  // (9, 25)
-  Y[791] = 0.0;  // (9, 26)
-  Y[792] = 0.0;  // (9, 27)
-  Y[793] = 0.0;  // (9, 28)
-  Y[794] = 0.0;  // (9, 29)
-  Y[795] = 0.0;  // (9, 30)
-  Y[796] = 0.0;  // (9, 31)
-  Y[797] = 0.0;  // (9, 32)
-  Y[798] = 0.0;  // (9, 33)
-  Y[799] = 0.0;  // (9, 34)
-  Y[800] = 0.0;  // (9, 35)
-  Y[801] = 0.0;  // (9, 36)
-  Y[802] = 0.0;  // (9, 37)
-  Y[803] = 0.0;  // (9, 38)
-  Y[804] = 0.0;  // (9, 39)
-  Y[805] = 0.0;  // (9, 40)
-  Y[806] = 0.0;  // (9, 41)
-  Y[807] = 0.0;  // (9, 42)
-  Y[808] = 0.0;  // (9, 43)
-  Y[809] = 0.0;  // (9, 44)
-  Y[810] = 0.0;  // (9, 45)
-  Y[811] = 0.0;  // (9, 46)
-  Y[812] = 0.0;  // (9, 47)
-  Y[813] = 0.0;  // (9, 48)
-  Y[814] = 0.0;  // (9, 49)
-  Y[815] = 0.0;  // (9, 50)
-  Y[816] = 0.0;  // (9, 51)
-  Y[817] = 0.0;  // (9, 52)
-  Y[818] = 0.0;  // (9, 53)
-  Y[819] = 0.0;  // (9, 54)
-  Y[820] = 0.0;  // (9, 55)
-  Y[821] = 0.0;  // (9, 56)
+  for (int i = 765; i <= 821; ++i) Y[i] = 0.0;  // (9, 0) to (9, 56): zero
   Y[822] = t591;  // (9, 57)
   Y[823] = t554;  // (9, 58)
   Y[824] = t555;  // (9, 59)
@@ -1915,70 +1406,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[847] = t876;  // (9, 82)
   Y[848] = t912 + t911;  // (9, 83)
   Y[849] = t932 + t935;  // (9, 84)
-  Y[850] = 0.0;  // (10, 0)
-  Y[851] = 0.0;  // (10, 1)
-  Y[852] = 0.0;  // (10, 2)
-  Y[853] = 0.0;  // (10, 3)
-  Y[854] = 0.0;  // (10, 4)
-  Y[855] = 0.0;  // (10, 5)
-  Y[856] = 0.0;  // (10, 6)
-  Y[857] = 0.0;  // (10, 7)
-  Y[858] = 0.0;  // (10, 8)
-  Y[859] = 0.0;  // (10, 9)
-  Y[860] = 0.0;  // (10, 10)
-  Y[861] = 0.0;  // (10, 11)
-  Y[862] = 0.0;  // (10, 12)
-  Y[863] = 0.0;  // (10, 13)
-  Y[864] = 0.0;  // (10, 14)
-  Y[865] = 0.0;  // (10, 15)
-  Y[866] = 0.0;  // (10, 16)
-  Y[867] = 0.0;  // (10, 17)
-  Y[868] = 0.0;  // (10, 18)
-  Y[869] = 0.0;  // (10, 19)
-  Y[870] = 0.0;  // (10, 20)
-  Y[871] = 0.0;  // (10, 21)
-  Y[872] = 0.0;  // (10, 22)
-  Y[873] = 0.0;  // (10, 23)
-  Y[874] = 0.0;  // (10, 24)
-  Y[875] = 0.0;  // (10, 25)
-  Y[876] = 0.0;  // (10, 26)
-  Y[877] = 0.0;  // (10, 27)
-  Y[878] = 0.0;  // (10, 28)
-  Y[879] = 0.0;  // (10, 29)
-  Y[880] = 0.0;  // (10, 30)
-  Y[881] = 0.0;  // (10, 31)
-  Y[882] = 0.0;  // (10, 32)
-  Y[883] = 0.0;  // (10, 33)
-  Y[884] = 0.0;  // (10, 34)
-  Y[885] = 0.0;  // (10, 35)
-  Y[886] = 0.0;  // (10, 36)
-  Y[887] = 0.0;  // (10, 37)
-  Y[888] = 0.0;  // (10, 38)
-  Y[889] = 0.0;  // (10, 39)
-  Y[890] = 0.0;  // (10, 40)
-  Y[891] = 0.0;  // (10, 41)
-  Y[892] = 0.0;  // (10, 42)
-  Y[893] = 0.0;  // (10, 43)
-  Y[894] = 0.0;  // (10, 44)
-  Y[895] = 0.0;  // (10, 45)
-  Y[896] = 0.0;  // (10, 46)
-  Y[897] = 0.0;  // (10, 47)
-  Y[898] = 0.0;  // (10, 48)
-  Y[899] = 0.0;  // (10, 49)
-  Y[900] = 0.0;  // (10, 50)
-  Y[901] = 0.0;  // (10, 51)
-  Y[902] = 0.0;  // (10, 52)
-  Y[903] = 0.0;  // (10, 53)
-  Y[904] = 0.0;  // (10, 54)
-  Y[905] = 0.0;  // (10, 55)
-  Y[906] = 0.0;  // (10, 56)
-  Y[907] = 0.0;  // (10, 57)
-  Y[908] = 0.0;  // (10, 58)
-  Y[909] = 0.0;  // (10, 59)
-  Y[910] = 0.0;  // (10, 60)
-  Y[911] = 0.0;  // (10, 61)
-  Y[912] = 0.0;  // (10, 62)
-  Y[913] = 0.0;  // (10, 63)
+  for (int i = 850; i <= 913; ++i) Y[i] = 0.0;  // (10, 0) to (10, 63): zero
   Y[914] = t606;  // (10, 64)
   Y[915] = t629;  // (10, 65)
   Y[916] = t631;  // (10, 66)
@@ -2000,77 +1428,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[932] = t876;  // (10, 82)
   Y[933] = t912;  // (10, 83)
   Y[934] = t934 + t932;  // (10, 84)
-  Y[935] = 0.0;  // (11, 0)
-  Y[936] = 0.0;  // (11, 1)
-  Y[937] = 0.0;  // (11, 2)
-  Y[938] = 0.0;  // (11, 3)
-  Y[939] = 0.0;  // (11, 4)
-  Y[940] = 0.0;  // (11, 5)
-  Y[941] = 0.0;  // (11, 6)
-  Y[942] = 0.0;  // (11, 7)
-  Y[943] = 0.0;  // (11, 8)
-  Y[944] = 0.0;  // (11, 9)
-  Y[945] = 0.0;  // (11, 10)
-  Y[946] = 0.0;  // (11, 11)
-  Y[947] = 0.0;  // (11, 12)
-  Y[948] = 0.0;  // (11, 13)
-  Y[949] = 0.0;  // (11, 14)
-  Y[950] = 0.0;  // (11, 15)
-  Y[951] = 0.0;  // (11, 16)
-  Y[952] = 0.0;  // (11, 17)
-  Y[953] = 0.0;  // (11, 18)
-  Y[954] = 0.0;  // (11, 19)
-  Y[955] = 0.0;  // (11, 20)
-  Y[956] = 0.0;  // (11, 21)
-  Y[957] = 0.0;  // (11, 22)
-  Y[958] = 0.0;  // (11, 23)
-  Y[959] = 0.0;  // (11, 24)
-  Y[960] = 0.0;  // (11, 25)
-  Y[961] = 0.0;  // (11, 26)
-  Y[962] = 0.0;  // (11, 27)
-  Y[963] = 0.0;  // (11, 28)
-  Y[964] = 0.0;  // (11, 29)
-  Y[965] = 0.0;  // (11, 30)
-  Y[966] = 0.0;  // (11, 31)
-  Y[967] = 0.0;  // (11, 32)
-  Y[968] = 0.0;  // (11, 33)
-  Y[969] = 0.0;  // (11, 34)
-  Y[970] = 0.0;  // (11, 35)
-  Y[971] = 0.0;  // (11, 36)
-  Y[972] = 0.0;  // (11, 37)
-  Y[973] = 0.0;  // (11, 38)
-  Y[974] = 0.0;  // (11, 39)
-  Y[975] = 0.0;  // (11, 40)
-  Y[976] = 0.0;  // (11, 41)
-  Y[977] = 0.0;  // (11, 42)
-  Y[978] = 0.0;  // (11, 43)
-  Y[979] = 0.0;  // (11, 44)
-  Y[980] = 0.0;  // (11, 45)
-  Y[981] = 0.0;  // (11, 46)
-  Y[982] = 0.0;  // (11, 47)
-  Y[983] = 0.0;  // (11, 48)
-  Y[984] = 0.0;  // (11, 49)
-  Y[985] = 0.0;  // (11, 50)
-  Y[986] = 0.0;  // (11, 51)
-  Y[987] = 0.0;  // (11, 52)
-  Y[988] = 0.0;  // (11, 53)
-  Y[989] = 0.0;  // (11, 54)
-  Y[990] = 0.0;  // (11, 55)
-  Y[991] = 0.0;  // (11, 56)
-  Y[992] = 0.0;  // (11, 57)
-  Y[993] = 0.0;  // (11, 58)
-  Y[994] = 0.0;  // (11, 59)
-  Y[995] = 0.0;  // (11, 60)
-  Y[996] = 0.0;  // (11, 61)
-  Y[997] = 0.0;  // (11, 62)
-  Y[998] = 0.0;  // (11, 63)
-  Y[999] = 0.0;  // (11, 64)
-  Y[1000] = 0.0;  // (11, 65)
-  Y[1001] = 0.0;  // (11, 66)
-  Y[1002] = 0.0;  // (11, 67)
-  Y[1003] = 0.0;  // (11, 68)
-  Y[1004] = 0.0;  // (11, 69)
-  Y[1005] = 0.0;  // (11, 70)
+  for (int i = 935; i <= 1005; ++i) Y[i] = 0.0;  // (11, 0) to (11, 70): zero
   Y[1006] = t745;  // (11, 71)
   Y[1007] = t714;  // (11, 72)
   Y[1008] = t738;  // (11, 73)
@@ -2085,84 +1443,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[1017] = t878;  // (11, 82)
   Y[1018] = t884;  // (11, 83)
   Y[1019] = t937;  // (11, 84)
-  Y[1020] = 0.0;  // (12, 0)
-  Y[1021] = 0.0;  // (12, 1)
-  Y[1022] = 0.0;  // (12, 2)
-  Y[1023] = 0.0;  // (12, 3)
-  Y[1024] = 0.0;  // (12, 4)
-  Y[1025] = 0.0;  // (12, 5)
-  Y[1026] = 0.0;  // (12, 6)
-  Y[1027] = 0.0;  // (12, 7)
-  Y[1028] = 0.0;  // (12, 8)
-  Y[1029] = 0.0;  // (12, 9)
-  Y[1030] = 0.0;  // (12, 10)
-  Y[1031] = 0.0;  // (12, 11)
-  Y[1032] = 0.0;  // (12, 12)
-  Y[1033] = 0.0;  // (12, 13)
-  Y[1034] = 0.0;  // (12, 14)
-  Y[1035] = 0.0;  // (12, 15)
-  Y[1036] = 0.0;  // (12, 16)
-  Y[1037] = 0.0;  // (12, 17)
-  Y[1038] = 0.0;  // (12, 18)
-  Y[1039] = 0.0;  // (12, 19)
-  Y[1040] = 0.0;  // (12, 20)
-  Y[1041] = 0.0;  // (12, 21)
-  Y[1042] = 0.0;  // (12, 22)
-  Y[1043] = 0.0;  // (12, 23)
-  Y[1044] = 0.0;  // (12, 24)
-  Y[1045] = 0.0;  // (12, 25)
-  Y[1046] = 0.0;  // (12, 26)
-  Y[1047] = 0.0;  // (12, 27)
-  Y[1048] = 0.0;  // (12, 28)
-  Y[1049] = 0.0;  // (12, 29)
-  Y[1050] = 0.0;  // (12, 30)
-  Y[1051] = 0.0;  // (12, 31)
-  Y[1052] = 0.0;  // (12, 32)
-  Y[1053] = 0.0;  // (12, 33)
-  Y[1054] = 0.0;  // (12, 34)
-  Y[1055] = 0.0;  // (12, 35)
-  Y[1056] = 0.0;  // (12, 36)
-  Y[1057] = 0.0;  // (12, 37)
-  Y[1058] = 0.0;  // (12, 38)
-  Y[1059] = 0.0;  // (12, 39)
-  Y[1060] = 0.0;  // (12, 40)
-  Y[1061] = 0.0;  // (12, 41)
-  Y[1062] = 0.0;  // (12, 42)
-  Y[1063] = 0.0;  // (12, 43)
-  Y[1064] = 0.0;  // (12, 44)
-  Y[1065] = 0.0;  // (12, 45)
-  Y[1066] = 0.0;  // (12, 46)
-  Y[1067] = 0.0;  // (12, 47)
-  Y[1068] = 0.0;  // (12, 48)
-  Y[1069] = 0.0;  // (12, 49)
-  Y[1070] = 0.0;  // (12, 50)
-  Y[1071] = 0.0;  // (12, 51)
-  Y[1072] = 0.0;  // (12, 52)
-  Y[1073] = 0.0;  // (12, 53)
-  Y[1074] = 0.0;  // (12, 54)
-  Y[1075] = 0.0;  // (12, 55)
-  Y[1076] = 0.0;  // (12, 56)
-  Y[1077] = 0.0;  // (12, 57)
-  Y[1078] = 0.0;  // (12, 58)
-  Y[1079] = 0.0;  // (12, 59)
-  Y[1080] = 0.0;  // (12, 60)
-  Y[1081] = 0.0;  // (12, 61)
-  Y[1082] = 0.0;  // (12, 62)
-  Y[1083] = 0.0;  // (12, 63)
-  Y[1084] = 0.0;  // (12, 64)
-  Y[1085] = 0.0;  // (12, 65)
-  Y[1086] = 0.0;  // (12, 66)
-  Y[1087] = 0.0;  // (12, 67)
-  Y[1088] = 0.0;  // (12, 68)
-  Y[1089] = 0.0;  // (12, 69)
-  Y[1090] = 0.0;  // (12, 70)
-  Y[1091] = 0.0;  // (12, 71)
-  Y[1092] = 0.0;  // (12, 72)
-  Y[1093] = 0.0;  // (12, 73)
-  Y[1094] = 0.0;  // (12, 74)
-  Y[1095] = 0.0;  // (12, 75)
-  Y[1096] = 0.0;  // (12, 76)
-  Y[1097] = 0.0;  // (12, 77)
+  for (int i = 1020; i <= 1097; ++i) Y[i] = 0.0;  // (12, 0) to (12, 77): zero
   Y[1098] = t817;  // (12, 78)
   Y[1099] = t834;  // (12, 79)
   Y[1100] = t855;  // (12, 80)
@@ -2238,15 +1519,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t28 = t27*k0;
   const double t29 = t1*t1;
   const double t30 = t29*k0;
-  const double t31 = -(k0*(s_left_shoulder_pan*t6*t10 + (t21 + t23)*c_left_shoulder_pan) - t28*c_left_shoulder_pan)
-      - c_left_shoulder_pan*t30 + (s_left_shoulder_pan*t13*t2 + c_left_shoulder_pan*(t19 + t22))*k0;
+  const double t31 = (s_left_shoulder_pan*t13*t2 + c_left_shoulder_pan*(t19 + t22))*k0 - c_left_shoulder_pan*t30
+      - (k0*(s_left_shoulder_pan*t6*t10 + (t21 + t23)*c_left_shoulder_pan) - t28*c_left_shoulder_pan);
   const double t32 = qdd_r[1]*k0;
   const double t33 = t6*t10;
   const double t34 = t10*t10;
   const double t35 = t13*t2;
   const double t36 = t2*t2;
-  const double t37 = -(t28*s_left_shoulder_pan + (-c_left_shoulder_pan*t33 + s_left_shoulder_pan*(-t34 + t24))*k0)
-      + (-c_left_shoulder_pan*t35 + s_left_shoulder_pan*(t20 - t36))*k0 + s_left_shoulder_pan*t30;
+  const double t37 = (-c_left_shoulder_pan*t35 + s_left_shoulder_pan*(t20 - t36))*k0 + s_left_shoulder_pan*t30
+      - (t28*s_left_shoulder_pan + (-c_left_shoulder_pan*t33 + s_left_shoulder_pan*(-t34 + t24))*k0);
   const double t38 = qd_r[2] + qd[2];
   const double t39 = s_left_shoulder_lift*t2 + c_left_shoulder_lift*t0;
   const double t40 = -c_left_shoulder_lift*t14 + t38*t39;
@@ -2263,7 +1544,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t51 = t6 + t49;
   const double t52 = t51*t46;
   const double t53 = s_left_shoulder_lift*t52;
-  const double t54 = -s_left_shoulder_pan*(c_left_shoulder_lift*t40 + t44) + c_left_shoulder_pan*t45
+  const double t54 = c_left_shoulder_pan*t45 - s_left_shoulder_pan*(c_left_shoulder_lift*t40 + t44)
       - (c_left_shoulder_pan*t48 - s_left_shoulder_pan*(c_left_shoulder_lift*t50 + t53));
   const double t55 = -t16*c_left_shoulder_lift + qdd_r[1]*s_left_shoulder_lift;
   const double t56 = t16*s_left_shoulder_lift + qdd_r[1]*c_left_shoulder_lift;
@@ -2282,9 +1563,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t69 = t46*t46;
   const double t70 = t47*t47;
   const double t71 = t69 - t70;
-  const double t72 = -(-t59*s_left_shoulder_lift + c_left_shoulder_lift*t61)*s_left_shoulder_pan
-      + c_left_shoulder_pan*t64 - (-(c_left_shoulder_lift*t66 - t68*s_left_shoulder_lift)*s_left_shoulder_pan
-                                   + c_left_shoulder_pan*t71);
+  const double t72 = c_left_shoulder_pan*t64 - (-t59*s_left_shoulder_lift + c_left_shoulder_lift*t61)*
+      s_left_shoulder_pan - (-(c_left_shoulder_lift*t66 - t68*s_left_shoulder_lift)*s_left_shoulder_pan
+                             + c_left_shoulder_pan*t71);
   const double t73 = qdd_r[2] + t17;
   const double t74 = t73*c_left_shoulder_lift;
   const double t75 = -t67;
@@ -2300,9 +1581,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t85 = -t62 + t84;
   const double t86 = -t58;
   const double t87 = t86 + t40;
-  const double t88 = -(c_left_shoulder_pan*t76 - s_left_shoulder_pan*
-                       (-s_left_shoulder_lift*t78 + c_left_shoulder_lift*t81))
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t83 - t85*s_left_shoulder_lift) + c_left_shoulder_pan*t87;
+  const double t88 = c_left_shoulder_pan*t87 - s_left_shoulder_pan*(c_left_shoulder_lift*t83 - t85*s_left_shoulder_lift)
+      - (c_left_shoulder_pan*t76 - s_left_shoulder_pan*(-s_left_shoulder_lift*t78 + c_left_shoulder_lift*t81));
   const double t89 = t73*s_left_shoulder_lift;
   const double t90 = t70 - t77;
   const double t91 = t79 + t48;
@@ -2310,11 +1590,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t93 = t82 + t45;
   const double t94 = -t84 + t63;
   const double t95 = -t43 + t60;
-  const double t96 = -(-s_left_shoulder_pan*(c_left_shoulder_lift*t90 - s_left_shoulder_lift*t91)
-                       + c_left_shoulder_pan*t92) - (-t93*s_left_shoulder_lift + c_left_shoulder_lift*t94)*
-      s_left_shoulder_pan + c_left_shoulder_pan*t95;
-  const double t97 = t73*c_left_shoulder_pan + 0.25*(-(t25 - s_left_shoulder_pan*(-t53 + c_left_shoulder_lift*t67))
-                                                     + t26 - s_left_shoulder_pan*(-t44 + t58*c_left_shoulder_lift));
+  const double t96 = c_left_shoulder_pan*t95 - (-t93*s_left_shoulder_lift + c_left_shoulder_lift*t94)*
+      s_left_shoulder_pan - (-s_left_shoulder_pan*(c_left_shoulder_lift*t90 - s_left_shoulder_lift*t91)
+                             + c_left_shoulder_pan*t92);
+  const double t97 = t73*c_left_shoulder_pan + 0.25*(t26 - s_left_shoulder_pan*(-t44 + t58*c_left_shoulder_lift)
+                                                     - (t25 - s_left_shoulder_pan*(-t53 + c_left_shoulder_lift*t67)));
   const double t98 = -s_left_shoulder_pan*k2;
   const double t99 = k1*t17 + t98;
   const double t100 = s_left_shoulder_lift*t99;
@@ -2328,8 +1608,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t108 = -t106 + t107;
   const double t109 = c_left_shoulder_pan*k2;
   const double t110 = -t109*s_left_shoulder_lift;
-  const double t111 = c_left_shoulder_pan*(-(-t101 + t103)*k3 + t108)
-      + (c_left_shoulder_pan*(t101 - t103) + s_left_shoulder_pan*t66)*k0 - s_left_shoulder_pan*(t110 - t66*k3);
+  const double t111 = c_left_shoulder_pan*(-(-t101 + t103)*k3 + t108) - s_left_shoulder_pan*(t110 - t66*k3)
+      + (c_left_shoulder_pan*(t101 - t103) + s_left_shoulder_pan*t66)*k0;
   const double t112 = t1*t1;
   const double t113 = t30 + t112*k3;
   const double t114 = c_left_shoulder_lift*t113;
@@ -2337,13 +1617,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t116 = (t63 + t84)*c_left_shoulder_lift;
   const double t117 = t45 + t3;
   const double t118 = s_left_shoulder_lift*t117;
-  const double t119 = -t111 + c_left_shoulder_pan*(t115 - k3*(-t116 + t118)) - s_left_shoulder_pan*(t110 - k3*t61)
-      + k0*(c_left_shoulder_pan*(-t118 + t116) + s_left_shoulder_pan*t61);
+  const double t119 = c_left_shoulder_pan*(t115 - k3*(-t116 + t118)) - s_left_shoulder_pan*(t110 - k3*t61)
+      + k0*(c_left_shoulder_pan*(-t118 + t116) + s_left_shoulder_pan*t61) - t111;
   const double t120 = t16*k1;
   const double t121 = t109 + t120;
   const double t122 = -t121*s_left_shoulder_lift;
   const double t123 = (t89*c_left_shoulder_pan + s_left_shoulder_pan*t56)*k0 + c_left_shoulder_pan*(t100 + t89*k3)
-      + 0.25*t119 - s_left_shoulder_pan*(-k3*t56 + t122);
+      - s_left_shoulder_pan*(-k3*t56 + t122) + 0.25*t119;
   const double t124 = c_left_shoulder_lift*t99;
   const double t125 = c_left_shoulder_lift*t121;
   const double t126 = t105*s_left_shoulder_lift;
@@ -2360,9 +1640,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t136 = (t62 + t84)*s_left_shoulder_lift;
   const double t137 = s_left_shoulder_lift*t113;
   const double t138 = t127 + t137;
-  const double t139 = -t133 - s_left_shoulder_pan*(t131 - k3*t134)
-      + (s_left_shoulder_pan*t134 + c_left_shoulder_pan*(t135 - t136))*k0
-      + c_left_shoulder_pan*(-(-t135 + t136)*k3 + t138);
+  const double t139 = (s_left_shoulder_pan*t134 + c_left_shoulder_pan*(t135 - t136))*k0
+      - s_left_shoulder_pan*(t131 - k3*t134) + c_left_shoulder_pan*(-(-t135 + t136)*k3 + t138) - t133;
   const double t140 = (-s_left_shoulder_pan*t55 + c_left_shoulder_pan*t74)*k0 + c_left_shoulder_pan*(t74*k3 + t124)
       - s_left_shoulder_pan*(-t125 + k3*t55) + 0.25*t139;
   const double t141 = -s_left_elbow*t39 + t41*c_left_elbow;
@@ -2387,9 +1666,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t160 = c_left_elbow*t153 + t159;
   const double t161 = t154*t152;
   const double t162 = t141*t146;
-  const double t163 = -s_left_shoulder_pan*(c_left_shoulder_lift*t148 - t150*s_left_shoulder_lift)
-      - (-s_left_shoulder_pan*(-s_left_shoulder_lift*t158 + c_left_shoulder_lift*t160) + c_left_shoulder_pan*t161)
-      + c_left_shoulder_pan*t162;
+  const double t163 = c_left_shoulder_pan*t162 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t148 - t150*s_left_shoulder_lift) - (-s_left_shoulder_pan*
+      (-s_left_shoulder_lift*t158 + c_left_shoulder_lift*t160) + c_left_shoulder_pan*t161);
   const double t164 = s_left_elbow*t56 + c_left_elbow*t55;
   const double t165 = c_left_elbow*t164;
   const double t166 = s_left_elbow*t164;
@@ -2414,9 +1693,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t185 = t141*t141;
   const double t186 = t146*t146;
   const double t187 = t185 - t186;
-  const double t188 = -(-s_left_shoulder_pan*(t174*c_left_shoulder_lift - t175*s_left_shoulder_lift)
-                        + c_left_shoulder_pan*t178) - (c_left_shoulder_lift*t183 - s_left_shoulder_lift*t184)*
-      s_left_shoulder_pan + c_left_shoulder_pan*t187;
+  const double t188 = c_left_shoulder_pan*t187 - (c_left_shoulder_lift*t183 - s_left_shoulder_lift*t184)*
+      s_left_shoulder_pan - (-s_left_shoulder_pan*(t174*c_left_shoulder_lift - t175*s_left_shoulder_lift)
+                             + c_left_shoulder_pan*t178);
   const double t189 = t73 + qdd_r[3];
   const double t190 = s_left_elbow*t189;
   const double t191 = t190*s_left_shoulder_lift;
@@ -2439,9 +1718,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t208 = t206*c_left_elbow + s_left_elbow*t204;
   const double t209 = -t179;
   const double t210 = t209 + t147;
-  const double t211 = -(c_left_shoulder_pan*t197 - s_left_shoulder_pan*
-                        (-t202*s_left_shoulder_lift + t203*c_left_shoulder_lift))
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t207 - s_left_shoulder_lift*t208) + c_left_shoulder_pan*t210;
+  const double t211 = c_left_shoulder_pan*t210 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t207 - s_left_shoulder_lift*t208) - (c_left_shoulder_pan*t197
+      - s_left_shoulder_pan*(-t202*s_left_shoulder_lift + t203*c_left_shoulder_lift));
   const double t212 = t193*s_left_shoulder_lift;
   const double t213 = c_left_shoulder_lift*t190;
   const double t214 = -t212 - t213;
@@ -2466,15 +1745,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t231 = t157 + s_left_elbow*t172;
   const double t232 = -t145 + t179*c_left_elbow;
   const double t233 = t179*s_left_elbow + t149;
-  const double t234 = -(-s_left_shoulder_pan*(t230*c_left_shoulder_lift - s_left_shoulder_lift*t231) + t25) + t26
-      - s_left_shoulder_pan*(t232*c_left_shoulder_lift - t233*s_left_shoulder_lift);
+  const double t234 = t26 - s_left_shoulder_pan*(t232*c_left_shoulder_lift - t233*s_left_shoulder_lift)
+      - (-s_left_shoulder_pan*(t230*c_left_shoulder_lift - s_left_shoulder_lift*t231) + t25);
   const double t235 = t205 + t186;
   const double t236 = t162 + t3;
   const double t237 = s_left_elbow*t235 + t236*c_left_elbow;
-  const double t238 = k4*(t42*t42 + t39*t39) + t127 + t137;
+  const double t238 = k4*(t42*t42 + t39*t39) + (t127 + t137);
   const double t239 = -s_left_elbow*t238;
   const double t240 = -t107;
-  const double t241 = t117*k4 + t240 + t114;
+  const double t241 = t117*k4 + (t240 + t114);
   const double t242 = c_left_elbow*t241;
   const double t243 = -(t239 + t242);
   const double t244 = -t237*k4 + t243;
@@ -2485,27 +1764,27 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t249 = c_left_elbow*t247 + s_left_elbow*t248;
   const double t250 = t249*s_left_shoulder_lift;
   const double t251 = (-s_left_elbow*t247 + c_left_elbow*t248)*c_left_shoulder_lift;
-  const double t252 = t240 + t102*k4 + t106;
+  const double t252 = t240 + t106 + t102*k4;
   const double t253 = t126 + t127 + (t51*t51 + t47*t47)*k4;
   const double t254 = t252*c_left_elbow - s_left_elbow*t253;
   const double t255 = -t254;
   const double t256 = -t249*k4;
   const double t257 = t65*k4;
-  const double t258 = t51*t46*k4 + t109;
+  const double t258 = t51*k4*t46 + t109;
   const double t259 = t257 + t258;
   const double t260 = s_left_elbow*t259;
   const double t261 = c_left_elbow*t259;
   const double t262 = t261 + t171*k4;
   const double t263 = k0*(c_left_shoulder_pan*(-t250 + t251) + s_left_shoulder_pan*t171)
-      + c_left_shoulder_pan*(-(-t251 + t250)*k3 + t255 + t256) - (-c_left_shoulder_lift*t260 - t262*s_left_shoulder_lift
-      - t171*k3)*s_left_shoulder_pan;
-  const double t264 = t60*k4 + (t109 + t41*t42*k4);
+      + c_left_shoulder_pan*(t255 + t256 - (-t251 + t250)*k3) + (c_left_shoulder_lift*t260 + t171*k3
+      + t262*s_left_shoulder_lift)*s_left_shoulder_pan;
+  const double t264 = t60*k4 + (t109 + t41*(t42*k4));
   const double t265 = s_left_elbow*t264;
   const double t266 = c_left_elbow*t264;
   const double t267 = k4*t182 + t266;
   const double t268 = c_left_shoulder_pan*(t244 - (-t245 + t246)*k3)
-      + (s_left_shoulder_pan*t182 + c_left_shoulder_pan*(-t246 + t245))*k0 - t263
-      - s_left_shoulder_pan*(-t265*c_left_shoulder_lift - k3*t182 - s_left_shoulder_lift*t267);
+      + (s_left_shoulder_pan*t182 + c_left_shoulder_pan*(-t246 + t245))*k0
+      + s_left_shoulder_pan*(t265*c_left_shoulder_lift + k3*t182 + s_left_shoulder_lift*t267) - t263;
   const double t269 = -s_left_elbow*t124;
   const double t270 = -t73*k4 - t100;
   const double t271 = c_left_elbow*t270;
@@ -2516,9 +1795,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t276 = s_left_elbow*t275;
   const double t277 = c_left_elbow*t275;
   const double t278 = t277 + k4*t167;
-  const double t279 = 0.25*t268 + c_left_shoulder_pan*(t273 - k3*t214)
-      + (s_left_shoulder_pan*t167 + c_left_shoulder_pan*(t213 + t212))*k0
-      - s_left_shoulder_pan*(-c_left_shoulder_lift*t276 - k3*t167 - t278*s_left_shoulder_lift);
+  const double t279 = 0.25*t268 + (c_left_shoulder_pan*(t273 - k3*t214)
+                                   + (s_left_shoulder_pan*t167 + c_left_shoulder_pan*(t213 + t212))*k0
+                                   + s_left_shoulder_pan*(c_left_shoulder_lift*t276 + k3*t167
+                                                          + t278*s_left_shoulder_lift));
   const double t280 = s_left_elbow*t270 + c_left_elbow*t124;
   const double t281 = t280 - s_left_elbow*k4*t189;
   const double t282 = t196 - t153;
@@ -2531,9 +1811,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t289 = t252*s_left_elbow;
   const double t290 = c_left_elbow*t253;
   const double t291 = t289 + t290;
-  const double t292 = -s_left_shoulder_pan*(-t283*s_left_shoulder_lift - c_left_shoulder_lift*t261 - k3*t282)
+  const double t292 = s_left_shoulder_pan*(t283*s_left_shoulder_lift + (c_left_shoulder_lift*t261 + k3*t282))
       + (c_left_shoulder_pan*(t285 - t287) + s_left_shoulder_pan*t282)*k0
-      + c_left_shoulder_pan*(t288 - (-t285 + t287)*k3 + t291);
+      + c_left_shoulder_pan*(t288 + t291 - (-t285 + t287)*k3);
   const double t293 = -t147 + t209;
   const double t294 = -t265 + t293*k4;
   const double t295 = t185 + t205;
@@ -2544,23 +1824,23 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t300 = -k4*t296 + t299;
   const double t301 = s_left_shoulder_lift*t296;
   const double t302 = c_left_shoulder_lift*(t220 - s_left_elbow*t295);
-  const double t303 = -t292 - s_left_shoulder_pan*(-c_left_shoulder_lift*t266 - s_left_shoulder_lift*t294 - t293*k3)
+  const double t303 = s_left_shoulder_pan*(c_left_shoulder_lift*t266 + t293*k3 + s_left_shoulder_lift*t294)
       + c_left_shoulder_pan*(t300 - (t301 - t302)*k3) + (c_left_shoulder_pan*(t302 - t301) + s_left_shoulder_pan*t293)*
-      k0;
+      k0 - t292;
   const double t304 = -t276 - k4*t164;
-  const double t305 = c_left_shoulder_pan*(-(t191 - t194)*k3 + t281) + t303*0.25
+  const double t305 = c_left_shoulder_pan*(-(t191 - t194)*k3 + t281)
       + (c_left_shoulder_pan*t195 - s_left_shoulder_pan*t164)*k0
-      - s_left_shoulder_pan*(-t304*s_left_shoulder_lift + k3*t164 - c_left_shoulder_lift*t277);
+      - s_left_shoulder_pan*(k3*t164 - c_left_shoulder_lift*t277 - t304*s_left_shoulder_lift) + t303*0.25;
   const double t306 = c_left_wrist_1*t152;
   const double t307 = t154*s_left_wrist_1;
   const double t308 = t306 + t307;
   const double t309 = s_left_wrist_1*t152 - t154*c_left_wrist_1;
   const double t310 = t308*t309;
   const double t311 = qd[4] - qd_r[4];
-  const double t312 = t311 + t51 + t151;
+  const double t312 = t311 + t151 + t51;
   const double t313 = t309*t312;
   const double t314 = t313*s_left_wrist_1;
-  const double t315 = t170*s_left_wrist_1 + c_left_wrist_1*t153 + t308*t311;
+  const double t315 = t170*s_left_wrist_1 + t308*t311 + c_left_wrist_1*t153;
   const double t316 = -t314 + c_left_wrist_1*t315;
   const double t317 = t313*c_left_wrist_1;
   const double t318 = t317 + s_left_wrist_1*t315;
@@ -2572,8 +1852,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t324 = -t141*c_left_wrist_1 + t146*s_left_wrist_1;
   const double t325 = t323*t324;
   const double t326 = qd[4] + qd_r[4];
-  const double t327 = t181*s_left_wrist_1 + c_left_wrist_1*t147 + t323*t326;
-  const double t328 = t42 + t142 + t326;
+  const double t327 = t181*s_left_wrist_1 + t323*t326 + c_left_wrist_1*t147;
+  const double t328 = t42 + (t142 + t326);
   const double t329 = t328*t324;
   const double t330 = c_left_wrist_1*t329;
   const double t331 = s_left_wrist_1*t327 + t330;
@@ -2581,9 +1861,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t333 = c_left_wrist_1*t327 - t332;
   const double t334 = -s_left_elbow*t331 + c_left_elbow*t333;
   const double t335 = s_left_elbow*t333 + c_left_elbow*t331;
-  const double t336 = -(-c_left_shoulder_pan*t310 - s_left_shoulder_pan*
-                        (-s_left_shoulder_lift*t319 + t320*c_left_shoulder_lift)) - c_left_shoulder_pan*t325
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t334 - t335*s_left_shoulder_lift);
+  const double t336 = -((-c_left_shoulder_pan*t310 - s_left_shoulder_pan*
+                         (-s_left_shoulder_lift*t319 + t320*c_left_shoulder_lift))
+                        + (c_left_shoulder_pan*t325 + s_left_shoulder_pan*
+                           (c_left_shoulder_lift*t334 - t335*s_left_shoulder_lift)));
   const double t337 = c_left_wrist_1*t164 + s_left_wrist_1*t167;
   const double t338 = c_left_wrist_1*t337;
   const double t339 = s_left_wrist_1*t337;
@@ -2600,7 +1881,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t350 = -t349;
   const double t351 = t309*t309;
   const double t352 = t350 + t351;
-  const double t353 = s_left_wrist_1*t153 - c_left_wrist_1*t170 + t311*t309;
+  const double t353 = s_left_wrist_1*t153 + t311*t309 - c_left_wrist_1*t170;
   const double t354 = t313 + t353;
   const double t355 = t308*t312;
   const double t356 = -t355;
@@ -2622,9 +1903,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t372 = t323*t323;
   const double t373 = -t372;
   const double t374 = t371 + t373;
-  const double t375 = -(c_left_shoulder_pan*t352 - (-t360*s_left_shoulder_lift + c_left_shoulder_lift*t361)*
-                        s_left_shoulder_pan) - (-s_left_shoulder_lift*t369 + c_left_shoulder_lift*t370)*
-      s_left_shoulder_pan + c_left_shoulder_pan*t374;
+  const double t375 = c_left_shoulder_pan*t374 - (-s_left_shoulder_lift*t369 + c_left_shoulder_lift*t370)*
+      s_left_shoulder_pan - (c_left_shoulder_pan*t352 - (-t360*s_left_shoulder_lift + c_left_shoulder_lift*t361)*
+                             s_left_shoulder_pan);
   const double t376 = t363 + t327;
   const double t377 = t328*t328;
   const double t378 = -t377 + t371;
@@ -2650,7 +1931,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t398 = c_left_shoulder_pan*t376 - (-t385*s_left_shoulder_lift + c_left_shoulder_lift*t386)*
       s_left_shoulder_pan - (-s_left_shoulder_pan*(c_left_shoulder_lift*t395 - s_left_shoulder_lift*t396)
                              + c_left_shoulder_pan*t397);
-  const double t399 = t73 + qdd_r[3] + qdd_r[4];
+  const double t399 = t73 + (qdd_r[3] + qdd_r[4]);
   const double t400 = t399*s_left_wrist_1;
   const double t401 = c_left_elbow*t400;
   const double t402 = t399*c_left_wrist_1;
@@ -2678,9 +1959,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t424 = -t422*s_left_wrist_1 - c_left_wrist_1*t421;
   const double t425 = c_left_elbow*t423 - t424*s_left_elbow;
   const double t426 = t424*c_left_elbow + s_left_elbow*t423;
-  const double t427 = c_left_shoulder_pan*t412 - (c_left_shoulder_pan*t414
-                                                  - s_left_shoulder_pan*(-t419*s_left_shoulder_lift
-      + c_left_shoulder_lift*t420)) - s_left_shoulder_pan*(t425*c_left_shoulder_lift - t426*s_left_shoulder_lift);
+  const double t427 = c_left_shoulder_pan*t412 - s_left_shoulder_pan*
+      (t425*c_left_shoulder_lift - t426*s_left_shoulder_lift) - (c_left_shoulder_pan*t414
+      - s_left_shoulder_pan*(-t419*s_left_shoulder_lift + c_left_shoulder_lift*t420));
   const double t428 = -t403 - t401;
   const double t429 = s_left_shoulder_lift*t408;
   const double t430 = -t330 + t362*s_left_wrist_1;
@@ -2693,11 +1974,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t437 = -s_left_elbow*t434 + t435*c_left_elbow;
   const double t438 = t26 - s_left_shoulder_pan*(-t432*s_left_shoulder_lift + c_left_shoulder_lift*t433)
       - (t25 - s_left_shoulder_pan*(-t436*s_left_shoulder_lift + c_left_shoulder_lift*t437));
-  const double t439 = k5*t167 + t120 + t274;
+  const double t439 = k5*t167 + (t120 + t274);
   const double t440 = t439*s_left_wrist_1;
   const double t441 = t439*c_left_wrist_1;
   const double t442 = -k5*t344 + t441;
-  const double t443 = -s_left_elbow*t440 - k4*t344 + c_left_elbow*t442;
+  const double t443 = c_left_elbow*t442 - (s_left_elbow*t440 + k4*t344);
   const double t444 = -c_left_elbow*t440 - s_left_elbow*t442;
   const double t445 = t407 - t406;
   const double t446 = t445*s_left_shoulder_lift;
@@ -2706,7 +1987,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t449 = c_left_wrist_1*t448;
   const double t450 = t280*s_left_wrist_1;
   const double t451 = -(t449 - t450);
-  const double t452 = t451 + k5*t399*c_left_wrist_1;
+  const double t452 = t451 + k5*c_left_wrist_1*t399;
   const double t453 = t452 - t445*k4;
   const double t454 = -t329 + t411;
   const double t455 = t377 + t372;
@@ -2722,21 +2003,21 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t465 = -(-t462 + t464);
   const double t466 = -k5*t456 + t465;
   const double t467 = t466 - t458*k4;
-  const double t468 = t141*k5*t143 + k5*t181;
+  const double t468 = t141*(k5*t143) + k5*t181;
   const double t469 = t468 + t264;
   const double t470 = s_left_wrist_1*t469;
   const double t471 = c_left_wrist_1*t469;
   const double t472 = k5*t454 + t471;
   const double t473 = -c_left_elbow*t470 - t472*s_left_elbow;
   const double t474 = t454*k4 - s_left_elbow*t470 + t472*c_left_elbow;
-  const double t475 = (k5*t170 + k5*t154*t155) + t258;
+  const double t475 = (k5*t170 + k5*t155*t154) + t258;
   const double t476 = t257 + t475;
   const double t477 = t476*c_left_wrist_1;
   const double t478 = t413 - t313;
   const double t479 = t477 + k5*t478;
   const double t480 = t476*s_left_wrist_1;
   const double t481 = -t479*s_left_elbow - c_left_elbow*t480;
-  const double t482 = t479*c_left_elbow - s_left_elbow*t480 + t478*k4;
+  const double t482 = t479*c_left_elbow + (t478*k4 - s_left_elbow*t480);
   const double t483 = t349 + t387;
   const double t484 = c_left_wrist_1*t483 + t391;
   const double t485 = t393 + s_left_wrist_1*t483;
@@ -2750,25 +2031,25 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t493 = -t492;
   const double t494 = -(t490 + t493) - k5*t485;
   const double t495 = -t487*k4;
-  const double t496 = -s_left_shoulder_pan*(c_left_shoulder_lift*t481 - t482*s_left_shoulder_lift - t478*k3)
-      + (c_left_shoulder_pan*(t486 - t488) + s_left_shoulder_pan*t478)*k0
-      + c_left_shoulder_pan*(t494 + t495 - (t488 - t486)*k3);
+  const double t496 = (c_left_shoulder_pan*(t486 - t488) + s_left_shoulder_pan*t478)*k0
+      + c_left_shoulder_pan*(t494 + t495 - (t488 - t486)*k3) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t481 - t478*k3 - t482*s_left_shoulder_lift);
   const double t497 = (s_left_shoulder_pan*t454 + c_left_shoulder_pan*(-t459 + t460))*k0
-      + c_left_shoulder_pan*(-(-t460 + t459)*k3 + t467) - (-t454*k3 + c_left_shoulder_lift*t473
+      + c_left_shoulder_pan*(-(-t460 + t459)*k3 + t467) - (c_left_shoulder_lift*t473 - t454*k3
                                                            - t474*s_left_shoulder_lift)*s_left_shoulder_pan - t496;
-  const double t498 = -s_left_shoulder_pan*(-s_left_shoulder_lift*t443 + k3*t344 + c_left_shoulder_lift*t444)
-      + (-s_left_shoulder_pan*t344 + c_left_shoulder_pan*(-t446 + t447))*k0
-      + (-k3*(t446 - t447) + t453)*c_left_shoulder_pan + 0.25*t497;
+  const double t498 = (-s_left_shoulder_pan*t344 + c_left_shoulder_pan*(-t446 + t447))*k0
+      + (-k3*(t446 - t447) + t453)*c_left_shoulder_pan - s_left_shoulder_pan*
+      (k3*t344 - s_left_shoulder_lift*t443 + c_left_shoulder_lift*t444) + 0.25*t497;
   const double t499 = -t440 - k5*t337;
   const double t500 = -s_left_elbow*t499 - c_left_elbow*t441;
-  const double t501 = -k4*t337 - s_left_elbow*t441 + c_left_elbow*t499;
+  const double t501 = c_left_elbow*t499 - (k4*t337 + s_left_elbow*t441);
   const double t502 = t448*s_left_wrist_1;
   const double t503 = t280*c_left_wrist_1;
   const double t504 = t502 + t503;
-  const double t505 = -k5*t399*s_left_wrist_1 + t504;
+  const double t505 = -k5*s_left_wrist_1*t399 + t504;
   const double t506 = t505 - k4*t404;
   const double t507 = -t470 + k5*t364;
-  const double t508 = -s_left_elbow*t471 + k4*t364 + c_left_elbow*t507;
+  const double t508 = k4*t364 - s_left_elbow*t471 + c_left_elbow*t507;
   const double t509 = -s_left_elbow*t507 - c_left_elbow*t471;
   const double t510 = t371 + t377;
   const double t511 = t82 + t379;
@@ -2795,25 +2076,25 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t532 = c_left_shoulder_lift*(c_left_elbow*t529 - t527*s_left_elbow);
   const double t533 = t530*s_left_shoulder_lift;
   const double t534 = k5*t357 - t480;
-  const double t535 = c_left_elbow*t534 - t477*s_left_elbow + t357*k4;
+  const double t535 = c_left_elbow*t534 + (t357*k4 - t477*s_left_elbow);
   const double t536 = -t477*c_left_elbow - s_left_elbow*t534;
   const double t537 = c_left_shoulder_pan*(t528 + t531 - k3*(-t532 + t533))
       + k0*(c_left_shoulder_pan*(-t533 + t532) + s_left_shoulder_pan*t357)
-      - (-t535*s_left_shoulder_lift - t357*k3 + c_left_shoulder_lift*t536)*s_left_shoulder_pan;
-  const double t538 = -s_left_shoulder_pan*(-t508*s_left_shoulder_lift - k3*t364 + c_left_shoulder_lift*t509)
-      + c_left_shoulder_pan*(t519 - k3*(t520 - t521)) - t537 + (s_left_shoulder_pan*t364
-      + (t521 - t520)*c_left_shoulder_pan)*k0;
-  const double t539 = -s_left_shoulder_pan*(c_left_shoulder_lift*t500 + k3*t337 - s_left_shoulder_lift*t501)
-      + c_left_shoulder_pan*(t506 - (t405 - t409)*k3) + (c_left_shoulder_pan*t410 - s_left_shoulder_pan*t337)*k0
-      + 0.25*t538;
+      - (c_left_shoulder_lift*t536 - (t535*s_left_shoulder_lift + t357*k3))*s_left_shoulder_pan;
+  const double t538 = c_left_shoulder_pan*(t519 - k3*(t520 - t521))
+      + (s_left_shoulder_pan*t364 + (t521 - t520)*c_left_shoulder_pan)*k0
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t509 - (t508*s_left_shoulder_lift + k3*t364)) - t537;
+  const double t539 = c_left_shoulder_pan*(t506 - (t405 - t409)*k3)
+      + (c_left_shoulder_pan*t410 - s_left_shoulder_pan*t337)*k0
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t500 + k3*t337 - s_left_shoulder_lift*t501) + 0.25*t538;
   const double t540 = t399*s_left_wrist_2 + c_left_wrist_2*t337;
   const double t541 = t540*s_left_wrist_2;
   const double t542 = qd[5] + qd_r[5];
   const double t543 = t324*s_left_wrist_2;
   const double t544 = t328*c_left_wrist_2;
   const double t545 = t543 - t544;
-  const double t546 = -t542*t545 + c_left_wrist_2*t327 - t3*s_left_wrist_2;
-  const double t547 = -t542 + t321 + t322;
+  const double t546 = c_left_wrist_2*t327 - (t542*t545 + t3*s_left_wrist_2);
+  const double t547 = t321 - t542 + t322;
   const double t548 = t328*s_left_wrist_2 + c_left_wrist_2*t324;
   const double t549 = t547*t548;
   const double t550 = t549*s_left_wrist_2;
@@ -2825,13 +2106,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t556 = c_left_elbow*t554 + t553*s_left_elbow;
   const double t557 = t309*c_left_wrist_2 + t312*s_left_wrist_2;
   const double t558 = qd[5] - qd_r[5];
-  const double t559 = -t558 + t306 + t307;
+  const double t559 = t306 - t558 + t307;
   const double t560 = t557*t559;
   const double t561 = s_left_wrist_2*t560;
   const double t562 = t309*s_left_wrist_2;
   const double t563 = t312*c_left_wrist_2;
   const double t564 = t562 - t563;
-  const double t565 = t315*c_left_wrist_2 - t564*t558 - t11*s_left_wrist_2;
+  const double t565 = t315*c_left_wrist_2 - (t564*t558 + t11*s_left_wrist_2);
   const double t566 = -t561 - c_left_wrist_2*t565;
   const double t567 = t564*t557;
   const double t568 = -c_left_wrist_1*t566 + t567*s_left_wrist_1;
@@ -2842,9 +2123,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t573 = s_left_wrist_2*t565 - t572;
   const double t574 = c_left_wrist_2*t549;
   const double t575 = -t574 + t546*s_left_wrist_2;
-  const double t576 = -(c_left_shoulder_lift*t555 - t556*s_left_shoulder_lift)*s_left_shoulder_pan
-      - (-(c_left_shoulder_lift*t570 - s_left_shoulder_lift*t571)*s_left_shoulder_pan + c_left_shoulder_pan*t573)
-      + c_left_shoulder_pan*t575;
+  const double t576 = c_left_shoulder_pan*t575 - (c_left_shoulder_lift*t555 - t556*s_left_shoulder_lift)*
+      s_left_shoulder_pan - (-(c_left_shoulder_lift*t570 - s_left_shoulder_lift*t571)*s_left_shoulder_pan
+                             + c_left_shoulder_pan*t573);
   const double t577 = t540*c_left_wrist_2;
   const double t578 = t577*s_left_wrist_1;
   const double t579 = t577*c_left_wrist_1;
@@ -2857,7 +2138,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t586 = t547*t545;
   const double t587 = t586 + t546;
   const double t588 = -t549;
-  const double t589 = t327*s_left_wrist_2 + t542*t548 + c_left_wrist_2*t3;
+  const double t589 = t327*s_left_wrist_2 + (t542*t548 + c_left_wrist_2*t3);
   const double t590 = t588 + t589;
   const double t591 = t587*c_left_wrist_2 - t590*s_left_wrist_2;
   const double t592 = t11*c_left_wrist_2 + t558*t557;
@@ -2886,10 +2167,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t615 = -t613*c_left_wrist_1 - t609*s_left_wrist_1;
   const double t616 = c_left_elbow*t614 - t615*s_left_elbow;
   const double t617 = s_left_elbow*t614 + t615*c_left_elbow;
-  const double t618 = c_left_shoulder_pan*t591 - (c_left_shoulder_pan*t599
-                                                  - (c_left_shoulder_lift*t607 - s_left_shoulder_lift*t608)*
-                                                  s_left_shoulder_pan) - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t616 - s_left_shoulder_lift*t617);
+  const double t618 = c_left_shoulder_pan*t591 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t616 - s_left_shoulder_lift*t617) - (c_left_shoulder_pan*t599
+      - (c_left_shoulder_lift*t607 - s_left_shoulder_lift*t608)*s_left_shoulder_pan);
   const double t619 = t584*c_left_wrist_2 + t541;
   const double t620 = c_left_wrist_1*t619;
   const double t621 = s_left_wrist_1*t619;
@@ -2919,9 +2199,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t645 = s_left_wrist_1*t642 - t643*c_left_wrist_1;
   const double t646 = -s_left_elbow*t644 + t645*c_left_elbow;
   const double t647 = s_left_elbow*t645 + c_left_elbow*t644;
-  const double t648 = -(-s_left_shoulder_pan*(-s_left_shoulder_lift*t634 + c_left_shoulder_lift*t635)
-                        + c_left_shoulder_pan*t636) + c_left_shoulder_pan*t641
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t646 - s_left_shoulder_lift*t647);
+  const double t648 = c_left_shoulder_pan*t641 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t646 - s_left_shoulder_lift*t647) - (-s_left_shoulder_pan*
+      (-s_left_shoulder_lift*t634 + c_left_shoulder_lift*t635) + c_left_shoulder_pan*t636);
   const double t649 = t624*c_left_wrist_2;
   const double t650 = t649*c_left_wrist_1;
   const double t651 = t540*s_left_wrist_1;
@@ -2981,9 +2261,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t703 = c_left_elbow*t701 + s_left_elbow*t702;
   const double t704 = -s_left_elbow*t701 + c_left_elbow*t702;
   const double t705 = t586*s_left_wrist_2 + t574;
-  const double t706 = -s_left_shoulder_pan*(-t697*s_left_shoulder_lift + c_left_shoulder_lift*t698)
-      - (c_left_shoulder_pan*t699 - s_left_shoulder_pan*(-s_left_shoulder_lift*t703 + t704*c_left_shoulder_lift))
-      + c_left_shoulder_pan*t705;
+  const double t706 = c_left_shoulder_pan*t705 - s_left_shoulder_pan*
+      (-t697*s_left_shoulder_lift + c_left_shoulder_lift*t698) - (c_left_shoulder_pan*t699
+      - s_left_shoulder_pan*(-s_left_shoulder_lift*t703 + t704*c_left_shoulder_lift));
   const double t707 = -t439*c_left_wrist_2;
   const double t708 = t502 + t503 + k6*t344;
   const double t709 = t708*s_left_wrist_2;
@@ -2993,9 +2273,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t713 = t712*s_left_wrist_2;
   const double t714 = -t584*k6 + t713;
   const double t715 = t711*s_left_wrist_1 - c_left_wrist_1*t714;
-  const double t716 = -t649*k5 - s_left_wrist_1*t714 - t711*c_left_wrist_1;
+  const double t716 = -(t649*k5 + s_left_wrist_1*t714 + t711*c_left_wrist_1);
   const double t717 = c_left_elbow*t715 - s_left_elbow*t716;
-  const double t718 = c_left_elbow*t716 + s_left_elbow*t715 - t649*k4;
+  const double t718 = c_left_elbow*t716 - t649*k4 + s_left_elbow*t715;
   const double t719 = t661 + t662;
   const double t720 = t658 + t659;
   const double t721 = c_left_shoulder_lift*(-t719*s_left_elbow + c_left_elbow*t720);
@@ -3010,23 +2290,23 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t730 = c_left_shoulder_lift*(-s_left_elbow*t728 + t729*c_left_elbow);
   const double t731 = t729*s_left_elbow + c_left_elbow*t728;
   const double t732 = t731*s_left_shoulder_lift;
-  const double t733 = t515 + t516 + t365*k6 - t328*k6*t324;
+  const double t733 = t515 - t328*k6*t324 + t516 + t365*k6;
   const double t734 = t733*s_left_wrist_2;
-  const double t735 = (t324*t324 + t323*t323)*k6 + t468 + t264;
+  const double t735 = (t324*t324 + t323*t323)*k6 + t264 + t468;
   const double t736 = -c_left_wrist_2*t735;
   const double t737 = t734 + t736;
   const double t738 = t737 + k6*t727;
   const double t739 = (-k6*t327 - t464) + t462;
-  const double t740 = t323*t328*k6;
+  const double t740 = t323*(t328*k6);
   const double t741 = t739 + t740;
   const double t742 = t741*s_left_wrist_2;
   const double t743 = -t590*k6 + t742;
-  const double t744 = -c_left_wrist_1*t738 - t743*s_left_wrist_1 + k5*t726;
+  const double t744 = k5*t726 - c_left_wrist_1*t738 - t743*s_left_wrist_1;
   const double t745 = s_left_wrist_1*t738 - t743*c_left_wrist_1;
-  const double t746 = t726*k4 + c_left_elbow*t744 + s_left_elbow*t745;
+  const double t746 = t726*k4 + s_left_elbow*t745 + c_left_elbow*t744;
   const double t747 = -s_left_elbow*t744 + t745*c_left_elbow;
   const double t748 = -k6*t315;
-  const double t749 = t308*k6*t312 + (-t490 + t492);
+  const double t749 = t308*(k6*t312) + (-t490 + t492);
   const double t750 = t748 + t749;
   const double t751 = t750*s_left_wrist_2;
   const double t752 = -t596*k6 + t751;
@@ -3036,14 +2316,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t756 = t754*s_left_wrist_2 + c_left_wrist_2*t755;
   const double t757 = t257 + k6*(t308*t308 + t309*t309) + t475;
   const double t758 = -t757*c_left_wrist_2;
-  const double t759 = t522 + t523 + k6*t353 - t309*t312*k6;
+  const double t759 = t522 - t309*(t312*k6) + t523 + k6*t353;
   const double t760 = s_left_wrist_2*t759;
   const double t761 = t758 + t760;
   const double t762 = t756*k6 + t761;
   const double t763 = -c_left_wrist_1*t752 + s_left_wrist_1*t762;
   const double t764 = -t754*c_left_wrist_2 + t755*s_left_wrist_2;
-  const double t765 = -c_left_wrist_1*t762 - s_left_wrist_1*t752 + k5*t764;
-  const double t766 = s_left_elbow*t763 + c_left_elbow*t765 + t764*k4;
+  const double t765 = k5*t764 - s_left_wrist_1*t752 - c_left_wrist_1*t762;
+  const double t766 = s_left_elbow*t763 + t764*k4 + c_left_elbow*t765;
   const double t767 = -s_left_elbow*t765 + c_left_elbow*t763;
   const double t768 = t756*c_left_wrist_1 - t596*s_left_wrist_1;
   const double t769 = t596*c_left_wrist_1 + t756*s_left_wrist_1;
@@ -3053,29 +2333,29 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t773 = t750*c_left_wrist_2;
   const double t774 = -k4*t771 + t773;
   const double t775 = -t769*k5;
-  const double t776 = -(-t766*s_left_shoulder_lift + c_left_shoulder_lift*t767 - t764*k3)*s_left_shoulder_pan
-      + (s_left_shoulder_pan*t764 + c_left_shoulder_pan*(t770 - t772))*k0
-      + c_left_shoulder_pan*(-k3*(t772 - t770) + t774 + t775);
+  const double t776 = (s_left_shoulder_pan*t764 + c_left_shoulder_pan*(t770 - t772))*k0
+      + c_left_shoulder_pan*(t774 + t775 - k3*(t772 - t770)) - (c_left_shoulder_lift*t767 - t764*k3
+      - t766*s_left_shoulder_lift)*s_left_shoulder_pan;
   const double t777 = t741*c_left_wrist_2;
   const double t778 = t777 - k5*t728;
   const double t779 = -t731*k4 + t778;
   const double t780 = k0*(s_left_shoulder_pan*t726 + c_left_shoulder_pan*(t730 - t732))
-      - s_left_shoulder_pan*(-t746*s_left_shoulder_lift - t726*k3 + c_left_shoulder_lift*t747) - t776
-      + c_left_shoulder_pan*(t779 - (t732 - t730)*k3);
+      + c_left_shoulder_pan*(t779 - (t732 - t730)*k3) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t747 - (t746*s_left_shoulder_lift + t726*k3)) - t776;
   const double t781 = t712*c_left_wrist_2;
   const double t782 = -t719*k5 + t781;
   const double t783 = -t722*k4 + t782;
-  const double t784 = -s_left_shoulder_pan*(c_left_shoulder_lift*t717 - t718*s_left_shoulder_lift + t649*k3)
-      + (c_left_shoulder_pan*(t721 - t723) - t649*s_left_shoulder_pan)*k0 + 0.25*t780
-      + c_left_shoulder_pan*(t783 - (t723 - t721)*k3);
+  const double t784 = (c_left_shoulder_pan*(t721 - t723) - t649*s_left_shoulder_pan)*k0
+      + c_left_shoulder_pan*(t783 - (t723 - t721)*k3) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t717 + t649*k3 - t718*s_left_shoulder_lift) + 0.25*t780;
   const double t785 = t439*s_left_wrist_2;
   const double t786 = t708*c_left_wrist_2;
   const double t787 = t785 + t786;
   const double t788 = t649*k6 + t787;
   const double t789 = -t540*k6 + t781;
-  const double t790 = k5*t625 - t788*c_left_wrist_1 - t789*s_left_wrist_1;
+  const double t790 = k5*t625 - t789*s_left_wrist_1 - t788*c_left_wrist_1;
   const double t791 = t788*s_left_wrist_1 - t789*c_left_wrist_1;
-  const double t792 = c_left_elbow*t790 + s_left_elbow*t791 + t625*k4;
+  const double t792 = c_left_elbow*t790 + t625*k4 + s_left_elbow*t791;
   const double t793 = c_left_elbow*t791 - s_left_elbow*t790;
   const double t794 = -t639 + t638;
   const double t795 = -t794*c_left_wrist_2 + t670;
@@ -3085,10 +2365,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t799 = t797 + t798;
   const double t800 = t667 + t794*s_left_wrist_2;
   const double t801 = t799 + k6*t800;
-  const double t802 = -s_left_wrist_1*t796 + k5*t795 - t801*c_left_wrist_1;
+  const double t802 = k5*t795 - s_left_wrist_1*t796 - t801*c_left_wrist_1;
   const double t803 = t801*s_left_wrist_1 - c_left_wrist_1*t796;
   const double t804 = -t802*s_left_elbow + t803*c_left_elbow;
-  const double t805 = t802*c_left_elbow + t803*s_left_elbow + t795*k4;
+  const double t805 = t802*c_left_elbow + (t803*s_left_elbow + t795*k4);
   const double t806 = t587*c_left_wrist_1 + s_left_wrist_1*t800;
   const double t807 = -t587*s_left_wrist_1 + c_left_wrist_1*t800;
   const double t808 = c_left_elbow*t806 + s_left_elbow*t807;
@@ -3114,15 +2394,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t828 = t826 + t827;
   const double t829 = t815*k6 + t828;
   const double t830 = -t825*c_left_wrist_1 + s_left_wrist_1*t829;
-  const double t831 = -c_left_wrist_1*t829 - t825*s_left_wrist_1 + k5*t821;
+  const double t831 = k5*t821 - t825*s_left_wrist_1 - c_left_wrist_1*t829;
   const double t832 = t830*s_left_elbow + t821*k4 + t831*c_left_elbow;
   const double t833 = -s_left_elbow*t831 + t830*c_left_elbow;
   const double t834 = (c_left_shoulder_pan*(-t819 + t820) + s_left_shoulder_pan*t821)*k0
       + c_left_shoulder_pan*(t823 + t824 - k3*(-t820 + t819)) - s_left_shoulder_pan*
-      (-t821*k3 - t832*s_left_shoulder_lift + c_left_shoulder_lift*t833);
-  const double t835 = -s_left_shoulder_pan*(-t795*k3 + c_left_shoulder_lift*t804 - t805*s_left_shoulder_lift)
-      + k0*(c_left_shoulder_pan*(-t809 + t810) + s_left_shoulder_pan*t795)
-      + c_left_shoulder_pan*(-(-t810 + t809)*k3 + t813) - t834;
+      (c_left_shoulder_lift*t833 - t821*k3 - t832*s_left_shoulder_lift);
+  const double t835 = k0*(c_left_shoulder_pan*(-t809 + t810) + s_left_shoulder_pan*t795)
+      + c_left_shoulder_pan*(-(-t810 + t809)*k3 + t813) - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t804 - t795*k3 - t805*s_left_shoulder_lift) - t834;
   const double t836 = t650 - t651;
   const double t837 = t654 + t653;
   const double t838 = c_left_shoulder_lift*(c_left_elbow*t836 - s_left_elbow*t837);
@@ -3131,9 +2411,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t841 = -t713;
   const double t842 = -k5*t837 + t841;
   const double t843 = t842 - k4*t839;
-  const double t844 = -(-s_left_shoulder_lift*t792 + c_left_shoulder_lift*t793 - t625*k3)*s_left_shoulder_pan
-      + 0.25*t835 + c_left_shoulder_pan*(-(-t838 + t840)*k3 + t843)
-      + (c_left_shoulder_pan*(-t840 + t838) + t625*s_left_shoulder_pan)*k0;
+  const double t844 = c_left_shoulder_pan*(-(-t838 + t840)*k3 + t843)
+      + (c_left_shoulder_pan*(-t840 + t838) + t625*s_left_shoulder_pan)*k0
+      - (c_left_shoulder_lift*t793 - t625*k3 - s_left_shoulder_lift*t792)*s_left_shoulder_pan + 0.25*t835;
   const double t845 = c_left_wrist_3*t548 + t547*s_left_wrist_3;
   const double t846 = c_left_wrist_3*t547 - t548*s_left_wrist_3;
   const double t847 = t845*t846;
@@ -3141,7 +2421,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t849 = t544 + t848 - t543;
   const double t850 = t845*t849;
   const double t851 = t850*s_left_wrist_3;
-  const double t852 = -t365*s_left_wrist_3 + t546*c_left_wrist_3 + t848*t846;
+  const double t852 = t848*t846 - t365*s_left_wrist_3 + t546*c_left_wrist_3;
   const double t853 = t851 - t852*c_left_wrist_3;
   const double t854 = -t847*c_left_wrist_2 - t853*s_left_wrist_2;
   const double t855 = -t847*s_left_wrist_2 + t853*c_left_wrist_2;
@@ -3156,7 +2436,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t864 = t862*t863;
   const double t865 = qd[6] - qd_r[6];
   const double t866 = t865*t862 - t353*s_left_wrist_3 + c_left_wrist_3*t565;
-  const double t867 = -t562 + t563 + t865;
+  const double t867 = t563 + t865 - t562;
   const double t868 = t867*t863;
   const double t869 = t868*s_left_wrist_3;
   const double t870 = -t866*c_left_wrist_3 + t869;
@@ -3186,7 +2466,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t892 = t867*t862;
   const double t893 = -t892;
   const double t894 = t891 + t893;
-  const double t895 = c_left_wrist_3*t353 + t565*s_left_wrist_3 + t865*t863;
+  const double t895 = c_left_wrist_3*t353 + t865*t863 + t565*s_left_wrist_3;
   const double t896 = t868 + t895;
   const double t897 = t894*c_left_wrist_3 + t896*s_left_wrist_3;
   const double t898 = t896*c_left_wrist_3 - t894*s_left_wrist_3;
@@ -3208,7 +2488,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t914 = -t913;
   const double t915 = -t852;
   const double t916 = t914 + t915;
-  const double t917 = t845*t848 + t546*s_left_wrist_3 + t365*c_left_wrist_3;
+  const double t917 = t845*t848 + t365*c_left_wrist_3 + t546*s_left_wrist_3;
   const double t918 = t850 + t917;
   const double t919 = -t916*s_left_wrist_3 + t918*c_left_wrist_3;
   const double t920 = c_left_wrist_2*t912 - t919*s_left_wrist_2;
@@ -3218,9 +2498,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t924 = t922*s_left_wrist_1 - t921*c_left_wrist_1;
   const double t925 = -s_left_elbow*t923 + c_left_elbow*t924;
   const double t926 = c_left_elbow*t923 + s_left_elbow*t924;
-  const double t927 = -(-s_left_shoulder_pan*(-t906*s_left_shoulder_lift + c_left_shoulder_lift*t907)
-                        + t908*c_left_shoulder_pan) + c_left_shoulder_pan*t920
-      - s_left_shoulder_pan*(c_left_shoulder_lift*t925 - t926*s_left_shoulder_lift);
+  const double t927 = c_left_shoulder_pan*t920 - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t925 - t926*s_left_shoulder_lift) - (-s_left_shoulder_pan*
+      (-t906*s_left_shoulder_lift + c_left_shoulder_lift*t907) + t908*c_left_shoulder_pan);
   const double t928 = t624*c_left_wrist_3 + t540*s_left_wrist_3;
   const double t929 = t928*c_left_wrist_3 + t886;
   const double t930 = t929*s_left_wrist_2;
@@ -3261,10 +2541,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t965 = -s_left_wrist_1*t961 - t963*c_left_wrist_1;
   const double t966 = c_left_elbow*t964 - s_left_elbow*t965;
   const double t967 = s_left_elbow*t964 + c_left_elbow*t965;
-  const double t968 = t945*c_left_shoulder_pan - (-s_left_shoulder_pan*
-                                                  (-s_left_shoulder_lift*t958 + c_left_shoulder_lift*t959)
-                                                  + c_left_shoulder_pan*t960) - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t966 - s_left_shoulder_lift*t967);
+  const double t968 = t945*c_left_shoulder_pan - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t966 - s_left_shoulder_lift*t967) - (-s_left_shoulder_pan*
+      (-s_left_shoulder_lift*t958 + c_left_shoulder_lift*t959) + c_left_shoulder_pan*t960);
   const double t969 = t882*s_left_wrist_2;
   const double t970 = t582 - qdd_r[6] + t583;
   const double t971 = t970*c_left_wrist_3;
@@ -3318,9 +2597,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1019 = c_left_elbow*t1017 - s_left_elbow*t1018;
   const double t1020 = s_left_elbow*t1017 + c_left_elbow*t1018;
   const double t1021 = -t1012*s_left_wrist_2 + t1013*c_left_wrist_2;
-  const double t1022 = -s_left_shoulder_pan*(c_left_shoulder_lift*t1006 - t1007*s_left_shoulder_lift)
-      + t1008*c_left_shoulder_pan - (-(c_left_shoulder_lift*t1019 - t1020*s_left_shoulder_lift)*s_left_shoulder_pan
-                                     + c_left_shoulder_pan*t1021);
+  const double t1022 = t1008*c_left_shoulder_pan - s_left_shoulder_pan*
+      (c_left_shoulder_lift*t1006 - t1007*s_left_shoulder_lift)
+      - (-(c_left_shoulder_lift*t1019 - t1020*s_left_shoulder_lift)*s_left_shoulder_pan + c_left_shoulder_pan*t1021);
   const double t1023 = t970*s_left_wrist_2;
   const double t1024 = s_left_wrist_1*t1023;
   const double t1025 = c_left_wrist_1*t1023;
@@ -3342,26 +2621,26 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1041 = c_left_elbow*t1039 - s_left_elbow*t1040;
   const double t1042 = s_left_elbow*t1039 + c_left_elbow*t1040;
   const double t1043 = -c_left_wrist_2*t594 - t1037*s_left_wrist_2;
-  const double t1044 = -s_left_shoulder_pan*(-t1033*s_left_shoulder_lift + c_left_shoulder_lift*t1034)
-      + c_left_shoulder_pan*t1035 - (-s_left_shoulder_pan*(c_left_shoulder_lift*t1041 - t1042*s_left_shoulder_lift)
-                                     + c_left_shoulder_pan*t1043);
+  const double t1044 = c_left_shoulder_pan*t1035 - s_left_shoulder_pan*
+      (-t1033*s_left_shoulder_lift + c_left_shoulder_lift*t1034)
+      - (-s_left_shoulder_pan*(c_left_shoulder_lift*t1041 - t1042*s_left_shoulder_lift) + c_left_shoulder_pan*t1043);
   const double t1045 = t970*c_left_wrist_2;
   const double t1046 = -t993 + t994;
   const double t1047 = t584*k7 + t785 + t786;
   const double t1048 = c_left_wrist_3*t712 + t1047*s_left_wrist_3;
   const double t1049 = t1048 + t974*k7;
-  const double t1050 = -t540*k7 + t707 + t709;
+  const double t1050 = t707 - t540*k7 + t709;
   const double t1051 = -t1050*s_left_wrist_3;
   const double t1052 = t928*k7 + t1051;
-  const double t1053 = t1049*s_left_wrist_2 - k6*t971 + t1052*c_left_wrist_2;
+  const double t1053 = t1049*s_left_wrist_2 + (t1052*c_left_wrist_2 - k6*t971);
   const double t1054 = t1050*c_left_wrist_3;
   const double t1055 = t984 + t985;
   const double t1056 = t1054 + t1055*k6;
-  const double t1057 = k5*t1046 - t1053*s_left_wrist_1 - t1056*c_left_wrist_1;
+  const double t1057 = k5*t1046 - t1056*c_left_wrist_1 - t1053*s_left_wrist_1;
   const double t1058 = -t1053*c_left_wrist_1 + t1056*s_left_wrist_1;
   const double t1059 = -s_left_elbow*t1057 + c_left_elbow*t1058;
   const double t1060 = k4*t1046 + s_left_elbow*t1058 + c_left_elbow*t1057;
-  const double t1061 = t758 - k7*t565 + t760 + t564*t559*k7;
+  const double t1061 = t758 + t564*(t559*k7) - k7*t565 + t760;
   const double t1062 = t1061*s_left_wrist_3;
   const double t1063 = -t1062;
   const double t1064 = t1063 + t896*k7;
@@ -3369,7 +2648,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1066 = t948 + t901;
   const double t1067 = c_left_wrist_3*t1066;
   const double t1068 = (t564*t564 + t557*t557)*k7 + t748 + t749;
-  const double t1069 = (t594 + t560)*k7 + t826 + t827;
+  const double t1069 = (t594 + t560)*k7 + t827 + t826;
   const double t1070 = c_left_wrist_3*t1068 + t1069*s_left_wrist_3;
   const double t1071 = (t1067 + t954)*k7 + t1070;
   const double t1072 = c_left_wrist_2*t1071;
@@ -3386,25 +2665,25 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1083 = t1061*c_left_wrist_3;
   const double t1084 = t1083 + k6*t1074;
   const double t1085 = -t896*c_left_wrist_2 + t1073*s_left_wrist_2;
-  const double t1086 = t1071*s_left_wrist_2 - t1075*k6 + t1064*c_left_wrist_2;
-  const double t1087 = -t1084*c_left_wrist_1 + k5*t1085 - t1086*s_left_wrist_1;
+  const double t1086 = t1071*s_left_wrist_2 + (t1064*c_left_wrist_2 - t1075*k6);
+  const double t1087 = k5*t1085 - t1084*c_left_wrist_1 - t1086*s_left_wrist_1;
   const double t1088 = t1084*s_left_wrist_1 - c_left_wrist_1*t1086;
   const double t1089 = c_left_elbow*t1087 + t1085*k4 + t1088*s_left_elbow;
   const double t1090 = -s_left_elbow*t1087 + t1088*c_left_elbow;
-  const double t1091 = c_left_shoulder_pan*(t1077 - k3*(-t1079 + t1081) + t1082)
-      - s_left_shoulder_pan*(-t1089*s_left_shoulder_lift - k3*t1085 + c_left_shoulder_lift*t1090)
-      + (s_left_shoulder_pan*t1085 + c_left_shoulder_pan*(t1079 - t1081))*k0;
-  const double t1092 = (t545*t545 + t548*t548)*k7 + t739 + t740;
+  const double t1091 = c_left_shoulder_pan*(t1077 + t1082 - k3*(-t1079 + t1081))
+      + (s_left_shoulder_pan*t1085 + c_left_shoulder_pan*(t1079 - t1081))*k0
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t1090 - k3*t1085 - t1089*s_left_shoulder_lift);
+  const double t1092 = (t545*t545 + t548*t548)*k7 + t740 + t739;
   const double t1093 = t797 + t798 + (t589 + t549)*k7;
   const double t1094 = c_left_wrist_3*t1092 + t1093*s_left_wrist_3;
   const double t1095 = t911 + t941;
   const double t1096 = c_left_wrist_3*t1095;
   const double t1097 = t1094 + (t1096 + t962)*k7;
-  const double t1098 = t734 - t546*k7 + t547*t545*k7 + t736;
+  const double t1098 = t734 + (t547*k7*t545 + t736 - t546*k7);
   const double t1099 = -t1098*s_left_wrist_3;
   const double t1100 = t1099 + t918*k7;
   const double t1101 = t939 - t1095*s_left_wrist_3;
-  const double t1102 = t1097*s_left_wrist_2 + t1100*c_left_wrist_2 - t1101*k6;
+  const double t1102 = t1097*s_left_wrist_2 + (t1100*c_left_wrist_2 - t1101*k6);
   const double t1103 = -t1096 - t962;
   const double t1104 = c_left_wrist_2*t1103 + t918*s_left_wrist_2;
   const double t1105 = c_left_wrist_3*t1098;
@@ -3412,7 +2691,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1107 = -t1102*c_left_wrist_1 + t1106*s_left_wrist_1;
   const double t1108 = -t918*c_left_wrist_2 + s_left_wrist_2*t1103;
   const double t1109 = k5*t1108 - t1106*c_left_wrist_1 - t1102*s_left_wrist_1;
-  const double t1110 = s_left_elbow*t1107 + c_left_elbow*t1109 + t1108*k4;
+  const double t1110 = s_left_elbow*t1107 + t1108*k4 + c_left_elbow*t1109;
   const double t1111 = -s_left_elbow*t1109 + c_left_elbow*t1107;
   const double t1112 = c_left_wrist_1*t1101 + s_left_wrist_1*t1104;
   const double t1113 = -t1101*s_left_wrist_1 + c_left_wrist_1*t1104;
@@ -3422,9 +2701,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1117 = -t1100*s_left_wrist_2 + t1097*c_left_wrist_2;
   const double t1118 = t1117 - t1112*k5;
   const double t1119 = t1118 - t1114*k4;
-  const double t1120 = -t1091 - (-s_left_shoulder_lift*t1110 - k3*t1108 + c_left_shoulder_lift*t1111)*
-      s_left_shoulder_pan + (c_left_shoulder_pan*(-t1115 + t1116) + s_left_shoulder_pan*t1108)*k0
-      + c_left_shoulder_pan*(-(-t1116 + t1115)*k3 + t1119);
+  const double t1120 = (c_left_shoulder_pan*(-t1115 + t1116) + s_left_shoulder_pan*t1108)*k0
+      + c_left_shoulder_pan*(-(-t1116 + t1115)*k3 + t1119) - (c_left_shoulder_lift*t1111 - k3*t1108
+      - s_left_shoulder_lift*t1110)*s_left_shoulder_pan - t1091;
   const double t1121 = t1055*s_left_wrist_1 + t987;
   const double t1122 = t1055*c_left_wrist_1 - t989;
   const double t1123 = c_left_elbow*t1121 + s_left_elbow*t1122;
@@ -3433,9 +2712,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1126 = -k4*t1123 + t1125;
   const double t1127 = c_left_shoulder_lift*(c_left_elbow*t1122 - s_left_elbow*t1121);
   const double t1128 = s_left_shoulder_lift*t1123;
-  const double t1129 = -s_left_shoulder_pan*(-k3*t1046 + t1059*c_left_shoulder_lift - t1060*s_left_shoulder_lift)
-      + 0.25*t1120 + c_left_shoulder_pan*(t1126 - (-t1127 + t1128)*k3)
-      + (s_left_shoulder_pan*t1046 + c_left_shoulder_pan*(t1127 - t1128))*k0;
+  const double t1129 = c_left_shoulder_pan*(t1126 - (-t1127 + t1128)*k3)
+      + (s_left_shoulder_pan*t1046 + c_left_shoulder_pan*(t1127 - t1128))*k0
+      - s_left_shoulder_pan*(t1059*c_left_shoulder_lift - k3*t1046 - t1060*s_left_shoulder_lift) + 0.25*t1120;
   const double t1130 = -t972 + t969;
   const double t1131 = t977 + c_left_wrist_1*t1130;
   const double t1132 = t1130*s_left_wrist_1 + t975;
@@ -3448,13 +2727,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1139 = t1137*c_left_wrist_2 - t1138*s_left_wrist_2;
   const double t1140 = t1139 - k5*t1132;
   const double t1141 = -t1134*k4 + t1140;
-  const double t1142 = t1137*s_left_wrist_2 + t1138*c_left_wrist_2 + k6*t974;
+  const double t1142 = t1137*s_left_wrist_2 + (t1138*c_left_wrist_2 + k6*t974);
   const double t1143 = k6*t1130 + t1051;
   const double t1144 = -t1142*c_left_wrist_1 + s_left_wrist_1*t1143;
   const double t1145 = -t981 + t982;
-  const double t1146 = -c_left_wrist_1*t1143 - t1142*s_left_wrist_1 + k5*t1145;
+  const double t1146 = k5*t1145 - c_left_wrist_1*t1143 - t1142*s_left_wrist_1;
   const double t1147 = t1144*c_left_elbow - s_left_elbow*t1146;
-  const double t1148 = t1144*s_left_elbow + c_left_elbow*t1146 + t1145*k4;
+  const double t1148 = t1144*s_left_elbow + t1145*k4 + c_left_elbow*t1146;
   const double t1149 = t852 + t913;
   const double t1150 = t909 + t940;
   const double t1151 = t1150*s_left_wrist_3;
@@ -3492,11 +2771,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1183 = t1068*s_left_wrist_3;
   const double t1184 = -(t1182 + t1183) + (t1015 + t1175)*k7;
   const double t1185 = t1174*c_left_wrist_3 + t1011;
-  const double t1186 = t1181*c_left_wrist_2 + t1184*s_left_wrist_2 - t1185*k6;
+  const double t1186 = t1181*c_left_wrist_2 - t1185*k6 + t1184*s_left_wrist_2;
   const double t1187 = k5*t1177 - c_left_wrist_1*t1179 - t1186*s_left_wrist_1;
   const double t1188 = s_left_wrist_1*t1179 - t1186*c_left_wrist_1;
   const double t1189 = -s_left_elbow*t1187 + c_left_elbow*t1188;
-  const double t1190 = s_left_elbow*t1188 + t1187*c_left_elbow + t1177*k4;
+  const double t1190 = s_left_elbow*t1188 + t1177*k4 + t1187*c_left_elbow;
   const double t1191 = s_left_wrist_1*t1178 + t1185*c_left_wrist_1;
   const double t1192 = c_left_wrist_1*t1178 - t1185*s_left_wrist_1;
   const double t1193 = c_left_elbow*t1191 + s_left_elbow*t1192;
@@ -3506,15 +2785,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1197 = t1196 - k5*t1191;
   const double t1198 = -k4*t1193 + t1197;
   const double t1199 = t1184*c_left_wrist_2;
-  const double t1200 = -s_left_shoulder_pan*(c_left_shoulder_lift*t1189 - t1177*k3 - t1190*s_left_shoulder_lift)
-      + k0*(c_left_shoulder_pan*(-t1194 + t1195) + s_left_shoulder_pan*t1177)
-      + c_left_shoulder_pan*(-k3*(-t1195 + t1194) + t1198 + t1199);
-  const double t1201 = -s_left_shoulder_pan*(-t1163*s_left_shoulder_lift - k3*t1161 + c_left_shoulder_lift*t1164)
-      + c_left_shoulder_pan*(t1170 - (-t1171 + t1172)*k3) + k0*
-      (s_left_shoulder_pan*t1161 + c_left_shoulder_pan*(-t1172 + t1171)) - t1200;
+  const double t1200 = k0*(c_left_shoulder_pan*(-t1194 + t1195) + s_left_shoulder_pan*t1177)
+      + c_left_shoulder_pan*(t1198 + t1199 - k3*(-t1195 + t1194))
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t1189 - t1177*k3 - t1190*s_left_shoulder_lift);
+  const double t1201 = c_left_shoulder_pan*(t1170 - (-t1171 + t1172)*k3)
+      + k0*(s_left_shoulder_pan*t1161 + c_left_shoulder_pan*(-t1172 + t1171))
+      - s_left_shoulder_pan*(c_left_shoulder_lift*t1164 - k3*t1161 - t1163*s_left_shoulder_lift) - t1200;
   const double t1202 = c_left_shoulder_pan*(-(-t1133 + t1135)*k3 + t1141)
-      - s_left_shoulder_pan*(t1147*c_left_shoulder_lift - s_left_shoulder_lift*t1148 - t1145*k3)
-      + (s_left_shoulder_pan*t1145 + c_left_shoulder_pan*(t1133 - t1135))*k0 + 0.25*t1201;
+      + (s_left_shoulder_pan*t1145 + c_left_shoulder_pan*(t1133 - t1135))*k0
+      - s_left_shoulder_pan*(t1147*c_left_shoulder_lift - t1145*k3 - s_left_shoulder_lift*t1148) + 0.25*t1201;
   const double t1203 = qd[7] - qd_r[7];
   const double t1204 = t5*c_right_shoulder_pan;
   const double t1205 = t1203*t1204;
@@ -3534,8 +2813,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1219 = -t1208;
   const double t1220 = -t1215;
   const double t1221 = -t1212;
-  const double t1222 = -(-c_right_shoulder_pan*(t1218 + t1218) + (t1219 + t1219)*s_right_shoulder_pan)
-      - c_right_shoulder_pan*(t1220 + t1220) + (t1221 + t1221)*s_right_shoulder_pan;
+  const double t1222 = (t1221 + t1221)*s_right_shoulder_pan - c_right_shoulder_pan*(t1220 + t1220)
+      - (-c_right_shoulder_pan*(t1218 + t1218) + (t1219 + t1219)*s_right_shoulder_pan);
   const double t1223 = c_right_shoulder_pan*qdd_r[0];
   const double t1224 = t1210*t1210;
   const double t1225 = t1211*t1211;
@@ -3548,16 +2827,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1232 = t1204*t1204;
   const double t1233 = t27*k8;
   const double t1234 = t29*k8;
-  const double t1235 = -k8*(-t1214*t1210*s_right_shoulder_pan - c_right_shoulder_pan*(t1231 + t1225))
-      - (-k8*(-t1204*t1207*s_right_shoulder_pan - c_right_shoulder_pan*(t1228 + t1232)) - c_right_shoulder_pan*t1233)
-      - t1234*c_right_shoulder_pan;
+  const double t1235 = -(k8*(-t1214*s_right_shoulder_pan*t1210 - c_right_shoulder_pan*(t1231 + t1225))
+                         + t1234*c_right_shoulder_pan + (-k8*(-t1204*s_right_shoulder_pan*t1207
+      - c_right_shoulder_pan*(t1228 + t1232)) - c_right_shoulder_pan*t1233));
   const double t1236 = qdd_r[7]*k8;
   const double t1237 = t1204*t1207;
   const double t1238 = t1214*t1210;
-  const double t1239 = t1234*s_right_shoulder_pan - (t1233*s_right_shoulder_pan
-                                                     - k8*(t1237*c_right_shoulder_pan + (t1228 + t1227)*
-                                                           s_right_shoulder_pan)) - k8*((t1224 + t1225)*
-      s_right_shoulder_pan + c_right_shoulder_pan*t1238);
+  const double t1239 = t1234*s_right_shoulder_pan - k8*((t1224 + t1225)*s_right_shoulder_pan
+                                                        + c_right_shoulder_pan*t1238) - (t1233*s_right_shoulder_pan
+      - k8*(t1237*c_right_shoulder_pan + (t1228 + t1227)*s_right_shoulder_pan));
   const double t1240 = c_right_shoulder_lift*t1217 + qdd_r[7]*s_right_shoulder_lift;
   const double t1241 = t1203*s_right_shoulder_lift + c_right_shoulder_lift*t1207;
   const double t1242 = -t1207*s_right_shoulder_lift + t1203*c_right_shoulder_lift;
@@ -3575,8 +2853,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1254 = t1252*t1253;
   const double t1255 = s_right_shoulder_lift*t1254;
   const double t1256 = t1253*t1250;
-  const double t1257 = -(t1243*c_right_shoulder_pan + (t1247 + c_right_shoulder_lift*t1248)*s_right_shoulder_pan)
-      + s_right_shoulder_pan*(c_right_shoulder_lift*t1251 + t1255) + t1256*c_right_shoulder_pan;
+  const double t1257 = s_right_shoulder_pan*(c_right_shoulder_lift*t1251 + t1255) + t1256*c_right_shoulder_pan
+      - (t1243*c_right_shoulder_pan + (t1247 + c_right_shoulder_lift*t1248)*s_right_shoulder_pan);
   const double t1258 = s_right_shoulder_lift*t1240;
   const double t1259 = -qdd_r[7]*c_right_shoulder_lift + s_right_shoulder_lift*t1217;
   const double t1260 = t1249*t1253 + t1215*s_right_shoulder_lift;
@@ -3611,9 +2889,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1286 = t1245*t1245;
   const double t1287 = -t1286;
   const double t1288 = t1287 + t1268;
-  const double t1289 = -c_right_shoulder_pan*t1279 + (s_right_shoulder_lift*t1282 + c_right_shoulder_lift*t1283)*
-      s_right_shoulder_pan - (-t1284*c_right_shoulder_pan + (t1285*c_right_shoulder_lift + t1288*s_right_shoulder_lift)*
-                              s_right_shoulder_pan);
+  const double t1289 = (s_right_shoulder_lift*t1282 + c_right_shoulder_lift*t1283)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1279 - (-t1284*c_right_shoulder_pan
+                                      + (t1285*c_right_shoulder_lift + t1288*s_right_shoulder_lift)*
+                                      s_right_shoulder_pan);
   const double t1290 = t1281 + t1266;
   const double t1291 = t1256 + t1221;
   const double t1292 = -t1254;
@@ -3649,13 +2928,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1317 = k10*t112 - k8*t29;
   const double t1318 = c_right_shoulder_lift*t1317;
   const double t1319 = -(t1313 + t1318);
-  const double t1320 = -k8*(-c_right_shoulder_pan*t1305 + s_right_shoulder_pan*t1306)
-      + (k10*t1306 + t1307)*s_right_shoulder_pan - t1316 - (t1319 + k10*t1305)*c_right_shoulder_pan;
+  const double t1320 = (k10*t1306 + t1307)*s_right_shoulder_pan
+      - k8*(-c_right_shoulder_pan*t1305 + s_right_shoulder_pan*t1306) - (t1319 + k10*t1305)*c_right_shoulder_pan
+      - t1316;
   const double t1321 = k11*t1223 + t1311;
   const double t1322 = t1321*s_right_shoulder_lift;
   const double t1323 = (t1303 + k10*t1259)*s_right_shoulder_pan
-      - k8*(t1259*s_right_shoulder_pan - c_right_shoulder_pan*t1299) + 0.25*t1320
-      - (t1322 + t1277*k10*s_right_shoulder_lift)*c_right_shoulder_pan;
+      - k8*(t1259*s_right_shoulder_pan - c_right_shoulder_pan*t1299)
+      - (t1322 + t1277*(k10*s_right_shoulder_lift))*c_right_shoulder_pan + 0.25*t1320;
   const double t1324 = c_right_shoulder_lift*t1302;
   const double t1325 = c_right_shoulder_lift*(t1304 + t1212) - (t1265 + t1280)*s_right_shoulder_lift;
   const double t1326 = -t1263 + t1251;
@@ -3667,13 +2947,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1332 = t1327 + t1331;
   const double t1333 = t1301*c_right_shoulder_lift;
   const double t1334 = t1248 - t1274;
-  const double t1335 = -(k10*t1330 + t1332)*c_right_shoulder_pan + (t1333 + t1334*k10)*s_right_shoulder_pan
+  const double t1335 = (t1333 + t1334*k10)*s_right_shoulder_pan - (k10*t1330 + t1332)*c_right_shoulder_pan
       - k8*(t1334*s_right_shoulder_pan - t1330*c_right_shoulder_pan);
-  const double t1336 = -(-c_right_shoulder_pan*t1325 + s_right_shoulder_pan*t1326)*k8
-      - c_right_shoulder_pan*(t1329 + k10*t1325) - t1335 + (k10*t1326 + t1333)*s_right_shoulder_pan;
+  const double t1336 = (k10*t1326 + t1333)*s_right_shoulder_pan
+      - (-c_right_shoulder_pan*t1325 + s_right_shoulder_pan*t1326)*k8 - c_right_shoulder_pan*(t1329 + k10*t1325)
+      - t1335;
   const double t1337 = c_right_shoulder_lift*t1321;
-  const double t1338 = -k8*(s_right_shoulder_pan*t1240 - c_right_shoulder_pan*t1278)
-      + (t1324 + k10*t1240)*s_right_shoulder_pan + t1336*0.25 - (t1337 + k10*t1278)*c_right_shoulder_pan;
+  const double t1338 = (t1324 + k10*t1240)*s_right_shoulder_pan
+      - k8*(s_right_shoulder_pan*t1240 - c_right_shoulder_pan*t1278) - (t1337 + k10*t1278)*c_right_shoulder_pan
+      + t1336*0.25;
   const double t1339 = -s_right_elbow*t1259 + c_right_elbow*t1240;
   const double t1340 = c_right_elbow*t1339;
   const double t1341 = s_right_elbow*t1339;
@@ -3681,7 +2963,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1343 = s_right_elbow*t1242 + t1241*c_right_elbow;
   const double t1344 = t1342*t1343;
   const double t1345 = -qd_r[9] + qd[9];
-  const double t1346 = -s_right_elbow*t1271 + c_right_elbow*t1248 + t1342*t1345;
+  const double t1346 = c_right_elbow*t1248 - s_right_elbow*t1271 + t1342*t1345;
   const double t1347 = -t1204;
   const double t1348 = t1244 + t1345;
   const double t1349 = t1347 + t1348;
@@ -3703,9 +2985,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1365 = c_right_elbow*t1360;
   const double t1366 = -t1363*s_right_elbow - t1365;
   const double t1367 = t1355*t1362;
-  const double t1368 = -(c_right_shoulder_pan*t1344 + (c_right_shoulder_lift*t1352 + s_right_shoulder_lift*t1354)*
-                         s_right_shoulder_pan) + (c_right_shoulder_lift*t1364 + s_right_shoulder_lift*t1366)*
-      s_right_shoulder_pan + t1367*c_right_shoulder_pan;
+  const double t1368 = (c_right_shoulder_lift*t1364 + s_right_shoulder_lift*t1366)*s_right_shoulder_pan
+      + t1367*c_right_shoulder_pan - (c_right_shoulder_pan*t1344
+                                      + (c_right_shoulder_lift*t1352 + s_right_shoulder_lift*t1354)*
+                                      s_right_shoulder_pan);
   const double t1369 = t1343*t1343;
   const double t1370 = t1342*t1342;
   const double t1371 = t1369 - t1370;
@@ -3728,9 +3011,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1388 = -t1363 + t1387;
   const double t1389 = t1385*c_right_elbow + t1388*s_right_elbow;
   const double t1390 = -s_right_elbow*t1385 + t1388*c_right_elbow;
-  const double t1391 = -(-t1371*c_right_shoulder_pan + s_right_shoulder_pan*
-                         (s_right_shoulder_lift*t1378 + t1379*c_right_shoulder_lift)) - t1382*c_right_shoulder_pan
-      + (c_right_shoulder_lift*t1389 + t1390*s_right_shoulder_lift)*s_right_shoulder_pan;
+  const double t1391 = (c_right_shoulder_lift*t1389 + t1390*s_right_shoulder_lift)*s_right_shoulder_pan
+      - t1382*c_right_shoulder_pan - (-t1371*c_right_shoulder_pan
+                                      + s_right_shoulder_pan*(s_right_shoulder_lift*t1378
+      + t1379*c_right_shoulder_lift));
   const double t1392 = c_right_elbow*t1259 + s_right_elbow*t1240;
   const double t1393 = -t1392*c_right_elbow - t1341;
   const double t1394 = -t1340 + t1392*s_right_elbow;
@@ -3752,10 +3036,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1410 = -t1406 + t1409*c_right_elbow;
   const double t1411 = t1405*c_right_elbow;
   const double t1412 = t1409*s_right_elbow + t1411;
-  const double t1413 = -t1395*c_right_shoulder_pan + s_right_shoulder_pan*
-      (s_right_shoulder_lift*t1401 + c_right_shoulder_lift*t1403)
-      - (-c_right_shoulder_pan*t1404 + (t1410*s_right_shoulder_lift + t1412*c_right_shoulder_lift)*
-         s_right_shoulder_pan);
+  const double t1413 = s_right_shoulder_pan*(s_right_shoulder_lift*t1401 + c_right_shoulder_lift*t1403)
+      - t1395*c_right_shoulder_pan - (-c_right_shoulder_pan*t1404
+                                      + (t1410*s_right_shoulder_lift + t1412*c_right_shoulder_lift)*
+                                      s_right_shoulder_pan);
   const double t1414 = t1277 + qdd_r[9];
   const double t1415 = s_right_elbow*t1414;
   const double t1416 = -s_right_shoulder_lift*t1415;
@@ -3772,9 +3056,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1427 = t1425*c_right_elbow - s_right_elbow*t1426;
   const double t1428 = c_right_elbow*t1426 + t1425*s_right_elbow;
   const double t1429 = t1350 + t1376;
-  const double t1430 = -t1420*c_right_shoulder_pan + s_right_shoulder_pan*
-      (t1423*c_right_shoulder_lift + t1424*s_right_shoulder_lift)
-      - ((s_right_shoulder_lift*t1427 + t1428*c_right_shoulder_lift)*s_right_shoulder_pan - t1429*c_right_shoulder_pan);
+  const double t1430 = s_right_shoulder_pan*(t1423*c_right_shoulder_lift + t1424*s_right_shoulder_lift)
+      - t1420*c_right_shoulder_pan - ((s_right_shoulder_lift*t1427 + t1428*c_right_shoulder_lift)*s_right_shoulder_pan
+                                      - t1429*c_right_shoulder_pan);
   const double t1431 = c_right_shoulder_lift*t1415;
   const double t1432 = t1417*s_right_shoulder_lift;
   const double t1433 = c_right_elbow*t1386 + t1361;
@@ -3794,33 +3078,33 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1446 = -t1444*k12;
   const double t1447 = t1327 + t1331 + (t1245*t1245 + t1242*t1242)*k12;
   const double t1448 = t1447*s_right_elbow;
-  const double t1449 = t1312 + t1285*k12 - t1315;
+  const double t1449 = t1312 - t1315 + t1285*k12;
   const double t1450 = t1449*c_right_elbow;
   const double t1451 = t1448 + t1450;
   const double t1452 = t1350 + t1375;
-  const double t1453 = -t1241*k12*t1245;
+  const double t1453 = -t1241*(k12*t1245);
   const double t1454 = t1301 + k12*t1271;
   const double t1455 = t1453 + t1454;
   const double t1456 = c_right_elbow*t1455;
   const double t1457 = k12*t1452 + t1456;
   const double t1458 = s_right_elbow*t1455;
-  const double t1459 = -c_right_shoulder_pan*(k10*t1445 + t1446 + t1451)
-      + (t1457*s_right_shoulder_lift + k10*t1452 + t1458*c_right_shoulder_lift)*s_right_shoulder_pan
-      - k8*(-t1445*c_right_shoulder_pan + t1452*s_right_shoulder_pan);
+  const double t1459 = (t1457*s_right_shoulder_lift + (k10*t1452 + t1458*c_right_shoulder_lift))*s_right_shoulder_pan
+      - c_right_shoulder_pan*(k10*t1445 + (t1446 + t1451)) - k8*
+      (-t1445*c_right_shoulder_pan + t1452*s_right_shoulder_pan);
   const double t1460 = t1312 - t1318 + t1283*k12;
   const double t1461 = c_right_elbow*t1460;
-  const double t1462 = k12*(t1250*t1250 + t1252*t1252) + t1327 + t1328;
+  const double t1462 = k12*(t1250*t1250 + t1252*t1252) + (t1327 + t1328);
   const double t1463 = s_right_elbow*t1462;
   const double t1464 = t1461 + t1463;
   const double t1465 = t1464 - t1440*k12;
-  const double t1466 = t1260*k12 - t1252*t1253*k12;
+  const double t1466 = t1260*k12 - t1252*k12*t1253;
   const double t1467 = t1301 + t1466;
   const double t1468 = c_right_elbow*t1467;
   const double t1469 = k12*t1442 + t1468;
   const double t1470 = s_right_elbow*t1467;
-  const double t1471 = -k8*(-c_right_shoulder_pan*t1441 + t1442*s_right_shoulder_pan) - t1459
-      - (t1465 + k10*t1441)*c_right_shoulder_pan + (t1469*s_right_shoulder_lift + c_right_shoulder_lift*t1470
-                                                    + k10*t1442)*s_right_shoulder_pan;
+  const double t1471 = (t1469*s_right_shoulder_lift + (c_right_shoulder_lift*t1470 + k10*t1442))*s_right_shoulder_pan
+      - (k8*(-c_right_shoulder_pan*t1441 + t1442*s_right_shoulder_pan) + (t1465 + k10*t1441)*c_right_shoulder_pan)
+      - t1459;
   const double t1472 = s_right_elbow*t1337;
   const double t1473 = t1322 + t1277*k12;
   const double t1474 = t1473*c_right_elbow;
@@ -3831,9 +3115,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1479 = c_right_elbow*t1478;
   const double t1480 = t1392*k12 + t1479;
   const double t1481 = s_right_elbow*t1478;
-  const double t1482 = -(-c_right_shoulder_pan*t1438 + t1392*s_right_shoulder_pan)*k8 + t1471*0.25
-      - (t1476 + k10*t1438)*c_right_shoulder_pan + (k10*t1392 + t1480*s_right_shoulder_lift
-                                                    + t1481*c_right_shoulder_lift)*s_right_shoulder_pan;
+  const double t1482 = (k10*t1392 + t1481*c_right_shoulder_lift + t1480*s_right_shoulder_lift)*s_right_shoulder_pan
+      - ((-c_right_shoulder_pan*t1438 + t1392*s_right_shoulder_pan)*k8 + (t1476 + k10*t1438)*c_right_shoulder_pan)
+      + t1471*0.25;
   const double t1483 = -t1367;
   const double t1484 = t1212 + t1483;
   const double t1485 = -t1381 + t1399;
@@ -3855,18 +3139,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1501 = -t1499*s_right_shoulder_lift + c_right_shoulder_lift*(t1498*c_right_elbow + s_right_elbow*t1497);
   const double t1502 = t1346 + t1372;
   const double t1503 = k12*t1502 - t1458;
-  const double t1504 = -c_right_shoulder_pan*(t1496 + t1500 + k10*t1501)
-      - k8*(-c_right_shoulder_pan*t1501 + s_right_shoulder_pan*t1502)
-      + (c_right_shoulder_lift*t1456 + s_right_shoulder_lift*t1503 + k10*t1502)*s_right_shoulder_pan;
-  const double t1505 = -c_right_shoulder_pan*(k10*t1487 + t1491)
-      + (t1493*s_right_shoulder_lift + k10*t1492 + c_right_shoulder_lift*t1468)*s_right_shoulder_pan
-      - k8*(-c_right_shoulder_pan*t1487 + t1492*s_right_shoulder_pan) - t1504;
+  const double t1504 = (c_right_shoulder_lift*t1456 + k10*t1502 + s_right_shoulder_lift*t1503)*s_right_shoulder_pan
+      - (c_right_shoulder_pan*(t1496 + t1500 + k10*t1501) + k8*
+         (-c_right_shoulder_pan*t1501 + s_right_shoulder_pan*t1502));
+  const double t1505 = (t1493*s_right_shoulder_lift + (k10*t1492 + c_right_shoulder_lift*t1468))*s_right_shoulder_pan
+      - c_right_shoulder_pan*(k10*t1487 + t1491) - k8*(-c_right_shoulder_pan*t1487 + t1492*s_right_shoulder_pan)
+      - t1504;
   const double t1506 = -t1481 + k12*t1339;
   const double t1507 = c_right_elbow*t1337 - s_right_elbow*t1473;
   const double t1508 = t1507 - k12*t1415;
-  const double t1509 = 0.25*t1505 - k8*(-t1419*c_right_shoulder_pan + t1339*s_right_shoulder_pan)
-      + s_right_shoulder_pan*(c_right_shoulder_lift*t1479 + k10*t1339 + s_right_shoulder_lift*t1506)
-      - c_right_shoulder_pan*(k10*t1419 + t1508);
+  const double t1509 = 0.25*t1505 + (s_right_shoulder_pan*(c_right_shoulder_lift*t1479 + k10*t1339
+                                                           + s_right_shoulder_lift*t1506) - k8*
+                                     (-t1419*c_right_shoulder_pan + t1339*s_right_shoulder_pan)
+                                     - c_right_shoulder_pan*(k10*t1419 + t1508));
   const double t1510 = t1355*c_right_wrist_1 + s_right_wrist_1*t1362;
   const double t1511 = t1355*s_right_wrist_1;
   const double t1512 = -c_right_wrist_1*t1362;
@@ -3878,7 +3163,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1518 = t1516 + t1517;
   const double t1519 = t1515*t1518;
   const double t1520 = -qd_r[10] + qd[10];
-  const double t1521 = t1347 + t1520 + t1348;
+  const double t1521 = t1347 + (t1520 + t1348);
   const double t1522 = t1521*t1515;
   const double t1523 = s_right_wrist_1*t1522;
   const double t1524 = t1520*t1518 + s_right_wrist_1*t1375 - c_right_wrist_1*t1346;
@@ -3888,19 +3173,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1528 = t1525*c_right_elbow + s_right_elbow*t1527;
   const double t1529 = c_right_elbow*t1527 - t1525*s_right_elbow;
   const double t1530 = qd_r[10] + qd[10];
-  const double t1531 = t1530 + t1356 + t1358;
+  const double t1531 = t1530 + t1358 + t1356;
   const double t1532 = t1510*t1531;
   const double t1533 = s_right_wrist_1*t1532;
-  const double t1534 = -c_right_wrist_1*t1363 + t1530*t1513 + s_right_wrist_1*t1383;
+  const double t1534 = t1530*t1513 - c_right_wrist_1*t1363 + s_right_wrist_1*t1383;
   const double t1535 = -t1533 - c_right_wrist_1*t1534;
   const double t1536 = c_right_wrist_1*t1532;
   const double t1537 = s_right_wrist_1*t1534 - t1536;
   const double t1538 = t1535*c_right_elbow + t1537*s_right_elbow;
   const double t1539 = -t1535*s_right_elbow + t1537*c_right_elbow;
-  const double t1540 = -t1514*c_right_shoulder_pan - (-c_right_shoulder_pan*t1519
-                                                      + s_right_shoulder_pan*(c_right_shoulder_lift*t1528
-      + s_right_shoulder_lift*t1529)) + (c_right_shoulder_lift*t1538 + s_right_shoulder_lift*t1539)*
-      s_right_shoulder_pan;
+  const double t1540 = (c_right_shoulder_lift*t1538 + s_right_shoulder_lift*t1539)*s_right_shoulder_pan
+      - t1514*c_right_shoulder_pan - (-c_right_shoulder_pan*t1519
+                                      + s_right_shoulder_pan*(c_right_shoulder_lift*t1528
+      + s_right_shoulder_lift*t1529));
   const double t1541 = s_right_wrist_1*t1392 - c_right_wrist_1*t1339;
   const double t1542 = t1541*s_right_wrist_1;
   const double t1543 = t1541*c_right_wrist_1;
@@ -3940,7 +3225,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1575 = t1543 + t1573*s_right_wrist_1;
   const double t1576 = c_right_elbow*t1574 + s_right_elbow*t1575;
   const double t1577 = -s_right_elbow*t1574 + c_right_elbow*t1575;
-  const double t1578 = t1277 + qdd_r[9] + qdd_r[10];
+  const double t1578 = t1277 + (qdd_r[9] + qdd_r[10]);
   const double t1579 = s_right_wrist_1*t1578;
   const double t1580 = t1579*s_right_elbow;
   const double t1581 = c_right_wrist_1*t1578;
@@ -3972,8 +3257,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1607 = -t1534;
   const double t1608 = t1546 + t1607;
   const double t1609 = (c_right_shoulder_lift*t1595 + s_right_shoulder_lift*t1596)*s_right_shoulder_pan
-      - (-c_right_shoulder_pan*t1598 + (t1605*c_right_shoulder_lift + t1606*s_right_shoulder_lift)*s_right_shoulder_pan)
-      - t1608*c_right_shoulder_pan;
+      - t1608*c_right_shoulder_pan - (-c_right_shoulder_pan*t1598
+                                      + (t1605*c_right_shoulder_lift + t1606*s_right_shoulder_lift)*
+                                      s_right_shoulder_pan);
   const double t1610 = t1580 - t1582;
   const double t1611 = t1610*s_right_shoulder_lift;
   const double t1612 = c_right_shoulder_lift*t1587;
@@ -3995,9 +3281,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1628 = t1626*s_right_wrist_1 + t1625*c_right_wrist_1;
   const double t1629 = c_right_elbow*t1627 + t1628*s_right_elbow;
   const double t1630 = t1628*c_right_elbow - s_right_elbow*t1627;
-  const double t1631 = -((c_right_shoulder_lift*t1618 + t1619*s_right_shoulder_lift)*s_right_shoulder_pan
-                         - t1621*c_right_shoulder_pan) - c_right_shoulder_pan*t1623
-      + (c_right_shoulder_lift*t1629 + s_right_shoulder_lift*t1630)*s_right_shoulder_pan;
+  const double t1631 = (c_right_shoulder_lift*t1629 + s_right_shoulder_lift*t1630)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1623 - ((c_right_shoulder_lift*t1618 + t1619*s_right_shoulder_lift)*s_right_shoulder_pan
+                                      - t1621*c_right_shoulder_pan);
   const double t1632 = -t1558*c_right_wrist_1 + t1523;
   const double t1633 = t1526 + t1558*s_right_wrist_1;
   const double t1634 = -s_right_elbow*t1632 + t1633*c_right_elbow;
@@ -4006,8 +3292,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1637 = s_right_wrist_1*t1546 + t1536;
   const double t1638 = c_right_elbow*t1636 + s_right_elbow*t1637;
   const double t1639 = -s_right_elbow*t1636 + c_right_elbow*t1637;
-  const double t1640 = -(t1230 + (t1634*s_right_shoulder_lift + t1635*c_right_shoulder_lift)*s_right_shoulder_pan)
-      + t1229 + s_right_shoulder_pan*(c_right_shoulder_lift*t1638 + t1639*s_right_shoulder_lift);
+  const double t1640 = t1229 + s_right_shoulder_pan*(c_right_shoulder_lift*t1638 + t1639*s_right_shoulder_lift)
+      - (t1230 + (t1634*s_right_shoulder_lift + t1635*c_right_shoulder_lift)*s_right_shoulder_pan);
   const double t1641 = t1461 + t1396*k13 + t1463;
   const double t1642 = c_right_wrist_1*t1641;
   const double t1643 = (t1362*t1362 + t1359*t1359)*k13 + t1488 + t1489;
@@ -4023,19 +3309,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1653 = -c_right_elbow*t1651 + s_right_elbow*t1652;
   const double t1654 = t1650 - t1653*k12;
   const double t1655 = c_right_shoulder_lift*(s_right_elbow*t1651 + t1652*c_right_elbow) - t1653*s_right_shoulder_lift;
-  const double t1656 = k13*t1383 + (t1466 + t1355*k13*t1359);
+  const double t1656 = k13*t1383 + (t1466 + t1355*(k13*t1359));
   const double t1657 = t1301 + t1656;
   const double t1658 = c_right_wrist_1*t1657;
   const double t1659 = -k13*(t1622 - t1532) + t1658;
   const double t1660 = s_right_wrist_1*t1657;
   const double t1661 = s_right_elbow*t1659 + t1660*c_right_elbow;
   const double t1662 = k12*t1549 - s_right_elbow*t1660 + c_right_elbow*t1659;
-  const double t1663 = t1453 + (t1343*k13*t1349 + t1375*k13);
+  const double t1663 = t1453 + (t1343*(k13*t1349) + t1375*k13);
   const double t1664 = t1663 + t1454;
   const double t1665 = c_right_wrist_1*t1664;
   const double t1666 = t1665 - k13*(-t1522 + t1620);
   const double t1667 = s_right_wrist_1*t1664;
-  const double t1668 = k12*t1561 + t1666*c_right_elbow - t1667*s_right_elbow;
+  const double t1668 = k12*t1561 - t1667*s_right_elbow + t1666*c_right_elbow;
   const double t1669 = t1667*c_right_elbow + t1666*s_right_elbow;
   const double t1670 = t1494 + k13*(t1349*t1349 + t1342*t1342) + t1495;
   const double t1671 = t1670*s_right_wrist_1;
@@ -4053,35 +3339,36 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1683 = -(t1678 - t1679)*k13;
   const double t1684 = t1683 - t1681*k12;
   const double t1685 = (t1668*s_right_shoulder_lift + k10*t1561 + c_right_shoulder_lift*t1669)*s_right_shoulder_pan
-      - c_right_shoulder_pan*(t1674 + k10*t1682 + t1684) - k8*(t1561*s_right_shoulder_pan - c_right_shoulder_pan*t1682);
-  const double t1686 = -c_right_shoulder_pan*(t1654 + k10*t1655)
-      + s_right_shoulder_pan*(c_right_shoulder_lift*t1661 + k10*t1549 + s_right_shoulder_lift*t1662)
-      - k8*(-c_right_shoulder_pan*t1655 + s_right_shoulder_pan*t1549) - t1685;
+      - (c_right_shoulder_pan*(t1674 + t1684 + k10*t1682) + k8*
+         (t1561*s_right_shoulder_pan - c_right_shoulder_pan*t1682));
+  const double t1686 = s_right_shoulder_pan*(c_right_shoulder_lift*t1661 + k10*t1549 + s_right_shoulder_lift*t1662)
+      - (c_right_shoulder_pan*(t1654 + k10*t1655) + k8*(-c_right_shoulder_pan*t1655 + s_right_shoulder_pan*t1549))
+      - t1685;
   const double t1687 = t1477 + t1302 + t1392*k13;
   const double t1688 = s_right_wrist_1*t1687;
   const double t1689 = c_right_wrist_1*t1687;
   const double t1690 = t1573*k13 + t1689;
   const double t1691 = t1688*c_right_elbow + s_right_elbow*t1690;
-  const double t1692 = t1573*k12 + t1690*c_right_elbow - t1688*s_right_elbow;
+  const double t1692 = t1573*k12 - t1688*s_right_elbow + t1690*c_right_elbow;
   const double t1693 = t1586 + t1585;
   const double t1694 = -t1611 + t1693*c_right_shoulder_lift;
   const double t1695 = s_right_wrist_1*t1507;
-  const double t1696 = t1472 + t1474 + k13*t1414;
+  const double t1696 = t1472 + k13*t1414 + t1474;
   const double t1697 = c_right_wrist_1*t1696;
   const double t1698 = t1695 + t1697;
-  const double t1699 = c_right_wrist_1*t1578*k13 + t1698;
+  const double t1699 = c_right_wrist_1*k13*t1578 + t1698;
   const double t1700 = -t1610*k12 + t1699;
-  const double t1701 = 0.25*t1686 + (c_right_shoulder_lift*t1691 + k10*t1573 + s_right_shoulder_lift*t1692)*
-      s_right_shoulder_pan - k8*(t1573*s_right_shoulder_pan - c_right_shoulder_pan*t1694)
-      - c_right_shoulder_pan*(t1700 + k10*t1694);
+  const double t1701 = 0.25*t1686 + ((c_right_shoulder_lift*t1691 + k10*t1573 + s_right_shoulder_lift*t1692)*
+                                     s_right_shoulder_pan - (k8*(t1573*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1694) + c_right_shoulder_pan*(t1700 + k10*t1694)));
   const double t1702 = -t1541*k13 - t1688;
   const double t1703 = c_right_elbow*t1689 + s_right_elbow*t1702;
-  const double t1704 = -t1541*k12 + t1702*c_right_elbow - s_right_elbow*t1689;
+  const double t1704 = t1702*c_right_elbow - (t1541*k12 + s_right_elbow*t1689);
   const double t1705 = t1584 - t1693*s_right_shoulder_lift;
   const double t1706 = s_right_wrist_1*t1696;
   const double t1707 = c_right_wrist_1*t1507;
   const double t1708 = -(t1706 - t1707);
-  const double t1709 = t1708 - s_right_wrist_1*t1578*k13;
+  const double t1709 = t1708 - s_right_wrist_1*k13*t1578;
   const double t1710 = t1709 - t1693*k12;
   const double t1711 = t1514 + t1212;
   const double t1712 = t1590 - t1554;
@@ -4093,7 +3380,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1718 = -t1717*s_right_shoulder_lift + c_right_shoulder_lift*(c_right_elbow*t1713 + t1716*s_right_elbow);
   const double t1719 = -t1546 + t1607;
   const double t1720 = -t1660 - t1547*k13;
-  const double t1721 = t1720*c_right_elbow + k12*t1719 - s_right_elbow*t1658;
+  const double t1721 = t1720*c_right_elbow + (k12*t1719 - s_right_elbow*t1658);
   const double t1722 = c_right_elbow*t1658 + t1720*s_right_elbow;
   const double t1723 = -t1558 + t1597;
   const double t1724 = -t1568 + t1600;
@@ -4112,20 +3399,20 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1737 = t1736 - t1730*k12;
   const double t1738 = -t1667 - k13*t1559;
   const double t1739 = t1665*c_right_elbow + t1738*s_right_elbow;
-  const double t1740 = -t1665*s_right_elbow + t1738*c_right_elbow + k12*t1723;
-  const double t1741 = -(t1723*s_right_shoulder_pan - t1731*c_right_shoulder_pan)*k8
-      - (t1735 + t1737 + k10*t1731)*c_right_shoulder_pan + (c_right_shoulder_lift*t1739 + k10*t1723
-                                                            + t1740*s_right_shoulder_lift)*s_right_shoulder_pan;
+  const double t1740 = k12*t1723 - t1665*s_right_elbow + t1738*c_right_elbow;
+  const double t1741 = (c_right_shoulder_lift*t1739 + k10*t1723 + t1740*s_right_shoulder_lift)*s_right_shoulder_pan
+      - ((t1723*s_right_shoulder_pan - t1731*c_right_shoulder_pan)*k8
+         + (t1735 + t1737 + k10*t1731)*c_right_shoulder_pan);
   const double t1742 = c_right_wrist_1*t1643;
   const double t1743 = s_right_wrist_1*t1641;
   const double t1744 = -(-t1742 + t1743);
   const double t1745 = t1744 - k13*(t1714 - t1715);
   const double t1746 = -t1717*k12 + t1745;
-  const double t1747 = -k8*(-c_right_shoulder_pan*t1718 + t1719*s_right_shoulder_pan)
-      + s_right_shoulder_pan*(k10*t1719 + s_right_shoulder_lift*t1721 + c_right_shoulder_lift*t1722) - t1741
-      - c_right_shoulder_pan*(t1746 + k10*t1718);
-  const double t1748 = s_right_shoulder_pan*(-t1541*k10 + c_right_shoulder_lift*t1703 + t1704*s_right_shoulder_lift)
-      - k8*(-c_right_shoulder_pan*t1705 - t1541*s_right_shoulder_pan) - (t1710 + k10*t1705)*c_right_shoulder_pan
+  const double t1747 = s_right_shoulder_pan*(k10*t1719 + s_right_shoulder_lift*t1721 + c_right_shoulder_lift*t1722)
+      - (k8*(-c_right_shoulder_pan*t1718 + t1719*s_right_shoulder_pan) + c_right_shoulder_pan*(t1746 + k10*t1718))
+      - t1741;
+  const double t1748 = s_right_shoulder_pan*(c_right_shoulder_lift*t1703 - t1541*k10 + t1704*s_right_shoulder_lift)
+      - (k8*(-c_right_shoulder_pan*t1705 - t1541*s_right_shoulder_pan) + (t1710 + k10*t1705)*c_right_shoulder_pan)
       + 0.25*t1747;
   const double t1749 = -t1541*c_right_wrist_2 + t1578*s_right_wrist_2;
   const double t1750 = s_right_wrist_2*t1749;
@@ -4137,7 +3424,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1756 = -t1510*s_right_wrist_2;
   const double t1757 = c_right_wrist_2*t1531;
   const double t1758 = t1756 + t1757;
-  const double t1759 = -c_right_wrist_2*t1534 + s_right_wrist_2*t1212 + t1751*t1758;
+  const double t1759 = s_right_wrist_2*t1212 + t1751*t1758 - c_right_wrist_2*t1534;
   const double t1760 = t1755 + t1759*s_right_wrist_2;
   const double t1761 = t1753*t1758;
   const double t1762 = t1754*s_right_wrist_2;
@@ -4155,7 +3442,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1774 = t1773 + t1516 + t1517;
   const double t1775 = t1774*t1771;
   const double t1776 = s_right_wrist_2*t1775;
-  const double t1777 = s_right_wrist_2*t1208 - c_right_wrist_2*t1524 + t1773*t1770;
+  const double t1777 = s_right_wrist_2*t1208 + t1773*t1770 - c_right_wrist_2*t1524;
   const double t1778 = t1776 - c_right_wrist_2*t1777;
   const double t1779 = -s_right_wrist_1*t1772 - c_right_wrist_1*t1778;
   const double t1780 = -c_right_wrist_1*t1772 + t1778*s_right_wrist_1;
@@ -4163,9 +3450,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1782 = c_right_elbow*t1780 - s_right_elbow*t1779;
   const double t1783 = c_right_wrist_2*t1775;
   const double t1784 = t1777*s_right_wrist_2 + t1783;
-  const double t1785 = -c_right_shoulder_pan*t1760 + s_right_shoulder_pan*
-      (s_right_shoulder_lift*t1766 + c_right_shoulder_lift*t1767)
-      - (s_right_shoulder_pan*(c_right_shoulder_lift*t1781 + s_right_shoulder_lift*t1782) - c_right_shoulder_pan*t1784);
+  const double t1785 = s_right_shoulder_pan*(s_right_shoulder_lift*t1766 + c_right_shoulder_lift*t1767)
+      - c_right_shoulder_pan*t1760 - (s_right_shoulder_pan*(c_right_shoulder_lift*t1781 + s_right_shoulder_lift*t1782)
+                                      - c_right_shoulder_pan*t1784);
   const double t1786 = c_right_wrist_2*t1749;
   const double t1787 = c_right_wrist_1*t1786;
   const double t1788 = s_right_wrist_1*t1786;
@@ -4181,7 +3468,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1798 = -t1796*c_right_elbow + s_right_elbow*t1795;
   const double t1799 = t1774*t1770;
   const double t1800 = t1777 + t1799;
-  const double t1801 = -t1773*t1771 + c_right_wrist_2*t1208 + s_right_wrist_2*t1524;
+  const double t1801 = c_right_wrist_2*t1208 - t1773*t1771 + s_right_wrist_2*t1524;
   const double t1802 = -t1775 + t1801;
   const double t1803 = t1800*c_right_wrist_2 + s_right_wrist_2*t1802;
   const double t1804 = t1771*t1771;
@@ -4197,7 +3484,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1814 = -t1812 + t1813;
   const double t1815 = t1752*t1758;
   const double t1816 = t1759 + t1815;
-  const double t1817 = -t1753*t1751 + s_right_wrist_2*t1534 + c_right_wrist_2*t1212;
+  const double t1817 = c_right_wrist_2*t1212 - t1753*t1751 + s_right_wrist_2*t1534;
   const double t1818 = t1817 - t1754;
   const double t1819 = s_right_wrist_2*t1816 - c_right_wrist_2*t1818;
   const double t1820 = c_right_wrist_1*t1814 + t1819*s_right_wrist_1;
@@ -4205,12 +3492,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1822 = s_right_elbow*t1820 + c_right_elbow*t1821;
   const double t1823 = c_right_elbow*t1820 - s_right_elbow*t1821;
   const double t1824 = s_right_wrist_2*t1818 + c_right_wrist_2*t1816;
-  const double t1825 = -(-c_right_shoulder_pan*t1803 + s_right_shoulder_pan*
-                         (t1810*s_right_shoulder_lift + t1811*c_right_shoulder_lift))
-      + (c_right_shoulder_lift*t1822 + s_right_shoulder_lift*t1823)*s_right_shoulder_pan - c_right_shoulder_pan*t1824;
+  const double t1825 = (c_right_shoulder_lift*t1822 + s_right_shoulder_lift*t1823)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1824 - (-c_right_shoulder_pan*t1803
+                                      + s_right_shoulder_pan*(t1810*s_right_shoulder_lift
+      + t1811*c_right_shoulder_lift));
   const double t1826 = t1786 + s_right_wrist_2*t1793;
   const double t1827 = s_right_wrist_1*t1749;
-  const double t1828 = t1571 + t1572 + qdd_r[11];
+  const double t1828 = t1571 + qdd_r[11] + t1572;
   const double t1829 = c_right_wrist_2*t1828;
   const double t1830 = c_right_wrist_1*t1829;
   const double t1831 = t1827 + t1830;
@@ -4251,9 +3539,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1866 = -t1863*s_right_elbow + t1864*c_right_elbow;
   const double t1867 = t1857*s_right_wrist_2;
   const double t1868 = t1856*c_right_wrist_2 + t1867;
-  const double t1869 = -(-c_right_shoulder_pan*t1844 + (s_right_shoulder_lift*t1852 + c_right_shoulder_lift*t1853)*
-                         s_right_shoulder_pan) + s_right_shoulder_pan*(c_right_shoulder_lift*t1865
-      + t1866*s_right_shoulder_lift) - c_right_shoulder_pan*t1868;
+  const double t1869 = s_right_shoulder_pan*(c_right_shoulder_lift*t1865 + t1866*s_right_shoulder_lift)
+      - c_right_shoulder_pan*t1868 - (-c_right_shoulder_pan*t1844
+                                      + (s_right_shoulder_lift*t1852 + c_right_shoulder_lift*t1853)*
+                                      s_right_shoulder_pan);
   const double t1870 = s_right_wrist_1*t1838;
   const double t1871 = c_right_wrist_1*t1793;
   const double t1872 = t1870 + t1871;
@@ -4287,10 +3576,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1900 = t1896*s_right_wrist_1 - c_right_wrist_1*t1898;
   const double t1901 = t1899*c_right_elbow - t1900*s_right_elbow;
   const double t1902 = t1900*c_right_elbow + t1899*s_right_elbow;
-  const double t1903 = -c_right_shoulder_pan*t1883 - (-c_right_shoulder_pan*t1888
-                                                      + s_right_shoulder_pan*(c_right_shoulder_lift*t1894
-      + t1895*s_right_shoulder_lift)) + (t1901*s_right_shoulder_lift + c_right_shoulder_lift*t1902)*
-      s_right_shoulder_pan;
+  const double t1903 = (t1901*s_right_shoulder_lift + c_right_shoulder_lift*t1902)*s_right_shoulder_pan
+      - c_right_shoulder_pan*t1883 - (-c_right_shoulder_pan*t1888
+                                      + s_right_shoulder_pan*(c_right_shoulder_lift*t1894
+      + t1895*s_right_shoulder_lift));
   const double t1904 = -t1762 - c_right_wrist_2*t1815;
   const double t1905 = s_right_wrist_1*t1548 - c_right_wrist_1*t1904;
   const double t1906 = t1904*s_right_wrist_1 + c_right_wrist_1*t1548;
@@ -4304,8 +3593,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1914 = -t1783 + t1799*s_right_wrist_2;
   const double t1915 = s_right_wrist_2*t1815 - t1755;
   const double t1916 = (c_right_shoulder_lift*t1907 + s_right_shoulder_lift*t1908)*s_right_shoulder_pan
-      - ((c_right_shoulder_lift*t1912 + t1913*s_right_shoulder_lift)*s_right_shoulder_pan - c_right_shoulder_pan*t1914)
-      - c_right_shoulder_pan*t1915;
+      - c_right_shoulder_pan*t1915 - ((c_right_shoulder_lift*t1912 + t1913*s_right_shoulder_lift)*s_right_shoulder_pan
+                                      - c_right_shoulder_pan*t1914);
   const double t1917 = s_right_wrist_1*t1828;
   const double t1918 = c_right_wrist_1*t1828;
   const double t1919 = c_right_elbow*t1917 + s_right_elbow*t1918;
@@ -4334,21 +3623,21 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1942 = -s_right_shoulder_lift*t1940 + c_right_shoulder_lift*(t1938*c_right_elbow + s_right_elbow*t1939);
   const double t1943 = t1930*s_right_wrist_2;
   const double t1944 = -t1943 + t1847;
-  const double t1945 = t1663 - (t1518*t1518 + t1515*t1515)*k14 + t1454;
+  const double t1945 = t1663 + (t1454 - (t1518*t1518 + t1515*t1515)*k14);
   const double t1946 = c_right_wrist_2*t1945;
-  const double t1947 = t1733 - t1732 + t1934*t1515 + t1560*k14;
+  const double t1947 = t1733 + t1934*t1515 - t1732 + t1560*k14;
   const double t1948 = s_right_wrist_2*t1947;
   const double t1949 = t1946 + t1948;
   const double t1950 = t1931*k14 + t1949;
   const double t1951 = s_right_wrist_2*t1936;
   const double t1952 = t1802*k14 + t1951;
-  const double t1953 = -k13*(t1943 + t1848) + c_right_wrist_1*t1950 + t1952*s_right_wrist_1;
+  const double t1953 = c_right_wrist_1*t1950 - k13*(t1943 + t1848) + t1952*s_right_wrist_1;
   const double t1954 = -c_right_wrist_1*t1952 + s_right_wrist_1*t1950;
-  const double t1955 = k12*t1944 + c_right_elbow*t1953 - t1954*s_right_elbow;
+  const double t1955 = k12*t1944 - t1954*s_right_elbow + c_right_elbow*t1953;
   const double t1956 = t1954*c_right_elbow + s_right_elbow*t1953;
-  const double t1957 = -(t1933 + t1941 + t1942*k10)*c_right_shoulder_pan
-      + (t1955*s_right_shoulder_lift + k10*t1944 + c_right_shoulder_lift*t1956)*s_right_shoulder_pan
-      - k8*(s_right_shoulder_pan*t1944 - t1942*c_right_shoulder_pan);
+  const double t1957 = (t1955*s_right_shoulder_lift + k10*t1944 + c_right_shoulder_lift*t1956)*s_right_shoulder_pan
+      - ((t1933 + t1941 + t1942*k10)*c_right_shoulder_pan + k8*
+         (s_right_shoulder_pan*t1944 - t1942*c_right_shoulder_pan));
   const double t1958 = t1812 + t1855;
   const double t1959 = t1958*c_right_wrist_2 + t1867;
   const double t1960 = s_right_wrist_1*t1959;
@@ -4368,19 +3657,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1974 = -t1973 + t1858;
   const double t1975 = t1301 - (t1510*t1510 + t1513*t1513)*k14 + t1656;
   const double t1976 = t1975*c_right_wrist_2;
-  const double t1977 = t1510*t1966 - t1743 + t1548*k14 + t1742;
+  const double t1977 = t1510*t1966 - t1743 + t1742 + t1548*k14;
   const double t1978 = s_right_wrist_2*t1977;
   const double t1979 = t1976 + t1978;
   const double t1980 = t1959*k14 + t1979;
   const double t1981 = s_right_wrist_2*t1968;
   const double t1982 = t1981 + t1818*k14;
-  const double t1983 = t1980*c_right_wrist_1 + s_right_wrist_1*t1982 - (t1859 + t1973)*k13;
+  const double t1983 = t1980*c_right_wrist_1 + (s_right_wrist_1*t1982 - (t1859 + t1973)*k13);
   const double t1984 = t1980*s_right_wrist_1 - c_right_wrist_1*t1982;
   const double t1985 = s_right_elbow*t1983 + t1984*c_right_elbow;
-  const double t1986 = -t1984*s_right_elbow + k12*t1974 + c_right_elbow*t1983;
-  const double t1987 = -t1957 - (t1971 + t1972*k10)*c_right_shoulder_pan
-      - (-t1972*c_right_shoulder_pan + t1974*s_right_shoulder_pan)*k8
-      + (c_right_shoulder_lift*t1985 + t1986*s_right_shoulder_lift + k10*t1974)*s_right_shoulder_pan;
+  const double t1986 = k12*t1974 - t1984*s_right_elbow + c_right_elbow*t1983;
+  const double t1987 = (c_right_shoulder_lift*t1985 + k10*t1974 + t1986*s_right_shoulder_lift)*s_right_shoulder_pan
+      - ((t1971 + t1972*k10)*c_right_shoulder_pan + (-t1972*c_right_shoulder_pan + t1974*s_right_shoulder_pan)*k8)
+      - t1957;
   const double t1988 = t1707 + t1573*k14 - t1706;
   const double t1989 = s_right_wrist_2*t1988;
   const double t1990 = c_right_wrist_2*t1687;
@@ -4389,12 +3678,12 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1993 = t1921*s_right_wrist_2;
   const double t1994 = t1993 + t1793*k14;
   const double t1995 = s_right_wrist_1*t1992 - c_right_wrist_1*t1994;
-  const double t1996 = c_right_wrist_1*t1992 + s_right_wrist_1*t1994 + t1829*k13;
-  const double t1997 = -s_right_elbow*t1995 + t1996*c_right_elbow + k12*t1829;
+  const double t1996 = c_right_wrist_1*t1992 + (s_right_wrist_1*t1994 + t1829*k13);
+  const double t1997 = k12*t1829 - s_right_elbow*t1995 + t1996*c_right_elbow;
   const double t1998 = t1996*s_right_elbow + c_right_elbow*t1995;
-  const double t1999 = -c_right_shoulder_pan*(t1927 + k10*t1928) + 0.25*t1987
-      - k8*(t1829*s_right_shoulder_pan - c_right_shoulder_pan*t1928)
-      + s_right_shoulder_pan*(k10*t1829 + s_right_shoulder_lift*t1997 + c_right_shoulder_lift*t1998);
+  const double t1999 = s_right_shoulder_pan*(k10*t1829 + c_right_shoulder_lift*t1998 + s_right_shoulder_lift*t1997)
+      - (c_right_shoulder_pan*(t1927 + k10*t1928) + k8*(t1829*s_right_shoulder_pan - c_right_shoulder_pan*t1928))
+      + 0.25*t1987;
   const double t2000 = t1834 - t1832;
   const double t2001 = t1830 - t1827;
   const double t2002 = -c_right_elbow*t2000 + s_right_elbow*t2001;
@@ -4424,7 +3713,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2026 = t1845 - t1777;
   const double t2027 = t1937 + t2026*k14;
   const double t2028 = s_right_wrist_1*t2025 - c_right_wrist_1*t2027;
-  const double t2029 = -k13*(-t2019 + t1890) + c_right_wrist_1*t2025 + s_right_wrist_1*t2027;
+  const double t2029 = c_right_wrist_1*t2025 - k13*(-t2019 + t1890) + s_right_wrist_1*t2027;
   const double t2030 = k12*t2020 - s_right_elbow*t2028 + t2029*c_right_elbow;
   const double t2031 = c_right_elbow*t2028 + t2029*s_right_elbow;
   const double t2032 = -t1951;
@@ -4437,34 +3726,35 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2039 = -k12*t2037 + t2038;
   const double t2040 = c_right_shoulder_lift*(t2033*c_right_elbow + t2036*s_right_elbow) - s_right_shoulder_lift*t2037;
   const double t2041 = (t2030*s_right_shoulder_lift + k10*t2020 + c_right_shoulder_lift*t2031)*s_right_shoulder_pan
-      - (t2032 + t2039 + t2040*k10)*c_right_shoulder_pan - k8*(t2020*s_right_shoulder_pan - t2040*c_right_shoulder_pan);
+      - ((t2032 + t2039 + t2040*k10)*c_right_shoulder_pan + k8*
+         (t2020*s_right_shoulder_pan - t2040*c_right_shoulder_pan));
   const double t2042 = t1969 + t2011*k14;
   const double t2043 = c_right_wrist_2*t1977;
   const double t2044 = t1975*s_right_wrist_2;
   const double t2045 = t2043 - t2044;
   const double t2046 = t2010*k14 + t2045;
   const double t2047 = -c_right_wrist_1*t2042 + s_right_wrist_1*t2046;
-  const double t2048 = s_right_wrist_1*t2042 + c_right_wrist_1*t2046 - (t1897 - t2008)*k13;
-  const double t2049 = -t2047*s_right_elbow + t2009*k12 + t2048*c_right_elbow;
+  const double t2048 = s_right_wrist_1*t2042 - (t1897 - t2008)*k13 + c_right_wrist_1*t2046;
+  const double t2049 = t2009*k12 - t2047*s_right_elbow + t2048*c_right_elbow;
   const double t2050 = t2048*s_right_elbow + t2047*c_right_elbow;
   const double t2051 = -t1981;
   const double t2052 = -(t2013 - t2014)*k13 + t2051;
   const double t2053 = -t2016*k12 + t2052;
-  const double t2054 = -k8*(t2009*s_right_shoulder_pan - c_right_shoulder_pan*t2017) - t2041
-      + (t2049*s_right_shoulder_lift + c_right_shoulder_lift*t2050 + t2009*k10)*s_right_shoulder_pan
-      - (k10*t2017 + t2053)*c_right_shoulder_pan;
+  const double t2054 = (t2049*s_right_shoulder_lift + (c_right_shoulder_lift*t2050 + t2009*k10))*s_right_shoulder_pan
+      - (k8*(t2009*s_right_shoulder_pan - c_right_shoulder_pan*t2017) + (k10*t2017 + t2053)*c_right_shoulder_pan)
+      - t2041;
   const double t2055 = s_right_wrist_2*t1687;
   const double t2056 = c_right_wrist_2*t1988;
   const double t2057 = -t2055 + t2056;
   const double t2058 = t2057 + t1829*k14;
   const double t2059 = -k14*t1749 + t1922;
   const double t2060 = s_right_wrist_1*t2058 - c_right_wrist_1*t2059;
-  const double t2061 = -k13*t1838 + c_right_wrist_1*t2058 + s_right_wrist_1*t2059;
-  const double t2062 = -t2060*s_right_elbow + t2061*c_right_elbow - k12*t1838;
+  const double t2061 = s_right_wrist_1*t2059 - k13*t1838 + c_right_wrist_1*t2058;
+  const double t2062 = t2061*c_right_elbow - (t2060*s_right_elbow + k12*t1838);
   const double t2063 = t2061*s_right_elbow + t2060*c_right_elbow;
-  const double t2064 = -k8*(-c_right_shoulder_pan*t2003 - s_right_shoulder_pan*t1838)
-      - (t2006 + k10*t2003)*c_right_shoulder_pan + 0.25*t2054 + (-k10*t1838 + s_right_shoulder_lift*t2062
-      + c_right_shoulder_lift*t2063)*s_right_shoulder_pan;
+  const double t2064 = (c_right_shoulder_lift*t2063 - k10*t1838 + s_right_shoulder_lift*t2062)*s_right_shoulder_pan
+      - (k8*(-c_right_shoulder_pan*t2003 - s_right_shoulder_pan*t1838) + (t2006 + k10*t2003)*c_right_shoulder_pan)
+      + 0.25*t2054;
   const double t2065 = s_right_wrist_3*t1828 - c_right_wrist_3*t1749;
   const double t2066 = t2065*c_right_wrist_3;
   const double t2067 = c_right_wrist_2*t2066;
@@ -4475,7 +3765,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2072 = t2070*s_right_elbow + t2069*c_right_elbow;
   const double t2073 = s_right_wrist_2*t2066;
   const double t2074 = qd_r[12] + qd[12];
-  const double t2075 = t1756 + t2074 + t1757;
+  const double t2075 = t1756 + (t2074 + t1757);
   const double t2076 = -t1752*s_right_wrist_3 + t1753*c_right_wrist_3;
   const double t2077 = t2075*t2076;
   const double t2078 = t2077*s_right_wrist_3;
@@ -4492,7 +3782,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2089 = t2087*c_right_elbow + s_right_elbow*t2088;
   const double t2090 = c_right_elbow*t2088 - t2087*s_right_elbow;
   const double t2091 = -qd_r[12] + qd[12];
-  const double t2092 = t1768 + t1769 + t2091;
+  const double t2092 = t1768 + t2091 + t1769;
   const double t2093 = c_right_wrist_3*t1771 - t1774*s_right_wrist_3;
   const double t2094 = t2092*t2093;
   const double t2095 = t2094*s_right_wrist_3;
@@ -4508,10 +3798,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2105 = s_right_wrist_1*t2102 - t2103*c_right_wrist_1;
   const double t2106 = s_right_elbow*t2104 + c_right_elbow*t2105;
   const double t2107 = t2104*c_right_elbow - s_right_elbow*t2105;
-  const double t2108 = -c_right_shoulder_pan*t2083 + s_right_shoulder_pan*
-      (c_right_shoulder_lift*t2089 + t2090*s_right_shoulder_lift)
-      - (-t2100*c_right_shoulder_pan + (c_right_shoulder_lift*t2106 + s_right_shoulder_lift*t2107)*
-         s_right_shoulder_pan);
+  const double t2108 = s_right_shoulder_pan*(c_right_shoulder_lift*t2089 + t2090*s_right_shoulder_lift)
+      - c_right_shoulder_pan*t2083 - (-t2100*c_right_shoulder_pan
+                                      + (c_right_shoulder_lift*t2106 + s_right_shoulder_lift*t2107)*
+                                      s_right_shoulder_pan);
   const double t2109 = s_right_wrist_3*t1749 + c_right_wrist_3*t1828;
   const double t2110 = -t2109*c_right_wrist_3 + t2068;
   const double t2111 = c_right_wrist_2*t2110;
@@ -4521,7 +3811,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2115 = -s_right_elbow*t2113 + t2114*c_right_elbow;
   const double t2116 = c_right_elbow*t2113 + s_right_elbow*t2114;
   const double t2117 = t2110*s_right_wrist_2;
-  const double t2118 = t1548*c_right_wrist_3 + t1759*s_right_wrist_3 + t2076*t2074;
+  const double t2118 = t1548*c_right_wrist_3 + t2076*t2074 + t1759*s_right_wrist_3;
   const double t2119 = t2118 + t2077;
   const double t2120 = t2075*t2079;
   const double t2121 = t2080 + t2120;
@@ -4539,7 +3829,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2133 = s_right_wrist_2*t2127 + t2126*c_right_wrist_2;
   const double t2134 = t2096*t2092;
   const double t2135 = t2134 + t2097;
-  const double t2136 = t1777*s_right_wrist_3 + c_right_wrist_3*t1560 + t2091*t2093;
+  const double t2136 = t1777*s_right_wrist_3 + (c_right_wrist_3*t1560 + t2091*t2093);
   const double t2137 = t2136 + t2094;
   const double t2138 = c_right_wrist_3*t2135 + s_right_wrist_3*t2137;
   const double t2139 = -c_right_wrist_3*t2137 + s_right_wrist_3*t2135;
@@ -4603,9 +3893,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2195 = -t2193*s_right_elbow + t2194*c_right_elbow;
   const double t2196 = t2193*c_right_elbow + t2194*s_right_elbow;
   const double t2197 = s_right_wrist_2*t2191 + c_right_wrist_2*t2190;
-  const double t2198 = -((t2180*s_right_shoulder_lift + c_right_shoulder_lift*t2181)*s_right_shoulder_pan
-                         - t2182*c_right_shoulder_pan) + (t2195*s_right_shoulder_lift + c_right_shoulder_lift*t2196)*
-      s_right_shoulder_pan - t2197*c_right_shoulder_pan;
+  const double t2198 = (t2195*s_right_shoulder_lift + c_right_shoulder_lift*t2196)*s_right_shoulder_pan
+      - t2197*c_right_shoulder_pan - ((t2180*s_right_shoulder_lift + c_right_shoulder_lift*t2181)*s_right_shoulder_pan
+                                      - t2182*c_right_shoulder_pan);
   const double t2199 = s_right_wrist_2*t2156;
   const double t2200 = -t2199;
   const double t2201 = t2109*c_right_wrist_2;
@@ -4635,9 +3925,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2225 = t2223*c_right_elbow - s_right_elbow*t2224;
   const double t2226 = t2223*s_right_elbow + c_right_elbow*t2224;
   const double t2227 = c_right_wrist_2*t2220 + s_right_wrist_2*t2219;
-  const double t2228 = -((c_right_shoulder_lift*t2213 + t2214*s_right_shoulder_lift)*s_right_shoulder_pan
-                         - c_right_shoulder_pan*t2215) + (t2225*s_right_shoulder_lift + c_right_shoulder_lift*t2226)*
-      s_right_shoulder_pan - t2227*c_right_shoulder_pan;
+  const double t2228 = (t2225*s_right_shoulder_lift + c_right_shoulder_lift*t2226)*s_right_shoulder_pan
+      - t2227*c_right_shoulder_pan - ((c_right_shoulder_lift*t2213 + t2214*s_right_shoulder_lift)*s_right_shoulder_pan
+                                      - c_right_shoulder_pan*t2215);
   const double t2229 = t2152*s_right_wrist_1;
   const double t2230 = t2109*s_right_wrist_2;
   const double t2231 = c_right_wrist_2*t2156;
@@ -4670,9 +3960,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2258 = s_right_wrist_1*t2256 - c_right_wrist_1*t2255;
   const double t2259 = c_right_elbow*t2257 - t2258*s_right_elbow;
   const double t2260 = t2258*c_right_elbow + s_right_elbow*t2257;
-  const double t2261 = -(-c_right_shoulder_pan*t2246 + s_right_shoulder_pan*
-                         (s_right_shoulder_lift*t2251 + c_right_shoulder_lift*t2252)) - c_right_shoulder_pan*t2254
-      + s_right_shoulder_pan*(t2259*s_right_shoulder_lift + c_right_shoulder_lift*t2260);
+  const double t2261 = s_right_shoulder_pan*(t2259*s_right_shoulder_lift + c_right_shoulder_lift*t2260)
+      - c_right_shoulder_pan*t2254 - (-c_right_shoulder_pan*t2246
+                                      + s_right_shoulder_pan*(s_right_shoulder_lift*t2251
+      + c_right_shoulder_lift*t2252));
   const double t2262 = t2185 + t2123;
   const double t2263 = t1817 + t2216;
   const double t2264 = t2262*c_right_wrist_3 + s_right_wrist_3*t2263;
@@ -4701,46 +3992,46 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2287 = t2278*s_right_wrist_2;
   const double t2288 = c_right_wrist_2*t2137;
   const double t2289 = -t2287 + t2288;
-  const double t2290 = t1946 - k15*t1777 + k15*t1774*t1770 + t1948;
+  const double t2290 = t1946 + k15*t1774*t1770 - k15*t1777 + t1948;
   const double t2291 = t2290*s_right_wrist_3;
   const double t2292 = t2291 - k15*t2137;
-  const double t2293 = k15*t1889 - t2022 + t2021;
-  const double t2294 = k15*(t1771*t1771 + t1770*t1770) + t1935 + t1673;
+  const double t2293 = k15*t1889 + t2021 - t2022;
+  const double t2294 = k15*(t1771*t1771 + t1770*t1770) + t1673 + t1935;
   const double t2295 = -t2293*s_right_wrist_3 + c_right_wrist_3*t2294;
   const double t2296 = t2295 - k15*t2278;
   const double t2297 = t2292*s_right_wrist_2 + c_right_wrist_2*t2296;
   const double t2298 = -(t2280 - t2282)*k13;
   const double t2299 = -k12*t2285 + t2298;
-  const double t2300 = t2296*s_right_wrist_2 - t2292*c_right_wrist_2 + t2281*k14;
+  const double t2300 = t2296*s_right_wrist_2 + (t2281*k14 - t2292*c_right_wrist_2);
   const double t2301 = t2290*c_right_wrist_3;
   const double t2302 = t2301 + t2279*k14;
-  const double t2303 = t2300*s_right_wrist_1 + c_right_wrist_1*t2302 - k13*(t2287 - t2288);
+  const double t2303 = t2300*s_right_wrist_1 + (c_right_wrist_1*t2302 - k13*(t2287 - t2288));
   const double t2304 = s_right_wrist_1*t2302 - t2300*c_right_wrist_1;
-  const double t2305 = t2303*c_right_elbow - t2304*s_right_elbow + k12*t2289;
+  const double t2305 = t2303*c_right_elbow + k12*t2289 - t2304*s_right_elbow;
   const double t2306 = t2303*s_right_elbow + t2304*c_right_elbow;
-  const double t2307 = -k8*(-t2286*c_right_shoulder_pan + t2289*s_right_shoulder_pan)
-      - c_right_shoulder_pan*(t2297 + t2286*k10 + t2299) + (k10*t2289 + s_right_shoulder_lift*t2305
-                                                            + t2306*c_right_shoulder_lift)*s_right_shoulder_pan;
-  const double t2308 = t1976 - k15*t1759 + k15*t1752*t1758 + t1978;
+  const double t2307 = (k10*t2289 + t2306*c_right_shoulder_lift + s_right_shoulder_lift*t2305)*s_right_shoulder_pan
+      - (k8*(-t2286*c_right_shoulder_pan + t2289*s_right_shoulder_pan)
+         + c_right_shoulder_pan*(t2297 + t2299 + t2286*k10));
+  const double t2308 = t1976 + k15*t1752*t1758 - k15*t1759 + t1978;
   const double t2309 = c_right_wrist_3*t2308;
   const double t2310 = t2309 + t2268*k14;
   const double t2311 = s_right_wrist_3*t2308;
   const double t2312 = -k15*t2119 + t2311;
-  const double t2313 = -t2043 + t2044 + t1896*k15;
+  const double t2313 = t2044 - t2043 + t1896*k15;
   const double t2314 = t1965 + (t1753*t1753 + t1758*t1758)*k15 + t1967;
   const double t2315 = -t2313*s_right_wrist_3 + t2314*c_right_wrist_3;
   const double t2316 = -k15*t2264 + t2315;
-  const double t2317 = -c_right_wrist_2*t2312 + s_right_wrist_2*t2316 + t2270*k14;
-  const double t2318 = -(-t2266 + t2265)*k13 + c_right_wrist_1*t2310 + t2317*s_right_wrist_1;
+  const double t2317 = t2270*k14 - c_right_wrist_2*t2312 + s_right_wrist_2*t2316;
+  const double t2318 = c_right_wrist_1*t2310 - (-t2266 + t2265)*k13 + t2317*s_right_wrist_1;
   const double t2319 = -c_right_wrist_1*t2317 + s_right_wrist_1*t2310;
   const double t2320 = s_right_elbow*t2318 + c_right_elbow*t2319;
   const double t2321 = t2267*k12 + c_right_elbow*t2318 - s_right_elbow*t2319;
   const double t2322 = c_right_wrist_2*t2316 + s_right_wrist_2*t2312;
   const double t2323 = -(-t2271 + t2269)*k13 + t2322;
   const double t2324 = -k12*t2274 + t2323;
-  const double t2325 = -k8*(t2267*s_right_shoulder_pan - t2275*c_right_shoulder_pan) - t2307
-      + s_right_shoulder_pan*(t2320*c_right_shoulder_lift + t2321*s_right_shoulder_lift + k10*t2267)
-      - c_right_shoulder_pan*(k10*t2275 + t2324);
+  const double t2325 = s_right_shoulder_pan*(t2320*c_right_shoulder_lift + k10*t2267 + t2321*s_right_shoulder_lift)
+      - (k8*(t2267*s_right_shoulder_pan - t2275*c_right_shoulder_pan) + c_right_shoulder_pan*(k10*t2275 + t2324))
+      - t2307;
   const double t2326 = t2231 + t2230;
   const double t2327 = t2326*s_right_wrist_1;
   const double t2328 = t2234 - t2327;
@@ -4748,25 +4039,25 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2330 = -c_right_elbow*t2328 + s_right_elbow*t2329;
   const double t2331 = c_right_shoulder_lift*(s_right_elbow*t2328 + c_right_elbow*t2329) - t2330*s_right_shoulder_lift;
   const double t2332 = t2201 + t2200;
-  const double t2333 = t1989 + t1990 - k15*t1749;
+  const double t2333 = t1989 + (t1990 - k15*t1749);
   const double t2334 = t2333*c_right_wrist_3;
   const double t2335 = t2334 + t2326*k14;
   const double t2336 = t2333*s_right_wrist_3;
   const double t2337 = t2336 - k15*t2109;
-  const double t2338 = t2055 - t2056 + k15*t1793;
+  const double t2338 = t2055 + k15*t1793 - t2056;
   const double t2339 = t1921*c_right_wrist_3 - t2338*s_right_wrist_3;
   const double t2340 = -k15*t2156 + t2339;
-  const double t2341 = -c_right_wrist_2*t2337 + t2152*k14 + s_right_wrist_2*t2340;
+  const double t2341 = t2152*k14 - c_right_wrist_2*t2337 + s_right_wrist_2*t2340;
   const double t2342 = s_right_wrist_1*t2335 - c_right_wrist_1*t2341;
-  const double t2343 = s_right_wrist_1*t2341 + c_right_wrist_1*t2335 - k13*(t2202 + t2199);
-  const double t2344 = -s_right_elbow*t2342 + t2343*c_right_elbow + k12*t2332;
+  const double t2343 = s_right_wrist_1*t2341 + (c_right_wrist_1*t2335 - k13*(t2202 + t2199));
+  const double t2344 = k12*t2332 - s_right_elbow*t2342 + t2343*c_right_elbow;
   const double t2345 = s_right_elbow*t2343 + t2342*c_right_elbow;
   const double t2346 = t2337*s_right_wrist_2 + c_right_wrist_2*t2340;
   const double t2347 = t2346 - k13*(t2235 + t2327);
   const double t2348 = t2347 - t2330*k12;
-  const double t2349 = 0.25*t2325 - k8*(-c_right_shoulder_pan*t2331 + s_right_shoulder_pan*t2332)
-      + (s_right_shoulder_lift*t2344 + k10*t2332 + t2345*c_right_shoulder_lift)*s_right_shoulder_pan
-      - c_right_shoulder_pan*(k10*t2331 + t2348);
+  const double t2349 = 0.25*t2325 + ((s_right_shoulder_lift*t2344 + (k10*t2332 + t2345*c_right_shoulder_lift))*
+                                     s_right_shoulder_pan - (k8*(-c_right_shoulder_pan*t2331
+      + s_right_shoulder_pan*t2332) + c_right_shoulder_pan*(k10*t2331 + t2348)));
   const double t2350 = t2154 + t2153;
   const double t2351 = s_right_wrist_1*t2350;
   const double t2352 = -t2351 + t2160;
@@ -4780,12 +4071,12 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2360 = t2359 - (t2351 + t2159)*k13;
   const double t2361 = -t2354*k12 + t2360;
   const double t2362 = t2165 - t2166;
-  const double t2363 = -c_right_wrist_2*t2358 + s_right_wrist_2*t2357 - k14*t2156;
+  const double t2363 = s_right_wrist_2*t2357 - (c_right_wrist_2*t2358 + k14*t2156);
   const double t2364 = -t2336;
   const double t2365 = t2364 + t2350*k14;
   const double t2366 = -c_right_wrist_1*t2363 + s_right_wrist_1*t2365;
   const double t2367 = c_right_wrist_1*t2365 - (t2164 + t2166)*k13 + s_right_wrist_1*t2363;
-  const double t2368 = -s_right_elbow*t2366 + c_right_elbow*t2367 + k12*t2362;
+  const double t2368 = k12*t2362 - s_right_elbow*t2366 + c_right_elbow*t2367;
   const double t2369 = c_right_elbow*t2366 + s_right_elbow*t2367;
   const double t2370 = t2171 - t2140;
   const double t2371 = t2099 + t1801;
@@ -4807,18 +4098,18 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2387 = -(t2385 + t2386) - k15*t2372;
   const double t2388 = c_right_wrist_2*t2387;
   const double t2389 = -t2380*k12 + t2388;
-  const double t2390 = t2375*k14 + s_right_wrist_2*t2387 - t2382*c_right_wrist_2;
+  const double t2390 = t2375*k14 - t2382*c_right_wrist_2 + s_right_wrist_2*t2387;
   const double t2391 = t2374*k14 - t2291;
   const double t2392 = c_right_wrist_2*t2373;
   const double t2393 = s_right_wrist_2*t2372;
-  const double t2394 = t2390*s_right_wrist_1 + c_right_wrist_1*t2391 - (-t2392 + t2393)*k13;
+  const double t2394 = t2390*s_right_wrist_1 + (c_right_wrist_1*t2391 - (-t2392 + t2393)*k13);
   const double t2395 = s_right_wrist_1*t2391 - t2390*c_right_wrist_1;
   const double t2396 = s_right_elbow*t2394 + c_right_elbow*t2395;
   const double t2397 = -t2393 + t2392;
   const double t2398 = t2397*k12 - s_right_elbow*t2395 + c_right_elbow*t2394;
-  const double t2399 = -(k10*t2381 + t2384 + t2389)*c_right_shoulder_pan
-      + (c_right_shoulder_lift*t2396 + s_right_shoulder_lift*t2398 + k10*t2397)*s_right_shoulder_pan
-      - k8*(t2397*s_right_shoulder_pan - c_right_shoulder_pan*t2381);
+  const double t2399 = (c_right_shoulder_lift*t2396 + k10*t2397 + s_right_shoulder_lift*t2398)*s_right_shoulder_pan
+      - ((k10*t2381 + (t2384 + t2389))*c_right_shoulder_pan + k8*
+         (t2397*s_right_shoulder_pan - c_right_shoulder_pan*t2381));
   const double t2400 = -t2120 + t2189;
   const double t2401 = c_right_wrist_2*t2400;
   const double t2402 = t2082 + t1817;
@@ -4839,84 +4130,94 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2417 = t2309 - k15*t2400;
   const double t2418 = -(t2313*c_right_wrist_3 + t2314*s_right_wrist_3);
   const double t2419 = t2418 - k15*t2404;
-  const double t2420 = -c_right_wrist_2*t2417 + t2409*k14 + s_right_wrist_2*t2419;
+  const double t2420 = t2409*k14 - c_right_wrist_2*t2417 + s_right_wrist_2*t2419;
   const double t2421 = s_right_wrist_1*t2416 - c_right_wrist_1*t2420;
-  const double t2422 = s_right_wrist_1*t2420 + c_right_wrist_1*t2416 - k13*(t2405 - t2401);
-  const double t2423 = -t2421*s_right_elbow + c_right_elbow*t2422 + k12*t2406;
+  const double t2422 = s_right_wrist_1*t2420 + (c_right_wrist_1*t2416 - k13*(t2405 - t2401));
+  const double t2423 = k12*t2406 - t2421*s_right_elbow + c_right_elbow*t2422;
   const double t2424 = t2421*c_right_elbow + s_right_elbow*t2422;
   const double t2425 = t2417*s_right_wrist_2 + c_right_wrist_2*t2419;
   const double t2426 = -k13*(-t2410 + t2408) + t2425;
   const double t2427 = -t2413*k12 + t2426;
-  const double t2428 = -t2399 - k8*(t2406*s_right_shoulder_pan - c_right_shoulder_pan*t2414)
-      + (k10*t2406 + t2423*s_right_shoulder_lift + c_right_shoulder_lift*t2424)*s_right_shoulder_pan
-      - c_right_shoulder_pan*(k10*t2414 + t2427);
-  const double t2429 = -c_right_shoulder_pan*(k10*t2355 + t2361)
-      + (k10*t2362 + t2368*s_right_shoulder_lift + c_right_shoulder_lift*t2369)*s_right_shoulder_pan + 0.25*t2428
-      - (-c_right_shoulder_pan*t2355 + s_right_shoulder_pan*t2362)*k8;
+  const double t2428 = (k10*t2406 + c_right_shoulder_lift*t2424 + t2423*s_right_shoulder_lift)*s_right_shoulder_pan
+      - (k8*(t2406*s_right_shoulder_pan - c_right_shoulder_pan*t2414) + c_right_shoulder_pan*(k10*t2414 + t2427))
+      - t2399;
+  const double t2429 = (k10*t2362 + c_right_shoulder_lift*t2369 + t2368*s_right_shoulder_lift)*s_right_shoulder_pan
+      - (c_right_shoulder_pan*(k10*t2355 + t2361) + (-c_right_shoulder_pan*t2355 + s_right_shoulder_pan*t2362)*k8)
+      + 0.25*t2428;
   const double t2430 = c_left_shoulder_lift*t52;
   const double t2431 = t43*c_left_shoulder_lift;
   const double t2432 = c_left_shoulder_lift*t55 + s_left_shoulder_lift*t56
-      + 0.25*(t59*c_left_shoulder_lift - (t68*c_left_shoulder_lift + t66*s_left_shoulder_lift)
-              + s_left_shoulder_lift*t61);
-  const double t2433 = c_left_shoulder_lift*t166 + 0.25*(s_left_shoulder_lift*t148 + t150*c_left_shoulder_lift
-                                                         - (c_left_shoulder_lift*t158 + s_left_shoulder_lift*t160))
-      + s_left_shoulder_lift*t165;
-  const double t2434 = 0.25*(s_left_shoulder_lift*t183 - (c_left_shoulder_lift*t175 + t174*s_left_shoulder_lift)
-                             + c_left_shoulder_lift*t184) + s_left_shoulder_lift*t168 + c_left_shoulder_lift*t169;
-  const double t2435 = -s_left_shoulder_lift*t276 + (c_left_shoulder_lift*t267 - t265*s_left_shoulder_lift
-                                                     - (c_left_shoulder_lift*t262 - t260*s_left_shoulder_lift))*0.25
-      + c_left_shoulder_lift*t278;
-  const double t2436 = -t277*s_left_shoulder_lift + t304*c_left_shoulder_lift
+      + 0.25*(t59*c_left_shoulder_lift + s_left_shoulder_lift*t61
+              - (t68*c_left_shoulder_lift + t66*s_left_shoulder_lift));
+  const double t2433 = c_left_shoulder_lift*t166 + s_left_shoulder_lift*t165
+      + 0.25*(s_left_shoulder_lift*t148 + t150*c_left_shoulder_lift
+              - (c_left_shoulder_lift*t158 + s_left_shoulder_lift*t160));
+  const double t2434 = 0.25*(s_left_shoulder_lift*t183 + c_left_shoulder_lift*t184
+                             - (c_left_shoulder_lift*t175 + t174*s_left_shoulder_lift))
+      + (s_left_shoulder_lift*t168 + c_left_shoulder_lift*t169);
+  const double t2435 = c_left_shoulder_lift*t278 - s_left_shoulder_lift*t276
+      + (c_left_shoulder_lift*t267 - t265*s_left_shoulder_lift - (c_left_shoulder_lift*t262
+      - t260*s_left_shoulder_lift))*0.25;
+  const double t2436 = t304*c_left_shoulder_lift - t277*s_left_shoulder_lift
       + 0.25*(c_left_shoulder_lift*t294 - s_left_shoulder_lift*t266
               - (-s_left_shoulder_lift*t261 + t283*c_left_shoulder_lift));
   const double t2437 = (c_left_shoulder_lift*t335 + t334*s_left_shoulder_lift
-                        - (t320*s_left_shoulder_lift + c_left_shoulder_lift*t319))*0.25 + c_left_shoulder_lift*t341
-      + t340*s_left_shoulder_lift;
-  const double t2438 = (-(t361*s_left_shoulder_lift + t360*c_left_shoulder_lift) + s_left_shoulder_lift*t370
-                        + c_left_shoulder_lift*t369)*0.25 + t348*s_left_shoulder_lift + t347*c_left_shoulder_lift;
-  const double t2439 = 0.25*(-(s_left_shoulder_lift*t420 + c_left_shoulder_lift*t419) + c_left_shoulder_lift*t426
-                             + t425*s_left_shoulder_lift) + t428*s_left_shoulder_lift + t409;
-  const double t2440 = c_left_shoulder_lift*t443 + (s_left_shoulder_lift*t473 + c_left_shoulder_lift*t474
-                                                    - (s_left_shoulder_lift*t481 + t482*c_left_shoulder_lift))*0.25
-      + s_left_shoulder_lift*t444;
+                        - (t320*s_left_shoulder_lift + c_left_shoulder_lift*t319))*0.25
+      + (c_left_shoulder_lift*t341 + t340*s_left_shoulder_lift);
+  const double t2438 = (s_left_shoulder_lift*t370 + c_left_shoulder_lift*t369
+                        - (t361*s_left_shoulder_lift + t360*c_left_shoulder_lift))*0.25
+      + (t348*s_left_shoulder_lift + t347*c_left_shoulder_lift);
+  const double t2439 = 0.25*(c_left_shoulder_lift*t426 + t425*s_left_shoulder_lift
+                             - (s_left_shoulder_lift*t420 + c_left_shoulder_lift*t419))
+      + (t428*s_left_shoulder_lift + t409);
+  const double t2440 = c_left_shoulder_lift*t443 + s_left_shoulder_lift*t444
+      + (s_left_shoulder_lift*t473 + c_left_shoulder_lift*t474 - (s_left_shoulder_lift*t481
+      + t482*c_left_shoulder_lift))*0.25;
   const double t2441 = s_left_shoulder_lift*t500 + c_left_shoulder_lift*t501
       + (s_left_shoulder_lift*t509 + c_left_shoulder_lift*t508 - (s_left_shoulder_lift*t536
       + t535*c_left_shoulder_lift))*0.25;
   const double t2442 = 0.25*(c_left_shoulder_lift*t556 + s_left_shoulder_lift*t555
-                             - (s_left_shoulder_lift*t570 + c_left_shoulder_lift*t571)) + c_left_shoulder_lift*t581
-      + s_left_shoulder_lift*t580;
-  const double t2443 = 0.25*(-(c_left_shoulder_lift*t608 + t607*s_left_shoulder_lift) + t616*s_left_shoulder_lift
-                             + c_left_shoulder_lift*t617) + t622*s_left_shoulder_lift + c_left_shoulder_lift*t623;
-  const double t2444 = c_left_shoulder_lift*t657 + 0.25*(c_left_shoulder_lift*t647
-                                                         - (s_left_shoulder_lift*t635 + c_left_shoulder_lift*t634)
-                                                         + s_left_shoulder_lift*t646) + s_left_shoulder_lift*t656;
+                             - (s_left_shoulder_lift*t570 + c_left_shoulder_lift*t571))
+      + (c_left_shoulder_lift*t581 + s_left_shoulder_lift*t580);
+  const double t2443 = 0.25*(t616*s_left_shoulder_lift + c_left_shoulder_lift*t617
+                             - (c_left_shoulder_lift*t608 + t607*s_left_shoulder_lift))
+      + (t622*s_left_shoulder_lift + c_left_shoulder_lift*t623);
+  const double t2444 = c_left_shoulder_lift*t657 + s_left_shoulder_lift*t656
+      + 0.25*(c_left_shoulder_lift*t647 + s_left_shoulder_lift*t646
+              - (s_left_shoulder_lift*t635 + c_left_shoulder_lift*t634));
   const double t2445 = 0.25*(c_left_shoulder_lift*t677 + s_left_shoulder_lift*t676
-                             - (t685*s_left_shoulder_lift + c_left_shoulder_lift*t686)) + s_left_shoulder_lift*t664
-      + t665*c_left_shoulder_lift;
-  const double t2446 = 0.25*(-(c_left_shoulder_lift*t703 + t704*s_left_shoulder_lift) + c_left_shoulder_lift*t697
-                             + t698*s_left_shoulder_lift) + s_left_shoulder_lift*t693 + t692*c_left_shoulder_lift;
-  const double t2447 = 0.25*(-(c_left_shoulder_lift*t766 + s_left_shoulder_lift*t767) + t747*s_left_shoulder_lift
-                             + t746*c_left_shoulder_lift) + c_left_shoulder_lift*t718 + s_left_shoulder_lift*t717;
-  const double t2448 = t793*s_left_shoulder_lift + 0.25*(t805*c_left_shoulder_lift
-                                                         - (c_left_shoulder_lift*t832 + s_left_shoulder_lift*t833)
-                                                         + t804*s_left_shoulder_lift) + c_left_shoulder_lift*t792;
-  const double t2449 = 0.25*(-(c_left_shoulder_lift*t878 + t877*s_left_shoulder_lift) + c_left_shoulder_lift*t860
-                             + t861*s_left_shoulder_lift) + c_left_shoulder_lift*t889 + t890*s_left_shoulder_lift;
+                             - (t685*s_left_shoulder_lift + c_left_shoulder_lift*t686))
+      + (s_left_shoulder_lift*t664 + t665*c_left_shoulder_lift);
+  const double t2446 = 0.25*(c_left_shoulder_lift*t697 + t698*s_left_shoulder_lift
+                             - (c_left_shoulder_lift*t703 + t704*s_left_shoulder_lift))
+      + (s_left_shoulder_lift*t693 + t692*c_left_shoulder_lift);
+  const double t2447 = 0.25*(t747*s_left_shoulder_lift + t746*c_left_shoulder_lift
+                             - (c_left_shoulder_lift*t766 + s_left_shoulder_lift*t767))
+      + (c_left_shoulder_lift*t718 + s_left_shoulder_lift*t717);
+  const double t2448 = t793*s_left_shoulder_lift + c_left_shoulder_lift*t792
+      + 0.25*(t805*c_left_shoulder_lift + t804*s_left_shoulder_lift
+              - (c_left_shoulder_lift*t832 + s_left_shoulder_lift*t833));
+  const double t2449 = 0.25*(c_left_shoulder_lift*t860 + t861*s_left_shoulder_lift
+                             - (c_left_shoulder_lift*t878 + t877*s_left_shoulder_lift))
+      + (c_left_shoulder_lift*t889 + t890*s_left_shoulder_lift);
   const double t2450 = 0.25*(c_left_shoulder_lift*t926 + s_left_shoulder_lift*t925
-                             - (t907*s_left_shoulder_lift + t906*c_left_shoulder_lift)) + t935*s_left_shoulder_lift
-      + c_left_shoulder_lift*t936;
-  const double t2451 = 0.25*(-(s_left_shoulder_lift*t959 + c_left_shoulder_lift*t958) + c_left_shoulder_lift*t967
-                             + t966*s_left_shoulder_lift) + t979*c_left_shoulder_lift + s_left_shoulder_lift*t980;
-  const double t2452 = c_left_shoulder_lift*t991 + 0.25*(-(c_left_shoulder_lift*t1020 + s_left_shoulder_lift*t1019)
-                                                         + t1007*c_left_shoulder_lift + t1006*s_left_shoulder_lift)
-      + t992*s_left_shoulder_lift;
+                             - (t907*s_left_shoulder_lift + t906*c_left_shoulder_lift))
+      + (t935*s_left_shoulder_lift + c_left_shoulder_lift*t936);
+  const double t2451 = 0.25*(c_left_shoulder_lift*t967 + t966*s_left_shoulder_lift
+                             - (s_left_shoulder_lift*t959 + c_left_shoulder_lift*t958))
+      + (t979*c_left_shoulder_lift + s_left_shoulder_lift*t980);
+  const double t2452 = c_left_shoulder_lift*t991 + t992*s_left_shoulder_lift
+      + 0.25*(t1007*c_left_shoulder_lift + t1006*s_left_shoulder_lift
+              - (c_left_shoulder_lift*t1020 + s_left_shoulder_lift*t1019));
   const double t2453 = s_left_shoulder_lift*t1026 + c_left_shoulder_lift*t1027
-      + 0.25*(s_left_shoulder_lift*t1034 - (t1042*c_left_shoulder_lift + s_left_shoulder_lift*t1041)
-              + c_left_shoulder_lift*t1033);
-  const double t2454 = 0.25*(-(s_left_shoulder_lift*t1090 + c_left_shoulder_lift*t1089) + t1111*s_left_shoulder_lift
-                             + c_left_shoulder_lift*t1110) + t1060*c_left_shoulder_lift + t1059*s_left_shoulder_lift;
-  const double t2455 = 0.25*(-(c_left_shoulder_lift*t1190 + t1189*s_left_shoulder_lift) + t1163*c_left_shoulder_lift
-                             + s_left_shoulder_lift*t1164) + c_left_shoulder_lift*t1148 + t1147*s_left_shoulder_lift;
+      + 0.25*(s_left_shoulder_lift*t1034 + c_left_shoulder_lift*t1033
+              - (t1042*c_left_shoulder_lift + s_left_shoulder_lift*t1041));
+  const double t2454 = 0.25*(t1111*s_left_shoulder_lift + c_left_shoulder_lift*t1110
+                             - (s_left_shoulder_lift*t1090 + c_left_shoulder_lift*t1089))
+      + (t1060*c_left_shoulder_lift + t1059*s_left_shoulder_lift);
+  const double t2455 = 0.25*(t1163*c_left_shoulder_lift + s_left_shoulder_lift*t1164
+                             - (c_left_shoulder_lift*t1190 + t1189*s_left_shoulder_lift))
+      + (c_left_shoulder_lift*t1148 + t1147*s_left_shoulder_lift);
   const double t2456 = 0.25*(t82 + t11);
   const double t2457 = 0.25*(t200 + t162);
   const double t2458 = 0.25*(-t178 + t187);
@@ -4940,79 +4241,85 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2476 = 0.25*(t1035 - t1043) - t1045;
   const double t2477 = c_right_shoulder_lift*t1254;
   const double t2478 = c_right_shoulder_lift*t1246;
-  const double t2479 = -s_right_shoulder_lift*t1259 + c_right_shoulder_lift*t1240
+  const double t2479 = c_right_shoulder_lift*t1240 - s_right_shoulder_lift*t1259
       + 0.25*(t1262*s_right_shoulder_lift - c_right_shoulder_lift*t1264
               - (t1273*s_right_shoulder_lift - c_right_shoulder_lift*t1275));
   const double t2480 = c_right_shoulder_lift*t1341 + t1340*s_right_shoulder_lift
-      + 0.25*(-c_right_shoulder_lift*t1366 + s_right_shoulder_lift*t1364
+      + 0.25*(s_right_shoulder_lift*t1364 - c_right_shoulder_lift*t1366
               - (s_right_shoulder_lift*t1352 - c_right_shoulder_lift*t1354));
-  const double t2481 = -c_right_shoulder_lift*t1394 + t1393*s_right_shoulder_lift
-      + 0.25*(-c_right_shoulder_lift*t1390 - (-c_right_shoulder_lift*t1378 + t1379*s_right_shoulder_lift)
-              + s_right_shoulder_lift*t1389);
-  const double t2482 = t1431 + t1432 + 0.25*(-c_right_shoulder_lift*t1401 + s_right_shoulder_lift*t1403
+  const double t2481 = t1393*s_right_shoulder_lift - c_right_shoulder_lift*t1394
+      + 0.25*(s_right_shoulder_lift*t1389 - c_right_shoulder_lift*t1390
+              - (-c_right_shoulder_lift*t1378 + t1379*s_right_shoulder_lift));
+  const double t2482 = t1431 + t1432 + 0.25*(s_right_shoulder_lift*t1403 - c_right_shoulder_lift*t1401
                                              - (t1412*s_right_shoulder_lift - t1410*c_right_shoulder_lift));
-  const double t2483 = t1416 + 0.25*(-(-c_right_shoulder_lift*t1427 + t1428*s_right_shoulder_lift)
-                                     - c_right_shoulder_lift*t1424 + t1423*s_right_shoulder_lift) + t1418;
-  const double t2484 = -t1480*c_right_shoulder_lift + 0.25*(-c_right_shoulder_lift*t1469
-                                                            - (t1458*s_right_shoulder_lift
-      - t1457*c_right_shoulder_lift) + t1470*s_right_shoulder_lift) + t1481*s_right_shoulder_lift;
+  const double t2483 = t1416 + t1418 + 0.25*(t1423*s_right_shoulder_lift - c_right_shoulder_lift*t1424
+                                             - (-c_right_shoulder_lift*t1427 + t1428*s_right_shoulder_lift));
+  const double t2484 = t1481*s_right_shoulder_lift - t1480*c_right_shoulder_lift
+      + 0.25*(t1470*s_right_shoulder_lift - c_right_shoulder_lift*t1469
+              - (t1458*s_right_shoulder_lift - t1457*c_right_shoulder_lift));
   const double t2485 = s_right_shoulder_lift*t1479 - c_right_shoulder_lift*t1506
-      + 0.25*(-(t1456*s_right_shoulder_lift - c_right_shoulder_lift*t1503) + s_right_shoulder_lift*t1468
-              - c_right_shoulder_lift*t1493);
-  const double t2486 = -c_right_shoulder_lift*t1544 + t1545*s_right_shoulder_lift
-      + 0.25*(-(-c_right_shoulder_lift*t1529 + t1528*s_right_shoulder_lift) - c_right_shoulder_lift*t1539
-              + s_right_shoulder_lift*t1538);
+      + 0.25*(s_right_shoulder_lift*t1468 - c_right_shoulder_lift*t1493
+              - (t1456*s_right_shoulder_lift - c_right_shoulder_lift*t1503));
+  const double t2486 = t1545*s_right_shoulder_lift - c_right_shoulder_lift*t1544
+      + 0.25*(s_right_shoulder_lift*t1538 - c_right_shoulder_lift*t1539
+              - (-c_right_shoulder_lift*t1529 + t1528*s_right_shoulder_lift));
   const double t2487 = t1576*s_right_shoulder_lift - t1577*c_right_shoulder_lift
-      + 0.25*(-(-c_right_shoulder_lift*t1564 + t1565*s_right_shoulder_lift) + t1553*s_right_shoulder_lift
-              - t1552*c_right_shoulder_lift);
+      + 0.25*(t1553*s_right_shoulder_lift - t1552*c_right_shoulder_lift
+              - (-c_right_shoulder_lift*t1564 + t1565*s_right_shoulder_lift));
   const double t2488 = t1583*s_right_shoulder_lift - t1612 + 0.25*
-      (-(-c_right_shoulder_lift*t1606 + t1605*s_right_shoulder_lift) - c_right_shoulder_lift*t1596
-       + s_right_shoulder_lift*t1595);
-  const double t2489 = 0.25*(-(s_right_shoulder_lift*t1618 - t1619*c_right_shoulder_lift) + s_right_shoulder_lift*t1629
-                             - c_right_shoulder_lift*t1630) + t1588 - t1610*c_right_shoulder_lift;
+      (s_right_shoulder_lift*t1595 - c_right_shoulder_lift*t1596
+       - (-c_right_shoulder_lift*t1606 + t1605*s_right_shoulder_lift));
+  const double t2489 = 0.25*(s_right_shoulder_lift*t1629 - c_right_shoulder_lift*t1630
+                             - (s_right_shoulder_lift*t1618 - t1619*c_right_shoulder_lift))
+      + (t1588 - t1610*c_right_shoulder_lift);
   const double t2490 = (s_right_shoulder_lift*t1661 - c_right_shoulder_lift*t1662
                         - (s_right_shoulder_lift*t1669 - t1668*c_right_shoulder_lift))*0.25
-      + s_right_shoulder_lift*t1691 - c_right_shoulder_lift*t1692;
-  const double t2491 = 0.25*(-(s_right_shoulder_lift*t1739 - t1740*c_right_shoulder_lift) + s_right_shoulder_lift*t1722
-                             - c_right_shoulder_lift*t1721) - c_right_shoulder_lift*t1704 + t1703*s_right_shoulder_lift;
-  const double t2492 = 0.25*(-c_right_shoulder_lift*t1766 + s_right_shoulder_lift*t1767
+      + (s_right_shoulder_lift*t1691 - c_right_shoulder_lift*t1692);
+  const double t2491 = 0.25*(s_right_shoulder_lift*t1722 - c_right_shoulder_lift*t1721
+                             - (s_right_shoulder_lift*t1739 - t1740*c_right_shoulder_lift))
+      + (t1703*s_right_shoulder_lift - c_right_shoulder_lift*t1704);
+  const double t2492 = 0.25*(s_right_shoulder_lift*t1767 - c_right_shoulder_lift*t1766
                              - (t1781*s_right_shoulder_lift - c_right_shoulder_lift*t1782))
-      - t1789*c_right_shoulder_lift + s_right_shoulder_lift*t1790;
-  const double t2493 = 0.25*(-(-t1810*c_right_shoulder_lift + t1811*s_right_shoulder_lift) + t1822*s_right_shoulder_lift
-                             - c_right_shoulder_lift*t1823) + s_right_shoulder_lift*t1798 - c_right_shoulder_lift*t1797;
-  const double t2494 = s_right_shoulder_lift*t1837 + 0.25*(t1865*s_right_shoulder_lift
-                                                           - (s_right_shoulder_lift*t1853 - c_right_shoulder_lift*t1852)
-                                                           - c_right_shoulder_lift*t1866) - c_right_shoulder_lift*t1836;
-  const double t2495 = -c_right_shoulder_lift*t1877 + 0.25*(s_right_shoulder_lift*t1902 - c_right_shoulder_lift*t1901
-                                                            - (-t1895*c_right_shoulder_lift
-      + t1894*s_right_shoulder_lift)) + t1876*s_right_shoulder_lift;
-  const double t2496 = 0.25*(-c_right_shoulder_lift*t1908 + s_right_shoulder_lift*t1907
+      + (s_right_shoulder_lift*t1790 - t1789*c_right_shoulder_lift);
+  const double t2493 = 0.25*(t1822*s_right_shoulder_lift - c_right_shoulder_lift*t1823
+                             - (-t1810*c_right_shoulder_lift + t1811*s_right_shoulder_lift))
+      + (s_right_shoulder_lift*t1798 - c_right_shoulder_lift*t1797);
+  const double t2494 = s_right_shoulder_lift*t1837 - c_right_shoulder_lift*t1836
+      + 0.25*(t1865*s_right_shoulder_lift - c_right_shoulder_lift*t1866
+              - (s_right_shoulder_lift*t1853 - c_right_shoulder_lift*t1852));
+  const double t2495 = t1876*s_right_shoulder_lift - c_right_shoulder_lift*t1877
+      + 0.25*(s_right_shoulder_lift*t1902 - c_right_shoulder_lift*t1901
+              - (-t1895*c_right_shoulder_lift + t1894*s_right_shoulder_lift));
+  const double t2496 = 0.25*(s_right_shoulder_lift*t1907 - c_right_shoulder_lift*t1908
                              - (-c_right_shoulder_lift*t1913 + s_right_shoulder_lift*t1912))
-      + t1919*s_right_shoulder_lift - c_right_shoulder_lift*t1920;
+      + (t1919*s_right_shoulder_lift - c_right_shoulder_lift*t1920);
   const double t2497 = t1998*s_right_shoulder_lift - c_right_shoulder_lift*t1997
-      + 0.25*(-c_right_shoulder_lift*t1986 + s_right_shoulder_lift*t1985
+      + 0.25*(s_right_shoulder_lift*t1985 - c_right_shoulder_lift*t1986
               - (-c_right_shoulder_lift*t1955 + s_right_shoulder_lift*t1956));
-  const double t2498 = 0.25*(s_right_shoulder_lift*t2050 - (-c_right_shoulder_lift*t2030 + s_right_shoulder_lift*t2031)
-                             - c_right_shoulder_lift*t2049) - c_right_shoulder_lift*t2062 + s_right_shoulder_lift*t2063;
-  const double t2499 = (-(-c_right_shoulder_lift*t2107 + t2106*s_right_shoulder_lift) - c_right_shoulder_lift*t2090
-                        + s_right_shoulder_lift*t2089)*0.25 - c_right_shoulder_lift*t2071 + t2072*s_right_shoulder_lift;
-  const double t2500 = 0.25*(-c_right_shoulder_lift*t2132 + s_right_shoulder_lift*t2131
+  const double t2498 = 0.25*(s_right_shoulder_lift*t2050 - c_right_shoulder_lift*t2049
+                             - (-c_right_shoulder_lift*t2030 + s_right_shoulder_lift*t2031))
+      + (s_right_shoulder_lift*t2063 - c_right_shoulder_lift*t2062);
+  const double t2499 = (s_right_shoulder_lift*t2089 - c_right_shoulder_lift*t2090
+                        - (-c_right_shoulder_lift*t2107 + t2106*s_right_shoulder_lift))*0.25
+      + (t2072*s_right_shoulder_lift - c_right_shoulder_lift*t2071);
+  const double t2500 = 0.25*(s_right_shoulder_lift*t2131 - c_right_shoulder_lift*t2132
                              - (t2147*s_right_shoulder_lift - c_right_shoulder_lift*t2148))
-      - c_right_shoulder_lift*t2115 + t2116*s_right_shoulder_lift;
+      + (t2116*s_right_shoulder_lift - c_right_shoulder_lift*t2115);
   const double t2501 = s_right_shoulder_lift*t2163 - c_right_shoulder_lift*t2162
       + 0.25*(s_right_shoulder_lift*t2196 - c_right_shoulder_lift*t2195
               - (-c_right_shoulder_lift*t2180 + t2181*s_right_shoulder_lift));
-  const double t2502 = -t2237*c_right_shoulder_lift + t2238*s_right_shoulder_lift
-      + 0.25*(-t2225*c_right_shoulder_lift - (s_right_shoulder_lift*t2213 - c_right_shoulder_lift*t2214)
-              + s_right_shoulder_lift*t2226);
-  const double t2503 = -t2242*c_right_shoulder_lift + t2243*s_right_shoulder_lift
-      + 0.25*(s_right_shoulder_lift*t2260 - (s_right_shoulder_lift*t2252 - c_right_shoulder_lift*t2251)
-              - c_right_shoulder_lift*t2259);
-  const double t2504 = -c_right_shoulder_lift*t2344 + t2345*s_right_shoulder_lift
-      + (-(t2306*s_right_shoulder_lift - c_right_shoulder_lift*t2305) + t2320*s_right_shoulder_lift
-         - c_right_shoulder_lift*t2321)*0.25;
-  const double t2505 = 0.25*(-t2423*c_right_shoulder_lift - (t2396*s_right_shoulder_lift - c_right_shoulder_lift*t2398)
-                             + s_right_shoulder_lift*t2424) + s_right_shoulder_lift*t2369 - c_right_shoulder_lift*t2368;
+  const double t2502 = t2238*s_right_shoulder_lift - t2237*c_right_shoulder_lift
+      + 0.25*(s_right_shoulder_lift*t2226 - t2225*c_right_shoulder_lift
+              - (s_right_shoulder_lift*t2213 - c_right_shoulder_lift*t2214));
+  const double t2503 = t2243*s_right_shoulder_lift - t2242*c_right_shoulder_lift
+      + 0.25*(s_right_shoulder_lift*t2260 - c_right_shoulder_lift*t2259
+              - (s_right_shoulder_lift*t2252 - c_right_shoulder_lift*t2251));
+  const double t2504 = t2345*s_right_shoulder_lift - c_right_shoulder_lift*t2344
+      + (t2320*s_right_shoulder_lift - c_right_shoulder_lift*t2321
+         - (t2306*s_right_shoulder_lift - c_right_shoulder_lift*t2305))*0.25;
+  const double t2505 = 0.25*(s_right_shoulder_lift*t2424 - t2423*c_right_shoulder_lift
+                             - (t2396*s_right_shoulder_lift - c_right_shoulder_lift*t2398))
+      + (s_right_shoulder_lift*t2369 - c_right_shoulder_lift*t2368);
   const double t2506 = 0.25*(t1219 + t1212);
   const double t2507 = (t1483 + t1344)*0.25;
   const double t2508 = 0.25*(-t1371 + t1382);
@@ -5035,77 +4342,76 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2525 = (-t2215 + t2227)*0.25 + t2203;
   const double t2526 = t2244 + 0.25*(-t2246 + t2254);
   Y[0] = qdd_r[0];  // (0, 0)
-  Y[1] = 0.25*(t4 - (t9 + t12) + t15) + t16*s_left_shoulder_pan;  // (0, 1)
+  Y[1] = 0.25*(t4 + t15 - (t9 + t12)) + t16*s_left_shoulder_pan;  // (0, 1)
   Y[2] = t18;  // (0, 2)
-  Y[3] = -s_left_shoulder_pan*qdd_r[1] + c_left_shoulder_pan*0.25*(t20 + t21);  // (0, 3)
-  Y[4] = -c_left_shoulder_pan*qdd_r[1] + 0.25*s_left_shoulder_pan*
-      (-(t20 + t22) - (-(t23 + t24) + t23) + t22);  // (0, 4)
-  Y[5] = 0.25*(-(t9 + t25) + t26 + t15);  // (0, 5)
+  Y[3] = -s_left_shoulder_pan*qdd_r[1] + c_left_shoulder_pan*(0.25*(t20 + t21));  // (0, 3)
+  Y[4] = -c_left_shoulder_pan*qdd_r[1] + 0.25*s_left_shoulder_pan*(t22 - (t20 + t22) - (-(t23 + t24) + t23));  // (0, 4)
+  Y[5] = 0.25*(t26 + t15 - (t9 + t25));  // (0, 5)
   Y[6] = 0.25*t31 + s_left_shoulder_pan*t32;  // (0, 6)
   Y[7] = 0.25*t37 + c_left_shoulder_pan*t32;  // (0, 7)
   Y[8] = 0.25*t54 - s_left_shoulder_pan*c_left_shoulder_lift*t55;  // (0, 8)
   Y[9] = -s_left_shoulder_pan*(c_left_shoulder_lift*t56 - t57) + t72*0.25;  // (0, 9)
-  Y[10] = -t74*s_left_shoulder_pan + c_left_shoulder_pan*t55 + 0.25*t88;  // (0, 10)
+  Y[10] = c_left_shoulder_pan*t55 - t74*s_left_shoulder_pan + 0.25*t88;  // (0, 10)
   Y[11] = c_left_shoulder_pan*t56 + t89*s_left_shoulder_pan + 0.25*t96;  // (0, 11)
   Y[12] = t97;  // (0, 12)
   Y[13] = t123;  // (0, 13)
   Y[14] = t140;  // (0, 14)
   Y[15] = 0.25*t163 - (c_left_shoulder_lift*t165 - t166*s_left_shoulder_lift)*s_left_shoulder_pan;  // (0, 15)
   Y[16] = -(c_left_shoulder_lift*t168 - s_left_shoulder_lift*t169)*s_left_shoulder_pan + 0.25*t188;  // (0, 16)
-  Y[17] = -t195*s_left_shoulder_pan + c_left_shoulder_pan*t164 + 0.25*t211;  // (0, 17)
-  Y[18] = -s_left_shoulder_pan*t214 + c_left_shoulder_pan*t167 + 0.25*t229;  // (0, 18)
+  Y[17] = c_left_shoulder_pan*t164 - t195*s_left_shoulder_pan + 0.25*t211;  // (0, 17)
+  Y[18] = c_left_shoulder_pan*t167 - s_left_shoulder_pan*t214 + 0.25*t229;  // (0, 18)
   Y[19] = 0.25*t234 + c_left_shoulder_pan*t189;  // (0, 19)
   Y[20] = t279;  // (0, 20)
   Y[21] = t305;  // (0, 21)
   Y[22] = 0.25*t336 - s_left_shoulder_pan*(c_left_shoulder_lift*t340 - t341*s_left_shoulder_lift);  // (0, 22)
   Y[23] = -s_left_shoulder_pan*(-t347*s_left_shoulder_lift + c_left_shoulder_lift*t348) + 0.25*t375;  // (0, 23)
-  Y[24] = 0.25*t398 - t410*s_left_shoulder_pan + c_left_shoulder_pan*t337;  // (0, 24)
-  Y[25] = t427*0.25 - s_left_shoulder_pan*(c_left_shoulder_lift*t428 - t429) - c_left_shoulder_pan*t344;  // (0, 25)
+  Y[24] = 0.25*t398 + (c_left_shoulder_pan*t337 - t410*s_left_shoulder_pan);  // (0, 24)
+  Y[25] = t427*0.25 - (s_left_shoulder_pan*(c_left_shoulder_lift*t428 - t429) + c_left_shoulder_pan*t344);  // (0, 25)
   Y[26] = c_left_shoulder_pan*t399 + 0.25*t438;  // (0, 26)
   Y[27] = t498;  // (0, 27)
   Y[28] = t539;  // (0, 28)
-  Y[29] = c_left_shoulder_pan*t541 + 0.25*t576 - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t580 - s_left_shoulder_lift*t581);  // (0, 29)
-  Y[30] = c_left_shoulder_pan*t585 + 0.25*t618 - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t622 - t623*s_left_shoulder_lift);  // (0, 30)
-  Y[31] = c_left_shoulder_pan*t625 + 0.25*t648 - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t656 - s_left_shoulder_lift*t657);  // (0, 31)
+  Y[29] = c_left_shoulder_pan*t541 - s_left_shoulder_pan*(c_left_shoulder_lift*t580 - s_left_shoulder_lift*t581)
+      + 0.25*t576;  // (0, 29)
+  Y[30] = c_left_shoulder_pan*t585 - s_left_shoulder_pan*(c_left_shoulder_lift*t622 - t623*s_left_shoulder_lift)
+      + 0.25*t618;  // (0, 30)
+  Y[31] = c_left_shoulder_pan*t625 - s_left_shoulder_pan*(c_left_shoulder_lift*t656 - s_left_shoulder_lift*t657)
+      + 0.25*t648;  // (0, 31)
   Y[32] = c_left_shoulder_pan*t649 - (c_left_shoulder_lift*t664 - t665*s_left_shoulder_lift)*s_left_shoulder_pan
       + 0.25*t689;  // (0, 32)
   Y[33] = -s_left_shoulder_pan*(-t692*s_left_shoulder_lift + c_left_shoulder_lift*t693) + 0.25*t706;  // (0, 33)
   Y[34] = t784;  // (0, 34)
   Y[35] = t844;  // (0, 35)
-  Y[36] = 0.25*t879 + c_left_shoulder_pan*t884 - (-s_left_shoulder_lift*t889 + c_left_shoulder_lift*t890)*
-      s_left_shoulder_pan;  // (0, 36)
-  Y[37] = 0.25*t927 - c_left_shoulder_pan*t930 - s_left_shoulder_pan*
-      (c_left_shoulder_lift*t935 - t936*s_left_shoulder_lift);  // (0, 37)
-  Y[38] = t968*0.25 - (-t979*s_left_shoulder_lift + c_left_shoulder_lift*t980)*s_left_shoulder_pan
-      + c_left_shoulder_pan*t983;  // (0, 38)
-  Y[39] = -s_left_shoulder_pan*(-s_left_shoulder_lift*t991 + c_left_shoulder_lift*t992) + c_left_shoulder_pan*t995
+  Y[36] = 0.25*t879 + (c_left_shoulder_pan*t884 - (-s_left_shoulder_lift*t889 + c_left_shoulder_lift*t890)*
+                       s_left_shoulder_pan);  // (0, 36)
+  Y[37] = 0.25*t927 - (c_left_shoulder_pan*t930 + s_left_shoulder_pan*
+                       (c_left_shoulder_lift*t935 - t936*s_left_shoulder_lift));  // (0, 37)
+  Y[38] = t968*0.25 + (c_left_shoulder_pan*t983 - (-t979*s_left_shoulder_lift + c_left_shoulder_lift*t980)*
+                       s_left_shoulder_pan);  // (0, 38)
+  Y[39] = c_left_shoulder_pan*t995 - s_left_shoulder_pan*(-s_left_shoulder_lift*t991 + c_left_shoulder_lift*t992)
       + 0.25*t1022;  // (0, 39)
-  Y[40] = -s_left_shoulder_pan*(c_left_shoulder_lift*t1026 - s_left_shoulder_lift*t1027) + 0.25*t1044
-      - c_left_shoulder_pan*t1045;  // (0, 40)
+  Y[40] = 0.25*t1044 - (s_left_shoulder_pan*(c_left_shoulder_lift*t1026 - s_left_shoulder_lift*t1027)
+                        + c_left_shoulder_pan*t1045);  // (0, 40)
   Y[41] = t1129;  // (0, 41)
   Y[42] = t1202;  // (0, 42)
-  Y[43] = 0.25*(-(t1206 + t1209) + t1213 + t1216) + t1217*s_right_shoulder_pan;  // (0, 43)
-  Y[44] = 0.25*t1222 + s_right_shoulder_pan*t1223*2.0;  // (0, 44)
+  Y[43] = 0.25*(t1213 + t1216 - (t1206 + t1209)) + t1217*s_right_shoulder_pan;  // (0, 43)
+  Y[44] = 0.25*t1222 + s_right_shoulder_pan*2.0*t1223;  // (0, 44)
   Y[45] = qdd_r[7]*s_right_shoulder_pan + 0.25*c_right_shoulder_pan*
       (t1224 - (t1224 + t1226) - (-(t1227 - t1228) + t1227));  // (0, 45)
   Y[46] = 0.25*(t1228 + t1226)*s_right_shoulder_pan + qdd_r[7]*c_right_shoulder_pan;  // (0, 46)
-  Y[47] = 0.25*(t1229 - (t1230 + t1206) + t1216);  // (0, 47)
+  Y[47] = 0.25*(t1229 + t1216 - (t1230 + t1206));  // (0, 47)
   Y[48] = 0.25*t1235 + t1236*s_right_shoulder_pan;  // (0, 48)
   Y[49] = 0.25*t1239 + t1236*c_right_shoulder_pan;  // (0, 49)
   Y[50] = c_right_shoulder_lift*s_right_shoulder_pan*t1240 + 0.25*t1257;  // (0, 50)
   Y[51] = s_right_shoulder_pan*(-t1258 - c_right_shoulder_lift*t1259) + 0.25*t1276;  // (0, 51)
-  Y[52] = -c_right_shoulder_pan*t1240 + t1278*s_right_shoulder_pan + 0.25*t1289;  // (0, 52)
-  Y[53] = c_right_shoulder_pan*t1259 + 0.25*t1298 - t1299*s_right_shoulder_pan;  // (0, 53)
+  Y[52] = t1278*s_right_shoulder_pan - c_right_shoulder_pan*t1240 + 0.25*t1289;  // (0, 52)
+  Y[53] = c_right_shoulder_pan*t1259 - t1299*s_right_shoulder_pan + 0.25*t1298;  // (0, 53)
   Y[54] = t1300 - t1277*c_right_shoulder_pan;  // (0, 54)
   Y[55] = t1323;  // (0, 55)
   Y[56] = t1338;  // (0, 56)
   Y[57] = s_right_shoulder_pan*(c_right_shoulder_lift*t1340 - s_right_shoulder_lift*t1341) + 0.25*t1368;  // (0, 57)
   Y[58] = 0.25*t1391 + s_right_shoulder_pan*(c_right_shoulder_lift*t1393 + t1394*s_right_shoulder_lift);  // (0, 58)
-  Y[59] = -c_right_shoulder_pan*t1339 + 0.25*t1413 + t1419*s_right_shoulder_pan;  // (0, 59)
-  Y[60] = 0.25*t1430 + t1392*c_right_shoulder_pan + (-t1431 - t1432)*s_right_shoulder_pan;  // (0, 60)
+  Y[59] = t1419*s_right_shoulder_pan - c_right_shoulder_pan*t1339 + 0.25*t1413;  // (0, 59)
+  Y[60] = 0.25*t1430 + (t1392*c_right_shoulder_pan + (-t1431 - t1432)*s_right_shoulder_pan);  // (0, 60)
   Y[61] = 0.25*t1437 - c_right_shoulder_pan*t1414;  // (0, 61)
   Y[62] = t1482;  // (0, 62)
   Y[63] = t1509;  // (0, 63)
@@ -5116,13 +4422,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[68] = 0.25*t1640 - c_right_shoulder_pan*t1578;  // (0, 68)
   Y[69] = t1701;  // (0, 69)
   Y[70] = t1748;  // (0, 70)
-  Y[71] = -c_right_shoulder_pan*t1750 + 0.25*t1785 + (t1789*s_right_shoulder_lift + c_right_shoulder_lift*t1790)*
-      s_right_shoulder_pan;  // (0, 71)
-  Y[72] = (s_right_shoulder_lift*t1797 + c_right_shoulder_lift*t1798)*s_right_shoulder_pan + 0.25*t1825
-      - t1826*c_right_shoulder_pan;  // (0, 72)
+  Y[71] = (t1789*s_right_shoulder_lift + c_right_shoulder_lift*t1790)*s_right_shoulder_pan - c_right_shoulder_pan*t1750
+      + 0.25*t1785;  // (0, 71)
+  Y[72] = (s_right_shoulder_lift*t1797 + c_right_shoulder_lift*t1798)*s_right_shoulder_pan - t1826*c_right_shoulder_pan
+      + 0.25*t1825;  // (0, 72)
   Y[73] = (s_right_shoulder_lift*t1836 + c_right_shoulder_lift*t1837)*s_right_shoulder_pan - c_right_shoulder_pan*t1838
       + 0.25*t1869;  // (0, 73)
-  Y[74] = -c_right_shoulder_pan*t1829 + (c_right_shoulder_lift*t1876 + t1877*s_right_shoulder_lift)*s_right_shoulder_pan
+  Y[74] = (c_right_shoulder_lift*t1876 + t1877*s_right_shoulder_lift)*s_right_shoulder_pan - c_right_shoulder_pan*t1829
       + 0.25*t1903;  // (0, 74)
   Y[75] = 0.25*t1916 + (c_right_shoulder_lift*t1919 + s_right_shoulder_lift*t1920)*s_right_shoulder_pan;  // (0, 75)
   Y[76] = t1999;  // (0, 76)
@@ -5133,45 +4439,45 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
       + 0.25*t2150;  // (0, 79)
   Y[80] = (t2162*s_right_shoulder_lift + c_right_shoulder_lift*t2163)*s_right_shoulder_pan - c_right_shoulder_pan*t2167
       + 0.25*t2198;  // (0, 80)
-  Y[81] = -c_right_shoulder_pan*t2203 + 0.25*t2228 + s_right_shoulder_pan*
-      (t2237*s_right_shoulder_lift + c_right_shoulder_lift*t2238);  // (0, 81)
+  Y[81] = s_right_shoulder_pan*(t2237*s_right_shoulder_lift + c_right_shoulder_lift*t2238) - c_right_shoulder_pan*t2203
+      + 0.25*t2228;  // (0, 81)
   Y[82] = (t2242*s_right_shoulder_lift + t2243*c_right_shoulder_lift)*s_right_shoulder_pan - t2244*c_right_shoulder_pan
       + 0.25*t2261;  // (0, 82)
   Y[83] = t2349;  // (0, 83)
   Y[84] = t2429;  // (0, 84)
   Y[85] = 0.0;  // (1, 0)
   Y[86] = (t33 - t35)*0.25;  // (1, 1)
-  Y[87] = 0.25*(-(-t23 + t34) - t22 + t36);  // (1, 2)
+  Y[87] = 0.25*(t36 - t22 - (-t23 + t34));  // (1, 2)
   Y[88] = -t16;  // (1, 3)
   Y[89] = -t17;  // (1, 4)
   Y[90] = qdd_r[1];  // (1, 5)
   Y[91] = t109 + t16*k0;  // (1, 6)
   Y[92] = k0*t17 + t98;  // (1, 7)
-  Y[93] = 0.25*(t40*s_left_shoulder_lift - (-t2430 + s_left_shoulder_lift*t50) - t2431) + t57;  // (1, 8)
+  Y[93] = 0.25*(t40*s_left_shoulder_lift - t2431 - (-t2430 + s_left_shoulder_lift*t50)) + t57;  // (1, 8)
   Y[94] = t2432;  // (1, 9)
   Y[95] = t89 + 0.25*(t83*s_left_shoulder_lift + t85*c_left_shoulder_lift
                       - (t81*s_left_shoulder_lift + c_left_shoulder_lift*t78));  // (1, 10)
-  Y[96] = (s_left_shoulder_lift*t94 - (t130 + t90*s_left_shoulder_lift) + t135)*0.25 + t74;  // (1, 11)
+  Y[96] = (s_left_shoulder_lift*t94 + t135 - (t130 + t90*s_left_shoulder_lift))*0.25 + t74;  // (1, 11)
   Y[97] = 0.25*(t58*s_left_shoulder_lift + t2431 - (s_left_shoulder_lift*t67 + t2430));  // (1, 12)
   Y[98] = t125;  // (1, 13)
   Y[99] = t122;  // (1, 14)
   Y[100] = t2433;  // (1, 15)
   Y[101] = t2434;  // (1, 16)
-  Y[102] = 0.25*(c_left_shoulder_lift*t208 - (c_left_shoulder_lift*t202 + t203*s_left_shoulder_lift)
-                 + s_left_shoulder_lift*t207) + t213 + t212;  // (1, 17)
+  Y[102] = 0.25*(c_left_shoulder_lift*t208 + s_left_shoulder_lift*t207
+                 - (c_left_shoulder_lift*t202 + t203*s_left_shoulder_lift)) + (t213 + t212);  // (1, 17)
   Y[103] = t192 + t194 + 0.25*(c_left_shoulder_lift*t221 + t219*s_left_shoulder_lift
                                - (c_left_shoulder_lift*t227 + t225*s_left_shoulder_lift));  // (1, 18)
-  Y[104] = 0.25*(-(c_left_shoulder_lift*t231 + t230*s_left_shoulder_lift) + t233*c_left_shoulder_lift
-                 + t232*s_left_shoulder_lift);  // (1, 19)
+  Y[104] = 0.25*(t233*c_left_shoulder_lift + t232*s_left_shoulder_lift
+                 - (c_left_shoulder_lift*t231 + t230*s_left_shoulder_lift));  // (1, 19)
   Y[105] = t2435;  // (1, 20)
   Y[106] = t2436;  // (1, 21)
   Y[107] = t2437;  // (1, 22)
   Y[108] = t2438;  // (1, 23)
-  Y[109] = 0.25*(-(s_left_shoulder_lift*t395 + c_left_shoulder_lift*t396) + t385*c_left_shoulder_lift
-                 + t386*s_left_shoulder_lift) + t447 + t429;  // (1, 24)
+  Y[109] = 0.25*(t385*c_left_shoulder_lift + t386*s_left_shoulder_lift
+                 - (s_left_shoulder_lift*t395 + c_left_shoulder_lift*t396)) + (t447 + t429);  // (1, 24)
   Y[110] = t2439;  // (1, 25)
-  Y[111] = 0.25*(-(s_left_shoulder_lift*t437 + t436*c_left_shoulder_lift) + s_left_shoulder_lift*t433
-                 + t432*c_left_shoulder_lift);  // (1, 26)
+  Y[111] = 0.25*(s_left_shoulder_lift*t433 + t432*c_left_shoulder_lift
+                 - (s_left_shoulder_lift*t437 + t436*c_left_shoulder_lift));  // (1, 26)
   Y[112] = t2440;  // (1, 27)
   Y[113] = t2441;  // (1, 28)
   Y[114] = t2442;  // (1, 29)
@@ -5188,56 +4494,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[125] = t2453;  // (1, 40)
   Y[126] = t2454;  // (1, 41)
   Y[127] = t2455;  // (1, 42)
-  Y[128] = 0.0;  // (1, 43)
-  Y[129] = 0.0;  // (1, 44)
-  Y[130] = 0.0;  // (1, 45)
-  Y[131] = 0.0;  // (1, 46)
-  Y[132] = 0.0;  // (1, 47)
-  Y[133] = 0.0;  // (1, 48)
-  Y[134] = 0.0;  // (1, 49)
-  Y[135] = 0.0;  // (1, 50)
-  Y[136] = 0.0;  // (1, 51)
-  Y[137] = 0.0;  // (1, 52)
-  Y[138] = 0.0;  // (1, 53)
-  Y[139] = 0.0;  // (1, 54)
-  Y[140] = 0.0;  // (1, 55)
-  Y[141] = 0.0;  // (1, 56)
-  Y[142] = 0.0;  // (1, 57)
-  Y[143] = 0.0;  // (1, 58)
-  Y[144] = 0.0;  // (1, 59)
-  Y[145] = 0.0;  // (1, 60)
-  Y[146] = 0.0;  // (1, 61)
-  Y[147] = 0.0;  // (1, 62)
-  Y[148] = 0.0;  // (1, 63)
-  Y[149] = 0.0;  // (1, 64)
-  Y[150] = 0.0;  // (1, 65)
-  Y[151] = 0.0;  // (1, 66)
-  Y[152] = 0.0;  // (1, 67)
-  Y[153] = 0.0;  // (1, 68)
-  Y[154] = 0.0;  // (1, 69)
-  Y[155] = 0.0;  // (1, 70)
-  Y[156] = 0.0;  // (1, 71)
-  Y[157] = 0.0;  // (1, 72)
-  Y[158] = 0.0;  // (1, 73)
-  Y[159] = 0.0;  // (1, 74)
-  Y[160] = 0.0;  // (1, 75)
-  Y[161] = 0.0;  // (1, 76)
-  Y[162] = 0.0;  // (1, 77)
-  Y[163] = 0.0;  // (1, 78)
-  Y[164] = 0.0;  // (1, 79)
-  Y[165] = 0.0;  // (1, 80)
-  Y[166] = 0.0;  // (1, 81)
-  Y[167] = 0.0;  // (1, 82)
-  Y[168] = 0.0;  // (1, 83)
-  Y[169] = 0.0;  // (1, 84)
-  Y[170] = 0.0;  // (2, 0)
-  Y[171] = 0.0;  // (2, 1)
-  Y[172] = 0.0;  // (2, 2)
-  Y[173] = 0.0;  // (2, 3)
-  Y[174] = 0.0;  // (2, 4)
-  Y[175] = 0.0;  // (2, 5)
-  Y[176] = 0.0;  // (2, 6)
-  Y[177] = 0.0;  // (2, 7)
+  for (int i = 128; i <= 177; ++i) Y[i] = 0.0;  // (1, 43) to (2, 7): zero
   Y[178] = 0.25*(t80 + t45);  // (2, 8)
   Y[179] = 0.25*(t64 - t71);  // (2, 9)
   Y[180] = 0.25*(-t76 + t87) + t55;  // (2, 10)
@@ -5273,63 +4530,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[210] = t2476;  // (2, 40)
   Y[211] = t1126 + 0.25*(t1119 - (t1077 + t1082));  // (2, 41)
   Y[212] = 0.25*(t1170 - (t1198 + t1199)) + t1141;  // (2, 42)
-  Y[213] = 0.0;  // (2, 43)
-  Y[214] = 0.0;  // (2, 44)
-  Y[215] = 0.0;  // (2, 45)
-  Y[216] = 0.0;  // (2, 46)
-  Y[217] = 0.0;  // (2, 47)
-  Y[218] = 0.0;  // (2, 48)
-  Y[219] = 0.0;  // (2, 49)
-  Y[220] = 0.0;  // (2, 50)
-  Y[221] = 0.0;  // (2, 51)
-  Y[222] = 0.0;  // (2, 52)
-  Y[223] = 0.0;  // (2, 53)
-  Y[224] = 0.0;  // (2, 54)
-  Y[225] = 0.0;  // (2, 55)
-  Y[226] = 0.0;  // (2, 56)
-  Y[227] = 0.0;  // (2, 57)
-  Y[228] = 0.0;  // (2, 58)
-  Y[229] = 0.0;  // (2, 59)
-  Y[230] = 0.0;  // (2, 60)
-  Y[231] = 0.0;  // (2, 61)
-  Y[232] = 0.0;  // (2, 62)
-  Y[233] = 0.0;  // (2, 63)
-  Y[234] = 0.0;  // (2, 64)
-  Y[235] = 0.0;  // (2, 65)
-  Y[236] = 0.0;  // (2, 66)
-  Y[237] = 0.0;  // (2, 67)
-  Y[238] = 0.0;  // (2, 68)
-  Y[239] = 0.0;  // (2, 69)
-  Y[240] = 0.0;  // (2, 70)
-  Y[241] = 0.0;  // (2, 71)
-  Y[242] = 0.0;  // (2, 72)
-  Y[243] = 0.0;  // (2, 73)
-  Y[244] = 0.0;  // (2, 74)
-  Y[245] = 0.0;  // (2, 75)
-  Y[246] = 0.0;  // (2, 76)
-  Y[247] = 0.0;  // (2, 77)
-  Y[248] = 0.0;  // (2, 78)
-  Y[249] = 0.0;  // (2, 79)
-  Y[250] = 0.0;  // (2, 80)
-  Y[251] = 0.0;  // (2, 81)
-  Y[252] = 0.0;  // (2, 82)
-  Y[253] = 0.0;  // (2, 83)
-  Y[254] = 0.0;  // (2, 84)
-  Y[255] = 0.0;  // (3, 0)
-  Y[256] = 0.0;  // (3, 1)
-  Y[257] = 0.0;  // (3, 2)
-  Y[258] = 0.0;  // (3, 3)
-  Y[259] = 0.0;  // (3, 4)
-  Y[260] = 0.0;  // (3, 5)
-  Y[261] = 0.0;  // (3, 6)
-  Y[262] = 0.0;  // (3, 7)
-  Y[263] = 0.0;  // (3, 8)
-  Y[264] = 0.0;  // (3, 9)
-  Y[265] = 0.0;  // (3, 10)
-  Y[266] = 0.0;  // (3, 11)
-  Y[267] = 0.0;  // (3, 12)
-  Y[268] = 0.0;  // (3, 13)
-  Y[269] = 0.0;  // (3, 14)
+  for (int i = 213; i <= 269; ++i) Y[i] = 0.0;  // (2, 43) to (3, 14): zero
   Y[270] = t2457;  // (3, 15)
   Y[271] = t2458;  // (3, 16)
   Y[272] = t2459;  // (3, 17)
@@ -5358,76 +4559,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[295] = t2476;  // (3, 40)
   Y[296] = t1125 + 0.25*(t1118 - t1077);  // (3, 41)
   Y[297] = 0.25*(t1167 - (t1197 + t1199)) + t1140;  // (3, 42)
-  Y[298] = 0.0;  // (3, 43)
-  Y[299] = 0.0;  // (3, 44)
-  Y[300] = 0.0;  // (3, 45)
-  Y[301] = 0.0;  // (3, 46)
-  Y[302] = 0.0;  // (3, 47)
-  Y[303] = 0.0;  // (3, 48)
-  Y[304] = 0.0;  // (3, 49)
-  Y[305] = 0.0;  // (3, 50)
-  Y[306] = 0.0;  // (3, 51)
-  Y[307] = 0.0;  // (3, 52)
-  Y[308] = 0.0;  // (3, 53)
-  Y[309] = 0.0;  // (3, 54)
-  Y[310] = 0.0;  // (3, 55)
-  Y[311] = 0.0;  // (3, 56)
-  Y[312] = 0.0;  // (3, 57)
-  Y[313] = 0.0;  // (3, 58)
-  Y[314] = 0.0;  // (3, 59)
-  Y[315] = 0.0;  // (3, 60)
-  Y[316] = 0.0;  // (3, 61)
-  Y[317] = 0.0;  // (3, 62)
-  Y[318] = 0.0;  // (3, 63)
-  Y[319] = 0.0;  // (3, 64)
-  Y[320] = 0.0;  // (3, 65)
-  Y[321] = 0.0;  // (3, 66)
-  Y[322] = 0.0;  // (3, 67)
-  Y[323] = 0.0;  // (3, 68)
-  Y[324] = 0.0;  // (3, 69)
-  Y[325] = 0.0;  // (3, 70)
-  Y[326] = 0.0;  // (3, 71)
-  Y[327] = 0.0;  // (3, 72)
-  Y[328] = 0.0;  // (3, 73)
-  Y[329] = 0.0;  // (3, 74)
-  Y[330] = 0.0;  // (3, 75)
-  Y[331] = 0.0;  // (3, 76)
-  Y[332] = 0.0;  // (3, 77)
-  Y[333] = 0.0;  // (3, 78)
-  Y[334] = 0.0;  // (3, 79)
-  Y[335] = 0.0;  // (3, 80)
-  Y[336] = 0.0;  // (3, 81)
-  Y[337] = 0.0;  // (3, 82)
-  Y[338] = 0.0;  // (3, 83)
-  Y[339] = 0.0;  // (3, 84)
-  Y[340] = 0.0;  // (4, 0)
-  Y[341] = 0.0;  // (4, 1)
-  Y[342] = 0.0;  // (4, 2)
-  Y[343] = 0.0;  // (4, 3)
-  Y[344] = 0.0;  // (4, 4)
-  Y[345] = 0.0;  // (4, 5)
-  Y[346] = 0.0;  // (4, 6)
-  Y[347] = 0.0;  // (4, 7)
-  Y[348] = 0.0;  // (4, 8)
-  Y[349] = 0.0;  // (4, 9)
-  Y[350] = 0.0;  // (4, 10)
-  Y[351] = 0.0;  // (4, 11)
-  Y[352] = 0.0;  // (4, 12)
-  Y[353] = 0.0;  // (4, 13)
-  Y[354] = 0.0;  // (4, 14)
-  Y[355] = 0.0;  // (4, 15)
-  Y[356] = 0.0;  // (4, 16)
-  Y[357] = 0.0;  // (4, 17)
-  Y[358] = 0.0;  // (4, 18)
-  Y[359] = 0.0;  // (4, 19)
-  Y[360] = 0.0;  // (4, 20)
-  Y[361] = 0.0;  // (4, 21)
+  for (int i = 298; i <= 361; ++i) Y[i] = 0.0;  // (3, 43) to (4, 21): zero
   Y[362] = t2462;  // (4, 22)
   Y[363] = t2463;  // (4, 23)
   Y[364] = t2464;  // (4, 24)
   Y[365] = t2465;  // (4, 25)
   Y[366] = t2466;  // (4, 26)
-  Y[367] = t451 + 0.25*(t490 + t465 + t493);  // (4, 27)
+  Y[367] = t451 + 0.25*(t490 + t493 + t465);  // (4, 27)
   Y[368] = 0.25*(t517 - t524) + t504;  // (4, 28)
   Y[369] = t2467;  // (4, 29)
   Y[370] = t2468;  // (4, 30)
@@ -5443,77 +4581,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[380] = t2476;  // (4, 40)
   Y[381] = t1124 + 0.25*(t1117 - (t1072 + t1065));  // (4, 41)
   Y[382] = t1139 + 0.25*(t1165 - (t1196 + t1199));  // (4, 42)
-  Y[383] = 0.0;  // (4, 43)
-  Y[384] = 0.0;  // (4, 44)
-  Y[385] = 0.0;  // (4, 45)
-  Y[386] = 0.0;  // (4, 46)
-  Y[387] = 0.0;  // (4, 47)
-  Y[388] = 0.0;  // (4, 48)
-  Y[389] = 0.0;  // (4, 49)
-  Y[390] = 0.0;  // (4, 50)
-  Y[391] = 0.0;  // (4, 51)
-  Y[392] = 0.0;  // (4, 52)
-  Y[393] = 0.0;  // (4, 53)
-  Y[394] = 0.0;  // (4, 54)
-  Y[395] = 0.0;  // (4, 55)
-  Y[396] = 0.0;  // (4, 56)
-  Y[397] = 0.0;  // (4, 57)
-  Y[398] = 0.0;  // (4, 58)
-  Y[399] = 0.0;  // (4, 59)
-  Y[400] = 0.0;  // (4, 60)
-  Y[401] = 0.0;  // (4, 61)
-  Y[402] = 0.0;  // (4, 62)
-  Y[403] = 0.0;  // (4, 63)
-  Y[404] = 0.0;  // (4, 64)
-  Y[405] = 0.0;  // (4, 65)
-  Y[406] = 0.0;  // (4, 66)
-  Y[407] = 0.0;  // (4, 67)
-  Y[408] = 0.0;  // (4, 68)
-  Y[409] = 0.0;  // (4, 69)
-  Y[410] = 0.0;  // (4, 70)
-  Y[411] = 0.0;  // (4, 71)
-  Y[412] = 0.0;  // (4, 72)
-  Y[413] = 0.0;  // (4, 73)
-  Y[414] = 0.0;  // (4, 74)
-  Y[415] = 0.0;  // (4, 75)
-  Y[416] = 0.0;  // (4, 76)
-  Y[417] = 0.0;  // (4, 77)
-  Y[418] = 0.0;  // (4, 78)
-  Y[419] = 0.0;  // (4, 79)
-  Y[420] = 0.0;  // (4, 80)
-  Y[421] = 0.0;  // (4, 81)
-  Y[422] = 0.0;  // (4, 82)
-  Y[423] = 0.0;  // (4, 83)
-  Y[424] = 0.0;  // (4, 84)
-  Y[425] = 0.0;  // (5, 0)
-  Y[426] = 0.0;  // (5, 1)
-  Y[427] = 0.0;  // (5, 2)
-  Y[428] = 0.0;  // (5, 3)
-  Y[429] = 0.0;  // (5, 4)
-  Y[430] = 0.0;  // (5, 5)
-  Y[431] = 0.0;  // (5, 6)
-  Y[432] = 0.0;  // (5, 7)
-  Y[433] = 0.0;  // (5, 8)
-  Y[434] = 0.0;  // (5, 9)
-  Y[435] = 0.0;  // (5, 10)
-  Y[436] = 0.0;  // (5, 11)
-  Y[437] = 0.0;  // (5, 12)
-  Y[438] = 0.0;  // (5, 13)
-  Y[439] = 0.0;  // (5, 14)
-  Y[440] = 0.0;  // (5, 15)
-  Y[441] = 0.0;  // (5, 16)
-  Y[442] = 0.0;  // (5, 17)
-  Y[443] = 0.0;  // (5, 18)
-  Y[444] = 0.0;  // (5, 19)
-  Y[445] = 0.0;  // (5, 20)
-  Y[446] = 0.0;  // (5, 21)
-  Y[447] = 0.0;  // (5, 22)
-  Y[448] = 0.0;  // (5, 23)
-  Y[449] = 0.0;  // (5, 24)
-  Y[450] = 0.0;  // (5, 25)
-  Y[451] = 0.0;  // (5, 26)
-  Y[452] = 0.0;  // (5, 27)
-  Y[453] = 0.0;  // (5, 28)
+  for (int i = 383; i <= 453; ++i) Y[i] = 0.0;  // (4, 43) to (5, 28): zero
   Y[454] = 0.25*(t753 + t552);  // (5, 29)
   Y[455] = 0.25*(t613 - t603);  // (5, 30)
   Y[456] = t540 + 0.25*(-t631 + t642);  // (5, 31)
@@ -5528,176 +4596,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[465] = 0.25*(t1028 - t1036);  // (5, 40)
   Y[466] = t1054 + 0.25*(t1105 + t1180);  // (5, 41)
   Y[467] = 0.25*(t1062 + t1099) + t1051;  // (5, 42)
-  Y[468] = 0.0;  // (5, 43)
-  Y[469] = 0.0;  // (5, 44)
-  Y[470] = 0.0;  // (5, 45)
-  Y[471] = 0.0;  // (5, 46)
-  Y[472] = 0.0;  // (5, 47)
-  Y[473] = 0.0;  // (5, 48)
-  Y[474] = 0.0;  // (5, 49)
-  Y[475] = 0.0;  // (5, 50)
-  Y[476] = 0.0;  // (5, 51)
-  Y[477] = 0.0;  // (5, 52)
-  Y[478] = 0.0;  // (5, 53)
-  Y[479] = 0.0;  // (5, 54)
-  Y[480] = 0.0;  // (5, 55)
-  Y[481] = 0.0;  // (5, 56)
-  Y[482] = 0.0;  // (5, 57)
-  Y[483] = 0.0;  // (5, 58)
-  Y[484] = 0.0;  // (5, 59)
-  Y[485] = 0.0;  // (5, 60)
-  Y[486] = 0.0;  // (5, 61)
-  Y[487] = 0.0;  // (5, 62)
-  Y[488] = 0.0;  // (5, 63)
-  Y[489] = 0.0;  // (5, 64)
-  Y[490] = 0.0;  // (5, 65)
-  Y[491] = 0.0;  // (5, 66)
-  Y[492] = 0.0;  // (5, 67)
-  Y[493] = 0.0;  // (5, 68)
-  Y[494] = 0.0;  // (5, 69)
-  Y[495] = 0.0;  // (5, 70)
-  Y[496] = 0.0;  // (5, 71)
-  Y[497] = 0.0;  // (5, 72)
-  Y[498] = 0.0;  // (5, 73)
-  Y[499] = 0.0;  // (5, 74)
-  Y[500] = 0.0;  // (5, 75)
-  Y[501] = 0.0;  // (5, 76)
-  Y[502] = 0.0;  // (5, 77)
-  Y[503] = 0.0;  // (5, 78)
-  Y[504] = 0.0;  // (5, 79)
-  Y[505] = 0.0;  // (5, 80)
-  Y[506] = 0.0;  // (5, 81)
-  Y[507] = 0.0;  // (5, 82)
-  Y[508] = 0.0;  // (5, 83)
-  Y[509] = 0.0;  // (5, 84)
-  Y[510] = 0.0;  // (6, 0)
-  Y[511] = 0.0;  // (6, 1)
-  Y[512] = 0.0;  // (6, 2)
-  Y[513] = 0.0;  // (6, 3)
-  Y[514] = 0.0;  // (6, 4)
-  Y[515] = 0.0;  // (6, 5)
-  Y[516] = 0.0;  // (6, 6)
-  Y[517] = 0.0;  // (6, 7)
-  Y[518] = 0.0;  // (6, 8)
-  Y[519] = 0.0;  // (6, 9)
-  Y[520] = 0.0;  // (6, 10)
-  Y[521] = 0.0;  // (6, 11)
-  Y[522] = 0.0;  // (6, 12)
-  Y[523] = 0.0;  // (6, 13)
-  Y[524] = 0.0;  // (6, 14)
-  Y[525] = 0.0;  // (6, 15)
-  Y[526] = 0.0;  // (6, 16)
-  Y[527] = 0.0;  // (6, 17)
-  Y[528] = 0.0;  // (6, 18)
-  Y[529] = 0.0;  // (6, 19)
-  Y[530] = 0.0;  // (6, 20)
-  Y[531] = 0.0;  // (6, 21)
-  Y[532] = 0.0;  // (6, 22)
-  Y[533] = 0.0;  // (6, 23)
-  Y[534] = 0.0;  // (6, 24)
-  Y[535] = 0.0;  // (6, 25)
-  Y[536] = 0.0;  // (6, 26)
-  Y[537] = 0.0;  // (6, 27)
-  Y[538] = 0.0;  // (6, 28)
-  Y[539] = 0.0;  // (6, 29)
-  Y[540] = 0.0;  // (6, 30)
-  Y[541] = 0.0;  // (6, 31)
-  Y[542] = 0.0;  // (6, 32)
-  Y[543] = 0.0;  // (6, 33)
-  Y[544] = 0.0;  // (6, 34)
-  Y[545] = 0.0;  // (6, 35)
+  for (int i = 468; i <= 545; ++i) Y[i] = 0.0;  // (5, 43) to (6, 35): zero
   Y[546] = 0.25*(t864 + t937);  // (6, 36)
   Y[547] = 0.25*(t900 - t899 - (-t909 + t910));  // (6, 37)
   Y[548] = t880 + t881 + 0.25*(t892 + t891 - (t915 + t913));  // (6, 38)
-  Y[549] = -t928 + 0.25*(-(t917 - t850) - t868 + t895);  // (6, 39)
-  Y[550] = 0.25*(t592 + t672 + t593) - t970;  // (6, 40)
+  Y[549] = -t928 + 0.25*(t895 - t868 - (t917 - t850));  // (6, 39)
+  Y[550] = 0.25*(t592 + t593 + t672) - t970;  // (6, 40)
   Y[551] = t1048 + 0.25*(t1094 - t1070);  // (6, 41)
-  Y[552] = t1136 + 0.25*(t1157 + t1182 + t1183);  // (6, 42)
-  Y[553] = 0.0;  // (6, 43)
-  Y[554] = 0.0;  // (6, 44)
-  Y[555] = 0.0;  // (6, 45)
-  Y[556] = 0.0;  // (6, 46)
-  Y[557] = 0.0;  // (6, 47)
-  Y[558] = 0.0;  // (6, 48)
-  Y[559] = 0.0;  // (6, 49)
-  Y[560] = 0.0;  // (6, 50)
-  Y[561] = 0.0;  // (6, 51)
-  Y[562] = 0.0;  // (6, 52)
-  Y[563] = 0.0;  // (6, 53)
-  Y[564] = 0.0;  // (6, 54)
-  Y[565] = 0.0;  // (6, 55)
-  Y[566] = 0.0;  // (6, 56)
-  Y[567] = 0.0;  // (6, 57)
-  Y[568] = 0.0;  // (6, 58)
-  Y[569] = 0.0;  // (6, 59)
-  Y[570] = 0.0;  // (6, 60)
-  Y[571] = 0.0;  // (6, 61)
-  Y[572] = 0.0;  // (6, 62)
-  Y[573] = 0.0;  // (6, 63)
-  Y[574] = 0.0;  // (6, 64)
-  Y[575] = 0.0;  // (6, 65)
-  Y[576] = 0.0;  // (6, 66)
-  Y[577] = 0.0;  // (6, 67)
-  Y[578] = 0.0;  // (6, 68)
-  Y[579] = 0.0;  // (6, 69)
-  Y[580] = 0.0;  // (6, 70)
-  Y[581] = 0.0;  // (6, 71)
-  Y[582] = 0.0;  // (6, 72)
-  Y[583] = 0.0;  // (6, 73)
-  Y[584] = 0.0;  // (6, 74)
-  Y[585] = 0.0;  // (6, 75)
-  Y[586] = 0.0;  // (6, 76)
-  Y[587] = 0.0;  // (6, 77)
-  Y[588] = 0.0;  // (6, 78)
-  Y[589] = 0.0;  // (6, 79)
-  Y[590] = 0.0;  // (6, 80)
-  Y[591] = 0.0;  // (6, 81)
-  Y[592] = 0.0;  // (6, 82)
-  Y[593] = 0.0;  // (6, 83)
-  Y[594] = 0.0;  // (6, 84)
-  Y[595] = 0.0;  // (7, 0)
-  Y[596] = 0.0;  // (7, 1)
-  Y[597] = 0.0;  // (7, 2)
-  Y[598] = 0.0;  // (7, 3)
-  Y[599] = 0.0;  // (7, 4)
-  Y[600] = 0.0;  // (7, 5)
-  Y[601] = 0.0;  // (7, 6)
-  Y[602] = 0.0;  // (7, 7)
-  Y[603] = 0.0;  // (7, 8)
-  Y[604] = 0.0;  // (7, 9)
-  Y[605] = 0.0;  // (7, 10)
-  Y[606] = 0.0;  // (7, 11)
-  Y[607] = 0.0;  // (7, 12)
-  Y[608] = 0.0;  // (7, 13)
-  Y[609] = 0.0;  // (7, 14)
-  Y[610] = 0.0;  // (7, 15)
-  Y[611] = 0.0;  // (7, 16)
-  Y[612] = 0.0;  // (7, 17)
-  Y[613] = 0.0;  // (7, 18)
-  Y[614] = 0.0;  // (7, 19)
-  Y[615] = 0.0;  // (7, 20)
-  Y[616] = 0.0;  // (7, 21)
-  Y[617] = 0.0;  // (7, 22)
-  Y[618] = 0.0;  // (7, 23)
-  Y[619] = 0.0;  // (7, 24)
-  Y[620] = 0.0;  // (7, 25)
-  Y[621] = 0.0;  // (7, 26)
-  Y[622] = 0.0;  // (7, 27)
-  Y[623] = 0.0;  // (7, 28)
-  Y[624] = 0.0;  // (7, 29)
-  Y[625] = 0.0;  // (7, 30)
-  Y[626] = 0.0;  // (7, 31)
-  Y[627] = 0.0;  // (7, 32)
-  Y[628] = 0.0;  // (7, 33)
-  Y[629] = 0.0;  // (7, 34)
-  Y[630] = 0.0;  // (7, 35)
-  Y[631] = 0.0;  // (7, 36)
-  Y[632] = 0.0;  // (7, 37)
-  Y[633] = 0.0;  // (7, 38)
-  Y[634] = 0.0;  // (7, 39)
-  Y[635] = 0.0;  // (7, 40)
-  Y[636] = 0.0;  // (7, 41)
-  Y[637] = 0.0;  // (7, 42)
+  Y[552] = t1136 + 0.25*(t1157 + (t1182 + t1183));  // (6, 42)
+  for (int i = 553; i <= 637; ++i) Y[i] = 0.0;  // (6, 43) to (7, 42): zero
   Y[638] = 0.25*(t1237 - t1238);  // (7, 43)
   Y[639] = 0.25*(t1224 - t1231 - (-t1232 + t1227));  // (7, 44)
   Y[640] = t1217;  // (7, 45)
@@ -5707,27 +4614,27 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[644] = k8*t1223 + t1311;  // (7, 49)
   Y[645] = 0.25*(t1251*s_right_shoulder_lift - t2477 - (s_right_shoulder_lift*t1248 - t2478)) + t1258;  // (7, 50)
   Y[646] = t2479;  // (7, 51)
-  Y[647] = t1299 + (-(-t1288*c_right_shoulder_lift + t1285*s_right_shoulder_lift) - c_right_shoulder_lift*t1282
-                    + t1283*s_right_shoulder_lift)*0.25;  // (7, 52)
-  Y[648] = t1278 + (-c_right_shoulder_lift*t1291 - (-c_right_shoulder_lift*t1297 + s_right_shoulder_lift*t1296)
-                    + t1290*s_right_shoulder_lift)*0.25;  // (7, 53)
-  Y[649] = 0.25*(-s_right_shoulder_lift*t1263 - (-t1274*s_right_shoulder_lift + t2478) + t2477);  // (7, 54)
+  Y[647] = t1299 + (t1283*s_right_shoulder_lift - c_right_shoulder_lift*t1282
+                    - (-t1288*c_right_shoulder_lift + t1285*s_right_shoulder_lift))*0.25;  // (7, 52)
+  Y[648] = t1278 + (t1290*s_right_shoulder_lift - c_right_shoulder_lift*t1291
+                    - (-c_right_shoulder_lift*t1297 + s_right_shoulder_lift*t1296))*0.25;  // (7, 53)
+  Y[649] = 0.25*(t2477 - s_right_shoulder_lift*t1263 - (-t1274*s_right_shoulder_lift + t2478));  // (7, 54)
   Y[650] = -t1324;  // (7, 55)
   Y[651] = t1303;  // (7, 56)
   Y[652] = t2480;  // (7, 57)
   Y[653] = t2481;  // (7, 58)
   Y[654] = t2482;  // (7, 59)
   Y[655] = t2483;  // (7, 60)
-  Y[656] = (-(-c_right_shoulder_lift*t1435 + t1436*s_right_shoulder_lift) + t1433*s_right_shoulder_lift
-            - c_right_shoulder_lift*t1434)*0.25;  // (7, 61)
+  Y[656] = (t1433*s_right_shoulder_lift - c_right_shoulder_lift*t1434
+            - (-c_right_shoulder_lift*t1435 + t1436*s_right_shoulder_lift))*0.25;  // (7, 61)
   Y[657] = t2484;  // (7, 62)
   Y[658] = t2485;  // (7, 63)
   Y[659] = t2486;  // (7, 64)
   Y[660] = t2487;  // (7, 65)
   Y[661] = t2488;  // (7, 66)
   Y[662] = t2489;  // (7, 67)
-  Y[663] = 0.25*(t1638*s_right_shoulder_lift - (-c_right_shoulder_lift*t1634 + t1635*s_right_shoulder_lift)
-                 - c_right_shoulder_lift*t1639);  // (7, 68)
+  Y[663] = 0.25*(t1638*s_right_shoulder_lift - c_right_shoulder_lift*t1639
+                 - (-c_right_shoulder_lift*t1634 + t1635*s_right_shoulder_lift));  // (7, 68)
   Y[664] = t2490;  // (7, 69)
   Y[665] = t2491;  // (7, 70)
   Y[666] = t2492;  // (7, 71)
@@ -5744,62 +4651,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[677] = t2503;  // (7, 82)
   Y[678] = t2504;  // (7, 83)
   Y[679] = t2505;  // (7, 84)
-  Y[680] = 0.0;  // (8, 0)
-  Y[681] = 0.0;  // (8, 1)
-  Y[682] = 0.0;  // (8, 2)
-  Y[683] = 0.0;  // (8, 3)
-  Y[684] = 0.0;  // (8, 4)
-  Y[685] = 0.0;  // (8, 5)
-  Y[686] = 0.0;  // (8, 6)
-  Y[687] = 0.0;  // (8, 7)
-  Y[688] = 0.0;  // (8, 8)
-  Y[689] = 0.0;  // (8, 9)
-  Y[690] = 0.0;  // (8, 10)
-  Y[691] = 0.0;  // (8, 11)
-  Y[692] = 0.0;  // (8, 12)
-  Y[693] = 0.0;  // (8, 13)
-  Y[694] = 0.0;  // (8, 14)
-  Y[695] = 0.0;  // (8, 15)
-  Y[696] = 0.0;  // (8, 16)
-  Y[697] = 0.0;  // (8, 17)
-  Y[698] = 0.0;  // (8, 18)
-  Y[699] = 0.0;  // (8, 19)
-  Y[700] = 0.0;  // (8, 20)
-  Y[701] = 0.0;  // (8, 21)
-  Y[702] = 0.0;  // (8, 22)
-  Y[703] = 0.0;  // (8, 23)
-  Y[704] = 0.0;  // (8, 24)
-  Y[705] = 0.0;  // (8, 25)
-  Y[706] = 0.0;  // (8, 26)
-  Y[707] = 0.0;  // (8, 27)
-  Y[708] = 0.0;  // (8, 28)
-  Y[709] = 0.0;  // (8, 29)
-  Y[710] = 0.0;  // (8, 30)
-  Y[711] = 0.0;  // (8, 31)
-  Y[712] = 0.0;  // (8, 32)
-  Y[713] = 0.0;  // (8, 33)
-  Y[714] = 0.0;  // (8, 34)
-  Y[715] = 0.0;  // (8, 35)
-  Y[716] = 0.0;  // (8, 36)
-  Y[717] = 0.0;  // (8, 37)
-  Y[718] = 0.0;  // (8, 38)
-  Y[719] = 0.0;  // (8, 39)
-  Y[720] = 0.0;  // (8, 40)
-  Y[721] = 0.0;  // (8, 41)
-  Y[722] = 0.0;  // (8, 42)
-  Y[723] = 0.0;  // (8, 43)
-  Y[724] = 0.0;  // (8, 44)
-  Y[725] = 0.0;  // (8, 45)
-  Y[726] = 0.0;  // (8, 46)
-  Y[727] = 0.0;  // (8, 47)
-  Y[728] = 0.0;  // (8, 48)
-  Y[729] = 0.0;  // (8, 49)
+  for (int i = 680; i <= 729; ++i) Y[i] = 0.0;  // (8, 0) to (8, 49): zero
   Y[730] = (t1243 + t1304)*0.25;  // (8, 50)
   Y[731] = (t1267 - t1270)*0.25;  // (8, 51)
   Y[732] = 0.25*(-t1284 + t1279) + t1240;  // (8, 52)
   Y[733] = 0.25*(t1293 - t1295) - t1259;  // (8, 53)
   Y[734] = t1277 + t2506;  // (8, 54)
-  Y[735] = t1322 + 0.25*(t1313 + t1319 + t1315);  // (8, 55)
+  Y[735] = t1322 + 0.25*(t1313 + t1315 + t1319);  // (8, 55)
   Y[736] = 0.25*(t1329 - t1332) + t1337;  // (8, 56)
   Y[737] = t2507;  // (8, 57)
   Y[738] = t2508;  // (8, 58)
@@ -5829,63 +4687,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[762] = t2526;  // (8, 82)
   Y[763] = t2348 + (t2324 - (t2297 + t2299))*0.25;  // (8, 83)
   Y[764] = 0.25*(t2427 - (t2384 + t2389)) + t2361;  // (8, 84)
-  Y[765] = 0.0;  // (9, 0)
-  Y[766] = 0.0;  // (9, 1)
-  Y[767] = 0.0;  // (9, 2)
-  Y[768] = 0.0;  // (9, 3)
-  Y[769] = 0.0;  // (9, 4)
-  Y[770] = 0.0;  // (9, 5)
-  Y[771] = 0.0;  // (9, 6)
-  Y[772] = 0.0;  // (9, 7)
-  Y[773] = 0.0;  // (9, 8)
-  Y[774] = 0.0;  // (9, 9)
-  Y[775] = 0.0;  // (9, 10)
-  Y[776] = 0.0;  // (9, 11)
-  Y[777] = 0.0;  // (9, 12)
-  Y[778] = 0.0;  // (9, 13)
-  Y[779] = 0.0;  // (9, 14)
-  Y[780] = 0.0;  // (9, 15)
-  Y[781] = 0.0;  // (9, 16)
-  Y[782] = 0.0;  // (9, 17)
-  Y[783] = 0.0;  // (9, 18)
-  Y[784] = 0.0;  // (9, 19)
-  Y[785] = 0.0;  // (9, 20)
-  Y[786] = 0.0;  // (9, 21)
-  Y[787] = 0.0;  // (9, 22)
-  Y[788] = 0.0;  // (9, 23)
-  Y[789] = 0.0;  // (9, 24)
-  Y[790] = 0.0;  // (9, 25)
-  Y[791] = 0.0;  // (9, 26)
-  Y[792] = 0.0;  // (9, 27)
-  Y[793] = 0.0;  // (9, 28)
-  Y[794] = 0.0;  // (9, 29)
-  Y[795] = 0.0;  // (9, 30)
-  Y[796] = 0.0;  // (9, 31)
-  Y[797] = 0.0;  // (9, 32)
-  Y[798] = 0.0;  // (9, 33)
-  Y[799] = 0.0;  // (9, 34)
-  Y[800] = 0.0;  // (9, 35)
-  Y[801] = 0.0;  // (9, 36)
-  Y[802] = 0.0;  // (9, 37)
-  Y[803] = 0.0;  // (9, 38)
-  Y[804] = 0.0;  // (9, 39)
-  Y[805] = 0.0;  // (9, 40)
-  Y[806] = 0.0;  // (9, 41)
-  Y[807] = 0.0;  // (9, 42)
-  Y[808] = 0.0;  // (9, 43)
-  Y[809] = 0.0;  // (9, 44)
-  Y[810] = 0.0;  // (9, 45)
-  Y[811] = 0.0;  // (9, 46)
-  Y[812] = 0.0;  // (9, 47)
-  Y[813] = 0.0;  // (9, 48)
-  Y[814] = 0.0;  // (9, 49)
-  Y[815] = 0.0;  // (9, 50)
-  Y[816] = 0.0;  // (9, 51)
-  Y[817] = 0.0;  // (9, 52)
-  Y[818] = 0.0;  // (9, 53)
-  Y[819] = 0.0;  // (9, 54)
-  Y[820] = 0.0;  // (9, 55)
-  Y[821] = 0.0;  // (9, 56)
+  for (int i = 765; i <= 821; ++i) Y[i] = 0.0;  // (9, 0) to (9, 56): zero
   Y[822] = t2507;  // (9, 57)
   Y[823] = t2508;  // (9, 58)
   Y[824] = t2509;  // (9, 59)
@@ -5914,77 +4716,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[847] = t2526;  // (9, 82)
   Y[848] = t2347 + 0.25*(-(t2297 + t2298) + t2323);  // (9, 83)
   Y[849] = 0.25*(-(t2384 + t2388) + t2426) + t2360;  // (9, 84)
-  Y[850] = 0.0;  // (10, 0)
-  Y[851] = 0.0;  // (10, 1)
-  Y[852] = 0.0;  // (10, 2)
-  Y[853] = 0.0;  // (10, 3)
-  Y[854] = 0.0;  // (10, 4)
-  Y[855] = 0.0;  // (10, 5)
-  Y[856] = 0.0;  // (10, 6)
-  Y[857] = 0.0;  // (10, 7)
-  Y[858] = 0.0;  // (10, 8)
-  Y[859] = 0.0;  // (10, 9)
-  Y[860] = 0.0;  // (10, 10)
-  Y[861] = 0.0;  // (10, 11)
-  Y[862] = 0.0;  // (10, 12)
-  Y[863] = 0.0;  // (10, 13)
-  Y[864] = 0.0;  // (10, 14)
-  Y[865] = 0.0;  // (10, 15)
-  Y[866] = 0.0;  // (10, 16)
-  Y[867] = 0.0;  // (10, 17)
-  Y[868] = 0.0;  // (10, 18)
-  Y[869] = 0.0;  // (10, 19)
-  Y[870] = 0.0;  // (10, 20)
-  Y[871] = 0.0;  // (10, 21)
-  Y[872] = 0.0;  // (10, 22)
-  Y[873] = 0.0;  // (10, 23)
-  Y[874] = 0.0;  // (10, 24)
-  Y[875] = 0.0;  // (10, 25)
-  Y[876] = 0.0;  // (10, 26)
-  Y[877] = 0.0;  // (10, 27)
-  Y[878] = 0.0;  // (10, 28)
-  Y[879] = 0.0;  // (10, 29)
-  Y[880] = 0.0;  // (10, 30)
-  Y[881] = 0.0;  // (10, 31)
-  Y[882] = 0.0;  // (10, 32)
-  Y[883] = 0.0;  // (10, 33)
-  Y[884] = 0.0;  // (10, 34)
-  Y[885] = 0.0;  // (10, 35)
-  Y[886] = 0.0;  // (10, 36)
-  Y[887] = 0.0;  // (10, 37)
-  Y[888] = 0.0;  // (10, 38)
-  Y[889] = 0.0;  // (10, 39)
-  Y[890] = 0.0;  // (10, 40)
-  Y[891] = 0.0;  // (10, 41)
-  Y[892] = 0.0;  // (10, 42)
-  Y[893] = 0.0;  // (10, 43)
-  Y[894] = 0.0;  // (10, 44)
-  Y[895] = 0.0;  // (10, 45)
-  Y[896] = 0.0;  // (10, 46)
-  Y[897] = 0.0;  // (10, 47)
-  Y[898] = 0.0;  // (10, 48)
-  Y[899] = 0.0;  // (10, 49)
-  Y[900] = 0.0;  // (10, 50)
-  Y[901] = 0.0;  // (10, 51)
-  Y[902] = 0.0;  // (10, 52)
-  Y[903] = 0.0;  // (10, 53)
-  Y[904] = 0.0;  // (10, 54)
-  Y[905] = 0.0;  // (10, 55)
-  Y[906] = 0.0;  // (10, 56)
-  Y[907] = 0.0;  // (10, 57)
-  Y[908] = 0.0;  // (10, 58)
-  Y[909] = 0.0;  // (10, 59)
-  Y[910] = 0.0;  // (10, 60)
-  Y[911] = 0.0;  // (10, 61)
-  Y[912] = 0.0;  // (10, 62)
-  Y[913] = 0.0;  // (10, 63)
+  for (int i = 850; i <= 913; ++i) Y[i] = 0.0;  // (10, 0) to (10, 63): zero
   Y[914] = t2512;  // (10, 64)
   Y[915] = t2513;  // (10, 65)
   Y[916] = t2514;  // (10, 66)
   Y[917] = t2515;  // (10, 67)
   Y[918] = t2516;  // (10, 68)
   Y[919] = 0.25*(t1645 - t1674) + t1698;  // (10, 69)
-  Y[920] = (t1744 + t1732 + t1734)*0.25 + t1708;  // (10, 70)
+  Y[920] = (t1744 + (t1732 + t1734))*0.25 + t1708;  // (10, 70)
   Y[921] = t2517;  // (10, 71)
   Y[922] = t2518;  // (10, 72)
   Y[923] = t2519;  // (10, 73)
@@ -5999,77 +4738,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[932] = t2526;  // (10, 82)
   Y[933] = t2346 + 0.25*(-t2297 + t2322);  // (10, 83)
   Y[934] = t2359 + (-(t2388 + t2383) + t2425)*0.25;  // (10, 84)
-  Y[935] = 0.0;  // (11, 0)
-  Y[936] = 0.0;  // (11, 1)
-  Y[937] = 0.0;  // (11, 2)
-  Y[938] = 0.0;  // (11, 3)
-  Y[939] = 0.0;  // (11, 4)
-  Y[940] = 0.0;  // (11, 5)
-  Y[941] = 0.0;  // (11, 6)
-  Y[942] = 0.0;  // (11, 7)
-  Y[943] = 0.0;  // (11, 8)
-  Y[944] = 0.0;  // (11, 9)
-  Y[945] = 0.0;  // (11, 10)
-  Y[946] = 0.0;  // (11, 11)
-  Y[947] = 0.0;  // (11, 12)
-  Y[948] = 0.0;  // (11, 13)
-  Y[949] = 0.0;  // (11, 14)
-  Y[950] = 0.0;  // (11, 15)
-  Y[951] = 0.0;  // (11, 16)
-  Y[952] = 0.0;  // (11, 17)
-  Y[953] = 0.0;  // (11, 18)
-  Y[954] = 0.0;  // (11, 19)
-  Y[955] = 0.0;  // (11, 20)
-  Y[956] = 0.0;  // (11, 21)
-  Y[957] = 0.0;  // (11, 22)
-  Y[958] = 0.0;  // (11, 23)
-  Y[959] = 0.0;  // (11, 24)
-  Y[960] = 0.0;  // (11, 25)
-  Y[961] = 0.0;  // (11, 26)
-  Y[962] = 0.0;  // (11, 27)
-  Y[963] = 0.0;  // (11, 28)
-  Y[964] = 0.0;  // (11, 29)
-  Y[965] = 0.0;  // (11, 30)
-  Y[966] = 0.0;  // (11, 31)
-  Y[967] = 0.0;  // (11, 32)
-  Y[968] = 0.0;  // (11, 33)
-  Y[969] = 0.0;  // (11, 34)
-  Y[970] = 0.0;  // (11, 35)
-  Y[971] = 0.0;  // (11, 36)
-  Y[972] = 0.0;  // (11, 37)
-  Y[973] = 0.0;  // (11, 38)
-  Y[974] = 0.0;  // (11, 39)
-  Y[975] = 0.0;  // (11, 40)
-  Y[976] = 0.0;  // (11, 41)
-  Y[977] = 0.0;  // (11, 42)
-  Y[978] = 0.0;  // (11, 43)
-  Y[979] = 0.0;  // (11, 44)
-  Y[980] = 0.0;  // (11, 45)
-  Y[981] = 0.0;  // (11, 46)
-  Y[982] = 0.0;  // (11, 47)
-  Y[983] = 0.0;  // (11, 48)
-  Y[984] = 0.0;  // (11, 49)
-  Y[985] = 0.0;  // (11, 50)
-  Y[986] = 0.0;  // (11, 51)
-  Y[987] = 0.0;  // (11, 52)
-  Y[988] = 0.0;  // (11, 53)
-  Y[989] = 0.0;  // (11, 54)
-  Y[990] = 0.0;  // (11, 55)
-  Y[991] = 0.0;  // (11, 56)
-  Y[992] = 0.0;  // (11, 57)
-  Y[993] = 0.0;  // (11, 58)
-  Y[994] = 0.0;  // (11, 59)
-  Y[995] = 0.0;  // (11, 60)
-  Y[996] = 0.0;  // (11, 61)
-  Y[997] = 0.0;  // (11, 62)
-  Y[998] = 0.0;  // (11, 63)
-  Y[999] = 0.0;  // (11, 64)
-  Y[1000] = 0.0;  // (11, 65)
-  Y[1001] = 0.0;  // (11, 66)
-  Y[1002] = 0.0;  // (11, 67)
-  Y[1003] = 0.0;  // (11, 68)
-  Y[1004] = 0.0;  // (11, 69)
-  Y[1005] = 0.0;  // (11, 70)
+  for (int i = 935; i <= 1005; ++i) Y[i] = 0.0;  // (11, 0) to (11, 70): zero
   Y[1006] = 0.25*(t1772 + t1878);  // (11, 71)
   Y[1007] = (-t1806 + t1814)*0.25;  // (11, 72)
   Y[1008] = 0.25*(-t1846 + t1862) + t1749;  // (11, 73)
@@ -6084,91 +4753,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[1017] = 0.25*(-t2248 + t2256);  // (11, 82)
   Y[1018] = t2334 + 0.25*(-t2301 + t2309);  // (11, 83)
   Y[1019] = t2364 + 0.25*(t2415 + t2291);  // (11, 84)
-  Y[1020] = 0.0;  // (12, 0)
-  Y[1021] = 0.0;  // (12, 1)
-  Y[1022] = 0.0;  // (12, 2)
-  Y[1023] = 0.0;  // (12, 3)
-  Y[1024] = 0.0;  // (12, 4)
-  Y[1025] = 0.0;  // (12, 5)
-  Y[1026] = 0.0;  // (12, 6)
-  Y[1027] = 0.0;  // (12, 7)
-  Y[1028] = 0.0;  // (12, 8)
-  Y[1029] = 0.0;  // (12, 9)
-  Y[1030] = 0.0;  // (12, 10)
-  Y[1031] = 0.0;  // (12, 11)
-  Y[1032] = 0.0;  // (12, 12)
-  Y[1033] = 0.0;  // (12, 13)
-  Y[1034] = 0.0;  // (12, 14)
-  Y[1035] = 0.0;  // (12, 15)
-  Y[1036] = 0.0;  // (12, 16)
-  Y[1037] = 0.0;  // (12, 17)
-  Y[1038] = 0.0;  // (12, 18)
-  Y[1039] = 0.0;  // (12, 19)
-  Y[1040] = 0.0;  // (12, 20)
-  Y[1041] = 0.0;  // (12, 21)
-  Y[1042] = 0.0;  // (12, 22)
-  Y[1043] = 0.0;  // (12, 23)
-  Y[1044] = 0.0;  // (12, 24)
-  Y[1045] = 0.0;  // (12, 25)
-  Y[1046] = 0.0;  // (12, 26)
-  Y[1047] = 0.0;  // (12, 27)
-  Y[1048] = 0.0;  // (12, 28)
-  Y[1049] = 0.0;  // (12, 29)
-  Y[1050] = 0.0;  // (12, 30)
-  Y[1051] = 0.0;  // (12, 31)
-  Y[1052] = 0.0;  // (12, 32)
-  Y[1053] = 0.0;  // (12, 33)
-  Y[1054] = 0.0;  // (12, 34)
-  Y[1055] = 0.0;  // (12, 35)
-  Y[1056] = 0.0;  // (12, 36)
-  Y[1057] = 0.0;  // (12, 37)
-  Y[1058] = 0.0;  // (12, 38)
-  Y[1059] = 0.0;  // (12, 39)
-  Y[1060] = 0.0;  // (12, 40)
-  Y[1061] = 0.0;  // (12, 41)
-  Y[1062] = 0.0;  // (12, 42)
-  Y[1063] = 0.0;  // (12, 43)
-  Y[1064] = 0.0;  // (12, 44)
-  Y[1065] = 0.0;  // (12, 45)
-  Y[1066] = 0.0;  // (12, 46)
-  Y[1067] = 0.0;  // (12, 47)
-  Y[1068] = 0.0;  // (12, 48)
-  Y[1069] = 0.0;  // (12, 49)
-  Y[1070] = 0.0;  // (12, 50)
-  Y[1071] = 0.0;  // (12, 51)
-  Y[1072] = 0.0;  // (12, 52)
-  Y[1073] = 0.0;  // (12, 53)
-  Y[1074] = 0.0;  // (12, 54)
-  Y[1075] = 0.0;  // (12, 55)
-  Y[1076] = 0.0;  // (12, 56)
-  Y[1077] = 0.0;  // (12, 57)
-  Y[1078] = 0.0;  // (12, 58)
-  Y[1079] = 0.0;  // (12, 59)
-  Y[1080] = 0.0;  // (12, 60)
-  Y[1081] = 0.0;  // (12, 61)
-  Y[1082] = 0.0;  // (12, 62)
-  Y[1083] = 0.0;  // (12, 63)
-  Y[1084] = 0.0;  // (12, 64)
-  Y[1085] = 0.0;  // (12, 65)
-  Y[1086] = 0.0;  // (12, 66)
-  Y[1087] = 0.0;  // (12, 67)
-  Y[1088] = 0.0;  // (12, 68)
-  Y[1089] = 0.0;  // (12, 69)
-  Y[1090] = 0.0;  // (12, 70)
-  Y[1091] = 0.0;  // (12, 71)
-  Y[1092] = 0.0;  // (12, 72)
-  Y[1093] = 0.0;  // (12, 73)
-  Y[1094] = 0.0;  // (12, 74)
-  Y[1095] = 0.0;  // (12, 75)
-  Y[1096] = 0.0;  // (12, 76)
-  Y[1097] = 0.0;  // (12, 77)
+  for (int i = 1020; i <= 1097; ++i) Y[i] = 0.0;  // (12, 0) to (12, 77): zero
   Y[1098] = 0.25*(t2082 + t2205);  // (12, 78)
   Y[1099] = 0.25*(t2126 - t2143);  // (12, 79)
   Y[1100] = -t2065 + 0.25*(t2190 - t2175);  // (12, 80)
   Y[1101] = -t2109 + 0.25*(-t2204 + t2220);  // (12, 81)
   Y[1102] = t2151 + 0.25*(t1817 + t2168);  // (12, 82)
   Y[1103] = 0.25*(t2315 - t2295) + t2339;  // (12, 83)
-  Y[1104] = t2356 + 0.25*(t2385 + t2418 + t2386);  // (12, 84)
+  Y[1104] = t2356 + 0.25*(t2385 + t2386 + t2418);  // (12, 84)
 }
 
 }  // namespace dual_ur3

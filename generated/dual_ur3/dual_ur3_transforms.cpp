@@ -60,7 +60,7 @@ void transforms(const double* q, double* T) noexcept {
   const double t16 = t8*k4;
   const double t17 = s_left_shoulder_pan*(-c_left_elbow*c_left_shoulder_lift + s_left_elbow*s_left_shoulder_lift);
   const double t18 = (s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift)*s_left_shoulder_pan;
-  const double t19 = -s_left_shoulder_pan*c_left_shoulder_lift*k4;
+  const double t19 = -s_left_shoulder_pan*k4*c_left_shoulder_lift;
   const double t20 = c_left_wrist_1*t11 - t12*s_left_wrist_1;
   const double t21 = s_left_wrist_1*t11 + t12*c_left_wrist_1;
   const double t22 = t13 + k5*t11;
@@ -302,7 +302,7 @@ void transforms(const double* q, double* T) noexcept {
   T[164] = -t70;  // right_wrist_1 (1, 0)
   T[165] = -t71;  // right_wrist_1 (1, 1)
   T[166] = t48;  // right_wrist_1 (1, 2)
-  T[167] = -(t61*k13 + t56 - k11*t54);  // right_wrist_1 (1, 3)
+  T[167] = -(t61*k13 + (t56 - k11*t54));  // right_wrist_1 (1, 3)
   T[168] = -t72;  // right_wrist_1 (2, 0)
   T[169] = -t73;  // right_wrist_1 (2, 1)
   T[170] = t57;  // right_wrist_1 (2, 2)
@@ -346,7 +346,7 @@ void transforms(const double* q, double* T) noexcept {
   T[208] = t38;  // left_tool0 (0, 0)
   T[209] = t39;  // left_tool0 (0, 1)
   T[210] = t30;  // left_tool0 (0, 2)
-  T[211] = -(-k16*t30 + t31 + t40);  // left_tool0 (0, 3)
+  T[211] = -(t31 + t40 - k16*t30);  // left_tool0 (0, 3)
   T[212] = t41;  // left_tool0 (1, 0)
   T[213] = t42;  // left_tool0 (1, 1)
   T[214] = t33;  // left_tool0 (1, 2)
@@ -354,7 +354,7 @@ void transforms(const double* q, double* T) noexcept {
   T[216] = t44;  // left_tool0 (2, 0)
   T[217] = t45;  // left_tool0 (2, 1)
   T[218] = t36;  // left_tool0 (2, 2)
-  T[219] = t36*k16 + t46 + t37;  // left_tool0 (2, 3)
+  T[219] = t36*k16 + (t46 + t37);  // left_tool0 (2, 3)
   T[220] = 0.0;  // left_tool0 (3, 0)
   T[221] = 0.0;  // left_tool0 (3, 1)
   T[222] = 0.0;  // left_tool0 (3, 2)
@@ -378,15 +378,15 @@ void transforms(const double* q, double* T) noexcept {
   T[240] = t85;  // right_tool0 (0, 0)
   T[241] = t86;  // right_tool0 (0, 1)
   T[242] = t77;  // right_tool0 (0, 2)
-  T[243] = t60 - k17*t76 + t87;  // right_tool0 (0, 3)
+  T[243] = t60 + t87 - k17*t76;  // right_tool0 (0, 3)
   T[244] = t88;  // right_tool0 (1, 0)
   T[245] = t89;  // right_tool0 (1, 1)
   T[246] = t80;  // right_tool0 (1, 2)
-  T[247] = t80*k17 + t90 + t81;  // right_tool0 (1, 3)
+  T[247] = t80*k17 + (t90 + t81);  // right_tool0 (1, 3)
   T[248] = t91;  // right_tool0 (2, 0)
   T[249] = t92;  // right_tool0 (2, 1)
   T[250] = t83;  // right_tool0 (2, 2)
-  T[251] = t84 + k17*t83 + t93;  // right_tool0 (2, 3)
+  T[251] = t84 + t93 + k17*t83;  // right_tool0 (2, 3)
   T[252] = 0.0;  // right_tool0 (3, 0)
   T[253] = 0.0;  // right_tool0 (3, 1)
   T[254] = 0.0;  // right_tool0 (3, 2)

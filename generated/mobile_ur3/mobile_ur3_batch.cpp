@@ -171,7 +171,7 @@ void transforms(const double* q, double* T, std::size_t stride) noexcept {
   const Pack t11 = t0*t10;
   const Pack t12 = s_shoulder_lift*c_elbow + c_shoulder_lift*s_elbow;
   const Pack t13 = t0*t12;
-  const Pack t14 = t2 + k3*t0*c_shoulder_lift;
+  const Pack t14 = t2 + k3*c_shoulder_lift*t0;
   const Pack t15 = t1*(-t8 + t9);
   const Pack t16 = t1*t12;
   const Pack t17 = k3*t6 + q_1;
@@ -337,7 +337,7 @@ void transforms(const double* q, double* T, std::size_t stride) noexcept {
   store(T + 132 * stride, t40);  // wrist_3 (1, 0)
   store(T + 133 * stride, t41);  // wrist_3 (1, 1)
   store(T + 134 * stride, t33);  // wrist_3 (1, 2)
-  store(T + 135 * stride, -(k6*t23 + t15*k4 - k0*s_base_yaw + k5*t0 - q_1 - k3*t6));  // wrist_3 (1, 3)
+  store(T + 135 * stride, -(k6*t23 + (t15*k4 + (k5*t0 - (k0*s_base_yaw + q_1)) - k3*t6)));  // wrist_3 (1, 3)
   store(T + 136 * stride, t42);  // wrist_3 (2, 0)
   store(T + 137 * stride, t43);  // wrist_3 (2, 1)
   store(T + 138 * stride, t36);  // wrist_3 (2, 2)
@@ -349,15 +349,15 @@ void transforms(const double* q, double* T, std::size_t stride) noexcept {
   store(T + 144 * stride, t37);  // tool0 (0, 0)
   store(T + 145 * stride, t38);  // tool0 (0, 1)
   store(T + 146 * stride, t30);  // tool0 (0, 2)
-  store(T + 147 * stride, t30*k7 + t39 + t31);  // tool0 (0, 3)
+  store(T + 147 * stride, t30*k7 + (t39 + t31));  // tool0 (0, 3)
   store(T + 148 * stride, t40);  // tool0 (1, 0)
   store(T + 149 * stride, t41);  // tool0 (1, 1)
   store(T + 150 * stride, t33);  // tool0 (1, 2)
-  store(T + 151 * stride, -t23*k6 + t34 + t24 + k7*t33);  // tool0 (1, 3)
+  store(T + 151 * stride, t34 - t23*k6 + t24 + k7*t33);  // tool0 (1, 3)
   store(T + 152 * stride, t42);  // tool0 (2, 0)
   store(T + 153 * stride, t43);  // tool0 (2, 1)
   store(T + 154 * stride, t36);  // tool0 (2, 2)
-  store(T + 155 * stride, t18 - k7*t25*s_wrist_2 + t44);  // tool0 (2, 3)
+  store(T + 155 * stride, t18 - k7*s_wrist_2*t25 + t44);  // tool0 (2, 3)
   store(T + 156 * stride, 0.0);  // tool0 (3, 0)
   store(T + 157 * stride, 0.0);  // tool0 (3, 1)
   store(T + 158 * stride, 0.0);  // tool0 (3, 2)
@@ -481,7 +481,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t11 = c_wrist_2*k1;
   const Pack t12 = t11 + k6;
   const Pack t13 = s_shoulder_pan*t12;
-  const Pack t14 = -t10 + k5 + t13;
+  const Pack t14 = k5 + t13 - t10;
   const Pack t15 = c_shoulder_pan*t12 + s_shoulder_pan*t9;
   const Pack t16 = t15*c_base_yaw;
   const Pack t17 = -t14*s_base_yaw + t16;
@@ -533,8 +533,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t63 = -t52 + c_wrist_1*t58;
   const Pack t64 = c_wrist_1*t61 + t62 + t63*s_wrist_1;
   const Pack t65 = -t60*s_elbow + t64*c_elbow;
-  const Pack t66 = t62 + t59*c_wrist_1 - t53*s_wrist_1;
-  const Pack t67 = -c_wrist_1*t63 + t61*s_wrist_1 + k17;
+  const Pack t66 = t62 - t53*s_wrist_1 + t59*c_wrist_1;
+  const Pack t67 = t61*s_wrist_1 + k17 - c_wrist_1*t63;
   const Pack t68 = t66*s_elbow + t67*c_elbow;
   const Pack t69 = t8*k18;
   const Pack t70 = t66*c_elbow - t67*s_elbow;
@@ -544,7 +544,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
                      + c_shoulder_lift*(t69 - t70*c_elbow + t71*s_elbow))*s_shoulder_lift
       - (-(t72 + t71*c_elbow + t70*s_elbow)*c_shoulder_lift + (t69 + t68*s_elbow - c_elbow*t65)*s_shoulder_lift)*
       c_shoulder_lift;
-  const Pack t74 = t73 - k22*t18 + k23;
+  const Pack t74 = t73 + (k23 - k22*t18);
   const Pack t75 = s_shoulder_pan*k22;
   const Pack t76 = c_wrist_2*k25;
   const Pack t77 = k24 + t76;
@@ -553,11 +553,11 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t80 = c_elbow*t79;
   const Pack t81 = t77*s_wrist_1;
   const Pack t82 = t78*c_wrist_1;
-  const Pack t83 = t81 - t82 + c_wrist_2*k28 + k29;
+  const Pack t83 = t81 + (c_wrist_2*k28 + k29) - t82;
   const Pack t84 = (-t80 + t83*s_elbow)*c_shoulder_lift;
   const Pack t85 = t79*s_elbow;
   const Pack t86 = t83*c_elbow;
-  const Pack t87 = (t85 + k30 + t86 + k31*c_wrist_2)*s_shoulder_lift;
+  const Pack t87 = (t85 + (k30 + k31*c_wrist_2) + t86)*s_shoulder_lift;
   const Pack t88 = -(t75*t24 + t84 + t87);
   const Pack t89 = (t85 + t86)*s_shoulder_lift;
   const Pack t90 = -(t75*t27 + t84 + t89);
@@ -567,12 +567,12 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t94 = -(t75*t32 + t92 + t93);
   const Pack t95 = k10 + k27*c_wrist_2;
   const Pack t96 = -t55 + t95*s_wrist_1;
-  const Pack t97 = c_wrist_1*t95 + k32*s_wrist_2 + t52;
+  const Pack t97 = c_wrist_1*t95 + (k32*s_wrist_2 + t52);
   const Pack t98 = (k31*s_wrist_2 + t96*s_elbow - t97*c_elbow)*c_shoulder_lift;
   const Pack t99 = (t97*s_elbow + t96*c_elbow)*s_shoulder_lift;
-  const Pack t100 = t39*k22 + t98 + t99;
+  const Pack t100 = t39*k22 + t99 + t98;
   const Pack t101 = -(c_shoulder_lift*k14*s_wrist_2*t35 + (c_wrist_1*k14*c_elbow - k14*s_elbow*s_wrist_1)*
-                      s_shoulder_lift*s_wrist_2);
+                      (s_shoulder_lift*s_wrist_2));
   const Pack t102 = -(t84 + t87);
   const Pack t103 = -(t84 + t89);
   const Pack t104 = -(t92 + t93);
@@ -581,9 +581,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t107 = t54 + t106;
   const Pack t108 = t107 + k34 + k18*t26;
   const Pack t109 = -t30*k16 + t106;
-  const Pack t110 = k18*t31 + t109 + k35;
+  const Pack t110 = k18*t31 + (t109 + k35);
   const Pack t111 = c_wrist_2*k28*s_wrist_1;
-  const Pack t112 = -(t36*k18 + t76 + t111);
+  const Pack t112 = -(t36*k18 + (t76 + t111));
   const Pack t113 = c_wrist_2*k14;
   const Pack t114 = t109 + k35;
   const Pack t115 = -(t76 + t111);
@@ -616,12 +616,12 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t142 = t141*t131;
   const Pack t143 = c_wrist_1*t127 + qd_6*t130 - t121*s_wrist_1;
   const Pack t144 = k1*t142 - t143*k1;
-  const Pack t145 = t144*s_wrist_2 + t126*k2*t129;
+  const Pack t145 = t144*s_wrist_2 + t126*(k2*t129);
   const Pack t146 = k4*t138 + t145;
   const Pack t147 = t117*t117;
   const Pack t148 = t117*s_shoulder_lift;
   const Pack t149 = qd_4*t148;
-  const Pack t150 = t136 + t146 + k36*t147 + t149*k37;
+  const Pack t150 = t136 + (k36*t147 + t149*k37) + t146;
   const Pack t151 = c_wrist_2*t144;
   const Pack t152 = t126*t130;
   const Pack t153 = t134*s_wrist_2;
@@ -632,7 +632,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t158 = t130*t130;
   const Pack t159 = t129*t129;
   const Pack t160 = -k1*t157 + k2*(t158 + t159);
-  const Pack t161 = -c_wrist_1*t154 + k4*t155 + t160*s_wrist_1;
+  const Pack t161 = k4*t155 - c_wrist_1*t154 + t160*s_wrist_1;
   const Pack t162 = c_wrist_1*t160;
   const Pack t163 = t119*t124;
   const Pack t164 = t154*s_wrist_1;
@@ -641,11 +641,11 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t167 = t165*c_elbow;
   const Pack t168 = s_elbow*t161;
   const Pack t169 = c_shoulder_lift*t147;
-  const Pack t170 = (c_elbow*t161 + t165*s_elbow + t166*k3)*c_shoulder_lift
-      + s_shoulder_lift*(t167 - t168 + t169*k3*s_shoulder_lift);
+  const Pack t170 = (c_elbow*t161 + t166*k3 + t165*s_elbow)*c_shoulder_lift
+      + s_shoulder_lift*(t167 + t169*(k3*s_shoulder_lift) - t168);
   const Pack t171 = c_shoulder_pan*t150 + t170*s_shoulder_pan;
   const Pack t172 = qd_2*qd_2;
-  const Pack t173 = t170*c_shoulder_pan + k5*t172 - s_shoulder_pan*t150;
+  const Pack t173 = t170*c_shoulder_pan + (k5*t172 - s_shoulder_pan*t150);
   const Pack t174 = qd_4*k39 + t148*k40;
   const Pack t175 = s_shoulder_pan*t172;
   const Pack t176 = k42*t124 + t137*k43;
@@ -654,40 +654,40 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t179 = -s_wrist_2*t128 + qd_7*t131;
   const Pack t180 = k44*t142 + ((-c_wrist_3*t178 + t143*k10) + (k11*t132*t131 + t179*k25));
   const Pack t181 = c_shoulder_pan*t172;
-  const Pack t182 = t181*c_shoulder_lift*k22 + t166*k18;
+  const Pack t182 = t181*(c_shoulder_lift*k22) + t166*k18;
   const Pack t183 = (k18*t169 + t181*k22)*s_shoulder_lift;
-  const Pack t184 = t182*c_elbow + k16*t155 - t183*s_elbow;
+  const Pack t184 = t182*c_elbow - t183*s_elbow + k16*t155;
   const Pack t185 = t184*c_wrist_1;
   const Pack t186 = -k45*t129;
   const Pack t187 = t182*s_elbow;
   const Pack t188 = t183*c_elbow;
-  const Pack t189 = t187 + t188 - t163*k16;
+  const Pack t189 = t187 + (t188 - t163*k16);
   const Pack t190 = -t189*s_wrist_1;
   const Pack t191 = -t175*k22;
   const Pack t192 = t149*k19 + (k16*t138 + t127*k16);
   const Pack t193 = t177*(s_wrist_3*t131 + c_wrist_3*t132);
-  const Pack t194 = ((t185 + t186*t130 + t190 + t143*k45)*c_wrist_2
-                     - (-k45*(t158 + t126*t126) + t191 + t192)*s_wrist_2)*k1 + t193*s_wrist_3;
+  const Pack t194 = ((t185 + (t186*t130 + t190) + t143*k45)*c_wrist_2
+                     - (t191 - k45*(t158 + t126*t126) + t192)*s_wrist_2)*k1 + t193*s_wrist_3;
   const Pack t195 = t126*k47 + t129*k35;
-  const Pack t196 = t180 + t194 - k45*(t151 + t153) + (k46*t129 + t195)*t130;
+  const Pack t196 = t180 + ((k46*t129 + t195)*t130 - k45*(t151 + t153)) + t194;
   const Pack t197 = t141*k25 - k10*t132;
-  const Pack t198 = k11*t133 + t197*t141 + c_wrist_3*t193 + s_wrist_3*t178 + k44*t156
-      + k1*(c_wrist_1*t189 + k45*t128 + t184*s_wrist_1 + t126*t186);
+  const Pack t198 = k11*t133 + t197*t141 + c_wrist_3*t193 + (s_wrist_3*t178 + k44*t156)
+      + k1*(c_wrist_1*t189 + t126*t186 + k45*t128 + t184*s_wrist_1);
   const Pack t199 = t179*k14;
   const Pack t200 = t199 + t143*k25 + (-t197 + k44*t132)*t131;
-  const Pack t201 = k2*(t191 + t192) + c_wrist_2*t198 - t200*s_wrist_2 + k24*t159 + t157*k48 + t126*t195 + k13*t128;
-  const Pack t202 = -t176*t119 + t196*s_wrist_1 + t121*k17 - t201*c_wrist_1;
+  const Pack t201 = k2*(t191 + t192) + (k24*t159 + t126*t195 + k13*t128) + t157*k48 - t200*s_wrist_2 + c_wrist_2*t198;
+  const Pack t202 = t121*k17 - t176*t119 + t196*s_wrist_1 - t201*c_wrist_1;
   const Pack t203 = k17*t124 + t137*k29;
-  const Pack t204 = k16*(t135 + t145) + t176*t124 + (t75*t172 - t149*k49)*k38 + t137*t203 + c_wrist_1*t196
+  const Pack t204 = k16*(t135 + t145) + (t176*t124 + (t75*t172 - t149*k49)*k38 + t137*t203) + c_wrist_1*t196
       + t201*s_wrist_1;
   const Pack t205 = qd_4*k30 + k8*t148;
-  const Pack t206 = (k18*(t136 + t146) + t174*t148 + t175*k41 - t202*s_elbow + t204*c_elbow + t205*qd_4)*
+  const Pack t206 = (k18*(t136 + t146) + (t174*t148 + t175*k41 + t205*qd_4) - t202*s_elbow + t204*c_elbow)*
       c_shoulder_lift;
   const Pack t207 = t117*c_shoulder_lift;
-  const Pack t208 = t181*k50 - (t204*s_elbow + t202*c_elbow + (t174 + qd_4*k51)*t207)*s_shoulder_lift;
+  const Pack t208 = t181*k50 - (t204*s_elbow + (t174 + qd_4*k51)*t207 + t202*c_elbow)*s_shoulder_lift;
   const Pack t209 = c_wrist_2*t200;
   const Pack t210 = t185 + t190;
-  const Pack t211 = t129*t130*k24 + ((t143*k47 + (-t209 - t119*t203))
+  const Pack t211 = t129*k24*t130 + ((t143*k47 + (-t209 - t119*t203))
                                      + (((t121*k29 + t210*k7) + k4*(t187 + t188)) + (k13*t152 + (t162 + t164)*k16)));
   const Pack t212 = t198*s_wrist_2;
   const Pack t213 = -t212;
@@ -715,7 +715,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t235 = k55*f_ext_1 - m_ext_0;
   const Pack t236 = t234*s_wrist_3 + f_ext_2*k56 + c_wrist_3*t235;
   const Pack t237 = m_ext_2 - k56*t224;
-  const Pack t238 = t236*c_wrist_2 + t237*s_wrist_2 + k45*t226;
+  const Pack t238 = t236*c_wrist_2 + k45*t226 + t237*s_wrist_2;
   const Pack t239 = -t234*c_wrist_3 + s_wrist_3*t235;
   const Pack t240 = t239 + k45*t225;
   const Pack t241 = t238*c_wrist_1 - t240*s_wrist_1;
@@ -734,10 +734,10 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t254 = k2*t247 + t11*t253;
   const Pack t255 = t252*s_wrist_1 - c_wrist_1*t251;
   const Pack t256 = t247*s_wrist_2 + t255*c_wrist_2;
-  const Pack t257 = t254*s_wrist_1 + t256*t34 + k4*t247;
+  const Pack t257 = t254*s_wrist_1 + k4*t247 + t256*t34;
   const Pack t258 = t256*t0 + t254*c_wrist_1;
   const Pack t259 = ((-t257*s_elbow + t258*c_elbow)*s_shoulder_lift + k6*t248)
-      + c_shoulder_lift*(t258*s_elbow + t257*c_elbow + t247*k3);
+      + c_shoulder_lift*(t258*s_elbow + t247*k3 + t257*c_elbow);
   const Pack t260 = k2*t255;
   const Pack t261 = t3*t253;
   const Pack t262 = t261 + k4*t252;
@@ -765,7 +765,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   store(M + 17 * stride, 0.0);  // (1, 8)
   store(M + 18 * stride, t17);  // (2, 0)
   store(M + 19 * stride, t42);  // (2, 1)
-  store(M + 20 * stride, t73 + k20 - k21*t18);  // (2, 2)
+  store(M + 20 * stride, t73 + (k20 - k21*t18));  // (2, 2)
   store(M + 21 * stride, t74);  // (2, 3)
   store(M + 22 * stride, t88);  // (2, 4)
   store(M + 23 * stride, t90);  // (2, 5)
@@ -785,7 +785,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   store(M + 37 * stride, t45);  // (4, 1)
   store(M + 38 * stride, t88);  // (4, 2)
   store(M + 39 * stride, t102);  // (4, 3)
-  store(M + 40 * stride, t107 + t72 + k33);  // (4, 4)
+  store(M + 40 * stride, t107 + k33 + t72);  // (4, 4)
   store(M + 41 * stride, t108);  // (4, 5)
   store(M + 42 * stride, t110);  // (4, 6)
   store(M + 43 * stride, t112);  // (4, 7)
@@ -830,28 +830,28 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   store(V + 1 * stride, -(t173*s_base_yaw + c_base_yaw*t171));  // base_y
   store(V + 2 * stride, -(t206 + t208 + k22*t171));  // base_yaw
   store(V + 3 * stride, -(t206 + t208));  // shoulder_pan
-  store(V + 4 * stride, t181*k52*s_shoulder_lift - k18*(t168 - t167) + t211 + t213
-        + (t205 + qd_4*k40)*t207);  // shoulder_lift
+  store(V + 4 * stride, t181*(k52*s_shoulder_lift) + (t205 + qd_4*k40)*t207 + t213 - k18*(t168 - t167)
+        + t211);  // shoulder_lift
   store(V + 5 * stride, t211 + t213);  // elbow
-  store(V + 6 * stride, -(t212 + t209 + t130*(t126*k46 + k47*t129) + k2*t210 + t143*k24));  // wrist_1
+  store(V + 6 * stride, -(t212 + (t209 + (t130*(t126*k46 + k47*t129) + t143*k24 + k2*t210))));  // wrist_1
   store(V + 7 * stride, t180 + t194);  // wrist_2
   store(V + 8 * stride, -t199);  // wrist_3
   store(G + 0 * stride, 0.0);  // base_x
   store(G + 1 * stride, 0.0);  // base_y
   store(G + 2 * stride, t220);  // base_yaw
   store(G + 3 * stride, t220);  // shoulder_pan
-  store(G + 4 * stride, -(t221 + t223 + k54*c_shoulder_lift));  // shoulder_lift
+  store(G + 4 * stride, -(t221 + k54*c_shoulder_lift + t223));  // shoulder_lift
   store(G + 5 * stride, -(t221 + t223));  // elbow
   store(G + 6 * stride, -(t222 + t221));  // wrist_1
   store(G + 7 * stride, t11*t216);  // wrist_2
   store(G + 8 * stride, 0.0);  // wrist_3
   store(F + 0 * stride, k0*base_acc_0 - (t232*s_base_yaw + c_base_yaw*t233));  // base_x
   store(F + 1 * stride, k0*base_acc_1 - (t233*s_base_yaw - t232*c_base_yaw));  // base_y
-  store(F + 2 * stride, -(-k22*t232 + t243 + t244) + t245*k5 + t259);  // base_yaw
+  store(F + 2 * stride, t245*k5 - (t243 + t244 - k22*t232) + t259);  // base_yaw
   store(F + 3 * stride, -(t243 + t244) + t259);  // shoulder_pan
-  store(F + 4 * stride, -(t250*k3 + t260 + t262) - (k18*t229 + t263 + t266));  // shoulder_lift
+  store(F + 4 * stride, -(t250*k3 + t260 + t262) - (k18*t229 + (t263 + t266)));  // shoulder_lift
   store(F + 5 * stride, -(t260 + t262) - (t263 + t266));  // elbow
-  store(F + 6 * stride, -(t261 + t260) + t265 - t264);  // wrist_1
+  store(F + 6 * stride, t265 - t264 - (t261 + t260));  // wrist_1
   store(F + 7 * stride, t239 + k1*t256);  // wrist_2
   store(F + 8 * stride, m_ext_2);  // wrist_3
 }
@@ -1011,10 +1011,10 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t56 = t51 + k17;
   const Pack t57 = t49*s_wrist_1;
   const Pack t58 = c_wrist_1*t56 + t57;
-  const Pack t59 = t48 + t55*c_wrist_1 - t58*s_wrist_1;
+  const Pack t59 = t48 - t58*s_wrist_1 + t55*c_wrist_1;
   const Pack t60 = -t57 + c_wrist_1*t54;
   const Pack t61 = t50 - t56*s_wrist_1;
-  const Pack t62 = -c_wrist_1*t60 + t61*s_wrist_1 + k18;
+  const Pack t62 = t61*s_wrist_1 + k18 - c_wrist_1*t60;
   const Pack t63 = t59*c_elbow - t62*s_elbow;
   const Pack t64 = -t28*k19;
   const Pack t65 = c_wrist_1*t58 + t64 + t55*s_wrist_1;
@@ -1026,8 +1026,8 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t71 = -(c_shoulder_lift*(t47 - t63*c_elbow + t67*s_elbow)
                      + (k20 + t68*c_elbow + t69*s_elbow)*s_shoulder_lift)*s_shoulder_lift
       - c_shoulder_lift*(s_shoulder_lift*(t47 - t69*c_elbow + t68*s_elbow)
-                         - c_shoulder_lift*(t67*c_elbow + t63*s_elbow + t70));
-  const Pack t72 = -t17*k22 + t71 + k23;
+                         - c_shoulder_lift*(t67*c_elbow + t70 + t63*s_elbow));
+  const Pack t72 = k23 - t17*k22 + t71;
   const Pack t73 = c_wrist_2*k25;
   const Pack t74 = k24 + t73;
   const Pack t75 = (k26*c_wrist_2 + k27)*s_wrist_2;
@@ -1035,12 +1035,12 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t77 = c_elbow*t76;
   const Pack t78 = t74*s_wrist_1;
   const Pack t79 = t75*c_wrist_1;
-  const Pack t80 = t78 - t79 + c_wrist_2*k28 + k29;
+  const Pack t80 = t78 + (c_wrist_2*k28 + k29) - t79;
   const Pack t81 = (-t77 + t80*s_elbow)*c_shoulder_lift;
   const Pack t82 = s_shoulder_pan*k22;
   const Pack t83 = t76*s_elbow;
   const Pack t84 = t80*c_elbow;
-  const Pack t85 = (t83 + k30 + t84 + k31*c_wrist_2)*s_shoulder_lift;
+  const Pack t85 = (t83 + (k30 + k31*c_wrist_2) + t84)*s_shoulder_lift;
   const Pack t86 = -(t81 + t82*t23 + t85);
   const Pack t87 = (t83 + t84)*s_shoulder_lift;
   const Pack t88 = -(t26*t82 + t81 + t87);
@@ -1050,10 +1050,10 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t92 = -(t90 + t82*t30 + t91);
   const Pack t93 = k17 + k27*c_wrist_2;
   const Pack t94 = -t50 + t93*s_wrist_1;
-  const Pack t95 = c_wrist_1*t93 + k32*s_wrist_2 + t57;
+  const Pack t95 = c_wrist_1*t93 + (k32*s_wrist_2 + t57);
   const Pack t96 = (k31*s_wrist_2 + t94*s_elbow - t95*c_elbow)*c_shoulder_lift;
   const Pack t97 = (t95*s_elbow + t94*c_elbow)*s_shoulder_lift;
-  const Pack t98 = k22*t37 + t96 + t97;
+  const Pack t98 = k22*t37 + t97 + t96;
   const Pack t99 = -(c_shoulder_lift*k15*s_wrist_2*t32 + s_shoulder_lift*s_wrist_2*(c_wrist_1*k15*c_elbow - k15*t34));
   const Pack t100 = -(t81 + t85);
   const Pack t101 = -(t81 + t87);
@@ -1063,7 +1063,7 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t105 = t64 + t104;
   const Pack t106 = k34 + t105 + k10*t25;
   const Pack t107 = -t28*k11 + t104;
-  const Pack t108 = k10*t29 + k35 + t107;
+  const Pack t108 = k10*t29 + (k35 + t107);
   const Pack t109 = c_wrist_2*k28*s_wrist_1;
   const Pack t110 = -(t73 + t109 + k10*t33);
   const Pack t111 = c_wrist_2*k15;
@@ -1110,7 +1110,7 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   store(M + 37 * stride, t43);  // (4, 1)
   store(M + 38 * stride, t86);  // (4, 2)
   store(M + 39 * stride, t100);  // (4, 3)
-  store(M + 40 * stride, t105 + t70 + k33);  // (4, 4)
+  store(M + 40 * stride, t105 + k33 + t70);  // (4, 4)
   store(M + 41 * stride, t106);  // (4, 5)
   store(M + 42 * stride, t108);  // (4, 6)
   store(M + 43 * stride, t110);  // (4, 7)
@@ -1189,7 +1189,7 @@ void gravity(const double* q, double* G, std::size_t stride) noexcept {
   const Pack t4 = -t2*s_wrist_1 + t1*c_wrist_1;
   const Pack t5 = t0*(t3*s_wrist_1 + c_wrist_1*t4);
   const Pack t6 = -k0*t4;
-  const Pack t7 = c_wrist_2*(t6*s_wrist_1 + t3*c_wrist_1*k0);
+  const Pack t7 = c_wrist_2*(t6*s_wrist_1 + t3*(c_wrist_1*k0));
   const Pack t8 = (t5*c_elbow + t7*s_elbow)*s_shoulder_lift + c_shoulder_lift*(t5*s_elbow - t7*c_elbow);
   const Pack t9 = k2*t3;
   const Pack t10 = t6*s_wrist_2;
@@ -1198,7 +1198,7 @@ void gravity(const double* q, double* G, std::size_t stride) noexcept {
   store(G + 1 * stride, 0.0);  // base_y
   store(G + 2 * stride, t8);  // base_yaw
   store(G + 3 * stride, t8);  // shoulder_pan
-  store(G + 4 * stride, -(t9 + t11 + k4*c_shoulder_lift));  // shoulder_lift
+  store(G + 4 * stride, -(t9 + k4*c_shoulder_lift + t11));  // shoulder_lift
   store(G + 5 * stride, -(t9 + t11));  // elbow
   store(G + 6 * stride, -(t9 + t10));  // wrist_1
   store(G + 7 * stride, t0*t3);  // wrist_2
@@ -1335,7 +1335,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t48 = t47*c_base_yaw;
   const Pack t49 = -t46*s_base_yaw + t48;
   const Pack t50 = t35 + t49;
-  const Pack t51 = -t15 + k5 + t1;
+  const Pack t51 = k5 + t1 - t15;
   const Pack t52 = t12*c_shoulder_lift;
   const Pack t53 = t52 + s_shoulder_lift*t8;
   const Pack t54 = c_shoulder_pan*t53;
@@ -1435,7 +1435,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t148 = c_shoulder_lift*s_wrist_2;
   const Pack t149 = s_shoulder_lift*t25;
   const Pack t150 = t148*t130 + t5*t149;
-  const Pack t151 = t150*s_shoulder_pan + c_shoulder_pan*c_wrist_2*k0;
+  const Pack t151 = t150*s_shoulder_pan + c_shoulder_pan*k0*c_wrist_2;
   const Pack t152 = -s_shoulder_pan*k0*c_wrist_2 + t150*c_shoulder_pan;
   const Pack t153 = t20*c_base_yaw;
   const Pack t154 = c_base_yaw*t71;
@@ -1522,7 +1522,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t235 = qd_7*0.5;
   const Pack t236 = t156 + t157;
   const Pack t237 = t160 + t164;
-  const Pack t238 = t167 + t168 + t169;
+  const Pack t238 = t167 + (t168 + t169);
   const Pack t239 = t181 - t179;
   const Pack t240 = t172 + t176;
   const Pack t241 = k7*s_wrist_2;
@@ -1553,7 +1553,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t266 = t265*s_elbow;
   const Pack t267 = c_wrist_1*t249;
   const Pack t268 = t245*s_wrist_1;
-  const Pack t269 = -t267 + t268 + k15;
+  const Pack t269 = t268 + k15 - t267;
   const Pack t270 = t269*c_elbow;
   const Pack t271 = -t266 - t270;
   const Pack t272 = c_elbow*t252 - t260*s_elbow;
@@ -1570,9 +1570,9 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t283 = t77*k17;
   const Pack t284 = t262*s_elbow;
   const Pack t285 = t277*c_elbow;
-  const Pack t286 = -((t263 - t271*c_elbow + t276)*c_shoulder_lift + (-t278 + t279*s_elbow + t282)*s_shoulder_lift)*
+  const Pack t286 = -((t263 - t271*c_elbow + t276)*c_shoulder_lift + (t279*s_elbow - t278 + t282)*s_shoulder_lift)*
       s_shoulder_lift - c_shoulder_lift*(-c_shoulder_lift*(t283 - t284 + t271*s_elbow + t282)
-                                         + (t285 + t276 - t279*c_elbow)*s_shoulder_lift);
+                                         + (t285 - t279*c_elbow + t276)*s_shoulder_lift);
   const Pack t287 = -c_shoulder_pan*k18;
   const Pack t288 = t286 + t80*t287;
   const Pack t289 = (c_wrist_2*k19 + k20)*s_wrist_2;
@@ -1583,12 +1583,12 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t294 = k8*s_wrist_2;
   const Pack t295 = t290*s_wrist_1;
   const Pack t296 = -t294*c_wrist_1 + t295;
-  const Pack t297 = c_wrist_1*t292 + t293 - t296*s_wrist_1;
+  const Pack t297 = c_wrist_1*t292 + (t293 - t296*s_wrist_1);
   const Pack t298 = t294*s_wrist_1 + t291;
   const Pack t299 = c_wrist_1*t289 - t295;
   const Pack t300 = t298*s_wrist_1 - t299*c_wrist_1;
   const Pack t301 = t297*s_elbow + t300*c_elbow;
-  const Pack t302 = t299*s_wrist_1 + c_wrist_1*t298 + t293;
+  const Pack t302 = t299*s_wrist_1 + (c_wrist_1*t298 + t293);
   const Pack t303 = k22*t38;
   const Pack t304 = t303 + c_wrist_1*t296 + t292*s_wrist_1;
   const Pack t305 = t302*c_elbow - t304*s_elbow;
@@ -1597,9 +1597,9 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t308 = k16*t41;
   const Pack t309 = t42*k17;
   const Pack t310 = -((t301*c_elbow + t305*s_elbow)*s_shoulder_lift
-                      + (t306*s_elbow - c_elbow*t307 + t308)*c_shoulder_lift)*s_shoulder_lift
+                      + (t306*s_elbow + t308 - c_elbow*t307)*c_shoulder_lift)*s_shoulder_lift
       - c_shoulder_lift*(-c_shoulder_lift*(t309 + t306*c_elbow + t307*s_elbow)
-                         + s_shoulder_lift*(-t305*c_elbow + t301*s_elbow + t308));
+                         + s_shoulder_lift*(t308 - t305*c_elbow + t301*s_elbow));
   const Pack t311 = t310 - t89*k18;
   const Pack t312 = -k18*t94;
   const Pack t313 = -k14*t137;
@@ -1610,16 +1610,16 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t318 = (t64*k13 - t268) + t267;
   const Pack t319 = c_wrist_1*t315 + t317*s_wrist_1 + t318;
   const Pack t320 = -t314*s_elbow + c_elbow*t319;
-  const Pack t321 = -c_wrist_1*t317 + t250 + t315*s_wrist_1;
-  const Pack t322 = -t256 - t259 + t318;
+  const Pack t321 = t315*s_wrist_1 - c_wrist_1*t317 + t250;
+  const Pack t322 = t318 - (t256 + t259);
   const Pack t323 = t321*c_elbow + t322*s_elbow;
   const Pack t324 = t319*s_elbow + t314*c_elbow;
   const Pack t325 = t68*k16;
   const Pack t326 = t322*c_elbow - t321*s_elbow;
   const Pack t327 = t66*k17;
   const Pack t328 = -((s_elbow*t320 + c_elbow*t323)*s_shoulder_lift
-                      + (t324*s_elbow + t325 - t326*c_elbow)*c_shoulder_lift)*s_shoulder_lift
-      - (-(t326*s_elbow + t324*c_elbow + t327)*c_shoulder_lift + (t325 - c_elbow*t320 + t323*s_elbow)*s_shoulder_lift)*
+                      + (t324*s_elbow + (t325 - t326*c_elbow))*c_shoulder_lift)*s_shoulder_lift
+      - (-(t326*s_elbow + t327 + t324*c_elbow)*c_shoulder_lift + (t325 + t323*s_elbow - c_elbow*t320)*s_shoulder_lift)*
       c_shoulder_lift;
   const Pack t329 = t328 + t287*t69;
   const Pack t330 = t12*k16;
@@ -1646,7 +1646,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t348 = t33*k24;
   const Pack t349 = t347 + t348;
   const Pack t350 = k28*c_wrist_2;
-  const Pack t351 = k26*c_wrist_2*c_wrist_2 + k27*s_wrist_2*s_wrist_2 + t350;
+  const Pack t351 = k26*c_wrist_2*c_wrist_2 + t350 + k27*s_wrist_2*s_wrist_2;
   const Pack t352 = t242 + s_wrist_1*t351;
   const Pack t353 = t352*s_elbow;
   const Pack t354 = k30*s_wrist_2 + t246;
@@ -1668,7 +1668,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t370 = t369*c_elbow;
   const Pack t371 = -(k31*s_wrist_2 + t367 - t370)*s_shoulder_lift;
   const Pack t372 = c_shoulder_lift*(t366*c_elbow + t369*s_elbow);
-  const Pack t373 = t371 + t102*t359 + t372;
+  const Pack t373 = t371 + (t102*t359 + t372);
   const Pack t374 = t363 + t373;
   const Pack t375 = k32 + c_wrist_2*k33;
   const Pack t376 = t375*c_wrist_1;
@@ -1690,7 +1690,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t392 = t390 + t391;
   const Pack t393 = -2.0*t392;
   const Pack t394 = t359*t112;
-  const Pack t395 = t384 + c_wrist_2*k21 - t383 + k34;
+  const Pack t395 = t384 + (c_wrist_2*k21 + k34) - t383;
   const Pack t396 = t395*s_elbow;
   const Pack t397 = -(-t382 + t396)*s_shoulder_lift;
   const Pack t398 = t395*c_elbow;
@@ -1704,12 +1704,12 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t406 = 0.5*qd_0;
   const Pack t407 = -0.5*qd_8;
   const Pack t408 = t28*k11 - k11*t129;
-  const Pack t409 = -t149*k11*s_wrist_2 + t148*t408;
+  const Pack t409 = -t149*(k11*s_wrist_2) + t148*t408;
   const Pack t410 = t407*t409;
   const Pack t411 = t230*t406 + t410;
   const Pack t412 = t359*t123;
   const Pack t413 = k31*c_wrist_2;
-  const Pack t414 = t397 + c_shoulder_lift*(t398 + t389 + k35 + t413);
+  const Pack t414 = t397 + c_shoulder_lift*(t398 + (k35 + t413) + t389);
   const Pack t415 = t412 + t414;
   const Pack t416 = t231*t406 + t410;
   const Pack t417 = (t353 + t357)*s_shoulder_lift;
@@ -1738,16 +1738,16 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t440 = (t353 - t439*c_elbow)*s_shoulder_lift - c_shoulder_lift*(t360 + t439*s_elbow);
   const Pack t441 = -(t438 + t440);
   const Pack t442 = t437 + t441;
-  const Pack t443 = c_wrist_2*t408*s_shoulder_lift + t26*c_shoulder_lift*k11;
+  const Pack t443 = c_wrist_2*s_shoulder_lift*t408 + t26*(c_shoulder_lift*k11);
   const Pack t444 = t407*t443;
   const Pack t445 = c_wrist_2*k30 + t295 - c_wrist_1*t378;
   const Pack t446 = -t291 - t378*s_wrist_1;
   const Pack t447 = (t445*s_elbow + t446*c_elbow)*s_shoulder_lift;
-  const Pack t448 = (-t445*c_elbow + t446*s_elbow + t413)*c_shoulder_lift;
+  const Pack t448 = (t446*s_elbow + t413 - t445*c_elbow)*c_shoulder_lift;
   const Pack t449 = -0.5*(qd_7*t443 + t409*(qd_5 + qd_6) + qd_4*t409);
   const Pack t450 = t90 - t92;
   const Pack t451 = t157 + t195;
-  const Pack t452 = -t198 + t197 + t169;
+  const Pack t452 = t197 + t169 - t198;
   const Pack t453 = t170 - t167;
   const Pack t454 = t172 + t184;
   const Pack t455 = -t186 + t189;
@@ -1781,14 +1781,14 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t483 = t161 - t164;
   const Pack t484 = -t204 + t203;
   const Pack t485 = t207 + t208 + t209;
-  const Pack t486 = t212 + t219 + t213;
-  const Pack t487 = -t201 + t199 + t200;
+  const Pack t486 = t212 + t213 + t219;
+  const Pack t487 = t199 + t200 - t201;
   const Pack t488 = t161 + t162 + t191;
   const Pack t489 = qd_8*0.5;
   const Pack t490 = t489*t409;
   const Pack t491 = t406*t479 + t490;
   const Pack t492 = -qd_2*0.5;
-  const Pack t493 = t412 - t415 + t414;
+  const Pack t493 = t412 + t414 - t415;
   const Pack t494 = t344 - t345;
   const Pack t495 = t394 + t400 + t404;
   const Pack t496 = t363 - t373;
@@ -1813,7 +1813,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t515 = t38*k21;
   const Pack t516 = -(t514 + t515);
   const Pack t517 = -t38*k21;
-  const Pack t518 = t517 + t507 + t503;
+  const Pack t518 = t517 + t503 + t507;
   const Pack t519 = t516 + t518;
   const Pack t520 = t241 + k30*s_wrist_2*s_wrist_1;
   const Pack t521 = -k31*s_wrist_2*t25;
@@ -1832,10 +1832,10 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t534 = t203 + t533;
   const Pack t535 = t173 + t183 + t175;
   const Pack t536 = t173 - t176;
-  const Pack t537 = t216 + t219 + t217;
+  const Pack t537 = t216 + t217 + t219;
   const Pack t538 = t210 + t206;
   const Pack t539 = -t341 + t342;
-  const Pack t540 = t426 + t423 + t424;
+  const Pack t540 = t426 + (t423 + t424);
   const Pack t541 = t403 + t401;
   const Pack t542 = t418 - t421;
   const Pack t543 = t490 + t531*t406;
@@ -1852,7 +1852,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t554 = t127 + t553;
   const Pack t555 = t120 + t553;
   const Pack t556 = t75 - t72;
-  const Pack t557 = t140 - t142 + t141;
+  const Pack t557 = t140 + t141 - t142;
   const Pack t558 = t218 + t214;
   const Pack t559 = t225 + t533;
   const Pack t560 = t154 + t158 + t194;
@@ -1861,39 +1861,39 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t563 = t425 + t392;
   const Pack t564 = -t339 + t338;
   const Pack t565 = -t437 + t441;
-  const Pack t566 = t429 - t432 + t431;
+  const Pack t566 = t429 + t431 - t432;
   const Pack t567 = t406*t556 + t490;
   const Pack t568 = t390 + t474;
   const Pack t569 = -t477 + t476;
   const Pack t570 = t431 - t431;
   const Pack t571 = -qd_4*0.5;
-  const Pack t572 = t518 + t514 + t515;
+  const Pack t572 = t518 + (t514 + t515);
   const Pack t573 = -t512 + t511;
   const Pack t574 = t549 + t515;
-  const Pack t575 = t135 + t144 + t145;
+  const Pack t575 = t135 + (t144 + t145);
   const Pack t576 = -t100;
   const Pack t577 = t576 + t105;
   const Pack t578 = t35 - t49;
   const Pack t579 = t92 - t90;
   const Pack t580 = t135 + t576;
   const Pack t581 = t202 + t204;
-  const Pack t582 = t187 + t186 + t188;
-  const Pack t583 = t223 + t221 + t224;
+  const Pack t582 = t187 + t188 + t186;
+  const Pack t583 = t223 + t224 + t221;
   const Pack t584 = t179 - t181;
   const Pack t585 = t221 + t202;
   const Pack t586 = t373 + t358 + t362;
   const Pack t587 = -t347 + t348;
-  const Pack t588 = t438 + t440 + t437;
+  const Pack t588 = t438 + t437 + t440;
   const Pack t589 = t417 + t421 + t362;
   const Pack t590 = t489*t443;
-  const Pack t591 = t417 + t361 + t470;
+  const Pack t591 = t417 + t470 + t361;
   const Pack t592 = t440 + t477;
-  const Pack t593 = t358 + t361 + t468;
+  const Pack t593 = t358 + (t361 + t468);
   const Pack t594 = k11*s_wrist_2;
   const Pack t595 = t489*t594;
   const Pack t596 = -t508 + t509;
   const Pack t597 = t516 - t518;
-  const Pack t598 = -t522 + t520 + t521;
+  const Pack t598 = t520 + t521 - t522;
   const Pack t599 = t520 - t520;
   const Pack t600 = -t549 + t550;
   const Pack t601 = qd_5 + qd_4 + qd_6;
@@ -1901,101 +1901,105 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t603 = t525 - t526*0.5;
   store(C + 0 * stride, 0.0);  // (0, 0)
   store(C + 1 * stride, 0.0);  // (0, 1)
-  store(C + 2 * stride, (t22*qd_3 + t50*qd_7)*0.5 + qd_2*(t21 - c_base_yaw*t51) + t88);  // (0, 2)
-  store(C + 3 * stride, (qd_2*t22 + qd_7*t93)*0.5 + qd_3*(t17 + s_base_yaw*t94) + t88);  // (0, 3)
-  store(C + 4 * stride, (t106*qd_7 + t107*t61 + qd_5*t114 + t122*qd_6)*0.5 + t99*qd_4*t123);  // (0, 4)
-  store(C + 5 * stride, qd_5*t110 + 0.5*(t107*t86 + t128*qd_6 + qd_4*t114 + t136*qd_7));  // (0, 5)
-  store(C + 6 * stride, -qd_6*t142 + (t107*t76 + qd_5*t128 + qd_7*t147 + qd_4*t122)*0.5);  // (0, 6)
+  store(C + 2 * stride, (t22*qd_3 + t50*qd_7)*0.5 + (qd_2*(t21 - c_base_yaw*t51) + t88));  // (0, 2)
+  store(C + 3 * stride, (qd_2*t22 + qd_7*t93)*0.5 + (qd_3*(t17 + s_base_yaw*t94) + t88));  // (0, 3)
+  store(C + 4 * stride, (t106*qd_7 + qd_5*t114 + t122*qd_6 + t107*t61)*0.5 + t99*qd_4*t123);  // (0, 4)
+  store(C + 5 * stride, qd_5*t110 + 0.5*(t107*t86 + t136*qd_7 + (t128*qd_6 + qd_4*t114)));  // (0, 5)
+  store(C + 6 * stride, -qd_6*t142 + (t107*t76 + qd_4*t122 + (qd_5*t128 + qd_7*t147))*0.5);  // (0, 6)
   store(C + 7 * stride, (-t151*s_base_yaw + t152*c_base_yaw)*qd_7
-        + (qd_5*t136 + t147*qd_6 + qd_2*t50 + qd_4*t106 + qd_3*t93)*0.5);  // (0, 7)
+        + (qd_5*t136 + t147*qd_6 + qd_4*t106 + (qd_2*t50 + qd_3*t93))*0.5);  // (0, 7)
   store(C + 8 * stride, 0.0);  // (0, 8)
   store(C + 9 * stride, 0.0);  // (1, 0)
   store(C + 10 * stride, 0.0);  // (1, 1)
-  store(C + 11 * stride, qd_2*(-t51*s_base_yaw + t153) + (t159*qd_6 + qd_4*t165 + t171*qd_3 + qd_5*t177 + qd_7*t182)*
+  store(C + 11 * stride, qd_2*(-t51*s_base_yaw + t153) + (t159*qd_6 + qd_5*t177 + qd_7*t182 + qd_4*t165 + t171*qd_3)*
         0.5);  // (1, 2)
-  store(C + 12 * stride, (qd_5*t185 + t190*qd_7 + t171*qd_2 + qd_4*t193 + t196*qd_6)*0.5 - qd_3*t198);  // (1, 3)
-  store(C + 13 * stride, -qd_4*t201 + (qd_2*t165 + qd_7*t205 + t193*qd_3 + qd_5*t211 + t215*qd_6)*0.5);  // (1, 4)
-  store(C + 14 * stride, (t220*qd_6 + t177*qd_2 + t222*qd_7 + t211*qd_4 + t185*qd_3)*0.5 - qd_5*t206);  // (1, 5)
-  store(C + 15 * stride, (qd_2*t159 + t226*qd_7 + qd_5*t220 + t215*qd_4 + t196*qd_3)*0.5 - t229*qd_6);  // (1, 6)
+  store(C + 12 * stride, (qd_5*t185 + t190*qd_7 + t196*qd_6 + qd_4*t193 + t171*qd_2)*0.5 - qd_3*t198);  // (1, 3)
+  store(C + 13 * stride, -qd_4*t201 + (qd_2*t165 + (qd_7*t205 + qd_5*t211 + t215*qd_6) + t193*qd_3)*0.5);  // (1, 4)
+  store(C + 14 * stride, (t220*qd_6 + t222*qd_7 + t211*qd_4 + (t177*qd_2 + t185*qd_3))*0.5 - qd_5*t206);  // (1, 5)
+  store(C + 15 * stride, (qd_2*t159 + t215*qd_4 + (t226*qd_7 + qd_5*t220 + t196*qd_3))*0.5 - t229*qd_6);  // (1, 6)
   store(C + 16 * stride, (t152*s_base_yaw + t151*c_base_yaw)*qd_7
-        + (qd_4*t205 + qd_2*t182 + t226*qd_6 + t190*qd_3 + qd_5*t222)*0.5);  // (1, 7)
+        + (qd_4*t205 + t226*qd_6 + qd_5*t222 + (qd_2*t182 + t190*qd_3))*0.5);  // (1, 7)
   store(C + 17 * stride, 0.0);  // (1, 8)
   store(C + 18 * stride, t233 + t234*t235);  // (2, 0)
-  store(C + 19 * stride, (t236*qd_6 + qd_4*t237 + qd_3*t238 + t239*qd_7 + qd_5*t240)*0.5);  // (2, 1)
-  store(C + 20 * stride, (qd_5*t288 + t311*qd_7 + qd_3*t312 + t329*qd_6 + t336*qd_4)*0.5);  // (2, 2)
-  store(C + 21 * stride, (qd_6*t340 + qd_2*t312 + qd_5*t343 + qd_4*t346 + t349*qd_7 + qd_1*t238)*0.5
+  store(C + 19 * stride, (t236*qd_6 + t239*qd_7 + qd_5*t240 + qd_4*t237 + qd_3*t238)*0.5);  // (2, 1)
+  store(C + 20 * stride, (qd_5*t288 + (t311*qd_7 + qd_3*t312 + t329*qd_6) + t336*qd_4)*0.5);  // (2, 2)
+  store(C + 21 * stride, (qd_6*t340 + (qd_2*t312 + qd_1*t238 + t349*qd_7) + qd_5*t343 + qd_4*t346)*0.5
         + k25*qd_3*t94);  // (2, 3)
-  store(C + 22 * stride, (qd_7*t374 + t393*qd_6 + qd_1*t237 + qd_3*t346 + qd_5*t405 + t336*qd_2)*0.5 + t411
-        - t415*qd_4);  // (2, 4)
-  store(C + 23 * stride, t416 + (qd_7*t422 + t427*qd_6 + qd_4*t405 + qd_2*t288 + qd_1*t240 + qd_3*t343)*0.5
-        - qd_5*t403);  // (2, 5)
-  store(C + 24 * stride, t428 - t432*qd_6 + (qd_1*t236 + t442*qd_7 + t329*qd_2 + qd_4*t393 + qd_3*t340 + qd_5*t427)*
+  store(C + 22 * stride, (qd_7*t374 + (t393*qd_6 + qd_5*t405) + qd_1*t237 + t336*qd_2 + qd_3*t346)*0.5
+        + (t411 - t415*qd_4));  // (2, 4)
+  store(C + 23 * stride, t416 - qd_5*t403 + (qd_7*t422 + qd_1*t240 + (t427*qd_6 + qd_4*t405) + qd_2*t288 + qd_3*t343)*
+        0.5);  // (2, 5)
+  store(C + 24 * stride, t428 - t432*qd_6 + (qd_1*t236 + qd_4*t393 + qd_5*t427 + t442*qd_7 + t329*qd_2 + qd_3*t340)*
         0.5);  // (2, 6)
-  store(C + 25 * stride, t444 + qd_7*(t447 + t151*k24 + t448)
-        + (qd_4*t374 + qd_5*t422 + qd_1*t239 + t311*qd_2 + t442*qd_6 + t234*qd_0 + t349*qd_3)*0.5);  // (2, 7)
+  store(C + 25 * stride, t444 + qd_7*(t447 + t448 + t151*k24)
+        + (qd_4*t374 + qd_5*t422 + (qd_1*t239 + t234*qd_0 + t442*qd_6) + t311*qd_2 + t349*qd_3)*0.5);  // (2, 7)
   store(C + 26 * stride, t449);  // (2, 8)
   store(C + 27 * stride, t233 + t450*t235);  // (3, 0)
-  store(C + 28 * stride, (t451*qd_6 + qd_3*t452 + qd_2*t453 + qd_5*t454 + t455*qd_7 + qd_4*t456)*0.5);  // (3, 1)
-  store(C + 29 * stride, (qd_1*t453 + t458*qd_4 + qd_5*t459 + t460*qd_7 + qd_6*t461)*0.5 + qd_2*k36*t94);  // (3, 2)
-  store(C + 30 * stride, (t335*qd_4 + t328*qd_6 + qd_7*t310 + qd_1*t452 + qd_5*t286)*0.5);  // (3, 3)
-  store(C + 31 * stride, (t462*qd_6 + qd_5*t466 + t458*qd_2 + qd_7*t469 + qd_1*t456 + t335*qd_3)*0.5 + t411
-        - qd_4*t414);  // (3, 4)
-  store(C + 32 * stride, t416 + 0.5*(qd_7*t472 + t475*qd_6 + t454*qd_1 + t466*qd_4 + qd_2*t459 + t286*qd_3)
-        - qd_5*t464);  // (3, 5)
-  store(C + 33 * stride, (qd_5*t475 + qd_3*t328 + t478*qd_7 + qd_1*t451 + qd_2*t461 + qd_4*t462)*0.5 + t428
-        - t431*qd_6);  // (3, 6)
-  store(C + 34 * stride, qd_7*(t447 + t448) + t444 + (qd_3*t310 + qd_1*t455 + t450*qd_0 + qd_4*t469 + t478*qd_6
-                                                      + qd_2*t460 + qd_5*t472)*0.5);  // (3, 7)
+  store(C + 28 * stride, (t451*qd_6 + qd_5*t454 + t455*qd_7 + qd_4*t456 + (qd_3*t452 + qd_2*t453))*0.5);  // (3, 1)
+  store(C + 29 * stride, (qd_1*t453 + t460*qd_7 + qd_6*t461 + t458*qd_4 + qd_5*t459)*0.5 + qd_2*k36*t94);  // (3, 2)
+  store(C + 30 * stride, (t335*qd_4 + (t328*qd_6 + (qd_7*t310 + qd_1*t452)) + qd_5*t286)*0.5);  // (3, 3)
+  store(C + 31 * stride, (t462*qd_6 + qd_5*t466 + qd_7*t469 + qd_1*t456 + t335*qd_3 + t458*qd_2)*0.5
+        + (t411 - qd_4*t414));  // (3, 4)
+  store(C + 32 * stride, t416 - qd_5*t464 + 0.5*(qd_7*t472 + (t475*qd_6 + t466*qd_4) + t454*qd_1 + t286*qd_3
+                                                 + qd_2*t459));  // (3, 5)
+  store(C + 33 * stride, (qd_5*t475 + qd_4*t462 + t478*qd_7 + qd_1*t451 + qd_3*t328 + qd_2*t461)*0.5
+        + (t428 - t431*qd_6));  // (3, 6)
+  store(C + 34 * stride, qd_7*(t447 + t448) + t444 + (qd_3*t310
+                                                      + (qd_1*t455 + t450*qd_0 + qd_4*t469 + (t478*qd_6 + qd_5*t472))
+                                                      + qd_2*t460)*0.5);  // (3, 7)
   store(C + 35 * stride, t449);  // (3, 8)
-  store(C + 36 * stride, (t107*t479 + qd_5*t480 + t481*qd_6 + qd_7*t482)*0.5);  // (4, 0)
-  store(C + 37 * stride, (qd_2*t483 + qd_7*t484 + qd_5*t485 + t486*qd_6 + qd_4*t487 + t488*qd_3)*0.5);  // (4, 1)
-  store(C + 38 * stride, t491 + t336*t492 + 0.5*(qd_4*t493 + t494*qd_3 + qd_5*t495 + t496*qd_7 + qd_6*t497
-                                                 + qd_1*t483));  // (4, 2)
-  store(C + 39 * stride, (qd_1*t488 + qd_4*t498 + qd_5*t499 + t500*qd_7 + t501*qd_6 + t494*qd_2)*0.5 + t491
-        + t335*t502);  // (4, 3)
+  store(C + 36 * stride, (t107*t479 + (qd_5*t480 + t481*qd_6 + qd_7*t482))*0.5);  // (4, 0)
+  store(C + 37 * stride, (qd_2*t483 + qd_4*t487 + (qd_7*t484 + qd_5*t485 + t486*qd_6 + t488*qd_3))*0.5);  // (4, 1)
+  store(C + 38 * stride, t491 + t336*t492 + 0.5*(qd_4*t493 + (qd_5*t495 + qd_6*t497) + (t496*qd_7 + qd_1*t483)
+                                                 + t494*qd_3));  // (4, 2)
+  store(C + 39 * stride, (qd_1*t488 + (qd_4*t498 + (qd_5*t499 + t501*qd_6)) + t500*qd_7 + t494*qd_2)*0.5
+        + (t491 + t335*t502));  // (4, 3)
   store(C + 40 * stride, 0.5*(qd_5*t283 + t505*qd_7 + qd_6*t506 + qd_1*t487 + qd_3*t498 + qd_2*t493));  // (4, 4)
-  store(C + 41 * stride, (t499*qd_3 + qd_7*t510 + t480*qd_0 + t513*qd_6 + qd_1*t485 + t283*qd_4 + qd_2*t495)*0.5
-        + qd_5*t77*k38);  // (4, 5)
-  store(C + 42 * stride, qd_6*(k16*t138 - t137*k13) + (qd_2*t497 + t481*qd_0 + qd_5*t513 + qd_7*t519 + qd_4*t506
-                                                       + t501*qd_3 + qd_1*t486)*0.5);  // (4, 6)
-  store(C + 43 * stride, -t522*qd_7 + (t505*qd_4 + t496*qd_2 + t482*qd_0 + qd_5*t510 + t519*qd_6 + qd_1*t484
-                                       + t500*qd_3)*0.5 + t524);  // (4, 7)
+  store(C + 41 * stride, (t499*qd_3 + (qd_7*t510 + t283*qd_4 + t513*qd_6 + t480*qd_0) + qd_1*t485 + qd_2*t495)*0.5
+        + qd_5*k38*t77);  // (4, 5)
+  store(C + 42 * stride, qd_6*(k16*t138 - t137*k13) + (qd_2*t497 + (t481*qd_0 + (qd_5*t513 + (qd_7*t519 + qd_4*t506)))
+                                                       + (t501*qd_3 + qd_1*t486))*0.5);  // (4, 6)
+  store(C + 43 * stride, t524 - t522*qd_7 + (t505*qd_4 + qd_5*t510 + t519*qd_6 + t482*qd_0 + qd_1*t484 + t496*qd_2
+                                             + t500*qd_3)*0.5);  // (4, 7)
   store(C + 44 * stride, t527);  // (4, 8)
-  store(C + 45 * stride, (t528*qd_6 + qd_7*t530 + t107*t531 + qd_4*t532)*0.5);  // (5, 0)
-  store(C + 46 * stride, (t534*qd_7 + t535*qd_3 + qd_2*t536 + qd_6*t537 + t538*qd_4)*0.5);  // (5, 1)
-  store(C + 47 * stride, (qd_3*t539 + qd_1*t536 + t540*qd_6 + qd_4*t541 + qd_7*t542)*0.5 + t492*t288 + t543);  // (5, 2)
-  store(C + 48 * stride, t286*t502 + t543 + 0.5*(t544*qd_6 + qd_2*t539 + qd_1*t535 + t545*qd_4 + t546*qd_7));  // (5, 3)
-  store(C + 49 * stride, (t547*qd_6 + t545*qd_3 + t532*qd_0 + qd_2*t541 + t548*qd_7 + qd_1*t538)*0.5
-        - t77*qd_4*k39);  // (5, 4)
+  store(C + 45 * stride, (t528*qd_6 + qd_4*t532 + qd_7*t530 + t107*t531)*0.5);  // (5, 0)
+  store(C + 46 * stride, (t534*qd_7 + qd_6*t537 + t538*qd_4 + (t535*qd_3 + qd_2*t536))*0.5);  // (5, 1)
+  store(C + 47 * stride, (qd_3*t539 + (qd_1*t536 + t540*qd_6 + qd_4*t541 + qd_7*t542))*0.5
+        + (t492*t288 + t543));  // (5, 2)
+  store(C + 48 * stride, t286*t502 + t543 + 0.5*(t544*qd_6 + t545*qd_4 + qd_1*t535 + t546*qd_7 + qd_2*t539));  // (5, 3)
+  store(C + 49 * stride, (t547*qd_6 + t548*qd_7 + t532*qd_0 + t545*qd_3 + qd_1*t538 + qd_2*t541)*0.5
+        - t77*(qd_4*k39));  // (5, 4)
   store(C + 50 * stride, (t504*qd_7 + t313*qd_6)*0.5);  // (5, 5)
-  store(C + 51 * stride, (qd_2*t540 + t544*qd_3 + t528*qd_0 + qd_1*t537 + qd_7*t551 + qd_5*t313 + qd_4*t547)*0.5
+  store(C + 51 * stride, (qd_2*t540 + (t544*qd_3 + (qd_7*t551 + qd_5*t313 + qd_4*t547)) + (t528*qd_0 + qd_1*t537))*0.5
         + qd_6*k40*t137);  // (5, 6)
-  store(C + 52 * stride, (t530*qd_0 + qd_2*t542 + t534*qd_1 + t546*qd_3 + qd_6*t551 + qd_5*t504 + t548*qd_4)*0.5 + t524
-        - t520*qd_7);  // (5, 7)
+  store(C + 52 * stride, (t530*qd_0 + (qd_6*t551 + qd_5*t504 + t548*qd_4) + t534*qd_1 + t546*qd_3 + qd_2*t542)*0.5
+        + (t524 - t520*qd_7));  // (5, 7)
   store(C + 53 * stride, t527);  // (5, 8)
-  store(C + 54 * stride, (qd_7*t552 + qd_5*t554 + qd_4*t555 + t107*t556 + qd_6*t557)*0.5);  // (6, 0)
-  store(C + 55 * stride, (qd_5*t558 + qd_7*t559 + t560*qd_3 + t561*qd_2 + qd_6*t562)*0.5);  // (6, 1)
-  store(C + 56 * stride, (qd_1*t561 + qd_5*t563 + qd_3*t564 + t565*qd_7 + t566*qd_6)*0.5 + t329*t492 + t567);  // (6, 2)
-  store(C + 57 * stride, (qd_5*t568 + qd_1*t560 + t569*qd_7 + qd_6*t570 + qd_2*t564)*0.5 + t502*t328 + t567);  // (6, 3)
-  store(C + 58 * stride, t506*t571 + 0.5*(t572*qd_7 + qd_0*t555 + qd_5*t573));  // (6, 4)
-  store(C + 59 * stride, (qd_4*t573 + qd_1*t558 + t554*qd_0 + t574*qd_7 + qd_3*t568 + qd_2*t563)*0.5
+  store(C + 54 * stride, (qd_7*t552 + qd_5*t554 + (qd_4*t555 + qd_6*t557) + t107*t556)*0.5);  // (6, 0)
+  store(C + 55 * stride, (qd_5*t558 + qd_7*t559 + qd_6*t562 + (t560*qd_3 + t561*qd_2))*0.5);  // (6, 1)
+  store(C + 56 * stride, (qd_1*t561 + qd_5*t563 + t566*qd_6 + t565*qd_7 + qd_3*t564)*0.5
+        + (t329*t492 + t567));  // (6, 2)
+  store(C + 57 * stride, (qd_5*t568 + qd_6*t570 + qd_1*t560 + t569*qd_7 + qd_2*t564)*0.5
+        + (t502*t328 + t567));  // (6, 3)
+  store(C + 58 * stride, t506*t571 + 0.5*(t572*qd_7 + qd_5*t573 + qd_0*t555));  // (6, 4)
+  store(C + 59 * stride, (qd_4*t573 + t574*qd_7 + qd_1*t558 + (t554*qd_0 + qd_3*t568) + qd_2*t563)*0.5
         + qd_5*k41*t137);  // (6, 5)
-  store(C + 60 * stride, 0.5*(qd_3*t570 + qd_7*t503 + t557*qd_0 + t566*qd_2 + qd_1*t562));  // (6, 6)
-  store(C + 61 * stride, (t569*qd_3 + qd_2*t565 + qd_6*t503 + t552*qd_0 + qd_1*t559 + t572*qd_4 + qd_5*t574)*0.5
-        - qd_7*s_wrist_2*k7 + t524);  // (6, 7)
+  store(C + 60 * stride, 0.5*(qd_3*t570 + qd_7*t503 + (t557*qd_0 + qd_1*t562) + t566*qd_2));  // (6, 6)
+  store(C + 61 * stride, (t569*qd_3 + qd_1*t559 + (qd_6*t503 + qd_5*t574 + t572*qd_4 + t552*qd_0) + qd_2*t565)*0.5
+        + (t524 - qd_7*k7*s_wrist_2));  // (6, 7)
   store(C + 62 * stride, t527);  // (6, 8)
-  store(C + 63 * stride, (qd_6*t575 + qd_4*t577 + qd_2*t578 + t579*qd_3 + qd_5*t580)*0.5);  // (7, 0)
-  store(C + 64 * stride, (qd_4*t581 + t582*qd_3 + qd_6*t583 + t584*qd_2 + qd_5*t585)*0.5);  // (7, 1)
-  store(C + 65 * stride, t311*t492 + 0.5*(qd_4*t586 + t584*qd_1 + t587*qd_3 + t588*qd_6 + qd_5*t589 + t578*qd_0)
-        + t590);  // (7, 2)
-  store(C + 66 * stride, t502*t310 + (qd_1*t582 + qd_5*t591 + qd_2*t587 + t592*qd_6 + t579*qd_0 + qd_4*t593)*0.5
-        + t590);  // (7, 3)
-  store(C + 67 * stride, t505*t571 + t595 + (qd_1*t581 + qd_5*t596 + qd_6*t597 + t593*qd_3 + qd_2*t586 + t598*qd_7
-                                             + t577*qd_0)*0.5);  // (7, 4)
-  store(C + 68 * stride, -qd_5*t504*0.5 + t595 + (t596*qd_4 + qd_2*t589 + t591*qd_3 + qd_7*t599 + t580*qd_0 + qd_1*t585
-                                                  + t600*qd_6)*0.5);  // (7, 5)
-  store(C + 69 * stride, t595 + (qd_5*t600 + qd_1*t583 + t575*qd_0 + t592*qd_3 + qd_4*t597 + t588*qd_2)*0.5
-        + k42*qd_6*t377);  // (7, 6)
+  store(C + 63 * stride, (qd_6*t575 + qd_4*t577 + qd_5*t580 + (qd_2*t578 + t579*qd_3))*0.5);  // (7, 0)
+  store(C + 64 * stride, (qd_4*t581 + qd_6*t583 + qd_5*t585 + (t582*qd_3 + t584*qd_2))*0.5);  // (7, 1)
+  store(C + 65 * stride, t311*t492 + t590 + 0.5*(qd_4*t586 + (t584*qd_1 + t588*qd_6) + (qd_5*t589 + t578*qd_0)
+                                                 + t587*qd_3));  // (7, 2)
+  store(C + 66 * stride, t502*t310 + t590 + (qd_1*t582 + qd_5*t591 + qd_4*t593 + (t592*qd_6 + t579*qd_0) + qd_2*t587)*
+        0.5);  // (7, 3)
+  store(C + 67 * stride, t505*t571 + t595 + (qd_1*t581 + (qd_5*t596 + t598*qd_7 + qd_6*t597) + t577*qd_0 + t593*qd_3
+                                             + qd_2*t586)*0.5);  // (7, 4)
+  store(C + 68 * stride, t595 - qd_5*0.5*t504 + (t596*qd_4 + (qd_7*t599 + t600*qd_6) + t580*qd_0 + qd_1*t585
+                                                 + (qd_2*t589 + t591*qd_3))*0.5);  // (7, 5)
+  store(C + 69 * stride, t595 + k42*qd_6*t377 + (qd_5*t600 + qd_4*t597 + qd_1*t583 + t575*qd_0
+                                                 + (t592*qd_3 + t588*qd_2))*0.5);  // (7, 6)
   store(C + 70 * stride, (t598*qd_4 + qd_5*t599)*0.5);  // (7, 7)
   store(C + 71 * stride, (t601*t594 + t107*t443)*0.5);  // (7, 8)
   store(C + 72 * stride, 0.0);  // (8, 0)
@@ -2005,7 +2009,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   store(C + 76 * stride, t602*t409 + t525);  // (8, 4)
   store(C + 77 * stride, t603);  // (8, 5)
   store(C + 78 * stride, t603);  // (8, 6)
-  store(C + 79 * stride, t601*t523*0.5 + t602*t443);  // (8, 7)
+  store(C + 79 * stride, t601*0.5*t523 + t602*t443);  // (8, 7)
   store(C + 80 * stride, 0.0);  // (8, 8)
 }
 }  // namespace block
@@ -2117,7 +2121,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t19 = c_wrist_1*t3 - t2*s_wrist_1;
   const Pack t20 = -s_wrist_2*t19;
   const Pack t21 = t18 + t20;
-  const Pack t22 = s_wrist_2*t5 - c_wrist_2*t16 + t21*qd_7;
+  const Pack t22 = s_wrist_2*t5 + t21*qd_7 - c_wrist_2*t16;
   const Pack t23 = qd_7 + t6 + t7;
   const Pack t24 = t22 + t21*t23;
   const Pack t25 = t19*t19;
@@ -2128,39 +2132,39 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t30 = t21*t29;
   const Pack t31 = t14*s_wrist_1 + qd_6*t19;
   const Pack t32 = c_wrist_1*t15;
-  const Pack t33 = t31 + t32 + qdd_7;
+  const Pack t33 = t31 + (t32 + qdd_7);
   const Pack t34 = k3*t30 - t33*k3;
   const Pack t35 = t34*c_wrist_2;
   const Pack t36 = t23*t23;
   const Pack t37 = k3*(t29*t29 + t36);
   const Pack t38 = t37*s_wrist_2;
-  const Pack t39 = t35 + k4*(t8*t19 + t5) + t38;
+  const Pack t39 = t35 + (k4*(t8*t19 + t5) + t38);
   const Pack t40 = t39*s_wrist_1;
   const Pack t41 = qdd_4 + qdd_5;
-  const Pack t42 = k2*t4 + t28 + t40 + k5*t41;
+  const Pack t42 = k2*t4 + k5*t41 + t40 + t28;
   const Pack t43 = t42*c_elbow;
   const Pack t44 = qd_5 + qd_4;
   const Pack t45 = t44*t44 + t2*t2;
-  const Pack t46 = t27*s_wrist_1 + k5*t45 - c_wrist_1*t39;
+  const Pack t46 = t27*s_wrist_1 + (k5*t45 - c_wrist_1*t39);
   const Pack t47 = -t46*s_elbow;
   const Pack t48 = t1*t1;
-  const Pack t49 = c_shoulder_lift*s_shoulder_lift*t48 + qdd_4;
+  const Pack t49 = c_shoulder_lift*t48*s_shoulder_lift + qdd_4;
   const Pack t50 = c_shoulder_lift*c_shoulder_lift*t48 + qd_4*qd_4;
-  const Pack t51 = t0*k1 + s_shoulder_lift*(t43 + t47 + k6*t49) + (t50*k6 + t42*s_elbow + t46*c_elbow)*c_shoulder_lift;
+  const Pack t51 = t0*k1 + s_shoulder_lift*(t43 + k6*t49 + t47) + (t50*k6 + t42*s_elbow + t46*c_elbow)*c_shoulder_lift;
   const Pack t52 = s_shoulder_pan*t51;
-  const Pack t53 = k4*t16 + (t8*k4*t17 + t34*s_wrist_2);
+  const Pack t53 = k4*t16 + (t8*(k4*t17) + t34*s_wrist_2);
   const Pack t54 = k5*t15 + t53;
   const Pack t55 = -c_wrist_2*t37;
   const Pack t56 = k5*t44*t3 + t55;
-  const Pack t57 = t13*k8 + t12*k6 + k1*t48 + t54 + t56;
+  const Pack t57 = t13*k8 + (t12*k6 + k1*t48) + t56 + t54;
   const Pack t58 = c_shoulder_pan*t57;
-  const Pack t59 = t52 + k7*qdd_2 + t58;
+  const Pack t59 = t52 + (k7*qdd_2 + t58);
   const Pack t60 = qd_2*qd_2;
-  const Pack t61 = -s_shoulder_pan*t57 + k9*t60 + c_shoulder_pan*t51;
+  const Pack t61 = k9*t60 - s_shoulder_pan*t57 + c_shoulder_pan*t51;
   const Pack t62 = c_base_yaw*qdd_1;
   const Pack t63 = -qdd_0*s_base_yaw;
   const Pack t64 = k12*qdd_2 + t62 + t63;
-  const Pack t65 = -k12*t60 + qdd_0*c_base_yaw + qdd_1*s_base_yaw;
+  const Pack t65 = qdd_0*c_base_yaw - k12*t60 + qdd_1*s_base_yaw;
   const Pack t66 = s_shoulder_pan*t64 + c_shoulder_pan*t65;
   const Pack t67 = qd_4*k13 + t11*k14;
   const Pack t68 = qd_4*k15 + k16*t11;
@@ -2178,44 +2182,44 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t80 = t79*s_elbow;
   const Pack t81 = t66*s_shoulder_lift;
   const Pack t82 = c_shoulder_lift*k25;
-  const Pack t83 = t81 - k23*t49 + t82;
+  const Pack t83 = t81 + (t82 - k23*t49);
   const Pack t84 = -c_elbow*t83;
-  const Pack t85 = t80 + t84 + k22*t41 - t4*k22;
+  const Pack t85 = t80 + (k22*t41 - t4*k22) + t84;
   const Pack t86 = -t85*s_wrist_1;
   const Pack t87 = t79*c_elbow + k22*t45 + t83*s_elbow;
   const Pack t88 = c_wrist_1*t87;
   const Pack t89 = t31 + t32;
-  const Pack t90 = c_wrist_3*t71 + (-t72*s_wrist_3 - k3*(s_wrist_2*(-t73*k22 + t74 + k24*(t25 + t8*t8) + t77)
-                                                         + (t78*t19 + t86 + t88 + k24*t89)*c_wrist_2));
+  const Pack t90 = c_wrist_3*t71 + (-t72*s_wrist_3 - k3*(s_wrist_2*(t74 + t77 - t73*k22 + k24*(t25 + t8*t8))
+                                                         + (t78*t19 + k24*t89 + t86 + t88)*c_wrist_2));
   const Pack t91 = c_wrist_2*t5 - qd_7*t29;
   const Pack t92 = t16*s_wrist_2;
   const Pack t93 = t33*k26 + ((k27*t23*t29 + (t91 + t92)*k27) + k28*t30);
   const Pack t94 = t8*k29 + t17*k30;
-  const Pack t95 = t5*k20 + t90 + t93 + (-t94 + k31*t17)*t19 + k24*(t35 + t38);
+  const Pack t95 = t5*k20 + (-t94 + k31*t17)*t19 + k24*(t35 + t38) + t93 + t90;
   const Pack t96 = t21*k27 + k26*t23;
-  const Pack t97 = k33*t36 + t96*t21 + c_wrist_3*t72 + s_wrist_3*t71
-      + k3*(k24*t16 + t87*s_wrist_1 + c_wrist_1*t85 + t8*t78) + k34*t22;
+  const Pack t97 = k33*t36 + t96*t21 + c_wrist_3*t72 + s_wrist_3*t71 + k34*t22
+      + k3*(k24*t16 + t8*t78 + t87*s_wrist_1 + c_wrist_1*t85);
   const Pack t98 = k21*(qdd_8 + t91 + t92);
-  const Pack t99 = t98 + k33*t33 + (t96 + k28*t23)*t29;
-  const Pack t100 = k4*(-t76 + t73*k22 - k23*t13 + t75 + t12*k23) + t24*k32 + k20*t26 + c_wrist_2*t97 + t8*t94
-      + t99*s_wrist_2 + k31*t16;
-  const Pack t101 = t14*k17 + t69*t2 + t95*s_wrist_1 + c_wrist_1*t100 + t41*k35;
+  const Pack t99 = t98 + (k33*t33 + (t96 + k28*t23)*t29);
+  const Pack t100 = k4*(t12*k23 - t76 + (t75 - k23*t13) + t73*k22) + (k20*t26 + t8*t94) + k31*t16 + t24*k32
+      + t99*s_wrist_2 + c_wrist_2*t97;
+  const Pack t101 = t14*k17 + (t69*t2 + t41*k35) + c_wrist_1*t100 + t95*s_wrist_1;
   const Pack t102 = k17*t3 + t44*k35;
-  const Pack t103 = -t95*c_wrist_1 + t69*t3 + k2*(t74 + t77) + t100*s_wrist_1 + t44*t102 + k22*(t53 + t55);
-  const Pack t104 = (k11*t66 - c_shoulder_lift*(t67*t11 + t68*qd_4 + t101*s_elbow + k8*t77 + k23*(t54 + t56)
-                                                + t103*c_elbow)) - s_shoulder_lift*(-t67*t9 + t101*c_elbow + t10*k16
-      - t103*s_elbow + qdd_4*k15);
+  const Pack t103 = t69*t3 + t44*t102 + k2*(t74 + t77) + k22*(t53 + t55) + t100*s_wrist_1 - t95*c_wrist_1;
+  const Pack t104 = (k11*t66 - c_shoulder_lift*(t67*t11 + t68*qd_4 + k8*t77 + k23*(t54 + t56) + t101*s_elbow
+                                                + t103*c_elbow)) - s_shoulder_lift*(qdd_4*k15 - t67*t9 + t10*k16
+      + t101*c_elbow - t103*s_elbow);
   const Pack t105 = k36*t0;
-  const Pack t106 = (t5*k30 + (((t17*t19*k20 + c_wrist_2*t99) - t97*s_wrist_2) + t89*k29)) + k38*(t86 + t88);
+  const Pack t106 = (t5*k30 + (((t17*k20*t19 + c_wrist_2*t99) - t97*s_wrist_2) + t89*k29)) + k38*(t86 + t88);
   const Pack t107 = t106 + (k5*(t80 + t84) + k22*(t28 + t40));
   const Pack t108 = t8*k31*t19;
   const Pack t109 = t108 + ((k19*t41 + t14*k18) - t2*t102);
   store(tau + 0 * stride, qdd_0*k0 + t59*s_base_yaw - c_base_yaw*t61);  // base_x
   store(tau + 1 * stride, -(k10*qdd_1 + c_base_yaw*t59 + s_base_yaw*t61));  // base_y
-  store(tau + 2 * stride, t104 + t105 - (t52 + t58)*k12 + qdd_2*k37 + (t62 + t63)*k9);  // base_yaw
+  store(tau + 2 * stride, t104 + (t105 + qdd_2*k37 + (t62 + t63)*k9 - (t52 + t58)*k12));  // base_yaw
   store(tau + 3 * stride, t104 + t105);  // shoulder_pan
-  store(tau + 4 * stride, k23*(t43 + t47) + qdd_4*k13 + t107 + t109 + t10*k14 + (t81 + t82)*k8
-        + t68*t9);  // shoulder_lift
+  store(tau + 4 * stride, k23*(t43 + t47) + (qdd_4*k13 + t10*k14 + t68*t9 + (t81 + t82)*k8 + t109)
+        + t107);  // shoulder_lift
   store(tau + 5 * stride, t107 + t109);  // elbow
   store(tau + 6 * stride, t106 + t108);  // wrist_1
   store(tau + 7 * stride, -(t90 + t93));  // wrist_2
@@ -2371,7 +2375,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t36 = t27*s_elbow;
   const Pack t37 = t34 - t35 + t36;
   const Pack t38 = c_wrist_1*t37;
-  const Pack t39 = t33 + t38 + qdd_7;
+  const Pack t39 = t33 + (t38 + qdd_7);
   const Pack t40 = c_wrist_2*t19;
   const Pack t41 = -s_wrist_2*t12;
   const Pack t42 = t40 + t41;
@@ -2387,19 +2391,19 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t52 = s_wrist_2*t16;
   const Pack t53 = t32*c_wrist_1;
   const Pack t54 = t37*s_wrist_1;
-  const Pack t55 = -t53 + t54 + qd_6*t15;
+  const Pack t55 = qd_6*t15 - t53 + t54;
   const Pack t56 = c_wrist_2*t55;
   const Pack t57 = qd_7*t42;
-  const Pack t58 = t52 - t56 + t57;
+  const Pack t58 = t52 + t57 - t56;
   const Pack t59 = t58 + t17*t42;
   const Pack t60 = k1*(t50 + t51) - t59*k2;
   const Pack t61 = t60*s_wrist_1;
-  const Pack t62 = -t47 + k3*t49 + t61;
+  const Pack t62 = k3*t49 - t47 + t61;
   const Pack t63 = t62*c_elbow;
   const Pack t64 = t46*s_wrist_1 + c_wrist_1*t60;
   const Pack t65 = qdd_4 + qdd_5;
   const Pack t66 = t8*t10;
-  const Pack t67 = t64 + k3*t65 + t66*k4;
+  const Pack t67 = t64 + (k3*t65 + t66*k4);
   const Pack t68 = t67*s_elbow;
   const Pack t69 = t3*k0 + t63 + t68;
   const Pack t70 = t67*c_elbow - t62*s_elbow;
@@ -2415,13 +2419,13 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t80 = -t79;
   const Pack t81 = k3*t48;
   const Pack t82 = t80 + (k3*t37 + t81*t10);
-  const Pack t83 = t30*k6 + t29*k0 + t78 + k5*t2 + t82;
+  const Pack t83 = t30*k6 + (t29*k0 + k5*t2) + t82 + t78;
   const Pack t84 = -s_shoulder_pan*t83;
   const Pack t85 = qd_2*qd_2;
-  const Pack t86 = t75 + t84 + k7*t85;
+  const Pack t86 = t75 + (t84 + k7*t85);
   const Pack t87 = t74*s_shoulder_pan;
   const Pack t88 = c_shoulder_pan*t83;
-  const Pack t89 = t87 + t88 + k8*qdd_2;
+  const Pack t89 = t87 + (t88 + k8*qdd_2);
   const Pack t90 = -t88 - t87;
   const Pack t91 = t75 + t84;
   const Pack t92 = -t5 + t7;
@@ -2432,14 +2436,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t97 = t95 + t96;
   const Pack t98 = t97*c_wrist_2;
   const Pack t99 = t97*s_wrist_2;
-  const Pack t100 = t98*t43 - k2*t22*t99;
+  const Pack t100 = t98*t43 - k2*t99*t22;
   const Pack t101 = -t24 - t26;
   const Pack t102 = qd_5*t92 + t31;
   const Pack t103 = -t101*c_elbow + t102;
   const Pack t104 = -t34 + t35;
   const Pack t105 = t104 + t101*s_elbow;
   const Pack t106 = t97*qd_6;
-  const Pack t107 = c_wrist_1*t103 + t105*s_wrist_1 + t106;
+  const Pack t107 = c_wrist_1*t103 + t106 + t105*s_wrist_1;
   const Pack t108 = t100 - k2*t107;
   const Pack t109 = c_wrist_2*t108;
   const Pack t110 = t92*s_wrist_1;
@@ -2455,32 +2459,32 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t120 = t117 - t119*c_wrist_2;
   const Pack t121 = k10*t12;
   const Pack t122 = k2*t17;
-  const Pack t123 = -k2*t42*t111 + (t97*t121 + t99*t122);
+  const Pack t123 = -k2*t111*t42 + (t97*t121 + t99*t122);
   const Pack t124 = -k2*t120 + t123;
   const Pack t125 = c_wrist_1*t124;
-  const Pack t126 = t94 + t116 + t125;
+  const Pack t126 = t94 + t125 + t116;
   const Pack t127 = t126*c_elbow;
   const Pack t128 = k11*t66;
-  const Pack t129 = -t115*c_wrist_1 + t128 + t124*s_wrist_1;
+  const Pack t129 = t128 + t124*s_wrist_1 - t115*c_wrist_1;
   const Pack t130 = -t129*s_elbow;
   const Pack t131 = c_shoulder_lift*c_shoulder_lift;
   const Pack t132 = s_shoulder_lift*k6;
   const Pack t133 = 2.0*t71*t2;
-  const Pack t134 = (t127 - t69 + t130 + (t131*k0 + s_shoulder_lift*t132)*t2)*s_shoulder_lift
-      + c_shoulder_lift*(t129*c_elbow + t73 + k6*t133 + t126*s_elbow);
+  const Pack t134 = (t127 + (t131*k0 + s_shoulder_lift*t132)*t2 + t130 - t69)*s_shoulder_lift
+      + c_shoulder_lift*(t129*c_elbow + k6*t133 + t126*s_elbow + t73);
   const Pack t135 = t76*t111 - c_wrist_2*t112;
   const Pack t136 = t135 + t92*t81;
   const Pack t137 = t119*k1 + s_wrist_2*t108;
   const Pack t138 = t137 + k3*t103;
-  const Pack t139 = t136 + t138 + t101*k6 + t24*k0;
+  const Pack t139 = t136 + (t101*k6 + t24*k0) + t138;
   const Pack t140 = s_shoulder_pan*t134 + c_shoulder_pan*t139;
   const Pack t141 = t134*c_shoulder_pan - s_shoulder_pan*t139;
   const Pack t142 = t104 - t36;
   const Pack t143 = t28 + t102;
-  const Pack t144 = -t142*c_wrist_1 + t118 + t143*s_wrist_1;
+  const Pack t144 = t118 - t142*c_wrist_1 + t143*s_wrist_1;
   const Pack t145 = t117 - t144*c_wrist_2;
   const Pack t146 = -k2*t145 + t123;
-  const Pack t147 = c_wrist_1*t143 + t142*s_wrist_1 + t106;
+  const Pack t147 = c_wrist_1*t143 + t106 + t142*s_wrist_1;
   const Pack t148 = -k2*t147 + t100;
   const Pack t149 = t148*c_wrist_2;
   const Pack t150 = t149 + t114;
@@ -2488,10 +2492,10 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t152 = t146*c_wrist_1;
   const Pack t153 = t150*s_wrist_1;
   const Pack t154 = t94 + t152 + t153;
-  const Pack t155 = t154*c_elbow - t63 - t151*s_elbow - t68;
-  const Pack t156 = (t151*c_elbow + t70 + t154*s_elbow)*c_shoulder_lift + t155*s_shoulder_lift;
+  const Pack t155 = t154*c_elbow - t151*s_elbow - t63 - t68;
+  const Pack t156 = (t151*c_elbow + t154*s_elbow + t70)*c_shoulder_lift + t155*s_shoulder_lift;
   const Pack t157 = k1*t144 + t148*s_wrist_2;
-  const Pack t158 = t136 + t157 + k3*t143;
+  const Pack t158 = t136 + k3*t143 + t157;
   const Pack t159 = c_shoulder_pan*t156 - s_shoulder_pan*t158;
   const Pack t160 = c_shoulder_pan*t158 + s_shoulder_pan*t156;
   const Pack t161 = -t13 + t95;
@@ -2499,20 +2503,20 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t163 = t161*s_wrist_2;
   const Pack t164 = -c_wrist_2*t162 - qd_7*t163;
   const Pack t165 = t164 + t42*t12;
-  const Pack t166 = t161*t121 - k2*t165 + t122*t163;
+  const Pack t166 = t161*t121 + t122*t163 - k2*t165;
   const Pack t167 = t161*c_wrist_2;
   const Pack t168 = k9*(t17*t12 + t22*t167);
   const Pack t169 = t168*s_wrist_2;
   const Pack t170 = t161*t15 + t12*t12;
-  const Pack t171 = t53 - t54 + t161*qd_6;
+  const Pack t171 = t53 + t161*qd_6 - t54;
   const Pack t172 = t167*t43 - k2*(t22*t163 + t171);
   const Pack t173 = t172*c_wrist_2;
   const Pack t174 = t169 + k1*t170 + t173;
   const Pack t175 = t166*s_wrist_1 - c_wrist_1*t174 + t64;
-  const Pack t176 = t174*s_wrist_1 + c_wrist_1*t166 - t61 + t47;
+  const Pack t176 = t174*s_wrist_1 + c_wrist_1*t166 + (t47 - t61);
   const Pack t177 = t176*c_elbow - t175*s_elbow;
   const Pack t178 = c_shoulder_lift*(t175*c_elbow + t176*s_elbow) + t177*s_shoulder_lift;
-  const Pack t179 = -t168*c_wrist_2 + t172*s_wrist_2 + k1*(t162 + t19*t12);
+  const Pack t179 = k1*(t162 + t19*t12) - t168*c_wrist_2 + t172*s_wrist_2;
   const Pack t180 = c_shoulder_pan*t178 - s_shoulder_pan*t179;
   const Pack t181 = s_shoulder_pan*t178 + c_shoulder_pan*t179;
   const Pack t182 = -t21 - t20;
@@ -2524,12 +2528,12 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t188 = t42*t187;
   const Pack t189 = t182*t22 + t42*t42;
   const Pack t190 = k2*t189;
-  const Pack t191 = -t77 + t188*s_wrist_2 + t79 + t190*c_wrist_2;
+  const Pack t191 = t190*c_wrist_2 - t77 + (t188*s_wrist_2 + t79);
   const Pack t192 = c_wrist_1*t186 + t191*s_wrist_1;
   const Pack t193 = -t191*c_wrist_1 + t186*s_wrist_1;
   const Pack t194 = t192*c_elbow - t193*s_elbow;
   const Pack t195 = (t192*s_elbow + t193*c_elbow)*c_shoulder_lift + s_shoulder_lift*t194;
-  const Pack t196 = -t188*c_wrist_2 + t190*s_wrist_2 + t45;
+  const Pack t196 = t190*s_wrist_2 - t188*c_wrist_2 + t45;
   const Pack t197 = c_shoulder_pan*t195 - s_shoulder_pan*t196;
   const Pack t198 = t196*c_shoulder_pan + s_shoulder_pan*t195;
   const Pack t199 = qdd_1*s_base_yaw;
@@ -2551,10 +2555,10 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t215 = k2*(t212*c_wrist_1 + t211*s_wrist_1);
   const Pack t216 = c_wrist_2*t215 + k1*(-t206 + t207);
   const Pack t217 = -t214*s_wrist_1 + t216*c_wrist_1;
-  const Pack t218 = c_wrist_1*t214 + t216*s_wrist_1 + t208*k4;
+  const Pack t218 = c_wrist_1*t214 + t208*k4 + t216*s_wrist_1;
   const Pack t219 = k12*t205 - (c_elbow*t217 - t218*s_elbow)*s_shoulder_lift;
-  const Pack t220 = -(t218*c_elbow + t217*s_elbow + t208*k6)*c_shoulder_lift;
-  const Pack t221 = -k13*t85 + t200 + t199;
+  const Pack t220 = -(t218*c_elbow + (t217*s_elbow + t208*k6))*c_shoulder_lift;
+  const Pack t221 = t200 - k13*t85 + t199;
   const Pack t222 = s_shoulder_pan*t221;
   const Pack t223 = k13*qdd_2 + t202 + t203;
   const Pack t224 = c_shoulder_pan*t223;
@@ -2573,7 +2577,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t237 = t235*c_wrist_2 + k1*t236;
   const Pack t238 = t234*c_wrist_1 + k4*t233 + t237*s_wrist_1;
   const Pack t239 = -t234*s_wrist_1 + c_wrist_1*t237;
-  const Pack t240 = -c_shoulder_lift*(c_elbow*t238 + s_elbow*t239 + t233*k6);
+  const Pack t240 = -c_shoulder_lift*(c_elbow*t238 + (s_elbow*t239 + t233*k6));
   const Pack t241 = k12*t225 - (-t238*s_elbow + c_elbow*t239)*s_shoulder_lift;
   const Pack t242 = k14*t6;
   const Pack t243 = k15*t10 + t48*k16;
@@ -2582,7 +2586,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t246 = t244 - t8*t245;
   const Pack t247 = -k2*t17;
   const Pack t248 = t99*t247 + t43*t111;
-  const Pack t249 = t40 + t41 + qd_8;
+  const Pack t249 = t40 + qd_8 + t41;
   const Pack t250 = t249*k20;
   const Pack t251 = t17*s_wrist_3;
   const Pack t252 = c_wrist_3*t22;
@@ -2611,18 +2615,18 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t275 = -c_elbow*t267;
   const Pack t276 = t269*s_elbow;
   const Pack t277 = t274 + t275 + t276;
-  const Pack t278 = k19*t120 + t263 + k2*(t270*s_wrist_1 + t119*k18 + t272 + t277*c_wrist_1);
-  const Pack t279 = t48*t92*k28;
+  const Pack t278 = k19*t120 + k2*(t270*s_wrist_1 + (t119*k18 + t272) + t277*c_wrist_1) + t263;
+  const Pack t279 = t48*k28*t92;
   const Pack t280 = k30*t111;
   const Pack t281 = k31*t15 + t19*k32;
   const Pack t282 = -t15*t280 + t281*t111;
   const Pack t283 = -qd_7*t98;
   const Pack t284 = t283 + t119*s_wrist_2;
   const Pack t285 = k33*t17;
-  const Pack t286 = (t22*k33*t111 + t98*t259) + (t22*t257 + t285*t98);
+  const Pack t286 = (t22*(k33*t111) + t98*t259) + (t22*t257 + t285*t98);
   const Pack t287 = k20*t284 + k22*t107 + t286;
-  const Pack t288 = -k18*(t120*k2 + t248) + c_wrist_2*t278 + k1*(t279 + k28*t103 - k27*t101 + k27*t24) + t119*k29 + t282
-      + s_wrist_2*t287;
+  const Pack t288 = k1*(t279 + k27*t24 - k27*t101 + k28*t103) + t282 + t119*k29 - k18*(t120*k2 + t248) + s_wrist_2*t287
+      + c_wrist_2*t278;
   const Pack t289 = k29*t19;
   const Pack t290 = -t97*t281 + (t12*t280 + t97*t289);
   const Pack t291 = k19*t22;
@@ -2637,12 +2641,12 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t300 = t270*c_wrist_1;
   const Pack t301 = -t277*s_wrist_1;
   const Pack t302 = t97*t271;
-  const Pack t303 = -k2*(s_wrist_2*(t295 + t298 + t299 - t103*k28) + (t300 + t301 + t302 + k18*t107)*c_wrist_2);
-  const Pack t304 = k18*(t109 + t113) + t290 + t294 + t303;
-  const Pack t305 = t246 + t288*c_wrist_1 + k34*t105 + t304*s_wrist_1;
+  const Pack t303 = -k2*(s_wrist_2*(t295 + t299 - t103*k28 + t298) + (t300 + t301 + (t302 + k18*t107))*c_wrist_2);
+  const Pack t304 = k18*(t109 + t113) + t290 + t303 + t294;
+  const Pack t305 = t246 + k34*t105 + t304*s_wrist_1 + t288*c_wrist_1;
   const Pack t306 = t92*k34;
   const Pack t307 = -t245*t10 + (t48*t306 + t243*t92);
-  const Pack t308 = t288*s_wrist_1 - t304*c_wrist_1 + t307 + k4*(t295 + t299) + k28*(t137 + t135);
+  const Pack t308 = t288*s_wrist_1 + (t307 + k4*(t295 + t299) + k28*(t137 + t135) - t304*c_wrist_1);
   const Pack t309 = t6*k36;
   const Pack t310 = t4*k38;
   const Pack t311 = qd_4*k37 + t310;
@@ -2651,7 +2655,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t314 = t48*t10 + t37;
   const Pack t315 = -t22*qd_7;
   const Pack t316 = t285 + t259;
-  const Pack t317 = k22*t39 + k20*(qdd_8 + t315 + t183) + t22*t316;
+  const Pack t317 = k22*t39 + t22*t316 + k20*(qdd_8 + t315 + t183);
   const Pack t318 = t317*s_wrist_2;
   const Pack t319 = t250*t253;
   const Pack t320 = s_wrist_3*t319;
@@ -2662,89 +2666,90 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t325 = t324*s_wrist_1;
   const Pack t326 = t321*s_elbow;
   const Pack t327 = t322*c_elbow;
-  const Pack t328 = t326 - t66*k28 - t327 + k28*t65;
+  const Pack t328 = t326 + (k28*t65 - t66*k28) - t327;
   const Pack t329 = c_wrist_1*t328;
   const Pack t330 = t42*t259;
   const Pack t331 = t260*t250;
-  const Pack t332 = t320 + (t325 + t271*t15 + k18*t55 + t329)*k2 + k19*t58 + t330 + t18*k22 + c_wrist_3*t331;
+  const Pack t332 = t320 + (t330 + t18*k22) + c_wrist_3*t331 + k19*t58 + (t325 + (t271*t15 + k18*t55 + t329))*k2;
   const Pack t333 = c_wrist_2*t332;
-  const Pack t334 = k1*(-t224 + t314*k28 - k27*t30 + t222 + t29*k27) + t318 + t59*k39 + t333 + k30*t51 + k29*t55
-      + t281*t15;
+  const Pack t334 = k1*(t29*k27 - t224 + (t222 - k27*t30) + t314*k28) + (k30*t51 + t281*t15) + k29*t55 + t59*k39 + t318
+      + t333;
   const Pack t335 = t17*k24;
-  const Pack t336 = c_wrist_1*t324 + t271*t12 + k18*t162 - t328*s_wrist_1;
+  const Pack t336 = c_wrist_1*t324 + (t271*t12 + k18*t162 - t328*s_wrist_1);
   const Pack t337 = k27*t30 - t29*k27;
-  const Pack t338 = k18*(t15*t15 + t50) - t314*k28 + t337 + t225;
+  const Pack t338 = k18*(t15*t15 + t50) + (t337 + t225) - t314*k28;
   const Pack t339 = t281*t12;
   const Pack t340 = c_wrist_3*t319;
-  const Pack t341 = t16*k30 + t22*(t335 + t292) - k2*(c_wrist_2*t336 + s_wrist_2*t338) - t339 - s_wrist_3*t331 + k18*t45
-      + t340 + (t315 + t183)*k24 + t12*t289 + k21*t39;
+  const Pack t341 = t16*k30 + t12*t289 - t339 + t22*(t335 + t292) + k21*t39 + (t340 - s_wrist_3*t331)
+      + (t315 + t183)*k24 + k18*t45 - k2*(c_wrist_2*t336 + s_wrist_2*t338);
   const Pack t342 = t334*c_wrist_1 + t341*s_wrist_1;
-  const Pack t343 = t342 + t32*k34 + t243*t8 + t65*k17;
+  const Pack t343 = t342 + (t32*k34 + (t243*t8 + t65*k17));
   const Pack t344 = t343*s_elbow;
   const Pack t345 = t334*s_wrist_1;
   const Pack t346 = t48*k17;
   const Pack t347 = k34*t10 + t346;
   const Pack t348 = c_wrist_1*t341;
-  const Pack t349 = t244 + t345 + k4*(t337 + t225) + t48*t347 + k28*(t80 + t78) - t348;
+  const Pack t349 = t244 + t48*t347 + k4*(t337 + t225) + k28*(t80 + t78) + t345 - t348;
   const Pack t350 = c_elbow*t349;
   const Pack t351 = qd_4*k36;
   const Pack t352 = t351 + k14*t4;
-  const Pack t353 = -(qd_4*t242 + t305*s_elbow + k27*(t136 + t138) + t308*c_elbow - t309*t4 + t312)*c_shoulder_lift
-      + (t313 + t344 + t350 + t352*qd_4 + (t78 + t82)*k27 + k6*t225)*s_shoulder_lift;
+  const Pack t353 = -(qd_4*t242 - t309*t4 + t312 + k27*(t136 + t138) + t305*s_elbow + t308*c_elbow)*c_shoulder_lift
+      + (t313 + t352*qd_4 + k6*t225 + (t78 + t82)*k27 + t344 + t350)*s_shoulder_lift;
   const Pack t354 = -t349*s_elbow + t343*c_elbow;
-  const Pack t355 = -c_shoulder_lift*(-t312 + t27*k14 + t354 + qdd_4*k36)
-      - s_shoulder_lift*(t313 + k14*t30 - t308*s_elbow + t305*c_elbow + t6*t309);
+  const Pack t355 = -c_shoulder_lift*(qdd_4*k36 - t312 + t27*k14 + t354)
+      - s_shoulder_lift*(t313 + t6*t309 + k14*t30 - t308*s_elbow + t305*c_elbow);
   const Pack t356 = t274 + t323;
-  const Pack t357 = -t326 + t264 + t327;
-  const Pack t358 = k2*(k18*t144 + c_wrist_1*t356 + t272 + t357*s_wrist_1) + t263 + k19*t145;
+  const Pack t357 = t264 - t326 + t327;
+  const Pack t358 = k2*(k18*t144 + t272 + t357*s_wrist_1 + c_wrist_1*t356) + k19*t145 + t263;
   const Pack t359 = t144*s_wrist_2 + t283;
   const Pack t360 = k20*t359 + k22*t147 + t286;
-  const Pack t361 = (t279 + t143*k28)*k1 - k18*(k2*t145 + t248) + c_wrist_2*t358 + k29*t144 + t282 + t360*s_wrist_2;
+  const Pack t361 = (t279 + t143*k28)*k1 + t282 + k29*t144 - k18*(k2*t145 + t248) + t360*s_wrist_2 + c_wrist_2*t358;
   const Pack t362 = k24*t359;
   const Pack t363 = c_wrist_1*t357;
   const Pack t364 = -t356*s_wrist_1;
-  const Pack t365 = (-k2*((-t143*k28 + t298)*s_wrist_2 + (t363 + k18*t147 + t364 + t302)*c_wrist_2) + k21*t147) + t293;
-  const Pack t366 = t290 + t362 + t365 + k18*(t149 + t113);
-  const Pack t367 = t246 + t142*k34 + t361*c_wrist_1 + t366*s_wrist_1;
+  const Pack t365 = (-k2*((-t143*k28 + t298)*s_wrist_2 + (t363 + (k18*t147 + t302) + t364)*c_wrist_2) + k21*t147)
+      + t293;
+  const Pack t366 = t290 + t362 + k18*(t149 + t113) + t365;
+  const Pack t367 = t246 + t142*k34 + t366*s_wrist_1 + t361*c_wrist_1;
   const Pack t368 = (t135 + t157)*k28 + t307 - c_wrist_1*t366 + t361*s_wrist_1;
-  const Pack t369 = -(-t344 - t350 + t367*c_elbow - t368*s_elbow)*s_shoulder_lift;
-  const Pack t370 = -c_shoulder_lift*(k27*t158 + t367*s_elbow + t354 + c_elbow*t368);
+  const Pack t369 = -(t367*c_elbow - (t344 + t350) - t368*s_elbow)*s_shoulder_lift;
+  const Pack t370 = -c_shoulder_lift*(k27*t158 + t354 + t367*s_elbow + c_elbow*t368);
   const Pack t371 = -qd_7*t167 + t162*s_wrist_2;
   const Pack t372 = k21*t12;
   const Pack t373 = t372 + t161*t256;
-  const Pack t374 = k22*t171 + t316*t167 + k20*t371 + (t373 + k33*t12)*t22;
+  const Pack t374 = k22*t171 + (t373 + k33*t12)*t22 + t316*t167 + k20*t371;
   const Pack t375 = (-c_wrist_3*t167 + s_wrist_3*t12)*t250 + t254*t163;
   const Pack t376 = (s_wrist_3*t167 + c_wrist_3*t12)*t250 + t261*t163;
-  const Pack t377 = t258*t12 + t375*s_wrist_3 + k19*t164 + k2*t336 + t373*t42 + c_wrist_3*t376 - t259*t163;
+  const Pack t377 = t258*t12 + t373*t42 - t259*t163 + k19*t164 + t375*s_wrist_3 + c_wrist_3*t376 + k2*t336;
   const Pack t378 = k30*t12;
-  const Pack t379 = -k18*(k2*t165 + t163*t247) + k29*t162 + t339 + s_wrist_2*t374 + c_wrist_2*t377 - t378*t15;
+  const Pack t379 = k29*t162 + (t339 - t378*t15) + s_wrist_2*t374 - k18*(k2*t165 + t163*t247) + c_wrist_2*t377;
   const Pack t380 = t375*c_wrist_3 + (k24*t371 + t171*k21);
   const Pack t381 = -t325;
   const Pack t382 = -t329;
   const Pack t383 = ((t167*t292 + t163*t291) - ((t161 + t15)*s_wrist_2*t296
-                                                + c_wrist_2*(t381 + t171*k18 + t161*t271 + t382))*k2)
+                                                + c_wrist_2*(t381 + (t171*k18 + t161*t271 + t382)))*k2)
       + (-t376*s_wrist_3 + (t22*t12 + t17*t167)*k24);
-  const Pack t384 = k18*(t169 + t173) + t380 + t383 + t161*(-t281 + t289) + t378*t12;
-  const Pack t385 = -t345 + t379*c_wrist_1 + t348 + t384*s_wrist_1;
-  const Pack t386 = t342 - t384*c_wrist_1 + t379*s_wrist_1 + t179*k28;
+  const Pack t384 = k18*(t169 + t173) + (t380 + (t161*(-t281 + t289) + t378*t12)) + t383;
+  const Pack t385 = t348 - t345 + t379*c_wrist_1 + t384*s_wrist_1;
+  const Pack t386 = t342 + t179*k28 + t379*s_wrist_1 - t384*c_wrist_1;
   const Pack t387 = -s_shoulder_lift*(t385*c_elbow - t386*s_elbow);
-  const Pack t388 = -(k27*t179 + t386*c_elbow + t385*s_elbow)*c_shoulder_lift;
-  const Pack t389 = t56 - t52 - t57;
+  const Pack t388 = -(k27*t179 + t385*s_elbow + t386*c_elbow)*c_shoulder_lift;
+  const Pack t389 = t56 - (t52 + t57);
   const Pack t390 = t182*k24;
-  const Pack t391 = t17*t292 + t389*k20 + t330 + t390*t22;
+  const Pack t391 = t17*t292 + t390*t22 + t330 + t389*k20;
   const Pack t392 = t249*t42;
   const Pack t393 = k20*(s_wrist_3*t392 + t182*t260);
   const Pack t394 = -c_wrist_3*k20;
   const Pack t395 = k20*t253;
   const Pack t396 = t394*t392 + t182*t395;
-  const Pack t397 = c_wrist_3*t393 + k19*t184 + t396*s_wrist_3 + t182*t259 + t390*t42;
+  const Pack t397 = c_wrist_3*t393 + (t182*t259 + t390*t42) + (k19*t184 + t396*s_wrist_3);
   const Pack t398 = (t391 - t332)*s_wrist_2 + t185*k39 + (t317 + t397)*c_wrist_2;
   const Pack t399 = t396*c_wrist_3 + (t389*k24 + (-k2*(-s_wrist_2*t336 + c_wrist_2*t338) + k33*t189));
   const Pack t400 = -s_wrist_3*t393 + t335*t42;
-  const Pack t401 = k18*t191 + t399 + t400;
+  const Pack t401 = k18*t191 + t400 + t399;
   const Pack t402 = c_wrist_1*t398 + t401*s_wrist_1;
-  const Pack t403 = t398*s_wrist_1 - t401*c_wrist_1 + t196*k28;
-  const Pack t404 = -(t402*s_elbow + c_elbow*t403 + k27*t196)*c_shoulder_lift;
+  const Pack t403 = t398*s_wrist_1 + t196*k28 - t401*c_wrist_1;
+  const Pack t404 = -(t402*s_elbow + k27*t196 + c_elbow*t403)*c_shoulder_lift;
   const Pack t405 = -(t402*c_elbow - s_elbow*t403)*s_shoulder_lift;
   const Pack t406 = (-t251 + t252)*t250;
   const Pack t407 = t340 + c_wrist_3*t406;
@@ -2781,9 +2786,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t438 = c_wrist_2*t437;
   const Pack t439 = (t17*t436 + t22*t438)*k9;
   const Pack t440 = qd_4*c_shoulder_lift;
-  const Pack t441 = -t434*s_elbow - qd_5*t435 + t440*c_elbow;
-  const Pack t442 = t434*c_elbow + qd_5*t9 + t440*s_elbow;
-  const Pack t443 = -c_wrist_1*t441 + qd_6*t436 + t442*s_wrist_1;
+  const Pack t441 = t440*c_elbow - t434*s_elbow - qd_5*t435;
+  const Pack t442 = t434*c_elbow + t440*s_elbow + qd_5*t9;
+  const Pack t443 = qd_6*t436 - c_wrist_1*t441 + t442*s_wrist_1;
   const Pack t444 = -c_wrist_2*t439 + k1*t443;
   const Pack t445 = t444 + k3*t442;
   const Pack t446 = t441*s_wrist_1 + c_wrist_1*t442 + t437*qd_6;
@@ -2796,21 +2801,21 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t453 = t8*t435;
   const Pack t454 = -t447*qd_7 - t443*c_wrist_2;
   const Pack t455 = t454 + t436*t42;
-  const Pack t456 = t121*t437 - k2*t455 + t447*t122;
+  const Pack t456 = t121*t437 + t447*t122 - k2*t455;
   const Pack t457 = t436*t12 + t437*t15;
   const Pack t458 = c_wrist_2*t448;
   const Pack t459 = s_wrist_2*t439;
-  const Pack t460 = t457*k1 + t458 + t459;
+  const Pack t460 = t457*k1 + t459 + t458;
   const Pack t461 = k11*t453 + t456*s_wrist_1 - c_wrist_1*t460;
   const Pack t462 = t1*2.0;
   const Pack t463 = t462*k0;
   const Pack t464 = t460*s_wrist_1;
   const Pack t465 = t456*c_wrist_1;
   const Pack t466 = t8*t9 + t435*t10;
-  const Pack t467 = t464 + t465 + k4*t466;
+  const Pack t467 = t464 + (t465 + k4*t466);
   const Pack t468 = t467*c_elbow;
   const Pack t469 = -t461*s_elbow;
-  const Pack t470 = (t461*c_elbow + t0*t463 + t467*s_elbow)*c_shoulder_lift + s_shoulder_lift*(t468 + t469 + t71*t463);
+  const Pack t470 = (t461*c_elbow + t0*t463 + t467*s_elbow)*c_shoulder_lift + s_shoulder_lift*(t468 + t71*t463 + t469);
   const Pack t471 = c_shoulder_pan*t470;
   const Pack t472 = k41*qd_2 + t452 + t471;
   const Pack t473 = s_shoulder_pan*t470 + c_shoulder_pan*t451;
@@ -2830,7 +2835,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t487 = -t485*c_wrist_2 + t486;
   const Pack t488 = t484 - k2*t487;
   const Pack t489 = t48*k11;
-  const Pack t490 = -c_wrist_1*t483 + t488*s_wrist_1 + t489;
+  const Pack t490 = t488*s_wrist_1 + t489 - c_wrist_1*t483;
   const Pack t491 = t488*c_wrist_1 + t483*s_wrist_1;
   const Pack t492 = -t490*s_elbow + t491*c_elbow;
   const Pack t493 = (t490*c_elbow + qd_4*k42 + t491*s_elbow)*c_shoulder_lift + t492*s_shoulder_lift;
@@ -2847,7 +2852,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t504 = -c_wrist_2*t15 + t486;
   const Pack t505 = t484 - k2*t504;
   const Pack t506 = t505*s_wrist_1;
-  const Pack t507 = t503 + t489 + t506;
+  const Pack t507 = t503 + (t489 + t506);
   const Pack t508 = t502*s_wrist_1 + c_wrist_1*t505;
   const Pack t509 = t508*c_elbow;
   const Pack t510 = -t507*s_elbow + t509;
@@ -2894,12 +2899,12 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t551 = t550*t0;
   const Pack t552 = t549*c_shoulder_lift + t551;
   const Pack t553 = s_shoulder_lift*(-t462*k27*c_shoulder_lift - t549);
-  const Pack t554 = t548 + c_elbow*t552 + t553*s_elbow;
+  const Pack t554 = t548 + (c_elbow*t552 + t553*s_elbow);
   const Pack t555 = c_wrist_1*t554;
   const Pack t556 = -t466*k28;
   const Pack t557 = -t553*c_elbow;
   const Pack t558 = t552*s_elbow;
-  const Pack t559 = t556 + t557 + t558;
+  const Pack t559 = t556 + (t557 + t558);
   const Pack t560 = -t559*s_wrist_1;
   const Pack t561 = t271*t437 + t446*k18;
   const Pack t562 = -k2*((t543 + t545 + t547)*s_wrist_2 + c_wrist_2*(t555 + t560 + t561));
@@ -2910,26 +2915,26 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t567 = k21*t436 + t256*t437;
   const Pack t568 = ((t567*t42 - t447*t259) + t538*s_wrist_3) + (c_wrist_3*t535 + (t258*t436 + k19*t454));
   const Pack t569 = t443*k18 + t271*t436;
-  const Pack t570 = t568 + (t554*s_wrist_1 + t569 + c_wrist_1*t559)*k2;
-  const Pack t571 = t567*t22 + t536*k33 + k22*t446 + t438*t259 + t537*k20;
+  const Pack t570 = t568 + (t554*s_wrist_1 + c_wrist_1*t559 + t569)*k2;
+  const Pack t571 = t567*t22 + k22*t446 + t536*k33 + (t438*t259 + t537*k20);
   const Pack t572 = t571*s_wrist_2 + (t443*k29 + ((-t15*t540 + t281*t436) - k18*(t447*t247 + k2*t455)));
   const Pack t573 = k47*t434;
   const Pack t574 = k28*t442 + t546*k28;
-  const Pack t575 = c_wrist_2*t570 + t572 + k1*(-t543 + t573 + t574);
-  const Pack t576 = -c_wrist_1*t563 + k4*(t543 + t544) + t566 + t575*s_wrist_1;
+  const Pack t575 = c_wrist_2*t570 + (t572 + k1*(t573 - t543 + t574));
+  const Pack t576 = k4*(t543 + t544) + t566 - c_wrist_1*t563 + t575*s_wrist_1;
   const Pack t577 = (t243*t435 - t565*t8) + t441*k34;
   const Pack t578 = t577 + t563*s_wrist_1 + t575*c_wrist_1;
   const Pack t579 = k14*s_shoulder_lift;
   const Pack t580 = ((t445 + t450)*k27 + s_shoulder_lift*(t311 + t310)) + qd_4*t579;
-  const Pack t581 = -c_shoulder_lift*(c_elbow*t576 + t578*s_elbow + t580 + s_shoulder_pan*t542*k6)
-      + c_shoulder_pan*t542*k5;
+  const Pack t581 = -c_shoulder_lift*(c_elbow*t576 + (t580 + s_shoulder_pan*(t542*k6)) + t578*s_elbow)
+      + c_shoulder_pan*(t542*k5);
   const Pack t582 = -t473*k13;
   const Pack t583 = k14*t440 + (k36*t4 - t311)*c_shoulder_lift;
-  const Pack t584 = -(-t576*s_elbow + t583 + t578*c_elbow)*s_shoulder_lift;
+  const Pack t584 = -(t583 - t576*s_elbow + t578*c_elbow)*s_shoulder_lift;
   const Pack t585 = t550*t71;
   const Pack t586 = c_elbow*t585;
   const Pack t587 = t551*s_elbow;
-  const Pack t588 = t556 + t586 + t587;
+  const Pack t588 = t556 + (t586 + t587);
   const Pack t589 = t551*c_elbow - t585*s_elbow + t548;
   const Pack t590 = t568 + k2*(t588*c_wrist_1 + t589*s_wrist_1 + t569);
   const Pack t591 = k1*(t573 + t574) + t572 + c_wrist_2*t590;
@@ -2938,7 +2943,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t594 = -k2*((t545 + t547)*s_wrist_2 + (t592 + t593 + t561)*c_wrist_2);
   const Pack t595 = t541 + t594;
   const Pack t596 = t577 + t591*c_wrist_1 + t595*s_wrist_1;
-  const Pack t597 = t434*k48 - t595*c_wrist_1 + t566 + t591*s_wrist_1;
+  const Pack t597 = t434*k48 + t566 - t595*c_wrist_1 + t591*s_wrist_1;
   const Pack t598 = -(t596*s_elbow + t580 + t597*c_elbow)*c_shoulder_lift;
   const Pack t599 = -(t583 - t597*s_elbow + c_elbow*t596)*s_shoulder_lift;
   const Pack t600 = (t346 + t347) + k16*t10;
@@ -2951,25 +2956,25 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t607 = t478 + t10;
   const Pack t608 = -qd_7*s_wrist_2;
   const Pack t609 = t485*s_wrist_2 + t608;
-  const Pack t610 = -k2*(c_wrist_2*(-k18*t12 + t603 + k18*t479 + t606) + (k46*t4 - t607*k28)*s_wrist_2) + t609*k24;
+  const Pack t610 = -k2*(c_wrist_2*(t603 + t606 - k18*t12 + k18*t479) + (k46*t4 - t607*k28)*s_wrist_2) + t609*k24;
   const Pack t611 = t249*s_wrist_2;
   const Pack t612 = t611*t394 + c_wrist_2*t395;
   const Pack t613 = (c_wrist_2*t260 + t611*s_wrist_3)*k20;
   const Pack t614 = (t476*k33 + (t335*s_wrist_2 + c_wrist_3*t612)) - s_wrist_3*t613;
   const Pack t615 = k21*t479 + t614;
-  const Pack t616 = t610 + k18*t483 + k50*t12 + t615;
+  const Pack t616 = t610 + k50*t12 + k18*t483 + t615;
   const Pack t617 = c_wrist_2*k24;
   const Pack t618 = (t612*s_wrist_3 + (t42*t617 + c_wrist_2*t259)) + c_wrist_3*t613;
-  const Pack t619 = t618 + k19*t487 + (-k18*t15 + t485*k18 + t605*s_wrist_1 + c_wrist_1*t602)*k2;
+  const Pack t619 = t618 + (k19*t487 + (t605*s_wrist_1 + c_wrist_1*t602 - k18*t15 + t485*k18)*k2);
   const Pack t620 = k51*t19;
   const Pack t621 = (t22*t617 + s_wrist_2*t259) + t285*s_wrist_2;
   const Pack t622 = t609*k20 + k22*t479 + t621;
   const Pack t623 = c_wrist_2*t122;
-  const Pack t624 = t15*k32 + t485*k29 + t619*c_wrist_2 + t620 + k1*(k47*t4 + t607*k28) + s_wrist_2*t622
-      - k18*(t623 + k2*t487);
+  const Pack t624 = t15*k32 + t620 + t485*k29 + k1*(k47*t4 + t607*k28) - k18*(t623 + k2*t487) + s_wrist_2*t622
+      + t619*c_wrist_2;
   const Pack t625 = k48*t4 + t600 + k28*(t495 + t496) - t616*c_wrist_1 + t624*s_wrist_1;
-  const Pack t626 = t306 + t616*s_wrist_1 + k16*t8 + t624*c_wrist_1;
-  const Pack t627 = -(t352 + t351 + t625*c_elbow + k27*(t494 + t497) + t626*s_elbow + t4*k37)*c_shoulder_lift;
+  const Pack t626 = t306 + k16*t8 + t616*s_wrist_1 + t624*c_wrist_1;
+  const Pack t627 = -(t352 + (t351 + t4*k37) + k27*(t494 + t497) + t625*c_elbow + t626*s_elbow)*c_shoulder_lift;
   const Pack t628 = -(k52*t6 + c_elbow*t626 - t625*s_elbow)*s_shoulder_lift;
   const Pack t629 = k18*t502;
   const Pack t630 = c_wrist_1*t604;
@@ -2981,29 +2986,29 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t636 = t632*k20 + k22*t12 + t621;
   const Pack t637 = k56*t15 + ((-k18*(t623 + t504*k2) + t636*s_wrist_2) + t620);
   const Pack t638 = k19*t504;
-  const Pack t639 = t618 + t638 + t604*k2*s_wrist_1;
-  const Pack t640 = t637 + c_wrist_2*t639 + t10*k57;
+  const Pack t639 = t618 + (t638 + t604*k2*s_wrist_1);
+  const Pack t640 = t637 + t10*k57 + c_wrist_2*t639;
   const Pack t641 = t8*k53 + t635*s_wrist_1 + t640*c_wrist_1;
   const Pack t642 = k28*t521;
-  const Pack t643 = t600 + t640*s_wrist_1 + t642 - t635*c_wrist_1;
+  const Pack t643 = t600 + t642 + t640*s_wrist_1 - t635*c_wrist_1;
   const Pack t644 = -(t641*c_elbow - t643*s_elbow)*s_shoulder_lift;
   const Pack t645 = -c_shoulder_lift*(t643*c_elbow + k27*t515 + t641*s_elbow);
   const Pack t646 = t618 + t638;
   const Pack t647 = t637 + c_wrist_2*t646;
   const Pack t648 = t629 + t634;
   const Pack t649 = c_wrist_1*t647 + t648*s_wrist_1;
-  const Pack t650 = t642 - t648*c_wrist_1 + t647*s_wrist_1;
+  const Pack t650 = t642 + t647*s_wrist_1 - t648*c_wrist_1;
   const Pack t651 = -c_shoulder_lift*(k27*t521 + t649*s_elbow + t650*c_elbow);
   const Pack t652 = -(-t650*s_elbow + c_elbow*t649)*s_shoulder_lift;
   const Pack t653 = k58*t22;
   const Pack t654 = c_wrist_3*t250;
   const Pack t655 = s_wrist_3*t250;
-  const Pack t656 = t42*k59 + t654*c_wrist_3 + t655*s_wrist_3 + t258;
-  const Pack t657 = t653*s_wrist_2 + t656*c_wrist_2 + k60*t42;
+  const Pack t656 = t42*k59 + t258 + t654*c_wrist_3 + t655*s_wrist_3;
+  const Pack t657 = t653*s_wrist_2 + k60*t42 + t656*c_wrist_2;
   const Pack t658 = -t654*s_wrist_3;
   const Pack t659 = t655*c_wrist_3;
-  const Pack t660 = t658 + t524*k18*s_wrist_2 + t659;
-  const Pack t661 = -t531*k28 + t657*s_wrist_1 - c_wrist_1*t660;
+  const Pack t660 = t658 + t524*(k18*s_wrist_2) + t659;
+  const Pack t661 = t657*s_wrist_1 - (t531*k28 + c_wrist_1*t660);
   const Pack t662 = t657*c_wrist_1 + t660*s_wrist_1;
   const Pack t663 = -(-t661*s_elbow + t662*c_elbow)*s_shoulder_lift;
   const Pack t664 = -(t661*c_elbow - t531*k27 + t662*s_elbow)*c_shoulder_lift;
@@ -3055,12 +3060,12 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dtau_dq + 17 * stride, 0.0);  // (1, 8)
   store(dtau_dq + 18 * stride, 0.0);  // (2, 0)
   store(dtau_dq + 19 * stride, 0.0);  // (2, 1)
-  store(dtau_dq + 20 * stride, t201*k7 + t219 + t220);  // (2, 2)
-  store(dtau_dq + 21 * stride, -k13*t91 + t240 + t241);  // (2, 3)
-  store(dtau_dq + 22 * stride, t353 + t355 - k13*t140);  // (2, 4)
-  store(dtau_dq + 23 * stride, t369 + t370 - t160*k13);  // (2, 5)
-  store(dtau_dq + 24 * stride, -t181*k13 + t387 + t388);  // (2, 6)
-  store(dtau_dq + 25 * stride, t404 + t405 - k13*t198);  // (2, 7)
+  store(dtau_dq + 20 * stride, t201*k7 + t220 + t219);  // (2, 2)
+  store(dtau_dq + 21 * stride, t240 + t241 - k13*t91);  // (2, 3)
+  store(dtau_dq + 22 * stride, t353 - k13*t140 + t355);  // (2, 4)
+  store(dtau_dq + 23 * stride, t369 - t160*k13 + t370);  // (2, 5)
+  store(dtau_dq + 24 * stride, t387 - t181*k13 + t388);  // (2, 6)
+  store(dtau_dq + 25 * stride, t404 + (t405 - k13*t198));  // (2, 7)
   store(dtau_dq + 26 * stride, t412);  // (2, 8)
   store(dtau_dq + 27 * stride, 0.0);  // (3, 0)
   store(dtau_dq + 28 * stride, 0.0);  // (3, 1)
@@ -3073,12 +3078,12 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dtau_dq + 35 * stride, t412);  // (3, 8)
   store(dtau_dq + 36 * stride, 0.0);  // (4, 0)
   store(dtau_dq + 37 * stride, 0.0);  // (4, 1)
-  store(dtau_dq + 38 * stride, t413 + t132*t205 + t414);  // (4, 2)
-  store(dtau_dq + 39 * stride, t416 + t417 + t132*t225);  // (4, 3)
-  store(dtau_dq + 40 * stride, t1*(-t352*s_shoulder_lift + c_shoulder_lift*t242) + t418 + (t265 + t266)*k6 + t30*k38
-        + t423 + k27*(t127 + t130));  // (4, 4)
-  store(dtau_dq + 41 * stride, t425 + t426 + k27*t155);  // (4, 5)
-  store(dtau_dq + 42 * stride, k27*t177 + t428 + t429);  // (4, 6)
+  store(dtau_dq + 38 * stride, t413 + (t132*t205 + t414));  // (4, 2)
+  store(dtau_dq + 39 * stride, t416 + t132*t225 + t417);  // (4, 3)
+  store(dtau_dq + 40 * stride, t1*(-t352*s_shoulder_lift + c_shoulder_lift*t242) + t30*k38 + (t265 + t266)*k6 + t418
+        + k27*(t127 + t130) + t423);  // (4, 4)
+  store(dtau_dq + 41 * stride, t425 + (t426 + k27*t155));  // (4, 5)
+  store(dtau_dq + 42 * stride, k27*t177 + (t428 + t429));  // (4, 6)
   store(dtau_dq + 43 * stride, t430 + t432 + k27*t194);  // (4, 7)
   store(dtau_dq + 44 * stride, t433);  // (4, 8)
   store(dtau_dq + 45 * stride, 0.0);  // (5, 0)
@@ -3137,12 +3142,12 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dtau_dqd + 17 * stride, 0.0);  // (1, 8)
   store(dtau_dqd + 18 * stride, 0.0);  // (2, 0)
   store(dtau_dqd + 19 * stride, 0.0);  // (2, 1)
-  store(dtau_dqd + 20 * stride, t581 + t582 + t584);  // (2, 2)
+  store(dtau_dqd + 20 * stride, t581 + (t582 + t584));  // (2, 2)
   store(dtau_dqd + 21 * stride, t598 + t582 + t599);  // (2, 3)
-  store(dtau_dqd + 22 * stride, t627 + t628 - t499*k13);  // (2, 4)
+  store(dtau_dqd + 22 * stride, t627 - t499*k13 + t628);  // (2, 4)
   store(dtau_dqd + 23 * stride, t644 - k13*t517 + t645);  // (2, 5)
-  store(dtau_dqd + 24 * stride, t651 + t652 - k13*t522);  // (2, 6)
-  store(dtau_dqd + 25 * stride, t663 + t664 - t533*k13);  // (2, 7)
+  store(dtau_dqd + 24 * stride, t651 + (t652 - k13*t522));  // (2, 6)
+  store(dtau_dqd + 25 * stride, t663 - t533*k13 + t664);  // (2, 7)
   store(dtau_dqd + 26 * stride, t671);  // (2, 8)
   store(dtau_dqd + 27 * stride, 0.0);  // (3, 0)
   store(dtau_dqd + 28 * stride, 0.0);  // (3, 1)
@@ -3155,12 +3160,12 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dtau_dqd + 35 * stride, t671);  // (3, 8)
   store(dtau_dqd + 36 * stride, 0.0);  // (4, 0)
   store(dtau_dqd + 37 * stride, 0.0);  // (4, 1)
-  store(dtau_dqd + 38 * stride, t549*k0*s_shoulder_lift + t673 + t675 + t676);  // (4, 2)
+  store(dtau_dqd + 38 * stride, t549*(k0*s_shoulder_lift) + t673 + t675 + t676);  // (4, 2)
   store(dtau_dqd + 39 * stride, t677 + t678 + t676);  // (4, 3)
   store(dtau_dqd + 40 * stride, t680 + k27*t492 + t682);  // (4, 4)
   store(dtau_dqd + 41 * stride, k27*t510 + t684 + t685);  // (4, 5)
-  store(dtau_dqd + 42 * stride, t686 + k27*t519 + t684);  // (4, 6)
-  store(dtau_dqd + 43 * stride, t688 + t689 + k27*t529);  // (4, 7)
+  store(dtau_dqd + 42 * stride, t686 + t684 + k27*t519);  // (4, 6)
+  store(dtau_dqd + 43 * stride, t688 + (t689 + k27*t529));  // (4, 7)
   store(dtau_dqd + 44 * stride, t690);  // (4, 8)
   store(dtau_dqd + 45 * stride, 0.0);  // (5, 0)
   store(dtau_dqd + 46 * stride, 0.0);  // (5, 1)
@@ -3185,7 +3190,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dtau_dqd + 65 * stride, -(t539 + t562));  // (7, 2)
   store(dtau_dqd + 66 * stride, -(t539 + t594));  // (7, 3)
   store(dtau_dqd + 67 * stride, -(t610 + t615));  // (7, 4)
-  store(dtau_dqd + 68 * stride, -(t633 + t631 + t372));  // (7, 5)
+  store(dtau_dqd + 68 * stride, -(t633 + (t631 + t372)));  // (7, 5)
   store(dtau_dqd + 69 * stride, -(t633 + t372));  // (7, 6)
   store(dtau_dqd + 70 * stride, -(t658 + t659));  // (7, 7)
   store(dtau_dqd + 71 * stride, -t668);  // (7, 8)
@@ -3254,15 +3259,15 @@ void jacobian(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t9 = -s_shoulder_pan*s_base_yaw + c_shoulder_pan*c_base_yaw;
   const Pack t10 = -c_wrist_2*t9 + (t2*s_wrist_1 + t5*c_wrist_1)*s_wrist_2;
   const Pack t11 = k3*t9 - k4*t10;
-  const Pack t12 = t11 - k5*t0*c_shoulder_lift;
+  const Pack t12 = t11 - k5*c_shoulder_lift*t0;
   const Pack t13 = t8 + t12;
   const Pack t14 = t3 - t4;
   const Pack t15 = t1*s_wrist_1 - c_wrist_1*t14;
   const Pack t16 = t15*k1;
   const Pack t17 = k2*t1 + t16;
   const Pack t18 = t14*s_wrist_1 + c_wrist_1*t1;
-  const Pack t19 = -k4*t18*s_wrist_2;
-  const Pack t20 = k5*s_shoulder_lift + t17 + t19;
+  const Pack t19 = -k4*s_wrist_2*t18;
+  const Pack t20 = k5*s_shoulder_lift + t19 + t17;
   const Pack t21 = t17 + t19;
   const Pack t22 = t19 + t16;
   const Pack t23 = -t6*k1 + k4*t10;
@@ -3273,12 +3278,12 @@ void jacobian(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t28 = t26*k4 + k1*t27;
   const Pack t29 = t0*k3;
   const Pack t30 = (t24*k2 + t28) + t29;
-  const Pack t31 = k5*t9*c_shoulder_lift;
+  const Pack t31 = k5*c_shoulder_lift*t9;
   const Pack t32 = t30 + t31;
   const Pack t33 = -t9;
   store(J + 0 * stride, 1.0);  // (0, 0)
   store(J + 1 * stride, 0.0);  // (0, 1)
-  store(J + 2 * stride, -k0*s_base_yaw + t8 + t12);  // (0, 2)
+  store(J + 2 * stride, t8 - k0*s_base_yaw + t12);  // (0, 2)
   store(J + 3 * stride, t13);  // (0, 3)
   store(J + 4 * stride, -t20*t9);  // (0, 4)
   store(J + 5 * stride, -t21*t9);  // (0, 5)
@@ -3287,7 +3292,7 @@ void jacobian(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 8 * stride, 0.0);  // (0, 8)
   store(J + 9 * stride, 0.0);  // (1, 0)
   store(J + 10 * stride, 1.0);  // (1, 1)
-  store(J + 11 * stride, c_base_yaw*k0 + t30 + t31);  // (1, 2)
+  store(J + 11 * stride, c_base_yaw*k0 + t31 + t30);  // (1, 2)
   store(J + 12 * stride, t32);  // (1, 3)
   store(J + 13 * stride, -t20*t0);  // (1, 4)
   store(J + 14 * stride, -t0*t21);  // (1, 5)
@@ -3389,14 +3394,14 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t19 = t18*k2 + k3*t10;
   const Pack t20 = t8*k4;
   const Pack t21 = (t6*k1 + t19) + t20;
-  const Pack t22 = k5*t0*c_shoulder_lift;
-  const Pack t23 = c_base_yaw*k0 + t21 + t22;
+  const Pack t22 = k5*c_shoulder_lift*t0;
+  const Pack t23 = c_base_yaw*k0 + t22 + t21;
   const Pack t24 = k3*t16;
   const Pack t25 = t24 + t13*k1;
   const Pack t26 = -c_wrist_2*t0 + t14*s_wrist_2;
   const Pack t27 = k4*t0 - k2*t26;
-  const Pack t28 = t27 - k5*t8*c_shoulder_lift;
-  const Pack t29 = -k0*s_base_yaw + t25 + t28;
+  const Pack t28 = t27 - k5*c_shoulder_lift*t8;
+  const Pack t29 = t25 - k0*s_base_yaw + t28;
   const Pack t30 = t21 + t22;
   const Pack t31 = t25 + t28;
   const Pack t32 = t0*t11 + t8*t17;
@@ -3463,8 +3468,8 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 31 * stride, t57);  // (3, 4)
   store(J + 32 * stride, t57);  // (3, 5)
   store(J + 33 * stride, t57);  // (3, 6)
-  store(J + 34 * stride, -(t11*t10 - t16*t17 + t33*t41));  // (3, 7)
-  store(J + 35 * stride, -(t17*t26 + t18*t11 - t37*t41));  // (3, 8)
+  store(J + 34 * stride, -(t11*t10 + t33*t41 - t16*t17));  // (3, 7)
+  store(J + 35 * stride, -(t17*t26 - t37*t41 + t18*t11));  // (3, 8)
   store(J + 36 * stride, 0.0);  // (4, 0)
   store(J + 37 * stride, 0.0);  // (4, 1)
   store(J + 38 * stride, t58);  // (4, 2)
@@ -3472,7 +3477,7 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 40 * stride, t59);  // (4, 4)
   store(J + 41 * stride, t59);  // (4, 5)
   store(J + 42 * stride, t59);  // (4, 6)
-  store(J + 43 * stride, -(-t51*t10 + t33*t54 + t16*t52));  // (4, 7)
+  store(J + 43 * stride, -(t33*t54 - t51*t10 + t16*t52));  // (4, 7)
   store(J + 44 * stride, t37*t54 + t52*t26 + t18*t51);  // (4, 8)
   store(J + 45 * stride, 0.0);  // (5, 0)
   store(J + 46 * stride, 0.0);  // (5, 1)
@@ -3532,7 +3537,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t12 = s_shoulder_lift*s_elbow;
   const Pack t13 = t3*(-t11 + t12);
   const Pack t14 = t13*k2;
-  const Pack t15 = -k1*t3*c_shoulder_lift;
+  const Pack t15 = -k1*c_shoulder_lift*t3;
   const Pack t16 = t14 + t15;
   const Pack t17 = s_shoulder_lift*c_elbow + c_shoulder_lift*s_elbow;
   const Pack t18 = k2*t17;
@@ -3572,8 +3577,8 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t52 = -t51*s_wrist_2;
   const Pack t53 = t41 - k5*t50;
   const Pack t54 = t53 + t30;
-  const Pack t55 = -k5*t51*s_wrist_2;
-  const Pack t56 = t8 + t44 + t55;
+  const Pack t55 = -k5*s_wrist_2*t51;
+  const Pack t56 = t8 + t55 + t44;
   const Pack t57 = t44 + t55;
   const Pack t58 = t55 + t43;
   const Pack t59 = -t38*k4 + k5*t50;
@@ -3907,7 +3912,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 323 * stride, 0.0);  // forearm (5, 8)
   store(J + 324 * stride, 1.0);  // wrist_1 (0, 0)
   store(J + 325 * stride, 0.0);  // wrist_1 (0, 1)
-  store(J + 326 * stride, -(-t13*k2 + t7 + t0));  // wrist_1 (0, 2)
+  store(J + 326 * stride, -(t7 + t0 - t13*k2));  // wrist_1 (0, 2)
   store(J + 327 * stride, t16);  // wrist_1 (0, 3)
   store(J + 328 * stride, t20);  // wrist_1 (0, 4)
   store(J + 329 * stride, t21);  // wrist_1 (0, 5)
@@ -3928,7 +3933,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 344 * stride, 0.0);  // wrist_1 (2, 2)
   store(J + 345 * stride, 0.0);  // wrist_1 (2, 3)
   store(J + 346 * stride, t25*t4 - t16*t3);  // wrist_1 (2, 4)
-  store(J + 347 * stride, t23*t4*k2 - t3*t13*k2);  // wrist_1 (2, 5)
+  store(J + 347 * stride, t23*(t4*k2) - t3*k2*t13);  // wrist_1 (2, 5)
   store(J + 348 * stride, 0.0);  // wrist_1 (2, 6)
   store(J + 349 * stride, 0.0);  // wrist_1 (2, 7)
   store(J + 350 * stride, 0.0);  // wrist_1 (2, 8)
@@ -4091,7 +4096,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 507 * stride, 0.0);  // tool0 (2, 3)
   store(J + 508 * stride, t4*t62 - t3*t54);  // tool0 (2, 4)
   store(J + 509 * stride, -(-t4*t61 + t3*(t53 + t29)));  // tool0 (2, 5)
-  store(J + 510 * stride, -(t3*(t53 + t28) - t4*(t60 + t32 + t46)));  // tool0 (2, 6)
+  store(J + 510 * stride, -(t3*(t53 + t28) - t4*(t60 + (t32 + t46))));  // tool0 (2, 6)
   store(J + 511 * stride, t38*t63 + t59*t36);  // tool0 (2, 7)
   store(J + 512 * stride, 0.0);  // tool0 (2, 8)
   store(J + 513 * stride, 0.0);  // tool0 (3, 0)
@@ -4194,9 +4199,9 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t32 = t28*s_wrist_1 + t16*c_wrist_1;
   const Pack t33 = t15*k2;
   const Pack t34 = t33 + t21;
-  const Pack t35 = -t16*k2 + t18 + t2;
+  const Pack t35 = t18 + t2 - t16*k2;
   const Pack t36 = t16*k2;
-  const Pack t37 = -k1*t1*c_shoulder_lift;
+  const Pack t37 = -k1*c_shoulder_lift*t1;
   const Pack t38 = t36 + t37;
   const Pack t39 = t33 + t20;
   const Pack t40 = k2*t25;
@@ -4209,7 +4214,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t47 = t0*t41;
   const Pack t48 = t40*t0;
   const Pack t49 = t40*t1;
-  const Pack t50 = t15*t0*k2 - t1*t16*k2;
+  const Pack t50 = t15*(t0*k2) - t1*k2*t16;
   const Pack t51 = t15*s_wrist_1 + t27*c_wrist_1;
   const Pack t52 = -c_wrist_1*t28 + t16*s_wrist_1;
   const Pack t53 = t47*t51;
@@ -4241,7 +4246,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t79 = t64*t0 - t1*t63;
   const Pack t80 = -t78;
   const Pack t81 = -t0*t77 + t1*t76;
-  const Pack t82 = t76*t51 - t52*t77 - t55*t78;
+  const Pack t82 = t76*t51 - t55*t78 - t52*t77;
   const Pack t83 = t61 + t60;
   const Pack t84 = c_wrist_3*t63 + s_wrist_3*t51;
   const Pack t85 = -t84;
@@ -4273,10 +4278,10 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t111 = -t100;
   const Pack t112 = -t1*t84 + t0*t86;
   const Pack t113 = t52*t86 - t55*t100 - t84*t51;
-  const Pack t114 = -t86*t77 - t76*t84 + t78*t100;
+  const Pack t114 = t78*t100 - t86*t77 - t76*t84;
   const Pack t115 = -t110;
   const Pack t116 = t1*t108 - t0*t109;
-  const Pack t117 = -t55*t110 + t108*t51 - t52*t109;
+  const Pack t117 = t108*t51 - t55*t110 - t52*t109;
   const Pack t118 = t78*t110 + t109*t77 + t76*t108;
   const Pack t119 = t76*t76 + t78*t78 + t77*t77;
   const Pack t120 = t88 - k5*t77;
@@ -4287,8 +4292,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t125 = t123 + t20;
   const Pack t126 = t120 + t67;
   const Pack t127 = t0*t125 - t1*t126;
-  const Pack t128 = -k5*t43*s_wrist_2;
-  const Pack t129 = t22 + t96 + t128;
+  const Pack t128 = -k5*s_wrist_2*t43;
+  const Pack t129 = t22 + t128 + t96;
   const Pack t130 = t129*t1;
   const Pack t131 = t129*t0;
   const Pack t132 = -t0*t123 + t1*(t120 + t66);
@@ -4298,7 +4303,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t136 = t128 + t95;
   const Pack t137 = t136*t0;
   const Pack t138 = t1*t136;
-  const Pack t139 = t1*(t120 + t65) - t0*(t122 + t69 + t90);
+  const Pack t139 = t1*(t120 + t65) - t0*(t122 + (t69 + t90));
   const Pack t140 = -t52*k4 + k5*t77;
   const Pack t141 = t55*t140 + t52*t136;
   const Pack t142 = t122 + t90;
@@ -4578,7 +4583,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 271 * stride, -t16);  // forearm (0, 1)
   store(J + 272 * stride, -t15*t19 - t16*t21);  // forearm (0, 2)
   store(J + 273 * stride, -t15*t18 - t16*t20);  // forearm (0, 3)
-  store(J + 274 * stride, t16*t23 + t24*t25 - t26*t15);  // forearm (0, 4)
+  store(J + 274 * stride, t16*t23 - t26*t15 + t24*t25);  // forearm (0, 4)
   store(J + 275 * stride, 0.0);  // forearm (0, 5)
   store(J + 276 * stride, 0.0);  // forearm (0, 6)
   store(J + 277 * stride, 0.0);  // forearm (0, 7)
@@ -4587,7 +4592,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 280 * stride, -t28);  // forearm (1, 1)
   store(J + 281 * stride, t19*t27 - t28*t21);  // forearm (1, 2)
   store(J + 282 * stride, -t28*t20 + t18*t27);  // forearm (1, 3)
-  store(J + 283 * stride, t28*t23 + t24*t14 + t26*t27);  // forearm (1, 4)
+  store(J + 283 * stride, t28*t23 + t26*t27 + t24*t14);  // forearm (1, 4)
   store(J + 284 * stride, 0.0);  // forearm (1, 5)
   store(J + 285 * stride, 0.0);  // forearm (1, 6)
   store(J + 286 * stride, 0.0);  // forearm (1, 7)
@@ -4632,7 +4637,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 325 * stride, -t32);  // wrist_1 (0, 1)
   store(J + 326 * stride, -t32*t34 + t31*t35);  // wrist_1 (0, 2)
   store(J + 327 * stride, -t38*t31 - t39*t32);  // wrist_1 (0, 3)
-  store(J + 328 * stride, t32*t42 + t43*t46 + t47*t31);  // wrist_1 (0, 4)
+  store(J + 328 * stride, t32*t42 + t47*t31 + t43*t46);  // wrist_1 (0, 4)
   store(J + 329 * stride, t31*t48 + t49*t32 + t43*t50);  // wrist_1 (0, 5)
   store(J + 330 * stride, 0.0);  // wrist_1 (0, 6)
   store(J + 331 * stride, 0.0);  // wrist_1 (0, 7)
@@ -4642,7 +4647,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 335 * stride, t35*t51 + t52*t34);  // wrist_1 (1, 2)
   store(J + 336 * stride, t52*t39 - t38*t51);  // wrist_1 (1, 3)
   store(J + 337 * stride, t53 - t54 - t55*t46);  // wrist_1 (1, 4)
-  store(J + 338 * stride, -t55*t50 - t56 + t57);  // wrist_1 (1, 5)
+  store(J + 338 * stride, t57 - (t55*t50 + t56));  // wrist_1 (1, 5)
   store(J + 339 * stride, 0.0);  // wrist_1 (1, 6)
   store(J + 340 * stride, 0.0);  // wrist_1 (1, 7)
   store(J + 341 * stride, 0.0);  // wrist_1 (1, 8)
@@ -4695,8 +4700,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 388 * stride, t77);  // wrist_2 (1, 1)
   store(J + 389 * stride, t71*t77 + t76*t68);  // wrist_2 (1, 2)
   store(J + 390 * stride, t72*t77 + t76*t67);  // wrist_2 (1, 3)
-  store(J + 391 * stride, -t47*t76 - t42*t77 + t78*t73);  // wrist_2 (1, 4)
-  store(J + 392 * stride, -t76*t48 - t49*t77 - t78*t75);  // wrist_2 (1, 5)
+  store(J + 391 * stride, t78*t73 - (t47*t76 + t42*t77));  // wrist_2 (1, 4)
+  store(J + 392 * stride, -(t76*t48 + t49*t77 + t78*t75));  // wrist_2 (1, 5)
   store(J + 393 * stride, 0.0);  // wrist_2 (1, 6)
   store(J + 394 * stride, 0.0);  // wrist_2 (1, 7)
   store(J + 395 * stride, 0.0);  // wrist_2 (1, 8)
@@ -4705,7 +4710,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 398 * stride, t68*t51 - t52*t71);  // wrist_2 (2, 2)
   store(J + 399 * stride, t67*t51 - t72*t52);  // wrist_2 (2, 3)
   store(J + 400 * stride, t54 - t53 - t55*t73);  // wrist_2 (2, 4)
-  store(J + 401 * stride, t55*t75 + t56 - t57);  // wrist_2 (2, 5)
+  store(J + 401 * stride, t55*t75 + (t56 - t57));  // wrist_2 (2, 5)
   store(J + 402 * stride, 0.0);  // wrist_2 (2, 6)
   store(J + 403 * stride, 0.0);  // wrist_2 (2, 7)
   store(J + 404 * stride, 0.0);  // wrist_2 (2, 8)
@@ -4749,8 +4754,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 442 * stride, t109);  // wrist_3 (1, 1)
   store(J + 443 * stride, t108*t89 + t92*t109);  // wrist_3 (1, 2)
   store(J + 444 * stride, t93*t108 + t94*t109);  // wrist_3 (1, 3)
-  store(J + 445 * stride, -t98*t109 - t108*t99 + t110*t101);  // wrist_3 (1, 4)
-  store(J + 446 * stride, -t104*t108 - t103*t110 - t102*t109);  // wrist_3 (1, 5)
+  store(J + 445 * stride, t110*t101 - (t98*t109 + t108*t99));  // wrist_3 (1, 4)
+  store(J + 446 * stride, -(t104*t108 + t103*t110 + t102*t109));  // wrist_3 (1, 5)
   store(J + 447 * stride, t110*t107 - t105*t109 - t106*t108);  // wrist_3 (1, 6)
   store(J + 448 * stride, 0.0);  // wrist_3 (1, 7)
   store(J + 449 * stride, 0.0);  // wrist_3 (1, 8)
@@ -4758,9 +4763,9 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 451 * stride, t77);  // wrist_3 (2, 1)
   store(J + 452 * stride, t76*t89 + t92*t77);  // wrist_3 (2, 2)
   store(J + 453 * stride, t93*t76 + t94*t77);  // wrist_3 (2, 3)
-  store(J + 454 * stride, -t76*t99 + t78*t101 - t98*t77);  // wrist_3 (2, 4)
-  store(J + 455 * stride, -t78*t103 - t104*t76 - t102*t77);  // wrist_3 (2, 5)
-  store(J + 456 * stride, -t105*t77 - t106*t76 + t78*t107);  // wrist_3 (2, 6)
+  store(J + 454 * stride, t78*t101 - (t76*t99 + t98*t77));  // wrist_3 (2, 4)
+  store(J + 455 * stride, -(t78*t103 + (t104*t76 + t102*t77)));  // wrist_3 (2, 5)
+  store(J + 456 * stride, t78*t107 - (t105*t77 + t106*t76));  // wrist_3 (2, 6)
   store(J + 457 * stride, 0.0);  // wrist_3 (2, 7)
   store(J + 458 * stride, 0.0);  // wrist_3 (2, 8)
   store(J + 459 * stride, 0.0);  // wrist_3 (3, 0)
@@ -4794,8 +4799,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 487 * stride, t87);  // tool0 (0, 1)
   store(J + 488 * stride, -t121*t84 - t86*t124);  // tool0 (0, 2)
   store(J + 489 * stride, -t86*t125 - t84*t126);  // tool0 (0, 3)
-  store(J + 490 * stride, -t127*t100 + t86*t130 + t131*t84);  // tool0 (0, 4)
-  store(J + 491 * stride, t132*t100 + t134*t86 + t84*t135);  // tool0 (0, 5)
+  store(J + 490 * stride, t86*t130 + t131*t84 - t127*t100);  // tool0 (0, 4)
+  store(J + 491 * stride, t132*t100 + (t134*t86 + t84*t135));  // tool0 (0, 5)
   store(J + 492 * stride, t84*t137 + t138*t86 + t139*t100);  // tool0 (0, 6)
   store(J + 493 * stride, t141*t84 - t100*t143 + t144*t86);  // tool0 (0, 7)
   store(J + 494 * stride, 0.0);  // tool0 (0, 8)
@@ -4803,19 +4808,19 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 496 * stride, t109);  // tool0 (1, 1)
   store(J + 497 * stride, t108*t121 + t124*t109);  // tool0 (1, 2)
   store(J + 498 * stride, t125*t109 + t108*t126);  // tool0 (1, 3)
-  store(J + 499 * stride, -t127*t110 - t131*t108 - t130*t109);  // tool0 (1, 4)
-  store(J + 500 * stride, t132*t110 - t134*t109 - t108*t135);  // tool0 (1, 5)
-  store(J + 501 * stride, t139*t110 - t138*t109 - t108*t137);  // tool0 (1, 6)
-  store(J + 502 * stride, -t108*t141 - t110*t143 - t144*t109);  // tool0 (1, 7)
+  store(J + 499 * stride, -(t127*t110 + (t131*t108 + t130*t109)));  // tool0 (1, 4)
+  store(J + 500 * stride, t132*t110 - (t134*t109 + t108*t135));  // tool0 (1, 5)
+  store(J + 501 * stride, t139*t110 - (t138*t109 + t108*t137));  // tool0 (1, 6)
+  store(J + 502 * stride, -(t108*t141 + t110*t143 + t144*t109));  // tool0 (1, 7)
   store(J + 503 * stride, 0.0);  // tool0 (1, 8)
   store(J + 504 * stride, t76);  // tool0 (2, 0)
   store(J + 505 * stride, t77);  // tool0 (2, 1)
   store(J + 506 * stride, t76*t121 + t124*t77);  // tool0 (2, 2)
   store(J + 507 * stride, t125*t77 + t76*t126);  // tool0 (2, 3)
-  store(J + 508 * stride, -t130*t77 - t76*t131 - t78*t127);  // tool0 (2, 4)
-  store(J + 509 * stride, t132*t78 - t76*t135 - t134*t77);  // tool0 (2, 5)
-  store(J + 510 * stride, -t76*t137 - t138*t77 + t78*t139);  // tool0 (2, 6)
-  store(J + 511 * stride, -t144*t77 - t76*t141 - t78*t143);  // tool0 (2, 7)
+  store(J + 508 * stride, -(t130*t77 + t76*t131 + t78*t127));  // tool0 (2, 4)
+  store(J + 509 * stride, t132*t78 - (t76*t135 + t134*t77));  // tool0 (2, 5)
+  store(J + 510 * stride, t78*t139 - (t76*t137 + t138*t77));  // tool0 (2, 6)
+  store(J + 511 * stride, -(t144*t77 + t76*t141 + t78*t143));  // tool0 (2, 7)
   store(J + 512 * stride, 0.0);  // tool0 (2, 8)
   store(J + 513 * stride, 0.0);  // tool0 (3, 0)
   store(J + 514 * stride, 0.0);  // tool0 (3, 1)
@@ -4891,7 +4896,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t2 = s_shoulder_pan*qd_3;
   const Pack t3 = qd_2*s_base_yaw;
   const Pack t4 = c_base_yaw*qd_2;
-  const Pack t5 = -t1*s_base_yaw - c_base_yaw*t2 - c_shoulder_pan*t3 - s_shoulder_pan*t4;
+  const Pack t5 = -(t1*s_base_yaw + c_base_yaw*t2 + (c_shoulder_pan*t3 + s_shoulder_pan*t4));
   const Pack t6 = c_wrist_2*qd_7;
   const Pack t7 = s_shoulder_pan*c_base_yaw + c_shoulder_pan*s_base_yaw;
   const Pack t8 = s_shoulder_lift*c_elbow + c_shoulder_lift*s_elbow;
@@ -4909,21 +4914,21 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t20 = t19*c_elbow;
   const Pack t21 = qd_4*c_shoulder_lift;
   const Pack t22 = t21*s_elbow;
-  const Pack t23 = -t2*s_base_yaw + c_shoulder_pan*t4 + c_base_yaw*t1 - s_shoulder_pan*t3;
-  const Pack t24 = t7*(t16 + t18 + t20 + t22) + t23*t12;
+  const Pack t23 = c_shoulder_pan*t4 - t2*s_base_yaw + (c_base_yaw*t1 - s_shoulder_pan*t3);
+  const Pack t24 = t7*(t16 + t18 + (t20 + t22)) + t23*t12;
   const Pack t25 = c_wrist_1*qd_6;
-  const Pack t26 = -t19*s_elbow + t21*c_elbow + c_shoulder_lift*t15 - t17*s_shoulder_lift;
+  const Pack t26 = t21*c_elbow - t19*s_elbow + (c_shoulder_lift*t15 - t17*s_shoulder_lift);
   const Pack t27 = t7*t26 + t23*t8;
   const Pack t28 = qd_6*s_wrist_1;
   const Pack t29 = qd_7*s_wrist_2;
   const Pack t30 = -s_shoulder_pan*s_base_yaw + c_shoulder_pan*c_base_yaw;
-  const Pack t31 = -c_wrist_2*t5 + t6*t14 + (t24*c_wrist_1 + t25*t9 + t27*s_wrist_1 - t13*t28)*s_wrist_2 + t29*t30;
+  const Pack t31 = t29*t30 - c_wrist_2*t5 + t6*t14 + (t24*c_wrist_1 + (t25*t9 - t13*t28) + t27*s_wrist_1)*s_wrist_2;
   const Pack t32 = -t31*k1;
-  const Pack t33 = t28*t9 - t27*c_wrist_1 + t25*t13 + t24*s_wrist_1;
+  const Pack t33 = t28*t9 + t25*t13 - t27*c_wrist_1 + t24*s_wrist_1;
   const Pack t34 = k3*t33 + k4*t5;
   const Pack t35 = t24*k2 + t34;
   const Pack t36 = -k5*c_shoulder_lift;
-  const Pack t37 = t35 + (t36*t23 + k5*t7*t19);
+  const Pack t37 = t35 + (t36*t23 + k5*t19*t7);
   const Pack t38 = c_base_yaw*t0 + t32 + t37;
   const Pack t39 = t32 + t37;
   const Pack t40 = t10 - t11;
@@ -4931,17 +4936,17 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t42 = t41*k3;
   const Pack t43 = k2*t8 + t42;
   const Pack t44 = t40*s_wrist_1 + c_wrist_1*t8;
-  const Pack t45 = -k1*t44*s_wrist_2;
-  const Pack t46 = k5*s_shoulder_lift + t43 + t45;
+  const Pack t45 = -k1*s_wrist_2*t44;
+  const Pack t46 = k5*s_shoulder_lift + t45 + t43;
   const Pack t47 = k5*c_shoulder_lift;
   const Pack t48 = t6*t44;
-  const Pack t49 = -t16 - t22 - t18 - t20;
+  const Pack t49 = -(t16 + t22 + (t18 + t20));
   const Pack t50 = (t25*t40 - t28*t8 + t49*s_wrist_1 + c_wrist_1*t26)*s_wrist_2;
   const Pack t51 = -(t48 + t50)*k1;
-  const Pack t52 = t26*s_wrist_1 + t25*t8 - c_wrist_1*t49 + t28*t40;
+  const Pack t52 = t26*s_wrist_1 + (t25*t8 + t28*t40) - c_wrist_1*t49;
   const Pack t53 = t52*k3;
   const Pack t54 = t26*k2 + t53;
-  const Pack t55 = qd_4*t47 + t51 + t54;
+  const Pack t55 = qd_4*t47 + t54 + t51;
   const Pack t56 = -t46*t5 - t30*t55;
   const Pack t57 = t43 + t45;
   const Pack t58 = t51 + t54;
@@ -4953,20 +4958,20 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t64 = -t33*k3 + t31*k1;
   const Pack t65 = -c_wrist_2*t30 + t14*s_wrist_2;
   const Pack t66 = -t63*k3 + k1*t65;
-  const Pack t67 = t61*t63 + t33*t60 + t41*t64 + t52*t66;
+  const Pack t67 = t61*t63 + (t33*t60 + t52*t66) + t41*t64;
   const Pack t68 = t40*t5 + t49*t30;
   const Pack t69 = t30*t8;
   const Pack t70 = t8*t5 + t26*t30;
   const Pack t71 = t30*t40;
-  const Pack t72 = t68*s_wrist_1 - t69*t28 + c_wrist_1*t70 + t25*t71;
+  const Pack t72 = t68*s_wrist_1 + (t25*t71 - t69*t28) + c_wrist_1*t70;
   const Pack t73 = k3*t72;
   const Pack t74 = t73 + k4*t23;
-  const Pack t75 = (t47*t5 - k5*t30*t19) + t74;
+  const Pack t75 = (t47*t5 - k5*t19*t30) + t74;
   const Pack t76 = t69*s_wrist_1 - t71*c_wrist_1;
-  const Pack t77 = -t29*t7 + (t71*t28 + t70*s_wrist_1 + t25*t69 - c_wrist_1*t68)*s_wrist_2 + t23*c_wrist_2 + t6*t76;
+  const Pack t77 = t23*c_wrist_2 - t29*t7 + t6*t76 + (t71*t28 + t25*t69 + t70*s_wrist_1 - c_wrist_1*t68)*s_wrist_2;
   const Pack t78 = k1*t77;
   const Pack t79 = t78 + k2*t68;
-  const Pack t80 = t75 + t79 + t0*s_base_yaw;
+  const Pack t80 = t75 + t0*s_base_yaw + t79;
   const Pack t81 = t75 + t79;
   const Pack t82 = -t7*t55 - t46*t23;
   const Pack t83 = -t7*t58 - t23*t57;
@@ -4974,16 +4979,16 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t85 = t73 + t78;
   const Pack t86 = t71*s_wrist_1 + t69*c_wrist_1;
   const Pack t87 = (t7*c_wrist_2 + t76*s_wrist_2)*k1 + k3*t86;
-  const Pack t88 = -t41*t85 + t61*t86 + t60*t72 - t52*t87;
+  const Pack t88 = t61*t86 + (t60*t72 - t52*t87) - t41*t85;
   const Pack t89 = k3*t63;
   const Pack t90 = t89 + t13*k2;
   const Pack t91 = k4*t30 - k1*t65;
   const Pack t92 = t71*k2 + t87;
   const Pack t93 = t7*k4;
-  const Pack t94 = t81*t30 - t7*t39 - t23*(t36*t7 + t90 + t91) + t5*(t92 + t93 + t30*t47);
-  const Pack t95 = (t90 + t91)*t23 + t7*(t35 + t32) - (t74 + t79)*t30 - (t92 + t93)*t5;
-  const Pack t96 = (t89 + t91)*t23 + t7*(t32 + t34) - t30*(t78 + t74) - (t87 + t93)*t5;
-  const Pack t97 = t33*t87 + t64*t86 + t66*t72 + t63*t85;
+  const Pack t94 = t81*t30 + (t5*(t92 + (t93 + t30*t47)) - t23*(t36*t7 + t90 + t91)) - t7*t39;
+  const Pack t95 = (t90 + t91)*t23 - (t92 + t93)*t5 + t7*(t35 + t32) - (t74 + t79)*t30;
+  const Pack t96 = (t89 + t91)*t23 - (t87 + t93)*t5 + t7*(t32 + t34) - t30*(t78 + t74);
+  const Pack t97 = t33*t87 + t66*t72 + t64*t86 + t63*t85;
   const Pack t98 = -t5;
   const Pack t99 = -t48 - t50;
   store(Jd + 0 * stride, 0.0);  // (0, 0)
@@ -5040,11 +5045,11 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   store(Jd + 51 * stride, 0.0);  // (5, 6)
   store(Jd + 52 * stride, t52);  // (5, 7)
   store(Jd + 53 * stride, t99);  // (5, 8)
-  store(Jdqd + 0 * stride, qd_2*t38 + qd_4*t56 - t67*qd_7 + qd_6*t62 + t39*qd_3 + qd_5*t59);  // v_x
-  store(Jdqd + 1 * stride, qd_5*t83 + t84*qd_6 + t80*qd_2 - t88*qd_7 + t81*qd_3 + qd_4*t82);  // v_y
-  store(Jdqd + 2 * stride, qd_7*t97 + qd_4*t94 - qd_6*t96 - qd_5*t95);  // v_z
+  store(Jdqd + 0 * stride, qd_2*t38 + qd_5*t59 + (qd_4*t56 + qd_6*t62 + t39*qd_3) - t67*qd_7);  // v_x
+  store(Jdqd + 1 * stride, qd_5*t83 + t84*qd_6 + qd_4*t82 + (t80*qd_2 + t81*qd_3) - t88*qd_7);  // v_y
+  store(Jdqd + 2 * stride, qd_7*t97 - qd_6*t96 - qd_5*t95 + qd_4*t94);  // v_z
   store(Jdqd + 3 * stride, t23*(qd_5 + qd_4 + qd_6) + t72*qd_7 + qd_8*t77);  // w_x
-  store(Jdqd + 4 * stride, -t33*qd_7 + (-qd_5 - qd_6 - qd_4)*t5 + t31*qd_8);  // w_y
+  store(Jdqd + 4 * stride, t31*qd_8 - (t33*qd_7 + (qd_5 + qd_6 + qd_4)*t5));  // w_y
   store(Jdqd + 5 * stride, t52*qd_7 + t99*qd_8);  // w_z
 }
 }  // namespace block
@@ -5098,7 +5103,7 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack t5 = t1*s_elbow + k3 + t3*c_elbow;
   const Pack t6 = t4*s_shoulder_lift - t5*c_shoulder_lift;
   const Pack t7 = c_wrist_2*k1 + k5;
-  const Pack t8 = -c_shoulder_pan*t6 + k4 + s_shoulder_pan*t7;
+  const Pack t8 = k4 + s_shoulder_pan*t7 - c_shoulder_pan*t6;
   const Pack t9 = c_base_yaw*t8;
   const Pack t10 = s_shoulder_pan*t6 + c_shoulder_pan*t7;
   const Pack t11 = s_base_yaw*t10;
@@ -5120,7 +5125,7 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack t27 = t16*t19;
   const Pack t28 = t27*s_wrist_1 + t26*c_wrist_1;
   const Pack t29 = t23*s_wrist_1 + c_wrist_1*t19;
-  store(com + 0 * stride, (t9 + t11 + k6*q_0)*k7);  // x
+  store(com + 0 * stride, (t9 + k6*q_0 + t11)*k7);  // x
   store(com + 1 * stride, (k6*q_1 - t12 + t13)*k7);  // y
   store(com + 2 * stride, (k8 + t14 + t15)*k7);  // z
   store(J + 0 * stride, 1.0);  // (0, 0)
@@ -5260,7 +5265,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t11 = c_base_yaw*t10;
   const Pack t12 = c_shoulder_pan*t8;
   const Pack t13 = s_shoulder_pan*t9;
-  const Pack t14 = -t12 + k6 + t13;
+  const Pack t14 = k6 + t13 - t12;
   const Pack t15 = s_base_yaw*t14;
   const Pack t16 = t11 - t15;
   const Pack t17 = s_shoulder_pan*c_base_yaw + c_shoulder_pan*s_base_yaw;
@@ -5302,9 +5307,9 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t53 = k9 + c_wrist_2*k10;
   const Pack t54 = (k11*c_wrist_2 + k12)*s_wrist_2;
   const Pack t55 = t53*c_wrist_1 + t54*s_wrist_1;
-  const Pack t56 = t53*s_wrist_1 - t54*c_wrist_1 + c_wrist_2*k13 + k14;
+  const Pack t56 = t53*s_wrist_1 + (c_wrist_2*k13 + k14) - t54*c_wrist_1;
   const Pack t57 = -c_elbow*t55 + t56*s_elbow;
-  const Pack t58 = t55*s_elbow + k15 + t56*c_elbow + k16*c_wrist_2;
+  const Pack t58 = t55*s_elbow + (k15 + k16*c_wrist_2) + t56*c_elbow;
   const Pack t59 = t57*c_shoulder_lift + t58*s_shoulder_lift;
   const Pack t60 = k7 + c_wrist_2*k8 + t59;
   const Pack t61 = t12 - t13;
@@ -5319,28 +5324,28 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t70 = t65 + k25;
   const Pack t71 = t63*s_wrist_1;
   const Pack t72 = c_wrist_1*t70 + t71;
-  const Pack t73 = t62 + t69*c_wrist_1 - t72*s_wrist_1;
+  const Pack t73 = t62 - t72*s_wrist_1 + t69*c_wrist_1;
   const Pack t74 = -t71 + c_wrist_1*t68;
   const Pack t75 = t64 - t70*s_wrist_1;
-  const Pack t76 = -c_wrist_1*t74 + t75*s_wrist_1 + k26;
+  const Pack t76 = t75*s_wrist_1 + k26 - c_wrist_1*t74;
   const Pack t77 = t73*c_elbow - t76*s_elbow;
   const Pack t78 = -(k27*s_wrist_1 + c_wrist_1*t0)*k28;
   const Pack t79 = c_wrist_1*t72 + t78 + t69*s_wrist_1;
   const Pack t80 = c_wrist_1*t75 + t62 + t74*s_wrist_1;
   const Pack t81 = t79*c_elbow + t80*s_elbow;
   const Pack t82 = t4*k29;
-  const Pack t83 = -t77*c_elbow + t81*s_elbow + t82;
+  const Pack t83 = t82 - t77*c_elbow + t81*s_elbow;
   const Pack t84 = t76*c_elbow + t73*s_elbow;
   const Pack t85 = t80*c_elbow - t79*s_elbow;
   const Pack t86 = k30 + t84*c_elbow + t85*s_elbow;
   const Pack t87 = -t83*s_shoulder_lift + t86*c_shoulder_lift;
   const Pack t88 = (t5 + t6)*k31;
   const Pack t89 = t88 + t81*c_elbow + t77*s_elbow;
-  const Pack t90 = -t85*c_elbow + t84*s_elbow + t82;
+  const Pack t90 = t82 - t85*c_elbow + t84*s_elbow;
   const Pack t91 = t89*s_shoulder_lift + t90*c_shoulder_lift;
-  const Pack t92 = t87*s_shoulder_lift + t91*c_shoulder_lift - k32*t8;
-  const Pack t93 = s_shoulder_pan*t60 + k17 - t61*k18 + c_shoulder_pan*t92 + t22*k33;
-  const Pack t94 = -s_shoulder_pan*t92 + t10*k18 + c_shoulder_pan*t60;
+  const Pack t92 = t87*s_shoulder_lift - k32*t8 + t91*c_shoulder_lift;
+  const Pack t93 = s_shoulder_pan*t60 + (k17 + t22*k33 - t61*k18) + c_shoulder_pan*t92;
+  const Pack t94 = t10*k18 + c_shoulder_pan*t60 - s_shoulder_pan*t92;
   const Pack t95 = k35 + t20 + t21;
   const Pack t96 = t95*k36;
   const Pack t97 = -k18 + t96;
@@ -5353,7 +5358,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t104 = -t101 + t103;
   const Pack t105 = t66*k24 + k23*t67;
   const Pack t106 = t78 + t105;
-  const Pack t107 = t88 + t106 + k38;
+  const Pack t107 = t88 + (t106 + k38);
   const Pack t108 = t58*c_shoulder_lift;
   const Pack t109 = t57*s_shoulder_lift;
   const Pack t110 = -t108 + t109;
@@ -5366,13 +5371,13 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t117 = -t116 + t96;
   const Pack t118 = -t41*k19 + t112;
   const Pack t119 = t100 + t118;
-  const Pack t120 = k19*t24 + t115 + k37;
+  const Pack t120 = k19*t24 + (t115 + k37);
   const Pack t121 = k40 + t105;
   const Pack t122 = t17*c_wrist_2 + t32*s_wrist_2;
-  const Pack t123 = -k41*t18 + t100 + t118;
+  const Pack t123 = t100 - k41*t18 + t118;
   const Pack t124 = c_base_yaw*k33;
   const Pack t125 = t124 + q_0;
-  const Pack t126 = t35 + t36 + k0*q_0;
+  const Pack t126 = t35 + k0*q_0 + t36;
   const Pack t127 = t126*k36;
   const Pack t128 = -t125 + t127;
   const Pack t129 = t108 - t109;
@@ -5383,7 +5388,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t134 = q_0 + t29*k19;
   const Pack t135 = t134 + t131;
   const Pack t136 = -c_wrist_2*t18 + t44*s_wrist_2;
-  const Pack t137 = t134 + t131 + t17*k41;
+  const Pack t137 = t134 + (t131 + t17*k41);
   const Pack t138 = t90*s_shoulder_lift - t89*c_shoulder_lift;
   const Pack t139 = t86*s_shoulder_lift + t83*c_shoulder_lift;
   const Pack t140 = -c_shoulder_lift*t138 - t139*s_shoulder_lift;
@@ -5399,37 +5404,37 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t150 = s_shoulder_pan*qd_3;
   const Pack t151 = qd_2*s_base_yaw;
   const Pack t152 = c_base_yaw*qd_2;
-  const Pack t153 = -t149*s_base_yaw - c_base_yaw*t150 - c_shoulder_pan*t151 - s_shoulder_pan*t152;
+  const Pack t153 = -(t149*s_base_yaw + c_base_yaw*t150 + (c_shoulder_pan*t151 + s_shoulder_pan*t152));
   const Pack t154 = qd_4*s_shoulder_lift;
   const Pack t155 = qd_4*c_shoulder_lift;
   const Pack t156 = qd_5*c_elbow;
   const Pack t157 = qd_5*s_elbow;
-  const Pack t158 = -t154*s_elbow + t155*c_elbow + c_shoulder_lift*t156 - t157*s_shoulder_lift;
+  const Pack t158 = t155*c_elbow - t154*s_elbow + (c_shoulder_lift*t156 - t157*s_shoulder_lift);
   const Pack t159 = t24*t153 + t158*t18;
   const Pack t160 = c_wrist_1*qd_6;
   const Pack t161 = s_shoulder_lift*t156;
   const Pack t162 = t155*s_elbow;
   const Pack t163 = t157*c_shoulder_lift;
   const Pack t164 = t154*c_elbow;
-  const Pack t165 = -t161 - t162 - t163 - t164;
+  const Pack t165 = -(t161 + t162 + (t163 + t164));
   const Pack t166 = t28*t153 + t165*t18;
-  const Pack t167 = t29*t148 + t159*s_wrist_1 + t160*t25 - c_wrist_1*t166;
+  const Pack t167 = t29*t148 + t160*t25 + t159*s_wrist_1 - c_wrist_1*t166;
   const Pack t168 = c_wrist_2*qd_7;
-  const Pack t169 = t166*s_wrist_1 - t25*t148 + c_wrist_1*t159 + t160*t29;
+  const Pack t169 = t166*s_wrist_1 + (t160*t29 - t25*t148) + c_wrist_1*t159;
   const Pack t170 = k1*t167 - k2*(t168*t31 + t169*s_wrist_2);
   const Pack t171 = qd_7*t0;
-  const Pack t172 = -t150*s_base_yaw + c_shoulder_pan*t152 + c_base_yaw*t149 - s_shoulder_pan*t151;
+  const Pack t172 = c_shoulder_pan*t152 - t150*s_base_yaw + (c_base_yaw*t149 - s_shoulder_pan*t151);
   const Pack t173 = k27*qd_6*s_wrist_1 + k2*(t160*s_wrist_2 + t168*s_wrist_1);
   const Pack t174 = t148*t0 + c_wrist_1*(-t168*k2 + k1*qd_6);
   const Pack t175 = t1*t156 - t3*t157 + t173*s_elbow + c_elbow*t174;
-  const Pack t176 = t3*t156 - t173*c_elbow + t1*t157 + t174*s_elbow;
+  const Pack t176 = t3*t156 + t1*t157 - t173*c_elbow + t174*s_elbow;
   const Pack t177 = t7*t154 + t4*t155 - t175*c_shoulder_lift + s_shoulder_lift*t176;
   const Pack t178 = t9*t153 - t18*t171 + t172*t8 + t177*t17;
   const Pack t179 = qd_7*s_wrist_2;
-  const Pack t180 = -t17*t168 - t172*s_wrist_2 + c_wrist_2*t167 - t179*t32;
+  const Pack t180 = c_wrist_2*t167 - (t17*t168 + t172*s_wrist_2 + t179*t32);
   const Pack t181 = k2*qd_7;
-  const Pack t182 = -t25*t174 + t1*t166 - t3*t159 + t29*t173;
-  const Pack t183 = -c_shoulder_pan*t171 + t149*t8 - t150*t9 + t177*s_shoulder_pan;
+  const Pack t182 = t29*t173 - t25*t174 + t1*t166 - t3*t159;
+  const Pack t183 = t149*t8 - (c_shoulder_pan*t171 + t150*t9) + t177*s_shoulder_pan;
   const Pack t184 = c_base_yaw*t183;
   const Pack t185 = t151*t10;
   const Pack t186 = t152*t14;
@@ -5437,38 +5442,39 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t188 = t150*t8;
   const Pack t189 = s_shoulder_pan*t171;
   const Pack t190 = t149*t9;
-  const Pack t191 = -t187 + t188 - t189 + t190;
+  const Pack t191 = t188 + (t190 - t189) - t187;
   const Pack t192 = t191*s_base_yaw;
-  const Pack t193 = t184 - t185 - t186 - t192;
-  const Pack t194 = c_shoulder_lift*t176 - t4*t154 + t175*s_shoulder_lift + t7*t155;
+  const Pack t193 = t184 - (t185 + t186) - t192;
+  const Pack t194 = c_shoulder_lift*t176 + (t7*t155 - t4*t154) + t175*s_shoulder_lift;
   const Pack t195 = t22*t153 + t194*t18;
   const Pack t196 = t17*t158 + t172*t24;
-  const Pack t197 = t17*(t161 + t163 + t164 + t162) + t172*t40;
-  const Pack t198 = t148*t42 - t196*c_wrist_1 + t160*t41 + t197*s_wrist_1;
-  const Pack t199 = t197*c_wrist_1 + t160*t42 + t196*s_wrist_1 - t41*t148;
+  const Pack t197 = t17*(t161 + t163 + (t164 + t162)) + t172*t40;
+  const Pack t198 = t148*t42 + t160*t41 - t196*c_wrist_1 + t197*s_wrist_1;
+  const Pack t199 = t197*c_wrist_1 + (t160*t42 - t41*t148) + t196*s_wrist_1;
   const Pack t200 = k2*(t168*t45 + t198*s_wrist_2) + k1*t199;
-  const Pack t201 = s_wrist_2*t153 - t179*t44 + t168*t18 + c_wrist_2*t199;
+  const Pack t201 = s_wrist_2*t153 + t168*t18 - t179*t44 + c_wrist_2*t199;
   const Pack t202 = s_base_yaw*t183 + t152*t10;
   const Pack t203 = c_base_yaw*t191 - t151*t14;
   const Pack t204 = t202 + t203;
   const Pack t205 = t172*t22 + t17*t194;
-  const Pack t206 = t41*t173 + t197*t1 + t42*t174 + t3*t196;
-  const Pack t207 = t17*t171 + t8*t153 + t177*t18 - t172*t9;
+  const Pack t206 = t41*t173 + t42*t174 + t197*t1 + t3*t196;
+  const Pack t207 = t17*t171 - t172*t9 + t8*t153 + t177*t18;
   const Pack t208 = t160*t28 - t148*t24 + t165*s_wrist_1 + c_wrist_1*t158;
-  const Pack t209 = t158*s_wrist_1 + t160*t24 - c_wrist_1*t165 + t148*t28;
+  const Pack t209 = t158*s_wrist_1 + (t160*t24 + t148*t28) - c_wrist_1*t165;
   const Pack t210 = k1*t208 + k2*(t209*s_wrist_2 + t50*t168);
   const Pack t211 = t3*t165 + t1*t158 + t28*t174 + t173*t24;
-  const Pack t212 = t192 + qd_1*k0 + t185 + t186 - t184;
-  const Pack t213 = -t179*t17 + t167*s_wrist_2 + t172*c_wrist_2 + t168*t32;
+  const Pack t212 = t192 + (qd_1*k0 + t185 + t186) - t184;
+  const Pack t213 = t172*c_wrist_2 - t179*t17 + t168*t32 + t167*s_wrist_2;
   const Pack t214 = -k29*t154;
-  const Pack t215 = c_base_yaw*qd_2*k33;
+  const Pack t215 = c_base_yaw*(qd_2*k33);
   const Pack t216 = (qd_1 + (t17*t214 + t172*t111)) + t215;
   const Pack t217 = -t197*k19;
-  const Pack t218 = -k41*t153 + t216 + t217;
+  const Pack t218 = t217 - k41*t153 + t216;
   const Pack t219 = qd_4*t111;
   const Pack t220 = t158*k19 + t219;
-  const Pack t221 = k42*(t201*t95 + c_wrist_2*(t49*t212 + t102*t208) + t47*t194) + k25*t169 + k20*t213
-      - k2*((t123*t208 + t218*t49)*c_wrist_2 + t120*t201 + t47*t220) + t179*(t49*(t102*k46 + t123*k2));
+  const Pack t221 = k42*(t201*t95 + t47*t194 + c_wrist_2*(t49*t212 + t102*t208))
+      + (k25*t169 + k20*t213 - k2*((t123*t208 + t218*t49)*c_wrist_2 + t47*t220 + t120*t201)
+         + t179*(t49*(t102*k46 + t123*k2)));
   const Pack t222 = t168*s_wrist_2;
   const Pack t223 = k47*t222;
   const Pack t224 = -(t2*t148 + c_wrist_1*(k27*qd_6 + t168*k2))*k28;
@@ -5477,14 +5483,14 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t227 = -t226*k48;
   const Pack t228 = t225 + t227;
   const Pack t229 = t179*k20;
-  const Pack t230 = (k12*qd_7 + t168*k11)*c_wrist_2 + t179*k50*s_wrist_2;
-  const Pack t231 = t179*k49 + t54*t148 + t229*s_wrist_1 - c_wrist_1*t230 + t53*t160;
+  const Pack t230 = (k12*qd_7 + t168*k11)*c_wrist_2 + t179*(k50*s_wrist_2);
+  const Pack t231 = t179*k49 + t229*s_wrist_1 + t53*t160 + t54*t148 - c_wrist_1*t230;
   const Pack t232 = t229*c_wrist_1 - t53*t148 + t54*t160 + t230*s_wrist_1;
-  const Pack t233 = -t172*t114 - t17*t228 - t211*t113 + t159*t55 - t206*t116 - t43*t219 + t29*t231
-      + (t206*t95 + t48*t212 + t194*t43 + t102*t211)*k36 + t56*t166 + t25*t232 - t216*t48;
-  const Pack t234 = t231*s_elbow + t157*t55 - t232*c_elbow + t156*t56;
+  const Pack t233 = t159*t55 + t56*t166 - (t172*t114 + t43*t219) - t17*t228 - t216*t48
+      + (t29*t231 + t25*t232 - t211*t113 - t206*t116) + (t206*t95 + t194*t43 + t102*t211 + t48*t212)*k36;
+  const Pack t234 = t231*s_elbow + (t157*t55 + t156*t56) - t232*c_elbow;
   const Pack t235 = s_shoulder_lift*t234;
-  const Pack t236 = t232*s_elbow + t156*t55 + k51*t179 - t157*t56 + t231*c_elbow;
+  const Pack t236 = t232*s_elbow + (t156*t55 + k51*t179 - t157*t56) + t231*c_elbow;
   const Pack t237 = t236*c_shoulder_lift;
   const Pack t238 = t58*t154;
   const Pack t239 = t57*t155;
@@ -5492,79 +5498,83 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t241 = qd_1 + t215;
   const Pack t242 = t240 - t241;
   const Pack t243 = t175*k31;
-  const Pack t244 = t243 + t225 + t227;
+  const Pack t244 = t243 + (t225 + t227);
   const Pack t245 = t216 + t217;
   const Pack t246 = t223 + t227;
-  const Pack t247 = t53*t169 - t121*t172 + t54*t167 - t245*t51 + t229*t31 - t46*t220 - t17*t246 - t119*t210 - t200*t120
-      + t32*t230 + (t102*t210 + t51*t212 + t200*t95 + t194*t46)*k36;
+  const Pack t247 = t53*t169 + (t229*t31 - (t121*t172 + t17*t246) + t32*t230 - t46*t220) + (t54*t167 - t245*t51)
+      - t119*t210 - t200*t120 + (t102*t210 + t194*t46 + t200*t95 + t51*t212)*k36;
   const Pack t248 = k23*qd_8;
   const Pack t249 = t179*k52;
-  const Pack t250 = k20*c_wrist_2*qd_7;
+  const Pack t250 = k20*qd_7*c_wrist_2;
   const Pack t251 = -t63*t148 + t250*c_wrist_1;
-  const Pack t252 = -t249*s_wrist_1 - t160*t70 + t251;
-  const Pack t253 = -k47*t226 + t249 + k48*t222;
+  const Pack t252 = t251 - (t249*s_wrist_1 + t160*t70);
+  const Pack t253 = t249 - k47*t226 + k48*t222;
   const Pack t254 = t250*s_wrist_1;
   const Pack t255 = t160*t63;
-  const Pack t256 = t253*c_wrist_1 - t254 - t255 - t148*t68;
-  const Pack t257 = t160*t75 + t252*s_wrist_1 - c_wrist_1*t256 + t148*t74;
+  const Pack t256 = t253*c_wrist_1 - (t254 + t255 + t148*t68);
+  const Pack t257 = t160*t75 + t252*s_wrist_1 + t148*t74 - c_wrist_1*t256;
   const Pack t258 = t173*k19;
   const Pack t259 = t160*t68 + t251 + t253*s_wrist_1;
-  const Pack t260 = t255 - t148*t70 + t254 + c_wrist_1*t249;
-  const Pack t261 = -t69*t148 - t160*t72 + t258 + t259*c_wrist_1 - t260*s_wrist_1;
-  const Pack t262 = -t257*s_elbow - t76*t156 - t73*t157 + t261*c_elbow;
-  const Pack t263 = t160*t74 + t258 + t256*s_wrist_1 + c_wrist_1*t252 - t148*t75;
-  const Pack t264 = t224 - t148*t72 + t69*t160 + c_wrist_1*t260 + t259*s_wrist_1;
-  const Pack t265 = t263*s_elbow + c_elbow*t264 + t80*t156 - t79*t157;
-  const Pack t266 = t243 + t77*t156 + t262*s_elbow - t81*t157 + t265*c_elbow;
-  const Pack t267 = -t79*t156 + t263*c_elbow - t264*s_elbow - t80*t157;
-  const Pack t268 = -t76*t157 + t73*t156 + t261*s_elbow + t257*c_elbow;
+  const Pack t260 = t255 + t254 - t148*t70 + c_wrist_1*t249;
+  const Pack t261 = t258 - t160*t72 - (t69*t148 + t260*s_wrist_1) + t259*c_wrist_1;
+  const Pack t262 = t261*c_elbow - (t257*s_elbow + (t76*t156 + t73*t157));
+  const Pack t263 = t160*t74 + c_wrist_1*t252 + (t258 - t148*t75) + t256*s_wrist_1;
+  const Pack t264 = t224 - t148*t72 + c_wrist_1*t260 + t69*t160 + t259*s_wrist_1;
+  const Pack t265 = t263*s_elbow + (t80*t156 - t79*t157) + c_elbow*t264;
+  const Pack t266 = t243 + t77*t156 - t81*t157 + t262*s_elbow + t265*c_elbow;
+  const Pack t267 = t263*c_elbow - (t79*t156 + t80*t157) - t264*s_elbow;
+  const Pack t268 = t73*t156 - t76*t157 + t257*c_elbow + t261*s_elbow;
   const Pack t269 = k29*t176;
-  const Pack t270 = -t267*c_elbow + t85*t157 + t268*s_elbow + t84*t156 + t269;
-  const Pack t271 = t268*c_elbow - t84*t157 + t85*t156 + t267*s_elbow;
-  const Pack t272 = -t262*c_elbow + t81*t156 + t77*t157 + t265*s_elbow + t269;
-  const Pack t273 = c_shoulder_lift*(t266*s_shoulder_lift + c_shoulder_lift*t270 + t89*t155 - t90*t154) - k32*t177
-      + t87*t155 + (t271*c_shoulder_lift - t83*t155 - t272*s_shoulder_lift - t86*t154)*s_shoulder_lift - t91*t154;
+  const Pack t270 = t85*t157 + t269 + t84*t156 + t268*s_elbow - t267*c_elbow;
+  const Pack t271 = t268*c_elbow + (t85*t156 - t84*t157) + t267*s_elbow;
+  const Pack t272 = t81*t156 + t269 + t77*t157 - t262*c_elbow + t265*s_elbow;
+  const Pack t273 = c_shoulder_lift*(t266*s_shoulder_lift + (t89*t155 - t90*t154) + c_shoulder_lift*t270)
+      + (t87*t155 - k32*t177 - t91*t154) + (t271*c_shoulder_lift - (t83*t155 + t86*t154) - t272*s_shoulder_lift)*
+      s_shoulder_lift;
   const Pack t274 = t194*k36;
   const Pack t275 = (t236*s_shoulder_lift + t58*t155) + (-t57*t154 + c_shoulder_lift*t234);
   const Pack t276 = t275 + t179*k53;
-  const Pack t277 = c_shoulder_pan*t276 - t150*t60 + t183*k18 - t149*t92 - s_shoulder_pan*t273;
-  const Pack t278 = t187 - t188 + t189 - t190;
-  const Pack t279 = t149*t60 - t150*t92 - t278*k18 + c_shoulder_pan*t273 + s_shoulder_pan*t276 + t194*k33;
-  const Pack t280 = t221*qd_7 - qd_5*t233 + qd_4*(t177*t104 + t172*t107 + t18*(t235 - t237 + t238 + t239) + k37*t205
-                                                  + t110*t153 + t242*t8 + t17*t244 + (t39*t194 + t205*t95)*k34)
-      - t247*qd_6 + t248*t213 - (t207*t97 + t273*t18 + t172*t60 + t274*t38 + t17*t276 + t92*t153)*qd_3
-      - qd_2*(-t151*t93 + s_base_yaw*t277 + c_base_yaw*t279 + t152*t94 + k34*(t204*t95 + t37*t194));
+  const Pack t277 = c_shoulder_pan*t276 + (t183*k18 - t150*t60) - t149*t92 - s_shoulder_pan*t273;
+  const Pack t278 = t187 + (t189 - t190 - t188);
+  const Pack t279 = t149*t60 + t194*k33 - t278*k18 + s_shoulder_pan*t276 - t150*t92 + c_shoulder_pan*t273;
+  const Pack t280 = t221*qd_7 + (t248*t213 - qd_5*t233 + (qd_4*
+                                                          (t177*t104 + (t172*t107 + t110*t153 + t17*t244
+      + t18*(t235 + (t238 + t239) - t237) + k37*t205) + (t39*t194 + t205*t95)*k34 + t242*t8) - t247*qd_6))
+      - (t207*t97 + (t172*t60 + t274*t38) + t17*t276 + t92*t153 + t273*t18)*qd_3
+      - qd_2*(k34*(t204*t95 + t37*t194) - t151*t93 + t152*t94 + s_base_yaw*t277 + c_base_yaw*t279);
   const Pack t281 = -k33*qd_2*s_base_yaw;
   const Pack t282 = t281 + ((t111*t153 + t214*t18) + qd_0);
   const Pack t283 = k19*t166;
-  const Pack t284 = t282 + t283 + k41*t172;
+  const Pack t284 = t282 + (t283 + k41*t172);
   const Pack t285 = t202 + k0*qd_0 + t203;
-  const Pack t286 = -c_wrist_2*t153 + t168*t44 + t199*s_wrist_2 + t179*t18;
-  const Pack t287 = -k2*(c_wrist_2*(t208*t137 + t284*t49) + t34*t220 + t180*t120)
-      + k42*(t34*t194 + t180*t95 + c_wrist_2*(t126*t208 + t285*t49)) + t286*k10 + t198*k25 + t179*(t49*t147);
+  const Pack t286 = t179*t18 - c_wrist_2*t153 + t168*t44 + t199*s_wrist_2;
+  const Pack t287 = t286*k10 + t198*k25 - k2*(c_wrist_2*(t208*t137 + t284*t49) + t34*t220 + t180*t120) + t179*(t49*t147)
+      + k42*(t34*t194 + t180*t95 + c_wrist_2*(t126*t208 + t285*t49));
   const Pack t288 = t282 + t283;
-  const Pack t289 = t54*t199 + (t170*t95 + t285*t51 + t194*t33 + t126*t210)*k34 + t121*t153 + t18*t246 - t198*t53
-      + t120*t170 + t210*t135 + t44*t230 + t33*t220 - t45*t229 + t288*t51;
+  const Pack t289 = t54*t199 + (t121*t153 + t18*t246 + t44*t230 - t45*t229 + t33*t220) + (t288*t51 - t198*t53)
+      + t210*t135 + t120*t170 + (t170*t95 + t194*t33 + t126*t210 + t285*t51)*k34;
   const Pack t290 = t285*k36;
   const Pack t291 = t281 + qd_0;
-  const Pack t292 = (k37*t195 + (t194*t23 + t195*t95)*k34 + t107*t153 + t244*t18 + t8*(t290 - t291)
-                     + t17*(-t235 - t238 - t239 + t237) + t172*t129 + t177*t128)*qd_4;
+  const Pack t292 = k37*t195 + (t107*t153 + t244*t18 + t172*t129) + t17*(t237 - (t235 + (t238 + t239)))
+      + (t194*t23 + t195*t95)*k34 + t177*t128 + t8*(t290 - t291);
   const Pack t293 = t285*k34;
-  const Pack t294 = -t287*qd_7 - qd_6*t289 - qd_3*(-t18*t276 + t17*t273 + t274*t19 - t60*t153 + t172*t92 + t178*t97)
-      + t286*t248 - t292 - qd_5*(t30*(t274 - t219) + t196*t55 + t182*t117 + t114*t153 + (t282 + t293)*t48 - t41*t231
-                                 + t133*t211 + t18*t228 - t197*t56 + t232*t42)
-      - (-c_base_yaw*t277 + s_base_yaw*t279 + t152*t93 + (t16*t194 + t193*t95)*k36 + t151*t94)*qd_2;
-  const Pack t295 = (-t139*t155 - s_shoulder_lift*(t271*s_shoulder_lift - t83*t154 + t272*c_shoulder_lift + t86*t155))
-      + (t154*t138 - c_shoulder_lift*(-c_shoulder_lift*t266 + t90*t155 + t89*t154 + s_shoulder_lift*t270));
+  const Pack t294 = t286*t248 - qd_6*t289 - (t292*qd_4 + qd_5*
+                                             (t30*(t274 - t219) + (t196*t55 + t114*t153 - t197*t56
+      + (t232*t42 - t41*t231) + t18*t228 + t182*t117) + t133*t211 + (t282 + t293)*t48)) - t287*qd_7
+      - qd_3*(t274*t19 - t60*t153 + t178*t97 - t18*t276 + t172*t92 + t17*t273)
+      - (t152*t93 + (t16*t194 + t193*t95)*k36 + t151*t94 - c_base_yaw*t277 + s_base_yaw*t279)*qd_2;
+  const Pack t295 = (-t139*t155 - s_shoulder_lift*(t271*s_shoulder_lift + (t86*t155 - t83*t154) + t272*c_shoulder_lift))
+      + (t154*t138 - c_shoulder_lift*(t90*t155 + t89*t154 - c_shoulder_lift*t266 + s_shoulder_lift*t270));
   const Pack t296 = t168*t49 + t208*s_wrist_2;
-  const Pack t297 = qd_5*(t282*t43 + k34*(t206*t126 + t102*t182 + t285*t43 + t30*t212) + t231*t24 - t232*t28 - t165*t55
-                          + t30*t216 + t206*t132 + t182*t113 + t158*t56);
-  const Pack t298 = (t295 + (t126*t207 + t285*t38 + t19*t212 + t178*t102)*k36 - t125*t207 - t291*t38 - t19*t241
-                     - t178*t101)*qd_3 + (-t209*t53 + t33*(k34*t212 + t245) + (t290 - t288)*t46 + t143*t200 + t54*t208
-                                          + t170*t144 + t49*t230 - t50*t229)*qd_6 - qd_8*(t296*k23)
-      + qd_7*(t147*t201 + t34*(k42*t212 - k2*t218) + t47*(t284*k2 + t285*k46) + t180*t146 + t296*k10 + t209*k25) - t297
-      - qd_4*(t195*t104 + t242*t23 + (t39*t285 + t126*t205)*k34 + t39*t291 + t275 + t125*t205)
-      + qd_2*(t295 + t37*(t293 + qd_0) - t278*k44 + t16*(t240 - qd_1) + t141*t193 + t142*t204);
+  const Pack t297 = t282*t43 - t232*t28 + (t231*t24 + (t158*t56 - t165*t55) + t30*t216) + (t206*t132 + t182*t113)
+      + k34*(t206*t126 + t102*t182 + t30*t212 + t285*t43);
+  const Pack t298 = (t295 + ((t126*t207 + t178*t102 + t19*t212 + t285*t38)*k36
+                             - (t125*t207 + (t291*t38 + t19*t241) + t178*t101)))*qd_3
+      - qd_4*(t195*t104 + (t39*t291 + t275 + t125*t205) + t242*t23 + (t39*t285 + t126*t205)*k34)
+      + qd_2*(t295 + (t37*(t293 + qd_0) + (t141*t193 - t278*k44 + t142*t204 + t16*(t240 - qd_1))))
+      + ((t49*t230 - t50*t229 - t209*t53 + t54*t208 + t143*t200 + t170*t144 + t33*(k34*t212 + t245)
+          + (t290 - t288)*t46)*qd_6 - qd_8*(t296*k23) + (qd_7*(t147*t201 + (t296*k10 + t209*k25) + t180*t146
+      + t34*(k42*t212 - k2*t218) + t47*(t284*k2 + t285*k46)) - qd_5*t297));
   store(A + 0 * stride, k0);  // (0, 0)
   store(A + 1 * stride, 0.0);  // (0, 1)
   store(A + 2 * stride, t16);  // (0, 2)
@@ -5594,34 +5604,34 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   store(A + 26 * stride, 0.0);  // (2, 8)
   store(A + 27 * stride, 0.0);  // (3, 0)
   store(A + 28 * stride, 0.0);  // (3, 1)
-  store(A + 29 * stride, -(c_base_yaw*t93 + s_base_yaw*t94 + t37*k34*t95));  // (3, 2)
-  store(A + 30 * stride, -(t18*t92 + t17*t60 + t38*t97));  // (3, 3)
-  store(A + 31 * stride, t99*t39 + t8*t104 + t17*t107 + t110*t18);  // (3, 4)
-  store(A + 32 * stride, -((t103 - t113)*t48 + t29*t56 + t25*t55 - t17*t114 + t117*t43));  // (3, 5)
-  store(A + 33 * stride, -(t51*(t103 - t119) + (-t120 + t96)*t46 + t53*t31 - t121*t17 + t54*t32));  // (3, 6)
+  store(A + 29 * stride, -(c_base_yaw*t93 + t37*(k34*t95) + s_base_yaw*t94));  // (3, 2)
+  store(A + 30 * stride, -(t18*t92 + (t17*t60 + t38*t97)));  // (3, 3)
+  store(A + 31 * stride, t99*t39 + t17*t107 + t110*t18 + t8*t104);  // (3, 4)
+  store(A + 32 * stride, -((t103 - t113)*t48 + (t29*t56 + t25*t55 - t17*t114 + t117*t43)));  // (3, 5)
+  store(A + 33 * stride, -(t51*(t103 - t119) + ((-t120 + t96)*t46 + (t53*t31 - t121*t17 + t54*t32))));  // (3, 6)
   store(A + 34 * stride, k20*t122 + k25*t31 - k2*(t123*t52 + t47*t120) + k42*(t47*t95 + t102*t52));  // (3, 7)
   store(A + 35 * stride, t122*k23);  // (3, 8)
   store(A + 36 * stride, 0.0);  // (4, 0)
   store(A + 37 * stride, 0.0);  // (4, 1)
-  store(A + 38 * stride, -(-c_base_yaw*t94 + t16*t95*k36 + s_base_yaw*t93));  // (4, 2)
-  store(A + 39 * stride, -(t17*t92 + t97*t19 - t18*t60));  // (4, 3)
-  store(A + 40 * stride, -(t128*t8 + t18*t107 + t99*t23 + t17*t129));  // (4, 4)
-  store(A + 41 * stride, -(t42*t55 + t114*t18 - t41*t56 + t117*t30 + t133*t48));  // (4, 5)
-  store(A + 42 * stride, -(-t53*t45 + (t130 + t135)*t51 + t121*t18 + (t120 + t98)*t33 + t54*t44));  // (4, 6)
-  store(A + 43 * stride, -(k10*t136 - k2*(t137*t52 + t34*t120) + t45*k25 + k42*(t34*t95 + t126*t52)));  // (4, 7)
+  store(A + 38 * stride, -(t16*(t95*k36) - c_base_yaw*t94 + s_base_yaw*t93));  // (4, 2)
+  store(A + 39 * stride, -(t17*t92 + (t97*t19 - t18*t60)));  // (4, 3)
+  store(A + 40 * stride, -(t128*t8 + (t18*t107 + t99*t23 + t17*t129)));  // (4, 4)
+  store(A + 41 * stride, -(t42*t55 - t41*t56 + t114*t18 + t117*t30 + t133*t48));  // (4, 5)
+  store(A + 42 * stride, -(t121*t18 - t53*t45 + t54*t44 + (t120 + t98)*t33 + (t130 + t135)*t51));  // (4, 6)
+  store(A + 43 * stride, -(k10*t136 + t45*k25 - k2*(t137*t52 + t34*t120) + k42*(t34*t95 + t126*t52)));  // (4, 7)
   store(A + 44 * stride, k23*t136);  // (4, 8)
   store(A + 45 * stride, 0.0);  // (5, 0)
   store(A + 46 * stride, 0.0);  // (5, 1)
-  store(A + 47 * stride, k43 + t140 + t16*t141 - k44*t61 + t37*t142);  // (5, 2)
-  store(A + 48 * stride, t128*t38 + t140 + t104*t19 + k45);  // (5, 3)
-  store(A + 49 * stride, -(t23*t104 + (t130 + t125)*t39 + t59));  // (5, 4)
-  store(A + 50 * stride, -(-t28*t55 + (t126*t43 + t102*t30)*k34 + t24*t56 + t30*t113 + t132*t43));  // (5, 5)
-  store(A + 51 * stride, t143*t46 + t54*t49 + t33*t144 - t50*t53);  // (5, 6)
+  store(A + 47 * stride, k43 - k44*t61 + t16*t141 + t37*t142 + t140);  // (5, 2)
+  store(A + 48 * stride, t128*t38 + k45 + t104*t19 + t140);  // (5, 3)
+  store(A + 49 * stride, -(t23*t104 + t59 + (t130 + t125)*t39));  // (5, 4)
+  store(A + 50 * stride, -(t24*t56 - t28*t55 + (t30*t113 + t132*t43) + (t126*t43 + t102*t30)*k34));  // (5, 5)
+  store(A + 51 * stride, t143*t46 + (t54*t49 - t50*t53) + t33*t144);  // (5, 6)
   store(A + 52 * stride, t145*k10 + t50*k25 + t34*t146 + t47*t147);  // (5, 7)
   store(A + 53 * stride, -t145*k23);  // (5, 8)
-  store(Adqd + 0 * stride, -t170*qd_6 + t178*qd_3 + t180*t181 + qd_5*t182 + qd_2*t193 - qd_4*t195);  // p_x
-  store(Adqd + 1 * stride, -t200*qd_6 + t181*t201 + qd_2*t204 - qd_4*t205 - qd_5*t206 - t207*qd_3);  // p_y
-  store(Adqd + 2 * stride, qd_6*t210 + qd_7*(-k2*c_wrist_2*t208 + t179*t49*k2) + qd_5*t211 - t177*qd_4);  // p_z
+  store(Adqd + 0 * stride, t180*t181 + qd_5*t182 - t170*qd_6 + (t178*qd_3 - qd_4*t195) + qd_2*t193);  // p_x
+  store(Adqd + 1 * stride, t181*t201 - qd_5*t206 - t200*qd_6 - (qd_4*t205 + t207*qd_3) + qd_2*t204);  // p_y
+  store(Adqd + 2 * stride, qd_6*t210 + (qd_7*(-k2*c_wrist_2*t208 + t179*k2*t49) + qd_5*t211) - t177*qd_4);  // p_z
   store(Adqd + 3 * stride, t280);  // L_x
   store(Adqd + 4 * stride, t294);  // L_y
   store(Adqd + 5 * stride, t298);  // L_z
@@ -5759,10 +5769,10 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t25 = qd_4*t24;
   const Pack t26 = t12*s_shoulder_lift;
   const Pack t27 = qd_4*t26;
-  const Pack t28 = -qd_5*t14 + t25*c_elbow - t27*s_elbow;
+  const Pack t28 = t25*c_elbow - t27*s_elbow - qd_5*t14;
   const Pack t29 = t19 + t20;
-  const Pack t30 = t27*c_elbow + qd_5*t13 + t25*s_elbow;
-  const Pack t31 = -t28*c_wrist_1 + t29*qd_6 + t30*s_wrist_1;
+  const Pack t30 = t27*c_elbow + t25*s_elbow + qd_5*t13;
+  const Pack t31 = t29*qd_6 - t28*c_wrist_1 + t30*s_wrist_1;
   const Pack t32 = s_wrist_2*t31 - qd_7*t18;
   const Pack t33 = qd_5 + qd_4;
   const Pack t34 = t30 + t33*t13;
@@ -5781,17 +5791,17 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t47 = c_shoulder_lift*(s_shoulder_lift*t46);
   const Pack t48 = t44 + t45 - k9*t47;
   const Pack t49 = c_shoulder_lift*c_shoulder_lift*t46 + qd_4*qd_4;
-  const Pack t50 = t49*k9 - c_shoulder_lift*t43 + s_shoulder_lift*k8;
+  const Pack t50 = t49*k9 + (s_shoulder_lift*k8 - c_shoulder_lift*t43);
   const Pack t51 = k4*t42 + t48*s_elbow + t50*c_elbow;
   const Pack t52 = c_wrist_1*t51;
   const Pack t53 = c_wrist_1*t30 + qd_6*t15 + t28*s_wrist_1;
   const Pack t54 = t50*s_elbow;
   const Pack t55 = -t48*c_elbow;
   const Pack t56 = t14*t13;
-  const Pack t57 = t54 + t55 - t56*k4;
+  const Pack t57 = t54 + (t55 - t56*k4);
   const Pack t58 = -t57*s_wrist_1;
   const Pack t59 = (c_wrist_3*t22 + ((-t23*s_wrist_3 + k3*t32) + k3*t21*t18))
-      - k0*(s_wrist_2*(-t34*k4 + t38 + k6*(t39 + t29*t29) + t40) + c_wrist_2*(t41*t15 + t52 + k6*t53 + t58));
+      - k0*(s_wrist_2*(t38 + t40 - t34*k4 + k6*(t39 + t29*t29)) + c_wrist_2*(t41*t15 + t58 + t52 + k6*t53));
   const Pack t60 = t11 + t16;
   const Pack t61 = t60*t18;
   const Pack t62 = (t59 + k10*t61) + k11*t53;
@@ -5801,28 +5811,29 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t66 = t21*t21;
   const Pack t67 = k0*(t18*t18 + t66);
   const Pack t68 = t67*s_wrist_2;
-  const Pack t69 = t62 + (-t63 + k14*t10)*t15 + k6*(t65 + t68);
+  const Pack t69 = t62 + ((-t63 + k14*t10)*t15 + k6*(t65 + t68));
   const Pack t70 = k15*t13 + t33*k16;
-  const Pack t71 = t29*k17*t10;
+  const Pack t71 = t29*(k17*t10);
   const Pack t72 = (s_wrist_2*t64 - c_wrist_2*t67) + k17*t31;
   const Pack t73 = k18*t13 + t33*k19;
   const Pack t74 = t60*k3 + k11*t21;
   const Pack t75 = -c_wrist_2*t31 + t60*qd_7;
-  const Pack t76 = k21*t66 + k0*(k6*t31 + t51*s_wrist_1 + t57*c_wrist_1 + t29*t41) + t74*t60 + c_wrist_3*t23
-      + s_wrist_3*t22 + k22*t75;
+  const Pack t76 = k21*t66 + t74*t60 + c_wrist_3*t23 + k0*(k6*t31 + t51*s_wrist_1 + (t57*c_wrist_1 + t29*t41))
+      + (s_wrist_3*t22 + k22*t75);
   const Pack t77 = (t74 + k10*t21)*t18 + k21*t53 + k2*t32;
   const Pack t78 = t10*t10;
   const Pack t79 = t60*t21 + t75;
-  const Pack t80 = k14*t31 + t76*c_wrist_2 + t77*s_wrist_2 + k23*t78 + (t34*k4 + t27*k24 + t37)*k17 + t79*k25 + t29*t63;
-  const Pack t81 = -c_wrist_1*t69 + t70*t13 + k4*(t71 + t72) + t33*t73 + k20*(t38 + t40) + t80*s_wrist_1;
+  const Pack t80 = k14*t31 + (k23*t78 + t29*t63) + (t34*k4 + (t27*k24 + t37))*k17 + t79*k25 + t77*s_wrist_2
+      + t76*c_wrist_2;
+  const Pack t81 = t70*t13 + k20*(t38 + t40) + t33*t73 + k4*(t71 + t72) + t80*s_wrist_1 - c_wrist_1*t69;
   const Pack t82 = qd_4*k26 + t26*k27;
-  const Pack t83 = t70*t14 + t69*s_wrist_1 + t28*k18 + c_wrist_1*t80;
+  const Pack t83 = t70*t14 + t28*k18 + c_wrist_1*t80 + t69*s_wrist_1;
   const Pack t84 = qd_4*k29 + k28*t26;
   const Pack t85 = k30*t30;
   const Pack t86 = t71 + (k30*t33*t13 + t72);
-  const Pack t87 = -(-t81*s_elbow + t24*(-t82 + k28*qd_4) + t83*c_elbow)*s_shoulder_lift
-      - c_shoulder_lift*(t82*t26 + t84*qd_4 + t81*c_elbow + k9*(t85 + t86) + s_shoulder_pan*k31*t36 + t83*s_elbow);
-  const Pack t88 = k32*c_shoulder_pan*t36;
+  const Pack t87 = -(t24*(-t82 + k28*qd_4) - t81*s_elbow + t83*c_elbow)*s_shoulder_lift
+      - c_shoulder_lift*(t82*t26 + s_shoulder_pan*(k31*t36) + t84*qd_4 + k9*(t85 + t86) + t81*c_elbow + t83*s_elbow);
+  const Pack t88 = k32*t36*c_shoulder_pan;
   const Pack t89 = t29*t15;
   const Pack t90 = k17*t89 + t65 + t68;
   const Pack t91 = s_wrist_1*t90;
@@ -5833,8 +5844,8 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t96 = k30*t42 - c_wrist_1*t90 + t92*s_wrist_1;
   const Pack t97 = -t96*s_elbow;
   const Pack t98 = (t95 + k31*t47 + t97)*s_shoulder_lift + c_shoulder_lift*(t49*k31 + t96*c_elbow + t94*s_elbow);
-  const Pack t99 = t85 + t27*k34 + k35*t46 + t86;
-  const Pack t100 = c_shoulder_pan*t98 + k33*t35 - s_shoulder_pan*t99;
+  const Pack t99 = t85 + (t27*k34 + k35*t46) + t86;
+  const Pack t100 = c_shoulder_pan*t98 + (k33*t35 - s_shoulder_pan*t99);
   const Pack t101 = s_shoulder_pan*t98 + c_shoulder_pan*t99;
   const Pack t102 = t100*s_base_yaw + tau_1 + c_base_yaw*t101;
   const Pack t103 = c_wrist_2*k0 + k32;
@@ -5862,7 +5873,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t125 = t124*k36;
   const Pack t126 = t120 - t123*s_base_yaw;
   const Pack t127 = t126*k1;
-  const Pack t128 = -t102*t125 - (t87 + t88 - k5*t101) - t119*t127 + tau_2;
+  const Pack t128 = tau_2 - (t87 + (t88 - k5*t101)) - t102*t125 - t119*t127;
   const Pack t129 = k9*t110;
   const Pack t130 = t104*k4;
   const Pack t131 = k21*s_wrist_2;
@@ -5875,10 +5886,10 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t138 = t133 - k11;
   const Pack t139 = t131*s_wrist_1;
   const Pack t140 = c_wrist_1*t138 + t139;
-  const Pack t141 = t130 + t137*c_wrist_1 - t140*s_wrist_1;
+  const Pack t141 = t130 - t140*s_wrist_1 + t137*c_wrist_1;
   const Pack t142 = -t139 + c_wrist_1*t136;
   const Pack t143 = t132 - t138*s_wrist_1;
-  const Pack t144 = -c_wrist_1*t142 + t143*s_wrist_1 + k18;
+  const Pack t144 = t143*s_wrist_1 + k18 - c_wrist_1*t142;
   const Pack t145 = t141*c_elbow - t144*s_elbow;
   const Pack t146 = k38*s_wrist_1 + c_wrist_1*t6;
   const Pack t147 = -t146*k39;
@@ -5892,24 +5903,24 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t155 = -(c_shoulder_lift*(t129 - t145*c_elbow + t150*s_elbow)
                       + (k28 + t151*c_elbow + t152*s_elbow)*s_shoulder_lift)*s_shoulder_lift
       - c_shoulder_lift*(s_shoulder_lift*(t129 - t152*c_elbow + t151*s_elbow)
-                         - c_shoulder_lift*(t150*c_elbow + t145*s_elbow + t154));
+                         - c_shoulder_lift*(t150*c_elbow + t154 + t145*s_elbow));
   const Pack t156 = t155 + k41;
-  const Pack t157 = -t124*t125 + k42 - t116*k43 + t155 - t127*t126;
+  const Pack t157 = k42 - t116*k43 - t124*t125 - t127*t126 + t155;
   const Pack t158 = 1.0/t157;
-  const Pack t159 = (t124*t118 - t116*k5 + t156 - t122*t126)*t158;
+  const Pack t159 = (t124*t118 - t116*k5 - t122*t126 + t156)*t158;
   const Pack t160 = tau_3 - (t87 + t88) + t102*t118 - t119*t122 - t128*t159;
   const Pack t161 = -k11 + k45*c_wrist_2;
   const Pack t162 = -t132 + t161*s_wrist_1;
-  const Pack t163 = c_wrist_1*t161 + k46*s_wrist_2 + t139;
+  const Pack t163 = c_wrist_1*t161 + (k46*s_wrist_2 + t139);
   const Pack t164 = (k44*s_wrist_2 + t162*s_elbow - t163*c_elbow)*c_shoulder_lift
       + (t163*s_elbow + t162*c_elbow)*s_shoulder_lift;
   const Pack t165 = t5*s_base_yaw + c_base_yaw*t7;
   const Pack t166 = t165*k36;
-  const Pack t167 = t158*(t164 - t124*t166 + k5*t7 - t9*t126);
+  const Pack t167 = t158*(t164 + k5*t7 - t124*t166 - t9*t126);
   const Pack t168 = t157*t159;
-  const Pack t169 = -t118*t117 - t168*t159 - t122*t121 + t156;
+  const Pack t169 = t156 - (t118*t117 + t122*t121) - t168*t159;
   const Pack t170 = 1.0/t169;
-  const Pack t171 = (-t9*t121 - t167*t168 + t164 + t166*t117)*t170;
+  const Pack t171 = (t164 - t9*t121 + t166*t117 - t167*t168)*t170;
   const Pack t172 = c_shoulder_pan*c_base_yaw;
   const Pack t173 = s_shoulder_pan*s_base_yaw;
   const Pack t174 = -t172 + t173;
@@ -5924,47 +5935,47 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t183 = c_elbow*t182;
   const Pack t184 = t180*s_wrist_1;
   const Pack t185 = t181*c_wrist_1;
-  const Pack t186 = t184 - t185 + c_wrist_2*k48 + k19;
+  const Pack t186 = t184 + (c_wrist_2*k48 + k19) - t185;
   const Pack t187 = (-t183 + t186*s_elbow)*c_shoulder_lift;
   const Pack t188 = s_shoulder_pan*k5;
   const Pack t189 = t182*s_elbow;
   const Pack t190 = t186*c_elbow;
-  const Pack t191 = (t189 + k29 + t190 + k44*c_wrist_2)*s_shoulder_lift;
+  const Pack t191 = (t189 + (k29 + k44*c_wrist_2) + t190)*s_shoulder_lift;
   const Pack t192 = s_shoulder_pan*c_base_yaw + c_shoulder_pan*s_base_yaw;
   const Pack t193 = t192*t176;
   const Pack t194 = t193*k36;
-  const Pack t195 = (-t178*t126 - (t187 + t188*t176 + t191) + t124*t194)*t158;
-  const Pack t196 = t170*(-t195*t168 - t194*t117 - (t187 + t191) - t178*t121);
+  const Pack t195 = (t124*t194 - (t178*t126 + (t187 + t188*t176 + t191)))*t158;
+  const Pack t196 = -t170*(t195*t168 + (t194*t117 + (t187 + t191) + t178*t121));
   const Pack t197 = t196*t169;
   const Pack t198 = t134*k10 + k2*t135;
   const Pack t199 = t147 + t198;
   const Pack t200 = t195*t157;
-  const Pack t201 = -t196*t197 - t178*t177 + t199 - t195*t200 + t154 - t194*t193 + k49;
+  const Pack t201 = t199 + k49 + t154 - t178*t177 - t194*t193 - t195*t200 - t196*t197;
   const Pack t202 = 1.0/t201;
   const Pack t203 = c_wrist_2*k48*s_wrist_1;
-  const Pack t204 = t202*(-t197*t171 - t167*t200 + t166*t193 - t9*t177 - (t179 + t203 + k9*t1));
-  const Pack t205 = (k38*(t52 + t58) + (t10*t15*k23 + t77*c_wrist_2)) + (k12*t53 - t76*s_wrist_2);
+  const Pack t204 = t202*(t166*t193 - (t179 + t203 + k9*t1) - t9*t177 - t167*t200 - t197*t171);
+  const Pack t205 = (k38*(t52 + t58) + (t10*k23*t15 + t77*c_wrist_2)) + (k12*t53 - t76*s_wrist_2);
   const Pack t206 = k14*t89;
   const Pack t207 = (t206 + ((t28*k15 - t14*t73) + k30*(t54 + t55))) + (t91 + t93)*k4;
-  const Pack t208 = tau_4 - t196*t160 + t194*t102 - t195*t128
-      - (k50*(t44 + t45) + k9*(t95 + t97) + t205 + t207 + (t84 + qd_4*k27)*t24) - t178*t119;
+  const Pack t208 = tau_4 - (k50*(t44 + t45) + (t84 + qd_4*k27)*t24 + t205 + t207 + k9*(t95 + t97)) + t194*t102
+      - t178*t119 - t195*t128 - t196*t160;
   const Pack t209 = t153*s_shoulder_lift + t175;
   const Pack t210 = t209*t174;
   const Pack t211 = t210*k1;
   const Pack t212 = (t189 + t190)*s_shoulder_lift;
   const Pack t213 = t209*t192;
   const Pack t214 = t213*k36;
-  const Pack t215 = (-t211*t126 - (t209*t188 + t187 + t212) + t124*t214)*t158;
+  const Pack t215 = (t124*t214 - (t211*t126 + (t209*t188 + t187 + t212)))*t158;
   const Pack t216 = k51 + t199;
-  const Pack t217 = t170*(-(t187 + t212) - t214*t117 - t211*t121 - t215*t168);
-  const Pack t218 = t202*(-t215*t200 + t216 - t197*t217 - t214*t193 + k9*t153 - t211*t177);
-  const Pack t219 = -t218*t208 + t214*t102 + tau_5 - t128*t215 - (t205 + t207) - t160*t217 - t211*t119;
+  const Pack t217 = -t170*((t187 + t212) + t214*t117 + t211*t121 + t215*t168);
+  const Pack t218 = t202*(t216 + k9*t153 - t214*t193 - t211*t177 - t215*t200 - t197*t217);
+  const Pack t219 = t214*t102 + (tau_5 - (t205 + t207)) - t211*t119 - t128*t215 - t160*t217 - t218*t208;
   const Pack t220 = t157*t215;
   const Pack t221 = t169*t217;
   const Pack t222 = t218*t201;
-  const Pack t223 = -t214*t213 - t220*t215 - t221*t217 + t216 - t211*t210 - t218*t222;
+  const Pack t223 = t216 - t214*t213 - t211*t210 - t220*t215 - t221*t217 - t218*t222;
   const Pack t224 = 1.0/t223;
-  const Pack t225 = (-t9*t210 - t220*t167 + t166*t213 - t221*t171 - t204*t222 - (t179 + t203))*t224;
+  const Pack t225 = (t166*t213 - (t9*t210 + (t179 + t203)) - t220*t167 - t221*t171 - t204*t222)*t224;
   const Pack t226 = t105 - t146*c_elbow;
   const Pack t227 = s_shoulder_lift*t226 - (t109 + t146*s_elbow)*c_shoulder_lift;
   const Pack t228 = t192*t227;
@@ -5976,45 +5987,45 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t234 = t185 - t184;
   const Pack t235 = (t189 - t234*c_elbow)*s_shoulder_lift;
   const Pack t236 = -(t234*s_elbow + t183)*c_shoulder_lift;
-  const Pack t237 = (t126*t232 + t233*t124 - (t235 + t188*t227 + t236))*t158;
-  const Pack t238 = t170*(-t237*t168 - (t235 + t236) + t121*t232 - t233*t117);
-  const Pack t239 = (t231 + k9*t226 + t232*t177 - t233*t193 - t238*t197 - t237*t200)*t202;
+  const Pack t237 = (t126*t232 - (t235 + t188*t227 + t236) + t233*t124)*t158;
+  const Pack t238 = t170*(t121*t232 - (t235 + t236) - t233*t117 - t237*t168);
+  const Pack t239 = (t231 + k9*t226 + t232*t177 - t233*t193 - t237*t200 - t238*t197)*t202;
   const Pack t240 = t201*t239;
   const Pack t241 = t238*t169;
   const Pack t242 = t157*t237;
-  const Pack t243 = (-t238*t221 + t231 + t232*t210 - t237*t220 - t233*t213 - t239*t222)*t224;
+  const Pack t243 = (t231 + t232*t210 - t233*t213 - t237*t220 - t238*t221 - t239*t222)*t224;
   const Pack t244 = t243*t223;
-  const Pack t245 = t230 - t238*t241 - t237*t242 - t229*t232 - t240*t239 - t243*t244 - t233*t228;
+  const Pack t245 = t230 - t229*t232 - t233*t228 - t237*t242 - t238*t241 - t240*t239 - t243*t244;
   const Pack t246 = 1.0/t245;
-  const Pack t247 = (t166*t228 + t9*t229 - t204*t240 - t241*t171 - t167*t242 - t244*t225 + k21*c_wrist_2)*t246;
-  const Pack t248 = -t237*t128 - t243*t219 + t119*t232 - (t206 + t205) + tau_6 - t238*t160 - t208*t239 + t233*t102;
-  const Pack t249 = -t160*t171 - t204*t208 + t62 - t166*t102 - t219*t225 - t247*t248 + tau_7 - t128*t167 - t9*t119;
+  const Pack t247 = (t166*t228 + k21*c_wrist_2 + t9*t229 - t167*t242 - t241*t171 - t204*t240 - t244*t225)*t246;
+  const Pack t248 = t119*t232 + (tau_6 - (t206 + t205)) + t233*t102 - t237*t128 - t238*t160 - t208*t239 - t243*t219;
+  const Pack t249 = t62 + tau_7 - t166*t102 - t9*t119 - t128*t167 - t160*t171 - t204*t208 - t219*t225 - t247*t248;
   const Pack t250 = t204*t201;
   const Pack t251 = t223*t225;
   const Pack t252 = t169*t171;
   const Pack t253 = t247*t245;
   const Pack t254 = t157*t167;
-  const Pack t255 = -t165*t166 - t250*t204 - k11 - t251*t225 - t252*t171 - t9*t8 - t253*t247 - t167*t254;
+  const Pack t255 = -(t165*t166 + k11 + t9*t8 + t167*t254 + t252*t171 + t250*t204 + t251*t225 + t253*t247);
   const Pack t256 = 1.0/t255;
   const Pack t257 = c_shoulder_lift*k2*s_wrist_2*t0 + s_shoulder_lift*s_wrist_2*(c_wrist_1*k2*c_elbow - k2*t3);
   const Pack t258 = t158*t257;
   const Pack t259 = c_wrist_2*k2;
   const Pack t260 = (t168*t258 - t257)*t170;
   const Pack t261 = t202*(t259 + t258*t200 - t260*t197);
-  const Pack t262 = t224*(-t221*t260 + t259 - t222*t261 + t220*t258);
-  const Pack t263 = (t259 - t260*t241 - t240*t261 - t244*t262 + t258*t242)*t246;
-  const Pack t264 = t256*(t254*t258 - t263*t253 - t260*t252 - t251*t262 - t250*t261);
-  const Pack t265 = 1.0/(k52 - t169*t260*t260 - t264*t264*t255 - t201*t261*t261 - t223*t262*t262 - t157*t258*t258
-                         - t263*t263*t245)*(-k2*t32 - t263*t248 - t208*t261 + tau_8 - t160*t260 - t219*t262 - t264*t249
-                                            + t128*t258);
+  const Pack t262 = t224*(t259 + t220*t258 - t221*t260 - t222*t261);
+  const Pack t263 = (t259 + t258*t242 - t260*t241 - t240*t261 - t244*t262)*t246;
+  const Pack t264 = t256*(t254*t258 - t260*t252 - t250*t261 - t251*t262 - t263*t253);
+  const Pack t265 = 1.0/(k52 - t157*t258*t258 - t169*t260*t260 - t201*t261*t261 - t223*t262*t262 - t263*t245*t263
+                         - t264*t255*t264)*(tau_8 - k2*t32 + t128*t258 - t160*t260 - t208*t261 - t219*t262 - t263*t248
+                                            - t264*t249);
   const Pack t266 = t249*t256 - t264*t265;
-  const Pack t267 = -t266*t247 + t246*t248 - t263*t265;
-  const Pack t268 = -t266*t225 + t219*t224 - t265*t262 - t243*t267;
-  const Pack t269 = -t204*t266 + t202*t208 - t265*t261 - t268*t218 - t239*t267;
-  const Pack t270 = -t266*t171 + t160*t170 - t238*t267 - t268*t217 - t260*t265 - t196*t269;
-  const Pack t271 = -t268*t215 - t237*t267 - t167*t266 - t195*t269 - t159*t270 + t258*t265 + t128*t158;
-  store(qdd + 0 * stride, -t9*t266 - t122*t270 + t232*t267 - t178*t269 - t271*t127 - t268*t211 + t119*k1);  // base_x
-  store(qdd + 1 * stride, -t166*t266 + t194*t269 + t268*t214 + t233*t267 + t102*k36 + t118*t270 - t271*t125);  // base_y
+  const Pack t267 = t246*t248 - t263*t265 - t266*t247;
+  const Pack t268 = t219*t224 - t265*t262 - t266*t225 - t243*t267;
+  const Pack t269 = t202*t208 - t265*t261 - t204*t266 - t239*t267 - t268*t218;
+  const Pack t270 = t160*t170 - t260*t265 - t266*t171 - t238*t267 - t268*t217 - t196*t269;
+  const Pack t271 = t258*t265 + t128*t158 - t167*t266 - t237*t267 - t268*t215 - t195*t269 - t159*t270;
+  store(qdd + 0 * stride, t119*k1 - t9*t266 + t232*t267 - t268*t211 - t178*t269 - t122*t270 - t271*t127);  // base_x
+  store(qdd + 1 * stride, t102*k36 - t166*t266 + t233*t267 + t268*t214 + t194*t269 + t118*t270 - t271*t125);  // base_y
   store(qdd + 2 * stride, t271);  // base_yaw
   store(qdd + 3 * stride, t270);  // shoulder_pan
   store(qdd + 4 * stride, t269);  // shoulder_lift
@@ -6164,7 +6175,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t12 = c_base_yaw*t11;
   const Pack t13 = c_shoulder_pan*t10;
   const Pack t14 = s_shoulder_pan*t0;
-  const Pack t15 = -t13 + k5 + t14;
+  const Pack t15 = k5 + t14 - t13;
   const Pack t16 = t12 - t15*s_base_yaw;
   const Pack t17 = t16*k6;
   const Pack t18 = qd_2 + qd_3;
@@ -6176,16 +6187,16 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t24 = -qd_5*t23;
   const Pack t25 = qd_4*t21;
   const Pack t26 = qd_4*t19;
-  const Pack t27 = t24 + t25*c_elbow - t26*s_elbow;
+  const Pack t27 = t24 + (t25*c_elbow - t26*s_elbow);
   const Pack t28 = s_shoulder_lift*c_elbow + c_shoulder_lift*s_elbow;
   const Pack t29 = t18*t28;
   const Pack t30 = qd_5*t29;
-  const Pack t31 = t26*c_elbow + t30 + t25*s_elbow;
+  const Pack t31 = t26*c_elbow + t25*s_elbow + t30;
   const Pack t32 = t23*c_wrist_1;
   const Pack t33 = t29*s_wrist_1;
   const Pack t34 = t32 + t33;
   const Pack t35 = qd_6*t34;
-  const Pack t36 = -t27*c_wrist_1 + t31*s_wrist_1 + t35;
+  const Pack t36 = t31*s_wrist_1 - t27*c_wrist_1 + t35;
   const Pack t37 = qd_5 + qd_4 + qd_6;
   const Pack t38 = c_wrist_2*t37;
   const Pack t39 = c_wrist_1*t29;
@@ -6219,7 +6230,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t67 = t66*s_wrist_1;
   const Pack t68 = t23*t29;
   const Pack t69 = t68*k7;
-  const Pack t70 = t51 + t67 + t69;
+  const Pack t70 = t51 + t69 + t67;
   const Pack t71 = c_elbow*t70;
   const Pack t72 = c_shoulder_lift*s_shoulder_lift;
   const Pack t73 = k4*t72;
@@ -6244,11 +6255,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t92 = t91 + k8*t74;
   const Pack t93 = k3*t36 + s_wrist_2*t59;
   const Pack t94 = k2*t31 + t93;
-  const Pack t95 = t92 + t94 + t26*k9;
+  const Pack t95 = t92 + (t94 + t26*k9);
   const Pack t96 = s_shoulder_pan*t86 + c_shoulder_pan*t95;
   const Pack t97 = qd_2*qd_2;
   const Pack t98 = k5*t97;
-  const Pack t99 = -s_shoulder_pan*t95 + t86*c_shoulder_pan + t98;
+  const Pack t99 = t98 - s_shoulder_pan*t95 + t86*c_shoulder_pan;
   const Pack t100 = c_base_yaw*t96 + tau_1 + s_base_yaw*t99;
   const Pack t101 = t11*s_base_yaw;
   const Pack t102 = t15*c_base_yaw + t101;
@@ -6276,12 +6287,12 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t124 = -k23*t37;
   const Pack t125 = t124*t34;
   const Pack t126 = c_shoulder_pan*t115;
-  const Pack t127 = (k11*t82*t74 + k11*t84) + s_shoulder_lift*k29;
+  const Pack t127 = (k11*t74*t82 + k11*t84) + s_shoulder_lift*k29;
   const Pack t128 = -c_shoulder_lift*t126 + t127;
   const Pack t129 = s_shoulder_lift*t126;
-  const Pack t130 = -k11*t72*t74;
+  const Pack t130 = -k11*t74*t72;
   const Pack t131 = c_shoulder_lift*k29;
-  const Pack t132 = t129 + t130 + t131;
+  const Pack t132 = t129 + t131 + t130;
   const Pack t133 = t77*k21 + t78*k21;
   const Pack t134 = t128*c_elbow + t132*s_elbow + t133;
   const Pack t135 = -t68*k21;
@@ -6290,7 +6301,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t138 = t135 + t136 + t137;
   const Pack t139 = t42*t120;
   const Pack t140 = c_wrist_3*t45 + t56*s_wrist_3;
-  const Pack t141 = t38 + t41 + qd_8;
+  const Pack t141 = t38 + qd_8 + t41;
   const Pack t142 = t141*k24;
   const Pack t143 = t140*t142;
   const Pack t144 = t45*s_wrist_3;
@@ -6299,8 +6310,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t147 = t142*t146;
   const Pack t148 = s_wrist_3*t147;
   const Pack t149 = (t139 + c_wrist_3*t143) + (t148 + t62*k25);
-  const Pack t150 = (t125 + t134*s_wrist_1 + k23*t36 + c_wrist_1*t138)*k0 + t149 + k30*t44;
-  const Pack t151 = t112 + k19*t36 + k3*(t26*k20 + t31*k21 + t114 + t116) - k23*(t117 + k0*t44) + t123*s_wrist_2
+  const Pack t150 = (t125 + c_wrist_1*t138 + t134*s_wrist_1 + k23*t36)*k0 + k30*t44 + t149;
+  const Pack t151 = t112 + k3*(t26*k20 + t116 + t114 + t31*k21) + k19*t36 - k23*(t117 + k0*t44) + t123*s_wrist_2
       + c_wrist_2*t150;
   const Pack t152 = k31*t29 + t76*k32;
   const Pack t153 = t152*t29;
@@ -6321,17 +6332,18 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t168 = -t138*s_wrist_1;
   const Pack t169 = t134*c_wrist_1;
   const Pack t170 = t124*t40;
-  const Pack t171 = ((t165 - ((t167 - t31*k21 + t157 + t158)*s_wrist_2 + c_wrist_2*(k23*t53 + t168 + t169 + t170))*k0)
-                     + k26*t53) + k27*t119;
+  const Pack t171 = ((t165 - ((t167 + (t157 + t158 - t31*k21))*s_wrist_2 + c_wrist_2*(k23*t53 + (t168 + t170) + t169))*
+                      k0) + k26*t53) + k27*t119;
   const Pack t172 = (t60 + t64)*k23 + t161 + t171;
-  const Pack t173 = t151*s_wrist_1 + t156 + k7*(t157 + t158) - t172*c_wrist_1 + (t89 + t93)*k21;
+  const Pack t173 = t151*s_wrist_1 + (t156 + k7*(t157 + t158) + (t89 + t93)*k21) - t172*c_wrist_1;
   const Pack t174 = t152*t23;
-  const Pack t175 = t172*s_wrist_1 + t151*c_wrist_1 + t27*k33 + t174;
-  const Pack t176 = -(k11*(t91 + t94) + t110 + t173*c_elbow + s_shoulder_pan*k4*t115 + t175*s_elbow)*c_shoulder_lift;
+  const Pack t175 = t172*s_wrist_1 + (t151*c_wrist_1 + (t27*k33 + t174));
+  const Pack t176 = -(k11*(t91 + t94) + (t110 + s_shoulder_pan*(k4*t115)) + t173*c_elbow + t175*s_elbow)*
+      c_shoulder_lift;
   const Pack t177 = t106*t21;
   const Pack t178 = -t177;
-  const Pack t179 = -(t178 + t175*c_elbow + k15*t25 - t173*s_elbow)*s_shoulder_lift + k1*c_shoulder_pan*t115;
-  const Pack t180 = -t100*t103 - t17*t104 - (t176 + t179 - k22*t96) + tau_2;
+  const Pack t179 = -(t178 + k15*t25 + t175*c_elbow - t173*s_elbow)*s_shoulder_lift + k1*t115*c_shoulder_pan;
+  const Pack t180 = tau_2 - t100*t103 - (t17*t104 + (t176 - k22*t96 + t179));
   const Pack t181 = k25*s_wrist_2;
   const Pack t182 = t181*c_wrist_1;
   const Pack t183 = k37*c_wrist_2;
@@ -6351,8 +6363,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t197 = t182 + t190*s_wrist_1;
   const Pack t198 = c_wrist_1*t193 + t196 + t197*s_wrist_1;
   const Pack t199 = t192*c_elbow - t198*s_elbow;
-  const Pack t200 = t186 + t197*c_wrist_1 - t193*s_wrist_1;
-  const Pack t201 = -c_wrist_1*t191 + t185*s_wrist_1 + k33;
+  const Pack t200 = t186 - t193*s_wrist_1 + t197*c_wrist_1;
+  const Pack t201 = t185*s_wrist_1 + k33 - c_wrist_1*t191;
   const Pack t202 = t200*s_elbow + t201*c_elbow;
   const Pack t203 = t200*c_elbow - t201*s_elbow;
   const Pack t204 = t6*k11;
@@ -6360,11 +6372,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t206 = t7 + t8;
   const Pack t207 = t206*k40;
   const Pack t208 = -s_shoulder_lift*(s_shoulder_lift*(k15 + t199*s_elbow + t202*c_elbow)
-                                      + (-t203*c_elbow + t204 + t205*s_elbow)*c_shoulder_lift)
+                                      + (t204 - t203*c_elbow + t205*s_elbow)*c_shoulder_lift)
       - c_shoulder_lift*(s_shoulder_lift*(t202*s_elbow + t204 - c_elbow*t199)
                          - (t207 + t205*c_elbow + t203*s_elbow)*c_shoulder_lift);
   const Pack t209 = t13 - t14;
-  const Pack t210 = k36 + t208 - t102*t103 - k41*t209 - t16*t17;
+  const Pack t210 = k36 - k41*t209 - t102*t103 - t16*t17 + t208;
   const Pack t211 = 1.0/t210;
   const Pack t212 = c_wrist_1*s_elbow + c_elbow*s_wrist_1;
   const Pack t213 = c_wrist_2*k0*t212;
@@ -6379,12 +6391,12 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t222 = t219*t221;
   const Pack t223 = -k26 + k43*c_wrist_2;
   const Pack t224 = -t182 + t223*s_wrist_1;
-  const Pack t225 = c_wrist_1*t223 + k44*s_wrist_2 + t187;
+  const Pack t225 = c_wrist_1*t223 + (k44*s_wrist_2 + t187);
   const Pack t226 = (k42*s_wrist_2 + t224*s_elbow - t225*c_elbow)*c_shoulder_lift
       + (t225*s_elbow + t224*c_elbow)*s_shoulder_lift;
   const Pack t227 = -t215*s_base_yaw + c_base_yaw*t216;
   const Pack t228 = t227*k6;
-  const Pack t229 = (t226 - t228*t16 - t218*t102 + t215*k22)*t211;
+  const Pack t229 = (t226 + t215*k22 - t228*t16 - t218*t102)*t211;
   const Pack t230 = s_shoulder_pan*k22;
   const Pack t231 = c_wrist_2*k27;
   const Pack t232 = k16 + t231;
@@ -6393,37 +6405,37 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t235 = c_elbow*t234;
   const Pack t236 = t232*s_wrist_1;
   const Pack t237 = t233*c_wrist_1;
-  const Pack t238 = t236 - t237 + c_wrist_2*k46 + k34;
+  const Pack t238 = t236 + (c_wrist_2*k46 + k34) - t237;
   const Pack t239 = (-t235 + t238*s_elbow)*c_shoulder_lift;
   const Pack t240 = t234*s_elbow;
   const Pack t241 = t238*c_elbow;
-  const Pack t242 = (t240 + k14 + t241 + k42*c_wrist_2)*s_shoulder_lift;
+  const Pack t242 = (t240 + (k14 + k42*c_wrist_2) + t241)*s_shoulder_lift;
   const Pack t243 = c_shoulder_pan*c_base_yaw;
   const Pack t244 = s_shoulder_pan*s_base_yaw;
   const Pack t245 = -t243 + t244;
   const Pack t246 = t245*t221;
   const Pack t247 = t246*k6;
   const Pack t248 = t222*k10;
-  const Pack t249 = (-(t230*t221 + t239 + t242) - t247*t16 + t248*t102)*t211;
+  const Pack t249 = (t248*t102 - ((t230*t221 + t239 + t242) + t247*t16))*t211;
   const Pack t250 = t249*t210;
   const Pack t251 = t208 + k47;
   const Pack t252 = t12 + s_base_yaw*t209;
   const Pack t253 = t252*k6;
   const Pack t254 = c_base_yaw*t209 - t101;
   const Pack t255 = k10*t254;
-  const Pack t256 = (-t253*t16 + t251 - k22*t209 + t102*t255)*t211;
+  const Pack t256 = (t102*t255 - (t253*t16 + k22*t209) + t251)*t211;
   const Pack t257 = t210*t256;
-  const Pack t258 = t251 - t257*t256 - t253*t252 - t254*t255;
+  const Pack t258 = t251 - (t253*t252 + t254*t255) - t257*t256;
   const Pack t259 = 1.0/t258;
-  const Pack t260 = t259*(-t249*t257 - t247*t252 - (t239 + t242) - t248*t254);
+  const Pack t260 = -t259*(t249*t257 + (t247*t252 + (t239 + t242) + t248*t254));
   const Pack t261 = t260*t258;
-  const Pack t262 = t259*(-t228*t252 + t226 - t229*t257 + t218*t254);
+  const Pack t262 = t259*(t226 - t228*t252 + t218*t254 - t229*t257);
   const Pack t263 = c_wrist_2*k46*s_wrist_1;
   const Pack t264 = t188*k28 + k24*t189;
   const Pack t265 = t196 + t264;
-  const Pack t266 = t207 + t265 - t246*t247 - t248*t222 + k48 - t249*t250 - t261*t260;
+  const Pack t266 = t207 + (t265 + k48) - t246*t247 - t248*t222 - t249*t250 - t261*t260;
   const Pack t267 = 1.0/t266;
-  const Pack t268 = (t218*t222 - t229*t250 - t261*t262 - t246*t228 - (t231 + t263 + k11*t213))*t267;
+  const Pack t268 = (t218*t222 - (t231 + t263 + k11*t213) - t246*t228 - t229*t250 - t261*t262)*t267;
   const Pack t269 = t266*t268;
   const Pack t270 = t220 + t206*s_shoulder_lift;
   const Pack t271 = t219*t270;
@@ -6431,16 +6443,16 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t273 = (t240 + t241)*s_shoulder_lift;
   const Pack t274 = t245*t270;
   const Pack t275 = t274*k6;
-  const Pack t276 = (-t16*t275 - (t239 + t230*t270 + t273) + t272*t102)*t211;
-  const Pack t277 = t259*(-t272*t254 - (t239 + t273) - t257*t276 - t275*t252);
+  const Pack t276 = (t272*t102 - (t16*t275 + (t239 + t230*t270 + t273)))*t211;
+  const Pack t277 = -t259*(t272*t254 + (t239 + t273) + t275*t252 + t257*t276);
   const Pack t278 = t277*t258;
   const Pack t279 = k49 + t265;
   const Pack t280 = t210*t276;
-  const Pack t281 = t267*(-t276*t250 - t261*t277 + t279 + t206*k11 - t272*t222 - t246*t275);
+  const Pack t281 = t267*(t279 + t206*k11 - t272*t222 - t246*t275 - t276*t250 - t261*t277);
   const Pack t282 = t281*t266;
-  const Pack t283 = -t272*t271 - t277*t278 + t279 - t280*t276 - t281*t282 - t274*t275;
+  const Pack t283 = t279 - t272*t271 - t274*t275 - t280*t276 - t277*t278 - t281*t282;
   const Pack t284 = 1.0/t283;
-  const Pack t285 = t284*(-t280*t229 - t228*t274 - t278*t262 + t218*t271 - t268*t282 - (t231 + t263));
+  const Pack t285 = t284*(t218*t271 - (t228*t274 + (t231 + t263)) - t280*t229 - t278*t262 - t268*t282);
   const Pack t286 = t285*t283;
   const Pack t287 = t210*t229;
   const Pack t288 = t262*t258;
@@ -6453,53 +6465,53 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t295 = k10*t291;
   const Pack t296 = (-t244 + t243)*t290;
   const Pack t297 = t296*k6;
-  const Pack t298 = (-(t293 + t230*t290 + t294) + t295*t102 + t16*t297)*t211;
+  const Pack t298 = (t295*t102 - (t293 + t230*t290 + t294) + t16*t297)*t211;
   const Pack t299 = k18 + t264;
   const Pack t300 = t299 - t195*k21;
-  const Pack t301 = (t252*t297 - (t293 + t294) - t257*t298 - t295*t254)*t259;
-  const Pack t302 = t267*(-t298*t250 + t289*k11 + t300 - t301*t261 + t246*t297 - t295*t222);
+  const Pack t301 = (t252*t297 - (t293 + t294) - t295*t254 - t257*t298)*t259;
+  const Pack t302 = t267*(t289*k11 + t300 + t246*t297 - t295*t222 - t298*t250 - t301*t261);
   const Pack t303 = t266*t302;
   const Pack t304 = t301*t258;
   const Pack t305 = t210*t298;
-  const Pack t306 = t284*(-t301*t278 - t280*t298 + t274*t297 + t300 - t295*t271 - t302*t282);
+  const Pack t306 = t284*(t274*t297 + t300 - t295*t271 - t280*t298 - t301*t278 - t302*t282);
   const Pack t307 = t306*t283;
-  const Pack t308 = t299 - t296*t297 - t306*t307 - t303*t302 - t295*t291 - t301*t304 - t305*t298;
+  const Pack t308 = t299 - t296*t297 - t295*t291 - t305*t298 - t301*t304 - t303*t302 - t306*t307;
   const Pack t309 = 1.0/t308;
-  const Pack t310 = (t218*t291 - t268*t303 - t304*t262 - t229*t305 - t285*t307 + k25*c_wrist_2 + t228*t296)*t309;
+  const Pack t310 = (t218*t291 + k25*c_wrist_2 + t228*t296 - t229*t305 - t304*t262 - t268*t303 - t285*t307)*t309;
   const Pack t311 = t308*t310;
-  const Pack t312 = -t268*t269 - t285*t286 - k26 - t287*t229 - t288*t262 - t218*t217 - t310*t311 - t228*t227;
+  const Pack t312 = -(t268*t269 + (k26 + t218*t217 + t228*t227 + t287*t229 + t288*t262) + t285*t286 + t310*t311);
   const Pack t313 = 1.0/t312;
-  const Pack t314 = tau_3 - t180*t256 + t100*t255 - t253*t104 - (t176 + t179);
+  const Pack t314 = tau_3 + t100*t255 - (t253*t104 + (t176 + t179)) - t180*t256;
   const Pack t315 = t37*k16;
   const Pack t316 = k38*(t168 + t169) + (t40*t315 + (k19*t40*t34 + k17*t53));
   const Pack t317 = (t27*k31 + (-t23*t155 + t316)) + (t51 + t67)*k21;
   const Pack t318 = -t150*s_wrist_2 + c_wrist_2*t123;
   const Pack t319 = t318 + k2*(t136 + t137);
-  const Pack t320 = tau_4 - t314*t260 + t248*t100 - t249*t180
-      - (k50*(t129 + t131) + k11*(t71 + t81) + t317 + t319 + (t109 + qd_4*k13)*t21) - t247*t104;
-  const Pack t321 = -t104*t275 - t281*t320 + tau_5 + t272*t100 - t180*t276 - (t317 + t319) - t314*t277;
-  const Pack t322 = t295*t100 + tau_6 - t314*t301 - t320*t302 - (t318 + t316) + t104*t297 - t306*t321 - t180*t298;
-  const Pack t323 = -t180*t229 - t218*t100 - t314*t262 + tau_7 - t268*t320 - t322*t310 - t285*t321 + t171 - t228*t104;
+  const Pack t320 = tau_4 - (k50*(t129 + t131) + (t109 + qd_4*k13)*t21 + t317 + t319 + k11*(t71 + t81)) + t248*t100
+      - t247*t104 - t249*t180 - t314*t260;
+  const Pack t321 = tau_5 - (t317 + t319) - t104*t275 + t272*t100 - t180*t276 - t314*t277 - t281*t320;
+  const Pack t322 = t295*t100 + (tau_6 - (t318 + t316)) + t104*t297 - t180*t298 - t314*t301 - t320*t302 - t306*t321;
+  const Pack t323 = tau_7 + t171 - t218*t100 - t228*t104 - t180*t229 - t314*t262 - t268*t320 - t285*t321 - t322*t310;
   const Pack t324 = c_shoulder_lift*k24*s_wrist_2*t212 + (c_wrist_1*k24*c_elbow - k24*s_elbow*s_wrist_1)*
-      s_shoulder_lift*s_wrist_2;
+      (s_shoulder_lift*s_wrist_2);
   const Pack t325 = t324*t211;
   const Pack t326 = t259*(-t324 + t325*t257);
   const Pack t327 = c_wrist_2*k24;
-  const Pack t328 = (t327 - t326*t261 + t325*t250)*t267;
-  const Pack t329 = t284*(-t328*t282 + t327 - t326*t278 + t280*t325);
+  const Pack t328 = (t327 + t325*t250 - t326*t261)*t267;
+  const Pack t329 = t284*(t327 + t280*t325 - t326*t278 - t328*t282);
   const Pack t330 = t309*(t327 + t325*t305 - t326*t304 - t328*t303 - t307*t329);
-  const Pack t331 = (-t326*t288 - t286*t329 - t269*t328 + t287*t325 - t330*t311)*t313;
-  const Pack t332 = 1.0/(k51 - t331*t331*t312 - t326*t326*t258 - t266*t328*t328 - t330*t330*t308 - t283*t329*t329
-                         - t325*t325*t210);
-  const Pack t333 = t332*(t180*t325 - t314*t326 - k24*t119 + tau_8 - t322*t330 - t329*t321 - t331*t323 - t320*t328);
+  const Pack t331 = (t287*t325 - t326*t288 - t269*t328 - t286*t329 - t330*t311)*t313;
+  const Pack t332 = 1.0/(k51 - t325*t210*t325 - t326*t258*t326 - t266*t328*t328 - t283*t329*t329 - t330*t308*t330
+                         - t331*t312*t331);
+  const Pack t333 = t332*(t180*t325 + (tau_8 - k24*t119) - t314*t326 - t320*t328 - t329*t321 - t322*t330 - t331*t323);
   const Pack t334 = t313*t323 - t331*t333;
-  const Pack t335 = -t334*t310 - t330*t333 + t322*t309;
-  const Pack t336 = -t329*t333 - t334*t285 - t335*t306 + t284*t321;
-  const Pack t337 = -t334*t268 + t267*t320 - t328*t333 - t281*t336 - t335*t302;
-  const Pack t338 = -t334*t262 - t326*t333 + t259*t314 - t277*t336 - t260*t337 - t335*t301;
-  const Pack t339 = t180*t211 - t334*t229 - t276*t336 + t325*t333 - t256*t338 - t249*t337 - t335*t298;
-  const Pack t340 = -t17*t339 - t228*t334 + t104*k6 + t335*t297 - t247*t337 - t336*t275 - t253*t338;
-  const Pack t341 = t335*t295 + t338*t255 + t272*t336 + t248*t337 - t334*t218 - t339*t103 + t100*k10;
+  const Pack t335 = t322*t309 - t330*t333 - t334*t310;
+  const Pack t336 = t284*t321 - t329*t333 - t334*t285 - t335*t306;
+  const Pack t337 = t267*t320 - t328*t333 - t334*t268 - t335*t302 - t281*t336;
+  const Pack t338 = t259*t314 - t326*t333 - t334*t262 - t335*t301 - t277*t336 - t260*t337;
+  const Pack t339 = t180*t211 + t325*t333 - t334*t229 - t335*t298 - t276*t336 - t249*t337 - t256*t338;
+  const Pack t340 = t104*k6 - t228*t334 + t335*t297 - t336*t275 - t247*t337 - t253*t338 - t17*t339;
+  const Pack t341 = t335*t295 + (t100*k10 - t334*t218) + t272*t336 + t248*t337 + t338*t255 - t339*t103;
   const Pack t342 = t338 + t339;
   const Pack t343 = -t26 + t342*c_shoulder_lift;
   const Pack t344 = t343*s_elbow;
@@ -6512,39 +6524,39 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t351 = t346*s_elbow;
   const Pack t352 = t30 - t350 + t351;
   const Pack t353 = t352*s_wrist_1;
-  const Pack t354 = -t349 + t353 + t35;
+  const Pack t354 = t35 - t349 + t353;
   const Pack t355 = c_wrist_2*t354;
   const Pack t356 = t335 + t336 + t337;
   const Pack t357 = t356*s_wrist_2;
-  const Pack t358 = -t355 + t43 + t357;
+  const Pack t358 = t43 + t357 - t355;
   const Pack t359 = t49 - k0*t358;
   const Pack t360 = t359*s_wrist_1;
   const Pack t361 = t348*s_wrist_1 + c_wrist_1*t352;
-  const Pack t362 = t334 + t361 + t52;
+  const Pack t362 = t334 + t52 + t361;
   const Pack t363 = -k0*t362 + t58;
   const Pack t364 = c_wrist_2*t363;
-  const Pack t365 = t364 + t65 + k3*t356;
+  const Pack t365 = t364 + (t65 + k3*t356);
   const Pack t366 = t365*c_wrist_1;
   const Pack t367 = t79 + t360 - t366;
   const Pack t368 = t367*c_elbow;
   const Pack t369 = t365*s_wrist_1 + t359*c_wrist_1;
   const Pack t370 = t336 + t337;
-  const Pack t371 = t369 + k2*t370 + t69;
+  const Pack t371 = t369 + (k2*t370 + t69);
   const Pack t372 = t371*s_elbow;
   const Pack t373 = t85 + t368 + t372;
   const Pack t374 = t371*c_elbow - t367*s_elbow;
-  const Pack t375 = k4*t337 + t374 + t75;
+  const Pack t375 = k4*t337 + t75 + t374;
   const Pack t376 = t373*c_shoulder_lift + t342*k8 + t375*s_shoulder_lift;
   const Pack t377 = t376*s_shoulder_pan;
   const Pack t378 = s_wrist_2*t363;
   const Pack t379 = k3*t354 + t378;
   const Pack t380 = t379 + k2*t352;
-  const Pack t381 = t92 + t380 + t26*k4 + t343*k50;
+  const Pack t381 = t92 + t26*k4 + t343*k50 + t380;
   const Pack t382 = c_shoulder_pan*t381;
-  const Pack t383 = t377 + t382 + k52*t339;
+  const Pack t383 = t377 + (t382 + k52*t339);
   const Pack t384 = -s_shoulder_pan*t381;
   const Pack t385 = t376*c_shoulder_pan;
-  const Pack t386 = t384 + t385 + t98;
+  const Pack t386 = t384 + t98 + t385;
   const Pack t387 = c_base_yaw*t383 + t386*s_base_yaw;
   const Pack t388 = t340*c_base_yaw;
   const Pack t389 = t341*s_base_yaw;
@@ -6570,22 +6582,22 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t409 = -(-t407*s_elbow + t408*c_elbow)*s_shoulder_lift + k1*t397;
   const Pack t410 = -c_shoulder_lift*(t408*s_elbow + t396*k50 + t407*c_elbow);
   const Pack t411 = -s_base_yaw*t383 + c_base_yaw*t386;
-  const Pack t412 = t387*t17 - (k5*t390 + t409 + t410) - t411*t103;
-  const Pack t413 = t411*t255 - (t409 + t410) - t256*t412 + t253*t387;
+  const Pack t412 = t387*t17 - (k5*t390 + t410 + t409) - t411*t103;
+  const Pack t413 = t411*t255 - (t409 + t410) + t253*t387 - t256*t412;
   const Pack t414 = t402*k38 - t405*s_wrist_2;
   const Pack t415 = t401*k2;
   const Pack t416 = s_shoulder_lift*k50;
-  const Pack t417 = -t413*t260 - (t414 + t415 + t397*t416) + t387*t247 - t249*t412 + t248*t411;
-  const Pack t418 = -t276*t412 + t387*t275 - (t414 + t415) - t281*t417 - t277*t413 + t272*t411;
-  const Pack t419 = -t301*t413 - t387*t297 - t414 - t418*t306 + t295*t411 - t417*t302 - t298*t412;
-  const Pack t420 = -t229*t412 - t413*t262 - t418*t285 - t218*t411 + t228*t387 - t419*t310 - t417*t268 - t403*k0;
-  const Pack t421 = t332*(-t420*t331 - t330*t419 - t417*t328 - t418*t329 - t326*t413 + t325*t412);
+  const Pack t417 = t387*t247 - (t414 + (t415 + t397*t416)) + t248*t411 - t249*t412 - t413*t260;
+  const Pack t418 = t387*t275 - (t414 + t415) + t272*t411 - t276*t412 - t277*t413 - t281*t417;
+  const Pack t419 = t295*t411 - (t387*t297 + t414) - t298*t412 - t301*t413 - t417*t302 - t418*t306;
+  const Pack t420 = t228*t387 - (t218*t411 + t403*k0) - t229*t412 - t413*t262 - t417*t268 - t418*t285 - t419*t310;
+  const Pack t421 = t332*(t325*t412 - t326*t413 - t417*t328 - t418*t329 - t330*t419 - t420*t331);
   const Pack t422 = t420*t313 - t331*t421;
-  const Pack t423 = -t330*t421 + t419*t309 - t310*t422;
-  const Pack t424 = -t422*t285 - t421*t329 + t418*t284 - t423*t306;
-  const Pack t425 = -t423*t302 - t328*t421 - t281*t424 - t268*t422 + t417*t267;
-  const Pack t426 = t259*t413 - t326*t421 - t277*t424 - t422*t262 - t425*t260 - t301*t423;
-  const Pack t427 = t211*t412 - t256*t426 - t229*t422 - t276*t424 - t423*t298 - t249*t425 + t325*t421;
+  const Pack t423 = t419*t309 - t330*t421 - t310*t422;
+  const Pack t424 = t418*t284 - t421*t329 - t422*t285 - t423*t306;
+  const Pack t425 = t417*t267 - t328*t421 - t268*t422 - t423*t302 - t281*t424;
+  const Pack t426 = t259*t413 - t326*t421 - t422*t262 - t301*t423 - t277*t424 - t425*t260;
+  const Pack t427 = t211*t412 + t325*t421 - t229*t422 - t423*t298 - t276*t424 - t249*t425 - t256*t426;
   const Pack t428 = -t382 - t377;
   const Pack t429 = t384 + t385;
   const Pack t430 = t428*s_base_yaw + c_base_yaw*t429;
@@ -6610,25 +6622,25 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t449 = t447*c_wrist_2 + s_wrist_2*t448;
   const Pack t450 = t449*k0;
   const Pack t451 = t446*c_wrist_1 - t450*s_wrist_1;
-  const Pack t452 = c_wrist_1*t450 + t446*s_wrist_1 + k7*t448;
+  const Pack t452 = c_wrist_1*t450 + k7*t448 + t446*s_wrist_1;
   const Pack t453 = -s_shoulder_lift*(c_elbow*t451 - t452*s_elbow) + k1*t437;
   const Pack t454 = -c_shoulder_lift*(k50*t448 + t451*s_elbow + t452*c_elbow);
-  const Pack t455 = t431*t17 - t430*t103 - (-k22*t429 + t453 + t454);
-  const Pack t456 = -t455*t256 + t253*t431 + t430*t255 - (t453 + t454);
+  const Pack t455 = t431*t17 - (t453 + t454 - k22*t429) - t430*t103;
+  const Pack t456 = t253*t431 - (t453 + t454) + t430*t255 - t455*t256;
   const Pack t457 = t447*k38;
   const Pack t458 = t457 + t441*k2;
   const Pack t459 = -t442*s_wrist_2;
-  const Pack t460 = t248*t430 - t249*t455 - t456*t260 + t247*t431 - (t458 + t437*t416 + t459);
-  const Pack t461 = -t456*t277 + t431*t275 - t281*t460 + t430*t272 - (t458 + t459) - t455*t276;
-  const Pack t462 = -(t457 + t459) - t431*t297 + t430*t295 - t455*t298 - t306*t461 - t301*t456 - t460*t302;
-  const Pack t463 = -t449*k0 - t456*t262 - t268*t460 + t228*t431 - t430*t218 - t462*t310 - t229*t455 - t285*t461;
-  const Pack t464 = t332*(-t328*t460 - t462*t330 - t456*t326 - t331*t463 + t325*t455 - t461*t329);
+  const Pack t460 = t248*t430 - (t458 + t437*t416 + t459) + t247*t431 - t249*t455 - t456*t260;
+  const Pack t461 = t431*t275 - (t458 + t459) + t430*t272 - t455*t276 - t456*t277 - t281*t460;
+  const Pack t462 = t430*t295 - ((t457 + t459) + t431*t297) - t455*t298 - t301*t456 - t460*t302 - t306*t461;
+  const Pack t463 = t228*t431 - t449*k0 - t430*t218 - t229*t455 - t456*t262 - t268*t460 - t285*t461 - t462*t310;
+  const Pack t464 = t332*(t325*t455 - t456*t326 - t328*t460 - t461*t329 - t462*t330 - t331*t463);
   const Pack t465 = -t331*t464 + t313*t463;
-  const Pack t466 = -t330*t464 + t462*t309 - t310*t465;
-  const Pack t467 = -t464*t329 - t285*t465 + t461*t284 - t466*t306;
-  const Pack t468 = -t268*t465 + t267*t460 - t281*t467 - t466*t302 - t464*t328;
-  const Pack t469 = -t277*t467 - t262*t465 + t259*t456 - t301*t466 - t468*t260 - t326*t464;
-  const Pack t470 = t455*t211 - t249*t468 - t466*t298 + t325*t464 - t276*t467 - t469*t256 - t229*t465;
+  const Pack t466 = t462*t309 - t330*t464 - t310*t465;
+  const Pack t467 = t461*t284 - t464*t329 - t285*t465 - t466*t306;
+  const Pack t468 = t267*t460 - t464*t328 - t268*t465 - t466*t302 - t281*t467;
+  const Pack t469 = t259*t456 - t326*t464 - t262*t465 - t301*t466 - t277*t467 - t468*t260;
+  const Pack t470 = t455*t211 + t325*t464 - t229*t465 - t466*t298 - t276*t467 - t249*t468 - t469*t256;
   const Pack t471 = c_shoulder_lift*c_shoulder_lift;
   const Pack t472 = -t20 + t22;
   const Pack t473 = t472*s_wrist_1;
@@ -6639,7 +6651,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t478 = k54*t40;
   const Pack t479 = t477*s_wrist_2;
   const Pack t480 = k0*t45;
-  const Pack t481 = -k0*t42*t474 + (t477*t478 + t479*t480);
+  const Pack t481 = -k0*t474*t42 + (t477*t478 + t479*t480);
   const Pack t482 = -t479*qd_7;
   const Pack t483 = qd_6*t474;
   const Pack t484 = qd_5*t472;
@@ -6655,9 +6667,9 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t494 = k56*(t56*t493 + t45*t474);
   const Pack t495 = t494*s_wrist_2;
   const Pack t496 = t61*t474 + (t495 + k3*t477*t34);
-  const Pack t497 = t493*t57 - k0*t56*t479;
+  const Pack t497 = t493*t57 - k0*t479*t56;
   const Pack t498 = t477*qd_6;
-  const Pack t499 = t488*s_wrist_1 + c_wrist_1*t486 + t498;
+  const Pack t499 = t488*s_wrist_1 + t498 + c_wrist_1*t486;
   const Pack t500 = t497 - k0*t499;
   const Pack t501 = t500*c_wrist_2;
   const Pack t502 = t496 + t501;
@@ -6671,14 +6683,14 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t510 = t507 + t508 + t509;
   const Pack t511 = c_elbow*t510;
   const Pack t512 = 2.0*t72*t74;
-  const Pack t513 = (-t373 + (t471*k4 + s_shoulder_lift*t416)*t74 + t504 + t511)*s_shoulder_lift
-      + c_shoulder_lift*(s_elbow*t510 + t375 + k50*t512 + c_elbow*t503);
+  const Pack t513 = ((t471*k4 + s_shoulder_lift*t416)*t74 + t504 + t511 - t373)*s_shoulder_lift
+      + c_shoulder_lift*(s_elbow*t510 + k50*t512 + c_elbow*t503 + t375);
   const Pack t514 = t500*s_wrist_2;
   const Pack t515 = t472*t90;
   const Pack t516 = k2*t486 + (t514 + t515);
   const Pack t517 = t88*t474 - c_wrist_2*t494;
   const Pack t518 = t517 + k3*t489;
-  const Pack t519 = t25*k4 + t516 + t518 + t485*k50;
+  const Pack t519 = t25*k4 + t485*k50 + t518 + t516;
   const Pack t520 = c_shoulder_pan*t513 - s_shoulder_pan*t519;
   const Pack t521 = s_shoulder_pan*t513 + c_shoulder_pan*t519;
   const Pack t522 = -c_base_yaw*t520 + t521*s_base_yaw;
@@ -6687,7 +6699,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t525 = -t524 + t127;
   const Pack t526 = t525*s_elbow;
   const Pack t527 = t131 + t445*s_shoulder_lift;
-  const Pack t528 = t130 + t527 - k11*t337;
+  const Pack t528 = t130 - k11*t337 + t527;
   const Pack t529 = t528*c_elbow;
   const Pack t530 = t370*k21 + t135 + t526 - t529;
   const Pack t531 = c_wrist_1*t530;
@@ -6697,21 +6709,21 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t535 = k30*t358 + t149 + k0*(t125 + k23*t354 + t531 + t534);
   const Pack t536 = c_wrist_2*t535;
   const Pack t537 = s_wrist_2*t354 + t356*c_wrist_2;
-  const Pack t538 = (t537 + t118 + t333)*k24 + k25*t362 + t122;
+  const Pack t538 = (t537 + (t118 + t333))*k24 + (k25*t362 + t122);
   const Pack t539 = t538*s_wrist_2;
-  const Pack t540 = t112 + t536 + t539 + k3*(-k11*t343 + t114 + t433 - t436 + t26*k11 + t352*k21) - k23*(k0*t358 + t117)
-      + k19*t354;
+  const Pack t540 = t112 + k3*(t114 + t26*k11 - k11*t343 + t433 - t436 + t352*k21) + k19*t354 - k23*(k0*t358 + t117)
+      + t539 + t536;
   const Pack t541 = t540*s_wrist_1;
   const Pack t542 = t361 + t52;
-  const Pack t543 = k23*t542 - s_wrist_1*t530 + t533*c_wrist_1 + t170;
+  const Pack t543 = k23*t542 + t170 - s_wrist_1*t530 + t533*c_wrist_1;
   const Pack t544 = (-t26*k11 + k11*t343) + t436;
   const Pack t545 = t434 + t167 + t544 - t352*k21;
-  const Pack t546 = t165 + t161 + k26*t362 + k23*(t364 + t64) + (t537 + t118)*k27 + t356*k16
+  const Pack t546 = t165 + t161 + t356*k16 + k26*t362 + (t537 + t118)*k27 + k23*(t364 + t64)
       - k0*(t543*c_wrist_2 + t545*s_wrist_2);
   const Pack t547 = t546*c_wrist_1;
-  const Pack t548 = t541 - t547 + (t89 + t379)*k21 + t156 + k7*(t434 + t544);
+  const Pack t548 = t541 + ((t89 + t379)*k21 + (t156 + k7*(t434 + t544))) - t547;
   const Pack t549 = t546*s_wrist_1 + c_wrist_1*t540;
-  const Pack t550 = k33*t348 + t370*k34 + t549 + t174;
+  const Pack t550 = k33*t348 + (t370*k34 + t174) + t549;
   const Pack t551 = -t548*s_elbow + t550*c_elbow;
   const Pack t552 = t472*k34;
   const Pack t553 = t153 - t23*t552;
@@ -6729,12 +6741,12 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t565 = -k11*t512 + t527;
   const Pack t566 = t565*s_elbow;
   const Pack t567 = -s_shoulder_lift*k29;
-  const Pack t568 = t567 + t524 + (k11*s_shoulder_lift*s_shoulder_lift - k11*t471)*t74;
+  const Pack t568 = t567 + (k11*s_shoulder_lift*s_shoulder_lift - k11*t471)*t74 + t524;
   const Pack t569 = -t568*c_elbow;
-  const Pack t570 = t564 + t566 + t569;
+  const Pack t570 = t564 + t569 + t566;
   const Pack t571 = -t570*s_wrist_1;
   const Pack t572 = k57*t68;
-  const Pack t573 = t565*c_elbow + t572 + t568*s_elbow;
+  const Pack t573 = t565*c_elbow + (t572 + t568*s_elbow);
   const Pack t574 = t573*c_wrist_1;
   const Pack t575 = t477*t124;
   const Pack t576 = t485*k11;
@@ -6742,61 +6754,61 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t578 = k58*t34;
   const Pack t579 = k58*t40;
   const Pack t580 = (t578*t474 + t472*t166) + t477*t579;
-  const Pack t581 = ((t561 + t563*k27) - k0*((t571 + t574 + t575 + k23*t499)*c_wrist_2
-                                             + (t576 + t577 - k21*t486 + t580)*s_wrist_2)) + k26*t499;
+  const Pack t581 = ((t561 + t563*k27) - k0*((t571 + (t575 + k23*t499) + t574)*c_wrist_2
+                                             + (t576 + (t577 + t580) - k21*t486)*s_wrist_2)) + k26*t499;
   const Pack t582 = k23*(t495 + t501) + t555 + t581;
   const Pack t583 = t472*t113;
   const Pack t584 = k26*t474 + t181*t477;
-  const Pack t585 = (t56*k28*t474 + t493*t120) + (t56*t584 + t121*t493);
-  const Pack t586 = k25*t499 + t563*k24 + t585;
+  const Pack t585 = (t56*(k28*t474) + t493*t120) + (t56*t584 + t121*t493);
+  const Pack t586 = k25*t499 + t585 + t563*k24;
   const Pack t587 = -t34*t554 + t111*t474;
   const Pack t588 = t124*t474;
   const Pack t589 = k59*t45;
   const Pack t590 = s_wrist_3*t557 + (t42*t584 + (t589*t474 + (-t479*t120 + c_wrist_3*t560)));
-  const Pack t591 = k0*(t570*c_wrist_1 + t573*s_wrist_1 + k23*t489 + t588) + t590 + k30*t490;
+  const Pack t591 = k0*(t570*c_wrist_1 + (k23*t489 + t588) + t573*s_wrist_1) + (t590 + k30*t490);
   const Pack t592 = t479*t46 + t57*t474;
-  const Pack t593 = k3*(k21*t486 + t583 - t485*k11 + k11*t25) + t586*s_wrist_2 + t587 + t591*c_wrist_2 + k19*t489
-      - k23*(k0*t490 + t592);
-  const Pack t594 = t553 + t582*s_wrist_1 + t593*c_wrist_1 + t488*k33;
+  const Pack t593 = k3*(k21*t486 + (t583 + k11*t25 - t485*k11)) + t587 + k19*t489 + t586*s_wrist_2
+      - k23*(k0*t490 + t592) + t591*c_wrist_2;
+  const Pack t594 = t553 + t488*k33 + t593*c_wrist_1 + t582*s_wrist_1;
   const Pack t595 = t472*k33;
   const Pack t596 = -t552*t29 + (t76*t595 + t152*t472);
-  const Pack t597 = t593*s_wrist_1 + (t576 + t577)*k7 - c_wrist_1*t582 + t596 + (t514 + t518)*k21;
+  const Pack t597 = t593*s_wrist_1 + ((t576 + t577)*k7 + t596 + (t514 + t518)*k21) - c_wrist_1*t582;
   const Pack t598 = t21*k14;
-  const Pack t599 = -(t178 + k15*t346 + t551 + k14*t337)*c_shoulder_lift
-      - s_shoulder_lift*(t107 + t594*c_elbow + k15*t343 - t597*s_elbow + t21*t598);
+  const Pack t599 = -(t178 + k14*t337 + k15*t346 + t551)*c_shoulder_lift
+      - s_shoulder_lift*(t107 + t21*t598 + k15*t343 + t594*c_elbow - t597*s_elbow);
   const Pack t600 = t548*c_elbow;
   const Pack t601 = t550*s_elbow;
   const Pack t602 = k15*t21;
-  const Pack t603 = s_shoulder_lift*(t110 + t600 + t601 + t437*k50 + k11*(t91 + t380))
-      - ((t516 + t518)*k11 + qd_4*t602 - t598*t19 + t597*c_elbow + t594*s_elbow + t177)*c_shoulder_lift;
-  const Pack t604 = t17*t522 - t103*t523 - (t599 + t603 - k22*t521);
-  const Pack t605 = -(t599 + t603) - t256*t604 + t255*t523 + t253*t522;
+  const Pack t603 = s_shoulder_lift*(t110 + t437*k50 + k11*(t91 + t380) + t600 + t601)
+      - ((t516 + t518)*k11 + (qd_4*t602 - t598*t19 + t177) + t597*c_elbow + t594*s_elbow)*c_shoulder_lift;
+  const Pack t604 = t17*t522 - t103*t523 - (t599 - k22*t521 + t603);
+  const Pack t605 = t255*t523 + t253*t522 - (t599 + t603) - t256*t604;
   const Pack t606 = k21*(t508 + t509) + t488*k31;
   const Pack t607 = k19*(t477*t34 + t40*t474) + t477*t315;
   const Pack t608 = t607 + (-t29*t155 - t595*t23);
   const Pack t609 = (t499*k17 + ((t571 + t574)*k38 - t591*s_wrist_2)) + c_wrist_2*t586;
   const Pack t610 = t608 + (k2*(t566 + t569) + t609);
-  const Pack t611 = -t249*t604 - t605*t260 + t248*t523 - (t606 + t18*(-t109*s_shoulder_lift + c_shoulder_lift*t602)
-                                                          + k11*(t504 + t511) + (t567 + t524)*k50 + t610 + t343*k13)
-      + t247*t522;
-  const Pack t612 = -(t606 + t610) + t275*t522 - t276*t604 - t605*t277 + t272*t523 - t611*t281;
-  const Pack t613 = t295*t523 - t301*t605 - t522*t297 - t612*t306 - (t607 + t609) - t298*t604 - t611*t302;
-  const Pack t614 = -t605*t262 + t228*t522 - t218*t523 - t611*t268 - t612*t285 - t613*t310 + t581 - t229*t604;
-  const Pack t615 = t332*(-t611*t328 + t325*t604 - t326*t605 - t612*t329 - t613*t330 - t563*k24 - t331*t614);
+  const Pack t611 = t248*t523 - (t606 + (t18*(-t109*s_shoulder_lift + c_shoulder_lift*t602) + t343*k13
+                                         + (t567 + t524)*k50) + k11*(t504 + t511) + t610) + t247*t522 - t249*t604
+      - t605*t260;
+  const Pack t612 = t275*t522 - (t606 + t610) + t272*t523 - t276*t604 - t605*t277 - t611*t281;
+  const Pack t613 = t295*t523 - (t607 + t609) - t522*t297 - t298*t604 - t301*t605 - t611*t302 - t612*t306;
+  const Pack t614 = t228*t522 + t581 - t218*t523 - t229*t604 - t605*t262 - t611*t268 - t612*t285 - t613*t310;
+  const Pack t615 = t332*(t325*t604 - t563*k24 - t326*t605 - t611*t328 - t612*t329 - t613*t330 - t331*t614);
   const Pack t616 = -t331*t615 + t313*t614;
-  const Pack t617 = -t330*t615 + t613*t309 - t616*t310;
-  const Pack t618 = -t615*t329 - t306*t617 + t612*t284 - t616*t285;
-  const Pack t619 = -t328*t615 - t281*t618 + t611*t267 - t617*t302 - t616*t268;
-  const Pack t620 = t259*t605 - t618*t277 - t326*t615 - t616*t262 - t301*t617 - t619*t260;
-  const Pack t621 = -t249*t619 - t617*t298 - t256*t620 + t325*t615 + t211*t604 - t618*t276 - t616*t229;
+  const Pack t617 = t613*t309 - t330*t615 - t616*t310;
+  const Pack t618 = t612*t284 - t615*t329 - t616*t285 - t306*t617;
+  const Pack t619 = t611*t267 - t328*t615 - t616*t268 - t617*t302 - t281*t618;
+  const Pack t620 = t259*t605 - t326*t615 - t616*t262 - t301*t617 - t618*t277 - t619*t260;
+  const Pack t621 = t325*t615 + t211*t604 - t616*t229 - t617*t298 - t618*t276 - t249*t619 - t256*t620;
   const Pack t622 = t487 - t351;
   const Pack t623 = t484 + t347;
   const Pack t624 = t483 - c_wrist_1*t622 + t623*s_wrist_1;
   const Pack t625 = k3*t624;
-  const Pack t626 = t623*c_wrist_1 + t622*s_wrist_1 + t498;
+  const Pack t626 = t623*c_wrist_1 + t498 + t622*s_wrist_1;
   const Pack t627 = -k0*t626 + t497;
   const Pack t628 = t517 + t627*s_wrist_2;
-  const Pack t629 = t625 + t628 + k2*t623 + t515;
+  const Pack t629 = t625 + (k2*t623 + t515) + t628;
   const Pack t630 = t627*c_wrist_2;
   const Pack t631 = t630 + t496;
   const Pack t632 = t631*s_wrist_1;
@@ -6804,50 +6816,50 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t634 = t481 - k0*t633;
   const Pack t635 = t634*c_wrist_1;
   const Pack t636 = t507 + t632 + t635;
-  const Pack t637 = -t631*c_wrist_1 + t492 + t634*s_wrist_1;
-  const Pack t638 = -t368 - t372 - t637*s_elbow + t636*c_elbow;
-  const Pack t639 = c_shoulder_lift*(t636*s_elbow + t374 + t637*c_elbow) + s_shoulder_lift*t638;
+  const Pack t637 = t492 - t631*c_wrist_1 + t634*s_wrist_1;
+  const Pack t638 = t636*c_elbow - t637*s_elbow - (t368 + t372);
+  const Pack t639 = c_shoulder_lift*(t636*s_elbow + t637*c_elbow + t374) + s_shoulder_lift*t638;
   const Pack t640 = c_shoulder_pan*t629 + s_shoulder_pan*t639;
   const Pack t641 = t639*c_shoulder_pan - s_shoulder_pan*t629;
   const Pack t642 = c_base_yaw*t640 + t641*s_base_yaw;
   const Pack t643 = -c_base_yaw*t641 + t640*s_base_yaw;
   const Pack t644 = t532 + t564;
-  const Pack t645 = t572 + t529 - t526;
-  const Pack t646 = t590 + (c_wrist_1*t644 + t645*s_wrist_1 + t588 + k23*t624)*k0 + k30*t633;
+  const Pack t645 = t572 - t526 + t529;
+  const Pack t646 = t590 + k30*t633 + (c_wrist_1*t644 + (t645*s_wrist_1 + (t588 + k23*t624)))*k0;
   const Pack t647 = t562 + s_wrist_2*t624;
-  const Pack t648 = k24*t647 + k25*t626 + t585;
-  const Pack t649 = k19*t624 + k3*(t583 + t623*k21) + t587 - k23*(t592 + k0*t633) + t646*c_wrist_2 + t648*s_wrist_2;
+  const Pack t648 = k24*t647 + (k25*t626 + t585);
+  const Pack t649 = k19*t624 + (k3*(t583 + t623*k21) + t587) - k23*(t592 + k0*t633) + t648*s_wrist_2 + t646*c_wrist_2;
   const Pack t650 = c_wrist_1*t645;
   const Pack t651 = -t644*s_wrist_1;
-  const Pack t652 = ((k26*t626 + k27*t647) - k0*(c_wrist_2*(k23*t626 + t650 + t575 + t651)
+  const Pack t652 = ((k26*t626 + k27*t647) - k0*(c_wrist_2*(k23*t626 + t575 + t650 + t651)
                                                  + (-t623*k21 + t580)*s_wrist_2)) + t561;
-  const Pack t653 = t555 + t652 + k23*(t630 + t495);
-  const Pack t654 = t649*s_wrist_1 - c_wrist_1*t653 + (t625 + t628)*k21 + t596;
+  const Pack t653 = t555 + k23*(t630 + t495) + t652;
+  const Pack t654 = t649*s_wrist_1 + ((t625 + t628)*k21 + t596) - c_wrist_1*t653;
   const Pack t655 = t553 + t622*k33 + t649*c_wrist_1 + t653*s_wrist_1;
-  const Pack t656 = -(-t654*s_elbow + t655*c_elbow - t600 - t601)*s_shoulder_lift;
-  const Pack t657 = -(k11*t629 + t551 + t655*s_elbow + c_elbow*t654)*c_shoulder_lift;
-  const Pack t658 = -t642*t103 + t643*t17 - (t656 + t657 - k22*t640);
-  const Pack t659 = -(t656 + t657) - t256*t658 + t253*t643 + t642*t255;
+  const Pack t656 = -(t655*c_elbow - t654*s_elbow - (t600 + t601))*s_shoulder_lift;
+  const Pack t657 = -(k11*t629 + t551 + (t655*s_elbow + c_elbow*t654))*c_shoulder_lift;
+  const Pack t658 = t643*t17 - t642*t103 - (t656 - k22*t640 + t657);
+  const Pack t659 = t253*t643 + t642*t255 - (t656 + t657) - t256*t658;
   const Pack t660 = (t532*k2 + t608) + (t632 + t635)*k21;
   const Pack t661 = ((t626*k17 - t646*s_wrist_2) + (t650 + t651)*k38) + t648*c_wrist_2;
   const Pack t662 = t622*k31 + t661;
-  const Pack t663 = -(t660 + k11*t638 + t662) - t659*t260 + t247*t643 + t248*t642 - t249*t658;
-  const Pack t664 = t643*t275 - t276*t658 + t272*t642 - t277*t659 - t663*t281 - (t660 + t662);
-  const Pack t665 = -t658*t298 - t301*t659 - t663*t302 - t306*t664 - t643*t297 + t295*t642 - (t607 + t661);
-  const Pack t666 = t652 - t663*t268 - t665*t310 - t218*t642 + t228*t643 - t229*t658 - t659*t262 - t285*t664;
-  const Pack t667 = (-t326*t659 - t666*t331 - t330*t665 + t325*t658 - t664*t329 - k24*t647 - t663*t328)*t332;
+  const Pack t663 = t247*t643 - (t660 + k11*t638 + t662) + t248*t642 - t249*t658 - t659*t260;
+  const Pack t664 = t643*t275 - (t660 + t662) + t272*t642 - t276*t658 - t277*t659 - t663*t281;
+  const Pack t665 = t295*t642 - (t643*t297 + (t607 + t661)) - t658*t298 - t301*t659 - t663*t302 - t306*t664;
+  const Pack t666 = t652 - t218*t642 + t228*t643 - t229*t658 - t659*t262 - t663*t268 - t285*t664 - t665*t310;
+  const Pack t667 = (t325*t658 - k24*t647 - t326*t659 - t663*t328 - t664*t329 - t330*t665 - t666*t331)*t332;
   const Pack t668 = -t667*t331 + t666*t313;
-  const Pack t669 = t665*t309 - t668*t310 - t667*t330;
-  const Pack t670 = -t306*t669 + t664*t284 - t667*t329 - t668*t285;
-  const Pack t671 = -t281*t670 - t302*t669 + t663*t267 - t667*t328 - t668*t268;
-  const Pack t672 = -t668*t262 - t667*t326 + t259*t659 - t301*t669 - t277*t670 - t671*t260;
-  const Pack t673 = -t672*t256 - t249*t671 - t298*t669 + t667*t325 - t670*t276 + t211*t658 - t668*t229;
+  const Pack t669 = t665*t309 - t667*t330 - t668*t310;
+  const Pack t670 = t664*t284 - t667*t329 - t668*t285 - t306*t669;
+  const Pack t671 = t663*t267 - t667*t328 - t668*t268 - t302*t669 - t281*t670;
+  const Pack t672 = t259*t659 - t667*t326 - t668*t262 - t301*t669 - t277*t670 - t671*t260;
+  const Pack t673 = t667*t325 + t211*t658 - t668*t229 - t298*t669 - t670*t276 - t249*t671 - t672*t256;
   const Pack t674 = -t32 + t475;
   const Pack t675 = t674*c_wrist_2;
   const Pack t676 = k56*(t45*t40 + t56*t675);
   const Pack t677 = t676*s_wrist_2;
   const Pack t678 = t674*s_wrist_2;
-  const Pack t679 = -t353 + t349 + t674*qd_6;
+  const Pack t679 = t674*qd_6 - t353 + t349;
   const Pack t680 = t675*t57 - k0*(t56*t678 + t679);
   const Pack t681 = t680*c_wrist_2;
   const Pack t682 = -qd_7*t675 + s_wrist_2*t542;
@@ -6856,49 +6868,49 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t685 = -t534;
   const Pack t686 = -t531;
   const Pack t687 = ((-t684*s_wrist_3 + (t56*t40 + t45*t675)*k27)
-                     - k0*((t674 + t34)*s_wrist_2*t579 + c_wrist_2*(t674*t124 + t685 + k23*t679 + t686))) + k26*t679;
+                     - k0*((t674 + t34)*s_wrist_2*t579 + c_wrist_2*(t674*t124 + k23*t679 + t686 + t685))) + k26*t679;
   const Pack t688 = (t682*k27 + (t683*c_wrist_3 + (t675*t164 + t678*t558))) + t687;
   const Pack t689 = k16*t40;
-  const Pack t690 = k23*(t677 + t681) + t674*(-t111 + t160) + t688 + t689*t40;
+  const Pack t690 = k23*(t677 + t681) + (t674*(-t111 + t160) + t689*t40) + t688;
   const Pack t691 = -c_wrist_2*t542 - qd_7*t678;
   const Pack t692 = t691 + t42*t40;
   const Pack t693 = k26*t40;
   const Pack t694 = t693 + t674*t181;
-  const Pack t695 = t589*t40 + t683*s_wrist_3 + t543*k0 + t694*t42 + k30*t691 + c_wrist_3*t684 - t120*t678;
-  const Pack t696 = t682*k24 + k25*t679 + (t121 + t120)*t675 + (t694 + k28*t40)*t56;
-  const Pack t697 = -k23*(t692*k0 + t678*t46) + k19*t542 + t159 + t695*c_wrist_2 + s_wrist_2*t696 - t689*t34;
-  const Pack t698 = t547 - t541 + t690*s_wrist_1 + c_wrist_1*t697;
-  const Pack t699 = t680*s_wrist_2 - t676*c_wrist_2 + k3*(t37*t40 + t542);
-  const Pack t700 = -t690*c_wrist_1 + t697*s_wrist_1 + k21*t699 + t549;
+  const Pack t695 = t589*t40 + t694*t42 - t120*t678 + t683*s_wrist_3 + c_wrist_3*t684 + k30*t691 + t543*k0;
+  const Pack t696 = t682*k24 + (k25*t679 + ((t121 + t120)*t675 + (t694 + k28*t40)*t56));
+  const Pack t697 = k19*t542 + (t159 - t689*t34) + s_wrist_2*t696 - k23*(t692*k0 + t678*t46) + t695*c_wrist_2;
+  const Pack t698 = t547 - t541 + c_wrist_1*t697 + t690*s_wrist_1;
+  const Pack t699 = t680*s_wrist_2 + (k3*(t37*t40 + t542) - t676*c_wrist_2);
+  const Pack t700 = t697*s_wrist_1 + k21*t699 + t549 - t690*c_wrist_1;
   const Pack t701 = -(t698*c_elbow - t700*s_elbow)*s_shoulder_lift;
   const Pack t702 = -(c_elbow*t700 + k11*t699 + t698*s_elbow)*c_shoulder_lift;
   const Pack t703 = t674*t34 + t40*t40;
   const Pack t704 = t677 + k3*t703 + t681;
-  const Pack t705 = t674*t478 - t692*k0 + t480*t678;
-  const Pack t706 = t704*s_wrist_1 + c_wrist_1*t705 + t366 - t360;
-  const Pack t707 = -c_wrist_1*t704 + t369 + t705*s_wrist_1;
+  const Pack t705 = t674*t478 + t480*t678 - t692*k0;
+  const Pack t706 = t704*s_wrist_1 + c_wrist_1*t705 + (t366 - t360);
+  const Pack t707 = t369 - c_wrist_1*t704 + t705*s_wrist_1;
   const Pack t708 = t706*c_elbow - t707*s_elbow;
   const Pack t709 = t708*s_shoulder_lift + (t706*s_elbow + t707*c_elbow)*c_shoulder_lift;
   const Pack t710 = c_shoulder_pan*t699 + s_shoulder_pan*t709;
   const Pack t711 = c_shoulder_pan*t709 - s_shoulder_pan*t699;
   const Pack t712 = s_base_yaw*t710 - c_base_yaw*t711;
   const Pack t713 = t711*s_base_yaw + c_base_yaw*t710;
-  const Pack t714 = -t103*t713 + t712*t17 - (-k22*t710 + t701 + t702);
-  const Pack t715 = -(t701 + t702) + t253*t712 - t714*t256 + t255*t713;
+  const Pack t714 = t712*t17 - t103*t713 - (t701 - k22*t710 + t702);
+  const Pack t715 = t253*t712 + t255*t713 - (t701 + t702) - t714*t256;
   const Pack t716 = k19*t703 + (k17*t679 + (c_wrist_2*t696 + (-t695*s_wrist_2 + t674*t315)));
   const Pack t717 = t706*k21 + t716;
   const Pack t718 = k38*(t685 + t686);
-  const Pack t719 = -t249*t714 - t715*t260 + t247*t712 + t248*t713 - (t717 + k11*t708 + t718);
-  const Pack t720 = -t276*t714 - (t717 + t718) - t281*t719 + t712*t275 + t272*t713 - t277*t715;
-  const Pack t721 = -t719*t302 - t714*t298 - t712*t297 - (t716 + t718) - t720*t306 - t301*t715 + t295*t713;
-  const Pack t722 = -t268*t719 - t262*t715 + t228*t712 - t229*t714 + t688 - t310*t721 - t218*t713 - t720*t285;
-  const Pack t723 = t332*(-t720*t329 - t326*t715 - t682*k24 + t325*t714 - t331*t722 - t328*t719 - t330*t721);
+  const Pack t719 = t247*t712 - (t717 + (k11*t708 + t718)) + t248*t713 - t249*t714 - t715*t260;
+  const Pack t720 = t712*t275 - (t717 + t718) + t272*t713 - t276*t714 - t277*t715 - t281*t719;
+  const Pack t721 = t295*t713 - (t712*t297 + (t716 + t718)) - t714*t298 - t301*t715 - t719*t302 - t720*t306;
+  const Pack t722 = t228*t712 + t688 - t218*t713 - t229*t714 - t262*t715 - t268*t719 - t720*t285 - t310*t721;
+  const Pack t723 = t332*(t325*t714 - t682*k24 - t326*t715 - t328*t719 - t720*t329 - t330*t721 - t331*t722);
   const Pack t724 = -t331*t723 + t722*t313;
-  const Pack t725 = t721*t309 - t310*t724 - t330*t723;
-  const Pack t726 = -t725*t306 - t723*t329 - t285*t724 + t720*t284;
-  const Pack t727 = t267*t719 - t328*t723 - t726*t281 - t725*t302 - t268*t724;
-  const Pack t728 = t259*t715 - t301*t725 - t262*t724 - t726*t277 - t326*t723 - t727*t260;
-  const Pack t729 = -t725*t298 - t229*t724 - t726*t276 + t325*t723 + t714*t211 - t728*t256 - t249*t727;
+  const Pack t725 = t721*t309 - t330*t723 - t310*t724;
+  const Pack t726 = t720*t284 - t723*t329 - t285*t724 - t725*t306;
+  const Pack t727 = t267*t719 - t328*t723 - t268*t724 - t725*t302 - t726*t281;
+  const Pack t728 = t259*t715 - t326*t723 - t262*t724 - t301*t725 - t726*t277 - t727*t260;
+  const Pack t729 = t325*t723 + t714*t211 - t229*t724 - t725*t298 - t726*t276 - t249*t727 - t728*t256;
   const Pack t730 = -t55 - t54;
   const Pack t731 = t730*qd_7 + t537;
   const Pack t732 = t731 + t730*t45;
@@ -6912,44 +6924,44 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t740 = t738*s_wrist_1 + t733*c_wrist_1;
   const Pack t741 = t740*c_elbow - t739*s_elbow;
   const Pack t742 = c_shoulder_lift*(t739*c_elbow + t740*s_elbow) + t741*s_shoulder_lift;
-  const Pack t743 = t364 + t64 - t735*c_wrist_2 + t737*s_wrist_2;
+  const Pack t743 = t364 + (t64 - t735*c_wrist_2 + t737*s_wrist_2);
   const Pack t744 = s_shoulder_pan*t742 + c_shoulder_pan*t743;
-  const Pack t745 = t355 - t357 - t43;
+  const Pack t745 = t355 - (t357 + t43);
   const Pack t746 = t730*k27;
-  const Pack t747 = t45*t164 + k24*t745 + t139 + t746*t56;
+  const Pack t747 = t45*t164 + t746*t56 + t139 + k24*t745;
   const Pack t748 = t141*t42;
   const Pack t749 = k24*(s_wrist_3*t748 + t730*t140);
   const Pack t750 = -c_wrist_3*k24;
   const Pack t751 = k24*t146;
   const Pack t752 = t750*t748 + t730*t751;
-  const Pack t753 = c_wrist_3*t749 + k30*t731 + t752*s_wrist_3 + t730*t120 + t746*t42;
-  const Pack t754 = t732*k60 + (-t535 + t747)*s_wrist_2 + c_wrist_2*(t753 + t538);
+  const Pack t753 = c_wrist_3*t749 + (t730*t120 + t746*t42) + t752*s_wrist_3 + k30*t731;
+  const Pack t754 = t732*k60 + c_wrist_2*(t753 + t538) + (-t535 + t747)*s_wrist_2;
   const Pack t755 = (-(-t543*s_wrist_2 + t545*c_wrist_2)*k0 + ((-s_wrist_3*t749 + k28*t736)
       + (k27*t745 + t752*c_wrist_3))) + t162*t42;
   const Pack t756 = t755 + k23*t738;
-  const Pack t757 = t754*s_wrist_1 - t756*c_wrist_1 + t743*k21;
+  const Pack t757 = t754*s_wrist_1 + t743*k21 - t756*c_wrist_1;
   const Pack t758 = t756*s_wrist_1 + c_wrist_1*t754;
-  const Pack t759 = -(t757*c_elbow + t758*s_elbow + k11*t743)*c_shoulder_lift;
+  const Pack t759 = -(t757*c_elbow + k11*t743 + t758*s_elbow)*c_shoulder_lift;
   const Pack t760 = -(t758*c_elbow - t757*s_elbow)*s_shoulder_lift;
   const Pack t761 = -s_shoulder_pan*t743 + c_shoulder_pan*t742;
   const Pack t762 = t761*s_base_yaw + c_base_yaw*t744;
   const Pack t763 = s_base_yaw*t744 - c_base_yaw*t761;
-  const Pack t764 = -(-k22*t744 + t759 + t760) - t762*t103 + t17*t763;
-  const Pack t765 = -t764*t256 - (t759 + t760) + t762*t255 + t253*t763;
+  const Pack t764 = t17*t763 - t762*t103 - (t760 - k22*t744 + t759);
+  const Pack t765 = t762*t255 + t253*t763 - (t759 + t760) - t764*t256;
   const Pack t766 = -t539 + c_wrist_2*t747;
   const Pack t767 = -t753*s_wrist_2 - t536;
   const Pack t768 = k21*t740 + t767;
-  const Pack t769 = t247*t763 - t260*t765 + t248*t762 - (t741*k11 + t766 + t768) - t249*t764;
-  const Pack t770 = -t277*t765 - (t766 + t768) + t275*t763 - t764*t276 - t281*t769 + t272*t762;
-  const Pack t771 = -(t766 + t767) - t301*t765 - t764*t298 - t769*t302 - t763*t297 - t306*t770 + t295*t762;
-  const Pack t772 = -t229*t764 + t228*t763 + t755 - t769*t268 - t218*t762 - t310*t771 - t285*t770 - t262*t765;
-  const Pack t773 = t332*(-t326*t765 - t769*t328 - t770*t329 - k24*t745 + t325*t764 - t331*t772 - t330*t771);
+  const Pack t769 = t247*t763 - (t741*k11 + t766 + t768) + t248*t762 - t249*t764 - t260*t765;
+  const Pack t770 = t275*t763 - (t766 + t768) + t272*t762 - t764*t276 - t277*t765 - t281*t769;
+  const Pack t771 = t295*t762 - ((t766 + t767) + t763*t297) - t764*t298 - t301*t765 - t769*t302 - t306*t770;
+  const Pack t772 = t228*t763 + t755 - t218*t762 - t229*t764 - t262*t765 - t769*t268 - t285*t770 - t310*t771;
+  const Pack t773 = t332*(t325*t764 - k24*t745 - t326*t765 - t769*t328 - t770*t329 - t330*t771 - t331*t772);
   const Pack t774 = t772*t313 - t331*t773;
-  const Pack t775 = -t330*t773 + t309*t771 - t310*t774;
-  const Pack t776 = -t285*t774 - t775*t306 + t770*t284 - t773*t329;
-  const Pack t777 = t769*t267 - t328*t773 - t775*t302 - t281*t776 - t268*t774;
-  const Pack t778 = -t775*t301 - t277*t776 - t262*t774 - t777*t260 - t326*t773 + t259*t765;
-  const Pack t779 = t325*t773 + t764*t211 - t775*t298 - t249*t777 - t276*t776 - t229*t774 - t256*t778;
+  const Pack t775 = t309*t771 - t330*t773 - t310*t774;
+  const Pack t776 = t770*t284 - t773*t329 - t285*t774 - t775*t306;
+  const Pack t777 = t769*t267 - t328*t773 - t268*t774 - t775*t302 - t281*t776;
+  const Pack t778 = t259*t765 - t326*t773 - t262*t774 - t775*t301 - t277*t776 - t777*t260;
+  const Pack t779 = t325*t773 + t764*t211 - t229*t774 - t775*t298 - t276*t776 - t249*t777 - t256*t778;
   const Pack t780 = (-t144 + t145)*t142;
   const Pack t781 = t163 + c_wrist_3*t780;
   const Pack t782 = c_wrist_2*t781;
@@ -6962,30 +6974,30 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t789 = -1.0 + t256;
   const Pack t790 = t788*t789;
   const Pack t791 = t781*s_wrist_2;
-  const Pack t792 = -t260*t790 + t791 + t249*t788;
-  const Pack t793 = -t281*t792 - t277*t790 + t791 + t788*t276;
-  const Pack t794 = -t301*t790 + t791 - t793*t306 - t792*t302 + t788*t298;
-  const Pack t795 = t783 + t788*t229 + t784 - t268*t792 - t262*t790 - t310*t794 - t793*t285;
-  const Pack t796 = t332*(-t330*t794 - t793*t329 - t795*t331 - t788*t325 - t326*t790 - t792*t328);
+  const Pack t792 = t791 + t249*t788 - t260*t790;
+  const Pack t793 = t791 + t788*t276 - t277*t790 - t281*t792;
+  const Pack t794 = t791 + t788*t298 - t301*t790 - t792*t302 - t793*t306;
+  const Pack t795 = t783 + t784 + t788*t229 - t262*t790 - t268*t792 - t793*t285 - t310*t794;
+  const Pack t796 = -t332*(t330*t794 + (t793*t329 + (t788*t325 + t326*t790 + t792*t328)) + t795*t331);
   const Pack t797 = -t331*t796 + t795*t313;
-  const Pack t798 = -t310*t797 + t794*t309 - t330*t796;
-  const Pack t799 = -t285*t797 - t329*t796 + t793*t284 - t798*t306;
-  const Pack t800 = -t281*t799 - t798*t302 + t267*t792 - t268*t797 - t328*t796;
-  const Pack t801 = t259*t790 - t326*t796 - t262*t797 - t301*t798 - t260*t800 - t277*t799;
-  const Pack t802 = -t229*t797 - t798*t298 - t276*t799 - t249*t800 - t788*t211 - t801*t256 + t325*t796;
+  const Pack t798 = t794*t309 - t330*t796 - t310*t797;
+  const Pack t799 = t793*t284 - t329*t796 - t285*t797 - t798*t306;
+  const Pack t800 = t267*t792 - t328*t796 - t268*t797 - t798*t302 - t281*t799;
+  const Pack t801 = t259*t790 - t326*t796 - t262*t797 - t301*t798 - t277*t799 - t260*t800;
+  const Pack t802 = t325*t796 - t788*t211 - t229*t797 - t798*t298 - t276*t799 - t249*t800 - t801*t256;
   const Pack t803 = -c_shoulder_lift*c_elbow + s_shoulder_lift*s_elbow;
   const Pack t804 = t23*t803;
   const Pack t805 = c_wrist_1*t28 - t803*s_wrist_1;
   const Pack t806 = t805*s_wrist_2;
   const Pack t807 = qd_4*s_shoulder_lift;
   const Pack t808 = qd_4*c_shoulder_lift;
-  const Pack t809 = -t807*s_elbow - qd_5*t803 + t808*c_elbow;
+  const Pack t809 = t808*c_elbow - t807*s_elbow - qd_5*t803;
   const Pack t810 = t28*s_wrist_1 + c_wrist_1*t803;
-  const Pack t811 = t807*c_elbow + qd_5*t28 + t808*s_elbow;
-  const Pack t812 = -c_wrist_1*t809 + qd_6*t810 + t811*s_wrist_1;
+  const Pack t811 = t807*c_elbow + t808*s_elbow + qd_5*t28;
+  const Pack t812 = qd_6*t810 - c_wrist_1*t809 + t811*s_wrist_1;
   const Pack t813 = -t806*qd_7 - t812*c_wrist_2;
   const Pack t814 = t813 + t810*t42;
-  const Pack t815 = t478*t805 - k0*t814 + t806*t480;
+  const Pack t815 = t478*t805 + t806*t480 - k0*t814;
   const Pack t816 = t810*t40 + t805*t34;
   const Pack t817 = c_wrist_2*t805;
   const Pack t818 = t809*s_wrist_1 + c_wrist_1*t811 + t805*qd_6;
@@ -6993,16 +7005,16 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t820 = c_wrist_2*t819;
   const Pack t821 = (t45*t810 + t56*t817)*k56;
   const Pack t822 = s_wrist_2*t821;
-  const Pack t823 = t816*k3 + t820 + t822;
+  const Pack t823 = t816*k3 + t822 + t820;
   const Pack t824 = k55*t804 + t815*s_wrist_1 - c_wrist_1*t823;
   const Pack t825 = t823*s_wrist_1;
   const Pack t826 = t815*c_wrist_1;
   const Pack t827 = t23*t28 + t803*t29;
-  const Pack t828 = t825 + t826 + k7*t827;
+  const Pack t828 = t825 + (t826 + k7*t827);
   const Pack t829 = t18*2.0;
   const Pack t830 = t828*c_elbow;
   const Pack t831 = -t824*s_elbow;
-  const Pack t832 = c_shoulder_lift*(t824*c_elbow + t828*s_elbow + t829*t83) + s_shoulder_lift*(t830 + t831 + t829*t73);
+  const Pack t832 = c_shoulder_lift*(t824*c_elbow + t829*t83 + t828*s_elbow) + s_shoulder_lift*(t830 + t829*t73 + t831);
   const Pack t833 = c_shoulder_pan*t832;
   const Pack t834 = -c_wrist_2*t821 + k3*t812;
   const Pack t835 = t834 + k2*t811;
@@ -7010,7 +7022,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t837 = t90*t28 + t836;
   const Pack t838 = k9*t807 + t18*k62 + t835 + t837;
   const Pack t839 = -s_shoulder_pan*t838;
-  const Pack t840 = t833 + k61*qd_2 + t839;
+  const Pack t840 = t833 + (k61*qd_2 + t839);
   const Pack t841 = s_shoulder_pan*t832 + c_shoulder_pan*t838;
   const Pack t842 = s_base_yaw*t841;
   const Pack t843 = -c_base_yaw*t840 + t842;
@@ -7034,12 +7046,12 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t861 = t860*t82;
   const Pack t862 = t859*c_shoulder_lift + t861;
   const Pack t863 = s_shoulder_lift*(-t829*k11*c_shoulder_lift - t859);
-  const Pack t864 = t858 + c_elbow*t862 + t863*s_elbow;
+  const Pack t864 = t858 + (c_elbow*t862 + t863*s_elbow);
   const Pack t865 = c_wrist_1*t864;
   const Pack t866 = -t827*k21;
   const Pack t867 = -t863*c_elbow;
   const Pack t868 = t862*s_elbow;
-  const Pack t869 = t866 + t867 + t868;
+  const Pack t869 = t866 + (t867 + t868);
   const Pack t870 = -t869*s_wrist_1;
   const Pack t871 = t124*t805 + t818*k23;
   const Pack t872 = t852 - k0*((t854 + t856 + t857)*s_wrist_2 + c_wrist_2*(t865 + t870 + t871));
@@ -7047,50 +7059,50 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t874 = k26*t810 + t181*t805;
   const Pack t875 = ((t874*t42 - t806*t120) + t851*s_wrist_3) + (c_wrist_3*t848 + (t589*t810 + k30*t813));
   const Pack t876 = t812*k23 + t124*t810;
-  const Pack t877 = t875 + (t864*s_wrist_1 + t876 + c_wrist_1*t869)*k0;
-  const Pack t878 = t874*t56 + t849*k28 + k25*t818 + t817*t120 + t850*k24;
+  const Pack t877 = t875 + (t864*s_wrist_1 + c_wrist_1*t869 + t876)*k0;
+  const Pack t878 = t874*t56 + k25*t818 + t849*k28 + (t817*t120 + t850*k24);
   const Pack t879 = t878*s_wrist_2 + (t812*k19 + ((-t34*t846 + t111*t810) - k23*(t806*t46 + k0*t814)));
   const Pack t880 = k21*t811 + t113*t28;
   const Pack t881 = k20*t807;
-  const Pack t882 = c_wrist_2*t877 + t879 + k3*(-t854 + t880 + t881);
+  const Pack t882 = c_wrist_2*t877 + (t879 + k3*(t881 - t854 + t880));
   const Pack t883 = t845 + t873*s_wrist_1 + c_wrist_1*t882;
   const Pack t884 = t28*k33;
   const Pack t885 = t76*t884 + ((t834 + t836)*k21 + (-t844*t29 + t152*t28));
-  const Pack t886 = k7*(t854 + t855) - c_wrist_1*t873 + t882*s_wrist_1 + t885;
+  const Pack t886 = k7*(t854 + t855) + t885 - c_wrist_1*t873 + t882*s_wrist_1;
   const Pack t887 = k15*s_shoulder_lift;
   const Pack t888 = ((t835 + t837)*k11 + s_shoulder_lift*(t106 + t105)) + qd_4*t887;
-  const Pack t889 = -(s_elbow*t883 + t886*c_elbow + t888 + s_shoulder_pan*t853*k50)*c_shoulder_lift
-      + c_shoulder_pan*t853*k8;
+  const Pack t889 = -(s_elbow*t883 + (t888 + s_shoulder_pan*(t853*k50)) + t886*c_elbow)*c_shoulder_lift
+      + c_shoulder_pan*(t853*k8);
   const Pack t890 = k15*t808 + (k14*t19 - t106)*c_shoulder_lift;
   const Pack t891 = -(t890 - t886*s_elbow + c_elbow*t883)*s_shoulder_lift;
   const Pack t892 = -k22*t841;
   const Pack t893 = c_base_yaw*t841;
   const Pack t894 = t893 + t840*s_base_yaw;
-  const Pack t895 = t843*t17 - (t889 + t892 + t891) - t103*t894;
-  const Pack t896 = t253*t843 - (t889 + t891) - t256*t895 + t255*t894;
+  const Pack t895 = t843*t17 - t103*t894 - (t889 + (t892 + t891));
+  const Pack t896 = t253*t843 + t255*t894 - (t889 + t891) - t256*t895;
   const Pack t897 = (t818*k17 + (t805*t315 + t816*k19)) + t878*c_wrist_2;
   const Pack t898 = ((-t803*t155 - t884*t23) + (t809*k31 + t897)) + (t825 + t826)*k21;
   const Pack t899 = (t865 + t870)*k38 - t877*s_wrist_2;
   const Pack t900 = (t867 + t868)*k2 + t899;
   const Pack t901 = k11*(t830 + t831) + (t808*k13 + (t109 + t18*t887)*c_shoulder_lift);
-  const Pack t902 = -t249*t895 + t248*t894 - t896*t260 + t247*t843 - (t859*k4*s_shoulder_lift + t898 + t900 + t901);
-  const Pack t903 = -t276*t895 - t896*t277 - t281*t902 - (t898 + t900) + t272*t894 + t843*t275;
-  const Pack t904 = -t895*t298 - t902*t302 - (t897 + t899) - t843*t297 - t306*t903 - t301*t896 + t295*t894;
-  const Pack t905 = -t218*t894 - t903*t285 - t268*t902 + t872 - t229*t895 + t228*t843 - t310*t904 - t896*t262;
+  const Pack t902 = t248*t894 - (t859*(k4*s_shoulder_lift) + t898 + t900 + t901) + t247*t843 - t249*t895 - t896*t260;
+  const Pack t903 = t272*t894 - (t898 + t900) + t843*t275 - t276*t895 - t896*t277 - t281*t902;
+  const Pack t904 = t295*t894 - ((t897 + t899) + t843*t297) - t895*t298 - t301*t896 - t902*t302 - t306*t903;
+  const Pack t905 = t872 - t218*t894 + t228*t843 - t229*t895 - t896*t262 - t268*t902 - t903*t285 - t310*t904;
   const Pack t906 = -t850*k24;
-  const Pack t907 = t332*(-t905*t331 - t902*t328 - t326*t896 - t330*t904 + t325*t895 + t906 - t903*t329);
+  const Pack t907 = t332*(t325*t895 + t906 - t326*t896 - t902*t328 - t903*t329 - t330*t904 - t905*t331);
   const Pack t908 = t905*t313 - t331*t907;
-  const Pack t909 = -t330*t907 - t310*t908 + t309*t904;
-  const Pack t910 = -t285*t908 - t306*t909 - t329*t907 + t903*t284;
-  const Pack t911 = -t281*t910 - t302*t909 - t328*t907 - t268*t908 + t267*t902;
-  const Pack t912 = t259*t896 - t326*t907 - t301*t909 - t262*t908 - t911*t260 - t277*t910;
-  const Pack t913 = -t298*t909 - t276*t910 - t229*t908 - t912*t256 - t249*t911 + t325*t907 + t211*t895;
+  const Pack t909 = t309*t904 - t330*t907 - t310*t908;
+  const Pack t910 = t903*t284 - t329*t907 - t285*t908 - t306*t909;
+  const Pack t911 = t267*t902 - t328*t907 - t268*t908 - t302*t909 - t281*t910;
+  const Pack t912 = t259*t896 - t326*t907 - t262*t908 - t301*t909 - t277*t910 - t911*t260;
+  const Pack t913 = t325*t907 + t211*t895 - t229*t908 - t298*t909 - t276*t910 - t249*t911 - t912*t256;
   const Pack t914 = t833 + t839;
   const Pack t915 = t842 - c_base_yaw*t914;
   const Pack t916 = t860*t72;
   const Pack t917 = c_elbow*t916;
   const Pack t918 = t861*s_elbow;
-  const Pack t919 = t866 + t917 + t918;
+  const Pack t919 = t866 + (t917 + t918);
   const Pack t920 = -t919*s_wrist_1;
   const Pack t921 = t861*c_elbow - t916*s_elbow + t858;
   const Pack t922 = c_wrist_1*t921;
@@ -7099,25 +7111,25 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t925 = t875 + k0*(t919*c_wrist_1 + t921*s_wrist_1 + t876);
   const Pack t926 = t879 + k3*(t880 + t881) + c_wrist_2*t925;
   const Pack t927 = t845 + t924*s_wrist_1 + c_wrist_1*t926;
-  const Pack t928 = t807*k64 + t926*s_wrist_1 - t924*c_wrist_1 + t885;
+  const Pack t928 = t807*k64 + t885 - t924*c_wrist_1 + t926*s_wrist_1;
   const Pack t929 = -(t890 + c_elbow*t927 - t928*s_elbow)*s_shoulder_lift;
   const Pack t930 = -(t928*c_elbow + t888 + s_elbow*t927)*c_shoulder_lift;
   const Pack t931 = t914*s_base_yaw + t893;
-  const Pack t932 = -(t892 + t929 + t930) - t103*t931 + t915*t17;
-  const Pack t933 = -(t929 + t930) - t932*t256 + t253*t915 + t255*t931;
+  const Pack t932 = t915*t17 - t103*t931 - (t892 + t929 + t930);
+  const Pack t933 = t253*t915 - (t929 + t930) + t255*t931 - t932*t256;
   const Pack t934 = -s_wrist_2*t925 + (t920 + t922)*k38;
   const Pack t935 = k2*(t917 + t918) + t898;
-  const Pack t936 = t247*t915 - t249*t932 + t248*t931 - t933*t260 - (t934 + t935 + t901);
-  const Pack t937 = -t932*t276 - t281*t936 + t915*t275 + t272*t931 - t277*t933 - (t934 + t935);
-  const Pack t938 = t295*t931 - t936*t302 - t932*t298 - t301*t933 - t915*t297 - t937*t306 - (t934 + t897);
-  const Pack t939 = -t932*t229 - t310*t938 + t228*t915 + t923 - t933*t262 - t218*t931 - t268*t936 - t937*t285;
-  const Pack t940 = (t932*t325 - t937*t329 - t326*t933 - t330*t938 - t936*t328 + t906 - t331*t939)*t332;
+  const Pack t936 = t247*t915 - (t934 + t935 + t901) + t248*t931 - t249*t932 - t933*t260;
+  const Pack t937 = t915*t275 - (t934 + t935) + t272*t931 - t932*t276 - t277*t933 - t281*t936;
+  const Pack t938 = t295*t931 - (t934 + t897) - t915*t297 - t932*t298 - t301*t933 - t936*t302 - t937*t306;
+  const Pack t939 = t228*t915 + t923 - t218*t931 - t932*t229 - t933*t262 - t268*t936 - t937*t285 - t310*t938;
+  const Pack t940 = (t932*t325 + t906 - t326*t933 - t936*t328 - t937*t329 - t330*t938 - t331*t939)*t332;
   const Pack t941 = t939*t313 - t331*t940;
-  const Pack t942 = -t330*t940 + t938*t309 - t310*t941;
-  const Pack t943 = -t285*t941 + t937*t284 - t306*t942 - t329*t940;
-  const Pack t944 = -t268*t941 + t267*t936 - t281*t943 - t942*t302 - t328*t940;
-  const Pack t945 = t259*t933 - t301*t942 - t277*t943 - t326*t940 - t262*t941 - t260*t944;
-  const Pack t946 = -t256*t945 + t932*t211 + t325*t940 - t229*t941 - t942*t298 - t249*t944 - t943*t276;
+  const Pack t942 = t938*t309 - t330*t940 - t310*t941;
+  const Pack t943 = t937*t284 - t329*t940 - t285*t941 - t306*t942;
+  const Pack t944 = t267*t936 - t328*t940 - t268*t941 - t942*t302 - t281*t943;
+  const Pack t945 = t259*t933 - t326*t940 - t262*t941 - t301*t942 - t277*t943 - t260*t944;
+  const Pack t946 = t932*t211 + t325*t940 - t229*t941 - t942*t298 - t943*t276 - t249*t944 - t256*t945;
   const Pack t947 = t19*c_elbow + t21*s_elbow;
   const Pack t948 = -t476 + t947*s_wrist_1;
   const Pack t949 = -qd_7*s_wrist_2;
@@ -7140,7 +7152,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t966 = t965*t750 + c_wrist_2*t751;
   const Pack t967 = (c_wrist_2*t140 + t965*s_wrist_3)*k24;
   const Pack t968 = (t951*k28 + (t162*s_wrist_2 + c_wrist_3*t966)) - s_wrist_3*t967;
-  const Pack t969 = (-k0*(c_wrist_2*(-k23*t40 + t960 + k23*t953 + t963) + (k35*t19 - t964*k21)*s_wrist_2) + t950*k27)
+  const Pack t969 = (-k0*(c_wrist_2*(t960 + t963 - k23*t40 + k23*t953) + (k35*t19 - t964*k21)*s_wrist_2) + t950*k27)
       + (k26*t953 + t968);
   const Pack t970 = k23*t957 + k65*t40 + t969;
   const Pack t971 = (t154 + t155) + k32*t29;
@@ -7149,55 +7161,55 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t974 = (t966*s_wrist_3 + (t42*t231 + c_wrist_2*t120)) + c_wrist_3*t967;
   const Pack t975 = c_wrist_2*qd_7;
   const Pack t976 = -t948*c_wrist_2 + t975;
-  const Pack t977 = t974 + k30*t976 + (-k23*t34 + t948*k23 + t962*s_wrist_1 + c_wrist_1*t959)*k0;
+  const Pack t977 = t974 + (k30*t976 + (t962*s_wrist_1 + c_wrist_1*t959 - k23*t34 + t948*k23)*k0);
   const Pack t978 = k66*t37;
   const Pack t979 = (t56*t231 + s_wrist_2*t120) + t121*s_wrist_2;
   const Pack t980 = t950*k24 + k25*t953 + t979;
   const Pack t981 = c_wrist_2*t480;
-  const Pack t982 = t34*k18 + t948*k19 + t977*c_wrist_2 + t978 + k3*(k20*t19 + t964*k21) + s_wrist_2*t980
-      - k23*(t981 + k0*t976);
-  const Pack t983 = -t970*c_wrist_1 + k64*t19 + t971 + k21*(t972 + t973) + t982*s_wrist_1;
+  const Pack t982 = t34*k18 + t978 + t948*k19 + k3*(k20*t19 + t964*k21) - k23*(t981 + k0*t976) + s_wrist_2*t980
+      + t977*c_wrist_2;
+  const Pack t983 = k64*t19 + t971 + k21*(t972 + t973) + t982*s_wrist_1 - t970*c_wrist_1;
   const Pack t984 = k2*t29;
   const Pack t985 = t972 + (k2*t947 + t973);
-  const Pack t986 = t595 + k32*t23 + t970*s_wrist_1 + t982*c_wrist_1;
-  const Pack t987 = -(t109 + t108 + t983*c_elbow + k11*(t984 + t985) + t19*k12 + t986*s_elbow)*c_shoulder_lift;
+  const Pack t986 = t595 + k32*t23 + t982*c_wrist_1 + t970*s_wrist_1;
+  const Pack t987 = -(t109 + (t108 + t19*k12) + k11*(t984 + t985) + t983*c_elbow + t986*s_elbow)*c_shoulder_lift;
   const Pack t988 = k54*t37 + c_wrist_2*t46;
   const Pack t989 = t988 - k0*t976;
   const Pack t990 = t76*k55;
-  const Pack t991 = -c_wrist_1*t957 + t989*s_wrist_1 + t990;
+  const Pack t991 = t989*s_wrist_1 + t990 - c_wrist_1*t957;
   const Pack t992 = t989*c_wrist_1 + t957*s_wrist_1;
   const Pack t993 = -t991*s_elbow + t992*c_elbow;
   const Pack t994 = (t991*c_elbow + qd_4*k9 + t992*s_elbow)*c_shoulder_lift + t993*s_shoulder_lift;
   const Pack t995 = t984 + k9*t19 + t985;
   const Pack t996 = s_shoulder_pan*t994 + c_shoulder_pan*t995;
-  const Pack t997 = -s_shoulder_lift*(-t983*s_elbow + k67*t21 + t986*c_elbow);
+  const Pack t997 = -s_shoulder_lift*(k67*t21 - t983*s_elbow + t986*c_elbow);
   const Pack t998 = -s_shoulder_pan*t995 + c_shoulder_pan*t994;
   const Pack t999 = t996*s_base_yaw - c_base_yaw*t998;
   const Pack t1000 = t996*c_base_yaw + t998*s_base_yaw;
-  const Pack t1001 = -(t987 - t996*k22 + t997) + t999*t17 - t103*t1000;
-  const Pack t1002 = -t1001*t256 + t255*t1000 - (t987 + t997) + t253*t999;
+  const Pack t1001 = t999*t17 - t103*t1000 - (t987 - t996*k22 + t997);
+  const Pack t1002 = t255*t1000 + t253*t999 - (t987 + t997) - t1001*t256;
   const Pack t1003 = k38*(t960 + t963);
   const Pack t1004 = (k21*t992 + t1003) + t23*k31;
   const Pack t1005 = ((-t977*s_wrist_2 + c_wrist_2*t980) + t689) + t953*k17;
   const Pack t1006 = t472*k31 + (k2*t958*s_elbow + t1005);
-  const Pack t1007 = -t249*t1001 + t248*t1000 + t999*t247 - (t1004 + k11*t993 + t1006) - t1002*t260;
-  const Pack t1008 = -t1001*t276 - t277*t1002 - (t1004 + t1006) + t999*t275 - t281*t1007 + t272*t1000;
-  const Pack t1009 = -t301*t1002 - t999*t297 - t1001*t298 + t295*t1000 - t1007*t302 - (t1003 + t1005) - t306*t1008;
-  const Pack t1010 = -t218*t1000 - t285*t1008 + t228*t999 - t1001*t229 - t1002*t262 + t969 - t310*t1009 - t268*t1007;
-  const Pack t1011 = (-t950*k24 - t326*t1002 + t1001*t325 - t331*t1010 - t328*t1007 - t1008*t329 - t330*t1009)*t332;
+  const Pack t1007 = t248*t1000 - (t1004 + k11*t993 + t1006) + t999*t247 - t249*t1001 - t1002*t260;
+  const Pack t1008 = t999*t275 - (t1004 + t1006) + t272*t1000 - t1001*t276 - t277*t1002 - t281*t1007;
+  const Pack t1009 = t295*t1000 - (t999*t297 + (t1003 + t1005)) - t1001*t298 - t301*t1002 - t1007*t302 - t306*t1008;
+  const Pack t1010 = t969 - t218*t1000 + t228*t999 - t1001*t229 - t1002*t262 - t268*t1007 - t285*t1008 - t310*t1009;
+  const Pack t1011 = (t1001*t325 - t950*k24 - t326*t1002 - t328*t1007 - t1008*t329 - t330*t1009 - t331*t1010)*t332;
   const Pack t1012 = t1010*t313 - t331*t1011;
-  const Pack t1013 = -t330*t1011 + t1009*t309 - t310*t1012;
-  const Pack t1014 = t284*t1008 - t285*t1012 - t1013*t306 - t1011*t329;
-  const Pack t1015 = -t1013*t302 - t281*t1014 + t267*t1007 - t328*t1011 - t268*t1012;
-  const Pack t1016 = -t1015*t260 - t1012*t262 - t277*t1014 + t259*t1002 - t326*t1011 - t301*t1013;
-  const Pack t1017 = t325*t1011 - t1013*t298 + t1001*t211 - t256*t1016 - t249*t1015 - t229*t1012 - t1014*t276;
+  const Pack t1013 = t1009*t309 - t330*t1011 - t310*t1012;
+  const Pack t1014 = t284*t1008 - t1011*t329 - t285*t1012 - t1013*t306;
+  const Pack t1015 = t267*t1007 - t328*t1011 - t268*t1012 - t1013*t302 - t281*t1014;
+  const Pack t1016 = t259*t1002 - t326*t1011 - t1012*t262 - t301*t1013 - t277*t1014 - t1015*t260;
+  const Pack t1017 = t325*t1011 + t1001*t211 - t229*t1012 - t1013*t298 - t1014*t276 - t249*t1015 - t256*t1016;
   const Pack t1018 = -k0*t40 + t952;
   const Pack t1019 = c_wrist_2*t1018 + t956;
   const Pack t1020 = -c_wrist_1*t1019;
   const Pack t1021 = -c_wrist_2*t34 + t975;
   const Pack t1022 = t988 - k0*t1021;
   const Pack t1023 = t1022*s_wrist_1;
-  const Pack t1024 = t1020 + t990 + t1023;
+  const Pack t1024 = t1020 + (t990 + t1023);
   const Pack t1025 = t1019*s_wrist_1 + c_wrist_1*t1022;
   const Pack t1026 = t1025*c_elbow;
   const Pack t1027 = -t1024*s_elbow + t1026;
@@ -7220,33 +7232,33 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1044 = t1040*k24 + k25*t40 + t979;
   const Pack t1045 = k71*t34 + ((-k23*(t981 + t1021*k0) + t1044*s_wrist_2) + t978);
   const Pack t1046 = k30*t1021;
-  const Pack t1047 = t974 + t961*t3 + t1046;
-  const Pack t1048 = t1045 + c_wrist_2*t1047 + t29*k72;
+  const Pack t1047 = t974 + (t961*t3 + t1046);
+  const Pack t1048 = t1045 + t29*k72 + c_wrist_2*t1047;
   const Pack t1049 = t23*k68 + t1043*s_wrist_1 + c_wrist_1*t1048;
   const Pack t1050 = t1030 + t1031;
   const Pack t1051 = k21*t1050;
-  const Pack t1052 = t971 + t1048*s_wrist_1 + t1051 - t1043*c_wrist_1;
+  const Pack t1052 = t971 + t1051 + t1048*s_wrist_1 - t1043*c_wrist_1;
   const Pack t1053 = -(t1049*c_elbow - t1052*s_elbow)*s_shoulder_lift;
-  const Pack t1054 = -(t1049*s_elbow + t1052*c_elbow + k11*t1032)*c_shoulder_lift;
-  const Pack t1055 = t1035*t17 - t103*t1036 - (-k22*t1034 + t1053 + t1054);
-  const Pack t1056 = -(t1053 + t1054) + t255*t1036 - t256*t1055 + t253*t1035;
+  const Pack t1054 = -(t1049*s_elbow + k11*t1032 + t1052*c_elbow)*c_shoulder_lift;
+  const Pack t1055 = t1035*t17 - t103*t1036 - (t1053 - k22*t1034 + t1054);
+  const Pack t1056 = t255*t1036 + t253*t1035 - (t1053 + t1054) - t256*t1055;
   const Pack t1057 = -t1047*s_wrist_2 + k38*t1038;
   const Pack t1058 = t1044*c_wrist_2;
   const Pack t1059 = t1025*k21 + t1058;
-  const Pack t1060 = -t1056*t260 + t248*t1036 + t247*t1035 - t249*t1055 - (t1057 + k11*t1027 + t1059);
-  const Pack t1061 = t272*t1036 - t277*t1056 - t276*t1055 + t1035*t275 - (t1057 + t1059) - t281*t1060;
+  const Pack t1060 = t248*t1036 - (t1057 + t1059 + k11*t1027) + t247*t1035 - t249*t1055 - t1056*t260;
+  const Pack t1061 = t272*t1036 - (t1057 + t1059) + t1035*t275 - t276*t1055 - t277*t1056 - t281*t1060;
   const Pack t1062 = t1041 + t693;
-  const Pack t1063 = -(t1057 + t1058) - t1061*t306 - t1035*t297 - t298*t1055 + t295*t1036 - t301*t1056 - t302*t1060;
-  const Pack t1064 = -t1061*t285 - t268*t1060 + t1062 - t1056*t262 - t218*t1036 + t1039 + t228*t1035 - t229*t1055
+  const Pack t1063 = t295*t1036 - ((t1057 + t1058) + t1035*t297) - t298*t1055 - t301*t1056 - t302*t1060 - t1061*t306;
+  const Pack t1064 = t1062 + t1039 - t218*t1036 + t228*t1035 - t229*t1055 - t1056*t262 - t268*t1060 - t1061*t285
       - t310*t1063;
   const Pack t1065 = -t1040*k24;
-  const Pack t1066 = (-t331*t1064 - t328*t1060 + t325*t1055 - t330*t1063 - t326*t1056 - t1061*t329 + t1065)*t332;
+  const Pack t1066 = (t325*t1055 + t1065 - t326*t1056 - t328*t1060 - t1061*t329 - t330*t1063 - t331*t1064)*t332;
   const Pack t1067 = t1064*t313 - t1066*t331;
-  const Pack t1068 = -t310*t1067 + t309*t1063 - t330*t1066;
-  const Pack t1069 = -t1066*t329 - t285*t1067 - t306*t1068 + t1061*t284;
-  const Pack t1070 = t267*t1060 - t281*t1069 - t268*t1067 - t1068*t302 - t1066*t328;
-  const Pack t1071 = -t277*t1069 - t262*t1067 + t259*t1056 - t301*t1068 - t1070*t260 - t326*t1066;
-  const Pack t1072 = -t298*t1068 - t249*t1070 + t211*t1055 + t325*t1066 - t1071*t256 - t1069*t276 - t229*t1067;
+  const Pack t1068 = t309*t1063 - t330*t1066 - t310*t1067;
+  const Pack t1069 = t1061*t284 - t1066*t329 - t285*t1067 - t306*t1068;
+  const Pack t1070 = t267*t1060 - t1066*t328 - t268*t1067 - t1068*t302 - t281*t1069;
+  const Pack t1071 = t259*t1056 - t326*t1066 - t262*t1067 - t301*t1068 - t277*t1069 - t1070*t260;
+  const Pack t1072 = t211*t1055 + t325*t1066 - t229*t1067 - t298*t1068 - t1069*t276 - t249*t1070 - t1071*t256;
   const Pack t1073 = t1020 + t1023;
   const Pack t1074 = -t1073*s_elbow + t1026;
   const Pack t1075 = t1074*s_shoulder_lift + c_shoulder_lift*(t1028 + t1073*c_elbow);
@@ -7257,24 +7269,24 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1080 = t1045 + c_wrist_2*t1079;
   const Pack t1081 = t1037 + t1042;
   const Pack t1082 = c_wrist_1*t1080 + t1081*s_wrist_1;
-  const Pack t1083 = t1051 - t1081*c_wrist_1 + t1080*s_wrist_1;
+  const Pack t1083 = t1051 + t1080*s_wrist_1 - t1081*c_wrist_1;
   const Pack t1084 = -c_shoulder_lift*(k11*t1050 + t1082*s_elbow + t1083*c_elbow);
   const Pack t1085 = -(-t1083*s_elbow + c_elbow*t1082)*s_shoulder_lift;
   const Pack t1086 = s_base_yaw*t1077 + c_base_yaw*t1076;
-  const Pack t1087 = -(t1084 + t1085 - k22*t1076) - t1086*t103 + t1078*t17;
-  const Pack t1088 = -(t1084 + t1085) - t1087*t256 + t253*t1078 + t1086*t255;
+  const Pack t1087 = t1078*t17 - t1086*t103 - (t1084 + (t1085 - k22*t1076));
+  const Pack t1088 = t253*t1078 + t1086*t255 - (t1084 + t1085) - t1087*t256;
   const Pack t1089 = -s_wrist_2*t1079;
-  const Pack t1090 = -(t1089 + k11*t1074 + t1059) - t249*t1087 + t247*t1078 - t1088*t260 + t248*t1086;
-  const Pack t1091 = t1078*t275 - t277*t1088 + t272*t1086 - t281*t1090 - (t1089 + t1059) - t1087*t276;
-  const Pack t1092 = -t1078*t297 - t301*t1088 - t1091*t306 + t295*t1086 - t1087*t298 - (t1089 + t1058) - t1090*t302;
-  const Pack t1093 = -t268*t1090 - t218*t1086 - t229*t1087 + t228*t1078 + t1062 - t310*t1092 - t1091*t285 - t262*t1088;
-  const Pack t1094 = (-t1091*t329 - t331*t1093 - t1090*t328 + t325*t1087 - t330*t1092 - t326*t1088 + t1065)*t332;
+  const Pack t1090 = t247*t1078 - (t1089 + t1059 + k11*t1074) + t248*t1086 - t249*t1087 - t1088*t260;
+  const Pack t1091 = t1078*t275 - (t1089 + t1059) + t272*t1086 - t1087*t276 - t277*t1088 - t281*t1090;
+  const Pack t1092 = t295*t1086 - (t1078*t297 + (t1089 + t1058)) - t1087*t298 - t301*t1088 - t1090*t302 - t1091*t306;
+  const Pack t1093 = t1062 - t218*t1086 + t228*t1078 - t229*t1087 - t262*t1088 - t268*t1090 - t1091*t285 - t310*t1092;
+  const Pack t1094 = (t325*t1087 + t1065 - t326*t1088 - t1090*t328 - t1091*t329 - t330*t1092 - t331*t1093)*t332;
   const Pack t1095 = t1093*t313 - t1094*t331;
-  const Pack t1096 = -t310*t1095 - t1094*t330 + t309*t1092;
+  const Pack t1096 = t309*t1092 - t1094*t330 - t310*t1095;
   const Pack t1097 = t1091*t284 - t1094*t329 - t285*t1095 - t1096*t306;
-  const Pack t1098 = -t1094*t328 - t281*t1097 - t268*t1095 + t267*t1090 - t1096*t302;
-  const Pack t1099 = -t326*t1094 - t262*t1095 - t1097*t277 - t301*t1096 + t259*t1088 - t1098*t260;
-  const Pack t1100 = -t249*t1098 + t1087*t211 - t1097*t276 - t256*t1099 + t1094*t325 - t229*t1095 - t1096*t298;
+  const Pack t1098 = t267*t1090 - t1094*t328 - t268*t1095 - t1096*t302 - t281*t1097;
+  const Pack t1099 = t259*t1088 - t326*t1094 - t262*t1095 - t301*t1096 - t1097*t277 - t1098*t260;
+  const Pack t1100 = t1087*t211 + t1094*t325 - t229*t1095 - t1096*t298 - t1097*t276 - t249*t1098 - t256*t1099;
   const Pack t1101 = k56*t45;
   const Pack t1102 = t1101*s_wrist_2;
   const Pack t1103 = k73*t42;
@@ -7290,30 +7302,30 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1113 = c_wrist_3*t142;
   const Pack t1114 = s_wrist_3*t142;
   const Pack t1115 = -t1113*s_wrist_3 + t1114*c_wrist_3;
-  const Pack t1116 = t1115 + t1101*k23*s_wrist_2;
+  const Pack t1116 = t1115 + t1101*(k23*s_wrist_2);
   const Pack t1117 = k74*t56;
-  const Pack t1118 = t42*k75 + t1113*c_wrist_3 + t1114*s_wrist_3 + t589;
-  const Pack t1119 = t1117*s_wrist_2 + t1118*c_wrist_2 + k76*t42;
-  const Pack t1120 = -t1108*k21 - c_wrist_1*t1116 + t1119*s_wrist_1;
+  const Pack t1118 = t42*k75 + t589 + t1113*c_wrist_3 + t1114*s_wrist_3;
+  const Pack t1119 = t1117*s_wrist_2 + k76*t42 + t1118*c_wrist_2;
+  const Pack t1120 = t1119*s_wrist_1 - (t1108*k21 + c_wrist_1*t1116);
   const Pack t1121 = t1119*c_wrist_1 + t1116*s_wrist_1;
-  const Pack t1122 = -c_shoulder_lift*(-t1108*k11 + t1120*c_elbow + t1121*s_elbow);
+  const Pack t1122 = -c_shoulder_lift*(t1120*c_elbow - t1108*k11 + t1121*s_elbow);
   const Pack t1123 = -s_shoulder_lift*(t1121*c_elbow - t1120*s_elbow);
-  const Pack t1124 = t1111*t17 - t1112*t103 - (t1122 + t1123 - t1110*k22);
-  const Pack t1125 = t1111*t253 - (t1122 + t1123) + t1112*t255 - t1124*t256;
+  const Pack t1124 = t1111*t17 - t1112*t103 - (t1122 + (t1123 - t1110*k22));
+  const Pack t1125 = t1111*t253 + t1112*t255 - (t1122 + t1123) - t1124*t256;
   const Pack t1126 = -t1118*s_wrist_2;
   const Pack t1127 = t1126 + t1104*k21;
   const Pack t1128 = c_wrist_2*t1117;
-  const Pack t1129 = t248*t1112 + t1111*t247 - t249*t1124 - t260*t1125 - (t1127 + t1128 + k11*t1106);
-  const Pack t1130 = -t1124*t276 - t281*t1129 - t277*t1125 + t272*t1112 - (t1127 + t1128) + t1111*t275;
-  const Pack t1131 = t295*t1112 - t1111*t297 - t301*t1125 - t1129*t302 - (t1128 + t1126) - t1124*t298 - t306*t1130;
-  const Pack t1132 = -t262*t1125 - t218*t1112 - t1124*t229 - t1131*t310 + t1115 + t1111*t228 - t1130*t285 - t1129*t268;
-  const Pack t1133 = t332*(-t331*t1132 + t1124*t325 - t1129*t328 - t326*t1125 - t1130*t329 - t1131*t330 + t56*k24);
+  const Pack t1129 = t248*t1112 - (t1127 + (t1128 + k11*t1106)) + t1111*t247 - t249*t1124 - t260*t1125;
+  const Pack t1130 = t272*t1112 - (t1127 + t1128) + t1111*t275 - t1124*t276 - t277*t1125 - t281*t1129;
+  const Pack t1131 = t295*t1112 - (t1128 + t1126) - t1111*t297 - t1124*t298 - t301*t1125 - t1129*t302 - t306*t1130;
+  const Pack t1132 = t1115 - t218*t1112 + t1111*t228 - t1124*t229 - t262*t1125 - t1129*t268 - t1130*t285 - t1131*t310;
+  const Pack t1133 = t332*(t1124*t325 + t56*k24 - t326*t1125 - t1129*t328 - t1130*t329 - t1131*t330 - t331*t1132);
   const Pack t1134 = -t1133*t331 + t1132*t313;
-  const Pack t1135 = -t330*t1133 + t1131*t309 - t1134*t310;
+  const Pack t1135 = t1131*t309 - t330*t1133 - t1134*t310;
   const Pack t1136 = t1130*t284 - t1133*t329 - t1134*t285 - t306*t1135;
-  const Pack t1137 = -t1133*t328 - t1135*t302 - t1136*t281 - t268*t1134 + t267*t1129;
-  const Pack t1138 = -t326*t1133 - t301*t1135 - t1134*t262 - t1136*t277 + t259*t1125 - t1137*t260;
-  const Pack t1139 = -t298*t1135 - t249*t1137 - t1136*t276 + t1124*t211 - t229*t1134 + t325*t1133 - t256*t1138;
+  const Pack t1137 = t267*t1129 - t1133*t328 - t268*t1134 - t1135*t302 - t1136*t281;
+  const Pack t1138 = t259*t1125 - t326*t1133 - t1134*t262 - t301*t1135 - t1136*t277 - t1137*t260;
+  const Pack t1139 = t1124*t211 + t325*t1133 - t229*t1134 - t298*t1135 - t1136*t276 - t249*t1137 - t256*t1138;
   const Pack t1140 = t140*k24;
   const Pack t1141 = s_wrist_3*t751 + c_wrist_3*t1140;
   const Pack t1142 = c_wrist_2*t1141;
@@ -7325,100 +7337,100 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t1148 = -c_shoulder_lift*(t1146*c_elbow + t1147*s_elbow) - (t1147*c_elbow - t1146*s_elbow)*s_shoulder_lift;
   const Pack t1149 = t789*t1148;
   const Pack t1150 = s_wrist_2*t1141;
-  const Pack t1151 = t249*t1148 - t1149*t260 + t1150;
-  const Pack t1152 = -t281*t1151 + t1150 + t276*t1148 - t1149*t277;
-  const Pack t1153 = -t306*t1152 - t1151*t302 - t1149*t301 + t1148*t298 + t1150;
-  const Pack t1154 = -t310*t1153 - t285*t1152 + t1143 + t1144 - t268*t1151 - t1149*t262 + t229*t1148;
-  const Pack t1155 = (-t330*t1153 - t1152*t329 - t331*t1154 - t325*t1148 - t1149*t326 - t1151*t328)*t332;
+  const Pack t1151 = t249*t1148 + t1150 - t1149*t260;
+  const Pack t1152 = t1150 + t276*t1148 - t1149*t277 - t281*t1151;
+  const Pack t1153 = t1148*t298 + t1150 - t1149*t301 - t1151*t302 - t306*t1152;
+  const Pack t1154 = t1143 + t1144 + t229*t1148 - t1149*t262 - t268*t1151 - t285*t1152 - t310*t1153;
+  const Pack t1155 = -(t330*t1153 + (t1152*t329 + (t325*t1148 + t1149*t326 + t1151*t328)) + t331*t1154)*t332;
   const Pack t1156 = -t1155*t331 + t1154*t313;
-  const Pack t1157 = -t310*t1156 - t1155*t330 + t309*t1153;
-  const Pack t1158 = -t1157*t306 - t1155*t329 - t285*t1156 + t284*t1152;
-  const Pack t1159 = -t1157*t302 - t1155*t328 - t268*t1156 + t267*t1151 - t281*t1158;
-  const Pack t1160 = -t301*t1157 - t1156*t262 - t277*t1158 + t1149*t259 - t1155*t326 - t1159*t260;
-  const Pack t1161 = -t1160*t256 - t211*t1148 - t276*t1158 - t249*t1159 - t1157*t298 - t229*t1156 + t1155*t325;
+  const Pack t1157 = t309*t1153 - t1155*t330 - t310*t1156;
+  const Pack t1158 = t284*t1152 - t1155*t329 - t285*t1156 - t1157*t306;
+  const Pack t1159 = t267*t1151 - t1155*t328 - t268*t1156 - t1157*t302 - t281*t1158;
+  const Pack t1160 = t1149*t259 - t1155*t326 - t1156*t262 - t301*t1157 - t277*t1158 - t1159*t260;
+  const Pack t1161 = t1155*t325 - t211*t1148 - t229*t1156 - t1157*t298 - t276*t1158 - t249*t1159 - t1160*t256;
   const Pack t1162 = k53*t16;
   const Pack t1163 = k53*t252 - t256*t1162;
   const Pack t1164 = t246*k53 - t249*t1162 - t1163*t260;
-  const Pack t1165 = k53*t274 - t1164*t281 - t276*t1162 - t277*t1163;
-  const Pack t1166 = -t1165*t306 - t1164*t302 - t301*t1163 - t298*t1162 + t297;
-  const Pack t1167 = -t1165*t285 - t1166*t310 - t1164*t268 - t1163*t262 + t227*k53 - t229*t1162;
-  const Pack t1168 = (-t1165*t329 - t326*t1163 - t1167*t331 - t330*t1166 - t1164*t328 + t325*t1162)*t332;
+  const Pack t1165 = k53*t274 - t276*t1162 - t277*t1163 - t1164*t281;
+  const Pack t1166 = t297 - t298*t1162 - t301*t1163 - t1164*t302 - t1165*t306;
+  const Pack t1167 = t227*k53 - t229*t1162 - t1163*t262 - t1164*t268 - t1165*t285 - t1166*t310;
+  const Pack t1168 = (t325*t1162 - t326*t1163 - t1164*t328 - t1165*t329 - t330*t1166 - t1167*t331)*t332;
   const Pack t1169 = -t1168*t331 + t1167*t313;
-  const Pack t1170 = -t310*t1169 + t1166*t309 - t1168*t330;
-  const Pack t1171 = -t1170*t306 - t1168*t329 - t285*t1169 + t1165*t284;
-  const Pack t1172 = -t281*t1171 - t268*t1169 - t1170*t302 - t1168*t328 + t1164*t267;
-  const Pack t1173 = -t277*t1171 - t262*t1169 + t259*t1163 - t1168*t326 - t1172*t260 - t301*t1170;
-  const Pack t1174 = t1168*t325 - t229*t1169 - t276*t1171 - t1170*t298 - t256*t1173 - t249*t1172 + t211*t1162;
+  const Pack t1170 = t1166*t309 - t1168*t330 - t310*t1169;
+  const Pack t1171 = t1165*t284 - t1168*t329 - t285*t1169 - t1170*t306;
+  const Pack t1172 = t1164*t267 - t1168*t328 - t268*t1169 - t1170*t302 - t281*t1171;
+  const Pack t1173 = t259*t1163 - t1168*t326 - t262*t1169 - t301*t1170 - t277*t1171 - t1172*t260;
+  const Pack t1174 = t1168*t325 + t211*t1162 - t229*t1169 - t1170*t298 - t276*t1171 - t249*t1172 - t256*t1173;
   const Pack t1175 = k53*t102;
   const Pack t1176 = -t256*t1175 + t255;
-  const Pack t1177 = t248 - t1176*t260 - t249*t1175;
-  const Pack t1178 = -t281*t1177 + t272 - t276*t1175 - t277*t1176;
-  const Pack t1179 = -t301*t1176 - t298*t1175 + t295 - t306*t1178 - t1177*t302;
-  const Pack t1180 = -t1177*t268 - t229*t1175 - t285*t1178 - t1176*t262 - t310*t1179 + k53*t217;
-  const Pack t1181 = t332*(-t331*t1180 - t1177*t328 + t325*t1175 - t329*t1178 - t326*t1176 - t330*t1179);
+  const Pack t1177 = t248 - t249*t1175 - t1176*t260;
+  const Pack t1178 = t272 - t276*t1175 - t277*t1176 - t281*t1177;
+  const Pack t1179 = t295 - t298*t1175 - t301*t1176 - t1177*t302 - t306*t1178;
+  const Pack t1180 = k53*t217 - t229*t1175 - t1176*t262 - t1177*t268 - t285*t1178 - t310*t1179;
+  const Pack t1181 = t332*(t325*t1175 - t326*t1176 - t1177*t328 - t329*t1178 - t330*t1179 - t331*t1180);
   const Pack t1182 = -t331*t1181 + t1180*t313;
   const Pack t1183 = t309*t1179 - t330*t1181 - t310*t1182;
   const Pack t1184 = t284*t1178 - t329*t1181 - t1182*t285 - t306*t1183;
-  const Pack t1185 = -t1183*t302 + t1177*t267 - t268*t1182 - t328*t1181 - t281*t1184;
-  const Pack t1186 = t259*t1176 - t326*t1181 - t301*t1183 - t1184*t277 - t1182*t262 - t1185*t260;
-  const Pack t1187 = -t298*t1183 - t229*t1182 - t1186*t256 - t1184*t276 - t249*t1185 + t211*t1175 + t325*t1181;
+  const Pack t1185 = t1177*t267 - t328*t1181 - t268*t1182 - t1183*t302 - t281*t1184;
+  const Pack t1186 = t259*t1176 - t326*t1181 - t1182*t262 - t301*t1183 - t1184*t277 - t1185*t260;
+  const Pack t1187 = t211*t1175 + t325*t1181 - t229*t1182 - t298*t1183 - t1184*t276 - t249*t1185 - t1186*t256;
   const Pack t1188 = t256*t260 - t249;
-  const Pack t1189 = -t281*t1188 + t277*t256 - t276;
-  const Pack t1190 = -t1188*t302 + t301*t256 - t298 - t1189*t306;
-  const Pack t1191 = -t310*t1190 - t1189*t285 - t229 + t256*t262 - t268*t1188;
-  const Pack t1192 = (-t328*t1188 - t1191*t331 - t330*t1190 + t325 - t1189*t329 + t326*t256)*t332;
+  const Pack t1189 = t277*t256 - t276 - t281*t1188;
+  const Pack t1190 = t301*t256 - t298 - t1188*t302 - t1189*t306;
+  const Pack t1191 = t256*t262 - t229 - t268*t1188 - t1189*t285 - t310*t1190;
+  const Pack t1192 = (t325 + t326*t256 - t328*t1188 - t1189*t329 - t330*t1190 - t1191*t331)*t332;
   const Pack t1193 = t1191*t313 - t331*t1192;
   const Pack t1194 = t309*t1190 - t330*t1192 - t310*t1193;
-  const Pack t1195 = -t306*t1194 + t1189*t284 - t1192*t329 - t1193*t285;
-  const Pack t1196 = -t268*t1193 - t328*t1192 - t1194*t302 - t281*t1195 + t267*t1188;
-  const Pack t1197 = -t1196*t260 - t259*t256 - t1193*t262 - t277*t1195 - t326*t1192 - t301*t1194;
-  const Pack t1198 = -t1195*t276 + t325*t1192 - t1197*t256 + t211 - t229*t1193 - t249*t1196 - t298*t1194;
+  const Pack t1195 = t1189*t284 - t1192*t329 - t1193*t285 - t306*t1194;
+  const Pack t1196 = t267*t1188 - t328*t1192 - t268*t1193 - t1194*t302 - t281*t1195;
+  const Pack t1197 = -(t1196*t260 + (t259*t256 + t326*t1192 + t1193*t262 + t301*t1194 + t277*t1195));
+  const Pack t1198 = t325*t1192 + t211 - t229*t1193 - t298*t1194 - t1195*t276 - t249*t1196 - t1197*t256;
   const Pack t1199 = t281*t260 - t277;
-  const Pack t1200 = -t306*t1199 - t301 + t260*t302;
-  const Pack t1201 = -t310*t1200 - t285*t1199 - t262 + t268*t260;
-  const Pack t1202 = (t328*t260 - t330*t1200 - t331*t1201 - t1199*t329 - t326)*t332;
+  const Pack t1200 = t260*t302 - t301 - t306*t1199;
+  const Pack t1201 = t268*t260 - t262 - t285*t1199 - t310*t1200;
+  const Pack t1202 = (t328*t260 - t326 - t1199*t329 - t330*t1200 - t331*t1201)*t332;
   const Pack t1203 = -t1202*t331 + t1201*t313;
-  const Pack t1204 = -t1202*t330 + t309*t1200 - t310*t1203;
-  const Pack t1205 = -t1202*t329 - t285*t1203 - t1204*t306 + t1199*t284;
-  const Pack t1206 = -t1204*t302 - t1202*t328 - t281*t1205 - t267*t260 - t268*t1203;
-  const Pack t1207 = t259 - t1202*t326 - t301*t1204 - t1206*t260 - t262*t1203 - t277*t1205;
-  const Pack t1208 = -t1207*t256 - t229*t1203 + t1202*t325 - t249*t1206 - t1204*t298 - t276*t1205;
+  const Pack t1204 = t309*t1200 - t1202*t330 - t310*t1203;
+  const Pack t1205 = t1199*t284 - t1202*t329 - t285*t1203 - t1204*t306;
+  const Pack t1206 = -(t1204*t302 + (t1202*t328 + t267*t260 + t268*t1203) + t281*t1205);
+  const Pack t1207 = t259 - t1202*t326 - t262*t1203 - t301*t1204 - t277*t1205 - t1206*t260;
+  const Pack t1208 = t1202*t325 - t229*t1203 - t1204*t298 - t276*t1205 - t249*t1206 - t1207*t256;
   const Pack t1209 = -t302 + t281*t306;
-  const Pack t1210 = -t1209*t310 + t281*t285 - t268;
-  const Pack t1211 = (t281*t329 - t331*t1210 - t328 - t330*t1209)*t332;
+  const Pack t1210 = t281*t285 - t268 - t1209*t310;
+  const Pack t1211 = (t281*t329 - t328 - t330*t1209 - t331*t1210)*t332;
   const Pack t1212 = t1210*t313 - t1211*t331;
-  const Pack t1213 = -t310*t1212 + t1209*t309 - t330*t1211;
-  const Pack t1214 = -t285*t1212 - t1213*t306 - t281*t284 - t1211*t329;
-  const Pack t1215 = t267 - t268*t1212 - t1211*t328 - t1213*t302 - t281*t1214;
-  const Pack t1216 = -t326*t1211 - t301*t1213 - t277*t1214 - t262*t1212 - t1215*t260;
-  const Pack t1217 = -t276*t1214 - t1216*t256 + t325*t1211 - t249*t1215 - t229*t1212 - t1213*t298;
+  const Pack t1213 = t1209*t309 - t330*t1211 - t310*t1212;
+  const Pack t1214 = -(t285*t1212 + (t281*t284 + t1211*t329) + t1213*t306);
+  const Pack t1215 = t267 - t1211*t328 - t268*t1212 - t1213*t302 - t281*t1214;
+  const Pack t1216 = -(t326*t1211 + t262*t1212 + t301*t1213 + t277*t1214 + t1215*t260);
+  const Pack t1217 = t325*t1211 - t229*t1212 - t1213*t298 - t276*t1214 - t249*t1215 - t1216*t256;
   const Pack t1218 = t310*t306 - t285;
-  const Pack t1219 = t332*(-t329 + t330*t306 - t331*t1218);
+  const Pack t1219 = t332*(t330*t306 - t329 - t331*t1218);
   const Pack t1220 = -t331*t1219 + t1218*t313;
-  const Pack t1221 = -t306*t309 - t330*t1219 - t310*t1220;
-  const Pack t1222 = -t285*t1220 - t306*t1221 - t329*t1219 + t284;
-  const Pack t1223 = -t1221*t302 - t328*t1219 - t281*t1222 - t268*t1220;
-  const Pack t1224 = -t260*t1223 - t301*t1221 - t262*t1220 - t277*t1222 - t326*t1219;
-  const Pack t1225 = -t1224*t256 + t325*t1219 - t249*t1223 - t229*t1220 - t1222*t276 - t298*t1221;
+  const Pack t1221 = -(t306*t309 + t330*t1219 + t310*t1220);
+  const Pack t1222 = t284 - t329*t1219 - t285*t1220 - t306*t1221;
+  const Pack t1223 = -(t1221*t302 + (t328*t1219 + t268*t1220) + t281*t1222);
+  const Pack t1224 = -(t260*t1223 + (t301*t1221 + (t262*t1220 + t326*t1219) + t277*t1222));
+  const Pack t1225 = t325*t1219 - t229*t1220 - t298*t1221 - t1222*t276 - t249*t1223 - t1224*t256;
   const Pack t1226 = (-t330 + t331*t310)*t332;
   const Pack t1227 = -t310*t313 - t331*t1226;
-  const Pack t1228 = -t1227*t310 + t309 - t330*t1226;
-  const Pack t1229 = -t1226*t329 - t1228*t306 - t1227*t285;
-  const Pack t1230 = -t1228*t302 - t1226*t328 - t1227*t268 - t281*t1229;
-  const Pack t1231 = -t326*t1226 - t1227*t262 - t260*t1230 - t1229*t277 - t1228*t301;
-  const Pack t1232 = t325*t1226 - t1228*t298 - t1229*t276 - t1227*t229 - t249*t1230 - t1231*t256;
+  const Pack t1228 = t309 - t330*t1226 - t1227*t310;
+  const Pack t1229 = -(t1226*t329 + t1227*t285 + t1228*t306);
+  const Pack t1230 = -(t1228*t302 + (t1226*t328 + t1227*t268) + t281*t1229);
+  const Pack t1231 = -(t326*t1226 + t1227*t262 + t1228*t301 + t1229*t277 + t260*t1230);
+  const Pack t1232 = t325*t1226 - t1227*t229 - t1228*t298 - t1229*t276 - t249*t1230 - t1231*t256;
   const Pack t1233 = t331*t332;
   const Pack t1234 = t331*t1233 + t313;
   const Pack t1235 = -t310*t1234 + t330*t1233;
-  const Pack t1236 = -t1234*t285 - t306*t1235 + t329*t1233;
-  const Pack t1237 = -t281*t1236 - t1235*t302 - t268*t1234 + t328*t1233;
-  const Pack t1238 = -t1237*t260 + t326*t1233 - t277*t1236 - t1234*t262 - t301*t1235;
-  const Pack t1239 = -t1238*t256 - t249*t1237 - t229*t1234 - t1236*t276 - t298*t1235 - t325*t1233;
+  const Pack t1236 = t329*t1233 - t1234*t285 - t306*t1235;
+  const Pack t1237 = t328*t1233 - t268*t1234 - t1235*t302 - t281*t1236;
+  const Pack t1238 = t326*t1233 - t1234*t262 - t301*t1235 - t277*t1236 - t1237*t260;
+  const Pack t1239 = -(t1238*t256 + (t249*t1237 + (t229*t1234 + t325*t1233 + t298*t1235 + t1236*t276)));
   const Pack t1240 = t310*t1233 - t330*t332;
-  const Pack t1241 = -t1240*t306 + t285*t1233 - t332*t329;
-  const Pack t1242 = -t328*t332 - t281*t1241 + t268*t1233 - t1240*t302;
-  const Pack t1243 = -t301*t1240 - t326*t332 - t1242*t260 + t262*t1233 - t277*t1241;
-  const Pack t1244 = -t249*t1242 + t229*t1233 + t325*t332 - t256*t1243 - t1240*t298 - t276*t1241;
+  const Pack t1241 = t285*t1233 - t332*t329 - t1240*t306;
+  const Pack t1242 = t268*t1233 - t328*t332 - t1240*t302 - t281*t1241;
+  const Pack t1243 = t262*t1233 - t326*t332 - t301*t1240 - t277*t1241 - t1242*t260;
+  const Pack t1244 = t229*t1233 + t325*t332 - t1240*t298 - t276*t1241 - t249*t1242 - t256*t1243;
   const Pack t1245 = -t1233;
   store(qdd + 0 * stride, t340);  // base_x
   store(qdd + 1 * stride, t341);  // base_y
@@ -7431,34 +7443,34 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(qdd + 8 * stride, t333);  // wrist_3
   store(dqdd_dq + 0 * stride, 0.0);  // (0, 0)
   store(dqdd_dq + 1 * stride, 0.0);  // (0, 1)
-  store(dqdd_dq + 2 * stride, -t424*t275 - t228*t422 - t247*t425 - t253*t426 - t427*t17 + t387*k53
-        + t423*t297);  // (0, 2)
-  store(dqdd_dq + 3 * stride, -t228*t465 - t17*t470 - t253*t469 + t431*k53 - t247*t468 + t466*t297
-        - t275*t467);  // (0, 3)
-  store(dqdd_dq + 4 * stride, -t621*t17 + k53*t522 - t228*t616 - t618*t275 + t617*t297 - t253*t620
-        - t247*t619);  // (0, 4)
-  store(dqdd_dq + 5 * stride, -t247*t671 + k53*t643 + t669*t297 - t228*t668 - t253*t672 - t670*t275
+  store(dqdd_dq + 2 * stride, t387*k53 - t228*t422 + t423*t297 - t424*t275 - t247*t425 - t253*t426
+        - t427*t17);  // (0, 2)
+  store(dqdd_dq + 3 * stride, t431*k53 - t228*t465 + t466*t297 - t275*t467 - t247*t468 - t253*t469
+        - t17*t470);  // (0, 3)
+  store(dqdd_dq + 4 * stride, k53*t522 - t228*t616 + t617*t297 - t618*t275 - t247*t619 - t253*t620
+        - t621*t17);  // (0, 4)
+  store(dqdd_dq + 5 * stride, k53*t643 - t228*t668 + t669*t297 - t670*t275 - t247*t671 - t253*t672
         - t673*t17);  // (0, 5)
-  store(dqdd_dq + 6 * stride, -t728*t253 - t729*t17 + k53*t712 - t228*t724 - t726*t275 - t247*t727
-        + t725*t297);  // (0, 6)
-  store(dqdd_dq + 7 * stride, -t776*t275 - t228*t774 + k53*t763 - t777*t247 - t253*t778 + t775*t297
+  store(dqdd_dq + 6 * stride, k53*t712 - t228*t724 + t725*t297 - t726*t275 - t247*t727 - t728*t253
+        - t729*t17);  // (0, 6)
+  store(dqdd_dq + 7 * stride, k53*t763 - t228*t774 + t775*t297 - t776*t275 - t777*t247 - t253*t778
         - t779*t17);  // (0, 7)
-  store(dqdd_dq + 8 * stride, -t802*t17 - t253*t801 - t247*t800 - t228*t797 + t798*t297 - t799*t275);  // (0, 8)
+  store(dqdd_dq + 8 * stride, t798*t297 - t228*t797 - t799*t275 - t247*t800 - t253*t801 - t802*t17);  // (0, 8)
   store(dqdd_dq + 9 * stride, 0.0);  // (1, 0)
   store(dqdd_dq + 10 * stride, 0.0);  // (1, 1)
-  store(dqdd_dq + 11 * stride, -t427*t103 + t411*k10 - t218*t422 + t248*t425 + t255*t426 + t272*t424
-        + t295*t423);  // (1, 2)
-  store(dqdd_dq + 12 * stride, t248*t468 - t103*t470 + t430*k10 + t466*t295 + t469*t255 + t272*t467
-        - t218*t465);  // (1, 3)
-  store(dqdd_dq + 13 * stride, -t616*t218 + t620*t255 + t618*t272 + t248*t619 + t295*t617 + k10*t523
+  store(dqdd_dq + 11 * stride, t411*k10 - t218*t422 + t295*t423 + t272*t424 + t248*t425 + t255*t426
+        - t427*t103);  // (1, 2)
+  store(dqdd_dq + 12 * stride, t248*t468 + (t430*k10 - t218*t465 + t466*t295 + t272*t467) + t469*t255
+        - t103*t470);  // (1, 3)
+  store(dqdd_dq + 13 * stride, k10*t523 - t616*t218 + t295*t617 + t618*t272 + t248*t619 + t620*t255
         - t621*t103);  // (1, 4)
-  store(dqdd_dq + 14 * stride, t295*t669 - t668*t218 - t673*t103 + t272*t670 + t248*t671 + t672*t255
-        + t642*k10);  // (1, 5)
-  store(dqdd_dq + 15 * stride, t725*t295 - t218*t724 + t728*t255 + k10*t713 - t729*t103 + t248*t727
-        + t726*t272);  // (1, 6)
-  store(dqdd_dq + 16 * stride, t775*t295 + t255*t778 - t779*t103 + t248*t777 + t272*t776 - t218*t774
-        + t762*k10);  // (1, 7)
-  store(dqdd_dq + 17 * stride, -t802*t103 - t218*t797 + t801*t255 + t248*t800 + t798*t295 + t272*t799);  // (1, 8)
+  store(dqdd_dq + 14 * stride, t295*t669 + (t642*k10 - t668*t218) + t272*t670 + t248*t671 + t672*t255
+        - t673*t103);  // (1, 5)
+  store(dqdd_dq + 15 * stride, t725*t295 + (k10*t713 - t218*t724) + t726*t272 + t248*t727 + t728*t255
+        - t729*t103);  // (1, 6)
+  store(dqdd_dq + 16 * stride, t775*t295 + (t762*k10 - t218*t774) + t272*t776 + t248*t777 + t255*t778
+        - t779*t103);  // (1, 7)
+  store(dqdd_dq + 17 * stride, t798*t295 - t218*t797 + t272*t799 + t248*t800 + t801*t255 - t802*t103);  // (1, 8)
   store(dqdd_dq + 18 * stride, 0.0);  // (2, 0)
   store(dqdd_dq + 19 * stride, 0.0);  // (2, 1)
   store(dqdd_dq + 20 * stride, t427);  // (2, 2)
@@ -7524,34 +7536,35 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dqdd_dq + 80 * stride, t796);  // (8, 8)
   store(dqdd_dqd + 0 * stride, 0.0);  // (0, 0)
   store(dqdd_dqd + 1 * stride, 0.0);  // (0, 1)
-  store(dqdd_dqd + 2 * stride, -t253*t912 + t843*k53 - t17*t913 - t228*t908 - t247*t911 - t910*t275
-        + t909*t297);  // (0, 2)
-  store(dqdd_dqd + 3 * stride, k53*t915 - t943*t275 - t228*t941 - t247*t944 + t942*t297 - t253*t945
+  store(dqdd_dqd + 2 * stride, t843*k53 - t228*t908 + t909*t297 - t910*t275 - t247*t911 - t253*t912
+        - t17*t913);  // (0, 2)
+  store(dqdd_dqd + 3 * stride, k53*t915 - t228*t941 + t942*t297 - t943*t275 - t247*t944 - t253*t945
         - t946*t17);  // (0, 3)
-  store(dqdd_dqd + 4 * stride, t1013*t297 - t228*t1012 + t999*k53 - t247*t1015 - t253*t1016 - t1017*t17
-        - t1014*t275);  // (0, 4)
-  store(dqdd_dqd + 5 * stride, k53*t1035 - t1069*t275 - t1072*t17 - t1070*t247 + t1068*t297 - t228*t1067
-        - t253*t1071);  // (0, 5)
-  store(dqdd_dqd + 6 * stride, -t1097*t275 + k53*t1078 - t253*t1099 + t1096*t297 - t17*t1100 - t247*t1098
-        - t228*t1095);  // (0, 6)
-  store(dqdd_dqd + 7 * stride, -t1136*t275 + t1135*t297 - t253*t1138 - t1139*t17 - t247*t1137 + t1111*k53
-        - t228*t1134);  // (0, 7)
-  store(dqdd_dqd + 8 * stride, -t228*t1156 - t1158*t275 + t1157*t297 - t247*t1159 - t17*t1161 - t253*t1160);  // (0, 8)
+  store(dqdd_dqd + 4 * stride, t1013*t297 + (t999*k53 - t228*t1012) - t1014*t275 - t247*t1015 - t253*t1016
+        - t1017*t17);  // (0, 4)
+  store(dqdd_dqd + 5 * stride, k53*t1035 - t228*t1067 + t1068*t297 - t1069*t275 - t1070*t247 - t253*t1071
+        - t1072*t17);  // (0, 5)
+  store(dqdd_dqd + 6 * stride, k53*t1078 - t228*t1095 + t1096*t297 - t1097*t275 - t247*t1098 - t253*t1099
+        - t17*t1100);  // (0, 6)
+  store(dqdd_dqd + 7 * stride, t1135*t297 + (t1111*k53 - t228*t1134) - t1136*t275 - t247*t1137 - t253*t1138
+        - t1139*t17);  // (0, 7)
+  store(dqdd_dqd + 8 * stride, t1157*t297 - t228*t1156 - t1158*t275 - t247*t1159 - t253*t1160 - t17*t1161);  // (0, 8)
   store(dqdd_dqd + 9 * stride, 0.0);  // (1, 0)
   store(dqdd_dqd + 10 * stride, 0.0);  // (1, 1)
-  store(dqdd_dqd + 11 * stride, k10*t894 + t912*t255 - t218*t908 + t248*t911 - t103*t913 + t295*t909
-        + t272*t910);  // (1, 2)
-  store(dqdd_dqd + 12 * stride, t248*t944 + t255*t945 - t218*t941 + k10*t931 + t272*t943 - t946*t103
-        + t295*t942);  // (1, 3)
-  store(dqdd_dqd + 13 * stride, -t1017*t103 + t272*t1014 + t1016*t255 + t295*t1013 + k10*t1000 - t218*t1012
-        + t248*t1015);  // (1, 4)
-  store(dqdd_dqd + 14 * stride, t295*t1068 - t1072*t103 + t272*t1069 + t1070*t248 + k10*t1036 + t1071*t255
-        - t218*t1067);  // (1, 5)
-  store(dqdd_dqd + 15 * stride, -t103*t1100 + t1086*k10 + t248*t1098 + t1096*t295 + t1099*t255 + t1097*t272
-        - t218*t1095);  // (1, 6)
-  store(dqdd_dqd + 16 * stride, t1136*t272 + t248*t1137 + t255*t1138 - t218*t1134 + t295*t1135 - t1139*t103
-        + t1112*k10);  // (1, 7)
-  store(dqdd_dqd + 17 * stride, t1160*t255 - t218*t1156 - t103*t1161 + t248*t1159 + t272*t1158 + t1157*t295);  // (1, 8)
+  store(dqdd_dqd + 11 * stride, k10*t894 - t218*t908 + t295*t909 + t272*t910 + t248*t911 + t912*t255
+        - t103*t913);  // (1, 2)
+  store(dqdd_dqd + 12 * stride, t248*t944 + (k10*t931 - t218*t941 + t295*t942 + t272*t943) + t255*t945
+        - t946*t103);  // (1, 3)
+  store(dqdd_dqd + 13 * stride, t272*t1014 + (t295*t1013 + (k10*t1000 - t218*t1012)) + t248*t1015 + t1016*t255
+        - t1017*t103);  // (1, 4)
+  store(dqdd_dqd + 14 * stride, t295*t1068 + (k10*t1036 - t218*t1067) + t272*t1069 + t1070*t248 + t1071*t255
+        - t1072*t103);  // (1, 5)
+  store(dqdd_dqd + 15 * stride, t1086*k10 - t218*t1095 + t1096*t295 + t1097*t272 + t248*t1098 + t1099*t255
+        - t103*t1100);  // (1, 6)
+  store(dqdd_dqd + 16 * stride, t1136*t272 + (t1112*k10 - t218*t1134 + t295*t1135) + t248*t1137 + t255*t1138
+        - t1139*t103);  // (1, 7)
+  store(dqdd_dqd + 17 * stride, t1160*t255 + (t1157*t295 - t218*t1156 + t272*t1158 + t248*t1159)
+        - t103*t1161);  // (1, 8)
   store(dqdd_dqd + 18 * stride, 0.0);  // (2, 0)
   store(dqdd_dqd + 19 * stride, 0.0);  // (2, 1)
   store(dqdd_dqd + 20 * stride, t913);  // (2, 2)
@@ -7615,26 +7628,26 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dqdd_dqd + 78 * stride, t1094);  // (8, 6)
   store(dqdd_dqd + 79 * stride, t1133);  // (8, 7)
   store(dqdd_dqd + 80 * stride, t1155);  // (8, 8)
-  store(Minv + 0 * stride, -t247*t1172 + t1170*t297 - t228*t1169 - t17*t1174 - t1171*t275 - k53
-        - t253*t1173);  // (0, 0)
-  store(Minv + 1 * stride, -t247*t1185 - t1187*t17 - t228*t1182 + t1183*t297 - t253*t1186 - t1184*t275);  // (0, 1)
-  store(Minv + 2 * stride, -t1195*t275 - t17*t1198 + t1194*t297 - t1196*t247 - t228*t1193 - t253*t1197);  // (0, 2)
-  store(Minv + 3 * stride, -t228*t1203 - t253*t1207 + t1204*t297 - t1205*t275 - t247*t1206 - t1208*t17);  // (0, 3)
-  store(Minv + 4 * stride, t1213*t297 - t1214*t275 - t17*t1217 - t247*t1215 - t228*t1212 - t253*t1216);  // (0, 4)
-  store(Minv + 5 * stride, -t228*t1220 + t1221*t297 - t247*t1223 - t1222*t275 - t253*t1224 - t1225*t17);  // (0, 5)
-  store(Minv + 6 * stride, t1228*t297 - t1227*t228 - t1229*t275 - t1232*t17 - t253*t1231 - t247*t1230);  // (0, 6)
-  store(Minv + 7 * stride, -t228*t1234 + t1235*t297 - t1239*t17 - t1236*t275 - t1237*t247 - t253*t1238);  // (0, 7)
-  store(Minv + 8 * stride, -t247*t1242 + t1240*t297 - t253*t1243 - t275*t1241 - t17*t1244 + t228*t1233);  // (0, 8)
-  store(Minv + 9 * stride, t295*t1170 + t272*t1171 + t248*t1172 - t103*t1174 - t218*t1169 + t1173*t255);  // (1, 0)
-  store(Minv + 10 * stride, -t218*t1182 - t1187*t103 - k53 + t1186*t255 + t248*t1185 + t1184*t272
-        + t295*t1183);  // (1, 1)
-  store(Minv + 11 * stride, t1197*t255 - t218*t1193 + t295*t1194 + t272*t1195 + t1196*t248 - t103*t1198);  // (1, 2)
-  store(Minv + 12 * stride, -t218*t1203 + t1204*t295 + t248*t1206 - t1208*t103 + t1207*t255 + t272*t1205);  // (1, 3)
-  store(Minv + 13 * stride, t1216*t255 - t218*t1212 - t1217*t103 + t248*t1215 + t272*t1214 + t1213*t295);  // (1, 4)
-  store(Minv + 14 * stride, t248*t1223 - t218*t1220 - t1225*t103 + t295*t1221 + t1224*t255 + t272*t1222);  // (1, 5)
-  store(Minv + 15 * stride, t1228*t295 + t1231*t255 - t1227*t218 + t1229*t272 - t1232*t103 + t248*t1230);  // (1, 6)
-  store(Minv + 16 * stride, t295*t1235 + t248*t1237 - t218*t1234 + t1236*t272 + t1238*t255 - t1239*t103);  // (1, 7)
-  store(Minv + 17 * stride, t218*t1233 - t103*t1244 + t295*t1240 + t1243*t255 + t272*t1241 + t248*t1242);  // (1, 8)
+  store(Minv + 0 * stride, t1170*t297 - (t228*t1169 + k53) - t1171*t275 - t247*t1172 - t253*t1173
+        - t17*t1174);  // (0, 0)
+  store(Minv + 1 * stride, t1183*t297 - t228*t1182 - t1184*t275 - t247*t1185 - t253*t1186 - t1187*t17);  // (0, 1)
+  store(Minv + 2 * stride, t1194*t297 - t228*t1193 - t1195*t275 - t1196*t247 - t253*t1197 - t17*t1198);  // (0, 2)
+  store(Minv + 3 * stride, t1204*t297 - t228*t1203 - t1205*t275 - t247*t1206 - t253*t1207 - t1208*t17);  // (0, 3)
+  store(Minv + 4 * stride, t1213*t297 - t228*t1212 - t1214*t275 - t247*t1215 - t253*t1216 - t17*t1217);  // (0, 4)
+  store(Minv + 5 * stride, t1221*t297 - t228*t1220 - t1222*t275 - t247*t1223 - t253*t1224 - t1225*t17);  // (0, 5)
+  store(Minv + 6 * stride, t1228*t297 - t1227*t228 - t1229*t275 - t247*t1230 - t253*t1231 - t1232*t17);  // (0, 6)
+  store(Minv + 7 * stride, t1235*t297 - t228*t1234 - t1236*t275 - t1237*t247 - t253*t1238 - t1239*t17);  // (0, 7)
+  store(Minv + 8 * stride, t1240*t297 + t228*t1233 - t275*t1241 - t247*t1242 - t253*t1243 - t17*t1244);  // (0, 8)
+  store(Minv + 9 * stride, t295*t1170 - t218*t1169 + t272*t1171 + t248*t1172 + t1173*t255 - t103*t1174);  // (1, 0)
+  store(Minv + 10 * stride, t295*t1183 - (t218*t1182 + k53) + t1184*t272 + t248*t1185 + t1186*t255
+        - t1187*t103);  // (1, 1)
+  store(Minv + 11 * stride, t1197*t255 + (t295*t1194 - t218*t1193 + t272*t1195 + t1196*t248) - t103*t1198);  // (1, 2)
+  store(Minv + 12 * stride, t1204*t295 - t218*t1203 + t272*t1205 + t248*t1206 + t1207*t255 - t1208*t103);  // (1, 3)
+  store(Minv + 13 * stride, t1216*t255 + (t1213*t295 - t218*t1212 + t272*t1214 + t248*t1215) - t1217*t103);  // (1, 4)
+  store(Minv + 14 * stride, t248*t1223 + (t295*t1221 - t218*t1220 + t272*t1222) + t1224*t255 - t1225*t103);  // (1, 5)
+  store(Minv + 15 * stride, t1228*t295 - t1227*t218 + t1229*t272 + t248*t1230 + t1231*t255 - t1232*t103);  // (1, 6)
+  store(Minv + 16 * stride, t295*t1235 - t218*t1234 + t1236*t272 + t248*t1237 + t1238*t255 - t1239*t103);  // (1, 7)
+  store(Minv + 17 * stride, t218*t1233 + t295*t1240 + t272*t1241 + t248*t1242 + t1243*t255 - t103*t1244);  // (1, 8)
   store(Minv + 18 * stride, t1174);  // (2, 0)
   store(Minv + 19 * stride, t1187);  // (2, 1)
   store(Minv + 20 * stride, t1198);  // (2, 2)
@@ -7881,7 +7894,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t108 = t76*s_wrist_2 + c_wrist_2*t71;
   const Pack t109 = t107*t108;
   const Pack t110 = -t109;
-  const Pack t111 = t84 + t85 + qdd_7;
+  const Pack t111 = t84 + (t85 + qdd_7);
   const Pack t112 = -t111;
   const Pack t113 = t110 + t112;
   const Pack t114 = t113*s_wrist_2;
@@ -7909,7 +7922,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t136 = t111 + t110;
   const Pack t137 = c_wrist_2*t136;
   const Pack t138 = -t135 + t137;
-  const Pack t139 = s_wrist_2*t74 - c_wrist_2*t92 + t107*qd_7;
+  const Pack t139 = s_wrist_2*t74 + t107*qd_7 - c_wrist_2*t92;
   const Pack t140 = t107*t116;
   const Pack t141 = -t140;
   const Pack t142 = -t139 + t141;
@@ -7934,7 +7947,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t161 = t158*s_wrist_3;
   const Pack t162 = t154*c_wrist_3 + t161;
   const Pack t163 = c_wrist_2*t162;
-  const Pack t164 = t139*s_wrist_3 - qd_8*t156 + t111*c_wrist_3;
+  const Pack t164 = t139*s_wrist_3 + (t111*c_wrist_3 - qd_8*t156);
   const Pack t165 = t150*t156;
   const Pack t166 = -t164 + t165;
   const Pack t167 = s_wrist_2*t166;
@@ -7953,7 +7966,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t180 = -t157;
   const Pack t181 = t155 + t180;
   const Pack t182 = t179*s_wrist_3 + t181*c_wrist_3;
-  const Pack t183 = qd_8*t152 - t139*c_wrist_3 + t111*s_wrist_3;
+  const Pack t183 = qd_8*t152 + t111*s_wrist_3 - t139*c_wrist_3;
   const Pack t184 = t150*t152;
   const Pack t185 = t183 + t184;
   const Pack t186 = t182*s_wrist_2 + t185*c_wrist_2;
@@ -7971,7 +7984,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t198 = -qdd_0*s_base_yaw;
   const Pack t199 = qdd_0*c_base_yaw;
   const Pack t200 = qdd_1*s_base_yaw;
-  const Pack t201 = -k0*t0 + t199 + t200;
+  const Pack t201 = t199 - k0*t0 + t200;
   const Pack t202 = s_shoulder_pan*t201;
   const Pack t203 = k0*qdd_2 + t197 + t198;
   const Pack t204 = c_shoulder_pan*t203;
@@ -8030,12 +8043,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t257 = c_wrist_1*t93 - t236;
   const Pack t258 = t238 + s_wrist_1*t93;
   const Pack t259 = c_shoulder_lift*(-t257*s_elbow - t258*c_elbow) + (t258*s_elbow - t257*c_elbow)*s_shoulder_lift;
-  const Pack t260 = -t204 + t219*k2 - k1*t26 + t202 + t24*k1;
+  const Pack t260 = t24*k1 - t204 + (t202 - k1*t26) + t219*k2;
   const Pack t261 = c_wrist_1*t260;
   const Pack t262 = t261 - t89*k2;
   const Pack t263 = t260*s_wrist_1;
   const Pack t264 = (t262*s_elbow + t263*c_elbow)*s_shoulder_lift;
-  const Pack t265 = c_shoulder_lift*(t263*s_elbow - t262*c_elbow + k1*t89);
+  const Pack t265 = c_shoulder_lift*(t263*s_elbow + k1*t89 - t262*c_elbow);
   const Pack t266 = -t263 - t94*k2;
   const Pack t267 = c_shoulder_lift*(t261*s_elbow + k1*t94 - t266*c_elbow);
   const Pack t268 = s_shoulder_lift*(t261*c_elbow + t266*s_elbow);
@@ -8068,7 +8081,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t295 = -t111*s_wrist_1 + c_wrist_1*t294;
   const Pack t296 = t111*c_wrist_1 + t294*s_wrist_1;
   const Pack t297 = c_shoulder_lift*(-t295*s_elbow - t296*c_elbow) + s_shoulder_lift*(-t295*c_elbow + t296*s_elbow);
-  const Pack t298 = -t219*k2 + t228 + k3*(t71*t71 + t70*t70) + t205;
+  const Pack t298 = t228 + t205 - t219*k2 + k3*(t71*t71 + t70*t70);
   const Pack t299 = c_wrist_2*t298;
   const Pack t300 = -k3*t76;
   const Pack t301 = t206*c_shoulder_lift;
@@ -8076,15 +8089,15 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t303 = t302*c_elbow;
   const Pack t304 = t206*s_shoulder_lift;
   const Pack t305 = c_shoulder_lift*k4;
-  const Pack t306 = t304 - k1*(c_shoulder_lift*s_shoulder_lift*t5 + qdd_4) + t305;
+  const Pack t306 = t304 + (t305 - k1*(c_shoulder_lift*t5*s_shoulder_lift + qdd_4));
   const Pack t307 = t306*s_elbow;
   const Pack t308 = t303 + k2*(t41*t41 + t46*t46) + t307;
   const Pack t309 = c_wrist_1*t308;
   const Pack t310 = t302*s_elbow;
   const Pack t311 = -c_elbow*t306;
-  const Pack t312 = t310 + t311 - t46*t38*k2 + k2*t44;
+  const Pack t312 = t310 + (k2*t44 - t46*k2*t38) + t311;
   const Pack t313 = -t312*s_wrist_1;
-  const Pack t314 = t300*t71 + t309 + t313 + k3*t86;
+  const Pack t314 = t300*t71 + k3*t86 + t309 + t313;
   const Pack t315 = -t314*s_wrist_2;
   const Pack t316 = -(t299 + t315);
   const Pack t317 = -k3*(t114 - t119) + t316;
@@ -8097,17 +8110,17 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t324 = -t317*s_wrist_1 + t323*c_wrist_1;
   const Pack t325 = t317*c_wrist_1 - t130*k2 + t323*s_wrist_1;
   const Pack t326 = s_shoulder_lift*(-t324*c_elbow + t325*s_elbow);
-  const Pack t327 = c_shoulder_lift*(-t325*c_elbow + k1*t130 - t324*s_elbow);
+  const Pack t327 = c_shoulder_lift*(k1*t130 - t324*s_elbow - t325*c_elbow);
   const Pack t328 = s_wrist_2*t298;
   const Pack t329 = t314*c_wrist_2;
   const Pack t330 = t328 + t329;
   const Pack t331 = -k3*(t135 - t137) + t330;
   const Pack t332 = c_wrist_2*t321;
   const Pack t333 = t332 + k3*t142;
-  const Pack t334 = -t147*k2 + c_wrist_1*t331 + t333*s_wrist_1;
+  const Pack t334 = c_wrist_1*t331 - t147*k2 + t333*s_wrist_1;
   const Pack t335 = t333*c_wrist_1 - t331*s_wrist_1;
   const Pack t336 = s_shoulder_lift*(t334*s_elbow - t335*c_elbow);
-  const Pack t337 = c_shoulder_lift*(-t334*c_elbow - t335*s_elbow + k1*t147);
+  const Pack t337 = c_shoulder_lift*(k1*t147 - t335*s_elbow - t334*c_elbow);
   const Pack t338 = c_wrist_3*t165;
   const Pack t339 = t338 + t183*s_wrist_3;
   const Pack t340 = t165*s_wrist_3;
@@ -8146,28 +8159,28 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t373 = c_wrist_1*t371 - t372*s_wrist_1;
   const Pack t374 = t371*s_wrist_1 + c_wrist_1*t372;
   const Pack t375 = c_shoulder_lift*(-t373*s_elbow - t374*c_elbow) + (t374*s_elbow - c_elbow*t373)*s_shoulder_lift;
-  const Pack t376 = t318 + t320 + (t107*t107 + t108*t108)*k5;
-  const Pack t377 = -t329 - t328 + t287*k5;
+  const Pack t376 = t318 + (t107*t107 + t108*t108)*k5 + t320;
+  const Pack t377 = t287*k5 - t328 - t329;
   const Pack t378 = -c_wrist_3*t376 + t377*s_wrist_3;
   const Pack t379 = k5*t162 + t378;
-  const Pack t380 = t299 + t315 + k5*t139 - t107*k5*t116;
+  const Pack t380 = t299 - t107*(k5*t116) + k5*t139 + t315;
   const Pack t381 = s_wrist_3*t380;
   const Pack t382 = k5*t166 - t381;
-  const Pack t383 = -s_wrist_2*t379 + k3*t160 - c_wrist_2*t382;
+  const Pack t383 = k3*t160 - c_wrist_2*t382 - s_wrist_2*t379;
   const Pack t384 = -c_wrist_3*t380;
   const Pack t385 = t384 - k3*(-t163 + t167);
   const Pack t386 = c_wrist_1*t383 - t385*s_wrist_1;
-  const Pack t387 = -t173*k2 + s_wrist_1*t383 + t385*c_wrist_1;
+  const Pack t387 = t385*c_wrist_1 - t173*k2 + s_wrist_1*t383;
   const Pack t388 = (-t386*c_elbow + t387*s_elbow)*s_shoulder_lift;
   const Pack t389 = (t173*k1 - t386*s_elbow - t387*c_elbow)*c_shoulder_lift;
   const Pack t390 = s_wrist_3*t376 + t377*c_wrist_3;
   const Pack t391 = t390 + t182*k5;
   const Pack t392 = t185*k5 + t384;
-  const Pack t393 = -s_wrist_2*t391 + k3*t190 - c_wrist_2*t392;
+  const Pack t393 = k3*t190 - c_wrist_2*t392 - s_wrist_2*t391;
   const Pack t394 = -k3*(-t187 + t188) + t381;
   const Pack t395 = c_wrist_1*t393 - t394*s_wrist_1;
-  const Pack t396 = s_wrist_1*t393 - t186*k2 + c_wrist_1*t394;
-  const Pack t397 = (-t395*s_elbow + t186*k1 - t396*c_elbow)*c_shoulder_lift;
+  const Pack t396 = s_wrist_1*t393 + (c_wrist_1*t394 - t186*k2);
+  const Pack t397 = (t186*k1 - t395*s_elbow - t396*c_elbow)*c_shoulder_lift;
   const Pack t398 = s_shoulder_lift*(-t395*c_elbow + t396*s_elbow);
   const Pack t399 = t223 + t58;
   const Pack t400 = t64 + t63;
@@ -8305,29 +8318,29 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 101 * stride, t222);  // (2, 15)
   store(Y + 102 * stride, t226);  // (2, 16)
   store(Y + 103 * stride, t227);  // (2, 17)
-  store(Y + 104 * stride, t231 + t56*k0 + t233);  // (2, 18)
-  store(Y + 105 * stride, k0*t66 + t234 + t235);  // (2, 19)
+  store(Y + 104 * stride, t231 + t233 + t56*k0);  // (2, 18)
+  store(Y + 105 * stride, k0*t66 + (t234 + t235));  // (2, 19)
   store(Y + 106 * stride, t240);  // (2, 20)
   store(Y + 107 * stride, t244);  // (2, 21)
   store(Y + 108 * stride, t250);  // (2, 22)
   store(Y + 109 * stride, t256);  // (2, 23)
   store(Y + 110 * stride, t259);  // (2, 24)
-  store(Y + 111 * stride, t90*k0 + t264 + t265);  // (2, 25)
-  store(Y + 112 * stride, t104*k0 + t267 + t268);  // (2, 26)
+  store(Y + 111 * stride, t90*k0 + (t264 + t265));  // (2, 25)
+  store(Y + 112 * stride, t104*k0 + (t267 + t268));  // (2, 26)
   store(Y + 113 * stride, t273);  // (2, 27)
   store(Y + 114 * stride, t278);  // (2, 28)
   store(Y + 115 * stride, t286);  // (2, 29)
   store(Y + 116 * stride, t293);  // (2, 30)
   store(Y + 117 * stride, t297);  // (2, 31)
   store(Y + 118 * stride, t326 + t131*k0 + t327);  // (2, 32)
-  store(Y + 119 * stride, t336 + t337 + t149*k0);  // (2, 33)
+  store(Y + 119 * stride, t336 + t149*k0 + t337);  // (2, 33)
   store(Y + 120 * stride, t345);  // (2, 34)
   store(Y + 121 * stride, t352);  // (2, 35)
   store(Y + 122 * stride, t360);  // (2, 36)
   store(Y + 123 * stride, t369);  // (2, 37)
   store(Y + 124 * stride, t375);  // (2, 38)
   store(Y + 125 * stride, t174*k0 + t388 + t389);  // (2, 39)
-  store(Y + 126 * stride, t397 + t398 + k0*t195);  // (2, 40)
+  store(Y + 126 * stride, t397 + (t398 + k0*t195));  // (2, 40)
   store(Y + 127 * stride, 0.0);  // (2, 41)
   store(Y + 128 * stride, 0.0);  // (2, 42)
   store(Y + 129 * stride, 0.0);  // (3, 0)
@@ -8406,13 +8419,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 202 * stride, t415);  // (4, 30)
   store(Y + 203 * stride, t416);  // (4, 31)
   store(Y + 204 * stride, t417 + t332 - t128*k1);  // (4, 32)
-  store(Y + 205 * stride, -k1*t145 + t418 + t419);  // (4, 33)
+  store(Y + 205 * stride, t418 + t419 - k1*t145);  // (4, 33)
   store(Y + 206 * stride, t420);  // (4, 34)
   store(Y + 207 * stride, t421);  // (4, 35)
   store(Y + 208 * stride, t422);  // (4, 36)
   store(Y + 209 * stride, t423);  // (4, 37)
   store(Y + 210 * stride, t424);  // (4, 38)
-  store(Y + 211 * stride, t425 - k1*t171 + t427);  // (4, 39)
+  store(Y + 211 * stride, t425 + t427 - k1*t171);  // (4, 39)
   store(Y + 212 * stride, t429 + t430 - k1*t193);  // (4, 40)
   store(Y + 213 * stride, 0.0);  // (4, 41)
   store(Y + 214 * stride, 0.0);  // (4, 42)
@@ -8659,7 +8672,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1 = t0*t0;
   const Pack t2 = qd_2 - qd_r_2;
   const Pack t3 = t2*t2;
-  const Pack t4 = 0.25*c_base_yaw*(-t1 + t3) - qdd_r_2*s_base_yaw;
+  const Pack t4 = 0.25*(-t1 + t3)*c_base_yaw - qdd_r_2*s_base_yaw;
   const Pack t5 = c_base_yaw*qdd_r_2;
   const Pack t6 = s_base_yaw*t1;
   const Pack t7 = s_base_yaw*t3;
@@ -8668,13 +8681,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t10 = t9*c_base_yaw;
   const Pack t11 = c_shoulder_pan*t8;
   const Pack t12 = t11*s_base_yaw;
-  const Pack t13 = -qd_r_3 + qd_3 + t2;
+  const Pack t13 = qd_3 - qd_r_3 + t2;
   const Pack t14 = t13*t13;
   const Pack t15 = s_shoulder_pan*t14;
   const Pack t16 = s_base_yaw*t15;
   const Pack t17 = c_shoulder_pan*t14;
   const Pack t18 = c_base_yaw*t17;
-  const Pack t19 = qd_r_3 + t0 + qd_3;
+  const Pack t19 = qd_r_3 + qd_3 + t0;
   const Pack t20 = t19*t19;
   const Pack t21 = c_shoulder_pan*t20;
   const Pack t22 = c_base_yaw*t21;
@@ -8778,7 +8791,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t120 = c_shoulder_lift*(t112 - c_elbow*t117) + s_shoulder_lift*t119;
   const Pack t121 = t109*t114;
   const Pack t122 = c_shoulder_lift*t51;
-  const Pack t123 = t122*s_elbow + t113*t109 + t52*c_elbow;
+  const Pack t123 = t122*s_elbow + t52*c_elbow + t113*t109;
   const Pack t124 = -t123;
   const Pack t125 = -t121 + t124;
   const Pack t126 = -t120*c_shoulder_pan + s_shoulder_pan*t125;
@@ -8788,13 +8801,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t130 = t97 + t129;
   const Pack t131 = t100 + c_elbow*t130;
   const Pack t132 = (t128 + t130*s_elbow)*c_shoulder_lift + s_shoulder_lift*t131;
-  const Pack t133 = -t95*t91 + c_elbow*t102 - t37*s_elbow;
+  const Pack t133 = c_elbow*t102 - t37*s_elbow - t95*t91;
   const Pack t134 = t91*t96;
   const Pack t135 = -t133 + t134;
   const Pack t136 = -c_shoulder_pan*t132 + s_shoulder_pan*t135;
   const Pack t137 = s_shoulder_pan*t132 + c_shoulder_pan*t135;
   const Pack t138 = t110*t114;
-  const Pack t139 = -t52*s_elbow + t122*c_elbow - t113*t110;
+  const Pack t139 = t122*c_elbow - t52*s_elbow - t113*t110;
   const Pack t140 = t138 - t139;
   const Pack t141 = t109*t109;
   const Pack t142 = t115 + t141;
@@ -8888,7 +8901,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t230 = s_shoulder_pan*t222 - c_shoulder_pan*t229;
   const Pack t231 = c_shoulder_pan*t222 + s_shoulder_pan*t229;
   const Pack t232 = t173*t180;
-  const Pack t233 = -c_wrist_1*t139 + t172*t180 + t123*s_wrist_1;
+  const Pack t233 = t172*t180 - c_wrist_1*t139 + t123*s_wrist_1;
   const Pack t234 = t232 + t233;
   const Pack t235 = t171*t171;
   const Pack t236 = -t182;
@@ -9026,7 +9039,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t368 = t365*s_wrist_3;
   const Pack t369 = c_wrist_3*t362 + t368;
   const Pack t370 = c_wrist_2*t369;
-  const Pack t371 = c_wrist_3*t195 + s_wrist_3*t328 - t363*t359;
+  const Pack t371 = c_wrist_3*t195 - t363*t359 + s_wrist_3*t328;
   const Pack t372 = t363*t360;
   const Pack t373 = -t371 + t372;
   const Pack t374 = t373*s_wrist_2;
@@ -9050,7 +9063,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t392 = s_wrist_3*t391;
   const Pack t393 = c_wrist_3*t388 + t392;
   const Pack t394 = c_wrist_2*t393;
-  const Pack t395 = -t383*t389 + t175*c_wrist_3 + t321*s_wrist_3;
+  const Pack t395 = t175*c_wrist_3 - t383*t389 + t321*s_wrist_3;
   const Pack t396 = t384*t389;
   const Pack t397 = -t395 + t396;
   const Pack t398 = t397*s_wrist_2;
@@ -9109,7 +9122,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t451 = -t450;
   const Pack t452 = t449 + t451;
   const Pack t453 = t448*c_wrist_3 + s_wrist_3*t452;
-  const Pack t454 = -c_wrist_3*t328 + t359*t357 + t195*s_wrist_3;
+  const Pack t454 = t359*t357 + t195*s_wrist_3 - c_wrist_3*t328;
   const Pack t455 = t357*t360;
   const Pack t456 = t454 + t455;
   const Pack t457 = t453*s_wrist_2 + t456*c_wrist_2;
@@ -9144,7 +9157,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t486 = qdd_r_1*c_base_yaw;
   const Pack t487 = c_base_yaw*qdd_r_0 + qdd_r_1*s_base_yaw;
   const Pack t488 = s_shoulder_pan*t487;
-  const Pack t489 = t485 + t486 + qdd_r_2*k0;
+  const Pack t489 = t485 + qdd_r_2*k0 + t486;
   const Pack t490 = c_shoulder_pan*t489;
   const Pack t491 = -t488 + t490;
   const Pack t492 = -k0*t1;
@@ -9162,16 +9175,16 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t504 = -t503;
   const Pack t505 = s_shoulder_lift*t102;
   const Pack t506 = t122*s_shoulder_lift;
-  const Pack t507 = t77*s_shoulder_lift + 0.25*(t505 - (t50*t71 + t506) + t65*t35);
-  const Pack t508 = 0.25*(-((t50*t55 + t122)*c_shoulder_lift + (-t52 - t50*t54)*s_shoulder_lift)
-                          + c_shoulder_lift*(t35*t41 + t102) + (-t44*t35 - t37)*s_shoulder_lift);
-  const Pack t509 = t32*s_shoulder_lift*2.0 + t508;
+  const Pack t507 = t77*s_shoulder_lift + 0.25*(t505 + t65*t35 - (t50*t71 + t506));
+  const Pack t508 = 0.25*(c_shoulder_lift*(t35*t41 + t102) + (-t44*t35 - t37)*s_shoulder_lift
+                          - ((t50*t55 + t122)*c_shoulder_lift + (-t52 - t50*t54)*s_shoulder_lift));
+  const Pack t509 = t32*(s_shoulder_lift*2.0) + t508;
   const Pack t510 = t13*t71;
-  const Pack t511 = t31 + 0.25*(c_shoulder_lift*(-t64 + t39) - (c_shoulder_lift*(t59 - t72) + t510*s_shoulder_lift)
-                                + t46);
-  const Pack t512 = (-((t57 + t60)*s_shoulder_lift - c_shoulder_lift*t56) - c_shoulder_lift*t45
-                     + s_shoulder_lift*(t42 + t40))*0.25 + t78;
-  const Pack t513 = 0.25*(-(t506 - t52*c_shoulder_lift) + t505 - t37*c_shoulder_lift);
+  const Pack t511 = t31 + 0.25*(c_shoulder_lift*(-t64 + t39) + t46
+                                - (c_shoulder_lift*(t59 - t72) + t510*s_shoulder_lift));
+  const Pack t512 = (s_shoulder_lift*(t42 + t40) - c_shoulder_lift*t45
+                     - ((t57 + t60)*s_shoulder_lift - c_shoulder_lift*t56))*0.25 + t78;
+  const Pack t513 = 0.25*(t505 - t37*c_shoulder_lift - (t506 - t52*c_shoulder_lift));
   const Pack t514 = t491*c_shoulder_lift;
   const Pack t515 = -c_shoulder_lift*t493;
   const Pack t516 = c_shoulder_lift*t497;
@@ -9183,14 +9196,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t522 = t121*s_elbow;
   const Pack t523 = t105*s_elbow;
   const Pack t524 = c_elbow*t105;
-  const Pack t525 = -(c_shoulder_lift*(t139*s_elbow + t521) + s_shoulder_lift*(c_elbow*t139 - t522))
-      + (c_elbow*t133 - t523)*s_shoulder_lift + (t524 + s_elbow*t133)*c_shoulder_lift;
+  const Pack t525 = (c_elbow*t133 - t523)*s_shoulder_lift + (t524 + s_elbow*t133)*c_shoulder_lift
+      - (c_shoulder_lift*(t139*s_elbow + t521) + s_shoulder_lift*(c_elbow*t139 - t522));
   const Pack t526 = 0.25*t525 + t150*t88;
   const Pack t527 = t103 + t105;
   const Pack t528 = t123 + t121;
-  const Pack t529 = s_shoulder_lift*(-c_elbow*t527 + t135*s_elbow)
-      - ((-t528*s_elbow - t140*c_elbow)*c_shoulder_lift + (t140*s_elbow - t528*c_elbow)*s_shoulder_lift)
-      + c_shoulder_lift*(-t135*c_elbow - t527*s_elbow);
+  const Pack t529 = s_shoulder_lift*(-c_elbow*t527 + t135*s_elbow) + c_shoulder_lift*(-t135*c_elbow - t527*s_elbow)
+      - ((-t528*s_elbow - t140*c_elbow)*c_shoulder_lift + (t140*s_elbow - t528*c_elbow)*s_shoulder_lift);
   const Pack t530 = c_shoulder_lift*(-t81*s_elbow + t150*c_elbow) + (-t150*s_elbow - t81*c_elbow)*s_shoulder_lift
       + 0.25*t529;
   const Pack t531 = t129 - t97;
@@ -9204,11 +9216,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t538 = t115 + t537;
   const Pack t539 = -t94;
   const Pack t540 = t539 + t97;
-  const Pack t541 = -(c_shoulder_lift*(t118 - t538*s_elbow) + (t533 - t538*c_elbow)*s_shoulder_lift)
-      + c_shoulder_lift*(t93 - t540*s_elbow) + (-t540*c_elbow + t532)*s_shoulder_lift;
-  const Pack t542 = -t151 + 0.25*t541 + t152;
-  const Pack t543 = (-t134*s_elbow - t524)*c_shoulder_lift - (s_shoulder_lift*(-t138*c_elbow + t522)
-      + (-t138*s_elbow - t521)*c_shoulder_lift) + (t523 - t134*c_elbow)*s_shoulder_lift;
+  const Pack t541 = c_shoulder_lift*(t93 - t540*s_elbow) + (-t540*c_elbow + t532)*s_shoulder_lift
+      - (c_shoulder_lift*(t118 - t538*s_elbow) + (t533 - t538*c_elbow)*s_shoulder_lift);
+  const Pack t542 = t152 - t151 + 0.25*t541;
+  const Pack t543 = (-t134*s_elbow - t524)*c_shoulder_lift + (t523 - t134*c_elbow)*s_shoulder_lift
+      - (s_shoulder_lift*(-t138*c_elbow + t522) + (-t138*s_elbow - t521)*c_shoulder_lift);
   const Pack t544 = 0.25*t543;
   const Pack t545 = k1*t32;
   const Pack t546 = t491 + t545;
@@ -9254,8 +9266,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t584 = t582*c_wrist_1 - t234*s_wrist_1;
   const Pack t585 = s_shoulder_lift*(t580*s_elbow - c_elbow*t581) + (-s_elbow*t581 - c_elbow*t580)*c_shoulder_lift
       - ((-t583*c_elbow - t584*s_elbow)*c_shoulder_lift + (t583*s_elbow - t584*c_elbow)*s_shoulder_lift);
-  const Pack t586 = (-t577*c_elbow + t578*s_elbow)*s_shoulder_lift + 0.25*t585
-      + c_shoulder_lift*(-t577*s_elbow - t578*c_elbow);
+  const Pack t586 = (-t577*c_elbow + t578*s_elbow)*s_shoulder_lift + c_shoulder_lift*(-t577*s_elbow - t578*c_elbow)
+      + 0.25*t585;
   const Pack t587 = t163 - t162;
   const Pack t588 = t223 + t224;
   const Pack t589 = t209 + t588*c_wrist_1;
@@ -9265,7 +9277,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t593 = t185 + t591*c_wrist_1;
   const Pack t594 = s_shoulder_lift*(t589*s_elbow - t590*c_elbow) + c_shoulder_lift*(-t589*c_elbow - t590*s_elbow)
       - ((-c_elbow*t592 + t593*s_elbow)*s_shoulder_lift + (-t593*c_elbow - t592*s_elbow)*c_shoulder_lift);
-  const Pack t595 = t587*s_shoulder_lift + 0.25*t594 + c_shoulder_lift*t215;
+  const Pack t595 = t587*s_shoulder_lift + c_shoulder_lift*t215 + 0.25*t594;
   const Pack t596 = -t204;
   const Pack t597 = t200 + t596;
   const Pack t598 = -t207 + t597*s_wrist_1;
@@ -9276,21 +9288,21 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t603 = t185 + t601*c_wrist_1;
   const Pack t604 = c_shoulder_lift*(-c_elbow*t598 - t599*s_elbow) + s_shoulder_lift*(-t599*c_elbow + t598*s_elbow)
       - (c_shoulder_lift*(-t602*c_elbow - t603*s_elbow) + (t602*s_elbow - t603*c_elbow)*s_shoulder_lift);
-  const Pack t605 = 0.25*t604 + t587*c_shoulder_lift + t161*s_shoulder_lift;
+  const Pack t605 = 0.25*t604 + (t587*c_shoulder_lift + t161*s_shoulder_lift);
   const Pack t606 = -t573 + t232*c_wrist_1;
   const Pack t607 = t571 + t232*s_wrist_1;
   const Pack t608 = c_wrist_1*t221 - t569;
   const Pack t609 = t221*s_wrist_1 + t567;
-  const Pack t610 = -(c_shoulder_lift*(-t606*s_elbow - t607*c_elbow) + s_shoulder_lift*(-t606*c_elbow + t607*s_elbow))
-      + (-t608*c_elbow + t609*s_elbow)*s_shoulder_lift + (-c_elbow*t609 - t608*s_elbow)*c_shoulder_lift;
+  const Pack t610 = (-t608*c_elbow + t609*s_elbow)*s_shoulder_lift + (-c_elbow*t609 - t608*s_elbow)*c_shoulder_lift
+      - (c_shoulder_lift*(-t606*s_elbow - t607*c_elbow) + s_shoulder_lift*(-t606*c_elbow + t607*s_elbow));
   const Pack t611 = 0.25*t610;
-  const Pack t612 = -k1*t32 - t490 + t81*k3 + t488;
+  const Pack t612 = t488 - k1*t32 - t490 + t81*k3;
   const Pack t613 = t612*c_wrist_1;
   const Pack t614 = k3*t168 + t613;
   const Pack t615 = t612*s_wrist_1;
-  const Pack t616 = (-t614*c_elbow + t615*s_elbow - k1*t168)*c_shoulder_lift
+  const Pack t616 = (t615*s_elbow - k1*t168 - t614*c_elbow)*c_shoulder_lift
       + (t614*s_elbow + t615*c_elbow)*s_shoulder_lift;
-  const Pack t617 = k4*t52 + t528*k3 + t497;
+  const Pack t617 = k4*t52 + t497 + t528*k3;
   const Pack t618 = t617*s_wrist_1;
   const Pack t619 = t617*c_wrist_1;
   const Pack t620 = t619 - t177*k3;
@@ -9301,15 +9313,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t625 = t623*c_wrist_1;
   const Pack t626 = -t199*k3 + t625;
   const Pack t627 = (t624*c_elbow + t626*s_elbow)*s_shoulder_lift
-      + (-t626*c_elbow + k1*t199 + t624*s_elbow)*c_shoulder_lift;
+      + (k1*t199 + t624*s_elbow - t626*c_elbow)*c_shoulder_lift;
   const Pack t628 = -t615 - t217*k3;
   const Pack t629 = (t613*c_elbow + t628*s_elbow)*s_shoulder_lift
       + (k1*t217 + t613*s_elbow - c_elbow*t628)*c_shoulder_lift;
   const Pack t630 = -t234*k3 - t618;
-  const Pack t631 = (t619*s_elbow - t630*c_elbow + k1*t234)*c_shoulder_lift;
+  const Pack t631 = (t619*s_elbow + k1*t234 - t630*c_elbow)*c_shoulder_lift;
   const Pack t632 = s_shoulder_lift*(c_elbow*t619 + t630*s_elbow);
   const Pack t633 = -t624 - t222*k3;
-  const Pack t634 = c_shoulder_lift*(t625*s_elbow - t633*c_elbow + k1*t222)
+  const Pack t634 = c_shoulder_lift*(t625*s_elbow + k1*t222 - t633*c_elbow)
       + (t633*s_elbow + t625*c_elbow)*s_shoulder_lift;
   const Pack t635 = t346*c_wrist_2;
   const Pack t636 = t635*c_wrist_1;
@@ -9322,10 +9334,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t643 = -c_wrist_2*t328 + t642;
   const Pack t644 = t643*s_wrist_1 - t275*c_wrist_1;
   const Pack t645 = t643*c_wrist_1 + t275*s_wrist_1;
-  const Pack t646 = -((t640*s_elbow - t641*c_elbow)*s_shoulder_lift + (-t641*s_elbow - t640*c_elbow)*c_shoulder_lift)
-      + c_shoulder_lift*(-t644*c_elbow - t645*s_elbow) + (t644*s_elbow - t645*c_elbow)*s_shoulder_lift;
-  const Pack t647 = s_shoulder_lift*(t636*c_elbow - t637*s_elbow) + 0.25*t646
-      + (t636*s_elbow + t637*c_elbow)*c_shoulder_lift;
+  const Pack t646 = c_shoulder_lift*(-t644*c_elbow - t645*s_elbow) + (t644*s_elbow - t645*c_elbow)*s_shoulder_lift
+      - ((t640*s_elbow - t641*c_elbow)*s_shoulder_lift + (-t641*s_elbow - t640*c_elbow)*c_shoulder_lift);
+  const Pack t647 = s_shoulder_lift*(t636*c_elbow - t637*s_elbow) + (t636*s_elbow + t637*c_elbow)*c_shoulder_lift
+      + 0.25*t646;
   const Pack t648 = -t301 + t312;
   const Pack t649 = -t322*s_wrist_2 - c_wrist_2*t292;
   const Pack t650 = c_wrist_1*t648 + t649*s_wrist_1;
@@ -9334,14 +9346,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t653 = -t331*s_wrist_2 - c_wrist_2*t267;
   const Pack t654 = -t652*s_wrist_1 + c_wrist_1*t653;
   const Pack t655 = t653*s_wrist_1 + t652*c_wrist_1;
-  const Pack t656 = -(s_shoulder_lift*(t650*s_elbow - t651*c_elbow) + c_shoulder_lift*(-t650*c_elbow - t651*s_elbow))
-      + (-t654*c_elbow + t655*s_elbow)*s_shoulder_lift + (-t654*s_elbow - t655*c_elbow)*c_shoulder_lift;
+  const Pack t656 = (-t654*c_elbow + t655*s_elbow)*s_shoulder_lift + (-t654*s_elbow - t655*c_elbow)*c_shoulder_lift
+      - (s_shoulder_lift*(t650*s_elbow - t651*c_elbow) + c_shoulder_lift*(-t650*c_elbow - t651*s_elbow));
   const Pack t657 = t346*s_wrist_2;
   const Pack t658 = -c_wrist_2*t249 + t657;
   const Pack t659 = c_wrist_1*t658;
   const Pack t660 = t658*s_wrist_1;
-  const Pack t661 = 0.25*t656 + c_shoulder_lift*(-t659*s_elbow - c_elbow*t660)
-      + (t660*s_elbow - t659*c_elbow)*s_shoulder_lift;
+  const Pack t661 = 0.25*t656 + (c_shoulder_lift*(-t659*s_elbow - c_elbow*t660)
+                                 + (t660*s_elbow - t659*c_elbow)*s_shoulder_lift);
   const Pack t662 = t347 - t348;
   const Pack t663 = t350 - t351;
   const Pack t664 = t275 + t195;
@@ -9360,8 +9372,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t677 = t675*s_wrist_1 + c_wrist_1*t671;
   const Pack t678 = (-t669*c_elbow + t670*s_elbow)*s_shoulder_lift + c_shoulder_lift*(-t669*s_elbow - t670*c_elbow)
       - (s_shoulder_lift*(-t676*c_elbow + s_elbow*t677) + (-t676*s_elbow - c_elbow*t677)*c_shoulder_lift);
-  const Pack t679 = (t662*s_elbow - t663*c_elbow)*s_shoulder_lift + 0.25*t678
-      + (-t662*c_elbow - t663*s_elbow)*c_shoulder_lift;
+  const Pack t679 = (t662*s_elbow - t663*c_elbow)*s_shoulder_lift + (-t662*c_elbow - t663*s_elbow)*c_shoulder_lift
+      + 0.25*t678;
   const Pack t680 = t263 + t266;
   const Pack t681 = t196 + t275;
   const Pack t682 = t272 + t665;
@@ -9378,8 +9390,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
       - (s_shoulder_lift*(-t690*c_elbow + t691*s_elbow) + c_shoulder_lift*(-t691*c_elbow - t690*s_elbow));
   const Pack t693 = t246 - t250;
   const Pack t694 = t252 + t253;
-  const Pack t695 = 0.25*t692 + (-c_elbow*t693 + t694*s_elbow)*s_shoulder_lift
-      + (-t693*s_elbow - t694*c_elbow)*c_shoulder_lift;
+  const Pack t695 = 0.25*t692 + ((-c_elbow*t693 + t694*s_elbow)*s_shoulder_lift
+                                 + (-t693*s_elbow - t694*c_elbow)*c_shoulder_lift);
   const Pack t696 = t244*s_wrist_1;
   const Pack t697 = c_wrist_1*t244;
   const Pack t698 = -c_wrist_2*t329 - t642;
@@ -9388,16 +9400,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t701 = -c_wrist_2*t319 - t638;
   const Pack t702 = t175*c_wrist_1 + t701*s_wrist_1;
   const Pack t703 = c_wrist_1*t701 - t175*s_wrist_1;
-  const Pack t704 = (-t699*c_elbow + t700*s_elbow)*s_shoulder_lift
-      - (s_shoulder_lift*(t702*s_elbow - c_elbow*t703) + (-t702*c_elbow - t703*s_elbow)*c_shoulder_lift)
-      + (-t700*c_elbow - t699*s_elbow)*c_shoulder_lift;
+  const Pack t704 = (-t699*c_elbow + t700*s_elbow)*s_shoulder_lift + (-t700*c_elbow - t699*s_elbow)*c_shoulder_lift
+      - (s_shoulder_lift*(t702*s_elbow - c_elbow*t703) + (-t702*c_elbow - t703*s_elbow)*c_shoulder_lift);
   const Pack t705 = (c_elbow*t696 + t697*s_elbow)*s_shoulder_lift + (-t697*c_elbow + t696*s_elbow)*c_shoulder_lift
       + 0.25*t704;
-  const Pack t706 = t491 + t545 - t81*k3;
+  const Pack t706 = t491 + (t545 - t81*k3);
   const Pack t707 = t706*c_wrist_2;
   const Pack t708 = s_shoulder_lift*t503;
   const Pack t709 = c_shoulder_lift*k5;
-  const Pack t710 = -k1*qdd_r_4 + t708 + t709;
+  const Pack t710 = t709 - k1*qdd_r_4 + t708;
   const Pack t711 = -t710*c_elbow;
   const Pack t712 = c_shoulder_lift*t503;
   const Pack t713 = s_shoulder_lift*k5;
@@ -9407,7 +9418,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t717 = -t716*s_wrist_1;
   const Pack t718 = t710*s_elbow + t714*c_elbow;
   const Pack t719 = t718*c_wrist_1;
-  const Pack t720 = t717 + k6*t168 + t719;
+  const Pack t720 = t717 + (k6*t168 + t719);
   const Pack t721 = -s_wrist_2*t720;
   const Pack t722 = -(t707 + t721);
   const Pack t723 = t722 + k6*t245;
@@ -9417,9 +9428,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t727 = s_wrist_2*t726;
   const Pack t728 = k6*t249 + t727;
   const Pack t729 = -t723*s_wrist_1 + c_wrist_1*t728;
-  const Pack t730 = c_wrist_1*t723 + t728*s_wrist_1 + k3*t257;
+  const Pack t730 = c_wrist_1*t723 + (t728*s_wrist_1 + k3*t257);
   const Pack t731 = (-t729*c_elbow + t730*s_elbow)*s_shoulder_lift
-      + (-t729*s_elbow - k1*t257 - t730*c_elbow)*c_shoulder_lift;
+      - (t729*s_elbow + k1*t257 + t730*c_elbow)*c_shoulder_lift;
   const Pack t732 = -k6*t173;
   const Pack t733 = -k1*(c_shoulder_lift*s_shoulder_lift);
   const Pack t734 = t709 + t499*s_shoulder_lift;
@@ -9427,16 +9438,16 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t736 = -t735*c_elbow;
   const Pack t737 = t499*c_shoulder_lift;
   const Pack t738 = c_shoulder_lift*c_shoulder_lift;
-  const Pack t739 = -t737 + (t50*t50 + t14*t738)*k1 + t713;
+  const Pack t739 = t713 - t737 + (t50*t50 + t14*t738)*k1;
   const Pack t740 = t739*s_elbow;
-  const Pack t741 = -t109*t110*k3 + t736 + t740;
+  const Pack t741 = t736 - t109*k3*t110 + t740;
   const Pack t742 = -t741*s_wrist_1;
   const Pack t743 = c_elbow*t739;
   const Pack t744 = t735*s_elbow;
-  const Pack t745 = k3*(t110*t110 + t114*t114) + t743 + t744;
+  const Pack t745 = k3*(t110*t110 + t114*t114) + t744 + t743;
   const Pack t746 = t745*c_wrist_1;
   const Pack t747 = t171*t732 + t742 + t746 + k6*t175;
-  const Pack t748 = -t528*k3 + t555 + t498 + k6*(t180*t180 + t171*t171);
+  const Pack t748 = t555 + t498 - t528*k3 + k6*(t180*t180 + t171*t171);
   const Pack t749 = -t747*s_wrist_2 + t748*c_wrist_2;
   const Pack t750 = -k6*(t299 - t303) - t749;
   const Pack t751 = t741*c_wrist_1;
@@ -9447,20 +9458,20 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t756 = t755 + k6*t292;
   const Pack t757 = -t750*s_wrist_1 + c_wrist_1*t756;
   const Pack t758 = t756*s_wrist_1 - t309*k3 + c_wrist_1*t750;
-  const Pack t759 = c_shoulder_lift*(-t757*s_elbow + k1*t309 - t758*c_elbow);
+  const Pack t759 = c_shoulder_lift*(k1*t309 - t757*s_elbow - t758*c_elbow);
   const Pack t760 = (t758*s_elbow - c_elbow*t757)*s_shoulder_lift;
   const Pack t761 = k6*t220;
   const Pack t762 = t501*s_shoulder_lift;
   const Pack t763 = t709 + t762 + t20*t733;
   const Pack t764 = t763*s_elbow;
   const Pack t765 = t501*c_shoulder_lift;
-  const Pack t766 = -t765 + t713 + k1*(t20*t738 + t35*t35);
+  const Pack t766 = t713 - t765 + k1*(t20*t738 + t35*t35);
   const Pack t767 = t766*c_elbow;
   const Pack t768 = t764 + t767 + k3*(t96*t96 + t91*t91);
   const Pack t769 = t768*s_wrist_1;
   const Pack t770 = -t763*c_elbow;
   const Pack t771 = t766*s_elbow;
-  const Pack t772 = t770 - t89*t91*k3 + t771;
+  const Pack t772 = t770 - t89*k3*t91 + t771;
   const Pack t773 = t772*c_wrist_1;
   const Pack t774 = -k6*t197;
   const Pack t775 = t769 + (t773 + t203*t774);
@@ -9469,23 +9480,23 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t778 = t777 + k6*t267;
   const Pack t779 = -t772*s_wrist_1;
   const Pack t780 = c_wrist_1*t768;
-  const Pack t781 = t779 + k6*t195 + t774*t194 + t780;
+  const Pack t781 = t779 + t774*t194 + k6*t195 + t780;
   const Pack t782 = -t781*s_wrist_2;
-  const Pack t783 = t494 + k6*(t203*t203 + t194*t194) + t550 - t527*k3;
+  const Pack t783 = t494 + t550 - t527*k3 + k6*(t203*t203 + t194*t194);
   const Pack t784 = t783*c_wrist_2;
   const Pack t785 = -(t782 + t784);
   const Pack t786 = -k6*(-t274 + t278) + t785;
   const Pack t787 = t778*c_wrist_1 - t786*s_wrist_1;
-  const Pack t788 = t786*c_wrist_1 - t284*k3 + t778*s_wrist_1;
+  const Pack t788 = t786*c_wrist_1 + (t778*s_wrist_1 - t284*k3);
   const Pack t789 = s_shoulder_lift*(-t787*c_elbow + s_elbow*t788)
-      + (-t787*s_elbow - c_elbow*t788 + k1*t284)*c_shoulder_lift;
+      + (k1*t284 - t787*s_elbow - c_elbow*t788)*c_shoulder_lift;
   const Pack t790 = t781*c_wrist_2;
   const Pack t791 = t783*s_wrist_2;
   const Pack t792 = t790 + t791;
   const Pack t793 = t792 - k6*(t334 - t336);
   const Pack t794 = t776*c_wrist_2;
   const Pack t795 = k6*t331 + t794;
-  const Pack t796 = t793*c_wrist_1 + t795*s_wrist_1 - t342*k3;
+  const Pack t796 = t793*c_wrist_1 + (t795*s_wrist_1 - t342*k3);
   const Pack t797 = -t793*s_wrist_1 + t795*c_wrist_1;
   const Pack t798 = c_shoulder_lift*(k1*t342 - t796*c_elbow - t797*s_elbow)
       + (t796*s_elbow - t797*c_elbow)*s_shoulder_lift;
@@ -9495,9 +9506,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t802 = -k6*(-t316 + t317) + t801;
   const Pack t803 = c_wrist_2*t754;
   const Pack t804 = t322*k6 + t803;
-  const Pack t805 = t802*c_wrist_1 + t804*s_wrist_1 - t315*k3;
+  const Pack t805 = t802*c_wrist_1 - t315*k3 + t804*s_wrist_1;
   const Pack t806 = c_wrist_1*t804 - t802*s_wrist_1;
-  const Pack t807 = (-t805*c_elbow - t806*s_elbow + k1*t315)*c_shoulder_lift;
+  const Pack t807 = (k1*t315 - t806*s_elbow - t805*c_elbow)*c_shoulder_lift;
   const Pack t808 = (-t806*c_elbow + t805*s_elbow)*s_shoulder_lift;
   const Pack t809 = c_wrist_2*t726;
   const Pack t810 = t809 - k6*t346;
@@ -9505,10 +9516,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t812 = t706*s_wrist_2;
   const Pack t813 = t811 + t812;
   const Pack t814 = k6*t257 + t813;
-  const Pack t815 = t810*s_wrist_1 + t814*c_wrist_1 - t245*k3;
+  const Pack t815 = t810*s_wrist_1 - t245*k3 + t814*c_wrist_1;
   const Pack t816 = -t814*s_wrist_1 + t810*c_wrist_1;
   const Pack t817 = s_shoulder_lift*(t815*s_elbow - t816*c_elbow)
-      + c_shoulder_lift*(-t816*s_elbow + k1*t245 - t815*c_elbow);
+      + c_shoulder_lift*(k1*t245 - t816*s_elbow - t815*c_elbow);
   const Pack t818 = c_wrist_3*t470;
   const Pack t819 = c_wrist_2*t818;
   const Pack t820 = s_wrist_3*t470;
@@ -9530,8 +9541,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t836 = c_wrist_1*t831 + t834*s_wrist_1;
   const Pack t837 = (t828*s_elbow - t829*c_elbow)*s_shoulder_lift + c_shoulder_lift*(-t828*c_elbow - t829*s_elbow)
       - (c_shoulder_lift*(-t835*s_elbow - t836*c_elbow) + (t836*s_elbow - t835*c_elbow)*s_shoulder_lift);
-  const Pack t838 = s_shoulder_lift*(-c_elbow*t821 + t822*s_elbow) + 0.25*t837
-      + c_shoulder_lift*(-t822*c_elbow - t821*s_elbow);
+  const Pack t838 = s_shoulder_lift*(-c_elbow*t821 + t822*s_elbow) + c_shoulder_lift*(-t822*c_elbow - t821*s_elbow)
+      + 0.25*t837;
   const Pack t839 = t818 + s_wrist_3*t413;
   const Pack t840 = -c_wrist_3*t413 + t820;
   const Pack t841 = c_wrist_2*t840;
@@ -9549,10 +9560,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t853 = -t851*s_wrist_2 - t852*c_wrist_2;
   const Pack t854 = -t850*s_wrist_1 + c_wrist_1*t853;
   const Pack t855 = t853*s_wrist_1 + c_wrist_1*t850;
-  const Pack t856 = -(c_shoulder_lift*(-c_elbow*t848 - s_elbow*t849) + (-c_elbow*t849 + t848*s_elbow)*s_shoulder_lift)
-      + (-t854*c_elbow + t855*s_elbow)*s_shoulder_lift + (-t855*c_elbow - t854*s_elbow)*c_shoulder_lift;
-  const Pack t857 = s_shoulder_lift*(t842*s_elbow - t843*c_elbow) + 0.25*t856
-      + c_shoulder_lift*(-t843*s_elbow - t842*c_elbow);
+  const Pack t856 = (-t854*c_elbow + t855*s_elbow)*s_shoulder_lift + (-t855*c_elbow - t854*s_elbow)*c_shoulder_lift
+      - (c_shoulder_lift*(-c_elbow*t848 - s_elbow*t849) + (-c_elbow*t849 + t848*s_elbow)*s_shoulder_lift);
+  const Pack t857 = s_shoulder_lift*(t842*s_elbow - t843*c_elbow) + c_shoulder_lift*(-t843*s_elbow - t842*c_elbow)
+      + 0.25*t856;
   const Pack t858 = -t476;
   const Pack t859 = t475 + t858;
   const Pack t860 = t859*s_wrist_1 - t473;
@@ -9574,8 +9585,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t876 = c_wrist_1*t874 - t870*s_wrist_1;
   const Pack t877 = c_shoulder_lift*(-t867*s_elbow - t868*c_elbow) + s_shoulder_lift*(t868*s_elbow - t867*c_elbow)
       - (c_shoulder_lift*(-t875*c_elbow - t876*s_elbow) + (t875*s_elbow - t876*c_elbow)*s_shoulder_lift);
-  const Pack t878 = (t860*s_elbow - t861*c_elbow)*s_shoulder_lift + 0.25*t877
-      + c_shoulder_lift*(-t861*s_elbow - t860*c_elbow);
+  const Pack t878 = (t860*s_elbow - t861*c_elbow)*s_shoulder_lift + c_shoulder_lift*(-t861*s_elbow - t860*c_elbow)
+      + 0.25*t877;
   const Pack t879 = -t289;
   const Pack t880 = t879 + t390;
   const Pack t881 = t430 + t387;
@@ -9593,14 +9604,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t893 = -s_wrist_2*t891 - t892*c_wrist_2;
   const Pack t894 = c_wrist_1*t890 + t893*s_wrist_1;
   const Pack t895 = -t890*s_wrist_1 + c_wrist_1*t893;
-  const Pack t896 = -((-t886*s_elbow - t887*c_elbow)*c_shoulder_lift + (-t886*c_elbow + t887*s_elbow)*s_shoulder_lift)
-      + c_shoulder_lift*(-t894*c_elbow - t895*s_elbow) + (-t895*c_elbow + t894*s_elbow)*s_shoulder_lift;
+  const Pack t896 = c_shoulder_lift*(-t894*c_elbow - t895*s_elbow) + (-t895*c_elbow + t894*s_elbow)*s_shoulder_lift
+      - ((-t886*s_elbow - t887*c_elbow)*c_shoulder_lift + (-t886*c_elbow + t887*s_elbow)*s_shoulder_lift);
   const Pack t897 = -t414;
   const Pack t898 = t897 + t416;
   const Pack t899 = t419 + t898*s_wrist_1;
   const Pack t900 = t412 + t898*c_wrist_1;
-  const Pack t901 = 0.25*t896 + c_shoulder_lift*(-c_elbow*t899 - t900*s_elbow)
-      + s_shoulder_lift*(t899*s_elbow - t900*c_elbow);
+  const Pack t901 = 0.25*t896 + (c_shoulder_lift*(-c_elbow*t899 - t900*s_elbow)
+                                 + s_shoulder_lift*(t899*s_elbow - t900*c_elbow));
   const Pack t902 = -t830 + s_wrist_3*t435;
   const Pack t903 = -t832 - c_wrist_3*t435;
   const Pack t904 = t289*s_wrist_2 - c_wrist_2*t903;
@@ -9611,14 +9622,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t909 = -c_wrist_2*t908 + s_wrist_2*t266;
   const Pack t910 = -t907*s_wrist_1 + c_wrist_1*t909;
   const Pack t911 = t907*c_wrist_1 + t909*s_wrist_1;
-  const Pack t912 = -(c_shoulder_lift*(-t905*s_elbow - t906*c_elbow) + s_shoulder_lift*(-c_elbow*t905 + t906*s_elbow))
-      + (-t910*s_elbow - c_elbow*t911)*c_shoulder_lift + s_shoulder_lift*(-c_elbow*t910 + t911*s_elbow);
+  const Pack t912 = (-t910*s_elbow - c_elbow*t911)*c_shoulder_lift + s_shoulder_lift*(-c_elbow*t910 + t911*s_elbow)
+      - (c_shoulder_lift*(-t905*s_elbow - t906*c_elbow) + s_shoulder_lift*(-c_elbow*t905 + t906*s_elbow));
   const Pack t913 = s_wrist_2*t410;
   const Pack t914 = t913*s_wrist_1;
   const Pack t915 = c_wrist_1*t913;
-  const Pack t916 = 0.25*t912 + (-t914*c_elbow - t915*s_elbow)*c_shoulder_lift
-      + s_shoulder_lift*(-t915*c_elbow + t914*s_elbow);
-  const Pack t917 = -k7*t271*t262 + t782 + t784 + k7*t328;
+  const Pack t916 = 0.25*t912 + ((-t914*c_elbow - t915*s_elbow)*c_shoulder_lift
+                                 + s_shoulder_lift*(-t915*c_elbow + t914*s_elbow));
+  const Pack t917 = t784 - k7*t262*t271 + k7*t328 + t782;
   const Pack t918 = -t917*c_wrist_3;
   const Pack t919 = t918 - k6*(-t370 + t374);
   const Pack t920 = k7*t680 - t791 - t790;
@@ -9627,87 +9638,87 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t923 = t922 + k7*t369;
   const Pack t924 = t917*s_wrist_3;
   const Pack t925 = k7*t373 - t924;
-  const Pack t926 = k6*t367 - t923*s_wrist_2 - c_wrist_2*t925;
-  const Pack t927 = t919*c_wrist_1 + t926*s_wrist_1 - t380*k3;
+  const Pack t926 = k6*t367 - c_wrist_2*t925 - t923*s_wrist_2;
+  const Pack t927 = t919*c_wrist_1 - t380*k3 + t926*s_wrist_1;
   const Pack t928 = t926*c_wrist_1 - t919*s_wrist_1;
   const Pack t929 = s_shoulder_lift*(t927*s_elbow - c_elbow*t928)
       + c_shoulder_lift*(k1*t380 - t928*s_elbow - c_elbow*t927);
-  const Pack t930 = t321*k7 + t749 - k7*t290*t295;
+  const Pack t930 = t321*k7 - k7*t290*t295 + t749;
   const Pack t931 = t930*c_wrist_3;
   const Pack t932 = -t931;
   const Pack t933 = -k6*(-t394 + t398) + t932;
-  const Pack t934 = t752 + k7*(t295*t295 + t288*t288) + t753;
-  const Pack t935 = -t800 + t686*k7 - t799;
+  const Pack t934 = t752 + (k7*(t295*t295 + t288*t288) + t753);
+  const Pack t935 = t686*k7 - t800 - t799;
   const Pack t936 = -t934*c_wrist_3 + s_wrist_3*t935;
   const Pack t937 = t936 + k7*t393;
   const Pack t938 = t930*s_wrist_3;
   const Pack t939 = -t938;
   const Pack t940 = k7*t397 + t939;
-  const Pack t941 = -t937*s_wrist_2 + k6*t401 - c_wrist_2*t940;
-  const Pack t942 = t933*c_wrist_1 + t941*s_wrist_1 - t406*k3;
+  const Pack t941 = k6*t401 - c_wrist_2*t940 - t937*s_wrist_2;
+  const Pack t942 = t933*c_wrist_1 - t406*k3 + t941*s_wrist_1;
   const Pack t943 = t941*c_wrist_1 - t933*s_wrist_1;
-  const Pack t944 = c_shoulder_lift*(-t942*c_elbow + k1*t406 - t943*s_elbow);
+  const Pack t944 = c_shoulder_lift*(k1*t406 - t942*c_elbow - t943*s_elbow);
   const Pack t945 = s_shoulder_lift*(t942*s_elbow - t943*c_elbow);
   const Pack t946 = t707 + t346*k7 + t721;
   const Pack t947 = -c_wrist_3*t946;
   const Pack t948 = t947 - (t897 - t416)*k6;
-  const Pack t949 = -t811 + k7*t249 - t812;
+  const Pack t949 = k7*t249 - t812 - t811;
   const Pack t950 = t949*s_wrist_3 - c_wrist_3*t726;
   const Pack t951 = t950 + k7*t415;
   const Pack t952 = t946*s_wrist_3;
   const Pack t953 = -t952 - k7*t413;
-  const Pack t954 = -t951*s_wrist_2 - t953*c_wrist_2 + k6*t411;
-  const Pack t955 = -t425*k3 + c_wrist_1*t948 + t954*s_wrist_1;
+  const Pack t954 = k6*t411 - t953*c_wrist_2 - t951*s_wrist_2;
+  const Pack t955 = c_wrist_1*t948 - t425*k3 + t954*s_wrist_1;
   const Pack t956 = -t948*s_wrist_1 + c_wrist_1*t954;
-  const Pack t957 = c_shoulder_lift*(-c_elbow*t955 + k1*t425 - t956*s_elbow)
+  const Pack t957 = c_shoulder_lift*(k1*t425 - c_elbow*t955 - t956*s_elbow)
       + (t955*s_elbow - t956*c_elbow)*s_shoulder_lift;
   const Pack t958 = s_wrist_3*t726 + c_wrist_3*t949;
   const Pack t959 = t958 + k7*t411;
   const Pack t960 = t947 + k7*t470;
-  const Pack t961 = -t959*s_wrist_2 - c_wrist_2*t960 - k6*t415;
+  const Pack t961 = -(t959*s_wrist_2 + (c_wrist_2*t960 + k6*t415));
   const Pack t962 = -k6*(t858 + t474) + t952;
-  const Pack t963 = t961*s_wrist_1 - k3*t472 + t962*c_wrist_1;
+  const Pack t963 = t961*s_wrist_1 + (t962*c_wrist_1 - k3*t472);
   const Pack t964 = -t962*s_wrist_1 + c_wrist_1*t961;
-  const Pack t965 = (-t963*c_elbow + k1*t472 - t964*s_elbow)*c_shoulder_lift
+  const Pack t965 = (k1*t472 - t963*c_elbow - t964*s_elbow)*c_shoulder_lift
       + (t963*s_elbow - t964*c_elbow)*s_shoulder_lift;
   const Pack t966 = t938 - k6*(-t434 + t438);
   const Pack t967 = k7*t437 + t932;
   const Pack t968 = c_wrist_3*t935 + t934*s_wrist_3;
   const Pack t969 = t968 + k7*t433;
-  const Pack t970 = -c_wrist_2*t967 - s_wrist_2*t969 + k6*t440;
+  const Pack t970 = k6*t440 - c_wrist_2*t967 - s_wrist_2*t969;
   const Pack t971 = -t966*s_wrist_1 + t970*c_wrist_1;
-  const Pack t972 = -t445*k3 + t970*s_wrist_1 + c_wrist_1*t966;
+  const Pack t972 = c_wrist_1*t966 - t445*k3 + t970*s_wrist_1;
   const Pack t973 = (-t971*c_elbow + t972*s_elbow)*s_shoulder_lift;
   const Pack t974 = (k1*t445 - t972*c_elbow - t971*s_elbow)*c_shoulder_lift;
   const Pack t975 = t920*c_wrist_3 + t921*s_wrist_3;
   const Pack t976 = k7*t453 + t975;
   const Pack t977 = t918 + k7*t456;
-  const Pack t978 = -t976*s_wrist_2 - c_wrist_2*t977 + k6*t458;
+  const Pack t978 = k6*t458 - c_wrist_2*t977 - t976*s_wrist_2;
   const Pack t979 = -k6*(t460 - t459) + t924;
-  const Pack t980 = -t457*k3 + t978*s_wrist_1 + t979*c_wrist_1;
+  const Pack t980 = t979*c_wrist_1 - t457*k3 + t978*s_wrist_1;
   const Pack t981 = c_wrist_1*t978 - t979*s_wrist_1;
   const Pack t982 = (t980*s_elbow - t981*c_elbow)*s_shoulder_lift
       + c_shoulder_lift*(k1*t457 - t981*s_elbow - c_elbow*t980);
   const Pack t983 = -s_shoulder_lift*k5;
   const Pack t984 = 0.25*(t92 - t111);
-  const Pack t985 = (-(t537 + t141) + t539 + t129)*0.25;
-  const Pack t986 = 0.25*(-(t138 + t139) + t134 + t133) + t148 + t149;
-  const Pack t987 = -t81 + 0.25*(t104 - (t124 + t121) + t105);
+  const Pack t985 = (t539 + t129 - (t537 + t141))*0.25;
+  const Pack t986 = 0.25*(t134 + t133 - (t138 + t139)) + (t148 + t149);
+  const Pack t987 = -t81 + 0.25*(t104 + t105 - (t124 + t121));
   const Pack t988 = t736 + t740;
   const Pack t989 = t770 + t771;
   const Pack t990 = t711 + t715;
   const Pack t991 = t764 + t767;
   const Pack t992 = t743 + t744;
   const Pack t993 = 0.25*(-t184 + t206);
-  const Pack t994 = 0.25*(-(t600 + t235) + t223 + t596);
-  const Pack t995 = -t217 + 0.25*(-t220 + t221 - (t232 - t233));
-  const Pack t996 = 0.25*(t196 - (t174 + t176) + t198) - t168;
+  const Pack t994 = 0.25*(t223 + t596 - (t600 + t235));
+  const Pack t995 = -t217 + 0.25*(t221 - t220 - (t232 - t233));
+  const Pack t996 = 0.25*(t196 + t198 - (t174 + t176)) - t168;
   const Pack t997 = t753 + t751;
   const Pack t998 = -t188*k3;
   const Pack t999 = t773 + t769;
   const Pack t1000 = t999 - t208*k3;
   const Pack t1001 = t724 + t725;
-  const Pack t1002 = t1001 + t156*c_wrist_1*k3;
+  const Pack t1002 = t1001 + t156*k3*c_wrist_1;
   const Pack t1003 = t717 + t719;
   const Pack t1004 = t1003 - t156*k3*s_wrist_1;
   const Pack t1005 = t779 + t780;
@@ -9717,10 +9728,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1009 = t263*c_wrist_2;
   const Pack t1010 = t291*c_wrist_2;
   const Pack t1011 = 0.25*(t1009 + s_wrist_2*t328 - (t321*s_wrist_2 + t1010)) + t657;
-  const Pack t1012 = t635 + (-c_wrist_2*t331 + t267*s_wrist_2 - (-t322*c_wrist_2 + t292*s_wrist_2))*0.25
-      + s_wrist_2*t249;
+  const Pack t1012 = t635 + s_wrist_2*t249 + (t267*s_wrist_2 - c_wrist_2*t331 - (-t322*c_wrist_2 + t292*s_wrist_2))*
+      0.25;
   const Pack t1013 = t245 + (t664*s_wrist_2 - c_wrist_2*t666 - (t672*s_wrist_2 - c_wrist_2*t674))*0.25;
-  const Pack t1014 = t257 + 0.25*(s_wrist_2*t682 - (-t687*c_wrist_2 + s_wrist_2*t688) - c_wrist_2*t681);
+  const Pack t1014 = t257 + 0.25*(s_wrist_2*t682 - c_wrist_2*t681 - (-t687*c_wrist_2 + s_wrist_2*t688));
   const Pack t1015 = 0.25*(s_wrist_2*t329 - t1009 - (t319*s_wrist_2 - t1010));
   const Pack t1016 = t809 - t254*k3;
   const Pack t1017 = -t305*k3;
@@ -9731,10 +9742,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t1022 = -t338*k3 + t1021;
   const Pack t1023 = -t727;
   const Pack t1024 = -t349*k3 + t1023;
-  const Pack t1025 = 0.25*(s_wrist_2*t824 - (-c_wrist_2*t390 + t833*s_wrist_2) - c_wrist_2*t364) - t818*s_wrist_2;
-  const Pack t1026 = (-(-c_wrist_2*t846 + t845*s_wrist_2) + t852*s_wrist_2 - t851*c_wrist_2)*0.25 + s_wrist_2*t840;
-  const Pack t1027 = -t471 + t469 + 0.25*(-(-c_wrist_2*t872 + s_wrist_2*t873) - t864*c_wrist_2 + s_wrist_2*t863);
-  const Pack t1028 = 0.25*(t892*s_wrist_2 - c_wrist_2*t891 - (t884*s_wrist_2 - t883*c_wrist_2)) - t423 + t424;
+  const Pack t1025 = 0.25*(s_wrist_2*t824 - c_wrist_2*t364 - (-c_wrist_2*t390 + t833*s_wrist_2)) - t818*s_wrist_2;
+  const Pack t1026 = (t852*s_wrist_2 - t851*c_wrist_2 - (-c_wrist_2*t846 + t845*s_wrist_2))*0.25 + s_wrist_2*t840;
+  const Pack t1027 = t469 - t471 + 0.25*(s_wrist_2*t863 - t864*c_wrist_2 - (-c_wrist_2*t872 + s_wrist_2*t873));
+  const Pack t1028 = 0.25*(t892*s_wrist_2 - c_wrist_2*t891 - (t884*s_wrist_2 - t883*c_wrist_2)) + (t424 - t423);
   const Pack t1029 = (t908*s_wrist_2 + c_wrist_2*t266 - (t903*s_wrist_2 + t289*c_wrist_2))*0.25 + c_wrist_2*t410;
   const Pack t1030 = -t923*c_wrist_2 + t925*s_wrist_2;
   const Pack t1031 = t1030 - t377*k3;
@@ -9754,16 +9765,16 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 1 * stride, t4);  // (0, 1)
   store(Y + 2 * stride, -t5 + 0.25*(t6 - t7));  // (0, 2)
   store(Y + 3 * stride, 0.0);  // (0, 3)
-  store(Y + 4 * stride, -(t10 + t12) + 0.25*(-t16 + t18 - (t22 - t24)));  // (0, 4)
-  store(Y + 5 * stride, 0.25*(-(t25 + t26) + t27 + t28) - (t29 + t30));  // (0, 5)
+  store(Y + 4 * stride, -(t10 + t12) + 0.25*(t18 - t16 - (t22 - t24)));  // (0, 4)
+  store(Y + 5 * stride, 0.25*(t27 + t28 - (t25 + t26)) - (t29 + t30));  // (0, 5)
   store(Y + 6 * stride, 0.0);  // (0, 6)
   store(Y + 7 * stride, 0.0);  // (0, 7)
   store(Y + 8 * stride, 0.0);  // (0, 8)
   store(Y + 9 * stride, 0.0);  // (0, 9)
   store(Y + 10 * stride, 0.0);  // (0, 10)
   store(Y + 11 * stride, -(c_base_yaw*t33 + t34*s_base_yaw) + 0.25*
-        (-(t48*s_base_yaw + c_base_yaw*t49) + c_base_yaw*t62 + s_base_yaw*t63));  // (0, 11)
-  store(Y + 12 * stride, 0.25*(-(s_base_yaw*t69 + t70*c_base_yaw) + c_base_yaw*t75 + t76*s_base_yaw)
+        (c_base_yaw*t62 + s_base_yaw*t63 - (t48*s_base_yaw + c_base_yaw*t49)));  // (0, 11)
+  store(Y + 12 * stride, 0.25*(c_base_yaw*t75 + t76*s_base_yaw - (s_base_yaw*t69 + t70*c_base_yaw))
         - (c_base_yaw*t79 + s_base_yaw*t80));  // (0, 12)
   store(Y + 13 * stride, 0.0);  // (0, 13)
   store(Y + 14 * stride, 0.0);  // (0, 14)
@@ -9771,8 +9782,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 16 * stride, 0.0);  // (0, 16)
   store(Y + 17 * stride, 0.0);  // (0, 17)
   store(Y + 18 * stride, -(t86*s_base_yaw + c_base_yaw*t87) + 0.25*
-        (-(s_base_yaw*t107 + c_base_yaw*t108) + c_base_yaw*t126 + t127*s_base_yaw));  // (0, 18)
-  store(Y + 19 * stride, (-(t136*c_base_yaw + t137*s_base_yaw) + c_base_yaw*t146 + t147*s_base_yaw)*0.25
+        (c_base_yaw*t126 + t127*s_base_yaw - (s_base_yaw*t107 + c_base_yaw*t108)));  // (0, 18)
+  store(Y + 19 * stride, (c_base_yaw*t146 + t147*s_base_yaw - (t136*c_base_yaw + t137*s_base_yaw))*0.25
         - (t154*s_base_yaw + t155*c_base_yaw));  // (0, 19)
   store(Y + 20 * stride, 0.0);  // (0, 20)
   store(Y + 21 * stride, 0.0);  // (0, 21)
@@ -9782,24 +9793,24 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 25 * stride, -(c_base_yaw*t169 + s_base_yaw*t170)
         + 0.25*(t191*s_base_yaw + c_base_yaw*t192 - (c_base_yaw*t213 + s_base_yaw*t214)));  // (0, 25)
   store(Y + 26 * stride, -(t218*s_base_yaw + t219*c_base_yaw)
-        + 0.25*(-(t230*c_base_yaw + t231*s_base_yaw) + c_base_yaw*t242 + t243*s_base_yaw));  // (0, 26)
+        + 0.25*(c_base_yaw*t242 + t243*s_base_yaw - (t230*c_base_yaw + t231*s_base_yaw)));  // (0, 26)
   store(Y + 27 * stride, 0.0);  // (0, 27)
   store(Y + 28 * stride, 0.0);  // (0, 28)
   store(Y + 29 * stride, 0.0);  // (0, 29)
   store(Y + 30 * stride, 0.0);  // (0, 30)
   store(Y + 31 * stride, 0.0);  // (0, 31)
   store(Y + 32 * stride, -(c_base_yaw*t258 + s_base_yaw*t259)
-        + 0.25*(-(c_base_yaw*t285 + s_base_yaw*t286) + c_base_yaw*t310 + t311*s_base_yaw));  // (0, 32)
-  store(Y + 33 * stride, 0.25*(t327*s_base_yaw - (t343*s_base_yaw + c_base_yaw*t344) + c_base_yaw*t345)
+        + 0.25*(c_base_yaw*t310 + t311*s_base_yaw - (c_base_yaw*t285 + s_base_yaw*t286)));  // (0, 32)
+  store(Y + 33 * stride, 0.25*(t327*s_base_yaw + c_base_yaw*t345 - (t343*s_base_yaw + c_base_yaw*t344))
         - (c_base_yaw*t355 + t356*s_base_yaw));  // (0, 33)
   store(Y + 34 * stride, 0.0);  // (0, 34)
   store(Y + 35 * stride, 0.0);  // (0, 35)
   store(Y + 36 * stride, 0.0);  // (0, 36)
   store(Y + 37 * stride, 0.0);  // (0, 37)
   store(Y + 38 * stride, 0.0);  // (0, 38)
-  store(Y + 39 * stride, 0.25*(-(s_base_yaw*t381 + c_base_yaw*t382) + s_base_yaw*t407 + c_base_yaw*t408)
+  store(Y + 39 * stride, 0.25*(s_base_yaw*t407 + c_base_yaw*t408 - (s_base_yaw*t381 + c_base_yaw*t382))
         - (c_base_yaw*t426 + s_base_yaw*t427));  // (0, 39)
-  store(Y + 40 * stride, 0.25*(c_base_yaw*t446 - (s_base_yaw*t466 + c_base_yaw*t467) + t468*s_base_yaw)
+  store(Y + 40 * stride, 0.25*(c_base_yaw*t446 + t468*s_base_yaw - (s_base_yaw*t466 + c_base_yaw*t467))
         - (t483*s_base_yaw + c_base_yaw*t484));  // (0, 40)
   store(Y + 41 * stride, qdd_r_0);  // (0, 41)
   store(Y + 42 * stride, qdd_r_0);  // (0, 42)
@@ -9807,96 +9818,96 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 44 * stride, t5 + 0.25*(t7 - t6));  // (1, 1)
   store(Y + 45 * stride, t4);  // (1, 2)
   store(Y + 46 * stride, 0.0);  // (1, 3)
-  store(Y + 47 * stride, 0.25*(t25 + t26 - (t27 + t28)) + t29 + t30);  // (1, 4)
-  store(Y + 48 * stride, -t12 - t10 + 0.25*(t24 - t22 - (t16 - t18)));  // (1, 5)
+  store(Y + 47 * stride, 0.25*(t25 + t26 - (t27 + t28)) + (t29 + t30));  // (1, 4)
+  store(Y + 48 * stride, 0.25*(t24 - t22 - (t16 - t18)) - (t12 + t10));  // (1, 5)
   store(Y + 49 * stride, 0.0);  // (1, 6)
   store(Y + 50 * stride, 0.0);  // (1, 7)
   store(Y + 51 * stride, 0.0);  // (1, 8)
   store(Y + 52 * stride, 0.0);  // (1, 9)
   store(Y + 53 * stride, 0.0);  // (1, 10)
-  store(Y + 54 * stride, 0.25*(-s_base_yaw*t49 + c_base_yaw*t48 - (-t62*s_base_yaw + c_base_yaw*t63)) - t33*s_base_yaw
-        + t34*c_base_yaw);  // (1, 11)
-  store(Y + 55 * stride, -s_base_yaw*t79 + 0.25*(-t70*s_base_yaw + c_base_yaw*t69 - (-t75*s_base_yaw + c_base_yaw*t76))
-        + c_base_yaw*t80);  // (1, 12)
+  store(Y + 54 * stride, 0.25*(c_base_yaw*t48 - s_base_yaw*t49 - (-t62*s_base_yaw + c_base_yaw*t63))
+        + (t34*c_base_yaw - t33*s_base_yaw));  // (1, 11)
+  store(Y + 55 * stride, c_base_yaw*t80 - s_base_yaw*t79 + 0.25*
+        (c_base_yaw*t69 - t70*s_base_yaw - (-t75*s_base_yaw + c_base_yaw*t76)));  // (1, 12)
   store(Y + 56 * stride, 0.0);  // (1, 13)
   store(Y + 57 * stride, 0.0);  // (1, 14)
   store(Y + 58 * stride, 0.0);  // (1, 15)
   store(Y + 59 * stride, 0.0);  // (1, 16)
   store(Y + 60 * stride, 0.0);  // (1, 17)
   store(Y + 61 * stride, 0.25*(c_base_yaw*t107 - t108*s_base_yaw - (-s_base_yaw*t126 + t127*c_base_yaw))
-        - t87*s_base_yaw + c_base_yaw*t86);  // (1, 18)
-  store(Y + 62 * stride, -t155*s_base_yaw + c_base_yaw*t154 + 0.25*
-        (-(t147*c_base_yaw - t146*s_base_yaw) - t136*s_base_yaw + t137*c_base_yaw));  // (1, 19)
+        + (c_base_yaw*t86 - t87*s_base_yaw));  // (1, 18)
+  store(Y + 62 * stride, c_base_yaw*t154 - t155*s_base_yaw + 0.25*
+        (t137*c_base_yaw - t136*s_base_yaw - (t147*c_base_yaw - t146*s_base_yaw)));  // (1, 19)
   store(Y + 63 * stride, 0.0);  // (1, 20)
   store(Y + 64 * stride, 0.0);  // (1, 21)
   store(Y + 65 * stride, 0.0);  // (1, 22)
   store(Y + 66 * stride, 0.0);  // (1, 23)
   store(Y + 67 * stride, 0.0);  // (1, 24)
   store(Y + 68 * stride, 0.25*(c_base_yaw*t214 - s_base_yaw*t213 - (c_base_yaw*t191 - t192*s_base_yaw))
-        + c_base_yaw*t170 - t169*s_base_yaw);  // (1, 25)
-  store(Y + 69 * stride, c_base_yaw*t218 + 0.25*(-t230*s_base_yaw - (c_base_yaw*t243 - t242*s_base_yaw)
-                                                 + c_base_yaw*t231) - t219*s_base_yaw);  // (1, 26)
+        + (c_base_yaw*t170 - t169*s_base_yaw));  // (1, 25)
+  store(Y + 69 * stride, c_base_yaw*t218 - t219*s_base_yaw + 0.25*
+        (c_base_yaw*t231 - t230*s_base_yaw - (c_base_yaw*t243 - t242*s_base_yaw)));  // (1, 26)
   store(Y + 70 * stride, 0.0);  // (1, 27)
   store(Y + 71 * stride, 0.0);  // (1, 28)
   store(Y + 72 * stride, 0.0);  // (1, 29)
   store(Y + 73 * stride, 0.0);  // (1, 30)
   store(Y + 74 * stride, 0.0);  // (1, 31)
-  store(Y + 75 * stride, c_base_yaw*t259 + 0.25*(c_base_yaw*t286 - t285*s_base_yaw
-                                                 - (c_base_yaw*t311 - t310*s_base_yaw)) - t258*s_base_yaw);  // (1, 32)
+  store(Y + 75 * stride, c_base_yaw*t259 - t258*s_base_yaw + 0.25*
+        (c_base_yaw*t286 - t285*s_base_yaw - (c_base_yaw*t311 - t310*s_base_yaw)));  // (1, 32)
   store(Y + 76 * stride, c_base_yaw*t356 - s_base_yaw*t355 + 0.25*
-        (-(-s_base_yaw*t345 + t327*c_base_yaw) + t343*c_base_yaw - t344*s_base_yaw));  // (1, 33)
+        (t343*c_base_yaw - t344*s_base_yaw - (-s_base_yaw*t345 + t327*c_base_yaw)));  // (1, 33)
   store(Y + 77 * stride, 0.0);  // (1, 34)
   store(Y + 78 * stride, 0.0);  // (1, 35)
   store(Y + 79 * stride, 0.0);  // (1, 36)
   store(Y + 80 * stride, 0.0);  // (1, 37)
   store(Y + 81 * stride, 0.0);  // (1, 38)
-  store(Y + 82 * stride, -t426*s_base_yaw + c_base_yaw*t427 + 0.25*
-        (-(c_base_yaw*t407 - t408*s_base_yaw) + c_base_yaw*t381 - t382*s_base_yaw));  // (1, 39)
+  store(Y + 82 * stride, c_base_yaw*t427 - t426*s_base_yaw + 0.25*
+        (c_base_yaw*t381 - t382*s_base_yaw - (c_base_yaw*t407 - t408*s_base_yaw)));  // (1, 39)
   store(Y + 83 * stride, c_base_yaw*t483 - s_base_yaw*t484 + 0.25*
-        (c_base_yaw*t466 - (-s_base_yaw*t446 + c_base_yaw*t468) - s_base_yaw*t467));  // (1, 40)
+        (c_base_yaw*t466 - s_base_yaw*t467 - (-s_base_yaw*t446 + c_base_yaw*t468)));  // (1, 40)
   store(Y + 84 * stride, 0.0);  // (1, 41)
   store(Y + 85 * stride, qdd_r_1);  // (1, 42)
   store(Y + 86 * stride, qdd_r_2);  // (2, 0)
   store(Y + 87 * stride, t485 + t486);  // (2, 1)
   store(Y + 88 * stride, -t487);  // (2, 2)
   store(Y + 89 * stride, t8);  // (2, 3)
-  store(Y + 90 * stride, t491 + 0.25*(t494 + t20*t495 - (t14*t495 + t498)) + c_shoulder_pan*k0*t8);  // (2, 4)
-  store(Y + 91 * stride, t495*t8 + (-(-t499 + t14*t500) + t20*t500 + t502)*0.25 + t504);  // (2, 5)
+  store(Y + 90 * stride, t491 + c_shoulder_pan*(k0*t8) + 0.25*(t494 + t20*t495 - (t14*t495 + t498)));  // (2, 4)
+  store(Y + 91 * stride, t495*t8 + (t20*t500 + t502 - (-t499 + t14*t500))*0.25 + t504);  // (2, 5)
   store(Y + 92 * stride, t507);  // (2, 6)
   store(Y + 93 * stride, t509);  // (2, 7)
   store(Y + 94 * stride, t511);  // (2, 8)
   store(Y + 95 * stride, t512);  // (2, 9)
   store(Y + 96 * stride, t513);  // (2, 10)
-  store(Y + 97 * stride, t34*k0 + t514 + 0.25*(t515 - (t63*k0 - t516) + t48*k0));  // (2, 11)
-  store(Y + 98 * stride, 0.25*(t518 - (t519 + t76*k0) + k0*t69) + t80*k0 + t520);  // (2, 12)
+  store(Y + 97 * stride, t34*k0 + t514 + 0.25*(t515 + t48*k0 - (t63*k0 - t516)));  // (2, 11)
+  store(Y + 98 * stride, 0.25*(t518 + k0*t69 - (t519 + t76*k0)) + (t80*k0 + t520));  // (2, 12)
   store(Y + 99 * stride, t526);  // (2, 13)
   store(Y + 100 * stride, t530);  // (2, 14)
   store(Y + 101 * stride, t536);  // (2, 15)
   store(Y + 102 * stride, t542);  // (2, 16)
   store(Y + 103 * stride, t544);  // (2, 17)
-  store(Y + 104 * stride, t86*k0 + t549 + (t554 + k0*t107 - (t127*k0 + t558 + t560))*0.25);  // (2, 18)
-  store(Y + 105 * stride, t154*k0 + t561 + 0.25*(t562 - (t563 + t564 + t147*k0) + t137*k0));  // (2, 19)
+  store(Y + 104 * stride, t86*k0 + t549 + (t554 + k0*t107 - (t127*k0 + (t558 + t560)))*0.25);  // (2, 18)
+  store(Y + 105 * stride, t154*k0 + t561 + 0.25*(t562 + t137*k0 - (t563 + t564 + t147*k0)));  // (2, 19)
   store(Y + 106 * stride, t576);  // (2, 20)
   store(Y + 107 * stride, t586);  // (2, 21)
   store(Y + 108 * stride, t595);  // (2, 22)
   store(Y + 109 * stride, t605);  // (2, 23)
   store(Y + 110 * stride, t611);  // (2, 24)
-  store(Y + 111 * stride, t616 + k0*t170 + 0.25*(k0*t214 - (t621 + t191*k0 + t622) + t627));  // (2, 25)
-  store(Y + 112 * stride, t629 + t218*k0 + (-(t243*k0 + t631 + t632) + t634 + t231*k0)*0.25);  // (2, 26)
+  store(Y + 111 * stride, t616 + k0*t170 + 0.25*(k0*t214 + t627 - (t621 + t622 + t191*k0)));  // (2, 25)
+  store(Y + 112 * stride, t629 + t218*k0 + (t634 + t231*k0 - (t243*k0 + (t631 + t632)))*0.25);  // (2, 26)
   store(Y + 113 * stride, t647);  // (2, 27)
   store(Y + 114 * stride, t661);  // (2, 28)
   store(Y + 115 * stride, t679);  // (2, 29)
   store(Y + 116 * stride, t695);  // (2, 30)
   store(Y + 117 * stride, t705);  // (2, 31)
-  store(Y + 118 * stride, t731 + 0.25*(k0*t286 - (t759 + t760 + t311*k0) + t789) + k0*t259);  // (2, 32)
-  store(Y + 119 * stride, t356*k0 + 0.25*(t798 - (t807 + t327*k0 + t808) + t343*k0) + t817);  // (2, 33)
+  store(Y + 118 * stride, t731 + k0*t259 + 0.25*(k0*t286 + t789 - (t759 + t760 + t311*k0)));  // (2, 32)
+  store(Y + 119 * stride, t356*k0 + t817 + 0.25*(t798 + t343*k0 - (t807 + t327*k0 + t808)));  // (2, 33)
   store(Y + 120 * stride, t838);  // (2, 34)
   store(Y + 121 * stride, t857);  // (2, 35)
   store(Y + 122 * stride, t878);  // (2, 36)
   store(Y + 123 * stride, t901);  // (2, 37)
   store(Y + 124 * stride, t916);  // (2, 38)
-  store(Y + 125 * stride, 0.25*(t929 - (t944 + t945 + k0*t407) + k0*t381) + t957 + k0*t427);  // (2, 39)
-  store(Y + 126 * stride, t965 + 0.25*(k0*t466 - (t973 + t974 + t468*k0) + t982) + t483*k0);  // (2, 40)
+  store(Y + 125 * stride, 0.25*(t929 + k0*t381 - (t944 + (t945 + k0*t407))) + (t957 + k0*t427));  // (2, 39)
+  store(Y + 126 * stride, t965 + t483*k0 + 0.25*(k0*t466 - (t973 + t468*k0 + t974) + t982));  // (2, 40)
   store(Y + 127 * stride, 0.0);  // (2, 41)
   store(Y + 128 * stride, 0.0);  // (2, 42)
   store(Y + 129 * stride, 0.0);  // (3, 0)
@@ -9949,7 +9960,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 176 * stride, 0.0);  // (4, 4)
   store(Y + 177 * stride, 0.0);  // (4, 5)
   store(Y + 178 * stride, 0.25*(t510 - t45));  // (4, 6)
-  store(Y + 179 * stride, 0.25*(t64 - (t58 + t72) + t43));  // (4, 7)
+  store(Y + 179 * stride, 0.25*(t64 + t43 - (t58 + t72)));  // (4, 7)
   store(Y + 180 * stride, t77);  // (4, 8)
   store(Y + 181 * stride, t32);  // (4, 9)
   store(Y + 182 * stride, qdd_r_4);  // (4, 10)
@@ -9960,29 +9971,29 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 187 * stride, t986);  // (4, 15)
   store(Y + 188 * stride, t987);  // (4, 16)
   store(Y + 189 * stride, t82);  // (4, 17)
-  store(Y + 190 * stride, 0.25*(-(t988 - k1*t119) - k1*t99 + t989) + t990 + k1*t84);  // (4, 18)
-  store(Y + 191 * stride, t718 - k1*t82*s_elbow + (t991 - (-t144*k1 + t992) - k1*t131)*0.25);  // (4, 19)
+  store(Y + 190 * stride, 0.25*(t989 - k1*t99 - (t988 - k1*t119)) + (t990 + k1*t84));  // (4, 18)
+  store(Y + 191 * stride, t718 - k1*t82*s_elbow + (t991 - k1*t131 - (-t144*k1 + t992))*0.25);  // (4, 19)
   store(Y + 192 * stride, t993);  // (4, 20)
   store(Y + 193 * stride, t994);  // (4, 21)
   store(Y + 194 * stride, t995);  // (4, 22)
   store(Y + 195 * stride, t996);  // (4, 23)
   store(Y + 196 * stride, t156);  // (4, 24)
-  store(Y + 197 * stride, -t164*k1 + 0.25*(-(t997 - k1*t189 + t998) - k1*t211 + t1000) + t1002);  // (4, 25)
-  store(Y + 198 * stride, t1004 + 0.25*(-k1*t228 + t1006 - (t1007 - k1*t240 + t1008)) - k1*t215);  // (4, 26)
+  store(Y + 197 * stride, t1002 - t164*k1 + 0.25*(t1000 - k1*t211 - (t997 + t998 - k1*t189)));  // (4, 25)
+  store(Y + 198 * stride, t1004 - k1*t215 + 0.25*(t1006 - k1*t228 - (t1007 + t1008 - k1*t240)));  // (4, 26)
   store(Y + 199 * stride, t1011);  // (4, 27)
   store(Y + 200 * stride, t1012);  // (4, 28)
   store(Y + 201 * stride, t1013);  // (4, 29)
   store(Y + 202 * stride, t1014);  // (4, 30)
   store(Y + 203 * stride, t1015);  // (4, 31)
-  store(Y + 204 * stride, -k1*t255 + t1016 + 0.25*(-(t1017 + t803 - k1*t307) + t1018 - k1*t282));  // (4, 32)
-  store(Y + 205 * stride, -k1*t353 + 0.25*(-(t1019 + t1020 - k1*t325) + t1022 - k1*t340) + t1024);  // (4, 33)
+  store(Y + 204 * stride, t1016 - k1*t255 + 0.25*(t1018 - k1*t282 - (t1017 + t803 - k1*t307)));  // (4, 32)
+  store(Y + 205 * stride, t1024 - k1*t353 + 0.25*(t1022 - k1*t340 - (t1019 + t1020 - k1*t325)));  // (4, 33)
   store(Y + 206 * stride, t1025);  // (4, 34)
   store(Y + 207 * stride, t1026);  // (4, 35)
   store(Y + 208 * stride, t1027);  // (4, 36)
   store(Y + 209 * stride, t1028);  // (4, 37)
   store(Y + 210 * stride, t1029);  // (4, 38)
-  store(Y + 211 * stride, 0.25*(t1031 - (t1033 + t1034 - k1*t404) - t378*k1) - k1*t421 + t1036);  // (4, 39)
-  store(Y + 212 * stride, (-(t1037 - k1*t443 + t1039) - t464*k1 + t1041)*0.25 + t1043 - t481*k1);  // (4, 40)
+  store(Y + 211 * stride, 0.25*(t1031 - t378*k1 - (t1033 + t1034 - k1*t404)) + (t1036 - k1*t421));  // (4, 39)
+  store(Y + 212 * stride, (t1041 - t464*k1 - (t1037 + t1039 - k1*t443))*0.25 + (t1043 - t481*k1));  // (4, 40)
   store(Y + 213 * stride, 0.0);  // (4, 41)
   store(Y + 214 * stride, 0.0);  // (4, 42)
   store(Y + 215 * stride, 0.0);  // (5, 0)
@@ -10149,10 +10160,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 376 * stride, 0.0);  // (8, 32)
   store(Y + 377 * stride, 0.0);  // (8, 33)
   store(Y + 378 * stride, 0.25*(t447 + t390));  // (8, 34)
-  store(Y + 379 * stride, 0.25*(t429 - t851 + t387));  // (8, 35)
-  store(Y + 380 * stride, -t470 + 0.25*(t871 - t864 + t436));  // (8, 36)
-  store(Y + 381 * stride, -t413 + 0.25*(-t891 + t396 + t395));  // (8, 37)
-  store(Y + 382 * stride, t409 + t248 + (t264 + t879 + t265)*0.25);  // (8, 38)
+  store(Y + 379 * stride, 0.25*(t429 + t387 - t851));  // (8, 35)
+  store(Y + 380 * stride, -t470 + 0.25*(t871 + t436 - t864));  // (8, 36)
+  store(Y + 381 * stride, -t413 + 0.25*(t396 + t395 - t891));  // (8, 37)
+  store(Y + 382 * stride, t409 + t248 + (t264 + t265 + t879)*0.25);  // (8, 38)
   store(Y + 383 * stride, 0.25*(-t922 + t936) - t950);  // (8, 39)
   store(Y + 384 * stride, (t968 - t975)*0.25 - t958);  // (8, 40)
   store(Y + 385 * stride, 0.0);  // (8, 41)

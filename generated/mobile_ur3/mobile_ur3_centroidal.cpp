@@ -34,7 +34,7 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t5 = t1*s_elbow + k3 + t3*c_elbow;
   const double t6 = t4*s_shoulder_lift - t5*c_shoulder_lift;
   const double t7 = c_wrist_2*k1 + k5;
-  const double t8 = -c_shoulder_pan*t6 + k4 + s_shoulder_pan*t7;
+  const double t8 = k4 + s_shoulder_pan*t7 - c_shoulder_pan*t6;
   const double t9 = c_base_yaw*t8;
   const double t10 = s_shoulder_pan*t6 + c_shoulder_pan*t7;
   const double t11 = s_base_yaw*t10;
@@ -56,7 +56,7 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t27 = t16*t19;
   const double t28 = t27*s_wrist_1 + t26*c_wrist_1;
   const double t29 = t23*s_wrist_1 + c_wrist_1*t19;
-  com[0] = (t9 + t11 + k6*q[0])*k7;  // x
+  com[0] = (t9 + k6*q[0] + t11)*k7;  // x
   com[1] = (k6*q[1] - t12 + t13)*k7;  // y
   com[2] = (k8 + t14 + t15)*k7;  // z
   J[0] = 1.0;  // (0, 0)
@@ -171,7 +171,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t11 = c_base_yaw*t10;
   const double t12 = c_shoulder_pan*t8;
   const double t13 = s_shoulder_pan*t9;
-  const double t14 = -t12 + k6 + t13;
+  const double t14 = k6 + t13 - t12;
   const double t15 = s_base_yaw*t14;
   const double t16 = t11 - t15;
   const double t17 = s_shoulder_pan*c_base_yaw + c_shoulder_pan*s_base_yaw;
@@ -213,9 +213,9 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t53 = k9 + c_wrist_2*k10;
   const double t54 = (k11*c_wrist_2 + k12)*s_wrist_2;
   const double t55 = t53*c_wrist_1 + t54*s_wrist_1;
-  const double t56 = t53*s_wrist_1 - t54*c_wrist_1 + c_wrist_2*k13 + k14;
+  const double t56 = t53*s_wrist_1 + (c_wrist_2*k13 + k14) - t54*c_wrist_1;
   const double t57 = -c_elbow*t55 + t56*s_elbow;
-  const double t58 = t55*s_elbow + k15 + t56*c_elbow + k16*c_wrist_2;
+  const double t58 = t55*s_elbow + (k15 + k16*c_wrist_2) + t56*c_elbow;
   const double t59 = t57*c_shoulder_lift + t58*s_shoulder_lift;
   const double t60 = k7 + c_wrist_2*k8 + t59;
   const double t61 = t12 - t13;
@@ -230,28 +230,28 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t70 = t65 + k25;
   const double t71 = t63*s_wrist_1;
   const double t72 = c_wrist_1*t70 + t71;
-  const double t73 = t62 + t69*c_wrist_1 - t72*s_wrist_1;
+  const double t73 = t62 - t72*s_wrist_1 + t69*c_wrist_1;
   const double t74 = -t71 + c_wrist_1*t68;
   const double t75 = t64 - t70*s_wrist_1;
-  const double t76 = -c_wrist_1*t74 + t75*s_wrist_1 + k26;
+  const double t76 = t75*s_wrist_1 + k26 - c_wrist_1*t74;
   const double t77 = t73*c_elbow - t76*s_elbow;
   const double t78 = -(k27*s_wrist_1 + c_wrist_1*t0)*k28;
   const double t79 = c_wrist_1*t72 + t78 + t69*s_wrist_1;
   const double t80 = c_wrist_1*t75 + t62 + t74*s_wrist_1;
   const double t81 = t79*c_elbow + t80*s_elbow;
   const double t82 = t4*k29;
-  const double t83 = -t77*c_elbow + t81*s_elbow + t82;
+  const double t83 = t82 - t77*c_elbow + t81*s_elbow;
   const double t84 = t76*c_elbow + t73*s_elbow;
   const double t85 = t80*c_elbow - t79*s_elbow;
   const double t86 = k30 + t84*c_elbow + t85*s_elbow;
   const double t87 = -t83*s_shoulder_lift + t86*c_shoulder_lift;
   const double t88 = (t5 + t6)*k31;
   const double t89 = t88 + t81*c_elbow + t77*s_elbow;
-  const double t90 = -t85*c_elbow + t84*s_elbow + t82;
+  const double t90 = t82 - t85*c_elbow + t84*s_elbow;
   const double t91 = t89*s_shoulder_lift + t90*c_shoulder_lift;
-  const double t92 = t87*s_shoulder_lift + t91*c_shoulder_lift - k32*t8;
-  const double t93 = s_shoulder_pan*t60 + k17 - t61*k18 + c_shoulder_pan*t92 + t22*k33;
-  const double t94 = -s_shoulder_pan*t92 + t10*k18 + c_shoulder_pan*t60;
+  const double t92 = t87*s_shoulder_lift - k32*t8 + t91*c_shoulder_lift;
+  const double t93 = s_shoulder_pan*t60 + (k17 + t22*k33 - t61*k18) + c_shoulder_pan*t92;
+  const double t94 = t10*k18 + c_shoulder_pan*t60 - s_shoulder_pan*t92;
   const double t95 = k35 + t20 + t21;
   const double t96 = t95*k36;
   const double t97 = -k18 + t96;
@@ -264,7 +264,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t104 = -t101 + t103;
   const double t105 = t66*k24 + k23*t67;
   const double t106 = t78 + t105;
-  const double t107 = t88 + t106 + k38;
+  const double t107 = t88 + (t106 + k38);
   const double t108 = t58*c_shoulder_lift;
   const double t109 = t57*s_shoulder_lift;
   const double t110 = -t108 + t109;
@@ -277,13 +277,13 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t117 = -t116 + t96;
   const double t118 = -t41*k19 + t112;
   const double t119 = t100 + t118;
-  const double t120 = k19*t24 + t115 + k37;
+  const double t120 = k19*t24 + (t115 + k37);
   const double t121 = k40 + t105;
   const double t122 = t17*c_wrist_2 + t32*s_wrist_2;
-  const double t123 = -k41*t18 + t100 + t118;
+  const double t123 = t100 - k41*t18 + t118;
   const double t124 = c_base_yaw*k33;
   const double t125 = t124 + q[0];
-  const double t126 = t35 + t36 + k0*q[0];
+  const double t126 = t35 + k0*q[0] + t36;
   const double t127 = t126*k36;
   const double t128 = -t125 + t127;
   const double t129 = t108 - t109;
@@ -294,7 +294,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t134 = q[0] + t29*k19;
   const double t135 = t134 + t131;
   const double t136 = -c_wrist_2*t18 + t44*s_wrist_2;
-  const double t137 = t134 + t131 + t17*k41;
+  const double t137 = t134 + (t131 + t17*k41);
   const double t138 = t90*s_shoulder_lift - t89*c_shoulder_lift;
   const double t139 = t86*s_shoulder_lift + t83*c_shoulder_lift;
   const double t140 = -c_shoulder_lift*t138 - t139*s_shoulder_lift;
@@ -310,37 +310,37 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t150 = s_shoulder_pan*qd[3];
   const double t151 = qd[2]*s_base_yaw;
   const double t152 = c_base_yaw*qd[2];
-  const double t153 = -t149*s_base_yaw - c_base_yaw*t150 - c_shoulder_pan*t151 - s_shoulder_pan*t152;
+  const double t153 = -(t149*s_base_yaw + c_base_yaw*t150 + (c_shoulder_pan*t151 + s_shoulder_pan*t152));
   const double t154 = qd[4]*s_shoulder_lift;
   const double t155 = qd[4]*c_shoulder_lift;
   const double t156 = qd[5]*c_elbow;
   const double t157 = qd[5]*s_elbow;
-  const double t158 = -t154*s_elbow + t155*c_elbow + c_shoulder_lift*t156 - t157*s_shoulder_lift;
+  const double t158 = t155*c_elbow - t154*s_elbow + (c_shoulder_lift*t156 - t157*s_shoulder_lift);
   const double t159 = t24*t153 + t158*t18;
   const double t160 = c_wrist_1*qd[6];
   const double t161 = s_shoulder_lift*t156;
   const double t162 = t155*s_elbow;
   const double t163 = t157*c_shoulder_lift;
   const double t164 = t154*c_elbow;
-  const double t165 = -t161 - t162 - t163 - t164;
+  const double t165 = -(t161 + t162 + (t163 + t164));
   const double t166 = t28*t153 + t165*t18;
-  const double t167 = t29*t148 + t159*s_wrist_1 + t160*t25 - c_wrist_1*t166;
+  const double t167 = t29*t148 + t160*t25 + t159*s_wrist_1 - c_wrist_1*t166;
   const double t168 = c_wrist_2*qd[7];
-  const double t169 = t166*s_wrist_1 - t25*t148 + c_wrist_1*t159 + t160*t29;
+  const double t169 = t166*s_wrist_1 + (t160*t29 - t25*t148) + c_wrist_1*t159;
   const double t170 = k1*t167 - k2*(t168*t31 + t169*s_wrist_2);
   const double t171 = qd[7]*t0;
-  const double t172 = -t150*s_base_yaw + c_shoulder_pan*t152 + c_base_yaw*t149 - s_shoulder_pan*t151;
+  const double t172 = c_shoulder_pan*t152 - t150*s_base_yaw + (c_base_yaw*t149 - s_shoulder_pan*t151);
   const double t173 = k27*qd[6]*s_wrist_1 + k2*(t160*s_wrist_2 + t168*s_wrist_1);
   const double t174 = t148*t0 + c_wrist_1*(-t168*k2 + k1*qd[6]);
   const double t175 = t1*t156 - t3*t157 + t173*s_elbow + c_elbow*t174;
-  const double t176 = t3*t156 - t173*c_elbow + t1*t157 + t174*s_elbow;
+  const double t176 = t3*t156 + t1*t157 - t173*c_elbow + t174*s_elbow;
   const double t177 = t7*t154 + t4*t155 - t175*c_shoulder_lift + s_shoulder_lift*t176;
   const double t178 = t9*t153 - t18*t171 + t172*t8 + t177*t17;
   const double t179 = qd[7]*s_wrist_2;
-  const double t180 = -t17*t168 - t172*s_wrist_2 + c_wrist_2*t167 - t179*t32;
+  const double t180 = c_wrist_2*t167 - (t17*t168 + t172*s_wrist_2 + t179*t32);
   const double t181 = k2*qd[7];
-  const double t182 = -t25*t174 + t1*t166 - t3*t159 + t29*t173;
-  const double t183 = -c_shoulder_pan*t171 + t149*t8 - t150*t9 + t177*s_shoulder_pan;
+  const double t182 = t29*t173 - t25*t174 + t1*t166 - t3*t159;
+  const double t183 = t149*t8 - (c_shoulder_pan*t171 + t150*t9) + t177*s_shoulder_pan;
   const double t184 = c_base_yaw*t183;
   const double t185 = t151*t10;
   const double t186 = t152*t14;
@@ -348,38 +348,39 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t188 = t150*t8;
   const double t189 = s_shoulder_pan*t171;
   const double t190 = t149*t9;
-  const double t191 = -t187 + t188 - t189 + t190;
+  const double t191 = t188 + (t190 - t189) - t187;
   const double t192 = t191*s_base_yaw;
-  const double t193 = t184 - t185 - t186 - t192;
-  const double t194 = c_shoulder_lift*t176 - t4*t154 + t175*s_shoulder_lift + t7*t155;
+  const double t193 = t184 - (t185 + t186) - t192;
+  const double t194 = c_shoulder_lift*t176 + (t7*t155 - t4*t154) + t175*s_shoulder_lift;
   const double t195 = t22*t153 + t194*t18;
   const double t196 = t17*t158 + t172*t24;
-  const double t197 = t17*(t161 + t163 + t164 + t162) + t172*t40;
-  const double t198 = t148*t42 - t196*c_wrist_1 + t160*t41 + t197*s_wrist_1;
-  const double t199 = t197*c_wrist_1 + t160*t42 + t196*s_wrist_1 - t41*t148;
+  const double t197 = t17*(t161 + t163 + (t164 + t162)) + t172*t40;
+  const double t198 = t148*t42 + t160*t41 - t196*c_wrist_1 + t197*s_wrist_1;
+  const double t199 = t197*c_wrist_1 + (t160*t42 - t41*t148) + t196*s_wrist_1;
   const double t200 = k2*(t168*t45 + t198*s_wrist_2) + k1*t199;
-  const double t201 = s_wrist_2*t153 - t179*t44 + t168*t18 + c_wrist_2*t199;
+  const double t201 = s_wrist_2*t153 + t168*t18 - t179*t44 + c_wrist_2*t199;
   const double t202 = s_base_yaw*t183 + t152*t10;
   const double t203 = c_base_yaw*t191 - t151*t14;
   const double t204 = t202 + t203;
   const double t205 = t172*t22 + t17*t194;
-  const double t206 = t41*t173 + t197*t1 + t42*t174 + t3*t196;
-  const double t207 = t17*t171 + t8*t153 + t177*t18 - t172*t9;
+  const double t206 = t41*t173 + t42*t174 + t197*t1 + t3*t196;
+  const double t207 = t17*t171 - t172*t9 + t8*t153 + t177*t18;
   const double t208 = t160*t28 - t148*t24 + t165*s_wrist_1 + c_wrist_1*t158;
-  const double t209 = t158*s_wrist_1 + t160*t24 - c_wrist_1*t165 + t148*t28;
+  const double t209 = t158*s_wrist_1 + (t160*t24 + t148*t28) - c_wrist_1*t165;
   const double t210 = k1*t208 + k2*(t209*s_wrist_2 + t50*t168);
   const double t211 = t3*t165 + t1*t158 + t28*t174 + t173*t24;
-  const double t212 = t192 + qd[1]*k0 + t185 + t186 - t184;
-  const double t213 = -t179*t17 + t167*s_wrist_2 + t172*c_wrist_2 + t168*t32;
+  const double t212 = t192 + (qd[1]*k0 + t185 + t186) - t184;
+  const double t213 = t172*c_wrist_2 - t179*t17 + t168*t32 + t167*s_wrist_2;
   const double t214 = -k29*t154;
-  const double t215 = c_base_yaw*qd[2]*k33;
+  const double t215 = c_base_yaw*(qd[2]*k33);
   const double t216 = (qd[1] + (t17*t214 + t172*t111)) + t215;
   const double t217 = -t197*k19;
-  const double t218 = -k41*t153 + t216 + t217;
+  const double t218 = t217 - k41*t153 + t216;
   const double t219 = qd[4]*t111;
   const double t220 = t158*k19 + t219;
-  const double t221 = k42*(t201*t95 + c_wrist_2*(t49*t212 + t102*t208) + t47*t194) + k25*t169 + k20*t213
-      - k2*((t123*t208 + t218*t49)*c_wrist_2 + t120*t201 + t47*t220) + t179*(t49*(t102*k46 + t123*k2));
+  const double t221 = k42*(t201*t95 + t47*t194 + c_wrist_2*(t49*t212 + t102*t208))
+      + (k25*t169 + k20*t213 - k2*((t123*t208 + t218*t49)*c_wrist_2 + t47*t220 + t120*t201)
+         + t179*(t49*(t102*k46 + t123*k2)));
   const double t222 = t168*s_wrist_2;
   const double t223 = k47*t222;
   const double t224 = -(t2*t148 + c_wrist_1*(k27*qd[6] + t168*k2))*k28;
@@ -388,14 +389,14 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t227 = -t226*k48;
   const double t228 = t225 + t227;
   const double t229 = t179*k20;
-  const double t230 = (k12*qd[7] + t168*k11)*c_wrist_2 + t179*k50*s_wrist_2;
-  const double t231 = t179*k49 + t54*t148 + t229*s_wrist_1 - c_wrist_1*t230 + t53*t160;
+  const double t230 = (k12*qd[7] + t168*k11)*c_wrist_2 + t179*(k50*s_wrist_2);
+  const double t231 = t179*k49 + t229*s_wrist_1 + t53*t160 + t54*t148 - c_wrist_1*t230;
   const double t232 = t229*c_wrist_1 - t53*t148 + t54*t160 + t230*s_wrist_1;
-  const double t233 = -t172*t114 - t17*t228 - t211*t113 + t159*t55 - t206*t116 - t43*t219 + t29*t231
-      + (t206*t95 + t48*t212 + t194*t43 + t102*t211)*k36 + t56*t166 + t25*t232 - t216*t48;
-  const double t234 = t231*s_elbow + t157*t55 - t232*c_elbow + t156*t56;
+  const double t233 = t159*t55 + t56*t166 - (t172*t114 + t43*t219) - t17*t228 - t216*t48
+      + (t29*t231 + t25*t232 - t211*t113 - t206*t116) + (t206*t95 + t194*t43 + t102*t211 + t48*t212)*k36;
+  const double t234 = t231*s_elbow + (t157*t55 + t156*t56) - t232*c_elbow;
   const double t235 = s_shoulder_lift*t234;
-  const double t236 = t232*s_elbow + t156*t55 + k51*t179 - t157*t56 + t231*c_elbow;
+  const double t236 = t232*s_elbow + (t156*t55 + k51*t179 - t157*t56) + t231*c_elbow;
   const double t237 = t236*c_shoulder_lift;
   const double t238 = t58*t154;
   const double t239 = t57*t155;
@@ -403,81 +404,85 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t241 = qd[1] + t215;
   const double t242 = t240 - t241;
   const double t243 = t175*k31;
-  const double t244 = t243 + t225 + t227;
+  const double t244 = t243 + (t225 + t227);
   const double t245 = t216 + t217;
   const double t246 = t223 + t227;
-  const double t247 = t53*t169 - t121*t172 + t54*t167 - t245*t51 + t229*t31 - t46*t220 - t17*t246 - t119*t210
-      - t200*t120 + t32*t230 + (t102*t210 + t51*t212 + t200*t95 + t194*t46)*k36;
+  const double t247 = t53*t169 + (t229*t31 - (t121*t172 + t17*t246) + t32*t230 - t46*t220) + (t54*t167 - t245*t51)
+      - t119*t210 - t200*t120 + (t102*t210 + t194*t46 + t200*t95 + t51*t212)*k36;
   const double t248 = k23*qd[8];
   const double t249 = t179*k52;
-  const double t250 = k20*c_wrist_2*qd[7];
+  const double t250 = k20*qd[7]*c_wrist_2;
   const double t251 = -t63*t148 + t250*c_wrist_1;
-  const double t252 = -t249*s_wrist_1 - t160*t70 + t251;
-  const double t253 = -k47*t226 + t249 + k48*t222;
+  const double t252 = t251 - (t249*s_wrist_1 + t160*t70);
+  const double t253 = t249 - k47*t226 + k48*t222;
   const double t254 = t250*s_wrist_1;
   const double t255 = t160*t63;
-  const double t256 = t253*c_wrist_1 - t254 - t255 - t148*t68;
-  const double t257 = t160*t75 + t252*s_wrist_1 - c_wrist_1*t256 + t148*t74;
+  const double t256 = t253*c_wrist_1 - (t254 + t255 + t148*t68);
+  const double t257 = t160*t75 + t252*s_wrist_1 + t148*t74 - c_wrist_1*t256;
   const double t258 = t173*k19;
   const double t259 = t160*t68 + t251 + t253*s_wrist_1;
-  const double t260 = t255 - t148*t70 + t254 + c_wrist_1*t249;
-  const double t261 = -t69*t148 - t160*t72 + t258 + t259*c_wrist_1 - t260*s_wrist_1;
-  const double t262 = -t257*s_elbow - t76*t156 - t73*t157 + t261*c_elbow;
-  const double t263 = t160*t74 + t258 + t256*s_wrist_1 + c_wrist_1*t252 - t148*t75;
-  const double t264 = t224 - t148*t72 + t69*t160 + c_wrist_1*t260 + t259*s_wrist_1;
-  const double t265 = t263*s_elbow + c_elbow*t264 + t80*t156 - t79*t157;
-  const double t266 = t243 + t77*t156 + t262*s_elbow - t81*t157 + t265*c_elbow;
-  const double t267 = -t79*t156 + t263*c_elbow - t264*s_elbow - t80*t157;
-  const double t268 = -t76*t157 + t73*t156 + t261*s_elbow + t257*c_elbow;
+  const double t260 = t255 + t254 - t148*t70 + c_wrist_1*t249;
+  const double t261 = t258 - t160*t72 - (t69*t148 + t260*s_wrist_1) + t259*c_wrist_1;
+  const double t262 = t261*c_elbow - (t257*s_elbow + (t76*t156 + t73*t157));
+  const double t263 = t160*t74 + c_wrist_1*t252 + (t258 - t148*t75) + t256*s_wrist_1;
+  const double t264 = t224 - t148*t72 + c_wrist_1*t260 + t69*t160 + t259*s_wrist_1;
+  const double t265 = t263*s_elbow + (t80*t156 - t79*t157) + c_elbow*t264;
+  const double t266 = t243 + t77*t156 - t81*t157 + t262*s_elbow + t265*c_elbow;
+  const double t267 = t263*c_elbow - (t79*t156 + t80*t157) - t264*s_elbow;
+  const double t268 = t73*t156 - t76*t157 + t257*c_elbow + t261*s_elbow;
   const double t269 = k29*t176;
-  const double t270 = -t267*c_elbow + t85*t157 + t268*s_elbow + t84*t156 + t269;
-  const double t271 = t268*c_elbow - t84*t157 + t85*t156 + t267*s_elbow;
-  const double t272 = -t262*c_elbow + t81*t156 + t77*t157 + t265*s_elbow + t269;
-  const double t273 = c_shoulder_lift*(t266*s_shoulder_lift + c_shoulder_lift*t270 + t89*t155 - t90*t154) - k32*t177
-      + t87*t155 + (t271*c_shoulder_lift - t83*t155 - t272*s_shoulder_lift - t86*t154)*s_shoulder_lift - t91*t154;
+  const double t270 = t85*t157 + t269 + t84*t156 + t268*s_elbow - t267*c_elbow;
+  const double t271 = t268*c_elbow + (t85*t156 - t84*t157) + t267*s_elbow;
+  const double t272 = t81*t156 + t269 + t77*t157 - t262*c_elbow + t265*s_elbow;
+  const double t273 = c_shoulder_lift*(t266*s_shoulder_lift + (t89*t155 - t90*t154) + c_shoulder_lift*t270)
+      + (t87*t155 - k32*t177 - t91*t154) + (t271*c_shoulder_lift - (t83*t155 + t86*t154) - t272*s_shoulder_lift)*
+      s_shoulder_lift;
   const double t274 = t194*k36;
   const double t275 = (t236*s_shoulder_lift + t58*t155) + (-t57*t154 + c_shoulder_lift*t234);
   const double t276 = t275 + t179*k53;
-  const double t277 = c_shoulder_pan*t276 - t150*t60 + t183*k18 - t149*t92 - s_shoulder_pan*t273;
-  const double t278 = t187 - t188 + t189 - t190;
-  const double t279 = t149*t60 - t150*t92 - t278*k18 + c_shoulder_pan*t273 + s_shoulder_pan*t276 + t194*k33;
-  const double t280 = t221*qd[7] - qd[5]*t233 + qd[4]*(t177*t104 + t172*t107 + t18*(t235 - t237 + t238 + t239)
-                                                       + k37*t205 + t110*t153 + t242*t8 + t17*t244
-                                                       + (t39*t194 + t205*t95)*k34) - t247*qd[6] + t248*t213
-      - (t207*t97 + t273*t18 + t172*t60 + t274*t38 + t17*t276 + t92*t153)*qd[3]
-      - qd[2]*(-t151*t93 + s_base_yaw*t277 + c_base_yaw*t279 + t152*t94 + k34*(t204*t95 + t37*t194));
+  const double t277 = c_shoulder_pan*t276 + (t183*k18 - t150*t60) - t149*t92 - s_shoulder_pan*t273;
+  const double t278 = t187 + (t189 - t190 - t188);
+  const double t279 = t149*t60 + t194*k33 - t278*k18 + s_shoulder_pan*t276 - t150*t92 + c_shoulder_pan*t273;
+  const double t280 = t221*qd[7] + (t248*t213 - qd[5]*t233 + (qd[4]*
+      (t177*t104 + (t172*t107 + t110*t153 + t17*t244 + t18*(t235 + (t238 + t239) - t237) + k37*t205)
+       + (t39*t194 + t205*t95)*k34 + t242*t8) - t247*qd[6])) - (t207*t97 + (t172*t60 + t274*t38) + t17*t276 + t92*t153
+      + t273*t18)*qd[3] - qd[2]*(k34*(t204*t95 + t37*t194) - t151*t93 + t152*t94 + s_base_yaw*t277 + c_base_yaw*t279);
   const double t281 = -k33*qd[2]*s_base_yaw;
   const double t282 = t281 + ((t111*t153 + t214*t18) + qd[0]);
   const double t283 = k19*t166;
-  const double t284 = t282 + t283 + k41*t172;
+  const double t284 = t282 + (t283 + k41*t172);
   const double t285 = t202 + k0*qd[0] + t203;
-  const double t286 = -c_wrist_2*t153 + t168*t44 + t199*s_wrist_2 + t179*t18;
-  const double t287 = -k2*(c_wrist_2*(t208*t137 + t284*t49) + t34*t220 + t180*t120)
-      + k42*(t34*t194 + t180*t95 + c_wrist_2*(t126*t208 + t285*t49)) + t286*k10 + t198*k25 + t179*(t49*t147);
+  const double t286 = t179*t18 - c_wrist_2*t153 + t168*t44 + t199*s_wrist_2;
+  const double t287 = t286*k10 + t198*k25 - k2*(c_wrist_2*(t208*t137 + t284*t49) + t34*t220 + t180*t120)
+      + t179*(t49*t147) + k42*(t34*t194 + t180*t95 + c_wrist_2*(t126*t208 + t285*t49));
   const double t288 = t282 + t283;
-  const double t289 = t54*t199 + (t170*t95 + t285*t51 + t194*t33 + t126*t210)*k34 + t121*t153 + t18*t246 - t198*t53
-      + t120*t170 + t210*t135 + t44*t230 + t33*t220 - t45*t229 + t288*t51;
+  const double t289 = t54*t199 + (t121*t153 + t18*t246 + t44*t230 - t45*t229 + t33*t220) + (t288*t51 - t198*t53)
+      + t210*t135 + t120*t170 + (t170*t95 + t194*t33 + t126*t210 + t285*t51)*k34;
   const double t290 = t285*k36;
   const double t291 = t281 + qd[0];
-  const double t292 = (k37*t195 + (t194*t23 + t195*t95)*k34 + t107*t153 + t244*t18 + t8*(t290 - t291)
-                       + t17*(-t235 - t238 - t239 + t237) + t172*t129 + t177*t128)*qd[4];
+  const double t292 = k37*t195 + (t107*t153 + t244*t18 + t172*t129) + t17*(t237 - (t235 + (t238 + t239)))
+      + (t194*t23 + t195*t95)*k34 + t177*t128 + t8*(t290 - t291);
   const double t293 = t285*k34;
-  const double t294 = -t287*qd[7] - qd[6]*t289 - qd[3]*(-t18*t276 + t17*t273 + t274*t19 - t60*t153 + t172*t92
-                                                        + t178*t97) + t286*t248 - t292 - qd[5]*
-      (t30*(t274 - t219) + t196*t55 + t182*t117 + t114*t153 + (t282 + t293)*t48 - t41*t231 + t133*t211 + t18*t228
-       - t197*t56 + t232*t42) - (-c_base_yaw*t277 + s_base_yaw*t279 + t152*t93 + (t16*t194 + t193*t95)*k36 + t151*t94)*
-      qd[2];
-  const double t295 = (-t139*t155 - s_shoulder_lift*(t271*s_shoulder_lift - t83*t154 + t272*c_shoulder_lift + t86*t155))
-      + (t154*t138 - c_shoulder_lift*(-c_shoulder_lift*t266 + t90*t155 + t89*t154 + s_shoulder_lift*t270));
-  const double t296 = t168*t49 + t208*s_wrist_2;
-  const double t297 = qd[5]*(t282*t43 + k34*(t206*t126 + t102*t182 + t285*t43 + t30*t212) + t231*t24 - t232*t28
-                             - t165*t55 + t30*t216 + t206*t132 + t182*t113 + t158*t56);
-  const double t298 = (t295 + (t126*t207 + t285*t38 + t19*t212 + t178*t102)*k36 - t125*t207 - t291*t38 - t19*t241
-                       - t178*t101)*qd[3] + (-t209*t53 + t33*(k34*t212 + t245) + (t290 - t288)*t46 + t143*t200
-                                             + t54*t208 + t170*t144 + t49*t230 - t50*t229)*qd[6] - qd[8]*(t296*k23)
-      + qd[7]*(t147*t201 + t34*(k42*t212 - k2*t218) + t47*(t284*k2 + t285*k46) + t180*t146 + t296*k10 + t209*k25) - t297
-      - qd[4]*(t195*t104 + t242*t23 + (t39*t285 + t126*t205)*k34 + t39*t291 + t275 + t125*t205)
-      + qd[2]*(t295 + t37*(t293 + qd[0]) - t278*k44 + t16*(t240 - qd[1]) + t141*t193 + t142*t204);
+  const double t294 = -qd[5]*(t30*(t274 - t219) + (t196*t55 + t114*t153 - t197*t56 + (t232*t42 - t41*t231) + t18*t228
+                                                   + t182*t117) + t133*t211 + (t282 + t293)*t48);
+  const double t295 = t286*t248 - qd[6]*t289 + (t294 - t292*qd[4]) - t287*qd[7]
+      - qd[3]*(t274*t19 - t60*t153 + t178*t97 - t18*t276 + t172*t92 + t17*t273)
+      - (t152*t93 + (t16*t194 + t193*t95)*k36 + t151*t94 - c_base_yaw*t277 + s_base_yaw*t279)*qd[2];
+  const double t296 = (-t139*t155 - s_shoulder_lift*(t271*s_shoulder_lift + (t86*t155 - t83*t154)
+                                                     + t272*c_shoulder_lift)) + (t154*t138
+      - c_shoulder_lift*(t90*t155 + t89*t154 - c_shoulder_lift*t266 + s_shoulder_lift*t270));
+  const double t297 = t168*t49 + t208*s_wrist_2;
+  const double t298 = t282*t43 - t232*t28 + (t231*t24 + (t158*t56 - t165*t55) + t30*t216) + (t206*t132 + t182*t113)
+      + k34*(t206*t126 + t102*t182 + t30*t212 + t285*t43);
+  const double t299 = (t296 + ((t126*t207 + t178*t102 + t19*t212 + t285*t38)*k36
+                               - (t125*t207 + (t291*t38 + t19*t241) + t178*t101)))*qd[3]
+      - qd[4]*(t195*t104 + (t39*t291 + t275 + t125*t205) + t242*t23 + (t39*t285 + t126*t205)*k34)
+      + qd[2]*(t296 + (t37*(t293 + qd[0]) + (t141*t193 - t278*k44 + t142*t204 + t16*(t240 - qd[1]))))
+      + ((t49*t230 - t50*t229 - t209*t53 + t54*t208 + t143*t200 + t170*t144 + t33*(k34*t212 + t245)
+          + (t290 - t288)*t46)*qd[6] - qd[8]*(t297*k23) + (qd[7]*
+                                                           (t147*t201 + (t297*k10 + t209*k25) + t180*t146
+                                                            + t34*(k42*t212 - k2*t218) + t47*(t284*k2 + t285*k46))
+                                                           - qd[5]*t298));
   A[0] = k0;  // (0, 0)
   A[1] = 0.0;  // (0, 1)
   A[2] = t16;  // (0, 2)
@@ -507,37 +512,37 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   A[26] = 0.0;  // (2, 8)
   A[27] = 0.0;  // (3, 0)
   A[28] = 0.0;  // (3, 1)
-  A[29] = -(c_base_yaw*t93 + s_base_yaw*t94 + t37*k34*t95);  // (3, 2)
-  A[30] = -(t18*t92 + t17*t60 + t38*t97);  // (3, 3)
-  A[31] = t99*t39 + t8*t104 + t17*t107 + t110*t18;  // (3, 4)
-  A[32] = -((t103 - t113)*t48 + t29*t56 + t25*t55 - t17*t114 + t117*t43);  // (3, 5)
-  A[33] = -(t51*(t103 - t119) + (-t120 + t96)*t46 + t53*t31 - t121*t17 + t54*t32);  // (3, 6)
+  A[29] = -(c_base_yaw*t93 + t37*(k34*t95) + s_base_yaw*t94);  // (3, 2)
+  A[30] = -(t18*t92 + (t17*t60 + t38*t97));  // (3, 3)
+  A[31] = t99*t39 + t17*t107 + t110*t18 + t8*t104;  // (3, 4)
+  A[32] = -((t103 - t113)*t48 + (t29*t56 + t25*t55 - t17*t114 + t117*t43));  // (3, 5)
+  A[33] = -(t51*(t103 - t119) + ((-t120 + t96)*t46 + (t53*t31 - t121*t17 + t54*t32)));  // (3, 6)
   A[34] = k20*t122 + k25*t31 - k2*(t123*t52 + t47*t120) + k42*(t47*t95 + t102*t52);  // (3, 7)
   A[35] = t122*k23;  // (3, 8)
   A[36] = 0.0;  // (4, 0)
   A[37] = 0.0;  // (4, 1)
-  A[38] = -(-c_base_yaw*t94 + t16*t95*k36 + s_base_yaw*t93);  // (4, 2)
-  A[39] = -(t17*t92 + t97*t19 - t18*t60);  // (4, 3)
-  A[40] = -(t128*t8 + t18*t107 + t99*t23 + t17*t129);  // (4, 4)
-  A[41] = -(t42*t55 + t114*t18 - t41*t56 + t117*t30 + t133*t48);  // (4, 5)
-  A[42] = -(-t53*t45 + (t130 + t135)*t51 + t121*t18 + (t120 + t98)*t33 + t54*t44);  // (4, 6)
-  A[43] = -(k10*t136 - k2*(t137*t52 + t34*t120) + t45*k25 + k42*(t34*t95 + t126*t52));  // (4, 7)
+  A[38] = -(t16*(t95*k36) - c_base_yaw*t94 + s_base_yaw*t93);  // (4, 2)
+  A[39] = -(t17*t92 + (t97*t19 - t18*t60));  // (4, 3)
+  A[40] = -(t128*t8 + (t18*t107 + t99*t23 + t17*t129));  // (4, 4)
+  A[41] = -(t42*t55 - t41*t56 + t114*t18 + t117*t30 + t133*t48);  // (4, 5)
+  A[42] = -(t121*t18 - t53*t45 + t54*t44 + (t120 + t98)*t33 + (t130 + t135)*t51);  // (4, 6)
+  A[43] = -(k10*t136 + t45*k25 - k2*(t137*t52 + t34*t120) + k42*(t34*t95 + t126*t52));  // (4, 7)
   A[44] = k23*t136;  // (4, 8)
   A[45] = 0.0;  // (5, 0)
   A[46] = 0.0;  // (5, 1)
-  A[47] = k43 + t140 + t16*t141 - k44*t61 + t37*t142;  // (5, 2)
-  A[48] = t128*t38 + t140 + t104*t19 + k45;  // (5, 3)
-  A[49] = -(t23*t104 + (t130 + t125)*t39 + t59);  // (5, 4)
-  A[50] = -(-t28*t55 + (t126*t43 + t102*t30)*k34 + t24*t56 + t30*t113 + t132*t43);  // (5, 5)
-  A[51] = t143*t46 + t54*t49 + t33*t144 - t50*t53;  // (5, 6)
+  A[47] = k43 - k44*t61 + t16*t141 + t37*t142 + t140;  // (5, 2)
+  A[48] = t128*t38 + k45 + t104*t19 + t140;  // (5, 3)
+  A[49] = -(t23*t104 + t59 + (t130 + t125)*t39);  // (5, 4)
+  A[50] = -(t24*t56 - t28*t55 + (t30*t113 + t132*t43) + (t126*t43 + t102*t30)*k34);  // (5, 5)
+  A[51] = t143*t46 + (t54*t49 - t50*t53) + t33*t144;  // (5, 6)
   A[52] = t145*k10 + t50*k25 + t34*t146 + t47*t147;  // (5, 7)
   A[53] = -t145*k23;  // (5, 8)
-  Adqd[0] = -t170*qd[6] + t178*qd[3] + t180*t181 + qd[5]*t182 + qd[2]*t193 - qd[4]*t195;  // p_x
-  Adqd[1] = -t200*qd[6] + t181*t201 + qd[2]*t204 - qd[4]*t205 - qd[5]*t206 - t207*qd[3];  // p_y
-  Adqd[2] = qd[6]*t210 + qd[7]*(-k2*c_wrist_2*t208 + t179*t49*k2) + qd[5]*t211 - t177*qd[4];  // p_z
+  Adqd[0] = t180*t181 + qd[5]*t182 - t170*qd[6] + (t178*qd[3] - qd[4]*t195) + qd[2]*t193;  // p_x
+  Adqd[1] = t181*t201 - qd[5]*t206 - t200*qd[6] - (qd[4]*t205 + t207*qd[3]) + qd[2]*t204;  // p_y
+  Adqd[2] = qd[6]*t210 + (qd[7]*(-k2*c_wrist_2*t208 + t179*k2*t49) + qd[5]*t211) - t177*qd[4];  // p_z
   Adqd[3] = t280;  // L_x
-  Adqd[4] = t294;  // L_y
-  Adqd[5] = t298;  // L_z
+  Adqd[4] = t295;  // L_y
+  Adqd[5] = t299;  // L_z
 }
 
 }  // namespace mobile_ur3

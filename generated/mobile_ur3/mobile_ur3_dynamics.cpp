@@ -98,7 +98,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t11 = c_wrist_2*k1;
   const double t12 = t11 + k6;
   const double t13 = s_shoulder_pan*t12;
-  const double t14 = -t10 + k5 + t13;
+  const double t14 = k5 + t13 - t10;
   const double t15 = c_shoulder_pan*t12 + s_shoulder_pan*t9;
   const double t16 = t15*c_base_yaw;
   const double t17 = -t14*s_base_yaw + t16;
@@ -150,8 +150,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t63 = -t52 + c_wrist_1*t58;
   const double t64 = c_wrist_1*t61 + t62 + t63*s_wrist_1;
   const double t65 = -t60*s_elbow + t64*c_elbow;
-  const double t66 = t62 + t59*c_wrist_1 - t53*s_wrist_1;
-  const double t67 = -c_wrist_1*t63 + t61*s_wrist_1 + k17;
+  const double t66 = t62 - t53*s_wrist_1 + t59*c_wrist_1;
+  const double t67 = t61*s_wrist_1 + k17 - c_wrist_1*t63;
   const double t68 = t66*s_elbow + t67*c_elbow;
   const double t69 = t8*k18;
   const double t70 = t66*c_elbow - t67*s_elbow;
@@ -161,7 +161,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
                        + c_shoulder_lift*(t69 - t70*c_elbow + t71*s_elbow))*s_shoulder_lift
       - (-(t72 + t71*c_elbow + t70*s_elbow)*c_shoulder_lift + (t69 + t68*s_elbow - c_elbow*t65)*s_shoulder_lift)*
       c_shoulder_lift;
-  const double t74 = t73 - k22*t18 + k23;
+  const double t74 = t73 + (k23 - k22*t18);
   const double t75 = s_shoulder_pan*k22;
   const double t76 = c_wrist_2*k25;
   const double t77 = k24 + t76;
@@ -170,11 +170,11 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t80 = c_elbow*t79;
   const double t81 = t77*s_wrist_1;
   const double t82 = t78*c_wrist_1;
-  const double t83 = t81 - t82 + c_wrist_2*k28 + k29;
+  const double t83 = t81 + (c_wrist_2*k28 + k29) - t82;
   const double t84 = (-t80 + t83*s_elbow)*c_shoulder_lift;
   const double t85 = t79*s_elbow;
   const double t86 = t83*c_elbow;
-  const double t87 = (t85 + k30 + t86 + k31*c_wrist_2)*s_shoulder_lift;
+  const double t87 = (t85 + (k30 + k31*c_wrist_2) + t86)*s_shoulder_lift;
   const double t88 = -(t75*t24 + t84 + t87);
   const double t89 = (t85 + t86)*s_shoulder_lift;
   const double t90 = -(t75*t27 + t84 + t89);
@@ -184,12 +184,12 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t94 = -(t75*t32 + t92 + t93);
   const double t95 = k10 + k27*c_wrist_2;
   const double t96 = -t55 + t95*s_wrist_1;
-  const double t97 = c_wrist_1*t95 + k32*s_wrist_2 + t52;
+  const double t97 = c_wrist_1*t95 + (k32*s_wrist_2 + t52);
   const double t98 = (k31*s_wrist_2 + t96*s_elbow - t97*c_elbow)*c_shoulder_lift;
   const double t99 = (t97*s_elbow + t96*c_elbow)*s_shoulder_lift;
-  const double t100 = t39*k22 + t98 + t99;
+  const double t100 = t39*k22 + t99 + t98;
   const double t101 = -(c_shoulder_lift*k14*s_wrist_2*t35 + (c_wrist_1*k14*c_elbow - k14*s_elbow*s_wrist_1)*
-                        s_shoulder_lift*s_wrist_2);
+                        (s_shoulder_lift*s_wrist_2));
   const double t102 = -(t84 + t87);
   const double t103 = -(t84 + t89);
   const double t104 = -(t92 + t93);
@@ -198,9 +198,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t107 = t54 + t106;
   const double t108 = t107 + k34 + k18*t26;
   const double t109 = -t30*k16 + t106;
-  const double t110 = k18*t31 + t109 + k35;
+  const double t110 = k18*t31 + (t109 + k35);
   const double t111 = c_wrist_2*k28*s_wrist_1;
-  const double t112 = -(t36*k18 + t76 + t111);
+  const double t112 = -(t36*k18 + (t76 + t111));
   const double t113 = c_wrist_2*k14;
   const double t114 = t109 + k35;
   const double t115 = -(t76 + t111);
@@ -233,12 +233,12 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t142 = t141*t131;
   const double t143 = c_wrist_1*t127 + qd[6]*t130 - t121*s_wrist_1;
   const double t144 = k1*t142 - t143*k1;
-  const double t145 = t144*s_wrist_2 + t126*k2*t129;
+  const double t145 = t144*s_wrist_2 + t126*(k2*t129);
   const double t146 = k4*t138 + t145;
   const double t147 = t117*t117;
   const double t148 = t117*s_shoulder_lift;
   const double t149 = qd[4]*t148;
-  const double t150 = t136 + t146 + k36*t147 + t149*k37;
+  const double t150 = t136 + (k36*t147 + t149*k37) + t146;
   const double t151 = c_wrist_2*t144;
   const double t152 = t126*t130;
   const double t153 = t134*s_wrist_2;
@@ -249,7 +249,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t158 = t130*t130;
   const double t159 = t129*t129;
   const double t160 = -k1*t157 + k2*(t158 + t159);
-  const double t161 = -c_wrist_1*t154 + k4*t155 + t160*s_wrist_1;
+  const double t161 = k4*t155 - c_wrist_1*t154 + t160*s_wrist_1;
   const double t162 = c_wrist_1*t160;
   const double t163 = t119*t124;
   const double t164 = t154*s_wrist_1;
@@ -258,11 +258,11 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t167 = t165*c_elbow;
   const double t168 = s_elbow*t161;
   const double t169 = c_shoulder_lift*t147;
-  const double t170 = (c_elbow*t161 + t165*s_elbow + t166*k3)*c_shoulder_lift
-      + s_shoulder_lift*(t167 - t168 + t169*k3*s_shoulder_lift);
+  const double t170 = (c_elbow*t161 + t166*k3 + t165*s_elbow)*c_shoulder_lift
+      + s_shoulder_lift*(t167 + t169*(k3*s_shoulder_lift) - t168);
   const double t171 = c_shoulder_pan*t150 + t170*s_shoulder_pan;
   const double t172 = qd[2]*qd[2];
-  const double t173 = t170*c_shoulder_pan + k5*t172 - s_shoulder_pan*t150;
+  const double t173 = t170*c_shoulder_pan + (k5*t172 - s_shoulder_pan*t150);
   const double t174 = qd[4]*k39 + t148*k40;
   const double t175 = s_shoulder_pan*t172;
   const double t176 = k42*t124 + t137*k43;
@@ -271,40 +271,40 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t179 = -s_wrist_2*t128 + qd[7]*t131;
   const double t180 = k44*t142 + ((-c_wrist_3*t178 + t143*k10) + (k11*t132*t131 + t179*k25));
   const double t181 = c_shoulder_pan*t172;
-  const double t182 = t181*c_shoulder_lift*k22 + t166*k18;
+  const double t182 = t181*(c_shoulder_lift*k22) + t166*k18;
   const double t183 = (k18*t169 + t181*k22)*s_shoulder_lift;
-  const double t184 = t182*c_elbow + k16*t155 - t183*s_elbow;
+  const double t184 = t182*c_elbow - t183*s_elbow + k16*t155;
   const double t185 = t184*c_wrist_1;
   const double t186 = -k45*t129;
   const double t187 = t182*s_elbow;
   const double t188 = t183*c_elbow;
-  const double t189 = t187 + t188 - t163*k16;
+  const double t189 = t187 + (t188 - t163*k16);
   const double t190 = -t189*s_wrist_1;
   const double t191 = -t175*k22;
   const double t192 = t149*k19 + (k16*t138 + t127*k16);
   const double t193 = t177*(s_wrist_3*t131 + c_wrist_3*t132);
-  const double t194 = ((t185 + t186*t130 + t190 + t143*k45)*c_wrist_2
-                       - (-k45*(t158 + t126*t126) + t191 + t192)*s_wrist_2)*k1 + t193*s_wrist_3;
+  const double t194 = ((t185 + (t186*t130 + t190) + t143*k45)*c_wrist_2
+                       - (t191 - k45*(t158 + t126*t126) + t192)*s_wrist_2)*k1 + t193*s_wrist_3;
   const double t195 = t126*k47 + t129*k35;
-  const double t196 = t180 + t194 - k45*(t151 + t153) + (k46*t129 + t195)*t130;
+  const double t196 = t180 + ((k46*t129 + t195)*t130 - k45*(t151 + t153)) + t194;
   const double t197 = t141*k25 - k10*t132;
-  const double t198 = k11*t133 + t197*t141 + c_wrist_3*t193 + s_wrist_3*t178 + k44*t156
-      + k1*(c_wrist_1*t189 + k45*t128 + t184*s_wrist_1 + t126*t186);
+  const double t198 = k11*t133 + t197*t141 + c_wrist_3*t193 + (s_wrist_3*t178 + k44*t156)
+      + k1*(c_wrist_1*t189 + t126*t186 + k45*t128 + t184*s_wrist_1);
   const double t199 = t179*k14;
   const double t200 = t199 + t143*k25 + (-t197 + k44*t132)*t131;
-  const double t201 = k2*(t191 + t192) + c_wrist_2*t198 - t200*s_wrist_2 + k24*t159 + t157*k48 + t126*t195 + k13*t128;
-  const double t202 = -t176*t119 + t196*s_wrist_1 + t121*k17 - t201*c_wrist_1;
+  const double t201 = k2*(t191 + t192) + (k24*t159 + t126*t195 + k13*t128) + t157*k48 - t200*s_wrist_2 + c_wrist_2*t198;
+  const double t202 = t121*k17 - t176*t119 + t196*s_wrist_1 - t201*c_wrist_1;
   const double t203 = k17*t124 + t137*k29;
-  const double t204 = k16*(t135 + t145) + t176*t124 + (t75*t172 - t149*k49)*k38 + t137*t203 + c_wrist_1*t196
+  const double t204 = k16*(t135 + t145) + (t176*t124 + (t75*t172 - t149*k49)*k38 + t137*t203) + c_wrist_1*t196
       + t201*s_wrist_1;
   const double t205 = qd[4]*k30 + k8*t148;
-  const double t206 = (k18*(t136 + t146) + t174*t148 + t175*k41 - t202*s_elbow + t204*c_elbow + t205*qd[4])*
+  const double t206 = (k18*(t136 + t146) + (t174*t148 + t175*k41 + t205*qd[4]) - t202*s_elbow + t204*c_elbow)*
       c_shoulder_lift;
   const double t207 = t117*c_shoulder_lift;
-  const double t208 = t181*k50 - (t204*s_elbow + t202*c_elbow + (t174 + qd[4]*k51)*t207)*s_shoulder_lift;
+  const double t208 = t181*k50 - (t204*s_elbow + (t174 + qd[4]*k51)*t207 + t202*c_elbow)*s_shoulder_lift;
   const double t209 = c_wrist_2*t200;
   const double t210 = t185 + t190;
-  const double t211 = t129*t130*k24 + ((t143*k47 + (-t209 - t119*t203))
+  const double t211 = t129*k24*t130 + ((t143*k47 + (-t209 - t119*t203))
                                        + (((t121*k29 + t210*k7) + k4*(t187 + t188)) + (k13*t152 + (t162 + t164)*k16)));
   const double t212 = t198*s_wrist_2;
   const double t213 = -t212;
@@ -332,7 +332,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t235 = k55*f_ext[1] - m_ext[0];
   const double t236 = t234*s_wrist_3 + f_ext[2]*k56 + c_wrist_3*t235;
   const double t237 = m_ext[2] - k56*t224;
-  const double t238 = t236*c_wrist_2 + t237*s_wrist_2 + k45*t226;
+  const double t238 = t236*c_wrist_2 + k45*t226 + t237*s_wrist_2;
   const double t239 = -t234*c_wrist_3 + s_wrist_3*t235;
   const double t240 = t239 + k45*t225;
   const double t241 = t238*c_wrist_1 - t240*s_wrist_1;
@@ -351,10 +351,10 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t254 = k2*t247 + t11*t253;
   const double t255 = t252*s_wrist_1 - c_wrist_1*t251;
   const double t256 = t247*s_wrist_2 + t255*c_wrist_2;
-  const double t257 = t254*s_wrist_1 + t256*t34 + k4*t247;
+  const double t257 = t254*s_wrist_1 + k4*t247 + t256*t34;
   const double t258 = t256*t0 + t254*c_wrist_1;
   const double t259 = ((-t257*s_elbow + t258*c_elbow)*s_shoulder_lift + k6*t248)
-      + c_shoulder_lift*(t258*s_elbow + t257*c_elbow + t247*k3);
+      + c_shoulder_lift*(t258*s_elbow + t247*k3 + t257*c_elbow);
   const double t260 = k2*t255;
   const double t261 = t3*t253;
   const double t262 = t261 + k4*t252;
@@ -382,7 +382,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[17] = 0.0;  // (1, 8)
   M[18] = t17;  // (2, 0)
   M[19] = t42;  // (2, 1)
-  M[20] = t73 + k20 - k21*t18;  // (2, 2)
+  M[20] = t73 + (k20 - k21*t18);  // (2, 2)
   M[21] = t74;  // (2, 3)
   M[22] = t88;  // (2, 4)
   M[23] = t90;  // (2, 5)
@@ -402,7 +402,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[37] = t45;  // (4, 1)
   M[38] = t88;  // (4, 2)
   M[39] = t102;  // (4, 3)
-  M[40] = t107 + t72 + k33;  // (4, 4)
+  M[40] = t107 + k33 + t72;  // (4, 4)
   M[41] = t108;  // (4, 5)
   M[42] = t110;  // (4, 6)
   M[43] = t112;  // (4, 7)
@@ -447,27 +447,27 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   V[1] = -(t173*s_base_yaw + c_base_yaw*t171);  // base_y
   V[2] = -(t206 + t208 + k22*t171);  // base_yaw
   V[3] = -(t206 + t208);  // shoulder_pan
-  V[4] = t181*k52*s_shoulder_lift - k18*(t168 - t167) + t211 + t213 + (t205 + qd[4]*k40)*t207;  // shoulder_lift
+  V[4] = t181*(k52*s_shoulder_lift) + (t205 + qd[4]*k40)*t207 + t213 - k18*(t168 - t167) + t211;  // shoulder_lift
   V[5] = t211 + t213;  // elbow
-  V[6] = -(t212 + t209 + t130*(t126*k46 + k47*t129) + k2*t210 + t143*k24);  // wrist_1
+  V[6] = -(t212 + (t209 + (t130*(t126*k46 + k47*t129) + t143*k24 + k2*t210)));  // wrist_1
   V[7] = t180 + t194;  // wrist_2
   V[8] = -t199;  // wrist_3
   G[0] = 0.0;  // base_x
   G[1] = 0.0;  // base_y
   G[2] = t220;  // base_yaw
   G[3] = t220;  // shoulder_pan
-  G[4] = -(t221 + t223 + k54*c_shoulder_lift);  // shoulder_lift
+  G[4] = -(t221 + k54*c_shoulder_lift + t223);  // shoulder_lift
   G[5] = -(t221 + t223);  // elbow
   G[6] = -(t222 + t221);  // wrist_1
   G[7] = t11*t216;  // wrist_2
   G[8] = 0.0;  // wrist_3
   F[0] = k0*base_acc[0] - (t232*s_base_yaw + c_base_yaw*t233);  // base_x
   F[1] = k0*base_acc[1] - (t233*s_base_yaw - t232*c_base_yaw);  // base_y
-  F[2] = -(-k22*t232 + t243 + t244) + t245*k5 + t259;  // base_yaw
+  F[2] = t245*k5 - (t243 + t244 - k22*t232) + t259;  // base_yaw
   F[3] = -(t243 + t244) + t259;  // shoulder_pan
-  F[4] = -(t250*k3 + t260 + t262) - (k18*t229 + t263 + t266);  // shoulder_lift
+  F[4] = -(t250*k3 + t260 + t262) - (k18*t229 + (t263 + t266));  // shoulder_lift
   F[5] = -(t260 + t262) - (t263 + t266);  // elbow
-  F[6] = -(t261 + t260) + t265 - t264;  // wrist_1
+  F[6] = t265 - t264 - (t261 + t260);  // wrist_1
   F[7] = t239 + k1*t256;  // wrist_2
   F[8] = m_ext[2];  // wrist_3
 }
@@ -581,10 +581,10 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t56 = t51 + k17;
   const double t57 = t49*s_wrist_1;
   const double t58 = c_wrist_1*t56 + t57;
-  const double t59 = t48 + t55*c_wrist_1 - t58*s_wrist_1;
+  const double t59 = t48 - t58*s_wrist_1 + t55*c_wrist_1;
   const double t60 = -t57 + c_wrist_1*t54;
   const double t61 = t50 - t56*s_wrist_1;
-  const double t62 = -c_wrist_1*t60 + t61*s_wrist_1 + k18;
+  const double t62 = t61*s_wrist_1 + k18 - c_wrist_1*t60;
   const double t63 = t59*c_elbow - t62*s_elbow;
   const double t64 = -t28*k19;
   const double t65 = c_wrist_1*t58 + t64 + t55*s_wrist_1;
@@ -596,8 +596,8 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t71 = -(c_shoulder_lift*(t47 - t63*c_elbow + t67*s_elbow)
                        + (k20 + t68*c_elbow + t69*s_elbow)*s_shoulder_lift)*s_shoulder_lift
       - c_shoulder_lift*(s_shoulder_lift*(t47 - t69*c_elbow + t68*s_elbow)
-                         - c_shoulder_lift*(t67*c_elbow + t63*s_elbow + t70));
-  const double t72 = -t17*k22 + t71 + k23;
+                         - c_shoulder_lift*(t67*c_elbow + t70 + t63*s_elbow));
+  const double t72 = k23 - t17*k22 + t71;
   const double t73 = c_wrist_2*k25;
   const double t74 = k24 + t73;
   const double t75 = (k26*c_wrist_2 + k27)*s_wrist_2;
@@ -605,12 +605,12 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t77 = c_elbow*t76;
   const double t78 = t74*s_wrist_1;
   const double t79 = t75*c_wrist_1;
-  const double t80 = t78 - t79 + c_wrist_2*k28 + k29;
+  const double t80 = t78 + (c_wrist_2*k28 + k29) - t79;
   const double t81 = (-t77 + t80*s_elbow)*c_shoulder_lift;
   const double t82 = s_shoulder_pan*k22;
   const double t83 = t76*s_elbow;
   const double t84 = t80*c_elbow;
-  const double t85 = (t83 + k30 + t84 + k31*c_wrist_2)*s_shoulder_lift;
+  const double t85 = (t83 + (k30 + k31*c_wrist_2) + t84)*s_shoulder_lift;
   const double t86 = -(t81 + t82*t23 + t85);
   const double t87 = (t83 + t84)*s_shoulder_lift;
   const double t88 = -(t26*t82 + t81 + t87);
@@ -620,10 +620,10 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t92 = -(t90 + t82*t30 + t91);
   const double t93 = k17 + k27*c_wrist_2;
   const double t94 = -t50 + t93*s_wrist_1;
-  const double t95 = c_wrist_1*t93 + k32*s_wrist_2 + t57;
+  const double t95 = c_wrist_1*t93 + (k32*s_wrist_2 + t57);
   const double t96 = (k31*s_wrist_2 + t94*s_elbow - t95*c_elbow)*c_shoulder_lift;
   const double t97 = (t95*s_elbow + t94*c_elbow)*s_shoulder_lift;
-  const double t98 = k22*t37 + t96 + t97;
+  const double t98 = k22*t37 + t97 + t96;
   const double t99 = -(c_shoulder_lift*k15*s_wrist_2*t32 + s_shoulder_lift*s_wrist_2*(c_wrist_1*k15*c_elbow - k15*t34));
   const double t100 = -(t81 + t85);
   const double t101 = -(t81 + t87);
@@ -633,7 +633,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t105 = t64 + t104;
   const double t106 = k34 + t105 + k10*t25;
   const double t107 = -t28*k11 + t104;
-  const double t108 = k10*t29 + k35 + t107;
+  const double t108 = k10*t29 + (k35 + t107);
   const double t109 = c_wrist_2*k28*s_wrist_1;
   const double t110 = -(t73 + t109 + k10*t33);
   const double t111 = c_wrist_2*k15;
@@ -680,7 +680,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[37] = t43;  // (4, 1)
   M[38] = t86;  // (4, 2)
   M[39] = t100;  // (4, 3)
-  M[40] = t105 + t70 + k33;  // (4, 4)
+  M[40] = t105 + k33 + t70;  // (4, 4)
   M[41] = t106;  // (4, 5)
   M[42] = t108;  // (4, 6)
   M[43] = t110;  // (4, 7)
@@ -746,7 +746,7 @@ void gravity(const double* q, double* G) noexcept {
   const double t4 = -t2*s_wrist_1 + t1*c_wrist_1;
   const double t5 = t0*(t3*s_wrist_1 + c_wrist_1*t4);
   const double t6 = -k0*t4;
-  const double t7 = c_wrist_2*(t6*s_wrist_1 + t3*c_wrist_1*k0);
+  const double t7 = c_wrist_2*(t6*s_wrist_1 + t3*(c_wrist_1*k0));
   const double t8 = (t5*c_elbow + t7*s_elbow)*s_shoulder_lift + c_shoulder_lift*(t5*s_elbow - t7*c_elbow);
   const double t9 = k2*t3;
   const double t10 = t6*s_wrist_2;
@@ -755,7 +755,7 @@ void gravity(const double* q, double* G) noexcept {
   G[1] = 0.0;  // base_y
   G[2] = t8;  // base_yaw
   G[3] = t8;  // shoulder_pan
-  G[4] = -(t9 + t11 + k4*c_shoulder_lift);  // shoulder_lift
+  G[4] = -(t9 + k4*c_shoulder_lift + t11);  // shoulder_lift
   G[5] = -(t9 + t11);  // elbow
   G[6] = -(t9 + t10);  // wrist_1
   G[7] = t0*t3;  // wrist_2
@@ -870,7 +870,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t48 = t47*c_base_yaw;
   const double t49 = -t46*s_base_yaw + t48;
   const double t50 = t35 + t49;
-  const double t51 = -t15 + k5 + t1;
+  const double t51 = k5 + t1 - t15;
   const double t52 = t12*c_shoulder_lift;
   const double t53 = t52 + s_shoulder_lift*t8;
   const double t54 = c_shoulder_pan*t53;
@@ -970,7 +970,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t148 = c_shoulder_lift*s_wrist_2;
   const double t149 = s_shoulder_lift*t25;
   const double t150 = t148*t130 + t5*t149;
-  const double t151 = t150*s_shoulder_pan + c_shoulder_pan*c_wrist_2*k0;
+  const double t151 = t150*s_shoulder_pan + c_shoulder_pan*k0*c_wrist_2;
   const double t152 = -s_shoulder_pan*k0*c_wrist_2 + t150*c_shoulder_pan;
   const double t153 = t20*c_base_yaw;
   const double t154 = c_base_yaw*t71;
@@ -1057,7 +1057,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t235 = qd[7]*0.5;
   const double t236 = t156 + t157;
   const double t237 = t160 + t164;
-  const double t238 = t167 + t168 + t169;
+  const double t238 = t167 + (t168 + t169);
   const double t239 = t181 - t179;
   const double t240 = t172 + t176;
   const double t241 = k7*s_wrist_2;
@@ -1088,7 +1088,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t266 = t265*s_elbow;
   const double t267 = c_wrist_1*t249;
   const double t268 = t245*s_wrist_1;
-  const double t269 = -t267 + t268 + k15;
+  const double t269 = t268 + k15 - t267;
   const double t270 = t269*c_elbow;
   const double t271 = -t266 - t270;
   const double t272 = c_elbow*t252 - t260*s_elbow;
@@ -1105,9 +1105,9 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t283 = t77*k17;
   const double t284 = t262*s_elbow;
   const double t285 = t277*c_elbow;
-  const double t286 = -((t263 - t271*c_elbow + t276)*c_shoulder_lift + (-t278 + t279*s_elbow + t282)*s_shoulder_lift)*
+  const double t286 = -((t263 - t271*c_elbow + t276)*c_shoulder_lift + (t279*s_elbow - t278 + t282)*s_shoulder_lift)*
       s_shoulder_lift - c_shoulder_lift*(-c_shoulder_lift*(t283 - t284 + t271*s_elbow + t282)
-                                         + (t285 + t276 - t279*c_elbow)*s_shoulder_lift);
+                                         + (t285 - t279*c_elbow + t276)*s_shoulder_lift);
   const double t287 = -c_shoulder_pan*k18;
   const double t288 = t286 + t80*t287;
   const double t289 = (c_wrist_2*k19 + k20)*s_wrist_2;
@@ -1118,12 +1118,12 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t294 = k8*s_wrist_2;
   const double t295 = t290*s_wrist_1;
   const double t296 = -t294*c_wrist_1 + t295;
-  const double t297 = c_wrist_1*t292 + t293 - t296*s_wrist_1;
+  const double t297 = c_wrist_1*t292 + (t293 - t296*s_wrist_1);
   const double t298 = t294*s_wrist_1 + t291;
   const double t299 = c_wrist_1*t289 - t295;
   const double t300 = t298*s_wrist_1 - t299*c_wrist_1;
   const double t301 = t297*s_elbow + t300*c_elbow;
-  const double t302 = t299*s_wrist_1 + c_wrist_1*t298 + t293;
+  const double t302 = t299*s_wrist_1 + (c_wrist_1*t298 + t293);
   const double t303 = k22*t38;
   const double t304 = t303 + c_wrist_1*t296 + t292*s_wrist_1;
   const double t305 = t302*c_elbow - t304*s_elbow;
@@ -1132,9 +1132,9 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t308 = k16*t41;
   const double t309 = t42*k17;
   const double t310 = -((t301*c_elbow + t305*s_elbow)*s_shoulder_lift
-                        + (t306*s_elbow - c_elbow*t307 + t308)*c_shoulder_lift)*s_shoulder_lift
+                        + (t306*s_elbow + t308 - c_elbow*t307)*c_shoulder_lift)*s_shoulder_lift
       - c_shoulder_lift*(-c_shoulder_lift*(t309 + t306*c_elbow + t307*s_elbow)
-                         + s_shoulder_lift*(-t305*c_elbow + t301*s_elbow + t308));
+                         + s_shoulder_lift*(t308 - t305*c_elbow + t301*s_elbow));
   const double t311 = t310 - t89*k18;
   const double t312 = -k18*t94;
   const double t313 = -k14*t137;
@@ -1145,16 +1145,16 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t318 = (t64*k13 - t268) + t267;
   const double t319 = c_wrist_1*t315 + t317*s_wrist_1 + t318;
   const double t320 = -t314*s_elbow + c_elbow*t319;
-  const double t321 = -c_wrist_1*t317 + t250 + t315*s_wrist_1;
-  const double t322 = -t256 - t259 + t318;
+  const double t321 = t315*s_wrist_1 - c_wrist_1*t317 + t250;
+  const double t322 = t318 - (t256 + t259);
   const double t323 = t321*c_elbow + t322*s_elbow;
   const double t324 = t319*s_elbow + t314*c_elbow;
   const double t325 = t68*k16;
   const double t326 = t322*c_elbow - t321*s_elbow;
   const double t327 = t66*k17;
   const double t328 = -((s_elbow*t320 + c_elbow*t323)*s_shoulder_lift
-                        + (t324*s_elbow + t325 - t326*c_elbow)*c_shoulder_lift)*s_shoulder_lift
-      - (-(t326*s_elbow + t324*c_elbow + t327)*c_shoulder_lift + (t325 - c_elbow*t320 + t323*s_elbow)*s_shoulder_lift)*
+                        + (t324*s_elbow + (t325 - t326*c_elbow))*c_shoulder_lift)*s_shoulder_lift
+      - (-(t326*s_elbow + t327 + t324*c_elbow)*c_shoulder_lift + (t325 + t323*s_elbow - c_elbow*t320)*s_shoulder_lift)*
       c_shoulder_lift;
   const double t329 = t328 + t287*t69;
   const double t330 = t12*k16;
@@ -1181,7 +1181,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t348 = t33*k24;
   const double t349 = t347 + t348;
   const double t350 = k28*c_wrist_2;
-  const double t351 = k26*c_wrist_2*c_wrist_2 + k27*s_wrist_2*s_wrist_2 + t350;
+  const double t351 = k26*c_wrist_2*c_wrist_2 + t350 + k27*s_wrist_2*s_wrist_2;
   const double t352 = t242 + s_wrist_1*t351;
   const double t353 = t352*s_elbow;
   const double t354 = k30*s_wrist_2 + t246;
@@ -1203,7 +1203,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t370 = t369*c_elbow;
   const double t371 = -(k31*s_wrist_2 + t367 - t370)*s_shoulder_lift;
   const double t372 = c_shoulder_lift*(t366*c_elbow + t369*s_elbow);
-  const double t373 = t371 + t102*t359 + t372;
+  const double t373 = t371 + (t102*t359 + t372);
   const double t374 = t363 + t373;
   const double t375 = k32 + c_wrist_2*k33;
   const double t376 = t375*c_wrist_1;
@@ -1225,7 +1225,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t392 = t390 + t391;
   const double t393 = -2.0*t392;
   const double t394 = t359*t112;
-  const double t395 = t384 + c_wrist_2*k21 - t383 + k34;
+  const double t395 = t384 + (c_wrist_2*k21 + k34) - t383;
   const double t396 = t395*s_elbow;
   const double t397 = -(-t382 + t396)*s_shoulder_lift;
   const double t398 = t395*c_elbow;
@@ -1239,12 +1239,12 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t406 = 0.5*qd[0];
   const double t407 = -0.5*qd[8];
   const double t408 = t28*k11 - k11*t129;
-  const double t409 = -t149*k11*s_wrist_2 + t148*t408;
+  const double t409 = -t149*(k11*s_wrist_2) + t148*t408;
   const double t410 = t407*t409;
   const double t411 = t230*t406 + t410;
   const double t412 = t359*t123;
   const double t413 = k31*c_wrist_2;
-  const double t414 = t397 + c_shoulder_lift*(t398 + t389 + k35 + t413);
+  const double t414 = t397 + c_shoulder_lift*(t398 + (k35 + t413) + t389);
   const double t415 = t412 + t414;
   const double t416 = t231*t406 + t410;
   const double t417 = (t353 + t357)*s_shoulder_lift;
@@ -1273,16 +1273,16 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t440 = (t353 - t439*c_elbow)*s_shoulder_lift - c_shoulder_lift*(t360 + t439*s_elbow);
   const double t441 = -(t438 + t440);
   const double t442 = t437 + t441;
-  const double t443 = c_wrist_2*t408*s_shoulder_lift + t26*c_shoulder_lift*k11;
+  const double t443 = c_wrist_2*s_shoulder_lift*t408 + t26*(c_shoulder_lift*k11);
   const double t444 = t407*t443;
   const double t445 = c_wrist_2*k30 + t295 - c_wrist_1*t378;
   const double t446 = -t291 - t378*s_wrist_1;
   const double t447 = (t445*s_elbow + t446*c_elbow)*s_shoulder_lift;
-  const double t448 = (-t445*c_elbow + t446*s_elbow + t413)*c_shoulder_lift;
+  const double t448 = (t446*s_elbow + t413 - t445*c_elbow)*c_shoulder_lift;
   const double t449 = -0.5*(qd[7]*t443 + t409*(qd[5] + qd[6]) + qd[4]*t409);
   const double t450 = t90 - t92;
   const double t451 = t157 + t195;
-  const double t452 = -t198 + t197 + t169;
+  const double t452 = t197 + t169 - t198;
   const double t453 = t170 - t167;
   const double t454 = t172 + t184;
   const double t455 = -t186 + t189;
@@ -1316,14 +1316,14 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t483 = t161 - t164;
   const double t484 = -t204 + t203;
   const double t485 = t207 + t208 + t209;
-  const double t486 = t212 + t219 + t213;
-  const double t487 = -t201 + t199 + t200;
+  const double t486 = t212 + t213 + t219;
+  const double t487 = t199 + t200 - t201;
   const double t488 = t161 + t162 + t191;
   const double t489 = qd[8]*0.5;
   const double t490 = t489*t409;
   const double t491 = t406*t479 + t490;
   const double t492 = -qd[2]*0.5;
-  const double t493 = t412 - t415 + t414;
+  const double t493 = t412 + t414 - t415;
   const double t494 = t344 - t345;
   const double t495 = t394 + t400 + t404;
   const double t496 = t363 - t373;
@@ -1348,7 +1348,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t515 = t38*k21;
   const double t516 = -(t514 + t515);
   const double t517 = -t38*k21;
-  const double t518 = t517 + t507 + t503;
+  const double t518 = t517 + t503 + t507;
   const double t519 = t516 + t518;
   const double t520 = t241 + k30*s_wrist_2*s_wrist_1;
   const double t521 = -k31*s_wrist_2*t25;
@@ -1367,10 +1367,10 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t534 = t203 + t533;
   const double t535 = t173 + t183 + t175;
   const double t536 = t173 - t176;
-  const double t537 = t216 + t219 + t217;
+  const double t537 = t216 + t217 + t219;
   const double t538 = t210 + t206;
   const double t539 = -t341 + t342;
-  const double t540 = t426 + t423 + t424;
+  const double t540 = t426 + (t423 + t424);
   const double t541 = t403 + t401;
   const double t542 = t418 - t421;
   const double t543 = t490 + t531*t406;
@@ -1387,7 +1387,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t554 = t127 + t553;
   const double t555 = t120 + t553;
   const double t556 = t75 - t72;
-  const double t557 = t140 - t142 + t141;
+  const double t557 = t140 + t141 - t142;
   const double t558 = t218 + t214;
   const double t559 = t225 + t533;
   const double t560 = t154 + t158 + t194;
@@ -1396,39 +1396,39 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t563 = t425 + t392;
   const double t564 = -t339 + t338;
   const double t565 = -t437 + t441;
-  const double t566 = t429 - t432 + t431;
+  const double t566 = t429 + t431 - t432;
   const double t567 = t406*t556 + t490;
   const double t568 = t390 + t474;
   const double t569 = -t477 + t476;
   const double t570 = t431 - t431;
   const double t571 = -qd[4]*0.5;
-  const double t572 = t518 + t514 + t515;
+  const double t572 = t518 + (t514 + t515);
   const double t573 = -t512 + t511;
   const double t574 = t549 + t515;
-  const double t575 = t135 + t144 + t145;
+  const double t575 = t135 + (t144 + t145);
   const double t576 = -t100;
   const double t577 = t576 + t105;
   const double t578 = t35 - t49;
   const double t579 = t92 - t90;
   const double t580 = t135 + t576;
   const double t581 = t202 + t204;
-  const double t582 = t187 + t186 + t188;
-  const double t583 = t223 + t221 + t224;
+  const double t582 = t187 + t188 + t186;
+  const double t583 = t223 + t224 + t221;
   const double t584 = t179 - t181;
   const double t585 = t221 + t202;
   const double t586 = t373 + t358 + t362;
   const double t587 = -t347 + t348;
-  const double t588 = t438 + t440 + t437;
+  const double t588 = t438 + t437 + t440;
   const double t589 = t417 + t421 + t362;
   const double t590 = t489*t443;
-  const double t591 = t417 + t361 + t470;
+  const double t591 = t417 + t470 + t361;
   const double t592 = t440 + t477;
-  const double t593 = t358 + t361 + t468;
+  const double t593 = t358 + (t361 + t468);
   const double t594 = k11*s_wrist_2;
   const double t595 = t489*t594;
   const double t596 = -t508 + t509;
   const double t597 = t516 - t518;
-  const double t598 = -t522 + t520 + t521;
+  const double t598 = t520 + t521 - t522;
   const double t599 = t520 - t520;
   const double t600 = -t549 + t550;
   const double t601 = qd[5] + qd[4] + qd[6];
@@ -1436,98 +1436,101 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t603 = t525 - t526*0.5;
   C[0] = 0.0;  // (0, 0)
   C[1] = 0.0;  // (0, 1)
-  C[2] = (t22*qd[3] + t50*qd[7])*0.5 + qd[2]*(t21 - c_base_yaw*t51) + t88;  // (0, 2)
-  C[3] = (qd[2]*t22 + qd[7]*t93)*0.5 + qd[3]*(t17 + s_base_yaw*t94) + t88;  // (0, 3)
-  C[4] = (t106*qd[7] + t107*t61 + qd[5]*t114 + t122*qd[6])*0.5 + t99*qd[4]*t123;  // (0, 4)
-  C[5] = qd[5]*t110 + 0.5*(t107*t86 + t128*qd[6] + qd[4]*t114 + t136*qd[7]);  // (0, 5)
-  C[6] = -qd[6]*t142 + (t107*t76 + qd[5]*t128 + qd[7]*t147 + qd[4]*t122)*0.5;  // (0, 6)
-  C[7] = (-t151*s_base_yaw + t152*c_base_yaw)*qd[7] + (qd[5]*t136 + t147*qd[6] + qd[2]*t50 + qd[4]*t106 + qd[3]*t93)*
+  C[2] = (t22*qd[3] + t50*qd[7])*0.5 + (qd[2]*(t21 - c_base_yaw*t51) + t88);  // (0, 2)
+  C[3] = (qd[2]*t22 + qd[7]*t93)*0.5 + (qd[3]*(t17 + s_base_yaw*t94) + t88);  // (0, 3)
+  C[4] = (t106*qd[7] + qd[5]*t114 + t122*qd[6] + t107*t61)*0.5 + t99*qd[4]*t123;  // (0, 4)
+  C[5] = qd[5]*t110 + 0.5*(t107*t86 + t136*qd[7] + (t128*qd[6] + qd[4]*t114));  // (0, 5)
+  C[6] = -qd[6]*t142 + (t107*t76 + qd[4]*t122 + (qd[5]*t128 + qd[7]*t147))*0.5;  // (0, 6)
+  C[7] = (-t151*s_base_yaw + t152*c_base_yaw)*qd[7] + (qd[5]*t136 + t147*qd[6] + qd[4]*t106 + (qd[2]*t50 + qd[3]*t93))*
       0.5;  // (0, 7)
   C[8] = 0.0;  // (0, 8)
   C[9] = 0.0;  // (1, 0)
   C[10] = 0.0;  // (1, 1)
-  C[11] = qd[2]*(-t51*s_base_yaw + t153) + (t159*qd[6] + qd[4]*t165 + t171*qd[3] + qd[5]*t177 + qd[7]*t182)*
+  C[11] = qd[2]*(-t51*s_base_yaw + t153) + (t159*qd[6] + qd[5]*t177 + qd[7]*t182 + qd[4]*t165 + t171*qd[3])*
       0.5;  // (1, 2)
-  C[12] = (qd[5]*t185 + t190*qd[7] + t171*qd[2] + qd[4]*t193 + t196*qd[6])*0.5 - qd[3]*t198;  // (1, 3)
-  C[13] = -qd[4]*t201 + (qd[2]*t165 + qd[7]*t205 + t193*qd[3] + qd[5]*t211 + t215*qd[6])*0.5;  // (1, 4)
-  C[14] = (t220*qd[6] + t177*qd[2] + t222*qd[7] + t211*qd[4] + t185*qd[3])*0.5 - qd[5]*t206;  // (1, 5)
-  C[15] = (qd[2]*t159 + t226*qd[7] + qd[5]*t220 + t215*qd[4] + t196*qd[3])*0.5 - t229*qd[6];  // (1, 6)
-  C[16] = (t152*s_base_yaw + t151*c_base_yaw)*qd[7] + (qd[4]*t205 + qd[2]*t182 + t226*qd[6] + t190*qd[3] + qd[5]*t222)*
-      0.5;  // (1, 7)
+  C[12] = (qd[5]*t185 + t190*qd[7] + t196*qd[6] + qd[4]*t193 + t171*qd[2])*0.5 - qd[3]*t198;  // (1, 3)
+  C[13] = -qd[4]*t201 + (qd[2]*t165 + (qd[7]*t205 + qd[5]*t211 + t215*qd[6]) + t193*qd[3])*0.5;  // (1, 4)
+  C[14] = (t220*qd[6] + t222*qd[7] + t211*qd[4] + (t177*qd[2] + t185*qd[3]))*0.5 - qd[5]*t206;  // (1, 5)
+  C[15] = (qd[2]*t159 + t215*qd[4] + (t226*qd[7] + qd[5]*t220 + t196*qd[3]))*0.5 - t229*qd[6];  // (1, 6)
+  C[16] = (t152*s_base_yaw + t151*c_base_yaw)*qd[7] + (qd[4]*t205 + t226*qd[6] + qd[5]*t222
+                                                       + (qd[2]*t182 + t190*qd[3]))*0.5;  // (1, 7)
   C[17] = 0.0;  // (1, 8)
   C[18] = t233 + t234*t235;  // (2, 0)
-  C[19] = (t236*qd[6] + qd[4]*t237 + qd[3]*t238 + t239*qd[7] + qd[5]*t240)*0.5;  // (2, 1)
-  C[20] = (qd[5]*t288 + t311*qd[7] + qd[3]*t312 + t329*qd[6] + t336*qd[4])*0.5;  // (2, 2)
-  C[21] = (qd[6]*t340 + qd[2]*t312 + qd[5]*t343 + qd[4]*t346 + t349*qd[7] + qd[1]*t238)*0.5 + k25*qd[3]*t94;  // (2, 3)
-  C[22] = (qd[7]*t374 + t393*qd[6] + qd[1]*t237 + qd[3]*t346 + qd[5]*t405 + t336*qd[2])*0.5 + t411
-      - t415*qd[4];  // (2, 4)
-  C[23] = t416 + (qd[7]*t422 + t427*qd[6] + qd[4]*t405 + qd[2]*t288 + qd[1]*t240 + qd[3]*t343)*0.5
-      - qd[5]*t403;  // (2, 5)
-  C[24] = t428 - t432*qd[6] + (qd[1]*t236 + t442*qd[7] + t329*qd[2] + qd[4]*t393 + qd[3]*t340 + qd[5]*t427)*
+  C[19] = (t236*qd[6] + t239*qd[7] + qd[5]*t240 + qd[4]*t237 + qd[3]*t238)*0.5;  // (2, 1)
+  C[20] = (qd[5]*t288 + (t311*qd[7] + qd[3]*t312 + t329*qd[6]) + t336*qd[4])*0.5;  // (2, 2)
+  C[21] = (qd[6]*t340 + (qd[2]*t312 + qd[1]*t238 + t349*qd[7]) + qd[5]*t343 + qd[4]*t346)*0.5
+      + k25*qd[3]*t94;  // (2, 3)
+  C[22] = (qd[7]*t374 + (t393*qd[6] + qd[5]*t405) + qd[1]*t237 + t336*qd[2] + qd[3]*t346)*0.5
+      + (t411 - t415*qd[4]);  // (2, 4)
+  C[23] = t416 - qd[5]*t403 + (qd[7]*t422 + qd[1]*t240 + (t427*qd[6] + qd[4]*t405) + qd[2]*t288
+                               + qd[3]*t343)*0.5;  // (2, 5)
+  C[24] = t428 - t432*qd[6] + (qd[1]*t236 + qd[4]*t393 + qd[5]*t427 + t442*qd[7] + t329*qd[2] + qd[3]*t340)*
       0.5;  // (2, 6)
-  C[25] = t444 + qd[7]*(t447 + t151*k24 + t448) + (qd[4]*t374 + qd[5]*t422 + qd[1]*t239 + t311*qd[2] + t442*qd[6]
-                                                   + t234*qd[0] + t349*qd[3])*0.5;  // (2, 7)
+  C[25] = t444 + qd[7]*(t447 + t448 + t151*k24) + (qd[4]*t374 + qd[5]*t422 + (qd[1]*t239 + t234*qd[0] + t442*qd[6])
+                                                   + t311*qd[2] + t349*qd[3])*0.5;  // (2, 7)
   C[26] = t449;  // (2, 8)
   C[27] = t233 + t450*t235;  // (3, 0)
-  C[28] = (t451*qd[6] + qd[3]*t452 + qd[2]*t453 + qd[5]*t454 + t455*qd[7] + qd[4]*t456)*0.5;  // (3, 1)
-  C[29] = (qd[1]*t453 + t458*qd[4] + qd[5]*t459 + t460*qd[7] + qd[6]*t461)*0.5 + qd[2]*k36*t94;  // (3, 2)
-  C[30] = (t335*qd[4] + t328*qd[6] + qd[7]*t310 + qd[1]*t452 + qd[5]*t286)*0.5;  // (3, 3)
-  C[31] = (t462*qd[6] + qd[5]*t466 + t458*qd[2] + qd[7]*t469 + qd[1]*t456 + t335*qd[3])*0.5 + t411
-      - qd[4]*t414;  // (3, 4)
-  C[32] = t416 + 0.5*(qd[7]*t472 + t475*qd[6] + t454*qd[1] + t466*qd[4] + qd[2]*t459 + t286*qd[3])
-      - qd[5]*t464;  // (3, 5)
-  C[33] = (qd[5]*t475 + qd[3]*t328 + t478*qd[7] + qd[1]*t451 + qd[2]*t461 + qd[4]*t462)*0.5 + t428
-      - t431*qd[6];  // (3, 6)
-  C[34] = qd[7]*(t447 + t448) + t444 + (qd[3]*t310 + qd[1]*t455 + t450*qd[0] + qd[4]*t469 + t478*qd[6] + qd[2]*t460
-                                        + qd[5]*t472)*0.5;  // (3, 7)
+  C[28] = (t451*qd[6] + qd[5]*t454 + t455*qd[7] + qd[4]*t456 + (qd[3]*t452 + qd[2]*t453))*0.5;  // (3, 1)
+  C[29] = (qd[1]*t453 + t460*qd[7] + qd[6]*t461 + t458*qd[4] + qd[5]*t459)*0.5 + qd[2]*k36*t94;  // (3, 2)
+  C[30] = (t335*qd[4] + (t328*qd[6] + (qd[7]*t310 + qd[1]*t452)) + qd[5]*t286)*0.5;  // (3, 3)
+  C[31] = (t462*qd[6] + qd[5]*t466 + qd[7]*t469 + qd[1]*t456 + t335*qd[3] + t458*qd[2])*0.5
+      + (t411 - qd[4]*t414);  // (3, 4)
+  C[32] = t416 - qd[5]*t464 + 0.5*(qd[7]*t472 + (t475*qd[6] + t466*qd[4]) + t454*qd[1] + t286*qd[3]
+                                   + qd[2]*t459);  // (3, 5)
+  C[33] = (qd[5]*t475 + qd[4]*t462 + t478*qd[7] + qd[1]*t451 + qd[3]*t328 + qd[2]*t461)*0.5
+      + (t428 - t431*qd[6]);  // (3, 6)
+  C[34] = qd[7]*(t447 + t448) + t444 + (qd[3]*t310 + (qd[1]*t455 + t450*qd[0] + qd[4]*t469 + (t478*qd[6] + qd[5]*t472))
+                                        + qd[2]*t460)*0.5;  // (3, 7)
   C[35] = t449;  // (3, 8)
-  C[36] = (t107*t479 + qd[5]*t480 + t481*qd[6] + qd[7]*t482)*0.5;  // (4, 0)
-  C[37] = (qd[2]*t483 + qd[7]*t484 + qd[5]*t485 + t486*qd[6] + qd[4]*t487 + t488*qd[3])*0.5;  // (4, 1)
-  C[38] = t491 + t336*t492 + 0.5*(qd[4]*t493 + t494*qd[3] + qd[5]*t495 + t496*qd[7] + qd[6]*t497
-                                  + qd[1]*t483);  // (4, 2)
-  C[39] = (qd[1]*t488 + qd[4]*t498 + qd[5]*t499 + t500*qd[7] + t501*qd[6] + t494*qd[2])*0.5 + t491
-      + t335*t502;  // (4, 3)
+  C[36] = (t107*t479 + (qd[5]*t480 + t481*qd[6] + qd[7]*t482))*0.5;  // (4, 0)
+  C[37] = (qd[2]*t483 + qd[4]*t487 + (qd[7]*t484 + qd[5]*t485 + t486*qd[6] + t488*qd[3]))*0.5;  // (4, 1)
+  C[38] = t491 + t336*t492 + 0.5*(qd[4]*t493 + (qd[5]*t495 + qd[6]*t497) + (t496*qd[7] + qd[1]*t483)
+                                  + t494*qd[3]);  // (4, 2)
+  C[39] = (qd[1]*t488 + (qd[4]*t498 + (qd[5]*t499 + t501*qd[6])) + t500*qd[7] + t494*qd[2])*0.5
+      + (t491 + t335*t502);  // (4, 3)
   C[40] = 0.5*(qd[5]*t283 + t505*qd[7] + qd[6]*t506 + qd[1]*t487 + qd[3]*t498 + qd[2]*t493);  // (4, 4)
-  C[41] = (t499*qd[3] + qd[7]*t510 + t480*qd[0] + t513*qd[6] + qd[1]*t485 + t283*qd[4] + qd[2]*t495)*0.5
-      + qd[5]*t77*k38;  // (4, 5)
-  C[42] = qd[6]*(k16*t138 - t137*k13) + (qd[2]*t497 + t481*qd[0] + qd[5]*t513 + qd[7]*t519 + qd[4]*t506 + t501*qd[3]
-                                         + qd[1]*t486)*0.5;  // (4, 6)
-  C[43] = -t522*qd[7] + (t505*qd[4] + t496*qd[2] + t482*qd[0] + qd[5]*t510 + t519*qd[6] + qd[1]*t484 + t500*qd[3])*0.5
-      + t524;  // (4, 7)
+  C[41] = (t499*qd[3] + (qd[7]*t510 + t283*qd[4] + t513*qd[6] + t480*qd[0]) + qd[1]*t485 + qd[2]*t495)*0.5
+      + qd[5]*k38*t77;  // (4, 5)
+  C[42] = qd[6]*(k16*t138 - t137*k13) + (qd[2]*t497 + (t481*qd[0] + (qd[5]*t513 + (qd[7]*t519 + qd[4]*t506)))
+                                         + (t501*qd[3] + qd[1]*t486))*0.5;  // (4, 6)
+  C[43] = t524 - t522*qd[7] + (t505*qd[4] + qd[5]*t510 + t519*qd[6] + t482*qd[0] + qd[1]*t484 + t496*qd[2]
+                               + t500*qd[3])*0.5;  // (4, 7)
   C[44] = t527;  // (4, 8)
-  C[45] = (t528*qd[6] + qd[7]*t530 + t107*t531 + qd[4]*t532)*0.5;  // (5, 0)
-  C[46] = (t534*qd[7] + t535*qd[3] + qd[2]*t536 + qd[6]*t537 + t538*qd[4])*0.5;  // (5, 1)
-  C[47] = (qd[3]*t539 + qd[1]*t536 + t540*qd[6] + qd[4]*t541 + qd[7]*t542)*0.5 + t492*t288 + t543;  // (5, 2)
-  C[48] = t286*t502 + t543 + 0.5*(t544*qd[6] + qd[2]*t539 + qd[1]*t535 + t545*qd[4] + t546*qd[7]);  // (5, 3)
-  C[49] = (t547*qd[6] + t545*qd[3] + t532*qd[0] + qd[2]*t541 + t548*qd[7] + qd[1]*t538)*0.5 - t77*qd[4]*k39;  // (5, 4)
+  C[45] = (t528*qd[6] + qd[4]*t532 + qd[7]*t530 + t107*t531)*0.5;  // (5, 0)
+  C[46] = (t534*qd[7] + qd[6]*t537 + t538*qd[4] + (t535*qd[3] + qd[2]*t536))*0.5;  // (5, 1)
+  C[47] = (qd[3]*t539 + (qd[1]*t536 + t540*qd[6] + qd[4]*t541 + qd[7]*t542))*0.5 + (t492*t288 + t543);  // (5, 2)
+  C[48] = t286*t502 + t543 + 0.5*(t544*qd[6] + t545*qd[4] + qd[1]*t535 + t546*qd[7] + qd[2]*t539);  // (5, 3)
+  C[49] = (t547*qd[6] + t548*qd[7] + t532*qd[0] + t545*qd[3] + qd[1]*t538 + qd[2]*t541)*0.5
+      - t77*(qd[4]*k39);  // (5, 4)
   C[50] = (t504*qd[7] + t313*qd[6])*0.5;  // (5, 5)
-  C[51] = (qd[2]*t540 + t544*qd[3] + t528*qd[0] + qd[1]*t537 + qd[7]*t551 + qd[5]*t313 + qd[4]*t547)*0.5
+  C[51] = (qd[2]*t540 + (t544*qd[3] + (qd[7]*t551 + qd[5]*t313 + qd[4]*t547)) + (t528*qd[0] + qd[1]*t537))*0.5
       + qd[6]*k40*t137;  // (5, 6)
-  C[52] = (t530*qd[0] + qd[2]*t542 + t534*qd[1] + t546*qd[3] + qd[6]*t551 + qd[5]*t504 + t548*qd[4])*0.5 + t524
-      - t520*qd[7];  // (5, 7)
+  C[52] = (t530*qd[0] + (qd[6]*t551 + qd[5]*t504 + t548*qd[4]) + t534*qd[1] + t546*qd[3] + qd[2]*t542)*0.5
+      + (t524 - t520*qd[7]);  // (5, 7)
   C[53] = t527;  // (5, 8)
-  C[54] = (qd[7]*t552 + qd[5]*t554 + qd[4]*t555 + t107*t556 + qd[6]*t557)*0.5;  // (6, 0)
-  C[55] = (qd[5]*t558 + qd[7]*t559 + t560*qd[3] + t561*qd[2] + qd[6]*t562)*0.5;  // (6, 1)
-  C[56] = (qd[1]*t561 + qd[5]*t563 + qd[3]*t564 + t565*qd[7] + t566*qd[6])*0.5 + t329*t492 + t567;  // (6, 2)
-  C[57] = (qd[5]*t568 + qd[1]*t560 + t569*qd[7] + qd[6]*t570 + qd[2]*t564)*0.5 + t502*t328 + t567;  // (6, 3)
-  C[58] = t506*t571 + 0.5*(t572*qd[7] + qd[0]*t555 + qd[5]*t573);  // (6, 4)
-  C[59] = (qd[4]*t573 + qd[1]*t558 + t554*qd[0] + t574*qd[7] + qd[3]*t568 + qd[2]*t563)*0.5 + qd[5]*k41*t137;  // (6, 5)
-  C[60] = 0.5*(qd[3]*t570 + qd[7]*t503 + t557*qd[0] + t566*qd[2] + qd[1]*t562);  // (6, 6)
-  C[61] = (t569*qd[3] + qd[2]*t565 + qd[6]*t503 + t552*qd[0] + qd[1]*t559 + t572*qd[4] + qd[5]*t574)*0.5
-      - qd[7]*s_wrist_2*k7 + t524;  // (6, 7)
+  C[54] = (qd[7]*t552 + qd[5]*t554 + (qd[4]*t555 + qd[6]*t557) + t107*t556)*0.5;  // (6, 0)
+  C[55] = (qd[5]*t558 + qd[7]*t559 + qd[6]*t562 + (t560*qd[3] + t561*qd[2]))*0.5;  // (6, 1)
+  C[56] = (qd[1]*t561 + qd[5]*t563 + t566*qd[6] + t565*qd[7] + qd[3]*t564)*0.5 + (t329*t492 + t567);  // (6, 2)
+  C[57] = (qd[5]*t568 + qd[6]*t570 + qd[1]*t560 + t569*qd[7] + qd[2]*t564)*0.5 + (t502*t328 + t567);  // (6, 3)
+  C[58] = t506*t571 + 0.5*(t572*qd[7] + qd[5]*t573 + qd[0]*t555);  // (6, 4)
+  C[59] = (qd[4]*t573 + t574*qd[7] + qd[1]*t558 + (t554*qd[0] + qd[3]*t568) + qd[2]*t563)*0.5
+      + qd[5]*k41*t137;  // (6, 5)
+  C[60] = 0.5*(qd[3]*t570 + qd[7]*t503 + (t557*qd[0] + qd[1]*t562) + t566*qd[2]);  // (6, 6)
+  C[61] = (t569*qd[3] + qd[1]*t559 + (qd[6]*t503 + qd[5]*t574 + t572*qd[4] + t552*qd[0]) + qd[2]*t565)*0.5
+      + (t524 - qd[7]*k7*s_wrist_2);  // (6, 7)
   C[62] = t527;  // (6, 8)
-  C[63] = (qd[6]*t575 + qd[4]*t577 + qd[2]*t578 + t579*qd[3] + qd[5]*t580)*0.5;  // (7, 0)
-  C[64] = (qd[4]*t581 + t582*qd[3] + qd[6]*t583 + t584*qd[2] + qd[5]*t585)*0.5;  // (7, 1)
-  C[65] = t311*t492 + 0.5*(qd[4]*t586 + t584*qd[1] + t587*qd[3] + t588*qd[6] + qd[5]*t589 + t578*qd[0])
-      + t590;  // (7, 2)
-  C[66] = t502*t310 + (qd[1]*t582 + qd[5]*t591 + qd[2]*t587 + t592*qd[6] + t579*qd[0] + qd[4]*t593)*0.5
-      + t590;  // (7, 3)
-  C[67] = t505*t571 + t595 + (qd[1]*t581 + qd[5]*t596 + qd[6]*t597 + t593*qd[3] + qd[2]*t586 + t598*qd[7] + t577*qd[0])*
-      0.5;  // (7, 4)
-  C[68] = -qd[5]*t504*0.5 + t595 + (t596*qd[4] + qd[2]*t589 + t591*qd[3] + qd[7]*t599 + t580*qd[0] + qd[1]*t585
-                                    + t600*qd[6])*0.5;  // (7, 5)
-  C[69] = t595 + (qd[5]*t600 + qd[1]*t583 + t575*qd[0] + t592*qd[3] + qd[4]*t597 + t588*qd[2])*0.5
-      + k42*qd[6]*t377;  // (7, 6)
+  C[63] = (qd[6]*t575 + qd[4]*t577 + qd[5]*t580 + (qd[2]*t578 + t579*qd[3]))*0.5;  // (7, 0)
+  C[64] = (qd[4]*t581 + qd[6]*t583 + qd[5]*t585 + (t582*qd[3] + t584*qd[2]))*0.5;  // (7, 1)
+  C[65] = t311*t492 + t590 + 0.5*(qd[4]*t586 + (t584*qd[1] + t588*qd[6]) + (qd[5]*t589 + t578*qd[0])
+                                  + t587*qd[3]);  // (7, 2)
+  C[66] = t502*t310 + t590 + (qd[1]*t582 + qd[5]*t591 + qd[4]*t593 + (t592*qd[6] + t579*qd[0]) + qd[2]*t587)*
+      0.5;  // (7, 3)
+  C[67] = t505*t571 + t595 + (qd[1]*t581 + (qd[5]*t596 + t598*qd[7] + qd[6]*t597) + t577*qd[0] + t593*qd[3]
+                              + qd[2]*t586)*0.5;  // (7, 4)
+  C[68] = t595 - qd[5]*0.5*t504 + (t596*qd[4] + (qd[7]*t599 + t600*qd[6]) + t580*qd[0] + qd[1]*t585
+                                   + (qd[2]*t589 + t591*qd[3]))*0.5;  // (7, 5)
+  C[69] = t595 + k42*qd[6]*t377 + (qd[5]*t600 + qd[4]*t597 + qd[1]*t583 + t575*qd[0]
+                                   + (t592*qd[3] + t588*qd[2]))*0.5;  // (7, 6)
   C[70] = (t598*qd[4] + qd[5]*t599)*0.5;  // (7, 7)
   C[71] = (t601*t594 + t107*t443)*0.5;  // (7, 8)
   C[72] = 0.0;  // (8, 0)
@@ -1537,7 +1540,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   C[76] = t602*t409 + t525;  // (8, 4)
   C[77] = t603;  // (8, 5)
   C[78] = t603;  // (8, 6)
-  C[79] = t601*t523*0.5 + t602*t443;  // (8, 7)
+  C[79] = t601*0.5*t523 + t602*t443;  // (8, 7)
   C[80] = 0.0;  // (8, 8)
 }
 

@@ -136,7 +136,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t108 = t76*s_wrist_2 + c_wrist_2*t71;
   const double t109 = t107*t108;
   const double t110 = -t109;
-  const double t111 = t84 + t85 + qdd[7];
+  const double t111 = t84 + (t85 + qdd[7]);
   const double t112 = -t111;
   const double t113 = t110 + t112;
   const double t114 = t113*s_wrist_2;
@@ -164,7 +164,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t136 = t111 + t110;
   const double t137 = c_wrist_2*t136;
   const double t138 = -t135 + t137;
-  const double t139 = s_wrist_2*t74 - c_wrist_2*t92 + t107*qd[7];
+  const double t139 = s_wrist_2*t74 + t107*qd[7] - c_wrist_2*t92;
   const double t140 = t107*t116;
   const double t141 = -t140;
   const double t142 = -t139 + t141;
@@ -189,7 +189,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t161 = t158*s_wrist_3;
   const double t162 = t154*c_wrist_3 + t161;
   const double t163 = c_wrist_2*t162;
-  const double t164 = t139*s_wrist_3 - qd[8]*t156 + t111*c_wrist_3;
+  const double t164 = t139*s_wrist_3 + (t111*c_wrist_3 - qd[8]*t156);
   const double t165 = t150*t156;
   const double t166 = -t164 + t165;
   const double t167 = s_wrist_2*t166;
@@ -208,7 +208,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t180 = -t157;
   const double t181 = t155 + t180;
   const double t182 = t179*s_wrist_3 + t181*c_wrist_3;
-  const double t183 = qd[8]*t152 - t139*c_wrist_3 + t111*s_wrist_3;
+  const double t183 = qd[8]*t152 + t111*s_wrist_3 - t139*c_wrist_3;
   const double t184 = t150*t152;
   const double t185 = t183 + t184;
   const double t186 = t182*s_wrist_2 + t185*c_wrist_2;
@@ -226,7 +226,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t198 = -qdd[0]*s_base_yaw;
   const double t199 = qdd[0]*c_base_yaw;
   const double t200 = qdd[1]*s_base_yaw;
-  const double t201 = -k0*t0 + t199 + t200;
+  const double t201 = t199 - k0*t0 + t200;
   const double t202 = s_shoulder_pan*t201;
   const double t203 = k0*qdd[2] + t197 + t198;
   const double t204 = c_shoulder_pan*t203;
@@ -285,12 +285,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t257 = c_wrist_1*t93 - t236;
   const double t258 = t238 + s_wrist_1*t93;
   const double t259 = c_shoulder_lift*(-t257*s_elbow - t258*c_elbow) + (t258*s_elbow - t257*c_elbow)*s_shoulder_lift;
-  const double t260 = -t204 + t219*k2 - k1*t26 + t202 + t24*k1;
+  const double t260 = t24*k1 - t204 + (t202 - k1*t26) + t219*k2;
   const double t261 = c_wrist_1*t260;
   const double t262 = t261 - t89*k2;
   const double t263 = t260*s_wrist_1;
   const double t264 = (t262*s_elbow + t263*c_elbow)*s_shoulder_lift;
-  const double t265 = c_shoulder_lift*(t263*s_elbow - t262*c_elbow + k1*t89);
+  const double t265 = c_shoulder_lift*(t263*s_elbow + k1*t89 - t262*c_elbow);
   const double t266 = -t263 - t94*k2;
   const double t267 = c_shoulder_lift*(t261*s_elbow + k1*t94 - t266*c_elbow);
   const double t268 = s_shoulder_lift*(t261*c_elbow + t266*s_elbow);
@@ -323,7 +323,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t295 = -t111*s_wrist_1 + c_wrist_1*t294;
   const double t296 = t111*c_wrist_1 + t294*s_wrist_1;
   const double t297 = c_shoulder_lift*(-t295*s_elbow - t296*c_elbow) + s_shoulder_lift*(-t295*c_elbow + t296*s_elbow);
-  const double t298 = -t219*k2 + t228 + k3*(t71*t71 + t70*t70) + t205;
+  const double t298 = t228 + t205 - t219*k2 + k3*(t71*t71 + t70*t70);
   const double t299 = c_wrist_2*t298;
   const double t300 = -k3*t76;
   const double t301 = t206*c_shoulder_lift;
@@ -331,15 +331,15 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t303 = t302*c_elbow;
   const double t304 = t206*s_shoulder_lift;
   const double t305 = c_shoulder_lift*k4;
-  const double t306 = t304 - k1*(c_shoulder_lift*s_shoulder_lift*t5 + qdd[4]) + t305;
+  const double t306 = t304 + (t305 - k1*(c_shoulder_lift*t5*s_shoulder_lift + qdd[4]));
   const double t307 = t306*s_elbow;
   const double t308 = t303 + k2*(t41*t41 + t46*t46) + t307;
   const double t309 = c_wrist_1*t308;
   const double t310 = t302*s_elbow;
   const double t311 = -c_elbow*t306;
-  const double t312 = t310 + t311 - t46*t38*k2 + k2*t44;
+  const double t312 = t310 + (k2*t44 - t46*k2*t38) + t311;
   const double t313 = -t312*s_wrist_1;
-  const double t314 = t300*t71 + t309 + t313 + k3*t86;
+  const double t314 = t300*t71 + k3*t86 + t309 + t313;
   const double t315 = -t314*s_wrist_2;
   const double t316 = -(t299 + t315);
   const double t317 = -k3*(t114 - t119) + t316;
@@ -352,17 +352,17 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t324 = -t317*s_wrist_1 + t323*c_wrist_1;
   const double t325 = t317*c_wrist_1 - t130*k2 + t323*s_wrist_1;
   const double t326 = s_shoulder_lift*(-t324*c_elbow + t325*s_elbow);
-  const double t327 = c_shoulder_lift*(-t325*c_elbow + k1*t130 - t324*s_elbow);
+  const double t327 = c_shoulder_lift*(k1*t130 - t324*s_elbow - t325*c_elbow);
   const double t328 = s_wrist_2*t298;
   const double t329 = t314*c_wrist_2;
   const double t330 = t328 + t329;
   const double t331 = -k3*(t135 - t137) + t330;
   const double t332 = c_wrist_2*t321;
   const double t333 = t332 + k3*t142;
-  const double t334 = -t147*k2 + c_wrist_1*t331 + t333*s_wrist_1;
+  const double t334 = c_wrist_1*t331 - t147*k2 + t333*s_wrist_1;
   const double t335 = t333*c_wrist_1 - t331*s_wrist_1;
   const double t336 = s_shoulder_lift*(t334*s_elbow - t335*c_elbow);
-  const double t337 = c_shoulder_lift*(-t334*c_elbow - t335*s_elbow + k1*t147);
+  const double t337 = c_shoulder_lift*(k1*t147 - t335*s_elbow - t334*c_elbow);
   const double t338 = c_wrist_3*t165;
   const double t339 = t338 + t183*s_wrist_3;
   const double t340 = t165*s_wrist_3;
@@ -401,28 +401,28 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t373 = c_wrist_1*t371 - t372*s_wrist_1;
   const double t374 = t371*s_wrist_1 + c_wrist_1*t372;
   const double t375 = c_shoulder_lift*(-t373*s_elbow - t374*c_elbow) + (t374*s_elbow - c_elbow*t373)*s_shoulder_lift;
-  const double t376 = t318 + t320 + (t107*t107 + t108*t108)*k5;
-  const double t377 = -t329 - t328 + t287*k5;
+  const double t376 = t318 + (t107*t107 + t108*t108)*k5 + t320;
+  const double t377 = t287*k5 - t328 - t329;
   const double t378 = -c_wrist_3*t376 + t377*s_wrist_3;
   const double t379 = k5*t162 + t378;
-  const double t380 = t299 + t315 + k5*t139 - t107*k5*t116;
+  const double t380 = t299 - t107*(k5*t116) + k5*t139 + t315;
   const double t381 = s_wrist_3*t380;
   const double t382 = k5*t166 - t381;
-  const double t383 = -s_wrist_2*t379 + k3*t160 - c_wrist_2*t382;
+  const double t383 = k3*t160 - c_wrist_2*t382 - s_wrist_2*t379;
   const double t384 = -c_wrist_3*t380;
   const double t385 = t384 - k3*(-t163 + t167);
   const double t386 = c_wrist_1*t383 - t385*s_wrist_1;
-  const double t387 = -t173*k2 + s_wrist_1*t383 + t385*c_wrist_1;
+  const double t387 = t385*c_wrist_1 - t173*k2 + s_wrist_1*t383;
   const double t388 = (-t386*c_elbow + t387*s_elbow)*s_shoulder_lift;
   const double t389 = (t173*k1 - t386*s_elbow - t387*c_elbow)*c_shoulder_lift;
   const double t390 = s_wrist_3*t376 + t377*c_wrist_3;
   const double t391 = t390 + t182*k5;
   const double t392 = t185*k5 + t384;
-  const double t393 = -s_wrist_2*t391 + k3*t190 - c_wrist_2*t392;
+  const double t393 = k3*t190 - c_wrist_2*t392 - s_wrist_2*t391;
   const double t394 = -k3*(-t187 + t188) + t381;
   const double t395 = c_wrist_1*t393 - t394*s_wrist_1;
-  const double t396 = s_wrist_1*t393 - t186*k2 + c_wrist_1*t394;
-  const double t397 = (-t395*s_elbow + t186*k1 - t396*c_elbow)*c_shoulder_lift;
+  const double t396 = s_wrist_1*t393 + (c_wrist_1*t394 - t186*k2);
+  const double t397 = (t186*k1 - t395*s_elbow - t396*c_elbow)*c_shoulder_lift;
   const double t398 = s_shoulder_lift*(-t395*c_elbow + t396*s_elbow);
   const double t399 = t223 + t58;
   const double t400 = t64 + t63;
@@ -560,29 +560,29 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[101] = t222;  // (2, 15)
   Y[102] = t226;  // (2, 16)
   Y[103] = t227;  // (2, 17)
-  Y[104] = t231 + t56*k0 + t233;  // (2, 18)
-  Y[105] = k0*t66 + t234 + t235;  // (2, 19)
+  Y[104] = t231 + t233 + t56*k0;  // (2, 18)
+  Y[105] = k0*t66 + (t234 + t235);  // (2, 19)
   Y[106] = t240;  // (2, 20)
   Y[107] = t244;  // (2, 21)
   Y[108] = t250;  // (2, 22)
   Y[109] = t256;  // (2, 23)
   Y[110] = t259;  // (2, 24)
-  Y[111] = t90*k0 + t264 + t265;  // (2, 25)
-  Y[112] = t104*k0 + t267 + t268;  // (2, 26)
+  Y[111] = t90*k0 + (t264 + t265);  // (2, 25)
+  Y[112] = t104*k0 + (t267 + t268);  // (2, 26)
   Y[113] = t273;  // (2, 27)
   Y[114] = t278;  // (2, 28)
   Y[115] = t286;  // (2, 29)
   Y[116] = t293;  // (2, 30)
   Y[117] = t297;  // (2, 31)
   Y[118] = t326 + t131*k0 + t327;  // (2, 32)
-  Y[119] = t336 + t337 + t149*k0;  // (2, 33)
+  Y[119] = t336 + t149*k0 + t337;  // (2, 33)
   Y[120] = t345;  // (2, 34)
   Y[121] = t352;  // (2, 35)
   Y[122] = t360;  // (2, 36)
   Y[123] = t369;  // (2, 37)
   Y[124] = t375;  // (2, 38)
   Y[125] = t174*k0 + t388 + t389;  // (2, 39)
-  Y[126] = t397 + t398 + k0*t195;  // (2, 40)
+  Y[126] = t397 + (t398 + k0*t195);  // (2, 40)
   Y[127] = 0.0;  // (2, 41)
   Y[128] = 0.0;  // (2, 42)
   Y[129] = 0.0;  // (3, 0)
@@ -626,14 +626,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[167] = t375;  // (3, 38)
   Y[168] = t388 + t389;  // (3, 39)
   Y[169] = t397 + t398;  // (3, 40)
-  Y[170] = 0.0;  // (3, 41)
-  Y[171] = 0.0;  // (3, 42)
-  Y[172] = 0.0;  // (4, 0)
-  Y[173] = 0.0;  // (4, 1)
-  Y[174] = 0.0;  // (4, 2)
-  Y[175] = 0.0;  // (4, 3)
-  Y[176] = 0.0;  // (4, 4)
-  Y[177] = 0.0;  // (4, 5)
+  for (int i = 170; i <= 177; ++i) Y[i] = 0.0;  // (3, 41) to (4, 5): zero
   Y[178] = t21;  // (4, 6)
   Y[179] = t30 + t18;  // (4, 7)
   Y[180] = t34 + t33;  // (4, 8)
@@ -661,29 +654,15 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[202] = t415;  // (4, 30)
   Y[203] = t416;  // (4, 31)
   Y[204] = t417 + t332 - t128*k1;  // (4, 32)
-  Y[205] = -k1*t145 + t418 + t419;  // (4, 33)
+  Y[205] = t418 + t419 - k1*t145;  // (4, 33)
   Y[206] = t420;  // (4, 34)
   Y[207] = t421;  // (4, 35)
   Y[208] = t422;  // (4, 36)
   Y[209] = t423;  // (4, 37)
   Y[210] = t424;  // (4, 38)
-  Y[211] = t425 - k1*t171 + t427;  // (4, 39)
+  Y[211] = t425 + t427 - k1*t171;  // (4, 39)
   Y[212] = t429 + t430 - k1*t193;  // (4, 40)
-  Y[213] = 0.0;  // (4, 41)
-  Y[214] = 0.0;  // (4, 42)
-  Y[215] = 0.0;  // (5, 0)
-  Y[216] = 0.0;  // (5, 1)
-  Y[217] = 0.0;  // (5, 2)
-  Y[218] = 0.0;  // (5, 3)
-  Y[219] = 0.0;  // (5, 4)
-  Y[220] = 0.0;  // (5, 5)
-  Y[221] = 0.0;  // (5, 6)
-  Y[222] = 0.0;  // (5, 7)
-  Y[223] = 0.0;  // (5, 8)
-  Y[224] = 0.0;  // (5, 9)
-  Y[225] = 0.0;  // (5, 10)
-  Y[226] = 0.0;  // (5, 11)
-  Y[227] = 0.0;  // (5, 12)
+  for (int i = 213; i <= 227; ++i) Y[i] = 0.0;  // (4, 41) to (5, 12): zero
   Y[228] = t47;  // (5, 13)
   Y[229] = t399;  // (5, 14)
   Y[230] = t400;  // (5, 15)
@@ -712,28 +691,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[253] = t424;  // (5, 38)
   Y[254] = t425 + t427;  // (5, 39)
   Y[255] = t429 + t430;  // (5, 40)
-  Y[256] = 0.0;  // (5, 41)
-  Y[257] = 0.0;  // (5, 42)
-  Y[258] = 0.0;  // (6, 0)
-  Y[259] = 0.0;  // (6, 1)
-  Y[260] = 0.0;  // (6, 2)
-  Y[261] = 0.0;  // (6, 3)
-  Y[262] = 0.0;  // (6, 4)
-  Y[263] = 0.0;  // (6, 5)
-  Y[264] = 0.0;  // (6, 6)
-  Y[265] = 0.0;  // (6, 7)
-  Y[266] = 0.0;  // (6, 8)
-  Y[267] = 0.0;  // (6, 9)
-  Y[268] = 0.0;  // (6, 10)
-  Y[269] = 0.0;  // (6, 11)
-  Y[270] = 0.0;  // (6, 12)
-  Y[271] = 0.0;  // (6, 13)
-  Y[272] = 0.0;  // (6, 14)
-  Y[273] = 0.0;  // (6, 15)
-  Y[274] = 0.0;  // (6, 16)
-  Y[275] = 0.0;  // (6, 17)
-  Y[276] = 0.0;  // (6, 18)
-  Y[277] = 0.0;  // (6, 19)
+  for (int i = 256; i <= 277; ++i) Y[i] = 0.0;  // (5, 41) to (6, 19): zero
   Y[278] = t72;  // (6, 20)
   Y[279] = t404;  // (6, 21)
   Y[280] = t405;  // (6, 22)
@@ -755,35 +713,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[296] = t424;  // (6, 38)
   Y[297] = t425 + t426;  // (6, 39)
   Y[298] = t428 + t430;  // (6, 40)
-  Y[299] = 0.0;  // (6, 41)
-  Y[300] = 0.0;  // (6, 42)
-  Y[301] = 0.0;  // (7, 0)
-  Y[302] = 0.0;  // (7, 1)
-  Y[303] = 0.0;  // (7, 2)
-  Y[304] = 0.0;  // (7, 3)
-  Y[305] = 0.0;  // (7, 4)
-  Y[306] = 0.0;  // (7, 5)
-  Y[307] = 0.0;  // (7, 6)
-  Y[308] = 0.0;  // (7, 7)
-  Y[309] = 0.0;  // (7, 8)
-  Y[310] = 0.0;  // (7, 9)
-  Y[311] = 0.0;  // (7, 10)
-  Y[312] = 0.0;  // (7, 11)
-  Y[313] = 0.0;  // (7, 12)
-  Y[314] = 0.0;  // (7, 13)
-  Y[315] = 0.0;  // (7, 14)
-  Y[316] = 0.0;  // (7, 15)
-  Y[317] = 0.0;  // (7, 16)
-  Y[318] = 0.0;  // (7, 17)
-  Y[319] = 0.0;  // (7, 18)
-  Y[320] = 0.0;  // (7, 19)
-  Y[321] = 0.0;  // (7, 20)
-  Y[322] = 0.0;  // (7, 21)
-  Y[323] = 0.0;  // (7, 22)
-  Y[324] = 0.0;  // (7, 23)
-  Y[325] = 0.0;  // (7, 24)
-  Y[326] = 0.0;  // (7, 25)
-  Y[327] = 0.0;  // (7, 26)
+  for (int i = 299; i <= 327; ++i) Y[i] = 0.0;  // (6, 41) to (7, 26): zero
   Y[328] = t110;  // (7, 27)
   Y[329] = t274;  // (7, 28)
   Y[330] = t279;  // (7, 29)
@@ -798,42 +728,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[339] = t372;  // (7, 38)
   Y[340] = t384;  // (7, 39)
   Y[341] = t381;  // (7, 40)
-  Y[342] = 0.0;  // (7, 41)
-  Y[343] = 0.0;  // (7, 42)
-  Y[344] = 0.0;  // (8, 0)
-  Y[345] = 0.0;  // (8, 1)
-  Y[346] = 0.0;  // (8, 2)
-  Y[347] = 0.0;  // (8, 3)
-  Y[348] = 0.0;  // (8, 4)
-  Y[349] = 0.0;  // (8, 5)
-  Y[350] = 0.0;  // (8, 6)
-  Y[351] = 0.0;  // (8, 7)
-  Y[352] = 0.0;  // (8, 8)
-  Y[353] = 0.0;  // (8, 9)
-  Y[354] = 0.0;  // (8, 10)
-  Y[355] = 0.0;  // (8, 11)
-  Y[356] = 0.0;  // (8, 12)
-  Y[357] = 0.0;  // (8, 13)
-  Y[358] = 0.0;  // (8, 14)
-  Y[359] = 0.0;  // (8, 15)
-  Y[360] = 0.0;  // (8, 16)
-  Y[361] = 0.0;  // (8, 17)
-  Y[362] = 0.0;  // (8, 18)
-  Y[363] = 0.0;  // (8, 19)
-  Y[364] = 0.0;  // (8, 20)
-  Y[365] = 0.0;  // (8, 21)
-  Y[366] = 0.0;  // (8, 22)
-  Y[367] = 0.0;  // (8, 23)
-  Y[368] = 0.0;  // (8, 24)
-  Y[369] = 0.0;  // (8, 25)
-  Y[370] = 0.0;  // (8, 26)
-  Y[371] = 0.0;  // (8, 27)
-  Y[372] = 0.0;  // (8, 28)
-  Y[373] = 0.0;  // (8, 29)
-  Y[374] = 0.0;  // (8, 30)
-  Y[375] = 0.0;  // (8, 31)
-  Y[376] = 0.0;  // (8, 32)
-  Y[377] = 0.0;  // (8, 33)
+  for (int i = 342; i <= 377; ++i) Y[i] = 0.0;  // (7, 41) to (8, 33): zero
   Y[378] = t180;  // (8, 34)
   Y[379] = -t347;  // (8, 35)
   Y[380] = -t356;  // (8, 36)
@@ -869,7 +764,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1 = t0*t0;
   const double t2 = qd[2] - qd_r[2];
   const double t3 = t2*t2;
-  const double t4 = 0.25*c_base_yaw*(-t1 + t3) - qdd_r[2]*s_base_yaw;
+  const double t4 = 0.25*(-t1 + t3)*c_base_yaw - qdd_r[2]*s_base_yaw;
   const double t5 = c_base_yaw*qdd_r[2];
   const double t6 = s_base_yaw*t1;
   const double t7 = s_base_yaw*t3;
@@ -878,13 +773,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t10 = t9*c_base_yaw;
   const double t11 = c_shoulder_pan*t8;
   const double t12 = t11*s_base_yaw;
-  const double t13 = -qd_r[3] + qd[3] + t2;
+  const double t13 = qd[3] - qd_r[3] + t2;
   const double t14 = t13*t13;
   const double t15 = s_shoulder_pan*t14;
   const double t16 = s_base_yaw*t15;
   const double t17 = c_shoulder_pan*t14;
   const double t18 = c_base_yaw*t17;
-  const double t19 = qd_r[3] + t0 + qd[3];
+  const double t19 = qd_r[3] + qd[3] + t0;
   const double t20 = t19*t19;
   const double t21 = c_shoulder_pan*t20;
   const double t22 = c_base_yaw*t21;
@@ -988,7 +883,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t120 = c_shoulder_lift*(t112 - c_elbow*t117) + s_shoulder_lift*t119;
   const double t121 = t109*t114;
   const double t122 = c_shoulder_lift*t51;
-  const double t123 = t122*s_elbow + t113*t109 + t52*c_elbow;
+  const double t123 = t122*s_elbow + t52*c_elbow + t113*t109;
   const double t124 = -t123;
   const double t125 = -t121 + t124;
   const double t126 = -t120*c_shoulder_pan + s_shoulder_pan*t125;
@@ -998,13 +893,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t130 = t97 + t129;
   const double t131 = t100 + c_elbow*t130;
   const double t132 = (t128 + t130*s_elbow)*c_shoulder_lift + s_shoulder_lift*t131;
-  const double t133 = -t95*t91 + c_elbow*t102 - t37*s_elbow;
+  const double t133 = c_elbow*t102 - t37*s_elbow - t95*t91;
   const double t134 = t91*t96;
   const double t135 = -t133 + t134;
   const double t136 = -c_shoulder_pan*t132 + s_shoulder_pan*t135;
   const double t137 = s_shoulder_pan*t132 + c_shoulder_pan*t135;
   const double t138 = t110*t114;
-  const double t139 = -t52*s_elbow + t122*c_elbow - t113*t110;
+  const double t139 = t122*c_elbow - t52*s_elbow - t113*t110;
   const double t140 = t138 - t139;
   const double t141 = t109*t109;
   const double t142 = t115 + t141;
@@ -1098,7 +993,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t230 = s_shoulder_pan*t222 - c_shoulder_pan*t229;
   const double t231 = c_shoulder_pan*t222 + s_shoulder_pan*t229;
   const double t232 = t173*t180;
-  const double t233 = -c_wrist_1*t139 + t172*t180 + t123*s_wrist_1;
+  const double t233 = t172*t180 - c_wrist_1*t139 + t123*s_wrist_1;
   const double t234 = t232 + t233;
   const double t235 = t171*t171;
   const double t236 = -t182;
@@ -1236,7 +1131,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t368 = t365*s_wrist_3;
   const double t369 = c_wrist_3*t362 + t368;
   const double t370 = c_wrist_2*t369;
-  const double t371 = c_wrist_3*t195 + s_wrist_3*t328 - t363*t359;
+  const double t371 = c_wrist_3*t195 - t363*t359 + s_wrist_3*t328;
   const double t372 = t363*t360;
   const double t373 = -t371 + t372;
   const double t374 = t373*s_wrist_2;
@@ -1260,7 +1155,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t392 = s_wrist_3*t391;
   const double t393 = c_wrist_3*t388 + t392;
   const double t394 = c_wrist_2*t393;
-  const double t395 = -t383*t389 + t175*c_wrist_3 + t321*s_wrist_3;
+  const double t395 = t175*c_wrist_3 - t383*t389 + t321*s_wrist_3;
   const double t396 = t384*t389;
   const double t397 = -t395 + t396;
   const double t398 = t397*s_wrist_2;
@@ -1319,7 +1214,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t451 = -t450;
   const double t452 = t449 + t451;
   const double t453 = t448*c_wrist_3 + s_wrist_3*t452;
-  const double t454 = -c_wrist_3*t328 + t359*t357 + t195*s_wrist_3;
+  const double t454 = t359*t357 + t195*s_wrist_3 - c_wrist_3*t328;
   const double t455 = t357*t360;
   const double t456 = t454 + t455;
   const double t457 = t453*s_wrist_2 + t456*c_wrist_2;
@@ -1354,7 +1249,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t486 = qdd_r[1]*c_base_yaw;
   const double t487 = c_base_yaw*qdd_r[0] + qdd_r[1]*s_base_yaw;
   const double t488 = s_shoulder_pan*t487;
-  const double t489 = t485 + t486 + qdd_r[2]*k0;
+  const double t489 = t485 + qdd_r[2]*k0 + t486;
   const double t490 = c_shoulder_pan*t489;
   const double t491 = -t488 + t490;
   const double t492 = -k0*t1;
@@ -1372,16 +1267,16 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t504 = -t503;
   const double t505 = s_shoulder_lift*t102;
   const double t506 = t122*s_shoulder_lift;
-  const double t507 = t77*s_shoulder_lift + 0.25*(t505 - (t50*t71 + t506) + t65*t35);
-  const double t508 = 0.25*(-((t50*t55 + t122)*c_shoulder_lift + (-t52 - t50*t54)*s_shoulder_lift)
-                            + c_shoulder_lift*(t35*t41 + t102) + (-t44*t35 - t37)*s_shoulder_lift);
-  const double t509 = t32*s_shoulder_lift*2.0 + t508;
+  const double t507 = t77*s_shoulder_lift + 0.25*(t505 + t65*t35 - (t50*t71 + t506));
+  const double t508 = 0.25*(c_shoulder_lift*(t35*t41 + t102) + (-t44*t35 - t37)*s_shoulder_lift
+                            - ((t50*t55 + t122)*c_shoulder_lift + (-t52 - t50*t54)*s_shoulder_lift));
+  const double t509 = t32*(s_shoulder_lift*2.0) + t508;
   const double t510 = t13*t71;
-  const double t511 = t31 + 0.25*(c_shoulder_lift*(-t64 + t39) - (c_shoulder_lift*(t59 - t72) + t510*s_shoulder_lift)
-                                  + t46);
-  const double t512 = (-((t57 + t60)*s_shoulder_lift - c_shoulder_lift*t56) - c_shoulder_lift*t45
-                       + s_shoulder_lift*(t42 + t40))*0.25 + t78;
-  const double t513 = 0.25*(-(t506 - t52*c_shoulder_lift) + t505 - t37*c_shoulder_lift);
+  const double t511 = t31 + 0.25*(c_shoulder_lift*(-t64 + t39) + t46
+                                  - (c_shoulder_lift*(t59 - t72) + t510*s_shoulder_lift));
+  const double t512 = (s_shoulder_lift*(t42 + t40) - c_shoulder_lift*t45
+                       - ((t57 + t60)*s_shoulder_lift - c_shoulder_lift*t56))*0.25 + t78;
+  const double t513 = 0.25*(t505 - t37*c_shoulder_lift - (t506 - t52*c_shoulder_lift));
   const double t514 = t491*c_shoulder_lift;
   const double t515 = -c_shoulder_lift*t493;
   const double t516 = c_shoulder_lift*t497;
@@ -1393,14 +1288,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t522 = t121*s_elbow;
   const double t523 = t105*s_elbow;
   const double t524 = c_elbow*t105;
-  const double t525 = -(c_shoulder_lift*(t139*s_elbow + t521) + s_shoulder_lift*(c_elbow*t139 - t522))
-      + (c_elbow*t133 - t523)*s_shoulder_lift + (t524 + s_elbow*t133)*c_shoulder_lift;
+  const double t525 = (c_elbow*t133 - t523)*s_shoulder_lift + (t524 + s_elbow*t133)*c_shoulder_lift
+      - (c_shoulder_lift*(t139*s_elbow + t521) + s_shoulder_lift*(c_elbow*t139 - t522));
   const double t526 = 0.25*t525 + t150*t88;
   const double t527 = t103 + t105;
   const double t528 = t123 + t121;
-  const double t529 = s_shoulder_lift*(-c_elbow*t527 + t135*s_elbow)
-      - ((-t528*s_elbow - t140*c_elbow)*c_shoulder_lift + (t140*s_elbow - t528*c_elbow)*s_shoulder_lift)
-      + c_shoulder_lift*(-t135*c_elbow - t527*s_elbow);
+  const double t529 = s_shoulder_lift*(-c_elbow*t527 + t135*s_elbow) + c_shoulder_lift*(-t135*c_elbow - t527*s_elbow)
+      - ((-t528*s_elbow - t140*c_elbow)*c_shoulder_lift + (t140*s_elbow - t528*c_elbow)*s_shoulder_lift);
   const double t530 = c_shoulder_lift*(-t81*s_elbow + t150*c_elbow) + (-t150*s_elbow - t81*c_elbow)*s_shoulder_lift
       + 0.25*t529;
   const double t531 = t129 - t97;
@@ -1414,12 +1308,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t538 = t115 + t537;
   const double t539 = -t94;
   const double t540 = t539 + t97;
-  const double t541 = -(c_shoulder_lift*(t118 - t538*s_elbow) + (t533 - t538*c_elbow)*s_shoulder_lift)
-      + c_shoulder_lift*(t93 - t540*s_elbow) + (-t540*c_elbow + t532)*s_shoulder_lift;
-  const double t542 = -t151 + 0.25*t541 + t152;
-  const double t543 = (-t134*s_elbow - t524)*c_shoulder_lift
-      - (s_shoulder_lift*(-t138*c_elbow + t522) + (-t138*s_elbow - t521)*c_shoulder_lift)
-      + (t523 - t134*c_elbow)*s_shoulder_lift;
+  const double t541 = c_shoulder_lift*(t93 - t540*s_elbow) + (-t540*c_elbow + t532)*s_shoulder_lift
+      - (c_shoulder_lift*(t118 - t538*s_elbow) + (t533 - t538*c_elbow)*s_shoulder_lift);
+  const double t542 = t152 - t151 + 0.25*t541;
+  const double t543 = (-t134*s_elbow - t524)*c_shoulder_lift + (t523 - t134*c_elbow)*s_shoulder_lift
+      - (s_shoulder_lift*(-t138*c_elbow + t522) + (-t138*s_elbow - t521)*c_shoulder_lift);
   const double t544 = 0.25*t543;
   const double t545 = k1*t32;
   const double t546 = t491 + t545;
@@ -1465,8 +1358,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t584 = t582*c_wrist_1 - t234*s_wrist_1;
   const double t585 = s_shoulder_lift*(t580*s_elbow - c_elbow*t581) + (-s_elbow*t581 - c_elbow*t580)*c_shoulder_lift
       - ((-t583*c_elbow - t584*s_elbow)*c_shoulder_lift + (t583*s_elbow - t584*c_elbow)*s_shoulder_lift);
-  const double t586 = (-t577*c_elbow + t578*s_elbow)*s_shoulder_lift + 0.25*t585
-      + c_shoulder_lift*(-t577*s_elbow - t578*c_elbow);
+  const double t586 = (-t577*c_elbow + t578*s_elbow)*s_shoulder_lift + c_shoulder_lift*(-t577*s_elbow - t578*c_elbow)
+      + 0.25*t585;
   const double t587 = t163 - t162;
   const double t588 = t223 + t224;
   const double t589 = t209 + t588*c_wrist_1;
@@ -1476,7 +1369,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t593 = t185 + t591*c_wrist_1;
   const double t594 = s_shoulder_lift*(t589*s_elbow - t590*c_elbow) + c_shoulder_lift*(-t589*c_elbow - t590*s_elbow)
       - ((-c_elbow*t592 + t593*s_elbow)*s_shoulder_lift + (-t593*c_elbow - t592*s_elbow)*c_shoulder_lift);
-  const double t595 = t587*s_shoulder_lift + 0.25*t594 + c_shoulder_lift*t215;
+  const double t595 = t587*s_shoulder_lift + c_shoulder_lift*t215 + 0.25*t594;
   const double t596 = -t204;
   const double t597 = t200 + t596;
   const double t598 = -t207 + t597*s_wrist_1;
@@ -1487,21 +1380,21 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t603 = t185 + t601*c_wrist_1;
   const double t604 = c_shoulder_lift*(-c_elbow*t598 - t599*s_elbow) + s_shoulder_lift*(-t599*c_elbow + t598*s_elbow)
       - (c_shoulder_lift*(-t602*c_elbow - t603*s_elbow) + (t602*s_elbow - t603*c_elbow)*s_shoulder_lift);
-  const double t605 = 0.25*t604 + t587*c_shoulder_lift + t161*s_shoulder_lift;
+  const double t605 = 0.25*t604 + (t587*c_shoulder_lift + t161*s_shoulder_lift);
   const double t606 = -t573 + t232*c_wrist_1;
   const double t607 = t571 + t232*s_wrist_1;
   const double t608 = c_wrist_1*t221 - t569;
   const double t609 = t221*s_wrist_1 + t567;
-  const double t610 = -(c_shoulder_lift*(-t606*s_elbow - t607*c_elbow) + s_shoulder_lift*(-t606*c_elbow + t607*s_elbow))
-      + (-t608*c_elbow + t609*s_elbow)*s_shoulder_lift + (-c_elbow*t609 - t608*s_elbow)*c_shoulder_lift;
+  const double t610 = (-t608*c_elbow + t609*s_elbow)*s_shoulder_lift + (-c_elbow*t609 - t608*s_elbow)*c_shoulder_lift
+      - (c_shoulder_lift*(-t606*s_elbow - t607*c_elbow) + s_shoulder_lift*(-t606*c_elbow + t607*s_elbow));
   const double t611 = 0.25*t610;
-  const double t612 = -k1*t32 - t490 + t81*k3 + t488;
+  const double t612 = t488 - k1*t32 - t490 + t81*k3;
   const double t613 = t612*c_wrist_1;
   const double t614 = k3*t168 + t613;
   const double t615 = t612*s_wrist_1;
-  const double t616 = (-t614*c_elbow + t615*s_elbow - k1*t168)*c_shoulder_lift
+  const double t616 = (t615*s_elbow - k1*t168 - t614*c_elbow)*c_shoulder_lift
       + (t614*s_elbow + t615*c_elbow)*s_shoulder_lift;
-  const double t617 = k4*t52 + t528*k3 + t497;
+  const double t617 = k4*t52 + t497 + t528*k3;
   const double t618 = t617*s_wrist_1;
   const double t619 = t617*c_wrist_1;
   const double t620 = t619 - t177*k3;
@@ -1512,15 +1405,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t625 = t623*c_wrist_1;
   const double t626 = -t199*k3 + t625;
   const double t627 = (t624*c_elbow + t626*s_elbow)*s_shoulder_lift
-      + (-t626*c_elbow + k1*t199 + t624*s_elbow)*c_shoulder_lift;
+      + (k1*t199 + t624*s_elbow - t626*c_elbow)*c_shoulder_lift;
   const double t628 = -t615 - t217*k3;
   const double t629 = (t613*c_elbow + t628*s_elbow)*s_shoulder_lift
       + (k1*t217 + t613*s_elbow - c_elbow*t628)*c_shoulder_lift;
   const double t630 = -t234*k3 - t618;
-  const double t631 = (t619*s_elbow - t630*c_elbow + k1*t234)*c_shoulder_lift;
+  const double t631 = (t619*s_elbow + k1*t234 - t630*c_elbow)*c_shoulder_lift;
   const double t632 = s_shoulder_lift*(c_elbow*t619 + t630*s_elbow);
   const double t633 = -t624 - t222*k3;
-  const double t634 = c_shoulder_lift*(t625*s_elbow - t633*c_elbow + k1*t222)
+  const double t634 = c_shoulder_lift*(t625*s_elbow + k1*t222 - t633*c_elbow)
       + (t633*s_elbow + t625*c_elbow)*s_shoulder_lift;
   const double t635 = t346*c_wrist_2;
   const double t636 = t635*c_wrist_1;
@@ -1533,10 +1426,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t643 = -c_wrist_2*t328 + t642;
   const double t644 = t643*s_wrist_1 - t275*c_wrist_1;
   const double t645 = t643*c_wrist_1 + t275*s_wrist_1;
-  const double t646 = -((t640*s_elbow - t641*c_elbow)*s_shoulder_lift + (-t641*s_elbow - t640*c_elbow)*c_shoulder_lift)
-      + c_shoulder_lift*(-t644*c_elbow - t645*s_elbow) + (t644*s_elbow - t645*c_elbow)*s_shoulder_lift;
-  const double t647 = s_shoulder_lift*(t636*c_elbow - t637*s_elbow) + 0.25*t646
-      + (t636*s_elbow + t637*c_elbow)*c_shoulder_lift;
+  const double t646 = c_shoulder_lift*(-t644*c_elbow - t645*s_elbow) + (t644*s_elbow - t645*c_elbow)*s_shoulder_lift
+      - ((t640*s_elbow - t641*c_elbow)*s_shoulder_lift + (-t641*s_elbow - t640*c_elbow)*c_shoulder_lift);
+  const double t647 = s_shoulder_lift*(t636*c_elbow - t637*s_elbow) + (t636*s_elbow + t637*c_elbow)*c_shoulder_lift
+      + 0.25*t646;
   const double t648 = -t301 + t312;
   const double t649 = -t322*s_wrist_2 - c_wrist_2*t292;
   const double t650 = c_wrist_1*t648 + t649*s_wrist_1;
@@ -1545,14 +1438,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t653 = -t331*s_wrist_2 - c_wrist_2*t267;
   const double t654 = -t652*s_wrist_1 + c_wrist_1*t653;
   const double t655 = t653*s_wrist_1 + t652*c_wrist_1;
-  const double t656 = -(s_shoulder_lift*(t650*s_elbow - t651*c_elbow) + c_shoulder_lift*(-t650*c_elbow - t651*s_elbow))
-      + (-t654*c_elbow + t655*s_elbow)*s_shoulder_lift + (-t654*s_elbow - t655*c_elbow)*c_shoulder_lift;
+  const double t656 = (-t654*c_elbow + t655*s_elbow)*s_shoulder_lift + (-t654*s_elbow - t655*c_elbow)*c_shoulder_lift
+      - (s_shoulder_lift*(t650*s_elbow - t651*c_elbow) + c_shoulder_lift*(-t650*c_elbow - t651*s_elbow));
   const double t657 = t346*s_wrist_2;
   const double t658 = -c_wrist_2*t249 + t657;
   const double t659 = c_wrist_1*t658;
   const double t660 = t658*s_wrist_1;
-  const double t661 = 0.25*t656 + c_shoulder_lift*(-t659*s_elbow - c_elbow*t660)
-      + (t660*s_elbow - t659*c_elbow)*s_shoulder_lift;
+  const double t661 = 0.25*t656 + (c_shoulder_lift*(-t659*s_elbow - c_elbow*t660)
+                                   + (t660*s_elbow - t659*c_elbow)*s_shoulder_lift);
   const double t662 = t347 - t348;
   const double t663 = t350 - t351;
   const double t664 = t275 + t195;
@@ -1571,8 +1464,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t677 = t675*s_wrist_1 + c_wrist_1*t671;
   const double t678 = (-t669*c_elbow + t670*s_elbow)*s_shoulder_lift + c_shoulder_lift*(-t669*s_elbow - t670*c_elbow)
       - (s_shoulder_lift*(-t676*c_elbow + s_elbow*t677) + (-t676*s_elbow - c_elbow*t677)*c_shoulder_lift);
-  const double t679 = (t662*s_elbow - t663*c_elbow)*s_shoulder_lift + 0.25*t678
-      + (-t662*c_elbow - t663*s_elbow)*c_shoulder_lift;
+  const double t679 = (t662*s_elbow - t663*c_elbow)*s_shoulder_lift + (-t662*c_elbow - t663*s_elbow)*c_shoulder_lift
+      + 0.25*t678;
   const double t680 = t263 + t266;
   const double t681 = t196 + t275;
   const double t682 = t272 + t665;
@@ -1589,8 +1482,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
       - (s_shoulder_lift*(-t690*c_elbow + t691*s_elbow) + c_shoulder_lift*(-t691*c_elbow - t690*s_elbow));
   const double t693 = t246 - t250;
   const double t694 = t252 + t253;
-  const double t695 = 0.25*t692 + (-c_elbow*t693 + t694*s_elbow)*s_shoulder_lift
-      + (-t693*s_elbow - t694*c_elbow)*c_shoulder_lift;
+  const double t695 = 0.25*t692 + ((-c_elbow*t693 + t694*s_elbow)*s_shoulder_lift
+                                   + (-t693*s_elbow - t694*c_elbow)*c_shoulder_lift);
   const double t696 = t244*s_wrist_1;
   const double t697 = c_wrist_1*t244;
   const double t698 = -c_wrist_2*t329 - t642;
@@ -1599,16 +1492,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t701 = -c_wrist_2*t319 - t638;
   const double t702 = t175*c_wrist_1 + t701*s_wrist_1;
   const double t703 = c_wrist_1*t701 - t175*s_wrist_1;
-  const double t704 = (-t699*c_elbow + t700*s_elbow)*s_shoulder_lift
-      - (s_shoulder_lift*(t702*s_elbow - c_elbow*t703) + (-t702*c_elbow - t703*s_elbow)*c_shoulder_lift)
-      + (-t700*c_elbow - t699*s_elbow)*c_shoulder_lift;
+  const double t704 = (-t699*c_elbow + t700*s_elbow)*s_shoulder_lift + (-t700*c_elbow - t699*s_elbow)*c_shoulder_lift
+      - (s_shoulder_lift*(t702*s_elbow - c_elbow*t703) + (-t702*c_elbow - t703*s_elbow)*c_shoulder_lift);
   const double t705 = (c_elbow*t696 + t697*s_elbow)*s_shoulder_lift + (-t697*c_elbow + t696*s_elbow)*c_shoulder_lift
       + 0.25*t704;
-  const double t706 = t491 + t545 - t81*k3;
+  const double t706 = t491 + (t545 - t81*k3);
   const double t707 = t706*c_wrist_2;
   const double t708 = s_shoulder_lift*t503;
   const double t709 = c_shoulder_lift*k5;
-  const double t710 = -k1*qdd_r[4] + t708 + t709;
+  const double t710 = t709 - k1*qdd_r[4] + t708;
   const double t711 = -t710*c_elbow;
   const double t712 = c_shoulder_lift*t503;
   const double t713 = s_shoulder_lift*k5;
@@ -1618,7 +1510,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t717 = -t716*s_wrist_1;
   const double t718 = t710*s_elbow + t714*c_elbow;
   const double t719 = t718*c_wrist_1;
-  const double t720 = t717 + k6*t168 + t719;
+  const double t720 = t717 + (k6*t168 + t719);
   const double t721 = -s_wrist_2*t720;
   const double t722 = -(t707 + t721);
   const double t723 = t722 + k6*t245;
@@ -1628,9 +1520,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t727 = s_wrist_2*t726;
   const double t728 = k6*t249 + t727;
   const double t729 = -t723*s_wrist_1 + c_wrist_1*t728;
-  const double t730 = c_wrist_1*t723 + t728*s_wrist_1 + k3*t257;
+  const double t730 = c_wrist_1*t723 + (t728*s_wrist_1 + k3*t257);
   const double t731 = (-t729*c_elbow + t730*s_elbow)*s_shoulder_lift
-      + (-t729*s_elbow - k1*t257 - t730*c_elbow)*c_shoulder_lift;
+      - (t729*s_elbow + k1*t257 + t730*c_elbow)*c_shoulder_lift;
   const double t732 = -k6*t173;
   const double t733 = -k1*(c_shoulder_lift*s_shoulder_lift);
   const double t734 = t709 + t499*s_shoulder_lift;
@@ -1638,16 +1530,16 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t736 = -t735*c_elbow;
   const double t737 = t499*c_shoulder_lift;
   const double t738 = c_shoulder_lift*c_shoulder_lift;
-  const double t739 = -t737 + (t50*t50 + t14*t738)*k1 + t713;
+  const double t739 = t713 - t737 + (t50*t50 + t14*t738)*k1;
   const double t740 = t739*s_elbow;
-  const double t741 = -t109*t110*k3 + t736 + t740;
+  const double t741 = t736 - t109*k3*t110 + t740;
   const double t742 = -t741*s_wrist_1;
   const double t743 = c_elbow*t739;
   const double t744 = t735*s_elbow;
-  const double t745 = k3*(t110*t110 + t114*t114) + t743 + t744;
+  const double t745 = k3*(t110*t110 + t114*t114) + t744 + t743;
   const double t746 = t745*c_wrist_1;
   const double t747 = t171*t732 + t742 + t746 + k6*t175;
-  const double t748 = -t528*k3 + t555 + t498 + k6*(t180*t180 + t171*t171);
+  const double t748 = t555 + t498 - t528*k3 + k6*(t180*t180 + t171*t171);
   const double t749 = -t747*s_wrist_2 + t748*c_wrist_2;
   const double t750 = -k6*(t299 - t303) - t749;
   const double t751 = t741*c_wrist_1;
@@ -1658,20 +1550,20 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t756 = t755 + k6*t292;
   const double t757 = -t750*s_wrist_1 + c_wrist_1*t756;
   const double t758 = t756*s_wrist_1 - t309*k3 + c_wrist_1*t750;
-  const double t759 = c_shoulder_lift*(-t757*s_elbow + k1*t309 - t758*c_elbow);
+  const double t759 = c_shoulder_lift*(k1*t309 - t757*s_elbow - t758*c_elbow);
   const double t760 = (t758*s_elbow - c_elbow*t757)*s_shoulder_lift;
   const double t761 = k6*t220;
   const double t762 = t501*s_shoulder_lift;
   const double t763 = t709 + t762 + t20*t733;
   const double t764 = t763*s_elbow;
   const double t765 = t501*c_shoulder_lift;
-  const double t766 = -t765 + t713 + k1*(t20*t738 + t35*t35);
+  const double t766 = t713 - t765 + k1*(t20*t738 + t35*t35);
   const double t767 = t766*c_elbow;
   const double t768 = t764 + t767 + k3*(t96*t96 + t91*t91);
   const double t769 = t768*s_wrist_1;
   const double t770 = -t763*c_elbow;
   const double t771 = t766*s_elbow;
-  const double t772 = t770 - t89*t91*k3 + t771;
+  const double t772 = t770 - t89*k3*t91 + t771;
   const double t773 = t772*c_wrist_1;
   const double t774 = -k6*t197;
   const double t775 = t769 + (t773 + t203*t774);
@@ -1680,23 +1572,23 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t778 = t777 + k6*t267;
   const double t779 = -t772*s_wrist_1;
   const double t780 = c_wrist_1*t768;
-  const double t781 = t779 + k6*t195 + t774*t194 + t780;
+  const double t781 = t779 + t774*t194 + k6*t195 + t780;
   const double t782 = -t781*s_wrist_2;
-  const double t783 = t494 + k6*(t203*t203 + t194*t194) + t550 - t527*k3;
+  const double t783 = t494 + t550 - t527*k3 + k6*(t203*t203 + t194*t194);
   const double t784 = t783*c_wrist_2;
   const double t785 = -(t782 + t784);
   const double t786 = -k6*(-t274 + t278) + t785;
   const double t787 = t778*c_wrist_1 - t786*s_wrist_1;
-  const double t788 = t786*c_wrist_1 - t284*k3 + t778*s_wrist_1;
+  const double t788 = t786*c_wrist_1 + (t778*s_wrist_1 - t284*k3);
   const double t789 = s_shoulder_lift*(-t787*c_elbow + s_elbow*t788)
-      + (-t787*s_elbow - c_elbow*t788 + k1*t284)*c_shoulder_lift;
+      + (k1*t284 - t787*s_elbow - c_elbow*t788)*c_shoulder_lift;
   const double t790 = t781*c_wrist_2;
   const double t791 = t783*s_wrist_2;
   const double t792 = t790 + t791;
   const double t793 = t792 - k6*(t334 - t336);
   const double t794 = t776*c_wrist_2;
   const double t795 = k6*t331 + t794;
-  const double t796 = t793*c_wrist_1 + t795*s_wrist_1 - t342*k3;
+  const double t796 = t793*c_wrist_1 + (t795*s_wrist_1 - t342*k3);
   const double t797 = -t793*s_wrist_1 + t795*c_wrist_1;
   const double t798 = c_shoulder_lift*(k1*t342 - t796*c_elbow - t797*s_elbow)
       + (t796*s_elbow - t797*c_elbow)*s_shoulder_lift;
@@ -1706,9 +1598,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t802 = -k6*(-t316 + t317) + t801;
   const double t803 = c_wrist_2*t754;
   const double t804 = t322*k6 + t803;
-  const double t805 = t802*c_wrist_1 + t804*s_wrist_1 - t315*k3;
+  const double t805 = t802*c_wrist_1 - t315*k3 + t804*s_wrist_1;
   const double t806 = c_wrist_1*t804 - t802*s_wrist_1;
-  const double t807 = (-t805*c_elbow - t806*s_elbow + k1*t315)*c_shoulder_lift;
+  const double t807 = (k1*t315 - t806*s_elbow - t805*c_elbow)*c_shoulder_lift;
   const double t808 = (-t806*c_elbow + t805*s_elbow)*s_shoulder_lift;
   const double t809 = c_wrist_2*t726;
   const double t810 = t809 - k6*t346;
@@ -1716,10 +1608,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t812 = t706*s_wrist_2;
   const double t813 = t811 + t812;
   const double t814 = k6*t257 + t813;
-  const double t815 = t810*s_wrist_1 + t814*c_wrist_1 - t245*k3;
+  const double t815 = t810*s_wrist_1 - t245*k3 + t814*c_wrist_1;
   const double t816 = -t814*s_wrist_1 + t810*c_wrist_1;
   const double t817 = s_shoulder_lift*(t815*s_elbow - t816*c_elbow)
-      + c_shoulder_lift*(-t816*s_elbow + k1*t245 - t815*c_elbow);
+      + c_shoulder_lift*(k1*t245 - t816*s_elbow - t815*c_elbow);
   const double t818 = c_wrist_3*t470;
   const double t819 = c_wrist_2*t818;
   const double t820 = s_wrist_3*t470;
@@ -1741,8 +1633,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t836 = c_wrist_1*t831 + t834*s_wrist_1;
   const double t837 = (t828*s_elbow - t829*c_elbow)*s_shoulder_lift + c_shoulder_lift*(-t828*c_elbow - t829*s_elbow)
       - (c_shoulder_lift*(-t835*s_elbow - t836*c_elbow) + (t836*s_elbow - t835*c_elbow)*s_shoulder_lift);
-  const double t838 = s_shoulder_lift*(-c_elbow*t821 + t822*s_elbow) + 0.25*t837
-      + c_shoulder_lift*(-t822*c_elbow - t821*s_elbow);
+  const double t838 = s_shoulder_lift*(-c_elbow*t821 + t822*s_elbow) + c_shoulder_lift*(-t822*c_elbow - t821*s_elbow)
+      + 0.25*t837;
   const double t839 = t818 + s_wrist_3*t413;
   const double t840 = -c_wrist_3*t413 + t820;
   const double t841 = c_wrist_2*t840;
@@ -1760,10 +1652,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t853 = -t851*s_wrist_2 - t852*c_wrist_2;
   const double t854 = -t850*s_wrist_1 + c_wrist_1*t853;
   const double t855 = t853*s_wrist_1 + c_wrist_1*t850;
-  const double t856 = -(c_shoulder_lift*(-c_elbow*t848 - s_elbow*t849) + (-c_elbow*t849 + t848*s_elbow)*s_shoulder_lift)
-      + (-t854*c_elbow + t855*s_elbow)*s_shoulder_lift + (-t855*c_elbow - t854*s_elbow)*c_shoulder_lift;
-  const double t857 = s_shoulder_lift*(t842*s_elbow - t843*c_elbow) + 0.25*t856
-      + c_shoulder_lift*(-t843*s_elbow - t842*c_elbow);
+  const double t856 = (-t854*c_elbow + t855*s_elbow)*s_shoulder_lift + (-t855*c_elbow - t854*s_elbow)*c_shoulder_lift
+      - (c_shoulder_lift*(-c_elbow*t848 - s_elbow*t849) + (-c_elbow*t849 + t848*s_elbow)*s_shoulder_lift);
+  const double t857 = s_shoulder_lift*(t842*s_elbow - t843*c_elbow) + c_shoulder_lift*(-t843*s_elbow - t842*c_elbow)
+      + 0.25*t856;
   const double t858 = -t476;
   const double t859 = t475 + t858;
   const double t860 = t859*s_wrist_1 - t473;
@@ -1785,8 +1677,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t876 = c_wrist_1*t874 - t870*s_wrist_1;
   const double t877 = c_shoulder_lift*(-t867*s_elbow - t868*c_elbow) + s_shoulder_lift*(t868*s_elbow - t867*c_elbow)
       - (c_shoulder_lift*(-t875*c_elbow - t876*s_elbow) + (t875*s_elbow - t876*c_elbow)*s_shoulder_lift);
-  const double t878 = (t860*s_elbow - t861*c_elbow)*s_shoulder_lift + 0.25*t877
-      + c_shoulder_lift*(-t861*s_elbow - t860*c_elbow);
+  const double t878 = (t860*s_elbow - t861*c_elbow)*s_shoulder_lift + c_shoulder_lift*(-t861*s_elbow - t860*c_elbow)
+      + 0.25*t877;
   const double t879 = -t289;
   const double t880 = t879 + t390;
   const double t881 = t430 + t387;
@@ -1804,14 +1696,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t893 = -s_wrist_2*t891 - t892*c_wrist_2;
   const double t894 = c_wrist_1*t890 + t893*s_wrist_1;
   const double t895 = -t890*s_wrist_1 + c_wrist_1*t893;
-  const double t896 = -((-t886*s_elbow - t887*c_elbow)*c_shoulder_lift + (-t886*c_elbow + t887*s_elbow)*s_shoulder_lift)
-      + c_shoulder_lift*(-t894*c_elbow - t895*s_elbow) + (-t895*c_elbow + t894*s_elbow)*s_shoulder_lift;
+  const double t896 = c_shoulder_lift*(-t894*c_elbow - t895*s_elbow) + (-t895*c_elbow + t894*s_elbow)*s_shoulder_lift
+      - ((-t886*s_elbow - t887*c_elbow)*c_shoulder_lift + (-t886*c_elbow + t887*s_elbow)*s_shoulder_lift);
   const double t897 = -t414;
   const double t898 = t897 + t416;
   const double t899 = t419 + t898*s_wrist_1;
   const double t900 = t412 + t898*c_wrist_1;
-  const double t901 = 0.25*t896 + c_shoulder_lift*(-c_elbow*t899 - t900*s_elbow)
-      + s_shoulder_lift*(t899*s_elbow - t900*c_elbow);
+  const double t901 = 0.25*t896 + (c_shoulder_lift*(-c_elbow*t899 - t900*s_elbow)
+                                   + s_shoulder_lift*(t899*s_elbow - t900*c_elbow));
   const double t902 = -t830 + s_wrist_3*t435;
   const double t903 = -t832 - c_wrist_3*t435;
   const double t904 = t289*s_wrist_2 - c_wrist_2*t903;
@@ -1822,14 +1714,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t909 = -c_wrist_2*t908 + s_wrist_2*t266;
   const double t910 = -t907*s_wrist_1 + c_wrist_1*t909;
   const double t911 = t907*c_wrist_1 + t909*s_wrist_1;
-  const double t912 = -(c_shoulder_lift*(-t905*s_elbow - t906*c_elbow) + s_shoulder_lift*(-c_elbow*t905 + t906*s_elbow))
-      + (-t910*s_elbow - c_elbow*t911)*c_shoulder_lift + s_shoulder_lift*(-c_elbow*t910 + t911*s_elbow);
+  const double t912 = (-t910*s_elbow - c_elbow*t911)*c_shoulder_lift + s_shoulder_lift*(-c_elbow*t910 + t911*s_elbow)
+      - (c_shoulder_lift*(-t905*s_elbow - t906*c_elbow) + s_shoulder_lift*(-c_elbow*t905 + t906*s_elbow));
   const double t913 = s_wrist_2*t410;
   const double t914 = t913*s_wrist_1;
   const double t915 = c_wrist_1*t913;
-  const double t916 = 0.25*t912 + (-t914*c_elbow - t915*s_elbow)*c_shoulder_lift
-      + s_shoulder_lift*(-t915*c_elbow + t914*s_elbow);
-  const double t917 = -k7*t271*t262 + t782 + t784 + k7*t328;
+  const double t916 = 0.25*t912 + ((-t914*c_elbow - t915*s_elbow)*c_shoulder_lift
+                                   + s_shoulder_lift*(-t915*c_elbow + t914*s_elbow));
+  const double t917 = t784 - k7*t262*t271 + k7*t328 + t782;
   const double t918 = -t917*c_wrist_3;
   const double t919 = t918 - k6*(-t370 + t374);
   const double t920 = k7*t680 - t791 - t790;
@@ -1838,87 +1730,87 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t923 = t922 + k7*t369;
   const double t924 = t917*s_wrist_3;
   const double t925 = k7*t373 - t924;
-  const double t926 = k6*t367 - t923*s_wrist_2 - c_wrist_2*t925;
-  const double t927 = t919*c_wrist_1 + t926*s_wrist_1 - t380*k3;
+  const double t926 = k6*t367 - c_wrist_2*t925 - t923*s_wrist_2;
+  const double t927 = t919*c_wrist_1 - t380*k3 + t926*s_wrist_1;
   const double t928 = t926*c_wrist_1 - t919*s_wrist_1;
   const double t929 = s_shoulder_lift*(t927*s_elbow - c_elbow*t928)
       + c_shoulder_lift*(k1*t380 - t928*s_elbow - c_elbow*t927);
-  const double t930 = t321*k7 + t749 - k7*t290*t295;
+  const double t930 = t321*k7 - k7*t290*t295 + t749;
   const double t931 = t930*c_wrist_3;
   const double t932 = -t931;
   const double t933 = -k6*(-t394 + t398) + t932;
-  const double t934 = t752 + k7*(t295*t295 + t288*t288) + t753;
-  const double t935 = -t800 + t686*k7 - t799;
+  const double t934 = t752 + (k7*(t295*t295 + t288*t288) + t753);
+  const double t935 = t686*k7 - t800 - t799;
   const double t936 = -t934*c_wrist_3 + s_wrist_3*t935;
   const double t937 = t936 + k7*t393;
   const double t938 = t930*s_wrist_3;
   const double t939 = -t938;
   const double t940 = k7*t397 + t939;
-  const double t941 = -t937*s_wrist_2 + k6*t401 - c_wrist_2*t940;
-  const double t942 = t933*c_wrist_1 + t941*s_wrist_1 - t406*k3;
+  const double t941 = k6*t401 - c_wrist_2*t940 - t937*s_wrist_2;
+  const double t942 = t933*c_wrist_1 - t406*k3 + t941*s_wrist_1;
   const double t943 = t941*c_wrist_1 - t933*s_wrist_1;
-  const double t944 = c_shoulder_lift*(-t942*c_elbow + k1*t406 - t943*s_elbow);
+  const double t944 = c_shoulder_lift*(k1*t406 - t942*c_elbow - t943*s_elbow);
   const double t945 = s_shoulder_lift*(t942*s_elbow - t943*c_elbow);
   const double t946 = t707 + t346*k7 + t721;
   const double t947 = -c_wrist_3*t946;
   const double t948 = t947 - (t897 - t416)*k6;
-  const double t949 = -t811 + k7*t249 - t812;
+  const double t949 = k7*t249 - t812 - t811;
   const double t950 = t949*s_wrist_3 - c_wrist_3*t726;
   const double t951 = t950 + k7*t415;
   const double t952 = t946*s_wrist_3;
   const double t953 = -t952 - k7*t413;
-  const double t954 = -t951*s_wrist_2 - t953*c_wrist_2 + k6*t411;
-  const double t955 = -t425*k3 + c_wrist_1*t948 + t954*s_wrist_1;
+  const double t954 = k6*t411 - t953*c_wrist_2 - t951*s_wrist_2;
+  const double t955 = c_wrist_1*t948 - t425*k3 + t954*s_wrist_1;
   const double t956 = -t948*s_wrist_1 + c_wrist_1*t954;
-  const double t957 = c_shoulder_lift*(-c_elbow*t955 + k1*t425 - t956*s_elbow)
+  const double t957 = c_shoulder_lift*(k1*t425 - c_elbow*t955 - t956*s_elbow)
       + (t955*s_elbow - t956*c_elbow)*s_shoulder_lift;
   const double t958 = s_wrist_3*t726 + c_wrist_3*t949;
   const double t959 = t958 + k7*t411;
   const double t960 = t947 + k7*t470;
-  const double t961 = -t959*s_wrist_2 - c_wrist_2*t960 - k6*t415;
+  const double t961 = -(t959*s_wrist_2 + (c_wrist_2*t960 + k6*t415));
   const double t962 = -k6*(t858 + t474) + t952;
-  const double t963 = t961*s_wrist_1 - k3*t472 + t962*c_wrist_1;
+  const double t963 = t961*s_wrist_1 + (t962*c_wrist_1 - k3*t472);
   const double t964 = -t962*s_wrist_1 + c_wrist_1*t961;
-  const double t965 = (-t963*c_elbow + k1*t472 - t964*s_elbow)*c_shoulder_lift
+  const double t965 = (k1*t472 - t963*c_elbow - t964*s_elbow)*c_shoulder_lift
       + (t963*s_elbow - t964*c_elbow)*s_shoulder_lift;
   const double t966 = t938 - k6*(-t434 + t438);
   const double t967 = k7*t437 + t932;
   const double t968 = c_wrist_3*t935 + t934*s_wrist_3;
   const double t969 = t968 + k7*t433;
-  const double t970 = -c_wrist_2*t967 - s_wrist_2*t969 + k6*t440;
+  const double t970 = k6*t440 - c_wrist_2*t967 - s_wrist_2*t969;
   const double t971 = -t966*s_wrist_1 + t970*c_wrist_1;
-  const double t972 = -t445*k3 + t970*s_wrist_1 + c_wrist_1*t966;
+  const double t972 = c_wrist_1*t966 - t445*k3 + t970*s_wrist_1;
   const double t973 = (-t971*c_elbow + t972*s_elbow)*s_shoulder_lift;
   const double t974 = (k1*t445 - t972*c_elbow - t971*s_elbow)*c_shoulder_lift;
   const double t975 = t920*c_wrist_3 + t921*s_wrist_3;
   const double t976 = k7*t453 + t975;
   const double t977 = t918 + k7*t456;
-  const double t978 = -t976*s_wrist_2 - c_wrist_2*t977 + k6*t458;
+  const double t978 = k6*t458 - c_wrist_2*t977 - t976*s_wrist_2;
   const double t979 = -k6*(t460 - t459) + t924;
-  const double t980 = -t457*k3 + t978*s_wrist_1 + t979*c_wrist_1;
+  const double t980 = t979*c_wrist_1 - t457*k3 + t978*s_wrist_1;
   const double t981 = c_wrist_1*t978 - t979*s_wrist_1;
   const double t982 = (t980*s_elbow - t981*c_elbow)*s_shoulder_lift
       + c_shoulder_lift*(k1*t457 - t981*s_elbow - c_elbow*t980);
   const double t983 = -s_shoulder_lift*k5;
   const double t984 = 0.25*(t92 - t111);
-  const double t985 = (-(t537 + t141) + t539 + t129)*0.25;
-  const double t986 = 0.25*(-(t138 + t139) + t134 + t133) + t148 + t149;
-  const double t987 = -t81 + 0.25*(t104 - (t124 + t121) + t105);
+  const double t985 = (t539 + t129 - (t537 + t141))*0.25;
+  const double t986 = 0.25*(t134 + t133 - (t138 + t139)) + (t148 + t149);
+  const double t987 = -t81 + 0.25*(t104 + t105 - (t124 + t121));
   const double t988 = t736 + t740;
   const double t989 = t770 + t771;
   const double t990 = t711 + t715;
   const double t991 = t764 + t767;
   const double t992 = t743 + t744;
   const double t993 = 0.25*(-t184 + t206);
-  const double t994 = 0.25*(-(t600 + t235) + t223 + t596);
-  const double t995 = -t217 + 0.25*(-t220 + t221 - (t232 - t233));
-  const double t996 = 0.25*(t196 - (t174 + t176) + t198) - t168;
+  const double t994 = 0.25*(t223 + t596 - (t600 + t235));
+  const double t995 = -t217 + 0.25*(t221 - t220 - (t232 - t233));
+  const double t996 = 0.25*(t196 + t198 - (t174 + t176)) - t168;
   const double t997 = t753 + t751;
   const double t998 = -t188*k3;
   const double t999 = t773 + t769;
   const double t1000 = t999 - t208*k3;
   const double t1001 = t724 + t725;
-  const double t1002 = t1001 + t156*c_wrist_1*k3;
+  const double t1002 = t1001 + t156*k3*c_wrist_1;
   const double t1003 = t717 + t719;
   const double t1004 = t1003 - t156*k3*s_wrist_1;
   const double t1005 = t779 + t780;
@@ -1928,10 +1820,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1009 = t263*c_wrist_2;
   const double t1010 = t291*c_wrist_2;
   const double t1011 = 0.25*(t1009 + s_wrist_2*t328 - (t321*s_wrist_2 + t1010)) + t657;
-  const double t1012 = t635 + (-c_wrist_2*t331 + t267*s_wrist_2 - (-t322*c_wrist_2 + t292*s_wrist_2))*0.25
-      + s_wrist_2*t249;
+  const double t1012 = t635 + s_wrist_2*t249 + (t267*s_wrist_2 - c_wrist_2*t331 - (-t322*c_wrist_2 + t292*s_wrist_2))*
+      0.25;
   const double t1013 = t245 + (t664*s_wrist_2 - c_wrist_2*t666 - (t672*s_wrist_2 - c_wrist_2*t674))*0.25;
-  const double t1014 = t257 + 0.25*(s_wrist_2*t682 - (-t687*c_wrist_2 + s_wrist_2*t688) - c_wrist_2*t681);
+  const double t1014 = t257 + 0.25*(s_wrist_2*t682 - c_wrist_2*t681 - (-t687*c_wrist_2 + s_wrist_2*t688));
   const double t1015 = 0.25*(s_wrist_2*t329 - t1009 - (t319*s_wrist_2 - t1010));
   const double t1016 = t809 - t254*k3;
   const double t1017 = -t305*k3;
@@ -1942,10 +1834,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1022 = -t338*k3 + t1021;
   const double t1023 = -t727;
   const double t1024 = -t349*k3 + t1023;
-  const double t1025 = 0.25*(s_wrist_2*t824 - (-c_wrist_2*t390 + t833*s_wrist_2) - c_wrist_2*t364) - t818*s_wrist_2;
-  const double t1026 = (-(-c_wrist_2*t846 + t845*s_wrist_2) + t852*s_wrist_2 - t851*c_wrist_2)*0.25 + s_wrist_2*t840;
-  const double t1027 = -t471 + t469 + 0.25*(-(-c_wrist_2*t872 + s_wrist_2*t873) - t864*c_wrist_2 + s_wrist_2*t863);
-  const double t1028 = 0.25*(t892*s_wrist_2 - c_wrist_2*t891 - (t884*s_wrist_2 - t883*c_wrist_2)) - t423 + t424;
+  const double t1025 = 0.25*(s_wrist_2*t824 - c_wrist_2*t364 - (-c_wrist_2*t390 + t833*s_wrist_2)) - t818*s_wrist_2;
+  const double t1026 = (t852*s_wrist_2 - t851*c_wrist_2 - (-c_wrist_2*t846 + t845*s_wrist_2))*0.25 + s_wrist_2*t840;
+  const double t1027 = t469 - t471 + 0.25*(s_wrist_2*t863 - t864*c_wrist_2 - (-c_wrist_2*t872 + s_wrist_2*t873));
+  const double t1028 = 0.25*(t892*s_wrist_2 - c_wrist_2*t891 - (t884*s_wrist_2 - t883*c_wrist_2)) + (t424 - t423);
   const double t1029 = (t908*s_wrist_2 + c_wrist_2*t266 - (t903*s_wrist_2 + t289*c_wrist_2))*0.25 + c_wrist_2*t410;
   const double t1030 = -t923*c_wrist_2 + t925*s_wrist_2;
   const double t1031 = t1030 - t377*k3;
@@ -1965,25 +1857,25 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[1] = t4;  // (0, 1)
   Y[2] = -t5 + 0.25*(t6 - t7);  // (0, 2)
   Y[3] = 0.0;  // (0, 3)
-  Y[4] = -(t10 + t12) + 0.25*(-t16 + t18 - (t22 - t24));  // (0, 4)
-  Y[5] = 0.25*(-(t25 + t26) + t27 + t28) - (t29 + t30);  // (0, 5)
+  Y[4] = -(t10 + t12) + 0.25*(t18 - t16 - (t22 - t24));  // (0, 4)
+  Y[5] = 0.25*(t27 + t28 - (t25 + t26)) - (t29 + t30);  // (0, 5)
   Y[6] = 0.0;  // (0, 6)
   Y[7] = 0.0;  // (0, 7)
   Y[8] = 0.0;  // (0, 8)
   Y[9] = 0.0;  // (0, 9)
   Y[10] = 0.0;  // (0, 10)
-  Y[11] = -(c_base_yaw*t33 + t34*s_base_yaw) + 0.25*(-(t48*s_base_yaw + c_base_yaw*t49) + c_base_yaw*t62
-                                                     + s_base_yaw*t63);  // (0, 11)
-  Y[12] = 0.25*(-(s_base_yaw*t69 + t70*c_base_yaw) + c_base_yaw*t75 + t76*s_base_yaw)
+  Y[11] = -(c_base_yaw*t33 + t34*s_base_yaw) + 0.25*(c_base_yaw*t62 + s_base_yaw*t63
+                                                     - (t48*s_base_yaw + c_base_yaw*t49));  // (0, 11)
+  Y[12] = 0.25*(c_base_yaw*t75 + t76*s_base_yaw - (s_base_yaw*t69 + t70*c_base_yaw))
       - (c_base_yaw*t79 + s_base_yaw*t80);  // (0, 12)
   Y[13] = 0.0;  // (0, 13)
   Y[14] = 0.0;  // (0, 14)
   Y[15] = 0.0;  // (0, 15)
   Y[16] = 0.0;  // (0, 16)
   Y[17] = 0.0;  // (0, 17)
-  Y[18] = -(t86*s_base_yaw + c_base_yaw*t87) + 0.25*(-(s_base_yaw*t107 + c_base_yaw*t108) + c_base_yaw*t126
-                                                     + t127*s_base_yaw);  // (0, 18)
-  Y[19] = (-(t136*c_base_yaw + t137*s_base_yaw) + c_base_yaw*t146 + t147*s_base_yaw)*0.25
+  Y[18] = -(t86*s_base_yaw + c_base_yaw*t87) + 0.25*(c_base_yaw*t126 + t127*s_base_yaw
+                                                     - (s_base_yaw*t107 + c_base_yaw*t108));  // (0, 18)
+  Y[19] = (c_base_yaw*t146 + t147*s_base_yaw - (t136*c_base_yaw + t137*s_base_yaw))*0.25
       - (t154*s_base_yaw + t155*c_base_yaw);  // (0, 19)
   Y[20] = 0.0;  // (0, 20)
   Y[21] = 0.0;  // (0, 21)
@@ -1992,25 +1884,25 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[24] = 0.0;  // (0, 24)
   Y[25] = -(c_base_yaw*t169 + s_base_yaw*t170) + 0.25*(t191*s_base_yaw + c_base_yaw*t192
                                                        - (c_base_yaw*t213 + s_base_yaw*t214));  // (0, 25)
-  Y[26] = -(t218*s_base_yaw + t219*c_base_yaw) + 0.25*(-(t230*c_base_yaw + t231*s_base_yaw) + c_base_yaw*t242
-                                                       + t243*s_base_yaw);  // (0, 26)
+  Y[26] = -(t218*s_base_yaw + t219*c_base_yaw) + 0.25*(c_base_yaw*t242 + t243*s_base_yaw
+                                                       - (t230*c_base_yaw + t231*s_base_yaw));  // (0, 26)
   Y[27] = 0.0;  // (0, 27)
   Y[28] = 0.0;  // (0, 28)
   Y[29] = 0.0;  // (0, 29)
   Y[30] = 0.0;  // (0, 30)
   Y[31] = 0.0;  // (0, 31)
-  Y[32] = -(c_base_yaw*t258 + s_base_yaw*t259) + 0.25*(-(c_base_yaw*t285 + s_base_yaw*t286) + c_base_yaw*t310
-                                                       + t311*s_base_yaw);  // (0, 32)
-  Y[33] = 0.25*(t327*s_base_yaw - (t343*s_base_yaw + c_base_yaw*t344) + c_base_yaw*t345)
+  Y[32] = -(c_base_yaw*t258 + s_base_yaw*t259) + 0.25*(c_base_yaw*t310 + t311*s_base_yaw
+                                                       - (c_base_yaw*t285 + s_base_yaw*t286));  // (0, 32)
+  Y[33] = 0.25*(t327*s_base_yaw + c_base_yaw*t345 - (t343*s_base_yaw + c_base_yaw*t344))
       - (c_base_yaw*t355 + t356*s_base_yaw);  // (0, 33)
   Y[34] = 0.0;  // (0, 34)
   Y[35] = 0.0;  // (0, 35)
   Y[36] = 0.0;  // (0, 36)
   Y[37] = 0.0;  // (0, 37)
   Y[38] = 0.0;  // (0, 38)
-  Y[39] = 0.25*(-(s_base_yaw*t381 + c_base_yaw*t382) + s_base_yaw*t407 + c_base_yaw*t408)
+  Y[39] = 0.25*(s_base_yaw*t407 + c_base_yaw*t408 - (s_base_yaw*t381 + c_base_yaw*t382))
       - (c_base_yaw*t426 + s_base_yaw*t427);  // (0, 39)
-  Y[40] = 0.25*(c_base_yaw*t446 - (s_base_yaw*t466 + c_base_yaw*t467) + t468*s_base_yaw)
+  Y[40] = 0.25*(c_base_yaw*t446 + t468*s_base_yaw - (s_base_yaw*t466 + c_base_yaw*t467))
       - (t483*s_base_yaw + c_base_yaw*t484);  // (0, 40)
   Y[41] = qdd_r[0];  // (0, 41)
   Y[42] = qdd_r[0];  // (0, 42)
@@ -2018,96 +1910,96 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[44] = t5 + 0.25*(t7 - t6);  // (1, 1)
   Y[45] = t4;  // (1, 2)
   Y[46] = 0.0;  // (1, 3)
-  Y[47] = 0.25*(t25 + t26 - (t27 + t28)) + t29 + t30;  // (1, 4)
-  Y[48] = -t12 - t10 + 0.25*(t24 - t22 - (t16 - t18));  // (1, 5)
+  Y[47] = 0.25*(t25 + t26 - (t27 + t28)) + (t29 + t30);  // (1, 4)
+  Y[48] = 0.25*(t24 - t22 - (t16 - t18)) - (t12 + t10);  // (1, 5)
   Y[49] = 0.0;  // (1, 6)
   Y[50] = 0.0;  // (1, 7)
   Y[51] = 0.0;  // (1, 8)
   Y[52] = 0.0;  // (1, 9)
   Y[53] = 0.0;  // (1, 10)
-  Y[54] = 0.25*(-s_base_yaw*t49 + c_base_yaw*t48 - (-t62*s_base_yaw + c_base_yaw*t63)) - t33*s_base_yaw
-      + t34*c_base_yaw;  // (1, 11)
-  Y[55] = -s_base_yaw*t79 + 0.25*(-t70*s_base_yaw + c_base_yaw*t69 - (-t75*s_base_yaw + c_base_yaw*t76))
-      + c_base_yaw*t80;  // (1, 12)
+  Y[54] = 0.25*(c_base_yaw*t48 - s_base_yaw*t49 - (-t62*s_base_yaw + c_base_yaw*t63))
+      + (t34*c_base_yaw - t33*s_base_yaw);  // (1, 11)
+  Y[55] = c_base_yaw*t80 - s_base_yaw*t79 + 0.25*(c_base_yaw*t69 - t70*s_base_yaw
+                                                  - (-t75*s_base_yaw + c_base_yaw*t76));  // (1, 12)
   Y[56] = 0.0;  // (1, 13)
   Y[57] = 0.0;  // (1, 14)
   Y[58] = 0.0;  // (1, 15)
   Y[59] = 0.0;  // (1, 16)
   Y[60] = 0.0;  // (1, 17)
-  Y[61] = 0.25*(c_base_yaw*t107 - t108*s_base_yaw - (-s_base_yaw*t126 + t127*c_base_yaw)) - t87*s_base_yaw
-      + c_base_yaw*t86;  // (1, 18)
-  Y[62] = -t155*s_base_yaw + c_base_yaw*t154 + 0.25*(-(t147*c_base_yaw - t146*s_base_yaw) - t136*s_base_yaw
-                                                     + t137*c_base_yaw);  // (1, 19)
+  Y[61] = 0.25*(c_base_yaw*t107 - t108*s_base_yaw - (-s_base_yaw*t126 + t127*c_base_yaw))
+      + (c_base_yaw*t86 - t87*s_base_yaw);  // (1, 18)
+  Y[62] = c_base_yaw*t154 - t155*s_base_yaw + 0.25*(t137*c_base_yaw - t136*s_base_yaw
+                                                    - (t147*c_base_yaw - t146*s_base_yaw));  // (1, 19)
   Y[63] = 0.0;  // (1, 20)
   Y[64] = 0.0;  // (1, 21)
   Y[65] = 0.0;  // (1, 22)
   Y[66] = 0.0;  // (1, 23)
   Y[67] = 0.0;  // (1, 24)
-  Y[68] = 0.25*(c_base_yaw*t214 - s_base_yaw*t213 - (c_base_yaw*t191 - t192*s_base_yaw)) + c_base_yaw*t170
-      - t169*s_base_yaw;  // (1, 25)
-  Y[69] = c_base_yaw*t218 + 0.25*(-t230*s_base_yaw - (c_base_yaw*t243 - t242*s_base_yaw) + c_base_yaw*t231)
-      - t219*s_base_yaw;  // (1, 26)
+  Y[68] = 0.25*(c_base_yaw*t214 - s_base_yaw*t213 - (c_base_yaw*t191 - t192*s_base_yaw))
+      + (c_base_yaw*t170 - t169*s_base_yaw);  // (1, 25)
+  Y[69] = c_base_yaw*t218 - t219*s_base_yaw + 0.25*(c_base_yaw*t231 - t230*s_base_yaw
+                                                    - (c_base_yaw*t243 - t242*s_base_yaw));  // (1, 26)
   Y[70] = 0.0;  // (1, 27)
   Y[71] = 0.0;  // (1, 28)
   Y[72] = 0.0;  // (1, 29)
   Y[73] = 0.0;  // (1, 30)
   Y[74] = 0.0;  // (1, 31)
-  Y[75] = c_base_yaw*t259 + 0.25*(c_base_yaw*t286 - t285*s_base_yaw - (c_base_yaw*t311 - t310*s_base_yaw))
-      - t258*s_base_yaw;  // (1, 32)
-  Y[76] = c_base_yaw*t356 - s_base_yaw*t355 + 0.25*(-(-s_base_yaw*t345 + t327*c_base_yaw) + t343*c_base_yaw
-                                                    - t344*s_base_yaw);  // (1, 33)
+  Y[75] = c_base_yaw*t259 - t258*s_base_yaw + 0.25*(c_base_yaw*t286 - t285*s_base_yaw
+                                                    - (c_base_yaw*t311 - t310*s_base_yaw));  // (1, 32)
+  Y[76] = c_base_yaw*t356 - s_base_yaw*t355 + 0.25*(t343*c_base_yaw - t344*s_base_yaw
+                                                    - (-s_base_yaw*t345 + t327*c_base_yaw));  // (1, 33)
   Y[77] = 0.0;  // (1, 34)
   Y[78] = 0.0;  // (1, 35)
   Y[79] = 0.0;  // (1, 36)
   Y[80] = 0.0;  // (1, 37)
   Y[81] = 0.0;  // (1, 38)
-  Y[82] = -t426*s_base_yaw + c_base_yaw*t427 + 0.25*(-(c_base_yaw*t407 - t408*s_base_yaw) + c_base_yaw*t381
-                                                     - t382*s_base_yaw);  // (1, 39)
-  Y[83] = c_base_yaw*t483 - s_base_yaw*t484 + 0.25*(c_base_yaw*t466 - (-s_base_yaw*t446 + c_base_yaw*t468)
-                                                    - s_base_yaw*t467);  // (1, 40)
+  Y[82] = c_base_yaw*t427 - t426*s_base_yaw + 0.25*(c_base_yaw*t381 - t382*s_base_yaw
+                                                    - (c_base_yaw*t407 - t408*s_base_yaw));  // (1, 39)
+  Y[83] = c_base_yaw*t483 - s_base_yaw*t484 + 0.25*(c_base_yaw*t466 - s_base_yaw*t467
+                                                    - (-s_base_yaw*t446 + c_base_yaw*t468));  // (1, 40)
   Y[84] = 0.0;  // (1, 41)
   Y[85] = qdd_r[1];  // (1, 42)
   Y[86] = qdd_r[2];  // (2, 0)
   Y[87] = t485 + t486;  // (2, 1)
   Y[88] = -t487;  // (2, 2)
   Y[89] = t8;  // (2, 3)
-  Y[90] = t491 + 0.25*(t494 + t20*t495 - (t14*t495 + t498)) + c_shoulder_pan*k0*t8;  // (2, 4)
-  Y[91] = t495*t8 + (-(-t499 + t14*t500) + t20*t500 + t502)*0.25 + t504;  // (2, 5)
+  Y[90] = t491 + c_shoulder_pan*(k0*t8) + 0.25*(t494 + t20*t495 - (t14*t495 + t498));  // (2, 4)
+  Y[91] = t495*t8 + (t20*t500 + t502 - (-t499 + t14*t500))*0.25 + t504;  // (2, 5)
   Y[92] = t507;  // (2, 6)
   Y[93] = t509;  // (2, 7)
   Y[94] = t511;  // (2, 8)
   Y[95] = t512;  // (2, 9)
   Y[96] = t513;  // (2, 10)
-  Y[97] = t34*k0 + t514 + 0.25*(t515 - (t63*k0 - t516) + t48*k0);  // (2, 11)
-  Y[98] = 0.25*(t518 - (t519 + t76*k0) + k0*t69) + t80*k0 + t520;  // (2, 12)
+  Y[97] = t34*k0 + t514 + 0.25*(t515 + t48*k0 - (t63*k0 - t516));  // (2, 11)
+  Y[98] = 0.25*(t518 + k0*t69 - (t519 + t76*k0)) + (t80*k0 + t520);  // (2, 12)
   Y[99] = t526;  // (2, 13)
   Y[100] = t530;  // (2, 14)
   Y[101] = t536;  // (2, 15)
   Y[102] = t542;  // (2, 16)
   Y[103] = t544;  // (2, 17)
-  Y[104] = t86*k0 + t549 + (t554 + k0*t107 - (t127*k0 + t558 + t560))*0.25;  // (2, 18)
-  Y[105] = t154*k0 + t561 + 0.25*(t562 - (t563 + t564 + t147*k0) + t137*k0);  // (2, 19)
+  Y[104] = t86*k0 + t549 + (t554 + k0*t107 - (t127*k0 + (t558 + t560)))*0.25;  // (2, 18)
+  Y[105] = t154*k0 + t561 + 0.25*(t562 + t137*k0 - (t563 + t564 + t147*k0));  // (2, 19)
   Y[106] = t576;  // (2, 20)
   Y[107] = t586;  // (2, 21)
   Y[108] = t595;  // (2, 22)
   Y[109] = t605;  // (2, 23)
   Y[110] = t611;  // (2, 24)
-  Y[111] = t616 + k0*t170 + 0.25*(k0*t214 - (t621 + t191*k0 + t622) + t627);  // (2, 25)
-  Y[112] = t629 + t218*k0 + (-(t243*k0 + t631 + t632) + t634 + t231*k0)*0.25;  // (2, 26)
+  Y[111] = t616 + k0*t170 + 0.25*(k0*t214 + t627 - (t621 + t622 + t191*k0));  // (2, 25)
+  Y[112] = t629 + t218*k0 + (t634 + t231*k0 - (t243*k0 + (t631 + t632)))*0.25;  // (2, 26)
   Y[113] = t647;  // (2, 27)
   Y[114] = t661;  // (2, 28)
   Y[115] = t679;  // (2, 29)
   Y[116] = t695;  // (2, 30)
   Y[117] = t705;  // (2, 31)
-  Y[118] = t731 + 0.25*(k0*t286 - (t759 + t760 + t311*k0) + t789) + k0*t259;  // (2, 32)
-  Y[119] = t356*k0 + 0.25*(t798 - (t807 + t327*k0 + t808) + t343*k0) + t817;  // (2, 33)
+  Y[118] = t731 + k0*t259 + 0.25*(k0*t286 + t789 - (t759 + t760 + t311*k0));  // (2, 32)
+  Y[119] = t356*k0 + t817 + 0.25*(t798 + t343*k0 - (t807 + t327*k0 + t808));  // (2, 33)
   Y[120] = t838;  // (2, 34)
   Y[121] = t857;  // (2, 35)
   Y[122] = t878;  // (2, 36)
   Y[123] = t901;  // (2, 37)
   Y[124] = t916;  // (2, 38)
-  Y[125] = 0.25*(t929 - (t944 + t945 + k0*t407) + k0*t381) + t957 + k0*t427;  // (2, 39)
-  Y[126] = t965 + 0.25*(k0*t466 - (t973 + t974 + t468*k0) + t982) + t483*k0;  // (2, 40)
+  Y[125] = 0.25*(t929 + k0*t381 - (t944 + (t945 + k0*t407))) + (t957 + k0*t427);  // (2, 39)
+  Y[126] = t965 + t483*k0 + 0.25*(k0*t466 - (t973 + t468*k0 + t974) + t982);  // (2, 40)
   Y[127] = 0.0;  // (2, 41)
   Y[128] = 0.0;  // (2, 42)
   Y[129] = 0.0;  // (3, 0)
@@ -2151,16 +2043,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[167] = t916;  // (3, 38)
   Y[168] = t957 + 0.25*(t929 - (t944 + t945));  // (3, 39)
   Y[169] = t965 + 0.25*(-(t973 + t974) + t982);  // (3, 40)
-  Y[170] = 0.0;  // (3, 41)
-  Y[171] = 0.0;  // (3, 42)
-  Y[172] = 0.0;  // (4, 0)
-  Y[173] = 0.0;  // (4, 1)
-  Y[174] = 0.0;  // (4, 2)
-  Y[175] = 0.0;  // (4, 3)
-  Y[176] = 0.0;  // (4, 4)
-  Y[177] = 0.0;  // (4, 5)
+  for (int i = 170; i <= 177; ++i) Y[i] = 0.0;  // (3, 41) to (4, 5): zero
   Y[178] = 0.25*(t510 - t45);  // (4, 6)
-  Y[179] = 0.25*(t64 - (t58 + t72) + t43);  // (4, 7)
+  Y[179] = 0.25*(t64 + t43 - (t58 + t72));  // (4, 7)
   Y[180] = t77;  // (4, 8)
   Y[181] = t32;  // (4, 9)
   Y[182] = qdd_r[4];  // (4, 10)
@@ -2171,44 +2056,30 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[187] = t986;  // (4, 15)
   Y[188] = t987;  // (4, 16)
   Y[189] = t82;  // (4, 17)
-  Y[190] = 0.25*(-(t988 - k1*t119) - k1*t99 + t989) + t990 + k1*t84;  // (4, 18)
-  Y[191] = t718 - k1*t82*s_elbow + (t991 - (-t144*k1 + t992) - k1*t131)*0.25;  // (4, 19)
+  Y[190] = 0.25*(t989 - k1*t99 - (t988 - k1*t119)) + (t990 + k1*t84);  // (4, 18)
+  Y[191] = t718 - k1*t82*s_elbow + (t991 - k1*t131 - (-t144*k1 + t992))*0.25;  // (4, 19)
   Y[192] = t993;  // (4, 20)
   Y[193] = t994;  // (4, 21)
   Y[194] = t995;  // (4, 22)
   Y[195] = t996;  // (4, 23)
   Y[196] = t156;  // (4, 24)
-  Y[197] = -t164*k1 + 0.25*(-(t997 - k1*t189 + t998) - k1*t211 + t1000) + t1002;  // (4, 25)
-  Y[198] = t1004 + 0.25*(-k1*t228 + t1006 - (t1007 - k1*t240 + t1008)) - k1*t215;  // (4, 26)
+  Y[197] = t1002 - t164*k1 + 0.25*(t1000 - k1*t211 - (t997 + t998 - k1*t189));  // (4, 25)
+  Y[198] = t1004 - k1*t215 + 0.25*(t1006 - k1*t228 - (t1007 + t1008 - k1*t240));  // (4, 26)
   Y[199] = t1011;  // (4, 27)
   Y[200] = t1012;  // (4, 28)
   Y[201] = t1013;  // (4, 29)
   Y[202] = t1014;  // (4, 30)
   Y[203] = t1015;  // (4, 31)
-  Y[204] = -k1*t255 + t1016 + 0.25*(-(t1017 + t803 - k1*t307) + t1018 - k1*t282);  // (4, 32)
-  Y[205] = -k1*t353 + 0.25*(-(t1019 + t1020 - k1*t325) + t1022 - k1*t340) + t1024;  // (4, 33)
+  Y[204] = t1016 - k1*t255 + 0.25*(t1018 - k1*t282 - (t1017 + t803 - k1*t307));  // (4, 32)
+  Y[205] = t1024 - k1*t353 + 0.25*(t1022 - k1*t340 - (t1019 + t1020 - k1*t325));  // (4, 33)
   Y[206] = t1025;  // (4, 34)
   Y[207] = t1026;  // (4, 35)
   Y[208] = t1027;  // (4, 36)
   Y[209] = t1028;  // (4, 37)
   Y[210] = t1029;  // (4, 38)
-  Y[211] = 0.25*(t1031 - (t1033 + t1034 - k1*t404) - t378*k1) - k1*t421 + t1036;  // (4, 39)
-  Y[212] = (-(t1037 - k1*t443 + t1039) - t464*k1 + t1041)*0.25 + t1043 - t481*k1;  // (4, 40)
-  Y[213] = 0.0;  // (4, 41)
-  Y[214] = 0.0;  // (4, 42)
-  Y[215] = 0.0;  // (5, 0)
-  Y[216] = 0.0;  // (5, 1)
-  Y[217] = 0.0;  // (5, 2)
-  Y[218] = 0.0;  // (5, 3)
-  Y[219] = 0.0;  // (5, 4)
-  Y[220] = 0.0;  // (5, 5)
-  Y[221] = 0.0;  // (5, 6)
-  Y[222] = 0.0;  // (5, 7)
-  Y[223] = 0.0;  // (5, 8)
-  Y[224] = 0.0;  // (5, 9)
-  Y[225] = 0.0;  // (5, 10)
-  Y[226] = 0.0;  // (5, 11)
-  Y[227] = 0.0;  // (5, 12)
+  Y[211] = 0.25*(t1031 - t378*k1 - (t1033 + t1034 - k1*t404)) + (t1036 - k1*t421);  // (4, 39)
+  Y[212] = (t1041 - t464*k1 - (t1037 + t1039 - k1*t443))*0.25 + (t1043 - t481*k1);  // (4, 40)
+  for (int i = 213; i <= 227; ++i) Y[i] = 0.0;  // (4, 41) to (5, 12): zero
   Y[228] = t984;  // (5, 13)
   Y[229] = t985;  // (5, 14)
   Y[230] = t986;  // (5, 15)
@@ -2237,28 +2108,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[253] = t1029;  // (5, 38)
   Y[254] = t1036 + 0.25*(t1031 - (t1033 + t1034));  // (5, 39)
   Y[255] = t1043 + 0.25*(-(t1037 + t1039) + t1041);  // (5, 40)
-  Y[256] = 0.0;  // (5, 41)
-  Y[257] = 0.0;  // (5, 42)
-  Y[258] = 0.0;  // (6, 0)
-  Y[259] = 0.0;  // (6, 1)
-  Y[260] = 0.0;  // (6, 2)
-  Y[261] = 0.0;  // (6, 3)
-  Y[262] = 0.0;  // (6, 4)
-  Y[263] = 0.0;  // (6, 5)
-  Y[264] = 0.0;  // (6, 6)
-  Y[265] = 0.0;  // (6, 7)
-  Y[266] = 0.0;  // (6, 8)
-  Y[267] = 0.0;  // (6, 9)
-  Y[268] = 0.0;  // (6, 10)
-  Y[269] = 0.0;  // (6, 11)
-  Y[270] = 0.0;  // (6, 12)
-  Y[271] = 0.0;  // (6, 13)
-  Y[272] = 0.0;  // (6, 14)
-  Y[273] = 0.0;  // (6, 15)
-  Y[274] = 0.0;  // (6, 16)
-  Y[275] = 0.0;  // (6, 17)
-  Y[276] = 0.0;  // (6, 18)
-  Y[277] = 0.0;  // (6, 19)
+  for (int i = 256; i <= 277; ++i) Y[i] = 0.0;  // (5, 41) to (6, 19): zero
   Y[278] = t993;  // (6, 20)
   Y[279] = t994;  // (6, 21)
   Y[280] = t995;  // (6, 22)
@@ -2280,35 +2130,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[296] = t1029;  // (6, 38)
   Y[297] = t1035 + 0.25*(t1030 - (t1034 + t1032));  // (6, 39)
   Y[298] = 0.25*(-(t1037 + t1038) + t1040) + t1042;  // (6, 40)
-  Y[299] = 0.0;  // (6, 41)
-  Y[300] = 0.0;  // (6, 42)
-  Y[301] = 0.0;  // (7, 0)
-  Y[302] = 0.0;  // (7, 1)
-  Y[303] = 0.0;  // (7, 2)
-  Y[304] = 0.0;  // (7, 3)
-  Y[305] = 0.0;  // (7, 4)
-  Y[306] = 0.0;  // (7, 5)
-  Y[307] = 0.0;  // (7, 6)
-  Y[308] = 0.0;  // (7, 7)
-  Y[309] = 0.0;  // (7, 8)
-  Y[310] = 0.0;  // (7, 9)
-  Y[311] = 0.0;  // (7, 10)
-  Y[312] = 0.0;  // (7, 11)
-  Y[313] = 0.0;  // (7, 12)
-  Y[314] = 0.0;  // (7, 13)
-  Y[315] = 0.0;  // (7, 14)
-  Y[316] = 0.0;  // (7, 15)
-  Y[317] = 0.0;  // (7, 16)
-  Y[318] = 0.0;  // (7, 17)
-  Y[319] = 0.0;  // (7, 18)
-  Y[320] = 0.0;  // (7, 19)
-  Y[321] = 0.0;  // (7, 20)
-  Y[322] = 0.0;  // (7, 21)
-  Y[323] = 0.0;  // (7, 22)
-  Y[324] = 0.0;  // (7, 23)
-  Y[325] = 0.0;  // (7, 24)
-  Y[326] = 0.0;  // (7, 25)
-  Y[327] = 0.0;  // (7, 26)
+  for (int i = 299; i <= 327; ++i) Y[i] = 0.0;  // (6, 41) to (7, 26): zero
   Y[328] = 0.25*(t296 + t276);  // (7, 27)
   Y[329] = 0.25*(t652 - t648);  // (7, 28)
   Y[330] = t346 + 0.25*(t668 - t671);  // (7, 29)
@@ -2323,47 +2145,12 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[339] = 0.25*(t907 - t902);  // (7, 38)
   Y[340] = t947 + 0.25*(t918 + t931);  // (7, 39)
   Y[341] = t952 + 0.25*(t924 + t939);  // (7, 40)
-  Y[342] = 0.0;  // (7, 41)
-  Y[343] = 0.0;  // (7, 42)
-  Y[344] = 0.0;  // (8, 0)
-  Y[345] = 0.0;  // (8, 1)
-  Y[346] = 0.0;  // (8, 2)
-  Y[347] = 0.0;  // (8, 3)
-  Y[348] = 0.0;  // (8, 4)
-  Y[349] = 0.0;  // (8, 5)
-  Y[350] = 0.0;  // (8, 6)
-  Y[351] = 0.0;  // (8, 7)
-  Y[352] = 0.0;  // (8, 8)
-  Y[353] = 0.0;  // (8, 9)
-  Y[354] = 0.0;  // (8, 10)
-  Y[355] = 0.0;  // (8, 11)
-  Y[356] = 0.0;  // (8, 12)
-  Y[357] = 0.0;  // (8, 13)
-  Y[358] = 0.0;  // (8, 14)
-  Y[359] = 0.0;  // (8, 15)
-  Y[360] = 0.0;  // (8, 16)
-  Y[361] = 0.0;  // (8, 17)
-  Y[362] = 0.0;  // (8, 18)
-  Y[363] = 0.0;  // (8, 19)
-  Y[364] = 0.0;  // (8, 20)
-  Y[365] = 0.0;  // (8, 21)
-  Y[366] = 0.0;  // (8, 22)
-  Y[367] = 0.0;  // (8, 23)
-  Y[368] = 0.0;  // (8, 24)
-  Y[369] = 0.0;  // (8, 25)
-  Y[370] = 0.0;  // (8, 26)
-  Y[371] = 0.0;  // (8, 27)
-  Y[372] = 0.0;  // (8, 28)
-  Y[373] = 0.0;  // (8, 29)
-  Y[374] = 0.0;  // (8, 30)
-  Y[375] = 0.0;  // (8, 31)
-  Y[376] = 0.0;  // (8, 32)
-  Y[377] = 0.0;  // (8, 33)
+  for (int i = 342; i <= 377; ++i) Y[i] = 0.0;  // (7, 41) to (8, 33): zero
   Y[378] = 0.25*(t447 + t390);  // (8, 34)
-  Y[379] = 0.25*(t429 - t851 + t387);  // (8, 35)
-  Y[380] = -t470 + 0.25*(t871 - t864 + t436);  // (8, 36)
-  Y[381] = -t413 + 0.25*(-t891 + t396 + t395);  // (8, 37)
-  Y[382] = t409 + t248 + (t264 + t879 + t265)*0.25;  // (8, 38)
+  Y[379] = 0.25*(t429 + t387 - t851);  // (8, 35)
+  Y[380] = -t470 + 0.25*(t871 + t436 - t864);  // (8, 36)
+  Y[381] = -t413 + 0.25*(t396 + t395 - t891);  // (8, 37)
+  Y[382] = t409 + t248 + (t264 + t265 + t879)*0.25;  // (8, 38)
   Y[383] = 0.25*(-t922 + t936) - t950;  // (8, 39)
   Y[384] = (t968 - t975)*0.25 - t958;  // (8, 40)
   Y[385] = 0.0;  // (8, 41)

@@ -39,7 +39,7 @@ void transforms(const double* q, double* T) noexcept {
   const double t11 = t0*t10;
   const double t12 = s_shoulder_lift*c_elbow + c_shoulder_lift*s_elbow;
   const double t13 = t0*t12;
-  const double t14 = t2 + k3*t0*c_shoulder_lift;
+  const double t14 = t2 + k3*c_shoulder_lift*t0;
   const double t15 = t1*(-t8 + t9);
   const double t16 = t1*t12;
   const double t17 = k3*t6 + q[1];
@@ -205,7 +205,7 @@ void transforms(const double* q, double* T) noexcept {
   T[132] = t40;  // wrist_3 (1, 0)
   T[133] = t41;  // wrist_3 (1, 1)
   T[134] = t33;  // wrist_3 (1, 2)
-  T[135] = -(k6*t23 + t15*k4 - k0*s_base_yaw + k5*t0 - q[1] - k3*t6);  // wrist_3 (1, 3)
+  T[135] = -(k6*t23 + (t15*k4 + (k5*t0 - (k0*s_base_yaw + q[1])) - k3*t6));  // wrist_3 (1, 3)
   T[136] = t42;  // wrist_3 (2, 0)
   T[137] = t43;  // wrist_3 (2, 1)
   T[138] = t36;  // wrist_3 (2, 2)
@@ -217,15 +217,15 @@ void transforms(const double* q, double* T) noexcept {
   T[144] = t37;  // tool0 (0, 0)
   T[145] = t38;  // tool0 (0, 1)
   T[146] = t30;  // tool0 (0, 2)
-  T[147] = t30*k7 + t39 + t31;  // tool0 (0, 3)
+  T[147] = t30*k7 + (t39 + t31);  // tool0 (0, 3)
   T[148] = t40;  // tool0 (1, 0)
   T[149] = t41;  // tool0 (1, 1)
   T[150] = t33;  // tool0 (1, 2)
-  T[151] = -t23*k6 + t34 + t24 + k7*t33;  // tool0 (1, 3)
+  T[151] = t34 - t23*k6 + t24 + k7*t33;  // tool0 (1, 3)
   T[152] = t42;  // tool0 (2, 0)
   T[153] = t43;  // tool0 (2, 1)
   T[154] = t36;  // tool0 (2, 2)
-  T[155] = t18 - k7*t25*s_wrist_2 + t44;  // tool0 (2, 3)
+  T[155] = t18 - k7*s_wrist_2*t25 + t44;  // tool0 (2, 3)
   T[156] = 0.0;  // tool0 (3, 0)
   T[157] = 0.0;  // tool0 (3, 1)
   T[158] = 0.0;  // tool0 (3, 2)

@@ -202,7 +202,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   store(M + 0 * stride, k0);  // (0, 0)
   store(V + 0 * stride, 0.0);  // theta
   store(G + 0 * stride, 0.0);  // theta
-  store(F + 0 * stride, f_ext_1*k_L1 + select(qd_0, t0, select(-qd_0, t0, 0.0)) + m_ext_2
+  store(F + 0 * stride, f_ext_1*k_L1 + m_ext_2 + select(qd_0, t0, select(-qd_0, t0, 0.0))
         - (base_acc_0*s_theta - base_acc_1*c_theta)*k3);  // theta
 }
 }  // namespace block

@@ -25,7 +25,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[0] = k0;  // (0, 0)
   V[0] = 0.0;  // theta
   G[0] = 0.0;  // theta
-  F[0] = f_ext[1]*k_L1 + (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)) + m_ext[2]
+  F[0] = f_ext[1]*k_L1 + m_ext[2] + (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0))
       - (base_acc[0]*s_theta - base_acc[1]*c_theta)*k3;  // theta
 }
 

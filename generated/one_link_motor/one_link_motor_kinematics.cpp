@@ -100,12 +100,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
   const double t0 = qd[0]*qd[0]*k_L1;
-  Jdqd[0] = 0.0;  // load v_x
-  Jdqd[1] = 0.0;  // load v_y
-  Jdqd[2] = 0.0;  // load v_z
-  Jdqd[3] = 0.0;  // load w_x
-  Jdqd[4] = 0.0;  // load w_y
-  Jdqd[5] = 0.0;  // load w_z
+  for (int i = 0; i <= 5; ++i) Jdqd[i] = 0.0;  // load v_x to load w_z: zero
   Jdqd[6] = -t0*c_theta;  // tool v_x
   Jdqd[7] = -t0*s_theta;  // tool v_y
   Jdqd[8] = 0.0;  // tool v_z

@@ -271,14 +271,14 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t4 = qd_1*s_q2*qd_0;
   const Pack t5 = (c_q2*s_q3 + s_q2*c_q3)*qd_0;
   const Pack t6 = qd_1 + qd_2;
-  const Pack t7 = 2.0*(k1*t4 + t5*0.25*t6);
+  const Pack t7 = 2.0*(k1*t4 + t5*(0.25*t6));
   const Pack t8 = qd_0*qd_0;
   const Pack t9 = c_q2*s_q2*t8;
   const Pack t10 = (t9*c_q3 + s_q3*(qd_1*qd_1 + c_q2*c_q2*t8))*k1;
   const Pack t11 = (t3 - c_q2*c_q3)*qd_0;
   const Pack t12 = t5*t11;
   const Pack t13 = -t12*0.25;
-  const Pack t14 = (-t3*k_g + c_q2*c_q3*k_g)*k1;
+  const Pack t14 = (-t3*k_g + c_q2*k_g*c_q3)*k1;
   const Pack t15 = f_ext_2 - m_ext_1;
   const Pack t16 = base_acc_1*s_q1 + c_q1*base_acc_0;
   const Pack t17 = -base_acc_0*s_q1 + base_acc_1*c_q1;
@@ -295,14 +295,14 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   store(M + 7 * stride, t2);  // (2, 1)
   store(M + 8 * stride, k3);  // (2, 2)
   store(V + 0 * stride, t3*t7 - c_q2*(t5*t6 + 2.5*t4 + c_q3*t7));  // q1
-  store(V + 1 * stride, t10 - (t12*c_q3*k1 + s_q3*k1*(t11*t11 + t6*t6)) + t9*1.25 + t13);  // q2
+  store(V + 1 * stride, t10 + (t9*1.25 + t13) - (t12*(c_q3*k1) + s_q3*k1*(t11*t11 + t6*t6)));  // q2
   store(V + 2 * stride, t10 + t13);  // q3
   store(G + 0 * stride, 0.0);  // q1
   store(G + 1 * stride, t14 + k5*c_q2);  // q2
   store(G + 2 * stride, t14);  // q3
-  store(F + 0 * stride, -c_q2*(-s_q3*m_ext_0 + t15*c_q3 + f_ext_2) - (-t3*t16*k1 + c_q2*t16*(t1 + k6))
-        + s_q2*(t15*s_q3 + c_q3*m_ext_0));  // q1
-  store(F + 1 * stride, (c_q3 + 1.0)*f_ext_1 + f_ext_0*s_q3 + t19 + t18*k6);  // q2
+  store(F + 0 * stride, s_q2*(t15*s_q3 + c_q3*m_ext_0) - c_q2*(f_ext_2 - s_q3*m_ext_0 + t15*c_q3)
+        - (-t3*k1*t16 + c_q2*t16*(t1 + k6)));  // q1
+  store(F + 1 * stride, (c_q3 + 1.0)*f_ext_1 + f_ext_0*s_q3 + t18*k6 + t19);  // q2
   store(F + 2 * stride, t19 + f_ext_1);  // q3
 }
 }  // namespace block
@@ -364,7 +364,7 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack s_q3 = sc.s[1], c_q3 = sc.c[1];
   const Pack t0 = (k0 + 0.25*c_q3)*s_q3;
   const Pack t1 = 0.25 + c_q3*k0;
-  store(M + 0 * stride, -s_q2*(-s_q2*(s_q3*s_q3)*0.25 + c_q2*t0) + k_I1
+  store(M + 0 * stride, k_I1 - s_q2*(-s_q2*0.25*(s_q3*s_q3) + c_q2*t0)
         + c_q2*(-s_q2*t0 + c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3))));  // (0, 0)
   store(M + 1 * stride, 0.0);  // (0, 1)
   store(M + 2 * stride, 0.0);  // (0, 2)
@@ -399,7 +399,7 @@ void gravity(const double* q, double* G, std::size_t stride) noexcept {
   const auto sc = sin_cos({q_1, q_2});
   const Pack s_q2 = sc.s[0], c_q2 = sc.c[0];
   const Pack s_q3 = sc.s[1], c_q3 = sc.c[1];
-  const Pack t0 = (-s_q2*k_g*s_q3 + c_q2*c_q3*k_g)*k2;
+  const Pack t0 = (-s_q2*k_g*s_q3 + c_q2*k_g*c_q3)*k2;
   store(G + 0 * stride, 0.0);  // q1
   store(G + 1 * stride, k0*c_q2 + t0);  // q2
   store(G + 2 * stride, t0);  // q3
@@ -431,13 +431,13 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t0 = -0.5*s_q3;
   const Pack t1 = k0 + 0.25*c_q3;
   const Pack t2 = -0.25*s_q3*s_q3 + t1*c_q3;
-  const Pack t3 = -(s_q2*c_q3*t0 + c_q2*t2)*s_q2 + (-s_q2*t2 + (-1.0 - c_q3*0.5)*c_q2*s_q3)*c_q2;
+  const Pack t3 = -(s_q2*c_q3*t0 + c_q2*t2)*s_q2 + (-s_q2*t2 + (-1.0 - c_q3*0.5)*(c_q2*s_q3))*c_q2;
   const Pack t4 = 1.25 + c_q3 + 0.25*(c_q3*c_q3);
   const Pack t5 = -s_q3*s_q3*0.25;
   const Pack t6 = t1*s_q3;
   const Pack t7 = c_q2*t6;
   const Pack t8 = -s_q2*t6;
-  const Pack t9 = c_q2*(-s_q2*t4 - (t5*s_q2 + t7) - t7) + s_q2*(-(t8 + c_q2*t5) - (t8 + c_q2*t4));
+  const Pack t9 = -c_q2*(s_q2*t4 + t7 + (t5*s_q2 + t7)) + s_q2*(-(t8 + c_q2*t5) - (t8 + c_q2*t4));
   const Pack t10 = 0.5*qd_0;
   const Pack t11 = -0.5*qd_0;
   const Pack t12 = qd_2*t0;
@@ -448,7 +448,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   store(C + 4 * stride, t12);  // (1, 1)
   store(C + 5 * stride, qd_1*t0 + t12);  // (1, 2)
   store(C + 6 * stride, t11*t3);  // (2, 0)
-  store(C + 7 * stride, qd_1*s_q3*0.5);  // (2, 1)
+  store(C + 7 * stride, qd_1*0.5*s_q3);  // (2, 1)
   store(C + 8 * stride, 0.0);  // (2, 2)
 }
 }  // namespace block
@@ -488,20 +488,20 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t3 = (c_q2*s_q3 + s_q2*c_q3)*qd_0;
   const Pack t4 = qd_1 + qd_2;
   const Pack t5 = t2 + t1;
-  const Pack t6 = t3*t4 + t3*qd_2 + (c_q2*t0 + qdd_0*s_q2)*s_q3 + c_q3*t5;
+  const Pack t6 = t3*t4 + t3*qd_2 + ((c_q2*t0 + qdd_0*s_q2)*s_q3 + c_q3*t5);
   const Pack t7 = 0.25*t6 + k0*(t2 + t1*2.0);
   const Pack t8 = qd_0*qd_0;
   const Pack t9 = c_q2*(s_q2*t8 + k_g) + qdd_1;
   const Pack t10 = c_q3*t9;
-  const Pack t11 = qd_1*qd_1 + c_q2*c_q2*t8 - s_q2*k_g;
+  const Pack t11 = qd_1*qd_1 - s_q2*k_g + c_q2*c_q2*t8;
   const Pack t12 = t11*s_q3;
   const Pack t13 = qdd_1 + qdd_2;
   const Pack t14 = (s_q2*s_q3 - c_q2*c_q3)*qd_0;
   const Pack t15 = t3*t14;
   const Pack t16 = (t10 + t12)*k0 + (0.25*t13 - t15*0.25);
-  store(tau + 0 * stride, qdd_0 - (2.25*t1 + t2 + k0*t6 + 0.25*t5 + c_q3*t7)*c_q2 + s_q2*t7*s_q3);  // q1
-  store(tau + 1 * stride, c_q2*(k1 + 0.25*s_q2*t8) + t16 + 1.25*qdd_1
-        - (-c_q3*(t13*k0 + t10 - t15*k0 + t12) + (-(s_q3*t9 - t11*c_q3) + k0*(t14*t14 + t4*t4))*s_q3));  // q2
+  store(tau + 0 * stride, qdd_0 + s_q2*s_q3*t7 - (2.25*t1 + t2 + 0.25*t5 + k0*t6 + c_q3*t7)*c_q2);  // q1
+  store(tau + 1 * stride, c_q2*(k1 + 0.25*t8*s_q2) + 1.25*qdd_1 + t16
+        - (-c_q3*(t13*k0 + t12 + t10 - t15*k0) + (-(s_q3*t9 - t11*c_q3) + k0*(t14*t14 + t4*t4))*s_q3));  // q2
   store(tau + 2 * stride, t16 + qdd_2);  // q3
 }
 }  // namespace block
@@ -551,7 +551,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t10 = s_q3*t1;
   const Pack t11 = t9 + t10;
   const Pack t12 = qd_1 + qd_2;
-  const Pack t13 = s_q3*t3 + c_q3*t8 + qd_2*t11 + t11*t12;
+  const Pack t13 = s_q3*t3 + c_q3*t8 + (qd_2*t11 + t11*t12);
   const Pack t14 = t13*0.25 + k0*(t7 + t5*2.0);
   const Pack t15 = s_q3*t14;
   const Pack t16 = t4*s_q3;
@@ -567,7 +567,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t26 = -t8*s_q3 + t21;
   const Pack t27 = t20 + 0.25*t26;
   const Pack t28 = -t17 + t16;
-  const Pack t29 = -t18*k0*t28 - t11*t11*k0;
+  const Pack t29 = -t18*k0*t28 - t11*k0*t11;
   const Pack t30 = qd_0*qd_0;
   const Pack t31 = s_q2*t30;
   const Pack t32 = c_q2*(-t31*2.0 - k_g);
@@ -580,20 +580,20 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t39 = c_q2*(t31 + k_g) + qdd_1;
   const Pack t40 = c_q3*t39;
   const Pack t41 = c_q2*c_q2;
-  const Pack t42 = qd_1*qd_1 + t41*t30 + t34;
+  const Pack t42 = qd_1*qd_1 + t34 + t41*t30;
   const Pack t43 = t42*s_q3;
   const Pack t44 = s_q3*t39;
   const Pack t45 = -t44;
   const Pack t46 = t42*c_q3;
   const Pack t47 = k0*(t45 + t46);
-  const Pack t48 = -(((qdd_1 + qdd_2)*k0 + t40 + t43 + k3*t11*t28 - (t40 + t43))*s_q3
-                     + c_q3*((t28*t28 + t12*t12)*k0 - (t29 + t45 + t46) - (t44 - t46))) + t47 + t38;
+  const Pack t48 = t47 + t38 - (((qdd_1 + qdd_2)*k0 + t43 + t40 + k3*t11*t28 - (t40 + t43))*s_q3
+                                + c_q3*((t28*t28 + t12*t12)*k0 - (t44 - t46) - (t29 + (t45 + t46))));
   const Pack t49 = qd_1*s_q2;
   const Pack t50 = c_q2*s_q3 + s_q2*c_q3;
-  const Pack t51 = qd_2*t50 + c_q2*qd_1*s_q3 + c_q3*t49 + t50*t12;
+  const Pack t51 = qd_2*t50 + (c_q2*qd_1*s_q3 + c_q3*t49) + t50*t12;
   const Pack t52 = t49 + 0.25*t51;
   const Pack t53 = s_q2*s_q3;
-  const Pack t54 = t9 + t11 + t10;
+  const Pack t54 = t9 + t10 + t11;
   const Pack t55 = t4 + t54*0.25;
   const Pack t56 = t11*0.5;
   const Pack t57 = 2.0*qd_0;
@@ -609,20 +609,20 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t67 = -s_q3*t12;
   const Pack t68 = qd_1*s_q3;
   store(dtau_dq + 0 * stride, 0.0);  // (0, 0)
-  store(dtau_dq + 1 * stride, c_q2*(t15 - (t0 + c_q3*t23 + 2.25*t2 + k0*t22 + 0.25*t3 + t24))
-        + (t25 + t23*s_q3 + t7 + 2.25*t5 + t13*k0 + 0.25*t8)*s_q2);  // (0, 1)
-  store(dtau_dq + 2 * stride, -c_q2*(-t15 + k0*t26 + t27*c_q3 + t24) + s_q2*(t25 + t27*s_q3));  // (0, 2)
+  store(dtau_dq + 1 * stride, c_q2*(t15 - (t0 + 2.25*t2 + 0.25*t3 + t24 + k0*t22 + c_q3*t23))
+        + (t25 + (t7 + 2.25*t5 + 0.25*t8 + t13*k0) + t23*s_q3)*s_q2);  // (0, 1)
+  store(dtau_dq + 2 * stride, -c_q2*(k0*t26 + t24 - t15 + t27*c_q3) + s_q2*(t25 + t27*s_q3));  // (0, 2)
   store(dtau_dq + 3 * stride, 0.0);  // (1, 0)
-  store(dtau_dq + 4 * stride, -(-c_q3*(t29 + t33 + t36) + s_q3*(t11*t28 - (-c_q3*t32 + t35*s_q3)))
-        + s_q2*(-k2 - t31*0.25) + c_q2*c_q2*0.25*t30 + t37 + t38);  // (1, 1)
+  store(dtau_dq + 4 * stride, s_q2*(-k2 - t31*0.25) + c_q2*(0.25*t30)*c_q2 + t38 + t37
+        - (-c_q3*(t29 + (t33 + t36)) + s_q3*(t11*t28 - (-c_q3*t32 + t35*s_q3))));  // (1, 1)
   store(dtau_dq + 5 * stride, t48);  // (1, 2)
   store(dtau_dq + 6 * stride, 0.0);  // (2, 0)
   store(dtau_dq + 7 * stride, t37 + t38);  // (2, 1)
   store(dtau_dq + 8 * stride, t47 + t38);  // (2, 2)
-  store(dtau_dqd + 0 * stride, -c_q2*(c_q3*t52 + qd_1*2.5*s_q2 + t51*k0) + t52*t53);  // (0, 0)
-  store(dtau_dqd + 1 * stride, -c_q2*(t54*k0 + c_q3*t55 + 2.5*t4) + t53*t55);  // (0, 1)
-  store(dtau_dqd + 2 * stride, -c_q2*(c_q3*t56 + t9 + t10) + t53*t56);  // (0, 2)
-  store(dtau_dqd + 3 * stride, t63 + t66 + 0.25*t60*t57 - (-c_q3*(t59 + t62 - t65*k0)
+  store(dtau_dqd + 0 * stride, -c_q2*(c_q3*t52 + (qd_1*2.5*s_q2 + t51*k0)) + t52*t53);  // (0, 0)
+  store(dtau_dqd + 1 * stride, -c_q2*(t54*k0 + 2.5*t4 + c_q3*t55) + t53*t55);  // (0, 1)
+  store(dtau_dqd + 2 * stride, -c_q2*(c_q3*t56 + (t9 + t10)) + t53*t56);  // (0, 2)
+  store(dtau_dqd + 3 * stride, t63 + 0.25*t57*t60 + t66 - (-c_q3*(t59 + t62 - t65*k0)
                                                            + s_q3*(-(t61*s_q3 - c_q3*t58) + t64*t28)));  // (1, 0)
   store(dtau_dqd + 4 * stride, t67 + t68);  // (1, 1)
   store(dtau_dqd + 5 * stride, t67);  // (1, 2)
@@ -735,7 +735,7 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t21 = -(t16*s_q1 + t17*c_q1);
   store(J + 0 * stride, -(t3*t6 + t7*t2));  // (0, 0)
   store(J + 1 * stride, t10*(t11 + t12) + t13*t14);  // (0, 1)
-  store(J + 2 * stride, t13*(t11 + t15 + t12));  // (0, 2)
+  store(J + 2 * stride, t13*(t11 + t12 + t15));  // (0, 2)
   store(J + 3 * stride, -t16*t7 + t17*t3);  // (1, 0)
   store(J + 4 * stride, t18*t10 + t19*t14);  // (1, 1)
   store(J + 5 * stride, t18*t13 + t19*t15);  // (1, 2)
@@ -911,7 +911,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t21 = c_q1*t12;
   const Pack t22 = -t20 + t21;
   const Pack t23 = t17*s_q1;
-  const Pack t24 = t18*t11 + t19*t22 + t23*t13;
+  const Pack t24 = t18*t11 + t23*t13 + t19*t22;
   const Pack t25 = t19*s_q1;
   const Pack t26 = t19*c_q1;
   const Pack t27 = -c_q1*t11 - t13*s_q1;
@@ -946,10 +946,10 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 16 * stride, 0.0);  // turntable (5, 1)
   store(J + 17 * stride, 0.0);  // turntable (5, 2)
   store(J + 18 * stride, 0.0);  // boom (0, 0)
-  store(J + 19 * stride, -t0*t1 - t2*t3 + s_q2*t4);  // boom (0, 1)
+  store(J + 19 * stride, s_q2*t4 - (t0*t1 + t2*t3));  // boom (0, 1)
   store(J + 20 * stride, 0.0);  // boom (0, 2)
   store(J + 21 * stride, -t0*t2 + t1*t3);  // boom (1, 0)
-  store(J + 22 * stride, c_q2*t4 + t0*t0 + t3*t3);  // boom (1, 1)
+  store(J + 22 * stride, c_q2*t4 + (t0*t0 + t3*t3));  // boom (1, 1)
   store(J + 23 * stride, 0.0);  // boom (1, 2)
   store(J + 24 * stride, -c_q1*t2 - t1*s_q1);  // boom (2, 0)
   store(J + 25 * stride, t5);  // boom (2, 1)
@@ -1032,8 +1032,8 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t4 = c_q3*qd_2;
   const Pack t5 = c_q2*qd_1;
   const Pack t6 = qd_2*s_q3;
-  const Pack t7 = t0*(t2 - t3) + (s_q2*t4 + t5*s_q3 + c_q2*t6 + c_q3*t1)*c_q1;
-  const Pack t8 = -c_q2*t0 - c_q1*t1 - t7;
+  const Pack t7 = t0*(t2 - t3) + (s_q2*t4 + t5*s_q3 + (c_q2*t6 + c_q3*t1))*c_q1;
+  const Pack t8 = -(c_q2*t0 + c_q1*t1 + t7);
   const Pack t9 = c_q2*s_q3;
   const Pack t10 = s_q2*c_q3;
   const Pack t11 = s_q2 + t9 + t10;
@@ -1046,16 +1046,16 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t18 = t9 + t10;
   const Pack t19 = s_q1*t17 + t18*t12;
   const Pack t20 = s_q3*s_q1;
-  const Pack t21 = (s_q2*s_q3*t12 + (t5*t20 - t2*t12)) + (s_q2*t4*s_q1 + c_q2*t6*s_q1);
-  const Pack t22 = c_q3*t1*s_q1;
-  const Pack t23 = -c_q2*t12 + t1*s_q1 + t21 + t22;
+  const Pack t21 = (s_q2*s_q3*t12 + (t5*t20 - t2*t12)) + (s_q2*s_q1*t4 + c_q2*s_q1*t6);
+  const Pack t22 = c_q3*s_q1*t1;
+  const Pack t23 = t1*s_q1 - c_q2*t12 + t22 + t21;
   const Pack t24 = t0*t11 - c_q1*t15;
   const Pack t25 = t0*t18 - c_q1*t17;
   const Pack t26 = s_q2*t20;
   const Pack t27 = -t2*s_q1;
   const Pack t28 = (t3 - t2)*c_q1;
-  const Pack t29 = -(-c_q2*s_q1 + t26 + t27)*t12 - t23*s_q1 - t0*(-t28 + c_q2*c_q1) + t8*c_q1;
-  const Pack t30 = -(t26 + t27)*t12 + t0*t28 - s_q1*(t21 + t22) - c_q1*t7;
+  const Pack t29 = t8*c_q1 - ((t26 - c_q2*s_q1 + t27)*t12 + t0*(-t28 + c_q2*c_q1) + t23*s_q1);
+  const Pack t30 = t0*t28 - (t26 + t27)*t12 - s_q1*(t21 + t22) - c_q1*t7;
   const Pack t31 = -t0;
   store(Jd + 0 * stride, -t8);  // (0, 0)
   store(Jd + 1 * stride, t16);  // (0, 1)
@@ -1131,19 +1131,19 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t18 = t9 + t10;
   const Pack t19 = c_q2*c_q3;
   const Pack t20 = s_q2*s_q3;
-  const Pack t21 = t0*(t19 - t20) + (s_q2*t13 + t5*s_q3 + c_q2*t14 + c_q3*t2)*c_q1;
-  const Pack t22 = -t1 - t3 - t21;
+  const Pack t21 = t0*(t19 - t20) + (s_q2*t13 + t5*s_q3 + (c_q2*t14 + c_q3*t2))*c_q1;
+  const Pack t22 = -(t1 + t3 + t21);
   const Pack t23 = qd_1*(t11*t4 + s_q1*t16) + qd_2*(s_q1*t17 + t18*t4) - t22*qd_0;
   const Pack t24 = s_q3*s_q1;
-  const Pack t25 = (s_q2*s_q3*t4 + (t5*t24 - t19*t4)) + (s_q2*t13*s_q1 + c_q2*t14*s_q1);
-  const Pack t26 = c_q3*t2*s_q1;
-  const Pack t27 = t6 + t25 + t26;
+  const Pack t25 = (s_q2*s_q3*t4 + (t5*t24 - t19*t4)) + (s_q2*s_q1*t13 + c_q2*s_q1*t14);
+  const Pack t26 = c_q3*s_q1*t2;
+  const Pack t27 = t6 + t26 + t25;
   const Pack t28 = t27*qd_0 + qd_2*(t0*t18 - c_q1*t17) + qd_1*(t0*t11 - c_q1*t16);
   const Pack t29 = s_q2*t24;
   const Pack t30 = -t19*s_q1;
   const Pack t31 = (t20 - t19)*c_q1;
-  const Pack t32 = qd_2*(-(t29 + t30)*t4 + t0*t31 - s_q1*(t25 + t26) - c_q1*t21)
-      + qd_1*(-(-c_q2*s_q1 + t29 + t30)*t4 - t0*(-t31 + c_q2*c_q1) + t22*c_q1 - s_q1*t27);
+  const Pack t32 = qd_2*(t0*t31 - (t29 + t30)*t4 - s_q1*(t25 + t26) - c_q1*t21)
+      + qd_1*(t22*c_q1 - ((t29 - c_q2*s_q1 + t30)*t4 + t0*(-t31 + c_q2*c_q1) + s_q1*t27));
   const Pack t33 = t7 - qd_2*t0;
   const Pack t34 = qd_2*t4 + t8;
   store(Jdqd + 0 * stride, 0.0);  // turntable v_x
@@ -1154,7 +1154,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   store(Jdqd + 5 * stride, 0.0);  // turntable w_z
   store(Jdqd + 6 * stride, (t1 + t3)*qd_0 + qd_1*(s_q2*t4 + t5*s_q1));  // boom v_x
   store(Jdqd + 7 * stride, qd_1*(-t5*c_q1 + s_q2*t0) + t6*qd_0);  // boom v_y
-  store(Jdqd + 8 * stride, qd_1*(c_q2*(s_q1*2.0*t4 - t0*c_q1*2.0) - t2));  // boom v_z
+  store(Jdqd + 8 * stride, qd_1*(c_q2*(s_q1*2.0*t4 - t0*(c_q1*2.0)) - t2));  // boom v_z
   store(Jdqd + 9 * stride, t7);  // boom w_x
   store(Jdqd + 10 * stride, t8);  // boom w_y
   store(Jdqd + 11 * stride, 0.0);  // boom w_z
@@ -1200,14 +1200,14 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach, std:
   const Pack t4 = sqrt(select(t3, t3, 0.0));
   const Pack t5 = atan2(t4, 0.0);
   const Pack t6 = t0 + t5;
-  const Pack t7 = -1.0 + target_11*target_11 - target_11*2.0 + t1 + t2;
+  const Pack t7 = target_11*target_11 - 1.0 + t2 + (t1 - target_11*2.0);
   const Pack t8 = -t7*t7 + 4.0;
   const Pack t9 = sqrt(select(t8, t8, 0.0));
   const Pack t10 = -0.5*t9;
   const Pack t11 = -t10*target_3;
   const Pack t12 = k_l1 - target_11;
   const Pack t13 = 1.0/select(t3, t3, 1.0);
-  const Pack t14 = t4*t13*target_3;
+  const Pack t14 = t4*(t13*target_3);
   const Pack t15 = select(t3, t14, 1.0);
   const Pack t16 = t7*0.5;
   const Pack t17 = t16 + 1.0;
@@ -1297,13 +1297,13 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack t10 = s_q2*c_q3;
   store(com + 0 * stride, t4);  // x
   store(com + 1 * stride, -t6);  // y
-  store(com + 2 * stride, (k3 + t7 + t8)*k0);  // z
+  store(com + 2 * stride, (k3 + t8 + t7)*k0);  // z
   store(J + 0 * stride, t6);  // (0, 0)
-  store(J + 1 * stride, -(-t7 - c_q2*s_q3*k1)*t0);  // (0, 1)
-  store(J + 2 * stride, -k4*(-t9 - t10)*s_q1);  // (0, 2)
+  store(J + 1 * stride, -(-t7 - c_q2*k1*s_q3)*t0);  // (0, 1)
+  store(J + 2 * stride, -k4*s_q1*(-t9 - t10));  // (0, 2)
   store(J + 3 * stride, t4);  // (1, 0)
   store(J + 4 * stride, -(t7 + t8)*t5);  // (1, 1)
-  store(J + 5 * stride, -k4*(t9 + t10)*c_q1);  // (1, 2)
+  store(J + 5 * stride, -k4*c_q1*(t9 + t10));  // (1, 2)
   store(J + 6 * stride, 0.0);  // (2, 0)
   store(J + 7 * stride, -k0*t3);  // (2, 1)
   store(J + 8 * stride, k4*(c_q2*c_q3 - s_q2*s_q3));  // (2, 2)
@@ -1371,9 +1371,9 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t25 = 0.25*(s_q3*s_q3) - c_q3;
   const Pack t26 = c_q2*t22;
   const Pack t27 = -s_q2*t25 + t26;
-  const Pack t28 = s_q2*t24 + t1 + t3 - c_q2*t27;
+  const Pack t28 = s_q2*t24 + (t1 + t3) - c_q2*t27;
   const Pack t29 = -t28;
-  const Pack t30 = k2 + t5 + c_q2*t2;
+  const Pack t30 = k2 + c_q2*t2 + t5;
   const Pack t31 = t30*t4;
   const Pack t32 = t4*t4;
   const Pack t33 = c_q3 + 1.5;
@@ -1398,50 +1398,51 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t52 = c_q2*t51;
   const Pack t53 = qd_2*s_q3;
   const Pack t54 = s_q2*t53;
-  const Pack t55 = t13*t46 + (-t48 + t50 - t52 + t54)*s_q1;
+  const Pack t55 = t13*t46 + (t50 - t48 + (t54 - t52))*s_q1;
   const Pack t56 = qd_2*t2;
   const Pack t57 = s_q2*t56;
   const Pack t58 = k0*(t49*s_q1);
-  const Pack t59 = -t5*t46 + (((-t52*k0*s_q1 + t8*t46) + t57*s_q1) + t58*s_q3);
+  const Pack t59 = -t5*t46 + (((-t52*(k0*s_q1) + t8*t46) + t57*s_q1) + t58*s_q3);
   const Pack t60 = t47*t0;
   const Pack t61 = -t60*s_q1;
   const Pack t62 = t59 + t61;
-  const Pack t63 = s_q2*t51*k0 + (t47*t2 + c_q2*t56);
+  const Pack t63 = s_q2*k0*t51 + (t47*t2 + c_q2*t56);
   const Pack t64 = t0*t49;
   const Pack t65 = t63 + t64;
   const Pack t66 = s_q1*qd_0;
-  const Pack t67 = (t48 - t50 + t52 - t54)*c_q1 + t66*t13;
+  const Pack t67 = (t48 - t50 + (t52 - t54))*c_q1 + t66*t13;
   const Pack t68 = t4*t46 + t65*s_q1;
   const Pack t69 = t7*c_q1*t49 + (t60*c_q1 - t66*t5);
   const Pack t70 = c_q1*k0;
   const Pack t71 = (t52*t70 - t57*c_q1) + t66*t8;
   const Pack t72 = t69 + t71;
-  const Pack t73 = -s_q2*t51 - t47*s_q3 - c_q2*t53 - c_q3*t49;
-  const Pack t74 = t7*t49 - t57 + t60 + t52*k0;
-  const Pack t75 = t65*2.0*t4;
+  const Pack t73 = -(s_q2*t51 + t47*s_q3 + (c_q2*t53 + c_q3*t49));
+  const Pack t74 = t7*t49 - t57 + (t60 + t52*k0);
+  const Pack t75 = t65*(2.0*t4);
   const Pack t76 = -0.25*qd_0;
   const Pack t77 = t73*t4;
   const Pack t78 = t74*t4 + t30*t65;
-  const Pack t79 = t51*s_q3*0.5 + t53;
+  const Pack t79 = t51*(s_q3*0.5) + t53;
   const Pack t80 = -0.25*s_q3*t53 + c_q3*(0.25*t51 + qd_2*k0);
   const Pack t81 = -t22*t49 + c_q2*t80;
   const Pack t82 = t47*t22 + s_q2*t80;
-  const Pack t83 = c_q3*t53*0.5;
-  const Pack t84 = -(t47*t24 + t63 - c_q2*(-s_q2*t79 - t47*t25 + t81) + s_q2*(t21*t49 + t82 + c_q2*t83) + t64
-                     + t27*t49);
-  const Pack t85 = qd_1*(-k3*(t74*t18 + t75*c_q1 + t30*t72) + t69 - c_q1*t53 + t71 + t39*t66)
-      + qd_2*(((k4*t65 - t49*k0)*c_q1 + t66*t40)*t20 + s_q1*t76 - k4*(t30*t67 + t74*t19)
-              + k0*(t67*t34 + t47*t19 + t73*t16) + k4*c_q1*t77) + (t36*t46 + s_q1*(t78*k3 + t84))*qd_0;
-  const Pack t86 = -qd_1*(t59 + (t53 + t75*k3)*s_q1 + t61 - k3*(t74*t10 + t30*t62) + (t38 + k3*t32)*t46)
-      - (t66*(t28 - k3*t31) + c_q1*(t84 + k3*t78))*qd_0 - qd_2*
-      ((t14*t47 + t34*t55)*k0 - k4*(s_q1*t77 + t68*t20 + t14*t74 + t30*t55) + c_q1*t76 - (t73*s_q1 + t20*t46)*c_q2*k0
-       + t58*t20);
-  const Pack t87 = c_q1*t55 + t67*s_q1 + t19*t46;
-  const Pack t88 = -(k3*t75 + c_q2*(c_q2*t79 + t82 - t25*t49) + t47*t41 + (-s_q1*t46*k6 - t66*c_q1*k7)*t32
-                     + (t47*t21 - s_q2*t83 + t81)*s_q2 - t42*t49)*qd_0 + qd_1*
-      (t65*t44 + (k3*(c_q1*t62 + t18*t46) + t66*t37 + t43*t72)*t4)
-      - qd_2*(c_q2*(-k0*t87 + t14*k0*t66) + t14*(t66*k4*t4 + t49*t70) - ((t19*s_q1 + t14*c_q1)*t65 + t4*t87)*k4
-              + t19*t58);
+  const Pack t83 = c_q3*0.5*t53;
+  const Pack t84 = -(t47*t24 + (t63 + t64) + t27*t49 - c_q2*(t81 - (s_q2*t79 + t47*t25))
+                     + s_q2*(t21*t49 + c_q2*t83 + t82));
+  const Pack t85 = qd_1*(t69 - c_q1*t53 + t71 + t39*t66 - k3*(t74*t18 + t75*c_q1 + t30*t72))
+      + qd_2*(((k4*t65 - t49*k0)*c_q1 + t66*t40)*t20 + (s_q1*t76 + k4*c_q1*t77 - k4*(t30*t67 + t74*t19)
+                                                        + k0*(t67*t34 + (t47*t19 + t73*t16))))
+      + (t36*t46 + s_q1*(t78*k3 + t84))*qd_0;
+  const Pack t86 = -(qd_1*(t59 + t61 + (t38 + k3*t32)*t46 + (t53 + t75*k3)*s_q1 - k3*(t74*t10 + t30*t62))
+                     + qd_2*((t14*t47 + t34*t55)*k0 + (c_q1*t76 + t58*t20 - (t73*s_q1 + t20*t46)*(c_q2*k0))
+                             - k4*(s_q1*t77 + t14*t74 + t30*t55 + t68*t20))
+                     + (t66*(t28 - k3*t31) + c_q1*(t84 + k3*t78))*qd_0);
+  const Pack t87 = -(k3*t75 + (t47*t41 + (-s_q1*k6*t46 - t66*(c_q1*k7))*t32 - t42*t49) + c_q2*(c_q2*t79 - t25*t49 + t82)
+                     + (t47*t21 - s_q2*t83 + t81)*s_q2)*qd_0;
+  const Pack t88 = c_q1*t55 + t19*t46 + t67*s_q1;
+  const Pack t89 = t87 + qd_1*(t65*t44 + (k3*(c_q1*t62 + t18*t46) + (t66*t37 + t43*t72))*t4)
+      - qd_2*(c_q2*(-k0*t88 + t14*(k0*t66)) + (t14*(t66*k4*t4 + t49*t70) + t19*t58)
+              - ((t19*s_q1 + t14*c_q1)*t65 + t4*t88)*k4);
   store(A + 0 * stride, c_q1*t4);  // (0, 0)
   store(A + 1 * stride, -t10);  // (0, 1)
   store(A + 2 * stride, -t14*k0);  // (0, 2)
@@ -1452,20 +1453,20 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   store(A + 7 * stride, -t4);  // (2, 1)
   store(A + 8 * stride, t20*k0);  // (2, 2)
   store(A + 9 * stride, s_q1*(t29 + t31*k3));  // (3, 0)
-  store(A + 10 * stride, t15 - k3*(t30*t18 + c_q1*t32) + t17 + t33*c_q1);  // (3, 1)
+  store(A + 10 * stride, t15 + (t17 + t33*c_q1) - k3*(t30*t18 + c_q1*t32));  // (3, 1)
   store(A + 11 * stride, t19*t35 + c_q1*(0.25 + t20*(c_q2*k0 + k4*t4)));  // (3, 2)
   store(A + 12 * stride, -t36*c_q1);  // (4, 0)
-  store(A + 13 * stride, -(t30*t37 + t39*s_q1 + t6 + t9));  // (4, 1)
+  store(A + 13 * stride, -(t30*t37 + (t6 + t9) + t39*s_q1));  // (4, 1)
   store(A + 14 * stride, -((-0.25 + t20*t40)*s_q1 + t14*t35));  // (4, 2)
-  store(A + 15 * stride, -(s_q2*t41 + c_q2*t42 + k3*t4*t4 - 1.5));  // (5, 0)
+  store(A + 15 * stride, -(s_q2*t41 - 1.5 + (c_q2*t42 + k3*t4*t4)));  // (5, 0)
   store(A + 16 * stride, t4*t44);  // (5, 1)
   store(A + 17 * stride, -(t19*s_q1*t40 + t14*c_q1*t40));  // (5, 2)
   store(Adqd + 0 * stride, t45*t55 - qd_1*t62 + qd_0*(c_q1*t65 - t66*t4));  // p_x
-  store(Adqd + 1 * stride, t67*t45 + t68*qd_0 - qd_1*t72);  // p_y
-  store(Adqd + 2 * stride, t73*qd_2*k0 - qd_1*t65);  // p_z
+  store(Adqd + 1 * stride, t67*t45 - qd_1*t72 + t68*qd_0);  // p_y
+  store(Adqd + 2 * stride, t73*(qd_2*k0) - qd_1*t65);  // p_z
   store(Adqd + 3 * stride, t85);  // L_x
   store(Adqd + 4 * stride, t86);  // L_y
-  store(Adqd + 5 * stride, t88);  // L_z
+  store(Adqd + 5 * stride, t89);  // L_z
 }
 }  // namespace block
 
@@ -1509,11 +1510,11 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t1 = s_q2*t0;
   const Pack t2 = (c_q2*s_q3 + s_q2*c_q3)*qd_0;
   const Pack t3 = qd_1 + qd_2;
-  const Pack t4 = t2*t3 + t2*qd_2 + c_q2*s_q3*t0 + c_q3*t1;
+  const Pack t4 = t2*t3 + (c_q2*t0*s_q3 + c_q3*t1) + t2*qd_2;
   const Pack t5 = t1 + 0.25*t4;
   const Pack t6 = (k0 + 0.25*c_q3)*s_q3;
-  const Pack t7 = (-(s_q2*t5*s_q3 - c_q2*(2.5*s_q2*t0 + t4*k0 + c_q3*t5)) + tau_0)*
-      (1.0/(-s_q2*(-s_q2*(s_q3*s_q3)*0.25 + c_q2*t6) + k_I1 + c_q2*(-s_q2*t6 + c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3)))));
+  const Pack t7 = (-(s_q2*s_q3*t5 - c_q2*(2.5*t0*s_q2 + t4*k0 + c_q3*t5)) + tau_0)*
+      (1.0/(k_I1 - s_q2*(-s_q2*0.25*(s_q3*s_q3) + c_q2*t6) + c_q2*(-s_q2*t6 + c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3)))));
   const Pack t8 = c_q3 + k2;
   const Pack t9 = 1.0/t8;
   const Pack t10 = (0.25 + c_q3*k0)*t9;
@@ -1522,13 +1523,13 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t13 = t12*c_q3;
   const Pack t14 = (s_q2*s_q3 - c_q2*c_q3)*qd_0;
   const Pack t15 = t2*t14;
-  const Pack t16 = qd_1*qd_1 + c_q2*c_q2*t11 - s_q2*k_g;
+  const Pack t16 = qd_1*qd_1 - s_q2*k_g + c_q2*c_q2*t11;
   const Pack t17 = t16*s_q3;
   const Pack t18 = (t13 + t17)*k0;
   const Pack t19 = -t15*0.25;
-  const Pack t20 = -(-(-(t13 - t15*k0 + t17)*c_q3 + s_q3*(k0*(t14*t14 + t3*t3) - (-t16*c_q3 + t12*s_q3)))
-                     + c_q2*(k4 + 0.25*s_q2*t11) + t18 + t19) + tau_1;
-  const Pack t21 = (tau_2 - t10*t20 - (t18 + t19))*(1.0/(-t10*t10*t8 + k5));
+  const Pack t20 = -(c_q2*(k4 + 0.25*t11*s_q2) + t19 + t18 - (-(t13 + t17 - t15*k0)*c_q3
+      + s_q3*(k0*(t14*t14 + t3*t3) - (-t16*c_q3 + t12*s_q3)))) + tau_1;
+  const Pack t21 = (tau_2 - (t18 + t19) - t10*t20)*(1.0/(-t10*t8*t10 + k5));
   store(qdd + 0 * stride, t7);  // q1
   store(qdd + 1 * stride, -t10*t21 + t20*t9);  // q2
   store(qdd + 2 * stride, t21);  // q3
@@ -1570,9 +1571,9 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack s_q2 = sc.s[0], c_q2 = sc.c[0];
   const Pack s_q3 = sc.s[1], c_q3 = sc.c[1];
   const Pack t0 = (k0 + 0.25*c_q3)*s_q3;
-  const Pack t1 = 1.0/(-s_q2*(-s_q2*(s_q3*s_q3)*0.25 + c_q2*t0) + k_I1
+  const Pack t1 = 1.0/(k_I1 - s_q2*(-s_q2*0.25*(s_q3*s_q3) + c_q2*t0)
                        + c_q2*(-s_q2*t0 + c_q2*(1.25 + c_q3 + 0.25*(c_q3*c_q3))));
-  const Pack t2 = s_q2*c_q3*qd_0;
+  const Pack t2 = s_q2*qd_0*c_q3;
   const Pack t3 = c_q2*qd_0;
   const Pack t4 = s_q3*t3;
   const Pack t5 = t2 + t4;
@@ -1580,16 +1581,16 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t7 = qd_1*qd_0;
   const Pack t8 = c_q2*t7;
   const Pack t9 = s_q2*t7;
-  const Pack t10 = t6 + t8*s_q3 + c_q3*t9;
+  const Pack t10 = t6 + (t8*s_q3 + c_q3*t9);
   const Pack t11 = qd_1 + qd_2;
   const Pack t12 = 0.25*t11;
   const Pack t13 = t12*t5;
-  const Pack t14 = t10*0.25 + t9 + t13;
+  const Pack t14 = t10*0.25 + (t9 + t13);
   const Pack t15 = k0*t11;
   const Pack t16 = t15*t5;
   const Pack t17 = 2.5*s_q2;
   const Pack t18 = s_q2*s_q3;
-  const Pack t19 = t1*(-(-c_q2*(t10*k0 + c_q3*t14 + t16 + t17*t7) + t18*t14) + tau_0);
+  const Pack t19 = t1*(-(-c_q2*(t10*k0 + (t16 + t17*t7) + c_q3*t14) + t18*t14) + tau_0);
   const Pack t20 = qd_0*qd_0;
   const Pack t21 = s_q2*t20;
   const Pack t22 = t18*qd_0;
@@ -1598,7 +1599,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t25 = k0*(t11*t11) + t24*t24*k0;
   const Pack t26 = c_q2*c_q2;
   const Pack t27 = -s_q2*k_g;
-  const Pack t28 = qd_1*qd_1 + t26*t20 + t27;
+  const Pack t28 = qd_1*qd_1 + t27 + t26*t20;
   const Pack t29 = t28*c_q3;
   const Pack t30 = -t29;
   const Pack t31 = c_q2*k_g;
@@ -1609,14 +1610,14 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t36 = c_q3*t33;
   const Pack t37 = -t35*0.25;
   const Pack t38 = (t34 + t36)*k0;
-  const Pack t39 = -(c_q2*(0.25*t21 + k2) - ((t25 - (t30 + s_q3*t33))*s_q3 - c_q3*(t34 - t35*k0 + t36)) + t37 + t38)
+  const Pack t39 = -(c_q2*(0.25*t21 + k2) + t37 + t38 - ((t25 - (t30 + s_q3*t33))*s_q3 - c_q3*(t34 + t36 - t35*k0)))
       + tau_1;
   const Pack t40 = c_q3 + k4;
   const Pack t41 = 1.0/t40;
   const Pack t42 = t39*t41;
   const Pack t43 = (0.25 + c_q3*k0)*t41;
-  const Pack t44 = 1.0/(-t43*t43*t40 + k5);
-  const Pack t45 = (-(t37 + t38) + tau_2 - t43*t39)*t44;
+  const Pack t44 = 1.0/(-t43*t40*t43 + k5);
+  const Pack t45 = (tau_2 - (t37 + t38) - t43*t39)*t44;
   const Pack t46 = -t43*t45;
   const Pack t47 = t42 + t46;
   const Pack t48 = c_q2*t19;
@@ -1625,7 +1626,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t51 = t8 + t50;
   const Pack t52 = t49 + t9;
   const Pack t53 = t6 + s_q3*t51 + c_q3*t52;
-  const Pack t54 = (t49 + t9*2.0)*k0 + 0.25*t53 + t13;
+  const Pack t54 = (t49 + t9*2.0)*k0 + t13 + 0.25*t53;
   const Pack t55 = c_q3*t54;
   const Pack t56 = -t22 + t23;
   const Pack t57 = t56*t12;
@@ -1634,82 +1635,83 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t60 = (t8*2.0 + t50)*k0 + t57 + 0.25*t59;
   const Pack t61 = s_q3*t54;
   const Pack t62 = t56*t15;
-  const Pack t63 = t58 - t52*s_q3;
-  const Pack t64 = 0.25*t63 + t57;
-  const Pack t65 = c_q2*(-t21*2.0 - k_g);
-  const Pack t66 = s_q3*t65;
-  const Pack t67 = (-s_q2*s_q2 + c_q2*c_q2)*t20 + t27;
-  const Pack t68 = c_q3*t67;
-  const Pack t69 = -t5*t5*k0 - t56*t24*k0;
-  const Pack t70 = -(t5*t5 + t56*t24)*0.25;
-  const Pack t71 = (t66 + t68)*k0;
-  const Pack t72 = -(-c_q3*(t66 + t68 + t69) + s_q3*(-(-c_q3*t65 + t67*s_q3) + t35)) + t70 + s_q2*(-k2 - t21*0.25)
-      + c_q2*c_q2*0.25*t20 + t71;
-  const Pack t73 = (t43*t72 - (t70 + t71))*t44;
-  const Pack t74 = t42 + t46 + t31 + t32;
-  const Pack t75 = s_q3*t74;
-  const Pack t76 = -t75;
-  const Pack t77 = (t29 + t76)*k0;
-  const Pack t78 = c_q3*t74;
-  const Pack t79 = t70 + t77 - (c_q3*(t25 - (t29 + t76 + t69) - (t30 + t75))
-                                + ((t47 + t45)*k0 - (t78 + t34) + k6*t35 + t78 + t34)*s_q3);
-  const Pack t80 = (-(t70 + t77) + t43*t79)*t44;
-  const Pack t81 = qd_1*s_q2;
-  const Pack t82 = c_q2*s_q3 + s_q2*c_q3;
-  const Pack t83 = qd_2*t82 + c_q2*qd_1*s_q3 + c_q3*t81 + t82*t11;
-  const Pack t84 = t81 + 0.25*t83;
-  const Pack t85 = s_q2*qd_0;
-  const Pack t86 = c_q3*t85 + t5 + t4;
-  const Pack t87 = 0.25*t86 + t85;
-  const Pack t88 = t5*0.5;
-  const Pack t89 = 2.0*qd_0;
-  const Pack t90 = t26*t89;
-  const Pack t91 = t90*s_q3;
-  const Pack t92 = c_q2*s_q2;
-  const Pack t93 = t92*t89;
-  const Pack t94 = c_q3*t93;
-  const Pack t95 = t18 - c_q2*c_q3;
-  const Pack t96 = t95*t5 + t24*t82;
-  const Pack t97 = (t91 + t94)*k0;
-  const Pack t98 = -0.25*t96;
-  const Pack t99 = -(-c_q3*(t91 + t94 - k0*t96) + s_q3*(-(t93*s_q3 - c_q3*t90) + t24*t95)) + t97 + 0.25*t92*t89 + t98;
-  const Pack t100 = (t43*t99 - (t97 + t98))*t44;
-  const Pack t101 = s_q3*(-t11 + qd_1);
-  const Pack t102 = (-qd_1*s_q3 + t43*t101)*t44;
-  const Pack t103 = s_q3*t11;
-  const Pack t104 = t43*t103*t44;
-  const Pack t105 = t43*t44;
-  const Pack t106 = -t105;
+  const Pack t63 = t1*(s_q2*(t55 + (t49 + (2.25*t9 + t16) + 0.25*t52 + k0*t53) + s_q3*t60)
+                       + c_q2*(t61 - (t59*k0 + (t8*2.25 + t62 + t50 + 0.25*t51) + c_q3*t60)));
+  const Pack t64 = t58 - t52*s_q3;
+  const Pack t65 = 0.25*t64 + t57;
+  const Pack t66 = c_q2*(-t21*2.0 - k_g);
+  const Pack t67 = s_q3*t66;
+  const Pack t68 = (-s_q2*s_q2 + c_q2*c_q2)*t20 + t27;
+  const Pack t69 = c_q3*t68;
+  const Pack t70 = -t5*k0*t5 - t56*k0*t24;
+  const Pack t71 = -(t5*t5 + t56*t24)*0.25;
+  const Pack t72 = (t67 + t69)*k0;
+  const Pack t73 = t71 + (s_q2*(-k2 - t21*0.25) + c_q2*(0.25*t20)*c_q2) + t72
+      - (-c_q3*(t67 + t69 + t70) + s_q3*(-(-c_q3*t66 + t68*s_q3) + t35));
+  const Pack t74 = (t43*t73 - (t71 + t72))*t44;
+  const Pack t75 = t42 + (t31 + t32) + t46;
+  const Pack t76 = s_q3*t75;
+  const Pack t77 = -t76;
+  const Pack t78 = (t29 + t77)*k0;
+  const Pack t79 = c_q3*t75;
+  const Pack t80 = t71 + t78 - (c_q3*(t25 - (t29 + t70 + t77) - (t30 + t76))
+                                + ((t47 + t45)*k0 - (t79 + t34) + (k6*t35 + t34 + t79))*s_q3);
+  const Pack t81 = (-(t71 + t78) + t43*t80)*t44;
+  const Pack t82 = qd_1*s_q2;
+  const Pack t83 = c_q2*s_q3 + s_q2*c_q3;
+  const Pack t84 = qd_2*t83 + (c_q2*qd_1*s_q3 + c_q3*t82) + t83*t11;
+  const Pack t85 = t82 + 0.25*t84;
+  const Pack t86 = s_q2*qd_0;
+  const Pack t87 = c_q3*t86 + t4 + t5;
+  const Pack t88 = 0.25*t87 + t86;
+  const Pack t89 = t5*0.5;
+  const Pack t90 = 2.0*qd_0;
+  const Pack t91 = t26*t90;
+  const Pack t92 = t91*s_q3;
+  const Pack t93 = c_q2*s_q2;
+  const Pack t94 = t93*t90;
+  const Pack t95 = c_q3*t94;
+  const Pack t96 = t18 - c_q2*c_q3;
+  const Pack t97 = t96*t5 + t24*t83;
+  const Pack t98 = (t92 + t95)*k0;
+  const Pack t99 = -0.25*t97;
+  const Pack t100 = t98 + 0.25*t90*t93 + t99 - (-c_q3*(t92 + t95 - k0*t97) + s_q3*(-(t94*s_q3 - c_q3*t91) + t24*t96));
+  const Pack t101 = (t43*t100 - (t98 + t99))*t44;
+  const Pack t102 = s_q3*(-t11 + qd_1);
+  const Pack t103 = (-qd_1*s_q3 + t43*t102)*t44;
+  const Pack t104 = s_q3*t11;
+  const Pack t105 = t43*t104*t44;
+  const Pack t106 = t43*t44;
+  const Pack t107 = -t106;
   store(qdd + 0 * stride, t19);  // q1
   store(qdd + 1 * stride, t47);  // q2
   store(qdd + 2 * stride, t45);  // q3
   store(dqdd_dq + 0 * stride, 0.0);  // (0, 0)
-  store(dqdd_dq + 1 * stride, -t1*(s_q2*(t55 + t49 + 2.25*t9 + s_q3*t60 + k0*t53 + 0.25*t52 + t16)
-                                   + c_q2*(t61 - (t59*k0 + t8*2.25 + t62 + c_q3*t60 + 0.25*t51 + t50))));  // (0, 1)
-  store(dqdd_dq + 2 * stride, -t1*(-c_q2*(c_q3*t64 + k0*t63 + t62 - t61) + s_q2*(s_q3*t64 + t55)));  // (0, 2)
+  store(dqdd_dq + 1 * stride, -t63);  // (0, 1)
+  store(dqdd_dq + 2 * stride, -t1*(-c_q2*(c_q3*t65 + (k0*t64 + t62) - t61) + s_q2*(s_q3*t65 + t55)));  // (0, 2)
   store(dqdd_dq + 3 * stride, 0.0);  // (1, 0)
-  store(dqdd_dq + 4 * stride, -t41*t72 - t73*t43);  // (1, 1)
-  store(dqdd_dq + 5 * stride, -t43*t80 - t41*t79);  // (1, 2)
+  store(dqdd_dq + 4 * stride, -t41*t73 - t74*t43);  // (1, 1)
+  store(dqdd_dq + 5 * stride, -t43*t81 - t41*t80);  // (1, 2)
   store(dqdd_dq + 6 * stride, 0.0);  // (2, 0)
-  store(dqdd_dq + 7 * stride, t73);  // (2, 1)
-  store(dqdd_dq + 8 * stride, t80);  // (2, 2)
-  store(dqdd_dqd + 0 * stride, -(-c_q2*(c_q3*t84 + t83*k0 + qd_1*t17) + t84*t18)*t1);  // (0, 0)
-  store(dqdd_dqd + 1 * stride, -t1*(-c_q2*(t86*k0 + t17*qd_0 + c_q3*t87) + t18*t87));  // (0, 1)
-  store(dqdd_dqd + 2 * stride, -t1*(t18*t88 - c_q2*(t2 + t4 + c_q3*t88)));  // (0, 2)
-  store(dqdd_dqd + 3 * stride, -t99*t41 - t43*t100);  // (1, 0)
-  store(dqdd_dqd + 4 * stride, -t43*t102 - t101*t41);  // (1, 1)
-  store(dqdd_dqd + 5 * stride, t103*t41 + t43*t104);  // (1, 2)
-  store(dqdd_dqd + 6 * stride, t100);  // (2, 0)
-  store(dqdd_dqd + 7 * stride, t102);  // (2, 1)
-  store(dqdd_dqd + 8 * stride, -t104);  // (2, 2)
+  store(dqdd_dq + 7 * stride, t74);  // (2, 1)
+  store(dqdd_dq + 8 * stride, t81);  // (2, 2)
+  store(dqdd_dqd + 0 * stride, -(-c_q2*(c_q3*t85 + (t84*k0 + qd_1*t17)) + t85*t18)*t1);  // (0, 0)
+  store(dqdd_dqd + 1 * stride, -t1*(-c_q2*(t87*k0 + t17*qd_0 + c_q3*t88) + t18*t88));  // (0, 1)
+  store(dqdd_dqd + 2 * stride, -t1*(t18*t89 - c_q2*(t2 + t4 + c_q3*t89)));  // (0, 2)
+  store(dqdd_dqd + 3 * stride, -t100*t41 - t43*t101);  // (1, 0)
+  store(dqdd_dqd + 4 * stride, -t43*t103 - t102*t41);  // (1, 1)
+  store(dqdd_dqd + 5 * stride, t104*t41 + t43*t105);  // (1, 2)
+  store(dqdd_dqd + 6 * stride, t101);  // (2, 0)
+  store(dqdd_dqd + 7 * stride, t103);  // (2, 1)
+  store(dqdd_dqd + 8 * stride, -t105);  // (2, 2)
   store(Minv + 0 * stride, t1);  // (0, 0)
   store(Minv + 1 * stride, 0.0);  // (0, 1)
   store(Minv + 2 * stride, 0.0);  // (0, 2)
   store(Minv + 3 * stride, 0.0);  // (1, 0)
-  store(Minv + 4 * stride, t41 + t43*t105);  // (1, 1)
-  store(Minv + 5 * stride, t106);  // (1, 2)
+  store(Minv + 4 * stride, t41 + t43*t106);  // (1, 1)
+  store(Minv + 5 * stride, t107);  // (1, 2)
   store(Minv + 6 * stride, 0.0);  // (2, 0)
-  store(Minv + 7 * stride, t106);  // (2, 1)
+  store(Minv + 7 * stride, t107);  // (2, 1)
   store(Minv + 8 * stride, t44);  // (2, 2)
 }
 }  // namespace block
@@ -1809,16 +1811,16 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t48 = t23*2.0;
   const Pack t49 = -t23*t47 + t48*t20;
   const Pack t50 = t7 + t1*2.0;
-  const Pack t51 = -t50 - t19*t47 - 2.0*t27;
+  const Pack t51 = -(t50 + t19*t47 + 2.0*t27);
   const Pack t52 = t24 + t30;
-  const Pack t53 = t21 + t27 + t50;
+  const Pack t53 = t21 + t50 + t27;
   const Pack t54 = c_q2*k_g;
   const Pack t55 = -s_q2*k_g;
   const Pack t56 = -t43;
   const Pack t57 = t19*t48;
   const Pack t58 = qd_0*qd_0;
-  const Pack t59 = qd_1*qd_1 + c_q2*c_q2*t58 + t55;
-  const Pack t60 = c_q2*s_q2*t58 + qdd_1 + t54;
+  const Pack t59 = qd_1*qd_1 + t55 + c_q2*c_q2*t58;
+  const Pack t60 = c_q2*t58*s_q2 + (qdd_1 + t54);
   const Pack t61 = t59*s_q3 + t60*c_q3;
   const Pack t62 = -t59*c_q3 + t60*s_q3;
   store(Y + 0 * stride, t2 + s_q2*t6);  // (0, 0)
@@ -1833,7 +1835,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 9 * stride, s_q2*(-s_q3*t37 + t41) + c_q2*(s_q3*t40 + c_q3*t37));  // (0, 9)
   store(Y + 10 * stride, s_q2*(c_q3*t44 + t46) + c_q2*(s_q3*t44 + c_q3*t45));  // (0, 10)
   store(Y + 11 * stride, c_q2*(-t22 - t30*s_q3) + s_q2*(-t30*c_q3 + t25));  // (0, 11)
-  store(Y + 12 * stride, (t26 + t49*s_q3 + t51*c_q3 + t28)*c_q2 + s_q2*(-t51*s_q3 + c_q3*t49));  // (0, 12)
+  store(Y + 12 * stride, (t26 + t28 + t49*s_q3 + t51*c_q3)*c_q2 + s_q2*(-t51*s_q3 + c_q3*t49));  // (0, 12)
   store(Y + 13 * stride, s_q2*(-s_q3*t52 + c_q3*t53) + (t24 + t30 + c_q3*t52 + t53*s_q3)*c_q2);  // (0, 13)
   store(Y + 14 * stride, qdd_0);  // (0, 14)
   store(Y + 15 * stride, 0.0);  // (0, 15)
@@ -1849,8 +1851,8 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 25 * stride, t30 + t32);  // (1, 9)
   store(Y + 26 * stride, t21 + t28);  // (1, 10)
   store(Y + 27 * stride, t39);  // (1, 11)
-  store(Y + 28 * stride, -t57 + t61 + t39*2.0 - (t43 + t36)*s_q3 + t41);  // (1, 12)
-  store(Y + 29 * stride, -t62 + t43 + c_q3*(t42 + t35) + t46 + t35);  // (1, 13)
+  store(Y + 28 * stride, t39*2.0 - t57 + t61 + (t41 - (t43 + t36)*s_q3));  // (1, 12)
+  store(Y + 29 * stride, t43 + t35 - t62 + c_q3*(t42 + t35) + t46);  // (1, 13)
   store(Y + 30 * stride, 0.0);  // (1, 14)
   store(Y + 31 * stride, 0.0);  // (1, 15)
   store(Y + 32 * stride, 0.0);  // (2, 0)
@@ -1865,7 +1867,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 41 * stride, -(t31 + t24));  // (2, 9)
   store(Y + 42 * stride, -(t26 + t27));  // (2, 10)
   store(Y + 43 * stride, t39);  // (2, 11)
-  store(Y + 44 * stride, -(-2.0*t39 - t61 + t57));  // (2, 12)
+  store(Y + 44 * stride, -(t57 - (2.0*t39 + t61)));  // (2, 12)
   store(Y + 45 * stride, -(t34 + t56 + t62));  // (2, 13)
   store(Y + 46 * stride, 0.0);  // (2, 14)
   store(Y + 47 * stride, qdd_2);  // (2, 15)
@@ -1934,12 +1936,12 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t26 = -2.0*t12;
   const Pack t27 = -t25 + s_q2*t26;
   const Pack t28 = -c_q2*t24 + t27*s_q2;
-  const Pack t29 = c_q2*(-(-t16 + s_q2*t11) + t17) + s_q2*(c_q2*t15 + t14 + t13);
+  const Pack t29 = c_q2*(-(-t16 + s_q2*t11) + t17) + s_q2*(c_q2*t15 + t13 + t14);
   const Pack t30 = 0.5*qd_0;
   const Pack t31 = s_q2*t22;
   const Pack t32 = c_q2*(t27 - (t25 + t31)) + s_q2*(c_q2*t26 + t21 + t24);
-  const Pack t33 = s_q2*(s_q2*(t20 + t19 + t11) - c_q2*4.0*t12)
-      - c_q2*(-c_q2*(c_q3*c_q3*2.0 - 2.0*s_q3*s_q3) + 4.0*s_q2*t12);
+  const Pack t33 = s_q2*(s_q2*(t20 + (t19 + t11)) - c_q2*4.0*t12)
+      - c_q2*(-c_q2*(c_q3*2.0*c_q3 - 2.0*s_q3*s_q3) + 4.0*s_q2*t12);
   const Pack t34 = c_q2*c_q3 - s_q2*s_q3;
   const Pack t35 = 0.5*(t34*2.0);
   const Pack t36 = c_q2*s_q3;
@@ -1970,15 +1972,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t61 = -c_q2*t57 + t60;
   const Pack t62 = c_q2*t59;
   const Pack t63 = -t62 + t31;
-  const Pack t64 = s_q2*(t23 + t61 + t60) + c_q2*(t63 - (s_q2*t57 + t62));
+  const Pack t64 = s_q2*(t23 + t60 + t61) + c_q2*(t63 - (s_q2*t57 + t62));
   const Pack t65 = s_q3*(-1.0 - c_q3*4.0);
-  const Pack t66 = -c_q2*(s_q2*t65 - c_q2*(-c_q3*2.0 + t20*2.0)) + s_q2*(-c_q2*t65 + s_q2*(t15 + t58)*2.0);
+  const Pack t66 = -c_q2*(s_q2*t65 - c_q2*(-c_q3*2.0 + t20*2.0)) + s_q2*(-c_q2*t65 + s_q2*2.0*(t15 + t58));
   const Pack t67 = qd_r_0*qd_0;
   const Pack t68 = t67*0.5;
   const Pack t69 = -t67*0.5;
   const Pack t70 = t38*qdd_r_0;
   const Pack t71 = t34*qdd_r_0;
-  const Pack t72 = -s_q2*k_g*s_q3 + c_q2*c_q3*k_g;
+  const Pack t72 = -s_q2*k_g*s_q3 + c_q2*k_g*c_q3;
   const Pack t73 = qd_2*qd_r_1;
   const Pack t74 = -qd_1*0.5;
   const Pack t75 = c_q3 + 2.0;
@@ -1988,18 +1990,18 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 2 * stride, c_q2*t8 + s_q2*qdd_r_1);  // (0, 2)
   store(Y + 3 * stride, -t8*s_q2 + c_q2*qdd_r_1);  // (0, 3)
   store(Y + 4 * stride, 0.0);  // (0, 4)
-  store(Y + 5 * stride, t5*qdd_r_0*2.0 + t4*t9);  // (0, 5)
-  store(Y + 6 * stride, -t7*2.0 + t10*t3*0.5);  // (0, 6)
+  store(Y + 5 * stride, t5*(qdd_r_0*2.0) + t4*t9);  // (0, 5)
+  store(Y + 6 * stride, -t7*2.0 + t10*(t3*0.5));  // (0, 6)
   store(Y + 7 * stride, (-c_q2*t14 + s_q2*t17)*qdd_r_0 + t18*(qd_2*t28 + qd_1*t29)
         + (qd_r_2*t28 + t29*qd_r_1)*t30);  // (0, 7)
   store(Y + 8 * stride, t30*(t32*qd_r_1 + qd_r_2*t33) + t28*qdd_r_0 + t18*(qd_1*t32 + qd_2*t33));  // (0, 8)
   store(Y + 9 * stride, qd_r_2*(qd_2*t34 + qd_1*t35) + t38*t39 + (qd_1*t34 + t35*qd_2)*qd_r_1);  // (0, 9)
-  store(Y + 10 * stride, qd_r_1*(t41*qd_2 + qd_1*t40) + qd_r_2*(qd_1*t41 + qd_2*t40) + t34*t39);  // (0, 10)
+  store(Y + 10 * stride, qd_r_1*(t41*qd_2 + qd_1*t40) + t34*t39 + qd_r_2*(qd_1*t41 + qd_2*t40));  // (0, 10)
   store(Y + 11 * stride, 0.0);  // (0, 11)
   store(Y + 12 * stride, t30*(t53*qd_r_1 + qd_r_2*t56) + qdd_r_0*(-c_q2*t52 + t47*s_q2)
         + t18*(t56*qd_2 + qd_1*t53));  // (0, 12)
-  store(Y + 13 * stride, t30*(t64*qd_r_1 + qd_r_2*t66) + t18*(qd_2*t66 + qd_1*t64)
-        + (-c_q2*t61 + t63*s_q2)*qdd_r_0);  // (0, 13)
+  store(Y + 13 * stride, t30*(t64*qd_r_1 + qd_r_2*t66) + (-c_q2*t61 + t63*s_q2)*qdd_r_0
+        + t18*(qd_2*t66 + qd_1*t64));  // (0, 13)
   store(Y + 14 * stride, qdd_r_0);  // (0, 14)
   store(Y + 15 * stride, 0.0);  // (0, 15)
   store(Y + 16 * stride, -t2*t68);  // (1, 0)
@@ -2007,17 +2009,17 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 18 * stride, s_q2*qdd_r_0);  // (1, 2)
   store(Y + 19 * stride, c_q2*qdd_r_0);  // (1, 3)
   store(Y + 20 * stride, qdd_r_1);  // (1, 4)
-  store(Y + 21 * stride, qdd_r_1*2.0 + t69*t9 + c_q2*k_g);  // (1, 5)
+  store(Y + 21 * stride, qdd_r_1*2.0 + c_q2*k_g + t69*t9);  // (1, 5)
   store(Y + 22 * stride, t69*t10 - s_q2*k_g);  // (1, 6)
   store(Y + 23 * stride, -t29*t68);  // (1, 7)
   store(Y + 24 * stride, -t32*t68);  // (1, 8)
   store(Y + 25 * stride, t70);  // (1, 9)
   store(Y + 26 * stride, t71);  // (1, 10)
   store(Y + 27 * stride, t39);  // (1, 11)
-  store(Y + 28 * stride, t72 - 0.5*(t73*t45 + t67*t53) + qd_r_2*(t45*t74 - qd_2*s_q3) + t75*qdd_r_2
-        + qdd_r_1*(t42 + 2.0));  // (1, 12)
-  store(Y + 29 * stride, -qdd_r_1*t45 - 0.5*(t73*t42 + t67*t64) - qdd_r_2*s_q3
-        + qd_r_2*(t74*t42 - c_q3*qd_2) + t76);  // (1, 13)
+  store(Y + 28 * stride, t72 + t75*qdd_r_2 + qdd_r_1*(t42 + 2.0) + qd_r_2*(t45*t74 - qd_2*s_q3)
+        - 0.5*(t73*t45 + t67*t53));  // (1, 12)
+  store(Y + 29 * stride, t76 - (qdd_r_1*t45 + qdd_r_2*s_q3) + qd_r_2*(t74*t42 - c_q3*qd_2)
+        - 0.5*(t73*t42 + t67*t64));  // (1, 13)
   store(Y + 30 * stride, 0.0);  // (1, 14)
   store(Y + 31 * stride, 0.0);  // (1, 15)
   store(Y + 32 * stride, 0.0);  // (2, 0)
@@ -2032,8 +2034,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 41 * stride, t70);  // (2, 9)
   store(Y + 42 * stride, t71);  // (2, 10)
   store(Y + 43 * stride, t39);  // (2, 11)
-  store(Y + 44 * stride, t72 + t8*s_q3 + qdd_r_1*t75 + t69*t56 + qdd_r_2*2.0);  // (2, 12)
-  store(Y + 45 * stride, t8*c_q3 + t69*t66 + t76 - qdd_r_1*s_q3);  // (2, 13)
+  store(Y + 44 * stride, t72 + (t8*s_q3 + qdd_r_2*2.0 + qdd_r_1*t75) + t69*t56);  // (2, 12)
+  store(Y + 45 * stride, t8*c_q3 - qdd_r_1*s_q3 + t76 + t69*t66);  // (2, 13)
   store(Y + 46 * stride, 0.0);  // (2, 14)
   store(Y + 47 * stride, qdd_r_2);  // (2, 15)
 }

@@ -21,19 +21,19 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t3 = (c_q2*s_q3 + s_q2*c_q3)*qd[0];
   const double t4 = qd[1] + qd[2];
   const double t5 = t2 + t1;
-  const double t6 = t3*t4 + t3*qd[2] + (c_q2*t0 + qdd[0]*s_q2)*s_q3 + c_q3*t5;
+  const double t6 = t3*t4 + t3*qd[2] + ((c_q2*t0 + qdd[0]*s_q2)*s_q3 + c_q3*t5);
   const double t7 = 0.25*t6 + k0*(t2 + t1*2.0);
   const double t8 = qd[0]*qd[0];
   const double t9 = c_q2*(s_q2*t8 + k_g) + qdd[1];
   const double t10 = c_q3*t9;
-  const double t11 = qd[1]*qd[1] + c_q2*c_q2*t8 - s_q2*k_g;
+  const double t11 = qd[1]*qd[1] - s_q2*k_g + c_q2*c_q2*t8;
   const double t12 = t11*s_q3;
   const double t13 = qdd[1] + qdd[2];
   const double t14 = (s_q2*s_q3 - c_q2*c_q3)*qd[0];
   const double t15 = t3*t14;
   const double t16 = (t10 + t12)*k0 + (0.25*t13 - t15*0.25);
-  tau[0] = qdd[0] - (2.25*t1 + t2 + k0*t6 + 0.25*t5 + c_q3*t7)*c_q2 + s_q2*t7*s_q3;  // q1
-  tau[1] = c_q2*(k1 + 0.25*s_q2*t8) + t16 + 1.25*qdd[1] - (-c_q3*(t13*k0 + t10 - t15*k0 + t12)
+  tau[0] = qdd[0] + s_q2*s_q3*t7 - (2.25*t1 + t2 + 0.25*t5 + k0*t6 + c_q3*t7)*c_q2;  // q1
+  tau[1] = c_q2*(k1 + 0.25*t8*s_q2) + 1.25*qdd[1] + t16 - (-c_q3*(t13*k0 + t12 + t10 - t15*k0)
       + (-(s_q3*t9 - t11*c_q3) + k0*(t14*t14 + t4*t4))*s_q3);  // q2
   tau[2] = t16 + qdd[2];  // q3
 }
@@ -62,7 +62,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t10 = s_q3*t1;
   const double t11 = t9 + t10;
   const double t12 = qd[1] + qd[2];
-  const double t13 = s_q3*t3 + c_q3*t8 + qd[2]*t11 + t11*t12;
+  const double t13 = s_q3*t3 + c_q3*t8 + (qd[2]*t11 + t11*t12);
   const double t14 = t13*0.25 + k0*(t7 + t5*2.0);
   const double t15 = s_q3*t14;
   const double t16 = t4*s_q3;
@@ -78,7 +78,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t26 = -t8*s_q3 + t21;
   const double t27 = t20 + 0.25*t26;
   const double t28 = -t17 + t16;
-  const double t29 = -t18*k0*t28 - t11*t11*k0;
+  const double t29 = -t18*k0*t28 - t11*k0*t11;
   const double t30 = qd[0]*qd[0];
   const double t31 = s_q2*t30;
   const double t32 = c_q2*(-t31*2.0 - k_g);
@@ -91,20 +91,20 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t39 = c_q2*(t31 + k_g) + qdd[1];
   const double t40 = c_q3*t39;
   const double t41 = c_q2*c_q2;
-  const double t42 = qd[1]*qd[1] + t41*t30 + t34;
+  const double t42 = qd[1]*qd[1] + t34 + t41*t30;
   const double t43 = t42*s_q3;
   const double t44 = s_q3*t39;
   const double t45 = -t44;
   const double t46 = t42*c_q3;
   const double t47 = k0*(t45 + t46);
-  const double t48 = -(((qdd[1] + qdd[2])*k0 + t40 + t43 + k3*t11*t28 - (t40 + t43))*s_q3
-                       + c_q3*((t28*t28 + t12*t12)*k0 - (t29 + t45 + t46) - (t44 - t46))) + t47 + t38;
+  const double t48 = t47 + t38 - (((qdd[1] + qdd[2])*k0 + t43 + t40 + k3*t11*t28 - (t40 + t43))*s_q3
+                                  + c_q3*((t28*t28 + t12*t12)*k0 - (t44 - t46) - (t29 + (t45 + t46))));
   const double t49 = qd[1]*s_q2;
   const double t50 = c_q2*s_q3 + s_q2*c_q3;
-  const double t51 = qd[2]*t50 + c_q2*qd[1]*s_q3 + c_q3*t49 + t50*t12;
+  const double t51 = qd[2]*t50 + (c_q2*qd[1]*s_q3 + c_q3*t49) + t50*t12;
   const double t52 = t49 + 0.25*t51;
   const double t53 = s_q2*s_q3;
-  const double t54 = t9 + t11 + t10;
+  const double t54 = t9 + t10 + t11;
   const double t55 = t4 + t54*0.25;
   const double t56 = t11*0.5;
   const double t57 = 2.0*qd[0];
@@ -120,20 +120,20 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t67 = -s_q3*t12;
   const double t68 = qd[1]*s_q3;
   dtau_dq[0] = 0.0;  // (0, 0)
-  dtau_dq[1] = c_q2*(t15 - (t0 + c_q3*t23 + 2.25*t2 + k0*t22 + 0.25*t3 + t24))
-      + (t25 + t23*s_q3 + t7 + 2.25*t5 + t13*k0 + 0.25*t8)*s_q2;  // (0, 1)
-  dtau_dq[2] = -c_q2*(-t15 + k0*t26 + t27*c_q3 + t24) + s_q2*(t25 + t27*s_q3);  // (0, 2)
+  dtau_dq[1] = c_q2*(t15 - (t0 + 2.25*t2 + 0.25*t3 + t24 + k0*t22 + c_q3*t23))
+      + (t25 + (t7 + 2.25*t5 + 0.25*t8 + t13*k0) + t23*s_q3)*s_q2;  // (0, 1)
+  dtau_dq[2] = -c_q2*(k0*t26 + t24 - t15 + t27*c_q3) + s_q2*(t25 + t27*s_q3);  // (0, 2)
   dtau_dq[3] = 0.0;  // (1, 0)
-  dtau_dq[4] = -(-c_q3*(t29 + t33 + t36) + s_q3*(t11*t28 - (-c_q3*t32 + t35*s_q3))) + s_q2*(-k2 - t31*0.25)
-      + c_q2*c_q2*0.25*t30 + t37 + t38;  // (1, 1)
+  dtau_dq[4] = s_q2*(-k2 - t31*0.25) + c_q2*(0.25*t30)*c_q2 + t38 + t37
+      - (-c_q3*(t29 + (t33 + t36)) + s_q3*(t11*t28 - (-c_q3*t32 + t35*s_q3)));  // (1, 1)
   dtau_dq[5] = t48;  // (1, 2)
   dtau_dq[6] = 0.0;  // (2, 0)
   dtau_dq[7] = t37 + t38;  // (2, 1)
   dtau_dq[8] = t47 + t38;  // (2, 2)
-  dtau_dqd[0] = -c_q2*(c_q3*t52 + qd[1]*2.5*s_q2 + t51*k0) + t52*t53;  // (0, 0)
-  dtau_dqd[1] = -c_q2*(t54*k0 + c_q3*t55 + 2.5*t4) + t53*t55;  // (0, 1)
-  dtau_dqd[2] = -c_q2*(c_q3*t56 + t9 + t10) + t53*t56;  // (0, 2)
-  dtau_dqd[3] = t63 + t66 + 0.25*t60*t57 - (-c_q3*(t59 + t62 - t65*k0)
+  dtau_dqd[0] = -c_q2*(c_q3*t52 + (qd[1]*2.5*s_q2 + t51*k0)) + t52*t53;  // (0, 0)
+  dtau_dqd[1] = -c_q2*(t54*k0 + 2.5*t4 + c_q3*t55) + t53*t55;  // (0, 1)
+  dtau_dqd[2] = -c_q2*(c_q3*t56 + (t9 + t10)) + t53*t56;  // (0, 2)
+  dtau_dqd[3] = t63 + 0.25*t57*t60 + t66 - (-c_q3*(t59 + t62 - t65*k0)
                                             + s_q3*(-(t61*s_q3 - c_q3*t58) + t64*t28));  // (1, 0)
   dtau_dqd[4] = t67 + t68;  // (1, 1)
   dtau_dqd[5] = t67;  // (1, 2)

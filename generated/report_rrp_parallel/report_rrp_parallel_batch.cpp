@@ -213,7 +213,7 @@ void transforms(const double* q, double* T, std::size_t stride) noexcept {
   store(T + 56 * stride, c_T2);  // tool (2, 0)
   store(T + 57 * stride, 0.0);  // tool (2, 1)
   store(T + 58 * stride, s_T2);  // tool (2, 2)
-  store(T + 59 * stride, -(-s_T2*k_C4 + t11 + t12));  // tool (2, 3)
+  store(T + 59 * stride, -(t11 - s_T2*k_C4 + t12));  // tool (2, 3)
   store(T + 60 * stride, 0.0);  // tool (3, 0)
   store(T + 61 * stride, 0.0);  // tool (3, 1)
   store(T + 62 * stride, 0.0);  // tool (3, 2)
@@ -295,8 +295,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t3 = k4 + k5*t0;
   const Pack t4 = c_T2*k8 - k9*s_T2;
   const Pack t5 = s_T2*qd_0;
-  const Pack t6 = (c_T2*(qd_2 - k_A2*qd_1) - qd_1*s_T2*t0)*qd_0;
-  const Pack t7 = -qd_1*t5*k11 + t6*k_M3;
+  const Pack t6 = (c_T2*(qd_2 - k_A2*qd_1) - qd_1*t0*s_T2)*qd_0;
+  const Pack t7 = -qd_1*k11*t5 + t6*k_M3;
   const Pack t8 = t4*qd_0 + qd_1*k10;
   const Pack t9 = c_T2*qd_0;
   const Pack t10 = -k8*qd_1;
@@ -311,30 +311,30 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t19 = base_acc_0*s_T1 - base_acc_1*c_T1;
   const Pack t20 = k11 + k_M3*t0;
   const Pack t21 = k_C4 + t0;
-  const Pack t22 = select(qd_0, t18 + k21, select(-qd_0, k22 + t18, 0.0)) - (c_T2*t19*t20 - k23*s_T2*t19)
-      - (-s_T2*(f_ext_1*k_A2 + m_ext_2) + c_T2*(-m_ext_0 + f_ext_1*t21));
+  const Pack t22 = select(qd_0, t18 + k21, select(-qd_0, k22 + t18, 0.0))
+      - (-s_T2*(f_ext_1*k_A2 + m_ext_2) + c_T2*(-m_ext_0 + f_ext_1*t21)) - (c_T2*t20*t19 - k23*s_T2*t19);
   const Pack t23 = base_acc_1*s_T1 + c_T1*base_acc_0;
   const Pack t24 = -c_T2*t23 - base_acc_2*s_T2;
-  const Pack t25 = select(qd_1 - k25, k26 + qd_1*k_f2, select(-qd_1 - k25, k28 + qd_1*k29, k30*qd_1)) + f_ext_0*t21
-      + m_ext_1 - k_A2*f_ext_2 + t24*k23 + (base_acc_2*c_T2 - s_T2*t23)*t20;
+  const Pack t25 = select(qd_1 - k25, k26 + qd_1*k_f2, select(-qd_1 - k25, k28 + qd_1*k29, k30*qd_1))
+      + (f_ext_0*t21 + (m_ext_1 - k_A2*f_ext_2)) + t24*k23 + (base_acc_2*c_T2 - s_T2*t23)*t20;
   const Pack t26 = k_f3*qd_2;
-  store(M + 0 * stride, c_T2*(c_T2*(k0 + t1*k_M3 + t2) - t3*s_T2) + k6 - s_T2*(-s_T2*k7 + c_T2*t3));  // (0, 0)
+  store(M + 0 * stride, c_T2*(c_T2*(k0 + t2 + t1*k_M3) - t3*s_T2) + k6 - s_T2*(-s_T2*k7 + c_T2*t3));  // (0, 0)
   store(M + 1 * stride, t4);  // (0, 1)
   store(M + 2 * stride, 0.0);  // (0, 2)
   store(M + 3 * stride, t4);  // (1, 0)
-  store(M + 4 * stride, k_M3*(t1 + 0.0625) + t2 + k10);  // (1, 1)
+  store(M + 4 * stride, k_M3*(t1 + 0.0625) + (t2 + k10));  // (1, 1)
   store(M + 5 * stride, -k5);  // (1, 2)
   store(M + 6 * stride, 0.0);  // (2, 0)
   store(M + 7 * stride, -k5);  // (2, 1)
   store(M + 8 * stride, k_M3);  // (2, 2)
-  store(V + 0 * stride, (-t7*k13 + t8*t9 + qd_1*(t11 - t5*k14))*s_T2
-        + c_T2*(-t5*t8 + t6*k3 + t7*t0*2.0 + qd_1*(-t12 + qd_0*(s_T2*k15 + c_T2*k14))));  // T1
-  store(V + 1 * stride, t16*k_A2 + (s_T2*(-t11 + t10) + c_T2*(-k9*qd_1 + t12))*qd_0 - (-c_T2*s_T2*k11*t15 + k_M3*t17)*t0
-        - k11*t17);  // T2
+  store(V + 0 * stride, (t8*t9 - t7*k13 + qd_1*(t11 - t5*k14))*s_T2
+        + c_T2*(t6*k3 - t5*t8 + qd_1*(-t12 + qd_0*(s_T2*k15 + c_T2*k14)) + t7*(t0*2.0)));  // T1
+  store(V + 1 * stride, t16*k_A2 - k11*t17 + ((s_T2*(-t11 + t10) + c_T2*(-k9*qd_1 + t12))*qd_0
+                                              - (-c_T2*(k11*t15)*s_T2 + k_M3*t17)*t0));  // T2
   store(V + 2 * stride, -t16);  // D3
-  store(G + 0 * stride, -((-k16 - t0*k17)*c_T2*c_T1 - s_T2*c_T1*k18));  // T1
+  store(G + 0 * stride, -((-k16 - t0*k17)*c_T2*c_T1 - s_T2*k18*c_T1));  // T1
   store(G + 1 * stride, -(s_T2*(t0*k17 + k16) + c_T2*k19)*s_T1);  // T2
-  store(G + 2 * stride, c_T2*s_T1*k17);  // D3
+  store(G + 2 * stride, c_T2*k17*s_T1);  // D3
   store(F + 0 * stride, t22);  // T1
   store(F + 1 * stride, t25);  // T2
   store(F + 2 * stride, f_ext_2 + select(-k31 + qd_2, k32 + t26, select(-k31 - qd_2, t26 + k34, k35*qd_2))
@@ -408,11 +408,11 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t2 = t0*t0;
   const Pack t3 = t0*k6;
   const Pack t4 = c_T2*k8 - k9*s_T2;
-  store(M + 0 * stride, -(-s_T2*k0 + c_T2*t1)*s_T2 + c_T2*((k4 + t2*k_M3 + t3)*c_T2 - t1*s_T2) + k_IZZ);  // (0, 0)
+  store(M + 0 * stride, k_IZZ - (-s_T2*k0 + c_T2*t1)*s_T2 + c_T2*((k4 + t3 + t2*k_M3)*c_T2 - t1*s_T2));  // (0, 0)
   store(M + 1 * stride, t4);  // (0, 1)
   store(M + 2 * stride, 0.0);  // (0, 2)
   store(M + 3 * stride, t4);  // (1, 0)
-  store(M + 4 * stride, k_M3*(t2 + 0.0625) + t3 + k10);  // (1, 1)
+  store(M + 4 * stride, k_M3*(t2 + 0.0625) + (t3 + k10));  // (1, 1)
   store(M + 5 * stride, -k2);  // (1, 2)
   store(M + 6 * stride, 0.0);  // (2, 0)
   store(M + 7 * stride, -k2);  // (2, 1)
@@ -446,9 +446,9 @@ void gravity(const double* q, double* G, std::size_t stride) noexcept {
   const Pack s_T1 = sc.s[0], c_T1 = sc.c[0];
   const Pack s_T2 = sc.s[1], c_T2 = sc.c[1];
   const Pack t0 = q_2 + k_C3;
-  store(G + 0 * stride, -((-k0 - t0*k2)*c_T2*c_T1 - s_T2*c_T1*k3));  // T1
+  store(G + 0 * stride, -((-k0 - t0*k2)*c_T2*c_T1 - s_T2*k3*c_T1));  // T1
   store(G + 1 * stride, -(s_T2*(t0*k2 + k0) + c_T2*k4)*s_T1);  // T2
-  store(G + 2 * stride, c_T2*s_T1*k2);  // D3
+  store(G + 2 * stride, c_T2*k2*s_T1);  // D3
 }
 }  // namespace block
 
@@ -488,9 +488,9 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t2 = c_T2*(c_T2*t1 + s_T2*k3);
   const Pack t3 = k4 + k5*t0;
   const Pack t4 = c_T2*t3;
-  const Pack t5 = k6 + t0*t0*k_M3 + t0*k2;
+  const Pack t5 = k6 + t0*k2 + t0*t0*k_M3;
   const Pack t6 = -t3*s_T2;
-  const Pack t7 = c_T2*(-t4 - t5*s_T2 - (-s_T2*k8 + t4)) + s_T2*(-(t5*c_T2 + t6) - (-c_T2*k8 + t6));
+  const Pack t7 = -c_T2*(t4 + t5*s_T2 + (-s_T2*k8 + t4)) + s_T2*(-(t5*c_T2 + t6) - (-c_T2*k8 + t6));
   const Pack t8 = 0.5*qd_0;
   const Pack t9 = -0.5*qd_0;
   const Pack t10 = qd_1*t1;
@@ -498,7 +498,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   store(C + 1 * stride, qd_1*(-k9*c_T2 - k10*s_T2) + t8*t7);  // (0, 1)
   store(C + 2 * stride, t2*t8);  // (0, 2)
   store(C + 3 * stride, t9*t7);  // (1, 0)
-  store(C + 4 * stride, t1*qd_2*0.5);  // (1, 1)
+  store(C + 4 * stride, t1*(qd_2*0.5));  // (1, 1)
   store(C + 5 * stride, t10*0.5);  // (1, 2)
   store(C + 6 * stride, t2*t9);  // (2, 0)
   store(C + 7 * stride, -t10*0.5);  // (2, 1)
@@ -567,20 +567,19 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t5 = -qdd_0*s_T2 - qd_1*t3;
   const Pack t6 = -qd_1*t1 + c_T2*qdd_0;
   const Pack t7 = q_2 + k_C3;
-  const Pack t8 = c_T1*k_GRAVITY + t5*k_A2 + t6*t7 + (c_T2*(qd_2*2.0 - k_A2*qd_1) - qd_1*s_T2*t7)*qd_0;
-  const Pack t9 = t6*k11 - qd_1*t1*k11 + t8*k_M3;
+  const Pack t8 = c_T1*k_GRAVITY + (c_T2*(qd_2*2.0 - k_A2*qd_1) - qd_1*t7*s_T2)*qd_0 + t5*k_A2 + t6*t7;
+  const Pack t9 = t6*k11 - qd_1*k11*t1 + t8*k_M3;
   const Pack t10 = (-s_T2*k6 + c_T2*k7)*qd_0 - k3*qd_1;
-  const Pack t11 = select(qd_0, t0 + k1, select(-qd_0, k2 + t0, 0.0))
-      + (-t1*t2 - qd_1*t4 - t5*k6 - t6*k7 + k3*qdd_1 + t8*k11 + t9*t7)*c_T2 + qdd_0*k13
-      + s_T2*(-k_A2*t9 - c_T1*k14 + t2*t3 - k4*qdd_1 + t6*k6 + qd_1*t10);
+  const Pack t11 = select(qd_0, t0 + k1, select(-qd_0, k2 + t0, 0.0)) + qdd_0*k13
+      + (k3*qdd_1 - qd_1*t4 - t1*t2 - (t5*k6 + t6*k7) + t8*k11 + t9*t7)*c_T2
+      + s_T2*(t6*k6 - (c_T1*k14 + k4*qdd_1) + t2*t3 + qd_1*t10 - k_A2*t9);
   const Pack t12 = qd_1*qd_1;
-  const Pack t13 = (-k_A2*s_T2 + c_T2*t7)*qd_0*qd_0;
-  const Pack t14 = t12*k_A2 + s_T2*(-t13 + k_GRAVITY*s_T1) - qd_1*qd_2*2.0 - qdd_1*t7;
+  const Pack t13 = (-k_A2*s_T2 + c_T2*t7)*(qd_0*qd_0);
+  const Pack t14 = t12*k_A2 - qd_1*qd_2*2.0 - qdd_1*t7 + s_T2*(-t13 + k_GRAVITY*s_T1);
   const Pack t15 = qd_0*qd_0;
-  const Pack t16 = (qdd_1*k_A2 + t12*t7 - qdd_2 + c_T2*(t13 - k_GRAVITY*s_T1))*k_M3 + k11*(t12 + c_T2*c_T2*t15);
-  const Pack t17 = select(qd_1 - k15, k16 + qd_1*k_f2, select(-qd_1 - k15, k18 + qd_1*k19, k20*qd_1)) + qdd_1*k5
-      - (t14*k_M3 - (c_T2*s_T2*t15 + qdd_1)*k11)*t7 + k4*t5 + k3*t6 + t16*k_A2 - t10*t1 + c_T2*(-s_T1*k14 + qd_0*t4)
-      - t14*k11;
+  const Pack t16 = (qdd_1*k_A2 - qdd_2 + t12*t7 + c_T2*(t13 - k_GRAVITY*s_T1))*k_M3 + k11*(t12 + c_T2*c_T2*t15);
+  const Pack t17 = select(qd_1 - k15, k16 + qd_1*k_f2, select(-qd_1 - k15, k18 + qd_1*k19, k20*qd_1)) + qdd_1*k5 + k4*t5
+      + k3*t6 - t10*t1 + c_T2*(-s_T1*k14 + qd_0*t4) - t14*k11 - (t14*k_M3 - (c_T2*t15*s_T2 + qdd_1)*k11)*t7 + t16*k_A2;
   const Pack t18 = k_f3*qd_2;
   store(tau + 0 * stride, t11);  // T1
   store(tau + 1 * stride, t17);  // T2
@@ -664,47 +663,47 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t10 = qd_1*t2;
   const Pack t11 = c_T2*qdd_0;
   const Pack t12 = t10 - t11;
-  const Pack t13 = (t7*qd_2 + qd_1*(s_T2*k_A2 - t8))*qd_0 + t9*t0 + t12*k_A2;
+  const Pack t13 = (t7*qd_2 + qd_1*(s_T2*k_A2 - t8))*qd_0 + (t9*t0 + t12*k_A2);
   const Pack t14 = (-k10*c_T2 - k5*s_T2)*qd_0;
   const Pack t15 = qd_1*s_T2;
   const Pack t16 = qd_2*2.0;
   const Pack t17 = -t10;
   const Pack t18 = t17 + t11;
-  const Pack t19 = c_T1*k_GRAVITY + (-t15*t0 + c_T2*(t16 - k_A2*qd_1))*qd_0 + t9*k_A2 + t18*t0;
+  const Pack t19 = c_T1*k_GRAVITY + (-t15*t0 + c_T2*(t16 - k_A2*qd_1))*qd_0 + (t9*k_A2 + t18*t0);
   const Pack t20 = k_M3*t19;
   const Pack t21 = t18 + t17;
   const Pack t22 = t21*k8;
   const Pack t23 = t20 + t22;
-  const Pack t24 = t13*k_M3 - qd_1*k8*t4 + k8*t9;
+  const Pack t24 = t13*k_M3 + (k8*t9 - qd_1*k8*t4);
   const Pack t25 = (c_T2*k5 - k10*s_T2)*qd_0;
   const Pack t26 = t25 + qd_1*k13;
   const Pack t27 = -t2*t26;
   const Pack t28 = -t4*k4;
   const Pack t29 = t28 - k6*t2;
   const Pack t30 = t28 + qd_1*k10;
-  const Pack t31 = c_T2*(qd_1*t5 - qd_1*t6 - c_T1*k7 + k8*t13 - k6*t9 - t14*t2 - k_A2*t23 - k10*qdd_1 + t0*t24 + t18*k4
-                         - t12*k4) - s_T2*(-(t27 + t9*k4 - k_A2*t24 + qd_1*t29 + t14*t4) + t27 + t23*t0 - qd_1*t30
-                                           - t9*k4 - t18*k6 + k5*qdd_1 + k8*t19);
+  const Pack t31 = c_T2*(qd_1*t5 - t12*k4 + (t18*k4 - t14*t2 - (qd_1*t6 + (c_T1*k7 + k10*qdd_1) + k6*t9)) + k8*t13
+                         - k_A2*t23 + t0*t24) - s_T2*(t27 + (k5*qdd_1 - qd_1*t30) - (t9*k4 + t18*k6) + k8*t19 + t23*t0
+                                                      - (t27 + t14*t4 + (t9*k4 + qd_1*t29) - k_A2*t24));
   const Pack t32 = (-k_A2*c_T2 - s_T2*t0)*qd_0;
   const Pack t33 = (-k_A2*s_T2 + t8)*qd_0;
   const Pack t34 = -t2*t32 + c_T2*(k_GRAVITY*s_T1 - t33*qd_0);
   const Pack t35 = qd_0*qd_0;
   const Pack t36 = c_T2*s_T2;
   const Pack t37 = -t2*t33 + t1*k_GRAVITY;
-  const Pack t38 = -k16*t36*t35 + k_M3*(t32*t4 + t37);
-  const Pack t39 = -(k_M3*t34 + (s_T2*s_T2*k8 - c_T2*c_T2*k8)*t35)*t0 + k5*t9 + k10*t12 - k8*t34 + t38*k_A2 + t1*k7
-      + qd_0*(-s_T2*(t29 + t30) + c_T2*(-t5 + t6));
+  const Pack t38 = -k16*t35*t36 + k_M3*(t32*t4 + t37);
+  const Pack t39 = t38*k_A2 - (k_M3*t34 + (s_T2*k8*s_T2 - c_T2*k8*c_T2)*t35)*t0
+      + (k5*t9 + t1*k7 + k10*t12 - k8*t34 + qd_0*(-s_T2*(t29 + t30) + c_T2*(-t5 + t6)));
   const Pack t40 = qd_1*qd_1;
   const Pack t41 = -t36*k8;
   const Pack t42 = t40 + t4*t4;
   const Pack t43 = -k_M3*t0 - k8;
   const Pack t44 = -s_T2*k4;
   const Pack t45 = t44 + c_T2*k6;
-  const Pack t46 = c_T2*(qd_1*k19 + t16) + qd_1*t7*t0;
+  const Pack t46 = c_T2*(qd_1*k19 + t16) + qd_1*t0*t7;
   const Pack t47 = -k18*t15 + k_M3*t46;
   const Pack t48 = t25 + t26;
   const Pack t49 = select(qd_0, k_f1, select(-qd_0, k_f1, 0.0)) + s_T2*(qd_1*(t44 + t45) - k_A2*t47 + c_T2*t48)
-      + c_T2*(t47*t0 + k8*t46 - s_T2*t48 + qd_1*(s_T2*k6 + c_T2*k20));
+      + c_T2*(t47*t0 + (k8*t46 + qd_1*(s_T2*k6 + c_T2*k20)) - s_T2*t48);
   const Pack t50 = (t7*t0 + c_T2*k19)*qd_0;
   const Pack t51 = -t2*k18 + k_M3*t50;
   const Pack t52 = c_T2*k4;
@@ -713,26 +712,26 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t55 = t33*2.0;
   const Pack t56 = s_T2*t55;
   const Pack t57 = 2.0*qd_0;
-  const Pack t58 = k8*(c_T2*c_T2)*t57 + c_T2*k_M3*t55;
+  const Pack t58 = k8*t57*(c_T2*c_T2) + c_T2*k_M3*t55;
   const Pack t59 = t54*qd_1;
   store(dtau_dq + 0 * stride, c_T2*(-k0 - t0*k2)*s_T1 + t1*k3);  // (0, 0)
   store(dtau_dq + 1 * stride, t31);  // (0, 1)
-  store(dtau_dq + 2 * stride, c_T2*(t21*(k8 + k_M3*t0) + t20 + t22) - s_T2*t21*k14);  // (0, 2)
+  store(dtau_dq + 2 * stride, c_T2*(t21*(k8 + k_M3*t0) + t22 + t20) - s_T2*k14*t21);  // (0, 2)
   store(dtau_dq + 3 * stride, c_T1*(-s_T2*(t0*k2 + k0) + c_T2*k15));  // (1, 0)
   store(dtau_dq + 4 * stride, t39);  // (1, 1)
-  store(dtau_dq + 5 * stride, -((t40*k_A2 - qd_1*qd_2*2.0 - qdd_1*t0 + t37)*k_M3 - qdd_1*k8 + t41*t35) + k14*t42
-        + t43*(-t2*t4 - qdd_1));  // (1, 2)
-  store(dtau_dq + 6 * stride, c_T2*c_T1*k2);  // (2, 0)
+  store(dtau_dq + 5 * stride, k14*t42 + t43*(-t2*t4 - qdd_1)
+        - ((t40*k_A2 - qd_1*qd_2*2.0 - qdd_1*t0 + t37)*k_M3 + (t41*t35 - qdd_1*k8)));  // (1, 2)
+  store(dtau_dq + 6 * stride, c_T2*k2*c_T1);  // (2, 0)
   store(dtau_dq + 7 * stride, -t38);  // (2, 1)
   store(dtau_dq + 8 * stride, -t42*k_M3);  // (2, 2)
   store(dtau_dqd + 0 * stride, t49);  // (0, 0)
-  store(dtau_dqd + 1 * stride, c_T2*(t51*t0 + (s_T2*k21 + t52)*qd_0 + k8*t50 + t53 - t30)
+  store(dtau_dqd + 1 * stride, c_T2*(t51*t0 + ((s_T2*k21 + t52)*qd_0 + t53 - t30 + k8*t50))
         + (t3 + k13*t4 + t5 - k_A2*t51)*s_T2);  // (0, 1)
   store(dtau_dqd + 2 * stride, c_T2*(t54*t4 - t2*k24));  // (0, 2)
-  store(dtau_dqd + 3 * stride, -s_T2*(t5 + t45*qd_0 + qd_1*k5) + k8*t56 + c_T2*(t53 - t52*qd_0 + t30) + t58*k_A2
+  store(dtau_dqd + 3 * stride, c_T2*(t53 - t52*qd_0 + t30) - s_T2*(t5 + (t45*qd_0 + qd_1*k5)) + k8*t56 + t58*k_A2
         - t0*(t41*t57 - t56*k_M3));  // (1, 0)
-  store(dtau_dqd + 4 * stride, select(qd_1 - k25, k_f2, select(-qd_1 - k25, k27, k28)) + t59*k_A2
-        + t43*(qd_1*k29 - qd_2*2.0));  // (1, 1)
+  store(dtau_dqd + 4 * stride, select(qd_1 - k25, k_f2, select(-qd_1 - k25, k27, k28)) + t43*(qd_1*k29 - qd_2*2.0)
+        + t59*k_A2);  // (1, 1)
   store(dtau_dqd + 5 * stride, qd_1*(k30 + k31*t0));  // (1, 2)
   store(dtau_dqd + 6 * stride, -t58);  // (2, 0)
   store(dtau_dqd + 7 * stride, -t59);  // (2, 1)
@@ -834,7 +833,7 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t12 = t8 + t6;
   store(J + 0 * stride, s_T2*(t3 - t5));  // (0, 0)
   store(J + 1 * stride, s_T2*(t7 + t9)*t10 + c_T2*t11);  // (0, 1)
-  store(J + 2 * stride, c_T2*s_T2*(t7 + t9 + 1.0));  // (0, 2)
+  store(J + 2 * stride, c_T2*s_T2*(t7 + 1.0 + t9));  // (0, 2)
   store(J + 3 * stride, -t11);  // (1, 0)
   store(J + 4 * stride, 0.0);  // (1, 1)
   store(J + 5 * stride, 0.0);  // (1, 2)
@@ -889,7 +888,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t12 = t4*t10;
   const Pack t13 = t11 + t12;
   const Pack t14 = t2 + t5 + k_C4*t3;
-  const Pack t15 = -s_T2*k_C4 + t7 + t8;
+  const Pack t15 = t7 - s_T2*k_C4 + t8;
   const Pack t16 = k_C4*t10 + t11 + t12;
   store(J + 0 * stride, 0.0);  // link1 (0, 0)
   store(J + 1 * stride, 0.0);  // link1 (0, 1)
@@ -1012,7 +1011,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t20 = t18 + t19;
   const Pack t21 = t20*s_T1;
   const Pack t22 = t20*c_T1;
-  const Pack t23 = -t0*t5 + c_T2*s_T2 - t3*t1;
+  const Pack t23 = c_T2*s_T2 - t0*t5 - t3*t1;
   const Pack t24 = -t6 + t4;
   const Pack t25 = s_T2*s_T2 + t5*t5 + t3*t3;
   const Pack t26 = t8 + t10 + k_C4*t5;
@@ -1020,7 +1019,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t28 = t26*s_T1;
   const Pack t29 = c_T1*t27;
   const Pack t30 = t28 + t29;
-  const Pack t31 = -s_T2*k_C4 + t18 + t19;
+  const Pack t31 = t18 - s_T2*k_C4 + t19;
   const Pack t32 = c_T1*t31;
   const Pack t33 = s_T1*t31;
   store(J + 0 * stride, 0.0);  // link1 (0, 0)
@@ -1060,13 +1059,13 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 34 * stride, 1.0);  // link2 (5, 1)
   store(J + 35 * stride, 0.0);  // link2 (5, 2)
   store(J + 36 * stride, t11*t1 - t0*t14);  // link3 (0, 0)
-  store(J + 37 * stride, c_T2*t17 - t21*t0 - t22*t1);  // link3 (0, 1)
+  store(J + 37 * stride, c_T2*t17 - (t21*t0 + t22*t1));  // link3 (0, 1)
   store(J + 38 * stride, t23);  // link3 (0, 2)
   store(J + 39 * stride, -t16 - t15);  // link3 (1, 0)
   store(J + 40 * stride, -t21*c_T1 + t22*s_T1);  // link3 (1, 1)
   store(J + 41 * stride, t24);  // link3 (1, 2)
   store(J + 42 * stride, -t11*t3 + t5*t14);  // link3 (2, 0)
-  store(J + 43 * stride, s_T2*t17 + t21*t5 + t22*t3);  // link3 (2, 1)
+  store(J + 43 * stride, s_T2*t17 + (t21*t5 + t22*t3));  // link3 (2, 1)
   store(J + 44 * stride, t25);  // link3 (2, 2)
   store(J + 45 * stride, c_T2);  // link3 (3, 0)
   store(J + 46 * stride, t2);  // link3 (3, 1)
@@ -1078,7 +1077,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 52 * stride, t24);  // link3 (5, 1)
   store(J + 53 * stride, 0.0);  // link3 (5, 2)
   store(J + 54 * stride, t26*t1 - t0*t27);  // tool (0, 0)
-  store(J + 55 * stride, c_T2*t30 - t32*t1 - t0*t33);  // tool (0, 1)
+  store(J + 55 * stride, c_T2*t30 - (t32*t1 + t0*t33));  // tool (0, 1)
   store(J + 56 * stride, t23);  // tool (0, 2)
   store(J + 57 * stride, -t28 - t29);  // tool (1, 0)
   store(J + 58 * stride, t32*s_T1 - t33*c_T1);  // tool (1, 1)
@@ -1134,13 +1133,13 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t8 = s_T1*qd_0;
   const Pack t9 = s_T2*t4 - k_A2*c_T2;
   const Pack t10 = s_T2*k_A2;
-  const Pack t11 = qd_1*(t10 - c_T2*k_C4) - s_T2*qd_2 - t5*t1;
+  const Pack t11 = qd_1*(t10 - c_T2*k_C4) - (s_T2*qd_2 + t5*t1);
   const Pack t12 = -t8*t9 + t11*c_T1;
   const Pack t13 = -c_T2*t8 - c_T1*t3;
   const Pack t14 = t8*(t10 + c_T2*t4) + t6*c_T1;
   const Pack t15 = t9*t0 + t11*s_T1;
   const Pack t16 = c_T2*t0 - t3*s_T1;
-  const Pack t17 = -t8*c_T1*t2 + s_T1*t0*t2 + t7*s_T1 + t14*c_T1;
+  const Pack t17 = s_T1*t0*t2 - t8*c_T1*t2 + t7*s_T1 + t14*c_T1;
   store(Jd + 0 * stride, -t7);  // (0, 0)
   store(Jd + 1 * stride, t12);  // (0, 1)
   store(Jd + 2 * stride, t13);  // (0, 2)
@@ -1198,7 +1197,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack s_T2 = sc.s[1], c_T2 = sc.c[1];
   const Pack t0 = c_T1*qd_0;
   const Pack t1 = qd_1*t0;
-  const Pack t2 = qd_1*s_T1*qd_0;
+  const Pack t2 = qd_1*qd_0*s_T1;
   const Pack t3 = c_T2*qd_1;
   const Pack t4 = -k_A2*(s_T2*t0 + t3*s_T1);
   const Pack t5 = qd_1*s_T2;
@@ -1219,7 +1218,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t20 = t18 + t19;
   const Pack t21 = qd_2*(c_T2*t0 - t5*s_T1);
   const Pack t22 = c_T2*(-t10*t6 + qd_2*c_T1) - t7*c_T1;
-  const Pack t23 = -k_A2*t3*c_T1 + t15*t10;
+  const Pack t23 = -k_A2*c_T1*t3 + t15*t10;
   const Pack t24 = t22 + t23;
   const Pack t25 = t3*qd_2;
   const Pack t26 = c_T2*t6;
@@ -1228,11 +1227,11 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t29 = t28*c_T1;
   const Pack t30 = t28*s_T1;
   const Pack t31 = t26*s_T1;
-  const Pack t32 = -s_T2*k_C4 + t18 + t19;
-  const Pack t33 = t14 - t3*k_C4 + t16;
+  const Pack t32 = t18 - s_T2*k_C4 + t19;
+  const Pack t33 = t14 + (t16 - t3*k_C4);
   const Pack t34 = k_C4*c_T2;
-  const Pack t35 = t34*t0 - t5*s_T1*k_C4 + t4 + t8;
-  const Pack t36 = t22 + t23 - (t11 + t12)*k_C4;
+  const Pack t35 = t34*t0 - t5*(s_T1*k_C4) + t4 + t8;
+  const Pack t36 = t22 + (t23 - (t11 + t12)*k_C4);
   store(Jdqd + 0 * stride, 0.0);  // link1 v_x
   store(Jdqd + 1 * stride, 0.0);  // link1 v_y
   store(Jdqd + 2 * stride, 0.0);  // link1 v_z
@@ -1245,15 +1244,15 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   store(Jdqd + 9 * stride, t1);  // link2 w_x
   store(Jdqd + 10 * stride, t2);  // link2 w_y
   store(Jdqd + 11 * stride, 0.0);  // link2 w_z
-  store(Jdqd + 12 * stride, -t9*qd_0 + t13 + qd_1*(c_T1*t17 - t20*t10));  // link3 v_x
+  store(Jdqd + 12 * stride, t13 - t9*qd_0 + qd_1*(c_T1*t17 - t20*t10));  // link3 v_x
   store(Jdqd + 13 * stride, qd_1*(t20*t0 + s_T1*t17) + t21 + t24*qd_0);  // link3 v_y
-  store(Jdqd + 14 * stride, t25 + qd_1*(c_T1*t24 + t9*s_T1 - (t27 + t29)*t10 + (t30 + t31)*t0));  // link3 v_z
+  store(Jdqd + 14 * stride, t25 + qd_1*(c_T1*t24 + ((t30 + t31)*t0 - (t27 + t29)*t10) + t9*s_T1));  // link3 v_z
   store(Jdqd + 15 * stride, t1);  // link3 w_x
   store(Jdqd + 16 * stride, t2);  // link3 w_y
   store(Jdqd + 17 * stride, 0.0);  // link3 w_z
   store(Jdqd + 18 * stride, t13 + qd_1*(-t10*t32 + c_T1*t33) - t35*qd_0);  // tool v_x
   store(Jdqd + 19 * stride, qd_1*(t33*s_T1 + t32*t0) + t21 + qd_0*t36);  // tool v_y
-  store(Jdqd + 20 * stride, t25 + qd_1*(t35*s_T1 + (t34*s_T1 + t30 + t31)*t0 - t10*(c_T1*t34 + t27 + t29)
+  store(Jdqd + 20 * stride, t25 + qd_1*(t35*s_T1 + ((t34*s_T1 + t30 + t31)*t0 - t10*(c_T1*t34 + t27 + t29))
                                         + c_T1*t36));  // tool v_z
   store(Jdqd + 21 * stride, t1);  // tool w_x
   store(Jdqd + 22 * stride, t2);  // tool w_y
@@ -1389,7 +1388,7 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack t8 = c_T2*k6;
   store(com + 0 * stride, t3);  // x
   store(com + 1 * stride, t5);  // y
-  store(com + 2 * stride, (t6 + t7 - k5)*k4);  // z
+  store(com + 2 * stride, (t6 - k5 + t7)*k4);  // z
   store(J + 0 * stride, -t5);  // (0, 0)
   store(J + 1 * stride, (-k3*c_T2 - t6)*t2);  // (0, 1)
   store(J + 2 * stride, t8*c_T1);  // (0, 2)
@@ -1455,13 +1454,13 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t7 = t3 + t6;
   const Pack t8 = t7*s_T1;
   const Pack t9 = s_T2*k_M3;
-  const Pack t10 = t3 + t6 - k4;
+  const Pack t10 = t3 - k4 + t6;
   const Pack t11 = t10*k5;
   const Pack t12 = k6 + k7*t0;
   const Pack t13 = c_T2*t12;
   const Pack t14 = t0*t0;
   const Pack t15 = t0*k9;
-  const Pack t16 = k8 + t14*k_M3 + t15;
+  const Pack t16 = k8 + t15 + t14*k_M3;
   const Pack t17 = -t13 - t16*s_T2;
   const Pack t18 = t12*s_T2;
   const Pack t19 = t18 + c_T2*k10;
@@ -1470,7 +1469,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t22 = -k12*s_T2;
   const Pack t23 = t21 + t22;
   const Pack t24 = s_T2*k11 + c_T2*k12;
-  const Pack t25 = k_M3*(t14 + 0.0625) + t15 + k13;
+  const Pack t25 = k_M3*(t14 + 0.0625) + (t15 + k13);
   const Pack t26 = t2*t2;
   const Pack t27 = c_T2*t0;
   const Pack t28 = -k_A2*s_T2 + t27;
@@ -1497,13 +1496,13 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t49 = c_T2*qd_1;
   const Pack t50 = t49*t1;
   const Pack t51 = s_T2*t43;
-  const Pack t52 = c_T1*(t42*k3 - t50 - t51) + t47*t7;
+  const Pack t52 = c_T1*(t42*k3 - t51 - t50) + t47*t7;
   const Pack t53 = s_T1*(t50 + t51 - k3*t42) + t7*t46;
   const Pack t54 = c_T2*qd_2 - t42*t0 - k_A2*t49;
   const Pack t55 = t54*s_T1 + t28*t46;
   const Pack t56 = t50 + s_T2*t44;
-  const Pack t57 = -(s_T2*t45 + t2*t49 + t10*t42)*k15 - t30*k_M3*t42
-      + c_T2*(k15*t56 + (-t49*t0 + (-qd_2 + qd_1*k_A2)*s_T2)*k_M3);
+  const Pack t57 = c_T2*(k15*t56 + (-t49*t0 + (-qd_2 + qd_1*k_A2)*s_T2)*k_M3) - t30*(k_M3*t42)
+      - (s_T2*t45 + t2*t49 + t10*t42)*k15;
   const Pack t58 = -k12*t49;
   const Pack t59 = -k11*t42;
   const Pack t60 = t58 + t59;
@@ -1513,20 +1512,23 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t64 = t12*t42;
   const Pack t65 = (k17*t0 + k9)*qd_2;
   const Pack t66 = c_T2*t62;
-  const Pack t67 = -s_T2*(t61 + t63 - t42*k10) + t42*t17 - t49*t19 - c_T2*(t64 - t16*t49 - s_T2*t65 - t66);
-  const Pack t68 = t2*t45*2.0;
-  const Pack t69 = qd_2*(t46*(c_T2*t10*k15 + t32) + k_M3*(s_T2*t55 + t49*t29 + t30*c_T2*t46) + s_T1*t57)
-      + qd_0*(t47*t35 + t23*t46 + s_T1*t60 + (-t67 + k5*(t2*t56 + t10*t45))*c_T1)
-      - ((t10*t53 + s_T1*t68 + t26*t46 + t56*t8)*k5 - k12*t48 + k11*t49*c_T1 - t25*t46 - k11*s_T2*t47 - t65*s_T1)*qd_1;
+  const Pack t67 = t42*t17 - t49*t19 - s_T2*(t61 + t63 - t42*k10) - c_T2*(t64 - t16*t49 - (s_T2*t65 + t66));
+  const Pack t68 = t2*2.0*t45;
+  const Pack t69 = qd_2*(t46*(c_T2*k15*t10 + t32) + k_M3*(s_T2*t55 + (t49*t29 + t30*(c_T2*t46))) + s_T1*t57)
+      + (qd_0*(t47*t35 + (t23*t46 + s_T1*t60) + (-t67 + k5*(t2*t56 + t10*t45))*c_T1)
+         - ((t10*t53 + (s_T1*t68 + (t26*t46 + t56*t8)))*k5 + (k11*c_T1*t49 - t65*s_T1 - (t25*t46 + k11*s_T2*t47)
+      - k12*t48))*qd_1);
   const Pack t70 = -k5*t68;
   const Pack t71 = (s_T2*k_A2 - t27)*t47 + t54*c_T1;
-  const Pack t72 = -(c_T1*t60 + s_T1*t67 - t23*t47 + t20*t46 - (t10*t45*s_T1 + t2*(t56*s_T1 + t10*t46))*k5)*qd_0
-      - qd_1*((t47*t26 + t10*t52 + t56*t4)*k5 + (t65 + t70)*c_T1 + s_T1*(k11*t49 - k12*t42) - t47*t25 + t24*t46)
-      - qd_2*((t31*k15 + c_T2*(-t30*k_M3 - t10*k15))*t47 + c_T1*t57 + (s_T2*t71 + t49*t36)*k_M3);
-  const Pack t73 = -qd_2*((t36*k_M3*s_T1 - k_M3*t41)*t42 + c_T2*(c_T1*k_M3*t55 - (t36*t46 + s_T1*t71 + t47*t29)*k_M3))
-      + qd_1*(t58 + t59 + (t2*(t4*t46 + s_T1*t52 + c_T1*t53) + t45*t39)*k5 + t34*t47*t8)
-      + (-s_T2*(-t49*k10 + t66 - t64) + t26*(-k18*s_T1*t46 + t47*c_T1*k18) - t38*t42 - t49*t37 + t70
-         + c_T2*(-t16*t42 - t61 + c_T2*t65 - t63))*qd_0;
+  const Pack t72 = -((c_T1*t60 - t23*t47 + t20*t46 + s_T1*t67 - (t10*s_T1*t45 + t2*(t56*s_T1 + t10*t46))*k5)*qd_0
+                     + qd_1*((t47*t26 + t56*t4 + t10*t52)*k5 + ((t65 + t70)*c_T1
+      + (s_T1*(k11*t49 - k12*t42) + (t24*t46 - t47*t25)))) + qd_2*
+                     ((t31*k15 + c_T2*(-t30*k_M3 - t10*k15))*t47 + c_T1*t57 + (s_T2*t71 + t49*t36)*k_M3));
+  const Pack t73 = (t26*(-k18*s_T1*t46 + t47*(c_T1*k18)) - (t38*t42 + t49*t37) - s_T2*(t66 - t49*k10 - t64)
+                    + (t70 + c_T2*(c_T2*t65 - t63 - (t16*t42 + t61))))*qd_0;
+  const Pack t74 = t73 - qd_2*((t36*(k_M3*s_T1) - k_M3*t41)*t42
+                               + c_T2*(c_T1*k_M3*t55 - (t36*t46 + t47*t29 + s_T1*t71)*k_M3))
+      + qd_1*(t58 + t59 + t34*t47*t8 + (t2*(t4*t46 + s_T1*t52 + c_T1*t53) + t45*t39)*k5);
   store(A + 0 * stride, -t2*s_T1);  // (0, 0)
   store(A + 1 * stride, t4);  // (0, 1)
   store(A + 2 * stride, c_T1*t5);  // (0, 2)
@@ -1542,15 +1544,15 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   store(A + 12 * stride, -(t23*c_T1 + t35*s_T1));  // (4, 0)
   store(A + 13 * stride, -(t4*t11 + s_T1*t24 + c_T1*(-t26*k5 + t25)));  // (4, 1)
   store(A + 14 * stride, -(t33*c_T1 + t36*t9));  // (4, 2)
-  store(A + 15 * stride, -t37*s_T2 + t2*t34 + c_T2*t38 + k_IZZ);  // (5, 0)
-  store(A + 16 * stride, t2*k5*t39 + t21 + t22);  // (5, 1)
+  store(A + 15 * stride, k_IZZ - t37*s_T2 + c_T2*t38 + t2*t34);  // (5, 0)
+  store(A + 16 * stride, t2*k5*t39 + (t21 + t22));  // (5, 1)
   store(A + 17 * stride, -c_T2*(t40*t36 + k_M3*t41));  // (5, 2)
   store(Adqd + 0 * stride, (-t45*s_T1 - t2*t46)*qd_0 - qd_2*k_M3*t48 + qd_1*t52);  // p_x
   store(Adqd + 1 * stride, (c_T1*t45 - t2*t47)*qd_0 + qd_2*(t40*t42 + t5*t46) - qd_1*t53);  // p_y
   store(Adqd + 2 * stride, qd_1*(t45 + qd_2*t5));  // p_z
   store(Adqd + 3 * stride, t69);  // L_x
   store(Adqd + 4 * stride, t72);  // L_y
-  store(Adqd + 5 * stride, t73);  // L_z
+  store(Adqd + 5 * stride, t74);  // L_z
 }
 }  // namespace block
 
@@ -1626,34 +1628,34 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t3 = t2*qd_0 + qd_1*k5;
   const Pack t4 = -qd_1*2.0;
   const Pack t5 = q_2 + k_C3;
-  const Pack t6 = c_T1*k_GRAVITY + (c_T2*(qd_1*k8 + qd_2*2.0) + s_T2*t4*t5)*qd_0;
+  const Pack t6 = c_T1*k_GRAVITY + (c_T2*(qd_1*k8 + qd_2*2.0) + s_T2*(t4*t5))*qd_0;
   const Pack t7 = c_T2*qd_0;
   const Pack t8 = -t7*k10 + qd_1*k4;
-  const Pack t9 = -qd_1*t1*k12 + k_M3*t6;
+  const Pack t9 = -qd_1*k12*t1 + k_M3*t6;
   const Pack t10 = -k3*qd_1;
   const Pack t11 = (-s_T2*k10 + c_T2*k11)*qd_0 + t10;
   const Pack t12 = select(qd_0, t0 + k1, select(-qd_0, k2 + t0, 0.0))
-      + c_T2*(-t1*t3 + k6*t6 + qd_1*(-t8 + qd_0*(s_T2*k11 + c_T2*k10)) + t9*t5)
-      + s_T2*(-c_T1*k14 - k_A2*t9 + t3*t7 + qd_1*(t11 - t1*k10));
+      + c_T2*(k6*t6 - t1*t3 + qd_1*(-t8 + qd_0*(s_T2*k11 + c_T2*k10)) + t9*t5)
+      + s_T2*(t3*t7 - c_T1*k14 + qd_1*(t11 - t1*k10) - k_A2*t9);
   const Pack t13 = -t12 + tau_0;
   const Pack t14 = t5*t5;
   const Pack t15 = t5*k17;
   const Pack t16 = k18 + k19*t5;
-  const Pack t17 = c_T2*(c_T2*(k16 + t14*k_M3 + t15) - t16*s_T2) + k20 - s_T2*(-s_T2*k21 + c_T2*t16);
+  const Pack t17 = c_T2*(c_T2*(k16 + t15 + t14*k_M3) - t16*s_T2) + k20 - s_T2*(-s_T2*k21 + c_T2*t16);
   const Pack t18 = 1.0/t17;
   const Pack t19 = qd_1*qd_1;
-  const Pack t20 = (-k_A2*s_T2 + c_T2*t5)*qd_0*qd_0;
+  const Pack t20 = (-k_A2*s_T2 + c_T2*t5)*(qd_0*qd_0);
   const Pack t21 = qd_0*qd_0;
   const Pack t22 = k_M3*(t19*t5 + c_T2*(t20 - k_GRAVITY*s_T1)) + k6*(t19 + c_T2*c_T2*t21);
   const Pack t23 = k_f3*qd_2;
   const Pack t24 = t2*t18;
-  const Pack t25 = k_M3*(t14 + 0.0625) - t17*t24*t24 + t15 + k5;
+  const Pack t25 = k_M3*(t14 + 0.0625) + (t15 + k5) - t17*t24*t24;
   const Pack t26 = 1.0/t25;
   const Pack t27 = t26*k27;
-  const Pack t28 = t19*k_A2 + s_T2*(-t20 + k_GRAVITY*s_T1) + qd_2*t4;
-  const Pack t29 = select(qd_1 - k28, k29 + qd_1*k_f2, select(-qd_1 - k28, k31 + qd_1*k32, k33*qd_1)) + t22*k_A2
-      - c_T2*s_T1*k14 - k6*t28 + (s_T2*(-t11 + t10) + c_T2*(-k4*qd_1 + t8))*qd_0 - (-c_T2*s_T2*k6*t21 + k_M3*t28)*t5;
-  const Pack t30 = -t24*t13 - t29 + tau_1;
+  const Pack t28 = t19*k_A2 + qd_2*t4 + s_T2*(-t20 + k_GRAVITY*s_T1);
+  const Pack t29 = select(qd_1 - k28, k29 + qd_1*k_f2, select(-qd_1 - k28, k31 + qd_1*k32, k33*qd_1)) - c_T2*k14*s_T1
+      - k6*t28 + (s_T2*(-t11 + t10) + c_T2*(-k4*qd_1 + t8))*qd_0 + t22*k_A2 - (-c_T2*(k6*t21)*s_T2 + k_M3*t28)*t5;
+  const Pack t30 = tau_1 - t29 - t24*t13;
   const Pack t31 = (tau_2 - (-t22 + select(-k22 + qd_2, k23 + t23, select(-k22 - qd_2, t23 + k25, k26*qd_2)))
                     - t27*t30)*(1.0/(-t25*t27*t27 + k34));
   const Pack t32 = -t31*t27 + t26*t30;
@@ -1749,7 +1751,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t8 = -t6*t7;
   const Pack t9 = c_T1*k_GRAVITY + (qd_2*2.0*t4 + t8);
   const Pack t10 = qd_1*t4;
-  const Pack t11 = t9 + k8*t10 + t8;
+  const Pack t11 = t9 + (k8*t10 + t8);
   const Pack t12 = k_M3*t11 - t6*k9;
   const Pack t13 = c_T2*k11 - k12*s_T2;
   const Pack t14 = t13*qd_0;
@@ -1761,13 +1763,13 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t20 = -t5*k4 - k11*qd_1;
   const Pack t21 = t20 + k3*t4;
   const Pack t22 = qd_1*t21 - c_T1*k14;
-  const Pack t23 = select(qd_0, t0 + k1, select(t1, k2 + t0, 0.0)) + c_T2*(qd_1*qd_0*(t2 + t3) + t12*t7 + k10*t11 + t19)
-      + s_T2*(t22 - k_A2*t12 + t15*t4 - t6*k4);
+  const Pack t23 = select(qd_0, t0 + k1, select(t1, k2 + t0, 0.0)) + c_T2*(qd_1*qd_0*(t2 + t3) + t19 + k10*t11 + t12*t7)
+      + s_T2*(t22 + (t15*t4 - t6*k4) - k_A2*t12);
   const Pack t24 = -t23 + tau_0;
   const Pack t25 = t7*t7;
   const Pack t26 = t7*k17;
   const Pack t27 = k18 + k19*t7;
-  const Pack t28 = c_T2*(c_T2*(k16 + t25*k_M3 + t26) - t27*s_T2) + k20 - s_T2*(-s_T2*k21 + c_T2*t27);
+  const Pack t28 = c_T2*(c_T2*(k16 + t26 + t25*k_M3) - t27*s_T2) + k20 - s_T2*(-s_T2*k21 + c_T2*t27);
   const Pack t29 = 1.0/t28;
   const Pack t30 = t13*t29;
   const Pack t31 = qd_1*qd_1;
@@ -1777,7 +1779,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t35 = c_T2*t7;
   const Pack t36 = (-k_A2*s_T2 + t35)*qd_0;
   const Pack t37 = t36*t4;
-  const Pack t38 = k10*(t31 + t32*t33) + k_M3*(-k_GRAVITY*t34 + t31*t7 + t37);
+  const Pack t38 = k10*(t31 + t32*t33) + k_M3*(t31*t7 - k_GRAVITY*t34 + t37);
   const Pack t39 = -k22 + qd_2;
   const Pack t40 = k_f3*qd_2;
   const Pack t41 = -k22 - qd_2;
@@ -1792,19 +1794,19 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t50 = c_T2*s_T2;
   const Pack t51 = -t50*k10;
   const Pack t52 = t51*t33;
-  const Pack t53 = select(t42, k28 + qd_1*k_f2, select(t43, k30 + qd_1*k31, k32*qd_1)) - t34*k14
-      + (c_T2*(t44 + t18) - s_T2*(t21 + t45))*qd_0 - t49*k10 + t38*k_A2 - (k_M3*t49 + t52)*t7;
-  const Pack t54 = -t53 - t30*t24 + tau_1;
-  const Pack t55 = k_M3*(t25 + 0.0625) - t28*t30*t30 + t26 + k13;
+  const Pack t53 = select(t42, k28 + qd_1*k_f2, select(t43, k30 + qd_1*k31, k32*qd_1)) - t34*k14 - t49*k10
+      + (c_T2*(t44 + t18) - s_T2*(t21 + t45))*qd_0 + t38*k_A2 - (k_M3*t49 + t52)*t7;
+  const Pack t54 = tau_1 - t53 - t30*t24;
+  const Pack t55 = k_M3*(t25 + 0.0625) + (t26 + k13) - t28*t30*t30;
   const Pack t56 = 1.0/t55;
   const Pack t57 = t56*k33;
   const Pack t58 = 1.0/(-t55*t57*t57 + k34);
-  const Pack t59 = (-(-t38 + select(t39, k23 + t40, select(t41, t40 + k25, k26*qd_2))) - t54*t57 + tau_2)*t58;
+  const Pack t59 = (tau_2 - (-t38 + select(t39, k23 + t40, select(t41, t40 + k25, k26*qd_2))) - t54*t57)*t58;
   const Pack t60 = -t59*t57 + t56*t54;
   const Pack t61 = t24*t29 - t30*t60;
   const Pack t62 = t34*(-k35 - t7*k36) + t47*k37;
   const Pack t63 = t62*t30 - c_T1*(-s_T2*(t7*k36 + k35) + c_T2*k38);
-  const Pack t64 = (-c_T2*c_T1*k36 - t57*t63)*t58;
+  const Pack t64 = (-c_T2*k36*c_T1 - t57*t63)*t58;
   const Pack t65 = t56*t63 - t64*t57;
   const Pack t66 = t5*k4;
   const Pack t67 = c_T2*t61;
@@ -1814,29 +1816,29 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t71 = -s_T2*2.0;
   const Pack t72 = t6 - t67;
   const Pack t73 = (t71*qd_2 + qd_1*(s_T2*k_A2 - t35))*qd_0 + t72*k_A2 + t70*t7;
-  const Pack t74 = -t10*k10 + t70*k10 + t73*k_M3;
+  const Pack t74 = t70*k10 - t10*k10 + t73*k_M3;
   const Pack t75 = (-k12*c_T2 - k11*s_T2)*qd_0;
-  const Pack t76 = t70*k_A2 + t9 + t7*t69 - k_A2*t10;
+  const Pack t76 = t70*k_A2 + (t9 - k_A2*t10) + t7*t69;
   const Pack t77 = k_M3*t76;
   const Pack t78 = t68 + t69;
   const Pack t79 = k10*t78;
   const Pack t80 = t77 + t79;
   const Pack t81 = t17 - k3*t5;
-  const Pack t82 = c_T2*(t22 - qd_1*t66 - k12*t60 + k4*t69 + t7*t74 - t75*t5 - t70*k3 + k10*t73 - t72*k4 - k_A2*t80)
-      - s_T2*(-(t16 - k_A2*t74 + t70*k4 + qd_1*t81 + t75*t4) + k10*t76 + t19 - t70*k4 + t80*t7 - k3*t69 + k11*t60);
-  const Pack t83 = -k17*t50*t33;
+  const Pack t82 = c_T2*(t22 - (qd_1*t66 + t75*t5) - k12*t60 + k4*t69 - (t70*k3 + t72*k4) + k10*t73 + t7*t74 - k_A2*t80)
+      - s_T2*(k10*t76 + (t19 + k11*t60 - t70*k4 - k3*t69) + t80*t7 - (t16 + (qd_1*t81 + t75*t4) + t70*k4 - k_A2*t74));
+  const Pack t83 = -k17*t33*t50;
   const Pack t84 = (-k_A2*c_T2 - s_T2*t7)*qd_0;
   const Pack t85 = k_GRAVITY*t34 - t5*t84 - t37;
   const Pack t86 = k_M3*(t84*t4 + t48);
-  const Pack t87 = t70*k11 - k10*t85 + (t83 + t86)*k_A2 + t47*k14 - ((s_T2*s_T2*k10 - c_T2*c_T2*k10)*t33 + k_M3*t85)*t7
-      + k12*t72 + qd_0*(-s_T2*(t81 + t18) + c_T2*(-t21 + t66));
+  const Pack t87 = t70*k11 + (t47*k14 - k10*t85 + qd_0*(-s_T2*(t81 + t18) + c_T2*(-t21 + t66)) + (t83 + t86)*k_A2
+                              - ((s_T2*k10*s_T2 - c_T2*k10*c_T2)*t33 + k_M3*t85)*t7) + k12*t72;
   const Pack t88 = t82*t30 - t87;
-  const Pack t89 = (t83 - t57*t88 + t86)*t58;
+  const Pack t89 = (t83 + t86 - t57*t88)*t58;
   const Pack t90 = -t89*t57 + t56*t88;
-  const Pack t91 = -s_T2*t78*k19 + c_T2*(t78*(k10 + k_M3*t7) + t77 + t79);
+  const Pack t91 = -s_T2*k19*t78 + c_T2*(t78*(k10 + k_M3*t7) + t79 + t77);
   const Pack t92 = t31 + t4*t4;
   const Pack t93 = -k_M3*t7 - k10;
-  const Pack t94 = t91*t30 - (-(-t60*k10 + t52 + k_M3*(-t60*t7 + t46 + t48)) + k19*t92 + t93*(-t5*t4 - t60));
+  const Pack t94 = t91*t30 - (k19*t92 + t93*(-t5*t4 - t60) - (t52 - t60*k10 + k_M3*(t46 + t48 - t60*t7)));
   const Pack t95 = t58*(t92*k_M3 - t94*t57);
   const Pack t96 = t56*t94 - t95*t57;
   const Pack t97 = -s_T2*k4;
@@ -1844,33 +1846,33 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t99 = t14 + t15;
   const Pack t100 = qd_1*t7;
   const Pack t101 = c_T2*(qd_1*k8 + qd_2*2.0) + t71*t100;
-  const Pack t102 = t101*k_M3 - qd_1*s_T2*k9;
+  const Pack t102 = t101*k_M3 - qd_1*k9*s_T2;
   const Pack t103 = s_T2*(qd_1*(t97 + t98) + c_T2*t99 - k_A2*t102) + select(qd_0, k_f1, select(t1, k_f1, 0.0))
-      + c_T2*(k10*t101 + t7*t102 - s_T2*t99 + qd_1*(t2 + c_T2*k39));
+      + c_T2*(k10*t101 + qd_1*(t2 + c_T2*k39) + t7*t102 - s_T2*t99);
   const Pack t104 = t36*2.0;
   const Pack t105 = s_T2*t104;
   const Pack t106 = 2.0*qd_0;
-  const Pack t107 = k10*t32*t106;
+  const Pack t107 = k10*t106*t32;
   const Pack t108 = c_T2*k_M3*t104;
-  const Pack t109 = t30*t103 - (-s_T2*(t21 + t98*qd_0 + t45) + k10*t105 + c_T2*(t44 - t3*qd_0 + t18)
+  const Pack t109 = t30*t103 - (c_T2*(t44 - t3*qd_0 + t18) - s_T2*(t21 + (t98*qd_0 + t45)) + k10*t105
                                 + (t107 + t108)*k_A2 - t7*(t51*t106 - t105*k_M3));
-  const Pack t110 = (t107 - t109*t57 + t108)*t58;
+  const Pack t110 = (t107 + t108 - t109*t57)*t58;
   const Pack t111 = t56*t109 - t57*t110;
   const Pack t112 = (t71*t7 + c_T2*k8)*qd_0;
   const Pack t113 = -t5*k9 + k_M3*t112;
-  const Pack t114 = c_T2*(t113*t7 + (s_T2*k40 + t3)*qd_0 + k10*t112 + t44 - t18)
+  const Pack t114 = c_T2*(t113*t7 + ((s_T2*k40 + t3)*qd_0 + t44 - t18 + k10*t112))
       + (t20 + k13*t4 + t21 - k_A2*t113)*s_T2;
   const Pack t115 = k42*qd_1;
   const Pack t116 = k43*t100;
   const Pack t117 = -(select(t42, k_f2, select(t43, k31, k32)) + t93*(qd_1*k41 - qd_2*2.0) + (t115 + t116)*k_A2)
       + t30*t114;
-  const Pack t118 = (t115 - t117*t57 + t116)*t58;
+  const Pack t118 = (t115 + t116 - t117*t57)*t58;
   const Pack t119 = t56*t117 - t118*t57;
   const Pack t120 = c_T2*((k42 + k43*t7)*t4 - t5*k46);
   const Pack t121 = -qd_1*(k44 + k45*t7) + t30*t120;
   const Pack t122 = (-t57*t121 - select(t39, k_f3, select(t41, k_f3, k26)))*t58;
   const Pack t123 = -t122*t57 + t56*t121;
-  const Pack t124 = t30*t58*t57;
+  const Pack t124 = t30*t57*t58;
   const Pack t125 = -t124*t57 - t56*t30;
   const Pack t126 = -t56*k33*t58;
   const Pack t127 = t56 - t126*t57;
@@ -1979,16 +1981,16 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t19 = -t14;
   const Pack t20 = -c_T2*k_GRAVITY;
   const Pack t21 = q_2 + k_C3;
-  const Pack t22 = c_T1*k_GRAVITY + t4*t21 + (c_T2*(qd_2*2.0 - k_A2*qd_1) + qd_1*t21*t1)*qd_0 + t10*k_A2;
+  const Pack t22 = c_T1*k_GRAVITY + (c_T2*(qd_2*2.0 - k_A2*qd_1) + qd_1*t21*t1)*qd_0 + t4*t21 + t10*k_A2;
   const Pack t23 = t18 + t15;
   const Pack t24 = qd_1*qd_1;
   const Pack t25 = t1*k_A2 + c_T2*t21;
   const Pack t26 = t25*qd_0;
   const Pack t27 = t20*s_T1;
-  const Pack t28 = qdd_1*k_A2 + t24*t21 + t26*t5 - qdd_2 + t27;
+  const Pack t28 = qdd_1*k_A2 - qdd_2 + t24*t21 + t27 + t26*t5;
   const Pack t29 = -t28;
   const Pack t30 = -k_GRAVITY*s_T1*t1;
-  const Pack t31 = t24*k_A2 - qd_1*qd_2*2.0 + t26*t2 - qdd_1*t21 + t30;
+  const Pack t31 = t24*k_A2 - qd_1*qd_2*2.0 - qdd_1*t21 + t30 + t26*t2;
   const Pack t32 = -t31;
   const Pack t33 = -qd_0;
   const Pack t34 = -t18;
@@ -2009,9 +2011,9 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 7 * stride, -t7 + c_T2*t3);  // (0, 7)
   store(Y + 8 * stride, -t0*t1);  // (0, 8)
   store(Y + 9 * stride, c_T1*t20);  // (0, 9)
-  store(Y + 10 * stride, t1*(t22 + t11*k_A2) + t11*c_T2*t21);  // (0, 10)
+  store(Y + 10 * stride, t1*(t22 + t11*k_A2) + t11*(c_T2*t21));  // (0, 10)
   store(Y + 11 * stride, c_T2*(t23*t21 + t29) + (t23*k_A2 + t32)*t1);  // (0, 11)
-  store(Y + 12 * stride, c_T2*(t21*t8 + t22) + t8*t1*k_A2);  // (0, 12)
+  store(Y + 12 * stride, c_T2*(t21*t8 + t22) + t8*(t1*k_A2));  // (0, 12)
   store(Y + 13 * stride, t22*t25);  // (0, 13)
   store(Y + 14 * stride, select(qd_0, qd_0, 0.0));  // (0, 14)
   store(Y + 15 * stride, select(qd_0, 0.0, select(t33, qd_0, 0.0)));  // (0, 15)
@@ -2037,7 +2039,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 35 * stride, qdd_1);  // (1, 7)
   store(Y + 36 * stride, t27);  // (1, 8)
   store(Y + 37 * stride, t30);  // (1, 9)
-  store(Y + 38 * stride, t28 + (t34 + t19)*t21 + t13*k_A2);  // (1, 10)
+  store(Y + 38 * stride, t28 + ((t34 + t19)*t21 + t13*k_A2));  // (1, 10)
   store(Y + 39 * stride, t36*k_A2 + t21*t35);  // (1, 11)
   store(Y + 40 * stride, t21*t17 + t37*k_A2 + t32);  // (1, 12)
   store(Y + 41 * stride, t28*k_A2 - t31*t21);  // (1, 13)
@@ -2165,7 +2167,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t35 = t32*c_T2 + t34;
   const Pack t36 = c_T2*t33;
   const Pack t37 = t36 - 0.0625*s_T2;
-  const Pack t38 = c_T2*(-t32*s_T2 - t37 - t36) + s_T2*(-t35 - (-c_T2*0.0625 + t34));
+  const Pack t38 = -c_T2*(t32*s_T2 + t36 + t37) + s_T2*(-t35 - (-c_T2*0.0625 + t34));
   const Pack t39 = -qd_0;
   const Pack t40 = qd_r_0*qd_0;
   const Pack t41 = t40*0.5;
@@ -2182,19 +2184,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 1 * stride, -t0);  // (0, 1)
   store(Y + 2 * stride, -k_GRAVITY*s_T1);  // (0, 2)
   store(Y + 3 * stride, t1*qdd_r_0 + t2*t5);  // (0, 3)
-  store(Y + 4 * stride, -t4*qdd_r_0 + t2*t6*0.5);  // (0, 4)
+  store(Y + 4 * stride, -t4*qdd_r_0 + t2*0.5*t6);  // (0, 4)
   store(Y + 5 * stride, -t7*s_T2 + c_T2*qdd_r_1);  // (0, 5)
   store(Y + 6 * stride, -s_T2*qdd_r_1 - c_T2*t7);  // (0, 6)
   store(Y + 7 * stride, 0.0);  // (0, 7)
   store(Y + 8 * stride, t8);  // (0, 8)
   store(Y + 9 * stride, t9);  // (0, 9)
-  store(Y + 10 * stride, t8 + (qd_2*t5 + qd_1*t17)*qd_r_0 + (qd_r_1*t17 + qd_r_2*t5)*qd_0
-        + (-s_T2*t15 - c_T2*t11)*qdd_r_0);  // (0, 10)
-  store(Y + 11 * stride, -(c_T2*t19 + s_T2*t21) + qd_r_2*qd_1*t22 + t23*qdd_r_1 + qd_r_1*(qd_2*t22 + qd_1*(t24 + t14))
-        + c_T2*qdd_r_2);  // (0, 11)
-  store(Y + 12 * stride, -t9 + t27*qdd_r_0 + t28*(qd_1*t29 + qd_2*t30) + t31*(qd_r_1*t29 + qd_r_2*t30));  // (0, 12)
-  store(Y + 13 * stride, (c_T2*t35 - s_T2*t37)*qdd_r_0 + t31*(qd_r_2*t27 + t38*qd_r_1) + t28*(qd_2*t27 + qd_1*t38)
-        - (t18*t10 + s_T2*k5)*c_T1);  // (0, 13)
+  store(Y + 10 * stride, t8 + (-s_T2*t15 - c_T2*t11)*qdd_r_0 + (qd_2*t5 + qd_1*t17)*qd_r_0
+        + (qd_r_1*t17 + qd_r_2*t5)*qd_0);  // (0, 10)
+  store(Y + 11 * stride, t23*qdd_r_1 - (c_T2*t19 + s_T2*t21) + (qd_r_2*qd_1*t22 + c_T2*qdd_r_2)
+        + qd_r_1*(qd_2*t22 + qd_1*(t24 + t14)));  // (0, 11)
+  store(Y + 12 * stride, t27*qdd_r_0 - t9 + t28*(qd_1*t29 + qd_2*t30) + t31*(qd_r_1*t29 + qd_r_2*t30));  // (0, 12)
+  store(Y + 13 * stride, (c_T2*t35 - s_T2*t37)*qdd_r_0 - (t18*t10 + s_T2*k5)*c_T1 + t31*(qd_r_2*t27 + t38*qd_r_1)
+        + t28*(qd_2*t27 + qd_1*t38));  // (0, 13)
   store(Y + 14 * stride, select(qd_0, qd_0, 0.0));  // (0, 14)
   store(Y + 15 * stride, select(qd_0, 0.0, select(t39, qd_0, 0.0)));  // (0, 15)
   store(Y + 16 * stride, select(qd_0, 1.0, 0.0));  // (0, 16)
@@ -2219,11 +2221,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 35 * stride, qdd_r_1);  // (1, 7)
   store(Y + 36 * stride, t19);  // (1, 8)
   store(Y + 37 * stride, -t21);  // (1, 9)
-  store(Y + 38 * stride, t44*t16 + qdd_r_1*k1 - qdd_r_2 + t19);  // (1, 10)
+  store(Y + 38 * stride, t44*t16 + (qdd_r_1*k1 - qdd_r_2 + t19));  // (1, 10)
   store(Y + 39 * stride, t23*qdd_r_0);  // (1, 11)
-  store(Y + 40 * stride, t45 + qdd_r_1*t25 + t46 + t21 + t44*t29);  // (1, 12)
-  store(Y + 41 * stride, t44*t38 + (-c_T2*k5 + t20*t10)*s_T1 + qdd_r_1*(t32 + 0.0625) + (t45 + t46)*0.5*t25
-        - qdd_r_2*0.25);  // (1, 13)
+  store(Y + 40 * stride, t45 + t46 + qdd_r_1*t25 + t21 + t44*t29);  // (1, 12)
+  store(Y + 41 * stride, t44*t38 + ((-c_T2*k5 + t20*t10)*s_T1
+                                    + (qdd_r_1*(t32 + 0.0625) - qdd_r_2*0.25 + (t45 + t46)*0.5*t25)));  // (1, 13)
   store(Y + 42 * stride, 0.0);  // (1, 14)
   store(Y + 43 * stride, 0.0);  // (1, 15)
   store(Y + 44 * stride, 0.0);  // (1, 16)
@@ -2251,7 +2253,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 66 * stride, t42 - qdd_r_1);  // (2, 10)
   store(Y + 67 * stride, t43);  // (2, 11)
   store(Y + 68 * stride, t44*t30 - t7);  // (2, 12)
-  store(Y + 69 * stride, -0.5*(t40*t27 + t7*t25) - qdd_r_1*0.25 + qdd_r_2 + c_T2*k_GRAVITY*s_T1);  // (2, 13)
+  store(Y + 69 * stride, qdd_r_2 - qdd_r_1*0.25 + c_T2*k_GRAVITY*s_T1 - 0.5*(t40*t27 + t7*t25));  // (2, 13)
   store(Y + 70 * stride, 0.0);  // (2, 14)
   store(Y + 71 * stride, 0.0);  // (2, 15)
   store(Y + 72 * stride, 0.0);  // (2, 16)

@@ -29,7 +29,7 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t8 = c_T2*k6;
   com[0] = t3;  // x
   com[1] = t5;  // y
-  com[2] = (t6 + t7 - k5)*k4;  // z
+  com[2] = (t6 - k5 + t7)*k4;  // z
   J[0] = -t5;  // (0, 0)
   J[1] = (-k3*c_T2 - t6)*t2;  // (0, 1)
   J[2] = t8*c_T1;  // (0, 2)
@@ -77,13 +77,13 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t7 = t3 + t6;
   const double t8 = t7*s_T1;
   const double t9 = s_T2*k_M3;
-  const double t10 = t3 + t6 - k4;
+  const double t10 = t3 - k4 + t6;
   const double t11 = t10*k5;
   const double t12 = k6 + k7*t0;
   const double t13 = c_T2*t12;
   const double t14 = t0*t0;
   const double t15 = t0*k9;
-  const double t16 = k8 + t14*k_M3 + t15;
+  const double t16 = k8 + t15 + t14*k_M3;
   const double t17 = -t13 - t16*s_T2;
   const double t18 = t12*s_T2;
   const double t19 = t18 + c_T2*k10;
@@ -92,7 +92,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t22 = -k12*s_T2;
   const double t23 = t21 + t22;
   const double t24 = s_T2*k11 + c_T2*k12;
-  const double t25 = k_M3*(t14 + 0.0625) + t15 + k13;
+  const double t25 = k_M3*(t14 + 0.0625) + (t15 + k13);
   const double t26 = t2*t2;
   const double t27 = c_T2*t0;
   const double t28 = -k_A2*s_T2 + t27;
@@ -119,13 +119,13 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t49 = c_T2*qd[1];
   const double t50 = t49*t1;
   const double t51 = s_T2*t43;
-  const double t52 = c_T1*(t42*k3 - t50 - t51) + t47*t7;
+  const double t52 = c_T1*(t42*k3 - t51 - t50) + t47*t7;
   const double t53 = s_T1*(t50 + t51 - k3*t42) + t7*t46;
   const double t54 = c_T2*qd[2] - t42*t0 - k_A2*t49;
   const double t55 = t54*s_T1 + t28*t46;
   const double t56 = t50 + s_T2*t44;
-  const double t57 = -(s_T2*t45 + t2*t49 + t10*t42)*k15 - t30*k_M3*t42
-      + c_T2*(k15*t56 + (-t49*t0 + (-qd[2] + qd[1]*k_A2)*s_T2)*k_M3);
+  const double t57 = c_T2*(k15*t56 + (-t49*t0 + (-qd[2] + qd[1]*k_A2)*s_T2)*k_M3) - t30*(k_M3*t42)
+      - (s_T2*t45 + t2*t49 + t10*t42)*k15;
   const double t58 = -k12*t49;
   const double t59 = -k11*t42;
   const double t60 = t58 + t59;
@@ -135,21 +135,23 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t64 = t12*t42;
   const double t65 = (k17*t0 + k9)*qd[2];
   const double t66 = c_T2*t62;
-  const double t67 = -s_T2*(t61 + t63 - t42*k10) + t42*t17 - t49*t19 - c_T2*(t64 - t16*t49 - s_T2*t65 - t66);
-  const double t68 = t2*t45*2.0;
-  const double t69 = qd[2]*(t46*(c_T2*t10*k15 + t32) + k_M3*(s_T2*t55 + t49*t29 + t30*c_T2*t46) + s_T1*t57)
-      + qd[0]*(t47*t35 + t23*t46 + s_T1*t60 + (-t67 + k5*(t2*t56 + t10*t45))*c_T1)
-      - ((t10*t53 + s_T1*t68 + t26*t46 + t56*t8)*k5 - k12*t48 + k11*t49*c_T1 - t25*t46 - k11*s_T2*t47 - t65*s_T1)*qd[1];
+  const double t67 = t42*t17 - t49*t19 - s_T2*(t61 + t63 - t42*k10) - c_T2*(t64 - t16*t49 - (s_T2*t65 + t66));
+  const double t68 = t2*2.0*t45;
+  const double t69 = qd[2]*(t46*(c_T2*k15*t10 + t32) + k_M3*(s_T2*t55 + (t49*t29 + t30*(c_T2*t46))) + s_T1*t57)
+      + (qd[0]*(t47*t35 + (t23*t46 + s_T1*t60) + (-t67 + k5*(t2*t56 + t10*t45))*c_T1)
+         - ((t10*t53 + (s_T1*t68 + (t26*t46 + t56*t8)))*k5 + (k11*c_T1*t49 - t65*s_T1 - (t25*t46 + k11*s_T2*t47)
+      - k12*t48))*qd[1]);
   const double t70 = -k5*t68;
   const double t71 = (s_T2*k_A2 - t27)*t47 + t54*c_T1;
-  const double t72 = -(c_T1*t60 + s_T1*t67 - t23*t47 + t20*t46 - (t10*t45*s_T1 + t2*(t56*s_T1 + t10*t46))*k5)*qd[0]
-      - qd[1]*((t47*t26 + t10*t52 + t56*t4)*k5 + (t65 + t70)*c_T1 + s_T1*(k11*t49 - k12*t42) - t47*t25 + t24*t46)
-      - qd[2]*((t31*k15 + c_T2*(-t30*k_M3 - t10*k15))*t47 + c_T1*t57 + (s_T2*t71 + t49*t36)*k_M3);
-  const double t73 = -qd[2]*((t36*k_M3*s_T1 - k_M3*t41)*t42 + c_T2*
-                             (c_T1*k_M3*t55 - (t36*t46 + s_T1*t71 + t47*t29)*k_M3))
-      + qd[1]*(t58 + t59 + (t2*(t4*t46 + s_T1*t52 + c_T1*t53) + t45*t39)*k5 + t34*t47*t8)
-      + (-s_T2*(-t49*k10 + t66 - t64) + t26*(-k18*s_T1*t46 + t47*c_T1*k18) - t38*t42 - t49*t37 + t70
-         + c_T2*(-t16*t42 - t61 + c_T2*t65 - t63))*qd[0];
+  const double t72 = -((c_T1*t60 - t23*t47 + t20*t46 + s_T1*t67 - (t10*s_T1*t45 + t2*(t56*s_T1 + t10*t46))*k5)*qd[0]
+                       + qd[1]*((t47*t26 + t56*t4 + t10*t52)*k5 + ((t65 + t70)*c_T1
+      + (s_T1*(k11*t49 - k12*t42) + (t24*t46 - t47*t25)))) + qd[2]*
+                       ((t31*k15 + c_T2*(-t30*k_M3 - t10*k15))*t47 + c_T1*t57 + (s_T2*t71 + t49*t36)*k_M3));
+  const double t73 = (t26*(-k18*s_T1*t46 + t47*(c_T1*k18)) - (t38*t42 + t49*t37) - s_T2*(t66 - t49*k10 - t64)
+                      + (t70 + c_T2*(c_T2*t65 - t63 - (t16*t42 + t61))))*qd[0];
+  const double t74 = t73 - qd[2]*((t36*(k_M3*s_T1) - k_M3*t41)*t42
+                                  + c_T2*(c_T1*k_M3*t55 - (t36*t46 + t47*t29 + s_T1*t71)*k_M3))
+      + qd[1]*(t58 + t59 + t34*t47*t8 + (t2*(t4*t46 + s_T1*t52 + c_T1*t53) + t45*t39)*k5);
   A[0] = -t2*s_T1;  // (0, 0)
   A[1] = t4;  // (0, 1)
   A[2] = c_T1*t5;  // (0, 2)
@@ -165,15 +167,15 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   A[12] = -(t23*c_T1 + t35*s_T1);  // (4, 0)
   A[13] = -(t4*t11 + s_T1*t24 + c_T1*(-t26*k5 + t25));  // (4, 1)
   A[14] = -(t33*c_T1 + t36*t9);  // (4, 2)
-  A[15] = -t37*s_T2 + t2*t34 + c_T2*t38 + k_IZZ;  // (5, 0)
-  A[16] = t2*k5*t39 + t21 + t22;  // (5, 1)
+  A[15] = k_IZZ - t37*s_T2 + c_T2*t38 + t2*t34;  // (5, 0)
+  A[16] = t2*k5*t39 + (t21 + t22);  // (5, 1)
   A[17] = -c_T2*(t40*t36 + k_M3*t41);  // (5, 2)
   Adqd[0] = (-t45*s_T1 - t2*t46)*qd[0] - qd[2]*k_M3*t48 + qd[1]*t52;  // p_x
   Adqd[1] = (c_T1*t45 - t2*t47)*qd[0] + qd[2]*(t40*t42 + t5*t46) - qd[1]*t53;  // p_y
   Adqd[2] = qd[1]*(t45 + qd[2]*t5);  // p_z
   Adqd[3] = t69;  // L_x
   Adqd[4] = t72;  // L_y
-  Adqd[5] = t73;  // L_z
+  Adqd[5] = t74;  // L_z
 }
 
 }  // namespace report_rrp_parallel

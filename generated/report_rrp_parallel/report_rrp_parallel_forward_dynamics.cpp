@@ -55,35 +55,35 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t3 = t2*qd[0] + qd[1]*k5;
   const double t4 = -qd[1]*2.0;
   const double t5 = q[2] + k_C3;
-  const double t6 = c_T1*k_GRAVITY + (c_T2*(qd[1]*k8 + qd[2]*2.0) + s_T2*t4*t5)*qd[0];
+  const double t6 = c_T1*k_GRAVITY + (c_T2*(qd[1]*k8 + qd[2]*2.0) + s_T2*(t4*t5))*qd[0];
   const double t7 = c_T2*qd[0];
   const double t8 = -t7*k10 + qd[1]*k4;
-  const double t9 = -qd[1]*t1*k12 + k_M3*t6;
+  const double t9 = -qd[1]*k12*t1 + k_M3*t6;
   const double t10 = -k3*qd[1];
   const double t11 = (-s_T2*k10 + c_T2*k11)*qd[0] + t10;
   const double t12 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0))
-      + c_T2*(-t1*t3 + k6*t6 + qd[1]*(-t8 + qd[0]*(s_T2*k11 + c_T2*k10)) + t9*t5)
-      + s_T2*(-c_T1*k14 - k_A2*t9 + t3*t7 + qd[1]*(t11 - t1*k10));
+      + c_T2*(k6*t6 - t1*t3 + qd[1]*(-t8 + qd[0]*(s_T2*k11 + c_T2*k10)) + t9*t5)
+      + s_T2*(t3*t7 - c_T1*k14 + qd[1]*(t11 - t1*k10) - k_A2*t9);
   const double t13 = -t12 + tau[0];
   const double t14 = t5*t5;
   const double t15 = t5*k17;
   const double t16 = k18 + k19*t5;
-  const double t17 = c_T2*(c_T2*(k16 + t14*k_M3 + t15) - t16*s_T2) + k20 - s_T2*(-s_T2*k21 + c_T2*t16);
+  const double t17 = c_T2*(c_T2*(k16 + t15 + t14*k_M3) - t16*s_T2) + k20 - s_T2*(-s_T2*k21 + c_T2*t16);
   const double t18 = 1.0/t17;
   const double t19 = qd[1]*qd[1];
-  const double t20 = (-k_A2*s_T2 + c_T2*t5)*qd[0]*qd[0];
+  const double t20 = (-k_A2*s_T2 + c_T2*t5)*(qd[0]*qd[0]);
   const double t21 = qd[0]*qd[0];
   const double t22 = k_M3*(t19*t5 + c_T2*(t20 - k_GRAVITY*s_T1)) + k6*(t19 + c_T2*c_T2*t21);
   const double t23 = k_f3*qd[2];
   const double t24 = t2*t18;
-  const double t25 = k_M3*(t14 + 0.0625) - t17*t24*t24 + t15 + k5;
+  const double t25 = k_M3*(t14 + 0.0625) + (t15 + k5) - t17*t24*t24;
   const double t26 = 1.0/t25;
   const double t27 = t26*k27;
-  const double t28 = t19*k_A2 + s_T2*(-t20 + k_GRAVITY*s_T1) + qd[2]*t4;
+  const double t28 = t19*k_A2 + qd[2]*t4 + s_T2*(-t20 + k_GRAVITY*s_T1);
   const double t29 = (qd[1] - k28 > 0.0 ? k29 + qd[1]*k_f2 : (-qd[1] - k28 > 0.0 ? k31 + qd[1]*k32 : k33*qd[1]))
-      + t22*k_A2 - c_T2*s_T1*k14 - k6*t28 + (s_T2*(-t11 + t10) + c_T2*(-k4*qd[1] + t8))*qd[0]
-      - (-c_T2*s_T2*k6*t21 + k_M3*t28)*t5;
-  const double t30 = -t24*t13 - t29 + tau[1];
+      - c_T2*k14*s_T1 - k6*t28 + (s_T2*(-t11 + t10) + c_T2*(-k4*qd[1] + t8))*qd[0] + t22*k_A2
+      - (-c_T2*(k6*t21)*s_T2 + k_M3*t28)*t5;
+  const double t30 = tau[1] - t29 - t24*t13;
   const double t31 = (tau[2] - (-t22 + (-k22 + qd[2] > 0.0 ? k23 + t23 : (-k22 - qd[2] > 0.0 ? t23 + k25 : k26*qd[2])))
                       - t27*t30)*(1.0/(-t25*t27*t27 + k34));
   const double t32 = -t31*t27 + t26*t30;
@@ -159,7 +159,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t8 = -t6*t7;
   const double t9 = c_T1*k_GRAVITY + (qd[2]*2.0*t4 + t8);
   const double t10 = qd[1]*t4;
-  const double t11 = t9 + k8*t10 + t8;
+  const double t11 = t9 + (k8*t10 + t8);
   const double t12 = k_M3*t11 - t6*k9;
   const double t13 = c_T2*k11 - k12*s_T2;
   const double t14 = t13*qd[0];
@@ -172,12 +172,12 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t21 = t20 + k3*t4;
   const double t22 = qd[1]*t21 - c_T1*k14;
   const double t23 = (qd[0] > 0.0 ? t0 + k1 : (t1 > 0.0 ? k2 + t0 : 0.0))
-      + c_T2*(qd[1]*qd[0]*(t2 + t3) + t12*t7 + k10*t11 + t19) + s_T2*(t22 - k_A2*t12 + t15*t4 - t6*k4);
+      + c_T2*(qd[1]*qd[0]*(t2 + t3) + t19 + k10*t11 + t12*t7) + s_T2*(t22 + (t15*t4 - t6*k4) - k_A2*t12);
   const double t24 = -t23 + tau[0];
   const double t25 = t7*t7;
   const double t26 = t7*k17;
   const double t27 = k18 + k19*t7;
-  const double t28 = c_T2*(c_T2*(k16 + t25*k_M3 + t26) - t27*s_T2) + k20 - s_T2*(-s_T2*k21 + c_T2*t27);
+  const double t28 = c_T2*(c_T2*(k16 + t26 + t25*k_M3) - t27*s_T2) + k20 - s_T2*(-s_T2*k21 + c_T2*t27);
   const double t29 = 1.0/t28;
   const double t30 = t13*t29;
   const double t31 = qd[1]*qd[1];
@@ -187,7 +187,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t35 = c_T2*t7;
   const double t36 = (-k_A2*s_T2 + t35)*qd[0];
   const double t37 = t36*t4;
-  const double t38 = k10*(t31 + t32*t33) + k_M3*(-k_GRAVITY*t34 + t31*t7 + t37);
+  const double t38 = k10*(t31 + t32*t33) + k_M3*(t31*t7 - k_GRAVITY*t34 + t37);
   const double t39 = -k22 + qd[2];
   const double t40 = k_f3*qd[2];
   const double t41 = -k22 - qd[2];
@@ -202,19 +202,19 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t50 = c_T2*s_T2;
   const double t51 = -t50*k10;
   const double t52 = t51*t33;
-  const double t53 = (t42 > 0.0 ? k28 + qd[1]*k_f2 : (t43 > 0.0 ? k30 + qd[1]*k31 : k32*qd[1])) - t34*k14
-      + (c_T2*(t44 + t18) - s_T2*(t21 + t45))*qd[0] - t49*k10 + t38*k_A2 - (k_M3*t49 + t52)*t7;
-  const double t54 = -t53 - t30*t24 + tau[1];
-  const double t55 = k_M3*(t25 + 0.0625) - t28*t30*t30 + t26 + k13;
+  const double t53 = (t42 > 0.0 ? k28 + qd[1]*k_f2 : (t43 > 0.0 ? k30 + qd[1]*k31 : k32*qd[1])) - t34*k14 - t49*k10
+      + (c_T2*(t44 + t18) - s_T2*(t21 + t45))*qd[0] + t38*k_A2 - (k_M3*t49 + t52)*t7;
+  const double t54 = tau[1] - t53 - t30*t24;
+  const double t55 = k_M3*(t25 + 0.0625) + (t26 + k13) - t28*t30*t30;
   const double t56 = 1.0/t55;
   const double t57 = t56*k33;
   const double t58 = 1.0/(-t55*t57*t57 + k34);
-  const double t59 = (-(-t38 + (t39 > 0.0 ? k23 + t40 : (t41 > 0.0 ? t40 + k25 : k26*qd[2]))) - t54*t57 + tau[2])*t58;
+  const double t59 = (tau[2] - (-t38 + (t39 > 0.0 ? k23 + t40 : (t41 > 0.0 ? t40 + k25 : k26*qd[2]))) - t54*t57)*t58;
   const double t60 = -t59*t57 + t56*t54;
   const double t61 = t24*t29 - t30*t60;
   const double t62 = t34*(-k35 - t7*k36) + t47*k37;
   const double t63 = t62*t30 - c_T1*(-s_T2*(t7*k36 + k35) + c_T2*k38);
-  const double t64 = (-c_T2*c_T1*k36 - t57*t63)*t58;
+  const double t64 = (-c_T2*k36*c_T1 - t57*t63)*t58;
   const double t65 = t56*t63 - t64*t57;
   const double t66 = t5*k4;
   const double t67 = c_T2*t61;
@@ -224,29 +224,30 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t71 = -s_T2*2.0;
   const double t72 = t6 - t67;
   const double t73 = (t71*qd[2] + qd[1]*(s_T2*k_A2 - t35))*qd[0] + t72*k_A2 + t70*t7;
-  const double t74 = -t10*k10 + t70*k10 + t73*k_M3;
+  const double t74 = t70*k10 - t10*k10 + t73*k_M3;
   const double t75 = (-k12*c_T2 - k11*s_T2)*qd[0];
-  const double t76 = t70*k_A2 + t9 + t7*t69 - k_A2*t10;
+  const double t76 = t70*k_A2 + (t9 - k_A2*t10) + t7*t69;
   const double t77 = k_M3*t76;
   const double t78 = t68 + t69;
   const double t79 = k10*t78;
   const double t80 = t77 + t79;
   const double t81 = t17 - k3*t5;
-  const double t82 = c_T2*(t22 - qd[1]*t66 - k12*t60 + k4*t69 + t7*t74 - t75*t5 - t70*k3 + k10*t73 - t72*k4 - k_A2*t80)
-      - s_T2*(-(t16 - k_A2*t74 + t70*k4 + qd[1]*t81 + t75*t4) + k10*t76 + t19 - t70*k4 + t80*t7 - k3*t69 + k11*t60);
-  const double t83 = -k17*t50*t33;
+  const double t82 = c_T2*(t22 - (qd[1]*t66 + t75*t5) - k12*t60 + k4*t69 - (t70*k3 + t72*k4) + k10*t73 + t7*t74
+                           - k_A2*t80) - s_T2*(k10*t76 + (t19 + k11*t60 - t70*k4 - k3*t69) + t80*t7
+                                               - (t16 + (qd[1]*t81 + t75*t4) + t70*k4 - k_A2*t74));
+  const double t83 = -k17*t33*t50;
   const double t84 = (-k_A2*c_T2 - s_T2*t7)*qd[0];
   const double t85 = k_GRAVITY*t34 - t5*t84 - t37;
   const double t86 = k_M3*(t84*t4 + t48);
-  const double t87 = t70*k11 - k10*t85 + (t83 + t86)*k_A2 + t47*k14
-      - ((s_T2*s_T2*k10 - c_T2*c_T2*k10)*t33 + k_M3*t85)*t7 + k12*t72 + qd[0]*(-s_T2*(t81 + t18) + c_T2*(-t21 + t66));
+  const double t87 = t70*k11 + (t47*k14 - k10*t85 + qd[0]*(-s_T2*(t81 + t18) + c_T2*(-t21 + t66)) + (t83 + t86)*k_A2
+                                - ((s_T2*k10*s_T2 - c_T2*k10*c_T2)*t33 + k_M3*t85)*t7) + k12*t72;
   const double t88 = t82*t30 - t87;
-  const double t89 = (t83 - t57*t88 + t86)*t58;
+  const double t89 = (t83 + t86 - t57*t88)*t58;
   const double t90 = -t89*t57 + t56*t88;
-  const double t91 = -s_T2*t78*k19 + c_T2*(t78*(k10 + k_M3*t7) + t77 + t79);
+  const double t91 = -s_T2*k19*t78 + c_T2*(t78*(k10 + k_M3*t7) + t79 + t77);
   const double t92 = t31 + t4*t4;
   const double t93 = -k_M3*t7 - k10;
-  const double t94 = t91*t30 - (-(-t60*k10 + t52 + k_M3*(-t60*t7 + t46 + t48)) + k19*t92 + t93*(-t5*t4 - t60));
+  const double t94 = t91*t30 - (k19*t92 + t93*(-t5*t4 - t60) - (t52 - t60*k10 + k_M3*(t46 + t48 - t60*t7)));
   const double t95 = t58*(t92*k_M3 - t94*t57);
   const double t96 = t56*t94 - t95*t57;
   const double t97 = -s_T2*k4;
@@ -254,33 +255,33 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t99 = t14 + t15;
   const double t100 = qd[1]*t7;
   const double t101 = c_T2*(qd[1]*k8 + qd[2]*2.0) + t71*t100;
-  const double t102 = t101*k_M3 - qd[1]*s_T2*k9;
+  const double t102 = t101*k_M3 - qd[1]*k9*s_T2;
   const double t103 = s_T2*(qd[1]*(t97 + t98) + c_T2*t99 - k_A2*t102) + (qd[0] > 0.0 ? k_f1 : (t1 > 0.0 ? k_f1 : 0.0))
-      + c_T2*(k10*t101 + t7*t102 - s_T2*t99 + qd[1]*(t2 + c_T2*k39));
+      + c_T2*(k10*t101 + qd[1]*(t2 + c_T2*k39) + t7*t102 - s_T2*t99);
   const double t104 = t36*2.0;
   const double t105 = s_T2*t104;
   const double t106 = 2.0*qd[0];
-  const double t107 = k10*t32*t106;
+  const double t107 = k10*t106*t32;
   const double t108 = c_T2*k_M3*t104;
-  const double t109 = t30*t103 - (-s_T2*(t21 + t98*qd[0] + t45) + k10*t105 + c_T2*(t44 - t3*qd[0] + t18)
+  const double t109 = t30*t103 - (c_T2*(t44 - t3*qd[0] + t18) - s_T2*(t21 + (t98*qd[0] + t45)) + k10*t105
                                   + (t107 + t108)*k_A2 - t7*(t51*t106 - t105*k_M3));
-  const double t110 = (t107 - t109*t57 + t108)*t58;
+  const double t110 = (t107 + t108 - t109*t57)*t58;
   const double t111 = t56*t109 - t57*t110;
   const double t112 = (t71*t7 + c_T2*k8)*qd[0];
   const double t113 = -t5*k9 + k_M3*t112;
-  const double t114 = c_T2*(t113*t7 + (s_T2*k40 + t3)*qd[0] + k10*t112 + t44 - t18)
+  const double t114 = c_T2*(t113*t7 + ((s_T2*k40 + t3)*qd[0] + t44 - t18 + k10*t112))
       + (t20 + k13*t4 + t21 - k_A2*t113)*s_T2;
   const double t115 = k42*qd[1];
   const double t116 = k43*t100;
   const double t117 = -((t42 > 0.0 ? k_f2 : (t43 > 0.0 ? k31 : k32)) + t93*(qd[1]*k41 - qd[2]*2.0) + (t115 + t116)*k_A2)
       + t30*t114;
-  const double t118 = (t115 - t117*t57 + t116)*t58;
+  const double t118 = (t115 + t116 - t117*t57)*t58;
   const double t119 = t56*t117 - t118*t57;
   const double t120 = c_T2*((k42 + k43*t7)*t4 - t5*k46);
   const double t121 = -qd[1]*(k44 + k45*t7) + t30*t120;
   const double t122 = (-t57*t121 - (t39 > 0.0 ? k_f3 : (t41 > 0.0 ? k_f3 : k26)))*t58;
   const double t123 = -t122*t57 + t56*t121;
-  const double t124 = t30*t58*t57;
+  const double t124 = t30*t57*t58;
   const double t125 = -t124*t57 - t56*t30;
   const double t126 = -t56*k33*t58;
   const double t127 = t56 - t126*t57;

@@ -86,7 +86,7 @@ void transforms(const double* q, double* T) noexcept {
   T[56] = c_T2;  // tool (2, 0)
   T[57] = 0.0;  // tool (2, 1)
   T[58] = s_T2;  // tool (2, 2)
-  T[59] = -(-s_T2*k_C4 + t11 + t12);  // tool (2, 3)
+  T[59] = -(t11 - s_T2*k_C4 + t12);  // tool (2, 3)
   T[60] = 0.0;  // tool (3, 0)
   T[61] = 0.0;  // tool (3, 1)
   T[62] = 0.0;  // tool (3, 2)

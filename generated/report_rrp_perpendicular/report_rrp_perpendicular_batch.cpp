@@ -186,7 +186,7 @@ void transforms(const double* q, double* T, std::size_t stride) noexcept {
   store(T + 32 * stride, t1);  // link3 (0, 0)
   store(T + 33 * stride, t0);  // link3 (0, 1)
   store(T + 34 * stride, t2);  // link3 (0, 2)
-  store(T + 35 * stride, c_T2*c_T1*k_A2 - t6);  // link3 (0, 3)
+  store(T + 35 * stride, c_T2*k_A2*c_T1 - t6);  // link3 (0, 3)
   store(T + 36 * stride, t3);  // link3 (1, 0)
   store(T + 37 * stride, c_T1);  // link3 (1, 1)
   store(T + 38 * stride, t5);  // link3 (1, 2)
@@ -294,43 +294,44 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t8 = qd_1*k14*t5 + k_M3*t6;
   const Pack t9 = qd_1*k8;
   const Pack t10 = -((c_T2*k12 - s_T2*k13)*qd_0 + t9);
-  const Pack t11 = (-c_T2*k_A2 + q_2*s_T2)*qd_0;
-  const Pack t12 = qd_1*qd_1;
-  const Pack t13 = -t11*t5 + t12*k_A2 + qd_1*qd_2*2.0;
-  const Pack t14 = qd_0*qd_0;
-  const Pack t15 = (t12 + t14*(s_T2*s_T2))*k14 + k_M3*(t12*q_2 + t11*t7);
-  const Pack t16 = -k17 - q_2*k18;
-  const Pack t17 = k_f1*qd_0;
-  const Pack t18 = base_acc_0*s_T1 - base_acc_1*c_T1;
-  const Pack t19 = q_2 + k_C4;
-  const Pack t20 = select(qd_0, t17 + k20, select(-qd_0, k21 + t17, 0.0)) + c_T2*(f_ext_1*k_A2 - k22*t18 + m_ext_2)
-      + s_T2*(-(-m_ext_0 + f_ext_1*t19) + (k_M3*q_2 + k14)*t18);
-  const Pack t21 = base_acc_1*s_T1 + c_T1*base_acc_0;
-  const Pack t22 = qd_1*k_f2;
-  const Pack t23 = base_acc_2*c_T2 - s_T2*t21;
-  const Pack t24 = (-k14 - k_M3*q_2)*(c_T2*t21 + base_acc_2*s_T2) - (f_ext_0*t19 + m_ext_1 - k_A2*f_ext_2)
-      + select(qd_1, k24 + t22, select(-qd_1, t22 + k26, 0.0)) + t23*k22;
+  const Pack t11 = -(s_T2*(qd_1*((s_T2*k12 + c_T2*k13)*qd_0 + (t7*k12 - qd_1*k7)) - t4*t5 - k10*t6 - q_2*2.0*t8)
+                     + c_T2*(qd_1*(-k12*t5 + t10) + t4*t7 + k15*t8));
+  const Pack t12 = (-c_T2*k_A2 + q_2*s_T2)*qd_0;
+  const Pack t13 = qd_1*qd_1;
+  const Pack t14 = t13*k_A2 + qd_1*qd_2*2.0 - t12*t5;
+  const Pack t15 = qd_0*qd_0;
+  const Pack t16 = (t13 + t15*(s_T2*s_T2))*k14 + k_M3*(t13*q_2 + t12*t7);
+  const Pack t17 = -k17 - q_2*k18;
+  const Pack t18 = k_f1*qd_0;
+  const Pack t19 = base_acc_0*s_T1 - base_acc_1*c_T1;
+  const Pack t20 = q_2 + k_C4;
+  const Pack t21 = select(qd_0, t18 + k20, select(-qd_0, k21 + t18, 0.0)) + c_T2*(f_ext_1*k_A2 + m_ext_2 - k22*t19)
+      + s_T2*(-(-m_ext_0 + f_ext_1*t20) + (k_M3*q_2 + k14)*t19);
+  const Pack t22 = base_acc_1*s_T1 + c_T1*base_acc_0;
+  const Pack t23 = qd_1*k_f2;
+  const Pack t24 = base_acc_2*c_T2 - s_T2*t22;
+  const Pack t25 = (-k14 - k_M3*q_2)*(c_T2*t22 + base_acc_2*s_T2)
+      + (select(qd_1, k24 + t23, select(-qd_1, t23 + k26, 0.0)) - (f_ext_0*t20 + (m_ext_1 - k_A2*f_ext_2))) + t24*k22;
   store(M + 0 * stride, k0 + s_T2*(t0*c_T2 + s_T2*(k3 + t1 + t2*k_M3)) + c_T2*(t0*s_T2 + c_T2*k6));  // (0, 0)
   store(M + 1 * stride, t3);  // (0, 1)
   store(M + 2 * stride, 0.0);  // (0, 2)
   store(M + 3 * stride, t3);  // (1, 0)
-  store(M + 4 * stride, k9 + k_M3*(t2 + 0.078399999999999984) + t1);  // (1, 1)
+  store(M + 4 * stride, k9 + t1 + k_M3*(t2 + 0.078399999999999984));  // (1, 1)
   store(M + 5 * stride, k1);  // (1, 2)
   store(M + 6 * stride, 0.0);  // (2, 0)
   store(M + 7 * stride, k1);  // (2, 1)
   store(M + 8 * stride, k_M3);  // (2, 2)
-  store(V + 0 * stride, -(s_T2*(-t4*t5 - k10*t6 + qd_1*((s_T2*k12 + c_T2*k13)*qd_0 + t7*k12 - qd_1*k7) - q_2*2.0*t8)
-                          + c_T2*(qd_1*(-k12*t5 + t10) + k15*t8 + t4*t7)));  // T1
-  store(V + 1 * stride, t13*k14 - k_A2*t15 + (s_T2*t7*k12 + c_T2*(t10 + t9))*qd_0
-        - q_2*(-t13*k_M3 + c_T2*s_T2*k14*t14));  // T2
-  store(V + 2 * stride, -t15);  // D3
-  store(G + 0 * stride, -(k16*c_T2*c_T1 - s_T2*c_T1*t16));  // T1
-  store(G + 1 * stride, (k16*s_T2 + c_T2*t16)*s_T1);  // T2
+  store(V + 0 * stride, t11);  // T1
+  store(V + 1 * stride, t14*k14 - k_A2*t16 + ((s_T2*k12*t7 + c_T2*(t10 + t9))*qd_0
+                                              - q_2*(-t14*k_M3 + c_T2*(k14*t15)*s_T2)));  // T2
+  store(V + 2 * stride, -t16);  // D3
+  store(G + 0 * stride, -(k16*c_T2*c_T1 - s_T2*t17*c_T1));  // T1
+  store(G + 1 * stride, (k16*s_T2 + c_T2*t17)*s_T1);  // T2
   store(G + 2 * stride, -s_T2*k18*s_T1);  // D3
-  store(F + 0 * stride, t20);  // T1
-  store(F + 1 * stride, t24);  // T2
-  store(F + 2 * stride, f_ext_2 + t23*k_M3 + select(-k27 + qd_2, k28 + k_f3*qd_2,
-                                                    select(-k27 - qd_2, k30 + k31*qd_2, qd_2*k32)));  // D3
+  store(F + 0 * stride, t21);  // T1
+  store(F + 1 * stride, t25);  // T2
+  store(F + 2 * stride, f_ext_2 + select(-k27 + qd_2, k28 + k_f3*qd_2, select(-k27 - qd_2, k30 + k31*qd_2, qd_2*k32))
+        + t24*k_M3);  // D3
 }
 }  // namespace block
 
@@ -398,11 +399,11 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t1 = q_2*k2;
   const Pack t2 = q_2*q_2;
   const Pack t3 = -(c_T2*k7 - s_T2*k8);
-  store(M + 0 * stride, s_T2*(t0*c_T2 + s_T2*(t1 + k3 + t2*k_M3)) + c_T2*(t0*s_T2 + c_T2*k5) + k_IZZ);  // (0, 0)
+  store(M + 0 * stride, s_T2*(t0*c_T2 + s_T2*(t1 + k3 + t2*k_M3)) + k_IZZ + c_T2*(t0*s_T2 + c_T2*k5));  // (0, 0)
   store(M + 1 * stride, t3);  // (0, 1)
   store(M + 2 * stride, 0.0);  // (0, 2)
   store(M + 3 * stride, t3);  // (1, 0)
-  store(M + 4 * stride, k9 + k_M3*(t2 + 0.078399999999999984) + t1);  // (1, 1)
+  store(M + 4 * stride, k9 + t1 + k_M3*(t2 + 0.078399999999999984));  // (1, 1)
   store(M + 5 * stride, k0);  // (1, 2)
   store(M + 6 * stride, 0.0);  // (2, 0)
   store(M + 7 * stride, k0);  // (2, 1)
@@ -434,7 +435,7 @@ void gravity(const double* q, double* G, std::size_t stride) noexcept {
   const Pack s_T1 = sc.s[0], c_T1 = sc.c[0];
   const Pack s_T2 = sc.s[1], c_T2 = sc.c[1];
   const Pack t0 = -k1 - q_2*k2;
-  store(G + 0 * stride, -(k0*c_T2*c_T1 - s_T2*c_T1*t0));  // T1
+  store(G + 0 * stride, -(k0*c_T2*c_T1 - s_T2*t0*c_T1));  // T1
   store(G + 1 * stride, (k0*s_T2 + c_T2*t0)*s_T1);  // T2
   store(G + 2 * stride, -s_T2*k2*s_T1);  // D3
 }
@@ -475,7 +476,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t2 = -k3*q_2 + k4;
   const Pack t3 = t2*s_T2;
   const Pack t4 = q_2*k0 + k6 + q_2*q_2*k_M3;
-  const Pack t5 = s_T2*(-(t3 + c_T2*k5) - t3 + c_T2*t4) + c_T2*(s_T2*t4 + t2*c_T2*2.0 - k5*s_T2);
+  const Pack t5 = s_T2*(c_T2*t4 - t3 - (t3 + c_T2*k5)) + c_T2*(s_T2*t4 + t2*2.0*c_T2 - k5*s_T2);
   const Pack t6 = -s_T2*k8;
   const Pack t7 = -c_T2*k9;
   const Pack t8 = t6 + t7;
@@ -486,7 +487,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   store(C + 0 * stride, (qd_2*t1 + qd_1*t5)*0.5);  // (0, 0)
   store(C + 1 * stride, -qd_1*t8 + t9*0.5);  // (0, 1)
   store(C + 2 * stride, t10*0.5);  // (0, 2)
-  store(C + 3 * stride, t11*qd_1*0.5 - t9*0.5);  // (1, 0)
+  store(C + 3 * stride, t11*(qd_1*0.5) - t9*0.5);  // (1, 0)
   store(C + 4 * stride, (qd_2*t0 + t11*qd_0)*0.5);  // (1, 1)
   store(C + 5 * stride, t12*0.5);  // (1, 2)
   store(C + 6 * stride, -t10*0.5);  // (2, 0)
@@ -553,21 +554,22 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t5 = s_T2*qd_0;
   const Pack t6 = qd_1*t5 - c_T2*qdd_0;
   const Pack t7 = qd_2*2.0;
-  const Pack t8 = q_2*t4 + t6*k_A2 + (s_T2*t7 + qd_1*(c_T2*q_2 + s_T2*k_A2))*qd_0 - k_GRAVITY*c_T1;
+  const Pack t8 = q_2*t4 - k_GRAVITY*c_T1 + t6*k_A2 + (s_T2*t7 + qd_1*(c_T2*q_2 + s_T2*k_A2))*qd_0;
   const Pack t9 = k_M3*t8 + (t3 + t4)*k10;
   const Pack t10 = qd_1*k12 + qd_0*(-c_T2*k3 + s_T2*k6);
   const Pack t11 = t5*k4 - qd_1*k3;
-  const Pack t12 = select(qd_0, t0 + k1, select(-qd_0, k2 + t0, 0.0))
-      - (k3*qdd_1 - qd_1*t1 + t9*k_A2 - c_T1*k11 - k4*t4 + t10*t5)*c_T2 + qdd_0*k13
-      + s_T2*(-k5*t4 + k6*qdd_1 + t10*t2 + t9*q_2 + t8*k10 - t6*k4 - qd_1*t11);
+  const Pack t12 = select(qd_0, t0 + k1, select(-qd_0, k2 + t0, 0.0)) + qdd_0*k13
+      - (k3*qdd_1 - c_T1*k11 - k4*t4 - qd_1*t1 + t10*t5 + t9*k_A2)*c_T2
+      + s_T2*(k6*qdd_1 - k5*t4 + t10*t2 - (t6*k4 + qd_1*t11) + t8*k10 + t9*q_2);
   const Pack t13 = qd_1*qd_1;
-  const Pack t14 = -(-c_T2*k_A2 + q_2*s_T2)*qd_0*qd_0 - k_GRAVITY*s_T1;
+  const Pack t14 = -(-c_T2*k_A2 + q_2*s_T2)*(qd_0*qd_0) - k_GRAVITY*s_T1;
   const Pack t15 = q_2*qdd_1 + qd_1*t7 + t13*k_A2 + c_T2*t14;
   const Pack t16 = qd_0*qd_0;
-  const Pack t17 = (t13 + t16*(s_T2*s_T2))*k10 - k_M3*(-t13*q_2 + qdd_1*k_A2 + s_T2*t14 + qdd_2);
+  const Pack t17 = (t13 + t16*(s_T2*s_T2))*k10 - k_M3*(qdd_1*k_A2 + qdd_2 - t13*q_2 + s_T2*t14);
   const Pack t18 = qd_1*k_f2;
-  const Pack t19 = q_2*(k_M3*t15 + qdd_1*k10 - c_T2*s_T2*k10*t16) - k_A2*t17 + k3*t6 + t15*k10 - t1*t2
-      + s_T2*(t11*qd_0 - s_T1*k11) + select(qd_1, k14 + t18, select(-qd_1, t18 + k16, 0.0)) + k12*qdd_1 + k6*t4;
+  const Pack t19 = q_2*(k_M3*t15 + (qdd_1*k10 - c_T2*(k10*t16)*s_T2)) - k_A2*t17
+      + (k3*t6 + (select(qd_1, k14 + t18, select(-qd_1, t18 + k16, 0.0)) + k12*qdd_1) + k6*t4 - t1*t2
+         + s_T2*(t11*qd_0 - s_T1*k11) + t15*k10);
   store(tau + 0 * stride, t12);  // T1
   store(tau + 1 * stride, t19);  // T2
   store(tau + 2 * stride, select(-k17 + qd_2, k18 + k_f3*qd_2, select(-k17 - qd_2, k20 + k21*qd_2, qd_2*k22))
@@ -648,15 +650,15 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t12 = t4 - t5;
   const Pack t13 = s_T2*t10;
   const Pack t14 = c_T2*q_2 + s_T2*k_A2;
-  const Pack t15 = q_2*t8 + t12*k_A2 + (t13 + qd_1*t14)*qd_0 - k_GRAVITY*c_T1;
+  const Pack t15 = q_2*t8 - k_GRAVITY*c_T1 + t12*k_A2 + (t13 + qd_1*t14)*qd_0;
   const Pack t16 = k_M3*t15;
   const Pack t17 = t7 + t8;
   const Pack t18 = t17*k5;
   const Pack t19 = t16 + t18;
   const Pack t20 = k10*t2;
   const Pack t21 = qd_1*k4;
-  const Pack t22 = t20 - t3*k11 + t21;
-  const Pack t23 = t6*k5 - qd_1*t3*k5 + k_M3*t11;
+  const Pack t22 = t20 + t21 - t3*k11;
+  const Pack t23 = t6*k5 - qd_1*k5*t3 + k_M3*t11;
   const Pack t24 = qd_0*(-c_T2*k3 + s_T2*k4);
   const Pack t25 = qd_1*k13 + t24;
   const Pack t26 = t25*t2;
@@ -664,9 +666,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t28 = t27 - k11*t2;
   const Pack t29 = t3*k10;
   const Pack t30 = t29 - qd_1*k3;
-  const Pack t31 = s_T2*(t1*t2 + k3*qdd_1 + k5*t11 + t19*k_A2 - c_T1*k9 - qd_1*t22 - qd_1*t20 - t6*k11 + q_2*t23
-                         + k12*t8) + c_T2*(-k11*t8 + k4*qdd_1 - (t26 - t6*k10 - qd_1*t28 + t1*t3 + t23*k_A2) + t26
-                                           + t19*q_2 + t15*k5 - t12*k10 - qd_1*t30);
+  const Pack t31 = s_T2*(t1*t2 + (k3*qdd_1 - c_T1*k9 - qd_1*t20) - qd_1*t22 + (k12*t8 - t6*k11) + k5*t11 + q_2*t23
+                         + t19*k_A2) + c_T2*(k4*qdd_1 - k11*t8 + t26 - (t12*k10 + qd_1*t30) + t15*k5
+                                             - (t26 + t1*t3 - (t6*k10 + qd_1*t28) + t23*k_A2) + t19*q_2);
   const Pack t32 = k_M3*q_2 + k5;
   const Pack t33 = c_T2*s_T2;
   const Pack t34 = qd_0*qd_0;
@@ -674,48 +676,48 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t36 = t35*qd_0;
   const Pack t37 = -k_GRAVITY*t0 - t36*t2;
   const Pack t38 = t14*qd_0;
-  const Pack t39 = t33*k16*t34 - k_M3*(t37 - t3*t38);
+  const Pack t39 = t33*(k16*t34) - k_M3*(t37 - t3*t38);
   const Pack t40 = (k_GRAVITY*s_T1 + t36*qd_0)*s_T2 - t38*t2;
-  const Pack t41 = -k_A2*t39 - t0*k9 + t6*k4 + q_2*((-c_T2*c_T2*k5 + s_T2*s_T2*k5)*t34 + k_M3*t40) + k3*t8
-      + (s_T2*(t20 + t22) + (t30 - t28)*c_T2)*qd_0 + k5*t40;
+  const Pack t41 = k5*t40 - k_A2*t39 + (t6*k4 - t0*k9 + k3*t8 + (s_T2*(t20 + t22) + (t30 - t28)*c_T2)*qd_0)
+      + q_2*((-c_T2*k5*c_T2 + s_T2*k5*s_T2)*t34 + k_M3*t40);
   const Pack t42 = qd_1*qd_1;
   const Pack t43 = -t3*t3 - t42;
   const Pack t44 = -t3*t2 + qdd_1;
   const Pack t45 = -t33*k5;
   const Pack t46 = c_T2*k10 - s_T2*k11;
   const Pack t47 = -c_T2*k10;
-  const Pack t48 = k18*s_T2 + c_T2*q_2*2.0;
+  const Pack t48 = k18*s_T2 + c_T2*(q_2*2.0);
   const Pack t49 = t13 + qd_1*t48;
-  const Pack t50 = k_M3*t49 + c_T2*qd_1*k19;
-  const Pack t51 = select(qd_0, k_f1, select(-qd_0, k_f1, 0.0)) - c_T2*(qd_1*(-t46 + t47) + t50*k_A2 + s_T2*(t25 + t24))
-      + (k12*t9 + c_T2*(-qd_1*k11 + t25 + t24) + q_2*t50 + k5*t49)*s_T2;
+  const Pack t50 = k_M3*t49 + c_T2*(qd_1*k19);
+  const Pack t51 = select(qd_0, k_f1, select(-qd_0, k_f1, 0.0)) - c_T2*(qd_1*(-t46 + t47) + s_T2*(t25 + t24) + t50*k_A2)
+      + (k12*t9 + k5*t49 + c_T2*(t24 - qd_1*k11 + t25) + q_2*t50)*s_T2;
   const Pack t52 = t48*qd_0;
   const Pack t53 = k19*t2 + k_M3*t52;
   const Pack t54 = -t22;
   const Pack t55 = k22 + k23*q_2;
-  const Pack t56 = -2.0*t35*qd_0;
+  const Pack t56 = -2.0*qd_0*t35;
   const Pack t57 = c_T2*t56;
   const Pack t58 = 2.0*qd_0;
   const Pack t59 = k5*t58*(s_T2*s_T2) - k_M3*s_T2*t56;
   const Pack t60 = qd_1*t55;
   store(dtau_dq + 0 * stride, -k0*t0 + s_T2*(q_2*k1 + k2)*s_T1);  // (0, 0)
   store(dtau_dq + 1 * stride, t31);  // (0, 1)
-  store(dtau_dq + 2 * stride, (t16 + t18 + t32*t17)*s_T2 - c_T2*k14*t17);  // (0, 2)
+  store(dtau_dq + 2 * stride, (t16 + (t18 + t32*t17))*s_T2 - c_T2*k14*t17);  // (0, 2)
   store(dtau_dq + 3 * stride, (s_T2*k15 + c_T2*(-k2 - q_2*k1))*c_T1);  // (1, 0)
   store(dtau_dq + 4 * stride, t41);  // (1, 1)
-  store(dtau_dq + 5 * stride, k14*t43 + (q_2*qdd_1 + qd_1*t10 + t42*k_A2 + t44*q_2 + t37)*k_M3 + t45*t34
-        + (t44 + qdd_1)*k5);  // (1, 2)
+  store(dtau_dq + 5 * stride, k14*t43 + t45*t34 + (t44 + qdd_1)*k5
+        + (q_2*qdd_1 + qd_1*t10 + t42*k_A2 + t44*q_2 + t37)*k_M3);  // (1, 2)
   store(dtau_dq + 6 * stride, -s_T2*k1*c_T1);  // (2, 0)
   store(dtau_dq + 7 * stride, -t39);  // (2, 1)
   store(dtau_dq + 8 * stride, k_M3*t43);  // (2, 2)
   store(dtau_dqd + 0 * stride, t51);  // (0, 0)
-  store(dtau_dqd + 1 * stride, s_T2*(k3*qd_1 + t52*k5 + t27 + q_2*t53 - t30 + k20*t2)
-        - c_T2*(t54 + t53*k_A2 - qd_1*k4 + (s_T2*k13 + t47)*qd_0));  // (0, 1)
+  store(dtau_dqd + 1 * stride, s_T2*(k3*qd_1 + t27 + k20*t2 - t30 + t52*k5 + q_2*t53)
+        - c_T2*(t54 + ((s_T2*k13 + t47)*qd_0 - qd_1*k4) + t53*k_A2));  // (0, 1)
   store(dtau_dqd + 2 * stride, s_T2*(-k21*t2 + t55*t3));  // (0, 2)
-  store(dtau_dqd + 3 * stride, c_T2*(t54 - t46*qd_0 + t21) + t57*k5 - k_A2*t59 + q_2*(t45*t58 + k_M3*t57)
-        + s_T2*(qd_1*k3 + t30 + t29));  // (1, 0)
-  store(dtau_dqd + 4 * stride, -qd_1*k_A2*t55 + t32*(t10 + qd_1*k24)
-        + select(qd_1, k_f2, select(-qd_1, k_f2, 0.0)));  // (1, 1)
+  store(dtau_dqd + 3 * stride, c_T2*(t54 + (t21 - t46*qd_0)) + (t57*k5 + s_T2*(qd_1*k3 + t29 + t30)) - k_A2*t59
+        + q_2*(t45*t58 + k_M3*t57));  // (1, 0)
+  store(dtau_dqd + 4 * stride, select(qd_1, k_f2, select(-qd_1, k_f2, 0.0)) - qd_1*k_A2*t55
+        + t32*(t10 + qd_1*k24));  // (1, 1)
   store(dtau_dqd + 5 * stride, t60);  // (1, 2)
   store(dtau_dqd + 6 * stride, -t59);  // (2, 0)
   store(dtau_dqd + 7 * stride, -t60);  // (2, 1)
@@ -813,7 +815,7 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t10 = t2*s_T1 + c_T1*t4;
   store(J + 0 * stride, -c_T2*(-t3 + t5));  // (0, 0)
   store(J + 1 * stride, -(c_T2*t9 + s_T2*t10));  // (0, 1)
-  store(J + 2 * stride, -c_T2*s_T2*(-1.0 + t6 + t7));  // (0, 2)
+  store(J + 2 * stride, -c_T2*s_T2*(t6 - 1.0 + t7));  // (0, 2)
   store(J + 3 * stride, -t10);  // (1, 0)
   store(J + 4 * stride, 0.0);  // (1, 1)
   store(J + 5 * stride, 0.0);  // (1, 2)
@@ -862,7 +864,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t7 = t5 + t6;
   const Pack t8 = -s_T2*c_T1;
   const Pack t9 = q_2*s_T2*c_T1;
-  const Pack t10 = c_T2*c_T1*k_A2 - t9;
+  const Pack t10 = c_T2*k_A2*c_T1 - t9;
   const Pack t11 = -t1;
   const Pack t12 = t2 + t3 + t1*k_C4;
   const Pack t13 = t5 + c_T2*k_C4 + t6;
@@ -978,7 +980,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t11 = -c_T2*k_A2*s_T1;
   const Pack t12 = t10 + t11;
   const Pack t13 = q_2*s_T2*c_T1;
-  const Pack t14 = c_T2*c_T1*k_A2 - t13;
+  const Pack t14 = c_T2*k_A2*c_T1 - t13;
   const Pack t15 = c_T2*q_2;
   const Pack t16 = s_T2*k_A2;
   const Pack t17 = t15 + t16;
@@ -987,7 +989,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t20 = t12*s_T1;
   const Pack t21 = c_T1*t14;
   const Pack t22 = t20 - t21;
-  const Pack t23 = -t3*t0 + c_T2*s_T2 - t1*t5;
+  const Pack t23 = c_T2*s_T2 - t3*t0 - t1*t5;
   const Pack t24 = t6 - t4;
   const Pack t25 = c_T2*c_T2 + t3*t3 + t5*t5;
   const Pack t26 = -t9 - t8;
@@ -1036,13 +1038,13 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 34 * stride, t8 + t9);  // link2 (5, 1)
   store(J + 35 * stride, 0.0);  // link2 (5, 2)
   store(J + 36 * stride, t12*t1 + t0*t14);  // link3 (0, 0)
-  store(J + 37 * stride, -t18*t1 - t19*t0 - s_T2*t22);  // link3 (0, 1)
+  store(J + 37 * stride, -(t18*t1 + t19*t0 + s_T2*t22));  // link3 (0, 1)
   store(J + 38 * stride, t23);  // link3 (0, 2)
   store(J + 39 * stride, t21 - t20);  // link3 (1, 0)
   store(J + 40 * stride, -c_T1*t19 + t18*s_T1);  // link3 (1, 1)
   store(J + 41 * stride, t24);  // link3 (1, 2)
   store(J + 42 * stride, -t3*t14 - t12*t5);  // link3 (2, 0)
-  store(J + 43 * stride, t18*t5 - c_T2*t22 + t3*t19);  // link3 (2, 1)
+  store(J + 43 * stride, t18*t5 + t3*t19 - c_T2*t22);  // link3 (2, 1)
   store(J + 44 * stride, t25);  // link3 (2, 2)
   store(J + 45 * stride, s_T2);  // link3 (3, 0)
   store(J + 46 * stride, t2);  // link3 (3, 1)
@@ -1054,13 +1056,13 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 52 * stride, t7);  // link3 (5, 1)
   store(J + 53 * stride, 0.0);  // link3 (5, 2)
   store(J + 54 * stride, -t0*t27 + t28*t1);  // tool (0, 0)
-  store(J + 55 * stride, -t30*t0 - t33*s_T2 - t34*t1);  // tool (0, 1)
+  store(J + 55 * stride, -(t30*t0 + t34*t1 + t33*s_T2));  // tool (0, 1)
   store(J + 56 * stride, t23);  // tool (0, 2)
   store(J + 57 * stride, -t31 - t32);  // tool (1, 0)
   store(J + 58 * stride, -c_T1*t30 + t34*s_T1);  // tool (1, 1)
   store(J + 59 * stride, t24);  // tool (1, 2)
   store(J + 60 * stride, t3*t27 - t28*t5);  // tool (2, 0)
-  store(J + 61 * stride, -t33*c_T2 + t34*t5 + t3*t30);  // tool (2, 1)
+  store(J + 61 * stride, t34*t5 + t3*t30 - t33*c_T2);  // tool (2, 1)
   store(J + 62 * stride, t25);  // tool (2, 2)
   store(J + 63 * stride, s_T2);  // tool (3, 0)
   store(J + 64 * stride, t2);  // tool (3, 1)
@@ -1105,7 +1107,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t4 = c_T2*qd_1;
   const Pack t5 = t3*k_A2 + s_T2*qd_2 + t4*t0;
   const Pack t6 = t1*t2 + t5*s_T1;
-  const Pack t7 = -q_2*t3 - qd_1*s_T2*k_C4 + c_T2*(qd_2 + qd_1*k_A2);
+  const Pack t7 = c_T2*(qd_2 + qd_1*k_A2) - qd_1*k_C4*s_T2 - q_2*t3;
   const Pack t8 = s_T1*qd_0;
   const Pack t9 = c_T2*t0 + s_T2*k_A2;
   const Pack t10 = -c_T1*t7 + t8*t9;
@@ -1113,7 +1115,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t12 = t5*c_T1 + t8*(s_T2*(-q_2 - k_C4) + c_T2*k_A2);
   const Pack t13 = -t9*t2 - t7*s_T1;
   const Pack t14 = -s_T2*t2 - t4*s_T1;
-  const Pack t15 = t1*s_T1*t2 - t8*t1*c_T1 + t6*s_T1 + c_T1*t12;
+  const Pack t15 = t1*(s_T1*t2) - t8*c_T1*t1 + t6*s_T1 + c_T1*t12;
   store(Jd + 0 * stride, t6);  // (0, 0)
   store(Jd + 1 * stride, t10);  // (0, 1)
   store(Jd + 2 * stride, t11);  // (0, 2)
@@ -1132,8 +1134,8 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   store(Jd + 15 * stride, 0.0);  // (5, 0)
   store(Jd + 16 * stride, 0.0);  // (5, 1)
   store(Jd + 17 * stride, 0.0);  // (5, 2)
-  store(Jdqd + 0 * stride, t11*qd_2 + t6*qd_0 + qd_1*t10);  // v_x
-  store(Jdqd + 1 * stride, qd_2*t14 - t12*qd_0 + t13*qd_1);  // v_y
+  store(Jdqd + 0 * stride, t11*qd_2 + qd_1*t10 + t6*qd_0);  // v_x
+  store(Jdqd + 1 * stride, qd_2*t14 + t13*qd_1 - t12*qd_0);  // v_y
   store(Jdqd + 2 * stride, -qd_1*t15 - qd_2*t3);  // v_z
   store(Jdqd + 3 * stride, qd_1*t2);  // w_x
   store(Jdqd + 4 * stride, qd_1*t8);  // w_y
@@ -1170,10 +1172,10 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack s_T2 = sc.s[1], c_T2 = sc.c[1];
   const Pack t0 = c_T1*qd_0;
   const Pack t1 = qd_1*t0;
-  const Pack t2 = qd_1*s_T1*qd_0;
+  const Pack t2 = qd_1*qd_0*s_T1;
   const Pack t3 = qd_1*s_T2;
   const Pack t4 = -c_T2*k_A2;
-  const Pack t5 = t3*s_T1*k_A2 + t4*t0;
+  const Pack t5 = t3*(s_T1*k_A2) + t4*t0;
   const Pack t6 = s_T2*s_T1;
   const Pack t7 = s_T2*t0;
   const Pack t8 = c_T2*qd_1;
@@ -1193,7 +1195,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t22 = q_2*s_T2*t13;
   const Pack t23 = s_T2*c_T1;
   const Pack t24 = qd_2*t23;
-  const Pack t25 = t8*q_2*c_T1;
+  const Pack t25 = t8*(q_2*c_T1);
   const Pack t26 = t22 - t24 - t25 - k_A2*(c_T2*t13 + c_T1*t3);
   const Pack t27 = qd_2*(-t7 - t9);
   const Pack t28 = t6*q_2;
@@ -1201,9 +1203,9 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t30 = q_2*t23;
   const Pack t31 = -qd_2*t3;
   const Pack t32 = t5 + k_C4*t10 + t11;
-  const Pack t33 = -qd_1*s_T2*k_C4 + t15 + t17;
+  const Pack t33 = t17 - qd_1*k_C4*s_T2 + t15;
   const Pack t34 = t19 + c_T2*k_C4 + t20;
-  const Pack t35 = t24 + t13*(t16 - s_T2*k_C4) + (t3*k_A2 + t8*k_C4)*c_T1 + t25 - t22;
+  const Pack t35 = t24 + t25 - t22 + t13*(t16 - s_T2*k_C4) + (t3*k_A2 + t8*k_C4)*c_T1;
   store(Jdqd + 0 * stride, 0.0);  // link1 v_x
   store(Jdqd + 1 * stride, 0.0);  // link1 v_y
   store(Jdqd + 2 * stride, 0.0);  // link1 v_z
@@ -1218,13 +1220,13 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   store(Jdqd + 11 * stride, 0.0);  // link2 w_z
   store(Jdqd + 12 * stride, t12*qd_0 + t14 + qd_1*(-t18*c_T1 + t13*t21));  // link3 v_x
   store(Jdqd + 13 * stride, qd_0*t26 + t27 + qd_1*(-t18*s_T1 - t21*t0));  // link3 v_y
-  store(Jdqd + 14 * stride, -((t28 + t29)*t0 + t12*s_T1 + (c_T1*t16 - t30)*t13 - c_T1*t26)*qd_1 + t31);  // link3 v_z
+  store(Jdqd + 14 * stride, -((t28 + t29)*t0 + (c_T1*t16 - t30)*t13 - c_T1*t26 + t12*s_T1)*qd_1 + t31);  // link3 v_z
   store(Jdqd + 15 * stride, t1);  // link3 w_x
   store(Jdqd + 16 * stride, t2);  // link3 w_y
   store(Jdqd + 17 * stride, 0.0);  // link3 w_z
   store(Jdqd + 18 * stride, qd_0*t32 + t14 + qd_1*(-t33*c_T1 + t34*t13));  // tool v_x
   store(Jdqd + 19 * stride, t27 - t35*qd_0 + qd_1*(-t34*t0 - t33*s_T1));  // tool v_y
-  store(Jdqd + 20 * stride, t31 - qd_1*((t28 + t29 + t6*k_C4)*t0 + s_T1*t32 - t13*(t30 + (t4 + s_T2*k_C4)*c_T1)
+  store(Jdqd + 20 * stride, t31 - qd_1*((t28 + t29 + t6*k_C4)*t0 - t13*(t30 + (t4 + s_T2*k_C4)*c_T1) + s_T1*t32
                                         + t35*c_T1));  // tool v_z
   store(Jdqd + 21 * stride, t1);  // tool w_x
   store(Jdqd + 22 * stride, t2);  // tool w_y
@@ -1357,7 +1359,7 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack t7 = s_T2*k5;
   store(com + 0 * stride, t2);  // x
   store(com + 1 * stride, t3);  // y
-  store(com + 2 * stride, k0*(t4 + t5 - k4));  // z
+  store(com + 2 * stride, k0*(t4 - k4 + t5));  // z
   store(J + 0 * stride, -t3);  // (0, 0)
   store(J + 1 * stride, -t6*c_T1);  // (0, 1)
   store(J + 2 * stride, -c_T1*t7);  // (0, 2)
@@ -1433,12 +1435,12 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t18 = t12*c_T2;
   const Pack t19 = s_T2*k9 - t18;
   const Pack t20 = s_T2*t17 - t19*c_T2;
-  const Pack t21 = t2 + t3 - k11;
+  const Pack t21 = t2 - k11 + t3;
   const Pack t22 = t1*t21;
   const Pack t23 = t20 + k10*t22;
   const Pack t24 = s_T2*k3 + c_T2*k4;
   const Pack t25 = t1*t1;
-  const Pack t26 = k12 + k_M3*(t15 + 0.078399999999999984) + t14;
+  const Pack t26 = k12 + t14 + k_M3*(t15 + 0.078399999999999984);
   const Pack t27 = q_2*s_T2;
   const Pack t28 = -c_T2*k_A2 + t27;
   const Pack t29 = t28*s_T1;
@@ -1464,7 +1466,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t49 = s_T1*t46 + t4*t43;
   const Pack t50 = -k_M3*s_T2;
   const Pack t51 = qd_2*(k7 + k16*q_2);
-  const Pack t52 = t41*t1*2.0;
+  const Pack t52 = t41*(t1*2.0);
   const Pack t53 = (qd_1*k0 + t40)*c_T2 + t45;
   const Pack t54 = -k3*t44;
   const Pack t55 = -t39*k4;
@@ -1481,20 +1483,21 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t66 = -k_M3*t44;
   const Pack t67 = t39*q_2;
   const Pack t68 = s_T2*qd_2;
-  const Pack t69 = t28*t43 + (t44*k_A2 + t67 + t68)*s_T1;
-  const Pack t70 = (c_T1*(-t44*k4 + t39*k3) + t51*s_T1 + t38*(-s_T2*k3 - c_T2*k4) + t26*t43
-                    - k10*(t52*s_T1 + t7*t53 + t25*t43 + t49*t21))*qd_1
-      + qd_0*(-t56*s_T1 + (-t20 - k10*t22)*t38 + c_T1*(t60 + k10*(t41*t21 + t1*t53) + t63) - t11*t43)
-      - (s_T1*(t33*t44 + t64*k14 - k_M3*t65) + t32*t43 + t66*t29 + t8*t69)*qd_2;
-  const Pack t71 = (-t68 - k_A2*t44 - t67)*c_T1 + t38*t28;
-  const Pack t72 = qd_1*(k10*(t5*t53 + t52*c_T1 + t47*t21) - t44*k4*s_T1 - t51*c_T1 + t48*k3 + t38*(t26 - k10*t25)
-                         + c_T2*k4*t43) + (k10*(t1*(t21*t43 + t53*s_T1) + t42*t21) + t20*t43 + (t60 + t63)*s_T1
-                                           + t56*c_T1 - t38*t11)*qd_0 - qd_2*(t8*t71 + t66*t34 + t32*t38
+  const Pack t69 = t28*t43 + (t44*k_A2 + t68 + t67)*s_T1;
+  const Pack t70 = (c_T1*(-t44*k4 + t39*k3) + (t51*s_T1 + t26*t43 + t38*(-s_T2*k3 - c_T2*k4))
+                    - k10*(t52*s_T1 + (t7*t53 + t25*t43) + t49*t21))*qd_1
+      + qd_0*((-t20 - k10*t22)*t38 - (t56*s_T1 + t11*t43) + c_T1*(t60 + (k10*(t41*t21 + t1*t53) + t63)))
+      - (s_T1*(t33*t44 - k_M3*t65 + t64*k14) + (t32*t43 + (t66*t29 + t8*t69)))*qd_2;
+  const Pack t71 = -(t68 + k_A2*t44 + t67)*c_T1 + t38*t28;
+  const Pack t72 = qd_1*(k10*(t5*t53 + t52*c_T1 + t47*t21) + (c_T2*k4*t43 - (t44*(k4*s_T1) + t51*c_T1) + t48*k3
+      + t38*(t26 - k10*t25))) + (k10*(t1*(t21*t43 + t53*s_T1) + t42*t21) + (t20*t43 + (t56*c_T1 - t38*t11))
+                                 + (t60 + t63)*s_T1)*qd_0 - qd_2*(t8*t71 + t66*t34 + t32*t38
       + c_T1*(k_M3*t65 + t30*t44 - t64*k14));
-  const Pack t73 = (c_T2*(-k9*t44 - t61 + t62) + t39*t35 + s_T2*(-t59 + s_T2*t51 - t58 + t39*t16)
-                    + (-s_T1*k17*t43 + t38*c_T1*k17)*t25 - t44*t36 - k10*t52)*qd_0;
-  const Pack t74 = -qd_1*(t54 + k10*(t1*(t38*t7 + t47*s_T1 + t5*t43) + t42*t5) - k10*((t41*t7 + t49*t1)*c_T1) + t55)
-      - qd_2*(k_M3*(s_T2*(t34*t43 + c_T1*t69 + s_T1*t71) + t39*t37) + t50*t38*t29) + t73;
+  const Pack t73 = (c_T2*(t62 - (k9*t44 + t61)) + (t39*t35 - t44*t36 + (-s_T1*k17*t43 + t38*(c_T1*k17))*t25)
+                    + (s_T2*(s_T2*t51 - t58 - t59 + t39*t16) - k10*t52))*qd_0;
+  const Pack t74 = t73 - qd_1*(t54 + t55 - k10*((t41*t7 + t49*t1)*c_T1)
+                               + k10*(t1*(t38*t7 + t5*t43 + t47*s_T1) + t42*t5))
+      - qd_2*(k_M3*(s_T2*(t34*t43 + c_T1*t69 + s_T1*t71) + t39*t37) + t50*t38*t29);
   store(A + 0 * stride, -t1*s_T1);  // (0, 0)
   store(A + 1 * stride, -t5);  // (0, 1)
   store(A + 2 * stride, -t6*c_T1);  // (0, 2)
@@ -1505,16 +1508,16 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   store(A + 7 * stride, t1);  // (2, 1)
   store(A + 8 * stride, t8);  // (2, 2)
   store(A + 9 * stride, -t11*s_T1 + t23*c_T1);  // (3, 0)
-  store(A + 10 * stride, c_T1*t24 - k10*(t7*t21 + s_T1*t25) + t26*s_T1);  // (3, 1)
+  store(A + 10 * stride, c_T1*t24 + t26*s_T1 - k10*(t7*t21 + s_T1*t25));  // (3, 1)
   store(A + 11 * stride, -(t8*t29 + t32*s_T1));  // (3, 2)
   store(A + 12 * stride, t23*s_T1 + t11*c_T1);  // (4, 0)
-  store(A + 13 * stride, k10*(t5*t21 + c_T1*t25) + t24*s_T1 - t26*c_T1);  // (4, 1)
+  store(A + 13 * stride, k10*(t5*t21 + c_T1*t25) + (t24*s_T1 - t26*c_T1));  // (4, 1)
   store(A + 14 * stride, -(c_T1*(s_T2*(k_M3*t31 - k14*t21) + c_T2*t33) + t8*t34));  // (4, 2)
-  store(A + 15 * stride, s_T2*t35 + c_T2*t36 + k_IZZ - k10*t1*t1);  // (5, 0)
-  store(A + 16 * stride, -(t9 + t10 + t1*(-k10*t7*c_T1 + k10*t5*s_T1)));  // (5, 1)
+  store(A + 15 * stride, s_T2*t35 + k_IZZ + c_T2*t36 - k10*t1*t1);  // (5, 0)
+  store(A + 16 * stride, -(t9 + t10 + t1*(-k10*c_T1*t7 + k10*s_T1*t5)));  // (5, 1)
   store(A + 17 * stride, -k_M3*(s_T2*t37));  // (5, 2)
-  store(Adqd + 0 * stride, (t6*t38 - t39*k_M3*c_T1)*qd_2 + qd_0*(-t42 - t1*t43) - qd_1*t47);  // p_x
-  store(Adqd + 1 * stride, -qd_2*(k_M3*t48) - qd_1*t49 + (-t1*t38 + t41*c_T1)*qd_0);  // p_y
+  store(Adqd + 0 * stride, (t6*t38 - t39*(k_M3*c_T1))*qd_2 + qd_0*(-t42 - t1*t43) - qd_1*t47);  // p_x
+  store(Adqd + 1 * stride, (-t1*t38 + t41*c_T1)*qd_0 - qd_2*(k_M3*t48) - qd_1*t49);  // p_y
   store(Adqd + 2 * stride, qd_1*(t41 + t50*qd_2));  // p_z
   store(Adqd + 3 * stride, t70);  // L_x
   store(Adqd + 4 * stride, t72);  // L_y
@@ -1594,31 +1597,31 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t6 = qd_1*k10 + qd_0*(-c_T2*k11 + s_T2*k12);
   const Pack t7 = c_T2*qd_0;
   const Pack t8 = qd_2*2.0;
-  const Pack t9 = qd_0*(s_T2*t8 + qd_1*(k13*s_T2 + c_T2*q_2*2.0)) - k_GRAVITY*c_T1;
+  const Pack t9 = qd_0*(s_T2*t8 + qd_1*(k13*s_T2 + c_T2*(q_2*2.0))) - k_GRAVITY*c_T1;
   const Pack t10 = qd_1*k16*t7 + t9*k_M3;
   const Pack t11 = s_T2*qd_0;
   const Pack t12 = t11*k17 - qd_1*k11;
   const Pack t13 = qd_1*k12;
   const Pack t14 = -((c_T2*k17 - s_T2*k18)*qd_0 + t13);
   const Pack t15 = select(qd_0, t5 + k8, select(-qd_0, k9 + t5, 0.0))
-      + (t6*t7 + t9*k15 + q_2*t10 + ((-s_T2*k17 - c_T2*k18)*qd_0 - t12)*qd_1)*s_T2
-      - c_T2*(qd_1*(-k17*t7 + t14) - c_T1*k19 + t6*t11 + t10*k_A2);
+      + (t6*t7 + ((-s_T2*k17 - c_T2*k18)*qd_0 - t12)*qd_1 + t9*k15 + q_2*t10)*s_T2
+      - c_T2*(qd_1*(-k17*t7 + t14) + (t6*t11 - c_T1*k19) + t10*k_A2);
   const Pack t16 = tau_0 - t15;
   const Pack t17 = t4*(c_T2*k11 - s_T2*k12);
   const Pack t18 = qd_1*qd_1;
-  const Pack t19 = -(-c_T2*k_A2 + q_2*s_T2)*qd_0*qd_0 - k_GRAVITY*s_T1;
+  const Pack t19 = -(-c_T2*k_A2 + q_2*s_T2)*(qd_0*qd_0) - k_GRAVITY*s_T1;
   const Pack t20 = qd_1*t8 + t18*k_A2 + c_T2*t19;
   const Pack t21 = qd_1*k_f2;
   const Pack t22 = qd_0*qd_0;
   const Pack t23 = -k_M3*(-t18*q_2 + s_T2*t19) + (t18 + t22*(s_T2*s_T2))*k15;
-  const Pack t24 = -s_T2*s_T1*k19 + k15*t20 + select(qd_1, k21 + t21, select(-qd_1, t21 + k23, 0.0))
-      + ((qd_1*k11 + t12)*s_T2 + c_T2*(t14 + t13))*qd_0 - k_A2*t23 + q_2*(k_M3*t20 - c_T2*s_T2*k15*t22);
-  const Pack t25 = -t24 + tau_1 + t17*t16;
-  const Pack t26 = k10 + k_M3*(t2 + 0.078399999999999984) + t1 - t3*t17*t17;
+  const Pack t24 = select(qd_1, k21 + t21, select(-qd_1, t21 + k23, 0.0)) - s_T2*k19*s_T1 + k15*t20
+      + ((qd_1*k11 + t12)*s_T2 + c_T2*(t14 + t13))*qd_0 - k_A2*t23 + q_2*(k_M3*t20 - c_T2*(k15*t22)*s_T2);
+  const Pack t25 = tau_1 - t24 + t17*t16;
+  const Pack t26 = k10 + t1 + k_M3*(t2 + 0.078399999999999984) - t3*t17*t17;
   const Pack t27 = 1.0/t26;
   const Pack t28 = k30*t27;
-  const Pack t29 = (-(-t23 + select(-k24 + qd_2, k25 + k_f3*qd_2, select(-k24 - qd_2, k27 + k28*qd_2, qd_2*k29)))
-                    - t25*t28 + tau_2)*(1.0/(-t26*t28*t28 + k31));
+  const Pack t29 = (tau_2 - (-t23 + select(-k24 + qd_2, k25 + k_f3*qd_2, select(-k24 - qd_2, k27 + k28*qd_2, qd_2*k29)))
+                    - t25*t28)*(1.0/(-t26*t28*t28 + k31));
   const Pack t30 = t25*t27 - t29*t28;
   store(qdd + 0 * stride, t4*t16 + t17*t30);  // T1
   store(qdd + 1 * stride, t30);  // T2
@@ -1705,21 +1708,21 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t6 = s_T2*qd_0;
   const Pack t7 = (-k_GRAVITY*c_T1 + t4*t2) + t5*t6;
   const Pack t8 = qd_1*t6;
-  const Pack t9 = q_2*t3 + t7 + k5*t8;
+  const Pack t9 = q_2*t3 + k5*t8 + t7;
   const Pack t10 = qd_1*k6;
   const Pack t11 = k_M3*t9 + t10*t2;
   const Pack t12 = qd_0*(-c_T2*k10 + s_T2*k11);
   const Pack t13 = qd_1*k9 + t12;
   const Pack t14 = k8*t2;
   const Pack t15 = qd_1*k11;
-  const Pack t16 = t14 - t6*k13 + t15;
+  const Pack t16 = t14 + t15 - t6*k13;
   const Pack t17 = -c_T1*k12 - qd_1*t16;
   const Pack t18 = t13*t2;
   const Pack t19 = t6*k8;
   const Pack t20 = t19 - qd_1*k10;
   const Pack t21 = t18 - qd_1*t20;
-  const Pack t22 = select(qd_0, t0 + k1, select(t1, k2 + t0, 0.0)) - c_T2*(t11*k_A2 - qd_1*k8*t2 + t13*t6 + t17)
-      + s_T2*(t9*k14 + q_2*t11 + qd_1*(-s_T2*k8 - c_T2*k13)*qd_0 + t21);
+  const Pack t22 = select(qd_0, t0 + k1, select(t1, k2 + t0, 0.0)) - c_T2*(t11*k_A2 + (t13*t6 - qd_1*k8*t2 + t17))
+      + s_T2*(t9*k14 + qd_1*qd_0*(-s_T2*k8 - c_T2*k13) + t21 + q_2*t11);
   const Pack t23 = tau_0 - t22;
   const Pack t24 = -k16*q_2 + k17;
   const Pack t25 = q_2*k19;
@@ -1733,7 +1736,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t33 = s_T2*s_T1;
   const Pack t34 = qd_0*qd_0;
   const Pack t35 = s_T2*s_T2;
-  const Pack t36 = -k_M3*(-t29*q_2 - t32 - t33*k_GRAVITY) + (t29 + t34*t35)*k14;
+  const Pack t36 = k_M3*(t29*q_2 + t33*k_GRAVITY + t32) + (t29 + t34*t35)*k14;
   const Pack t37 = -k21 + qd_2;
   const Pack t38 = -k21 - qd_2;
   const Pack t39 = qd_1*t5 + t29*k_A2;
@@ -1747,88 +1750,86 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t47 = -qd_1;
   const Pack t48 = qd_1*k10;
   const Pack t49 = -t16;
-  const Pack t50 = t42*k14 - k_A2*t36 + (k_M3*t42 + t45)*q_2 + select(qd_1, k27 + t46, select(t47, t46 + k29, 0.0))
-      - t33*k12 + ((t48 + t20)*s_T2 + c_T2*(t49 + t15))*qd_0;
+  const Pack t50 = t42*k14 + (select(qd_1, k27 + t46, select(t47, t46 + k29, 0.0)) - t33*k12) - k_A2*t36
+      + ((t48 + t20)*s_T2 + c_T2*(t49 + t15))*qd_0 + (k_M3*t42 + t45)*q_2;
   const Pack t51 = t28*(c_T2*k10 - s_T2*k11);
-  const Pack t52 = -t50 + t23*t51 + tau_1;
-  const Pack t53 = k9 + k_M3*(t26 + 0.078399999999999984) + t25 - t27*t51*t51;
+  const Pack t52 = tau_1 - t50 + t23*t51;
+  const Pack t53 = k9 + t25 + k_M3*(t26 + 0.078399999999999984) - t27*t51*t51;
   const Pack t54 = 1.0/t53;
   const Pack t55 = k30*t54;
   const Pack t56 = 1.0/(-t53*t55*t55 + k31);
-  const Pack t57 = (-(-t36 + select(t37, k22 + k_f3*qd_2, select(t38, k24 + k25*qd_2, qd_2*k26))) - t52*t55 + tau_2)*
-      t56;
+  const Pack t57 = (tau_2 - (-t36 + select(t37, k22 + k_f3*qd_2, select(t38, k24 + k25*qd_2, qd_2*k26))) - t52*t55)*t56;
   const Pack t58 = -t57*t55 + t52*t54;
   const Pack t59 = t23*t28 + t58*t51;
   const Pack t60 = -k32*t40 + t33*(q_2*k33 + k34);
   const Pack t61 = -t51*t60 - (s_T2*k35 + c_T2*(-k34 - q_2*k33))*c_T1;
-  const Pack t62 = t56*(-t55*t61 + s_T2*c_T1*k33);
+  const Pack t62 = t56*(-t55*t61 + s_T2*k33*c_T1);
   const Pack t63 = t54*t61 - t55*t62;
   const Pack t64 = (c_T2*q_2 + s_T2*k_A2)*qd_0;
-  const Pack t65 = -t64*t2 + t32 + t33*k_GRAVITY;
-  const Pack t66 = t43*k19*t34;
+  const Pack t65 = t33*k_GRAVITY - t64*t2 + t32;
+  const Pack t66 = t43*(k19*t34);
   const Pack t67 = -k_M3*(t41 - t6*t64);
   const Pack t68 = t59*s_T2 + t3;
   const Pack t69 = -t6*k8;
   const Pack t70 = t69 - k13*t2;
   const Pack t71 = t59*c_T2;
   const Pack t72 = -t8 + t71;
-  const Pack t73 = q_2*((-c_T2*c_T2*k14 + s_T2*s_T2*k14)*t34 + k_M3*t65) - k_A2*(t66 + t67) - t40*k12 + t68*k10
-      + t65*k14 + (s_T2*(t14 + t16) + (t20 - t70)*c_T2)*qd_0 + t72*k11;
+  const Pack t73 = q_2*((-c_T2*k14*c_T2 + s_T2*k14*s_T2)*t34 + k_M3*t65) - k_A2*(t66 + t67)
+      + (t65*k14 - t40*k12 + (s_T2*(t14 + t16) + (t20 - t70)*c_T2)*qd_0) + t68*k10 + t72*k11;
   const Pack t74 = t68 + t3;
   const Pack t75 = t74*k14;
   const Pack t76 = -t71 + t8;
   const Pack t77 = q_2*t68 + t7 + (t76 + t8)*k_A2;
   const Pack t78 = k_M3*t77;
   const Pack t79 = t75 + t78;
-  const Pack t80 = t68*k_A2 + q_2*t72 + (-s_T2*t4 + c_T2*(t5 + qd_1*k_A2))*qd_0;
-  const Pack t81 = -t8*k14 + t80*k_M3 + t72*k14;
+  const Pack t80 = t68*k_A2 + (-s_T2*t4 + c_T2*(t5 + qd_1*k_A2))*qd_0 + q_2*t72;
+  const Pack t81 = t72*k14 - t8*k14 + t80*k_M3;
   const Pack t82 = (s_T2*k10 + c_T2*k11)*qd_0;
-  const Pack t83 = c_T2*(t79*q_2 - t68*k13 + t21 - (-t72*k8 + t18 - qd_1*t70 + t81*k_A2 + t82*t6) - t76*k8 + k11*t58
-                         + t77*k14) + (t82*t2 + t79*k_A2 - t72*k13 + t58*k10 + t80*k14 - qd_1*t14 + k36*t68 + t17
-                                       + q_2*t81)*s_T2;
+  const Pack t83 = c_T2*(t79*q_2 + (t21 + k11*t58 - t68*k13 - t76*k8 + t77*k14)
+                         - (t18 + (t82*t6 - qd_1*t70) - t72*k8 + t81*k_A2))
+      + (t82*t2 - qd_1*t14 + t17 + t58*k10 - t72*k13 + k36*t68 + t80*k14 + t79*k_A2 + q_2*t81)*s_T2;
   const Pack t84 = -t73 - t83*t51;
-  const Pack t85 = (t66 - t55*t84 + t67)*t56;
+  const Pack t85 = (t66 + t67 - t55*t84)*t56;
   const Pack t86 = t54*t84 - t55*t85;
   const Pack t87 = k_M3*q_2 + k14;
-  const Pack t88 = -c_T2*k16*t74 + s_T2*(t75 + t78 + t87*t74);
+  const Pack t88 = -c_T2*k16*t74 + s_T2*(t75 + t87*t74 + t78);
   const Pack t89 = -t6*t6 - t29;
-  const Pack t90 = -(t87*(-t6*t2 + t58) + k16*t89 + k_M3*(q_2*t58 + t39 + t41) + t45 + t58*k14) - t88*t51;
+  const Pack t90 = -(t87*(-t6*t2 + t58) + (k16*t89 + t45 + t58*k14) + k_M3*(q_2*t58 + (t39 + t41))) - t88*t51;
   const Pack t91 = (-k_M3*t89 - t90*t55)*t56;
   const Pack t92 = t90*t54 - t91*t55;
   const Pack t93 = c_T2*k8 - s_T2*k13;
-  const Pack t94 = -2.0*t30*qd_0;
+  const Pack t94 = -2.0*qd_0*t30;
   const Pack t95 = c_T2*t94;
   const Pack t96 = 2.0*qd_0;
   const Pack t97 = k14*t96*t35;
   const Pack t98 = -k_M3*s_T2*t94;
   const Pack t99 = -c_T2*k8;
-  const Pack t100 = k5*s_T2 + c_T2*q_2*2.0;
+  const Pack t100 = k5*s_T2 + c_T2*(q_2*2.0);
   const Pack t101 = s_T2*t5 + qd_1*t100;
   const Pack t102 = k_M3*t101 + c_T2*t10;
-  const Pack t103 = -c_T2*(qd_1*(-t93 + t99) + t102*k_A2 + s_T2*(t13 + t12))
-      + s_T2*(qd_1*s_T2*k36 + c_T2*(-qd_1*k13 + t13 + t12) + q_2*t102 + k14*t101)
-      + select(qd_0, k_f1, select(t1, k_f1, 0.0));
-  const Pack t104 = -(c_T2*(t49 - t93*qd_0 + t15) + t95*k14 - k_A2*(t97 + t98) + q_2*(t44*t96 + k_M3*t95)
-                      + s_T2*(t48 + t20 + t19)) - t51*t103;
-  const Pack t105 = (t97 - t104*t55 + t98)*t56;
+  const Pack t103 = select(qd_0, k_f1, select(t1, k_f1, 0.0)) - c_T2*(qd_1*(-t93 + t99) + s_T2*(t13 + t12) + t102*k_A2)
+      + s_T2*(qd_1*k36*s_T2 + k14*t101 + c_T2*(t12 - qd_1*k13 + t13) + q_2*t102);
+  const Pack t104 = -(c_T2*(t49 + (t15 - t93*qd_0)) + (t95*k14 + s_T2*(t48 + t19 + t20)) - k_A2*(t97 + t98)
+                      + q_2*(t44*t96 + k_M3*t95)) - t51*t103;
+  const Pack t105 = (t97 + t98 - t104*t55)*t56;
   const Pack t106 = t54*t104 - t105*t55;
   const Pack t107 = t100*qd_0;
   const Pack t108 = k6*t2 + k_M3*t107;
-  const Pack t109 = s_T2*(k10*qd_1 + t107*k14 + t69 + q_2*t108 - t20 + k37*t2)
-      - c_T2*(t49 + t108*k_A2 - qd_1*k11 + (s_T2*k9 + t99)*qd_0);
+  const Pack t109 = s_T2*(k10*qd_1 + t69 + k37*t2 - t20 + t107*k14 + q_2*t108)
+      - c_T2*(t49 + ((s_T2*k9 + t99)*qd_0 - qd_1*k11) + t108*k_A2);
   const Pack t110 = qd_1*k39;
   const Pack t111 = k40*t4;
   const Pack t112 = t110 + t111;
-  const Pack t113 = -(t87*(t5 + qd_1*k38) - k_A2*t112 + select(qd_1, k_f2, select(t47, k_f2, 0.0))) - t51*t109;
-  const Pack t114 = (-t113*t55 + t110 + t111)*t56;
+  const Pack t113 = -(t87*(t5 + qd_1*k38) + select(qd_1, k_f2, select(t47, k_f2, 0.0)) - k_A2*t112) - t51*t109;
+  const Pack t114 = (t110 + t111 - t113*t55)*t56;
   const Pack t115 = -t114*t55 + t113*t54;
   const Pack t116 = s_T2*(-k41*t2 + (k39 + k40*q_2)*t6);
   const Pack t117 = -t51*t116 - t112;
   const Pack t118 = (-select(t37, k_f3, select(t38, k25, k26)) - t117*t55)*t56;
   const Pack t119 = t117*t54 - t118*t55;
-  const Pack t120 = t51*t56*t55;
+  const Pack t120 = t51*t55*t56;
   const Pack t121 = t55*t120 + t51*t54;
-  const Pack t122 = -k30*t56*t54;
+  const Pack t122 = -k30*t54*t56;
   const Pack t123 = -t122*t55 + t54;
   const Pack t124 = t56*t55;
   store(qdd + 0 * stride, t59);  // T1
@@ -1929,16 +1930,16 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t15 = qdd_1 + t14;
   const Pack t16 = t5*t5;
   const Pack t17 = qd_2*2.0;
-  const Pack t18 = q_2*t7 + t8*k_A2 + (s_T2*t17 + qd_1*(c_T2*q_2 + s_T2*k_A2))*qd_0 + t0;
+  const Pack t18 = q_2*t7 + t0 + t8*k_A2 + (s_T2*t17 + qd_1*(c_T2*q_2 + s_T2*k_A2))*qd_0;
   const Pack t19 = t3 + t8;
   const Pack t20 = t16 + t13;
   const Pack t21 = qd_1*qd_1;
   const Pack t22 = -c_T2*k_A2 + q_2*s_T2;
   const Pack t23 = t22*qd_0;
   const Pack t24 = s_T2*t1;
-  const Pack t25 = -t21*q_2 + qdd_1*k_A2 - t23*t2 + t24 + qdd_2;
+  const Pack t25 = qdd_1*k_A2 + qdd_2 - t21*q_2 + t24 - t23*t2;
   const Pack t26 = c_T2*t1;
-  const Pack t27 = q_2*qdd_1 + qd_1*t17 - t23*t5 + t21*k_A2 + t26;
+  const Pack t27 = q_2*qdd_1 + qd_1*t17 + t21*k_A2 + t26 - t23*t5;
   const Pack t28 = t6 + t7;
   const Pack t29 = -qd_0;
   const Pack t30 = -t14;
@@ -1985,9 +1986,9 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 34 * stride, qdd_1);  // (1, 7)
   store(Y + 35 * stride, t24);  // (1, 8)
   store(Y + 36 * stride, t26);  // (1, 9)
-  store(Y + 37 * stride, t15*k_A2 + t25 + q_2*(t16 + t11));  // (1, 10)
+  store(Y + 37 * stride, t15*k_A2 + q_2*(t16 + t11) + t25);  // (1, 10)
   store(Y + 38 * stride, t31*k_A2 + t32*q_2);  // (1, 11)
-  store(Y + 39 * stride, t33*k_A2 + t27 + (t30 + qdd_1)*q_2);  // (1, 12)
+  store(Y + 39 * stride, t33*k_A2 + (t30 + qdd_1)*q_2 + t27);  // (1, 12)
   store(Y + 40 * stride, q_2*t27 + t25*k_A2);  // (1, 13)
   store(Y + 41 * stride, 0.0);  // (1, 14)
   store(Y + 42 * stride, 0.0);  // (1, 15)
@@ -2077,7 +2078,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t3 = c_T2*s_T2;
   const Pack t4 = -t3*2.0;
   const Pack t5 = t1*2.0;
-  const Pack t6 = -c_T2*c_T2*2.0 + t5;
+  const Pack t6 = -c_T2*2.0*c_T2 + t5;
   const Pack t7 = qd_1*qd_r_1;
   const Pack t8 = -c_T2*t0;
   const Pack t9 = s_T2*t0;
@@ -2085,7 +2086,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t11 = q_2*s_T2;
   const Pack t12 = -t11;
   const Pack t13 = -c_T2*k1 + t11;
-  const Pack t14 = (t12 - t13)*s_T2 + c_T2*(k1*s_T2 + c_T2*q_2*2.0);
+  const Pack t14 = (t12 - t13)*s_T2 + c_T2*(k1*s_T2 + c_T2*(q_2*2.0));
   const Pack t15 = -0.5*qd_0;
   const Pack t16 = c_T2*q_2;
   const Pack t17 = -0.5*qd_r_0;
@@ -2111,7 +2112,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t37 = t35 - t36*s_T2;
   const Pack t38 = s_T2*t34;
   const Pack t39 = t38 - c_T2*0.078399999999999984;
-  const Pack t40 = c_T2*(0.078399999999999984*s_T2 + t35 + t37) + (-t38 - t36*c_T2 - t39)*s_T2;
+  const Pack t40 = c_T2*(0.078399999999999984*s_T2 + t35 + t37) - (t38 + t36*c_T2 + t39)*s_T2;
   const Pack t41 = -qd_0;
   const Pack t42 = qd_r_0*qd_0;
   const Pack t43 = t42*t3;
@@ -2132,13 +2133,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 7 * stride, 0.0);  // (0, 7)
   store(Y + 8 * stride, t8);  // (0, 8)
   store(Y + 9 * stride, t9);  // (0, 9)
-  store(Y + 10 * stride, (qd_r_2*t10 + qd_r_1*t14)*t15 + t8 - (t16*s_T2 + c_T2*t13)*qdd_r_0
+  store(Y + 10 * stride, (qd_r_2*t10 + qd_r_1*t14)*t15 + (t8 - (t16*s_T2 + c_T2*t13)*qdd_r_0)
         + t17*(qd_1*t14 + qd_2*t10));  // (0, 10)
-  store(Y + 11 * stride, (t18*t19 + qd_1*(t12 + t20))*qd_r_1 + s_T2*t23 + qd_1*t24*t19 + c_T2*t26
-        + qdd_r_1*t28);  // (0, 11)
-  store(Y + 12 * stride, (qd_r_1*t32 + t24*t5)*qd_0 + t9 - t33*qdd_r_0 + (t18*t5 + qd_1*t32)*qd_r_0);  // (0, 12)
-  store(Y + 13 * stride, -(s_T2*t37 + c_T2*t39)*qdd_r_0 + (qd_2*t33 + qd_1*t40)*t17 + (t40*qd_r_1 + qd_r_2*t33)*t15
-        + (q_2*t21 + c_T2*k4)*c_T1);  // (0, 13)
+  store(Y + 11 * stride, (t18*t19 + qd_1*(t12 + t20))*qd_r_1 + (qd_1*t24*t19 + c_T2*t26)
+        + (s_T2*t23 + qdd_r_1*t28));  // (0, 11)
+  store(Y + 12 * stride, (qd_r_1*t32 + t24*t5)*qd_0 + (t9 - t33*qdd_r_0) + (t18*t5 + qd_1*t32)*qd_r_0);  // (0, 12)
+  store(Y + 13 * stride, (q_2*t21 + c_T2*k4)*c_T1 - (s_T2*t37 + c_T2*t39)*qdd_r_0 + (qd_2*t33 + qd_1*t40)*t17
+        + (t40*qd_r_1 + qd_r_2*t33)*t15);  // (0, 13)
   store(Y + 14 * stride, select(qd_0, qd_0, 0.0));  // (0, 14)
   store(Y + 15 * stride, select(qd_0, 0.0, select(t41, qd_0, 0.0)));  // (0, 15)
   store(Y + 16 * stride, select(qd_0, 1.0, 0.0));  // (0, 16)
@@ -2162,9 +2163,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 34 * stride, qdd_r_1);  // (1, 7)
   store(Y + 35 * stride, t22);  // (1, 8)
   store(Y + 36 * stride, t26);  // (1, 9)
-  store(Y + 37 * stride, t14*t44 + t23 + k1*qdd_r_1);  // (1, 10)
+  store(Y + 37 * stride, t14*t44 + (t23 + k1*qdd_r_1));  // (1, 10)
   store(Y + 38 * stride, t28*qdd_r_0);  // (1, 11)
-  store(Y + 39 * stride, t46 + t31*t44 + t47 + qdd_r_1*t29 + t26);  // (1, 12)
+  store(Y + 39 * stride, t46 + t47 + qdd_r_1*t29 + t26 + t31*t44);  // (1, 12)
   store(Y + 40 * stride, qdd_r_2*k_A2 + qdd_r_1*(t36 + 0.078399999999999984) + (-k4*s_T2 + q_2*t25)*s_T1
         + (t42*t40 + (t46 + t47)*t29)*0.5);  // (1, 13)
   store(Y + 41 * stride, 0.0);  // (1, 14)
@@ -2193,7 +2194,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 64 * stride, t43 + qdd_r_1);  // (2, 10)
   store(Y + 65 * stride, t45);  // (2, 11)
   store(Y + 66 * stride, -t42*0.5*t5 - t7);  // (2, 12)
-  store(Y + 67 * stride, -t7*0.5*t29 + t23 + t33*t44 + qdd_r_1*k_A2);  // (2, 13)
+  store(Y + 67 * stride, qdd_r_1*k_A2 - t7*0.5*t29 + t23 + t33*t44);  // (2, 13)
   store(Y + 68 * stride, 0.0);  // (2, 14)
   store(Y + 69 * stride, 0.0);  // (2, 15)
   store(Y + 70 * stride, 0.0);  // (2, 16)

@@ -27,7 +27,7 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t7 = s_T2*k5;
   com[0] = t2;  // x
   com[1] = t3;  // y
-  com[2] = k0*(t4 + t5 - k4);  // z
+  com[2] = k0*(t4 - k4 + t5);  // z
   J[0] = -t3;  // (0, 0)
   J[1] = -t6*c_T1;  // (0, 1)
   J[2] = -c_T1*t7;  // (0, 2)
@@ -85,12 +85,12 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t18 = t12*c_T2;
   const double t19 = s_T2*k9 - t18;
   const double t20 = s_T2*t17 - t19*c_T2;
-  const double t21 = t2 + t3 - k11;
+  const double t21 = t2 - k11 + t3;
   const double t22 = t1*t21;
   const double t23 = t20 + k10*t22;
   const double t24 = s_T2*k3 + c_T2*k4;
   const double t25 = t1*t1;
-  const double t26 = k12 + k_M3*(t15 + 0.078399999999999984) + t14;
+  const double t26 = k12 + t14 + k_M3*(t15 + 0.078399999999999984);
   const double t27 = q[2]*s_T2;
   const double t28 = -c_T2*k_A2 + t27;
   const double t29 = t28*s_T1;
@@ -116,7 +116,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t49 = s_T1*t46 + t4*t43;
   const double t50 = -k_M3*s_T2;
   const double t51 = qd[2]*(k7 + k16*q[2]);
-  const double t52 = t41*t1*2.0;
+  const double t52 = t41*(t1*2.0);
   const double t53 = (qd[1]*k0 + t40)*c_T2 + t45;
   const double t54 = -k3*t44;
   const double t55 = -t39*k4;
@@ -133,20 +133,21 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t66 = -k_M3*t44;
   const double t67 = t39*q[2];
   const double t68 = s_T2*qd[2];
-  const double t69 = t28*t43 + (t44*k_A2 + t67 + t68)*s_T1;
-  const double t70 = (c_T1*(-t44*k4 + t39*k3) + t51*s_T1 + t38*(-s_T2*k3 - c_T2*k4) + t26*t43
-                      - k10*(t52*s_T1 + t7*t53 + t25*t43 + t49*t21))*qd[1]
-      + qd[0]*(-t56*s_T1 + (-t20 - k10*t22)*t38 + c_T1*(t60 + k10*(t41*t21 + t1*t53) + t63) - t11*t43)
-      - (s_T1*(t33*t44 + t64*k14 - k_M3*t65) + t32*t43 + t66*t29 + t8*t69)*qd[2];
-  const double t71 = (-t68 - k_A2*t44 - t67)*c_T1 + t38*t28;
-  const double t72 = qd[1]*(k10*(t5*t53 + t52*c_T1 + t47*t21) - t44*k4*s_T1 - t51*c_T1 + t48*k3 + t38*(t26 - k10*t25)
-                            + c_T2*k4*t43) + (k10*(t1*(t21*t43 + t53*s_T1) + t42*t21) + t20*t43 + (t60 + t63)*s_T1
-                                              + t56*c_T1 - t38*t11)*qd[0] - qd[2]*(t8*t71 + t66*t34 + t32*t38
-      + c_T1*(k_M3*t65 + t30*t44 - t64*k14));
-  const double t73 = (c_T2*(-k9*t44 - t61 + t62) + t39*t35 + s_T2*(-t59 + s_T2*t51 - t58 + t39*t16)
-                      + (-s_T1*k17*t43 + t38*c_T1*k17)*t25 - t44*t36 - k10*t52)*qd[0];
-  const double t74 = -qd[1]*(t54 + k10*(t1*(t38*t7 + t47*s_T1 + t5*t43) + t42*t5) - k10*((t41*t7 + t49*t1)*c_T1) + t55)
-      - qd[2]*(k_M3*(s_T2*(t34*t43 + c_T1*t69 + s_T1*t71) + t39*t37) + t50*t38*t29) + t73;
+  const double t69 = t28*t43 + (t44*k_A2 + t68 + t67)*s_T1;
+  const double t70 = (c_T1*(-t44*k4 + t39*k3) + (t51*s_T1 + t26*t43 + t38*(-s_T2*k3 - c_T2*k4))
+                      - k10*(t52*s_T1 + (t7*t53 + t25*t43) + t49*t21))*qd[1]
+      + qd[0]*((-t20 - k10*t22)*t38 - (t56*s_T1 + t11*t43) + c_T1*(t60 + (k10*(t41*t21 + t1*t53) + t63)))
+      - (s_T1*(t33*t44 - k_M3*t65 + t64*k14) + (t32*t43 + (t66*t29 + t8*t69)))*qd[2];
+  const double t71 = -(t68 + k_A2*t44 + t67)*c_T1 + t38*t28;
+  const double t72 = qd[1]*(k10*(t5*t53 + t52*c_T1 + t47*t21)
+                            + (c_T2*k4*t43 - (t44*(k4*s_T1) + t51*c_T1) + t48*k3 + t38*(t26 - k10*t25)))
+      + (k10*(t1*(t21*t43 + t53*s_T1) + t42*t21) + (t20*t43 + (t56*c_T1 - t38*t11)) + (t60 + t63)*s_T1)*qd[0]
+      - qd[2]*(t8*t71 + t66*t34 + t32*t38 + c_T1*(k_M3*t65 + t30*t44 - t64*k14));
+  const double t73 = (c_T2*(t62 - (k9*t44 + t61)) + (t39*t35 - t44*t36 + (-s_T1*k17*t43 + t38*(c_T1*k17))*t25)
+                      + (s_T2*(s_T2*t51 - t58 - t59 + t39*t16) - k10*t52))*qd[0];
+  const double t74 = t73 - qd[1]*(t54 + t55 - k10*((t41*t7 + t49*t1)*c_T1)
+                                  + k10*(t1*(t38*t7 + t5*t43 + t47*s_T1) + t42*t5))
+      - qd[2]*(k_M3*(s_T2*(t34*t43 + c_T1*t69 + s_T1*t71) + t39*t37) + t50*t38*t29);
   A[0] = -t1*s_T1;  // (0, 0)
   A[1] = -t5;  // (0, 1)
   A[2] = -t6*c_T1;  // (0, 2)
@@ -157,16 +158,16 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   A[7] = t1;  // (2, 1)
   A[8] = t8;  // (2, 2)
   A[9] = -t11*s_T1 + t23*c_T1;  // (3, 0)
-  A[10] = c_T1*t24 - k10*(t7*t21 + s_T1*t25) + t26*s_T1;  // (3, 1)
+  A[10] = c_T1*t24 + t26*s_T1 - k10*(t7*t21 + s_T1*t25);  // (3, 1)
   A[11] = -(t8*t29 + t32*s_T1);  // (3, 2)
   A[12] = t23*s_T1 + t11*c_T1;  // (4, 0)
-  A[13] = k10*(t5*t21 + c_T1*t25) + t24*s_T1 - t26*c_T1;  // (4, 1)
+  A[13] = k10*(t5*t21 + c_T1*t25) + (t24*s_T1 - t26*c_T1);  // (4, 1)
   A[14] = -(c_T1*(s_T2*(k_M3*t31 - k14*t21) + c_T2*t33) + t8*t34);  // (4, 2)
-  A[15] = s_T2*t35 + c_T2*t36 + k_IZZ - k10*t1*t1;  // (5, 0)
-  A[16] = -(t9 + t10 + t1*(-k10*t7*c_T1 + k10*t5*s_T1));  // (5, 1)
+  A[15] = s_T2*t35 + k_IZZ + c_T2*t36 - k10*t1*t1;  // (5, 0)
+  A[16] = -(t9 + t10 + t1*(-k10*c_T1*t7 + k10*s_T1*t5));  // (5, 1)
   A[17] = -k_M3*(s_T2*t37);  // (5, 2)
-  Adqd[0] = (t6*t38 - t39*k_M3*c_T1)*qd[2] + qd[0]*(-t42 - t1*t43) - qd[1]*t47;  // p_x
-  Adqd[1] = -qd[2]*(k_M3*t48) - qd[1]*t49 + (-t1*t38 + t41*c_T1)*qd[0];  // p_y
+  Adqd[0] = (t6*t38 - t39*(k_M3*c_T1))*qd[2] + qd[0]*(-t42 - t1*t43) - qd[1]*t47;  // p_x
+  Adqd[1] = (-t1*t38 + t41*c_T1)*qd[0] - qd[2]*(k_M3*t48) - qd[1]*t49;  // p_y
   Adqd[2] = qd[1]*(t41 + t50*qd[2]);  // p_z
   Adqd[3] = t70;  // L_x
   Adqd[4] = t72;  // L_y

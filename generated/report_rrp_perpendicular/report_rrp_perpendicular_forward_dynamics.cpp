@@ -56,31 +56,31 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t6 = qd[1]*k10 + qd[0]*(-c_T2*k11 + s_T2*k12);
   const double t7 = c_T2*qd[0];
   const double t8 = qd[2]*2.0;
-  const double t9 = qd[0]*(s_T2*t8 + qd[1]*(k13*s_T2 + c_T2*q[2]*2.0)) - k_GRAVITY*c_T1;
+  const double t9 = qd[0]*(s_T2*t8 + qd[1]*(k13*s_T2 + c_T2*(q[2]*2.0))) - k_GRAVITY*c_T1;
   const double t10 = qd[1]*k16*t7 + t9*k_M3;
   const double t11 = s_T2*qd[0];
   const double t12 = t11*k17 - qd[1]*k11;
   const double t13 = qd[1]*k12;
   const double t14 = -((c_T2*k17 - s_T2*k18)*qd[0] + t13);
   const double t15 = (qd[0] > 0.0 ? t5 + k8 : (-qd[0] > 0.0 ? k9 + t5 : 0.0))
-      + (t6*t7 + t9*k15 + q[2]*t10 + ((-s_T2*k17 - c_T2*k18)*qd[0] - t12)*qd[1])*s_T2
-      - c_T2*(qd[1]*(-k17*t7 + t14) - c_T1*k19 + t6*t11 + t10*k_A2);
+      + (t6*t7 + ((-s_T2*k17 - c_T2*k18)*qd[0] - t12)*qd[1] + t9*k15 + q[2]*t10)*s_T2
+      - c_T2*(qd[1]*(-k17*t7 + t14) + (t6*t11 - c_T1*k19) + t10*k_A2);
   const double t16 = tau[0] - t15;
   const double t17 = t4*(c_T2*k11 - s_T2*k12);
   const double t18 = qd[1]*qd[1];
-  const double t19 = -(-c_T2*k_A2 + q[2]*s_T2)*qd[0]*qd[0] - k_GRAVITY*s_T1;
+  const double t19 = -(-c_T2*k_A2 + q[2]*s_T2)*(qd[0]*qd[0]) - k_GRAVITY*s_T1;
   const double t20 = qd[1]*t8 + t18*k_A2 + c_T2*t19;
   const double t21 = qd[1]*k_f2;
   const double t22 = qd[0]*qd[0];
   const double t23 = -k_M3*(-t18*q[2] + s_T2*t19) + (t18 + t22*(s_T2*s_T2))*k15;
-  const double t24 = -s_T2*s_T1*k19 + k15*t20 + (qd[1] > 0.0 ? k21 + t21 : (-qd[1] > 0.0 ? t21 + k23 : 0.0))
-      + ((qd[1]*k11 + t12)*s_T2 + c_T2*(t14 + t13))*qd[0] - k_A2*t23 + q[2]*(k_M3*t20 - c_T2*s_T2*k15*t22);
-  const double t25 = -t24 + tau[1] + t17*t16;
-  const double t26 = k10 + k_M3*(t2 + 0.078399999999999984) + t1 - t3*t17*t17;
+  const double t24 = (qd[1] > 0.0 ? k21 + t21 : (-qd[1] > 0.0 ? t21 + k23 : 0.0)) - s_T2*k19*s_T1 + k15*t20
+      + ((qd[1]*k11 + t12)*s_T2 + c_T2*(t14 + t13))*qd[0] - k_A2*t23 + q[2]*(k_M3*t20 - c_T2*(k15*t22)*s_T2);
+  const double t25 = tau[1] - t24 + t17*t16;
+  const double t26 = k10 + t1 + k_M3*(t2 + 0.078399999999999984) - t3*t17*t17;
   const double t27 = 1.0/t26;
   const double t28 = k30*t27;
-  const double t29 = (-(-t23 + (-k24 + qd[2] > 0.0 ? k25 + k_f3*qd[2]
-                                : (-k24 - qd[2] > 0.0 ? k27 + k28*qd[2] : qd[2]*k29))) - t25*t28 + tau[2])*
+  const double t29 = (tau[2] - (-t23 + (-k24 + qd[2] > 0.0 ? k25 + k_f3*qd[2]
+                                        : (-k24 - qd[2] > 0.0 ? k27 + k28*qd[2] : qd[2]*k29))) - t25*t28)*
       (1.0/(-t26*t28*t28 + k31));
   const double t30 = t25*t27 - t29*t28;
   qdd[0] = t4*t16 + t17*t30;  // T1
@@ -148,21 +148,22 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t6 = s_T2*qd[0];
   const double t7 = (-k_GRAVITY*c_T1 + t4*t2) + t5*t6;
   const double t8 = qd[1]*t6;
-  const double t9 = q[2]*t3 + t7 + k5*t8;
+  const double t9 = q[2]*t3 + k5*t8 + t7;
   const double t10 = qd[1]*k6;
   const double t11 = k_M3*t9 + t10*t2;
   const double t12 = qd[0]*(-c_T2*k10 + s_T2*k11);
   const double t13 = qd[1]*k9 + t12;
   const double t14 = k8*t2;
   const double t15 = qd[1]*k11;
-  const double t16 = t14 - t6*k13 + t15;
+  const double t16 = t14 + t15 - t6*k13;
   const double t17 = -c_T1*k12 - qd[1]*t16;
   const double t18 = t13*t2;
   const double t19 = t6*k8;
   const double t20 = t19 - qd[1]*k10;
   const double t21 = t18 - qd[1]*t20;
-  const double t22 = (qd[0] > 0.0 ? t0 + k1 : (t1 > 0.0 ? k2 + t0 : 0.0)) - c_T2*(t11*k_A2 - qd[1]*k8*t2 + t13*t6 + t17)
-      + s_T2*(t9*k14 + q[2]*t11 + qd[1]*(-s_T2*k8 - c_T2*k13)*qd[0] + t21);
+  const double t22 = (qd[0] > 0.0 ? t0 + k1 : (t1 > 0.0 ? k2 + t0 : 0.0))
+      - c_T2*(t11*k_A2 + (t13*t6 - qd[1]*k8*t2 + t17)) + s_T2*(t9*k14 + qd[1]*qd[0]*(-s_T2*k8 - c_T2*k13) + t21
+      + q[2]*t11);
   const double t23 = tau[0] - t22;
   const double t24 = -k16*q[2] + k17;
   const double t25 = q[2]*k19;
@@ -176,7 +177,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t33 = s_T2*s_T1;
   const double t34 = qd[0]*qd[0];
   const double t35 = s_T2*s_T2;
-  const double t36 = -k_M3*(-t29*q[2] - t32 - t33*k_GRAVITY) + (t29 + t34*t35)*k14;
+  const double t36 = k_M3*(t29*q[2] + t33*k_GRAVITY + t32) + (t29 + t34*t35)*k14;
   const double t37 = -k21 + qd[2];
   const double t38 = -k21 - qd[2];
   const double t39 = qd[1]*t5 + t29*k_A2;
@@ -190,89 +191,88 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t47 = -qd[1];
   const double t48 = qd[1]*k10;
   const double t49 = -t16;
-  const double t50 = t42*k14 - k_A2*t36 + (k_M3*t42 + t45)*q[2]
-      + (qd[1] > 0.0 ? k27 + t46 : (t47 > 0.0 ? t46 + k29 : 0.0)) - t33*k12
-      + ((t48 + t20)*s_T2 + c_T2*(t49 + t15))*qd[0];
+  const double t50 = t42*k14 + ((qd[1] > 0.0 ? k27 + t46 : (t47 > 0.0 ? t46 + k29 : 0.0)) - t33*k12) - k_A2*t36
+      + ((t48 + t20)*s_T2 + c_T2*(t49 + t15))*qd[0] + (k_M3*t42 + t45)*q[2];
   const double t51 = t28*(c_T2*k10 - s_T2*k11);
-  const double t52 = -t50 + t23*t51 + tau[1];
-  const double t53 = k9 + k_M3*(t26 + 0.078399999999999984) + t25 - t27*t51*t51;
+  const double t52 = tau[1] - t50 + t23*t51;
+  const double t53 = k9 + t25 + k_M3*(t26 + 0.078399999999999984) - t27*t51*t51;
   const double t54 = 1.0/t53;
   const double t55 = k30*t54;
   const double t56 = 1.0/(-t53*t55*t55 + k31);
-  const double t57 = (-(-t36 + (t37 > 0.0 ? k22 + k_f3*qd[2] : (t38 > 0.0 ? k24 + k25*qd[2] : qd[2]*k26))) - t52*t55
-                      + tau[2])*t56;
+  const double t57 = (tau[2] - (-t36 + (t37 > 0.0 ? k22 + k_f3*qd[2] : (t38 > 0.0 ? k24 + k25*qd[2] : qd[2]*k26)))
+                      - t52*t55)*t56;
   const double t58 = -t57*t55 + t52*t54;
   const double t59 = t23*t28 + t58*t51;
   const double t60 = -k32*t40 + t33*(q[2]*k33 + k34);
   const double t61 = -t51*t60 - (s_T2*k35 + c_T2*(-k34 - q[2]*k33))*c_T1;
-  const double t62 = t56*(-t55*t61 + s_T2*c_T1*k33);
+  const double t62 = t56*(-t55*t61 + s_T2*k33*c_T1);
   const double t63 = t54*t61 - t55*t62;
   const double t64 = (c_T2*q[2] + s_T2*k_A2)*qd[0];
-  const double t65 = -t64*t2 + t32 + t33*k_GRAVITY;
-  const double t66 = t43*k19*t34;
+  const double t65 = t33*k_GRAVITY - t64*t2 + t32;
+  const double t66 = t43*(k19*t34);
   const double t67 = -k_M3*(t41 - t6*t64);
   const double t68 = t59*s_T2 + t3;
   const double t69 = -t6*k8;
   const double t70 = t69 - k13*t2;
   const double t71 = t59*c_T2;
   const double t72 = -t8 + t71;
-  const double t73 = q[2]*((-c_T2*c_T2*k14 + s_T2*s_T2*k14)*t34 + k_M3*t65) - k_A2*(t66 + t67) - t40*k12 + t68*k10
-      + t65*k14 + (s_T2*(t14 + t16) + (t20 - t70)*c_T2)*qd[0] + t72*k11;
+  const double t73 = q[2]*((-c_T2*k14*c_T2 + s_T2*k14*s_T2)*t34 + k_M3*t65) - k_A2*(t66 + t67)
+      + (t65*k14 - t40*k12 + (s_T2*(t14 + t16) + (t20 - t70)*c_T2)*qd[0]) + t68*k10 + t72*k11;
   const double t74 = t68 + t3;
   const double t75 = t74*k14;
   const double t76 = -t71 + t8;
   const double t77 = q[2]*t68 + t7 + (t76 + t8)*k_A2;
   const double t78 = k_M3*t77;
   const double t79 = t75 + t78;
-  const double t80 = t68*k_A2 + q[2]*t72 + (-s_T2*t4 + c_T2*(t5 + qd[1]*k_A2))*qd[0];
-  const double t81 = -t8*k14 + t80*k_M3 + t72*k14;
+  const double t80 = t68*k_A2 + (-s_T2*t4 + c_T2*(t5 + qd[1]*k_A2))*qd[0] + q[2]*t72;
+  const double t81 = t72*k14 - t8*k14 + t80*k_M3;
   const double t82 = (s_T2*k10 + c_T2*k11)*qd[0];
-  const double t83 = c_T2*(t79*q[2] - t68*k13 + t21 - (-t72*k8 + t18 - qd[1]*t70 + t81*k_A2 + t82*t6) - t76*k8 + k11*t58
-                           + t77*k14) + (t82*t2 + t79*k_A2 - t72*k13 + t58*k10 + t80*k14 - qd[1]*t14 + k36*t68 + t17
-                                         + q[2]*t81)*s_T2;
+  const double t83 = c_T2*(t79*q[2] + (t21 + k11*t58 - t68*k13 - t76*k8 + t77*k14)
+                           - (t18 + (t82*t6 - qd[1]*t70) - t72*k8 + t81*k_A2))
+      + (t82*t2 - qd[1]*t14 + t17 + t58*k10 - t72*k13 + k36*t68 + t80*k14 + t79*k_A2 + q[2]*t81)*s_T2;
   const double t84 = -t73 - t83*t51;
-  const double t85 = (t66 - t55*t84 + t67)*t56;
+  const double t85 = (t66 + t67 - t55*t84)*t56;
   const double t86 = t54*t84 - t55*t85;
   const double t87 = k_M3*q[2] + k14;
-  const double t88 = -c_T2*k16*t74 + s_T2*(t75 + t78 + t87*t74);
+  const double t88 = -c_T2*k16*t74 + s_T2*(t75 + t87*t74 + t78);
   const double t89 = -t6*t6 - t29;
-  const double t90 = -(t87*(-t6*t2 + t58) + k16*t89 + k_M3*(q[2]*t58 + t39 + t41) + t45 + t58*k14) - t88*t51;
+  const double t90 = -(t87*(-t6*t2 + t58) + (k16*t89 + t45 + t58*k14) + k_M3*(q[2]*t58 + (t39 + t41))) - t88*t51;
   const double t91 = (-k_M3*t89 - t90*t55)*t56;
   const double t92 = t90*t54 - t91*t55;
   const double t93 = c_T2*k8 - s_T2*k13;
-  const double t94 = -2.0*t30*qd[0];
+  const double t94 = -2.0*qd[0]*t30;
   const double t95 = c_T2*t94;
   const double t96 = 2.0*qd[0];
   const double t97 = k14*t96*t35;
   const double t98 = -k_M3*s_T2*t94;
   const double t99 = -c_T2*k8;
-  const double t100 = k5*s_T2 + c_T2*q[2]*2.0;
+  const double t100 = k5*s_T2 + c_T2*(q[2]*2.0);
   const double t101 = s_T2*t5 + qd[1]*t100;
   const double t102 = k_M3*t101 + c_T2*t10;
-  const double t103 = -c_T2*(qd[1]*(-t93 + t99) + t102*k_A2 + s_T2*(t13 + t12))
-      + s_T2*(qd[1]*s_T2*k36 + c_T2*(-qd[1]*k13 + t13 + t12) + q[2]*t102 + k14*t101)
-      + (qd[0] > 0.0 ? k_f1 : (t1 > 0.0 ? k_f1 : 0.0));
-  const double t104 = -(c_T2*(t49 - t93*qd[0] + t15) + t95*k14 - k_A2*(t97 + t98) + q[2]*(t44*t96 + k_M3*t95)
-                        + s_T2*(t48 + t20 + t19)) - t51*t103;
-  const double t105 = (t97 - t104*t55 + t98)*t56;
+  const double t103 = (qd[0] > 0.0 ? k_f1 : (t1 > 0.0 ? k_f1 : 0.0))
+      - c_T2*(qd[1]*(-t93 + t99) + s_T2*(t13 + t12) + t102*k_A2)
+      + s_T2*(qd[1]*k36*s_T2 + k14*t101 + c_T2*(t12 - qd[1]*k13 + t13) + q[2]*t102);
+  const double t104 = -(c_T2*(t49 + (t15 - t93*qd[0])) + (t95*k14 + s_T2*(t48 + t19 + t20)) - k_A2*(t97 + t98)
+                        + q[2]*(t44*t96 + k_M3*t95)) - t51*t103;
+  const double t105 = (t97 + t98 - t104*t55)*t56;
   const double t106 = t54*t104 - t105*t55;
   const double t107 = t100*qd[0];
   const double t108 = k6*t2 + k_M3*t107;
-  const double t109 = s_T2*(k10*qd[1] + t107*k14 + t69 + q[2]*t108 - t20 + k37*t2)
-      - c_T2*(t49 + t108*k_A2 - qd[1]*k11 + (s_T2*k9 + t99)*qd[0]);
+  const double t109 = s_T2*(k10*qd[1] + t69 + k37*t2 - t20 + t107*k14 + q[2]*t108)
+      - c_T2*(t49 + ((s_T2*k9 + t99)*qd[0] - qd[1]*k11) + t108*k_A2);
   const double t110 = qd[1]*k39;
   const double t111 = k40*t4;
   const double t112 = t110 + t111;
-  const double t113 = -(t87*(t5 + qd[1]*k38) - k_A2*t112 + (qd[1] > 0.0 ? k_f2 : (t47 > 0.0 ? k_f2 : 0.0))) - t51*t109;
-  const double t114 = (-t113*t55 + t110 + t111)*t56;
+  const double t113 = -(t87*(t5 + qd[1]*k38) + (qd[1] > 0.0 ? k_f2 : (t47 > 0.0 ? k_f2 : 0.0)) - k_A2*t112) - t51*t109;
+  const double t114 = (t110 + t111 - t113*t55)*t56;
   const double t115 = -t114*t55 + t113*t54;
   const double t116 = s_T2*(-k41*t2 + (k39 + k40*q[2])*t6);
   const double t117 = -t51*t116 - t112;
   const double t118 = (-(t37 > 0.0 ? k_f3 : (t38 > 0.0 ? k25 : k26)) - t117*t55)*t56;
   const double t119 = t117*t54 - t118*t55;
-  const double t120 = t51*t56*t55;
+  const double t120 = t51*t55*t56;
   const double t121 = t55*t120 + t51*t54;
-  const double t122 = -k30*t56*t54;
+  const double t122 = -k30*t54*t56;
   const double t123 = -t122*t55 + t54;
   const double t124 = t56*t55;
   qdd[0] = t59;  // T1

@@ -47,21 +47,22 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t5 = s_T2*qd[0];
   const double t6 = qd[1]*t5 - c_T2*qdd[0];
   const double t7 = qd[2]*2.0;
-  const double t8 = q[2]*t4 + t6*k_A2 + (s_T2*t7 + qd[1]*(c_T2*q[2] + s_T2*k_A2))*qd[0] - k_GRAVITY*c_T1;
+  const double t8 = q[2]*t4 - k_GRAVITY*c_T1 + t6*k_A2 + (s_T2*t7 + qd[1]*(c_T2*q[2] + s_T2*k_A2))*qd[0];
   const double t9 = k_M3*t8 + (t3 + t4)*k10;
   const double t10 = qd[1]*k12 + qd[0]*(-c_T2*k3 + s_T2*k6);
   const double t11 = t5*k4 - qd[1]*k3;
-  const double t12 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0))
-      - (k3*qdd[1] - qd[1]*t1 + t9*k_A2 - c_T1*k11 - k4*t4 + t10*t5)*c_T2 + qdd[0]*k13
-      + s_T2*(-k5*t4 + k6*qdd[1] + t10*t2 + t9*q[2] + t8*k10 - t6*k4 - qd[1]*t11);
+  const double t12 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0)) + qdd[0]*k13
+      - (k3*qdd[1] - c_T1*k11 - k4*t4 - qd[1]*t1 + t10*t5 + t9*k_A2)*c_T2
+      + s_T2*(k6*qdd[1] - k5*t4 + t10*t2 - (t6*k4 + qd[1]*t11) + t8*k10 + t9*q[2]);
   const double t13 = qd[1]*qd[1];
-  const double t14 = -(-c_T2*k_A2 + q[2]*s_T2)*qd[0]*qd[0] - k_GRAVITY*s_T1;
+  const double t14 = -(-c_T2*k_A2 + q[2]*s_T2)*(qd[0]*qd[0]) - k_GRAVITY*s_T1;
   const double t15 = q[2]*qdd[1] + qd[1]*t7 + t13*k_A2 + c_T2*t14;
   const double t16 = qd[0]*qd[0];
-  const double t17 = (t13 + t16*(s_T2*s_T2))*k10 - k_M3*(-t13*q[2] + qdd[1]*k_A2 + s_T2*t14 + qdd[2]);
+  const double t17 = (t13 + t16*(s_T2*s_T2))*k10 - k_M3*(qdd[1]*k_A2 + qdd[2] - t13*q[2] + s_T2*t14);
   const double t18 = qd[1]*k_f2;
-  const double t19 = q[2]*(k_M3*t15 + qdd[1]*k10 - c_T2*s_T2*k10*t16) - k_A2*t17 + k3*t6 + t15*k10 - t1*t2
-      + s_T2*(t11*qd[0] - s_T1*k11) + (qd[1] > 0.0 ? k14 + t18 : (-qd[1] > 0.0 ? t18 + k16 : 0.0)) + k12*qdd[1] + k6*t4;
+  const double t19 = q[2]*(k_M3*t15 + (qdd[1]*k10 - c_T2*(k10*t16)*s_T2)) - k_A2*t17
+      + (k3*t6 + ((qd[1] > 0.0 ? k14 + t18 : (-qd[1] > 0.0 ? t18 + k16 : 0.0)) + k12*qdd[1]) + k6*t4 - t1*t2
+         + s_T2*(t11*qd[0] - s_T1*k11) + t15*k10);
   tau[0] = t12;  // T1
   tau[1] = t19;  // T2
   tau[2] = (-k17 + qd[2] > 0.0 ? k18 + k_f3*qd[2] : (-k17 - qd[2] > 0.0 ? k20 + k21*qd[2] : qd[2]*k22)) - t17;  // D3
@@ -122,15 +123,15 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t12 = t4 - t5;
   const double t13 = s_T2*t10;
   const double t14 = c_T2*q[2] + s_T2*k_A2;
-  const double t15 = q[2]*t8 + t12*k_A2 + (t13 + qd[1]*t14)*qd[0] - k_GRAVITY*c_T1;
+  const double t15 = q[2]*t8 - k_GRAVITY*c_T1 + t12*k_A2 + (t13 + qd[1]*t14)*qd[0];
   const double t16 = k_M3*t15;
   const double t17 = t7 + t8;
   const double t18 = t17*k5;
   const double t19 = t16 + t18;
   const double t20 = k10*t2;
   const double t21 = qd[1]*k4;
-  const double t22 = t20 - t3*k11 + t21;
-  const double t23 = t6*k5 - qd[1]*t3*k5 + k_M3*t11;
+  const double t22 = t20 + t21 - t3*k11;
+  const double t23 = t6*k5 - qd[1]*k5*t3 + k_M3*t11;
   const double t24 = qd[0]*(-c_T2*k3 + s_T2*k4);
   const double t25 = qd[1]*k13 + t24;
   const double t26 = t25*t2;
@@ -138,9 +139,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t28 = t27 - k11*t2;
   const double t29 = t3*k10;
   const double t30 = t29 - qd[1]*k3;
-  const double t31 = s_T2*(t1*t2 + k3*qdd[1] + k5*t11 + t19*k_A2 - c_T1*k9 - qd[1]*t22 - qd[1]*t20 - t6*k11 + q[2]*t23
-                           + k12*t8) + c_T2*(-k11*t8 + k4*qdd[1] - (t26 - t6*k10 - qd[1]*t28 + t1*t3 + t23*k_A2) + t26
-                                             + t19*q[2] + t15*k5 - t12*k10 - qd[1]*t30);
+  const double t31 = s_T2*(t1*t2 + (k3*qdd[1] - c_T1*k9 - qd[1]*t20) - qd[1]*t22 + (k12*t8 - t6*k11) + k5*t11 + q[2]*t23
+                           + t19*k_A2) + c_T2*(k4*qdd[1] - k11*t8 + t26 - (t12*k10 + qd[1]*t30) + t15*k5
+                                               - (t26 + t1*t3 - (t6*k10 + qd[1]*t28) + t23*k_A2) + t19*q[2]);
   const double t32 = k_M3*q[2] + k5;
   const double t33 = c_T2*s_T2;
   const double t34 = qd[0]*qd[0];
@@ -148,48 +149,48 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t36 = t35*qd[0];
   const double t37 = -k_GRAVITY*t0 - t36*t2;
   const double t38 = t14*qd[0];
-  const double t39 = t33*k16*t34 - k_M3*(t37 - t3*t38);
+  const double t39 = t33*(k16*t34) - k_M3*(t37 - t3*t38);
   const double t40 = (k_GRAVITY*s_T1 + t36*qd[0])*s_T2 - t38*t2;
-  const double t41 = -k_A2*t39 - t0*k9 + t6*k4 + q[2]*((-c_T2*c_T2*k5 + s_T2*s_T2*k5)*t34 + k_M3*t40) + k3*t8
-      + (s_T2*(t20 + t22) + (t30 - t28)*c_T2)*qd[0] + k5*t40;
+  const double t41 = k5*t40 - k_A2*t39 + (t6*k4 - t0*k9 + k3*t8 + (s_T2*(t20 + t22) + (t30 - t28)*c_T2)*qd[0])
+      + q[2]*((-c_T2*k5*c_T2 + s_T2*k5*s_T2)*t34 + k_M3*t40);
   const double t42 = qd[1]*qd[1];
   const double t43 = -t3*t3 - t42;
   const double t44 = -t3*t2 + qdd[1];
   const double t45 = -t33*k5;
   const double t46 = c_T2*k10 - s_T2*k11;
   const double t47 = -c_T2*k10;
-  const double t48 = k18*s_T2 + c_T2*q[2]*2.0;
+  const double t48 = k18*s_T2 + c_T2*(q[2]*2.0);
   const double t49 = t13 + qd[1]*t48;
-  const double t50 = k_M3*t49 + c_T2*qd[1]*k19;
+  const double t50 = k_M3*t49 + c_T2*(qd[1]*k19);
   const double t51 = (qd[0] > 0.0 ? k_f1 : (-qd[0] > 0.0 ? k_f1 : 0.0))
-      - c_T2*(qd[1]*(-t46 + t47) + t50*k_A2 + s_T2*(t25 + t24))
-      + (k12*t9 + c_T2*(-qd[1]*k11 + t25 + t24) + q[2]*t50 + k5*t49)*s_T2;
+      - c_T2*(qd[1]*(-t46 + t47) + s_T2*(t25 + t24) + t50*k_A2)
+      + (k12*t9 + k5*t49 + c_T2*(t24 - qd[1]*k11 + t25) + q[2]*t50)*s_T2;
   const double t52 = t48*qd[0];
   const double t53 = k19*t2 + k_M3*t52;
   const double t54 = -t22;
   const double t55 = k22 + k23*q[2];
-  const double t56 = -2.0*t35*qd[0];
+  const double t56 = -2.0*qd[0]*t35;
   const double t57 = c_T2*t56;
   const double t58 = 2.0*qd[0];
   const double t59 = k5*t58*(s_T2*s_T2) - k_M3*s_T2*t56;
   const double t60 = qd[1]*t55;
   dtau_dq[0] = -k0*t0 + s_T2*(q[2]*k1 + k2)*s_T1;  // (0, 0)
   dtau_dq[1] = t31;  // (0, 1)
-  dtau_dq[2] = (t16 + t18 + t32*t17)*s_T2 - c_T2*k14*t17;  // (0, 2)
+  dtau_dq[2] = (t16 + (t18 + t32*t17))*s_T2 - c_T2*k14*t17;  // (0, 2)
   dtau_dq[3] = (s_T2*k15 + c_T2*(-k2 - q[2]*k1))*c_T1;  // (1, 0)
   dtau_dq[4] = t41;  // (1, 1)
-  dtau_dq[5] = k14*t43 + (q[2]*qdd[1] + qd[1]*t10 + t42*k_A2 + t44*q[2] + t37)*k_M3 + t45*t34
-      + (t44 + qdd[1])*k5;  // (1, 2)
+  dtau_dq[5] = k14*t43 + t45*t34 + (t44 + qdd[1])*k5 + (q[2]*qdd[1] + qd[1]*t10 + t42*k_A2 + t44*q[2] + t37)*
+      k_M3;  // (1, 2)
   dtau_dq[6] = -s_T2*k1*c_T1;  // (2, 0)
   dtau_dq[7] = -t39;  // (2, 1)
   dtau_dq[8] = k_M3*t43;  // (2, 2)
   dtau_dqd[0] = t51;  // (0, 0)
-  dtau_dqd[1] = s_T2*(k3*qd[1] + t52*k5 + t27 + q[2]*t53 - t30 + k20*t2)
-      - c_T2*(t54 + t53*k_A2 - qd[1]*k4 + (s_T2*k13 + t47)*qd[0]);  // (0, 1)
+  dtau_dqd[1] = s_T2*(k3*qd[1] + t27 + k20*t2 - t30 + t52*k5 + q[2]*t53)
+      - c_T2*(t54 + ((s_T2*k13 + t47)*qd[0] - qd[1]*k4) + t53*k_A2);  // (0, 1)
   dtau_dqd[2] = s_T2*(-k21*t2 + t55*t3);  // (0, 2)
-  dtau_dqd[3] = c_T2*(t54 - t46*qd[0] + t21) + t57*k5 - k_A2*t59 + q[2]*(t45*t58 + k_M3*t57)
-      + s_T2*(qd[1]*k3 + t30 + t29);  // (1, 0)
-  dtau_dqd[4] = -qd[1]*k_A2*t55 + t32*(t10 + qd[1]*k24) + (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k_f2 : 0.0));  // (1, 1)
+  dtau_dqd[3] = c_T2*(t54 + (t21 - t46*qd[0])) + (t57*k5 + s_T2*(qd[1]*k3 + t29 + t30)) - k_A2*t59
+      + q[2]*(t45*t58 + k_M3*t57);  // (1, 0)
+  dtau_dqd[4] = (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k_f2 : 0.0)) - qd[1]*k_A2*t55 + t32*(t10 + qd[1]*k24);  // (1, 1)
   dtau_dqd[5] = t60;  // (1, 2)
   dtau_dqd[6] = -t59;  // (2, 0)
   dtau_dqd[7] = -t60;  // (2, 1)

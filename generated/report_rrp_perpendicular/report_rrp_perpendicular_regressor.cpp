@@ -34,16 +34,16 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t15 = qdd[1] + t14;
   const double t16 = t5*t5;
   const double t17 = qd[2]*2.0;
-  const double t18 = q[2]*t7 + t8*k_A2 + (s_T2*t17 + qd[1]*(c_T2*q[2] + s_T2*k_A2))*qd[0] + t0;
+  const double t18 = q[2]*t7 + t0 + t8*k_A2 + (s_T2*t17 + qd[1]*(c_T2*q[2] + s_T2*k_A2))*qd[0];
   const double t19 = t3 + t8;
   const double t20 = t16 + t13;
   const double t21 = qd[1]*qd[1];
   const double t22 = -c_T2*k_A2 + q[2]*s_T2;
   const double t23 = t22*qd[0];
   const double t24 = s_T2*t1;
-  const double t25 = -t21*q[2] + qdd[1]*k_A2 - t23*t2 + t24 + qdd[2];
+  const double t25 = qdd[1]*k_A2 + qdd[2] - t21*q[2] + t24 - t23*t2;
   const double t26 = c_T2*t1;
-  const double t27 = q[2]*qdd[1] + qd[1]*t17 - t23*t5 + t21*k_A2 + t26;
+  const double t27 = q[2]*qdd[1] + qd[1]*t17 + t21*k_A2 + t26 - t23*t5;
   const double t28 = t6 + t7;
   const double t29 = -qd[0];
   const double t30 = -t14;
@@ -71,18 +71,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[15] = (qd[0] > 0.0 ? 0.0 : (t29 > 0.0 ? qd[0] : 0.0));  // (0, 15)
   Y[16] = (qd[0] > 0.0 ? 1.0 : 0.0);  // (0, 16)
   Y[17] = (qd[0] > 0.0 ? 0.0 : (t29 > 0.0 ? 1.0 : 0.0));  // (0, 17)
-  Y[18] = 0.0;  // (0, 18)
-  Y[19] = 0.0;  // (0, 19)
-  Y[20] = 0.0;  // (0, 20)
-  Y[21] = 0.0;  // (0, 21)
-  Y[22] = 0.0;  // (0, 22)
-  Y[23] = 0.0;  // (0, 23)
-  Y[24] = 0.0;  // (0, 24)
-  Y[25] = 0.0;  // (0, 25)
-  Y[26] = 0.0;  // (0, 26)
-  Y[27] = 0.0;  // (1, 0)
-  Y[28] = 0.0;  // (1, 1)
-  Y[29] = 0.0;  // (1, 2)
+  for (int i = 18; i <= 29; ++i) Y[i] = 0.0;  // (0, 18) to (1, 2): zero
   Y[30] = t30;  // (1, 3)
   Y[31] = t13 - t16;  // (1, 4)
   Y[32] = t31;  // (1, 5)
@@ -90,9 +79,9 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[34] = qdd[1];  // (1, 7)
   Y[35] = t24;  // (1, 8)
   Y[36] = t26;  // (1, 9)
-  Y[37] = t15*k_A2 + t25 + q[2]*(t16 + t11);  // (1, 10)
+  Y[37] = t15*k_A2 + q[2]*(t16 + t11) + t25;  // (1, 10)
   Y[38] = t31*k_A2 + t32*q[2];  // (1, 11)
-  Y[39] = t33*k_A2 + t27 + (t30 + qdd[1])*q[2];  // (1, 12)
+  Y[39] = t33*k_A2 + (t30 + qdd[1])*q[2] + t27;  // (1, 12)
   Y[40] = q[2]*t27 + t25*k_A2;  // (1, 13)
   Y[41] = 0.0;  // (1, 14)
   Y[42] = 0.0;  // (1, 15)
@@ -102,33 +91,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[46] = (qd[1] > 0.0 ? 0.0 : (t34 > 0.0 ? qd[1] : 0.0));  // (1, 19)
   Y[47] = (qd[1] > 0.0 ? 1.0 : 0.0);  // (1, 20)
   Y[48] = (qd[1] > 0.0 ? 0.0 : (t34 > 0.0 ? 1.0 : 0.0));  // (1, 21)
-  Y[49] = 0.0;  // (1, 22)
-  Y[50] = 0.0;  // (1, 23)
-  Y[51] = 0.0;  // (1, 24)
-  Y[52] = 0.0;  // (1, 25)
-  Y[53] = 0.0;  // (1, 26)
-  Y[54] = 0.0;  // (2, 0)
-  Y[55] = 0.0;  // (2, 1)
-  Y[56] = 0.0;  // (2, 2)
-  Y[57] = 0.0;  // (2, 3)
-  Y[58] = 0.0;  // (2, 4)
-  Y[59] = 0.0;  // (2, 5)
-  Y[60] = 0.0;  // (2, 6)
-  Y[61] = 0.0;  // (2, 7)
-  Y[62] = 0.0;  // (2, 8)
-  Y[63] = 0.0;  // (2, 9)
+  for (int i = 49; i <= 63; ++i) Y[i] = 0.0;  // (1, 22) to (2, 9): zero
   Y[64] = t15;  // (2, 10)
   Y[65] = t31;  // (2, 11)
   Y[66] = t33;  // (2, 12)
   Y[67] = t25;  // (2, 13)
-  Y[68] = 0.0;  // (2, 14)
-  Y[69] = 0.0;  // (2, 15)
-  Y[70] = 0.0;  // (2, 16)
-  Y[71] = 0.0;  // (2, 17)
-  Y[72] = 0.0;  // (2, 18)
-  Y[73] = 0.0;  // (2, 19)
-  Y[74] = 0.0;  // (2, 20)
-  Y[75] = 0.0;  // (2, 21)
+  for (int i = 68; i <= 75; ++i) Y[i] = 0.0;  // (2, 14) to (2, 21): zero
   Y[76] = (t35 > 0.0 ? qd[2] : 0.0);  // (2, 22)
   Y[77] = (t35 > 0.0 ? 0.0 : (t36 > 0.0 ? qd[2] : 0.0));  // (2, 23)
   Y[78] = (t35 > 0.0 ? 1.0 : 0.0);  // (2, 24)
@@ -154,7 +122,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3 = c_T2*s_T2;
   const double t4 = -t3*2.0;
   const double t5 = t1*2.0;
-  const double t6 = -c_T2*c_T2*2.0 + t5;
+  const double t6 = -c_T2*2.0*c_T2 + t5;
   const double t7 = qd[1]*qd_r[1];
   const double t8 = -c_T2*t0;
   const double t9 = s_T2*t0;
@@ -162,7 +130,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t11 = q[2]*s_T2;
   const double t12 = -t11;
   const double t13 = -c_T2*k1 + t11;
-  const double t14 = (t12 - t13)*s_T2 + c_T2*(k1*s_T2 + c_T2*q[2]*2.0);
+  const double t14 = (t12 - t13)*s_T2 + c_T2*(k1*s_T2 + c_T2*(q[2]*2.0));
   const double t15 = -0.5*qd[0];
   const double t16 = c_T2*q[2];
   const double t17 = -0.5*qd_r[0];
@@ -188,7 +156,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t37 = t35 - t36*s_T2;
   const double t38 = s_T2*t34;
   const double t39 = t38 - c_T2*0.078399999999999984;
-  const double t40 = c_T2*(0.078399999999999984*s_T2 + t35 + t37) + (-t38 - t36*c_T2 - t39)*s_T2;
+  const double t40 = c_T2*(0.078399999999999984*s_T2 + t35 + t37) - (t38 + t36*c_T2 + t39)*s_T2;
   const double t41 = -qd[0];
   const double t42 = qd_r[0]*qd[0];
   const double t43 = t42*t3;
@@ -209,28 +177,17 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[7] = 0.0;  // (0, 7)
   Y[8] = t8;  // (0, 8)
   Y[9] = t9;  // (0, 9)
-  Y[10] = (qd_r[2]*t10 + qd_r[1]*t14)*t15 + t8 - (t16*s_T2 + c_T2*t13)*qdd_r[0]
+  Y[10] = (qd_r[2]*t10 + qd_r[1]*t14)*t15 + (t8 - (t16*s_T2 + c_T2*t13)*qdd_r[0])
       + t17*(qd[1]*t14 + qd[2]*t10);  // (0, 10)
-  Y[11] = (t18*t19 + qd[1]*(t12 + t20))*qd_r[1] + s_T2*t23 + qd[1]*t24*t19 + c_T2*t26 + qdd_r[1]*t28;  // (0, 11)
-  Y[12] = (qd_r[1]*t32 + t24*t5)*qd[0] + t9 - t33*qdd_r[0] + (t18*t5 + qd[1]*t32)*qd_r[0];  // (0, 12)
-  Y[13] = -(s_T2*t37 + c_T2*t39)*qdd_r[0] + (qd[2]*t33 + qd[1]*t40)*t17 + (t40*qd_r[1] + qd_r[2]*t33)*t15
-      + (q[2]*t21 + c_T2*k4)*c_T1;  // (0, 13)
+  Y[11] = (t18*t19 + qd[1]*(t12 + t20))*qd_r[1] + (qd[1]*t24*t19 + c_T2*t26) + (s_T2*t23 + qdd_r[1]*t28);  // (0, 11)
+  Y[12] = (qd_r[1]*t32 + t24*t5)*qd[0] + (t9 - t33*qdd_r[0]) + (t18*t5 + qd[1]*t32)*qd_r[0];  // (0, 12)
+  Y[13] = (q[2]*t21 + c_T2*k4)*c_T1 - (s_T2*t37 + c_T2*t39)*qdd_r[0] + (qd[2]*t33 + qd[1]*t40)*t17
+      + (t40*qd_r[1] + qd_r[2]*t33)*t15;  // (0, 13)
   Y[14] = (qd[0] > 0.0 ? qd[0] : 0.0);  // (0, 14)
   Y[15] = (qd[0] > 0.0 ? 0.0 : (t41 > 0.0 ? qd[0] : 0.0));  // (0, 15)
   Y[16] = (qd[0] > 0.0 ? 1.0 : 0.0);  // (0, 16)
   Y[17] = (qd[0] > 0.0 ? 0.0 : (t41 > 0.0 ? 1.0 : 0.0));  // (0, 17)
-  Y[18] = 0.0;  // (0, 18)
-  Y[19] = 0.0;  // (0, 19)
-  Y[20] = 0.0;  // (0, 20)
-  Y[21] = 0.0;  // (0, 21)
-  Y[22] = 0.0;  // (0, 22)
-  Y[23] = 0.0;  // (0, 23)
-  Y[24] = 0.0;  // (0, 24)
-  Y[25] = 0.0;  // (0, 25)
-  Y[26] = 0.0;  // (0, 26)
-  Y[27] = 0.0;  // (1, 0)
-  Y[28] = 0.0;  // (1, 1)
-  Y[29] = 0.0;  // (1, 2)
+  for (int i = 18; i <= 29; ++i) Y[i] = 0.0;  // (0, 18) to (1, 2): zero
   Y[30] = -t43;  // (1, 3)
   Y[31] = t6*t44;  // (1, 4)
   Y[32] = t45;  // (1, 5)
@@ -238,9 +195,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[34] = qdd_r[1];  // (1, 7)
   Y[35] = t22;  // (1, 8)
   Y[36] = t26;  // (1, 9)
-  Y[37] = t14*t44 + t23 + k1*qdd_r[1];  // (1, 10)
+  Y[37] = t14*t44 + (t23 + k1*qdd_r[1]);  // (1, 10)
   Y[38] = t28*qdd_r[0];  // (1, 11)
-  Y[39] = t46 + t31*t44 + t47 + qdd_r[1]*t29 + t26;  // (1, 12)
+  Y[39] = t46 + t47 + qdd_r[1]*t29 + t26 + t31*t44;  // (1, 12)
   Y[40] = qdd_r[2]*k_A2 + qdd_r[1]*(t36 + 0.078399999999999984) + (-k4*s_T2 + q[2]*t25)*s_T1
       + (t42*t40 + (t46 + t47)*t29)*0.5;  // (1, 13)
   Y[41] = 0.0;  // (1, 14)
@@ -251,33 +208,12 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[46] = (qd[1] > 0.0 ? 0.0 : (t48 > 0.0 ? qd[1] : 0.0));  // (1, 19)
   Y[47] = (qd[1] > 0.0 ? 1.0 : 0.0);  // (1, 20)
   Y[48] = (qd[1] > 0.0 ? 0.0 : (t48 > 0.0 ? 1.0 : 0.0));  // (1, 21)
-  Y[49] = 0.0;  // (1, 22)
-  Y[50] = 0.0;  // (1, 23)
-  Y[51] = 0.0;  // (1, 24)
-  Y[52] = 0.0;  // (1, 25)
-  Y[53] = 0.0;  // (1, 26)
-  Y[54] = 0.0;  // (2, 0)
-  Y[55] = 0.0;  // (2, 1)
-  Y[56] = 0.0;  // (2, 2)
-  Y[57] = 0.0;  // (2, 3)
-  Y[58] = 0.0;  // (2, 4)
-  Y[59] = 0.0;  // (2, 5)
-  Y[60] = 0.0;  // (2, 6)
-  Y[61] = 0.0;  // (2, 7)
-  Y[62] = 0.0;  // (2, 8)
-  Y[63] = 0.0;  // (2, 9)
+  for (int i = 49; i <= 63; ++i) Y[i] = 0.0;  // (1, 22) to (2, 9): zero
   Y[64] = t43 + qdd_r[1];  // (2, 10)
   Y[65] = t45;  // (2, 11)
   Y[66] = -t42*0.5*t5 - t7;  // (2, 12)
-  Y[67] = -t7*0.5*t29 + t23 + t33*t44 + qdd_r[1]*k_A2;  // (2, 13)
-  Y[68] = 0.0;  // (2, 14)
-  Y[69] = 0.0;  // (2, 15)
-  Y[70] = 0.0;  // (2, 16)
-  Y[71] = 0.0;  // (2, 17)
-  Y[72] = 0.0;  // (2, 18)
-  Y[73] = 0.0;  // (2, 19)
-  Y[74] = 0.0;  // (2, 20)
-  Y[75] = 0.0;  // (2, 21)
+  Y[67] = qdd_r[1]*k_A2 - t7*0.5*t29 + t23 + t33*t44;  // (2, 13)
+  for (int i = 68; i <= 75; ++i) Y[i] = 0.0;  // (2, 14) to (2, 21): zero
   Y[76] = (t49 > 0.0 ? qd[2] : 0.0);  // (2, 22)
   Y[77] = (t49 > 0.0 ? 0.0 : (t50 > 0.0 ? qd[2] : 0.0));  // (2, 23)
   Y[78] = (t49 > 0.0 ? 1.0 : 0.0);  // (2, 24)

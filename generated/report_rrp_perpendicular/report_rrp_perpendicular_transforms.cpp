@@ -59,7 +59,7 @@ void transforms(const double* q, double* T) noexcept {
   T[32] = t1;  // link3 (0, 0)
   T[33] = t0;  // link3 (0, 1)
   T[34] = t2;  // link3 (0, 2)
-  T[35] = c_T2*c_T1*k_A2 - t6;  // link3 (0, 3)
+  T[35] = c_T2*k_A2*c_T1 - t6;  // link3 (0, 3)
   T[36] = t3;  // link3 (1, 0)
   T[37] = c_T1;  // link3 (1, 1)
   T[38] = t5;  // link3 (1, 2)

@@ -302,11 +302,11 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t2 = -k_KXY*c_T3*s_T3;
   const Pack t3 = c_T3*p.M3;
   const Pack t4 = k2*t3;
-  const Pack t5 = p.d[4] + (-s_T2*((t0 + p.d[3])*s_T3 + k_JXY + k_KXY*(c_T3*c_T3)) + c_T2*(s_T3*t1 + t2 + t4))*c_T2
-      - (s_T2*(p.d[0] + t2 + t0*c_T3) - c_T2*(-k_JXY + c_T3*t1 + s_T3*p.d[2] + s_T3*s_T3*k_KXY))*s_T2;
+  const Pack t5 = p.d[4] - (s_T2*(p.d[0] + t2 + t0*c_T3) - c_T2*(s_T3*p.d[2] - k_JXY + s_T3*s_T3*k_KXY + c_T3*t1))*s_T2
+      + (-s_T2*((t0 + p.d[3])*s_T3 + (k_JXY + k_KXY*(c_T3*c_T3))) + c_T2*(s_T3*t1 + (t2 + t4)))*c_T2;
   const Pack t6 = -k_KXZ*s_T3;
   const Pack t7 = -c_T3*k_KYZ;
-  const Pack t8 = s_T2*(-k_JXZ + k_KYZ*s_T3 - k_KXZ*c_T3) + c_T2*(-k_JYZ + t6 + t7);
+  const Pack t8 = s_T2*(k_KYZ*s_T3 - k_JXZ - k_KXZ*c_T3) + c_T2*(t6 - k_JYZ + t7);
   const Pack t9 = -(-c_T2*(t6 + t7) + (-s_T3*k_KYZ + c_T3*k_KXZ)*s_T2);
   const Pack t10 = t3*k7 + p.d[6];
   const Pack t11 = -qd_1*k_JXZ + (-k_JXY*c_T2 - p.d[0]*s_T2)*qd_0;
@@ -316,30 +316,30 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t15 = t13*t14;
   const Pack t16 = c_T2*s_T3 + s_T2*c_T3;
   const Pack t17 = t16*qd_0;
-  const Pack t18 = -t17*k_KXZ + k_KYZ*t13 + t14*p.d[6];
+  const Pack t18 = t14*p.d[6] - t17*k_KXZ + k_KYZ*t13;
   const Pack t19 = -t14*k_KYZ - t17*k_KXY;
   const Pack t20 = t17*t14;
-  const Pack t21 = -t15*p.d[1] + t18*t13 + t14*t19 - t20*k_KXY;
+  const Pack t21 = t14*t19 - (t15*p.d[1] + t20*k_KXY) + t18*t13;
   const Pack t22 = s_T2*qd_0;
   const Pack t23 = qd_1*p.d[8] + (-c_T2*k_JYZ - s_T2*k_JXZ)*qd_0;
   const Pack t24 = t17*p.d[1] + k_KXZ*t14 - k_KXY*t13;
-  const Pack t25 = t17*t18 + t24*t14 - t15*k_KXY + p.d[7]*qd_1*t22;
+  const Pack t25 = t17*t18 + (p.d[7]*qd_1*t22 - t15*k_KXY) + t24*t14;
   const Pack t26 = -k_JXY*t22;
   const Pack t27 = -qd_1*k_JYZ;
-  const Pack t28 = c_T2*(qd_1*(-t11 + k_JXY*t12) + s_T3*t21 + t22*t23 + t20*p.d[9] + c_T3*t25)
+  const Pack t28 = c_T2*(qd_1*(-t11 + k_JXY*t12) + (t22*t23 + t20*p.d[9]) + s_T3*t21 + c_T3*t25)
       + s_T2*(qd_1*(t26 + t27 + (-k_JXY*s_T2 + p.d[0]*c_T2)*qd_0) - t23*t12 + c_T3*t21 - s_T3*t25);
   const Pack t29 = qd_0*qd_0;
-  const Pack t30 = ((-t20*k_KYZ - t15*k_KXZ) + (k_A2*s_T3*(qd_1*qd_1 + c_T2*c_T2*t29) + c_T2*s_T2*c_T3*k_A2*t29)*
+  const Pack t30 = ((-t20*k_KYZ - t15*k_KXZ) + (k_A2*s_T3*(qd_1*qd_1 + c_T2*c_T2*t29) + c_T2*(k_A2*t29)*(s_T2*c_T3))*
                     p.d[11]) - t17*t19;
   const Pack t31 = p.d[10]*s_T3;
   const Pack t32 = t24*t13;
-  const Pack t33 = p.d[14]*t16*s_T1;
+  const Pack t33 = p.d[14]*s_T1*t16;
   const Pack t34 = k_f1*qd_0;
   const Pack t35 = base_acc_0*s_T1 - base_acc_1*c_T1;
   const Pack t36 = f_ext_2*k_A3 - m_ext_1;
   const Pack t37 = select(-k10 + qd_0, t34 + k12, select(-k10 - qd_0, k13 + t34, k14*qd_0))
-      + c_T2*(-t35*(p.d[12] + c_T3*p.d[10]) - (-s_T3*m_ext_0 + f_ext_2*k_A2 + t36*c_T3))
-      + s_T2*(t35*t31 + t36*s_T3 + c_T3*m_ext_0);
+      + c_T2*(-t35*(p.d[12] + c_T3*p.d[10]) - (f_ext_2*k_A2 - s_T3*m_ext_0 + t36*c_T3))
+      + s_T2*(t35*t31 + (t36*s_T3 + c_T3*m_ext_0));
   const Pack t38 = base_acc_1*s_T1 + c_T1*base_acc_0;
   const Pack t39 = base_acc_2*c_T2 - s_T2*t38;
   const Pack t40 = -t39*c_T3 + (c_T2*t38 + base_acc_2*s_T2)*s_T3;
@@ -355,15 +355,15 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   store(M + 7 * stride, t10);  // (2, 1)
   store(M + 8 * stride, p.d[6]);  // (2, 2)
   store(V + 0 * stride, -t28);  // T1
-  store(V + 1 * stride, -(t30 + k_A2*((t13*t13 + t14*t14)*t31 + t17*c_T3*t13*p.d[10])
-                          + qd_0*(s_T2*(-(t26 + t27) + t27) + c_T2*(t11 + k_JXZ*qd_1)) + t32));  // T2
+  store(V + 1 * stride, -(t30 + t32 + (k_A2*((t13*t13 + t14*t14)*t31 + t17*(c_T3*p.d[10])*t13)
+                                       + qd_0*(s_T2*(-(t26 + t27) + t27) + c_T2*(t11 + k_JXZ*qd_1)))));  // T2
   store(V + 2 * stride, -(t30 + t32));  // T3
-  store(G + 0 * stride, -c_T2*c_T1*(p.d[13] - t3*k9) + p.d[14]*s_T2*c_T1*s_T3);  // T1
+  store(G + 0 * stride, -c_T2*c_T1*(p.d[13] - t3*k9) + p.d[14]*s_T2*(c_T1*s_T3));  // T1
   store(G + 1 * stride, s_T2*p.d[13]*s_T1 + t33);  // T2
   store(G + 2 * stride, t33);  // T3
   store(F + 0 * stride, t37);  // T1
-  store(F + 1 * stride, -(-t39*p.d[12] + t40*p.d[10]) + t41 + k_A2*(f_ext_0*s_T3 + c_T3*f_ext_1)
-        + select(qd_1, k16 + qd_1*k_f2, select(-qd_1, k18 + qd_1*k19, 0.0)));  // T2
+  store(F + 1 * stride, t41 + select(qd_1, k16 + qd_1*k_f2, select(-qd_1, k18 + qd_1*k19, 0.0))
+        + k_A2*(f_ext_0*s_T3 + c_T3*f_ext_1) - (-t39*p.d[12] + t40*p.d[10]));  // T2
   store(F + 2 * stride, t41 + select(qd_2, k20 + t42, select(-qd_2, k22 + t42, 0.0)) + t40*p.d[11]);  // T3
 }
 }  // namespace block
@@ -440,11 +440,11 @@ void mass_matrix(const double* q, double* M, const Params& p, std::size_t stride
   const Pack t2 = -k_KXY*c_T3*s_T3;
   const Pack t3 = c_T3*p.M3;
   const Pack t4 = k2*t3;
-  const Pack t5 = p.d[4] + (-s_T2*((t0 + p.d[3])*s_T3 + k_JXY + k_KXY*(c_T3*c_T3)) + c_T2*(s_T3*t1 + t2 + t4))*c_T2
-      - (s_T2*(p.d[0] + t2 + t0*c_T3) - c_T2*(-k_JXY + c_T3*t1 + s_T3*p.d[2] + s_T3*s_T3*k_KXY))*s_T2;
+  const Pack t5 = p.d[4] - (s_T2*(p.d[0] + t2 + t0*c_T3) - c_T2*(s_T3*p.d[2] - k_JXY + s_T3*s_T3*k_KXY + c_T3*t1))*s_T2
+      + (-s_T2*((t0 + p.d[3])*s_T3 + (k_JXY + k_KXY*(c_T3*c_T3))) + c_T2*(s_T3*t1 + (t2 + t4)))*c_T2;
   const Pack t6 = -k_KXZ*s_T3;
   const Pack t7 = -c_T3*k_KYZ;
-  const Pack t8 = s_T2*(-k_JXZ + k_KYZ*s_T3 - k_KXZ*c_T3) + c_T2*(-k_JYZ + t6 + t7);
+  const Pack t8 = s_T2*(k_KYZ*s_T3 - k_JXZ - k_KXZ*c_T3) + c_T2*(t6 - k_JYZ + t7);
   const Pack t9 = -(-c_T2*(t6 + t7) + (-s_T3*k_KYZ + c_T3*k_KXZ)*s_T2);
   const Pack t10 = t3*k7 + p.d[6];
   store(M + 0 * stride, t5);  // (0, 0)
@@ -483,8 +483,8 @@ void gravity(const double* q, double* G, const Params& p, std::size_t stride) no
   const Pack s_T1 = sc.s[0], c_T1 = sc.c[0];
   const Pack s_T2 = sc.s[1], c_T2 = sc.c[1];
   const Pack s_T3 = sc.s[2], c_T3 = sc.c[2];
-  const Pack t0 = p.d[14]*(c_T2*s_T3 + s_T2*c_T3)*s_T1;
-  store(G + 0 * stride, -c_T2*c_T1*(p.d[13] + p.d[14]*c_T3) + p.d[14]*s_T2*c_T1*s_T3);  // T1
+  const Pack t0 = p.d[14]*s_T1*(c_T2*s_T3 + s_T2*c_T3);
+  store(G + 0 * stride, -c_T2*c_T1*(p.d[13] + p.d[14]*c_T3) + p.d[14]*s_T2*(c_T1*s_T3));  // T1
   store(G + 1 * stride, s_T2*p.d[13]*s_T1 + t0);  // T2
   store(G + 2 * stride, t0);  // T3
 }
@@ -537,18 +537,18 @@ void coriolis(const double* q, const double* qd, double* C, const Params& p, std
   const Pack t6 = t0 - p.d[1]*s_T3;
   const Pack t7 = c_T3*t6;
   const Pack t8 = p.M3*s_T3;
-  const Pack t9 = -k_JXY + t7 - t8*k2 + s_T3*s_T3*k_KXY;
+  const Pack t9 = s_T3*s_T3*k_KXY - (k_JXY + t8*k2) + t7;
   const Pack t10 = t3*s_T3;
-  const Pack t11 = t10 + k_JXY + t8*k2 + k_KXY*(c_T3*c_T3);
+  const Pack t11 = t10 + k_KXY*(c_T3*c_T3) + (k_JXY + t8*k2);
   const Pack t12 = s_T3*t6;
-  const Pack t13 = t1 + t12 + p.d[7]*c_T3;
-  const Pack t14 = c_T2*(-(s_T2*t5 - c_T2*t9) - c_T2*t11 - s_T2*t13)
+  const Pack t13 = t1 + p.d[7]*c_T3 + t12;
+  const Pack t14 = -c_T2*((s_T2*t5 - c_T2*t9) + (c_T2*t11 + s_T2*t13))
       + s_T2*(-(-s_T2*t11 + c_T2*t13) - (c_T2*t5 + s_T2*t9));
   const Pack t15 = t7 + (k_KXY*s_T3*s_T3 + c_T3*t0);
   const Pack t16 = k_KXY*s_T3 - t2;
   const Pack t17 = -t8*k4;
-  const Pack t18 = -s_T2*(s_T2*(t15 - t10) - c_T2*(c_T3*(k3*s_T3 + t16 + p.d[2]) - t12))
-      + c_T2*(-s_T2*(t12 + c_T3*(p.d[3] - k3*s_T3) + t4) + c_T2*(t17 + t15 + t16*s_T3));
+  const Pack t18 = -s_T2*(s_T2*(t15 - t10) - c_T2*(c_T3*(k3*s_T3 + p.d[2] + t16) - t12))
+      + c_T2*(-s_T2*(t12 + c_T3*(p.d[3] - k3*s_T3) + t4) + c_T2*(t17 + t16*s_T3 + t15));
   const Pack t19 = k_KYZ*s_T3;
   const Pack t20 = -k_KXZ*c_T3;
   const Pack t21 = -k_KXZ*s_T3;
@@ -561,21 +561,21 @@ void coriolis(const double* q, const double* qd, double* C, const Params& p, std
   const Pack t28 = t24 + t27;
   const Pack t29 = -t23;
   const Pack t30 = t29 + t26;
-  const Pack t31 = t24 + t25 + t26;
+  const Pack t31 = t24 + (t25 + t26);
   const Pack t32 = qd_2*0.5;
   const Pack t33 = -0.5*qd_0;
-  const Pack t34 = -t30 + t29 + t26;
+  const Pack t34 = t29 + t26 - t30;
   const Pack t35 = -t24 + t27;
   const Pack t36 = 0.5*qd_0;
   store(C + 0 * stride, (qd_1*t14 + qd_2*t18)*0.5);  // (0, 0)
-  store(C + 1 * stride, qd_1*(c_T2*(-k_JXZ + t19 + t20) - s_T2*(-k_JYZ + t21 + t22))
+  store(C + 1 * stride, qd_1*(c_T2*(t19 - k_JXZ + t20) - s_T2*(t21 - k_JYZ + t22))
         + (qd_2*t28 + t14*qd_0)*0.5);  // (0, 1)
   store(C + 2 * stride, (qd_0*t18 + qd_1*t28)*0.5 - qd_2*t30);  // (0, 2)
   store(C + 3 * stride, t31*t32 + t14*t33);  // (1, 0)
   store(C + 4 * stride, t17*t32);  // (1, 1)
-  store(C + 5 * stride, (t31*qd_0 + qd_1*t17)*0.5 + t8*qd_2*k9);  // (1, 2)
+  store(C + 5 * stride, (t31*qd_0 + qd_1*t17)*0.5 + t8*(qd_2*k9));  // (1, 2)
   store(C + 6 * stride, t33*t18 + 0.5*(qd_2*t34 + qd_1*t35));  // (2, 0)
-  store(C + 7 * stride, t36*t35 + qd_1*t8*k10);  // (2, 1)
+  store(C + 7 * stride, t36*t35 + qd_1*k10*t8);  // (2, 1)
   store(C + 8 * stride, t36*t34);  // (2, 2)
 }
 }  // namespace block
@@ -651,25 +651,25 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t8 = t5*s_T3 - c_T3*t6 + qd_2*t7;
   const Pack t9 = (c_T2*s_T3 + s_T2*c_T3)*qd_0;
   const Pack t10 = qd_1 + qd_2;
-  const Pack t11 = -t9*k_KXZ + k_KYZ*t7 + t10*p.d[6];
+  const Pack t11 = t10*p.d[6] - t9*k_KXZ + k_KYZ*t7;
   const Pack t12 = s_T3*t6 + t9*qd_2 + c_T3*t5;
   const Pack t13 = qdd_1 + qdd_2;
   const Pack t14 = -t10*k_KYZ - t9*k_KXY;
-  const Pack t15 = -t8*p.d[1] + t11*t7 - k_KXY*t12 + k_KXZ*t13 + t10*t14;
+  const Pack t15 = t11*t7 - t8*p.d[1] + (k_KXZ*t13 + t10*t14 - k_KXY*t12);
   const Pack t16 = t9*p.d[1] + k_KXZ*t10 - k_KXY*t7;
-  const Pack t17 = t9*t11 + t16*t10 - t8*k_KXY + (k_A2*(t4 + t5) - k_GRAVITY*c_T1)*p.d[10] + k_KYZ*t13;
+  const Pack t17 = t9*t11 + k_KYZ*t13 + (k_A2*(t4 + t5) - k_GRAVITY*c_T1)*p.d[10] + (t16*t10 - t8*k_KXY);
   const Pack t18 = -k_JXY*t3 - qd_1*k_JYZ;
   const Pack t19 = -qd_1*k_JXZ + (-k_JXY*c_T2 - p.d[0]*s_T2)*qd_0;
-  const Pack t20 = (k_JXZ*qdd_1 - t1*t2 + c_T3*t15 + p.d[0]*t6 - t17*s_T3 - k_JXY*t5 + qd_1*t18)*s_T2 - qdd_0*p.d[4]
-      + c_T2*(qdd_1*k_JYZ - qd_1*t19 + t3*t1 + k_JXY*t6 + s_T3*t15 + t17*c_T3 + c_T1*p.d[13] + p.d[3]*(t9*t10 + t12));
+  const Pack t20 = (k_JXZ*qdd_1 + p.d[0]*t6 - t1*t2 + (qd_1*t18 - k_JXY*t5) + c_T3*t15 - t17*s_T3)*s_T2 - qdd_0*p.d[4]
+      + c_T2*(qdd_1*k_JYZ + c_T1*p.d[13] + k_JXY*t6 - qd_1*t19 + t3*t1 + p.d[3]*(t9*t10 + t12) + s_T3*t15 + t17*c_T3);
   const Pack t21 = -k_GRAVITY*s_T1;
   const Pack t22 = qd_0*qd_0;
-  const Pack t23 = (t8*k_KXZ + t9*t14) + (k_KYZ*t12 + ((k_A2*qdd_1 + s_T2*(t21 + c_T2*k_A2*t22))*c_T3
+  const Pack t23 = (t8*k_KXZ + t9*t14) + (k_KYZ*t12 + ((k_A2*qdd_1 + s_T2*(t21 + c_T2*(k_A2*t22)))*c_T3
                                                        + (k_A2*(qd_1*qd_1 + c_T2*c_T2*t22) + c_T2*t21)*s_T3)*p.d[10]);
   const Pack t24 = (-t16*t7 + t13*p.d[6]) + t23;
-  const Pack t25 = p.d[8]*qdd_1 + s_T2*(t18*qd_0 + t21*p.d[12]) + t5*k_JYZ
-      - k_A2*(p.d[10]*s_T3*(t7*t7 + t10*t10) - c_T3*(t13*k13 - t9*k13*t7)*p.M3) + t24 - t19*t2 - k_JXZ*t6
-      + select(qd_1, k14 + qd_1*k_f2, select(-qd_1, k16 + qd_1*k17, 0.0));
+  const Pack t25 = p.d[8]*qdd_1 + select(qd_1, k14 + qd_1*k_f2, select(-qd_1, k16 + qd_1*k17, 0.0)) + t5*k_JYZ
+      - k_JXZ*t6 - t19*t2 + s_T2*(t18*qd_0 + t21*p.d[12]) - k_A2*
+      (p.d[10]*s_T3*(t7*t7 + t10*t10) - c_T3*p.M3*(t13*k13 - t9*k13*t7)) + t24;
   const Pack t26 = qd_2*k_f3;
   store(tau + 0 * stride, select(-k0 + qd_0, t0 + k2, select(-k0 - qd_0, k3 + t0, k4*qd_0)) - t20);  // T1
   store(tau + 1 * stride, t25);  // T2
@@ -764,58 +764,58 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t20 = -t14*k_KXY;
   const Pack t21 = t20 + p.d[1]*t17;
   const Pack t22 = -t16 + t15;
-  const Pack t23 = -t14*k_KXZ + k_KYZ*t22 + t19*p.d[6];
+  const Pack t23 = t19*p.d[6] - t14*k_KXZ + k_KYZ*t22;
   const Pack t24 = t14*t18 + (t19*t21 + t23*t17);
   const Pack t25 = s_T3*t12 + t14*qd_2;
   const Pack t26 = t25 - t10*c_T3;
-  const Pack t27 = p.d[3]*(t11 + t12) + t24 - k_KXY*t26;
+  const Pack t27 = p.d[3]*(t11 + t12) - k_KXY*t26 + t24;
   const Pack t28 = c_T3*t12;
   const Pack t29 = t28 + qd_2*t17;
   const Pack t30 = t10*s_T3 + t29;
   const Pack t31 = t14*t23;
   const Pack t32 = -k_KXY*t17;
   const Pack t33 = (t31 + t18*t22) + t19*t32;
-  const Pack t34 = -k_KXY*t30 - t26*p.d[1] + t33;
+  const Pack t34 = t33 - (k_KXY*t30 + t26*p.d[1]);
   const Pack t35 = t8 - t9;
   const Pack t36 = t35*s_T3;
   const Pack t37 = t36 + qd_2*t22 - t28;
   const Pack t38 = -k_KXY*t22;
   const Pack t39 = k_KXZ*t19;
-  const Pack t40 = t14*p.d[1] + t38 + t39;
+  const Pack t40 = t14*p.d[1] + t39 + t38;
   const Pack t41 = qdd_1 + qdd_2;
-  const Pack t42 = t31 - k_KXY*t37 + t19*t40 + (k_A2*(t8 + t35) - k_GRAVITY*c_T1)*p.d[10] + k_KYZ*t41;
+  const Pack t42 = t31 + k_KYZ*t41 + (k_A2*(t8 + t35) - k_GRAVITY*c_T1)*p.d[10] + (t19*t40 - k_KXY*t37);
   const Pack t43 = t42*c_T3;
   const Pack t44 = c_T3*t35 + t25;
   const Pack t45 = -t44*k_KXY;
   const Pack t46 = -t19*k_KYZ;
   const Pack t47 = t46 + t20;
-  const Pack t48 = -p.d[1]*t37 + t45 + t23*t22 + k_KXZ*t41 + t19*t47;
+  const Pack t48 = t45 - p.d[1]*t37 + (t23*t22 + (k_KXZ*t41 + t19*t47));
   const Pack t49 = t48*s_T3;
   const Pack t50 = -qd_1*k_JXZ;
   const Pack t51 = -k_JXY*t3;
   const Pack t52 = t50 + t51 - p.d[0]*t4;
-  const Pack t53 = -t2*t3 + t7 + p.d[0]*t10 - k_JXY*t12 - s_T3*t27 + c_T3*t34
-      - (qdd_1*k_JYZ + t43 + (t14*t19 + t44)*p.d[3] + t7 + k_JXY*t12 + t49 + c_T1*p.d[13] - qd_1*t52) + qd_1*t51;
+  const Pack t53 = qd_1*t51 - t2*t3 + t7 + (p.d[0]*t10 - k_JXY*t12) - s_T3*t27 + c_T3*t34
+      - (qdd_1*k_JYZ + c_T1*p.d[13] + k_JXY*t12 + t7 - qd_1*t52 + (t14*t19 + t44)*p.d[3] + t49 + t43);
   const Pack t54 = qd_0*(s_T2*k_JXY - p.d[0]*c_T2);
-  const Pack t55 = p.d[10]*t17*t19;
+  const Pack t55 = p.d[10]*t19*t17;
   const Pack t56 = -t42*s_T3 + t48*c_T3;
   const Pack t57 = -k_JXY*t4;
   const Pack t58 = -qd_1*k_JYZ;
   const Pack t59 = t57 + t58;
-  const Pack t60 = s_T2*t53 + (t10*k_JXY + k_JXZ*qdd_1 + p.d[0]*t12 + c_T3*t27 - qd_1*t54 + s_T3*t34
-                               + k_A2*(t55 + p.d[10]*t30) - k_JXY*t35 + t2*t4 + t56 + qd_1*t59)*c_T2;
+  const Pack t60 = (t10*k_JXY + k_JXZ*qdd_1 + qd_1*t59 + (p.d[0]*t12 - qd_1*t54 + (t2*t4 - k_JXY*t35))
+                    + k_A2*(t55 + p.d[10]*t30) + c_T3*t27 + s_T3*t34 + t56)*c_T2;
   const Pack t61 = -t36 + t29;
   const Pack t62 = t45 + t24;
-  const Pack t63 = -t44*p.d[1] - k_KXY*t61 + t33;
-  const Pack t64 = p.d[14]*t13*c_T1;
+  const Pack t63 = t33 - (t44*p.d[1] + k_KXY*t61);
+  const Pack t64 = p.d[14]*c_T1*t13;
   const Pack t65 = t26*k_KXZ;
   const Pack t66 = (-t14*t40 - t21*t22) + (t14*t32 + t17*t47);
   const Pack t67 = qd_0*qd_0;
   const Pack t68 = c_T2*s_T1;
   const Pack t69 = -k_GRAVITY*t68;
   const Pack t70 = c_T2*k_A2;
-  const Pack t71 = (k_KYZ*t30 + t66) + (t0*(k_GRAVITY*s_T1 - c_T2*k8*t67)
-                                        + c_T3*(t69 + (c_T2*t70 - s_T2*s_T2*k_A2)*t67))*p.d[10];
+  const Pack t71 = (k_KYZ*t30 + t66) + (t0*(k_GRAVITY*s_T1 - c_T2*(k8*t67))
+                                        + c_T3*(t69 + (c_T2*t70 - s_T2*k_A2*s_T2)*t67))*p.d[10];
   const Pack t72 = t14*t22;
   const Pack t73 = p.M3*s_T3;
   const Pack t74 = t73*k9;
@@ -830,14 +830,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t82 = qd_1*s_T2;
   const Pack t83 = -k_KXY*t80 + p.d[1]*t13;
   const Pack t84 = c_T2*qd_1;
-  const Pack t85 = -t84*c_T3 + t82*s_T3 + qd_2*t80;
-  const Pack t86 = t14*t81 + t82*p.d[18] + t83*t19 - k_KXY*t85 + t23*t13;
+  const Pack t85 = t82*s_T3 - t84*c_T3 + qd_2*t80;
+  const Pack t86 = t14*t81 + t82*p.d[18] + (t83*t19 - k_KXY*t85) + t23*t13;
   const Pack t87 = -k_KXY*t13;
-  const Pack t88 = qd_2*t13 + t84*s_T3 + c_T3*t82;
-  const Pack t89 = t81*t22 + t87*t19 - p.d[1]*t85 - t88*k_KXY + t23*t80;
+  const Pack t88 = qd_2*t13 + (t84*s_T3 + c_T3*t82);
+  const Pack t89 = t81*t22 + t87*t19 - (p.d[1]*t85 + t88*k_KXY) + t23*t80;
   const Pack t90 = c_T2*k_JXY;
   const Pack t91 = -k_JXY*c_T2 - p.d[0]*s_T2;
-  const Pack t92 = s_T2*(-s_T3*t86 + c_T2*(-t5 - t6) + k11*t82 + p.d[0]*t84 + t89*c_T3)
+  const Pack t92 = s_T2*(c_T2*(-t5 - t6) + (k11*t82 + p.d[0]*t84) - s_T3*t86 + t89*c_T3)
       + c_T2*(qd_1*(t90 - t91) + s_T2*(t6 + t5) + p.d[3]*(t88 + t13*t19) + t89*s_T3 + c_T3*t86);
   const Pack t93 = t14*p.d[6] + (t39 + t40);
   const Pack t94 = t38 + t4*p.d[18] + t93;
@@ -845,35 +845,35 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t96 = (t46 + t47) + p.d[6]*t22;
   const Pack t97 = -p.d[1]*t22;
   const Pack t98 = c_T3*t4 + s_T3*t3;
-  const Pack t99 = t96 + t97 - k_KXY*t98;
+  const Pack t99 = t96 + (t97 - k_KXY*t98);
   const Pack t100 = -t52;
-  const Pack t101 = s_T2*(-s_T3*t94 + t95 + p.d[0]*t3 - p.d[8]*t3 + c_T3*t99 + t58)
-      + c_T2*(c_T3*t94 + k_JXZ*qd_1 + p.d[3]*(t14 + t98) + s_T3*t99 + (s_T2*p.d[8] + t90)*qd_0 + t100);
+  const Pack t101 = s_T2*(t95 + (p.d[0]*t3 + t58 - p.d[8]*t3) + c_T3*t99 - s_T3*t94)
+      + c_T2*(c_T3*t94 + (k_JXZ*qd_1 + (s_T2*p.d[8] + t90)*qd_0 + t100 + p.d[3]*(t14 + t98) + s_T3*t99));
   const Pack t102 = t38 + t93;
-  const Pack t103 = t96 + t20 + t97;
-  const Pack t104 = p.d[7]*(c_T2*s_T2*c_T3 + t78*s_T3)*qd_0 + ((-t80*t40 - t83*t22) + k_KXZ*t85);
+  const Pack t103 = t96 + (t20 + t97);
+  const Pack t104 = p.d[7]*qd_0*(c_T2*s_T2*c_T3 + t78*s_T3) + ((-t80*t40 - t83*t22) + k_KXZ*t85);
   const Pack t105 = (t14*t87 + t13*t47) + k_KYZ*t88;
   const Pack t106 = k_KYZ*t98;
-  const Pack t107 = -t73*k17*t19;
-  const Pack t108 = (-t14*k_KYZ - k_KXZ*t22) + (qd_1*t73*k18 + k_KXZ*t22);
+  const Pack t107 = -t73*(k17*t19);
+  const Pack t108 = (-t14*k_KYZ - k_KXZ*t22) + (qd_1*k18*t73 + k_KXZ*t22);
   store(dtau_dq + 0 * stride, -(t0*t1 + c_T2*(-c_T3*t1 + s_T1*p.d[17])));  // (0, 0)
-  store(dtau_dq + 1 * stride, -t60);  // (0, 1)
+  store(dtau_dq + 1 * stride, -(s_T2*t53 + t60));  // (0, 1)
   store(dtau_dq + 2 * stride, -(c_T2*((t55 + p.d[10]*t61)*k_A2 + c_T3*t62 + s_T3*t63 + t56)
-                                + (-t49 - s_T3*t62 - t43 + c_T3*t63)*s_T2));  // (0, 2)
-  store(dtau_dq + 3 * stride, s_T2*c_T1*p.d[13] + t64);  // (1, 0)
-  store(dtau_dq + 4 * stride, t65 + t71 - (t75 + t77)*k_A2 + k_JYZ*t12 + qd_0*(c_T2*(t59 - t54) + s_T2*(t51 + t52))
-        + t68*p.d[13] - t10*k_JXZ);  // (1, 1)
-  store(dtau_dq + 5 * stride, -(t73*(t41*k10 - t72*k10) + t75 + t77 + (t22*t22 + t19*t19)*t76)*k_A2 + t66
-        + t79);  // (1, 2)
+                                + (c_T3*t63 - t43 - (t49 + s_T3*t62))*s_T2));  // (0, 2)
+  store(dtau_dq + 3 * stride, s_T2*p.d[13]*c_T1 + t64);  // (1, 0)
+  store(dtau_dq + 4 * stride, t65 + (k_JYZ*t12 + t68*p.d[13] - t10*k_JXZ) - (t75 + t77)*k_A2
+        + qd_0*(c_T2*(t59 - t54) + s_T2*(t51 + t52)) + t71);  // (1, 1)
+  store(dtau_dq + 5 * stride, t66 + t79 - (t73*(t41*k10 - t72*k10) + (t22*t22 + t19*t19)*t76 + (t75 + t77))*
+        k_A2);  // (1, 2)
   store(dtau_dq + 6 * stride, t64);  // (2, 0)
   store(dtau_dq + 7 * stride, t65 + t71);  // (2, 1)
   store(dtau_dq + 8 * stride, t66 + t79);  // (2, 2)
   store(dtau_dqd + 0 * stride, -t92 + select(-k12 + qd_0, k_f1, select(-k12 - qd_0, k_f1, k14)));  // (0, 0)
   store(dtau_dqd + 1 * stride, -t101);  // (0, 1)
-  store(dtau_dqd + 2 * stride, -((t14*p.d[19] + c_T3*t102 + s_T3*t103)*c_T2 + s_T2*(c_T3*t103 - s_T3*t102)));  // (0, 2)
-  store(dtau_dqd + 3 * stride, t104 + t105 + s_T2*(qd_1*k_JYZ + t95) - k_A2*(t80*t74*t22 + (t13*t22 + t14*t80)*t76)
-        + c_T2*(-t91*qd_0 + t50 + t100));  // (1, 0)
-  store(dtau_dqd + 4 * stride, select(qd_1, k_f2, select(-qd_1, k16, 0.0)) + t106 + t107 + t108);  // (1, 1)
+  store(dtau_dqd + 2 * stride, -((t14*p.d[19] + s_T3*t103 + c_T3*t102)*c_T2 + s_T2*(c_T3*t103 - s_T3*t102)));  // (0, 2)
+  store(dtau_dqd + 3 * stride, t104 + (t105 + (s_T2*(qd_1*k_JYZ + t95) + c_T2*(t50 - t91*qd_0 + t100))
+                                       - k_A2*(t80*t74*t22 + (t13*t22 + t14*t80)*t76)));  // (1, 0)
+  store(dtau_dqd + 4 * stride, select(qd_1, k_f2, select(-qd_1, k16, 0.0)) + t107 + t106 + t108);  // (1, 1)
   store(dtau_dqd + 5 * stride, t107);  // (1, 2)
   store(dtau_dqd + 6 * stride, t104 + t105);  // (2, 0)
   store(dtau_dqd + 7 * stride, t106 + t108);  // (2, 1)
@@ -990,7 +990,7 @@ void jacobian_tool(const double* q, double* J, const Params& p, std::size_t stri
   store(J + 2 * stride, 0.0);  // (0, 2)
   store(J + 3 * stride, -(t13*t5 - t14*t7));  // (1, 0)
   store(J + 4 * stride, t15*t9 + t11*t16);  // (1, 1)
-  store(J + 5 * stride, t10*t16*k_A3 - k_A3*t15*t12);  // (1, 2)
+  store(J + 5 * stride, t10*k_A3*t16 - k_A3*t15*t12);  // (1, 2)
   store(J + 6 * stride, -t9);  // (2, 0)
   store(J + 7 * stride, 0.0);  // (2, 1)
   store(J + 8 * stride, 0.0);  // (2, 2)
@@ -1224,11 +1224,11 @@ void frame_jacobians_local(const double* q, double* J, const Params& p, std::siz
   store(J + 52 * stride, 1.0);  // link3 (5, 1)
   store(J + 53 * stride, 1.0);  // link3 (5, 2)
   store(J + 54 * stride, -t18*t3 + t6*t19);  // tool (0, 0)
-  store(J + 55 * stride, t22*t11 + t25*t3 + t26*t6);  // tool (0, 1)
-  store(J + 56 * stride, -t11*t27 + t28*t3 + t29*t6);  // tool (0, 2)
+  store(J + 55 * stride, t22*t11 + (t25*t3 + t26*t6));  // tool (0, 1)
+  store(J + 56 * stride, t28*t3 + t29*t6 - t11*t27);  // tool (0, 2)
   store(J + 57 * stride, -t18*t14 + t13*t19);  // tool (1, 0)
   store(J + 58 * stride, t14*t25 + t26*t13 + t22*t15);  // tool (1, 1)
-  store(J + 59 * stride, -t15*t27 + t14*t28 + t29*t13);  // tool (1, 2)
+  store(J + 59 * stride, t14*t28 + t29*t13 - t15*t27);  // tool (1, 2)
   store(J + 60 * stride, -t20 - t21);  // tool (2, 0)
   store(J + 61 * stride, t25*c_T1 - t26*s_T1);  // tool (2, 1)
   store(J + 62 * stride, c_T1*t28 - t29*s_T1);  // tool (2, 2)
@@ -1280,23 +1280,23 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, c
   const Pack t6 = c_T3*qd_2;
   const Pack t7 = c_T2*qd_1;
   const Pack t8 = qd_2*s_T3;
-  const Pack t9 = s_T2*t6 + t7*s_T3 + c_T2*t8 + c_T3*t2;
+  const Pack t9 = s_T2*t6 + t7*s_T3 + (c_T2*t8 + c_T3*t2);
   const Pack t10 = t5*t1 + t9*s_T1;
-  const Pack t11 = t0*t1 - t2*k_A2*s_T1 - k_A3*t10;
+  const Pack t11 = t0*t1 - t2*(k_A2*s_T1) - k_A3*t10;
   const Pack t12 = c_T2*s_T3 + s_T2*c_T3;
   const Pack t13 = t12*k_A3 + s_T2*k_A2;
   const Pack t14 = s_T1*qd_0;
-  const Pack t15 = t7*c_T3 - t2*s_T3 + c_T2*t6 - s_T2*t8;
+  const Pack t15 = t7*c_T3 - t2*s_T3 + (c_T2*t6 - s_T2*t8);
   const Pack t16 = qd_1*t0 + t15*k_A3;
   const Pack t17 = t13*t14 - c_T1*t16;
-  const Pack t18 = -k_A3*t15*c_T1 + t14*t12*k_A3;
+  const Pack t18 = -k_A3*c_T1*t15 + t14*k_A3*t12;
   const Pack t19 = t14*(t4 - t3) + t9*c_T1;
   const Pack t20 = -k_A3*t19 - k_A2*(c_T2*t14 + c_T1*t2);
   const Pack t21 = -t13*t1 - s_T1*t16;
   const Pack t22 = -k_A3*(t12*t1 + t15*s_T1);
   const Pack t23 = t5*s_T1;
   const Pack t24 = t5*c_T1;
-  const Pack t25 = (-k_A3*t23 + t0*s_T1)*t1 + t11*s_T1 - (-k_A3*t24 + t0*c_T1)*t14 + c_T1*t20;
+  const Pack t25 = (-k_A3*t23 + t0*s_T1)*t1 - (-k_A3*t24 + t0*c_T1)*t14 + t11*s_T1 + c_T1*t20;
   const Pack t26 = -k_A3*t14*t24 + (c_T1*t19 + t23*t1 + t10*s_T1)*k_A3;
   const Pack t27 = qd_1 + qd_2;
   store(Jd + 0 * stride, -t11);  // (0, 0)
@@ -1317,7 +1317,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, c
   store(Jd + 15 * stride, 0.0);  // (5, 0)
   store(Jd + 16 * stride, 0.0);  // (5, 1)
   store(Jd + 17 * stride, 0.0);  // (5, 2)
-  store(Jdqd + 0 * stride, qd_1*t17 - t11*qd_0 + t18*qd_2);  // v_x
+  store(Jdqd + 0 * stride, qd_1*t17 + t18*qd_2 - t11*qd_0);  // v_x
   store(Jdqd + 1 * stride, qd_2*t22 + qd_1*t21 + qd_0*t20);  // v_y
   store(Jdqd + 2 * stride, qd_1*t25 - t26*qd_2);  // v_z
   store(Jdqd + 3 * stride, t27*t1);  // w_x
@@ -1373,14 +1373,14 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, const 
   const Pack t12 = c_T2*k_A2;
   const Pack t13 = c_T3*qd_2;
   const Pack t14 = qd_2*s_T3;
-  const Pack t15 = t6*c_T3 - t4*s_T3 + c_T2*t13 - s_T2*t14;
+  const Pack t15 = t6*c_T3 - t4*s_T3 + (c_T2*t13 - s_T2*t14);
   const Pack t16 = qd_1*t12 + t15*k_A3;
   const Pack t17 = s_T2*s_T3;
   const Pack t18 = c_T2*c_T3;
   const Pack t19 = t17 - t18;
-  const Pack t20 = s_T2*t13 + t6*s_T3 + c_T2*t14 + c_T3*t4;
+  const Pack t20 = s_T2*t13 + t6*s_T3 + (c_T2*t14 + c_T3*t4);
   const Pack t21 = t19*t0 + t20*s_T1;
-  const Pack t22 = -t5*k_A2 + t12*t0 - k_A3*t21;
+  const Pack t22 = t12*t0 - t5*k_A2 - k_A3*t21;
   const Pack t23 = t2*(t18 - t17) + t20*c_T1;
   const Pack t24 = -k_A3*t23 + t7;
   const Pack t25 = t19*c_T1;
@@ -1399,14 +1399,14 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, const 
   store(Jdqd + 9 * stride, t1);  // link2 w_x
   store(Jdqd + 10 * stride, t3);  // link2 w_y
   store(Jdqd + 11 * stride, 0.0);  // link2 w_z
-  store(Jdqd + 12 * stride, (-c_T2*k_A2*t0 + k_A2*t5)*qd_0 + qd_1*(-t6*c_T1*k_A2 + s_T2*t2*k_A2));  // link3 v_x
-  store(Jdqd + 13 * stride, -qd_1*(s_T2*t0 + t6*s_T1)*k_A2 + t7*qd_0);  // link3 v_y
-  store(Jdqd + 14 * stride, (c_T2*(-t2*k1*c_T1 + s_T1*k1*t0) - t4*k_A2)*qd_1);  // link3 v_z
+  store(Jdqd + 12 * stride, (-c_T2*k_A2*t0 + k_A2*t5)*qd_0 + qd_1*(-t6*(c_T1*k_A2) + s_T2*k_A2*t2));  // link3 v_x
+  store(Jdqd + 13 * stride, -qd_1*k_A2*(s_T2*t0 + t6*s_T1) + t7*qd_0);  // link3 v_y
+  store(Jdqd + 14 * stride, (c_T2*(-t2*(k1*c_T1) + s_T1*k1*t0) - t4*k_A2)*qd_1);  // link3 v_z
   store(Jdqd + 15 * stride, t8);  // link3 w_x
   store(Jdqd + 16 * stride, t9);  // link3 w_y
   store(Jdqd + 17 * stride, 0.0);  // link3 w_z
-  store(Jdqd + 18 * stride, qd_1*(t11*t2 - c_T1*t16) + (-k_A3*t15*c_T1 + t2*t10*k_A3)*qd_2 - t22*qd_0);  // tool v_x
-  store(Jdqd + 19 * stride, -k_A3*(t10*t0 + t15*s_T1)*qd_2 + qd_1*(-t11*t0 - s_T1*t16) + qd_0*t24);  // tool v_y
+  store(Jdqd + 18 * stride, qd_1*(t11*t2 - c_T1*t16) + (-k_A3*c_T1*t15 + t2*k_A3*t10)*qd_2 - t22*qd_0);  // tool v_x
+  store(Jdqd + 19 * stride, qd_1*(-t11*t0 - s_T1*t16) - k_A3*qd_2*(t10*t0 + t15*s_T1) + qd_0*t24);  // tool v_y
   store(Jdqd + 20 * stride, t27);  // tool v_z
   store(Jdqd + 21 * stride, t8);  // tool w_x
   store(Jdqd + 22 * stride, t9);  // tool w_y
@@ -1446,10 +1446,10 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach, cons
   const Pack t4 = sqrt(select(t3, t3, 0.0));
   const Pack t5 = atan2(t4, 0.0);
   const Pack t6 = t0 + t5;
-  const Pack t7 = target_11*target_11 + t1 - 0.16839999999999999 + t2;
+  const Pack t7 = target_11*target_11 - 0.16839999999999999 + (t1 + t2);
   const Pack t8 = k_A2 + t7*k1;
   const Pack t9 = 1.0/select(t3, t3, 1.0);
-  const Pack t10 = t4*t9*target_3;
+  const Pack t10 = t4*(t9*target_3);
   const Pack t11 = select(t3, t10, 1.0);
   const Pack t12 = t8*t11;
   const Pack t13 = target_11*t12;
@@ -1537,7 +1537,7 @@ void center_of_mass(const double* q, double* com, double* J, const Params& p, st
   const Pack s_T2 = sc.s[1], c_T2 = sc.c[1];
   const Pack s_T3 = sc.s[2], c_T3 = sc.c[2];
   const Pack t0 = k0 + (k_A2 + c_T3*k2)*p.M3;
-  const Pack t1 = c_T2*t0 + s_T2*s_T3*p.d[11];
+  const Pack t1 = c_T2*t0 + s_T2*p.d[11]*s_T3;
   const Pack t2 = p.d[15]*c_T1;
   const Pack t3 = t1*t2;
   const Pack t4 = p.d[15]*s_T1;
@@ -1548,7 +1548,7 @@ void center_of_mass(const double* q, double* com, double* J, const Params& p, st
   const Pack t9 = (c_T2*s_T3 + s_T2*c_T3)*p.d[16];
   store(com + 0 * stride, t3);  // x
   store(com + 1 * stride, t5);  // y
-  store(com + 2 * stride, p.d[15]*(t6 + t7 - k3));  // z
+  store(com + 2 * stride, p.d[15]*(t6 + (t7 - k3)));  // z
   store(J + 0 * stride, -t5);  // (0, 0)
   store(J + 1 * stride, -t8*t2);  // (0, 1)
   store(J + 2 * stride, -c_T1*t9);  // (0, 2)
@@ -1631,26 +1631,26 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t16 = t14 - t15;
   const Pack t17 = k_KYZ*s_T3;
   const Pack t18 = -k_KXZ*c_T3;
-  const Pack t19 = -k_JXZ + t17 + t18;
+  const Pack t19 = t17 - k_JXZ + t18;
   const Pack t20 = s_T2*t19;
-  const Pack t21 = -k_JYZ - k_KXZ*s_T3 - c_T3*k_KYZ;
+  const Pack t21 = -(k_JYZ + k_KXZ*s_T3 + c_T3*k_KYZ);
   const Pack t22 = c_T2*t21;
   const Pack t23 = t20 + t22;
   const Pack t24 = c_T3*p.d[1] - k_KXY*s_T3;
   const Pack t25 = t24 + p.d[3];
-  const Pack t26 = t25*s_T3 + k_JXY + k_KXY*(c_T3*c_T3);
+  const Pack t26 = t25*s_T3 + (k_JXY + k_KXY*(c_T3*c_T3));
   const Pack t27 = -k_KXY*c_T3;
   const Pack t28 = t27*s_T3;
   const Pack t29 = t27 - p.d[1]*s_T3;
   const Pack t30 = p.d[7]*c_T3;
-  const Pack t31 = t28 + s_T3*t29 + t30;
+  const Pack t31 = t28 + t30 + s_T3*t29;
   const Pack t32 = c_T2*t26 + s_T2*t31;
-  const Pack t33 = -k_JXY + c_T3*t29 + s_T3*p.d[2] + s_T3*s_T3*k_KXY;
+  const Pack t33 = s_T3*p.d[2] - k_JXY + s_T3*s_T3*k_KXY + c_T3*t29;
   const Pack t34 = p.d[0] + t28 + t24*c_T3;
   const Pack t35 = s_T2*t33 + c_T2*t34;
   const Pack t36 = c_T2*t32 + s_T2*t35;
   const Pack t37 = p.d[15]*t2;
-  const Pack t38 = t4 + t5 - k9;
+  const Pack t38 = t4 + (t5 - k9);
   const Pack t39 = t37*t38;
   const Pack t40 = t2*t2;
   const Pack t41 = t30 + p.d[5];
@@ -1673,23 +1673,23 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t58 = qd_1*s_T2;
   const Pack t59 = c_T3*qd_2;
   const Pack t60 = c_T2*qd_1;
-  const Pack t61 = -s_T2*t57 + p.M3*(-k2*t58*s_T3 + c_T2*t59*k2) + t60*t0;
+  const Pack t61 = p.M3*(-k2*s_T3*t58 + c_T2*k2*t59) - s_T2*t57 + t60*t0;
   const Pack t62 = t55*(-t4 + t1*c_T2) + c_T1*t61;
   const Pack t63 = qd_2*p.d[11];
-  const Pack t64 = t60*c_T3 - t58*s_T3 + c_T2*t59 - s_T2*t56;
+  const Pack t64 = t60*c_T3 - t58*s_T3 + (c_T2*t59 - s_T2*t56);
   const Pack t65 = t64*c_T1 + t55*(-t8 - t9);
   const Pack t66 = c_T1*qd_0;
   const Pack t67 = t2*t66;
   const Pack t68 = s_T2*t59;
   const Pack t69 = t60*s_T3;
-  const Pack t70 = -t58*t0 - k2*(p.M3*(t68 + t69)) - c_T2*t57;
+  const Pack t70 = -(t58*t0 + c_T2*t57 + k2*(p.M3*(t68 + t69)));
   const Pack t71 = t70*s_T1;
   const Pack t72 = -t67 - t71;
   const Pack t73 = t61*s_T1 + t6*t66;
   const Pack t74 = t10*t66 + t64*s_T1;
   const Pack t75 = c_T2*t56;
   const Pack t76 = c_T3*t58;
-  const Pack t77 = -t68 - t69 - t75 - t76;
+  const Pack t77 = -(t68 + t69 + (t75 + t76));
   const Pack t78 = p.M3*t56;
   const Pack t79 = k11*t78;
   const Pack t80 = t58*t19;
@@ -1698,36 +1698,39 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t83 = qd_2*(t17 + t18);
   const Pack t84 = t83*s_T2;
   const Pack t85 = t60*t21;
-  const Pack t86 = t70*t2*2.0;
-  const Pack t87 = (-(t74*s_T2 + t13*t60 + (t77*s_T1 + t16*t66)*c_T2)*k10
-                    + p.d[15]*((t16*(t67 + t71) + t74*t38 + t13*t61 + t77*t3)*k2) + t16*k10*t58*s_T1)*p.M3;
-  const Pack t88 = t68 + t69 + t75 + t76;
+  const Pack t86 = t70*(t2*2.0);
+  const Pack t87 = (t16*(k10*s_T1*t58) - (t74*s_T2 + t13*t60 + (t77*s_T1 + t16*t66)*c_T2)*k10
+                    + p.d[15]*((t16*(t67 + t71) + (t74*t38 + t13*t61 + t77*t3))*k2))*p.M3;
+  const Pack t88 = t68 + t69 + (t75 + t76);
   const Pack t89 = k_KXY*s_T3;
   const Pack t90 = t56*t89 + t59*t27;
   const Pack t91 = qd_2*t89 - p.d[1]*t59;
   const Pack t92 = t59*t29 + t90 - t78*k11 + s_T3*t91;
   const Pack t93 = qd_2*t27 - p.d[1]*t56;
   const Pack t94 = s_T3*t93 - c_T3*k12*t56 + t25*t59;
-  const Pack t95 = -t24*t56 + t90 + c_T3*t93;
-  const Pack t96 = (k12*s_T3 + p.d[2])*t59 + c_T3*t91 - t56*t29;
-  const Pack t97 = -t32*t58 + c_T2*(t92*s_T2 - t58*t26 + t60*t31 + c_T2*t94)
-      + s_T2*(c_T2*t95 + s_T2*t96 + t60*t33 - t34*t58) + t60*t35;
+  const Pack t95 = t90 - t24*t56 + c_T3*t93;
+  const Pack t96 = (k12*s_T3 + p.d[2])*t59 - t56*t29 + c_T3*t91;
+  const Pack t97 = t60*t35 - t32*t58 + s_T2*(c_T2*t95 + s_T2*t96 + (t60*t33 - t34*t58))
+      + c_T2*(t92*s_T2 + (t60*t31 - t58*t26) + c_T2*t94);
   const Pack t98 = c_T2*t83 - t21*t58;
   const Pack t99 = t60*t19 + s_T2*t81;
   const Pack t100 = t98 + t99;
-  const Pack t101 = -qd_1*(t79*s_T1 + c_T1*(t80 - t82 + t84 + t85) + p.d[15]*(t61*t12 + t40*t66 + t73*t38 + t86*s_T1)
-                           - t41*t66 + t47*t55) - qd_2*(t87 - t65*k_KYZ - k_KXZ*(t55*t16 + t88*c_T1) - p.d[6]*t66)
-      + (t23*t66 + c_T1*((t70*t38 + t2*t61)*p.d[15] - t97) + t100*s_T1 + t46*t55)*qd_0;
-  const Pack t102 = -t16*(k10*(c_T2*t55 + c_T1*t58)) + p.d[15]*
-      (-k2*(t65*t38 + t11*t61 + c_T1*(t77*t2 + t70*t16)) + t55*k2*t49) + k10*(t60*t11 + t77*t48 + t65*s_T2);
-  const Pack t103 = qd_1*(p.d[15]*(-t55*t40 + t61*t7 + t62*t38 + c_T1*t86) + (-t84 + t82 - t85 - t80)*s_T1 + t47*t66
-                          + t55*t41 + t79*c_T1) - qd_2*(p.M3*t102 - k_KXZ*(t44*t66 + t88*s_T1) - t74*k_KYZ - t55*p.d[6])
-      - (t36*t66 - t23*t55 + s_T1*t97 + c_T1*t100 + (-t3*t61 + t72*t38)*p.d[15])*qd_0;
-  const Pack t104 = t13*t55 + t65*s_T1 + t11*t66;
-  const Pack t105 = ((c_T1*((t70*t13 + t74*t2)*k2) - k2*(t104*t2 + t70*t53))*p.d[15] + (t104*k10 - t74*c_T1*k10)*c_T2
-                     + (-t53*k10 + t54*k10)*t58)*p.M3 - k_KXZ*t64 - t77*k_KYZ;
-  const Pack t106 = -s_T2*(s_T2*t95 - c_T2*t96 + t60*t34 + t33*t58) - t60*t51 - t50*t58
-      + p.d[15]*(t40*(t55*c_T1*2.0 - 2.0*s_T1*t66) - t86) + c_T2*(t92*c_T2 - t60*t26 - s_T2*t94 - t58*t31);
+  const Pack t101 = (t23*t66 + t100*s_T1 + t46*t55 + c_T1*((t70*t38 + t2*t61)*p.d[15] - t97))*qd_0
+      - qd_1*(t79*s_T1 - t41*t66 + t47*t55 + c_T1*(t80 - t82 + (t84 + t85))
+              + p.d[15]*(t61*t12 + t40*t66 + t73*t38 + t86*s_T1)) - qd_2*
+      (t87 - (t65*k_KYZ + p.d[6]*t66 + k_KXZ*(t55*t16 + t88*c_T1)));
+  const Pack t102 = k10*(t60*t11 + t77*t48 + t65*s_T2) - t16*(k10*(c_T2*t55 + c_T1*t58))
+      + p.d[15]*(-k2*(t65*t38 + t11*t61 + c_T1*(t77*t2 + t70*t16)) + t55*k2*t49);
+  const Pack t103 = qd_1*(p.d[15]*(t61*t7 - t55*t40 + t62*t38 + c_T1*t86)
+                          + ((t82 - t84 - (t85 + t80))*s_T1 + (t47*t66 + (t55*t41 + t79*c_T1))))
+      - (t36*t66 + (c_T1*t100 - t23*t55) + s_T1*t97 + (-t3*t61 + t72*t38)*p.d[15])*qd_0
+      - qd_2*(p.M3*t102 - (k_KXZ*(t44*t66 + t88*s_T1) + t55*p.d[6] + t74*k_KYZ));
+  const Pack t104 = t13*t55 + t11*t66 + t65*s_T1;
+  const Pack t105 = ((c_T1*((t70*t13 + t74*t2)*k2) - k2*(t104*t2 + t70*t53))*p.d[15]
+                     + ((t104*k10 - t74*(c_T1*k10))*c_T2 + (-t53*k10 + t54*k10)*t58))*p.M3 - (k_KXZ*t64 + t77*k_KYZ);
+  const Pack t106 = p.d[15]*(t40*(t55*(c_T1*2.0) - 2.0*s_T1*t66) - t86)
+      - (s_T2*(s_T2*t95 - c_T2*t96 + (t60*t34 + t33*t58)) + (t60*t51 + t50*t58))
+      + c_T2*(t92*c_T2 - (t60*t26 + t58*t31) - s_T2*t94);
   store(A + 0 * stride, -t3);  // (0, 0)
   store(A + 1 * stride, -t7);  // (0, 1)
   store(A + 2 * stride, -t11*p.d[10]);  // (0, 2)
@@ -1738,24 +1741,24 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   store(A + 7 * stride, t2);  // (2, 1)
   store(A + 8 * stride, t16*p.d[10]);  // (2, 2)
   store(A + 9 * stride, t23*s_T1 + c_T1*(-t36 + t39));  // (3, 0)
-  store(A + 10 * stride, -((t40*s_T1 + t12*t38)*p.d[15] - t41*s_T1 + c_T1*(-t42 + t43)));  // (3, 1)
-  store(A + 11 * stride, -(-s_T1*p.d[6] - k_KXZ*(t44*c_T1) + (t13*(t45*k2 - s_T2*k10) + t16*((t37*k2 - c_T2*k10)*s_T1))*
-                           p.M3 - t11*k_KYZ));  // (3, 2)
+  store(A + 10 * stride, -((t40*s_T1 + t12*t38)*p.d[15] + (c_T1*(-t42 + t43) - t41*s_T1)));  // (3, 1)
+  store(A + 11 * stride, -((t13*(t45*k2 - s_T2*k10) + t16*((t37*k2 - c_T2*k10)*s_T1))*p.M3
+                           - (s_T1*p.d[6] + k_KXZ*(t44*c_T1) + t11*k_KYZ)));  // (3, 2)
   store(A + 12 * stride, -(t46*s_T1 + t23*c_T1));  // (4, 0)
   store(A + 13 * stride, t45*t7 + t47*s_T1 + c_T1*(-t41 + p.d[15]*t40));  // (4, 1)
-  store(A + 14 * stride, -(-t13*k_KYZ + (k10*(t16*t48 + s_T2*t11) - k2*((t11*t38 + c_T1*t49)*p.d[15]))*p.M3
-                           - k_KXZ*(t44*s_T1) + c_T1*p.d[6]));  // (4, 2)
-  store(A + 15 * stride, c_T2*t50 + p.d[4] - t51*s_T2 - t2*t37);  // (5, 0)
+  store(A + 14 * stride, -(c_T1*p.d[6] - t13*k_KYZ - k_KXZ*(t44*s_T1)
+                           + (k10*(t16*t48 + s_T2*t11) - k2*((t11*t38 + c_T1*t49)*p.d[15]))*p.M3));  // (4, 2)
+  store(A + 15 * stride, c_T2*t50 + (p.d[4] - t51*s_T2) - t2*t37);  // (5, 0)
   store(A + 16 * stride, t20 + t22 + t2*(t52*p.d[15]));  // (5, 1)
-  store(A + 17 * stride, p.M3*(c_T2*(t53*k10 - t54*k10) + t2*(p.d[15]*(t54*k2 - k2*t53))) - k_KXZ*t10
-        - t16*k_KYZ);  // (5, 2)
-  store(Adqd + 0 * stride, -qd_1*t62 + t63*t65 + t72*qd_0);  // p_x
-  store(Adqd + 1 * stride, -t73*qd_1 + t63*t74 + (-t55*t2 + t70*c_T1)*qd_0);  // p_y
-  store(Adqd + 2 * stride, t77*qd_2*p.d[10] + t70*qd_1);  // p_z
+  store(A + 17 * stride, p.M3*(c_T2*(t53*k10 - t54*k10) + t2*(p.d[15]*(t54*k2 - k2*t53)))
+        - (k_KXZ*t10 + t16*k_KYZ));  // (5, 2)
+  store(Adqd + 0 * stride, t63*t65 - qd_1*t62 + t72*qd_0);  // p_x
+  store(Adqd + 1 * stride, t63*t74 - t73*qd_1 + (-t55*t2 + t70*c_T1)*qd_0);  // p_y
+  store(Adqd + 2 * stride, t77*(qd_2*p.d[10]) + t70*qd_1);  // p_z
   store(Adqd + 3 * stride, t101);  // L_x
   store(Adqd + 4 * stride, t103);  // L_y
-  store(Adqd + 5 * stride, qd_2*t105 + qd_1*(t98 + (t70*t52 + (-t7*t66 - t55*t12 + t73*c_T1 - t62*s_T1)*t2)*p.d[15]
-                                             + t99) + t106*qd_0);  // L_z
+  store(Adqd + 5 * stride, qd_2*t105 + (qd_1*(t98 + t99 + (t70*t52 + (t73*c_T1 - (t7*t66 + t55*t12) - t62*s_T1)*t2)*
+                                              p.d[15]) + t106*qd_0));  // L_z
 }
 }  // namespace block
 
@@ -1836,15 +1839,15 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t4 = -k_KXY*c_T3*s_T3;
   const Pack t5 = c_T3*p.M3;
   const Pack t6 = k4*t5;
-  const Pack t7 = p.d[4] + (-s_T2*((t2 + p.d[3])*s_T3 + k_JXY + k_KXY*(c_T3*c_T3)) + c_T2*(s_T3*t3 + t4 + t6))*c_T2
-      - (s_T2*(p.d[0] + t4 + t2*c_T3) - c_T2*(-k_JXY + c_T3*t3 + s_T3*p.d[2] + s_T3*s_T3*k_KXY))*s_T2;
+  const Pack t7 = p.d[4] - (s_T2*(p.d[0] + t4 + t2*c_T3) - c_T2*(s_T3*p.d[2] - k_JXY + s_T3*s_T3*k_KXY + c_T3*t3))*s_T2
+      + (-s_T2*((t2 + p.d[3])*s_T3 + (k_JXY + k_KXY*(c_T3*c_T3))) + c_T2*(s_T3*t3 + (t4 + t6)))*c_T2;
   const Pack t8 = 1.0/t7;
   const Pack t9 = (-c_T2*(t0 + t1) + (-s_T3*k_KYZ + c_T3*k_KXZ)*s_T2)*t8;
-  const Pack t10 = (s_T2*(-k_JXZ + k_KYZ*s_T3 - k_KXZ*c_T3) + c_T2*(-k_JYZ + t0 + t1))*t8;
+  const Pack t10 = (s_T2*(k_KYZ*s_T3 - k_JXZ - k_KXZ*c_T3) + c_T2*(t0 - k_JYZ + t1))*t8;
   const Pack t11 = t10*t7;
-  const Pack t12 = p.d[5] - t10*t11 + t6;
+  const Pack t12 = p.d[5] + t6 - t10*t11;
   const Pack t13 = 1.0/t12;
-  const Pack t14 = t13*(t9*t11 + t5*k7 + p.d[6]);
+  const Pack t14 = t13*(t9*t11 + (t5*k7 + p.d[6]));
   const Pack t15 = qd_2*k_f3;
   const Pack t16 = (c_T2*s_T3 + s_T2*c_T3)*qd_0;
   const Pack t17 = qd_1 + qd_2;
@@ -1856,30 +1859,31 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t23 = qd_1*t22;
   const Pack t24 = s_T2*qd_0;
   const Pack t25 = qd_1*t24;
-  const Pack t26 = -c_T3*t23 + t25*s_T3 + qd_2*t18;
-  const Pack t27 = c_T3*t25 + t16*qd_2 + s_T3*t23;
+  const Pack t26 = t25*s_T3 - c_T3*t23 + qd_2*t18;
+  const Pack t27 = c_T3*t25 + s_T3*t23 + t16*qd_2;
   const Pack t28 = -t17*k_KYZ - t16*k_KXY;
-  const Pack t29 = ((-t19*t18 + p.d[10]*(s_T2*c_T3*(t20 + c_T2*k_A2*t21)
+  const Pack t29 = ((-t19*t18 + p.d[10]*(s_T2*c_T3*(t20 + c_T2*(k_A2*t21))
                                          + (k_A2*(qd_1*qd_1 + c_T2*c_T2*t21) + c_T2*t20)*s_T3))
                     + (k_KXZ*t26 + k_KYZ*t27)) + t16*t28;
   const Pack t30 = -qd_1*k_JXZ;
   const Pack t31 = -(t30 + (-k_JXY*c_T2 - p.d[0]*s_T2)*qd_0);
-  const Pack t32 = -t16*k_KXZ + k_KYZ*t18 + t17*p.d[6];
-  const Pack t33 = t16*t32 + t19*t17 + p.d[10]*(-k_GRAVITY*c_T1 + qd_1*k13*t24) - k_KXY*t26;
+  const Pack t32 = t17*p.d[6] - t16*k_KXZ + k_KYZ*t18;
+  const Pack t33 = t16*t32 + t19*t17 + (p.d[10]*(-k_GRAVITY*c_T1 + qd_1*k13*t24) - k_KXY*t26);
   const Pack t34 = qd_1*p.d[8] + (-c_T2*k_JYZ - s_T2*k_JXZ)*qd_0;
-  const Pack t35 = t32*t18 - p.d[1]*t26 - t27*k_KXY + t17*t28;
+  const Pack t35 = t32*t18 + t17*t28 - (p.d[1]*t26 + t27*k_KXY);
   const Pack t36 = -k_JXY*t24;
   const Pack t37 = t36 - qd_1*k_JYZ;
-  const Pack t38 = c_T2*(p.d[3]*(t16*t17 + t27) + qd_1*(t31 + k_JXY*t22) + c_T3*t33 + t24*t34 + c_T1*p.d[13] + s_T3*t35)
-      + s_T2*(qd_1*(t37 + t36) + p.d[0]*t23 - t34*t22 - t33*s_T3 + c_T3*t35);
+  const Pack t38 = c_T2*(p.d[3]*(t16*t17 + t27) + (qd_1*(t31 + k_JXY*t22) + (t24*t34 + c_T1*p.d[13])) + c_T3*t33
+                         + s_T3*t35) + s_T2*(qd_1*(t37 + t36) + p.d[0]*t23 - t34*t22 - t33*s_T3 + c_T3*t35);
   const Pack t39 = k_f1*qd_0;
   const Pack t40 = tau_0 - (-t38 + select(-k14 + qd_0, t39 + k16, select(-k14 - qd_0, k17 + t39, k18*qd_0)));
-  const Pack t41 = -k_A2*(p.d[10]*s_T3*(t18*t18 + t17*t17) + t16*c_T3*t18*p.d[10])
-      + (c_T2*(t30 + t31) + s_T2*(t37 + qd_1*k_JYZ))*qd_0 + t29 + s_T2*t20*p.d[12]
-      + select(qd_1, k19 + qd_1*k_f2, select(-qd_1, k21 + qd_1*k22, 0.0));
-  const Pack t42 = -t10*t40 + tau_1 - t41;
-  const Pack t43 = 1.0/(-t9*t9*t7 - t12*t14*t14 + p.d[6])*(-(select(qd_2, k8 + t15, select(-qd_2, k10 + t15, 0.0))
-      + t29) - t14*t42 + tau_2 + t9*t40);
+  const Pack t41 = s_T2*p.d[12]*t20 + select(qd_1, k19 + qd_1*k_f2, select(-qd_1, k21 + qd_1*k22, 0.0))
+      - k_A2*(p.d[10]*s_T3*(t18*t18 + t17*t17) + t16*(c_T3*p.d[10])*t18)
+      + (c_T2*(t30 + t31) + s_T2*(t37 + qd_1*k_JYZ))*qd_0 + t29;
+  const Pack t42 = tau_1 - t41 - t10*t40;
+  const Pack t43 = 1.0/(p.d[6] - t9*t7*t9 - t12*t14*t14)*(tau_2
+                                                          - (select(qd_2, k8 + t15, select(-qd_2, k10 + t15, 0.0))
+      + t29) + t9*t40 - t14*t42);
   const Pack t44 = -t43*t14 + t13*t42;
   store(qdd + 0 * stride, t43*t9 + t8*t40 - t10*t44);  // T1
   store(qdd + 1 * stride, t44);  // T2
@@ -1966,8 +1970,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t2 = -k_KXY*c_T3*s_T3;
   const Pack t3 = c_T3*p.d[1] - k_KXY*s_T3;
   const Pack t4 = p.d[7]*c_T3;
-  const Pack t5 = -s_T2*(-c_T2*(-k_JXY + c_T3*t0 - t1*k2 + s_T3*s_T3*k_KXY) + s_T2*(p.d[0] + t2 + t3*c_T3)) + p.d[4]
-      + c_T2*(-s_T2*((t3 + p.d[3])*s_T3 + k_JXY + k_KXY*(c_T3*c_T3)) + c_T2*(s_T3*t0 + t4 + t2));
+  const Pack t5 = p.d[4] - s_T2*(-c_T2*(s_T3*s_T3*k_KXY - (k_JXY + t1*k2) + c_T3*t0) + s_T2*(p.d[0] + t2 + t3*c_T3))
+      + c_T2*(-s_T2*((t3 + p.d[3])*s_T3 + (k_JXY + k_KXY*(c_T3*c_T3))) + c_T2*(s_T3*t0 + (t4 + t2)));
   const Pack t6 = 1.0/t5;
   const Pack t7 = -k3 + qd_0;
   const Pack t8 = k_f1*qd_0;
@@ -1979,7 +1983,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t14 = t13*qd_2;
   const Pack t15 = c_T2*qd_0;
   const Pack t16 = qd_1*t15;
-  const Pack t17 = c_T3*t11 + t14 + s_T3*t16;
+  const Pack t17 = c_T3*t11 + s_T3*t16 + t14;
   const Pack t18 = qd_1 + qd_2;
   const Pack t19 = p.d[10]*t18;
   const Pack t20 = t13*t19;
@@ -1994,40 +1998,40 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t29 = c_T3*t15;
   const Pack t30 = t10*s_T3;
   const Pack t31 = -t29 + t30;
-  const Pack t32 = -t13*k_KXZ + k_KYZ*t31 + t18*p.d[6];
+  const Pack t32 = t18*p.d[6] - t13*k_KXZ + k_KYZ*t31;
   const Pack t33 = t13*t32;
   const Pack t34 = -k_KXY*t31;
   const Pack t35 = k_KXZ*t18;
-  const Pack t36 = t13*p.d[1] + t34 + t35;
+  const Pack t36 = t13*p.d[1] + t35 + t34;
   const Pack t37 = t33 + t18*t36;
   const Pack t38 = qd_2*t31;
-  const Pack t39 = t38 - c_T3*t16 + t11*s_T3;
-  const Pack t40 = t37 + p.d[10]*(t27 + k14*t11) - k_KXY*t39;
+  const Pack t39 = t38 + (t11*s_T3 - c_T3*t16);
+  const Pack t40 = t37 + (p.d[10]*(t27 + k14*t11) - k_KXY*t39);
   const Pack t41 = -t18*k_KYZ;
   const Pack t42 = -t13*k_KXY;
   const Pack t43 = t41 + t42;
   const Pack t44 = t32*t31 + t18*t43;
-  const Pack t45 = -t39*p.d[1] - t17*k_KXY + t44;
+  const Pack t45 = t44 - (t39*p.d[1] + t17*k_KXY);
   const Pack t46 = -k_JXY*t10;
   const Pack t47 = -qd_1*k_JYZ;
   const Pack t48 = t46 + t47;
   const Pack t49 = qd_1*t48;
-  const Pack t50 = c_T2*((t17*p.d[10] + t20)*k_A2 + t28 + c_T3*t40 + t45*s_T3 + qd_1*k_JXY*t15)
-      + s_T2*(p.d[0]*t16 - t22*t15 + c_T3*t45 - k_JXY*t11 + t49 - s_T3*t40);
+  const Pack t50 = c_T2*((t17*p.d[10] + t20)*k_A2 + (t28 + qd_1*k_JXY*t15) + c_T3*t40 + t45*s_T3)
+      + s_T2*(p.d[0]*t16 - k_JXY*t11 + t49 - t22*t15 + c_T3*t45 - s_T3*t40);
   const Pack t51 = -(select(t7, t8 + k5, select(t9, k6 + t8, k7*qd_0)) - t50) + tau_0;
   const Pack t52 = -k_KXZ*s_T3;
   const Pack t53 = -c_T3*k_KYZ;
-  const Pack t54 = (s_T2*(-k_JXZ + k_KYZ*s_T3 - k_KXZ*c_T3) + c_T2*(-k_JYZ + t52 + t53))*t6;
+  const Pack t54 = (s_T2*(k_KYZ*s_T3 - k_JXZ - k_KXZ*c_T3) + c_T2*(t52 - k_JYZ + t53))*t6;
   const Pack t55 = t5*t54;
   const Pack t56 = t4 + p.d[5] - t55*t54;
   const Pack t57 = 1.0/t56;
   const Pack t58 = (-c_T2*(t52 + t53) + (-s_T3*k_KYZ + c_T3*k_KXZ)*s_T2)*t6;
-  const Pack t59 = t57*(t55*t58 + c_T3*p.d[3] + p.d[6]);
+  const Pack t59 = t57*(t55*t58 + (c_T3*p.d[3] + p.d[6]));
   const Pack t60 = -k_GRAVITY*s_T1;
   const Pack t61 = s_T2*t60;
   const Pack t62 = c_T2*k_A2;
   const Pack t63 = qd_0*qd_0;
-  const Pack t64 = s_T2*t62*t63;
+  const Pack t64 = s_T2*t63*t62;
   const Pack t65 = c_T2*c_T2;
   const Pack t66 = c_T2*t60;
   const Pack t67 = k_A2*(qd_1*qd_1 + t65*t63) + t66;
@@ -2039,23 +2043,24 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t73 = qd_1*k_JYZ;
   const Pack t74 = s_T2*p.d[12];
   const Pack t75 = -qd_1;
-  const Pack t76 = t68 - (t69*s_T3 + t70*t71)*k_A2 + qd_0*(c_T2*(t24 + t72) + s_T2*(t48 + t73)) + t60*t74
-      + select(qd_1, k15 + qd_1*k_f2, select(t75, k17 + qd_1*k18, 0.0));
-  const Pack t77 = -t51*t54 - t76 + tau_1;
+  const Pack t76 = t68 + (qd_0*(c_T2*(t24 + t72) + s_T2*(t48 + t73))
+                          + (t60*t74 + select(qd_1, k15 + qd_1*k_f2, select(t75, k17 + qd_1*k18, 0.0)))
+                          - (t69*s_T3 + t70*t71)*k_A2);
+  const Pack t77 = tau_1 - t76 - t51*t54;
   const Pack t78 = qd_2*k_f3;
   const Pack t79 = -qd_2;
-  const Pack t80 = 1.0/(-t5*t58*t58 - t56*t59*t59 + p.d[6]);
-  const Pack t81 = (-t59*t77 - (t68 + select(qd_2, k19 + t78, select(t79, k21 + t78, 0.0))) + t51*t58 + tau_2)*t80;
+  const Pack t80 = 1.0/(p.d[6] - t5*t58*t58 - t56*t59*t59);
+  const Pack t81 = (tau_2 - (t68 + select(qd_2, k19 + t78, select(t79, k21 + t78, 0.0))) + t51*t58 - t59*t77)*t80;
   const Pack t82 = -t59*t81 + t57*t77;
-  const Pack t83 = t6*t51 - t82*t54 + t58*t81;
+  const Pack t83 = t6*t51 + t58*t81 - t82*t54;
   const Pack t84 = s_T2*s_T3;
   const Pack t85 = p.d[14]*s_T1;
   const Pack t86 = t84*t85 + c_T2*(-c_T3*t85 + s_T1*p.d[17]);
   const Pack t87 = t12*t27;
   const Pack t88 = -(t87*p.d[10] + t27*t74) - t86*t54;
-  const Pack t89 = (t86*t58 - t59*t88 + t87*p.d[11])*t80;
+  const Pack t89 = (t86*t58 + t87*p.d[11] - t59*t88)*t80;
   const Pack t90 = -t89*t59 + t57*t88;
-  const Pack t91 = (c_T3*((c_T2*t62 - s_T2*s_T2*k_A2)*t63 + t66) + t84*(k_GRAVITY*s_T1 - c_T2*k22*t63))*p.d[10];
+  const Pack t91 = (c_T3*((c_T2*t62 - s_T2*k_A2*s_T2)*t63 + t66) + t84*(k_GRAVITY*s_T1 - c_T2*(k22*t63)))*p.d[10];
   const Pack t92 = -t30 + t29;
   const Pack t93 = t42 + p.d[1]*t92;
   const Pack t94 = -k_KXY*t92;
@@ -2071,86 +2076,86 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t104 = t95 + (k_KYZ*t101 + k_KXZ*t103);
   const Pack t105 = k_KYZ*t13 - k_KXZ*t92;
   const Pack t106 = t13*t105 + (t18*t93 + t32*t92);
-  const Pack t107 = -k_KXY*t103 + t106 + (t96 + t16)*p.d[3];
+  const Pack t107 = t106 + (t96 + t16)*p.d[3] - k_KXY*t103;
   const Pack t108 = (-c_T2*k_JXZ + s_T2*k_JYZ)*qd_0;
   const Pack t109 = t11 - t99;
   const Pack t110 = t82 + t81;
   const Pack t111 = t109*s_T3;
   const Pack t112 = t38 - t97 + t111;
-  const Pack t113 = t37 + (k_A2*(t11 + t109) + t27)*p.d[10] + k_KYZ*t110 - k_KXY*t112;
+  const Pack t113 = t37 + k_KYZ*t110 + (k_A2*(t11 + t109) + t27)*p.d[10] - k_KXY*t112;
   const Pack t114 = t113*c_T3;
   const Pack t115 = c_T3*t109 + t102;
   const Pack t116 = -k_KXY*t115;
-  const Pack t117 = t116 + k_KXZ*t110 - p.d[1]*t112 + t44;
+  const Pack t117 = t116 + (k_KXZ*t110 + t44) - p.d[1]*t112;
   const Pack t118 = s_T3*t117;
   const Pack t119 = (t33 + t105*t31) + t18*t94;
-  const Pack t120 = -k_KXY*t101 - p.d[1]*t103 + t119;
-  const Pack t121 = -s_T3*t107 - t108*t15 - (t28 + t114 + t118 + t96*k_JXY + (t20 + p.d[10]*t115)*k_A2 + t82*k_JYZ)
-      + t23 + p.d[0]*t100 - k_JXY*t96 + c_T3*t120 + qd_1*t25;
+  const Pack t120 = t119 - k_KXY*t101 - p.d[1]*t103;
+  const Pack t121 = qd_1*t25 - t108*t15 + t23 + p.d[0]*t100 - k_JXY*t96 - s_T3*t107 + c_T3*t120
+      - (t28 + t82*k_JYZ + t96*k_JXY + (t20 + p.d[10]*t115)*k_A2 + t114 + t118);
   const Pack t122 = c_T3*t117 - t113*s_T3;
   const Pack t123 = qd_0*(s_T2*k_JXY - p.d[0]*c_T2);
   const Pack t124 = t19*t92;
-  const Pack t125 = c_T2*(c_T3*t107 + t122 - qd_1*t123 + k_JXZ*t82 + (t124 + p.d[10]*t101)*k_A2 + k_JXY*t100 + t108*t10
-                          + p.d[0]*t96 + t120*s_T3 + t49 - k_JXY*t109);
-  const Pack t126 = s_T2*t121 + t125;
+  const Pack t125 = c_T3*t107 + (t108*t10 - qd_1*t123 + t49 + k_JXZ*t82 + k_JXY*t100 + (p.d[0]*t96 - k_JXY*t109))
+      + (t124 + p.d[10]*t101)*k_A2 + t120*s_T3 + t122;
+  const Pack t126 = s_T2*t121 + c_T2*t125;
   const Pack t127 = t1*k23;
   const Pack t128 = t70*t127;
   const Pack t129 = (t13*t13 + t92*t31)*t71;
-  const Pack t130 = -t126*t54 - (-(t128 + t129)*k_A2 + qd_0*(c_T2*(t48 - t123) + s_T2*(t25 + t26)) + c_T2*t60*p.d[12]
-                                 + t96*k_JYZ - k_JXZ*t100 + t91 + t104);
-  const Pack t131 = (-(t91 + t104) - t130*t59 + t126*t58)*t80;
+  const Pack t130 = -t126*t54 - (c_T2*p.d[12]*t60 - (t128 + t129)*k_A2
+                                 + (qd_0*(c_T2*(t48 - t123) + s_T2*(t25 + t26)) + t91) + t96*k_JYZ - k_JXZ*t100 + t104);
+  const Pack t131 = (t126*t58 - (t91 + t104) - t130*t59)*t80;
   const Pack t132 = t130*t57 - t131*t59;
   const Pack t133 = t98 - t111;
-  const Pack t134 = -p.d[1]*t115 - k_KXY*t133 + t119;
+  const Pack t134 = t119 - p.d[1]*t115 - k_KXY*t133;
   const Pack t135 = t116 + t106;
-  const Pack t136 = s_T2*(-t118 - t114 + c_T3*t134 - t135*s_T3)
-      + c_T2*(s_T3*t134 + t122 + c_T3*t135 + (t124 + p.d[10]*t133)*k_A2);
+  const Pack t136 = s_T2*(c_T3*t134 - t114 - (t118 + t135*s_T3))
+      + c_T2*(s_T3*t134 + (c_T3*t135 + (t124 + p.d[10]*t133)*k_A2) + t122);
   const Pack t137 = (k_KXZ*t115 + t95) + k_KYZ*t133;
-  const Pack t138 = (-(t82*k_A2 + t61 + t64)*s_T3 + c_T3*t67)*p.d[10];
-  const Pack t139 = -t136*t54 - (-(c_T3*t69 + t1*(t110*k24 - t70*k24) + t128 + t129)*k_A2 + t137 + t138);
-  const Pack t140 = (t136*t58 - t139*t59 - (t137 + t138))*t80;
+  const Pack t138 = (-(t82*k_A2 + (t61 + t64))*s_T3 + c_T3*t67)*p.d[10];
+  const Pack t139 = -t136*t54 - (t138 - (c_T3*t69 + (t128 + t129) + t1*(t110*k24 - t70*k24))*k_A2 + t137);
+  const Pack t140 = (t136*t58 - (t137 + t138) - t139*t59)*t80;
   const Pack t141 = t139*t57 - t59*t140;
   const Pack t142 = t84 - c_T2*c_T3;
   const Pack t143 = k_KYZ*t142 - k_KXZ*t12;
   const Pack t144 = qd_1*s_T2;
   const Pack t145 = -k_KXY*t142 + p.d[1]*t12;
   const Pack t146 = c_T2*qd_1;
-  const Pack t147 = -t146*c_T3 + t144*s_T3 + qd_2*t142;
-  const Pack t148 = t13*t143 + t144*p.d[18] + t145*t18 - k_KXY*t147 + t32*t12;
+  const Pack t147 = t144*s_T3 - t146*c_T3 + qd_2*t142;
+  const Pack t148 = t13*t143 + t144*p.d[18] + (t145*t18 - k_KXY*t147) + t32*t12;
   const Pack t149 = -k_KXY*t12;
-  const Pack t150 = qd_2*t12 + t146*s_T3 + c_T3*t144;
-  const Pack t151 = t143*t31 + t149*t18 - p.d[1]*t147 - t150*k_KXY + t32*t142;
+  const Pack t150 = qd_2*t12 + (t146*s_T3 + c_T3*t144);
+  const Pack t151 = t143*t31 + t149*t18 - (p.d[1]*t147 + t150*k_KXY) + t32*t142;
   const Pack t152 = c_T2*k_JXY;
   const Pack t153 = -k_JXY*c_T2 - p.d[0]*s_T2;
-  const Pack t154 = s_T2*(-s_T3*t148 + c_T2*(-t21 - t22) + k25*t144 + p.d[0]*t146 + t151*c_T3)
+  const Pack t154 = s_T2*(c_T2*(-t21 - t22) + (k25*t144 + p.d[0]*t146) - s_T3*t148 + t151*c_T3)
       + c_T2*(qd_1*(t152 - t153) + s_T2*(t22 + t21) + p.d[3]*(t150 + t12*t18) + t151*s_T3 + c_T3*t148);
   const Pack t155 = -t154 + select(t7, k_f1, select(t9, k_f1, k7));
-  const Pack t156 = p.d[7]*(c_T2*s_T2*c_T3 + t65*s_T3)*qd_0 + ((-t142*t36 - t145*t31) + k_KXZ*t147);
+  const Pack t156 = p.d[7]*qd_0*(c_T2*s_T2*c_T3 + t65*s_T3) + ((-t142*t36 - t145*t31) + k_KXZ*t147);
   const Pack t157 = (t13*t149 + t12*t43) + k_KYZ*t150;
   const Pack t158 = t48 + t46;
-  const Pack t159 = -(t156 + t157 + s_T2*(t73 + t158) - k_A2*(t142*t127*t31 + (t12*t31 + t13*t142)*t71)
-                      + c_T2*(-t153*qd_0 + t24 + t72)) + t155*t54;
-  const Pack t160 = (-(t156 + t157) - t159*t59 - t58*t155)*t80;
+  const Pack t159 = -(t156 + (t157 + (s_T2*(t73 + t158) + c_T2*(t24 - t153*qd_0 + t72))
+                              - k_A2*(t142*t127*t31 + (t12*t31 + t13*t142)*t71))) + t155*t54;
+  const Pack t160 = -((t156 + t157) + t58*t155 + t159*t59)*t80;
   const Pack t161 = t159*t57 - t160*t59;
   const Pack t162 = c_T3*t10 + s_T3*t15;
   const Pack t163 = k_KYZ*t162;
-  const Pack t164 = (-t13*k_KYZ - k_KXZ*t31) + (qd_1*t1*k26 + k_KXZ*t31);
+  const Pack t164 = (-t13*k_KYZ - k_KXZ*t31) + (qd_1*k26*t1 + k_KXZ*t31);
   const Pack t165 = t13*p.d[6] + (t35 + t36);
   const Pack t166 = t34 + t10*p.d[18] + t165;
   const Pack t167 = (t41 + t43) + p.d[6]*t31;
   const Pack t168 = -p.d[1]*t31;
-  const Pack t169 = t167 + t168 - k_KXY*t162;
-  const Pack t170 = s_T2*(-s_T3*t166 + t158 + p.d[0]*t15 - p.d[8]*t15 + c_T3*t169 + t47)
-      + c_T2*(c_T3*t166 + k_JXZ*qd_1 + p.d[3]*(t13 + t162) + s_T3*t169 + (s_T2*p.d[8] + t152)*qd_0 + t72);
+  const Pack t169 = t167 + (t168 - k_KXY*t162);
+  const Pack t170 = s_T2*(t158 + (p.d[0]*t15 + t47 - p.d[8]*t15) + c_T3*t169 - s_T3*t166)
+      + c_T2*(c_T3*t166 + (k_JXZ*qd_1 + (s_T2*p.d[8] + t152)*qd_0 + t72 + p.d[3]*(t13 + t162) + s_T3*t169));
   const Pack t171 = t1*t18;
-  const Pack t172 = -t170*t54 - (select(qd_1, k_f2, select(t75, k18, 0.0)) + t163 - t171*k27 + t164);
-  const Pack t173 = (-(t163 + t164) - t59*t172 + t170*t58)*t80;
+  const Pack t172 = -t170*t54 - (select(qd_1, k_f2, select(t75, k18, 0.0)) - t171*k27 + t163 + t164);
+  const Pack t173 = (t170*t58 - (t163 + t164) - t59*t172)*t80;
   const Pack t174 = -t173*t59 + t57*t172;
   const Pack t175 = t34 + t165;
-  const Pack t176 = t167 + t42 + t168;
-  const Pack t177 = (t13*p.d[19] + c_T3*t175 + s_T3*t176)*c_T2 + s_T2*(c_T3*t176 - s_T3*t175);
+  const Pack t176 = t167 + (t42 + t168);
+  const Pack t177 = (t13*p.d[19] + s_T3*t176 + c_T3*t175)*c_T2 + s_T2*(c_T3*t176 - s_T3*t175);
   const Pack t178 = k27*t171 - t177*t54;
-  const Pack t179 = (-select(qd_2, k_f3, select(t79, k_f3, 0.0)) - t59*t178 + t177*t58)*t80;
+  const Pack t179 = (t177*t58 - select(qd_2, k_f3, select(t79, k_f3, 0.0)) - t59*t178)*t80;
   const Pack t180 = t57*t178 - t179*t59;
   const Pack t181 = (t58 + t59*t54)*t80;
   const Pack t182 = -t57*t54 - t181*t59;
@@ -2162,15 +2167,15 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(qdd + 2 * stride, t81);  // T3
   store(dqdd_dq + 0 * stride, t86*t6 + t89*t58 - t90*t54);  // (0, 0)
   store(dqdd_dq + 1 * stride, t58*t131 + t126*t6 - t132*t54);  // (0, 1)
-  store(dqdd_dq + 2 * stride, t58*t140 - t141*t54 + t136*t6);  // (0, 2)
+  store(dqdd_dq + 2 * stride, t58*t140 + t136*t6 - t141*t54);  // (0, 2)
   store(dqdd_dq + 3 * stride, t90);  // (1, 0)
   store(dqdd_dq + 4 * stride, t132);  // (1, 1)
   store(dqdd_dq + 5 * stride, t141);  // (1, 2)
   store(dqdd_dq + 6 * stride, t89);  // (2, 0)
   store(dqdd_dq + 7 * stride, t131);  // (2, 1)
   store(dqdd_dq + 8 * stride, t140);  // (2, 2)
-  store(dqdd_dqd + 0 * stride, -t6*t155 + t160*t58 - t161*t54);  // (0, 0)
-  store(dqdd_dqd + 1 * stride, t173*t58 - t174*t54 + t170*t6);  // (0, 1)
+  store(dqdd_dqd + 0 * stride, t160*t58 - t6*t155 - t161*t54);  // (0, 0)
+  store(dqdd_dqd + 1 * stride, t173*t58 + t170*t6 - t174*t54);  // (0, 1)
   store(dqdd_dqd + 2 * stride, t58*t179 + t177*t6 - t180*t54);  // (0, 2)
   store(dqdd_dqd + 3 * stride, t161);  // (1, 0)
   store(dqdd_dqd + 4 * stride, t174);  // (1, 1)
@@ -2178,7 +2183,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dqdd_dqd + 6 * stride, t160);  // (2, 0)
   store(dqdd_dqd + 7 * stride, t173);  // (2, 1)
   store(dqdd_dqd + 8 * stride, t179);  // (2, 2)
-  store(Minv + 0 * stride, t181*t58 - t182*t54 + t6);  // (0, 0)
+  store(Minv + 0 * stride, t181*t58 + t6 - t182*t54);  // (0, 0)
   store(Minv + 1 * stride, -t184*t54 - t183*t58);  // (0, 1)
   store(Minv + 2 * stride, t183*t54 + t58*t80);  // (0, 2)
   store(Minv + 3 * stride, t182);  // (1, 0)
@@ -2291,7 +2296,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t48 = t17 + t41;
   const Pack t49 = qd_0*qd_0;
   const Pack t50 = k_A2*(qd_1*qd_1 + c_T2*c_T2*t49) + t45;
-  const Pack t51 = k_A2*(c_T2*s_T2*t49 + qdd_1) + t44;
+  const Pack t51 = k_A2*(c_T2*t49*s_T2 + qdd_1) + t44;
   const Pack t52 = t50*s_T3 + t51*c_T3;
   const Pack t53 = -t51*s_T3 + c_T3*t50;
   const Pack t54 = -qd_1;
@@ -2454,13 +2459,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t20 = s_T2*t19;
   const Pack t21 = -c_T2*2.0;
   const Pack t22 = t18 - c_T2*(t20 + t9*t21);
-  const Pack t23 = c_T2*(-(-t13 + s_T2*t8) + t14) + s_T2*(c_T2*t12 + t11 + t10);
+  const Pack t23 = c_T2*(-(-t13 + s_T2*t8) + t14) + s_T2*(c_T2*t12 + t10 + t11);
   const Pack t24 = 0.5*qd_0;
   const Pack t25 = qd_r_0*0.5;
   const Pack t26 = 2.0*t9;
   const Pack t27 = t20 - c_T2*t26;
-  const Pack t28 = -c_T2*(t15*t21 + 4.0*s_T2*t9) + (s_T2*(-c_T3*c_T3*2.0 + s_T3*s_T3*2.0) - c_T2*4.0*t9)*s_T2;
-  const Pack t29 = s_T2*(c_T2*t16 + t27 - s_T2*t15) + c_T2*(t17 - (c_T2*t19 + s_T2*t26));
+  const Pack t28 = -c_T2*(t15*t21 + 4.0*s_T2*t9) + (s_T2*(-c_T3*2.0*c_T3 + s_T3*2.0*s_T3) - c_T2*4.0*t9)*s_T2;
+  const Pack t29 = s_T2*(c_T2*t16 - s_T2*t15 + t27) + c_T2*(t17 - (c_T2*t19 + s_T2*t26));
   const Pack t30 = s_T2*s_T3;
   const Pack t31 = c_T2*c_T3 - t30;
   const Pack t32 = 0.5*(t31*2.0);
@@ -2498,7 +2503,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t64 = qd_r_0*qd_0;
   const Pack t65 = k4*qd_2;
   const Pack t66 = -qd_1*0.5;
-  const Pack t67 = -(c_T2*c_T3*k_GRAVITY - t30*k_GRAVITY)*s_T1;
+  const Pack t67 = -(c_T2*k_GRAVITY*c_T3 - t30*k_GRAVITY)*s_T1;
   const Pack t68 = -qd_1;
   const Pack t69 = -t64*0.5;
   const Pack t70 = t7*k5;
@@ -2518,11 +2523,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 11 * stride, qdd_r_0*(-c_T2*t27 + t18) + (qd_r_2*t28 + qd_r_1*t29)*t24
         + t25*(qd_1*t29 + t28*qd_2));  // (0, 11)
   store(Y + 12 * stride, qd_r_2*(qd_2*t31 + qd_1*t32) + t35*t36 + (qd_1*t31 + t32*qd_2)*qd_r_1);  // (0, 12)
-  store(Y + 13 * stride, qd_r_1*(t38*qd_2 + qd_1*t37) + qd_r_2*(qd_1*t38 + qd_2*t37) + t31*t36);  // (0, 13)
+  store(Y + 13 * stride, qd_r_1*(t38*qd_2 + qd_1*t37) + t31*t36 + qd_r_2*(qd_1*t38 + qd_2*t37));  // (0, 13)
   store(Y + 14 * stride, 0.0);  // (0, 14)
-  store(Y + 15 * stride, (-c_T2*t43 - s_T2*t44)*qdd_r_0 + (qd_r_2*t50 + t51*qd_r_1)*t24 - (c_T2*t52 - t30*t0)
+  store(Y + 15 * stride, (-c_T2*t43 - s_T2*t44)*qdd_r_0 - (c_T2*t52 - t30*t0) + (qd_r_2*t50 + t51*qd_r_1)*t24
         + t25*(qd_2*t50 + qd_1*t51));  // (0, 15)
-  store(Y + 16 * stride, (qd_r_2*t53 + t56*qd_r_1)*t24 - (-t33*t0 - s_T2*t52) + (t49 - c_T2*t55)*qdd_r_0
+  store(Y + 16 * stride, (qd_r_2*t53 + t56*qd_r_1)*t24 + ((t49 - c_T2*t55)*qdd_r_0 - (-t33*t0 - s_T2*t52))
         + t25*(qd_1*t56 + qd_2*t53));  // (0, 16)
   store(Y + 17 * stride, select(t57, qd_0, 0.0));  // (0, 17)
   store(Y + 18 * stride, select(t57, 0.0, select(t58, qd_0, 0.0)));  // (0, 18)
@@ -2552,10 +2557,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 42 * stride, t60);  // (1, 12)
   store(Y + 43 * stride, t61);  // (1, 13)
   store(Y + 44 * stride, t36);  // (1, 14)
-  store(Y + 45 * stride, t62 - 0.5*(t63*t45 + t51*t64) + qd_r_2*(t65*s_T3 + t66*t45) + t47*qdd_r_2
-        + qdd_r_1*t41);  // (1, 15)
-  store(Y + 46 * stride, t67 - 0.5*(t63*t41 + t64*t56) - t39*qdd_r_2 - qdd_r_1*t45
-        + qd_r_2*(t66*t41 + c_T3*t65));  // (1, 16)
+  store(Y + 45 * stride, t62 + (t47*qdd_r_2 + qdd_r_1*t41) + qd_r_2*(t65*s_T3 + t66*t45)
+        - 0.5*(t63*t45 + t51*t64));  // (1, 15)
+  store(Y + 46 * stride, t67 - (t39*qdd_r_2 + qdd_r_1*t45) + qd_r_2*(t66*t41 + c_T3*t65)
+        - 0.5*(t63*t41 + t64*t56));  // (1, 16)
   store(Y + 47 * stride, 0.0);  // (1, 17)
   store(Y + 48 * stride, 0.0);  // (1, 18)
   store(Y + 49 * stride, 0.0);  // (1, 19)
@@ -2584,8 +2589,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 72 * stride, t60);  // (2, 12)
   store(Y + 73 * stride, t61);  // (2, 13)
   store(Y + 74 * stride, t36);  // (2, 14)
-  store(Y + 75 * stride, t62 + t47*qdd_r_1 + t69*t50 + s_T3*t70);  // (2, 15)
-  store(Y + 76 * stride, t67 + c_T3*t70 - t39*qdd_r_1 + t69*t53);  // (2, 16)
+  store(Y + 75 * stride, t62 + (t47*qdd_r_1 + s_T3*t70) + t69*t50);  // (2, 15)
+  store(Y + 76 * stride, t67 + (c_T3*t70 - t39*qdd_r_1) + t69*t53);  // (2, 16)
   store(Y + 77 * stride, 0.0);  // (2, 17)
   store(Y + 78 * stride, 0.0);  // (2, 18)
   store(Y + 79 * stride, 0.0);  // (2, 19)

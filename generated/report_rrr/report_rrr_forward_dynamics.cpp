@@ -57,15 +57,15 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t4 = -k_KXY*c_T3*s_T3;
   const double t5 = c_T3*p.M3;
   const double t6 = k4*t5;
-  const double t7 = p.d[4] + (-s_T2*((t2 + p.d[3])*s_T3 + k_JXY + k_KXY*(c_T3*c_T3)) + c_T2*(s_T3*t3 + t4 + t6))*c_T2
-      - (s_T2*(p.d[0] + t4 + t2*c_T3) - c_T2*(-k_JXY + c_T3*t3 + s_T3*p.d[2] + s_T3*s_T3*k_KXY))*s_T2;
+  const double t7 = p.d[4] - (s_T2*(p.d[0] + t4 + t2*c_T3) - c_T2*(s_T3*p.d[2] - k_JXY + s_T3*s_T3*k_KXY + c_T3*t3))*
+      s_T2 + (-s_T2*((t2 + p.d[3])*s_T3 + (k_JXY + k_KXY*(c_T3*c_T3))) + c_T2*(s_T3*t3 + (t4 + t6)))*c_T2;
   const double t8 = 1.0/t7;
   const double t9 = (-c_T2*(t0 + t1) + (-s_T3*k_KYZ + c_T3*k_KXZ)*s_T2)*t8;
-  const double t10 = (s_T2*(-k_JXZ + k_KYZ*s_T3 - k_KXZ*c_T3) + c_T2*(-k_JYZ + t0 + t1))*t8;
+  const double t10 = (s_T2*(k_KYZ*s_T3 - k_JXZ - k_KXZ*c_T3) + c_T2*(t0 - k_JYZ + t1))*t8;
   const double t11 = t10*t7;
-  const double t12 = p.d[5] - t10*t11 + t6;
+  const double t12 = p.d[5] + t6 - t10*t11;
   const double t13 = 1.0/t12;
-  const double t14 = t13*(t9*t11 + t5*k7 + p.d[6]);
+  const double t14 = t13*(t9*t11 + (t5*k7 + p.d[6]));
   const double t15 = qd[2]*k_f3;
   const double t16 = (c_T2*s_T3 + s_T2*c_T3)*qd[0];
   const double t17 = qd[1] + qd[2];
@@ -77,30 +77,31 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t23 = qd[1]*t22;
   const double t24 = s_T2*qd[0];
   const double t25 = qd[1]*t24;
-  const double t26 = -c_T3*t23 + t25*s_T3 + qd[2]*t18;
-  const double t27 = c_T3*t25 + t16*qd[2] + s_T3*t23;
+  const double t26 = t25*s_T3 - c_T3*t23 + qd[2]*t18;
+  const double t27 = c_T3*t25 + s_T3*t23 + t16*qd[2];
   const double t28 = -t17*k_KYZ - t16*k_KXY;
-  const double t29 = ((-t19*t18 + p.d[10]*(s_T2*c_T3*(t20 + c_T2*k_A2*t21)
+  const double t29 = ((-t19*t18 + p.d[10]*(s_T2*c_T3*(t20 + c_T2*(k_A2*t21))
                                            + (k_A2*(qd[1]*qd[1] + c_T2*c_T2*t21) + c_T2*t20)*s_T3))
                       + (k_KXZ*t26 + k_KYZ*t27)) + t16*t28;
   const double t30 = -qd[1]*k_JXZ;
   const double t31 = -(t30 + (-k_JXY*c_T2 - p.d[0]*s_T2)*qd[0]);
-  const double t32 = -t16*k_KXZ + k_KYZ*t18 + t17*p.d[6];
-  const double t33 = t16*t32 + t19*t17 + p.d[10]*(-k_GRAVITY*c_T1 + qd[1]*k13*t24) - k_KXY*t26;
+  const double t32 = t17*p.d[6] - t16*k_KXZ + k_KYZ*t18;
+  const double t33 = t16*t32 + t19*t17 + (p.d[10]*(-k_GRAVITY*c_T1 + qd[1]*k13*t24) - k_KXY*t26);
   const double t34 = qd[1]*p.d[8] + (-c_T2*k_JYZ - s_T2*k_JXZ)*qd[0];
-  const double t35 = t32*t18 - p.d[1]*t26 - t27*k_KXY + t17*t28;
+  const double t35 = t32*t18 + t17*t28 - (p.d[1]*t26 + t27*k_KXY);
   const double t36 = -k_JXY*t24;
   const double t37 = t36 - qd[1]*k_JYZ;
-  const double t38 = c_T2*(p.d[3]*(t16*t17 + t27) + qd[1]*(t31 + k_JXY*t22) + c_T3*t33 + t24*t34 + c_T1*p.d[13]
+  const double t38 = c_T2*(p.d[3]*(t16*t17 + t27) + (qd[1]*(t31 + k_JXY*t22) + (t24*t34 + c_T1*p.d[13])) + c_T3*t33
                            + s_T3*t35) + s_T2*(qd[1]*(t37 + t36) + p.d[0]*t23 - t34*t22 - t33*s_T3 + c_T3*t35);
   const double t39 = k_f1*qd[0];
   const double t40 = tau[0] - (-t38 + (-k14 + qd[0] > 0.0 ? t39 + k16 : (-k14 - qd[0] > 0.0 ? k17 + t39 : k18*qd[0])));
-  const double t41 = -k_A2*(p.d[10]*s_T3*(t18*t18 + t17*t17) + t16*c_T3*t18*p.d[10])
-      + (c_T2*(t30 + t31) + s_T2*(t37 + qd[1]*k_JYZ))*qd[0] + t29 + s_T2*t20*p.d[12]
-      + (qd[1] > 0.0 ? k19 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k21 + qd[1]*k22 : 0.0));
-  const double t42 = -t10*t40 + tau[1] - t41;
-  const double t43 = 1.0/(-t9*t9*t7 - t12*t14*t14 + p.d[6])*
-      (-((qd[2] > 0.0 ? k8 + t15 : (-qd[2] > 0.0 ? k10 + t15 : 0.0)) + t29) - t14*t42 + tau[2] + t9*t40);
+  const double t41 = s_T2*p.d[12]*t20 + (qd[1] > 0.0 ? k19 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k21 + qd[1]*k22 : 0.0))
+      - k_A2*(p.d[10]*s_T3*(t18*t18 + t17*t17) + t16*(c_T3*p.d[10])*t18)
+      + (c_T2*(t30 + t31) + s_T2*(t37 + qd[1]*k_JYZ))*qd[0] + t29;
+  const double t42 = tau[1] - t41 - t10*t40;
+  const double t43 = 1.0/(p.d[6] - t9*t7*t9 - t12*t14*t14)*(tau[2]
+                                                            - ((qd[2] > 0.0 ? k8 + t15 : (-qd[2] > 0.0 ? k10 + t15
+      : 0.0)) + t29) + t9*t40 - t14*t42);
   const double t44 = -t43*t14 + t13*t42;
   qdd[0] = t43*t9 + t8*t40 - t10*t44;  // T1
   qdd[1] = t44;  // T2
@@ -166,8 +167,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t2 = -k_KXY*c_T3*s_T3;
   const double t3 = c_T3*p.d[1] - k_KXY*s_T3;
   const double t4 = p.d[7]*c_T3;
-  const double t5 = -s_T2*(-c_T2*(-k_JXY + c_T3*t0 - t1*k2 + s_T3*s_T3*k_KXY) + s_T2*(p.d[0] + t2 + t3*c_T3)) + p.d[4]
-      + c_T2*(-s_T2*((t3 + p.d[3])*s_T3 + k_JXY + k_KXY*(c_T3*c_T3)) + c_T2*(s_T3*t0 + t4 + t2));
+  const double t5 = p.d[4] - s_T2*(-c_T2*(s_T3*s_T3*k_KXY - (k_JXY + t1*k2) + c_T3*t0) + s_T2*(p.d[0] + t2 + t3*c_T3))
+      + c_T2*(-s_T2*((t3 + p.d[3])*s_T3 + (k_JXY + k_KXY*(c_T3*c_T3))) + c_T2*(s_T3*t0 + (t4 + t2)));
   const double t6 = 1.0/t5;
   const double t7 = -k3 + qd[0];
   const double t8 = k_f1*qd[0];
@@ -179,7 +180,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t14 = t13*qd[2];
   const double t15 = c_T2*qd[0];
   const double t16 = qd[1]*t15;
-  const double t17 = c_T3*t11 + t14 + s_T3*t16;
+  const double t17 = c_T3*t11 + s_T3*t16 + t14;
   const double t18 = qd[1] + qd[2];
   const double t19 = p.d[10]*t18;
   const double t20 = t13*t19;
@@ -194,40 +195,40 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t29 = c_T3*t15;
   const double t30 = t10*s_T3;
   const double t31 = -t29 + t30;
-  const double t32 = -t13*k_KXZ + k_KYZ*t31 + t18*p.d[6];
+  const double t32 = t18*p.d[6] - t13*k_KXZ + k_KYZ*t31;
   const double t33 = t13*t32;
   const double t34 = -k_KXY*t31;
   const double t35 = k_KXZ*t18;
-  const double t36 = t13*p.d[1] + t34 + t35;
+  const double t36 = t13*p.d[1] + t35 + t34;
   const double t37 = t33 + t18*t36;
   const double t38 = qd[2]*t31;
-  const double t39 = t38 - c_T3*t16 + t11*s_T3;
-  const double t40 = t37 + p.d[10]*(t27 + k14*t11) - k_KXY*t39;
+  const double t39 = t38 + (t11*s_T3 - c_T3*t16);
+  const double t40 = t37 + (p.d[10]*(t27 + k14*t11) - k_KXY*t39);
   const double t41 = -t18*k_KYZ;
   const double t42 = -t13*k_KXY;
   const double t43 = t41 + t42;
   const double t44 = t32*t31 + t18*t43;
-  const double t45 = -t39*p.d[1] - t17*k_KXY + t44;
+  const double t45 = t44 - (t39*p.d[1] + t17*k_KXY);
   const double t46 = -k_JXY*t10;
   const double t47 = -qd[1]*k_JYZ;
   const double t48 = t46 + t47;
   const double t49 = qd[1]*t48;
-  const double t50 = c_T2*((t17*p.d[10] + t20)*k_A2 + t28 + c_T3*t40 + t45*s_T3 + qd[1]*k_JXY*t15)
-      + s_T2*(p.d[0]*t16 - t22*t15 + c_T3*t45 - k_JXY*t11 + t49 - s_T3*t40);
+  const double t50 = c_T2*((t17*p.d[10] + t20)*k_A2 + (t28 + qd[1]*k_JXY*t15) + c_T3*t40 + t45*s_T3)
+      + s_T2*(p.d[0]*t16 - k_JXY*t11 + t49 - t22*t15 + c_T3*t45 - s_T3*t40);
   const double t51 = -((t7 > 0.0 ? t8 + k5 : (t9 > 0.0 ? k6 + t8 : k7*qd[0])) - t50) + tau[0];
   const double t52 = -k_KXZ*s_T3;
   const double t53 = -c_T3*k_KYZ;
-  const double t54 = (s_T2*(-k_JXZ + k_KYZ*s_T3 - k_KXZ*c_T3) + c_T2*(-k_JYZ + t52 + t53))*t6;
+  const double t54 = (s_T2*(k_KYZ*s_T3 - k_JXZ - k_KXZ*c_T3) + c_T2*(t52 - k_JYZ + t53))*t6;
   const double t55 = t5*t54;
   const double t56 = t4 + p.d[5] - t55*t54;
   const double t57 = 1.0/t56;
   const double t58 = (-c_T2*(t52 + t53) + (-s_T3*k_KYZ + c_T3*k_KXZ)*s_T2)*t6;
-  const double t59 = t57*(t55*t58 + c_T3*p.d[3] + p.d[6]);
+  const double t59 = t57*(t55*t58 + (c_T3*p.d[3] + p.d[6]));
   const double t60 = -k_GRAVITY*s_T1;
   const double t61 = s_T2*t60;
   const double t62 = c_T2*k_A2;
   const double t63 = qd[0]*qd[0];
-  const double t64 = s_T2*t62*t63;
+  const double t64 = s_T2*t63*t62;
   const double t65 = c_T2*c_T2;
   const double t66 = c_T2*t60;
   const double t67 = k_A2*(qd[1]*qd[1] + t65*t63) + t66;
@@ -239,24 +240,25 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t73 = qd[1]*k_JYZ;
   const double t74 = s_T2*p.d[12];
   const double t75 = -qd[1];
-  const double t76 = t68 - (t69*s_T3 + t70*t71)*k_A2 + qd[0]*(c_T2*(t24 + t72) + s_T2*(t48 + t73)) + t60*t74
-      + (qd[1] > 0.0 ? k15 + qd[1]*k_f2 : (t75 > 0.0 ? k17 + qd[1]*k18 : 0.0));
-  const double t77 = -t51*t54 - t76 + tau[1];
+  const double t76 = t68 + (qd[0]*(c_T2*(t24 + t72) + s_T2*(t48 + t73))
+                            + (t60*t74 + (qd[1] > 0.0 ? k15 + qd[1]*k_f2 : (t75 > 0.0 ? k17 + qd[1]*k18 : 0.0)))
+                            - (t69*s_T3 + t70*t71)*k_A2);
+  const double t77 = tau[1] - t76 - t51*t54;
   const double t78 = qd[2]*k_f3;
   const double t79 = -qd[2];
-  const double t80 = 1.0/(-t5*t58*t58 - t56*t59*t59 + p.d[6]);
-  const double t81 = (-t59*t77 - (t68 + (qd[2] > 0.0 ? k19 + t78 : (t79 > 0.0 ? k21 + t78 : 0.0))) + t51*t58 + tau[2])*
+  const double t80 = 1.0/(p.d[6] - t5*t58*t58 - t56*t59*t59);
+  const double t81 = (tau[2] - (t68 + (qd[2] > 0.0 ? k19 + t78 : (t79 > 0.0 ? k21 + t78 : 0.0))) + t51*t58 - t59*t77)*
       t80;
   const double t82 = -t59*t81 + t57*t77;
-  const double t83 = t6*t51 - t82*t54 + t58*t81;
+  const double t83 = t6*t51 + t58*t81 - t82*t54;
   const double t84 = s_T2*s_T3;
   const double t85 = p.d[14]*s_T1;
   const double t86 = t84*t85 + c_T2*(-c_T3*t85 + s_T1*p.d[17]);
   const double t87 = t12*t27;
   const double t88 = -(t87*p.d[10] + t27*t74) - t86*t54;
-  const double t89 = (t86*t58 - t59*t88 + t87*p.d[11])*t80;
+  const double t89 = (t86*t58 + t87*p.d[11] - t59*t88)*t80;
   const double t90 = -t89*t59 + t57*t88;
-  const double t91 = (c_T3*((c_T2*t62 - s_T2*s_T2*k_A2)*t63 + t66) + t84*(k_GRAVITY*s_T1 - c_T2*k22*t63))*p.d[10];
+  const double t91 = (c_T3*((c_T2*t62 - s_T2*k_A2*s_T2)*t63 + t66) + t84*(k_GRAVITY*s_T1 - c_T2*(k22*t63)))*p.d[10];
   const double t92 = -t30 + t29;
   const double t93 = t42 + p.d[1]*t92;
   const double t94 = -k_KXY*t92;
@@ -272,86 +274,87 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t104 = t95 + (k_KYZ*t101 + k_KXZ*t103);
   const double t105 = k_KYZ*t13 - k_KXZ*t92;
   const double t106 = t13*t105 + (t18*t93 + t32*t92);
-  const double t107 = -k_KXY*t103 + t106 + (t96 + t16)*p.d[3];
+  const double t107 = t106 + (t96 + t16)*p.d[3] - k_KXY*t103;
   const double t108 = (-c_T2*k_JXZ + s_T2*k_JYZ)*qd[0];
   const double t109 = t11 - t99;
   const double t110 = t82 + t81;
   const double t111 = t109*s_T3;
   const double t112 = t38 - t97 + t111;
-  const double t113 = t37 + (k_A2*(t11 + t109) + t27)*p.d[10] + k_KYZ*t110 - k_KXY*t112;
+  const double t113 = t37 + k_KYZ*t110 + (k_A2*(t11 + t109) + t27)*p.d[10] - k_KXY*t112;
   const double t114 = t113*c_T3;
   const double t115 = c_T3*t109 + t102;
   const double t116 = -k_KXY*t115;
-  const double t117 = t116 + k_KXZ*t110 - p.d[1]*t112 + t44;
+  const double t117 = t116 + (k_KXZ*t110 + t44) - p.d[1]*t112;
   const double t118 = s_T3*t117;
   const double t119 = (t33 + t105*t31) + t18*t94;
-  const double t120 = -k_KXY*t101 - p.d[1]*t103 + t119;
-  const double t121 = -s_T3*t107 - t108*t15 - (t28 + t114 + t118 + t96*k_JXY + (t20 + p.d[10]*t115)*k_A2 + t82*k_JYZ)
-      + t23 + p.d[0]*t100 - k_JXY*t96 + c_T3*t120 + qd[1]*t25;
+  const double t120 = t119 - k_KXY*t101 - p.d[1]*t103;
+  const double t121 = qd[1]*t25 - t108*t15 + t23 + p.d[0]*t100 - k_JXY*t96 - s_T3*t107 + c_T3*t120
+      - (t28 + t82*k_JYZ + t96*k_JXY + (t20 + p.d[10]*t115)*k_A2 + t114 + t118);
   const double t122 = c_T3*t117 - t113*s_T3;
   const double t123 = qd[0]*(s_T2*k_JXY - p.d[0]*c_T2);
   const double t124 = t19*t92;
-  const double t125 = c_T2*(c_T3*t107 + t122 - qd[1]*t123 + k_JXZ*t82 + (t124 + p.d[10]*t101)*k_A2 + k_JXY*t100
-                            + t108*t10 + p.d[0]*t96 + t120*s_T3 + t49 - k_JXY*t109);
-  const double t126 = s_T2*t121 + t125;
+  const double t125 = c_T3*t107 + (t108*t10 - qd[1]*t123 + t49 + k_JXZ*t82 + k_JXY*t100 + (p.d[0]*t96 - k_JXY*t109))
+      + (t124 + p.d[10]*t101)*k_A2 + t120*s_T3 + t122;
+  const double t126 = s_T2*t121 + c_T2*t125;
   const double t127 = t1*k23;
   const double t128 = t70*t127;
   const double t129 = (t13*t13 + t92*t31)*t71;
-  const double t130 = -t126*t54 - (-(t128 + t129)*k_A2 + qd[0]*(c_T2*(t48 - t123) + s_T2*(t25 + t26)) + c_T2*t60*p.d[12]
-                                   + t96*k_JYZ - k_JXZ*t100 + t91 + t104);
-  const double t131 = (-(t91 + t104) - t130*t59 + t126*t58)*t80;
+  const double t130 = -t126*t54 - (c_T2*p.d[12]*t60 - (t128 + t129)*k_A2
+                                   + (qd[0]*(c_T2*(t48 - t123) + s_T2*(t25 + t26)) + t91) + t96*k_JYZ - k_JXZ*t100
+                                   + t104);
+  const double t131 = (t126*t58 - (t91 + t104) - t130*t59)*t80;
   const double t132 = t130*t57 - t131*t59;
   const double t133 = t98 - t111;
-  const double t134 = -p.d[1]*t115 - k_KXY*t133 + t119;
+  const double t134 = t119 - p.d[1]*t115 - k_KXY*t133;
   const double t135 = t116 + t106;
-  const double t136 = s_T2*(-t118 - t114 + c_T3*t134 - t135*s_T3)
-      + c_T2*(s_T3*t134 + t122 + c_T3*t135 + (t124 + p.d[10]*t133)*k_A2);
+  const double t136 = s_T2*(c_T3*t134 - t114 - (t118 + t135*s_T3))
+      + c_T2*(s_T3*t134 + (c_T3*t135 + (t124 + p.d[10]*t133)*k_A2) + t122);
   const double t137 = (k_KXZ*t115 + t95) + k_KYZ*t133;
-  const double t138 = (-(t82*k_A2 + t61 + t64)*s_T3 + c_T3*t67)*p.d[10];
-  const double t139 = -t136*t54 - (-(c_T3*t69 + t1*(t110*k24 - t70*k24) + t128 + t129)*k_A2 + t137 + t138);
-  const double t140 = (t136*t58 - t139*t59 - (t137 + t138))*t80;
+  const double t138 = (-(t82*k_A2 + (t61 + t64))*s_T3 + c_T3*t67)*p.d[10];
+  const double t139 = -t136*t54 - (t138 - (c_T3*t69 + (t128 + t129) + t1*(t110*k24 - t70*k24))*k_A2 + t137);
+  const double t140 = (t136*t58 - (t137 + t138) - t139*t59)*t80;
   const double t141 = t139*t57 - t59*t140;
   const double t142 = t84 - c_T2*c_T3;
   const double t143 = k_KYZ*t142 - k_KXZ*t12;
   const double t144 = qd[1]*s_T2;
   const double t145 = -k_KXY*t142 + p.d[1]*t12;
   const double t146 = c_T2*qd[1];
-  const double t147 = -t146*c_T3 + t144*s_T3 + qd[2]*t142;
-  const double t148 = t13*t143 + t144*p.d[18] + t145*t18 - k_KXY*t147 + t32*t12;
+  const double t147 = t144*s_T3 - t146*c_T3 + qd[2]*t142;
+  const double t148 = t13*t143 + t144*p.d[18] + (t145*t18 - k_KXY*t147) + t32*t12;
   const double t149 = -k_KXY*t12;
-  const double t150 = qd[2]*t12 + t146*s_T3 + c_T3*t144;
-  const double t151 = t143*t31 + t149*t18 - p.d[1]*t147 - t150*k_KXY + t32*t142;
+  const double t150 = qd[2]*t12 + (t146*s_T3 + c_T3*t144);
+  const double t151 = t143*t31 + t149*t18 - (p.d[1]*t147 + t150*k_KXY) + t32*t142;
   const double t152 = c_T2*k_JXY;
   const double t153 = -k_JXY*c_T2 - p.d[0]*s_T2;
-  const double t154 = s_T2*(-s_T3*t148 + c_T2*(-t21 - t22) + k25*t144 + p.d[0]*t146 + t151*c_T3)
+  const double t154 = s_T2*(c_T2*(-t21 - t22) + (k25*t144 + p.d[0]*t146) - s_T3*t148 + t151*c_T3)
       + c_T2*(qd[1]*(t152 - t153) + s_T2*(t22 + t21) + p.d[3]*(t150 + t12*t18) + t151*s_T3 + c_T3*t148);
   const double t155 = -t154 + (t7 > 0.0 ? k_f1 : (t9 > 0.0 ? k_f1 : k7));
-  const double t156 = p.d[7]*(c_T2*s_T2*c_T3 + t65*s_T3)*qd[0] + ((-t142*t36 - t145*t31) + k_KXZ*t147);
+  const double t156 = p.d[7]*qd[0]*(c_T2*s_T2*c_T3 + t65*s_T3) + ((-t142*t36 - t145*t31) + k_KXZ*t147);
   const double t157 = (t13*t149 + t12*t43) + k_KYZ*t150;
   const double t158 = t48 + t46;
-  const double t159 = -(t156 + t157 + s_T2*(t73 + t158) - k_A2*(t142*t127*t31 + (t12*t31 + t13*t142)*t71)
-                        + c_T2*(-t153*qd[0] + t24 + t72)) + t155*t54;
-  const double t160 = (-(t156 + t157) - t159*t59 - t58*t155)*t80;
+  const double t159 = -(t156 + (t157 + (s_T2*(t73 + t158) + c_T2*(t24 - t153*qd[0] + t72))
+                                - k_A2*(t142*t127*t31 + (t12*t31 + t13*t142)*t71))) + t155*t54;
+  const double t160 = -((t156 + t157) + t58*t155 + t159*t59)*t80;
   const double t161 = t159*t57 - t160*t59;
   const double t162 = c_T3*t10 + s_T3*t15;
   const double t163 = k_KYZ*t162;
-  const double t164 = (-t13*k_KYZ - k_KXZ*t31) + (qd[1]*t1*k26 + k_KXZ*t31);
+  const double t164 = (-t13*k_KYZ - k_KXZ*t31) + (qd[1]*k26*t1 + k_KXZ*t31);
   const double t165 = t13*p.d[6] + (t35 + t36);
   const double t166 = t34 + t10*p.d[18] + t165;
   const double t167 = (t41 + t43) + p.d[6]*t31;
   const double t168 = -p.d[1]*t31;
-  const double t169 = t167 + t168 - k_KXY*t162;
-  const double t170 = s_T2*(-s_T3*t166 + t158 + p.d[0]*t15 - p.d[8]*t15 + c_T3*t169 + t47)
-      + c_T2*(c_T3*t166 + k_JXZ*qd[1] + p.d[3]*(t13 + t162) + s_T3*t169 + (s_T2*p.d[8] + t152)*qd[0] + t72);
+  const double t169 = t167 + (t168 - k_KXY*t162);
+  const double t170 = s_T2*(t158 + (p.d[0]*t15 + t47 - p.d[8]*t15) + c_T3*t169 - s_T3*t166)
+      + c_T2*(c_T3*t166 + (k_JXZ*qd[1] + (s_T2*p.d[8] + t152)*qd[0] + t72 + p.d[3]*(t13 + t162) + s_T3*t169));
   const double t171 = t1*t18;
-  const double t172 = -t170*t54 - ((qd[1] > 0.0 ? k_f2 : (t75 > 0.0 ? k18 : 0.0)) + t163 - t171*k27 + t164);
-  const double t173 = (-(t163 + t164) - t59*t172 + t170*t58)*t80;
+  const double t172 = -t170*t54 - ((qd[1] > 0.0 ? k_f2 : (t75 > 0.0 ? k18 : 0.0)) - t171*k27 + t163 + t164);
+  const double t173 = (t170*t58 - (t163 + t164) - t59*t172)*t80;
   const double t174 = -t173*t59 + t57*t172;
   const double t175 = t34 + t165;
-  const double t176 = t167 + t42 + t168;
-  const double t177 = (t13*p.d[19] + c_T3*t175 + s_T3*t176)*c_T2 + s_T2*(c_T3*t176 - s_T3*t175);
+  const double t176 = t167 + (t42 + t168);
+  const double t177 = (t13*p.d[19] + s_T3*t176 + c_T3*t175)*c_T2 + s_T2*(c_T3*t176 - s_T3*t175);
   const double t178 = k27*t171 - t177*t54;
-  const double t179 = (-(qd[2] > 0.0 ? k_f3 : (t79 > 0.0 ? k_f3 : 0.0)) - t59*t178 + t177*t58)*t80;
+  const double t179 = (t177*t58 - (qd[2] > 0.0 ? k_f3 : (t79 > 0.0 ? k_f3 : 0.0)) - t59*t178)*t80;
   const double t180 = t57*t178 - t179*t59;
   const double t181 = (t58 + t59*t54)*t80;
   const double t182 = -t57*t54 - t181*t59;
@@ -363,15 +366,15 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   qdd[2] = t81;  // T3
   dqdd_dq[0] = t86*t6 + t89*t58 - t90*t54;  // (0, 0)
   dqdd_dq[1] = t58*t131 + t126*t6 - t132*t54;  // (0, 1)
-  dqdd_dq[2] = t58*t140 - t141*t54 + t136*t6;  // (0, 2)
+  dqdd_dq[2] = t58*t140 + t136*t6 - t141*t54;  // (0, 2)
   dqdd_dq[3] = t90;  // (1, 0)
   dqdd_dq[4] = t132;  // (1, 1)
   dqdd_dq[5] = t141;  // (1, 2)
   dqdd_dq[6] = t89;  // (2, 0)
   dqdd_dq[7] = t131;  // (2, 1)
   dqdd_dq[8] = t140;  // (2, 2)
-  dqdd_dqd[0] = -t6*t155 + t160*t58 - t161*t54;  // (0, 0)
-  dqdd_dqd[1] = t173*t58 - t174*t54 + t170*t6;  // (0, 1)
+  dqdd_dqd[0] = t160*t58 - t6*t155 - t161*t54;  // (0, 0)
+  dqdd_dqd[1] = t173*t58 + t170*t6 - t174*t54;  // (0, 1)
   dqdd_dqd[2] = t58*t179 + t177*t6 - t180*t54;  // (0, 2)
   dqdd_dqd[3] = t161;  // (1, 0)
   dqdd_dqd[4] = t174;  // (1, 1)
@@ -379,7 +382,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   dqdd_dqd[6] = t160;  // (2, 0)
   dqdd_dqd[7] = t173;  // (2, 1)
   dqdd_dqd[8] = t179;  // (2, 2)
-  Minv[0] = t181*t58 - t182*t54 + t6;  // (0, 0)
+  Minv[0] = t181*t58 + t6 - t182*t54;  // (0, 0)
   Minv[1] = -t184*t54 - t183*t58;  // (0, 1)
   Minv[2] = t183*t54 + t58*t80;  // (0, 2)
   Minv[3] = t182;  // (1, 0)

@@ -58,27 +58,27 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t8 = t5*s_T3 - c_T3*t6 + qd[2]*t7;
   const double t9 = (c_T2*s_T3 + s_T2*c_T3)*qd[0];
   const double t10 = qd[1] + qd[2];
-  const double t11 = -t9*k_KXZ + k_KYZ*t7 + t10*p.d[6];
+  const double t11 = t10*p.d[6] - t9*k_KXZ + k_KYZ*t7;
   const double t12 = s_T3*t6 + t9*qd[2] + c_T3*t5;
   const double t13 = qdd[1] + qdd[2];
   const double t14 = -t10*k_KYZ - t9*k_KXY;
-  const double t15 = -t8*p.d[1] + t11*t7 - k_KXY*t12 + k_KXZ*t13 + t10*t14;
+  const double t15 = t11*t7 - t8*p.d[1] + (k_KXZ*t13 + t10*t14 - k_KXY*t12);
   const double t16 = t9*p.d[1] + k_KXZ*t10 - k_KXY*t7;
-  const double t17 = t9*t11 + t16*t10 - t8*k_KXY + (k_A2*(t4 + t5) - k_GRAVITY*c_T1)*p.d[10] + k_KYZ*t13;
+  const double t17 = t9*t11 + k_KYZ*t13 + (k_A2*(t4 + t5) - k_GRAVITY*c_T1)*p.d[10] + (t16*t10 - t8*k_KXY);
   const double t18 = -k_JXY*t3 - qd[1]*k_JYZ;
   const double t19 = -qd[1]*k_JXZ + (-k_JXY*c_T2 - p.d[0]*s_T2)*qd[0];
-  const double t20 = (k_JXZ*qdd[1] - t1*t2 + c_T3*t15 + p.d[0]*t6 - t17*s_T3 - k_JXY*t5 + qd[1]*t18)*s_T2
-      - qdd[0]*p.d[4] + c_T2*(qdd[1]*k_JYZ - qd[1]*t19 + t3*t1 + k_JXY*t6 + s_T3*t15 + t17*c_T3 + c_T1*p.d[13]
-                              + p.d[3]*(t9*t10 + t12));
+  const double t20 = (k_JXZ*qdd[1] + p.d[0]*t6 - t1*t2 + (qd[1]*t18 - k_JXY*t5) + c_T3*t15 - t17*s_T3)*s_T2
+      - qdd[0]*p.d[4] + c_T2*(qdd[1]*k_JYZ + c_T1*p.d[13] + k_JXY*t6 - qd[1]*t19 + t3*t1 + p.d[3]*(t9*t10 + t12)
+                              + s_T3*t15 + t17*c_T3);
   const double t21 = -k_GRAVITY*s_T1;
   const double t22 = qd[0]*qd[0];
-  const double t23 = (t8*k_KXZ + t9*t14) + (k_KYZ*t12 + ((k_A2*qdd[1] + s_T2*(t21 + c_T2*k_A2*t22))*c_T3
+  const double t23 = (t8*k_KXZ + t9*t14) + (k_KYZ*t12 + ((k_A2*qdd[1] + s_T2*(t21 + c_T2*(k_A2*t22)))*c_T3
                                                          + (k_A2*(qd[1]*qd[1] + c_T2*c_T2*t22) + c_T2*t21)*s_T3)*
                                             p.d[10]);
   const double t24 = (-t16*t7 + t13*p.d[6]) + t23;
-  const double t25 = p.d[8]*qdd[1] + s_T2*(t18*qd[0] + t21*p.d[12]) + t5*k_JYZ
-      - k_A2*(p.d[10]*s_T3*(t7*t7 + t10*t10) - c_T3*(t13*k13 - t9*k13*t7)*p.M3) + t24 - t19*t2 - k_JXZ*t6
-      + (qd[1] > 0.0 ? k14 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k16 + qd[1]*k17 : 0.0));
+  const double t25 = p.d[8]*qdd[1] + (qd[1] > 0.0 ? k14 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k16 + qd[1]*k17 : 0.0))
+      + t5*k_JYZ - k_JXZ*t6 - t19*t2 + s_T2*(t18*qd[0] + t21*p.d[12])
+      - k_A2*(p.d[10]*s_T3*(t7*t7 + t10*t10) - c_T3*p.M3*(t13*k13 - t9*k13*t7)) + t24;
   const double t26 = qd[2]*k_f3;
   tau[0] = (-k0 + qd[0] > 0.0 ? t0 + k2 : (-k0 - qd[0] > 0.0 ? k3 + t0 : k4*qd[0])) - t20;  // T1
   tau[1] = t25;  // T2
@@ -152,58 +152,58 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t20 = -t14*k_KXY;
   const double t21 = t20 + p.d[1]*t17;
   const double t22 = -t16 + t15;
-  const double t23 = -t14*k_KXZ + k_KYZ*t22 + t19*p.d[6];
+  const double t23 = t19*p.d[6] - t14*k_KXZ + k_KYZ*t22;
   const double t24 = t14*t18 + (t19*t21 + t23*t17);
   const double t25 = s_T3*t12 + t14*qd[2];
   const double t26 = t25 - t10*c_T3;
-  const double t27 = p.d[3]*(t11 + t12) + t24 - k_KXY*t26;
+  const double t27 = p.d[3]*(t11 + t12) - k_KXY*t26 + t24;
   const double t28 = c_T3*t12;
   const double t29 = t28 + qd[2]*t17;
   const double t30 = t10*s_T3 + t29;
   const double t31 = t14*t23;
   const double t32 = -k_KXY*t17;
   const double t33 = (t31 + t18*t22) + t19*t32;
-  const double t34 = -k_KXY*t30 - t26*p.d[1] + t33;
+  const double t34 = t33 - (k_KXY*t30 + t26*p.d[1]);
   const double t35 = t8 - t9;
   const double t36 = t35*s_T3;
   const double t37 = t36 + qd[2]*t22 - t28;
   const double t38 = -k_KXY*t22;
   const double t39 = k_KXZ*t19;
-  const double t40 = t14*p.d[1] + t38 + t39;
+  const double t40 = t14*p.d[1] + t39 + t38;
   const double t41 = qdd[1] + qdd[2];
-  const double t42 = t31 - k_KXY*t37 + t19*t40 + (k_A2*(t8 + t35) - k_GRAVITY*c_T1)*p.d[10] + k_KYZ*t41;
+  const double t42 = t31 + k_KYZ*t41 + (k_A2*(t8 + t35) - k_GRAVITY*c_T1)*p.d[10] + (t19*t40 - k_KXY*t37);
   const double t43 = t42*c_T3;
   const double t44 = c_T3*t35 + t25;
   const double t45 = -t44*k_KXY;
   const double t46 = -t19*k_KYZ;
   const double t47 = t46 + t20;
-  const double t48 = -p.d[1]*t37 + t45 + t23*t22 + k_KXZ*t41 + t19*t47;
+  const double t48 = t45 - p.d[1]*t37 + (t23*t22 + (k_KXZ*t41 + t19*t47));
   const double t49 = t48*s_T3;
   const double t50 = -qd[1]*k_JXZ;
   const double t51 = -k_JXY*t3;
   const double t52 = t50 + t51 - p.d[0]*t4;
-  const double t53 = -t2*t3 + t7 + p.d[0]*t10 - k_JXY*t12 - s_T3*t27 + c_T3*t34
-      - (qdd[1]*k_JYZ + t43 + (t14*t19 + t44)*p.d[3] + t7 + k_JXY*t12 + t49 + c_T1*p.d[13] - qd[1]*t52) + qd[1]*t51;
+  const double t53 = qd[1]*t51 - t2*t3 + t7 + (p.d[0]*t10 - k_JXY*t12) - s_T3*t27 + c_T3*t34
+      - (qdd[1]*k_JYZ + c_T1*p.d[13] + k_JXY*t12 + t7 - qd[1]*t52 + (t14*t19 + t44)*p.d[3] + t49 + t43);
   const double t54 = qd[0]*(s_T2*k_JXY - p.d[0]*c_T2);
-  const double t55 = p.d[10]*t17*t19;
+  const double t55 = p.d[10]*t19*t17;
   const double t56 = -t42*s_T3 + t48*c_T3;
   const double t57 = -k_JXY*t4;
   const double t58 = -qd[1]*k_JYZ;
   const double t59 = t57 + t58;
-  const double t60 = (t10*k_JXY + k_JXZ*qdd[1] + p.d[0]*t12 + c_T3*t27 - qd[1]*t54 + s_T3*t34 + k_A2*(t55 + p.d[10]*t30)
-                      - k_JXY*t35 + t2*t4 + t56 + qd[1]*t59)*c_T2;
+  const double t60 = (t10*k_JXY + k_JXZ*qdd[1] + qd[1]*t59 + (p.d[0]*t12 - qd[1]*t54 + (t2*t4 - k_JXY*t35))
+                      + k_A2*(t55 + p.d[10]*t30) + c_T3*t27 + s_T3*t34 + t56)*c_T2;
   const double t61 = -t36 + t29;
   const double t62 = t45 + t24;
-  const double t63 = -t44*p.d[1] - k_KXY*t61 + t33;
-  const double t64 = p.d[14]*t13*c_T1;
+  const double t63 = t33 - (t44*p.d[1] + k_KXY*t61);
+  const double t64 = p.d[14]*c_T1*t13;
   const double t65 = t26*k_KXZ;
   const double t66 = (-t14*t40 - t21*t22) + (t14*t32 + t17*t47);
   const double t67 = qd[0]*qd[0];
   const double t68 = c_T2*s_T1;
   const double t69 = -k_GRAVITY*t68;
   const double t70 = c_T2*k_A2;
-  const double t71 = (k_KYZ*t30 + t66) + (t0*(k_GRAVITY*s_T1 - c_T2*k8*t67)
-                                          + c_T3*(t69 + (c_T2*t70 - s_T2*s_T2*k_A2)*t67))*p.d[10];
+  const double t71 = (k_KYZ*t30 + t66) + (t0*(k_GRAVITY*s_T1 - c_T2*(k8*t67))
+                                          + c_T3*(t69 + (c_T2*t70 - s_T2*k_A2*s_T2)*t67))*p.d[10];
   const double t72 = t14*t22;
   const double t73 = p.M3*s_T3;
   const double t74 = t73*k9;
@@ -218,14 +218,14 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t82 = qd[1]*s_T2;
   const double t83 = -k_KXY*t80 + p.d[1]*t13;
   const double t84 = c_T2*qd[1];
-  const double t85 = -t84*c_T3 + t82*s_T3 + qd[2]*t80;
-  const double t86 = t14*t81 + t82*p.d[18] + t83*t19 - k_KXY*t85 + t23*t13;
+  const double t85 = t82*s_T3 - t84*c_T3 + qd[2]*t80;
+  const double t86 = t14*t81 + t82*p.d[18] + (t83*t19 - k_KXY*t85) + t23*t13;
   const double t87 = -k_KXY*t13;
-  const double t88 = qd[2]*t13 + t84*s_T3 + c_T3*t82;
-  const double t89 = t81*t22 + t87*t19 - p.d[1]*t85 - t88*k_KXY + t23*t80;
+  const double t88 = qd[2]*t13 + (t84*s_T3 + c_T3*t82);
+  const double t89 = t81*t22 + t87*t19 - (p.d[1]*t85 + t88*k_KXY) + t23*t80;
   const double t90 = c_T2*k_JXY;
   const double t91 = -k_JXY*c_T2 - p.d[0]*s_T2;
-  const double t92 = s_T2*(-s_T3*t86 + c_T2*(-t5 - t6) + k11*t82 + p.d[0]*t84 + t89*c_T3)
+  const double t92 = s_T2*(c_T2*(-t5 - t6) + (k11*t82 + p.d[0]*t84) - s_T3*t86 + t89*c_T3)
       + c_T2*(qd[1]*(t90 - t91) + s_T2*(t6 + t5) + p.d[3]*(t88 + t13*t19) + t89*s_T3 + c_T3*t86);
   const double t93 = t14*p.d[6] + (t39 + t40);
   const double t94 = t38 + t4*p.d[18] + t93;
@@ -233,34 +233,34 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t96 = (t46 + t47) + p.d[6]*t22;
   const double t97 = -p.d[1]*t22;
   const double t98 = c_T3*t4 + s_T3*t3;
-  const double t99 = t96 + t97 - k_KXY*t98;
+  const double t99 = t96 + (t97 - k_KXY*t98);
   const double t100 = -t52;
-  const double t101 = s_T2*(-s_T3*t94 + t95 + p.d[0]*t3 - p.d[8]*t3 + c_T3*t99 + t58)
-      + c_T2*(c_T3*t94 + k_JXZ*qd[1] + p.d[3]*(t14 + t98) + s_T3*t99 + (s_T2*p.d[8] + t90)*qd[0] + t100);
+  const double t101 = s_T2*(t95 + (p.d[0]*t3 + t58 - p.d[8]*t3) + c_T3*t99 - s_T3*t94)
+      + c_T2*(c_T3*t94 + (k_JXZ*qd[1] + (s_T2*p.d[8] + t90)*qd[0] + t100 + p.d[3]*(t14 + t98) + s_T3*t99));
   const double t102 = t38 + t93;
-  const double t103 = t96 + t20 + t97;
-  const double t104 = p.d[7]*(c_T2*s_T2*c_T3 + t78*s_T3)*qd[0] + ((-t80*t40 - t83*t22) + k_KXZ*t85);
+  const double t103 = t96 + (t20 + t97);
+  const double t104 = p.d[7]*qd[0]*(c_T2*s_T2*c_T3 + t78*s_T3) + ((-t80*t40 - t83*t22) + k_KXZ*t85);
   const double t105 = (t14*t87 + t13*t47) + k_KYZ*t88;
   const double t106 = k_KYZ*t98;
-  const double t107 = -t73*k17*t19;
-  const double t108 = (-t14*k_KYZ - k_KXZ*t22) + (qd[1]*t73*k18 + k_KXZ*t22);
+  const double t107 = -t73*(k17*t19);
+  const double t108 = (-t14*k_KYZ - k_KXZ*t22) + (qd[1]*k18*t73 + k_KXZ*t22);
   dtau_dq[0] = -(t0*t1 + c_T2*(-c_T3*t1 + s_T1*p.d[17]));  // (0, 0)
   dtau_dq[1] = -(s_T2*t53 + t60);  // (0, 1)
   dtau_dq[2] = -(c_T2*((t55 + p.d[10]*t61)*k_A2 + c_T3*t62 + s_T3*t63 + t56)
-                 + (-t49 - s_T3*t62 - t43 + c_T3*t63)*s_T2);  // (0, 2)
-  dtau_dq[3] = s_T2*c_T1*p.d[13] + t64;  // (1, 0)
-  dtau_dq[4] = t65 + t71 - (t75 + t77)*k_A2 + k_JYZ*t12 + qd[0]*(c_T2*(t59 - t54) + s_T2*(t51 + t52)) + t68*p.d[13]
-      - t10*k_JXZ;  // (1, 1)
-  dtau_dq[5] = -(t73*(t41*k10 - t72*k10) + t75 + t77 + (t22*t22 + t19*t19)*t76)*k_A2 + t66 + t79;  // (1, 2)
+                 + (c_T3*t63 - t43 - (t49 + s_T3*t62))*s_T2);  // (0, 2)
+  dtau_dq[3] = s_T2*p.d[13]*c_T1 + t64;  // (1, 0)
+  dtau_dq[4] = t65 + (k_JYZ*t12 + t68*p.d[13] - t10*k_JXZ) - (t75 + t77)*k_A2
+      + qd[0]*(c_T2*(t59 - t54) + s_T2*(t51 + t52)) + t71;  // (1, 1)
+  dtau_dq[5] = t66 + t79 - (t73*(t41*k10 - t72*k10) + (t22*t22 + t19*t19)*t76 + (t75 + t77))*k_A2;  // (1, 2)
   dtau_dq[6] = t64;  // (2, 0)
   dtau_dq[7] = t65 + t71;  // (2, 1)
   dtau_dq[8] = t66 + t79;  // (2, 2)
   dtau_dqd[0] = -t92 + (-k12 + qd[0] > 0.0 ? k_f1 : (-k12 - qd[0] > 0.0 ? k_f1 : k14));  // (0, 0)
   dtau_dqd[1] = -t101;  // (0, 1)
-  dtau_dqd[2] = -((t14*p.d[19] + c_T3*t102 + s_T3*t103)*c_T2 + s_T2*(c_T3*t103 - s_T3*t102));  // (0, 2)
-  dtau_dqd[3] = t104 + t105 + s_T2*(qd[1]*k_JYZ + t95) - k_A2*(t80*t74*t22 + (t13*t22 + t14*t80)*t76)
-      + c_T2*(-t91*qd[0] + t50 + t100);  // (1, 0)
-  dtau_dqd[4] = (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k16 : 0.0)) + t106 + t107 + t108;  // (1, 1)
+  dtau_dqd[2] = -((t14*p.d[19] + s_T3*t103 + c_T3*t102)*c_T2 + s_T2*(c_T3*t103 - s_T3*t102));  // (0, 2)
+  dtau_dqd[3] = t104 + (t105 + (s_T2*(qd[1]*k_JYZ + t95) + c_T2*(t50 - t91*qd[0] + t100))
+                        - k_A2*(t80*t74*t22 + (t13*t22 + t14*t80)*t76));  // (1, 0)
+  dtau_dqd[4] = (qd[1] > 0.0 ? k_f2 : (-qd[1] > 0.0 ? k16 : 0.0)) + t107 + t106 + t108;  // (1, 1)
   dtau_dqd[5] = t107;  // (1, 2)
   dtau_dqd[6] = t104 + t105;  // (2, 0)
   dtau_dqd[7] = t106 + t108;  // (2, 1)

@@ -283,7 +283,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack s_j4 = sc.s[2], c_j4 = sc.c[2];
   const Pack t0 = c_j2*k2 + k3;
   const Pack t1 = qd_0*qd_0;
-  const Pack t2 = s_j2*k6*t1;
+  const Pack t2 = s_j2*(k6*t1);
   const Pack t3 = c_j2*t1;
   const Pack t4 = qd_1 + qd_0;
   const Pack t5 = t4*t4;
@@ -292,6 +292,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t8 = c_j2*t6 + s_j2*t7;
   const Pack t9 = c_j4*f_ext_1 + s_j4*f_ext_0;
   const Pack t10 = t9*k_l2;
+  const Pack t11 = -(t8*k12 + k13*t6 - (s_j2*k5*(c_j2*t7 - s_j2*t6) - t8*(c_j2*k5))*k_l1)
+      - (t10 + m_ext_2 + (c_j2*t9 + s_j2*(s_j4*f_ext_1 - c_j4*f_ext_0))*k_l1);
   store(M + 0 * stride, k0 + c_j2*k1);  // (0, 0)
   store(M + 1 * stride, t0);  // (0, 1)
   store(M + 2 * stride, 0.0);  // (0, 2)
@@ -308,7 +310,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   store(M + 13 * stride, -k_I4zz);  // (3, 1)
   store(M + 14 * stride, 0.0);  // (3, 2)
   store(M + 15 * stride, k_I4zz);  // (3, 3)
-  store(V + 0 * stride, t2 + s_j2*(k7*t3 - (t5*k8 + k5*(k_l1*t3 + t5*k_l2)))*k_l1);  // j1
+  store(V + 0 * stride, t2 + s_j2*k_l1*(k7*t3 - (t5*k8 + k5*(k_l1*t3 + t5*k_l2))));  // j1
   store(V + 1 * stride, t2);  // j2
   store(V + 2 * stride, 0.0);  // j3
   store(V + 3 * stride, 0.0);  // j4
@@ -316,8 +318,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   store(G + 1 * stride, 0.0);  // j2
   store(G + 2 * stride, -k11);  // j3
   store(G + 3 * stride, 0.0);  // j4
-  store(F + 0 * stride, -(t8*k12 + k13*t6 - (s_j2*(c_j2*t7 - s_j2*t6)*k5 - t8*c_j2*k5)*k_l1)
-        - (t10 + (c_j2*t9 + s_j2*(s_j4*f_ext_1 - c_j4*f_ext_0))*k_l1 + m_ext_2));  // j1
+  store(F + 0 * stride, t11);  // j1
   store(F + 1 * stride, -t8*k12 - (t10 + m_ext_2));  // j2
   store(F + 2 * stride, -base_acc_2*k5 + f_ext_2);  // j3
   store(F + 3 * stride, m_ext_2);  // j4
@@ -445,10 +446,10 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack s_j2 = sc.s[0];
   const Pack t0 = -s_j2*k0*0.5;
   store(C + 0 * stride, t0*qd_1);  // (0, 0)
-  store(C + 1 * stride, t0*qd_0 + qd_1*s_j2*k1);  // (0, 1)
+  store(C + 1 * stride, t0*qd_0 + qd_1*k1*s_j2);  // (0, 1)
   store(C + 2 * stride, 0.0);  // (0, 2)
   store(C + 3 * stride, 0.0);  // (0, 3)
-  store(C + 4 * stride, s_j2*k2*qd_0);  // (1, 0)
+  store(C + 4 * stride, s_j2*(k2*qd_0));  // (1, 0)
   store(C + 5 * stride, 0.0);  // (1, 1)
   store(C + 6 * stride, 0.0);  // (1, 2)
   store(C + 7 * stride, 0.0);  // (1, 3)
@@ -499,15 +500,15 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t0 = qdd_0 + qdd_1;
   const Pack t1 = k_l1*(qd_0*qd_0);
   const Pack t2 = s_j2*t1;
-  const Pack t3 = c_j2*qdd_0*k_l1;
+  const Pack t3 = c_j2*(qdd_0*k_l1);
   const Pack t4 = t0*k0 + k1*(t2 + t3);
-  const Pack t5 = t2 + t3 + t0*k_l2;
+  const Pack t5 = t2 + t0*k_l2 + t3;
   const Pack t6 = qd_1 + qd_0;
   const Pack t7 = t6*t6;
-  const Pack t8 = -qdd_3 + qdd_0 + qdd_1;
+  const Pack t8 = qdd_0 - qdd_3 + qdd_1;
   const Pack t9 = t8*k_I4zz + t5*k7;
-  store(tau + 0 * stride, t4 - k_l1*(-c_j2*(t0*k1 + t5*k4) + s_j2*(t7*k1 + (c_j2*t1 + t7*k_l2 - qdd_0*s_j2*k_l1)*k4))
-        + k5*qdd_0 + t9);  // j1
+  store(tau + 0 * stride, t4 + k5*qdd_0 + t9 - k_l1*(-c_j2*(t0*k1 + t5*k4)
+                                                     + s_j2*(t7*k1 + (c_j2*t1 + t7*k_l2 - qdd_0*k_l1*s_j2)*k4)));  // j1
   store(tau + 1 * stride, t4 + t9);  // j2
   store(tau + 2 * stride, (-k_g + qdd_2)*k4);  // j3
   store(tau + 3 * stride, -t8*k_I4zz);  // j4
@@ -549,7 +550,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const auto sc = sin_cos({q_1});
   const Pack s_j2 = sc.s[0], c_j2 = sc.c[0];
   const Pack t0 = qd_0*qd_0;
-  const Pack t1 = c_j2*k_l1*t0;
+  const Pack t1 = c_j2*(k_l1*t0);
   const Pack t2 = -s_j2*k_l1;
   const Pack t3 = t2*qdd_0;
   const Pack t4 = t1 + t3;
@@ -560,9 +561,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t9 = s_j2*t0 + c_j2*qdd_0;
   const Pack t10 = 2.0*qd_0;
   const Pack t11 = c_j2*t10;
-  const Pack t12 = k8*s_j2*t10;
+  const Pack t12 = k8*t10*s_j2;
   store(dtau_dq + 0 * stride, 0.0);  // (0, 0)
-  store(dtau_dq + 1 * stride, t5 - (c_j2*(t7*k2 - t4*k3 + (t1 + t3 + t7*k_l2)*k3)
+  store(dtau_dq + 1 * stride, t5 - (c_j2*(t7*k2 - t4*k3 + (t1 + t7*k_l2 + t3)*k3)
                                     + s_j2*(t8*k2 - k5*t9 + k3*(t8*k_l2 + k_l1*t9)))*k_l1);  // (0, 1)
   store(dtau_dq + 2 * stride, 0.0);  // (0, 2)
   store(dtau_dq + 3 * stride, 0.0);  // (0, 3)
@@ -578,7 +579,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dtau_dq + 13 * stride, 0.0);  // (3, 1)
   store(dtau_dq + 14 * stride, 0.0);  // (3, 2)
   store(dtau_dq + 15 * stride, 0.0);  // (3, 3)
-  store(dtau_dqd + 0 * stride, t2*(-k5*t11 + t6*k6 + (k7*t6 + k_l1*t11)*k3) + t12);  // (0, 0)
+  store(dtau_dqd + 0 * stride, t2*(t6*k6 - k5*t11 + (k7*t6 + k_l1*t11)*k3) + t12);  // (0, 0)
   store(dtau_dqd + 1 * stride, -k9*t6*s_j2);  // (0, 1)
   store(dtau_dqd + 2 * stride, 0.0);  // (0, 2)
   store(dtau_dqd + 3 * stride, 0.0);  // (0, 3)
@@ -688,7 +689,7 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 2 * stride, 0.0);  // (0, 2)
   store(J + 3 * stride, 0.0);  // (0, 3)
   store(J + 4 * stride, -(t4*t1 + t3*t5));  // (1, 0)
-  store(J + 5 * stride, -(-k_l2*t2*t3 + t0*t4*k_l2));  // (1, 1)
+  store(J + 5 * stride, -(-k_l2*t2*t3 + t0*k_l2*t4));  // (1, 1)
   store(J + 6 * stride, 0.0);  // (1, 2)
   store(J + 7 * stride, 0.0);  // (1, 3)
   store(J + 8 * stride, 0.0);  // (2, 0)
@@ -1046,10 +1047,10 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t1 = c_j1*qd_0;
   const Pack t2 = c_j2*qd_1;
   const Pack t3 = qd_1*s_j2;
-  const Pack t4 = k_l2*(-s_j2*t0 + c_j2*t1 + t2*c_j1 - t3*s_j1);
-  const Pack t5 = t4 + c_j1*k_l1*qd_0;
-  const Pack t6 = c_j2*t0 + c_j1*t3 + s_j2*t1 + t2*s_j1;
-  const Pack t7 = -s_j1*k_l1*qd_0 - k_l2*t6;
+  const Pack t4 = k_l2*(c_j2*t1 - s_j2*t0 + (t2*c_j1 - t3*s_j1));
+  const Pack t5 = t4 + c_j1*(k_l1*qd_0);
+  const Pack t6 = c_j2*t0 + c_j1*t3 + (s_j2*t1 + t2*s_j1);
+  const Pack t7 = -s_j1*(k_l1*qd_0) - k_l2*t6;
   const Pack t8 = k_l2*t6;
   store(Jd + 0 * stride, -t5);  // (0, 0)
   store(Jd + 1 * stride, -t4);  // (0, 1)
@@ -1115,9 +1116,9 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t3 = c_j1*qd_0;
   const Pack t4 = c_j2*qd_1;
   const Pack t5 = qd_1*s_j2;
-  const Pack t6 = k_l2*(-s_j2*t2 + c_j2*t3 + t4*c_j1 - t5*s_j1);
+  const Pack t6 = k_l2*(c_j2*t3 - s_j2*t2 + (t4*c_j1 - t5*s_j1));
   const Pack t7 = -(t6 + t1)*qd_0 - qd_1*t6;
-  const Pack t8 = c_j2*t2 + c_j1*t5 + s_j2*t3 + t4*s_j1;
+  const Pack t8 = c_j2*t2 + c_j1*t5 + (s_j2*t3 + t4*s_j1);
   const Pack t9 = (-k_l2*t8 - t2*k_l1)*qd_0 - k_l2*qd_1*t8;
   store(Jdqd + 0 * stride, 0.0);  // inner_arm v_x
   store(Jdqd + 1 * stride, 0.0);  // inner_arm v_y
@@ -1179,7 +1180,7 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach, std:
   const Pack target_10 = load(target + 10 * stride);
   const Pack target_11 = load(target + 11 * stride);
   const Pack t0 = (k_h1 - target_11)/target_10;
-  const Pack t1 = t0*t0 - target_11*target_11 - target_3*target_3 - target_7*target_7 + 0.57079999999999997 + t0;
+  const Pack t1 = t0*t0 + (0.57079999999999997 - target_11*target_11 - (target_3*target_3 + target_7*target_7) + t0);
   const Pack t2 = -k0*t1 + k_l1;
   const Pack t3 = -t2*target_3;
   const Pack t4 = 0.10188864000000003 - t1*t1;
@@ -1258,8 +1259,8 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack s_j1 = sc.s[0], c_j1 = sc.c[0];
   const Pack s_j2 = sc.s[1], c_j2 = sc.c[1];
   const Pack t0 = c_j2*k1 + k2;
-  const Pack t1 = k0*(-s_j2*s_j1*k1 + c_j1*t0);
-  const Pack t2 = k0*(s_j2*c_j1*k1 + t0*s_j1);
+  const Pack t1 = k0*(-s_j2*k1*s_j1 + c_j1*t0);
+  const Pack t2 = k0*(s_j2*k1*c_j1 + t0*s_j1);
   store(com + 0 * stride, t1);  // x
   store(com + 1 * stride, t2);  // y
   store(com + 2 * stride, -k0*(q_2*k3 + k4));  // z
@@ -1337,32 +1338,32 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t10 = q_2*k6 + k7;
   const Pack t11 = -t10;
   const Pack t12 = k5 + t11;
-  const Pack t13 = c_j2*t12 + k8 - (t7 + k9)*k_l1;
+  const Pack t13 = c_j2*t12 + (k8 - (t7 + k9)*k_l1);
   const Pack t14 = s_j2*t12;
-  const Pack t15 = k11*t8 + k5 + t11;
+  const Pack t15 = k11*t8 + (k5 + t11);
   const Pack t16 = -qd_1*k0;
   const Pack t17 = s_j1*qd_0;
   const Pack t18 = c_j1*qd_0;
   const Pack t19 = c_j2*qd_1;
   const Pack t20 = qd_1*s_j2;
-  const Pack t21 = -s_j2*t17 + c_j2*t18 + t19*c_j1 - t20*s_j1;
+  const Pack t21 = c_j2*t18 - s_j2*t17 + (t19*c_j1 - t20*s_j1);
   const Pack t22 = k0*t20;
-  const Pack t23 = -t22*s_j1 + t1*t18 + t4*t17 + t19*t0;
+  const Pack t23 = t1*t18 - t22*s_j1 + (t4*t17 + t19*t0);
   const Pack t24 = s_j2*t18;
   const Pack t25 = t19*s_j1;
-  const Pack t26 = -t17*t1 - (t24 + t25)*k0 - c_j1*t22;
-  const Pack t27 = c_j2*t17 + c_j1*t20 + t24 + t25;
+  const Pack t26 = -(t17*t1 + c_j1*t22 + (t24 + t25)*k0);
+  const Pack t27 = c_j2*t17 + c_j1*t20 + (t24 + t25);
   const Pack t28 = k19*qd_2;
   const Pack t29 = qd_2*k6;
-  const Pack t30 = c_j2*qd_1*k5 - t10*t19 - s_j2*t29;
+  const Pack t30 = c_j2*(qd_1*k5) - s_j2*t29 - t10*t19;
   const Pack t31 = qd_2*k3;
-  const Pack t32 = -c_j2*t29 - qd_2*k20 - t20*k5 + t10*t20;
-  const Pack t33 = qd_1*(t15*t27 + t6*t28) + (k12*t23 - k3*(k_l2*t21 + c_j1*k_l1*qd_0))*qd_2
-      - (-t30*s_j1 + k2*(t26*t8 + t31*t5) + c_j1*t32 - t14*t18 - t13*t17)*qd_0;
-  const Pack t34 = -qd_1*(t15*t21 + t3*t28) + qd_2*((-s_j1*k_l1*qd_0 - k_l2*t27)*k3 - k12*t26)
-      - (s_j1*t32 + t13*t18 + c_j1*t30 - t17*t14 + k2*(t31*t2 + t8*t23))*qd_0;
+  const Pack t32 = t10*t20 - (c_j2*t29 + qd_2*k20 + t20*k5);
+  const Pack t33 = qd_1*(t15*t27 + t6*t28) + (k12*t23 - k3*(k_l2*t21 + c_j1*(k_l1*qd_0)))*qd_2
+      - (c_j1*t32 - (t30*s_j1 + (t14*t18 + t13*t17)) + k2*(t26*t8 + t31*t5))*qd_0;
+  const Pack t34 = qd_2*((-s_j1*(k_l1*qd_0) - k_l2*t27)*k3 - k12*t26) - qd_1*(t15*t21 + t3*t28)
+      - (s_j1*t32 + (t13*t18 - t17*t14 + c_j1*t30) + k2*(t31*t2 + t8*t23))*qd_0;
   const Pack t35 = (-k21*(t5*t26 + t2*t23) - t20*k15)*qd_0 + qd_1*
-      (-k11*(t3*t23 + t2*t21) - k16*c_j1*t27 + k16*(t6*t17 + s_j1*t21 + t3*t18) + (t6*t26 + t5*t27)*k11);
+      (k16*(t6*t17 + t3*t18 + s_j1*t21) - k16*c_j1*t27 - k11*(t3*t23 + t2*t21) + (t6*t26 + t5*t27)*k11);
   store(A + 0 * stride, -t2);  // (0, 0)
   store(A + 1 * stride, -t3*k0);  // (0, 1)
   store(A + 2 * stride, 0.0);  // (0, 2)
@@ -1375,7 +1376,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   store(A + 9 * stride, 0.0);  // (2, 1)
   store(A + 10 * stride, -3.7999999999999998);  // (2, 2)
   store(A + 11 * stride, 0.0);  // (2, 3)
-  store(A + 12 * stride, -(t9*t5 + t13*c_j1 - s_j1*t14));  // (3, 0)
+  store(A + 12 * stride, -(t9*t5 + (t13*c_j1 - s_j1*t14)));  // (3, 0)
   store(A + 13 * stride, t6*t15);  // (3, 1)
   store(A + 14 * stride, k12*t2 - k3*(k_l1*s_j1 + t3*k_l2));  // (3, 2)
   store(A + 15 * stride, 0.0);  // (3, 3)
@@ -1383,8 +1384,8 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   store(A + 17 * stride, -t3*t15);  // (4, 1)
   store(A + 18 * stride, k3*(c_j1*k_l1 - k_l2*t6) - t5*k12);  // (4, 2)
   store(A + 19 * stride, 0.0);  // (4, 3)
-  store(A + 20 * stride, -(t5*t5 + t2*t2)*k2 + k14 + c_j2*k15);  // (5, 0)
-  store(A + 21 * stride, t6*(-k16*c_j1 + t5*k11) + (-k11*t2 + k16*s_j1)*t3 + k17);  // (5, 1)
+  store(A + 20 * stride, k14 + c_j2*k15 - (t5*t5 + t2*t2)*k2);  // (5, 0)
+  store(A + 21 * stride, t6*(-k16*c_j1 + t5*k11) + k17 + (-k11*t2 + k16*s_j1)*t3);  // (5, 1)
   store(A + 22 * stride, 0.0);  // (5, 2)
   store(A + 23 * stride, -k_I4zz);  // (5, 3)
   store(Adqd + 0 * stride, t16*t21 - qd_0*t23);  // p_x
@@ -1450,11 +1451,11 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t10 = qd_1 + qd_0;
   const Pack t11 = t10*t10;
   const Pack t12 = s_j2*t8;
-  const Pack t13 = -(-s_j2*(-k5*t9 + t11*k6 + k7*(k_l1*t9 + t11*k_l2))*k_l1 + t12*k10) + tau_0;
-  const Pack t14 = -t13*t3 - k10*t12 + tau_1;
-  const Pack t15 = (tau_3 - t7*t14 - t2*t13)*(1.0/(k11 - t0*t2*t2 - t7*t7*t5));
+  const Pack t13 = -(-s_j2*k_l1*(t11*k6 - k5*t9 + k7*(k_l1*t9 + t11*k_l2)) + t12*k10) + tau_0;
+  const Pack t14 = tau_1 - k10*t12 - t13*t3;
+  const Pack t15 = (tau_3 - t2*t13 - t7*t14)*(1.0/(k11 - t0*t2*t2 - t7*t5*t7));
   const Pack t16 = -t7*t15 + t14*t6;
-  store(qdd + 0 * stride, -t2*t15 + t1*t13 - t16*t3);  // j1
+  store(qdd + 0 * stride, t1*t13 - t2*t15 - t16*t3);  // j1
   store(qdd + 1 * stride, t16);  // j2
   store(qdd + 2 * stride, (tau_2 + 37.277999999999999)*k12);  // j3
   store(qdd + 3 * stride, t15);  // j4
@@ -1523,17 +1524,17 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t15 = t13*k8;
   const Pack t16 = -c_j2*k9;
   const Pack t17 = s_j2*t10;
-  const Pack t18 = -(t8*(k6*(t11 + t14) + t15 + t16*t10) + t17*k10) + tau_0;
-  const Pack t19 = -t18*t3 - k10*t17 + tau_1;
-  const Pack t20 = 1.0/(k11 - t0*t2*t2 - t7*t7*t5);
-  const Pack t21 = (tau_3 - t7*t19 - t18*t2)*t20;
+  const Pack t18 = -(t8*(k6*(t11 + t14) + (t15 + t16*t10)) + t17*k10) + tau_0;
+  const Pack t19 = tau_1 - k10*t17 - t18*t3;
+  const Pack t20 = 1.0/(k11 - t0*t2*t2 - t7*t5*t7);
+  const Pack t21 = (tau_3 - t18*t2 - t7*t19)*t20;
   const Pack t22 = t19*t6 - t7*t21;
-  const Pack t23 = -t2*t21 - t22*t3 + t1*t18;
+  const Pack t23 = t1*t18 - t2*t21 - t22*t3;
   const Pack t24 = t8*t23;
   const Pack t25 = t11 + t24;
   const Pack t26 = t22 + t23;
   const Pack t27 = t17 + c_j2*t23;
-  const Pack t28 = -(c_j2*(-k6*t25 + t15 + (t11 + t24 + t14)*k6) + (t26*k8 - k9*t27 + k6*(k_l1*t27 + t26*k_l2))*s_j2)*
+  const Pack t28 = -(c_j2*(t15 - k6*t25 + (t11 + t14 + t24)*k6) + (t26*k8 - k9*t27 + k6*(k_l1*t27 + t26*k_l2))*s_j2)*
       k_l1 + k13*t25;
   const Pack t29 = t28*t3 - k13*t25;
   const Pack t30 = (-t7*t29 + t2*t28)*t20;
@@ -1558,7 +1559,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(qdd + 2 * stride, (tau_2 + 37.277999999999999)*k12);  // j3
   store(qdd + 3 * stride, t21);  // j4
   store(dqdd_dq + 0 * stride, 0.0);  // (0, 0)
-  store(dqdd_dq + 1 * stride, -t31*t3 - t1*t28 - t30*t2);  // (0, 1)
+  store(dqdd_dq + 1 * stride, -(t31*t3 + (t1*t28 + t30*t2)));  // (0, 1)
   store(dqdd_dq + 2 * stride, 0.0);  // (0, 2)
   store(dqdd_dq + 3 * stride, 0.0);  // (0, 3)
   store(dqdd_dq + 4 * stride, 0.0);  // (1, 0)
@@ -1573,8 +1574,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dqdd_dq + 13 * stride, t30);  // (3, 1)
   store(dqdd_dq + 14 * stride, 0.0);  // (3, 2)
   store(dqdd_dq + 15 * stride, 0.0);  // (3, 3)
-  store(dqdd_dqd + 0 * stride, -t1*t34 - t3*t37 - t2*t36);  // (0, 0)
-  store(dqdd_dqd + 1 * stride, -t2*t40 + t1*t38 - t41*t3);  // (0, 1)
+  store(dqdd_dqd + 0 * stride, -(t1*t34 + t2*t36 + t3*t37));  // (0, 0)
+  store(dqdd_dqd + 1 * stride, t1*t38 - t2*t40 - t41*t3);  // (0, 1)
   store(dqdd_dqd + 2 * stride, 0.0);  // (0, 2)
   store(dqdd_dqd + 3 * stride, 0.0);  // (0, 3)
   store(dqdd_dqd + 4 * stride, t37);  // (1, 0)
@@ -1589,7 +1590,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dqdd_dqd + 13 * stride, t40);  // (3, 1)
   store(dqdd_dqd + 14 * stride, 0.0);  // (3, 2)
   store(dqdd_dqd + 15 * stride, 0.0);  // (3, 3)
-  store(Minv + 0 * stride, -t2*t42 - t43*t3 + t1);  // (0, 0)
+  store(Minv + 0 * stride, t1 - t2*t42 - t43*t3);  // (0, 0)
   store(Minv + 1 * stride, -t45*t3 + t2*t44);  // (0, 1)
   store(Minv + 2 * stride, 0.0);  // (0, 2)
   store(Minv + 3 * stride, t44*t3 - t2*t20);  // (0, 3)
@@ -1660,19 +1661,19 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t2 = t1*t1;
   const Pack t3 = k_l1*(qd_0*qd_0);
   const Pack t4 = s_j2*t3;
-  const Pack t5 = c_j2*qdd_0*k_l1;
+  const Pack t5 = c_j2*(qdd_0*k_l1);
   const Pack t6 = t4 + t5;
   const Pack t7 = c_j2*t3;
-  const Pack t8 = -qdd_0*s_j2*k_l1;
+  const Pack t8 = -qdd_0*k_l1*s_j2;
   const Pack t9 = t7 + t8;
-  const Pack t10 = -qdd_3 + qdd_0 + qdd_1;
+  const Pack t10 = qdd_0 - qdd_3 + qdd_1;
   const Pack t11 = qd_1 - qd_3 + qd_0;
   const Pack t12 = t11*t11;
   const Pack t13 = c_j4*t12 - s_j4*t10;
   const Pack t14 = s_j4*t12;
   const Pack t15 = c_j4*t10;
   const Pack t16 = t14 + t15;
-  const Pack t17 = t4 + t5 + t0*k_l2;
+  const Pack t17 = t4 + t0*k_l2 + t5;
   const Pack t18 = t7 + t2*k_l2 + t8;
   const Pack t19 = t17*c_j4 - s_j4*t18;
   const Pack t20 = t16*k_l2;
@@ -1685,7 +1686,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 2 * stride, (c_j2*t0 - s_j2*t2)*k_l1 + t6);  // (0, 2)
   store(Y + 3 * stride, (-c_j2*t2 - s_j2*t0)*k_l1 + t9);  // (0, 3)
   store(Y + 4 * stride, t10);  // (0, 4)
-  store(Y + 5 * stride, k_l1*(-t13*s_j2 + c_j2*t16) + t19 + t20);  // (0, 5)
+  store(Y + 5 * stride, k_l1*(-t13*s_j2 + c_j2*t16) + t20 + t19);  // (0, 5)
   store(Y + 6 * stride, t21 + (-s_j2*(-t15 - t14) + t13*c_j2)*k_l1 + t23);  // (0, 6)
   store(Y + 7 * stride, t24 + (c_j2*t17 - s_j2*t18)*k_l1);  // (0, 7)
   store(Y + 8 * stride, 0.0);  // (1, 0)
@@ -1789,7 +1790,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t34 = -t33*s_j4;
   const Pack t35 = c_j4*t14;
   const Pack t36 = t34 + t35;
-  const Pack t37 = -(-qd_r_3 + qd_3) + t8 + t9;
+  const Pack t37 = t8 - (-qd_r_3 + qd_3) + t9;
   const Pack t38 = t37*t37;
   const Pack t39 = s_j4*t38;
   const Pack t40 = t27*t38;
@@ -1805,20 +1806,20 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t50 = t38*t43;
   const Pack t51 = s_j4*t41;
   const Pack t52 = c_j4*t18;
-  const Pack t53 = -k_l2*s_j4*t22 - (t51 + t52);
+  const Pack t53 = -k_l2*t22*s_j4 - (t51 + t52);
   const Pack t54 = t41*k_l2;
   const Pack t55 = t5*k2;
   store(Y + 0 * stride, qdd_r_0);  // (0, 0)
   store(Y + 1 * stride, t0);  // (0, 1)
-  store(Y + 2 * stride, t2 + t1*t0 + 0.25*(t6 - (t7*t11 + t14) + t7*t17));  // (0, 2)
+  store(Y + 2 * stride, t2 + t1*t0 + 0.25*(t6 + t7*t17 - (t7*t11 + t14)));  // (0, 2)
   store(Y + 3 * stride, t7*t0 + t18 + 0.25*(t19 + t17*t20 - (t11*t20 + t21)));  // (0, 3)
   store(Y + 4 * stride, t22);  // (0, 4)
-  store(Y + 5 * stride, (c_j2*t23 + s_j2*t24)*k_l1 + 0.25*(t30 + k_l1*(-t26*t31 + c_j2*t32)
-                                                           - (t36 + (c_j2*t39 - t31*t38)*k_l1 + t40)) + t44);  // (0, 5)
-  store(Y + 6 * stride, (-c_j2*t24 + s_j2*t23)*k_l1 + 0.25*(t47 - (k_l1*(t48*t38 + s_j2*t39) + t49 + t50)
-                                                            + k_l1*(s_j2*t32 + t26*t48)) + t53);  // (0, 6)
+  store(Y + 5 * stride, (c_j2*t23 + s_j2*t24)*k_l1 + t44 + 0.25*
+        (t30 + k_l1*(-t26*t31 + c_j2*t32) - (t36 + ((c_j2*t39 - t31*t38)*k_l1 + t40))));  // (0, 5)
+  store(Y + 6 * stride, (-c_j2*t24 + s_j2*t23)*k_l1 + t53 + 0.25*
+        (t47 + k_l1*(s_j2*t32 + t26*t48) - (k_l1*(t48*t38 + s_j2*t39) + t50 + t49)));  // (0, 6)
   store(Y + 7 * stride, (-s_j2*t18 + c_j2*t41)*k_l1 + t54 + 0.25*
-        (-(k2*t13 + (c_j2*t14 - t33*s_j2)*k_l1) + (t6*c_j2 - s_j2*t28)*k_l1 + t55));  // (0, 7)
+        ((t6*c_j2 - s_j2*t28)*k_l1 + t55 - (k2*t13 + (c_j2*t14 - t33*s_j2)*k_l1)));  // (0, 7)
   store(Y + 8 * stride, 0.0);  // (1, 0)
   store(Y + 9 * stride, t0);  // (1, 1)
   store(Y + 10 * stride, t2 + 0.25*(t6 + t12*t7));  // (1, 2)
@@ -1840,8 +1841,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 26 * stride, 0.0);  // (3, 2)
   store(Y + 27 * stride, 0.0);  // (3, 3)
   store(Y + 28 * stride, -t22);  // (3, 4)
-  store(Y + 29 * stride, 0.25*(t34 - t29 + t35) - t42);  // (3, 5)
-  store(Y + 30 * stride, t51 + t52 + 0.25*(t49 + t45 + t46));  // (3, 6)
+  store(Y + 29 * stride, 0.25*(t34 + t35 - t29) - t42);  // (3, 5)
+  store(Y + 30 * stride, t51 + t52 + 0.25*(t49 + (t45 + t46)));  // (3, 6)
   store(Y + 31 * stride, 0.0);  // (3, 7)
 }
 }  // namespace block

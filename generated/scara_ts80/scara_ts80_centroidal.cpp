@@ -19,8 +19,8 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const auto [s_j2, c_j2] = sin_cos(q[1]);
   const auto [s_j1, c_j1] = sin_cos(q[0]);
   const double t0 = c_j2*k1 + k2;
-  const double t1 = k0*(-s_j2*s_j1*k1 + c_j1*t0);
-  const double t2 = k0*(s_j2*c_j1*k1 + t0*s_j1);
+  const double t1 = k0*(-s_j2*k1*s_j1 + c_j1*t0);
+  const double t2 = k0*(s_j2*k1*c_j1 + t0*s_j1);
   com[0] = t1;  // x
   com[1] = t2;  // y
   com[2] = -k0*(q[2]*k3 + k4);  // z
@@ -80,32 +80,32 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t10 = q[2]*k6 + k7;
   const double t11 = -t10;
   const double t12 = k5 + t11;
-  const double t13 = c_j2*t12 + k8 - (t7 + k9)*k_l1;
+  const double t13 = c_j2*t12 + (k8 - (t7 + k9)*k_l1);
   const double t14 = s_j2*t12;
-  const double t15 = k11*t8 + k5 + t11;
+  const double t15 = k11*t8 + (k5 + t11);
   const double t16 = -qd[1]*k0;
   const double t17 = s_j1*qd[0];
   const double t18 = c_j1*qd[0];
   const double t19 = c_j2*qd[1];
   const double t20 = qd[1]*s_j2;
-  const double t21 = -s_j2*t17 + c_j2*t18 + t19*c_j1 - t20*s_j1;
+  const double t21 = c_j2*t18 - s_j2*t17 + (t19*c_j1 - t20*s_j1);
   const double t22 = k0*t20;
-  const double t23 = -t22*s_j1 + t1*t18 + t4*t17 + t19*t0;
+  const double t23 = t1*t18 - t22*s_j1 + (t4*t17 + t19*t0);
   const double t24 = s_j2*t18;
   const double t25 = t19*s_j1;
-  const double t26 = -t17*t1 - (t24 + t25)*k0 - c_j1*t22;
-  const double t27 = c_j2*t17 + c_j1*t20 + t24 + t25;
+  const double t26 = -(t17*t1 + c_j1*t22 + (t24 + t25)*k0);
+  const double t27 = c_j2*t17 + c_j1*t20 + (t24 + t25);
   const double t28 = k19*qd[2];
   const double t29 = qd[2]*k6;
-  const double t30 = c_j2*qd[1]*k5 - t10*t19 - s_j2*t29;
+  const double t30 = c_j2*(qd[1]*k5) - s_j2*t29 - t10*t19;
   const double t31 = qd[2]*k3;
-  const double t32 = -c_j2*t29 - qd[2]*k20 - t20*k5 + t10*t20;
-  const double t33 = qd[1]*(t15*t27 + t6*t28) + (k12*t23 - k3*(k_l2*t21 + c_j1*k_l1*qd[0]))*qd[2]
-      - (-t30*s_j1 + k2*(t26*t8 + t31*t5) + c_j1*t32 - t14*t18 - t13*t17)*qd[0];
-  const double t34 = -qd[1]*(t15*t21 + t3*t28) + qd[2]*((-s_j1*k_l1*qd[0] - k_l2*t27)*k3 - k12*t26)
-      - (s_j1*t32 + t13*t18 + c_j1*t30 - t17*t14 + k2*(t31*t2 + t8*t23))*qd[0];
+  const double t32 = t10*t20 - (c_j2*t29 + qd[2]*k20 + t20*k5);
+  const double t33 = qd[1]*(t15*t27 + t6*t28) + (k12*t23 - k3*(k_l2*t21 + c_j1*(k_l1*qd[0])))*qd[2]
+      - (c_j1*t32 - (t30*s_j1 + (t14*t18 + t13*t17)) + k2*(t26*t8 + t31*t5))*qd[0];
+  const double t34 = qd[2]*((-s_j1*(k_l1*qd[0]) - k_l2*t27)*k3 - k12*t26) - qd[1]*(t15*t21 + t3*t28)
+      - (s_j1*t32 + (t13*t18 - t17*t14 + c_j1*t30) + k2*(t31*t2 + t8*t23))*qd[0];
   const double t35 = (-k21*(t5*t26 + t2*t23) - t20*k15)*qd[0]
-      + qd[1]*(-k11*(t3*t23 + t2*t21) - k16*c_j1*t27 + k16*(t6*t17 + s_j1*t21 + t3*t18) + (t6*t26 + t5*t27)*k11);
+      + qd[1]*(k16*(t6*t17 + t3*t18 + s_j1*t21) - k16*c_j1*t27 - k11*(t3*t23 + t2*t21) + (t6*t26 + t5*t27)*k11);
   A[0] = -t2;  // (0, 0)
   A[1] = -t3*k0;  // (0, 1)
   A[2] = 0.0;  // (0, 2)
@@ -118,7 +118,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   A[9] = 0.0;  // (2, 1)
   A[10] = -3.7999999999999998;  // (2, 2)
   A[11] = 0.0;  // (2, 3)
-  A[12] = -(t9*t5 + t13*c_j1 - s_j1*t14);  // (3, 0)
+  A[12] = -(t9*t5 + (t13*c_j1 - s_j1*t14));  // (3, 0)
   A[13] = t6*t15;  // (3, 1)
   A[14] = k12*t2 - k3*(k_l1*s_j1 + t3*k_l2);  // (3, 2)
   A[15] = 0.0;  // (3, 3)
@@ -126,8 +126,8 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   A[17] = -t3*t15;  // (4, 1)
   A[18] = k3*(c_j1*k_l1 - k_l2*t6) - t5*k12;  // (4, 2)
   A[19] = 0.0;  // (4, 3)
-  A[20] = -(t5*t5 + t2*t2)*k2 + k14 + c_j2*k15;  // (5, 0)
-  A[21] = t6*(-k16*c_j1 + t5*k11) + (-k11*t2 + k16*s_j1)*t3 + k17;  // (5, 1)
+  A[20] = k14 + c_j2*k15 - (t5*t5 + t2*t2)*k2;  // (5, 0)
+  A[21] = t6*(-k16*c_j1 + t5*k11) + k17 + (-k11*t2 + k16*s_j1)*t3;  // (5, 1)
   A[22] = 0.0;  // (5, 2)
   A[23] = -k_I4zz;  // (5, 3)
   Adqd[0] = t16*t21 - qd[0]*t23;  // p_x

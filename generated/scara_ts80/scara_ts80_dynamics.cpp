@@ -38,7 +38,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const auto [s_j4, c_j4] = sin_cos(q[3]);
   const double t0 = c_j2*k2 + k3;
   const double t1 = qd[0]*qd[0];
-  const double t2 = s_j2*k6*t1;
+  const double t2 = s_j2*(k6*t1);
   const double t3 = c_j2*t1;
   const double t4 = qd[1] + qd[0];
   const double t5 = t4*t4;
@@ -47,8 +47,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t8 = c_j2*t6 + s_j2*t7;
   const double t9 = c_j4*f_ext[1] + s_j4*f_ext[0];
   const double t10 = t9*k_l2;
-  const double t11 = -(t8*k12 + k13*t6 - (s_j2*(c_j2*t7 - s_j2*t6)*k5 - t8*c_j2*k5)*k_l1)
-      - (t10 + (c_j2*t9 + s_j2*(s_j4*f_ext[1] - c_j4*f_ext[0]))*k_l1 + m_ext[2]);
+  const double t11 = -(t8*k12 + k13*t6 - (s_j2*k5*(c_j2*t7 - s_j2*t6) - t8*(c_j2*k5))*k_l1)
+      - (t10 + m_ext[2] + (c_j2*t9 + s_j2*(s_j4*f_ext[1] - c_j4*f_ext[0]))*k_l1);
   M[0] = k0 + c_j2*k1;  // (0, 0)
   M[1] = t0;  // (0, 1)
   M[2] = 0.0;  // (0, 2)
@@ -65,7 +65,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[13] = -k_I4zz;  // (3, 1)
   M[14] = 0.0;  // (3, 2)
   M[15] = k_I4zz;  // (3, 3)
-  V[0] = t2 + s_j2*(k7*t3 - (t5*k8 + k5*(k_l1*t3 + t5*k_l2)))*k_l1;  // j1
+  V[0] = t2 + s_j2*k_l1*(k7*t3 - (t5*k8 + k5*(k_l1*t3 + t5*k_l2)));  // j1
   V[1] = t2;  // j2
   V[2] = 0.0;  // j3
   V[3] = 0.0;  // j4
@@ -130,21 +130,11 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double s_j2 = sin_cos(q[1]).s;
   const double t0 = -s_j2*k0*0.5;
   C[0] = t0*qd[1];  // (0, 0)
-  C[1] = t0*qd[0] + qd[1]*s_j2*k1;  // (0, 1)
+  C[1] = t0*qd[0] + qd[1]*k1*s_j2;  // (0, 1)
   C[2] = 0.0;  // (0, 2)
   C[3] = 0.0;  // (0, 3)
-  C[4] = s_j2*k2*qd[0];  // (1, 0)
-  C[5] = 0.0;  // (1, 1)
-  C[6] = 0.0;  // (1, 2)
-  C[7] = 0.0;  // (1, 3)
-  C[8] = 0.0;  // (2, 0)
-  C[9] = 0.0;  // (2, 1)
-  C[10] = 0.0;  // (2, 2)
-  C[11] = 0.0;  // (2, 3)
-  C[12] = 0.0;  // (3, 0)
-  C[13] = 0.0;  // (3, 1)
-  C[14] = 0.0;  // (3, 2)
-  C[15] = 0.0;  // (3, 3)
+  C[4] = s_j2*(k2*qd[0]);  // (1, 0)
+  for (int i = 5; i <= 15; ++i) C[i] = 0.0;  // (1, 1) to (3, 3): zero
 }
 
 // p.d[k]: the terms of the kernels that depend on Params only (see Params::d).

@@ -26,15 +26,7 @@ void jacobian(const double* q, double* J) noexcept {
   J[8] = 0.0;  // (2, 0)
   J[9] = 0.0;  // (2, 1)
   J[10] = -1.0;  // (2, 2)
-  J[11] = 0.0;  // (2, 3)
-  J[12] = 0.0;  // (3, 0)
-  J[13] = 0.0;  // (3, 1)
-  J[14] = 0.0;  // (3, 2)
-  J[15] = 0.0;  // (3, 3)
-  J[16] = 0.0;  // (4, 0)
-  J[17] = 0.0;  // (4, 1)
-  J[18] = 0.0;  // (4, 2)
-  J[19] = 0.0;  // (4, 3)
+  for (int i = 11; i <= 19; ++i) J[i] = 0.0;  // (2, 3) to (4, 3): zero
   J[20] = 1.0;  // (5, 0)
   J[21] = 1.0;  // (5, 1)
   J[22] = 0.0;  // (5, 2)
@@ -59,21 +51,13 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[2] = 0.0;  // (0, 2)
   J[3] = 0.0;  // (0, 3)
   J[4] = -(t4*t1 + t3*t5);  // (1, 0)
-  J[5] = -(-k_l2*t2*t3 + t0*t4*k_l2);  // (1, 1)
+  J[5] = -(-k_l2*t2*t3 + t0*k_l2*t4);  // (1, 1)
   J[6] = 0.0;  // (1, 2)
   J[7] = 0.0;  // (1, 3)
   J[8] = 0.0;  // (2, 0)
   J[9] = 0.0;  // (2, 1)
   J[10] = 1.0;  // (2, 2)
-  J[11] = 0.0;  // (2, 3)
-  J[12] = 0.0;  // (3, 0)
-  J[13] = 0.0;  // (3, 1)
-  J[14] = 0.0;  // (3, 2)
-  J[15] = 0.0;  // (3, 3)
-  J[16] = 0.0;  // (4, 0)
-  J[17] = 0.0;  // (4, 1)
-  J[18] = 0.0;  // (4, 2)
-  J[19] = 0.0;  // (4, 3)
+  for (int i = 11; i <= 19; ++i) J[i] = 0.0;  // (2, 3) to (4, 3): zero
   J[20] = -1.0;  // (5, 0)
   J[21] = -1.0;  // (5, 1)
   J[22] = 0.0;  // (5, 2)
@@ -96,26 +80,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t5 = s_j2*s_j1 - c_j2*c_j1;
   const double t6 = t1 - k_l2*t5;
   const double t7 = -t5*k_l2;
-  J[0] = 0.0;  // inner_arm (0, 0)
-  J[1] = 0.0;  // inner_arm (0, 1)
-  J[2] = 0.0;  // inner_arm (0, 2)
-  J[3] = 0.0;  // inner_arm (0, 3)
-  J[4] = 0.0;  // inner_arm (1, 0)
-  J[5] = 0.0;  // inner_arm (1, 1)
-  J[6] = 0.0;  // inner_arm (1, 2)
-  J[7] = 0.0;  // inner_arm (1, 3)
-  J[8] = 0.0;  // inner_arm (2, 0)
-  J[9] = 0.0;  // inner_arm (2, 1)
-  J[10] = 0.0;  // inner_arm (2, 2)
-  J[11] = 0.0;  // inner_arm (2, 3)
-  J[12] = 0.0;  // inner_arm (3, 0)
-  J[13] = 0.0;  // inner_arm (3, 1)
-  J[14] = 0.0;  // inner_arm (3, 2)
-  J[15] = 0.0;  // inner_arm (3, 3)
-  J[16] = 0.0;  // inner_arm (4, 0)
-  J[17] = 0.0;  // inner_arm (4, 1)
-  J[18] = 0.0;  // inner_arm (4, 2)
-  J[19] = 0.0;  // inner_arm (4, 3)
+  for (int i = 0; i <= 19; ++i) J[i] = 0.0;  // inner_arm (0, 0) to inner_arm (4, 3): zero
   J[20] = 1.0;  // inner_arm (5, 0)
   J[21] = 0.0;  // inner_arm (5, 1)
   J[22] = 0.0;  // inner_arm (5, 2)
@@ -125,21 +90,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[26] = 0.0;  // outer_arm (0, 2)
   J[27] = 0.0;  // outer_arm (0, 3)
   J[28] = t1;  // outer_arm (1, 0)
-  J[29] = 0.0;  // outer_arm (1, 1)
-  J[30] = 0.0;  // outer_arm (1, 2)
-  J[31] = 0.0;  // outer_arm (1, 3)
-  J[32] = 0.0;  // outer_arm (2, 0)
-  J[33] = 0.0;  // outer_arm (2, 1)
-  J[34] = 0.0;  // outer_arm (2, 2)
-  J[35] = 0.0;  // outer_arm (2, 3)
-  J[36] = 0.0;  // outer_arm (3, 0)
-  J[37] = 0.0;  // outer_arm (3, 1)
-  J[38] = 0.0;  // outer_arm (3, 2)
-  J[39] = 0.0;  // outer_arm (3, 3)
-  J[40] = 0.0;  // outer_arm (4, 0)
-  J[41] = 0.0;  // outer_arm (4, 1)
-  J[42] = 0.0;  // outer_arm (4, 2)
-  J[43] = 0.0;  // outer_arm (4, 3)
+  for (int i = 29; i <= 43; ++i) J[i] = 0.0;  // outer_arm (1, 1) to outer_arm (4, 3): zero
   J[44] = 1.0;  // outer_arm (5, 0)
   J[45] = 1.0;  // outer_arm (5, 1)
   J[46] = 0.0;  // outer_arm (5, 2)
@@ -155,15 +106,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[56] = 0.0;  // quill (2, 0)
   J[57] = 0.0;  // quill (2, 1)
   J[58] = -1.0;  // quill (2, 2)
-  J[59] = 0.0;  // quill (2, 3)
-  J[60] = 0.0;  // quill (3, 0)
-  J[61] = 0.0;  // quill (3, 1)
-  J[62] = 0.0;  // quill (3, 2)
-  J[63] = 0.0;  // quill (3, 3)
-  J[64] = 0.0;  // quill (4, 0)
-  J[65] = 0.0;  // quill (4, 1)
-  J[66] = 0.0;  // quill (4, 2)
-  J[67] = 0.0;  // quill (4, 3)
+  for (int i = 59; i <= 67; ++i) J[i] = 0.0;  // quill (2, 3) to quill (4, 3): zero
   J[68] = 1.0;  // quill (5, 0)
   J[69] = 1.0;  // quill (5, 1)
   J[70] = 0.0;  // quill (5, 2)
@@ -179,15 +122,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[80] = 0.0;  // flange_load (2, 0)
   J[81] = 0.0;  // flange_load (2, 1)
   J[82] = -1.0;  // flange_load (2, 2)
-  J[83] = 0.0;  // flange_load (2, 3)
-  J[84] = 0.0;  // flange_load (3, 0)
-  J[85] = 0.0;  // flange_load (3, 1)
-  J[86] = 0.0;  // flange_load (3, 2)
-  J[87] = 0.0;  // flange_load (3, 3)
-  J[88] = 0.0;  // flange_load (4, 0)
-  J[89] = 0.0;  // flange_load (4, 1)
-  J[90] = 0.0;  // flange_load (4, 2)
-  J[91] = 0.0;  // flange_load (4, 3)
+  for (int i = 83; i <= 91; ++i) J[i] = 0.0;  // flange_load (2, 3) to flange_load (4, 3): zero
   J[92] = 1.0;  // flange_load (5, 0)
   J[93] = 1.0;  // flange_load (5, 1)
   J[94] = 0.0;  // flange_load (5, 2)
@@ -203,15 +138,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[104] = 0.0;  // tool (2, 0)
   J[105] = 0.0;  // tool (2, 1)
   J[106] = -1.0;  // tool (2, 2)
-  J[107] = 0.0;  // tool (2, 3)
-  J[108] = 0.0;  // tool (3, 0)
-  J[109] = 0.0;  // tool (3, 1)
-  J[110] = 0.0;  // tool (3, 2)
-  J[111] = 0.0;  // tool (3, 3)
-  J[112] = 0.0;  // tool (4, 0)
-  J[113] = 0.0;  // tool (4, 1)
-  J[114] = 0.0;  // tool (4, 2)
-  J[115] = 0.0;  // tool (4, 3)
+  for (int i = 107; i <= 115; ++i) J[i] = 0.0;  // tool (2, 3) to tool (4, 3): zero
   J[116] = 1.0;  // tool (5, 0)
   J[117] = 1.0;  // tool (5, 1)
   J[118] = 0.0;  // tool (5, 2)
@@ -240,26 +167,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t11 = -t4*t8 - t9*t7;
   const double t12 = -t8*t6 - t9*t5;
   const double t13 = -t4*t9 + t8*t7;
-  J[0] = 0.0;  // inner_arm (0, 0)
-  J[1] = 0.0;  // inner_arm (0, 1)
-  J[2] = 0.0;  // inner_arm (0, 2)
-  J[3] = 0.0;  // inner_arm (0, 3)
-  J[4] = 0.0;  // inner_arm (1, 0)
-  J[5] = 0.0;  // inner_arm (1, 1)
-  J[6] = 0.0;  // inner_arm (1, 2)
-  J[7] = 0.0;  // inner_arm (1, 3)
-  J[8] = 0.0;  // inner_arm (2, 0)
-  J[9] = 0.0;  // inner_arm (2, 1)
-  J[10] = 0.0;  // inner_arm (2, 2)
-  J[11] = 0.0;  // inner_arm (2, 3)
-  J[12] = 0.0;  // inner_arm (3, 0)
-  J[13] = 0.0;  // inner_arm (3, 1)
-  J[14] = 0.0;  // inner_arm (3, 2)
-  J[15] = 0.0;  // inner_arm (3, 3)
-  J[16] = 0.0;  // inner_arm (4, 0)
-  J[17] = 0.0;  // inner_arm (4, 1)
-  J[18] = 0.0;  // inner_arm (4, 2)
-  J[19] = 0.0;  // inner_arm (4, 3)
+  for (int i = 0; i <= 19; ++i) J[i] = 0.0;  // inner_arm (0, 0) to inner_arm (4, 3): zero
   J[20] = 1.0;  // inner_arm (5, 0)
   J[21] = 0.0;  // inner_arm (5, 1)
   J[22] = 0.0;  // inner_arm (5, 2)
@@ -269,21 +177,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[26] = 0.0;  // outer_arm (0, 2)
   J[27] = 0.0;  // outer_arm (0, 3)
   J[28] = t1*t3 - t0*t2;  // outer_arm (1, 0)
-  J[29] = 0.0;  // outer_arm (1, 1)
-  J[30] = 0.0;  // outer_arm (1, 2)
-  J[31] = 0.0;  // outer_arm (1, 3)
-  J[32] = 0.0;  // outer_arm (2, 0)
-  J[33] = 0.0;  // outer_arm (2, 1)
-  J[34] = 0.0;  // outer_arm (2, 2)
-  J[35] = 0.0;  // outer_arm (2, 3)
-  J[36] = 0.0;  // outer_arm (3, 0)
-  J[37] = 0.0;  // outer_arm (3, 1)
-  J[38] = 0.0;  // outer_arm (3, 2)
-  J[39] = 0.0;  // outer_arm (3, 3)
-  J[40] = 0.0;  // outer_arm (4, 0)
-  J[41] = 0.0;  // outer_arm (4, 1)
-  J[42] = 0.0;  // outer_arm (4, 2)
-  J[43] = 0.0;  // outer_arm (4, 3)
+  for (int i = 29; i <= 43; ++i) J[i] = 0.0;  // outer_arm (1, 1) to outer_arm (4, 3): zero
   J[44] = 1.0;  // outer_arm (5, 0)
   J[45] = 1.0;  // outer_arm (5, 1)
   J[46] = 0.0;  // outer_arm (5, 2)
@@ -299,15 +193,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[56] = 0.0;  // quill (2, 0)
   J[57] = 0.0;  // quill (2, 1)
   J[58] = 1.0;  // quill (2, 2)
-  J[59] = 0.0;  // quill (2, 3)
-  J[60] = 0.0;  // quill (3, 0)
-  J[61] = 0.0;  // quill (3, 1)
-  J[62] = 0.0;  // quill (3, 2)
-  J[63] = 0.0;  // quill (3, 3)
-  J[64] = 0.0;  // quill (4, 0)
-  J[65] = 0.0;  // quill (4, 1)
-  J[66] = 0.0;  // quill (4, 2)
-  J[67] = 0.0;  // quill (4, 3)
+  for (int i = 59; i <= 67; ++i) J[i] = 0.0;  // quill (2, 3) to quill (4, 3): zero
   J[68] = -1.0;  // quill (5, 0)
   J[69] = -1.0;  // quill (5, 1)
   J[70] = 0.0;  // quill (5, 2)
@@ -323,15 +209,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[80] = 0.0;  // flange_load (2, 0)
   J[81] = 0.0;  // flange_load (2, 1)
   J[82] = 1.0;  // flange_load (2, 2)
-  J[83] = 0.0;  // flange_load (2, 3)
-  J[84] = 0.0;  // flange_load (3, 0)
-  J[85] = 0.0;  // flange_load (3, 1)
-  J[86] = 0.0;  // flange_load (3, 2)
-  J[87] = 0.0;  // flange_load (3, 3)
-  J[88] = 0.0;  // flange_load (4, 0)
-  J[89] = 0.0;  // flange_load (4, 1)
-  J[90] = 0.0;  // flange_load (4, 2)
-  J[91] = 0.0;  // flange_load (4, 3)
+  for (int i = 83; i <= 91; ++i) J[i] = 0.0;  // flange_load (2, 3) to flange_load (4, 3): zero
   J[92] = -1.0;  // flange_load (5, 0)
   J[93] = -1.0;  // flange_load (5, 1)
   J[94] = 0.0;  // flange_load (5, 2)
@@ -347,15 +225,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[104] = 0.0;  // tool (2, 0)
   J[105] = 0.0;  // tool (2, 1)
   J[106] = 1.0;  // tool (2, 2)
-  J[107] = 0.0;  // tool (2, 3)
-  J[108] = 0.0;  // tool (3, 0)
-  J[109] = 0.0;  // tool (3, 1)
-  J[110] = 0.0;  // tool (3, 2)
-  J[111] = 0.0;  // tool (3, 3)
-  J[112] = 0.0;  // tool (4, 0)
-  J[113] = 0.0;  // tool (4, 1)
-  J[114] = 0.0;  // tool (4, 2)
-  J[115] = 0.0;  // tool (4, 3)
+  for (int i = 107; i <= 115; ++i) J[i] = 0.0;  // tool (2, 3) to tool (4, 3): zero
   J[116] = -1.0;  // tool (5, 0)
   J[117] = -1.0;  // tool (5, 1)
   J[118] = 0.0;  // tool (5, 2)
@@ -372,10 +242,10 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t1 = c_j1*qd[0];
   const double t2 = c_j2*qd[1];
   const double t3 = qd[1]*s_j2;
-  const double t4 = k_l2*(-s_j2*t0 + c_j2*t1 + t2*c_j1 - t3*s_j1);
-  const double t5 = t4 + c_j1*k_l1*qd[0];
-  const double t6 = c_j2*t0 + c_j1*t3 + s_j2*t1 + t2*s_j1;
-  const double t7 = -s_j1*k_l1*qd[0] - k_l2*t6;
+  const double t4 = k_l2*(c_j2*t1 - s_j2*t0 + (t2*c_j1 - t3*s_j1));
+  const double t5 = t4 + c_j1*(k_l1*qd[0]);
+  const double t6 = c_j2*t0 + c_j1*t3 + (s_j2*t1 + t2*s_j1);
+  const double t7 = -s_j1*(k_l1*qd[0]) - k_l2*t6;
   const double t8 = k_l2*t6;
   Jd[0] = -t5;  // (0, 0)
   Jd[1] = -t4;  // (0, 1)
@@ -383,24 +253,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[3] = 0.0;  // (0, 3)
   Jd[4] = t7;  // (1, 0)
   Jd[5] = -t8;  // (1, 1)
-  Jd[6] = 0.0;  // (1, 2)
-  Jd[7] = 0.0;  // (1, 3)
-  Jd[8] = 0.0;  // (2, 0)
-  Jd[9] = 0.0;  // (2, 1)
-  Jd[10] = 0.0;  // (2, 2)
-  Jd[11] = 0.0;  // (2, 3)
-  Jd[12] = 0.0;  // (3, 0)
-  Jd[13] = 0.0;  // (3, 1)
-  Jd[14] = 0.0;  // (3, 2)
-  Jd[15] = 0.0;  // (3, 3)
-  Jd[16] = 0.0;  // (4, 0)
-  Jd[17] = 0.0;  // (4, 1)
-  Jd[18] = 0.0;  // (4, 2)
-  Jd[19] = 0.0;  // (4, 3)
-  Jd[20] = 0.0;  // (5, 0)
-  Jd[21] = 0.0;  // (5, 1)
-  Jd[22] = 0.0;  // (5, 2)
-  Jd[23] = 0.0;  // (5, 3)
+  for (int i = 6; i <= 23; ++i) Jd[i] = 0.0;  // (1, 2) to (5, 3): zero
   Jdqd[0] = -qd[1]*t4 - qd[0]*t5;  // v_x
   Jdqd[1] = t7*qd[0] - t8*qd[1];  // v_y
   Jdqd[2] = 0.0;  // v_z
@@ -423,16 +276,11 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t3 = c_j1*qd[0];
   const double t4 = c_j2*qd[1];
   const double t5 = qd[1]*s_j2;
-  const double t6 = k_l2*(-s_j2*t2 + c_j2*t3 + t4*c_j1 - t5*s_j1);
+  const double t6 = k_l2*(c_j2*t3 - s_j2*t2 + (t4*c_j1 - t5*s_j1));
   const double t7 = -(t6 + t1)*qd[0] - qd[1]*t6;
-  const double t8 = c_j2*t2 + c_j1*t5 + s_j2*t3 + t4*s_j1;
+  const double t8 = c_j2*t2 + c_j1*t5 + (s_j2*t3 + t4*s_j1);
   const double t9 = (-k_l2*t8 - t2*k_l1)*qd[0] - k_l2*qd[1]*t8;
-  Jdqd[0] = 0.0;  // inner_arm v_x
-  Jdqd[1] = 0.0;  // inner_arm v_y
-  Jdqd[2] = 0.0;  // inner_arm v_z
-  Jdqd[3] = 0.0;  // inner_arm w_x
-  Jdqd[4] = 0.0;  // inner_arm w_y
-  Jdqd[5] = 0.0;  // inner_arm w_z
+  for (int i = 0; i <= 5; ++i) Jdqd[i] = 0.0;  // inner_arm v_x to inner_arm w_z: zero
   Jdqd[6] = -qd[0]*t1;  // outer_arm v_x
   Jdqd[7] = -t0*t2;  // outer_arm v_y
   Jdqd[8] = 0.0;  // outer_arm v_z
@@ -469,8 +317,8 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach) noex
   constexpr double k3 = 3.132832080200501;  // 2*l2*l1*9.81464
   constexpr double k4 = 1.1904761904761905;  // l2*2*l2*l1*9.81464
   const double t0 = (k_h1 - target[11])/target[10];
-  const double t1 = t0*t0 - target[11]*target[11] - target[3]*target[3] - target[7]*target[7] + 0.57079999999999997
-      + t0;
+  const double t1 = t0*t0 + (0.57079999999999997 - target[11]*target[11] - (target[3]*target[3] + target[7]*target[7])
+                             + t0);
   const double t2 = -k0*t1 + k_l1;
   const double t3 = -t2*target[3];
   const double t4 = 0.10188864000000003 - t1*t1;

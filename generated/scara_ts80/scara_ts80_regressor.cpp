@@ -21,19 +21,19 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t2 = t1*t1;
   const double t3 = k_l1*(qd[0]*qd[0]);
   const double t4 = s_j2*t3;
-  const double t5 = c_j2*qdd[0]*k_l1;
+  const double t5 = c_j2*(qdd[0]*k_l1);
   const double t6 = t4 + t5;
   const double t7 = c_j2*t3;
-  const double t8 = -qdd[0]*s_j2*k_l1;
+  const double t8 = -qdd[0]*k_l1*s_j2;
   const double t9 = t7 + t8;
-  const double t10 = -qdd[3] + qdd[0] + qdd[1];
+  const double t10 = qdd[0] - qdd[3] + qdd[1];
   const double t11 = qd[1] - qd[3] + qd[0];
   const double t12 = t11*t11;
   const double t13 = c_j4*t12 - s_j4*t10;
   const double t14 = s_j4*t12;
   const double t15 = c_j4*t10;
   const double t16 = t14 + t15;
-  const double t17 = t4 + t5 + t0*k_l2;
+  const double t17 = t4 + t0*k_l2 + t5;
   const double t18 = t7 + t2*k_l2 + t8;
   const double t19 = t17*c_j4 - s_j4*t18;
   const double t20 = t16*k_l2;
@@ -46,7 +46,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[2] = (c_j2*t0 - s_j2*t2)*k_l1 + t6;  // (0, 2)
   Y[3] = (-c_j2*t2 - s_j2*t0)*k_l1 + t9;  // (0, 3)
   Y[4] = t10;  // (0, 4)
-  Y[5] = k_l1*(-t13*s_j2 + c_j2*t16) + t19 + t20;  // (0, 5)
+  Y[5] = k_l1*(-t13*s_j2 + c_j2*t16) + t20 + t19;  // (0, 5)
   Y[6] = t21 + (-s_j2*(-t15 - t14) + t13*c_j2)*k_l1 + t23;  // (0, 6)
   Y[7] = t24 + (c_j2*t17 - s_j2*t18)*k_l1;  // (0, 7)
   Y[8] = 0.0;  // (1, 0)
@@ -57,13 +57,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[13] = t19 + t20;  // (1, 5)
   Y[14] = t21 + t23;  // (1, 6)
   Y[15] = t24;  // (1, 7)
-  Y[16] = 0.0;  // (2, 0)
-  Y[17] = 0.0;  // (2, 1)
-  Y[18] = 0.0;  // (2, 2)
-  Y[19] = 0.0;  // (2, 3)
-  Y[20] = 0.0;  // (2, 4)
-  Y[21] = 0.0;  // (2, 5)
-  Y[22] = 0.0;  // (2, 6)
+  for (int i = 16; i <= 22; ++i) Y[i] = 0.0;  // (2, 0) to (2, 6): zero
   Y[23] = -k_g + qdd[2];  // (2, 7)
   Y[24] = 0.0;  // (3, 0)
   Y[25] = 0.0;  // (3, 1)
@@ -122,7 +116,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t34 = -t33*s_j4;
   const double t35 = c_j4*t14;
   const double t36 = t34 + t35;
-  const double t37 = -(-qd_r[3] + qd[3]) + t8 + t9;
+  const double t37 = t8 - (-qd_r[3] + qd[3]) + t9;
   const double t38 = t37*t37;
   const double t39 = s_j4*t38;
   const double t40 = t27*t38;
@@ -138,20 +132,20 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t50 = t38*t43;
   const double t51 = s_j4*t41;
   const double t52 = c_j4*t18;
-  const double t53 = -k_l2*s_j4*t22 - (t51 + t52);
+  const double t53 = -k_l2*t22*s_j4 - (t51 + t52);
   const double t54 = t41*k_l2;
   const double t55 = t5*k2;
   Y[0] = qdd_r[0];  // (0, 0)
   Y[1] = t0;  // (0, 1)
-  Y[2] = t2 + t1*t0 + 0.25*(t6 - (t7*t11 + t14) + t7*t17);  // (0, 2)
+  Y[2] = t2 + t1*t0 + 0.25*(t6 + t7*t17 - (t7*t11 + t14));  // (0, 2)
   Y[3] = t7*t0 + t18 + 0.25*(t19 + t17*t20 - (t11*t20 + t21));  // (0, 3)
   Y[4] = t22;  // (0, 4)
-  Y[5] = (c_j2*t23 + s_j2*t24)*k_l1 + 0.25*(t30 + k_l1*(-t26*t31 + c_j2*t32) - (t36 + (c_j2*t39 - t31*t38)*k_l1 + t40))
-      + t44;  // (0, 5)
-  Y[6] = (-c_j2*t24 + s_j2*t23)*k_l1 + 0.25*(t47 - (k_l1*(t48*t38 + s_j2*t39) + t49 + t50) + k_l1*(s_j2*t32 + t26*t48))
-      + t53;  // (0, 6)
-  Y[7] = (-s_j2*t18 + c_j2*t41)*k_l1 + t54 + 0.25*(-(k2*t13 + (c_j2*t14 - t33*s_j2)*k_l1) + (t6*c_j2 - s_j2*t28)*k_l1
-                                                   + t55);  // (0, 7)
+  Y[5] = (c_j2*t23 + s_j2*t24)*k_l1 + t44 + 0.25*(t30 + k_l1*(-t26*t31 + c_j2*t32)
+                                                  - (t36 + ((c_j2*t39 - t31*t38)*k_l1 + t40)));  // (0, 5)
+  Y[6] = (-c_j2*t24 + s_j2*t23)*k_l1 + t53 + 0.25*(t47 + k_l1*(s_j2*t32 + t26*t48)
+                                                   - (k_l1*(t48*t38 + s_j2*t39) + t50 + t49));  // (0, 6)
+  Y[7] = (-s_j2*t18 + c_j2*t41)*k_l1 + t54 + 0.25*((t6*c_j2 - s_j2*t28)*k_l1 + t55
+                                                   - (k2*t13 + (c_j2*t14 - t33*s_j2)*k_l1));  // (0, 7)
   Y[8] = 0.0;  // (1, 0)
   Y[9] = t0;  // (1, 1)
   Y[10] = t2 + 0.25*(t6 + t12*t7);  // (1, 2)
@@ -160,21 +154,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[13] = 0.25*(t30 - (t36 + t40)) + t44;  // (1, 5)
   Y[14] = 0.25*(t47 - (t49 + t50)) + t53;  // (1, 6)
   Y[15] = t54 + 0.25*(-k2*t13 + t55);  // (1, 7)
-  Y[16] = 0.0;  // (2, 0)
-  Y[17] = 0.0;  // (2, 1)
-  Y[18] = 0.0;  // (2, 2)
-  Y[19] = 0.0;  // (2, 3)
-  Y[20] = 0.0;  // (2, 4)
-  Y[21] = 0.0;  // (2, 5)
-  Y[22] = 0.0;  // (2, 6)
+  for (int i = 16; i <= 22; ++i) Y[i] = 0.0;  // (2, 0) to (2, 6): zero
   Y[23] = k3 + qdd_r[2];  // (2, 7)
   Y[24] = 0.0;  // (3, 0)
   Y[25] = 0.0;  // (3, 1)
   Y[26] = 0.0;  // (3, 2)
   Y[27] = 0.0;  // (3, 3)
   Y[28] = -t22;  // (3, 4)
-  Y[29] = 0.25*(t34 - t29 + t35) - t42;  // (3, 5)
-  Y[30] = t51 + t52 + 0.25*(t49 + t45 + t46);  // (3, 6)
+  Y[29] = 0.25*(t34 + t35 - t29) - t42;  // (3, 5)
+  Y[30] = t51 + t52 + 0.25*(t49 + (t45 + t46));  // (3, 6)
   Y[31] = 0.0;  // (3, 7)
 }
 

@@ -71,7 +71,7 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t20 = t18*c_FL_HFE - t19*s_FL_HFE;
   const double t21 = -t20*s_FL_HAA;
   const double t22 = k8*c_FL_HAA;
-  const double t23 = t3 + t7 + t11 + t12 + t16 + t17 + t21 + t22;
+  const double t23 = t3 + t12 + (t17 + t22) + t7 + t21 + (t11 + t16);
   const double t24 = -c_HL_HAA*t6;
   const double t25 = t15*c_FR_HAA;
   const double t26 = k8*s_FL_HAA;
@@ -80,7 +80,7 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t29 = k0*s_HR_HAA;
   const double t30 = s_FR_HAA*k0;
   const double t31 = k8*s_HL_HAA;
-  const double t32 = t24 + t25 + t26 + t27 + t28 + t29 + t30 + t31;
+  const double t32 = t24 + (t26 + t29 + (t30 + t31)) + t28 + (t25 + t27);
   const double t33 = q[5]*q[3];
   const double t34 = q[6]*q[4];
   const double t35 = t33 + t34;
@@ -92,7 +92,7 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t41 = s_HR_HFE*t8;
   const double t42 = t18*s_FL_HFE;
   const double t43 = c_HR_HFE*t9;
-  const double t44 = t36 + t37 + t38 + t39 + t40 + t41 + t42 + t43;
+  const double t44 = t36 + t37 + (t38 + t39) + (t40 + t41 + (t42 + t43));
   const double t45 = q[5]*q[5]*2.0;
   const double t46 = -1.0 + q[4]*q[4]*2.0;
   const double t47 = t45 + t46;
@@ -158,9 +158,9 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t107 = t58*k13;
   const double t108 = -k11*t59;
   const double t109 = -t60*k11;
-  com[0] = q[0] + t2*t23*k11 - t32*k11*t35 + t44*t48;  // x
-  com[1] = t51*t23 + q[1] + t52*t53 + t32*t57;  // y
-  com[2] = q[2] + t32*t58*k12 - (t23*t59 + t60*t44)*k11;  // z
+  com[0] = q[0] + t44*t48 + t2*k11*t23 - t32*(k11*t35);  // x
+  com[1] = t51*t23 + (q[1] + t52*t53) + t32*t57;  // y
+  com[2] = q[2] + t32*(t58*k12) - (t23*t59 + t60*t44)*k11;  // z
   J[0] = -t47;  // (0, 0)
   J[1] = t61*q[6] + t63;  // (0, 1)
   J[2] = t64 + t34*2.0;  // (0, 2)
@@ -169,13 +169,13 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   J[5] = -(t2*t53 + t23*t48);  // (0, 5)
   J[6] = -(t66*t35 + t2*t67)*k11;  // (0, 6)
   J[7] = -(t20*t65 - k11*(t69*t35 + t2*t70));  // (0, 7)
-  J[8] = -(t47*t71*k14 + (t2*t73 + t35*t74)*k15);  // (0, 8)
+  J[8] = -(t47*k14*t71 + (t2*t73 + t35*t74)*k15);  // (0, 8)
   J[9] = -k11*(t2*t75 + t35*t76);  // (0, 9)
   J[10] = -(-k11*(t78*t35 + t2*t79) + t15*t65);  // (0, 10)
-  J[11] = -(k16*(t81*t2 + t82*t35) + t47*t83*k17);  // (0, 11)
+  J[11] = -(k16*(t81*t2 + t82*t35) + t47*k17*t83);  // (0, 11)
   J[12] = -(t84*t2 + t35*t85)*k11;  // (0, 12)
   J[13] = -(t48*t6 - (t87*t35 + t2*t88)*k11);  // (0, 13)
-  J[14] = -(t47*t89*k18 + k19*(t2*t91 + t92*t35));  // (0, 14)
+  J[14] = -(t47*k18*t89 + k19*(t2*t91 + t92*t35));  // (0, 14)
   J[15] = -k11*(t93*t35 + t2*t94);  // (0, 15)
   J[16] = -(t10*t65 - k11*(t2*t96 + t97*t35));  // (0, 16)
   J[17] = -(k20*(t99*t35 + t2*t100) + k21*t47*t101);  // (0, 17)
@@ -187,30 +187,30 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   J[23] = -(t23*t105 + t44*t104);  // (1, 5)
   J[24] = -(t51*t67 + t106*t66);  // (1, 6)
   J[25] = t51*t70 - k11*(t52*t20 + t69*t56);  // (1, 7)
-  J[26] = -(t52*k15*t71 - t56*k15*t74 + t73*t50*k22);  // (1, 8)
+  J[26] = -(t52*k15*t71 - t56*k15*t74 + t73*(t50*k22));  // (1, 8)
   J[27] = -(t51*t75 + t106*t76);  // (1, 9)
   J[28] = t51*t79 - (t15*t52 + t56*t78)*k11;  // (1, 10)
-  J[29] = -(-t56*t82*k16 + t81*t50*k23 + t52*k16*t83);  // (1, 11)
+  J[29] = -(t52*k16*t83 - t56*k16*t82 + t81*(t50*k23));  // (1, 11)
   J[30] = -(t106*t85 + t84*t51);  // (1, 12)
   J[31] = -(t105*t6 + t57*t87 + t104*t88);  // (1, 13)
-  J[32] = t91*k24*t50 + (t56*t92 + t52*t89)*k19;  // (1, 14)
+  J[32] = t91*(k24*t50) + (t56*t92 + t52*t89)*k19;  // (1, 14)
   J[33] = -(t94*t51 + t106*t93);  // (1, 15)
   J[34] = -k11*(t52*t10 + t97*t56) + t51*t96;  // (1, 16)
-  J[35] = (t52*t101 + t56*t99)*k20 + t50*t100*k25;  // (1, 17)
+  J[35] = (t52*t101 + t56*t99)*k20 + t50*k25*t100;  // (1, 17)
   J[36] = -2.0*t34 + t64;  // (2, 0)
   J[37] = q[4]*t102 + t103;  // (2, 1)
   J[38] = -t58;  // (2, 2)
   J[39] = -(t107*t23 + t32*t108);  // (2, 3)
   J[40] = t107*t44 + t32*t109;  // (2, 4)
-  J[41] = -(t44*t59*k11 + t23*t109);  // (2, 5)
+  J[41] = -(t44*(t59*k11) + t23*t109);  // (2, 5)
   J[42] = -(t107*t66 + t108*t67);  // (2, 6)
   J[43] = -k11*(t60*t20 + t70*t59) + t69*t107;  // (2, 7)
-  J[44] = -t60*t71*k15 + t73*k15*t59 + t58*t74*k22;  // (2, 8)
+  J[44] = t73*(k15*t59) - t60*k15*t71 + t58*k22*t74;  // (2, 8)
   J[45] = -(t107*t76 + t108*t75);  // (2, 9)
   J[46] = -k11*(t15*t60 + t59*t79) + t107*t78;  // (2, 10)
-  J[47] = -t60*t83*k16 + t81*k16*t59 + t58*t82*k23;  // (2, 11)
+  J[47] = t81*(k16*t59) - t60*k16*t83 + t58*k23*t82;  // (2, 11)
   J[48] = -(t84*t108 + t107*t85);  // (2, 12)
-  J[49] = t107*t87 + t60*t6*k11 + t108*t88;  // (2, 13)
+  J[49] = t107*t87 + t60*k11*t6 + t108*t88;  // (2, 13)
   J[50] = k19*(t91*t59 + t60*t89) + t58*k18*t92;  // (2, 14)
   J[51] = -(t107*t93 + t94*t108);  // (2, 15)
   J[52] = t107*t97 - (t60*t10 + t59*t96)*k11;  // (2, 16)
@@ -379,7 +379,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t26 = k12*s_HR_HAA;
   const double t27 = s_FR_HAA*k12;
   const double t28 = k7*s_HL_HAA;
-  const double t29 = t12 + t16 + t17 + t21 + t25 + t26 + t27 + t28;
+  const double t29 = t12 + (t17 + t26 + (t27 + t28)) + t25 + (t16 + t21);
   const double t30 = c_FR_HAA*k12;
   const double t31 = s_HL_HAA*t11;
   const double t32 = -t20*s_HR_HAA;
@@ -388,7 +388,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t35 = k7*c_HL_HAA;
   const double t36 = -t24*s_FL_HAA;
   const double t37 = k7*c_FL_HAA;
-  const double t38 = t30 + t31 + t32 + t33 + t34 + t35 + t36 + t37;
+  const double t38 = t30 + t33 + (t35 + t37) + t31 + t36 + (t32 + t34);
   const double t39 = t9*s_HL_HFE;
   const double t40 = t23*c_FL_HFE;
   const double t41 = s_FR_HFE*t13;
@@ -397,7 +397,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t44 = s_HR_HFE*t18;
   const double t45 = t22*s_FL_HFE;
   const double t46 = c_HR_HFE*t19;
-  const double t47 = t39 + t40 + t41 + t42 + t43 + t44 + t45 + t46;
+  const double t47 = t39 + t40 + (t41 + t42) + (t43 + t44 + (t45 + t46));
   const double t48 = t8*2.0;
   const double t49 = t5*2.0;
   const double t50 = t36 + t37;
@@ -468,7 +468,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t115 = t111*2.0;
   const double t116 = -t111*2.0;
   const double t117 = -t5*2.0;
-  const double t118 = c_HL_KFE*c_HL_KFE*k19 + k20 - k21*c_HL_KFE;
+  const double t118 = c_HL_KFE*c_HL_KFE*k19 + (k20 - k21*c_HL_KFE);
   const double t119 = k22 + s_HL_KFE*(k23 + k24*c_HL_KFE);
   const double t120 = t119*c_HL_HFE;
   const double t121 = t118*s_HL_HFE - t120;
@@ -481,29 +481,29 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t128 = k26*c_HR_KFE + k27;
   const double t129 = s_HR_KFE*k26 + k28;
   const double t130 = s_HR_HFE*t128 + c_HR_HFE*t129;
-  const double t131 = t130 + k29*t91 + k30;
+  const double t131 = t130 + k30 + k29*t91;
   const double t132 = t89*k25 + t131*c_HR_HAA;
   const double t133 = k34 + c_FL_KFE*k35;
   const double t134 = s_FL_KFE*k35 + k36;
   const double t135 = s_FL_HFE*t133 + t134*c_FL_HFE;
-  const double t136 = t135 + t52*k37 + k38;
+  const double t136 = t135 + k38 + t52*k37;
   const double t137 = t136*c_FL_HAA;
   const double t138 = k35*c_HL_KFE + k34;
   const double t139 = k42 + s_HL_KFE*k35;
   const double t140 = s_HL_HFE*t138 + t139*c_HL_HFE;
-  const double t141 = t78*k41 + t140 + k43;
+  const double t141 = t78*k41 + (t140 + k43);
   const double t142 = t77*k40 + c_HL_HAA*t141;
   const double t143 = k26*c_FR_KFE + k27;
   const double t144 = k26*s_FR_KFE + k48;
   const double t145 = s_FR_HFE*t143 + c_FR_HFE*t144;
-  const double t146 = k46*t65 + k47 + t145;
+  const double t146 = k46*t65 + (k47 + t145);
   const double t147 = k45*t64 + c_FR_HAA*t146;
   const double t148 = t47*k49;
   const double t149 = (t132 + t65*k31) + ((k32*t50 + (t78*k33 + (t137 + (((t52*k39 + t142) + t91*k44) + t147))))
                                           + t38*t148);
   const double t150 = k50 + s_HR_KFE*(k24*c_HR_KFE + k51);
   const double t151 = c_HR_HFE*t150;
-  const double t152 = -k52*c_HR_KFE + k20 + c_HR_KFE*c_HR_KFE*k19;
+  const double t152 = k20 - k52*c_HR_KFE + c_HR_KFE*c_HR_KFE*k19;
   const double t153 = t151 - s_HR_HFE*t152;
   const double t154 = s_HR_KFE*s_HR_KFE;
   const double t155 = c_HR_HFE*k24;
@@ -511,7 +511,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t157 = t154*t155 + t156;
   const double t158 = -c_HR_HFE*t153 + t157*s_HR_HFE;
   const double t159 = t158*s_HR_HAA;
-  const double t160 = c_FL_KFE*c_FL_KFE*k19 - k53*c_FL_KFE + k20;
+  const double t160 = c_FL_KFE*c_FL_KFE*k19 + (k20 - k53*c_FL_KFE);
   const double t161 = k54 + s_FL_KFE*(k55 + k24*c_FL_KFE);
   const double t162 = c_FL_HFE*t161;
   const double t163 = -t160*s_FL_HFE + t162;
@@ -524,7 +524,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t170 = k56 + (k57 + k58*c_FR_KFE)*s_FR_KFE;
   const double t171 = t170*c_FR_HFE;
   const double t172 = c_FR_KFE*k60;
-  const double t173 = k58*(c_FR_KFE*c_FR_KFE) + k59 + t172;
+  const double t173 = k58*(c_FR_KFE*c_FR_KFE) + (k59 + t172);
   const double t174 = t171 + s_FR_HFE*t173;
   const double t175 = s_FR_KFE*s_FR_KFE;
   const double t176 = c_FR_HFE*k58;
@@ -532,7 +532,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t178 = t175*t176 + t177;
   const double t179 = t174*c_FR_HFE - s_FR_HFE*t178;
   const double t180 = -s_FR_HAA*t179;
-  const double t181 = t127 + t149 + t159 - t169 + t180;
+  const double t181 = t127 + t159 + (t180 - t169) + t149;
   const double t182 = t131*s_HR_HAA + t90*k25;
   const double t183 = -c_HR_HAA*t158 + t182;
   const double t184 = t146*s_FR_HAA + k45*t63;
@@ -542,9 +542,9 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t188 = t76*k40 + s_HL_HAA*t141;
   const double t189 = k32*t51 + t136*s_FL_HAA;
   const double t190 = (t29*t148 + t188) + t189;
-  const double t191 = t183 + t185 + t186 + t187 + t190;
+  const double t191 = t183 + t185 + (t186 + t187) + t190;
   const double t192 = t177 - c_FR_HFE*t173;
-  const double t193 = t175*s_FR_HFE*k58 - t171;
+  const double t193 = t175*(s_FR_HFE*k58) - t171;
   const double t194 = -t192*c_FR_HFE + t193*s_FR_HFE;
   const double t195 = k61*t64 + ((k62*t89 + t50*k63) + (k49*(t38*t38) + k64*t77));
   const double t196 = t29*t29*k49;
@@ -559,12 +559,12 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t205 = t151 + t204*s_HR_HFE;
   const double t206 = c_HR_HFE*t152 + t156;
   const double t207 = -s_HR_HFE*t205 - c_HR_HFE*t206;
-  const double t208 = t194 + t195 + t196 + t199 + t203 + k65 + t207;
-  const double t209 = -t125*c_HL_HFE + k66 - s_HL_HFE*t121;
+  const double t208 = t194 + k65 + t207 + (t199 + t203) + t196 + t195;
+  const double t209 = k66 - t125*c_HL_HFE - s_HL_HFE*t121;
   const double t210 = t138*c_HL_HFE;
   const double t211 = -t210;
   const double t212 = s_HL_HFE*t139;
-  const double t213 = k41*t11 + t211 + t212;
+  const double t213 = k41*t11 + (t211 + t212);
   const double t214 = t213*s_HL_HAA;
   const double t215 = c_HL_HAA*t209 + t214;
   const double t216 = c_HR_HFE*t128;
@@ -606,8 +606,8 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t252 = t251*s_HL_HAA;
   const double t253 = t213*c_HL_HAA;
   const double t254 = t252 + t253;
-  const double t255 = t215*s_HL_HAA + t222*s_HR_HAA - t229*s_FL_HAA - t233*c_FL_HAA + s_FR_HAA*t240 - c_HR_HAA*t244
-      + t246 - t250*c_FR_HAA - t254*c_HL_HAA;
+  const double t255 = t215*s_HL_HAA - (t233*c_FL_HAA + c_HR_HAA*t244 + (t250*c_FR_HAA + t254*c_HL_HAA))
+      + (t222*s_HR_HAA - t229*s_FL_HAA) + (s_FR_HAA*t240 + t246);
   const double t256 = c_FR_HAA*t247;
   const double t257 = t239 + t256;
   const double t258 = t221*s_HR_HAA + t241;
@@ -621,26 +621,26 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t266 = t251*c_HL_HAA;
   const double t267 = -t214 + t266;
   const double t268 = t232 + t223*s_FL_HAA;
-  const double t269 = c_FR_HAA*t257 + s_HR_HAA*t258 + t196 + k71 + t260*c_HR_HAA + s_FR_HAA*t261 + t263*c_FL_HAA + t264
-      - t265*s_HL_HAA + c_HL_HAA*t267 + t268*s_FL_HAA;
+  const double t269 = c_FR_HAA*t257 + k71 + c_HL_HAA*t267 + (t196 + (t260*c_HR_HAA + t263*c_FL_HAA)) + s_HR_HAA*t258
+      + (s_FR_HAA*t261 + t264) + (t268*s_FL_HAA - t265*s_HL_HAA);
   const double t270 = -c_HR_HFE*t205 + s_HR_HFE*t206;
   const double t271 = -t200*s_FL_HFE + t202*c_FL_HFE;
   const double t272 = t193*c_FR_HFE + t192*s_FR_HFE;
   const double t273 = -s_HL_HFE*t197 + t198*c_HL_HFE;
-  const double t274 = t270*s_HR_HAA - t271*s_FL_HAA + t149 + s_FR_HAA*t272 - s_HL_HAA*t273;
-  const double t275 = c_HL_HAA*t273 + t184 + c_FL_HAA*t271 - c_FR_HAA*t272 + t190 + t182 - c_HR_HAA*t270;
-  const double t276 = t254*s_HL_HAA + t195 + c_HR_HAA*t222 - t229*c_FL_HAA + t250*s_FR_HAA + t244*s_HR_HAA
-      + c_FR_HAA*t240 + c_HL_HAA*t215 + t264 + k76 + t233*s_FL_HAA;
-  const double t277 = -t267*s_HL_HAA + t268*c_FL_HAA - t263*s_FL_HAA - t257*s_FR_HAA - c_HL_HAA*t265 - t260*s_HR_HAA
-      + c_HR_HAA*t258 + c_FR_HAA*t261 + t246;
+  const double t274 = t270*s_HR_HAA - t271*s_FL_HAA + (s_FR_HAA*t272 - s_HL_HAA*t273) + t149;
+  const double t275 = c_HL_HAA*t273 + (t184 + t182) - c_HR_HAA*t270 + (c_FL_HAA*t271 - c_FR_HAA*t272) + t190;
+  const double t276 = t254*s_HL_HAA + k76 + t233*s_FL_HAA + (t250*s_FR_HAA + t244*s_HR_HAA) + c_HR_HAA*t222 + t195
+      + (c_FR_HAA*t240 - t229*c_FL_HAA + (c_HL_HAA*t215 + t264));
+  const double t277 = t268*c_FL_HAA - (t267*s_HL_HAA + t263*s_FL_HAA + (t257*s_FR_HAA + t260*s_HR_HAA))
+      + (c_HR_HAA*t258 - c_HL_HAA*t265) + (c_FR_HAA*t261 + t246);
   const double t278 = t189 + t51*t148 + t187;
-  const double t279 = -t137 + t169 + t50*(k77*t47 - k32);
-  const double t280 = t203 + (t38*t50 + t29*t51)*k49 + k78 + t50*k39;
+  const double t279 = t169 - t137 + t50*(k77*t47 - k32);
+  const double t280 = t203 + (k78 + t50*k39) + (t38*t50 + t29*t51)*k49;
   const double t281 = k32 + t148;
-  const double t282 = t53*t281 + t262 + t228 + t245*t24;
+  const double t282 = t53*t281 + (t262 + t228) + t245*t24;
   const double t283 = k77*t38;
   const double t284 = c_FL_HAA*k37 + k39;
-  const double t285 = t231 + t281*t54 + (t283 - t284)*t24 + (-t224 + t225)*c_FL_HAA;
+  const double t285 = t231 + (-t224 + t225)*c_FL_HAA + t281*t54 + (t283 - t284)*t24;
   const double t286 = k49*t38;
   const double t287 = t135 + (t245 + k37*s_FL_HAA)*t54 + t53*(t286 + t284);
   const double t288 = k32 + k79*s_FL_HFE;
@@ -649,77 +649,77 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t291 = k82*s_FL_HAA + t290*c_FL_HAA;
   const double t292 = -t291*k10 + t29*k83;
   const double t293 = -t60 + t61;
-  const double t294 = t289*t59 + c_FL_HAA*k81 + t62*t292 + k84*t293*s_FL_HAA;
+  const double t294 = t289*t59 + (c_FL_HAA*k81 + k84*s_FL_HAA*t293) + t62*t292;
   const double t295 = -k79*c_FL_HFE;
-  const double t296 = k82*c_FL_HAA + t295*s_FL_HAA + k39;
+  const double t296 = k82*c_FL_HAA + k39 + t295*s_FL_HAA;
   const double t297 = k10*t296 + t38*k80;
   const double t298 = k84*t57 + t297*t59 + t58*(k10*t291 + t29*k80);
-  const double t299 = c_FL_HAA*k84*t62 + t58*t289 + k81*s_FL_HAA + t297*t62;
-  const double t300 = t194 + k49*(t29*t63 + t38*t64) + k78 + t64*k31;
+  const double t299 = c_FL_HAA*k84*t62 + k81*s_FL_HAA + t58*t289 + t297*t62;
+  const double t300 = t194 + (k78 + t64*k31) + k49*(t29*t63 + t38*t64);
   const double t301 = t148*t63 + t185;
   const double t302 = t147 + t64*t148 + t180;
   const double t303 = k45 + t148;
   const double t304 = k46*c_FR_HAA + k31;
   const double t305 = t283 - t304;
-  const double t306 = t248 + t303*t67 + t305*t15 + c_FR_HAA*(-t237 + t235);
-  const double t307 = k45*t66 + t239 + (t29*t15 + t47*t66)*k49 + t256;
-  const double t308 = k49*(t29*t67 + t38*t66) + t304*t66 + k46*s_FR_HAA*t67 + t145;
+  const double t306 = t248 + c_FR_HAA*(-t237 + t235) + t303*t67 + t305*t15;
+  const double t307 = k45*t66 + t256 + t239 + (t29*t15 + t47*t66)*k49;
+  const double t308 = k49*(t29*t67 + t38*t66) + (t304*t66 + t145 + k46*s_FR_HAA*t67);
   const double t309 = k45 + k85*s_FR_HFE;
   const double t310 = t309*k5 + t47*k86;
   const double t311 = k85*c_FR_HFE;
   const double t312 = s_FR_HAA*k88 + c_FR_HAA*t311;
   const double t313 = -t312*k5 + t29*k89;
-  const double t314 = s_FR_HAA*k84*t70 + t75*t310 + c_FR_HAA*k87 + t70*t313;
+  const double t314 = s_FR_HAA*k84*t70 + c_FR_HAA*k87 + t75*t310 + t70*t313;
   const double t315 = -k85*c_FR_HFE;
-  const double t316 = c_FR_HAA*k88 + t315*s_FR_HAA + k31;
-  const double t317 = t70*(t38*k86 + t316*k5) + s_FR_HAA*k87 + t74*t310 + c_FR_HAA*k84*(-t68 + t69);
+  const double t316 = c_FR_HAA*k88 + k31 + t315*s_FR_HAA;
+  const double t317 = t70*(t38*k86 + t316*k5) + (s_FR_HAA*k87 + c_FR_HAA*k84*(-t68 + t69) + t74*t310);
   const double t318 = k84*t73 + (t38*k89 - t316*k5)*t75 + t74*t313;
-  const double t319 = (t76*t29 + t38*t77)*k49 + t199 + k78 + k33*t77;
-  const double t320 = t188 + t186 + t76*t148;
-  const double t321 = t127 + t142 + t77*t148;
+  const double t319 = (t76*t29 + t38*t77)*k49 + (t199 + (k78 + k33*t77));
+  const double t320 = t188 + t76*t148 + t186;
+  const double t321 = t127 + (t142 + t77*t148);
   const double t322 = k41*c_HL_HAA + k33;
-  const double t323 = t140 + k49*(t38*t79 + t29*t80) + k41*s_HL_HAA*t80 + t322*t79;
-  const double t324 = t252 + k49*(t47*t80 + t38*t11) + k40*t80 + c_HL_HAA*(t211 + t212) + t322*t11;
+  const double t323 = t140 + k41*s_HL_HAA*t80 + t322*t79 + k49*(t38*t79 + t29*t80);
+  const double t324 = t252 + c_HL_HAA*(t211 + t212) + t322*t11 + k40*t80 + k49*(t47*t80 + t38*t11);
   const double t325 = -t212;
-  const double t326 = t210 - k41*t11 + t325;
-  const double t327 = (t148 + k40)*t79 + t266 + t29*k77*t11 + t326*s_HL_HAA;
+  const double t326 = t210 + t325 - k41*t11;
+  const double t327 = (t148 + k40)*t79 + (t266 + t326*s_HL_HAA) + t29*(k77*t11);
   const double t328 = s_HL_HFE*k91 + k40;
   const double t329 = t47*k90 - t328*k3;
   const double t330 = -t82 + t81;
   const double t331 = t330*k92;
   const double t332 = -k91*c_HL_HFE;
   const double t333 = c_HL_HAA*k94 + k33 + t332*s_HL_HAA;
-  const double t334 = t87*t329 + c_HL_HAA*t331 - s_HL_HAA*k93 + (t333*k3 + k95*t38)*t83;
+  const double t334 = t87*t329 + (c_HL_HAA*t331 - s_HL_HAA*k93) + (t333*k3 + k95*t38)*t83;
   const double t335 = k91*c_HL_HFE;
   const double t336 = k94*s_HL_HAA + c_HL_HAA*t335;
-  const double t337 = c_HL_HAA*k93 + (t88*t328 + t83*t336)*k3 + k95*(t29*t83 + t47*t88) + t331*s_HL_HAA;
-  const double t338 = t87*(t29*k90 - t336*k3) + t88*(-t333*k3 + t38*k90) + t86*k92;
+  const double t337 = c_HL_HAA*k93 + t331*s_HL_HAA + (t88*t328 + t83*t336)*k3 + k95*(t29*t83 + t47*t88);
+  const double t338 = t87*(t29*k90 - t336*k3) + t86*k92 + t88*(-t333*k3 + t38*k90);
   const double t339 = t183 + t90*t148;
   const double t340 = t132 + t89*t148 + t159;
-  const double t341 = (t29*t90 + t38*t89)*k49 + t207 + k78 + t89*k44;
+  const double t341 = (t29*t90 + t38*t89)*k49 + (t207 + (k78 + t89*k44));
   const double t342 = k29*c_HR_HAA + k44;
   const double t343 = t130 + (t245 + k29*s_HR_HAA)*t92 + (t342 + t286)*t93;
   const double t344 = k25 + t148;
-  const double t345 = (-t216 + t217)*c_HR_HAA + t92*t344 + (-t342 + t283)*t20 + t243;
-  const double t346 = t259 + t93*t344 + t245*t20 + t220;
+  const double t345 = (-t216 + t217)*c_HR_HAA + t243 + t92*t344 + (-t342 + t283)*t20;
+  const double t346 = t259 + t220 + t93*t344 + t245*t20;
   const double t347 = -c_HR_HFE*k97;
-  const double t348 = t347*s_HR_HAA + k44 + c_HR_HAA*k98;
+  const double t348 = t347*s_HR_HAA + (k44 + c_HR_HAA*k98);
   const double t349 = s_HR_HFE*k97 + k25;
   const double t350 = t101*k84;
-  const double t351 = (k96*t38 - t348*k8)*t101 + (k8*t349 + t47*k99)*t98 + s_HR_HAA*k100 + c_HR_HAA*t350;
+  const double t351 = (k96*t38 - t348*k8)*t101 + ((k8*t349 + t47*k99)*t98 + (s_HR_HAA*k100 + c_HR_HAA*t350));
   const double t352 = c_HR_HFE*k97;
   const double t353 = k98*s_HR_HAA + c_HR_HAA*t352;
-  const double t354 = t350*s_HR_HAA + (t47*t97 + t29*t101)*k96 - c_HR_HAA*k100 - (t97*t349 + t353*t101)*k8;
+  const double t354 = t350*s_HR_HAA - c_HR_HAA*k100 - (t97*t349 + t353*t101)*k8 + (t47*t97 + t29*t101)*k96;
   const double t355 = t96*k84 - (t348*t97 + t353*t98)*k8 + k96*(t29*t98 + t38*t97);
   const double t356 = -2.0*t112;
-  const double t357 = (-q[5]*qd[4] + qd[5]*q[4] + q[6]*qd[3])*0.5;
+  const double t357 = (qd[5]*q[4] - q[5]*qd[4] + q[6]*qd[3])*0.5;
   const double t358 = (qd[5]*q[6] + qd[4]*q[3] - qd[3]*q[4])*0.5;
   const double t359 = q[5]*t357 + t358*q[3];
   const double t360 = -0.5*(qd[3]*q[3] + qd[5]*q[5] + qd[4]*q[4]);
   const double t361 = q[4]*t360;
-  const double t362 = (-qd[5]*q[3] + qd[4]*q[6] + q[5]*qd[3])*0.5;
+  const double t362 = (qd[4]*q[6] - qd[5]*q[3] + q[5]*qd[3])*0.5;
   const double t363 = q[6]*t362;
-  const double t364 = t359 + t361 + t363;
+  const double t364 = t359 + (t361 + t363);
   const double t365 = s_FL_KFE*qd[8];
   const double t366 = t365*k10;
   const double t367 = -t366*s_FL_HFE;
@@ -730,7 +730,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t372 = t22*t371;
   const double t373 = qd[7]*s_FL_HFE;
   const double t374 = -t23*t373;
-  const double t375 = t367 + t370 + t372 + t374;
+  const double t375 = t367 + t370 + (t372 + t374);
   const double t376 = qd[6]*s_FL_HAA;
   const double t377 = c_FL_HAA*t375 + (-t45 - t40)*t376;
   const double t378 = c_FL_HAA*qd[6];
@@ -738,8 +738,8 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t380 = q[3]*t362;
   const double t381 = q[5]*t360 + t358*q[6];
   const double t382 = q[4]*t357;
-  const double t383 = -t380 + t381 - t382;
-  const double t384 = -t369*s_FL_HFE - c_FL_HFE*t366 - t22*t373 - t23*t371;
+  const double t383 = t381 - (t380 + t382);
+  const double t384 = -(t369*s_FL_HFE + c_FL_HFE*t366 + (t22*t373 + t23*t371));
   const double t385 = 4.0*q[4]*t362;
   const double t386 = 4.0*q[5]*t358;
   const double t387 = t385 + t386;
@@ -747,19 +747,19 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t389 = s_HR_HFE*qd[16];
   const double t390 = qd[17]*c_HR_KFE;
   const double t391 = s_HR_KFE*qd[17];
-  const double t392 = c_HR_KFE*t388 - s_HR_KFE*t389 + c_HR_HFE*t390 - s_HR_HFE*t391;
+  const double t392 = c_HR_KFE*t388 - s_HR_KFE*t389 + (c_HR_HFE*t390 - s_HR_HFE*t391);
   const double t393 = c_HR_HAA*qd[15];
   const double t394 = s_HR_HAA*t392 + t96*t393;
   const double t395 = s_HR_HAA*qd[15];
   const double t396 = t395*(-t95 - t94) + c_HR_HAA*t392;
-  const double t397 = -s_HR_KFE*t388 - c_HR_KFE*t389 - s_HR_HFE*t390 - c_HR_HFE*t391;
+  const double t397 = -(s_HR_KFE*t388 + c_HR_KFE*t389 + (s_HR_HFE*t390 + c_HR_HFE*t391));
   const double t398 = qd[14]*c_HL_KFE;
   const double t399 = t398*k3;
   const double t400 = s_HL_KFE*qd[14];
   const double t401 = t400*k3;
   const double t402 = qd[13]*c_HL_HFE;
   const double t403 = s_HL_HFE*qd[13];
-  const double t404 = s_HL_HFE*t399 + t401*c_HL_HFE + t402*t10 + t9*t403;
+  const double t404 = s_HL_HFE*t399 + t401*c_HL_HFE + (t402*t10 + t9*t403);
   const double t405 = c_HL_HAA*qd[12];
   const double t406 = t404*s_HL_HAA + t11*t405;
   const double t407 = s_HL_HAA*qd[12];
@@ -772,8 +772,8 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t414 = t403*c_HL_KFE;
   const double t415 = t400*c_HL_HFE;
   const double t416 = s_HL_HFE*t398;
-  const double t417 = -t413 - t414 - t415 - t416;
-  const double t418 = -s_HL_KFE*t403 - s_HL_HFE*t400 + t402*c_HL_KFE + t398*c_HL_HFE;
+  const double t417 = -(t413 + t414 + (t415 + t416));
+  const double t418 = t402*c_HL_KFE + t398*c_HL_HFE - (s_HL_KFE*t403 + s_HL_HFE*t400);
   const double t419 = t418*s_HL_HAA + t86*t405;
   const double t420 = t407*(-t84 - t85) + t418*c_HL_HAA;
   const double t421 = t395*k103;
@@ -787,21 +787,21 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t429 = c_FR_KFE*qd[11];
   const double t430 = t429*k5;
   const double t431 = c_FR_HFE*qd[10];
-  const double t432 = -t426*t13 - c_FR_HFE*t428 - s_FR_HFE*t430 - t431*t14;
+  const double t432 = -(t426*t13 + c_FR_HFE*t428 + (s_FR_HFE*t430 + t431*t14));
   const double t433 = c_FR_HAA*qd[9];
   const double t434 = -t432*s_FR_HAA - t15*t433;
   const double t435 = k8*t390;
   const double t436 = k8*t391;
-  const double t437 = -t389*t18 - s_HR_HFE*t435 - c_HR_HFE*t436 - t19*t388;
+  const double t437 = -(t389*t18 + s_HR_HFE*t435 + (c_HR_HFE*t436 + t19*t388));
   const double t438 = -t437*s_HR_HAA - t393*t20;
-  const double t439 = t421 + t406 + t423 + t424 + t425 + t434 + t408 + t438;
+  const double t439 = t421 + t423 + (t424 + t408) + t406 + t438 + (t425 + t434);
   const double t440 = c_FL_HAA*t384 - t24*t376;
   const double t441 = k12*t433;
   const double t442 = t393*k12;
   const double t443 = t437*c_HR_HAA - t395*t20;
   const double t444 = k7*t378;
   const double t445 = t432*c_FR_HAA - t15*t422;
-  const double t446 = t410 + t440 + t411 + t441 + t442 + t443 + t444 + t445;
+  const double t446 = t410 + t441 + (t442 + t444) + t440 + t445 + (t411 + t443);
   const double t447 = -t428*s_FR_HFE;
   const double t448 = t431*t13;
   const double t449 = t447 + t448;
@@ -822,117 +822,119 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t464 = -t14*t426;
   const double t465 = c_FR_HFE*t430;
   const double t466 = t464 + t465;
-  const double t467 = t449 + t452 + t455 + t458 + t459 + t460 + t463 + t466;
+  const double t467 = t449 + t452 + (t455 + t458) + (t459 + t460 + (t463 + t466));
   const double t468 = t442 + t443;
   const double t469 = t421 + t438;
-  const double t470 = -t365*s_FL_HFE + t371*c_FL_KFE - s_FL_KFE*t373 + c_FL_HFE*t368;
+  const double t470 = t371*c_FL_KFE - t365*s_FL_HFE + (c_FL_HFE*t368 - s_FL_KFE*t373);
   const double t471 = t378*t57 + t470*s_FL_HAA;
   const double t472 = c_FL_HAA*t470 + (-t55 - t56)*t376;
   const double t473 = c_FL_KFE*t373;
   const double t474 = s_FL_HFE*t368;
   const double t475 = t365*c_FL_HFE;
   const double t476 = t371*s_FL_KFE;
-  const double t477 = t473 + t474 + t475 + t476;
-  const double t478 = t453 + t456 + t457 + t454;
+  const double t477 = t473 + t474 + (t475 + t476);
+  const double t478 = t453 + t456 + (t457 + t454);
   const double t479 = t407*(-t39 - t42) + t478*c_HL_HAA;
   const double t480 = t78*t405 + t478*s_HL_HAA;
-  const double t481 = -s_FR_KFE*t426 + t431*c_FR_KFE - t427*s_FR_HFE + t429*c_FR_HFE;
+  const double t481 = t431*c_FR_KFE - s_FR_KFE*t426 + (t429*c_FR_HFE - t427*s_FR_HFE);
   const double t482 = (-t72 - t71)*t422 + t481*c_FR_HAA;
   const double t483 = t481*s_FR_HAA + t433*t73;
   const double t484 = t431*s_FR_KFE;
   const double t485 = c_FR_KFE*t426;
   const double t486 = t427*c_FR_HFE;
   const double t487 = t429*s_FR_HFE;
-  const double t488 = t484 + t485 + t486 + t487;
+  const double t488 = t484 + t485 + (t486 + t487);
   const double t489 = t441 + t445;
   const double t490 = t423 + t434;
-  const double t491 = t464 + t447 + t448 + t465;
+  const double t491 = t464 + t447 + (t448 + t465);
   const double t492 = t65*t433 + s_FR_HAA*t491;
   const double t493 = c_FR_HAA*t491 + t422*(-t43 - t41);
   const double t494 = t424 + t425;
   const double t495 = t440 + t444;
-  const double t496 = t461 + t450 + t451 + t462;
+  const double t496 = t461 + t450 + (t451 + t462);
   const double t497 = c_HR_HAA*t496 + (-t44 - t46)*t395;
   const double t498 = t91*t393 + s_HR_HAA*t496;
-  const double t499 = -((t53*t364 + t377*t8 + t5*t379 + t383*t54)*2.0 + t2*t384 + t24*t387)*qd[7]
-      - qd[17]*((t383*t98 + t5*t394 + t97*t364 + t8*t396)*k16 + k8*(t101*t387 + t2*t397)) + k101*qd[0]*t387
-      + (t409*t8 + t77*t364 + t5*t412 + t76*t383)*qd[12]*2.0 - qd[14]*
-      ((t83*t387 + t2*t417)*k3 + (t383*t87 + t419*t5 + t8*t420 + t88*t364)*k15)
-      + qd[3]*(t439*t8 + t5*t446 + t38*t364 + t383*t29)*2.0 - qd[5]*((t383*t47 + t5*t467)*2.0 - t38*t387 - t439*t2)
-      + (t89*t364 + t383*t90 + t5*t468 + t8*t469)*2.0*qd[15] - qd[8]*
-      (k13*(t5*t471 + t364*t59 + t472*t8 + t383*t58) - k10*(t62*t387 + t2*t477))
-      - ((t79*t364 + t383*t80 + t479*t8 + t5*t480)*2.0 - t11*t387 - t2*t404)*qd[13]
-      - ((t482*t8 + t75*t364 + t74*t383 + t5*t483)*k14 - (t2*t488 + t70*t387)*k5)*qd[11]
-      - qd[4]*(t2*t446 + (t8*t467 + t47*t364)*2.0 + t29*t387) + (t383*t63 + t5*t489 + t8*t490 + t64*t364)*qd[9]*2.0
-      - qd[2]*k1*t364 - (t15*t387 + (t5*t492 + t8*t493 + t66*t364 + t383*t67)*2.0 + t432*t2)*qd[10] + t383*qd[1]*k1
-      + (t494*t8 + t50*t364 + t383*t51 + t5*t495)*qd[6]*2.0 - (t2*t437 + t20*t387
-      + (t497*t8 + t5*t498 + t383*t92 + t93*t364)*2.0)*qd[16];
+  const double t499 = (t494*t8 + (t50*t364 + t383*t51) + t5*t495)*(qd[6]*2.0)
+      - ((t53*t364 + t383*t54 + t377*t8 + t5*t379)*2.0 + (t2*t384 + t24*t387))*qd[7]
+      - (t2*t437 + t20*t387 + (t497*t8 + (t383*t92 + t93*t364) + t5*t498)*2.0)*qd[16]
+      - (qd[4]*(t2*t446 + ((t8*t467 + t47*t364)*2.0 + t29*t387))
+         + (t15*t387 + t432*t2 + (t5*t492 + (t66*t364 + t383*t67) + t8*t493)*2.0)*qd[10])
+      + (k101*qd[0]*t387 - qd[2]*k1*t364 + t383*(qd[1]*k1) - qd[17]*
+         ((t383*t98 + t97*t364 + t5*t394 + t8*t396)*k16 + k8*(t101*t387 + t2*t397))
+         + ((t409*t8 + (t77*t364 + t76*t383) + t5*t412)*(qd[12]*2.0)
+            - qd[14]*((t83*t387 + t2*t417)*k3 + (t383*t87 + t88*t364 + t419*t5 + t8*t420)*k15))
+         + qd[3]*2.0*(t439*t8 + (t38*t364 + t383*t29) + t5*t446) + ((t89*t364 + t383*t90 + t5*t468 + t8*t469)*
+      (2.0*qd[15]) - qd[8]*(k13*(t5*t471 + (t364*t59 + t383*t58) + t472*t8) - k10*(t62*t387 + t2*t477))
+      - qd[5]*((t383*t47 + t5*t467)*2.0 - t38*t387 - t439*t2) + ((t383*t63 + t64*t364 + t5*t489 + t8*t490)*(qd[9]*2.0)
+      - ((t482*t8 + (t75*t364 + t74*t383) + t5*t483)*k14 - (t2*t488 + t70*t387)*k5)*qd[11]
+      - ((t79*t364 + t383*t80 + t479*t8 + t5*t480)*2.0 - (t11*t387 + t2*t404))*qd[13])));
   const double t500 = 4.0*q[3]*t357;
   const double t501 = t386 + t500;
-  const double t502 = t382 + t381 + t380;
+  const double t502 = t382 + t380 + t381;
   const double t503 = t358*q[4];
   const double t504 = q[5]*t362;
   const double t505 = q[6]*t357 + q[3]*t360;
-  const double t506 = -t503 - t504 + t505;
-  const double t507 = (-(t501*t98 + t394*t104)*k8 + (t101*t502 + t107*t396 + t506*t97 + t102*t397)*k16)*qd[17]
-      + ((t107*t420 + t102*t417 + t83*t502 + t506*t88)*k15 - (t419*t104 + t501*t87)*k3)*qd[14]
-      - (-t104*t468 - t501*t90 + (t89*t506 + t107*t469)*2.0)*qd[15]
-      + (2.0*(t502*t24 + t53*t506 + t377*t107 + t102*t384) - t501*t54 - t104*t379)*qd[7]
-      - ((t483*t104 + t74*t501)*k5 - k18*(t482*t107 + t506*t75) + (t502*t70 + t102*t488)*k14)*qd[11] + qd[1]*k101*t501
-      + (t29*t502 + t107*t467 + t47*t506 + t102*t446)*qd[4]*2.0
-      - qd[6]*(-t104*t495 - t501*t51 + (t506*t50 + t494*t107)*2.0)
-      - qd[5]*((t102*t439 + t38*t502)*2.0 + t501*t47 + t104*t467)
-      - (2.0*(t102*t404 + t502*t11) - (t79*t506 + t107*t479)*2.0 + t480*t104 + t501*t80)*qd[13]
-      + qd[3]*(t104*t446 - 2.0*(t38*t506 + t439*t107) + t29*t501)
-      - qd[12]*((t506*t77 + t409*t107)*2.0 - t412*t104 - t76*t501) + qd[2]*t506*k1 - t502*k1*qd[0]
-      + (-t501*t67 + 2.0*(t506*t66 + t15*t502 + t432*t102 + t107*t493) - t104*t492)*qd[10]
-      - (k10*(t104*t471 + t501*t58) + k13*(t502*t62 + t102*t477) - (t472*t107 + t506*t59)*k17)*qd[8]
-      + (-2.0*(t506*t64 + t107*t490) + t104*t489 + t501*t63)*qd[9]
-      + (-t501*t92 - t104*t498 + (t502*t20 + t93*t506 + t102*t437 + t497*t107)*2.0)*qd[16];
+  const double t506 = t505 - (t503 + t504);
+  const double t507 = (-(t501*t98 + t394*t104)*k8 + (t101*t502 + t506*t97 + t102*t397 + t107*t396)*k16)*qd[17]
+      + (qd[1]*k101*t501 + qd[2]*k1*t506 - t502*(k1*qd[0])) + ((t107*t420 + (t102*t417 + (t83*t502 + t506*t88)))*k15
+      - (t419*t104 + t501*t87)*k3)*qd[14] - ((t89*t506 + t107*t469)*2.0 - (t104*t468 + t501*t90))*qd[15]
+      + (t104*t489 + t501*t63 - 2.0*(t506*t64 + t107*t490))*qd[9]
+      + (((t502*t20 + t93*t506 + t102*t437 + t497*t107)*2.0 - (t501*t92 + t104*t498))*qd[16]
+         - (k10*(t104*t471 + t501*t58) + k13*(t502*t62 + t102*t477) - (t472*t107 + t506*t59)*k17)*qd[8]
+         - qd[12]*((t506*t77 + t409*t107)*2.0 - (t412*t104 + t76*t501)))
+      + qd[3]*(t104*t446 + t29*t501 - 2.0*(t38*t506 + t439*t107))
+      + ((2.0*(t502*t24 + t53*t506 + t102*t384 + t377*t107) - (t501*t54 + t104*t379))*qd[7]
+         - ((t483*t104 + t74*t501)*k5 + (t502*t70 + t102*t488)*k14 - k18*(t482*t107 + t506*t75))*qd[11]
+         + (t29*t502 + (t107*t467 + t47*t506) + t102*t446)*(qd[4]*2.0)
+         + ((2.0*(t506*t66 + t15*t502 + t432*t102 + t107*t493) - (t501*t67 + t104*t492))*qd[10]
+            - (2.0*(t102*t404 + t502*t11) + t501*t80 + t480*t104 - (t79*t506 + t107*t479)*2.0)*qd[13]
+            - qd[6]*((t506*t50 + t494*t107)*2.0 - (t104*t495 + t501*t51)))
+         - qd[5]*((t102*t439 + t38*t502)*2.0 + (t501*t47 + t104*t467)));
   const double t508 = t385 + t500;
   const double t509 = t504 + t503 + t505;
-  const double t510 = -t361 - t363 + t359;
-  const double t511 = ((t113*t420 + t88*t508)*k3 + k15*(t509*t87 + t419*t112 + t111*t417 + t83*t510))*qd[14]
+  const double t510 = t359 - (t361 + t363);
+  const double t511 = ((t113*t420 + t88*t508)*k3 + k15*(t509*t87 + t83*t510 + t111*t417 + t419*t112))*qd[14]
+      + (k101*qd[2]*t508 - (t510*qd[0] + qd[1]*t509)*k1) + (k8*(t97*t508 + t113*t396)
+                                                            + (t509*t98 + t101*t510 + t111*t397 + t394*t112)*k16)*qd[17]
       - (t113*t469 + t89*t508 + 2.0*(t509*t90 + t112*t468))*qd[15]
-      + (t113*t377 + (t111*t384 + t112*t379 + t510*t24 + t509*t54)*2.0 + t53*t508)*qd[7]
-      + ((t74*t509 + t483*t112)*k14 + (t75*t508 + t113*t482)*k5 - k18*(t111*t488 + t510*t70))*qd[11]
-      + ((t480*t112 + t509*t80)*2.0 + t113*t479 + t79*t508 - 2.0*(t404*t111 + t510*t11))*qd[13]
-      - (t50*t508 + (t509*t51 + t112*t495)*2.0 + t113*t494)*qd[6]
-      + (t497*t113 + t93*t508 + (t111*t437 + t510*t20 + t112*t498 + t509*t92)*2.0)*qd[16] - (t510*qd[0] + qd[1]*t509)*k1
-      + qd[4]*(t47*t508 + t113*t467 + (t29*t510 + t111*t446)*2.0)
-      - ((t112*t446 + t29*t509)*2.0 + t38*t508 + t113*t439)*qd[3]
+      + ((t113*t377 + t53*t508 + (t111*t384 + t510*t24 + t509*t54 + t112*t379)*2.0)*qd[7]
+         + ((t74*t509 + t483*t112)*k14 - k18*(t111*t488 + t510*t70) + (t75*t508 + t113*t482)*k5)*qd[11]
+         + (((t480*t112 + t509*t80)*2.0 + (t113*t479 + t79*t508 - 2.0*(t404*t111 + t510*t11)))*qd[13]
+            + (t497*t113 + t93*t508 + (t111*t437 + t510*t20 + t509*t92 + t112*t498)*2.0)*qd[16]))
+      + (((t432*t111 + t15*t510 + t509*t67 + t112*t492)*2.0 + (t66*t508 + t113*t493))*qd[10]
+         + ((t508*t59 + t113*t472)*k10 - (t510*t62 + t477*t111)*k17 + k13*(t509*t58 + t112*t471))*qd[8]
+         - (t113*t490 + t508*t64 + (t509*t63 + t112*t489)*2.0)*qd[9]
+         - ((t50*t508 + t113*t494 + (t509*t51 + t112*t495)*2.0)*qd[6]
+            + qd[12]*(t113*t409 + t508*t77 + (t412*t112 + t76*t509)*2.0)))
       + qd[5]*(-(t439*t111 + t38*t510)*2.0 + 2.0*(t112*t467 + t509*t47))
-      - qd[12]*(t113*t409 + (t412*t112 + t76*t509)*2.0 + t508*t77)
-      + ((t432*t111 + t112*t492 + t15*t510 + t509*t67)*2.0 + t66*t508 + t113*t493)*qd[10]
-      + (-(t510*t62 + t477*t111)*k17 + (t508*t59 + t113*t472)*k10 + k13*(t509*t58 + t112*t471))*qd[8]
-      + (k8*(t97*t508 + t113*t396) + (t509*t98 + t394*t112 + t111*t397 + t101*t510)*k16)*qd[17]
-      - (t113*t490 + (t509*t63 + t112*t489)*2.0 + t508*t64)*qd[9] + k101*qd[2]*t508;
+      + (qd[4]*(t47*t508 + t113*t467 + (t29*t510 + t111*t446)*2.0)
+         - ((t112*t446 + t29*t509)*2.0 + (t38*t508 + t113*t439))*qd[3]);
   const double t512 = k26*t390;
   const double t513 = t512*s_HR_HFE;
   const double t514 = t128*t389;
   const double t515 = t391*k35;
   const double t516 = c_HR_HFE*t515;
   const double t517 = t129*t388;
-  const double t518 = -t513 - t514 + t516 - t517 + k29*t437;
+  const double t518 = t516 - t517 - (t513 + t514) + k29*t437;
   const double t519 = t518*s_HR_HAA;
   const double t520 = t219*t393;
   const double t521 = t519 + t520;
   const double t522 = k69*t391;
   const double t523 = -t522*c_HR_HAA - t395*t242;
-  const double t524 = (t93*t467 + t497*t47 + t20*t446 + t29*t437)*k49 + t521 + t497*k25 + t523;
+  const double t524 = (t93*t467 + t497*t47 + t29*t437 + t20*t446)*k49 + (t521 + (t497*k25 + t523));
   const double t525 = t393*t242 - t522*s_HR_HAA;
   const double t526 = k29*t395;
-  const double t527 = t525 - t342*t437 + c_HR_HAA*(t513 - t516 + t514 + t517) + k25*t498 + t395*(t216 + t218)
-      + k77*(t437*t38 + t439*t20) + k49*(t467*t92 + t47*t498) + t526*t20;
+  const double t527 = t525 + t395*(t216 + t218) + t526*t20 + (c_HR_HAA*(t513 - t516 + (t514 + t517)) - t342*t437)
+      + k25*t498 + k49*(t467*t92 + t47*t498) + k77*(t437*t38 + t439*t20);
   const double t528 = (t128*t388 + s_HR_HFE*t515) + (c_HR_HFE*t512 - t129*t389);
-  const double t529 = -t93*t526 + (t29*t498 + t439*t93 + t92*t446 + t497*t38)*k49 + k29*(t393*t92 + t498*s_HR_HAA)
-      + t528 + t342*t497;
+  const double t529 = t528 - t93*t526 + t342*t497 + k29*(t393*t92 + t498*s_HR_HAA)
+      + (t29*t498 + t497*t38 + t439*t93 + t92*t446)*k49;
   const double t530 = k41*t407;
   const double t531 = t398*k35;
   const double t532 = t400*k26;
   const double t533 = (-t139*t403 + t531*c_HL_HFE) + (t402*t138 + s_HL_HFE*t532);
-  const double t534 = -t79*t530 + t322*t479 + k49*(t439*t79 + t446*t80 + t29*t480 + t38*t479)
-      + k41*(t405*t80 + t480*s_HL_HAA) + t533;
+  const double t534 = t533 - t79*t530 + t322*t479 + k41*(t405*t80 + t480*s_HL_HAA)
+      + k49*(t439*t79 + (t29*t480 + t38*t479) + t446*t80);
   const double t535 = t402*t139;
   const double t536 = t138*t403;
   const double t537 = t535 + t536;
@@ -941,51 +943,52 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t540 = t538 - t539;
   const double t541 = k70*t400;
   const double t542 = -t541*s_HL_HAA + t251*t405;
-  const double t543 = k49*(t439*t11 + t404*t38 + t467*t80 + t480*t47) + t322*t404 - t11*t530 + t480*k40
-      + t407*(t210 + t325) + c_HL_HAA*(t537 + t540) + t542;
+  const double t543 = k49*(t439*t11 + (t404*t38 + (t467*t80 + t480*t47)))
+      + (t322*t404 + t407*(t210 + t325) + (t542 - t11*t530 + c_HL_HAA*(t537 + t540)) + t480*k40);
   const double t544 = -t251*t407 - c_HL_HAA*t541;
-  const double t545 = t326*t405 + k77*(t11*t446 + t29*t404) + t479*k40 + t544
-      + (-t404*k41 - t535 + t539 - t536 - t538)*s_HL_HAA + k49*(t79*t467 + t47*t479);
+  const double t545 = t326*t405 + t544 + t479*k40 + (t539 - t535 - (t536 + t538) - t404*k41)*s_HL_HAA
+      + k49*(t79*t467 + t47*t479) + k77*(t11*t446 + t29*t404);
   const double t546 = -(c_FL_HAA*t373 + c_FL_HFE*t376)*k79 + k82*t378;
   const double t547 = t290*qd[7];
-  const double t548 = (t446*k83 - t546*k10)*t62 + (t467*k80 + k10*t547)*t59
-      + k84*(s_FL_HAA*(-t476 - t473 - t474 - t475) + t378*t293) - k81*t376 + t477*t292 + t472*t289;
+  const double t548 = (t446*k83 - t546*k10)*t62 + ((t467*k80 + k10*t547)*t59
+                                                   + (k84*(-s_FL_HAA*(t476 + t473 + (t474 + t475)) + t378*t293)
+                                                      - k81*t376 + t472*t289) + t477*t292);
   const double t549 = t295*t378 + (qd[6]*k104 + k79*t373)*s_FL_HAA;
-  const double t550 = (t439*t59 + t38*t472 + t58*t446 + t29*t471)*k80 + k84*t470
-      + (t549*t59 + t291*t471 + t546*t58 + t472*t296)*k10;
-  const double t551 = k80*(t58*t467 + t439*t62 + t477*t38 + t47*t471)
-      + (t58*t547 + t288*t471 + t477*t296 + t549*t62)*k10 + t378*k81 + k84*(t293*t376 + t477*c_FL_HAA);
-  const double t552 = t400*k105*c_HL_KFE + t400*k21;
-  const double t553 = (t398*k24 + qd[14]*k23)*c_HL_KFE + t400*s_HL_KFE*k19;
+  const double t550 = (t439*t59 + (t38*t472 + t29*t471) + t58*t446)*k80
+      + (k84*t470 + (t549*t59 + t546*t58 + t291*t471 + t472*t296)*k10);
+  const double t551 = k80*(t58*t467 + t47*t471 + t477*t38 + t439*t62)
+      + ((t58*t547 + t477*t296 + t549*t62 + t288*t471)*k10 + (t378*k81 + k84*(t293*t376 + t477*c_FL_HAA)));
+  const double t552 = t400*(k105*c_HL_KFE) + t400*k21;
+  const double t553 = (t398*k24 + qd[14]*k23)*c_HL_KFE + t400*(s_HL_KFE*k19);
   const double t554 = s_HL_HFE*t553;
   const double t555 = t402*t119;
-  const double t556 = t552*c_HL_HFE - t118*t403 + t554 + t555;
-  const double t557 = s_HL_KFE*t398*2.0;
+  const double t556 = t552*c_HL_HFE - t118*t403 + t555 + t554;
+  const double t557 = s_HL_KFE*2.0*t398;
   const double t558 = c_HL_HFE*t553;
   const double t559 = t119*t403;
-  const double t560 = (t402*t122 + s_HL_HFE*t557)*k19 + t558 - t559;
+  const double t560 = (t402*t122 + s_HL_HFE*t557)*k19 - t559 + t558;
   const double t561 = (t197*t403 - t556*c_HL_HFE) + (-t560*s_HL_HFE - t402*t198);
-  const double t562 = (t76*t446 + t409*t38 + t29*t412 + t439*t77)*k49 + t561 + t409*k33;
-  const double t563 = t559 + s_HL_HFE*t552 + t118*t402 - t558;
-  const double t564 = t122*k24*t403 - t555 + t557*k19*c_HL_HFE - t554;
-  const double t565 = -t563*c_HL_HFE + t403*t121 + t402*t125 + s_HL_HFE*t564;
+  const double t562 = (t76*t446 + (t409*t38 + t29*t412) + t439*t77)*k49 + (t561 + t409*k33);
+  const double t563 = t559 + (s_HL_HFE*t552 + t118*t402) - t558;
+  const double t564 = t122*k24*t403 + t557*(k19*c_HL_HFE) - t555 - t554;
+  const double t565 = t403*t121 + t402*t125 - t563*c_HL_HFE + s_HL_HFE*t564;
   const double t566 = -t407*t126 + c_HL_HAA*t565;
   const double t567 = t455 + t458;
   const double t568 = k41*t567 + t533;
   const double t569 = (t405*t141 + t568*s_HL_HAA) + t412*k40;
-  const double t570 = t566 + t569 + (t47*t412 + t76*t467)*k49;
+  const double t570 = t566 + (t569 + (t47*t412 + t76*t467)*k49);
   const double t571 = (-t407*t141 + t568*c_HL_HAA) + t409*k40;
   const double t572 = -t405*t126 - t565*s_HL_HAA;
   const double t573 = k49*(t409*t47 + t77*t467) + t571 + t572;
-  const double t574 = t391*k105*c_HR_KFE + t391*k52;
-  const double t575 = s_HR_KFE*t391*k19 + (k24*t390 + qd[17]*k51)*c_HR_KFE;
+  const double t574 = t391*(k105*c_HR_KFE) + t391*k52;
+  const double t575 = s_HR_KFE*k19*t391 + (k24*t390 + qd[17]*k51)*c_HR_KFE;
   const double t576 = t150*t388 + s_HR_HFE*t575;
-  const double t577 = c_HR_HFE*t574 + t576 - t389*t152;
+  const double t577 = c_HR_HFE*t574 - t389*t152 + t576;
   const double t578 = c_HR_HFE*t575 - t150*t389;
   const double t579 = s_HR_KFE*2.0*t390;
   const double t580 = t578 + (t154*t388 + t579*s_HR_HFE)*k19;
   const double t581 = t205*t389 + t206*t388 + s_HR_HFE*t577 - c_HR_HFE*t580;
-  const double t582 = -s_HL_HFE*t556 - t402*t197 + t560*c_HL_HFE - t198*t403;
+  const double t582 = t560*c_HL_HFE - (s_HL_HFE*t556 + (t402*t197 + t198*t403));
   const double t583 = t459 + t460;
   const double t584 = t136*t376;
   const double t585 = k35*t368;
@@ -1004,34 +1007,34 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t597 = (s_FR_HFE*t595 + t431*t143) + (-t144*t426 + c_FR_HFE*t596);
   const double t598 = k46*t590 + t597;
   const double t599 = k45*t490 + (-t146*t422 + c_FR_HAA*t598);
-  const double t600 = t365*k53 + t365*k105*c_FL_KFE;
-  const double t601 = (k24*t368 + k55*qd[8])*c_FL_KFE + t365*s_FL_KFE*k19;
+  const double t600 = t365*k53 + t365*(k105*c_FL_KFE);
+  const double t601 = (k24*t368 + k55*qd[8])*c_FL_KFE + t365*(s_FL_KFE*k19);
   const double t602 = t371*t161 + s_FL_HFE*t601;
-  const double t603 = c_FL_HFE*t600 + t602 - t160*t373;
+  const double t603 = c_FL_HFE*t600 - t160*t373 + t602;
   const double t604 = -t373*t161 + c_FL_HFE*t601;
   const double t605 = s_FL_KFE*2.0*t368;
   const double t606 = t604 + k19*(s_FL_HFE*t605 + t371*t165);
-  const double t607 = -t202*t373 - t200*t371 - t603*s_FL_HFE + c_FL_HFE*t606;
-  const double t608 = (t429*k58 + k57*qd[11])*c_FR_KFE + t427*s_FR_KFE*k106;
+  const double t607 = c_FL_HFE*t606 - (t202*t373 + t200*t371 + t603*s_FL_HFE);
+  const double t608 = (t429*k58 + k57*qd[11])*c_FR_KFE + t427*(s_FR_KFE*k106);
   const double t609 = c_FR_HFE*t608;
-  const double t610 = t429*2.0*s_FR_KFE;
+  const double t610 = t429*(2.0*s_FR_KFE);
   const double t611 = t170*t426;
-  const double t612 = -t609 + k58*(t431*t175 + t610*s_FR_HFE) + t611;
-  const double t613 = t427*c_FR_KFE*k107 - t427*k60;
+  const double t612 = k58*(t431*t175 + t610*s_FR_HFE) + t611 - t609;
+  const double t613 = t427*(c_FR_KFE*k107) - t427*k60;
   const double t614 = s_FR_HFE*t608 + t431*t170;
   const double t615 = t173*t426 - t613*c_FR_HFE + t614;
-  const double t616 = -t193*t426 + t431*t192 + c_FR_HFE*t612 + s_FR_HFE*t615;
-  const double t617 = t581*s_HR_HAA - s_HL_HAA*t582 + t272*t433 + t594 - t378*t271 + t599 - t405*t273 - t607*s_FL_HAA
-      + t393*t270 + s_FR_HAA*t616;
+  const double t616 = t431*t192 - t193*t426 + c_FR_HFE*t612 + s_FR_HFE*t615;
+  const double t617 = t581*s_HR_HAA + (t393*t270 - t405*t273 - s_HL_HAA*t582)
+      + (t272*t433 - t378*t271 + t599 + s_FR_HAA*t616 - t607*s_FL_HAA) + t594;
   const double t618 = t537 + t540 + k41*t404;
   const double t619 = t618*s_HL_HAA;
   const double t620 = t213*t405;
-  const double t621 = t544 - t619 - t620;
+  const double t621 = t544 - t620 - t619;
   const double t622 = s_FL_HFE*t585;
   const double t623 = c_FL_HFE*t586;
   const double t624 = t373*t133;
   const double t625 = t134*t371;
-  const double t626 = k37*t384 - t622 + t623 - t624 - t625;
+  const double t626 = k37*t384 + (t623 - t622 - (t624 + t625));
   const double t627 = t626*s_FL_HAA;
   const double t628 = t378*t227;
   const double t629 = t627 + t628;
@@ -1039,32 +1042,32 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t631 = -t230*t376 - t630*c_FL_HAA;
   const double t632 = t629 + t631;
   const double t633 = c_FL_HAA*t626;
-  const double t634 = -t600*s_FL_HFE + t604 - t160*t371;
-  const double t635 = t602 + t164*t605 + t201*t373;
-  const double t636 = s_FL_HFE*t634 + c_FL_HFE*t635 + t163*t371 - t167*t373;
+  const double t634 = t604 - (t600*s_FL_HFE + t160*t371);
+  const double t635 = t602 + (t164*t605 + t201*t373);
+  const double t636 = s_FL_HFE*t634 + (t163*t371 - t167*t373) + c_FL_HFE*t635;
   const double t637 = t227*t376;
-  const double t638 = t633 + t636*s_FL_HAA - t637 + t223*t378;
+  const double t638 = t633 - t637 + t223*t378 + t636*s_FL_HAA;
   const double t639 = t521 + t523;
-  const double t640 = -t611 + t609 + t613*s_FR_HFE + t431*t173;
-  const double t641 = t175*t426*k106 + t610*t176 + t614;
-  const double t642 = -t426*t178 + t640*s_FR_HFE + t431*t174 + t641*c_FR_HFE;
+  const double t640 = t613*s_FR_HFE + t431*t173 - t611 + t609;
+  const double t641 = t175*k106*t426 + t610*t176 + t614;
+  const double t642 = t431*t174 - t426*t178 + t640*s_FR_HFE + t641*c_FR_HFE;
   const double t643 = t422*t238;
   const double t644 = t143*t426;
   const double t645 = t431*t144;
   const double t646 = c_FR_HFE*t595;
   const double t647 = s_FR_HFE*t596;
-  const double t648 = -t644 - t645 + t646 - t647 + t432*k46;
+  const double t648 = t646 - t647 - (t644 + t645) + t432*k46;
   const double t649 = c_FR_HAA*t648;
-  const double t650 = t642*s_FR_HAA - t643 + t649 + t234*t433;
+  const double t650 = t642*s_FR_HAA + (t649 - t643 + t234*t433);
   const double t651 = c_HR_HAA*t518;
   const double t652 = t219*t395;
   const double t653 = t579*t155 + t204*t389 + t576;
-  const double t654 = -t388*t152 + t578 - s_HR_HFE*t574;
+  const double t654 = t578 - (t388*t152 + s_HR_HFE*t574);
   const double t655 = t153*t388 - t157*t389 + c_HR_HFE*t653 + s_HR_HFE*t654;
-  const double t656 = t393*t221 + t651 - t652 + t655*s_HR_HAA;
-  const double t657 = -t564*c_HL_HFE - s_HL_HFE*t563 + t125*t403 - t402*t121;
+  const double t656 = t393*t221 + (t651 - t652) + t655*s_HR_HAA;
+  const double t657 = t125*t403 - t402*t121 - (t564*c_HL_HFE + s_HL_HFE*t563);
   const double t658 = -t407*t213 + c_HL_HAA*t618;
-  const double t659 = -t657*s_HL_HAA + t658 - t209*t405;
+  const double t659 = t658 - t209*t405 - t657*s_HL_HAA;
   const double t660 = t590*k74 + ((t583*k72 + (t567*k75 + k108*t47*t467)) + t591*k73);
   const double t661 = t29*k108*t446;
   const double t662 = t427*k60;
@@ -1073,146 +1076,149 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t665 = s_FR_HAA*t648;
   const double t666 = t664 + t665;
   const double t667 = t663 + t666;
-  const double t668 = c_HL_HAA*t621 - t263*t376 + c_FL_HAA*t632 + t638*s_FL_HAA + t639*c_HR_HAA + s_FR_HAA*t650
-      - t265*t405 - t257*t422 + t393*t258 + t656*s_HR_HAA - t407*t267 - t659*s_HL_HAA + t660 + t261*t433 + t661
-      + c_FR_HAA*t667 + t268*t378 - t260*t395;
-  const double t669 = -t395*t221 - t520 + t655*c_HR_HAA - t519;
+  const double t668 = c_HL_HAA*t621 - (t263*t376 + t257*t422) - (t407*t267 + t260*t395)
+      + (c_FL_HAA*t632 + t639*c_HR_HAA) + s_FR_HAA*t650 + t638*s_FL_HAA
+      + (t660 + t261*t433 + (t661 + c_FR_HAA*t667 + t268*t378))
+      + (t393*t258 - t265*t405 - t659*s_HL_HAA + t656*s_HR_HAA);
+  const double t669 = t655*c_HR_HAA - (t395*t221 + (t520 + t519));
   const double t670 = t620 + t619 - t407*t209 + c_HL_HAA*t657;
   const double t671 = -t662*s_FR_HAA + t433*t247;
-  const double t672 = t671 - t649 + t643;
+  const double t672 = t671 + t643 - t649;
   const double t673 = t658 + t542;
   const double t674 = t525 + t652 - t651;
   const double t675 = -t630*s_FL_HAA + t230*t378;
-  const double t676 = -t633 + t675 + t637;
-  const double t677 = t223*t376 - t636*c_FL_HAA + t629;
-  const double t678 = c_FR_HAA*t642 - t234*t422 - t665 - t664;
+  const double t676 = t675 + t637 - t633;
+  const double t677 = t223*t376 + t629 - t636*c_FL_HAA;
+  const double t678 = c_FR_HAA*t642 - (t234*t422 + (t665 + t664));
   const double t679 = t489*k31 + ((((t29*t439 + t38*t446)*k49 + t412*k33) + k39*t495) + k44*t468);
-  const double t680 = t669*s_HR_HAA + t250*t422 + s_HL_HAA*t670 - c_FR_HAA*t672 - c_HL_HAA*t673 + t240*t433 + t395*t244
-      - t674*c_HR_HAA - t229*t378 + t393*t222 - t676*c_FL_HAA - t677*s_FL_HAA + s_FR_HAA*t678 + t233*t376 + t254*t407
-      + t679 + t215*t405;
+  const double t680 = t669*s_HR_HAA + s_FR_HAA*t678 - t677*s_FL_HAA
+      + (t250*t422 + t395*t244 - c_FR_HAA*t672 + (t233*t376 + t254*t407)
+         - (c_HL_HAA*t673 + (t674*c_HR_HAA + t676*c_FL_HAA)) + s_HL_HAA*t670
+         + (t240*t433 - t229*t378 + (t393*t222 + t215*t405))) + t679;
   const double t681 = t311*qd[10];
   const double t682 = t315*t422 + (qd[9]*k88 - k85*t426)*c_FR_HAA;
-  const double t683 = t75*(t681*k5 + k86*t467) + t488*t313 + t70*(-t682*k5 + k89*t446) - t422*k87
-      + k84*(t70*t433 + s_FR_HAA*t488) + t482*t310;
+  const double t683 = t75*(t681*k5 + k86*t467) + (k84*(t70*t433 + s_FR_HAA*t488) - t422*k87 + t482*t310) + t488*t313
+      + t70*(-t682*k5 + k89*t446);
   const double t684 = t315*t433 + s_FR_HAA*(qd[9]*k109 + k85*t426);
-  const double t685 = t481*k84 + (t439*t75 + t74*t446 + t29*t483 + t482*t38)*k89
-      - (t75*t684 + t482*t316 + t483*t312 + t74*t682)*k5;
-  const double t686 = k84*(t422*t70 + c_FR_HAA*(-t487 - t484 - t486 - t485))
-      + (t483*t309 + t488*t316 + t74*t681 + t70*t684)*k5 + t433*k87 + (t74*t467 + t38*t488 + t483*t47 + t439*t70)*k86;
-  const double t687 = -c_HR_HFE*t654 + t153*t389 + t157*t388 + s_HR_HFE*t653;
+  const double t685 = t481*k84 - (t75*t684 + t74*t682 + t482*t316 + t483*t312)*k5
+      + (t439*t75 + (t29*t483 + t482*t38) + t74*t446)*k89;
+  const double t686 = k84*(t422*t70 - c_FR_HAA*(t487 + t484 + (t486 + t485))) + t433*k87
+      + (t483*t309 + (t488*t316 + t74*t681 + t70*t684))*k5 + (t74*t467 + t483*t47 + t38*t488 + t439*t70)*k86;
+  const double t687 = t153*t389 + t157*t388 - c_HR_HFE*t654 + s_HR_HFE*t653;
   const double t688 = t393*t158 + t687*s_HR_HAA;
-  const double t689 = t688 + (t89*t467 + t47*t469)*k49 + t593;
+  const double t689 = t688 + ((t89*t467 + t47*t469)*k49 + t593);
   const double t690 = (-s_HR_HFE*t580 - t205*t388) + (t206*t389 - c_HR_HFE*t577);
-  const double t691 = k44*t469 + t690 + (t439*t89 + t38*t469 + t90*t446 + t29*t468)*k49;
+  const double t691 = k44*t469 + t690 + (t439*t89 + (t38*t469 + t29*t468) + t90*t446)*k49;
   const double t692 = t395*t158 - t687*c_HR_HAA;
   const double t693 = (t592*s_HR_HAA + t131*t393) + k25*t468;
-  const double t694 = t692 + t693 + k49*(t47*t468 + t90*t467);
+  const double t694 = t692 + (t693 + k49*(t47*t468 + t90*t467));
   const double t695 = t347*t393 + s_HR_HAA*(k110*qd[15] + k97*t389);
   const double t696 = -k97*(c_HR_HAA*t389 + c_HR_HFE*t395) + t393*k98;
-  const double t697 = k84*t392 + k96*(t98*t446 + t38*t396 + t439*t97 + t29*t394)
-      - k8*(t353*t394 + t97*t695 + t348*t396 + t696*t98);
+  const double t697 = k84*t392 - k8*(t353*t394 + (t97*t695 + t696*t98) + t348*t396)
+      + k96*(t98*t446 + (t38*t396 + t29*t394) + t439*t97);
   const double t698 = qd[16]*t352;
-  const double t699 = -k8*(t101*t695 + t348*t397) + k84*(t397*c_HR_HAA + (t100 - t99)*t395) + (t467*t98 + t47*t394)*k99
-      + k8*(t698*t98 + t394*t349) + t393*k100 + k96*(t397*t38 + t439*t101);
-  const double t700 = k96*(t47*t396 + t97*t467 + t101*t446 + t29*t397)
-      - (t101*t696 + t97*t698 + t349*t396 + t353*t397)*k8 + k84*(t397*s_HR_HAA + t393*t101) + t395*k100;
+  const double t699 = k84*(t397*c_HR_HAA + (t100 - t99)*t395) + t393*k100 - k8*(t101*t695 + t348*t397)
+      + k8*(t698*t98 + t394*t349) + (t467*t98 + t47*t394)*k99 + k96*(t397*t38 + t439*t101);
+  const double t700 = k96*(t47*t396 + t97*t467 + t29*t397 + t101*t446)
+      + (k84*(t397*s_HR_HAA + t393*t101) + t395*k100 - (t101*t696 + (t97*t698 + t353*t397) + t349*t396)*k8);
   const double t701 = t332*t405 + (k111*qd[12] + k91*t403)*s_HL_HAA;
   const double t702 = c_HL_HAA*(-k91*t403 + k94*qd[12]) + t407*t332;
-  const double t703 = -(t88*t701 + t419*t336 + t333*t420 + t87*t702)*k3 + t418*k92
-      + (t419*t29 + t87*t446 + t439*t88 + t38*t420)*k90;
-  const double t704 = t416 + t413 + t414 + t415;
+  const double t703 = t418*k92 - (t88*t701 + t87*t702 + t419*t336 + t333*t420)*k3
+      + (t419*t29 + t38*t420 + t87*t446 + t439*t88)*k90;
+  const double t704 = t416 + t413 + (t414 + t415);
   const double t705 = qd[13]*t335;
-  const double t706 = k95*(t88*t467 + t29*t417 + t83*t446 + t47*t420) + (s_HL_HAA*t704 + t330*t405)*k92
-      + (t705*t88 + t328*t420 + t336*t417 + t702*t83)*k3 - t407*k93;
-  const double t707 = -t405*k93 + (k90*t467 - t705*k3)*t87 + (t83*t701 + t333*t417)*k3 + t419*t329
-      + k92*(t407*t83 + c_HL_HAA*t704) + k95*(t38*t417 + t439*t83);
+  const double t706 = k95*(t88*t467 + t47*t420 + t29*t417 + t83*t446)
+      + ((s_HL_HAA*t704 + t330*t405)*k92 - t407*k93 + (t705*t88 + t336*t417 + t702*t83 + t328*t420)*k3);
+  const double t707 = k92*(t407*t83 + c_HL_HAA*t704) - t405*k93 + (t83*t701 + t333*t417)*k3 + t419*t329
+      + (k90*t467 - t705*k3)*t87 + k95*(t38*t417 + t439*t83);
   const double t708 = (t146*t433 + s_FR_HAA*t598) + k45*t489;
   const double t709 = (t708 + t693) + (k49*(t47*t446 + t29*t467) + t569);
-  const double t710 = c_FL_HFE*t634 - s_FL_HFE*t635 - t167*t371 - t163*t373;
+  const double t710 = c_FL_HFE*t634 - (t167*t371 + t163*t373) - s_FL_HFE*t635;
   const double t711 = (t136*t378 + t588*s_FL_HAA) + k32*t495;
   const double t712 = (c_FL_HAA*t710 - t168*t376) + t711;
-  const double t713 = t640*c_FR_HFE - t641*s_FR_HFE - t174*t426 - t431*t178;
+  const double t713 = t640*c_FR_HFE - (t174*t426 + t431*t178) - t641*s_FR_HFE;
   const double t714 = -t179*t422 + t713*c_FR_HAA;
-  const double t715 = t709 + t712 + t692 + t714 + t566;
+  const double t715 = t709 + (t712 + (t692 + (t714 + t566)));
   const double t716 = (-t713*s_FR_HAA - t179*t433) + t599;
   const double t717 = t168*t378;
   const double t718 = t710*s_FL_HAA;
-  const double t719 = t716 + t594 - t717 + t688 + t572 - t718;
+  const double t719 = t716 - t718 + (t572 - t717 + t688) + t594;
   const double t720 = (-s_FL_HFE*t606 - t202*t371) + (t200*t373 - t603*c_FL_HFE);
   const double t721 = (s_FR_HFE*t612 + t193*t431) + (-c_FR_HFE*t615 + t192*t426);
-  const double t722 = (k62*t469 + (k108*t439*t38 + t494*k63)) + (k61*t490 + k64*t409);
-  const double t723 = t720 + t721 + t722 + t561 + t661 + t690;
-  const double t724 = t494*k39 + t720 + (t51*t446 + t439*t50 + t494*t38 + t29*t495)*k49;
+  const double t722 = (k62*t469 + (k108*t38*t439 + t494*k63)) + (k61*t490 + k64*t409);
+  const double t723 = t720 + t561 + t690 + (t721 + t661) + t722;
+  const double t724 = t494*k39 + t720 + (t51*t446 + (t494*t38 + t29*t495) + t439*t50)*k49;
   const double t725 = t712 + k49*(t47*t495 + t51*t467);
-  const double t726 = t584 + t718 - t589 - t494*k32 + t717 + k77*(t50*t467 + t494*t47);
+  const double t726 = t584 - t589 - t494*k32 + t717 + k77*(t50*t467 + t494*t47) + t718;
   const double t727 = k46*t422;
-  const double t728 = t597 + k46*(s_FR_HAA*t492 + t433*t67) - t727*t66 + t304*t493
-      + (t439*t66 + t38*t493 + t67*t446 + t29*t492)*k49;
-  const double t729 = k49*(t66*t467 + t47*t493 + t432*t29 + t15*t446) + t663 + k45*t493 + t666;
-  const double t730 = t671 + t432*t305 + t303*t492 + k49*t467*t67 + (t236 + t237)*t422
-      + c_FR_HAA*(t645 + t644 - t646 + t647) + t15*(t727 + k77*t439);
+  const double t728 = t597 - t727*t66 + t304*t493 + k46*(s_FR_HAA*t492 + t433*t67)
+      + (t439*t66 + (t38*t493 + t29*t492) + t67*t446)*k49;
+  const double t729 = k49*(t66*t467 + t47*t493 + t432*t29 + t15*t446) + (t663 + k45*t493 + t666);
+  const double t730 = t671 + (t236 + t237)*t422 + c_FR_HAA*(t645 + t644 + (t647 - t646)) + k49*t67*t467 + t303*t492
+      + t432*t305 + t15*(t727 + k77*t439);
   const double t731 = t716 + k49*(t47*t490 + t64*t467);
-  const double t732 = t490*k31 + t721 + k49*(t63*t446 + t38*t490 + t439*t64 + t29*t489);
-  const double t733 = t708 + t714 + (t47*t489 + t467*t63)*k49;
-  const double t734 = -s_FL_HAA*t632 + t656*c_HR_HAA + t638*c_FL_HAA - t393*t260 - t267*t405 - t422*t261 - t639*s_HR_HAA
-      - t395*t258 - t263*t378 - s_HL_HAA*t621 + t679 - t268*t376 + t407*t265 + c_FR_HAA*t650 - s_FR_HAA*t667 - t257*t433
-      - t659*c_HL_HAA;
-  const double t735 = t254*t405 + c_HR_HAA*t669 - t395*t222 + t672*s_FR_HAA + t393*t244 + t674*s_HR_HAA + t676*s_FL_HAA
-      - t677*c_FL_HAA - t407*t215 + t722 + c_FR_HAA*t678 + t660 + t233*t378 + t229*t376 + t673*s_HL_HAA + t250*t433
-      - t422*t240 + c_HL_HAA*t670;
-  const double t736 = t272*t422 - t271*t376 + t709 + t395*t270 - c_FR_HAA*t616 + t711 + c_FL_HAA*t607 - t407*t273
-      + c_HL_HAA*t582 - c_HR_HAA*t581;
+  const double t732 = t490*k31 + t721 + k49*(t63*t446 + (t38*t490 + t29*t489) + t439*t64);
+  const double t733 = t708 + (t47*t489 + t467*t63)*k49 + t714;
+  const double t734 = t407*t265 - (s_FL_HAA*t632 + s_HL_HAA*t621 + s_FR_HAA*t667) + t656*c_HR_HAA
+      + (c_FR_HAA*t650 - t659*c_HL_HAA) + (t638*c_FL_HAA - (t393*t260 + t267*t405 + (t263*t378 + t257*t433)
+                                                            + t639*s_HR_HAA + t422*t261 + (t395*t258 + t268*t376)))
+      + t679;
+  const double t735 = t254*t405 + t393*t244 + t672*s_FR_HAA + (t233*t378 + t250*t433) - t395*t222 - t422*t240
+      + c_HR_HAA*t669 + (t674*s_HR_HAA + t676*s_FL_HAA + t673*s_HL_HAA - t407*t215 + c_FR_HAA*t678 - t677*c_FL_HAA)
+      + (t722 + (t660 + t229*t376 + c_HL_HAA*t670));
+  const double t736 = t272*t422 - t271*t376 + (t395*t270 - t407*t273) + t711 + (c_HL_HAA*t582 - c_FR_HAA*t616)
+      + (c_FL_HAA*t607 - c_HR_HAA*t581) + t709;
   const double t737 = k37*t376;
   const double t738 = t587 - t53*t737 + t377*t284 + (t378*t54 + t379*s_FL_HAA)*k37
-      + k49*(t53*t439 + t29*t379 + t38*t377 + t54*t446);
-  const double t739 = -t284*t384 + (t224 + t226)*t376 + t675 + (t54*t467 + t47*t379)*k49 + t737*t24 + k32*t379
-      + (-t623 + t622 + t625 + t624)*c_FL_HAA + (t439*t24 + t38*t384)*k77;
-  const double t740 = t627 + t628 + k49*(t24*t446 + t29*t384 + t53*t467 + t47*t377) + t631 + k32*t377;
-  const double t741 = (-2.0*(t5*t524 + t383*t346) + (t345*t364 + t527*t8)*2.0 + t387*t343 + t2*t529)*qd[16]
-      + qd[13]*(t2*t534 + t323*t387 + (t543*t8 + t324*t364)*2.0 - 2.0*(t5*t545 + t383*t327))
-      + (-2.0*(t383*t294 + t5*t548) + t550*t2 + (t551*t8 + t299*t364)*2.0 + t298*t387)*qd[8]
-      - (t319*t387 + t2*t562 + (t8*t570 + t320*t364)*2.0 - 2.0*(t383*t321 + t5*t573))*qd[12]
-      - qd[4]*(-t2*t617 + (t383*t269 + t5*t668 + t364*t255 + t680*t8)*2.0 - t274*t387)
-      - qd[11]*((t383*t314 + t5*t683)*2.0 + t318*t387 + t2*t685 - 2.0*(t686*t8 + t317*t364))
-      - (-2.0*(t5*t689 + t383*t340) + t2*t691 + t341*t387 + (t339*t364 + t8*t694)*2.0)*qd[15]
-      + (-t697*t2 + 2.0*(t8*t699 + t5*t700 + t351*t364 + t354*t383) - t355*t387)*qd[17]
-      - qd[14]*(t2*t703 + (t5*t706 + t707*t8 + t334*t364 + t383*t337)*2.0 + t338*t387)
-      - ((t715*t8 + t191*t364)*2.0 + t208*t387 - 2.0*(t383*t181 + t5*t719) + t723*t2)*qd[3]
-      - (t724*t2 + t280*t387 + (t383*t279 + t278*t364 + t725*t8 + t5*t726)*2.0)*qd[6]
-      + (t2*t728 - 2.0*(t5*t729 + t383*t307) + (t730*t8 + t306*t364)*2.0 + t308*t387)*qd[10]
-      - qd[9]*(-(t5*t731 + t383*t302)*2.0 + t300*t387 + t2*t732 + (t301*t364 + t8*t733)*2.0)
-      + qd[5]*(t275*t387 + (t5*t734 + t276*t364 + t8*t735 + t383*t277)*2.0 + t736*t2)
-      + (t2*t738 + t287*t387 + (t739*t8 + t285*t364)*2.0 - 2.0*(t5*t740 + t383*t282))*qd[7];
-  const double t742 = -qd[4]*(t668*t104 + (t102*t617 + t502*t274)*2.0 - (t506*t255 + t680*t107)*2.0 + t501*t269)
-      - (t545*t104 + t501*t327 + (t543*t107 + t502*t323 + t324*t506 + t102*t534)*2.0)*qd[13]
-      - ((t502*t343 + t107*t527 + t102*t529 + t345*t506)*2.0 + t501*t346 + t104*t524)*qd[16]
-      - (t104*t729 + (t730*t107 + t102*t728 + t308*t502 + t306*t506)*2.0 + t501*t307)*qd[10]
-      + qd[9]*(t104*t731 + t501*t302 + (t506*t301 + t107*t733 + t102*t732 + t300*t502)*2.0)
-      - (t501*t294 + 2.0*(t506*t299 + t107*t551 + t550*t102 + t502*t298) + t548*t104)*qd[8]
-      + (t501*t340 + t104*t689 + 2.0*(t506*t339 + t107*t694 + t102*t691 + t502*t341))*qd[15]
-      + qd[17]*(t354*t501 + t104*t700 + (t102*t697 + t355*t502)*2.0 - (t107*t699 + t351*t506)*2.0)
-      + (t501*t321 + t104*t573 + 2.0*(t320*t506 + t319*t502 + t107*t570 + t102*t562))*qd[12]
-      + (2.0*(t725*t107 + t278*t506 + t502*t280 + t102*t724) - t501*t279 - t726*t104)*qd[6]
-      + (t501*t181 + (t715*t107 + t208*t502 + t723*t102 + t506*t191)*2.0 + t719*t104)*qd[3]
-      - (2.0*(t102*t738 + t107*t739 + t287*t502 + t285*t506) + t104*t740 + t501*t282)*qd[7]
-      - (t104*t683 - (t102*t685 + t318*t502)*2.0 + (t506*t317 + t107*t686)*2.0 + t501*t314)*qd[11]
-      - qd[5]*(-t104*t734 + (t275*t502 + t506*t276 + t107*t735 + t102*t736)*2.0 - t501*t277)
-      + qd[14]*((t502*t338 + t707*t107 + t334*t506 + t102*t703)*2.0 - t104*t706 - t337*t501);
-  const double t743 = -(t113*t527 + (t111*t529 + t510*t343)*2.0 - (t509*t346 + t112*t524)*2.0 + t345*t508)*qd[16]
-      - qd[17]*(-2.0*(t697*t111 + t355*t510) + t351*t508 + t113*t699 + (t354*t509 + t112*t700)*2.0)
-      - qd[8]*(-2.0*(t548*t112 + t509*t294) + t113*t551 + 2.0*(t550*t111 + t510*t298) + t299*t508)
-      + (t113*t570 - 2.0*(t112*t573 + t509*t321) + (t111*t562 + t319*t510)*2.0 + t320*t508)*qd[12]
-      + (2.0*(t111*t703 + t510*t338 + t112*t706 + t337*t509) + t113*t707 + t334*t508)*qd[14]
-      - (-(t509*t282 + t112*t740)*2.0 + (t287*t510 + t111*t738)*2.0 + t113*t739 + t285*t508)*qd[7]
-      + qd[9]*(t301*t508 + t113*t733 - 2.0*(t112*t731 + t509*t302) + (t300*t510 + t111*t732)*2.0)
-      + ((t510*t341 + t111*t691)*2.0 + t113*t694 - (t112*t689 + t509*t340)*2.0 + t339*t508)*qd[15]
-      + qd[6]*(t113*t725 + t278*t508 + (t510*t280 + t724*t111 + t726*t112 + t509*t279)*2.0)
-      + qd[4]*(-2.0*(t111*t617 + t510*t274) + t113*t680 + t508*t255 + 2.0*(t668*t112 + t509*t269))
-      + (-2.0*(t719*t112 + t509*t181) + t113*t715 + t191*t508 + (t723*t111 + t208*t510)*2.0)*qd[3]
-      + (-t113*t686 - t317*t508 + 2.0*(t318*t510 + t685*t111 + t509*t314 + t683*t112))*qd[11]
-      - qd[10]*(-2.0*(t112*t729 + t509*t307) + t730*t113 + t306*t508 + (t308*t510 + t111*t728)*2.0)
-      - qd[13]*((t111*t534 + t510*t323)*2.0 + t324*t508 - 2.0*(t509*t327 + t545*t112) + t543*t113)
-      - qd[5]*(t276*t508 + 2.0*(t736*t111 + t112*t734 + t275*t510 + t509*t277) + t113*t735);
+      + k49*(t53*t439 + (t29*t379 + t38*t377) + t54*t446);
+  const double t739 = t737*t24 - t284*t384 + ((t224 + t226)*t376 + t675 + (t622 - t623 + (t625 + t624))*c_FL_HAA)
+      + k32*t379 + (t54*t467 + t47*t379)*k49 + (t439*t24 + t38*t384)*k77;
+  const double t740 = t627 + (t628 + t631) + k32*t377 + k49*(t24*t446 + (t29*t384 + (t53*t467 + t47*t377)));
+  const double t741 = ((t345*t364 + t527*t8)*2.0 - 2.0*(t5*t524 + t383*t346) + (t387*t343 + t2*t529))*qd[16]
+      - (t319*t387 + t2*t562 + ((t8*t570 + t320*t364)*2.0 - 2.0*(t383*t321 + t5*t573)))*qd[12]
+      + (qd[13]*(t2*t534 + t323*t387 + (t543*t8 + t324*t364)*2.0 - 2.0*(t5*t545 + t383*t327))
+         + (t550*t2 + t298*t387 - 2.0*(t383*t294 + t5*t548) + (t551*t8 + t299*t364)*2.0)*qd[8])
+      + ((2.0*(t8*t699 + (t351*t364 + t354*t383) + t5*t700) - (t697*t2 + t355*t387))*qd[17]
+         - qd[14]*(t2*t703 + t338*t387 + (t5*t706 + (t334*t364 + t383*t337) + t707*t8)*2.0)
+         - (qd[11]*((t383*t314 + t5*t683)*2.0 + (t318*t387 + t2*t685) - 2.0*(t686*t8 + t317*t364))
+            + (t2*t691 + t341*t387 - 2.0*(t5*t689 + t383*t340) + (t339*t364 + t8*t694)*2.0)*qd[15]))
+      - qd[4]*((t383*t269 + t364*t255 + t5*t668 + t680*t8)*2.0 - (t2*t617 + t274*t387))
+      + ((t2*t728 + t308*t387 - 2.0*(t5*t729 + t383*t307) + (t730*t8 + t306*t364)*2.0)*qd[10]
+         - (t724*t2 + t280*t387 + (t383*t279 + t278*t364 + t5*t726 + t725*t8)*2.0)*qd[6]
+         + ((t2*t738 + t287*t387 + (t739*t8 + t285*t364)*2.0 - 2.0*(t5*t740 + t383*t282))*qd[7]
+            - qd[9]*((t301*t364 + t8*t733)*2.0 - (t5*t731 + t383*t302)*2.0 + (t300*t387 + t2*t732)))
+         - ((t715*t8 + t191*t364)*2.0 + (t208*t387 + t723*t2) - 2.0*(t383*t181 + t5*t719))*qd[3]
+         + qd[5]*(t275*t387 + t736*t2 + (t5*t734 + (t276*t364 + t383*t277 + t8*t735))*2.0));
+  const double t742 = qd[14]*((t502*t338 + t334*t506 + t707*t107 + t102*t703)*2.0 - (t104*t706 + t337*t501))
+      - ((t545*t104 + t501*t327 + (t543*t107 + (t502*t323 + t324*t506) + t102*t534)*2.0)*qd[13]
+         + ((t502*t343 + t345*t506 + t107*t527 + t102*t529)*2.0 + (t501*t346 + t104*t524))*qd[16])
+      + (qd[9]*(t104*t731 + t501*t302 + (t506*t301 + t300*t502 + t107*t733 + t102*t732)*2.0)
+         - (t104*t729 + t501*t307 + (t730*t107 + (t308*t502 + t306*t506) + t102*t728)*2.0)*qd[10]
+         + ((t501*t340 + t104*t689 + 2.0*(t506*t339 + t502*t341 + t107*t694 + t102*t691))*qd[15]
+            - (t501*t294 + t548*t104 + 2.0*(t506*t299 + t502*t298 + t107*t551 + t550*t102))*qd[8]))
+      + (qd[17]*(t354*t501 + t104*t700 - (t107*t699 + t351*t506)*2.0 + (t102*t697 + t355*t502)*2.0)
+         + (t501*t321 + t104*t573 + 2.0*(t320*t506 + t319*t502 + t107*t570 + t102*t562))*qd[12]
+         + (2.0*(t725*t107 + (t278*t506 + t502*t280) + t102*t724) - (t501*t279 + t726*t104))*qd[6]
+         + ((t501*t181 + t719*t104 + (t715*t107 + (t208*t502 + t506*t191 + t723*t102))*2.0)*qd[3]
+            - ((2.0*(t102*t738 + (t107*t739 + (t287*t502 + t285*t506))) + (t104*t740 + t501*t282))*qd[7]
+               + (t104*t683 + t501*t314 + (t506*t317 + t107*t686)*2.0 - (t102*t685 + t318*t502)*2.0)*qd[11])))
+      - (qd[4]*(t668*t104 + t501*t269 + (t102*t617 + t502*t274)*2.0 - (t506*t255 + t680*t107)*2.0)
+         + qd[5]*((t275*t502 + t506*t276 + t102*t736 + t107*t735)*2.0 - (t104*t734 + t501*t277)));
+  const double t743 = (t113*t570 + t320*t508 - 2.0*(t112*t573 + t509*t321) + (t111*t562 + t319*t510)*2.0)*qd[12]
+      - qd[8]*(t113*t551 + t299*t508 - 2.0*(t548*t112 + t509*t294) + 2.0*(t550*t111 + t510*t298))
+      - ((t113*t527 + t345*t508 - (t509*t346 + t112*t524)*2.0 + (t111*t529 + t510*t343)*2.0)*qd[16]
+         + qd[17]*(t351*t508 + t113*t699 + (t354*t509 + t112*t700)*2.0 - 2.0*(t697*t111 + t355*t510)))
+      + ((2.0*(t111*t703 + (t510*t338 + t337*t509 + t112*t706)) + (t113*t707 + t334*t508))*qd[14]
+         - (t113*t739 + t285*t508 - (t509*t282 + t112*t740)*2.0 + (t287*t510 + t111*t738)*2.0)*qd[7]
+         + (qd[9]*(t301*t508 + t113*t733 - 2.0*(t112*t731 + t509*t302) + (t300*t510 + t111*t732)*2.0)
+            + ((t510*t341 + t111*t691)*2.0 + (t113*t694 + t339*t508 - (t112*t689 + t509*t340)*2.0))*qd[15]))
+      + (qd[6]*(t113*t725 + t278*t508 + (t510*t280 + t509*t279 + t726*t112 + t724*t111)*2.0)
+         + (2.0*(t318*t510 + t509*t314 + t683*t112 + t685*t111) - (t113*t686 + t317*t508))*qd[11]
+         - (qd[10]*(t730*t113 + t306*t508 - 2.0*(t112*t729 + t509*t307) + (t308*t510 + t111*t728)*2.0)
+            + qd[13]*((t111*t534 + t510*t323)*2.0 + (t324*t508 + t543*t113 - 2.0*(t509*t327 + t545*t112))))
+         + (t113*t715 + t191*t508 + (t723*t111 + t208*t510)*2.0 - 2.0*(t719*t112 + t509*t181))*qd[3])
+      + (qd[4]*(t113*t680 + t508*t255 - 2.0*(t111*t617 + t510*t274) + 2.0*(t668*t112 + t509*t269))
+         - qd[5]*(t276*t508 + t113*t735 + 2.0*(t736*t111 + (t275*t510 + t509*t277) + t112*t734)));
   A[0] = -t2*k0;  // (0, 0)
   A[1] = t5*k1;  // (0, 1)
   A[2] = -k1*t8;  // (0, 2)
@@ -1224,10 +1230,10 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   A[8] = -((t5*t58 + t8*t59)*k13 - t2*k10*t62);  // (0, 8)
   A[9] = (t5*t63 + t8*t64)*2.0;  // (0, 9)
   A[10] = -(t15*t2 + (t66*t8 + t5*t67)*2.0);  // (0, 10)
-  A[11] = -(-t2*t70*k5 + (t74*t5 + t75*t8)*k14);  // (0, 11)
+  A[11] = -(-t2*k5*t70 + (t74*t5 + t75*t8)*k14);  // (0, 11)
   A[12] = (t76*t5 + t8*t77)*2.0;  // (0, 12)
   A[13] = -((t79*t8 + t5*t80)*2.0 - t2*t11);  // (0, 13)
-  A[14] = -(t2*t83*k3 + k15*(t5*t87 + t88*t8));  // (0, 14)
+  A[14] = -(t2*k3*t83 + k15*(t5*t87 + t88*t8));  // (0, 14)
   A[15] = 2.0*(t89*t8 + t5*t90);  // (0, 15)
   A[16] = -(2.0*(t5*t92 + t93*t8) + t2*t20);  // (0, 16)
   A[17] = -((t97*t8 + t5*t98)*k16 + k8*t2*t101);  // (0, 17)
@@ -1239,13 +1245,13 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   A[23] = -(t38*t109 + t47*t104);  // (1, 5)
   A[24] = -(-t104*t51 + t110*t50);  // (1, 6)
   A[25] = (t102*t24 + t53*t107)*2.0 - t54*t104;  // (1, 7)
-  A[26] = -(-t107*k17*t59 + t102*k13*t62 + t58*t104*k10);  // (1, 8)
+  A[26] = -(t102*k13*t62 - t107*k17*t59 + t58*(t104*k10));  // (1, 8)
   A[27] = t108*t64 + t104*t63;  // (1, 9)
   A[28] = (t15*t102 + t107*t66)*2.0 - t104*t67;  // (1, 10)
-  A[29] = -(t74*t104*k5 + t102*t70*k14 - k18*t107*t75);  // (1, 11)
+  A[29] = -(t74*(t104*k5) + t102*k14*t70 - k18*t107*t75);  // (1, 11)
   A[30] = -(t110*t77 - t76*t104);  // (1, 12)
   A[31] = -(t108*t79 + t109*t11 + t104*t80);  // (1, 13)
-  A[32] = (t107*t88 + t102*t83)*k15 - t87*t104*k3;  // (1, 14)
+  A[32] = (t107*t88 + t102*t83)*k15 - t87*(t104*k3);  // (1, 14)
   A[33] = -(t110*t89 - t90*t104);  // (1, 15)
   A[34] = -t104*t92 + (t102*t20 + t93*t107)*2.0;  // (1, 16)
   A[35] = -t104*k8*t98 + (t102*t101 + t107*t97)*k16;  // (1, 17)
@@ -1257,46 +1263,46 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   A[41] = t116*t38 + t47*t114;  // (2, 5)
   A[42] = -(t113*t50 + t114*t51);  // (2, 6)
   A[43] = (t111*t24 + t54*t112)*2.0 + t113*t53;  // (2, 7)
-  A[44] = -t111*t62*k17 + t113*k10*t59 + k13*t58*t112;  // (2, 8)
+  A[44] = t113*k10*t59 - t111*k17*t62 + k13*t112*t58;  // (2, 8)
   A[45] = -(t114*t63 + t113*t64);  // (2, 9)
   A[46] = 2.0*(t15*t111 + t112*t67) + t113*t66;  // (2, 10)
-  A[47] = t74*t112*k14 - k18*t111*t70 + t113*t75*k5;  // (2, 11)
+  A[47] = t74*(t112*k14) - k18*t111*t70 + t113*k5*t75;  // (2, 11)
   A[48] = -(t76*t114 + t113*t77);  // (2, 12)
-  A[49] = t113*t79 + t114*t80 + t116*t11;  // (2, 13)
-  A[50] = t113*t88*k3 + k15*(t87*t112 + t111*t83);  // (2, 14)
+  A[49] = t113*t79 + t116*t11 + t114*t80;  // (2, 13)
+  A[50] = t113*k3*t88 + k15*(t87*t112 + t111*t83);  // (2, 14)
   A[51] = -(t113*t89 + t90*t114);  // (2, 15)
   A[52] = t113*t93 + (t111*t20 + t112*t92)*2.0;  // (2, 16)
   A[53] = (t112*t98 + t111*t101)*k16 + k8*t113*t97;  // (2, 17)
   A[54] = 0.0;  // (3, 0)
   A[55] = 0.0;  // (3, 1)
   A[56] = 0.0;  // (3, 2)
-  A[57] = -(t117*t181 + t191*t48 + t2*t208);  // (3, 3)
+  A[57] = -(t117*t181 + (t191*t48 + t2*t208));  // (3, 3)
   A[58] = -((t8*t255 + t5*t269)*2.0 - t2*t274);  // (3, 4)
   A[59] = t2*t275 + (t276*t8 + t5*t277)*2.0;  // (3, 5)
   A[60] = -((t278*t8 + t5*t279)*2.0 + t2*t280);  // (3, 6)
   A[61] = t117*t282 + t285*t48 + t2*t287;  // (3, 7)
-  A[62] = t294*t117 + t2*t298 + t299*t48;  // (3, 8)
-  A[63] = -(t300*t2 + t301*t48 + t117*t302);  // (3, 9)
+  A[62] = t294*t117 + t299*t48 + t2*t298;  // (3, 8)
+  A[63] = -(t300*t2 + (t301*t48 + t117*t302));  // (3, 9)
   A[64] = t306*t48 + t307*t117 + t2*t308;  // (3, 10)
-  A[65] = -(t49*t314 - 2.0*t317*t8 + t318*t2);  // (3, 11)
-  A[66] = -(t2*t319 + t320*t48 + t321*t117);  // (3, 12)
-  A[67] = t2*t323 + t324*t48 + t117*t327;  // (3, 13)
+  A[65] = -(t49*t314 - 2.0*t8*t317 + t318*t2);  // (3, 11)
+  A[66] = -(t2*t319 + (t320*t48 + t321*t117));  // (3, 12)
+  A[67] = t2*t323 + t117*t327 + t324*t48;  // (3, 13)
   A[68] = -((t334*t8 + t5*t337)*2.0 + t2*t338);  // (3, 14)
   A[69] = -(t339*t48 + t340*t117 + t2*t341);  // (3, 15)
-  A[70] = t2*t343 + t345*t48 + t117*t346;  // (3, 16)
+  A[70] = t2*t343 + (t345*t48 + t117*t346);  // (3, 16)
   A[71] = 2.0*(t351*t8 + t354*t5) - t2*t355;  // (3, 17)
   A[72] = 0.0;  // (4, 0)
   A[73] = 0.0;  // (4, 1)
   A[74] = 0.0;  // (4, 2)
   A[75] = 2.0*(t102*t208 + t107*t191) + t104*t181;  // (4, 3)
-  A[76] = -(t109*t274 + t108*t255 + t269*t104);  // (4, 4)
+  A[76] = -(t109*t274 + (t108*t255 + t269*t104));  // (4, 4)
   A[77] = -(2.0*(t107*t276 + t102*t275) - t277*t104);  // (4, 5)
   A[78] = -t279*t104 + 2.0*(t278*t107 + t102*t280);  // (4, 6)
   A[79] = -(t104*t282 + 2.0*(t285*t107 + t102*t287));  // (4, 7)
   A[80] = -((t102*t298 + t107*t299)*2.0 + t294*t104);  // (4, 8)
   A[81] = (t107*t301 + t300*t102)*2.0 + t104*t302;  // (4, 9)
   A[82] = -(t307*t104 + (t102*t308 + t306*t107)*2.0);  // (4, 10)
-  A[83] = -(t104*t314 + t110*t317 - t318*t102*2.0);  // (4, 11)
+  A[83] = -(t104*t314 + t110*t317 - t318*(t102*2.0));  // (4, 11)
   A[84] = (t320*t107 + t102*t319)*2.0 + t321*t104;  // (4, 12)
   A[85] = -(t104*t327 + (t102*t323 + t324*t107)*2.0);  // (4, 13)
   A[86] = 2.0*(t334*t107 + t102*t338) - t337*t104;  // (4, 14)
@@ -1306,19 +1312,19 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   A[90] = 0.0;  // (5, 0)
   A[91] = 0.0;  // (5, 1)
   A[92] = 0.0;  // (5, 2)
-  A[93] = t208*t115 + t356*t181 + t113*t191;  // (5, 3)
-  A[94] = t113*t255 + t116*t274 + t269*t114;  // (5, 4)
+  A[93] = t208*t115 + t113*t191 + t356*t181;  // (5, 3)
+  A[94] = t113*t255 + t269*t114 + t116*t274;  // (5, 4)
   A[95] = -(t113*t276 + 2.0*(t275*t111 + t277*t112));  // (5, 5)
   A[96] = (t279*t112 + t111*t280)*2.0 + t113*t278;  // (5, 6)
-  A[97] = -(t356*t282 + t287*t115 + t113*t285);  // (5, 7)
-  A[98] = -(t113*t299 + t298*t115 + t356*t294);  // (5, 8)
+  A[97] = -(t356*t282 + t113*t285 + t287*t115);  // (5, 7)
+  A[98] = -(t113*t299 + t356*t294 + t298*t115);  // (5, 8)
   A[99] = t113*t301 + t356*t302 + t300*t115;  // (5, 9)
   A[100] = -(t308*t115 + t306*t113 + t356*t307);  // (5, 10)
   A[101] = -t113*t317 + 2.0*(t318*t111 + t112*t314);  // (5, 11)
-  A[102] = t356*t321 + t319*t115 + t113*t320;  // (5, 12)
-  A[103] = -(t115*t323 + t113*t324 + t356*t327);  // (5, 13)
+  A[102] = t356*t321 + t113*t320 + t319*t115;  // (5, 12)
+  A[103] = -(t115*t323 + t356*t327 + t113*t324);  // (5, 13)
   A[104] = (t337*t112 + t111*t338)*2.0 + t113*t334;  // (5, 14)
-  A[105] = t356*t340 + t115*t341 + t113*t339;  // (5, 15)
+  A[105] = t356*t340 + t113*t339 + t115*t341;  // (5, 15)
   A[106] = -(t113*t345 + t356*t346 + t115*t343);  // (5, 16)
   A[107] = -(t113*t351 + t354*t114 + t116*t355);  // (5, 17)
   Adqd[0] = t499;  // p_x

@@ -152,7 +152,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t5 = k5 + c_FR_KFE*k6;
   const double t6 = s_FR_KFE*k6 + k7;
   const double t7 = c_FR_HFE*t5 - s_FR_HFE*t6;
-  const double t8 = s_FR_HFE*s_FR_KFE*k6 - c_FR_HFE*c_FR_KFE*k6;
+  const double t8 = s_FR_HFE*k6*s_FR_KFE - c_FR_HFE*k6*c_FR_KFE;
   const double t9 = t8*k4;
   const double t10 = 1.0/t4;
   const double t11 = (t7 + t9*t2)*t10;
@@ -161,7 +161,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t14 = c_FL_KFE*k11 + k0;
   const double t15 = -t13*t12 + t14;
   const double t16 = 1.0/t15;
-  const double t17 = s_FL_KFE*s_FL_HFE*k12 - c_FL_HFE*c_FL_KFE*k12;
+  const double t17 = s_FL_KFE*k12*s_FL_HFE - c_FL_HFE*k12*c_FL_KFE;
   const double t18 = t17*k10;
   const double t19 = k5 + c_FL_KFE*k12;
   const double t20 = s_FL_KFE*k12 + k13;
@@ -175,7 +175,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t28 = k5 + c_HL_KFE*k18;
   const double t29 = k19 + s_HL_KFE*k18;
   const double t30 = -t28*c_HL_HFE + s_HL_HFE*t29;
-  const double t31 = -c_HL_HFE*c_HL_KFE*k18 + s_HL_HFE*s_HL_KFE*k18;
+  const double t31 = -c_HL_HFE*k18*c_HL_KFE + s_HL_HFE*k18*s_HL_KFE;
   const double t32 = t31*k17;
   const double t33 = t27*(-t30 + t32*t24);
   const double t34 = k21*c_HR_KFE;
@@ -188,8 +188,8 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t41 = k24 + s_HR_KFE*(k25*c_HR_KFE + k26);
   const double t42 = c_HR_HFE*t41;
   const double t43 = s_HR_KFE*s_HR_KFE;
-  const double t44 = t42 + t43*s_HR_HFE*k27;
-  const double t45 = -k28*c_HR_KFE + k29 + c_HR_KFE*c_HR_KFE*k27;
+  const double t44 = t42 + t43*(s_HR_HFE*k27);
+  const double t45 = k29 - k28*c_HR_KFE + c_HR_KFE*c_HR_KFE*k27;
   const double t46 = s_HR_HFE*t41;
   const double t47 = c_HR_HFE*t45 + t46;
   const double t48 = -t44*s_HR_HFE - c_HR_HFE*t47;
@@ -209,9 +209,9 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t62 = 1.0/t61;
   const double t63 = (t50*t40 - t58)*t62;
   const double t64 = t63*t61;
-  const double t65 = -t40*t39 + t49 - t63*t64;
+  const double t65 = t49 - t40*t39 - t63*t64;
   const double t66 = 1.0/t65;
-  const double t67 = c_HR_HFE*k34*c_HR_KFE - s_HR_KFE*s_HR_HFE*k34;
+  const double t67 = c_HR_HFE*k34*c_HR_KFE - s_HR_KFE*k34*s_HR_HFE;
   const double t68 = t67*k20;
   const double t69 = c_HR_HFE*t52 - s_HR_HFE*t54;
   const double t70 = t62*(-t50*t68 + t69);
@@ -219,7 +219,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t72 = c_FR_HFE*s_FR_KFE + s_FR_HFE*c_FR_KFE;
   const double t73 = t72*k6;
   const double t74 = s_FR_HAA*t73;
-  const double t75 = s_FR_HAA*t73*k4;
+  const double t75 = s_FR_HAA*k4*t73;
   const double t76 = c_FL_KFE*s_FL_HFE + c_FL_HFE*s_FL_KFE;
   const double t77 = k12*t76;
   const double t78 = t77*k10;
@@ -245,20 +245,20 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t98 = t4*t97;
   const double t99 = k41 + (k2 + k42*c_FR_KFE)*s_FR_KFE;
   const double t100 = t99*s_FR_HFE;
-  const double t101 = k42*(c_FR_KFE*c_FR_KFE) + k43 + t0;
+  const double t101 = k42*(c_FR_KFE*c_FR_KFE) + (k43 + t0);
   const double t102 = t100 - c_FR_HFE*t101;
   const double t103 = t99*c_FR_HFE;
   const double t104 = s_FR_KFE*s_FR_KFE*k42;
   const double t105 = -t103 + t104*s_FR_HFE;
   const double t106 = -t102*c_FR_HFE + s_FR_HFE*t105;
   const double t107 = t106 + k30;
-  const double t108 = -t89*t90 - t97*t98 + t107;
+  const double t108 = t107 - t89*t90 - t97*t98;
   const double t109 = 1.0/t108;
   const double t110 = t7*c_FR_HAA;
   const double t111 = s_FR_HAA*k44;
   const double t112 = t110 + t111;
   const double t113 = (s_FR_HAA*t93 - t75*t2)*t10;
-  const double t114 = t109*(-t89*t75 - t112 - t113*t98);
+  const double t114 = -t109*(t89*t75 + t112 + t113*t98);
   const double t115 = t108*t114;
   const double t116 = c_FL_KFE*k22;
   const double t117 = s_FL_HFE*t116;
@@ -273,16 +273,16 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t126 = t125*t15;
   const double t127 = k49 + s_FL_KFE*(k8 + k25*c_FL_KFE);
   const double t128 = s_FL_HFE*t127;
-  const double t129 = c_FL_KFE*c_FL_KFE*k27 - k50*c_FL_KFE + k29;
+  const double t129 = c_FL_KFE*c_FL_KFE*k27 + (k29 - k50*c_FL_KFE);
   const double t130 = t128 + t129*c_FL_HFE;
   const double t131 = c_FL_HFE*t127;
   const double t132 = s_FL_KFE*s_FL_KFE;
   const double t133 = t131 + s_FL_HFE*k27*t132;
   const double t134 = -t130*c_FL_HFE - t133*s_FL_HFE;
   const double t135 = t134 + k30;
-  const double t136 = -t126*t125 + t135 - t120*t121;
+  const double t136 = t135 - t120*t121 - t126*t125;
   const double t137 = k51*t76 + t12;
-  const double t138 = t118*s_FL_HFE + t17*k48 - c_FL_HFE*t116;
+  const double t138 = t118*s_FL_HFE - c_FL_HFE*t116 + t17*k48;
   const double t139 = c_FL_HAA*t137 - t138*s_FL_HAA;
   const double t140 = t139*k10;
   const double t141 = k52 + t124;
@@ -297,45 +297,45 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t150 = c_FL_HAA*t14;
   const double t151 = c_FL_HFE*t122 - t123*s_FL_HFE + t21*k48;
   const double t152 = t151*s_FL_HAA;
-  const double t153 = t16*(c_FL_HAA*t149 + t150 - t140*t12 + t152);
+  const double t153 = t16*(c_FL_HAA*t149 + t150 + t152 - t140*t12);
   const double t154 = 1.0/t136;
   const double t155 = (t120*t140 - (t145 - s_FL_HAA*t148) - t126*t153)*t154;
   const double t156 = t136*t155;
   const double t157 = k54*s_FL_HAA;
   const double t158 = c_FL_HAA*t21;
   const double t159 = t157 + t158;
-  const double t160 = (-t83*t126 + t120*t79 - t159)*t154;
+  const double t160 = (t120*t79 - t159 - t83*t126)*t154;
   const double t161 = s_HL_HFE*c_HL_KFE + s_HL_KFE*c_HL_HFE;
   const double t162 = t161*k18;
   const double t163 = t162*k17;
   const double t164 = s_HL_HAA*t163;
   const double t165 = k21*c_HL_KFE;
   const double t166 = s_HL_KFE*k22;
-  const double t167 = t31*k55 + t165*c_HL_HFE + s_HL_HFE*t166;
+  const double t167 = t31*k55 + (t165*c_HL_HFE + s_HL_HFE*t166);
   const double t168 = t161*k56 + t24;
   const double t169 = -t167*s_HL_HAA + t168*c_HL_HAA;
   const double t170 = t15*t153;
-  const double t171 = -s_FR_HFE*t87 + k39*t8 + c_FR_HFE*t85;
+  const double t171 = c_FR_HFE*t85 - s_FR_HFE*t87 + k39*t8;
   const double t172 = k57*t72 + t2;
   const double t173 = -t171*s_FR_HAA + c_FR_HAA*t172;
   const double t174 = t173*k4;
   const double t175 = c_FR_HAA*t93;
-  const double t176 = -t95*s_FR_HFE + c_FR_HFE*t94 + k39*t7;
+  const double t176 = c_FR_HFE*t94 - t95*s_FR_HFE + k39*t7;
   const double t177 = s_FR_HAA*t176;
   const double t178 = c_FR_HAA*t1;
-  const double t179 = (-t174*t2 + k58*t175 + t177 + t178)*t10;
+  const double t179 = (k58*t175 + t178 + t177 - t174*t2)*t10;
   const double t180 = t4*t179;
   const double t181 = t23*s_HL_HAA;
   const double t182 = k22*c_HL_KFE + k46;
   const double t183 = k59 + t166;
-  const double t184 = k55*t30 - t182*c_HL_HFE + s_HL_HFE*t183;
+  const double t184 = k55*t30 + (s_HL_HFE*t183 - t182*c_HL_HFE);
   const double t185 = t184*c_HL_HAA;
   const double t186 = t14*s_FL_HAA;
   const double t187 = c_FL_HAA*t151;
   const double t188 = -t187;
-  const double t189 = t17*k60 + c_FL_HAA*t138 + t137*s_FL_HAA;
+  const double t189 = t17*k60 + t137*s_FL_HAA + c_FL_HAA*t138;
   const double t190 = t189*k10;
-  const double t191 = t16*(t149*s_FL_HAA + t186 + t188 - t190*t12 - k60*t21);
+  const double t191 = t16*(t149*s_FL_HAA + (t186 - k60*t21) + t188 - t190*t12);
   const double t192 = t15*t191;
   const double t193 = c_HR_HFE*t51 - s_HR_HFE*t57 + k33*t69;
   const double t194 = t193*c_HR_HAA;
@@ -343,9 +343,9 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t196 = s_HR_HAA*t60;
   const double t197 = t35*s_HR_HFE + c_HR_HFE*t34 + k33*t67;
   const double t198 = t50 + t37*k62;
-  const double t199 = -t197*c_HR_HAA - t67*k61 + t198*s_HR_HAA;
+  const double t199 = t198*s_HR_HAA - t67*k61 - t197*c_HR_HAA;
   const double t200 = t199*k20;
-  const double t201 = (-t69*k61 + t195 + t196 - t200*t50 + t56*k63*s_HR_HAA)*t62;
+  const double t201 = (t196 - t69*k61 + t56*(k63*s_HR_HAA) + t195 - t200*t50)*t62;
   const double t202 = t201*t61;
   const double t203 = c_FR_HAA*k44;
   const double t204 = -t7*s_FR_HAA;
@@ -368,20 +368,20 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t221 = t29*c_HL_HFE;
   const double t222 = t220 + t221;
   const double t223 = t93*k70 + ((t82*k71 + t222*k72) + t56*k73);
-  const double t224 = (t217 + t219 - t7*k69 + k58*s_FR_HAA*t93 - t216*t2)*t10;
+  const double t224 = (t217 - t7*k69 + k58*s_FR_HAA*t93 + t219 - t216*t2)*t10;
   const double t225 = t224*t4;
   const double t226 = k53*t159 + t141*s_FL_HAA;
-  const double t227 = (-t126*t191 - (t226 + c_FL_HAA*t148) + t120*t190)*t154;
+  const double t227 = (t120*t190 - (t226 + c_FL_HAA*t148) - t126*t191)*t154;
   const double t228 = t136*t227;
   const double t229 = t42 - s_HR_HFE*t45;
-  const double t230 = c_HR_HFE*t43*k25 + t46;
+  const double t230 = c_HR_HFE*k25*t43 + t46;
   const double t231 = -c_HR_HFE*t229 + t230*s_HR_HFE;
   const double t232 = c_HR_HAA*t69;
   const double t233 = k44*s_HR_HAA;
   const double t234 = t232 + t233;
   const double t235 = t58 + k74;
   const double t236 = t234*k63 + t235*s_HR_HAA;
-  const double t237 = t66*(t200*t39 - t201*t64 - (-t231*c_HR_HAA + t236));
+  const double t237 = t66*(t200*t39 - (-t231*c_HR_HAA + t236) - t201*t64);
   const double t238 = t237*t65;
   const double t239 = c_HR_HFE*t230 + k75 + t229*s_HR_HFE;
   const double t240 = t193*s_HR_HAA;
@@ -389,7 +389,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t242 = t161*k76;
   const double t243 = t241 + t242;
   const double t244 = t243*k17;
-  const double t245 = c_HL_KFE*c_HL_KFE*k27 + k29 - k77*c_HL_KFE;
+  const double t245 = c_HL_KFE*c_HL_KFE*k27 + (k29 - k77*c_HL_KFE);
   const double t246 = k78 + s_HL_KFE*(k16 + k25*c_HL_KFE);
   const double t247 = s_HL_HFE*t246;
   const double t248 = t245*c_HL_HFE + t247;
@@ -401,9 +401,9 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t254 = (t222*k55 + s_HL_HFE*t182) + t183*c_HL_HFE;
   const double t255 = t27*(-t254 + t244*t24);
   const double t256 = t26*t255;
-  const double t257 = -t243*t244 + t253 - t255*t256;
+  const double t257 = t253 - t243*t244 - t255*t256;
   const double t258 = 1.0/t257;
-  const double t259 = t27*(t181 - t214*t24 + t222*s_HL_HAA*k79 + t185 + k68*t30);
+  const double t259 = t27*(t181 + t222*(s_HL_HAA*k79) + k68*t30 + t185 - t214*t24);
   const double t260 = t245*s_HL_HFE - t250;
   const double t261 = t249*c_HL_HFE - t247;
   const double t262 = -c_HL_HFE*t260 + s_HL_HFE*t261;
@@ -412,49 +412,49 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t265 = t263 + t264;
   const double t266 = k80 + t254;
   const double t267 = t265*k79 + t266*s_HL_HAA;
-  const double t268 = t258*(-t259*t256 - (c_HL_HAA*t262 + t267) + t243*t214);
+  const double t268 = t258*(t243*t214 - (c_HL_HAA*t262 + t267) - t259*t256);
   const double t269 = t257*t268;
-  const double t270 = -t261*c_HL_HFE + k75 - s_HL_HFE*t260;
+  const double t270 = k75 - t261*c_HL_HFE - s_HL_HFE*t260;
   const double t271 = t184*s_HL_HAA;
   const double t272 = k81 + t96;
   const double t273 = k58*t112 + s_FR_HAA*t272;
   const double t274 = c_FR_HFE*t104 + t100;
   const double t275 = t103 + s_FR_HFE*t101;
   const double t276 = -t274*s_FR_HFE + t275*c_FR_HFE;
-  const double t277 = t109*(-(t273 + c_FR_HAA*t276) - t224*t98 - t89*t216);
+  const double t277 = -t109*((t273 + c_FR_HAA*t276) + t89*t216 + t224*t98);
   const double t278 = t108*t277;
   const double t279 = k75 + t274*c_FR_HFE + t275*s_FR_HFE;
   const double t280 = c_FL_HFE*t147 + k75 + t146*s_FL_HFE;
   const double t281 = t26*t259;
-  const double t282 = (t181 + t185)*s_HL_HAA - t191*t192 - t202*t201 - t189*t190 + t212 - t214*t213 - t216*t215
-      + (t217 + t219)*s_FR_HAA + t223 + (t195 + t196)*s_HR_HAA - t224*t225 - t227*t228 - t237*t238
-      + c_HR_HAA*(t239*c_HR_HAA - t240) - t269*t268 + c_HL_HAA*(c_HL_HAA*t270 + t271) - t277*t278 + k82
-      + c_FR_HAA*(c_FR_HAA*t279 - t177) - c_FL_HAA*(-t280*c_FL_HAA + t152) + (t186 + t188)*s_FL_HAA - t259*t281
-      - t199*t200;
+  const double t282 = (t181 + t185)*s_HL_HAA - t189*t190 - t199*t200 + (t212 - (t214*t213 + t216*t215))
+      + ((t217 + t219)*s_FR_HAA + (t223 + k82) + ((t195 + t196)*s_HR_HAA + (t186 + t188)*s_FL_HAA)) - t191*t192
+      - t259*t281 + (c_HR_HAA*(t239*c_HR_HAA - t240) + c_HL_HAA*(c_HL_HAA*t270 + t271)
+                     + (c_FR_HAA*(c_FR_HAA*t279 - t177) - c_FL_HAA*(-t280*c_FL_HAA + t152)) - (t202*t201 + t224*t225))
+      - t227*t228 - t277*t278 - (t237*t238 + t269*t268);
   const double t283 = 1.0/t282;
   const double t284 = t37*k34;
   const double t285 = t284*k20;
   const double t286 = t285*s_HR_HAA;
   const double t287 = (t56*s_HR_HAA - t286*t50)*t62;
-  const double t288 = t66*(-t234 - t287*t64 + t286*t39);
-  const double t289 = t220 + t80 + t91 + t221 + t92 + t53 + t81 + t55;
+  const double t288 = t66*(t286*t39 - t234 - t287*t64);
+  const double t289 = t220 + t80 + (t91 + t221) + (t92 + t53 + (t81 + t55));
   const double t290 = t27*(-t164*t24 + t222*s_HL_HAA);
-  const double t291 = t258*(t243*t164 - t290*t256 - t265);
-  const double t292 = -t199*t286 - t83*t192 - t288*t238 + t289 - t278*t114 - t225*t113 - t202*t287 - t160*t228
-      - t215*t75 - t290*t281 - t291*t269 - t189*t79 - t164*t213;
+  const double t291 = t258*(t243*t164 - t265 - t290*t256);
+  const double t292 = t289 - t199*t286 - t164*t213 - (t215*t75 + t189*t79) - t83*t192 - t290*t281
+      - (t225*t113 + t202*t287) - t288*t238 - t291*t269 - (t278*t114 + t160*t228);
   const double t293 = t283*t292;
   const double t294 = t197*s_HR_HAA + t198*c_HR_HAA;
   const double t295 = t294*k20;
   const double t296 = t208*k63 + t235*c_HR_HAA;
   const double t297 = c_HR_HAA*t60;
   const double t298 = t56*c_HR_HAA;
-  const double t299 = t62*(t297 + t298*k63 - t295*t50 + t240);
-  const double t300 = t66*(-(t231*s_HR_HAA + t296) - t299*t64 + t295*t39);
+  const double t299 = t62*(t297 + t298*k63 + t240 - t295*t50);
+  const double t300 = t66*(t295*t39 - (t231*s_HR_HAA + t296) - t299*t64);
   const double t301 = t222*c_HL_HAA;
   const double t302 = -t271;
   const double t303 = t169*k17;
   const double t304 = t23*c_HL_HAA;
-  const double t305 = t27*(t301*k79 + t302 - t24*t303 + t304);
+  const double t305 = t27*(t301*k79 + t304 + t302 - t24*t303);
   const double t306 = c_HL_HAA*t266 + t211*k79;
   const double t307 = t258*(t243*t303 - (t306 - s_HL_HAA*t262) - t305*t256);
   const double t308 = t302 + t304;
@@ -465,12 +465,12 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t313 = t297 + t240;
   const double t314 = t187 + t280*s_FL_HAA;
   const double t315 = t194 + t239*s_HR_HAA;
-  const double t316 = t234*k61 - t308*s_HL_HAA + t112*k69 - t309*s_FL_HAA + c_FR_HAA*t310 - t311*s_FR_HAA
-      - c_HL_HAA*t312 - t313*s_HR_HAA + t314*c_FL_HAA + t315*c_HR_HAA + t159*k60 + t265*k68;
+  const double t316 = t234*k61 + t112*k69 + (t159*k60 + t265*k68) - t308*s_HL_HAA - t313*s_HR_HAA
+      - (t309*s_FL_HAA + t311*s_FR_HAA) + c_FR_HAA*t310 + t315*c_HR_HAA + (t314*c_FL_HAA - c_HL_HAA*t312);
   const double t317 = k58*t205 + c_FR_HAA*t272;
-  const double t318 = t109*(-t89*t174 - t179*t98 - (t317 - s_FR_HAA*t276));
-  const double t319 = -t199*t295 - t155*t228 - t300*t238 - t305*t281 - t174*t215 - t307*t269 - t179*t225 - t316
-      - t189*t140 - t318*t278 - t303*t213 - t153*t192 - t299*t202;
+  const double t318 = -t109*(t89*t174 + (t317 - s_FR_HAA*t276) + t179*t98);
+  const double t319 = -(t199*t295 + t174*t215 + (t189*t140 + t303*t213) + t305*t281 + t299*t202
+                        + (t179*t225 + t153*t192) + t316 + t155*t228 + t318*t278 + (t300*t238 + t307*t269));
   const double t320 = t283*t319;
   const double t321 = t320*t282;
   const double t322 = t300*t65;
@@ -478,11 +478,12 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t324 = t318*t108;
   const double t325 = t307*t257;
   const double t326 = t299*t61;
-  const double t327 = -t156*t160 - t164*t169 - t83*t170 - t180*t113 - t139*t79 - t293*t321 - t322*t288 - t290*t323
-      - t324*t114 - t325*t291 - t287*t326 - t173*t75 - t286*t294;
-  const double t328 = -t318*t324 + t315*s_HR_HAA + c_FR_HAA*t311 - t174*t173 + t314*s_FL_HAA + k83 + t310*s_FR_HAA
-      + t223 + t313*c_HR_HAA - t153*t170 - t295*t294 + t309*c_FL_HAA - t320*t321 - t139*t140 - t180*t179 - t156*t155
-      - t300*t322 - t303*t169 - t299*t326 - t312*s_HL_HAA + c_HL_HAA*t308 - t325*t307 - t323*t305;
+  const double t327 = -(t156*t160 + (t164*t169 + t139*t79 + (t173*t75 + t286*t294) + t83*t170 + t287*t326
+                                     + (t180*t113 + t290*t323)) + t325*t291 + (t322*t288 + t324*t114) + t293*t321);
+  const double t328 = t315*s_HR_HAA + (k83 + t223 + t313*c_HR_HAA + (t309*c_FL_HAA - t295*t294))
+      + (c_FR_HAA*t311 - t174*t173 + c_HL_HAA*t308 - (t139*t140 + t303*t169) + t314*s_FL_HAA) - t323*t305
+      + (t310*s_FR_HAA - t312*s_HL_HAA - t153*t170 - (t180*t179 + t299*t326)) - t318*t324 - t325*t307
+      - (t156*t155 + t300*t322) - t320*t321;
   const double t329 = 1.0/t328;
   const double t330 = t327*t329;
   const double t331 = t330*t328;
@@ -496,553 +497,561 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const double t339 = t27*(-(t301*k68 + t254) + t338*t24);
   const double t340 = t339*t26;
   const double t341 = c_FR_HAA*t73;
-  const double t342 = -k69*t341 + t86 + t88;
+  const double t342 = t86 + t88 - k69*t341;
   const double t343 = t342*k4;
-  const double t344 = (t135 - t120*t334 - t126*t335 + t144*k60)*t154;
+  const double t344 = (t135 + (t144*k60 - t120*t334) - t126*t335)*t154;
   const double t345 = t136*t344;
   const double t346 = -s_HL_HFE*t248 + t251*c_HL_HFE;
   const double t347 = c_FR_HFE*t105 + t102*s_FR_HFE;
   const double t348 = s_HR_HFE*t47 - c_HR_HFE*t44;
   const double t349 = -t130*s_FL_HFE + t133*c_FL_HFE;
-  const double t350 = t36 + t38 + t284*c_HR_HAA*k61;
+  const double t350 = t36 + t38 + t284*(c_HR_HAA*k61);
   const double t351 = t350*k20;
   const double t352 = (-(t298*k61 + t58) + t50*t351)*t62;
-  const double t353 = t66*(-t351*t39 - t352*t64 + t49 + t208*k61);
+  const double t353 = t66*(t208*k61 - t351*t39 + t49 - t352*t64);
   const double t354 = (-t343*t2 - (t175*k69 + t96))*t10;
-  const double t355 = t109*(-t89*t343 - t354*t98 + t205*k69 + t107);
-  const double t356 = t258*(-t339*t256 + t253 + k68*t211 - t243*t338);
-  const double t357 = -(c_HL_HAA*t346 + t226 - t347*c_FR_HAA + t236 + t267 - c_HR_HAA*t348 + t273 + c_FL_HAA*t349)
-      - t238*t353 - t202*t352 - t344*t228 - t335*t192 + t189*t334 - t225*t354 + t338*t213 - t355*t278 - t343*t215
-      - t339*t281 + t199*t351 - t356*t269;
+  const double t355 = t109*(t205*k69 - t89*t343 + t107 - t354*t98);
+  const double t356 = t258*(t253 + (k68*t211 - t243*t338) - t339*t256);
+  const double t357 = t189*t334 + t338*t213 + (t199*t351 - t343*t215)
+      - (c_HL_HAA*t346 + t226 - (t347*c_FR_HAA + c_HR_HAA*t348) + (t273 + c_FL_HAA*t349) + (t236 + t267))
+      - (t202*t352 + t335*t192) - (t225*t354 + t339*t281) - t238*t353 - t356*t269 - (t344*t228 + t355*t278);
   const double t358 = t283*t357;
   const double t359 = t358*t282;
   const double t360 = t4*t354;
-  const double t361 = -t322*t353 - t339*t323 - t326*t352 - t355*t324 - t156*t344 + t294*t351 - t170*t335 - t356*t325
-      - t180*t354 - (-t349*s_FL_HAA + t306 + t82*k60 + t145 + t93*k69 + t222*k68 + t317 + t347*s_FR_HAA + t56*k61
-                     - s_HL_HAA*t346 + t296 + s_HR_HAA*t348) - t343*t173 + t338*t169 + t139*t334 - t358*t321;
-  const double t362 = t361*t329;
-  const double t363 = t328*t362;
-  const double t364 = t352*t61;
-  const double t365 = t353*t65;
-  const double t366 = t356*t257;
-  const double t367 = t355*t108;
-  const double t368 = -t336*t335 + t48 + t252 - t339*t340 - t343*t342 - t333*t334 + t212 + t134 - t344*t345 + t106
-      - t358*t359 - t338*t337 + k84 - t354*t360 - t363*t362 - t364*t352 - t353*t365 - t350*t351 - t356*t366 - t355*t367;
-  const double t369 = 1.0/t368;
-  const double t370 = t263 + t110 + t157 + t232 + t158 + t233 + t111 + t264;
-  const double t371 = -t290*t340 - t293*t359 - t370 - t366*t291 - t287*t364 + t286*t350 - t330*t363 - t367*t114
-      + t79*t333 - t360*t113 + t164*t337 - t342*t75 - t160*t345 - t83*t336 - t288*t365;
-  const double t372 = t369*t371;
-  const double t373 = t368*t372;
-  const double t374 = t284*s_HR_HAA;
-  const double t375 = t290*t26;
-  const double t376 = t136*t160;
-  const double t377 = t162*s_HL_HAA;
-  const double t378 = c_HL_HAA*t162;
-  const double t379 = t341*k4;
-  const double t380 = (t379*t2 - t175)*t10;
-  const double t381 = t4*t380;
-  const double t382 = c_HL_HAA*t163;
-  const double t383 = t27*(t382*t24 - t301);
-  const double t384 = t109*(t89*t379 + t205 - t98*t380);
-  const double t385 = t285*c_HR_HAA;
-  const double t386 = (t385*t50 - t298)*t62;
-  const double t387 = t258*(-t383*t256 + t211 - t243*t382);
-  const double t388 = t66*(-t386*t64 - t385*t39 + t208);
-  const double t389 = t78*c_FL_HAA;
-  const double t390 = t16*(-t82*c_FL_HAA + t389*t12);
-  const double t391 = (-t126*t390 + t144 - t120*t389)*t154;
-  const double t392 = -t384*t278 - t225*t380 - t386*t202 + t385*t199 - t387*t269 - t238*t388 - t391*t228 - t383*t281
-      + t379*t215 + t189*t389 + t382*t213 - t390*t192;
-  const double t393 = t283*t392;
-  const double t394 = -t383*t323 - t180*t380 - t393*t321 + t139*t389 - t384*t324 - t170*t390 - t289 + t379*t173
-      - t325*t387 + t385*t294 - t322*t388 + t382*t169 - t156*t391 - t386*t326;
-  const double t395 = t329*t394;
-  const double t396 = t395*t328;
-  const double t397 = t203 + t209 + t206 + t207 + t204 + t210 + t142 + t143;
-  const double t398 = -t385*t350 - t360*t380 - t382*t337 - t386*t364 - t336*t390 - t383*t340 + t397 - t366*t387
-      + t342*t379 - t384*t367 - t393*t359 - t333*t389 - t391*t345 - t365*t388 - t395*t363;
-  const double t399 = t369*t398;
-  const double t400 = t368*t399;
-  const double t401 = t136*t391;
-  const double t402 = t284*c_HR_HAA;
-  const double t403 = t257*t387;
-  const double t404 = t388*t65;
-  const double t405 = t383*t26;
-  const double t406 = t15*t390;
-  const double t407 = t384*t108;
-  const double t408 = t386*t61;
-  const double t409 = t393*t282;
-  const double t410 = c_FL_HAA*t77;
-  const double t411 = t164*t378 - t381*t113 - t330*t396 - t400*t372 - t160*t401 + t286*t402 - t403*t291 - t404*t288
-      - t290*t405 - t83*t406 + t75*t341 - t407*t114 - t408*t287 - t293*t409 + t79*t410;
-  const double t412 = -t382*t378 - t393*t409 - t395*t396 - t381*t380 - t403*t387 - t406*t390 - t400*t399 - t384*t407
-      + k85 - t379*t341 - t386*t408 - t404*t388 - t410*t389 - t391*t401 - t383*t405 - t385*t402;
-  const double t413 = 1.0/t412;
-  const double t414 = t411*t413;
+  const double t361 = -(t82*k60 + t93*k69 + (t222*k68 + t56*k61) - t349*s_FL_HAA + s_HR_HAA*t348
+                        + (t306 + (t145 + t317)) + (t347*s_FR_HAA - s_HL_HAA*t346 + t296));
+  const double t362 = t294*t351 - t343*t173 + (t338*t169 + t139*t334) - t339*t323 - (t326*t352 + t170*t335)
+      + (t361 - t180*t354) - t322*t353 - t356*t325 - (t355*t324 + t156*t344) - t358*t321;
+  const double t363 = t362*t329;
+  const double t364 = t328*t363;
+  const double t365 = t352*t61;
+  const double t366 = t353*t65;
+  const double t367 = t356*t257;
+  const double t368 = t355*t108;
+  const double t369 = t48 - t350*t351 + (t252 - t343*t342) + (t134 - t333*t334 + (t106 + (k84 - t338*t337))) + t212
+      - t336*t335 - t365*t352 - (t339*t340 + t354*t360) - t344*t345 - t355*t368 - (t353*t366 + t356*t367) - t358*t359
+      - t364*t363;
+  const double t370 = 1.0/t369;
+  const double t371 = t263 + (t157 + t233 + (t111 + t264)) + t158 + (t110 + t232);
+  const double t372 = t286*t350 + t164*t337 + t79*t333 - (t371 + t342*t75) - t290*t340 - t83*t336
+      - (t287*t365 + t360*t113) - t367*t291 - t288*t366 - (t368*t114 + t160*t345) - t293*t359 - t330*t364;
+  const double t373 = t370*t372;
+  const double t374 = t369*t373;
+  const double t375 = t284*s_HR_HAA;
+  const double t376 = t290*t26;
+  const double t377 = t136*t160;
+  const double t378 = t162*s_HL_HAA;
+  const double t379 = c_HL_HAA*t162;
+  const double t380 = t341*k4;
+  const double t381 = (t380*t2 - t175)*t10;
+  const double t382 = t4*t381;
+  const double t383 = c_HL_HAA*t163;
+  const double t384 = t27*(t383*t24 - t301);
+  const double t385 = t109*(t89*t380 + t205 - t98*t381);
+  const double t386 = t285*c_HR_HAA;
+  const double t387 = (t386*t50 - t298)*t62;
+  const double t388 = t258*(t211 - t243*t383 - t384*t256);
+  const double t389 = t66*(t208 - t386*t39 - t387*t64);
+  const double t390 = t78*c_FL_HAA;
+  const double t391 = t16*(-t82*c_FL_HAA + t390*t12);
+  const double t392 = (t144 - t120*t390 - t126*t391)*t154;
+  const double t393 = t386*t199 + t380*t215 + (t189*t390 + t383*t213) - t225*t381 - t391*t192 - (t387*t202 + t384*t281)
+      - t385*t278 - t392*t228 - (t388*t269 + t238*t389);
+  const double t394 = t283*t393;
+  const double t395 = t139*t390 - t289 + t383*t169 + (t380*t173 + t386*t294) - t384*t323 - t387*t326
+      - (t180*t381 + t170*t391) - t385*t324 - t156*t392 - (t325*t388 + t322*t389) - t394*t321;
+  const double t396 = t329*t395;
+  const double t397 = t396*t328;
+  const double t398 = t203 + t207 + (t210 + t143) + t209 + t142 + (t206 + t204);
+  const double t399 = t342*t380 - (t386*t350 + t383*t337) - t333*t390 + t398 - t360*t381 - t384*t340
+      - (t387*t365 + t336*t391) - t367*t388 - t366*t389 - (t385*t368 + t392*t345) - t394*t359 - t396*t364;
+  const double t400 = t370*t399;
+  const double t401 = t369*t400;
+  const double t402 = t136*t392;
+  const double t403 = t284*c_HR_HAA;
+  const double t404 = t257*t388;
+  const double t405 = t389*t65;
+  const double t406 = t384*t26;
+  const double t407 = t15*t391;
+  const double t408 = t385*t108;
+  const double t409 = t387*t61;
+  const double t410 = t394*t282;
+  const double t411 = c_FL_HAA*t77;
+  const double t412 = t164*t379 + t75*t341 + (t286*t403 + t79*t411) - t382*t113 - t409*t287 - (t290*t406 + t83*t407)
+      - t160*t402 - t408*t114 - (t404*t291 + t405*t288) - t293*t410 - t330*t397 - t401*t373;
+  const double t413 = k85 - t383*t379 - t386*t403 - (t380*t341 + t411*t390) - t382*t381 - t384*t406
+      - (t407*t391 + t387*t409) - t404*t388 - t392*t402 - (t385*t408 + t405*t389) - t394*t410 - t396*t397 - t401*t400;
+  const double t414 = 1.0/t413;
   const double t415 = t412*t414;
-  const double t416 = t293*t282;
-  const double t417 = t257*t291;
-  const double t418 = t4*t113;
-  const double t419 = t287*t61;
-  const double t420 = t288*t65;
-  const double t421 = t77*s_FL_HAA;
-  const double t422 = -t74*t75 - t83*t84 - t115*t114 - t330*t331 - t372*t373 - t374*t286 - t290*t375 + k85 - t376*t160
-      - t164*t377 - t414*t415 - t293*t416 - t291*t417 - t113*t418 - t287*t419 - t288*t420 - t421*t79;
-  const double t423 = t258*(-t243*t32 - t33*t256);
-  const double t424 = t109*(t9*t89 - t11*t98);
-  const double t425 = (-t22*t126 - t120*t18)*t154;
-  const double t426 = t283*(-t11*t225 - t71*t238 - t199*t68 - t33*t281 - t423*t269 - t425*t228 - t424*t278 - t22*t192
-                            + t189*t18 + t9*t215 - t70*t202 + t32*t213 - t397);
-  const double t427 = -t33*t323 + t370 - t70*t326 - t424*t324 - t325*t423 + t139*t18 + t9*t173 - t71*t322 + t32*t169
-      - t22*t170 - t321*t426 - t156*t425 - t294*t68 - t180*t11;
-  const double t428 = t329*t427;
-  const double t429 = -t18*t333 - t33*t340 - t22*t336 - t359*t426 - t11*t360 - t345*t425 + t350*t68 - t428*t363
-      - t366*t423 - t337*t32 - t70*t364 - t367*t424 - t71*t365 + t9*t342;
-  const double t430 = t429*t369;
-  const double t431 = t402*t68 - t407*t424 - t401*t425 - t22*t406 - t428*t396 - t381*t11 - t18*t410 - t400*t430
-      - t33*t405 - t409*t426 - t403*t423 - t71*t404 - t9*t341 - t70*t408 - t378*t32;
-  const double t432 = t431*t413;
-  const double t433 = -t423*t417 - t432*t415 - t33*t375 - t376*t425 + t9*t74 - t70*t419 - t428*t331 - t71*t420
-      - t416*t426 - t115*t424 + t32*t377 - t22*t84 - t11*t418 + t421*t18 - t374*t68 - t373*t430;
-  const double t434 = 1.0/t422;
-  const double t435 = t433*t434;
-  const double t436 = -t4*t11*t11 - t9*t8 - t22*t22*t15 - t26*t33*t33 - t71*t71*t65 - t67*t68 - t17*t18 - t31*t32
-      - t422*t435*t435 - t368*t430*t430 + k85 - t70*t70*t61 - t424*t424*t108 - t428*t428*t328 - t412*t432*t432
-      - t136*t425*t425 - t282*t426*t426 - t257*t423*t423;
-  const double t437 = qd[4]*s_HR_HAA - qd[5]*c_HR_HAA;
-  const double t438 = t437*qd[15];
-  const double t439 = qd[3] + qd[15];
-  const double t440 = s_HR_HFE*t439 - c_HR_HFE*t437;
-  const double t441 = s_HR_HFE*t437 + c_HR_HFE*t439;
-  const double t442 = t440*c_HR_KFE + s_HR_KFE*t441;
-  const double t443 = t441*c_HR_KFE - s_HR_KFE*t440;
-  const double t444 = t442*t443;
-  const double t445 = qd[4]*c_HR_HAA;
-  const double t446 = qd[5]*s_HR_HAA;
-  const double t447 = t445 + t446;
-  const double t448 = t447*qd[15];
-  const double t449 = t448*s_HR_HFE - t440*qd[16];
-  const double t450 = -c_HR_HFE*t448 + t441*qd[16];
-  const double t451 = t445 + qd[16];
-  const double t452 = qd[17] + t451 + t446;
-  const double t453 = t451 + t446;
-  const double t454 = qd[2]*qd[4];
-  const double t455 = qd[5]*qd[1];
-  const double t456 = q[5]*q[3] - q[6]*q[4];
-  const double t457 = -t454 + (t455 + t456*k90);
-  const double t458 = qd[5]*qd[5];
-  const double t459 = -k61*qd[3] + qd[4]*k63;
-  const double t460 = k63*t458 + qd[4]*t459;
-  const double t461 = -k33*(t439 + qd[15])*t447 + t457 + t460;
-  const double t462 = -c_HR_HFE*t461;
-  const double t463 = (k91*(-1.0 + (q[4]*q[4] + q[3]*q[3])*2.0) - qd[4]*qd[0]) + qd[1]*qd[3];
-  const double t464 = qd[5]*(qd[4]*k61 + k63*qd[3]) + t463;
-  const double t465 = c_HR_HAA*t464;
-  const double t466 = q[6]*q[3] + q[5]*q[4];
-  const double t467 = qd[5]*qd[0];
-  const double t468 = qd[2]*qd[3];
-  const double t469 = (-k90*t466 + t467) - t468;
-  const double t470 = t469 + qd[3]*t459 - k61*t458;
-  const double t471 = s_HR_HAA*t470;
-  const double t472 = k33*t437*t447 - t465 + t471;
-  const double t473 = s_HR_HFE*t472;
-  const double t474 = t441*t441;
-  const double t475 = s_HR_HFE*t461;
-  const double t476 = -t453*k88 + t440*k89;
-  const double t477 = c_HR_HFE*t472;
-  const double t478 = t452*k87*t443 + k34*((t441*(t440*k88 + t453*k89) - t450*k89 - k88*t438 + t462 + t473)*c_HR_KFE
-                                           + s_HR_KFE*(k88*t474 - t449*k89 + t475 - t453*t476 + t477));
-  const double t479 = t444*k25 + ((s_HR_KFE*t449 + qd[17]*t443 + t450*c_HR_KFE)*k86 + t478);
-  const double t480 = tau[17] - (-k31*t438 + t479);
-  const double t481 = -k34*t438 + k34*t444;
-  const double t482 = t481*c_HR_KFE;
-  const double t483 = t452*t452;
-  const double t484 = k34*(t483 + t443*t443);
-  const double t485 = s_HR_KFE*t484;
-  const double t486 = -t482 + t485;
-  const double t487 = t440*k24 + t453*k36 + k29*t441;
-  const double t488 = k24*t441 + t453*k32;
-  const double t489 = ((t479 + (-k88*t486 - k36*t449)) + k92*t438) + (k5*(t462 + t473) + (-t487*t440 + t488*t441));
-  const double t490 = k35*(t475 + t477) + t450*k93;
-  const double t491 = -t59*t480 + tau[16] - (t489 + t490);
-  const double t492 = qd[5]*s_FL_HAA;
-  const double t493 = qd[4]*c_FL_HAA;
-  const double t494 = t492 + t493;
-  const double t495 = qd[6]*t494;
-  const double t496 = qd[3] + qd[6];
-  const double t497 = qd[5]*c_FL_HAA - qd[4]*s_FL_HAA;
-  const double t498 = s_FL_HFE*t496 + c_FL_HFE*t497;
-  const double t499 = s_FL_HFE*t495 - qd[7]*t498;
-  const double t500 = t497*qd[6];
-  const double t501 = qd[7] + t492;
-  const double t502 = t501 + t493 + qd[8];
-  const double t503 = c_FL_HFE*t496 - s_FL_HFE*t497;
-  const double t504 = t503*s_FL_KFE + c_FL_KFE*t498;
-  const double t505 = -t502*k9 + t504*k86;
-  const double t506 = -t503*c_FL_KFE + s_FL_KFE*t498;
-  const double t507 = k86*t500 + (-t505 + t502*k27)*t506;
-  const double t508 = t501 + t493;
-  const double t509 = k46*t498 + k94*t508 + t503*k47;
-  const double t510 = t497*t497;
-  const double t511 = t510*k48;
-  const double t512 = qd[5]*(qd[4]*k60 + k53*qd[3]) + t463;
-  const double t513 = qd[3]*k60 - qd[4]*k53;
-  const double t514 = -t467 + k60*t458 + k90*t466 + t468 + qd[3]*t513;
-  const double t515 = t496*t496;
-  const double t516 = -t512*s_FL_HAA + (t514*c_FL_HAA + k48*t515);
-  const double t517 = t511 + t516;
-  const double t518 = k49*t498 + t503*k29 + t508*k47;
-  const double t519 = t506*t504;
-  const double t520 = -k12*t519 + t500*k12;
-  const double t521 = t520*c_FL_KFE;
-  const double t522 = t502*t502;
-  const double t523 = k12*(t506*t506 + t522);
-  const double t524 = -s_FL_KFE*t523;
-  const double t525 = t521 + t524;
-  const double t526 = t503*t503;
-  const double t527 = -k95*t498 + k96*t508;
-  const double t528 = t503*qd[7] - c_FL_HFE*t495;
-  const double t529 = t504*qd[8] - c_FL_KFE*t499 + t528*s_FL_KFE;
-  const double t530 = (t511 + t526*k95 - t498*t527 + t516 + k96*t499)*k12 + t504*t505 + k27*t529 + t522*k87;
-  const double t531 = k49*t499 + c_FL_KFE*t507 + t503*t509 + t500*k46 + t517*k13 - t518*t508 + k95*t525 + s_FL_KFE*t530;
-  const double t532 = t531*s_FL_HFE;
-  const double t533 = t514*s_FL_HAA;
-  const double t534 = t512*c_FL_HAA;
-  const double t535 = k48*t494;
-  const double t536 = t533 + t534 + t497*t535;
-  const double t537 = t536*s_FL_HFE;
-  const double t538 = qd[4]*t513;
-  const double t539 = -t458*k53 - t455 + t454 + (qd[6] + t496)*t535 - k90*t456 + t538;
-  const double t540 = c_FL_HFE*t539;
-  const double t541 = t539*s_FL_HFE;
-  const double t542 = t536*c_FL_HFE;
-  const double t543 = (k25*t519 + t502*t506*k86) + k12*(-(-t528*k95 + t503*(k96*t498 + k95*t508) - t537 + t540
-                                                          + k96*t500)*c_FL_KFE + (t541 + t542 + k95*t499 - t508*t527
-      - t526*k96)*s_FL_KFE);
-  const double t544 = k86*(t528*c_FL_KFE - t506*qd[8] + s_FL_KFE*t499) + t543;
-  const double t545 = -k9*t500 + t544 + tau[8];
-  const double t546 = k46*t508 + k49*t503;
-  const double t547 = ((k92*t500 + ((-k96*t525 + t499*k47) + ((t544 + t518*t498) + k5*(t537 - t540))))
-                       + k13*(t541 + t542)) + (t528*k46 - t546*t503);
-  const double t548 = -t545*t13 + tau[7] + t547;
-  const double t549 = t533 + t534;
-  const double t550 = t508*t508;
-  const double t551 = k5*t503 - k13*t498;
-  const double t552 = -k13*t550 + k5*t500 + t521 + t524 + t551*t498;
-  const double t553 = t552*s_FL_HFE;
-  const double t554 = t520*s_FL_KFE;
-  const double t555 = c_FL_KFE*t523;
-  const double t556 = t554 + t500*k13 + t555 + t503*t551 + k5*t550;
-  const double t557 = t556*c_FL_HFE;
-  const double t558 = t553 + t557;
-  const double t559 = k12*t529;
-  const double t560 = t502*t504*k12;
-  const double t561 = k95*(t554 + t555) - c_FL_KFE*t530 + s_FL_KFE*t507 + t500*k47 + k29*t499 + (t559 + t560)*k96
-      + t517*k98 + t528*k49 - t509*t498 + t546*t508;
-  const double t562 = c_FL_HFE*t561;
-  const double t563 = t532 - t125*t548 + k97*t549 + tau[6] + t545*t121 + k48*t558 + t562
-      + t497*(k52*qd[6] + k99*t494 + k100*t496);
-  const double t564 = qd[5]*c_FR_HAA - qd[4]*s_FR_HAA;
-  const double t565 = qd[9]*t564;
-  const double t566 = qd[9] + qd[3];
-  const double t567 = c_FR_HFE*t566 - s_FR_HFE*t564;
-  const double t568 = qd[5]*s_FR_HAA + c_FR_HAA*qd[4];
-  const double t569 = t568*qd[9];
-  const double t570 = t567*qd[10] - c_FR_HFE*t569;
-  const double t571 = c_FR_HFE*t564 + t566*s_FR_HFE;
-  const double t572 = c_FR_KFE*t567 - t571*s_FR_KFE;
-  const double t573 = s_FR_HFE*t569 - t571*qd[10];
-  const double t574 = t570*c_FR_KFE + t572*qd[11] + s_FR_KFE*t573;
-  const double t575 = t568 + qd[10] + qd[11];
-  const double t576 = t568 + qd[10];
-  const double t577 = k58*qd[4] - qd[3]*k69;
-  const double t578 = qd[3]*t577 + t469 - k69*t458;
-  const double t579 = -s_FR_HAA*t578;
-  const double t580 = t568*t564;
-  const double t581 = qd[5]*(qd[4]*k69 + k58*qd[3]) + t463;
-  const double t582 = c_FR_HAA*t581;
-  const double t583 = t579 + k39*t580 + t582;
-  const double t584 = s_FR_HFE*t583;
-  const double t585 = qd[4]*t577 + t457;
-  const double t586 = t568*(t566 + qd[9]);
-  const double t587 = k58*t458;
-  const double t588 = t585 - k39*t586 + t587;
-  const double t589 = c_FR_HFE*t588;
-  const double t590 = s_FR_HFE*t588;
-  const double t591 = -t571*k101 + t576*k102;
-  const double t592 = t567*t567;
-  const double t593 = c_FR_HFE*t583;
-  const double t594 = (t576*k101*t567 - t584 - t570*k101 + k102*(t565 + t571*t567) - t589)*c_FR_KFE
-      + (t590 - k101*t573 + t576*t591 + k102*t592 - t593)*s_FR_KFE;
-  const double t595 = t567*s_FR_KFE + t571*c_FR_KFE;
-  const double t596 = ((k86*t574 + t575*t572*k87) + t594*k6) + t595*t572*k42;
-  const double t597 = tau[11] - (t565*k3 + t596);
-  const double t598 = (t565 + t595*t572)*k6;
-  const double t599 = t598*c_FR_KFE;
-  const double t600 = t575*t575;
-  const double t601 = (t600 + t572*t572)*k6;
-  const double t602 = t601*s_FR_KFE;
-  const double t603 = t599 - t602;
-  const double t604 = -t590 + t593;
-  const double t605 = k41*t571 + t567*k103 + t576*k40;
-  const double t606 = t571*t605;
-  const double t607 = t589 + t584;
-  const double t608 = t576*k32 + k41*t567;
-  const double t609 = t608*t567;
-  const double t610 = -t3*t597 - (k102*t603 - k7*t604 + t596 + k93*t570 - t606 + t607*k98 - k40*t573 + t609 + t565*k104)
-      + tau[10];
-  const double t611 = -c_FR_KFE*t573 + t570*s_FR_KFE + t595*qd[11];
-  const double t612 = t611*k6;
-  const double t613 = t595*t575*k6;
-  const double t614 = t595*k86 + t575*k3;
-  const double t615 = t566*t566;
-  const double t616 = t564*t564;
-  const double t617 = k39*t615 + k39*t616;
-  const double t618 = -c_FR_HAA*t578 - t581*s_FR_HAA;
-  const double t619 = t595*t614 + t600*k87 + t611*k42 - (k102*t573 + t617 - t571*t591 + t618 + k101*t592)*k6;
-  const double t620 = t617 + t618;
-  const double t621 = t598*s_FR_KFE;
-  const double t622 = t601*c_FR_KFE;
-  const double t623 = t571*k32 + t576*k94 + k40*t567;
-  const double t624 = (t614 + t575*k106)*t572 + t565*k86;
-  const double t625 = k102*(t612 + t613) + t619*c_FR_KFE + t620*k98 + k101*(t621 + t622) - t571*t623 + t565*k40
-      + t576*t608 - t624*s_FR_KFE + k103*t573 + k41*t570;
-  const double t626 = (t565*k105 + k75*t580) - c_FR_HFE*t625;
-  const double t627 = k101*t603 + t623*t567 - t624*c_FR_KFE - t576*t605 + t565*k32 - t619*s_FR_KFE + k41*t573 + t620*k7;
-  const double t628 = k98*t567 + t571*k7;
-  const double t629 = t576*t576;
-  const double t630 = t565*k7 - t628*t567 + t621 + t622 + k5*t629;
-  const double t631 = -t630*c_FR_HFE;
-  const double t632 = t602 + k7*t629 - t599 + t565*k98 + t571*t628;
-  const double t633 = s_FR_HFE*t632;
-  const double t634 = (-t627*s_FR_HFE + (k39*(t631 + t633) + k81*t566*t564)) + k44*(t579 + t582);
-  const double t635 = tau[9] - t97*t610 - t90*t597 - (t626 + t634);
-  const double t636 = c_HL_HAA*qd[4];
-  const double t637 = qd[5]*s_HL_HAA;
-  const double t638 = qd[13] + t637;
-  const double t639 = t636 + qd[14] + t638;
-  const double t640 = qd[3] + qd[12];
-  const double t641 = -qd[5]*c_HL_HAA + qd[4]*s_HL_HAA;
-  const double t642 = t640*c_HL_HFE + s_HL_HFE*t641;
-  const double t643 = -t641*c_HL_HFE + s_HL_HFE*t640;
-  const double t644 = s_HL_KFE*t642 + c_HL_KFE*t643;
-  const double t645 = t639*k18*t644;
-  const double t646 = t636 + t637;
-  const double t647 = t646*qd[12];
-  const double t648 = s_HL_HFE*t647 - qd[13]*t643;
-  const double t649 = t642*qd[13] - t647*c_HL_HFE;
-  const double t650 = t640*t640;
-  const double t651 = t650 + t641*t641;
-  const double t652 = s_HL_KFE*t649 + qd[14]*t644 - t648*c_HL_KFE;
-  const double t653 = t652*k18;
-  const double t654 = t636 + t638;
-  const double t655 = t645 + t648*k98 + t649*k19 + t651*k97 + t653 + (k5*t643 + t642*k19)*t654;
-  const double t656 = t655*s_HL_HAA;
-  const double t657 = t639*t639;
-  const double t658 = -t642*c_HL_KFE + s_HL_KFE*t643;
-  const double t659 = k18*(t657 + t658*t658);
-  const double t660 = s_HL_KFE*t659;
-  const double t661 = t654*t654;
-  const double t662 = k5*t642 - k19*t643;
-  const double t663 = t641*qd[12];
-  const double t664 = (t658*t644 + t663)*k18;
-  const double t665 = t664*c_HL_KFE;
-  const double t666 = t660 + t661*k19 - t643*t662 + k5*t663 + t665;
-  const double t667 = s_HL_HFE*t666;
-  const double t668 = t659*c_HL_KFE;
-  const double t669 = t664*s_HL_KFE;
-  const double t670 = t668 + t642*t662 - k19*t663 - t669 + k5*t661;
-  const double t671 = t670*c_HL_HFE;
-  const double t672 = k54*t646;
-  const double t673 = -t667 + t671 + t641*t672;
-  const double t674 = t673*c_HL_HAA;
-  const double t675 = -t656 + t674;
-  const double t676 = s_HL_HFE*t670;
-  const double t677 = t666*c_HL_HFE;
-  const double t678 = -k68*qd[3] + qd[4]*k79;
-  const double t679 = k79*t458 + qd[4]*t678;
-  const double t680 = k46*t643 + k59*t642 + k94*t654;
-  const double t681 = t654*k46 + t642*k78;
-  const double t682 = t639*k15 + k109*t644;
-  const double t683 = k110*t643 - k108*t654;
-  const double t684 = t469 + t678*qd[3] - k68*t458;
-  const double t685 = t684*c_HL_HAA;
-  const double t686 = t642*t642;
-  const double t687 = qd[5]*(qd[3]*k79 + qd[4]*k68) + t463;
-  const double t688 = t687*s_HL_HAA;
-  const double t689 = -t682*t644 + (t643*t683 - t685 + k110*t686 + t648*k108 - t688 + k55*t651)*k18 + t652*k27
-      + t657*k109;
-  const double t690 = t688 + t685 - t651*k55;
-  const double t691 = k109*t663 + t658*(t682 + t639*k27);
-  const double t692 = k78*t649 - t643*t680 + t648*k29 + t654*t681 + k108*(t645 + t653) - k59*t663 - t689*c_HL_KFE
-      - (t669 - t668)*k110 + k5*t690 + s_HL_KFE*t691;
-  const double t693 = k30*t640 + t646*k74;
-  const double t694 = t660 + t665;
-  const double t695 = k59*t654 + t642*k29 + k78*t643;
-  const double t696 = t648*k78 - t694*k110 + t691*c_HL_KFE + k111*t663 + t642*t680 - t695*t654 - k19*t690
-      + s_HL_KFE*t689;
-  const double t697 = k55*(t676 + t677) + t650*k74 + k54*(t457 + t679) + s_HL_HFE*t692 + t646*(-t693 + k99*qd[12])
-      - t696*c_HL_HFE;
-  const double t698 = -t440*k35 + k5*t441;
-  const double t699 = s_HR_KFE*t481;
-  const double t700 = t484*c_HR_KFE;
-  const double t701 = t453*t453;
-  const double t702 = t441*t698 + t699 - k35*t438 + t700 + k5*t701;
-  const double t703 = c_HR_HFE*t702;
-  const double t704 = k44*t447;
-  const double t705 = -t485 + t440*t698 + t482 - k35*t701 + k98*t438;
-  const double t706 = s_HR_HFE*t705;
-  const double t707 = t703 + t704*t437 + t706;
-  const double t708 = -t707*c_HR_HAA;
-  const double t709 = k34*t452*t442;
-  const double t710 = qd[17]*t442 - t449*c_HR_KFE + t450*s_HR_KFE;
-  const double t711 = k34*t710;
-  const double t712 = t439*t439;
-  const double t713 = t437*t437 + t712;
-  const double t714 = t453*(k5*t440 + k35*t441) + t709 + t450*k35 + t711 + t449*k98 + t713*k112;
-  const double t715 = t714*s_HR_HAA;
-  const double t716 = t708 + t715;
-  const double t717 = -t658*qd[14] + t648*s_HL_KFE + t649*c_HL_KFE;
-  const double t718 = -t684*s_HL_HAA;
-  const double t719 = c_HL_HAA*t687;
-  const double t720 = -t646*k55;
-  const double t721 = t718 + t719 + t641*t720;
-  const double t722 = s_HL_HFE*t721;
-  const double t723 = t457 + t720*(t640 + qd[12]) + t679;
-  const double t724 = t723*c_HL_HFE;
-  const double t725 = -s_HL_HFE*t723;
-  const double t726 = c_HL_HFE*t721;
-  const double t727 = -(-k110*t649 - k108*t663 - t722 + t642*(k108*t643 + t654*k110) - t724)*c_HL_KFE
-      + (t725 - k108*t686 + t654*t683 + t726 + t648*k110)*s_HL_KFE;
-  const double t728 = tau[14] - (t658*(t639*k109 + k27*t644) - k15*t663 + k109*t717 - t727*k18);
-  const double t729 = (k46*t649 + (k113*t717 + (k0*t663 + (t658*k25*t644 + (t695*t643 + t648*k59)))))
-      + ((-t642*t681 + t694*k108) + (t727*k18 + (t639*k113*t658 + k5*(t724 + t722))));
-  const double t730 = (t725 + t726)*k19 + t729;
-  const double t731 = -t728*t25 + tau[13] + t730;
-  const double t732 = k54*(t718 + t719) + k55*(-t671 + t667);
-  const double t733 = (k114*t663 + (t641*t640*k74 - s_HL_HFE*t696)) + (-c_HL_HFE*t692 + t641*t646*k99);
-  const double t734 = tau[12] - t731*t255 - (t732 + t733) + t244*t728;
-  const double t735 = t641*(k99*t640 + t693) + t730;
-  const double t736 = k86*t442 + t452*k31;
-  const double t737 = t464*s_HR_HAA;
-  const double t738 = c_HR_HAA*t470;
-  const double t739 = -t736*t442 + k34*(t713*k33 - t737 + t440*t476 + t449*k88 - t738 + t474*k89) + k86*t483 + t710*k27;
-  const double t740 = t440*k32 + t453*k94 + k36*t441;
-  const double t741 = (t452*k27 + t736)*t443 + k87*t438;
-  const double t742 = t738 - t713*k33 + t737;
-  const double t743 = t453*t488 + k88*(t709 + t711) - t739*c_HR_KFE - t440*t740 + t450*k24 - s_HR_KFE*t741 + t449*k29
-      + k5*t742 + (t699 + t700)*k89 - k36*t438;
-  const double t744 = c_HR_HFE*t743;
-  const double t745 = t703 + t706;
-  const double t746 = t486*k89 - k24*t449 + k32*t438 - t740*t441 + c_HR_KFE*t741 + k35*t742 - s_HR_KFE*t739 + t453*t487;
-  const double t747 = t746*s_HR_HFE;
-  const double t748 = -t471 + t465;
-  const double t749 = t744 + k33*t745 - t747 + k112*t748 + (k114*qd[15] + t439*k74 + k75*t447)*t437 - t63*t491
-      + t40*t480 + tau[15];
-  const double t750 = k54*t494;
-  const double t751 = -t556*s_FL_HFE;
-  const double t752 = (t750*t496 + qd[6]*t750) + t751;
-  const double t753 = t552*c_FL_HFE;
-  const double t754 = k116*t496 + k52*t494;
-  const double t755 = (t754 + k75*t496)*t497 + t547;
-  const double t756 = t553 + t497*k97*t494 + t557;
-  const double t757 = t756*s_FL_HAA;
-  const double t758 = (t510 + t515)*k97 + t499*k98 + t528*k13 + t559 + (k5*t498 + t503*k13)*t508 + t560;
-  const double t759 = c_FL_HAA*t758;
-  const double t760 = k30*t439 + k114*t447;
-  const double t761 = c_HR_HFE*t705;
-  const double t762 = -t702*s_HR_HFE;
-  const double t763 = (k75*qd[15] + t760)*t447 - c_HR_HFE*t746 + k74*t712 + k112*(t457 + t460) - t743*s_HR_HFE
-      + k33*(t761 + t762);
-  const double t764 = t566*k30 + k105*t568;
-  const double t765 = -t609 - t594*k6 + (t575*k86 + t595*k106)*t572 + k40*t573 + k5*t607 - k102*t603
-      + (t566*k75 + qd[9]*k92 - t764)*t564 + t570*k32 + t574*k87 + t606 + t604*k7;
-  const double t766 = -t677;
-  const double t767 = (t672*t640 - t676) + t672*qd[12];
-  const double t768 = t612 + k98*t573 + t576*(k5*t571 + k7*t567) + k112*(t616 + t615) + t570*k7 + t613;
-  const double t769 = c_FR_HAA*t768;
-  const double t770 = t580*k44 + t631 + t633;
-  const double t771 = -s_FR_HAA*t770;
-  const double t772 = c_FR_HFE*t632;
-  const double t773 = t630*s_FR_HFE;
-  const double t774 = t568*(t764 + k75*qd[9]) - k39*(t772 + t773) + k81*t615 + t627*c_FR_HFE + k112*(t585 + t587)
-      - s_FR_HFE*t625;
-  const double t775 = t437*(k75*t439 - t760) + t489 + t490;
-  const double t776 = (-t754 + k75*qd[6])*t494 + k52*t515 + (-t538 + t457 + k53*t458)*k97 + (t751 + t753)*k48
-      + c_FL_HFE*t531 - t561*s_FL_HFE;
-  const double t777 = t704*qd[15];
-  const double t778 = (t704*t439 + t761) + t762;
-  const double t779 = c_HL_HAA*t655;
-  const double t780 = t673*s_HL_HAA;
-  const double t781 = t714*c_HR_HAA;
-  const double t782 = t707*s_HR_HAA;
-  const double t783 = -k60*(t752 + t753) + k115*qd[4]*qd[3] + t697*c_HL_HAA - s_HL_HAA*t735 - t755*s_FL_HAA
-      + k53*(t757 + t759) - t763*c_HR_HAA - s_FR_HAA*t765 - (t766 + t767)*k68 + (t769 + t771)*k58 - c_FR_HAA*t774
-      + s_HR_HAA*t775 - t776*c_FL_HAA - (t777 + t778)*k61 + (t779 + t780)*k79 + (t772 + t773 + k112*t586)*k69
-      + k63*(t781 + t782);
-  const double t784 = -t224*t610 - t277*t635 - t216*t597 - t214*t728 - t731*t259 - t734*t268 + tau[5] - t548*t191
-      - t545*t190 - t227*t563 - t237*t749 - t200*t480 - t201*t491 - t783;
-  const double t785 = s_FR_HAA*t768;
-  const double t786 = c_FR_HAA*t770;
-  const double t787 = t785 + t786;
-  const double t788 = -t756*c_FL_HAA;
-  const double t789 = t758*s_FL_HAA;
-  const double t790 = t788 + t789;
-  const double t791 = -k79*t675 + tau[4] + qd[5]*k107*qd[3] + t697*s_HL_HAA - t299*t491 - t545*t140 + t716*k63
-      - t174*t597 - t734*t307 + c_HL_HAA*t735 - t784*t320 - t153*t548 - t318*t635 + t787*k58 - t731*t305 - t763*s_HR_HAA
-      - t300*t749 - t728*t303 + t755*c_FL_HAA - t155*t563 - t774*s_FR_HAA + k53*t790 - t776*s_FL_HAA - t295*t480
-      + c_FR_HAA*t765 - t179*t610 - c_HR_HAA*t775;
-  const double t792 = t497*(k100*qd[6] + k75*t494 + k52*t496) - k48*t558 + (k99*t447 + qd[15]*k74 + k114*t439)*t437
-      + t716*k61 + qd[5]*qd[4]*k117 - t675*k68 - t744 - t562 + t626 + k44*t748 + t732 + t634 + t787*k69 + t747
-      - k33*t745 + k54*t549 + t733 + k60*t790 - t532;
-  const double t793 = -t344*t563 - t548*t335 - t355*t635 + t545*t334 + tau[3] - t791*t362 + t338*t728 - t343*t597
-      + t351*t480 - t353*t749 - t792 - t356*t734 - t352*t491 - t339*t731 - t358*t784 - t354*t610;
-  const double t794 = -t734*t387 - t784*t393 + t545*t389 - t380*t610 - t391*t563
-      - (t656 + t708 - t674 + t715 + t788 + k85*t463 + t785 + t789 + t786) + t379*t597 - t793*t399 + t382*t728
-      - t548*t390 - t383*t731 - t386*t491 + tau[2] - t388*t749 + t385*t480 - t395*t791 - t384*t635;
-  const double t795 = -(t781 + t757 + t469*k85 + t769 + t779 + t759 + t782 + t771 + t780) - t794*t414 - t793*t372
-      - t734*t291 - t113*t610 - t164*t728 - t545*t79 - t731*t290 - t635*t114 - t75*t597 - t791*t330 + tau[1] - t83*t548
-      - t288*t749 - t286*t480 - t287*t491 - t160*t563 - t293*t784;
-  const double t796 = -t70*t491 - t793*t430 - t71*t749 + t728*t32 - t795*t435 - t11*t610 - t68*t480 - t731*t33
-      - t425*t563 + t9*t597 - t784*t426 - t22*t548 + tau[0] - (t752 + k118*t457 - t772 + k44*t586 + t766 + t767 - t773
-      + t753 + t777 + t778) + t545*t18 - t432*t794 - t791*t428 - t424*t635 - t734*t423;
-  const double t797 = 1.0/t436*t796;
-  const double t798 = t434*t795 - t797*t435;
-  const double t799 = -t414*t798 - t797*t432 + t794*t413;
-  const double t800 = -t372*t798 - t797*t430 + t793*t369 - t399*t799;
-  const double t801 = -t330*t798 + t791*t329 - t395*t799 - t800*t362 - t428*t797;
-  const double t802 = -t797*t426 - t293*t798 - t800*t358 + t283*t784 - t393*t799 - t320*t801;
-  const double t803 = -t227*t802 - t391*t799 - t800*t344 - t160*t798 - t797*t425 - t801*t155 + t154*t563;
-  const double t804 = -t801*t153 - t83*t798 - t803*t125 + t16*t548 - t799*t390 - t802*t191 - t22*t797 - t800*t335;
-  const double t805 = -t798*t114 - t801*t318 - t800*t355 - t797*t424 - t384*t799 - t277*t802 + t109*t635;
-  const double t806 = -t224*t802 - t801*t179 - t113*t798 - t799*t380 - t11*t797 - t800*t354 + t10*t610 - t805*t97;
-  const double t807 = -t291*t798 - t801*t307 - t799*t387 - t802*t268 - t800*t356 - t797*t423 + t258*t734;
-  const double t808 = -t290*t798 - t797*t33 - t259*t802 - t801*t305 - t383*t799 - t255*t807 - t800*t339 + t731*t27;
-  const double t809 = -t388*t799 - t300*t801 - t237*t802 - t288*t798 + t66*t749 - t800*t353 - t71*t797;
-  const double t810 = -t201*t802 - t800*t352 - t287*t798 - t299*t801 - t386*t799 - t70*t797 - t63*t809 + t62*t491;
-  qdd[0] = t797;  // base_vx
-  qdd[1] = t798;  // base_vy
-  qdd[2] = t799;  // base_vz
-  qdd[3] = t800;  // base_wx
-  qdd[4] = t801;  // base_wy
-  qdd[5] = t802;  // base_wz
-  qdd[6] = t803;  // FL_HAA
-  qdd[7] = t804;  // FL_HFE
-  qdd[8] = -t13*t804 + t18*t797 + t389*t799 - t190*t802 + t800*t334 + t803*t121 + t545*k10 - t79*t798
-      - t140*t801;  // FL_KFE
-  qdd[9] = t805;  // FR_HAA
-  qdd[10] = t806;  // FR_HFE
-  qdd[11] = -t805*t90 - t75*t798 + k4*t597 - t3*t806 - t216*t802 + t379*t799 - t800*t343 + t9*t797
-      - t174*t801;  // FR_KFE
-  qdd[12] = t807;  // HL_HAA
-  qdd[13] = t808;  // HL_HFE
-  qdd[14] = t800*t338 + t797*t32 + t244*t807 - t808*t25 + t382*t799 - t164*t798 + t728*k17 - t801*t303
-      - t214*t802;  // HL_KFE
-  qdd[15] = t809;  // HR_HAA
-  qdd[16] = t810;  // HR_HFE
-  qdd[17] = k20*t480 + t800*t351 + t40*t809 - t295*t801 - t59*t810 + t385*t799 - t286*t798 - t797*t68
-      - t200*t802;  // HR_KFE
+  const double t416 = t413*t415;
+  const double t417 = t293*t282;
+  const double t418 = t257*t291;
+  const double t419 = t4*t113;
+  const double t420 = t287*t61;
+  const double t421 = t288*t65;
+  const double t422 = t77*s_FL_HAA;
+  const double t423 = k85 - t74*t75 - t375*t286 - (t164*t378 + t422*t79) - t83*t84 - t287*t420 - (t290*t376 + t113*t419)
+      - t115*t114 - t288*t421 - (t377*t160 + t291*t418) - t293*t417 - t330*t331 - t373*t374 - t415*t416;
+  const double t424 = t258*(-t243*t32 - t33*t256);
+  const double t425 = t109*(t9*t89 - t11*t98);
+  const double t426 = (-t22*t126 - t120*t18)*t154;
+  const double t427 = t189*t18 - t199*t68 - t398 + (t9*t215 + t32*t213) - t11*t225 - t70*t202 - (t33*t281 + t22*t192)
+      - t71*t238 - t425*t278 - (t424*t269 + t426*t228);
+  const double t428 = t283*t427;
+  const double t429 = t371 + t139*t18 - t294*t68 + (t9*t173 + t32*t169) - t33*t323 - t180*t11 - (t70*t326 + t22*t170)
+      - t425*t324 - t156*t426 - (t325*t424 + t71*t322) - t321*t428;
+  const double t430 = t329*t429;
+  const double t431 = t350*t68 - t337*t32 - t18*t333 + t9*t342 - t33*t340 - t70*t365 - (t22*t336 + t11*t360) - t345*t426
+      - t71*t366 - (t367*t424 + t368*t425) - t359*t428 - t430*t364;
+  const double t432 = t431*t370;
+  const double t433 = t403*t68 - t18*t411 - (t9*t341 + t379*t32) - t22*t407 - t70*t409 - (t382*t11 + t33*t406)
+      - t408*t425 - t71*t405 - (t402*t426 + t404*t424) - t410*t428 - t430*t397 - t401*t432;
+  const double t434 = t433*t414;
+  const double t435 = t9*t74 + t32*t378 + (t422*t18 - t375*t68) - t33*t376 - t11*t419 - (t70*t420 + t22*t84) - t424*t418
+      - t115*t425 - (t377*t426 + t71*t421) - t417*t428 - t430*t331 - t374*t432 - t434*t416;
+  const double t436 = 1.0/t423;
+  const double t437 = t435*t436;
+  const double t438 = k85 - t9*t8 - t31*t32 - (t67*t68 + t17*t18) - t4*t11*t11 - t70*t61*t70
+      - (t22*t15*t22 + t26*t33*t33) - t71*t65*t71 - t257*t424*t424 - (t425*t108*t425 + t136*t426*t426) - t282*t428*t428
+      - t430*t328*t430 - t369*t432*t432 - t413*t434*t434 - t423*t437*t437;
+  const double t439 = qd[4]*s_HR_HAA - qd[5]*c_HR_HAA;
+  const double t440 = t439*qd[15];
+  const double t441 = qd[3] + qd[15];
+  const double t442 = s_HR_HFE*t441 - c_HR_HFE*t439;
+  const double t443 = s_HR_HFE*t439 + c_HR_HFE*t441;
+  const double t444 = t442*c_HR_KFE + s_HR_KFE*t443;
+  const double t445 = t443*c_HR_KFE - s_HR_KFE*t442;
+  const double t446 = t444*t445;
+  const double t447 = qd[4]*c_HR_HAA;
+  const double t448 = qd[5]*s_HR_HAA;
+  const double t449 = t447 + t448;
+  const double t450 = t449*qd[15];
+  const double t451 = t450*s_HR_HFE - t442*qd[16];
+  const double t452 = -c_HR_HFE*t450 + t443*qd[16];
+  const double t453 = t447 + qd[16];
+  const double t454 = qd[17] + t448 + t453;
+  const double t455 = t453 + t448;
+  const double t456 = qd[2]*qd[4];
+  const double t457 = qd[5]*qd[1];
+  const double t458 = q[5]*q[3] - q[6]*q[4];
+  const double t459 = -t456 + (t457 + t458*k90);
+  const double t460 = qd[5]*qd[5];
+  const double t461 = -k61*qd[3] + qd[4]*k63;
+  const double t462 = k63*t460 + qd[4]*t461;
+  const double t463 = t459 + t462 - k33*(t441 + qd[15])*t449;
+  const double t464 = -c_HR_HFE*t463;
+  const double t465 = (k91*(-1.0 + (q[4]*q[4] + q[3]*q[3])*2.0) - qd[4]*qd[0]) + qd[1]*qd[3];
+  const double t466 = qd[5]*(qd[4]*k61 + k63*qd[3]) + t465;
+  const double t467 = c_HR_HAA*t466;
+  const double t468 = q[6]*q[3] + q[5]*q[4];
+  const double t469 = qd[5]*qd[0];
+  const double t470 = qd[2]*qd[3];
+  const double t471 = (-k90*t468 + t469) - t470;
+  const double t472 = t471 + (qd[3]*t461 - k61*t460);
+  const double t473 = s_HR_HAA*t472;
+  const double t474 = k33*t439*t449 + (t473 - t467);
+  const double t475 = s_HR_HFE*t474;
+  const double t476 = t443*t443;
+  const double t477 = s_HR_HFE*t463;
+  const double t478 = -t455*k88 + t442*k89;
+  const double t479 = c_HR_HFE*t474;
+  const double t480 = k34*((t443*(t442*k88 + t455*k89) - t452*k89 + (t464 - k88*t440 + t475))*c_HR_KFE
+                           + s_HR_KFE*(k88*t476 + t477 + t479 - (t451*k89 + t455*t478)));
+  const double t481 = t446*k25 + ((s_HR_KFE*t451 + qd[17]*t445 + t452*c_HR_KFE)*k86 + (t454*k87*t445 + t480));
+  const double t482 = tau[17] - (-k31*t440 + t481);
+  const double t483 = -k34*t440 + k34*t446;
+  const double t484 = t483*c_HR_KFE;
+  const double t485 = t454*t454;
+  const double t486 = k34*(t485 + t445*t445);
+  const double t487 = s_HR_KFE*t486;
+  const double t488 = -t484 + t487;
+  const double t489 = t442*k24 + t455*k36 + k29*t443;
+  const double t490 = k24*t443 + t455*k32;
+  const double t491 = ((t481 + (-k88*t488 - k36*t451)) + k92*t440) + (k5*(t464 + t475) + (-t489*t442 + t490*t443));
+  const double t492 = k35*(t477 + t479) + t452*k93;
+  const double t493 = tau[16] - t59*t482 - (t491 + t492);
+  const double t494 = qd[5]*s_FL_HAA;
+  const double t495 = qd[4]*c_FL_HAA;
+  const double t496 = t494 + t495;
+  const double t497 = qd[6]*t496;
+  const double t498 = qd[3] + qd[6];
+  const double t499 = qd[5]*c_FL_HAA - qd[4]*s_FL_HAA;
+  const double t500 = s_FL_HFE*t498 + c_FL_HFE*t499;
+  const double t501 = s_FL_HFE*t497 - qd[7]*t500;
+  const double t502 = t499*qd[6];
+  const double t503 = qd[7] + t494;
+  const double t504 = t503 + (t495 + qd[8]);
+  const double t505 = c_FL_HFE*t498 - s_FL_HFE*t499;
+  const double t506 = t505*s_FL_KFE + c_FL_KFE*t500;
+  const double t507 = -t504*k9 + t506*k86;
+  const double t508 = -t505*c_FL_KFE + s_FL_KFE*t500;
+  const double t509 = k86*t502 + (-t507 + t504*k27)*t508;
+  const double t510 = t503 + t495;
+  const double t511 = k46*t500 + k94*t510 + t505*k47;
+  const double t512 = t499*t499;
+  const double t513 = t512*k48;
+  const double t514 = qd[5]*(qd[4]*k60 + k53*qd[3]) + t465;
+  const double t515 = qd[3]*k60 - qd[4]*k53;
+  const double t516 = t470 - t469 + k60*t460 + k90*t468 + qd[3]*t515;
+  const double t517 = t498*t498;
+  const double t518 = -t514*s_FL_HAA + (t516*c_FL_HAA + k48*t517);
+  const double t519 = t513 + t518;
+  const double t520 = k49*t500 + t510*k47 + t505*k29;
+  const double t521 = t508*t506;
+  const double t522 = -k12*t521 + t502*k12;
+  const double t523 = t522*c_FL_KFE;
+  const double t524 = t504*t504;
+  const double t525 = k12*(t508*t508 + t524);
+  const double t526 = -s_FL_KFE*t525;
+  const double t527 = t523 + t526;
+  const double t528 = t505*t505;
+  const double t529 = -k95*t500 + k96*t510;
+  const double t530 = t505*qd[7] - c_FL_HFE*t497;
+  const double t531 = t506*qd[8] - c_FL_KFE*t501 + t530*s_FL_KFE;
+  const double t532 = (t513 + t518 + t528*k95 - t500*t529 + k96*t501)*k12 + (t506*t507 + t524*k87) + k27*t531;
+  const double t533 = k49*t501 + (t502*k46 + t519*k13) + t505*t511 - t520*t510 + c_FL_KFE*t509 + k95*t527
+      + s_FL_KFE*t532;
+  const double t534 = t533*s_FL_HFE;
+  const double t535 = t516*s_FL_HAA;
+  const double t536 = t514*c_FL_HAA;
+  const double t537 = k48*t496;
+  const double t538 = t535 + t536 + t499*t537;
+  const double t539 = t538*s_FL_HFE;
+  const double t540 = qd[4]*t515;
+  const double t541 = t456 - t457 - t460*k53 - k90*t458 + t540 + (qd[6] + t498)*t537;
+  const double t542 = c_FL_HFE*t541;
+  const double t543 = t541*s_FL_HFE;
+  const double t544 = t538*c_FL_HFE;
+  const double t545 = k12*(-(t542 - t530*k95 + (t505*(k96*t500 + k95*t510) + (k96*t502 - t539)))*c_FL_KFE
+                           + (t543 + t544 - t528*k96 + (k95*t501 - t510*t529))*s_FL_KFE);
+  const double t546 = k86*(t530*c_FL_KFE - t508*qd[8] + s_FL_KFE*t501) + ((k25*t521 + t504*k86*t508) + t545);
+  const double t547 = tau[8] - k9*t502 + t546;
+  const double t548 = k46*t510 + k49*t505;
+  const double t549 = ((k92*t502 + ((-k96*t527 + t501*k47) + ((t546 + t520*t500) + k5*(t539 - t542))))
+                       + k13*(t543 + t544)) + (t530*k46 - t548*t505);
+  const double t550 = tau[7] - t547*t13 + t549;
+  const double t551 = t535 + t536;
+  const double t552 = t510*t510;
+  const double t553 = k5*t505 - k13*t500;
+  const double t554 = k5*t502 - k13*t552 + t553*t500 + t523 + t526;
+  const double t555 = t554*s_FL_HFE;
+  const double t556 = t522*s_FL_KFE;
+  const double t557 = c_FL_KFE*t525;
+  const double t558 = t556 + (t502*k13 + k5*t552 + t505*t553) + t557;
+  const double t559 = t558*c_FL_HFE;
+  const double t560 = t555 + t559;
+  const double t561 = k12*t531;
+  const double t562 = t504*k12*t506;
+  const double t563 = k95*(t556 + t557) + (t502*k47 + t519*k98 + k29*t501 + (t530*k49 + t548*t510) - t511*t500)
+      - c_FL_KFE*t532 + (s_FL_KFE*t509 + (t561 + t562)*k96);
+  const double t564 = c_FL_HFE*t563;
+  const double t565 = t534 + (k97*t551 + tau[6] + t499*(k52*qd[6] + k100*t498 + k99*t496) + k48*t560)
+      + (t547*t121 + t564) - t125*t550;
+  const double t566 = qd[5]*c_FR_HAA - qd[4]*s_FR_HAA;
+  const double t567 = qd[9]*t566;
+  const double t568 = qd[9] + qd[3];
+  const double t569 = c_FR_HFE*t568 - s_FR_HFE*t566;
+  const double t570 = qd[5]*s_FR_HAA + c_FR_HAA*qd[4];
+  const double t571 = t570*qd[9];
+  const double t572 = t569*qd[10] - c_FR_HFE*t571;
+  const double t573 = c_FR_HFE*t566 + t568*s_FR_HFE;
+  const double t574 = c_FR_KFE*t569 - t573*s_FR_KFE;
+  const double t575 = s_FR_HFE*t571 - t573*qd[10];
+  const double t576 = t572*c_FR_KFE + t574*qd[11] + s_FR_KFE*t575;
+  const double t577 = t570 + (qd[10] + qd[11]);
+  const double t578 = t570 + qd[10];
+  const double t579 = k58*qd[4] - qd[3]*k69;
+  const double t580 = qd[3]*t579 - k69*t460 + t471;
+  const double t581 = -s_FR_HAA*t580;
+  const double t582 = t570*t566;
+  const double t583 = qd[5]*(qd[4]*k69 + k58*qd[3]) + t465;
+  const double t584 = c_FR_HAA*t583;
+  const double t585 = t581 + t584 + k39*t582;
+  const double t586 = s_FR_HFE*t585;
+  const double t587 = qd[4]*t579 + t459;
+  const double t588 = t570*(t568 + qd[9]);
+  const double t589 = k58*t460;
+  const double t590 = t587 + t589 - k39*t588;
+  const double t591 = c_FR_HFE*t590;
+  const double t592 = s_FR_HFE*t590;
+  const double t593 = -t573*k101 + t578*k102;
+  const double t594 = t569*t569;
+  const double t595 = c_FR_HFE*t585;
+  const double t596 = (t578*k101*t569 - t586 - t591 + (k102*(t567 + t573*t569) - t572*k101))*c_FR_KFE
+      + (t592 + k102*t594 - t595 + (t578*t593 - k101*t575))*s_FR_KFE;
+  const double t597 = t569*s_FR_KFE + t573*c_FR_KFE;
+  const double t598 = ((k86*t576 + t577*k87*t574) + t596*k6) + t597*k42*t574;
+  const double t599 = tau[11] - (t567*k3 + t598);
+  const double t600 = (t567 + t597*t574)*k6;
+  const double t601 = t600*c_FR_KFE;
+  const double t602 = t577*t577;
+  const double t603 = (t602 + t574*t574)*k6;
+  const double t604 = t603*s_FR_KFE;
+  const double t605 = t601 - t604;
+  const double t606 = -t592 + t595;
+  const double t607 = k41*t573 + t578*k40 + t569*k103;
+  const double t608 = t573*t607;
+  const double t609 = t591 + t586;
+  const double t610 = t578*k32 + k41*t569;
+  const double t611 = t610*t569;
+  const double t612 = tau[10] - (k102*t605 + (k93*t572 + t567*k104 - k7*t606 + (t611 - k40*t575) + (t609*k98 - t608))
+                                 + t598) - t3*t599;
+  const double t613 = t572*s_FR_KFE - c_FR_KFE*t575 + t597*qd[11];
+  const double t614 = t613*k6;
+  const double t615 = t597*(t577*k6);
+  const double t616 = t597*k86 + t577*k3;
+  const double t617 = t568*t568;
+  const double t618 = t566*t566;
+  const double t619 = k39*t617 + k39*t618;
+  const double t620 = -c_FR_HAA*t580 - t583*s_FR_HAA;
+  const double t621 = t597*t616 + t602*k87 + t613*k42 - (k102*t575 + (t619 + t620 + k101*t594) - t573*t593)*k6;
+  const double t622 = t619 + t620;
+  const double t623 = t600*s_FR_KFE;
+  const double t624 = t603*c_FR_KFE;
+  const double t625 = t573*k32 + t578*k94 + k40*t569;
+  const double t626 = (t616 + t577*k106)*t574 + t567*k86;
+  const double t627 = k102*(t614 + t615) + (t622*k98 + t567*k40 + k41*t572 + (t578*t610 + k103*t575 - t573*t625))
+      + t621*c_FR_KFE + (k101*(t623 + t624) - t626*s_FR_KFE);
+  const double t628 = (t567*k105 + k75*t582) - c_FR_HFE*t627;
+  const double t629 = k101*t605 + (t625*t569 + t622*k7 + (t567*k32 + k41*t575 - t578*t607)) - t626*c_FR_KFE
+      - t621*s_FR_KFE;
+  const double t630 = k98*t569 + t573*k7;
+  const double t631 = t578*t578;
+  const double t632 = t567*k7 + k5*t631 - t630*t569 + t623 + t624;
+  const double t633 = -t632*c_FR_HFE;
+  const double t634 = t604 + (k7*t631 + t567*k98 + t573*t630) - t601;
+  const double t635 = s_FR_HFE*t634;
+  const double t636 = (-t629*s_FR_HFE + (k39*(t633 + t635) + k81*t568*t566)) + k44*(t581 + t584);
+  const double t637 = tau[9] - t90*t599 - t97*t612 - (t628 + t636);
+  const double t638 = c_HL_HAA*qd[4];
+  const double t639 = qd[5]*s_HL_HAA;
+  const double t640 = qd[13] + t639;
+  const double t641 = t638 + qd[14] + t640;
+  const double t642 = qd[3] + qd[12];
+  const double t643 = -qd[5]*c_HL_HAA + qd[4]*s_HL_HAA;
+  const double t644 = t642*c_HL_HFE + s_HL_HFE*t643;
+  const double t645 = -t643*c_HL_HFE + s_HL_HFE*t642;
+  const double t646 = s_HL_KFE*t644 + c_HL_KFE*t645;
+  const double t647 = t641*k18*t646;
+  const double t648 = t638 + t639;
+  const double t649 = t648*qd[12];
+  const double t650 = s_HL_HFE*t649 - qd[13]*t645;
+  const double t651 = t644*qd[13] - t649*c_HL_HFE;
+  const double t652 = t642*t642;
+  const double t653 = t652 + t643*t643;
+  const double t654 = s_HL_KFE*t651 + qd[14]*t646 - t650*c_HL_KFE;
+  const double t655 = t654*k18;
+  const double t656 = t638 + t640;
+  const double t657 = t647 + t653*k97 + (k5*t645 + t644*k19)*t656 + (t650*k98 + t651*k19) + t655;
+  const double t658 = t657*s_HL_HAA;
+  const double t659 = t641*t641;
+  const double t660 = -t644*c_HL_KFE + s_HL_KFE*t645;
+  const double t661 = k18*(t659 + t660*t660);
+  const double t662 = s_HL_KFE*t661;
+  const double t663 = t656*t656;
+  const double t664 = k5*t644 - k19*t645;
+  const double t665 = t643*qd[12];
+  const double t666 = (t660*t646 + t665)*k18;
+  const double t667 = t666*c_HL_KFE;
+  const double t668 = t662 + (t663*k19 + k5*t665 - t645*t664) + t667;
+  const double t669 = s_HL_HFE*t668;
+  const double t670 = t661*c_HL_KFE;
+  const double t671 = t666*s_HL_KFE;
+  const double t672 = t670 + (t644*t664 + (k5*t663 - k19*t665)) - t671;
+  const double t673 = t672*c_HL_HFE;
+  const double t674 = k54*t648;
+  const double t675 = t643*t674 - t669 + t673;
+  const double t676 = t675*c_HL_HAA;
+  const double t677 = -t658 + t676;
+  const double t678 = s_HL_HFE*t672;
+  const double t679 = t668*c_HL_HFE;
+  const double t680 = -k68*qd[3] + qd[4]*k79;
+  const double t681 = k79*t460 + qd[4]*t680;
+  const double t682 = k46*t645 + k94*t656 + k59*t644;
+  const double t683 = t656*k46 + t644*k78;
+  const double t684 = t641*k15 + k109*t646;
+  const double t685 = k110*t645 - k108*t656;
+  const double t686 = t471 + (t680*qd[3] - k68*t460);
+  const double t687 = t686*c_HL_HAA;
+  const double t688 = t644*t644;
+  const double t689 = qd[5]*(qd[3]*k79 + qd[4]*k68) + t465;
+  const double t690 = t689*s_HL_HAA;
+  const double t691 = t659*k109 - t684*t646 + (t645*t685 + (k55*t653 - (t687 + t690) + k110*t688) + t650*k108)*k18
+      + t654*k27;
+  const double t692 = t690 + t687 - t653*k55;
+  const double t693 = k109*t665 + t660*(t684 + t641*k27);
+  const double t694 = k78*t651 - k59*t665 + k5*t692 + (t650*k29 + t656*t683 - t645*t682) + k108*(t647 + t655)
+      - t691*c_HL_KFE + (s_HL_KFE*t693 - (t671 - t670)*k110);
+  const double t695 = k30*t642 + t648*k74;
+  const double t696 = t662 + t667;
+  const double t697 = k59*t656 + t644*k29 + k78*t645;
+  const double t698 = t650*k78 + k111*t665 - k19*t692 + (t644*t682 - t697*t656) - t696*k110 + t693*c_HL_KFE
+      + s_HL_KFE*t691;
+  const double t699 = k55*(t678 + t679) + (t652*k74 + k54*(t459 + t681) + t648*(-t695 + k99*qd[12])) + s_HL_HFE*t694
+      - t698*c_HL_HFE;
+  const double t700 = -t442*k35 + k5*t443;
+  const double t701 = s_HR_KFE*t483;
+  const double t702 = t486*c_HR_KFE;
+  const double t703 = t455*t455;
+  const double t704 = t443*t700 + (k5*t703 - k35*t440) + t701 + t702;
+  const double t705 = c_HR_HFE*t704;
+  const double t706 = k44*t449;
+  const double t707 = t442*t700 + (k98*t440 - k35*t703) - t487 + t484;
+  const double t708 = s_HR_HFE*t707;
+  const double t709 = t705 + t706*t439 + t708;
+  const double t710 = -t709*c_HR_HAA;
+  const double t711 = k34*t454*t444;
+  const double t712 = qd[17]*t444 - t451*c_HR_KFE + t452*s_HR_KFE;
+  const double t713 = k34*t712;
+  const double t714 = t441*t441;
+  const double t715 = t439*t439 + t714;
+  const double t716 = t455*(k5*t442 + k35*t443) + t715*k112 + t451*k98 + (t711 + t452*k35) + t713;
+  const double t717 = t716*s_HR_HAA;
+  const double t718 = t710 + t717;
+  const double t719 = t650*s_HL_KFE - t660*qd[14] + t651*c_HL_KFE;
+  const double t720 = -t686*s_HL_HAA;
+  const double t721 = c_HL_HAA*t689;
+  const double t722 = -t648*k55;
+  const double t723 = t720 + t721 + t643*t722;
+  const double t724 = s_HL_HFE*t723;
+  const double t725 = t459 + t681 + t722*(t642 + qd[12]);
+  const double t726 = t725*c_HL_HFE;
+  const double t727 = -s_HL_HFE*t725;
+  const double t728 = c_HL_HFE*t723;
+  const double t729 = -(t644*(k108*t645 + t656*k110) - (k108*t665 + t724) - (k110*t651 + t726))*c_HL_KFE
+      + (t727 - k108*t688 + t728 + (t656*t685 + t650*k110))*s_HL_KFE;
+  const double t730 = tau[14] - (t660*(t641*k109 + k27*t646) - k15*t665 + k109*t719 - t729*k18);
+  const double t731 = (k46*t651 + (k113*t719 + (k0*t665 + (t660*k25*t646 + (t697*t645 + t650*k59)))))
+      + ((-t644*t683 + t696*k108) + (t729*k18 + (t641*k113*t660 + k5*(t726 + t724))));
+  const double t732 = (t727 + t728)*k19 + t731;
+  const double t733 = tau[13] - t730*t25 + t732;
+  const double t734 = k54*(t720 + t721) + k55*(-t673 + t669);
+  const double t735 = (k114*t665 + (t643*(t642*k74) - s_HL_HFE*t698)) + (-c_HL_HFE*t694 + t643*k99*t648);
+  const double t736 = tau[12] + t244*t730 - t733*t255 - (t734 + t735);
+  const double t737 = t643*(k99*t642 + t695) + t732;
+  const double t738 = k86*t444 + t454*k31;
+  const double t739 = t466*s_HR_HAA;
+  const double t740 = c_HR_HAA*t472;
+  const double t741 = k86*t485 - t738*t444 + k34*(t715*k33 - (t739 + t740) + t476*k89 + t442*t478 + t451*k88)
+      + t712*k27;
+  const double t742 = t442*k32 + t455*k94 + k36*t443;
+  const double t743 = (t454*k27 + t738)*t445 + k87*t440;
+  const double t744 = t740 + t739 - t715*k33;
+  const double t745 = t455*t490 - k36*t440 + k5*t744 + (t452*k24 + t451*k29 - t442*t742) + k88*(t711 + t713)
+      - t741*c_HR_KFE + ((t701 + t702)*k89 - s_HR_KFE*t743);
+  const double t746 = c_HR_HFE*t745;
+  const double t747 = t705 + t708;
+  const double t748 = t488*k89 + (k32*t440 - k24*t451 + k35*t744 + (t455*t489 - t742*t443)) + c_HR_KFE*t743
+      - s_HR_KFE*t741;
+  const double t749 = t748*s_HR_HFE;
+  const double t750 = -t473 + t467;
+  const double t751 = t746 + (k33*t747 + (k112*t750 + tau[15] + (k114*qd[15] + t441*k74 + k75*t449)*t439)) - t749
+      + t40*t482 - t63*t493;
+  const double t752 = k54*t496;
+  const double t753 = -t558*s_FL_HFE;
+  const double t754 = (t752*t498 + qd[6]*t752) + t753;
+  const double t755 = t554*c_FL_HFE;
+  const double t756 = k116*t498 + k52*t496;
+  const double t757 = (t756 + k75*t498)*t499 + t549;
+  const double t758 = t555 + t499*k97*t496 + t559;
+  const double t759 = t758*s_FL_HAA;
+  const double t760 = (t512 + t517)*k97 + t501*k98 + t562 + (t530*k13 + (k5*t500 + t505*k13)*t510) + t561;
+  const double t761 = c_FL_HAA*t760;
+  const double t762 = k30*t441 + k114*t449;
+  const double t763 = c_HR_HFE*t707;
+  const double t764 = -t704*s_HR_HFE;
+  const double t765 = (k75*qd[15] + t762)*t449 + (k74*t714 + k112*(t459 + t462)) + k33*(t763 + t764) - c_HR_HFE*t748
+      - t745*s_HR_HFE;
+  const double t766 = t568*k30 + k105*t570;
+  const double t767 = (t568*k75 + qd[9]*k92 - t766)*t566 - t611 + (k40*t575 + t572*k32) + t606*k7
+      + ((t577*k86 + t597*k106)*t574 + (k5*t609 + t608)) + t576*k87 - t596*k6 - k102*t605;
+  const double t768 = -t679;
+  const double t769 = (t674*t642 - t678) + t674*qd[12];
+  const double t770 = t614 + (k98*t575 + k112*(t618 + t617) + t615 + (t578*(k5*t573 + k7*t569) + t572*k7));
+  const double t771 = c_FR_HAA*t770;
+  const double t772 = t582*k44 + t633 + t635;
+  const double t773 = -s_FR_HAA*t772;
+  const double t774 = c_FR_HFE*t634;
+  const double t775 = t632*s_FR_HFE;
+  const double t776 = t570*(t766 + k75*qd[9]) + (k81*t617 + k112*(t587 + t589)) - k39*(t774 + t775) + t629*c_FR_HFE
+      - s_FR_HFE*t627;
+  const double t777 = t439*(k75*t441 - t762) + t492 + t491;
+  const double t778 = (-t756 + k75*qd[6])*t496 + (k52*t517 + (k53*t460 - t540 + t459)*k97) + (t753 + t755)*k48
+      + c_FL_HFE*t533 - t563*s_FL_HFE;
+  const double t779 = t706*qd[15];
+  const double t780 = (t706*t441 + t763) + t764;
+  const double t781 = c_HL_HAA*t657;
+  const double t782 = t675*s_HL_HAA;
+  const double t783 = t716*c_HR_HAA;
+  const double t784 = t709*s_HR_HAA;
+  const double t785 = k115*qd[4]*qd[3] - s_FR_HAA*t767 - k60*(t754 + t755) + (t774 + k112*t588 + t775)*k69
+      - s_HL_HAA*t737 + k63*(t783 + t784) + (t699*c_HL_HAA + (k53*(t759 + t761)
+      - ((t768 + t769)*k68 + (t779 + t780)*k61))) + s_HR_HAA*t777
+      + ((t771 + t773)*k58 + (t781 + t782)*k79 - t765*c_HR_HAA - (c_FR_HAA*t776 + t778*c_FL_HAA)) - t757*s_FL_HAA;
+  const double t786 = tau[5] - t214*t730 - t547*t190 - t216*t599 - t733*t259 - (t224*t612 + t200*t482) - t201*t493
+      - t277*t637 - (t736*t268 + t550*t191) - t237*t751 - (t227*t565 + t785);
+  const double t787 = s_FR_HAA*t770;
+  const double t788 = c_FR_HAA*t772;
+  const double t789 = t787 + t788;
+  const double t790 = -t758*c_FL_HAA;
+  const double t791 = t760*s_FL_HAA;
+  const double t792 = t790 + t791;
+  const double t793 = tau[4] + qd[5]*k107*qd[3] - t730*t303 + c_FR_HAA*t767 - t547*t140 + t718*k63 + t699*s_HL_HAA
+      - (k79*t677 + t174*t599 + t295*t482) - t299*t493 - t736*t307
+      + (c_HL_HAA*t737 + t789*k58 + (k53*t792 - t733*t305) - (t765*s_HR_HAA + t776*s_FR_HAA)
+         - (t778*s_FL_HAA + t179*t612 + c_HR_HAA*t777) - t153*t550) + (t757*c_FL_HAA - t318*t637 - t300*t751)
+      - t155*t565 - t786*t320;
+  const double t794 = t499*(k100*qd[6] + k52*t498 + k75*t496) + (k99*t449 + (qd[15]*k74 + k114*t441))*t439
+      + (qd[5]*qd[4]*k117 + k44*t750 + k54*t551) - k48*t560 - k33*t747 - t534 + (t734 + t749) + (t718*k61 - t677*k68)
+      + t735 + (t628 - (t746 + t564) + t636 + (t789*k69 + k60*t792));
+  const double t795 = t547*t334 + (tau[3] + t338*t730) - t343*t599 + t351*t482 - t339*t733 - t354*t612 - t352*t493
+      - t794 - t353*t751 - (t344*t565 + (t550*t335 + t355*t637 + t356*t736)) - t358*t786 - t793*t363;
+  const double t796 = t547*t390 + (t383*t730 + tau[2]) + t380*t599 - t384*t733 + t386*t482
+      - (t381*t612 + (t658 + k85*t465 + t791 + (t717 + t787) + t710 + t788 + (t790 - t676))) - t387*t493 - t736*t388
+      - (t550*t391 + t385*t637) - t389*t751 - t392*t565 - t786*t394 - t396*t793 - t795*t400;
+  const double t797 = tau[1] - t164*t730 - t547*t79 - t75*t599 - t733*t290 - t113*t612
+      - ((t783 + t471*k85 + t761 + (t771 + t781) + t759 + t782 + (t784 + t773)) + t286*t482) - t287*t493 - t736*t291
+      - (t637*t114 + t83*t550) - t288*t751 - t160*t565 - t293*t786 - t793*t330 - t795*t373 - t796*t415;
+  const double t798 = t730*t32 + tau[0] + t547*t18 + t9*t599
+      - (t754 + t755 + (k118*t459 + k44*t588 + t779 - t774 + (t768 - t775)) + (t769 + t780)) - t11*t612
+      - (t68*t482 + t733*t33) - t70*t493 - t22*t550 - t71*t751 - (t425*t637 + t736*t424) - t426*t565 - t786*t428
+      - t793*t430 - t795*t432 - t434*t796 - t797*t437;
+  const double t799 = 1.0/t438*t798;
+  const double t800 = t436*t797 - t799*t437;
+  const double t801 = t796*t414 - t799*t434 - t415*t800;
+  const double t802 = t795*t370 - t799*t432 - t373*t800 - t400*t801;
+  const double t803 = t793*t329 - t430*t799 - t330*t800 - t396*t801 - t802*t363;
+  const double t804 = t283*t786 - t799*t428 - t293*t800 - t394*t801 - t802*t358 - t320*t803;
+  const double t805 = t154*t565 - t799*t426 - t160*t800 - t392*t801 - t802*t344 - t803*t155 - t227*t804;
+  const double t806 = t16*t550 - t22*t799 - t83*t800 - t801*t391 - t802*t335 - t803*t153 - t804*t191 - t805*t125;
+  const double t807 = t109*t637 - t799*t425 - t800*t114 - t385*t801 - t802*t355 - t803*t318 - t277*t804;
+  const double t808 = t10*t612 - t11*t799 - t113*t800 - t801*t381 - t802*t354 - t803*t179 - t224*t804 - t807*t97;
+  const double t809 = t258*t736 - t799*t424 - t291*t800 - t801*t388 - t802*t356 - t803*t307 - t804*t268;
+  const double t810 = t733*t27 - t799*t33 - t290*t800 - t384*t801 - t802*t339 - t803*t305 - t259*t804 - t255*t809;
+  const double t811 = t66*t751 - t71*t799 - t288*t800 - t389*t801 - t802*t353 - t300*t803 - t237*t804;
+  const double t812 = t62*t493 - t70*t799 - t287*t800 - t387*t801 - t802*t352 - t299*t803 - t201*t804 - t63*t811;
+  qdd[0] = t799;  // base_vx
+  qdd[1] = t800;  // base_vy
+  qdd[2] = t801;  // base_vz
+  qdd[3] = t802;  // base_wx
+  qdd[4] = t803;  // base_wy
+  qdd[5] = t804;  // base_wz
+  qdd[6] = t805;  // FL_HAA
+  qdd[7] = t806;  // FL_HFE
+  qdd[8] = t18*t799 + t547*k10 - t79*t800 + t390*t801 + t802*t334 - t140*t803 - t190*t804 + t805*t121
+      - t13*t806;  // FL_KFE
+  qdd[9] = t807;  // FR_HAA
+  qdd[10] = t808;  // FR_HFE
+  qdd[11] = k4*t599 + t9*t799 - t75*t800 + t380*t801 - t802*t343 - t174*t803 - t216*t804 - t807*t90
+      - t3*t808;  // FR_KFE
+  qdd[12] = t809;  // HL_HAA
+  qdd[13] = t810;  // HL_HFE
+  qdd[14] = t802*t338 + (t799*t32 + t730*k17 - t164*t800 + t383*t801) - t803*t303 - t214*t804 + t244*t809
+      - t810*t25;  // HL_KFE
+  qdd[15] = t811;  // HR_HAA
+  qdd[16] = t812;  // HR_HFE
+  qdd[17] = k20*t482 - t799*t68 - t286*t800 + t386*t801 + t802*t351 - t295*t803 - t200*t804 + t40*t811
+      - t59*t812;  // HR_KFE
 }
 
 // qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and
@@ -1256,7 +1265,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t5 = k5 + c_FR_KFE*k6;
   const double t6 = s_FR_KFE*k6 + k7;
   const double t7 = c_FR_HFE*t5 - s_FR_HFE*t6;
-  const double t8 = s_FR_HFE*s_FR_KFE*k6 - c_FR_HFE*c_FR_KFE*k6;
+  const double t8 = s_FR_HFE*k6*s_FR_KFE - c_FR_HFE*k6*c_FR_KFE;
   const double t9 = t8*k4;
   const double t10 = 1.0/t4;
   const double t11 = (t7 + t9*t2)*t10;
@@ -1269,18 +1278,18 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t18 = k12*c_HL_KFE + k13;
   const double t19 = s_HL_KFE*k12;
   const double t20 = k14 + t19;
-  const double t21 = k9*t17 - t18*c_HL_HFE + s_HL_HFE*t20;
+  const double t21 = k9*t17 + (s_HL_HFE*t20 - t18*c_HL_HFE);
   const double t22 = t21*c_HL_HAA;
   const double t23 = c_FR_HFE*s_FR_KFE + s_FR_HFE*c_FR_KFE;
   const double t24 = t23*k6;
   const double t25 = k16*t24 + t2;
   const double t26 = k12*s_FR_KFE;
   const double t27 = c_FR_KFE*k12;
-  const double t28 = -s_FR_HFE*t26 + k17*t8 + c_FR_HFE*t27;
+  const double t28 = c_FR_HFE*t27 - s_FR_HFE*t26 + k17*t8;
   const double t29 = t8*k15 + t25*s_FR_HAA + t28*c_FR_HAA;
   const double t30 = t29*k4;
   const double t31 = s_FL_KFE*k18;
-  const double t32 = -c_FL_HFE*c_FL_KFE*k18 + t31*s_FL_HFE;
+  const double t32 = -c_FL_HFE*k18*c_FL_KFE + t31*s_FL_HFE;
   const double t33 = c_FL_KFE*s_FL_HFE + c_FL_HFE*s_FL_KFE;
   const double t34 = k18*t33;
   const double t35 = c_FL_KFE*k21 + k22;
@@ -1322,9 +1331,9 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t71 = k41*c_HR_KFE + k42;
   const double t72 = t70*k40 + t71;
   const double t73 = s_HR_KFE*k12;
-  const double t74 = c_HR_HFE*k31*c_HR_KFE - s_HR_KFE*s_HR_HFE*k31;
+  const double t74 = c_HR_HFE*k31*c_HR_KFE - s_HR_KFE*k31*s_HR_HFE;
   const double t75 = t73*s_HR_HFE + c_HR_HFE*t61 + k38*t74;
-  const double t76 = t72*s_HR_HAA - t75*c_HR_HAA - t74*k34;
+  const double t76 = t72*s_HR_HAA - t74*k34 - t75*c_HR_HAA;
   const double t77 = t76*k43;
   const double t78 = s_HR_HFE*t51;
   const double t79 = c_HR_HFE*t52;
@@ -1332,7 +1341,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t81 = t71*k43;
   const double t82 = -t71*t81 + t67;
   const double t83 = 1.0/t82;
-  const double t84 = (-t53*k34 + t66 + t68 - t77*t71 + t80*k40*s_HR_HAA)*t83;
+  const double t84 = (t68 - t53*k34 + t80*(k40*s_HR_HAA) + t66 - t77*t71)*t83;
   const double t85 = t84*t82;
   const double t86 = k38*t70 + t61*s_HR_HFE;
   const double t87 = -c_HR_HFE*t73;
@@ -1341,8 +1350,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t90 = k44 + s_HR_KFE*(k45*c_HR_KFE + k41);
   const double t91 = c_HR_HFE*t90;
   const double t92 = s_HR_KFE*s_HR_KFE;
-  const double t93 = t91 + t92*s_HR_HFE*k46;
-  const double t94 = -k47*c_HR_KFE + k48 + c_HR_KFE*c_HR_KFE*k46;
+  const double t93 = t91 + t92*(s_HR_HFE*k46);
+  const double t94 = k48 - k47*c_HR_KFE + c_HR_KFE*c_HR_KFE*k46;
   const double t95 = s_HR_HFE*t90;
   const double t96 = c_HR_HFE*t94 + t95;
   const double t97 = -t93*s_HR_HFE - c_HR_HFE*t96;
@@ -1350,9 +1359,9 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t99 = (s_HR_HFE*t62 + k38*t80) + c_HR_HFE*t63;
   const double t100 = (t71*t89 - t99)*t83;
   const double t101 = t100*t82;
-  const double t102 = -t88*t89 + t98 - t101*t100;
+  const double t102 = t98 - t88*t89 - t101*t100;
   const double t103 = t91 - s_HR_HFE*t94;
-  const double t104 = c_HR_HFE*t92*k45 + t95;
+  const double t104 = c_HR_HFE*k45*t92 + t95;
   const double t105 = -c_HR_HFE*t103 + t104*s_HR_HFE;
   const double t106 = c_HR_HAA*t53;
   const double t107 = k26*s_HR_HAA;
@@ -1360,12 +1369,12 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t109 = t99 + k50;
   const double t110 = t108*k40 + t109*s_HR_HAA;
   const double t111 = 1.0/t102;
-  const double t112 = (t77*t88 - t101*t84 - (-t105*c_HR_HAA + t110))*t111;
+  const double t112 = (t77*t88 - (-t105*c_HR_HAA + t110) - t101*t84)*t111;
   const double t113 = t102*t112;
   const double t114 = s_FR_HAA*t1;
   const double t115 = k35*s_FR_KFE + k51;
   const double t116 = k35*c_FR_KFE + k36;
-  const double t117 = -t115*s_FR_HFE + c_FR_HFE*t116 + k17*t7;
+  const double t117 = c_FR_HFE*t116 - t115*s_FR_HFE + k17*t7;
   const double t118 = c_FR_HAA*t117;
   const double t119 = -t118;
   const double t120 = s_FR_HFE*t5;
@@ -1387,14 +1396,14 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t136 = t4*t135;
   const double t137 = k56 + (k2 + k57*c_FR_KFE)*s_FR_KFE;
   const double t138 = t137*s_FR_HFE;
-  const double t139 = k57*(c_FR_KFE*c_FR_KFE) + k58 + t0;
+  const double t139 = k57*(c_FR_KFE*c_FR_KFE) + (k58 + t0);
   const double t140 = t138 - c_FR_HFE*t139;
   const double t141 = t137*c_FR_HFE;
   const double t142 = s_FR_KFE*s_FR_KFE*k57;
   const double t143 = -t141 + t142*s_FR_HFE;
   const double t144 = -t140*c_FR_HFE + s_FR_HFE*t143;
   const double t145 = t144 + k49;
-  const double t146 = -t132*t133 - t135*t136 + t145;
+  const double t146 = t145 - t132*t133 - t135*t136;
   const double t147 = 1.0/t146;
   const double t148 = t7*c_FR_HAA;
   const double t149 = s_FR_HAA*k26;
@@ -1404,8 +1413,8 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t153 = c_FR_HFE*t142 + t138;
   const double t154 = t141 + s_FR_HFE*t139;
   const double t155 = -t153*s_FR_HFE + t154*c_FR_HFE;
-  const double t156 = (t114 + t119 - t30*t2 - t7*k15 + k16*s_FR_HAA*t122)*t10;
-  const double t157 = t147*(-(t152 + c_FR_HAA*t155) - t30*t132 - t156*t136);
+  const double t156 = (t114 - t7*k15 + k16*s_FR_HAA*t122 + t119 - t30*t2)*t10;
+  const double t157 = -t147*((t152 + c_FR_HAA*t155) + t30*t132 + t156*t136);
   const double t158 = t157*t146;
   const double t159 = k35*c_HL_KFE;
   const double t160 = -s_HL_HFE*t159 + t19*c_HL_HFE;
@@ -1414,7 +1423,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t163 = k9*t162;
   const double t164 = t160 + t163;
   const double t165 = t164*k60;
-  const double t166 = c_HL_KFE*c_HL_KFE*k46 + k48 - k61*c_HL_KFE;
+  const double t166 = c_HL_KFE*c_HL_KFE*k46 + (k48 - k61*c_HL_KFE);
   const double t167 = k62 + s_HL_KFE*(k63 + k45*c_HL_KFE);
   const double t168 = s_HL_HFE*t167;
   const double t169 = t166*c_HL_HFE + t168;
@@ -1430,13 +1439,13 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t179 = 1.0/t178;
   const double t180 = (-t175 + t165*t176)*t179;
   const double t181 = t178*t180;
-  const double t182 = -t164*t165 + t174 - t180*t181;
-  const double t183 = -c_HL_HFE*c_HL_KFE*k10 + s_HL_HFE*t15;
-  const double t184 = k9*t183 + t159*c_HL_HFE + s_HL_HFE*t19;
+  const double t182 = t174 - t164*t165 - t180*t181;
+  const double t183 = -c_HL_HFE*k10*c_HL_KFE + s_HL_HFE*t15;
+  const double t184 = k9*t183 + (t159*c_HL_HFE + s_HL_HFE*t19);
   const double t185 = t162*k65 + t176;
-  const double t186 = c_HL_HAA*t184 + s_HL_HAA*t185 + t183*k66;
+  const double t186 = c_HL_HAA*t184 + t183*k66 + s_HL_HAA*t185;
   const double t187 = t186*k60;
-  const double t188 = t179*(t13 - t187*t176 + t128*s_HL_HAA*k65 + t22 + k66*t17);
+  const double t188 = t179*(t13 + t128*(s_HL_HAA*k65) + k66*t17 + t22 - t187*t176);
   const double t189 = t166*s_HL_HFE - t171;
   const double t190 = t170*c_HL_HFE - t168;
   const double t191 = -c_HL_HFE*t189 + s_HL_HFE*t190;
@@ -1446,11 +1455,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t195 = k67 + t175;
   const double t196 = t194*k65 + t195*s_HL_HAA;
   const double t197 = 1.0/t182;
-  const double t198 = (-t181*t188 + t187*t164 - (c_HL_HAA*t191 + t196))*t197;
+  const double t198 = (t187*t164 - (c_HL_HAA*t191 + t196) - t181*t188)*t197;
   const double t199 = t182*t198;
   const double t200 = k68 + s_FL_KFE*(k21 + k45*c_FL_KFE);
   const double t201 = s_FL_HFE*t200;
-  const double t202 = c_FL_KFE*c_FL_KFE*k46 - k69*c_FL_KFE + k48;
+  const double t202 = c_FL_KFE*c_FL_KFE*k46 + (k48 - k69*c_FL_KFE);
   const double t203 = t201 + t202*c_FL_HFE;
   const double t204 = c_FL_HFE*t200;
   const double t205 = s_FL_KFE*s_FL_KFE;
@@ -1477,7 +1486,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t226 = c_FL_HFE*t217 - t218*s_FL_HFE + t47*k23;
   const double t227 = c_FL_HAA*t226;
   const double t228 = -t227;
-  const double t229 = t216*(t224*s_FL_HAA + t225 + t228 - k19*t47 - t41*t35);
+  const double t229 = t216*(t224*s_FL_HAA + (t225 - k19*t47) + t228 - t41*t35);
   const double t230 = k28*s_FL_HAA;
   const double t231 = c_FL_HAA*t47;
   const double t232 = t230 + t231;
@@ -1486,11 +1495,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t235 = -t202*s_FL_HFE + t204;
   const double t236 = c_FL_HFE*k45*t205 + t201;
   const double t237 = t235*c_FL_HFE - t236*s_FL_HFE;
-  const double t238 = t223*(t211*t41 - t229*t221 - (t234 + c_FL_HAA*t237));
+  const double t238 = t223*(t211*t41 - (t234 + c_FL_HAA*t237) - t229*t221);
   const double t239 = t238*t222;
   const double t240 = c_HR_HFE*t104 + k73 + t103*s_HR_HFE;
   const double t241 = t64*s_HR_HAA;
-  const double t242 = -t190*c_HL_HFE + k73 - s_HL_HFE*t189;
+  const double t242 = k73 - t190*c_HL_HFE - s_HL_HFE*t189;
   const double t243 = t21*s_HL_HAA;
   const double t244 = t229*t215;
   const double t245 = t156*t4;
@@ -1499,10 +1508,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t248 = c_FL_HFE*t236 + k73 + t235*s_FL_HFE;
   const double t249 = t226*s_FL_HAA;
   const double t250 = t178*t188;
-  const double t251 = (t13 + t22)*s_HL_HAA - t30*t29 - t40*t41 + t60 - t84*t85 - t113*t112 + (t114 + t119)*s_FR_HAA
-      + t129 + (t66 + t68)*s_HR_HAA - t157*t158 - t199*t198 - t77*t76 - t238*t239 + c_HR_HAA*(t240*c_HR_HAA - t241)
-      + c_HL_HAA*(c_HL_HAA*t242 + t243) - t229*t244 - t187*t186 + k74 - t245*t156 + c_FR_HAA*(c_FR_HAA*t246 - t247)
-      - c_FL_HAA*(-t248*c_FL_HAA + t249) + (t225 + t228)*s_FL_HAA - t188*t250;
+  const double t251 = (t13 + t22)*s_HL_HAA + (t114 + t119)*s_FR_HAA + (t225 + t228)*s_FL_HAA - (t30*t29 + t40*t41)
+      + (t60 + (t129 + k74 + (t66 + t68)*s_HR_HAA) - (t77*t76 + t187*t186))
+      + (c_HR_HAA*(t240*c_HR_HAA - t241) + c_HL_HAA*(c_HL_HAA*t242 + t243))
+      + (c_FR_HAA*(c_FR_HAA*t246 - t247) - c_FL_HAA*(-t248*c_FL_HAA + t249)) - (t84*t85 + t229*t244)
+      - (t245*t156 + t188*t250) - t199*t198 - t238*t239 - (t113*t112 + t157*t158);
   const double t252 = 1.0/t251;
   const double t253 = t183*k60;
   const double t254 = (-t17 + t253*t176)*t179;
@@ -1514,17 +1524,17 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t260 = (t88*t256 - t101*t257)*t111;
   const double t261 = t216*(t255*t35 + t47);
   const double t262 = t223*(-t255*t211 - t221*t261);
-  const double t263 = t42 + t57 + t54 + t55 + t43 + t58 + t48 + t49;
-  const double t264 = -t250*t254 + t255*t40 - t257*t85 - t76*t256 - t258*t158 - t199*t259 + t186*t253 + t9*t29
-      - t113*t260 - t239*t262 - t261*t244 - t263 - t245*t11;
+  const double t263 = t42 + t55 + (t58 + t49) + t57 + t48 + (t54 + t43);
+  const double t264 = t255*t40 - t263 + t9*t29 + (t186*t253 - t76*t256) - t250*t254 - t245*t11 - (t257*t85 + t261*t244)
+      - t199*t259 - t239*t262 - (t258*t158 + t113*t260);
   const double t265 = t252*t264;
   const double t266 = t162*k60;
   const double t267 = s_HL_HAA*t266;
   const double t268 = t179*(-t267*t176 + t128*s_HL_HAA);
-  const double t269 = (t164*t267 - t268*t181 - t194)*t197;
+  const double t269 = (t164*t267 - t194 - t268*t181)*t197;
   const double t270 = t182*t269;
   const double t271 = c_FR_HAA*t24;
-  const double t272 = t130 - k15*t271 + t131;
+  const double t272 = t130 + t131 - k15*t271;
   const double t273 = t272*k4;
   const double t274 = c_FR_HAA*t122;
   const double t275 = (-t2*t273 - (t274*k15 + t134))*t10;
@@ -1532,7 +1542,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t277 = s_FR_HAA*t24;
   const double t278 = t277*k4;
   const double t279 = (s_FR_HAA*t122 - t278*t2)*t10;
-  const double t280 = t86 + t70*c_HR_HAA*k34 + t87;
+  const double t280 = t86 + (t70*(c_HR_HAA*k34) + t87);
   const double t281 = k43*t280;
   const double t282 = t80*c_HR_HAA;
   const double t283 = (t71*t281 - (t282*k34 + t99))*t83;
@@ -1543,12 +1553,12 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t288 = t34*s_FL_HAA;
   const double t289 = t288*k24;
   const double t290 = t216*(t125*s_FL_HAA - t289*t35);
-  const double t291 = t223*(-t290*t221 + t211*t289 - t232);
-  const double t292 = (-t101*t287 - t108 + t88*t286)*t111;
-  const double t293 = t126 + t123 + t120 + t127 + t121 + t78 + t124 + t79;
-  const double t294 = t147*(-t278*t132 - t150 - t279*t136);
-  const double t295 = -t186*t267 - t291*t239 - t245*t279 - t292*t113 - t85*t287 - t268*t250 + t293 - t199*t269
-      - t158*t294 - t278*t29 - t76*t286 - t290*t244 - t40*t289;
+  const double t291 = t223*(t211*t289 - t232 - t290*t221);
+  const double t292 = (t88*t286 - t108 - t101*t287)*t111;
+  const double t293 = t126 + t123 + (t120 + t127) + (t121 + t78 + (t124 + t79));
+  const double t294 = -t147*(t278*t132 + t150 + t279*t136);
+  const double t295 = t293 - t186*t267 - t40*t289 - (t278*t29 + t76*t286) - t245*t279 - t290*t244
+      - (t85*t287 + t268*t250) - t199*t269 - t158*t294 - (t291*t239 + t292*t113);
   const double t296 = t252*t295;
   const double t297 = -s_HL_HFE*t169 + t172*c_HL_HFE;
   const double t298 = c_FR_HFE*t143 + t140*s_FR_HFE;
@@ -1557,22 +1567,22 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t301 = t160 + c_HL_HAA*k66*t162 + t163;
   const double t302 = t301*k60;
   const double t303 = c_FL_HAA*k19;
-  const double t304 = t209 + t210 + t34*t303;
+  const double t304 = t209 + (t210 + t34*t303);
   const double t305 = t304*k24;
   const double t306 = t216*(t305*t35 - (t125*t303 + t219));
-  const double t307 = t223*(t208 - t211*t305 - t221*t306 + t50*k19);
+  const double t307 = t223*(t208 + (t50*k19 - t211*t305) - t221*t306);
   const double t308 = t128*c_HL_HAA;
   const double t309 = t179*(-(t308*k66 + t175) + t176*t302);
-  const double t310 = (-t88*t281 - t101*t283 + t98 + t56*k34)*t111;
-  const double t311 = t147*(-t275*t136 - t273*t132 + t44*k15 + t145);
-  const double t312 = t197*(t174 + k66*t59 - t309*t181 - t164*t302);
-  const double t313 = t76*t281 - t85*t283 - (c_HL_HAA*t297 + t234 - t298*c_FR_HAA + t110 + t196 - c_HR_HAA*t299 + t152
-                                             + c_FL_HAA*t300) - t245*t275 + t186*t302 - t307*t239 - t309*t250
-      - t306*t244 - t113*t310 - t311*t158 + t40*t305 - t29*t273 - t199*t312;
+  const double t310 = (t56*k34 - t88*t281 + t98 - t101*t283)*t111;
+  const double t311 = t147*(t44*k15 - t273*t132 + t145 - t275*t136);
+  const double t312 = t197*(t174 + (k66*t59 - t164*t302) - t309*t181);
+  const double t313 = t76*t281 + t186*t302 + (t40*t305 - t29*t273)
+      - (c_HL_HAA*t297 + t234 - (t298*c_FR_HAA + c_HR_HAA*t299) + (t152 + c_FL_HAA*t300) + (t110 + t196)) - t85*t283
+      - t306*t244 - (t245*t275 + t309*t250) - t199*t312 - t311*t158 - (t307*t239 + t113*t310);
   const double t314 = t313*t252;
   const double t315 = t314*t251;
   const double t316 = t215*t306;
-  const double t317 = t192 + t148 + t230 + t106 + t231 + t107 + t149 + t193;
+  const double t317 = t192 + (t230 + t107 + (t149 + t193)) + t231 + (t148 + t106);
   const double t318 = t307*t222;
   const double t319 = t102*t310;
   const double t320 = t146*t311;
@@ -1583,15 +1593,15 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t325 = -s_FL_HAA*t39 + c_FL_HAA*t36;
   const double t326 = t325*k24;
   const double t327 = c_FR_HAA*t1;
-  const double t328 = (k16*t274 - t322*t2 + t247 + t327)*t10;
+  const double t328 = (k16*t274 + t327 + t247 - t322*t2)*t10;
   const double t329 = k16*t44 + c_FR_HAA*t151;
-  const double t330 = (-t136*t328 - t322*t132 - (t329 - s_FR_HAA*t155))*t147;
+  const double t330 = -(t136*t328 + (t322*t132 + (t329 - s_FR_HAA*t155)))*t147;
   const double t331 = c_HR_HAA*t67;
   const double t332 = t72*c_HR_HAA + t75*s_HR_HAA;
   const double t333 = k43*t332;
-  const double t334 = t83*(t331 + t282*k40 - t71*t333 + t241);
+  const double t334 = t83*(t331 + t282*k40 + t241 - t71*t333);
   const double t335 = t56*k40 + t109*c_HR_HAA;
-  const double t336 = (-t101*t334 - (t105*s_HR_HAA + t335) + t88*t333)*t111;
+  const double t336 = (t88*t333 - (t105*s_HR_HAA + t335) - t101*t334)*t111;
   const double t337 = -t243;
   const double t338 = t12*c_HL_HAA;
   const double t339 = t337 + t338;
@@ -1603,16 +1613,16 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t345 = t331 + t241;
   const double t346 = t227 + t248*s_FL_HAA;
   const double t347 = t65 + t240*s_HR_HAA;
-  const double t348 = t108*k34 - t339*s_HL_HAA + t150*k15 - t341*s_FL_HAA + c_FR_HAA*t342 - t343*s_FR_HAA
-      - c_HL_HAA*t344 - t345*s_HR_HAA + t346*c_FL_HAA + t347*c_HR_HAA + t232*k19 + t194*k66;
-  const double t349 = t216*(c_FL_HAA*t224 - t326*t35 + t340 + t249);
+  const double t348 = t108*k34 + t150*k15 + (t232*k19 + t194*k66) - t339*s_HL_HAA - t345*s_HR_HAA
+      - (t341*s_FL_HAA + t343*s_FR_HAA) + c_FR_HAA*t342 + t347*c_HR_HAA + (t346*c_FL_HAA - c_HL_HAA*t344);
+  const double t349 = t216*(c_FL_HAA*t224 + t340 + t249 - t326*t35);
   const double t350 = c_FL_HAA*t233 + k20*t50;
-  const double t351 = t223*(-t221*t349 + t211*t326 - (t350 - s_FL_HAA*t237));
-  const double t352 = (t308*k65 - t176*t324 + t337 + t338)*t179;
+  const double t351 = t223*(t211*t326 - (t350 - s_FL_HAA*t237) - t221*t349);
+  const double t352 = (t308*k65 + t338 + t337 - t176*t324)*t179;
   const double t353 = c_HL_HAA*t195 + t59*k65;
-  const double t354 = t197*(t164*t324 - t352*t181 - (t353 - s_HL_HAA*t191));
-  const double t355 = -t322*t29 - t186*t324 - t40*t326 - t158*t330 - t113*t336 - t348 - t76*t333 - t351*t239 - t352*t250
-      - t245*t328 - t349*t244 - t354*t199 - t85*t334;
+  const double t354 = t197*(t164*t324 - (t353 - s_HL_HAA*t191) - t352*t181);
+  const double t355 = -(t322*t29 + t186*t324 + (t40*t326 + t76*t333) + t352*t250 + t85*t334
+                        + (t348 + (t245*t328 + t349*t244)) + t354*t199 + t351*t239 + (t158*t330 + t113*t336));
   const double t356 = t252*t355;
   const double t357 = t251*t356;
   const double t358 = t351*t222;
@@ -1623,5862 +1633,5915 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t363 = t354*t182;
   const double t364 = t4*t328;
   const double t365 = t334*t82;
-  const double t366 = -t357*t296 - t291*t358 - t359*t294 - t290*t360 - t289*t325 - t267*t323 - t361*t292 - t362*t268
-      - t363*t269 - t279*t364 - t321*t278 - t365*t287 - t286*t332;
-  const double t367 = t347*s_HR_HAA + c_FR_HAA*t343 - t351*t358 + t346*s_FL_HAA - t333*t332 - t349*t360 - t322*t321
-      + k75 + t342*s_FR_HAA - t364*t328 + t129 - t359*t330 + t345*c_HR_HAA + t341*c_FL_HAA - t365*t334 - t363*t354
-      - t362*t352 - t326*t325 - t361*t336 - t344*s_HL_HAA + c_HL_HAA*t339 - t357*t356 - t324*t323;
+  const double t366 = -(t357*t296 + (t291*t358 + t359*t294 + (t290*t360
+      + (t289*t325 + t267*t323 + (t321*t278 + t286*t332)) + t365*t287 + (t362*t268 + t279*t364) + t363*t269
+      + t361*t292)));
+  const double t367 = t347*s_HR_HAA + (k75 + t129 - t322*t321 + (t345*c_HR_HAA + t341*c_FL_HAA))
+      + (c_FR_HAA*t343 - t333*t332 - t324*t323 + (c_HL_HAA*t339 - t326*t325) + t346*s_FL_HAA) - t362*t352
+      + (t342*s_FR_HAA - t344*s_HL_HAA - t349*t360 - (t364*t328 + t365*t334)) - t363*t354 - t361*t336
+      - (t351*t358 + t359*t330) - t357*t356;
   const double t368 = 1.0/t367;
   const double t369 = t366*t368;
-  const double t370 = t281*t332 - t365*t283 - t361*t310 - t275*t364 - t306*t360 + t305*t325 - t363*t312 - t314*t357
-      - t307*t358 + t302*t323 - (-t300*s_FL_HAA + t353 + t125*k19 + t350 + t122*k15 + t128*k66 + t329 + t298*s_FR_HAA
-                                 + t80*k34 - s_HL_HAA*t297 + t335 + s_HR_HAA*t299) - t321*t273 - t359*t311 - t362*t309;
-  const double t371 = t370*t368;
-  const double t372 = t371*t367;
-  const double t373 = t178*t309;
-  const double t374 = t182*t312;
-  const double t375 = -t276*t279 - t284*t287 - t296*t315 - t290*t316 - t317 + t301*t267 - t291*t318 + t286*t280
-      - t292*t319 - t272*t278 - t320*t294 - t369*t372 + t289*t304 - t373*t268 - t269*t374;
-  const double t376 = -t314*t315 + t97 - t280*t281 + t173 - t373*t309 + t60 + t207 - t305*t304 + t144 - t374*t312
-      - t320*t311 + k76 - t316*t306 - t307*t318 - t371*t372 - t284*t283 - t276*t275 - t272*t273 - t301*t302 - t310*t319;
-  const double t377 = 1.0/t376;
-  const double t378 = t375*t377;
+  const double t370 = -(t125*k19 + t122*k15 + (t128*k66 + t80*k34) - t300*s_FL_HAA + s_HR_HAA*t299
+                        + (t353 + (t350 + t329)) + (t298*s_FR_HAA - s_HL_HAA*t297 + t335));
+  const double t371 = t281*t332 + t305*t325 + t302*t323 - t321*t273 - t365*t283 - (t275*t364 + t306*t360)
+      + (t370 - t362*t309) - t363*t312 - t359*t311 - (t361*t310 + t307*t358) - t314*t357;
+  const double t372 = t371*t368;
+  const double t373 = t372*t367;
+  const double t374 = t178*t309;
+  const double t375 = t182*t312;
+  const double t376 = t289*t304 - t317 + (t301*t267 + t286*t280 - t272*t278) - t284*t287 - t276*t279
+      - (t290*t316 + t374*t268) - t269*t375 - t320*t294 - (t291*t318 + t292*t319) - t296*t315 - t369*t373;
+  const double t377 = t97 + k76 + (t173 - t280*t281) - t272*t273 + (t60 + (t207 - t305*t304 + (t144 - t301*t302)))
+      - t374*t309 - (t316*t306 + t284*t283) - t276*t275 - t375*t312 - t310*t319 - (t320*t311 + t307*t318) - t314*t315
+      - t372*t373;
+  const double t378 = 1.0/t377;
   const double t379 = t376*t378;
-  const double t380 = t369*t367;
-  const double t381 = t279*t4;
-  const double t382 = t70*s_HR_HAA;
-  const double t383 = t268*t178;
-  const double t384 = t146*t294;
-  const double t385 = t162*s_HL_HAA;
-  const double t386 = t291*t222;
-  const double t387 = t292*t102;
-  const double t388 = t287*t82;
-  const double t389 = c_HL_HAA*t162;
-  const double t390 = c_HL_HAA*t266;
-  const double t391 = t179*(t390*t176 - t308);
-  const double t392 = (-t391*t181 - t164*t390 + t59)*t197;
-  const double t393 = t392*t182;
-  const double t394 = t271*k4;
-  const double t395 = (t394*t2 - t274)*t10;
-  const double t396 = t147*(t394*t132 - t136*t395 + t44);
-  const double t397 = t396*t146;
-  const double t398 = t285*c_HR_HAA;
-  const double t399 = (t398*t71 - t282)*t83;
-  const double t400 = (-t398*t88 + t56 - t101*t399)*t111;
-  const double t401 = c_FL_HAA*t34*k24;
-  const double t402 = t216*(t401*t35 - t125*c_FL_HAA);
-  const double t403 = t223*(t50 - t402*t221 - t211*t401);
-  const double t404 = t252*(-t399*t85 - t113*t400 - t392*t199 + t390*t186 - t245*t395 - t391*t250 + t394*t29 - t396*t158
-                            + t401*t40 + t398*t76 - t403*t239 - t402*t244);
-  const double t405 = t404*t251;
-  const double t406 = c_FL_HAA*t34;
-  const double t407 = -t391*t362 - t364*t395 + t390*t323 - t396*t359 - t404*t357 - t402*t360 - t365*t399 - t293
-      - t403*t358 + t394*t321 + t398*t332 + t401*t325 - t361*t400 - t392*t363;
-  const double t408 = t368*t407;
-  const double t409 = t408*t367;
-  const double t410 = t403*t222;
-  const double t411 = t70*c_HR_HAA;
-  const double t412 = t4*t395;
-  const double t413 = t391*t178;
-  const double t414 = t399*t82;
-  const double t415 = -t400*t319 - t408*t372 + t272*t394 - t399*t284 - t396*t320 - t276*t395 - t402*t316 - t301*t390
-      - t318*t403 + t263 - t398*t280 - t404*t315 - t392*t374 - t373*t391 - t401*t304;
-  const double t416 = t415*t377;
-  const double t417 = t376*t416;
-  const double t418 = t400*t102;
-  const double t419 = t402*t215;
-  const double t420 = t267*t389 - t393*t269 - t397*t294 - t405*t296 + t406*t289 - t369*t409 - t410*t291 + t286*t411
-      + t278*t271 - t412*t279 - t268*t413 - t414*t287 - t417*t378 - t292*t418 - t290*t419;
-  const double t421 = -t390*t389 - t404*t405 - t401*t406 - t392*t393 - t402*t419 - t410*t403 - t412*t395 - t400*t418
-      - t408*t409 + k77 - t394*t271 - t399*t414 - t417*t416 - t396*t397 - t391*t413 - t398*t411;
-  const double t422 = 1.0/t421;
-  const double t423 = t420*t422;
-  const double t424 = t421*t423;
-  const double t425 = t251*t296;
-  const double t426 = t290*t215;
-  const double t427 = -t270*t269 - t378*t379 - t369*t380 - t279*t381 - t382*t286 - t268*t383 + k77 - t277*t278
-      - t384*t294 - t267*t385 - t386*t291 - t288*t289 - t292*t387 - t287*t388 - t423*t424 - t425*t296 - t290*t426;
-  const double t428 = -t364*t11 - t363*t259 + t317 - t258*t359 + t255*t325 - t261*t360 - t362*t254 - t361*t260
-      + t253*t323 - t265*t357 - t358*t262 - t256*t332 + t9*t321 - t365*t257;
-  const double t429 = t428*t368;
-  const double t430 = t9*t272 - t255*t304 - t258*t320 - t373*t254 - t429*t372 - t374*t259 + t280*t256 - t257*t284
-      - t260*t319 - t265*t315 - t301*t253 - t316*t261 - t276*t11 - t318*t262;
-  const double t431 = t430*t377;
-  const double t432 = t411*t256 - t419*t261 - t255*t406 - t389*t253 - t417*t431 - t412*t11 - t418*t260 - t393*t259
-      - t258*t397 - t9*t271 - t413*t254 - t429*t409 - t257*t414 - t265*t405 - t410*t262;
-  const double t433 = t432*t422;
-  const double t434 = -t431*t379 - t387*t260 + t9*t277 + t385*t253 - t426*t261 - t386*t262 - t383*t254 - t257*t388
-      - t258*t384 - t425*t265 - t433*t424 - t382*t256 - t270*t259 - t11*t381 + t255*t288 - t429*t380;
-  const double t435 = 1.0/t427;
-  const double t436 = t434*t435;
-  const double t437 = -t4*t11*t11 - t9*t8 - t251*t265*t265 - t255*t32 - t178*t254*t254 - t427*t436*t436 - t74*t256
-      - t421*t433*t433 - t258*t258*t146 - t182*t259*t259 + k77 - t183*t253 - t376*t431*t431 - t257*t257*t82
-      - t215*t261*t261 - t429*t429*t367 - t102*t260*t260 - t222*t262*t262;
-  const double t438 = 1.0/t437;
-  const double t439 = qd[5]*c_FR_HAA;
-  const double t440 = qd[4]*s_FR_HAA;
-  const double t441 = t439 - t440;
-  const double t442 = qd[9]*t441;
-  const double t443 = qd[9] + qd[3];
-  const double t444 = c_FR_HFE*t443 - s_FR_HFE*t441;
-  const double t445 = c_FR_HFE*t441;
-  const double t446 = t443*s_FR_HFE;
-  const double t447 = t445 + t446;
-  const double t448 = k78*t444 + t447*k7;
-  const double t449 = t448*t444;
-  const double t450 = qd[5]*s_FR_HAA;
-  const double t451 = c_FR_HAA*qd[4];
-  const double t452 = t450 + t451;
-  const double t453 = t452 + qd[10] + qd[11];
-  const double t454 = t453*t453;
-  const double t455 = c_FR_KFE*t444;
-  const double t456 = t455 - t447*s_FR_KFE;
-  const double t457 = (t454 + t456*t456)*k6;
-  const double t458 = t457*c_FR_KFE;
-  const double t459 = t452 + qd[10];
-  const double t460 = t459*t459;
-  const double t461 = (-t449 + t458) + k5*t460;
-  const double t462 = t444*s_FR_KFE;
-  const double t463 = t447*c_FR_KFE;
-  const double t464 = t462 + t463;
-  const double t465 = t464*t456;
-  const double t466 = t465*k6;
-  const double t467 = t442*k6 + t466;
-  const double t468 = t467*s_FR_KFE;
-  const double t469 = t442*k7 + t461 + t468;
-  const double t470 = -c_FR_HFE*t469;
-  const double t471 = t467*c_FR_KFE;
-  const double t472 = t457*s_FR_KFE;
-  const double t473 = (t472 + k7*t460) + t447*t448;
-  const double t474 = -t471 + t442*k78 + t473;
-  const double t475 = t474*s_FR_HFE;
-  const double t476 = t447*k36 + t459*k79 + k51*t444;
-  const double t477 = t476*t444;
-  const double t478 = k56*t447 + t444*k80 + t459*k51;
-  const double t479 = t477 - t459*t478;
-  const double t480 = -t472;
-  const double t481 = t471 + t480;
-  const double t482 = t464*k82 + t453*k3;
-  const double t483 = t464*t482 + t454*k83;
-  const double t484 = t452*qd[9];
-  const double t485 = -t447*qd[10];
-  const double t486 = s_FR_HFE*t484 + t485;
-  const double t487 = t444*qd[10];
-  const double t488 = t487 - c_FR_HFE*t484;
-  const double t489 = t464*qd[11];
-  const double t490 = -c_FR_KFE*t486 + t488*s_FR_KFE + t489;
-  const double t491 = q[6]*q[3] + q[5]*q[4];
-  const double t492 = qd[5]*qd[0];
-  const double t493 = qd[2]*qd[3];
-  const double t494 = (-k85*t491 + t492) - t493;
-  const double t495 = k16*qd[4];
-  const double t496 = -qd[3]*k15;
-  const double t497 = t495 + t496;
-  const double t498 = qd[5]*qd[5];
-  const double t499 = qd[3]*t497 - k15*t498;
-  const double t500 = t494 + t499;
-  const double t501 = -c_FR_HAA*t500;
-  const double t502 = t459*k84;
-  const double t503 = -t447*k81 + t502;
-  const double t504 = t444*t444;
-  const double t505 = -t447*t503 + k81*t504;
-  const double t506 = qd[5]*qd[3];
-  const double t507 = qd[5]*qd[4];
-  const double t508 = k16*t506 + t507*k15;
-  const double t509 = (k86*(-1.0 + (q[4]*q[4] + q[3]*q[3])*2.0) - qd[4]*qd[0]) + qd[1]*qd[3];
-  const double t510 = t508 + t509;
-  const double t511 = t443*t443;
-  const double t512 = t441*t441;
-  const double t513 = k17*t511 + k17*t512;
-  const double t514 = -s_FR_HAA*t510 + t513;
-  const double t515 = t483 + t490*k57 - (k84*t486 + t501 + t505 + t514)*k6;
-  const double t516 = t501 + t514;
-  const double t517 = t456*k87;
-  const double t518 = t482*t456;
-  const double t519 = t453*t517 + t518;
-  const double t520 = t519 + t442*k82;
-  const double t521 = t479 + k81*t481 - t515*s_FR_KFE + k7*t516 - t520*c_FR_KFE + t442*k36 + k56*t486;
-  const double t522 = t459*k36;
-  const double t523 = k56*t444;
-  const double t524 = t522 + t523;
-  const double t525 = -t447*t476 + t459*t524;
-  const double t526 = t490*k6;
-  const double t527 = t453*k6;
-  const double t528 = t464*t527;
-  const double t529 = k78*t516 + t525 + c_FR_KFE*t515 + k81*(t468 + t458) + t442*k51 - t520*s_FR_KFE + k80*t486
-      + k84*(t526 + t528) + k56*t488;
-  const double t530 = t452*t441;
-  const double t531 = c_FR_HAA*t510;
-  const double t532 = -t500*s_FR_HAA;
-  const double t533 = ((k17*(t470 + t475) - s_FR_HFE*t521) + (-c_FR_HFE*t529 + k73*t530))
-      + (t442*k88 + (t531 + t532)*k26);
-  const double t534 = k59*t443;
-  const double t535 = t441*t534;
-  const double t536 = k84*t447;
-  const double t537 = t459*k81;
-  const double t538 = t536*t444 + t537*t444;
-  const double t539 = -k17*t452*t443;
-  const double t540 = qd[2]*qd[4];
-  const double t541 = qd[5]*qd[1];
-  const double t542 = q[5]*q[3] - q[6]*q[4];
-  const double t543 = -t540 + (t541 + t542*k85);
-  const double t544 = qd[4]*t497 + k16*t498;
-  const double t545 = -k17*t484 + t539 + t543 + t544;
-  const double t546 = c_FR_HFE*t545;
-  const double t547 = k17*t530;
-  const double t548 = t531 + t547 + t532;
-  const double t549 = s_FR_HFE*t548;
-  const double t550 = c_FR_HFE*t548;
-  const double t551 = t459*t503 + k84*t504;
-  const double t552 = s_FR_HFE*t545;
-  const double t553 = (t538 - t546 + k84*t442 - t488*k81 - t549)*c_FR_KFE + (-t550 - k81*t486 + t551 + t552)*s_FR_KFE;
-  const double t554 = t456*qd[11];
-  const double t555 = t488*c_FR_KFE + t554 + s_FR_KFE*t486;
-  const double t556 = t453*k83;
-  const double t557 = t465*k57 + (t553*k6 + (k82*t555 + t556*t456));
-  const double t558 = tau[11] - (t442*k3 + t557);
-  const double t559 = -t552 + t550;
-  const double t560 = t447*t478;
-  const double t561 = t524*t444;
-  const double t562 = t549 + t546;
-  const double t563 = -(-t559*k7 + t557 + k89*t488 + k84*t481 - t560 - k51*t486 + t561 + t442*k90 + k78*t562) - t3*t558
-      + tau[10];
-  const double t564 = tau[9] - (t533 + t535) - t558*t133 - t135*t563;
-  const double t565 = qd[3] + qd[12];
-  const double t566 = qd[5]*c_HL_HAA;
-  const double t567 = qd[4]*s_HL_HAA;
-  const double t568 = -t566 + t567;
-  const double t569 = t565*c_HL_HFE + s_HL_HFE*t568;
-  const double t570 = c_HL_HAA*qd[4];
-  const double t571 = qd[5]*s_HL_HAA;
-  const double t572 = qd[13] + t571;
-  const double t573 = t570 + t572;
-  const double t574 = t573*k13;
-  const double t575 = t569*k62;
-  const double t576 = t574 + t575;
-  const double t577 = t568*c_HL_HFE;
-  const double t578 = s_HL_HFE*t565;
-  const double t579 = -t577 + t578;
-  const double t580 = k14*t573 + t569*k48 + k62*t579;
-  const double t581 = t569*c_HL_KFE;
-  const double t582 = s_HL_KFE*t579;
-  const double t583 = -t581 + t582;
-  const double t584 = t583*k45;
-  const double t585 = s_HL_KFE*t569;
-  const double t586 = t585 + c_HL_KFE*t579;
-  const double t587 = t570 + qd[14] + t572;
-  const double t588 = t587*k91;
-  const double t589 = (-t569*t576 + t580*t579) + (t584*t586 + t583*t588);
-  const double t590 = t568*qd[12];
-  const double t591 = t569*qd[13];
-  const double t592 = t570 + t571;
-  const double t593 = t592*qd[12];
-  const double t594 = t591 - t593*c_HL_HFE;
-  const double t595 = -qd[13]*t579;
-  const double t596 = s_HL_HFE*t593 + t595;
-  const double t597 = t592*t565;
-  const double t598 = -k66*qd[3];
-  const double t599 = qd[4]*k65;
-  const double t600 = t598 + t599;
-  const double t601 = k65*t498 + qd[4]*t600;
-  const double t602 = -t597*k9 + t601;
-  const double t603 = t602 + t543 - t593*k9;
-  const double t604 = t603*c_HL_HFE;
-  const double t605 = t568*t592;
-  const double t606 = -t605*k9;
-  const double t607 = t507*k66 + t506*k65;
-  const double t608 = t607 + t509;
-  const double t609 = c_HL_HAA*t608;
-  const double t610 = t600*qd[3] - k66*t498;
-  const double t611 = t494 + t610;
-  const double t612 = -s_HL_HAA*t611;
-  const double t613 = t606 + t609 + t612;
-  const double t614 = s_HL_HFE*t613;
-  const double t615 = t573*k92;
-  const double t616 = k93*t569*t579 + t569*t615;
-  const double t617 = t613*c_HL_HFE;
-  const double t618 = -t603*s_HL_HFE;
-  const double t619 = t569*t569;
-  const double t620 = -k93*t573;
-  const double t621 = k92*t579 + t620;
-  const double t622 = -k93*t619 + t573*t621;
-  const double t623 = -(-k92*t594 - k93*t590 - t604 - t614 + t616)*c_HL_KFE + s_HL_KFE*(t617 + t618 + t622 + t596*k92);
-  const double t624 = -t583*qd[14];
-  const double t625 = t624 + t596*s_HL_KFE + t594*c_HL_KFE;
-  const double t626 = t587*t587;
-  const double t627 = k10*(t626 + t583*t583);
-  const double t628 = s_HL_KFE*t627;
-  const double t629 = t583*k10*t586;
-  const double t630 = t629 + k10*t590;
-  const double t631 = t630*c_HL_KFE;
-  const double t632 = t628 + t631;
-  const double t633 = (k0*t590 + ((k13*t594 + t596*k14) + t623*k10))
-      + (k91*t625 + (k5*(t604 + t614) + ((t617 + t618)*k11 + t632*k93)));
-  const double t634 = tau[14] - (-t623*k10 + t583*(t587*k94 + k46*t586) - k64*t590 + k94*t625);
-  const double t635 = t589 + t633 - t634*t177 + tau[13];
-  const double t636 = qd[3] + qd[6];
-  const double t637 = qd[5]*c_FL_HAA;
-  const double t638 = qd[4]*s_FL_HAA;
-  const double t639 = t637 - t638;
-  const double t640 = c_FL_HFE*t636 - s_FL_HFE*t639;
-  const double t641 = t640*c_FL_KFE;
-  const double t642 = s_FL_HFE*t636;
-  const double t643 = c_FL_HFE*t639;
-  const double t644 = t642 + t643;
-  const double t645 = s_FL_KFE*t644;
-  const double t646 = -t641 + t645;
-  const double t647 = t640*s_FL_KFE;
-  const double t648 = t647 + c_FL_KFE*t644;
-  const double t649 = t646*t648;
-  const double t650 = -k18*t649;
-  const double t651 = t639*qd[6];
-  const double t652 = t650 + t651*k18;
-  const double t653 = t652*s_FL_KFE;
-  const double t654 = qd[5]*s_FL_HAA;
-  const double t655 = qd[7] + t654;
-  const double t656 = qd[4]*c_FL_HAA;
-  const double t657 = t655 + t656 + qd[8];
-  const double t658 = t657*t657;
-  const double t659 = k18*(t646*t646 + t658);
-  const double t660 = c_FL_KFE*t659;
-  const double t661 = t655 + t656;
-  const double t662 = k13*t644 + k79*t661 + t640*k71;
-  const double t663 = k13*t661;
-  const double t664 = k68*t640;
-  const double t665 = t663 + t664;
-  const double t666 = -t662*t644 + t665*t661;
-  const double t667 = t654 + t656;
-  const double t668 = qd[6]*t667;
-  const double t669 = -qd[7]*t644;
-  const double t670 = s_FL_HFE*t668 + t669;
-  const double t671 = t640*qd[7];
-  const double t672 = t671 - c_FL_HFE*t668;
-  const double t673 = -t657*k22 + t648*k82;
-  const double t674 = t657*k46;
-  const double t675 = -t646*t673 + t646*t674;
-  const double t676 = k82*t651 + t675;
-  const double t677 = t648*qd[8];
-  const double t678 = t677 - c_FL_KFE*t670 + t672*s_FL_KFE;
-  const double t679 = t648*t673;
-  const double t680 = t679 + t658*k83;
-  const double t681 = k20*t506 + t507*k19;
-  const double t682 = t681 + t509;
-  const double t683 = qd[3]*k19;
-  const double t684 = -qd[4]*k20;
-  const double t685 = t683 + t684;
-  const double t686 = (t493 + qd[3]*t685) - t492;
-  const double t687 = k19*t498 + k85*t491;
-  const double t688 = t686 + t687;
-  const double t689 = -t682*s_FL_HAA + t688*c_FL_HAA;
-  const double t690 = t639*t639;
-  const double t691 = t636*t636;
-  const double t692 = t690*k23 + k23*t691;
-  const double t693 = t640*t640;
-  const double t694 = -k95*t644;
-  const double t695 = t694 + k96*t661;
-  const double t696 = t692 + (t693*k95 - t644*t695);
-  const double t697 = k46*t678 + t680 + (t689 + k96*t670 + t696)*k18;
-  const double t698 = k18*t678;
-  const double t699 = t657*k18;
-  const double t700 = t648*t699;
-  const double t701 = t689 + t692;
-  const double t702 = k95*(t653 + t660) + t666 + t651*k71 + k48*t670 + t672*k68 + t676*s_FL_KFE - c_FL_KFE*t697
-      + k96*(t698 + t700) + t701*k78;
-  const double t703 = t702*c_FL_HFE;
-  const double t704 = t661*t661;
-  const double t705 = k5*t640;
-  const double t706 = t705 - k27*t644;
-  const double t707 = -s_FL_KFE*t659;
-  const double t708 = (-k27*t704 + t706*t644) + t707;
-  const double t709 = t652*c_FL_KFE;
-  const double t710 = t708 + k5*t651 + t709;
-  const double t711 = s_FL_HFE*t710;
-  const double t712 = t640*t706;
-  const double t713 = (t660 + t712) + k5*t704;
-  const double t714 = t713 + t653 + t651*k27;
-  const double t715 = t714*c_FL_HFE;
-  const double t716 = t711 + t715;
-  const double t717 = t688*s_FL_HAA;
-  const double t718 = c_FL_HAA*t682;
-  const double t719 = t717 + t718;
-  const double t720 = -t646*qd[8];
-  const double t721 = k23*t667;
-  const double t722 = qd[4]*t685;
-  const double t723 = (-t498*k20 + ((t721*t636 + t540) + (-t541 + t722))) - k85*t542;
-  const double t724 = t723 + t721*qd[6];
-  const double t725 = t724*s_FL_HFE;
-  const double t726 = t639*t721;
-  const double t727 = t717 + t718 + t726;
-  const double t728 = c_FL_HFE*t727;
-  const double t729 = -t661*t695 - t693*k96;
-  const double t730 = c_FL_HFE*t724;
-  const double t731 = s_FL_HFE*t727;
-  const double t732 = k95*t661;
-  const double t733 = t640*t732 + t640*k96*t644;
-  const double t734 = t657*k82;
-  const double t735 = k45*t649 + t646*t734;
-  const double t736 = k82*(t672*c_FL_KFE + t720 + s_FL_KFE*t670)
-      + ((s_FL_KFE*(t725 + k95*t670 + t728 + t729) - (t730 - t672*k95 - t731 + t733 + k96*t651)*c_FL_KFE)*k18 + t735);
-  const double t737 = -k22*t651 + t736 + tau[8];
-  const double t738 = t640*t662;
-  const double t739 = k68*t644 + t640*k48 + t661*k71;
-  const double t740 = t738 - t739*t661;
-  const double t741 = t709 + t707;
-  const double t742 = t676*c_FL_KFE + k68*t670 + t651*k13 + s_FL_KFE*t697 + t740 + k95*t741 + t701*k27;
-  const double t743 = t742*s_FL_HFE;
-  const double t744 = k72*qd[6];
-  const double t745 = k98*t667;
-  const double t746 = k99*t636;
-  const double t747 = t744 + t745 + t746;
-  const double t748 = (t672*k13 + (k5*(-t730 + t731) + (t725 + t728)*k27))
-      + ((t736 + k100*t651) + (-k96*t741 + t670*k71));
-  const double t749 = t739*t644 - t665*t640;
-  const double t750 = t748 + t749 - t213*t737 + tau[7];
-  const double t751 = t703 + t716*k23 + t719*k97 + tau[6] + t212*t737 + t743 + t639*t747 - t750*t220;
-  const double t752 = qd[4]*s_HR_HAA;
-  const double t753 = qd[5]*c_HR_HAA;
-  const double t754 = t752 - t753;
-  const double t755 = t754*qd[15];
-  const double t756 = qd[3] + qd[15];
-  const double t757 = s_HR_HFE*t756;
-  const double t758 = c_HR_HFE*t754;
-  const double t759 = t757 - t758;
-  const double t760 = t759*c_HR_KFE;
-  const double t761 = s_HR_HFE*t754 + c_HR_HFE*t756;
-  const double t762 = s_HR_KFE*t761;
-  const double t763 = t760 + t762;
-  const double t764 = t761*c_HR_KFE;
-  const double t765 = t764 - s_HR_KFE*t759;
-  const double t766 = t763*t765;
-  const double t767 = qd[4]*c_HR_HAA;
-  const double t768 = t767 + qd[16];
-  const double t769 = qd[5]*s_HR_HAA;
-  const double t770 = qd[17] + t768 + t769;
-  const double t771 = t770*k83;
-  const double t772 = t766*k45 + t771*t765;
-  const double t773 = t767 + t769;
-  const double t774 = t773*qd[15];
-  const double t775 = -t759*qd[16];
-  const double t776 = t774*s_HR_HFE + t775;
-  const double t777 = qd[17]*t765;
-  const double t778 = t761*qd[16];
-  const double t779 = -c_HR_HFE*t774 + t778;
-  const double t780 = t768 + t769;
-  const double t781 = t780*k102;
-  const double t782 = t759*k101*t761 + t761*t781;
-  const double t783 = -k38*t773;
-  const double t784 = -k34*qd[3];
-  const double t785 = qd[4]*k40;
-  const double t786 = t784 + t785;
-  const double t787 = k40*t498 + qd[4]*t786;
-  const double t788 = t783*t756 + t787;
-  const double t789 = t783*qd[15] + t543 + t788;
-  const double t790 = -c_HR_HFE*t789;
-  const double t791 = t507*k34 + t506*k40;
-  const double t792 = t791 + t509;
-  const double t793 = t792*c_HR_HAA;
-  const double t794 = t754*t773;
-  const double t795 = t794*k38;
-  const double t796 = qd[3]*t786 - k34*t498;
-  const double t797 = t494 + t796;
-  const double t798 = t797*s_HR_HAA;
-  const double t799 = -t793 + t795 + t798;
-  const double t800 = s_HR_HFE*t799;
-  const double t801 = s_HR_HFE*t789;
-  const double t802 = c_HR_HFE*t799;
-  const double t803 = t761*t761;
-  const double t804 = t759*k102;
-  const double t805 = -t780*k101 + t804;
-  const double t806 = k101*t803 - t780*t805;
-  const double t807 = (s_HR_KFE*t776 + t777 + t779*c_HR_KFE)*k82
-      + k31*(c_HR_KFE*(t782 - t779*k102 - k101*t755 + t790 + t800) + s_HR_KFE*(t801 - t776*k102 + t802 + t806));
-  const double t808 = -(-k42*t755 + t772 + t807) + tau[17];
-  const double t809 = t759*k44 + t780*k37;
-  const double t810 = t809 + k48*t761;
-  const double t811 = k44*t761;
-  const double t812 = t780*k36;
-  const double t813 = t811 + t812;
-  const double t814 = (-t759*t810 + t813*t761) + t772;
-  const double t815 = (t814 + k100*t755) + t779*k89;
-  const double t816 = k31*t766;
-  const double t817 = -k31*t755 + t816;
-  const double t818 = t817*c_HR_KFE;
-  const double t819 = t770*t770;
-  const double t820 = k31*(t819 + t765*t765);
-  const double t821 = s_HR_KFE*t820;
-  const double t822 = -t818 + t821;
-  const double t823 = ((t807 + (-k101*t822 - k37*t776)) + k32*(t801 + t802)) + k5*(t790 + t800);
-  const double t824 = -t808*t81 + tau[16] - (t815 + t823);
-  const double t825 = t587*k46;
-  const double t826 = t587*k64 + k94*t586;
-  const double t827 = t825*t583 + t826*t583;
-  const double t828 = k94*t590 + t827;
-  const double t829 = c_HL_HAA*t611;
-  const double t830 = t568*t568;
-  const double t831 = t565*t565;
-  const double t832 = -t830*k9 - t831*k9;
-  const double t833 = t608*s_HL_HAA;
-  const double t834 = t829 + t832 + t833;
-  const double t835 = t630*s_HL_KFE;
-  const double t836 = t627*c_HL_KFE;
-  const double t837 = -t836;
-  const double t838 = t826*t586;
-  const double t839 = -t838 + t626*k94;
-  const double t840 = qd[14]*t586;
-  const double t841 = s_HL_KFE*t594 + t840 - t596*c_HL_KFE;
-  const double t842 = k9*t830 + ((t579*t621 + k9*t831) + k92*t619);
-  const double t843 = t839 + t841*k46 + (-t833 + t596*k93 - t829 + t842)*k10;
-  const double t844 = k13*t579 + k14*t569 + k79*t573;
-  const double t845 = -t579*t844 + t573*t576;
-  const double t846 = t841*k10;
-  const double t847 = t587*k10;
-  const double t848 = t847*t586;
-  const double t849 = t828*s_HL_KFE + k62*t594 + t596*k48 - k14*t590 + k5*t834 - (t835 + t837)*k92 - t843*c_HL_KFE
-      + t845 + k93*(t846 + t848);
-  const double t850 = t569*t844;
-  const double t851 = t850 - t580*t573;
-  const double t852 = s_HL_KFE*t843 + t596*k62 + t851 - t632*k92 + t828*c_HL_KFE - k11*t834 + k103*t590;
-  const double t853 = k49*t565 + t592*k50;
-  const double t854 = t592*t853;
-  const double t855 = -t854 + t831*k50;
-  const double t856 = t573*t573;
-  const double t857 = k5*t569;
-  const double t858 = t857 - k11*t579;
-  const double t859 = t628 + (t856*k11 - t579*t858);
-  const double t860 = t631 + t859 + k5*t590;
-  const double t861 = t860*c_HL_HFE;
-  const double t862 = t569*t858;
-  const double t863 = (t836 + t862) + k5*t856;
-  const double t864 = -k11*t590 - t835 + t863;
-  const double t865 = s_HL_HFE*t864;
-  const double t866 = s_HL_HFE*t849 + k28*(t543 + t601) - t852*c_HL_HFE + t855 + t593*k98 + k9*(t861 + t865);
-  const double t867 = t530*k26;
-  const double t868 = t867 + t470 + t475;
-  const double t869 = c_FR_HAA*t868;
-  const double t870 = t459*k5;
-  const double t871 = ((t870*t447 + t459*k7*t444) + k104*t511) + (t528 + t512*k104);
-  const double t872 = t526 + k78*t486 + t871 + t488*k7;
-  const double t873 = s_FR_HAA*t872;
-  const double t874 = t869 + t873;
-  const double t875 = s_HR_KFE*t817;
-  const double t876 = k5*t761;
-  const double t877 = -t759*k32 + t876;
-  const double t878 = t761*t877;
-  const double t879 = t780*t780;
-  const double t880 = t820*c_HR_KFE;
-  const double t881 = (t878 + k5*t879) + t880;
-  const double t882 = t875 - k32*t755 + t881;
-  const double t883 = -t882*s_HR_HFE;
-  const double t884 = -t821;
-  const double t885 = (t884 + t759*t877) - k32*t879;
-  const double t886 = t885 + t818 + k78*t755;
-  const double t887 = c_HR_HFE*t886;
-  const double t888 = t792*s_HR_HAA;
-  const double t889 = c_HR_HAA*t797;
-  const double t890 = t754*t754;
-  const double t891 = t756*t756;
-  const double t892 = -k38*t890 - k38*t891;
-  const double t893 = t888 + t889 + t892;
-  const double t894 = k82*t763 + t770*k42;
-  const double t895 = -t894*t763 + k82*t819;
-  const double t896 = qd[17]*t763;
-  const double t897 = t896 - t776*c_HR_KFE + t779*s_HR_KFE;
-  const double t898 = t759*t805 + ((t803*k102 + k38*t891) + k38*t890);
-  const double t899 = t895 + t897*k46 + k31*(t898 - t889 - t888 + t776*k101);
-  const double t900 = t759*k36 + t780*k79 + k37*t761;
-  const double t901 = -t900*t761;
-  const double t902 = t901 + t780*t810;
-  const double t903 = t894*t765;
-  const double t904 = t770*k46;
-  const double t905 = t903 + t904*t765;
-  const double t906 = k83*t755 + t905;
-  const double t907 = t822*k102 + k32*t893 - k44*t776 + k36*t755 - s_HR_KFE*t899 + t902 + t906*c_HR_KFE;
-  const double t908 = t780*t813 - t759*t900;
-  const double t909 = k31*t897;
-  const double t910 = k31*t770;
-  const double t911 = t910*t763;
-  const double t912 = t908 - c_HR_KFE*t899 - s_HR_KFE*t906 + t779*k44 + t776*k48 + k5*t893 + (t875 + t880)*k102
-      + (t909 + t911)*k101 - k37*t755;
-  const double t913 = k49*t756 + k105*t773;
-  const double t914 = t913*t773;
-  const double t915 = t914 + k50*t891;
-  const double t916 = k38*(t883 + t887) + k104*(t543 + t787) - c_HR_HFE*t907 - t912*s_HR_HFE + t774*k73 + t915;
-  const double t917 = s_HR_HFE*t907;
-  const double t918 = t793 - t798;
-  const double t919 = c_HR_HFE*t912;
-  const double t920 = k105*qd[15];
-  const double t921 = t756*k50;
-  const double t922 = t920 + t921 + k73*t773;
-  const double t923 = c_HR_HFE*t882;
-  const double t924 = s_HR_HFE*t886;
-  const double t925 = t923 + t924;
-  const double t926 = t808*t89 - t917 - t100*t824 + t918*k104 + t919 + t922*t754 + k38*t925 + tau[15];
-  const double t927 = t639*k97*t667;
-  const double t928 = t711 + t927 + t715;
-  const double t929 = -c_FL_HAA*t928;
-  const double t930 = k5*t661;
-  const double t931 = (((t690*k97 + k97*t691) + t700) + t930*t644) + t640*t661*k27;
-  const double t932 = t670*k78 + t672*k27 + t698 + t931;
-  const double t933 = t932*s_FL_HAA;
-  const double t934 = t929 + t933;
-  const double t935 = k5*t759;
-  const double t936 = (t911 + t780*k32*t761) + (k104*t891 + (t890*k104 + t780*t935));
-  const double t937 = t936 + t779*k32 + t909 + t776*k78;
-  const double t938 = t937*s_HR_HAA;
-  const double t939 = t923 + t924 + t794*k26;
-  const double t940 = -t939*c_HR_HAA;
-  const double t941 = t938 + t940;
-  const double t942 = k28*(t609 + t612) - t849*c_HL_HFE;
-  const double t943 = s_HL_HFE*t860;
-  const double t944 = t864*c_HL_HFE;
-  const double t945 = t568*t565;
-  const double t946 = ((k9*(t943 - t944) + t605*k98) + (-s_HL_HFE*t852 + t945*k50)) + k105*t590;
-  const double t947 = -t180*t635 + t634*t165 + tau[12] - (t942 + t946);
-  const double t948 = t605*k28;
-  const double t949 = t944 + t948 - t943;
-  const double t950 = s_HL_HAA*t949;
-  const double t951 = k5*t579;
-  const double t952 = ((t830*k97 + (t569*t573*k11 + t848)) + t951*t573) + t831*k97;
-  const double t953 = t952 + t596*k78 + t594*k11 + t846;
-  const double t954 = c_HL_HAA*t953;
-  const double t955 = t939*s_HR_HAA;
-  const double t956 = t937*c_HR_HAA;
-  const double t957 = k28*t667;
-  const double t958 = -t714*s_FL_HFE;
-  const double t959 = (t957*t636 + qd[6]*t957) + t958;
-  const double t960 = c_FL_HFE*t710;
-  const double t961 = t568*t853 + (t589 + t945*k98);
-  const double t962 = t633 + t961;
-  const double t963 = -s_FR_HAA*t868;
-  const double t964 = c_FR_HAA*t872;
-  const double t965 = s_FR_HFE*t469;
-  const double t966 = c_FR_HFE*t474;
-  const double t967 = t443*k49 + k88*t452;
-  const double t968 = k59*t511 + t452*t967;
-  const double t969 = -k17*(t965 + t966) + t968 + c_FR_HFE*t521 + k73*t484 + (t543 + t544)*k104 - s_FR_HFE*t529;
-  const double t970 = -t722 + k20*t498;
-  const double t971 = k108*t636 + k72*t667;
-  const double t972 = -t971*t667 + k72*t691;
-  const double t973 = (t543 + t970)*k97 + c_FL_HFE*t742 - t702*s_FL_HFE + t972 + k73*qd[6]*t667 + (t958 + t960)*k23;
-  const double t974 = t639*t971;
-  const double t975 = t974 + (k73*t639*t636 + t749);
-  const double t976 = t748 + t975;
-  const double t977 = t441*t967;
-  const double t978 = ((t443*k73*t441 + t560) + (t464*t517 + (-t561 - t977))) + t453*k82*t456;
-  const double t979 = t442*k100 + t559*k7 - t553*k6 + k51*t486 - k84*t481 + k5*t562 + t488*k36 + t555*k83 + t978;
-  const double t980 = t597*k28;
-  const double t981 = -t865 + (-t861 + k28*t593);
-  const double t982 = t756*k26;
-  const double t983 = t883 + (t887 + t982*t773);
-  const double t984 = t774*k26;
-  const double t985 = t443 + qd[9];
-  const double t986 = k104*t985;
-  const double t987 = c_FL_HAA*t932;
-  const double t988 = t928*s_FL_HAA;
-  const double t989 = k73*t756;
-  const double t990 = t754*t989 - t754*t913;
-  const double t991 = t990 + t815 + t823;
-  const double t992 = (t950 + t954)*k65 + (t955 + t956)*k40 - (t959 + t960)*k19 - t962*s_HL_HAA + k107*qd[4]*qd[3]
-      + k16*(t963 + t964) - c_FR_HAA*t969 - t916*c_HR_HAA - t973*c_FL_HAA + t866*c_HL_HAA - t976*s_FL_HAA
-      - s_FR_HAA*t979 - k66*(t980 + t981) - k34*(t983 + t984) + (t965 + t452*t986 + t966)*k15 + k20*(t987 + t988)
-      + t991*s_HR_HAA;
-  const double t993 = -t30*t558 - t926*t112 + tau[5] - t229*t750 - t238*t751 - t737*t41 - t188*t635 - t947*t198
-      - t187*t634 - t156*t563 - t992 - t77*t808 - t564*t157 - t84*t824;
-  const double t994 = t953*s_HL_HAA;
-  const double t995 = c_HL_HAA*t949;
-  const double t996 = -t994 + t995;
-  const double t997 = -t808*t333 + tau[4] - t750*t349 - t322*t558 + t866*s_HL_HAA + k16*t874 - t352*t635 - t916*s_HR_HAA
-      + k106*t506 - t926*t336 - t328*t563 - t634*t324 + k20*t934 + k40*t941 - t356*t993 - t969*s_FR_HAA - k65*t996
-      - t973*s_FL_HAA - t991*c_HR_HAA - t326*t737 + c_FL_HAA*t976 - t334*t824 + c_FR_HAA*t979 - t564*t330 - t354*t947
-      + c_HL_HAA*t962 - t351*t751;
-  const double t998 = k99*qd[6];
-  const double t999 = k72*t636;
-  const double t1000 = t998 + k73*t667 + t999;
-  const double t1001 = qd[15]*k50;
-  const double t1002 = k105*t756;
-  const double t1003 = k98*t773 + t1001 + t1002;
-  const double t1004 = t639*t1000 + k34*t941 - k66*t996 + t1003*t754 + t507*k109 - t919 + t942 + t533 + t918*k26
-      - k23*t716 - t703 + t917 - k38*t925 + k28*t719 + k19*t934 - t743 + t946 + t535 + t874*k15;
-  const double t1005 = -t824*t283 - t371*t997 - t307*t751 + tau[3] - t309*t635 - t558*t273 - t314*t993 - t564*t311
-      + t305*t737 - t926*t310 + t808*t281 - t1004 + t634*t302 - t275*t563 - t947*t312 - t750*t306;
-  const double t1006 = k26*t985;
-  const double t1007 = -t391*t635 - t1005*t416 - t395*t563 + t401*t737 + t634*t390 - t926*t400 - t403*t751
-      - (-t995 + t938 + t940 + k77*t509 + t869 + t929 + t873 + t933 + t994) + t394*t558 - t392*t947 + tau[2] - t396*t564
-      - t408*t997 - t404*t993 - t399*t824 - t402*t750 + t398*t808;
-  const double t1008 = -t290*t750 - t289*t737 - t291*t751 - t279*t563 - t564*t294 - t947*t269 - t268*t635 - t369*t997
-      - (t955 + t950 + t987 + t956 + t963 + t494*k77 + t988 + t954 + t964) - t634*t267 - t292*t926 - t1005*t378
-      - t993*t296 - t286*t808 - t287*t824 + tau[1] - t278*t558 - t423*t1007;
-  const double t1009 = -t258*t564 - t635*t254 - t751*t262 - t257*t824 + t634*t253 - t1005*t431
-      - (-t965 + t980 + k110*t543 + t983 + t981 + t959 + t984 - t966 + t960 + t452*t1006) - t926*t260 + tau[0]
-      - t433*t1007 - t11*t563 - t1008*t436 + t255*t737 - t808*t256 - t750*t261 - t429*t997 - t947*t259 - t265*t993
-      + t9*t558;
-  const double t1010 = t438*t1009;
-  const double t1011 = t1008*t435 - t1010*t436;
-  const double t1012 = -t1011*t423 - t1010*t433 + t422*t1007;
-  const double t1013 = -t1011*t378 + t1005*t377 - t1010*t431 - t1012*t416;
-  const double t1014 = -t408*t1012 - t1010*t429 - t1011*t369 + t997*t368 - t371*t1013;
-  const double t1015 = -t1012*t404 - t356*t1014 + t252*t993 - t1011*t296 - t1010*t265 - t314*t1013;
-  const double t1016 = -t1012*t403 - t1010*t262 - t291*t1011 - t307*t1013 - t238*t1015 + t223*t751 - t351*t1014;
-  const double t1017 = -t349*t1014 - t402*t1012 + t216*t750 - t229*t1015 - t1010*t261 - t290*t1011 - t1016*t220
-      - t1013*t306;
-  const double t1018 = t1013*t305 - t41*t1015 + t401*t1012 + t212*t1016 - t1011*t289 - t326*t1014 + t255*t1010
-      + t737*k24 - t213*t1017;
-  const double t1019 = -t157*t1015 + t564*t147 - t396*t1012 - t1013*t311 - t1011*t294 - t1014*t330 - t258*t1010;
-  const double t1020 = -t1010*t11 + t10*t563 - t328*t1014 - t275*t1013 - t279*t1011 - t1012*t395 - t156*t1015
-      - t1019*t135;
-  const double t1021 = -t1019*t133 - t1011*t278 - t3*t1020 + t9*t1010 - t30*t1015 - t1013*t273 + t1012*t394 - t322*t1014
-      + t558*k4;
-  const double t1022 = t947*t197 - t392*t1012 - t354*t1014 - t1011*t269 - t1010*t259 - t1013*t312 - t198*t1015;
-  const double t1023 = -t391*t1012 - t352*t1014 - t188*t1015 + t179*t635 - t1013*t309 - t1010*t254 - t180*t1022
-      - t268*t1011;
-  const double t1024 = t634*k60 - t187*t1015 + t165*t1022 - t267*t1011 + t1010*t253 + t1012*t390 - t324*t1014
-      + t1013*t302 - t177*t1023;
-  const double t1025 = -t292*t1011 - t1010*t260 - t1013*t310 - t1015*t112 - t1012*t400 - t336*t1014 + t926*t111;
-  const double t1026 = -t1010*t257 - t1013*t283 - t399*t1012 - t1011*t287 - t84*t1015 - t334*t1014 - t1025*t100
-      + t83*t824;
-  const double t1027 = t1013*t281 - t1010*t256 - t1026*t81 + t1025*t89 - t77*t1015 + t398*t1012 - t286*t1011 + t808*k43
-      - t333*t1014;
-  const double t1028 = -0.5*q[3];
-  const double t1029 = q[4]*0.5;
-  const double t1030 = q[6]*0.5;
-  const double t1031 = t1030*q[6];
-  const double t1032 = q[5]*0.5;
-  const double t1033 = q[5]*t1032;
-  const double t1034 = t1028*q[3] - t1029*q[4] + t1031 + t1033;
-  const double t1035 = -k85*t1034;
-  const double t1036 = t1035*s_HR_HAA;
-  const double t1037 = t1030*q[3];
-  const double t1038 = 4.0*(t1032*q[4] + t1037);
-  const double t1039 = t1038*k86;
-  const double t1040 = c_HR_HAA*t1039;
-  const double t1041 = t1036 - t1040;
-  const double t1042 = -q[6]*t1032 + q[5]*t1030;
-  const double t1043 = -t1029*q[3] - t1028*q[4] + t1042;
-  const double t1044 = k85*t1043;
-  const double t1045 = c_HR_HFE*t1041 + t1044*s_HR_HFE;
-  const double t1046 = -c_HR_HFE*t1044 + t1041*s_HR_HFE;
-  const double t1047 = s_HR_KFE*t1045 + t1046*c_HR_KFE;
-  const double t1048 = k31*t1047;
-  const double t1049 = k32*t1045 + k5*t1046 + t1048;
-  const double t1050 = t81*t1048 - t1049;
-  const double t1051 = t1040 - t1036;
-  const double t1052 = s_HR_HAA*t1039;
-  const double t1053 = t1035*c_HR_HAA;
-  const double t1054 = k31*(-t1052 - t1053);
-  const double t1055 = t1052 + t1053;
-  const double t1056 = -s_HR_KFE*t1054 + t1055*k32;
-  const double t1057 = s_HR_HFE*t1056;
-  const double t1058 = k5*t1055 - t1054*c_HR_KFE;
-  const double t1059 = c_HR_HFE*t1058;
-  const double t1060 = -t100*t1050 + k104*t1051 - t1057 + t1059 - t89*t1048;
-  const double t1061 = t1034*k85;
-  const double t1062 = c_FL_HAA*t1061 - s_FL_HAA*t1039;
-  const double t1063 = t1062*k18;
-  const double t1064 = s_FL_KFE*t1063 + t1062*k27;
-  const double t1065 = -c_FL_KFE*t1063 + t1062*k78;
-  const double t1066 = c_FL_HFE*t1064 + t1043*k111 - t1065*s_FL_HFE;
-  const double t1067 = c_FR_HAA*t1039 - t1035*s_FR_HAA;
-  const double t1068 = c_FR_HFE*t1067;
-  const double t1069 = t1044*s_FR_HFE;
-  const double t1070 = t1044*c_FR_HFE;
-  const double t1071 = t1067*s_FR_HFE;
-  const double t1072 = (-t1068 + t1069)*s_FR_KFE + (-t1070 - t1071)*c_FR_KFE;
-  const double t1073 = t1072*k6;
-  const double t1074 = -t1035*s_HL_HAA + c_HL_HAA*t1039;
-  const double t1075 = -s_HL_HFE*t1044 + t1074*c_HL_HFE;
-  const double t1076 = s_HL_HFE*t1074;
-  const double t1077 = t1044*c_HL_HFE;
-  const double t1078 = t1075*s_HL_KFE - (-t1076 - t1077)*c_HL_KFE;
-  const double t1079 = t1078*k10;
-  const double t1080 = c_FL_HAA*t1039 + s_FL_HAA*t1061;
-  const double t1081 = t1080*s_FL_HFE;
-  const double t1082 = -k85*t1043;
-  const double t1083 = c_FL_HFE*t1082;
-  const double t1084 = s_FL_HFE*t1082 + c_FL_HFE*t1080;
-  const double t1085 = k5*(t1081 - t1083) + k27*t1084;
-  const double t1086 = -k24*t35;
-  const double t1087 = t1086 + 1.0;
-  const double t1088 = s_FL_KFE*t1084 - (t1083 - t1081)*c_FL_KFE;
-  const double t1089 = t1088*k18;
-  const double t1090 = t1085 + t1087*t1089;
-  const double t1091 = t1067*k26;
-  const double t1092 = -t1035*c_FR_HAA - s_FR_HAA*t1039;
-  const double t1093 = k6*t1092;
-  const double t1094 = k78*t1092 - c_FR_KFE*t1093;
-  const double t1095 = k7*t1092 + t1093*s_FR_KFE;
-  const double t1096 = -t1094*c_FR_HFE - s_FR_HFE*t1095;
-  const double t1097 = t1068 - t1069;
-  const double t1098 = t1071 + t1070;
-  const double t1099 = t3*t1073 - (t1073 - k7*t1097 + t1098*k78);
-  const double t1100 = -(t1091 + t1096) + t1073*t133 - t1099*t135;
-  const double t1101 = t1035*c_HL_HAA;
-  const double t1102 = s_HL_HAA*t1039;
-  const double t1103 = (-t1101 - t1102)*k10;
-  const double t1104 = t1102 + t1101;
-  const double t1105 = s_HL_KFE*t1103 - k11*t1104;
-  const double t1106 = -t1105*s_HL_HFE;
-  const double t1107 = k5*t1104 - t1103*c_HL_KFE;
-  const double t1108 = -t1107*c_HL_HFE + k28*t1074;
-  const double t1109 = -k60*t176;
-  const double t1110 = t1109 + 1.0;
-  const double t1111 = t1075*k11 + (t1077 + t1076)*k5;
-  const double t1112 = t1079*t1110 + t1111;
-  const double t1113 = -(t1106 + t1108) - t1112*t180 + t1079*t165;
-  const double t1114 = -k111*t1043 + s_HL_HFE*t1107 - t1105*c_HL_HFE;
-  const double t1115 = t1079 + t1111;
-  const double t1116 = t1085 + t1089;
-  const double t1117 = k112*t1043;
-  const double t1118 = -c_HR_HFE*t1056 - s_HR_HFE*t1058 + t1117;
-  const double t1119 = -t1094*s_FR_HFE + c_FR_HFE*t1095 + t1117;
-  const double t1120 = k7*t1097 - t1072*k6 + k5*t1098;
-  const double t1121 = t1065*c_FL_HFE;
-  const double t1122 = t1064*s_FL_HFE;
-  const double t1123 = t1080*k97 + t212*t1089 + t1121 - t1090*t220 + t1122;
-  const double t1124 = -t187*t1079 - t229*t1090 - t1100*t157 - t41*t1089 + t77*t1048 - t1060*t112 - t1113*t198
-      - t1112*t188 - t84*t1050 - (c_HL_HAA*t1114 - t1115*s_HL_HAA - t1116*s_FL_HAA - c_HR_HAA*t1118 - t1119*c_FR_HAA
-                                  - s_FR_HAA*t1120 + t1049*s_HR_HAA - c_FL_HAA*t1066) - t1123*t238 - t1099*t156
-      + t1073*t30;
-  const double t1125 = -s_FL_HAA*t1066 + t1073*t322 - t1124*t356 + c_FR_HAA*t1120 - t1060*t336 - t1118*s_HR_HAA
-      + c_FL_HAA*t1116 - t334*t1050 + t333*t1048 - t1119*s_FR_HAA - t1090*t349 - t1123*t351 + c_HL_HAA*t1115
-      - t354*t1113 - t1099*t328 - t1079*t324 + t1114*s_HL_HAA - c_HR_HAA*t1049 - t1100*t330 - t326*t1089 - t1112*t352;
-  const double t1126 = -t1090*t306 - t1112*t309 + t1079*t302 + t305*t1089 - t1050*t283 - t1123*t307 - t314*t1124
-      + t1073*t273 - (t1091 + t1096 + k26*t1051 + t1057 + t1106 + t1108 - t1059 - t1122 - t1121 + k28*t1080)
-      - t1099*t275 - t1100*t311 - t371*t1125 - t1048*t281 - t1060*t310 - t1113*t312;
-  const double t1127 = -t1060*t400 - t402*t1090 - t399*t1050 - t398*t1048 - t392*t1113 + t401*t1089 - t1123*t403
-      - t1112*t391 + t390*t1079 + t1038*k113 - t1126*t416 - t404*t1124 - t408*t1125 - t1099*t395 - t1073*t394
-      - t396*t1100;
-  const double t1128 = -t292*t1060 - t1123*t291 + t1034*k115 - t1124*t296 - t1100*t294 - t1113*t269 + t286*t1048
-      - t1099*t279 - t290*t1090 - t369*t1125 - t1079*t267 - t287*t1050 + t1073*t278 - t1126*t378 - t1127*t423
-      - t289*t1089 - t1112*t268;
-  const double t1129 = t256*t1048 - t1060*t260 - t429*t1125 + t1079*t253 - t1113*t259 - t1127*t433 + t255*t1089
-      + k114*t1043 - t1112*t254 - t1126*t431 - t1090*t261 - t1123*t262 - t1099*t11 - t1124*t265 - t258*t1100
-      - t257*t1050 - t1128*t436 - t9*t1073;
-  const double t1130 = t438*t1129;
-  const double t1131 = q[3]*0.5;
-  const double t1132 = -0.5*q[4];
-  const double t1133 = -t1033 - t1031 + t1131*q[3] - t1132*q[4];
-  const double t1134 = t1133*k85;
-  const double t1135 = t1134*s_FR_HFE;
-  const double t1136 = t1042 + t1131*q[4] + t1132*q[3];
-  const double t1137 = -k85*t1136;
-  const double t1138 = -t1032*q[3]*4.0 + 4.0*t1030*q[4];
-  const double t1139 = t1138*k86;
-  const double t1140 = -s_FR_HAA*t1137 + c_FR_HAA*t1139;
-  const double t1141 = c_FR_HFE*t1140;
-  const double t1142 = s_FR_HFE*t1140;
-  const double t1143 = t1134*c_FR_HFE;
-  const double t1144 = s_FR_KFE*(t1135 - t1141) + (-t1142 - t1143)*c_FR_KFE;
-  const double t1145 = t1144*k6;
-  const double t1146 = t1143 + t1142;
-  const double t1147 = t1141 - t1135;
-  const double t1148 = -(k78*t1146 + t1145 - t1147*k7) + t3*t1145;
-  const double t1149 = -c_FR_HAA*t1137 - s_FR_HAA*t1139;
-  const double t1150 = t1149*k6;
-  const double t1151 = -t1150*c_FR_KFE + t1149*k78;
-  const double t1152 = -c_FR_HFE*t1151 + k26*t1140;
-  const double t1153 = t1149*k7 + t1150*s_FR_KFE;
-  const double t1154 = -s_FR_HFE*t1153;
-  const double t1155 = t1145*t133 - t135*t1148 - (t1152 + t1154);
-  const double t1156 = -k85*t1133;
-  const double t1157 = t1136*k85;
-  const double t1158 = t1157*s_FL_HAA + c_FL_HAA*t1139;
-  const double t1159 = s_FL_HFE*t1156 + c_FL_HFE*t1158;
-  const double t1160 = c_FL_HFE*t1156;
-  const double t1161 = s_FL_HFE*t1158;
-  const double t1162 = t1159*k27 + (-t1160 + t1161)*k5;
-  const double t1163 = t1159*s_FL_KFE - (-t1161 + t1160)*c_FL_KFE;
-  const double t1164 = k18*t1163;
-  const double t1165 = t1162 + t1087*t1164;
-  const double t1166 = -s_FL_HAA*t1139 + c_FL_HAA*t1157;
+  const double t380 = t377*t379;
+  const double t381 = t369*t367;
+  const double t382 = t279*t4;
+  const double t383 = t70*s_HR_HAA;
+  const double t384 = t268*t178;
+  const double t385 = t146*t294;
+  const double t386 = t162*s_HL_HAA;
+  const double t387 = t291*t222;
+  const double t388 = t292*t102;
+  const double t389 = t287*t82;
+  const double t390 = c_HL_HAA*t162;
+  const double t391 = c_HL_HAA*t266;
+  const double t392 = t179*(t391*t176 - t308);
+  const double t393 = (t59 - t164*t391 - t392*t181)*t197;
+  const double t394 = t393*t182;
+  const double t395 = t271*k4;
+  const double t396 = (t395*t2 - t274)*t10;
+  const double t397 = t147*(t395*t132 + t44 - t136*t396);
+  const double t398 = t397*t146;
+  const double t399 = t285*c_HR_HAA;
+  const double t400 = (t399*t71 - t282)*t83;
+  const double t401 = (t56 - t399*t88 - t101*t400)*t111;
+  const double t402 = c_FL_HAA*k24*t34;
+  const double t403 = t216*(t402*t35 - t125*c_FL_HAA);
+  const double t404 = t223*(t50 - t211*t402 - t403*t221);
+  const double t405 = t391*t186 + t395*t29 + (t402*t40 + t399*t76) - t400*t85 - t403*t244 - (t245*t396 + t392*t250)
+      - t393*t199 - t404*t239 - (t113*t401 + t397*t158);
+  const double t406 = t252*t405;
+  const double t407 = t406*t251;
+  const double t408 = c_FL_HAA*t34;
+  const double t409 = t391*t323 - t293 + t402*t325 + (t395*t321 + t399*t332) - t392*t362 - t365*t400
+      - (t364*t396 + t403*t360) - t393*t363 - t361*t401 - (t397*t359 + t404*t358) - t406*t357;
+  const double t410 = t368*t409;
+  const double t411 = t410*t367;
+  const double t412 = t404*t222;
+  const double t413 = t70*c_HR_HAA;
+  const double t414 = t4*t396;
+  const double t415 = t392*t178;
+  const double t416 = t400*t82;
+  const double t417 = t272*t395 - t402*t304 + (t263 - (t301*t391 + t399*t280)) - t400*t284 - t276*t396
+      - (t403*t316 + t374*t392) - t393*t375 - t318*t404 - (t401*t319 + t397*t320) - t406*t315 - t410*t373;
+  const double t418 = t417*t378;
+  const double t419 = t377*t418;
+  const double t420 = t401*t102;
+  const double t421 = t403*t215;
+  const double t422 = t267*t390 + t408*t289 + (t286*t413 + t278*t271) - t414*t279 - t290*t421 - (t268*t415 + t416*t287)
+      - t394*t269 - t292*t420 - (t398*t294 + t412*t291) - t407*t296 - t369*t411 - t419*t379;
+  const double t423 = k77 - t402*t408 - t391*t390 - (t395*t271 + t399*t413) - t403*t421 - t392*t415
+      - (t414*t396 + t400*t416) - t393*t394 - t397*t398 - (t412*t404 + t401*t420) - t406*t407 - t410*t411 - t419*t418;
+  const double t424 = 1.0/t423;
+  const double t425 = t422*t424;
+  const double t426 = t423*t425;
+  const double t427 = t251*t296;
+  const double t428 = t290*t215;
+  const double t429 = k77 - t383*t286 - t288*t289 - (t277*t278 + t267*t386) - t279*t382 - t290*t428
+      - (t268*t384 + t287*t389) - t270*t269 - t292*t388 - (t385*t294 + t387*t291) - t427*t296 - t369*t381 - t379*t380
+      - t425*t426;
+  const double t430 = t317 + t255*t325 + t9*t321 + (t253*t323 - t256*t332) - t364*t11 - t365*t257
+      - (t261*t360 + t362*t254) - t363*t259 - t358*t262 - (t258*t359 + t361*t260) - t265*t357;
+  const double t431 = t430*t368;
+  const double t432 = t9*t272 - t301*t253 + (t280*t256 - t255*t304) - t374*t254 - (t257*t284 + t316*t261) - t276*t11
+      - t375*t259 - t318*t262 - (t258*t320 + t260*t319) - t265*t315 - t431*t373;
+  const double t433 = t432*t378;
+  const double t434 = t413*t256 - t255*t408 - (t390*t253 + t9*t271) - t421*t261 - t257*t416 - (t414*t11 + t415*t254)
+      - t394*t259 - t412*t262 - (t420*t260 + t258*t398) - t265*t407 - t431*t411 - t419*t433;
+  const double t435 = t434*t424;
+  const double t436 = t9*t277 + t386*t253 + (t255*t288 - t383*t256) - t428*t261 - t11*t382 - (t384*t254 + t257*t389)
+      - t270*t259 - t258*t385 - (t388*t260 + t387*t262) - t427*t265 - t431*t381 - t433*t380 - t435*t426;
+  const double t437 = 1.0/t429;
+  const double t438 = t436*t437;
+  const double t439 = k77 - t9*t8 - t183*t253 - (t255*t32 + t74*t256) - t4*t11*t11 - t215*t261*t261
+      - (t178*t254*t254 + t257*t82*t257) - t182*t259*t259 - t222*t262*t262 - (t258*t146*t258 + t102*t260*t260)
+      - t251*t265*t265 - t431*t367*t431 - t377*t433*t433 - t423*t435*t435 - t429*t438*t438;
+  const double t440 = 1.0/t439;
+  const double t441 = qd[5]*c_FR_HAA;
+  const double t442 = qd[4]*s_FR_HAA;
+  const double t443 = t441 - t442;
+  const double t444 = qd[9]*t443;
+  const double t445 = qd[9] + qd[3];
+  const double t446 = c_FR_HFE*t445 - s_FR_HFE*t443;
+  const double t447 = c_FR_HFE*t443;
+  const double t448 = t445*s_FR_HFE;
+  const double t449 = t447 + t448;
+  const double t450 = k78*t446 + t449*k7;
+  const double t451 = t450*t446;
+  const double t452 = qd[5]*s_FR_HAA;
+  const double t453 = c_FR_HAA*qd[4];
+  const double t454 = t452 + t453;
+  const double t455 = t454 + (qd[10] + qd[11]);
+  const double t456 = t455*t455;
+  const double t457 = c_FR_KFE*t446;
+  const double t458 = t457 - t449*s_FR_KFE;
+  const double t459 = (t456 + t458*t458)*k6;
+  const double t460 = t459*c_FR_KFE;
+  const double t461 = t454 + qd[10];
+  const double t462 = t461*t461;
+  const double t463 = (-t451 + t460) + k5*t462;
+  const double t464 = t446*s_FR_KFE;
+  const double t465 = t449*c_FR_KFE;
+  const double t466 = t464 + t465;
+  const double t467 = t466*t458;
+  const double t468 = t467*k6;
+  const double t469 = t444*k6 + t468;
+  const double t470 = t469*s_FR_KFE;
+  const double t471 = t444*k7 + t470 + t463;
+  const double t472 = -c_FR_HFE*t471;
+  const double t473 = t469*c_FR_KFE;
+  const double t474 = t459*s_FR_KFE;
+  const double t475 = (t474 + k7*t462) + t449*t450;
+  const double t476 = t444*k78 - t473 + t475;
+  const double t477 = t476*s_FR_HFE;
+  const double t478 = t449*k36 + t461*k79 + k51*t446;
+  const double t479 = t478*t446;
+  const double t480 = k56*t449 + t461*k51 + t446*k80;
+  const double t481 = t479 - t461*t480;
+  const double t482 = -t474;
+  const double t483 = t473 + t482;
+  const double t484 = t466*k82 + t455*k3;
+  const double t485 = t466*t484 + t456*k83;
+  const double t486 = t454*qd[9];
+  const double t487 = -t449*qd[10];
+  const double t488 = s_FR_HFE*t486 + t487;
+  const double t489 = t446*qd[10];
+  const double t490 = t489 - c_FR_HFE*t486;
+  const double t491 = t466*qd[11];
+  const double t492 = t490*s_FR_KFE - c_FR_KFE*t488 + t491;
+  const double t493 = q[6]*q[3] + q[5]*q[4];
+  const double t494 = qd[5]*qd[0];
+  const double t495 = qd[2]*qd[3];
+  const double t496 = (-k85*t493 + t494) - t495;
+  const double t497 = k16*qd[4];
+  const double t498 = -qd[3]*k15;
+  const double t499 = t497 + t498;
+  const double t500 = qd[5]*qd[5];
+  const double t501 = qd[3]*t499 - k15*t500;
+  const double t502 = t496 + t501;
+  const double t503 = -c_FR_HAA*t502;
+  const double t504 = t461*k84;
+  const double t505 = -t449*k81 + t504;
+  const double t506 = t446*t446;
+  const double t507 = -t449*t505 + k81*t506;
+  const double t508 = qd[5]*qd[3];
+  const double t509 = qd[5]*qd[4];
+  const double t510 = k16*t508 + t509*k15;
+  const double t511 = (k86*(-1.0 + (q[4]*q[4] + q[3]*q[3])*2.0) - qd[4]*qd[0]) + qd[1]*qd[3];
+  const double t512 = t510 + t511;
+  const double t513 = t445*t445;
+  const double t514 = t443*t443;
+  const double t515 = k17*t513 + k17*t514;
+  const double t516 = -s_FR_HAA*t512 + t515;
+  const double t517 = t485 + t492*k57 - (k84*t488 + (t503 + t516) + t507)*k6;
+  const double t518 = t503 + t516;
+  const double t519 = t458*k87;
+  const double t520 = t484*t458;
+  const double t521 = t455*t519 + t520;
+  const double t522 = t521 + t444*k82;
+  const double t523 = t481 + (k7*t518 + (t444*k36 + k56*t488)) + k81*t483 - t522*c_FR_KFE - t517*s_FR_KFE;
+  const double t524 = t461*k36;
+  const double t525 = k56*t446;
+  const double t526 = t524 + t525;
+  const double t527 = -t449*t478 + t461*t526;
+  const double t528 = t492*k6;
+  const double t529 = t455*k6;
+  const double t530 = t466*t529;
+  const double t531 = k78*t518 + k56*t490 + (t444*k51 + k80*t488) + t527 + k81*(t470 + t460) + c_FR_KFE*t517
+      + (k84*(t528 + t530) - t522*s_FR_KFE);
+  const double t532 = t454*t443;
+  const double t533 = c_FR_HAA*t512;
+  const double t534 = -t502*s_FR_HAA;
+  const double t535 = ((k17*(t472 + t477) - s_FR_HFE*t523) + (-c_FR_HFE*t531 + k73*t532))
+      + (t444*k88 + (t533 + t534)*k26);
+  const double t536 = k59*t445;
+  const double t537 = t443*t536;
+  const double t538 = k84*t449;
+  const double t539 = t461*k81;
+  const double t540 = t538*t446 + t539*t446;
+  const double t541 = -k17*t445*t454;
+  const double t542 = qd[2]*qd[4];
+  const double t543 = qd[5]*qd[1];
+  const double t544 = q[5]*q[3] - q[6]*q[4];
+  const double t545 = -t542 + (t543 + t544*k85);
+  const double t546 = qd[4]*t499 + k16*t500;
+  const double t547 = t541 + (t545 + t546) - k17*t486;
+  const double t548 = c_FR_HFE*t547;
+  const double t549 = k17*t532;
+  const double t550 = t533 + t534 + t549;
+  const double t551 = s_FR_HFE*t550;
+  const double t552 = c_FR_HFE*t550;
+  const double t553 = t461*t505 + k84*t506;
+  const double t554 = s_FR_HFE*t547;
+  const double t555 = (t540 - t551 + (k84*t444 - t548 - t490*k81))*c_FR_KFE + (t554 - t552 - k81*t488 + t553)*s_FR_KFE;
+  const double t556 = t458*qd[11];
+  const double t557 = t490*c_FR_KFE + t556 + s_FR_KFE*t488;
+  const double t558 = t455*k83;
+  const double t559 = t467*k57 + (t555*k6 + (k82*t557 + t558*t458));
+  const double t560 = tau[11] - (t444*k3 + t559);
+  const double t561 = -t554 + t552;
+  const double t562 = t449*t480;
+  const double t563 = t526*t446;
+  const double t564 = t551 + t548;
+  const double t565 = tau[10] - (k89*t490 + t444*k90 - t561*k7 + k78*t564 + (t563 - k51*t488 - t562) + k84*t483 + t559)
+      - t3*t560;
+  const double t566 = tau[9] - t560*t133 - t135*t565 - (t535 + t537);
+  const double t567 = qd[3] + qd[12];
+  const double t568 = qd[5]*c_HL_HAA;
+  const double t569 = qd[4]*s_HL_HAA;
+  const double t570 = -t568 + t569;
+  const double t571 = t567*c_HL_HFE + s_HL_HFE*t570;
+  const double t572 = c_HL_HAA*qd[4];
+  const double t573 = qd[5]*s_HL_HAA;
+  const double t574 = qd[13] + t573;
+  const double t575 = t572 + t574;
+  const double t576 = t575*k13;
+  const double t577 = t571*k62;
+  const double t578 = t576 + t577;
+  const double t579 = t570*c_HL_HFE;
+  const double t580 = s_HL_HFE*t567;
+  const double t581 = -t579 + t580;
+  const double t582 = k14*t575 + t571*k48 + k62*t581;
+  const double t583 = t571*c_HL_KFE;
+  const double t584 = s_HL_KFE*t581;
+  const double t585 = -t583 + t584;
+  const double t586 = t585*k45;
+  const double t587 = s_HL_KFE*t571;
+  const double t588 = t587 + c_HL_KFE*t581;
+  const double t589 = t572 + qd[14] + t574;
+  const double t590 = t589*k91;
+  const double t591 = (-t571*t578 + t582*t581) + (t586*t588 + t585*t590);
+  const double t592 = t570*qd[12];
+  const double t593 = t571*qd[13];
+  const double t594 = t572 + t573;
+  const double t595 = t594*qd[12];
+  const double t596 = t593 - t595*c_HL_HFE;
+  const double t597 = -qd[13]*t581;
+  const double t598 = s_HL_HFE*t595 + t597;
+  const double t599 = t594*t567;
+  const double t600 = -k66*qd[3];
+  const double t601 = qd[4]*k65;
+  const double t602 = t600 + t601;
+  const double t603 = k65*t500 + qd[4]*t602;
+  const double t604 = -t599*k9 + t603;
+  const double t605 = t604 + (t545 - t595*k9);
+  const double t606 = t605*c_HL_HFE;
+  const double t607 = t570*t594;
+  const double t608 = -t607*k9;
+  const double t609 = t509*k66 + t508*k65;
+  const double t610 = t609 + t511;
+  const double t611 = c_HL_HAA*t610;
+  const double t612 = t602*qd[3] - k66*t500;
+  const double t613 = t496 + t612;
+  const double t614 = -s_HL_HAA*t613;
+  const double t615 = t608 + (t611 + t614);
+  const double t616 = s_HL_HFE*t615;
+  const double t617 = t575*k92;
+  const double t618 = k93*t571*t581 + t571*t617;
+  const double t619 = t615*c_HL_HFE;
+  const double t620 = -t605*s_HL_HFE;
+  const double t621 = t571*t571;
+  const double t622 = -k93*t575;
+  const double t623 = k92*t581 + t622;
+  const double t624 = -k93*t621 + t575*t623;
+  const double t625 = -(t618 - t606 - (k92*t596 + (k93*t592 + t616)))*c_HL_KFE
+      + s_HL_KFE*(t619 + t620 + t598*k92 + t624);
+  const double t626 = -t585*qd[14];
+  const double t627 = t626 + t598*s_HL_KFE + t596*c_HL_KFE;
+  const double t628 = t589*t589;
+  const double t629 = k10*(t628 + t585*t585);
+  const double t630 = s_HL_KFE*t629;
+  const double t631 = t585*k10*t588;
+  const double t632 = t631 + k10*t592;
+  const double t633 = t632*c_HL_KFE;
+  const double t634 = t630 + t633;
+  const double t635 = (k0*t592 + ((k13*t596 + t598*k14) + t625*k10))
+      + (k91*t627 + (k5*(t606 + t616) + ((t619 + t620)*k11 + t634*k93)));
+  const double t636 = tau[14] - (t585*(t589*k94 + k46*t588) - k64*t592 + k94*t627 - t625*k10);
+  const double t637 = t591 + tau[13] + t635 - t636*t177;
+  const double t638 = qd[3] + qd[6];
+  const double t639 = qd[5]*c_FL_HAA;
+  const double t640 = qd[4]*s_FL_HAA;
+  const double t641 = t639 - t640;
+  const double t642 = c_FL_HFE*t638 - s_FL_HFE*t641;
+  const double t643 = t642*c_FL_KFE;
+  const double t644 = s_FL_HFE*t638;
+  const double t645 = c_FL_HFE*t641;
+  const double t646 = t644 + t645;
+  const double t647 = s_FL_KFE*t646;
+  const double t648 = -t643 + t647;
+  const double t649 = t642*s_FL_KFE;
+  const double t650 = t649 + c_FL_KFE*t646;
+  const double t651 = t648*t650;
+  const double t652 = -k18*t651;
+  const double t653 = t641*qd[6];
+  const double t654 = t652 + t653*k18;
+  const double t655 = t654*s_FL_KFE;
+  const double t656 = qd[5]*s_FL_HAA;
+  const double t657 = qd[7] + t656;
+  const double t658 = qd[4]*c_FL_HAA;
+  const double t659 = t657 + (t658 + qd[8]);
+  const double t660 = t659*t659;
+  const double t661 = k18*(t648*t648 + t660);
+  const double t662 = c_FL_KFE*t661;
+  const double t663 = t657 + t658;
+  const double t664 = k13*t646 + k79*t663 + t642*k71;
+  const double t665 = k13*t663;
+  const double t666 = k68*t642;
+  const double t667 = t665 + t666;
+  const double t668 = -t664*t646 + t667*t663;
+  const double t669 = t656 + t658;
+  const double t670 = qd[6]*t669;
+  const double t671 = -qd[7]*t646;
+  const double t672 = s_FL_HFE*t670 + t671;
+  const double t673 = t642*qd[7];
+  const double t674 = t673 - c_FL_HFE*t670;
+  const double t675 = -t659*k22 + t650*k82;
+  const double t676 = t659*k46;
+  const double t677 = -t648*t675 + t648*t676;
+  const double t678 = k82*t653 + t677;
+  const double t679 = t650*qd[8];
+  const double t680 = t679 - c_FL_KFE*t672 + t674*s_FL_KFE;
+  const double t681 = t650*t675;
+  const double t682 = t681 + t660*k83;
+  const double t683 = k20*t508 + t509*k19;
+  const double t684 = t683 + t511;
+  const double t685 = qd[3]*k19;
+  const double t686 = -qd[4]*k20;
+  const double t687 = t685 + t686;
+  const double t688 = (t495 + qd[3]*t687) - t494;
+  const double t689 = k19*t500 + k85*t493;
+  const double t690 = t688 + t689;
+  const double t691 = -t684*s_FL_HAA + t690*c_FL_HAA;
+  const double t692 = t641*t641;
+  const double t693 = t638*t638;
+  const double t694 = t692*k23 + k23*t693;
+  const double t695 = t642*t642;
+  const double t696 = -k95*t646;
+  const double t697 = t696 + k96*t663;
+  const double t698 = t694 + (t695*k95 - t646*t697);
+  const double t699 = k46*t680 + t682 + (t691 + k96*t672 + t698)*k18;
+  const double t700 = k18*t680;
+  const double t701 = t659*k18;
+  const double t702 = t650*t701;
+  const double t703 = t691 + t694;
+  const double t704 = k95*(t655 + t662) + (t668 + (t653*k71 + k48*t672 + (t674*k68 + t703*k78)))
+      + (t678*s_FL_KFE + k96*(t700 + t702)) - c_FL_KFE*t699;
+  const double t705 = t704*c_FL_HFE;
+  const double t706 = t663*t663;
+  const double t707 = k5*t642;
+  const double t708 = t707 - k27*t646;
+  const double t709 = -s_FL_KFE*t661;
+  const double t710 = (-k27*t706 + t708*t646) + t709;
+  const double t711 = t654*c_FL_KFE;
+  const double t712 = t710 + (k5*t653 + t711);
+  const double t713 = s_FL_HFE*t712;
+  const double t714 = t642*t708;
+  const double t715 = (t662 + t714) + k5*t706;
+  const double t716 = t715 + (t655 + t653*k27);
+  const double t717 = t716*c_FL_HFE;
+  const double t718 = t713 + t717;
+  const double t719 = t690*s_FL_HAA;
+  const double t720 = c_FL_HAA*t684;
+  const double t721 = t719 + t720;
+  const double t722 = -t648*qd[8];
+  const double t723 = k23*t669;
+  const double t724 = qd[4]*t687;
+  const double t725 = (-t500*k20 + ((t723*t638 + t542) + (-t543 + t724))) - k85*t544;
+  const double t726 = t725 + t723*qd[6];
+  const double t727 = t726*s_FL_HFE;
+  const double t728 = t641*t723;
+  const double t729 = t719 + t720 + t728;
+  const double t730 = c_FL_HFE*t729;
+  const double t731 = -t663*t697 - t695*k96;
+  const double t732 = c_FL_HFE*t726;
+  const double t733 = s_FL_HFE*t729;
+  const double t734 = k95*t663;
+  const double t735 = t642*t734 + t642*k96*t646;
+  const double t736 = t659*k82;
+  const double t737 = k45*t651 + t648*t736;
+  const double t738 = k82*(t674*c_FL_KFE + t722 + s_FL_KFE*t672)
+      + ((s_FL_KFE*(t727 + (k95*t672 + t730 + t731)) - (t732 + (k96*t653 - t733 - t674*k95 + t735))*c_FL_KFE)*k18
+         + t737);
+  const double t739 = tau[8] - k22*t653 + t738;
+  const double t740 = t642*t664;
+  const double t741 = k68*t646 + t663*k71 + t642*k48;
+  const double t742 = t740 - t741*t663;
+  const double t743 = t711 + t709;
+  const double t744 = t678*c_FL_KFE + (k68*t672 + t653*k13 + t703*k27 + t742) + k95*t743 + s_FL_KFE*t699;
+  const double t745 = t744*s_FL_HFE;
+  const double t746 = k72*qd[6];
+  const double t747 = k98*t669;
+  const double t748 = k99*t638;
+  const double t749 = t746 + t748 + t747;
+  const double t750 = (t674*k13 + (k5*(-t732 + t733) + (t727 + t730)*k27))
+      + ((t738 + k100*t653) + (-k96*t743 + t672*k71));
+  const double t751 = t741*t646 - t667*t642;
+  const double t752 = t750 + (t751 + tau[7] - t213*t739);
+  const double t753 = t705 + (t721*k97 + tau[6] + t641*t749) + (t718*k23 + t745) + t212*t739 - t752*t220;
+  const double t754 = qd[4]*s_HR_HAA;
+  const double t755 = qd[5]*c_HR_HAA;
+  const double t756 = t754 - t755;
+  const double t757 = t756*qd[15];
+  const double t758 = qd[3] + qd[15];
+  const double t759 = s_HR_HFE*t758;
+  const double t760 = c_HR_HFE*t756;
+  const double t761 = t759 - t760;
+  const double t762 = t761*c_HR_KFE;
+  const double t763 = s_HR_HFE*t756 + c_HR_HFE*t758;
+  const double t764 = s_HR_KFE*t763;
+  const double t765 = t762 + t764;
+  const double t766 = t763*c_HR_KFE;
+  const double t767 = t766 - s_HR_KFE*t761;
+  const double t768 = t765*t767;
+  const double t769 = qd[4]*c_HR_HAA;
+  const double t770 = t769 + qd[16];
+  const double t771 = qd[5]*s_HR_HAA;
+  const double t772 = qd[17] + t771 + t770;
+  const double t773 = t772*k83;
+  const double t774 = t768*k45 + t773*t767;
+  const double t775 = t769 + t771;
+  const double t776 = t775*qd[15];
+  const double t777 = -t761*qd[16];
+  const double t778 = t776*s_HR_HFE + t777;
+  const double t779 = qd[17]*t767;
+  const double t780 = t763*qd[16];
+  const double t781 = -c_HR_HFE*t776 + t780;
+  const double t782 = t770 + t771;
+  const double t783 = t782*k102;
+  const double t784 = t761*k101*t763 + t763*t783;
+  const double t785 = -k38*t775;
+  const double t786 = -k34*qd[3];
+  const double t787 = qd[4]*k40;
+  const double t788 = t786 + t787;
+  const double t789 = k40*t500 + qd[4]*t788;
+  const double t790 = t785*t758 + t789;
+  const double t791 = t785*qd[15] + t545 + t790;
+  const double t792 = -c_HR_HFE*t791;
+  const double t793 = t509*k34 + t508*k40;
+  const double t794 = t793 + t511;
+  const double t795 = t794*c_HR_HAA;
+  const double t796 = t756*t775;
+  const double t797 = t796*k38;
+  const double t798 = qd[3]*t788 - k34*t500;
+  const double t799 = t496 + t798;
+  const double t800 = t799*s_HR_HAA;
+  const double t801 = t800 - t795 + t797;
+  const double t802 = s_HR_HFE*t801;
+  const double t803 = s_HR_HFE*t791;
+  const double t804 = c_HR_HFE*t801;
+  const double t805 = t763*t763;
+  const double t806 = t761*k102;
+  const double t807 = -t782*k101 + t806;
+  const double t808 = k101*t805 - t782*t807;
+  const double t809 = (s_HR_KFE*t778 + t779 + t781*c_HR_KFE)*k82
+      + k31*(c_HR_KFE*(t784 - t781*k102 + (t802 - k101*t757 + t792)) + s_HR_KFE*(t803 + t804 - t778*k102 + t808));
+  const double t810 = -(t774 - k42*t757 + t809) + tau[17];
+  const double t811 = t761*k44 + t782*k37;
+  const double t812 = t811 + k48*t763;
+  const double t813 = k44*t763;
+  const double t814 = t782*k36;
+  const double t815 = t813 + t814;
+  const double t816 = (-t761*t812 + t815*t763) + t774;
+  const double t817 = (t816 + k100*t757) + t781*k89;
+  const double t818 = k31*t768;
+  const double t819 = -k31*t757 + t818;
+  const double t820 = t819*c_HR_KFE;
+  const double t821 = t772*t772;
+  const double t822 = k31*(t821 + t767*t767);
+  const double t823 = s_HR_KFE*t822;
+  const double t824 = -t820 + t823;
+  const double t825 = ((t809 + (-k101*t824 - k37*t778)) + k32*(t803 + t804)) + k5*(t792 + t802);
+  const double t826 = tau[16] - t810*t81 - (t817 + t825);
+  const double t827 = t589*k46;
+  const double t828 = t589*k64 + k94*t588;
+  const double t829 = t827*t585 + t828*t585;
+  const double t830 = k94*t592 + t829;
+  const double t831 = c_HL_HAA*t613;
+  const double t832 = t570*t570;
+  const double t833 = t567*t567;
+  const double t834 = -t832*k9 - t833*k9;
+  const double t835 = t610*s_HL_HAA;
+  const double t836 = t831 + t835 + t834;
+  const double t837 = t632*s_HL_KFE;
+  const double t838 = t629*c_HL_KFE;
+  const double t839 = -t838;
+  const double t840 = t828*t588;
+  const double t841 = -t840 + t628*k94;
+  const double t842 = qd[14]*t588;
+  const double t843 = s_HL_KFE*t596 + t842 - t598*c_HL_KFE;
+  const double t844 = k9*t832 + ((t581*t623 + k9*t833) + k92*t621);
+  const double t845 = t841 + t843*k46 + (t598*k93 - (t835 + t831) + t844)*k10;
+  const double t846 = k13*t581 + k79*t575 + k14*t571;
+  const double t847 = -t581*t846 + t575*t578;
+  const double t848 = t843*k10;
+  const double t849 = t589*k10;
+  const double t850 = t849*t588;
+  const double t851 = t830*s_HL_KFE + (k62*t596 - k14*t592 + (t598*k48 + k5*t836) + t847)
+      + (k93*(t848 + t850) - (t837 + t839)*k92) - t845*c_HL_KFE;
+  const double t852 = t571*t846;
+  const double t853 = t852 - t582*t575;
+  const double t854 = s_HL_KFE*t845 + (t598*k62 + k103*t592 - k11*t836 + t853 - t634*k92 + t830*c_HL_KFE);
+  const double t855 = k49*t567 + t594*k50;
+  const double t856 = t594*t855;
+  const double t857 = -t856 + t833*k50;
+  const double t858 = t575*t575;
+  const double t859 = k5*t571;
+  const double t860 = t859 - k11*t581;
+  const double t861 = t630 + (t858*k11 - t581*t860);
+  const double t862 = t633 + k5*t592 + t861;
+  const double t863 = t862*c_HL_HFE;
+  const double t864 = t571*t860;
+  const double t865 = (t838 + t864) + k5*t858;
+  const double t866 = t865 - (k11*t592 + t837);
+  const double t867 = s_HL_HFE*t866;
+  const double t868 = s_HL_HFE*t851 + (k28*(t545 + t603) + t595*k98 + t857) + (k9*(t863 + t867) - t854*c_HL_HFE);
+  const double t869 = t532*k26;
+  const double t870 = t869 + t472 + t477;
+  const double t871 = c_FR_HAA*t870;
+  const double t872 = t461*k5;
+  const double t873 = ((t872*t449 + t461*k7*t446) + k104*t513) + (t530 + t514*k104);
+  const double t874 = t528 + (k78*t488 + t490*k7 + t873);
+  const double t875 = s_FR_HAA*t874;
+  const double t876 = t871 + t875;
+  const double t877 = s_HR_KFE*t819;
+  const double t878 = k5*t763;
+  const double t879 = -t761*k32 + t878;
+  const double t880 = t763*t879;
+  const double t881 = t782*t782;
+  const double t882 = t822*c_HR_KFE;
+  const double t883 = (t880 + k5*t881) + t882;
+  const double t884 = t877 - k32*t757 + t883;
+  const double t885 = -t884*s_HR_HFE;
+  const double t886 = -t823;
+  const double t887 = (t886 + t761*t879) - k32*t881;
+  const double t888 = t887 + (t820 + k78*t757);
+  const double t889 = c_HR_HFE*t888;
+  const double t890 = t794*s_HR_HAA;
+  const double t891 = c_HR_HAA*t799;
+  const double t892 = t756*t756;
+  const double t893 = t758*t758;
+  const double t894 = -k38*t892 - k38*t893;
+  const double t895 = t890 + t891 + t894;
+  const double t896 = k82*t765 + t772*k42;
+  const double t897 = -t896*t765 + k82*t821;
+  const double t898 = qd[17]*t765;
+  const double t899 = t898 - t778*c_HR_KFE + t781*s_HR_KFE;
+  const double t900 = t761*t807 + ((t805*k102 + k38*t893) + k38*t892);
+  const double t901 = t897 + t899*k46 + k31*(t900 + (t778*k101 - (t891 + t890)));
+  const double t902 = t761*k36 + t782*k79 + k37*t763;
+  const double t903 = -t902*t763;
+  const double t904 = t903 + t782*t812;
+  const double t905 = t896*t767;
+  const double t906 = t772*k46;
+  const double t907 = t905 + t906*t767;
+  const double t908 = k83*t757 + t907;
+  const double t909 = t824*k102 + (k32*t895 + k36*t757 - k44*t778 + t904) + t908*c_HR_KFE - s_HR_KFE*t901;
+  const double t910 = t782*t815 - t761*t902;
+  const double t911 = k31*t899;
+  const double t912 = k31*t772;
+  const double t913 = t912*t765;
+  const double t914 = t910 + (t781*k44 - k37*t757 + (t778*k48 + k5*t895)) - s_HR_KFE*t908 - c_HR_KFE*t901
+      + ((t877 + t882)*k102 + (t911 + t913)*k101);
+  const double t915 = k49*t758 + k105*t775;
+  const double t916 = t915*t775;
+  const double t917 = t916 + k50*t893;
+  const double t918 = k38*(t885 + t889) + (k104*(t545 + t789) + t776*k73 + t917) - (c_HR_HFE*t909 + t914*s_HR_HFE);
+  const double t919 = s_HR_HFE*t909;
+  const double t920 = t795 - t800;
+  const double t921 = c_HR_HFE*t914;
+  const double t922 = k105*qd[15];
+  const double t923 = t758*k50;
+  const double t924 = t922 + t923 + k73*t775;
+  const double t925 = c_HR_HFE*t884;
+  const double t926 = s_HR_HFE*t888;
+  const double t927 = t925 + t926;
+  const double t928 = t810*t89 + (t920*k104 + tau[15] + t924*t756 - t919) + (t921 + k38*t927) - t100*t826;
+  const double t929 = t641*k97*t669;
+  const double t930 = t713 + t929 + t717;
+  const double t931 = -c_FL_HAA*t930;
+  const double t932 = k5*t663;
+  const double t933 = (((t692*k97 + k97*t693) + t702) + t932*t646) + t642*(t663*k27);
+  const double t934 = t672*k78 + t674*k27 + t700 + t933;
+  const double t935 = t934*s_FL_HAA;
+  const double t936 = t931 + t935;
+  const double t937 = k5*t761;
+  const double t938 = (t913 + t782*k32*t763) + (k104*t893 + (t892*k104 + t782*t937));
+  const double t939 = t938 + (t781*k32 + t778*k78) + t911;
+  const double t940 = t939*s_HR_HAA;
+  const double t941 = t925 + t796*k26 + t926;
+  const double t942 = -t941*c_HR_HAA;
+  const double t943 = t940 + t942;
+  const double t944 = k28*(t611 + t614) - t851*c_HL_HFE;
+  const double t945 = s_HL_HFE*t862;
+  const double t946 = t866*c_HL_HFE;
+  const double t947 = t570*t567;
+  const double t948 = ((k9*(t945 - t946) + t607*k98) + (-s_HL_HFE*t854 + t947*k50)) + k105*t592;
+  const double t949 = t636*t165 + tau[12] - t180*t637 - (t944 + t948);
+  const double t950 = t607*k28;
+  const double t951 = t946 + (t950 - t945);
+  const double t952 = s_HL_HAA*t951;
+  const double t953 = k5*t581;
+  const double t954 = ((t832*k97 + (t571*(t575*k11) + t850)) + t953*t575) + t833*k97;
+  const double t955 = t954 + (t598*k78 + t596*k11 + t848);
+  const double t956 = c_HL_HAA*t955;
+  const double t957 = t941*s_HR_HAA;
+  const double t958 = t939*c_HR_HAA;
+  const double t959 = k28*t669;
+  const double t960 = -t716*s_FL_HFE;
+  const double t961 = (t959*t638 + qd[6]*t959) + t960;
+  const double t962 = c_FL_HFE*t712;
+  const double t963 = t570*t855 + (t591 + t947*k98);
+  const double t964 = t635 + t963;
+  const double t965 = -s_FR_HAA*t870;
+  const double t966 = c_FR_HAA*t874;
+  const double t967 = s_FR_HFE*t471;
+  const double t968 = c_FR_HFE*t476;
+  const double t969 = t445*k49 + k88*t454;
+  const double t970 = k59*t513 + t454*t969;
+  const double t971 = t970 + (k73*t486 + (t545 + t546)*k104) - k17*(t967 + t968) + (c_FR_HFE*t523 - s_FR_HFE*t531);
+  const double t972 = -t724 + k20*t500;
+  const double t973 = k108*t638 + k72*t669;
+  const double t974 = -t973*t669 + k72*t693;
+  const double t975 = (t545 + t972)*k97 + k73*qd[6]*t669 + t974 + c_FL_HFE*t744 + ((t960 + t962)*k23 - t704*s_FL_HFE);
+  const double t976 = t641*t973;
+  const double t977 = t976 + (k73*t638*t641 + t751);
+  const double t978 = t750 + t977;
+  const double t979 = t443*t969;
+  const double t980 = ((t445*k73*t443 + t562) + (t466*t519 + (-t563 - t979))) + t455*k82*t458;
+  const double t981 = t444*k100 + k51*t488 + t490*k36 + (t561*k7 + k5*t564) + t557*k83 + t980 - t555*k6 - k84*t483;
+  const double t982 = t599*k28;
+  const double t983 = -t867 + (-t863 + k28*t595);
+  const double t984 = t758*k26;
+  const double t985 = t885 + (t889 + t984*t775);
+  const double t986 = t776*k26;
+  const double t987 = t445 + qd[9];
+  const double t988 = k104*t987;
+  const double t989 = c_FL_HAA*t934;
+  const double t990 = t930*s_FL_HAA;
+  const double t991 = k73*t758;
+  const double t992 = t756*t991 - t756*t915;
+  const double t993 = t992 + t817 + t825;
+  const double t994 = (t952 + t956)*k65 + (t957 + t958)*k40 + k20*(t989 + t990)
+      + (k107*qd[4]*qd[3] - s_FR_HAA*t981 - (t961 + t962)*k19 - t964*s_HL_HAA + k16*(t965 + t966))
+      + ((t967 + t454*t988 + t968)*k15 - k66*(t982 + t983) - k34*(t985 + t986) + t993*s_HR_HAA)
+      + (t868*c_HL_HAA - t975*c_FL_HAA - (c_FR_HAA*t971 + t918*c_HR_HAA) - t978*s_FL_HAA);
+  const double t995 = tau[5] - t187*t636 - t30*t560 - t77*t810 - t739*t41 - (t188*t637 + t156*t565) - t84*t826
+      - t229*t752 - t566*t157 - t994 - (t928*t112 + t949*t198 + t238*t753);
+  const double t996 = t955*s_HL_HAA;
+  const double t997 = c_HL_HAA*t951;
+  const double t998 = -t996 + t997;
+  const double t999 = tau[4] + k106*t508 + c_FR_HAA*t981 - t636*t324 - t810*t333 - t322*t560 + c_HL_HAA*t964
+      + (t868*s_HL_HAA + k16*t876) - t334*t826 + (k20*t936 + k40*t943 - t328*t565 - (t352*t637 + t918*s_HR_HAA)
+                                                  - t752*t349) + (c_FL_HAA*t978 - (t971*s_FR_HAA
+      + (k65*t998 + t326*t739) + (t975*s_FL_HAA + t993*c_HR_HAA)) - t928*t336) - (t566*t330 + t354*t949 + t351*t753)
+      - t356*t995;
+  const double t1000 = k99*qd[6];
+  const double t1001 = k72*t638;
+  const double t1002 = t1000 + t1001 + k73*t669;
+  const double t1003 = qd[15]*k50;
+  const double t1004 = k105*t758;
+  const double t1005 = k98*t775 + (t1003 + t1004);
+  const double t1006 = t641*t1002 + t1005*t756 + (t509*k109 + t537 + (t920*k26 + k28*t721)) - t921 - t745
+      + (t919 - k38*t927) + (k34*t943 - k66*t998) + (t944 - (k23*t718 + t705) + k19*t936 + t535) + (t948 + t876*k15);
+  const double t1007 = tau[3] + t636*t302 - t560*t273 + t810*t281 + t305*t739 - t826*t283 - (t309*t637 + t275*t565)
+      - t752*t306 - t307*t753 - (t566*t311 + t928*t310 + (t1006 + t949*t312)) - t314*t995 - t372*t999;
+  const double t1008 = k26*t987;
+  const double t1009 = t636*t391 + tau[2] + t395*t560 - t392*t637
+      - (t940 + k77*t511 + t875 + (t935 + t996) - t997 + (t942 + t931) + t871)
+      + (t402*t739 + t399*t810 - t396*t565 - t400*t826) - t403*t752 - t397*t566 - (t928*t401 + t393*t949 + t404*t753)
+      - t406*t995 - t410*t999 - t1007*t418;
+  const double t1010 = tau[1] - t636*t267 - t286*t810 - (t289*t739 + t278*t560)
+      - (t957 + (t989 + t966 + (t958 + t496*k77 + t956)) + (t952 + t990) + t965) - t290*t752
+      - (t279*t565 + t268*t637 + t287*t826) - t292*t928 - (t291*t753 + (t566*t294 + t949*t269)) - t995*t296 - t369*t999
+      - t1007*t379 - t425*t1009;
+  const double t1011 = t636*t253 + tau[0] - t810*t256 + t9*t560 - t637*t254 - t257*t826
+      + (t255*t739 - (t982 + (k110*t545 + t454*t1008) + t986 + t962 - t967 - t968 + t985 + (t983 + t961)) - t11*t565)
+      - t928*t260 - t753*t262 - (t258*t566 + t752*t261 + t949*t259) - t265*t995 - t431*t999 - t1007*t433 - t435*t1009
+      - t1010*t438;
+  const double t1012 = t440*t1011;
+  const double t1013 = t1010*t437 - t1012*t438;
+  const double t1014 = t424*t1009 - t1012*t435 - t1013*t425;
+  const double t1015 = t1007*t378 - t1012*t433 - t1013*t379 - t1014*t418;
+  const double t1016 = t999*t368 - t1012*t431 - t1013*t369 - t410*t1014 - t372*t1015;
+  const double t1017 = t252*t995 - t1012*t265 - t1013*t296 - t1014*t406 - t314*t1015 - t356*t1016;
+  const double t1018 = t223*t753 - t1012*t262 - t291*t1013 - t1014*t404 - t307*t1015 - t351*t1016 - t238*t1017;
+  const double t1019 = t216*t752 - t1012*t261 - t290*t1013 - t403*t1014 - t1015*t306 - t349*t1016 - t229*t1017
+      - t1018*t220;
+  const double t1020 = t1015*t305 + (t402*t1014 + (t255*t1012 + t739*k24 - t1013*t289)) - t326*t1016 - t41*t1017
+      + t212*t1018 - t213*t1019;
+  const double t1021 = t566*t147 - t258*t1012 - t1013*t294 - t397*t1014 - t1015*t311 - t1016*t330 - t157*t1017;
+  const double t1022 = t10*t565 - t1012*t11 - t279*t1013 - t1014*t396 - t275*t1015 - t328*t1016 - t156*t1017
+      - t1021*t135;
+  const double t1023 = t9*t1012 + t560*k4 - t1013*t278 + t1014*t395 - t1015*t273 - t322*t1016 - t30*t1017 - t1021*t133
+      - t3*t1022;
+  const double t1024 = t949*t197 - t1012*t259 - t1013*t269 - t393*t1014 - t1015*t312 - t354*t1016 - t198*t1017;
+  const double t1025 = t179*t637 - t1012*t254 - t268*t1013 - t392*t1014 - t1015*t309 - t352*t1016 - t188*t1017
+      - t180*t1024;
+  const double t1026 = t636*k60 + t1012*t253 - t267*t1013 + t1014*t391 + t1015*t302 - t324*t1016 - t187*t1017
+      + t165*t1024 - t177*t1025;
+  const double t1027 = t928*t111 - t1012*t260 - t292*t1013 - t1014*t401 - t1015*t310 - t336*t1016 - t1017*t112;
+  const double t1028 = t83*t826 - t1012*t257 - t1013*t287 - t400*t1014 - t1015*t283 - t334*t1016 - t84*t1017
+      - t1027*t100;
+  const double t1029 = t1015*t281 + (t810*k43 - t1012*t256 - t286*t1013 + t399*t1014) - t333*t1016 - t77*t1017
+      + t1027*t89 - t1028*t81;
+  const double t1030 = -0.5*q[3];
+  const double t1031 = q[4]*0.5;
+  const double t1032 = q[6]*0.5;
+  const double t1033 = t1032*q[6];
+  const double t1034 = q[5]*0.5;
+  const double t1035 = q[5]*t1034;
+  const double t1036 = t1030*q[3] - t1031*q[4] + (t1033 + t1035);
+  const double t1037 = -k85*t1036;
+  const double t1038 = t1037*s_HR_HAA;
+  const double t1039 = t1032*q[3];
+  const double t1040 = 4.0*(t1034*q[4] + t1039);
+  const double t1041 = t1040*k86;
+  const double t1042 = c_HR_HAA*t1041;
+  const double t1043 = t1038 - t1042;
+  const double t1044 = -q[6]*t1034 + q[5]*t1032;
+  const double t1045 = t1044 - (t1031*q[3] + t1030*q[4]);
+  const double t1046 = k85*t1045;
+  const double t1047 = c_HR_HFE*t1043 + t1046*s_HR_HFE;
+  const double t1048 = -c_HR_HFE*t1046 + t1043*s_HR_HFE;
+  const double t1049 = s_HR_KFE*t1047 + t1048*c_HR_KFE;
+  const double t1050 = k31*t1049;
+  const double t1051 = k32*t1047 + k5*t1048 + t1050;
+  const double t1052 = t81*t1050 - t1051;
+  const double t1053 = t1042 - t1038;
+  const double t1054 = s_HR_HAA*t1041;
+  const double t1055 = t1037*c_HR_HAA;
+  const double t1056 = k31*(-t1054 - t1055);
+  const double t1057 = t1054 + t1055;
+  const double t1058 = -s_HR_KFE*t1056 + t1057*k32;
+  const double t1059 = s_HR_HFE*t1058;
+  const double t1060 = k5*t1057 - t1056*c_HR_KFE;
+  const double t1061 = c_HR_HFE*t1060;
+  const double t1062 = k104*t1053 - t1059 + t1061 - t89*t1050 - t100*t1052;
+  const double t1063 = t1036*k85;
+  const double t1064 = c_FL_HAA*t1063 - s_FL_HAA*t1041;
+  const double t1065 = t1064*k18;
+  const double t1066 = s_FL_KFE*t1065 + t1064*k27;
+  const double t1067 = -c_FL_KFE*t1065 + t1064*k78;
+  const double t1068 = c_FL_HFE*t1066 + t1045*k111 - t1067*s_FL_HFE;
+  const double t1069 = c_FR_HAA*t1041 - t1037*s_FR_HAA;
+  const double t1070 = c_FR_HFE*t1069;
+  const double t1071 = t1046*s_FR_HFE;
+  const double t1072 = t1046*c_FR_HFE;
+  const double t1073 = t1069*s_FR_HFE;
+  const double t1074 = (-t1070 + t1071)*s_FR_KFE + (-t1072 - t1073)*c_FR_KFE;
+  const double t1075 = t1074*k6;
+  const double t1076 = -t1037*s_HL_HAA + c_HL_HAA*t1041;
+  const double t1077 = -s_HL_HFE*t1046 + t1076*c_HL_HFE;
+  const double t1078 = s_HL_HFE*t1076;
+  const double t1079 = t1046*c_HL_HFE;
+  const double t1080 = t1077*s_HL_KFE - (-t1078 - t1079)*c_HL_KFE;
+  const double t1081 = t1080*k10;
+  const double t1082 = c_FL_HAA*t1041 + s_FL_HAA*t1063;
+  const double t1083 = t1082*s_FL_HFE;
+  const double t1084 = -k85*t1045;
+  const double t1085 = c_FL_HFE*t1084;
+  const double t1086 = s_FL_HFE*t1084 + c_FL_HFE*t1082;
+  const double t1087 = k5*(t1083 - t1085) + k27*t1086;
+  const double t1088 = -k24*t35;
+  const double t1089 = t1088 + 1.0;
+  const double t1090 = s_FL_KFE*t1086 - (t1085 - t1083)*c_FL_KFE;
+  const double t1091 = t1090*k18;
+  const double t1092 = t1087 + t1089*t1091;
+  const double t1093 = t1069*k26;
+  const double t1094 = -t1037*c_FR_HAA - s_FR_HAA*t1041;
+  const double t1095 = k6*t1094;
+  const double t1096 = k78*t1094 - c_FR_KFE*t1095;
+  const double t1097 = k7*t1094 + t1095*s_FR_KFE;
+  const double t1098 = -t1096*c_FR_HFE - s_FR_HFE*t1097;
+  const double t1099 = t1070 - t1071;
+  const double t1100 = t1073 + t1072;
+  const double t1101 = t3*t1075 - (t1075 + (t1100*k78 - k7*t1099));
+  const double t1102 = t1075*t133 - (t1093 + t1098) - t1101*t135;
+  const double t1103 = t1037*c_HL_HAA;
+  const double t1104 = s_HL_HAA*t1041;
+  const double t1105 = (-t1103 - t1104)*k10;
+  const double t1106 = t1104 + t1103;
+  const double t1107 = s_HL_KFE*t1105 - k11*t1106;
+  const double t1108 = -t1107*s_HL_HFE;
+  const double t1109 = k5*t1106 - t1105*c_HL_KFE;
+  const double t1110 = -t1109*c_HL_HFE + k28*t1076;
+  const double t1111 = -k60*t176;
+  const double t1112 = t1111 + 1.0;
+  const double t1113 = t1077*k11 + (t1079 + t1078)*k5;
+  const double t1114 = t1081*t1112 + t1113;
+  const double t1115 = t1081*t165 - (t1108 + t1110) - t1114*t180;
+  const double t1116 = s_HL_HFE*t1109 - k111*t1045 - t1107*c_HL_HFE;
+  const double t1117 = t1081 + t1113;
+  const double t1118 = t1087 + t1091;
+  const double t1119 = k112*t1045;
+  const double t1120 = t1119 - c_HR_HFE*t1058 - s_HR_HFE*t1060;
+  const double t1121 = t1119 - t1096*s_FR_HFE + c_FR_HFE*t1097;
+  const double t1122 = k7*t1099 + k5*t1100 - t1074*k6;
+  const double t1123 = -(c_HL_HAA*t1116 - t1117*s_HL_HAA - (t1118*s_FL_HAA + c_HR_HAA*t1120)
+                         + (t1051*s_HR_HAA - c_FL_HAA*t1068 - (t1121*c_FR_HAA + s_FR_HAA*t1122)));
+  const double t1124 = t1067*c_FL_HFE;
+  const double t1125 = t1066*s_FL_HFE;
+  const double t1126 = t1082*k97 + t1124 + t1125 + t212*t1091 - t1092*t220;
+  const double t1127 = t77*t1050 + t1075*t30 - (t187*t1081 + t41*t1091) + t1123 - t229*t1092 - t1101*t156
+      - (t1114*t188 + t84*t1052) - t1115*t198 - t1126*t238 - (t1102*t157 + t1062*t112);
+  const double t1128 = t1075*t322 - s_FL_HAA*t1068 + (c_FR_HAA*t1122 - t1120*s_HR_HAA)
+      + (c_FL_HAA*t1118 + t333*t1050 + (c_HL_HAA*t1117 - t1121*s_FR_HAA))
+      + (t1116*s_HL_HAA - t1081*t324 - (c_HR_HAA*t1051 + t326*t1091)) - (t334*t1052 + t1092*t349)
+      - (t1101*t328 + t1114*t352) - t354*t1115 - t1102*t330 - (t1062*t336 + t1126*t351) - t1127*t356;
+  const double t1129 = t1081*t302 + t305*t1091 - t1050*t281 + t1075*t273 - t1114*t309 - t1101*t275
+      - (t1092*t306 + (t1093 + k26*t1053 + k28*t1082 + t1059 + t1098 - (t1125 + t1124) + (t1108 - t1061 + t1110))
+         + t1052*t283) - t1115*t312 - t1062*t310 - (t1126*t307 + t1102*t311) - t314*t1127 - t372*t1128;
+  const double t1130 = t1040*k113 - t399*t1050 - t1075*t395 + (t402*t1091 + t391*t1081) - (t403*t1092 + t400*t1052)
+      - (t1114*t392 + t1101*t396) - t393*t1115 - t397*t1102 - (t1062*t401 + t1126*t404) - t406*t1127 - t410*t1128
+      - t1129*t418;
+  const double t1131 = t1036*k115 + t286*t1050 - t289*t1091 + (t1075*t278 - t1081*t267) - (t1101*t279 + t290*t1092)
+      - (t287*t1052 + t1114*t268) - t1115*t269 - t1102*t294 - (t292*t1062 + t1126*t291) - t1127*t296 - t369*t1128
+      - t1129*t379 - t1130*t425;
+  const double t1132 = t256*t1050 + k114*t1045 - t9*t1075 + (t1081*t253 + t255*t1091) - (t1114*t254 + t1092*t261)
+      - (t1101*t11 + t257*t1052) - t1115*t259 - t258*t1102 - (t1062*t260 + t1126*t262) - t1127*t265 - t431*t1128
+      - t1129*t433 - t1130*t435 - t1131*t438;
+  const double t1133 = t440*t1132;
+  const double t1134 = q[3]*0.5;
+  const double t1135 = -0.5*q[4];
+  const double t1136 = t1134*q[3] - t1135*q[4] - (t1035 + t1033);
+  const double t1137 = t1136*k85;
+  const double t1138 = t1137*s_FR_HFE;
+  const double t1139 = t1044 + (t1134*q[4] + t1135*q[3]);
+  const double t1140 = -k85*t1139;
+  const double t1141 = -t1034*(q[3]*4.0) + 4.0*q[4]*t1032;
+  const double t1142 = t1141*k86;
+  const double t1143 = -s_FR_HAA*t1140 + c_FR_HAA*t1142;
+  const double t1144 = c_FR_HFE*t1143;
+  const double t1145 = s_FR_HFE*t1143;
+  const double t1146 = t1137*c_FR_HFE;
+  const double t1147 = s_FR_KFE*(t1138 - t1144) + (-t1145 - t1146)*c_FR_KFE;
+  const double t1148 = t1147*k6;
+  const double t1149 = t1146 + t1145;
+  const double t1150 = t1144 - t1138;
+  const double t1151 = -(k78*t1149 - t1150*k7 + t1148) + t3*t1148;
+  const double t1152 = -c_FR_HAA*t1140 - s_FR_HAA*t1142;
+  const double t1153 = t1152*k6;
+  const double t1154 = -t1153*c_FR_KFE + t1152*k78;
+  const double t1155 = -c_FR_HFE*t1154 + k26*t1143;
+  const double t1156 = t1152*k7 + t1153*s_FR_KFE;
+  const double t1157 = -s_FR_HFE*t1156;
+  const double t1158 = t1148*t133 - (t1155 + t1157) - t135*t1151;
+  const double t1159 = -k85*t1136;
+  const double t1160 = t1139*k85;
+  const double t1161 = t1160*s_FL_HAA + c_FL_HAA*t1142;
+  const double t1162 = s_FL_HFE*t1159 + c_FL_HFE*t1161;
+  const double t1163 = c_FL_HFE*t1159;
+  const double t1164 = s_FL_HFE*t1161;
+  const double t1165 = t1162*k27 + (-t1163 + t1164)*k5;
+  const double t1166 = t1162*s_FL_KFE - (-t1164 + t1163)*c_FL_KFE;
   const double t1167 = k18*t1166;
-  const double t1168 = t1166*k78 - t1167*c_FL_KFE;
-  const double t1169 = c_FL_HFE*t1168;
-  const double t1170 = t1166*k27 + t1167*s_FL_KFE;
-  const double t1171 = t1170*s_FL_HFE;
-  const double t1172 = t212*t1164 - t220*t1165 + t1169 + t1171 + k97*t1158;
-  const double t1173 = t1139*s_HR_HAA;
-  const double t1174 = c_HR_HAA*t1137;
-  const double t1175 = t1173 + t1174;
-  const double t1176 = k31*(-t1173 - t1174);
-  const double t1177 = k5*t1175 - t1176*c_HR_KFE;
-  const double t1178 = c_HR_HFE*t1177;
-  const double t1179 = c_HR_HAA*t1139;
-  const double t1180 = t1137*s_HR_HAA;
-  const double t1181 = t1179 - t1180;
-  const double t1182 = t1180 - t1179;
-  const double t1183 = t1134*s_HR_HFE + c_HR_HFE*t1182;
-  const double t1184 = -c_HR_HFE*t1134 + s_HR_HFE*t1182;
-  const double t1185 = s_HR_KFE*t1183 + c_HR_KFE*t1184;
-  const double t1186 = k31*t1185;
-  const double t1187 = t1186 + t1183*k32 + k5*t1184;
-  const double t1188 = t1186*t81 - t1187;
-  const double t1189 = -s_HR_KFE*t1176 + k32*t1175;
-  const double t1190 = s_HR_HFE*t1189;
-  const double t1191 = t1178 + t1181*k104 - t1188*t100 - t1186*t89 - t1190;
-  const double t1192 = c_HL_HAA*t1139 - s_HL_HAA*t1137;
-  const double t1193 = t1192*c_HL_HFE - t1134*s_HL_HFE;
-  const double t1194 = s_HL_HFE*t1192;
-  const double t1195 = t1134*c_HL_HFE;
-  const double t1196 = t1193*k11 + k5*(t1194 + t1195);
-  const double t1197 = -(-t1195 - t1194)*c_HL_KFE + s_HL_KFE*t1193;
-  const double t1198 = t1197*k10;
-  const double t1199 = t1196 + t1198*t1110;
-  const double t1200 = t1133*k111 - t1168*s_FL_HFE + t1170*c_FL_HFE;
-  const double t1201 = t1196 + t1198;
-  const double t1202 = t1162 + t1164;
-  const double t1203 = t1133*k112;
-  const double t1204 = c_FR_HFE*t1153 + t1203 - s_FR_HFE*t1151;
-  const double t1205 = -s_HR_HFE*t1177 - c_HR_HFE*t1189 + t1203;
-  const double t1206 = s_HL_HAA*t1139;
-  const double t1207 = c_HL_HAA*t1137;
-  const double t1208 = t1206 + t1207;
-  const double t1209 = (-t1206 - t1207)*k10;
-  const double t1210 = -k11*t1208 + t1209*s_HL_KFE;
-  const double t1211 = -t1209*c_HL_KFE + k5*t1208;
-  const double t1212 = -t1210*c_HL_HFE - t1133*k111 + s_HL_HFE*t1211;
-  const double t1213 = t1147*k7 + k5*t1146 - t1144*k6;
-  const double t1214 = -s_HL_HFE*t1210 + k28*t1192;
-  const double t1215 = -t1211*c_HL_HFE;
-  const double t1216 = -t180*t1199 - (t1214 + t1215) + t1198*t165;
-  const double t1217 = -t41*t1164 - t1191*t112 - t1188*t84 - t1199*t188 + t77*t1186 - t229*t1165
-      - (-t1200*c_FL_HAA - s_HL_HAA*t1201 - t1202*s_FL_HAA - c_FR_HAA*t1204 + t1187*s_HR_HAA - c_HR_HAA*t1205
-         + c_HL_HAA*t1212 - t1213*s_FR_HAA) + t30*t1145 - t156*t1148 - t1216*t198 - t187*t1198 - t238*t1172
-      - t157*t1155;
-  const double t1218 = -t1187*c_HR_HAA + c_HL_HAA*t1201 - t326*t1164 - t1217*t356 + t1202*c_FL_HAA - t336*t1191
-      - t1198*t324 - t352*t1199 - t328*t1148 - t1204*s_FR_HAA + t1213*c_FR_HAA + s_HL_HAA*t1212 - t1155*t330
-      + t322*t1145 - t1188*t334 - t1200*s_FL_HAA + t1186*t333 - t349*t1165 - t351*t1172 - t1216*t354 - t1205*s_HR_HAA;
-  const double t1219 = -t309*t1199 - t307*t1172 + t1145*t273 - t314*t1217 - t1165*t306 - t1188*t283 - t1155*t311
-      - (t1190 + t1214 - t1169 + k28*t1158 + t1152 + t1154 + t1181*k26 - t1178 + t1215 - t1171) - t1216*t312
-      - t1186*t281 - t371*t1218 - t310*t1191 + t1198*t302 + t305*t1164 - t275*t1148;
-  const double t1220 = -t396*t1155 - t404*t1217 - t391*t1199 + t401*t1164 + t1138*k113 - t408*t1218 + t1198*t390
-      - t395*t1148 - t400*t1191 - t1219*t416 - t403*t1172 - t398*t1186 - t402*t1165 - t394*t1145 - t1188*t399
-      - t1216*t392;
-  const double t1221 = -t291*t1172 - t1220*t423 - t268*t1199 + t1136*k115 - t289*t1164 - t292*t1191 - t1216*t269
-      - t1219*t378 - t1198*t267 - t1218*t369 + t278*t1145 - t279*t1148 - t1188*t287 - t1155*t294 + t286*t1186
-      - t290*t1165 - t1217*t296;
-  const double t1222 = -t258*t1155 - t1165*t261 + t1133*k114 - t1172*t262 - t1220*t433 - t260*t1191 - t429*t1218
-      - t1188*t257 - t1219*t431 + t255*t1164 + t1186*t256 + t1198*t253 - t11*t1148 - t9*t1145 - t1216*t259 - t1199*t254
-      - t1221*t436 - t265*t1217;
-  const double t1223 = t438*t1222;
-  const double t1224 = 4.0*t1029*q[3] - t1131*q[4]*4.0;
-  const double t1225 = t1224*k86;
-  const double t1226 = t1225*c_HR_HAA;
-  const double t1227 = -q[5]*0.5;
-  const double t1228 = t1030*q[4] - q[5]*t1131 + t1029*q[6] + t1227*q[3];
-  const double t1229 = -k85*t1228;
-  const double t1230 = s_HR_HAA*t1229;
-  const double t1231 = -t1226 + t1230;
-  const double t1232 = t1029*q[5] + t1131*q[6] + t1037 - t1227*q[4];
-  const double t1233 = t1232*k85;
-  const double t1234 = c_HR_HFE*t1231 + t1233*s_HR_HFE;
-  const double t1235 = -c_HR_HFE*t1233 + s_HR_HFE*t1231;
-  const double t1236 = s_HR_KFE*t1234 + t1235*c_HR_KFE;
-  const double t1237 = k31*t1236;
-  const double t1238 = t1237 + k5*t1235 + k32*t1234;
-  const double t1239 = t1237*t81 - t1238;
-  const double t1240 = t1225*s_HR_HAA;
-  const double t1241 = c_HR_HAA*t1229;
-  const double t1242 = t1240 + t1241;
-  const double t1243 = k31*(-t1240 - t1241);
-  const double t1244 = k32*t1242 - s_HR_KFE*t1243;
-  const double t1245 = s_HR_HFE*t1244;
-  const double t1246 = -t1230 + t1226;
-  const double t1247 = -t1243*c_HR_KFE + k5*t1242;
-  const double t1248 = c_HR_HFE*t1247;
-  const double t1249 = -t1239*t100 - t1245 - t1237*t89 + t1246*k104 + t1248;
-  const double t1250 = t1233*c_HL_HFE;
-  const double t1251 = t1225*c_HL_HAA - s_HL_HAA*t1229;
-  const double t1252 = s_HL_HFE*t1251;
-  const double t1253 = -s_HL_HFE*t1233 + t1251*c_HL_HFE;
-  const double t1254 = -(-t1250 - t1252)*c_HL_KFE + t1253*s_HL_KFE;
-  const double t1255 = t1254*k10;
-  const double t1256 = t1225*c_FR_HAA - s_FR_HAA*t1229;
-  const double t1257 = t1256*s_FR_HFE;
-  const double t1258 = t1233*c_FR_HFE;
-  const double t1259 = t1233*s_FR_HFE;
-  const double t1260 = c_FR_HFE*t1256;
-  const double t1261 = (-t1257 - t1258)*c_FR_KFE + (t1259 - t1260)*s_FR_KFE;
-  const double t1262 = t1261*k6;
-  const double t1263 = t1260 - t1259;
-  const double t1264 = t1258 + t1257;
-  const double t1265 = t3*t1262 - (-t1263*k7 + t1264*k78 + t1262);
-  const double t1266 = (t1252 + t1250)*k5 + t1253*k11;
-  const double t1267 = t1255*t1110 + t1266;
-  const double t1268 = c_HL_HAA*t1229;
-  const double t1269 = t1225*s_HL_HAA;
-  const double t1270 = t1268 + t1269;
-  const double t1271 = (-t1269 - t1268)*k10;
-  const double t1272 = -k11*t1270 + s_HL_KFE*t1271;
-  const double t1273 = k5*t1270 - t1271*c_HL_KFE;
-  const double t1274 = -t1272*c_HL_HFE + t1273*s_HL_HFE - k111*t1232;
-  const double t1275 = -c_FR_HAA*t1229 - t1225*s_FR_HAA;
-  const double t1276 = t1275*k6;
-  const double t1277 = -t1276*c_FR_KFE + t1275*k78;
-  const double t1278 = t1275*k7 + t1276*s_FR_KFE;
-  const double t1279 = t1232*k112;
-  const double t1280 = -t1277*s_FR_HFE + c_FR_HFE*t1278 + t1279;
-  const double t1281 = k5*t1264 - t1261*k6 + t1263*k7;
-  const double t1282 = -k85*t1232;
-  const double t1283 = k85*t1228;
-  const double t1284 = t1283*s_FL_HAA + t1225*c_FL_HAA;
-  const double t1285 = s_FL_HFE*t1282 + c_FL_HFE*t1284;
-  const double t1286 = s_FL_HFE*t1284;
-  const double t1287 = c_FL_HFE*t1282;
-  const double t1288 = t1285*s_FL_KFE - (-t1286 + t1287)*c_FL_KFE;
-  const double t1289 = t1288*k18;
-  const double t1290 = t1285*k27 + k5*(t1286 - t1287);
-  const double t1291 = t1289 + t1290;
-  const double t1292 = t1279 - s_HR_HFE*t1247 - c_HR_HFE*t1244;
-  const double t1293 = t1283*c_FL_HAA - t1225*s_FL_HAA;
-  const double t1294 = t1293*k18;
-  const double t1295 = -t1294*c_FL_KFE + t1293*k78;
-  const double t1296 = s_FL_KFE*t1294 + t1293*k27;
-  const double t1297 = -s_FL_HFE*t1295 + t1232*k111 + c_FL_HFE*t1296;
-  const double t1298 = t1255 + t1266;
-  const double t1299 = -t1277*c_FR_HFE;
-  const double t1300 = t1256*k26 - t1278*s_FR_HFE;
-  const double t1301 = -(t1299 + t1300) + t1262*t133 - t135*t1265;
-  const double t1302 = -t1272*s_HL_HFE + k28*t1251;
-  const double t1303 = -t1273*c_HL_HFE;
-  const double t1304 = t1255*t165 - (t1302 + t1303) - t180*t1267;
-  const double t1305 = c_FL_HFE*t1295;
-  const double t1306 = t1296*s_FL_HFE;
-  const double t1307 = t1289*t1087 + t1290;
-  const double t1308 = t1305 + t1306 + t212*t1289 + t1284*k97 - t1307*t220;
-  const double t1309 = -(t1274*c_HL_HAA - c_FR_HAA*t1280 - t1281*s_FR_HAA - t1291*s_FL_HAA - c_HR_HAA*t1292
-                         + t1238*s_HR_HAA - c_FL_HAA*t1297 - t1298*s_HL_HAA) + t77*t1237 - t1249*t112 - t84*t1239
-      - t157*t1301 - t198*t1304 - t188*t1267 + t30*t1262 - t238*t1308 - t229*t1307 - t1255*t187 - t1289*t41
-      - t156*t1265;
-  const double t1310 = t1281*c_FR_HAA - s_FR_HAA*t1280 - t1239*t334 + t1237*t333 - t352*t1267 - t1255*t324 - t1307*t349
-      - t354*t1304 + t1274*s_HL_HAA - t1238*c_HR_HAA - s_FL_HAA*t1297 - t1292*s_HR_HAA - t1289*t326 - t1309*t356
-      - t1308*t351 - t1301*t330 - t328*t1265 + t1298*c_HL_HAA - t1249*t336 + t322*t1262 + t1291*c_FL_HAA;
-  const double t1311 = -t275*t1265 - t309*t1267 + t1255*t302 - t307*t1308 - t1304*t312 + t1289*t305 - t371*t1310
-      - t1239*t283 - (-t1305 - t1306 + t1299 + t1302 + k28*t1284 + t1245 - t1248 + t1303 + t1300 + t1246*k26)
-      - t314*t1309 - t1237*t281 - t1307*t306 + t1262*t273 - t311*t1301 - t1249*t310;
-  const double t1312 = -t391*t1267 + t1255*t390 - t392*t1304 - t398*t1237 - t394*t1262 - t1311*t416 - t1307*t402
-      - t395*t1265 - t1249*t400 + t401*t1289 + t1224*k113 - t408*t1310 - t399*t1239 - t1309*t404 - t396*t1301
-      - t1308*t403;
-  const double t1313 = -t279*t1265 - t1309*t296 + t1237*t286 - t268*t1267 + t278*t1262 - t1249*t292 + k115*t1228
-      - t1289*t289 - t1307*t290 - t1304*t269 - t369*t1310 - t291*t1308 - t1312*t423 - t1311*t378 - t1255*t267
-      - t1301*t294 - t1239*t287;
-  const double t1314 = -t1249*t260 + t1255*t253 + t1232*k114 - t11*t1265 - t1267*t254 - t1313*t436 - t429*t1310
-      + t1237*t256 - t1304*t259 - t9*t1262 - t1307*t261 - t1308*t262 + t255*t1289 - t257*t1239 - t258*t1301 - t1312*t433
-      - t1311*t431 - t1309*t265;
-  const double t1315 = t438*t1314;
-  const double t1316 = -t654 - t656;
-  const double t1317 = c_FL_HFE*t1316;
-  const double t1318 = t1316*s_FL_HFE;
-  const double t1319 = t1317*s_FL_KFE + t1318*c_FL_KFE;
-  const double t1320 = t1317*c_FL_KFE - t1318*s_FL_KFE;
-  const double t1321 = t648*t1319 + t646*t1320;
-  const double t1322 = (c_FL_HAA*t1014 + s_FL_HAA*t1015) + t651;
-  const double t1323 = -t1322*c_FL_HFE - t1318*qd[7];
-  const double t1324 = -t1317*qd[7] + t1322*s_FL_HFE;
-  const double t1325 = t1316*t667 + t639*t639;
-  const double t1326 = t1012 + t509;
-  const double t1327 = t1326 + t681 - t1014*k20 + t1013*k19;
-  const double t1328 = t686 - t1015*k20 - t1011 + t687;
-  const double t1329 = -s_FL_HAA*t1327 + c_FL_HAA*t1328;
-  const double t1330 = t1325*k23 + t1329;
-  const double t1331 = c_FL_HFE*t1330;
-  const double t1332 = t1318*t640;
-  const double t1333 = t1322 + t639*t636;
-  const double t1334 = t1333*k23;
-  const double t1335 = s_FL_HFE*t1334;
-  const double t1336 = k96*t639;
-  const double t1337 = -k95*c_FL_HFE;
-  const double t1338 = t1336 + t1337*t1316;
-  const double t1339 = s_FL_HAA*t1014;
-  const double t1340 = c_FL_HAA*t1015;
-  const double t1341 = -t1339 + t1316*qd[6] + t1340;
-  const double t1342 = c_FL_HFE*t1334;
-  const double t1343 = s_FL_HFE*t1330;
-  const double t1344 = (t1331 + t1332*k116 + t1335 - t1338*t661 + k95*t1324 - t639*t695)*s_FL_KFE
-      - c_FL_KFE*(k96*t1341 + t640*(k95*t639 + t1317*k96) - k95*t1323 + t1318*(-k96*t644 - k95*t661) + t1342 - t1343);
-  const double t1345 = (k45*t1321 + k82*(c_FL_KFE*t1323 - t1319*qd[8] + s_FL_KFE*t1324))
-      + (k82*(t646*t639 + t657*t1319) + t1344*k18);
-  const double t1346 = t1345 - k22*t1341;
-  const double t1347 = k13*t639;
-  const double t1348 = -k68*s_FL_HFE;
-  const double t1349 = t1347 + t1348*t1316;
-  const double t1350 = t639*k71;
-  const double t1351 = k68*c_FL_HFE;
-  const double t1352 = k117*s_FL_HFE + t1351;
-  const double t1353 = t1350 + t1316*t1352;
-  const double t1354 = -k18*t1321 + k18*t1341;
-  const double t1355 = c_FL_KFE*t1354;
-  const double t1356 = k118*(t657*t639 + t646*t1319);
-  const double t1357 = -t1356*s_FL_KFE;
-  const double t1358 = t1355 + t1357;
-  const double t1359 = ((t1343 - t1342)*k5 + (t1345 + ((((t665*t1318 - t1349*t640) + (t1353*t644 + t1317*t739))
-                                                        + (k100*t1341 + k13*t1323)) + t1324*k71)))
-      + ((t1331 + t1335)*k27 - t1358*k96);
-  const double t1360 = -t213*t1346 + t1359;
-  const double t1361 = k18*(t657*t1320 + t648*t639);
-  const double t1362 = -t1324*c_FL_KFE + t1320*qd[8] + s_FL_KFE*t1323;
-  const double t1363 = k18*t1362;
-  const double t1364 = t1356*c_FL_KFE;
-  const double t1365 = s_FL_KFE*t1354;
-  const double t1366 = -k22*t639;
-  const double t1367 = t1366 + t1320*k82;
-  const double t1368 = -t673 + t674;
-  const double t1369 = k82*t1341 + t646*(-t1367 + t639*k46) + t1368*t1319;
-  const double t1370 = s_FL_HAA*t1328;
-  const double t1371 = c_FL_HAA*t1327;
-  const double t1372 = -t1370 - t1371;
-  const double t1373 = t1316*k119*t639;
-  const double t1374 = t1372 + t1373;
-  const double t1375 = t657*k120;
-  const double t1376 = t648*t1367 + t1375*t639 + t1320*t673 + k46*t1362
-      + (-t1338*t644 + k96*t1324 + t1372 - t1317*t695 - t1332*k121 + t1373)*k18;
-  const double t1377 = -s_FL_HFE*k71 + c_FL_HFE*k13;
-  const double t1378 = k79*t639 + t1316*t1377;
-  const double t1379 = k96*(t1361 + t1363) + k95*(t1364 + t1365) + t1369*s_FL_KFE + k48*t1324 + t1374*k78
-      - t1376*c_FL_KFE + k68*t1323 - t1378*t644 + t1349*t661 + t665*t639 + t1341*k71 - t1317*t662;
-  const double t1380 = c_FL_HFE*t1379;
-  const double t1381 = -k122*t661;
-  const double t1382 = s_FL_HFE*k78 - k27*c_FL_HFE;
-  const double t1383 = t1316*t1382;
-  const double t1384 = k5*t1341 + t1355 + t1317*t706 + t639*t1381 + t1357 + t1383*t644;
-  const double t1385 = t1384*s_FL_HFE;
-  const double t1386 = t661*k123;
-  const double t1387 = t639*t1386 - t1318*t706 + t640*t1383 + t1364 + t1341*k27 + t1365;
-  const double t1388 = t1387*c_FL_HFE;
-  const double t1389 = t1385 + t1388;
-  const double t1390 = t1369*c_FL_KFE + t640*t1378 + k68*t1324 + k13*t1341 - t1353*t661 - t739*t639 + t1376*s_FL_KFE
-      + t1374*k27 - t1318*t662 + k95*t1358;
-  const double t1391 = s_FL_HFE*t1390;
-  const double t1392 = k72*t1341 + t1380 - t220*t1360 + k97*t1329 + t1316*(t745 + t746) + k23*t1389 + t1391
-      + k98*t639*t639 + t212*t1346;
-  const double t1393 = c_FL_HFE*t1384;
-  const double t1394 = -t1387*s_FL_HFE;
-  const double t1395 = t1393 + t1394 + k28*t1333;
-  const double t1396 = t1013 + t1016;
-  const double t1397 = t1396*s_FL_HFE;
-  const double t1398 = t1339 - t1340 + t668;
-  const double t1399 = c_FL_HFE*t1398;
-  const double t1400 = t671 + t1397 - t1399;
-  const double t1401 = s_FL_HFE*t1398 + c_FL_HFE*t1396;
-  const double t1402 = t669 + t1401;
-  const double t1403 = c_FL_KFE*t1402;
-  const double t1404 = s_FL_KFE*t1400;
-  const double t1405 = -t1403 + t677 + t1404;
-  const double t1406 = k18*t1405;
-  const double t1407 = t1400*k27 + k78*t1402 + t931 + t1406;
-  const double t1408 = t1325*k97 + t1385 + t1388;
-  const double t1409 = t1322 + t1017 + t1018;
-  const double t1410 = t650 + k18*t1409;
-  const double t1411 = c_FL_KFE*t1410;
-  const double t1412 = t1322 + t1017;
-  const double t1413 = t708 + t1411 + k5*t1412;
-  const double t1414 = t1413*s_FL_HFE;
-  const double t1415 = s_FL_KFE*t1410;
-  const double t1416 = t713 + t1412*k27 + t1415;
-  const double t1417 = c_FL_HFE*t1416;
-  const double t1418 = t1324*k78 + t927 + (k5*t644 + t640*k27 + k124*t1316)*t639 + t1414 + k27*t1323 + t1396*k97 + t1361
-      + t1363 + (-k27*t1318 + t1317*k5)*t661 + t1417;
-  const double t1419 = (-t1407 + t1408)*s_FL_HAA + t1418*c_FL_HAA;
-  const double t1420 = -t1010 + t543;
-  const double t1421 = t692 + t1329;
-  const double t1422 = t1411 + t707;
-  const double t1423 = (k96*t1402 + t696 + t1329)*k18 + t680 + t1405*k46;
-  const double t1424 = t675 + k82*t1409;
-  const double t1425 = t1423*s_FL_KFE + t1424*c_FL_KFE;
-  const double t1426 = k27*t1421 + k68*t1402 + t740 + k95*t1422 + k13*t1412 + t1425;
-  const double t1427 = c_FL_HFE*t1426;
-  const double t1428 = t1424*s_FL_KFE;
-  const double t1429 = t1423*c_FL_KFE;
-  const double t1430 = t1412*k71 + t666 + k78*t1421 + k95*(t660 + t1415) + t1428 + k48*t1402 - t1429 + k68*t1400
-      + k96*(t700 + t1406);
-  const double t1431 = t1430*s_FL_HFE;
-  const double t1432 = t1427 - t1431;
-  const double t1433 = t1413*c_FL_HFE;
-  const double t1434 = -s_FL_HFE*t1416;
-  const double t1435 = k73*t1398 + k97*(t1420 + k19*t1015 + t970) + t972 + t1432 + (t1433 + t1434)*k23;
-  const double t1436 = k72*t639;
-  const double t1437 = t1359 + (t971 + k73*t636)*t1316 + t639*t1436;
-  const double t1438 = t1010 - k19*t1015 + t723 + k23*t1398;
-  const double t1439 = t1438*s_FL_HFE;
-  const double t1440 = t1396*k23 + t1371 + t726 + t1370;
-  const double t1441 = t1440*c_FL_HFE;
-  const double t1442 = t1439 + t1441;
-  const double t1443 = c_FL_KFE*t1400 + s_FL_KFE*t1402;
-  const double t1444 = t1440*s_FL_HFE;
-  const double t1445 = t1438*c_FL_HFE;
-  const double t1446 = -t1444 + t1445;
-  const double t1447 = t1446 + t733 - k95*t1400 + k96*t1412;
-  const double t1448 = k95*t1402 + t1439 + t1441 + t729;
-  const double t1449 = k71*t1402 + t975 + t1442*k27 + (t720 + t1443)*k82 + k13*t1400 + k72*t1396 - k22*t1409 + k79*t1412
-      + k5*(t1444 - t1445) + (-t1447*c_FL_KFE + t1448*s_FL_KFE)*k18 - k96*t1422 + t735;
-  const double t1450 = -(c_FL_HFE*t1390 - t667*t1436 + (t1393 + t1394)*k23 - s_FL_HFE*t1379 + t1322*k73 - t974) - t1449;
-  const double t1451 = -t41*t1346 - t229*t1360 - t238*t1392 - (-k19*t1395 + k20*t1419 + (t1435 - t1437)*s_FL_HAA
-      + c_FL_HAA*t1450);
-  const double t1452 = t1418*s_FL_HAA + (t1407 - t1408)*c_FL_HAA;
-  const double t1453 = -t326*t1346 + t1450*s_FL_HAA + c_FL_HAA*(-t1435 + t1437) + k20*t1452 - t351*t1392 - t1451*t356
-      - t349*t1360;
-  const double t1454 = -t314*t1451 - t371*t1453 - t1360*t306 - t307*t1392 + t305*t1346
-      - (k99*t1341 - k23*t1389 + k28*t1329 - t1380 + k72*t1316*t636 + k73*t1325 + t1452*k19 - t1391);
-  const double t1455 = -t1454*t416 - t404*t1451 - t402*t1360 - t1452 - t403*t1392 - t408*t1453 + t401*t1346;
-  const double t1456 = -t289*t1346 - t1454*t378 - t1451*t296 - t1455*t423 - t1453*t369 - t1419 - t291*t1392
-      - t290*t1360;
-  const double t1457 = t438*(-t1455*t433 - t1395 - t1454*t431 - t429*t1453 - t265*t1451 - t1360*t261 - t1392*t262
-                             + t255*t1346 - t1456*t436);
-  const double t1458 = -t642 - t643;
-  const double t1459 = k5*t1458 - k27*t640;
-  const double t1460 = -t1458*c_FL_KFE + t647;
-  const double t1461 = t1458*s_FL_KFE + t641;
-  const double t1462 = t648*t1460 + t646*t1461;
-  const double t1463 = -t1462*k18;
-  const double t1464 = t1463*c_FL_KFE;
-  const double t1465 = t646*k118;
-  const double t1466 = t1460*t1465;
-  const double t1467 = -s_FL_KFE*t1466;
-  const double t1468 = t1459*t644 + t1464 + t712 + t1467;
-  const double t1469 = c_FL_KFE*t1466;
-  const double t1470 = t1463*s_FL_KFE;
-  const double t1471 = t640*t1459 + t1469 + t1470 + t1458*t706;
-  const double t1472 = c_FL_HFE*t1468 - t1417 - s_FL_HFE*t1471 - t1414;
-  const double t1473 = t1433 + t1434 + c_FL_HFE*t1471 + t1468*s_FL_HFE;
-  const double t1474 = t1401 + t1458*qd[7];
-  const double t1475 = t1399 - t671 - t1397;
-  const double t1476 = s_FL_KFE*t1474 + t1461*qd[8] - t1475*c_FL_KFE;
-  const double t1477 = t1476*k18;
-  const double t1478 = t699*t1461;
-  const double t1479 = t1477 + t1475*k78 + t661*(t705 + t1458*k27) + t1478 + t1474*k27;
-  const double t1480 = t1473*s_FL_HAA + c_FL_HAA*t1479;
-  const double t1481 = -t640*k116;
-  const double t1482 = k95*t640;
-  const double t1483 = k18*(s_FL_KFE*(k95*t1475 + t1446 + t1458*t1481 + t1482*t661)
-                            - c_FL_KFE*(-k95*t1474 - t1439 + (t1458*t644 + t640*t640)*k96 - t1441 + t1458*t732));
-  const double t1484 = ((t1475*s_FL_KFE - qd[8]*t1460 + t1474*c_FL_KFE)*k82 + t734*t1460) + t1462*k45;
-  const double t1485 = t1483 + t1484;
-  const double t1486 = t664 + t1458*k48;
-  const double t1487 = k68*t1458;
-  const double t1488 = ((t1474*k13 + (t644*t1486 + (t1442*k5 + (-t1487*t640 + t1483))))
-                        + ((-t665*t1458 + t1446*k27) + t1484)) + t640*t739;
-  const double t1489 = t1464 + t1467;
-  const double t1490 = -t1489*k96 + t1475*k71;
-  const double t1491 = -t213*t1485 + t1488 + t1490;
-  const double t1492 = k82*t1461;
-  const double t1493 = t1368*t1460 - t646*t1492;
-  const double t1494 = -t695;
-  const double t1495 = t1492*t648 + t1476*k46 + t1461*t673 + k18*(t1482*t644 + t640*(t1494 + t1458*k121) + t1475*k96);
-  const double t1496 = t640*k13 + t1458*k71;
-  const double t1497 = k95*t1489 + t1493*c_FL_KFE + k68*t1475 - t661*t1486 + s_FL_KFE*t1495 + t1458*t662 + t640*t1496;
-  const double t1498 = t1497*s_FL_HFE;
-  const double t1499 = t1493*s_FL_KFE - c_FL_KFE*t1495 + k68*t1474 + t1487*t661 + k95*(t1469 + t1470) - t738 + t1475*k48
-      + k96*(t1477 + t1478) - t1496*t644;
-  const double t1500 = c_FL_HFE*t1499;
-  const double t1501 = t1498 + t1432 - t1491*t220 + t212*t1485 + t1473*k23 + t1500;
-  const double t1502 = c_FL_HFE*(-t1430 + t1497) + k23*t1472 + (-t1426 - t1499)*s_FL_HFE;
-  const double t1503 = t1488 + t1490;
-  const double t1504 = -t1485*t41 - t229*t1491 - t238*t1501 - (-t1502*c_FL_HAA - k19*t1472 + k20*t1480
-      - t1503*s_FL_HAA);
-  const double t1505 = s_FL_HAA*t1479 - t1473*c_FL_HAA;
-  const double t1506 = -t1491*t349 - t356*t1504 + k20*t1505 - t1502*s_FL_HAA + c_FL_HAA*t1503 - t351*t1501 - t326*t1485;
-  const double t1507 = -t307*t1501 - t371*t1506 + t1485*t305 - (-t1500 + t1505*k19 - t1427 + t1431 - k23*t1473 - t1498)
-      - t1491*t306 - t314*t1504;
-  const double t1508 = -t404*t1504 - t1501*t403 - t1505 - t402*t1491 + t401*t1485 - t408*t1506 - t1507*t416;
-  const double t1509 = -t1480 - t1508*t423 - t1506*t369 - t378*t1507 - t290*t1491 - t296*t1504 - t1485*t289
-      - t291*t1501;
-  const double t1510 = (-t1472 - t1509*t436 + t255*t1485 - t1508*t433 - t429*t1506 - t431*t1507 - t1491*t261
-                        - t1501*t262 - t265*t1504)*t438;
-  const double t1511 = k118*t649;
-  const double t1512 = t641 - t645;
-  const double t1513 = t648*t648 + t646*t1512;
-  const double t1514 = -t1513*k18;
-  const double t1515 = -s_FL_KFE*t1511 - t660 - t1415 + c_FL_KFE*t1514;
-  const double t1516 = s_FL_KFE*t1514 + c_FL_KFE*t1511 + t1411 + t707;
-  const double t1517 = c_FL_HFE*t1515 - t1516*s_FL_HFE;
-  const double t1518 = k82*t1512;
-  const double t1519 = t648*t674 - t646*t1518 - t679;
-  const double t1520 = qd[8]*t1512 + t1443;
-  const double t1521 = t1512*t673 + t1520*k46 + t648*t1518;
-  const double t1522 = c_FL_KFE*t1519 - t1428 + s_FL_KFE*t1521 + k95*t1515 + t1429;
-  const double t1523 = s_FL_HFE*t1522;
-  const double t1524 = (k82*(-t677 - t1404 + t1403) + t648*t734) + (t1447*s_FL_KFE + t1448*c_FL_KFE)*k18;
-  const double t1525 = t1513*k45;
-  const double t1526 = t1524 + t1525;
-  const double t1527 = -k96*t1515 + t1525;
-  const double t1528 = t1527 + t1524 - t213*t1526;
-  const double t1529 = (t1520 + t657*t1512)*k18;
-  const double t1530 = -c_FL_KFE*t1521 + s_FL_KFE*t1519 + k95*t1516 + t1425 + k96*t1529;
-  const double t1531 = c_FL_HFE*t1530;
-  const double t1532 = t1516*c_FL_HFE + t1515*s_FL_HFE;
-  const double t1533 = t1523 + t212*t1526 - t1528*t220 + t1531 + t1532*k23;
-  const double t1534 = c_FL_HAA*t1529 + t1532*s_FL_HAA;
-  const double t1535 = t1517*k23 - s_FL_HFE*t1530 + c_FL_HFE*t1522;
-  const double t1536 = t1527 + t1524;
-  const double t1537 = -t238*t1533 - t229*t1528 - (-t1517*k19 + k20*t1534 - c_FL_HAA*t1535 - t1536*s_FL_HAA)
-      - t1526*t41;
-  const double t1538 = -t1532*c_FL_HAA + t1529*s_FL_HAA;
-  const double t1539 = -t351*t1533 - t1528*t349 + c_FL_HAA*t1536 - s_FL_HAA*t1535 - t1537*t356 - t326*t1526 + k20*t1538;
-  const double t1540 = -t1528*t306 + t305*t1526 - t371*t1539 - t307*t1533 - t314*t1537
-      - (-t1531 - t1523 + k19*t1538 - k23*t1532);
-  const double t1541 = -t1537*t404 - t402*t1528 - t1540*t416 + t401*t1526 - t1538 - t408*t1539 - t403*t1533;
-  const double t1542 = -t291*t1533 - t290*t1528 - t369*t1539 - t1534 - t1541*t423 - t1540*t378 - t289*t1526
-      - t1537*t296;
-  const double t1543 = (-t1517 - t1537*t265 + t255*t1526 - t1542*t436 - t1540*t431 - t1541*t433 - t1528*t261
-                        - t429*t1539 - t1533*t262)*t438;
-  const double t1544 = s_FR_HAA*t1014;
-  const double t1545 = c_FR_HAA*t1015;
-  const double t1546 = -t451 - t450;
-  const double t1547 = -t1544 + t1545 + t1546*qd[9];
-  const double t1548 = c_FR_HFE*t1546;
-  const double t1549 = s_FR_HAA*t1015;
-  const double t1550 = t442 + c_FR_HAA*t1014;
-  const double t1551 = t1549 + t1550;
-  const double t1552 = -t1548*qd[10] + t1551*s_FR_HFE;
-  const double t1553 = t1326 - k16*t1014 + t1013*k15 + t508;
-  const double t1554 = t1553*c_FR_HAA;
-  const double t1555 = -t1554;
-  const double t1556 = t494 + t1011;
-  const double t1557 = t499 + k16*t1015 + t1556;
-  const double t1558 = s_FR_HAA*t1557;
-  const double t1559 = t1558 + k125*t1546*t441;
-  const double t1560 = t1555 + t1559;
-  const double t1561 = c_FR_HFE*k36 - s_FR_HFE*k51;
-  const double t1562 = t1561*t1546 + k79*t441;
-  const double t1563 = t441*k3;
-  const double t1564 = t1546*s_FR_HFE;
-  const double t1565 = t1548*c_FR_KFE - t1564*s_FR_KFE;
-  const double t1566 = t1563 + k82*t1565;
-  const double t1567 = -t1564*c_FR_KFE - t1548*s_FR_KFE;
-  const double t1568 = t482 + t453*k87;
-  const double t1569 = t456*(t441*k87 + t1566) + t1547*k82 + t1567*t1568;
-  const double t1570 = -t1564*qd[10] - c_FR_HFE*t1551;
-  const double t1571 = t1565*qd[11] + s_FR_KFE*t1570 - t1552*c_FR_KFE;
-  const double t1572 = t1571*k6;
-  const double t1573 = (t464*t441 + t453*t1565)*k6;
-  const double t1574 = t453*k120;
-  const double t1575 = -k126*t444;
-  const double t1576 = -c_FR_HFE*k81;
-  const double t1577 = k84*t441;
-  const double t1578 = t1546*t1576 + t1577;
-  const double t1579 = t464*t1566 + t441*t1574 + t482*t1565 - (t1575*t1564 + k84*t1552 - t447*t1578 + t1555 + t1559
-      - t1548*t503)*k6 + t1571*k57;
-  const double t1580 = -s_FR_HFE*k56;
-  const double t1581 = t441*k36;
-  const double t1582 = t1546*t1580 + t1581;
-  const double t1583 = t1565*t456;
-  const double t1584 = t1567*t464;
-  const double t1585 = (t1583 + t1547 + t1584)*k6;
-  const double t1586 = t1585*s_FR_KFE;
-  const double t1587 = (t453*t441 + t1567*t456)*k127;
-  const double t1588 = t1587*c_FR_KFE;
-  const double t1589 = t1547*k51 + t1552*k80 + k78*t1560 - t447*t1562 - s_FR_KFE*t1569 + k84*(t1572 + t1573) + k56*t1570
-      + t1579*c_FR_KFE - t1548*t476 + t459*t1582 + k81*(t1586 + t1588) + t524*t441;
-  const double t1590 = t452*t1546 + t441*t441;
-  const double t1591 = -c_FR_HAA*t1557 - t1553*s_FR_HAA;
-  const double t1592 = c_FR_HFE*k7;
-  const double t1593 = t1592*t1546;
-  const double t1594 = k5*t1546*s_FR_HFE;
-  const double t1595 = t1593 + t1594;
-  const double t1596 = t459*k123;
-  const double t1597 = t1586 + t1564*t448 - t1595*t444 + t1588 + t1596*t441 + t1547*k7;
-  const double t1598 = -t1597*c_FR_HFE;
-  const double t1599 = t1585*c_FR_KFE;
-  const double t1600 = k128*t459;
-  const double t1601 = t1587*s_FR_KFE;
-  const double t1602 = -t1599 + t1600*t441 + t447*t1595 + t1601 + t1547*k78 + t1548*t448;
-  const double t1603 = s_FR_HFE*t1602;
-  const double t1604 = (-c_FR_HFE*t1589 + (k73*t1590 + (t1546*t534 + t1591*k26))) + k17*(t1598 + t1603);
-  const double t1605 = k26*t1590 + t1598 + t1603;
-  const double t1606 = t1019 + t1013;
-  const double t1607 = s_FR_HFE*t1606;
-  const double t1608 = -t1545 + t484 + t1544;
-  const double t1609 = t1608*c_FR_HFE;
-  const double t1610 = t487 + t1607 - t1609;
-  const double t1611 = s_FR_KFE*t1610;
-  const double t1612 = t1608*s_FR_HFE + c_FR_HFE*t1606;
-  const double t1613 = t1612 + t485;
-  const double t1614 = c_FR_KFE*t1613;
-  const double t1615 = t1611 + t489 - t1614;
-  const double t1616 = t1615*k6;
-  const double t1617 = t1616 + k7*t1610 + k78*t1613 + t871;
-  const double t1618 = k7*t444;
-  const double t1619 = t1549 + t1020;
-  const double t1620 = t1021 + t1619 + t1550;
-  const double t1621 = t1620*k6 + t466;
-  const double t1622 = t1621*s_FR_KFE;
-  const double t1623 = t1619 + t1550;
-  const double t1624 = t1622 + t461 + t1623*k7;
-  const double t1625 = t1624*c_FR_HFE;
-  const double t1626 = t1621*c_FR_KFE;
-  const double t1627 = -t1626 + t1623*k78 + t473;
-  const double t1628 = s_FR_HFE*t1627;
-  const double t1629 = -t1625 + t1628;
-  const double t1630 = (t1546*k129 + k5*t447 + t1618)*t441 + k7*t1570 + t1572 + t459*(t1548*k5 - t1564*k7) + t1573
-      - (t867 + k26*t1606 + t1629) + t1552*k78;
-  const double t1631 = c_FR_HAA*(t1605 + t1617) + s_FR_HAA*t1630;
-  const double t1632 = -t1601 + t1599;
-  const double t1633 = k56*c_FR_HFE;
-  const double t1634 = s_FR_HFE*k58 + t1633;
-  const double t1635 = t441*k51;
-  const double t1636 = t1546*t1634 + t1635;
-  const double t1637 = t1632*k81 - t1579*s_FR_KFE - t459*t1636 - c_FR_KFE*t1569 + k56*t1552 + k7*t1560 - t441*t478
-      + t1562*t444 - t1564*t476 + t1547*k36;
-  const double t1638 = -t1637*s_FR_HFE + t1547*k88;
-  const double t1639 = t443*t441 + t1551;
-  const double t1640 = -k17*t1639;
-  const double t1641 = c_FR_HFE*t1640;
-  const double t1642 = t1591 + k17*t1590;
-  const double t1643 = t1642*s_FR_HFE;
-  const double t1644 = -k130*t444;
-  const double t1645 = t1642*c_FR_HFE;
-  const double t1646 = s_FR_HFE*t1640;
-  const double t1647 = (k84*(t1547 + t1548*t444) - t1641 - t1643 - k81*t1570 + t1564*(-k84*t447 - t459*k81)
-                        + k81*t441*t444)*c_FR_KFE + (t1644*t1564 - k81*t1552 - t1645 + t441*t503 + t459*t1578 + t1646)*
-      s_FR_KFE;
-  const double t1648 = t1552*s_FR_KFE + t1567*qd[11] + c_FR_KFE*t1570;
-  const double t1649 = ((t1583 + t1584)*k57 + ((t456*t441 + t1567*t453)*k83 + t1647*k6)) + k82*t1648;
-  const double t1650 = t1547*k3 + t1649;
-  const double t1651 = t1641 + t1643;
-  const double t1652 = t1582*t444;
-  const double t1653 = -t1646 + t1645;
-  const double t1654 = t1548*t478;
-  const double t1655 = t1564*t524;
-  const double t1656 = t1636*t447;
-  const double t1657 = t3*t1650 - (t1632*k84 + t1651*k78 + t1652 - k7*t1653 + t1547*k90 + t1649 - k51*t1552 + k89*t1570
-                                   - t1654 - t1655 - t1656);
-  const double t1658 = -t135*t1657 + t1650*t133 - (t1604 + t1638);
-  const double t1659 = t1597*s_FR_HFE;
-  const double t1660 = c_FR_HFE*t1602;
-  const double t1661 = k59*t441;
-  const double t1662 = t1626 + t480;
-  const double t1663 = t1015*k15 + t544;
-  const double t1664 = t1420 - k17*t1608 + t539 + t1663;
-  const double t1665 = c_FR_HFE*t1664;
-  const double t1666 = -t1665;
-  const double t1667 = t1554 - t1558 + t547 + k17*t1606;
-  const double t1668 = t1667*s_FR_HFE;
-  const double t1669 = -t1668;
-  const double t1670 = -k81*t1610 + t1666 + t538 + k84*t1623 + t1669;
-  const double t1671 = t1664*s_FR_HFE;
-  const double t1672 = c_FR_HFE*t1667;
-  const double t1673 = t1671 - t1672;
-  const double t1674 = -k81*t1613 + t1673 + t551;
-  const double t1675 = t554 + t1613*s_FR_KFE + c_FR_KFE*t1610;
-  const double t1676 = -t1671 + t1672;
-  const double t1677 = -k84*t1662 + k51*t1613 + t1623*k79 - (t1670*c_FR_KFE + t1674*s_FR_KFE)*k6 + t1675*k83 + k7*t1676
-      + k36*t1610 + k5*(t1665 + t1668) + k59*t1606 + t978 - t1620*k3;
-  const double t1678 = -(t977 + t1637*c_FR_HFE - t1589*s_FR_HFE - k17*(t1659 + t1660) + t1551*k73 - t1661*t452) - t1677;
-  const double t1679 = c_FR_HFE*t1627;
-  const double t1680 = t1624*s_FR_HFE;
-  const double t1681 = t1591 + t513;
-  const double t1682 = t519 + t1620*k82;
-  const double t1683 = -(k84*t1613 + t1591 + t505 + t513)*k6 + t483 + t1615*k57;
-  const double t1684 = -t1682*c_FR_KFE - s_FR_KFE*t1683;
-  const double t1685 = t479 + t1623*k36 + k7*t1681 + k56*t1613 + t1684 + t1662*k81;
-  const double t1686 = c_FR_HFE*t1685;
-  const double t1687 = c_FR_KFE*t1683;
-  const double t1688 = t1682*s_FR_KFE;
-  const double t1689 = t525 + t1687 + t1613*k80 + k84*(t1616 + t528) - t1688 + k78*t1681 + (t1622 + t458)*k81
-      + k56*t1610 + t1623*k51;
-  const double t1690 = t1689*s_FR_HFE;
-  const double t1691 = k104*(t1420 + t1663) + t968 - k17*(t1679 + t1680) + t1608*k73 + t1686 - t1690;
-  const double t1692 = k82*t441;
-  const double t1693 = t453*k82 + t464*k87;
-  const double t1694 = t443*k73;
-  const double t1695 = -t1632*k84 + t1547*k100 - t1647*k6 + k7*t1653 + (t1565*k87 + t1692)*t456 + t1552*k51
-      + t1693*t1567 + t1655 - t1652 + t1654 + t1648*k83 + k5*t1651 + t1656 + k36*t1570 + t1546*(t1694 - t967)
-      + t1661*t441;
-  const double t1696 = c_FR_HAA*t1630 + s_FR_HAA*(-t1605 - t1617);
-  const double t1697 = t1650*t30 - t1658*t157 - (c_FR_HAA*t1678 + (t1659 + t1639*k104 + t1660)*k15
-                                                 + s_FR_HAA*(t1691 - t1695) + k16*t1696) - t156*t1657;
-  const double t1698 = c_FR_HAA*(t1695 - t1691) + s_FR_HAA*t1678 - t1697*t356 - t1658*t330 + k16*t1631 - t1657*t328
-      + t322*t1650;
-  const double t1699 = -(t1604 + t1631*k15 + t1638) - t275*t1657 + t1650*t273 - t1658*t311 - t314*t1697 - t371*t1698;
-  const double t1700 = -t396*t1658 - t1631 - t1699*t416 - t1657*t395 - t404*t1697 - t394*t1650 - t408*t1698;
-  const double t1701 = t1650*t278 - t279*t1657 - t1700*t423 - t369*t1698 - t1699*t378 - t1658*t294 - t1696 - t1697*t296;
-  const double t1702 = (-t1699*t431 - t1700*t433 - t1701*t436 - t258*t1658 - (-t1659 - t1660 + t1639*k26) - t265*t1697
-                        - t429*t1698 - t9*t1650 - t11*t1657)*t438;
-  const double t1703 = -t445 - t446;
-  const double t1704 = -t462;
-  const double t1705 = t1703*c_FR_KFE + t1704;
-  const double t1706 = t1703*s_FR_KFE + t455;
-  const double t1707 = t464*t1705 + t456*t1706;
-  const double t1708 = t1707*k57;
-  const double t1709 = k81*t444;
-  const double t1710 = k130*t444;
-  const double t1711 = -t487 + t1609 - t1607;
-  const double t1712 = t1703*qd[10] + t1612;
-  const double t1713 = (-t459*t1709 + t1665 + t1668 + t1710*t1703 - t1711*k81)*s_FR_KFE
-      + c_FR_KFE*(t1673 + t537*t1703 - k81*t1712 + k84*(t444*t444 + t447*t1703));
-  const double t1714 = t1712*c_FR_KFE + t1711*s_FR_KFE + t1705*qd[11];
-  const double t1715 = t556*t1705 + (t1713*k6 + t1714*k82);
-  const double t1716 = t1708 + t1715;
-  const double t1717 = t523 + t1703*k80;
-  const double t1718 = t447*t1717;
-  const double t1719 = t478*t444;
-  const double t1720 = k56*t1703;
-  const double t1721 = t1720*t444;
-  const double t1722 = t1666 + t1669;
-  const double t1723 = t1707*k6;
-  const double t1724 = c_FR_KFE*t1723;
-  const double t1725 = t456*k127;
-  const double t1726 = t1725*t1705;
-  const double t1727 = t1726*s_FR_KFE;
-  const double t1728 = t1724 - t1727;
-  const double t1729 = t524*t1703;
-  const double t1730 = -(-t1718 - t1719 - t1711*k51 + t1708 + k78*t1676 + t1721 - t1722*k7 + k84*t1728 + k89*t1712
-                         + t1715 + t1729) + t1716*t3;
-  const double t1731 = t1712*k36 + t1719 + t1718 + k5*t1676 - t1713*k6 + t1706*t517 - t1721 - t1729 + t1711*k51
-      - k84*t1728 + t1714*k83 + t1722*k7 + t1693*t1705;
-  const double t1732 = t1703*k51 + k36*t444;
-  const double t1733 = k82*t1706;
-  const double t1734 = t1712*s_FR_KFE - t1711*c_FR_KFE + qd[11]*t1706;
-  const double t1735 = t464*t1733 + t482*t1706 + t1734*k57 - (t444*(k126*t1703 - t503) + t447*t1709 + k84*t1711)*k6;
-  const double t1736 = t1733*t456 + t1568*t1705;
-  const double t1737 = k56*t1711 + k81*t1728 + t1732*t444 - t1735*s_FR_KFE - t459*t1717 + t476*t1703 - t1736*c_FR_KFE;
-  const double t1738 = t1706*t527;
-  const double t1739 = t1734*k6;
-  const double t1740 = t1726*c_FR_KFE;
-  const double t1741 = s_FR_KFE*t1723;
-  const double t1742 = -t1736*s_FR_KFE - t477 + t1711*k80 + t459*t1720 + t1735*c_FR_KFE - t447*t1732 + k56*t1712
-      + (t1738 + t1739)*k84 + k81*(t1740 + t1741);
-  const double t1743 = (-t1686 - s_FR_HFE*t1737) + (-c_FR_HFE*t1742 + t1690);
-  const double t1744 = t1703*k78 + t1618;
-  const double t1745 = t447*t1744 + t449 + t1727 - t1724;
-  const double t1746 = t1740 - t1744*t444 + t1741 - t1703*t448;
-  const double t1747 = s_FR_HFE*t1745 + t1679 + t1680 - t1746*c_FR_HFE;
-  const double t1748 = k17*t1747;
-  const double t1749 = -(t1743 + t1748) - t135*t1730 + t1716*t133;
-  const double t1750 = t1746*s_FR_HFE;
-  const double t1751 = c_FR_HFE*t1745;
-  const double t1752 = t1750 + t1751 + t1625 - t1628;
-  const double t1753 = s_FR_HFE*(-t1685 - t1742) + c_FR_HFE*(-t1689 + t1737) - k17*t1752;
-  const double t1754 = t1738 + t459*(t1703*k7 + k5*t444) + t1711*k78 + t1712*k7 + t1739;
-  const double t1755 = c_FR_HAA*t1754 - s_FR_HAA*t1747;
-  const double t1756 = -t1749*t157 - (-c_FR_HAA*t1753 - t1731*s_FR_HAA + t1752*k15 + k16*t1755) - t156*t1730
-      + t1716*t30;
-  const double t1757 = s_FR_HAA*t1754 + c_FR_HAA*t1747;
-  const double t1758 = -t1730*t328 + c_FR_HAA*t1731 + t1716*t322 - t1756*t356 - t1753*s_FR_HAA - t1749*t330 + k16*t1757;
-  const double t1759 = -t1749*t311 - t371*t1758 + t1716*t273 - t275*t1730 - (t1757*k15 + t1743 + t1748) - t1756*t314;
-  const double t1760 = -t408*t1758 - t1759*t416 - t1756*t404 - t1757 - t1730*t395 - t396*t1749 - t1716*t394;
-  const double t1761 = t1716*t278 - t1760*t423 - t1755 - t1756*t296 - t369*t1758 - t1749*t294 - t279*t1730 - t1759*t378;
-  const double t1762 = t438*(-t9*t1716 - t1760*t433 - t1759*t431 - t1756*t265 - (-t1750 - t1751 + t1629) - t11*t1730
-                             - t258*t1749 - t1761*t436 - t429*t1758);
-  const double t1763 = -t463 + t1704;
-  const double t1764 = t1725*t1763;
-  const double t1765 = t456*t456 + t464*t1763;
-  const double t1766 = t1765*k6;
-  const double t1767 = c_FR_KFE*t1764 + t1766*s_FR_KFE + t1626 + t480;
-  const double t1768 = s_FR_HFE*t1767;
-  const double t1769 = t1764*s_FR_KFE;
-  const double t1770 = c_FR_KFE*t1766;
-  const double t1771 = t1622 + t1769 + t458 - t1770;
-  const double t1772 = t1771*c_FR_HFE;
-  const double t1773 = t556*t1763;
-  const double t1774 = -t1670*s_FR_KFE + t1674*c_FR_KFE;
-  const double t1775 = -t1611 + t1763*qd[11] + t1614;
-  const double t1776 = (t1774*k6 + t1775*k82) + t1765*k57;
-  const double t1777 = t1773 + t1776;
-  const double t1778 = -t1769 + t1770 - t1622 - t458;
-  const double t1779 = t3*t1777 - (k84*t1778 + t1773 + t1776);
-  const double t1780 = -c_FR_HFE*t1767 + t1771*s_FR_HFE;
-  const double t1781 = k82*t456;
-  const double t1782 = t1568*t1763 + t456*t1781;
-  const double t1783 = t1675*k57 + t464*t1781 + t518;
-  const double t1784 = t1688 - t1687 - t1782*c_FR_KFE + k81*t1778 - s_FR_KFE*t1783;
-  const double t1785 = k17*t1780 - s_FR_HFE*t1784;
-  const double t1786 = (t1675 + t453*t456)*k6;
-  const double t1787 = -t1782*s_FR_KFE + k81*t1767 + t1684 + k84*t1786 + c_FR_KFE*t1783;
-  const double t1788 = -c_FR_HFE*t1787;
-  const double t1789 = -(t1785 + t1788) - t135*t1779 + t133*t1777;
-  const double t1790 = c_FR_HAA*t1786 - s_FR_HAA*t1780;
-  const double t1791 = t1772 + t1768;
-  const double t1792 = -t1774*k6 + t1775*k83 + t456*t517 - k84*t1778 + t1693*t1763;
-  const double t1793 = -s_FR_HFE*t1787 + c_FR_HFE*t1784 - k17*t1791;
-  const double t1794 = -t1789*t157 - (k16*t1790 + t1791*k15 - s_FR_HAA*t1792 - c_FR_HAA*t1793) + t30*t1777 - t156*t1779;
-  const double t1795 = c_FR_HAA*t1780 + s_FR_HAA*t1786;
-  const double t1796 = -s_FR_HAA*t1793 + c_FR_HAA*t1792 + k16*t1795 + t322*t1777 - t1779*t328 - t1789*t330 - t1794*t356;
-  const double t1797 = -t1789*t311 + t273*t1777 - t275*t1779 - t314*t1794 - (t1795*k15 + t1785 + t1788) - t371*t1796;
-  const double t1798 = -t396*t1789 - t1797*t416 - t1779*t395 - t394*t1777 - t1795 - t408*t1796 - t404*t1794;
-  const double t1799 = -t1790 - t1794*t296 + t278*t1777 - t1798*t423 - t1789*t294 - t369*t1796 - t1797*t378
-      - t279*t1779;
-  const double t1800 = (-(-t1768 - t1772) - t11*t1779 - t1794*t265 - t429*t1796 - t9*t1777 - t436*t1799 - t258*t1789
-                        - t431*t1797 - t1798*t433)*t438;
-  const double t1801 = -t567 + t566;
-  const double t1802 = c_HL_HAA*t1014 + s_HL_HAA*t1015;
-  const double t1803 = qd[12]*t1801 + t1802;
-  const double t1804 = t1803 + t565*t1801;
-  const double t1805 = -k9*t1804;
-  const double t1806 = t1805*c_HL_HFE;
-  const double t1807 = t592*c_HL_HFE;
-  const double t1808 = t607 + t1013*k66 + t1326 - k65*t1014;
-  const double t1809 = t1808*s_HL_HAA;
-  const double t1810 = t610 + k65*t1015 + t1556;
-  const double t1811 = c_HL_HAA*t1810;
-  const double t1812 = -t1809 - t1811;
-  const double t1813 = t592*t592 + t568*t1801;
-  const double t1814 = t1812 - t1813*k9;
-  const double t1815 = s_HL_HFE*t1814;
-  const double t1816 = s_HL_HFE*t592;
-  const double t1817 = -t1803*c_HL_HFE + t1816*qd[13];
-  const double t1818 = c_HL_HAA*t1015;
-  const double t1819 = s_HL_HAA*t1014;
-  const double t1820 = -t593 + t1818 - t1819;
-  const double t1821 = t1814*c_HL_HFE;
-  const double t1822 = s_HL_HFE*t1803 + qd[13]*t1807;
-  const double t1823 = -t569*k131;
-  const double t1824 = -k92*c_HL_HFE;
-  const double t1825 = -k93*t1801 + t1824*t592;
-  const double t1826 = -t1805*s_HL_HFE;
-  const double t1827 = -(-t1806 + (-k93*t1807 + k92*t1801)*t569 - t1815 - t1817*k92 + (t1816*t579 + t1820)*k93
-                         + t1816*t615)*c_HL_KFE + (t1821 + t1822*k92 + t1816*t1823 + t1801*t621 + t573*t1825 + t1826)*
-      s_HL_KFE;
-  const double t1828 = -t1807*c_HL_KFE + s_HL_KFE*t1816;
-  const double t1829 = -t1816*c_HL_KFE - s_HL_KFE*t1807;
-  const double t1830 = t583*t1828 + t1829*t586;
-  const double t1831 = -qd[14]*t1829 + t1817*c_HL_KFE + s_HL_KFE*t1822;
-  const double t1832 = t587*t1829;
-  const double t1833 = t583*t1801;
-  const double t1834 = -t1827*k10 + k46*t1830 + k64*t1820 + (t1831 + t1832 + t1833)*k94;
-  const double t1835 = -k62*c_HL_HFE + s_HL_HFE*k48;
-  const double t1836 = t592*t1835 + k14*t1801;
-  const double t1837 = s_HL_HFE*k62;
-  const double t1838 = k13*t1801 + t1837*t592;
-  const double t1839 = k10*t1830 - t1820*k10;
-  const double t1840 = t1839*c_HL_KFE;
-  const double t1841 = k132*(t583*t1829 + t587*t1801);
-  const double t1842 = s_HL_KFE*t1841;
-  const double t1843 = t1840 + t1842;
-  const double t1844 = ((k45*t1830 + (((t1817*k13 + t1827*k10) + (-t1816*t576 - t569*t1838)) + k91*(t1832 + t1833)))
-                        + k93*t1843) + (k5*(t1806 + t1815) + (((t1821 + t1826)*k11 + t1831*k91) + k100*t1820));
-  const double t1845 = ((t579*t1836 - t580*t1807) + t1844) + k14*t1822;
-  const double t1846 = t177*t1834 + t1845;
-  const double t1847 = t597*k50;
-  const double t1848 = s_HL_HFE*k5;
-  const double t1849 = c_HL_HFE*k11;
-  const double t1850 = t1848 + t1849;
-  const double t1851 = t592*t1850;
-  const double t1852 = k133*t573;
-  const double t1853 = t1807*t858 + t1820*k78 + t1840 + t1842 - t1851*t579 + t1852*t1801;
-  const double t1854 = t1853*s_HL_HFE;
-  const double t1855 = t1841*c_HL_KFE;
-  const double t1856 = s_HL_KFE*t1839;
-  const double t1857 = t573*k123;
-  const double t1858 = t1855 - t1856 + t1820*k11 + t569*t1851 + t1801*t1857 + t1816*t858;
-  const double t1859 = t1858*c_HL_HFE;
-  const double t1860 = t826 + t825;
-  const double t1861 = t1828*k94 + k64*t1801;
-  const double t1862 = t1860*t1829 + k91*t1820 + t583*(t1861 + k46*t1801);
-  const double t1863 = s_HL_HAA*t1810;
-  const double t1864 = t1808*c_HL_HAA;
-  const double t1865 = -t1863 + t1864;
-  const double t1866 = t1865 - t605*k134;
-  const double t1867 = k103*c_HL_HFE + s_HL_HFE*k14;
-  const double t1868 = t592*t1867 + k79*t1801;
-  const double t1869 = s_HL_KFE*t1817 + qd[14]*t1828 - t1822*c_HL_KFE;
-  const double t1870 = k135*t587;
-  const double t1871 = k136*t569;
-  const double t1872 = t1869*k46 + t1801*t1870 + (-t1864 + t1863 + k93*t1822 + t605*k134 + t1825*t579 + t1816*t1871
-                                                  - t1807*t621)*k10 - t826*t1828 - t1861*t586;
-  const double t1873 = c_HL_KFE*t1862 + t1822*k62 + t1820*k13 - k11*t1866 - t1843*k92 + t569*t1868 - t580*t1801
-      + s_HL_KFE*t1872 + t1816*t844 - t573*t1836;
-  const double t1874 = t1869*k10;
-  const double t1875 = (t1801*t586 + t587*t1828)*k10;
-  const double t1876 = t576*t1801 + t1807*t844 + t1822*k48 + t1838*t573 + k14*t1820 - t1868*t579 + k93*(t1874 + t1875)
-      - k92*(t1856 - t1855) - t1872*c_HL_KFE + s_HL_KFE*t1862 + t1817*k62 + k5*t1866;
-  const double t1877 = (t1820*k50 + (t1813*k98 + k9*(t1854 - t1859)))
-      + (-s_HL_HFE*t1873 + (-c_HL_HFE*t1876 + k28*t1812));
-  const double t1878 = -t180*t1846 - (t1847 + t1877) - t165*t1834;
-  const double t1879 = t1853*c_HL_HFE;
-  const double t1880 = s_HL_HFE*t1858;
-  const double t1881 = k28*t1804 - t1879 - t1880;
-  const double t1882 = t593 + t1819 - t1818;
-  const double t1883 = t1013 + t1022;
-  const double t1884 = t1883*c_HL_HFE + s_HL_HFE*t1882;
-  const double t1885 = t595 + t1884;
-  const double t1886 = t1802 - t590;
-  const double t1887 = t1886 + t1023 + t1024;
-  const double t1888 = t629 - t1887*k10;
-  const double t1889 = t1888*c_HL_KFE;
-  const double t1890 = t628 + t1889;
-  const double t1891 = t1811 + t832 + t1809;
-  const double t1892 = t1886 + t1023;
-  const double t1893 = t827 + k91*t1887;
-  const double t1894 = t1885*c_HL_KFE;
-  const double t1895 = c_HL_HFE*t1882;
-  const double t1896 = s_HL_HFE*t1883;
-  const double t1897 = t591 - t1895 + t1896;
-  const double t1898 = s_HL_KFE*t1897;
-  const double t1899 = -t1894 + t1898 + t840;
-  const double t1900 = (t1812 + t1885*k93 + t842)*k10 + t1899*k46 + t839;
-  const double t1901 = t1893*c_HL_KFE + s_HL_KFE*t1900;
-  const double t1902 = t1885*k62 + t851 - t1890*k92 - k11*t1891 + k13*t1892 + t1901;
-  const double t1903 = -t1902*c_HL_HFE;
-  const double t1904 = k66*t1015 + t1420;
-  const double t1905 = t1900*c_HL_KFE;
-  const double t1906 = t1899*k10;
-  const double t1907 = s_HL_KFE*t1888;
-  const double t1908 = s_HL_KFE*t1893;
-  const double t1909 = -t1905 + k5*t1891 + t1885*k48 + k93*(t1906 + t848) - k92*(t837 + t1907) + k62*t1897 + t1908
-      + t845 + k14*t1892;
-  const double t1910 = s_HL_HFE*t1909;
-  const double t1911 = t1889 + t859 + t1892*k78;
-  const double t1912 = t1911*c_HL_HFE;
-  const double t1913 = -t1907;
-  const double t1914 = t1913 + t1892*k11 + t863;
+  const double t1168 = t1165 + t1089*t1167;
+  const double t1169 = -s_FL_HAA*t1142 + c_FL_HAA*t1160;
+  const double t1170 = k18*t1169;
+  const double t1171 = t1169*k78 - t1170*c_FL_KFE;
+  const double t1172 = c_FL_HFE*t1171;
+  const double t1173 = t1169*k27 + t1170*s_FL_KFE;
+  const double t1174 = t1173*s_FL_HFE;
+  const double t1175 = t212*t1167 + (t1172 + k97*t1161 + t1174) - t220*t1168;
+  const double t1176 = t1142*s_HR_HAA;
+  const double t1177 = c_HR_HAA*t1140;
+  const double t1178 = t1176 + t1177;
+  const double t1179 = k31*(-t1176 - t1177);
+  const double t1180 = k5*t1178 - t1179*c_HR_KFE;
+  const double t1181 = c_HR_HFE*t1180;
+  const double t1182 = c_HR_HAA*t1142;
+  const double t1183 = t1140*s_HR_HAA;
+  const double t1184 = t1182 - t1183;
+  const double t1185 = t1183 - t1182;
+  const double t1186 = t1137*s_HR_HFE + c_HR_HFE*t1185;
+  const double t1187 = -c_HR_HFE*t1137 + s_HR_HFE*t1185;
+  const double t1188 = s_HR_KFE*t1186 + c_HR_KFE*t1187;
+  const double t1189 = k31*t1188;
+  const double t1190 = t1189 + (t1186*k32 + k5*t1187);
+  const double t1191 = t1189*t81 - t1190;
+  const double t1192 = -s_HR_KFE*t1179 + k32*t1178;
+  const double t1193 = s_HR_HFE*t1192;
+  const double t1194 = t1181 + t1184*k104 - t1193 - t1189*t89 - t1191*t100;
+  const double t1195 = c_HL_HAA*t1142 - s_HL_HAA*t1140;
+  const double t1196 = t1195*c_HL_HFE - t1137*s_HL_HFE;
+  const double t1197 = s_HL_HFE*t1195;
+  const double t1198 = t1137*c_HL_HFE;
+  const double t1199 = t1196*k11 + k5*(t1197 + t1198);
+  const double t1200 = -(-t1198 - t1197)*c_HL_KFE + s_HL_KFE*t1196;
+  const double t1201 = t1200*k10;
+  const double t1202 = t1199 + t1201*t1112;
+  const double t1203 = t1136*k111 - t1171*s_FL_HFE + t1173*c_FL_HFE;
+  const double t1204 = t1199 + t1201;
+  const double t1205 = t1165 + t1167;
+  const double t1206 = t1136*k112;
+  const double t1207 = c_FR_HFE*t1156 + t1206 - s_FR_HFE*t1154;
+  const double t1208 = t1206 - s_HR_HFE*t1180 - c_HR_HFE*t1192;
+  const double t1209 = s_HL_HAA*t1142;
+  const double t1210 = c_HL_HAA*t1140;
+  const double t1211 = t1209 + t1210;
+  const double t1212 = (-t1209 - t1210)*k10;
+  const double t1213 = -k11*t1211 + t1212*s_HL_KFE;
+  const double t1214 = -t1212*c_HL_KFE + k5*t1211;
+  const double t1215 = s_HL_HFE*t1214 - (t1213*c_HL_HFE + t1136*k111);
+  const double t1216 = t1150*k7 + k5*t1149 - t1147*k6;
+  const double t1217 = -(t1190*s_HR_HAA - c_HR_HAA*t1208 + (c_HL_HAA*t1215 - t1216*s_FR_HAA)
+                         - (t1203*c_FL_HAA + s_HL_HAA*t1204 + (t1205*s_FL_HAA + c_FR_HAA*t1207)));
+  const double t1218 = -s_HL_HFE*t1213 + k28*t1195;
+  const double t1219 = -t1214*c_HL_HFE;
+  const double t1220 = t1201*t165 - (t1218 + t1219) - t180*t1202;
+  const double t1221 = t77*t1189 - t41*t1167 + (t30*t1148 - t187*t1201) + t1217 - t1191*t84 - t156*t1151
+      - (t1202*t188 + t229*t1168) - t1220*t198 - t157*t1158 - (t1194*t112 + t238*t1175);
+  const double t1222 = c_HL_HAA*t1204 - t1190*c_HR_HAA + (t1205*c_FL_HAA - t326*t1167)
+      + (t1216*c_FR_HAA + s_HL_HAA*t1215 - (t1201*t324 + t1207*s_FR_HAA))
+      + (t322*t1148 - t1203*s_FL_HAA + (t1189*t333 - t1208*s_HR_HAA)) - (t352*t1202 + t328*t1151)
+      - (t1191*t334 + t349*t1168) - t1220*t354 - t351*t1175 - (t336*t1194 + t1158*t330) - t1221*t356;
+  const double t1223 = t1148*t273 + t305*t1167 + (t1201*t302 - t1189*t281) - t1168*t306 - t275*t1151
+      - (t309*t1202 + (t1193 + (k28*t1161 + t1184*k26) - t1174 + (t1218 + (t1157 - t1172)) + (t1155 + (t1219 - t1181)))
+         + t1191*t283) - t1220*t312 - t310*t1194 - (t307*t1175 + t1158*t311) - t314*t1221 - t372*t1222;
+  const double t1224 = t402*t1167 + t1141*k113 - t395*t1148 + (t1201*t391 - t399*t1189) - (t392*t1202 + t396*t1151)
+      - (t403*t1168 + t1191*t400) - t1220*t393 - t404*t1175 - (t397*t1158 + t401*t1194) - t406*t1221 - t410*t1222
+      - t1223*t418;
+  const double t1225 = t1139*k115 - t289*t1167 + t286*t1189 + (t278*t1148 - t1201*t267) - (t268*t1202 + t279*t1151)
+      - (t1191*t287 + t290*t1168) - t1220*t269 - t1158*t294 - (t291*t1175 + t292*t1194) - t1221*t296 - t1222*t369
+      - t1223*t379 - t1224*t425;
+  const double t1226 = t1136*k114 + t255*t1167 - t9*t1148 + (t1189*t256 + t1201*t253) - (t1168*t261 + t1191*t257)
+      - (t11*t1151 + t1202*t254) - t1220*t259 - t260*t1194 - (t258*t1158 + t1175*t262) - t265*t1221 - t431*t1222
+      - t1223*t433 - t1224*t435 - t1225*t438;
+  const double t1227 = t440*t1226;
+  const double t1228 = 4.0*q[3]*t1031 - t1134*(q[4]*4.0);
+  const double t1229 = t1228*k86;
+  const double t1230 = t1229*c_HR_HAA;
+  const double t1231 = -q[5]*0.5;
+  const double t1232 = t1032*q[4] - q[5]*t1134 + (t1031*q[6] + t1231*q[3]);
+  const double t1233 = -k85*t1232;
+  const double t1234 = s_HR_HAA*t1233;
+  const double t1235 = -t1230 + t1234;
+  const double t1236 = t1031*q[5] + t1134*q[6] + (t1039 - t1231*q[4]);
+  const double t1237 = t1236*k85;
+  const double t1238 = c_HR_HFE*t1235 + t1237*s_HR_HFE;
+  const double t1239 = -c_HR_HFE*t1237 + s_HR_HFE*t1235;
+  const double t1240 = s_HR_KFE*t1238 + t1239*c_HR_KFE;
+  const double t1241 = k31*t1240;
+  const double t1242 = t1241 + (k5*t1239 + k32*t1238);
+  const double t1243 = t1241*t81 - t1242;
+  const double t1244 = t1229*s_HR_HAA;
+  const double t1245 = c_HR_HAA*t1233;
+  const double t1246 = t1244 + t1245;
+  const double t1247 = k31*(-t1244 - t1245);
+  const double t1248 = k32*t1246 - s_HR_KFE*t1247;
+  const double t1249 = s_HR_HFE*t1248;
+  const double t1250 = -t1234 + t1230;
+  const double t1251 = -t1247*c_HR_KFE + k5*t1246;
+  const double t1252 = c_HR_HFE*t1251;
+  const double t1253 = t1250*k104 - t1249 + t1252 - t1241*t89 - t1243*t100;
+  const double t1254 = t1237*c_HL_HFE;
+  const double t1255 = t1229*c_HL_HAA - s_HL_HAA*t1233;
+  const double t1256 = s_HL_HFE*t1255;
+  const double t1257 = -s_HL_HFE*t1237 + t1255*c_HL_HFE;
+  const double t1258 = -(-t1254 - t1256)*c_HL_KFE + t1257*s_HL_KFE;
+  const double t1259 = t1258*k10;
+  const double t1260 = t1229*c_FR_HAA - s_FR_HAA*t1233;
+  const double t1261 = t1260*s_FR_HFE;
+  const double t1262 = t1237*c_FR_HFE;
+  const double t1263 = t1237*s_FR_HFE;
+  const double t1264 = c_FR_HFE*t1260;
+  const double t1265 = (-t1261 - t1262)*c_FR_KFE + (t1263 - t1264)*s_FR_KFE;
+  const double t1266 = t1265*k6;
+  const double t1267 = t1264 - t1263;
+  const double t1268 = t1262 + t1261;
+  const double t1269 = t3*t1266 - (t1268*k78 - t1267*k7 + t1266);
+  const double t1270 = (t1256 + t1254)*k5 + t1257*k11;
+  const double t1271 = t1259*t1112 + t1270;
+  const double t1272 = c_HL_HAA*t1233;
+  const double t1273 = t1229*s_HL_HAA;
+  const double t1274 = t1272 + t1273;
+  const double t1275 = (-t1273 - t1272)*k10;
+  const double t1276 = -k11*t1274 + s_HL_KFE*t1275;
+  const double t1277 = k5*t1274 - t1275*c_HL_KFE;
+  const double t1278 = t1277*s_HL_HFE - (t1276*c_HL_HFE + k111*t1236);
+  const double t1279 = -c_FR_HAA*t1233 - t1229*s_FR_HAA;
+  const double t1280 = t1279*k6;
+  const double t1281 = -t1280*c_FR_KFE + t1279*k78;
+  const double t1282 = t1279*k7 + t1280*s_FR_KFE;
+  const double t1283 = t1236*k112;
+  const double t1284 = t1283 - t1281*s_FR_HFE + c_FR_HFE*t1282;
+  const double t1285 = k5*t1268 + t1267*k7 - t1265*k6;
+  const double t1286 = -k85*t1236;
+  const double t1287 = k85*t1232;
+  const double t1288 = t1287*s_FL_HAA + t1229*c_FL_HAA;
+  const double t1289 = s_FL_HFE*t1286 + c_FL_HFE*t1288;
+  const double t1290 = s_FL_HFE*t1288;
+  const double t1291 = c_FL_HFE*t1286;
+  const double t1292 = t1289*s_FL_KFE - (-t1290 + t1291)*c_FL_KFE;
+  const double t1293 = t1292*k18;
+  const double t1294 = t1289*k27 + k5*(t1290 - t1291);
+  const double t1295 = t1293 + t1294;
+  const double t1296 = t1283 - s_HR_HFE*t1251 - c_HR_HFE*t1248;
+  const double t1297 = t1287*c_FL_HAA - t1229*s_FL_HAA;
+  const double t1298 = t1297*k18;
+  const double t1299 = -t1298*c_FL_KFE + t1297*k78;
+  const double t1300 = s_FL_KFE*t1298 + t1297*k27;
+  const double t1301 = t1236*k111 - s_FL_HFE*t1299 + c_FL_HFE*t1300;
+  const double t1302 = t1259 + t1270;
+  const double t1303 = -(t1278*c_HL_HAA - c_FR_HAA*t1284 - (t1285*s_FR_HAA + t1295*s_FL_HAA)
+                         + (t1242*s_HR_HAA - c_HR_HAA*t1296 - (c_FL_HAA*t1301 + t1302*s_HL_HAA)));
+  const double t1304 = -t1281*c_FR_HFE;
+  const double t1305 = t1260*k26 - t1282*s_FR_HFE;
+  const double t1306 = t1266*t133 - (t1304 + t1305) - t135*t1269;
+  const double t1307 = -t1276*s_HL_HFE + k28*t1255;
+  const double t1308 = -t1277*c_HL_HFE;
+  const double t1309 = t1259*t165 - (t1307 + t1308) - t180*t1271;
+  const double t1310 = c_FL_HFE*t1299;
+  const double t1311 = t1300*s_FL_HFE;
+  const double t1312 = t1293*t1089 + t1294;
+  const double t1313 = t1310 + t1288*k97 + t1311 + t212*t1293 - t1312*t220;
+  const double t1314 = t1303 + (t77*t1241 + t30*t1266 - (t1259*t187 + t1293*t41)) - t84*t1243 - t156*t1269
+      - (t188*t1271 + t229*t1312) - t198*t1309 - t238*t1313 - (t1253*t112 + t157*t1306);
+  const double t1315 = t1285*c_FR_HAA - s_FR_HAA*t1284 + (t1241*t333 - t1259*t324)
+      + (t1278*s_HL_HAA - t1242*c_HR_HAA - (s_FL_HAA*t1301 + t1296*s_HR_HAA))
+      + (t1302*c_HL_HAA - t1293*t326 + (t322*t1266 + t1295*c_FL_HAA)) - (t1243*t334 + t352*t1271)
+      - (t1312*t349 + t328*t1269) - t354*t1309 - t1253*t336 - (t1313*t351 + t1306*t330) - t1314*t356;
+  const double t1316 = t1259*t302 + t1293*t305 - t1241*t281 + t1266*t273 - t1243*t283
+      - (t309*t1271 + (k28*t1288 + t1250*k26 - t1310 + t1308 + (t1304 - t1311 + t1307) + (t1249 - t1252 + t1305)))
+      - (t275*t1269 + t1312*t306) - t1309*t312 - t1253*t310 - (t307*t1313 + t311*t1306) - t314*t1314 - t372*t1315;
+  const double t1317 = t1259*t391 + t1228*k113 + t402*t1293 - (t399*t1241 + t395*t1266) - (t392*t1271 + t1312*t403)
+      - (t396*t1269 + t400*t1243) - t393*t1309 - t1313*t404 - (t1253*t401 + t397*t1306) - t1314*t406 - t410*t1315
+      - t1316*t418;
+  const double t1318 = t1241*t286 + k115*t1232 - t1259*t267 + (t278*t1266 - t1293*t289) - (t279*t1269 + t268*t1271)
+      - (t1312*t290 + t1243*t287) - t1309*t269 - t1306*t294 - (t1253*t292 + t291*t1313) - t1314*t296 - t369*t1315
+      - t1316*t379 - t1317*t425;
+  const double t1319 = t1259*t253 + t1236*k114 + t255*t1293 + (t1241*t256 - t9*t1266) - (t11*t1269 + t1271*t254)
+      - (t1312*t261 + t257*t1243) - t1309*t259 - t258*t1306 - (t1253*t260 + t1313*t262) - t1314*t265 - t431*t1315
+      - t1316*t433 - t1317*t435 - t1318*t438;
+  const double t1320 = t440*t1319;
+  const double t1321 = -t656 - t658;
+  const double t1322 = c_FL_HFE*t1321;
+  const double t1323 = t1321*s_FL_HFE;
+  const double t1324 = t1322*s_FL_KFE + t1323*c_FL_KFE;
+  const double t1325 = t1322*c_FL_KFE - t1323*s_FL_KFE;
+  const double t1326 = t650*t1324 + t648*t1325;
+  const double t1327 = (c_FL_HAA*t1016 + s_FL_HAA*t1017) + t653;
+  const double t1328 = -t1327*c_FL_HFE - t1323*qd[7];
+  const double t1329 = -t1322*qd[7] + t1327*s_FL_HFE;
+  const double t1330 = t1321*t669 + t641*t641;
+  const double t1331 = t1014 + t511;
+  const double t1332 = t1331 + t683 + t1015*k19 - t1016*k20;
+  const double t1333 = t688 + t689 - t1013 - t1017*k20;
+  const double t1334 = -s_FL_HAA*t1332 + c_FL_HAA*t1333;
+  const double t1335 = t1330*k23 + t1334;
+  const double t1336 = c_FL_HFE*t1335;
+  const double t1337 = t1323*t642;
+  const double t1338 = t1327 + t641*t638;
+  const double t1339 = t1338*k23;
+  const double t1340 = s_FL_HFE*t1339;
+  const double t1341 = k96*t641;
+  const double t1342 = -k95*c_FL_HFE;
+  const double t1343 = t1341 + t1342*t1321;
+  const double t1344 = s_FL_HAA*t1016;
+  const double t1345 = c_FL_HAA*t1017;
+  const double t1346 = t1321*qd[6] - t1344 + t1345;
+  const double t1347 = c_FL_HFE*t1339;
+  const double t1348 = s_FL_HFE*t1335;
+  const double t1349 = (t1336 + (t1337*k116 - t1343*t663 - t641*t697) + (t1340 + k95*t1329))*s_FL_KFE
+      - c_FL_KFE*(k96*t1346 + (t642*(k95*t641 + t1322*k96) + t1323*(-k96*t646 - k95*t663)) - k95*t1328
+                  + (t1347 - t1348));
+  const double t1350 = (k45*t1326 + k82*(c_FL_KFE*t1328 - t1324*qd[8] + s_FL_KFE*t1329))
+      + (k82*(t648*t641 + t659*t1324) + t1349*k18);
+  const double t1351 = t1350 - k22*t1346;
+  const double t1352 = k13*t641;
+  const double t1353 = -k68*s_FL_HFE;
+  const double t1354 = t1352 + t1353*t1321;
+  const double t1355 = t641*k71;
+  const double t1356 = k68*c_FL_HFE;
+  const double t1357 = k117*s_FL_HFE + t1356;
+  const double t1358 = t1355 + t1321*t1357;
+  const double t1359 = -k18*t1326 + k18*t1346;
+  const double t1360 = c_FL_KFE*t1359;
+  const double t1361 = k118*(t659*t641 + t648*t1324);
+  const double t1362 = -t1361*s_FL_KFE;
+  const double t1363 = t1360 + t1362;
+  const double t1364 = ((t1348 - t1347)*k5 + (t1350 + ((((t667*t1323 - t1354*t642) + (t1358*t646 + t1322*t741))
+                                                        + (k100*t1346 + k13*t1328)) + t1329*k71)))
+      + ((t1336 + t1340)*k27 - t1363*k96);
+  const double t1365 = -t213*t1351 + t1364;
+  const double t1366 = k18*(t659*t1325 + t650*t641);
+  const double t1367 = t1325*qd[8] - t1329*c_FL_KFE + s_FL_KFE*t1328;
+  const double t1368 = k18*t1367;
+  const double t1369 = t1361*c_FL_KFE;
+  const double t1370 = s_FL_KFE*t1359;
+  const double t1371 = -k22*t641;
+  const double t1372 = t1371 + t1325*k82;
+  const double t1373 = -t675 + t676;
+  const double t1374 = k82*t1346 + (t648*(-t1372 + t641*k46) + t1373*t1324);
+  const double t1375 = s_FL_HAA*t1333;
+  const double t1376 = c_FL_HAA*t1332;
+  const double t1377 = -t1375 - t1376;
+  const double t1378 = t1321*k119*t641;
+  const double t1379 = t1377 + t1378;
+  const double t1380 = t659*k120;
+  const double t1381 = t650*t1372 + t1380*t641 + t1325*t675 + (t1378 - t1343*t646 - t1337*k121 - t1322*t697 + t1377
+      + k96*t1329)*k18 + k46*t1367;
+  const double t1382 = -s_FL_HFE*k71 + c_FL_HFE*k13;
+  const double t1383 = k79*t641 + t1321*t1382;
+  const double t1384 = k96*(t1366 + t1368) + (k95*(t1369 + t1370)
+                                              + (t1374*s_FL_KFE + (t1354*t663 - t1383*t646 + t667*t641 - t1322*t664
+      + t1346*k71) + k48*t1329) + (t1379*k78 + k68*t1328)) - t1381*c_FL_KFE;
+  const double t1385 = c_FL_HFE*t1384;
+  const double t1386 = -k122*t663;
+  const double t1387 = s_FL_HFE*k78 - k27*c_FL_HFE;
+  const double t1388 = t1321*t1387;
+  const double t1389 = k5*t1346 + (t1322*t708 + (t641*t1386 + t1388*t646) + t1362) + t1360;
+  const double t1390 = t1389*s_FL_HFE;
+  const double t1391 = t663*k123;
+  const double t1392 = t641*t1391 + t642*t1388 - t1323*t708 + t1369 + t1346*k27 + t1370;
+  const double t1393 = t1392*c_FL_HFE;
+  const double t1394 = t1390 + t1393;
+  const double t1395 = t1374*c_FL_KFE + (t642*t1383 - t1358*t663 - t741*t641 - t1323*t664 + k13*t1346) + k68*t1329
+      + t1379*k27 + k95*t1363 + t1381*s_FL_KFE;
+  const double t1396 = s_FL_HFE*t1395;
+  const double t1397 = k72*t1346 + (t1321*(t747 + t748) + k98*t641*t641) + k97*t1334 + k23*t1394 + t1396 + t1385
+      + t212*t1351 - t220*t1365;
+  const double t1398 = c_FL_HFE*t1389;
+  const double t1399 = -t1392*s_FL_HFE;
+  const double t1400 = t1398 + k28*t1338 + t1399;
+  const double t1401 = t1015 + t1018;
+  const double t1402 = t1401*s_FL_HFE;
+  const double t1403 = t1344 + t670 - t1345;
+  const double t1404 = c_FL_HFE*t1403;
+  const double t1405 = t673 - t1404 + t1402;
+  const double t1406 = s_FL_HFE*t1403 + c_FL_HFE*t1401;
+  const double t1407 = t671 + t1406;
+  const double t1408 = c_FL_KFE*t1407;
+  const double t1409 = s_FL_KFE*t1405;
+  const double t1410 = t679 + t1409 - t1408;
+  const double t1411 = k18*t1410;
+  const double t1412 = t1405*k27 + t933 + k78*t1407 + t1411;
+  const double t1413 = t1330*k97 + t1390 + t1393;
+  const double t1414 = t1327 + t1019 + t1020;
+  const double t1415 = t652 + k18*t1414;
+  const double t1416 = c_FL_KFE*t1415;
+  const double t1417 = t1327 + t1019;
+  const double t1418 = t710 + k5*t1417 + t1416;
+  const double t1419 = t1418*s_FL_HFE;
+  const double t1420 = s_FL_KFE*t1415;
+  const double t1421 = t715 + t1417*k27 + t1420;
+  const double t1422 = c_FL_HFE*t1421;
+  const double t1423 = t1329*k78 + (t929 + (-k27*t1323 + t1322*k5)*t663 + (k5*t646 + k124*t1321 + t642*k27)*t641 + t1366
+                                    + t1401*k97) + k27*t1328 + t1368 + t1419 + t1422;
+  const double t1424 = (-t1412 + t1413)*s_FL_HAA + t1423*c_FL_HAA;
+  const double t1425 = -t1012 + t545;
+  const double t1426 = t694 + t1334;
+  const double t1427 = t1416 + t709;
+  const double t1428 = (k96*t1407 + (t698 + t1334))*k18 + t682 + t1410*k46;
+  const double t1429 = t677 + k82*t1414;
+  const double t1430 = t1428*s_FL_KFE + t1429*c_FL_KFE;
+  const double t1431 = k27*t1426 + t742 + k13*t1417 + k68*t1407 + k95*t1427 + t1430;
+  const double t1432 = c_FL_HFE*t1431;
+  const double t1433 = t1429*s_FL_KFE;
+  const double t1434 = t1428*c_FL_KFE;
+  const double t1435 = t1417*k71 + t668 + (k78*t1426 + k68*t1405) + k48*t1407 + t1433 + k96*(t702 + t1411)
+      + k95*(t662 + t1420) - t1434;
+  const double t1436 = t1435*s_FL_HFE;
+  const double t1437 = t1432 - t1436;
+  const double t1438 = t1418*c_FL_HFE;
+  const double t1439 = -s_FL_HFE*t1421;
+  const double t1440 = k73*t1403 + t974 + k97*(t1425 + t972 + k19*t1017) + (t1438 + t1439)*k23 + t1437;
+  const double t1441 = k72*t641;
+  const double t1442 = t1364 + ((t973 + k73*t638)*t1321 + t641*t1441);
+  const double t1443 = t1012 + t725 - k19*t1017 + k23*t1403;
+  const double t1444 = t1443*s_FL_HFE;
+  const double t1445 = t1401*k23 + (t1376 + t728 + t1375);
+  const double t1446 = t1445*c_FL_HFE;
+  const double t1447 = t1444 + t1446;
+  const double t1448 = c_FL_KFE*t1405 + s_FL_KFE*t1407;
+  const double t1449 = t1445*s_FL_HFE;
+  const double t1450 = t1443*c_FL_HFE;
+  const double t1451 = -t1449 + t1450;
+  const double t1452 = t1451 + k96*t1417 + (t735 - k95*t1405);
+  const double t1453 = k95*t1407 + (t1444 + t731 + t1446);
+  const double t1454 = k71*t1407 + k79*t1417 + (t977 + t737 + k72*t1401 + k13*t1405) + k5*(t1449 - t1450)
+      + (t1447*k27 - k22*t1414) + (t722 + t1448)*k82 + (-t1452*c_FL_KFE + t1453*s_FL_KFE)*k18 - k96*t1427;
+  const double t1455 = -(c_FL_HFE*t1395 + (t1327*k73 - (t669*t1441 + t976) + (t1398 + t1399)*k23) - s_FL_HFE*t1384)
+      - t1454;
+  const double t1456 = -(t41*t1351 + t229*t1365 + t238*t1397
+                         + (k20*t1424 - k19*t1400 + c_FL_HAA*t1455 + (t1440 - t1442)*s_FL_HAA));
+  const double t1457 = t1423*s_FL_HAA + (t1412 - t1413)*c_FL_HAA;
+  const double t1458 = t1455*s_FL_HAA - t326*t1351 + k20*t1457 - t349*t1365 + c_FL_HAA*(-t1440 + t1442) - t351*t1397
+      - t1456*t356;
+  const double t1459 = t305*t1351 - t1365*t306 - (k99*t1346 + (k72*t638*t1321 + k73*t1330) + k28*t1334 - k23*t1394
+                                                  - t1396 - t1385 + t1457*k19) - t307*t1397 - t314*t1456 - t372*t1458;
+  const double t1460 = t402*t1351 - t1457 - t403*t1365 - t404*t1397 - t406*t1456 - t410*t1458 - t1459*t418;
+  const double t1461 = -(t289*t1351 + t1424 + t290*t1365 + t291*t1397 + t1456*t296 + t1458*t369 + t1459*t379
+                         + t1460*t425);
+  const double t1462 = t440*(t255*t1351 - t1400 - t1365*t261 - t1397*t262 - t265*t1456 - t431*t1458 - t1459*t433
+                             - t1460*t435 - t1461*t438);
+  const double t1463 = -t644 - t645;
+  const double t1464 = k5*t1463 - k27*t642;
+  const double t1465 = -t1463*c_FL_KFE + t649;
+  const double t1466 = t1463*s_FL_KFE + t643;
+  const double t1467 = t650*t1465 + t648*t1466;
+  const double t1468 = -t1467*k18;
+  const double t1469 = t1468*c_FL_KFE;
+  const double t1470 = t648*k118;
+  const double t1471 = t1465*t1470;
+  const double t1472 = -s_FL_KFE*t1471;
+  const double t1473 = t1464*t646 + t714 + t1472 + t1469;
+  const double t1474 = c_FL_KFE*t1471;
+  const double t1475 = t1468*s_FL_KFE;
+  const double t1476 = t642*t1464 + t1463*t708 + t1474 + t1475;
+  const double t1477 = c_FL_HFE*t1473 - s_FL_HFE*t1476 - t1422 - t1419;
+  const double t1478 = t1438 + (c_FL_HFE*t1476 + t1473*s_FL_HFE) + t1439;
+  const double t1479 = t1406 + t1463*qd[7];
+  const double t1480 = t1404 - t673 - t1402;
+  const double t1481 = s_FL_KFE*t1479 + (t1466*qd[8] - t1480*c_FL_KFE);
+  const double t1482 = t1481*k18;
+  const double t1483 = t701*t1466;
+  const double t1484 = t1482 + (t1480*k78 + (t663*(t707 + t1463*k27) + t1483) + t1479*k27);
+  const double t1485 = t1478*s_FL_HAA + c_FL_HAA*t1484;
+  const double t1486 = -t642*k116;
+  const double t1487 = k95*t642;
+  const double t1488 = k18*(s_FL_KFE*(k95*t1480 + (t1463*t1486 + t1487*t663) + t1451)
+                            - c_FL_KFE*((t1463*t646 + t642*t642)*k96 + t1463*t734 - t1444 - t1446 - k95*t1479));
+  const double t1489 = ((t1480*s_FL_KFE - qd[8]*t1465 + t1479*c_FL_KFE)*k82 + t736*t1465) + t1467*k45;
+  const double t1490 = t1488 + t1489;
+  const double t1491 = t666 + t1463*k48;
+  const double t1492 = k68*t1463;
+  const double t1493 = ((t1479*k13 + (t646*t1491 + (t1447*k5 + (-t1492*t642 + t1488))))
+                        + ((-t667*t1463 + t1451*k27) + t1489)) + t642*t741;
+  const double t1494 = t1469 + t1472;
+  const double t1495 = -t1494*k96 + t1480*k71;
+  const double t1496 = t1495 - t213*t1490 + t1493;
+  const double t1497 = k82*t1466;
+  const double t1498 = t1373*t1465 - t648*t1497;
+  const double t1499 = -t697;
+  const double t1500 = t1497*t650 + t1466*t675 + k18*(t1487*t646 + t642*(t1499 + t1463*k121) + t1480*k96) + t1481*k46;
+  const double t1501 = t642*k13 + t1463*k71;
+  const double t1502 = k95*t1494 + (t642*t1501 - t663*t1491 + t1463*t664) + t1498*c_FL_KFE + k68*t1480 + s_FL_KFE*t1500;
+  const double t1503 = t1502*s_FL_HFE;
+  const double t1504 = t1498*s_FL_KFE + (t1492*t663 - t1501*t646 - t740) + k95*(t1474 + t1475) + t1480*k48 + k68*t1479
+      - c_FL_KFE*t1500 + k96*(t1482 + t1483);
+  const double t1505 = c_FL_HFE*t1504;
+  const double t1506 = t1503 + t212*t1490 + t1505 + t1478*k23 + t1437 - t1496*t220;
+  const double t1507 = c_FL_HFE*(-t1435 + t1502) + k23*t1477 + (-t1431 - t1504)*s_FL_HFE;
+  const double t1508 = t1493 + t1495;
+  const double t1509 = -(t1490*t41 + t229*t1496 + t238*t1506
+                         + (k20*t1485 - k19*t1477 - t1507*c_FL_HAA - t1508*s_FL_HAA));
+  const double t1510 = s_FL_HAA*t1484 - t1478*c_FL_HAA;
+  const double t1511 = k20*t1510 - t326*t1490 - t1496*t349 + (c_FL_HAA*t1508 - t1507*s_FL_HAA) - t351*t1506
+      - t356*t1509;
+  const double t1512 = t1490*t305 - (t1436 - k23*t1478 - (t1505 + t1503 + t1432) + t1510*k19) - t1496*t306 - t307*t1506
+      - t314*t1509 - t372*t1511;
+  const double t1513 = t402*t1490 - t1510 - t403*t1496 - t1506*t404 - t406*t1509 - t410*t1511 - t1512*t418;
+  const double t1514 = -(t1485 + t1490*t289 + t290*t1496 + t291*t1506 + t296*t1509 + t1511*t369 + t379*t1512
+                         + t1513*t425);
+  const double t1515 = (t255*t1490 - t1477 - t1496*t261 - t1506*t262 - t265*t1509 - t431*t1511 - t433*t1512 - t1513*t435
+                        - t1514*t438)*t440;
+  const double t1516 = k118*t651;
+  const double t1517 = t643 - t647;
+  const double t1518 = t650*t650 + t648*t1517;
+  const double t1519 = -t1518*k18;
+  const double t1520 = c_FL_KFE*t1519 - (s_FL_KFE*t1516 + t662) - t1420;
+  const double t1521 = s_FL_KFE*t1519 + c_FL_KFE*t1516 + t709 + t1416;
+  const double t1522 = c_FL_HFE*t1520 - t1521*s_FL_HFE;
+  const double t1523 = k82*t1517;
+  const double t1524 = t650*t676 - t648*t1523 - t681;
+  const double t1525 = qd[8]*t1517 + t1448;
+  const double t1526 = t1517*t675 + t650*t1523 + t1525*k46;
+  const double t1527 = c_FL_KFE*t1524 - t1433 + s_FL_KFE*t1526 + (k95*t1520 + t1434);
+  const double t1528 = s_FL_HFE*t1527;
+  const double t1529 = (k82*(t1408 - (t679 + t1409)) + t650*t736) + (t1452*s_FL_KFE + t1453*c_FL_KFE)*k18;
+  const double t1530 = t1518*k45;
+  const double t1531 = t1529 + t1530;
+  const double t1532 = -k96*t1520 + t1530;
+  const double t1533 = t1532 + t1529 - t213*t1531;
+  const double t1534 = (t1525 + t659*t1517)*k18;
+  const double t1535 = s_FL_KFE*t1524 - c_FL_KFE*t1526 + (k95*t1521 + k96*t1534) + t1430;
+  const double t1536 = c_FL_HFE*t1535;
+  const double t1537 = t1521*c_FL_HFE + t1520*s_FL_HFE;
+  const double t1538 = t1528 + t1537*k23 + t212*t1531 + t1536 - t1533*t220;
+  const double t1539 = c_FL_HAA*t1534 + t1537*s_FL_HAA;
+  const double t1540 = t1522*k23 + c_FL_HFE*t1527 - s_FL_HFE*t1535;
+  const double t1541 = t1532 + t1529;
+  const double t1542 = -(t238*t1538 + (t229*t1533 + t1531*t41
+                                       + (k20*t1539 - (t1522*k19 + t1541*s_FL_HAA) - c_FL_HAA*t1540)));
+  const double t1543 = -t1537*c_FL_HAA + t1534*s_FL_HAA;
+  const double t1544 = c_FL_HAA*t1541 - t326*t1531 + k20*t1543 - t1533*t349 - s_FL_HAA*t1540 - t351*t1538 - t1542*t356;
+  const double t1545 = t305*t1531 - t1533*t306 - (k19*t1543 - (t1536 + (t1528 + k23*t1537))) - t307*t1538 - t314*t1542
+      - t372*t1544;
+  const double t1546 = t402*t1531 - t1543 - t403*t1533 - t404*t1538 - t1542*t406 - t410*t1544 - t1545*t418;
+  const double t1547 = -(t291*t1538 + (t290*t1533 + (t1539 + t289*t1531)) + t1542*t296 + t369*t1544 + t1545*t379
+                         + t1546*t425);
+  const double t1548 = (t255*t1531 - t1522 - t1533*t261 - t1538*t262 - t1542*t265 - t431*t1544 - t1545*t433 - t1546*t435
+                        - t1547*t438)*t440;
+  const double t1549 = s_FR_HAA*t1016;
+  const double t1550 = c_FR_HAA*t1017;
+  const double t1551 = -t453 - t452;
+  const double t1552 = t1551*qd[9] - t1549 + t1550;
+  const double t1553 = c_FR_HFE*t1551;
+  const double t1554 = s_FR_HAA*t1017;
+  const double t1555 = t444 + c_FR_HAA*t1016;
+  const double t1556 = t1554 + t1555;
+  const double t1557 = -t1553*qd[10] + t1556*s_FR_HFE;
+  const double t1558 = t1331 + t510 + t1015*k15 - k16*t1016;
+  const double t1559 = t1558*c_FR_HAA;
+  const double t1560 = -t1559;
+  const double t1561 = t496 + t1013;
+  const double t1562 = t501 + t1561 + k16*t1017;
+  const double t1563 = s_FR_HAA*t1562;
+  const double t1564 = t1563 + k125*t1551*t443;
+  const double t1565 = t1560 + t1564;
+  const double t1566 = c_FR_HFE*k36 - s_FR_HFE*k51;
+  const double t1567 = t1566*t1551 + k79*t443;
+  const double t1568 = t443*k3;
+  const double t1569 = t1551*s_FR_HFE;
+  const double t1570 = t1553*c_FR_KFE - t1569*s_FR_KFE;
+  const double t1571 = t1568 + k82*t1570;
+  const double t1572 = -t1569*c_FR_KFE - t1553*s_FR_KFE;
+  const double t1573 = t484 + t455*k87;
+  const double t1574 = t458*(t443*k87 + t1571) + t1572*t1573 + t1552*k82;
+  const double t1575 = -t1569*qd[10] - c_FR_HFE*t1556;
+  const double t1576 = t1570*qd[11] + s_FR_KFE*t1575 - t1557*c_FR_KFE;
+  const double t1577 = t1576*k6;
+  const double t1578 = (t466*t443 + t455*t1570)*k6;
+  const double t1579 = t455*k120;
+  const double t1580 = -k126*t446;
+  const double t1581 = -c_FR_HFE*k81;
+  const double t1582 = k84*t443;
+  const double t1583 = t1551*t1581 + t1582;
+  const double t1584 = t466*t1571 + t443*t1579 + t484*t1570 - (t1580*t1569 - t449*t1583 - t1553*t505 + t1560 + t1564
+      + k84*t1557)*k6 + t1576*k57;
+  const double t1585 = -s_FR_HFE*k56;
+  const double t1586 = t443*k36;
+  const double t1587 = t1551*t1585 + t1586;
+  const double t1588 = t1570*t458;
+  const double t1589 = t1572*t466;
+  const double t1590 = (t1588 + t1589 + t1552)*k6;
+  const double t1591 = t1590*s_FR_KFE;
+  const double t1592 = (t455*t443 + t1572*t458)*k127;
+  const double t1593 = t1592*c_FR_KFE;
+  const double t1594 = t1552*k51 + (t461*t1587 - t449*t1567 + t526*t443 - t1553*t478) + t1557*k80 + k78*t1565
+      + (k56*t1575 - s_FR_KFE*t1574) + k81*(t1591 + t1593) + k84*(t1577 + t1578) + t1584*c_FR_KFE;
+  const double t1595 = t454*t1551 + t443*t443;
+  const double t1596 = -c_FR_HAA*t1562 - t1558*s_FR_HAA;
+  const double t1597 = c_FR_HFE*k7;
+  const double t1598 = t1597*t1551;
+  const double t1599 = k5*s_FR_HFE*t1551;
+  const double t1600 = t1598 + t1599;
+  const double t1601 = t461*k123;
+  const double t1602 = t1591 + (t1569*t450 + (t1601*t443 - t1600*t446) + t1593 + t1552*k7);
+  const double t1603 = -t1602*c_FR_HFE;
+  const double t1604 = t1590*c_FR_KFE;
+  const double t1605 = k128*t461;
+  const double t1606 = t1592*s_FR_KFE;
+  const double t1607 = t1605*t443 + t449*t1600 + t1553*t450 + t1606 + t1552*k78 - t1604;
+  const double t1608 = s_FR_HFE*t1607;
+  const double t1609 = (-c_FR_HFE*t1594 + (k73*t1595 + (t1551*t536 + t1596*k26))) + k17*(t1603 + t1608);
+  const double t1610 = k26*t1595 + t1603 + t1608;
+  const double t1611 = t1021 + t1015;
+  const double t1612 = s_FR_HFE*t1611;
+  const double t1613 = t486 + t1549 - t1550;
+  const double t1614 = t1613*c_FR_HFE;
+  const double t1615 = t489 - t1614 + t1612;
+  const double t1616 = s_FR_KFE*t1615;
+  const double t1617 = t1613*s_FR_HFE + c_FR_HFE*t1611;
+  const double t1618 = t1617 + t487;
+  const double t1619 = c_FR_KFE*t1618;
+  const double t1620 = t1616 + t491 - t1619;
+  const double t1621 = t1620*k6;
+  const double t1622 = t1621 + (k7*t1615 + t873 + k78*t1618);
+  const double t1623 = k7*t446;
+  const double t1624 = t1554 + t1022;
+  const double t1625 = t1023 + (t1624 + t1555);
+  const double t1626 = t1625*k6 + t468;
+  const double t1627 = t1626*s_FR_KFE;
+  const double t1628 = t1624 + t1555;
+  const double t1629 = t1627 + (t463 + t1628*k7);
+  const double t1630 = t1629*c_FR_HFE;
+  const double t1631 = t1626*c_FR_KFE;
+  const double t1632 = t1628*k78 + t475 - t1631;
+  const double t1633 = s_FR_HFE*t1632;
+  const double t1634 = -t1630 + t1633;
+  const double t1635 = (t1551*k129 + k5*t449 + t1623)*t443 + t461*(t1553*k5 - t1569*k7) + t1578 + k7*t1575 + t1557*k78
+      + t1577 - (t869 + k26*t1611 + t1634);
+  const double t1636 = c_FR_HAA*(t1610 + t1622) + s_FR_HAA*t1635;
+  const double t1637 = -t1606 + t1604;
+  const double t1638 = k56*c_FR_HFE;
+  const double t1639 = s_FR_HFE*k58 + t1638;
+  const double t1640 = t443*k51;
+  const double t1641 = t1551*t1639 + t1640;
+  const double t1642 = t1637*k81 + k7*t1565 + (t1567*t446 - t461*t1641 - t443*t480 - t1569*t478 + t1552*k36
+                                               - c_FR_KFE*t1574 + k56*t1557) - t1584*s_FR_KFE;
+  const double t1643 = -t1642*s_FR_HFE + t1552*k88;
+  const double t1644 = t445*t443 + t1556;
+  const double t1645 = -k17*t1644;
+  const double t1646 = c_FR_HFE*t1645;
+  const double t1647 = t1596 + k17*t1595;
+  const double t1648 = t1647*s_FR_HFE;
+  const double t1649 = -k130*t446;
+  const double t1650 = t1647*c_FR_HFE;
+  const double t1651 = s_FR_HFE*t1645;
+  const double t1652 = (k84*(t1552 + t1553*t446) + (t1569*(-k84*t449 - t461*k81) + k81*t443*t446) - t1646 - k81*t1575
+                        - t1648)*c_FR_KFE + (t1649*t1569 + t461*t1583 + t443*t505 - k81*t1557 + t1651 - t1650)*s_FR_KFE;
+  const double t1653 = t1557*s_FR_KFE + t1572*qd[11] + c_FR_KFE*t1575;
+  const double t1654 = ((t1588 + t1589)*k57 + ((t458*t443 + t1572*t455)*k83 + t1652*k6)) + k82*t1653;
+  const double t1655 = t1552*k3 + t1654;
+  const double t1656 = t1646 + t1648;
+  const double t1657 = t1587*t446;
+  const double t1658 = -t1651 + t1650;
+  const double t1659 = t1553*t480;
+  const double t1660 = t1569*t526;
+  const double t1661 = t1641*t449;
+  const double t1662 = t3*t1655 - (t1637*k84 + (t1657 - t1661 - t1660 - t1659 + t1552*k90 - k51*t1557 + k89*t1575)
+                                   + t1656*k78 - k7*t1658 + t1654);
+  const double t1663 = t1655*t133 - (t1609 + t1643) - t135*t1662;
+  const double t1664 = t1602*s_FR_HFE;
+  const double t1665 = c_FR_HFE*t1607;
+  const double t1666 = k59*t443;
+  const double t1667 = t1631 + t482;
+  const double t1668 = t1017*k15 + t546;
+  const double t1669 = t1425 + t541 + t1668 - k17*t1613;
+  const double t1670 = c_FR_HFE*t1669;
+  const double t1671 = -t1670;
+  const double t1672 = t1559 + t549 - t1563 + k17*t1611;
+  const double t1673 = t1672*s_FR_HFE;
+  const double t1674 = -t1673;
+  const double t1675 = t1671 + t540 - k81*t1615 + t1674 + k84*t1628;
+  const double t1676 = t1669*s_FR_HFE;
+  const double t1677 = c_FR_HFE*t1672;
+  const double t1678 = t1676 - t1677;
+  const double t1679 = t553 - k81*t1618 + t1678;
+  const double t1680 = t556 + c_FR_KFE*t1615 + t1618*s_FR_KFE;
+  const double t1681 = -t1676 + t1677;
+  const double t1682 = k51*t1618 + t1628*k79 + (k36*t1615 + (k59*t1611 + t980)) - t1625*k3
+      + (t1680*k83 + (k7*t1681 + k5*(t1670 + t1673))) - k84*t1667 - (t1675*c_FR_KFE + t1679*s_FR_KFE)*k6;
+  const double t1683 = -(t979 - t1666*t454 + t1556*k73 - k17*(t1664 + t1665) + t1642*c_FR_HFE - t1594*s_FR_HFE) - t1682;
+  const double t1684 = c_FR_HFE*t1632;
+  const double t1685 = t1629*s_FR_HFE;
+  const double t1686 = t1596 + t515;
+  const double t1687 = t521 + t1625*k82;
+  const double t1688 = t485 - (k84*t1618 + (t1596 + (t507 + t515)))*k6 + t1620*k57;
+  const double t1689 = -t1687*c_FR_KFE - s_FR_KFE*t1688;
+  const double t1690 = t481 + k7*t1686 + t1628*k36 + k56*t1618 + t1667*k81 + t1689;
+  const double t1691 = c_FR_HFE*t1690;
+  const double t1692 = c_FR_KFE*t1688;
+  const double t1693 = t1687*s_FR_KFE;
+  const double t1694 = t527 + k78*t1686 + k56*t1615 + (t1618*k80 + t1628*k51) - t1693 + k84*(t1621 + t530) + t1692
+      + (t1627 + t460)*k81;
+  const double t1695 = t1694*s_FR_HFE;
+  const double t1696 = k104*(t1425 + t1668) + (t970 + t1613*k73) - k17*(t1684 + t1685) + t1691 - t1695;
+  const double t1697 = k82*t443;
+  const double t1698 = t455*k82 + t466*k87;
+  const double t1699 = t445*k73;
+  const double t1700 = t1552*k100 + ((t1570*k87 + t1697)*t458 + (t1666*t443 - t1657 + t1661) + t1698*t1572
+                                     + (t1660 + t1551*(t1699 - t969) + t1659)) + t1557*k51 + k36*t1575 - t1637*k84
+      + k7*t1658 + (t1653*k83 + k5*t1656) - t1652*k6;
+  const double t1701 = c_FR_HAA*t1635 + s_FR_HAA*(-t1610 - t1622);
+  const double t1702 = t1655*t30 - t156*t1662 - t1663*t157 - (c_FR_HAA*t1683 + (t1664 + t1644*k104 + t1665)*k15
+      + k16*t1701 + s_FR_HAA*(t1696 - t1700));
+  const double t1703 = c_FR_HAA*(t1700 - t1696) - t1662*t328 + (s_FR_HAA*t1683 + t322*t1655 + k16*t1636) - t1663*t330
+      - t1702*t356;
+  const double t1704 = t1655*t273 - t275*t1662 - (t1609 + t1643 + t1636*k15) - t1663*t311 - t314*t1702 - t372*t1703;
+  const double t1705 = -(t397*t1663 + (t1636 + t395*t1655 + t1662*t396) + t406*t1702 + t410*t1703 + t1704*t418);
+  const double t1706 = t1655*t278 - t1701 - t279*t1662 - t1663*t294 - t1702*t296 - t369*t1703 - t1704*t379 - t1705*t425;
+  const double t1707 = -(t1704*t433 + (t258*t1663 + ((t1644*k26 - t1664 - t1665) + t9*t1655 + t11*t1662) + t265*t1702
+                                       + t431*t1703) + t1705*t435 + t1706*t438)*t440;
+  const double t1708 = -t447 - t448;
+  const double t1709 = -t464;
+  const double t1710 = t1708*c_FR_KFE + t1709;
+  const double t1711 = t1708*s_FR_KFE + t457;
+  const double t1712 = t466*t1710 + t458*t1711;
+  const double t1713 = t1712*k57;
+  const double t1714 = k81*t446;
+  const double t1715 = k130*t446;
+  const double t1716 = t1614 - t489 - t1612;
+  const double t1717 = t1708*qd[10] + t1617;
+  const double t1718 = (t1715*t1708 - t461*t1714 + t1670 + t1673 - t1716*k81)*s_FR_KFE
+      + c_FR_KFE*(t1678 + (t539*t1708 + k84*(t446*t446 + t449*t1708)) - k81*t1717);
+  const double t1719 = t1717*c_FR_KFE + (t1716*s_FR_KFE + t1710*qd[11]);
+  const double t1720 = t558*t1710 + (t1718*k6 + t1719*k82);
+  const double t1721 = t1713 + t1720;
+  const double t1722 = t525 + t1708*k80;
+  const double t1723 = t449*t1722;
+  const double t1724 = t480*t446;
+  const double t1725 = k56*t1708;
+  const double t1726 = t1725*t446;
+  const double t1727 = t1671 + t1674;
+  const double t1728 = t1712*k6;
+  const double t1729 = c_FR_KFE*t1728;
+  const double t1730 = t458*k127;
+  const double t1731 = t1730*t1710;
+  const double t1732 = t1731*s_FR_KFE;
+  const double t1733 = t1729 - t1732;
+  const double t1734 = t526*t1708;
+  const double t1735 = -(t1726 - t1723 + t1734 - t1724 + t1713 + k84*t1733 - t1716*k51 + k89*t1717 + k78*t1681
+                         - t1727*k7 + t1720) + t1721*t3;
+  const double t1736 = t1717*k36 + (t1724 - t1734 + (t1723 - t1726 + t1711*t519) + t1698*t1710 - k84*t1733 + t1716*k51)
+      + k5*t1681 + t1727*k7 + t1719*k83 - t1718*k6;
+  const double t1737 = t1708*k51 + k36*t446;
+  const double t1738 = k82*t1711;
+  const double t1739 = t1717*s_FR_KFE + (qd[11]*t1711 - t1716*c_FR_KFE);
+  const double t1740 = t466*t1738 + t484*t1711 - (t446*(k126*t1708 - t505) + t449*t1714 + k84*t1716)*k6 + t1739*k57;
+  const double t1741 = t1738*t458 + t1573*t1710;
+  const double t1742 = k56*t1716 + (k81*t1733 + (t1737*t446 - t461*t1722 + t478*t1708) - t1741*c_FR_KFE)
+      - t1740*s_FR_KFE;
+  const double t1743 = t1711*t529;
+  const double t1744 = t1739*k6;
+  const double t1745 = t1731*c_FR_KFE;
+  const double t1746 = s_FR_KFE*t1728;
+  const double t1747 = t461*t1725 - t449*t1737 - t479 - t1741*s_FR_KFE + k81*(t1745 + t1746) + t1716*k80 + k56*t1717
+      + t1740*c_FR_KFE + (t1743 + t1744)*k84;
+  const double t1748 = (-t1691 - s_FR_HFE*t1742) + (-c_FR_HFE*t1747 + t1695);
+  const double t1749 = t1708*k78 + t1623;
+  const double t1750 = t449*t1749 + t451 + t1732 - t1729;
+  const double t1751 = t1745 - (t1749*t446 + t1708*t450) + t1746;
+  const double t1752 = s_FR_HFE*t1750 - t1751*c_FR_HFE + t1684 + t1685;
+  const double t1753 = k17*t1752;
+  const double t1754 = t1721*t133 - (t1748 + t1753) - t135*t1735;
+  const double t1755 = t1751*s_FR_HFE;
+  const double t1756 = c_FR_HFE*t1750;
+  const double t1757 = t1755 + t1756 + t1630 - t1633;
+  const double t1758 = s_FR_HFE*(-t1690 - t1747) - k17*t1757 + c_FR_HFE*(-t1694 + t1742);
+  const double t1759 = t1743 + t461*(t1708*k7 + k5*t446) + t1716*k78 + t1717*k7 + t1744;
+  const double t1760 = c_FR_HAA*t1759 - s_FR_HAA*t1752;
+  const double t1761 = t1721*t30 - t156*t1735 - (t1757*k15 - t1736*s_FR_HAA + k16*t1760 - c_FR_HAA*t1758) - t1754*t157;
+  const double t1762 = s_FR_HAA*t1759 + c_FR_HAA*t1752;
+  const double t1763 = c_FR_HAA*t1736 + t1721*t322 + k16*t1762 - t1735*t328 - t1758*s_FR_HAA - t1754*t330 - t1761*t356;
+  const double t1764 = t1721*t273 - t275*t1735 - (t1762*k15 + t1753 + t1748) - t1754*t311 - t1761*t314 - t372*t1763;
+  const double t1765 = -(t410*t1763 + (t1761*t406 + (t1762 + t1721*t395 + t1735*t396 + t397*t1754)) + t1764*t418);
+  const double t1766 = t1721*t278 - t1760 - t279*t1735 - t1754*t294 - t1761*t296 - t369*t1763 - t1764*t379 - t1765*t425;
+  const double t1767 = -t440*(t9*t1721 + (t1634 - (t1755 + t1756)) + t11*t1735 + t258*t1754 + t1761*t265 + t431*t1763
+                              + t1764*t433 + t1765*t435 + t1766*t438);
+  const double t1768 = -t465 + t1709;
+  const double t1769 = t1730*t1768;
+  const double t1770 = t458*t458 + t466*t1768;
+  const double t1771 = t1770*k6;
+  const double t1772 = c_FR_KFE*t1769 + t1771*s_FR_KFE + t482 + t1631;
+  const double t1773 = s_FR_HFE*t1772;
+  const double t1774 = t1769*s_FR_KFE;
+  const double t1775 = c_FR_KFE*t1771;
+  const double t1776 = t1627 + (t1774 + t460 - t1775);
+  const double t1777 = t1776*c_FR_HFE;
+  const double t1778 = t558*t1768;
+  const double t1779 = -t1675*s_FR_KFE + t1679*c_FR_KFE;
+  const double t1780 = t1768*qd[11] - t1616 + t1619;
+  const double t1781 = (t1779*k6 + t1780*k82) + t1770*k57;
+  const double t1782 = t1778 + t1781;
+  const double t1783 = t1775 - t1774 - t460 - t1627;
+  const double t1784 = t3*t1782 - (k84*t1783 + t1778 + t1781);
+  const double t1785 = -c_FR_HFE*t1772 + t1776*s_FR_HFE;
+  const double t1786 = k82*t458;
+  const double t1787 = t1573*t1768 + t458*t1786;
+  const double t1788 = t1680*k57 + (t466*t1786 + t520);
+  const double t1789 = t1693 - t1787*c_FR_KFE - s_FR_KFE*t1788 - t1692 + k81*t1783;
+  const double t1790 = k17*t1785 - s_FR_HFE*t1789;
+  const double t1791 = (t1680 + t455*t458)*k6;
+  const double t1792 = k84*t1791 - t1787*s_FR_KFE + c_FR_KFE*t1788 + k81*t1772 + t1689;
+  const double t1793 = -c_FR_HFE*t1792;
+  const double t1794 = t133*t1782 - (t1790 + t1793) - t135*t1784;
+  const double t1795 = c_FR_HAA*t1791 - s_FR_HAA*t1785;
+  const double t1796 = t1777 + t1773;
+  const double t1797 = t1780*k83 + (t458*t519 + t1698*t1768) - t1779*k6 - k84*t1783;
+  const double t1798 = c_FR_HFE*t1789 - k17*t1796 - s_FR_HFE*t1792;
+  const double t1799 = t30*t1782 - t156*t1784 - (k16*t1795 + (t1796*k15 - s_FR_HAA*t1797) - c_FR_HAA*t1798)
+      - t1794*t157;
+  const double t1800 = c_FR_HAA*t1785 + s_FR_HAA*t1791;
+  const double t1801 = c_FR_HAA*t1797 + k16*t1800 + t322*t1782 - s_FR_HAA*t1798 - t1784*t328 - t1794*t330 - t1799*t356;
+  const double t1802 = t273*t1782 - t275*t1784 - (t1800*k15 + t1790 + t1793) - t1794*t311 - t314*t1799 - t372*t1801;
+  const double t1803 = -(t397*t1794 + (t1784*t396 + (t395*t1782 + t1800)) + t406*t1799 + t410*t1801 + t1802*t418);
+  const double t1804 = t278*t1782 - t1795 - t279*t1784 - t1794*t294 - t1799*t296 - t369*t1801 - t1802*t379 - t1803*t425;
+  const double t1805 = -((-t1773 - t1777) + t9*t1782 + t11*t1784 + t258*t1794 + t1799*t265 + t431*t1801 + t433*t1802
+                         + t1803*t435 + t438*t1804)*t440;
+  const double t1806 = -t569 + t568;
+  const double t1807 = c_HL_HAA*t1016 + s_HL_HAA*t1017;
+  const double t1808 = qd[12]*t1806 + t1807;
+  const double t1809 = t1808 + t567*t1806;
+  const double t1810 = -k9*t1809;
+  const double t1811 = t1810*c_HL_HFE;
+  const double t1812 = t594*c_HL_HFE;
+  const double t1813 = t609 + t1331 + t1015*k66 - k65*t1016;
+  const double t1814 = t1813*s_HL_HAA;
+  const double t1815 = t612 + t1561 + k65*t1017;
+  const double t1816 = c_HL_HAA*t1815;
+  const double t1817 = -t1814 - t1816;
+  const double t1818 = t594*t594 + t570*t1806;
+  const double t1819 = t1817 - t1818*k9;
+  const double t1820 = s_HL_HFE*t1819;
+  const double t1821 = s_HL_HFE*t594;
+  const double t1822 = -t1808*c_HL_HFE + t1821*qd[13];
+  const double t1823 = c_HL_HAA*t1017;
+  const double t1824 = s_HL_HAA*t1016;
+  const double t1825 = t1823 - (t595 + t1824);
+  const double t1826 = t1819*c_HL_HFE;
+  const double t1827 = s_HL_HFE*t1808 + qd[13]*t1812;
+  const double t1828 = -t571*k131;
+  const double t1829 = -k92*c_HL_HFE;
+  const double t1830 = -k93*t1806 + t1829*t594;
+  const double t1831 = -t1810*s_HL_HFE;
+  const double t1832 = -((-k93*t1812 + k92*t1806)*t571 + t1821*t617 + (t1821*t581 + t1825)*k93 - t1811
+                         - (t1820 + t1822*k92))*c_HL_KFE + (t1826 + (t1821*t1828 + t575*t1830 + t1806*t623)
+                                                            + (t1827*k92 + t1831))*s_HL_KFE;
+  const double t1833 = -t1812*c_HL_KFE + s_HL_KFE*t1821;
+  const double t1834 = -t1821*c_HL_KFE - s_HL_KFE*t1812;
+  const double t1835 = t585*t1833 + t1834*t588;
+  const double t1836 = t1822*c_HL_KFE - qd[14]*t1834 + s_HL_KFE*t1827;
+  const double t1837 = t589*t1834;
+  const double t1838 = t585*t1806;
+  const double t1839 = k46*t1835 + k64*t1825 + (t1836 + (t1837 + t1838))*k94 - t1832*k10;
+  const double t1840 = -k62*c_HL_HFE + s_HL_HFE*k48;
+  const double t1841 = t594*t1840 + k14*t1806;
+  const double t1842 = s_HL_HFE*k62;
+  const double t1843 = k13*t1806 + t1842*t594;
+  const double t1844 = k10*t1835 - t1825*k10;
+  const double t1845 = t1844*c_HL_KFE;
+  const double t1846 = k132*(t585*t1834 + t589*t1806);
+  const double t1847 = s_HL_KFE*t1846;
+  const double t1848 = t1845 + t1847;
+  const double t1849 = ((k45*t1835 + (((t1822*k13 + t1832*k10) + (-t1821*t578 - t571*t1843)) + k91*(t1837 + t1838)))
+                        + k93*t1848) + (k5*(t1811 + t1820) + (((t1826 + t1831)*k11 + t1836*k91) + k100*t1825));
+  const double t1850 = ((t581*t1841 - t582*t1812) + t1849) + k14*t1827;
+  const double t1851 = t177*t1839 + t1850;
+  const double t1852 = t599*k50;
+  const double t1853 = s_HL_HFE*k5;
+  const double t1854 = c_HL_HFE*k11;
+  const double t1855 = t1853 + t1854;
+  const double t1856 = t594*t1855;
+  const double t1857 = k133*t575;
+  const double t1858 = t1812*t860 + (t1857*t1806 - t1856*t581) + t1847 + t1825*k78 + t1845;
+  const double t1859 = t1858*s_HL_HFE;
+  const double t1860 = t1846*c_HL_KFE;
+  const double t1861 = s_HL_KFE*t1844;
+  const double t1862 = t575*k123;
+  const double t1863 = t1860 + (t571*t1856 + t1806*t1862 + t1821*t860) + t1825*k11 - t1861;
+  const double t1864 = t1863*c_HL_HFE;
+  const double t1865 = t828 + t827;
+  const double t1866 = t1833*k94 + k64*t1806;
+  const double t1867 = t1865*t1834 + t585*(t1866 + k46*t1806) + k91*t1825;
+  const double t1868 = s_HL_HAA*t1815;
+  const double t1869 = t1813*c_HL_HAA;
+  const double t1870 = -t1868 + t1869;
+  const double t1871 = t1870 - t607*k134;
+  const double t1872 = k103*c_HL_HFE + s_HL_HFE*k14;
+  const double t1873 = t594*t1872 + k79*t1806;
+  const double t1874 = s_HL_KFE*t1822 + qd[14]*t1833 - t1827*c_HL_KFE;
+  const double t1875 = k135*t589;
+  const double t1876 = k136*t571;
+  const double t1877 = t1874*k46 + (t1806*t1875 - t1866*t588 - t828*t1833
+                                    + (t607*k134 + t1830*t581 + t1821*t1876 - t1812*t623 - t1869 + t1868 + k93*t1827)*
+                                    k10);
+  const double t1878 = c_HL_KFE*t1867 + (t1825*k13 + (t571*t1873 - t575*t1841 - t582*t1806 + t1821*t846)) + t1827*k62
+      - k11*t1871 - t1848*k92 + s_HL_KFE*t1877;
+  const double t1879 = t1874*k10;
+  const double t1880 = (t1806*t588 + t589*t1833)*k10;
+  const double t1881 = t578*t1806 + (t1843*t575 - t1873*t581) + t1812*t846 + k14*t1825 + s_HL_KFE*t1867 + t1827*k48
+      - k92*(t1861 - t1860) + (t1822*k62 + k5*t1871) + k93*(t1879 + t1880) - t1877*c_HL_KFE;
+  const double t1882 = (t1825*k50 + (t1818*k98 + k9*(t1859 - t1864)))
+      + (-s_HL_HFE*t1878 + (-c_HL_HFE*t1881 + k28*t1817));
+  const double t1883 = -(t180*t1851 + ((t1852 + t1882) + t165*t1839));
+  const double t1884 = t1858*c_HL_HFE;
+  const double t1885 = s_HL_HFE*t1863;
+  const double t1886 = k28*t1809 - t1884 - t1885;
+  const double t1887 = t595 + t1824 - t1823;
+  const double t1888 = t1015 + t1024;
+  const double t1889 = t1888*c_HL_HFE + s_HL_HFE*t1887;
+  const double t1890 = t597 + t1889;
+  const double t1891 = t1807 - t592;
+  const double t1892 = t1891 + t1025 + t1026;
+  const double t1893 = t631 - t1892*k10;
+  const double t1894 = t1893*c_HL_KFE;
+  const double t1895 = t630 + t1894;
+  const double t1896 = t1816 + (t834 + t1814);
+  const double t1897 = t1891 + t1025;
+  const double t1898 = t829 + k91*t1892;
+  const double t1899 = t1890*c_HL_KFE;
+  const double t1900 = c_HL_HFE*t1887;
+  const double t1901 = s_HL_HFE*t1888;
+  const double t1902 = t593 - t1900 + t1901;
+  const double t1903 = s_HL_KFE*t1902;
+  const double t1904 = t1903 + t842 - t1899;
+  const double t1905 = (t1817 + t844 + t1890*k93)*k10 + t841 + t1904*k46;
+  const double t1906 = t1898*c_HL_KFE + s_HL_KFE*t1905;
+  const double t1907 = t1890*k62 + (t853 - k11*t1896 + k13*t1897) - t1895*k92 + t1906;
+  const double t1908 = -t1907*c_HL_HFE;
+  const double t1909 = k66*t1017 + t1425;
+  const double t1910 = t1905*c_HL_KFE;
+  const double t1911 = t1904*k10;
+  const double t1912 = s_HL_KFE*t1893;
+  const double t1913 = s_HL_KFE*t1898;
+  const double t1914 = k5*t1896 + t847 + k62*t1902 + k14*t1897 + t1890*k48 + t1913 + k93*(t1911 + t850) - t1910
+      - k92*(t839 + t1912);
   const double t1915 = s_HL_HFE*t1914;
-  const double t1916 = k98*t1882 + t1903 + k28*(t1904 + t601) + t1910 + k9*(t1912 + t1915) + t855;
-  const double t1917 = t1801*k50;
-  const double t1918 = t597*k98 + t568*t1917 + t1845 + t854;
-  const double t1919 = t1865 + k9*t1883 + t606;
-  const double t1920 = t1919*c_HL_HFE;
-  const double t1921 = t602 + t1904 - k9*t1882;
-  const double t1922 = s_HL_HFE*t1921;
-  const double t1923 = -t1922;
-  const double t1924 = t1920 + t1923;
-  const double t1925 = t1919*s_HL_HFE;
-  const double t1926 = t1921*c_HL_HFE;
-  const double t1927 = -t1925 - t1926;
-  const double t1928 = k93*t1892 - k92*t1897 + t1927 + t616;
-  const double t1929 = t622 + t1885*k92 + t1920 + t1923;
-  const double t1930 = t1897*c_HL_KFE + t1885*s_HL_KFE;
-  const double t1931 = k79*t1892 + k105*t1883 + t1924*k11 + k13*t1897 + k10*(-c_HL_KFE*t1928 + t1929*s_HL_KFE)
-      + t1885*k14 + t1890*k93 + k5*(t1926 + t1925) + k91*(t1930 + t624) + t961 - t1887*k64;
-  const double t1932 = -t592*t1917 - t1931 + k9*(t1880 + t1879) - t1873*c_HL_HFE + t1803*k98 - t1801*t853
-      + s_HL_HFE*t1876;
-  const double t1933 = k28*t1813 + t1859 - t1854;
-  const double t1934 = t952 + t1897*k11 + t1906 + t1885*k78;
-  const double t1935 = t1911*s_HL_HFE;
-  const double t1936 = t1914*c_HL_HFE;
-  const double t1937 = -t1935 + t1936;
-  const double t1938 = t948 + t1883*k97 + t1937;
-  const double t1939 = (t1817 + t569*t1801 + t1816*t573)*k11 + t1874 + t951*t1801 + t1875 + t605*k124
-      + (t1822 + t573*t1807)*k78;
-  const double t1940 = (t1933 - t1934)*s_HL_HAA + c_HL_HAA*(t1938 + t1939);
-  const double t1941 = -t1878*t198 - (-t1881*k66 + (-t1916 - t1918)*s_HL_HAA + c_HL_HAA*t1932 + t1940*k65) + t187*t1834
-      - t188*t1846;
-  const double t1942 = c_HL_HAA*t1934;
-  const double t1943 = c_HL_HAA*t1933;
-  const double t1944 = t1939*s_HL_HAA;
-  const double t1945 = t1938*s_HL_HAA;
-  const double t1946 = -t1942 + t1943 - t1944 - t1945;
-  const double t1947 = -t1941*t356 - t352*t1846 - k65*t1946 - t354*t1878 + c_HL_HAA*(t1918 + t1916) + t1932*s_HL_HAA
-      + t1834*t324;
-  const double t1948 = -t1878*t312 - t302*t1834 - t314*t1941 - t309*t1846 - (t1847 - t1946*k66 + t1877) - t371*t1947;
-  const double t1949 = -(t1944 + t1942 + t1945 - t1943) - t1941*t404 - t390*t1834 - t1948*t416 - t392*t1878 - t391*t1846
-      - t408*t1947;
-  const double t1950 = -t378*t1948 - t1949*t423 - t1940 - t268*t1846 + t267*t1834 - t369*t1947 - t1941*t296
-      - t1878*t269;
-  const double t1951 = (-t1878*t259 - t1881 - t436*t1950 - t254*t1846 - t1949*t433 - t253*t1834 - t429*t1947
-                        - t431*t1948 - t1941*t265)*t438;
-  const double t1952 = t577 - t578;
-  const double t1953 = qd[13]*t1952 + t1884;
-  const double t1954 = t585 - t1952*c_HL_KFE;
-  const double t1955 = -t1896 + t1895 - t591;
-  const double t1956 = t1953*c_HL_KFE - qd[14]*t1954 + s_HL_KFE*t1955;
-  const double t1957 = t581 + s_HL_KFE*t1952;
-  const double t1958 = t1954*t586 + t583*t1957;
-  const double t1959 = t569*k92;
-  const double t1960 = s_HL_KFE*(k92*t1955 + t1823*t1952 + t1927 + t1959*t573)
-      - (-t1953*k92 + t615*t1952 - t1920 + t1922 + k93*(t569*t569 + t1952*t579))*c_HL_KFE;
-  const double t1961 = k94*(t1956 + t587*t1954) + t1958*k46 - t1960*k10;
-  const double t1962 = k48*t1952 + t575;
-  const double t1963 = t580*t569 + (t1962*t579 + t1924*k5);
-  const double t1964 = k62*t1952;
-  const double t1965 = t583*k132;
-  const double t1966 = t1965*t1954;
-  const double t1967 = t1966*s_HL_KFE;
-  const double t1968 = t1958*k10;
-  const double t1969 = t1968*c_HL_KFE;
-  const double t1970 = t1967 + t1969;
-  const double t1971 = k45*t586;
-  const double t1972 = (((t1960*k10 + (-t576*t1952 + ((t1953*k13 + k14*t1955) + t1927*k11))) - t569*t1964)
-                        + (k93*t1970 + (t584*t1957 + k91*t1956))) + (t588*t1954 + t1954*t1971);
-  const double t1973 = t1961*t177 + t1963 + t1972;
-  const double t1974 = -k11*t569 + k5*t1952;
-  const double t1975 = t1967 + t1969 - t862 - t579*t1974;
-  const double t1976 = t1975*c_HL_HFE;
-  const double t1977 = t1966*c_HL_KFE;
-  const double t1978 = s_HL_KFE*t1968;
-  const double t1979 = t1952*t858 + t569*t1974 + t1977 - t1978;
-  const double t1980 = s_HL_HFE*t1979;
-  const double t1981 = -t1976 - t1936 - t1980 + t1935;
-  const double t1982 = t1953*s_HL_KFE - t1955*c_HL_KFE + t1957*qd[14];
-  const double t1983 = t1982*k10;
-  const double t1984 = t847*t1957;
-  const double t1985 = t1983 + t1955*k78 + (t857 + t1952*k11)*t573 + t1953*k11 + t1984;
-  const double t1986 = t1985*s_HL_HAA;
-  const double t1987 = s_HL_HFE*t1975;
-  const double t1988 = t1979*c_HL_HFE;
-  const double t1989 = -t1915 - t1987 - t1912 + t1988;
-  const double t1990 = c_HL_HAA*t1989;
-  const double t1991 = t1957*k94;
-  const double t1992 = t583*t1991 + t1860*t1954;
-  const double t1993 = -t826*t1957 + k46*t1982 + (t1959*t579 + k93*t1955 + (k136*t1952 + t621)*t569)*k10 - t1991*t586;
-  const double t1994 = t569*k13 + k14*t1952;
-  const double t1995 = t573*t1964 + s_HL_KFE*t1992 - t850 + k93*(t1983 + t1984) - k92*(-t1977 + t1978) + t1953*k62
-      - t1993*c_HL_KFE + k48*t1955 - t1994*t579;
-  const double t1996 = s_HL_KFE*t1993 + t1952*t844 + t569*t1994 + t1992*c_HL_KFE - t573*t1962 + t1955*k62 - t1970*k92;
-  const double t1997 = (-c_HL_HFE*t1995 + t1910) + (t1903 - s_HL_HFE*t1996);
-  const double t1998 = k9*(-t1988 + t1987 + t1912 + t1915);
-  const double t1999 = -(t1997 + t1998) - t1961*t165 - t1973*t180;
-  const double t2000 = -t1986 + t1990;
-  const double t2001 = t1963 + t1972;
-  const double t2002 = (-t1996 + t1909)*c_HL_HFE + k9*(t1976 + t1937 + t1980) + (t1902 + t1995)*s_HL_HFE;
-  const double t2003 = c_HL_HAA*t1985 + t1989*s_HL_HAA;
-  const double t2004 = -t1999*t198 - (t2002*c_HL_HAA - s_HL_HAA*t2001 + k65*t2003 - k66*t1981) + t187*t1961
-      - t1973*t188;
-  const double t2005 = -t1999*t354 - k65*t2000 - t1973*t352 + c_HL_HAA*t2001 - t2004*t356 + t1961*t324 + t2002*s_HL_HAA;
-  const double t2006 = -(-k66*t2000 + t1997 + t1998) - t1999*t312 - t1973*t309 - t1961*t302 - t371*t2005 - t314*t2004;
-  const double t2007 = -(t1986 - t1990) - t408*t2005 - t390*t1961 - t2006*t416 - t404*t2004 - t1973*t391 - t392*t1999;
-  const double t2008 = -t1973*t268 - t1999*t269 - t369*t2005 - t2006*t378 - t423*t2007 - t2004*t296 - t2003
-      + t267*t1961;
-  const double t2009 = t438*(-t1973*t254 - t1961*t253 - t1981 - t433*t2007 - t265*t2004 - t431*t2006 - t1999*t259
-                             - t2008*t436 - t429*t2005);
-  const double t2010 = -t840 - t1898 + t1894;
-  const double t2011 = s_HL_KFE*t1928 + t1929*c_HL_KFE;
-  const double t2012 = t581 - t582;
-  const double t2013 = (k91*t2010 + t1971*t586) + (t2011*k10 + t584*t2012);
-  const double t2014 = t1965*t586;
-  const double t2015 = t2012*t583 + t586*t586;
-  const double t2016 = t2015*k10;
-  const double t2017 = t1913 + t2014*s_HL_KFE + t836 + t2016*c_HL_KFE;
-  const double t2018 = t588*t586 + k93*t2017;
-  const double t2019 = (t587*t586 + t2010)*k94 - t2011*k10 + t2015*k46;
-  const double t2020 = t2013 + t2018 + t2019*t177;
-  const double t2021 = t1930 + t2012*qd[14];
-  const double t2022 = t2012*k94;
-  const double t2023 = t2021*k46 - t826*t2012 - t2022*t586;
-  const double t2024 = t2014*c_HL_KFE;
-  const double t2025 = s_HL_KFE*t2016;
-  const double t2026 = (t2021 + t2012*t587)*k10;
-  const double t2027 = t838 + t583*t2022 + t825*t586;
-  const double t2028 = -c_HL_KFE*t2023 - (-t2024 + t2025 + t628 + t1889)*k92 + k93*t2026 + s_HL_KFE*t2027 + t1901;
-  const double t2029 = s_HL_KFE*t2023 + t2027*c_HL_KFE - t1908 - k92*t2017 + t1905;
-  const double t2030 = -c_HL_HFE*t2028 - t2029*s_HL_HFE;
-  const double t2031 = s_HL_HFE*t2017;
-  const double t2032 = -t1889 - t628 - t2025 + t2024;
-  const double t2033 = t2032*c_HL_HFE;
-  const double t2034 = k9*(t2031 - t2033);
-  const double t2035 = -t180*t2020 - (t2030 + t2034) - t2019*t165;
-  const double t2036 = t2013 + t2018;
-  const double t2037 = s_HL_HFE*t2032;
-  const double t2038 = c_HL_HFE*t2017;
-  const double t2039 = -t2037 - t2038;
-  const double t2040 = -t2029*c_HL_HFE + s_HL_HFE*t2028 + k9*(t2037 + t2038);
-  const double t2041 = t2033 - t2031;
-  const double t2042 = c_HL_HAA*t2026 + t2041*s_HL_HAA;
-  const double t2043 = -(-s_HL_HAA*t2036 - k66*t2039 + c_HL_HAA*t2040 + t2042*k65) - t2035*t198 - t2020*t188
-      + t2019*t187;
-  const double t2044 = t2026*s_HL_HAA;
-  const double t2045 = c_HL_HAA*t2041;
-  const double t2046 = -t2044 + t2045;
-  const double t2047 = -t352*t2020 + c_HL_HAA*t2036 + t2019*t324 - t356*t2043 - k65*t2046 + t2040*s_HL_HAA - t2035*t354;
-  const double t2048 = -t309*t2020 - t314*t2043 - t2019*t302 - t371*t2047 - (t2030 - k66*t2046 + t2034) - t2035*t312;
-  const double t2049 = -t408*t2047 - t392*t2035 - t404*t2043 - (t2044 - t2045) - t2048*t416 - t2019*t390 - t391*t2020;
-  const double t2050 = -t268*t2020 - t296*t2043 - t2042 - t2048*t378 - t369*t2047 - t423*t2049 - t2035*t269
-      + t2019*t267;
-  const double t2051 = t438*(-t2035*t259 - t2019*t253 - t2048*t431 - t429*t2047 - t433*t2049 - t2020*t254 - t265*t2043
-                             - t2039 - t2050*t436);
-  const double t2052 = s_HR_HAA*t1014;
-  const double t2053 = c_HR_HAA*t1015;
-  const double t2054 = -t2052 - t774 + t2053;
-  const double t2055 = -t752 + t753;
-  const double t2056 = s_HR_HAA*t1015 + c_HR_HAA*t1014;
-  const double t2057 = t2055*qd[15] + t2056;
-  const double t2058 = t2057 + t2055*t756;
-  const double t2059 = -k38*t2058;
-  const double t2060 = -c_HR_HFE*t2059;
-  const double t2061 = c_HR_HFE*t773;
-  const double t2062 = t754*t2055 + t773*t773;
-  const double t2063 = t791 + t1013*k34 + t1326 - k40*t1014;
-  const double t2064 = t2063*s_HR_HAA;
-  const double t2065 = t796 + k40*t1015 + t1556;
-  const double t2066 = c_HR_HAA*t2065;
-  const double t2067 = t2064 + t2066;
-  const double t2068 = k38*t2062 + t2067;
-  const double t2069 = s_HR_HFE*t2068;
-  const double t2070 = s_HR_HFE*t773;
-  const double t2071 = t2070*qd[16] - c_HR_HFE*t2057;
-  const double t2072 = s_HR_HFE*t2057 + t2061*qd[16];
-  const double t2073 = s_HR_HFE*t2059;
-  const double t2074 = -c_HR_HFE*k102;
-  const double t2075 = t2074*t773 - k101*t2055;
-  const double t2076 = k137*t761;
-  const double t2077 = c_HR_HFE*t2068;
-  const double t2078 = c_HR_KFE*(t2060 + (t2055*k102 - k101*t2061)*t761 + t2069 - t2071*k102 + (t759*t2070 + t2054)*k101
-                                 + t2070*t781) + s_HR_KFE*(-t2072*k102 + t2073 - t780*t2075 + t2076*t2070 + t2077
-                                                           - t805*t2055);
-  const double t2079 = s_HR_KFE*t2061 + t2070*c_HR_KFE;
-  const double t2080 = -t2061*c_HR_KFE + s_HR_KFE*t2070;
-  const double t2081 = t2080*t765;
-  const double t2082 = t2079*t763;
-  const double t2083 = k31*t2078 + ((t2055*t765 + t2079*t770)*k83
-                                    + (k45*(t2081 + t2082) + k82*(t2071*c_HR_KFE + s_HR_KFE*t2072 + t2079*qd[17])));
-  const double t2084 = t2054*k42 + t2083;
-  const double t2085 = t1026 + t2056;
-  const double t2086 = -t755;
-  const double t2087 = t2085 + t2086 + t1027;
-  const double t2088 = k82*t2087 + t905;
-  const double t2089 = t774 - t2053 + t2052;
-  const double t2090 = c_HR_HFE*t2089;
-  const double t2091 = t1025 + t1013;
-  const double t2092 = s_HR_HFE*t2091;
-  const double t2093 = -t2090 + t2092 + t778;
-  const double t2094 = s_HR_KFE*t2093;
-  const double t2095 = c_HR_HFE*t2091 + t2089*s_HR_HFE;
-  const double t2096 = t2095 + t775;
-  const double t2097 = t2096*c_HR_KFE;
-  const double t2098 = t896 + t2094 - t2097;
-  const double t2099 = -t2064;
-  const double t2100 = -t2066;
-  const double t2101 = t2098*k46 + t895 + k31*(t898 + t2099 + k101*t2096 + t2100);
-  const double t2102 = -s_HR_KFE*t2088 - t2101*c_HR_KFE;
-  const double t2103 = k31*t2087 + t816;
-  const double t2104 = t2103*s_HR_KFE;
-  const double t2105 = t2067 + t892;
-  const double t2106 = t2085 + t2086;
-  const double t2107 = k31*t2098;
-  const double t2108 = t2102 + (t2104 + t880)*k102 + t908 + k48*t2096 + k5*t2105 + t2106*k37 + (t2107 + t911)*k101
-      + t2093*k44;
-  const double t2109 = s_HR_HFE*t2108;
-  const double t2110 = t2103*c_HR_KFE;
-  const double t2111 = t821 - t2110;
-  const double t2112 = s_HR_KFE*t2101;
-  const double t2113 = t2088*c_HR_KFE;
-  const double t2114 = t2111*k102 + k32*t2105 - k44*t2096 - t2112 + k89*t2106 + t902 + t2113;
-  const double t2115 = c_HR_HFE*t2114;
-  const double t2116 = -t2109 - t2115;
-  const double t2117 = k32*t2106 + t2104 + t881;
-  const double t2118 = -s_HR_HFE*t2117;
-  const double t2119 = t885 + k5*t2106 + t2110;
+  const double t1916 = t1894 + (t861 + t1897*k78);
+  const double t1917 = t1916*c_HL_HFE;
+  const double t1918 = -t1912;
+  const double t1919 = t1918 + (t1897*k11 + t865);
+  const double t1920 = s_HL_HFE*t1919;
+  const double t1921 = k98*t1887 + t857 + k28*(t1909 + t603) + k9*(t1917 + t1920) + t1908 + t1915;
+  const double t1922 = t1806*k50;
+  const double t1923 = t599*k98 + t570*t1922 + t856 + t1850;
+  const double t1924 = t1870 + t608 + k9*t1888;
+  const double t1925 = t1924*c_HL_HFE;
+  const double t1926 = t604 + t1909 - k9*t1887;
+  const double t1927 = s_HL_HFE*t1926;
+  const double t1928 = -t1927;
+  const double t1929 = t1925 + t1928;
+  const double t1930 = t1924*s_HL_HFE;
+  const double t1931 = t1926*c_HL_HFE;
+  const double t1932 = -t1930 - t1931;
+  const double t1933 = k93*t1897 + t618 - k92*t1902 + t1932;
+  const double t1934 = t624 + t1928 + t1890*k92 + t1925;
+  const double t1935 = t1902*c_HL_KFE + t1890*s_HL_KFE;
+  const double t1936 = k79*t1897 + (k105*t1888 + t963) + k13*t1902 + t1890*k14 - t1892*k64
+      + (t1929*k11 + k5*(t1931 + t1930)) + k91*(t1935 + t626) + k10*(-c_HL_KFE*t1933 + t1934*s_HL_KFE) + t1895*k93;
+  const double t1937 = t1808*k98 - (t594*t1922 + t1806*t855) + k9*(t1885 + t1884) - t1878*c_HL_HFE - t1936
+      + s_HL_HFE*t1881;
+  const double t1938 = k28*t1818 + t1864 - t1859;
+  const double t1939 = t954 + t1902*k11 + t1890*k78 + t1911;
+  const double t1940 = t1916*s_HL_HFE;
+  const double t1941 = t1919*c_HL_HFE;
+  const double t1942 = -t1940 + t1941;
+  const double t1943 = t950 + t1888*k97 + t1942;
+  const double t1944 = (t1822 + (t571*t1806 + t1821*t575))*k11 + (t953*t1806 + t607*k124 + t1880)
+      + (t1827 + t575*t1812)*k78 + t1879;
+  const double t1945 = (t1938 - t1939)*s_HL_HAA + c_HL_HAA*(t1943 + t1944);
+  const double t1946 = t187*t1839 - t188*t1851 - t1883*t198 - (c_HL_HAA*t1937 - t1886*k66 + t1945*k65
+      + (-t1921 - t1923)*s_HL_HAA);
+  const double t1947 = c_HL_HAA*t1939;
+  const double t1948 = c_HL_HAA*t1938;
+  const double t1949 = t1944*s_HL_HAA;
+  const double t1950 = t1943*s_HL_HAA;
+  const double t1951 = t1948 - t1947 - t1949 - t1950;
+  const double t1952 = t1839*t324 - k65*t1951 + t1937*s_HL_HAA - t352*t1851 + c_HL_HAA*(t1923 + t1921) - t354*t1883
+      - t1946*t356;
+  const double t1953 = -(t1883*t312 + (t302*t1839 + (t1852 - t1951*k66 + t1882) + t309*t1851) + t314*t1946
+                         + t372*t1952);
+  const double t1954 = -((t1949 - t1948 + t1947 + t1950) + t391*t1839 + t392*t1851 + t393*t1883 + t1946*t406
+                         + t410*t1952 + t1953*t418);
+  const double t1955 = t267*t1839 - t1945 - t268*t1851 - t1883*t269 - t1946*t296 - t369*t1952 - t379*t1953 - t1954*t425;
+  const double t1956 = -(t1883*t259 + (t1886 + t253*t1839 + t254*t1851) + t1946*t265 + t431*t1952 + t433*t1953
+                         + t1954*t435 + t438*t1955)*t440;
+  const double t1957 = t579 - t580;
+  const double t1958 = qd[13]*t1957 + t1889;
+  const double t1959 = t587 - t1957*c_HL_KFE;
+  const double t1960 = t1900 - t593 - t1901;
+  const double t1961 = t1958*c_HL_KFE + (s_HL_KFE*t1960 - qd[14]*t1959);
+  const double t1962 = t583 + s_HL_KFE*t1957;
+  const double t1963 = t1959*t588 + t585*t1962;
+  const double t1964 = t571*k92;
+  const double t1965 = s_HL_KFE*(k92*t1960 + (t1828*t1957 + t1964*t575) + t1932)
+      - (t617*t1957 + k93*(t571*t571 + t1957*t581) + t1927 - t1958*k92 - t1925)*c_HL_KFE;
+  const double t1966 = k94*(t1961 + t589*t1959) + t1963*k46 - t1965*k10;
+  const double t1967 = k48*t1957 + t577;
+  const double t1968 = t582*t571 + (t1967*t581 + t1929*k5);
+  const double t1969 = k62*t1957;
+  const double t1970 = t585*k132;
+  const double t1971 = t1970*t1959;
+  const double t1972 = t1971*s_HL_KFE;
+  const double t1973 = t1963*k10;
+  const double t1974 = t1973*c_HL_KFE;
+  const double t1975 = t1972 + t1974;
+  const double t1976 = k45*t588;
+  const double t1977 = (((t1965*k10 + (-t578*t1957 + ((t1958*k13 + k14*t1960) + t1932*k11))) - t571*t1969)
+                        + (k93*t1975 + (t586*t1962 + k91*t1961))) + (t590*t1959 + t1959*t1976);
+  const double t1978 = t1966*t177 + t1968 + t1977;
+  const double t1979 = -k11*t571 + k5*t1957;
+  const double t1980 = t1972 - (t864 + t581*t1979) + t1974;
+  const double t1981 = t1980*c_HL_HFE;
+  const double t1982 = t1971*c_HL_KFE;
+  const double t1983 = s_HL_KFE*t1973;
+  const double t1984 = t1957*t860 + t571*t1979 + t1982 - t1983;
+  const double t1985 = s_HL_HFE*t1984;
+  const double t1986 = t1940 - (t1981 + t1985 + t1941);
+  const double t1987 = t1958*s_HL_KFE + (t1962*qd[14] - t1960*c_HL_KFE);
+  const double t1988 = t1987*k10;
+  const double t1989 = t849*t1962;
+  const double t1990 = t1988 + (t1960*k78 + ((t859 + t1957*k11)*t575 + t1989) + t1958*k11);
+  const double t1991 = t1990*s_HL_HAA;
+  const double t1992 = s_HL_HFE*t1980;
+  const double t1993 = t1984*c_HL_HFE;
+  const double t1994 = t1993 - t1992 - t1920 - t1917;
+  const double t1995 = c_HL_HAA*t1994;
+  const double t1996 = t1962*k94;
+  const double t1997 = t585*t1996 + t1865*t1959;
+  const double t1998 = (t1964*t581 + (k136*t1957 + t623)*t571 + k93*t1960)*k10 - (t828*t1962 + t1996*t588) + k46*t1987;
+  const double t1999 = t571*k13 + k14*t1957;
+  const double t2000 = t575*t1969 - t1999*t581 - t852 + s_HL_KFE*t1997 - k92*(-t1982 + t1983) + k48*t1960 + t1958*k62
+      + k93*(t1988 + t1989) - t1998*c_HL_KFE;
+  const double t2001 = s_HL_KFE*t1998 + (t1957*t846 + (t571*t1999 - t575*t1967) + t1997*c_HL_KFE - t1975*k92
+                                         + t1960*k62);
+  const double t2002 = (-c_HL_HFE*t2000 + t1915) + (t1908 - s_HL_HFE*t2001);
+  const double t2003 = k9*(t1992 - t1993 + t1917 + t1920);
+  const double t2004 = -((t2002 + t2003) + t1966*t165 + t1978*t180);
+  const double t2005 = -t1991 + t1995;
+  const double t2006 = t1968 + t1977;
+  const double t2007 = (-t2001 + t1914)*c_HL_HFE + k9*(t1981 + t1985 + t1942) + (t1907 + t2000)*s_HL_HFE;
+  const double t2008 = c_HL_HAA*t1990 + t1994*s_HL_HAA;
+  const double t2009 = t187*t1966 - t1978*t188 - (t2007*c_HL_HAA + (k65*t2008 - k66*t1986 - s_HL_HAA*t2006))
+      - t2004*t198;
+  const double t2010 = t1966*t324 - k65*t2005 - t1978*t352 + c_HL_HAA*t2006 + t2007*s_HL_HAA - t2004*t354 - t2009*t356;
+  const double t2011 = -((t2003 - k66*t2005 + t2002) + (t1978*t309 + t1966*t302) + t2004*t312 + t314*t2009
+                         + t372*t2010);
+  const double t2012 = -((t1991 - t1995) + t391*t1966 + t1978*t392 + t393*t2004 + t406*t2009 + t410*t2010 + t2011*t418);
+  const double t2013 = t267*t1966 - t2008 - t1978*t268 - t2004*t269 - t2009*t296 - t369*t2010 - t2011*t379 - t425*t2012;
+  const double t2014 = -t440*(t1978*t254 + (t1966*t253 + t1986) + t2004*t259 + t265*t2009 + t431*t2010 + t433*t2011
+                              + t435*t2012 + t2013*t438);
+  const double t2015 = t1899 - (t842 + t1903);
+  const double t2016 = s_HL_KFE*t1933 + t1934*c_HL_KFE;
+  const double t2017 = t583 - t584;
+  const double t2018 = (k91*t2015 + t1976*t588) + (t2016*k10 + t586*t2017);
+  const double t2019 = t1970*t588;
+  const double t2020 = t2017*t585 + t588*t588;
+  const double t2021 = t2020*k10;
+  const double t2022 = t1918 + (t2019*s_HL_KFE + t838 + t2021*c_HL_KFE);
+  const double t2023 = t590*t588 + k93*t2022;
+  const double t2024 = (t589*t588 + t2015)*k94 + t2020*k46 - t2016*k10;
+  const double t2025 = t2018 + t2023 + t2024*t177;
+  const double t2026 = t1935 + t2017*qd[14];
+  const double t2027 = t2017*k94;
+  const double t2028 = t2026*k46 - (t828*t2017 + t2027*t588);
+  const double t2029 = t2019*c_HL_KFE;
+  const double t2030 = s_HL_KFE*t2021;
+  const double t2031 = (t2026 + t2017*t589)*k10;
+  const double t2032 = t840 + (t585*t2027 + t827*t588);
+  const double t2033 = s_HL_KFE*t2032 - c_HL_KFE*t2028 + (k93*t2031 - (t2030 - t2029 + t630 + t1894)*k92) + t1906;
+  const double t2034 = s_HL_KFE*t2028 + (t2032*c_HL_KFE - t1913) + (t1910 - k92*t2022);
+  const double t2035 = -c_HL_HFE*t2033 - t2034*s_HL_HFE;
+  const double t2036 = s_HL_HFE*t2022;
+  const double t2037 = t2029 - t630 - t2030 - t1894;
+  const double t2038 = t2037*c_HL_HFE;
+  const double t2039 = k9*(t2036 - t2038);
+  const double t2040 = -(t180*t2025 + t2024*t165 + (t2035 + t2039));
+  const double t2041 = t2018 + t2023;
+  const double t2042 = s_HL_HFE*t2037;
+  const double t2043 = c_HL_HFE*t2022;
+  const double t2044 = -t2042 - t2043;
+  const double t2045 = k9*(t2042 + t2043) - t2034*c_HL_HFE + s_HL_HFE*t2033;
+  const double t2046 = t2038 - t2036;
+  const double t2047 = c_HL_HAA*t2031 + t2046*s_HL_HAA;
+  const double t2048 = t2024*t187 - t2025*t188 - (t2047*k65 - (s_HL_HAA*t2041 + k66*t2044) + c_HL_HAA*t2045)
+      - t2040*t198;
+  const double t2049 = t2031*s_HL_HAA;
+  const double t2050 = c_HL_HAA*t2046;
+  const double t2051 = -t2049 + t2050;
+  const double t2052 = c_HL_HAA*t2041 + t2024*t324 - (t352*t2025 + k65*t2051) + t2045*s_HL_HAA - t2040*t354
+      - t356*t2048;
+  const double t2053 = -(t309*t2025 + t2024*t302 + (t2035 + (t2039 - k66*t2051)) + t2040*t312 + t314*t2048
+                         + t372*t2052);
+  const double t2054 = -(t410*t2052 + (t393*t2040 + ((t2049 - t2050) + t2024*t391 + t392*t2025) + t406*t2048)
+                         + t2053*t418);
+  const double t2055 = t2024*t267 - t2047 - t268*t2025 - t2040*t269 - t296*t2048 - t369*t2052 - t2053*t379 - t425*t2054;
+  const double t2056 = -t440*(t2040*t259 + (t2024*t253 + t2044 + t2025*t254) + t265*t2048 + t431*t2052 + t2053*t433
+                              + t435*t2054 + t2055*t438);
+  const double t2057 = s_HR_HAA*t1016;
+  const double t2058 = c_HR_HAA*t1017;
+  const double t2059 = t2058 - (t2057 + t776);
+  const double t2060 = -t754 + t755;
+  const double t2061 = s_HR_HAA*t1017 + c_HR_HAA*t1016;
+  const double t2062 = t2060*qd[15] + t2061;
+  const double t2063 = t2062 + t2060*t758;
+  const double t2064 = -k38*t2063;
+  const double t2065 = -c_HR_HFE*t2064;
+  const double t2066 = c_HR_HFE*t775;
+  const double t2067 = t756*t2060 + t775*t775;
+  const double t2068 = t793 + t1331 + t1015*k34 - k40*t1016;
+  const double t2069 = t2068*s_HR_HAA;
+  const double t2070 = t798 + t1561 + k40*t1017;
+  const double t2071 = c_HR_HAA*t2070;
+  const double t2072 = t2069 + t2071;
+  const double t2073 = k38*t2067 + t2072;
+  const double t2074 = s_HR_HFE*t2073;
+  const double t2075 = s_HR_HFE*t775;
+  const double t2076 = t2075*qd[16] - c_HR_HFE*t2062;
+  const double t2077 = s_HR_HFE*t2062 + t2066*qd[16];
+  const double t2078 = s_HR_HFE*t2064;
+  const double t2079 = -c_HR_HFE*k102;
+  const double t2080 = t2079*t775 - k101*t2060;
+  const double t2081 = k137*t763;
+  const double t2082 = c_HR_HFE*t2073;
+  const double t2083 = c_HR_KFE*(t2065 + ((t2060*k102 - k101*t2066)*t763 + t2075*t783 + (t761*t2075 + t2059)*k101)
+                                 + (t2074 - t2076*k102)) + s_HR_KFE*(t2081*t2075 - t782*t2080 - t807*t2060 - t2077*k102
+      + (t2078 + t2082));
+  const double t2084 = s_HR_KFE*t2066 + t2075*c_HR_KFE;
+  const double t2085 = -t2066*c_HR_KFE + s_HR_KFE*t2075;
+  const double t2086 = t2085*t767;
+  const double t2087 = t2084*t765;
+  const double t2088 = k31*t2083 + ((t2060*t767 + t2084*t772)*k83
+                                    + (k45*(t2086 + t2087) + k82*(t2076*c_HR_KFE + t2084*qd[17] + s_HR_KFE*t2077)));
+  const double t2089 = t2059*k42 + t2088;
+  const double t2090 = t1028 + t2061;
+  const double t2091 = -t757;
+  const double t2092 = t2090 + t2091 + t1029;
+  const double t2093 = k82*t2092 + t907;
+  const double t2094 = t776 + t2057 - t2058;
+  const double t2095 = c_HR_HFE*t2094;
+  const double t2096 = t1027 + t1015;
+  const double t2097 = s_HR_HFE*t2096;
+  const double t2098 = t780 - t2095 + t2097;
+  const double t2099 = s_HR_KFE*t2098;
+  const double t2100 = c_HR_HFE*t2096 + t2094*s_HR_HFE;
+  const double t2101 = t2100 + t777;
+  const double t2102 = t2101*c_HR_KFE;
+  const double t2103 = t898 + t2099 - t2102;
+  const double t2104 = -t2069;
+  const double t2105 = -t2071;
+  const double t2106 = t2103*k46 + t897 + k31*(t900 + t2104 + t2105 + k101*t2101);
+  const double t2107 = -s_HR_KFE*t2093 - t2106*c_HR_KFE;
+  const double t2108 = k31*t2092 + t818;
+  const double t2109 = t2108*s_HR_KFE;
+  const double t2110 = t2072 + t894;
+  const double t2111 = t2090 + t2091;
+  const double t2112 = k31*t2103;
+  const double t2113 = t2107 + ((t2109 + t882)*k102 + (t910 + k5*t2110 + t2098*k44 + (k48*t2101 + t2111*k37)
+                                                       + (t2112 + t913)*k101));
+  const double t2114 = s_HR_HFE*t2113;
+  const double t2115 = t2108*c_HR_KFE;
+  const double t2116 = t823 - t2115;
+  const double t2117 = s_HR_KFE*t2106;
+  const double t2118 = t2093*c_HR_KFE;
+  const double t2119 = t2116*k102 + (k32*t2110 + t904 - k44*t2101 + k89*t2111 + t2118) - t2117;
   const double t2120 = c_HR_HFE*t2119;
-  const double t2121 = t1420 + k34*t1015;
-  const double t2122 = t2116 + k38*(t2118 + t2120) + (t787 + t2121)*k104 + t2089*k73 + t915;
-  const double t2123 = t2054*k138 + k5*(t2060 + t2069);
-  const double t2124 = s_HR_HFE*k48 - c_HR_HFE*k44;
-  const double t2125 = t2124*t773 + k37*t2055;
-  const double t2126 = k31*(t2081 + t2054 + t2082);
-  const double t2127 = t2126*c_HR_KFE;
-  const double t2128 = (t2079*t765 + t770*t2055)*k139;
-  const double t2129 = s_HR_KFE*t2128;
-  const double t2130 = -t2127 + t2129;
-  const double t2131 = s_HR_HFE*k44;
-  const double t2132 = t2055*k36 + t2131*t773;
-  const double t2133 = (((t2073 + t2077)*k32 + (k89*t2071 + ((-t759*t2125 + t810*t2061) + (t2083 - t2072*k37))))
-                        - k101*t2130) + (t761*t2132 + t813*t2070);
-  const double t2134 = t2055*k50;
-  const double t2135 = t989*t773 + t2123 - t914 + t2133 + t754*t2134;
-  const double t2136 = -(t2123 + t2133) + t81*t2084;
-  const double t2137 = t780*k123;
-  const double t2138 = t2128*c_HR_KFE;
-  const double t2139 = c_HR_HFE*k32;
-  const double t2140 = t2139*t773;
-  const double t2141 = k5*s_HR_HFE;
-  const double t2142 = t2141*t773;
-  const double t2143 = t2140 + t2142;
-  const double t2144 = s_HR_KFE*t2126;
-  const double t2145 = t2137*t2055 + t2070*t877 + t2138 + k32*t2054 + t2143*t761 + t2144;
-  const double t2146 = c_HR_HFE*t2145;
-  const double t2147 = -t780*k140;
-  const double t2148 = -t2061*t877 + t759*t2143 + t2127 - t2129 + t2147*t2055 + k5*t2054;
-  const double t2149 = s_HR_HFE*t2148;
-  const double t2150 = t2146 + t2149 + k26*t2062;
-  const double t2151 = t2096*k78 + t936 + t2107 + k32*t2093;
-  const double t2152 = -t2072*c_HR_KFE + t2080*qd[17] + s_HR_KFE*t2071;
-  const double t2153 = k31*t2152;
-  const double t2154 = c_HR_HFE*t2117;
-  const double t2155 = k31*(t2080*t770 + t2055*t763);
-  const double t2156 = s_HR_HFE*t2119;
-  const double t2157 = k104*t2091 + t2153 + t794*k104 + t2154 + k32*(t2071 + t2055*t761 + t780*t2070) + t2055*t935
-      + (t2072 + t780*t2061)*k78 + t2155 + t2156;
-  const double t2158 = (-t2150 + t2151)*c_HR_HAA + t2157*s_HR_HAA;
-  const double t2159 = s_HR_HAA*t2065;
-  const double t2160 = t2063*c_HR_HAA;
-  const double t2161 = t2159 - t2160;
-  const double t2162 = t2161 - k38*t2091 + t795;
-  const double t2163 = s_HR_HFE*t2162;
-  const double t2164 = -t2089*k38 + t2121 + t788;
-  const double t2165 = c_HR_HFE*t2164;
-  const double t2166 = -t2165;
-  const double t2167 = c_HR_HFE*t2162 + s_HR_HFE*t2164;
-  const double t2168 = s_HR_KFE*t2096 + t777 + t2093*c_HR_KFE;
-  const double t2169 = k142*t761;
-  const double t2170 = t2055*k42 + t2080*k82;
-  const double t2171 = -k120*t770;
-  const double t2172 = k31*(-t805*t2061 + t2161 + t2075*t759 + t2072*k101 + t794*k141 + t2169*t2070) - t2170*t763
-      - t2080*t894 + t2152*k46 + t2055*t2171;
-  const double t2173 = t2160 - t2159 - t794*k141;
-  const double t2174 = s_HR_HFE*k37 + c_HR_HFE*k89;
-  const double t2175 = k79*t2055 + t773*t2174;
-  const double t2176 = t904 + t894;
-  const double t2177 = (t2055*k46 + t2170)*t765 + t2054*k82 + t2079*t2176;
-  const double t2178 = -t900*t2070 - s_HR_KFE*t2172 + k89*t2054 + t2130*k102 + t810*t2055 + k32*t2173 - k44*t2072
-      + t780*t2125 - t2175*t761 + t2177*c_HR_KFE;
-  const double t2179 = k101*(t2153 + t2155) + (t2138 + t2144)*k102 + t780*t2132 - t759*t2175 + t2054*k37 + t813*t2055
-      + k5*t2173 - s_HR_KFE*t2177 + t2072*k48 + t900*t2061 - t2172*c_HR_KFE + t2071*k44;
-  const double t2180 = c_HR_HFE*t2148;
-  const double t2181 = -t2145*s_HR_HFE;
-  const double t2182 = t2167 - t2096*k102 + t806;
-  const double t2183 = t782 + t2106*k101 + t2163 - t2093*k102 + t2166;
-  const double t2184 = k89*t2093 + k5*(t2163 + t2166) - k37*t2096 + t990 + t814 + t2087*k42 - k101*t2111 + k32*t2167
-      + k82*t2168 - (t2057*k73 - c_HR_HFE*t2178 - s_HR_HFE*t2179 - t773*t2134 + t913*t2055 + k38*(t2180 + t2181))
-      + k105*t2091 - t2106*k79 + k31*(s_HR_KFE*t2182 + t2183*c_HR_KFE);
-  const double t2185 = t2157*c_HR_HAA + s_HR_HAA*(t2150 - t2151);
-  const double t2186 = k26*t2058 + t2180 + t2181;
-  const double t2187 = t2099 + t2100;
-  const double t2188 = t2054 + t756*t773;
-  const double t2189 = t2178*s_HR_HFE;
-  const double t2190 = c_HR_HFE*t2179;
-  const double t2191 = t2146 + t2149;
-  const double t2192 = -t2084*t89 + k73*t2062 + k104*t2187 - t100*t2136 + t2188*k50 - t2189 + t2190 + k38*t2191;
-  const double t2193 = t77*t2084 - (t2184*c_HR_HAA + k40*t2185 - t2186*k34 + (t2135 + t2122)*s_HR_HAA) - t84*t2136
-      - t2192*t112;
-  const double t2194 = (-t2122 - t2135)*c_HR_HAA - t334*t2136 + k40*t2158 - t2193*t356 - t2192*t336 + t2084*t333
-      + t2184*s_HR_HAA;
-  const double t2195 = -t2136*t283 - t2193*t314 - t2192*t310 - t2084*t281
-      - (t2158*k34 + t2187*k26 - t2190 - k38*t2191 + k98*t2062 + t2189 + t2188*k105) - t371*t2194;
-  const double t2196 = -t2195*t416 - t398*t2084 - t2158 - t408*t2194 - t2193*t404 - t400*t2192 - t399*t2136;
-  const double t2197 = -t2185 - t2195*t378 + t286*t2084 - t287*t2136 - t369*t2194 - t292*t2192 - t2193*t296
-      - t423*t2196;
-  const double t2198 = t438*(t2084*t256 - t429*t2194 - t2193*t265 - t2195*t431 - t2197*t436 - t257*t2136 - t433*t2196
-                             - t260*t2192 - t2186);
-  const double t2199 = -t757 + t758;
-  const double t2200 = t811 + k48*t2199;
-  const double t2201 = -t762;
-  const double t2202 = t2201 + t2199*c_HR_KFE;
-  const double t2203 = t764 + s_HR_KFE*t2199;
-  const double t2204 = t2202*t763 + t765*t2203;
-  const double t2205 = k31*t2204;
-  const double t2206 = t2205*c_HR_KFE;
-  const double t2207 = t765*k139;
-  const double t2208 = t2207*t2202;
-  const double t2209 = s_HR_KFE*t2208;
-  const double t2210 = -t2206 + t2209;
-  const double t2211 = -t778 - t2092 + t2090;
-  const double t2212 = t2199*qd[16] + t2095;
-  const double t2213 = t761*k102;
-  const double t2214 = -t2163;
-  const double t2215 = (-k102*t2212 + t2199*t781 + t2167 + (t759*t2199 + t761*t761)*k101)*c_HR_KFE
-      + s_HR_KFE*(t2165 + t2076*t2199 - t780*t2213 + t2214 - t2211*k102);
-  const double t2216 = k82*(s_HR_KFE*t2211 + c_HR_KFE*t2212 + qd[17]*t2202) + (k31*t2215 + t2204*k45);
-  const double t2217 = t771*t2202;
-  const double t2218 = t2199*k44;
-  const double t2219 = -t759*t2200 - k101*t2210 + t813*t2199 + t2216 + k32*(t2165 + t2214) + k89*t2212 - k37*t2211
-      + k5*t2167 + t2217 + (t2218 - t810)*t761;
-  const double t2220 = t2216 + t2217;
-  const double t2221 = -t2219 + t81*t2220;
-  const double t2222 = k5*t2199 - t761*k32;
-  const double t2223 = t759*t2222 + t878 + t2206 - t2209;
-  const double t2224 = s_HR_KFE*t2205;
-  const double t2225 = t2208*c_HR_KFE;
-  const double t2226 = t2222*t761 + t2224 + t2199*t877 + t2225;
-  const double t2227 = s_HR_HFE*t2223 + t2118 + c_HR_HFE*t2226 + t2120;
-  const double t2228 = t910*t2203;
-  const double t2229 = qd[17]*t2203 + s_HR_KFE*t2212 - t2211*c_HR_KFE;
-  const double t2230 = t2229*k31;
-  const double t2231 = t780*(k32*t2199 + t876) + t2228 + t2230 + k32*t2212 + t2211*k78;
-  const double t2232 = -t2227*c_HR_HAA + t2231*s_HR_HAA;
-  const double t2233 = k82*t2203;
-  const double t2234 = t765*t2233 + t2202*t2176;
-  const double t2235 = k37*t2199 + k36*t761;
-  const double t2236 = -t763*t2233 + k31*(t759*t2213 + t761*(t805 + k142*t2199) + k101*t2211) - t894*t2203 + t2229*k46;
-  const double t2237 = -s_HR_KFE*t2234 - t759*t2235 - t2236*c_HR_KFE + t901 + k44*t2212 + t780*t2218
-      + k101*(t2228 + t2230) + k48*t2211 + (t2224 + t2225)*k102;
-  const double t2238 = c_HR_HFE*t2237;
-  const double t2239 = -k44*t2211 - t900*t2199 + t2234*c_HR_KFE - s_HR_KFE*t2236 - t761*t2235 + t2210*k102 + t780*t2200;
-  const double t2240 = s_HR_HFE*t2239;
-  const double t2241 = -t100*t2221 + t2116 - t2220*t89 + t2238 + k38*t2227 - t2240;
-  const double t2242 = c_HR_HFE*t2223 - s_HR_HFE*t2226 - t2156 - t2154;
-  const double t2243 = c_HR_HFE*(-t2239 - t2108) + s_HR_HFE*(-t2237 + t2114) + k38*t2242;
-  const double t2244 = t2231*c_HR_HAA + t2227*s_HR_HAA;
-  const double t2245 = -t2241*t112 - (k40*t2244 - t2242*k34 + t2219*s_HR_HAA - t2243*c_HR_HAA) - t84*t2221 + t77*t2220;
-  const double t2246 = -t334*t2221 + t2232*k40 - t2241*t336 - t2243*s_HR_HAA + t333*t2220 - t2245*t356 - t2219*c_HR_HAA;
-  const double t2247 = -t2221*t283 - t371*t2246 - t314*t2245 - (t2232*k34 - t2238 + t2240 + t2109 + t2115 - k38*t2227)
-      - t2241*t310 - t2220*t281;
-  const double t2248 = -t2247*t416 - t398*t2220 - t404*t2245 - t408*t2246 - t400*t2241 - t2232 - t399*t2221;
-  const double t2249 = -t287*t2221 - t2247*t378 - t369*t2246 - t2245*t296 - t2244 - t292*t2241 - t2248*t423
-      + t286*t2220;
-  const double t2250 = (-t2249*t436 - t429*t2246 - t2248*t433 - t265*t2245 - t257*t2221 - t2241*t260 + t2220*t256
-                        - t2247*t431 - t2242)*t438;
-  const double t2251 = -t760 + t2201;
-  const double t2252 = t2251*t2207;
-  const double t2253 = t765*t765 + t2251*t763;
-  const double t2254 = k31*t2253;
-  const double t2255 = t884 + t2110 + c_HR_KFE*t2252 + s_HR_KFE*t2254;
-  const double t2256 = s_HR_KFE*t2252;
-  const double t2257 = c_HR_KFE*t2254;
-  const double t2258 = -t2256 - t880 + t2257 - t2104;
-  const double t2259 = -t2255*s_HR_HFE + c_HR_HFE*t2258;
-  const double t2260 = k82*(-t2094 + qd[17]*t2251 + t2097) + k31*(c_HR_KFE*t2182 - s_HR_KFE*t2183);
-  const double t2261 = -t2257 + t2104 + t880 + t2256;
-  const double t2262 = t2251*t771 + t2253*k45;
-  const double t2263 = t2260 - k101*t2261 + t2262;
-  const double t2264 = t2260 + t2262;
-  const double t2265 = -t2263 + t2264*t81;
-  const double t2266 = k82*t765;
-  const double t2267 = -t903 + k46*t2168 - t2266*t763;
-  const double t2268 = k31*(t770*t765 + t2168);
-  const double t2269 = t2266*t765 + t2251*t2176;
-  const double t2270 = t2255*k102 - t2113 - t2267*c_HR_KFE + t2112 + t2268*k101 - s_HR_KFE*t2269;
-  const double t2271 = t2102 + c_HR_KFE*t2269 + t2261*k102 - s_HR_KFE*t2267;
-  const double t2272 = -s_HR_HFE*t2270 - c_HR_HFE*t2271 + k38*t2259;
-  const double t2273 = t2271*s_HR_HFE;
-  const double t2274 = t2255*c_HR_HFE + t2258*s_HR_HFE;
-  const double t2275 = c_HR_HFE*t2270;
-  const double t2276 = -t2273 - t100*t2265 - t2264*t89 + k38*t2274 + t2275;
-  const double t2277 = t2268*c_HR_HAA + t2274*s_HR_HAA;
-  const double t2278 = t77*t2264 - t2276*t112 - (t2263*s_HR_HAA - c_HR_HAA*t2272 - k34*t2259 + k40*t2277) - t84*t2265;
-  const double t2279 = -c_HR_HAA*t2274 + t2268*s_HR_HAA;
-  const double t2280 = t2264*t333 - t2272*s_HR_HAA - t2263*c_HR_HAA - t334*t2265 - t2278*t356 - t2276*t336 + k40*t2279;
-  const double t2281 = -t2276*t310 - t2264*t281 - (t2273 - t2275 + t2279*k34 - k38*t2274) - t283*t2265 - t314*t2278
-      - t371*t2280;
-  const double t2282 = -t2279 - t2276*t400 - t2281*t416 - t398*t2264 - t408*t2280 - t399*t2265 - t404*t2278;
-  const double t2283 = -t287*t2265 - t2280*t369 + t286*t2264 - t292*t2276 - t2282*t423 - t2281*t378 - t2278*t296
-      - t2277;
-  const double t2284 = (-t2259 - t436*t2283 + t2264*t256 - t2276*t260 - t2282*t433 - t265*t2278 - t429*t2280
-                        - t257*t2265 - t431*t2281)*t438;
-  const double t2285 = -t1130*t436 + t1128*t435;
-  const double t2286 = -t1223*t436 + t1221*t435;
-  const double t2287 = t1313*t435 - t1315*t436;
-  const double t2288 = -t1457*t436 + t1456*t435;
-  const double t2289 = t1509*t435 - t1510*t436;
-  const double t2290 = -t1543*t436 + t1542*t435;
-  const double t2291 = t1701*t435 - t1702*t436;
-  const double t2292 = t1761*t435 - t1762*t436;
-  const double t2293 = t435*t1799 - t1800*t436;
-  const double t2294 = -t1951*t436 + t435*t1950;
-  const double t2295 = -t2009*t436 + t2008*t435;
-  const double t2296 = t2050*t435 - t2051*t436;
-  const double t2297 = -t2198*t436 + t2197*t435;
-  const double t2298 = t2249*t435 - t2250*t436;
-  const double t2299 = t435*t2283 - t2284*t436;
-  const double t2300 = t1127*t422 - t1130*t433 - t2285*t423;
-  const double t2301 = -t2286*t423 - t1223*t433 + t1220*t422;
-  const double t2302 = -t1315*t433 - t2287*t423 + t1312*t422;
-  const double t2303 = -t2288*t423 + t1455*t422 - t1457*t433;
-  const double t2304 = -t2289*t423 + t1508*t422 - t433*t1510;
-  const double t2305 = -t1543*t433 - t2290*t423 + t1541*t422;
-  const double t2306 = t1700*t422 - t1702*t433 - t2291*t423;
-  const double t2307 = -t1762*t433 + t1760*t422 - t2292*t423;
-  const double t2308 = -t2293*t423 - t1800*t433 + t1798*t422;
-  const double t2309 = -t1951*t433 + t1949*t422 - t423*t2294;
-  const double t2310 = -t2295*t423 - t2009*t433 + t422*t2007;
-  const double t2311 = -t2051*t433 - t2296*t423 + t422*t2049;
-  const double t2312 = -t2198*t433 + t422*t2196 - t2297*t423;
-  const double t2313 = t2248*t422 - t423*t2298 - t2250*t433;
-  const double t2314 = t2282*t422 - t2284*t433 - t2299*t423;
-  const double t2315 = -t2285*t378 + t1126*t377 - t2300*t416 - t1130*t431;
-  const double t2316 = -t1223*t431 - t2301*t416 + t377*t1219 - t2286*t378;
-  const double t2317 = t1311*t377 - t1315*t431 - t2287*t378 - t2302*t416;
-  const double t2318 = -t2303*t416 + t1454*t377 - t1457*t431 - t2288*t378;
-  const double t2319 = -t416*t2304 + t377*t1507 - t431*t1510 - t2289*t378;
-  const double t2320 = -t2305*t416 - t1543*t431 - t2290*t378 + t1540*t377;
-  const double t2321 = -t2306*t416 - t2291*t378 + t1699*t377 - t1702*t431;
-  const double t2322 = t1759*t377 - t1762*t431 - t2292*t378 - t2307*t416;
-  const double t2323 = t377*t1797 - t2293*t378 - t2308*t416 - t1800*t431;
-  const double t2324 = t377*t1948 - t1951*t431 - t2294*t378 - t2309*t416;
-  const double t2325 = t377*t2006 - t2310*t416 - t2295*t378 - t431*t2009;
-  const double t2326 = t2048*t377 - t2051*t431 - t2296*t378 - t2311*t416;
-  const double t2327 = -t2312*t416 - t2198*t431 - t2297*t378 + t2195*t377;
-  const double t2328 = -t378*t2298 - t2313*t416 + t2247*t377 - t2250*t431;
-  const double t2329 = -t2314*t416 + t377*t2281 - t2284*t431 - t2299*t378;
-  const double t2330 = -t371*t2315 + t368*t1125 - t2300*t408 - t2285*t369 - t429*t1130;
-  const double t2331 = t1218*t368 - t408*t2301 - t2286*t369 - t371*t2316 - t429*t1223;
-  const double t2332 = -t429*t1315 - t408*t2302 + t368*t1310 - t2317*t371 - t2287*t369;
-  const double t2333 = t1453*t368 - t429*t1457 - t369*t2288 - t2303*t408 - t371*t2318;
-  const double t2334 = -t408*t2304 + t1506*t368 - t429*t1510 - t371*t2319 - t369*t2289;
-  const double t2335 = t1539*t368 - t371*t2320 - t2290*t369 - t408*t2305 - t429*t1543;
-  const double t2336 = -t408*t2306 - t369*t2291 - t429*t1702 + t1698*t368 - t371*t2321;
-  const double t2337 = t1758*t368 - t371*t2322 - t408*t2307 - t429*t1762 - t369*t2292;
-  const double t2338 = -t408*t2308 - t429*t1800 - t371*t2323 + t368*t1796 - t2293*t369;
-  const double t2339 = t368*t1947 - t429*t1951 - t369*t2294 - t408*t2309 - t371*t2324;
-  const double t2340 = t2005*t368 - t429*t2009 - t408*t2310 - t371*t2325 - t2295*t369;
-  const double t2341 = -t408*t2311 - t371*t2326 - t369*t2296 + t2047*t368 - t429*t2051;
-  const double t2342 = -t369*t2297 - t429*t2198 - t371*t2327 + t2194*t368 - t408*t2312;
-  const double t2343 = -t408*t2313 + t2246*t368 - t429*t2250 - t369*t2298 - t371*t2328;
-  const double t2344 = -t371*t2329 - t2314*t408 - t369*t2299 - t429*t2284 + t2280*t368;
-  const double t2345 = -t2330*t356 - t314*t2315 - t1130*t265 - t2285*t296 + t1124*t252 - t2300*t404;
-  const double t2346 = t252*t1217 - t314*t2316 - t2331*t356 - t2286*t296 - t1223*t265 - t404*t2301;
-  const double t2347 = -t2287*t296 + t1309*t252 - t404*t2302 - t2332*t356 - t265*t1315 - t2317*t314;
-  const double t2348 = -t2333*t356 - t2303*t404 - t265*t1457 - t314*t2318 + t252*t1451 - t2288*t296;
-  const double t2349 = -t2289*t296 - t265*t1510 - t2334*t356 - t404*t2304 - t314*t2319 + t252*t1504;
-  const double t2350 = -t314*t2320 - t2335*t356 + t1537*t252 - t2290*t296 - t404*t2305 - t1543*t265;
-  const double t2351 = -t1702*t265 - t2291*t296 - t314*t2321 - t404*t2306 + t252*t1697 - t2336*t356;
-  const double t2352 = -t2337*t356 + t1756*t252 - t2292*t296 - t314*t2322 - t404*t2307 - t1762*t265;
-  const double t2353 = -t1800*t265 - t2293*t296 - t2308*t404 - t314*t2323 - t2338*t356 + t1794*t252;
-  const double t2354 = -t2294*t296 - t314*t2324 - t2339*t356 + t1941*t252 - t404*t2309 - t1951*t265;
-  const double t2355 = -t314*t2325 - t2295*t296 - t265*t2009 + t252*t2004 - t356*t2340 - t404*t2310;
-  const double t2356 = -t2311*t404 - t2341*t356 - t265*t2051 + t252*t2043 - t314*t2326 - t2296*t296;
-  const double t2357 = -t314*t2327 - t404*t2312 - t2342*t356 + t2193*t252 - t2297*t296 - t2198*t265;
-  const double t2358 = -t2343*t356 - t2250*t265 + t252*t2245 - t2298*t296 - t404*t2313 - t314*t2328;
-  const double t2359 = -t314*t2329 - t2314*t404 - t2299*t296 + t252*t2278 - t2284*t265 - t2344*t356;
-  const double t2360 = t223*t1123 - t238*t2345 - t2285*t291 - t351*t2330 - t2300*t403 - t307*t2315 - t1130*t262;
-  const double t2361 = -t1223*t262 - t238*t2346 - t351*t2331 - t307*t2316 - t403*t2301 + t223*t1172 - t2286*t291;
-  const double t2362 = t223*t1308 - t351*t2332 - t2317*t307 - t1315*t262 - t2287*t291 - t2302*t403 - t238*t2347;
-  const double t2363 = -t2303*t403 - t1457*t262 - t2318*t307 - t238*t2348 - t2333*t351 - t291*t2288 + t223*t1392;
-  const double t2364 = -t351*t2334 - t291*t2289 - t1510*t262 - t2319*t307 - t2349*t238 + t223*t1501 - t403*t2304;
-  const double t2365 = -t2350*t238 - t351*t2335 - t2320*t307 - t291*t2290 - t1543*t262 - t403*t2305 + t223*t1533;
-  const double t2366 = -t238*t2351 - t403*t2306 - t351*t2336 - t307*t2321 - t1702*t262 - t291*t2291;
-  const double t2367 = -t291*t2292 - t307*t2322 - t351*t2337 - t2307*t403 - t1762*t262 - t2352*t238;
-  const double t2368 = -t238*t2353 - t1800*t262 - t351*t2338 - t291*t2293 - t307*t2323 - t2308*t403;
-  const double t2369 = -t238*t2354 - t2339*t351 - t1951*t262 - t291*t2294 - t403*t2309 - t307*t2324;
-  const double t2370 = -t238*t2355 - t2310*t403 - t351*t2340 - t291*t2295 - t2325*t307 - t2009*t262;
-  const double t2371 = -t307*t2326 - t2341*t351 - t2311*t403 - t2051*t262 - t238*t2356 - t291*t2296;
-  const double t2372 = -t2198*t262 - t2312*t403 - t307*t2327 - t351*t2342 - t2357*t238 - t291*t2297;
-  const double t2373 = -t307*t2328 - t2313*t403 - t238*t2358 - t351*t2343 - t291*t2298 - t2250*t262;
-  const double t2374 = -t307*t2329 - t351*t2344 - t291*t2299 - t2284*t262 - t238*t2359 - t2314*t403;
-  const double t2375 = -t2285*t290 - t2360*t220 - t229*t2345 - t1130*t261 + t216*t1090 - t349*t2330 - t2300*t402
-      - t2315*t306;
-  const double t2376 = -t402*t2301 - t220*t2361 - t2316*t306 + t216*t1165 - t290*t2286 - t2331*t349 - t1223*t261
-      - t229*t2346;
-  const double t2377 = t1307*t216 - t229*t2347 - t402*t2302 - t2362*t220 - t2287*t290 - t1315*t261 - t349*t2332
-      - t2317*t306;
-  const double t2378 = -t2318*t306 - t229*t2348 - t220*t2363 - t290*t2288 - t1457*t261 + t216*t1360 - t2333*t349
-      - t2303*t402;
-  const double t2379 = t216*t1491 - t290*t2289 - t229*t2349 - t261*t1510 - t402*t2304 - t349*t2334 - t2319*t306
-      - t2364*t220;
-  const double t2380 = -t290*t2290 - t2335*t349 - t229*t2350 - t2365*t220 + t216*t1528 - t402*t2305 - t1543*t261
-      - t2320*t306;
-  const double t2381 = -t349*t2336 - t402*t2306 - t2366*t220 - t2321*t306 - t229*t2351 - t290*t2291 - t1702*t261;
-  const double t2382 = -t2337*t349 - t1762*t261 - t402*t2307 - t2367*t220 - t2322*t306 - t290*t2292 - t229*t2352;
-  const double t2383 = -t290*t2293 - t2338*t349 - t2368*t220 - t229*t2353 - t1800*t261 - t2323*t306 - t402*t2308;
-  const double t2384 = -t402*t2309 - t290*t2294 - t1951*t261 - t2369*t220 - t2339*t349 - t229*t2354 - t2324*t306;
-  const double t2385 = -t2009*t261 - t229*t2355 - t2370*t220 - t402*t2310 - t290*t2295 - t349*t2340 - t2325*t306;
-  const double t2386 = -t2051*t261 - t229*t2356 - t306*t2326 - t290*t2296 - t220*t2371 - t2341*t349 - t402*t2311;
-  const double t2387 = -t349*t2342 - t2198*t261 - t306*t2327 - t290*t2297 - t402*t2312 - t229*t2357 - t2372*t220;
-  const double t2388 = -t2250*t261 - t402*t2313 - t2373*t220 - t2328*t306 - t229*t2358 - t2343*t349 - t290*t2298;
-  const double t2389 = -t349*t2344 - t290*t2299 - t2314*t402 - t2329*t306 - t220*t2374 - t2284*t261 - t229*t2359;
-  const double t2390 = -t396*t2300 - t2330*t330 + t1100*t147 - t258*t1130 - t2285*t294 - t2315*t311 - t157*t2345;
-  const double t2391 = -t311*t2316 - t2331*t330 - t258*t1223 + t147*t1155 - t396*t2301 - t157*t2346 - t2286*t294;
-  const double t2392 = -t157*t2347 - t396*t2302 - t2317*t311 + t147*t1301 - t2332*t330 - t2287*t294 - t258*t1315;
-  const double t2393 = -t2318*t311 - t157*t2348 - t396*t2303 - t2333*t330 - t2288*t294 - t258*t1457;
-  const double t2394 = -t2289*t294 - t2334*t330 - t258*t1510 - t2349*t157 - t396*t2304 - t2319*t311;
-  const double t2395 = -t2350*t157 - t396*t2305 - t2335*t330 - t2290*t294 - t258*t1543 - t2320*t311;
-  const double t2396 = -t2321*t311 - t258*t1702 + t1658*t147 - t2291*t294 - t396*t2306 - t2336*t330 - t157*t2351;
-  const double t2397 = -t2292*t294 - t2322*t311 - t396*t2307 - t2352*t157 - t2337*t330 - t258*t1762 + t1749*t147;
-  const double t2398 = -t2293*t294 - t258*t1800 - t2338*t330 - t157*t2353 - t2323*t311 + t1789*t147 - t396*t2308;
-  const double t2399 = -t2339*t330 - t2294*t294 - t2324*t311 - t396*t2309 - t258*t1951 - t157*t2354;
-  const double t2400 = -t258*t2009 - t2295*t294 - t2325*t311 - t330*t2340 - t2355*t157 - t396*t2310;
-  const double t2401 = -t2341*t330 - t258*t2051 - t157*t2356 - t396*t2311 - t2296*t294 - t311*t2326;
-  const double t2402 = -t311*t2327 - t396*t2312 - t258*t2198 - t2297*t294 - t2342*t330 - t2357*t157;
-  const double t2403 = -t2343*t330 - t396*t2313 - t157*t2358 - t2328*t311 - t294*t2298 - t258*t2250;
-  const double t2404 = -t2329*t311 - t157*t2359 - t258*t2284 - t396*t2314 - t2299*t294 - t2344*t330;
-  const double t2405 = -t2330*t328 - t275*t2315 - t135*t2390 - t2285*t279 - t11*t1130 - t156*t2345 + t1099*t10
-      - t2300*t395;
-  const double t2406 = -t395*t2301 - t135*t2391 - t11*t1223 + t10*t1148 - t156*t2346 - t279*t2286 - t2331*t328
-      - t275*t2316;
-  const double t2407 = -t2332*t328 - t2287*t279 - t2302*t395 - t2317*t275 - t11*t1315 - t156*t2347 - t2392*t135
-      + t10*t1265;
-  const double t2408 = -t135*t2393 - t279*t2288 - t11*t1457 - t156*t2348 - t275*t2318 - t2303*t395 - t2333*t328;
-  const double t2409 = -t275*t2319 - t2334*t328 - t395*t2304 - t11*t1510 - t135*t2394 - t2349*t156 - t279*t2289;
-  const double t2410 = -t156*t2350 - t2335*t328 - t2305*t395 - t11*t1543 - t279*t2290 - t2395*t135 - t275*t2320;
-  const double t2411 = -t2336*t328 - t135*t2396 - t2306*t395 - t275*t2321 - t279*t2291 - t156*t2351 - t1702*t11
-      + t1657*t10;
-  const double t2412 = -t2337*t328 - t279*t2292 - t275*t2322 - t156*t2352 - t11*t1762 - t2307*t395 - t135*t2397
-      + t1730*t10;
-  const double t2413 = t1779*t10 - t279*t2293 - t275*t2323 - t135*t2398 - t2338*t328 - t156*t2353 - t2308*t395
-      - t1800*t11;
-  const double t2414 = -t279*t2294 - t2309*t395 - t11*t1951 - t135*t2399 - t2339*t328 - t275*t2324 - t156*t2354;
-  const double t2415 = -t275*t2325 - t328*t2340 - t135*t2400 - t2310*t395 - t156*t2355 - t11*t2009 - t279*t2295;
-  const double t2416 = -t279*t2296 - t2311*t395 - t11*t2051 - t2341*t328 - t275*t2326 - t2401*t135 - t156*t2356;
-  const double t2417 = -t275*t2327 - t156*t2357 - t279*t2297 - t2312*t395 - t2198*t11 - t2342*t328 - t135*t2402;
-  const double t2418 = -t11*t2250 - t2313*t395 - t135*t2403 - t2343*t328 - t156*t2358 - t279*t2298 - t275*t2328;
-  const double t2419 = -t2284*t11 - t156*t2359 - t2344*t328 - t2314*t395 - t135*t2404 - t279*t2299 - t275*t2329;
-  const double t2420 = -t2345*t198 - t2285*t269 + t1113*t197 - t354*t2330 - t1130*t259 - t392*t2300 - t2315*t312;
-  const double t2421 = -t2316*t312 - t198*t2346 - t1223*t259 - t354*t2331 + t1216*t197 - t392*t2301 - t2286*t269;
-  const double t2422 = -t2317*t312 - t2287*t269 + t1304*t197 - t392*t2302 - t354*t2332 - t1315*t259 - t198*t2347;
-  const double t2423 = -t2318*t312 - t2303*t392 - t1457*t259 - t2333*t354 - t198*t2348 - t2288*t269;
-  const double t2424 = -t354*t2334 - t1510*t259 - t2289*t269 - t392*t2304 - t2349*t198 - t2319*t312;
-  const double t2425 = -t2320*t312 - t392*t2305 - t2350*t198 - t354*t2335 - t1543*t259 - t2290*t269;
-  const double t2426 = -t2291*t269 - t2321*t312 - t1702*t259 - t392*t2306 - t354*t2336 - t2351*t198;
-  const double t2427 = -t2292*t269 - t354*t2337 - t2322*t312 - t2352*t198 - t1762*t259 - t392*t2307;
-  const double t2428 = -t354*t2338 - t2323*t312 - t2293*t269 - t2353*t198 - t1800*t259 - t392*t2308;
-  const double t2429 = -t2339*t354 - t2354*t198 - t2324*t312 + t1878*t197 - t1951*t259 - t392*t2309 - t269*t2294;
-  const double t2430 = -t2355*t198 - t2009*t259 - t392*t2310 + t1999*t197 - t354*t2340 - t2295*t269 - t2325*t312;
-  const double t2431 = t2035*t197 - t2341*t354 - t392*t2311 - t2356*t198 - t2296*t269 - t2051*t259 - t2326*t312;
-  const double t2432 = -t2327*t312 - t2357*t198 - t392*t2312 - t354*t2342 - t2297*t269 - t2198*t259;
-  const double t2433 = -t354*t2343 - t269*t2298 - t2328*t312 - t2250*t259 - t392*t2313 - t198*t2358;
-  const double t2434 = -t2299*t269 - t2284*t259 - t2329*t312 - t354*t2344 - t198*t2359 - t2314*t392;
-  const double t2435 = -t2300*t391 + t1112*t179 - t180*t2420 - t352*t2330 - t1130*t254 - t2285*t268 - t2315*t309
-      - t2345*t188;
-  const double t2436 = -t2286*t268 - t1223*t254 - t188*t2346 - t309*t2316 + t179*t1199 - t391*t2301 - t352*t2331
-      - t2421*t180;
-  const double t2437 = -t2317*t309 - t1315*t254 - t352*t2332 - t391*t2302 - t2287*t268 - t2422*t180 - t188*t2347
-      + t179*t1267;
-  const double t2438 = -t180*t2423 - t2303*t391 - t268*t2288 - t188*t2348 - t1457*t254 - t2333*t352 - t2318*t309;
-  const double t2439 = -t2349*t188 - t268*t2289 - t180*t2424 - t352*t2334 - t2319*t309 - t391*t2304 - t1510*t254;
-  const double t2440 = -t1543*t254 - t352*t2335 - t180*t2425 - t2350*t188 - t2320*t309 - t268*t2290 - t391*t2305;
-  const double t2441 = -t268*t2291 - t352*t2336 - t391*t2306 - t1702*t254 - t2321*t309 - t2351*t188 - t180*t2426;
-  const double t2442 = -t1762*t254 - t2322*t309 - t391*t2307 - t268*t2292 - t352*t2337 - t180*t2427 - t2352*t188;
-  const double t2443 = -t2353*t188 - t2323*t309 - t2428*t180 - t1800*t254 - t352*t2338 - t391*t2308 - t268*t2293;
-  const double t2444 = t179*t1846 - t268*t2294 - t391*t2309 - t180*t2429 - t2339*t352 - t2354*t188 - t2324*t309
-      - t1951*t254;
-  const double t2445 = -t268*t2295 - t391*t2310 - t180*t2430 - t2325*t309 - t2009*t254 + t1973*t179 - t2355*t188
-      - t352*t2340;
-  const double t2446 = -t2051*t254 - t2356*t188 - t2311*t391 - t2431*t180 + t179*t2020 - t2341*t352 - t268*t2296
-      - t309*t2326;
-  const double t2447 = -t391*t2312 - t2198*t254 - t352*t2342 - t2432*t180 - t268*t2297 - t2357*t188 - t309*t2327;
-  const double t2448 = -t268*t2298 - t188*t2358 - t2250*t254 - t391*t2313 - t309*t2328 - t180*t2433 - t352*t2343;
-  const double t2449 = -t268*t2299 - t2314*t391 - t2284*t254 - t352*t2344 - t188*t2359 - t2329*t309 - t2434*t180;
-  const double t2450 = -t2330*t336 - t2300*t400 - t2285*t292 + t1060*t111 - t2315*t310 - t2345*t112 - t1130*t260;
-  const double t2451 = -t292*t2286 + t1191*t111 - t400*t2301 - t2316*t310 - t2331*t336 - t1223*t260 - t2346*t112;
-  const double t2452 = -t1315*t260 - t2317*t310 - t2332*t336 - t2302*t400 + t1249*t111 - t2287*t292 - t2347*t112;
-  const double t2453 = -t2333*t336 - t2303*t400 - t1457*t260 - t2318*t310 - t2348*t112 - t292*t2288;
-  const double t2454 = -t260*t1510 - t2334*t336 - t2319*t310 - t292*t2289 - t2349*t112 - t400*t2304;
-  const double t2455 = -t1543*t260 - t2335*t336 - t292*t2290 - t2350*t112 - t2320*t310 - t400*t2305;
-  const double t2456 = -t2321*t310 - t2351*t112 - t400*t2306 - t1702*t260 - t292*t2291 - t2336*t336;
-  const double t2457 = -t1762*t260 - t2352*t112 - t2337*t336 - t2322*t310 - t2307*t400 - t292*t2292;
-  const double t2458 = -t2338*t336 - t2308*t400 - t292*t2293 - t1800*t260 - t2353*t112 - t2323*t310;
-  const double t2459 = -t2324*t310 - t1951*t260 - t292*t2294 - t2354*t112 - t2339*t336 - t400*t2309;
-  const double t2460 = -t2325*t310 - t2355*t112 - t2310*t400 - t292*t2295 - t260*t2009 - t336*t2340;
-  const double t2461 = -t2051*t260 - t310*t2326 - t2311*t400 - t292*t2296 - t2341*t336 - t2356*t112;
-  const double t2462 = -t310*t2327 - t2312*t400 - t292*t2297 - t2342*t336 + t2192*t111 - t2198*t260 - t2357*t112;
-  const double t2463 = -t2328*t310 - t2250*t260 - t2313*t400 - t2358*t112 + t2241*t111 - t2343*t336 - t292*t2298;
-  const double t2464 = -t2284*t260 - t2329*t310 - t292*t2299 - t2314*t400 - t2344*t336 + t2276*t111 - t2359*t112;
-  const double t2465 = -t2285*t287 + t1050*t83 - t84*t2345 - t334*t2330 - t100*t2450 - t257*t1130 - t2315*t283
-      - t2300*t399;
-  const double t2466 = -t399*t2301 - t84*t2346 - t100*t2451 - t334*t2331 - t257*t1223 - t2286*t287 + t1188*t83
-      - t2316*t283;
-  const double t2467 = -t399*t2302 - t2317*t283 - t2287*t287 - t334*t2332 - t257*t1315 - t84*t2347 + t1239*t83
-      - t100*t2452;
-  const double t2468 = -t84*t2348 - t2318*t283 - t100*t2453 - t257*t1457 - t2303*t399 - t2333*t334 - t287*t2288;
-  const double t2469 = -t2349*t84 - t399*t2304 - t2319*t283 - t257*t1510 - t334*t2334 - t287*t2289 - t2454*t100;
-  const double t2470 = -t399*t2305 - t334*t2335 - t2350*t84 - t2290*t287 - t257*t1543 - t2455*t100 - t2320*t283;
-  const double t2471 = -t1702*t257 - t399*t2306 - t100*t2456 - t334*t2336 - t84*t2351 - t287*t2291 - t2321*t283;
-  const double t2472 = -t257*t1762 - t2352*t84 - t2322*t283 - t100*t2457 - t287*t2292 - t399*t2307 - t334*t2337;
-  const double t2473 = -t84*t2353 - t399*t2308 - t2293*t287 - t2323*t283 - t100*t2458 - t1800*t257 - t2338*t334;
-  const double t2474 = -t2324*t283 - t2459*t100 - t257*t1951 - t287*t2294 - t84*t2354 - t399*t2309 - t2339*t334;
-  const double t2475 = -t334*t2340 - t257*t2009 - t100*t2460 - t399*t2310 - t84*t2355 - t2295*t287 - t2325*t283;
-  const double t2476 = -t84*t2356 - t100*t2461 - t257*t2051 - t287*t2296 - t2326*t283 - t2341*t334 - t2311*t399;
-  const double t2477 = -t2327*t283 - t287*t2297 - t399*t2312 + t2136*t83 - t2198*t257 - t2357*t84 - t334*t2342
-      - t100*t2462;
-  const double t2478 = -t2328*t283 + t2221*t83 - t257*t2250 - t334*t2343 - t84*t2358 - t100*t2463 - t287*t2298
-      - t399*t2313;
-  const double t2479 = -t287*t2299 - t2314*t399 - t334*t2344 + t83*t2265 - t2329*t283 - t2464*t100 - t84*t2359
-      - t2284*t257;
-  const double t2480 = t2079*k31;
-  const double t2481 = t568*k10;
-  const double t2482 = s_HL_KFE*t2481 - k11*t1801;
-  const double t2483 = -s_HL_HFE*t2482;
-  const double t2484 = -t637 + t638;
-  const double t2485 = k18*t2484;
-  const double t2486 = -c_FL_KFE*t2485 + k78*t2484;
-  const double t2487 = c_FL_HFE*t2486;
-  const double t2488 = k31*t754;
-  const double t2489 = k5*t2055 - t2488*c_HR_KFE;
-  const double t2490 = c_HR_HFE*t2489;
-  const double t2491 = s_FL_KFE*t2485 + k27*t2484;
-  const double t2492 = s_FL_HFE*t2491;
-  const double t2493 = t440 - t439;
-  const double t2494 = t2493*k6;
-  const double t2495 = k78*t2493 - c_FR_KFE*t2494;
-  const double t2496 = -c_FR_HFE*t2495;
-  const double t2497 = -t571 - t570;
-  const double t2498 = -t2481*c_HL_KFE + k5*t1801;
-  const double t2499 = k28*t2497 - c_HL_HFE*t2498;
-  const double t2500 = -t769 - t767;
-  const double t2501 = k32*t2055 - s_HR_KFE*t2488;
-  const double t2502 = t2501*s_HR_HFE;
-  const double t2503 = k7*t2493 + t2494*s_FR_KFE;
-  const double t2504 = t1546*k26 - t2503*s_FR_HFE;
-  const double t2505 = c_FL_HFE*k27;
-  const double t2506 = k5*t1316*s_FL_HFE + t1316*t2505;
-  const double t2507 = k18*t1319;
-  const double t2508 = t2506 + t2507*t1087;
-  const double t2509 = -t220*t2508 + t212*t2507 + t2492 + t1316*k97 + t2487;
-  const double t2510 = t2497*t161;
-  const double t2511 = k10*t2510;
-  const double t2512 = t2497*t1849 + t1848*t2497;
-  const double t2513 = t2511*t1110 + t2512;
-  const double t2514 = t2511*t165 - t2513*t180 - (t2483 + t2499);
-  const double t2515 = t1567*k6;
-  const double t2516 = t2140 + t2142 + t2480;
-  const double t2517 = -t2516 + t81*t2480;
-  const double t2518 = -c_FR_HFE*k7 + s_FR_HFE*k78;
-  const double t2519 = -(t1546*t2518 + t2515) + t3*t2515;
-  const double t2520 = t2515*t133 - t135*t2519 - (t2496 + t2504);
-  const double t2521 = t2511 + t2512;
-  const double t2522 = -t2482*c_HL_HFE + s_HL_HFE*t2498;
-  const double t2523 = c_FL_HFE*t2491 - s_FL_HFE*t2486;
-  const double t2524 = t2506 + t2507;
-  const double t2525 = t2503*c_FR_HFE - s_FR_HFE*t2495;
-  const double t2526 = t1593 - t1567*k6 + t1594;
-  const double t2527 = -c_HR_HFE*t2501 - s_HR_HFE*t2489;
-  const double t2528 = -t2480*t89 - t100*t2517 + t2490 - t2502 + k104*t2500;
-  const double t2529 = t2515*t30 - t2513*t188 - t84*t2517 - t187*t2511 - t238*t2509 + t77*t2480 - t156*t2519
-      - t157*t2520 - (-t2521*s_HL_HAA + t2522*c_HL_HAA + t2516*s_HR_HAA - t2523*c_FL_HAA - t2524*s_FL_HAA
-                      - c_FR_HAA*t2525 - t2526*s_FR_HAA - t2527*c_HR_HAA) - t2528*t112 - t229*t2508 - t198*t2514
-      - t2507*t41;
-  const double t2530 = -t356*t2529 + t2522*s_HL_HAA - t2516*c_HR_HAA - t2523*s_FL_HAA - t349*t2508 + c_FL_HAA*t2524
-      - t2520*t330 - t328*t2519 + c_HL_HAA*t2521 + t333*t2480 - t2527*s_HR_HAA + t322*t2515 - t351*t2509 - t352*t2513
-      - t354*t2514 - t334*t2517 - t2528*t336 - s_FR_HAA*t2525 - t326*t2507 - t2511*t324 + c_FR_HAA*t2526;
-  const double t2531 = -(t2483 + k28*t1316 - t2487 - t2490 - t2492 + t2496 + t2499 + k26*t2500 + t2502 + t2504)
-      - t307*t2509 - t2514*t312 - t314*t2529 - t2517*t283 + t2511*t302 + t305*t2507 - t2520*t311 - t2508*t306
-      - t2513*t309 - t275*t2519 - t2480*t281 + t2515*t273 - t2528*t310 - t371*t2530;
-  const double t2532 = qd[4]*k77 - t404*t2529 - t396*t2520 - t2519*t395 - t399*t2517 - t2509*t403 + t390*t2511
-      - t398*t2480 - t408*t2530 - t391*t2513 - t2531*t416 + t401*t2507 - t392*t2514 - t394*t2515 - t2528*t400
-      - t402*t2508;
-  const double t2533 = -t2532*t423 - t269*t2514 + t286*t2480 - t279*t2519 - t268*t2513 + t2515*t278 - t2511*t267
-      - t290*t2508 - t291*t2509 - t369*t2530 - t2520*t294 - t289*t2507 - t292*t2528 - t296*t2529 + qd[5]*k110
-      - t2531*t378 - t287*t2517;
-  const double t2534 = t2480*t256 - t2531*t431 - t2532*t433 - t2509*t262 - t429*t2530 + t2511*t253 - t2528*t260
-      - t257*t2517 - t11*t2519 - t2533*t436 - t2514*t259 - t2513*t254 - t258*t2520 - t265*t2529 - t9*t2515 + t255*t2507
-      - t2508*t261;
-  const double t2535 = t438*t2534;
-  const double t2536 = qd[3]*s_HR_HAA;
-  const double t2537 = t2536*k31;
-  const double t2538 = t2536*k32 + s_HR_KFE*t2537;
-  const double t2539 = s_HR_HFE*t2538;
-  const double t2540 = c_HR_KFE*t2537 + t2536*k5;
-  const double t2541 = c_HR_HFE*t2540;
-  const double t2542 = c_HR_HAA*qd[3];
-  const double t2543 = -qd[5]*c_HR_HFE - s_HR_HFE*t2542;
-  const double t2544 = qd[5]*s_HR_HFE - c_HR_HFE*t2542;
-  const double t2545 = t2543*c_HR_KFE + s_HR_KFE*t2544;
-  const double t2546 = k31*t2545;
-  const double t2547 = k5*t2543 + t2546 + k32*t2544;
-  const double t2548 = t2546*t81 - t2547;
-  const double t2549 = -t2539 + t2541 + k104*t2542 - t100*t2548 - t2546*t89;
-  const double t2550 = c_FL_HAA*qd[3];
-  const double t2551 = -qd[5]*s_FL_HFE + c_FL_HFE*t2550;
-  const double t2552 = qd[5]*c_FL_HFE;
-  const double t2553 = t2550*s_FL_HFE;
-  const double t2554 = s_FL_KFE*t2551 - (-t2552 - t2553)*c_FL_KFE;
-  const double t2555 = t2554*k18;
-  const double t2556 = c_HL_HAA*qd[3];
-  const double t2557 = -qd[5]*s_HL_HFE + t2556*c_HL_HFE;
-  const double t2558 = qd[5]*c_HL_HFE;
-  const double t2559 = s_HL_HFE*t2556;
-  const double t2560 = s_HL_KFE*t2557 - (-t2558 - t2559)*c_HL_KFE;
-  const double t2561 = t2560*k10;
-  const double t2562 = qd[5]*k104;
-  const double t2563 = s_FR_HAA*qd[3];
-  const double t2564 = t2563*k6;
-  const double t2565 = c_FR_KFE*t2564 + k5*t2563;
-  const double t2566 = -k7*t2563 - s_FR_KFE*t2564;
-  const double t2567 = t2562 - t2565*s_FR_HFE + t2566*c_FR_HFE;
-  const double t2568 = t2557*k11 + (t2559 + t2558)*k5;
-  const double t2569 = t1110*t2561 + t2568;
-  const double t2570 = qd[3]*s_HL_HAA;
-  const double t2571 = t2570*k10;
-  const double t2572 = -s_HL_KFE*t2571 - t2570*k11;
-  const double t2573 = t2570*k5 + t2571*c_HL_KFE;
-  const double t2574 = qd[5]*k28 - t2572*c_HL_HFE + s_HL_HFE*t2573;
-  const double t2575 = t2561 + t2568;
-  const double t2576 = qd[3]*s_FL_HAA;
-  const double t2577 = t2576*k18;
-  const double t2578 = k5*t2576 + t2577*c_FL_KFE;
-  const double t2579 = c_FL_HFE*t2578;
-  const double t2580 = -t2577*s_FL_KFE - k27*t2576;
-  const double t2581 = t2580*s_FL_HFE;
-  const double t2582 = k5*(t2553 + t2552) + t2551*k27;
-  const double t2583 = t2582 + t2555*t1087;
-  const double t2584 = t2555*t212 + t2579 + t2581 + t2550*k97 - t220*t2583;
-  const double t2585 = qd[5]*s_FR_HFE;
-  const double t2586 = c_FR_HAA*qd[3];
-  const double t2587 = c_FR_HFE*t2586;
-  const double t2588 = t2586*s_FR_HFE;
-  const double t2589 = qd[5]*c_FR_HFE;
-  const double t2590 = (t2585 - t2587)*s_FR_KFE + (-t2588 - t2589)*c_FR_KFE;
-  const double t2591 = t2589 + t2588;
-  const double t2592 = t2587 - t2585;
-  const double t2593 = -t2590*k6 + k5*t2591 + k7*t2592;
-  const double t2594 = t2590*k6;
-  const double t2595 = -c_FR_HFE*t2565;
-  const double t2596 = -t2566*s_FR_HFE + t2586*k26;
-  const double t2597 = t3*t2594 - (t2594 - k7*t2592 + t2591*k78);
-  const double t2598 = -(t2595 + t2596) + t2594*t133 - t135*t2597;
-  const double t2599 = k28*t2556;
-  const double t2600 = -s_HL_HFE*t2572 - c_HL_HFE*t2573;
-  const double t2601 = -t2569*t180 - (t2599 + t2600) + t165*t2561;
-  const double t2602 = qd[5]*k97 - s_FL_HFE*t2578 + t2580*c_FL_HFE;
-  const double t2603 = t2562 - s_HR_HFE*t2540 - c_HR_HFE*t2538;
-  const double t2604 = t2555 + t2582;
-  const double t2605 = -t157*t2598 - t2555*t41 - t84*t2548 - t198*t2601 - t156*t2597 + t77*t2546 - t2569*t188
-      - t2549*t112 - t238*t2584 - t229*t2583 + t2594*t30 - (t2547*s_HR_HAA - t2602*c_FL_HAA - c_FR_HAA*t2567
-                                                            - t2603*c_HR_HAA - s_FR_HAA*t2593 - t2604*s_FL_HAA
-                                                            + t2574*c_HL_HAA - t2575*s_HL_HAA) - t187*t2561;
-  const double t2606 = -s_FR_HAA*t2567 - t2569*t352 - t334*t2548 - t2561*t324 + t2574*s_HL_HAA + c_HL_HAA*t2575
-      - t351*t2584 + c_FR_HAA*t2593 - t2555*t326 + t2546*t333 - t2547*c_HR_HAA + t322*t2594 - t2605*t356 - t336*t2549
-      - t2602*s_FL_HAA + c_FL_HAA*t2604 - t354*t2601 - t2603*s_HR_HAA - t2597*t328 - t2598*t330 - t349*t2583;
-  const double t2607 = t2594*t273 + t2555*t305 - t283*t2548 - (t2595 + t2596 - t2579 - t2541 + qd[3]*(t55 + t49) - t2581
-      + t2539 + t2599 + t2600) - t310*t2549 - t314*t2605 - t307*t2584 - t2569*t309 - t275*t2597 - t2583*t306
-      - t371*t2606 + t2561*t302 - t2598*t311 - t2601*t312 - t2546*t281;
-  const double t2608 = t390*t2561 - t400*t2549 - t402*t2583 - t2597*t395 - t403*t2584 - t398*t2546 + k110*qd[3]
-      - t391*t2569 - t2594*t394 - t392*t2601 + t2555*t401 - t408*t2606 - t404*t2605 - t2607*t416 - t399*t2548
-      - t396*t2598;
-  const double t2609 = -t2605*t296 - t291*t2584 - t2608*t423 - t267*t2561 - t279*t2597 - t2569*t268 - t2555*t289
-      - t292*t2549 + t286*t2546 - t2598*t294 - t287*t2548 - t2606*t369 + t2594*t278 - t290*t2583 - t2607*t378
-      - t269*t2601;
-  const double t2610 = -t260*t2549 + qd[5]*k77 - t257*t2548 + t255*t2555 + t2546*t256 + t253*t2561 - t429*t2606
-      - t2601*t259 - t9*t2594 - t265*t2605 - t2583*t261 - t11*t2597 - t2584*t262 - t2609*t436 - t2569*t254 - t258*t2598
-      - t431*t2607 - t2608*t433;
-  const double t2611 = t438*t2610;
-  const double t2612 = s_HL_HFE*t2570;
-  const double t2613 = qd[4]*c_HL_HFE;
-  const double t2614 = s_HL_HFE*qd[4] + t2570*c_HL_HFE;
-  const double t2615 = -(-t2612 + t2613)*c_HL_KFE + t2614*s_HL_KFE;
-  const double t2616 = t2615*k10;
-  const double t2617 = t2556*k10;
-  const double t2618 = s_HL_KFE*t2617 + t2556*k11;
-  const double t2619 = k28*t2570 - t2618*s_HL_HFE;
-  const double t2620 = t2550*k18;
-  const double t2621 = t2550*k27 + s_FL_KFE*t2620;
-  const double t2622 = t2621*s_FL_HFE;
-  const double t2623 = t2586*k6;
-  const double t2624 = t2623*s_FR_KFE + t2586*k7;
-  const double t2625 = -t2624*s_FR_HFE;
-  const double t2626 = k31*t2542;
-  const double t2627 = -s_HR_KFE*t2626 - k32*t2542;
-  const double t2628 = s_HR_HFE*t2627;
-  const double t2629 = t2556*k78 - t2617*c_HL_KFE;
-  const double t2630 = -t2629*c_HL_HFE;
-  const double t2631 = k78*t2542 - c_HR_KFE*t2626;
-  const double t2632 = c_HR_HFE*t2631;
-  const double t2633 = -c_FL_KFE*t2620 + t2550*k78;
-  const double t2634 = c_FL_HFE*t2633;
-  const double t2635 = t2586*k78 - t2623*c_FR_KFE;
-  const double t2636 = k26*t2563 - c_FR_HFE*t2635;
-  const double t2637 = -t2536*s_HR_HFE + c_HR_HFE*qd[4];
-  const double t2638 = -s_HR_HFE*qd[4] - t2536*c_HR_HFE;
-  const double t2639 = t2637*c_HR_KFE + s_HR_KFE*t2638;
-  const double t2640 = k31*t2639;
-  const double t2641 = t2576*s_FL_HFE;
-  const double t2642 = qd[4]*c_FL_HFE;
-  const double t2643 = qd[4]*s_FL_HFE + c_FL_HFE*t2576;
-  const double t2644 = -c_FL_KFE*(-t2641 + t2642) + t2643*s_FL_KFE;
-  const double t2645 = t2644*k18;
-  const double t2646 = s_FR_HFE*t2563;
-  const double t2647 = c_FR_HFE*qd[4];
-  const double t2648 = c_FR_HFE*t2563;
-  const double t2649 = qd[4]*s_FR_HFE;
-  const double t2650 = (-t2646 + t2647)*c_FR_KFE + (-t2648 - t2649)*s_FR_KFE;
-  const double t2651 = t2650*k6;
-  const double t2652 = t2648 + t2649;
-  const double t2653 = t2646 - t2647;
-  const double t2654 = t3*t2651 - (-k7*t2652 + t2653*k78 + t2651);
-  const double t2655 = t2614*k11 + k5*(t2612 - t2613);
-  const double t2656 = t1110*t2616 + t2655;
-  const double t2657 = -t2656*t180 - (t2619 + t2630) + t165*t2616;
-  const double t2658 = t2640 + t2637*k5 + k32*t2638;
-  const double t2659 = qd[4]*k26;
-  const double t2660 = -s_HR_HFE*t2631 + t2659 - c_HR_HFE*t2627;
-  const double t2661 = t2651*t133 - t2654*t135 - (t2625 + t2636);
-  const double t2662 = t2643*k27 + k5*(-t2642 + t2641);
-  const double t2663 = t2645*t1087 + t2662;
-  const double t2664 = t2576*k97 + t212*t2645 + t2622 + t2634 - t220*t2663;
-  const double t2665 = t2616 + t2655;
-  const double t2666 = t2624*c_FR_HFE + t2659 - s_FR_HFE*t2635;
-  const double t2667 = -t2658 + t2640*t81;
-  const double t2668 = -t2640*t89 - t100*t2667 - t2628 + t2536*k104 + t2632;
-  const double t2669 = t2662 + t2645;
-  const double t2670 = qd[4]*k97 - t2618*c_HL_HFE + s_HL_HFE*t2629;
-  const double t2671 = -t2650*k6 + k5*t2653 + k7*t2652;
-  const double t2672 = -s_FL_HFE*t2633 + c_FL_HFE*t2621 + k28*qd[4];
-  const double t2673 = -t156*t2654 - t2668*t112 - (-t2669*s_FL_HAA - t2660*c_HR_HAA - t2671*s_FR_HAA + c_HL_HAA*t2670
-                                                   - t2666*c_FR_HAA + t2658*s_HR_HAA - t2665*s_HL_HAA - t2672*c_FL_HAA)
-      - t238*t2664 - t2656*t188 - t198*t2657 - t187*t2616 - t41*t2645 + t30*t2651 - t84*t2667 + t2640*t77 - t2661*t157
-      - t229*t2663;
-  const double t2674 = -t354*t2657 - t2658*c_HR_HAA - t2660*s_HR_HAA - t326*t2645 + t322*t2651 - t2616*t324 + t2640*t333
-      - t2661*t330 - t2654*t328 - t351*t2664 + c_HL_HAA*t2665 - t349*t2663 - t2666*s_FR_HAA - t2668*t336
-      + t2669*c_FL_HAA + t2670*s_HL_HAA - t2656*t352 + c_FR_HAA*t2671 - t2673*t356 - t334*t2667 - t2672*s_FL_HAA;
-  const double t2675 = -(t2619 - t2622 + t2625 + qd[3]*(t230 + t107) + t2628 + t2630 - t2632 - t2634 + t2636)
-      - t2640*t281 + t305*t2645 - t275*t2654 + t2651*t273 - t371*t2674 + t302*t2616 - t2661*t311 - t2663*t306
-      - t2667*t283 - t2673*t314 - t307*t2664 - t2668*t310 - t2657*t312 - t2656*t309;
-  const double t2676 = -t394*t2651 - t392*t2657 - t2656*t391 - t402*t2663 + t390*t2616 - t408*t2674 - t396*t2661
-      + t401*t2645 - t2640*t398 - t2673*t404 - t2664*t403 - t399*t2667 - t2654*t395 - t2675*t416 - t2668*t400;
-  const double t2677 = -t2656*t268 - t267*t2616 - t279*t2654 - t292*t2668 - t269*t2657 - t2673*t296 - t287*t2667
-      - t290*t2663 + t2640*t286 - t289*t2645 + t278*t2651 - t423*t2676 - t2661*t294 - t291*t2664 - t2675*t378
-      - t2674*t369 + k77*qd[3];
-  const double t2678 = t253*t2616 - t2675*t431 - t2663*t261 - t2668*t260 - t2676*t433 - t11*t2654 + t255*t2645
-      + t2640*t256 - t2656*t254 - t9*t2651 - t429*t2674 - t257*t2667 - t2657*t259 - t2677*t436 - t2673*t265 - t258*t2661
-      + k110*qd[4] - t2664*t262;
-  const double t2679 = t438*t2678;
-  const double t2680 = -qd[4]*k15 - k17*t452;
-  const double t2681 = s_FR_HFE*t2680;
-  const double t2682 = k81*s_FR_HFE;
-  const double t2683 = -t459*t2682 + t1710*c_FR_HFE;
-  const double t2684 = s_FR_HFE*qd[10];
-  const double t2685 = -qd[2];
-  const double t2686 = t2685 + t496 + t497;
-  const double t2687 = qd[1] + qd[5]*k16;
-  const double t2688 = -s_FR_HAA*t2686 + c_FR_HAA*t2687;
-  const double t2689 = c_FR_HFE*t2688;
-  const double t2690 = c_FR_HFE*t2680;
-  const double t2691 = t537*c_FR_HFE + k84*(c_FR_HFE*t447 + s_FR_HFE*t444);
-  const double t2692 = s_FR_HFE*t2688;
-  const double t2693 = (t2681 + t2683 + k81*t2684 - t2689)*s_FR_KFE + (-t2690 + t2691 - t2692 + t1576*qd[10])*c_FR_KFE;
-  const double t2694 = c_FR_HFE*qd[10];
-  const double t2695 = -s_FR_HFE*s_FR_KFE + c_FR_HFE*c_FR_KFE;
-  const double t2696 = t2695*qd[11];
-  const double t2697 = -s_FR_KFE*t2684 + t2694*c_FR_KFE + t2696;
-  const double t2698 = t2693*k6 + k82*t2697;
-  const double t2699 = t464*t2695 + t456*t23;
-  const double t2700 = t556*t2695 + k57*t2699;
-  const double t2701 = t2698 + t2700;
-  const double t2702 = t2685 + t598 + t600;
-  const double t2703 = qd[1] + qd[5]*k65;
-  const double t2704 = -t2702*s_HL_HAA + t2703*c_HL_HAA;
-  const double t2705 = s_HL_HFE*t2704;
-  const double t2706 = -qd[4]*k66 - t592*k9;
-  const double t2707 = t2706*c_HL_HFE;
-  const double t2708 = k48*c_HL_HFE + t1837;
-  const double t2709 = -c_HL_HFE*c_HL_KFE + s_HL_HFE*s_HL_KFE;
-  const double t2710 = k62*c_HL_HFE;
-  const double t2711 = t2709*t586 + t161*t583;
-  const double t2712 = ((t2708*t579 + s_HL_HFE*t580) + t2709*t588) + ((-t569*t2710 - t576*c_HL_HFE) + k45*t2711);
-  const double t2713 = t2711*k10;
-  const double t2714 = t2713*c_HL_KFE;
-  const double t2715 = t2709*t1965;
-  const double t2716 = s_HL_KFE*t2715;
-  const double t2717 = t2714 + t2716;
-  const double t2718 = s_HL_HFE*qd[13];
-  const double t2719 = qd[13]*c_HL_HFE;
-  const double t2720 = -t2709*qd[14];
-  const double t2721 = -s_HL_KFE*t2718 + t2719*c_HL_KFE + t2720;
-  const double t2722 = t2704*c_HL_HFE;
-  const double t2723 = s_HL_HFE*k92;
-  const double t2724 = t1823*c_HL_HFE + t2723*t573;
-  const double t2725 = -s_HL_HFE*t2706;
-  const double t2726 = t615*c_HL_HFE + k93*(c_HL_HFE*t579 + s_HL_HFE*t569);
-  const double t2727 = s_HL_KFE*(t2722 + t2724 + t2725 - k92*t2718) - (t1824*qd[13] + t2726 - t2705 - t2707)*c_HL_KFE;
-  const double t2728 = (k5*(t2705 + t2707) + t2712) + (k93*t2717
-                                                       + ((((k91*t2721 + k10*t2727) - k14*t2718) + qd[13]*k13*c_HL_HFE)
-                                                          + (t2722 + t2725)*k11));
-  const double t2729 = t2709*t587*k94 + k46*t2711;
-  const double t2730 = -k10*t2727 + t2729 + k94*t2721;
-  const double t2731 = t2728 + t177*t2730;
-  const double t2732 = c_HR_HFE*c_HR_KFE - s_HR_KFE*s_HR_HFE;
-  const double t2733 = t2732*t2207;
-  const double t2734 = s_HR_KFE*t2733;
-  const double t2735 = t2732*t763 + t69*t765;
-  const double t2736 = k31*t2735;
-  const double t2737 = t2736*c_HR_KFE;
-  const double t2738 = t2734 - t2737;
-  const double t2739 = s_HR_HFE*qd[16];
-  const double t2740 = t2685 + t784 + t786;
-  const double t2741 = t2740*s_HR_HAA;
-  const double t2742 = qd[1] + qd[5]*k40;
-  const double t2743 = t2742*c_HR_HAA;
-  const double t2744 = t2741 - t2743;
-  const double t2745 = c_HR_HFE*t2744;
-  const double t2746 = t783 - qd[4]*k34;
-  const double t2747 = s_HR_HFE*t2746;
-  const double t2748 = (c_HR_HFE*k89*qd[16] - k101*t2738) + (k37*t2739 + k32*(t2745 + t2747));
-  const double t2749 = -c_HR_HFE*t2746;
-  const double t2750 = s_HR_HFE*t2744;
-  const double t2751 = c_HR_HFE*qd[16];
-  const double t2752 = qd[17]*t2732;
-  const double t2753 = s_HR_HFE*k102;
-  const double t2754 = c_HR_HFE*t2076 - t780*t2753;
-  const double t2755 = k101*(s_HR_HFE*t761 + c_HR_HFE*t759) + c_HR_HFE*t781;
-  const double t2756 = k82*(c_HR_KFE*t2751 - s_HR_KFE*t2739 + t2752)
-      + k31*(s_HR_KFE*(t2745 + t2754 + t2747 + t2739*k102) + (t2755 + t2749 + t2750 + t2074*qd[16])*c_HR_KFE);
-  const double t2757 = c_HR_HFE*k44;
-  const double t2758 = t2131 + c_HR_HFE*k48;
-  const double t2759 = t771*t2732 + t2735*k45;
-  const double t2760 = ((c_HR_HFE*t813 + t2757*t761) + (-s_HR_HFE*t810 - t759*t2758)) + t2759;
-  const double t2761 = ((t2749 + t2750)*k5 + t2756) + t2760;
-  const double t2762 = t2759 + t2756;
-  const double t2763 = -(t2748 + t2761) + t2762*t81;
-  const double t2764 = t2703*s_HL_HAA;
-  const double t2765 = t565*k134 + ((t2723*t579 + s_HL_HFE*t621) + t1871*c_HL_HFE);
-  const double t2766 = c_HL_HAA*t2702;
-  const double t2767 = t161*qd[14];
-  const double t2768 = t2719*s_HL_KFE + t2718*c_HL_KFE + t2767;
-  const double t2769 = t161*k94;
-  const double t2770 = -t826*t161 - t2769*t586;
-  const double t2771 = (-t2764 - k93*t2718 + t2765 - t2766)*k10 + t2768*k46 + t2770;
-  const double t2772 = k14*c_HL_HFE + s_HL_HFE*k13;
-  const double t2773 = -t573*t2708 + (t2772*t569 + c_HL_HFE*t844);
-  const double t2774 = t2766 + t2764 - k134*t565;
-  const double t2775 = t2769*t583 + t2709*t826;
-  const double t2776 = t2709*t825;
-  const double t2777 = t2775 + t2776;
-  const double t2778 = -k62*t2718 + s_HL_KFE*t2771 + t2773 - k11*t2774 - k92*t2717 + t2777*c_HL_KFE;
-  const double t2779 = (k28*t2704 - t2778*s_HL_HFE) + t568*k50;
-  const double t2780 = t847*t161;
-  const double t2781 = t2768*k10;
-  const double t2782 = k117*s_HL_HFE + t2710;
-  const double t2783 = t2713*s_HL_KFE;
-  const double t2784 = t2715*c_HL_KFE;
-  const double t2785 = -t2784;
-  const double t2786 = t2710*t573 + (-t2772*t579 - s_HL_HFE*t844);
-  const double t2787 = s_HL_KFE*t2777 + (t2780 + t2781)*k93 + qd[13]*t2782 - (t2783 + t2785)*k92 + t2786
-      - t2771*c_HL_KFE + k5*t2774;
-  const double t2788 = k5*c_HL_HFE - s_HL_HFE*k11;
-  const double t2789 = (-s_HL_HFE*t858 - t2788*t579) + t2716;
-  const double t2790 = t2714 + t2789;
-  const double t2791 = s_HL_HFE*t2790;
-  const double t2792 = t2784 + (t569*t2788 + c_HL_HFE*t858);
-  const double t2793 = -t2783 + t2792;
-  const double t2794 = c_HL_HFE*t2793;
-  const double t2795 = -t2787*c_HL_HFE + k9*(t2791 - t2794);
-  const double t2796 = -t165*t2730 - t2731*t180 - (t2779 + t2795);
-  const double t2797 = k5*c_FL_HFE - k27*s_FL_HFE;
-  const double t2798 = s_FL_KFE*s_FL_HFE - c_FL_HFE*c_FL_KFE;
-  const double t2799 = t2798*t1465;
-  const double t2800 = -s_FL_KFE*t2799;
-  const double t2801 = (t706*s_FL_HFE + t2797*t644) + t2800;
-  const double t2802 = t646*t33 + t648*t2798;
-  const double t2803 = -t2802*k18;
-  const double t2804 = t2803*c_FL_KFE;
-  const double t2805 = t2801 + t2804;
-  const double t2806 = c_FL_KFE*t2799;
-  const double t2807 = t2806 + (c_FL_HFE*t706 + t640*t2797);
-  const double t2808 = t2803*s_FL_KFE;
-  const double t2809 = t2807 + t2808;
-  const double t2810 = t2805*s_FL_HFE + c_FL_HFE*t2809;
-  const double t2811 = t2798*t674;
-  const double t2812 = k82*t33;
-  const double t2813 = -t2798*t673 - t646*t2812;
-  const double t2814 = t2811 + t2813;
-  const double t2815 = qd[1] + qd[5]*k20;
-  const double t2816 = qd[2] + t685;
-  const double t2817 = t683 + t2816;
-  const double t2818 = -t2815*s_FL_HAA + c_FL_HAA*t2817;
-  const double t2819 = k119*t636;
-  const double t2820 = t2818 + t2819;
-  const double t2821 = qd[7]*s_FL_HFE;
-  const double t2822 = qd[8]*t33;
-  const double t2823 = c_FL_HFE*qd[7];
-  const double t2824 = c_FL_KFE*t2821 + t2822 + t2823*s_FL_KFE;
-  const double t2825 = t2824*k18;
-  const double t2826 = t699*t33;
-  const double t2827 = c_FL_HFE*k71 + s_FL_HFE*k13;
-  const double t2828 = (-t662*s_FL_HFE - t644*t2827) + t661*t1351;
-  const double t2829 = k95*s_FL_HFE;
-  const double t2830 = t640*k121;
-  const double t2831 = (-s_FL_HFE*t695 + t2829*t644) + (t2819 + c_FL_HFE*t2830);
-  const double t2832 = t673*t33 + t648*t2812;
-  const double t2833 = (t2831 - k96*t2821 + t2818)*k18 + t2832 + t2824*k46;
-  const double t2834 = t2814*s_FL_KFE + k78*t2820 + k96*(t2825 + t2826) + k95*(t2806 + t2808) + t2828 - c_FL_KFE*t2833
-      + qd[7]*t1352;
-  const double t2835 = c_FL_HFE*t2834;
-  const double t2836 = c_FL_HAA*t2815 + s_FL_HAA*t2817;
-  const double t2837 = t2836*c_FL_HFE;
-  const double t2838 = qd[4]*k19;
-  const double t2839 = t2838 + t721;
-  const double t2840 = t2839*s_FL_HFE;
-  const double t2841 = t2802*k45 + t734*t2798;
-  const double t2842 = k68*s_FL_HFE + c_FL_HFE*k48;
-  const double t2843 = (t2841 + (-t640*t1351 - t665*c_FL_HFE)) + (t739*s_FL_HFE + t2842*t644);
-  const double t2844 = -qd[8]*t2798;
-  const double t2845 = t2829*t661 + c_FL_HFE*t1481;
-  const double t2846 = c_FL_HFE*t2839;
-  const double t2847 = t2836*s_FL_HFE;
-  const double t2848 = c_FL_HFE*t732 + k96*(t640*s_FL_HFE + c_FL_HFE*t644);
-  const double t2849 = k82*(t2823*c_FL_KFE + t2844 - s_FL_KFE*t2821)
-      + ((t2837 + t2840 + t2845 - k95*t2821)*s_FL_KFE - c_FL_KFE*(t2846 - t2847 + t1337*qd[7] + t2848))*k18;
-  const double t2850 = t2804 + t2800;
-  const double t2851 = (((t2837 + t2840)*k27 - t2821*k71) + c_FL_HFE*qd[7]*k13)
-      + (t2843 + ((t2849 - k96*t2850) + k5*(t2847 - t2846)));
-  const double t2852 = t2849 + t2841;
-  const double t2853 = t2851 - t213*t2852;
-  const double t2854 = (t640*t2827 + c_FL_HFE*t662) - t2842*t661;
-  const double t2855 = t2820*k27 + t2854 - k68*t2821 + t2814*c_FL_KFE + s_FL_KFE*t2833 + k95*t2850;
-  const double t2856 = s_FL_HFE*t2855;
-  const double t2857 = t2810*k23 + t2835 - t220*t2853 + t2856 + k99*t639 + t212*t2852 + t2836*k97;
-  const double t2858 = t2743 - t2741;
-  const double t2859 = t69*qd[17];
-  const double t2860 = s_HR_KFE*t2751 + t2859 + c_HR_KFE*t2739;
-  const double t2861 = t69*k82;
-  const double t2862 = -t69*t894 - t2861*t763;
-  const double t2863 = c_HR_HAA*t2740;
-  const double t2864 = t2742*s_HR_HAA;
-  const double t2865 = (s_HR_HFE*t805 + t759*t2753) + (c_HR_HFE*t2169 + t756*k141);
-  const double t2866 = k46*t2860 + t2862 + (-t2863 - t2864 + t2865 - k101*t2739)*k31;
-  const double t2867 = k31*t2860;
-  const double t2868 = t69*t910;
-  const double t2869 = t2757 + k117*s_HR_HFE;
-  const double t2870 = t2736*s_HR_KFE;
-  const double t2871 = t2733*c_HR_KFE;
-  const double t2872 = t2861*t765 + t2732*t894;
-  const double t2873 = t2732*t904;
-  const double t2874 = t2872 + t2873;
-  const double t2875 = c_HR_HFE*k37 + s_HR_HFE*k36;
-  const double t2876 = (-t759*t2875 - s_HR_HFE*t900) + t780*t2757;
-  const double t2877 = t2864 + t2863 - t756*k141;
-  const double t2878 = -t2866*c_HR_KFE + (t2867 + t2868)*k101 + t2869*qd[16] + (t2870 + t2871)*k102 - s_HR_KFE*t2874
-      + t2876 + k5*t2877;
-  const double t2879 = c_HR_HFE*t2878;
-  const double t2880 = c_HR_HFE*k5 - s_HR_HFE*k32;
-  const double t2881 = (t2880*t759 + s_HR_HFE*t877) - t2734;
-  const double t2882 = t2737 + t2881;
-  const double t2883 = (t2880*t761 + c_HR_HFE*t877) + t2871;
-  const double t2884 = t2870 + t2883;
-  const double t2885 = t2882*s_HR_HFE + c_HR_HFE*t2884;
-  const double t2886 = (-c_HR_HFE*t900 - t761*t2875) + t780*t2758;
-  const double t2887 = t2874*c_HR_KFE - s_HR_KFE*t2866 + k44*t2739 + t2886 + k32*t2877 + t2738*k102;
-  const double t2888 = s_HR_HFE*t2887;
-  const double t2889 = t754*k50 + k104*t2858 - t100*t2763 + t2879 - t2762*t89 + k38*t2885 - t2888;
-  const double t2890 = t1725*t2695;
-  const double t2891 = t2890*s_FR_KFE;
-  const double t2892 = -t2891;
-  const double t2893 = t2699*k6;
-  const double t2894 = t2893*c_FR_KFE;
-  const double t2895 = t2892 + t2894;
-  const double t2896 = -t2681 + t2689;
-  const double t2897 = c_FR_HFE*t524;
-  const double t2898 = t1633*t444;
-  const double t2899 = c_FR_HFE*k80 + k56*s_FR_HFE;
-  const double t2900 = t2899*t447;
-  const double t2901 = s_FR_HFE*t478;
-  const double t2902 = (t2897 + t2898) + (-t2900 - t2901);
-  const double t2903 = s_FR_HFE*k51 + k89*c_FR_HFE;
-  const double t2904 = t2692 + t2690;
-  const double t2905 = -(t2895*k84 - t2896*k7 + t2698 + t2902 + t2903*qd[10] + t2904*k78 + t2700) + t3*t2701;
-  const double t2906 = s_FR_HFE*k36 + c_FR_HFE*k51;
-  const double t2907 = (-t447*t2906 - t476*s_FR_HFE) + t459*t1633;
-  const double t2908 = k125*t443;
-  const double t2909 = -c_FR_HAA*t2686 - s_FR_HAA*t2687;
-  const double t2910 = t2908 + t2909;
-  const double t2911 = k82*t23;
-  const double t2912 = t482*t2695 + t2911*t456;
-  const double t2913 = t453*t2695;
-  const double t2914 = t2913*k87;
-  const double t2915 = t2912 + t2914;
-  const double t2916 = t23*t527;
-  const double t2917 = t23*qd[11];
-  const double t2918 = t2694*s_FR_KFE + c_FR_KFE*t2684 + t2917;
-  const double t2919 = t2918*k6;
-  const double t2920 = t2911*t464 + t482*t23;
-  const double t2921 = k126*t444;
-  const double t2922 = (t2908 + (t447*t2682 - s_FR_HFE*t503)) + c_FR_HFE*t2921;
-  const double t2923 = t2920 + k57*t2918 - (t2909 - k84*t2684 + t2922)*k6;
-  const double t2924 = t2890*c_FR_KFE;
-  const double t2925 = t2893*s_FR_KFE;
-  const double t2926 = t2907 + t1634*qd[10] + t2910*k78 - t2915*s_FR_KFE + (t2916 + t2919)*k84 + t2923*c_FR_KFE
-      + (t2924 + t2925)*k81;
-  const double t2927 = -c_FR_HFE*t2926;
-  const double t2928 = s_FR_HFE*k7 + c_FR_HFE*k78;
-  const double t2929 = (s_FR_HFE*t448 + t447*t2928) + t2891;
-  const double t2930 = t2929 - t2894;
-  const double t2931 = (-t2928*t444 - c_FR_HFE*t448) + t2924;
-  const double t2932 = t2925 + t2931;
-  const double t2933 = s_FR_HFE*t2930 - c_FR_HFE*t2932;
-  const double t2934 = (t2906*t444 + c_FR_HFE*t476) - t459*t2899;
-  const double t2935 = -t2915*c_FR_KFE + qd[10]*t1580 - t2923*s_FR_KFE + t2934 + t2895*k81 + t2910*k7;
-  const double t2936 = k17*t2933 + ((t1661 - t2935*s_FR_HFE) + k26*t2688);
-  const double t2937 = t2701*t133 - t135*t2905 - (t2927 + t2936);
-  const double t2938 = -t2809*s_FL_HFE;
-  const double t2939 = t2938 + t957;
-  const double t2940 = t2805*c_FL_HFE;
-  const double t2941 = -s_HR_HFE*t2884;
-  const double t2942 = t2941 + k26*t773;
-  const double t2943 = c_HR_HFE*t2882;
-  const double t2944 = c_FR_HFE*t2930;
-  const double t2945 = t2932*s_FR_HFE;
-  const double t2946 = t443*k146;
-  const double t2947 = k145*qd[4] - s_FR_HFE*t2926 + t452*k49 - k17*(t2944 + t2945) + t2946 + c_FR_HFE*t2935;
-  const double t2948 = -s_FR_HAA*t2933;
-  const double t2949 = t1592 + k5*s_FR_HFE;
-  const double t2950 = (t2916 + t443*k129) + (t870*s_FR_HFE + t1592*t459);
-  const double t2951 = t2949*qd[10] + t2919 + t2950;
-  const double t2952 = c_FR_HAA*t2951;
-  const double t2953 = t2790*c_HL_HFE;
-  const double t2954 = -t2953;
-  const double t2955 = s_HL_HFE*t2793;
-  const double t2956 = -t2955 + k28*t592;
-  const double t2957 = t568*k147 + t2728;
-  const double t2958 = t2699*k87 + ((-t2898 - t2897) + ((t2900 + t2901) + t2913*k82));
-  const double t2959 = k148*t441 + t1561*qd[10] - t2895*k84 - t2693*k6 + k83*t2697 + t2896*k7 + t2958 + t2904*k5;
-  const double t2960 = t2748 + t2761 + k148*t754;
-  const double t2961 = t2851 + k148*t639;
-  const double t2962 = t2810*s_FL_HAA;
-  const double t2963 = k5*s_FL_HFE + t2505;
-  const double t2964 = (t2826 + (k124*t636 + t2505*t661)) + t930*s_FL_HFE;
-  const double t2965 = t2825 + t2963*qd[7] + t2964;
-  const double t2966 = c_FL_HAA*t2965;
-  const double t2967 = t2139 + t2141;
-  const double t2968 = (t780*t2141 + t780*t2139) + (t2868 + k129*t756);
-  const double t2969 = t2867 + t2967*qd[16] + t2968;
-  const double t2970 = c_HR_HAA*t2969;
-  const double t2971 = t2885*s_HR_HAA;
-  const double t2972 = k150*t565;
-  const double t2973 = qd[4]*k149 + t592*k108 + t2972 - t2778*c_HL_HFE + s_HL_HFE*t2787 + k9*(t2955 + t2953);
-  const double t2974 = k150*t756;
-  const double t2975 = t2974 + k49*t773 + k38*(t2941 + t2943) - c_HR_HFE*t2887 + k145*qd[4] - s_HR_HFE*t2878;
-  const double t2976 = t636*k151;
-  const double t2977 = k49*t667 + c_FL_HFE*t2855 - t2834*s_FL_HFE + t2976 + k23*(t2940 + t2938) + k152*qd[4];
-  const double t2978 = (t573*t1849 + (k124*t565 + t2780)) + t1848*t573;
-  const double t2979 = qd[13]*t1850 + t2781 + t2978;
-  const double t2980 = c_HL_HAA*t2979;
-  const double t2981 = -t2791 + t2794;
-  const double t2982 = t2981*s_HL_HAA;
-  const double t2983 = -(t2939 + t2940)*k19 + k107*qd[4] - (t2942 + t2943)*k34 - c_FR_HAA*t2947
-      + (t2944 + t452*k104 + t2945)*k15 + k16*(t2948 + t2952) - k66*(t2954 + t2956) - s_HL_HAA*t2957 - t2959*s_FR_HAA
-      + t2960*s_HR_HAA - t2961*s_FL_HAA + k20*(t2962 + t2966) + k40*(t2970 + t2971) + t2973*c_HL_HAA - c_HR_HAA*t2975
-      - t2977*c_FL_HAA + (t2980 + t2982)*k65;
-  const double t2984 = -t2796*t198 - t238*t2857 - t2889*t112 - t156*t2905 + t77*t2762 - t2731*t188 - t229*t2853
-      + t187*t2730 - t2852*t41 - t157*t2937 - t84*t2763 + t2701*t30 - t2983;
-  const double t2985 = -t2810*c_FL_HAA;
-  const double t2986 = t2965*s_FL_HAA;
-  const double t2987 = t2985 + t2986;
-  const double t2988 = c_HL_HAA*t2981;
-  const double t2989 = s_HL_HAA*t2979;
-  const double t2990 = t2988 - t2989;
-  const double t2991 = c_FR_HAA*t2933;
-  const double t2992 = s_FR_HAA*t2951;
-  const double t2993 = t2991 + t2992;
-  const double t2994 = t2969*s_HR_HAA;
-  const double t2995 = -c_HR_HAA*t2885;
-  const double t2996 = t2994 + t2995;
-  const double t2997 = t2779 + t2795 + t2888 + t2927 + t2987*k19 - k23*t2810 - t2879 - t2856 - k66*t2990 + t2936
-      + t2993*k15 - t2835 - k38*t2885 + t2996*k34 + k105*t754 + k28*t2836 + t2858*k26 + t1436;
-  const double t2998 = -t349*t2853 - t2937*t330 - s_HR_HAA*t2975 + t324*t2730 - t2905*t328 + t2762*t333 - t351*t2857
-      - k65*t2990 - t2889*t336 + t2959*c_FR_HAA + c_HL_HAA*t2957 + t2973*s_HL_HAA - t334*t2763 + t2961*c_FL_HAA
-      + k16*t2993 - t2984*t356 - t354*t2796 - t326*t2852 + k20*t2987 - t2731*t352 - t2977*s_FL_HAA + qd[5]*k106
-      - t2960*c_HR_HAA - t2947*s_FR_HAA + t2701*t322 + t2996*k40;
-  const double t2999 = -t302*t2730 - t2763*t283 - t2984*t314 - t2762*t281 - t2997 + t305*t2852 - t307*t2857 - t311*t2937
-      - t371*t2998 - t2889*t310 - t275*t2905 + t2701*t273 - t2796*t312 - t2731*t309 - t2853*t306;
-  const double t3000 = -t2889*t400 - t403*t2857 - t2701*t394 + t401*t2852 - t398*t2762 - t399*t2763 - t392*t2796
-      - t408*t2998 - t396*t2937 - t402*t2853 - (t2985 + t2989 + t2991 - t2988 + t2994 + t2995 + qd[1]*k77 + t2992
-                                                + t2986) - t2999*t416 - t390*t2730 - t2731*t391 - t2984*t404
-      - t2905*t395;
-  const double t3001 = t2701*t278 - t287*t2763 + t267*t2730 - t279*t2905 - t292*t2889 - t291*t2857 - t289*t2852
-      - t2999*t378 - t3000*t423 - t2937*t294 - t2984*t296 - t2796*t269 - t2998*t369 + t286*t2762 - t2731*t268
-      - (t2970 + t2962 + t2980 + t2982 + t2948 + k110*qd[2] + t2952 + t2966 + t2971) - t290*t2853;
-  const double t3002 = -t9*t2701 - t2731*t254 - t431*t2999 + t2762*t256 - t2853*t261 - t3000*t433
-      - (t2939 + t2954 + t452*k26 + t2942 + t2956 + t2940 - t2944 - t2945 + t2943) - t2796*t259 - t262*t2857 - t11*t2905
-      - t3001*t436 - t257*t2763 - t429*t2998 - t2889*t260 - t2984*t265 - t253*t2730 - t258*t2937 + t255*t2852;
-  const double t3003 = t3002*t438;
-  const double t3004 = s_FL_HFE*s_FL_HAA;
-  const double t3005 = c_FL_HAA*qd[6];
-  const double t3006 = t3004*qd[7] - c_FL_HFE*t3005;
-  const double t3007 = -qd[3]*k20;
-  const double t3008 = t3007*s_FL_HAA;
-  const double t3009 = -qd[0];
-  const double t3010 = qd[5]*k19 + t3009;
-  const double t3011 = t3010*c_FL_HAA;
-  const double t3012 = c_FL_HAA*t639;
-  const double t3013 = t3008 - k23*s_FL_HAA*t667 + t3011 + t3012*k23;
-  const double t3014 = t3013*s_FL_HFE;
-  const double t3015 = (qd[6] + t636)*k23;
-  const double t3016 = c_FL_HAA*t3015 + t2816 + t684;
-  const double t3017 = c_FL_HFE*t3016;
-  const double t3018 = c_FL_HFE*s_FL_HAA;
-  const double t3019 = t3018*qd[7] + t3005*s_FL_HFE;
-  const double t3020 = c_FL_HAA*k13 + k68*s_FL_HFE*s_FL_HAA;
-  const double t3021 = c_FL_HAA*k71 + s_FL_HAA*(k48*s_FL_HFE - k68*c_FL_HFE);
-  const double t3022 = -t3004*c_FL_KFE - t3018*s_FL_KFE;
-  const double t3023 = t648*t3022;
-  const double t3024 = t3004*s_FL_KFE - t3018*c_FL_KFE;
-  const double t3025 = t646*t3024;
-  const double t3026 = t3013*c_FL_HFE;
-  const double t3027 = t3016*s_FL_HFE;
-  const double t3028 = k95*c_FL_HFE*s_FL_HAA + k96*c_FL_HAA;
-  const double t3029 = qd[6]*s_FL_HAA;
-  const double t3030 = (t3004*t1481 - c_FL_HAA*t695 + k95*t3019 + t3026 + t3027 - t661*t3028)*s_FL_KFE
-      - (-k96*(t3018*t640 + t3029) + t3017 + k95*t640*c_FL_HAA - t3014 + t3004*(k96*t644 + t732) - t3006*k95)*c_FL_KFE;
-  const double t3031 = k45*(t3023 + t3025) + (k82*(s_FL_KFE*t3019 + t3006*c_FL_KFE - t3022*qd[8])
-                                              + (t3030*k18 + k82*(t657*t3022 + t646*c_FL_HAA)));
-  const double t3032 = (t646*t3022 + t657*c_FL_HAA)*k118;
-  const double t3033 = -s_FL_KFE*t3032;
-  const double t3034 = -k18*(t3023 + t3025 + t3029);
-  const double t3035 = c_FL_KFE*t3034;
-  const double t3036 = t3033 + t3035;
-  const double t3037 = (((t3006*k13 + ((k5*(t3014 - t3017) + t3019*k71) + (-t3004*t665 - t640*t3020)))
-                         + (t3021*t644 - t3018*t739)) + (t3031 - k96*t3036)) + ((t3026 + t3027)*k27 + k153*t3029);
-  const double t3038 = k22*t3029 + t3031;
-  const double t3039 = t3037 - t213*t3038;
-  const double t3040 = -k22*c_FL_HAA + t3024*k82;
-  const double t3041 = k83*t3029 + t646*(c_FL_HAA*k46 - t3040) + t1368*t3022;
-  const double t3042 = (c_FL_HFE*k103 + s_FL_HFE*k71)*s_FL_HAA + k79*c_FL_HAA;
-  const double t3043 = c_FL_HAA*t3007;
-  const double t3044 = t639*s_FL_HAA;
-  const double t3045 = -t3010*s_FL_HAA - t3044*k119;
-  const double t3046 = -c_FL_KFE*t3019 + t3006*s_FL_KFE + t3024*qd[8];
-  const double t3047 = t648*t3040 + k18*(t3018*t695 + k96*t3019 - t644*t3028 + t3043 + t3045 + t3004*t2830) + k46*t3046
-      + t1375*c_FL_HAA + t3024*t673;
-  const double t3048 = t3043 + t3045;
-  const double t3049 = k103*t3029 + t3041*c_FL_KFE + t640*t3042 - t739*c_FL_HAA + k95*t3036 - t3021*t661 + k68*t3019
-      + s_FL_KFE*t3047 + t3004*t662 + t3048*k27;
-  const double t3050 = s_FL_HFE*t3049;
-  const double t3051 = c_FL_KFE*t3032;
-  const double t3052 = t2963*s_FL_HAA;
-  const double t3053 = s_FL_KFE*t3034;
-  const double t3054 = t3004*t706 + t3051 + c_FL_HAA*t1386 - k27*t3029 + t640*t3052 + t3053;
-  const double t3055 = c_FL_HFE*t3054;
-  const double t3056 = t3052*t644 + t3033 - t3018*t706 + t3035 + k78*t3029 + c_FL_HAA*t1381;
-  const double t3057 = t3056*s_FL_HFE;
-  const double t3058 = t3055 + t3057;
-  const double t3059 = t3008 + t3011;
-  const double t3060 = (t657*t3024 + t648*c_FL_HAA)*k18;
-  const double t3061 = k18*t3046;
-  const double t3062 = -t3047*c_FL_KFE + k96*(t3060 + t3061) + t3018*t662 - k71*t3029 - t644*t3042 + t665*c_FL_HAA
-      + t3048*k78 + t661*t3020 + t3041*s_FL_KFE + t3006*k68 + k48*t3019 + k95*(t3051 + t3053);
+  const double t2121 = -t2114 - t2120;
+  const double t2122 = k32*t2111 + t883 + t2109;
+  const double t2123 = -s_HR_HFE*t2122;
+  const double t2124 = t887 + k5*t2111 + t2115;
+  const double t2125 = c_HR_HFE*t2124;
+  const double t2126 = t1425 + k34*t1017;
+  const double t2127 = t2121 + (k38*(t2123 + t2125) + ((t789 + t2126)*k104 + (t2094*k73 + t917)));
+  const double t2128 = t2059*k138 + k5*(t2065 + t2074);
+  const double t2129 = s_HR_HFE*k48 - c_HR_HFE*k44;
+  const double t2130 = t2129*t775 + k37*t2060;
+  const double t2131 = k31*(t2086 + t2087 + t2059);
+  const double t2132 = t2131*c_HR_KFE;
+  const double t2133 = (t2084*t767 + t772*t2060)*k139;
+  const double t2134 = s_HR_KFE*t2133;
+  const double t2135 = -t2132 + t2134;
+  const double t2136 = s_HR_HFE*k44;
+  const double t2137 = t2060*k36 + t2136*t775;
+  const double t2138 = (((t2078 + t2082)*k32 + (k89*t2076 + ((-t761*t2130 + t812*t2066) + (t2088 - t2077*k37))))
+                        - k101*t2135) + (t763*t2137 + t815*t2075);
+  const double t2139 = t2060*k50;
+  const double t2140 = t991*t775 + t756*t2139 - t916 + t2128 + t2138;
+  const double t2141 = -(t2128 + t2138) + t81*t2089;
+  const double t2142 = t782*k123;
+  const double t2143 = t2133*c_HR_KFE;
+  const double t2144 = c_HR_HFE*k32;
+  const double t2145 = t2144*t775;
+  const double t2146 = k5*s_HR_HFE;
+  const double t2147 = t2146*t775;
+  const double t2148 = t2145 + t2147;
+  const double t2149 = s_HR_KFE*t2131;
+  const double t2150 = t2142*t2060 + t2148*t763 + t2075*t879 + t2143 + k32*t2059 + t2149;
+  const double t2151 = c_HR_HFE*t2150;
+  const double t2152 = -t782*k140;
+  const double t2153 = t761*t2148 + t2152*t2060 - t2066*t879 - t2134 + k5*t2059 + t2132;
+  const double t2154 = s_HR_HFE*t2153;
+  const double t2155 = t2151 + k26*t2067 + t2154;
+  const double t2156 = t2101*k78 + (t938 + k32*t2098) + t2112;
+  const double t2157 = t2085*qd[17] - t2077*c_HR_KFE + s_HR_KFE*t2076;
+  const double t2158 = k31*t2157;
+  const double t2159 = c_HR_HFE*t2122;
+  const double t2160 = k31*(t2085*t772 + t2060*t765);
+  const double t2161 = s_HR_HFE*t2124;
+  const double t2162 = k104*t2096 + (t796*k104 + t2060*t937 + t2160) + k32*(t2076 + (t2060*t763 + t782*t2075))
+      + (t2077 + t782*t2066)*k78 + t2158 + t2159 + t2161;
+  const double t2163 = (-t2155 + t2156)*c_HR_HAA + t2162*s_HR_HAA;
+  const double t2164 = s_HR_HAA*t2070;
+  const double t2165 = t2068*c_HR_HAA;
+  const double t2166 = t2164 - t2165;
+  const double t2167 = t2166 + t797 - k38*t2096;
+  const double t2168 = s_HR_HFE*t2167;
+  const double t2169 = t2126 + t790 - t2094*k38;
+  const double t2170 = c_HR_HFE*t2169;
+  const double t2171 = -t2170;
+  const double t2172 = c_HR_HFE*t2167 + s_HR_HFE*t2169;
+  const double t2173 = s_HR_KFE*t2101 + (t779 + t2098*c_HR_KFE);
+  const double t2174 = k142*t763;
+  const double t2175 = t2060*k42 + t2085*k82;
+  const double t2176 = -k120*t772;
+  const double t2177 = k31*(t2080*t761 + t796*k141 + t2174*t2075 - t807*t2066 + t2166 + t2077*k101)
+      + (t2060*t2176 - t2175*t765 - t2085*t896) + t2157*k46;
+  const double t2178 = t2165 - t796*k141 - t2164;
+  const double t2179 = s_HR_HFE*k37 + c_HR_HFE*k89;
+  const double t2180 = k79*t2060 + t775*t2179;
+  const double t2181 = t906 + t896;
+  const double t2182 = (t2060*k46 + t2175)*t767 + t2084*t2181 + t2059*k82;
+  const double t2183 = t782*t2130 - t2180*t763 - t902*t2075 + t812*t2060 + k89*t2059 + k32*t2178 + t2182*c_HR_KFE
+      - k44*t2077 + t2135*k102 - s_HR_KFE*t2177;
+  const double t2184 = k101*(t2158 + t2160) + ((t2143 + t2149)*k102
+                                               + (t782*t2137 - t761*t2180 + t815*t2060 + t902*t2066 + t2059*k37
+                                                  + k5*t2178 - s_HR_KFE*t2182) + (t2077*k48 + t2076*k44))
+      - t2177*c_HR_KFE;
+  const double t2185 = c_HR_HFE*t2153;
+  const double t2186 = -t2150*s_HR_HFE;
+  const double t2187 = t2172 + (t808 - t2101*k102);
+  const double t2188 = t784 + t2171 - t2098*k102 + t2111*k101 + t2168;
+  const double t2189 = k89*t2098 + (t992 + t816 + k105*t2096) - k37*t2101 - t2111*k79 + t2092*k42 + k82*t2173
+      + (k5*(t2168 + t2171) + k32*t2172) - k101*t2116 + k31*(s_HR_KFE*t2187 + t2188*c_HR_KFE)
+      - (t2062*k73 + (t915*t2060 - t775*t2139) + k38*(t2185 + t2186) - c_HR_HFE*t2183 - s_HR_HFE*t2184);
+  const double t2190 = t2162*c_HR_HAA + s_HR_HAA*(t2155 - t2156);
+  const double t2191 = k26*t2063 + t2185 + t2186;
+  const double t2192 = t2104 + t2105;
+  const double t2193 = t2059 + t758*t775;
+  const double t2194 = t2183*s_HR_HFE;
+  const double t2195 = c_HR_HFE*t2184;
+  const double t2196 = t2151 + t2154;
+  const double t2197 = k73*t2067 + t2193*k50 + k104*t2192 + k38*t2196 - t2194 - t2089*t89 + t2195 - t100*t2141;
+  const double t2198 = t77*t2089 - t84*t2141 - (t2189*c_HR_HAA - t2191*k34 + k40*t2190 + (t2140 + t2127)*s_HR_HAA)
+      - t2197*t112;
+  const double t2199 = (-t2127 - t2140)*c_HR_HAA + (k40*t2163 + t2089*t333 + t2189*s_HR_HAA) - t334*t2141 - t2197*t336
+      - t2198*t356;
+  const double t2200 = -(t2141*t283 + (t2089*t281 + (t2163*k34
+                                                     + (t2192*k26 + (k98*t2067 + t2193*k105) - k38*t2196 + t2194
+                                                        - t2195))) + t2197*t310 + t2198*t314 + t372*t2199);
+  const double t2201 = -(t2200*t418 + (t399*t2089 + t2163 + t400*t2141 + t401*t2197 + t2198*t406 + t410*t2199));
+  const double t2202 = t286*t2089 - t2190 - t287*t2141 - t292*t2197 - t2198*t296 - t369*t2199 - t2200*t379 - t425*t2201;
+  const double t2203 = t440*(t2089*t256 - t2191 - t257*t2141 - t260*t2197 - t2198*t265 - t431*t2199 - t2200*t433
+                             - t435*t2201 - t2202*t438);
+  const double t2204 = -t759 + t760;
+  const double t2205 = t813 + k48*t2204;
+  const double t2206 = -t764;
+  const double t2207 = t2206 + t2204*c_HR_KFE;
+  const double t2208 = t766 + s_HR_KFE*t2204;
+  const double t2209 = t2207*t765 + t767*t2208;
+  const double t2210 = k31*t2209;
+  const double t2211 = t2210*c_HR_KFE;
+  const double t2212 = t767*k139;
+  const double t2213 = t2212*t2207;
+  const double t2214 = s_HR_KFE*t2213;
+  const double t2215 = -t2211 + t2214;
+  const double t2216 = t2095 - t780 - t2097;
+  const double t2217 = t2204*qd[16] + t2100;
+  const double t2218 = t763*k102;
+  const double t2219 = -t2168;
+  const double t2220 = (t2204*t783 + (t761*t2204 + t763*t763)*k101 - k102*t2217 + t2172)*c_HR_KFE
+      + s_HR_KFE*(t2170 + (t2081*t2204 - t782*t2218) - t2216*k102 + t2219);
+  const double t2221 = k82*(s_HR_KFE*t2216 + qd[17]*t2207 + c_HR_KFE*t2217) + (k31*t2220 + t2209*k45);
+  const double t2222 = t773*t2207;
+  const double t2223 = t2204*k44;
+  const double t2224 = t815*t2204 - t761*t2205 + t2222 + (t2223 - t812)*t763 - k101*t2215 - k37*t2216 + k89*t2217
+      + k32*(t2170 + t2219) + k5*t2172 + t2221;
+  const double t2225 = t2221 + t2222;
+  const double t2226 = -t2224 + t81*t2225;
+  const double t2227 = k5*t2204 - t763*k32;
+  const double t2228 = t761*t2227 + t880 - t2214 + t2211;
+  const double t2229 = s_HR_KFE*t2210;
+  const double t2230 = t2213*c_HR_KFE;
+  const double t2231 = t2227*t763 + t2204*t879 + t2230 + t2229;
+  const double t2232 = s_HR_HFE*t2228 + c_HR_HFE*t2231 + t2123 + t2125;
+  const double t2233 = t912*t2208;
+  const double t2234 = qd[17]*t2208 - t2216*c_HR_KFE + s_HR_KFE*t2217;
+  const double t2235 = t2234*k31;
+  const double t2236 = t782*(k32*t2204 + t878) + t2233 + t2216*k78 + k32*t2217 + t2235;
+  const double t2237 = -t2232*c_HR_HAA + t2236*s_HR_HAA;
+  const double t2238 = k82*t2208;
+  const double t2239 = t767*t2238 + t2207*t2181;
+  const double t2240 = k37*t2204 + k36*t763;
+  const double t2241 = k31*(t761*t2218 + t763*(t807 + k142*t2204) + k101*t2216) - (t765*t2238 + t896*t2208) + t2234*k46;
+  const double t2242 = t782*t2223 - t761*t2240 + t903 - s_HR_KFE*t2239 + (t2229 + t2230)*k102 + k48*t2216 + k44*t2217
+      - t2241*c_HR_KFE + k101*(t2233 + t2235);
+  const double t2243 = c_HR_HFE*t2242;
+  const double t2244 = t782*t2205 - t763*t2240 - t902*t2204 + t2239*c_HR_KFE + t2215*k102 - k44*t2216 - s_HR_KFE*t2241;
+  const double t2245 = s_HR_HFE*t2244;
+  const double t2246 = t2121 - t2225*t89 + (t2243 - t2245 + k38*t2232) - t100*t2226;
+  const double t2247 = c_HR_HFE*t2228 - s_HR_HFE*t2231 - t2161 - t2159;
+  const double t2248 = c_HR_HFE*(-t2244 - t2113) + k38*t2247 + s_HR_HFE*(-t2242 + t2119);
+  const double t2249 = t2236*c_HR_HAA + t2232*s_HR_HAA;
+  const double t2250 = t77*t2225 - t84*t2226 - t2246*t112 - (k40*t2249 + (t2224*s_HR_HAA - t2247*k34) - t2248*c_HR_HAA);
+  const double t2251 = t2237*k40 + (t333*t2225 - t2224*c_HR_HAA) - t334*t2226 - t2248*s_HR_HAA - t2246*t336
+      - t2250*t356;
+  const double t2252 = -(t2226*t283 + t2225*t281 + (t2237*k34 + (t2245 - t2243 + t2114 + (t2120 - k38*t2232)))
+                         + t2246*t310 + t314*t2250 + t372*t2251);
+  const double t2253 = -(t2252*t418 + (t399*t2225 + t2237 + t400*t2226 + t401*t2246 + t406*t2250 + t410*t2251));
+  const double t2254 = t286*t2225 - t2249 - t287*t2226 - t292*t2246 - t2250*t296 - t369*t2251 - t2252*t379 - t2253*t425;
+  const double t2255 = (t2225*t256 - t2247 - t257*t2226 - t2246*t260 - t265*t2250 - t431*t2251 - t2252*t433 - t2253*t435
+                        - t2254*t438)*t440;
+  const double t2256 = -t762 + t2206;
+  const double t2257 = t2256*t2212;
+  const double t2258 = t767*t767 + t2256*t765;
+  const double t2259 = k31*t2258;
+  const double t2260 = t886 + c_HR_KFE*t2257 + s_HR_KFE*t2259 + t2115;
+  const double t2261 = s_HR_KFE*t2257;
+  const double t2262 = c_HR_KFE*t2259;
+  const double t2263 = t2262 - (t2261 + t882) - t2109;
+  const double t2264 = -t2260*s_HR_HFE + c_HR_HFE*t2263;
+  const double t2265 = k82*(qd[17]*t2256 - t2099 + t2102) + k31*(c_HR_KFE*t2187 - s_HR_KFE*t2188);
+  const double t2266 = t2261 - t2262 + t882 + t2109;
+  const double t2267 = t2256*t773 + t2258*k45;
+  const double t2268 = t2265 + (t2267 - k101*t2266);
+  const double t2269 = t2265 + t2267;
+  const double t2270 = -t2268 + t2269*t81;
+  const double t2271 = k82*t767;
+  const double t2272 = k46*t2173 - (t905 + t2271*t765);
+  const double t2273 = k31*(t772*t767 + t2173);
+  const double t2274 = t2271*t767 + t2256*t2181;
+  const double t2275 = t2260*k102 + t2273*k101 + (t2117 - (t2118 + s_HR_KFE*t2274 + t2272*c_HR_KFE));
+  const double t2276 = t2107 + (c_HR_KFE*t2274 - s_HR_KFE*t2272 + t2266*k102);
+  const double t2277 = k38*t2264 - s_HR_HFE*t2275 - c_HR_HFE*t2276;
+  const double t2278 = t2276*s_HR_HFE;
+  const double t2279 = t2260*c_HR_HFE + t2263*s_HR_HFE;
+  const double t2280 = c_HR_HFE*t2275;
+  const double t2281 = k38*t2279 - t2278 + (t2280 - t2269*t89) - t100*t2270;
+  const double t2282 = t2273*c_HR_HAA + t2279*s_HR_HAA;
+  const double t2283 = t77*t2269 - t84*t2270 - t2281*t112 - (t2268*s_HR_HAA - k34*t2264 + k40*t2282 - c_HR_HAA*t2277);
+  const double t2284 = -c_HR_HAA*t2279 + t2273*s_HR_HAA;
+  const double t2285 = t2269*t333 - t2268*c_HR_HAA + k40*t2284 - t334*t2270 - t2277*s_HR_HAA - t2281*t336 - t2283*t356;
+  const double t2286 = -(t2281*t310 + (t2269*t281 + t283*t2270 + (t2278 - k38*t2279 - t2280 + t2284*k34)) + t314*t2283
+                         + t372*t2285);
+  const double t2287 = -(t2284 + t399*t2269 + t400*t2270 + t2281*t401 + t406*t2283 + t410*t2285 + t2286*t418);
+  const double t2288 = t286*t2269 - t2282 - t287*t2270 - t292*t2281 - t2283*t296 - t2285*t369 - t2286*t379 - t2287*t425;
+  const double t2289 = (t2269*t256 - t2264 - t257*t2270 - t2281*t260 - t265*t2283 - t431*t2285 - t433*t2286 - t2287*t435
+                        - t438*t2288)*t440;
+  const double t2290 = -t1133*t438 + t1131*t437;
+  const double t2291 = -t1227*t438 + t1225*t437;
+  const double t2292 = t1318*t437 - t1320*t438;
+  const double t2293 = -t1462*t438 + t1461*t437;
+  const double t2294 = t1514*t437 - t1515*t438;
+  const double t2295 = -t1548*t438 + t1547*t437;
+  const double t2296 = t1706*t437 - t1707*t438;
+  const double t2297 = t1766*t437 - t1767*t438;
+  const double t2298 = t437*t1804 - t1805*t438;
+  const double t2299 = -t1956*t438 + t437*t1955;
+  const double t2300 = -t2014*t438 + t2013*t437;
+  const double t2301 = t2055*t437 - t2056*t438;
+  const double t2302 = -t2203*t438 + t2202*t437;
+  const double t2303 = t2254*t437 - t2255*t438;
+  const double t2304 = t437*t2288 - t2289*t438;
+  const double t2305 = t1130*t424 - t1133*t435 - t2290*t425;
+  const double t2306 = t1224*t424 - t1227*t435 - t2291*t425;
+  const double t2307 = t1317*t424 - t1320*t435 - t2292*t425;
+  const double t2308 = t1460*t424 - t1462*t435 - t2293*t425;
+  const double t2309 = t1513*t424 - t435*t1515 - t2294*t425;
+  const double t2310 = t1546*t424 - t1548*t435 - t2295*t425;
+  const double t2311 = t1705*t424 - t1707*t435 - t2296*t425;
+  const double t2312 = t1765*t424 - t1767*t435 - t2297*t425;
+  const double t2313 = t1803*t424 - t1805*t435 - t2298*t425;
+  const double t2314 = t1954*t424 - t1956*t435 - t425*t2299;
+  const double t2315 = t424*t2012 - t2014*t435 - t2300*t425;
+  const double t2316 = t424*t2054 - t2056*t435 - t2301*t425;
+  const double t2317 = t424*t2201 - t2203*t435 - t2302*t425;
+  const double t2318 = t2253*t424 - t2255*t435 - t425*t2303;
+  const double t2319 = t2287*t424 - t2289*t435 - t2304*t425;
+  const double t2320 = t1129*t378 - t1133*t433 - t2290*t379 - t2305*t418;
+  const double t2321 = t378*t1223 - t1227*t433 - t2291*t379 - t2306*t418;
+  const double t2322 = t1316*t378 - t1320*t433 - t2292*t379 - t2307*t418;
+  const double t2323 = t1459*t378 - t1462*t433 - t2293*t379 - t2308*t418;
+  const double t2324 = t378*t1512 - t433*t1515 - t2294*t379 - t418*t2309;
+  const double t2325 = t1545*t378 - t1548*t433 - t2295*t379 - t2310*t418;
+  const double t2326 = t1704*t378 - t1707*t433 - t2296*t379 - t2311*t418;
+  const double t2327 = t1764*t378 - t1767*t433 - t2297*t379 - t2312*t418;
+  const double t2328 = t378*t1802 - t1805*t433 - t2298*t379 - t2313*t418;
+  const double t2329 = t378*t1953 - t1956*t433 - t2299*t379 - t2314*t418;
+  const double t2330 = t378*t2011 - t433*t2014 - t2300*t379 - t2315*t418;
+  const double t2331 = t2053*t378 - t2056*t433 - t2301*t379 - t2316*t418;
+  const double t2332 = t2200*t378 - t2203*t433 - t2302*t379 - t2317*t418;
+  const double t2333 = t2252*t378 - t2255*t433 - t379*t2303 - t2318*t418;
+  const double t2334 = t378*t2286 - t2289*t433 - t2304*t379 - t2319*t418;
+  const double t2335 = t368*t1128 - t431*t1133 - t2290*t369 - t2305*t410 - t372*t2320;
+  const double t2336 = t1222*t368 - t431*t1227 - t2291*t369 - t410*t2306 - t372*t2321;
+  const double t2337 = t368*t1315 - t431*t1320 - t2292*t369 - t410*t2307 - t2322*t372;
+  const double t2338 = t1458*t368 - t431*t1462 - t369*t2293 - t2308*t410 - t372*t2323;
+  const double t2339 = t1511*t368 - t431*t1515 - t369*t2294 - t410*t2309 - t372*t2324;
+  const double t2340 = t1544*t368 - t431*t1548 - t2295*t369 - t410*t2310 - t372*t2325;
+  const double t2341 = t1703*t368 - t431*t1707 - t369*t2296 - t410*t2311 - t372*t2326;
+  const double t2342 = t1763*t368 - t431*t1767 - t369*t2297 - t410*t2312 - t372*t2327;
+  const double t2343 = t368*t1801 - t431*t1805 - t2298*t369 - t410*t2313 - t372*t2328;
+  const double t2344 = t368*t1952 - t431*t1956 - t369*t2299 - t410*t2314 - t372*t2329;
+  const double t2345 = t2010*t368 - t431*t2014 - t2300*t369 - t410*t2315 - t372*t2330;
+  const double t2346 = t2052*t368 - t431*t2056 - t369*t2301 - t410*t2316 - t372*t2331;
+  const double t2347 = t2199*t368 - t431*t2203 - t369*t2302 - t410*t2317 - t372*t2332;
+  const double t2348 = t2251*t368 - t431*t2255 - t369*t2303 - t410*t2318 - t372*t2333;
+  const double t2349 = t2285*t368 - t431*t2289 - t369*t2304 - t2319*t410 - t372*t2334;
+  const double t2350 = t1127*t252 - t1133*t265 - t2290*t296 - t2305*t406 - t314*t2320 - t2335*t356;
+  const double t2351 = t252*t1221 - t1227*t265 - t2291*t296 - t406*t2306 - t314*t2321 - t2336*t356;
+  const double t2352 = t1314*t252 - t265*t1320 - t2292*t296 - t406*t2307 - t2322*t314 - t2337*t356;
+  const double t2353 = t252*t1456 - t265*t1462 - t2293*t296 - t2308*t406 - t314*t2323 - t2338*t356;
+  const double t2354 = t252*t1509 - t265*t1515 - t2294*t296 - t406*t2309 - t314*t2324 - t2339*t356;
+  const double t2355 = t1542*t252 - t1548*t265 - t2295*t296 - t406*t2310 - t314*t2325 - t2340*t356;
+  const double t2356 = t252*t1702 - t1707*t265 - t2296*t296 - t406*t2311 - t314*t2326 - t2341*t356;
+  const double t2357 = t1761*t252 - t1767*t265 - t2297*t296 - t406*t2312 - t314*t2327 - t2342*t356;
+  const double t2358 = t1799*t252 - t1805*t265 - t2298*t296 - t2313*t406 - t314*t2328 - t2343*t356;
+  const double t2359 = t1946*t252 - t1956*t265 - t2299*t296 - t406*t2314 - t314*t2329 - t2344*t356;
+  const double t2360 = t252*t2009 - t265*t2014 - t2300*t296 - t406*t2315 - t314*t2330 - t356*t2345;
+  const double t2361 = t252*t2048 - t265*t2056 - t2301*t296 - t2316*t406 - t314*t2331 - t2346*t356;
+  const double t2362 = t2198*t252 - t2203*t265 - t2302*t296 - t406*t2317 - t314*t2332 - t2347*t356;
+  const double t2363 = t252*t2250 - t2255*t265 - t2303*t296 - t406*t2318 - t314*t2333 - t2348*t356;
+  const double t2364 = t252*t2283 - t2289*t265 - t2304*t296 - t2319*t406 - t314*t2334 - t2349*t356;
+  const double t2365 = t223*t1126 - t1133*t262 - t2290*t291 - t2305*t404 - t307*t2320 - t351*t2335 - t238*t2350;
+  const double t2366 = t223*t1175 - t1227*t262 - t2291*t291 - t404*t2306 - t307*t2321 - t351*t2336 - t238*t2351;
+  const double t2367 = t223*t1313 - t1320*t262 - t2292*t291 - t2307*t404 - t2322*t307 - t351*t2337 - t238*t2352;
+  const double t2368 = t223*t1397 - t1462*t262 - t291*t2293 - t2308*t404 - t2323*t307 - t2338*t351 - t238*t2353;
+  const double t2369 = t223*t1506 - t1515*t262 - t291*t2294 - t404*t2309 - t2324*t307 - t351*t2339 - t2354*t238;
+  const double t2370 = t223*t1538 - t1548*t262 - t291*t2295 - t404*t2310 - t2325*t307 - t351*t2340 - t2355*t238;
+  const double t2371 = -(t238*t2356 + (t404*t2311 + (t1707*t262 + t291*t2296) + t307*t2326 + t351*t2341));
+  const double t2372 = -(t291*t2297 + t1767*t262 + t2312*t404 + t307*t2327 + t351*t2342 + t2357*t238);
+  const double t2373 = -(t238*t2358 + (t1805*t262 + t291*t2298 + t2313*t404 + t307*t2328 + t351*t2343));
+  const double t2374 = -(t238*t2359 + (t2344*t351 + (t1956*t262 + t291*t2299 + t404*t2314 + t307*t2329)));
+  const double t2375 = -(t238*t2360 + (t2315*t404 + (t291*t2300 + t2014*t262) + t2330*t307 + t351*t2345));
+  const double t2376 = -(t307*t2331 + (t2316*t404 + (t2056*t262 + t291*t2301)) + t2346*t351 + t238*t2361);
+  const double t2377 = -(t2203*t262 + t291*t2302 + t2317*t404 + t307*t2332 + t351*t2347 + t2362*t238);
+  const double t2378 = -(t307*t2333 + (t2318*t404 + (t291*t2303 + t2255*t262)) + t351*t2348 + t238*t2363);
+  const double t2379 = -(t307*t2334 + (t291*t2304 + t2289*t262 + t2319*t404) + t351*t2349 + t238*t2364);
+  const double t2380 = t216*t1092 - t1133*t261 - t2290*t290 - t2305*t403 - t2320*t306 - t349*t2335 - t229*t2350
+      - t2365*t220;
+  const double t2381 = t216*t1168 - t1227*t261 - t290*t2291 - t403*t2306 - t2321*t306 - t2336*t349 - t229*t2351
+      - t220*t2366;
+  const double t2382 = t1312*t216 - t1320*t261 - t2292*t290 - t403*t2307 - t2322*t306 - t349*t2337 - t229*t2352
+      - t2367*t220;
+  const double t2383 = t216*t1365 - t1462*t261 - t290*t2293 - t2308*t403 - t2323*t306 - t2338*t349 - t229*t2353
+      - t220*t2368;
+  const double t2384 = t216*t1496 - t261*t1515 - t290*t2294 - t403*t2309 - t2324*t306 - t349*t2339 - t229*t2354
+      - t2369*t220;
+  const double t2385 = t216*t1533 - t1548*t261 - t290*t2295 - t403*t2310 - t2325*t306 - t2340*t349 - t229*t2355
+      - t2370*t220;
+  const double t2386 = -(t349*t2341 + (t403*t2311 + (t290*t2296 + t1707*t261) + t2326*t306) + t229*t2356 + t2371*t220);
+  const double t2387 = -(t2342*t349 + (t1767*t261 + t290*t2297 + t403*t2312 + t2327*t306) + t229*t2357 + t2372*t220);
+  const double t2388 = -(t290*t2298 + t1805*t261 + t403*t2313 + t2328*t306 + t2343*t349 + t229*t2358 + t2373*t220);
+  const double t2389 = -(t403*t2314 + (t290*t2299 + t1956*t261) + t2329*t306 + t2344*t349 + t229*t2359 + t2374*t220);
+  const double t2390 = -(t2014*t261 + t290*t2300 + t403*t2315 + t2330*t306 + t349*t2345 + t229*t2360 + t2375*t220);
+  const double t2391 = -(t2056*t261 + t290*t2301 + t403*t2316 + t306*t2331 + t2346*t349 + t229*t2361 + t220*t2376);
+  const double t2392 = -(t349*t2347 + (t2203*t261 + t290*t2302 + t403*t2317 + t306*t2332) + t229*t2362 + t2377*t220);
+  const double t2393 = -(t2255*t261 + t290*t2303 + t403*t2318 + t2333*t306 + t2348*t349 + t229*t2363 + t2378*t220);
+  const double t2394 = -(t349*t2349 + (t290*t2304 + t2289*t261 + t2319*t403 + t2334*t306) + t229*t2364 + t220*t2379);
+  const double t2395 = t1102*t147 - t258*t1133 - t2290*t294 - t397*t2305 - t2320*t311 - t2335*t330 - t157*t2350;
+  const double t2396 = t147*t1158 - t258*t1227 - t2291*t294 - t397*t2306 - t311*t2321 - t2336*t330 - t157*t2351;
+  const double t2397 = t147*t1306 - t258*t1320 - t2292*t294 - t397*t2307 - t2322*t311 - t2337*t330 - t157*t2352;
+  const double t2398 = -(t2323*t311 + (t397*t2308 + (t2293*t294 + t258*t1462)) + t2338*t330 + t157*t2353);
+  const double t2399 = -(t2294*t294 + t258*t1515 + t397*t2309 + t2324*t311 + t2339*t330 + t2354*t157);
+  const double t2400 = -(t2355*t157 + (t397*t2310 + (t2295*t294 + t258*t1548) + t2325*t311 + t2340*t330));
+  const double t2401 = t1663*t147 - t258*t1707 - t2296*t294 - t397*t2311 - t2326*t311 - t2341*t330 - t157*t2356;
+  const double t2402 = t1754*t147 - t258*t1767 - t2297*t294 - t397*t2312 - t2327*t311 - t2342*t330 - t2357*t157;
+  const double t2403 = t1794*t147 - t258*t1805 - t2298*t294 - t397*t2313 - t2328*t311 - t2343*t330 - t157*t2358;
+  const double t2404 = -(t2344*t330 + (t2299*t294 + t258*t1956 + t397*t2314 + t2329*t311) + t157*t2359);
+  const double t2405 = -(t258*t2014 + t2300*t294 + t397*t2315 + t2330*t311 + t330*t2345 + t2360*t157);
+  const double t2406 = -(t2346*t330 + (t258*t2056 + t2301*t294 + t397*t2316 + t311*t2331) + t157*t2361);
+  const double t2407 = -(t311*t2332 + (t397*t2317 + (t258*t2203 + t2302*t294)) + t2347*t330 + t2362*t157);
+  const double t2408 = -(t2348*t330 + (t397*t2318 + (t294*t2303 + t258*t2255) + t2333*t311) + t157*t2363);
+  const double t2409 = -(t2334*t311 + (t258*t2289 + t2304*t294 + t397*t2319) + t2349*t330 + t157*t2364);
+  const double t2410 = t1101*t10 - t11*t1133 - t2290*t279 - t2305*t396 - t275*t2320 - t2335*t328 - t156*t2350
+      - t135*t2395;
+  const double t2411 = t10*t1151 - t11*t1227 - t279*t2291 - t396*t2306 - t275*t2321 - t2336*t328 - t156*t2351
+      - t135*t2396;
+  const double t2412 = t10*t1269 - t11*t1320 - t2292*t279 - t2307*t396 - t2322*t275 - t2337*t328 - t156*t2352
+      - t2397*t135;
+  const double t2413 = -(t135*t2398 + (t279*t2293 + t11*t1462 + t2308*t396 + t275*t2323 + t2338*t328 + t156*t2353));
+  const double t2414 = -(t275*t2324 + (t396*t2309 + (t11*t1515 + t279*t2294)) + t2339*t328 + t2354*t156 + t135*t2399);
+  const double t2415 = -(t156*t2355 + (t2340*t328 + (t2310*t396 + (t11*t1548 + t279*t2295) + t275*t2325)) + t2400*t135);
+  const double t2416 = t1662*t10 - t1707*t11 - t279*t2296 - t2311*t396 - t275*t2326 - t2341*t328 - t156*t2356
+      - t135*t2401;
+  const double t2417 = t1735*t10 - t11*t1767 - t279*t2297 - t2312*t396 - t275*t2327 - t2342*t328 - t156*t2357
+      - t135*t2402;
+  const double t2418 = t1784*t10 - t1805*t11 - t279*t2298 - t2313*t396 - t275*t2328 - t2343*t328 - t156*t2358
+      - t135*t2403;
+  const double t2419 = -(t279*t2299 + t11*t1956 + t2314*t396 + t275*t2329 + t2344*t328 + t156*t2359 + t135*t2404);
+  const double t2420 = -(t275*t2330 + (t2315*t396 + (t11*t2014 + t279*t2300)) + t328*t2345 + t156*t2360 + t135*t2405);
+  const double t2421 = -(t279*t2301 + t11*t2056 + t2316*t396 + t275*t2331 + t2346*t328 + t156*t2361 + t2406*t135);
+  const double t2422 = -(t275*t2332 + (t279*t2302 + t2203*t11 + t2317*t396) + t2347*t328 + t156*t2362 + t135*t2407);
+  const double t2423 = -(t11*t2255 + t279*t2303 + t2318*t396 + t275*t2333 + t2348*t328 + t156*t2363 + t135*t2408);
+  const double t2424 = -(t2289*t11 + t279*t2304 + t2319*t396 + t275*t2334 + t2349*t328 + t156*t2364 + t135*t2409);
+  const double t2425 = t1115*t197 - t1133*t259 - t2290*t269 - t393*t2305 - t2320*t312 - t354*t2335 - t2350*t198;
+  const double t2426 = t1220*t197 - t1227*t259 - t2291*t269 - t393*t2306 - t2321*t312 - t354*t2336 - t198*t2351;
+  const double t2427 = t1309*t197 - t1320*t259 - t2292*t269 - t393*t2307 - t2322*t312 - t354*t2337 - t198*t2352;
+  const double t2428 = -(t2323*t312 + (t2308*t393 + (t1462*t259 + t2293*t269)) + t2338*t354 + t198*t2353);
+  const double t2429 = -(t354*t2339 + (t1515*t259 + t2294*t269 + t393*t2309 + t2324*t312) + t2354*t198);
+  const double t2430 = -(t2325*t312 + (t393*t2310 + (t1548*t259 + t2295*t269)) + t354*t2340 + t2355*t198);
+  const double t2431 = -(t2296*t269 + t1707*t259 + t393*t2311 + t2326*t312 + t354*t2341 + t2356*t198);
+  const double t2432 = -(t2297*t269 + t1767*t259 + t393*t2312 + t2327*t312 + t354*t2342 + t2357*t198);
+  const double t2433 = -(t354*t2343 + (t2328*t312 + (t2298*t269 + t1805*t259 + t393*t2313)) + t2358*t198);
+  const double t2434 = t1883*t197 - t1956*t259 - t269*t2299 - t393*t2314 - t2329*t312 - t2344*t354 - t2359*t198;
+  const double t2435 = t2004*t197 - t2014*t259 - t2300*t269 - t393*t2315 - t2330*t312 - t354*t2345 - t2360*t198;
+  const double t2436 = t2040*t197 - t2056*t259 - t2301*t269 - t393*t2316 - t2331*t312 - t2346*t354 - t2361*t198;
+  const double t2437 = -(t2332*t312 + (t393*t2317 + (t2302*t269 + t2203*t259)) + t354*t2347 + t2362*t198);
+  const double t2438 = -(t354*t2348 + (t269*t2303 + t2255*t259 + t393*t2318 + t2333*t312) + t198*t2363);
+  const double t2439 = -(t2304*t269 + t2289*t259 + t2319*t393 + t2334*t312 + t354*t2349 + t198*t2364);
+  const double t2440 = t1114*t179 - t1133*t254 - t2290*t268 - t2305*t392 - t2320*t309 - t352*t2335 - t2350*t188
+      - t180*t2425;
+  const double t2441 = t179*t1202 - t1227*t254 - t2291*t268 - t392*t2306 - t309*t2321 - t352*t2336 - t188*t2351
+      - t2426*t180;
+  const double t2442 = t179*t1271 - t1320*t254 - t2292*t268 - t392*t2307 - t2322*t309 - t352*t2337 - t188*t2352
+      - t2427*t180;
+  const double t2443 = -(t180*t2428 + (t2308*t392 + (t268*t2293 + t1462*t254) + t2323*t309 + t2338*t352 + t188*t2353));
+  const double t2444 = -(t2354*t188 + (t268*t2294 + t1515*t254 + t392*t2309 + t2324*t309 + t352*t2339) + t180*t2429);
+  const double t2445 = -(t1548*t254 + t268*t2295 + t392*t2310 + t2325*t309 + t352*t2340 + t2355*t188 + t180*t2430);
+  const double t2446 = -(t268*t2296 + t1707*t254 + t392*t2311 + t2326*t309 + t352*t2341 + t2356*t188 + t180*t2431);
+  const double t2447 = -(t1767*t254 + t268*t2297 + t392*t2312 + t2327*t309 + t352*t2342 + t2357*t188 + t180*t2432);
+  const double t2448 = -(t2358*t188 + (t2328*t309 + (t1805*t254 + t268*t2298 + t392*t2313) + t352*t2343) + t2433*t180);
+  const double t2449 = t179*t1851 - t1956*t254 - t268*t2299 - t392*t2314 - t2329*t309 - t2344*t352 - t2359*t188
+      - t180*t2434;
+  const double t2450 = t1978*t179 - t2014*t254 - t268*t2300 - t392*t2315 - t2330*t309 - t352*t2345 - t2360*t188
+      - t180*t2435;
+  const double t2451 = t179*t2025 - t2056*t254 - t268*t2301 - t2316*t392 - t309*t2331 - t2346*t352 - t2361*t188
+      - t2436*t180;
+  const double t2452 = -(t392*t2317 + (t2203*t254 + t268*t2302) + t309*t2332 + t352*t2347 + t2362*t188 + t2437*t180);
+  const double t2453 = -(t268*t2303 + t2255*t254 + t392*t2318 + t309*t2333 + t352*t2348 + t188*t2363 + t180*t2438);
+  const double t2454 = -(t268*t2304 + t2289*t254 + t2319*t392 + t2334*t309 + t352*t2349 + t188*t2364 + t2439*t180);
+  const double t2455 = t1062*t111 - t1133*t260 - t2290*t292 - t2305*t401 - t2320*t310 - t2335*t336 - t2350*t112;
+  const double t2456 = t1194*t111 - t1227*t260 - t292*t2291 - t401*t2306 - t2321*t310 - t2336*t336 - t2351*t112;
+  const double t2457 = t1253*t111 - t1320*t260 - t2292*t292 - t2307*t401 - t2322*t310 - t2337*t336 - t2352*t112;
+  const double t2458 = -(t2338*t336 + (t2308*t401 + (t1462*t260 + t292*t2293) + t2323*t310) + t2353*t112);
+  const double t2459 = -(t260*t1515 + t292*t2294 + t401*t2309 + t2324*t310 + t2339*t336 + t2354*t112);
+  const double t2460 = -(t1548*t260 + t292*t2295 + t401*t2310 + t2325*t310 + t2340*t336 + t2355*t112);
+  const double t2461 = -(t2326*t310 + (t401*t2311 + (t1707*t260 + t292*t2296)) + t2341*t336 + t2356*t112);
+  const double t2462 = -(t1767*t260 + t292*t2297 + t2312*t401 + t2327*t310 + t2342*t336 + t2357*t112);
+  const double t2463 = -(t2343*t336 + (t2313*t401 + (t292*t2298 + t1805*t260) + t2328*t310) + t2358*t112);
+  const double t2464 = -(t2329*t310 + (t1956*t260 + t292*t2299 + t401*t2314) + t2344*t336 + t2359*t112);
+  const double t2465 = -(t2330*t310 + (t2315*t401 + (t292*t2300 + t260*t2014)) + t336*t2345 + t2360*t112);
+  const double t2466 = -(t2056*t260 + t292*t2301 + t2316*t401 + t310*t2331 + t2346*t336 + t2361*t112);
+  const double t2467 = t2197*t111 - t2203*t260 - t292*t2302 - t2317*t401 - t310*t2332 - t2347*t336 - t2362*t112;
+  const double t2468 = t2246*t111 - t2255*t260 - t292*t2303 - t2318*t401 - t2333*t310 - t2348*t336 - t2363*t112;
+  const double t2469 = t2281*t111 - t2289*t260 - t292*t2304 - t2319*t401 - t2334*t310 - t2349*t336 - t2364*t112;
+  const double t2470 = t1052*t83 - t257*t1133 - t2290*t287 - t2305*t400 - t2320*t283 - t334*t2335 - t84*t2350
+      - t100*t2455;
+  const double t2471 = t1191*t83 - t257*t1227 - t2291*t287 - t400*t2306 - t2321*t283 - t334*t2336 - t84*t2351
+      - t100*t2456;
+  const double t2472 = t1243*t83 - t257*t1320 - t2292*t287 - t400*t2307 - t2322*t283 - t334*t2337 - t84*t2352
+      - t100*t2457;
+  const double t2473 = -(t84*t2353 + (t2323*t283 + (t257*t1462 + t287*t2293 + t2308*t400) + t2338*t334) + t100*t2458);
+  const double t2474 = -(t2354*t84 + (t400*t2309 + (t257*t1515 + t287*t2294) + t2324*t283 + t334*t2339) + t2459*t100);
+  const double t2475 = -(t400*t2310 + (t2295*t287 + t257*t1548) + t2325*t283 + t334*t2340 + t2355*t84 + t2460*t100);
+  const double t2476 = -(t1707*t257 + t287*t2296 + t400*t2311 + t2326*t283 + t334*t2341 + t84*t2356 + t100*t2461);
+  const double t2477 = -(t257*t1767 + t287*t2297 + t400*t2312 + t2327*t283 + t334*t2342 + t2357*t84 + t100*t2462);
+  const double t2478 = -(t84*t2358 + (t400*t2313 + (t2298*t287 + t1805*t257) + t2328*t283 + t2343*t334) + t100*t2463);
+  const double t2479 = -(t2329*t283 + (t257*t1956 + t287*t2299 + t400*t2314) + t2344*t334 + t84*t2359 + t2464*t100);
+  const double t2480 = -(t334*t2345 + (t257*t2014 + t2300*t287 + t400*t2315 + t2330*t283) + t84*t2360 + t100*t2465);
+  const double t2481 = -(t84*t2361 + (t257*t2056 + t287*t2301 + t2316*t400 + t2331*t283 + t2346*t334) + t100*t2466);
+  const double t2482 = t2141*t83 - t2203*t257 - t287*t2302 - t400*t2317 - t2332*t283 - t334*t2347 - t2362*t84
+      - t100*t2467;
+  const double t2483 = t2226*t83 - t257*t2255 - t287*t2303 - t400*t2318 - t2333*t283 - t334*t2348 - t84*t2363
+      - t100*t2468;
+  const double t2484 = t83*t2270 - t2289*t257 - t287*t2304 - t2319*t400 - t2334*t283 - t334*t2349 - t84*t2364
+      - t2469*t100;
+  const double t2485 = t2084*k31;
+  const double t2486 = t570*k10;
+  const double t2487 = s_HL_KFE*t2486 - k11*t1806;
+  const double t2488 = -s_HL_HFE*t2487;
+  const double t2489 = -t639 + t640;
+  const double t2490 = k18*t2489;
+  const double t2491 = -c_FL_KFE*t2490 + k78*t2489;
+  const double t2492 = c_FL_HFE*t2491;
+  const double t2493 = k31*t756;
+  const double t2494 = k5*t2060 - t2493*c_HR_KFE;
+  const double t2495 = c_HR_HFE*t2494;
+  const double t2496 = s_FL_KFE*t2490 + k27*t2489;
+  const double t2497 = s_FL_HFE*t2496;
+  const double t2498 = t442 - t441;
+  const double t2499 = t2498*k6;
+  const double t2500 = k78*t2498 - c_FR_KFE*t2499;
+  const double t2501 = -c_FR_HFE*t2500;
+  const double t2502 = -t573 - t572;
+  const double t2503 = -t2486*c_HL_KFE + k5*t1806;
+  const double t2504 = k28*t2502 - c_HL_HFE*t2503;
+  const double t2505 = -t771 - t769;
+  const double t2506 = k32*t2060 - s_HR_KFE*t2493;
+  const double t2507 = t2506*s_HR_HFE;
+  const double t2508 = k7*t2498 + t2499*s_FR_KFE;
+  const double t2509 = t1551*k26 - t2508*s_FR_HFE;
+  const double t2510 = c_FL_HFE*k27;
+  const double t2511 = k5*s_FL_HFE*t1321 + t1321*t2510;
+  const double t2512 = k18*t1324;
+  const double t2513 = t2511 + t2512*t1089;
+  const double t2514 = t212*t2512 + (t2497 + t1321*k97 + t2492) - t220*t2513;
+  const double t2515 = t2502*t161;
+  const double t2516 = k10*t2515;
+  const double t2517 = t2502*t1854 + t1853*t2502;
+  const double t2518 = t2516*t1112 + t2517;
+  const double t2519 = t2516*t165 - (t2488 + t2504) - t2518*t180;
+  const double t2520 = t1572*k6;
+  const double t2521 = t2145 + t2147 + t2485;
+  const double t2522 = -t2521 + t81*t2485;
+  const double t2523 = -c_FR_HFE*k7 + s_FR_HFE*k78;
+  const double t2524 = -(t1551*t2523 + t2520) + t3*t2520;
+  const double t2525 = t2520*t133 - (t2501 + t2509) - t135*t2524;
+  const double t2526 = t2516 + t2517;
+  const double t2527 = -t2487*c_HL_HFE + s_HL_HFE*t2503;
+  const double t2528 = c_FL_HFE*t2496 - s_FL_HFE*t2491;
+  const double t2529 = t2511 + t2512;
+  const double t2530 = t2508*c_FR_HFE - s_FR_HFE*t2500;
+  const double t2531 = t1598 + t1599 - t1572*k6;
+  const double t2532 = -c_HR_HFE*t2506 - s_HR_HFE*t2494;
+  const double t2533 = -(t2527*c_HL_HAA - t2526*s_HL_HAA + (t2521*s_HR_HAA - t2528*c_FL_HAA)
+                         - (t2529*s_FL_HAA + c_FR_HAA*t2530 + (t2531*s_FR_HAA + t2532*c_HR_HAA)));
+  const double t2534 = t2495 + k104*t2505 - t2507 - t2485*t89 - t100*t2522;
+  const double t2535 = t2520*t30 - t187*t2516 + (t77*t2485 - t2512*t41) + t2533 - t2518*t188 - t229*t2513
+      - (t84*t2522 + t156*t2524) - t198*t2519 - t2534*t112 - (t238*t2514 + t157*t2525);
+  const double t2536 = t2527*s_HL_HAA + c_HL_HAA*t2526 - (t2521*c_HR_HAA + t2528*s_FL_HAA)
+      + (c_FL_HAA*t2529 - t2532*s_HR_HAA + t333*t2485) + (t322*t2520 + (c_FR_HAA*t2531 - s_FR_HAA*t2530)
+                                                          - (t326*t2512 + t2516*t324)) - t349*t2513 - t334*t2522
+      - (t328*t2524 + t352*t2518) - t354*t2519 - t2534*t336 - (t2525*t330 + t351*t2514) - t356*t2535;
+  const double t2537 = t2520*t273 - (t2488 + (k28*t1321 + k26*t2505) + t2507 + (t2501 - t2497 - (t2492 + t2495))
+                                     + (t2504 + t2509)) + (t2516*t302 + t305*t2512 - t2485*t281) - t2518*t309
+      - (t2522*t283 + t2513*t306 + t275*t2524) - t2519*t312 - t2534*t310 - (t307*t2514 + t2525*t311) - t314*t2535
+      - t372*t2536;
+  const double t2538 = qd[4]*k77 + t391*t2516 - t399*t2485 + (t402*t2512 - t395*t2520) - t2524*t396 - t403*t2513
+      - (t400*t2522 + t392*t2518) - t393*t2519 - t2534*t401 - (t397*t2525 + t2514*t404) - t406*t2535 - t410*t2536
+      - t2537*t418;
+  const double t2539 = t286*t2485 + t2520*t278 + (qd[5]*k110 - t2516*t267 - t289*t2512) - t279*t2524 - t287*t2522
+      - (t268*t2518 + t290*t2513) - t269*t2519 - t292*t2534 - (t291*t2514 + t2525*t294) - t296*t2535 - t369*t2536
+      - t2537*t379 - t2538*t425;
+  const double t2540 = t2485*t256 + t2516*t253 + (t255*t2512 - t9*t2520) - t257*t2522 - t2513*t261
+      - (t11*t2524 + t2518*t254) - t2519*t259 - t258*t2525 - (t2514*t262 + t2534*t260) - t265*t2535 - t431*t2536
+      - t2537*t433 - t2538*t435 - t2539*t438;
+  const double t2541 = t440*t2540;
+  const double t2542 = qd[3]*s_HR_HAA;
+  const double t2543 = t2542*k31;
+  const double t2544 = t2542*k32 + s_HR_KFE*t2543;
+  const double t2545 = s_HR_HFE*t2544;
+  const double t2546 = c_HR_KFE*t2543 + t2542*k5;
+  const double t2547 = c_HR_HFE*t2546;
+  const double t2548 = c_HR_HAA*qd[3];
+  const double t2549 = -qd[5]*c_HR_HFE - s_HR_HFE*t2548;
+  const double t2550 = qd[5]*s_HR_HFE - c_HR_HFE*t2548;
+  const double t2551 = t2549*c_HR_KFE + s_HR_KFE*t2550;
+  const double t2552 = k31*t2551;
+  const double t2553 = k5*t2549 + k32*t2550 + t2552;
+  const double t2554 = t2552*t81 - t2553;
+  const double t2555 = k104*t2548 - t2545 + t2547 - t2552*t89 - t100*t2554;
+  const double t2556 = c_FL_HAA*qd[3];
+  const double t2557 = -qd[5]*s_FL_HFE + c_FL_HFE*t2556;
+  const double t2558 = qd[5]*c_FL_HFE;
+  const double t2559 = t2556*s_FL_HFE;
+  const double t2560 = s_FL_KFE*t2557 - (-t2558 - t2559)*c_FL_KFE;
+  const double t2561 = t2560*k18;
+  const double t2562 = c_HL_HAA*qd[3];
+  const double t2563 = -qd[5]*s_HL_HFE + t2562*c_HL_HFE;
+  const double t2564 = qd[5]*c_HL_HFE;
+  const double t2565 = s_HL_HFE*t2562;
+  const double t2566 = s_HL_KFE*t2563 - (-t2564 - t2565)*c_HL_KFE;
+  const double t2567 = t2566*k10;
+  const double t2568 = qd[5]*k104;
+  const double t2569 = s_FR_HAA*qd[3];
+  const double t2570 = t2569*k6;
+  const double t2571 = c_FR_KFE*t2570 + k5*t2569;
+  const double t2572 = -k7*t2569 - s_FR_KFE*t2570;
+  const double t2573 = t2568 - t2571*s_FR_HFE + t2572*c_FR_HFE;
+  const double t2574 = t2563*k11 + (t2565 + t2564)*k5;
+  const double t2575 = t1112*t2567 + t2574;
+  const double t2576 = qd[3]*s_HL_HAA;
+  const double t2577 = t2576*k10;
+  const double t2578 = -s_HL_KFE*t2577 - t2576*k11;
+  const double t2579 = t2576*k5 + t2577*c_HL_KFE;
+  const double t2580 = qd[5]*k28 - t2578*c_HL_HFE + s_HL_HFE*t2579;
+  const double t2581 = t2567 + t2574;
+  const double t2582 = qd[3]*s_FL_HAA;
+  const double t2583 = t2582*k18;
+  const double t2584 = k5*t2582 + t2583*c_FL_KFE;
+  const double t2585 = c_FL_HFE*t2584;
+  const double t2586 = -t2583*s_FL_KFE - k27*t2582;
+  const double t2587 = t2586*s_FL_HFE;
+  const double t2588 = k5*(t2559 + t2558) + t2557*k27;
+  const double t2589 = t2588 + t2561*t1089;
+  const double t2590 = t2561*t212 + (t2585 + t2556*k97 + t2587) - t220*t2589;
+  const double t2591 = qd[5]*s_FR_HFE;
+  const double t2592 = c_FR_HAA*qd[3];
+  const double t2593 = c_FR_HFE*t2592;
+  const double t2594 = t2592*s_FR_HFE;
+  const double t2595 = qd[5]*c_FR_HFE;
+  const double t2596 = (t2591 - t2593)*s_FR_KFE + (-t2594 - t2595)*c_FR_KFE;
+  const double t2597 = t2595 + t2594;
+  const double t2598 = t2593 - t2591;
+  const double t2599 = k5*t2597 + k7*t2598 - t2596*k6;
+  const double t2600 = t2596*k6;
+  const double t2601 = -c_FR_HFE*t2571;
+  const double t2602 = -t2572*s_FR_HFE + t2592*k26;
+  const double t2603 = t3*t2600 - (t2600 + (t2597*k78 - k7*t2598));
+  const double t2604 = t2600*t133 - (t2601 + t2602) - t135*t2603;
+  const double t2605 = k28*t2562;
+  const double t2606 = -s_HL_HFE*t2578 - c_HL_HFE*t2579;
+  const double t2607 = t165*t2567 - (t2605 + t2606) - t2575*t180;
+  const double t2608 = qd[5]*k97 - s_FL_HFE*t2584 + t2586*c_FL_HFE;
+  const double t2609 = t2568 - s_HR_HFE*t2546 - c_HR_HFE*t2544;
+  const double t2610 = t2561 + t2588;
+  const double t2611 = -(t2553*s_HR_HAA - t2608*c_FL_HAA - (c_FR_HAA*t2573 + t2609*c_HR_HAA)
+                         + (t2580*c_HL_HAA - t2581*s_HL_HAA - (s_FR_HAA*t2599 + t2610*s_FL_HAA)));
+  const double t2612 = t77*t2552 - t2561*t41 + (t2600*t30 - t187*t2567) + t2611 - t84*t2554 - t229*t2589
+      - (t156*t2603 + t2575*t188) - t198*t2607 - t238*t2590 - (t157*t2604 + t2555*t112);
+  const double t2613 = t2580*s_HL_HAA - s_FR_HAA*t2573 - t2567*t324 + (c_HL_HAA*t2581 + c_FR_HAA*t2599 - t2561*t326)
+      + (t2552*t333 - (t2553*c_HR_HAA + t2608*s_FL_HAA) + (t322*t2600 + (c_FL_HAA*t2610 - t2609*s_HR_HAA))) - t2575*t352
+      - t349*t2589 - (t334*t2554 + t2603*t328) - t354*t2607 - t2604*t330 - (t351*t2590 + t336*t2555) - t2612*t356;
+  const double t2614 = t2600*t273 - t2552*t281 + (t2561*t305 + t2567*t302
+                                                  - (t2601 + (qd[3]*(t55 + t49) + t2605) + t2602 + t2606
+                                                     + (t2545 - t2587 - (t2585 + t2547)))) - t283*t2554
+      - (t2575*t309 + t2589*t306) - t275*t2603 - t2607*t312 - t2604*t311 - (t310*t2555 + t307*t2590) - t314*t2612
+      - t372*t2613;
+  const double t2615 = t391*t2567 + k110*qd[3] + t2561*t402 - (t399*t2552 + t2600*t395) - t403*t2589 - t400*t2554
+      - (t2603*t396 + t392*t2575) - t393*t2607 - t397*t2604 - (t401*t2555 + t404*t2590) - t406*t2612 - t410*t2613
+      - t2614*t418;
+  const double t2616 = t286*t2552 + t2600*t278 - (t267*t2567 + t2561*t289) - t279*t2603 - t290*t2589
+      - (t2575*t268 + t287*t2554) - t269*t2607 - t2604*t294 - (t291*t2590 + t292*t2555) - t2612*t296 - t2613*t369
+      - t2614*t379 - t2615*t425;
+  const double t2617 = qd[5]*k77 + t255*t2561 - t9*t2600 + (t2552*t256 + t253*t2567) - t257*t2554 - t2575*t254
+      - (t2589*t261 + t11*t2603) - t2607*t259 - t258*t2604 - (t260*t2555 + t2590*t262) - t265*t2612 - t431*t2613
+      - t433*t2614 - t2615*t435 - t2616*t438;
+  const double t2618 = t440*t2617;
+  const double t2619 = s_HL_HFE*t2576;
+  const double t2620 = qd[4]*c_HL_HFE;
+  const double t2621 = s_HL_HFE*qd[4] + t2576*c_HL_HFE;
+  const double t2622 = -(-t2619 + t2620)*c_HL_KFE + t2621*s_HL_KFE;
+  const double t2623 = t2622*k10;
+  const double t2624 = t2562*k10;
+  const double t2625 = s_HL_KFE*t2624 + t2562*k11;
+  const double t2626 = k28*t2576 - t2625*s_HL_HFE;
+  const double t2627 = t2556*k18;
+  const double t2628 = t2556*k27 + s_FL_KFE*t2627;
+  const double t2629 = t2628*s_FL_HFE;
+  const double t2630 = t2592*k6;
+  const double t2631 = t2630*s_FR_KFE + t2592*k7;
+  const double t2632 = -t2631*s_FR_HFE;
+  const double t2633 = k31*t2548;
+  const double t2634 = -s_HR_KFE*t2633 - k32*t2548;
+  const double t2635 = s_HR_HFE*t2634;
+  const double t2636 = t2562*k78 - t2624*c_HL_KFE;
+  const double t2637 = -t2636*c_HL_HFE;
+  const double t2638 = k78*t2548 - c_HR_KFE*t2633;
+  const double t2639 = c_HR_HFE*t2638;
+  const double t2640 = -c_FL_KFE*t2627 + t2556*k78;
+  const double t2641 = c_FL_HFE*t2640;
+  const double t2642 = t2592*k78 - t2630*c_FR_KFE;
+  const double t2643 = k26*t2569 - c_FR_HFE*t2642;
+  const double t2644 = -t2542*s_HR_HFE + c_HR_HFE*qd[4];
+  const double t2645 = -s_HR_HFE*qd[4] - t2542*c_HR_HFE;
+  const double t2646 = t2644*c_HR_KFE + s_HR_KFE*t2645;
+  const double t2647 = k31*t2646;
+  const double t2648 = t2582*s_FL_HFE;
+  const double t2649 = qd[4]*c_FL_HFE;
+  const double t2650 = qd[4]*s_FL_HFE + c_FL_HFE*t2582;
+  const double t2651 = -c_FL_KFE*(-t2648 + t2649) + t2650*s_FL_KFE;
+  const double t2652 = t2651*k18;
+  const double t2653 = s_FR_HFE*t2569;
+  const double t2654 = c_FR_HFE*qd[4];
+  const double t2655 = c_FR_HFE*t2569;
+  const double t2656 = qd[4]*s_FR_HFE;
+  const double t2657 = (-t2653 + t2654)*c_FR_KFE + (-t2655 - t2656)*s_FR_KFE;
+  const double t2658 = t2657*k6;
+  const double t2659 = t2655 + t2656;
+  const double t2660 = t2653 - t2654;
+  const double t2661 = t3*t2658 - (t2660*k78 - k7*t2659 + t2658);
+  const double t2662 = t2621*k11 + k5*(t2619 - t2620);
+  const double t2663 = t1112*t2623 + t2662;
+  const double t2664 = t165*t2623 - (t2626 + t2637) - t2663*t180;
+  const double t2665 = t2647 + (t2644*k5 + k32*t2645);
+  const double t2666 = qd[4]*k26;
+  const double t2667 = t2666 - s_HR_HFE*t2638 - c_HR_HFE*t2634;
+  const double t2668 = t2658*t133 - (t2632 + t2643) - t2661*t135;
+  const double t2669 = t2650*k27 + k5*(-t2649 + t2648);
+  const double t2670 = t2652*t1089 + t2669;
+  const double t2671 = t2582*k97 + t2629 + t2641 + t212*t2652 - t220*t2670;
+  const double t2672 = t2623 + t2662;
+  const double t2673 = t2631*c_FR_HFE + t2666 - s_FR_HFE*t2642;
+  const double t2674 = -t2665 + t2647*t81;
+  const double t2675 = t2542*k104 - t2635 + t2639 - t2647*t89 - t100*t2674;
+  const double t2676 = t2669 + t2652;
+  const double t2677 = qd[4]*k97 - t2625*c_HL_HFE + s_HL_HFE*t2636;
+  const double t2678 = k5*t2660 + k7*t2659 - t2657*k6;
+  const double t2679 = k28*qd[4] - s_FL_HFE*t2640 + c_FL_HFE*t2628;
+  const double t2680 = -(c_HL_HAA*t2677 - t2678*s_FR_HAA - (t2676*s_FL_HAA + t2667*c_HR_HAA)
+                         + (t2665*s_HR_HAA - t2673*c_FR_HAA - (t2672*s_HL_HAA + t2679*c_FL_HAA)));
+  const double t2681 = t2680 - (t187*t2623 + t41*t2652) + (t30*t2658 + t2647*t77) - t156*t2661 - t229*t2670
+      - (t2663*t188 + t84*t2674) - t198*t2664 - t2668*t157 - (t2675*t112 + t238*t2671);
+  const double t2682 = t322*t2658 - t2623*t324 - (t2665*c_HR_HAA + t2667*s_HR_HAA + t326*t2652)
+      + (t2647*t333 + (c_HL_HAA*t2672 - t2673*s_FR_HAA) + (t2676*c_FL_HAA + t2677*s_HL_HAA
+                                                           + (c_FR_HAA*t2678 - t2679*s_FL_HAA))) - t2661*t328
+      - t334*t2674 - (t349*t2670 + t2663*t352) - t354*t2664 - t2675*t336 - (t2668*t330 + t351*t2671) - t2681*t356;
+  const double t2683 = t302*t2623 - (t2626 - t2641 + (qd[3]*(t230 + t107) - t2629 + (t2632 + t2635))
+                                     + (t2637 - t2639 + t2643)) + (t305*t2652 - t2647*t281 + t2658*t273) - t2670*t306
+      - t275*t2661 - (t2674*t283 + t2663*t309) - t2664*t312 - t2675*t310 - (t2668*t311 + t307*t2671) - t2681*t314
+      - t372*t2682;
+  const double t2684 = t391*t2623 - t395*t2658 + (t402*t2652 - t2647*t399) - t2663*t392 - t2661*t396
+      - (t403*t2670 + t400*t2674) - t393*t2664 - t2675*t401 - (t397*t2668 + t2671*t404) - t2681*t406 - t410*t2682
+      - t2683*t418;
+  const double t2685 = k77*qd[3] - t267*t2623 + t278*t2658 + (t2647*t286 - t289*t2652) - t2663*t268 - t290*t2670
+      - (t279*t2661 + t287*t2674) - t269*t2664 - t291*t2671 - (t292*t2675 + t2668*t294) - t2681*t296 - t2682*t369
+      - t2683*t379 - t425*t2684;
+  const double t2686 = t253*t2623 + k110*qd[4] - t9*t2658 + (t255*t2652 + t2647*t256) - t2670*t261 - t257*t2674
+      - (t11*t2661 + t2663*t254) - t2664*t259 - t2671*t262 - (t2675*t260 + t258*t2668) - t2681*t265 - t431*t2682
+      - t2683*t433 - t2684*t435 - t2685*t438;
+  const double t2687 = t440*t2686;
+  const double t2688 = -qd[4]*k15 - k17*t454;
+  const double t2689 = s_FR_HFE*t2688;
+  const double t2690 = k81*s_FR_HFE;
+  const double t2691 = -t461*t2690 + t1715*c_FR_HFE;
+  const double t2692 = s_FR_HFE*qd[10];
+  const double t2693 = -qd[2];
+  const double t2694 = t2693 + t498 + t499;
+  const double t2695 = qd[1] + qd[5]*k16;
+  const double t2696 = -s_FR_HAA*t2694 + c_FR_HAA*t2695;
+  const double t2697 = c_FR_HFE*t2696;
+  const double t2698 = c_FR_HFE*t2688;
+  const double t2699 = t539*c_FR_HFE + k84*(c_FR_HFE*t449 + s_FR_HFE*t446);
+  const double t2700 = s_FR_HFE*t2696;
+  const double t2701 = (t2689 + (k81*t2692 - t2697) + t2691)*s_FR_KFE + (t1581*qd[10] - t2700 - t2698 + t2699)*c_FR_KFE;
+  const double t2702 = c_FR_HFE*qd[10];
+  const double t2703 = -s_FR_HFE*s_FR_KFE + c_FR_HFE*c_FR_KFE;
+  const double t2704 = t2703*qd[11];
+  const double t2705 = t2702*c_FR_KFE - s_FR_KFE*t2692 + t2704;
+  const double t2706 = t2701*k6 + k82*t2705;
+  const double t2707 = t466*t2703 + t458*t23;
+  const double t2708 = t558*t2703 + k57*t2707;
+  const double t2709 = t2706 + t2708;
+  const double t2710 = t2693 + t600 + t602;
+  const double t2711 = qd[1] + qd[5]*k65;
+  const double t2712 = -t2710*s_HL_HAA + t2711*c_HL_HAA;
+  const double t2713 = s_HL_HFE*t2712;
+  const double t2714 = -qd[4]*k66 - t594*k9;
+  const double t2715 = t2714*c_HL_HFE;
+  const double t2716 = k48*c_HL_HFE + t1842;
+  const double t2717 = -c_HL_HFE*c_HL_KFE + s_HL_HFE*s_HL_KFE;
+  const double t2718 = k62*c_HL_HFE;
+  const double t2719 = t2717*t588 + t161*t585;
+  const double t2720 = ((t2716*t581 + s_HL_HFE*t582) + t2717*t590) + ((-t571*t2718 - t578*c_HL_HFE) + k45*t2719);
+  const double t2721 = t2719*k10;
+  const double t2722 = t2721*c_HL_KFE;
+  const double t2723 = t2717*t1970;
+  const double t2724 = s_HL_KFE*t2723;
+  const double t2725 = t2722 + t2724;
+  const double t2726 = s_HL_HFE*qd[13];
+  const double t2727 = qd[13]*c_HL_HFE;
+  const double t2728 = -t2717*qd[14];
+  const double t2729 = t2727*c_HL_KFE - s_HL_KFE*t2726 + t2728;
+  const double t2730 = t2712*c_HL_HFE;
+  const double t2731 = s_HL_HFE*k92;
+  const double t2732 = t1828*c_HL_HFE + t2731*t575;
+  const double t2733 = -s_HL_HFE*t2714;
+  const double t2734 = t617*c_HL_HFE + k93*(c_HL_HFE*t581 + s_HL_HFE*t571);
+  const double t2735 = s_HL_KFE*(t2730 - k92*t2726 + t2733 + t2732) - (t1829*qd[13] - t2713 - t2715 + t2734)*c_HL_KFE;
+  const double t2736 = (k5*(t2713 + t2715) + t2720) + (k93*t2725
+                                                       + ((((k91*t2729 + k10*t2735) - k14*t2726) + qd[13]*k13*c_HL_HFE)
+                                                          + (t2730 + t2733)*k11));
+  const double t2737 = t2717*k94*t589 + k46*t2719;
+  const double t2738 = t2737 + k94*t2729 - k10*t2735;
+  const double t2739 = t2736 + t177*t2738;
+  const double t2740 = c_HR_HFE*c_HR_KFE - s_HR_KFE*s_HR_HFE;
+  const double t2741 = t2740*t2212;
+  const double t2742 = s_HR_KFE*t2741;
+  const double t2743 = t2740*t765 + t69*t767;
+  const double t2744 = k31*t2743;
+  const double t2745 = t2744*c_HR_KFE;
+  const double t2746 = t2742 - t2745;
+  const double t2747 = s_HR_HFE*qd[16];
+  const double t2748 = t2693 + t786 + t788;
+  const double t2749 = t2748*s_HR_HAA;
+  const double t2750 = qd[1] + qd[5]*k40;
+  const double t2751 = t2750*c_HR_HAA;
+  const double t2752 = t2749 - t2751;
+  const double t2753 = c_HR_HFE*t2752;
+  const double t2754 = t785 - qd[4]*k34;
+  const double t2755 = s_HR_HFE*t2754;
+  const double t2756 = (c_HR_HFE*(k89*qd[16]) - k101*t2746) + (k37*t2747 + k32*(t2753 + t2755));
+  const double t2757 = -c_HR_HFE*t2754;
+  const double t2758 = s_HR_HFE*t2752;
+  const double t2759 = c_HR_HFE*qd[16];
+  const double t2760 = qd[17]*t2740;
+  const double t2761 = s_HR_HFE*k102;
+  const double t2762 = c_HR_HFE*t2081 - t782*t2761;
+  const double t2763 = k101*(s_HR_HFE*t763 + c_HR_HFE*t761) + c_HR_HFE*t783;
+  const double t2764 = k82*(c_HR_KFE*t2759 - s_HR_KFE*t2747 + t2760)
+      + k31*(s_HR_KFE*(t2753 + t2747*k102 + t2755 + t2762) + (t2763 + (t2757 + (t2758 + t2079*qd[16])))*c_HR_KFE);
+  const double t2765 = c_HR_HFE*k44;
+  const double t2766 = t2136 + c_HR_HFE*k48;
+  const double t2767 = t773*t2740 + t2743*k45;
+  const double t2768 = ((c_HR_HFE*t815 + t2765*t763) + (-s_HR_HFE*t812 - t761*t2766)) + t2767;
+  const double t2769 = ((t2757 + t2758)*k5 + t2764) + t2768;
+  const double t2770 = t2767 + t2764;
+  const double t2771 = -(t2756 + t2769) + t2770*t81;
+  const double t2772 = t2711*s_HL_HAA;
+  const double t2773 = t567*k134 + ((t2731*t581 + s_HL_HFE*t623) + t1876*c_HL_HFE);
+  const double t2774 = c_HL_HAA*t2710;
+  const double t2775 = t161*qd[14];
+  const double t2776 = t2727*s_HL_KFE + t2726*c_HL_KFE + t2775;
+  const double t2777 = t161*k94;
+  const double t2778 = -t828*t161 - t2777*t588;
+  const double t2779 = (t2773 - (t2772 + t2774 + k93*t2726))*k10 + (t2776*k46 + t2778);
+  const double t2780 = k14*c_HL_HFE + s_HL_HFE*k13;
+  const double t2781 = -t575*t2716 + (t2780*t571 + c_HL_HFE*t846);
+  const double t2782 = t2774 - k134*t567 + t2772;
+  const double t2783 = t2777*t585 + t2717*t828;
+  const double t2784 = t2717*t827;
+  const double t2785 = t2783 + t2784;
+  const double t2786 = t2781 - (k62*t2726 + k11*t2782) - k92*t2725 + t2785*c_HL_KFE + s_HL_KFE*t2779;
+  const double t2787 = (k28*t2712 - t2786*s_HL_HFE) + t570*k50;
+  const double t2788 = t849*t161;
+  const double t2789 = t2776*k10;
+  const double t2790 = k117*s_HL_HFE + t2718;
+  const double t2791 = t2721*s_HL_KFE;
+  const double t2792 = t2723*c_HL_KFE;
+  const double t2793 = -t2792;
+  const double t2794 = t2718*t575 + (-t2780*t581 - s_HL_HFE*t846);
+  const double t2795 = s_HL_KFE*t2785 + ((t2788 + t2789)*k93 + (qd[13]*t2790 + k5*t2782) + t2794) - (t2791 + t2793)*k92
+      - t2779*c_HL_KFE;
+  const double t2796 = k5*c_HL_HFE - s_HL_HFE*k11;
+  const double t2797 = (-s_HL_HFE*t860 - t2796*t581) + t2724;
+  const double t2798 = t2722 + t2797;
+  const double t2799 = s_HL_HFE*t2798;
+  const double t2800 = t2792 + (t571*t2796 + c_HL_HFE*t860);
+  const double t2801 = -t2791 + t2800;
+  const double t2802 = c_HL_HFE*t2801;
+  const double t2803 = -t2795*c_HL_HFE + k9*(t2799 - t2802);
+  const double t2804 = -(t165*t2738 + (t2787 + t2803) + t2739*t180);
+  const double t2805 = k5*c_FL_HFE - k27*s_FL_HFE;
+  const double t2806 = s_FL_KFE*s_FL_HFE - c_FL_HFE*c_FL_KFE;
+  const double t2807 = t2806*t1470;
+  const double t2808 = -s_FL_KFE*t2807;
+  const double t2809 = (t708*s_FL_HFE + t2805*t646) + t2808;
+  const double t2810 = t648*t33 + t650*t2806;
+  const double t2811 = -t2810*k18;
+  const double t2812 = t2811*c_FL_KFE;
+  const double t2813 = t2809 + t2812;
+  const double t2814 = c_FL_KFE*t2807;
+  const double t2815 = t2814 + (c_FL_HFE*t708 + t642*t2805);
+  const double t2816 = t2811*s_FL_KFE;
+  const double t2817 = t2815 + t2816;
+  const double t2818 = t2813*s_FL_HFE + c_FL_HFE*t2817;
+  const double t2819 = t2806*t676;
+  const double t2820 = k82*t33;
+  const double t2821 = -t2806*t675 - t648*t2820;
+  const double t2822 = t2819 + t2821;
+  const double t2823 = qd[1] + qd[5]*k20;
+  const double t2824 = qd[2] + t687;
+  const double t2825 = t685 + t2824;
+  const double t2826 = -t2823*s_FL_HAA + c_FL_HAA*t2825;
+  const double t2827 = k119*t638;
+  const double t2828 = t2826 + t2827;
+  const double t2829 = qd[7]*s_FL_HFE;
+  const double t2830 = qd[8]*t33;
+  const double t2831 = c_FL_HFE*qd[7];
+  const double t2832 = c_FL_KFE*t2829 + t2831*s_FL_KFE + t2830;
+  const double t2833 = t2832*k18;
+  const double t2834 = t701*t33;
+  const double t2835 = c_FL_HFE*k71 + s_FL_HFE*k13;
+  const double t2836 = (-t664*s_FL_HFE - t646*t2835) + t663*t1356;
+  const double t2837 = k95*s_FL_HFE;
+  const double t2838 = t642*k121;
+  const double t2839 = (-s_FL_HFE*t697 + t2837*t646) + (t2827 + c_FL_HFE*t2838);
+  const double t2840 = t675*t33 + t650*t2820;
+  const double t2841 = (t2839 + (t2826 - k96*t2829))*k18 + (t2840 + t2832*k46);
+  const double t2842 = t2822*s_FL_KFE + (k78*t2828 + qd[7]*t1357 + k96*(t2833 + t2834) + t2836) + k95*(t2814 + t2816)
+      - c_FL_KFE*t2841;
+  const double t2843 = c_FL_HFE*t2842;
+  const double t2844 = c_FL_HAA*t2823 + s_FL_HAA*t2825;
+  const double t2845 = t2844*c_FL_HFE;
+  const double t2846 = qd[4]*k19;
+  const double t2847 = t2846 + t723;
+  const double t2848 = t2847*s_FL_HFE;
+  const double t2849 = t2810*k45 + t736*t2806;
+  const double t2850 = k68*s_FL_HFE + c_FL_HFE*k48;
+  const double t2851 = (t2849 + (-t642*t1356 - t667*c_FL_HFE)) + (t741*s_FL_HFE + t2850*t646);
+  const double t2852 = -qd[8]*t2806;
+  const double t2853 = t2837*t663 + c_FL_HFE*t1486;
+  const double t2854 = c_FL_HFE*t2847;
+  const double t2855 = t2844*s_FL_HFE;
+  const double t2856 = c_FL_HFE*t734 + k96*(t642*s_FL_HFE + c_FL_HFE*t646);
+  const double t2857 = k82*(t2831*c_FL_KFE - s_FL_KFE*t2829 + t2852)
+      + ((t2845 - k95*t2829 + t2848 + t2853)*s_FL_KFE - c_FL_KFE*(t2854 + (t1342*qd[7] - t2855) + t2856))*k18;
+  const double t2858 = t2812 + t2808;
+  const double t2859 = (((t2845 + t2848)*k27 - t2829*k71) + c_FL_HFE*(qd[7]*k13))
+      + (t2851 + ((t2857 - k96*t2858) + k5*(t2855 - t2854)));
+  const double t2860 = t2857 + t2849;
+  const double t2861 = t2859 - t213*t2860;
+  const double t2862 = (t642*t2835 + c_FL_HFE*t664) - t2850*t663;
+  const double t2863 = t2828*k27 - k68*t2829 + t2862 + t2822*c_FL_KFE + k95*t2858 + s_FL_KFE*t2841;
+  const double t2864 = s_FL_HFE*t2863;
+  const double t2865 = t2818*k23 + (k99*t641 + t2844*k97) + t212*t2860 + t2843 + t2864 - t220*t2861;
+  const double t2866 = t2751 - t2749;
+  const double t2867 = t69*qd[17];
+  const double t2868 = s_HR_KFE*t2759 + c_HR_KFE*t2747 + t2867;
+  const double t2869 = t69*k82;
+  const double t2870 = -t69*t896 - t2869*t765;
+  const double t2871 = c_HR_HAA*t2748;
+  const double t2872 = t2750*s_HR_HAA;
+  const double t2873 = (s_HR_HFE*t807 + t761*t2761) + (c_HR_HFE*t2174 + t758*k141);
+  const double t2874 = k46*t2868 + t2870 + (t2873 - (t2871 + t2872 + k101*t2747))*k31;
+  const double t2875 = k31*t2868;
+  const double t2876 = t69*t912;
+  const double t2877 = t2765 + k117*s_HR_HFE;
+  const double t2878 = t2744*s_HR_KFE;
+  const double t2879 = t2741*c_HR_KFE;
+  const double t2880 = t2869*t767 + t2740*t896;
+  const double t2881 = t2740*t906;
+  const double t2882 = t2880 + t2881;
+  const double t2883 = c_HR_HFE*k37 + s_HR_HFE*k36;
+  const double t2884 = (-t761*t2883 - s_HR_HFE*t902) + t782*t2765;
+  const double t2885 = t2872 - t758*k141 + t2871;
+  const double t2886 = (t2875 + t2876)*k101 + (t2877*qd[16] + k5*t2885) + t2884 + (t2878 + t2879)*k102
+      - (t2874*c_HR_KFE + s_HR_KFE*t2882);
+  const double t2887 = c_HR_HFE*t2886;
+  const double t2888 = c_HR_HFE*k5 - s_HR_HFE*k32;
+  const double t2889 = (t2888*t761 + s_HR_HFE*t879) - t2742;
+  const double t2890 = t2745 + t2889;
+  const double t2891 = (t2888*t763 + c_HR_HFE*t879) + t2879;
+  const double t2892 = t2878 + t2891;
+  const double t2893 = t2890*s_HR_HFE + c_HR_HFE*t2892;
+  const double t2894 = (-c_HR_HFE*t902 - t763*t2883) + t782*t2766;
+  const double t2895 = t2882*c_HR_KFE + (k44*t2747 + k32*t2885 + t2894) + t2746*k102 - s_HR_KFE*t2874;
+  const double t2896 = s_HR_HFE*t2895;
+  const double t2897 = t756*k50 + k104*t2866 + k38*t2893 - t2770*t89 + t2887 - t2896 - t100*t2771;
+  const double t2898 = t1730*t2703;
+  const double t2899 = t2898*s_FR_KFE;
+  const double t2900 = -t2899;
+  const double t2901 = t2707*k6;
+  const double t2902 = t2901*c_FR_KFE;
+  const double t2903 = t2900 + t2902;
+  const double t2904 = -t2689 + t2697;
+  const double t2905 = c_FR_HFE*t526;
+  const double t2906 = t1638*t446;
+  const double t2907 = c_FR_HFE*k80 + k56*s_FR_HFE;
+  const double t2908 = t2907*t449;
+  const double t2909 = s_FR_HFE*t480;
+  const double t2910 = (t2905 + t2906) + (-t2908 - t2909);
+  const double t2911 = s_FR_HFE*k51 + k89*c_FR_HFE;
+  const double t2912 = t2700 + t2698;
+  const double t2913 = -(t2903*k84 + (t2911*qd[10] - t2904*k7 + t2912*k78 + t2910 + t2708) + t2706) + t3*t2709;
+  const double t2914 = s_FR_HFE*k36 + c_FR_HFE*k51;
+  const double t2915 = (-t449*t2914 - t478*s_FR_HFE) + t461*t1638;
+  const double t2916 = k125*t445;
+  const double t2917 = -c_FR_HAA*t2694 - s_FR_HAA*t2695;
+  const double t2918 = t2916 + t2917;
+  const double t2919 = k82*t23;
+  const double t2920 = t484*t2703 + t2919*t458;
+  const double t2921 = t455*t2703;
+  const double t2922 = t2921*k87;
+  const double t2923 = t2920 + t2922;
+  const double t2924 = t23*t529;
+  const double t2925 = t23*qd[11];
+  const double t2926 = t2702*s_FR_KFE + c_FR_KFE*t2692 + t2925;
+  const double t2927 = t2926*k6;
+  const double t2928 = t2919*t466 + t484*t23;
+  const double t2929 = k126*t446;
+  const double t2930 = (t2916 + (t449*t2690 - s_FR_HFE*t505)) + c_FR_HFE*t2929;
+  const double t2931 = t2928 + k57*t2926 - (t2917 - k84*t2692 + t2930)*k6;
+  const double t2932 = t2898*c_FR_KFE;
+  const double t2933 = t2901*s_FR_KFE;
+  const double t2934 = t2915 + (t1639*qd[10] + t2918*k78 + (t2924 + t2927)*k84) - t2923*s_FR_KFE + (t2932 + t2933)*k81
+      + t2931*c_FR_KFE;
+  const double t2935 = -c_FR_HFE*t2934;
+  const double t2936 = s_FR_HFE*k7 + c_FR_HFE*k78;
+  const double t2937 = (s_FR_HFE*t450 + t449*t2936) + t2899;
+  const double t2938 = t2937 - t2902;
+  const double t2939 = (-t2936*t446 - c_FR_HFE*t450) + t2932;
+  const double t2940 = t2933 + t2939;
+  const double t2941 = s_FR_HFE*t2938 - c_FR_HFE*t2940;
+  const double t2942 = (t2914*t446 + c_FR_HFE*t478) - t461*t2907;
+  const double t2943 = qd[10]*t1585 + t2918*k7 + t2942 - t2923*c_FR_KFE + t2903*k81 - t2931*s_FR_KFE;
+  const double t2944 = k17*t2941 + ((t1666 - t2943*s_FR_HFE) + k26*t2696);
+  const double t2945 = t2709*t133 - t135*t2913 - (t2935 + t2944);
+  const double t2946 = -t2817*s_FL_HFE;
+  const double t2947 = t2946 + t959;
+  const double t2948 = t2813*c_FL_HFE;
+  const double t2949 = -s_HR_HFE*t2892;
+  const double t2950 = t2949 + k26*t775;
+  const double t2951 = c_HR_HFE*t2890;
+  const double t2952 = c_FR_HFE*t2938;
+  const double t2953 = t2940*s_FR_HFE;
+  const double t2954 = t445*k146;
+  const double t2955 = k145*qd[4] + t2954 + t454*k49 - k17*(t2952 + t2953) - s_FR_HFE*t2934 + c_FR_HFE*t2943;
+  const double t2956 = -s_FR_HAA*t2941;
+  const double t2957 = t1597 + k5*s_FR_HFE;
+  const double t2958 = (t2924 + t445*k129) + (t872*s_FR_HFE + t1597*t461);
+  const double t2959 = t2957*qd[10] + t2927 + t2958;
+  const double t2960 = c_FR_HAA*t2959;
+  const double t2961 = t2798*c_HL_HFE;
+  const double t2962 = -t2961;
+  const double t2963 = s_HL_HFE*t2801;
+  const double t2964 = -t2963 + k28*t594;
+  const double t2965 = t570*k147 + t2736;
+  const double t2966 = t2707*k87 + ((-t2906 - t2905) + ((t2908 + t2909) + t2921*k82));
+  const double t2967 = k148*t443 + t1566*qd[10] + k83*t2705 + t2904*k7 + t2912*k5 - t2903*k84 + (t2966 - t2701*k6);
+  const double t2968 = t2756 + k148*t756 + t2769;
+  const double t2969 = t2859 + k148*t641;
+  const double t2970 = t2818*s_FL_HAA;
+  const double t2971 = k5*s_FL_HFE + t2510;
+  const double t2972 = (t2834 + (k124*t638 + t2510*t663)) + t932*s_FL_HFE;
+  const double t2973 = t2833 + t2971*qd[7] + t2972;
+  const double t2974 = c_FL_HAA*t2973;
+  const double t2975 = t2144 + t2146;
+  const double t2976 = (t782*t2146 + t782*t2144) + (t2876 + k129*t758);
+  const double t2977 = t2875 + t2975*qd[16] + t2976;
+  const double t2978 = c_HR_HAA*t2977;
+  const double t2979 = t2893*s_HR_HAA;
+  const double t2980 = k150*t567;
+  const double t2981 = qd[4]*k149 + t2980 + t594*k108 + k9*(t2963 + t2961) - t2786*c_HL_HFE + s_HL_HFE*t2795;
+  const double t2982 = k150*t758;
+  const double t2983 = t2982 + k145*qd[4] + k49*t775 + k38*(t2949 + t2951) - c_HR_HFE*t2895 - s_HR_HFE*t2886;
+  const double t2984 = t638*k151;
+  const double t2985 = k49*t669 + (t2984 + k152*qd[4]) + k23*(t2948 + t2946) + c_FL_HFE*t2863 - t2842*s_FL_HFE;
+  const double t2986 = (t575*t1854 + (k124*t567 + t2788)) + t1853*t575;
+  const double t2987 = qd[13]*t1855 + t2789 + t2986;
+  const double t2988 = c_HL_HAA*t2987;
+  const double t2989 = -t2799 + t2802;
+  const double t2990 = t2989*s_HL_HAA;
+  const double t2991 = k107*qd[4] - (t2947 + t2948)*k19 + ((t2952 + t454*k104 + t2953)*k15 - (t2950 + t2951)*k34)
+      + (t2988 + t2990)*k65 + (k20*(t2970 + t2974) + k40*(t2978 + t2979))
+      + (k16*(t2956 + t2960) - (k66*(t2962 + t2964) + t2967*s_FR_HAA) + t2968*s_HR_HAA) - t2985*c_FL_HAA
+      + (t2981*c_HL_HAA - c_HR_HAA*t2983) - (c_FR_HAA*t2955 + t2969*s_FL_HAA + s_HL_HAA*t2965);
+  const double t2992 = t77*t2770 + t187*t2738 + (t2709*t30 - t2860*t41) - t156*t2913 - t84*t2771 - t229*t2861
+      - t2897*t112 - t2804*t198 - (t238*t2865 + t2739*t188 + t157*t2945) - t2991;
+  const double t2993 = -t2818*c_FL_HAA;
+  const double t2994 = t2973*s_FL_HAA;
+  const double t2995 = t2993 + t2994;
+  const double t2996 = c_HL_HAA*t2989;
+  const double t2997 = s_HL_HAA*t2987;
+  const double t2998 = t2996 - t2997;
+  const double t2999 = c_FR_HAA*t2941;
+  const double t3000 = s_FR_HAA*t2959;
+  const double t3001 = t2999 + t3000;
+  const double t3002 = t2977*s_HR_HAA;
+  const double t3003 = -c_HR_HAA*t2893;
+  const double t3004 = t3002 + t3003;
+  const double t3005 = t2787 + (t2803 + (t2896 + t2935)) + (t2995*k19
+                                                            + (k105*t756 + k28*t2844 + (t2866*k26 + t1441) - k23*t2818
+      - k38*t2893) - (t2887 + t2864) + (t3001*k15 - k66*t2998 + (t3004*k34 - t2843))) + t2944;
+  const double t3006 = t324*t2738 + qd[5]*k106 + t2770*t333 + t2709*t322 + t3004*k40
+      + (t2967*c_FR_HAA - t326*t2860 - k65*t2998 - t2913*t328) + t2981*s_HL_HAA - (t349*t2861 + s_HR_HAA*t2983)
+      - (t2985*s_FL_HAA + t2955*s_FR_HAA) + (k16*t3001 + k20*t2995 - t2968*c_HR_HAA - t334*t2771 + t2969*c_FL_HAA
+                                             - t2739*t352) - t354*t2804 + (c_HL_HAA*t2965 - t2897*t336 - t351*t2865
+      - t2945*t330) - t2992*t356;
+  const double t3007 = t305*t2860 + t2709*t273 - (t302*t2738 + t2770*t281) - t275*t2913 - t2771*t283 - t2861*t306
+      - t2897*t310 - t2739*t309 - (t3005 + t307*t2865) - (t311*t2945 + t2804*t312) - t2992*t314 - t372*t3006;
+  const double t3008 = t402*t2860 - t399*t2770 - (t2709*t395 + t391*t2738)
+      - (t2993 + (t2997 + (t3002 + qd[1]*k77) + (t3000 + t2994)) + t3003 + (t2999 - t2996)) - t2913*t396 - t400*t2771
+      - t2739*t392 - (t2897*t401 + t403*t2861 + t404*t2865) - (t393*t2804 + t397*t2945) - t2992*t406 - t410*t3006
+      - t3007*t418;
+  const double t3009 = t2709*t278 + t267*t2738 + (t286*t2770 - t289*t2860) - t279*t2913
+      - (t2978 + k110*qd[2] + t2988 + (t2960 + t2974) + t2970 + t2979 + (t2990 + t2956)) - t287*t2771 - t290*t2861
+      - (t292*t2897 + t2739*t268) - t291*t2865 - (t2945*t294 + t2804*t269) - t2992*t296 - t3006*t369 - t3007*t379
+      - t3008*t425;
+  const double t3010 = t2770*t256 + t255*t2860 - (t9*t2709 + t253*t2738)
+      - (t2947 + (t2962 + t454*k26) + (t2950 + t2964) + (t2948 - t2952 + (t2951 - t2953))) - t11*t2913 - t257*t2771
+      - t2861*t261 - (t2739*t254 + t2897*t260) - t262*t2865 - (t2804*t259 + t258*t2945) - t2992*t265 - t431*t3006
+      - t433*t3007 - t3008*t435 - t3009*t438;
+  const double t3011 = t3010*t440;
+  const double t3012 = s_FL_HFE*s_FL_HAA;
+  const double t3013 = c_FL_HAA*qd[6];
+  const double t3014 = t3012*qd[7] - c_FL_HFE*t3013;
+  const double t3015 = -qd[3]*k20;
+  const double t3016 = t3015*s_FL_HAA;
+  const double t3017 = -qd[0];
+  const double t3018 = qd[5]*k19 + t3017;
+  const double t3019 = t3018*c_FL_HAA;
+  const double t3020 = c_FL_HAA*t641;
+  const double t3021 = t3016 + t3019 - k23*s_FL_HAA*t669 + t3020*k23;
+  const double t3022 = t3021*s_FL_HFE;
+  const double t3023 = (qd[6] + t638)*k23;
+  const double t3024 = c_FL_HAA*t3023 + (t2824 + t686);
+  const double t3025 = c_FL_HFE*t3024;
+  const double t3026 = c_FL_HFE*s_FL_HAA;
+  const double t3027 = t3026*qd[7] + t3013*s_FL_HFE;
+  const double t3028 = c_FL_HAA*k13 + k68*s_FL_HFE*s_FL_HAA;
+  const double t3029 = c_FL_HAA*k71 + s_FL_HAA*(k48*s_FL_HFE - k68*c_FL_HFE);
+  const double t3030 = -t3012*c_FL_KFE - t3026*s_FL_KFE;
+  const double t3031 = t650*t3030;
+  const double t3032 = t3012*s_FL_KFE - t3026*c_FL_KFE;
+  const double t3033 = t648*t3032;
+  const double t3034 = t3021*c_FL_HFE;
+  const double t3035 = t3024*s_FL_HFE;
+  const double t3036 = k95*c_FL_HFE*s_FL_HAA + k96*c_FL_HAA;
+  const double t3037 = qd[6]*s_FL_HAA;
+  const double t3038 = (t3012*t1486 + (k95*t3027 + t3035 - t663*t3036) + t3034 - c_FL_HAA*t697)*s_FL_KFE
+      - (t3025 - t3014*k95 + k95*c_FL_HAA*t642 - t3022 - k96*(t3026*t642 + t3037) + t3012*(k96*t646 + t734))*c_FL_KFE;
+  const double t3039 = k45*(t3031 + t3033) + (k82*(s_FL_KFE*t3027 + t3014*c_FL_KFE - t3030*qd[8])
+                                              + (t3038*k18 + k82*(t659*t3030 + t648*c_FL_HAA)));
+  const double t3040 = (t648*t3030 + t659*c_FL_HAA)*k118;
+  const double t3041 = -s_FL_KFE*t3040;
+  const double t3042 = -k18*(t3031 + t3037 + t3033);
+  const double t3043 = c_FL_KFE*t3042;
+  const double t3044 = t3041 + t3043;
+  const double t3045 = (((t3014*k13 + ((k5*(t3022 - t3025) + t3027*k71) + (-t3012*t667 - t642*t3028)))
+                         + (t3029*t646 - t3026*t741)) + (t3039 - k96*t3044)) + ((t3034 + t3035)*k27 + k153*t3037);
+  const double t3046 = k22*t3037 + t3039;
+  const double t3047 = t3045 - t213*t3046;
+  const double t3048 = -k22*c_FL_HAA + t3032*k82;
+  const double t3049 = k83*t3037 + t648*(c_FL_HAA*k46 - t3048) + t1373*t3030;
+  const double t3050 = (c_FL_HFE*k103 + s_FL_HFE*k71)*s_FL_HAA + k79*c_FL_HAA;
+  const double t3051 = c_FL_HAA*t3015;
+  const double t3052 = t641*s_FL_HAA;
+  const double t3053 = -t3018*s_FL_HAA - t3052*k119;
+  const double t3054 = t3014*s_FL_KFE - c_FL_KFE*t3027 + t3032*qd[8];
+  const double t3055 = t650*t3048 + t1380*c_FL_HAA + k46*t3054 + t3032*t675
+      + k18*(t3026*t697 + t3012*t2838 + (k96*t3027 + t3051 - t646*t3036 + t3053));
+  const double t3056 = t3051 + t3053;
+  const double t3057 = k103*t3037 + k68*t3027 + t642*t3050 - t3029*t663 + t3056*k27 - t741*c_FL_HAA + t3012*t664
+      + t3049*c_FL_KFE + s_FL_KFE*t3055 + k95*t3044;
+  const double t3058 = s_FL_HFE*t3057;
+  const double t3059 = c_FL_KFE*t3040;
+  const double t3060 = t2971*s_FL_HAA;
+  const double t3061 = s_FL_KFE*t3042;
+  const double t3062 = t3012*t708 + (c_FL_HAA*t1391 - k27*t3037 + t642*t3060) + t3059 + t3061;
   const double t3063 = c_FL_HFE*t3062;
-  const double t3064 = s_FL_HAA*t1000 - t220*t3039 + t3050 + t3058*k23 + t3059*k97 + t3012*k98 + t212*t3038 + t3063;
-  const double t3065 = c_FR_HAA*qd[9];
-  const double t3066 = s_FR_HAA*s_FR_HFE;
-  const double t3067 = -c_FR_HFE*t3065 + t3066*qd[10];
-  const double t3068 = c_FR_HFE*s_FR_HAA;
-  const double t3069 = t3066*c_FR_KFE + t3068*s_FR_KFE;
-  const double t3070 = s_FR_HFE*t3065 + t3068*qd[10];
-  const double t3071 = c_FR_KFE*t3067 + t3069*qd[11] + t3070*s_FR_KFE;
-  const double t3072 = -t3068*c_FR_KFE + t3066*s_FR_KFE;
-  const double t3073 = t3072*t456 + t464*t3069;
-  const double t3074 = qd[5]*k15 + t3009;
-  const double t3075 = c_FR_HAA*t3074;
-  const double t3076 = c_FR_HAA*t441;
-  const double t3077 = k16*qd[3];
-  const double t3078 = -s_FR_HAA*t3077;
-  const double t3079 = s_FR_HAA*t452;
-  const double t3080 = t3075 + k17*t3076 + t3078 - k17*t3079;
-  const double t3081 = t3080*s_FR_HFE;
-  const double t3082 = c_FR_HAA*t444;
-  const double t3083 = t459*t3066;
-  const double t3084 = s_FR_HAA*qd[9];
-  const double t3085 = -k17*t985;
-  const double t3086 = t495 + t497;
-  const double t3087 = t2685 + c_FR_HAA*t3085 + t3086;
-  const double t3088 = c_FR_HFE*t3087;
-  const double t3089 = s_FR_HFE*t3087;
-  const double t3090 = c_FR_HFE*t3080;
-  const double t3091 = k81*s_FR_HAA;
-  const double t3092 = c_FR_HFE*t3091 + c_FR_HAA*k84;
-  const double t3093 = (t3066*t536 - t3081 + (t3082 + t3083)*k81 - k84*(t3068*t444 + t3084) - t3088 - k81*t3067)*
-      c_FR_KFE + (t1710*t3066 + t3089 - t3090 + c_FR_HAA*t503 - t3070*k81 + t459*t3092)*s_FR_KFE;
-  const double t3094 = t453*t3069 + c_FR_HAA*t456;
-  const double t3095 = (k82*t3071 + t3073*k57) + (t3093*k6 + t3094*k83);
-  const double t3096 = t3095 - t3084*k3;
-  const double t3097 = c_FR_HAA*k36 + k56*s_FR_HAA*s_FR_HFE;
-  const double t3098 = t3097*t444;
-  const double t3099 = s_FR_HAA*(-c_FR_HFE*k56 + s_FR_HFE*k80) + c_FR_HAA*k51;
-  const double t3100 = t447*t3099;
-  const double t3101 = t3088 + t3081;
-  const double t3102 = t3066*t524;
-  const double t3103 = k127*(c_FR_HAA*t453 + t3069*t456);
-  const double t3104 = t3103*s_FR_KFE;
-  const double t3105 = -t3084*k6 + t3073*k6;
-  const double t3106 = t3105*c_FR_KFE;
-  const double t3107 = -t3104 + t3106;
-  const double t3108 = -t3089 + t3090;
-  const double t3109 = t3068*t478;
-  const double t3110 = t3*t3096 - (t3095 + t3098 - t3070*k51 + t3084*k100 - t3100 + k89*t3067 + t3101*k78 + t3102
-                                   + k84*t3107 - k7*t3108 + t3109);
-  const double t3111 = t599 + t600;
-  const double t3112 = -(t565 + qd[12])*k9;
-  const double t3113 = t2685 + t3111 + c_HL_HAA*t3112;
-  const double t3114 = -s_HL_HFE*t3113;
-  const double t3115 = qd[3]*k65;
-  const double t3116 = -t3115*s_HL_HAA;
-  const double t3117 = qd[5]*k66 + t3009;
-  const double t3118 = c_HL_HAA*t3117;
-  const double t3119 = t568*c_HL_HAA;
-  const double t3120 = t592*s_HL_HAA + t3119;
-  const double t3121 = t3116 + t3118 - t3120*k9;
-  const double t3122 = t3121*c_HL_HFE;
-  const double t3123 = s_HL_HAA*c_HL_HFE;
-  const double t3124 = k14*c_HL_HAA + t1835*s_HL_HAA;
-  const double t3125 = t3113*c_HL_HFE;
-  const double t3126 = s_HL_HFE*t3121;
-  const double t3127 = c_HL_HAA*qd[12];
-  const double t3128 = s_HL_HFE*s_HL_HAA;
-  const double t3129 = -c_HL_HFE*t3127 + t3128*qd[13];
-  const double t3130 = -t3123*s_HL_KFE - t3128*c_HL_KFE;
-  const double t3131 = t3130*t587;
-  const double t3132 = c_HL_HAA*t583;
-  const double t3133 = s_HL_HAA*qd[12];
-  const double t3134 = t1837*s_HL_HAA + c_HL_HAA*k13;
-  const double t3135 = ((t3114 + t3122)*k11 + ((-t580*t3123 + t579*t3124)
-                                               + (k5*(t3125 + t3126) + (k13*t3129 + (k91*(t3131 + t3132) + t3133*k0)))))
-      + (-t569*t3134 - t3128*t576);
-  const double t3136 = s_HL_HFE*t3127 + t3123*qd[13];
-  const double t3137 = t3136*s_HL_KFE - t3130*qd[14] + t3129*c_HL_KFE;
-  const double t3138 = -c_HL_HAA*k93 + t1824*s_HL_HAA;
-  const double t3139 = c_HL_HAA*k92;
-  const double t3140 = s_HL_KFE*(t3114 + c_HL_HAA*t621 + t3136*k92 + t573*t3138 + t3128*t1823 + t3122)
-      - (-k93*(t3133 + t3123*t569) + t3139*t569 + t3128*(k93*t579 + t615) - k92*t3129 - t3125 - t3126)*c_HL_KFE;
-  const double t3141 = k132*(t3130*t583 + t587*c_HL_HAA);
-  const double t3142 = s_HL_KFE*t3141;
-  const double t3143 = s_HL_KFE*t3128 - t3123*c_HL_KFE;
-  const double t3144 = t3143*t583;
-  const double t3145 = t3130*t586;
-  const double t3146 = (t3133 + t3144 + t3145)*k10;
-  const double t3147 = t3146*c_HL_KFE;
-  const double t3148 = t3142 + t3147;
-  const double t3149 = t3144 + t3145;
-  const double t3150 = t3135 + ((k91*t3137 + t3140*k10) + ((k93*t3148 + t3149*k45) + t3136*k14));
-  const double t3151 = k94*(t3131 + t3132 + t3137) - t3133*k64 + t3149*k46 - t3140*k10;
-  const double t3152 = t3150 + t3151*t177;
-  const double t3153 = t3143*qd[14] + s_HL_KFE*t3129 - t3136*c_HL_KFE;
-  const double t3154 = t3153*k10;
-  const double t3155 = (c_HL_HAA*t586 + t3143*t587)*k10;
-  const double t3156 = t568*s_HL_HAA;
-  const double t3157 = t3154 + (t3136 + t3123*t573)*k78 + t3155 + t3156*k124 + c_HL_HAA*t951
-      + (c_HL_HAA*t569 + t3128*t573 + t3129)*k11;
-  const double t3158 = t3157*s_HL_HAA;
-  const double t3159 = t1850*s_HL_HAA;
-  const double t3160 = c_HL_KFE*t3141;
-  const double t3161 = s_HL_KFE*t3146;
-  const double t3162 = t3159*t569 + c_HL_HAA*t1857 - k11*t3133 + t3160 + t3128*t858 - t3161;
-  const double t3163 = c_HL_HFE*t3162;
-  const double t3164 = -t3159*t579 + t3142 + k5*t3133 + c_HL_HAA*t1852 + t3123*t858 + t3147;
-  const double t3165 = s_HL_HFE*t3164;
-  const double t3166 = k28*t3120 + t3163 - t3165;
-  const double t3167 = t3166*c_HL_HAA;
-  const double t3168 = -t3158 + t3167;
-  const double t3169 = s_HR_HAA*qd[15];
-  const double t3170 = c_HR_HAA*qd[15];
-  const double t3171 = c_HR_HFE*s_HR_HAA;
-  const double t3172 = s_HR_HFE*t3170 + qd[16]*t3171;
-  const double t3173 = s_HR_HFE*s_HR_HAA;
-  const double t3174 = t3173*c_HR_KFE + s_HR_KFE*t3171;
-  const double t3175 = t770*t3174 + c_HR_HAA*t765;
-  const double t3176 = s_HR_KFE*t3173 - c_HR_KFE*t3171;
-  const double t3177 = c_HR_HAA*k42 + t3176*k82;
-  const double t3178 = t894*t3174 + t3175*k46 + t3177*t765 + t3169*k83;
-  const double t3179 = t3176*t765 + t763*t3174;
-  const double t3180 = k31*t3179 - t3169*k31;
-  const double t3181 = s_HR_KFE*t3180;
-  const double t3182 = (t765*t3174 + t770*c_HR_HAA)*k139;
-  const double t3183 = t3182*c_HR_KFE;
-  const double t3184 = t3173*qd[16] - c_HR_HFE*t3170;
-  const double t3185 = -t3172*c_HR_KFE + t3184*s_HR_KFE + qd[17]*t3176;
-  const double t3186 = k31*t3185;
-  const double t3187 = k31*(c_HR_HAA*t763 + t770*t3176);
-  const double t3188 = t3009 + qd[5]*k34;
-  const double t3189 = t3188*s_HR_HAA;
-  const double t3190 = k40*qd[3];
-  const double t3191 = c_HR_HAA*t3190;
-  const double t3192 = t754*s_HR_HAA;
-  const double t3193 = t3189 + t3191 - k141*t3192;
-  const double t3194 = k79*c_HR_HAA + s_HR_HAA*t2174;
-  const double t3195 = t2074*s_HR_HAA - k101*c_HR_HAA;
-  const double t3196 = -t894*t3176 - t763*t3177 + t3185*k46 + c_HR_HAA*t2171
-      + k31*(t2169*t3173 - t3189 + k141*t3192 + t759*t3195 - t805*t3171 + t3172*k101 - t3191);
-  const double t3197 = c_HR_HAA*k36 + t2131*s_HR_HAA;
-  const double t3198 = t813*c_HR_HAA - k37*t3169 + t3172*k48 - s_HR_KFE*t3178 + (t3181 + t3183)*k102
-      + (t3186 + t3187)*k101 + t3193*k5 - t759*t3194 + t900*t3171 - t3196*c_HR_KFE + t780*t3197 + t3184*k44;
-  const double t3199 = c_HR_HFE*t3198;
-  const double t3200 = k105*t3133 + k98*t3120;
-  const double t3201 = t754*c_HR_HAA;
-  const double t3202 = t773*s_HR_HAA;
-  const double t3203 = s_FR_HAA*t2518;
-  const double t3204 = c_FR_HAA*t1600 + t3104 + k5*t3084 - t3106 - t3068*t448 + t447*t3203;
-  const double t3205 = s_FR_HFE*t3204;
-  const double t3206 = t3103*c_FR_KFE;
-  const double t3207 = t3105*s_FR_KFE;
-  const double t3208 = -t3203*t444 + c_FR_HAA*t1596 - t3084*k7 + t3206 - t3066*t448 + t3207;
-  const double t3209 = -c_FR_HFE*t3208;
-  const double t3210 = s_FR_HAA*t441;
-  const double t3211 = -s_FR_HAA*t3074 - k125*t3210;
-  const double t3212 = -c_FR_HAA*t3077;
-  const double t3213 = t3211 + t3212;
-  const double t3214 = -t3070*c_FR_KFE + t3072*qd[11] + t3067*s_FR_KFE;
-  const double t3215 = t3072*k82 + c_FR_HAA*k3;
-  const double t3216 = t3214*k57 + t3072*t482 + t3215*t464 + c_FR_HAA*t1574
-      - k6*(t3211 + t3212 + k84*t3070 + t3068*t503 + t2921*t3066 - t447*t3092);
-  const double t3217 = c_FR_HAA*k79 + t2903*s_FR_HAA;
-  const double t3218 = t3084*k83 + t1568*t3069 + (c_FR_HAA*k87 + t3215)*t456;
-  const double t3219 = -c_FR_HAA*t478 + t3213*k7 + t476*t3066 + k89*t3084 - t3216*s_FR_KFE + t3217*t444 - t459*t3099
-      + k81*t3107 - t3218*c_FR_KFE + k56*t3070;
-  const double t3220 = k17*(t3205 + t3209) - t3219*s_FR_HFE;
-  const double t3221 = (c_FR_HAA*t464 + t3072*t453)*k6;
-  const double t3222 = t3214*k6;
-  const double t3223 = t3213*k78 - t447*t3217 + t3216*c_FR_KFE + k84*(t3221 + t3222) - t3084*k51 + t3068*t476
-      + t459*t3097 + t3070*k80 - t3218*s_FR_KFE + c_FR_HAA*t524 + k81*(t3206 + t3207) + k56*t3067;
-  const double t3224 = k59*t3084 + (((k73*t3076 + k98*t3079) - c_FR_HFE*t3223)
-                                    + ((t3075 + t3078)*k26 + k88*s_FR_HAA*t443));
-  const double t3225 = t2967*s_HR_HAA;
-  const double t3226 = -t3169*k32 + t3181 + t2137*c_HR_HAA + t761*t3225 + t3173*t877 + t3183;
-  const double t3227 = c_HR_HFE*t3226;
-  const double t3228 = s_HR_KFE*t3182;
-  const double t3229 = t3180*c_HR_KFE;
-  const double t3230 = -t3228 - t877*t3171 + t3169*k78 + t759*t3225 + t2147*c_HR_HAA + t3229;
-  const double t3231 = s_HR_HFE*t3230;
-  const double t3232 = t3227 + t3231;
-  const double t3233 = t957*s_FL_HAA + t3012*k97 + t3055 + t3057;
-  const double t3234 = -c_FL_HAA*t3233;
-  const double t3235 = k5*c_FL_HAA*t644 + t3060 + (t3018*t661 + t3019)*k78 - k124*t3044 + t3061
-      + (t3006 + t640*c_FL_HAA + t3004*t661)*k27;
-  const double t3236 = s_FL_HAA*t3235;
-  const double t3237 = t3234 + t3236;
-  const double t3238 = t3188*c_HR_HAA;
-  const double t3239 = s_HR_HAA*t3190;
-  const double t3240 = t3238 - t3239;
-  const double t3241 = -t3229 + t3228;
-  const double t3242 = t2124*s_HR_HAA + k37*c_HR_HAA;
-  const double t3243 = t3241*k102 + t3193*k32 + t810*c_HR_HAA - k44*t3172 + t3178*c_HR_KFE - t3173*t900 + t780*t3242
-      + t3169*k36 - s_HR_KFE*t3196 - t761*t3194;
-  const double t3244 = t3243*s_HR_HFE;
-  const double t3245 = k129*t3192 + c_HR_HAA*t935 + t3186 + (t3172 + t780*t3171)*k78
-      + k32*(t3184 + c_HR_HAA*t761 + t780*t3173) + t3187;
-  const double t3246 = t3245*s_HR_HAA;
-  const double t3247 = t3201 + t3202;
-  const double t3248 = t3247*k26 + t3227 + t3231;
-  const double t3249 = -t3248*c_HR_HAA;
-  const double t3250 = t3246 + t3249;
-  const double t3251 = c_HL_HAA*k64 + t3143*k94;
-  const double t3252 = s_HL_HAA*t3117;
-  const double t3253 = c_HL_HAA*t3115;
-  const double t3254 = c_HL_HAA*t1870 - t826*t3143 - t3251*t586 + t3153*k46
-      + (t3128*t1871 + t3138*t579 - t3252 - t3123*t621 + t3156*k134 + t3136*k93 - t3253)*k10;
-  const double t3255 = (c_HL_HAA*k46 + t3251)*t583 + t3133*k94 + t3130*t1860;
-  const double t3256 = t1867*s_HL_HAA + c_HL_HAA*k79;
-  const double t3257 = t3252 - t3156*k134 + t3253;
-  const double t3258 = t573*t3134 - c_HL_KFE*t3254 + s_HL_KFE*t3255 + t3136*k48 - t3256*t579 + c_HL_HAA*t576
-      + (t3154 + t3155)*k93 - t3133*k14 + t3257*k5 + t3123*t844 - k92*(t3161 - t3160) + k62*t3129;
-  const double t3259 = t3255*c_HL_KFE + t569*t3256 + t3128*t844 + s_HL_KFE*t3254 - k92*t3148 - t573*t3124 + t3133*k103
-      - t580*c_HL_HAA + t3136*k62 - t3257*k11;
-  const double t3260 = t565*s_HL_HAA;
-  const double t3261 = -t3258*c_HL_HFE + ((t3165 - t3163)*k9 + ((-s_HL_HFE*t3259 + t3260*k50) + k28*(t3116 + t3118)));
-  const double t3262 = t3205 + t3076*k26 + t3209 + k104*t3079;
-  const double t3263 = t3262*c_FR_HAA;
-  const double t3264 = t3221 + t3222 + (t3082 + t3083 + t3067)*k7 + (t459*t3068 + t3070)*k78 + c_FR_HAA*k5*t447
-      - t3210*k129;
-  const double t3265 = t3264*s_FR_HAA;
-  const double t3266 = t3263 + t3265;
-  const double t3267 = qd[5]*k109 + (t1001 + t1002)*s_HR_HAA - k23*t3058 - k66*t3168 - t3199 + t3200
-      + k98*(t3201 + t3202 + s_FL_HAA*t667) + t3220 + t3224 - t3050 + s_FL_HAA*(t744 + t746) - k38*t3232 + k28*t3059
-      + t3237*k19 + t3240*k26 + t3244 + t3250*k34 + t3261 - t3063 + t3012*k73 + t3266*k15;
-  const double t3268 = -(t3220 + t3224) + t3096*t133 - t135*t3110;
-  const double t3269 = -t165*t3151 - (t3200 + t3261) - t3152*t180;
-  const double t3270 = t785 + t786;
-  const double t3271 = -k38*(t756 + qd[15]);
-  const double t3272 = t3270 + t2685 + t3271*c_HR_HAA;
-  const double t3273 = s_HR_HFE*t3272;
-  const double t3274 = -t3238 + k38*t3247 + t3239;
-  const double t3275 = c_HR_HFE*t3274;
-  const double t3276 = s_HR_HFE*t3274;
-  const double t3277 = -c_HR_HFE*t3272;
-  const double t3278 = s_HR_KFE*(t3273 + t3275 - t780*t3195 + t2076*t3173 - t805*c_HR_HAA - t3172*k102)
-      + (t2213*c_HR_HAA - t3184*k102 + t3173*(t759*k101 + t781) + t3276 - k101*(t3169 + t761*t3171) + t3277)*c_HR_KFE;
-  const double t3279 = (s_HR_KFE*t3172 + t3184*c_HR_KFE + qd[17]*t3174)*k82 + ((k45*t3179 + t3175*k83) + k31*t3278);
-  const double t3280 = t3279 - t3169*k42;
-  const double t3281 = c_FR_HAA*k59;
-  const double t3282 = s_FR_HAA*t967;
-  const double t3283 = t3281*t441 - t3093*k6 + k7*t3108 + k83*t3071 + (t443*k98 + qd[9]*k90)*s_FR_HAA + t3282
-      + t3073*k87 + t3100 - t3102 - k84*t3107 - t3109 + k36*t3067 + k82*t3094 - t3098 + t3070*k51 + t3101*k5;
-  const double t3284 = s_FR_HFE*t3208;
-  const double t3285 = c_FR_HFE*t3204;
-  const double t3286 = c_HL_HAA*k50;
-  const double t3287 = -c_HL_HAA*t853;
-  const double t3288 = t3164*c_HL_HFE;
-  const double t3289 = s_HL_HFE*t3162;
-  const double t3290 = k28*(t2685 + t3111) + k98*t3127 - t592*t3286 - c_HL_HFE*t3259 + s_HL_HFE*t3258 + t3287
-      + k9*(t3288 + t3289);
-  const double t3291 = -s_HR_HFE*t3226;
-  const double t3292 = c_HR_HFE*t3230;
-  const double t3293 = (t982*c_HR_HAA + t3292) + t3170*k26;
-  const double t3294 = t3157*c_HL_HAA;
-  const double t3295 = t3166*s_HL_HAA;
-  const double t3296 = s_HL_HAA*t853;
-  const double t3297 = t3260*k98 + t3296 + t568*t3286 + t3150;
-  const double t3298 = -t3288;
-  const double t3299 = c_HL_HAA*t565;
-  const double t3300 = k28*t3127 + (-t3289 + k28*t3299);
-  const double t3301 = k72*c_FL_HAA;
-  const double t3302 = c_FL_HFE*t3056;
-  const double t3303 = -s_FL_HFE*t3054;
-  const double t3304 = c_FL_HAA*t971;
-  const double t3305 = k73*t3005 - t3301*t667 - s_FL_HFE*t3062 + c_FL_HFE*t3049 + (t3302 + t3303)*k23 - t3304
-      + (t2685 - t685 + k20*qd[4])*k97;
-  const double t3306 = c_FL_HAA*t3235;
-  const double t3307 = t3233*s_FL_HAA;
-  const double t3308 = t3245*c_HR_HAA;
-  const double t3309 = t3248*s_HR_HAA;
-  const double t3310 = c_FR_HAA*t967;
-  const double t3311 = t3219*c_FR_HFE - s_FR_HFE*t3223 - k17*(t3284 + t3285) + t3310 - t452*t3281 + k73*t3065
-      + k104*(t2685 + t3086);
-  const double t3312 = s_FL_HAA*t636;
-  const double t3313 = -s_FL_HAA*t971;
-  const double t3314 = t3037 + t3312*k98 + t3313 + t3301*t639;
-  const double t3315 = t3184*k89 + k32*(t3273 + t3275);
-  const double t3316 = t913*s_HR_HAA;
-  const double t3317 = (k5*(t3276 + t3277) + t3279) + ((t813*t3173 + t761*t3197)
-                                                       + (((-k101*t3241 + (t810*t3171 - t3242*t759)) - t3172*k37)
-                                                          + k100*t3169));
-  const double t3318 = c_HR_HAA*k50;
-  const double t3319 = t3315 - t3316 + t3317 + t754*t3318 + t989*s_HR_HAA;
-  const double t3320 = -t3262*s_FR_HAA;
-  const double t3321 = t3264*c_FR_HAA;
-  const double t3322 = c_FL_HAA*t636;
-  const double t3323 = k28*t3005 + (k28*t3322 + t3303);
-  const double t3324 = t913*c_HR_HAA;
-  const double t3325 = k73*t3170 + k38*(t3292 + t3291) + (t3270 + t2685)*k104 - t3243*c_HR_HFE - s_HR_HFE*t3198 + t3324
-      - t3318*t773;
-  const double t3326 = -t3283*s_FR_HAA + (t3284 + c_FR_HAA*t986 + t3285)*k15 + c_HL_HAA*t3290 - k34*(t3291 + t3293)
-      + (t3294 + t3295)*k65 - t3297*s_HL_HAA - (t3298 + t3300)*k66 - t3305*c_FL_HAA + k107*qd[3] + k20*(t3306 + t3307)
-      + k40*(t3308 + t3309) - c_FR_HAA*t3311 - t3314*s_FL_HAA + t3319*s_HR_HAA + k16*(t3320 + t3321)
-      - (t3302 + t3323)*k19 - t3325*c_HR_HAA;
-  const double t3327 = t3280*t81 - (t3315 + t3317);
-  const double t3328 = t3240*k104 - t3244 - t100*t3327 + k38*t3232 + t3199 + t3201*k73 - t3280*t89 + t922*s_HR_HAA;
-  const double t3329 = -t3269*t198 + t3280*t77 - t157*t3268 - t3326 - t229*t3039 + t3096*t30 - t84*t3327 - t3328*t112
-      - t3152*t188 + t187*t3151 - t3038*t41 - t156*t3110 - t238*t3064;
-  const double t3330 = s_HL_HAA*t3290 - t351*t3064 - t334*t3327 - t356*t3329 + t322*t3096 - k65*t3168 - t326*t3038
-      - t336*t3328 - t3269*t354 - t352*t3152 - t3268*t330 + t3283*c_FR_HAA - t349*t3039 + t3151*t324 + k20*t3237
-      + t3314*c_FL_HAA + t3266*k16 - t3319*c_HR_HAA - t3110*t328 + t3280*t333 - t3325*s_HR_HAA - t3305*s_FL_HAA
-      + k40*t3250 - s_FR_HAA*t3311 + c_HL_HAA*t3297;
-  const double t3331 = -t275*t3110 + t305*t3038 - t3152*t309 - t3267 - t3268*t311 - t3269*t312 - t3039*t306 + t3096*t273
-      - t314*t3329 - t371*t3330 - t307*t3064 - t310*t3328 - t3327*t283 - t3151*t302 - t3280*t281;
-  const double t3332 = -t391*t3152 - (t3263 + t3246 + t3265 - t3167 + t3234 + k110*qd[0] + t3249 + t3158 + t3236)
-      - t402*t3039 - t3280*t398 + t401*t3038 - t400*t3328 - t392*t3269 - t396*t3268 - t3110*t395 - t390*t3151
-      - t404*t3329 - t399*t3327 - t3096*t394 - t3331*t416 - t403*t3064 - t408*t3330;
-  const double t3333 = t3096*t278 - t291*t3064 - t296*t3329 + t267*t3151 + t3280*t286 - t279*t3110 - t268*t3152
-      - t3269*t269 - (t3308 + t3294 + t3306 + t3320 + t3321 + t3307 + t3309 + t3295) - t3330*t369 - t290*t3039
-      - t287*t3327 - t289*t3038 - t3332*t423 - t3331*t378 - t3268*t294 - t292*t3328;
-  const double t3334 = -t3064*t262 - t3331*t431 - t3332*t433 - t429*t3330 - t3269*t259 - t3039*t261 - t3333*t436
-      + t3280*t256 - (-t3285 + qd[2]*k77 + t3302 + t3298 - t3284 + t3300 + t3291 + t3293 + c_FR_HAA*t1006 + t3323)
-      - t265*t3329 - t253*t3151 - t258*t3268 - t11*t3110 - t3152*t254 - t257*t3327 - t9*t3096 + t255*t3038 - t260*t3328;
-  const double t3335 = t3334*t438;
-  const double t3336 = s_FL_HAA*k71 + c_FL_HAA*t1352;
-  const double t3337 = c_FL_HFE*c_FL_HAA;
-  const double t3338 = -qd[5]*k53 - qd[1] + t3015*s_FL_HAA;
-  const double t3339 = t3338*c_FL_HFE;
-  const double t3340 = c_FL_HAA*t667;
-  const double t3341 = t3340 + t3044;
-  const double t3342 = t3009 + qd[5]*k29;
-  const double t3343 = s_FL_HAA*t3342;
-  const double t3344 = t2838 + k20*qd[3];
-  const double t3345 = c_FL_HAA*t3344;
-  const double t3346 = t3341*k23 + t3343 + t3345;
-  const double t3347 = s_FL_HFE*t3346;
-  const double t3348 = c_FL_HAA*s_FL_HFE;
-  const double t3349 = -t3348*qd[7] - c_FL_HFE*t3029;
-  const double t3350 = -t3348*s_FL_KFE + c_FL_KFE*t3337;
-  const double t3351 = t3348*c_FL_KFE + s_FL_KFE*t3337;
-  const double t3352 = t646*t3350 + t648*t3351;
-  const double t3353 = t1337*c_FL_HAA + k96*s_FL_HAA;
-  const double t3354 = t640*t3348;
-  const double t3355 = s_FL_HFE*t3029 - qd[7]*t3337;
-  const double t3356 = t3338*s_FL_HFE;
-  const double t3357 = c_FL_HFE*t3346;
-  const double t3358 = s_FL_KFE*(-t3353*t661 + k116*t3354 + k95*t3355 + t3356 - s_FL_HAA*t695 + t3357)
-      - c_FL_KFE*(-t3347 + t3339 - k96*t3348*t644 + t640*(k95*s_FL_HAA + k96*t3337) + k96*t3005
-                  - k95*(t3349 + t3348*t661));
-  const double t3359 = (t3352*k45 + k18*t3358) + (k82*(t646*s_FL_HAA + t657*t3351)
-                                                  + k82*(-t3351*qd[8] + t3349*c_FL_KFE + t3355*s_FL_KFE));
-  const double t3360 = t1348*c_FL_HAA + k13*s_FL_HAA;
-  const double t3361 = (t657*s_FL_HAA + t646*t3351)*k118;
-  const double t3362 = -s_FL_KFE*t3361;
-  const double t3363 = t3005*k18 - t3352*k18;
-  const double t3364 = t3363*c_FL_KFE;
-  const double t3365 = t3362 + t3364;
-  const double t3366 = ((t3336*t644 + t739*t3337) + k100*t3005)
-      + (((k5*(-t3339 + t3347) + (t3349*k13 + t3359)) + ((-t640*t3360 + t665*t3348) + t3355*k71)) - k96*t3365);
-  const double t3367 = t3366 + (t3356 + t3357)*k27;
-  const double t3368 = -k22*t3005 + t3359;
-  const double t3369 = t3367 - t213*t3368;
-  const double t3370 = c_FR_HAA*s_FR_HFE;
-  const double t3371 = c_FR_HAA*c_FR_HFE;
-  const double t3372 = -s_FR_KFE*t3370 + t3371*c_FR_KFE;
-  const double t3373 = t456*t3372;
-  const double t3374 = -t3371*s_FR_KFE - c_FR_KFE*t3370;
-  const double t3375 = t464*t3374;
-  const double t3376 = t3373 + t3375;
-  const double t3377 = s_FR_HAA*t456 + t453*t3374;
-  const double t3378 = qd[0] - qd[5]*k25;
-  const double t3379 = -s_FR_HAA*t3378;
-  const double t3380 = c_FR_HAA*t452 + t3210;
-  const double t3381 = qd[4]*k15 + t3077;
-  const double t3382 = c_FR_HAA*t3381;
-  const double t3383 = t3379 + k17*t3380 + t3382;
-  const double t3384 = s_FR_HFE*t3383;
-  const double t3385 = qd[5]*k52;
-  const double t3386 = qd[1] + s_FR_HAA*t3085 + t3385;
-  const double t3387 = t3386*c_FR_HFE;
-  const double t3388 = -qd[10]*t3370 - c_FR_HFE*t3084;
-  const double t3389 = c_FR_HAA*t1576 + k84*s_FR_HAA;
-  const double t3390 = s_FR_HFE*t3084 - t3371*qd[10];
-  const double t3391 = t3386*s_FR_HFE;
-  const double t3392 = c_FR_HFE*t3383;
-  const double t3393 = (-k84*t447*t3370 - t3384 - t3387 - (t459*t3370 + t3388)*k81 + (t3371*t444 + t3065)*k84
-                        + t3091*t444)*c_FR_KFE + (t1644*t3370 + t459*t3389 - t3390*k81 + s_FR_HAA*t503 + t3391 - t3392)*
-      s_FR_KFE;
-  const double t3394 = c_FR_KFE*t3388 + t3390*s_FR_KFE + t3374*qd[11];
-  const double t3395 = ((t3376*k57 + k83*t3377) + t3393*k6) + t3394*k82;
-  const double t3396 = t3395 + t3065*k3;
-  const double t3397 = c_HR_HFE*c_HR_HAA;
-  const double t3398 = s_HR_HFE*c_HR_HAA;
-  const double t3399 = -s_HR_KFE*t3397 - t3398*c_HR_KFE;
-  const double t3400 = -k101*s_HR_HAA + c_HR_HFE*c_HR_HAA*k102;
-  const double t3401 = -t3397*qd[16] + s_HR_HFE*t3169;
-  const double t3402 = qd[4]*k34 + t3190;
-  const double t3403 = t3402*c_HR_HAA;
-  const double t3404 = -qd[5]*k30 + qd[0];
-  const double t3405 = t3404*s_HR_HAA;
-  const double t3406 = t783*c_HR_HAA - t3403 + t3405 + k38*t3192;
-  const double t3407 = c_HR_HFE*t3406;
-  const double t3408 = t3398*t761;
-  const double t3409 = qd[5]*k55;
-  const double t3410 = qd[1] + t3271*s_HR_HAA + t3409;
-  const double t3411 = s_HR_HFE*t3410;
-  const double t3412 = t3406*s_HR_HFE;
-  const double t3413 = -c_HR_HFE*t3410;
-  const double t3414 = -c_HR_HFE*t3169 - t3398*qd[16];
-  const double t3415 = (-t780*t3400 - t3401*k102 + t3407 - t805*s_HR_HAA - k137*t3408 + t3411)*s_HR_KFE
-      + (t3412 + t3413 - k101*t759*t3398 - k102*(t3414 + t780*t3398) + t2213*s_HR_HAA + k101*(t761*t3397 + t3170))*
+  const double t3064 = t3060*t646 + k78*t3037 + c_FL_HAA*t1386 - t3026*t708 + t3041 + t3043;
+  const double t3065 = t3064*s_FL_HFE;
+  const double t3066 = t3063 + t3065;
+  const double t3067 = t3016 + t3019;
+  const double t3068 = (t659*t3032 + t650*c_FL_HAA)*k18;
+  const double t3069 = k18*t3054;
+  const double t3070 = k96*(t3068 + t3069) + (t3026*t664 + t3056*k78
+                                              + (t663*t3028 - k71*t3037 - t646*t3050 + (t3014*k68 + k48*t3027)
+                                                 + t667*c_FL_HAA)) - t3055*c_FL_KFE + t3049*s_FL_KFE
+      + k95*(t3059 + t3061);
+  const double t3071 = c_FL_HFE*t3070;
+  const double t3072 = s_FL_HAA*t1002 + (t3067*k97 + t3020*k98) + t3066*k23 + t3058 + t3071 + t212*t3046 - t220*t3047;
+  const double t3073 = c_FR_HAA*qd[9];
+  const double t3074 = s_FR_HAA*s_FR_HFE;
+  const double t3075 = -c_FR_HFE*t3073 + t3074*qd[10];
+  const double t3076 = c_FR_HFE*s_FR_HAA;
+  const double t3077 = t3074*c_FR_KFE + t3076*s_FR_KFE;
+  const double t3078 = s_FR_HFE*t3073 + t3076*qd[10];
+  const double t3079 = c_FR_KFE*t3075 + t3077*qd[11] + t3078*s_FR_KFE;
+  const double t3080 = -t3076*c_FR_KFE + t3074*s_FR_KFE;
+  const double t3081 = t3080*t458 + t466*t3077;
+  const double t3082 = qd[5]*k15 + t3017;
+  const double t3083 = c_FR_HAA*t3082;
+  const double t3084 = c_FR_HAA*t443;
+  const double t3085 = k16*qd[3];
+  const double t3086 = -s_FR_HAA*t3085;
+  const double t3087 = s_FR_HAA*t454;
+  const double t3088 = t3083 + t3086 + k17*t3084 - k17*t3087;
+  const double t3089 = t3088*s_FR_HFE;
+  const double t3090 = c_FR_HAA*t446;
+  const double t3091 = t461*t3074;
+  const double t3092 = s_FR_HAA*qd[9];
+  const double t3093 = -k17*t987;
+  const double t3094 = t497 + t499;
+  const double t3095 = t2693 + t3094 + c_FR_HAA*t3093;
+  const double t3096 = c_FR_HFE*t3095;
+  const double t3097 = s_FR_HFE*t3095;
+  const double t3098 = c_FR_HFE*t3088;
+  const double t3099 = k81*s_FR_HAA;
+  const double t3100 = c_FR_HFE*t3099 + c_FR_HAA*k84;
+  const double t3101 = (t3074*t538 - (t3096 + k81*t3075) - t3089 + ((t3090 + t3091)*k81 - k84*(t3076*t446 + t3092)))*
+      c_FR_KFE + (t1715*t3074 + (t3097 - t3078*k81 + t461*t3100) - t3098 + c_FR_HAA*t505)*s_FR_KFE;
+  const double t3102 = t455*t3077 + c_FR_HAA*t458;
+  const double t3103 = (k82*t3079 + t3081*k57) + (t3101*k6 + t3102*k83);
+  const double t3104 = t3103 - t3092*k3;
+  const double t3105 = c_FR_HAA*k36 + k56*s_FR_HAA*s_FR_HFE;
+  const double t3106 = t3105*t446;
+  const double t3107 = s_FR_HAA*(-c_FR_HFE*k56 + s_FR_HFE*k80) + c_FR_HAA*k51;
+  const double t3108 = t449*t3107;
+  const double t3109 = t3096 + t3089;
+  const double t3110 = t3074*t526;
+  const double t3111 = k127*(c_FR_HAA*t455 + t3077*t458);
+  const double t3112 = t3111*s_FR_KFE;
+  const double t3113 = -t3092*k6 + t3081*k6;
+  const double t3114 = t3113*c_FR_KFE;
+  const double t3115 = -t3112 + t3114;
+  const double t3116 = -t3097 + t3098;
+  const double t3117 = t3076*t480;
+  const double t3118 = t3*t3104 - (t3103 + (t3106 + k89*t3075 + (t3092*k100 - t3078*k51 - t3108) + t3110 + t3117
+                                            + t3109*k78 - k7*t3116 + k84*t3115));
+  const double t3119 = t601 + t602;
+  const double t3120 = -(t567 + qd[12])*k9;
+  const double t3121 = t2693 + t3119 + c_HL_HAA*t3120;
+  const double t3122 = -s_HL_HFE*t3121;
+  const double t3123 = qd[3]*k65;
+  const double t3124 = -t3123*s_HL_HAA;
+  const double t3125 = qd[5]*k66 + t3017;
+  const double t3126 = c_HL_HAA*t3125;
+  const double t3127 = t570*c_HL_HAA;
+  const double t3128 = t594*s_HL_HAA + t3127;
+  const double t3129 = t3124 + t3126 - t3128*k9;
+  const double t3130 = t3129*c_HL_HFE;
+  const double t3131 = s_HL_HAA*c_HL_HFE;
+  const double t3132 = k14*c_HL_HAA + t1840*s_HL_HAA;
+  const double t3133 = t3121*c_HL_HFE;
+  const double t3134 = s_HL_HFE*t3129;
+  const double t3135 = c_HL_HAA*qd[12];
+  const double t3136 = s_HL_HFE*s_HL_HAA;
+  const double t3137 = -c_HL_HFE*t3135 + t3136*qd[13];
+  const double t3138 = -t3131*s_HL_KFE - t3136*c_HL_KFE;
+  const double t3139 = t3138*t589;
+  const double t3140 = c_HL_HAA*t585;
+  const double t3141 = s_HL_HAA*qd[12];
+  const double t3142 = t1842*s_HL_HAA + c_HL_HAA*k13;
+  const double t3143 = ((t3122 + t3130)*k11 + ((-t582*t3131 + t581*t3132)
+                                               + (k5*(t3133 + t3134) + (k13*t3137 + (k91*(t3139 + t3140) + t3141*k0)))))
+      + (-t571*t3142 - t3136*t578);
+  const double t3144 = s_HL_HFE*t3135 + t3131*qd[13];
+  const double t3145 = t3144*s_HL_KFE - t3138*qd[14] + t3137*c_HL_KFE;
+  const double t3146 = -c_HL_HAA*k93 + t1829*s_HL_HAA;
+  const double t3147 = c_HL_HAA*k92;
+  const double t3148 = s_HL_KFE*(t3122 + t3144*k92 + t575*t3146 + t3136*t1828 + c_HL_HAA*t623 + t3130)
+      - (t3147*t571 - (k92*t3137 + t3133) - k93*(t3141 + t3131*t571) + (t3136*(k93*t581 + t617) - t3134))*c_HL_KFE;
+  const double t3149 = k132*(t3138*t585 + t589*c_HL_HAA);
+  const double t3150 = s_HL_KFE*t3149;
+  const double t3151 = s_HL_KFE*t3136 - t3131*c_HL_KFE;
+  const double t3152 = t3151*t585;
+  const double t3153 = t3138*t588;
+  const double t3154 = (t3141 + t3152 + t3153)*k10;
+  const double t3155 = t3154*c_HL_KFE;
+  const double t3156 = t3150 + t3155;
+  const double t3157 = t3152 + t3153;
+  const double t3158 = t3143 + ((k91*t3145 + t3148*k10) + ((k93*t3156 + t3157*k45) + t3144*k14));
+  const double t3159 = k94*(t3139 + t3145 + t3140) - t3141*k64 + t3157*k46 - t3148*k10;
+  const double t3160 = t3158 + t3159*t177;
+  const double t3161 = t3151*qd[14] + s_HL_KFE*t3137 - t3144*c_HL_KFE;
+  const double t3162 = t3161*k10;
+  const double t3163 = (c_HL_HAA*t588 + t3151*t589)*k10;
+  const double t3164 = t570*s_HL_HAA;
+  const double t3165 = t3162 + c_HL_HAA*t953 + ((t3144 + t3131*t575)*k78 + t3164*k124
+                                                + (c_HL_HAA*t571 + (t3136*t575 + t3137))*k11) + t3163;
+  const double t3166 = t3165*s_HL_HAA;
+  const double t3167 = t1855*s_HL_HAA;
+  const double t3168 = c_HL_KFE*t3149;
+  const double t3169 = s_HL_KFE*t3154;
+  const double t3170 = t3167*t571 - k11*t3141 + c_HL_HAA*t1862 + t3136*t860 + t3168 - t3169;
+  const double t3171 = c_HL_HFE*t3170;
+  const double t3172 = k5*t3141 - t3167*t581 + c_HL_HAA*t1857 + t3131*t860 + t3150 + t3155;
+  const double t3173 = s_HL_HFE*t3172;
+  const double t3174 = k28*t3128 + t3171 - t3173;
+  const double t3175 = t3174*c_HL_HAA;
+  const double t3176 = -t3166 + t3175;
+  const double t3177 = s_HR_HAA*qd[15];
+  const double t3178 = c_HR_HAA*qd[15];
+  const double t3179 = c_HR_HFE*s_HR_HAA;
+  const double t3180 = s_HR_HFE*t3178 + qd[16]*t3179;
+  const double t3181 = s_HR_HFE*s_HR_HAA;
+  const double t3182 = t3181*c_HR_KFE + s_HR_KFE*t3179;
+  const double t3183 = t772*t3182 + c_HR_HAA*t767;
+  const double t3184 = s_HR_KFE*t3181 - c_HR_KFE*t3179;
+  const double t3185 = c_HR_HAA*k42 + t3184*k82;
+  const double t3186 = t896*t3182 + (t3185*t767 + t3177*k83) + t3183*k46;
+  const double t3187 = t3184*t767 + t765*t3182;
+  const double t3188 = k31*t3187 - t3177*k31;
+  const double t3189 = s_HR_KFE*t3188;
+  const double t3190 = (t767*t3182 + t772*c_HR_HAA)*k139;
+  const double t3191 = t3190*c_HR_KFE;
+  const double t3192 = t3181*qd[16] - c_HR_HFE*t3178;
+  const double t3193 = t3192*s_HR_KFE - t3180*c_HR_KFE + qd[17]*t3184;
+  const double t3194 = k31*t3193;
+  const double t3195 = k31*(c_HR_HAA*t765 + t772*t3184);
+  const double t3196 = t3017 + qd[5]*k34;
+  const double t3197 = t3196*s_HR_HAA;
+  const double t3198 = k40*qd[3];
+  const double t3199 = c_HR_HAA*t3198;
+  const double t3200 = t756*s_HR_HAA;
+  const double t3201 = t3197 + t3199 - k141*t3200;
+  const double t3202 = k79*c_HR_HAA + s_HR_HAA*t2179;
+  const double t3203 = t2079*s_HR_HAA - k101*c_HR_HAA;
+  const double t3204 = c_HR_HAA*t2176 - t765*t3185 + t3193*k46 - t896*t3184
+      + k31*(t2174*t3181 + t761*t3203 + (k141*t3200 - (t3197 + t3199) + t3180*k101) - t807*t3179);
+  const double t3205 = c_HR_HAA*k36 + t2136*s_HR_HAA;
+  const double t3206 = t815*c_HR_HAA + t3201*k5 + (t3180*k48 - k37*t3177 - t761*t3202 + (t782*t3205 + t3192*k44))
+      + t902*t3179 + (t3194 + t3195)*k101 - s_HR_KFE*t3186 - t3204*c_HR_KFE + (t3189 + t3191)*k102;
+  const double t3207 = c_HR_HFE*t3206;
+  const double t3208 = k105*t3141 + k98*t3128;
+  const double t3209 = t756*c_HR_HAA;
+  const double t3210 = t775*s_HR_HAA;
+  const double t3211 = s_FR_HAA*t2523;
+  const double t3212 = c_FR_HAA*t1605 + k5*t3092 + t449*t3211 - t3076*t450 + t3112 - t3114;
+  const double t3213 = s_FR_HFE*t3212;
+  const double t3214 = t3111*c_FR_KFE;
+  const double t3215 = t3113*s_FR_KFE;
+  const double t3216 = c_FR_HAA*t1601 - (t3211*t446 + t3092*k7) - t3074*t450 + t3214 + t3215;
+  const double t3217 = -c_FR_HFE*t3216;
+  const double t3218 = s_FR_HAA*t443;
+  const double t3219 = -s_FR_HAA*t3082 - k125*t3218;
+  const double t3220 = -c_FR_HAA*t3085;
+  const double t3221 = t3219 + t3220;
+  const double t3222 = t3080*qd[11] - t3078*c_FR_KFE + t3075*s_FR_KFE;
+  const double t3223 = t3080*k82 + c_FR_HAA*k3;
+  const double t3224 = t3222*k57 + c_FR_HAA*t1579 + t3223*t466 + t3080*t484
+      - k6*(t3219 + (t3220 + k84*t3078) - t449*t3100 + t2929*t3074 + t3076*t505);
+  const double t3225 = c_FR_HAA*k79 + t2911*s_FR_HAA;
+  const double t3226 = t3092*k83 + (c_FR_HAA*k87 + t3223)*t458 + t1573*t3077;
+  const double t3227 = t3221*k7 + (k89*t3092 + k56*t3078 + t3225*t446 - t461*t3107) - c_FR_HAA*t480 + t478*t3074
+      - t3224*s_FR_KFE - t3226*c_FR_KFE + k81*t3115;
+  const double t3228 = k17*(t3213 + t3217) - t3227*s_FR_HFE;
+  const double t3229 = (c_FR_HAA*t466 + t3080*t455)*k6;
+  const double t3230 = t3222*k6;
+  const double t3231 = t3221*k78 + (t461*t3105 - t3092*k51 - t449*t3225 + (t3078*k80 + k56*t3075)) + c_FR_HAA*t526
+      + t3076*t478 + k84*(t3229 + t3230) + t3224*c_FR_KFE - t3226*s_FR_KFE + k81*(t3214 + t3215);
+  const double t3232 = k59*t3092 + (((k73*t3084 + k98*t3087) - c_FR_HFE*t3231)
+                                    + ((t3083 + t3086)*k26 + k88*t445*s_FR_HAA));
+  const double t3233 = t2975*s_HR_HAA;
+  const double t3234 = t2142*c_HR_HAA - t3177*k32 + t763*t3233 + t3181*t879 + t3191 + t3189;
+  const double t3235 = c_HR_HFE*t3234;
+  const double t3236 = s_HR_KFE*t3190;
+  const double t3237 = t3188*c_HR_KFE;
+  const double t3238 = t3177*k78 + t761*t3233 + t2152*c_HR_HAA - t879*t3179 - t3236 + t3237;
+  const double t3239 = s_HR_HFE*t3238;
+  const double t3240 = t3235 + t3239;
+  const double t3241 = t959*s_FL_HAA + t3020*k97 + t3063 + t3065;
+  const double t3242 = -c_FL_HAA*t3241;
+  const double t3243 = k5*c_FL_HAA*t646 - k124*t3052 + (t3026*t663 + t3027)*k78 + t3069
+      + (t3014 + t3012*t663 + t642*c_FL_HAA)*k27 + t3068;
+  const double t3244 = s_FL_HAA*t3243;
+  const double t3245 = t3242 + t3244;
+  const double t3246 = t3196*c_HR_HAA;
+  const double t3247 = s_HR_HAA*t3198;
+  const double t3248 = t3246 - t3247;
+  const double t3249 = -t3237 + t3236;
+  const double t3250 = t2129*s_HR_HAA + k37*c_HR_HAA;
+  const double t3251 = t3249*k102 - s_HR_KFE*t3204 + (t3201*k32 - t763*t3202 + (t3177*k36 - k44*t3180 + t782*t3250)
+                                                      + t812*c_HR_HAA - t3181*t902 + t3186*c_HR_KFE);
+  const double t3252 = t3251*s_HR_HFE;
+  const double t3253 = k129*t3200 + c_HR_HAA*t937 + (t3180 + t782*t3179)*k78
+      + (t3194 + k32*(t3192 + t782*t3181 + c_HR_HAA*t763)) + t3195;
+  const double t3254 = t3253*s_HR_HAA;
+  const double t3255 = t3209 + t3210;
+  const double t3256 = t3255*k26 + t3235 + t3239;
+  const double t3257 = -t3256*c_HR_HAA;
+  const double t3258 = t3254 + t3257;
+  const double t3259 = c_HL_HAA*k64 + t3151*k94;
+  const double t3260 = s_HL_HAA*t3125;
+  const double t3261 = c_HL_HAA*t3123;
+  const double t3262 = c_HL_HAA*t1875 - t3259*t588 + t3161*k46 - t828*t3151
+      + (t3136*t1876 + (t3164*k134 - (t3260 + t3261)) + (t3146*t581 + t3144*k93) - t3131*t623)*k10;
+  const double t3263 = (c_HL_HAA*k46 + t3259)*t585 + t3141*k94 + t3138*t1865;
+  const double t3264 = t1872*s_HL_HAA + c_HL_HAA*k79;
+  const double t3265 = t3260 + t3261 - t3164*k134;
+  const double t3266 = t575*t3142 - t3141*k14 + (t3144*k48 + k62*t3137) - t3264*t581 + t3265*k5 + c_HL_HAA*t578
+      + t3131*t846 + (t3162 + t3163)*k93 - c_HL_KFE*t3262 + s_HL_KFE*t3263 - k92*(t3169 - t3168);
+  const double t3267 = t3263*c_HL_KFE + (t571*t3264 - t575*t3132 + (t3141*k103 + t3144*k62) - t3265*k11 + t3136*t846
+                                         - t582*c_HL_HAA) + s_HL_KFE*t3262 - k92*t3156;
+  const double t3268 = t567*s_HL_HAA;
+  const double t3269 = -t3266*c_HL_HFE + ((t3173 - t3171)*k9 + ((-s_HL_HFE*t3267 + t3268*k50) + k28*(t3124 + t3126)));
+  const double t3270 = t3213 + (t3084*k26 + k104*t3087) + t3217;
+  const double t3271 = t3270*c_FR_HAA;
+  const double t3272 = t3229 + (t3230 + (t3090 + (t3091 + t3075))*k7
+                                + ((t461*t3076 + t3078)*k78 + (c_FR_HAA*k5*t449 - t3218*k129)));
+  const double t3273 = t3272*s_FR_HAA;
+  const double t3274 = t3271 + t3273;
+  const double t3275 = qd[5]*k109 + (t1003 + t1004)*s_HR_HAA + s_FL_HAA*(t746 + t748) + k28*t3067 + t3248*k26
+      + t3020*k73 + t3208 + k98*(t3209 + t3210 + s_FL_HAA*t669) - k23*t3066 - k38*t3240 - (t3207 + t3058) - k66*t3176
+      + (t3228 + (t3252 - t3071) + t3245*k19) + (t3232 + (t3258*k34 + t3274*k15)) + t3269;
+  const double t3276 = t3104*t133 - t135*t3118 - (t3228 + t3232);
+  const double t3277 = -(t165*t3159 + t3160*t180 + (t3208 + t3269));
+  const double t3278 = t787 + t788;
+  const double t3279 = -k38*(t758 + qd[15]);
+  const double t3280 = t3278 + t2693 + t3279*c_HR_HAA;
+  const double t3281 = s_HR_HFE*t3280;
+  const double t3282 = t3247 - t3246 + k38*t3255;
+  const double t3283 = c_HR_HFE*t3282;
+  const double t3284 = s_HR_HFE*t3282;
+  const double t3285 = -c_HR_HFE*t3280;
+  const double t3286 = s_HR_KFE*(t3281 - t782*t3203 - t3180*k102 + t2081*t3181 + t3283 - t807*c_HR_HAA)
+      + (t2218*c_HR_HAA + (t3285 - t3192*k102) + t3181*(t761*k101 + t783) + (t3284 - k101*(t3177 + t763*t3179)))*
       c_HR_KFE;
-  const double t3416 = t3399*t763;
-  const double t3417 = -s_HR_KFE*t3398 + t3397*c_HR_KFE;
-  const double t3418 = t3417*t765;
-  const double t3419 = (t770*t3399 + t765*s_HR_HAA)*k83 + ((k31*t3415 + (t3416 + t3418)*k45)
-                                                           + k82*(qd[17]*t3399 + s_HR_KFE*t3401 + t3414*c_HR_KFE));
-  const double t3420 = t3419 + t3170*k42;
-  const double t3421 = s_HL_HFE*c_HL_HAA;
-  const double t3422 = c_HL_HAA*c_HL_HFE;
-  const double t3423 = -s_HL_KFE*t3421 + t3422*c_HL_KFE;
-  const double t3424 = t3421*c_HL_KFE + t3422*s_HL_KFE;
-  const double t3425 = t3423*t583 + t3424*t586;
-  const double t3426 = s_HL_HFE*t3133 - t3422*qd[13];
-  const double t3427 = t569*t3421;
-  const double t3428 = t3115 + qd[4]*k66;
-  const double t3429 = c_HL_HAA*t3428;
-  const double t3430 = -qd[5]*k33 + qd[0];
-  const double t3431 = -t3430*s_HL_HAA;
-  const double t3432 = c_HL_HAA*t592;
-  const double t3433 = -t3156*k9 + t3429 + t3431 + k9*t3432;
-  const double t3434 = t3433*c_HL_HFE;
-  const double t3435 = qd[5]*k54;
-  const double t3436 = t3435 + qd[1] + t3112*s_HL_HAA;
-  const double t3437 = -s_HL_HFE*t3436;
-  const double t3438 = -k93*s_HL_HAA + t3139*c_HL_HFE;
-  const double t3439 = s_HL_HFE*t3433;
-  const double t3440 = t3436*c_HL_HFE;
-  const double t3441 = -t3133*c_HL_HFE - qd[13]*t3421;
-  const double t3442 = s_HL_KFE*(k92*t3426 + t3427*k131 + t3434 + t3437 + s_HL_HAA*t621 + t573*t3438)
-      - ((-t573*k92 - k93*t579)*t3421 - t3439 + t569*k92*s_HL_HAA - t3440 - t3441*k92 + (t3127 + t3422*t569)*k93)*
-      c_HL_KFE;
-  const double t3443 = s_HL_KFE*t3426 + t3441*c_HL_KFE - t3424*qd[14];
-  const double t3444 = t583*s_HL_HAA;
-  const double t3445 = t3424*t587;
-  const double t3446 = t3425*k46 + k64*t3127 - t3442*k10 + k94*(t3443 + t3444 + t3445);
-  const double t3447 = k13*s_HL_HAA - s_HL_HFE*k62*c_HL_HAA;
-  const double t3448 = t3425*k10 - t3127*k10;
-  const double t3449 = c_HL_KFE*t3448;
-  const double t3450 = k132*(t587*s_HL_HAA + t3424*t583);
-  const double t3451 = s_HL_KFE*t3450;
-  const double t3452 = t3449 + t3451;
-  const double t3453 = k14*s_HL_HAA + c_HL_HAA*t2782;
-  const double t3454 = ((-t569*t3447 + t3421*t576) + (k93*t3452 + (t3440 + t3439)*k5))
-      + ((t3434 + t3437)*k11 + (((k91*(t3444 + t3445) + t3443*k91) + t3442*k10) + (t3453*t579 + t3422*t580)));
-  const double t3455 = (k14*t3426 + (t3441*k13 + t3454)) + (t3425*k45 + k100*t3127);
-  const double t3456 = t177*t3446 + t3455;
-  const double t3457 = s_FR_HAA*k51 + c_FR_HAA*t1634;
-  const double t3458 = t447*t3457;
-  const double t3459 = t3387 + t3384;
-  const double t3460 = (t3374*t456 + t453*s_FR_HAA)*k127;
-  const double t3461 = t3460*s_FR_KFE;
-  const double t3462 = (t3373 + t3065 + t3375)*k6;
-  const double t3463 = t3462*c_FR_KFE;
-  const double t3464 = -t3461 + t3463;
-  const double t3465 = -t3391 + t3392;
-  const double t3466 = c_FR_HAA*t1580 + s_FR_HAA*k36;
-  const double t3467 = t3466*t444;
-  const double t3468 = t524*t3370;
-  const double t3469 = t3371*t478;
-  const double t3470 = t3*t3396 - (-t3458 + t3459*k78 - t3390*k51 + t3464*k84 + k90*t3065 - k7*t3465 + k89*t3388 + t3467
-                                   + t3395 - t3468 - t3469);
-  const double t3471 = s_FR_HAA*k3 + k82*t3372;
-  const double t3472 = t456*(t3471 + s_FR_HAA*k87) + k82*t3065 + t1568*t3374;
-  const double t3473 = -c_FR_HAA*t3378;
-  const double t3474 = k125*t3076 - s_FR_HAA*t3381;
-  const double t3475 = qd[11]*t3372 - t3390*c_FR_KFE + t3388*s_FR_KFE;
-  const double t3476 = t482*t3372 + t464*t3471 - (t3390*k84 + t3473 - t3371*t503 + t1575*t3370 + t3474 - t447*t3389)*k6
-      + t3475*k57 + s_FR_HAA*t1574;
-  const double t3477 = t3462*s_FR_KFE;
-  const double t3478 = c_FR_KFE*t3460;
-  const double t3479 = t3475*k6;
-  const double t3480 = (t464*s_FR_HAA + t453*t3372)*k6;
-  const double t3481 = t1561*c_FR_HAA + s_FR_HAA*k79;
-  const double t3482 = t3473 + t3474;
-  const double t3483 = -t3371*t476 - t3472*s_FR_KFE + t459*t3466 + t3476*c_FR_KFE + k81*(t3477 + t3478) + t3065*k51
-      + k56*t3388 + k84*(t3479 + t3480) - t3481*t447 + t3390*k80 + k78*t3482 + s_FR_HAA*t524;
-  const double t3484 = -c_FR_HFE*t3483;
-  const double t3485 = -t476*t3370 + t3065*k36 + t3464*k81 + k7*t3482 - t3472*c_FR_KFE - s_FR_HAA*t478 - t3476*s_FR_KFE
-      + t3390*k56 - t459*t3457 + t3481*t444;
-  const double t3486 = t2949*c_FR_HAA;
-  const double t3487 = s_FR_HAA*t1600 + t3065*k78 + t3486*t447 + t3461 - t3463 + t3371*t448;
-  const double t3488 = t3487*s_FR_HFE;
-  const double t3489 = t448*t3370 + t3477 + t1596*s_FR_HAA + t3478 + t3065*k7 - t3486*t444;
-  const double t3490 = -c_FR_HFE*t3489;
-  const double t3491 = c_FR_HAA*t534 + (k88*t3065 + (((t3379 + t3382)*k26 + k73*t3380)
-                                                     + (-s_FR_HFE*t3485 + k17*(t3488 + t3490))));
-  const double t3492 = -t135*t3470 - (t3484 + t3491) + t3396*t133;
-  const double t3493 = c_FL_HAA*t1382;
-  const double t3494 = t706*t3337 + t3362 + t644*t3493 + t3364 + s_FL_HAA*t1381 + k5*t3005;
-  const double t3495 = t3494*s_FL_HFE;
-  const double t3496 = t3363*s_FL_KFE;
-  const double t3497 = c_FL_KFE*t3361;
-  const double t3498 = t3496 + t3005*k27 + t3497 + t640*t3493 - t706*t3348 + s_FL_HAA*t1386;
-  const double t3499 = c_FL_HFE*t3498;
-  const double t3500 = t3341*k97 + t3495 + t3499;
-  const double t3501 = t3500*s_FL_HAA;
-  const double t3502 = k18*(t657*t3350 + t648*s_FL_HAA);
-  const double t3503 = s_FL_KFE*t3349 + t3350*qd[8] - t3355*c_FL_KFE;
-  const double t3504 = t3503*k18;
-  const double t3505 = (t3349 + t640*s_FL_HAA)*k27 + t3355*k78 - k27*t3348*t661 + t3012*k124
-      + k5*(t644*s_FL_HAA + t3337*t661) + t3502 + t3504;
-  const double t3506 = t3505*c_FL_HAA;
-  const double t3507 = c_FL_HFE*t3494;
-  const double t3508 = (k28*t3312 + k28*t3029) + t3507;
-  const double t3509 = -t3498*s_FL_HFE;
-  const double t3510 = t3487*c_FR_HFE;
-  const double t3511 = t3489*s_FR_HFE;
-  const double t3512 = s_FR_HAA*k59;
-  const double t3513 = k73*t3084 + k104*(qd[1] + t3385) - s_FR_HFE*t3483 + t3282 - k17*(t3510 + t3511) - t3512*t452
-      + c_FR_HFE*t3485;
-  const double t3514 = s_HL_KFE*t3448;
-  const double t3515 = t3450*c_HL_KFE;
-  const double t3516 = c_HL_HAA*(s_HL_HFE*k78 - k11*c_HL_HFE);
-  const double t3517 = -t3514 + t3515 + t3127*k11 - t3421*t858 + t569*t3516 + s_HL_HAA*t1857;
-  const double t3518 = s_HL_HFE*t3517;
-  const double t3519 = -t3518;
-  const double t3520 = t3449 + t3451 - t3422*t858 + t1852*s_HL_HAA - t579*t3516 + k78*t3127;
-  const double t3521 = t3520*c_HL_HFE;
-  const double t3522 = (-t3521 + k28*t3260) + k28*t3133;
-  const double t3523 = (t3399*t765 + t770*s_HR_HAA)*k139;
-  const double t3524 = s_HR_KFE*t3523;
-  const double t3525 = k31*(t3170 + t3416 + t3418);
-  const double t3526 = c_HR_KFE*t3525;
-  const double t3527 = (s_HR_HFE*k78 - c_HR_HFE*k32)*c_HR_HAA;
-  const double t3528 = -t3524 + k5*t3170 + t2147*s_HR_HAA + t3397*t877 + t3526 + t759*t3527;
-  const double t3529 = c_HR_HFE*t3528;
-  const double t3530 = t3529 + (t982*s_HR_HAA + t3169*k26);
-  const double t3531 = s_HR_KFE*t3525;
-  const double t3532 = t3523*c_HR_KFE;
-  const double t3533 = -t3398*t877 + t3531 + k32*t3170 + t761*t3527 + t2137*s_HR_HAA + t3532;
-  const double t3534 = -s_HR_HFE*t3533;
-  const double t3535 = k72*s_FL_HAA;
-  const double t3536 = -k22*s_FL_HAA + k82*t3350;
-  const double t3537 = t1368*t3351 + t646*(-t3536 + s_FL_HAA*k46) + t3005*k82;
-  const double t3538 = k79*s_FL_HAA + c_FL_HAA*t1377;
-  const double t3539 = c_FL_HAA*t3342;
-  const double t3540 = -t3344*s_FL_HAA + t3012*k119;
-  const double t3541 = t3539 + t3540;
-  const double t3542 = t3350*t673 + t3503*k46 + t648*t3536 + (-t3353*t644 - t3354*k121 + t3355*k96 + t3539 - t3337*t695
-      + t3540)*k18 + t1375*s_FL_HAA;
-  const double t3543 = c_FL_KFE*t3537 - t3336*t661 + k68*t3355 + k95*t3365 + t640*t3538 - t662*t3348 + t3541*k27
-      + s_FL_KFE*t3542 + t3005*k13 - t739*s_FL_HAA;
-  const double t3544 = s_FL_KFE*t3537 - t644*t3538 - c_FL_KFE*t3542 + t3360*t661 + t3355*k48 + t3541*k78 + t3005*k71
-      - t662*t3337 + t665*s_FL_HAA + k96*(t3502 + t3504) + k95*(t3496 + t3497) + k68*t3349;
-  const double t3545 = (t3509 + t3507)*k23 - t3535*t667 + c_FL_HFE*t3543 + (qd[1] + qd[5]*k53)*k97 - t3544*s_FL_HFE
-      + k73*t3029 + t3313;
-  const double t3546 = t3367 + t3535*t639 + k73*t3322 + t3304;
-  const double t3547 = s_HL_HAA*k50;
-  const double t3548 = t3299*k73 + t568*t3547 + t3287 + t3455;
-  const double t3549 = k64*s_HL_HAA + t3423*k94;
-  const double t3550 = (t3549 + s_HL_HAA*k46)*t583 + t3424*t1860 + k91*t3127;
-  const double t3551 = -t3426*c_HL_KFE + t3423*qd[14] + t3441*s_HL_KFE;
-  const double t3552 = c_HL_HAA*t3430;
-  const double t3553 = t3428*s_HL_HAA;
-  const double t3554 = -t3549*t586 + s_HL_HAA*t1870 - t3423*t826 + t3551*k46
-      + (t3422*t621 + t3438*t579 - t3552 - k134*t3119 + k93*t3426 - k136*t3427 - t3553)*k10;
-  const double t3555 = t3553 + k134*t3119 + t3552;
-  const double t3556 = k79*s_HL_HAA + (-s_HL_HFE*k14 + k13*c_HL_HFE)*c_HL_HAA;
-  const double t3557 = k62*t3426 - t3421*t844 + t3550*c_HL_KFE - k92*t3452 - t580*s_HL_HAA + k13*t3127 - t573*t3453
-      + s_HL_KFE*t3554 - k11*t3555 + t569*t3556;
-  const double t3558 = (t3423*t587 + s_HL_HAA*t586)*k10;
-  const double t3559 = t3551*k10;
-  const double t3560 = -t3554*c_HL_KFE + t573*t3447 + k5*t3555 + k48*t3426 + t576*s_HL_HAA - t3422*t844 - t3556*t579
-      + k14*t3127 - (-t3515 + t3514)*k92 + k93*(t3558 + t3559) + s_HL_KFE*t3550 + t3441*k62;
-  const double t3561 = k28*(t3435 + qd[1]) + k9*(t3521 + t3518) + t3133*k98 - t3296 - t3557*c_HL_HFE + s_HL_HFE*t3560
-      - t592*t3547;
-  const double t3562 = k31*(t3417*t770 + t763*s_HR_HAA);
-  const double t3563 = s_HR_KFE*t3414 + t3417*qd[17] - t3401*c_HR_KFE;
-  const double t3564 = k31*t3563;
-  const double t3565 = -k44*s_HR_HFE*c_HR_HAA + k36*s_HR_HAA;
-  const double t3566 = (-s_HR_HFE*k37 + c_HR_HFE*k36)*c_HR_HAA + k79*s_HR_HAA;
-  const double t3567 = t3404*c_HR_HAA;
-  const double t3568 = t3402*s_HR_HAA;
-  const double t3569 = t3417*k82 + s_HR_HAA*k42;
-  const double t3570 = -t3417*t894 + k31*(-t3201*k141 - t3567 + t805*t3397 - t3568 + k101*t3401 + t759*t3400
-                                          - k142*t3408) + t3563*k46 + s_HR_HAA*t2171 - t3569*t763;
-  const double t3571 = t3201*k141 + t3567 + t3568;
-  const double t3572 = t765*(k46*s_HR_HAA + t3569) + t3170*k82 + t3399*t2176;
-  const double t3573 = t3170*k37 + k101*(t3562 + t3564) + t780*t3565 + k48*t3401 - t759*t3566 + t3414*k44
-      + (t3531 + t3532)*k102 - t3570*c_HR_KFE - t900*t3397 + k5*t3571 + t813*s_HR_HAA - s_HR_KFE*t3572;
-  const double t3574 = s_HR_HAA*k50;
-  const double t3575 = c_HR_HAA*t2869 + k37*s_HR_HAA;
-  const double t3576 = -t3526 + t3524;
-  const double t3577 = t780*t3575 + k89*t3170 + t810*s_HR_HAA - t761*t3566 + t3572*c_HR_KFE - s_HR_KFE*t3570 + k32*t3571
-      - k44*t3401 + t900*t3398 + t3576*k102;
-  const double t3578 = -t3573*s_HR_HFE + k73*t3169 + t3316 - t3574*t773 - c_HR_HFE*t3577 + k104*(qd[1] + t3409)
-      + k38*(t3529 + t3534);
-  const double t3579 = -k124*t3119 + t3558 + t3559 - k11*t573*t3421 + k78*t3426 + (t3441 + t569*s_HL_HAA)*k11
-      + k5*(s_HL_HAA*t579 + t3422*t573);
-  const double t3580 = c_HL_HAA*t3579;
-  const double t3581 = t3517*c_HL_HFE;
-  const double t3582 = s_HL_HFE*t3520;
-  const double t3583 = t3432*k97 + t3581 - t3582 + k28*t3156;
-  const double t3584 = t3583*s_HL_HAA;
-  const double t3585 = -t3310 + k82*t3377 + k36*t3388 + t3394*k83 - t3393*k6 - t3464*k84 - t3467 + k5*t3459 + t3390*k51
-      + t3458 + c_FR_HAA*(t1694 + qd[9]*k100) + t3376*k87 + t3512*t441 + t3469 + t3468 + k7*t3465;
-  const double t3586 = (t3170*k138 + (-t813*t3398 + t761*t3565)) + k89*t3414;
-  const double t3587 = (((t3407 + t3411)*k32 - k101*t3576) - k37*t3401)
-      + ((k5*(t3412 + t3413) + t3419) + (-t3575*t759 - t810*t3397));
-  const double t3588 = t3586 + t3574*t754 + c_HR_HAA*k98*t756 + t3587 + t3324;
-  const double t3589 = t3401*k78 + k32*(t3414 + t761*s_HR_HAA) + t3562 + t780*(-t3398*k32 + k5*t3397) - t3201*k129
-      + t3564 + t935*s_HR_HAA;
-  const double t3590 = c_HR_HAA*t3589;
-  const double t3591 = s_HR_HFE*t3528;
-  const double t3592 = c_HR_HFE*t3533;
-  const double t3593 = c_HR_HAA*k104*t773 + t3591 + k26*t3192 + t3592;
-  const double t3594 = t3593*s_HR_HAA;
-  const double t3595 = t3488 + t3380*k26 + t3490;
-  const double t3596 = -s_FR_HAA*t3595;
-  const double t3597 = k129*t3076 + t3479 + t3390*k78 + t3480 + (t459*t3371 + s_FR_HAA*t447)*k5
-      + (s_FR_HAA*t444 + t3388)*k7 - t459*k7*t3370;
-  const double t3598 = t3597*c_FR_HAA;
-  const double t3599 = k20*(t3501 + t3506) - k19*(t3508 + t3509) - c_FR_HAA*t3513 - k66*(t3519 + t3522)
-      - (t3530 + t3534)*k34 + (t3510 + t3511 + s_FR_HAA*t986)*k15 - c_FL_HAA*t3545 - t3546*s_FL_HAA - t3548*s_HL_HAA
-      + t3561*c_HL_HAA - t3578*c_HR_HAA + (t3580 + t3584)*k65 - s_FR_HAA*t3585 + s_HR_HAA*t3588 + k40*(t3590 + t3594)
-      + (t3596 + t3598)*k16;
-  const double t3600 = s_HR_HFE*t3577;
-  const double t3601 = t3420*t81 - (t3586 + t3587);
-  const double t3602 = t3403 - t3405;
-  const double t3603 = c_HR_HFE*t3573;
-  const double t3604 = t3591 + t3592;
-  const double t3605 = -t3600 + t1003*c_HR_HAA - t3601*t100 + t3602*k104 + t3603 - t3420*t89 + k38*t3604 + k73*t3192;
-  const double t3606 = t3543*s_FL_HFE;
-  const double t3607 = c_FL_HFE*t3544;
-  const double t3608 = t3343 + t3345;
-  const double t3609 = t3495 + t3499;
-  const double t3610 = t3044*k98 + t212*t3368 + t3606 + c_FL_HAA*t747 + t3607 + t3608*k97 + t3609*k23 - t3369*t220;
-  const double t3611 = -s_HL_HFE*t3557 + k28*(t3429 + t3431);
-  const double t3612 = ((-c_HL_HFE*t3560 + t3127*k50) + ((t3156*k98 + k73*t3432) + k105*t3299)) + k9*(-t3581 + t3582);
-  const double t3613 = -t165*t3446 - t3456*t180 - (t3611 + t3612);
-  const double t3614 = t30*t3396 + t3420*t77 + t187*t3446 - t3456*t188 - t3492*t157 - t3368*t41 - t3599 - t3605*t112
-      - t238*t3610 - t156*t3470 - t3601*t84 - t3369*t229 - t3613*t198;
-  const double t3615 = t3589*s_HR_HAA;
-  const double t3616 = -c_HR_HAA*t3593;
-  const double t3617 = t3615 + t3616;
-  const double t3618 = t3597*s_FR_HAA;
-  const double t3619 = c_FR_HAA*t3595;
-  const double t3620 = t3618 + t3619;
-  const double t3621 = -t3500*c_FL_HAA;
-  const double t3622 = t3505*s_FL_HAA;
-  const double t3623 = t3621 + t3622;
-  const double t3624 = t3579*s_HL_HAA;
-  const double t3625 = c_HL_HAA*t3583;
-  const double t3626 = -t3624 + t3625;
-  const double t3627 = t3617*k40 + k16*t3620 - c_HR_HAA*t3588 - t3470*t328 - t3456*t352 - t3578*s_HR_HAA - t326*t3368
-      + t3561*s_HL_HAA - t3614*t356 + k106*qd[3] - s_FL_HAA*t3545 - s_FR_HAA*t3513 + c_HL_HAA*t3548 + k20*t3623
-      + c_FR_HAA*t3585 - t354*t3613 + t322*t3396 - t3601*t334 + c_FL_HAA*t3546 + t3420*t333 - t336*t3605 - k65*t3626
-      - t351*t3610 + t324*t3446 - t3492*t330 - t3369*t349;
-  const double t3628 = t3623*k19 + k98*t3192 + t3484 + qd[4]*k109 - t3626*k66 + k28*t3608 + c_FL_HAA*(t998 + t999)
-      + t3611 - t3603 - k38*t3604 - t3606 + c_HR_HAA*(t920 + t921) + t3602*k26 + t3600 + t3617*k34 + t3620*k15 - t3607
-      + t3612 - k23*t3609 + k73*(t3340 + c_HR_HAA*t773 + t3044) + t3491;
-  const double t3629 = t305*t3368 - t3420*t281 - t3628 - t307*t3610 - t3369*t306 - t314*t3614 + t3396*t273 - t302*t3446
-      - t3456*t309 - t3613*t312 - t371*t3627 - t3601*t283 - t310*t3605 - t275*t3470 - t3492*t311;
-  const double t3630 = -t3369*t402 - t404*t3614 + t401*t3368 - t3470*t395 - t396*t3492 - t394*t3396 - t403*t3610
-      - t3456*t391 - t408*t3627 - t3629*t416 - (t3618 + t3621 + t3615 + t3622 - t3625 + t3619 + t3616 + t3624)
-      - t3420*t398 - t3601*t399 - t400*t3605 - t392*t3613 - t390*t3446;
-  const double t3631 = -t289*t3368 + t3396*t278 - t292*t3605 - t369*t3627 + t3420*t286
-      - (t3501 + t3596 + t3590 + t3598 + t3506 + t3580 + k77*qd[0] + t3584 + t3594) - t3601*t287 - t279*t3470
-      - t378*t3629 - t3630*t423 + t267*t3446 - t3456*t268 - t3492*t294 - t3614*t296 - t3613*t269 - t291*t3610
-      - t3369*t290;
-  const double t3632 = -t3630*t433 - t9*t3396 + t3420*t256 - t265*t3614 - t260*t3605 - t3631*t436 - t262*t3610
-      + t255*t3368 - (-t3510 + t3508 + t3519 + t3522 - t3511 + t3509 + t3530 + t3534 + s_FR_HAA*t1006 + qd[1]*k110)
-      - t429*t3627 - t3456*t254 - t11*t3470 - t253*t3446 - t3369*t261 - t431*t3629 - t3613*t259 - t258*t3492
-      - t3601*t257;
-  const double t3633 = t3632*t438;
-  const double t3634 = -c_FL_HFE*t667 + t2823;
-  const double t3635 = s_FL_HFE*t667 - t2821;
-  const double t3636 = k154*t667;
-  const double t3637 = k82*(c_FL_KFE*t3634 + s_FL_KFE*t3635 + t2844)
-      + ((t3636*s_FL_HFE + k95*t3635 + t2845)*s_FL_KFE - c_FL_KFE*(c_FL_HFE*t3636 + t1336 - k95*t3634 + t2848))*k18;
-  const double t3638 = t1366 + t3637 + t2841;
-  const double t3639 = -c_FL_KFE*t3635 + t2822 + s_FL_KFE*t3634;
-  const double t3640 = t2832 + k18*(k96*t3635 + t2831) + t3639*k46;
-  const double t3641 = t2811 + k82*t639 + t2813;
-  const double t3642 = t2803 + k18*t639;
-  const double t3643 = t3642*c_FL_KFE;
-  const double t3644 = t2800 + t3643;
-  const double t3645 = t3640*s_FL_KFE + t636*k155 + k68*t3635 + t3641*c_FL_KFE + t1347 + t2854 + k95*t3644;
-  const double t3646 = t3642*s_FL_KFE;
-  const double t3647 = t3639*k18;
-  const double t3648 = k48*t3635 + t1350 + t3641*s_FL_KFE + (t2806 + t3646)*k95 + k157*t636 + k96*(t3647 + t2826)
-      + t2828 - t3640*c_FL_KFE + k68*t3634;
-  const double t3649 = t2801 + k5*t639 + t3643;
-  const double t3650 = t3649*c_FL_HFE;
-  const double t3651 = t2807 + t639*k27 + t3646;
-  const double t3652 = -t3651*s_FL_HFE;
-  const double t3653 = c_FL_HFE*t3645 + k156*t667 - s_FL_HFE*t3648 + t2976 + (t3650 + t3652)*k23;
-  const double t3654 = ((((t2843 + c_FL_HFE*t3636*k78) + t3635*k71) + (k13*t3634 + t3637)) - k96*t3644)
-      + t3636*s_FL_HFE*k27;
-  const double t3655 = k100*t639 + t3654 - t213*t3638;
-  const double t3656 = t3647 + t3635*k78 + t2964 + t3634*k27;
-  const double t3657 = c_FL_HFE*t3651 + t3649*s_FL_HFE;
-  const double t3658 = t3656*s_FL_HAA - c_FL_HAA*t3657;
-  const double t3659 = t3650 - k124*t667 + t3652;
-  const double t3660 = c_FL_HAA*t3656 + t3657*s_FL_HAA;
-  const double t3661 = t3654 + k158*t639;
-  const double t3662 = s_FL_HFE*t3645;
-  const double t3663 = c_FL_HFE*t3648;
-  const double t3664 = t212*t3638 + t3662 + t3657*k23 - t3655*t220 + t3663;
-  const double t3665 = -(-k19*t3659 - t3653*c_FL_HAA + k20*t3660 - t3661*s_FL_HAA) - t3655*t229 - t3638*t41
-      - t238*t3664;
-  const double t3666 = -t326*t3638 - t3653*s_FL_HAA - t3655*t349 + k20*t3658 - t3665*t356 + c_FL_HAA*t3661 - t3664*t351;
-  const double t3667 = -t3655*t306 - (t3658*k19 - t3662 - k23*t3657 - t3663) - t371*t3666 - t307*t3664 + t305*t3638
-      - t314*t3665;
-  const double t3668 = -t3667*t416 - t3658 + t401*t3638 - t404*t3665 - t408*t3666 - t3664*t403 - t3655*t402;
-  const double t3669 = -t369*t3666 - t3655*t290 - t3667*t378 - t291*t3664 - t3660 - t3665*t296 - t3668*t423
-      - t289*t3638;
-  const double t3670 = t438*(-t3669*t436 - t265*t3665 - t431*t3667 - t3664*t262 - t429*t3666 - t3655*t261 + t255*t3638
-                             - t3668*t433 - t3659);
-  const double t3671 = t657*k118;
-  const double t3672 = c_FL_KFE*t3671;
-  const double t3673 = t3672 + t1386;
-  const double t3674 = s_FL_KFE*t3671;
-  const double t3675 = -t3674 + t1381;
-  const double t3676 = c_FL_HFE*t3673 + t3675*s_FL_HFE;
-  const double t3677 = t646*k82 + t31*(-k96*t661 + t694 + t1494);
-  const double t3678 = t1518 + t3677;
-  const double t3679 = t648*k161;
-  const double t3680 = t644*k160 + t1375 + t3679;
-  const double t3681 = t646*k163;
-  const double t3682 = (t648*k162 + t3681*s_FL_KFE) + k95*c_FL_KFE*t3671;
-  const double t3683 = k159*t644 + t665 - c_FL_KFE*t3680 + t663 + t664 + t3682;
-  const double t3684 = t3683*c_FL_HFE;
-  const double t3685 = -k95*t3674 + t3681*c_FL_KFE;
-  const double t3686 = t3685 + t640*k79 - t661*k71 - t739 + s_FL_KFE*t3680 - k68*t644;
-  const double t3687 = s_FL_HFE*t3686;
-  const double t3688 = k96*t3674;
-  const double t3689 = t3688 + t1518;
-  const double t3690 = t3689 - t213*t3678 + t3677;
-  const double t3691 = t3676*k23 + t212*t3678 + t3684 + t3687 - t3690*t220;
-  const double t3692 = -s_FL_HFE*t3673 + t3675*c_FL_HFE;
-  const double t3693 = -t3683*s_FL_HFE + t3692*k23 + c_FL_HFE*t3686;
-  const double t3694 = t648*k164;
-  const double t3695 = k123*t644 + t3694 + t640*k165;
-  const double t3696 = c_FL_HAA*t3695 + t3676*s_FL_HAA;
-  const double t3697 = t3689 + t3677;
-  const double t3698 = -t238*t3691 - (-c_FL_HAA*t3693 + k20*t3696 - t3697*s_FL_HAA - k19*t3692) - t3678*t41
-      - t229*t3690;
-  const double t3699 = s_FL_HAA*t3695 - c_FL_HAA*t3676;
-  const double t3700 = -t351*t3691 + t3697*c_FL_HAA - t3690*t349 + k20*t3699 - t326*t3678 - t3693*s_FL_HAA - t3698*t356;
-  const double t3701 = -t307*t3691 - t371*t3700 - t314*t3698 - (t3699*k19 - k23*t3676 - t3687 - t3684) + t305*t3678
-      - t3690*t306;
-  const double t3702 = -t404*t3698 - t3690*t402 - t3701*t416 - t403*t3691 - t408*t3700 - t3699 + t401*t3678;
-  const double t3703 = -t3702*t423 - t369*t3700 - t3678*t289 - t291*t3691 - t290*t3690 - t3698*t296 - t3696
-      - t378*t3701;
-  const double t3704 = (-t3703*t436 - t3702*t433 - t3690*t261 - t431*t3701 + t255*t3678 - t429*t3700 - t3692
-                        - t3691*t262 - t265*t3698)*t438;
-  const double t3705 = -c_FL_HFE*t3674 - t3672*s_FL_HFE;
-  const double t3706 = t1375 + t3679;
-  const double t3707 = t3682 - t3706*c_FL_KFE;
-  const double t3708 = c_FL_HFE*t3707;
-  const double t3709 = t3685 + s_FL_KFE*t3706;
-  const double t3710 = t3709*s_FL_HFE;
-  const double t3711 = c_FL_HFE*t3672 - s_FL_HFE*t3674;
-  const double t3712 = t3708 + t3710 + k23*t3711 - t3688*t220;
-  const double t3713 = -c_FL_HAA*t3711 + s_FL_HAA*t3694;
-  const double t3714 = -t349;
-  const double t3715 = s_FL_HAA*t3711 + c_FL_HAA*t3694;
-  const double t3716 = -s_FL_HFE*t3707 + t3705*k23 + t3709*c_FL_HFE;
-  const double t3717 = -t238*t3712 - t229*t3688 - (-t3688*s_FL_HAA + k20*t3715 - t3705*k19 - t3716*c_FL_HAA);
-  const double t3718 = k20*t3713 + t3688*(c_FL_HAA + t3714) - t3712*t351 - t356*t3717 - t3716*s_FL_HAA;
-  const double t3719 = -(-t3710 + k19*t3713 - k23*t3711 - t3708) - t3712*t307 - t371*t3718 - t314*t3717 - t3688*t306;
-  const double t3720 = -t3712*t403 - t3719*t416 - t402*t3688 - t404*t3717 - t3713 - t408*t3718;
-  const double t3721 = -t296*t3717 - t3712*t291 - t369*t3718 - t290*t3688 - t3720*t423 - t3715 - t3719*t378;
-  const double t3722 = t438*(-t3705 - t3720*t433 - t3721*t436 - t265*t3717 - t3719*t431 - t429*t3718 - t3688*t261
-                             - t3712*t262);
-  const double t3723 = t452*k166;
-  const double t3724 = -t2684 + t452*s_FR_HFE;
-  const double t3725 = t2694 - c_FR_HFE*t452;
-  const double t3726 = (t2683 + t3723*s_FR_HFE - t3724*k81)*s_FR_KFE
-      + (t2691 - k81*t3725 - t3723*c_FR_HFE + t1577)*c_FR_KFE;
-  const double t3727 = t3724*s_FR_KFE + t2696 + c_FR_KFE*t3725;
-  const double t3728 = (t3726*k6 + t2700) + k82*t3727;
-  const double t3729 = t3728 + t1563;
-  const double t3730 = t2893 + t441*k6;
-  const double t3731 = c_FR_KFE*t3730;
-  const double t3732 = t3731 + t2892;
-  const double t3733 = t3*t3729 - (-t3724*k51 + k90*t441 + t3723*t2928 + t3728 + t2902 + k84*t3732 + k89*t3725);
-  const double t3734 = t2912 + t2914 + t1692;
-  const double t3735 = t3725*s_FR_KFE - t3724*c_FR_KFE + t2917;
-  const double t3736 = t3735*k6;
-  const double t3737 = -(t2922 + k84*t3724)*k6 + t2920 + t3735*k57;
-  const double t3738 = t3730*s_FR_KFE;
-  const double t3739 = -t443*k157 + t2907 - t3734*s_FR_KFE + k84*(t2916 + t3736) + t3737*c_FR_KFE + t3724*k80
-      + k56*t3725 + t1635 + k81*(t3738 + t2924);
-  const double t3740 = -c_FR_HFE*t3739;
-  const double t3741 = k167*t443 + t1581 - t3737*s_FR_KFE + t3732*k81 + t2934 - t3734*c_FR_KFE + k56*t3724;
-  const double t3742 = t3738 + t441*k7 + t2931;
-  const double t3743 = t2929 - t3731 + t441*k78;
-  const double t3744 = -c_FR_HFE*t3742 + t3743*s_FR_HFE;
-  const double t3745 = -s_FR_HFE*t3741 + k17*t3744;
-  const double t3746 = -(t3740 + t3745) + t3729*t133 - t3733*t135;
-  const double t3747 = -t3726*k6 + t3724*k51 + k36*t3725 + k158*t441 + t3723*(k5*c_FR_HFE - s_FR_HFE*k7) - k84*t3732
-      + k83*t3727 + t2958;
-  const double t3748 = t3743*c_FR_HFE;
-  const double t3749 = t3742*s_FR_HFE;
-  const double t3750 = c_FR_HFE*t3741 - s_FR_HFE*t3739 + t2946 - (t3748 + t3749)*k17 + t452*k156;
-  const double t3751 = t3724*k78 + t2950 + t3736 + k7*t3725;
-  const double t3752 = c_FR_HAA*t3744 + t3751*s_FR_HAA;
-  const double t3753 = t3751*c_FR_HAA - s_FR_HAA*t3744;
-  const double t3754 = t30*t3729 - ((t452*k129 + t3748 + t3749)*k15 + t3753*k16 - s_FR_HAA*t3747 - c_FR_HAA*t3750)
-      - t157*t3746 - t3733*t156;
-  const double t3755 = t322*t3729 - t3733*t328 - t3746*t330 + c_FR_HAA*t3747 - t3750*s_FR_HAA + k16*t3752 - t3754*t356;
-  const double t3756 = -t314*t3754 - (t3752*k15 + t3740 + t3745) - t3733*t275 - t3746*t311 - t371*t3755 + t3729*t273;
-  const double t3757 = -t408*t3755 - t3752 - t3733*t395 - t396*t3746 - t3756*t416 - t394*t3729 - t404*t3754;
-  const double t3758 = t278*t3729 - t378*t3756 - t3746*t294 - t369*t3755 - t3753 - t3733*t279 - t3757*t423 - t3754*t296;
-  const double t3759 = t438*(-t3757*t433 - t265*t3754 - t9*t3729 - t3733*t11 - t436*t3758 - t431*t3756 - t429*t3755
-                             - (-k129*t452 - t3749 - t3748) - t258*t3746);
-  const double t3760 = (k81*t447 + t502 + t503)*s_FR_KFE;
-  const double t3761 = t3760*k6;
-  const double t3762 = t453*k127;
-  const double t3763 = t456*k170;
-  const double t3764 = t464*k169 + (k81*t3762*c_FR_KFE - t3763*s_FR_KFE);
-  const double t3765 = k171*t464;
-  const double t3766 = -t447*k160 + t1574 + t3765;
-  const double t3767 = t447*k168 + t522 + t3764 + t3766*c_FR_KFE + t524 + t523;
-  const double t3768 = t3762*s_FR_KFE;
-  const double t3769 = t3768 + t1600;
-  const double t3770 = t3762*c_FR_KFE;
-  const double t3771 = t1596 + t3770;
-  const double t3772 = t3769*s_FR_HFE - c_FR_HFE*t3771;
-  const double t3773 = -c_FR_HFE*t3767 + k17*t3772;
-  const double t3774 = -t3763*c_FR_KFE - t3768*k81;
-  const double t3775 = -t478 + t3774 + k79*t444 - t447*k56 - t459*k51 - t3766*s_FR_KFE;
-  const double t3776 = -s_FR_HFE*t3775;
-  const double t3777 = -(-k84*t3768 + t3761) + t3*t3761;
-  const double t3778 = -(t3773 + t3776) + t3761*t133 - t135*t3777;
-  const double t3779 = k84*t3768;
-  const double t3780 = -t3760*k6 + t3779;
-  const double t3781 = c_FR_HFE*t3769;
-  const double t3782 = s_FR_HFE*t3771;
-  const double t3783 = t3781 + t3782;
-  const double t3784 = c_FR_HFE*t3775 - s_FR_HFE*t3767 - t3783*k17;
-  const double t3785 = t464*k164;
-  const double t3786 = t3785 + t447*k123 + k172*t444;
-  const double t3787 = c_FR_HAA*t3786 - s_FR_HAA*t3772;
-  const double t3788 = t30*t3761 - t157*t3778 - (-s_FR_HAA*t3780 + t3783*k15 - c_FR_HAA*t3784 + k16*t3787) - t156*t3777;
-  const double t3789 = t3786*s_FR_HAA + c_FR_HAA*t3772;
-  const double t3790 = t322*t3761 - t3777*t328 + c_FR_HAA*t3780 - t3778*t330 - t3788*t356 - s_FR_HAA*t3784 + k16*t3789;
-  const double t3791 = t3761*t273 - t371*t3790 - t314*t3788 - (t3773 + t3789*k15 + t3776) - t3778*t311 - t275*t3777;
-  const double t3792 = -t408*t3790 - t396*t3778 - t394*t3761 - t3791*t416 - t404*t3788 - t3789 - t3777*t395;
-  const double t3793 = -t423*t3792 - t3787 - t3788*t296 - t3790*t369 - t3791*t378 - t3778*t294 + t278*t3761
-      - t279*t3777;
-  const double t3794 = (-t265*t3788 - t429*t3790 - t3793*t436 - t11*t3777 - t9*t3761 - t258*t3778 - t3791*t431
-                        - t433*t3792 - (-t3782 - t3781))*t438;
-  const double t3795 = s_FR_HFE*t3770;
-  const double t3796 = c_FR_HFE*t3768;
-  const double t3797 = t3795 + t3796;
-  const double t3798 = t1574 + t3765;
-  const double t3799 = t3798*c_FR_KFE + t3764;
-  const double t3800 = t3774 - t3798*s_FR_KFE;
-  const double t3801 = -s_FR_HFE*t3799 + c_FR_HFE*t3800 - k17*t3797;
-  const double t3802 = -c_FR_HFE*t3770 + s_FR_HFE*t3768;
-  const double t3803 = t3785*c_FR_HAA - s_FR_HAA*t3802;
-  const double t3804 = k17*t3802;
-  const double t3805 = -s_FR_HFE*t3800 - c_FR_HFE*t3799;
-  const double t3806 = -(t3804 + t3805) - t135*t3779;
-  const double t3807 = -(-s_FR_HAA*t3779 + t3797*k15 - c_FR_HAA*t3801 + k16*t3803) - t156*t3779 - t3806*t157;
-  const double t3808 = c_FR_HAA*t3802 + t3785*s_FR_HAA;
-  const double t3809 = -t328;
-  const double t3810 = -s_FR_HAA*t3801 - t3806*t330 + k16*t3808 - t3807*t356 + t3779*(c_FR_HAA + t3809);
-  const double t3811 = -t314*t3807 - (t3804 + t3808*k15 + t3805) - t3806*t311 - t371*t3810 - t275*t3779;
-  const double t3812 = -t3779*t395 - t404*t3807 - t396*t3806 - t408*t3810 - t3811*t416 - t3808;
-  const double t3813 = -t279*t3779 - t3810*t369 - t3806*t294 - t378*t3811 - t3803 - t423*t3812 - t3807*t296;
-  const double t3814 = t438*(-t431*t3811 - t429*t3810 - t11*t3779 - t258*t3806 - t3813*t436 - t3812*t433 - t265*t3807
-                             - (-t3795 - t3796));
-  const double t3815 = t2713 + t2481;
-  const double t3816 = s_HL_KFE*t3815;
-  const double t3817 = t2719 - t1807;
-  const double t3818 = -t2718 + t1816;
-  const double t3819 = t3817*s_HL_KFE - t3818*c_HL_KFE + t2767;
-  const double t3820 = t2770 + t3819*k46 + (k93*t3818 + t2765)*k10;
-  const double t3821 = t2775 + t568*k94 + t2776;
-  const double t3822 = t3819*k10;
-  const double t3823 = -k92*(t3816 + t2785) + k157*t565 - t3820*c_HL_KFE + s_HL_KFE*t3821 + k48*t3818 + t2786 - t568*k14
-      + k93*(t3822 + t2780) + t3817*k62;
-  const double t3824 = t3815*c_HL_KFE;
-  const double t3825 = t3824 + t2716;
-  const double t3826 = k62*t3818 - t3825*k92 + t3820*s_HL_KFE + k173*t565 + t3821*c_HL_KFE + t2773 + t568*k103;
-  const double t3827 = -t3823*c_HL_HFE - s_HL_HFE*t3826;
-  const double t3828 = -t3816 - k11*t568 + t2792;
-  const double t3829 = t3828*c_HL_HFE;
-  const double t3830 = t568*k5 + t3824 + t2789;
-  const double t3831 = s_HL_HFE*t3830;
-  const double t3832 = k9*(-t3829 + t3831);
-  const double t3833 = k174*t592;
-  const double t3834 = s_HL_KFE*(-s_HL_HFE*t3833 + t2724 + k92*t3818)
-      - (-t3817*k92 + t2726 - t568*k93 - c_HL_HFE*t3833)*c_HL_KFE;
-  const double t3835 = s_HL_KFE*t3818 + t3817*c_HL_KFE + t2720;
-  const double t3836 = -t3834*k10 + k94*t3835 + t2729 - t568*k64;
-  const double t3837 = k5*c_HL_HFE*t3833 + (((k14*t3818 + t3825*k93)
-                                             + ((t3834*k10 + (-s_HL_HFE*k11*t3833 + t2712)) + k91*t3835)) + t3817*k13);
-  const double t3838 = t568*k0 + t3837 + t3836*t177;
-  const double t3839 = -(t3827 + t3832) - t3836*t165 - t3838*t180;
-  const double t3840 = t3822 + t2978 + t3818*k78 + t3817*k11;
-  const double t3841 = -t3831 + t3829;
-  const double t3842 = c_HL_HAA*t3840 + t3841*s_HL_HAA;
-  const double t3843 = t3837 + t568*k175;
-  const double t3844 = s_HL_HFE*t3828;
-  const double t3845 = c_HL_HFE*t3830;
-  const double t3846 = -t3844 - k124*t592 - t3845;
-  const double t3847 = s_HL_HFE*t3823 - t3826*c_HL_HFE + t592*k176 + t2972 + k9*(t3844 + t3845);
-  const double t3848 = -t198*t3839 - t3838*t188 + t3836*t187
-      - (t3842*k65 - s_HL_HAA*t3843 - k66*t3846 + c_HL_HAA*t3847);
-  const double t3849 = c_HL_HAA*t3841;
-  const double t3850 = s_HL_HAA*t3840;
-  const double t3851 = t3849 - t3850;
-  const double t3852 = -t354*t3839 - t3848*t356 + c_HL_HAA*t3843 + t3847*s_HL_HAA + t3836*t324 - k65*t3851 - t3838*t352;
-  const double t3853 = -t3839*t312 - t3838*t309 - (t3827 - k66*t3851 + t3832) - t371*t3852 - t3836*t302 - t3848*t314;
-  const double t3854 = -t3853*t416 - t392*t3839 - t3848*t404 - t3836*t390 - t3838*t391 - (-t3849 + t3850) - t408*t3852;
-  const double t3855 = -t3848*t296 - t369*t3852 - t3842 - t3838*t268 + t3836*t267 - t269*t3839 - t423*t3854
-      - t378*t3853;
-  const double t3856 = (-t3839*t259 - t3855*t436 - t3838*t254 - t3846 - t433*t3854 - t431*t3853 - t429*t3852
-                        - t3848*t265 - t3836*t253)*t438;
-  const double t3857 = t587*k132;
-  const double t3858 = s_HL_KFE*t3857;
-  const double t3859 = t3858*k93;
-  const double t3860 = -k92*t579 + t620 + t621;
-  const double t3861 = t2022 - s_HL_KFE*t3860*k10 + t583*k94;
-  const double t3862 = (t2012*k91 + t3860*t15) + k91*t583;
-  const double t3863 = t3859 + t3861*t177 + t3862;
-  const double t3864 = t3859 + t3862;
-  const double t3865 = t3857*c_HL_KFE;
-  const double t3866 = t3865 + t1857;
-  const double t3867 = t3866*c_HL_HFE;
-  const double t3868 = t3858 + t1852;
-  const double t3869 = s_HL_HFE*t3868;
-  const double t3870 = t3867 - t3869;
-  const double t3871 = t3870*c_HL_HAA;
-  const double t3872 = k164*t586;
-  const double t3873 = t569*k165 + k123*t579 + t3872;
-  const double t3874 = t3873*s_HL_HAA;
-  const double t3875 = t3871 - t3874;
-  const double t3876 = k177*t586;
-  const double t3877 = k160*t579 + t3876 + t1870;
-  const double t3878 = t583*k163;
-  const double t3879 = -t3858*k92 + c_HL_KFE*t3878;
-  const double t3880 = s_HL_KFE*t3877 + k79*t569 - t573*k14 - k62*t579 - t580 + t3879;
-  const double t3881 = k178*t586 + (k92*t3857*c_HL_KFE + s_HL_KFE*t3878);
-  const double t3882 = k159*t579 + t574 - t3877*c_HL_KFE + t576 + t575 + t3881;
-  const double t3883 = t3868*c_HL_HFE;
-  const double t3884 = s_HL_HFE*t3866;
-  const double t3885 = -t3880*c_HL_HFE + t3882*s_HL_HFE + k9*(t3883 + t3884);
-  const double t3886 = k9*(t3869 - t3867) - s_HL_HFE*t3880;
-  const double t3887 = -t3882*c_HL_HFE;
-  const double t3888 = -t165*t3861 - t3863*t180 - (t3886 + t3887);
-  const double t3889 = -t3884 - t3883;
-  const double t3890 = c_HL_HAA*t3873 + t3870*s_HL_HAA;
-  const double t3891 = -(c_HL_HAA*t3885 - k66*t3889 + k65*t3890 - t3864*s_HL_HAA) + t187*t3861 - t3888*t198
-      - t3863*t188;
-  const double t3892 = -t3863*t352 + c_HL_HAA*t3864 - k65*t3875 + t3861*t324 + s_HL_HAA*t3885 - t3888*t354 - t3891*t356;
-  const double t3893 = -t3863*t309 - t371*t3892 - t314*t3891 - t3888*t312 - (t3886 + t3887 - k66*t3875) - t3861*t302;
-  const double t3894 = -t404*t3891 - (-t3871 + t3874) - t390*t3861 - t3893*t416 - t3863*t391 - t408*t3892 - t392*t3888;
-  const double t3895 = -t423*t3894 + t267*t3861 - t3893*t378 - t3863*t268 - t3891*t296 - t3888*t269 - t3890
-      - t369*t3892;
-  const double t3896 = (-t3893*t431 - t253*t3861 - t3895*t436 - t3888*t259 - t429*t3892 - t3889 - t3863*t254
-                        - t3894*t433 - t265*t3891)*t438;
-  const double t3897 = s_HL_HFE*t3858;
-  const double t3898 = t3865*c_HL_HFE;
-  const double t3899 = -t3897 + t3898;
-  const double t3900 = c_HL_HAA*t3899;
-  const double t3901 = s_HL_HAA*t3872;
-  const double t3902 = t3900 - t3901;
-  const double t3903 = t3876 + t1870;
-  const double t3904 = -t3903*c_HL_KFE + t3881;
-  const double t3905 = s_HL_KFE*t3903 + t3879;
-  const double t3906 = -t3904*c_HL_HFE - s_HL_HFE*t3905;
-  const double t3907 = k9*(-t3898 + t3897);
-  const double t3908 = -t3859*t180 - (t3906 + t3907);
-  const double t3909 = t3865*s_HL_HFE;
-  const double t3910 = t3858*c_HL_HFE;
-  const double t3911 = -t3905*c_HL_HFE + s_HL_HFE*t3904 + (t3909 + t3910)*k9;
-  const double t3912 = -t352;
-  const double t3913 = -t3910 - t3909;
-  const double t3914 = t3899*s_HL_HAA + c_HL_HAA*t3872;
-  const double t3915 = -t3859*t188 - t198*t3908 - (t3911*c_HL_HAA - k66*t3913 + k65*t3914 - t3859*s_HL_HAA);
-  const double t3916 = -k65*t3902 - t354*t3908 + t3911*s_HL_HAA + t3859*(c_HL_HAA + t3912) - t356*t3915;
-  const double t3917 = -t371*t3916 - t3908*t312 - t3859*t309 - (t3906 - k66*t3902 + t3907) - t314*t3915;
-  const double t3918 = -(-t3900 + t3901) - t408*t3916 - t3859*t391 - t3917*t416 - t404*t3915 - t392*t3908;
-  const double t3919 = -t3918*t423 - t3916*t369 - t3914 - t296*t3915 - t3859*t268 - t269*t3908 - t3917*t378;
-  const double t3920 = t438*(-t3859*t254 - t3917*t431 - t429*t3916 - t3908*t259 - t3913 - t265*t3915 - t3918*t433
-                             - t3919*t436);
-  const double t3921 = t2736 - t754*k31;
-  const double t3922 = s_HR_KFE*t3921;
-  const double t3923 = -t754*k32 + t3922 + t2883;
-  const double t3924 = t3921*c_HR_KFE;
-  const double t3925 = t3924 + t2881 + t754*k78;
-  const double t3926 = c_HR_HFE*t3923 + s_HR_HFE*t3925;
-  const double t3927 = -t2739 + t2070;
-  const double t3928 = -t2061 + t2751;
-  const double t3929 = s_HR_KFE*t3928 + t2859 - t3927*c_HR_KFE;
-  const double t3930 = (t3927*k101 + t2865)*k31 + t2862 + t3929*k46;
-  const double t3931 = k31*t3929;
-  const double t3932 = t754*k83 + t2872 + t2873;
-  const double t3933 = -k157*t756 + (t3922 + t2871)*k102 - t3930*c_HR_KFE + t2876 + (t2868 + t3931)*k101 + t3928*k44
-      - s_HR_KFE*t3932 + t3927*k48 - k37*t754;
-  const double t3934 = c_HR_HFE*t3933;
-  const double t3935 = t3927*k78 + k32*t3928 + t3931 + t2968;
-  const double t3936 = t3935*s_HR_HAA - t3926*c_HR_HAA;
-  const double t3937 = -t3924 + t2734;
-  const double t3938 = -k179*t756 + c_HR_KFE*t3932 + t2886 - k44*t3927 + t3937*k102 - s_HR_KFE*t3930 + t754*k36;
-  const double t3939 = s_HR_HFE*t3938;
-  const double t3940 = k180*t773;
-  const double t3941 = k31*((t2755 - k101*t754 - t3928*k102 - c_HR_HFE*t3940)*c_HR_KFE
-                            + s_HR_KFE*(-t3927*k102 + s_HR_HFE*t3940 + t2754))
-      + (t2752 + s_HR_KFE*t3927 + t3928*c_HR_KFE)*k82;
-  const double t3942 = t2759 - t754*k42 + t3941;
-  const double t3943 = c_HR_HFE*t3940*k78 + ((-k101*t3937 + s_HR_HFE*k32*t3940)
-                                             + ((t2760 + (t3941 - t3927*k37)) + k89*t3928));
-  const double t3944 = -(t3943 + k100*t754) + t81*t3942;
-  const double t3945 = -t3939 + t3934 - t3942*t89 - t3944*t100 + k38*t3926;
-  const double t3946 = t3943 + t754*k158;
-  const double t3947 = -s_HR_HFE*t3923;
-  const double t3948 = c_HR_HFE*t3925;
-  const double t3949 = t2974 + k156*t773 - t3933*s_HR_HFE + k38*(t3947 + t3948) - c_HR_HFE*t3938;
-  const double t3950 = t3926*s_HR_HAA + t3935*c_HR_HAA;
-  const double t3951 = -k129*t773 + t3947 + t3948;
-  const double t3952 = -t3945*t112 + t77*t3942 - t3944*t84 - (s_HR_HAA*t3946 - t3949*c_HR_HAA + k40*t3950 - t3951*k34);
-  const double t3953 = t3942*t333 - t3949*s_HR_HAA - t3945*t336 - t3952*t356 - t3944*t334 - c_HR_HAA*t3946 + k40*t3936;
-  const double t3954 = -(-k38*t3926 - t3934 + t3936*k34 + t3939) - t314*t3952 - t3942*t281 - t3945*t310 - t3944*t283
-      - t371*t3953;
-  const double t3955 = -t3945*t400 - t3944*t399 - t3936 - t3952*t404 - t408*t3953 - t3954*t416 - t398*t3942;
-  const double t3956 = -t3954*t378 - t3952*t296 - t3955*t423 - t292*t3945 - t3953*t369 - t3944*t287 - t3950
-      + t286*t3942;
-  const double t3957 = (-t3956*t436 - t3945*t260 - t3954*t431 + t3942*t256 - t3955*t433 - t3951 - t3952*t265
-                        - t429*t3953 - t3944*t257)*t438;
-  const double t3958 = s_HR_KFE*(t804 + t780*k101 - t805);
-  const double t3959 = k31*t3958;
-  const double t3960 = t770*k139;
-  const double t3961 = s_HR_KFE*t3960;
-  const double t3962 = -k101*t3961;
-  const double t3963 = t3959 + t3962;
-  const double t3964 = t81*t3959 - t3963;
-  const double t3965 = t3960*c_HR_KFE;
-  const double t3966 = t2137 + t3965;
-  const double t3967 = t2147 - t3961;
-  const double t3968 = t3966*c_HR_HFE + s_HR_HFE*t3967;
-  const double t3969 = k181*t763;
-  const double t3970 = t3969 + t759*k160 + t2171;
-  const double t3971 = k163*t765;
-  const double t3972 = (k182*t763 - s_HR_KFE*t3971) + t3960*c_HR_KFE*k102;
-  const double t3973 = t813 + t811 - c_HR_KFE*t3970 + t759*k159 + t3972 + t812;
-  const double t3974 = c_HR_HFE*t3973;
-  const double t3975 = k102*t3961 + t3971*c_HR_KFE;
-  const double t3976 = -t761*k79 + t809 + t810 + t3975 - s_HR_KFE*t3970;
-  const double t3977 = s_HR_HFE*t3976;
-  const double t3978 = k38*t3968 + t3974 - t3959*t89 - t100*t3964 - t3977;
-  const double t3979 = k164*t763;
-  const double t3980 = t759*k123 + k172*t761 + t3979;
-  const double t3981 = t3980*s_HR_HAA - t3968*c_HR_HAA;
-  const double t3982 = t3968*s_HR_HAA + t3980*c_HR_HAA;
-  const double t3983 = -t3966*s_HR_HFE + c_HR_HFE*t3967;
-  const double t3984 = -t3973*s_HR_HFE + k38*t3983 - c_HR_HFE*t3976;
-  const double t3985 = -(t3982*k40 - t3984*c_HR_HAA + t3963*s_HR_HAA - t3983*k34) - t84*t3964 + t77*t3959 - t3978*t112;
-  const double t3986 = t3959*t333 - c_HR_HAA*t3963 - t334*t3964 + t3981*k40 - t3978*t336 - t3985*t356 - t3984*s_HR_HAA;
-  const double t3987 = -t3964*t283 - t3978*t310 - (t3981*k34 + t3977 - t3974 - k38*t3968) - t314*t3985 - t371*t3986
-      - t3959*t281;
-  const double t3988 = -t404*t3985 - t3987*t416 - t3981 - t398*t3959 - t399*t3964 - t400*t3978 - t408*t3986;
-  const double t3989 = -t287*t3964 - t423*t3988 + t286*t3959 - t3987*t378 - t3982 - t3986*t369 - t3985*t296
-      - t292*t3978;
-  const double t3990 = (-t257*t3964 + t3959*t256 - t3978*t260 - t429*t3986 - t3989*t436 - t3988*t433 - t3985*t265
-                        - t3983 - t3987*t431)*t438;
-  const double t3991 = k101*t3961;
-  const double t3992 = -s_HR_HFE*t3965 - c_HR_HFE*t3961;
-  const double t3993 = t3969 + t2171;
-  const double t3994 = t3975 - s_HR_KFE*t3993;
-  const double t3995 = -t3993*c_HR_KFE + t3972;
-  const double t3996 = k38*t3992 - c_HR_HFE*t3994 - s_HR_HFE*t3995;
-  const double t3997 = -s_HR_HFE*t3961 + c_HR_HFE*t3965;
-  const double t3998 = c_HR_HAA*t3979 + t3997*s_HR_HAA;
-  const double t3999 = c_HR_HFE*t3995;
-  const double t4000 = s_HR_HFE*t3994;
-  const double t4001 = -t3991*t100 + k38*t3997 + t3999 - t4000;
-  const double t4002 = -(s_HR_HAA*t3962 - t3992*k34 + t3998*k40 - c_HR_HAA*t3996) - t84*t3991 - t4001*t112;
-  const double t4003 = s_HR_HAA*t3979 - c_HR_HAA*t3997;
-  const double t4004 = -t3996*s_HR_HAA - t3991*t334 - t4002*t356 - c_HR_HAA*t3962 - t4001*t336 + t4003*k40;
-  const double t4005 = -t4001*t310 - t314*t4002 - t3991*t283 - (-k38*t3997 - t3999 + t4000 + t4003*k34) - t371*t4004;
-  const double t4006 = -t399*t3991 - t4001*t400 - t404*t4002 - t408*t4004 - t4003 - t4005*t416;
-  const double t4007 = -t4006*t423 - t3998 - t4005*t378 - t292*t4001 - t369*t4004 - t3991*t287 - t4002*t296;
-  const double t4008 = (-t257*t3991 - t429*t4004 - t265*t4002 - t431*t4005 - t3992 - t4006*t433 - t4001*t260
-                        - t436*t4007)*t438;
-  const double t4009 = -t2535*t436 + t2533*t435;
-  const double t4010 = t2609*t435 - t2611*t436;
-  const double t4011 = -t2679*t436 + t2677*t435;
-  const double t4012 = -t3003*t436 + t3001*t435;
-  const double t4013 = t3333*t435 - t3335*t436;
-  const double t4014 = -t3633*t436 + t3631*t435;
-  const double t4015 = -t3670*t436 + t3669*t435;
-  const double t4016 = -t3704*t436 + t3703*t435;
-  const double t4017 = -t3722*t436 + t3721*t435;
-  const double t4018 = t435*t3758 - t3759*t436;
-  const double t4019 = -t3794*t436 + t3793*t435;
-  const double t4020 = -t3814*t436 + t3813*t435;
-  const double t4021 = -t3856*t436 + t3855*t435;
-  const double t4022 = t3895*t435 - t3896*t436;
-  const double t4023 = t3919*t435 - t3920*t436;
-  const double t4024 = -t3957*t436 + t3956*t435;
-  const double t4025 = t3989*t435 - t3990*t436;
-  const double t4026 = t435*t4007 - t4008*t436;
-  const double t4027 = t2532*t422 - t2535*t433 - t4009*t423;
-  const double t4028 = t2608*t422 - t4010*t423 - t433*t2611;
-  const double t4029 = t2676*t422 - t4011*t423 - t2679*t433;
-  const double t4030 = -t3003*t433 - t423*t4012 + t3000*t422;
-  const double t4031 = -t3335*t433 - t423*t4013 + t3332*t422;
-  const double t4032 = -t3633*t433 + t3630*t422 - t4014*t423;
-  const double t4033 = t3668*t422 - t423*t4015 - t3670*t433;
-  const double t4034 = -t423*t4016 + t3702*t422 - t3704*t433;
-  const double t4035 = t3720*t422 - t4017*t423 - t3722*t433;
-  const double t4036 = -t3759*t433 - t4018*t423 + t3757*t422;
-  const double t4037 = -t4019*t423 - t3794*t433 + t422*t3792;
-  const double t4038 = -t3814*t433 - t4020*t423 + t3812*t422;
-  const double t4039 = -t3856*t433 + t422*t3854 - t4021*t423;
-  const double t4040 = -t4022*t423 + t3894*t422 - t3896*t433;
-  const double t4041 = -t4023*t423 - t3920*t433 + t3918*t422;
-  const double t4042 = -t4024*t423 + t3955*t422 - t3957*t433;
-  const double t4043 = -t3990*t433 + t3988*t422 - t4025*t423;
-  const double t4044 = t4006*t422 - t4008*t433 - t4026*t423;
-  const double t4045 = -t4027*t416 - t4009*t378 - t2535*t431 + t2531*t377;
-  const double t4046 = -t4028*t416 - t4010*t378 + t377*t2607 - t431*t2611;
-  const double t4047 = -t4029*t416 - t2679*t431 + t2675*t377 - t4011*t378;
-  const double t4048 = -t378*t4012 - t4030*t416 + t377*t2999 - t431*t3003;
-  const double t4049 = t3331*t377 - t4031*t416 - t378*t4013 - t3335*t431;
-  const double t4050 = t377*t3629 - t3633*t431 - t4014*t378 - t416*t4032;
-  const double t4051 = -t4033*t416 - t378*t4015 - t3670*t431 + t377*t3667;
-  const double t4052 = t377*t3701 - t4016*t378 - t3704*t431 - t4034*t416;
-  const double t4053 = -t4017*t378 + t3719*t377 - t431*t3722 - t416*t4035;
-  const double t4054 = -t3759*t431 - t4036*t416 - t4018*t378 + t377*t3756;
-  const double t4055 = t3791*t377 - t431*t3794 - t4037*t416 - t4019*t378;
-  const double t4056 = t377*t3811 - t3814*t431 - t4038*t416 - t4020*t378;
-  const double t4057 = -t4039*t416 - t4021*t378 + t377*t3853 - t3856*t431;
-  const double t4058 = -t3896*t431 + t3893*t377 - t4022*t378 - t416*t4040;
-  const double t4059 = -t3920*t431 - t4041*t416 + t3917*t377 - t4023*t378;
-  const double t4060 = -t4042*t416 + t3954*t377 - t4024*t378 - t431*t3957;
-  const double t4061 = -t4025*t378 - t4043*t416 - t431*t3990 + t3987*t377;
-  const double t4062 = -t4026*t378 + t377*t4005 - t4044*t416 - t4008*t431;
-  const double t4063 = t2530*t368 - t371*t4045 - t4009*t369 - t408*t4027 - t429*t2535;
-  const double t4064 = -t371*t4046 - t429*t2611 + t2606*t368 - t369*t4010 - t408*t4028;
-  const double t4065 = -t4011*t369 - t4029*t408 - t371*t4047 + t2674*t368 - t2679*t429;
-  const double t4066 = -t369*t4012 + t2998*t368 - t429*t3003 - t371*t4048 - t408*t4030;
-  const double t4067 = t3330*t368 - t371*t4049 - t429*t3335 - t369*t4013 - t408*t4031;
-  const double t4068 = t3627*t368 - t4014*t369 - t371*t4050 - t408*t4032 - t429*t3633;
-  const double t4069 = -t429*t3670 - t408*t4033 - t371*t4051 + t3666*t368 - t369*t4015;
-  const double t4070 = t3700*t368 - t371*t4052 - t369*t4016 - t4034*t408 - t3704*t429;
-  const double t4071 = -t4017*t369 - t408*t4035 - t371*t4053 - t429*t3722 + t3718*t368;
-  const double t4072 = t3755*t368 - t408*t4036 - t369*t4018 - t371*t4054 - t429*t3759;
-  const double t4073 = -t429*t3794 + t3790*t368 - t408*t4037 - t4019*t369 - t371*t4055;
-  const double t4074 = t3810*t368 - t371*t4056 - t408*t4038 - t3814*t429 - t4020*t369;
-  const double t4075 = -t408*t4039 - t429*t3856 + t3852*t368 - t369*t4021 - t371*t4057;
-  const double t4076 = -t4022*t369 - t408*t4040 - t371*t4058 + t3892*t368 - t429*t3896;
-  const double t4077 = t3916*t368 - t4023*t369 - t4059*t371 - t4041*t408 - t429*t3920;
-  const double t4078 = t3953*t368 - t371*t4060 - t408*t4042 - t429*t3957 - t4024*t369;
-  const double t4079 = -t371*t4061 - t408*t4043 + t3986*t368 - t429*t3990 - t4025*t369;
-  const double t4080 = -t369*t4026 + t4004*t368 - t371*t4062 - t408*t4044 - t429*t4008;
-  const double t4081 = -t4009*t296 - t314*t4045 - t2535*t265 - t404*t4027 - t4063*t356 + t252*t2529;
-  const double t4082 = t252*t2605 - t265*t2611 - t404*t4028 - t4010*t296 - t314*t4046 - t4064*t356;
-  const double t4083 = -t4029*t404 - t4011*t296 - t314*t4047 - t4065*t356 - t2679*t265 + t2673*t252;
-  const double t4084 = -t4066*t356 - t314*t4048 - t404*t4030 - t296*t4012 + t2984*t252 - t265*t3003;
-  const double t4085 = -t296*t4013 + t252*t3329 - t314*t4049 - t4067*t356 - t404*t4031 - t265*t3335;
-  const double t4086 = -t4068*t356 - t4014*t296 + t252*t3614 - t314*t4050 - t404*t4032 - t3633*t265;
-  const double t4087 = -t404*t4033 + t252*t3665 - t4069*t356 - t314*t4051 - t296*t4015 - t265*t3670;
-  const double t4088 = -t314*t4052 + t3698*t252 - t4070*t356 - t4016*t296 - t4034*t404 - t3704*t265;
-  const double t4089 = -t404*t4035 - t4017*t296 - t265*t3722 + t252*t3717 - t4053*t314 - t356*t4071;
-  const double t4090 = -t4072*t356 - t4018*t296 - t314*t4054 - t4036*t404 - t3759*t265 + t252*t3754;
-  const double t4091 = -t4073*t356 - t314*t4055 - t265*t3794 - t4019*t296 - t404*t4037 + t252*t3788;
-  const double t4092 = -t314*t4056 - t4074*t356 - t404*t4038 + t252*t3807 - t3814*t265 - t4020*t296;
-  const double t4093 = -t4075*t356 - t3856*t265 - t314*t4057 - t404*t4039 - t4021*t296 + t3848*t252;
-  const double t4094 = -t4022*t296 + t252*t3891 - t314*t4058 - t3896*t265 - t4076*t356 - t404*t4040;
-  const double t4095 = -t4023*t296 - t3920*t265 - t4059*t314 - t4041*t404 + t252*t3915 - t356*t4077;
-  const double t4096 = -t4042*t404 - t356*t4078 - t4024*t296 - t265*t3957 + t3952*t252 - t314*t4060;
-  const double t4097 = -t4025*t296 - t404*t4043 - t314*t4061 - t265*t3990 - t4079*t356 + t3985*t252;
-  const double t4098 = t252*t4002 - t404*t4044 - t4008*t265 - t4062*t314 - t4080*t356 - t4026*t296;
-  const double t4099 = -t307*t4045 - t2535*t262 - t351*t4063 - t403*t4027 - t238*t4081 + t223*t2509 - t291*t4009;
-  const double t4100 = t223*t2584 - t4064*t351 - t2611*t262 - t291*t4010 - t403*t4028 - t307*t4046 - t238*t4082;
-  const double t4101 = -t238*t4083 - t4029*t403 - t307*t4047 - t351*t4065 + t223*t2664 - t4011*t291 - t2679*t262;
-  const double t4102 = -t307*t4048 - t291*t4012 - t3003*t262 + t223*t2857 - t4066*t351 - t403*t4030 - t4084*t238;
-  const double t4103 = -t4085*t238 - t3335*t262 - t307*t4049 - t4067*t351 - t403*t4031 - t291*t4013 + t223*t3064;
-  const double t4104 = t223*t3610 - t238*t4086 - t4068*t351 - t403*t4032 - t4050*t307 - t3633*t262 - t4014*t291;
-  const double t4105 = -t403*t4033 - t3670*t262 - t291*t4015 - t307*t4051 - t238*t4087 + t223*t3664 - t351*t4069;
-  const double t4106 = t223*t3691 - t4034*t403 - t307*t4052 - t291*t4016 - t3704*t262 - t4088*t238 - t351*t4070;
-  const double t4107 = -t403*t4035 - t4017*t291 - t4053*t307 - t238*t4089 - t351*t4071 - t3722*t262 + t223*t3712;
-  const double t4108 = -t4072*t351 - t3759*t262 - t238*t4090 - t4036*t403 - t4054*t307 - t291*t4018;
-  const double t4109 = -t403*t4037 - t4073*t351 - t238*t4091 - t4055*t307 - t4019*t291 - t3794*t262;
-  const double t4110 = -t4038*t403 - t307*t4056 - t3814*t262 - t238*t4092 - t351*t4074 - t291*t4020;
-  const double t4111 = -t3856*t262 - t4039*t403 - t291*t4021 - t4093*t238 - t4075*t351 - t307*t4057;
-  const double t4112 = -t238*t4094 - t351*t4076 - t3896*t262 - t307*t4058 - t403*t4040 - t291*t4022;
-  const double t4113 = -t351*t4077 - t238*t4095 - t4041*t403 - t4059*t307 - t4023*t291 - t3920*t262;
-  const double t4114 = -t291*t4024 - t4042*t403 - t307*t4060 - t351*t4078 - t238*t4096 - t3957*t262;
-  const double t4115 = -t307*t4061 - t238*t4097 - t291*t4025 - t3990*t262 - t351*t4079 - t403*t4043;
-  const double t4116 = -t4080*t351 - t291*t4026 - t403*t4044 - t4062*t307 - t238*t4098 - t4008*t262;
-  const double t4117 = -t290*t4009 - t4063*t349 - t2535*t261 - t4099*t220 - t402*t4027 - t4045*t306 - t229*t4081
-      + t216*t2508;
-  const double t4118 = t216*t2583 - t261*t2611 - t4064*t349 - t290*t4010 - t229*t4082 - t402*t4028 - t4100*t220
-      - t4046*t306;
-  const double t4119 = -t4011*t290 - t2679*t261 + t216*t2663 - t4101*t220 - t229*t4083 - t4047*t306 - t349*t4065
-      - t4029*t402;
-  const double t4120 = -t229*t4084 - t402*t4030 - t4066*t349 + t216*t2853 - t3003*t261 - t220*t4102 - t4048*t306
-      - t290*t4012;
-  const double t4121 = t216*t3039 - t306*t4049 - t229*t4085 - t4103*t220 - t290*t4013 - t3335*t261 - t4067*t349
-      - t402*t4031;
-  const double t4122 = -t4104*t220 - t3633*t261 - t4068*t349 - t4014*t290 - t4050*t306 - t229*t4086 + t3369*t216
-      - t402*t4032;
-  const double t4123 = -t290*t4015 - t4051*t306 - t349*t4069 - t402*t4033 + t3655*t216 - t3670*t261 - t229*t4087
-      - t220*t4105;
-  const double t4124 = -t290*t4016 - t4088*t229 + t216*t3690 - t349*t4070 - t4106*t220 - t4052*t306 - t3704*t261
-      - t4034*t402;
-  const double t4125 = -t290*t4017 - t4107*t220 - t4053*t306 + t216*t3688 - t3722*t261 - t349*t4071 - t229*t4089
-      - t402*t4035;
-  const double t4126 = -t4108*t220 - t3759*t261 - t4054*t306 - t4072*t349 - t229*t4090 - t290*t4018 - t402*t4036;
-  const double t4127 = -t3794*t261 - t4055*t306 - t290*t4019 - t402*t4037 - t229*t4091 - t4073*t349 - t4109*t220;
-  const double t4128 = -t3814*t261 - t229*t4092 - t4056*t306 - t220*t4110 - t349*t4074 - t290*t4020 - t402*t4038;
-  const double t4129 = -t4075*t349 - t4111*t220 - t3856*t261 - t290*t4021 - t4093*t229 - t402*t4039 - t4057*t306;
-  const double t4130 = -t402*t4040 - t4112*t220 - t3896*t261 - t4076*t349 - t290*t4022 - t229*t4094 - t4058*t306;
-  const double t4131 = -t4059*t306 - t290*t4023 - t229*t4095 - t3920*t261 - t349*t4077 - t4113*t220 - t4041*t402;
-  const double t4132 = -t3957*t261 - t4060*t306 - t229*t4096 - t349*t4078 - t402*t4042 - t220*t4114 - t290*t4024;
-  const double t4133 = -t229*t4097 - t402*t4043 - t3990*t261 - t4061*t306 - t4115*t220 - t349*t4079 - t290*t4025;
-  const double t4134 = -t290*t4026 - t402*t4044 - t220*t4116 - t4080*t349 - t4062*t306 - t229*t4098 - t4008*t261;
-  const double t4135 = -t396*t4027 - t4063*t330 - t4009*t294 + t147*t2520 - t157*t4081 - t4045*t311 - t258*t2535;
-  const double t4136 = -t258*t2611 - t4046*t311 - t157*t4082 - t4010*t294 - t396*t4028 - t4064*t330 + t147*t2598;
-  const double t4137 = -t258*t2679 - t4011*t294 + t2661*t147 - t157*t4083 - t4029*t396 - t4047*t311 - t4065*t330;
-  const double t4138 = -t4066*t330 - t4084*t157 - t294*t4012 - t258*t3003 + t147*t2937 - t4048*t311 - t396*t4030;
-  const double t4139 = -t258*t3335 - t396*t4031 - t311*t4049 - t294*t4013 - t4085*t157 + t147*t3268 - t4067*t330;
-  const double t4140 = -t4014*t294 - t157*t4086 + t3492*t147 - t396*t4032 - t4068*t330 - t4050*t311 - t258*t3633;
-  const double t4141 = -t157*t4087 - t294*t4015 - t4069*t330 - t311*t4051 - t258*t3670 - t396*t4033;
-  const double t4142 = -t4088*t157 - t258*t3704 - t396*t4034 - t4016*t294 - t4070*t330 - t4052*t311;
-  const double t4143 = -t157*t4089 - t258*t3722 - t4071*t330 - t4053*t311 - t4017*t294 - t396*t4035;
-  const double t4144 = -t4018*t294 - t157*t4090 - t258*t3759 - t396*t4036 - t4054*t311 + t147*t3746 - t4072*t330;
-  const double t4145 = -t4073*t330 - t157*t4091 - t4019*t294 + t147*t3778 - t396*t4037 - t4055*t311 - t258*t3794;
-  const double t4146 = -t4020*t294 - t4092*t157 - t4056*t311 - t258*t3814 - t396*t4038 - t4074*t330 + t3806*t147;
-  const double t4147 = -t4021*t294 - t4075*t330 - t4093*t157 - t396*t4039 - t258*t3856 - t4057*t311;
-  const double t4148 = -t4076*t330 - t4058*t311 - t396*t4040 - t4022*t294 - t157*t4094 - t258*t3896;
-  const double t4149 = -t4059*t311 - t258*t3920 - t4077*t330 - t4023*t294 - t4041*t396 - t157*t4095;
-  const double t4150 = -t157*t4096 - t4024*t294 - t4060*t311 - t330*t4078 - t258*t3957 - t396*t4042;
-  const double t4151 = -t396*t4043 - t4025*t294 - t157*t4097 - t4079*t330 - t4061*t311 - t258*t3990;
-  const double t4152 = -t4098*t157 - t4026*t294 - t4080*t330 - t396*t4044 - t258*t4008 - t4062*t311;
-  const double t4153 = t2519*t10 - t4027*t395 - t11*t2535 - t156*t4081 - t4063*t328 - t135*t4135 - t275*t4045
-      - t279*t4009;
-  const double t4154 = -t279*t4010 + t2597*t10 - t11*t2611 - t156*t4082 - t4064*t328 - t135*t4136 - t395*t4028
-      - t275*t4046;
-  const double t4155 = -t4137*t135 - t4029*t395 - t328*t4065 - t275*t4047 - t4011*t279 - t156*t4083 - t2679*t11
-      + t2654*t10;
-  const double t4156 = -t4138*t135 - t4030*t395 + t2905*t10 - t4066*t328 - t11*t3003 - t4084*t156 - t275*t4048
-      - t279*t4012;
-  const double t4157 = -t279*t4013 - t11*t3335 - t135*t4139 + t3110*t10 - t4031*t395 - t275*t4049 - t4067*t328
-      - t4085*t156;
-  const double t4158 = -t4014*t279 - t11*t3633 - t395*t4032 - t156*t4086 - t135*t4140 - t275*t4050 - t4068*t328
-      + t3470*t10;
-  const double t4159 = -t156*t4087 - t135*t4141 - t4033*t395 - t328*t4069 - t275*t4051 - t279*t4015 - t11*t3670;
-  const double t4160 = -t4070*t328 - t275*t4052 - t279*t4016 - t3704*t11 - t4034*t395 - t135*t4142 - t4088*t156;
-  const double t4161 = -t135*t4143 - t395*t4035 - t275*t4053 - t279*t4017 - t328*t4071 - t11*t3722 - t156*t4089;
-  const double t4162 = -t156*t4090 - t11*t3759 - t275*t4054 - t4144*t135 + t3733*t10 - t279*t4018 - t4036*t395
-      - t4072*t328;
-  const double t4163 = -t135*t4145 - t156*t4091 - t275*t4055 + t3777*t10 - t279*t4019 - t11*t3794 - t4037*t395
-      - t4073*t328;
-  const double t4164 = t3779*t10 - t156*t4092 - t3814*t11 - t4038*t395 - t135*t4146 - t4074*t328 - t279*t4020
-      - t275*t4056;
-  const double t4165 = -t279*t4021 - t135*t4147 - t4075*t328 - t11*t3856 - t275*t4057 - t4093*t156 - t4039*t395;
-  const double t4166 = -t4076*t328 - t156*t4094 - t11*t3896 - t279*t4022 - t135*t4148 - t275*t4058 - t395*t4040;
-  const double t4167 = -t328*t4077 - t4041*t395 - t3920*t11 - t275*t4059 - t4149*t135 - t156*t4095 - t279*t4023;
-  const double t4168 = -t279*t4024 - t275*t4060 - t156*t4096 - t11*t3957 - t4042*t395 - t328*t4078 - t135*t4150;
-  const double t4169 = -t135*t4151 - t11*t3990 - t4043*t395 - t275*t4061 - t279*t4025 - t156*t4097 - t4079*t328;
-  const double t4170 = -t275*t4062 - t11*t4008 - t4152*t135 - t4080*t328 - t279*t4026 - t156*t4098 - t395*t4044;
-  const double t4171 = t197*t2514 - t392*t4027 - t4009*t269 - t198*t4081 - t4045*t312 - t354*t4063 - t2535*t259;
-  const double t4172 = -t4064*t354 - t4010*t269 - t2611*t259 + t197*t2601 - t4082*t198 - t4046*t312 - t392*t4028;
-  const double t4173 = t197*t2657 - t4029*t392 - t354*t4065 - t2679*t259 - t4047*t312 - t4083*t198 - t4011*t269;
-  const double t4174 = -t3003*t259 + t2796*t197 - t4084*t198 - t4066*t354 - t392*t4030 - t4048*t312 - t269*t4012;
-  const double t4175 = -t392*t4031 - t4085*t198 - t4049*t312 + t3269*t197 - t269*t4013 - t4067*t354 - t3335*t259;
-  const double t4176 = -t4014*t269 - t392*t4032 - t4068*t354 - t3633*t259 + t3613*t197 - t4050*t312 - t4086*t198;
-  const double t4177 = -t354*t4069 - t4087*t198 - t392*t4033 - t269*t4015 - t3670*t259 - t4051*t312;
-  const double t4178 = -t3704*t259 - t354*t4070 - t4088*t198 - t392*t4034 - t4052*t312 - t269*t4016;
-  const double t4179 = -t392*t4035 - t354*t4071 - t4089*t198 - t4017*t269 - t3722*t259 - t4053*t312;
-  const double t4180 = -t3759*t259 - t4072*t354 - t4054*t312 - t198*t4090 - t392*t4036 - t269*t4018;
-  const double t4181 = -t3794*t259 - t4091*t198 - t4055*t312 - t4019*t269 - t354*t4073 - t392*t4037;
-  const double t4182 = -t4092*t198 - t354*t4074 - t392*t4038 - t4056*t312 - t3814*t259 - t4020*t269;
-  const double t4183 = -t3856*t259 + t197*t3839 - t392*t4039 - t4057*t312 - t4021*t269 - t4093*t198 - t4075*t354;
-  const double t4184 = -t4022*t269 - t4058*t312 - t392*t4040 - t4094*t198 - t354*t4076 + t3888*t197 - t3896*t259;
-  const double t4185 = -t198*t4095 - t4059*t312 - t3920*t259 + t197*t3908 - t4041*t392 - t354*t4077 - t4023*t269;
-  const double t4186 = -t4096*t198 - t4060*t312 - t3957*t259 - t4024*t269 - t354*t4078 - t392*t4042;
-  const double t4187 = -t4025*t269 - t3990*t259 - t4061*t312 - t4097*t198 - t354*t4079 - t392*t4043;
-  const double t4188 = -t4062*t312 - t392*t4044 - t4098*t198 - t4008*t259 - t4080*t354 - t4026*t269;
-  const double t4189 = -t2535*t254 - t4045*t309 + t179*t2513 - t188*t4081 - t391*t4027 - t180*t4171 - t268*t4009
-      - t352*t4063;
-  const double t4190 = -t4064*t352 - t4172*t180 - t391*t4028 - t4082*t188 - t268*t4010 - t4046*t309 + t2569*t179
-      - t2611*t254;
-  const double t4191 = -t4029*t391 - t4083*t188 - t352*t4065 + t2656*t179 - t2679*t254 - t4011*t268 - t4047*t309
-      - t4173*t180;
-  const double t4192 = -t391*t4030 - t268*t4012 + t2731*t179 - t4066*t352 - t3003*t254 - t4174*t180 - t4084*t188
-      - t309*t4048;
-  const double t4193 = -t309*t4049 - t268*t4013 - t4067*t352 - t4085*t188 - t3335*t254 + t179*t3152 - t4175*t180
-      - t391*t4031;
-  const double t4194 = -t3633*t254 - t4086*t188 - t352*t4068 - t4176*t180 - t391*t4032 + t3456*t179 - t4014*t268
-      - t4050*t309;
-  const double t4195 = -t3670*t254 - t352*t4069 - t309*t4051 - t4087*t188 - t391*t4033 - t268*t4015 - t180*t4177;
-  const double t4196 = -t180*t4178 - t3704*t254 - t268*t4016 - t4088*t188 - t4034*t391 - t309*t4052 - t352*t4070;
-  const double t4197 = -t4089*t188 - t4053*t309 - t180*t4179 - t4017*t268 - t352*t4071 - t391*t4035 - t3722*t254;
-  const double t4198 = -t180*t4180 - t188*t4090 - t391*t4036 - t3759*t254 - t4072*t352 - t268*t4018 - t4054*t309;
-  const double t4199 = -t4019*t268 - t352*t4073 - t4181*t180 - t4091*t188 - t4055*t309 - t391*t4037 - t3794*t254;
-  const double t4200 = -t352*t4074 - t391*t4038 - t3814*t254 - t4182*t180 - t268*t4020 - t4092*t188 - t309*t4056;
-  const double t4201 = -t4075*t352 - t391*t4039 - t4093*t188 - t3856*t254 - t309*t4057 - t268*t4021 + t3838*t179
+  const double t3287 = (s_HR_KFE*t3180 + t3192*c_HR_KFE + qd[17]*t3182)*k82 + ((k45*t3187 + t3183*k83) + k31*t3286);
+  const double t3288 = t3287 - t3177*k42;
+  const double t3289 = c_FR_HAA*k59;
+  const double t3290 = s_FR_HAA*t969;
+  const double t3291 = t3289*t443 + (t445*k98 + qd[9]*k90)*s_FR_HAA + k36*t3075 + t3078*k51 - t3106 + (t3290 + t3108)
+      + (k83*t3079 - t3110) - t3117 + (k7*t3116 + t3081*k87) + (k82*t3102 + t3109*k5) - t3101*k6 - k84*t3115;
+  const double t3292 = s_FR_HFE*t3216;
+  const double t3293 = c_FR_HFE*t3212;
+  const double t3294 = c_HL_HAA*k50;
+  const double t3295 = -c_HL_HAA*t855;
+  const double t3296 = t3172*c_HL_HFE;
+  const double t3297 = s_HL_HFE*t3170;
+  const double t3298 = k28*(t2693 + t3119) + k98*t3135 - t594*t3294 + t3295 + k9*(t3296 + t3297) - c_HL_HFE*t3267
+      + s_HL_HFE*t3266;
+  const double t3299 = -s_HR_HFE*t3234;
+  const double t3300 = c_HR_HFE*t3238;
+  const double t3301 = (t984*c_HR_HAA + t3300) + t3178*k26;
+  const double t3302 = t3165*c_HL_HAA;
+  const double t3303 = t3174*s_HL_HAA;
+  const double t3304 = s_HL_HAA*t855;
+  const double t3305 = t3268*k98 + t570*t3294 + t3304 + t3158;
+  const double t3306 = -t3296;
+  const double t3307 = c_HL_HAA*t567;
+  const double t3308 = k28*t3135 + (-t3297 + k28*t3307);
+  const double t3309 = k72*c_FL_HAA;
+  const double t3310 = c_FL_HFE*t3064;
+  const double t3311 = -s_FL_HFE*t3062;
+  const double t3312 = c_FL_HAA*t973;
+  const double t3313 = k73*t3013 + (t2693 + k20*qd[4] - t687)*k97 - t3309*t669 - t3312 + (t3310 + t3311)*k23
+      - s_FL_HFE*t3070 + c_FL_HFE*t3057;
+  const double t3314 = c_FL_HAA*t3243;
+  const double t3315 = t3241*s_FL_HAA;
+  const double t3316 = t3253*c_HR_HAA;
+  const double t3317 = t3256*s_HR_HAA;
+  const double t3318 = c_FR_HAA*t969;
+  const double t3319 = t3227*c_FR_HFE - s_FR_HFE*t3231 + (t3318 + (k73*t3073 + k104*(t2693 + t3094) - t454*t3289)
+                                                          - k17*(t3292 + t3293));
+  const double t3320 = s_FL_HAA*t638;
+  const double t3321 = -s_FL_HAA*t973;
+  const double t3322 = t3045 + (t3320*k98 + t3309*t641 + t3321);
+  const double t3323 = t3192*k89 + k32*(t3281 + t3283);
+  const double t3324 = t915*s_HR_HAA;
+  const double t3325 = (k5*(t3284 + t3285) + t3287) + ((t815*t3181 + t763*t3205)
+                                                       + (((-k101*t3249 + (t812*t3179 - t3250*t761)) - t3180*k37)
+                                                          + k100*t3177));
+  const double t3326 = c_HR_HAA*k50;
+  const double t3327 = t3323 + (t756*t3326 + t991*s_HR_HAA - t3324) + t3325;
+  const double t3328 = -t3270*s_FR_HAA;
+  const double t3329 = t3272*c_FR_HAA;
+  const double t3330 = c_FL_HAA*t638;
+  const double t3331 = k28*t3013 + (k28*t3330 + t3311);
+  const double t3332 = t915*c_HR_HAA;
+  const double t3333 = k73*t3178 + (t3278 + t2693)*k104 - t3326*t775 + t3332 + k38*(t3300 + t3299) - t3251*c_HR_HFE
+      - s_HR_HFE*t3206;
+  const double t3334 = k107*qd[3] - t3291*s_FR_HAA + (t3292 + c_FR_HAA*t988 + t3293)*k15 - k34*(t3299 + t3301)
+      + (t3302 + t3303)*k65 + c_HL_HAA*t3298 + (k20*(t3314 + t3315) - ((t3306 + t3308)*k66 + (t3310 + t3331)*k19)
+                                                - t3305*s_HL_HAA) + (k40*(t3316 + t3317) + k16*(t3328 + t3329)
+      - t3313*c_FL_HAA - (c_FR_HAA*t3319 + t3333*c_HR_HAA)) + (t3327*s_HR_HAA - t3322*s_FL_HAA);
+  const double t3335 = t3288*t81 - (t3323 + t3325);
+  const double t3336 = t3248*k104 + t3209*k73 + t924*s_HR_HAA + k38*t3240 - t3252 + (t3207 - t3288*t89) - t100*t3335;
+  const double t3337 = t3288*t77 + t187*t3159 + t3104*t30 - t3046*t41 - t156*t3118 - t3160*t188 - t229*t3047 - t84*t3335
+      - t3277*t198 - t3336*t112 - (t157*t3276 + t238*t3072 + t3334);
+  const double t3338 = s_HL_HAA*t3298 + k40*t3258 + (t322*t3104 + (t3291*c_FR_HAA + t3159*t324) + t3288*t333
+                                                     - t326*t3046 + (k20*t3245 - k65*t3176)) - t334*t3335
+      + (c_HL_HAA*t3305 - s_FR_HAA*t3319 - (t3333*s_HR_HAA + t3313*s_FL_HAA)) - t3276*t330 - t3277*t354
+      + (t3274*k16 - t3118*t328 - t352*t3160 - t349*t3047 + (t3322*c_FL_HAA - t3327*c_HR_HAA) - t351*t3072 - t336*t3336)
+      - t356*t3337;
+  const double t3339 = t3104*t273 - t3159*t302 - t275*t3118 + (t305*t3046 - t3288*t281) - t3160*t309 - t3047*t306
+      - t3335*t283 - t307*t3072 - t310*t3336 - (t3275 + t3276*t311 + t3277*t312) - t314*t3337 - t372*t3338;
+  const double t3340 = t402*t3046 - (t3288*t399 + t391*t3159 + t3104*t395)
+      - (t3271 + (t3254 + k110*qd[0] + t3244 + (t3273 + t3166)) + t3257 + (t3242 - t3175)) - (t392*t3160 + t3118*t396)
+      - t403*t3047 - t400*t3335 - t401*t3336 - (t393*t3277 + (t397*t3276 + t404*t3072)) - t406*t3337 - t410*t3338
+      - t3339*t418;
+  const double t3341 = t3104*t278 + t267*t3159 + t3288*t286 - t289*t3046 - t279*t3118
+      - (t268*t3160 + (t3316 + t3302 + (t3314 + t3329) + t3328 + t3303 + (t3315 + t3317))) - t290*t3047 - t287*t3335
+      - (t291*t3072 + t3276*t294) - (t3277*t269 + t292*t3336) - t296*t3337 - t3338*t369 - t3339*t379 - t3340*t425;
+  const double t3342 = t3288*t256 - t253*t3159 - t9*t3104 + t255*t3046
+      - ((qd[2]*k77 + c_FR_HAA*t1008 - t3293 + (t3310 + t3306) + (t3299 - t3292) + t3331 + (t3308 + t3301)) + t11*t3118)
+      - (t3047*t261 + t3160*t254) - t258*t3276 - t260*t3336 - (t3072*t262 + t257*t3335 + t3277*t259) - t265*t3337
+      - t431*t3338 - t3339*t433 - t3340*t435 - t3341*t438;
+  const double t3343 = t3342*t440;
+  const double t3344 = s_FL_HAA*k71 + c_FL_HAA*t1357;
+  const double t3345 = c_FL_HFE*c_FL_HAA;
+  const double t3346 = t3023*s_FL_HAA - (qd[5]*k53 + qd[1]);
+  const double t3347 = t3346*c_FL_HFE;
+  const double t3348 = c_FL_HAA*t669;
+  const double t3349 = t3348 + t3052;
+  const double t3350 = t3017 + qd[5]*k29;
+  const double t3351 = s_FL_HAA*t3350;
+  const double t3352 = t2846 + k20*qd[3];
+  const double t3353 = c_FL_HAA*t3352;
+  const double t3354 = t3349*k23 + (t3351 + t3353);
+  const double t3355 = s_FL_HFE*t3354;
+  const double t3356 = c_FL_HAA*s_FL_HFE;
+  const double t3357 = -t3356*qd[7] - c_FL_HFE*t3037;
+  const double t3358 = -t3356*s_FL_KFE + c_FL_KFE*t3345;
+  const double t3359 = t3356*c_FL_KFE + s_FL_KFE*t3345;
+  const double t3360 = t648*t3358 + t650*t3359;
+  const double t3361 = t1342*c_FL_HAA + k96*s_FL_HAA;
+  const double t3362 = t642*t3356;
+  const double t3363 = s_FL_HFE*t3037 - qd[7]*t3345;
+  const double t3364 = t3346*s_FL_HFE;
+  const double t3365 = c_FL_HFE*t3354;
+  const double t3366 = s_FL_KFE*(t3364 - t3361*t663 + k95*t3363 + k116*t3362 - s_FL_HAA*t697 + t3365)
+      - c_FL_KFE*(t3347 + k96*t3013 - k96*t3356*t646 + t642*(k95*s_FL_HAA + k96*t3345)
+                  - (t3355 + k95*(t3357 + t3356*t663)));
+  const double t3367 = (t3360*k45 + k18*t3366) + (k82*(t648*s_FL_HAA + t659*t3359)
+                                                  + k82*(t3357*c_FL_KFE - t3359*qd[8] + t3363*s_FL_KFE));
+  const double t3368 = t1353*c_FL_HAA + k13*s_FL_HAA;
+  const double t3369 = (t659*s_FL_HAA + t648*t3359)*k118;
+  const double t3370 = -s_FL_KFE*t3369;
+  const double t3371 = t3013*k18 - t3360*k18;
+  const double t3372 = t3371*c_FL_KFE;
+  const double t3373 = t3370 + t3372;
+  const double t3374 = ((t3344*t646 + t741*t3345) + k100*t3013)
+      + (((k5*(-t3347 + t3355) + (t3357*k13 + t3367)) + ((-t642*t3368 + t667*t3356) + t3363*k71)) - k96*t3373);
+  const double t3375 = t3374 + (t3364 + t3365)*k27;
+  const double t3376 = -k22*t3013 + t3367;
+  const double t3377 = t3375 - t213*t3376;
+  const double t3378 = c_FR_HAA*s_FR_HFE;
+  const double t3379 = c_FR_HAA*c_FR_HFE;
+  const double t3380 = -s_FR_KFE*t3378 + t3379*c_FR_KFE;
+  const double t3381 = t458*t3380;
+  const double t3382 = -t3379*s_FR_KFE - c_FR_KFE*t3378;
+  const double t3383 = t466*t3382;
+  const double t3384 = t3381 + t3383;
+  const double t3385 = s_FR_HAA*t458 + t455*t3382;
+  const double t3386 = qd[0] - qd[5]*k25;
+  const double t3387 = -s_FR_HAA*t3386;
+  const double t3388 = c_FR_HAA*t454 + t3218;
+  const double t3389 = qd[4]*k15 + t3085;
+  const double t3390 = c_FR_HAA*t3389;
+  const double t3391 = t3387 + t3390 + k17*t3388;
+  const double t3392 = s_FR_HFE*t3391;
+  const double t3393 = qd[5]*k52;
+  const double t3394 = qd[1] + t3393 + s_FR_HAA*t3093;
+  const double t3395 = t3394*c_FR_HFE;
+  const double t3396 = -qd[10]*t3378 - c_FR_HFE*t3092;
+  const double t3397 = c_FR_HAA*t1581 + k84*s_FR_HAA;
+  const double t3398 = s_FR_HFE*t3092 - t3379*qd[10];
+  const double t3399 = t3394*s_FR_HFE;
+  const double t3400 = c_FR_HFE*t3391;
+  const double t3401 = (t3099*t446 - (k84*t3378*t449 + t3395) - (t461*t3378 + t3396)*k81
+                        + ((t3379*t446 + t3073)*k84 - t3392))*c_FR_KFE + (t1649*t3378 + (t461*t3397 + t3399 - t3398*k81)
+      + s_FR_HAA*t505 - t3400)*s_FR_KFE;
+  const double t3402 = c_FR_KFE*t3396 + t3398*s_FR_KFE + t3382*qd[11];
+  const double t3403 = ((t3384*k57 + k83*t3385) + t3401*k6) + t3402*k82;
+  const double t3404 = t3403 + t3073*k3;
+  const double t3405 = c_HR_HFE*c_HR_HAA;
+  const double t3406 = s_HR_HFE*c_HR_HAA;
+  const double t3407 = -s_HR_KFE*t3405 - t3406*c_HR_KFE;
+  const double t3408 = -k101*s_HR_HAA + c_HR_HFE*k102*c_HR_HAA;
+  const double t3409 = -t3405*qd[16] + s_HR_HFE*t3177;
+  const double t3410 = qd[4]*k34 + t3198;
+  const double t3411 = t3410*c_HR_HAA;
+  const double t3412 = -qd[5]*k30 + qd[0];
+  const double t3413 = t3412*s_HR_HAA;
+  const double t3414 = t785*c_HR_HAA + (t3413 - t3411) + k38*t3200;
+  const double t3415 = c_HR_HFE*t3414;
+  const double t3416 = t3406*t763;
+  const double t3417 = qd[5]*k55;
+  const double t3418 = qd[1] + t3417 + t3279*s_HR_HAA;
+  const double t3419 = s_HR_HFE*t3418;
+  const double t3420 = t3414*s_HR_HFE;
+  const double t3421 = -c_HR_HFE*t3418;
+  const double t3422 = -c_HR_HFE*t3177 - t3406*qd[16];
+  const double t3423 = (t3419 - t782*t3408 - t3409*k102 - k137*t3416 + t3415 - t807*s_HR_HAA)*s_HR_KFE
+      + (t3420 + t2218*s_HR_HAA + (t3421 - k101*t3406*t761 - k102*(t3422 + t782*t3406) + k101*(t763*t3405 + t3178)))*
+      c_HR_KFE;
+  const double t3424 = t3407*t765;
+  const double t3425 = -s_HR_KFE*t3406 + t3405*c_HR_KFE;
+  const double t3426 = t3425*t767;
+  const double t3427 = (t772*t3407 + t767*s_HR_HAA)*k83 + ((k31*t3423 + (t3424 + t3426)*k45)
+                                                           + k82*(qd[17]*t3407 + s_HR_KFE*t3409 + t3422*c_HR_KFE));
+  const double t3428 = t3427 + t3178*k42;
+  const double t3429 = s_HL_HFE*c_HL_HAA;
+  const double t3430 = c_HL_HAA*c_HL_HFE;
+  const double t3431 = -s_HL_KFE*t3429 + t3430*c_HL_KFE;
+  const double t3432 = t3429*c_HL_KFE + t3430*s_HL_KFE;
+  const double t3433 = t3431*t585 + t3432*t588;
+  const double t3434 = s_HL_HFE*t3141 - t3430*qd[13];
+  const double t3435 = t571*t3429;
+  const double t3436 = t3123 + qd[4]*k66;
+  const double t3437 = c_HL_HAA*t3436;
+  const double t3438 = -qd[5]*k33 + qd[0];
+  const double t3439 = -t3438*s_HL_HAA;
+  const double t3440 = c_HL_HAA*t594;
+  const double t3441 = t3437 + t3439 - t3164*k9 + k9*t3440;
+  const double t3442 = t3441*c_HL_HFE;
+  const double t3443 = qd[5]*k54;
+  const double t3444 = t3443 + qd[1] + t3120*s_HL_HAA;
+  const double t3445 = -s_HL_HFE*t3444;
+  const double t3446 = -k93*s_HL_HAA + t3147*c_HL_HFE;
+  const double t3447 = s_HL_HFE*t3441;
+  const double t3448 = t3444*c_HL_HFE;
+  const double t3449 = -t3141*c_HL_HFE - qd[13]*t3429;
+  const double t3450 = s_HL_KFE*(k92*t3434 + t3445 + t575*t3446 + t3435*k131 + t3442 + s_HL_HAA*t623)
+      - ((-t575*k92 - k93*t581)*t3429 + (t571*(k92*s_HL_HAA) - (t3448 + t3449*k92))
+         + ((t3135 + t3430*t571)*k93 - t3447))*c_HL_KFE;
+  const double t3451 = s_HL_KFE*t3434 + t3449*c_HL_KFE - t3432*qd[14];
+  const double t3452 = t585*s_HL_HAA;
+  const double t3453 = t3432*t589;
+  const double t3454 = t3433*k46 + k64*t3135 + k94*(t3451 + t3453 + t3452) - t3450*k10;
+  const double t3455 = k13*s_HL_HAA - s_HL_HFE*k62*c_HL_HAA;
+  const double t3456 = t3433*k10 - t3135*k10;
+  const double t3457 = c_HL_KFE*t3456;
+  const double t3458 = k132*(t589*s_HL_HAA + t3432*t585);
+  const double t3459 = s_HL_KFE*t3458;
+  const double t3460 = t3457 + t3459;
+  const double t3461 = k14*s_HL_HAA + c_HL_HAA*t2790;
+  const double t3462 = ((-t571*t3455 + t3429*t578) + (k93*t3460 + (t3448 + t3447)*k5))
+      + ((t3442 + t3445)*k11 + (((k91*(t3452 + t3453) + t3451*k91) + t3450*k10) + (t3461*t581 + t3430*t582)));
+  const double t3463 = (k14*t3434 + (t3449*k13 + t3462)) + (t3433*k45 + k100*t3135);
+  const double t3464 = t177*t3454 + t3463;
+  const double t3465 = s_FR_HAA*k51 + c_FR_HAA*t1639;
+  const double t3466 = t449*t3465;
+  const double t3467 = t3395 + t3392;
+  const double t3468 = (t3382*t458 + t455*s_FR_HAA)*k127;
+  const double t3469 = t3468*s_FR_KFE;
+  const double t3470 = (t3381 + t3073 + t3383)*k6;
+  const double t3471 = t3470*c_FR_KFE;
+  const double t3472 = -t3469 + t3471;
+  const double t3473 = -t3399 + t3400;
+  const double t3474 = c_FR_HAA*t1585 + s_FR_HAA*k36;
+  const double t3475 = t3474*t446;
+  const double t3476 = t526*t3378;
+  const double t3477 = t3379*t480;
+  const double t3478 = t3*t3404 - (k89*t3396 - t3466 + (k90*t3073 - t3398*k51 + t3475) - t3476 - t3477 + t3467*k78
+                                   - k7*t3473 + t3472*k84 + t3403);
+  const double t3479 = s_FR_HAA*k3 + k82*t3380;
+  const double t3480 = t458*(t3479 + s_FR_HAA*k87) + k82*t3073 + t1573*t3382;
+  const double t3481 = -c_FR_HAA*t3386;
+  const double t3482 = k125*t3084 - s_FR_HAA*t3389;
+  const double t3483 = qd[11]*t3380 - t3398*c_FR_KFE + t3396*s_FR_KFE;
+  const double t3484 = t484*t3380 + (t466*t3479 + s_FR_HAA*t1579 + t3483*k57)
+      - (t3398*k84 + t3481 + t3482 - t449*t3397 + t1580*t3378 - t3379*t505)*k6;
+  const double t3485 = t3470*s_FR_KFE;
+  const double t3486 = c_FR_KFE*t3468;
+  const double t3487 = t3483*k6;
+  const double t3488 = (t466*s_FR_HAA + t455*t3380)*k6;
+  const double t3489 = t1566*c_FR_HAA + s_FR_HAA*k79;
+  const double t3490 = t3481 + t3482;
+  const double t3491 = s_FR_HAA*t526 - t3379*t478 + (t461*t3474 + t3073*k51 + (k56*t3396 + t3398*k80) - t3489*t449
+                                                     + k78*t3490) + k84*(t3487 + t3488) - t3480*s_FR_KFE
+      + t3484*c_FR_KFE + k81*(t3485 + t3486);
+  const double t3492 = -c_FR_HFE*t3491;
+  const double t3493 = t3073*k36 + t3398*k56 - t461*t3465 + t3489*t446 + k7*t3490 - t478*t3378 - s_FR_HAA*t480
+      - t3480*c_FR_KFE - t3484*s_FR_KFE + t3472*k81;
+  const double t3494 = t2957*c_FR_HAA;
+  const double t3495 = s_FR_HAA*t1605 + t3073*k78 + t3494*t449 + t3379*t450 + t3469 - t3471;
+  const double t3496 = t3495*s_FR_HFE;
+  const double t3497 = t450*t3378 + (t1601*s_FR_HAA + t3073*k7 - t3494*t446) + t3486 + t3485;
+  const double t3498 = -c_FR_HFE*t3497;
+  const double t3499 = c_FR_HAA*t536 + (k88*t3073 + (((t3387 + t3390)*k26 + k73*t3388)
+                                                     + (-s_FR_HFE*t3493 + k17*(t3496 + t3498))));
+  const double t3500 = t3404*t133 - t135*t3478 - (t3492 + t3499);
+  const double t3501 = c_FL_HAA*t1387;
+  const double t3502 = t708*t3345 + (t646*t3501 + k5*t3013 + s_FL_HAA*t1386) + t3370 + t3372;
+  const double t3503 = t3502*s_FL_HFE;
+  const double t3504 = t3371*s_FL_KFE;
+  const double t3505 = c_FL_KFE*t3369;
+  const double t3506 = t3504 + (t3013*k27 + t642*t3501 + s_FL_HAA*t1391 - t708*t3356 + t3505);
+  const double t3507 = c_FL_HFE*t3506;
+  const double t3508 = t3349*k97 + t3503 + t3507;
+  const double t3509 = t3508*s_FL_HAA;
+  const double t3510 = k18*(t659*t3358 + t650*s_FL_HAA);
+  const double t3511 = s_FL_KFE*t3357 + t3358*qd[8] - t3363*c_FL_KFE;
+  const double t3512 = t3511*k18;
+  const double t3513 = (t3357 + t642*s_FL_HAA)*k27 + (t3363*k78 - k27*t3356*t663 + t3020*k124)
+      + (k5*(t646*s_FL_HAA + t3345*t663) + t3512) + t3510;
+  const double t3514 = t3513*c_FL_HAA;
+  const double t3515 = c_FL_HFE*t3502;
+  const double t3516 = (k28*t3320 + k28*t3037) + t3515;
+  const double t3517 = -t3506*s_FL_HFE;
+  const double t3518 = t3495*c_FR_HFE;
+  const double t3519 = t3497*s_FR_HFE;
+  const double t3520 = s_FR_HAA*k59;
+  const double t3521 = k73*t3092 + k104*(qd[1] + t3393) - t3520*t454 + t3290 - k17*(t3518 + t3519) - s_FR_HFE*t3491
+      + c_FR_HFE*t3493;
+  const double t3522 = s_HL_KFE*t3456;
+  const double t3523 = t3458*c_HL_KFE;
+  const double t3524 = c_HL_HAA*(s_HL_HFE*k78 - k11*c_HL_HFE);
+  const double t3525 = t3523 + (t3135*k11 + t571*t3524 + s_HL_HAA*t1862 - t3429*t860) - t3522;
+  const double t3526 = s_HL_HFE*t3525;
+  const double t3527 = -t3526;
+  const double t3528 = t3457 + (t3459 + (t1857*s_HL_HAA + k78*t3135 - t581*t3524 - t3430*t860));
+  const double t3529 = t3528*c_HL_HFE;
+  const double t3530 = (-t3529 + k28*t3268) + k28*t3141;
+  const double t3531 = (t3407*t767 + t772*s_HR_HAA)*k139;
+  const double t3532 = s_HR_KFE*t3531;
+  const double t3533 = k31*(t3178 + t3424 + t3426);
+  const double t3534 = c_HR_KFE*t3533;
+  const double t3535 = (s_HR_HFE*k78 - c_HR_HFE*k32)*c_HR_HAA;
+  const double t3536 = k5*t3178 + t2152*s_HR_HAA + t761*t3535 + t3405*t879 - t3532 + t3534;
+  const double t3537 = c_HR_HFE*t3536;
+  const double t3538 = t3537 + (t984*s_HR_HAA + t3177*k26);
+  const double t3539 = s_HR_KFE*t3533;
+  const double t3540 = t3531*c_HR_KFE;
+  const double t3541 = k32*t3178 + t763*t3535 + t2142*s_HR_HAA - t3406*t879 + t3540 + t3539;
+  const double t3542 = -s_HR_HFE*t3541;
+  const double t3543 = k72*s_FL_HAA;
+  const double t3544 = -k22*s_FL_HAA + k82*t3358;
+  const double t3545 = t1373*t3359 + (t648*(-t3544 + s_FL_HAA*k46) + t3013*k82);
+  const double t3546 = k79*s_FL_HAA + c_FL_HAA*t1382;
+  const double t3547 = c_FL_HAA*t3350;
+  const double t3548 = -t3352*s_FL_HAA + t3020*k119;
+  const double t3549 = t3547 + t3548;
+  const double t3550 = t3358*t675 + (t3511*k46 + t1380*s_FL_HAA + t650*t3544)
+      + (t3363*k96 + t3547 - t3361*t646 + t3548 - t3362*k121 - t3345*t697)*k18;
+  const double t3551 = c_FL_KFE*t3545 + (k68*t3363 + t3013*k13 - t3344*t663 + t642*t3546 + t3549*k27 - t664*t3356
+                                         - t741*s_FL_HAA) + s_FL_KFE*t3550 + k95*t3373;
+  const double t3552 = s_FL_KFE*t3545 + (t3368*t663 + t3013*k71 - t646*t3546 + (t3363*k48 + k68*t3357) + t3549*k78
+                                         + t667*s_FL_HAA - t664*t3345 + k96*(t3510 + t3512)) - c_FL_KFE*t3550
+      + k95*(t3504 + t3505);
+  const double t3553 = (t3517 + t3515)*k23 + ((qd[1] + qd[5]*k53)*k97 + k73*t3037 - t3543*t669 + t3321) + c_FL_HFE*t3551
+      - t3552*s_FL_HFE;
+  const double t3554 = t3375 + (t3543*t641 + k73*t3330 + t3312);
+  const double t3555 = s_HL_HAA*k50;
+  const double t3556 = t3307*k73 + t570*t3555 + t3295 + t3463;
+  const double t3557 = k64*s_HL_HAA + t3431*k94;
+  const double t3558 = (t3557 + s_HL_HAA*k46)*t585 + k91*t3135 + t3432*t1865;
+  const double t3559 = t3431*qd[14] - t3434*c_HL_KFE + t3449*s_HL_KFE;
+  const double t3560 = c_HL_HAA*t3438;
+  const double t3561 = t3436*s_HL_HAA;
+  const double t3562 = s_HL_HAA*t1875 - t3557*t588 + t3559*k46 - t3431*t828
+      + (t3430*t623 - k136*t3435 + (t3446*t581 + k93*t3434 - (t3560 + t3561 + k134*t3127)))*k10;
+  const double t3563 = t3561 + t3560 + k134*t3127;
+  const double t3564 = k79*s_HL_HAA + (-s_HL_HFE*k14 + k13*c_HL_HFE)*c_HL_HAA;
+  const double t3565 = k62*t3434 + k13*t3135 - t575*t3461 + t571*t3564 - k11*t3563 - t3429*t846 - t582*s_HL_HAA
+      + t3558*c_HL_KFE + s_HL_KFE*t3562 - k92*t3460;
+  const double t3566 = (t3431*t589 + s_HL_HAA*t588)*k10;
+  const double t3567 = t3559*k10;
+  const double t3568 = t575*t3455 + k14*t3135 + (k48*t3434 + t3449*k62) - t3564*t581 + k5*t3563 + t578*s_HL_HAA
+      - t3430*t846 + k93*(t3566 + t3567) - t3562*c_HL_KFE + s_HL_KFE*t3558 - (-t3523 + t3522)*k92;
+  const double t3569 = k28*(t3443 + qd[1]) + t3141*k98 - t594*t3555 - t3304 + k9*(t3529 + t3526) - t3565*c_HL_HFE
+      + s_HL_HFE*t3568;
+  const double t3570 = k31*(t3425*t772 + t765*s_HR_HAA);
+  const double t3571 = s_HR_KFE*t3422 + t3425*qd[17] - t3409*c_HR_KFE;
+  const double t3572 = k31*t3571;
+  const double t3573 = -k44*s_HR_HFE*c_HR_HAA + k36*s_HR_HAA;
+  const double t3574 = (-s_HR_HFE*k37 + c_HR_HFE*k36)*c_HR_HAA + k79*s_HR_HAA;
+  const double t3575 = t3412*c_HR_HAA;
+  const double t3576 = t3410*s_HR_HAA;
+  const double t3577 = t3425*k82 + s_HR_HAA*k42;
+  const double t3578 = t3571*k46 + s_HR_HAA*t2176 - t3577*t765 - t3425*t896
+      + k31*(k101*t3409 - (t3209*k141 + (t3575 + t3576)) + t761*t3408 - k142*t3416 + t807*t3405);
+  const double t3579 = t3209*k141 + (t3575 + t3576);
+  const double t3580 = t767*(k46*s_HR_HAA + t3577) + t3178*k82 + t3407*t2181;
+  const double t3581 = t3178*k37 + t782*t3573 + (k48*t3409 + t3422*k44) - t761*t3574 + k5*t3579 + t815*s_HR_HAA
+      - t902*t3405 + k101*(t3570 + t3572) - t3578*c_HR_KFE - s_HR_KFE*t3580 + (t3539 + t3540)*k102;
+  const double t3582 = s_HR_HAA*k50;
+  const double t3583 = c_HR_HAA*t2877 + k37*s_HR_HAA;
+  const double t3584 = -t3534 + t3532;
+  const double t3585 = t782*t3583 + (k89*t3178 - k44*t3409) - t763*t3574 + k32*t3579 + t812*s_HR_HAA + t902*t3406
+      + t3580*c_HR_KFE - s_HR_KFE*t3578 + t3584*k102;
+  const double t3586 = k73*t3177 + k104*(qd[1] + t3417) - t3582*t775 + t3324 + k38*(t3537 + t3542) - t3581*s_HR_HFE
+      - c_HR_HFE*t3585;
+  const double t3587 = k78*t3434 - (k124*t3127 + k11*t3429*t575) + t3567
+      + ((t3449 + t571*s_HL_HAA)*k11 + k5*(s_HL_HAA*t581 + t3430*t575)) + t3566;
+  const double t3588 = c_HL_HAA*t3587;
+  const double t3589 = t3525*c_HL_HFE;
+  const double t3590 = s_HL_HFE*t3528;
+  const double t3591 = t3440*k97 + k28*t3164 + t3589 - t3590;
+  const double t3592 = t3591*s_HL_HAA;
+  const double t3593 = c_FR_HAA*(t1699 + qd[9]*k100) + t3520*t443 - t3318 + t3466 + (k36*t3396 + t3398*k51 - t3475)
+      + (t3402*k83 + t3476) + t3477 + (k82*t3385 + k5*t3467) + (t3384*k87 + k7*t3473) - t3401*k6 - t3472*k84;
+  const double t3594 = (t3178*k138 + (-t815*t3406 + t763*t3573)) + k89*t3422;
+  const double t3595 = (((t3415 + t3419)*k32 - k101*t3584) - k37*t3409)
+      + ((k5*(t3420 + t3421) + t3427) + (-t3583*t761 - t812*t3405));
+  const double t3596 = t3594 + (t3582*t756 + c_HR_HAA*(k98*t758) + t3332) + t3595;
+  const double t3597 = t3409*k78 + t782*(-t3406*k32 + k5*t3405) - t3209*k129 + t937*s_HR_HAA
+      + k32*(t3422 + t763*s_HR_HAA) + t3572 + t3570;
+  const double t3598 = c_HR_HAA*t3597;
+  const double t3599 = s_HR_HFE*t3536;
+  const double t3600 = c_HR_HFE*t3541;
+  const double t3601 = c_HR_HAA*k104*t775 + k26*t3200 + t3599 + t3600;
+  const double t3602 = t3601*s_HR_HAA;
+  const double t3603 = t3496 + t3388*k26 + t3498;
+  const double t3604 = -s_FR_HAA*t3603;
+  const double t3605 = k129*t3084 + t3398*k78 - t461*(k7*t3378) + t3487
+      + ((t461*t3379 + s_FR_HAA*t449)*k5 + (s_FR_HAA*t446 + t3396)*k7) + t3488;
+  const double t3606 = t3605*c_FR_HAA;
+  const double t3607 = k20*(t3509 + t3514) + ((t3518 + s_FR_HAA*t988 + t3519)*k15 - (t3538 + t3542)*k34)
+      + ((t3588 + t3592)*k65 - (k19*(t3516 + t3517) + s_FR_HAA*t3593 + k66*(t3527 + t3530)))
+      + (k40*(t3598 + t3602) + (t3604 + t3606)*k16) + s_HR_HAA*t3596
+      + (t3569*c_HL_HAA - t3586*c_HR_HAA - (c_FR_HAA*t3521 + c_FL_HAA*t3553) - t3556*s_HL_HAA) - t3554*s_FL_HAA;
+  const double t3608 = s_HR_HFE*t3585;
+  const double t3609 = t3428*t81 - (t3594 + t3595);
+  const double t3610 = t3411 - t3413;
+  const double t3611 = c_HR_HFE*t3581;
+  const double t3612 = t3599 + t3600;
+  const double t3613 = t1005*c_HR_HAA + (t3610*k104 + k73*t3200) + k38*t3612 - t3608 + t3611 - t3428*t89 - t3609*t100;
+  const double t3614 = t3551*s_FL_HFE;
+  const double t3615 = c_FL_HFE*t3552;
+  const double t3616 = t3351 + t3353;
+  const double t3617 = t3503 + t3507;
+  const double t3618 = t3052*k98 + t3616*k97 + c_FL_HAA*t749 + t3617*k23 + t212*t3376 + (t3614 + t3615) - t3377*t220;
+  const double t3619 = -s_HL_HFE*t3565 + k28*(t3437 + t3439);
+  const double t3620 = ((-c_HL_HFE*t3568 + t3135*k50) + ((t3164*k98 + k73*t3440) + k105*t3307)) + k9*(-t3589 + t3590);
+  const double t3621 = -(t165*t3454 + (t3619 + t3620) + t3464*t180);
+  const double t3622 = t30*t3404 + t187*t3454 - t3376*t41 + t3428*t77 - t156*t3478 - t3464*t188 - t3609*t84 - t3377*t229
+      - t3621*t198 - t238*t3618 - (t3500*t157 + t3613*t112 + t3607);
+  const double t3623 = t3597*s_HR_HAA;
+  const double t3624 = -c_HR_HAA*t3601;
+  const double t3625 = t3623 + t3624;
+  const double t3626 = t3605*s_FR_HAA;
+  const double t3627 = c_FR_HAA*t3603;
+  const double t3628 = t3626 + t3627;
+  const double t3629 = -t3508*c_FL_HAA;
+  const double t3630 = t3513*s_FL_HAA;
+  const double t3631 = t3629 + t3630;
+  const double t3632 = t3587*s_HL_HAA;
+  const double t3633 = c_HL_HAA*t3591;
+  const double t3634 = -t3632 + t3633;
+  const double t3635 = t3625*k40 + t3428*t333 - k65*t3634 + (k16*t3628 - t3478*t328 - t3586*s_HR_HAA)
+      - (s_FL_HAA*t3553 + s_FR_HAA*t3521) + (k106*qd[3] + t324*t3454 + c_FR_HAA*t3593 - t326*t3376 + t322*t3404
+                                             + k20*t3631 + t3569*s_HL_HAA - c_HR_HAA*t3596 - t3464*t352) - t3377*t349
+      + (c_HL_HAA*t3556 - t3609*t334 + c_FL_HAA*t3554 - t354*t3621) - (t336*t3613 + t3500*t330 + t351*t3618)
+      - t3622*t356;
+  const double t3636 = t3631*k19 + (t3608 - t3614) + t3628*k15 + t3620
+      + (k98*t3200 + t3610*k26 + (qd[4]*k109 + c_FL_HAA*(t1000 + t1001) + c_HR_HAA*(t922 + t923) + k28*t3616)
+         + k73*(t3348 + c_HR_HAA*t775 + t3052) - k38*t3612 - k23*t3617 - t3615 + (t3492 - t3611 + t3619)
+         + (t3625*k34 - t3634*k66) + t3499);
+  const double t3637 = t305*t3376 - t302*t3454 + t3404*t273 - t3428*t281 - t275*t3478 - t3464*t309 - t3609*t283
+      - (t3636 + t3377*t306) - t3500*t311 - (t307*t3618 + (t3621*t312 + t310*t3613)) - t314*t3622 - t372*t3635;
+  const double t3638 = t402*t3376 - t391*t3454 - t395*t3404 - t3428*t399 - t3478*t396
+      - (t3626 + t3623 + (t3630 + t3632) + t3629 + t3624 + (t3627 - t3633)) - t3464*t392 - (t3377*t403 + t3609*t400)
+      - t393*t3621 - (t397*t3500 + t401*t3613 + t404*t3618) - t406*t3622 - t410*t3635 - t3637*t418;
+  const double t3639 = t267*t3454 - t289*t3376 + t3404*t278 + t3428*t286 - t279*t3478
+      - (t3509 + (t3598 + k77*qd[0] + t3588 + (t3606 + t3514)) + t3602 + (t3604 + t3592)) - t3609*t287 - t3464*t268
+      - t3377*t290 - t3621*t269 - (t292*t3613 + t3500*t294 + t291*t3618) - t3622*t296 - t369*t3635 - t379*t3637
+      - t3638*t425;
+  const double t3640 = t255*t3376 - (t9*t3404 + t253*t3454) + (t3428*t256
+      - (s_FR_HAA*t1008 + qd[1]*k110 - t3518 + t3516 + t3538 + (t3527 - t3519 + (t3517 + t3542) + t3530))) - t11*t3478
+      - t3464*t254 - t3609*t257 - t3377*t261 - t258*t3500 - (t260*t3613 + t3621*t259 + t262*t3618) - t265*t3622
+      - t431*t3635 - t433*t3637 - t3638*t435 - t3639*t438;
+  const double t3641 = t3640*t440;
+  const double t3642 = -c_FL_HFE*t669 + t2831;
+  const double t3643 = s_FL_HFE*t669 - t2829;
+  const double t3644 = k154*t669;
+  const double t3645 = k82*(c_FL_KFE*t3642 + t2852 + s_FL_KFE*t3643)
+      + ((t3644*s_FL_HFE + k95*t3643 + t2853)*s_FL_KFE - c_FL_KFE*(c_FL_HFE*t3644 + t1341 - k95*t3642 + t2856))*k18;
+  const double t3646 = t1371 + t2849 + t3645;
+  const double t3647 = t2830 - c_FL_KFE*t3643 + s_FL_KFE*t3642;
+  const double t3648 = t2840 + t3647*k46 + k18*(k96*t3643 + t2839);
+  const double t3649 = t2819 + k82*t641 + t2821;
+  const double t3650 = t2811 + k18*t641;
+  const double t3651 = t3650*c_FL_KFE;
+  const double t3652 = t2808 + t3651;
+  const double t3653 = t3648*s_FL_KFE + (t638*k155 + t1352 + k68*t3643 + t2862 + t3649*c_FL_KFE) + k95*t3652;
+  const double t3654 = t3650*s_FL_KFE;
+  const double t3655 = t3647*k18;
+  const double t3656 = k48*t3643 + (t1355 + k157*t638) + k68*t3642 + k96*(t3655 + t2834) + t2836 + t3649*s_FL_KFE
+      + (t2814 + t3654)*k95 - t3648*c_FL_KFE;
+  const double t3657 = t2809 + k5*t641 + t3651;
+  const double t3658 = t3657*c_FL_HFE;
+  const double t3659 = t2815 + t641*k27 + t3654;
+  const double t3660 = -t3659*s_FL_HFE;
+  const double t3661 = c_FL_HFE*t3653 + (k156*t669 + t2984 + (t3658 + t3660)*k23) - s_FL_HFE*t3656;
+  const double t3662 = ((((t2851 + c_FL_HFE*k78*t3644) + t3643*k71) + (k13*t3642 + t3645)) - k96*t3652)
+      + t3644*(s_FL_HFE*k27);
+  const double t3663 = k100*t641 - t213*t3646 + t3662;
+  const double t3664 = t3655 + (t3643*k78 + t3642*k27 + t2972);
+  const double t3665 = c_FL_HFE*t3659 + t3657*s_FL_HFE;
+  const double t3666 = t3664*s_FL_HAA - c_FL_HAA*t3665;
+  const double t3667 = t3658 - k124*t669 + t3660;
+  const double t3668 = c_FL_HAA*t3664 + t3665*s_FL_HAA;
+  const double t3669 = t3662 + k158*t641;
+  const double t3670 = s_FL_HFE*t3653;
+  const double t3671 = c_FL_HFE*t3656;
+  const double t3672 = t212*t3646 + t3665*k23 + t3670 + t3671 - t3663*t220;
+  const double t3673 = -((k20*t3668 - k19*t3667 - t3661*c_FL_HAA - t3669*s_FL_HAA) + (t3663*t229 + t3646*t41)
+                         + t238*t3672);
+  const double t3674 = k20*t3666 - t326*t3646 - t3661*s_FL_HAA + (c_FL_HAA*t3669 - t3663*t349) - t3672*t351
+      - t3673*t356;
+  const double t3675 = t305*t3646 - t3663*t306 - (t3666*k19 - t3671 - (t3670 + k23*t3665)) - t307*t3672 - t314*t3673
+      - t372*t3674;
+  const double t3676 = t402*t3646 - t3666 - t3663*t403 - t3672*t404 - t406*t3673 - t410*t3674 - t3675*t418;
+  const double t3677 = -(t369*t3674 + (t3663*t290 + (t3668 + t289*t3646) + t291*t3672 + t3673*t296) + t3675*t379
+                         + t3676*t425);
+  const double t3678 = t440*(t255*t3646 - t3667 - t3663*t261 - t3672*t262 - t265*t3673 - t431*t3674 - t433*t3675
+                             - t3676*t435 - t3677*t438);
+  const double t3679 = t659*k118;
+  const double t3680 = c_FL_KFE*t3679;
+  const double t3681 = t3680 + t1391;
+  const double t3682 = s_FL_KFE*t3679;
+  const double t3683 = -t3682 + t1386;
+  const double t3684 = c_FL_HFE*t3681 + t3683*s_FL_HFE;
+  const double t3685 = t648*k82 + t31*(t696 - k96*t663 + t1499);
+  const double t3686 = t1523 + t3685;
+  const double t3687 = t650*k161;
+  const double t3688 = t646*k160 + t1380 + t3687;
+  const double t3689 = t648*k163;
+  const double t3690 = (t650*k162 + t3689*s_FL_KFE) + k95*c_FL_KFE*t3679;
+  const double t3691 = k159*t646 + t665 + t666 + t667 - c_FL_KFE*t3688 + t3690;
+  const double t3692 = t3691*c_FL_HFE;
+  const double t3693 = -k95*t3682 + t3689*c_FL_KFE;
+  const double t3694 = t3693 + (t642*k79 - t663*k71 - k68*t646 - t741) + s_FL_KFE*t3688;
+  const double t3695 = s_FL_HFE*t3694;
+  const double t3696 = k96*t3682;
+  const double t3697 = t3696 + t1523;
+  const double t3698 = t3697 + t3685 - t213*t3686;
+  const double t3699 = t3684*k23 + t212*t3686 + t3692 + t3695 - t3698*t220;
+  const double t3700 = -s_FL_HFE*t3681 + t3683*c_FL_HFE;
+  const double t3701 = t3700*k23 - t3691*s_FL_HFE + c_FL_HFE*t3694;
+  const double t3702 = t650*k164;
+  const double t3703 = k123*t646 + t642*k165 + t3702;
+  const double t3704 = c_FL_HAA*t3703 + t3684*s_FL_HAA;
+  const double t3705 = t3697 + t3685;
+  const double t3706 = -(t238*t3699 + ((k20*t3704 - k19*t3700 - t3705*s_FL_HAA - c_FL_HAA*t3701)
+                                       + (t3686*t41 + t229*t3698)));
+  const double t3707 = s_FL_HAA*t3703 - c_FL_HAA*t3684;
+  const double t3708 = t3705*c_FL_HAA + k20*t3707 - t326*t3686 - t3698*t349 - t3701*s_FL_HAA - t351*t3699 - t3706*t356;
+  const double t3709 = t305*t3686 - t3698*t306 - (t3707*k19 - k23*t3684 - t3695 - t3692) - t307*t3699 - t314*t3706
+      - t372*t3708;
+  const double t3710 = t402*t3686 - t3707 - t3698*t403 - t404*t3699 - t406*t3706 - t410*t3708 - t3709*t418;
+  const double t3711 = -(t3710*t425 + (t369*t3708 + (t3686*t289 + t3704 + t290*t3698 + t291*t3699 + t3706*t296)
+                                       + t379*t3709));
+  const double t3712 = (t255*t3686 - t3700 - t3698*t261 - t3699*t262 - t265*t3706 - t431*t3708 - t433*t3709 - t3710*t435
+                        - t3711*t438)*t440;
+  const double t3713 = -c_FL_HFE*t3682 - t3680*s_FL_HFE;
+  const double t3714 = t1380 + t3687;
+  const double t3715 = t3690 - t3714*c_FL_KFE;
+  const double t3716 = c_FL_HFE*t3715;
+  const double t3717 = t3693 + s_FL_KFE*t3714;
+  const double t3718 = t3717*s_FL_HFE;
+  const double t3719 = c_FL_HFE*t3680 - s_FL_HFE*t3682;
+  const double t3720 = t3716 - t3696*t220 + (t3718 + k23*t3719);
+  const double t3721 = -c_FL_HAA*t3719 + s_FL_HAA*t3702;
+  const double t3722 = -t349;
+  const double t3723 = s_FL_HAA*t3719 + c_FL_HAA*t3702;
+  const double t3724 = t3713*k23 + t3717*c_FL_HFE - s_FL_HFE*t3715;
+  const double t3725 = -(t238*t3720 + (t229*t3696 + (k20*t3723 - (t3696*s_FL_HAA + t3713*k19) - t3724*c_FL_HAA)));
+  const double t3726 = k20*t3721 + t3696*(c_FL_HAA + t3722) - t3724*s_FL_HAA - t3720*t351 - t356*t3725;
+  const double t3727 = -((k19*t3721 - k23*t3719 - t3718 - t3716) + t3696*t306 + t3720*t307 + t314*t3725 + t372*t3726);
+  const double t3728 = -(t3720*t404 + (t403*t3696 + t3721) + t406*t3725 + t410*t3726 + t3727*t418);
+  const double t3729 = -(t296*t3725 + (t3720*t291 + (t290*t3696 + t3723)) + t369*t3726 + t3727*t379 + t3728*t425);
+  const double t3730 = -t440*(t3713 + t3696*t261 + t3720*t262 + t265*t3725 + t431*t3726 + t3727*t433 + t3728*t435
+                              + t3729*t438);
+  const double t3731 = t454*k166;
+  const double t3732 = -t2692 + t454*s_FR_HFE;
+  const double t3733 = t2702 - c_FR_HFE*t454;
+  const double t3734 = (t2691 + (t3731*s_FR_HFE - t3732*k81))*s_FR_KFE
+      + (t2699 + (t1582 - t3731*c_FR_HFE - k81*t3733))*c_FR_KFE;
+  const double t3735 = t3732*s_FR_KFE + t2704 + c_FR_KFE*t3733;
+  const double t3736 = (t3734*k6 + t2708) + k82*t3735;
+  const double t3737 = t3736 + t1568;
+  const double t3738 = t2901 + t443*k6;
+  const double t3739 = c_FR_KFE*t3738;
+  const double t3740 = t3739 + t2900;
+  const double t3741 = t3*t3737 - (k90*t443 + t3731*t2936 - t3732*k51 + k89*t3733 + t2910 + k84*t3740 + t3736);
+  const double t3742 = t2920 + (t2922 + t1697);
+  const double t3743 = t3733*s_FR_KFE + t2925 - t3732*c_FR_KFE;
+  const double t3744 = t3743*k6;
+  const double t3745 = t2928 + t3743*k57 - (t2930 + k84*t3732)*k6;
+  const double t3746 = t3738*s_FR_KFE;
+  const double t3747 = t1640 - t445*k157 + t3732*k80 + k56*t3733 + t2915 + k84*(t2924 + t3744) - t3742*s_FR_KFE
+      + k81*(t3746 + t2932) + t3745*c_FR_KFE;
+  const double t3748 = -c_FR_HFE*t3747;
+  const double t3749 = k167*t445 + t1586 + k56*t3732 + t2942 - t3742*c_FR_KFE + t3740*k81 - t3745*s_FR_KFE;
+  const double t3750 = t3746 + (t443*k7 + t2939);
+  const double t3751 = t2937 + t443*k78 - t3739;
+  const double t3752 = -c_FR_HFE*t3750 + t3751*s_FR_HFE;
+  const double t3753 = -s_FR_HFE*t3749 + k17*t3752;
+  const double t3754 = t3737*t133 - (t3748 + t3753) - t3741*t135;
+  const double t3755 = t3732*k51 + k36*t3733 + (k158*t443 + t3731*(k5*c_FR_HFE - s_FR_HFE*k7)) + k83*t3735 - t3734*k6
+      + t2966 - k84*t3740;
+  const double t3756 = t3751*c_FR_HFE;
+  const double t3757 = t3750*s_FR_HFE;
+  const double t3758 = c_FR_HFE*t3749 - s_FR_HFE*t3747 + (t2954 + t454*k156 - (t3756 + t3757)*k17);
+  const double t3759 = t3732*k78 + k7*t3733 + t2958 + t3744;
+  const double t3760 = c_FR_HAA*t3752 + t3759*s_FR_HAA;
+  const double t3761 = t3759*c_FR_HAA - s_FR_HAA*t3752;
+  const double t3762 = t30*t3737 - t3741*t156 - ((t454*k129 + t3756 + t3757)*k15 - s_FR_HAA*t3755 + t3761*k16
+                                                 - c_FR_HAA*t3758) - t157*t3754;
+  const double t3763 = t322*t3737 + c_FR_HAA*t3755 + k16*t3760 - t3741*t328 - t3758*s_FR_HAA - t3754*t330 - t3762*t356;
+  const double t3764 = t3737*t273 - t3741*t275 - (t3760*k15 + t3748 + t3753) - t3754*t311 - t314*t3762 - t372*t3763;
+  const double t3765 = -(t410*t3763 + (t3760 + t395*t3737 + t3741*t396 + t397*t3754 + t406*t3762) + t3764*t418);
+  const double t3766 = t278*t3737 - t3761 - t3741*t279 - t3754*t294 - t3762*t296 - t369*t3763 - t379*t3764 - t3765*t425;
+  const double t3767 = t440*((k129*t454 + t3757 + t3756) - t9*t3737 - t3741*t11 - t258*t3754 - t265*t3762 - t431*t3763
+                             - t433*t3764 - t3765*t435 - t438*t3766);
+  const double t3768 = (k81*t449 + t504 + t505)*s_FR_KFE;
+  const double t3769 = t3768*k6;
+  const double t3770 = t455*k127;
+  const double t3771 = t458*k170;
+  const double t3772 = t466*k169 + (k81*c_FR_KFE*t3770 - t3771*s_FR_KFE);
+  const double t3773 = k171*t466;
+  const double t3774 = t1579 - t449*k160 + t3773;
+  const double t3775 = t449*k168 + t524 + t525 + t526 + t3774*c_FR_KFE + t3772;
+  const double t3776 = t3770*s_FR_KFE;
+  const double t3777 = t3776 + t1605;
+  const double t3778 = t3770*c_FR_KFE;
+  const double t3779 = t1601 + t3778;
+  const double t3780 = t3777*s_FR_HFE - c_FR_HFE*t3779;
+  const double t3781 = -c_FR_HFE*t3775 + k17*t3780;
+  const double t3782 = -t3771*c_FR_KFE - t3776*k81;
+  const double t3783 = k79*t446 - t461*k51 - t449*k56 - t480 + t3782 - t3774*s_FR_KFE;
+  const double t3784 = -s_FR_HFE*t3783;
+  const double t3785 = -(-k84*t3776 + t3769) + t3*t3769;
+  const double t3786 = t3769*t133 - t135*t3785 - (t3781 + t3784);
+  const double t3787 = k84*t3776;
+  const double t3788 = -t3768*k6 + t3787;
+  const double t3789 = c_FR_HFE*t3777;
+  const double t3790 = s_FR_HFE*t3779;
+  const double t3791 = t3789 + t3790;
+  const double t3792 = c_FR_HFE*t3783 - t3791*k17 - s_FR_HFE*t3775;
+  const double t3793 = t466*k164;
+  const double t3794 = t3793 + (t449*k123 + k172*t446);
+  const double t3795 = c_FR_HAA*t3794 - s_FR_HAA*t3780;
+  const double t3796 = t30*t3769 - t156*t3785 - (t3791*k15 - s_FR_HAA*t3788 + k16*t3795 - c_FR_HAA*t3792) - t157*t3786;
+  const double t3797 = t3794*s_FR_HAA + c_FR_HAA*t3780;
+  const double t3798 = t322*t3769 + c_FR_HAA*t3788 + k16*t3797 - t3785*t328 - s_FR_HAA*t3792 - t3786*t330 - t3796*t356;
+  const double t3799 = t3769*t273 - t275*t3785 - (t3781 + (t3797*k15 + t3784)) - t3786*t311 - t314*t3796 - t372*t3798;
+  const double t3800 = -(t410*t3798 + (t397*t3786 + (t395*t3769 + t3797 + t3785*t396) + t406*t3796) + t3799*t418);
+  const double t3801 = t278*t3769 - t3795 - t279*t3785 - t3786*t294 - t3796*t296 - t3798*t369 - t3799*t379 - t425*t3800;
+  const double t3802 = -(t265*t3796 + (t11*t3785 + (t9*t3769 + (-t3790 - t3789)) + t258*t3786) + t431*t3798 + t3799*t433
+                         + t435*t3800 + t3801*t438)*t440;
+  const double t3803 = s_FR_HFE*t3778;
+  const double t3804 = c_FR_HFE*t3776;
+  const double t3805 = t3803 + t3804;
+  const double t3806 = t1579 + t3773;
+  const double t3807 = t3806*c_FR_KFE + t3772;
+  const double t3808 = t3782 - t3806*s_FR_KFE;
+  const double t3809 = c_FR_HFE*t3808 - k17*t3805 - s_FR_HFE*t3807;
+  const double t3810 = -c_FR_HFE*t3778 + s_FR_HFE*t3776;
+  const double t3811 = t3793*c_FR_HAA - s_FR_HAA*t3810;
+  const double t3812 = k17*t3810;
+  const double t3813 = -s_FR_HFE*t3808 - c_FR_HFE*t3807;
+  const double t3814 = -(t3812 + t3813) - t135*t3787;
+  const double t3815 = -((t3805*k15 - s_FR_HAA*t3787 + k16*t3811 - c_FR_HAA*t3809) + t156*t3787 + t3814*t157);
+  const double t3816 = c_FR_HAA*t3810 + t3793*s_FR_HAA;
+  const double t3817 = -t328;
+  const double t3818 = k16*t3816 + t3787*(c_FR_HAA + t3817) - s_FR_HAA*t3809 - t3814*t330 - t3815*t356;
+  const double t3819 = -(t314*t3815 + ((t3812 + t3816*k15 + t3813) + t275*t3787 + t3814*t311) + t372*t3818);
+  const double t3820 = -(t3787*t396 + t3816 + t397*t3814 + t406*t3815 + t410*t3818 + t3819*t418);
+  const double t3821 = -(t279*t3787 + t3811 + t3814*t294 + t3815*t296 + t3818*t369 + t379*t3819 + t425*t3820);
+  const double t3822 = -t440*(t433*t3819 + (t431*t3818 + (t11*t3787 + (-t3803 - t3804) + t258*t3814 + t265*t3815))
+                              + t3820*t435 + t3821*t438);
+  const double t3823 = t2721 + t2486;
+  const double t3824 = s_HL_KFE*t3823;
+  const double t3825 = t2727 - t1812;
+  const double t3826 = -t2726 + t1821;
+  const double t3827 = t3825*s_HL_KFE + t2775 - t3826*c_HL_KFE;
+  const double t3828 = t2778 + t3827*k46 + (k93*t3826 + t2773)*k10;
+  const double t3829 = t2783 + (t570*k94 + t2784);
+  const double t3830 = t3827*k10;
+  const double t3831 = k157*t567 - t570*k14 + k48*t3826 + t3825*k62 + t2794 + k93*(t3830 + t2788) + s_HL_KFE*t3829
+      - k92*(t3824 + t2793) - t3828*c_HL_KFE;
+  const double t3832 = t3823*c_HL_KFE;
+  const double t3833 = t3832 + t2724;
+  const double t3834 = k62*t3826 + (k173*t567 + t570*k103) + t2781 + t3829*c_HL_KFE - t3833*k92 + t3828*s_HL_KFE;
+  const double t3835 = -t3831*c_HL_HFE - s_HL_HFE*t3834;
+  const double t3836 = t2800 - k11*t570 - t3824;
+  const double t3837 = t3836*c_HL_HFE;
+  const double t3838 = t570*k5 + t2797 + t3832;
+  const double t3839 = s_HL_HFE*t3838;
+  const double t3840 = k9*(-t3837 + t3839);
+  const double t3841 = k174*t594;
+  const double t3842 = s_HL_KFE*(k92*t3826 - s_HL_HFE*t3841 + t2732)
+      - (t2734 - (t3825*k92 + (t570*k93 + c_HL_HFE*t3841)))*c_HL_KFE;
+  const double t3843 = s_HL_KFE*t3826 + t2728 + t3825*c_HL_KFE;
+  const double t3844 = k94*t3843 - t570*k64 + t2737 - t3842*k10;
+  const double t3845 = k5*c_HL_HFE*t3841 + (((k14*t3826 + t3833*k93)
+                                             + ((t3842*k10 + (-s_HL_HFE*k11*t3841 + t2720)) + k91*t3843)) + t3825*k13);
+  const double t3846 = t570*k0 + t3844*t177 + t3845;
+  const double t3847 = -((t3835 + t3840) + t3844*t165 + t3846*t180);
+  const double t3848 = t3830 + (t3826*k78 + t3825*k11) + t2986;
+  const double t3849 = -t3839 + t3837;
+  const double t3850 = c_HL_HAA*t3848 + t3849*s_HL_HAA;
+  const double t3851 = t3845 + t570*k175;
+  const double t3852 = s_HL_HFE*t3836;
+  const double t3853 = c_HL_HFE*t3838;
+  const double t3854 = -(t3852 + k124*t594 + t3853);
+  const double t3855 = s_HL_HFE*t3831 - t3834*c_HL_HFE + (t594*k176 + t2980 + k9*(t3852 + t3853));
+  const double t3856 = t3844*t187 - t3846*t188 - t198*t3847 - (t3850*k65 - k66*t3854 - s_HL_HAA*t3851 + c_HL_HAA*t3855);
+  const double t3857 = c_HL_HAA*t3849;
+  const double t3858 = s_HL_HAA*t3848;
+  const double t3859 = t3857 - t3858;
+  const double t3860 = c_HL_HAA*t3851 + (t3844*t324 - k65*t3859) + (t3855*s_HL_HAA - t3846*t352) - t354*t3847
+      - t3856*t356;
+  const double t3861 = -(t3847*t312 + (t3846*t309 + t3844*t302 + (t3835 + t3840 - k66*t3859)) + t3856*t314
+                         + t372*t3860);
+  const double t3862 = -(t3861*t418 + (t393*t3847 + (t3844*t391 + (-t3857 + t3858) + t3846*t392) + t3856*t406
+                                       + t410*t3860));
+  const double t3863 = t3844*t267 - t3850 - t3846*t268 - t269*t3847 - t3856*t296 - t369*t3860 - t379*t3861 - t425*t3862;
+  const double t3864 = -(t3847*t259 + (t3846*t254 + (t3854 + t3844*t253)) + t3856*t265 + t431*t3860 + t433*t3861
+                         + t435*t3862 + t3863*t438)*t440;
+  const double t3865 = t589*k132;
+  const double t3866 = s_HL_KFE*t3865;
+  const double t3867 = t3866*k93;
+  const double t3868 = t622 - k92*t581 + t623;
+  const double t3869 = t2027 + t585*k94 - s_HL_KFE*k10*t3868;
+  const double t3870 = (t2017*k91 + t3868*t15) + k91*t585;
+  const double t3871 = t3867 + t3869*t177 + t3870;
+  const double t3872 = t3867 + t3870;
+  const double t3873 = t3865*c_HL_KFE;
+  const double t3874 = t3873 + t1862;
+  const double t3875 = t3874*c_HL_HFE;
+  const double t3876 = t3866 + t1857;
+  const double t3877 = s_HL_HFE*t3876;
+  const double t3878 = t3875 - t3877;
+  const double t3879 = t3878*c_HL_HAA;
+  const double t3880 = k164*t588;
+  const double t3881 = t571*k165 + k123*t581 + t3880;
+  const double t3882 = t3881*s_HL_HAA;
+  const double t3883 = t3879 - t3882;
+  const double t3884 = k177*t588;
+  const double t3885 = k160*t581 + t1875 + t3884;
+  const double t3886 = t585*k163;
+  const double t3887 = -t3866*k92 + c_HL_KFE*t3886;
+  const double t3888 = s_HL_KFE*t3885 + (k79*t571 - t575*k14 - k62*t581 - t582) + t3887;
+  const double t3889 = k178*t588 + (k92*c_HL_KFE*t3865 + s_HL_KFE*t3886);
+  const double t3890 = k159*t581 + t576 + t577 + t578 - t3885*c_HL_KFE + t3889;
+  const double t3891 = t3876*c_HL_HFE;
+  const double t3892 = s_HL_HFE*t3874;
+  const double t3893 = k9*(t3891 + t3892) - t3888*c_HL_HFE + t3890*s_HL_HFE;
+  const double t3894 = k9*(t3877 - t3875) - s_HL_HFE*t3888;
+  const double t3895 = -t3890*c_HL_HFE;
+  const double t3896 = -(t165*t3869 + t3871*t180 + (t3894 + t3895));
+  const double t3897 = -t3892 - t3891;
+  const double t3898 = c_HL_HAA*t3881 + t3878*s_HL_HAA;
+  const double t3899 = t187*t3869 - t3871*t188 - (c_HL_HAA*t3893 + (k65*t3898 - k66*t3897 - t3872*s_HL_HAA))
+      - t3896*t198;
+  const double t3900 = c_HL_HAA*t3872 + (t3869*t324 - k65*t3883) - t3871*t352 + s_HL_HAA*t3893 - t3896*t354
+      - t3899*t356;
+  const double t3901 = -(t3871*t309 + t3869*t302 + (t3894 + (t3895 - k66*t3883)) + t3896*t312 + t314*t3899
+                         + t372*t3900);
+  const double t3902 = -(t406*t3899 + ((-t3879 + t3882) + t391*t3869 + t3871*t392 + t393*t3896) + t410*t3900
+                         + t3901*t418);
+  const double t3903 = t267*t3869 - t3898 - t3871*t268 - t3896*t269 - t3899*t296 - t369*t3900 - t3901*t379 - t425*t3902;
+  const double t3904 = -(t3901*t433 + (t253*t3869 + t3897 + t3871*t254 + t3896*t259 + t265*t3899 + t431*t3900)
+                         + t3902*t435 + t3903*t438)*t440;
+  const double t3905 = s_HL_HFE*t3866;
+  const double t3906 = t3873*c_HL_HFE;
+  const double t3907 = -t3905 + t3906;
+  const double t3908 = c_HL_HAA*t3907;
+  const double t3909 = s_HL_HAA*t3880;
+  const double t3910 = t3908 - t3909;
+  const double t3911 = t3884 + t1875;
+  const double t3912 = -t3911*c_HL_KFE + t3889;
+  const double t3913 = s_HL_KFE*t3911 + t3887;
+  const double t3914 = -t3912*c_HL_HFE - s_HL_HFE*t3913;
+  const double t3915 = k9*(-t3906 + t3905);
+  const double t3916 = -t3867*t180 - (t3914 + t3915);
+  const double t3917 = t3873*s_HL_HFE;
+  const double t3918 = t3866*c_HL_HFE;
+  const double t3919 = (t3917 + t3918)*k9 - t3913*c_HL_HFE + s_HL_HFE*t3912;
+  const double t3920 = -t352;
+  const double t3921 = -t3918 - t3917;
+  const double t3922 = t3907*s_HL_HAA + c_HL_HAA*t3880;
+  const double t3923 = -(t3867*t188 + (t3919*c_HL_HAA + (k65*t3922 - (k66*t3921 + t3867*s_HL_HAA))) + t198*t3916);
+  const double t3924 = t3867*(c_HL_HAA + t3920) - k65*t3910 + t3919*s_HL_HAA - t354*t3916 - t356*t3923;
+  const double t3925 = -(t372*t3924 + (t3916*t312 + (t3867*t309 + (t3914 + (t3915 - k66*t3910))) + t314*t3923));
+  const double t3926 = -((-t3908 + t3909) + t3867*t392 + t393*t3916 + t406*t3923 + t410*t3924 + t3925*t418);
+  const double t3927 = -(t3926*t425 + (t3924*t369 + (t3922 + t3867*t268 + t269*t3916 + t296*t3923) + t3925*t379));
+  const double t3928 = -t440*(t3867*t254 + t3921 + t3916*t259 + t265*t3923 + t431*t3924 + t3925*t433 + t3926*t435
+                              + t3927*t438);
+  const double t3929 = t2744 - t756*k31;
+  const double t3930 = s_HR_KFE*t3929;
+  const double t3931 = t2891 - t756*k32 + t3930;
+  const double t3932 = t3929*c_HR_KFE;
+  const double t3933 = t3932 + (t2889 + t756*k78);
+  const double t3934 = c_HR_HFE*t3931 + s_HR_HFE*t3933;
+  const double t3935 = -t2747 + t2075;
+  const double t3936 = -t2066 + t2759;
+  const double t3937 = s_HR_KFE*t3936 + t2867 - t3935*c_HR_KFE;
+  const double t3938 = (t3935*k101 + t2873)*k31 + (t2870 + t3937*k46);
+  const double t3939 = k31*t3937;
+  const double t3940 = t756*k83 + t2881 + t2880;
+  const double t3941 = t3936*k44 - (k157*t758 + k37*t756) + t3935*k48 + t2884 + (t2876 + t3939)*k101 - s_HR_KFE*t3940
+      + (t3930 + t2879)*k102 - t3938*c_HR_KFE;
+  const double t3942 = c_HR_HFE*t3941;
+  const double t3943 = t3935*k78 + k32*t3936 + t2976 + t3939;
+  const double t3944 = t3943*s_HR_HAA - t3934*c_HR_HAA;
+  const double t3945 = -t3932 + t2742;
+  const double t3946 = t756*k36 - k179*t758 - k44*t3935 + t2894 + c_HR_KFE*t3940 + t3945*k102 - s_HR_KFE*t3938;
+  const double t3947 = s_HR_HFE*t3946;
+  const double t3948 = k180*t775;
+  const double t3949 = k31*((t2763 - (k101*t756 + c_HR_HFE*t3948 + t3936*k102))*c_HR_KFE
+                            + s_HR_KFE*(s_HR_HFE*t3948 - t3935*k102 + t2762))
+      + (t2760 + s_HR_KFE*t3935 + t3936*c_HR_KFE)*k82;
+  const double t3950 = t2767 - t756*k42 + t3949;
+  const double t3951 = c_HR_HFE*k78*t3948 + ((-k101*t3945 + s_HR_HFE*k32*t3948)
+                                             + ((t2768 + (t3949 - t3935*k37)) + k89*t3936));
+  const double t3952 = -(t3951 + k100*t756) + t81*t3950;
+  const double t3953 = t3942 - t3947 + (k38*t3934 - t3950*t89) - t3952*t100;
+  const double t3954 = t3951 + t756*k158;
+  const double t3955 = -s_HR_HFE*t3931;
+  const double t3956 = c_HR_HFE*t3933;
+  const double t3957 = t2982 + k156*t775 + k38*(t3955 + t3956) - t3941*s_HR_HFE - c_HR_HFE*t3946;
+  const double t3958 = t3934*s_HR_HAA + t3943*c_HR_HAA;
+  const double t3959 = t3955 - k129*t775 + t3956;
+  const double t3960 = t77*t3950 - t3952*t84 - (s_HR_HAA*t3954 + (k40*t3958 - t3959*k34 - t3957*c_HR_HAA)) - t3953*t112;
+  const double t3961 = t3950*t333 + k40*t3944 - t3957*s_HR_HAA - c_HR_HAA*t3954 - t3952*t334 - t3953*t336 - t3960*t356;
+  const double t3962 = -((t3947 - (k38*t3934 + t3942) + t3944*k34) + t3950*t281 + t3952*t283 + t3953*t310 + t314*t3960
+                         + t372*t3961);
+  const double t3963 = -(t3953*t401 + (t3952*t400 + (t3944 + t399*t3950)) + t3960*t406 + t410*t3961 + t3962*t418);
+  const double t3964 = t286*t3950 - t3958 - t3952*t287 - t292*t3953 - t3960*t296 - t3961*t369 - t3962*t379 - t3963*t425;
+  const double t3965 = (t3950*t256 - t3959 - t3952*t257 - t3953*t260 - t3960*t265 - t431*t3961 - t3962*t433 - t3963*t435
+                        - t3964*t438)*t440;
+  const double t3966 = s_HR_KFE*(t806 + t782*k101 - t807);
+  const double t3967 = k31*t3966;
+  const double t3968 = t772*k139;
+  const double t3969 = s_HR_KFE*t3968;
+  const double t3970 = -k101*t3969;
+  const double t3971 = t3967 + t3970;
+  const double t3972 = t81*t3967 - t3971;
+  const double t3973 = t3968*c_HR_KFE;
+  const double t3974 = t2142 + t3973;
+  const double t3975 = t2152 - t3969;
+  const double t3976 = t3974*c_HR_HFE + s_HR_HFE*t3975;
+  const double t3977 = k181*t765;
+  const double t3978 = t3977 + (t761*k160 + t2176);
+  const double t3979 = k163*t767;
+  const double t3980 = (k182*t765 - s_HR_KFE*t3979) + t3968*(c_HR_KFE*k102);
+  const double t3981 = t815 + t761*k159 + (t813 + t814) - c_HR_KFE*t3978 + t3980;
+  const double t3982 = c_HR_HFE*t3981;
+  const double t3983 = k102*t3969 + t3979*c_HR_KFE;
+  const double t3984 = t811 - t763*k79 + t812 + t3983 - s_HR_KFE*t3978;
+  const double t3985 = s_HR_HFE*t3984;
+  const double t3986 = k38*t3976 - t3967*t89 + t3982 - (t100*t3972 + t3985);
+  const double t3987 = k164*t765;
+  const double t3988 = t761*k123 + k172*t763 + t3987;
+  const double t3989 = t3988*s_HR_HAA - t3976*c_HR_HAA;
+  const double t3990 = t3976*s_HR_HAA + t3988*c_HR_HAA;
+  const double t3991 = -t3974*s_HR_HFE + c_HR_HFE*t3975;
+  const double t3992 = k38*t3991 - t3981*s_HR_HFE - c_HR_HFE*t3984;
+  const double t3993 = t77*t3967 - t84*t3972 - (t3990*k40 - t3991*k34 + t3971*s_HR_HAA - t3992*c_HR_HAA) - t3986*t112;
+  const double t3994 = t3967*t333 - c_HR_HAA*t3971 + t3989*k40 - t334*t3972 - t3992*s_HR_HAA - t3986*t336 - t3993*t356;
+  const double t3995 = -(t3972*t283 + t3967*t281 + (t3989*k34 - k38*t3976 + t3985 - t3982) + t3986*t310 + t314*t3993
+                         + t372*t3994);
+  const double t3996 = -(t406*t3993 + (t3989 + t399*t3967 + t400*t3972 + t401*t3986) + t410*t3994 + t3995*t418);
+  const double t3997 = t286*t3967 - t3990 - t287*t3972 - t292*t3986 - t3993*t296 - t3994*t369 - t3995*t379 - t425*t3996;
+  const double t3998 = (t3967*t256 - t3991 - t257*t3972 - t3986*t260 - t3993*t265 - t431*t3994 - t3995*t433 - t3996*t435
+                        - t3997*t438)*t440;
+  const double t3999 = k101*t3969;
+  const double t4000 = -s_HR_HFE*t3973 - c_HR_HFE*t3969;
+  const double t4001 = t3977 + t2176;
+  const double t4002 = t3983 - s_HR_KFE*t4001;
+  const double t4003 = -t4001*c_HR_KFE + t3980;
+  const double t4004 = k38*t4000 - c_HR_HFE*t4002 - s_HR_HFE*t4003;
+  const double t4005 = -s_HR_HFE*t3969 + c_HR_HFE*t3973;
+  const double t4006 = c_HR_HAA*t3987 + t4005*s_HR_HAA;
+  const double t4007 = c_HR_HFE*t4003;
+  const double t4008 = s_HR_HFE*t4002;
+  const double t4009 = k38*t4005 - t3999*t100 - t4008 + t4007;
+  const double t4010 = -((s_HR_HAA*t3970 - t4000*k34 + t4006*k40 - c_HR_HAA*t4004) + t84*t3999 + t4009*t112);
+  const double t4011 = s_HR_HAA*t3987 - c_HR_HAA*t4005;
+  const double t4012 = t4011*k40 - c_HR_HAA*t3970 - t3999*t334 - t4004*s_HR_HAA - t4009*t336 - t4010*t356;
+  const double t4013 = -(t4009*t310 + (t3999*t283 + (t4011*k34 - k38*t4005 + t4008 - t4007)) + t314*t4010 + t372*t4012);
+  const double t4014 = -(t400*t3999 + t4011 + t4009*t401 + t406*t4010 + t410*t4012 + t4013*t418);
+  const double t4015 = -(t4014*t425 + (t4006 + t3999*t287 + t292*t4009 + t4010*t296 + t369*t4012 + t4013*t379));
+  const double t4016 = -(t257*t3999 + t4000 + t4009*t260 + t265*t4010 + t431*t4012 + t433*t4013 + t4014*t435
+                         + t438*t4015)*t440;
+  const double t4017 = -t2541*t438 + t2539*t437;
+  const double t4018 = t2616*t437 - t2618*t438;
+  const double t4019 = -t2687*t438 + t2685*t437;
+  const double t4020 = -t3011*t438 + t3009*t437;
+  const double t4021 = t3341*t437 - t3343*t438;
+  const double t4022 = -t3641*t438 + t3639*t437;
+  const double t4023 = -t3678*t438 + t3677*t437;
+  const double t4024 = -t3712*t438 + t3711*t437;
+  const double t4025 = -t3730*t438 + t3729*t437;
+  const double t4026 = t437*t3766 - t3767*t438;
+  const double t4027 = -t3802*t438 + t3801*t437;
+  const double t4028 = -t3822*t438 + t3821*t437;
+  const double t4029 = -t3864*t438 + t3863*t437;
+  const double t4030 = t3903*t437 - t3904*t438;
+  const double t4031 = t3927*t437 - t3928*t438;
+  const double t4032 = -t3965*t438 + t3964*t437;
+  const double t4033 = t3997*t437 - t3998*t438;
+  const double t4034 = t437*t4015 - t4016*t438;
+  const double t4035 = t2538*t424 - t2541*t435 - t4017*t425;
+  const double t4036 = t2615*t424 - t435*t2618 - t4018*t425;
+  const double t4037 = t2684*t424 - t2687*t435 - t4019*t425;
+  const double t4038 = t3008*t424 - t3011*t435 - t425*t4020;
+  const double t4039 = t3340*t424 - t3343*t435 - t425*t4021;
+  const double t4040 = t3638*t424 - t3641*t435 - t4022*t425;
+  const double t4041 = t3676*t424 - t3678*t435 - t425*t4023;
+  const double t4042 = t3710*t424 - t3712*t435 - t425*t4024;
+  const double t4043 = t3728*t424 - t3730*t435 - t4025*t425;
+  const double t4044 = t3765*t424 - t3767*t435 - t4026*t425;
+  const double t4045 = t424*t3800 - t3802*t435 - t4027*t425;
+  const double t4046 = t3820*t424 - t3822*t435 - t4028*t425;
+  const double t4047 = t424*t3862 - t3864*t435 - t4029*t425;
+  const double t4048 = t3902*t424 - t3904*t435 - t4030*t425;
+  const double t4049 = t3926*t424 - t3928*t435 - t4031*t425;
+  const double t4050 = t3963*t424 - t3965*t435 - t4032*t425;
+  const double t4051 = t3996*t424 - t3998*t435 - t4033*t425;
+  const double t4052 = t4014*t424 - t4016*t435 - t4034*t425;
+  const double t4053 = t2537*t378 - t2541*t433 - t4017*t379 - t4035*t418;
+  const double t4054 = t378*t2614 - t433*t2618 - t4018*t379 - t4036*t418;
+  const double t4055 = t2683*t378 - t2687*t433 - t4019*t379 - t4037*t418;
+  const double t4056 = t378*t3007 - t433*t3011 - t379*t4020 - t4038*t418;
+  const double t4057 = t3339*t378 - t3343*t433 - t379*t4021 - t4039*t418;
+  const double t4058 = t378*t3637 - t3641*t433 - t4022*t379 - t418*t4040;
+  const double t4059 = t378*t3675 - t3678*t433 - t379*t4023 - t4041*t418;
+  const double t4060 = t378*t3709 - t3712*t433 - t4024*t379 - t4042*t418;
+  const double t4061 = t3727*t378 - t433*t3730 - t4025*t379 - t418*t4043;
+  const double t4062 = t378*t3764 - t3767*t433 - t4026*t379 - t4044*t418;
+  const double t4063 = t3799*t378 - t433*t3802 - t4027*t379 - t4045*t418;
+  const double t4064 = t378*t3819 - t3822*t433 - t4028*t379 - t4046*t418;
+  const double t4065 = t378*t3861 - t3864*t433 - t4029*t379 - t4047*t418;
+  const double t4066 = t3901*t378 - t3904*t433 - t4030*t379 - t418*t4048;
+  const double t4067 = t3925*t378 - t3928*t433 - t4031*t379 - t4049*t418;
+  const double t4068 = t3962*t378 - t433*t3965 - t4032*t379 - t4050*t418;
+  const double t4069 = t3995*t378 - t433*t3998 - t4033*t379 - t4051*t418;
+  const double t4070 = t378*t4013 - t4016*t433 - t4034*t379 - t4052*t418;
+  const double t4071 = t2536*t368 - t431*t2541 - t4017*t369 - t410*t4035 - t372*t4053;
+  const double t4072 = t2613*t368 - t431*t2618 - t369*t4018 - t410*t4036 - t372*t4054;
+  const double t4073 = t2682*t368 - t2687*t431 - t4019*t369 - t4037*t410 - t372*t4055;
+  const double t4074 = t3006*t368 - t431*t3011 - t369*t4020 - t410*t4038 - t372*t4056;
+  const double t4075 = t3338*t368 - t431*t3343 - t369*t4021 - t410*t4039 - t372*t4057;
+  const double t4076 = t3635*t368 - t431*t3641 - t4022*t369 - t410*t4040 - t372*t4058;
+  const double t4077 = t3674*t368 - t431*t3678 - t369*t4023 - t410*t4041 - t372*t4059;
+  const double t4078 = t3708*t368 - t3712*t431 - t369*t4024 - t4042*t410 - t372*t4060;
+  const double t4079 = t3726*t368 - t431*t3730 - t4025*t369 - t410*t4043 - t372*t4061;
+  const double t4080 = t3763*t368 - t431*t3767 - t369*t4026 - t410*t4044 - t372*t4062;
+  const double t4081 = t3798*t368 - t431*t3802 - t4027*t369 - t410*t4045 - t372*t4063;
+  const double t4082 = t3818*t368 - t3822*t431 - t4028*t369 - t410*t4046 - t372*t4064;
+  const double t4083 = t3860*t368 - t431*t3864 - t369*t4029 - t410*t4047 - t372*t4065;
+  const double t4084 = t3900*t368 - t431*t3904 - t4030*t369 - t410*t4048 - t372*t4066;
+  const double t4085 = t3924*t368 - t431*t3928 - t4031*t369 - t4049*t410 - t4067*t372;
+  const double t4086 = t3961*t368 - t431*t3965 - t4032*t369 - t410*t4050 - t372*t4068;
+  const double t4087 = t3994*t368 - t431*t3998 - t4033*t369 - t410*t4051 - t372*t4069;
+  const double t4088 = t4012*t368 - t431*t4016 - t369*t4034 - t410*t4052 - t372*t4070;
+  const double t4089 = t252*t2535 - t2541*t265 - t4017*t296 - t406*t4035 - t314*t4053 - t4071*t356;
+  const double t4090 = t252*t2612 - t265*t2618 - t4018*t296 - t406*t4036 - t314*t4054 - t4072*t356;
+  const double t4091 = t2681*t252 - t2687*t265 - t4019*t296 - t4037*t406 - t314*t4055 - t4073*t356;
+  const double t4092 = t2992*t252 - t265*t3011 - t296*t4020 - t406*t4038 - t314*t4056 - t4074*t356;
+  const double t4093 = t252*t3337 - t265*t3343 - t296*t4021 - t406*t4039 - t314*t4057 - t4075*t356;
+  const double t4094 = t252*t3622 - t3641*t265 - t4022*t296 - t406*t4040 - t314*t4058 - t4076*t356;
+  const double t4095 = t252*t3673 - t265*t3678 - t296*t4023 - t406*t4041 - t314*t4059 - t4077*t356;
+  const double t4096 = t3706*t252 - t3712*t265 - t4024*t296 - t4042*t406 - t314*t4060 - t4078*t356;
+  const double t4097 = t252*t3725 - t265*t3730 - t4025*t296 - t406*t4043 - t4061*t314 - t356*t4079;
+  const double t4098 = t252*t3762 - t3767*t265 - t4026*t296 - t4044*t406 - t314*t4062 - t4080*t356;
+  const double t4099 = t252*t3796 - t265*t3802 - t4027*t296 - t406*t4045 - t314*t4063 - t4081*t356;
+  const double t4100 = t252*t3815 - t3822*t265 - t4028*t296 - t406*t4046 - t314*t4064 - t4082*t356;
+  const double t4101 = t3856*t252 - t3864*t265 - t4029*t296 - t406*t4047 - t314*t4065 - t4083*t356;
+  const double t4102 = t252*t3899 - t3904*t265 - t4030*t296 - t406*t4048 - t314*t4066 - t4084*t356;
+  const double t4103 = t252*t3923 - t3928*t265 - t4031*t296 - t4049*t406 - t4067*t314 - t356*t4085;
+  const double t4104 = t3960*t252 - t265*t3965 - t4032*t296 - t4050*t406 - t314*t4068 - t356*t4086;
+  const double t4105 = t3993*t252 - t265*t3998 - t4033*t296 - t406*t4051 - t314*t4069 - t4087*t356;
+  const double t4106 = t252*t4010 - t4016*t265 - t4034*t296 - t406*t4052 - t4070*t314 - t4088*t356;
+  const double t4107 = t223*t2514 - t2541*t262 - t291*t4017 - t404*t4035 - t307*t4053 - t351*t4071 - t238*t4089;
+  const double t4108 = t223*t2590 - t2618*t262 - t291*t4018 - t404*t4036 - t307*t4054 - t4072*t351 - t238*t4090;
+  const double t4109 = t223*t2671 - t2687*t262 - t4019*t291 - t4037*t404 - t307*t4055 - t351*t4073 - t238*t4091;
+  const double t4110 = t223*t2865 - t3011*t262 - t291*t4020 - t404*t4038 - t307*t4056 - t4074*t351 - t4092*t238;
+  const double t4111 = t223*t3072 - t3343*t262 - t291*t4021 - t404*t4039 - t307*t4057 - t4075*t351 - t4093*t238;
+  const double t4112 = t223*t3618 - t3641*t262 - t4022*t291 - t404*t4040 - t4058*t307 - t4076*t351 - t238*t4094;
+  const double t4113 = t223*t3672 - t3678*t262 - t291*t4023 - t404*t4041 - t307*t4059 - t351*t4077 - t238*t4095;
+  const double t4114 = t223*t3699 - t3712*t262 - t291*t4024 - t4042*t404 - t307*t4060 - t351*t4078 - t4096*t238;
+  const double t4115 = t223*t3720 - t3730*t262 - t4025*t291 - t404*t4043 - t4061*t307 - t351*t4079 - t238*t4097;
+  const double t4116 = -(t4080*t351 + (t3767*t262 + t291*t4026 + t4044*t404 + t4062*t307) + t238*t4098);
+  const double t4117 = -(t404*t4045 + (t4027*t291 + t3802*t262) + t4063*t307 + t4081*t351 + t238*t4099);
+  const double t4118 = -(t4046*t404 + (t3822*t262 + t291*t4028) + t307*t4064 + t351*t4082 + t238*t4100);
+  const double t4119 = -(t3864*t262 + t291*t4029 + t4047*t404 + t307*t4065 + t4083*t351 + t4101*t238);
+  const double t4120 = -(t238*t4102 + (t351*t4084 + (t3904*t262 + t291*t4030 + t404*t4048 + t307*t4066)));
+  const double t4121 = -(t351*t4085 + (t4049*t404 + (t4031*t291 + t3928*t262) + t4067*t307) + t238*t4103);
+  const double t4122 = -(t291*t4032 + t3965*t262 + t4050*t404 + t307*t4068 + t351*t4086 + t238*t4104);
+  const double t4123 = -(t307*t4069 + (t291*t4033 + t3998*t262 + t404*t4051) + t351*t4087 + t238*t4105);
+  const double t4124 = -(t4088*t351 + (t291*t4034 + t4016*t262 + t404*t4052 + t4070*t307) + t238*t4106);
+  const double t4125 = t216*t2513 - t2541*t261 - t290*t4017 - t403*t4035 - t4053*t306 - t4071*t349 - t229*t4089
+      - t4107*t220;
+  const double t4126 = t216*t2589 - t261*t2618 - t290*t4018 - t403*t4036 - t4054*t306 - t4072*t349 - t229*t4090
+      - t4108*t220;
+  const double t4127 = t216*t2670 - t2687*t261 - t4019*t290 - t4037*t403 - t4055*t306 - t349*t4073 - t229*t4091
+      - t4109*t220;
+  const double t4128 = t216*t2861 - t3011*t261 - t290*t4020 - t403*t4038 - t4056*t306 - t4074*t349 - t229*t4092
+      - t220*t4110;
+  const double t4129 = t216*t3047 - t3343*t261 - t290*t4021 - t403*t4039 - t306*t4057 - t4075*t349 - t229*t4093
+      - t4111*t220;
+  const double t4130 = t3377*t216 - t3641*t261 - t4022*t290 - t403*t4040 - t4058*t306 - t4076*t349 - t229*t4094
+      - t4112*t220;
+  const double t4131 = t3663*t216 - t3678*t261 - t290*t4023 - t403*t4041 - t4059*t306 - t349*t4077 - t229*t4095
+      - t220*t4113;
+  const double t4132 = t216*t3698 - t3712*t261 - t290*t4024 - t4042*t403 - t4060*t306 - t349*t4078 - t4096*t229
+      - t4114*t220;
+  const double t4133 = t216*t3696 - t3730*t261 - t290*t4025 - t403*t4043 - t4061*t306 - t349*t4079 - t229*t4097
+      - t4115*t220;
+  const double t4134 = -(t4116*t220 + (t3767*t261 + t290*t4026 + t403*t4044 + t4062*t306 + t4080*t349 + t229*t4098));
+  const double t4135 = -(t3802*t261 + t290*t4027 + t403*t4045 + t4063*t306 + t4081*t349 + t229*t4099 + t4117*t220);
+  const double t4136 = -(t3822*t261 + t290*t4028 + t403*t4046 + t4064*t306 + t349*t4082 + t229*t4100 + t220*t4118);
+  const double t4137 = -(t4083*t349 + (t3864*t261 + t290*t4029 + t403*t4047 + t4065*t306) + t4101*t229 + t4119*t220);
+  const double t4138 = -(t403*t4048 + (t3904*t261 + t290*t4030) + t4066*t306 + t4084*t349 + t229*t4102 + t4120*t220);
+  const double t4139 = -(t4067*t306 + (t290*t4031 + t3928*t261 + t4049*t403) + t349*t4085 + t229*t4103 + t4121*t220);
+  const double t4140 = -(t3965*t261 + t290*t4032 + t403*t4050 + t4068*t306 + t349*t4086 + t229*t4104 + t220*t4122);
+  const double t4141 = -(t229*t4105 + (t403*t4051 + (t3998*t261 + t290*t4033) + t4069*t306 + t349*t4087) + t4123*t220);
+  const double t4142 = -(t290*t4034 + t4016*t261 + t403*t4052 + t4070*t306 + t4088*t349 + t229*t4106 + t220*t4124);
+  const double t4143 = t147*t2525 - t258*t2541 - t4017*t294 - t397*t4035 - t4053*t311 - t4071*t330 - t157*t4089;
+  const double t4144 = t147*t2604 - t258*t2618 - t4018*t294 - t397*t4036 - t4054*t311 - t4072*t330 - t157*t4090;
+  const double t4145 = t2668*t147 - t258*t2687 - t4019*t294 - t4037*t397 - t4055*t311 - t4073*t330 - t157*t4091;
+  const double t4146 = t147*t2945 - t258*t3011 - t294*t4020 - t397*t4038 - t4056*t311 - t4074*t330 - t4092*t157;
+  const double t4147 = t147*t3276 - t258*t3343 - t294*t4021 - t397*t4039 - t311*t4057 - t4075*t330 - t4093*t157;
+  const double t4148 = t3500*t147 - t258*t3641 - t4022*t294 - t397*t4040 - t4058*t311 - t4076*t330 - t157*t4094;
+  const double t4149 = -(t157*t4095 + (t294*t4023 + t258*t3678 + t397*t4041 + t311*t4059 + t4077*t330));
+  const double t4150 = -(t4096*t157 + (t258*t3712 + t4024*t294 + t397*t4042 + t4060*t311 + t4078*t330));
+  const double t4151 = -(t157*t4097 + (t258*t3730 + t4025*t294 + t397*t4043 + t4061*t311 + t4079*t330));
+  const double t4152 = t147*t3754 - t258*t3767 - t4026*t294 - t397*t4044 - t4062*t311 - t4080*t330 - t157*t4098;
+  const double t4153 = t147*t3786 - t258*t3802 - t4027*t294 - t397*t4045 - t4063*t311 - t4081*t330 - t157*t4099;
+  const double t4154 = t3814*t147 - t258*t3822 - t4028*t294 - t397*t4046 - t4064*t311 - t4082*t330 - t4100*t157;
+  const double t4155 = -(t4029*t294 + t258*t3864 + t397*t4047 + t4065*t311 + t4083*t330 + t4101*t157);
+  const double t4156 = -(t4084*t330 + (t4066*t311 + (t397*t4048 + (t4030*t294 + t258*t3904))) + t157*t4102);
+  const double t4157 = -(t4067*t311 + (t258*t3928 + t4031*t294 + t4049*t397) + t4085*t330 + t157*t4103);
+  const double t4158 = -(t157*t4104 + (t4032*t294 + t258*t3965 + t397*t4050 + t4068*t311 + t330*t4086));
+  const double t4159 = -(t397*t4051 + (t4033*t294 + t258*t3998) + t4069*t311 + t4087*t330 + t157*t4105);
+  const double t4160 = -(t4106*t157 + (t4034*t294 + t258*t4016 + t397*t4052 + t4070*t311 + t4088*t330));
+  const double t4161 = t2524*t10 - t11*t2541 - t279*t4017 - t4035*t396 - t275*t4053 - t4071*t328 - t156*t4089
+      - t135*t4143;
+  const double t4162 = t2603*t10 - t11*t2618 - t279*t4018 - t396*t4036 - t275*t4054 - t4072*t328 - t156*t4090
+      - t135*t4144;
+  const double t4163 = t2661*t10 - t2687*t11 - t4019*t279 - t4037*t396 - t275*t4055 - t328*t4073 - t156*t4091
+      - t4145*t135;
+  const double t4164 = t2913*t10 - t11*t3011 - t279*t4020 - t4038*t396 - t275*t4056 - t4074*t328 - t4092*t156
+      - t4146*t135;
+  const double t4165 = t3118*t10 - t11*t3343 - t279*t4021 - t4039*t396 - t275*t4057 - t4075*t328 - t4093*t156
+      - t135*t4147;
+  const double t4166 = t3478*t10 - t11*t3641 - t4022*t279 - t396*t4040 - t275*t4058 - t4076*t328 - t156*t4094
+      - t135*t4148;
+  const double t4167 = -(t156*t4095 + (t4041*t396 + (t279*t4023 + t11*t3678) + t275*t4059 + t328*t4077) + t135*t4149);
+  const double t4168 = -(t4078*t328 + (t275*t4060 + (t279*t4024 + t3712*t11 + t4042*t396)) + t4096*t156 + t135*t4150);
+  const double t4169 = -(t135*t4151 + (t396*t4043 + (t279*t4025 + t11*t3730) + t275*t4061 + t328*t4079 + t156*t4097));
+  const double t4170 = t3741*t10 - t11*t3767 - t279*t4026 - t4044*t396 - t275*t4062 - t4080*t328 - t156*t4098
+      - t4152*t135;
+  const double t4171 = t3785*t10 - t11*t3802 - t279*t4027 - t4045*t396 - t275*t4063 - t4081*t328 - t156*t4099
+      - t135*t4153;
+  const double t4172 = t3787*t10 - t3822*t11 - t279*t4028 - t4046*t396 - t275*t4064 - t4082*t328 - t156*t4100
+      - t135*t4154;
+  const double t4173 = -(t279*t4029 + t11*t3864 + t4047*t396 + t275*t4065 + t4083*t328 + t4101*t156 + t135*t4155);
+  const double t4174 = -(t4084*t328 + (t11*t3904 + t279*t4030 + t396*t4048 + t275*t4066) + t156*t4102 + t135*t4156);
+  const double t4175 = -(t328*t4085 + (t4049*t396 + (t3928*t11 + t279*t4031) + t275*t4067) + t156*t4103 + t4157*t135);
+  const double t4176 = -(t279*t4032 + t11*t3965 + t4050*t396 + t275*t4068 + t328*t4086 + t156*t4104 + t135*t4158);
+  const double t4177 = -(t135*t4159 + (t11*t3998 + t279*t4033 + t4051*t396 + t275*t4069 + t4087*t328 + t156*t4105));
+  const double t4178 = -(t275*t4070 + (t11*t4016 + t279*t4034 + t396*t4052) + t4088*t328 + t156*t4106 + t4160*t135);
+  const double t4179 = t197*t2519 - t2541*t259 - t4017*t269 - t393*t4035 - t4053*t312 - t354*t4071 - t198*t4089;
+  const double t4180 = t197*t2607 - t2618*t259 - t4018*t269 - t393*t4036 - t4054*t312 - t4072*t354 - t4090*t198;
+  const double t4181 = t197*t2664 - t2687*t259 - t4019*t269 - t4037*t393 - t4055*t312 - t354*t4073 - t4091*t198;
+  const double t4182 = t2804*t197 - t3011*t259 - t269*t4020 - t393*t4038 - t4056*t312 - t4074*t354 - t4092*t198;
+  const double t4183 = t3277*t197 - t3343*t259 - t269*t4021 - t393*t4039 - t4057*t312 - t4075*t354 - t4093*t198;
+  const double t4184 = t3621*t197 - t3641*t259 - t4022*t269 - t393*t4040 - t4058*t312 - t4076*t354 - t4094*t198;
+  const double t4185 = -(t354*t4077 + (t393*t4041 + (t269*t4023 + t3678*t259) + t4059*t312) + t4095*t198);
+  const double t4186 = -(t3712*t259 + t269*t4024 + t393*t4042 + t4060*t312 + t354*t4078 + t4096*t198);
+  const double t4187 = -(t393*t4043 + (t4025*t269 + t3730*t259) + t4061*t312 + t354*t4079 + t4097*t198);
+  const double t4188 = -(t3767*t259 + t269*t4026 + t393*t4044 + t4062*t312 + t4080*t354 + t198*t4098);
+  const double t4189 = -(t3802*t259 + t4027*t269 + t393*t4045 + t4063*t312 + t354*t4081 + t4099*t198);
+  const double t4190 = -(t4100*t198 + (t354*t4082 + (t393*t4046 + (t3822*t259 + t4028*t269) + t4064*t312)));
+  const double t4191 = t197*t3847 - t3864*t259 - t4029*t269 - t393*t4047 - t4065*t312 - t4083*t354 - t4101*t198;
+  const double t4192 = t3896*t197 - t3904*t259 - t4030*t269 - t393*t4048 - t4066*t312 - t354*t4084 - t4102*t198;
+  const double t4193 = t197*t3916 - t3928*t259 - t4031*t269 - t4049*t393 - t4067*t312 - t354*t4085 - t198*t4103;
+  const double t4194 = -(t4104*t198 + (t4068*t312 + (t3965*t259 + t4032*t269 + t393*t4050) + t354*t4086));
+  const double t4195 = -(t4033*t269 + t3998*t259 + t393*t4051 + t4069*t312 + t354*t4087 + t4105*t198);
+  const double t4196 = -(t4070*t312 + (t393*t4052 + (t4016*t259 + t4034*t269)) + t4088*t354 + t4106*t198);
+  const double t4197 = t179*t2518 - t2541*t254 - t268*t4017 - t392*t4035 - t4053*t309 - t352*t4071 - t188*t4089
+      - t180*t4179;
+  const double t4198 = t2575*t179 - t2618*t254 - t268*t4018 - t392*t4036 - t4054*t309 - t4072*t352 - t4090*t188
+      - t4180*t180;
+  const double t4199 = t2663*t179 - t2687*t254 - t4019*t268 - t4037*t392 - t4055*t309 - t352*t4073 - t4091*t188
+      - t4181*t180;
+  const double t4200 = t2739*t179 - t3011*t254 - t268*t4020 - t392*t4038 - t309*t4056 - t4074*t352 - t4092*t188
+      - t4182*t180;
+  const double t4201 = t179*t3160 - t3343*t254 - t268*t4021 - t392*t4039 - t309*t4057 - t4075*t352 - t4093*t188
       - t4183*t180;
-  const double t4202 = -t3896*t254 - t268*t4022 - t180*t4184 - t391*t4040 - t309*t4058 + t3863*t179 - t4094*t188
-      - t352*t4076;
-  const double t4203 = -t352*t4077 - t188*t4095 - t4185*t180 - t268*t4023 - t4041*t391 - t3920*t254 - t4059*t309
-      + t3859*t179;
-  const double t4204 = -t3957*t254 - t352*t4078 - t4096*t188 - t268*t4024 - t4186*t180 - t4042*t391 - t4060*t309;
-  const double t4205 = -t4097*t188 - t4187*t180 - t4061*t309 - t352*t4079 - t268*t4025 - t3990*t254 - t391*t4043;
-  const double t4206 = -t4188*t180 - t4062*t309 - t268*t4026 - t4098*t188 - t4080*t352 - t4008*t254 - t391*t4044;
-  const double t4207 = -t400*t4027 - t2535*t260 - t4081*t112 - t292*t4009 - t4063*t336 + t2528*t111 - t4045*t310;
-  const double t4208 = -t4082*t112 - t4046*t310 - t292*t4010 + t2549*t111 - t4064*t336 - t260*t2611 - t400*t4028;
-  const double t4209 = t2668*t111 - t336*t4065 - t4083*t112 - t2679*t260 - t4011*t292 - t4029*t400 - t4047*t310;
-  const double t4210 = -t4084*t112 + t2889*t111 - t4048*t310 - t400*t4030 - t4066*t336 - t260*t3003 - t292*t4012;
-  const double t4211 = -t3335*t260 - t4067*t336 - t310*t4049 + t3328*t111 - t292*t4013 - t4085*t112 - t400*t4031;
-  const double t4212 = t3605*t111 - t3633*t260 - t4014*t292 - t4086*t112 - t4068*t336 - t400*t4032 - t4050*t310;
-  const double t4213 = -t292*t4015 - t400*t4033 - t310*t4051 - t336*t4069 - t4087*t112 - t3670*t260;
-  const double t4214 = -t4034*t400 - t4070*t336 - t4052*t310 - t3704*t260 - t292*t4016 - t4088*t112;
-  const double t4215 = -t4089*t112 - t400*t4035 - t336*t4071 - t292*t4017 - t4053*t310 - t260*t3722;
-  const double t4216 = -t4090*t112 - t292*t4018 - t3759*t260 - t4054*t310 - t4036*t400 - t4072*t336;
-  const double t4217 = -t4055*t310 - t400*t4037 - t4073*t336 - t292*t4019 - t4091*t112 - t3794*t260;
-  const double t4218 = -t3814*t260 - t4074*t336 - t4056*t310 - t292*t4020 - t4092*t112 - t4038*t400;
-  const double t4219 = -t4057*t310 - t400*t4039 - t4093*t112 - t3856*t260 - t4075*t336 - t292*t4021;
-  const double t4220 = -t4058*t310 - t4094*t112 - t3896*t260 - t292*t4022 - t4076*t336 - t400*t4040;
-  const double t4221 = -t4059*t310 - t3920*t260 - t112*t4095 - t4041*t400 - t292*t4023 - t336*t4077;
-  const double t4222 = -t4042*t400 - t4060*t310 - t4096*t112 - t260*t3957 - t336*t4078 - t292*t4024 + t3945*t111;
-  const double t4223 = -t400*t4043 - t260*t3990 - t4079*t336 - t292*t4025 - t4097*t112 + t3978*t111 - t4061*t310;
-  const double t4224 = t4001*t111 - t400*t4044 - t292*t4026 - t4098*t112 - t4008*t260 - t4080*t336 - t4062*t310;
-  const double t4225 = -t399*t4027 - t4063*t334 - t257*t2535 - t4207*t100 + t83*t2517 - t84*t4081 - t4045*t283
-      - t4009*t287;
-  const double t4226 = -t4064*t334 - t399*t4028 - t287*t4010 - t257*t2611 - t84*t4082 + t83*t2548 - t4208*t100
-      - t4046*t283;
-  const double t4227 = -t84*t4083 - t4011*t287 - t4029*t399 - t2679*t257 - t100*t4209 - t4047*t283 + t2667*t83
-      - t334*t4065;
-  const double t4228 = t83*t2763 - t287*t4012 - t4210*t100 - t4066*t334 - t399*t4030 - t257*t3003 - t4084*t84
-      - t4048*t283;
-  const double t4229 = -t4067*t334 + t3327*t83 - t399*t4031 - t4085*t84 - t287*t4013 - t100*t4211 - t257*t3335
-      - t4049*t283;
-  const double t4230 = -t399*t4032 - t4068*t334 - t257*t3633 - t84*t4086 - t4014*t287 - t4212*t100 + t3601*t83
-      - t4050*t283;
-  const double t4231 = -t257*t3670 - t4213*t100 - t399*t4033 - t84*t4087 - t4051*t283 - t334*t4069 - t287*t4015;
-  const double t4232 = -t287*t4016 - t334*t4070 - t4052*t283 - t3704*t257 - t4034*t399 - t100*t4214 - t4088*t84;
-  const double t4233 = -t334*t4071 - t4017*t287 - t4053*t283 - t257*t3722 - t100*t4215 - t399*t4035 - t84*t4089;
-  const double t4234 = -t4072*t334 - t4216*t100 - t399*t4036 - t4054*t283 - t287*t4018 - t257*t3759 - t84*t4090;
-  const double t4235 = -t4055*t283 - t399*t4037 - t4073*t334 - t4019*t287 - t257*t3794 - t4217*t100 - t84*t4091;
-  const double t4236 = -t84*t4092 - t334*t4074 - t4218*t100 - t4056*t283 - t4020*t287 - t399*t4038 - t3814*t257;
-  const double t4237 = -t100*t4219 - t287*t4021 - t257*t3856 - t399*t4039 - t4093*t84 - t4057*t283 - t4075*t334;
-  const double t4238 = -t4058*t283 - t84*t4094 - t4220*t100 - t4022*t287 - t399*t4040 - t257*t3896 - t334*t4076;
-  const double t4239 = -t4059*t283 - t4221*t100 - t4023*t287 - t334*t4077 - t4041*t399 - t3920*t257 - t84*t4095;
-  const double t4240 = -t4024*t287 - t257*t3957 - t4060*t283 - t334*t4078 - t4042*t399 - t100*t4222 - t84*t4096
-      + t3944*t83;
-  const double t4241 = -t399*t4043 - t257*t3990 + t3964*t83 - t334*t4079 - t4061*t283 - t84*t4097 - t100*t4223
-      - t4025*t287;
-  const double t4242 = -t4062*t283 - t4080*t334 - t84*t4098 + t3991*t83 - t287*t4026 - t257*t4008 - t399*t4044
-      - t4224*t100;
-  const double t4243 = t438*t436;
-  const double t4244 = -t4243;
-  const double t4245 = (t423*t436 - t433)*t438;
-  const double t4246 = -t378 + t423*t416;
-  const double t4247 = (-t431 + t433*t416 - t4246*t436)*t438;
-  const double t4248 = -t408 + t371*t416;
-  const double t4249 = t371*t378 - t369 - t4248*t423;
-  const double t4250 = t438*(-t4248*t433 + t371*t431 - t4249*t436 - t429);
-  const double t4251 = -t314 + t371*t356;
-  const double t4252 = -t404 + t408*t356 - t4251*t416;
-  const double t4253 = t369*t356 - t296 - t4251*t378 - t4252*t423;
-  const double t4254 = t438*(-t265 - t4253*t436 - t4251*t431 + t429*t356 - t4252*t433);
-  const double t4255 = -t351 + t238*t356;
-  const double t4256 = t314*t238 - t307 - t371*t4255;
-  const double t4257 = -t403 + t238*t404 - t4256*t416 - t408*t4255;
-  const double t4258 = t238*t296 - t423*t4257 - t4255*t369 - t4256*t378 - t291;
-  const double t4259 = (-t429*t4255 + t238*t265 - t431*t4256 - t262 - t4257*t433 - t4258*t436)*t438;
-  const double t4260 = t238*t220 - t229;
-  const double t4261 = t351*t220 + t3714 - t4260*t356;
-  const double t4262 = -t4261*t371 - t314*t4260 + t307*t220 - t306;
-  const double t4263 = t403*t220 - t4261*t408 - t402 - t4262*t416 - t404*t4260;
-  const double t4264 = -t290 - t4262*t378 + t291*t220 - t4260*t296 - t4261*t369 - t4263*t423;
-  const double t4265 = (-t4262*t431 - t4264*t436 + t220*t262 - t4263*t433 - t4260*t265 - t4261*t429 - t261)*t438;
-  const double t4266 = t212 - t1086*t220;
-  const double t4267 = -t238*t4266 - t229*t1086 - t40*k24;
-  const double t4268 = -t4267*t356 - t351*t4266 - t1086*t349 - t325*k24;
-  const double t4269 = -t371*t4268 - t314*t4267 + t305 - t1086*t306 - t307*t4266;
-  const double t4270 = t401 - t4269*t416 - t402*t1086 - t404*t4267 - t408*t4268 - t403*t4266;
-  const double t4271 = -t288*k24 - t290*t1086 - t291*t4266 - t423*t4270 - t369*t4268 - t4267*t296 - t378*t4269;
-  const double t4272 = t438*(t255 - t4271*t436 - t1086*t261 - t4266*t262 - t429*t4268 - t431*t4269 - t265*t4267
-                             - t4270*t433);
-  const double t4273 = -t330 + t157*t356;
-  const double t4274 = t314*t157 - t311 - t371*t4273;
-  const double t4275 = -t396 + t404*t157 - t408*t4273 - t4274*t416;
-  const double t4276 = -t4274*t378 - t423*t4275 - t4273*t369 - t294 + t157*t296;
-  const double t4277 = (-t258 - t4275*t433 - t4276*t436 + t157*t265 - t431*t4274 - t429*t4273)*t438;
-  const double t4278 = t135*t157 - t156;
-  const double t4279 = t135*t330 - t356*t4278 + t3809;
-  const double t4280 = -t275 + t135*t311 - t371*t4279 - t314*t4278;
-  const double t4281 = -t395 + t396*t135 - t404*t4278 - t4280*t416 - t408*t4279;
-  const double t4282 = -t296*t4278 - t423*t4281 - t369*t4279 - t4280*t378 - t279 + t135*t294;
-  const double t4283 = (-t11 - t433*t4281 - t429*t4279 - t4280*t431 - t4282*t436 - t265*t4278 + t258*t135)*t438;
-  const double t4284 = -k4*t2;
-  const double t4285 = -t135*t4284 - k4*t132;
-  const double t4286 = -t157*t4285 - k4*t29 - t156*t4284;
-  const double t4287 = -k4*t321 - t4284*t328 - t4285*t330 - t4286*t356;
-  const double t4288 = -t275*t4284 - t371*t4287 - k4*t272 - t4286*t314 - t311*t4285;
-  const double t4289 = -t408*t4287 - t396*t4285 - t4284*t395 + t394 - t4286*t404 - t4288*t416;
-  const double t4290 = -t369*t4287 - t4285*t294 - t4286*t296 - t4289*t423 - t378*t4288 - t279*t4284 - k4*t277;
-  const double t4291 = (t9 - t11*t4284 - t4290*t436 - t258*t4285 - t4289*t433 - t431*t4288 - t4286*t265 - t429*t4287)*
-      t438;
-  const double t4292 = t198*t356 - t354;
-  const double t4293 = -t371*t4292 - t312 + t314*t198;
-  const double t4294 = -t4293*t416 + t404*t198 - t392 - t408*t4292;
-  const double t4295 = -t4293*t378 - t423*t4294 + t198*t296 - t4292*t369 - t269;
-  const double t4296 = (-t431*t4293 - t4295*t436 - t433*t4294 - t429*t4292 - t259 + t265*t198)*t438;
-  const double t4297 = t180*t198 - t188;
-  const double t4298 = t354*t180 + t3912 - t4297*t356;
-  const double t4299 = -t4298*t371 + t180*t312 - t309 - t314*t4297;
-  const double t4300 = -t404*t4297 - t4299*t416 - t408*t4298 + t392*t180 - t391;
-  const double t4301 = -t4297*t296 - t4299*t378 - t4298*t369 + t180*t269 - t4300*t423 - t268;
-  const double t4302 = (-t4300*t433 - t429*t4298 - t4299*t431 - t254 + t180*t259 - t4301*t436 - t265*t4297)*t438;
-  const double t4303 = -t1109*t180 + t165;
-  const double t4304 = -t1109*t188 - t4303*t198 - t186*k60;
-  const double t4305 = -t4303*t354 - t352*t1109 - t4304*t356 - k60*t323;
-  const double t4306 = -t314*t4304 - t371*t4305 - t1109*t309 - t4303*t312 + t302;
-  const double t4307 = -t392*t4303 - t4306*t416 - t391*t1109 + t390 - t408*t4305 - t404*t4304;
-  const double t4308 = -t4307*t423 - t4305*t369 - t4304*t296 - k60*t162*s_HL_HAA - t4303*t269 - t268*t1109 - t4306*t378;
-  const double t4309 = (-t265*t4304 - t4307*t433 - t429*t4305 - t4306*t431 - t4308*t436 - t1109*t254 + t253
-                        - t4303*t259)*t438;
-  const double t4310 = -t336 + t356*t112;
-  const double t4311 = t314*t112 - t371*t4310 - t310;
-  const double t4312 = -t4311*t416 - t408*t4310 - t400 + t404*t112;
-  const double t4313 = -t369*t4310 + t296*t112 - t292 - t423*t4312 - t4311*t378;
-  const double t4314 = t438*(-t429*t4310 - t260 - t436*t4313 - t433*t4312 + t265*t112 - t431*t4311);
-  const double t4315 = -t84 + t100*t112;
-  const double t4316 = -t4315*t356 - t334 + t100*t336;
-  const double t4317 = -t4316*t371 + t100*t310 - t314*t4315 - t283;
-  const double t4318 = -t399 - t4317*t416 - t4316*t408 - t4315*t404 + t100*t400;
-  const double t4319 = -t4318*t423 - t4317*t378 - t4315*t296 - t287 - t4316*t369 + t292*t100;
-  const double t4320 = t438*(-t4316*t429 - t4317*t431 - t4319*t436 - t4315*t265 + t100*t260 - t4318*t433 - t257);
-  const double t4321 = -k43*t71;
-  const double t4322 = -t4321*t100 + t89;
-  const double t4323 = -t4322*t112 - k43*t76 - t84*t4321;
-  const double t4324 = -k43*t332 - t4321*t334 - t4323*t356 - t4322*t336;
-  const double t4325 = -t371*t4324 - t4321*t283 - t4322*t310 - t4323*t314 + t281;
-  const double t4326 = t398 - t408*t4324 - t4325*t416 - t4323*t404 - t4322*t400 - t399*t4321;
-  const double t4327 = -k43*t70*s_HR_HAA - t369*t4324 - t4326*t423 - t4325*t378 - t4323*t296 - t292*t4322 - t4321*t287;
-  const double t4328 = t438*(-t4325*t431 - t4327*t436 - t4326*t433 - k43*t74 - t257*t4321 - t4323*t265 - t4322*t260
-                             - t429*t4324);
-  const double t4329 = t4243*t436 + t435;
-  const double t4330 = -t4245*t436 - t423*t435;
-  const double t4331 = -t4247*t436 + t4246*t435;
-  const double t4332 = -t4250*t436 + t4249*t435;
-  const double t4333 = -t4254*t436 + t4253*t435;
-  const double t4334 = -t4259*t436 + t4258*t435;
-  const double t4335 = t4264*t435 - t4265*t436;
-  const double t4336 = t4271*t435 - t436*t4272;
-  const double t4337 = -t4277*t436 + t4276*t435;
-  const double t4338 = -t4283*t436 + t4282*t435;
-  const double t4339 = t4290*t435 - t4291*t436;
-  const double t4340 = -t4296*t436 + t4295*t435;
-  const double t4341 = t4301*t435 - t4302*t436;
-  const double t4342 = -t4309*t436 + t4308*t435;
-  const double t4343 = t435*t4313 - t4314*t436;
-  const double t4344 = t4319*t435 - t4320*t436;
-  const double t4345 = t4327*t435 - t4328*t436;
-  const double t4346 = t4243*t423 - t438*t433;
-  const double t4347 = -t423*t4329 + t4243*t433;
-  const double t4348 = -t4245*t433 - t4330*t423 + t422;
-  const double t4349 = -t422*t416 - t423*t4331 - t4247*t433;
-  const double t4350 = -t4332*t423 + t4248*t422 - t4250*t433;
-  const double t4351 = -t4254*t433 + t4252*t422 - t4333*t423;
-  const double t4352 = -t4259*t433 + t4257*t422 - t4334*t423;
-  const double t4353 = -t423*t4335 - t4265*t433 + t4263*t422;
-  const double t4354 = -t4336*t423 + t4270*t422 - t433*t4272;
-  const double t4355 = -t4277*t433 + t4275*t422 - t4337*t423;
-  const double t4356 = -t4283*t433 + t422*t4281 - t423*t4338;
-  const double t4357 = -t4339*t423 - t4291*t433 + t4289*t422;
-  const double t4358 = -t4340*t423 + t422*t4294 - t4296*t433;
-  const double t4359 = t4300*t422 - t4302*t433 - t4341*t423;
-  const double t4360 = -t4309*t433 - t4342*t423 + t4307*t422;
-  const double t4361 = -t4314*t433 + t422*t4312 - t423*t4343;
-  const double t4362 = -t4344*t423 + t4318*t422 - t4320*t433;
-  const double t4363 = -t4328*t433 - t4345*t423 + t4326*t422;
-  const double t4364 = -t4346*t416 + t4243*t378 - t438*t431;
-  const double t4365 = -t4347*t416 + t431*t4243 - t4329*t378;
-  const double t4366 = -t4330*t378 - t4348*t416 - t4245*t431;
-  const double t4367 = -t4247*t431 - t378*t4331 + t377 - t4349*t416;
-  const double t4368 = -t371*t377 - t4332*t378 - t4250*t431 - t4350*t416;
-  const double t4369 = -t4254*t431 - t4333*t378 + t4251*t377 - t4351*t416;
-  const double t4370 = -t4259*t431 - t4334*t378 - t4352*t416 + t377*t4256;
-  const double t4371 = -t4335*t378 + t4262*t377 - t431*t4265 - t4353*t416;
-  const double t4372 = t377*t4269 - t431*t4272 - t4336*t378 - t4354*t416;
-  const double t4373 = t377*t4274 - t4355*t416 - t4337*t378 - t4277*t431;
-  const double t4374 = t4280*t377 - t4356*t416 - t431*t4283 - t378*t4338;
-  const double t4375 = -t431*t4291 - t4357*t416 + t377*t4288 - t4339*t378;
-  const double t4376 = -t4358*t416 + t377*t4293 - t4296*t431 - t4340*t378;
-  const double t4377 = t4299*t377 - t4341*t378 - t431*t4302 - t4359*t416;
-  const double t4378 = -t4309*t431 - t4360*t416 + t4306*t377 - t4342*t378;
-  const double t4379 = -t378*t4343 - t4314*t431 + t377*t4311 - t4361*t416;
-  const double t4380 = -t4362*t416 + t4317*t377 - t431*t4320 - t4344*t378;
-  const double t4381 = -t431*t4328 - t4345*t378 + t4325*t377 - t4363*t416;
-  const double t4382 = -t4364*t371 + t369*t4243 - t408*t4346 - t429*t438;
-  const double t4383 = -t371*t4365 - t408*t4347 - t369*t4329 + t429*t4243;
-  const double t4384 = -t429*t4245 - t371*t4366 - t4330*t369 - t408*t4348;
-  const double t4385 = -t4247*t429 - t408*t4349 - t369*t4331 - t371*t4367;
-  const double t4386 = -t429*t4250 - t4368*t371 - t408*t4350 - t369*t4332 + t368;
-  const double t4387 = -t408*t4351 - t356*t368 - t371*t4369 - t429*t4254 - t4333*t369;
-  const double t4388 = -t4334*t369 - t4259*t429 - t4370*t371 - t408*t4352 + t4255*t368;
-  const double t4389 = -t369*t4335 - t429*t4265 - t371*t4371 + t4261*t368 - t4353*t408;
-  const double t4390 = t4268*t368 - t4354*t408 - t4336*t369 - t4372*t371 - t429*t4272;
-  const double t4391 = -t4337*t369 + t4273*t368 - t4277*t429 - t408*t4355 - t4373*t371;
-  const double t4392 = -t371*t4374 + t4279*t368 - t429*t4283 - t408*t4356 - t369*t4338;
-  const double t4393 = t4287*t368 - t4339*t369 - t429*t4291 - t371*t4375 - t408*t4357;
-  const double t4394 = -t429*t4296 - t408*t4358 - t369*t4340 - t371*t4376 + t4292*t368;
-  const double t4395 = -t408*t4359 - t4341*t369 - t371*t4377 + t4298*t368 - t429*t4302;
-  const double t4396 = -t369*t4342 - t408*t4360 + t4305*t368 - t4378*t371 - t429*t4309;
-  const double t4397 = -t371*t4379 - t369*t4343 - t429*t4314 - t408*t4361 + t4310*t368;
-  const double t4398 = -t408*t4362 + t4316*t368 - t4380*t371 - t429*t4320 - t4344*t369;
-  const double t4399 = -t429*t4328 + t4324*t368 - t371*t4381 - t4345*t369 - t4363*t408;
-  const double t4400 = -t265*t438 - t4346*t404 - t4364*t314 + t4243*t296 - t4382*t356;
-  const double t4401 = -t4347*t404 - t4329*t296 + t265*t4243 - t314*t4365 - t4383*t356;
-  const double t4402 = -t4384*t356 - t4330*t296 - t314*t4366 - t265*t4245 - t404*t4348;
-  const double t4403 = -t404*t4349 - t296*t4331 - t4385*t356 - t314*t4367 - t4247*t265;
-  const double t4404 = -t404*t4350 - t265*t4250 - t4386*t356 - t4368*t314 - t4332*t296;
-  const double t4405 = -t4351*t404 + t252 - t4333*t296 - t4387*t356 - t314*t4369 - t4254*t265;
-  const double t4406 = -t404*t4352 - t4334*t296 - t238*t252 - t4388*t356 - t4370*t314 - t4259*t265;
-  const double t4407 = -t4353*t404 + t4260*t252 - t314*t4371 - t4389*t356 - t4335*t296 - t265*t4265;
-  const double t4408 = -t4354*t404 - t265*t4272 - t4390*t356 - t4372*t314 - t4336*t296 + t252*t4267;
-  const double t4409 = -t4277*t265 - t404*t4355 - t157*t252 - t4373*t314 - t4337*t296 - t4391*t356;
-  const double t4410 = -t265*t4283 - t296*t4338 - t404*t4356 + t252*t4278 - t4392*t356 - t314*t4374;
-  const double t4411 = -t314*t4375 - t4339*t296 - t356*t4393 - t265*t4291 - t404*t4357 + t4286*t252;
-  const double t4412 = -t314*t4376 - t252*t198 - t4296*t265 - t4394*t356 - t404*t4358 - t4340*t296;
-  const double t4413 = -t356*t4395 - t4341*t296 + t252*t4297 - t314*t4377 - t265*t4302 - t404*t4359;
-  const double t4414 = -t4378*t314 - t404*t4360 - t4309*t265 - t4342*t296 + t252*t4304 - t4396*t356;
-  const double t4415 = -t4314*t265 - t314*t4379 - t404*t4361 - t4397*t356 - t252*t112 - t4343*t296;
-  const double t4416 = t4315*t252 - t4398*t356 - t404*t4362 - t4344*t296 - t265*t4320 - t4380*t314;
-  const double t4417 = -t314*t4381 - t4399*t356 + t4323*t252 - t265*t4328 - t4345*t296 - t4363*t404;
-  const double t4418 = -t4382*t351 - t4346*t403 + t291*t4243 - t438*t262 - t4364*t307 - t238*t4400;
-  const double t4419 = -t238*t4401 - t4383*t351 - t307*t4365 + t4243*t262 - t4347*t403 - t291*t4329;
-  const double t4420 = -t403*t4348 - t4245*t262 - t351*t4384 - t307*t4366 - t4330*t291 - t238*t4402;
-  const double t4421 = -t4247*t262 - t291*t4331 - t238*t4403 - t403*t4349 - t307*t4367 - t4385*t351;
-  const double t4422 = -t4368*t307 - t4350*t403 - t238*t4404 - t4250*t262 - t351*t4386 - t291*t4332;
-  const double t4423 = -t4333*t291 - t4405*t238 - t4351*t403 - t4254*t262 - t351*t4387 - t307*t4369;
-  const double t4424 = t223 - t403*t4352 - t4259*t262 - t291*t4334 - t4370*t307 - t238*t4406 - t351*t4388;
-  const double t4425 = -t307*t4371 - t223*t220 - t4265*t262 - t291*t4335 - t351*t4389 - t4407*t238 - t4353*t403;
-  const double t4426 = -t351*t4390 - t4336*t291 - t4372*t307 - t4354*t403 - t262*t4272 + t223*t4266 - t238*t4408;
-  const double t4427 = -t4391*t351 - t4373*t307 - t4409*t238 - t4337*t291 - t403*t4355 - t4277*t262;
-  const double t4428 = -t291*t4338 - t4392*t351 - t4283*t262 - t307*t4374 - t4410*t238 - t403*t4356;
-  const double t4429 = -t307*t4375 - t291*t4339 - t238*t4411 - t4357*t403 - t351*t4393 - t4291*t262;
-  const double t4430 = -t4394*t351 - t4358*t403 - t4296*t262 - t4376*t307 - t238*t4412 - t291*t4340;
-  const double t4431 = -t403*t4359 - t238*t4413 - t4341*t291 - t351*t4395 - t307*t4377 - t4302*t262;
-  const double t4432 = -t291*t4342 - t403*t4360 - t4396*t351 - t238*t4414 - t4378*t307 - t4309*t262;
-  const double t4433 = -t351*t4397 - t291*t4343 - t4415*t238 - t4314*t262 - t4361*t403 - t307*t4379;
-  const double t4434 = -t4320*t262 - t4380*t307 - t4344*t291 - t238*t4416 - t4362*t403 - t351*t4398;
-  const double t4435 = -t351*t4399 - t307*t4381 - t4363*t403 - t4345*t291 - t238*t4417 - t4328*t262;
-  const double t4436 = -t438*t261 - t4418*t220 - t229*t4400 + t290*t4243 - t402*t4346 - t4364*t306 - t4382*t349;
-  const double t4437 = -t4383*t349 - t4419*t220 - t229*t4401 + t4243*t261 - t290*t4329 - t4365*t306 - t402*t4347;
-  const double t4438 = -t4245*t261 - t306*t4366 - t220*t4420 - t290*t4330 - t349*t4384 - t229*t4402 - t402*t4348;
-  const double t4439 = -t402*t4349 - t229*t4403 - t220*t4421 - t290*t4331 - t4385*t349 - t4247*t261 - t4367*t306;
-  const double t4440 = -t290*t4332 - t229*t4404 - t4368*t306 - t220*t4422 - t4386*t349 - t4250*t261 - t402*t4350;
-  const double t4441 = -t4333*t290 - t402*t4351 - t349*t4387 - t220*t4423 - t4254*t261 - t306*t4369 - t229*t4405;
-  const double t4442 = -t4370*t306 - t4259*t261 - t229*t4406 - t4424*t220 - t349*t4388 - t402*t4352 - t290*t4334;
-  const double t4443 = t216 - t4353*t402 - t290*t4335 - t4425*t220 - t306*t4371 - t4265*t261 - t349*t4389 - t229*t4407;
-  const double t4444 = -t290*t4336 - t4372*t306 - t349*t4390 - t229*t4408 - t261*t4272 + t216*t1086 - t220*t4426
-      - t4354*t402;
-  const double t4445 = -t4337*t290 - t4277*t261 - t220*t4427 - t402*t4355 - t4373*t306 - t4409*t229 - t4391*t349;
-  const double t4446 = -t4374*t306 - t4428*t220 - t402*t4356 - t4283*t261 - t229*t4410 - t290*t4338 - t4392*t349;
-  const double t4447 = -t290*t4339 - t4291*t261 - t4375*t306 - t4429*t220 - t229*t4411 - t349*t4393 - t402*t4357;
-  const double t4448 = -t4430*t220 - t229*t4412 - t290*t4340 - t4376*t306 - t4296*t261 - t402*t4358 - t4394*t349;
-  const double t4449 = -t349*t4395 - t290*t4341 - t229*t4413 - t4377*t306 - t4302*t261 - t4431*t220 - t402*t4359;
-  const double t4450 = -t4432*t220 - t402*t4360 - t229*t4414 - t4378*t306 - t290*t4342 - t4309*t261 - t4396*t349;
-  const double t4451 = -t4314*t261 - t349*t4397 - t290*t4343 - t402*t4361 - t4379*t306 - t4433*t220 - t229*t4415;
-  const double t4452 = -t290*t4344 - t4380*t306 - t402*t4362 - t4398*t349 - t220*t4434 - t229*t4416 - t4320*t261;
-  const double t4453 = -t4328*t261 - t349*t4399 - t4363*t402 - t4381*t306 - t229*t4417 - t290*t4345 - t4435*t220;
-  const double t4454 = t4243*t294 - t4382*t330 - t4364*t311 - t258*t438 - t4400*t157 - t396*t4346;
-  const double t4455 = -t396*t4347 + t258*t4243 - t4383*t330 - t157*t4401 - t4329*t294 - t4365*t311;
-  const double t4456 = -t311*t4366 - t4330*t294 - t4384*t330 - t396*t4348 - t157*t4402 - t258*t4245;
-  const double t4457 = -t157*t4403 - t396*t4349 - t4367*t311 - t258*t4247 - t294*t4331 - t4385*t330;
-  const double t4458 = -t4386*t330 - t396*t4350 - t4368*t311 - t157*t4404 - t258*t4250 - t4332*t294;
-  const double t4459 = -t258*t4254 - t396*t4351 - t4333*t294 - t4405*t157 - t311*t4369 - t4387*t330;
-  const double t4460 = -t258*t4259 - t396*t4352 - t4334*t294 - t4370*t311 - t4388*t330 - t4406*t157;
-  const double t4461 = -t4389*t330 - t4407*t157 - t311*t4371 - t258*t4265 - t4335*t294 - t4353*t396;
-  const double t4462 = -t4354*t396 - t4372*t311 - t4336*t294 - t258*t4272 - t157*t4408 - t4390*t330;
-  const double t4463 = -t258*t4277 - t396*t4355 + t147 - t4409*t157 - t4373*t311 - t4391*t330 - t4337*t294;
-  const double t4464 = -t4410*t157 - t135*t147 - t396*t4356 - t4392*t330 - t4374*t311 - t294*t4338 - t258*t4283;
-  const double t4465 = t147*t4285 - t258*t4291 - t4339*t294 - t330*t4393 - t157*t4411 - t4375*t311 - t396*t4357;
-  const double t4466 = -t4376*t311 - t157*t4412 - t396*t4358 - t4394*t330 - t4340*t294 - t258*t4296;
-  const double t4467 = -t4377*t311 - t4395*t330 - t396*t4359 - t157*t4413 - t4341*t294 - t258*t4302;
-  const double t4468 = -t4396*t330 - t157*t4414 - t258*t4309 - t4378*t311 - t4342*t294 - t396*t4360;
-  const double t4469 = -t4379*t311 - t396*t4361 - t4397*t330 - t294*t4343 - t258*t4314 - t4415*t157;
-  const double t4470 = -t4398*t330 - t4416*t157 - t396*t4362 - t4380*t311 - t258*t4320 - t4344*t294;
-  const double t4471 = -t258*t4328 - t4417*t157 - t396*t4363 - t4381*t311 - t4399*t330 - t4345*t294;
-  const double t4472 = t279*t4243 - t135*t4454 - t4364*t275 - t4346*t395 - t156*t4400 - t4382*t328 - t11*t438;
-  const double t4473 = -t279*t4329 - t4455*t135 - t4347*t395 - t156*t4401 - t275*t4365 - t4383*t328 + t11*t4243;
-  const double t4474 = -t156*t4402 - t11*t4245 - t4384*t328 - t4456*t135 - t279*t4330 - t4348*t395 - t275*t4366;
-  const double t4475 = -t395*t4349 - t4385*t328 - t135*t4457 - t279*t4331 - t275*t4367 - t156*t4403 - t4247*t11;
-  const double t4476 = -t4368*t275 - t279*t4332 - t11*t4250 - t135*t4458 - t4350*t395 - t4386*t328 - t156*t4404;
-  const double t4477 = -t4351*t395 - t328*t4387 - t275*t4369 - t4459*t135 - t156*t4405 - t4333*t279 - t4254*t11;
-  const double t4478 = -t4388*t328 - t4370*t275 - t4259*t11 - t4352*t395 - t279*t4334 - t135*t4460 - t156*t4406;
-  const double t4479 = -t135*t4461 - t4353*t395 - t275*t4371 - t156*t4407 - t11*t4265 - t328*t4389 - t279*t4335;
-  const double t4480 = -t328*t4390 - t4372*t275 - t279*t4336 - t11*t4272 - t135*t4462 - t4354*t395 - t156*t4408;
-  const double t4481 = -t4337*t279 - t4409*t156 - t4355*t395 - t135*t4463 - t4391*t328 - t4373*t275 - t4277*t11;
-  const double t4482 = -t135*t4464 - t11*t4283 - t4410*t156 - t4356*t395 - t275*t4374 - t279*t4338 + t10 - t4392*t328;
-  const double t4483 = -t156*t4411 - t328*t4393 - t11*t4291 - t135*t4465 - t275*t4375 - t279*t4339 - t4357*t395
-      + t4284*t10;
-  const double t4484 = -t11*t4296 - t156*t4412 - t4358*t395 - t275*t4376 - t4394*t328 - t4466*t135 - t279*t4340;
-  const double t4485 = -t279*t4341 - t11*t4302 - t328*t4395 - t4359*t395 - t275*t4377 - t156*t4413 - t135*t4467;
-  const double t4486 = -t4360*t395 - t135*t4468 - t279*t4342 - t4378*t275 - t4309*t11 - t4396*t328 - t156*t4414;
-  const double t4487 = -t4361*t395 - t4314*t11 - t279*t4343 - t135*t4469 - t4397*t328 - t275*t4379 - t4415*t156;
-  const double t4488 = -t156*t4416 - t135*t4470 - t4398*t328 - t4380*t275 - t4362*t395 - t11*t4320 - t4344*t279;
-  const double t4489 = -t279*t4345 - t275*t4381 - t4363*t395 - t156*t4417 - t11*t4328 - t4399*t328 - t135*t4471;
-  const double t4490 = -t4382*t354 - t4364*t312 - t438*t259 - t4400*t198 - t392*t4346 + t4243*t269;
-  const double t4491 = -t392*t4347 - t269*t4329 - t4383*t354 - t4365*t312 + t4243*t259 - t198*t4401;
-  const double t4492 = -t4366*t312 - t198*t4402 - t392*t4348 - t4245*t259 - t354*t4384 - t4330*t269;
-  const double t4493 = -t392*t4349 - t4247*t259 - t269*t4331 - t4367*t312 - t4385*t354 - t4403*t198;
-  const double t4494 = -t4332*t269 - t4404*t198 - t4250*t259 - t392*t4350 - t4368*t312 - t354*t4386;
-  const double t4495 = -t4369*t312 - t392*t4351 - t4254*t259 - t354*t4387 - t4405*t198 - t4333*t269;
-  const double t4496 = -t4259*t259 - t4334*t269 - t354*t4388 - t392*t4352 - t4406*t198 - t4370*t312;
-  const double t4497 = -t4265*t259 - t4407*t198 - t354*t4389 - t269*t4335 - t4371*t312 - t4353*t392;
-  const double t4498 = -t4336*t269 - t4372*t312 - t4354*t392 - t4272*t259 - t354*t4390 - t4408*t198;
-  const double t4499 = -t392*t4355 - t4373*t312 - t4391*t354 - t4409*t198 - t4277*t259 - t4337*t269;
-  const double t4500 = -t4283*t259 - t392*t4356 - t269*t4338 - t4392*t354 - t4410*t198 - t4374*t312;
-  const double t4501 = -t4411*t198 - t354*t4393 - t4375*t312 - t392*t4357 - t4291*t259 - t4339*t269;
-  const double t4502 = -t4296*t259 - t4394*t354 - t4376*t312 - t4412*t198 + t197 - t392*t4358 - t4340*t269;
-  const double t4503 = -t4377*t312 - t354*t4395 - t4302*t259 - t392*t4359 - t180*t197 - t198*t4413 - t4341*t269;
-  const double t4504 = -t4378*t312 - t4309*t259 - t4396*t354 - t392*t4360 - t4342*t269 + t4303*t197 - t4414*t198;
-  const double t4505 = -t392*t4361 - t4415*t198 - t4314*t259 - t269*t4343 - t4379*t312 - t354*t4397;
-  const double t4506 = -t4416*t198 - t4380*t312 - t4344*t269 - t4320*t259 - t392*t4362 - t354*t4398;
-  const double t4507 = -t354*t4399 - t4345*t269 - t4328*t259 - t4363*t392 - t4417*t198 - t4381*t312;
-  const double t4508 = -t4400*t188 - t391*t4346 - t438*t254 - t352*t4382 - t180*t4490 - t4364*t309 + t268*t4243;
-  const double t4509 = -t4347*t391 - t180*t4491 - t4365*t309 + t4243*t254 - t268*t4329 - t188*t4401 - t4383*t352;
-  const double t4510 = -t188*t4402 - t352*t4384 - t391*t4348 - t4330*t268 - t4492*t180 - t309*t4366 - t4245*t254;
-  const double t4511 = -t4403*t188 - t391*t4349 - t4367*t309 - t352*t4385 - t180*t4493 - t4247*t254 - t268*t4331;
-  const double t4512 = -t268*t4332 - t180*t4494 - t4368*t309 - t4250*t254 - t391*t4350 - t4404*t188 - t352*t4386;
-  const double t4513 = -t352*t4387 - t309*t4369 - t391*t4351 - t4254*t254 - t4405*t188 - t180*t4495 - t4333*t268;
-  const double t4514 = -t180*t4496 - t352*t4388 - t4370*t309 - t4259*t254 - t268*t4334 - t4406*t188 - t391*t4352;
-  const double t4515 = -t4353*t391 - t4265*t254 - t180*t4497 - t352*t4389 - t309*t4371 - t268*t4335 - t4407*t188;
-  const double t4516 = -t4408*t188 - t180*t4498 - t352*t4390 - t4372*t309 - t4336*t268 - t254*t4272 - t4354*t391;
-  const double t4517 = -t391*t4355 - t352*t4391 - t4337*t268 - t4409*t188 - t4277*t254 - t180*t4499 - t4373*t309;
-  const double t4518 = -t4283*t254 - t4410*t188 - t352*t4392 - t268*t4338 - t4374*t309 - t4500*t180 - t391*t4356;
-  const double t4519 = -t268*t4339 - t4411*t188 - t4291*t254 - t4375*t309 - t352*t4393 - t180*t4501 - t391*t4357;
-  const double t4520 = -t268*t4340 - t4412*t188 - t4502*t180 - t4376*t309 - t391*t4358 - t4394*t352 - t4296*t254;
-  const double t4521 = -t4341*t268 - t4302*t254 - t391*t4359 + t179 - t180*t4503 - t188*t4413 - t352*t4395 - t4377*t309;
-  const double t4522 = -t4414*t188 - t4309*t254 - t4396*t352 + t179*t1109 - t391*t4360 - t180*t4504 - t268*t4342
-      - t4378*t309;
-  const double t4523 = -t352*t4397 - t4415*t188 - t180*t4505 - t309*t4379 - t268*t4343 - t4314*t254 - t391*t4361;
-  const double t4524 = -t4506*t180 - t4416*t188 - t4380*t309 - t391*t4362 - t352*t4398 - t4320*t254 - t4344*t268;
-  const double t4525 = -t4363*t391 - t4328*t254 - t4507*t180 - t352*t4399 - t4417*t188 - t4345*t268 - t4381*t309;
-  const double t4526 = -t438*t260 - t4364*t310 - t4346*t400 - t4400*t112 + t292*t4243 - t4382*t336;
-  const double t4527 = -t292*t4329 - t4401*t112 - t4365*t310 - t4347*t400 - t4383*t336 + t260*t4243;
-  const double t4528 = -t310*t4366 - t4384*t336 - t292*t4330 - t4402*t112 - t400*t4348 - t4245*t260;
-  const double t4529 = -t4385*t336 - t4367*t310 - t4247*t260 - t400*t4349 - t292*t4331 - t4403*t112;
-  const double t4530 = -t4386*t336 - t4368*t310 - t4404*t112 - t292*t4332 - t4250*t260 - t4350*t400;
-  const double t4531 = -t310*t4369 - t4405*t112 - t4254*t260 - t336*t4387 - t4351*t400 - t4333*t292;
-  const double t4532 = -t292*t4334 - t4388*t336 - t4406*t112 - t400*t4352 - t4259*t260 - t4370*t310;
-  const double t4533 = -t4407*t112 - t4353*t400 - t336*t4389 - t292*t4335 - t260*t4265 - t310*t4371;
-  const double t4534 = -t260*t4272 - t292*t4336 - t336*t4390 - t4408*t112 - t4372*t310 - t4354*t400;
-  const double t4535 = -t4373*t310 - t4391*t336 - t4277*t260 - t4337*t292 - t400*t4355 - t4409*t112;
-  const double t4536 = -t4410*t112 - t260*t4283 - t4392*t336 - t292*t4338 - t400*t4356 - t4374*t310;
-  const double t4537 = -t4411*t112 - t4357*t400 - t336*t4393 - t4291*t260 - t292*t4339 - t4375*t310;
-  const double t4538 = -t4376*t310 - t4358*t400 - t4296*t260 - t4412*t112 - t4394*t336 - t292*t4340;
-  const double t4539 = -t400*t4359 - t4413*t112 - t292*t4341 - t4377*t310 - t336*t4395 - t260*t4302;
-  const double t4540 = -t4378*t310 - t400*t4360 - t4309*t260 - t4414*t112 - t4396*t336 - t292*t4342;
-  const double t4541 = -t4415*t112 - t4314*t260 - t4397*t336 - t292*t4343 - t4361*t400 - t4379*t310 + t111;
-  const double t4542 = -t4362*t400 - t4380*t310 - t4416*t112 - t292*t4344 - t4398*t336 - t260*t4320 - t100*t111;
-  const double t4543 = t4322*t111 - t260*t4328 - t4363*t400 - t292*t4345 - t4399*t336 - t4417*t112 - t4381*t310;
-  const double t4544 = -t100*t4526 - t4364*t283 - t399*t4346 + t287*t4243 - t84*t4400 - t257*t438 - t4382*t334;
-  const double t4545 = -t287*t4329 + t257*t4243 - t84*t4401 - t4383*t334 - t4347*t399 - t4365*t283 - t4527*t100;
-  const double t4546 = -t84*t4402 - t4528*t100 - t257*t4245 - t399*t4348 - t4330*t287 - t334*t4384 - t283*t4366;
-  const double t4547 = -t100*t4529 - t4247*t257 - t399*t4349 - t4367*t283 - t4385*t334 - t287*t4331 - t84*t4403;
-  const double t4548 = -t84*t4404 - t287*t4332 - t399*t4350 - t4386*t334 - t4368*t283 - t257*t4250 - t100*t4530;
-  const double t4549 = -t4369*t283 - t399*t4351 - t4333*t287 - t4531*t100 - t334*t4387 - t4254*t257 - t84*t4405;
-  const double t4550 = -t100*t4532 - t4370*t283 - t4334*t287 - t399*t4352 - t84*t4406 - t4259*t257 - t334*t4388;
-  const double t4551 = -t334*t4389 - t4533*t100 - t257*t4265 - t4353*t399 - t287*t4335 - t84*t4407 - t4371*t283;
-  const double t4552 = -t4372*t283 - t84*t4408 - t257*t4272 - t100*t4534 - t334*t4390 - t4336*t287 - t4354*t399;
-  const double t4553 = -t399*t4355 - t4535*t100 - t4277*t257 - t4373*t283 - t4337*t287 - t4391*t334 - t4409*t84;
-  const double t4554 = -t257*t4283 - t399*t4356 - t4410*t84 - t287*t4338 - t4374*t283 - t4392*t334 - t100*t4536;
-  const double t4555 = -t334*t4393 - t4537*t100 - t4375*t283 - t84*t4411 - t4339*t287 - t257*t4291 - t399*t4357;
-  const double t4556 = -t257*t4296 - t84*t4412 - t4376*t283 - t100*t4538 - t287*t4340 - t4394*t334 - t399*t4358;
-  const double t4557 = -t334*t4395 - t4377*t283 - t4341*t287 - t84*t4413 - t399*t4359 - t257*t4302 - t100*t4539;
-  const double t4558 = -t257*t4309 - t287*t4342 - t84*t4414 - t399*t4360 - t4378*t283 - t4396*t334 - t100*t4540;
-  const double t4559 = -t100*t4541 - t4379*t283 - t4415*t84 - t287*t4343 - t334*t4397 - t399*t4361 - t4314*t257;
-  const double t4560 = -t4380*t283 - t257*t4320 - t4398*t334 - t4344*t287 - t100*t4542 - t84*t4416 - t399*t4362 + t83;
-  const double t4561 = -t4543*t100 - t4345*t287 + t4321*t83 - t4381*t283 - t84*t4417 - t4363*t399 - t334*t4399
-      - t257*t4328;
-  qdd[0] = t1010;  // base_vx
-  qdd[1] = t1011;  // base_vy
-  qdd[2] = t1012;  // base_vz
-  qdd[3] = t1013;  // base_wx
-  qdd[4] = t1014;  // base_wy
-  qdd[5] = t1015;  // base_wz
-  qdd[6] = t1016;  // FL_HAA
-  qdd[7] = t1017;  // FL_HFE
-  qdd[8] = t1018;  // FL_KFE
-  qdd[9] = t1019;  // FR_HAA
-  qdd[10] = t1020;  // FR_HFE
-  qdd[11] = t1021;  // FR_KFE
-  qdd[12] = t1022;  // HL_HAA
-  qdd[13] = t1023;  // HL_HFE
-  qdd[14] = t1024;  // HL_KFE
-  qdd[15] = t1025;  // HR_HAA
-  qdd[16] = t1026;  // HR_HFE
-  qdd[17] = t1027;  // HR_KFE
+  const double t4202 = t3464*t179 - t3641*t254 - t4022*t268 - t392*t4040 - t4058*t309 - t352*t4076 - t4094*t188
+      - t4184*t180;
+  const double t4203 = -(t3678*t254 + t268*t4023 + t392*t4041 + t309*t4059 + t352*t4077 + t4095*t188 + t180*t4185);
+  const double t4204 = -(t180*t4186 + (t3712*t254 + t268*t4024 + t4042*t392 + t309*t4060 + t352*t4078 + t4096*t188));
+  const double t4205 = -(t4097*t188 + (t4061*t309 + (t4025*t268 + t3730*t254 + t392*t4043) + t352*t4079) + t180*t4187);
+  const double t4206 = -(t180*t4188 + (t188*t4098 + (t392*t4044 + (t3767*t254 + t268*t4026) + t4062*t309
+                                                     + t4080*t352)));
+  const double t4207 = -(t4027*t268 + t3802*t254 + t392*t4045 + t4063*t309 + t352*t4081 + t4099*t188 + t4189*t180);
+  const double t4208 = -(t352*t4082 + (t392*t4046 + (t3822*t254 + t268*t4028) + t309*t4064) + t4100*t188 + t4190*t180);
+  const double t4209 = t3846*t179 - t3864*t254 - t268*t4029 - t392*t4047 - t309*t4065 - t4083*t352 - t4101*t188
+      - t4191*t180;
+  const double t4210 = t3871*t179 - t3904*t254 - t268*t4030 - t392*t4048 - t309*t4066 - t352*t4084 - t4102*t188
+      - t180*t4192;
+  const double t4211 = t3867*t179 - t3928*t254 - t268*t4031 - t4049*t392 - t4067*t309 - t352*t4085 - t188*t4103
+      - t4193*t180;
+  const double t4212 = -(t3965*t254 + t268*t4032 + t4050*t392 + t4068*t309 + t352*t4086 + t4104*t188 + t4194*t180);
+  const double t4213 = -(t4105*t188 + (t4069*t309 + (t268*t4033 + t3998*t254 + t392*t4051) + t352*t4087) + t4195*t180);
+  const double t4214 = -(t4196*t180 + (t4070*t309 + (t268*t4034 + t4016*t254 + t392*t4052) + t4088*t352 + t4106*t188));
+  const double t4215 = t2534*t111 - t2541*t260 - t292*t4017 - t401*t4035 - t4053*t310 - t4071*t336 - t4089*t112;
+  const double t4216 = t2555*t111 - t260*t2618 - t292*t4018 - t401*t4036 - t4054*t310 - t4072*t336 - t4090*t112;
+  const double t4217 = t2675*t111 - t2687*t260 - t4019*t292 - t4037*t401 - t4055*t310 - t336*t4073 - t4091*t112;
+  const double t4218 = t2897*t111 - t260*t3011 - t292*t4020 - t401*t4038 - t4056*t310 - t4074*t336 - t4092*t112;
+  const double t4219 = t3336*t111 - t3343*t260 - t292*t4021 - t401*t4039 - t310*t4057 - t4075*t336 - t4093*t112;
+  const double t4220 = t3613*t111 - t3641*t260 - t4022*t292 - t401*t4040 - t4058*t310 - t4076*t336 - t4094*t112;
+  const double t4221 = -(t292*t4023 + t3678*t260 + t401*t4041 + t310*t4059 + t336*t4077 + t4095*t112);
+  const double t4222 = -(t4042*t401 + (t3712*t260 + t292*t4024) + t4060*t310 + t4078*t336 + t4096*t112);
+  const double t4223 = -(t4097*t112 + (t401*t4043 + (t292*t4025 + t260*t3730) + t4061*t310 + t336*t4079));
+  const double t4224 = -(t4098*t112 + (t292*t4026 + t3767*t260 + t4044*t401 + t4062*t310 + t4080*t336));
+  const double t4225 = -(t4063*t310 + (t401*t4045 + (t292*t4027 + t3802*t260)) + t4081*t336 + t4099*t112);
+  const double t4226 = -(t3822*t260 + t292*t4028 + t4046*t401 + t4064*t310 + t4082*t336 + t4100*t112);
+  const double t4227 = -(t4065*t310 + (t401*t4047 + (t3864*t260 + t292*t4029)) + t4083*t336 + t4101*t112);
+  const double t4228 = -(t4066*t310 + (t3904*t260 + t292*t4030 + t401*t4048) + t4084*t336 + t4102*t112);
+  const double t4229 = -(t4067*t310 + (t3928*t260 + t292*t4031 + t4049*t401) + t336*t4085 + t112*t4103);
+  const double t4230 = t3953*t111 - t260*t3965 - t292*t4032 - t4050*t401 - t4068*t310 - t336*t4086 - t4104*t112;
+  const double t4231 = t3986*t111 - t260*t3998 - t292*t4033 - t401*t4051 - t4069*t310 - t4087*t336 - t4105*t112;
+  const double t4232 = t4009*t111 - t4016*t260 - t292*t4034 - t401*t4052 - t4070*t310 - t4088*t336 - t4106*t112;
+  const double t4233 = t83*t2522 - t257*t2541 - t4017*t287 - t400*t4035 - t4053*t283 - t4071*t334 - t84*t4089
+      - t4215*t100;
+  const double t4234 = t83*t2554 - t257*t2618 - t287*t4018 - t400*t4036 - t4054*t283 - t4072*t334 - t84*t4090
+      - t4216*t100;
+  const double t4235 = t2674*t83 - t2687*t257 - t4019*t287 - t4037*t400 - t4055*t283 - t334*t4073 - t84*t4091
+      - t100*t4217;
+  const double t4236 = t83*t2771 - t257*t3011 - t287*t4020 - t400*t4038 - t4056*t283 - t4074*t334 - t4092*t84
+      - t4218*t100;
+  const double t4237 = t3335*t83 - t257*t3343 - t287*t4021 - t400*t4039 - t4057*t283 - t4075*t334 - t4093*t84
+      - t100*t4219;
+  const double t4238 = t3609*t83 - t257*t3641 - t4022*t287 - t400*t4040 - t4058*t283 - t4076*t334 - t84*t4094
+      - t4220*t100;
+  const double t4239 = -(t257*t3678 + t287*t4023 + t400*t4041 + t4059*t283 + t334*t4077 + t84*t4095 + t4221*t100);
+  const double t4240 = -(t287*t4024 + t3712*t257 + t4042*t400 + t4060*t283 + t334*t4078 + t4096*t84 + t100*t4222);
+  const double t4241 = -(t334*t4079 + (t4025*t287 + t257*t3730 + t400*t4043 + t4061*t283) + t84*t4097 + t100*t4223);
+  const double t4242 = -(t4080*t334 + (t400*t4044 + (t287*t4026 + t257*t3767) + t4062*t283) + t84*t4098 + t4224*t100);
+  const double t4243 = -(t4063*t283 + (t400*t4045 + (t4027*t287 + t257*t3802)) + t4081*t334 + t84*t4099 + t4225*t100);
+  const double t4244 = -(t84*t4100 + (t334*t4082 + (t4064*t283 + (t4028*t287 + t3822*t257 + t400*t4046))) + t4226*t100);
+  const double t4245 = -(t100*t4227 + (t287*t4029 + t257*t3864 + t400*t4047 + t4065*t283 + t4083*t334 + t4101*t84));
+  const double t4246 = -(t4066*t283 + (t4030*t287 + t257*t3904 + t400*t4048) + t334*t4084 + t84*t4102 + t4228*t100);
+  const double t4247 = -(t4067*t283 + (t4031*t287 + t3928*t257 + t4049*t400) + t334*t4085 + t84*t4103 + t4229*t100);
+  const double t4248 = t3952*t83 - t257*t3965 - t4032*t287 - t4050*t400 - t4068*t283 - t334*t4086 - t84*t4104
+      - t100*t4230;
+  const double t4249 = t3972*t83 - t257*t3998 - t4033*t287 - t400*t4051 - t4069*t283 - t334*t4087 - t84*t4105
+      - t100*t4231;
+  const double t4250 = t3999*t83 - t257*t4016 - t287*t4034 - t400*t4052 - t4070*t283 - t4088*t334 - t84*t4106
+      - t4232*t100;
+  const double t4251 = t440*t438;
+  const double t4252 = -t4251;
+  const double t4253 = (t425*t438 - t435)*t440;
+  const double t4254 = -t379 + t425*t418;
+  const double t4255 = (t435*t418 - t433 - t4254*t438)*t440;
+  const double t4256 = -t410 + t372*t418;
+  const double t4257 = t372*t379 - t369 - t4256*t425;
+  const double t4258 = t440*(t372*t433 - t431 - t4256*t435 - t4257*t438);
+  const double t4259 = -t314 + t372*t356;
+  const double t4260 = t410*t356 - t406 - t4259*t418;
+  const double t4261 = t369*t356 - t296 - t4259*t379 - t4260*t425;
+  const double t4262 = t440*(t431*t356 - t265 - t4259*t433 - t4260*t435 - t4261*t438);
+  const double t4263 = -t351 + t238*t356;
+  const double t4264 = t314*t238 - t307 - t372*t4263;
+  const double t4265 = t238*t406 - t404 - t410*t4263 - t4264*t418;
+  const double t4266 = t238*t296 - t291 - t4263*t369 - t4264*t379 - t425*t4265;
+  const double t4267 = (t238*t265 - t262 - t431*t4263 - t433*t4264 - t4265*t435 - t4266*t438)*t440;
+  const double t4268 = t238*t220 - t229;
+  const double t4269 = t351*t220 + t3722 - t4268*t356;
+  const double t4270 = t307*t220 - t306 - t314*t4268 - t4269*t372;
+  const double t4271 = t404*t220 - t403 - t406*t4268 - t4269*t410 - t4270*t418;
+  const double t4272 = t291*t220 - t290 - t4268*t296 - t4269*t369 - t4270*t379 - t4271*t425;
+  const double t4273 = (t220*t262 - t261 - t4268*t265 - t4269*t431 - t4270*t433 - t4271*t435 - t4272*t438)*t440;
+  const double t4274 = t212 - t1088*t220;
+  const double t4275 = -(t238*t4274 + (t229*t1088 + t40*k24));
+  const double t4276 = -(t4275*t356 + (t351*t4274 + (t1088*t349 + t325*k24)));
+  const double t4277 = t305 - t1088*t306 - t307*t4274 - t314*t4275 - t372*t4276;
+  const double t4278 = t402 - t403*t1088 - t404*t4274 - t406*t4275 - t410*t4276 - t4277*t418;
+  const double t4279 = -(t288*k24 + t290*t1088 + t291*t4274 + t4275*t296 + t369*t4276 + t379*t4277 + t425*t4278);
+  const double t4280 = t440*(t255 - t1088*t261 - t4274*t262 - t265*t4275 - t431*t4276 - t433*t4277 - t4278*t435
+                             - t4279*t438);
+  const double t4281 = -t330 + t157*t356;
+  const double t4282 = t314*t157 - t311 - t372*t4281;
+  const double t4283 = t406*t157 - t397 - t410*t4281 - t4282*t418;
+  const double t4284 = t157*t296 - t294 - t4281*t369 - t4282*t379 - t425*t4283;
+  const double t4285 = (t157*t265 - t258 - t431*t4281 - t433*t4282 - t4283*t435 - t4284*t438)*t440;
+  const double t4286 = t135*t157 - t156;
+  const double t4287 = t135*t330 + t3817 - t356*t4286;
+  const double t4288 = t135*t311 - t275 - t314*t4286 - t372*t4287;
+  const double t4289 = t397*t135 - t396 - t406*t4286 - t410*t4287 - t4288*t418;
+  const double t4290 = t135*t294 - t279 - t296*t4286 - t369*t4287 - t4288*t379 - t425*t4289;
+  const double t4291 = (t258*t135 - t11 - t265*t4286 - t431*t4287 - t4288*t433 - t435*t4289 - t4290*t438)*t440;
+  const double t4292 = -k4*t2;
+  const double t4293 = -t135*t4292 - k4*t132;
+  const double t4294 = -(t157*t4293 + (k4*t29 + t156*t4292));
+  const double t4295 = -(k4*t321 + t4292*t328 + t4293*t330 + t4294*t356);
+  const double t4296 = -(t275*t4292 + k4*t272 + t311*t4293 + t4294*t314 + t372*t4295);
+  const double t4297 = t395 - t4292*t396 - t397*t4293 - t4294*t406 - t410*t4295 - t4296*t418;
+  const double t4298 = -(t369*t4295 + (t4293*t294 + (t279*t4292 + k4*t277) + t4294*t296) + t379*t4296 + t4297*t425);
+  const double t4299 = (t9 - t11*t4292 - t258*t4293 - t4294*t265 - t431*t4295 - t433*t4296 - t4297*t435 - t4298*t438)*
+      t440;
+  const double t4300 = t198*t356 - t354;
+  const double t4301 = t314*t198 - t312 - t372*t4300;
+  const double t4302 = t406*t198 - t393 - t410*t4300 - t4301*t418;
+  const double t4303 = t198*t296 - t269 - t4300*t369 - t4301*t379 - t425*t4302;
+  const double t4304 = (t265*t198 - t259 - t431*t4300 - t433*t4301 - t435*t4302 - t4303*t438)*t440;
+  const double t4305 = t180*t198 - t188;
+  const double t4306 = t354*t180 + t3920 - t4305*t356;
+  const double t4307 = t180*t312 - t309 - t314*t4305 - t4306*t372;
+  const double t4308 = t393*t180 - t392 - t406*t4305 - t410*t4306 - t4307*t418;
+  const double t4309 = t180*t269 - t268 - t4305*t296 - t4306*t369 - t4307*t379 - t4308*t425;
+  const double t4310 = (t180*t259 - t254 - t265*t4305 - t431*t4306 - t4307*t433 - t4308*t435 - t4309*t438)*t440;
+  const double t4311 = -t1111*t180 + t165;
+  const double t4312 = -(t1111*t188 + t186*k60 + t4311*t198);
+  const double t4313 = -(t4311*t354 + (t352*t1111 + k60*t323) + t4312*t356);
+  const double t4314 = t302 - t1111*t309 - t4311*t312 - t314*t4312 - t372*t4313;
+  const double t4315 = t391 - t392*t1111 - t393*t4311 - t406*t4312 - t410*t4313 - t4314*t418;
+  const double t4316 = -(t4315*t425 + (t4313*t369 + (t4312*t296 + (k60*s_HL_HAA*t162 + t268*t1111 + t4311*t269))
+                                       + t4314*t379));
+  const double t4317 = (t253 - t1111*t254 - t4311*t259 - t265*t4312 - t431*t4313 - t4314*t433 - t4315*t435
+                        - t4316*t438)*t440;
+  const double t4318 = -t336 + t356*t112;
+  const double t4319 = t314*t112 - t310 - t372*t4318;
+  const double t4320 = t406*t112 - t401 - t410*t4318 - t4319*t418;
+  const double t4321 = t296*t112 - t292 - t369*t4318 - t4319*t379 - t425*t4320;
+  const double t4322 = t440*(t265*t112 - t260 - t431*t4318 - t433*t4319 - t435*t4320 - t438*t4321);
+  const double t4323 = -t84 + t100*t112;
+  const double t4324 = t100*t336 - t334 - t4323*t356;
+  const double t4325 = t100*t310 - t283 - t314*t4323 - t4324*t372;
+  const double t4326 = t100*t401 - t400 - t4323*t406 - t4324*t410 - t4325*t418;
+  const double t4327 = t292*t100 - t287 - t4323*t296 - t4324*t369 - t4325*t379 - t4326*t425;
+  const double t4328 = t440*(t100*t260 - t257 - t4323*t265 - t4324*t431 - t4325*t433 - t4326*t435 - t4327*t438);
+  const double t4329 = -k43*t71;
+  const double t4330 = -t4329*t100 + t89;
+  const double t4331 = -(t4330*t112 + (k43*t76 + t84*t4329));
+  const double t4332 = -(k43*t332 + t4329*t334 + t4330*t336 + t4331*t356);
+  const double t4333 = t281 - t4329*t283 - t4330*t310 - t4331*t314 - t372*t4332;
+  const double t4334 = t399 - t400*t4329 - t4330*t401 - t4331*t406 - t410*t4332 - t4333*t418;
+  const double t4335 = -(k43*s_HR_HAA*t70 + t4329*t287 + t292*t4330 + t4331*t296 + t369*t4332 + t4333*t379
+                         + t4334*t425);
+  const double t4336 = -t440*(t4333*t433 + (k43*t74 + t257*t4329 + t4330*t260 + t4331*t265 + t431*t4332) + t4334*t435
+                              + t4335*t438);
+  const double t4337 = t4251*t438 + t437;
+  const double t4338 = -t4253*t438 - t425*t437;
+  const double t4339 = -t4255*t438 + t4254*t437;
+  const double t4340 = -t4258*t438 + t4257*t437;
+  const double t4341 = -t4262*t438 + t4261*t437;
+  const double t4342 = -t4267*t438 + t4266*t437;
+  const double t4343 = t4272*t437 - t4273*t438;
+  const double t4344 = t4279*t437 - t438*t4280;
+  const double t4345 = -t4285*t438 + t4284*t437;
+  const double t4346 = -t4291*t438 + t4290*t437;
+  const double t4347 = t4298*t437 - t4299*t438;
+  const double t4348 = -t4304*t438 + t4303*t437;
+  const double t4349 = t4309*t437 - t4310*t438;
+  const double t4350 = -t4317*t438 + t4316*t437;
+  const double t4351 = t437*t4321 - t4322*t438;
+  const double t4352 = t4327*t437 - t4328*t438;
+  const double t4353 = t4335*t437 - t4336*t438;
+  const double t4354 = t4251*t425 - t440*t435;
+  const double t4355 = -t425*t4337 + t4251*t435;
+  const double t4356 = t424 - t4253*t435 - t4338*t425;
+  const double t4357 = -(t424*t418 + t4255*t435 + t425*t4339);
+  const double t4358 = t4256*t424 - t4258*t435 - t4340*t425;
+  const double t4359 = t4260*t424 - t4262*t435 - t4341*t425;
+  const double t4360 = t4265*t424 - t4267*t435 - t4342*t425;
+  const double t4361 = t4271*t424 - t4273*t435 - t425*t4343;
+  const double t4362 = t4278*t424 - t435*t4280 - t4344*t425;
+  const double t4363 = t4283*t424 - t4285*t435 - t4345*t425;
+  const double t4364 = t424*t4289 - t4291*t435 - t425*t4346;
+  const double t4365 = t4297*t424 - t4299*t435 - t4347*t425;
+  const double t4366 = t424*t4302 - t4304*t435 - t4348*t425;
+  const double t4367 = t4308*t424 - t4310*t435 - t4349*t425;
+  const double t4368 = t4315*t424 - t4317*t435 - t4350*t425;
+  const double t4369 = t424*t4320 - t4322*t435 - t425*t4351;
+  const double t4370 = t4326*t424 - t4328*t435 - t4352*t425;
+  const double t4371 = t4334*t424 - t4336*t435 - t4353*t425;
+  const double t4372 = t4251*t379 - t440*t433 - t4354*t418;
+  const double t4373 = t433*t4251 - t4337*t379 - t4355*t418;
+  const double t4374 = -(t4338*t379 + t4253*t433 + t4356*t418);
+  const double t4375 = t378 - t4255*t433 - t379*t4339 - t4357*t418;
+  const double t4376 = -(t372*t378 + t4258*t433 + t4340*t379 + t4358*t418);
+  const double t4377 = t4259*t378 - t4262*t433 - t4341*t379 - t4359*t418;
+  const double t4378 = t378*t4264 - t4267*t433 - t4342*t379 - t4360*t418;
+  const double t4379 = t4270*t378 - t433*t4273 - t4343*t379 - t4361*t418;
+  const double t4380 = t378*t4277 - t433*t4280 - t4344*t379 - t4362*t418;
+  const double t4381 = t378*t4282 - t4285*t433 - t4345*t379 - t4363*t418;
+  const double t4382 = t4288*t378 - t433*t4291 - t379*t4346 - t4364*t418;
+  const double t4383 = t378*t4296 - t433*t4299 - t4347*t379 - t4365*t418;
+  const double t4384 = t378*t4301 - t4304*t433 - t4348*t379 - t4366*t418;
+  const double t4385 = t4307*t378 - t433*t4310 - t4349*t379 - t4367*t418;
+  const double t4386 = t4314*t378 - t4317*t433 - t4350*t379 - t4368*t418;
+  const double t4387 = t378*t4319 - t4322*t433 - t379*t4351 - t4369*t418;
+  const double t4388 = t4325*t378 - t433*t4328 - t4352*t379 - t4370*t418;
+  const double t4389 = t4333*t378 - t433*t4336 - t4353*t379 - t4371*t418;
+  const double t4390 = t369*t4251 - t431*t440 - t410*t4354 - t4372*t372;
+  const double t4391 = t431*t4251 - t369*t4337 - t410*t4355 - t372*t4373;
+  const double t4392 = -(t431*t4253 + t4338*t369 + t410*t4356 + t372*t4374);
+  const double t4393 = -(t4255*t431 + t369*t4339 + t410*t4357 + t372*t4375);
+  const double t4394 = t368 - t431*t4258 - t369*t4340 - t410*t4358 - t4376*t372;
+  const double t4395 = -(t410*t4359 + (t356*t368 + t431*t4262 + t4341*t369) + t372*t4377);
+  const double t4396 = t4263*t368 - t4267*t431 - t4342*t369 - t410*t4360 - t4378*t372;
+  const double t4397 = t4269*t368 - t431*t4273 - t369*t4343 - t4361*t410 - t372*t4379;
+  const double t4398 = t4276*t368 - t431*t4280 - t4344*t369 - t4362*t410 - t4380*t372;
+  const double t4399 = t4281*t368 - t4285*t431 - t4345*t369 - t410*t4363 - t4381*t372;
+  const double t4400 = t4287*t368 - t431*t4291 - t369*t4346 - t410*t4364 - t372*t4382;
+  const double t4401 = t4295*t368 - t431*t4299 - t4347*t369 - t410*t4365 - t372*t4383;
+  const double t4402 = t4300*t368 - t431*t4304 - t369*t4348 - t410*t4366 - t372*t4384;
+  const double t4403 = t4306*t368 - t431*t4310 - t4349*t369 - t410*t4367 - t372*t4385;
+  const double t4404 = t4313*t368 - t431*t4317 - t369*t4350 - t410*t4368 - t4386*t372;
+  const double t4405 = t4318*t368 - t431*t4322 - t369*t4351 - t410*t4369 - t372*t4387;
+  const double t4406 = t4324*t368 - t431*t4328 - t4352*t369 - t410*t4370 - t4388*t372;
+  const double t4407 = t4332*t368 - t431*t4336 - t4353*t369 - t4371*t410 - t372*t4389;
+  const double t4408 = t4251*t296 - t265*t440 - t4354*t406 - t4372*t314 - t4390*t356;
+  const double t4409 = t265*t4251 - t4337*t296 - t4355*t406 - t314*t4373 - t4391*t356;
+  const double t4410 = -(t4392*t356 + (t4338*t296 + t265*t4253 + t406*t4356 + t314*t4374));
+  const double t4411 = -(t406*t4357 + (t296*t4339 + t4255*t265) + t314*t4375 + t4393*t356);
+  const double t4412 = -(t406*t4358 + (t265*t4258 + t4340*t296) + t4376*t314 + t4394*t356);
+  const double t4413 = t252 - t4262*t265 - t4341*t296 - t4359*t406 - t314*t4377 - t4395*t356;
+  const double t4414 = -(t406*t4360 + (t4342*t296 + (t238*t252 + t4267*t265)) + t4378*t314 + t4396*t356);
+  const double t4415 = t4268*t252 - t265*t4273 - t4343*t296 - t4361*t406 - t314*t4379 - t4397*t356;
+  const double t4416 = t252*t4275 - t265*t4280 - t4344*t296 - t4362*t406 - t4380*t314 - t4398*t356;
+  const double t4417 = -(t4285*t265 + t157*t252 + t4345*t296 + t406*t4363 + t4381*t314 + t4399*t356);
+  const double t4418 = t252*t4286 - t265*t4291 - t296*t4346 - t406*t4364 - t314*t4382 - t4400*t356;
+  const double t4419 = t4294*t252 - t265*t4299 - t4347*t296 - t406*t4365 - t314*t4383 - t356*t4401;
+  const double t4420 = -(t314*t4384 + (t252*t198 + t4304*t265 + t4348*t296 + t406*t4366) + t4402*t356);
+  const double t4421 = t252*t4305 - t265*t4310 - t4349*t296 - t406*t4367 - t314*t4385 - t356*t4403;
+  const double t4422 = t252*t4312 - t4317*t265 - t4350*t296 - t406*t4368 - t4386*t314 - t4404*t356;
+  const double t4423 = -(t4322*t265 + t252*t112 + t4351*t296 + t406*t4369 + t314*t4387 + t4405*t356);
+  const double t4424 = t4323*t252 - t265*t4328 - t4352*t296 - t406*t4370 - t4388*t314 - t4406*t356;
+  const double t4425 = t4331*t252 - t265*t4336 - t4353*t296 - t4371*t406 - t314*t4389 - t4407*t356;
+  const double t4426 = t291*t4251 - t440*t262 - t4354*t404 - t4372*t307 - t4390*t351 - t238*t4408;
+  const double t4427 = t4251*t262 - t291*t4337 - t4355*t404 - t307*t4373 - t4391*t351 - t238*t4409;
+  const double t4428 = -(t404*t4356 + (t4253*t262 + t4338*t291) + t307*t4374 + t351*t4392 + t238*t4410);
+  const double t4429 = -(t4255*t262 + t291*t4339 + t404*t4357 + t307*t4375 + t4393*t351 + t238*t4411);
+  const double t4430 = -(t4376*t307 + (t4358*t404 + (t4258*t262 + t291*t4340)) + t351*t4394 + t238*t4412);
+  const double t4431 = -(t4341*t291 + t4262*t262 + t4359*t404 + t307*t4377 + t351*t4395 + t4413*t238);
+  const double t4432 = t223 - t4267*t262 - t291*t4342 - t404*t4360 - t4378*t307 - t351*t4396 - t238*t4414;
+  const double t4433 = -(t307*t4379 + (t223*t220 + t4273*t262 + t291*t4343 + t4361*t404) + t351*t4397 + t4415*t238);
+  const double t4434 = t223*t4274 - t262*t4280 - t4344*t291 - t4362*t404 - t4380*t307 - t351*t4398 - t238*t4416;
+  const double t4435 = -(t4399*t351 + (t4381*t307 + (t4345*t291 + t4285*t262 + t404*t4363)) + t4417*t238);
+  const double t4436 = -(t291*t4346 + t4291*t262 + t404*t4364 + t307*t4382 + t4400*t351 + t4418*t238);
+  const double t4437 = -(t307*t4383 + (t291*t4347 + t4299*t262 + t4365*t404) + t351*t4401 + t238*t4419);
+  const double t4438 = -(t4402*t351 + (t4366*t404 + (t4304*t262 + t291*t4348) + t4384*t307) + t238*t4420);
+  const double t4439 = -(t404*t4367 + (t4349*t291 + t4310*t262) + t307*t4385 + t351*t4403 + t238*t4421);
+  const double t4440 = -(t291*t4350 + t4317*t262 + t404*t4368 + t4386*t307 + t4404*t351 + t238*t4422);
+  const double t4441 = -(t351*t4405 + (t291*t4351 + t4322*t262 + t4369*t404 + t307*t4387) + t4423*t238);
+  const double t4442 = -(t4328*t262 + t4352*t291 + t4370*t404 + t4388*t307 + t351*t4406 + t238*t4424);
+  const double t4443 = -(t351*t4407 + (t307*t4389 + (t4371*t404 + (t4353*t291 + t4336*t262))) + t238*t4425);
+  const double t4444 = t290*t4251 - t440*t261 - t403*t4354 - t4372*t306 - t4390*t349 - t229*t4408 - t4426*t220;
+  const double t4445 = t4251*t261 - t290*t4337 - t403*t4355 - t4373*t306 - t4391*t349 - t229*t4409 - t4427*t220;
+  const double t4446 = -(t4253*t261 + t290*t4338 + t403*t4356 + t306*t4374 + t349*t4392 + t229*t4410 + t220*t4428);
+  const double t4447 = -(t403*t4357 + (t290*t4339 + t4255*t261) + t4375*t306 + t4393*t349 + t229*t4411 + t220*t4429);
+  const double t4448 = -(t290*t4340 + t4258*t261 + t403*t4358 + t4376*t306 + t4394*t349 + t229*t4412 + t220*t4430);
+  const double t4449 = -(t4341*t290 + t4262*t261 + t403*t4359 + t306*t4377 + t349*t4395 + t229*t4413 + t220*t4431);
+  const double t4450 = -(t4378*t306 + (t4267*t261 + t290*t4342 + t403*t4360) + t349*t4396 + t229*t4414 + t4432*t220);
+  const double t4451 = t216 - t4273*t261 - t290*t4343 - t4361*t403 - t306*t4379 - t349*t4397 - t229*t4415 - t4433*t220;
+  const double t4452 = t216*t1088 - t261*t4280 - t290*t4344 - t4362*t403 - t4380*t306 - t349*t4398 - t229*t4416
+      - t220*t4434;
+  const double t4453 = -(t4345*t290 + t4285*t261 + t403*t4363 + t4381*t306 + t4399*t349 + t4417*t229 + t220*t4435);
+  const double t4454 = -(t4382*t306 + (t403*t4364 + (t4291*t261 + t290*t4346)) + t4400*t349 + t229*t4418 + t4436*t220);
+  const double t4455 = -(t290*t4347 + t4299*t261 + t403*t4365 + t4383*t306 + t349*t4401 + t229*t4419 + t4437*t220);
+  const double t4456 = -(t4438*t220 + (t229*t4420 + (t290*t4348 + t4304*t261 + t403*t4366 + t4384*t306 + t4402*t349)));
+  const double t4457 = -(t349*t4403 + (t290*t4349 + t4310*t261 + t403*t4367 + t4385*t306) + t229*t4421 + t4439*t220);
+  const double t4458 = -(t4440*t220 + (t403*t4368 + (t290*t4350 + t4317*t261) + t4386*t306 + t4404*t349 + t229*t4422));
+  const double t4459 = -(t4322*t261 + t290*t4351 + t403*t4369 + t4387*t306 + t349*t4405 + t229*t4423 + t4441*t220);
+  const double t4460 = -(t290*t4352 + t4328*t261 + t403*t4370 + t4388*t306 + t4406*t349 + t229*t4424 + t220*t4442);
+  const double t4461 = -(t4336*t261 + t290*t4353 + t4371*t403 + t4389*t306 + t349*t4407 + t229*t4425 + t4443*t220);
+  const double t4462 = t4251*t294 - t258*t440 - t397*t4354 - t4372*t311 - t4390*t330 - t4408*t157;
+  const double t4463 = t258*t4251 - t4337*t294 - t397*t4355 - t4373*t311 - t4391*t330 - t157*t4409;
+  const double t4464 = -(t311*t4374 + (t4338*t294 + t258*t4253 + t397*t4356) + t4392*t330 + t157*t4410);
+  const double t4465 = -(t157*t4411 + (t397*t4357 + (t258*t4255 + t294*t4339) + t4375*t311 + t4393*t330));
+  const double t4466 = -(t4394*t330 + (t397*t4358 + (t258*t4258 + t4340*t294) + t4376*t311) + t157*t4412);
+  const double t4467 = -(t258*t4262 + t4341*t294 + t397*t4359 + t311*t4377 + t4395*t330 + t4413*t157);
+  const double t4468 = -(t258*t4267 + t4342*t294 + t397*t4360 + t4378*t311 + t4396*t330 + t4414*t157);
+  const double t4469 = -(t4397*t330 + (t311*t4379 + (t258*t4273 + t4343*t294 + t4361*t397)) + t4415*t157);
+  const double t4470 = -(t4362*t397 + (t4344*t294 + t258*t4280) + t4380*t311 + t4398*t330 + t157*t4416);
+  const double t4471 = t147 - t258*t4285 - t4345*t294 - t397*t4363 - t4381*t311 - t4399*t330 - t4417*t157;
+  const double t4472 = -(t4418*t157 + (t135*t147 + t258*t4291 + t294*t4346 + t397*t4364 + t4382*t311 + t4400*t330));
+  const double t4473 = t147*t4293 - t258*t4299 - t4347*t294 - t397*t4365 - t4383*t311 - t330*t4401 - t157*t4419;
+  const double t4474 = -(t4384*t311 + (t397*t4366 + (t4348*t294 + t258*t4304)) + t4402*t330 + t157*t4420);
+  const double t4475 = -(t4385*t311 + (t397*t4367 + (t4349*t294 + t258*t4310)) + t4403*t330 + t157*t4421);
+  const double t4476 = -(t4404*t330 + (t258*t4317 + t4350*t294 + t397*t4368 + t4386*t311) + t157*t4422);
+  const double t4477 = -(t4387*t311 + (t397*t4369 + (t294*t4351 + t258*t4322)) + t4405*t330 + t4423*t157);
+  const double t4478 = -(t4406*t330 + (t397*t4370 + (t258*t4328 + t4352*t294) + t4388*t311) + t4424*t157);
+  const double t4479 = -(t258*t4336 + t4353*t294 + t397*t4371 + t4389*t311 + t4407*t330 + t4425*t157);
+  const double t4480 = t279*t4251 - t11*t440 - t4354*t396 - t4372*t275 - t4390*t328 - t156*t4408 - t135*t4462;
+  const double t4481 = t11*t4251 - t279*t4337 - t4355*t396 - t275*t4373 - t4391*t328 - t156*t4409 - t4463*t135;
+  const double t4482 = -(t156*t4410 + (t11*t4253 + t279*t4338 + t4356*t396 + t275*t4374 + t4392*t328) + t4464*t135);
+  const double t4483 = -(t396*t4357 + (t279*t4339 + t4255*t11) + t275*t4375 + t4393*t328 + t156*t4411 + t135*t4465);
+  const double t4484 = -(t4376*t275 + (t279*t4340 + t11*t4258 + t4358*t396) + t4394*t328 + t156*t4412 + t135*t4466);
+  const double t4485 = -(t4359*t396 + (t4341*t279 + t4262*t11) + t275*t4377 + t328*t4395 + t156*t4413 + t4467*t135);
+  const double t4486 = -(t4396*t328 + (t4378*t275 + (t4267*t11 + t279*t4342 + t4360*t396)) + t156*t4414 + t135*t4468);
+  const double t4487 = -(t135*t4469 + (t4361*t396 + (t11*t4273 + t279*t4343) + t275*t4379 + t328*t4397 + t156*t4415));
+  const double t4488 = -(t328*t4398 + (t4380*t275 + (t279*t4344 + t11*t4280 + t4362*t396)) + t156*t4416 + t135*t4470);
+  const double t4489 = -(t4345*t279 + t4285*t11 + t4363*t396 + t4381*t275 + t4399*t328 + t4417*t156 + t135*t4471);
+  const double t4490 = t10 - t11*t4291 - t279*t4346 - t4364*t396 - t275*t4382 - t4400*t328 - t4418*t156 - t135*t4472;
+  const double t4491 = t4292*t10 - t11*t4299 - t279*t4347 - t4365*t396 - t275*t4383 - t328*t4401 - t156*t4419
+      - t135*t4473;
+  const double t4492 = -(t11*t4304 + t279*t4348 + t4366*t396 + t275*t4384 + t4402*t328 + t156*t4420 + t4474*t135);
+  const double t4493 = -(t279*t4349 + t11*t4310 + t4367*t396 + t275*t4385 + t328*t4403 + t156*t4421 + t135*t4475);
+  const double t4494 = -(t4368*t396 + (t279*t4350 + t4317*t11) + t4386*t275 + t4404*t328 + t156*t4422 + t135*t4476);
+  const double t4495 = -(t4369*t396 + (t4322*t11 + t279*t4351) + t275*t4387 + t4405*t328 + t4423*t156 + t135*t4477);
+  const double t4496 = -(t156*t4424 + (t4406*t328 + (t4388*t275 + (t4370*t396 + (t11*t4328 + t4352*t279))))
+                         + t135*t4478);
+  const double t4497 = -(t279*t4353 + t11*t4336 + t4371*t396 + t275*t4389 + t4407*t328 + t156*t4425 + t135*t4479);
+  const double t4498 = t4251*t269 - t440*t259 - t393*t4354 - t4372*t312 - t4390*t354 - t4408*t198;
+  const double t4499 = t4251*t259 - t269*t4337 - t393*t4355 - t4373*t312 - t4391*t354 - t198*t4409;
+  const double t4500 = -(t4374*t312 + (t393*t4356 + (t4253*t259 + t4338*t269)) + t354*t4392 + t198*t4410);
+  const double t4501 = -(t393*t4357 + (t4255*t259 + t269*t4339) + t4375*t312 + t4393*t354 + t4411*t198);
+  const double t4502 = -(t4340*t269 + t4258*t259 + t393*t4358 + t4376*t312 + t354*t4394 + t4412*t198);
+  const double t4503 = -(t4377*t312 + (t393*t4359 + (t4262*t259 + t4341*t269)) + t354*t4395 + t4413*t198);
+  const double t4504 = -(t4267*t259 + t4342*t269 + t393*t4360 + t4378*t312 + t354*t4396 + t4414*t198);
+  const double t4505 = -(t4273*t259 + t269*t4343 + t4361*t393 + t4379*t312 + t354*t4397 + t4415*t198);
+  const double t4506 = -(t4344*t269 + t4280*t259 + t4362*t393 + t4380*t312 + t354*t4398 + t4416*t198);
+  const double t4507 = -(t393*t4363 + (t4285*t259 + t4345*t269) + t4381*t312 + t4399*t354 + t4417*t198);
+  const double t4508 = -(t4291*t259 + t269*t4346 + t393*t4364 + t4382*t312 + t4400*t354 + t4418*t198);
+  const double t4509 = -(t4419*t198 + (t354*t4401 + (t4383*t312 + (t393*t4365 + (t4299*t259 + t4347*t269)))));
+  const double t4510 = t197 - t4304*t259 - t4348*t269 - t393*t4366 - t4384*t312 - t4402*t354 - t4420*t198;
+  const double t4511 = -(t4385*t312 + (t4310*t259 + t180*t197 + t4349*t269 + t393*t4367) + t354*t4403 + t198*t4421);
+  const double t4512 = t4311*t197 - t4317*t259 - t4350*t269 - t393*t4368 - t4386*t312 - t4404*t354 - t4422*t198;
+  const double t4513 = -(t393*t4369 + (t4322*t259 + t269*t4351) + t4387*t312 + t354*t4405 + t4423*t198);
+  const double t4514 = -(t4424*t198 + (t4388*t312 + (t4352*t269 + t4328*t259 + t393*t4370) + t354*t4406));
+  const double t4515 = -(t354*t4407 + (t4353*t269 + t4336*t259 + t4371*t393 + t4389*t312) + t4425*t198);
+  const double t4516 = t268*t4251 - t440*t254 - t392*t4354 - t4372*t309 - t352*t4390 - t4408*t188 - t180*t4498;
+  const double t4517 = t4251*t254 - t268*t4337 - t4355*t392 - t4373*t309 - t4391*t352 - t188*t4409 - t180*t4499;
+  const double t4518 = -(t188*t4410 + (t352*t4392 + (t392*t4356 + (t4338*t268 + t4253*t254) + t309*t4374))
+                         + t4500*t180);
+  const double t4519 = -(t4411*t188 + (t392*t4357 + (t4255*t254 + t268*t4339) + t4375*t309 + t352*t4393) + t180*t4501);
+  const double t4520 = -(t268*t4340 + t4258*t254 + t392*t4358 + t4376*t309 + t352*t4394 + t4412*t188 + t180*t4502);
+  const double t4521 = -(t352*t4395 + (t309*t4377 + (t392*t4359 + (t4262*t254 + t4341*t268))) + t4413*t188
+                         + t180*t4503);
+  const double t4522 = -(t180*t4504 + (t352*t4396 + (t4378*t309 + (t4267*t254 + t268*t4342 + t392*t4360))
+                                       + t4414*t188));
+  const double t4523 = -(t4361*t392 + (t4273*t254 + t268*t4343) + t309*t4379 + t352*t4397 + t4415*t188 + t180*t4505);
+  const double t4524 = -(t4416*t188 + (t352*t4398 + (t4380*t309 + (t4344*t268 + t254*t4280 + t4362*t392)))
+                         + t180*t4506);
+  const double t4525 = -(t392*t4363 + (t4345*t268 + t4285*t254) + t4381*t309 + t352*t4399 + t4417*t188 + t180*t4507);
+  const double t4526 = -(t4291*t254 + t268*t4346 + t392*t4364 + t4382*t309 + t352*t4400 + t4418*t188 + t4508*t180);
+  const double t4527 = -(t268*t4347 + t4299*t254 + t392*t4365 + t4383*t309 + t352*t4401 + t4419*t188 + t180*t4509);
+  const double t4528 = -(t268*t4348 + t4304*t254 + t392*t4366 + t4384*t309 + t4402*t352 + t4420*t188 + t4510*t180);
+  const double t4529 = t179 - t4310*t254 - t4349*t268 - t392*t4367 - t4385*t309 - t352*t4403 - t188*t4421 - t180*t4511;
+  const double t4530 = t179*t1111 - t4317*t254 - t268*t4350 - t392*t4368 - t4386*t309 - t4404*t352 - t4422*t188
+      - t180*t4512;
+  const double t4531 = -(t352*t4405 + (t309*t4387 + (t268*t4351 + t4322*t254 + t392*t4369)) + t4423*t188 + t180*t4513);
+  const double t4532 = -(t4514*t180 + (t4424*t188 + (t4388*t309 + (t392*t4370 + (t4328*t254 + t4352*t268))
+                                                     + t352*t4406)));
+  const double t4533 = -(t4371*t392 + (t4336*t254 + t4353*t268) + t4389*t309 + t352*t4407 + t4425*t188 + t4515*t180);
+  const double t4534 = t292*t4251 - t440*t260 - t4354*t401 - t4372*t310 - t4390*t336 - t4408*t112;
+  const double t4535 = t260*t4251 - t292*t4337 - t4355*t401 - t4373*t310 - t4391*t336 - t4409*t112;
+  const double t4536 = -(t310*t4374 + (t292*t4338 + t4253*t260 + t401*t4356) + t4392*t336 + t4410*t112);
+  const double t4537 = -(t4393*t336 + (t4375*t310 + (t4255*t260 + t292*t4339 + t401*t4357)) + t4411*t112);
+  const double t4538 = -(t4394*t336 + (t4376*t310 + (t292*t4340 + t4258*t260 + t4358*t401)) + t4412*t112);
+  const double t4539 = -(t310*t4377 + (t4262*t260 + t4341*t292 + t4359*t401) + t336*t4395 + t4413*t112);
+  const double t4540 = -(t292*t4342 + t4267*t260 + t401*t4360 + t4378*t310 + t4396*t336 + t4414*t112);
+  const double t4541 = -(t4415*t112 + (t4361*t401 + (t292*t4343 + t260*t4273) + t310*t4379 + t336*t4397));
+  const double t4542 = -(t260*t4280 + t292*t4344 + t4362*t401 + t4380*t310 + t336*t4398 + t4416*t112);
+  const double t4543 = -(t4381*t310 + (t4285*t260 + t4345*t292 + t401*t4363) + t4399*t336 + t4417*t112);
+  const double t4544 = -(t4418*t112 + (t260*t4291 + t292*t4346 + t401*t4364 + t4382*t310 + t4400*t336));
+  const double t4545 = -(t4419*t112 + (t4365*t401 + (t4299*t260 + t292*t4347) + t4383*t310 + t336*t4401));
+  const double t4546 = -(t4384*t310 + (t4366*t401 + (t4304*t260 + t292*t4348)) + t4402*t336 + t4420*t112);
+  const double t4547 = -(t401*t4367 + (t292*t4349 + t260*t4310) + t4385*t310 + t336*t4403 + t4421*t112);
+  const double t4548 = -(t4386*t310 + (t401*t4368 + (t4317*t260 + t292*t4350)) + t4404*t336 + t4422*t112);
+  const double t4549 = t111 - t4322*t260 - t292*t4351 - t4369*t401 - t4387*t310 - t4405*t336 - t4423*t112;
+  const double t4550 = -(t4370*t401 + (t292*t4352 + (t260*t4328 + t100*t111)) + t4388*t310 + t4406*t336 + t4424*t112);
+  const double t4551 = t4330*t111 - t260*t4336 - t292*t4353 - t4371*t401 - t4389*t310 - t4407*t336 - t4425*t112;
+  const double t4552 = t287*t4251 - t257*t440 - t400*t4354 - t4372*t283 - t4390*t334 - t84*t4408 - t100*t4534;
+  const double t4553 = t257*t4251 - t287*t4337 - t4355*t400 - t4373*t283 - t4391*t334 - t84*t4409 - t4535*t100;
+  const double t4554 = -(t84*t4410 + (t257*t4253 + t4338*t287 + t400*t4356 + t283*t4374 + t334*t4392) + t4536*t100);
+  const double t4555 = -(t100*t4537 + (t4255*t257 + t287*t4339 + t400*t4357 + t4375*t283 + t4393*t334 + t84*t4411));
+  const double t4556 = -(t84*t4412 + (t287*t4340 + t257*t4258 + t400*t4358 + t4376*t283 + t4394*t334) + t100*t4538);
+  const double t4557 = -(t4377*t283 + (t400*t4359 + (t4341*t287 + t4262*t257)) + t334*t4395 + t84*t4413 + t4539*t100);
+  const double t4558 = -(t100*t4540 + (t4378*t283 + (t4342*t287 + t4267*t257 + t400*t4360) + t334*t4396 + t84*t4414));
+  const double t4559 = -(t334*t4397 + (t257*t4273 + t287*t4343 + t4361*t400 + t4379*t283) + t84*t4415 + t4541*t100);
+  const double t4560 = -(t4380*t283 + (t257*t4280 + t4344*t287 + t4362*t400) + t334*t4398 + t84*t4416 + t100*t4542);
+  const double t4561 = -(t400*t4363 + (t4285*t257 + t4345*t287) + t4381*t283 + t4399*t334 + t4417*t84 + t4543*t100);
+  const double t4562 = -(t257*t4291 + t287*t4346 + t400*t4364 + t4382*t283 + t4400*t334 + t4418*t84 + t100*t4544);
+  const double t4563 = -(t334*t4401 + (t4383*t283 + (t4347*t287 + t257*t4299 + t400*t4365)) + t84*t4419 + t4545*t100);
+  const double t4564 = -(t257*t4304 + t287*t4348 + t400*t4366 + t4384*t283 + t4402*t334 + t84*t4420 + t100*t4546);
+  const double t4565 = -(t334*t4403 + (t4385*t283 + (t4349*t287 + t257*t4310 + t400*t4367)) + t84*t4421 + t100*t4547);
+  const double t4566 = -(t257*t4317 + t287*t4350 + t400*t4368 + t4386*t283 + t4404*t334 + t84*t4422 + t100*t4548);
+  const double t4567 = -(t100*t4549 + (t4387*t283 + (t287*t4351 + t4322*t257 + t400*t4369) + t334*t4405 + t4423*t84));
+  const double t4568 = t83 - t257*t4328 - t4352*t287 - t400*t4370 - t4388*t283 - t4406*t334 - t84*t4424 - t100*t4550;
+  const double t4569 = t4329*t83 - t257*t4336 - t4353*t287 - t4371*t400 - t4389*t283 - t334*t4407 - t84*t4425
+      - t4551*t100;
+  qdd[0] = t1012;  // base_vx
+  qdd[1] = t1013;  // base_vy
+  qdd[2] = t1014;  // base_vz
+  qdd[3] = t1015;  // base_wx
+  qdd[4] = t1016;  // base_wy
+  qdd[5] = t1017;  // base_wz
+  qdd[6] = t1018;  // FL_HAA
+  qdd[7] = t1019;  // FL_HFE
+  qdd[8] = t1020;  // FL_KFE
+  qdd[9] = t1021;  // FR_HAA
+  qdd[10] = t1022;  // FR_HFE
+  qdd[11] = t1023;  // FR_KFE
+  qdd[12] = t1024;  // HL_HAA
+  qdd[13] = t1025;  // HL_HFE
+  qdd[14] = t1026;  // HL_KFE
+  qdd[15] = t1027;  // HR_HAA
+  qdd[16] = t1028;  // HR_HFE
+  qdd[17] = t1029;  // HR_KFE
   dqdd_dq[0] = 0.0;  // (0, 0)
   dqdd_dq[1] = 0.0;  // (0, 1)
   dqdd_dq[2] = 0.0;  // (0, 2)
-  dqdd_dq[3] = t1130;  // (0, 3)
-  dqdd_dq[4] = t1223;  // (0, 4)
-  dqdd_dq[5] = t1315;  // (0, 5)
-  dqdd_dq[6] = t1457;  // (0, 6)
-  dqdd_dq[7] = t1510;  // (0, 7)
-  dqdd_dq[8] = t1543;  // (0, 8)
-  dqdd_dq[9] = t1702;  // (0, 9)
-  dqdd_dq[10] = t1762;  // (0, 10)
-  dqdd_dq[11] = t1800;  // (0, 11)
-  dqdd_dq[12] = t1951;  // (0, 12)
-  dqdd_dq[13] = t2009;  // (0, 13)
-  dqdd_dq[14] = t2051;  // (0, 14)
-  dqdd_dq[15] = t2198;  // (0, 15)
-  dqdd_dq[16] = t2250;  // (0, 16)
-  dqdd_dq[17] = t2284;  // (0, 17)
+  dqdd_dq[3] = t1133;  // (0, 3)
+  dqdd_dq[4] = t1227;  // (0, 4)
+  dqdd_dq[5] = t1320;  // (0, 5)
+  dqdd_dq[6] = t1462;  // (0, 6)
+  dqdd_dq[7] = t1515;  // (0, 7)
+  dqdd_dq[8] = t1548;  // (0, 8)
+  dqdd_dq[9] = t1707;  // (0, 9)
+  dqdd_dq[10] = t1767;  // (0, 10)
+  dqdd_dq[11] = t1805;  // (0, 11)
+  dqdd_dq[12] = t1956;  // (0, 12)
+  dqdd_dq[13] = t2014;  // (0, 13)
+  dqdd_dq[14] = t2056;  // (0, 14)
+  dqdd_dq[15] = t2203;  // (0, 15)
+  dqdd_dq[16] = t2255;  // (0, 16)
+  dqdd_dq[17] = t2289;  // (0, 17)
   dqdd_dq[18] = 0.0;  // (1, 0)
   dqdd_dq[19] = 0.0;  // (1, 1)
   dqdd_dq[20] = 0.0;  // (1, 2)
-  dqdd_dq[21] = t2285;  // (1, 3)
-  dqdd_dq[22] = t2286;  // (1, 4)
-  dqdd_dq[23] = t2287;  // (1, 5)
-  dqdd_dq[24] = t2288;  // (1, 6)
-  dqdd_dq[25] = t2289;  // (1, 7)
-  dqdd_dq[26] = t2290;  // (1, 8)
-  dqdd_dq[27] = t2291;  // (1, 9)
-  dqdd_dq[28] = t2292;  // (1, 10)
-  dqdd_dq[29] = t2293;  // (1, 11)
-  dqdd_dq[30] = t2294;  // (1, 12)
-  dqdd_dq[31] = t2295;  // (1, 13)
-  dqdd_dq[32] = t2296;  // (1, 14)
-  dqdd_dq[33] = t2297;  // (1, 15)
-  dqdd_dq[34] = t2298;  // (1, 16)
-  dqdd_dq[35] = t2299;  // (1, 17)
+  dqdd_dq[21] = t2290;  // (1, 3)
+  dqdd_dq[22] = t2291;  // (1, 4)
+  dqdd_dq[23] = t2292;  // (1, 5)
+  dqdd_dq[24] = t2293;  // (1, 6)
+  dqdd_dq[25] = t2294;  // (1, 7)
+  dqdd_dq[26] = t2295;  // (1, 8)
+  dqdd_dq[27] = t2296;  // (1, 9)
+  dqdd_dq[28] = t2297;  // (1, 10)
+  dqdd_dq[29] = t2298;  // (1, 11)
+  dqdd_dq[30] = t2299;  // (1, 12)
+  dqdd_dq[31] = t2300;  // (1, 13)
+  dqdd_dq[32] = t2301;  // (1, 14)
+  dqdd_dq[33] = t2302;  // (1, 15)
+  dqdd_dq[34] = t2303;  // (1, 16)
+  dqdd_dq[35] = t2304;  // (1, 17)
   dqdd_dq[36] = 0.0;  // (2, 0)
   dqdd_dq[37] = 0.0;  // (2, 1)
   dqdd_dq[38] = 0.0;  // (2, 2)
-  dqdd_dq[39] = t2300;  // (2, 3)
-  dqdd_dq[40] = t2301;  // (2, 4)
-  dqdd_dq[41] = t2302;  // (2, 5)
-  dqdd_dq[42] = t2303;  // (2, 6)
-  dqdd_dq[43] = t2304;  // (2, 7)
-  dqdd_dq[44] = t2305;  // (2, 8)
-  dqdd_dq[45] = t2306;  // (2, 9)
-  dqdd_dq[46] = t2307;  // (2, 10)
-  dqdd_dq[47] = t2308;  // (2, 11)
-  dqdd_dq[48] = t2309;  // (2, 12)
-  dqdd_dq[49] = t2310;  // (2, 13)
-  dqdd_dq[50] = t2311;  // (2, 14)
-  dqdd_dq[51] = t2312;  // (2, 15)
-  dqdd_dq[52] = t2313;  // (2, 16)
-  dqdd_dq[53] = t2314;  // (2, 17)
+  dqdd_dq[39] = t2305;  // (2, 3)
+  dqdd_dq[40] = t2306;  // (2, 4)
+  dqdd_dq[41] = t2307;  // (2, 5)
+  dqdd_dq[42] = t2308;  // (2, 6)
+  dqdd_dq[43] = t2309;  // (2, 7)
+  dqdd_dq[44] = t2310;  // (2, 8)
+  dqdd_dq[45] = t2311;  // (2, 9)
+  dqdd_dq[46] = t2312;  // (2, 10)
+  dqdd_dq[47] = t2313;  // (2, 11)
+  dqdd_dq[48] = t2314;  // (2, 12)
+  dqdd_dq[49] = t2315;  // (2, 13)
+  dqdd_dq[50] = t2316;  // (2, 14)
+  dqdd_dq[51] = t2317;  // (2, 15)
+  dqdd_dq[52] = t2318;  // (2, 16)
+  dqdd_dq[53] = t2319;  // (2, 17)
   dqdd_dq[54] = 0.0;  // (3, 0)
   dqdd_dq[55] = 0.0;  // (3, 1)
   dqdd_dq[56] = 0.0;  // (3, 2)
-  dqdd_dq[57] = t2315;  // (3, 3)
-  dqdd_dq[58] = t2316;  // (3, 4)
-  dqdd_dq[59] = t2317;  // (3, 5)
-  dqdd_dq[60] = t2318;  // (3, 6)
-  dqdd_dq[61] = t2319;  // (3, 7)
-  dqdd_dq[62] = t2320;  // (3, 8)
-  dqdd_dq[63] = t2321;  // (3, 9)
-  dqdd_dq[64] = t2322;  // (3, 10)
-  dqdd_dq[65] = t2323;  // (3, 11)
-  dqdd_dq[66] = t2324;  // (3, 12)
-  dqdd_dq[67] = t2325;  // (3, 13)
-  dqdd_dq[68] = t2326;  // (3, 14)
-  dqdd_dq[69] = t2327;  // (3, 15)
-  dqdd_dq[70] = t2328;  // (3, 16)
-  dqdd_dq[71] = t2329;  // (3, 17)
+  dqdd_dq[57] = t2320;  // (3, 3)
+  dqdd_dq[58] = t2321;  // (3, 4)
+  dqdd_dq[59] = t2322;  // (3, 5)
+  dqdd_dq[60] = t2323;  // (3, 6)
+  dqdd_dq[61] = t2324;  // (3, 7)
+  dqdd_dq[62] = t2325;  // (3, 8)
+  dqdd_dq[63] = t2326;  // (3, 9)
+  dqdd_dq[64] = t2327;  // (3, 10)
+  dqdd_dq[65] = t2328;  // (3, 11)
+  dqdd_dq[66] = t2329;  // (3, 12)
+  dqdd_dq[67] = t2330;  // (3, 13)
+  dqdd_dq[68] = t2331;  // (3, 14)
+  dqdd_dq[69] = t2332;  // (3, 15)
+  dqdd_dq[70] = t2333;  // (3, 16)
+  dqdd_dq[71] = t2334;  // (3, 17)
   dqdd_dq[72] = 0.0;  // (4, 0)
   dqdd_dq[73] = 0.0;  // (4, 1)
   dqdd_dq[74] = 0.0;  // (4, 2)
-  dqdd_dq[75] = t2330;  // (4, 3)
-  dqdd_dq[76] = t2331;  // (4, 4)
-  dqdd_dq[77] = t2332;  // (4, 5)
-  dqdd_dq[78] = t2333;  // (4, 6)
-  dqdd_dq[79] = t2334;  // (4, 7)
-  dqdd_dq[80] = t2335;  // (4, 8)
-  dqdd_dq[81] = t2336;  // (4, 9)
-  dqdd_dq[82] = t2337;  // (4, 10)
-  dqdd_dq[83] = t2338;  // (4, 11)
-  dqdd_dq[84] = t2339;  // (4, 12)
-  dqdd_dq[85] = t2340;  // (4, 13)
-  dqdd_dq[86] = t2341;  // (4, 14)
-  dqdd_dq[87] = t2342;  // (4, 15)
-  dqdd_dq[88] = t2343;  // (4, 16)
-  dqdd_dq[89] = t2344;  // (4, 17)
+  dqdd_dq[75] = t2335;  // (4, 3)
+  dqdd_dq[76] = t2336;  // (4, 4)
+  dqdd_dq[77] = t2337;  // (4, 5)
+  dqdd_dq[78] = t2338;  // (4, 6)
+  dqdd_dq[79] = t2339;  // (4, 7)
+  dqdd_dq[80] = t2340;  // (4, 8)
+  dqdd_dq[81] = t2341;  // (4, 9)
+  dqdd_dq[82] = t2342;  // (4, 10)
+  dqdd_dq[83] = t2343;  // (4, 11)
+  dqdd_dq[84] = t2344;  // (4, 12)
+  dqdd_dq[85] = t2345;  // (4, 13)
+  dqdd_dq[86] = t2346;  // (4, 14)
+  dqdd_dq[87] = t2347;  // (4, 15)
+  dqdd_dq[88] = t2348;  // (4, 16)
+  dqdd_dq[89] = t2349;  // (4, 17)
   dqdd_dq[90] = 0.0;  // (5, 0)
   dqdd_dq[91] = 0.0;  // (5, 1)
   dqdd_dq[92] = 0.0;  // (5, 2)
-  dqdd_dq[93] = t2345;  // (5, 3)
-  dqdd_dq[94] = t2346;  // (5, 4)
-  dqdd_dq[95] = t2347;  // (5, 5)
-  dqdd_dq[96] = t2348;  // (5, 6)
-  dqdd_dq[97] = t2349;  // (5, 7)
-  dqdd_dq[98] = t2350;  // (5, 8)
-  dqdd_dq[99] = t2351;  // (5, 9)
-  dqdd_dq[100] = t2352;  // (5, 10)
-  dqdd_dq[101] = t2353;  // (5, 11)
-  dqdd_dq[102] = t2354;  // (5, 12)
-  dqdd_dq[103] = t2355;  // (5, 13)
-  dqdd_dq[104] = t2356;  // (5, 14)
-  dqdd_dq[105] = t2357;  // (5, 15)
-  dqdd_dq[106] = t2358;  // (5, 16)
-  dqdd_dq[107] = t2359;  // (5, 17)
+  dqdd_dq[93] = t2350;  // (5, 3)
+  dqdd_dq[94] = t2351;  // (5, 4)
+  dqdd_dq[95] = t2352;  // (5, 5)
+  dqdd_dq[96] = t2353;  // (5, 6)
+  dqdd_dq[97] = t2354;  // (5, 7)
+  dqdd_dq[98] = t2355;  // (5, 8)
+  dqdd_dq[99] = t2356;  // (5, 9)
+  dqdd_dq[100] = t2357;  // (5, 10)
+  dqdd_dq[101] = t2358;  // (5, 11)
+  dqdd_dq[102] = t2359;  // (5, 12)
+  dqdd_dq[103] = t2360;  // (5, 13)
+  dqdd_dq[104] = t2361;  // (5, 14)
+  dqdd_dq[105] = t2362;  // (5, 15)
+  dqdd_dq[106] = t2363;  // (5, 16)
+  dqdd_dq[107] = t2364;  // (5, 17)
   dqdd_dq[108] = 0.0;  // (6, 0)
   dqdd_dq[109] = 0.0;  // (6, 1)
   dqdd_dq[110] = 0.0;  // (6, 2)
-  dqdd_dq[111] = t2360;  // (6, 3)
-  dqdd_dq[112] = t2361;  // (6, 4)
-  dqdd_dq[113] = t2362;  // (6, 5)
-  dqdd_dq[114] = t2363;  // (6, 6)
-  dqdd_dq[115] = t2364;  // (6, 7)
-  dqdd_dq[116] = t2365;  // (6, 8)
-  dqdd_dq[117] = t2366;  // (6, 9)
-  dqdd_dq[118] = t2367;  // (6, 10)
-  dqdd_dq[119] = t2368;  // (6, 11)
-  dqdd_dq[120] = t2369;  // (6, 12)
-  dqdd_dq[121] = t2370;  // (6, 13)
-  dqdd_dq[122] = t2371;  // (6, 14)
-  dqdd_dq[123] = t2372;  // (6, 15)
-  dqdd_dq[124] = t2373;  // (6, 16)
-  dqdd_dq[125] = t2374;  // (6, 17)
+  dqdd_dq[111] = t2365;  // (6, 3)
+  dqdd_dq[112] = t2366;  // (6, 4)
+  dqdd_dq[113] = t2367;  // (6, 5)
+  dqdd_dq[114] = t2368;  // (6, 6)
+  dqdd_dq[115] = t2369;  // (6, 7)
+  dqdd_dq[116] = t2370;  // (6, 8)
+  dqdd_dq[117] = t2371;  // (6, 9)
+  dqdd_dq[118] = t2372;  // (6, 10)
+  dqdd_dq[119] = t2373;  // (6, 11)
+  dqdd_dq[120] = t2374;  // (6, 12)
+  dqdd_dq[121] = t2375;  // (6, 13)
+  dqdd_dq[122] = t2376;  // (6, 14)
+  dqdd_dq[123] = t2377;  // (6, 15)
+  dqdd_dq[124] = t2378;  // (6, 16)
+  dqdd_dq[125] = t2379;  // (6, 17)
   dqdd_dq[126] = 0.0;  // (7, 0)
   dqdd_dq[127] = 0.0;  // (7, 1)
   dqdd_dq[128] = 0.0;  // (7, 2)
-  dqdd_dq[129] = t2375;  // (7, 3)
-  dqdd_dq[130] = t2376;  // (7, 4)
-  dqdd_dq[131] = t2377;  // (7, 5)
-  dqdd_dq[132] = t2378;  // (7, 6)
-  dqdd_dq[133] = t2379;  // (7, 7)
-  dqdd_dq[134] = t2380;  // (7, 8)
-  dqdd_dq[135] = t2381;  // (7, 9)
-  dqdd_dq[136] = t2382;  // (7, 10)
-  dqdd_dq[137] = t2383;  // (7, 11)
-  dqdd_dq[138] = t2384;  // (7, 12)
-  dqdd_dq[139] = t2385;  // (7, 13)
-  dqdd_dq[140] = t2386;  // (7, 14)
-  dqdd_dq[141] = t2387;  // (7, 15)
-  dqdd_dq[142] = t2388;  // (7, 16)
-  dqdd_dq[143] = t2389;  // (7, 17)
+  dqdd_dq[129] = t2380;  // (7, 3)
+  dqdd_dq[130] = t2381;  // (7, 4)
+  dqdd_dq[131] = t2382;  // (7, 5)
+  dqdd_dq[132] = t2383;  // (7, 6)
+  dqdd_dq[133] = t2384;  // (7, 7)
+  dqdd_dq[134] = t2385;  // (7, 8)
+  dqdd_dq[135] = t2386;  // (7, 9)
+  dqdd_dq[136] = t2387;  // (7, 10)
+  dqdd_dq[137] = t2388;  // (7, 11)
+  dqdd_dq[138] = t2389;  // (7, 12)
+  dqdd_dq[139] = t2390;  // (7, 13)
+  dqdd_dq[140] = t2391;  // (7, 14)
+  dqdd_dq[141] = t2392;  // (7, 15)
+  dqdd_dq[142] = t2393;  // (7, 16)
+  dqdd_dq[143] = t2394;  // (7, 17)
   dqdd_dq[144] = 0.0;  // (8, 0)
   dqdd_dq[145] = 0.0;  // (8, 1)
   dqdd_dq[146] = 0.0;  // (8, 2)
-  dqdd_dq[147] = -t326*t2330 + t305*t2315 + t255*t1130 + t401*t2300 - t2345*t41 - t213*t2375 + t1088*k143 - t2285*t289
-      + t212*t2360;  // (8, 3)
-  dqdd_dq[148] = -t213*t2376 + t255*t1223 - t2286*t289 + k143*t1163 - t41*t2346 + t401*t2301 + t212*t2361 + t305*t2316
-      - t326*t2331;  // (8, 4)
-  dqdd_dq[149] = t2317*t305 - t326*t2332 + t255*t1315 - t41*t2347 - t213*t2377 - t2287*t289 + t212*t2362 + t401*t2302
-      + t1288*k143;  // (8, 5)
-  dqdd_dq[150] = t212*t2363 + t255*t1457 - t289*t2288 - t213*t2378 + t2303*t401 + t2318*t305 - t41*t2348 - t2333*t326
-      + t1346*k24;  // (8, 6)
-  dqdd_dq[151] = t255*t1510 - t213*t2379 - t289*t2289 - t326*t2334 + t2319*t305 + t401*t2304 - t2349*t41 + t212*t2364
-      + t1485*k24;  // (8, 7)
-  dqdd_dq[152] = -t2290*t289 + t401*t2305 + t212*t2365 - t213*t2380 + t1526*k24 - t326*t2335 + t2320*t305 - t2350*t41
-      + t255*t1543;  // (8, 8)
-  dqdd_dq[153] = -t289*t2291 - t326*t2336 - t2381*t213 - t2351*t41 + t401*t2306 + t2366*t212 + t2321*t305
-      + t255*t1702;  // (8, 9)
-  dqdd_dq[154] = -t213*t2382 - t2352*t41 + t255*t1762 + t401*t2307 + t212*t2367 - t326*t2337 + t2322*t305
-      - t289*t2292;  // (8, 10)
-  dqdd_dq[155] = -t213*t2383 + t212*t2368 - t2293*t289 + t2323*t305 + t401*t2308 - t2353*t41 - t2338*t326
-      + t255*t1800;  // (8, 11)
-  dqdd_dq[156] = t255*t1951 - t2384*t213 + t401*t2309 - t289*t2294 + t2324*t305 + t212*t2369 - t2354*t41
-      - t2339*t326;  // (8, 12)
-  dqdd_dq[157] = -t213*t2385 + t2370*t212 - t326*t2340 - t2295*t289 - t2355*t41 + t2325*t305 + t401*t2310
-      + t255*t2009;  // (8, 13)
-  dqdd_dq[158] = t305*t2326 - t289*t2296 - t2341*t326 - t2356*t41 + t401*t2311 - t213*t2386 + t212*t2371
-      + t255*t2051;  // (8, 14)
-  dqdd_dq[159] = t212*t2372 - t289*t2297 + t255*t2198 - t213*t2387 + t305*t2327 - t326*t2342 - t2357*t41
-      + t401*t2312;  // (8, 15)
-  dqdd_dq[160] = -t326*t2343 + t401*t2313 + t305*t2328 - t2388*t213 + t2373*t212 - t41*t2358 + t255*t2250
-      - t289*t2298;  // (8, 16)
-  dqdd_dq[161] = t255*t2284 - t289*t2299 + t212*t2374 - t41*t2359 + t2329*t305 - t326*t2344 - t2389*t213
-      + t2314*t401;  // (8, 17)
+  dqdd_dq[147] = t305*t2320 + (t255*t1133 + t1090*k143 - t2290*t289 + t402*t2305) - t326*t2335 - t2350*t41 + t212*t2365
+      - t213*t2380;  // (8, 3)
+  dqdd_dq[148] = t255*t1227 + k143*t1166 - t2291*t289 + t402*t2306 + t305*t2321 - t326*t2336 - t41*t2351 + t212*t2366
+      - t213*t2381;  // (8, 4)
+  dqdd_dq[149] = t2322*t305 + (t255*t1320 + t1292*k143 - t2292*t289 + t402*t2307) - t326*t2337 - t41*t2352 + t212*t2367
+      - t213*t2382;  // (8, 5)
+  dqdd_dq[150] = t212*t2368 + (t255*t1462 + t1351*k24 - t289*t2293 + t2308*t402 + t2323*t305 - t2338*t326 - t41*t2353)
+      - t213*t2383;  // (8, 6)
+  dqdd_dq[151] = t255*t1515 + t1490*k24 - t289*t2294 + t402*t2309 + t2324*t305 - t326*t2339 - t2354*t41 + t212*t2369
+      - t213*t2384;  // (8, 7)
+  dqdd_dq[152] = t1531*k24 + t255*t1548 - t2295*t289 + t402*t2310 + t2325*t305 - t326*t2340 - t2355*t41 + t212*t2370
+      - t213*t2385;  // (8, 8)
+  dqdd_dq[153] = t255*t1707 - t289*t2296 + t402*t2311 + t2326*t305 - t326*t2341 - t2356*t41 + t2371*t212
+      - t2386*t213;  // (8, 9)
+  dqdd_dq[154] = t255*t1767 - t289*t2297 + t402*t2312 + t2327*t305 - t326*t2342 - t2357*t41 + t212*t2372
+      - t213*t2387;  // (8, 10)
+  dqdd_dq[155] = t212*t2373 + (t255*t1805 - t2298*t289 + t402*t2313 + t2328*t305 - t2343*t326 - t2358*t41)
+      - t213*t2388;  // (8, 11)
+  dqdd_dq[156] = t255*t1956 - t289*t2299 + t402*t2314 + t2329*t305 - t2344*t326 - t2359*t41 + t212*t2374
+      - t2389*t213;  // (8, 12)
+  dqdd_dq[157] = t2375*t212 + (t255*t2014 - t2300*t289 + t402*t2315 + t2330*t305 - t326*t2345 - t2360*t41)
+      - t213*t2390;  // (8, 13)
+  dqdd_dq[158] = t305*t2331 + (t255*t2056 - t289*t2301 + t402*t2316) - t2346*t326 - t2361*t41 + t212*t2376
+      - t213*t2391;  // (8, 14)
+  dqdd_dq[159] = t212*t2377 + (t255*t2203 - t289*t2302 + t402*t2317 + t305*t2332 - t326*t2347 - t2362*t41)
+      - t213*t2392;  // (8, 15)
+  dqdd_dq[160] = t402*t2318 + (t255*t2255 - t289*t2303) + t305*t2333 - t326*t2348 - t41*t2363 + t2378*t212
+      - t2393*t213;  // (8, 16)
+  dqdd_dq[161] = t255*t2289 - t289*t2304 + t2319*t402 + t2334*t305 - t326*t2349 - t41*t2364 + t212*t2379
+      - t2394*t213;  // (8, 17)
   dqdd_dq[162] = 0.0;  // (9, 0)
   dqdd_dq[163] = 0.0;  // (9, 1)
   dqdd_dq[164] = 0.0;  // (9, 2)
-  dqdd_dq[165] = t2390;  // (9, 3)
-  dqdd_dq[166] = t2391;  // (9, 4)
-  dqdd_dq[167] = t2392;  // (9, 5)
-  dqdd_dq[168] = t2393;  // (9, 6)
-  dqdd_dq[169] = t2394;  // (9, 7)
-  dqdd_dq[170] = t2395;  // (9, 8)
-  dqdd_dq[171] = t2396;  // (9, 9)
-  dqdd_dq[172] = t2397;  // (9, 10)
-  dqdd_dq[173] = t2398;  // (9, 11)
-  dqdd_dq[174] = t2399;  // (9, 12)
-  dqdd_dq[175] = t2400;  // (9, 13)
-  dqdd_dq[176] = t2401;  // (9, 14)
-  dqdd_dq[177] = t2402;  // (9, 15)
-  dqdd_dq[178] = t2403;  // (9, 16)
-  dqdd_dq[179] = t2404;  // (9, 17)
+  dqdd_dq[165] = t2395;  // (9, 3)
+  dqdd_dq[166] = t2396;  // (9, 4)
+  dqdd_dq[167] = t2397;  // (9, 5)
+  dqdd_dq[168] = t2398;  // (9, 6)
+  dqdd_dq[169] = t2399;  // (9, 7)
+  dqdd_dq[170] = t2400;  // (9, 8)
+  dqdd_dq[171] = t2401;  // (9, 9)
+  dqdd_dq[172] = t2402;  // (9, 10)
+  dqdd_dq[173] = t2403;  // (9, 11)
+  dqdd_dq[174] = t2404;  // (9, 12)
+  dqdd_dq[175] = t2405;  // (9, 13)
+  dqdd_dq[176] = t2406;  // (9, 14)
+  dqdd_dq[177] = t2407;  // (9, 15)
+  dqdd_dq[178] = t2408;  // (9, 16)
+  dqdd_dq[179] = t2409;  // (9, 17)
   dqdd_dq[180] = 0.0;  // (10, 0)
   dqdd_dq[181] = 0.0;  // (10, 1)
   dqdd_dq[182] = 0.0;  // (10, 2)
-  dqdd_dq[183] = t2405;  // (10, 3)
-  dqdd_dq[184] = t2406;  // (10, 4)
-  dqdd_dq[185] = t2407;  // (10, 5)
-  dqdd_dq[186] = t2408;  // (10, 6)
-  dqdd_dq[187] = t2409;  // (10, 7)
-  dqdd_dq[188] = t2410;  // (10, 8)
-  dqdd_dq[189] = t2411;  // (10, 9)
-  dqdd_dq[190] = t2412;  // (10, 10)
-  dqdd_dq[191] = t2413;  // (10, 11)
-  dqdd_dq[192] = t2414;  // (10, 12)
-  dqdd_dq[193] = t2415;  // (10, 13)
-  dqdd_dq[194] = t2416;  // (10, 14)
-  dqdd_dq[195] = t2417;  // (10, 15)
-  dqdd_dq[196] = t2418;  // (10, 16)
-  dqdd_dq[197] = t2419;  // (10, 17)
+  dqdd_dq[183] = t2410;  // (10, 3)
+  dqdd_dq[184] = t2411;  // (10, 4)
+  dqdd_dq[185] = t2412;  // (10, 5)
+  dqdd_dq[186] = t2413;  // (10, 6)
+  dqdd_dq[187] = t2414;  // (10, 7)
+  dqdd_dq[188] = t2415;  // (10, 8)
+  dqdd_dq[189] = t2416;  // (10, 9)
+  dqdd_dq[190] = t2417;  // (10, 10)
+  dqdd_dq[191] = t2418;  // (10, 11)
+  dqdd_dq[192] = t2419;  // (10, 12)
+  dqdd_dq[193] = t2420;  // (10, 13)
+  dqdd_dq[194] = t2421;  // (10, 14)
+  dqdd_dq[195] = t2422;  // (10, 15)
+  dqdd_dq[196] = t2423;  // (10, 16)
+  dqdd_dq[197] = t2424;  // (10, 17)
   dqdd_dq[198] = 0.0;  // (11, 0)
   dqdd_dq[199] = 0.0;  // (11, 1)
   dqdd_dq[200] = 0.0;  // (11, 2)
-  dqdd_dq[201] = -t2285*t278 + t1072*k144 - t2390*t133 - t322*t2330 - t3*t2405 - t2345*t30 + t2300*t394 + t9*t1130
-      - t2315*t273;  // (11, 3)
-  dqdd_dq[202] = -t322*t2331 + t394*t2301 + t9*t1223 - t2316*t273 - t2391*t133 + t1144*k144 - t2286*t278 - t3*t2406
-      - t30*t2346;  // (11, 4)
-  dqdd_dq[203] = -t322*t2332 - t2392*t133 + t9*t1315 + t1261*k144 - t3*t2407 - t30*t2347 - t2287*t278 - t2317*t273
-      + t2302*t394;  // (11, 5)
-  dqdd_dq[204] = -t3*t2408 - t2318*t273 + t2303*t394 + t9*t1457 - t30*t2348 - t2288*t278 - t2393*t133
-      - t322*t2333;  // (11, 6)
-  dqdd_dq[205] = t394*t2304 - t3*t2409 - t2394*t133 - t2349*t30 - t322*t2334 + t9*t1510 - t2319*t273
-      - t278*t2289;  // (11, 7)
-  dqdd_dq[206] = -t2350*t30 - t322*t2335 - t3*t2410 + t9*t1543 - t2320*t273 - t2395*t133 - t2290*t278
-      + t394*t2305;  // (11, 8)
-  dqdd_dq[207] = -t2396*t133 + t394*t2306 + t9*t1702 - t2351*t30 - t322*t2336 - t3*t2411 - k4*t1650 - t278*t2291
-      - t2321*t273;  // (11, 9)
-  dqdd_dq[208] = t394*t2307 + t9*t1762 - t2322*t273 - t2397*t133 - t3*t2412 - t2352*t30 - t322*t2337 - t2292*t278
-      - t1716*k4;  // (11, 10)
-  dqdd_dq[209] = -t2323*t273 - t2353*t30 - t2293*t278 + t2308*t394 + t9*t1800 - t2398*t133 - k4*t1777 - t322*t2338
-      - t3*t2413;  // (11, 11)
-  dqdd_dq[210] = t394*t2309 + t9*t1951 - t2324*t273 - t3*t2414 - t2354*t30 - t2339*t322 - t2399*t133
-      - t278*t2294;  // (11, 12)
-  dqdd_dq[211] = -t322*t2340 - t3*t2415 - t2295*t278 - t2325*t273 - t2355*t30 + t394*t2310 - t2400*t133
-      + t9*t2009;  // (11, 13)
-  dqdd_dq[212] = -t2326*t273 + t9*t2051 - t2296*t278 - t2356*t30 - t2401*t133 - t3*t2416 + t2311*t394
-      - t2341*t322;  // (11, 14)
-  dqdd_dq[213] = -t322*t2342 + t9*t2198 - t3*t2417 - t2402*t133 - t273*t2327 + t2312*t394 - t2357*t30
-      - t2297*t278;  // (11, 15)
-  dqdd_dq[214] = -t30*t2358 - t2418*t3 + t9*t2250 - t2403*t133 - t2328*t273 + t394*t2313 - t322*t2343
-      - t278*t2298;  // (11, 16)
-  dqdd_dq[215] = -t30*t2359 + t9*t2284 - t2404*t133 - t2329*t273 - t278*t2299 + t2314*t394 - t322*t2344
-      - t3*t2419;  // (11, 17)
+  dqdd_dq[201] = t1074*k144 + t9*t1133 - t2290*t278 + t2305*t395 - t2320*t273 - t322*t2335 - t2350*t30 - t2395*t133
+      - t3*t2410;  // (11, 3)
+  dqdd_dq[202] = t395*t2306 + (t9*t1227 + t1147*k144 - t2291*t278) - t2321*t273 - t322*t2336 - t30*t2351 - t2396*t133
+      - t3*t2411;  // (11, 4)
+  dqdd_dq[203] = t9*t1320 + t1265*k144 - t2292*t278 + t2307*t395 - t2322*t273 - t322*t2337 - t30*t2352 - t2397*t133
+      - t3*t2412;  // (11, 5)
+  dqdd_dq[204] = t2308*t395 + (t9*t1462 - t2293*t278) - t2323*t273 - t322*t2338 - t30*t2353 - t2398*t133
+      - t3*t2413;  // (11, 6)
+  dqdd_dq[205] = t395*t2309 + (t9*t1515 - t278*t2294) - t2324*t273 - t322*t2339 - t2354*t30 - t2399*t133
+      - t3*t2414;  // (11, 7)
+  dqdd_dq[206] = t9*t1548 - t2295*t278 + t395*t2310 - t2325*t273 - t322*t2340 - t2355*t30 - t2400*t133
+      - t3*t2415;  // (11, 8)
+  dqdd_dq[207] = t395*t2311 + (t9*t1707 - k4*t1655 - t278*t2296) - t2326*t273 - t322*t2341 - t2356*t30 - t2401*t133
+      - t3*t2416;  // (11, 9)
+  dqdd_dq[208] = t395*t2312 + (t9*t1767 - t1721*k4 - t2297*t278) - t2327*t273 - t322*t2342 - t2357*t30 - t2402*t133
+      - t3*t2417;  // (11, 10)
+  dqdd_dq[209] = t9*t1805 - k4*t1782 - t2298*t278 + t2313*t395 - t2328*t273 - t322*t2343 - t2358*t30 - t2403*t133
+      - t3*t2418;  // (11, 11)
+  dqdd_dq[210] = t395*t2314 + (t9*t1956 - t278*t2299) - t2329*t273 - t2344*t322 - t2359*t30 - t2404*t133
+      - t3*t2419;  // (11, 12)
+  dqdd_dq[211] = t9*t2014 - t2300*t278 + t395*t2315 - t2330*t273 - t322*t2345 - t2360*t30 - t2405*t133
+      - t3*t2420;  // (11, 13)
+  dqdd_dq[212] = t9*t2056 - t2301*t278 + t2316*t395 - t2331*t273 - t2346*t322 - t2361*t30 - t2406*t133
+      - t3*t2421;  // (11, 14)
+  dqdd_dq[213] = t9*t2203 - t2302*t278 + t2317*t395 - t273*t2332 - t322*t2347 - t2362*t30 - t2407*t133
+      - t3*t2422;  // (11, 15)
+  dqdd_dq[214] = t9*t2255 - t278*t2303 + t395*t2318 - t2333*t273 - t322*t2348 - t30*t2363 - t2408*t133
+      - t2423*t3;  // (11, 16)
+  dqdd_dq[215] = t9*t2289 - t278*t2304 + t2319*t395 - t2334*t273 - t322*t2349 - t30*t2364 - t2409*t133
+      - t3*t2424;  // (11, 17)
   dqdd_dq[216] = 0.0;  // (12, 0)
   dqdd_dq[217] = 0.0;  // (12, 1)
   dqdd_dq[218] = 0.0;  // (12, 2)
-  dqdd_dq[219] = t2420;  // (12, 3)
-  dqdd_dq[220] = t2421;  // (12, 4)
-  dqdd_dq[221] = t2422;  // (12, 5)
-  dqdd_dq[222] = t2423;  // (12, 6)
-  dqdd_dq[223] = t2424;  // (12, 7)
-  dqdd_dq[224] = t2425;  // (12, 8)
-  dqdd_dq[225] = t2426;  // (12, 9)
-  dqdd_dq[226] = t2427;  // (12, 10)
-  dqdd_dq[227] = t2428;  // (12, 11)
-  dqdd_dq[228] = t2429;  // (12, 12)
-  dqdd_dq[229] = t2430;  // (12, 13)
-  dqdd_dq[230] = t2431;  // (12, 14)
-  dqdd_dq[231] = t2432;  // (12, 15)
-  dqdd_dq[232] = t2433;  // (12, 16)
-  dqdd_dq[233] = t2434;  // (12, 17)
+  dqdd_dq[219] = t2425;  // (12, 3)
+  dqdd_dq[220] = t2426;  // (12, 4)
+  dqdd_dq[221] = t2427;  // (12, 5)
+  dqdd_dq[222] = t2428;  // (12, 6)
+  dqdd_dq[223] = t2429;  // (12, 7)
+  dqdd_dq[224] = t2430;  // (12, 8)
+  dqdd_dq[225] = t2431;  // (12, 9)
+  dqdd_dq[226] = t2432;  // (12, 10)
+  dqdd_dq[227] = t2433;  // (12, 11)
+  dqdd_dq[228] = t2434;  // (12, 12)
+  dqdd_dq[229] = t2435;  // (12, 13)
+  dqdd_dq[230] = t2436;  // (12, 14)
+  dqdd_dq[231] = t2437;  // (12, 15)
+  dqdd_dq[232] = t2438;  // (12, 16)
+  dqdd_dq[233] = t2439;  // (12, 17)
   dqdd_dq[234] = 0.0;  // (13, 0)
   dqdd_dq[235] = 0.0;  // (13, 1)
   dqdd_dq[236] = 0.0;  // (13, 2)
-  dqdd_dq[237] = t2435;  // (13, 3)
-  dqdd_dq[238] = t2436;  // (13, 4)
-  dqdd_dq[239] = t2437;  // (13, 5)
-  dqdd_dq[240] = t2438;  // (13, 6)
-  dqdd_dq[241] = t2439;  // (13, 7)
-  dqdd_dq[242] = t2440;  // (13, 8)
-  dqdd_dq[243] = t2441;  // (13, 9)
-  dqdd_dq[244] = t2442;  // (13, 10)
-  dqdd_dq[245] = t2443;  // (13, 11)
-  dqdd_dq[246] = t2444;  // (13, 12)
-  dqdd_dq[247] = t2445;  // (13, 13)
-  dqdd_dq[248] = t2446;  // (13, 14)
-  dqdd_dq[249] = t2447;  // (13, 15)
-  dqdd_dq[250] = t2448;  // (13, 16)
-  dqdd_dq[251] = t2449;  // (13, 17)
+  dqdd_dq[237] = t2440;  // (13, 3)
+  dqdd_dq[238] = t2441;  // (13, 4)
+  dqdd_dq[239] = t2442;  // (13, 5)
+  dqdd_dq[240] = t2443;  // (13, 6)
+  dqdd_dq[241] = t2444;  // (13, 7)
+  dqdd_dq[242] = t2445;  // (13, 8)
+  dqdd_dq[243] = t2446;  // (13, 9)
+  dqdd_dq[244] = t2447;  // (13, 10)
+  dqdd_dq[245] = t2448;  // (13, 11)
+  dqdd_dq[246] = t2449;  // (13, 12)
+  dqdd_dq[247] = t2450;  // (13, 13)
+  dqdd_dq[248] = t2451;  // (13, 14)
+  dqdd_dq[249] = t2452;  // (13, 15)
+  dqdd_dq[250] = t2453;  // (13, 16)
+  dqdd_dq[251] = t2454;  // (13, 17)
   dqdd_dq[252] = 0.0;  // (14, 0)
   dqdd_dq[253] = 0.0;  // (14, 1)
   dqdd_dq[254] = 0.0;  // (14, 2)
-  dqdd_dq[255] = -t2435*t177 - t2285*t267 - t187*t2345 + t1078*k143 - t2330*t324 + t2300*t390 + t1130*t253 + t2315*t302
-      + t165*t2420;  // (14, 3)
-  dqdd_dq[256] = -t2286*t267 - t2436*t177 + t1223*t253 - t187*t2346 + t390*t2301 - t2331*t324 + t2421*t165 + t302*t2316
-      + t1197*k143;  // (14, 4)
-  dqdd_dq[257] = -t187*t2347 + t390*t2302 - t2437*t177 - t2287*t267 + t2422*t165 + t1315*t253 - t2332*t324 + t1254*k143
-      + t2317*t302;  // (14, 5)
-  dqdd_dq[258] = t2303*t390 - t2333*t324 - t267*t2288 - t187*t2348 + t1457*t253 - t2438*t177 + t165*t2423
-      + t2318*t302;  // (14, 6)
-  dqdd_dq[259] = t390*t2304 + t253*t1510 + t2424*t165 - t2334*t324 - t177*t2439 + t2319*t302 - t2349*t187
-      - t267*t2289;  // (14, 7)
-  dqdd_dq[260] = -t2350*t187 + t390*t2305 - t2335*t324 + t2320*t302 + t165*t2425 - t267*t2290 + t1543*t253
-      - t177*t2440;  // (14, 8)
-  dqdd_dq[261] = t1702*t253 - t187*t2351 + t165*t2426 + t2321*t302 + t390*t2306 - t267*t2291 - t2336*t324
-      - t2441*t177;  // (14, 9)
-  dqdd_dq[262] = t2322*t302 + t390*t2307 + t165*t2427 - t177*t2442 - t2352*t187 - t2337*t324 - t267*t2292
-      + t1762*t253;  // (14, 10)
-  dqdd_dq[263] = -t2293*t267 + t2323*t302 + t1800*t253 - t2443*t177 + t390*t2308 - t187*t2353 - t2338*t324
-      + t2428*t165;  // (14, 11)
-  dqdd_dq[264] = -t267*t2294 + t2324*t302 + t165*t2429 + t1951*t253 - t2444*t177 - t2339*t324 + t390*t2309 - k60*t1834
-      - t187*t2354;  // (14, 12)
-  dqdd_dq[265] = -t187*t2355 + t2325*t302 + t165*t2430 + t253*t2009 - t1961*k60 - t267*t2295 - t324*t2340 + t390*t2310
-      - t177*t2445;  // (14, 13)
-  dqdd_dq[266] = -t187*t2356 + t302*t2326 - t177*t2446 - t267*t2296 + t2431*t165 - t2341*t324 - t2019*k60 + t253*t2051
-      + t2311*t390;  // (14, 14)
-  dqdd_dq[267] = -t2447*t177 - t2342*t324 + t2432*t165 + t302*t2327 + t2198*t253 - t267*t2297 - t2357*t187
-      + t390*t2312;  // (14, 15)
-  dqdd_dq[268] = -t2343*t324 - t2448*t177 + t2328*t302 - t187*t2358 + t2250*t253 - t267*t2298 + t390*t2313
-      + t165*t2433;  // (14, 16)
-  dqdd_dq[269] = -t187*t2359 - t267*t2299 + t2284*t253 + t2329*t302 + t2314*t390 - t2344*t324 - t2449*t177
-      + t2434*t165;  // (14, 17)
+  dqdd_dq[255] = t1080*k143 + t1133*t253 - t2290*t267 + t2305*t391 + t2320*t302 - t2335*t324 - t187*t2350 + t165*t2425
+      - t2440*t177;  // (14, 3)
+  dqdd_dq[256] = t1227*t253 + t1200*k143 - t2291*t267 + t391*t2306 + t302*t2321 - t2336*t324 - t187*t2351 + t2426*t165
+      - t2441*t177;  // (14, 4)
+  dqdd_dq[257] = t391*t2307 + (t1320*t253 + t1258*k143 - t2292*t267) + t2322*t302 - t2337*t324 - t187*t2352 + t2427*t165
+      - t2442*t177;  // (14, 5)
+  dqdd_dq[258] = t2308*t391 + (t1462*t253 - t267*t2293) + t2323*t302 - t2338*t324 - t187*t2353 + t165*t2428
+      - t2443*t177;  // (14, 6)
+  dqdd_dq[259] = t391*t2309 + (t253*t1515 - t267*t2294) + t2324*t302 - t2339*t324 - t2354*t187 + t2429*t165
+      - t177*t2444;  // (14, 7)
+  dqdd_dq[260] = t391*t2310 + (t1548*t253 - t267*t2295) + t2325*t302 - t2340*t324 - t2355*t187 + t165*t2430
+      - t177*t2445;  // (14, 8)
+  dqdd_dq[261] = t1707*t253 - t267*t2296 + t391*t2311 + t2326*t302 - t2341*t324 - t187*t2356 + t165*t2431
+      - t2446*t177;  // (14, 9)
+  dqdd_dq[262] = t2327*t302 + (t391*t2312 + (t1767*t253 - t267*t2297)) - t2342*t324 - t2357*t187 + t165*t2432
+      - t177*t2447;  // (14, 10)
+  dqdd_dq[263] = t1805*t253 - t2298*t267 + t391*t2313 + t2328*t302 - t2343*t324 - t187*t2358 + t2433*t165
+      - t2448*t177;  // (14, 11)
+  dqdd_dq[264] = t1956*t253 - k60*t1839 - t267*t2299 + t391*t2314 + t2329*t302 - t2344*t324 - t187*t2359 + t165*t2434
+      - t2449*t177;  // (14, 12)
+  dqdd_dq[265] = t2330*t302 + (t253*t2014 - t1966*k60 - t267*t2300 + t391*t2315) - t324*t2345 - t187*t2360 + t165*t2435
+      - t177*t2450;  // (14, 13)
+  dqdd_dq[266] = t302*t2331 + (t253*t2056 - t2024*k60 - t267*t2301 + t2316*t391) - t2346*t324 - t187*t2361 + t2436*t165
+      - t177*t2451;  // (14, 14)
+  dqdd_dq[267] = t302*t2332 + (t2203*t253 - t267*t2302 + t391*t2317) - t2347*t324 - t2362*t187 + t2437*t165
+      - t2452*t177;  // (14, 15)
+  dqdd_dq[268] = t2333*t302 + (t2255*t253 - t267*t2303 + t391*t2318) - t2348*t324 - t187*t2363 + t165*t2438
+      - t2453*t177;  // (14, 16)
+  dqdd_dq[269] = t2289*t253 - t267*t2304 + t2319*t391 + t2334*t302 - t2349*t324 - t187*t2364 + t2439*t165
+      - t2454*t177;  // (14, 17)
   dqdd_dq[270] = 0.0;  // (15, 0)
   dqdd_dq[271] = 0.0;  // (15, 1)
   dqdd_dq[272] = 0.0;  // (15, 2)
-  dqdd_dq[273] = t2450;  // (15, 3)
-  dqdd_dq[274] = t2451;  // (15, 4)
-  dqdd_dq[275] = t2452;  // (15, 5)
-  dqdd_dq[276] = t2453;  // (15, 6)
-  dqdd_dq[277] = t2454;  // (15, 7)
-  dqdd_dq[278] = t2455;  // (15, 8)
-  dqdd_dq[279] = t2456;  // (15, 9)
-  dqdd_dq[280] = t2457;  // (15, 10)
-  dqdd_dq[281] = t2458;  // (15, 11)
-  dqdd_dq[282] = t2459;  // (15, 12)
-  dqdd_dq[283] = t2460;  // (15, 13)
-  dqdd_dq[284] = t2461;  // (15, 14)
-  dqdd_dq[285] = t2462;  // (15, 15)
-  dqdd_dq[286] = t2463;  // (15, 16)
-  dqdd_dq[287] = t2464;  // (15, 17)
+  dqdd_dq[273] = t2455;  // (15, 3)
+  dqdd_dq[274] = t2456;  // (15, 4)
+  dqdd_dq[275] = t2457;  // (15, 5)
+  dqdd_dq[276] = t2458;  // (15, 6)
+  dqdd_dq[277] = t2459;  // (15, 7)
+  dqdd_dq[278] = t2460;  // (15, 8)
+  dqdd_dq[279] = t2461;  // (15, 9)
+  dqdd_dq[280] = t2462;  // (15, 10)
+  dqdd_dq[281] = t2463;  // (15, 11)
+  dqdd_dq[282] = t2464;  // (15, 12)
+  dqdd_dq[283] = t2465;  // (15, 13)
+  dqdd_dq[284] = t2466;  // (15, 14)
+  dqdd_dq[285] = t2467;  // (15, 15)
+  dqdd_dq[286] = t2468;  // (15, 16)
+  dqdd_dq[287] = t2469;  // (15, 17)
   dqdd_dq[288] = 0.0;  // (16, 0)
   dqdd_dq[289] = 0.0;  // (16, 1)
   dqdd_dq[290] = 0.0;  // (16, 2)
-  dqdd_dq[291] = t2465;  // (16, 3)
-  dqdd_dq[292] = t2466;  // (16, 4)
-  dqdd_dq[293] = t2467;  // (16, 5)
-  dqdd_dq[294] = t2468;  // (16, 6)
-  dqdd_dq[295] = t2469;  // (16, 7)
-  dqdd_dq[296] = t2470;  // (16, 8)
-  dqdd_dq[297] = t2471;  // (16, 9)
-  dqdd_dq[298] = t2472;  // (16, 10)
-  dqdd_dq[299] = t2473;  // (16, 11)
-  dqdd_dq[300] = t2474;  // (16, 12)
-  dqdd_dq[301] = t2475;  // (16, 13)
-  dqdd_dq[302] = t2476;  // (16, 14)
-  dqdd_dq[303] = t2477;  // (16, 15)
-  dqdd_dq[304] = t2478;  // (16, 16)
-  dqdd_dq[305] = t2479;  // (16, 17)
+  dqdd_dq[291] = t2470;  // (16, 3)
+  dqdd_dq[292] = t2471;  // (16, 4)
+  dqdd_dq[293] = t2472;  // (16, 5)
+  dqdd_dq[294] = t2473;  // (16, 6)
+  dqdd_dq[295] = t2474;  // (16, 7)
+  dqdd_dq[296] = t2475;  // (16, 8)
+  dqdd_dq[297] = t2476;  // (16, 9)
+  dqdd_dq[298] = t2477;  // (16, 10)
+  dqdd_dq[299] = t2478;  // (16, 11)
+  dqdd_dq[300] = t2479;  // (16, 12)
+  dqdd_dq[301] = t2480;  // (16, 13)
+  dqdd_dq[302] = t2481;  // (16, 14)
+  dqdd_dq[303] = t2482;  // (16, 15)
+  dqdd_dq[304] = t2483;  // (16, 16)
+  dqdd_dq[305] = t2484;  // (16, 17)
   dqdd_dq[306] = 0.0;  // (17, 0)
   dqdd_dq[307] = 0.0;  // (17, 1)
   dqdd_dq[308] = 0.0;  // (17, 2)
-  dqdd_dq[309] = -t2285*t286 + t1047*k144 - t77*t2345 + t2315*t281 - t2330*t333 - t2465*t81 + t2450*t89 + t2300*t398
-      - t1130*t256;  // (17, 3)
-  dqdd_dq[310] = t2451*t89 - t81*t2466 - t77*t2346 + k144*t1185 - t2331*t333 + t398*t2301 + t2316*t281 - t2286*t286
-      - t1223*t256;  // (17, 4)
-  dqdd_dq[311] = -t2287*t286 - t2332*t333 + t2452*t89 - t1315*t256 - t77*t2347 + t1236*k144 + t398*t2302 + t2317*t281
-      - t2467*t81;  // (17, 5)
-  dqdd_dq[312] = -t2333*t333 - t286*t2288 + t2453*t89 + t2318*t281 - t81*t2468 - t77*t2348 + t2303*t398
-      - t1457*t256;  // (17, 6)
-  dqdd_dq[313] = t398*t2304 + t2454*t89 - t2469*t81 - t2349*t77 + t2319*t281 - t1510*t256 - t2334*t333
-      - t286*t2289;  // (17, 7)
-  dqdd_dq[314] = -t1543*t256 + t2455*t89 - t81*t2470 - t2335*t333 - t286*t2290 + t2320*t281 - t77*t2350
-      + t398*t2305;  // (17, 8)
-  dqdd_dq[315] = -t77*t2351 + t2321*t281 + t2456*t89 - t286*t2291 - t2336*t333 - t2471*t81 - t1702*t256
-      + t398*t2306;  // (17, 9)
-  dqdd_dq[316] = t2322*t281 + t398*t2307 - t1762*t256 - t286*t2292 - t2337*t333 - t2472*t81 - t2352*t77
-      + t89*t2457;  // (17, 10)
-  dqdd_dq[317] = -t286*t2293 - t2473*t81 - t77*t2353 + t2458*t89 + t398*t2308 + t2323*t281 - t1800*t256
-      - t2338*t333;  // (17, 11)
-  dqdd_dq[318] = -t286*t2294 - t2339*t333 + t398*t2309 - t2474*t81 + t2459*t89 - t1951*t256 + t2324*t281
-      - t77*t2354;  // (17, 12)
-  dqdd_dq[319] = -t2475*t81 - t2009*t256 - t286*t2295 + t2325*t281 - t333*t2340 + t2460*t89 - t77*t2355
-      + t398*t2310;  // (17, 13)
-  dqdd_dq[320] = t2326*t281 - t2341*t333 - t2476*t81 - t286*t2296 + t2461*t89 - t2051*t256 - t77*t2356
-      + t2311*t398;  // (17, 14)
-  dqdd_dq[321] = -t2198*t256 - k43*t2084 - t81*t2477 + t2327*t281 + t398*t2312 - t77*t2357 + t89*t2462 - t286*t2297
-      - t2342*t333;  // (17, 15)
-  dqdd_dq[322] = -t2343*t333 - t286*t2298 - t81*t2478 - t77*t2358 + t2328*t281 + t398*t2313 - t2250*t256 - k43*t2220
-      + t2463*t89;  // (17, 16)
-  dqdd_dq[323] = t2464*t89 + t2314*t398 + t2329*t281 - k43*t2264 - t2344*t333 - t2479*t81 - t286*t2299 - t2284*t256
-      - t77*t2359;  // (17, 17)
-  dqdd_dqd[0] = t2535;  // (0, 0)
-  dqdd_dqd[1] = t2611;  // (0, 1)
-  dqdd_dqd[2] = t2679;  // (0, 2)
-  dqdd_dqd[3] = t3003;  // (0, 3)
-  dqdd_dqd[4] = t3335;  // (0, 4)
-  dqdd_dqd[5] = t3633;  // (0, 5)
-  dqdd_dqd[6] = t3670;  // (0, 6)
-  dqdd_dqd[7] = t3704;  // (0, 7)
-  dqdd_dqd[8] = t3722;  // (0, 8)
-  dqdd_dqd[9] = t3759;  // (0, 9)
-  dqdd_dqd[10] = t3794;  // (0, 10)
-  dqdd_dqd[11] = t3814;  // (0, 11)
-  dqdd_dqd[12] = t3856;  // (0, 12)
-  dqdd_dqd[13] = t3896;  // (0, 13)
-  dqdd_dqd[14] = t3920;  // (0, 14)
-  dqdd_dqd[15] = t3957;  // (0, 15)
-  dqdd_dqd[16] = t3990;  // (0, 16)
-  dqdd_dqd[17] = t4008;  // (0, 17)
-  dqdd_dqd[18] = t4009;  // (1, 0)
-  dqdd_dqd[19] = t4010;  // (1, 1)
-  dqdd_dqd[20] = t4011;  // (1, 2)
-  dqdd_dqd[21] = t4012;  // (1, 3)
-  dqdd_dqd[22] = t4013;  // (1, 4)
-  dqdd_dqd[23] = t4014;  // (1, 5)
-  dqdd_dqd[24] = t4015;  // (1, 6)
-  dqdd_dqd[25] = t4016;  // (1, 7)
-  dqdd_dqd[26] = t4017;  // (1, 8)
-  dqdd_dqd[27] = t4018;  // (1, 9)
-  dqdd_dqd[28] = t4019;  // (1, 10)
-  dqdd_dqd[29] = t4020;  // (1, 11)
-  dqdd_dqd[30] = t4021;  // (1, 12)
-  dqdd_dqd[31] = t4022;  // (1, 13)
-  dqdd_dqd[32] = t4023;  // (1, 14)
-  dqdd_dqd[33] = t4024;  // (1, 15)
-  dqdd_dqd[34] = t4025;  // (1, 16)
-  dqdd_dqd[35] = t4026;  // (1, 17)
-  dqdd_dqd[36] = t4027;  // (2, 0)
-  dqdd_dqd[37] = t4028;  // (2, 1)
-  dqdd_dqd[38] = t4029;  // (2, 2)
-  dqdd_dqd[39] = t4030;  // (2, 3)
-  dqdd_dqd[40] = t4031;  // (2, 4)
-  dqdd_dqd[41] = t4032;  // (2, 5)
-  dqdd_dqd[42] = t4033;  // (2, 6)
-  dqdd_dqd[43] = t4034;  // (2, 7)
-  dqdd_dqd[44] = t4035;  // (2, 8)
-  dqdd_dqd[45] = t4036;  // (2, 9)
-  dqdd_dqd[46] = t4037;  // (2, 10)
-  dqdd_dqd[47] = t4038;  // (2, 11)
-  dqdd_dqd[48] = t4039;  // (2, 12)
-  dqdd_dqd[49] = t4040;  // (2, 13)
-  dqdd_dqd[50] = t4041;  // (2, 14)
-  dqdd_dqd[51] = t4042;  // (2, 15)
-  dqdd_dqd[52] = t4043;  // (2, 16)
-  dqdd_dqd[53] = t4044;  // (2, 17)
-  dqdd_dqd[54] = t4045;  // (3, 0)
-  dqdd_dqd[55] = t4046;  // (3, 1)
-  dqdd_dqd[56] = t4047;  // (3, 2)
-  dqdd_dqd[57] = t4048;  // (3, 3)
-  dqdd_dqd[58] = t4049;  // (3, 4)
-  dqdd_dqd[59] = t4050;  // (3, 5)
-  dqdd_dqd[60] = t4051;  // (3, 6)
-  dqdd_dqd[61] = t4052;  // (3, 7)
-  dqdd_dqd[62] = t4053;  // (3, 8)
-  dqdd_dqd[63] = t4054;  // (3, 9)
-  dqdd_dqd[64] = t4055;  // (3, 10)
-  dqdd_dqd[65] = t4056;  // (3, 11)
-  dqdd_dqd[66] = t4057;  // (3, 12)
-  dqdd_dqd[67] = t4058;  // (3, 13)
-  dqdd_dqd[68] = t4059;  // (3, 14)
-  dqdd_dqd[69] = t4060;  // (3, 15)
-  dqdd_dqd[70] = t4061;  // (3, 16)
-  dqdd_dqd[71] = t4062;  // (3, 17)
-  dqdd_dqd[72] = t4063;  // (4, 0)
-  dqdd_dqd[73] = t4064;  // (4, 1)
-  dqdd_dqd[74] = t4065;  // (4, 2)
-  dqdd_dqd[75] = t4066;  // (4, 3)
-  dqdd_dqd[76] = t4067;  // (4, 4)
-  dqdd_dqd[77] = t4068;  // (4, 5)
-  dqdd_dqd[78] = t4069;  // (4, 6)
-  dqdd_dqd[79] = t4070;  // (4, 7)
-  dqdd_dqd[80] = t4071;  // (4, 8)
-  dqdd_dqd[81] = t4072;  // (4, 9)
-  dqdd_dqd[82] = t4073;  // (4, 10)
-  dqdd_dqd[83] = t4074;  // (4, 11)
-  dqdd_dqd[84] = t4075;  // (4, 12)
-  dqdd_dqd[85] = t4076;  // (4, 13)
-  dqdd_dqd[86] = t4077;  // (4, 14)
-  dqdd_dqd[87] = t4078;  // (4, 15)
-  dqdd_dqd[88] = t4079;  // (4, 16)
-  dqdd_dqd[89] = t4080;  // (4, 17)
-  dqdd_dqd[90] = t4081;  // (5, 0)
-  dqdd_dqd[91] = t4082;  // (5, 1)
-  dqdd_dqd[92] = t4083;  // (5, 2)
-  dqdd_dqd[93] = t4084;  // (5, 3)
-  dqdd_dqd[94] = t4085;  // (5, 4)
-  dqdd_dqd[95] = t4086;  // (5, 5)
-  dqdd_dqd[96] = t4087;  // (5, 6)
-  dqdd_dqd[97] = t4088;  // (5, 7)
-  dqdd_dqd[98] = t4089;  // (5, 8)
-  dqdd_dqd[99] = t4090;  // (5, 9)
-  dqdd_dqd[100] = t4091;  // (5, 10)
-  dqdd_dqd[101] = t4092;  // (5, 11)
-  dqdd_dqd[102] = t4093;  // (5, 12)
-  dqdd_dqd[103] = t4094;  // (5, 13)
-  dqdd_dqd[104] = t4095;  // (5, 14)
-  dqdd_dqd[105] = t4096;  // (5, 15)
-  dqdd_dqd[106] = t4097;  // (5, 16)
-  dqdd_dqd[107] = t4098;  // (5, 17)
-  dqdd_dqd[108] = t4099;  // (6, 0)
-  dqdd_dqd[109] = t4100;  // (6, 1)
-  dqdd_dqd[110] = t4101;  // (6, 2)
-  dqdd_dqd[111] = t4102;  // (6, 3)
-  dqdd_dqd[112] = t4103;  // (6, 4)
-  dqdd_dqd[113] = t4104;  // (6, 5)
-  dqdd_dqd[114] = t4105;  // (6, 6)
-  dqdd_dqd[115] = t4106;  // (6, 7)
-  dqdd_dqd[116] = t4107;  // (6, 8)
-  dqdd_dqd[117] = t4108;  // (6, 9)
-  dqdd_dqd[118] = t4109;  // (6, 10)
-  dqdd_dqd[119] = t4110;  // (6, 11)
-  dqdd_dqd[120] = t4111;  // (6, 12)
-  dqdd_dqd[121] = t4112;  // (6, 13)
-  dqdd_dqd[122] = t4113;  // (6, 14)
-  dqdd_dqd[123] = t4114;  // (6, 15)
-  dqdd_dqd[124] = t4115;  // (6, 16)
-  dqdd_dqd[125] = t4116;  // (6, 17)
-  dqdd_dqd[126] = t4117;  // (7, 0)
-  dqdd_dqd[127] = t4118;  // (7, 1)
-  dqdd_dqd[128] = t4119;  // (7, 2)
-  dqdd_dqd[129] = t4120;  // (7, 3)
-  dqdd_dqd[130] = t4121;  // (7, 4)
-  dqdd_dqd[131] = t4122;  // (7, 5)
-  dqdd_dqd[132] = t4123;  // (7, 6)
-  dqdd_dqd[133] = t4124;  // (7, 7)
-  dqdd_dqd[134] = t4125;  // (7, 8)
-  dqdd_dqd[135] = t4126;  // (7, 9)
-  dqdd_dqd[136] = t4127;  // (7, 10)
-  dqdd_dqd[137] = t4128;  // (7, 11)
-  dqdd_dqd[138] = t4129;  // (7, 12)
-  dqdd_dqd[139] = t4130;  // (7, 13)
-  dqdd_dqd[140] = t4131;  // (7, 14)
-  dqdd_dqd[141] = t4132;  // (7, 15)
-  dqdd_dqd[142] = t4133;  // (7, 16)
-  dqdd_dqd[143] = t4134;  // (7, 17)
-  dqdd_dqd[144] = t255*t2535 + t212*t4099 - t326*t4063 + t305*t4045 - t41*t4081 + t1319*k143 - t4009*t289 - t4117*t213
-      + t401*t4027;  // (8, 0)
-  dqdd_dqd[145] = t401*t4028 + t305*t4046 + t212*t4100 + t2554*k143 - t213*t4118 - t4064*t326 - t4082*t41 + t255*t2611
-      - t289*t4010;  // (8, 1)
-  dqdd_dqd[146] = -t326*t4065 + t212*t4101 + t305*t4047 - t213*t4119 - t4083*t41 - t4011*t289 + t2644*k143 + t4029*t401
-      + t255*t2679;  // (8, 2)
-  dqdd_dqd[147] = t255*t3003 + t212*t4102 + t305*t4048 + t401*t4030 + t2852*k24 - t213*t4120 - t289*t4012 - t4084*t41
-      - t4066*t326;  // (8, 3)
-  dqdd_dqd[148] = -t4067*t326 + t3038*k24 - t4085*t41 + t401*t4031 - t213*t4121 + t255*t3335 + t212*t4103 + t305*t4049
-      - t289*t4013;  // (8, 4)
-  dqdd_dqd[149] = t4050*t305 - t4086*t41 + t255*t3633 + t4104*t212 + t401*t4032 - t4068*t326 - t4014*t289 - t213*t4122
-      + t3368*k24;  // (8, 5)
-  dqdd_dqd[150] = t305*t4051 + t3638*k24 - t289*t4015 + t212*t4105 - t4087*t41 - t326*t4069 + t255*t3670 - t213*t4123
-      + t401*t4033;  // (8, 6)
-  dqdd_dqd[151] = -t289*t4016 + t255*t3704 + t212*t4106 - t4124*t213 + t401*t4034 + t305*t4052 - t326*t4070 + t3678*k24
-      - t4088*t41;  // (8, 7)
-  dqdd_dqd[152] = t401*t4035 - t4017*t289 - t326*t4071 + t212*t4107 - t213*t4125 - t4089*t41 + t255*t3722
-      + t4053*t305;  // (8, 8)
-  dqdd_dqd[153] = -t4072*t326 + t401*t4036 + t255*t3759 - t41*t4090 - t289*t4018 - t213*t4126 + t4054*t305
-      + t212*t4108;  // (8, 9)
-  dqdd_dqd[154] = -t4091*t41 - t213*t4127 + t401*t4037 + t4109*t212 - t4019*t289 - t4073*t326 + t255*t3794
-      + t4055*t305;  // (8, 10)
-  dqdd_dqd[155] = -t213*t4128 + t305*t4056 + t401*t4038 + t255*t3814 - t4092*t41 - t4020*t289 + t212*t4110
-      - t326*t4074;  // (8, 11)
-  dqdd_dqd[156] = -t213*t4129 + t255*t3856 - t4093*t41 - t4075*t326 + t401*t4039 + t212*t4111 + t305*t4057
-      - t289*t4021;  // (8, 12)
-  dqdd_dqd[157] = t255*t3896 - t326*t4076 - t4094*t41 - t4130*t213 + t212*t4112 + t305*t4058 + t401*t4040
-      - t4022*t289;  // (8, 13)
-  dqdd_dqd[158] = t212*t4113 - t4023*t289 + t4041*t401 + t255*t3920 - t326*t4077 - t41*t4095 + t4059*t305
-      - t213*t4131;  // (8, 14)
-  dqdd_dqd[159] = -t4096*t41 - t4024*t289 + t255*t3957 + t212*t4114 - t213*t4132 - t326*t4078 + t401*t4042
-      + t4060*t305;  // (8, 15)
-  dqdd_dqd[160] = -t326*t4079 + t4115*t212 + t255*t3990 + t4061*t305 - t4097*t41 - t4025*t289 + t401*t4043
-      - t213*t4133;  // (8, 16)
-  dqdd_dqd[161] = t4062*t305 + t401*t4044 + t212*t4116 - t4080*t326 - t289*t4026 + t255*t4008 - t213*t4134
-      - t4098*t41;  // (8, 17)
-  dqdd_dqd[162] = t4135;  // (9, 0)
-  dqdd_dqd[163] = t4136;  // (9, 1)
-  dqdd_dqd[164] = t4137;  // (9, 2)
-  dqdd_dqd[165] = t4138;  // (9, 3)
-  dqdd_dqd[166] = t4139;  // (9, 4)
-  dqdd_dqd[167] = t4140;  // (9, 5)
-  dqdd_dqd[168] = t4141;  // (9, 6)
-  dqdd_dqd[169] = t4142;  // (9, 7)
-  dqdd_dqd[170] = t4143;  // (9, 8)
-  dqdd_dqd[171] = t4144;  // (9, 9)
-  dqdd_dqd[172] = t4145;  // (9, 10)
-  dqdd_dqd[173] = t4146;  // (9, 11)
-  dqdd_dqd[174] = t4147;  // (9, 12)
-  dqdd_dqd[175] = t4148;  // (9, 13)
-  dqdd_dqd[176] = t4149;  // (9, 14)
-  dqdd_dqd[177] = t4150;  // (9, 15)
-  dqdd_dqd[178] = t4151;  // (9, 16)
-  dqdd_dqd[179] = t4152;  // (9, 17)
-  dqdd_dqd[180] = t4153;  // (10, 0)
-  dqdd_dqd[181] = t4154;  // (10, 1)
-  dqdd_dqd[182] = t4155;  // (10, 2)
-  dqdd_dqd[183] = t4156;  // (10, 3)
-  dqdd_dqd[184] = t4157;  // (10, 4)
-  dqdd_dqd[185] = t4158;  // (10, 5)
-  dqdd_dqd[186] = t4159;  // (10, 6)
-  dqdd_dqd[187] = t4160;  // (10, 7)
-  dqdd_dqd[188] = t4161;  // (10, 8)
-  dqdd_dqd[189] = t4162;  // (10, 9)
-  dqdd_dqd[190] = t4163;  // (10, 10)
-  dqdd_dqd[191] = t4164;  // (10, 11)
-  dqdd_dqd[192] = t4165;  // (10, 12)
-  dqdd_dqd[193] = t4166;  // (10, 13)
-  dqdd_dqd[194] = t4167;  // (10, 14)
-  dqdd_dqd[195] = t4168;  // (10, 15)
-  dqdd_dqd[196] = t4169;  // (10, 16)
-  dqdd_dqd[197] = t4170;  // (10, 17)
-  dqdd_dqd[198] = -t30*t4081 - t4009*t278 + t1567*k144 - t4045*t273 + t394*t4027 - t322*t4063 - t3*t4153 - t4135*t133
-      + t9*t2535;  // (11, 0)
-  dqdd_dqd[199] = -t4046*t273 - t3*t4154 - t322*t4064 + t394*t4028 - t4082*t30 - t4010*t278 + k144*t2590 + t9*t2611
-      - t133*t4136;  // (11, 1)
-  dqdd_dqd[200] = t4029*t394 - t4137*t133 + k144*t2650 - t4011*t278 + t9*t2679 - t322*t4065 - t4083*t30 - t4047*t273
-      - t3*t4155;  // (11, 2)
-  dqdd_dqd[201] = t394*t4030 - t4048*t273 - t3*t4156 - t4138*t133 - t4084*t30 - t278*t4012 - k4*t2701 - t322*t4066
-      + t9*t3003;  // (11, 3)
-  dqdd_dqd[202] = -k4*t3096 - t3*t4157 - t4049*t273 + t394*t4031 - t4085*t30 - t4067*t322 - t278*t4013 + t9*t3335
-      - t4139*t133;  // (11, 4)
-  dqdd_dqd[203] = -t322*t4068 - t4050*t273 + t9*t3633 - k4*t3396 - t4140*t133 + t394*t4032 - t4014*t278 - t3*t4158
-      - t4086*t30;  // (11, 5)
-  dqdd_dqd[204] = -t4051*t273 - t4087*t30 + t9*t3670 - t322*t4069 - t278*t4015 - t4141*t133 - t4159*t3
-      + t394*t4033;  // (11, 6)
-  dqdd_dqd[205] = -t278*t4016 - t4142*t133 - t4052*t273 - t3*t4160 + t4034*t394 - t322*t4070 + t3704*t9
-      - t4088*t30;  // (11, 7)
-  dqdd_dqd[206] = -t322*t4071 - t4017*t278 - t3*t4161 - t4089*t30 - t4053*t273 + t9*t3722 - t4143*t133
-      + t394*t4035;  // (11, 8)
-  dqdd_dqd[207] = -t30*t4090 - t4072*t322 - t4054*t273 - t4144*t133 - t278*t4018 - k4*t3729 + t9*t3759 - t3*t4162
-      + t4036*t394;  // (11, 9)
-  dqdd_dqd[208] = -t4091*t30 + t9*t3794 + t394*t4037 - t322*t4073 - t4055*t273 - t4145*t133 - t3*t4163 - t4019*t278
-      + t3760*k144;  // (11, 10)
-  dqdd_dqd[209] = t3814*t9 - t4056*t273 - t4092*t30 - t322*t4074 + t4038*t394 - t4146*t133 - t4020*t278
-      - t3*t4164;  // (11, 11)
-  dqdd_dqd[210] = t394*t4039 + t9*t3856 - t4057*t273 - t4093*t30 - t4075*t322 - t4147*t133 - t3*t4165
-      - t4021*t278;  // (11, 12)
-  dqdd_dqd[211] = t9*t3896 - t30*t4094 - t4148*t133 - t3*t4166 - t4022*t278 - t4058*t273 + t394*t4040
-      - t322*t4076;  // (11, 13)
-  dqdd_dqd[212] = t9*t3920 - t3*t4167 + t4041*t394 - t322*t4077 - t4149*t133 - t4023*t278 - t4059*t273
-      - t30*t4095;  // (11, 14)
-  dqdd_dqd[213] = t9*t3957 - t4150*t133 - t3*t4168 + t4042*t394 - t4024*t278 - t4096*t30 - t4060*t273
-      - t322*t4078;  // (11, 15)
-  dqdd_dqd[214] = -t3*t4169 - t4061*t273 + t9*t3990 - t4151*t133 + t394*t4043 - t4025*t278 - t322*t4079
-      - t4097*t30;  // (11, 16)
-  dqdd_dqd[215] = -t4098*t30 + t394*t4044 - t4062*t273 - t3*t4170 + t9*t4008 - t322*t4080 - t4026*t278
-      - t4152*t133;  // (11, 17)
-  dqdd_dqd[216] = t4171;  // (12, 0)
-  dqdd_dqd[217] = t4172;  // (12, 1)
-  dqdd_dqd[218] = t4173;  // (12, 2)
-  dqdd_dqd[219] = t4174;  // (12, 3)
-  dqdd_dqd[220] = t4175;  // (12, 4)
-  dqdd_dqd[221] = t4176;  // (12, 5)
-  dqdd_dqd[222] = t4177;  // (12, 6)
-  dqdd_dqd[223] = t4178;  // (12, 7)
-  dqdd_dqd[224] = t4179;  // (12, 8)
-  dqdd_dqd[225] = t4180;  // (12, 9)
-  dqdd_dqd[226] = t4181;  // (12, 10)
-  dqdd_dqd[227] = t4182;  // (12, 11)
-  dqdd_dqd[228] = t4183;  // (12, 12)
-  dqdd_dqd[229] = t4184;  // (12, 13)
-  dqdd_dqd[230] = t4185;  // (12, 14)
-  dqdd_dqd[231] = t4186;  // (12, 15)
-  dqdd_dqd[232] = t4187;  // (12, 16)
-  dqdd_dqd[233] = t4188;  // (12, 17)
-  dqdd_dqd[234] = t4189;  // (13, 0)
-  dqdd_dqd[235] = t4190;  // (13, 1)
-  dqdd_dqd[236] = t4191;  // (13, 2)
-  dqdd_dqd[237] = t4192;  // (13, 3)
-  dqdd_dqd[238] = t4193;  // (13, 4)
-  dqdd_dqd[239] = t4194;  // (13, 5)
-  dqdd_dqd[240] = t4195;  // (13, 6)
-  dqdd_dqd[241] = t4196;  // (13, 7)
-  dqdd_dqd[242] = t4197;  // (13, 8)
-  dqdd_dqd[243] = t4198;  // (13, 9)
-  dqdd_dqd[244] = t4199;  // (13, 10)
-  dqdd_dqd[245] = t4200;  // (13, 11)
-  dqdd_dqd[246] = t4201;  // (13, 12)
-  dqdd_dqd[247] = t4202;  // (13, 13)
-  dqdd_dqd[248] = t4203;  // (13, 14)
-  dqdd_dqd[249] = t4204;  // (13, 15)
-  dqdd_dqd[250] = t4205;  // (13, 16)
-  dqdd_dqd[251] = t4206;  // (13, 17)
-  dqdd_dqd[252] = -t4063*t324 + k143*t2510 - t177*t4189 + t4045*t302 - t4009*t267 + t165*t4171 - t187*t4081 + t390*t4027
-      + t2535*t253;  // (14, 0)
-  dqdd_dqd[253] = t4046*t302 - t4064*t324 - t4190*t177 + t4172*t165 - t267*t4010 - t187*t4082 + t2560*k143 + t253*t2611
-      + t390*t4028;  // (14, 1)
-  dqdd_dqd[254] = -t4065*t324 + t2679*t253 - t187*t4083 - t4191*t177 + t4173*t165 + t2615*k143 + t4047*t302 - t4011*t267
-      + t4029*t390;  // (14, 2)
-  dqdd_dqd[255] = t4048*t302 + t4174*t165 - t177*t4192 - t4084*t187 + t253*t3003 - t4066*t324 - k60*t2730 - t267*t4012
-      + t390*t4030;  // (14, 3)
-  dqdd_dqd[256] = -k60*t3151 + t390*t4031 - t4193*t177 - t4085*t187 - t4067*t324 + t302*t4049 + t3335*t253 + t4175*t165
-      - t267*t4013;  // (14, 4)
-  dqdd_dqd[257] = t3633*t253 + t390*t4032 - k60*t3446 - t4194*t177 - t187*t4086 + t4050*t302 - t4068*t324 - t4014*t267
-      + t4176*t165;  // (14, 5)
-  dqdd_dqd[258] = -t187*t4087 + t302*t4051 - t267*t4015 + t165*t4177 - t4195*t177 + t390*t4033 - t324*t4069
-      + t3670*t253;  // (14, 6)
-  dqdd_dqd[259] = t165*t4178 - t267*t4016 + t4034*t390 - t4196*t177 + t4052*t302 - t4070*t324 + t3704*t253
-      - t4088*t187;  // (14, 7)
-  dqdd_dqd[260] = t253*t3722 - t187*t4089 - t4197*t177 + t4053*t302 + t390*t4035 + t165*t4179 - t4017*t267
-      - t324*t4071;  // (14, 8)
-  dqdd_dqd[261] = -t4198*t177 - t4072*t324 + t4054*t302 + t165*t4180 - t187*t4090 + t3759*t253 + t390*t4036
-      - t267*t4018;  // (14, 9)
-  dqdd_dqd[262] = t390*t4037 + t4181*t165 - t187*t4091 - t4199*t177 - t4019*t267 + t253*t3794 - t4073*t324
-      + t4055*t302;  // (14, 10)
-  dqdd_dqd[263] = -t187*t4092 + t390*t4038 + t4056*t302 - t4200*t177 - t4074*t324 + t3814*t253 - t4020*t267
-      + t4182*t165;  // (14, 11)
-  dqdd_dqd[264] = t4057*t302 - t267*t4021 + t3856*t253 - t4201*t177 + t4183*t165 - t4093*t187 - t3836*k60 - t4075*t324
-      + t390*t4039;  // (14, 12)
-  dqdd_dqd[265] = -t4022*t267 + t4058*t302 + t390*t4040 - k60*t3861 - t177*t4202 - t187*t4094 + t3896*t253 - t4076*t324
-      + t165*t4184;  // (14, 13)
-  dqdd_dqd[266] = t4059*t302 - t4023*t267 + t3920*t253 - t4203*t177 - t324*t4077 + t4041*t390 - t187*t4095
-      + t4185*t165;  // (14, 14)
-  dqdd_dqd[267] = t4186*t165 - t4204*t177 + t253*t3957 - t4024*t267 - t324*t4078 - t187*t4096 + t4060*t302
-      + t4042*t390;  // (14, 15)
-  dqdd_dqd[268] = -t187*t4097 - t267*t4025 + t390*t4043 - t4205*t177 - t4079*t324 + t253*t3990 + t4187*t165
-      + t4061*t302;  // (14, 16)
-  dqdd_dqd[269] = t4008*t253 + t4188*t165 - t4206*t177 - t187*t4098 + t390*t4044 - t4080*t324 + t4062*t302
-      - t267*t4026;  // (14, 17)
-  dqdd_dqd[270] = t4207;  // (15, 0)
-  dqdd_dqd[271] = t4208;  // (15, 1)
-  dqdd_dqd[272] = t4209;  // (15, 2)
-  dqdd_dqd[273] = t4210;  // (15, 3)
-  dqdd_dqd[274] = t4211;  // (15, 4)
-  dqdd_dqd[275] = t4212;  // (15, 5)
-  dqdd_dqd[276] = t4213;  // (15, 6)
-  dqdd_dqd[277] = t4214;  // (15, 7)
-  dqdd_dqd[278] = t4215;  // (15, 8)
-  dqdd_dqd[279] = t4216;  // (15, 9)
-  dqdd_dqd[280] = t4217;  // (15, 10)
-  dqdd_dqd[281] = t4218;  // (15, 11)
-  dqdd_dqd[282] = t4219;  // (15, 12)
-  dqdd_dqd[283] = t4220;  // (15, 13)
-  dqdd_dqd[284] = t4221;  // (15, 14)
-  dqdd_dqd[285] = t4222;  // (15, 15)
-  dqdd_dqd[286] = t4223;  // (15, 16)
-  dqdd_dqd[287] = t4224;  // (15, 17)
-  dqdd_dqd[288] = t4225;  // (16, 0)
-  dqdd_dqd[289] = t4226;  // (16, 1)
-  dqdd_dqd[290] = t4227;  // (16, 2)
-  dqdd_dqd[291] = t4228;  // (16, 3)
-  dqdd_dqd[292] = t4229;  // (16, 4)
-  dqdd_dqd[293] = t4230;  // (16, 5)
-  dqdd_dqd[294] = t4231;  // (16, 6)
-  dqdd_dqd[295] = t4232;  // (16, 7)
-  dqdd_dqd[296] = t4233;  // (16, 8)
-  dqdd_dqd[297] = t4234;  // (16, 9)
-  dqdd_dqd[298] = t4235;  // (16, 10)
-  dqdd_dqd[299] = t4236;  // (16, 11)
-  dqdd_dqd[300] = t4237;  // (16, 12)
-  dqdd_dqd[301] = t4238;  // (16, 13)
-  dqdd_dqd[302] = t4239;  // (16, 14)
-  dqdd_dqd[303] = t4240;  // (16, 15)
-  dqdd_dqd[304] = t4241;  // (16, 16)
-  dqdd_dqd[305] = t4242;  // (16, 17)
-  dqdd_dqd[306] = -t4063*t333 + t2079*k144 - t2535*t256 + t398*t4027 + t4045*t281 - t81*t4225 - t286*t4009 + t4207*t89
-      - t77*t4081;  // (17, 0)
-  dqdd_dqd[307] = -t286*t4010 + k144*t2545 - t4226*t81 + t4208*t89 - t77*t4082 + t398*t4028 + t4046*t281 - t4064*t333
-      - t2611*t256;  // (17, 1)
-  dqdd_dqd[308] = t4047*t281 - t4065*t333 - t4011*t286 + t4029*t398 - t81*t4227 + t4209*t89 - t77*t4083 + k144*t2639
-      - t2679*t256;  // (17, 2)
-  dqdd_dqd[309] = -t4066*t333 - t4084*t77 - t286*t4012 - t4228*t81 + t398*t4030 + t4048*t281 + t4210*t89 - t3003*t256
-      - k43*t2762;  // (17, 3)
-  dqdd_dqd[310] = -t3280*k43 - t3335*t256 - t4229*t81 + t398*t4031 + t4049*t281 - t4067*t333 - t4085*t77 + t4211*t89
-      - t286*t4013;  // (17, 4)
-  dqdd_dqd[311] = t4212*t89 - t77*t4086 - t4068*t333 - t3633*t256 + t4050*t281 - t4014*t286 - t3420*k43 + t398*t4032
-      - t81*t4230;  // (17, 5)
-  dqdd_dqd[312] = -t333*t4069 + t398*t4033 - t3670*t256 - t4231*t81 - t77*t4087 + t4051*t281 - t286*t4015
-      + t4213*t89;  // (17, 6)
-  dqdd_dqd[313] = -t286*t4016 - t3704*t256 + t4052*t281 + t4214*t89 + t4034*t398 - t4088*t77 - t81*t4232
-      - t4070*t333;  // (17, 7)
-  dqdd_dqd[314] = t4215*t89 + t398*t4035 - t81*t4233 - t333*t4071 - t4017*t286 - t3722*t256 - t77*t4089
-      + t4053*t281;  // (17, 8)
-  dqdd_dqd[315] = t398*t4036 - t3759*t256 - t4072*t333 - t286*t4018 - t77*t4090 - t4234*t81 + t4216*t89
-      + t4054*t281;  // (17, 9)
-  dqdd_dqd[316] = -t3794*t256 + t398*t4037 - t4019*t286 - t77*t4091 - t81*t4235 + t4217*t89 - t4073*t333
-      + t4055*t281;  // (17, 10)
-  dqdd_dqd[317] = -t81*t4236 - t3814*t256 + t4056*t281 - t4074*t333 + t398*t4038 + t4218*t89 - t286*t4020
-      - t77*t4092;  // (17, 11)
-  dqdd_dqd[318] = -t4075*t333 + t4057*t281 - t81*t4237 - t286*t4021 - t3856*t256 + t398*t4039 - t4093*t77
-      + t4219*t89;  // (17, 12)
-  dqdd_dqd[319] = -t4076*t333 + t4220*t89 - t4238*t81 - t3896*t256 + t4058*t281 - t77*t4094 + t398*t4040
-      - t286*t4022;  // (17, 13)
-  dqdd_dqd[320] = -t4239*t81 - t333*t4077 + t4041*t398 - t77*t4095 + t4059*t281 - t4023*t286 + t4221*t89
-      - t3920*t256;  // (17, 14)
-  dqdd_dqd[321] = t4060*t281 + t4222*t89 - t77*t4096 - t3957*t256 - t333*t4078 - t286*t4024 - k43*t3942 - t4240*t81
-      + t4042*t398;  // (17, 15)
-  dqdd_dqd[322] = t4223*t89 - t286*t4025 - t4241*t81 - t4079*t333 - t77*t4097 + t398*t4043 + t4061*t281 + k144*t3958
-      - t3990*t256;  // (17, 16)
-  dqdd_dqd[323] = -t4080*t333 + t398*t4044 - t286*t4026 + t4062*t281 - t77*t4098 - t81*t4242 + t4224*t89
-      - t4008*t256;  // (17, 17)
-  Minv[0] = t438;  // (0, 0)
-  Minv[1] = t4244;  // (0, 1)
-  Minv[2] = t4245;  // (0, 2)
-  Minv[3] = t4247;  // (0, 3)
-  Minv[4] = t4250;  // (0, 4)
-  Minv[5] = t4254;  // (0, 5)
-  Minv[6] = t4259;  // (0, 6)
-  Minv[7] = t4265;  // (0, 7)
-  Minv[8] = t4272;  // (0, 8)
-  Minv[9] = t4277;  // (0, 9)
-  Minv[10] = t4283;  // (0, 10)
-  Minv[11] = t4291;  // (0, 11)
-  Minv[12] = t4296;  // (0, 12)
-  Minv[13] = t4302;  // (0, 13)
-  Minv[14] = t4309;  // (0, 14)
-  Minv[15] = t4314;  // (0, 15)
-  Minv[16] = t4320;  // (0, 16)
-  Minv[17] = t4328;  // (0, 17)
-  Minv[18] = t4244;  // (1, 0)
-  Minv[19] = t4329;  // (1, 1)
-  Minv[20] = t4330;  // (1, 2)
-  Minv[21] = t4331;  // (1, 3)
-  Minv[22] = t4332;  // (1, 4)
-  Minv[23] = t4333;  // (1, 5)
-  Minv[24] = t4334;  // (1, 6)
-  Minv[25] = t4335;  // (1, 7)
-  Minv[26] = t4336;  // (1, 8)
-  Minv[27] = t4337;  // (1, 9)
-  Minv[28] = t4338;  // (1, 10)
-  Minv[29] = t4339;  // (1, 11)
-  Minv[30] = t4340;  // (1, 12)
-  Minv[31] = t4341;  // (1, 13)
-  Minv[32] = t4342;  // (1, 14)
-  Minv[33] = t4343;  // (1, 15)
-  Minv[34] = t4344;  // (1, 16)
-  Minv[35] = t4345;  // (1, 17)
-  Minv[36] = t4346;  // (2, 0)
-  Minv[37] = t4347;  // (2, 1)
-  Minv[38] = t4348;  // (2, 2)
-  Minv[39] = t4349;  // (2, 3)
-  Minv[40] = t4350;  // (2, 4)
-  Minv[41] = t4351;  // (2, 5)
-  Minv[42] = t4352;  // (2, 6)
-  Minv[43] = t4353;  // (2, 7)
-  Minv[44] = t4354;  // (2, 8)
-  Minv[45] = t4355;  // (2, 9)
-  Minv[46] = t4356;  // (2, 10)
-  Minv[47] = t4357;  // (2, 11)
-  Minv[48] = t4358;  // (2, 12)
-  Minv[49] = t4359;  // (2, 13)
-  Minv[50] = t4360;  // (2, 14)
-  Minv[51] = t4361;  // (2, 15)
-  Minv[52] = t4362;  // (2, 16)
-  Minv[53] = t4363;  // (2, 17)
-  Minv[54] = t4364;  // (3, 0)
-  Minv[55] = t4365;  // (3, 1)
-  Minv[56] = t4366;  // (3, 2)
-  Minv[57] = t4367;  // (3, 3)
-  Minv[58] = t4368;  // (3, 4)
-  Minv[59] = t4369;  // (3, 5)
-  Minv[60] = t4370;  // (3, 6)
-  Minv[61] = t4371;  // (3, 7)
-  Minv[62] = t4372;  // (3, 8)
-  Minv[63] = t4373;  // (3, 9)
-  Minv[64] = t4374;  // (3, 10)
-  Minv[65] = t4375;  // (3, 11)
-  Minv[66] = t4376;  // (3, 12)
-  Minv[67] = t4377;  // (3, 13)
-  Minv[68] = t4378;  // (3, 14)
-  Minv[69] = t4379;  // (3, 15)
-  Minv[70] = t4380;  // (3, 16)
-  Minv[71] = t4381;  // (3, 17)
-  Minv[72] = t4382;  // (4, 0)
-  Minv[73] = t4383;  // (4, 1)
-  Minv[74] = t4384;  // (4, 2)
-  Minv[75] = t4385;  // (4, 3)
-  Minv[76] = t4386;  // (4, 4)
-  Minv[77] = t4387;  // (4, 5)
-  Minv[78] = t4388;  // (4, 6)
-  Minv[79] = t4389;  // (4, 7)
-  Minv[80] = t4390;  // (4, 8)
-  Minv[81] = t4391;  // (4, 9)
-  Minv[82] = t4392;  // (4, 10)
-  Minv[83] = t4393;  // (4, 11)
-  Minv[84] = t4394;  // (4, 12)
-  Minv[85] = t4395;  // (4, 13)
-  Minv[86] = t4396;  // (4, 14)
-  Minv[87] = t4397;  // (4, 15)
-  Minv[88] = t4398;  // (4, 16)
-  Minv[89] = t4399;  // (4, 17)
-  Minv[90] = t4400;  // (5, 0)
-  Minv[91] = t4401;  // (5, 1)
-  Minv[92] = t4402;  // (5, 2)
-  Minv[93] = t4403;  // (5, 3)
-  Minv[94] = t4404;  // (5, 4)
-  Minv[95] = t4405;  // (5, 5)
-  Minv[96] = t4406;  // (5, 6)
-  Minv[97] = t4407;  // (5, 7)
-  Minv[98] = t4408;  // (5, 8)
-  Minv[99] = t4409;  // (5, 9)
-  Minv[100] = t4410;  // (5, 10)
-  Minv[101] = t4411;  // (5, 11)
-  Minv[102] = t4412;  // (5, 12)
-  Minv[103] = t4413;  // (5, 13)
-  Minv[104] = t4414;  // (5, 14)
-  Minv[105] = t4415;  // (5, 15)
-  Minv[106] = t4416;  // (5, 16)
-  Minv[107] = t4417;  // (5, 17)
-  Minv[108] = t4418;  // (6, 0)
-  Minv[109] = t4419;  // (6, 1)
-  Minv[110] = t4420;  // (6, 2)
-  Minv[111] = t4421;  // (6, 3)
-  Minv[112] = t4422;  // (6, 4)
-  Minv[113] = t4423;  // (6, 5)
-  Minv[114] = t4424;  // (6, 6)
-  Minv[115] = t4425;  // (6, 7)
-  Minv[116] = t4426;  // (6, 8)
-  Minv[117] = t4427;  // (6, 9)
-  Minv[118] = t4428;  // (6, 10)
-  Minv[119] = t4429;  // (6, 11)
-  Minv[120] = t4430;  // (6, 12)
-  Minv[121] = t4431;  // (6, 13)
-  Minv[122] = t4432;  // (6, 14)
-  Minv[123] = t4433;  // (6, 15)
-  Minv[124] = t4434;  // (6, 16)
-  Minv[125] = t4435;  // (6, 17)
-  Minv[126] = t4436;  // (7, 0)
-  Minv[127] = t4437;  // (7, 1)
-  Minv[128] = t4438;  // (7, 2)
-  Minv[129] = t4439;  // (7, 3)
-  Minv[130] = t4440;  // (7, 4)
-  Minv[131] = t4441;  // (7, 5)
-  Minv[132] = t4442;  // (7, 6)
-  Minv[133] = t4443;  // (7, 7)
-  Minv[134] = t4444;  // (7, 8)
-  Minv[135] = t4445;  // (7, 9)
-  Minv[136] = t4446;  // (7, 10)
-  Minv[137] = t4447;  // (7, 11)
-  Minv[138] = t4448;  // (7, 12)
-  Minv[139] = t4449;  // (7, 13)
-  Minv[140] = t4450;  // (7, 14)
-  Minv[141] = t4451;  // (7, 15)
-  Minv[142] = t4452;  // (7, 16)
-  Minv[143] = t4453;  // (7, 17)
-  Minv[144] = t255*t438 + t401*t4346 + t289*t4243 + t4364*t305 - t4382*t326 - t213*t4436 + t212*t4418
-      - t4400*t41;  // (8, 0)
-  Minv[145] = t212*t4419 + t401*t4347 - t255*t4243 - t41*t4401 - t289*t4329 - t4383*t326 - t213*t4437
-      + t4365*t305;  // (8, 1)
-  Minv[146] = t305*t4366 - t4330*t289 - t41*t4402 - t213*t4438 + t255*t4245 + t401*t4348 + t212*t4420
-      - t326*t4384;  // (8, 2)
-  Minv[147] = t255*t4247 - t289*t4331 - t4385*t326 - t213*t4439 + t212*t4421 - t4403*t41 + t4367*t305
-      + t401*t4349;  // (8, 3)
-  Minv[148] = -t289*t4332 + t255*t4250 + t212*t4422 + t4368*t305 - t4404*t41 - t4440*t213 + t401*t4350
-      - t4386*t326;  // (8, 4)
-  Minv[149] = -t4333*t289 - t4405*t41 + t255*t4254 - t213*t4441 + t401*t4351 - t326*t4387 + t305*t4369
-      + t212*t4423;  // (8, 5)
-  Minv[150] = -t326*t4388 + t401*t4352 - t4406*t41 + t255*t4259 - t4334*t289 - t213*t4442 + t4370*t305
-      + t212*t4424;  // (8, 6)
-  Minv[151] = -t289*t4335 - t326*t4389 + t305*t4371 + t212*t4425 + t4353*t401 + t255*t4265 - t4407*t41
-      - t213*t4443;  // (8, 7)
-  Minv[152] = t255*t4272 - t326*t4390 - t4408*t41 - t213*t4444 + t212*t4426 - t4336*t289 + t4354*t401 + t4372*t305
-      + k24;  // (8, 8)
-  Minv[153] = t401*t4355 + t4373*t305 - t213*t4445 - t4391*t326 - t4337*t289 + t255*t4277 + t212*t4427
-      - t4409*t41;  // (8, 9)
-  Minv[154] = t4428*t212 - t213*t4446 + t4374*t305 - t4410*t41 + t401*t4356 - t289*t4338 - t4392*t326
-      + t255*t4283;  // (8, 10)
-  Minv[155] = -t4411*t41 - t213*t4447 + t4375*t305 - t4339*t289 + t4429*t212 + t401*t4357 - t326*t4393
-      + t255*t4291;  // (8, 11)
-  Minv[156] = t255*t4296 - t4412*t41 - t213*t4448 - t289*t4340 + t401*t4358 + t4376*t305 - t4394*t326
-      + t4430*t212;  // (8, 12)
-  Minv[157] = -t4341*t289 - t41*t4413 + t401*t4359 - t326*t4395 - t213*t4449 + t4377*t305 + t212*t4431
-      + t255*t4302;  // (8, 13)
-  Minv[158] = t401*t4360 + t4378*t305 + t4432*t212 - t4396*t326 + t255*t4309 - t4414*t41 - t4342*t289
-      - t213*t4450;  // (8, 14)
-  Minv[159] = -t4415*t41 - t213*t4451 - t326*t4397 + t305*t4379 + t212*t4433 + t255*t4314 + t401*t4361
-      - t289*t4343;  // (8, 15)
-  Minv[160] = t401*t4362 + t255*t4320 + t212*t4434 - t4416*t41 + t4380*t305 - t4344*t289 - t326*t4398
-      - t213*t4452;  // (8, 16)
-  Minv[161] = t255*t4328 - t326*t4399 - t4417*t41 - t4345*t289 + t212*t4435 + t4381*t305 + t4363*t401
-      - t213*t4453;  // (8, 17)
-  Minv[162] = t4454;  // (9, 0)
-  Minv[163] = t4455;  // (9, 1)
-  Minv[164] = t4456;  // (9, 2)
-  Minv[165] = t4457;  // (9, 3)
-  Minv[166] = t4458;  // (9, 4)
-  Minv[167] = t4459;  // (9, 5)
-  Minv[168] = t4460;  // (9, 6)
-  Minv[169] = t4461;  // (9, 7)
-  Minv[170] = t4462;  // (9, 8)
-  Minv[171] = t4463;  // (9, 9)
-  Minv[172] = t4464;  // (9, 10)
-  Minv[173] = t4465;  // (9, 11)
-  Minv[174] = t4466;  // (9, 12)
-  Minv[175] = t4467;  // (9, 13)
-  Minv[176] = t4468;  // (9, 14)
-  Minv[177] = t4469;  // (9, 15)
-  Minv[178] = t4470;  // (9, 16)
-  Minv[179] = t4471;  // (9, 17)
-  Minv[180] = t4472;  // (10, 0)
-  Minv[181] = t4473;  // (10, 1)
-  Minv[182] = t4474;  // (10, 2)
-  Minv[183] = t4475;  // (10, 3)
-  Minv[184] = t4476;  // (10, 4)
-  Minv[185] = t4477;  // (10, 5)
-  Minv[186] = t4478;  // (10, 6)
-  Minv[187] = t4479;  // (10, 7)
-  Minv[188] = t4480;  // (10, 8)
-  Minv[189] = t4481;  // (10, 9)
-  Minv[190] = t4482;  // (10, 10)
-  Minv[191] = t4483;  // (10, 11)
-  Minv[192] = t4484;  // (10, 12)
-  Minv[193] = t4485;  // (10, 13)
-  Minv[194] = t4486;  // (10, 14)
-  Minv[195] = t4487;  // (10, 15)
-  Minv[196] = t4488;  // (10, 16)
-  Minv[197] = t4489;  // (10, 17)
-  Minv[198] = -t4400*t30 - t4454*t133 + t278*t4243 + t4346*t394 - t4364*t273 + t9*t438 - t322*t4382
-      - t4472*t3;  // (11, 0)
-  Minv[199] = t4347*t394 - t9*t4243 - t3*t4473 - t4455*t133 - t278*t4329 - t4383*t322 - t4365*t273
-      - t30*t4401;  // (11, 1)
-  Minv[200] = -t4330*t278 - t322*t4384 - t4456*t133 + t9*t4245 - t273*t4366 + t394*t4348 - t30*t4402
-      - t3*t4474;  // (11, 2)
-  Minv[201] = -t4457*t133 - t3*t4475 + t9*t4247 - t4403*t30 - t278*t4331 - t4367*t273 - t322*t4385
-      + t394*t4349;  // (11, 3)
-  Minv[202] = -t4332*t278 - t3*t4476 + t9*t4250 - t4458*t133 - t4404*t30 - t4368*t273 - t322*t4386
-      + t4350*t394;  // (11, 4)
-  Minv[203] = -t4459*t133 + t9*t4254 - t3*t4477 + t4351*t394 - t4333*t278 - t4405*t30 - t322*t4387
-      - t273*t4369;  // (11, 5)
-  Minv[204] = t394*t4352 - t4334*t278 - t3*t4478 - t4370*t273 - t4460*t133 - t4406*t30 - t322*t4388
-      + t4259*t9;  // (11, 6)
-  Minv[205] = -t3*t4479 + t4353*t394 - t278*t4335 - t322*t4389 - t4461*t133 - t273*t4371 - t4407*t30
-      + t9*t4265;  // (11, 7)
-  Minv[206] = -t4336*t278 - t322*t4390 + t4354*t394 - t4408*t30 - t4372*t273 + t9*t4272 - t4480*t3
-      - t4462*t133;  // (11, 8)
-  Minv[207] = t394*t4355 - t4373*t273 - t322*t4391 - t4337*t278 - t3*t4481 - t4463*t133 - t4409*t30
-      + t9*t4277;  // (11, 9)
-  Minv[208] = -t322*t4392 + t394*t4356 + t9*t4283 - t4374*t273 - t4410*t30 - t278*t4338 - t4482*t3
-      - t4464*t133;  // (11, 10)
-  Minv[209] = -t322*t4393 - t4411*t30 + t9*t4291 - t4483*t3 - t4339*t278 + t394*t4357 - t4375*t273 + k4
-      - t4465*t133;  // (11, 11)
-  Minv[210] = t4358*t394 - t4394*t322 - t4412*t30 - t4466*t133 + t9*t4296 - t4376*t273 - t4484*t3
-      - t278*t4340;  // (11, 12)
-  Minv[211] = t394*t4359 - t3*t4485 - t4341*t278 - t30*t4413 + t9*t4302 - t322*t4395 - t4467*t133
-      - t4377*t273;  // (11, 13)
-  Minv[212] = -t4396*t322 + t9*t4309 - t4378*t273 - t30*t4414 - t4342*t278 - t4468*t133 - t3*t4486
-      + t394*t4360;  // (11, 14)
-  Minv[213] = t4361*t394 - t322*t4397 - t278*t4343 - t4379*t273 - t4415*t30 - t4487*t3 + t9*t4314
-      - t4469*t133;  // (11, 15)
-  Minv[214] = -t4470*t133 - t4416*t30 - t4380*t273 - t322*t4398 - t3*t4488 - t4344*t278 + t4362*t394
-      + t9*t4320;  // (11, 16)
-  Minv[215] = -t4345*t278 + t4363*t394 - t322*t4399 - t4471*t133 - t4417*t30 - t3*t4489 - t4381*t273
-      + t9*t4328;  // (11, 17)
-  Minv[216] = t4490;  // (12, 0)
-  Minv[217] = t4491;  // (12, 1)
-  Minv[218] = t4492;  // (12, 2)
-  Minv[219] = t4493;  // (12, 3)
-  Minv[220] = t4494;  // (12, 4)
-  Minv[221] = t4495;  // (12, 5)
-  Minv[222] = t4496;  // (12, 6)
-  Minv[223] = t4497;  // (12, 7)
-  Minv[224] = t4498;  // (12, 8)
-  Minv[225] = t4499;  // (12, 9)
-  Minv[226] = t4500;  // (12, 10)
-  Minv[227] = t4501;  // (12, 11)
-  Minv[228] = t4502;  // (12, 12)
-  Minv[229] = t4503;  // (12, 13)
-  Minv[230] = t4504;  // (12, 14)
-  Minv[231] = t4505;  // (12, 15)
-  Minv[232] = t4506;  // (12, 16)
-  Minv[233] = t4507;  // (12, 17)
-  Minv[234] = t4508;  // (13, 0)
-  Minv[235] = t4509;  // (13, 1)
-  Minv[236] = t4510;  // (13, 2)
-  Minv[237] = t4511;  // (13, 3)
-  Minv[238] = t4512;  // (13, 4)
-  Minv[239] = t4513;  // (13, 5)
-  Minv[240] = t4514;  // (13, 6)
-  Minv[241] = t4515;  // (13, 7)
-  Minv[242] = t4516;  // (13, 8)
-  Minv[243] = t4517;  // (13, 9)
-  Minv[244] = t4518;  // (13, 10)
-  Minv[245] = t4519;  // (13, 11)
-  Minv[246] = t4520;  // (13, 12)
-  Minv[247] = t4521;  // (13, 13)
-  Minv[248] = t4522;  // (13, 14)
-  Minv[249] = t4523;  // (13, 15)
-  Minv[250] = t4524;  // (13, 16)
-  Minv[251] = t4525;  // (13, 17)
-  Minv[252] = -t4382*t324 + t4346*t390 - t4508*t177 - t187*t4400 + t165*t4490 + t267*t4243 + t438*t253
-      + t4364*t302;  // (14, 0)
-  Minv[253] = -t4383*t324 + t4347*t390 - t253*t4243 + t4365*t302 - t267*t4329 - t187*t4401 + t165*t4491
-      - t4509*t177;  // (14, 1)
-  Minv[254] = t4492*t165 + t4245*t253 - t4330*t267 - t4384*t324 + t390*t4348 - t4510*t177 + t302*t4366
-      - t187*t4402;  // (14, 2)
-  Minv[255] = t4367*t302 - t4385*t324 - t4511*t177 - t267*t4331 + t390*t4349 - t187*t4403 + t4247*t253
-      + t165*t4493;  // (14, 3)
-  Minv[256] = t4368*t302 - t4386*t324 + t4250*t253 + t165*t4494 + t390*t4350 - t187*t4404 - t267*t4332
-      - t4512*t177;  // (14, 4)
-  Minv[257] = t302*t4369 - t187*t4405 + t4254*t253 + t390*t4351 + t165*t4495 - t4387*t324 - t4333*t267
-      - t4513*t177;  // (14, 5)
-  Minv[258] = t4259*t253 + t390*t4352 - t4514*t177 - t4388*t324 + t4370*t302 - t4334*t267 - t187*t4406
-      + t165*t4496;  // (14, 6)
-  Minv[259] = t302*t4371 - t4389*t324 + t165*t4497 + t4353*t390 - t4515*t177 + t253*t4265 - t187*t4407
-      - t267*t4335;  // (14, 7)
-  Minv[260] = -t324*t4390 - t187*t4408 + t4372*t302 - t4336*t267 + t4354*t390 + t165*t4498 - t177*t4516
-      + t253*t4272;  // (14, 8)
-  Minv[261] = t4277*t253 + t390*t4355 - t4391*t324 + t4373*t302 + t4499*t165 - t4517*t177 - t4409*t187
-      - t4337*t267;  // (14, 9)
-  Minv[262] = t253*t4283 - t4392*t324 - t267*t4338 + t4500*t165 - t4518*t177 + t4374*t302 + t390*t4356
-      - t4410*t187;  // (14, 10)
-  Minv[263] = -t187*t4411 + t253*t4291 + t390*t4357 + t4375*t302 - t4519*t177 - t4339*t267 - t324*t4393
-      + t165*t4501;  // (14, 11)
-  Minv[264] = -t4394*t324 - t187*t4412 - t267*t4340 + t4296*t253 + t4502*t165 + t4376*t302 - t4520*t177
-      + t390*t4358;  // (14, 12)
-  Minv[265] = -t4521*t177 - t4341*t267 - t187*t4413 + t165*t4503 + t253*t4302 + t4377*t302 - t324*t4395
-      + t390*t4359;  // (14, 13)
-  Minv[266] = -t4396*t324 + t4378*t302 - t267*t4342 + t4309*t253 - t4522*t177 - t187*t4414 + t165*t4504 + t390*t4360
-      + k60;  // (14, 14)
-  Minv[267] = -t4523*t177 - t4397*t324 + t165*t4505 - t267*t4343 + t390*t4361 - t4415*t187 + t4379*t302
-      + t4314*t253;  // (14, 15)
-  Minv[268] = -t4398*t324 + t4380*t302 + t390*t4362 + t4506*t165 - t4524*t177 - t4344*t267 - t187*t4416
-      + t253*t4320;  // (14, 16)
-  Minv[269] = t4381*t302 + t4507*t165 - t4525*t177 - t4399*t324 + t4363*t390 - t187*t4417 - t4345*t267
-      + t253*t4328;  // (14, 17)
-  Minv[270] = t4526;  // (15, 0)
-  Minv[271] = t4527;  // (15, 1)
-  Minv[272] = t4528;  // (15, 2)
-  Minv[273] = t4529;  // (15, 3)
-  Minv[274] = t4530;  // (15, 4)
-  Minv[275] = t4531;  // (15, 5)
-  Minv[276] = t4532;  // (15, 6)
-  Minv[277] = t4533;  // (15, 7)
-  Minv[278] = t4534;  // (15, 8)
-  Minv[279] = t4535;  // (15, 9)
-  Minv[280] = t4536;  // (15, 10)
-  Minv[281] = t4537;  // (15, 11)
-  Minv[282] = t4538;  // (15, 12)
-  Minv[283] = t4539;  // (15, 13)
-  Minv[284] = t4540;  // (15, 14)
-  Minv[285] = t4541;  // (15, 15)
-  Minv[286] = t4542;  // (15, 16)
-  Minv[287] = t4543;  // (15, 17)
-  Minv[288] = t4544;  // (16, 0)
-  Minv[289] = t4545;  // (16, 1)
-  Minv[290] = t4546;  // (16, 2)
-  Minv[291] = t4547;  // (16, 3)
-  Minv[292] = t4548;  // (16, 4)
-  Minv[293] = t4549;  // (16, 5)
-  Minv[294] = t4550;  // (16, 6)
-  Minv[295] = t4551;  // (16, 7)
-  Minv[296] = t4552;  // (16, 8)
-  Minv[297] = t4553;  // (16, 9)
-  Minv[298] = t4554;  // (16, 10)
-  Minv[299] = t4555;  // (16, 11)
-  Minv[300] = t4556;  // (16, 12)
-  Minv[301] = t4557;  // (16, 13)
-  Minv[302] = t4558;  // (16, 14)
-  Minv[303] = t4559;  // (16, 15)
-  Minv[304] = t4560;  // (16, 16)
-  Minv[305] = t4561;  // (16, 17)
-  Minv[306] = t286*t4243 - t4382*t333 + t4364*t281 - t438*t256 - t81*t4544 + t4526*t89 + t398*t4346
-      - t77*t4400;  // (17, 0)
-  Minv[307] = -t4545*t81 - t4383*t333 - t286*t4329 + t4527*t89 + t4243*t256 - t77*t4401 + t4365*t281
-      + t4347*t398;  // (17, 1)
-  Minv[308] = -t4245*t256 - t77*t4402 + t4528*t89 - t4546*t81 - t4384*t333 + t398*t4348 + t4366*t281
-      - t4330*t286;  // (17, 2)
-  Minv[309] = -t81*t4547 + t4529*t89 - t77*t4403 - t4385*t333 + t398*t4349 - t4247*t256 + t4367*t281
-      - t286*t4331;  // (17, 3)
-  Minv[310] = -t4386*t333 + t398*t4350 - t77*t4404 - t81*t4548 - t4250*t256 - t286*t4332 + t4368*t281
-      + t89*t4530;  // (17, 4)
-  Minv[311] = -t4333*t286 - t4387*t333 - t77*t4405 + t4369*t281 - t4254*t256 - t4549*t81 + t4531*t89
-      + t398*t4351;  // (17, 5)
-  Minv[312] = -t4259*t256 - t81*t4550 + t398*t4352 - t286*t4334 - t4388*t333 + t4370*t281 - t77*t4406
-      + t4532*t89;  // (17, 6)
-  Minv[313] = t4371*t281 - t4389*t333 - t4265*t256 + t4533*t89 - t286*t4335 - t4551*t81 - t77*t4407
-      + t4353*t398;  // (17, 7)
-  Minv[314] = -t4336*t286 - t4390*t333 + t4354*t398 + t4372*t281 + t89*t4534 - t256*t4272 - t4552*t81
-      - t77*t4408;  // (17, 8)
-  Minv[315] = t4373*t281 - t4277*t256 + t4535*t89 + t398*t4355 - t4409*t77 - t4553*t81 - t4391*t333
-      - t4337*t286;  // (17, 9)
-  Minv[316] = t4536*t89 + t398*t4356 - t4410*t77 - t4392*t333 - t4554*t81 + t4374*t281 - t286*t4338
-      - t4283*t256;  // (17, 10)
-  Minv[317] = t4375*t281 + t4537*t89 - t4339*t286 - t81*t4555 - t4291*t256 - t77*t4411 - t333*t4393
-      + t398*t4357;  // (17, 11)
-  Minv[318] = t398*t4358 - t77*t4412 + t4538*t89 - t4394*t333 + t4376*t281 - t286*t4340 - t4296*t256
-      - t4556*t81;  // (17, 12)
-  Minv[319] = t398*t4359 - t4302*t256 - t333*t4395 - t4341*t286 + t4539*t89 - t4557*t81 - t77*t4413
-      + t4377*t281;  // (17, 13)
-  Minv[320] = -t4396*t333 + t4378*t281 - t81*t4558 - t4309*t256 - t77*t4414 - t286*t4342 + t398*t4360
-      + t4540*t89;  // (17, 14)
-  Minv[321] = t398*t4361 - t4314*t256 + t4541*t89 - t4559*t81 + t4379*t281 - t4415*t77 - t4397*t333
-      - t286*t4343;  // (17, 15)
-  Minv[322] = t4380*t281 - t4560*t81 - t4344*t286 - t77*t4416 + t4542*t89 - t4320*t256 + t398*t4362
-      - t4398*t333;  // (17, 16)
-  Minv[323] = -t4561*t81 + t4363*t398 - t77*t4417 - t4399*t333 - t4345*t286 + t4543*t89 + k43 - t4328*t256
-      + t4381*t281;  // (17, 17)
+  dqdd_dq[309] = t1049*k144 - t1133*t256 - t2290*t286 + t2305*t399 + t2320*t281 - t2335*t333 - t77*t2350 + t2455*t89
+      - t2470*t81;  // (17, 3)
+  dqdd_dq[310] = t2456*t89 + (k144*t1188 - t1227*t256 - t2291*t286 + t399*t2306 + t2321*t281 - t2336*t333 - t77*t2351)
+      - t81*t2471;  // (17, 4)
+  dqdd_dq[311] = t1240*k144 - t1320*t256 - t2292*t286 + t399*t2307 + t2322*t281 - t2337*t333 - t77*t2352 + t2457*t89
+      - t2472*t81;  // (17, 5)
+  dqdd_dq[312] = t2308*t399 - (t286*t2293 + t1462*t256) + t2323*t281 - t2338*t333 - t77*t2353 + t2458*t89
+      - t81*t2473;  // (17, 6)
+  dqdd_dq[313] = t399*t2309 - (t1515*t256 + t286*t2294) + t2324*t281 - t2339*t333 - t2354*t77 + t2459*t89
+      - t2474*t81;  // (17, 7)
+  dqdd_dq[314] = t399*t2310 - (t1548*t256 + t286*t2295) + t2325*t281 - t2340*t333 - t77*t2355 + t2460*t89
+      - t81*t2475;  // (17, 8)
+  dqdd_dq[315] = t2326*t281 + (t399*t2311 - (t286*t2296 + t1707*t256)) - t2341*t333 - t77*t2356 + t2461*t89
+      - t2476*t81;  // (17, 9)
+  dqdd_dq[316] = t2327*t281 + (t399*t2312 - (t1767*t256 + t286*t2297)) - t2342*t333 - t2357*t77 + t89*t2462
+      - t2477*t81;  // (17, 10)
+  dqdd_dq[317] = t399*t2313 - (t286*t2298 + t1805*t256) + t2328*t281 - t2343*t333 - t77*t2358 + t2463*t89
+      - t2478*t81;  // (17, 11)
+  dqdd_dq[318] = t399*t2314 - (t286*t2299 + t1956*t256) + t2329*t281 - t2344*t333 - t77*t2359 + t2464*t89
+      - t2479*t81;  // (17, 12)
+  dqdd_dq[319] = t399*t2315 - (t2014*t256 + t286*t2300) + t2330*t281 - t333*t2345 - t77*t2360 + t2465*t89
+      - t2480*t81;  // (17, 13)
+  dqdd_dq[320] = t2331*t281 + (t2316*t399 - (t286*t2301 + t2056*t256)) - t2346*t333 - t77*t2361 + t2466*t89
+      - t2481*t81;  // (17, 14)
+  dqdd_dq[321] = t399*t2317 - (t2203*t256 + k43*t2089 + t286*t2302) + t2332*t281 - t2347*t333 - t77*t2362 + t89*t2467
+      - t81*t2482;  // (17, 15)
+  dqdd_dq[322] = t399*t2318 - (t286*t2303 + (t2255*t256 + k43*t2225)) + t2333*t281 - t2348*t333 - t77*t2363 + t2468*t89
+      - t81*t2483;  // (17, 16)
+  dqdd_dq[323] = t2469*t89 + (t2319*t399 - (k43*t2269 + t2289*t256 + t286*t2304) + t2334*t281 - t2349*t333 - t77*t2364)
+      - t2484*t81;  // (17, 17)
+  dqdd_dqd[0] = t2541;  // (0, 0)
+  dqdd_dqd[1] = t2618;  // (0, 1)
+  dqdd_dqd[2] = t2687;  // (0, 2)
+  dqdd_dqd[3] = t3011;  // (0, 3)
+  dqdd_dqd[4] = t3343;  // (0, 4)
+  dqdd_dqd[5] = t3641;  // (0, 5)
+  dqdd_dqd[6] = t3678;  // (0, 6)
+  dqdd_dqd[7] = t3712;  // (0, 7)
+  dqdd_dqd[8] = t3730;  // (0, 8)
+  dqdd_dqd[9] = t3767;  // (0, 9)
+  dqdd_dqd[10] = t3802;  // (0, 10)
+  dqdd_dqd[11] = t3822;  // (0, 11)
+  dqdd_dqd[12] = t3864;  // (0, 12)
+  dqdd_dqd[13] = t3904;  // (0, 13)
+  dqdd_dqd[14] = t3928;  // (0, 14)
+  dqdd_dqd[15] = t3965;  // (0, 15)
+  dqdd_dqd[16] = t3998;  // (0, 16)
+  dqdd_dqd[17] = t4016;  // (0, 17)
+  dqdd_dqd[18] = t4017;  // (1, 0)
+  dqdd_dqd[19] = t4018;  // (1, 1)
+  dqdd_dqd[20] = t4019;  // (1, 2)
+  dqdd_dqd[21] = t4020;  // (1, 3)
+  dqdd_dqd[22] = t4021;  // (1, 4)
+  dqdd_dqd[23] = t4022;  // (1, 5)
+  dqdd_dqd[24] = t4023;  // (1, 6)
+  dqdd_dqd[25] = t4024;  // (1, 7)
+  dqdd_dqd[26] = t4025;  // (1, 8)
+  dqdd_dqd[27] = t4026;  // (1, 9)
+  dqdd_dqd[28] = t4027;  // (1, 10)
+  dqdd_dqd[29] = t4028;  // (1, 11)
+  dqdd_dqd[30] = t4029;  // (1, 12)
+  dqdd_dqd[31] = t4030;  // (1, 13)
+  dqdd_dqd[32] = t4031;  // (1, 14)
+  dqdd_dqd[33] = t4032;  // (1, 15)
+  dqdd_dqd[34] = t4033;  // (1, 16)
+  dqdd_dqd[35] = t4034;  // (1, 17)
+  dqdd_dqd[36] = t4035;  // (2, 0)
+  dqdd_dqd[37] = t4036;  // (2, 1)
+  dqdd_dqd[38] = t4037;  // (2, 2)
+  dqdd_dqd[39] = t4038;  // (2, 3)
+  dqdd_dqd[40] = t4039;  // (2, 4)
+  dqdd_dqd[41] = t4040;  // (2, 5)
+  dqdd_dqd[42] = t4041;  // (2, 6)
+  dqdd_dqd[43] = t4042;  // (2, 7)
+  dqdd_dqd[44] = t4043;  // (2, 8)
+  dqdd_dqd[45] = t4044;  // (2, 9)
+  dqdd_dqd[46] = t4045;  // (2, 10)
+  dqdd_dqd[47] = t4046;  // (2, 11)
+  dqdd_dqd[48] = t4047;  // (2, 12)
+  dqdd_dqd[49] = t4048;  // (2, 13)
+  dqdd_dqd[50] = t4049;  // (2, 14)
+  dqdd_dqd[51] = t4050;  // (2, 15)
+  dqdd_dqd[52] = t4051;  // (2, 16)
+  dqdd_dqd[53] = t4052;  // (2, 17)
+  dqdd_dqd[54] = t4053;  // (3, 0)
+  dqdd_dqd[55] = t4054;  // (3, 1)
+  dqdd_dqd[56] = t4055;  // (3, 2)
+  dqdd_dqd[57] = t4056;  // (3, 3)
+  dqdd_dqd[58] = t4057;  // (3, 4)
+  dqdd_dqd[59] = t4058;  // (3, 5)
+  dqdd_dqd[60] = t4059;  // (3, 6)
+  dqdd_dqd[61] = t4060;  // (3, 7)
+  dqdd_dqd[62] = t4061;  // (3, 8)
+  dqdd_dqd[63] = t4062;  // (3, 9)
+  dqdd_dqd[64] = t4063;  // (3, 10)
+  dqdd_dqd[65] = t4064;  // (3, 11)
+  dqdd_dqd[66] = t4065;  // (3, 12)
+  dqdd_dqd[67] = t4066;  // (3, 13)
+  dqdd_dqd[68] = t4067;  // (3, 14)
+  dqdd_dqd[69] = t4068;  // (3, 15)
+  dqdd_dqd[70] = t4069;  // (3, 16)
+  dqdd_dqd[71] = t4070;  // (3, 17)
+  dqdd_dqd[72] = t4071;  // (4, 0)
+  dqdd_dqd[73] = t4072;  // (4, 1)
+  dqdd_dqd[74] = t4073;  // (4, 2)
+  dqdd_dqd[75] = t4074;  // (4, 3)
+  dqdd_dqd[76] = t4075;  // (4, 4)
+  dqdd_dqd[77] = t4076;  // (4, 5)
+  dqdd_dqd[78] = t4077;  // (4, 6)
+  dqdd_dqd[79] = t4078;  // (4, 7)
+  dqdd_dqd[80] = t4079;  // (4, 8)
+  dqdd_dqd[81] = t4080;  // (4, 9)
+  dqdd_dqd[82] = t4081;  // (4, 10)
+  dqdd_dqd[83] = t4082;  // (4, 11)
+  dqdd_dqd[84] = t4083;  // (4, 12)
+  dqdd_dqd[85] = t4084;  // (4, 13)
+  dqdd_dqd[86] = t4085;  // (4, 14)
+  dqdd_dqd[87] = t4086;  // (4, 15)
+  dqdd_dqd[88] = t4087;  // (4, 16)
+  dqdd_dqd[89] = t4088;  // (4, 17)
+  dqdd_dqd[90] = t4089;  // (5, 0)
+  dqdd_dqd[91] = t4090;  // (5, 1)
+  dqdd_dqd[92] = t4091;  // (5, 2)
+  dqdd_dqd[93] = t4092;  // (5, 3)
+  dqdd_dqd[94] = t4093;  // (5, 4)
+  dqdd_dqd[95] = t4094;  // (5, 5)
+  dqdd_dqd[96] = t4095;  // (5, 6)
+  dqdd_dqd[97] = t4096;  // (5, 7)
+  dqdd_dqd[98] = t4097;  // (5, 8)
+  dqdd_dqd[99] = t4098;  // (5, 9)
+  dqdd_dqd[100] = t4099;  // (5, 10)
+  dqdd_dqd[101] = t4100;  // (5, 11)
+  dqdd_dqd[102] = t4101;  // (5, 12)
+  dqdd_dqd[103] = t4102;  // (5, 13)
+  dqdd_dqd[104] = t4103;  // (5, 14)
+  dqdd_dqd[105] = t4104;  // (5, 15)
+  dqdd_dqd[106] = t4105;  // (5, 16)
+  dqdd_dqd[107] = t4106;  // (5, 17)
+  dqdd_dqd[108] = t4107;  // (6, 0)
+  dqdd_dqd[109] = t4108;  // (6, 1)
+  dqdd_dqd[110] = t4109;  // (6, 2)
+  dqdd_dqd[111] = t4110;  // (6, 3)
+  dqdd_dqd[112] = t4111;  // (6, 4)
+  dqdd_dqd[113] = t4112;  // (6, 5)
+  dqdd_dqd[114] = t4113;  // (6, 6)
+  dqdd_dqd[115] = t4114;  // (6, 7)
+  dqdd_dqd[116] = t4115;  // (6, 8)
+  dqdd_dqd[117] = t4116;  // (6, 9)
+  dqdd_dqd[118] = t4117;  // (6, 10)
+  dqdd_dqd[119] = t4118;  // (6, 11)
+  dqdd_dqd[120] = t4119;  // (6, 12)
+  dqdd_dqd[121] = t4120;  // (6, 13)
+  dqdd_dqd[122] = t4121;  // (6, 14)
+  dqdd_dqd[123] = t4122;  // (6, 15)
+  dqdd_dqd[124] = t4123;  // (6, 16)
+  dqdd_dqd[125] = t4124;  // (6, 17)
+  dqdd_dqd[126] = t4125;  // (7, 0)
+  dqdd_dqd[127] = t4126;  // (7, 1)
+  dqdd_dqd[128] = t4127;  // (7, 2)
+  dqdd_dqd[129] = t4128;  // (7, 3)
+  dqdd_dqd[130] = t4129;  // (7, 4)
+  dqdd_dqd[131] = t4130;  // (7, 5)
+  dqdd_dqd[132] = t4131;  // (7, 6)
+  dqdd_dqd[133] = t4132;  // (7, 7)
+  dqdd_dqd[134] = t4133;  // (7, 8)
+  dqdd_dqd[135] = t4134;  // (7, 9)
+  dqdd_dqd[136] = t4135;  // (7, 10)
+  dqdd_dqd[137] = t4136;  // (7, 11)
+  dqdd_dqd[138] = t4137;  // (7, 12)
+  dqdd_dqd[139] = t4138;  // (7, 13)
+  dqdd_dqd[140] = t4139;  // (7, 14)
+  dqdd_dqd[141] = t4140;  // (7, 15)
+  dqdd_dqd[142] = t4141;  // (7, 16)
+  dqdd_dqd[143] = t4142;  // (7, 17)
+  dqdd_dqd[144] = t255*t2541 + t1324*k143 - t4017*t289 + t402*t4035 + t305*t4053 - t326*t4071 - t41*t4089 + t212*t4107
+      - t4125*t213;  // (8, 0)
+  dqdd_dqd[145] = t402*t4036 + (t2560*k143 + t255*t2618 - t289*t4018) + t305*t4054 - t4072*t326 - t4090*t41 + t212*t4108
+      - t213*t4126;  // (8, 1)
+  dqdd_dqd[146] = t305*t4055 + (t2651*k143 + t255*t2687 - t4019*t289 + t4037*t402) - t326*t4073 - t4091*t41 + t212*t4109
+      - t213*t4127;  // (8, 2)
+  dqdd_dqd[147] = t255*t3011 + t2860*k24 - t289*t4020 + t402*t4038 + t305*t4056 - t4074*t326 - t4092*t41 + t212*t4110
+      - t213*t4128;  // (8, 3)
+  dqdd_dqd[148] = t3046*k24 + t255*t3343 - t289*t4021 + t402*t4039 + t305*t4057 - t4075*t326 - t4093*t41 + t212*t4111
+      - t213*t4129;  // (8, 4)
+  dqdd_dqd[149] = t4058*t305 + (t255*t3641 + t3376*k24 - t4022*t289 + t402*t4040) - t4076*t326 - t4094*t41 + t4112*t212
+      - t213*t4130;  // (8, 5)
+  dqdd_dqd[150] = t305*t4059 + (t3646*k24 + t255*t3678 - t289*t4023 + t402*t4041) - t326*t4077 - t4095*t41 + t212*t4113
+      - t213*t4131;  // (8, 6)
+  dqdd_dqd[151] = t255*t3712 + t3686*k24 - t289*t4024 + t402*t4042 + t305*t4060 - t326*t4078 - t4096*t41 + t212*t4114
+      - t4132*t213;  // (8, 7)
+  dqdd_dqd[152] = t402*t4043 + (t255*t3730 - t4025*t289) + t4061*t305 - t326*t4079 - t4097*t41 + t212*t4115
+      - t213*t4133;  // (8, 8)
+  dqdd_dqd[153] = t402*t4044 + (t255*t3767 - t289*t4026) + t4062*t305 - t4080*t326 - t41*t4098 + t212*t4116
+      - t213*t4134;  // (8, 9)
+  dqdd_dqd[154] = t402*t4045 + (t255*t3802 - t4027*t289) + t4063*t305 - t4081*t326 - t4099*t41 + t4117*t212
+      - t213*t4135;  // (8, 10)
+  dqdd_dqd[155] = t305*t4064 + (t402*t4046 + (t255*t3822 - t4028*t289)) - t326*t4082 - t4100*t41 + t212*t4118
+      - t213*t4136;  // (8, 11)
+  dqdd_dqd[156] = t255*t3864 - t289*t4029 + t402*t4047 + t305*t4065 - t4083*t326 - t4101*t41 + t212*t4119
+      - t213*t4137;  // (8, 12)
+  dqdd_dqd[157] = t255*t3904 - t4030*t289 + t402*t4048 + t305*t4066 - t326*t4084 - t4102*t41 + t212*t4120
+      - t4138*t213;  // (8, 13)
+  dqdd_dqd[158] = t212*t4121 + (t255*t3928 - t4031*t289 + t4049*t402 + t4067*t305 - t326*t4085 - t41*t4103)
+      - t213*t4139;  // (8, 14)
+  dqdd_dqd[159] = t255*t3965 - t4032*t289 + t402*t4050 + t4068*t305 - t326*t4086 - t4104*t41 + t212*t4122
+      - t213*t4140;  // (8, 15)
+  dqdd_dqd[160] = t255*t3998 - t4033*t289 + t402*t4051 + t4069*t305 - t326*t4087 - t4105*t41 + t4123*t212
+      - t213*t4141;  // (8, 16)
+  dqdd_dqd[161] = t4070*t305 + (t402*t4052 + (t255*t4016 - t289*t4034)) - t4088*t326 - t4106*t41 + t212*t4124
+      - t213*t4142;  // (8, 17)
+  dqdd_dqd[162] = t4143;  // (9, 0)
+  dqdd_dqd[163] = t4144;  // (9, 1)
+  dqdd_dqd[164] = t4145;  // (9, 2)
+  dqdd_dqd[165] = t4146;  // (9, 3)
+  dqdd_dqd[166] = t4147;  // (9, 4)
+  dqdd_dqd[167] = t4148;  // (9, 5)
+  dqdd_dqd[168] = t4149;  // (9, 6)
+  dqdd_dqd[169] = t4150;  // (9, 7)
+  dqdd_dqd[170] = t4151;  // (9, 8)
+  dqdd_dqd[171] = t4152;  // (9, 9)
+  dqdd_dqd[172] = t4153;  // (9, 10)
+  dqdd_dqd[173] = t4154;  // (9, 11)
+  dqdd_dqd[174] = t4155;  // (9, 12)
+  dqdd_dqd[175] = t4156;  // (9, 13)
+  dqdd_dqd[176] = t4157;  // (9, 14)
+  dqdd_dqd[177] = t4158;  // (9, 15)
+  dqdd_dqd[178] = t4159;  // (9, 16)
+  dqdd_dqd[179] = t4160;  // (9, 17)
+  dqdd_dqd[180] = t4161;  // (10, 0)
+  dqdd_dqd[181] = t4162;  // (10, 1)
+  dqdd_dqd[182] = t4163;  // (10, 2)
+  dqdd_dqd[183] = t4164;  // (10, 3)
+  dqdd_dqd[184] = t4165;  // (10, 4)
+  dqdd_dqd[185] = t4166;  // (10, 5)
+  dqdd_dqd[186] = t4167;  // (10, 6)
+  dqdd_dqd[187] = t4168;  // (10, 7)
+  dqdd_dqd[188] = t4169;  // (10, 8)
+  dqdd_dqd[189] = t4170;  // (10, 9)
+  dqdd_dqd[190] = t4171;  // (10, 10)
+  dqdd_dqd[191] = t4172;  // (10, 11)
+  dqdd_dqd[192] = t4173;  // (10, 12)
+  dqdd_dqd[193] = t4174;  // (10, 13)
+  dqdd_dqd[194] = t4175;  // (10, 14)
+  dqdd_dqd[195] = t4176;  // (10, 15)
+  dqdd_dqd[196] = t4177;  // (10, 16)
+  dqdd_dqd[197] = t4178;  // (10, 17)
+  dqdd_dqd[198] = t1572*k144 + t9*t2541 - t4017*t278 + t395*t4035 - t4053*t273 - t322*t4071 - t30*t4089 - t4143*t133
+      - t3*t4161;  // (11, 0)
+  dqdd_dqd[199] = t395*t4036 + (k144*t2596 + t9*t2618 - t4018*t278) - t4054*t273 - t322*t4072 - t4090*t30 - t133*t4144
+      - t3*t4162;  // (11, 1)
+  dqdd_dqd[200] = t4037*t395 + (k144*t2657 + t9*t2687 - t4019*t278) - t4055*t273 - t322*t4073 - t4091*t30 - t4145*t133
+      - t3*t4163;  // (11, 2)
+  dqdd_dqd[201] = t395*t4038 + (t9*t3011 - k4*t2709 - t278*t4020) - t4056*t273 - t322*t4074 - t4092*t30 - t4146*t133
+      - t3*t4164;  // (11, 3)
+  dqdd_dqd[202] = t9*t3343 - k4*t3104 - t278*t4021 + t395*t4039 - t4057*t273 - t4075*t322 - t4093*t30 - t4147*t133
+      - t3*t4165;  // (11, 4)
+  dqdd_dqd[203] = t9*t3641 - k4*t3404 - t4022*t278 + t395*t4040 - t4058*t273 - t322*t4076 - t4094*t30 - t4148*t133
+      - t3*t4166;  // (11, 5)
+  dqdd_dqd[204] = t9*t3678 - t278*t4023 + t395*t4041 - t4059*t273 - t322*t4077 - t4095*t30 - t4149*t133
+      - t4167*t3;  // (11, 6)
+  dqdd_dqd[205] = t3712*t9 - t278*t4024 + t4042*t395 - t4060*t273 - t322*t4078 - t4096*t30 - t4150*t133
+      - t3*t4168;  // (11, 7)
+  dqdd_dqd[206] = t9*t3730 - t4025*t278 + t395*t4043 - t4061*t273 - t322*t4079 - t4097*t30 - t4151*t133
+      - t3*t4169;  // (11, 8)
+  dqdd_dqd[207] = t9*t3767 - k4*t3737 - t278*t4026 + t4044*t395 - t4062*t273 - t4080*t322 - t30*t4098 - t4152*t133
+      - t3*t4170;  // (11, 9)
+  dqdd_dqd[208] = t9*t3802 + t3768*k144 - t4027*t278 + t395*t4045 - t4063*t273 - t322*t4081 - t4099*t30 - t4153*t133
+      - t3*t4171;  // (11, 10)
+  dqdd_dqd[209] = t3822*t9 - t4028*t278 + t4046*t395 - t4064*t273 - t322*t4082 - t4100*t30 - t4154*t133
+      - t3*t4172;  // (11, 11)
+  dqdd_dqd[210] = t395*t4047 + (t9*t3864 - t4029*t278) - t4065*t273 - t4083*t322 - t4101*t30 - t4155*t133
+      - t3*t4173;  // (11, 12)
+  dqdd_dqd[211] = t9*t3904 - t4030*t278 + t395*t4048 - t4066*t273 - t322*t4084 - t30*t4102 - t4156*t133
+      - t3*t4174;  // (11, 13)
+  dqdd_dqd[212] = t9*t3928 - t4031*t278 + t4049*t395 - t4067*t273 - t322*t4085 - t30*t4103 - t4157*t133
+      - t3*t4175;  // (11, 14)
+  dqdd_dqd[213] = t9*t3965 - t4032*t278 + t4050*t395 - t4068*t273 - t322*t4086 - t4104*t30 - t4158*t133
+      - t3*t4176;  // (11, 15)
+  dqdd_dqd[214] = t9*t3998 - t4033*t278 + t395*t4051 - t4069*t273 - t322*t4087 - t4105*t30 - t4159*t133
+      - t3*t4177;  // (11, 16)
+  dqdd_dqd[215] = t395*t4052 + (t9*t4016 - t4034*t278) - t4070*t273 - t322*t4088 - t4106*t30 - t4160*t133
+      - t3*t4178;  // (11, 17)
+  dqdd_dqd[216] = t4179;  // (12, 0)
+  dqdd_dqd[217] = t4180;  // (12, 1)
+  dqdd_dqd[218] = t4181;  // (12, 2)
+  dqdd_dqd[219] = t4182;  // (12, 3)
+  dqdd_dqd[220] = t4183;  // (12, 4)
+  dqdd_dqd[221] = t4184;  // (12, 5)
+  dqdd_dqd[222] = t4185;  // (12, 6)
+  dqdd_dqd[223] = t4186;  // (12, 7)
+  dqdd_dqd[224] = t4187;  // (12, 8)
+  dqdd_dqd[225] = t4188;  // (12, 9)
+  dqdd_dqd[226] = t4189;  // (12, 10)
+  dqdd_dqd[227] = t4190;  // (12, 11)
+  dqdd_dqd[228] = t4191;  // (12, 12)
+  dqdd_dqd[229] = t4192;  // (12, 13)
+  dqdd_dqd[230] = t4193;  // (12, 14)
+  dqdd_dqd[231] = t4194;  // (12, 15)
+  dqdd_dqd[232] = t4195;  // (12, 16)
+  dqdd_dqd[233] = t4196;  // (12, 17)
+  dqdd_dqd[234] = t4197;  // (13, 0)
+  dqdd_dqd[235] = t4198;  // (13, 1)
+  dqdd_dqd[236] = t4199;  // (13, 2)
+  dqdd_dqd[237] = t4200;  // (13, 3)
+  dqdd_dqd[238] = t4201;  // (13, 4)
+  dqdd_dqd[239] = t4202;  // (13, 5)
+  dqdd_dqd[240] = t4203;  // (13, 6)
+  dqdd_dqd[241] = t4204;  // (13, 7)
+  dqdd_dqd[242] = t4205;  // (13, 8)
+  dqdd_dqd[243] = t4206;  // (13, 9)
+  dqdd_dqd[244] = t4207;  // (13, 10)
+  dqdd_dqd[245] = t4208;  // (13, 11)
+  dqdd_dqd[246] = t4209;  // (13, 12)
+  dqdd_dqd[247] = t4210;  // (13, 13)
+  dqdd_dqd[248] = t4211;  // (13, 14)
+  dqdd_dqd[249] = t4212;  // (13, 15)
+  dqdd_dqd[250] = t4213;  // (13, 16)
+  dqdd_dqd[251] = t4214;  // (13, 17)
+  dqdd_dqd[252] = k143*t2515 + t2541*t253 - t4017*t267 + t391*t4035 + t4053*t302 - t4071*t324 - t187*t4089 + t165*t4179
+      - t177*t4197;  // (14, 0)
+  dqdd_dqd[253] = t4054*t302 + (t2566*k143 + t253*t2618 - t267*t4018 + t391*t4036) - t4072*t324 - t187*t4090
+      + t4180*t165 - t4198*t177;  // (14, 1)
+  dqdd_dqd[254] = t2687*t253 + t2622*k143 - t4019*t267 + t4037*t391 + t4055*t302 - t4073*t324 - t187*t4091 + t4181*t165
+      - t4199*t177;  // (14, 2)
+  dqdd_dqd[255] = t4056*t302 + (t253*t3011 - k60*t2738 - t267*t4020 + t391*t4038) - t4074*t324 - t4092*t187 + t4182*t165
+      - t177*t4200;  // (14, 3)
+  dqdd_dqd[256] = t3343*t253 - k60*t3159 - t267*t4021 + t391*t4039 + t302*t4057 - t4075*t324 - t4093*t187 + t4183*t165
+      - t4201*t177;  // (14, 4)
+  dqdd_dqd[257] = t3641*t253 - k60*t3454 - t4022*t267 + t391*t4040 + t4058*t302 - t4076*t324 - t187*t4094 + t4184*t165
+      - t4202*t177;  // (14, 5)
+  dqdd_dqd[258] = t302*t4059 + (t3678*t253 - t267*t4023 + t391*t4041) - t324*t4077 - t187*t4095 + t165*t4185
+      - t4203*t177;  // (14, 6)
+  dqdd_dqd[259] = t165*t4186 + (t3712*t253 - t267*t4024 + t4042*t391 + t4060*t302 - t4078*t324 - t4096*t187)
+      - t4204*t177;  // (14, 7)
+  dqdd_dqd[260] = t253*t3730 - t4025*t267 + t391*t4043 + t4061*t302 - t324*t4079 - t187*t4097 + t165*t4187
+      - t4205*t177;  // (14, 8)
+  dqdd_dqd[261] = t4062*t302 + (t3767*t253 - t267*t4026 + t391*t4044) - t4080*t324 - t187*t4098 + t165*t4188
+      - t4206*t177;  // (14, 9)
+  dqdd_dqd[262] = t391*t4045 + (t253*t3802 - t4027*t267) + t4063*t302 - t4081*t324 - t187*t4099 + t4189*t165
+      - t4207*t177;  // (14, 10)
+  dqdd_dqd[263] = t391*t4046 + (t3822*t253 - t4028*t267) + t4064*t302 - t4082*t324 - t187*t4100 + t4190*t165
+      - t4208*t177;  // (14, 11)
+  dqdd_dqd[264] = t4065*t302 + (t3864*t253 - t3844*k60 - t267*t4029 + t391*t4047) - t4083*t324 - t4101*t187 + t4191*t165
+      - t4209*t177;  // (14, 12)
+  dqdd_dqd[265] = t3904*t253 - k60*t3869 - t4030*t267 + t391*t4048 + t4066*t302 - t4084*t324 - t187*t4102 + t165*t4192
+      - t177*t4210;  // (14, 13)
+  dqdd_dqd[266] = t4067*t302 + (t3928*t253 - t4031*t267 + t4049*t391) - t324*t4085 - t187*t4103 + t4193*t165
+      - t4211*t177;  // (14, 14)
+  dqdd_dqd[267] = t4194*t165 + (t253*t3965 - t4032*t267 + t4050*t391 + t4068*t302 - t324*t4086 - t187*t4104)
+      - t4212*t177;  // (14, 15)
+  dqdd_dqd[268] = t253*t3998 - t267*t4033 + t391*t4051 + t4069*t302 - t4087*t324 - t187*t4105 + t4195*t165
+      - t4213*t177;  // (14, 16)
+  dqdd_dqd[269] = t4016*t253 - t267*t4034 + t391*t4052 + t4070*t302 - t4088*t324 - t187*t4106 + t4196*t165
+      - t4214*t177;  // (14, 17)
+  dqdd_dqd[270] = t4215;  // (15, 0)
+  dqdd_dqd[271] = t4216;  // (15, 1)
+  dqdd_dqd[272] = t4217;  // (15, 2)
+  dqdd_dqd[273] = t4218;  // (15, 3)
+  dqdd_dqd[274] = t4219;  // (15, 4)
+  dqdd_dqd[275] = t4220;  // (15, 5)
+  dqdd_dqd[276] = t4221;  // (15, 6)
+  dqdd_dqd[277] = t4222;  // (15, 7)
+  dqdd_dqd[278] = t4223;  // (15, 8)
+  dqdd_dqd[279] = t4224;  // (15, 9)
+  dqdd_dqd[280] = t4225;  // (15, 10)
+  dqdd_dqd[281] = t4226;  // (15, 11)
+  dqdd_dqd[282] = t4227;  // (15, 12)
+  dqdd_dqd[283] = t4228;  // (15, 13)
+  dqdd_dqd[284] = t4229;  // (15, 14)
+  dqdd_dqd[285] = t4230;  // (15, 15)
+  dqdd_dqd[286] = t4231;  // (15, 16)
+  dqdd_dqd[287] = t4232;  // (15, 17)
+  dqdd_dqd[288] = t4233;  // (16, 0)
+  dqdd_dqd[289] = t4234;  // (16, 1)
+  dqdd_dqd[290] = t4235;  // (16, 2)
+  dqdd_dqd[291] = t4236;  // (16, 3)
+  dqdd_dqd[292] = t4237;  // (16, 4)
+  dqdd_dqd[293] = t4238;  // (16, 5)
+  dqdd_dqd[294] = t4239;  // (16, 6)
+  dqdd_dqd[295] = t4240;  // (16, 7)
+  dqdd_dqd[296] = t4241;  // (16, 8)
+  dqdd_dqd[297] = t4242;  // (16, 9)
+  dqdd_dqd[298] = t4243;  // (16, 10)
+  dqdd_dqd[299] = t4244;  // (16, 11)
+  dqdd_dqd[300] = t4245;  // (16, 12)
+  dqdd_dqd[301] = t4246;  // (16, 13)
+  dqdd_dqd[302] = t4247;  // (16, 14)
+  dqdd_dqd[303] = t4248;  // (16, 15)
+  dqdd_dqd[304] = t4249;  // (16, 16)
+  dqdd_dqd[305] = t4250;  // (16, 17)
+  dqdd_dqd[306] = t2084*k144 - t2541*t256 - t286*t4017 + t399*t4035 + t4053*t281 - t4071*t333 - t77*t4089 + t4215*t89
+      - t81*t4233;  // (17, 0)
+  dqdd_dqd[307] = k144*t2551 - t2618*t256 - t286*t4018 + t399*t4036 + t4054*t281 - t4072*t333 - t77*t4090 + t4216*t89
+      - t4234*t81;  // (17, 1)
+  dqdd_dqd[308] = t4055*t281 + (k144*t2646 - t2687*t256 - t4019*t286 + t4037*t399) - t4073*t333 - t77*t4091 + t4217*t89
+      - t81*t4235;  // (17, 2)
+  dqdd_dqd[309] = t399*t4038 - (t286*t4020 + (t3011*t256 + k43*t2770)) + t4056*t281 - t4074*t333 - t4092*t77 + t4218*t89
+      - t4236*t81;  // (17, 3)
+  dqdd_dqd[310] = t399*t4039 - (t3288*k43 + t3343*t256 + t286*t4021) + t4057*t281 - t4075*t333 - t4093*t77 + t4219*t89
+      - t4237*t81;  // (17, 4)
+  dqdd_dqd[311] = t4220*t89 + (t399*t4040 - (t3641*t256 + t3428*k43 + t4022*t286) + t4058*t281 - t4076*t333 - t77*t4094)
+      - t81*t4238;  // (17, 5)
+  dqdd_dqd[312] = t399*t4041 - (t3678*t256 + t286*t4023) + t4059*t281 - t333*t4077 - t77*t4095 + t4221*t89
+      - t4239*t81;  // (17, 6)
+  dqdd_dqd[313] = t4042*t399 - (t286*t4024 + t3712*t256) + t4060*t281 - t4078*t333 - t4096*t77 + t4222*t89
+      - t81*t4240;  // (17, 7)
+  dqdd_dqd[314] = t4223*t89 + (t399*t4043 - (t4025*t286 + t3730*t256) + t4061*t281 - t333*t4079 - t77*t4097)
+      - t81*t4241;  // (17, 8)
+  dqdd_dqd[315] = t399*t4044 - (t3767*t256 + t286*t4026) + t4062*t281 - t4080*t333 - t77*t4098 + t4224*t89
+      - t4242*t81;  // (17, 9)
+  dqdd_dqd[316] = t399*t4045 - (t3802*t256 + t4027*t286) + t4063*t281 - t4081*t333 - t77*t4099 + t4225*t89
+      - t81*t4243;  // (17, 10)
+  dqdd_dqd[317] = t399*t4046 - (t3822*t256 + t286*t4028) + t4064*t281 - t4082*t333 - t77*t4100 + t4226*t89
+      - t81*t4244;  // (17, 11)
+  dqdd_dqd[318] = t4065*t281 + (t399*t4047 - (t286*t4029 + t3864*t256)) - t4083*t333 - t4101*t77 + t4227*t89
+      - t81*t4245;  // (17, 12)
+  dqdd_dqd[319] = t399*t4048 - (t3904*t256 + t286*t4030) + t4066*t281 - t4084*t333 - t77*t4102 + t4228*t89
+      - t4246*t81;  // (17, 13)
+  dqdd_dqd[320] = t4049*t399 - (t4031*t286 + t3928*t256) + t4067*t281 - t333*t4085 - t77*t4103 + t4229*t89
+      - t4247*t81;  // (17, 14)
+  dqdd_dqd[321] = t4068*t281 + (t4050*t399 - (t3965*t256 + k43*t3950 + t286*t4032)) - t333*t4086 - t77*t4104 + t4230*t89
+      - t4248*t81;  // (17, 15)
+  dqdd_dqd[322] = t4231*t89 + (k144*t3966 - t3998*t256 - t286*t4033 + t399*t4051 + t4069*t281 - t4087*t333 - t77*t4105)
+      - t4249*t81;  // (17, 16)
+  dqdd_dqd[323] = t399*t4052 - (t286*t4034 + t4016*t256) + t4070*t281 - t4088*t333 - t77*t4106 + t4232*t89
+      - t81*t4250;  // (17, 17)
+  Minv[0] = t440;  // (0, 0)
+  Minv[1] = t4252;  // (0, 1)
+  Minv[2] = t4253;  // (0, 2)
+  Minv[3] = t4255;  // (0, 3)
+  Minv[4] = t4258;  // (0, 4)
+  Minv[5] = t4262;  // (0, 5)
+  Minv[6] = t4267;  // (0, 6)
+  Minv[7] = t4273;  // (0, 7)
+  Minv[8] = t4280;  // (0, 8)
+  Minv[9] = t4285;  // (0, 9)
+  Minv[10] = t4291;  // (0, 10)
+  Minv[11] = t4299;  // (0, 11)
+  Minv[12] = t4304;  // (0, 12)
+  Minv[13] = t4310;  // (0, 13)
+  Minv[14] = t4317;  // (0, 14)
+  Minv[15] = t4322;  // (0, 15)
+  Minv[16] = t4328;  // (0, 16)
+  Minv[17] = t4336;  // (0, 17)
+  Minv[18] = t4252;  // (1, 0)
+  Minv[19] = t4337;  // (1, 1)
+  Minv[20] = t4338;  // (1, 2)
+  Minv[21] = t4339;  // (1, 3)
+  Minv[22] = t4340;  // (1, 4)
+  Minv[23] = t4341;  // (1, 5)
+  Minv[24] = t4342;  // (1, 6)
+  Minv[25] = t4343;  // (1, 7)
+  Minv[26] = t4344;  // (1, 8)
+  Minv[27] = t4345;  // (1, 9)
+  Minv[28] = t4346;  // (1, 10)
+  Minv[29] = t4347;  // (1, 11)
+  Minv[30] = t4348;  // (1, 12)
+  Minv[31] = t4349;  // (1, 13)
+  Minv[32] = t4350;  // (1, 14)
+  Minv[33] = t4351;  // (1, 15)
+  Minv[34] = t4352;  // (1, 16)
+  Minv[35] = t4353;  // (1, 17)
+  Minv[36] = t4354;  // (2, 0)
+  Minv[37] = t4355;  // (2, 1)
+  Minv[38] = t4356;  // (2, 2)
+  Minv[39] = t4357;  // (2, 3)
+  Minv[40] = t4358;  // (2, 4)
+  Minv[41] = t4359;  // (2, 5)
+  Minv[42] = t4360;  // (2, 6)
+  Minv[43] = t4361;  // (2, 7)
+  Minv[44] = t4362;  // (2, 8)
+  Minv[45] = t4363;  // (2, 9)
+  Minv[46] = t4364;  // (2, 10)
+  Minv[47] = t4365;  // (2, 11)
+  Minv[48] = t4366;  // (2, 12)
+  Minv[49] = t4367;  // (2, 13)
+  Minv[50] = t4368;  // (2, 14)
+  Minv[51] = t4369;  // (2, 15)
+  Minv[52] = t4370;  // (2, 16)
+  Minv[53] = t4371;  // (2, 17)
+  Minv[54] = t4372;  // (3, 0)
+  Minv[55] = t4373;  // (3, 1)
+  Minv[56] = t4374;  // (3, 2)
+  Minv[57] = t4375;  // (3, 3)
+  Minv[58] = t4376;  // (3, 4)
+  Minv[59] = t4377;  // (3, 5)
+  Minv[60] = t4378;  // (3, 6)
+  Minv[61] = t4379;  // (3, 7)
+  Minv[62] = t4380;  // (3, 8)
+  Minv[63] = t4381;  // (3, 9)
+  Minv[64] = t4382;  // (3, 10)
+  Minv[65] = t4383;  // (3, 11)
+  Minv[66] = t4384;  // (3, 12)
+  Minv[67] = t4385;  // (3, 13)
+  Minv[68] = t4386;  // (3, 14)
+  Minv[69] = t4387;  // (3, 15)
+  Minv[70] = t4388;  // (3, 16)
+  Minv[71] = t4389;  // (3, 17)
+  Minv[72] = t4390;  // (4, 0)
+  Minv[73] = t4391;  // (4, 1)
+  Minv[74] = t4392;  // (4, 2)
+  Minv[75] = t4393;  // (4, 3)
+  Minv[76] = t4394;  // (4, 4)
+  Minv[77] = t4395;  // (4, 5)
+  Minv[78] = t4396;  // (4, 6)
+  Minv[79] = t4397;  // (4, 7)
+  Minv[80] = t4398;  // (4, 8)
+  Minv[81] = t4399;  // (4, 9)
+  Minv[82] = t4400;  // (4, 10)
+  Minv[83] = t4401;  // (4, 11)
+  Minv[84] = t4402;  // (4, 12)
+  Minv[85] = t4403;  // (4, 13)
+  Minv[86] = t4404;  // (4, 14)
+  Minv[87] = t4405;  // (4, 15)
+  Minv[88] = t4406;  // (4, 16)
+  Minv[89] = t4407;  // (4, 17)
+  Minv[90] = t4408;  // (5, 0)
+  Minv[91] = t4409;  // (5, 1)
+  Minv[92] = t4410;  // (5, 2)
+  Minv[93] = t4411;  // (5, 3)
+  Minv[94] = t4412;  // (5, 4)
+  Minv[95] = t4413;  // (5, 5)
+  Minv[96] = t4414;  // (5, 6)
+  Minv[97] = t4415;  // (5, 7)
+  Minv[98] = t4416;  // (5, 8)
+  Minv[99] = t4417;  // (5, 9)
+  Minv[100] = t4418;  // (5, 10)
+  Minv[101] = t4419;  // (5, 11)
+  Minv[102] = t4420;  // (5, 12)
+  Minv[103] = t4421;  // (5, 13)
+  Minv[104] = t4422;  // (5, 14)
+  Minv[105] = t4423;  // (5, 15)
+  Minv[106] = t4424;  // (5, 16)
+  Minv[107] = t4425;  // (5, 17)
+  Minv[108] = t4426;  // (6, 0)
+  Minv[109] = t4427;  // (6, 1)
+  Minv[110] = t4428;  // (6, 2)
+  Minv[111] = t4429;  // (6, 3)
+  Minv[112] = t4430;  // (6, 4)
+  Minv[113] = t4431;  // (6, 5)
+  Minv[114] = t4432;  // (6, 6)
+  Minv[115] = t4433;  // (6, 7)
+  Minv[116] = t4434;  // (6, 8)
+  Minv[117] = t4435;  // (6, 9)
+  Minv[118] = t4436;  // (6, 10)
+  Minv[119] = t4437;  // (6, 11)
+  Minv[120] = t4438;  // (6, 12)
+  Minv[121] = t4439;  // (6, 13)
+  Minv[122] = t4440;  // (6, 14)
+  Minv[123] = t4441;  // (6, 15)
+  Minv[124] = t4442;  // (6, 16)
+  Minv[125] = t4443;  // (6, 17)
+  Minv[126] = t4444;  // (7, 0)
+  Minv[127] = t4445;  // (7, 1)
+  Minv[128] = t4446;  // (7, 2)
+  Minv[129] = t4447;  // (7, 3)
+  Minv[130] = t4448;  // (7, 4)
+  Minv[131] = t4449;  // (7, 5)
+  Minv[132] = t4450;  // (7, 6)
+  Minv[133] = t4451;  // (7, 7)
+  Minv[134] = t4452;  // (7, 8)
+  Minv[135] = t4453;  // (7, 9)
+  Minv[136] = t4454;  // (7, 10)
+  Minv[137] = t4455;  // (7, 11)
+  Minv[138] = t4456;  // (7, 12)
+  Minv[139] = t4457;  // (7, 13)
+  Minv[140] = t4458;  // (7, 14)
+  Minv[141] = t4459;  // (7, 15)
+  Minv[142] = t4460;  // (7, 16)
+  Minv[143] = t4461;  // (7, 17)
+  Minv[144] = t255*t440 + t289*t4251 + t402*t4354 + t4372*t305 - t4390*t326 - t4408*t41 + t212*t4426
+      - t213*t4444;  // (8, 0)
+  Minv[145] = t212*t4427 + (t402*t4355 - (t255*t4251 + t289*t4337) + t4373*t305 - t4391*t326 - t41*t4409)
+      - t213*t4445;  // (8, 1)
+  Minv[146] = t305*t4374 + (t255*t4253 - t4338*t289 + t402*t4356) - t326*t4392 - t41*t4410 + t212*t4428
+      - t213*t4446;  // (8, 2)
+  Minv[147] = t255*t4255 - t289*t4339 + t402*t4357 + t4375*t305 - t4393*t326 - t4411*t41 + t212*t4429
+      - t213*t4447;  // (8, 3)
+  Minv[148] = t255*t4258 - t289*t4340 + t402*t4358 + t4376*t305 - t4394*t326 - t4412*t41 + t212*t4430
+      - t4448*t213;  // (8, 4)
+  Minv[149] = t255*t4262 - t4341*t289 + t402*t4359 + t305*t4377 - t326*t4395 - t4413*t41 + t212*t4431
+      - t213*t4449;  // (8, 5)
+  Minv[150] = t402*t4360 + (t255*t4267 - t4342*t289) + t4378*t305 - t326*t4396 - t4414*t41 + t212*t4432
+      - t213*t4450;  // (8, 6)
+  Minv[151] = t255*t4273 - t289*t4343 + t4361*t402 + t305*t4379 - t326*t4397 - t4415*t41 + t212*t4433
+      - t213*t4451;  // (8, 7)
+  Minv[152] = t255*t4280 + k24 - t4344*t289 + t4362*t402 + t4380*t305 - t326*t4398 - t4416*t41 + t212*t4434
+      - t213*t4452;  // (8, 8)
+  Minv[153] = t402*t4363 + (t255*t4285 - t4345*t289) + t4381*t305 - t4399*t326 - t4417*t41 + t212*t4435
+      - t213*t4453;  // (8, 9)
+  Minv[154] = t4436*t212 + (t4382*t305 + (t402*t4364 + (t255*t4291 - t289*t4346)) - t4400*t326 - t4418*t41)
+      - t213*t4454;  // (8, 10)
+  Minv[155] = t4383*t305 + (t255*t4299 - t4347*t289 + t402*t4365) - t326*t4401 - t4419*t41 + t4437*t212
+      - t213*t4455;  // (8, 11)
+  Minv[156] = t255*t4304 - t289*t4348 + t402*t4366 + t4384*t305 - t4402*t326 - t4420*t41 + t4438*t212
+      - t213*t4456;  // (8, 12)
+  Minv[157] = t255*t4310 - t4349*t289 + t402*t4367 + t4385*t305 - t326*t4403 - t41*t4421 + t212*t4439
+      - t213*t4457;  // (8, 13)
+  Minv[158] = t402*t4368 + (t255*t4317 - t4350*t289) + t4386*t305 - t4404*t326 - t4422*t41 + t4440*t212
+      - t213*t4458;  // (8, 14)
+  Minv[159] = t305*t4387 + (t255*t4322 - t289*t4351 + t402*t4369) - t326*t4405 - t4423*t41 + t212*t4441
+      - t213*t4459;  // (8, 15)
+  Minv[160] = t402*t4370 + (t255*t4328 - t4352*t289) + t4388*t305 - t326*t4406 - t4424*t41 + t212*t4442
+      - t213*t4460;  // (8, 16)
+  Minv[161] = t255*t4336 - t4353*t289 + t4371*t402 + t4389*t305 - t326*t4407 - t4425*t41 + t212*t4443
+      - t213*t4461;  // (8, 17)
+  Minv[162] = t4462;  // (9, 0)
+  Minv[163] = t4463;  // (9, 1)
+  Minv[164] = t4464;  // (9, 2)
+  Minv[165] = t4465;  // (9, 3)
+  Minv[166] = t4466;  // (9, 4)
+  Minv[167] = t4467;  // (9, 5)
+  Minv[168] = t4468;  // (9, 6)
+  Minv[169] = t4469;  // (9, 7)
+  Minv[170] = t4470;  // (9, 8)
+  Minv[171] = t4471;  // (9, 9)
+  Minv[172] = t4472;  // (9, 10)
+  Minv[173] = t4473;  // (9, 11)
+  Minv[174] = t4474;  // (9, 12)
+  Minv[175] = t4475;  // (9, 13)
+  Minv[176] = t4476;  // (9, 14)
+  Minv[177] = t4477;  // (9, 15)
+  Minv[178] = t4478;  // (9, 16)
+  Minv[179] = t4479;  // (9, 17)
+  Minv[180] = t4480;  // (10, 0)
+  Minv[181] = t4481;  // (10, 1)
+  Minv[182] = t4482;  // (10, 2)
+  Minv[183] = t4483;  // (10, 3)
+  Minv[184] = t4484;  // (10, 4)
+  Minv[185] = t4485;  // (10, 5)
+  Minv[186] = t4486;  // (10, 6)
+  Minv[187] = t4487;  // (10, 7)
+  Minv[188] = t4488;  // (10, 8)
+  Minv[189] = t4489;  // (10, 9)
+  Minv[190] = t4490;  // (10, 10)
+  Minv[191] = t4491;  // (10, 11)
+  Minv[192] = t4492;  // (10, 12)
+  Minv[193] = t4493;  // (10, 13)
+  Minv[194] = t4494;  // (10, 14)
+  Minv[195] = t4495;  // (10, 15)
+  Minv[196] = t4496;  // (10, 16)
+  Minv[197] = t4497;  // (10, 17)
+  Minv[198] = t278*t4251 + t9*t440 + t4354*t395 - t4372*t273 - t322*t4390 - t4408*t30 - t4462*t133
+      - t4480*t3;  // (11, 0)
+  Minv[199] = t4355*t395 - (t9*t4251 + t278*t4337) - t4373*t273 - t4391*t322 - t30*t4409 - t4463*t133
+      - t3*t4481;  // (11, 1)
+  Minv[200] = t9*t4253 - t4338*t278 + t395*t4356 - t273*t4374 - t322*t4392 - t30*t4410 - t4464*t133
+      - t3*t4482;  // (11, 2)
+  Minv[201] = t9*t4255 - t278*t4339 + t395*t4357 - t4375*t273 - t322*t4393 - t4411*t30 - t4465*t133
+      - t3*t4483;  // (11, 3)
+  Minv[202] = t9*t4258 - t4340*t278 + t4358*t395 - t4376*t273 - t322*t4394 - t4412*t30 - t4466*t133
+      - t3*t4484;  // (11, 4)
+  Minv[203] = t9*t4262 - t4341*t278 + t4359*t395 - t273*t4377 - t322*t4395 - t4413*t30 - t4467*t133
+      - t3*t4485;  // (11, 5)
+  Minv[204] = t395*t4360 + (t4267*t9 - t4342*t278) - t4378*t273 - t322*t4396 - t4414*t30 - t4468*t133
+      - t3*t4486;  // (11, 6)
+  Minv[205] = t4361*t395 + (t9*t4273 - t278*t4343) - t273*t4379 - t322*t4397 - t4415*t30 - t4469*t133
+      - t3*t4487;  // (11, 7)
+  Minv[206] = t9*t4280 - t4344*t278 + t4362*t395 - t4380*t273 - t322*t4398 - t4416*t30 - t4470*t133
+      - t4488*t3;  // (11, 8)
+  Minv[207] = t395*t4363 + (t9*t4285 - t4345*t278) - t4381*t273 - t322*t4399 - t4417*t30 - t4471*t133
+      - t3*t4489;  // (11, 9)
+  Minv[208] = t395*t4364 + (t9*t4291 - t278*t4346) - t4382*t273 - t322*t4400 - t4418*t30 - t4472*t133
+      - t4490*t3;  // (11, 10)
+  Minv[209] = t9*t4299 + k4 - t4347*t278 + t395*t4365 - t4383*t273 - t322*t4401 - t4419*t30 - t4473*t133
+      - t4491*t3;  // (11, 11)
+  Minv[210] = t4366*t395 + (t9*t4304 - t278*t4348) - t4384*t273 - t4402*t322 - t4420*t30 - t4474*t133
+      - t4492*t3;  // (11, 12)
+  Minv[211] = t395*t4367 + (t9*t4310 - t4349*t278) - t4385*t273 - t322*t4403 - t30*t4421 - t4475*t133
+      - t3*t4493;  // (11, 13)
+  Minv[212] = t9*t4317 - t4350*t278 + t395*t4368 - t4386*t273 - t4404*t322 - t30*t4422 - t4476*t133
+      - t3*t4494;  // (11, 14)
+  Minv[213] = t4369*t395 + (t9*t4322 - t278*t4351) - t4387*t273 - t322*t4405 - t4423*t30 - t4477*t133
+      - t4495*t3;  // (11, 15)
+  Minv[214] = t9*t4328 - t4352*t278 + t4370*t395 - t4388*t273 - t322*t4406 - t4424*t30 - t4478*t133
+      - t3*t4496;  // (11, 16)
+  Minv[215] = t9*t4336 - t4353*t278 + t4371*t395 - t4389*t273 - t322*t4407 - t4425*t30 - t4479*t133
+      - t3*t4497;  // (11, 17)
+  Minv[216] = t4498;  // (12, 0)
+  Minv[217] = t4499;  // (12, 1)
+  Minv[218] = t4500;  // (12, 2)
+  Minv[219] = t4501;  // (12, 3)
+  Minv[220] = t4502;  // (12, 4)
+  Minv[221] = t4503;  // (12, 5)
+  Minv[222] = t4504;  // (12, 6)
+  Minv[223] = t4505;  // (12, 7)
+  Minv[224] = t4506;  // (12, 8)
+  Minv[225] = t4507;  // (12, 9)
+  Minv[226] = t4508;  // (12, 10)
+  Minv[227] = t4509;  // (12, 11)
+  Minv[228] = t4510;  // (12, 12)
+  Minv[229] = t4511;  // (12, 13)
+  Minv[230] = t4512;  // (12, 14)
+  Minv[231] = t4513;  // (12, 15)
+  Minv[232] = t4514;  // (12, 16)
+  Minv[233] = t4515;  // (12, 17)
+  Minv[234] = t4516;  // (13, 0)
+  Minv[235] = t4517;  // (13, 1)
+  Minv[236] = t4518;  // (13, 2)
+  Minv[237] = t4519;  // (13, 3)
+  Minv[238] = t4520;  // (13, 4)
+  Minv[239] = t4521;  // (13, 5)
+  Minv[240] = t4522;  // (13, 6)
+  Minv[241] = t4523;  // (13, 7)
+  Minv[242] = t4524;  // (13, 8)
+  Minv[243] = t4525;  // (13, 9)
+  Minv[244] = t4526;  // (13, 10)
+  Minv[245] = t4527;  // (13, 11)
+  Minv[246] = t4528;  // (13, 12)
+  Minv[247] = t4529;  // (13, 13)
+  Minv[248] = t4530;  // (13, 14)
+  Minv[249] = t4531;  // (13, 15)
+  Minv[250] = t4532;  // (13, 16)
+  Minv[251] = t4533;  // (13, 17)
+  Minv[252] = t4354*t391 + (t267*t4251 + t440*t253) + t4372*t302 - t4390*t324 - t187*t4408 + t165*t4498
+      - t4516*t177;  // (14, 0)
+  Minv[253] = t4355*t391 - (t253*t4251 + t267*t4337) + t4373*t302 - t4391*t324 - t187*t4409 + t165*t4499
+      - t4517*t177;  // (14, 1)
+  Minv[254] = t4500*t165 + (t4253*t253 - t4338*t267 + t391*t4356 + t302*t4374 - t4392*t324 - t187*t4410)
+      - t4518*t177;  // (14, 2)
+  Minv[255] = t4375*t302 + (t4255*t253 - t267*t4339 + t391*t4357) - t4393*t324 - t187*t4411 + t165*t4501
+      - t4519*t177;  // (14, 3)
+  Minv[256] = t4376*t302 + (t4258*t253 - t267*t4340 + t391*t4358) - t4394*t324 - t187*t4412 + t165*t4502
+      - t4520*t177;  // (14, 4)
+  Minv[257] = t302*t4377 + (t4262*t253 - t4341*t267 + t391*t4359) - t4395*t324 - t187*t4413 + t165*t4503
+      - t4521*t177;  // (14, 5)
+  Minv[258] = t4267*t253 - t4342*t267 + t391*t4360 + t4378*t302 - t4396*t324 - t187*t4414 + t165*t4504
+      - t4522*t177;  // (14, 6)
+  Minv[259] = t302*t4379 + (t4361*t391 + (t253*t4273 - t267*t4343)) - t4397*t324 - t187*t4415 + t165*t4505
+      - t4523*t177;  // (14, 7)
+  Minv[260] = t4380*t302 + (t253*t4280 - t4344*t267 + t4362*t391) - t324*t4398 - t187*t4416 + t165*t4506
+      - t177*t4524;  // (14, 8)
+  Minv[261] = t4285*t253 - t4345*t267 + t391*t4363 + t4381*t302 - t4399*t324 - t4417*t187 + t4507*t165
+      - t4525*t177;  // (14, 9)
+  Minv[262] = t253*t4291 - t267*t4346 + t391*t4364 + t4382*t302 - t4400*t324 - t4418*t187 + t4508*t165
+      - t4526*t177;  // (14, 10)
+  Minv[263] = t253*t4299 - t4347*t267 + t391*t4365 + t4383*t302 - t324*t4401 - t187*t4419 + t165*t4509
+      - t4527*t177;  // (14, 11)
+  Minv[264] = t4304*t253 - t267*t4348 + t391*t4366 + t4384*t302 - t4402*t324 - t187*t4420 + t4510*t165
+      - t4528*t177;  // (14, 12)
+  Minv[265] = t253*t4310 - t4349*t267 + t391*t4367 + t4385*t302 - t324*t4403 - t187*t4421 + t165*t4511
+      - t4529*t177;  // (14, 13)
+  Minv[266] = t4386*t302 + (t4317*t253 + k60 - t267*t4350 + t391*t4368) - t4404*t324 - t187*t4422 + t165*t4512
+      - t4530*t177;  // (14, 14)
+  Minv[267] = t4322*t253 - t267*t4351 + t391*t4369 + t4387*t302 - t4405*t324 - t4423*t187 + t165*t4513
+      - t4531*t177;  // (14, 15)
+  Minv[268] = t4388*t302 + (t391*t4370 + (t253*t4328 - t4352*t267)) - t4406*t324 - t187*t4424 + t4514*t165
+      - t4532*t177;  // (14, 16)
+  Minv[269] = t4389*t302 + (t4371*t391 + (t253*t4336 - t4353*t267)) - t4407*t324 - t187*t4425 + t4515*t165
+      - t4533*t177;  // (14, 17)
+  Minv[270] = t4534;  // (15, 0)
+  Minv[271] = t4535;  // (15, 1)
+  Minv[272] = t4536;  // (15, 2)
+  Minv[273] = t4537;  // (15, 3)
+  Minv[274] = t4538;  // (15, 4)
+  Minv[275] = t4539;  // (15, 5)
+  Minv[276] = t4540;  // (15, 6)
+  Minv[277] = t4541;  // (15, 7)
+  Minv[278] = t4542;  // (15, 8)
+  Minv[279] = t4543;  // (15, 9)
+  Minv[280] = t4544;  // (15, 10)
+  Minv[281] = t4545;  // (15, 11)
+  Minv[282] = t4546;  // (15, 12)
+  Minv[283] = t4547;  // (15, 13)
+  Minv[284] = t4548;  // (15, 14)
+  Minv[285] = t4549;  // (15, 15)
+  Minv[286] = t4550;  // (15, 16)
+  Minv[287] = t4551;  // (15, 17)
+  Minv[288] = t4552;  // (16, 0)
+  Minv[289] = t4553;  // (16, 1)
+  Minv[290] = t4554;  // (16, 2)
+  Minv[291] = t4555;  // (16, 3)
+  Minv[292] = t4556;  // (16, 4)
+  Minv[293] = t4557;  // (16, 5)
+  Minv[294] = t4558;  // (16, 6)
+  Minv[295] = t4559;  // (16, 7)
+  Minv[296] = t4560;  // (16, 8)
+  Minv[297] = t4561;  // (16, 9)
+  Minv[298] = t4562;  // (16, 10)
+  Minv[299] = t4563;  // (16, 11)
+  Minv[300] = t4564;  // (16, 12)
+  Minv[301] = t4565;  // (16, 13)
+  Minv[302] = t4566;  // (16, 14)
+  Minv[303] = t4567;  // (16, 15)
+  Minv[304] = t4568;  // (16, 16)
+  Minv[305] = t4569;  // (16, 17)
+  Minv[306] = t286*t4251 - t440*t256 + t399*t4354 + t4372*t281 - t4390*t333 - t77*t4408 + t4534*t89
+      - t81*t4552;  // (17, 0)
+  Minv[307] = t4251*t256 - t286*t4337 + t4355*t399 + t4373*t281 - t4391*t333 - t77*t4409 + t4535*t89
+      - t4553*t81;  // (17, 1)
+  Minv[308] = t399*t4356 - (t4253*t256 + t4338*t286) + t4374*t281 - t4392*t333 - t77*t4410 + t4536*t89
+      - t4554*t81;  // (17, 2)
+  Minv[309] = t4537*t89 + (t399*t4357 - (t4255*t256 + t286*t4339) + t4375*t281 - t4393*t333 - t77*t4411)
+      - t81*t4555;  // (17, 3)
+  Minv[310] = t399*t4358 - (t4258*t256 + t286*t4340) + t4376*t281 - t4394*t333 - t77*t4412 + t89*t4538
+      - t81*t4556;  // (17, 4)
+  Minv[311] = t399*t4359 - (t4341*t286 + t4262*t256) + t4377*t281 - t4395*t333 - t77*t4413 + t4539*t89
+      - t4557*t81;  // (17, 5)
+  Minv[312] = t399*t4360 - (t4267*t256 + t286*t4342) + t4378*t281 - t4396*t333 - t77*t4414 + t4540*t89
+      - t81*t4558;  // (17, 6)
+  Minv[313] = t4379*t281 + (t4361*t399 - (t4273*t256 + t286*t4343)) - t4397*t333 - t77*t4415 + t4541*t89
+      - t4559*t81;  // (17, 7)
+  Minv[314] = t4362*t399 - (t4344*t286 + t256*t4280) + t4380*t281 - t4398*t333 - t77*t4416 + t89*t4542
+      - t4560*t81;  // (17, 8)
+  Minv[315] = t4381*t281 + (t399*t4363 - (t4285*t256 + t4345*t286)) - t4399*t333 - t4417*t77 + t4543*t89
+      - t4561*t81;  // (17, 9)
+  Minv[316] = t4544*t89 + (t399*t4364 - (t286*t4346 + t4291*t256) + t4382*t281 - t4400*t333 - t4418*t77)
+      - t4562*t81;  // (17, 10)
+  Minv[317] = t4383*t281 + (t399*t4365 - (t4347*t286 + t4299*t256)) - t333*t4401 - t77*t4419 + t4545*t89
+      - t81*t4563;  // (17, 11)
+  Minv[318] = t399*t4366 - (t286*t4348 + t4304*t256) + t4384*t281 - t4402*t333 - t77*t4420 + t4546*t89
+      - t4564*t81;  // (17, 12)
+  Minv[319] = t399*t4367 - (t4310*t256 + t4349*t286) + t4385*t281 - t333*t4403 - t77*t4421 + t4547*t89
+      - t4565*t81;  // (17, 13)
+  Minv[320] = t4386*t281 + (t399*t4368 - (t4317*t256 + t286*t4350)) - t4404*t333 - t77*t4422 + t4548*t89
+      - t81*t4566;  // (17, 14)
+  Minv[321] = t399*t4369 - (t4322*t256 + t286*t4351) + t4387*t281 - t4405*t333 - t4423*t77 + t4549*t89
+      - t4567*t81;  // (17, 15)
+  Minv[322] = t4388*t281 + (t399*t4370 - (t4352*t286 + t4328*t256)) - t4406*t333 - t77*t4424 + t4550*t89
+      - t4568*t81;  // (17, 16)
+  Minv[323] = t4371*t399 + (k43 - t4336*t256 - t4353*t286) + t4389*t281 - t4407*t333 - t77*t4425 + t4551*t89
+      - t4569*t81;  // (17, 17)
 }
 
 }  // namespace solo12

@@ -34,10 +34,10 @@ void jacobian(const double* q, double* J) noexcept {
   const double t10 = t8 + t9*2.0;
   const double t11 = s_FL_KFE*s_FL_HFE;
   const double t12 = c_FL_HFE*c_FL_KFE;
-  const double t13 = -k0*(-t11 + t12)*s_FL_HAA;
+  const double t13 = -k0*s_FL_HAA*(-t11 + t12);
   const double t14 = t13 - k1*c_FL_HFE*s_FL_HAA;
   const double t15 = c_FL_HAA*k2;
-  const double t16 = t14 + t15 + k3;
+  const double t16 = t14 + (t15 + k3);
   const double t17 = q[5]*q[3];
   const double t18 = t17 + t9;
   const double t19 = t18*2.0;
@@ -52,7 +52,7 @@ void jacobian(const double* q, double* J) noexcept {
   const double t28 = c_FL_KFE*s_FL_HFE + c_FL_HFE*s_FL_KFE;
   const double t29 = k0*t28;
   const double t30 = k1*s_FL_HFE;
-  const double t31 = k4 + t29 + t30;
+  const double t31 = k4 + t30 + t29;
   const double t32 = t14 + t15;
   const double t33 = (t14 + k5*c_FL_HAA)*s_FL_HAA - c_FL_HAA*(t25 + k5*s_FL_HAA);
   const double t34 = t22*s_FL_HAA + c_FL_HAA*t18;
@@ -83,7 +83,7 @@ void jacobian(const double* q, double* J) noexcept {
   const double t59 = t58*2.0;
   const double t60 = -t58*2.0;
   const double t61 = -(-2.0*t18*s_FL_HAA + t23*c_FL_HAA);
-  const double t62 = -(c_FL_HAA*t40 + t46*s_FL_HAA*2.0);
+  const double t62 = -(c_FL_HAA*t40 + t46*2.0*s_FL_HAA);
   const double t63 = c_FL_HAA*t56 - t53*s_FL_HAA;
   J[0] = t3;  // (0, 0)
   J[1] = t7;  // (0, 1)
@@ -92,17 +92,9 @@ void jacobian(const double* q, double* J) noexcept {
   J[4] = -(t31*t19 + t2*t26);  // (0, 4)
   J[5] = -(t23*t31 - t16*t2);  // (0, 5)
   J[6] = t32*t19 + t27;  // (0, 6)
-  J[7] = -(-t33*t2 + t34*t35*2.0);  // (0, 7)
+  J[7] = -(-t33*t2 + t34*2.0*t35);  // (0, 7)
   J[8] = -(k6*t34*t28 - t2*t36);  // (0, 8)
-  J[9] = 0.0;  // (0, 9)
-  J[10] = 0.0;  // (0, 10)
-  J[11] = 0.0;  // (0, 11)
-  J[12] = 0.0;  // (0, 12)
-  J[13] = 0.0;  // (0, 13)
-  J[14] = 0.0;  // (0, 14)
-  J[15] = 0.0;  // (0, 15)
-  J[16] = 0.0;  // (0, 16)
-  J[17] = 0.0;  // (0, 17)
+  for (int i = 9; i <= 17; ++i) J[i] = 0.0;  // (0, 9) to (0, 17): zero
   J[18] = t38;  // (1, 0)
   J[19] = t41;  // (1, 1)
   J[20] = t43;  // (1, 2)
@@ -111,16 +103,8 @@ void jacobian(const double* q, double* J) noexcept {
   J[23] = -(t40*t31 + t16*t50);  // (1, 5)
   J[24] = t47*t32 + t48;  // (1, 6)
   J[25] = -(t33*t50 + t35*(t40*s_FL_HAA + t47*c_FL_HAA));  // (1, 7)
-  J[26] = -(t36*t50 + (k0*t40*s_FL_HAA - c_FL_HAA*t46*k8)*t28);  // (1, 8)
-  J[27] = 0.0;  // (1, 9)
-  J[28] = 0.0;  // (1, 10)
-  J[29] = 0.0;  // (1, 11)
-  J[30] = 0.0;  // (1, 12)
-  J[31] = 0.0;  // (1, 13)
-  J[32] = 0.0;  // (1, 14)
-  J[33] = 0.0;  // (1, 15)
-  J[34] = 0.0;  // (1, 16)
-  J[35] = 0.0;  // (1, 17)
+  J[26] = -(t36*t50 + (k0*t40*s_FL_HAA - c_FL_HAA*(t46*k8))*t28);  // (1, 8)
+  for (int i = 27; i <= 35; ++i) J[i] = 0.0;  // (1, 9) to (1, 17): zero
   J[36] = t51;  // (2, 0)
   J[37] = t52;  // (2, 1)
   J[38] = t54;  // (2, 2)
@@ -130,69 +114,28 @@ void jacobian(const double* q, double* J) noexcept {
   J[42] = -(t57 + t53*t32);  // (2, 6)
   J[43] = (t53*c_FL_HAA + t56*s_FL_HAA)*t35 + t33*t60;  // (2, 7)
   J[44] = (k6*t55*s_FL_HAA + t53*k0*c_FL_HAA)*t28 + t60*t36;  // (2, 8)
-  J[45] = 0.0;  // (2, 9)
-  J[46] = 0.0;  // (2, 10)
-  J[47] = 0.0;  // (2, 11)
-  J[48] = 0.0;  // (2, 12)
-  J[49] = 0.0;  // (2, 13)
-  J[50] = 0.0;  // (2, 14)
-  J[51] = 0.0;  // (2, 15)
-  J[52] = 0.0;  // (2, 16)
-  J[53] = 0.0;  // (2, 17)
-  J[54] = 0.0;  // (3, 0)
-  J[55] = 0.0;  // (3, 1)
-  J[56] = 0.0;  // (3, 2)
+  for (int i = 45; i <= 56; ++i) J[i] = 0.0;  // (2, 9) to (3, 2): zero
   J[57] = t3;  // (3, 3)
   J[58] = t7;  // (3, 4)
   J[59] = t10;  // (3, 5)
   J[60] = t3;  // (3, 6)
   J[61] = t61;  // (3, 7)
   J[62] = t61;  // (3, 8)
-  J[63] = 0.0;  // (3, 9)
-  J[64] = 0.0;  // (3, 10)
-  J[65] = 0.0;  // (3, 11)
-  J[66] = 0.0;  // (3, 12)
-  J[67] = 0.0;  // (3, 13)
-  J[68] = 0.0;  // (3, 14)
-  J[69] = 0.0;  // (3, 15)
-  J[70] = 0.0;  // (3, 16)
-  J[71] = 0.0;  // (3, 17)
-  J[72] = 0.0;  // (4, 0)
-  J[73] = 0.0;  // (4, 1)
-  J[74] = 0.0;  // (4, 2)
+  for (int i = 63; i <= 74; ++i) J[i] = 0.0;  // (3, 9) to (4, 2): zero
   J[75] = t38;  // (4, 3)
   J[76] = t41;  // (4, 4)
   J[77] = t43;  // (4, 5)
   J[78] = t38;  // (4, 6)
   J[79] = t62;  // (4, 7)
   J[80] = t62;  // (4, 8)
-  J[81] = 0.0;  // (4, 9)
-  J[82] = 0.0;  // (4, 10)
-  J[83] = 0.0;  // (4, 11)
-  J[84] = 0.0;  // (4, 12)
-  J[85] = 0.0;  // (4, 13)
-  J[86] = 0.0;  // (4, 14)
-  J[87] = 0.0;  // (4, 15)
-  J[88] = 0.0;  // (4, 16)
-  J[89] = 0.0;  // (4, 17)
-  J[90] = 0.0;  // (5, 0)
-  J[91] = 0.0;  // (5, 1)
-  J[92] = 0.0;  // (5, 2)
+  for (int i = 81; i <= 92; ++i) J[i] = 0.0;  // (4, 9) to (5, 2): zero
   J[93] = t51;  // (5, 3)
   J[94] = t52;  // (5, 4)
   J[95] = t54;  // (5, 5)
   J[96] = t51;  // (5, 6)
   J[97] = t63;  // (5, 7)
   J[98] = t63;  // (5, 8)
-  J[99] = 0.0;  // (5, 9)
-  J[100] = 0.0;  // (5, 10)
-  J[101] = 0.0;  // (5, 11)
-  J[102] = 0.0;  // (5, 12)
-  J[103] = 0.0;  // (5, 13)
-  J[104] = 0.0;  // (5, 14)
-  J[105] = 0.0;  // (5, 15)
-  J[106] = 0.0;  // (5, 16)
-  J[107] = 0.0;  // (5, 17)
+  for (int i = 99; i <= 107; ++i) J[i] = 0.0;  // (5, 9) to (5, 17): zero
 }
 
 // J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
@@ -227,7 +170,7 @@ void jacobian_tool(const double* q, double* J) noexcept {
   const double t17 = t13 + k3 + t16;
   const double t18 = k2*t4;
   const double t19 = k1*s_FL_HFE;
-  const double t20 = k4 + t18 + t19;
+  const double t20 = k4 + t19 + t18;
   const double t21 = t13 + t16;
   const double t22 = t5*s_FL_HAA + c_FL_HAA*t6;
   const double t23 = t18 + t19;
@@ -247,34 +190,15 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[5] = t17*t2 + t5*t20;  // (0, 5)
   J[6] = -(t12 + t21*t6);  // (0, 6)
   J[7] = t22*t23 + t24*t2;  // (0, 7)
-  J[8] = t25*t2 + t22*k2*t4;  // (0, 8)
-  J[9] = 0.0;  // (0, 9)
-  J[10] = 0.0;  // (0, 10)
-  J[11] = 0.0;  // (0, 11)
-  J[12] = 0.0;  // (0, 12)
-  J[13] = 0.0;  // (0, 13)
-  J[14] = 0.0;  // (0, 14)
-  J[15] = 0.0;  // (0, 15)
-  J[16] = 0.0;  // (0, 16)
-  J[17] = 0.0;  // (0, 17)
-  J[18] = 0.0;  // (1, 0)
+  J[8] = t25*t2 + t22*(k2*t4);  // (0, 8)
+  for (int i = 9; i <= 18; ++i) J[i] = 0.0;  // (0, 9) to (1, 0): zero
   J[19] = c_FL_HAA;  // (1, 1)
   J[20] = s_FL_HAA;  // (1, 2)
   J[21] = t26 + t17*s_FL_HAA;  // (1, 3)
   J[22] = -s_FL_HAA*t20;  // (1, 4)
   J[23] = c_FL_HAA*t20;  // (1, 5)
   J[24] = t26 + t21*s_FL_HAA;  // (1, 6)
-  J[25] = 0.0;  // (1, 7)
-  J[26] = 0.0;  // (1, 8)
-  J[27] = 0.0;  // (1, 9)
-  J[28] = 0.0;  // (1, 10)
-  J[29] = 0.0;  // (1, 11)
-  J[30] = 0.0;  // (1, 12)
-  J[31] = 0.0;  // (1, 13)
-  J[32] = 0.0;  // (1, 14)
-  J[33] = 0.0;  // (1, 15)
-  J[34] = 0.0;  // (1, 16)
-  J[35] = 0.0;  // (1, 17)
+  for (int i = 25; i <= 35; ++i) J[i] = 0.0;  // (1, 7) to (1, 17): zero
   J[36] = t4;  // (2, 0)
   J[37] = t27;  // (2, 1)
   J[38] = t28;  // (2, 2)
@@ -283,70 +207,28 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[41] = -(t14*t20 + t17*t4);  // (2, 5)
   J[42] = -(-t29 + t21*t8);  // (2, 6)
   J[43] = -(t24*t4 + t23*(t14*s_FL_HAA - t8*c_FL_HAA));  // (2, 7)
-  J[44] = -(t25 - t8*k2*c_FL_HAA + t14*k2*s_FL_HAA)*t4;  // (2, 8)
-  J[45] = 0.0;  // (2, 9)
-  J[46] = 0.0;  // (2, 10)
-  J[47] = 0.0;  // (2, 11)
-  J[48] = 0.0;  // (2, 12)
-  J[49] = 0.0;  // (2, 13)
-  J[50] = 0.0;  // (2, 14)
-  J[51] = 0.0;  // (2, 15)
-  J[52] = 0.0;  // (2, 16)
-  J[53] = 0.0;  // (2, 17)
-  J[54] = 0.0;  // (3, 0)
-  J[55] = 0.0;  // (3, 1)
-  J[56] = 0.0;  // (3, 2)
+  J[44] = -(t25 + (t14*(k2*s_FL_HAA) - t8*(k2*c_FL_HAA)))*t4;  // (2, 8)
+  for (int i = 45; i <= 56; ++i) J[i] = 0.0;  // (2, 9) to (3, 2): zero
   J[57] = t3;  // (3, 3)
   J[58] = t5;  // (3, 4)
   J[59] = t7;  // (3, 5)
   J[60] = t3;  // (3, 6)
   J[61] = t30;  // (3, 7)
   J[62] = t30;  // (3, 8)
-  J[63] = 0.0;  // (3, 9)
-  J[64] = 0.0;  // (3, 10)
-  J[65] = 0.0;  // (3, 11)
-  J[66] = 0.0;  // (3, 12)
-  J[67] = 0.0;  // (3, 13)
-  J[68] = 0.0;  // (3, 14)
-  J[69] = 0.0;  // (3, 15)
-  J[70] = 0.0;  // (3, 16)
-  J[71] = 0.0;  // (3, 17)
-  J[72] = 0.0;  // (4, 0)
-  J[73] = 0.0;  // (4, 1)
-  J[74] = 0.0;  // (4, 2)
-  J[75] = 0.0;  // (4, 3)
+  for (int i = 63; i <= 75; ++i) J[i] = 0.0;  // (3, 9) to (4, 3): zero
   J[76] = c_FL_HAA;  // (4, 4)
   J[77] = s_FL_HAA;  // (4, 5)
   J[78] = 0.0;  // (4, 6)
   J[79] = 1.0;  // (4, 7)
   J[80] = 1.0;  // (4, 8)
-  J[81] = 0.0;  // (4, 9)
-  J[82] = 0.0;  // (4, 10)
-  J[83] = 0.0;  // (4, 11)
-  J[84] = 0.0;  // (4, 12)
-  J[85] = 0.0;  // (4, 13)
-  J[86] = 0.0;  // (4, 14)
-  J[87] = 0.0;  // (4, 15)
-  J[88] = 0.0;  // (4, 16)
-  J[89] = 0.0;  // (4, 17)
-  J[90] = 0.0;  // (5, 0)
-  J[91] = 0.0;  // (5, 1)
-  J[92] = 0.0;  // (5, 2)
+  for (int i = 81; i <= 92; ++i) J[i] = 0.0;  // (4, 9) to (5, 2): zero
   J[93] = t4;  // (5, 3)
   J[94] = t27;  // (5, 4)
   J[95] = t28;  // (5, 5)
   J[96] = t4;  // (5, 6)
   J[97] = t31;  // (5, 7)
   J[98] = t31;  // (5, 8)
-  J[99] = 0.0;  // (5, 9)
-  J[100] = 0.0;  // (5, 10)
-  J[101] = 0.0;  // (5, 11)
-  J[102] = 0.0;  // (5, 12)
-  J[103] = 0.0;  // (5, 13)
-  J[104] = 0.0;  // (5, 14)
-  J[105] = 0.0;  // (5, 15)
-  J[106] = 0.0;  // (5, 16)
-  J[107] = 0.0;  // (5, 17)
+  for (int i = 99; i <= 107; ++i) J[i] = 0.0;  // (5, 9) to (5, 17): zero
 }
 
 // J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
@@ -499,7 +381,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t57 = t56*t49;
   const double t58 = -k8*c_FL_HFE*s_FL_HAA;
   const double t59 = k9*c_FL_HAA;
-  const double t60 = t58 + t59 + k2;
+  const double t60 = t58 + (t59 + k2);
   const double t61 = k8*s_FL_HFE;
   const double t62 = k5 + t61;
   const double t63 = -t15*2.0;
@@ -530,7 +412,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t88 = -(t31*s_FR_HAA + t87*c_FR_HAA);
   const double t89 = c_FR_HAA*k21;
   const double t90 = -k22*c_FR_HFE*s_FR_HAA;
-  const double t91 = t89 + t90 + k15;
+  const double t91 = t89 + k15 + t90;
   const double t92 = c_FR_HAA*k22*c_FR_HFE;
   const double t93 = s_FR_HAA*k21 + t92;
   const double t94 = t49*t93;
@@ -592,7 +474,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t150 = t149*t49;
   const double t151 = -c_HR_HFE*k48*s_HR_HAA;
   const double t152 = c_HR_HAA*k47;
-  const double t153 = k41 + t151 + t152;
+  const double t153 = k41 + t152 + t151;
   const double t154 = s_HR_HFE*k48;
   const double t155 = t154 + k44;
   const double t156 = t151 + t152;
@@ -604,17 +486,17 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t162 = t35*s_HR_HAA;
   const double t163 = s_FL_KFE*s_FL_HFE;
   const double t164 = c_FL_HFE*c_FL_KFE;
-  const double t165 = -k51*(-t163 + t164)*s_FL_HAA;
+  const double t165 = -k51*s_FL_HAA*(-t163 + t164);
   const double t166 = t165 + t58;
   const double t167 = c_FL_HAA*k52;
-  const double t168 = t166 + t167 + k2;
+  const double t168 = t166 + (t167 + k2);
   const double t169 = -k51*c_FL_HAA*(t163 - t164);
   const double t170 = t169 + t55;
   const double t171 = t170 + k52*s_FL_HAA;
   const double t172 = t49*t171;
   const double t173 = c_FL_KFE*s_FL_HFE + c_FL_HFE*s_FL_KFE;
   const double t174 = k51*t173;
-  const double t175 = k5 + t174 + t61;
+  const double t175 = k5 + t61 + t174;
   const double t176 = t166 + t167;
   const double t177 = (t166 + k53*c_FL_HAA)*s_FL_HAA - c_FL_HAA*(t170 + k53*s_FL_HAA);
   const double t178 = t174 + t61;
@@ -630,7 +512,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t188 = c_FR_HAA*k57;
   const double t189 = k58*s_FR_HAA*(t182 - t183);
   const double t190 = t189 + t90;
-  const double t191 = t188 + t190 + k15;
+  const double t191 = t188 + k15 + t190;
   const double t192 = c_FR_HFE*s_FR_KFE + s_FR_HFE*c_FR_KFE;
   const double t193 = k58*t192;
   const double t194 = k17 + t95 + t193;
@@ -641,12 +523,12 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t199 = t19*t186;
   const double t200 = t53*t186;
   const double t201 = -c_HL_HFE*c_HL_KFE + s_HL_HFE*s_HL_KFE;
-  const double t202 = -t201*c_HL_HAA*k63;
+  const double t202 = -t201*(c_HL_HAA*k63);
   const double t203 = t121 + t202;
   const double t204 = k62*s_HL_HAA + t203;
   const double t205 = t49*t204;
   const double t206 = c_HL_HAA*k62;
-  const double t207 = t201*k63*s_HL_HAA;
+  const double t207 = t201*(k63*s_HL_HAA);
   const double t208 = t207 + t119;
   const double t209 = t206 + k28 + t208;
   const double t210 = s_HL_HFE*c_HL_KFE + s_HL_KFE*c_HL_HFE;
@@ -662,8 +544,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t220 = t219*s_HR_HAA;
   const double t221 = -k67*t220;
   const double t222 = k68*c_HR_HAA + t151;
-  const double t223 = t221 + k41 + t222;
-  const double t224 = t219*c_HR_HAA*k67;
+  const double t223 = t221 + (k41 + t222);
+  const double t224 = t219*(c_HR_HAA*k67);
   const double t225 = t148 + t224;
   const double t226 = k68*s_HR_HAA + t225;
   const double t227 = t49*t226;
@@ -672,7 +554,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t230 = t154 + k44 + t229;
   const double t231 = t221 + t222;
   const double t232 = k67*t220;
-  const double t233 = (t158 + t232 + k69*c_HR_HAA)*s_HR_HAA + (k70*s_HR_HAA + t225)*c_HR_HAA;
+  const double t233 = (t158 + k69*c_HR_HAA + t232)*s_HR_HAA + (k70*s_HR_HAA + t225)*c_HR_HAA;
   const double t234 = t154 + t229;
   const double t235 = c_HR_HAA*(t224 + s_HR_HAA*k72) + s_HR_HAA*(t232 - k72*c_HR_HAA);
   const double t236 = -t19*t226;
@@ -683,126 +565,44 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[3] = t12*k0;  // FL_SHOULDER (0, 3)
   J[4] = -k1*t12;  // FL_SHOULDER (0, 4)
   J[5] = -t15*k1 + t2*k2;  // FL_SHOULDER (0, 5)
-  J[6] = 0.0;  // FL_SHOULDER (0, 6)
-  J[7] = 0.0;  // FL_SHOULDER (0, 7)
-  J[8] = 0.0;  // FL_SHOULDER (0, 8)
-  J[9] = 0.0;  // FL_SHOULDER (0, 9)
-  J[10] = 0.0;  // FL_SHOULDER (0, 10)
-  J[11] = 0.0;  // FL_SHOULDER (0, 11)
-  J[12] = 0.0;  // FL_SHOULDER (0, 12)
-  J[13] = 0.0;  // FL_SHOULDER (0, 13)
-  J[14] = 0.0;  // FL_SHOULDER (0, 14)
-  J[15] = 0.0;  // FL_SHOULDER (0, 15)
-  J[16] = 0.0;  // FL_SHOULDER (0, 16)
-  J[17] = 0.0;  // FL_SHOULDER (0, 17)
+  for (int i = 6; i <= 17; ++i) J[i] = 0.0;  // FL_SHOULDER (0, 6) to FL_SHOULDER (0, 17): zero
   J[18] = t17;  // FL_SHOULDER (1, 0)
   J[19] = t20;  // FL_SHOULDER (1, 1)
   J[20] = t22;  // FL_SHOULDER (1, 2)
   J[21] = -k3*t25;  // FL_SHOULDER (1, 3)
   J[22] = t26;  // FL_SHOULDER (1, 4)
   J[23] = -(t27*k0 + t28);  // FL_SHOULDER (1, 5)
-  J[24] = 0.0;  // FL_SHOULDER (1, 6)
-  J[25] = 0.0;  // FL_SHOULDER (1, 7)
-  J[26] = 0.0;  // FL_SHOULDER (1, 8)
-  J[27] = 0.0;  // FL_SHOULDER (1, 9)
-  J[28] = 0.0;  // FL_SHOULDER (1, 10)
-  J[29] = 0.0;  // FL_SHOULDER (1, 11)
-  J[30] = 0.0;  // FL_SHOULDER (1, 12)
-  J[31] = 0.0;  // FL_SHOULDER (1, 13)
-  J[32] = 0.0;  // FL_SHOULDER (1, 14)
-  J[33] = 0.0;  // FL_SHOULDER (1, 15)
-  J[34] = 0.0;  // FL_SHOULDER (1, 16)
-  J[35] = 0.0;  // FL_SHOULDER (1, 17)
+  for (int i = 24; i <= 35; ++i) J[i] = 0.0;  // FL_SHOULDER (1, 6) to FL_SHOULDER (1, 17): zero
   J[36] = t29;  // FL_SHOULDER (2, 0)
   J[37] = t30;  // FL_SHOULDER (2, 1)
   J[38] = t32;  // FL_SHOULDER (2, 2)
   J[39] = -t31*k2;  // FL_SHOULDER (2, 3)
   J[40] = t33;  // FL_SHOULDER (2, 4)
   J[41] = -(t34*k0 + t36);  // FL_SHOULDER (2, 5)
-  J[42] = 0.0;  // FL_SHOULDER (2, 6)
-  J[43] = 0.0;  // FL_SHOULDER (2, 7)
-  J[44] = 0.0;  // FL_SHOULDER (2, 8)
-  J[45] = 0.0;  // FL_SHOULDER (2, 9)
-  J[46] = 0.0;  // FL_SHOULDER (2, 10)
-  J[47] = 0.0;  // FL_SHOULDER (2, 11)
-  J[48] = 0.0;  // FL_SHOULDER (2, 12)
-  J[49] = 0.0;  // FL_SHOULDER (2, 13)
-  J[50] = 0.0;  // FL_SHOULDER (2, 14)
-  J[51] = 0.0;  // FL_SHOULDER (2, 15)
-  J[52] = 0.0;  // FL_SHOULDER (2, 16)
-  J[53] = 0.0;  // FL_SHOULDER (2, 17)
-  J[54] = 0.0;  // FL_SHOULDER (3, 0)
-  J[55] = 0.0;  // FL_SHOULDER (3, 1)
-  J[56] = 0.0;  // FL_SHOULDER (3, 2)
+  for (int i = 42; i <= 56; ++i) J[i] = 0.0;  // FL_SHOULDER (2, 6) to FL_SHOULDER (3, 2): zero
   J[57] = t3;  // FL_SHOULDER (3, 3)
   J[58] = t7;  // FL_SHOULDER (3, 4)
   J[59] = t10;  // FL_SHOULDER (3, 5)
   J[60] = t3;  // FL_SHOULDER (3, 6)
-  J[61] = 0.0;  // FL_SHOULDER (3, 7)
-  J[62] = 0.0;  // FL_SHOULDER (3, 8)
-  J[63] = 0.0;  // FL_SHOULDER (3, 9)
-  J[64] = 0.0;  // FL_SHOULDER (3, 10)
-  J[65] = 0.0;  // FL_SHOULDER (3, 11)
-  J[66] = 0.0;  // FL_SHOULDER (3, 12)
-  J[67] = 0.0;  // FL_SHOULDER (3, 13)
-  J[68] = 0.0;  // FL_SHOULDER (3, 14)
-  J[69] = 0.0;  // FL_SHOULDER (3, 15)
-  J[70] = 0.0;  // FL_SHOULDER (3, 16)
-  J[71] = 0.0;  // FL_SHOULDER (3, 17)
-  J[72] = 0.0;  // FL_SHOULDER (4, 0)
-  J[73] = 0.0;  // FL_SHOULDER (4, 1)
-  J[74] = 0.0;  // FL_SHOULDER (4, 2)
+  for (int i = 61; i <= 74; ++i) J[i] = 0.0;  // FL_SHOULDER (3, 7) to FL_SHOULDER (4, 2): zero
   J[75] = t17;  // FL_SHOULDER (4, 3)
   J[76] = t20;  // FL_SHOULDER (4, 4)
   J[77] = t22;  // FL_SHOULDER (4, 5)
   J[78] = t17;  // FL_SHOULDER (4, 6)
-  J[79] = 0.0;  // FL_SHOULDER (4, 7)
-  J[80] = 0.0;  // FL_SHOULDER (4, 8)
-  J[81] = 0.0;  // FL_SHOULDER (4, 9)
-  J[82] = 0.0;  // FL_SHOULDER (4, 10)
-  J[83] = 0.0;  // FL_SHOULDER (4, 11)
-  J[84] = 0.0;  // FL_SHOULDER (4, 12)
-  J[85] = 0.0;  // FL_SHOULDER (4, 13)
-  J[86] = 0.0;  // FL_SHOULDER (4, 14)
-  J[87] = 0.0;  // FL_SHOULDER (4, 15)
-  J[88] = 0.0;  // FL_SHOULDER (4, 16)
-  J[89] = 0.0;  // FL_SHOULDER (4, 17)
-  J[90] = 0.0;  // FL_SHOULDER (5, 0)
-  J[91] = 0.0;  // FL_SHOULDER (5, 1)
-  J[92] = 0.0;  // FL_SHOULDER (5, 2)
+  for (int i = 79; i <= 92; ++i) J[i] = 0.0;  // FL_SHOULDER (4, 7) to FL_SHOULDER (5, 2): zero
   J[93] = t29;  // FL_SHOULDER (5, 3)
   J[94] = t30;  // FL_SHOULDER (5, 4)
   J[95] = t32;  // FL_SHOULDER (5, 5)
   J[96] = t29;  // FL_SHOULDER (5, 6)
-  J[97] = 0.0;  // FL_SHOULDER (5, 7)
-  J[98] = 0.0;  // FL_SHOULDER (5, 8)
-  J[99] = 0.0;  // FL_SHOULDER (5, 9)
-  J[100] = 0.0;  // FL_SHOULDER (5, 10)
-  J[101] = 0.0;  // FL_SHOULDER (5, 11)
-  J[102] = 0.0;  // FL_SHOULDER (5, 12)
-  J[103] = 0.0;  // FL_SHOULDER (5, 13)
-  J[104] = 0.0;  // FL_SHOULDER (5, 14)
-  J[105] = 0.0;  // FL_SHOULDER (5, 15)
-  J[106] = 0.0;  // FL_SHOULDER (5, 16)
-  J[107] = 0.0;  // FL_SHOULDER (5, 17)
+  for (int i = 97; i <= 107; ++i) J[i] = 0.0;  // FL_SHOULDER (5, 7) to FL_SHOULDER (5, 17): zero
   J[108] = t3;  // FL_UPPER_LEG (0, 0)
   J[109] = t7;  // FL_UPPER_LEG (0, 1)
   J[110] = t10;  // FL_UPPER_LEG (0, 2)
   J[111] = t37*t38 + t40;  // FL_UPPER_LEG (0, 3)
   J[112] = -(k4*t12 + t2*k6*s_FL_HAA);  // FL_UPPER_LEG (0, 4)
   J[113] = -(-t2*t37 + t15*k4);  // FL_UPPER_LEG (0, 5)
-  J[114] = t40 + c_FL_HAA*k7*t12;  // FL_UPPER_LEG (0, 6)
-  J[115] = 0.0;  // FL_UPPER_LEG (0, 7)
-  J[116] = 0.0;  // FL_UPPER_LEG (0, 8)
-  J[117] = 0.0;  // FL_UPPER_LEG (0, 9)
-  J[118] = 0.0;  // FL_UPPER_LEG (0, 10)
-  J[119] = 0.0;  // FL_UPPER_LEG (0, 11)
-  J[120] = 0.0;  // FL_UPPER_LEG (0, 12)
-  J[121] = 0.0;  // FL_UPPER_LEG (0, 13)
-  J[122] = 0.0;  // FL_UPPER_LEG (0, 14)
-  J[123] = 0.0;  // FL_UPPER_LEG (0, 15)
-  J[124] = 0.0;  // FL_UPPER_LEG (0, 16)
-  J[125] = 0.0;  // FL_UPPER_LEG (0, 17)
+  J[114] = t40 + c_FL_HAA*(k7*t12);  // FL_UPPER_LEG (0, 6)
+  for (int i = 115; i <= 125; ++i) J[i] = 0.0;  // FL_UPPER_LEG (0, 7) to FL_UPPER_LEG (0, 17): zero
   J[126] = t17;  // FL_UPPER_LEG (1, 0)
   J[127] = t20;  // FL_UPPER_LEG (1, 1)
   J[128] = t22;  // FL_UPPER_LEG (1, 2)
@@ -810,17 +610,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[130] = t27*t39 + t26;  // FL_UPPER_LEG (1, 4)
   J[131] = -(t44*t37 + t28);  // FL_UPPER_LEG (1, 5)
   J[132] = -(k7*t45 + t42);  // FL_UPPER_LEG (1, 6)
-  J[133] = 0.0;  // FL_UPPER_LEG (1, 7)
-  J[134] = 0.0;  // FL_UPPER_LEG (1, 8)
-  J[135] = 0.0;  // FL_UPPER_LEG (1, 9)
-  J[136] = 0.0;  // FL_UPPER_LEG (1, 10)
-  J[137] = 0.0;  // FL_UPPER_LEG (1, 11)
-  J[138] = 0.0;  // FL_UPPER_LEG (1, 12)
-  J[139] = 0.0;  // FL_UPPER_LEG (1, 13)
-  J[140] = 0.0;  // FL_UPPER_LEG (1, 14)
-  J[141] = 0.0;  // FL_UPPER_LEG (1, 15)
-  J[142] = 0.0;  // FL_UPPER_LEG (1, 16)
-  J[143] = 0.0;  // FL_UPPER_LEG (1, 17)
+  for (int i = 133; i <= 143; ++i) J[i] = 0.0;  // FL_UPPER_LEG (1, 7) to FL_UPPER_LEG (1, 17): zero
   J[144] = t29;  // FL_UPPER_LEG (2, 0)
   J[145] = t30;  // FL_UPPER_LEG (2, 1)
   J[146] = t32;  // FL_UPPER_LEG (2, 2)
@@ -828,71 +618,25 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[148] = t34*t39 + t33;  // FL_UPPER_LEG (2, 4)
   J[149] = -(t36 + t37*t47);  // FL_UPPER_LEG (2, 5)
   J[150] = -(t48*k6 + t46);  // FL_UPPER_LEG (2, 6)
-  J[151] = 0.0;  // FL_UPPER_LEG (2, 7)
-  J[152] = 0.0;  // FL_UPPER_LEG (2, 8)
-  J[153] = 0.0;  // FL_UPPER_LEG (2, 9)
-  J[154] = 0.0;  // FL_UPPER_LEG (2, 10)
-  J[155] = 0.0;  // FL_UPPER_LEG (2, 11)
-  J[156] = 0.0;  // FL_UPPER_LEG (2, 12)
-  J[157] = 0.0;  // FL_UPPER_LEG (2, 13)
-  J[158] = 0.0;  // FL_UPPER_LEG (2, 14)
-  J[159] = 0.0;  // FL_UPPER_LEG (2, 15)
-  J[160] = 0.0;  // FL_UPPER_LEG (2, 16)
-  J[161] = 0.0;  // FL_UPPER_LEG (2, 17)
-  J[162] = 0.0;  // FL_UPPER_LEG (3, 0)
-  J[163] = 0.0;  // FL_UPPER_LEG (3, 1)
-  J[164] = 0.0;  // FL_UPPER_LEG (3, 2)
+  for (int i = 151; i <= 164; ++i) J[i] = 0.0;  // FL_UPPER_LEG (2, 7) to FL_UPPER_LEG (3, 2): zero
   J[165] = t3;  // FL_UPPER_LEG (3, 3)
   J[166] = t7;  // FL_UPPER_LEG (3, 4)
   J[167] = t10;  // FL_UPPER_LEG (3, 5)
   J[168] = t3;  // FL_UPPER_LEG (3, 6)
   J[169] = t51;  // FL_UPPER_LEG (3, 7)
-  J[170] = 0.0;  // FL_UPPER_LEG (3, 8)
-  J[171] = 0.0;  // FL_UPPER_LEG (3, 9)
-  J[172] = 0.0;  // FL_UPPER_LEG (3, 10)
-  J[173] = 0.0;  // FL_UPPER_LEG (3, 11)
-  J[174] = 0.0;  // FL_UPPER_LEG (3, 12)
-  J[175] = 0.0;  // FL_UPPER_LEG (3, 13)
-  J[176] = 0.0;  // FL_UPPER_LEG (3, 14)
-  J[177] = 0.0;  // FL_UPPER_LEG (3, 15)
-  J[178] = 0.0;  // FL_UPPER_LEG (3, 16)
-  J[179] = 0.0;  // FL_UPPER_LEG (3, 17)
-  J[180] = 0.0;  // FL_UPPER_LEG (4, 0)
-  J[181] = 0.0;  // FL_UPPER_LEG (4, 1)
-  J[182] = 0.0;  // FL_UPPER_LEG (4, 2)
+  for (int i = 170; i <= 182; ++i) J[i] = 0.0;  // FL_UPPER_LEG (3, 8) to FL_UPPER_LEG (4, 2): zero
   J[183] = t17;  // FL_UPPER_LEG (4, 3)
   J[184] = t20;  // FL_UPPER_LEG (4, 4)
   J[185] = t22;  // FL_UPPER_LEG (4, 5)
   J[186] = t17;  // FL_UPPER_LEG (4, 6)
   J[187] = t52;  // FL_UPPER_LEG (4, 7)
-  J[188] = 0.0;  // FL_UPPER_LEG (4, 8)
-  J[189] = 0.0;  // FL_UPPER_LEG (4, 9)
-  J[190] = 0.0;  // FL_UPPER_LEG (4, 10)
-  J[191] = 0.0;  // FL_UPPER_LEG (4, 11)
-  J[192] = 0.0;  // FL_UPPER_LEG (4, 12)
-  J[193] = 0.0;  // FL_UPPER_LEG (4, 13)
-  J[194] = 0.0;  // FL_UPPER_LEG (4, 14)
-  J[195] = 0.0;  // FL_UPPER_LEG (4, 15)
-  J[196] = 0.0;  // FL_UPPER_LEG (4, 16)
-  J[197] = 0.0;  // FL_UPPER_LEG (4, 17)
-  J[198] = 0.0;  // FL_UPPER_LEG (5, 0)
-  J[199] = 0.0;  // FL_UPPER_LEG (5, 1)
-  J[200] = 0.0;  // FL_UPPER_LEG (5, 2)
+  for (int i = 188; i <= 200; ++i) J[i] = 0.0;  // FL_UPPER_LEG (4, 8) to FL_UPPER_LEG (5, 2): zero
   J[201] = t29;  // FL_UPPER_LEG (5, 3)
   J[202] = t30;  // FL_UPPER_LEG (5, 4)
   J[203] = t32;  // FL_UPPER_LEG (5, 5)
   J[204] = t29;  // FL_UPPER_LEG (5, 6)
   J[205] = t54;  // FL_UPPER_LEG (5, 7)
-  J[206] = 0.0;  // FL_UPPER_LEG (5, 8)
-  J[207] = 0.0;  // FL_UPPER_LEG (5, 9)
-  J[208] = 0.0;  // FL_UPPER_LEG (5, 10)
-  J[209] = 0.0;  // FL_UPPER_LEG (5, 11)
-  J[210] = 0.0;  // FL_UPPER_LEG (5, 12)
-  J[211] = 0.0;  // FL_UPPER_LEG (5, 13)
-  J[212] = 0.0;  // FL_UPPER_LEG (5, 14)
-  J[213] = 0.0;  // FL_UPPER_LEG (5, 15)
-  J[214] = 0.0;  // FL_UPPER_LEG (5, 16)
-  J[215] = 0.0;  // FL_UPPER_LEG (5, 17)
+  for (int i = 206; i <= 215; ++i) J[i] = 0.0;  // FL_UPPER_LEG (5, 8) to FL_UPPER_LEG (5, 17): zero
   J[216] = t3;  // FL_LOWER_LEG (0, 0)
   J[217] = t7;  // FL_LOWER_LEG (0, 1)
   J[218] = t10;  // FL_LOWER_LEG (0, 2)
@@ -900,17 +644,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[220] = -(t56*t2 + t62*t38);  // FL_LOWER_LEG (0, 4)
   J[221] = t63*t62 + t2*t60;  // FL_LOWER_LEG (0, 5)
   J[222] = t64*t38 + t57;  // FL_LOWER_LEG (0, 6)
-  J[223] = -(k10*t65*s_FL_HFE + t2*t66);  // FL_LOWER_LEG (0, 7)
-  J[224] = 0.0;  // FL_LOWER_LEG (0, 8)
-  J[225] = 0.0;  // FL_LOWER_LEG (0, 9)
-  J[226] = 0.0;  // FL_LOWER_LEG (0, 10)
-  J[227] = 0.0;  // FL_LOWER_LEG (0, 11)
-  J[228] = 0.0;  // FL_LOWER_LEG (0, 12)
-  J[229] = 0.0;  // FL_LOWER_LEG (0, 13)
-  J[230] = 0.0;  // FL_LOWER_LEG (0, 14)
-  J[231] = 0.0;  // FL_LOWER_LEG (0, 15)
-  J[232] = 0.0;  // FL_LOWER_LEG (0, 16)
-  J[233] = 0.0;  // FL_LOWER_LEG (0, 17)
+  J[223] = -(k10*s_FL_HFE*t65 + t2*t66);  // FL_LOWER_LEG (0, 7)
+  for (int i = 224; i <= 233; ++i) J[i] = 0.0;  // FL_LOWER_LEG (0, 8) to FL_LOWER_LEG (0, 17): zero
   J[234] = t17;  // FL_LOWER_LEG (1, 0)
   J[235] = t20;  // FL_LOWER_LEG (1, 1)
   J[236] = t22;  // FL_LOWER_LEG (1, 2)
@@ -919,16 +654,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[239] = -(t60*t44 + t19*t62);  // FL_LOWER_LEG (1, 5)
   J[240] = t68*t64 + t67;  // FL_LOWER_LEG (1, 6)
   J[241] = t66*t44 + s_FL_HFE*(-k8*t41 + k10*t45);  // FL_LOWER_LEG (1, 7)
-  J[242] = 0.0;  // FL_LOWER_LEG (1, 8)
-  J[243] = 0.0;  // FL_LOWER_LEG (1, 9)
-  J[244] = 0.0;  // FL_LOWER_LEG (1, 10)
-  J[245] = 0.0;  // FL_LOWER_LEG (1, 11)
-  J[246] = 0.0;  // FL_LOWER_LEG (1, 12)
-  J[247] = 0.0;  // FL_LOWER_LEG (1, 13)
-  J[248] = 0.0;  // FL_LOWER_LEG (1, 14)
-  J[249] = 0.0;  // FL_LOWER_LEG (1, 15)
-  J[250] = 0.0;  // FL_LOWER_LEG (1, 16)
-  J[251] = 0.0;  // FL_LOWER_LEG (1, 17)
+  for (int i = 242; i <= 251; ++i) J[i] = 0.0;  // FL_LOWER_LEG (1, 8) to FL_LOWER_LEG (1, 17): zero
   J[252] = t29;  // FL_LOWER_LEG (2, 0)
   J[253] = t30;  // FL_LOWER_LEG (2, 1)
   J[254] = t32;  // FL_LOWER_LEG (2, 2)
@@ -937,127 +663,49 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[257] = t70*t60 + t53*t62;  // FL_LOWER_LEG (2, 5)
   J[258] = -(t31*t64 + t69);  // FL_LOWER_LEG (2, 6)
   J[259] = t66*t47 + (k8*t48 + k10*t71)*s_FL_HFE;  // FL_LOWER_LEG (2, 7)
-  J[260] = 0.0;  // FL_LOWER_LEG (2, 8)
-  J[261] = 0.0;  // FL_LOWER_LEG (2, 9)
-  J[262] = 0.0;  // FL_LOWER_LEG (2, 10)
-  J[263] = 0.0;  // FL_LOWER_LEG (2, 11)
-  J[264] = 0.0;  // FL_LOWER_LEG (2, 12)
-  J[265] = 0.0;  // FL_LOWER_LEG (2, 13)
-  J[266] = 0.0;  // FL_LOWER_LEG (2, 14)
-  J[267] = 0.0;  // FL_LOWER_LEG (2, 15)
-  J[268] = 0.0;  // FL_LOWER_LEG (2, 16)
-  J[269] = 0.0;  // FL_LOWER_LEG (2, 17)
-  J[270] = 0.0;  // FL_LOWER_LEG (3, 0)
-  J[271] = 0.0;  // FL_LOWER_LEG (3, 1)
-  J[272] = 0.0;  // FL_LOWER_LEG (3, 2)
+  for (int i = 260; i <= 272; ++i) J[i] = 0.0;  // FL_LOWER_LEG (2, 8) to FL_LOWER_LEG (3, 2): zero
   J[273] = t3;  // FL_LOWER_LEG (3, 3)
   J[274] = t7;  // FL_LOWER_LEG (3, 4)
   J[275] = t10;  // FL_LOWER_LEG (3, 5)
   J[276] = t3;  // FL_LOWER_LEG (3, 6)
   J[277] = t51;  // FL_LOWER_LEG (3, 7)
   J[278] = t51;  // FL_LOWER_LEG (3, 8)
-  J[279] = 0.0;  // FL_LOWER_LEG (3, 9)
-  J[280] = 0.0;  // FL_LOWER_LEG (3, 10)
-  J[281] = 0.0;  // FL_LOWER_LEG (3, 11)
-  J[282] = 0.0;  // FL_LOWER_LEG (3, 12)
-  J[283] = 0.0;  // FL_LOWER_LEG (3, 13)
-  J[284] = 0.0;  // FL_LOWER_LEG (3, 14)
-  J[285] = 0.0;  // FL_LOWER_LEG (3, 15)
-  J[286] = 0.0;  // FL_LOWER_LEG (3, 16)
-  J[287] = 0.0;  // FL_LOWER_LEG (3, 17)
-  J[288] = 0.0;  // FL_LOWER_LEG (4, 0)
-  J[289] = 0.0;  // FL_LOWER_LEG (4, 1)
-  J[290] = 0.0;  // FL_LOWER_LEG (4, 2)
+  for (int i = 279; i <= 290; ++i) J[i] = 0.0;  // FL_LOWER_LEG (3, 9) to FL_LOWER_LEG (4, 2): zero
   J[291] = t17;  // FL_LOWER_LEG (4, 3)
   J[292] = t20;  // FL_LOWER_LEG (4, 4)
   J[293] = t22;  // FL_LOWER_LEG (4, 5)
   J[294] = t17;  // FL_LOWER_LEG (4, 6)
   J[295] = t52;  // FL_LOWER_LEG (4, 7)
   J[296] = t52;  // FL_LOWER_LEG (4, 8)
-  J[297] = 0.0;  // FL_LOWER_LEG (4, 9)
-  J[298] = 0.0;  // FL_LOWER_LEG (4, 10)
-  J[299] = 0.0;  // FL_LOWER_LEG (4, 11)
-  J[300] = 0.0;  // FL_LOWER_LEG (4, 12)
-  J[301] = 0.0;  // FL_LOWER_LEG (4, 13)
-  J[302] = 0.0;  // FL_LOWER_LEG (4, 14)
-  J[303] = 0.0;  // FL_LOWER_LEG (4, 15)
-  J[304] = 0.0;  // FL_LOWER_LEG (4, 16)
-  J[305] = 0.0;  // FL_LOWER_LEG (4, 17)
-  J[306] = 0.0;  // FL_LOWER_LEG (5, 0)
-  J[307] = 0.0;  // FL_LOWER_LEG (5, 1)
-  J[308] = 0.0;  // FL_LOWER_LEG (5, 2)
+  for (int i = 297; i <= 308; ++i) J[i] = 0.0;  // FL_LOWER_LEG (4, 9) to FL_LOWER_LEG (5, 2): zero
   J[309] = t29;  // FL_LOWER_LEG (5, 3)
   J[310] = t30;  // FL_LOWER_LEG (5, 4)
   J[311] = t32;  // FL_LOWER_LEG (5, 5)
   J[312] = t29;  // FL_LOWER_LEG (5, 6)
   J[313] = t54;  // FL_LOWER_LEG (5, 7)
   J[314] = t54;  // FL_LOWER_LEG (5, 8)
-  J[315] = 0.0;  // FL_LOWER_LEG (5, 9)
-  J[316] = 0.0;  // FL_LOWER_LEG (5, 10)
-  J[317] = 0.0;  // FL_LOWER_LEG (5, 11)
-  J[318] = 0.0;  // FL_LOWER_LEG (5, 12)
-  J[319] = 0.0;  // FL_LOWER_LEG (5, 13)
-  J[320] = 0.0;  // FL_LOWER_LEG (5, 14)
-  J[321] = 0.0;  // FL_LOWER_LEG (5, 15)
-  J[322] = 0.0;  // FL_LOWER_LEG (5, 16)
-  J[323] = 0.0;  // FL_LOWER_LEG (5, 17)
+  for (int i = 315; i <= 323; ++i) J[i] = 0.0;  // FL_LOWER_LEG (5, 9) to FL_LOWER_LEG (5, 17): zero
   J[324] = t3;  // FR_SHOULDER (0, 0)
   J[325] = t7;  // FR_SHOULDER (0, 1)
   J[326] = t10;  // FR_SHOULDER (0, 2)
   J[327] = k12*t12;  // FR_SHOULDER (0, 3)
   J[328] = -k13*t12;  // FR_SHOULDER (0, 4)
   J[329] = -(t72 - t2*k15);  // FR_SHOULDER (0, 5)
-  J[330] = 0.0;  // FR_SHOULDER (0, 6)
-  J[331] = 0.0;  // FR_SHOULDER (0, 7)
-  J[332] = 0.0;  // FR_SHOULDER (0, 8)
-  J[333] = 0.0;  // FR_SHOULDER (0, 9)
-  J[334] = 0.0;  // FR_SHOULDER (0, 10)
-  J[335] = 0.0;  // FR_SHOULDER (0, 11)
-  J[336] = 0.0;  // FR_SHOULDER (0, 12)
-  J[337] = 0.0;  // FR_SHOULDER (0, 13)
-  J[338] = 0.0;  // FR_SHOULDER (0, 14)
-  J[339] = 0.0;  // FR_SHOULDER (0, 15)
-  J[340] = 0.0;  // FR_SHOULDER (0, 16)
-  J[341] = 0.0;  // FR_SHOULDER (0, 17)
+  for (int i = 330; i <= 341; ++i) J[i] = 0.0;  // FR_SHOULDER (0, 6) to FR_SHOULDER (0, 17): zero
   J[342] = t17;  // FR_SHOULDER (1, 0)
   J[343] = t20;  // FR_SHOULDER (1, 1)
   J[344] = t22;  // FR_SHOULDER (1, 2)
   J[345] = -t25*k16;  // FR_SHOULDER (1, 3)
   J[346] = t73;  // FR_SHOULDER (1, 4)
   J[347] = -(k12*t27 + t74);  // FR_SHOULDER (1, 5)
-  J[348] = 0.0;  // FR_SHOULDER (1, 6)
-  J[349] = 0.0;  // FR_SHOULDER (1, 7)
-  J[350] = 0.0;  // FR_SHOULDER (1, 8)
-  J[351] = 0.0;  // FR_SHOULDER (1, 9)
-  J[352] = 0.0;  // FR_SHOULDER (1, 10)
-  J[353] = 0.0;  // FR_SHOULDER (1, 11)
-  J[354] = 0.0;  // FR_SHOULDER (1, 12)
-  J[355] = 0.0;  // FR_SHOULDER (1, 13)
-  J[356] = 0.0;  // FR_SHOULDER (1, 14)
-  J[357] = 0.0;  // FR_SHOULDER (1, 15)
-  J[358] = 0.0;  // FR_SHOULDER (1, 16)
-  J[359] = 0.0;  // FR_SHOULDER (1, 17)
+  for (int i = 348; i <= 359; ++i) J[i] = 0.0;  // FR_SHOULDER (1, 6) to FR_SHOULDER (1, 17): zero
   J[360] = t29;  // FR_SHOULDER (2, 0)
   J[361] = t30;  // FR_SHOULDER (2, 1)
   J[362] = t32;  // FR_SHOULDER (2, 2)
   J[363] = -t31*k15;  // FR_SHOULDER (2, 3)
   J[364] = t75;  // FR_SHOULDER (2, 4)
   J[365] = -(t76 + k12*t34);  // FR_SHOULDER (2, 5)
-  J[366] = 0.0;  // FR_SHOULDER (2, 6)
-  J[367] = 0.0;  // FR_SHOULDER (2, 7)
-  J[368] = 0.0;  // FR_SHOULDER (2, 8)
-  J[369] = 0.0;  // FR_SHOULDER (2, 9)
-  J[370] = 0.0;  // FR_SHOULDER (2, 10)
-  J[371] = 0.0;  // FR_SHOULDER (2, 11)
-  J[372] = 0.0;  // FR_SHOULDER (2, 12)
-  J[373] = 0.0;  // FR_SHOULDER (2, 13)
-  J[374] = 0.0;  // FR_SHOULDER (2, 14)
-  J[375] = 0.0;  // FR_SHOULDER (2, 15)
-  J[376] = 0.0;  // FR_SHOULDER (2, 16)
-  J[377] = 0.0;  // FR_SHOULDER (2, 17)
-  J[378] = 0.0;  // FR_SHOULDER (3, 0)
-  J[379] = 0.0;  // FR_SHOULDER (3, 1)
-  J[380] = 0.0;  // FR_SHOULDER (3, 2)
+  for (int i = 366; i <= 380; ++i) J[i] = 0.0;  // FR_SHOULDER (2, 6) to FR_SHOULDER (3, 2): zero
   J[381] = t3;  // FR_SHOULDER (3, 3)
   J[382] = t7;  // FR_SHOULDER (3, 4)
   J[383] = t10;  // FR_SHOULDER (3, 5)
@@ -1065,17 +713,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[385] = 0.0;  // FR_SHOULDER (3, 7)
   J[386] = 0.0;  // FR_SHOULDER (3, 8)
   J[387] = t3;  // FR_SHOULDER (3, 9)
-  J[388] = 0.0;  // FR_SHOULDER (3, 10)
-  J[389] = 0.0;  // FR_SHOULDER (3, 11)
-  J[390] = 0.0;  // FR_SHOULDER (3, 12)
-  J[391] = 0.0;  // FR_SHOULDER (3, 13)
-  J[392] = 0.0;  // FR_SHOULDER (3, 14)
-  J[393] = 0.0;  // FR_SHOULDER (3, 15)
-  J[394] = 0.0;  // FR_SHOULDER (3, 16)
-  J[395] = 0.0;  // FR_SHOULDER (3, 17)
-  J[396] = 0.0;  // FR_SHOULDER (4, 0)
-  J[397] = 0.0;  // FR_SHOULDER (4, 1)
-  J[398] = 0.0;  // FR_SHOULDER (4, 2)
+  for (int i = 388; i <= 398; ++i) J[i] = 0.0;  // FR_SHOULDER (3, 10) to FR_SHOULDER (4, 2): zero
   J[399] = t17;  // FR_SHOULDER (4, 3)
   J[400] = t20;  // FR_SHOULDER (4, 4)
   J[401] = t22;  // FR_SHOULDER (4, 5)
@@ -1083,17 +721,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[403] = 0.0;  // FR_SHOULDER (4, 7)
   J[404] = 0.0;  // FR_SHOULDER (4, 8)
   J[405] = t17;  // FR_SHOULDER (4, 9)
-  J[406] = 0.0;  // FR_SHOULDER (4, 10)
-  J[407] = 0.0;  // FR_SHOULDER (4, 11)
-  J[408] = 0.0;  // FR_SHOULDER (4, 12)
-  J[409] = 0.0;  // FR_SHOULDER (4, 13)
-  J[410] = 0.0;  // FR_SHOULDER (4, 14)
-  J[411] = 0.0;  // FR_SHOULDER (4, 15)
-  J[412] = 0.0;  // FR_SHOULDER (4, 16)
-  J[413] = 0.0;  // FR_SHOULDER (4, 17)
-  J[414] = 0.0;  // FR_SHOULDER (5, 0)
-  J[415] = 0.0;  // FR_SHOULDER (5, 1)
-  J[416] = 0.0;  // FR_SHOULDER (5, 2)
+  for (int i = 406; i <= 416; ++i) J[i] = 0.0;  // FR_SHOULDER (4, 10) to FR_SHOULDER (5, 2): zero
   J[417] = t29;  // FR_SHOULDER (5, 3)
   J[418] = t30;  // FR_SHOULDER (5, 4)
   J[419] = t32;  // FR_SHOULDER (5, 5)
@@ -1101,14 +729,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[421] = 0.0;  // FR_SHOULDER (5, 7)
   J[422] = 0.0;  // FR_SHOULDER (5, 8)
   J[423] = t29;  // FR_SHOULDER (5, 9)
-  J[424] = 0.0;  // FR_SHOULDER (5, 10)
-  J[425] = 0.0;  // FR_SHOULDER (5, 11)
-  J[426] = 0.0;  // FR_SHOULDER (5, 12)
-  J[427] = 0.0;  // FR_SHOULDER (5, 13)
-  J[428] = 0.0;  // FR_SHOULDER (5, 14)
-  J[429] = 0.0;  // FR_SHOULDER (5, 15)
-  J[430] = 0.0;  // FR_SHOULDER (5, 16)
-  J[431] = 0.0;  // FR_SHOULDER (5, 17)
+  for (int i = 424; i <= 431; ++i) J[i] = 0.0;  // FR_SHOULDER (5, 10) to FR_SHOULDER (5, 17): zero
   J[432] = t3;  // FR_UPPER_LEG (0, 0)
   J[433] = t7;  // FR_UPPER_LEG (0, 1)
   J[434] = t10;  // FR_UPPER_LEG (0, 2)
@@ -1118,15 +739,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[438] = 0.0;  // FR_UPPER_LEG (0, 6)
   J[439] = 0.0;  // FR_UPPER_LEG (0, 7)
   J[440] = 0.0;  // FR_UPPER_LEG (0, 8)
-  J[441] = t78 + c_FR_HAA*k18*t12;  // FR_UPPER_LEG (0, 9)
-  J[442] = 0.0;  // FR_UPPER_LEG (0, 10)
-  J[443] = 0.0;  // FR_UPPER_LEG (0, 11)
-  J[444] = 0.0;  // FR_UPPER_LEG (0, 12)
-  J[445] = 0.0;  // FR_UPPER_LEG (0, 13)
-  J[446] = 0.0;  // FR_UPPER_LEG (0, 14)
-  J[447] = 0.0;  // FR_UPPER_LEG (0, 15)
-  J[448] = 0.0;  // FR_UPPER_LEG (0, 16)
-  J[449] = 0.0;  // FR_UPPER_LEG (0, 17)
+  J[441] = t78 + c_FR_HAA*(k18*t12);  // FR_UPPER_LEG (0, 9)
+  for (int i = 442; i <= 449; ++i) J[i] = 0.0;  // FR_UPPER_LEG (0, 10) to FR_UPPER_LEG (0, 17): zero
   J[450] = t17;  // FR_UPPER_LEG (1, 0)
   J[451] = t20;  // FR_UPPER_LEG (1, 1)
   J[452] = t22;  // FR_UPPER_LEG (1, 2)
@@ -1137,14 +751,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[457] = 0.0;  // FR_UPPER_LEG (1, 7)
   J[458] = 0.0;  // FR_UPPER_LEG (1, 8)
   J[459] = t81 - k20*t82;  // FR_UPPER_LEG (1, 9)
-  J[460] = 0.0;  // FR_UPPER_LEG (1, 10)
-  J[461] = 0.0;  // FR_UPPER_LEG (1, 11)
-  J[462] = 0.0;  // FR_UPPER_LEG (1, 12)
-  J[463] = 0.0;  // FR_UPPER_LEG (1, 13)
-  J[464] = 0.0;  // FR_UPPER_LEG (1, 14)
-  J[465] = 0.0;  // FR_UPPER_LEG (1, 15)
-  J[466] = 0.0;  // FR_UPPER_LEG (1, 16)
-  J[467] = 0.0;  // FR_UPPER_LEG (1, 17)
+  for (int i = 460; i <= 467; ++i) J[i] = 0.0;  // FR_UPPER_LEG (1, 10) to FR_UPPER_LEG (1, 17): zero
   J[468] = t29;  // FR_UPPER_LEG (2, 0)
   J[469] = t30;  // FR_UPPER_LEG (2, 1)
   J[470] = t32;  // FR_UPPER_LEG (2, 2)
@@ -1155,17 +762,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[475] = 0.0;  // FR_UPPER_LEG (2, 7)
   J[476] = 0.0;  // FR_UPPER_LEG (2, 8)
   J[477] = -(t83 + k19*t84);  // FR_UPPER_LEG (2, 9)
-  J[478] = 0.0;  // FR_UPPER_LEG (2, 10)
-  J[479] = 0.0;  // FR_UPPER_LEG (2, 11)
-  J[480] = 0.0;  // FR_UPPER_LEG (2, 12)
-  J[481] = 0.0;  // FR_UPPER_LEG (2, 13)
-  J[482] = 0.0;  // FR_UPPER_LEG (2, 14)
-  J[483] = 0.0;  // FR_UPPER_LEG (2, 15)
-  J[484] = 0.0;  // FR_UPPER_LEG (2, 16)
-  J[485] = 0.0;  // FR_UPPER_LEG (2, 17)
-  J[486] = 0.0;  // FR_UPPER_LEG (3, 0)
-  J[487] = 0.0;  // FR_UPPER_LEG (3, 1)
-  J[488] = 0.0;  // FR_UPPER_LEG (3, 2)
+  for (int i = 478; i <= 488; ++i) J[i] = 0.0;  // FR_UPPER_LEG (2, 10) to FR_UPPER_LEG (3, 2): zero
   J[489] = t3;  // FR_UPPER_LEG (3, 3)
   J[490] = t7;  // FR_UPPER_LEG (3, 4)
   J[491] = t10;  // FR_UPPER_LEG (3, 5)
@@ -1174,16 +771,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[494] = 0.0;  // FR_UPPER_LEG (3, 8)
   J[495] = t3;  // FR_UPPER_LEG (3, 9)
   J[496] = t85;  // FR_UPPER_LEG (3, 10)
-  J[497] = 0.0;  // FR_UPPER_LEG (3, 11)
-  J[498] = 0.0;  // FR_UPPER_LEG (3, 12)
-  J[499] = 0.0;  // FR_UPPER_LEG (3, 13)
-  J[500] = 0.0;  // FR_UPPER_LEG (3, 14)
-  J[501] = 0.0;  // FR_UPPER_LEG (3, 15)
-  J[502] = 0.0;  // FR_UPPER_LEG (3, 16)
-  J[503] = 0.0;  // FR_UPPER_LEG (3, 17)
-  J[504] = 0.0;  // FR_UPPER_LEG (4, 0)
-  J[505] = 0.0;  // FR_UPPER_LEG (4, 1)
-  J[506] = 0.0;  // FR_UPPER_LEG (4, 2)
+  for (int i = 497; i <= 506; ++i) J[i] = 0.0;  // FR_UPPER_LEG (3, 11) to FR_UPPER_LEG (4, 2): zero
   J[507] = t17;  // FR_UPPER_LEG (4, 3)
   J[508] = t20;  // FR_UPPER_LEG (4, 4)
   J[509] = t22;  // FR_UPPER_LEG (4, 5)
@@ -1192,16 +780,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[512] = 0.0;  // FR_UPPER_LEG (4, 8)
   J[513] = t17;  // FR_UPPER_LEG (4, 9)
   J[514] = t86;  // FR_UPPER_LEG (4, 10)
-  J[515] = 0.0;  // FR_UPPER_LEG (4, 11)
-  J[516] = 0.0;  // FR_UPPER_LEG (4, 12)
-  J[517] = 0.0;  // FR_UPPER_LEG (4, 13)
-  J[518] = 0.0;  // FR_UPPER_LEG (4, 14)
-  J[519] = 0.0;  // FR_UPPER_LEG (4, 15)
-  J[520] = 0.0;  // FR_UPPER_LEG (4, 16)
-  J[521] = 0.0;  // FR_UPPER_LEG (4, 17)
-  J[522] = 0.0;  // FR_UPPER_LEG (5, 0)
-  J[523] = 0.0;  // FR_UPPER_LEG (5, 1)
-  J[524] = 0.0;  // FR_UPPER_LEG (5, 2)
+  for (int i = 515; i <= 524; ++i) J[i] = 0.0;  // FR_UPPER_LEG (4, 11) to FR_UPPER_LEG (5, 2): zero
   J[525] = t29;  // FR_UPPER_LEG (5, 3)
   J[526] = t30;  // FR_UPPER_LEG (5, 4)
   J[527] = t32;  // FR_UPPER_LEG (5, 5)
@@ -1210,13 +789,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[530] = 0.0;  // FR_UPPER_LEG (5, 8)
   J[531] = t29;  // FR_UPPER_LEG (5, 9)
   J[532] = t88;  // FR_UPPER_LEG (5, 10)
-  J[533] = 0.0;  // FR_UPPER_LEG (5, 11)
-  J[534] = 0.0;  // FR_UPPER_LEG (5, 12)
-  J[535] = 0.0;  // FR_UPPER_LEG (5, 13)
-  J[536] = 0.0;  // FR_UPPER_LEG (5, 14)
-  J[537] = 0.0;  // FR_UPPER_LEG (5, 15)
-  J[538] = 0.0;  // FR_UPPER_LEG (5, 16)
-  J[539] = 0.0;  // FR_UPPER_LEG (5, 17)
+  for (int i = 533; i <= 539; ++i) J[i] = 0.0;  // FR_UPPER_LEG (5, 11) to FR_UPPER_LEG (5, 17): zero
   J[540] = t3;  // FR_LOWER_LEG (0, 0)
   J[541] = t7;  // FR_LOWER_LEG (0, 1)
   J[542] = t10;  // FR_LOWER_LEG (0, 2)
@@ -1228,13 +801,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[548] = 0.0;  // FR_LOWER_LEG (0, 8)
   J[549] = t94 + t97*t38;  // FR_LOWER_LEG (0, 9)
   J[550] = -(k23*s_FR_HFE*t98 + t2*t99);  // FR_LOWER_LEG (0, 10)
-  J[551] = 0.0;  // FR_LOWER_LEG (0, 11)
-  J[552] = 0.0;  // FR_LOWER_LEG (0, 12)
-  J[553] = 0.0;  // FR_LOWER_LEG (0, 13)
-  J[554] = 0.0;  // FR_LOWER_LEG (0, 14)
-  J[555] = 0.0;  // FR_LOWER_LEG (0, 15)
-  J[556] = 0.0;  // FR_LOWER_LEG (0, 16)
-  J[557] = 0.0;  // FR_LOWER_LEG (0, 17)
+  for (int i = 551; i <= 557; ++i) J[i] = 0.0;  // FR_LOWER_LEG (0, 11) to FR_LOWER_LEG (0, 17): zero
   J[558] = t17;  // FR_LOWER_LEG (1, 0)
   J[559] = t20;  // FR_LOWER_LEG (1, 1)
   J[560] = t22;  // FR_LOWER_LEG (1, 2)
@@ -1246,13 +813,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[566] = 0.0;  // FR_LOWER_LEG (1, 8)
   J[567] = t68*t97 + t100;  // FR_LOWER_LEG (1, 9)
   J[568] = s_FR_HFE*(-k22*t80 + k23*t82) + t99*t44;  // FR_LOWER_LEG (1, 10)
-  J[569] = 0.0;  // FR_LOWER_LEG (1, 11)
-  J[570] = 0.0;  // FR_LOWER_LEG (1, 12)
-  J[571] = 0.0;  // FR_LOWER_LEG (1, 13)
-  J[572] = 0.0;  // FR_LOWER_LEG (1, 14)
-  J[573] = 0.0;  // FR_LOWER_LEG (1, 15)
-  J[574] = 0.0;  // FR_LOWER_LEG (1, 16)
-  J[575] = 0.0;  // FR_LOWER_LEG (1, 17)
+  for (int i = 569; i <= 575; ++i) J[i] = 0.0;  // FR_LOWER_LEG (1, 11) to FR_LOWER_LEG (1, 17): zero
   J[576] = t29;  // FR_LOWER_LEG (2, 0)
   J[577] = t30;  // FR_LOWER_LEG (2, 1)
   J[578] = t32;  // FR_LOWER_LEG (2, 2)
@@ -1264,16 +825,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[584] = 0.0;  // FR_LOWER_LEG (2, 8)
   J[585] = -(t101 + t31*t97);  // FR_LOWER_LEG (2, 9)
   J[586] = s_FR_HFE*(t102*k23 + k22*t84) + t99*t47;  // FR_LOWER_LEG (2, 10)
-  J[587] = 0.0;  // FR_LOWER_LEG (2, 11)
-  J[588] = 0.0;  // FR_LOWER_LEG (2, 12)
-  J[589] = 0.0;  // FR_LOWER_LEG (2, 13)
-  J[590] = 0.0;  // FR_LOWER_LEG (2, 14)
-  J[591] = 0.0;  // FR_LOWER_LEG (2, 15)
-  J[592] = 0.0;  // FR_LOWER_LEG (2, 16)
-  J[593] = 0.0;  // FR_LOWER_LEG (2, 17)
-  J[594] = 0.0;  // FR_LOWER_LEG (3, 0)
-  J[595] = 0.0;  // FR_LOWER_LEG (3, 1)
-  J[596] = 0.0;  // FR_LOWER_LEG (3, 2)
+  for (int i = 587; i <= 596; ++i) J[i] = 0.0;  // FR_LOWER_LEG (2, 11) to FR_LOWER_LEG (3, 2): zero
   J[597] = t3;  // FR_LOWER_LEG (3, 3)
   J[598] = t7;  // FR_LOWER_LEG (3, 4)
   J[599] = t10;  // FR_LOWER_LEG (3, 5)
@@ -1283,15 +835,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[603] = t3;  // FR_LOWER_LEG (3, 9)
   J[604] = t85;  // FR_LOWER_LEG (3, 10)
   J[605] = t85;  // FR_LOWER_LEG (3, 11)
-  J[606] = 0.0;  // FR_LOWER_LEG (3, 12)
-  J[607] = 0.0;  // FR_LOWER_LEG (3, 13)
-  J[608] = 0.0;  // FR_LOWER_LEG (3, 14)
-  J[609] = 0.0;  // FR_LOWER_LEG (3, 15)
-  J[610] = 0.0;  // FR_LOWER_LEG (3, 16)
-  J[611] = 0.0;  // FR_LOWER_LEG (3, 17)
-  J[612] = 0.0;  // FR_LOWER_LEG (4, 0)
-  J[613] = 0.0;  // FR_LOWER_LEG (4, 1)
-  J[614] = 0.0;  // FR_LOWER_LEG (4, 2)
+  for (int i = 606; i <= 614; ++i) J[i] = 0.0;  // FR_LOWER_LEG (3, 12) to FR_LOWER_LEG (4, 2): zero
   J[615] = t17;  // FR_LOWER_LEG (4, 3)
   J[616] = t20;  // FR_LOWER_LEG (4, 4)
   J[617] = t22;  // FR_LOWER_LEG (4, 5)
@@ -1301,15 +845,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[621] = t17;  // FR_LOWER_LEG (4, 9)
   J[622] = t86;  // FR_LOWER_LEG (4, 10)
   J[623] = t86;  // FR_LOWER_LEG (4, 11)
-  J[624] = 0.0;  // FR_LOWER_LEG (4, 12)
-  J[625] = 0.0;  // FR_LOWER_LEG (4, 13)
-  J[626] = 0.0;  // FR_LOWER_LEG (4, 14)
-  J[627] = 0.0;  // FR_LOWER_LEG (4, 15)
-  J[628] = 0.0;  // FR_LOWER_LEG (4, 16)
-  J[629] = 0.0;  // FR_LOWER_LEG (4, 17)
-  J[630] = 0.0;  // FR_LOWER_LEG (5, 0)
-  J[631] = 0.0;  // FR_LOWER_LEG (5, 1)
-  J[632] = 0.0;  // FR_LOWER_LEG (5, 2)
+  for (int i = 624; i <= 632; ++i) J[i] = 0.0;  // FR_LOWER_LEG (4, 12) to FR_LOWER_LEG (5, 2): zero
   J[633] = t29;  // FR_LOWER_LEG (5, 3)
   J[634] = t30;  // FR_LOWER_LEG (5, 4)
   J[635] = t32;  // FR_LOWER_LEG (5, 5)
@@ -1319,114 +855,44 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[639] = t29;  // FR_LOWER_LEG (5, 9)
   J[640] = t88;  // FR_LOWER_LEG (5, 10)
   J[641] = t88;  // FR_LOWER_LEG (5, 11)
-  J[642] = 0.0;  // FR_LOWER_LEG (5, 12)
-  J[643] = 0.0;  // FR_LOWER_LEG (5, 13)
-  J[644] = 0.0;  // FR_LOWER_LEG (5, 14)
-  J[645] = 0.0;  // FR_LOWER_LEG (5, 15)
-  J[646] = 0.0;  // FR_LOWER_LEG (5, 16)
-  J[647] = 0.0;  // FR_LOWER_LEG (5, 17)
+  for (int i = 642; i <= 647; ++i) J[i] = 0.0;  // FR_LOWER_LEG (5, 12) to FR_LOWER_LEG (5, 17): zero
   J[648] = t3;  // HL_SHOULDER (0, 0)
   J[649] = t7;  // HL_SHOULDER (0, 1)
   J[650] = t10;  // HL_SHOULDER (0, 2)
   J[651] = k25*t12;  // HL_SHOULDER (0, 3)
   J[652] = -t12*k26;  // HL_SHOULDER (0, 4)
   J[653] = -(t15*k27 - t2*k28);  // HL_SHOULDER (0, 5)
-  J[654] = 0.0;  // HL_SHOULDER (0, 6)
-  J[655] = 0.0;  // HL_SHOULDER (0, 7)
-  J[656] = 0.0;  // HL_SHOULDER (0, 8)
-  J[657] = 0.0;  // HL_SHOULDER (0, 9)
-  J[658] = 0.0;  // HL_SHOULDER (0, 10)
-  J[659] = 0.0;  // HL_SHOULDER (0, 11)
-  J[660] = 0.0;  // HL_SHOULDER (0, 12)
-  J[661] = 0.0;  // HL_SHOULDER (0, 13)
-  J[662] = 0.0;  // HL_SHOULDER (0, 14)
-  J[663] = 0.0;  // HL_SHOULDER (0, 15)
-  J[664] = 0.0;  // HL_SHOULDER (0, 16)
-  J[665] = 0.0;  // HL_SHOULDER (0, 17)
+  for (int i = 654; i <= 665; ++i) J[i] = 0.0;  // HL_SHOULDER (0, 6) to HL_SHOULDER (0, 17): zero
   J[666] = t17;  // HL_SHOULDER (1, 0)
   J[667] = t20;  // HL_SHOULDER (1, 1)
   J[668] = t22;  // HL_SHOULDER (1, 2)
   J[669] = -t25*k29;  // HL_SHOULDER (1, 3)
   J[670] = t103;  // HL_SHOULDER (1, 4)
   J[671] = -(t104 + t27*k25);  // HL_SHOULDER (1, 5)
-  J[672] = 0.0;  // HL_SHOULDER (1, 6)
-  J[673] = 0.0;  // HL_SHOULDER (1, 7)
-  J[674] = 0.0;  // HL_SHOULDER (1, 8)
-  J[675] = 0.0;  // HL_SHOULDER (1, 9)
-  J[676] = 0.0;  // HL_SHOULDER (1, 10)
-  J[677] = 0.0;  // HL_SHOULDER (1, 11)
-  J[678] = 0.0;  // HL_SHOULDER (1, 12)
-  J[679] = 0.0;  // HL_SHOULDER (1, 13)
-  J[680] = 0.0;  // HL_SHOULDER (1, 14)
-  J[681] = 0.0;  // HL_SHOULDER (1, 15)
-  J[682] = 0.0;  // HL_SHOULDER (1, 16)
-  J[683] = 0.0;  // HL_SHOULDER (1, 17)
+  for (int i = 672; i <= 683; ++i) J[i] = 0.0;  // HL_SHOULDER (1, 6) to HL_SHOULDER (1, 17): zero
   J[684] = t29;  // HL_SHOULDER (2, 0)
   J[685] = t30;  // HL_SHOULDER (2, 1)
   J[686] = t32;  // HL_SHOULDER (2, 2)
   J[687] = -t31*k28;  // HL_SHOULDER (2, 3)
   J[688] = t105;  // HL_SHOULDER (2, 4)
   J[689] = -(k25*t34 + t106);  // HL_SHOULDER (2, 5)
-  J[690] = 0.0;  // HL_SHOULDER (2, 6)
-  J[691] = 0.0;  // HL_SHOULDER (2, 7)
-  J[692] = 0.0;  // HL_SHOULDER (2, 8)
-  J[693] = 0.0;  // HL_SHOULDER (2, 9)
-  J[694] = 0.0;  // HL_SHOULDER (2, 10)
-  J[695] = 0.0;  // HL_SHOULDER (2, 11)
-  J[696] = 0.0;  // HL_SHOULDER (2, 12)
-  J[697] = 0.0;  // HL_SHOULDER (2, 13)
-  J[698] = 0.0;  // HL_SHOULDER (2, 14)
-  J[699] = 0.0;  // HL_SHOULDER (2, 15)
-  J[700] = 0.0;  // HL_SHOULDER (2, 16)
-  J[701] = 0.0;  // HL_SHOULDER (2, 17)
-  J[702] = 0.0;  // HL_SHOULDER (3, 0)
-  J[703] = 0.0;  // HL_SHOULDER (3, 1)
-  J[704] = 0.0;  // HL_SHOULDER (3, 2)
+  for (int i = 690; i <= 704; ++i) J[i] = 0.0;  // HL_SHOULDER (2, 6) to HL_SHOULDER (3, 2): zero
   J[705] = t3;  // HL_SHOULDER (3, 3)
   J[706] = t7;  // HL_SHOULDER (3, 4)
   J[707] = t10;  // HL_SHOULDER (3, 5)
-  J[708] = 0.0;  // HL_SHOULDER (3, 6)
-  J[709] = 0.0;  // HL_SHOULDER (3, 7)
-  J[710] = 0.0;  // HL_SHOULDER (3, 8)
-  J[711] = 0.0;  // HL_SHOULDER (3, 9)
-  J[712] = 0.0;  // HL_SHOULDER (3, 10)
-  J[713] = 0.0;  // HL_SHOULDER (3, 11)
+  for (int i = 708; i <= 713; ++i) J[i] = 0.0;  // HL_SHOULDER (3, 6) to HL_SHOULDER (3, 11): zero
   J[714] = t3;  // HL_SHOULDER (3, 12)
-  J[715] = 0.0;  // HL_SHOULDER (3, 13)
-  J[716] = 0.0;  // HL_SHOULDER (3, 14)
-  J[717] = 0.0;  // HL_SHOULDER (3, 15)
-  J[718] = 0.0;  // HL_SHOULDER (3, 16)
-  J[719] = 0.0;  // HL_SHOULDER (3, 17)
-  J[720] = 0.0;  // HL_SHOULDER (4, 0)
-  J[721] = 0.0;  // HL_SHOULDER (4, 1)
-  J[722] = 0.0;  // HL_SHOULDER (4, 2)
+  for (int i = 715; i <= 722; ++i) J[i] = 0.0;  // HL_SHOULDER (3, 13) to HL_SHOULDER (4, 2): zero
   J[723] = t17;  // HL_SHOULDER (4, 3)
   J[724] = t20;  // HL_SHOULDER (4, 4)
   J[725] = t22;  // HL_SHOULDER (4, 5)
-  J[726] = 0.0;  // HL_SHOULDER (4, 6)
-  J[727] = 0.0;  // HL_SHOULDER (4, 7)
-  J[728] = 0.0;  // HL_SHOULDER (4, 8)
-  J[729] = 0.0;  // HL_SHOULDER (4, 9)
-  J[730] = 0.0;  // HL_SHOULDER (4, 10)
-  J[731] = 0.0;  // HL_SHOULDER (4, 11)
+  for (int i = 726; i <= 731; ++i) J[i] = 0.0;  // HL_SHOULDER (4, 6) to HL_SHOULDER (4, 11): zero
   J[732] = t17;  // HL_SHOULDER (4, 12)
-  J[733] = 0.0;  // HL_SHOULDER (4, 13)
-  J[734] = 0.0;  // HL_SHOULDER (4, 14)
-  J[735] = 0.0;  // HL_SHOULDER (4, 15)
-  J[736] = 0.0;  // HL_SHOULDER (4, 16)
-  J[737] = 0.0;  // HL_SHOULDER (4, 17)
-  J[738] = 0.0;  // HL_SHOULDER (5, 0)
-  J[739] = 0.0;  // HL_SHOULDER (5, 1)
-  J[740] = 0.0;  // HL_SHOULDER (5, 2)
+  for (int i = 733; i <= 740; ++i) J[i] = 0.0;  // HL_SHOULDER (4, 13) to HL_SHOULDER (5, 2): zero
   J[741] = t29;  // HL_SHOULDER (5, 3)
   J[742] = t30;  // HL_SHOULDER (5, 4)
   J[743] = t32;  // HL_SHOULDER (5, 5)
-  J[744] = 0.0;  // HL_SHOULDER (5, 6)
-  J[745] = 0.0;  // HL_SHOULDER (5, 7)
-  J[746] = 0.0;  // HL_SHOULDER (5, 8)
-  J[747] = 0.0;  // HL_SHOULDER (5, 9)
-  J[748] = 0.0;  // HL_SHOULDER (5, 10)
-  J[749] = 0.0;  // HL_SHOULDER (5, 11)
+  for (int i = 744; i <= 749; ++i) J[i] = 0.0;  // HL_SHOULDER (5, 6) to HL_SHOULDER (5, 11): zero
   J[750] = t29;  // HL_SHOULDER (5, 12)
   J[751] = 0.0;  // HL_SHOULDER (5, 13)
   J[752] = 0.0;  // HL_SHOULDER (5, 14)
@@ -1439,13 +905,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[759] = t108 + t109*t38;  // HL_UPPER_LEG (0, 3)
   J[760] = -(k27*t12 + k32*t2*s_HL_HAA);  // HL_UPPER_LEG (0, 4)
   J[761] = -t15*k26 + t109*t2;  // HL_UPPER_LEG (0, 5)
-  J[762] = 0.0;  // HL_UPPER_LEG (0, 6)
-  J[763] = 0.0;  // HL_UPPER_LEG (0, 7)
-  J[764] = 0.0;  // HL_UPPER_LEG (0, 8)
-  J[765] = 0.0;  // HL_UPPER_LEG (0, 9)
-  J[766] = 0.0;  // HL_UPPER_LEG (0, 10)
-  J[767] = 0.0;  // HL_UPPER_LEG (0, 11)
-  J[768] = t108 + c_HL_HAA*t12*k31;  // HL_UPPER_LEG (0, 12)
+  for (int i = 762; i <= 767; ++i) J[i] = 0.0;  // HL_UPPER_LEG (0, 6) to HL_UPPER_LEG (0, 11): zero
+  J[768] = t108 + c_HL_HAA*(t12*k31);  // HL_UPPER_LEG (0, 12)
   J[769] = 0.0;  // HL_UPPER_LEG (0, 13)
   J[770] = 0.0;  // HL_UPPER_LEG (0, 14)
   J[771] = 0.0;  // HL_UPPER_LEG (0, 15)
@@ -1457,12 +918,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[777] = t109*t68 + t111;  // HL_UPPER_LEG (1, 3)
   J[778] = t27*t107 + t103;  // HL_UPPER_LEG (1, 4)
   J[779] = -(t104 + t109*t44);  // HL_UPPER_LEG (1, 5)
-  J[780] = 0.0;  // HL_UPPER_LEG (1, 6)
-  J[781] = 0.0;  // HL_UPPER_LEG (1, 7)
-  J[782] = 0.0;  // HL_UPPER_LEG (1, 8)
-  J[783] = 0.0;  // HL_UPPER_LEG (1, 9)
-  J[784] = 0.0;  // HL_UPPER_LEG (1, 10)
-  J[785] = 0.0;  // HL_UPPER_LEG (1, 11)
+  for (int i = 780; i <= 785; ++i) J[i] = 0.0;  // HL_UPPER_LEG (1, 6) to HL_UPPER_LEG (1, 11): zero
   J[786] = -k33*t112 + t111;  // HL_UPPER_LEG (1, 12)
   J[787] = 0.0;  // HL_UPPER_LEG (1, 13)
   J[788] = 0.0;  // HL_UPPER_LEG (1, 14)
@@ -1475,66 +931,27 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[795] = -(t113 + t109*t31);  // HL_UPPER_LEG (2, 3)
   J[796] = t105 + t34*t107;  // HL_UPPER_LEG (2, 4)
   J[797] = -(t109*t47 + t106);  // HL_UPPER_LEG (2, 5)
-  J[798] = 0.0;  // HL_UPPER_LEG (2, 6)
-  J[799] = 0.0;  // HL_UPPER_LEG (2, 7)
-  J[800] = 0.0;  // HL_UPPER_LEG (2, 8)
-  J[801] = 0.0;  // HL_UPPER_LEG (2, 9)
-  J[802] = 0.0;  // HL_UPPER_LEG (2, 10)
-  J[803] = 0.0;  // HL_UPPER_LEG (2, 11)
+  for (int i = 798; i <= 803; ++i) J[i] = 0.0;  // HL_UPPER_LEG (2, 6) to HL_UPPER_LEG (2, 11): zero
   J[804] = -(t113 + k32*t114);  // HL_UPPER_LEG (2, 12)
-  J[805] = 0.0;  // HL_UPPER_LEG (2, 13)
-  J[806] = 0.0;  // HL_UPPER_LEG (2, 14)
-  J[807] = 0.0;  // HL_UPPER_LEG (2, 15)
-  J[808] = 0.0;  // HL_UPPER_LEG (2, 16)
-  J[809] = 0.0;  // HL_UPPER_LEG (2, 17)
-  J[810] = 0.0;  // HL_UPPER_LEG (3, 0)
-  J[811] = 0.0;  // HL_UPPER_LEG (3, 1)
-  J[812] = 0.0;  // HL_UPPER_LEG (3, 2)
+  for (int i = 805; i <= 812; ++i) J[i] = 0.0;  // HL_UPPER_LEG (2, 13) to HL_UPPER_LEG (3, 2): zero
   J[813] = t3;  // HL_UPPER_LEG (3, 3)
   J[814] = t7;  // HL_UPPER_LEG (3, 4)
   J[815] = t10;  // HL_UPPER_LEG (3, 5)
-  J[816] = 0.0;  // HL_UPPER_LEG (3, 6)
-  J[817] = 0.0;  // HL_UPPER_LEG (3, 7)
-  J[818] = 0.0;  // HL_UPPER_LEG (3, 8)
-  J[819] = 0.0;  // HL_UPPER_LEG (3, 9)
-  J[820] = 0.0;  // HL_UPPER_LEG (3, 10)
-  J[821] = 0.0;  // HL_UPPER_LEG (3, 11)
+  for (int i = 816; i <= 821; ++i) J[i] = 0.0;  // HL_UPPER_LEG (3, 6) to HL_UPPER_LEG (3, 11): zero
   J[822] = t3;  // HL_UPPER_LEG (3, 12)
   J[823] = t115;  // HL_UPPER_LEG (3, 13)
-  J[824] = 0.0;  // HL_UPPER_LEG (3, 14)
-  J[825] = 0.0;  // HL_UPPER_LEG (3, 15)
-  J[826] = 0.0;  // HL_UPPER_LEG (3, 16)
-  J[827] = 0.0;  // HL_UPPER_LEG (3, 17)
-  J[828] = 0.0;  // HL_UPPER_LEG (4, 0)
-  J[829] = 0.0;  // HL_UPPER_LEG (4, 1)
-  J[830] = 0.0;  // HL_UPPER_LEG (4, 2)
+  for (int i = 824; i <= 830; ++i) J[i] = 0.0;  // HL_UPPER_LEG (3, 14) to HL_UPPER_LEG (4, 2): zero
   J[831] = t17;  // HL_UPPER_LEG (4, 3)
   J[832] = t20;  // HL_UPPER_LEG (4, 4)
   J[833] = t22;  // HL_UPPER_LEG (4, 5)
-  J[834] = 0.0;  // HL_UPPER_LEG (4, 6)
-  J[835] = 0.0;  // HL_UPPER_LEG (4, 7)
-  J[836] = 0.0;  // HL_UPPER_LEG (4, 8)
-  J[837] = 0.0;  // HL_UPPER_LEG (4, 9)
-  J[838] = 0.0;  // HL_UPPER_LEG (4, 10)
-  J[839] = 0.0;  // HL_UPPER_LEG (4, 11)
+  for (int i = 834; i <= 839; ++i) J[i] = 0.0;  // HL_UPPER_LEG (4, 6) to HL_UPPER_LEG (4, 11): zero
   J[840] = t17;  // HL_UPPER_LEG (4, 12)
   J[841] = t116;  // HL_UPPER_LEG (4, 13)
-  J[842] = 0.0;  // HL_UPPER_LEG (4, 14)
-  J[843] = 0.0;  // HL_UPPER_LEG (4, 15)
-  J[844] = 0.0;  // HL_UPPER_LEG (4, 16)
-  J[845] = 0.0;  // HL_UPPER_LEG (4, 17)
-  J[846] = 0.0;  // HL_UPPER_LEG (5, 0)
-  J[847] = 0.0;  // HL_UPPER_LEG (5, 1)
-  J[848] = 0.0;  // HL_UPPER_LEG (5, 2)
+  for (int i = 842; i <= 848; ++i) J[i] = 0.0;  // HL_UPPER_LEG (4, 14) to HL_UPPER_LEG (5, 2): zero
   J[849] = t29;  // HL_UPPER_LEG (5, 3)
   J[850] = t30;  // HL_UPPER_LEG (5, 4)
   J[851] = t32;  // HL_UPPER_LEG (5, 5)
-  J[852] = 0.0;  // HL_UPPER_LEG (5, 6)
-  J[853] = 0.0;  // HL_UPPER_LEG (5, 7)
-  J[854] = 0.0;  // HL_UPPER_LEG (5, 8)
-  J[855] = 0.0;  // HL_UPPER_LEG (5, 9)
-  J[856] = 0.0;  // HL_UPPER_LEG (5, 10)
-  J[857] = 0.0;  // HL_UPPER_LEG (5, 11)
+  for (int i = 852; i <= 857; ++i) J[i] = 0.0;  // HL_UPPER_LEG (5, 6) to HL_UPPER_LEG (5, 11): zero
   J[858] = t29;  // HL_UPPER_LEG (5, 12)
   J[859] = t117;  // HL_UPPER_LEG (5, 13)
   J[860] = 0.0;  // HL_UPPER_LEG (5, 14)
@@ -1547,12 +964,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[867] = t120*t38 + t123;  // HL_LOWER_LEG (0, 3)
   J[868] = -(t125*t38 + t2*t122);  // HL_LOWER_LEG (0, 4)
   J[869] = t2*t120 + t63*t125;  // HL_LOWER_LEG (0, 5)
-  J[870] = 0.0;  // HL_LOWER_LEG (0, 6)
-  J[871] = 0.0;  // HL_LOWER_LEG (0, 7)
-  J[872] = 0.0;  // HL_LOWER_LEG (0, 8)
-  J[873] = 0.0;  // HL_LOWER_LEG (0, 9)
-  J[874] = 0.0;  // HL_LOWER_LEG (0, 10)
-  J[875] = 0.0;  // HL_LOWER_LEG (0, 11)
+  for (int i = 870; i <= 875; ++i) J[i] = 0.0;  // HL_LOWER_LEG (0, 6) to HL_LOWER_LEG (0, 11): zero
   J[876] = t126*t38 + t123;  // HL_LOWER_LEG (0, 12)
   J[877] = -(-t2*t127 + s_HL_HFE*k37*t128);  // HL_LOWER_LEG (0, 13)
   J[878] = 0.0;  // HL_LOWER_LEG (0, 14)
@@ -1565,12 +977,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[885] = t129 + t68*t120;  // HL_LOWER_LEG (1, 3)
   J[886] = 2.0*(t27*t122 + t25*t125);  // HL_LOWER_LEG (1, 4)
   J[887] = -(t120*t44 + t19*t125);  // HL_LOWER_LEG (1, 5)
-  J[888] = 0.0;  // HL_LOWER_LEG (1, 6)
-  J[889] = 0.0;  // HL_LOWER_LEG (1, 7)
-  J[890] = 0.0;  // HL_LOWER_LEG (1, 8)
-  J[891] = 0.0;  // HL_LOWER_LEG (1, 9)
-  J[892] = 0.0;  // HL_LOWER_LEG (1, 10)
-  J[893] = 0.0;  // HL_LOWER_LEG (1, 11)
+  for (int i = 888; i <= 893; ++i) J[i] = 0.0;  // HL_LOWER_LEG (1, 6) to HL_LOWER_LEG (1, 11): zero
   J[894] = t68*t126 + t129;  // HL_LOWER_LEG (1, 12)
   J[895] = -(t127*t44 + s_HL_HFE*(t110*k35 - t112*k38));  // HL_LOWER_LEG (1, 13)
   J[896] = 0.0;  // HL_LOWER_LEG (1, 14)
@@ -1583,66 +990,30 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[903] = -(t31*t120 + t130);  // HL_LOWER_LEG (2, 3)
   J[904] = t122*t47 + t31*t125;  // HL_LOWER_LEG (2, 4)
   J[905] = t53*t125 + t70*t120;  // HL_LOWER_LEG (2, 5)
-  J[906] = 0.0;  // HL_LOWER_LEG (2, 6)
-  J[907] = 0.0;  // HL_LOWER_LEG (2, 7)
-  J[908] = 0.0;  // HL_LOWER_LEG (2, 8)
-  J[909] = 0.0;  // HL_LOWER_LEG (2, 9)
-  J[910] = 0.0;  // HL_LOWER_LEG (2, 10)
-  J[911] = 0.0;  // HL_LOWER_LEG (2, 11)
+  for (int i = 906; i <= 911; ++i) J[i] = 0.0;  // HL_LOWER_LEG (2, 6) to HL_LOWER_LEG (2, 11): zero
   J[912] = -(t31*t126 + t130);  // HL_LOWER_LEG (2, 12)
   J[913] = t70*t127 + (k35*t114 + k37*t131)*s_HL_HFE;  // HL_LOWER_LEG (2, 13)
-  J[914] = 0.0;  // HL_LOWER_LEG (2, 14)
-  J[915] = 0.0;  // HL_LOWER_LEG (2, 15)
-  J[916] = 0.0;  // HL_LOWER_LEG (2, 16)
-  J[917] = 0.0;  // HL_LOWER_LEG (2, 17)
-  J[918] = 0.0;  // HL_LOWER_LEG (3, 0)
-  J[919] = 0.0;  // HL_LOWER_LEG (3, 1)
-  J[920] = 0.0;  // HL_LOWER_LEG (3, 2)
+  for (int i = 914; i <= 920; ++i) J[i] = 0.0;  // HL_LOWER_LEG (2, 14) to HL_LOWER_LEG (3, 2): zero
   J[921] = t3;  // HL_LOWER_LEG (3, 3)
   J[922] = t7;  // HL_LOWER_LEG (3, 4)
   J[923] = t10;  // HL_LOWER_LEG (3, 5)
-  J[924] = 0.0;  // HL_LOWER_LEG (3, 6)
-  J[925] = 0.0;  // HL_LOWER_LEG (3, 7)
-  J[926] = 0.0;  // HL_LOWER_LEG (3, 8)
-  J[927] = 0.0;  // HL_LOWER_LEG (3, 9)
-  J[928] = 0.0;  // HL_LOWER_LEG (3, 10)
-  J[929] = 0.0;  // HL_LOWER_LEG (3, 11)
+  for (int i = 924; i <= 929; ++i) J[i] = 0.0;  // HL_LOWER_LEG (3, 6) to HL_LOWER_LEG (3, 11): zero
   J[930] = t3;  // HL_LOWER_LEG (3, 12)
   J[931] = t115;  // HL_LOWER_LEG (3, 13)
   J[932] = t115;  // HL_LOWER_LEG (3, 14)
-  J[933] = 0.0;  // HL_LOWER_LEG (3, 15)
-  J[934] = 0.0;  // HL_LOWER_LEG (3, 16)
-  J[935] = 0.0;  // HL_LOWER_LEG (3, 17)
-  J[936] = 0.0;  // HL_LOWER_LEG (4, 0)
-  J[937] = 0.0;  // HL_LOWER_LEG (4, 1)
-  J[938] = 0.0;  // HL_LOWER_LEG (4, 2)
+  for (int i = 933; i <= 938; ++i) J[i] = 0.0;  // HL_LOWER_LEG (3, 15) to HL_LOWER_LEG (4, 2): zero
   J[939] = t17;  // HL_LOWER_LEG (4, 3)
   J[940] = t20;  // HL_LOWER_LEG (4, 4)
   J[941] = t22;  // HL_LOWER_LEG (4, 5)
-  J[942] = 0.0;  // HL_LOWER_LEG (4, 6)
-  J[943] = 0.0;  // HL_LOWER_LEG (4, 7)
-  J[944] = 0.0;  // HL_LOWER_LEG (4, 8)
-  J[945] = 0.0;  // HL_LOWER_LEG (4, 9)
-  J[946] = 0.0;  // HL_LOWER_LEG (4, 10)
-  J[947] = 0.0;  // HL_LOWER_LEG (4, 11)
+  for (int i = 942; i <= 947; ++i) J[i] = 0.0;  // HL_LOWER_LEG (4, 6) to HL_LOWER_LEG (4, 11): zero
   J[948] = t17;  // HL_LOWER_LEG (4, 12)
   J[949] = t116;  // HL_LOWER_LEG (4, 13)
   J[950] = t116;  // HL_LOWER_LEG (4, 14)
-  J[951] = 0.0;  // HL_LOWER_LEG (4, 15)
-  J[952] = 0.0;  // HL_LOWER_LEG (4, 16)
-  J[953] = 0.0;  // HL_LOWER_LEG (4, 17)
-  J[954] = 0.0;  // HL_LOWER_LEG (5, 0)
-  J[955] = 0.0;  // HL_LOWER_LEG (5, 1)
-  J[956] = 0.0;  // HL_LOWER_LEG (5, 2)
+  for (int i = 951; i <= 956; ++i) J[i] = 0.0;  // HL_LOWER_LEG (4, 15) to HL_LOWER_LEG (5, 2): zero
   J[957] = t29;  // HL_LOWER_LEG (5, 3)
   J[958] = t30;  // HL_LOWER_LEG (5, 4)
   J[959] = t32;  // HL_LOWER_LEG (5, 5)
-  J[960] = 0.0;  // HL_LOWER_LEG (5, 6)
-  J[961] = 0.0;  // HL_LOWER_LEG (5, 7)
-  J[962] = 0.0;  // HL_LOWER_LEG (5, 8)
-  J[963] = 0.0;  // HL_LOWER_LEG (5, 9)
-  J[964] = 0.0;  // HL_LOWER_LEG (5, 10)
-  J[965] = 0.0;  // HL_LOWER_LEG (5, 11)
+  for (int i = 960; i <= 965; ++i) J[i] = 0.0;  // HL_LOWER_LEG (5, 6) to HL_LOWER_LEG (5, 11): zero
   J[966] = t29;  // HL_LOWER_LEG (5, 12)
   J[967] = t117;  // HL_LOWER_LEG (5, 13)
   J[968] = t117;  // HL_LOWER_LEG (5, 14)
@@ -1655,69 +1026,25 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[975] = k39*t12;  // HR_SHOULDER (0, 3)
   J[976] = -k40*t12;  // HR_SHOULDER (0, 4)
   J[977] = t2*k41 - t15*k40;  // HR_SHOULDER (0, 5)
-  J[978] = 0.0;  // HR_SHOULDER (0, 6)
-  J[979] = 0.0;  // HR_SHOULDER (0, 7)
-  J[980] = 0.0;  // HR_SHOULDER (0, 8)
-  J[981] = 0.0;  // HR_SHOULDER (0, 9)
-  J[982] = 0.0;  // HR_SHOULDER (0, 10)
-  J[983] = 0.0;  // HR_SHOULDER (0, 11)
-  J[984] = 0.0;  // HR_SHOULDER (0, 12)
-  J[985] = 0.0;  // HR_SHOULDER (0, 13)
-  J[986] = 0.0;  // HR_SHOULDER (0, 14)
-  J[987] = 0.0;  // HR_SHOULDER (0, 15)
-  J[988] = 0.0;  // HR_SHOULDER (0, 16)
-  J[989] = 0.0;  // HR_SHOULDER (0, 17)
+  for (int i = 978; i <= 989; ++i) J[i] = 0.0;  // HR_SHOULDER (0, 6) to HR_SHOULDER (0, 17): zero
   J[990] = t17;  // HR_SHOULDER (1, 0)
   J[991] = t20;  // HR_SHOULDER (1, 1)
   J[992] = t22;  // HR_SHOULDER (1, 2)
   J[993] = -t25*k42;  // HR_SHOULDER (1, 3)
   J[994] = t132;  // HR_SHOULDER (1, 4)
   J[995] = -(t27*k39 + t133);  // HR_SHOULDER (1, 5)
-  J[996] = 0.0;  // HR_SHOULDER (1, 6)
-  J[997] = 0.0;  // HR_SHOULDER (1, 7)
-  J[998] = 0.0;  // HR_SHOULDER (1, 8)
-  J[999] = 0.0;  // HR_SHOULDER (1, 9)
-  J[1000] = 0.0;  // HR_SHOULDER (1, 10)
-  J[1001] = 0.0;  // HR_SHOULDER (1, 11)
-  J[1002] = 0.0;  // HR_SHOULDER (1, 12)
-  J[1003] = 0.0;  // HR_SHOULDER (1, 13)
-  J[1004] = 0.0;  // HR_SHOULDER (1, 14)
-  J[1005] = 0.0;  // HR_SHOULDER (1, 15)
-  J[1006] = 0.0;  // HR_SHOULDER (1, 16)
-  J[1007] = 0.0;  // HR_SHOULDER (1, 17)
+  for (int i = 996; i <= 1007; ++i) J[i] = 0.0;  // HR_SHOULDER (1, 6) to HR_SHOULDER (1, 17): zero
   J[1008] = t29;  // HR_SHOULDER (2, 0)
   J[1009] = t30;  // HR_SHOULDER (2, 1)
   J[1010] = t32;  // HR_SHOULDER (2, 2)
   J[1011] = -t31*k41;  // HR_SHOULDER (2, 3)
   J[1012] = t134;  // HR_SHOULDER (2, 4)
   J[1013] = -(t135 + k39*t34);  // HR_SHOULDER (2, 5)
-  J[1014] = 0.0;  // HR_SHOULDER (2, 6)
-  J[1015] = 0.0;  // HR_SHOULDER (2, 7)
-  J[1016] = 0.0;  // HR_SHOULDER (2, 8)
-  J[1017] = 0.0;  // HR_SHOULDER (2, 9)
-  J[1018] = 0.0;  // HR_SHOULDER (2, 10)
-  J[1019] = 0.0;  // HR_SHOULDER (2, 11)
-  J[1020] = 0.0;  // HR_SHOULDER (2, 12)
-  J[1021] = 0.0;  // HR_SHOULDER (2, 13)
-  J[1022] = 0.0;  // HR_SHOULDER (2, 14)
-  J[1023] = 0.0;  // HR_SHOULDER (2, 15)
-  J[1024] = 0.0;  // HR_SHOULDER (2, 16)
-  J[1025] = 0.0;  // HR_SHOULDER (2, 17)
-  J[1026] = 0.0;  // HR_SHOULDER (3, 0)
-  J[1027] = 0.0;  // HR_SHOULDER (3, 1)
-  J[1028] = 0.0;  // HR_SHOULDER (3, 2)
+  for (int i = 1014; i <= 1028; ++i) J[i] = 0.0;  // HR_SHOULDER (2, 6) to HR_SHOULDER (3, 2): zero
   J[1029] = t3;  // HR_SHOULDER (3, 3)
   J[1030] = t7;  // HR_SHOULDER (3, 4)
   J[1031] = t10;  // HR_SHOULDER (3, 5)
-  J[1032] = 0.0;  // HR_SHOULDER (3, 6)
-  J[1033] = 0.0;  // HR_SHOULDER (3, 7)
-  J[1034] = 0.0;  // HR_SHOULDER (3, 8)
-  J[1035] = 0.0;  // HR_SHOULDER (3, 9)
-  J[1036] = 0.0;  // HR_SHOULDER (3, 10)
-  J[1037] = 0.0;  // HR_SHOULDER (3, 11)
-  J[1038] = 0.0;  // HR_SHOULDER (3, 12)
-  J[1039] = 0.0;  // HR_SHOULDER (3, 13)
-  J[1040] = 0.0;  // HR_SHOULDER (3, 14)
+  for (int i = 1032; i <= 1040; ++i) J[i] = 0.0;  // HR_SHOULDER (3, 6) to HR_SHOULDER (3, 14): zero
   J[1041] = t3;  // HR_SHOULDER (3, 15)
   J[1042] = 0.0;  // HR_SHOULDER (3, 16)
   J[1043] = 0.0;  // HR_SHOULDER (3, 17)
@@ -1727,15 +1054,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1047] = t17;  // HR_SHOULDER (4, 3)
   J[1048] = t20;  // HR_SHOULDER (4, 4)
   J[1049] = t22;  // HR_SHOULDER (4, 5)
-  J[1050] = 0.0;  // HR_SHOULDER (4, 6)
-  J[1051] = 0.0;  // HR_SHOULDER (4, 7)
-  J[1052] = 0.0;  // HR_SHOULDER (4, 8)
-  J[1053] = 0.0;  // HR_SHOULDER (4, 9)
-  J[1054] = 0.0;  // HR_SHOULDER (4, 10)
-  J[1055] = 0.0;  // HR_SHOULDER (4, 11)
-  J[1056] = 0.0;  // HR_SHOULDER (4, 12)
-  J[1057] = 0.0;  // HR_SHOULDER (4, 13)
-  J[1058] = 0.0;  // HR_SHOULDER (4, 14)
+  for (int i = 1050; i <= 1058; ++i) J[i] = 0.0;  // HR_SHOULDER (4, 6) to HR_SHOULDER (4, 14): zero
   J[1059] = t17;  // HR_SHOULDER (4, 15)
   J[1060] = 0.0;  // HR_SHOULDER (4, 16)
   J[1061] = 0.0;  // HR_SHOULDER (4, 17)
@@ -1745,15 +1064,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1065] = t29;  // HR_SHOULDER (5, 3)
   J[1066] = t30;  // HR_SHOULDER (5, 4)
   J[1067] = t32;  // HR_SHOULDER (5, 5)
-  J[1068] = 0.0;  // HR_SHOULDER (5, 6)
-  J[1069] = 0.0;  // HR_SHOULDER (5, 7)
-  J[1070] = 0.0;  // HR_SHOULDER (5, 8)
-  J[1071] = 0.0;  // HR_SHOULDER (5, 9)
-  J[1072] = 0.0;  // HR_SHOULDER (5, 10)
-  J[1073] = 0.0;  // HR_SHOULDER (5, 11)
-  J[1074] = 0.0;  // HR_SHOULDER (5, 12)
-  J[1075] = 0.0;  // HR_SHOULDER (5, 13)
-  J[1076] = 0.0;  // HR_SHOULDER (5, 14)
+  for (int i = 1068; i <= 1076; ++i) J[i] = 0.0;  // HR_SHOULDER (5, 6) to HR_SHOULDER (5, 14): zero
   J[1077] = t29;  // HR_SHOULDER (5, 15)
   J[1078] = 0.0;  // HR_SHOULDER (5, 16)
   J[1079] = 0.0;  // HR_SHOULDER (5, 17)
@@ -1763,16 +1074,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1083] = t137 + t138*t38;  // HR_UPPER_LEG (0, 3)
   J[1084] = -(k46*t2*s_HR_HAA + k43*t12);  // HR_UPPER_LEG (0, 4)
   J[1085] = -(-t138*t2 + t15*k43);  // HR_UPPER_LEG (0, 5)
-  J[1086] = 0.0;  // HR_UPPER_LEG (0, 6)
-  J[1087] = 0.0;  // HR_UPPER_LEG (0, 7)
-  J[1088] = 0.0;  // HR_UPPER_LEG (0, 8)
-  J[1089] = 0.0;  // HR_UPPER_LEG (0, 9)
-  J[1090] = 0.0;  // HR_UPPER_LEG (0, 10)
-  J[1091] = 0.0;  // HR_UPPER_LEG (0, 11)
-  J[1092] = 0.0;  // HR_UPPER_LEG (0, 12)
-  J[1093] = 0.0;  // HR_UPPER_LEG (0, 13)
-  J[1094] = 0.0;  // HR_UPPER_LEG (0, 14)
-  J[1095] = c_HR_HAA*t12*k45 + t137;  // HR_UPPER_LEG (0, 15)
+  for (int i = 1086; i <= 1094; ++i) J[i] = 0.0;  // HR_UPPER_LEG (0, 6) to HR_UPPER_LEG (0, 14): zero
+  J[1095] = c_HR_HAA*(t12*k45) + t137;  // HR_UPPER_LEG (0, 15)
   J[1096] = 0.0;  // HR_UPPER_LEG (0, 16)
   J[1097] = 0.0;  // HR_UPPER_LEG (0, 17)
   J[1098] = t17;  // HR_UPPER_LEG (1, 0)
@@ -1781,15 +1084,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1101] = -(t138*t43 + t140);  // HR_UPPER_LEG (1, 3)
   J[1102] = t27*t136 + t132;  // HR_UPPER_LEG (1, 4)
   J[1103] = -(t138*t44 + t133);  // HR_UPPER_LEG (1, 5)
-  J[1104] = 0.0;  // HR_UPPER_LEG (1, 6)
-  J[1105] = 0.0;  // HR_UPPER_LEG (1, 7)
-  J[1106] = 0.0;  // HR_UPPER_LEG (1, 8)
-  J[1107] = 0.0;  // HR_UPPER_LEG (1, 9)
-  J[1108] = 0.0;  // HR_UPPER_LEG (1, 10)
-  J[1109] = 0.0;  // HR_UPPER_LEG (1, 11)
-  J[1110] = 0.0;  // HR_UPPER_LEG (1, 12)
-  J[1111] = 0.0;  // HR_UPPER_LEG (1, 13)
-  J[1112] = 0.0;  // HR_UPPER_LEG (1, 14)
+  for (int i = 1104; i <= 1112; ++i) J[i] = 0.0;  // HR_UPPER_LEG (1, 6) to HR_UPPER_LEG (1, 14): zero
   J[1113] = -(t140 + t141*k45);  // HR_UPPER_LEG (1, 15)
   J[1114] = 0.0;  // HR_UPPER_LEG (1, 16)
   J[1115] = 0.0;  // HR_UPPER_LEG (1, 17)
@@ -1799,15 +1094,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1119] = -(t142 + t138*t31);  // HR_UPPER_LEG (2, 3)
   J[1120] = t134 + t34*t136;  // HR_UPPER_LEG (2, 4)
   J[1121] = -(t138*t47 + t135);  // HR_UPPER_LEG (2, 5)
-  J[1122] = 0.0;  // HR_UPPER_LEG (2, 6)
-  J[1123] = 0.0;  // HR_UPPER_LEG (2, 7)
-  J[1124] = 0.0;  // HR_UPPER_LEG (2, 8)
-  J[1125] = 0.0;  // HR_UPPER_LEG (2, 9)
-  J[1126] = 0.0;  // HR_UPPER_LEG (2, 10)
-  J[1127] = 0.0;  // HR_UPPER_LEG (2, 11)
-  J[1128] = 0.0;  // HR_UPPER_LEG (2, 12)
-  J[1129] = 0.0;  // HR_UPPER_LEG (2, 13)
-  J[1130] = 0.0;  // HR_UPPER_LEG (2, 14)
+  for (int i = 1122; i <= 1130; ++i) J[i] = 0.0;  // HR_UPPER_LEG (2, 6) to HR_UPPER_LEG (2, 14): zero
   J[1131] = -(t142 + k46*t143);  // HR_UPPER_LEG (2, 15)
   J[1132] = 0.0;  // HR_UPPER_LEG (2, 16)
   J[1133] = 0.0;  // HR_UPPER_LEG (2, 17)
@@ -1817,15 +1104,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1137] = t3;  // HR_UPPER_LEG (3, 3)
   J[1138] = t7;  // HR_UPPER_LEG (3, 4)
   J[1139] = t10;  // HR_UPPER_LEG (3, 5)
-  J[1140] = 0.0;  // HR_UPPER_LEG (3, 6)
-  J[1141] = 0.0;  // HR_UPPER_LEG (3, 7)
-  J[1142] = 0.0;  // HR_UPPER_LEG (3, 8)
-  J[1143] = 0.0;  // HR_UPPER_LEG (3, 9)
-  J[1144] = 0.0;  // HR_UPPER_LEG (3, 10)
-  J[1145] = 0.0;  // HR_UPPER_LEG (3, 11)
-  J[1146] = 0.0;  // HR_UPPER_LEG (3, 12)
-  J[1147] = 0.0;  // HR_UPPER_LEG (3, 13)
-  J[1148] = 0.0;  // HR_UPPER_LEG (3, 14)
+  for (int i = 1140; i <= 1148; ++i) J[i] = 0.0;  // HR_UPPER_LEG (3, 6) to HR_UPPER_LEG (3, 14): zero
   J[1149] = t3;  // HR_UPPER_LEG (3, 15)
   J[1150] = t144;  // HR_UPPER_LEG (3, 16)
   J[1151] = 0.0;  // HR_UPPER_LEG (3, 17)
@@ -1835,15 +1114,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1155] = t17;  // HR_UPPER_LEG (4, 3)
   J[1156] = t20;  // HR_UPPER_LEG (4, 4)
   J[1157] = t22;  // HR_UPPER_LEG (4, 5)
-  J[1158] = 0.0;  // HR_UPPER_LEG (4, 6)
-  J[1159] = 0.0;  // HR_UPPER_LEG (4, 7)
-  J[1160] = 0.0;  // HR_UPPER_LEG (4, 8)
-  J[1161] = 0.0;  // HR_UPPER_LEG (4, 9)
-  J[1162] = 0.0;  // HR_UPPER_LEG (4, 10)
-  J[1163] = 0.0;  // HR_UPPER_LEG (4, 11)
-  J[1164] = 0.0;  // HR_UPPER_LEG (4, 12)
-  J[1165] = 0.0;  // HR_UPPER_LEG (4, 13)
-  J[1166] = 0.0;  // HR_UPPER_LEG (4, 14)
+  for (int i = 1158; i <= 1166; ++i) J[i] = 0.0;  // HR_UPPER_LEG (4, 6) to HR_UPPER_LEG (4, 14): zero
   J[1167] = t17;  // HR_UPPER_LEG (4, 15)
   J[1168] = t145;  // HR_UPPER_LEG (4, 16)
   J[1169] = 0.0;  // HR_UPPER_LEG (4, 17)
@@ -1853,15 +1124,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1173] = t29;  // HR_UPPER_LEG (5, 3)
   J[1174] = t30;  // HR_UPPER_LEG (5, 4)
   J[1175] = t32;  // HR_UPPER_LEG (5, 5)
-  J[1176] = 0.0;  // HR_UPPER_LEG (5, 6)
-  J[1177] = 0.0;  // HR_UPPER_LEG (5, 7)
-  J[1178] = 0.0;  // HR_UPPER_LEG (5, 8)
-  J[1179] = 0.0;  // HR_UPPER_LEG (5, 9)
-  J[1180] = 0.0;  // HR_UPPER_LEG (5, 10)
-  J[1181] = 0.0;  // HR_UPPER_LEG (5, 11)
-  J[1182] = 0.0;  // HR_UPPER_LEG (5, 12)
-  J[1183] = 0.0;  // HR_UPPER_LEG (5, 13)
-  J[1184] = 0.0;  // HR_UPPER_LEG (5, 14)
+  for (int i = 1176; i <= 1184; ++i) J[i] = 0.0;  // HR_UPPER_LEG (5, 6) to HR_UPPER_LEG (5, 14): zero
   J[1185] = t29;  // HR_UPPER_LEG (5, 15)
   J[1186] = t146;  // HR_UPPER_LEG (5, 16)
   J[1187] = 0.0;  // HR_UPPER_LEG (5, 17)
@@ -1871,17 +1134,9 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1191] = t150 + t153*t38;  // HR_LOWER_LEG (0, 3)
   J[1192] = -(t2*t149 + t155*t38);  // HR_LOWER_LEG (0, 4)
   J[1193] = -(t49*t155 - t2*t153);  // HR_LOWER_LEG (0, 5)
-  J[1194] = 0.0;  // HR_LOWER_LEG (0, 6)
-  J[1195] = 0.0;  // HR_LOWER_LEG (0, 7)
-  J[1196] = 0.0;  // HR_LOWER_LEG (0, 8)
-  J[1197] = 0.0;  // HR_LOWER_LEG (0, 9)
-  J[1198] = 0.0;  // HR_LOWER_LEG (0, 10)
-  J[1199] = 0.0;  // HR_LOWER_LEG (0, 11)
-  J[1200] = 0.0;  // HR_LOWER_LEG (0, 12)
-  J[1201] = 0.0;  // HR_LOWER_LEG (0, 13)
-  J[1202] = 0.0;  // HR_LOWER_LEG (0, 14)
+  for (int i = 1194; i <= 1202; ++i) J[i] = 0.0;  // HR_LOWER_LEG (0, 6) to HR_LOWER_LEG (0, 14): zero
   J[1203] = t150 + t156*t38;  // HR_LOWER_LEG (0, 15)
-  J[1204] = -(t157*k49*s_HR_HFE + t2*t159);  // HR_LOWER_LEG (0, 16)
+  J[1204] = -(t157*(k49*s_HR_HFE) + t2*t159);  // HR_LOWER_LEG (0, 16)
   J[1205] = 0.0;  // HR_LOWER_LEG (0, 17)
   J[1206] = t17;  // HR_LOWER_LEG (1, 0)
   J[1207] = t20;  // HR_LOWER_LEG (1, 1)
@@ -1889,15 +1144,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1209] = t160 + t68*t153;  // HR_LOWER_LEG (1, 3)
   J[1210] = 2.0*(t25*t155 + t27*t149);  // HR_LOWER_LEG (1, 4)
   J[1211] = -(t19*t155 + t44*t153);  // HR_LOWER_LEG (1, 5)
-  J[1212] = 0.0;  // HR_LOWER_LEG (1, 6)
-  J[1213] = 0.0;  // HR_LOWER_LEG (1, 7)
-  J[1214] = 0.0;  // HR_LOWER_LEG (1, 8)
-  J[1215] = 0.0;  // HR_LOWER_LEG (1, 9)
-  J[1216] = 0.0;  // HR_LOWER_LEG (1, 10)
-  J[1217] = 0.0;  // HR_LOWER_LEG (1, 11)
-  J[1218] = 0.0;  // HR_LOWER_LEG (1, 12)
-  J[1219] = 0.0;  // HR_LOWER_LEG (1, 13)
-  J[1220] = 0.0;  // HR_LOWER_LEG (1, 14)
+  for (int i = 1212; i <= 1220; ++i) J[i] = 0.0;  // HR_LOWER_LEG (1, 6) to HR_LOWER_LEG (1, 14): zero
   J[1221] = t68*t156 + t160;  // HR_LOWER_LEG (1, 15)
   J[1222] = s_HR_HFE*(k49*t141 - k48*t139) + t159*t44;  // HR_LOWER_LEG (1, 16)
   J[1223] = 0.0;  // HR_LOWER_LEG (1, 17)
@@ -1907,15 +1154,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1227] = -(t161 + t31*t153);  // HR_LOWER_LEG (2, 3)
   J[1228] = t31*t155 + t149*t47;  // HR_LOWER_LEG (2, 4)
   J[1229] = -(t87*t155 + t47*t153);  // HR_LOWER_LEG (2, 5)
-  J[1230] = 0.0;  // HR_LOWER_LEG (2, 6)
-  J[1231] = 0.0;  // HR_LOWER_LEG (2, 7)
-  J[1232] = 0.0;  // HR_LOWER_LEG (2, 8)
-  J[1233] = 0.0;  // HR_LOWER_LEG (2, 9)
-  J[1234] = 0.0;  // HR_LOWER_LEG (2, 10)
-  J[1235] = 0.0;  // HR_LOWER_LEG (2, 11)
-  J[1236] = 0.0;  // HR_LOWER_LEG (2, 12)
-  J[1237] = 0.0;  // HR_LOWER_LEG (2, 13)
-  J[1238] = 0.0;  // HR_LOWER_LEG (2, 14)
+  for (int i = 1230; i <= 1238; ++i) J[i] = 0.0;  // HR_LOWER_LEG (2, 6) to HR_LOWER_LEG (2, 14): zero
   J[1239] = -(t31*t156 + t161);  // HR_LOWER_LEG (2, 15)
   J[1240] = t159*t47 + s_HR_HFE*(k49*t162 + k48*t143);  // HR_LOWER_LEG (2, 16)
   J[1241] = 0.0;  // HR_LOWER_LEG (2, 17)
@@ -1925,15 +1164,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1245] = t3;  // HR_LOWER_LEG (3, 3)
   J[1246] = t7;  // HR_LOWER_LEG (3, 4)
   J[1247] = t10;  // HR_LOWER_LEG (3, 5)
-  J[1248] = 0.0;  // HR_LOWER_LEG (3, 6)
-  J[1249] = 0.0;  // HR_LOWER_LEG (3, 7)
-  J[1250] = 0.0;  // HR_LOWER_LEG (3, 8)
-  J[1251] = 0.0;  // HR_LOWER_LEG (3, 9)
-  J[1252] = 0.0;  // HR_LOWER_LEG (3, 10)
-  J[1253] = 0.0;  // HR_LOWER_LEG (3, 11)
-  J[1254] = 0.0;  // HR_LOWER_LEG (3, 12)
-  J[1255] = 0.0;  // HR_LOWER_LEG (3, 13)
-  J[1256] = 0.0;  // HR_LOWER_LEG (3, 14)
+  for (int i = 1248; i <= 1256; ++i) J[i] = 0.0;  // HR_LOWER_LEG (3, 6) to HR_LOWER_LEG (3, 14): zero
   J[1257] = t3;  // HR_LOWER_LEG (3, 15)
   J[1258] = t144;  // HR_LOWER_LEG (3, 16)
   J[1259] = t144;  // HR_LOWER_LEG (3, 17)
@@ -1943,15 +1174,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1263] = t17;  // HR_LOWER_LEG (4, 3)
   J[1264] = t20;  // HR_LOWER_LEG (4, 4)
   J[1265] = t22;  // HR_LOWER_LEG (4, 5)
-  J[1266] = 0.0;  // HR_LOWER_LEG (4, 6)
-  J[1267] = 0.0;  // HR_LOWER_LEG (4, 7)
-  J[1268] = 0.0;  // HR_LOWER_LEG (4, 8)
-  J[1269] = 0.0;  // HR_LOWER_LEG (4, 9)
-  J[1270] = 0.0;  // HR_LOWER_LEG (4, 10)
-  J[1271] = 0.0;  // HR_LOWER_LEG (4, 11)
-  J[1272] = 0.0;  // HR_LOWER_LEG (4, 12)
-  J[1273] = 0.0;  // HR_LOWER_LEG (4, 13)
-  J[1274] = 0.0;  // HR_LOWER_LEG (4, 14)
+  for (int i = 1266; i <= 1274; ++i) J[i] = 0.0;  // HR_LOWER_LEG (4, 6) to HR_LOWER_LEG (4, 14): zero
   J[1275] = t17;  // HR_LOWER_LEG (4, 15)
   J[1276] = t145;  // HR_LOWER_LEG (4, 16)
   J[1277] = t145;  // HR_LOWER_LEG (4, 17)
@@ -1961,15 +1184,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1281] = t29;  // HR_LOWER_LEG (5, 3)
   J[1282] = t30;  // HR_LOWER_LEG (5, 4)
   J[1283] = t32;  // HR_LOWER_LEG (5, 5)
-  J[1284] = 0.0;  // HR_LOWER_LEG (5, 6)
-  J[1285] = 0.0;  // HR_LOWER_LEG (5, 7)
-  J[1286] = 0.0;  // HR_LOWER_LEG (5, 8)
-  J[1287] = 0.0;  // HR_LOWER_LEG (5, 9)
-  J[1288] = 0.0;  // HR_LOWER_LEG (5, 10)
-  J[1289] = 0.0;  // HR_LOWER_LEG (5, 11)
-  J[1290] = 0.0;  // HR_LOWER_LEG (5, 12)
-  J[1291] = 0.0;  // HR_LOWER_LEG (5, 13)
-  J[1292] = 0.0;  // HR_LOWER_LEG (5, 14)
+  for (int i = 1284; i <= 1292; ++i) J[i] = 0.0;  // HR_LOWER_LEG (5, 6) to HR_LOWER_LEG (5, 14): zero
   J[1293] = t29;  // HR_LOWER_LEG (5, 15)
   J[1294] = t146;  // HR_LOWER_LEG (5, 16)
   J[1295] = t146;  // HR_LOWER_LEG (5, 17)
@@ -1980,17 +1195,9 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1300] = -(t175*t38 + t2*t171);  // FL_FOOT (0, 4)
   J[1301] = -(t49*t175 - t168*t2);  // FL_FOOT (0, 5)
   J[1302] = t176*t38 + t172;  // FL_FOOT (0, 6)
-  J[1303] = -(-t177*t2 + t65*t178*2.0);  // FL_FOOT (0, 7)
+  J[1303] = -(-t177*t2 + t65*2.0*t178);  // FL_FOOT (0, 7)
   J[1304] = -(k54*t65*t173 - t2*t179);  // FL_FOOT (0, 8)
-  J[1305] = 0.0;  // FL_FOOT (0, 9)
-  J[1306] = 0.0;  // FL_FOOT (0, 10)
-  J[1307] = 0.0;  // FL_FOOT (0, 11)
-  J[1308] = 0.0;  // FL_FOOT (0, 12)
-  J[1309] = 0.0;  // FL_FOOT (0, 13)
-  J[1310] = 0.0;  // FL_FOOT (0, 14)
-  J[1311] = 0.0;  // FL_FOOT (0, 15)
-  J[1312] = 0.0;  // FL_FOOT (0, 16)
-  J[1313] = 0.0;  // FL_FOOT (0, 17)
+  for (int i = 1305; i <= 1313; ++i) J[i] = 0.0;  // FL_FOOT (0, 9) to FL_FOOT (0, 17): zero
   J[1314] = t17;  // FL_FOOT (1, 0)
   J[1315] = t20;  // FL_FOOT (1, 1)
   J[1316] = t22;  // FL_FOOT (1, 2)
@@ -2000,15 +1207,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1320] = t68*t176 + t180;  // FL_FOOT (1, 6)
   J[1321] = -(t177*t44 + t178*(t41 + t68*c_FL_HAA));  // FL_FOOT (1, 7)
   J[1322] = -((k51*t41 - t45*k56)*t173 + t179*t44);  // FL_FOOT (1, 8)
-  J[1323] = 0.0;  // FL_FOOT (1, 9)
-  J[1324] = 0.0;  // FL_FOOT (1, 10)
-  J[1325] = 0.0;  // FL_FOOT (1, 11)
-  J[1326] = 0.0;  // FL_FOOT (1, 12)
-  J[1327] = 0.0;  // FL_FOOT (1, 13)
-  J[1328] = 0.0;  // FL_FOOT (1, 14)
-  J[1329] = 0.0;  // FL_FOOT (1, 15)
-  J[1330] = 0.0;  // FL_FOOT (1, 16)
-  J[1331] = 0.0;  // FL_FOOT (1, 17)
+  for (int i = 1323; i <= 1331; ++i) J[i] = 0.0;  // FL_FOOT (1, 9) to FL_FOOT (1, 17): zero
   J[1332] = t29;  // FL_FOOT (2, 0)
   J[1333] = t30;  // FL_FOOT (2, 1)
   J[1334] = t32;  // FL_FOOT (2, 2)
@@ -2018,177 +1217,52 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1338] = -(t181 + t31*t176);  // FL_FOOT (2, 6)
   J[1339] = (t48 + t53*s_FL_HAA)*t178 + t177*t70;  // FL_FOOT (2, 7)
   J[1340] = (k54*t71 + k51*t48)*t173 + t70*t179;  // FL_FOOT (2, 8)
-  J[1341] = 0.0;  // FL_FOOT (2, 9)
-  J[1342] = 0.0;  // FL_FOOT (2, 10)
-  J[1343] = 0.0;  // FL_FOOT (2, 11)
-  J[1344] = 0.0;  // FL_FOOT (2, 12)
-  J[1345] = 0.0;  // FL_FOOT (2, 13)
-  J[1346] = 0.0;  // FL_FOOT (2, 14)
-  J[1347] = 0.0;  // FL_FOOT (2, 15)
-  J[1348] = 0.0;  // FL_FOOT (2, 16)
-  J[1349] = 0.0;  // FL_FOOT (2, 17)
-  J[1350] = 0.0;  // FL_FOOT (3, 0)
-  J[1351] = 0.0;  // FL_FOOT (3, 1)
-  J[1352] = 0.0;  // FL_FOOT (3, 2)
+  for (int i = 1341; i <= 1352; ++i) J[i] = 0.0;  // FL_FOOT (2, 9) to FL_FOOT (3, 2): zero
   J[1353] = t3;  // FL_FOOT (3, 3)
   J[1354] = t7;  // FL_FOOT (3, 4)
   J[1355] = t10;  // FL_FOOT (3, 5)
   J[1356] = t3;  // FL_FOOT (3, 6)
   J[1357] = t51;  // FL_FOOT (3, 7)
   J[1358] = t51;  // FL_FOOT (3, 8)
-  J[1359] = 0.0;  // FL_FOOT (3, 9)
-  J[1360] = 0.0;  // FL_FOOT (3, 10)
-  J[1361] = 0.0;  // FL_FOOT (3, 11)
-  J[1362] = 0.0;  // FL_FOOT (3, 12)
-  J[1363] = 0.0;  // FL_FOOT (3, 13)
-  J[1364] = 0.0;  // FL_FOOT (3, 14)
-  J[1365] = 0.0;  // FL_FOOT (3, 15)
-  J[1366] = 0.0;  // FL_FOOT (3, 16)
-  J[1367] = 0.0;  // FL_FOOT (3, 17)
-  J[1368] = 0.0;  // FL_FOOT (4, 0)
-  J[1369] = 0.0;  // FL_FOOT (4, 1)
-  J[1370] = 0.0;  // FL_FOOT (4, 2)
+  for (int i = 1359; i <= 1370; ++i) J[i] = 0.0;  // FL_FOOT (3, 9) to FL_FOOT (4, 2): zero
   J[1371] = t17;  // FL_FOOT (4, 3)
   J[1372] = t20;  // FL_FOOT (4, 4)
   J[1373] = t22;  // FL_FOOT (4, 5)
   J[1374] = t17;  // FL_FOOT (4, 6)
   J[1375] = t52;  // FL_FOOT (4, 7)
   J[1376] = t52;  // FL_FOOT (4, 8)
-  J[1377] = 0.0;  // FL_FOOT (4, 9)
-  J[1378] = 0.0;  // FL_FOOT (4, 10)
-  J[1379] = 0.0;  // FL_FOOT (4, 11)
-  J[1380] = 0.0;  // FL_FOOT (4, 12)
-  J[1381] = 0.0;  // FL_FOOT (4, 13)
-  J[1382] = 0.0;  // FL_FOOT (4, 14)
-  J[1383] = 0.0;  // FL_FOOT (4, 15)
-  J[1384] = 0.0;  // FL_FOOT (4, 16)
-  J[1385] = 0.0;  // FL_FOOT (4, 17)
-  J[1386] = 0.0;  // FL_FOOT (5, 0)
-  J[1387] = 0.0;  // FL_FOOT (5, 1)
-  J[1388] = 0.0;  // FL_FOOT (5, 2)
+  for (int i = 1377; i <= 1388; ++i) J[i] = 0.0;  // FL_FOOT (4, 9) to FL_FOOT (5, 2): zero
   J[1389] = t29;  // FL_FOOT (5, 3)
   J[1390] = t30;  // FL_FOOT (5, 4)
   J[1391] = t32;  // FL_FOOT (5, 5)
   J[1392] = t29;  // FL_FOOT (5, 6)
   J[1393] = t54;  // FL_FOOT (5, 7)
   J[1394] = t54;  // FL_FOOT (5, 8)
-  J[1395] = 0.0;  // FL_FOOT (5, 9)
-  J[1396] = 0.0;  // FL_FOOT (5, 10)
-  J[1397] = 0.0;  // FL_FOOT (5, 11)
-  J[1398] = 0.0;  // FL_FOOT (5, 12)
-  J[1399] = 0.0;  // FL_FOOT (5, 13)
-  J[1400] = 0.0;  // FL_FOOT (5, 14)
-  J[1401] = 0.0;  // FL_FOOT (5, 15)
-  J[1402] = 0.0;  // FL_FOOT (5, 16)
-  J[1403] = 0.0;  // FL_FOOT (5, 17)
+  for (int i = 1395; i <= 1403; ++i) J[i] = 0.0;  // FL_FOOT (5, 9) to FL_FOOT (5, 17): zero
   J[1404] = t3;  // base_link (0, 0)
   J[1405] = t7;  // base_link (0, 1)
   J[1406] = t10;  // base_link (0, 2)
-  J[1407] = 0.0;  // base_link (0, 3)
-  J[1408] = 0.0;  // base_link (0, 4)
-  J[1409] = 0.0;  // base_link (0, 5)
-  J[1410] = 0.0;  // base_link (0, 6)
-  J[1411] = 0.0;  // base_link (0, 7)
-  J[1412] = 0.0;  // base_link (0, 8)
-  J[1413] = 0.0;  // base_link (0, 9)
-  J[1414] = 0.0;  // base_link (0, 10)
-  J[1415] = 0.0;  // base_link (0, 11)
-  J[1416] = 0.0;  // base_link (0, 12)
-  J[1417] = 0.0;  // base_link (0, 13)
-  J[1418] = 0.0;  // base_link (0, 14)
-  J[1419] = 0.0;  // base_link (0, 15)
-  J[1420] = 0.0;  // base_link (0, 16)
-  J[1421] = 0.0;  // base_link (0, 17)
+  for (int i = 1407; i <= 1421; ++i) J[i] = 0.0;  // base_link (0, 3) to base_link (0, 17): zero
   J[1422] = t17;  // base_link (1, 0)
   J[1423] = t20;  // base_link (1, 1)
   J[1424] = t22;  // base_link (1, 2)
-  J[1425] = 0.0;  // base_link (1, 3)
-  J[1426] = 0.0;  // base_link (1, 4)
-  J[1427] = 0.0;  // base_link (1, 5)
-  J[1428] = 0.0;  // base_link (1, 6)
-  J[1429] = 0.0;  // base_link (1, 7)
-  J[1430] = 0.0;  // base_link (1, 8)
-  J[1431] = 0.0;  // base_link (1, 9)
-  J[1432] = 0.0;  // base_link (1, 10)
-  J[1433] = 0.0;  // base_link (1, 11)
-  J[1434] = 0.0;  // base_link (1, 12)
-  J[1435] = 0.0;  // base_link (1, 13)
-  J[1436] = 0.0;  // base_link (1, 14)
-  J[1437] = 0.0;  // base_link (1, 15)
-  J[1438] = 0.0;  // base_link (1, 16)
-  J[1439] = 0.0;  // base_link (1, 17)
+  for (int i = 1425; i <= 1439; ++i) J[i] = 0.0;  // base_link (1, 3) to base_link (1, 17): zero
   J[1440] = t29;  // base_link (2, 0)
   J[1441] = t30;  // base_link (2, 1)
   J[1442] = t32;  // base_link (2, 2)
-  J[1443] = 0.0;  // base_link (2, 3)
-  J[1444] = 0.0;  // base_link (2, 4)
-  J[1445] = 0.0;  // base_link (2, 5)
-  J[1446] = 0.0;  // base_link (2, 6)
-  J[1447] = 0.0;  // base_link (2, 7)
-  J[1448] = 0.0;  // base_link (2, 8)
-  J[1449] = 0.0;  // base_link (2, 9)
-  J[1450] = 0.0;  // base_link (2, 10)
-  J[1451] = 0.0;  // base_link (2, 11)
-  J[1452] = 0.0;  // base_link (2, 12)
-  J[1453] = 0.0;  // base_link (2, 13)
-  J[1454] = 0.0;  // base_link (2, 14)
-  J[1455] = 0.0;  // base_link (2, 15)
-  J[1456] = 0.0;  // base_link (2, 16)
-  J[1457] = 0.0;  // base_link (2, 17)
-  J[1458] = 0.0;  // base_link (3, 0)
-  J[1459] = 0.0;  // base_link (3, 1)
-  J[1460] = 0.0;  // base_link (3, 2)
+  for (int i = 1443; i <= 1460; ++i) J[i] = 0.0;  // base_link (2, 3) to base_link (3, 2): zero
   J[1461] = t3;  // base_link (3, 3)
   J[1462] = t7;  // base_link (3, 4)
   J[1463] = t10;  // base_link (3, 5)
-  J[1464] = 0.0;  // base_link (3, 6)
-  J[1465] = 0.0;  // base_link (3, 7)
-  J[1466] = 0.0;  // base_link (3, 8)
-  J[1467] = 0.0;  // base_link (3, 9)
-  J[1468] = 0.0;  // base_link (3, 10)
-  J[1469] = 0.0;  // base_link (3, 11)
-  J[1470] = 0.0;  // base_link (3, 12)
-  J[1471] = 0.0;  // base_link (3, 13)
-  J[1472] = 0.0;  // base_link (3, 14)
-  J[1473] = 0.0;  // base_link (3, 15)
-  J[1474] = 0.0;  // base_link (3, 16)
-  J[1475] = 0.0;  // base_link (3, 17)
-  J[1476] = 0.0;  // base_link (4, 0)
-  J[1477] = 0.0;  // base_link (4, 1)
-  J[1478] = 0.0;  // base_link (4, 2)
+  for (int i = 1464; i <= 1478; ++i) J[i] = 0.0;  // base_link (3, 6) to base_link (4, 2): zero
   J[1479] = t17;  // base_link (4, 3)
   J[1480] = t20;  // base_link (4, 4)
   J[1481] = t22;  // base_link (4, 5)
-  J[1482] = 0.0;  // base_link (4, 6)
-  J[1483] = 0.0;  // base_link (4, 7)
-  J[1484] = 0.0;  // base_link (4, 8)
-  J[1485] = 0.0;  // base_link (4, 9)
-  J[1486] = 0.0;  // base_link (4, 10)
-  J[1487] = 0.0;  // base_link (4, 11)
-  J[1488] = 0.0;  // base_link (4, 12)
-  J[1489] = 0.0;  // base_link (4, 13)
-  J[1490] = 0.0;  // base_link (4, 14)
-  J[1491] = 0.0;  // base_link (4, 15)
-  J[1492] = 0.0;  // base_link (4, 16)
-  J[1493] = 0.0;  // base_link (4, 17)
-  J[1494] = 0.0;  // base_link (5, 0)
-  J[1495] = 0.0;  // base_link (5, 1)
-  J[1496] = 0.0;  // base_link (5, 2)
+  for (int i = 1482; i <= 1496; ++i) J[i] = 0.0;  // base_link (4, 6) to base_link (5, 2): zero
   J[1497] = t29;  // base_link (5, 3)
   J[1498] = t30;  // base_link (5, 4)
   J[1499] = t32;  // base_link (5, 5)
-  J[1500] = 0.0;  // base_link (5, 6)
-  J[1501] = 0.0;  // base_link (5, 7)
-  J[1502] = 0.0;  // base_link (5, 8)
-  J[1503] = 0.0;  // base_link (5, 9)
-  J[1504] = 0.0;  // base_link (5, 10)
-  J[1505] = 0.0;  // base_link (5, 11)
-  J[1506] = 0.0;  // base_link (5, 12)
-  J[1507] = 0.0;  // base_link (5, 13)
-  J[1508] = 0.0;  // base_link (5, 14)
-  J[1509] = 0.0;  // base_link (5, 15)
-  J[1510] = 0.0;  // base_link (5, 16)
-  J[1511] = 0.0;  // base_link (5, 17)
+  for (int i = 1500; i <= 1511; ++i) J[i] = 0.0;  // base_link (5, 6) to base_link (5, 17): zero
   J[1512] = t3;  // FR_FOOT (0, 0)
   J[1513] = t7;  // FR_FOOT (0, 1)
   J[1514] = t10;  // FR_FOOT (0, 2)
@@ -2199,14 +1273,9 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1519] = 0.0;  // FR_FOOT (0, 7)
   J[1520] = 0.0;  // FR_FOOT (0, 8)
   J[1521] = t195*t38 + t187;  // FR_FOOT (0, 9)
-  J[1522] = -(t2*t196 + t197*t98*2.0);  // FR_FOOT (0, 10)
+  J[1522] = -(t2*t196 + t197*(t98*2.0));  // FR_FOOT (0, 10)
   J[1523] = -(k60*t98*t192 + t2*t198);  // FR_FOOT (0, 11)
-  J[1524] = 0.0;  // FR_FOOT (0, 12)
-  J[1525] = 0.0;  // FR_FOOT (0, 13)
-  J[1526] = 0.0;  // FR_FOOT (0, 14)
-  J[1527] = 0.0;  // FR_FOOT (0, 15)
-  J[1528] = 0.0;  // FR_FOOT (0, 16)
-  J[1529] = 0.0;  // FR_FOOT (0, 17)
+  for (int i = 1524; i <= 1529; ++i) J[i] = 0.0;  // FR_FOOT (0, 12) to FR_FOOT (0, 17): zero
   J[1530] = t17;  // FR_FOOT (1, 0)
   J[1531] = t20;  // FR_FOOT (1, 1)
   J[1532] = t22;  // FR_FOOT (1, 2)
@@ -2219,12 +1288,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1539] = t199 + t68*t195;  // FR_FOOT (1, 9)
   J[1540] = t197*(t43*c_FR_HAA - t80) + t196*t44;  // FR_FOOT (1, 10)
   J[1541] = (-k58*t80 + k60*t82)*t192 + t198*t44;  // FR_FOOT (1, 11)
-  J[1542] = 0.0;  // FR_FOOT (1, 12)
-  J[1543] = 0.0;  // FR_FOOT (1, 13)
-  J[1544] = 0.0;  // FR_FOOT (1, 14)
-  J[1545] = 0.0;  // FR_FOOT (1, 15)
-  J[1546] = 0.0;  // FR_FOOT (1, 16)
-  J[1547] = 0.0;  // FR_FOOT (1, 17)
+  for (int i = 1542; i <= 1547; ++i) J[i] = 0.0;  // FR_FOOT (1, 12) to FR_FOOT (1, 17): zero
   J[1548] = t29;  // FR_FOOT (2, 0)
   J[1549] = t30;  // FR_FOOT (2, 1)
   J[1550] = t32;  // FR_FOOT (2, 2)
@@ -2237,15 +1301,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1557] = -(t200 + t31*t195);  // FR_FOOT (2, 9)
   J[1558] = t197*(t84 + s_FR_HAA*t53) + t196*t47;  // FR_FOOT (2, 10)
   J[1559] = t198*t47 + (k58*t84 + t102*k60)*t192;  // FR_FOOT (2, 11)
-  J[1560] = 0.0;  // FR_FOOT (2, 12)
-  J[1561] = 0.0;  // FR_FOOT (2, 13)
-  J[1562] = 0.0;  // FR_FOOT (2, 14)
-  J[1563] = 0.0;  // FR_FOOT (2, 15)
-  J[1564] = 0.0;  // FR_FOOT (2, 16)
-  J[1565] = 0.0;  // FR_FOOT (2, 17)
-  J[1566] = 0.0;  // FR_FOOT (3, 0)
-  J[1567] = 0.0;  // FR_FOOT (3, 1)
-  J[1568] = 0.0;  // FR_FOOT (3, 2)
+  for (int i = 1560; i <= 1568; ++i) J[i] = 0.0;  // FR_FOOT (2, 12) to FR_FOOT (3, 2): zero
   J[1569] = t3;  // FR_FOOT (3, 3)
   J[1570] = t7;  // FR_FOOT (3, 4)
   J[1571] = t10;  // FR_FOOT (3, 5)
@@ -2255,15 +1311,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1575] = t3;  // FR_FOOT (3, 9)
   J[1576] = t85;  // FR_FOOT (3, 10)
   J[1577] = t85;  // FR_FOOT (3, 11)
-  J[1578] = 0.0;  // FR_FOOT (3, 12)
-  J[1579] = 0.0;  // FR_FOOT (3, 13)
-  J[1580] = 0.0;  // FR_FOOT (3, 14)
-  J[1581] = 0.0;  // FR_FOOT (3, 15)
-  J[1582] = 0.0;  // FR_FOOT (3, 16)
-  J[1583] = 0.0;  // FR_FOOT (3, 17)
-  J[1584] = 0.0;  // FR_FOOT (4, 0)
-  J[1585] = 0.0;  // FR_FOOT (4, 1)
-  J[1586] = 0.0;  // FR_FOOT (4, 2)
+  for (int i = 1578; i <= 1586; ++i) J[i] = 0.0;  // FR_FOOT (3, 12) to FR_FOOT (4, 2): zero
   J[1587] = t17;  // FR_FOOT (4, 3)
   J[1588] = t20;  // FR_FOOT (4, 4)
   J[1589] = t22;  // FR_FOOT (4, 5)
@@ -2273,15 +1321,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1593] = t17;  // FR_FOOT (4, 9)
   J[1594] = t86;  // FR_FOOT (4, 10)
   J[1595] = t86;  // FR_FOOT (4, 11)
-  J[1596] = 0.0;  // FR_FOOT (4, 12)
-  J[1597] = 0.0;  // FR_FOOT (4, 13)
-  J[1598] = 0.0;  // FR_FOOT (4, 14)
-  J[1599] = 0.0;  // FR_FOOT (4, 15)
-  J[1600] = 0.0;  // FR_FOOT (4, 16)
-  J[1601] = 0.0;  // FR_FOOT (4, 17)
-  J[1602] = 0.0;  // FR_FOOT (5, 0)
-  J[1603] = 0.0;  // FR_FOOT (5, 1)
-  J[1604] = 0.0;  // FR_FOOT (5, 2)
+  for (int i = 1596; i <= 1604; ++i) J[i] = 0.0;  // FR_FOOT (4, 12) to FR_FOOT (5, 2): zero
   J[1605] = t29;  // FR_FOOT (5, 3)
   J[1606] = t30;  // FR_FOOT (5, 4)
   J[1607] = t32;  // FR_FOOT (5, 5)
@@ -2291,24 +1331,14 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1611] = t29;  // FR_FOOT (5, 9)
   J[1612] = t88;  // FR_FOOT (5, 10)
   J[1613] = t88;  // FR_FOOT (5, 11)
-  J[1614] = 0.0;  // FR_FOOT (5, 12)
-  J[1615] = 0.0;  // FR_FOOT (5, 13)
-  J[1616] = 0.0;  // FR_FOOT (5, 14)
-  J[1617] = 0.0;  // FR_FOOT (5, 15)
-  J[1618] = 0.0;  // FR_FOOT (5, 16)
-  J[1619] = 0.0;  // FR_FOOT (5, 17)
+  for (int i = 1614; i <= 1619; ++i) J[i] = 0.0;  // FR_FOOT (5, 12) to FR_FOOT (5, 17): zero
   J[1620] = t3;  // HL_FOOT (0, 0)
   J[1621] = t7;  // HL_FOOT (0, 1)
   J[1622] = t10;  // HL_FOOT (0, 2)
   J[1623] = t205 + t209*t38;  // HL_FOOT (0, 3)
   J[1624] = -(t212*t38 + t2*t204);  // HL_FOOT (0, 4)
   J[1625] = -(t49*t212 - t2*t209);  // HL_FOOT (0, 5)
-  J[1626] = 0.0;  // HL_FOOT (0, 6)
-  J[1627] = 0.0;  // HL_FOOT (0, 7)
-  J[1628] = 0.0;  // HL_FOOT (0, 8)
-  J[1629] = 0.0;  // HL_FOOT (0, 9)
-  J[1630] = 0.0;  // HL_FOOT (0, 10)
-  J[1631] = 0.0;  // HL_FOOT (0, 11)
+  for (int i = 1626; i <= 1631; ++i) J[i] = 0.0;  // HL_FOOT (0, 6) to HL_FOOT (0, 11): zero
   J[1632] = t213*t38 + t205;  // HL_FOOT (0, 12)
   J[1633] = -(t128*2.0*t214 + t2*t215);  // HL_FOOT (0, 13)
   J[1634] = -(t216*t2 + t210*k66*t128);  // HL_FOOT (0, 14)
@@ -2321,12 +1351,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1641] = -(t43*t209 + t217);  // HL_FOOT (1, 3)
   J[1642] = (t27*t204 + t212*t25)*2.0;  // HL_FOOT (1, 4)
   J[1643] = -(t212*t19 + t44*t209);  // HL_FOOT (1, 5)
-  J[1644] = 0.0;  // HL_FOOT (1, 6)
-  J[1645] = 0.0;  // HL_FOOT (1, 7)
-  J[1646] = 0.0;  // HL_FOOT (1, 8)
-  J[1647] = 0.0;  // HL_FOOT (1, 9)
-  J[1648] = 0.0;  // HL_FOOT (1, 10)
-  J[1649] = 0.0;  // HL_FOOT (1, 11)
+  for (int i = 1644; i <= 1649; ++i) J[i] = 0.0;  // HL_FOOT (1, 6) to HL_FOOT (1, 11): zero
   J[1650] = -(t43*t213 + t217);  // HL_FOOT (1, 12)
   J[1651] = (t112*t214 + t27*t215)*2.0 - t110*t214;  // HL_FOOT (1, 13)
   J[1652] = t216*t44 + (k66*t112 - t110*k63)*t210;  // HL_FOOT (1, 14)
@@ -2339,66 +1364,31 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1659] = -(t31*t209 + t218);  // HL_FOOT (2, 3)
   J[1660] = t31*t212 + t204*t47;  // HL_FOOT (2, 4)
   J[1661] = -(t209*t47 + t87*t212);  // HL_FOOT (2, 5)
-  J[1662] = 0.0;  // HL_FOOT (2, 6)
-  J[1663] = 0.0;  // HL_FOOT (2, 7)
-  J[1664] = 0.0;  // HL_FOOT (2, 8)
-  J[1665] = 0.0;  // HL_FOOT (2, 9)
-  J[1666] = 0.0;  // HL_FOOT (2, 10)
-  J[1667] = 0.0;  // HL_FOOT (2, 11)
+  for (int i = 1662; i <= 1667; ++i) J[i] = 0.0;  // HL_FOOT (2, 6) to HL_FOOT (2, 11): zero
   J[1668] = -(t31*t213 + t218);  // HL_FOOT (2, 12)
   J[1669] = (t131*t214 + t215*t34)*2.0 + t114*t214;  // HL_FOOT (2, 13)
   J[1670] = t216*t47 + t210*(k66*t131 + k63*t114);  // HL_FOOT (2, 14)
-  J[1671] = 0.0;  // HL_FOOT (2, 15)
-  J[1672] = 0.0;  // HL_FOOT (2, 16)
-  J[1673] = 0.0;  // HL_FOOT (2, 17)
-  J[1674] = 0.0;  // HL_FOOT (3, 0)
-  J[1675] = 0.0;  // HL_FOOT (3, 1)
-  J[1676] = 0.0;  // HL_FOOT (3, 2)
+  for (int i = 1671; i <= 1676; ++i) J[i] = 0.0;  // HL_FOOT (2, 15) to HL_FOOT (3, 2): zero
   J[1677] = t3;  // HL_FOOT (3, 3)
   J[1678] = t7;  // HL_FOOT (3, 4)
   J[1679] = t10;  // HL_FOOT (3, 5)
-  J[1680] = 0.0;  // HL_FOOT (3, 6)
-  J[1681] = 0.0;  // HL_FOOT (3, 7)
-  J[1682] = 0.0;  // HL_FOOT (3, 8)
-  J[1683] = 0.0;  // HL_FOOT (3, 9)
-  J[1684] = 0.0;  // HL_FOOT (3, 10)
-  J[1685] = 0.0;  // HL_FOOT (3, 11)
+  for (int i = 1680; i <= 1685; ++i) J[i] = 0.0;  // HL_FOOT (3, 6) to HL_FOOT (3, 11): zero
   J[1686] = t3;  // HL_FOOT (3, 12)
   J[1687] = t115;  // HL_FOOT (3, 13)
   J[1688] = t115;  // HL_FOOT (3, 14)
-  J[1689] = 0.0;  // HL_FOOT (3, 15)
-  J[1690] = 0.0;  // HL_FOOT (3, 16)
-  J[1691] = 0.0;  // HL_FOOT (3, 17)
-  J[1692] = 0.0;  // HL_FOOT (4, 0)
-  J[1693] = 0.0;  // HL_FOOT (4, 1)
-  J[1694] = 0.0;  // HL_FOOT (4, 2)
+  for (int i = 1689; i <= 1694; ++i) J[i] = 0.0;  // HL_FOOT (3, 15) to HL_FOOT (4, 2): zero
   J[1695] = t17;  // HL_FOOT (4, 3)
   J[1696] = t20;  // HL_FOOT (4, 4)
   J[1697] = t22;  // HL_FOOT (4, 5)
-  J[1698] = 0.0;  // HL_FOOT (4, 6)
-  J[1699] = 0.0;  // HL_FOOT (4, 7)
-  J[1700] = 0.0;  // HL_FOOT (4, 8)
-  J[1701] = 0.0;  // HL_FOOT (4, 9)
-  J[1702] = 0.0;  // HL_FOOT (4, 10)
-  J[1703] = 0.0;  // HL_FOOT (4, 11)
+  for (int i = 1698; i <= 1703; ++i) J[i] = 0.0;  // HL_FOOT (4, 6) to HL_FOOT (4, 11): zero
   J[1704] = t17;  // HL_FOOT (4, 12)
   J[1705] = t116;  // HL_FOOT (4, 13)
   J[1706] = t116;  // HL_FOOT (4, 14)
-  J[1707] = 0.0;  // HL_FOOT (4, 15)
-  J[1708] = 0.0;  // HL_FOOT (4, 16)
-  J[1709] = 0.0;  // HL_FOOT (4, 17)
-  J[1710] = 0.0;  // HL_FOOT (5, 0)
-  J[1711] = 0.0;  // HL_FOOT (5, 1)
-  J[1712] = 0.0;  // HL_FOOT (5, 2)
+  for (int i = 1707; i <= 1712; ++i) J[i] = 0.0;  // HL_FOOT (4, 15) to HL_FOOT (5, 2): zero
   J[1713] = t29;  // HL_FOOT (5, 3)
   J[1714] = t30;  // HL_FOOT (5, 4)
   J[1715] = t32;  // HL_FOOT (5, 5)
-  J[1716] = 0.0;  // HL_FOOT (5, 6)
-  J[1717] = 0.0;  // HL_FOOT (5, 7)
-  J[1718] = 0.0;  // HL_FOOT (5, 8)
-  J[1719] = 0.0;  // HL_FOOT (5, 9)
-  J[1720] = 0.0;  // HL_FOOT (5, 10)
-  J[1721] = 0.0;  // HL_FOOT (5, 11)
+  for (int i = 1716; i <= 1721; ++i) J[i] = 0.0;  // HL_FOOT (5, 6) to HL_FOOT (5, 11): zero
   J[1722] = t29;  // HL_FOOT (5, 12)
   J[1723] = t117;  // HL_FOOT (5, 13)
   J[1724] = t117;  // HL_FOOT (5, 14)
@@ -2411,33 +1401,17 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1731] = t223*t38 + t227;  // HR_FOOT (0, 3)
   J[1732] = -(t2*t226 + t230*t38);  // HR_FOOT (0, 4)
   J[1733] = -(-t2*t223 + t49*t230);  // HR_FOOT (0, 5)
-  J[1734] = 0.0;  // HR_FOOT (0, 6)
-  J[1735] = 0.0;  // HR_FOOT (0, 7)
-  J[1736] = 0.0;  // HR_FOOT (0, 8)
-  J[1737] = 0.0;  // HR_FOOT (0, 9)
-  J[1738] = 0.0;  // HR_FOOT (0, 10)
-  J[1739] = 0.0;  // HR_FOOT (0, 11)
-  J[1740] = 0.0;  // HR_FOOT (0, 12)
-  J[1741] = 0.0;  // HR_FOOT (0, 13)
-  J[1742] = 0.0;  // HR_FOOT (0, 14)
+  for (int i = 1734; i <= 1742; ++i) J[i] = 0.0;  // HR_FOOT (0, 6) to HR_FOOT (0, 14): zero
   J[1743] = t231*t38 + t227;  // HR_FOOT (0, 15)
-  J[1744] = -(t2*t233 + t157*t234*2.0);  // HR_FOOT (0, 16)
-  J[1745] = -(t228*t157*k71 + t2*t235);  // HR_FOOT (0, 17)
+  J[1744] = -(t2*t233 + t157*2.0*t234);  // HR_FOOT (0, 16)
+  J[1745] = -(t228*k71*t157 + t2*t235);  // HR_FOOT (0, 17)
   J[1746] = t17;  // HR_FOOT (1, 0)
   J[1747] = t20;  // HR_FOOT (1, 1)
   J[1748] = t22;  // HR_FOOT (1, 2)
   J[1749] = -(t236 + t43*t223);  // HR_FOOT (1, 3)
   J[1750] = (t27*t226 + t230*t25)*2.0;  // HR_FOOT (1, 4)
   J[1751] = -(t44*t223 + t230*t19);  // HR_FOOT (1, 5)
-  J[1752] = 0.0;  // HR_FOOT (1, 6)
-  J[1753] = 0.0;  // HR_FOOT (1, 7)
-  J[1754] = 0.0;  // HR_FOOT (1, 8)
-  J[1755] = 0.0;  // HR_FOOT (1, 9)
-  J[1756] = 0.0;  // HR_FOOT (1, 10)
-  J[1757] = 0.0;  // HR_FOOT (1, 11)
-  J[1758] = 0.0;  // HR_FOOT (1, 12)
-  J[1759] = 0.0;  // HR_FOOT (1, 13)
-  J[1760] = 0.0;  // HR_FOOT (1, 14)
+  for (int i = 1752; i <= 1760; ++i) J[i] = 0.0;  // HR_FOOT (1, 6) to HR_FOOT (1, 14): zero
   J[1761] = -(t43*t231 + t236);  // HR_FOOT (1, 15)
   J[1762] = t234*(-t139 + t43*c_HR_HAA) + t44*t233;  // HR_FOOT (1, 16)
   J[1763] = t228*(k71*t141 - t139*k67) + t44*t235;  // HR_FOOT (1, 17)
@@ -2447,15 +1421,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1767] = -(t31*t223 + t237);  // HR_FOOT (2, 3)
   J[1768] = t47*t226 + t31*t230;  // HR_FOOT (2, 4)
   J[1769] = -(t87*t230 + t223*t47);  // HR_FOOT (2, 5)
-  J[1770] = 0.0;  // HR_FOOT (2, 6)
-  J[1771] = 0.0;  // HR_FOOT (2, 7)
-  J[1772] = 0.0;  // HR_FOOT (2, 8)
-  J[1773] = 0.0;  // HR_FOOT (2, 9)
-  J[1774] = 0.0;  // HR_FOOT (2, 10)
-  J[1775] = 0.0;  // HR_FOOT (2, 11)
-  J[1776] = 0.0;  // HR_FOOT (2, 12)
-  J[1777] = 0.0;  // HR_FOOT (2, 13)
-  J[1778] = 0.0;  // HR_FOOT (2, 14)
+  for (int i = 1770; i <= 1778; ++i) J[i] = 0.0;  // HR_FOOT (2, 6) to HR_FOOT (2, 14): zero
   J[1779] = -(t31*t231 + t237);  // HR_FOOT (2, 15)
   J[1780] = t234*(t143 + t53*s_HR_HAA) + t233*t47;  // HR_FOOT (2, 16)
   J[1781] = t228*(k71*t162 + k67*t143) + t47*t235;  // HR_FOOT (2, 17)
@@ -2465,15 +1431,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1785] = t3;  // HR_FOOT (3, 3)
   J[1786] = t7;  // HR_FOOT (3, 4)
   J[1787] = t10;  // HR_FOOT (3, 5)
-  J[1788] = 0.0;  // HR_FOOT (3, 6)
-  J[1789] = 0.0;  // HR_FOOT (3, 7)
-  J[1790] = 0.0;  // HR_FOOT (3, 8)
-  J[1791] = 0.0;  // HR_FOOT (3, 9)
-  J[1792] = 0.0;  // HR_FOOT (3, 10)
-  J[1793] = 0.0;  // HR_FOOT (3, 11)
-  J[1794] = 0.0;  // HR_FOOT (3, 12)
-  J[1795] = 0.0;  // HR_FOOT (3, 13)
-  J[1796] = 0.0;  // HR_FOOT (3, 14)
+  for (int i = 1788; i <= 1796; ++i) J[i] = 0.0;  // HR_FOOT (3, 6) to HR_FOOT (3, 14): zero
   J[1797] = t3;  // HR_FOOT (3, 15)
   J[1798] = t144;  // HR_FOOT (3, 16)
   J[1799] = t144;  // HR_FOOT (3, 17)
@@ -2483,15 +1441,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1803] = t17;  // HR_FOOT (4, 3)
   J[1804] = t20;  // HR_FOOT (4, 4)
   J[1805] = t22;  // HR_FOOT (4, 5)
-  J[1806] = 0.0;  // HR_FOOT (4, 6)
-  J[1807] = 0.0;  // HR_FOOT (4, 7)
-  J[1808] = 0.0;  // HR_FOOT (4, 8)
-  J[1809] = 0.0;  // HR_FOOT (4, 9)
-  J[1810] = 0.0;  // HR_FOOT (4, 10)
-  J[1811] = 0.0;  // HR_FOOT (4, 11)
-  J[1812] = 0.0;  // HR_FOOT (4, 12)
-  J[1813] = 0.0;  // HR_FOOT (4, 13)
-  J[1814] = 0.0;  // HR_FOOT (4, 14)
+  for (int i = 1806; i <= 1814; ++i) J[i] = 0.0;  // HR_FOOT (4, 6) to HR_FOOT (4, 14): zero
   J[1815] = t17;  // HR_FOOT (4, 15)
   J[1816] = t145;  // HR_FOOT (4, 16)
   J[1817] = t145;  // HR_FOOT (4, 17)
@@ -2501,15 +1451,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1821] = t29;  // HR_FOOT (5, 3)
   J[1822] = t30;  // HR_FOOT (5, 4)
   J[1823] = t32;  // HR_FOOT (5, 5)
-  J[1824] = 0.0;  // HR_FOOT (5, 6)
-  J[1825] = 0.0;  // HR_FOOT (5, 7)
-  J[1826] = 0.0;  // HR_FOOT (5, 8)
-  J[1827] = 0.0;  // HR_FOOT (5, 9)
-  J[1828] = 0.0;  // HR_FOOT (5, 10)
-  J[1829] = 0.0;  // HR_FOOT (5, 11)
-  J[1830] = 0.0;  // HR_FOOT (5, 12)
-  J[1831] = 0.0;  // HR_FOOT (5, 13)
-  J[1832] = 0.0;  // HR_FOOT (5, 14)
+  for (int i = 1824; i <= 1832; ++i) J[i] = 0.0;  // HR_FOOT (5, 6) to HR_FOOT (5, 14): zero
   J[1833] = t29;  // HR_FOOT (5, 15)
   J[1834] = t146;  // HR_FOOT (5, 16)
   J[1835] = t146;  // HR_FOOT (5, 17)
@@ -2605,7 +1547,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t26 = -t21*t25;
   const double t27 = -t12*k5;
   const double t28 = k4*c_FL_HAA;
-  const double t29 = t27 + t28 + k1;
+  const double t29 = t27 + (t28 + k1);
   const double t30 = k5*s_FL_HFE;
   const double t31 = k2 + t30;
   const double t32 = t27 + t28;
@@ -2646,7 +1588,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t67 = -t66;
   const double t68 = c_FR_HAA*k11;
   const double t69 = -k12*c_FR_HFE*s_FR_HAA;
-  const double t70 = t68 + t69 + k8;
+  const double t70 = t68 + k8 + t69;
   const double t71 = c_FR_HAA*k12;
   const double t72 = c_FR_HFE*t71;
   const double t73 = s_FR_HAA*k11 + t72;
@@ -2731,7 +1673,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t152 = -t151*t147;
   const double t153 = -k26*t141;
   const double t154 = c_HR_HAA*k25;
-  const double t155 = t153 + k22 + t154;
+  const double t155 = t153 + (k22 + t154);
   const double t156 = s_HR_HFE*k26;
   const double t157 = t156 + k23;
   const double t158 = t153 + t154;
@@ -2753,9 +1695,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t174 = -t37*k28;
   const double t175 = t27 + t174;
   const double t176 = c_FL_HAA*k29;
-  const double t177 = t175 + t176 + k1;
+  const double t177 = t175 + (t176 + k1);
   const double t178 = k28*t20;
-  const double t179 = k2 + t178 + t30;
+  const double t179 = k2 + t30 + t178;
   const double t180 = t175 + t176;
   const double t181 = t178 + t30;
   const double t182 = t181*s_FL_HAA;
@@ -2773,7 +1715,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t194 = k32*t82;
   const double t195 = t194 + t69;
   const double t196 = c_FR_HAA*k33;
-  const double t197 = t195 + t196 + k8;
+  const double t197 = t195 + (t196 + k8);
   const double t198 = k32*t64;
   const double t199 = k9 + t75 + t198;
   const double t200 = t195 + t196;
@@ -2808,7 +1750,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t229 = -t216*t124;
   const double t230 = -k40*t164;
   const double t231 = k41*c_HR_HAA + t153;
-  const double t232 = t230 + t231 + k22;
+  const double t232 = t230 + (t231 + k22);
   const double t233 = k40*t166;
   const double t234 = t233 + t150;
   const double t235 = t234 + k41*s_HR_HAA;
@@ -2817,7 +1759,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t238 = t156 + k23 + t237;
   const double t239 = t230 + t231;
   const double t240 = k40*t164;
-  const double t241 = c_HR_HAA*(t234 + k42*s_HR_HAA) + (t161 + t240 + k43*c_HR_HAA)*s_HR_HAA;
+  const double t241 = c_HR_HAA*(t234 + k42*s_HR_HAA) + (t161 + k43*c_HR_HAA + t240)*s_HR_HAA;
   const double t242 = t156 + t237;
   const double t243 = t242*s_HR_HAA;
   const double t244 = t242*c_HR_HAA;
@@ -2832,108 +1774,30 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[3] = 0.0;  // FL_SHOULDER (0, 3)
   J[4] = 0.0;  // FL_SHOULDER (0, 4)
   J[5] = k0;  // FL_SHOULDER (0, 5)
-  J[6] = 0.0;  // FL_SHOULDER (0, 6)
-  J[7] = 0.0;  // FL_SHOULDER (0, 7)
-  J[8] = 0.0;  // FL_SHOULDER (0, 8)
-  J[9] = 0.0;  // FL_SHOULDER (0, 9)
-  J[10] = 0.0;  // FL_SHOULDER (0, 10)
-  J[11] = 0.0;  // FL_SHOULDER (0, 11)
-  J[12] = 0.0;  // FL_SHOULDER (0, 12)
-  J[13] = 0.0;  // FL_SHOULDER (0, 13)
-  J[14] = 0.0;  // FL_SHOULDER (0, 14)
-  J[15] = 0.0;  // FL_SHOULDER (0, 15)
-  J[16] = 0.0;  // FL_SHOULDER (0, 16)
-  J[17] = 0.0;  // FL_SHOULDER (0, 17)
-  J[18] = 0.0;  // FL_SHOULDER (1, 0)
+  for (int i = 6; i <= 18; ++i) J[i] = 0.0;  // FL_SHOULDER (0, 6) to FL_SHOULDER (1, 0): zero
   J[19] = c_FL_HAA;  // FL_SHOULDER (1, 1)
   J[20] = s_FL_HAA;  // FL_SHOULDER (1, 2)
   J[21] = s_FL_HAA*k1;  // FL_SHOULDER (1, 3)
   J[22] = t0;  // FL_SHOULDER (1, 4)
   J[23] = t1;  // FL_SHOULDER (1, 5)
-  J[24] = 0.0;  // FL_SHOULDER (1, 6)
-  J[25] = 0.0;  // FL_SHOULDER (1, 7)
-  J[26] = 0.0;  // FL_SHOULDER (1, 8)
-  J[27] = 0.0;  // FL_SHOULDER (1, 9)
-  J[28] = 0.0;  // FL_SHOULDER (1, 10)
-  J[29] = 0.0;  // FL_SHOULDER (1, 11)
-  J[30] = 0.0;  // FL_SHOULDER (1, 12)
-  J[31] = 0.0;  // FL_SHOULDER (1, 13)
-  J[32] = 0.0;  // FL_SHOULDER (1, 14)
-  J[33] = 0.0;  // FL_SHOULDER (1, 15)
-  J[34] = 0.0;  // FL_SHOULDER (1, 16)
-  J[35] = 0.0;  // FL_SHOULDER (1, 17)
-  J[36] = 0.0;  // FL_SHOULDER (2, 0)
+  for (int i = 24; i <= 36; ++i) J[i] = 0.0;  // FL_SHOULDER (1, 6) to FL_SHOULDER (2, 0): zero
   J[37] = t2;  // FL_SHOULDER (2, 1)
   J[38] = c_FL_HAA;  // FL_SHOULDER (2, 2)
   J[39] = c_FL_HAA*k1;  // FL_SHOULDER (2, 3)
   J[40] = -c_FL_HAA*k2;  // FL_SHOULDER (2, 4)
   J[41] = t0;  // FL_SHOULDER (2, 5)
-  J[42] = 0.0;  // FL_SHOULDER (2, 6)
-  J[43] = 0.0;  // FL_SHOULDER (2, 7)
-  J[44] = 0.0;  // FL_SHOULDER (2, 8)
-  J[45] = 0.0;  // FL_SHOULDER (2, 9)
-  J[46] = 0.0;  // FL_SHOULDER (2, 10)
-  J[47] = 0.0;  // FL_SHOULDER (2, 11)
-  J[48] = 0.0;  // FL_SHOULDER (2, 12)
-  J[49] = 0.0;  // FL_SHOULDER (2, 13)
-  J[50] = 0.0;  // FL_SHOULDER (2, 14)
-  J[51] = 0.0;  // FL_SHOULDER (2, 15)
-  J[52] = 0.0;  // FL_SHOULDER (2, 16)
-  J[53] = 0.0;  // FL_SHOULDER (2, 17)
-  J[54] = 0.0;  // FL_SHOULDER (3, 0)
-  J[55] = 0.0;  // FL_SHOULDER (3, 1)
-  J[56] = 0.0;  // FL_SHOULDER (3, 2)
+  for (int i = 42; i <= 56; ++i) J[i] = 0.0;  // FL_SHOULDER (2, 6) to FL_SHOULDER (3, 2): zero
   J[57] = 1.0;  // FL_SHOULDER (3, 3)
   J[58] = 0.0;  // FL_SHOULDER (3, 4)
   J[59] = 0.0;  // FL_SHOULDER (3, 5)
   J[60] = 1.0;  // FL_SHOULDER (3, 6)
-  J[61] = 0.0;  // FL_SHOULDER (3, 7)
-  J[62] = 0.0;  // FL_SHOULDER (3, 8)
-  J[63] = 0.0;  // FL_SHOULDER (3, 9)
-  J[64] = 0.0;  // FL_SHOULDER (3, 10)
-  J[65] = 0.0;  // FL_SHOULDER (3, 11)
-  J[66] = 0.0;  // FL_SHOULDER (3, 12)
-  J[67] = 0.0;  // FL_SHOULDER (3, 13)
-  J[68] = 0.0;  // FL_SHOULDER (3, 14)
-  J[69] = 0.0;  // FL_SHOULDER (3, 15)
-  J[70] = 0.0;  // FL_SHOULDER (3, 16)
-  J[71] = 0.0;  // FL_SHOULDER (3, 17)
-  J[72] = 0.0;  // FL_SHOULDER (4, 0)
-  J[73] = 0.0;  // FL_SHOULDER (4, 1)
-  J[74] = 0.0;  // FL_SHOULDER (4, 2)
-  J[75] = 0.0;  // FL_SHOULDER (4, 3)
+  for (int i = 61; i <= 75; ++i) J[i] = 0.0;  // FL_SHOULDER (3, 7) to FL_SHOULDER (4, 3): zero
   J[76] = c_FL_HAA;  // FL_SHOULDER (4, 4)
   J[77] = s_FL_HAA;  // FL_SHOULDER (4, 5)
-  J[78] = 0.0;  // FL_SHOULDER (4, 6)
-  J[79] = 0.0;  // FL_SHOULDER (4, 7)
-  J[80] = 0.0;  // FL_SHOULDER (4, 8)
-  J[81] = 0.0;  // FL_SHOULDER (4, 9)
-  J[82] = 0.0;  // FL_SHOULDER (4, 10)
-  J[83] = 0.0;  // FL_SHOULDER (4, 11)
-  J[84] = 0.0;  // FL_SHOULDER (4, 12)
-  J[85] = 0.0;  // FL_SHOULDER (4, 13)
-  J[86] = 0.0;  // FL_SHOULDER (4, 14)
-  J[87] = 0.0;  // FL_SHOULDER (4, 15)
-  J[88] = 0.0;  // FL_SHOULDER (4, 16)
-  J[89] = 0.0;  // FL_SHOULDER (4, 17)
-  J[90] = 0.0;  // FL_SHOULDER (5, 0)
-  J[91] = 0.0;  // FL_SHOULDER (5, 1)
-  J[92] = 0.0;  // FL_SHOULDER (5, 2)
-  J[93] = 0.0;  // FL_SHOULDER (5, 3)
+  for (int i = 78; i <= 93; ++i) J[i] = 0.0;  // FL_SHOULDER (4, 6) to FL_SHOULDER (5, 3): zero
   J[94] = t2;  // FL_SHOULDER (5, 4)
   J[95] = c_FL_HAA;  // FL_SHOULDER (5, 5)
-  J[96] = 0.0;  // FL_SHOULDER (5, 6)
-  J[97] = 0.0;  // FL_SHOULDER (5, 7)
-  J[98] = 0.0;  // FL_SHOULDER (5, 8)
-  J[99] = 0.0;  // FL_SHOULDER (5, 9)
-  J[100] = 0.0;  // FL_SHOULDER (5, 10)
-  J[101] = 0.0;  // FL_SHOULDER (5, 11)
-  J[102] = 0.0;  // FL_SHOULDER (5, 12)
-  J[103] = 0.0;  // FL_SHOULDER (5, 13)
-  J[104] = 0.0;  // FL_SHOULDER (5, 14)
-  J[105] = 0.0;  // FL_SHOULDER (5, 15)
-  J[106] = 0.0;  // FL_SHOULDER (5, 16)
-  J[107] = 0.0;  // FL_SHOULDER (5, 17)
+  for (int i = 96; i <= 107; ++i) J[i] = 0.0;  // FL_SHOULDER (5, 6) to FL_SHOULDER (5, 17): zero
   J[108] = c_FL_HFE;  // FL_UPPER_LEG (0, 0)
   J[109] = t3;  // FL_UPPER_LEG (0, 1)
   J[110] = t5;  // FL_UPPER_LEG (0, 2)
@@ -2941,35 +1805,14 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[112] = t8*c_FL_HFE + c_FL_HAA*t10;  // FL_UPPER_LEG (0, 4)
   J[113] = -c_FL_HFE*t7 + s_FL_HAA*t10;  // FL_UPPER_LEG (0, 5)
   J[114] = -t6*t4 + t9;  // FL_UPPER_LEG (0, 6)
-  J[115] = 0.0;  // FL_UPPER_LEG (0, 7)
-  J[116] = 0.0;  // FL_UPPER_LEG (0, 8)
-  J[117] = 0.0;  // FL_UPPER_LEG (0, 9)
-  J[118] = 0.0;  // FL_UPPER_LEG (0, 10)
-  J[119] = 0.0;  // FL_UPPER_LEG (0, 11)
-  J[120] = 0.0;  // FL_UPPER_LEG (0, 12)
-  J[121] = 0.0;  // FL_UPPER_LEG (0, 13)
-  J[122] = 0.0;  // FL_UPPER_LEG (0, 14)
-  J[123] = 0.0;  // FL_UPPER_LEG (0, 15)
-  J[124] = 0.0;  // FL_UPPER_LEG (0, 16)
-  J[125] = 0.0;  // FL_UPPER_LEG (0, 17)
-  J[126] = 0.0;  // FL_UPPER_LEG (1, 0)
+  for (int i = 115; i <= 126; ++i) J[i] = 0.0;  // FL_UPPER_LEG (0, 7) to FL_UPPER_LEG (1, 0): zero
   J[127] = c_FL_HAA;  // FL_UPPER_LEG (1, 1)
   J[128] = s_FL_HAA;  // FL_UPPER_LEG (1, 2)
   J[129] = s_FL_HAA*t7 + t11;  // FL_UPPER_LEG (1, 3)
   J[130] = t0;  // FL_UPPER_LEG (1, 4)
   J[131] = t1;  // FL_UPPER_LEG (1, 5)
   J[132] = t11 + t6*s_FL_HAA;  // FL_UPPER_LEG (1, 6)
-  J[133] = 0.0;  // FL_UPPER_LEG (1, 7)
-  J[134] = 0.0;  // FL_UPPER_LEG (1, 8)
-  J[135] = 0.0;  // FL_UPPER_LEG (1, 9)
-  J[136] = 0.0;  // FL_UPPER_LEG (1, 10)
-  J[137] = 0.0;  // FL_UPPER_LEG (1, 11)
-  J[138] = 0.0;  // FL_UPPER_LEG (1, 12)
-  J[139] = 0.0;  // FL_UPPER_LEG (1, 13)
-  J[140] = 0.0;  // FL_UPPER_LEG (1, 14)
-  J[141] = 0.0;  // FL_UPPER_LEG (1, 15)
-  J[142] = 0.0;  // FL_UPPER_LEG (1, 16)
-  J[143] = 0.0;  // FL_UPPER_LEG (1, 17)
+  for (int i = 133; i <= 143; ++i) J[i] = 0.0;  // FL_UPPER_LEG (1, 7) to FL_UPPER_LEG (1, 17): zero
   J[144] = s_FL_HFE;  // FL_UPPER_LEG (2, 0)
   J[145] = t13;  // FL_UPPER_LEG (2, 1)
   J[146] = t14;  // FL_UPPER_LEG (2, 2)
@@ -2977,71 +1820,24 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[148] = t8*s_FL_HFE - t14*k2;  // FL_UPPER_LEG (2, 4)
   J[149] = -s_FL_HFE*t7 - t12*k2;  // FL_UPPER_LEG (2, 5)
   J[150] = t15 + t6*t14;  // FL_UPPER_LEG (2, 6)
-  J[151] = 0.0;  // FL_UPPER_LEG (2, 7)
-  J[152] = 0.0;  // FL_UPPER_LEG (2, 8)
-  J[153] = 0.0;  // FL_UPPER_LEG (2, 9)
-  J[154] = 0.0;  // FL_UPPER_LEG (2, 10)
-  J[155] = 0.0;  // FL_UPPER_LEG (2, 11)
-  J[156] = 0.0;  // FL_UPPER_LEG (2, 12)
-  J[157] = 0.0;  // FL_UPPER_LEG (2, 13)
-  J[158] = 0.0;  // FL_UPPER_LEG (2, 14)
-  J[159] = 0.0;  // FL_UPPER_LEG (2, 15)
-  J[160] = 0.0;  // FL_UPPER_LEG (2, 16)
-  J[161] = 0.0;  // FL_UPPER_LEG (2, 17)
-  J[162] = 0.0;  // FL_UPPER_LEG (3, 0)
-  J[163] = 0.0;  // FL_UPPER_LEG (3, 1)
-  J[164] = 0.0;  // FL_UPPER_LEG (3, 2)
+  for (int i = 151; i <= 164; ++i) J[i] = 0.0;  // FL_UPPER_LEG (2, 7) to FL_UPPER_LEG (3, 2): zero
   J[165] = c_FL_HFE;  // FL_UPPER_LEG (3, 3)
   J[166] = t3;  // FL_UPPER_LEG (3, 4)
   J[167] = t5;  // FL_UPPER_LEG (3, 5)
   J[168] = c_FL_HFE;  // FL_UPPER_LEG (3, 6)
   J[169] = t3*c_FL_HAA - t4*s_FL_HAA;  // FL_UPPER_LEG (3, 7)
-  J[170] = 0.0;  // FL_UPPER_LEG (3, 8)
-  J[171] = 0.0;  // FL_UPPER_LEG (3, 9)
-  J[172] = 0.0;  // FL_UPPER_LEG (3, 10)
-  J[173] = 0.0;  // FL_UPPER_LEG (3, 11)
-  J[174] = 0.0;  // FL_UPPER_LEG (3, 12)
-  J[175] = 0.0;  // FL_UPPER_LEG (3, 13)
-  J[176] = 0.0;  // FL_UPPER_LEG (3, 14)
-  J[177] = 0.0;  // FL_UPPER_LEG (3, 15)
-  J[178] = 0.0;  // FL_UPPER_LEG (3, 16)
-  J[179] = 0.0;  // FL_UPPER_LEG (3, 17)
-  J[180] = 0.0;  // FL_UPPER_LEG (4, 0)
-  J[181] = 0.0;  // FL_UPPER_LEG (4, 1)
-  J[182] = 0.0;  // FL_UPPER_LEG (4, 2)
-  J[183] = 0.0;  // FL_UPPER_LEG (4, 3)
+  for (int i = 170; i <= 183; ++i) J[i] = 0.0;  // FL_UPPER_LEG (3, 8) to FL_UPPER_LEG (4, 3): zero
   J[184] = c_FL_HAA;  // FL_UPPER_LEG (4, 4)
   J[185] = s_FL_HAA;  // FL_UPPER_LEG (4, 5)
   J[186] = 0.0;  // FL_UPPER_LEG (4, 6)
   J[187] = 1.0;  // FL_UPPER_LEG (4, 7)
-  J[188] = 0.0;  // FL_UPPER_LEG (4, 8)
-  J[189] = 0.0;  // FL_UPPER_LEG (4, 9)
-  J[190] = 0.0;  // FL_UPPER_LEG (4, 10)
-  J[191] = 0.0;  // FL_UPPER_LEG (4, 11)
-  J[192] = 0.0;  // FL_UPPER_LEG (4, 12)
-  J[193] = 0.0;  // FL_UPPER_LEG (4, 13)
-  J[194] = 0.0;  // FL_UPPER_LEG (4, 14)
-  J[195] = 0.0;  // FL_UPPER_LEG (4, 15)
-  J[196] = 0.0;  // FL_UPPER_LEG (4, 16)
-  J[197] = 0.0;  // FL_UPPER_LEG (4, 17)
-  J[198] = 0.0;  // FL_UPPER_LEG (5, 0)
-  J[199] = 0.0;  // FL_UPPER_LEG (5, 1)
-  J[200] = 0.0;  // FL_UPPER_LEG (5, 2)
+  for (int i = 188; i <= 200; ++i) J[i] = 0.0;  // FL_UPPER_LEG (4, 8) to FL_UPPER_LEG (5, 2): zero
   J[201] = s_FL_HFE;  // FL_UPPER_LEG (5, 3)
   J[202] = t13;  // FL_UPPER_LEG (5, 4)
   J[203] = t14;  // FL_UPPER_LEG (5, 5)
   J[204] = s_FL_HFE;  // FL_UPPER_LEG (5, 6)
   J[205] = -t12*c_FL_HAA + s_FL_HAA*t14;  // FL_UPPER_LEG (5, 7)
-  J[206] = 0.0;  // FL_UPPER_LEG (5, 8)
-  J[207] = 0.0;  // FL_UPPER_LEG (5, 9)
-  J[208] = 0.0;  // FL_UPPER_LEG (5, 10)
-  J[209] = 0.0;  // FL_UPPER_LEG (5, 11)
-  J[210] = 0.0;  // FL_UPPER_LEG (5, 12)
-  J[211] = 0.0;  // FL_UPPER_LEG (5, 13)
-  J[212] = 0.0;  // FL_UPPER_LEG (5, 14)
-  J[213] = 0.0;  // FL_UPPER_LEG (5, 15)
-  J[214] = 0.0;  // FL_UPPER_LEG (5, 16)
-  J[215] = 0.0;  // FL_UPPER_LEG (5, 17)
+  for (int i = 206; i <= 215; ++i) J[i] = 0.0;  // FL_UPPER_LEG (5, 8) to FL_UPPER_LEG (5, 17): zero
   J[216] = t19;  // FL_LOWER_LEG (0, 0)
   J[217] = t21;  // FL_LOWER_LEG (0, 1)
   J[218] = t23;  // FL_LOWER_LEG (0, 2)
@@ -3050,17 +1846,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[221] = t18*t29 + t21*t31;  // FL_LOWER_LEG (0, 5)
   J[222] = t26 - t32*t22;  // FL_LOWER_LEG (0, 6)
   J[223] = t33*t22 + t21*t34 - t18*t35;  // FL_LOWER_LEG (0, 7)
-  J[224] = 0.0;  // FL_LOWER_LEG (0, 8)
-  J[225] = 0.0;  // FL_LOWER_LEG (0, 9)
-  J[226] = 0.0;  // FL_LOWER_LEG (0, 10)
-  J[227] = 0.0;  // FL_LOWER_LEG (0, 11)
-  J[228] = 0.0;  // FL_LOWER_LEG (0, 12)
-  J[229] = 0.0;  // FL_LOWER_LEG (0, 13)
-  J[230] = 0.0;  // FL_LOWER_LEG (0, 14)
-  J[231] = 0.0;  // FL_LOWER_LEG (0, 15)
-  J[232] = 0.0;  // FL_LOWER_LEG (0, 16)
-  J[233] = 0.0;  // FL_LOWER_LEG (0, 17)
-  J[234] = 0.0;  // FL_LOWER_LEG (1, 0)
+  for (int i = 224; i <= 234; ++i) J[i] = 0.0;  // FL_LOWER_LEG (0, 8) to FL_LOWER_LEG (1, 0): zero
   J[235] = c_FL_HAA;  // FL_LOWER_LEG (1, 1)
   J[236] = s_FL_HAA;  // FL_LOWER_LEG (1, 2)
   J[237] = s_FL_HAA*t29 + t36;  // FL_LOWER_LEG (1, 3)
@@ -3068,16 +1854,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[239] = c_FL_HAA*t31;  // FL_LOWER_LEG (1, 5)
   J[240] = t32*s_FL_HAA + t36;  // FL_LOWER_LEG (1, 6)
   J[241] = -t33*s_FL_HAA + c_FL_HAA*t34;  // FL_LOWER_LEG (1, 7)
-  J[242] = 0.0;  // FL_LOWER_LEG (1, 8)
-  J[243] = 0.0;  // FL_LOWER_LEG (1, 9)
-  J[244] = 0.0;  // FL_LOWER_LEG (1, 10)
-  J[245] = 0.0;  // FL_LOWER_LEG (1, 11)
-  J[246] = 0.0;  // FL_LOWER_LEG (1, 12)
-  J[247] = 0.0;  // FL_LOWER_LEG (1, 13)
-  J[248] = 0.0;  // FL_LOWER_LEG (1, 14)
-  J[249] = 0.0;  // FL_LOWER_LEG (1, 15)
-  J[250] = 0.0;  // FL_LOWER_LEG (1, 16)
-  J[251] = 0.0;  // FL_LOWER_LEG (1, 17)
+  for (int i = 242; i <= 251; ++i) J[i] = 0.0;  // FL_LOWER_LEG (1, 8) to FL_LOWER_LEG (1, 17): zero
   J[252] = t20;  // FL_LOWER_LEG (2, 0)
   J[253] = t38;  // FL_LOWER_LEG (2, 1)
   J[254] = t40;  // FL_LOWER_LEG (2, 2)
@@ -3086,127 +1863,46 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[257] = -t37*t31 - t20*t29;  // FL_LOWER_LEG (2, 5)
   J[258] = t41 - t39*t32;  // FL_LOWER_LEG (2, 6)
   J[259] = t39*t33 - t37*t34 + t35*t20;  // FL_LOWER_LEG (2, 7)
-  J[260] = 0.0;  // FL_LOWER_LEG (2, 8)
-  J[261] = 0.0;  // FL_LOWER_LEG (2, 9)
-  J[262] = 0.0;  // FL_LOWER_LEG (2, 10)
-  J[263] = 0.0;  // FL_LOWER_LEG (2, 11)
-  J[264] = 0.0;  // FL_LOWER_LEG (2, 12)
-  J[265] = 0.0;  // FL_LOWER_LEG (2, 13)
-  J[266] = 0.0;  // FL_LOWER_LEG (2, 14)
-  J[267] = 0.0;  // FL_LOWER_LEG (2, 15)
-  J[268] = 0.0;  // FL_LOWER_LEG (2, 16)
-  J[269] = 0.0;  // FL_LOWER_LEG (2, 17)
-  J[270] = 0.0;  // FL_LOWER_LEG (3, 0)
-  J[271] = 0.0;  // FL_LOWER_LEG (3, 1)
-  J[272] = 0.0;  // FL_LOWER_LEG (3, 2)
+  for (int i = 260; i <= 272; ++i) J[i] = 0.0;  // FL_LOWER_LEG (2, 8) to FL_LOWER_LEG (3, 2): zero
   J[273] = t19;  // FL_LOWER_LEG (3, 3)
   J[274] = t21;  // FL_LOWER_LEG (3, 4)
   J[275] = t23;  // FL_LOWER_LEG (3, 5)
   J[276] = t19;  // FL_LOWER_LEG (3, 6)
   J[277] = t42;  // FL_LOWER_LEG (3, 7)
   J[278] = t42;  // FL_LOWER_LEG (3, 8)
-  J[279] = 0.0;  // FL_LOWER_LEG (3, 9)
-  J[280] = 0.0;  // FL_LOWER_LEG (3, 10)
-  J[281] = 0.0;  // FL_LOWER_LEG (3, 11)
-  J[282] = 0.0;  // FL_LOWER_LEG (3, 12)
-  J[283] = 0.0;  // FL_LOWER_LEG (3, 13)
-  J[284] = 0.0;  // FL_LOWER_LEG (3, 14)
-  J[285] = 0.0;  // FL_LOWER_LEG (3, 15)
-  J[286] = 0.0;  // FL_LOWER_LEG (3, 16)
-  J[287] = 0.0;  // FL_LOWER_LEG (3, 17)
-  J[288] = 0.0;  // FL_LOWER_LEG (4, 0)
-  J[289] = 0.0;  // FL_LOWER_LEG (4, 1)
-  J[290] = 0.0;  // FL_LOWER_LEG (4, 2)
-  J[291] = 0.0;  // FL_LOWER_LEG (4, 3)
+  for (int i = 279; i <= 291; ++i) J[i] = 0.0;  // FL_LOWER_LEG (3, 9) to FL_LOWER_LEG (4, 3): zero
   J[292] = c_FL_HAA;  // FL_LOWER_LEG (4, 4)
   J[293] = s_FL_HAA;  // FL_LOWER_LEG (4, 5)
   J[294] = 0.0;  // FL_LOWER_LEG (4, 6)
   J[295] = 1.0;  // FL_LOWER_LEG (4, 7)
   J[296] = 1.0;  // FL_LOWER_LEG (4, 8)
-  J[297] = 0.0;  // FL_LOWER_LEG (4, 9)
-  J[298] = 0.0;  // FL_LOWER_LEG (4, 10)
-  J[299] = 0.0;  // FL_LOWER_LEG (4, 11)
-  J[300] = 0.0;  // FL_LOWER_LEG (4, 12)
-  J[301] = 0.0;  // FL_LOWER_LEG (4, 13)
-  J[302] = 0.0;  // FL_LOWER_LEG (4, 14)
-  J[303] = 0.0;  // FL_LOWER_LEG (4, 15)
-  J[304] = 0.0;  // FL_LOWER_LEG (4, 16)
-  J[305] = 0.0;  // FL_LOWER_LEG (4, 17)
-  J[306] = 0.0;  // FL_LOWER_LEG (5, 0)
-  J[307] = 0.0;  // FL_LOWER_LEG (5, 1)
-  J[308] = 0.0;  // FL_LOWER_LEG (5, 2)
+  for (int i = 297; i <= 308; ++i) J[i] = 0.0;  // FL_LOWER_LEG (4, 9) to FL_LOWER_LEG (5, 2): zero
   J[309] = t20;  // FL_LOWER_LEG (5, 3)
   J[310] = t38;  // FL_LOWER_LEG (5, 4)
   J[311] = t40;  // FL_LOWER_LEG (5, 5)
   J[312] = t20;  // FL_LOWER_LEG (5, 6)
   J[313] = t43;  // FL_LOWER_LEG (5, 7)
   J[314] = t43;  // FL_LOWER_LEG (5, 8)
-  J[315] = 0.0;  // FL_LOWER_LEG (5, 9)
-  J[316] = 0.0;  // FL_LOWER_LEG (5, 10)
-  J[317] = 0.0;  // FL_LOWER_LEG (5, 11)
-  J[318] = 0.0;  // FL_LOWER_LEG (5, 12)
-  J[319] = 0.0;  // FL_LOWER_LEG (5, 13)
-  J[320] = 0.0;  // FL_LOWER_LEG (5, 14)
-  J[321] = 0.0;  // FL_LOWER_LEG (5, 15)
-  J[322] = 0.0;  // FL_LOWER_LEG (5, 16)
-  J[323] = 0.0;  // FL_LOWER_LEG (5, 17)
+  for (int i = 315; i <= 323; ++i) J[i] = 0.0;  // FL_LOWER_LEG (5, 9) to FL_LOWER_LEG (5, 17): zero
   J[324] = 1.0;  // FR_SHOULDER (0, 0)
   J[325] = 0.0;  // FR_SHOULDER (0, 1)
   J[326] = 0.0;  // FR_SHOULDER (0, 2)
   J[327] = 0.0;  // FR_SHOULDER (0, 3)
   J[328] = 0.0;  // FR_SHOULDER (0, 4)
   J[329] = k7;  // FR_SHOULDER (0, 5)
-  J[330] = 0.0;  // FR_SHOULDER (0, 6)
-  J[331] = 0.0;  // FR_SHOULDER (0, 7)
-  J[332] = 0.0;  // FR_SHOULDER (0, 8)
-  J[333] = 0.0;  // FR_SHOULDER (0, 9)
-  J[334] = 0.0;  // FR_SHOULDER (0, 10)
-  J[335] = 0.0;  // FR_SHOULDER (0, 11)
-  J[336] = 0.0;  // FR_SHOULDER (0, 12)
-  J[337] = 0.0;  // FR_SHOULDER (0, 13)
-  J[338] = 0.0;  // FR_SHOULDER (0, 14)
-  J[339] = 0.0;  // FR_SHOULDER (0, 15)
-  J[340] = 0.0;  // FR_SHOULDER (0, 16)
-  J[341] = 0.0;  // FR_SHOULDER (0, 17)
-  J[342] = 0.0;  // FR_SHOULDER (1, 0)
+  for (int i = 330; i <= 342; ++i) J[i] = 0.0;  // FR_SHOULDER (0, 6) to FR_SHOULDER (1, 0): zero
   J[343] = c_FR_HAA;  // FR_SHOULDER (1, 1)
   J[344] = s_FR_HAA;  // FR_SHOULDER (1, 2)
   J[345] = s_FR_HAA*k8;  // FR_SHOULDER (1, 3)
   J[346] = t44;  // FR_SHOULDER (1, 4)
   J[347] = t45;  // FR_SHOULDER (1, 5)
-  J[348] = 0.0;  // FR_SHOULDER (1, 6)
-  J[349] = 0.0;  // FR_SHOULDER (1, 7)
-  J[350] = 0.0;  // FR_SHOULDER (1, 8)
-  J[351] = 0.0;  // FR_SHOULDER (1, 9)
-  J[352] = 0.0;  // FR_SHOULDER (1, 10)
-  J[353] = 0.0;  // FR_SHOULDER (1, 11)
-  J[354] = 0.0;  // FR_SHOULDER (1, 12)
-  J[355] = 0.0;  // FR_SHOULDER (1, 13)
-  J[356] = 0.0;  // FR_SHOULDER (1, 14)
-  J[357] = 0.0;  // FR_SHOULDER (1, 15)
-  J[358] = 0.0;  // FR_SHOULDER (1, 16)
-  J[359] = 0.0;  // FR_SHOULDER (1, 17)
-  J[360] = 0.0;  // FR_SHOULDER (2, 0)
+  for (int i = 348; i <= 360; ++i) J[i] = 0.0;  // FR_SHOULDER (1, 6) to FR_SHOULDER (2, 0): zero
   J[361] = t46;  // FR_SHOULDER (2, 1)
   J[362] = c_FR_HAA;  // FR_SHOULDER (2, 2)
   J[363] = c_FR_HAA*k8;  // FR_SHOULDER (2, 3)
   J[364] = -c_FR_HAA*k9;  // FR_SHOULDER (2, 4)
   J[365] = t44;  // FR_SHOULDER (2, 5)
-  J[366] = 0.0;  // FR_SHOULDER (2, 6)
-  J[367] = 0.0;  // FR_SHOULDER (2, 7)
-  J[368] = 0.0;  // FR_SHOULDER (2, 8)
-  J[369] = 0.0;  // FR_SHOULDER (2, 9)
-  J[370] = 0.0;  // FR_SHOULDER (2, 10)
-  J[371] = 0.0;  // FR_SHOULDER (2, 11)
-  J[372] = 0.0;  // FR_SHOULDER (2, 12)
-  J[373] = 0.0;  // FR_SHOULDER (2, 13)
-  J[374] = 0.0;  // FR_SHOULDER (2, 14)
-  J[375] = 0.0;  // FR_SHOULDER (2, 15)
-  J[376] = 0.0;  // FR_SHOULDER (2, 16)
-  J[377] = 0.0;  // FR_SHOULDER (2, 17)
-  J[378] = 0.0;  // FR_SHOULDER (3, 0)
-  J[379] = 0.0;  // FR_SHOULDER (3, 1)
-  J[380] = 0.0;  // FR_SHOULDER (3, 2)
+  for (int i = 366; i <= 380; ++i) J[i] = 0.0;  // FR_SHOULDER (2, 6) to FR_SHOULDER (3, 2): zero
   J[381] = 1.0;  // FR_SHOULDER (3, 3)
   J[382] = 0.0;  // FR_SHOULDER (3, 4)
   J[383] = 0.0;  // FR_SHOULDER (3, 5)
@@ -3214,50 +1910,13 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[385] = 0.0;  // FR_SHOULDER (3, 7)
   J[386] = 0.0;  // FR_SHOULDER (3, 8)
   J[387] = 1.0;  // FR_SHOULDER (3, 9)
-  J[388] = 0.0;  // FR_SHOULDER (3, 10)
-  J[389] = 0.0;  // FR_SHOULDER (3, 11)
-  J[390] = 0.0;  // FR_SHOULDER (3, 12)
-  J[391] = 0.0;  // FR_SHOULDER (3, 13)
-  J[392] = 0.0;  // FR_SHOULDER (3, 14)
-  J[393] = 0.0;  // FR_SHOULDER (3, 15)
-  J[394] = 0.0;  // FR_SHOULDER (3, 16)
-  J[395] = 0.0;  // FR_SHOULDER (3, 17)
-  J[396] = 0.0;  // FR_SHOULDER (4, 0)
-  J[397] = 0.0;  // FR_SHOULDER (4, 1)
-  J[398] = 0.0;  // FR_SHOULDER (4, 2)
-  J[399] = 0.0;  // FR_SHOULDER (4, 3)
+  for (int i = 388; i <= 399; ++i) J[i] = 0.0;  // FR_SHOULDER (3, 10) to FR_SHOULDER (4, 3): zero
   J[400] = c_FR_HAA;  // FR_SHOULDER (4, 4)
   J[401] = s_FR_HAA;  // FR_SHOULDER (4, 5)
-  J[402] = 0.0;  // FR_SHOULDER (4, 6)
-  J[403] = 0.0;  // FR_SHOULDER (4, 7)
-  J[404] = 0.0;  // FR_SHOULDER (4, 8)
-  J[405] = 0.0;  // FR_SHOULDER (4, 9)
-  J[406] = 0.0;  // FR_SHOULDER (4, 10)
-  J[407] = 0.0;  // FR_SHOULDER (4, 11)
-  J[408] = 0.0;  // FR_SHOULDER (4, 12)
-  J[409] = 0.0;  // FR_SHOULDER (4, 13)
-  J[410] = 0.0;  // FR_SHOULDER (4, 14)
-  J[411] = 0.0;  // FR_SHOULDER (4, 15)
-  J[412] = 0.0;  // FR_SHOULDER (4, 16)
-  J[413] = 0.0;  // FR_SHOULDER (4, 17)
-  J[414] = 0.0;  // FR_SHOULDER (5, 0)
-  J[415] = 0.0;  // FR_SHOULDER (5, 1)
-  J[416] = 0.0;  // FR_SHOULDER (5, 2)
-  J[417] = 0.0;  // FR_SHOULDER (5, 3)
+  for (int i = 402; i <= 417; ++i) J[i] = 0.0;  // FR_SHOULDER (4, 6) to FR_SHOULDER (5, 3): zero
   J[418] = t46;  // FR_SHOULDER (5, 4)
   J[419] = c_FR_HAA;  // FR_SHOULDER (5, 5)
-  J[420] = 0.0;  // FR_SHOULDER (5, 6)
-  J[421] = 0.0;  // FR_SHOULDER (5, 7)
-  J[422] = 0.0;  // FR_SHOULDER (5, 8)
-  J[423] = 0.0;  // FR_SHOULDER (5, 9)
-  J[424] = 0.0;  // FR_SHOULDER (5, 10)
-  J[425] = 0.0;  // FR_SHOULDER (5, 11)
-  J[426] = 0.0;  // FR_SHOULDER (5, 12)
-  J[427] = 0.0;  // FR_SHOULDER (5, 13)
-  J[428] = 0.0;  // FR_SHOULDER (5, 14)
-  J[429] = 0.0;  // FR_SHOULDER (5, 15)
-  J[430] = 0.0;  // FR_SHOULDER (5, 16)
-  J[431] = 0.0;  // FR_SHOULDER (5, 17)
+  for (int i = 420; i <= 431; ++i) J[i] = 0.0;  // FR_SHOULDER (5, 6) to FR_SHOULDER (5, 17): zero
   J[432] = c_FR_HFE;  // FR_UPPER_LEG (0, 0)
   J[433] = t47;  // FR_UPPER_LEG (0, 1)
   J[434] = t49;  // FR_UPPER_LEG (0, 2)
@@ -3268,15 +1927,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[439] = 0.0;  // FR_UPPER_LEG (0, 7)
   J[440] = 0.0;  // FR_UPPER_LEG (0, 8)
   J[441] = -t50*t48 + t53;  // FR_UPPER_LEG (0, 9)
-  J[442] = 0.0;  // FR_UPPER_LEG (0, 10)
-  J[443] = 0.0;  // FR_UPPER_LEG (0, 11)
-  J[444] = 0.0;  // FR_UPPER_LEG (0, 12)
-  J[445] = 0.0;  // FR_UPPER_LEG (0, 13)
-  J[446] = 0.0;  // FR_UPPER_LEG (0, 14)
-  J[447] = 0.0;  // FR_UPPER_LEG (0, 15)
-  J[448] = 0.0;  // FR_UPPER_LEG (0, 16)
-  J[449] = 0.0;  // FR_UPPER_LEG (0, 17)
-  J[450] = 0.0;  // FR_UPPER_LEG (1, 0)
+  for (int i = 442; i <= 450; ++i) J[i] = 0.0;  // FR_UPPER_LEG (0, 10) to FR_UPPER_LEG (1, 0): zero
   J[451] = c_FR_HAA;  // FR_UPPER_LEG (1, 1)
   J[452] = s_FR_HAA;  // FR_UPPER_LEG (1, 2)
   J[453] = t54 + t51*s_FR_HAA;  // FR_UPPER_LEG (1, 3)
@@ -3286,14 +1937,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[457] = 0.0;  // FR_UPPER_LEG (1, 7)
   J[458] = 0.0;  // FR_UPPER_LEG (1, 8)
   J[459] = t54 + s_FR_HAA*t50;  // FR_UPPER_LEG (1, 9)
-  J[460] = 0.0;  // FR_UPPER_LEG (1, 10)
-  J[461] = 0.0;  // FR_UPPER_LEG (1, 11)
-  J[462] = 0.0;  // FR_UPPER_LEG (1, 12)
-  J[463] = 0.0;  // FR_UPPER_LEG (1, 13)
-  J[464] = 0.0;  // FR_UPPER_LEG (1, 14)
-  J[465] = 0.0;  // FR_UPPER_LEG (1, 15)
-  J[466] = 0.0;  // FR_UPPER_LEG (1, 16)
-  J[467] = 0.0;  // FR_UPPER_LEG (1, 17)
+  for (int i = 460; i <= 467; ++i) J[i] = 0.0;  // FR_UPPER_LEG (1, 10) to FR_UPPER_LEG (1, 17): zero
   J[468] = s_FR_HFE;  // FR_UPPER_LEG (2, 0)
   J[469] = t56;  // FR_UPPER_LEG (2, 1)
   J[470] = t57;  // FR_UPPER_LEG (2, 2)
@@ -3304,17 +1948,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[475] = 0.0;  // FR_UPPER_LEG (2, 7)
   J[476] = 0.0;  // FR_UPPER_LEG (2, 8)
   J[477] = t58 + t50*t57;  // FR_UPPER_LEG (2, 9)
-  J[478] = 0.0;  // FR_UPPER_LEG (2, 10)
-  J[479] = 0.0;  // FR_UPPER_LEG (2, 11)
-  J[480] = 0.0;  // FR_UPPER_LEG (2, 12)
-  J[481] = 0.0;  // FR_UPPER_LEG (2, 13)
-  J[482] = 0.0;  // FR_UPPER_LEG (2, 14)
-  J[483] = 0.0;  // FR_UPPER_LEG (2, 15)
-  J[484] = 0.0;  // FR_UPPER_LEG (2, 16)
-  J[485] = 0.0;  // FR_UPPER_LEG (2, 17)
-  J[486] = 0.0;  // FR_UPPER_LEG (3, 0)
-  J[487] = 0.0;  // FR_UPPER_LEG (3, 1)
-  J[488] = 0.0;  // FR_UPPER_LEG (3, 2)
+  for (int i = 478; i <= 488; ++i) J[i] = 0.0;  // FR_UPPER_LEG (2, 10) to FR_UPPER_LEG (3, 2): zero
   J[489] = c_FR_HFE;  // FR_UPPER_LEG (3, 3)
   J[490] = t47;  // FR_UPPER_LEG (3, 4)
   J[491] = t49;  // FR_UPPER_LEG (3, 5)
@@ -3323,17 +1957,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[494] = 0.0;  // FR_UPPER_LEG (3, 8)
   J[495] = c_FR_HFE;  // FR_UPPER_LEG (3, 9)
   J[496] = -s_FR_HAA*t48 + c_FR_HAA*t47;  // FR_UPPER_LEG (3, 10)
-  J[497] = 0.0;  // FR_UPPER_LEG (3, 11)
-  J[498] = 0.0;  // FR_UPPER_LEG (3, 12)
-  J[499] = 0.0;  // FR_UPPER_LEG (3, 13)
-  J[500] = 0.0;  // FR_UPPER_LEG (3, 14)
-  J[501] = 0.0;  // FR_UPPER_LEG (3, 15)
-  J[502] = 0.0;  // FR_UPPER_LEG (3, 16)
-  J[503] = 0.0;  // FR_UPPER_LEG (3, 17)
-  J[504] = 0.0;  // FR_UPPER_LEG (4, 0)
-  J[505] = 0.0;  // FR_UPPER_LEG (4, 1)
-  J[506] = 0.0;  // FR_UPPER_LEG (4, 2)
-  J[507] = 0.0;  // FR_UPPER_LEG (4, 3)
+  for (int i = 497; i <= 507; ++i) J[i] = 0.0;  // FR_UPPER_LEG (3, 11) to FR_UPPER_LEG (4, 3): zero
   J[508] = c_FR_HAA;  // FR_UPPER_LEG (4, 4)
   J[509] = s_FR_HAA;  // FR_UPPER_LEG (4, 5)
   J[510] = 0.0;  // FR_UPPER_LEG (4, 6)
@@ -3341,16 +1965,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[512] = 0.0;  // FR_UPPER_LEG (4, 8)
   J[513] = 0.0;  // FR_UPPER_LEG (4, 9)
   J[514] = 1.0;  // FR_UPPER_LEG (4, 10)
-  J[515] = 0.0;  // FR_UPPER_LEG (4, 11)
-  J[516] = 0.0;  // FR_UPPER_LEG (4, 12)
-  J[517] = 0.0;  // FR_UPPER_LEG (4, 13)
-  J[518] = 0.0;  // FR_UPPER_LEG (4, 14)
-  J[519] = 0.0;  // FR_UPPER_LEG (4, 15)
-  J[520] = 0.0;  // FR_UPPER_LEG (4, 16)
-  J[521] = 0.0;  // FR_UPPER_LEG (4, 17)
-  J[522] = 0.0;  // FR_UPPER_LEG (5, 0)
-  J[523] = 0.0;  // FR_UPPER_LEG (5, 1)
-  J[524] = 0.0;  // FR_UPPER_LEG (5, 2)
+  for (int i = 515; i <= 524; ++i) J[i] = 0.0;  // FR_UPPER_LEG (4, 11) to FR_UPPER_LEG (5, 2): zero
   J[525] = s_FR_HFE;  // FR_UPPER_LEG (5, 3)
   J[526] = t56;  // FR_UPPER_LEG (5, 4)
   J[527] = t57;  // FR_UPPER_LEG (5, 5)
@@ -3359,13 +1974,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[530] = 0.0;  // FR_UPPER_LEG (5, 8)
   J[531] = s_FR_HFE;  // FR_UPPER_LEG (5, 9)
   J[532] = s_FR_HAA*t57 - c_FR_HAA*t55;  // FR_UPPER_LEG (5, 10)
-  J[533] = 0.0;  // FR_UPPER_LEG (5, 11)
-  J[534] = 0.0;  // FR_UPPER_LEG (5, 12)
-  J[535] = 0.0;  // FR_UPPER_LEG (5, 13)
-  J[536] = 0.0;  // FR_UPPER_LEG (5, 14)
-  J[537] = 0.0;  // FR_UPPER_LEG (5, 15)
-  J[538] = 0.0;  // FR_UPPER_LEG (5, 16)
-  J[539] = 0.0;  // FR_UPPER_LEG (5, 17)
+  for (int i = 533; i <= 539; ++i) J[i] = 0.0;  // FR_UPPER_LEG (5, 11) to FR_UPPER_LEG (5, 17): zero
   J[540] = t63;  // FR_LOWER_LEG (0, 0)
   J[541] = t65;  // FR_LOWER_LEG (0, 1)
   J[542] = t67;  // FR_LOWER_LEG (0, 2)
@@ -3376,15 +1985,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[547] = 0.0;  // FR_LOWER_LEG (0, 7)
   J[548] = 0.0;  // FR_LOWER_LEG (0, 8)
   J[549] = -t77*t66 + t74;  // FR_LOWER_LEG (0, 9)
-  J[550] = t65*t78 - t79*t62 + t80*t66;  // FR_LOWER_LEG (0, 10)
-  J[551] = 0.0;  // FR_LOWER_LEG (0, 11)
-  J[552] = 0.0;  // FR_LOWER_LEG (0, 12)
-  J[553] = 0.0;  // FR_LOWER_LEG (0, 13)
-  J[554] = 0.0;  // FR_LOWER_LEG (0, 14)
-  J[555] = 0.0;  // FR_LOWER_LEG (0, 15)
-  J[556] = 0.0;  // FR_LOWER_LEG (0, 16)
-  J[557] = 0.0;  // FR_LOWER_LEG (0, 17)
-  J[558] = 0.0;  // FR_LOWER_LEG (1, 0)
+  J[550] = t65*t78 + t80*t66 - t79*t62;  // FR_LOWER_LEG (0, 10)
+  for (int i = 551; i <= 558; ++i) J[i] = 0.0;  // FR_LOWER_LEG (0, 11) to FR_LOWER_LEG (1, 0): zero
   J[559] = c_FR_HAA;  // FR_LOWER_LEG (1, 1)
   J[560] = s_FR_HAA;  // FR_LOWER_LEG (1, 2)
   J[561] = s_FR_HAA*t70 + t81;  // FR_LOWER_LEG (1, 3)
@@ -3395,13 +1997,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[566] = 0.0;  // FR_LOWER_LEG (1, 8)
   J[567] = s_FR_HAA*t77 + t81;  // FR_LOWER_LEG (1, 9)
   J[568] = -t80*s_FR_HAA + c_FR_HAA*t78;  // FR_LOWER_LEG (1, 10)
-  J[569] = 0.0;  // FR_LOWER_LEG (1, 11)
-  J[570] = 0.0;  // FR_LOWER_LEG (1, 12)
-  J[571] = 0.0;  // FR_LOWER_LEG (1, 13)
-  J[572] = 0.0;  // FR_LOWER_LEG (1, 14)
-  J[573] = 0.0;  // FR_LOWER_LEG (1, 15)
-  J[574] = 0.0;  // FR_LOWER_LEG (1, 16)
-  J[575] = 0.0;  // FR_LOWER_LEG (1, 17)
+  for (int i = 569; i <= 575; ++i) J[i] = 0.0;  // FR_LOWER_LEG (1, 11) to FR_LOWER_LEG (1, 17): zero
   J[576] = t64;  // FR_LOWER_LEG (2, 0)
   J[577] = t82;  // FR_LOWER_LEG (2, 1)
   J[578] = t83;  // FR_LOWER_LEG (2, 2)
@@ -3413,16 +2009,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[584] = 0.0;  // FR_LOWER_LEG (2, 8)
   J[585] = t77*t83 + t84;  // FR_LOWER_LEG (2, 9)
   J[586] = t82*t78 - t80*t83 + t79*t64;  // FR_LOWER_LEG (2, 10)
-  J[587] = 0.0;  // FR_LOWER_LEG (2, 11)
-  J[588] = 0.0;  // FR_LOWER_LEG (2, 12)
-  J[589] = 0.0;  // FR_LOWER_LEG (2, 13)
-  J[590] = 0.0;  // FR_LOWER_LEG (2, 14)
-  J[591] = 0.0;  // FR_LOWER_LEG (2, 15)
-  J[592] = 0.0;  // FR_LOWER_LEG (2, 16)
-  J[593] = 0.0;  // FR_LOWER_LEG (2, 17)
-  J[594] = 0.0;  // FR_LOWER_LEG (3, 0)
-  J[595] = 0.0;  // FR_LOWER_LEG (3, 1)
-  J[596] = 0.0;  // FR_LOWER_LEG (3, 2)
+  for (int i = 587; i <= 596; ++i) J[i] = 0.0;  // FR_LOWER_LEG (2, 11) to FR_LOWER_LEG (3, 2): zero
   J[597] = t63;  // FR_LOWER_LEG (3, 3)
   J[598] = t65;  // FR_LOWER_LEG (3, 4)
   J[599] = t67;  // FR_LOWER_LEG (3, 5)
@@ -3432,16 +2019,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[603] = t63;  // FR_LOWER_LEG (3, 9)
   J[604] = t85;  // FR_LOWER_LEG (3, 10)
   J[605] = t85;  // FR_LOWER_LEG (3, 11)
-  J[606] = 0.0;  // FR_LOWER_LEG (3, 12)
-  J[607] = 0.0;  // FR_LOWER_LEG (3, 13)
-  J[608] = 0.0;  // FR_LOWER_LEG (3, 14)
-  J[609] = 0.0;  // FR_LOWER_LEG (3, 15)
-  J[610] = 0.0;  // FR_LOWER_LEG (3, 16)
-  J[611] = 0.0;  // FR_LOWER_LEG (3, 17)
-  J[612] = 0.0;  // FR_LOWER_LEG (4, 0)
-  J[613] = 0.0;  // FR_LOWER_LEG (4, 1)
-  J[614] = 0.0;  // FR_LOWER_LEG (4, 2)
-  J[615] = 0.0;  // FR_LOWER_LEG (4, 3)
+  for (int i = 606; i <= 615; ++i) J[i] = 0.0;  // FR_LOWER_LEG (3, 12) to FR_LOWER_LEG (4, 3): zero
   J[616] = c_FR_HAA;  // FR_LOWER_LEG (4, 4)
   J[617] = s_FR_HAA;  // FR_LOWER_LEG (4, 5)
   J[618] = 0.0;  // FR_LOWER_LEG (4, 6)
@@ -3450,15 +2028,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[621] = 0.0;  // FR_LOWER_LEG (4, 9)
   J[622] = 1.0;  // FR_LOWER_LEG (4, 10)
   J[623] = 1.0;  // FR_LOWER_LEG (4, 11)
-  J[624] = 0.0;  // FR_LOWER_LEG (4, 12)
-  J[625] = 0.0;  // FR_LOWER_LEG (4, 13)
-  J[626] = 0.0;  // FR_LOWER_LEG (4, 14)
-  J[627] = 0.0;  // FR_LOWER_LEG (4, 15)
-  J[628] = 0.0;  // FR_LOWER_LEG (4, 16)
-  J[629] = 0.0;  // FR_LOWER_LEG (4, 17)
-  J[630] = 0.0;  // FR_LOWER_LEG (5, 0)
-  J[631] = 0.0;  // FR_LOWER_LEG (5, 1)
-  J[632] = 0.0;  // FR_LOWER_LEG (5, 2)
+  for (int i = 624; i <= 632; ++i) J[i] = 0.0;  // FR_LOWER_LEG (4, 12) to FR_LOWER_LEG (5, 2): zero
   J[633] = t64;  // FR_LOWER_LEG (5, 3)
   J[634] = t82;  // FR_LOWER_LEG (5, 4)
   J[635] = t83;  // FR_LOWER_LEG (5, 5)
@@ -3468,150 +2038,51 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[639] = t64;  // FR_LOWER_LEG (5, 9)
   J[640] = t86;  // FR_LOWER_LEG (5, 10)
   J[641] = t86;  // FR_LOWER_LEG (5, 11)
-  J[642] = 0.0;  // FR_LOWER_LEG (5, 12)
-  J[643] = 0.0;  // FR_LOWER_LEG (5, 13)
-  J[644] = 0.0;  // FR_LOWER_LEG (5, 14)
-  J[645] = 0.0;  // FR_LOWER_LEG (5, 15)
-  J[646] = 0.0;  // FR_LOWER_LEG (5, 16)
-  J[647] = 0.0;  // FR_LOWER_LEG (5, 17)
+  for (int i = 642; i <= 647; ++i) J[i] = 0.0;  // FR_LOWER_LEG (5, 12) to FR_LOWER_LEG (5, 17): zero
   J[648] = 1.0;  // HL_SHOULDER (0, 0)
   J[649] = 0.0;  // HL_SHOULDER (0, 1)
   J[650] = 0.0;  // HL_SHOULDER (0, 2)
   J[651] = 0.0;  // HL_SHOULDER (0, 3)
   J[652] = 0.0;  // HL_SHOULDER (0, 4)
   J[653] = k14;  // HL_SHOULDER (0, 5)
-  J[654] = 0.0;  // HL_SHOULDER (0, 6)
-  J[655] = 0.0;  // HL_SHOULDER (0, 7)
-  J[656] = 0.0;  // HL_SHOULDER (0, 8)
-  J[657] = 0.0;  // HL_SHOULDER (0, 9)
-  J[658] = 0.0;  // HL_SHOULDER (0, 10)
-  J[659] = 0.0;  // HL_SHOULDER (0, 11)
-  J[660] = 0.0;  // HL_SHOULDER (0, 12)
-  J[661] = 0.0;  // HL_SHOULDER (0, 13)
-  J[662] = 0.0;  // HL_SHOULDER (0, 14)
-  J[663] = 0.0;  // HL_SHOULDER (0, 15)
-  J[664] = 0.0;  // HL_SHOULDER (0, 16)
-  J[665] = 0.0;  // HL_SHOULDER (0, 17)
-  J[666] = 0.0;  // HL_SHOULDER (1, 0)
+  for (int i = 654; i <= 666; ++i) J[i] = 0.0;  // HL_SHOULDER (0, 6) to HL_SHOULDER (1, 0): zero
   J[667] = c_HL_HAA;  // HL_SHOULDER (1, 1)
   J[668] = s_HL_HAA;  // HL_SHOULDER (1, 2)
   J[669] = k15*s_HL_HAA;  // HL_SHOULDER (1, 3)
   J[670] = t87;  // HL_SHOULDER (1, 4)
   J[671] = t88;  // HL_SHOULDER (1, 5)
-  J[672] = 0.0;  // HL_SHOULDER (1, 6)
-  J[673] = 0.0;  // HL_SHOULDER (1, 7)
-  J[674] = 0.0;  // HL_SHOULDER (1, 8)
-  J[675] = 0.0;  // HL_SHOULDER (1, 9)
-  J[676] = 0.0;  // HL_SHOULDER (1, 10)
-  J[677] = 0.0;  // HL_SHOULDER (1, 11)
-  J[678] = 0.0;  // HL_SHOULDER (1, 12)
-  J[679] = 0.0;  // HL_SHOULDER (1, 13)
-  J[680] = 0.0;  // HL_SHOULDER (1, 14)
-  J[681] = 0.0;  // HL_SHOULDER (1, 15)
-  J[682] = 0.0;  // HL_SHOULDER (1, 16)
-  J[683] = 0.0;  // HL_SHOULDER (1, 17)
-  J[684] = 0.0;  // HL_SHOULDER (2, 0)
+  for (int i = 672; i <= 684; ++i) J[i] = 0.0;  // HL_SHOULDER (1, 6) to HL_SHOULDER (2, 0): zero
   J[685] = t89;  // HL_SHOULDER (2, 1)
   J[686] = c_HL_HAA;  // HL_SHOULDER (2, 2)
   J[687] = c_HL_HAA*k15;  // HL_SHOULDER (2, 3)
   J[688] = -k16*c_HL_HAA;  // HL_SHOULDER (2, 4)
   J[689] = t87;  // HL_SHOULDER (2, 5)
-  J[690] = 0.0;  // HL_SHOULDER (2, 6)
-  J[691] = 0.0;  // HL_SHOULDER (2, 7)
-  J[692] = 0.0;  // HL_SHOULDER (2, 8)
-  J[693] = 0.0;  // HL_SHOULDER (2, 9)
-  J[694] = 0.0;  // HL_SHOULDER (2, 10)
-  J[695] = 0.0;  // HL_SHOULDER (2, 11)
-  J[696] = 0.0;  // HL_SHOULDER (2, 12)
-  J[697] = 0.0;  // HL_SHOULDER (2, 13)
-  J[698] = 0.0;  // HL_SHOULDER (2, 14)
-  J[699] = 0.0;  // HL_SHOULDER (2, 15)
-  J[700] = 0.0;  // HL_SHOULDER (2, 16)
-  J[701] = 0.0;  // HL_SHOULDER (2, 17)
-  J[702] = 0.0;  // HL_SHOULDER (3, 0)
-  J[703] = 0.0;  // HL_SHOULDER (3, 1)
-  J[704] = 0.0;  // HL_SHOULDER (3, 2)
+  for (int i = 690; i <= 704; ++i) J[i] = 0.0;  // HL_SHOULDER (2, 6) to HL_SHOULDER (3, 2): zero
   J[705] = 1.0;  // HL_SHOULDER (3, 3)
-  J[706] = 0.0;  // HL_SHOULDER (3, 4)
-  J[707] = 0.0;  // HL_SHOULDER (3, 5)
-  J[708] = 0.0;  // HL_SHOULDER (3, 6)
-  J[709] = 0.0;  // HL_SHOULDER (3, 7)
-  J[710] = 0.0;  // HL_SHOULDER (3, 8)
-  J[711] = 0.0;  // HL_SHOULDER (3, 9)
-  J[712] = 0.0;  // HL_SHOULDER (3, 10)
-  J[713] = 0.0;  // HL_SHOULDER (3, 11)
+  for (int i = 706; i <= 713; ++i) J[i] = 0.0;  // HL_SHOULDER (3, 4) to HL_SHOULDER (3, 11): zero
   J[714] = 1.0;  // HL_SHOULDER (3, 12)
-  J[715] = 0.0;  // HL_SHOULDER (3, 13)
-  J[716] = 0.0;  // HL_SHOULDER (3, 14)
-  J[717] = 0.0;  // HL_SHOULDER (3, 15)
-  J[718] = 0.0;  // HL_SHOULDER (3, 16)
-  J[719] = 0.0;  // HL_SHOULDER (3, 17)
-  J[720] = 0.0;  // HL_SHOULDER (4, 0)
-  J[721] = 0.0;  // HL_SHOULDER (4, 1)
-  J[722] = 0.0;  // HL_SHOULDER (4, 2)
-  J[723] = 0.0;  // HL_SHOULDER (4, 3)
+  for (int i = 715; i <= 723; ++i) J[i] = 0.0;  // HL_SHOULDER (3, 13) to HL_SHOULDER (4, 3): zero
   J[724] = c_HL_HAA;  // HL_SHOULDER (4, 4)
   J[725] = s_HL_HAA;  // HL_SHOULDER (4, 5)
-  J[726] = 0.0;  // HL_SHOULDER (4, 6)
-  J[727] = 0.0;  // HL_SHOULDER (4, 7)
-  J[728] = 0.0;  // HL_SHOULDER (4, 8)
-  J[729] = 0.0;  // HL_SHOULDER (4, 9)
-  J[730] = 0.0;  // HL_SHOULDER (4, 10)
-  J[731] = 0.0;  // HL_SHOULDER (4, 11)
-  J[732] = 0.0;  // HL_SHOULDER (4, 12)
-  J[733] = 0.0;  // HL_SHOULDER (4, 13)
-  J[734] = 0.0;  // HL_SHOULDER (4, 14)
-  J[735] = 0.0;  // HL_SHOULDER (4, 15)
-  J[736] = 0.0;  // HL_SHOULDER (4, 16)
-  J[737] = 0.0;  // HL_SHOULDER (4, 17)
-  J[738] = 0.0;  // HL_SHOULDER (5, 0)
-  J[739] = 0.0;  // HL_SHOULDER (5, 1)
-  J[740] = 0.0;  // HL_SHOULDER (5, 2)
-  J[741] = 0.0;  // HL_SHOULDER (5, 3)
+  for (int i = 726; i <= 741; ++i) J[i] = 0.0;  // HL_SHOULDER (4, 6) to HL_SHOULDER (5, 3): zero
   J[742] = t89;  // HL_SHOULDER (5, 4)
   J[743] = c_HL_HAA;  // HL_SHOULDER (5, 5)
-  J[744] = 0.0;  // HL_SHOULDER (5, 6)
-  J[745] = 0.0;  // HL_SHOULDER (5, 7)
-  J[746] = 0.0;  // HL_SHOULDER (5, 8)
-  J[747] = 0.0;  // HL_SHOULDER (5, 9)
-  J[748] = 0.0;  // HL_SHOULDER (5, 10)
-  J[749] = 0.0;  // HL_SHOULDER (5, 11)
-  J[750] = 0.0;  // HL_SHOULDER (5, 12)
-  J[751] = 0.0;  // HL_SHOULDER (5, 13)
-  J[752] = 0.0;  // HL_SHOULDER (5, 14)
-  J[753] = 0.0;  // HL_SHOULDER (5, 15)
-  J[754] = 0.0;  // HL_SHOULDER (5, 16)
-  J[755] = 0.0;  // HL_SHOULDER (5, 17)
+  for (int i = 744; i <= 755; ++i) J[i] = 0.0;  // HL_SHOULDER (5, 6) to HL_SHOULDER (5, 17): zero
   J[756] = c_HL_HFE;  // HL_UPPER_LEG (0, 0)
   J[757] = t90;  // HL_UPPER_LEG (0, 1)
   J[758] = t92;  // HL_UPPER_LEG (0, 2)
   J[759] = -t94*t91 + t96;  // HL_UPPER_LEG (0, 3)
   J[760] = c_HL_HAA*t97 + c_HL_HFE*t95;  // HL_UPPER_LEG (0, 4)
   J[761] = t97*s_HL_HAA - t94*c_HL_HFE;  // HL_UPPER_LEG (0, 5)
-  J[762] = 0.0;  // HL_UPPER_LEG (0, 6)
-  J[763] = 0.0;  // HL_UPPER_LEG (0, 7)
-  J[764] = 0.0;  // HL_UPPER_LEG (0, 8)
-  J[765] = 0.0;  // HL_UPPER_LEG (0, 9)
-  J[766] = 0.0;  // HL_UPPER_LEG (0, 10)
-  J[767] = 0.0;  // HL_UPPER_LEG (0, 11)
+  for (int i = 762; i <= 767; ++i) J[i] = 0.0;  // HL_UPPER_LEG (0, 6) to HL_UPPER_LEG (0, 11): zero
   J[768] = -t93*t91 + t96;  // HL_UPPER_LEG (0, 12)
-  J[769] = 0.0;  // HL_UPPER_LEG (0, 13)
-  J[770] = 0.0;  // HL_UPPER_LEG (0, 14)
-  J[771] = 0.0;  // HL_UPPER_LEG (0, 15)
-  J[772] = 0.0;  // HL_UPPER_LEG (0, 16)
-  J[773] = 0.0;  // HL_UPPER_LEG (0, 17)
-  J[774] = 0.0;  // HL_UPPER_LEG (1, 0)
+  for (int i = 769; i <= 774; ++i) J[i] = 0.0;  // HL_UPPER_LEG (0, 13) to HL_UPPER_LEG (1, 0): zero
   J[775] = c_HL_HAA;  // HL_UPPER_LEG (1, 1)
   J[776] = s_HL_HAA;  // HL_UPPER_LEG (1, 2)
   J[777] = t98 + t94*s_HL_HAA;  // HL_UPPER_LEG (1, 3)
   J[778] = t87;  // HL_UPPER_LEG (1, 4)
   J[779] = t88;  // HL_UPPER_LEG (1, 5)
-  J[780] = 0.0;  // HL_UPPER_LEG (1, 6)
-  J[781] = 0.0;  // HL_UPPER_LEG (1, 7)
-  J[782] = 0.0;  // HL_UPPER_LEG (1, 8)
-  J[783] = 0.0;  // HL_UPPER_LEG (1, 9)
-  J[784] = 0.0;  // HL_UPPER_LEG (1, 10)
-  J[785] = 0.0;  // HL_UPPER_LEG (1, 11)
+  for (int i = 780; i <= 785; ++i) J[i] = 0.0;  // HL_UPPER_LEG (1, 6) to HL_UPPER_LEG (1, 11): zero
   J[786] = t98 + t93*s_HL_HAA;  // HL_UPPER_LEG (1, 12)
   J[787] = 0.0;  // HL_UPPER_LEG (1, 13)
   J[788] = 0.0;  // HL_UPPER_LEG (1, 14)
@@ -3624,66 +2095,25 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[795] = t101*t94 + t102;  // HL_UPPER_LEG (2, 3)
   J[796] = s_HL_HFE*t95 - t101*k16;  // HL_UPPER_LEG (2, 4)
   J[797] = -t94*s_HL_HFE - k16*t99;  // HL_UPPER_LEG (2, 5)
-  J[798] = 0.0;  // HL_UPPER_LEG (2, 6)
-  J[799] = 0.0;  // HL_UPPER_LEG (2, 7)
-  J[800] = 0.0;  // HL_UPPER_LEG (2, 8)
-  J[801] = 0.0;  // HL_UPPER_LEG (2, 9)
-  J[802] = 0.0;  // HL_UPPER_LEG (2, 10)
-  J[803] = 0.0;  // HL_UPPER_LEG (2, 11)
+  for (int i = 798; i <= 803; ++i) J[i] = 0.0;  // HL_UPPER_LEG (2, 6) to HL_UPPER_LEG (2, 11): zero
   J[804] = t101*t93 + t102;  // HL_UPPER_LEG (2, 12)
-  J[805] = 0.0;  // HL_UPPER_LEG (2, 13)
-  J[806] = 0.0;  // HL_UPPER_LEG (2, 14)
-  J[807] = 0.0;  // HL_UPPER_LEG (2, 15)
-  J[808] = 0.0;  // HL_UPPER_LEG (2, 16)
-  J[809] = 0.0;  // HL_UPPER_LEG (2, 17)
-  J[810] = 0.0;  // HL_UPPER_LEG (3, 0)
-  J[811] = 0.0;  // HL_UPPER_LEG (3, 1)
-  J[812] = 0.0;  // HL_UPPER_LEG (3, 2)
+  for (int i = 805; i <= 812; ++i) J[i] = 0.0;  // HL_UPPER_LEG (2, 13) to HL_UPPER_LEG (3, 2): zero
   J[813] = c_HL_HFE;  // HL_UPPER_LEG (3, 3)
   J[814] = t90;  // HL_UPPER_LEG (3, 4)
   J[815] = t92;  // HL_UPPER_LEG (3, 5)
-  J[816] = 0.0;  // HL_UPPER_LEG (3, 6)
-  J[817] = 0.0;  // HL_UPPER_LEG (3, 7)
-  J[818] = 0.0;  // HL_UPPER_LEG (3, 8)
-  J[819] = 0.0;  // HL_UPPER_LEG (3, 9)
-  J[820] = 0.0;  // HL_UPPER_LEG (3, 10)
-  J[821] = 0.0;  // HL_UPPER_LEG (3, 11)
+  for (int i = 816; i <= 821; ++i) J[i] = 0.0;  // HL_UPPER_LEG (3, 6) to HL_UPPER_LEG (3, 11): zero
   J[822] = c_HL_HFE;  // HL_UPPER_LEG (3, 12)
   J[823] = -t91*s_HL_HAA + c_HL_HAA*t90;  // HL_UPPER_LEG (3, 13)
-  J[824] = 0.0;  // HL_UPPER_LEG (3, 14)
-  J[825] = 0.0;  // HL_UPPER_LEG (3, 15)
-  J[826] = 0.0;  // HL_UPPER_LEG (3, 16)
-  J[827] = 0.0;  // HL_UPPER_LEG (3, 17)
-  J[828] = 0.0;  // HL_UPPER_LEG (4, 0)
-  J[829] = 0.0;  // HL_UPPER_LEG (4, 1)
-  J[830] = 0.0;  // HL_UPPER_LEG (4, 2)
-  J[831] = 0.0;  // HL_UPPER_LEG (4, 3)
+  for (int i = 824; i <= 831; ++i) J[i] = 0.0;  // HL_UPPER_LEG (3, 14) to HL_UPPER_LEG (4, 3): zero
   J[832] = c_HL_HAA;  // HL_UPPER_LEG (4, 4)
   J[833] = s_HL_HAA;  // HL_UPPER_LEG (4, 5)
-  J[834] = 0.0;  // HL_UPPER_LEG (4, 6)
-  J[835] = 0.0;  // HL_UPPER_LEG (4, 7)
-  J[836] = 0.0;  // HL_UPPER_LEG (4, 8)
-  J[837] = 0.0;  // HL_UPPER_LEG (4, 9)
-  J[838] = 0.0;  // HL_UPPER_LEG (4, 10)
-  J[839] = 0.0;  // HL_UPPER_LEG (4, 11)
-  J[840] = 0.0;  // HL_UPPER_LEG (4, 12)
+  for (int i = 834; i <= 840; ++i) J[i] = 0.0;  // HL_UPPER_LEG (4, 6) to HL_UPPER_LEG (4, 12): zero
   J[841] = 1.0;  // HL_UPPER_LEG (4, 13)
-  J[842] = 0.0;  // HL_UPPER_LEG (4, 14)
-  J[843] = 0.0;  // HL_UPPER_LEG (4, 15)
-  J[844] = 0.0;  // HL_UPPER_LEG (4, 16)
-  J[845] = 0.0;  // HL_UPPER_LEG (4, 17)
-  J[846] = 0.0;  // HL_UPPER_LEG (5, 0)
-  J[847] = 0.0;  // HL_UPPER_LEG (5, 1)
-  J[848] = 0.0;  // HL_UPPER_LEG (5, 2)
+  for (int i = 842; i <= 848; ++i) J[i] = 0.0;  // HL_UPPER_LEG (4, 14) to HL_UPPER_LEG (5, 2): zero
   J[849] = s_HL_HFE;  // HL_UPPER_LEG (5, 3)
   J[850] = t100;  // HL_UPPER_LEG (5, 4)
   J[851] = t101;  // HL_UPPER_LEG (5, 5)
-  J[852] = 0.0;  // HL_UPPER_LEG (5, 6)
-  J[853] = 0.0;  // HL_UPPER_LEG (5, 7)
-  J[854] = 0.0;  // HL_UPPER_LEG (5, 8)
-  J[855] = 0.0;  // HL_UPPER_LEG (5, 9)
-  J[856] = 0.0;  // HL_UPPER_LEG (5, 10)
-  J[857] = 0.0;  // HL_UPPER_LEG (5, 11)
+  for (int i = 852; i <= 857; ++i) J[i] = 0.0;  // HL_UPPER_LEG (5, 6) to HL_UPPER_LEG (5, 11): zero
   J[858] = s_HL_HFE;  // HL_UPPER_LEG (5, 12)
   J[859] = -t99*c_HL_HAA + t101*s_HL_HAA;  // HL_UPPER_LEG (5, 13)
   J[860] = 0.0;  // HL_UPPER_LEG (5, 14)
@@ -3696,12 +2126,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[867] = -t112*t108 + t115;  // HL_LOWER_LEG (0, 3)
   J[868] = t108*t117 + t105*t114;  // HL_LOWER_LEG (0, 4)
   J[869] = t107*t117 - t105*t112;  // HL_LOWER_LEG (0, 5)
-  J[870] = 0.0;  // HL_LOWER_LEG (0, 6)
-  J[871] = 0.0;  // HL_LOWER_LEG (0, 7)
-  J[872] = 0.0;  // HL_LOWER_LEG (0, 8)
-  J[873] = 0.0;  // HL_LOWER_LEG (0, 9)
-  J[874] = 0.0;  // HL_LOWER_LEG (0, 10)
-  J[875] = 0.0;  // HL_LOWER_LEG (0, 11)
+  for (int i = 870; i <= 875; ++i) J[i] = 0.0;  // HL_LOWER_LEG (0, 6) to HL_LOWER_LEG (0, 11): zero
   J[876] = t115 - t118*t108;  // HL_LOWER_LEG (0, 12)
   J[877] = t107*t119 + t120*t108 - t105*t121;  // HL_LOWER_LEG (0, 13)
   J[878] = 0.0;  // HL_LOWER_LEG (0, 14)
@@ -3714,12 +2139,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[885] = t122 + t112*s_HL_HAA;  // HL_LOWER_LEG (1, 3)
   J[886] = -t117*s_HL_HAA;  // HL_LOWER_LEG (1, 4)
   J[887] = c_HL_HAA*t117;  // HL_LOWER_LEG (1, 5)
-  J[888] = 0.0;  // HL_LOWER_LEG (1, 6)
-  J[889] = 0.0;  // HL_LOWER_LEG (1, 7)
-  J[890] = 0.0;  // HL_LOWER_LEG (1, 8)
-  J[891] = 0.0;  // HL_LOWER_LEG (1, 9)
-  J[892] = 0.0;  // HL_LOWER_LEG (1, 10)
-  J[893] = 0.0;  // HL_LOWER_LEG (1, 11)
+  for (int i = 888; i <= 893; ++i) J[i] = 0.0;  // HL_LOWER_LEG (1, 6) to HL_LOWER_LEG (1, 11): zero
   J[894] = t118*s_HL_HAA + t122;  // HL_LOWER_LEG (1, 12)
   J[895] = -t120*s_HL_HAA + c_HL_HAA*t119;  // HL_LOWER_LEG (1, 13)
   J[896] = 0.0;  // HL_LOWER_LEG (1, 14)
@@ -3732,66 +2152,28 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[903] = t127 - t125*t112;  // HL_LOWER_LEG (2, 3)
   J[904] = t106*t114 + t125*t117;  // HL_LOWER_LEG (2, 4)
   J[905] = -t106*t112 + t117*t124;  // HL_LOWER_LEG (2, 5)
-  J[906] = 0.0;  // HL_LOWER_LEG (2, 6)
-  J[907] = 0.0;  // HL_LOWER_LEG (2, 7)
-  J[908] = 0.0;  // HL_LOWER_LEG (2, 8)
-  J[909] = 0.0;  // HL_LOWER_LEG (2, 9)
-  J[910] = 0.0;  // HL_LOWER_LEG (2, 10)
-  J[911] = 0.0;  // HL_LOWER_LEG (2, 11)
+  for (int i = 906; i <= 911; ++i) J[i] = 0.0;  // HL_LOWER_LEG (2, 6) to HL_LOWER_LEG (2, 11): zero
   J[912] = t127 - t118*t125;  // HL_LOWER_LEG (2, 12)
-  J[913] = -t106*t121 + t119*t124 + t120*t125;  // HL_LOWER_LEG (2, 13)
-  J[914] = 0.0;  // HL_LOWER_LEG (2, 14)
-  J[915] = 0.0;  // HL_LOWER_LEG (2, 15)
-  J[916] = 0.0;  // HL_LOWER_LEG (2, 16)
-  J[917] = 0.0;  // HL_LOWER_LEG (2, 17)
-  J[918] = 0.0;  // HL_LOWER_LEG (3, 0)
-  J[919] = 0.0;  // HL_LOWER_LEG (3, 1)
-  J[920] = 0.0;  // HL_LOWER_LEG (3, 2)
+  J[913] = t119*t124 + t120*t125 - t106*t121;  // HL_LOWER_LEG (2, 13)
+  for (int i = 914; i <= 920; ++i) J[i] = 0.0;  // HL_LOWER_LEG (2, 14) to HL_LOWER_LEG (3, 2): zero
   J[921] = t105;  // HL_LOWER_LEG (3, 3)
   J[922] = t107;  // HL_LOWER_LEG (3, 4)
   J[923] = t109;  // HL_LOWER_LEG (3, 5)
-  J[924] = 0.0;  // HL_LOWER_LEG (3, 6)
-  J[925] = 0.0;  // HL_LOWER_LEG (3, 7)
-  J[926] = 0.0;  // HL_LOWER_LEG (3, 8)
-  J[927] = 0.0;  // HL_LOWER_LEG (3, 9)
-  J[928] = 0.0;  // HL_LOWER_LEG (3, 10)
-  J[929] = 0.0;  // HL_LOWER_LEG (3, 11)
+  for (int i = 924; i <= 929; ++i) J[i] = 0.0;  // HL_LOWER_LEG (3, 6) to HL_LOWER_LEG (3, 11): zero
   J[930] = t105;  // HL_LOWER_LEG (3, 12)
   J[931] = t128;  // HL_LOWER_LEG (3, 13)
   J[932] = t128;  // HL_LOWER_LEG (3, 14)
-  J[933] = 0.0;  // HL_LOWER_LEG (3, 15)
-  J[934] = 0.0;  // HL_LOWER_LEG (3, 16)
-  J[935] = 0.0;  // HL_LOWER_LEG (3, 17)
-  J[936] = 0.0;  // HL_LOWER_LEG (4, 0)
-  J[937] = 0.0;  // HL_LOWER_LEG (4, 1)
-  J[938] = 0.0;  // HL_LOWER_LEG (4, 2)
-  J[939] = 0.0;  // HL_LOWER_LEG (4, 3)
+  for (int i = 933; i <= 939; ++i) J[i] = 0.0;  // HL_LOWER_LEG (3, 15) to HL_LOWER_LEG (4, 3): zero
   J[940] = c_HL_HAA;  // HL_LOWER_LEG (4, 4)
   J[941] = s_HL_HAA;  // HL_LOWER_LEG (4, 5)
-  J[942] = 0.0;  // HL_LOWER_LEG (4, 6)
-  J[943] = 0.0;  // HL_LOWER_LEG (4, 7)
-  J[944] = 0.0;  // HL_LOWER_LEG (4, 8)
-  J[945] = 0.0;  // HL_LOWER_LEG (4, 9)
-  J[946] = 0.0;  // HL_LOWER_LEG (4, 10)
-  J[947] = 0.0;  // HL_LOWER_LEG (4, 11)
-  J[948] = 0.0;  // HL_LOWER_LEG (4, 12)
+  for (int i = 942; i <= 948; ++i) J[i] = 0.0;  // HL_LOWER_LEG (4, 6) to HL_LOWER_LEG (4, 12): zero
   J[949] = 1.0;  // HL_LOWER_LEG (4, 13)
   J[950] = 1.0;  // HL_LOWER_LEG (4, 14)
-  J[951] = 0.0;  // HL_LOWER_LEG (4, 15)
-  J[952] = 0.0;  // HL_LOWER_LEG (4, 16)
-  J[953] = 0.0;  // HL_LOWER_LEG (4, 17)
-  J[954] = 0.0;  // HL_LOWER_LEG (5, 0)
-  J[955] = 0.0;  // HL_LOWER_LEG (5, 1)
-  J[956] = 0.0;  // HL_LOWER_LEG (5, 2)
+  for (int i = 951; i <= 956; ++i) J[i] = 0.0;  // HL_LOWER_LEG (4, 15) to HL_LOWER_LEG (5, 2): zero
   J[957] = t106;  // HL_LOWER_LEG (5, 3)
   J[958] = t124;  // HL_LOWER_LEG (5, 4)
   J[959] = t126;  // HL_LOWER_LEG (5, 5)
-  J[960] = 0.0;  // HL_LOWER_LEG (5, 6)
-  J[961] = 0.0;  // HL_LOWER_LEG (5, 7)
-  J[962] = 0.0;  // HL_LOWER_LEG (5, 8)
-  J[963] = 0.0;  // HL_LOWER_LEG (5, 9)
-  J[964] = 0.0;  // HL_LOWER_LEG (5, 10)
-  J[965] = 0.0;  // HL_LOWER_LEG (5, 11)
+  for (int i = 960; i <= 965; ++i) J[i] = 0.0;  // HL_LOWER_LEG (5, 6) to HL_LOWER_LEG (5, 11): zero
   J[966] = t106;  // HL_LOWER_LEG (5, 12)
   J[967] = t129;  // HL_LOWER_LEG (5, 13)
   J[968] = t129;  // HL_LOWER_LEG (5, 14)
@@ -3804,123 +2186,36 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[975] = 0.0;  // HR_SHOULDER (0, 3)
   J[976] = 0.0;  // HR_SHOULDER (0, 4)
   J[977] = k21;  // HR_SHOULDER (0, 5)
-  J[978] = 0.0;  // HR_SHOULDER (0, 6)
-  J[979] = 0.0;  // HR_SHOULDER (0, 7)
-  J[980] = 0.0;  // HR_SHOULDER (0, 8)
-  J[981] = 0.0;  // HR_SHOULDER (0, 9)
-  J[982] = 0.0;  // HR_SHOULDER (0, 10)
-  J[983] = 0.0;  // HR_SHOULDER (0, 11)
-  J[984] = 0.0;  // HR_SHOULDER (0, 12)
-  J[985] = 0.0;  // HR_SHOULDER (0, 13)
-  J[986] = 0.0;  // HR_SHOULDER (0, 14)
-  J[987] = 0.0;  // HR_SHOULDER (0, 15)
-  J[988] = 0.0;  // HR_SHOULDER (0, 16)
-  J[989] = 0.0;  // HR_SHOULDER (0, 17)
-  J[990] = 0.0;  // HR_SHOULDER (1, 0)
+  for (int i = 978; i <= 990; ++i) J[i] = 0.0;  // HR_SHOULDER (0, 6) to HR_SHOULDER (1, 0): zero
   J[991] = c_HR_HAA;  // HR_SHOULDER (1, 1)
   J[992] = s_HR_HAA;  // HR_SHOULDER (1, 2)
   J[993] = k22*s_HR_HAA;  // HR_SHOULDER (1, 3)
   J[994] = t130;  // HR_SHOULDER (1, 4)
   J[995] = t131;  // HR_SHOULDER (1, 5)
-  J[996] = 0.0;  // HR_SHOULDER (1, 6)
-  J[997] = 0.0;  // HR_SHOULDER (1, 7)
-  J[998] = 0.0;  // HR_SHOULDER (1, 8)
-  J[999] = 0.0;  // HR_SHOULDER (1, 9)
-  J[1000] = 0.0;  // HR_SHOULDER (1, 10)
-  J[1001] = 0.0;  // HR_SHOULDER (1, 11)
-  J[1002] = 0.0;  // HR_SHOULDER (1, 12)
-  J[1003] = 0.0;  // HR_SHOULDER (1, 13)
-  J[1004] = 0.0;  // HR_SHOULDER (1, 14)
-  J[1005] = 0.0;  // HR_SHOULDER (1, 15)
-  J[1006] = 0.0;  // HR_SHOULDER (1, 16)
-  J[1007] = 0.0;  // HR_SHOULDER (1, 17)
-  J[1008] = 0.0;  // HR_SHOULDER (2, 0)
+  for (int i = 996; i <= 1008; ++i) J[i] = 0.0;  // HR_SHOULDER (1, 6) to HR_SHOULDER (2, 0): zero
   J[1009] = t132;  // HR_SHOULDER (2, 1)
   J[1010] = c_HR_HAA;  // HR_SHOULDER (2, 2)
   J[1011] = c_HR_HAA*k22;  // HR_SHOULDER (2, 3)
   J[1012] = -k23*c_HR_HAA;  // HR_SHOULDER (2, 4)
   J[1013] = t130;  // HR_SHOULDER (2, 5)
-  J[1014] = 0.0;  // HR_SHOULDER (2, 6)
-  J[1015] = 0.0;  // HR_SHOULDER (2, 7)
-  J[1016] = 0.0;  // HR_SHOULDER (2, 8)
-  J[1017] = 0.0;  // HR_SHOULDER (2, 9)
-  J[1018] = 0.0;  // HR_SHOULDER (2, 10)
-  J[1019] = 0.0;  // HR_SHOULDER (2, 11)
-  J[1020] = 0.0;  // HR_SHOULDER (2, 12)
-  J[1021] = 0.0;  // HR_SHOULDER (2, 13)
-  J[1022] = 0.0;  // HR_SHOULDER (2, 14)
-  J[1023] = 0.0;  // HR_SHOULDER (2, 15)
-  J[1024] = 0.0;  // HR_SHOULDER (2, 16)
-  J[1025] = 0.0;  // HR_SHOULDER (2, 17)
-  J[1026] = 0.0;  // HR_SHOULDER (3, 0)
-  J[1027] = 0.0;  // HR_SHOULDER (3, 1)
-  J[1028] = 0.0;  // HR_SHOULDER (3, 2)
+  for (int i = 1014; i <= 1028; ++i) J[i] = 0.0;  // HR_SHOULDER (2, 6) to HR_SHOULDER (3, 2): zero
   J[1029] = 1.0;  // HR_SHOULDER (3, 3)
-  J[1030] = 0.0;  // HR_SHOULDER (3, 4)
-  J[1031] = 0.0;  // HR_SHOULDER (3, 5)
-  J[1032] = 0.0;  // HR_SHOULDER (3, 6)
-  J[1033] = 0.0;  // HR_SHOULDER (3, 7)
-  J[1034] = 0.0;  // HR_SHOULDER (3, 8)
-  J[1035] = 0.0;  // HR_SHOULDER (3, 9)
-  J[1036] = 0.0;  // HR_SHOULDER (3, 10)
-  J[1037] = 0.0;  // HR_SHOULDER (3, 11)
-  J[1038] = 0.0;  // HR_SHOULDER (3, 12)
-  J[1039] = 0.0;  // HR_SHOULDER (3, 13)
-  J[1040] = 0.0;  // HR_SHOULDER (3, 14)
+  for (int i = 1030; i <= 1040; ++i) J[i] = 0.0;  // HR_SHOULDER (3, 4) to HR_SHOULDER (3, 14): zero
   J[1041] = 1.0;  // HR_SHOULDER (3, 15)
-  J[1042] = 0.0;  // HR_SHOULDER (3, 16)
-  J[1043] = 0.0;  // HR_SHOULDER (3, 17)
-  J[1044] = 0.0;  // HR_SHOULDER (4, 0)
-  J[1045] = 0.0;  // HR_SHOULDER (4, 1)
-  J[1046] = 0.0;  // HR_SHOULDER (4, 2)
-  J[1047] = 0.0;  // HR_SHOULDER (4, 3)
+  for (int i = 1042; i <= 1047; ++i) J[i] = 0.0;  // HR_SHOULDER (3, 16) to HR_SHOULDER (4, 3): zero
   J[1048] = c_HR_HAA;  // HR_SHOULDER (4, 4)
   J[1049] = s_HR_HAA;  // HR_SHOULDER (4, 5)
-  J[1050] = 0.0;  // HR_SHOULDER (4, 6)
-  J[1051] = 0.0;  // HR_SHOULDER (4, 7)
-  J[1052] = 0.0;  // HR_SHOULDER (4, 8)
-  J[1053] = 0.0;  // HR_SHOULDER (4, 9)
-  J[1054] = 0.0;  // HR_SHOULDER (4, 10)
-  J[1055] = 0.0;  // HR_SHOULDER (4, 11)
-  J[1056] = 0.0;  // HR_SHOULDER (4, 12)
-  J[1057] = 0.0;  // HR_SHOULDER (4, 13)
-  J[1058] = 0.0;  // HR_SHOULDER (4, 14)
-  J[1059] = 0.0;  // HR_SHOULDER (4, 15)
-  J[1060] = 0.0;  // HR_SHOULDER (4, 16)
-  J[1061] = 0.0;  // HR_SHOULDER (4, 17)
-  J[1062] = 0.0;  // HR_SHOULDER (5, 0)
-  J[1063] = 0.0;  // HR_SHOULDER (5, 1)
-  J[1064] = 0.0;  // HR_SHOULDER (5, 2)
-  J[1065] = 0.0;  // HR_SHOULDER (5, 3)
+  for (int i = 1050; i <= 1065; ++i) J[i] = 0.0;  // HR_SHOULDER (4, 6) to HR_SHOULDER (5, 3): zero
   J[1066] = t132;  // HR_SHOULDER (5, 4)
   J[1067] = c_HR_HAA;  // HR_SHOULDER (5, 5)
-  J[1068] = 0.0;  // HR_SHOULDER (5, 6)
-  J[1069] = 0.0;  // HR_SHOULDER (5, 7)
-  J[1070] = 0.0;  // HR_SHOULDER (5, 8)
-  J[1071] = 0.0;  // HR_SHOULDER (5, 9)
-  J[1072] = 0.0;  // HR_SHOULDER (5, 10)
-  J[1073] = 0.0;  // HR_SHOULDER (5, 11)
-  J[1074] = 0.0;  // HR_SHOULDER (5, 12)
-  J[1075] = 0.0;  // HR_SHOULDER (5, 13)
-  J[1076] = 0.0;  // HR_SHOULDER (5, 14)
-  J[1077] = 0.0;  // HR_SHOULDER (5, 15)
-  J[1078] = 0.0;  // HR_SHOULDER (5, 16)
-  J[1079] = 0.0;  // HR_SHOULDER (5, 17)
+  for (int i = 1068; i <= 1079; ++i) J[i] = 0.0;  // HR_SHOULDER (5, 6) to HR_SHOULDER (5, 17): zero
   J[1080] = c_HR_HFE;  // HR_UPPER_LEG (0, 0)
   J[1081] = t133;  // HR_UPPER_LEG (0, 1)
   J[1082] = t135;  // HR_UPPER_LEG (0, 2)
   J[1083] = t137 - t139*t134;  // HR_UPPER_LEG (0, 3)
   J[1084] = c_HR_HFE*t136 + k23*t134;  // HR_UPPER_LEG (0, 4)
   J[1085] = t133*k23 - t139*c_HR_HFE;  // HR_UPPER_LEG (0, 5)
-  J[1086] = 0.0;  // HR_UPPER_LEG (0, 6)
-  J[1087] = 0.0;  // HR_UPPER_LEG (0, 7)
-  J[1088] = 0.0;  // HR_UPPER_LEG (0, 8)
-  J[1089] = 0.0;  // HR_UPPER_LEG (0, 9)
-  J[1090] = 0.0;  // HR_UPPER_LEG (0, 10)
-  J[1091] = 0.0;  // HR_UPPER_LEG (0, 11)
-  J[1092] = 0.0;  // HR_UPPER_LEG (0, 12)
-  J[1093] = 0.0;  // HR_UPPER_LEG (0, 13)
-  J[1094] = 0.0;  // HR_UPPER_LEG (0, 14)
+  for (int i = 1086; i <= 1094; ++i) J[i] = 0.0;  // HR_UPPER_LEG (0, 6) to HR_UPPER_LEG (0, 14): zero
   J[1095] = t137 - t138*t134;  // HR_UPPER_LEG (0, 15)
   J[1096] = 0.0;  // HR_UPPER_LEG (0, 16)
   J[1097] = 0.0;  // HR_UPPER_LEG (0, 17)
@@ -3930,15 +2225,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1101] = t140 + t139*s_HR_HAA;  // HR_UPPER_LEG (1, 3)
   J[1102] = t130;  // HR_UPPER_LEG (1, 4)
   J[1103] = t131;  // HR_UPPER_LEG (1, 5)
-  J[1104] = 0.0;  // HR_UPPER_LEG (1, 6)
-  J[1105] = 0.0;  // HR_UPPER_LEG (1, 7)
-  J[1106] = 0.0;  // HR_UPPER_LEG (1, 8)
-  J[1107] = 0.0;  // HR_UPPER_LEG (1, 9)
-  J[1108] = 0.0;  // HR_UPPER_LEG (1, 10)
-  J[1109] = 0.0;  // HR_UPPER_LEG (1, 11)
-  J[1110] = 0.0;  // HR_UPPER_LEG (1, 12)
-  J[1111] = 0.0;  // HR_UPPER_LEG (1, 13)
-  J[1112] = 0.0;  // HR_UPPER_LEG (1, 14)
+  for (int i = 1104; i <= 1112; ++i) J[i] = 0.0;  // HR_UPPER_LEG (1, 6) to HR_UPPER_LEG (1, 14): zero
   J[1113] = t138*s_HR_HAA + t140;  // HR_UPPER_LEG (1, 15)
   J[1114] = 0.0;  // HR_UPPER_LEG (1, 16)
   J[1115] = 0.0;  // HR_UPPER_LEG (1, 17)
@@ -3948,15 +2235,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1119] = t144 + t139*t143;  // HR_UPPER_LEG (2, 3)
   J[1120] = -k23*t143 + s_HR_HFE*t136;  // HR_UPPER_LEG (2, 4)
   J[1121] = -t139*s_HR_HFE - k23*t141;  // HR_UPPER_LEG (2, 5)
-  J[1122] = 0.0;  // HR_UPPER_LEG (2, 6)
-  J[1123] = 0.0;  // HR_UPPER_LEG (2, 7)
-  J[1124] = 0.0;  // HR_UPPER_LEG (2, 8)
-  J[1125] = 0.0;  // HR_UPPER_LEG (2, 9)
-  J[1126] = 0.0;  // HR_UPPER_LEG (2, 10)
-  J[1127] = 0.0;  // HR_UPPER_LEG (2, 11)
-  J[1128] = 0.0;  // HR_UPPER_LEG (2, 12)
-  J[1129] = 0.0;  // HR_UPPER_LEG (2, 13)
-  J[1130] = 0.0;  // HR_UPPER_LEG (2, 14)
+  for (int i = 1122; i <= 1130; ++i) J[i] = 0.0;  // HR_UPPER_LEG (2, 6) to HR_UPPER_LEG (2, 14): zero
   J[1131] = t144 + t138*t143;  // HR_UPPER_LEG (2, 15)
   J[1132] = 0.0;  // HR_UPPER_LEG (2, 16)
   J[1133] = 0.0;  // HR_UPPER_LEG (2, 17)
@@ -3966,15 +2245,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1137] = c_HR_HFE;  // HR_UPPER_LEG (3, 3)
   J[1138] = t133;  // HR_UPPER_LEG (3, 4)
   J[1139] = t135;  // HR_UPPER_LEG (3, 5)
-  J[1140] = 0.0;  // HR_UPPER_LEG (3, 6)
-  J[1141] = 0.0;  // HR_UPPER_LEG (3, 7)
-  J[1142] = 0.0;  // HR_UPPER_LEG (3, 8)
-  J[1143] = 0.0;  // HR_UPPER_LEG (3, 9)
-  J[1144] = 0.0;  // HR_UPPER_LEG (3, 10)
-  J[1145] = 0.0;  // HR_UPPER_LEG (3, 11)
-  J[1146] = 0.0;  // HR_UPPER_LEG (3, 12)
-  J[1147] = 0.0;  // HR_UPPER_LEG (3, 13)
-  J[1148] = 0.0;  // HR_UPPER_LEG (3, 14)
+  for (int i = 1140; i <= 1148; ++i) J[i] = 0.0;  // HR_UPPER_LEG (3, 6) to HR_UPPER_LEG (3, 14): zero
   J[1149] = c_HR_HFE;  // HR_UPPER_LEG (3, 15)
   J[1150] = -t134*s_HR_HAA + t133*c_HR_HAA;  // HR_UPPER_LEG (3, 16)
   J[1151] = 0.0;  // HR_UPPER_LEG (3, 17)
@@ -3984,16 +2255,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1155] = 0.0;  // HR_UPPER_LEG (4, 3)
   J[1156] = c_HR_HAA;  // HR_UPPER_LEG (4, 4)
   J[1157] = s_HR_HAA;  // HR_UPPER_LEG (4, 5)
-  J[1158] = 0.0;  // HR_UPPER_LEG (4, 6)
-  J[1159] = 0.0;  // HR_UPPER_LEG (4, 7)
-  J[1160] = 0.0;  // HR_UPPER_LEG (4, 8)
-  J[1161] = 0.0;  // HR_UPPER_LEG (4, 9)
-  J[1162] = 0.0;  // HR_UPPER_LEG (4, 10)
-  J[1163] = 0.0;  // HR_UPPER_LEG (4, 11)
-  J[1164] = 0.0;  // HR_UPPER_LEG (4, 12)
-  J[1165] = 0.0;  // HR_UPPER_LEG (4, 13)
-  J[1166] = 0.0;  // HR_UPPER_LEG (4, 14)
-  J[1167] = 0.0;  // HR_UPPER_LEG (4, 15)
+  for (int i = 1158; i <= 1167; ++i) J[i] = 0.0;  // HR_UPPER_LEG (4, 6) to HR_UPPER_LEG (4, 15): zero
   J[1168] = 1.0;  // HR_UPPER_LEG (4, 16)
   J[1169] = 0.0;  // HR_UPPER_LEG (4, 17)
   J[1170] = 0.0;  // HR_UPPER_LEG (5, 0)
@@ -4002,15 +2264,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1173] = s_HR_HFE;  // HR_UPPER_LEG (5, 3)
   J[1174] = t142;  // HR_UPPER_LEG (5, 4)
   J[1175] = t143;  // HR_UPPER_LEG (5, 5)
-  J[1176] = 0.0;  // HR_UPPER_LEG (5, 6)
-  J[1177] = 0.0;  // HR_UPPER_LEG (5, 7)
-  J[1178] = 0.0;  // HR_UPPER_LEG (5, 8)
-  J[1179] = 0.0;  // HR_UPPER_LEG (5, 9)
-  J[1180] = 0.0;  // HR_UPPER_LEG (5, 10)
-  J[1181] = 0.0;  // HR_UPPER_LEG (5, 11)
-  J[1182] = 0.0;  // HR_UPPER_LEG (5, 12)
-  J[1183] = 0.0;  // HR_UPPER_LEG (5, 13)
-  J[1184] = 0.0;  // HR_UPPER_LEG (5, 14)
+  for (int i = 1176; i <= 1184; ++i) J[i] = 0.0;  // HR_UPPER_LEG (5, 6) to HR_UPPER_LEG (5, 14): zero
   J[1185] = s_HR_HFE;  // HR_UPPER_LEG (5, 15)
   J[1186] = t143*s_HR_HAA - c_HR_HAA*t141;  // HR_UPPER_LEG (5, 16)
   J[1187] = 0.0;  // HR_UPPER_LEG (5, 17)
@@ -4020,15 +2274,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1191] = t152 - t148*t155;  // HR_LOWER_LEG (0, 3)
   J[1192] = t148*t157 + t151*t145;  // HR_LOWER_LEG (0, 4)
   J[1193] = t157*t147 - t145*t155;  // HR_LOWER_LEG (0, 5)
-  J[1194] = 0.0;  // HR_LOWER_LEG (0, 6)
-  J[1195] = 0.0;  // HR_LOWER_LEG (0, 7)
-  J[1196] = 0.0;  // HR_LOWER_LEG (0, 8)
-  J[1197] = 0.0;  // HR_LOWER_LEG (0, 9)
-  J[1198] = 0.0;  // HR_LOWER_LEG (0, 10)
-  J[1199] = 0.0;  // HR_LOWER_LEG (0, 11)
-  J[1200] = 0.0;  // HR_LOWER_LEG (0, 12)
-  J[1201] = 0.0;  // HR_LOWER_LEG (0, 13)
-  J[1202] = 0.0;  // HR_LOWER_LEG (0, 14)
+  for (int i = 1194; i <= 1202; ++i) J[i] = 0.0;  // HR_LOWER_LEG (0, 6) to HR_LOWER_LEG (0, 14): zero
   J[1203] = -t158*t148 + t152;  // HR_LOWER_LEG (0, 15)
   J[1204] = t148*t159 + t160*t147 + t145*t162;  // HR_LOWER_LEG (0, 16)
   J[1205] = 0.0;  // HR_LOWER_LEG (0, 17)
@@ -4038,15 +2284,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1209] = t163 + t155*s_HR_HAA;  // HR_LOWER_LEG (1, 3)
   J[1210] = -t157*s_HR_HAA;  // HR_LOWER_LEG (1, 4)
   J[1211] = c_HR_HAA*t157;  // HR_LOWER_LEG (1, 5)
-  J[1212] = 0.0;  // HR_LOWER_LEG (1, 6)
-  J[1213] = 0.0;  // HR_LOWER_LEG (1, 7)
-  J[1214] = 0.0;  // HR_LOWER_LEG (1, 8)
-  J[1215] = 0.0;  // HR_LOWER_LEG (1, 9)
-  J[1216] = 0.0;  // HR_LOWER_LEG (1, 10)
-  J[1217] = 0.0;  // HR_LOWER_LEG (1, 11)
-  J[1218] = 0.0;  // HR_LOWER_LEG (1, 12)
-  J[1219] = 0.0;  // HR_LOWER_LEG (1, 13)
-  J[1220] = 0.0;  // HR_LOWER_LEG (1, 14)
+  for (int i = 1212; i <= 1220; ++i) J[i] = 0.0;  // HR_LOWER_LEG (1, 6) to HR_LOWER_LEG (1, 14): zero
   J[1221] = t158*s_HR_HAA + t163;  // HR_LOWER_LEG (1, 15)
   J[1222] = -t159*s_HR_HAA + t160*c_HR_HAA;  // HR_LOWER_LEG (1, 16)
   J[1223] = 0.0;  // HR_LOWER_LEG (1, 17)
@@ -4056,17 +2294,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1227] = t155*t166 + t167;  // HR_LOWER_LEG (2, 3)
   J[1228] = t146*t151 - t157*t166;  // HR_LOWER_LEG (2, 4)
   J[1229] = -t146*t155 - t157*t164;  // HR_LOWER_LEG (2, 5)
-  J[1230] = 0.0;  // HR_LOWER_LEG (2, 6)
-  J[1231] = 0.0;  // HR_LOWER_LEG (2, 7)
-  J[1232] = 0.0;  // HR_LOWER_LEG (2, 8)
-  J[1233] = 0.0;  // HR_LOWER_LEG (2, 9)
-  J[1234] = 0.0;  // HR_LOWER_LEG (2, 10)
-  J[1235] = 0.0;  // HR_LOWER_LEG (2, 11)
-  J[1236] = 0.0;  // HR_LOWER_LEG (2, 12)
-  J[1237] = 0.0;  // HR_LOWER_LEG (2, 13)
-  J[1238] = 0.0;  // HR_LOWER_LEG (2, 14)
+  for (int i = 1230; i <= 1238; ++i) J[i] = 0.0;  // HR_LOWER_LEG (2, 6) to HR_LOWER_LEG (2, 14): zero
   J[1239] = t158*t166 + t167;  // HR_LOWER_LEG (2, 15)
-  J[1240] = -t160*t164 + t146*t162 - t159*t166;  // HR_LOWER_LEG (2, 16)
+  J[1240] = t146*t162 - (t160*t164 + t159*t166);  // HR_LOWER_LEG (2, 16)
   J[1241] = 0.0;  // HR_LOWER_LEG (2, 17)
   J[1242] = 0.0;  // HR_LOWER_LEG (3, 0)
   J[1243] = 0.0;  // HR_LOWER_LEG (3, 1)
@@ -4074,15 +2304,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1245] = t145;  // HR_LOWER_LEG (3, 3)
   J[1246] = t147;  // HR_LOWER_LEG (3, 4)
   J[1247] = t149;  // HR_LOWER_LEG (3, 5)
-  J[1248] = 0.0;  // HR_LOWER_LEG (3, 6)
-  J[1249] = 0.0;  // HR_LOWER_LEG (3, 7)
-  J[1250] = 0.0;  // HR_LOWER_LEG (3, 8)
-  J[1251] = 0.0;  // HR_LOWER_LEG (3, 9)
-  J[1252] = 0.0;  // HR_LOWER_LEG (3, 10)
-  J[1253] = 0.0;  // HR_LOWER_LEG (3, 11)
-  J[1254] = 0.0;  // HR_LOWER_LEG (3, 12)
-  J[1255] = 0.0;  // HR_LOWER_LEG (3, 13)
-  J[1256] = 0.0;  // HR_LOWER_LEG (3, 14)
+  for (int i = 1248; i <= 1256; ++i) J[i] = 0.0;  // HR_LOWER_LEG (3, 6) to HR_LOWER_LEG (3, 14): zero
   J[1257] = t145;  // HR_LOWER_LEG (3, 15)
   J[1258] = t168;  // HR_LOWER_LEG (3, 16)
   J[1259] = t168;  // HR_LOWER_LEG (3, 17)
@@ -4092,16 +2314,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1263] = 0.0;  // HR_LOWER_LEG (4, 3)
   J[1264] = c_HR_HAA;  // HR_LOWER_LEG (4, 4)
   J[1265] = s_HR_HAA;  // HR_LOWER_LEG (4, 5)
-  J[1266] = 0.0;  // HR_LOWER_LEG (4, 6)
-  J[1267] = 0.0;  // HR_LOWER_LEG (4, 7)
-  J[1268] = 0.0;  // HR_LOWER_LEG (4, 8)
-  J[1269] = 0.0;  // HR_LOWER_LEG (4, 9)
-  J[1270] = 0.0;  // HR_LOWER_LEG (4, 10)
-  J[1271] = 0.0;  // HR_LOWER_LEG (4, 11)
-  J[1272] = 0.0;  // HR_LOWER_LEG (4, 12)
-  J[1273] = 0.0;  // HR_LOWER_LEG (4, 13)
-  J[1274] = 0.0;  // HR_LOWER_LEG (4, 14)
-  J[1275] = 0.0;  // HR_LOWER_LEG (4, 15)
+  for (int i = 1266; i <= 1275; ++i) J[i] = 0.0;  // HR_LOWER_LEG (4, 6) to HR_LOWER_LEG (4, 15): zero
   J[1276] = 1.0;  // HR_LOWER_LEG (4, 16)
   J[1277] = 1.0;  // HR_LOWER_LEG (4, 17)
   J[1278] = 0.0;  // HR_LOWER_LEG (5, 0)
@@ -4110,15 +2323,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1281] = t146;  // HR_LOWER_LEG (5, 3)
   J[1282] = t165;  // HR_LOWER_LEG (5, 4)
   J[1283] = t166;  // HR_LOWER_LEG (5, 5)
-  J[1284] = 0.0;  // HR_LOWER_LEG (5, 6)
-  J[1285] = 0.0;  // HR_LOWER_LEG (5, 7)
-  J[1286] = 0.0;  // HR_LOWER_LEG (5, 8)
-  J[1287] = 0.0;  // HR_LOWER_LEG (5, 9)
-  J[1288] = 0.0;  // HR_LOWER_LEG (5, 10)
-  J[1289] = 0.0;  // HR_LOWER_LEG (5, 11)
-  J[1290] = 0.0;  // HR_LOWER_LEG (5, 12)
-  J[1291] = 0.0;  // HR_LOWER_LEG (5, 13)
-  J[1292] = 0.0;  // HR_LOWER_LEG (5, 14)
+  for (int i = 1284; i <= 1292; ++i) J[i] = 0.0;  // HR_LOWER_LEG (5, 6) to HR_LOWER_LEG (5, 14): zero
   J[1293] = t146;  // HR_LOWER_LEG (5, 15)
   J[1294] = t169;  // HR_LOWER_LEG (5, 16)
   J[1295] = t169;  // HR_LOWER_LEG (5, 17)
@@ -4129,18 +2334,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1300] = -t172*t18 + t179*t22;  // FL_FOOT (0, 4)
   J[1301] = t21*t179 + t177*t18;  // FL_FOOT (0, 5)
   J[1302] = t173 - t22*t180;  // FL_FOOT (0, 6)
-  J[1303] = t21*t182 + t183*t18 + t184*t22;  // FL_FOOT (0, 7)
+  J[1303] = t21*t182 + t184*t22 + t183*t18;  // FL_FOOT (0, 7)
   J[1304] = t21*t185 + t186*t22 + t187*t18;  // FL_FOOT (0, 8)
-  J[1305] = 0.0;  // FL_FOOT (0, 9)
-  J[1306] = 0.0;  // FL_FOOT (0, 10)
-  J[1307] = 0.0;  // FL_FOOT (0, 11)
-  J[1308] = 0.0;  // FL_FOOT (0, 12)
-  J[1309] = 0.0;  // FL_FOOT (0, 13)
-  J[1310] = 0.0;  // FL_FOOT (0, 14)
-  J[1311] = 0.0;  // FL_FOOT (0, 15)
-  J[1312] = 0.0;  // FL_FOOT (0, 16)
-  J[1313] = 0.0;  // FL_FOOT (0, 17)
-  J[1314] = 0.0;  // FL_FOOT (1, 0)
+  for (int i = 1305; i <= 1314; ++i) J[i] = 0.0;  // FL_FOOT (0, 9) to FL_FOOT (1, 0): zero
   J[1315] = c_FL_HAA;  // FL_FOOT (1, 1)
   J[1316] = s_FL_HAA;  // FL_FOOT (1, 2)
   J[1317] = t188 + t177*s_FL_HAA;  // FL_FOOT (1, 3)
@@ -4149,15 +2345,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1320] = t188 + s_FL_HAA*t180;  // FL_FOOT (1, 6)
   J[1321] = -s_FL_HAA*t184 + c_FL_HAA*t182;  // FL_FOOT (1, 7)
   J[1322] = -t186*s_FL_HAA + t185*c_FL_HAA;  // FL_FOOT (1, 8)
-  J[1323] = 0.0;  // FL_FOOT (1, 9)
-  J[1324] = 0.0;  // FL_FOOT (1, 10)
-  J[1325] = 0.0;  // FL_FOOT (1, 11)
-  J[1326] = 0.0;  // FL_FOOT (1, 12)
-  J[1327] = 0.0;  // FL_FOOT (1, 13)
-  J[1328] = 0.0;  // FL_FOOT (1, 14)
-  J[1329] = 0.0;  // FL_FOOT (1, 15)
-  J[1330] = 0.0;  // FL_FOOT (1, 16)
-  J[1331] = 0.0;  // FL_FOOT (1, 17)
+  for (int i = 1323; i <= 1331; ++i) J[i] = 0.0;  // FL_FOOT (1, 9) to FL_FOOT (1, 17): zero
   J[1332] = t20;  // FL_FOOT (2, 0)
   J[1333] = t38;  // FL_FOOT (2, 1)
   J[1334] = t40;  // FL_FOOT (2, 2)
@@ -4165,179 +2353,41 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1336] = t39*t179 + t172*t20;  // FL_FOOT (2, 4)
   J[1337] = -t177*t20 - t37*t179;  // FL_FOOT (2, 5)
   J[1338] = -t39*t180 + t189;  // FL_FOOT (2, 6)
-  J[1339] = -t183*t20 - t37*t182 + t39*t184;  // FL_FOOT (2, 7)
+  J[1339] = t39*t184 - t37*t182 - t183*t20;  // FL_FOOT (2, 7)
   J[1340] = t39*t186 - t185*t37 - t187*t20;  // FL_FOOT (2, 8)
-  J[1341] = 0.0;  // FL_FOOT (2, 9)
-  J[1342] = 0.0;  // FL_FOOT (2, 10)
-  J[1343] = 0.0;  // FL_FOOT (2, 11)
-  J[1344] = 0.0;  // FL_FOOT (2, 12)
-  J[1345] = 0.0;  // FL_FOOT (2, 13)
-  J[1346] = 0.0;  // FL_FOOT (2, 14)
-  J[1347] = 0.0;  // FL_FOOT (2, 15)
-  J[1348] = 0.0;  // FL_FOOT (2, 16)
-  J[1349] = 0.0;  // FL_FOOT (2, 17)
-  J[1350] = 0.0;  // FL_FOOT (3, 0)
-  J[1351] = 0.0;  // FL_FOOT (3, 1)
-  J[1352] = 0.0;  // FL_FOOT (3, 2)
+  for (int i = 1341; i <= 1352; ++i) J[i] = 0.0;  // FL_FOOT (2, 9) to FL_FOOT (3, 2): zero
   J[1353] = t19;  // FL_FOOT (3, 3)
   J[1354] = t21;  // FL_FOOT (3, 4)
   J[1355] = t23;  // FL_FOOT (3, 5)
   J[1356] = t19;  // FL_FOOT (3, 6)
   J[1357] = t42;  // FL_FOOT (3, 7)
   J[1358] = t42;  // FL_FOOT (3, 8)
-  J[1359] = 0.0;  // FL_FOOT (3, 9)
-  J[1360] = 0.0;  // FL_FOOT (3, 10)
-  J[1361] = 0.0;  // FL_FOOT (3, 11)
-  J[1362] = 0.0;  // FL_FOOT (3, 12)
-  J[1363] = 0.0;  // FL_FOOT (3, 13)
-  J[1364] = 0.0;  // FL_FOOT (3, 14)
-  J[1365] = 0.0;  // FL_FOOT (3, 15)
-  J[1366] = 0.0;  // FL_FOOT (3, 16)
-  J[1367] = 0.0;  // FL_FOOT (3, 17)
-  J[1368] = 0.0;  // FL_FOOT (4, 0)
-  J[1369] = 0.0;  // FL_FOOT (4, 1)
-  J[1370] = 0.0;  // FL_FOOT (4, 2)
-  J[1371] = 0.0;  // FL_FOOT (4, 3)
+  for (int i = 1359; i <= 1371; ++i) J[i] = 0.0;  // FL_FOOT (3, 9) to FL_FOOT (4, 3): zero
   J[1372] = c_FL_HAA;  // FL_FOOT (4, 4)
   J[1373] = s_FL_HAA;  // FL_FOOT (4, 5)
   J[1374] = 0.0;  // FL_FOOT (4, 6)
   J[1375] = 1.0;  // FL_FOOT (4, 7)
   J[1376] = 1.0;  // FL_FOOT (4, 8)
-  J[1377] = 0.0;  // FL_FOOT (4, 9)
-  J[1378] = 0.0;  // FL_FOOT (4, 10)
-  J[1379] = 0.0;  // FL_FOOT (4, 11)
-  J[1380] = 0.0;  // FL_FOOT (4, 12)
-  J[1381] = 0.0;  // FL_FOOT (4, 13)
-  J[1382] = 0.0;  // FL_FOOT (4, 14)
-  J[1383] = 0.0;  // FL_FOOT (4, 15)
-  J[1384] = 0.0;  // FL_FOOT (4, 16)
-  J[1385] = 0.0;  // FL_FOOT (4, 17)
-  J[1386] = 0.0;  // FL_FOOT (5, 0)
-  J[1387] = 0.0;  // FL_FOOT (5, 1)
-  J[1388] = 0.0;  // FL_FOOT (5, 2)
+  for (int i = 1377; i <= 1388; ++i) J[i] = 0.0;  // FL_FOOT (4, 9) to FL_FOOT (5, 2): zero
   J[1389] = t20;  // FL_FOOT (5, 3)
   J[1390] = t38;  // FL_FOOT (5, 4)
   J[1391] = t40;  // FL_FOOT (5, 5)
   J[1392] = t20;  // FL_FOOT (5, 6)
   J[1393] = t43;  // FL_FOOT (5, 7)
   J[1394] = t43;  // FL_FOOT (5, 8)
-  J[1395] = 0.0;  // FL_FOOT (5, 9)
-  J[1396] = 0.0;  // FL_FOOT (5, 10)
-  J[1397] = 0.0;  // FL_FOOT (5, 11)
-  J[1398] = 0.0;  // FL_FOOT (5, 12)
-  J[1399] = 0.0;  // FL_FOOT (5, 13)
-  J[1400] = 0.0;  // FL_FOOT (5, 14)
-  J[1401] = 0.0;  // FL_FOOT (5, 15)
-  J[1402] = 0.0;  // FL_FOOT (5, 16)
-  J[1403] = 0.0;  // FL_FOOT (5, 17)
+  for (int i = 1395; i <= 1403; ++i) J[i] = 0.0;  // FL_FOOT (5, 9) to FL_FOOT (5, 17): zero
   J[1404] = 1.0;  // base_link (0, 0)
-  J[1405] = 0.0;  // base_link (0, 1)
-  J[1406] = 0.0;  // base_link (0, 2)
-  J[1407] = 0.0;  // base_link (0, 3)
-  J[1408] = 0.0;  // base_link (0, 4)
-  J[1409] = 0.0;  // base_link (0, 5)
-  J[1410] = 0.0;  // base_link (0, 6)
-  J[1411] = 0.0;  // base_link (0, 7)
-  J[1412] = 0.0;  // base_link (0, 8)
-  J[1413] = 0.0;  // base_link (0, 9)
-  J[1414] = 0.0;  // base_link (0, 10)
-  J[1415] = 0.0;  // base_link (0, 11)
-  J[1416] = 0.0;  // base_link (0, 12)
-  J[1417] = 0.0;  // base_link (0, 13)
-  J[1418] = 0.0;  // base_link (0, 14)
-  J[1419] = 0.0;  // base_link (0, 15)
-  J[1420] = 0.0;  // base_link (0, 16)
-  J[1421] = 0.0;  // base_link (0, 17)
-  J[1422] = 0.0;  // base_link (1, 0)
+  for (int i = 1405; i <= 1422; ++i) J[i] = 0.0;  // base_link (0, 1) to base_link (1, 0): zero
   J[1423] = 1.0;  // base_link (1, 1)
-  J[1424] = 0.0;  // base_link (1, 2)
-  J[1425] = 0.0;  // base_link (1, 3)
-  J[1426] = 0.0;  // base_link (1, 4)
-  J[1427] = 0.0;  // base_link (1, 5)
-  J[1428] = 0.0;  // base_link (1, 6)
-  J[1429] = 0.0;  // base_link (1, 7)
-  J[1430] = 0.0;  // base_link (1, 8)
-  J[1431] = 0.0;  // base_link (1, 9)
-  J[1432] = 0.0;  // base_link (1, 10)
-  J[1433] = 0.0;  // base_link (1, 11)
-  J[1434] = 0.0;  // base_link (1, 12)
-  J[1435] = 0.0;  // base_link (1, 13)
-  J[1436] = 0.0;  // base_link (1, 14)
-  J[1437] = 0.0;  // base_link (1, 15)
-  J[1438] = 0.0;  // base_link (1, 16)
-  J[1439] = 0.0;  // base_link (1, 17)
-  J[1440] = 0.0;  // base_link (2, 0)
-  J[1441] = 0.0;  // base_link (2, 1)
+  for (int i = 1424; i <= 1441; ++i) J[i] = 0.0;  // base_link (1, 2) to base_link (2, 1): zero
   J[1442] = 1.0;  // base_link (2, 2)
-  J[1443] = 0.0;  // base_link (2, 3)
-  J[1444] = 0.0;  // base_link (2, 4)
-  J[1445] = 0.0;  // base_link (2, 5)
-  J[1446] = 0.0;  // base_link (2, 6)
-  J[1447] = 0.0;  // base_link (2, 7)
-  J[1448] = 0.0;  // base_link (2, 8)
-  J[1449] = 0.0;  // base_link (2, 9)
-  J[1450] = 0.0;  // base_link (2, 10)
-  J[1451] = 0.0;  // base_link (2, 11)
-  J[1452] = 0.0;  // base_link (2, 12)
-  J[1453] = 0.0;  // base_link (2, 13)
-  J[1454] = 0.0;  // base_link (2, 14)
-  J[1455] = 0.0;  // base_link (2, 15)
-  J[1456] = 0.0;  // base_link (2, 16)
-  J[1457] = 0.0;  // base_link (2, 17)
-  J[1458] = 0.0;  // base_link (3, 0)
-  J[1459] = 0.0;  // base_link (3, 1)
-  J[1460] = 0.0;  // base_link (3, 2)
+  for (int i = 1443; i <= 1460; ++i) J[i] = 0.0;  // base_link (2, 3) to base_link (3, 2): zero
   J[1461] = 1.0;  // base_link (3, 3)
-  J[1462] = 0.0;  // base_link (3, 4)
-  J[1463] = 0.0;  // base_link (3, 5)
-  J[1464] = 0.0;  // base_link (3, 6)
-  J[1465] = 0.0;  // base_link (3, 7)
-  J[1466] = 0.0;  // base_link (3, 8)
-  J[1467] = 0.0;  // base_link (3, 9)
-  J[1468] = 0.0;  // base_link (3, 10)
-  J[1469] = 0.0;  // base_link (3, 11)
-  J[1470] = 0.0;  // base_link (3, 12)
-  J[1471] = 0.0;  // base_link (3, 13)
-  J[1472] = 0.0;  // base_link (3, 14)
-  J[1473] = 0.0;  // base_link (3, 15)
-  J[1474] = 0.0;  // base_link (3, 16)
-  J[1475] = 0.0;  // base_link (3, 17)
-  J[1476] = 0.0;  // base_link (4, 0)
-  J[1477] = 0.0;  // base_link (4, 1)
-  J[1478] = 0.0;  // base_link (4, 2)
-  J[1479] = 0.0;  // base_link (4, 3)
+  for (int i = 1462; i <= 1479; ++i) J[i] = 0.0;  // base_link (3, 4) to base_link (4, 3): zero
   J[1480] = 1.0;  // base_link (4, 4)
-  J[1481] = 0.0;  // base_link (4, 5)
-  J[1482] = 0.0;  // base_link (4, 6)
-  J[1483] = 0.0;  // base_link (4, 7)
-  J[1484] = 0.0;  // base_link (4, 8)
-  J[1485] = 0.0;  // base_link (4, 9)
-  J[1486] = 0.0;  // base_link (4, 10)
-  J[1487] = 0.0;  // base_link (4, 11)
-  J[1488] = 0.0;  // base_link (4, 12)
-  J[1489] = 0.0;  // base_link (4, 13)
-  J[1490] = 0.0;  // base_link (4, 14)
-  J[1491] = 0.0;  // base_link (4, 15)
-  J[1492] = 0.0;  // base_link (4, 16)
-  J[1493] = 0.0;  // base_link (4, 17)
-  J[1494] = 0.0;  // base_link (5, 0)
-  J[1495] = 0.0;  // base_link (5, 1)
-  J[1496] = 0.0;  // base_link (5, 2)
-  J[1497] = 0.0;  // base_link (5, 3)
-  J[1498] = 0.0;  // base_link (5, 4)
+  for (int i = 1481; i <= 1498; ++i) J[i] = 0.0;  // base_link (4, 5) to base_link (5, 4): zero
   J[1499] = 1.0;  // base_link (5, 5)
-  J[1500] = 0.0;  // base_link (5, 6)
-  J[1501] = 0.0;  // base_link (5, 7)
-  J[1502] = 0.0;  // base_link (5, 8)
-  J[1503] = 0.0;  // base_link (5, 9)
-  J[1504] = 0.0;  // base_link (5, 10)
-  J[1505] = 0.0;  // base_link (5, 11)
-  J[1506] = 0.0;  // base_link (5, 12)
-  J[1507] = 0.0;  // base_link (5, 13)
-  J[1508] = 0.0;  // base_link (5, 14)
-  J[1509] = 0.0;  // base_link (5, 15)
-  J[1510] = 0.0;  // base_link (5, 16)
-  J[1511] = 0.0;  // base_link (5, 17)
+  for (int i = 1500; i <= 1511; ++i) J[i] = 0.0;  // base_link (5, 6) to base_link (5, 17): zero
   J[1512] = t63;  // FR_FOOT (0, 0)
   J[1513] = t65;  // FR_FOOT (0, 1)
   J[1514] = t67;  // FR_FOOT (0, 2)
@@ -4348,15 +2398,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1519] = 0.0;  // FR_FOOT (0, 7)
   J[1520] = 0.0;  // FR_FOOT (0, 8)
   J[1521] = t193 - t66*t200;  // FR_FOOT (0, 9)
-  J[1522] = t65*t202 - t62*t203 + t204*t66;  // FR_FOOT (0, 10)
+  J[1522] = t65*t202 + t204*t66 - t62*t203;  // FR_FOOT (0, 10)
   J[1523] = t65*t205 + t206*t66 - t207*t62;  // FR_FOOT (0, 11)
-  J[1524] = 0.0;  // FR_FOOT (0, 12)
-  J[1525] = 0.0;  // FR_FOOT (0, 13)
-  J[1526] = 0.0;  // FR_FOOT (0, 14)
-  J[1527] = 0.0;  // FR_FOOT (0, 15)
-  J[1528] = 0.0;  // FR_FOOT (0, 16)
-  J[1529] = 0.0;  // FR_FOOT (0, 17)
-  J[1530] = 0.0;  // FR_FOOT (1, 0)
+  for (int i = 1524; i <= 1530; ++i) J[i] = 0.0;  // FR_FOOT (0, 12) to FR_FOOT (1, 0): zero
   J[1531] = c_FR_HAA;  // FR_FOOT (1, 1)
   J[1532] = s_FR_HAA;  // FR_FOOT (1, 2)
   J[1533] = t197*s_FR_HAA + t208;  // FR_FOOT (1, 3)
@@ -4368,12 +2412,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1539] = s_FR_HAA*t200 + t208;  // FR_FOOT (1, 9)
   J[1540] = -t204*s_FR_HAA + c_FR_HAA*t202;  // FR_FOOT (1, 10)
   J[1541] = -s_FR_HAA*t206 + t205*c_FR_HAA;  // FR_FOOT (1, 11)
-  J[1542] = 0.0;  // FR_FOOT (1, 12)
-  J[1543] = 0.0;  // FR_FOOT (1, 13)
-  J[1544] = 0.0;  // FR_FOOT (1, 14)
-  J[1545] = 0.0;  // FR_FOOT (1, 15)
-  J[1546] = 0.0;  // FR_FOOT (1, 16)
-  J[1547] = 0.0;  // FR_FOOT (1, 17)
+  for (int i = 1542; i <= 1547; ++i) J[i] = 0.0;  // FR_FOOT (1, 12) to FR_FOOT (1, 17): zero
   J[1548] = t64;  // FR_FOOT (2, 0)
   J[1549] = t82;  // FR_FOOT (2, 1)
   J[1550] = t83;  // FR_FOOT (2, 2)
@@ -4385,16 +2424,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1556] = 0.0;  // FR_FOOT (2, 8)
   J[1557] = t200*t83 + t209;  // FR_FOOT (2, 9)
   J[1558] = t202*t82 - t204*t83 + t64*t203;  // FR_FOOT (2, 10)
-  J[1559] = t207*t64 - t206*t83 + t205*t82;  // FR_FOOT (2, 11)
-  J[1560] = 0.0;  // FR_FOOT (2, 12)
-  J[1561] = 0.0;  // FR_FOOT (2, 13)
-  J[1562] = 0.0;  // FR_FOOT (2, 14)
-  J[1563] = 0.0;  // FR_FOOT (2, 15)
-  J[1564] = 0.0;  // FR_FOOT (2, 16)
-  J[1565] = 0.0;  // FR_FOOT (2, 17)
-  J[1566] = 0.0;  // FR_FOOT (3, 0)
-  J[1567] = 0.0;  // FR_FOOT (3, 1)
-  J[1568] = 0.0;  // FR_FOOT (3, 2)
+  J[1559] = t207*t64 + (t205*t82 - t206*t83);  // FR_FOOT (2, 11)
+  for (int i = 1560; i <= 1568; ++i) J[i] = 0.0;  // FR_FOOT (2, 12) to FR_FOOT (3, 2): zero
   J[1569] = t63;  // FR_FOOT (3, 3)
   J[1570] = t65;  // FR_FOOT (3, 4)
   J[1571] = t67;  // FR_FOOT (3, 5)
@@ -4404,16 +2435,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1575] = t63;  // FR_FOOT (3, 9)
   J[1576] = t85;  // FR_FOOT (3, 10)
   J[1577] = t85;  // FR_FOOT (3, 11)
-  J[1578] = 0.0;  // FR_FOOT (3, 12)
-  J[1579] = 0.0;  // FR_FOOT (3, 13)
-  J[1580] = 0.0;  // FR_FOOT (3, 14)
-  J[1581] = 0.0;  // FR_FOOT (3, 15)
-  J[1582] = 0.0;  // FR_FOOT (3, 16)
-  J[1583] = 0.0;  // FR_FOOT (3, 17)
-  J[1584] = 0.0;  // FR_FOOT (4, 0)
-  J[1585] = 0.0;  // FR_FOOT (4, 1)
-  J[1586] = 0.0;  // FR_FOOT (4, 2)
-  J[1587] = 0.0;  // FR_FOOT (4, 3)
+  for (int i = 1578; i <= 1587; ++i) J[i] = 0.0;  // FR_FOOT (3, 12) to FR_FOOT (4, 3): zero
   J[1588] = c_FR_HAA;  // FR_FOOT (4, 4)
   J[1589] = s_FR_HAA;  // FR_FOOT (4, 5)
   J[1590] = 0.0;  // FR_FOOT (4, 6)
@@ -4422,15 +2444,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1593] = 0.0;  // FR_FOOT (4, 9)
   J[1594] = 1.0;  // FR_FOOT (4, 10)
   J[1595] = 1.0;  // FR_FOOT (4, 11)
-  J[1596] = 0.0;  // FR_FOOT (4, 12)
-  J[1597] = 0.0;  // FR_FOOT (4, 13)
-  J[1598] = 0.0;  // FR_FOOT (4, 14)
-  J[1599] = 0.0;  // FR_FOOT (4, 15)
-  J[1600] = 0.0;  // FR_FOOT (4, 16)
-  J[1601] = 0.0;  // FR_FOOT (4, 17)
-  J[1602] = 0.0;  // FR_FOOT (5, 0)
-  J[1603] = 0.0;  // FR_FOOT (5, 1)
-  J[1604] = 0.0;  // FR_FOOT (5, 2)
+  for (int i = 1596; i <= 1604; ++i) J[i] = 0.0;  // FR_FOOT (4, 12) to FR_FOOT (5, 2): zero
   J[1605] = t64;  // FR_FOOT (5, 3)
   J[1606] = t82;  // FR_FOOT (5, 4)
   J[1607] = t83;  // FR_FOOT (5, 5)
@@ -4440,27 +2454,17 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1611] = t64;  // FR_FOOT (5, 9)
   J[1612] = t86;  // FR_FOOT (5, 10)
   J[1613] = t86;  // FR_FOOT (5, 11)
-  J[1614] = 0.0;  // FR_FOOT (5, 12)
-  J[1615] = 0.0;  // FR_FOOT (5, 13)
-  J[1616] = 0.0;  // FR_FOOT (5, 14)
-  J[1617] = 0.0;  // FR_FOOT (5, 15)
-  J[1618] = 0.0;  // FR_FOOT (5, 16)
-  J[1619] = 0.0;  // FR_FOOT (5, 17)
+  for (int i = 1614; i <= 1619; ++i) J[i] = 0.0;  // FR_FOOT (5, 12) to FR_FOOT (5, 17): zero
   J[1620] = t105;  // HL_FOOT (0, 0)
   J[1621] = t107;  // HL_FOOT (0, 1)
   J[1622] = t109;  // HL_FOOT (0, 2)
   J[1623] = -t108*t213 + t217;  // HL_FOOT (0, 3)
   J[1624] = t216*t105 + t219*t108;  // HL_FOOT (0, 4)
   J[1625] = -t105*t213 + t107*t219;  // HL_FOOT (0, 5)
-  J[1626] = 0.0;  // HL_FOOT (0, 6)
-  J[1627] = 0.0;  // HL_FOOT (0, 7)
-  J[1628] = 0.0;  // HL_FOOT (0, 8)
-  J[1629] = 0.0;  // HL_FOOT (0, 9)
-  J[1630] = 0.0;  // HL_FOOT (0, 10)
-  J[1631] = 0.0;  // HL_FOOT (0, 11)
+  for (int i = 1626; i <= 1631; ++i) J[i] = 0.0;  // HL_FOOT (0, 6) to HL_FOOT (0, 11): zero
   J[1632] = t217 - t108*t220;  // HL_FOOT (0, 12)
-  J[1633] = t222*t108 + t223*t105 + t107*t224;  // HL_FOOT (0, 13)
-  J[1634] = t108*t225 + t105*t226 + t227*t107;  // HL_FOOT (0, 14)
+  J[1633] = t222*t108 + t107*t224 + t223*t105;  // HL_FOOT (0, 13)
+  J[1634] = t108*t225 + t227*t107 + t105*t226;  // HL_FOOT (0, 14)
   J[1635] = 0.0;  // HL_FOOT (0, 15)
   J[1636] = 0.0;  // HL_FOOT (0, 16)
   J[1637] = 0.0;  // HL_FOOT (0, 17)
@@ -4470,12 +2474,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1641] = t228 + t213*s_HL_HAA;  // HL_FOOT (1, 3)
   J[1642] = -t219*s_HL_HAA;  // HL_FOOT (1, 4)
   J[1643] = c_HL_HAA*t219;  // HL_FOOT (1, 5)
-  J[1644] = 0.0;  // HL_FOOT (1, 6)
-  J[1645] = 0.0;  // HL_FOOT (1, 7)
-  J[1646] = 0.0;  // HL_FOOT (1, 8)
-  J[1647] = 0.0;  // HL_FOOT (1, 9)
-  J[1648] = 0.0;  // HL_FOOT (1, 10)
-  J[1649] = 0.0;  // HL_FOOT (1, 11)
+  for (int i = 1644; i <= 1649; ++i) J[i] = 0.0;  // HL_FOOT (1, 6) to HL_FOOT (1, 11): zero
   J[1650] = t228 + t220*s_HL_HAA;  // HL_FOOT (1, 12)
   J[1651] = -t222*s_HL_HAA + c_HL_HAA*t224;  // HL_FOOT (1, 13)
   J[1652] = -s_HL_HAA*t225 + t227*c_HL_HAA;  // HL_FOOT (1, 14)
@@ -4488,66 +2487,29 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1659] = -t125*t213 + t229;  // HL_FOOT (2, 3)
   J[1660] = t216*t106 + t125*t219;  // HL_FOOT (2, 4)
   J[1661] = -t106*t213 + t219*t124;  // HL_FOOT (2, 5)
-  J[1662] = 0.0;  // HL_FOOT (2, 6)
-  J[1663] = 0.0;  // HL_FOOT (2, 7)
-  J[1664] = 0.0;  // HL_FOOT (2, 8)
-  J[1665] = 0.0;  // HL_FOOT (2, 9)
-  J[1666] = 0.0;  // HL_FOOT (2, 10)
-  J[1667] = 0.0;  // HL_FOOT (2, 11)
+  for (int i = 1662; i <= 1667; ++i) J[i] = 0.0;  // HL_FOOT (2, 6) to HL_FOOT (2, 11): zero
   J[1668] = -t125*t220 + t229;  // HL_FOOT (2, 12)
-  J[1669] = t223*t106 + t222*t125 + t224*t124;  // HL_FOOT (2, 13)
+  J[1669] = t223*t106 + (t222*t125 + t224*t124);  // HL_FOOT (2, 13)
   J[1670] = t227*t124 + t125*t225 + t106*t226;  // HL_FOOT (2, 14)
-  J[1671] = 0.0;  // HL_FOOT (2, 15)
-  J[1672] = 0.0;  // HL_FOOT (2, 16)
-  J[1673] = 0.0;  // HL_FOOT (2, 17)
-  J[1674] = 0.0;  // HL_FOOT (3, 0)
-  J[1675] = 0.0;  // HL_FOOT (3, 1)
-  J[1676] = 0.0;  // HL_FOOT (3, 2)
+  for (int i = 1671; i <= 1676; ++i) J[i] = 0.0;  // HL_FOOT (2, 15) to HL_FOOT (3, 2): zero
   J[1677] = t105;  // HL_FOOT (3, 3)
   J[1678] = t107;  // HL_FOOT (3, 4)
   J[1679] = t109;  // HL_FOOT (3, 5)
-  J[1680] = 0.0;  // HL_FOOT (3, 6)
-  J[1681] = 0.0;  // HL_FOOT (3, 7)
-  J[1682] = 0.0;  // HL_FOOT (3, 8)
-  J[1683] = 0.0;  // HL_FOOT (3, 9)
-  J[1684] = 0.0;  // HL_FOOT (3, 10)
-  J[1685] = 0.0;  // HL_FOOT (3, 11)
+  for (int i = 1680; i <= 1685; ++i) J[i] = 0.0;  // HL_FOOT (3, 6) to HL_FOOT (3, 11): zero
   J[1686] = t105;  // HL_FOOT (3, 12)
   J[1687] = t128;  // HL_FOOT (3, 13)
   J[1688] = t128;  // HL_FOOT (3, 14)
-  J[1689] = 0.0;  // HL_FOOT (3, 15)
-  J[1690] = 0.0;  // HL_FOOT (3, 16)
-  J[1691] = 0.0;  // HL_FOOT (3, 17)
-  J[1692] = 0.0;  // HL_FOOT (4, 0)
-  J[1693] = 0.0;  // HL_FOOT (4, 1)
-  J[1694] = 0.0;  // HL_FOOT (4, 2)
-  J[1695] = 0.0;  // HL_FOOT (4, 3)
+  for (int i = 1689; i <= 1695; ++i) J[i] = 0.0;  // HL_FOOT (3, 15) to HL_FOOT (4, 3): zero
   J[1696] = c_HL_HAA;  // HL_FOOT (4, 4)
   J[1697] = s_HL_HAA;  // HL_FOOT (4, 5)
-  J[1698] = 0.0;  // HL_FOOT (4, 6)
-  J[1699] = 0.0;  // HL_FOOT (4, 7)
-  J[1700] = 0.0;  // HL_FOOT (4, 8)
-  J[1701] = 0.0;  // HL_FOOT (4, 9)
-  J[1702] = 0.0;  // HL_FOOT (4, 10)
-  J[1703] = 0.0;  // HL_FOOT (4, 11)
-  J[1704] = 0.0;  // HL_FOOT (4, 12)
+  for (int i = 1698; i <= 1704; ++i) J[i] = 0.0;  // HL_FOOT (4, 6) to HL_FOOT (4, 12): zero
   J[1705] = 1.0;  // HL_FOOT (4, 13)
   J[1706] = 1.0;  // HL_FOOT (4, 14)
-  J[1707] = 0.0;  // HL_FOOT (4, 15)
-  J[1708] = 0.0;  // HL_FOOT (4, 16)
-  J[1709] = 0.0;  // HL_FOOT (4, 17)
-  J[1710] = 0.0;  // HL_FOOT (5, 0)
-  J[1711] = 0.0;  // HL_FOOT (5, 1)
-  J[1712] = 0.0;  // HL_FOOT (5, 2)
+  for (int i = 1707; i <= 1712; ++i) J[i] = 0.0;  // HL_FOOT (4, 15) to HL_FOOT (5, 2): zero
   J[1713] = t106;  // HL_FOOT (5, 3)
   J[1714] = t124;  // HL_FOOT (5, 4)
   J[1715] = t126;  // HL_FOOT (5, 5)
-  J[1716] = 0.0;  // HL_FOOT (5, 6)
-  J[1717] = 0.0;  // HL_FOOT (5, 7)
-  J[1718] = 0.0;  // HL_FOOT (5, 8)
-  J[1719] = 0.0;  // HL_FOOT (5, 9)
-  J[1720] = 0.0;  // HL_FOOT (5, 10)
-  J[1721] = 0.0;  // HL_FOOT (5, 11)
+  for (int i = 1716; i <= 1721; ++i) J[i] = 0.0;  // HL_FOOT (5, 6) to HL_FOOT (5, 11): zero
   J[1722] = t106;  // HL_FOOT (5, 12)
   J[1723] = t129;  // HL_FOOT (5, 13)
   J[1724] = t129;  // HL_FOOT (5, 14)
@@ -4560,17 +2522,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1731] = -t232*t148 + t236;  // HR_FOOT (0, 3)
   J[1732] = t238*t148 + t145*t235;  // HR_FOOT (0, 4)
   J[1733] = -t232*t145 + t238*t147;  // HR_FOOT (0, 5)
-  J[1734] = 0.0;  // HR_FOOT (0, 6)
-  J[1735] = 0.0;  // HR_FOOT (0, 7)
-  J[1736] = 0.0;  // HR_FOOT (0, 8)
-  J[1737] = 0.0;  // HR_FOOT (0, 9)
-  J[1738] = 0.0;  // HR_FOOT (0, 10)
-  J[1739] = 0.0;  // HR_FOOT (0, 11)
-  J[1740] = 0.0;  // HR_FOOT (0, 12)
-  J[1741] = 0.0;  // HR_FOOT (0, 13)
-  J[1742] = 0.0;  // HR_FOOT (0, 14)
+  for (int i = 1734; i <= 1742; ++i) J[i] = 0.0;  // HR_FOOT (0, 6) to HR_FOOT (0, 14): zero
   J[1743] = -t239*t148 + t236;  // HR_FOOT (0, 15)
-  J[1744] = t145*t241 + t243*t147 + t148*t244;  // HR_FOOT (0, 16)
+  J[1744] = t145*t241 + (t243*t147 + t148*t244);  // HR_FOOT (0, 16)
   J[1745] = t148*t245 + t246*t147 + t247*t145;  // HR_FOOT (0, 17)
   J[1746] = 0.0;  // HR_FOOT (1, 0)
   J[1747] = c_HR_HAA;  // HR_FOOT (1, 1)
@@ -4578,15 +2532,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1749] = t232*s_HR_HAA + t248;  // HR_FOOT (1, 3)
   J[1750] = -t238*s_HR_HAA;  // HR_FOOT (1, 4)
   J[1751] = t238*c_HR_HAA;  // HR_FOOT (1, 5)
-  J[1752] = 0.0;  // HR_FOOT (1, 6)
-  J[1753] = 0.0;  // HR_FOOT (1, 7)
-  J[1754] = 0.0;  // HR_FOOT (1, 8)
-  J[1755] = 0.0;  // HR_FOOT (1, 9)
-  J[1756] = 0.0;  // HR_FOOT (1, 10)
-  J[1757] = 0.0;  // HR_FOOT (1, 11)
-  J[1758] = 0.0;  // HR_FOOT (1, 12)
-  J[1759] = 0.0;  // HR_FOOT (1, 13)
-  J[1760] = 0.0;  // HR_FOOT (1, 14)
+  for (int i = 1752; i <= 1760; ++i) J[i] = 0.0;  // HR_FOOT (1, 6) to HR_FOOT (1, 14): zero
   J[1761] = t239*s_HR_HAA + t248;  // HR_FOOT (1, 15)
   J[1762] = t243*c_HR_HAA - s_HR_HAA*t244;  // HR_FOOT (1, 16)
   J[1763] = -t245*s_HR_HAA + t246*c_HR_HAA;  // HR_FOOT (1, 17)
@@ -4596,33 +2542,17 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1767] = t249 + t232*t166;  // HR_FOOT (2, 3)
   J[1768] = -t238*t166 + t146*t235;  // HR_FOOT (2, 4)
   J[1769] = -t238*t164 - t146*t232;  // HR_FOOT (2, 5)
-  J[1770] = 0.0;  // HR_FOOT (2, 6)
-  J[1771] = 0.0;  // HR_FOOT (2, 7)
-  J[1772] = 0.0;  // HR_FOOT (2, 8)
-  J[1773] = 0.0;  // HR_FOOT (2, 9)
-  J[1774] = 0.0;  // HR_FOOT (2, 10)
-  J[1775] = 0.0;  // HR_FOOT (2, 11)
-  J[1776] = 0.0;  // HR_FOOT (2, 12)
-  J[1777] = 0.0;  // HR_FOOT (2, 13)
-  J[1778] = 0.0;  // HR_FOOT (2, 14)
+  for (int i = 1770; i <= 1778; ++i) J[i] = 0.0;  // HR_FOOT (2, 6) to HR_FOOT (2, 14): zero
   J[1779] = t239*t166 + t249;  // HR_FOOT (2, 15)
-  J[1780] = -t244*t166 + t146*t241 - t243*t164;  // HR_FOOT (2, 16)
-  J[1781] = t146*t247 - t245*t166 - t246*t164;  // HR_FOOT (2, 17)
+  J[1780] = t146*t241 - (t244*t166 + t243*t164);  // HR_FOOT (2, 16)
+  J[1781] = t146*t247 - (t245*t166 + t246*t164);  // HR_FOOT (2, 17)
   J[1782] = 0.0;  // HR_FOOT (3, 0)
   J[1783] = 0.0;  // HR_FOOT (3, 1)
   J[1784] = 0.0;  // HR_FOOT (3, 2)
   J[1785] = t145;  // HR_FOOT (3, 3)
   J[1786] = t147;  // HR_FOOT (3, 4)
   J[1787] = t149;  // HR_FOOT (3, 5)
-  J[1788] = 0.0;  // HR_FOOT (3, 6)
-  J[1789] = 0.0;  // HR_FOOT (3, 7)
-  J[1790] = 0.0;  // HR_FOOT (3, 8)
-  J[1791] = 0.0;  // HR_FOOT (3, 9)
-  J[1792] = 0.0;  // HR_FOOT (3, 10)
-  J[1793] = 0.0;  // HR_FOOT (3, 11)
-  J[1794] = 0.0;  // HR_FOOT (3, 12)
-  J[1795] = 0.0;  // HR_FOOT (3, 13)
-  J[1796] = 0.0;  // HR_FOOT (3, 14)
+  for (int i = 1788; i <= 1796; ++i) J[i] = 0.0;  // HR_FOOT (3, 6) to HR_FOOT (3, 14): zero
   J[1797] = t145;  // HR_FOOT (3, 15)
   J[1798] = t168;  // HR_FOOT (3, 16)
   J[1799] = t168;  // HR_FOOT (3, 17)
@@ -4632,16 +2562,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1803] = 0.0;  // HR_FOOT (4, 3)
   J[1804] = c_HR_HAA;  // HR_FOOT (4, 4)
   J[1805] = s_HR_HAA;  // HR_FOOT (4, 5)
-  J[1806] = 0.0;  // HR_FOOT (4, 6)
-  J[1807] = 0.0;  // HR_FOOT (4, 7)
-  J[1808] = 0.0;  // HR_FOOT (4, 8)
-  J[1809] = 0.0;  // HR_FOOT (4, 9)
-  J[1810] = 0.0;  // HR_FOOT (4, 10)
-  J[1811] = 0.0;  // HR_FOOT (4, 11)
-  J[1812] = 0.0;  // HR_FOOT (4, 12)
-  J[1813] = 0.0;  // HR_FOOT (4, 13)
-  J[1814] = 0.0;  // HR_FOOT (4, 14)
-  J[1815] = 0.0;  // HR_FOOT (4, 15)
+  for (int i = 1806; i <= 1815; ++i) J[i] = 0.0;  // HR_FOOT (4, 6) to HR_FOOT (4, 15): zero
   J[1816] = 1.0;  // HR_FOOT (4, 16)
   J[1817] = 1.0;  // HR_FOOT (4, 17)
   J[1818] = 0.0;  // HR_FOOT (5, 0)
@@ -4650,15 +2571,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1821] = t146;  // HR_FOOT (5, 3)
   J[1822] = t165;  // HR_FOOT (5, 4)
   J[1823] = t166;  // HR_FOOT (5, 5)
-  J[1824] = 0.0;  // HR_FOOT (5, 6)
-  J[1825] = 0.0;  // HR_FOOT (5, 7)
-  J[1826] = 0.0;  // HR_FOOT (5, 8)
-  J[1827] = 0.0;  // HR_FOOT (5, 9)
-  J[1828] = 0.0;  // HR_FOOT (5, 10)
-  J[1829] = 0.0;  // HR_FOOT (5, 11)
-  J[1830] = 0.0;  // HR_FOOT (5, 12)
-  J[1831] = 0.0;  // HR_FOOT (5, 13)
-  J[1832] = 0.0;  // HR_FOOT (5, 14)
+  for (int i = 1824; i <= 1832; ++i) J[i] = 0.0;  // HR_FOOT (5, 6) to HR_FOOT (5, 14): zero
   J[1833] = t146;  // HR_FOOT (5, 15)
   J[1834] = t169;  // HR_FOOT (5, 16)
   J[1835] = t169;  // HR_FOOT (5, 17)
@@ -4680,7 +2593,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const auto [s_FL_KFE, c_FL_KFE] = sin_cos(q[9]);
   const auto [s_FL_HFE, c_FL_HFE] = sin_cos(q[8]);
   const auto [s_FL_HAA, c_FL_HAA] = sin_cos(q[7]);
-  const double t0 = (-qd[5]*q[3] + qd[4]*q[6] + q[5]*qd[3])*0.5;
+  const double t0 = (qd[4]*q[6] - qd[5]*q[3] + q[5]*qd[3])*0.5;
   const double t1 = 4.0*q[4]*t0;
   const double t2 = (qd[5]*q[6] + qd[4]*q[3] - qd[3]*q[4])*0.5;
   const double t3 = 4.0*q[5]*t2;
@@ -4688,7 +2601,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t5 = -t4;
   const double t6 = -0.5*(qd[3]*q[3] + qd[5]*q[5] + qd[4]*q[4]);
   const double t7 = q[5]*t6 + t2*q[6];
-  const double t8 = (-q[5]*qd[4] + qd[5]*q[4] + q[6]*qd[3])*0.5;
+  const double t8 = (qd[5]*q[4] - q[5]*qd[4] + q[6]*qd[3])*0.5;
   const double t9 = q[4]*t8;
   const double t10 = q[3]*t0;
   const double t11 = (t9 + t10)*2.0;
@@ -4699,16 +2612,16 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t16 = q[5]*t8 + t2*q[3];
   const double t17 = t16*2.0;
   const double t18 = t15*2.0 + t17;
-  const double t19 = t16 + t13 + t14;
+  const double t19 = t16 + (t13 + t14);
   const double t20 = 2.0*t19;
   const double t21 = s_FL_KFE*s_FL_HFE;
   const double t22 = c_FL_HFE*c_FL_KFE;
   const double t23 = -t21 + t22;
-  const double t24 = -k0*t23*s_FL_HAA;
+  const double t24 = -k0*s_FL_HAA*t23;
   const double t25 = -k1*c_FL_HFE;
   const double t26 = t24 + t25*s_FL_HAA;
   const double t27 = c_FL_HAA*k2;
-  const double t28 = t26 + t27 + k3;
+  const double t28 = t26 + (t27 + k3);
   const double t29 = q[5]*q[6];
   const double t30 = q[4]*q[3];
   const double t31 = t29 - t30;
@@ -4722,49 +2635,49 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t39 = t38*c_FL_HFE;
   const double t40 = c_FL_HFE*qd[7];
   const double t41 = t40*s_FL_KFE;
-  const double t42 = -k0*(t23*t34 + (t35 + t37 + t39 + t41)*c_FL_HAA);
+  const double t42 = -k0*(t23*t34 + (t35 + t37 + (t39 + t41))*c_FL_HAA);
   const double t43 = -(c_FL_HAA*t33 + c_FL_HFE*t34)*k1 + t42;
   const double t44 = t32*k2 + t43;
-  const double t45 = -t10 + t7 - t9;
+  const double t45 = t7 - (t10 + t9);
   const double t46 = -k0*c_FL_HAA*(t21 - t22);
   const double t47 = k1*c_FL_HFE;
   const double t48 = t46 + t47*c_FL_HAA;
   const double t49 = k2*s_FL_HAA + t48;
-  const double t50 = -k0*(s_FL_HAA*(-t41 - t35 - t37 - t39) + t32*t23);
-  const double t51 = (t25*t32 + k1*t33*s_FL_HAA) + t50;
+  const double t50 = -k0*(-s_FL_HAA*(t41 + t35 + (t37 + t39)) + t32*t23);
+  const double t51 = (t25*t32 + k1*s_FL_HAA*t33) + t50;
   const double t52 = t51 + k4*t34;
   const double t53 = q[5]*q[3];
   const double t54 = q[6]*q[4];
   const double t55 = t53 + t54;
-  const double t56 = (t31*t44 + t45*t49)*2.0 + t52*t55*2.0;
+  const double t56 = (t31*t44 + t45*t49)*2.0 + t52*(t55*2.0);
   const double t57 = t20*t28 + t56;
   const double t58 = q[5]*q[5]*2.0;
   const double t59 = -1.0 + q[4]*q[4]*2.0;
   const double t60 = t58 + t59;
-  const double t61 = -t38*s_FL_HFE + t40*c_FL_KFE - s_FL_KFE*t33 + c_FL_HFE*t36;
+  const double t61 = t40*c_FL_KFE - t38*s_FL_HFE + (c_FL_HFE*t36 - s_FL_KFE*t33);
   const double t62 = k0*t61 + t47*qd[7];
   const double t63 = c_FL_KFE*s_FL_HFE + c_FL_HFE*s_FL_KFE;
   const double t64 = k0*t63;
   const double t65 = k1*s_FL_HFE;
-  const double t66 = k5 + t64 + t65;
-  const double t67 = t49*t4 + t60*t44 + (t62*t55 + t66*t19)*2.0;
-  const double t68 = (t45*t66 + t62*t31)*2.0 - t60*t52 - t28*t4;
+  const double t66 = k5 + t65 + t64;
+  const double t67 = t49*t4 + (t62*t55 + t66*t19)*2.0 + t60*t44;
+  const double t68 = (t45*t66 + t62*t31)*2.0 - t28*t4 - t60*t52;
   const double t69 = t26 + t27;
   const double t70 = t20*t69 + t56;
   const double t71 = t55*t34;
   const double t72 = t64 + t65;
   const double t73 = t26 + k7*c_FL_HAA;
   const double t74 = t48 + k7*s_FL_HAA;
-  const double t75 = s_FL_HAA*(k6*t34 + t51) + t32*t73 + t74*t34 - c_FL_HAA*(k7*t32 + t43);
+  const double t75 = s_FL_HAA*(k6*t34 + t51) + (t32*t73 + t74*t34) - c_FL_HAA*(k7*t32 + t43);
   const double t76 = t73*s_FL_HAA - c_FL_HAA*t74;
-  const double t77 = t45*s_FL_HAA + t31*t32 + c_FL_HAA*t19;
+  const double t77 = t45*s_FL_HAA + c_FL_HAA*t19 + t31*t32;
   const double t78 = t31*s_FL_HAA + c_FL_HAA*t55;
-  const double t79 = -t71*2.0*t72 - t75*t60 - t76*t4 + (t77*t72 + t62*t78)*2.0;
+  const double t79 = (t77*t72 + t62*t78)*2.0 - (t71*2.0*t72 + t76*t4) - t75*t60;
   const double t80 = t24 + c_FL_HAA*k9;
   const double t81 = s_FL_HAA*k9 + t46;
-  const double t82 = -c_FL_HAA*(t32*k9 + t42) + t32*t80 + (-k9*t34 + t50)*s_FL_HAA + t81*t34;
+  const double t82 = t32*t80 + t81*t34 - c_FL_HAA*(t32*k9 + t42) + (-k9*t34 + t50)*s_FL_HAA;
   const double t83 = s_FL_HAA*t80 - c_FL_HAA*t81;
-  const double t84 = -t71*k8*t63 - t82*t60 - t83*t4 + k8*(t78*t61 + t77*t63);
+  const double t84 = k8*(t78*t61 + t77*t63) - (t71*k8*t63 + t83*t4) - t82*t60;
   const double t85 = t11 + t7*2.0;
   const double t86 = 4.0*q[3]*t8;
   const double t87 = t3 + t86;
@@ -4783,21 +2696,21 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t100 = q[3]*q[3]*2.0;
   const double t101 = t58 - 1.0 + t100;
   const double t102 = t99*t52 + (t87*t49 + t44*t101);
-  const double t103 = -t90 - t89 + t92;
+  const double t103 = t92 - (t90 + t89);
   const double t104 = -2.0*t103;
   const double t105 = t102 + t28*t104;
   const double t106 = t29 + t30;
-  const double t107 = t9 + t7 + t10;
-  const double t108 = 2.0*(t103*t66 + t62*t98 + t106*t44 + t107*t49);
-  const double t109 = t87*t66 + (t106*t52 + t107*t28)*2.0 + t62*t101;
+  const double t107 = t9 + t10 + t7;
+  const double t108 = 2.0*(t103*t66 + t107*t49 + t62*t98 + t106*t44);
+  const double t109 = t87*t66 + t62*t101 + (t106*t52 + t107*t28)*2.0;
   const double t110 = t102 + t69*t104;
   const double t111 = t87*s_FL_HAA;
   const double t112 = t98*t34;
   const double t113 = t32*t101;
-  const double t114 = t62*(t101*s_FL_HAA + t99*c_FL_HAA) + (t111 + t112*2.0 + t113 + c_FL_HAA*t104)*t72
+  const double t114 = t62*(t101*s_FL_HAA + t99*c_FL_HAA) + (t111 + c_FL_HAA*t104 + t113 + t112*2.0)*t72
       + (t106*t75 + t107*t76)*2.0;
   const double t115 = -c_FL_HAA*k10;
-  const double t116 = t61*(k0*t101*s_FL_HAA + t98*t115) + (k0*(t111 + t113) + t112*k10 + t103*t115)*t63
+  const double t116 = t61*(k0*t101*s_FL_HAA + t98*t115) + (k0*(t111 + t113) + (t112*k10 + t103*t115))*t63
       + (t107*t83 + t82*t106)*2.0;
   const double t117 = -2.0*t15 + t17;
   const double t118 = t93 + t91*2.0;
@@ -4808,23 +2721,23 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t123 = t100 + t59;
   const double t124 = (t44*t121 + t122*t49)*2.0 + t123*t52;
   const double t125 = t119*t28 + t124;
-  const double t126 = -t13 - t14 + t16;
+  const double t126 = t16 - (t13 + t14);
   const double t127 = t53 - t54;
-  const double t128 = t62*t123 + (t126*t49 + t44*t127)*2.0 + t119*t66;
+  const double t128 = t62*t123 + t119*t66 + (t126*t49 + t44*t127)*2.0;
   const double t129 = (t127*t52 + t126*t28)*2.0 - (t122*t66 + t62*t121)*2.0;
   const double t130 = t124 + t69*t119;
   const double t131 = t121*s_FL_HAA;
   const double t132 = t32*t121 + t122*s_FL_HAA;
-  const double t133 = t62*(t123*c_FL_HAA + t131*2.0) + (-t123*t34 + t132*2.0 + c_FL_HAA*t119)*t72
+  const double t133 = t62*(t123*c_FL_HAA + t131*2.0) + (c_FL_HAA*t119 - t123*t34 + t132*2.0)*t72
       - (t126*t76 + t75*t127)*2.0;
   const double t134 = k0*c_FL_HAA;
-  const double t135 = (k8*t132 - t123*k0*t34 + t134*t119)*t63 + t61*(k8*t131 + t123*t134) - 2.0*(t82*t127 + t83*t126);
+  const double t135 = (k8*t132 + (t134*t119 - t123*k0*t34))*t63 + t61*(k8*t131 + t123*t134) - 2.0*(t82*t127 + t83*t126);
   const double t136 = c_FL_HAA*2.0;
-  const double t137 = -(t31*t34 + t32*t55 + s_FL_HAA*t19)*2.0 + t45*t136;
+  const double t137 = -(t31*t34 + s_FL_HAA*t19 + t32*t55)*2.0 + t45*t136;
   const double t138 = -t137;
-  const double t139 = 2.0*(t32*t98 + t103*s_FL_HAA) + t87*c_FL_HAA - t101*t34;
+  const double t139 = 2.0*(t32*t98 + t103*s_FL_HAA) + (t87*c_FL_HAA - t101*t34);
   const double t140 = -t139;
-  const double t141 = t122*t136 - t119*s_FL_HAA - 2.0*t121*t34 - t123*t32;
+  const double t141 = t122*t136 - t119*s_FL_HAA - (2.0*t121*t34 + t123*t32);
   const double t142 = -qd[7] - qd[8];
   const double t143 = qd[3] + qd[6];
   Jd[0] = t5;  // (0, 0)
@@ -4836,15 +2749,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[6] = t70;  // (0, 6)
   Jd[7] = -t79;  // (0, 7)
   Jd[8] = -t84;  // (0, 8)
-  Jd[9] = 0.0;  // (0, 9)
-  Jd[10] = 0.0;  // (0, 10)
-  Jd[11] = 0.0;  // (0, 11)
-  Jd[12] = 0.0;  // (0, 12)
-  Jd[13] = 0.0;  // (0, 13)
-  Jd[14] = 0.0;  // (0, 14)
-  Jd[15] = 0.0;  // (0, 15)
-  Jd[16] = 0.0;  // (0, 16)
-  Jd[17] = 0.0;  // (0, 17)
+  for (int i = 9; i <= 17; ++i) Jd[i] = 0.0;  // (0, 9) to (0, 17): zero
   Jd[18] = t85;  // (1, 0)
   Jd[19] = t88;  // (1, 1)
   Jd[20] = t95;  // (1, 2)
@@ -4854,15 +2759,7 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[24] = t110;  // (1, 6)
   Jd[25] = -t114;  // (1, 7)
   Jd[26] = -t116;  // (1, 8)
-  Jd[27] = 0.0;  // (1, 9)
-  Jd[28] = 0.0;  // (1, 10)
-  Jd[29] = 0.0;  // (1, 11)
-  Jd[30] = 0.0;  // (1, 12)
-  Jd[31] = 0.0;  // (1, 13)
-  Jd[32] = 0.0;  // (1, 14)
-  Jd[33] = 0.0;  // (1, 15)
-  Jd[34] = 0.0;  // (1, 16)
-  Jd[35] = 0.0;  // (1, 17)
+  for (int i = 27; i <= 35; ++i) Jd[i] = 0.0;  // (1, 9) to (1, 17): zero
   Jd[36] = t117;  // (2, 0)
   Jd[37] = t118;  // (2, 1)
   Jd[38] = t120;  // (2, 2)
@@ -4872,78 +2769,37 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[42] = -t130;  // (2, 6)
   Jd[43] = t133;  // (2, 7)
   Jd[44] = t135;  // (2, 8)
-  Jd[45] = 0.0;  // (2, 9)
-  Jd[46] = 0.0;  // (2, 10)
-  Jd[47] = 0.0;  // (2, 11)
-  Jd[48] = 0.0;  // (2, 12)
-  Jd[49] = 0.0;  // (2, 13)
-  Jd[50] = 0.0;  // (2, 14)
-  Jd[51] = 0.0;  // (2, 15)
-  Jd[52] = 0.0;  // (2, 16)
-  Jd[53] = 0.0;  // (2, 17)
-  Jd[54] = 0.0;  // (3, 0)
-  Jd[55] = 0.0;  // (3, 1)
-  Jd[56] = 0.0;  // (3, 2)
+  for (int i = 45; i <= 56; ++i) Jd[i] = 0.0;  // (2, 9) to (3, 2): zero
   Jd[57] = t5;  // (3, 3)
   Jd[58] = t12;  // (3, 4)
   Jd[59] = t18;  // (3, 5)
   Jd[60] = t5;  // (3, 6)
   Jd[61] = t138;  // (3, 7)
   Jd[62] = t138;  // (3, 8)
-  Jd[63] = 0.0;  // (3, 9)
-  Jd[64] = 0.0;  // (3, 10)
-  Jd[65] = 0.0;  // (3, 11)
-  Jd[66] = 0.0;  // (3, 12)
-  Jd[67] = 0.0;  // (3, 13)
-  Jd[68] = 0.0;  // (3, 14)
-  Jd[69] = 0.0;  // (3, 15)
-  Jd[70] = 0.0;  // (3, 16)
-  Jd[71] = 0.0;  // (3, 17)
-  Jd[72] = 0.0;  // (4, 0)
-  Jd[73] = 0.0;  // (4, 1)
-  Jd[74] = 0.0;  // (4, 2)
+  for (int i = 63; i <= 74; ++i) Jd[i] = 0.0;  // (3, 9) to (4, 2): zero
   Jd[75] = t85;  // (4, 3)
   Jd[76] = t88;  // (4, 4)
   Jd[77] = t95;  // (4, 5)
   Jd[78] = t85;  // (4, 6)
   Jd[79] = t140;  // (4, 7)
   Jd[80] = t140;  // (4, 8)
-  Jd[81] = 0.0;  // (4, 9)
-  Jd[82] = 0.0;  // (4, 10)
-  Jd[83] = 0.0;  // (4, 11)
-  Jd[84] = 0.0;  // (4, 12)
-  Jd[85] = 0.0;  // (4, 13)
-  Jd[86] = 0.0;  // (4, 14)
-  Jd[87] = 0.0;  // (4, 15)
-  Jd[88] = 0.0;  // (4, 16)
-  Jd[89] = 0.0;  // (4, 17)
-  Jd[90] = 0.0;  // (5, 0)
-  Jd[91] = 0.0;  // (5, 1)
-  Jd[92] = 0.0;  // (5, 2)
+  for (int i = 81; i <= 92; ++i) Jd[i] = 0.0;  // (4, 9) to (5, 2): zero
   Jd[93] = t117;  // (5, 3)
   Jd[94] = t118;  // (5, 4)
   Jd[95] = t120;  // (5, 5)
   Jd[96] = t117;  // (5, 6)
   Jd[97] = t141;  // (5, 7)
   Jd[98] = t141;  // (5, 8)
-  Jd[99] = 0.0;  // (5, 9)
-  Jd[100] = 0.0;  // (5, 10)
-  Jd[101] = 0.0;  // (5, 11)
-  Jd[102] = 0.0;  // (5, 12)
-  Jd[103] = 0.0;  // (5, 13)
-  Jd[104] = 0.0;  // (5, 14)
-  Jd[105] = 0.0;  // (5, 15)
-  Jd[106] = 0.0;  // (5, 16)
-  Jd[107] = 0.0;  // (5, 17)
-  Jdqd[0] = -qd[0]*t4 + t57*qd[3] - t79*qd[7] + qd[6]*t70 + qd[1]*t12 + t18*qd[2] - qd[5]*t68 - qd[4]*t67
-      - t84*qd[8];  // v_x
-  Jdqd[1] = -t116*qd[8] - qd[5]*t109 - qd[2]*t94 + qd[3]*t105 + qd[4]*t108 + qd[0]*t85 - qd[1]*t87 - t114*qd[7]
-      + t110*qd[6];  // v_y
-  Jdqd[2] = qd[1]*t118 - qd[5]*t129 - qd[6]*t130 + qd[7]*t133 - t125*qd[3] + qd[4]*t128 + t135*qd[8] + qd[0]*t117
-      - qd[2]*t119;  // v_z
-  Jdqd[3] = t142*t137 + qd[5]*t18 + (-qd[3] - qd[6])*t4 + qd[4]*t12;  // w_x
-  Jdqd[4] = t143*t85 - qd[5]*t94 - t87*qd[4] + t142*t139;  // w_y
-  Jdqd[5] = -qd[5]*t119 + qd[4]*t118 + t141*(qd[7] + qd[8]) + t143*t117;  // w_z
+  for (int i = 99; i <= 107; ++i) Jd[i] = 0.0;  // (5, 9) to (5, 17): zero
+  Jdqd[0] = qd[1]*t12 - qd[0]*t4 + t18*qd[2] - qd[5]*t68 - qd[4]*t67 - t84*qd[8] + t57*qd[3]
+      + (qd[6]*t70 - t79*qd[7]);  // v_x
+  Jdqd[1] = qd[0]*t85 - (qd[2]*t94 + qd[1]*t87) + qd[4]*t108 - qd[5]*t109 + (qd[3]*t105 + t110*qd[6]) - t116*qd[8]
+      - t114*qd[7];  // v_y
+  Jdqd[2] = qd[1]*t118 - qd[2]*t119 + qd[0]*t117 - qd[5]*t129 + qd[4]*t128 - (qd[6]*t130 + t125*qd[3]) + t135*qd[8]
+      + qd[7]*t133;  // v_z
+  Jdqd[3] = t142*t137 + (qd[5]*t18 + (-qd[3] - qd[6])*t4 + qd[4]*t12);  // w_x
+  Jdqd[4] = t143*t85 - t87*qd[4] - qd[5]*t94 + t142*t139;  // w_y
+  Jdqd[5] = qd[4]*t118 - qd[5]*t119 + t143*t117 + t141*(qd[7] + qd[8]);  // w_z
 }
 
 // Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
@@ -5047,7 +2903,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double s_HR_HAA = sc.s[9], c_HR_HAA = sc.c[9];
   const double s_HR_HFE = sc.s[10], c_HR_HFE = sc.c[10];
   const double s_HR_KFE = sc.s[11], c_HR_KFE = sc.c[11];
-  const double t0 = (-qd[5]*q[3] + qd[4]*q[6] + q[5]*qd[3])*0.5;
+  const double t0 = (qd[4]*q[6] - qd[5]*q[3] + q[5]*qd[3])*0.5;
   const double t1 = 4.0*q[4]*t0;
   const double t2 = (qd[5]*q[6] + qd[4]*q[3] - qd[3]*q[4])*0.5;
   const double t3 = 4.0*q[5]*t2;
@@ -5055,9 +2911,9 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t5 = q[3]*t0;
   const double t6 = -0.5*(qd[3]*q[3] + qd[5]*q[5] + qd[4]*q[4]);
   const double t7 = q[5]*t6 + t2*q[6];
-  const double t8 = (-q[5]*qd[4] + qd[5]*q[4] + q[6]*qd[3])*0.5;
+  const double t8 = (qd[5]*q[4] - q[5]*qd[4] + q[6]*qd[3])*0.5;
   const double t9 = q[4]*t8;
-  const double t10 = -t5 + t7 - t9;
+  const double t10 = t7 - (t5 + t9);
   const double t11 = q[4]*t6;
   const double t12 = q[6]*t0;
   const double t13 = t11 + t12;
@@ -5067,16 +2923,16 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t17 = (t9 + t5)*2.0;
   const double t18 = -2.0*t7 + t17;
   const double t19 = (-qd[0]*t4 + t16*qd[2]) + qd[1]*t18;
-  const double t20 = t14 + t11 + t12;
+  const double t20 = t14 + (t11 + t12);
   const double t21 = t2*q[4];
   const double t22 = q[5]*t0;
   const double t23 = q[6]*t8 + q[3]*t6;
-  const double t24 = -t21 - t22 + t23;
+  const double t24 = t23 - (t21 + t22);
   const double t25 = t24*qd[3];
   const double t26 = 4.0*q[3]*t8;
   const double t27 = t3 + t26;
   const double t28 = k4*t27;
-  const double t29 = t9 + t7 + t5;
+  const double t29 = t9 + t5 + t7;
   const double t30 = k5*t24;
   const double t31 = t17 + t7*2.0;
   const double t32 = t22 + t21;
@@ -5091,7 +2947,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t41 = k4*t36;
   const double t42 = t22 + t21 + t23;
   const double t43 = -t42*k1;
-  const double t44 = -t11 - t12 + t14;
+  const double t44 = t14 - (t11 + t12);
   const double t45 = qd[5]*t16 + (qd[4]*t18 - qd[3]*t4);
   const double t46 = -qd[6]*t4;
   const double t47 = (qd[3]*t31 - qd[5]*t34) - t27*qd[4];
@@ -5117,8 +2973,8 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t67 = -1.0 + q[4]*q[4]*2.0;
   const double t68 = t66 + t67;
   const double t69 = t62*t58;
-  const double t70 = (t57 + t59*t63 + t64*t65)*qd[3] - qd[5]*(t10*k5 - t65*t4 + t68*t59)
-      + qd[6]*(t57 - t69*k6 + c_FL_HAA*k6*t20) - qd[4]*((t68*t55 + s_FL_HAA*t4)*k7 + k5*t20) + t19;
+  const double t70 = (t57 + (t59*t63 + t64*t65))*qd[3] + t19 - qd[4]*((t68*t55 + s_FL_HAA*t4)*k7 + k5*t20)
+      + (qd[6]*(t57 + (c_FL_HAA*(k6*t20) - t69*k6)) - qd[5]*(t10*k5 - t65*t4 + t68*t59));
   const double t71 = c_FL_HAA*t24;
   const double t72 = t27*s_FL_HAA;
   const double t73 = q[3]*q[3]*2.0;
@@ -5135,8 +2991,8 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t84 = -t83*2.0;
   const double t85 = t24*2.0;
   const double t86 = -2.0*t80;
-  const double t87 = -(t71*k6 + t77 - t81*k6)*qd[6] - qd[5]*(t82*t65 + t28 + t59*t84) - (t85*t65 + t86*t59 + t77)*qd[3]
-      + t35 + qd[4]*((t29*s_FL_HAA + t83*t55)*k6 + t30);
+  const double t87 = t35 - (t71*k6 - t81*k6 + t77)*qd[6] + qd[4]*((t29*s_FL_HAA + t83*t55)*k6 + t30)
+      - (qd[5]*(t82*t65 + t28 + t59*t84) + (t85*t65 + t86*t59 + t77)*qd[3]);
   const double t88 = t44*2.0;
   const double t89 = t60 - t61;
   const double t90 = -t89*2.0;
@@ -5146,18 +3002,18 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t94 = k6*t93;
   const double t95 = t91*t58;
   const double t96 = c_FL_HAA*t36;
-  const double t97 = -qd[5]*(t88*t65 + t43 + t90*t59) - (t36*t65 - t91*t59 + t94)*qd[3]
-      + qd[4]*(t41 + k6*(t89*t55 + t44*s_FL_HAA)) + t40 - (-k7*t95 + t96*k7 + t94)*qd[6];
+  const double t97 = t40 - qd[5]*(t88*t65 + t43 + t90*t59) - (t96*k7 - k7*t95 + t94)*qd[6]
+      + (qd[4]*(t41 + k6*(t89*t55 + t44*s_FL_HAA)) - (t36*t65 - t91*t59 + t94)*qd[3]);
   const double t98 = c_FL_HAA*2.0;
-  const double t99 = -(t54*t58 + t55*t62 + s_FL_HAA*t20)*2.0 + t10*t98;
+  const double t99 = -(t54*t58 + s_FL_HAA*t20 + t55*t62)*2.0 + t10*t98;
   const double t100 = -qd[7]*t99 + t46;
-  const double t101 = 2.0*(t55*t80 + t24*s_FL_HAA) + t27*c_FL_HAA - t74*t58;
+  const double t101 = 2.0*(t55*t80 + t24*s_FL_HAA) + (t27*c_FL_HAA - t74*t58);
   const double t102 = -qd[7]*t101;
   const double t103 = -2.0*t92;
-  const double t104 = t42*t98 + t103*t58 - t36*s_FL_HAA - t91*t55;
+  const double t104 = t42*t98 - t36*s_FL_HAA + (t103*t58 - t91*t55);
   const double t105 = t104*qd[7] + t50;
   const double t106 = qd[7]*s_FL_HFE;
-  const double t107 = -k9*c_FL_HFE*t55 + k9*t106*s_FL_HAA;
+  const double t107 = -k9*c_FL_HFE*t55 + k9*s_FL_HAA*t106;
   const double t108 = k8*t58 + t107;
   const double t109 = t62*2.0;
   const double t110 = -(c_FL_HAA*t106 + c_FL_HFE*t58)*k9;
@@ -5176,32 +3032,34 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t123 = k11*s_FL_HAA + t113;
   const double t124 = k11*c_FL_HAA + t118;
   const double t125 = c_FL_HAA*t123 - t124*s_FL_HAA;
-  const double t126 = t51 + t56 + c_FL_HAA*t20;
+  const double t126 = t51 + c_FL_HAA*t20 + t56;
   const double t127 = t54*s_FL_HAA + c_FL_HAA*t62;
   const double t128 = c_FL_HFE*qd[7];
-  const double t129 = -t124*t55 - t123*t58 + (k11*t55 + t110)*c_FL_HAA - (t107 - k11*t58)*s_FL_HAA;
+  const double t129 = (k11*t55 + t110)*c_FL_HAA - (t124*t55 + t123*t58 + (t107 - k11*t58)*s_FL_HAA);
   const double t130 = t116 + t118;
-  const double t131 = (t115 + t64*t119)*qd[3] + qd[5]*(-(t54*t120 + t10*t122)*2.0 + t108*t68 + t119*t4)
-      - qd[7]*(t125*t4 + k12*(t126*s_FL_HFE + t127*t128) + t129*t68 - t69*k12*s_FL_HFE)
-      - qd[4]*(t111*t68 + t114*t4 + (t62*t120 + t122*t20)*2.0) + t19 + (t115 + t64*t130)*qd[6];
+  const double t131 = (t115 + t64*t119)*qd[3] + (qd[5]*(t119*t4 - (t54*t120 + t10*t122)*2.0 + t108*t68) + t19
+                                                 - qd[4]*(t111*t68 + (t114*t4 + (t62*t120 + t122*t20)*2.0))
+                                                 - qd[7]*(t125*t4 - t69*(k12*s_FL_HFE) + k12*(t126*s_FL_HFE + t127*t128)
+                                                          + t129*t68)) + (t115 + t64*t130)*qd[6];
   const double t132 = qd[4]*2.0;
   const double t133 = t111*t74;
   const double t134 = t27*t114;
   const double t135 = t108*t80;
   const double t136 = c_FL_HAA*t80;
-  const double t137 = t132*(t29*t114 + t83*t111 + t80*t120 + t24*t122) - (-t133 - t134 + (t135 + t24*t119)*2.0)*qd[3]
-      + qd[7]*((-k9*t76 + k12*t71 - k12*t81)*s_FL_HFE + (t29*t125 + t83*t129)*2.0 + t128*(t117*t74 + k12*t136)) + t35
-      - qd[5]*((t83*t108 + t29*t119)*2.0 + t74*t120 + t27*t122) + qd[6]*(-2.0*(t135 + t24*t130) + t133 + t134);
+  const double t137 = t132*(t29*t114 + (t80*t120 + t24*t122) + t83*t111) + t35
+      - ((t135 + t24*t119)*2.0 - (t133 + t134))*qd[3] + (qd[6]*(t133 + t134 - 2.0*(t135 + t24*t130))
+                                                         - qd[5]*((t83*t108 + t29*t119)*2.0 + (t74*t120 + t27*t122)))
+      + qd[7]*((k12*t71 - k12*t81 - k9*t76)*s_FL_HFE + t128*(t117*t74 + k12*t136) + (t29*t125 + t83*t129)*2.0);
   const double t138 = t91*c_FL_HAA;
   const double t139 = t92*s_FL_HAA;
   const double t140 = 2.0*(t42*t114 + t111*t92) + t91*t108;
   const double t141 = qd[7]*(s_FL_HFE*(k9*t96 - k9*t95 + k12*t93) + (k9*t138 + k12*t139)*t128
-                             + (t129*t89 + t44*t125)*2.0) - (t140 + t36*t130)*qd[6]
-      + qd[5]*(-(t108*t89 + t44*t119)*2.0 + 2.0*(t42*t122 + t92*t120)) + t40
-      + qd[4]*(t91*t120 + (t44*t114 + t111*t89)*2.0 + t36*t122) - qd[3]*(t140 + t36*t119);
+                             + (t129*t89 + t44*t125)*2.0) - qd[3]*(t140 + t36*t119)
+      + (qd[5]*(-(t108*t89 + t44*t119)*2.0 + 2.0*(t42*t122 + t92*t120)) + t40
+         + qd[4]*(t91*t120 + t36*t122 + (t44*t114 + t111*t89)*2.0) - (t140 + t36*t130)*qd[6]);
   const double t142 = t45 - qd[8]*t99 + t100;
-  const double t143 = t102 - qd[8]*t101 + t48;
-  const double t144 = t105 + t49 + t104*qd[8];
+  const double t143 = t102 + t48 - qd[8]*t101;
+  const double t144 = t105 + (t49 + t104*qd[8]);
   const double t145 = t10*k14;
   const double t146 = k17*t27;
   const double t147 = t24*k14;
@@ -5218,8 +3076,8 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t158 = t10*s_FR_HAA;
   const double t159 = (t157 + t158)*k20;
   const double t160 = t155*t62;
-  const double t161 = -qd[4]*(k19*(t68*t153 + s_FR_HAA*t4) + k14*t20) + (t64*t154 + t156*t63 + t159)*qd[3]
-      + qd[9]*(-k20*t160 + c_FR_HAA*k20*t20 + t159) + t19 - qd[5]*(t145 + t156*t68 - t154*t4);
+  const double t161 = t19 - qd[4]*(k19*(t68*t153 + s_FR_HAA*t4) + k14*t20) - qd[5]*(t145 + t156*t68 - t154*t4)
+      + ((t64*t154 + t156*t63 + t159)*qd[3] + qd[9]*(c_FR_HAA*(k20*t20) - k20*t160 + t159));
   const double t162 = t80*2.0;
   const double t163 = t27*s_FR_HAA;
   const double t164 = t74*t153;
@@ -5228,20 +3086,20 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t167 = -2.0*t24;
   const double t168 = c_FR_HAA*t24;
   const double t169 = t155*t80;
-  const double t170 = (t156*t162 + t166 + t154*t167)*qd[3] - qd[5]*(t156*t84 + t154*t82 + t146)
-      + qd[9]*(-k21*t168 + t166 + k21*t169) + qd[4]*(k20*(s_FR_HAA*t29 + t83*t153) + t147) + t35;
+  const double t170 = (t156*t162 + t154*t167 + t166)*qd[3] + t35 + qd[4]*(k20*(s_FR_HAA*t29 + t83*t153) + t147)
+      + (qd[9]*(k21*t169 - k21*t168 + t166) - qd[5]*(t156*t84 + t146 + t154*t82));
   const double t171 = t91*t155;
   const double t172 = t42*s_FR_HAA + t92*t153;
   const double t173 = k20*t172;
-  const double t174 = -qd[9]*(-k19*t171 + k19*c_FR_HAA*t36 + t173) - qd[3]*(-t156*t91 + t154*t36 + t173)
-      - qd[5]*(t148 + t156*t90 + t154*t88) + qd[4]*(t149 + k20*(t89*t153 + s_FR_HAA*t44)) + t40;
-  const double t175 = t10*c_FR_HAA*2.0 - 2.0*(s_FR_HAA*t20 + t62*t153 + t54*t155);
+  const double t174 = t40 - qd[9]*(k19*t36*c_FR_HAA - k19*t171 + t173) + qd[4]*(t149 + k20*(t89*t153 + s_FR_HAA*t44))
+      - (qd[3]*(t154*t36 - t156*t91 + t173) + qd[5]*(t148 + t156*t90 + t154*t88));
+  const double t175 = t10*2.0*c_FR_HAA - 2.0*(s_FR_HAA*t20 + t62*t153 + t54*t155);
   const double t176 = -t175*qd[10] + t45;
-  const double t177 = c_FR_HAA*t27 + (t80*t153 + s_FR_HAA*t24)*2.0 - t155*t74;
+  const double t177 = c_FR_HAA*t27 - t155*t74 + (t80*t153 + s_FR_HAA*t24)*2.0;
   const double t178 = t151 - t177*qd[10];
   const double t179 = t92*2.0;
   const double t180 = -t42*2.0;
-  const double t181 = t179*t155 + s_FR_HAA*t36 + t91*t153 + t180*c_FR_HAA;
+  const double t181 = t179*t155 + t91*t153 + (s_FR_HAA*t36 + t180*c_FR_HAA);
   const double t182 = t152 - qd[10]*t181;
   const double t183 = c_FR_HAA*k22;
   const double t184 = -k23*c_FR_HFE;
@@ -5256,37 +3114,39 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t193 = c_FR_HFE*t192;
   const double t194 = s_FR_HAA*k22 + t193;
   const double t195 = t189*t109 + 2.0*(t54*t191 + t10*t194);
-  const double t196 = k23*c_FR_HFE*qd[10];
+  const double t196 = k23*qd[10]*c_FR_HFE;
   const double t197 = k23*s_FR_HFE;
   const double t198 = k17 + t197;
-  const double t199 = t183 + t185 + k13;
+  const double t199 = t183 + k13 + t185;
   const double t200 = c_FR_HFE*qd[10];
   const double t201 = c_FR_HAA*t62 + t54*s_FR_HAA;
-  const double t202 = t157 + t158 + c_FR_HAA*t20;
+  const double t202 = t157 + (t158 + c_FR_HAA*t20);
   const double t203 = c_FR_HAA*k26 + t185;
   const double t204 = k26*s_FR_HAA + t193;
   const double t205 = -t203*s_FR_HAA + c_FR_HAA*t204;
-  const double t206 = -t204*t155 + c_FR_HAA*(k26*t153 + t190) - t203*t153 - (-t155*k26 + t188)*s_FR_HAA;
-  const double t207 = qd[9]*(t186*t64 + t195) - qd[5]*(-t68*t189 + (t54*t196 + t10*t198)*2.0 - t199*t4)
-      - (k25*(t200*t201 + t202*s_FR_HFE) + t205*t4 - k25*s_FR_HFE*t160 + t68*t206)*qd[10] + (t64*t199 + t195)*qd[3]
-      + t19 - qd[4]*(t68*t191 + (t198*t20 + t196*t62)*2.0 + t194*t4);
+  const double t206 = c_FR_HAA*(k26*t153 + t190) - (t204*t155 + t203*t153 + (-t155*k26 + t188)*s_FR_HAA);
+  const double t207 = qd[9]*(t186*t64 + t195) + (t19 - qd[5]*((t54*t196 + t10*t198)*2.0 - (t68*t189 + t199*t4))
+                                                 - qd[4]*(t68*t191 + ((t198*t20 + t196*t62)*2.0 + t194*t4))
+                                                 - (k25*(t200*t201 + t202*s_FR_HFE) - k25*s_FR_HFE*t160 + t205*t4
+                                                    + t68*t206)*qd[10]) + (t64*t199 + t195)*qd[3];
   const double t208 = s_FR_HAA*t74;
   const double t209 = c_FR_HAA*t80;
   const double t210 = t191*t74;
   const double t211 = t194*t27;
   const double t212 = t189*t80;
-  const double t213 = -qd[5]*(t196*t74 + (t29*t199 + t83*t189)*2.0 + t198*t27)
-      + (s_FR_HFE*(-k25*t169 + k25*t168 - k23*t165) + (t205*t29 + t83*t206)*2.0 + t200*(-k23*t208 + k25*t209))*qd[10]
-      - (-t210 - t211 + (t212 + t24*t199)*2.0)*qd[3] + t132*(t196*t80 + t194*t29 + t198*t24 + t83*t191) + t35
-      + qd[9]*(t211 - 2.0*(t212 + t186*t24) + t210);
+  const double t213 = t132*(t196*t80 + t198*t24 + t194*t29 + t83*t191) + t35
+      + qd[9]*(t211 + t210 - 2.0*(t212 + t186*t24)) - (qd[5]*(t196*t74 + t198*t27 + (t29*t199 + t83*t189)*2.0)
+                                                       + ((t212 + t24*t199)*2.0 - (t210 + t211))*qd[3])
+      + (s_FR_HFE*(k25*t168 - k25*t169 - k23*t165) + t200*(-k23*t208 + k25*t209) + (t205*t29 + t83*t206)*2.0)*qd[10];
   const double t214 = t91*t189 + (t191*t92 + t194*t42)*2.0;
   const double t215 = s_FR_HAA*t92;
-  const double t216 = -qd[9]*(t214 + t186*t36) + ((t194*t44 + t89*t191)*2.0 + t91*t196 + t198*t36)*qd[4]
-      + qd[5]*((t196*t92 + t198*t42)*2.0 - (t89*t189 + t199*t44)*2.0) + t40 - qd[3]*(t214 + t199*t36)
-      + (t200*(t215*k25 + t91*t192) + (t205*t44 + t89*t206)*2.0 + s_FR_HFE*(t36*t192 + k25*t172 - k23*t171))*qd[10];
-  const double t217 = t176 - t175*qd[11] + t150;
-  const double t218 = -t177*qd[11] + t178 + t47;
-  const double t219 = t182 - qd[11]*t181 + t50;
+  const double t216 = ((t194*t44 + t89*t191)*2.0 + (t91*t196 + t198*t36))*qd[4]
+      + (qd[5]*((t196*t92 + t198*t42)*2.0 - (t89*t189 + t199*t44)*2.0) + t40) - qd[9]*(t214 + t186*t36)
+      - qd[3]*(t214 + t199*t36) + (t200*(t215*k25 + t91*t192) + s_FR_HFE*(t36*t192 - k23*t171 + k25*t172)
+                                   + (t205*t44 + t89*t206)*2.0)*qd[10];
+  const double t217 = t176 + (t150 - t175*qd[11]);
+  const double t218 = t47 - t177*qd[11] + t178;
+  const double t219 = t182 + (t50 - qd[11]*t181);
   const double t220 = t27*k31;
   const double t221 = k30*t24;
   const double t222 = -t42*k27;
@@ -5302,28 +3162,28 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t232 = t54*t231;
   const double t233 = (t230 + t232)*k34;
   const double t234 = t227*t62;
-  const double t235 = qd[5]*(-t68*t228 - t10*k27 + t229*t4) + (t64*t229 + t233 + t63*t228)*qd[3]
-      - qd[4]*(k33*(t68*t231 + s_HL_HAA*t4) + k30*t20) + (c_HL_HAA*t20*k34 + t233 - t234*k34)*qd[12] + t19;
+  const double t235 = qd[5]*(t229*t4 - (t68*t228 + t10*k27)) + t19 + (c_HL_HAA*(t20*k34) - t234*k34 + t233)*qd[12]
+      + ((t64*t229 + t63*t228 + t233)*qd[3] - qd[4]*(k33*(t68*t231 + s_HL_HAA*t4) + k30*t20));
   const double t236 = t74*t231;
   const double t237 = t27*s_HL_HAA;
   const double t238 = t236 + t237;
   const double t239 = k33*t238;
   const double t240 = t227*t80;
   const double t241 = c_HL_HAA*t24;
-  const double t242 = qd[3]*(t229*t167 + t239 + t162*t228) + (k35*t240 + t239 - k35*t241)*qd[12]
-      + (t221 + (t29*s_HL_HAA + t83*t231)*k34)*qd[4] - qd[5]*(t229*t82 + t84*t228 + t220) + t35;
+  const double t242 = qd[3]*(t229*t167 + t162*t228 + t239) + t35 - qd[5]*(t229*t82 + t220 + t84*t228)
+      + ((k35*t240 - k35*t241 + t239)*qd[12] + (t221 + (t29*s_HL_HAA + t83*t231)*k34)*qd[4]);
   const double t243 = t92*t231 + t42*s_HL_HAA;
   const double t244 = k34*t243;
   const double t245 = c_HL_HAA*t36;
   const double t246 = t91*t227;
-  const double t247 = -qd[3]*(t244 + t229*t36 - t91*t228) - qd[5]*(t229*t88 + t222 + t90*t228)
-      + qd[4]*((t89*t231 + t44*s_HL_HAA)*k34 + t223) + t40 - qd[12]*(t244 + k33*t245 - t246*k33);
+  const double t247 = t40 - qd[3]*(t244 + (t229*t36 - t91*t228)) - qd[12]*(t244 + (k33*t245 - t246*k33))
+      + (qd[4]*((t89*t231 + t44*s_HL_HAA)*k34 + t223) - qd[5]*(t229*t88 + t222 + t90*t228));
   const double t248 = -t10*2.0;
   const double t249 = c_HL_HAA*t248 + (t62*t231 + s_HL_HAA*t20 + t54*t227)*2.0;
   const double t250 = t224 + t249*qd[13];
   const double t251 = t27*c_HL_HAA - t227*t74 + (t80*t231 + t24*s_HL_HAA)*2.0;
   const double t252 = -t251*qd[13] + t225;
-  const double t253 = t36*s_HL_HAA + t227*t179 + t91*t231 + t180*c_HL_HAA;
+  const double t253 = t36*s_HL_HAA + t180*c_HL_HAA + (t227*t179 + t91*t231);
   const double t254 = -qd[13]*t253;
   const double t255 = s_HL_HFE*qd[13];
   const double t256 = -(c_HL_HAA*t255 + t227*c_HL_HFE)*k36;
@@ -5334,11 +3194,11 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t261 = c_HL_HAA*t260;
   const double t262 = k37*s_HL_HAA + t261;
   const double t263 = t257*t231 + k36*s_HL_HAA*t255;
-  const double t264 = -c_HL_HAA*(t256 + k37*t231) + t259*t231 + t262*t227 + (-t227*k37 + t263)*s_HL_HAA;
+  const double t264 = t259*t231 + t262*t227 + (-t227*k37 + t263)*s_HL_HAA - c_HL_HAA*(t256 + k37*t231);
   const double t265 = s_HL_HAA*t259 - t262*c_HL_HAA;
   const double t266 = qd[13]*c_HL_HFE;
   const double t267 = t54*s_HL_HAA + c_HL_HAA*t62;
-  const double t268 = t230 + t232 + c_HL_HAA*t20;
+  const double t268 = t230 + c_HL_HAA*t20 + t232;
   const double t269 = c_HL_HAA*k39;
   const double t270 = t269 + t258;
   const double t271 = k39*s_HL_HAA + t261;
@@ -5349,26 +3209,26 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t276 = s_HL_HFE*k36;
   const double t277 = t276 + k31;
   const double t278 = qd[13]*t260;
-  const double t279 = -(-t68*t264 - t234*s_HL_HFE*k38 - t265*t4 + k38*(t266*t267 + s_HL_HFE*t268))*qd[13]
-      + qd[12]*(t64*t270 + t274) + qd[3]*(t64*t275 + t274) + t19
-      + qd[5]*(-2.0*(t10*t277 + t54*t278) + t275*t4 + t68*t273)
-      - qd[4]*((t278*t62 + t277*t20)*2.0 + t271*t4 + t68*t272);
+  const double t279 = t19 + qd[5]*(t275*t4 - 2.0*(t10*t277 + t54*t278) + t68*t273)
+      - qd[4]*((t278*t62 + t277*t20)*2.0 + t271*t4 + t68*t272) - (k38*(t266*t267 + s_HL_HFE*t268)
+      - (t234*(s_HL_HFE*k38) + t265*t4) - t68*t264)*qd[13] + qd[12]*(t64*t270 + t274) + qd[3]*(t64*t275 + t274);
   const double t280 = t86*t273 + (t27*t271 + t272*t74);
   const double t281 = t74*s_HL_HAA;
   const double t282 = c_HL_HAA*t80;
-  const double t283 = qd[3]*(t280 + t275*t167) - qd[5]*(t27*t277 + (t275*t29 + t83*t273)*2.0 + t278*t74)
-      + t132*(t24*t277 + t278*t80 + t29*t271 + t83*t272) + qd[12]*(t280 + t270*t167) + t35
-      - (s_HL_HFE*(-k41*t241 + k41*t240 + k36*t238) + 2.0*(t83*t264 + t265*t29) + t266*(t281*k36 - t282*k41))*qd[13];
+  const double t283 = qd[3]*(t280 + t275*t167) + (t132*(t24*t277 + t278*t80 + t29*t271 + t83*t272) + t35
+                                                  - qd[5]*(t27*t277 + t278*t74 + (t275*t29 + t83*t273)*2.0))
+      + qd[12]*(t280 + t270*t167) - (s_HL_HFE*(k41*t240 - k41*t241 + k36*t238) + t266*(t281*k36 - t282*k41)
+                                     + 2.0*(t83*t264 + t265*t29))*qd[13];
   const double t284 = t91*c_HL_HAA;
   const double t285 = t92*s_HL_HAA;
   const double t286 = t91*t273 + (t272*t92 + t42*t271)*2.0;
-  const double t287 = qd[13]*(-2.0*(t265*t44 + t89*t264) + s_HL_HFE*(k38*t243 + k36*t245 - t246*k36)
-                              + (k36*t284 + k38*t285)*t266) + t40 + qd[4]*(t91*t278 + (t272*t89 + t44*t271)*2.0
-      + t277*t36) - qd[3]*(t286 + t275*t36) - qd[12]*(t270*t36 + t286)
-      + qd[5]*(-2.0*(t275*t44 + t89*t273) + (t42*t277 + t278*t92)*2.0);
+  const double t287 = qd[13]*(s_HL_HFE*(k38*t243 + (k36*t245 - t246*k36)) + (k36*t284 + k38*t285)*t266
+                              - 2.0*(t265*t44 + t89*t264)) - qd[12]*(t270*t36 + t286)
+      + (t40 + qd[5]*(-2.0*(t275*t44 + t89*t273) + (t42*t277 + t278*t92)*2.0)
+         + qd[4]*(t91*t278 + t277*t36 + (t272*t89 + t44*t271)*2.0) - qd[3]*(t286 + t275*t36));
   const double t288 = t45 + t249*qd[14] + t250;
-  const double t289 = -t251*qd[14] + t252 + t47;
-  const double t290 = t254 - qd[14]*t253 + t226;
+  const double t289 = t47 - t251*qd[14] + t252;
+  const double t290 = t254 + t226 - qd[14]*t253;
   const double t291 = t27*k45;
   const double t292 = t24*k47;
   const double t293 = -k43*t42;
@@ -5384,27 +3244,28 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t303 = t10*s_HR_HAA;
   const double t304 = (t302 + t303)*k49;
   const double t305 = t300*t62;
-  const double t306 = -(k48*(s_HR_HAA*t4 + t68*t298) + k47*t20)*qd[4] - qd[5]*(t10*k47 - t299*t4 + t68*t301)
-      + qd[3]*(t299*t64 + t304 + t63*t301) + t19 + (t304 + c_HR_HAA*k49*t20 - t305*k49)*qd[15];
+  const double t306 = t19 - (k48*(s_HR_HAA*t4 + t68*t298) + k47*t20)*qd[4]
+      + (t304 + (c_HR_HAA*(k49*t20) - t305*k49))*qd[15] + (qd[3]*(t299*t64 + t63*t301 + t304)
+                                                           - qd[5]*(t10*k47 - t299*t4 + t68*t301));
   const double t307 = t27*s_HR_HAA;
   const double t308 = t298*t74;
   const double t309 = t307 + t308;
   const double t310 = -k48*t309;
   const double t311 = t24*c_HR_HAA;
   const double t312 = t80*t300;
-  const double t313 = -qd[5]*(t301*t84 + t299*t82 + t291) - (t310 + t299*t85 + t86*t301)*qd[3] + t35
-      - (t310 + t311*k49 - t312*k49)*qd[15] + qd[4]*((t29*s_HR_HAA + t83*t298)*k49 + t292);
+  const double t313 = t35 - qd[5]*(t301*t84 + t291 + t299*t82) + qd[4]*((t29*s_HR_HAA + t83*t298)*k49 + t292)
+      - ((t310 + (t299*t85 + t86*t301))*qd[3] + (t310 + (t311*k49 - t312*k49))*qd[15]);
   const double t314 = t298*t92 + t42*s_HR_HAA;
   const double t315 = t314*k49;
   const double t316 = c_HR_HAA*t36;
   const double t317 = t91*t300;
-  const double t318 = -qd[5]*(t299*t88 + t90*t301 + t293) - qd[3]*(t315 - t91*t301 + t299*t36) + t40
-      + qd[4]*((t89*t298 + t44*s_HR_HAA)*k49 + t294) - (k48*t316 - k48*t317 + t315)*qd[15];
+  const double t318 = t40 - qd[5]*(t299*t88 + t293 + t90*t301) - (k48*t316 - k48*t317 + t315)*qd[15]
+      + (qd[4]*((t89*t298 + t44*s_HR_HAA)*k49 + t294) - qd[3]*(t315 + (t299*t36 - t91*t301)));
   const double t319 = 2.0*(t54*t300 + s_HR_HAA*t20 + t298*t62) + t248*c_HR_HAA;
   const double t320 = t295 + t319*qd[16];
-  const double t321 = (t24*s_HR_HAA + t298*t80)*2.0 - t74*t300 + t27*c_HR_HAA;
+  const double t321 = (t24*s_HR_HAA + t298*t80)*2.0 + (t27*c_HR_HAA - t74*t300);
   const double t322 = -t321*qd[16] + t296;
-  const double t323 = t103*t300 - t36*s_HR_HAA + t42*c_HR_HAA*2.0 - t91*t298;
+  const double t323 = t103*t300 - t91*t298 + (t42*2.0*c_HR_HAA - t36*s_HR_HAA);
   const double t324 = t323*qd[16] + t50;
   const double t325 = s_HR_HFE*k50;
   const double t326 = t325 + k45;
@@ -5416,7 +3277,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t332 = -k50*s_HR_HAA;
   const double t333 = c_HR_HFE*t332;
   const double t334 = c_HR_HAA*k52;
-  const double t335 = k42 + t333 + t334;
+  const double t335 = k42 + t334 + t333;
   const double t336 = c_HR_HAA*t327;
   const double t337 = k52*s_HR_HAA + t336;
   const double t338 = -k50*(c_HR_HAA*t329 + c_HR_HFE*t300);
@@ -5428,36 +3289,36 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t344 = s_HR_HAA*k54 + t336;
   const double t345 = t343*s_HR_HAA + c_HR_HAA*t344;
   const double t346 = t332*t329 + t298*t327;
-  const double t347 = -t300*t344 + t343*t298 + c_HR_HAA*(t298*k54 + t338) + (t346 + t300*k54)*s_HR_HAA;
-  const double t348 = c_HR_HAA*t20 + t302 + t303;
+  const double t347 = t343*t298 - t300*t344 + (t346 + t300*k54)*s_HR_HAA + c_HR_HAA*(t298*k54 + t338);
+  const double t348 = c_HR_HAA*t20 + t303 + t302;
   const double t349 = c_HR_HAA*t62 + t54*s_HR_HAA;
   const double t350 = c_HR_HFE*qd[16];
-  const double t351 = -qd[5]*((t10*t326 + t54*t328)*2.0 - t68*t331 - t335*t4) + (t64*t335 + t340)*qd[3]
-      + (t340 + t64*t341)*qd[15] - qd[4]*(t337*t4 + (t326*t20 + t62*t328)*2.0 + t68*t339) + t19
-      - (-s_HR_HFE*t305*k53 + t345*t4 + t68*t347 + k53*(s_HR_HFE*t348 + t349*t350))*qd[16];
+  const double t351 = t19 - qd[5]*((t10*t326 + t54*t328)*2.0 - t335*t4 - t68*t331)
+      - qd[4]*(t337*t4 + (t326*t20 + t62*t328)*2.0 + t68*t339) - (t345*t4 - s_HR_HFE*k53*t305
+      + k53*(s_HR_HFE*t348 + t349*t350) + t68*t347)*qd[16] + (t64*t335 + t340)*qd[3] + (t340 + t64*t341)*qd[15];
   const double t352 = (t74*t339 + t27*t337) + t86*t331;
   const double t353 = t80*c_HR_HAA;
-  const double t354 = qd[15]*(t352 + t341*t167) + t132*(t83*t339 + t24*t326 + t337*t29 + t80*t328)
-      - qd[5]*((t335*t29 + t83*t331)*2.0 + t74*t328 + t27*t326)
-      + qd[16]*((k53*t353 + t74*t332)*t350 + (t83*t347 + t29*t345)*2.0 + s_HR_HFE*(-t312*k53 + k53*t311 - k50*t309))
-      + t35 + qd[3]*(t352 + t335*t167);
+  const double t354 = qd[15]*(t352 + t341*t167) + (t132*(t83*t339 + (t24*t326 + t80*t328 + t337*t29)) + t35
+                                                   - qd[5]*((t335*t29 + t83*t331)*2.0 + (t74*t328 + t27*t326)))
+      + qd[3]*(t352 + t335*t167) + qd[16]*((k53*t353 + t74*t332)*t350 + s_HR_HFE*(k53*t311 - t312*k53 - k50*t309)
+                                           + (t83*t347 + t29*t345)*2.0);
   const double t355 = t92*s_HR_HAA;
   const double t356 = t91*c_HR_HAA;
   const double t357 = t91*t331 + (t339*t92 + t42*t337)*2.0;
-  const double t358 = ((t44*t345 + t89*t347)*2.0 + s_HR_HFE*(-k50*t317 + k50*t316 + k53*t314)
-                       + (k53*t355 + k50*t356)*t350)*qd[16] - qd[15]*(t357 + t36*t341)
-      + (t91*t328 + t326*t36 + (t89*t339 + t337*t44)*2.0)*qd[4] + t40 - (t335*t36 + t357)*qd[3]
-      - qd[5]*((t335*t44 + t89*t331)*2.0 - (t92*t328 + t42*t326)*2.0);
-  const double t359 = t45 + t320 + t319*qd[17];
-  const double t360 = t322 - qd[17]*t321 + t47;
-  const double t361 = qd[17]*t323 + t324 + t297;
+  const double t358 = ((t44*t345 + t89*t347)*2.0 + (s_HR_HFE*(k50*t316 - k50*t317 + k53*t314)
+                                                    + (k53*t355 + k50*t356)*t350))*qd[16] - (t335*t36 + t357)*qd[3]
+      + ((t91*t328 + t326*t36 + (t89*t339 + t337*t44)*2.0)*qd[4]
+         + (t40 - qd[5]*((t335*t44 + t89*t331)*2.0 - (t92*t328 + t42*t326)*2.0)) - qd[15]*(t357 + t36*t341));
+  const double t359 = t45 + t319*qd[17] + t320;
+  const double t360 = t322 + (t47 - qd[17]*t321);
+  const double t361 = qd[17]*t323 + t297 + t324;
   const double t362 = c_FL_KFE*s_FL_HFE + c_FL_HFE*s_FL_KFE;
   const double t363 = k55*t362;
   const double t364 = t363 + t121;
   const double t365 = s_FL_KFE*s_FL_HFE;
   const double t366 = c_FL_HFE*c_FL_KFE;
   const double t367 = -t365 + t366;
-  const double t368 = -k55*t367*s_FL_HAA;
+  const double t368 = -k55*s_FL_HAA*t367;
   const double t369 = t368 + t118;
   const double t370 = t369 + k56*c_FL_HAA;
   const double t371 = t128*s_FL_KFE;
@@ -5466,117 +3327,118 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t374 = s_FL_HFE*t373;
   const double t375 = s_FL_KFE*qd[8];
   const double t376 = t375*c_FL_HFE;
-  const double t377 = -k55*(s_FL_HAA*(-t371 - t372 - t374 - t376) + t55*t367);
+  const double t377 = -k55*(-s_FL_HAA*(t371 + t372 + (t374 + t376)) + t55*t367);
   const double t378 = t107 + t377;
   const double t379 = -k55*c_FL_HAA*(t365 - t366);
   const double t380 = t379 + t113;
   const double t381 = t380 + k56*s_FL_HAA;
-  const double t382 = -k55*(t367*t58 + (t372 + t374 + t376 + t371)*c_FL_HAA);
+  const double t382 = -k55*(t367*t58 + (t372 + t374 + (t376 + t371))*c_FL_HAA);
   const double t383 = t110 + t382;
-  const double t384 = t55*t370 + (k57*t58 + t378)*s_FL_HAA + t381*t58 - c_FL_HAA*(k56*t55 + t383);
+  const double t384 = t55*t370 + t381*t58 + (k57*t58 + t378)*s_FL_HAA - c_FL_HAA*(k56*t55 + t383);
   const double t385 = s_FL_HAA*t370 - c_FL_HAA*t381;
-  const double t386 = -t375*s_FL_HFE + t128*c_FL_KFE - s_FL_KFE*t106 + c_FL_HFE*t373;
+  const double t386 = t128*c_FL_KFE - t375*s_FL_HFE + (c_FL_HFE*t373 - s_FL_KFE*t106);
   const double t387 = k55*t386 + t120;
   const double t388 = k58*s_FL_HAA + t380;
   const double t389 = t55*k58 + t383;
-  const double t390 = k4 + t363 + t121;
+  const double t390 = k4 + t121 + t363;
   const double t391 = t378 + k59*t58;
   const double t392 = (t54*t389 + t10*t388)*2.0 + t391*t109;
   const double t393 = c_FL_HAA*k58;
   const double t394 = t393 + k0 + t369;
   const double t395 = t368 + c_FL_HAA*k61;
   const double t396 = s_FL_HAA*k61 + t379;
-  const double t397 = -c_FL_HAA*(t55*k61 + t382) + t55*t395 + (-k61*t58 + t377)*s_FL_HAA + t396*t58;
+  const double t397 = t55*t395 + t396*t58 - c_FL_HAA*(t55*k61 + t382) + (-k61*t58 + t377)*s_FL_HAA;
   const double t398 = s_FL_HAA*t395 - c_FL_HAA*t396;
   const double t399 = t393 + t369;
-  const double t400 = -(t63*t364*t58 - t68*t384 - t385*t4 + (t126*t364 + t387*t127)*2.0)*qd[7]
-      - qd[4]*(t388*t4 + t68*t389 + (t387*t62 + t390*t20)*2.0) + (t392 + t64*t394)*qd[3]
-      - (-t69*k60*t362 - t397*t68 - t398*t4 + k60*(t127*t386 + t126*t362))*qd[8] + t19
-      - qd[5]*(-t394*t4 + (t10*t390 + t387*t54)*2.0 - t68*t391) + (t392 + t64*t399)*qd[6];
+  const double t400 = t19 - qd[4]*(t388*t4 + (t387*t62 + t390*t20)*2.0 + t68*t389)
+      - qd[5]*((t10*t390 + t387*t54)*2.0 - t394*t4 - t68*t391) - (k60*(t127*t386 + t126*t362) - (t69*k60*t362 + t398*t4)
+      - t397*t68)*qd[8] - (t63*t58*t364 - t385*t4 + (t126*t364 + t387*t127)*2.0 - t68*t384)*qd[7]
+      + ((t392 + t64*t394)*qd[3] + (t392 + t64*t399)*qd[6]);
   const double t401 = (t27*t388 + t389*t74) + t86*t391;
-  const double t402 = -(t387*(t74*s_FL_HAA + t86*c_FL_HAA) + (t72 + t75 + c_FL_HAA*t167 + t162*t58)*t364
-                        + (t83*t384 + t29*t385)*2.0)*qd[7] + t132*(t24*t390 + t387*t80 + t83*t389 + t29*t388)
-      + (t399*t167 + t401)*qd[6] - ((-t71*k62 + k55*t76 + t81*k62)*t362 + (t29*t398 + t397*t83)*2.0
-                                    + (k55*t74*s_FL_HAA - t136*k62)*t386)*qd[8] + qd[3]*(t394*t167 + t401) + t35
-      - qd[5]*((t83*t391 + t29*t394)*2.0 + t27*t390 + t387*t74);
+  const double t402 = t132*(t24*t390 + t29*t388 + t387*t80 + t83*t389) + t35 + (t399*t167 + t401)*qd[6]
+      + (qd[3]*(t394*t167 + t401) - qd[5]*((t83*t391 + t29*t394)*2.0 + (t27*t390 + t387*t74)))
+      - ((t81*k62 - t71*k62 + k55*t76)*t362 + (k55*t74*s_FL_HAA - t136*k62)*t386 + (t29*t398 + t397*t83)*2.0)*qd[8]
+      - (t387*(t74*s_FL_HAA + t86*c_FL_HAA) + (t72 + c_FL_HAA*t167 + (t75 + t162*t58))*t364
+         + (t83*t384 + t29*t385)*2.0)*qd[7];
   const double t403 = t91*t391 + (t389*t92 + t42*t388)*2.0;
-  const double t404 = -(t394*t36 + t403)*qd[3] - qd[5]*((t89*t391 + t394*t44)*2.0 - (t42*t390 + t387*t92)*2.0)
-      + ((k60*t93 - k55*t95 + k55*t96)*t362 - 2.0*(t397*t89 + t398*t44) + (k60*t139 + k55*t138)*t386)*qd[8]
-      - (t399*t36 + t403)*qd[6] + qd[4]*(t387*t91 + (t44*t388 + t389*t89)*2.0 + t36*t390) + t40
-      + qd[7]*(-(t89*t384 + t385*t44)*2.0 + (-t95 + t93*2.0 + t96)*t364 + t387*(t138 + t179*s_FL_HAA));
+  const double t404 = qd[4]*(t387*t91 + t36*t390 + (t44*t388 + t389*t89)*2.0) - (t394*t36 + t403)*qd[3]
+      + (t40 - qd[5]*((t89*t391 + t394*t44)*2.0 - (t42*t390 + t387*t92)*2.0) - (t399*t36 + t403)*qd[6])
+      + ((k60*t93 + (k55*t96 - k55*t95))*t362 + (k60*t139 + k55*t138)*t386 - 2.0*(t397*t89 + t398*t44))*qd[8]
+      + qd[7]*((t96 - t95 + t93*2.0)*t364 + t387*(t138 + t179*s_FL_HAA) - (t89*t384 + t385*t44)*2.0);
   const double t405 = s_FR_HFE*s_FR_KFE;
   const double t406 = c_FR_HFE*c_FR_KFE;
   const double t407 = t405 - t406;
   const double t408 = k63*s_FR_HAA*t407;
   const double t409 = t408 + t185;
   const double t410 = c_FR_HAA*k64;
-  const double t411 = t409 + t410 + k13;
+  const double t411 = t409 + (t410 + k13);
   const double t412 = t200*s_FR_KFE;
   const double t413 = c_FR_KFE*t187;
   const double t414 = qd[11]*s_FR_KFE;
   const double t415 = t414*c_FR_HFE;
   const double t416 = c_FR_KFE*qd[11];
   const double t417 = t416*s_FR_HFE;
-  const double t418 = k63*(t407*t153 + s_FR_HAA*(t412 + t413 + t415 + t417));
+  const double t418 = k63*(t407*t153 + s_FR_HAA*(t412 + t413 + (t415 + t417)));
   const double t419 = t188 + t418;
   const double t420 = t419 + k65*t155;
   const double t421 = k63*c_FR_HAA;
   const double t422 = t421*(-t405 + t406);
   const double t423 = t422 + t193;
   const double t424 = t423 + s_FR_HAA*k64;
-  const double t425 = k63*(t155*t407 + c_FR_HAA*(-t417 - t412 - t415 - t413));
+  const double t425 = k63*(t155*t407 - c_FR_HAA*(t417 + t412 + (t415 + t413)));
   const double t426 = t190 + t425;
   const double t427 = k64*t153 + t426;
   const double t428 = t420*t109 + 2.0*(t10*t424 + t54*t427);
   const double t429 = t423 + s_FR_HAA*k66;
   const double t430 = t409 + c_FR_HAA*k66;
   const double t431 = c_FR_HAA*t429 - t430*s_FR_HAA;
-  const double t432 = c_FR_HAA*(t426 + t153*k66) - t430*t153 - s_FR_HAA*(t419 + k67*t155) - t155*t429;
+  const double t432 = c_FR_HAA*(t426 + t153*k66) - (t430*t153 + t155*t429) - s_FR_HAA*(t419 + k67*t155);
   const double t433 = c_FR_HFE*s_FR_KFE + s_FR_HFE*c_FR_KFE;
   const double t434 = k63*t433;
   const double t435 = t197 + t434;
-  const double t436 = -s_FR_KFE*t187 + t200*c_FR_KFE - t414*s_FR_HFE + t416*c_FR_HFE;
+  const double t436 = t200*c_FR_KFE - s_FR_KFE*t187 + (t416*c_FR_HFE - t414*s_FR_HFE);
   const double t437 = t196 + k63*t436;
   const double t438 = k17 + t197 + t434;
   const double t439 = c_FR_HAA*k69 + t408;
   const double t440 = t422 + s_FR_HAA*k69;
   const double t441 = -t439*s_FR_HAA + c_FR_HAA*t440;
-  const double t442 = -s_FR_HAA*(-k69*t155 + t418) + c_FR_HAA*(k69*t153 + t425) - t155*t440 - t439*t153;
+  const double t442 = c_FR_HAA*(k69*t153 + t425) - (s_FR_HAA*(-k69*t155 + t418) + (t155*t440 + t439*t153));
   const double t443 = t409 + t410;
-  const double t444 = qd[3]*(t64*t411 + t428) - (t431*t4 + t68*t432 + t435*t63*t155 + 2.0*(t202*t435 + t437*t201))*
-      qd[10] - qd[4]*((t437*t62 + t438*t20)*2.0 + t427*t68 + t424*t4)
-      - qd[5]*(-t411*t4 + (t54*t437 + t10*t438)*2.0 - t420*t68) + t19
-      - (-t433*t160*k68 + t441*t4 + t68*t442 + (t202*t433 + t436*t201)*k68)*qd[11] + qd[9]*(t443*t64 + t428);
+  const double t444 = qd[3]*(t64*t411 + t428) - (t431*t4 + t435*(t63*t155) + 2.0*(t202*t435 + t437*t201) + t68*t432)*
+      qd[10] + (t19 - qd[4]*((t437*t62 + t438*t20)*2.0 + t424*t4 + t427*t68)
+                - qd[5]*((t54*t437 + t10*t438)*2.0 - t411*t4 - t420*t68)
+                - (t441*t4 - t433*k68*t160 + (t202*t433 + t436*t201)*k68 + t68*t442)*qd[11] + qd[9]*(t443*t64 + t428));
   const double t445 = t427*t74;
   const double t446 = t27*t424;
   const double t447 = t420*t80;
-  const double t448 = -qd[3]*(-t445 - t446 + (t447 + t411*t24)*2.0) + t132*(t427*t83 + t24*t438 + t29*t424 + t437*t80)
-      + ((t83*t432 + t29*t431 + t437*t209)*2.0 - t208*t437 + t435*(-t164 + t86*t155 + t85*c_FR_HAA - t163))*qd[10]
-      + ((t83*t442 + t441*t29)*2.0 + t436*(-k63*t208 + k68*t209) + (-k63*t165 + k68*t168 - t169*k68)*t433)*qd[11]
-      - qd[5]*((t411*t29 + t420*t83)*2.0 + t437*t74 + t27*t438) + qd[9]*(-2.0*(t447 + t443*t24) + t445 + t446) + t35;
+  const double t448 = t132*(t427*t83 + (t24*t438 + t29*t424 + t437*t80)) + t35
+      - qd[3]*((t447 + t411*t24)*2.0 - (t445 + t446)) + (qd[9]*(t445 + t446 - 2.0*(t447 + t443*t24))
+                                                         - qd[5]*((t411*t29 + t420*t83)*2.0 + (t437*t74 + t27*t438)))
+      + ((t83*t442 + t441*t29)*2.0 + (t436*(-k63*t208 + k68*t209) + (k68*t168 - t169*k68 - k63*t165)*t433))*qd[11]
+      + ((t83*t432 + (t29*t431 + t437*t209))*2.0 + (t435*(t86*t155 - t164 + (t85*c_FR_HAA - t163)) - t208*t437))*qd[10];
   const double t449 = (t427*t92 + t42*t424)*2.0 + t420*t91;
   const double t450 = t91*t437;
-  const double t451 = ((t89*t442 + t441*t44)*2.0 + t436*(t91*t421 + t215*k68) + (k68*t172 - k63*t171 + t421*t36)*t433)*
-      qd[11] + t40 - (t449 + t443*t36)*qd[9] + qd[10]*(c_FR_HAA*(t435*t36 + t450) - t435*t171
-                                                       + (t44*t431 + t435*t172 + t89*t432 + t215*t437)*2.0)
-      + qd[5]*((t42*t438 + t437*t92)*2.0 - (t420*t89 + t411*t44)*2.0)
-      + qd[4]*((t44*t424 + t427*t89)*2.0 + t438*t36 + t450) - qd[3]*(t449 + t411*t36);
+  const double t451 = ((t89*t442 + t441*t44)*2.0 + (t436*(t91*t421 + t215*k68)
+                                                    + (k68*t172 + (t421*t36 - k63*t171))*t433))*qd[11]
+      + (t40 + qd[5]*((t42*t438 + t437*t92)*2.0 - (t420*t89 + t411*t44)*2.0)
+         + qd[4]*((t44*t424 + t427*t89)*2.0 + (t438*t36 + t450))) - ((t449 + t443*t36)*qd[9] + qd[3]*(t449 + t411*t36))
+      + qd[10]*(c_FR_HAA*(t435*t36 + t450) - t435*t171 + (t44*t431 + (t435*t172 + t215*t437) + t89*t432)*2.0);
   const double t452 = s_HL_HFE*c_HL_KFE + s_HL_KFE*c_HL_HFE;
   const double t453 = c_HL_HFE*c_HL_KFE;
   const double t454 = s_HL_HFE*s_HL_KFE;
   const double t455 = -t453 + t454;
-  const double t456 = -t455*c_HL_HAA*k72;
+  const double t456 = -t455*(c_HL_HAA*k72);
   const double t457 = k71*s_HL_HAA + t456;
-  const double t458 = t455*k72*s_HL_HAA;
+  const double t458 = t455*(k72*s_HL_HAA);
   const double t459 = t458 + c_HL_HAA*k71;
   const double t460 = c_HL_HAA*t457 - s_HL_HAA*t459;
   const double t461 = qd[14]*c_HL_KFE;
   const double t462 = s_HL_KFE*qd[14];
-  const double t463 = s_HL_HFE*t461 + t266*s_HL_KFE + t255*c_HL_KFE + t462*c_HL_HFE;
+  const double t463 = s_HL_HFE*t461 + t266*s_HL_KFE + (t255*c_HL_KFE + t462*c_HL_HFE);
   const double t464 = -k72*(t227*(-t454 + t453) + c_HL_HAA*t463);
   const double t465 = (s_HL_HAA*t463 + t455*t231)*k72;
-  const double t466 = -t231*t459 + c_HL_HAA*(k71*t231 + t464) - s_HL_HAA*(-t227*k71 + t465) - t227*t457;
-  const double t467 = -s_HL_KFE*t255 - s_HL_HFE*t462 + t266*c_HL_KFE + t461*c_HL_HFE;
+  const double t466 = c_HL_HAA*(k71*t231 + t464) - (t231*t459 + t227*t457) - s_HL_HAA*(-t227*k71 + t465);
+  const double t467 = t266*c_HL_KFE + t461*c_HL_HFE - (s_HL_KFE*t255 + s_HL_HFE*t462);
   const double t468 = t263 + t465;
   const double t469 = t468 + t227*k73;
   const double t470 = t278 + t467*k72;
@@ -5595,80 +3457,80 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t483 = t474 + c_HL_HAA*k75;
   const double t484 = c_HL_HAA*t482 - t483*s_HL_HAA;
   const double t485 = t276 + t471;
-  const double t486 = -t227*t482 - s_HL_HAA*(t468 + t227*k76) - t483*t231 + c_HL_HAA*(k75*t231 + t478);
-  const double t487 = -qd[14]*(-t234*t452*k70 + t460*t4 + t68*t466 + k70*(t467*t267 + t452*t268))
-      - qd[5]*(-t68*t469 + (t54*t470 + t10*t472)*2.0 - t475*t4) - qd[4]*((t472*t20 + t470*t62)*2.0 + t477*t4 + t68*t479)
-      + qd[12]*(t480 + t64*t481) + qd[3]*(t480 + t64*t475) + t19
-      - (t484*t4 + t227*t63*t485 + t68*t486 + 2.0*(t268*t485 + t470*t267))*qd[13];
+  const double t486 = c_HL_HAA*(k75*t231 + t478) - (t227*t482 + t483*t231 + s_HL_HAA*(t468 + t227*k76));
+  const double t487 = t19 - qd[5]*((t54*t470 + t10*t472)*2.0 - t475*t4 - t68*t469)
+      - qd[4]*((t472*t20 + t470*t62)*2.0 + t477*t4 + t68*t479) - qd[14]*
+      (t460*t4 - t234*k70*t452 + k70*(t467*t267 + t452*t268) + t68*t466) + qd[12]*(t480 + t64*t481)
+      + (qd[3]*(t480 + t64*t475) - (t484*t4 + t227*t63*t485 + 2.0*(t268*t485 + t470*t267) + t68*t486)*qd[13]);
   const double t488 = t80*t470;
   const double t489 = (-t74*t479 - t27*t477) + t162*t469;
-  const double t490 = t132*(t488 + t29*t477 + t472*t24 + t83*t479) - (t85*t481 + t489)*qd[12]
-      + ((t86*t227 - t236 - t237)*t485 - t281*t470 + (t29*t484 + (t488 + t24*t485)*c_HL_HAA + t83*t486)*2.0)*qd[13]
-      - qd[5]*(t27*t472 + 2.0*(t83*t469 + t29*t475) + t470*t74)
-      + (2.0*(t460*t29 + t83*t466) + (k70*t282 - t281*k72)*t467 + t452*(-k72*t238 + k70*t241 - t240*k70))*qd[14] + t35
-      - qd[3]*(t85*t475 + t489);
+  const double t490 = t132*(t488 + (t29*t477 + t472*t24) + t83*t479) + t35 - (t85*t481 + t489)*qd[12]
+      - (qd[5]*(t27*t472 + t470*t74 + 2.0*(t83*t469 + t29*t475)) + qd[3]*(t85*t475 + t489))
+      + (2.0*(t460*t29 + t83*t466) + ((k70*t282 - t281*k72)*t467 + t452*(k70*t241 - t240*k70 - k72*t238)))*qd[14]
+      + ((t86*t227 - t237 - t236)*t485 - t281*t470 + (t29*t484 + (t488 + t24*t485)*c_HL_HAA + t83*t486)*2.0)*qd[13];
   const double t491 = t91*t470;
   const double t492 = t91*t469 + 2.0*(t92*t479 + t42*t477);
-  const double t493 = ((t89*t479 + t44*t477)*2.0 + t472*t36 + t491)*qd[4] - qd[12]*(t36*t481 + t492)
-      - qd[5]*(-2.0*(t42*t472 + t470*t92) + (t44*t475 + t89*t469)*2.0) + t40 - qd[3]*(t492 + t475*t36)
-      + qd[14]*(t467*(k70*t285 + k72*t284) + (k72*t245 - t246*k72 + k70*t243)*t452 + (t460*t44 + t89*t466)*2.0)
-      + (c_HL_HAA*(t36*t485 + t491) - t246*t485 + (t42*s_HL_HAA*t485 + t484*t44 + t89*t486
-                                                   + t92*(t470*s_HL_HAA + t231*t485))*2.0)*qd[13];
+  const double t493 = ((t89*t479 + t44*t477)*2.0 + (t472*t36 + t491))*qd[4] + t40
+      - qd[5]*(-2.0*(t42*t472 + t470*t92) + (t44*t475 + t89*t469)*2.0)
+      - (qd[12]*(t36*t481 + t492) + qd[3]*(t492 + t475*t36)) + qd[14]*
+      (t467*(k70*t285 + k72*t284) + (k72*t245 - t246*k72 + k70*t243)*t452 + (t460*t44 + t89*t466)*2.0)
+      + (c_HL_HAA*(t36*t485 + t491) - t246*t485 + (t42*s_HL_HAA*t485 + t484*t44 + t92*(t470*s_HL_HAA + t231*t485)
+                                                   + t89*t486)*2.0)*qd[13];
   const double t494 = s_HR_HFE*c_HR_KFE + c_HR_HFE*s_HR_KFE;
   const double t495 = qd[17]*c_HR_KFE;
   const double t496 = s_HR_KFE*qd[17];
-  const double t497 = c_HR_KFE*t350 - s_HR_KFE*t329 + c_HR_HFE*t495 - s_HR_HFE*t496;
+  const double t497 = c_HR_KFE*t350 - s_HR_KFE*t329 + (c_HR_HFE*t495 - s_HR_HFE*t496);
   const double t498 = c_HR_HFE*c_HR_KFE;
   const double t499 = s_HR_KFE*s_HR_HFE;
   const double t500 = t498 - t499;
-  const double t501 = t500*c_HR_HAA*k78;
+  const double t501 = t500*(c_HR_HAA*k78);
   const double t502 = t501 + s_HR_HAA*k79;
   const double t503 = t500*s_HR_HAA;
   const double t504 = k78*t503;
   const double t505 = t504 - k79*c_HR_HAA;
   const double t506 = c_HR_HAA*t502 + s_HR_HAA*t505;
-  const double t507 = -s_HR_KFE*t350 - c_HR_KFE*t329 - s_HR_HFE*t495 - c_HR_HFE*t496;
+  const double t507 = -(s_HR_KFE*t350 + c_HR_KFE*t329 + (s_HR_HFE*t495 + c_HR_HFE*t496));
   const double t508 = (t507*c_HR_HAA + (t499 - t498)*t300)*k78;
   const double t509 = t507*s_HR_HAA + t298*t500;
   const double t510 = k78*t509;
-  const double t511 = t298*t505 + c_HR_HAA*(t298*k79 + t508) - t300*t502 + s_HR_HAA*(t300*k79 + t510);
-  const double t512 = -k78*t509 + t330 + k80*t300;
+  const double t511 = t298*t505 - t300*t502 + c_HR_HAA*(t298*k79 + t508) + s_HR_HAA*(t300*k79 + t510);
+  const double t512 = t330 + k80*t300 - k78*t509;
   const double t513 = -k78*t503;
   const double t514 = k81*c_HR_HAA + t333;
-  const double t515 = t513 + t514 + k42;
+  const double t515 = t513 + (t514 + k42);
   const double t516 = t494*k78;
   const double t517 = t325 + k45 + t516;
   const double t518 = k78*t497 + t328;
   const double t519 = t338 + t508;
   const double t520 = t336 + t501;
   const double t521 = k82*s_HR_HAA + t520;
-  const double t522 = t342 + t504 + k83*c_HR_HAA;
-  const double t523 = (k82*t300 + t510 + t346)*s_HR_HAA + c_HR_HAA*(k82*t298 + t519) - t521*t300 + t298*t522;
+  const double t522 = t342 + k83*c_HR_HAA + t504;
+  const double t523 = (k82*t300 + t346 + t510)*s_HR_HAA + (t298*t522 - t521*t300) + c_HR_HAA*(k82*t298 + t519);
   const double t524 = t325 + t516;
   const double t525 = t522*s_HR_HAA + t521*c_HR_HAA;
   const double t526 = k81*s_HR_HAA + t520;
   const double t527 = k81*t298 + t519;
   const double t528 = t513 + t514;
   const double t529 = t512*t109 + 2.0*(t54*t527 + t10*t526);
-  const double t530 = -qd[17]*(-t494*t305*k77 + (t349*t497 + t494*t348)*k77 + t506*t4 + t68*t511)
-      - qd[5]*(-t68*t512 - t515*t4 + (t10*t517 + t54*t518)*2.0)
-      - (t523*t68 + (t524*t348 + t349*t518)*2.0 + t524*t63*t300 + t525*t4)*qd[16]
-      - (t526*t4 + t68*t527 + (t518*t62 + t517*t20)*2.0)*qd[4] + (t64*t528 + t529)*qd[15] + t19
-      + qd[3]*(t64*t515 + t529);
+  const double t530 = t19 - qd[5]*((t10*t517 + t54*t518)*2.0 - (t68*t512 + t515*t4))
+      - (t526*t4 + (t518*t62 + t517*t20)*2.0 + t68*t527)*qd[4] - qd[17]*
+      ((t349*t497 + t494*t348)*k77 - t494*k77*t305 + t506*t4 + t68*t511)
+      - (t523*t68 + ((t524*t348 + t349*t518)*2.0 + (t524*(t63*t300) + t525*t4)))*qd[16]
+      + ((t64*t528 + t529)*qd[15] + qd[3]*(t64*t515 + t529));
   const double t531 = t74*s_HR_HAA;
   const double t532 = (-t27*t526 - t527*t74) + t162*t512;
-  const double t533 = qd[17]*(t497*(k77*t353 - t531*k78) + t494*(-t309*k78 + k77*t311 - t312*k77)
-                              + 2.0*(t83*t511 + t29*t506)) - qd[5]*(t518*t74 + (t515*t29 + t83*t512)*2.0 + t27*t517)
-      + (-t518*t531 + (-t308 + t85*c_HR_HAA + t86*t300 - t307)*t524 + (t518*t353 + t523*t83 + t29*t525)*2.0)*qd[16]
-      - (t85*t528 + t532)*qd[15] + t132*(t83*t527 + t517*t24 + t29*t526 + t518*t80) + t35 - (t532 + t85*t515)*qd[3];
+  const double t533 = qd[17]*(t497*(k77*t353 - t531*k78) + t494*(k77*t311 - t312*k77 - t309*k78)
+                              + 2.0*(t83*t511 + t29*t506)) + (t132*(t83*t527 + (t517*t24 + t29*t526 + t518*t80)) + t35
+      - qd[5]*(t518*t74 + t27*t517 + (t515*t29 + t83*t512)*2.0) - (t85*t528 + t532)*qd[15] - (t532 + t85*t515)*qd[3])
+      + ((t86*t300 - t308 + (t85*c_HR_HAA - t307))*t524 - t518*t531 + (t518*t353 + t29*t525 + t523*t83)*2.0)*qd[16];
   const double t534 = t91*t512 + (t527*t92 + t42*t526)*2.0;
-  const double t535 = -(t515*t36 + t534)*qd[3] - qd[5]*((t515*t44 + t89*t512)*2.0 - 2.0*(t518*t92 + t42*t517))
-      + (t518*t356 + (t518*t355 + t523*t89 + t44*t525 + t314*t524)*2.0 + t524*(-t317 + t316))*qd[16]
-      - (t36*t528 + t534)*qd[15] + t40 + qd[4]*(t517*t36 + t91*t518 + (t89*t527 + t44*t526)*2.0)
-      + ((k77*t355 + k78*t356)*t497 + t494*(-t317*k78 + t314*k77 + k78*t316) + (t44*t506 + t89*t511)*2.0)*qd[17];
-  Jdqd[0] = qd[5]*(k0*t4 - t10*k1) + t19 + t20*(-qd[4]*k1 + qd[3]*k2);  // FL_SHOULDER v_x
-  Jdqd[1] = -k3*t25 - qd[5]*(t28 + t29*k2) + qd[4]*t30 + t35;  // FL_SHOULDER v_y
-  Jdqd[2] = -t37*k0 + t40 + t41*qd[4] - qd[5]*(t43 + t44*k2);  // FL_SHOULDER v_z
+  const double t535 = t40 - qd[5]*((t515*t44 + t89*t512)*2.0 - 2.0*(t518*t92 + t42*t517))
+      + qd[4]*(t517*t36 + t91*t518 + (t89*t527 + t44*t526)*2.0) - (t515*t36 + t534)*qd[3] - (t36*t528 + t534)*qd[15]
+      + ((t518*t356 + t524*(-t317 + t316) + (t518*t355 + t314*t524 + t44*t525 + t523*t89)*2.0)*qd[16]
+         + ((k77*t355 + k78*t356)*t497 + t494*(k78*t316 - t317*k78 + t314*k77) + (t44*t506 + t89*t511)*2.0)*qd[17]);
+  Jdqd[0] = qd[5]*(k0*t4 - t10*k1) + t20*(-qd[4]*k1 + qd[3]*k2) + t19;  // FL_SHOULDER v_x
+  Jdqd[1] = qd[4]*t30 - k3*t25 - qd[5]*(t28 + t29*k2) + t35;  // FL_SHOULDER v_y
+  Jdqd[2] = t41*qd[4] - t37*k0 - qd[5]*(t43 + t44*k2) + t40;  // FL_SHOULDER v_z
   Jdqd[3] = t45 + t46;  // FL_SHOULDER w_x
   Jdqd[4] = t48;  // FL_SHOULDER w_y
   Jdqd[5] = t49 + t50;  // FL_SHOULDER w_z
@@ -5684,9 +3546,9 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   Jdqd[15] = t142;  // FL_LOWER_LEG w_x
   Jdqd[16] = t143;  // FL_LOWER_LEG w_y
   Jdqd[17] = t144;  // FL_LOWER_LEG w_z
-  Jdqd[18] = -qd[5]*(-k13*t4 + t145) + (k15*qd[3] - k16*qd[4])*t20 + t19;  // FR_SHOULDER v_x
-  Jdqd[19] = -qd[5]*(t146 + k15*t29) + qd[4]*t147 - k18*t25 + t35;  // FR_SHOULDER v_y
-  Jdqd[20] = -qd[5]*(t148 + k15*t44) - t37*k13 + qd[4]*t149 + t40;  // FR_SHOULDER v_z
+  Jdqd[18] = (k15*qd[3] - k16*qd[4])*t20 - qd[5]*(-k13*t4 + t145) + t19;  // FR_SHOULDER v_x
+  Jdqd[19] = qd[4]*t147 - k18*t25 - qd[5]*(t146 + k15*t29) + t35;  // FR_SHOULDER v_y
+  Jdqd[20] = qd[4]*t149 - t37*k13 - qd[5]*(t148 + k15*t44) + t40;  // FR_SHOULDER v_z
   Jdqd[21] = t45 + t150;  // FR_SHOULDER w_x
   Jdqd[22] = t151 + t47;  // FR_SHOULDER w_y
   Jdqd[23] = t152 + t50;  // FR_SHOULDER w_z
@@ -5703,8 +3565,8 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   Jdqd[34] = t218;  // FR_LOWER_LEG w_y
   Jdqd[35] = t219;  // FR_LOWER_LEG w_z
   Jdqd[36] = (-qd[4]*k27 + k28*qd[3])*t20 - qd[5]*(-k29*t4 + t10*k30) + t19;  // HL_SHOULDER v_x
-  Jdqd[37] = -qd[5]*(k28*t29 + t220) + t221*qd[4] + t35 - t25*k32;  // HL_SHOULDER v_y
-  Jdqd[38] = -t37*k29 + t40 - qd[5]*(k28*t44 + t222) + qd[4]*t223;  // HL_SHOULDER v_z
+  Jdqd[37] = t221*qd[4] - t25*k32 - qd[5]*(k28*t29 + t220) + t35;  // HL_SHOULDER v_y
+  Jdqd[38] = qd[4]*t223 - t37*k29 - qd[5]*(k28*t44 + t222) + t40;  // HL_SHOULDER v_z
   Jdqd[39] = t224 + t45;  // HL_SHOULDER w_x
   Jdqd[40] = t47 + t225;  // HL_SHOULDER w_y
   Jdqd[41] = t226;  // HL_SHOULDER w_z
@@ -5720,9 +3582,9 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   Jdqd[51] = t288;  // HL_LOWER_LEG w_x
   Jdqd[52] = t289;  // HL_LOWER_LEG w_y
   Jdqd[53] = t290;  // HL_LOWER_LEG w_z
-  Jdqd[54] = t19 + qd[5]*(k42*t4 - k43*t10) + (k44*qd[3] - k43*qd[4])*t20;  // HR_SHOULDER v_x
-  Jdqd[55] = -qd[5]*(k44*t29 + t291) - k46*t25 + qd[4]*t292 + t35;  // HR_SHOULDER v_y
-  Jdqd[56] = -qd[5]*(k44*t44 + t293) - t37*k42 + qd[4]*t294 + t40;  // HR_SHOULDER v_z
+  Jdqd[54] = t19 + (qd[5]*(k42*t4 - k43*t10) + (k44*qd[3] - k43*qd[4])*t20);  // HR_SHOULDER v_x
+  Jdqd[55] = qd[4]*t292 - k46*t25 - qd[5]*(k44*t29 + t291) + t35;  // HR_SHOULDER v_y
+  Jdqd[56] = qd[4]*t294 - t37*k42 - qd[5]*(k44*t44 + t293) + t40;  // HR_SHOULDER v_z
   Jdqd[57] = t45 + t295;  // HR_SHOULDER w_x
   Jdqd[58] = t47 + t296;  // HR_SHOULDER w_y
   Jdqd[59] = t297 + t50;  // HR_SHOULDER w_z

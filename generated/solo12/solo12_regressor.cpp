@@ -61,7 +61,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t12 = qd[3] + qd[6];
   const double t13 = t12*t9;
   const double t14 = -t13;
-  const double t15 = -c_FL_HAA*qdd[5] + qdd[4]*s_FL_HAA + qd[6]*t9;
+  const double t15 = qdd[4]*s_FL_HAA - c_FL_HAA*qdd[5] + qd[6]*t9;
   const double t16 = -t15;
   const double t17 = t14 + t16;
   const double t18 = c_FL_HFE*t12 - s_FL_HFE*t5;
@@ -81,7 +81,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t32 = -t26*s_FL_HFE + c_FL_HFE*t31;
   const double t33 = t18*s_FL_KFE + c_FL_KFE*t19;
   const double t34 = t33*t33;
-  const double t35 = t28 + t8 + qd[8];
+  const double t35 = t28 + (t8 + qd[8]);
   const double t36 = t35*t35;
   const double t37 = t34 + t36;
   const double t38 = t37*s_FL_KFE;
@@ -117,7 +117,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t68 = t65 + t67;
   const double t69 = t68*s_FR_HFE;
   const double t70 = t60 - t69;
-  const double t71 = t48 + qd[10] + qd[11];
+  const double t71 = t48 + (qd[10] + qd[11]);
   const double t72 = t71*t71;
   const double t73 = -t72;
   const double t74 = t66*s_FR_KFE + t55*c_FR_KFE;
@@ -127,7 +127,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t78 = t77*c_FR_KFE;
   const double t79 = c_FR_KFE*t66 - t55*s_FR_KFE;
   const double t80 = t74*t79;
-  const double t81 = t61 + t63 + qdd[11];
+  const double t81 = t61 + qdd[11] + t63;
   const double t82 = -t81;
   const double t83 = t80 + t82;
   const double t84 = t83*s_FR_KFE;
@@ -141,7 +141,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t92 = c_HL_HAA*qd[4];
   const double t93 = qd[5]*s_HL_HAA;
   const double t94 = t92 + t93;
-  const double t95 = t94*qd[12] - c_HL_HAA*qdd[5] + qdd[4]*s_HL_HAA;
+  const double t95 = t94*qd[12] + (qdd[4]*s_HL_HAA - c_HL_HAA*qdd[5]);
   const double t96 = -t95;
   const double t97 = qd[3] + qd[12];
   const double t98 = t94*t97;
@@ -164,7 +164,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t115 = t109 + t114;
   const double t116 = s_HL_HFE*t115;
   const double t117 = t107 - t116;
-  const double t118 = t111 + t112 + qdd[14];
+  const double t118 = t111 + (t112 + qdd[14]);
   const double t119 = -t108*c_HL_KFE + s_HL_KFE*t101;
   const double t120 = s_HL_KFE*t108 + c_HL_KFE*t101;
   const double t121 = t119*t120;
@@ -186,7 +186,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t137 = qd[5]*s_HR_HAA;
   const double t138 = t136 + t137;
   const double t139 = t135*t138;
-  const double t140 = t138*qd[15] + qdd[4]*s_HR_HAA - c_HR_HAA*qdd[5];
+  const double t140 = t138*qd[15] + (qdd[4]*s_HR_HAA - c_HR_HAA*qdd[5]);
   const double t141 = -t140;
   const double t142 = -t139 + t141;
   const double t143 = t136 + qd[16];
@@ -208,7 +208,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t159 = -t154 + t158;
   const double t160 = s_HR_HFE*t159;
   const double t161 = -t152 + t160;
-  const double t162 = t156 + t157 + qdd[17];
+  const double t162 = t156 + (t157 + qdd[17]);
   const double t163 = t148*c_HR_KFE + s_HR_KFE*t153;
   const double t164 = t153*c_HR_KFE - s_HR_KFE*t148;
   const double t165 = t163*t164;
@@ -216,7 +216,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t167 = t162 + t166;
   const double t168 = s_HR_KFE*t167;
   const double t169 = -t168;
-  const double t170 = qd[17] + t143 + t137;
+  const double t170 = qd[17] + t137 + t143;
   const double t171 = t170*t170;
   const double t172 = t163*t163;
   const double t173 = -t172;
@@ -338,8 +338,8 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t289 = -t288;
   const double t290 = t287 + t289;
   const double t291 = t285*s_FL_HAA + c_FL_HAA*t290;
-  const double t292 = -qd[7]*t19 + c_FL_HFE*t280 + t15*s_FL_HFE;
-  const double t293 = c_FL_KFE*t286 + s_FL_KFE*t292 - t40*qd[8];
+  const double t292 = c_FL_HFE*t280 - qd[7]*t19 + t15*s_FL_HFE;
+  const double t293 = c_FL_KFE*t286 - t40*qd[8] + s_FL_KFE*t292;
   const double t294 = -t293;
   const double t295 = t35*t40;
   const double t296 = t294 + t295;
@@ -353,13 +353,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t304 = t302 + t303;
   const double t305 = s_FR_HAA*t304;
   const double t306 = t301*c_FR_HAA + t305;
-  const double t307 = t66*qd[10] - c_FR_HFE*t51 + s_FR_HFE*t303;
+  const double t307 = t66*qd[10] + s_FR_HFE*t303 - c_FR_HFE*t51;
   const double t308 = t57*t66;
   const double t309 = -t308;
   const double t310 = -t307 + t309;
   const double t311 = s_FR_HFE*t59 + t68*c_FR_HFE;
   const double t312 = c_FR_HAA*t310 + s_FR_HAA*t311;
-  const double t313 = s_FR_HFE*t51 - t55*qd[10] + c_FR_HFE*t303;
+  const double t313 = s_FR_HFE*t51 + c_FR_HFE*t303 - t55*qd[10];
   const double t314 = t307*c_FR_KFE + t79*qd[11] + t313*s_FR_KFE;
   const double t315 = t71*t79;
   const double t316 = -t315;
@@ -428,7 +428,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t379 = t199*c_FL_HFE + t195*s_FL_HFE;
   const double t380 = c_FL_HAA*t378 + t379*s_FL_HAA;
   const double t381 = c_FL_HFE*t206 + t208*s_FL_HFE;
-  const double t382 = s_FL_KFE*t286 - c_FL_KFE*t292 + t33*qd[8];
+  const double t382 = s_FL_KFE*t286 + t33*qd[8] - c_FL_KFE*t292;
   const double t383 = -t382;
   const double t384 = t35*t33;
   const double t385 = -t384;
@@ -447,7 +447,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t398 = c_FR_HAA*t396 + s_FR_HAA*t397;
   const double t399 = t231*s_FR_HFE + c_FR_HFE*t227;
   const double t400 = t74*t71;
-  const double t401 = -t313*c_FR_KFE + t74*qd[11] + t307*s_FR_KFE;
+  const double t401 = t74*qd[11] - t313*c_FR_KFE + t307*s_FR_KFE;
   const double t402 = -t401;
   const double t403 = -t400 + t402;
   const double t404 = t399*s_FR_HAA + t403*c_FR_HAA;
@@ -464,7 +464,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t415 = c_HL_HAA*t413 + s_HL_HAA*t414;
   const double t416 = t124*t120;
   const double t417 = -t416;
-  const double t418 = -t337*c_HL_KFE + qd[14]*t120 + s_HL_KFE*t331;
+  const double t418 = qd[14]*t120 - t337*c_HL_KFE + s_HL_KFE*t331;
   const double t419 = -t418;
   const double t420 = t417 + t419;
   const double t421 = t251*c_HL_HFE + s_HL_HFE*t254;
@@ -521,11 +521,11 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t472 = t16 + t13;
   const double t473 = -t6;
   const double t474 = t473 + t10;
-  const double t475 = t454 + qd[5]*(qd[4]*k2 + k3*qd[3]) + qdd[3]*k2 - qdd[4]*k3;
+  const double t475 = t454 + (qd[5]*(qd[4]*k2 + k3*qd[3]) + (qdd[3]*k2 - qdd[4]*k3));
   const double t476 = t475*c_FL_HAA;
   const double t477 = qd[5]*qd[5];
   const double t478 = qd[3]*k2 - qd[4]*k3;
-  const double t479 = -qdd[1] - t367 + k2*t477 + k0*t366 - qdd[5]*k3 + t368 + qd[3]*t478;
+  const double t479 = k2*t477 - (qdd[1] + t367) + (t368 - qdd[5]*k3) + (k0*t366 + qd[3]*t478);
   const double t480 = s_FL_HAA*t479;
   const double t481 = t476 + t480;
   const double t482 = s_FL_HFE*t288;
@@ -570,20 +570,20 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t521 = t518*s_FL_HFE + c_FL_HFE*t520;
   const double t522 = t18*t18;
   const double t523 = -k6*t19 + k5*t29;
-  const double t524 = k5*t292 + t522*k6 - t19*t523 + t495 + t497;
+  const double t524 = k5*t292 - t19*t523 + (t522*k6 + t497 + t495);
   const double t525 = c_FL_KFE*t524;
   const double t526 = -t525 + k6*t46;
   const double t527 = t526*s_FL_HFE;
   const double t528 = -s_FL_KFE*t524;
-  const double t529 = -(-t38 + t43)*k6 + t528 + k5*t296;
+  const double t529 = t528 - (-t38 + t43)*k6 + k5*t296;
   const double t530 = t529*c_FL_HFE + t297*k4;
   const double t531 = t212 + t210;
   const double t532 = t52 + t50;
   const double t533 = -t300 + t390;
-  const double t534 = -qdd[4]*k8 + qdd[3]*k7 + t454 + qd[5]*(qd[4]*k7 + k8*qd[3]);
+  const double t534 = qdd[3]*k7 - qdd[4]*k8 + qd[5]*(qd[4]*k7 + k8*qd[3]) + t454;
   const double t535 = t534*c_FR_HAA;
   const double t536 = k8*qd[4] - qd[3]*k7;
-  const double t537 = qd[3]*t536 - k7*t477 + t369 + k8*qdd[5];
+  const double t537 = qd[3]*t536 + (k8*qdd[5] - k7*t477) + t369;
   const double t538 = -s_FR_HAA*t537;
   const double t539 = t535 + t538;
   const double t540 = s_FR_HFE*t308;
@@ -628,7 +628,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t579 = t78 + t84;
   const double t580 = -t55*k10 + t57*k11;
   const double t581 = t66*t66;
-  const double t582 = t552 + t554 + k11*t313 - t55*t580 + k10*t581;
+  const double t582 = t552 + t554 + k10*t581 - t55*t580 + k11*t313;
   const double t583 = c_FR_KFE*t582;
   const double t584 = -t579*k10 - t583;
   const double t585 = -s_FR_KFE*t582;
@@ -638,10 +638,10 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t589 = t98 + t96;
   const double t590 = -t324;
   const double t591 = t590 + t407;
-  const double t592 = qdd[3]*k12 - k13*qdd[4] + t454 + qd[5]*(qd[3]*k13 + qd[4]*k12);
+  const double t592 = qdd[3]*k12 - k13*qdd[4] + qd[5]*(qd[3]*k13 + qd[4]*k12) + t454;
   const double t593 = c_HL_HAA*t592;
   const double t594 = -k12*qd[3] + qd[4]*k13;
-  const double t595 = t594*qd[3] + t369 + qdd[5]*k13 - k12*t477;
+  const double t595 = t594*qd[3] + (qdd[5]*k13 - k12*t477) + t369;
   const double t596 = -s_HL_HAA*t595;
   const double t597 = t593 + t596;
   const double t598 = s_HL_HFE*t329;
@@ -686,9 +686,9 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t637 = k14*t335;
   const double t638 = k15*t101 - k16*t104;
   const double t639 = t108*t108;
-  const double t640 = t101*t638 + k15*t639 + k16*t337 - t610 + k14*t611 - t609;
+  const double t640 = t101*t638 + (k15*t639 + (k14*t611 - (t610 + t609))) + k16*t337;
   const double t641 = -s_HL_KFE*t640;
-  const double t642 = t641 - t627*k16 - (-t131 + t130)*k15;
+  const double t642 = t641 - (-t131 + t130)*k15 - t627*k16;
   const double t643 = c_HL_KFE*t640;
   const double t644 = -t643 + t128*k15;
   const double t645 = t642*c_HL_HFE + s_HL_HFE*t644;
@@ -697,9 +697,9 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t648 = t425 - t345;
   const double t649 = -t342;
   const double t650 = -k17*qd[3] + qd[4]*k18;
-  const double t651 = k18*qdd[5] + qd[3]*t650 + t369 - k17*t477;
+  const double t651 = k18*qdd[5] - k17*t477 + qd[3]*t650 + t369;
   const double t652 = s_HR_HAA*t651;
-  const double t653 = qdd[3]*k17 + t454 + qd[5]*(qd[4]*k17 + k18*qd[3]) - k18*qdd[4];
+  const double t653 = qdd[3]*k17 - k18*qdd[4] + qd[5]*(qd[4]*k17 + k18*qd[3]) + t454;
   const double t654 = t653*c_HR_HAA;
   const double t655 = -t652 + t654;
   const double t656 = s_HR_HFE*t351;
@@ -714,7 +714,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t665 = t653*s_HR_HAA;
   const double t666 = t147*t147 + t135*t135;
   const double t667 = c_HR_HAA*t651;
-  const double t668 = t665 - t666*k19 + t667;
+  const double t668 = t665 + t667 - t666*k19;
   const double t669 = t668*s_HR_HFE;
   const double t670 = t356*c_HR_KFE;
   const double t671 = -t670 + s_HR_KFE*t434;
@@ -738,9 +738,9 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t689 = s_HR_HFE*t687 + c_HR_HFE*t688;
   const double t690 = -t144*k20 + t148*k21;
   const double t691 = t153*t153;
-  const double t692 = -t667 - t665 + t666*k19 + t148*t690 + k20*t358 + t691*k21;
+  const double t692 = t666*k19 - (t667 + t665) + t691*k21 + t148*t690 + k20*t358;
   const double t693 = -s_HR_KFE*t692;
-  const double t694 = k20*t360 - k21*t179 + t693;
+  const double t694 = k20*t360 + (t693 - k21*t179);
   const double t695 = -k19*t361 + c_HR_HFE*t694;
   const double t696 = t168 - t175;
   const double t697 = t692*c_HR_KFE;
@@ -756,7 +756,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t707 = c_FL_HFE*t705 + t706*s_FL_HFE;
   const double t708 = t528 + k6*t208;
   const double t709 = t381*k4 + t708*s_FL_HFE;
-  const double t710 = t386*k5 - k6*(t205 + t519) + t525;
+  const double t710 = t386*k5 + (t525 - k6*(t205 + t519));
   const double t711 = c_FL_HFE*t710;
   const double t712 = -(t551 + t553);
   const double t713 = t540 - c_FR_HFE*t395;
@@ -768,7 +768,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t719 = t229 + t230;
   const double t720 = t585 - k10*t719;
   const double t721 = t720*s_FR_HFE + k9*t399;
-  const double t722 = t583 + t403*k11 - (-t224 + t226)*k10;
+  const double t722 = t583 - (-t224 + t226)*k10 + t403*k11;
   const double t723 = t722*c_FR_HFE;
   const double t724 = -(t609 + t610);
   const double t725 = t598 - t411*c_HL_HFE;
@@ -778,7 +778,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t729 = -t617 - t416*c_HL_KFE;
   const double t730 = s_HL_KFE*t416 - t615;
   const double t731 = t729*c_HL_HFE + s_HL_HFE*t730;
-  const double t732 = -k15*(t250 + t634) + t643 - t625*k16;
+  const double t732 = t643 - k15*(t250 + t634) - t625*k16;
   const double t733 = t732*c_HL_HFE;
   const double t734 = t641 + t254*k15;
   const double t735 = k14*t421 + s_HL_HFE*t734;
@@ -791,7 +791,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t742 = t670 + s_HR_KFE*t433;
   const double t743 = c_HR_HFE*t741 + s_HR_HFE*t742;
   const double t744 = -k19*t437;
-  const double t745 = -t272*k21 + k20*t436 + t697;
+  const double t745 = t697 - t272*k21 + k20*t436;
   const double t746 = -t269 + t267;
   const double t747 = t746*k21 + t693;
   const double t748 = c_HR_HFE*t745 + t747*s_HR_HFE;
@@ -802,7 +802,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t753 = t189 + t191;
   const double t754 = t15 + t13;
   const double t755 = qd[4]*t478;
-  const double t756 = -t755 + t187 + qdd[5]*k2 + k3*t477;
+  const double t756 = qdd[5]*k2 + k3*t477 - t755 + t187;
   const double t757 = -t756*s_FL_HAA;
   const double t758 = c_FL_HFE*t288;
   const double t759 = -s_FL_HFE*t292 - t758;
@@ -812,9 +812,9 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t763 = -t487*s_FL_HFE + c_FL_HFE*t378;
   const double t764 = -s_FL_HFE*t491 + c_FL_HFE*t489;
   const double t765 = t287 + t288;
-  const double t766 = t476 + t281*k4 + t480;
+  const double t766 = t476 + t480 + t281*k4;
   const double t767 = c_FL_HFE*t766;
-  const double t768 = k4*t754 - k2*qdd[5] - t477*k3 + qdd[0] - t185 + t186 - k0*t184 + t755;
+  const double t768 = k4*t754 + (qdd[0] - k2*qdd[5] - t477*k3 + (t186 - t185) + (t755 - k0*t184));
   const double t769 = t768*s_FL_HFE;
   const double t770 = t767 + t769;
   const double t771 = -t703 + t32*k4;
@@ -825,11 +825,11 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t776 = -t513*s_FL_HFE + c_FL_HFE*t514;
   const double t777 = c_FL_HFE*t518 - s_FL_HFE*t520;
   const double t778 = t294 + t511;
-  const double t779 = t526*c_FL_HFE - t529*s_FL_HFE + t47*k4;
-  const double t780 = k6*t292 - t29*t523 + t767 - t522*k5 + t769;
+  const double t779 = t526*c_FL_HFE + t47*k4 - t529*s_FL_HFE;
+  const double t780 = k6*t292 + t767 + (t769 - (t29*t523 + t522*k5));
   const double t781 = c_FL_HFE*t768;
   const double t782 = s_FL_HFE*t766;
-  const double t783 = k5*t24 + t18*(k5*t19 + k6*t29) + t781 - k6*t286 - t782;
+  const double t783 = k5*t24 + t18*(k5*t19 + k6*t29) - t782 + (t781 - k6*t286);
   const double t784 = c_FL_KFE*t780 + t783*s_FL_KFE;
   const double t785 = t784 + t46*k5;
   const double t786 = t211*c_FR_HAA;
@@ -851,7 +851,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t802 = t51 + t50;
   const double t803 = t790 + t791 - k9*t802;
   const double t804 = s_FR_HFE*t803;
-  const double t805 = k9*t304 + t535 + t538;
+  const double t805 = k9*t304 + (t535 + t538);
   const double t806 = c_FR_HFE*t805;
   const double t807 = -t804 + t806;
   const double t808 = -t715 + k9*t70;
@@ -864,11 +864,11 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t815 = t314 + t316;
   const double t816 = c_FR_HFE*t803;
   const double t817 = t805*s_FR_HFE;
-  const double t818 = t57*k10*t66 - t816 + k11*t548 - t307*k10 - t817;
-  const double t819 = -t806 + t804 + t57*t580 + k11*t581 - t313*k10;
+  const double t818 = t57*k10*t66 - t817 - t816 + (k11*t548 - t307*k10);
+  const double t819 = k11*t581 - t806 + t57*t580 + (t804 - t313*k10);
   const double t820 = -(t818*s_FR_KFE - c_FR_KFE*t819);
   const double t821 = t820 + t579*k11;
-  const double t822 = c_FR_HFE*t584 - t586*s_FR_HFE + k9*t91;
+  const double t822 = c_FR_HFE*t584 + k9*t91 - t586*s_FR_HFE;
   const double t823 = c_HL_HAA*t234;
   const double t824 = t321 - t320;
   const double t825 = t408 + t325;
@@ -888,7 +888,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t839 = c_HL_HFE*t605 - s_HL_HFE*t607;
   const double t840 = t329 + t332;
   const double t841 = -(t116 - t107)*k14 + t726;
-  const double t842 = k14*t320 + t593 + t596 - t100*t94*k14;
+  const double t842 = k14*t320 + t596 + t593 - t100*k14*t94;
   const double t843 = t842*c_HL_HFE;
   const double t844 = t829 + t830 - t827*k14;
   const double t845 = -s_HL_HFE*t844;
@@ -900,13 +900,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t851 = t631 + t248;
   const double t852 = t626 + t339;
   const double t853 = t633*c_HL_HFE - s_HL_HFE*t635;
-  const double t854 = -k16*t639 + t843 + t104*t638 + k15*t337 + t845;
+  const double t854 = t843 - k16*t639 + t104*t638 + k15*t337 + t845;
   const double t855 = s_HL_HFE*t842;
   const double t856 = c_HL_HFE*t844;
-  const double t857 = -t331*k15 + t108*t104*k15 - t855 - t856 + k16*t605;
+  const double t857 = t108*(t104*k15) - t855 + k16*t605 - t331*k15 - t856;
   const double t858 = t854*c_HL_KFE + s_HL_KFE*t857;
   const double t859 = k16*t128 + t858;
-  const double t860 = -s_HL_HFE*t642 + t644*c_HL_HFE - (t133 - t129)*k14;
+  const double t860 = t644*c_HL_HFE - (t133 - t129)*k14 - s_HL_HFE*t642;
   const double t861 = c_HR_HAA*t258;
   const double t862 = t346 - t425;
   const double t863 = t649 + t343;
@@ -924,10 +924,10 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t875 = -s_HR_HFE*t660 + c_HR_HFE*t429;
   const double t876 = t352 + t353;
   const double t877 = t263 - s_HR_HFE*t662;
-  const double t878 = k19*t147*t138 + t652 - k19*t343 - t654;
+  const double t878 = k19*t147*t138 + (t652 - k19*t343 - t654);
   const double t879 = c_HR_HFE*t878;
   const double t880 = t140 + t139;
-  const double t881 = -k19*t880 + t187 + t866;
+  const double t881 = t187 + t866 - k19*t880;
   const double t882 = t881*s_HR_HFE;
   const double t883 = t879 + t882;
   const double t884 = k19*t161 + t739;
@@ -938,11 +938,11 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t889 = -s_HR_HFE*t683 + c_HR_HFE*t682;
   const double t890 = t357 + t359;
   const double t891 = c_HR_HFE*t687 - s_HR_HFE*t688;
-  const double t892 = k19*t181 - s_HR_HFE*t694 + c_HR_HFE*t698;
+  const double t892 = k19*t181 + c_HR_HFE*t698 - s_HR_HFE*t694;
   const double t893 = -c_HR_HFE*t881;
   const double t894 = s_HR_HFE*t878;
-  const double t895 = -t353*k21 + t893 + k20*t262 + t894 + t144*t153*k21;
-  const double t896 = t879 + k20*t691 - k21*t358 + t882 - t144*t690;
+  const double t895 = t893 - t353*k21 + (k20*t262 + (t894 + t144*k21*t153));
+  const double t896 = t879 + k20*t691 - t144*t690 - k21*t358 + t882;
   const double t897 = -(s_HR_KFE*t895 - t896*c_HR_KFE);
   const double t898 = t897 - k20*t696;
   const double t899 = c_FL_HAA*t756;
@@ -950,7 +950,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t901 = t782 - t781;
   const double t902 = t499 + t200*k4;
   const double t903 = t706*c_FL_HFE - s_FL_HFE*t705;
-  const double t904 = -t710*s_FL_HFE + t209*k4 + c_FL_HFE*t708;
+  const double t904 = t209*k4 + c_FL_HFE*t708 - t710*s_FL_HFE;
   const double t905 = s_FL_KFE*t780 - t783*c_FL_KFE;
   const double t906 = k5*t208 + t905;
   const double t907 = c_FR_HAA*t792;
@@ -966,7 +966,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t917 = -(t241 - t244)*k14 + t613;
   const double t918 = t855 + t856;
   const double t919 = t730*c_HL_HFE - s_HL_HFE*t729;
-  const double t920 = c_HL_HFE*t734 - s_HL_HFE*t732 - (-t255 + t252)*k14;
+  const double t920 = c_HL_HFE*t734 - (-t255 + t252)*k14 - s_HL_HFE*t732;
   const double t921 = s_HL_KFE*t854 - t857*c_HL_KFE;
   const double t922 = t921 + k16*t254;
   const double t923 = c_HR_HAA*t867;
@@ -976,7 +976,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t927 = c_HR_HFE*t742 - t741*s_HR_HFE;
   const double t928 = s_HR_KFE*t896 + t895*c_HR_KFE;
   const double t929 = t928 - k20*t746;
-  const double t930 = c_HR_HFE*t747 - t745*s_HR_HFE + k19*t274;
+  const double t930 = c_HR_HFE*t747 + k19*t274 - t745*s_HR_HFE;
   const double t931 = s_FL_HAA*t191;
   const double t932 = t211*s_FR_HAA;
   const double t933 = t234*s_HL_HAA;
@@ -1293,7 +1293,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[297] = t486;  // (3, 15)
   Y[298] = t488;  // (3, 16)
   Y[299] = t492;  // (3, 17)
-  Y[300] = -k2*t442 + t493 + t499;  // (3, 18)
+  Y[300] = t493 + t499 - k2*t442;  // (3, 18)
   Y[301] = t504;  // (3, 19)
   Y[302] = t509;  // (3, 20)
   Y[303] = t515;  // (3, 21)
@@ -1309,7 +1309,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[313] = t544;  // (3, 31)
   Y[314] = t546;  // (3, 32)
   Y[315] = t549;  // (3, 33)
-  Y[316] = t550 - t446*k7 + t556;  // (3, 34)
+  Y[316] = t550 + t556 - t446*k7;  // (3, 34)
   Y[317] = t561;  // (3, 35)
   Y[318] = t567;  // (3, 36)
   Y[319] = t572;  // (3, 37)
@@ -1325,7 +1325,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[329] = t602;  // (3, 47)
   Y[330] = t604;  // (3, 48)
   Y[331] = t608;  // (3, 49)
-  Y[332] = t613 - t449*k12 + t614;  // (3, 50)
+  Y[332] = t613 + t614 - t449*k12;  // (3, 50)
   Y[333] = t619;  // (3, 51)
   Y[334] = t624;  // (3, 52)
   Y[335] = t630;  // (3, 53)
@@ -1341,12 +1341,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[345] = t659;  // (3, 63)
   Y[346] = t661;  // (3, 64)
   Y[347] = t663;  // (3, 65)
-  Y[348] = t664 - k17*t452 + t669;  // (3, 66)
+  Y[348] = t664 + t669 - k17*t452;  // (3, 66)
   Y[349] = t674;  // (3, 67)
   Y[350] = t679;  // (3, 68)
   Y[351] = t684;  // (3, 69)
   Y[352] = t689;  // (3, 70)
-  Y[353] = -k17*t453 + t695 + t699;  // (3, 71)
+  Y[353] = t699 - k17*t453 + t695;  // (3, 71)
   Y[354] = -t369;  // (3, 72)
   Y[355] = 0.0;  // (3, 73)
   Y[356] = -k2*t456 + t701;  // (3, 74)
@@ -1356,19 +1356,19 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[360] = t709 + t711 - t458*k2;  // (3, 78)
   Y[361] = t712 - t460*k7;  // (3, 79)
   Y[362] = t713;  // (3, 80)
-  Y[363] = t714 - t461*k7 + t715;  // (3, 81)
+  Y[363] = t714 + t715 - t461*k7;  // (3, 81)
   Y[364] = t718;  // (3, 82)
   Y[365] = t721 + t723 - t462*k7;  // (3, 83)
   Y[366] = -k12*t464 + t724;  // (3, 84)
   Y[367] = t725;  // (3, 85)
-  Y[368] = -k12*t465 + t727 + t728;  // (3, 86)
+  Y[368] = t727 + t728 - k12*t465;  // (3, 86)
   Y[369] = t731;  // (3, 87)
   Y[370] = t733 + t735 - k12*t466;  // (3, 88)
   Y[371] = -t468*k17 + t736;  // (3, 89)
   Y[372] = t737;  // (3, 90)
   Y[373] = t738 + t740 - t469*k17;  // (3, 91)
   Y[374] = t743;  // (3, 92)
-  Y[375] = -t470*k17 + t744 + t748;  // (3, 93)
+  Y[375] = t744 - t470*k17 + t748;  // (3, 93)
   Y[376] = t182;  // (4, 0)
   Y[377] = t363 + qdd[3];  // (4, 1)
   Y[378] = -t275 + t1;  // (4, 2)
@@ -1381,7 +1381,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[385] = -t455 - c_FL_HAA*t752;  // (4, 9)
   Y[386] = -t753*s_FL_HAA - c_FL_HAA*t754;  // (4, 10)
   Y[387] = -t749 + t15*s_FL_HAA;  // (4, 11)
-  Y[388] = -c_FL_HAA*t481 + k3*t440 - t700*s_FL_HAA;  // (4, 12)
+  Y[388] = k3*t440 - (c_FL_HAA*t481 + t700*s_FL_HAA);  // (4, 12)
   Y[389] = t757 + k3*t441;  // (4, 13)
   Y[390] = -t759*s_FL_HAA + t20*c_FL_HAA;  // (4, 14)
   Y[391] = -s_FL_HAA*t760 - t761*c_FL_HAA;  // (4, 15)
@@ -1392,7 +1392,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[396] = -t773*s_FL_HAA - t774*c_FL_HAA;  // (4, 20)
   Y[397] = -c_FL_HAA*t775 - t776*s_FL_HAA;  // (4, 21)
   Y[398] = -t777*s_FL_HAA - t778*c_FL_HAA;  // (4, 22)
-  Y[399] = -s_FL_HAA*t779 - c_FL_HAA*t785 + k3*t443;  // (4, 23)
+  Y[399] = k3*t443 - c_FL_HAA*t785 - s_FL_HAA*t779;  // (4, 23)
   Y[400] = t786 + s_FR_HAA*t50;  // (4, 24)
   Y[401] = -t787*s_FR_HAA + t444;  // (4, 25)
   Y[402] = -t459 + c_FR_HAA*t788;  // (4, 26)
@@ -1403,7 +1403,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[407] = -s_FR_HAA*t796 + c_FR_HAA*t797;  // (4, 31)
   Y[408] = -s_FR_HAA*t798 + t799*c_FR_HAA;  // (4, 32)
   Y[409] = c_FR_HAA*t800 - t801*s_FR_HAA;  // (4, 33)
-  Y[410] = -c_FR_HAA*t807 + k8*t446 - t808*s_FR_HAA;  // (4, 34)
+  Y[410] = k8*t446 - c_FR_HAA*t807 - t808*s_FR_HAA;  // (4, 34)
   Y[411] = c_FR_HAA*t80 - t809*s_FR_HAA;  // (4, 35)
   Y[412] = c_FR_HAA*t810 - s_FR_HAA*t811;  // (4, 36)
   Y[413] = c_FR_HAA*t812 - s_FR_HAA*t813;  // (4, 37)
@@ -1419,12 +1419,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[423] = -t835*s_HL_HAA - c_HL_HAA*t836;  // (4, 47)
   Y[424] = -t837*s_HL_HAA - c_HL_HAA*t838;  // (4, 48)
   Y[425] = -s_HL_HAA*t839 - t840*c_HL_HAA;  // (4, 49)
-  Y[426] = t449*k13 - s_HL_HAA*t841 - c_HL_HAA*t846;  // (4, 50)
+  Y[426] = t449*k13 - c_HL_HAA*t846 - s_HL_HAA*t841;  // (4, 50)
   Y[427] = -t847*s_HL_HAA - c_HL_HAA*t121;  // (4, 51)
   Y[428] = -t848*c_HL_HAA - s_HL_HAA*t849;  // (4, 52)
   Y[429] = -t850*s_HL_HAA - c_HL_HAA*t851;  // (4, 53)
   Y[430] = -c_HL_HAA*t852 - t853*s_HL_HAA;  // (4, 54)
-  Y[431] = -c_HL_HAA*t859 - t860*s_HL_HAA + t450*k13;  // (4, 55)
+  Y[431] = t450*k13 - c_HL_HAA*t859 - t860*s_HL_HAA;  // (4, 55)
   Y[432] = -t861 + t139*s_HR_HAA;  // (4, 56)
   Y[433] = -t862*s_HR_HAA + c_HR_HAA*t863;  // (4, 57)
   Y[434] = c_HR_HAA*t864 - t467;  // (4, 58)
@@ -1440,27 +1440,27 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[444] = c_HR_HAA*t886 - t887*s_HR_HAA;  // (4, 68)
   Y[445] = c_HR_HAA*t888 - t889*s_HR_HAA;  // (4, 69)
   Y[446] = t890*c_HR_HAA - t891*s_HR_HAA;  // (4, 70)
-  Y[447] = k18*t453 - t892*s_HR_HAA + c_HR_HAA*t898;  // (4, 71)
+  Y[447] = k18*t453 + c_HR_HAA*t898 - t892*s_HR_HAA;  // (4, 71)
   Y[448] = t188;  // (4, 72)
   Y[449] = 0.0;  // (4, 73)
   Y[450] = k3*t456 - t899;  // (4, 74)
   Y[451] = -t900*s_FL_HAA + c_FL_HAA*t24;  // (4, 75)
   Y[452] = k3*t457 - c_FL_HAA*t901 - t902*s_FL_HAA;  // (4, 76)
   Y[453] = t39*c_FL_HAA - t903*s_FL_HAA;  // (4, 77)
-  Y[454] = -t904*s_FL_HAA - c_FL_HAA*t906 + k3*t458;  // (4, 78)
+  Y[454] = k3*t458 - c_FL_HAA*t906 - t904*s_FL_HAA;  // (4, 78)
   Y[455] = -t907 + k8*t460;  // (4, 79)
   Y[456] = t64*c_FR_HAA - t908*s_FR_HAA;  // (4, 80)
   Y[457] = k8*t461 - c_FR_HAA*t909 - s_FR_HAA*t910;  // (4, 81)
   Y[458] = c_FR_HAA*t81 - s_FR_HAA*t911;  // (4, 82)
-  Y[459] = k8*t462 - s_FR_HAA*t912 + c_FR_HAA*t914;  // (4, 83)
+  Y[459] = k8*t462 + c_FR_HAA*t914 - s_FR_HAA*t912;  // (4, 83)
   Y[460] = t464*k13 - t915;  // (4, 84)
   Y[461] = -t916*s_HL_HAA + c_HL_HAA*t113;  // (4, 85)
-  Y[462] = t465*k13 - t917*s_HL_HAA - c_HL_HAA*t918;  // (4, 86)
+  Y[462] = t465*k13 - c_HL_HAA*t918 - t917*s_HL_HAA;  // (4, 86)
   Y[463] = c_HL_HAA*t118 - t919*s_HL_HAA;  // (4, 87)
-  Y[464] = -s_HL_HAA*t920 + t466*k13 - t922*c_HL_HAA;  // (4, 88)
+  Y[464] = t466*k13 - t922*c_HL_HAA - s_HL_HAA*t920;  // (4, 88)
   Y[465] = -t923 + k18*t468;  // (4, 89)
   Y[466] = -t924*s_HR_HAA + c_HR_HAA*t158;  // (4, 90)
-  Y[467] = -s_HR_HAA*t925 + t469*k18 + c_HR_HAA*t926;  // (4, 91)
+  Y[467] = c_HR_HAA*t926 - s_HR_HAA*t925 + t469*k18;  // (4, 91)
   Y[468] = c_HR_HAA*t162 - t927*s_HR_HAA;  // (4, 92)
   Y[469] = k18*t470 + t929*c_HR_HAA - s_HR_HAA*t930;  // (4, 93)
   Y[470] = t3;  // (5, 0)
@@ -1475,18 +1475,18 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[479] = -s_FL_HAA*t752 + t372;  // (5, 9)
   Y[480] = c_FL_HAA*t753 - s_FL_HAA*t754;  // (5, 10)
   Y[481] = -t15*c_FL_HAA - t931;  // (5, 11)
-  Y[482] = -s_FL_HAA*t481 - t278*k3 + t11*k2 + t700*c_FL_HAA;  // (5, 12)
-  Y[483] = -t284*k3 + t899 + t17*k2;  // (5, 13)
+  Y[482] = t700*c_FL_HAA - s_FL_HAA*t481 + t11*k2 - t278*k3;  // (5, 12)
+  Y[483] = t899 + t17*k2 - t284*k3;  // (5, 13)
   Y[484] = t759*c_FL_HAA + t20*s_FL_HAA;  // (5, 14)
   Y[485] = c_FL_HAA*t760 - t761*s_FL_HAA;  // (5, 15)
   Y[486] = c_FL_HAA*t763 - s_FL_HAA*t762;  // (5, 16)
   Y[487] = c_FL_HAA*t764 - s_FL_HAA*t765;  // (5, 17)
-  Y[488] = -t770*s_FL_HAA - t291*k3 + t32*k2 + t771*c_FL_HAA;  // (5, 18)
+  Y[488] = t32*k2 - t770*s_FL_HAA - t291*k3 + t771*c_FL_HAA;  // (5, 18)
   Y[489] = t772*c_FL_HAA - s_FL_HAA*t41;  // (5, 19)
   Y[490] = -t774*s_FL_HAA + t773*c_FL_HAA;  // (5, 20)
   Y[491] = -s_FL_HAA*t775 + t776*c_FL_HAA;  // (5, 21)
   Y[492] = -t778*s_FL_HAA + t777*c_FL_HAA;  // (5, 22)
-  Y[493] = -t785*s_FL_HAA - t298*k3 + c_FL_HAA*t779 + t47*k2;  // (5, 23)
+  Y[493] = t47*k2 - t785*s_FL_HAA - t298*k3 + c_FL_HAA*t779;  // (5, 23)
   Y[494] = t932 - c_FR_HAA*t50;  // (5, 24)
   Y[495] = c_FR_HAA*t787 + t305;  // (5, 25)
   Y[496] = t389 + s_FR_HAA*t788;  // (5, 26)
@@ -1497,12 +1497,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[501] = s_FR_HAA*t797 + c_FR_HAA*t796;  // (5, 31)
   Y[502] = c_FR_HAA*t798 + t799*s_FR_HAA;  // (5, 32)
   Y[503] = s_FR_HAA*t800 + t801*c_FR_HAA;  // (5, 33)
-  Y[504] = t808*c_FR_HAA - s_FR_HAA*t807 - k7*(-t60 + t69) - t312*k8;  // (5, 34)
+  Y[504] = t808*c_FR_HAA - (s_FR_HAA*t807 + k7*(-t60 + t69)) - t312*k8;  // (5, 34)
   Y[505] = s_FR_HAA*t80 + c_FR_HAA*t809;  // (5, 35)
   Y[506] = c_FR_HAA*t811 + s_FR_HAA*t810;  // (5, 36)
   Y[507] = s_FR_HAA*t812 + c_FR_HAA*t813;  // (5, 37)
   Y[508] = s_FR_HAA*t815 + c_FR_HAA*t814;  // (5, 38)
-  Y[509] = -t319*k8 + s_FR_HAA*t821 - (t90 - t86)*k7 + c_FR_HAA*t822;  // (5, 39)
+  Y[509] = s_FR_HAA*t821 - (t90 - t86)*k7 - t319*k8 + c_FR_HAA*t822;  // (5, 39)
   Y[510] = -t98*c_HL_HAA - t933;  // (5, 40)
   Y[511] = -t824*s_HL_HAA + c_HL_HAA*t825;  // (5, 41)
   Y[512] = -s_HL_HAA*t826 + t406;  // (5, 42)
@@ -1513,57 +1513,51 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[517] = c_HL_HAA*t835 - s_HL_HAA*t836;  // (5, 47)
   Y[518] = -t838*s_HL_HAA + t837*c_HL_HAA;  // (5, 48)
   Y[519] = c_HL_HAA*t839 - t840*s_HL_HAA;  // (5, 49)
-  Y[520] = -k13*t334 + c_HL_HAA*t841 - t846*s_HL_HAA + k12*t117;  // (5, 50)
+  Y[520] = c_HL_HAA*t841 - k13*t334 + (k12*t117 - t846*s_HL_HAA);  // (5, 50)
   Y[521] = c_HL_HAA*t847 - s_HL_HAA*t121;  // (5, 51)
   Y[522] = -t848*s_HL_HAA + c_HL_HAA*t849;  // (5, 52)
   Y[523] = -t851*s_HL_HAA + t850*c_HL_HAA;  // (5, 53)
   Y[524] = c_HL_HAA*t853 - s_HL_HAA*t852;  // (5, 54)
-  Y[525] = -k13*t341 + k12*t134 - t859*s_HL_HAA + c_HL_HAA*t860;  // (5, 55)
+  Y[525] = k12*t134 - t859*s_HL_HAA - k13*t341 + c_HL_HAA*t860;  // (5, 55)
   Y[526] = -t934 - c_HR_HAA*t139;  // (5, 56)
   Y[527] = t862*c_HR_HAA + t863*s_HR_HAA;  // (5, 57)
   Y[528] = t864*s_HR_HAA + t424;  // (5, 58)
   Y[529] = t865*c_HR_HAA + t142*s_HR_HAA;  // (5, 59)
   Y[530] = t934 - t140*c_HR_HAA;  // (5, 60)
-  Y[531] = -t348*k18 - t880*k17 + t923;  // (5, 61)
+  Y[531] = t923 - t880*k17 - t348*k18;  // (5, 61)
   Y[532] = c_HR_HAA*t870 + t154*s_HR_HAA;  // (5, 62)
   Y[533] = t872*c_HR_HAA + t873*s_HR_HAA;  // (5, 63)
   Y[534] = t874*s_HR_HAA + t875*c_HR_HAA;  // (5, 64)
   Y[535] = c_HR_HAA*t877 + t876*s_HR_HAA;  // (5, 65)
-  Y[536] = -k18*t355 - k17*(t871 + t152) + t883*s_HR_HAA + t884*c_HR_HAA;  // (5, 66)
+  Y[536] = t883*s_HR_HAA - k17*(t871 + t152) - k18*t355 + t884*c_HR_HAA;  // (5, 66)
   Y[537] = t165*s_HR_HAA + t885*c_HR_HAA;  // (5, 67)
   Y[538] = t886*s_HR_HAA + t887*c_HR_HAA;  // (5, 68)
   Y[539] = t889*c_HR_HAA + t888*s_HR_HAA;  // (5, 69)
   Y[540] = t890*s_HR_HAA + t891*c_HR_HAA;  // (5, 70)
-  Y[541] = t898*s_HR_HAA + t892*c_HR_HAA - k17*(-t180 + t177) - k18*t362;  // (5, 71)
+  Y[541] = t898*s_HR_HAA - k17*(-t180 + t177) - k18*t362 + t892*c_HR_HAA;  // (5, 71)
   Y[542] = 0.0;  // (5, 72)
   Y[543] = 0.0;  // (5, 73)
   Y[544] = t757 - t375*k3 + k2*t193;  // (5, 74)
   Y[545] = t900*c_FL_HAA + t24*s_FL_HAA;  // (5, 75)
-  Y[546] = -t380*k3 + t200*k2 + t902*c_FL_HAA - s_FL_HAA*t901;  // (5, 76)
+  Y[546] = t200*k2 - s_FL_HAA*t901 - t380*k3 + t902*c_FL_HAA;  // (5, 76)
   Y[547] = t39*s_FL_HAA + t903*c_FL_HAA;  // (5, 77)
-  Y[548] = t904*c_FL_HAA + t209*k2 - t906*s_FL_HAA - t387*k3;  // (5, 78)
+  Y[548] = t904*c_FL_HAA + (t209*k2 - t906*s_FL_HAA - t387*k3);  // (5, 78)
   Y[549] = t793 - t789*k7 - t394*k8;  // (5, 79)
   Y[550] = t64*s_FR_HAA + c_FR_HAA*t908;  // (5, 80)
-  Y[551] = c_FR_HAA*t910 - t398*k8 - s_FR_HAA*t909 - (-t215 + t220)*k7;  // (5, 81)
+  Y[551] = c_FR_HAA*t910 - (s_FR_HAA*t909 + (-t215 + t220)*k7) - t398*k8;  // (5, 81)
   Y[552] = c_FR_HAA*t911 + s_FR_HAA*t81;  // (5, 82)
-  Y[553] = s_FR_HAA*t914 - t404*k8 - (-t232 + t228)*k7 + c_FR_HAA*t912;  // (5, 83)
+  Y[553] = s_FR_HAA*t914 - (-t232 + t228)*k7 - t404*k8 + c_FR_HAA*t912;  // (5, 83)
   Y[554] = t236*k12 + t832 - k13*t410;  // (5, 84)
   Y[555] = s_HL_HAA*t113 + t916*c_HL_HAA;  // (5, 85)
-  Y[556] = -k13*t415 + c_HL_HAA*t917 - t918*s_HL_HAA + t245*k12;  // (5, 86)
+  Y[556] = c_HL_HAA*t917 - k13*t415 + (t245*k12 - t918*s_HL_HAA);  // (5, 86)
   Y[557] = t118*s_HL_HAA + c_HL_HAA*t919;  // (5, 87)
-  Y[558] = -t922*s_HL_HAA + k12*t256 - k13*t422 + c_HL_HAA*t920;  // (5, 88)
-  Y[559] = -t865*k17 - k18*t427 + t868;  // (5, 89)
+  Y[558] = k12*t256 - t922*s_HL_HAA - k13*t422 + c_HL_HAA*t920;  // (5, 88)
+  Y[559] = t868 - t865*k17 - k18*t427;  // (5, 89)
   Y[560] = s_HR_HAA*t158 + c_HR_HAA*t924;  // (5, 90)
-  Y[561] = s_HR_HAA*t926 - t432*k18 - k17*(t263 - t261) + c_HR_HAA*t925;  // (5, 91)
+  Y[561] = s_HR_HAA*t926 - k17*(t263 - t261) - t432*k18 + c_HR_HAA*t925;  // (5, 91)
   Y[562] = t927*c_HR_HAA + t162*s_HR_HAA;  // (5, 92)
-  Y[563] = -k17*(-t273 + t271) - t438*k18 + c_HR_HAA*t930 + t929*s_HR_HAA;  // (5, 93)
-  Y[564] = 0.0;  // (6, 0)
-  Y[565] = 0.0;  // (6, 1)
-  Y[566] = 0.0;  // (6, 2)
-  Y[567] = 0.0;  // (6, 3)
-  Y[568] = 0.0;  // (6, 4)
-  Y[569] = 0.0;  // (6, 5)
-  Y[570] = 0.0;  // (6, 6)
+  Y[563] = t929*s_HR_HAA - k17*(-t273 + t271) - t438*k18 + c_HR_HAA*t930;  // (5, 93)
+  for (int i = 564; i <= 570; ++i) Y[i] = 0.0;  // (6, 0) to (6, 6): zero
   Y[571] = t280;  // (6, 7)
   Y[572] = t471;  // (6, 8)
   Y[573] = t472;  // (6, 9)
@@ -1581,90 +1575,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[585] = t515;  // (6, 21)
   Y[586] = t521;  // (6, 22)
   Y[587] = t527 + t530;  // (6, 23)
-  Y[588] = 0.0;  // (6, 24)
-  Y[589] = 0.0;  // (6, 25)
-  Y[590] = 0.0;  // (6, 26)
-  Y[591] = 0.0;  // (6, 27)
-  Y[592] = 0.0;  // (6, 28)
-  Y[593] = 0.0;  // (6, 29)
-  Y[594] = 0.0;  // (6, 30)
-  Y[595] = 0.0;  // (6, 31)
-  Y[596] = 0.0;  // (6, 32)
-  Y[597] = 0.0;  // (6, 33)
-  Y[598] = 0.0;  // (6, 34)
-  Y[599] = 0.0;  // (6, 35)
-  Y[600] = 0.0;  // (6, 36)
-  Y[601] = 0.0;  // (6, 37)
-  Y[602] = 0.0;  // (6, 38)
-  Y[603] = 0.0;  // (6, 39)
-  Y[604] = 0.0;  // (6, 40)
-  Y[605] = 0.0;  // (6, 41)
-  Y[606] = 0.0;  // (6, 42)
-  Y[607] = 0.0;  // (6, 43)
-  Y[608] = 0.0;  // (6, 44)
-  Y[609] = 0.0;  // (6, 45)
-  Y[610] = 0.0;  // (6, 46)
-  Y[611] = 0.0;  // (6, 47)
-  Y[612] = 0.0;  // (6, 48)
-  Y[613] = 0.0;  // (6, 49)
-  Y[614] = 0.0;  // (6, 50)
-  Y[615] = 0.0;  // (6, 51)
-  Y[616] = 0.0;  // (6, 52)
-  Y[617] = 0.0;  // (6, 53)
-  Y[618] = 0.0;  // (6, 54)
-  Y[619] = 0.0;  // (6, 55)
-  Y[620] = 0.0;  // (6, 56)
-  Y[621] = 0.0;  // (6, 57)
-  Y[622] = 0.0;  // (6, 58)
-  Y[623] = 0.0;  // (6, 59)
-  Y[624] = 0.0;  // (6, 60)
-  Y[625] = 0.0;  // (6, 61)
-  Y[626] = 0.0;  // (6, 62)
-  Y[627] = 0.0;  // (6, 63)
-  Y[628] = 0.0;  // (6, 64)
-  Y[629] = 0.0;  // (6, 65)
-  Y[630] = 0.0;  // (6, 66)
-  Y[631] = 0.0;  // (6, 67)
-  Y[632] = 0.0;  // (6, 68)
-  Y[633] = 0.0;  // (6, 69)
-  Y[634] = 0.0;  // (6, 70)
-  Y[635] = 0.0;  // (6, 71)
-  Y[636] = 0.0;  // (6, 72)
-  Y[637] = 0.0;  // (6, 73)
+  for (int i = 588; i <= 637; ++i) Y[i] = 0.0;  // (6, 24) to (6, 73): zero
   Y[638] = t701;  // (6, 74)
   Y[639] = t702;  // (6, 75)
   Y[640] = t703 + t704;  // (6, 76)
   Y[641] = t707;  // (6, 77)
   Y[642] = t709 + t711;  // (6, 78)
-  Y[643] = 0.0;  // (6, 79)
-  Y[644] = 0.0;  // (6, 80)
-  Y[645] = 0.0;  // (6, 81)
-  Y[646] = 0.0;  // (6, 82)
-  Y[647] = 0.0;  // (6, 83)
-  Y[648] = 0.0;  // (6, 84)
-  Y[649] = 0.0;  // (6, 85)
-  Y[650] = 0.0;  // (6, 86)
-  Y[651] = 0.0;  // (6, 87)
-  Y[652] = 0.0;  // (6, 88)
-  Y[653] = 0.0;  // (6, 89)
-  Y[654] = 0.0;  // (6, 90)
-  Y[655] = 0.0;  // (6, 91)
-  Y[656] = 0.0;  // (6, 92)
-  Y[657] = 0.0;  // (6, 93)
-  Y[658] = 0.0;  // (7, 0)
-  Y[659] = 0.0;  // (7, 1)
-  Y[660] = 0.0;  // (7, 2)
-  Y[661] = 0.0;  // (7, 3)
-  Y[662] = 0.0;  // (7, 4)
-  Y[663] = 0.0;  // (7, 5)
-  Y[664] = 0.0;  // (7, 6)
-  Y[665] = 0.0;  // (7, 7)
-  Y[666] = 0.0;  // (7, 8)
-  Y[667] = 0.0;  // (7, 9)
-  Y[668] = 0.0;  // (7, 10)
-  Y[669] = 0.0;  // (7, 11)
-  Y[670] = 0.0;  // (7, 12)
-  Y[671] = 0.0;  // (7, 13)
+  for (int i = 643; i <= 671; ++i) Y[i] = 0.0;  // (6, 79) to (7, 13): zero
   Y[672] = t20;  // (7, 14)
   Y[673] = t376 + t292;  // (7, 15)
   Y[674] = t27 + t198;  // (7, 16)
@@ -1675,194 +1592,21 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[679] = t937;  // (7, 21)
   Y[680] = t938;  // (7, 22)
   Y[681] = -k5*t46 + t939;  // (7, 23)
-  Y[682] = 0.0;  // (7, 24)
-  Y[683] = 0.0;  // (7, 25)
-  Y[684] = 0.0;  // (7, 26)
-  Y[685] = 0.0;  // (7, 27)
-  Y[686] = 0.0;  // (7, 28)
-  Y[687] = 0.0;  // (7, 29)
-  Y[688] = 0.0;  // (7, 30)
-  Y[689] = 0.0;  // (7, 31)
-  Y[690] = 0.0;  // (7, 32)
-  Y[691] = 0.0;  // (7, 33)
-  Y[692] = 0.0;  // (7, 34)
-  Y[693] = 0.0;  // (7, 35)
-  Y[694] = 0.0;  // (7, 36)
-  Y[695] = 0.0;  // (7, 37)
-  Y[696] = 0.0;  // (7, 38)
-  Y[697] = 0.0;  // (7, 39)
-  Y[698] = 0.0;  // (7, 40)
-  Y[699] = 0.0;  // (7, 41)
-  Y[700] = 0.0;  // (7, 42)
-  Y[701] = 0.0;  // (7, 43)
-  Y[702] = 0.0;  // (7, 44)
-  Y[703] = 0.0;  // (7, 45)
-  Y[704] = 0.0;  // (7, 46)
-  Y[705] = 0.0;  // (7, 47)
-  Y[706] = 0.0;  // (7, 48)
-  Y[707] = 0.0;  // (7, 49)
-  Y[708] = 0.0;  // (7, 50)
-  Y[709] = 0.0;  // (7, 51)
-  Y[710] = 0.0;  // (7, 52)
-  Y[711] = 0.0;  // (7, 53)
-  Y[712] = 0.0;  // (7, 54)
-  Y[713] = 0.0;  // (7, 55)
-  Y[714] = 0.0;  // (7, 56)
-  Y[715] = 0.0;  // (7, 57)
-  Y[716] = 0.0;  // (7, 58)
-  Y[717] = 0.0;  // (7, 59)
-  Y[718] = 0.0;  // (7, 60)
-  Y[719] = 0.0;  // (7, 61)
-  Y[720] = 0.0;  // (7, 62)
-  Y[721] = 0.0;  // (7, 63)
-  Y[722] = 0.0;  // (7, 64)
-  Y[723] = 0.0;  // (7, 65)
-  Y[724] = 0.0;  // (7, 66)
-  Y[725] = 0.0;  // (7, 67)
-  Y[726] = 0.0;  // (7, 68)
-  Y[727] = 0.0;  // (7, 69)
-  Y[728] = 0.0;  // (7, 70)
-  Y[729] = 0.0;  // (7, 71)
-  Y[730] = 0.0;  // (7, 72)
-  Y[731] = 0.0;  // (7, 73)
-  Y[732] = 0.0;  // (7, 74)
+  for (int i = 682; i <= 732; ++i) Y[i] = 0.0;  // (7, 24) to (7, 74): zero
   Y[733] = t24;  // (7, 75)
   Y[734] = -t901;  // (7, 76)
   Y[735] = t39;  // (7, 77)
   Y[736] = t940 - k5*t208;  // (7, 78)
-  Y[737] = 0.0;  // (7, 79)
-  Y[738] = 0.0;  // (7, 80)
-  Y[739] = 0.0;  // (7, 81)
-  Y[740] = 0.0;  // (7, 82)
-  Y[741] = 0.0;  // (7, 83)
-  Y[742] = 0.0;  // (7, 84)
-  Y[743] = 0.0;  // (7, 85)
-  Y[744] = 0.0;  // (7, 86)
-  Y[745] = 0.0;  // (7, 87)
-  Y[746] = 0.0;  // (7, 88)
-  Y[747] = 0.0;  // (7, 89)
-  Y[748] = 0.0;  // (7, 90)
-  Y[749] = 0.0;  // (7, 91)
-  Y[750] = 0.0;  // (7, 92)
-  Y[751] = 0.0;  // (7, 93)
-  Y[752] = 0.0;  // (8, 0)
-  Y[753] = 0.0;  // (8, 1)
-  Y[754] = 0.0;  // (8, 2)
-  Y[755] = 0.0;  // (8, 3)
-  Y[756] = 0.0;  // (8, 4)
-  Y[757] = 0.0;  // (8, 5)
-  Y[758] = 0.0;  // (8, 6)
-  Y[759] = 0.0;  // (8, 7)
-  Y[760] = 0.0;  // (8, 8)
-  Y[761] = 0.0;  // (8, 9)
-  Y[762] = 0.0;  // (8, 10)
-  Y[763] = 0.0;  // (8, 11)
-  Y[764] = 0.0;  // (8, 12)
-  Y[765] = 0.0;  // (8, 13)
-  Y[766] = 0.0;  // (8, 14)
-  Y[767] = 0.0;  // (8, 15)
-  Y[768] = 0.0;  // (8, 16)
-  Y[769] = 0.0;  // (8, 17)
-  Y[770] = 0.0;  // (8, 18)
+  for (int i = 737; i <= 770; ++i) Y[i] = 0.0;  // (7, 79) to (8, 18): zero
   Y[771] = t935;  // (8, 19)
   Y[772] = t936;  // (8, 20)
   Y[773] = t937;  // (8, 21)
   Y[774] = t938;  // (8, 22)
   Y[775] = t939;  // (8, 23)
-  Y[776] = 0.0;  // (8, 24)
-  Y[777] = 0.0;  // (8, 25)
-  Y[778] = 0.0;  // (8, 26)
-  Y[779] = 0.0;  // (8, 27)
-  Y[780] = 0.0;  // (8, 28)
-  Y[781] = 0.0;  // (8, 29)
-  Y[782] = 0.0;  // (8, 30)
-  Y[783] = 0.0;  // (8, 31)
-  Y[784] = 0.0;  // (8, 32)
-  Y[785] = 0.0;  // (8, 33)
-  Y[786] = 0.0;  // (8, 34)
-  Y[787] = 0.0;  // (8, 35)
-  Y[788] = 0.0;  // (8, 36)
-  Y[789] = 0.0;  // (8, 37)
-  Y[790] = 0.0;  // (8, 38)
-  Y[791] = 0.0;  // (8, 39)
-  Y[792] = 0.0;  // (8, 40)
-  Y[793] = 0.0;  // (8, 41)
-  Y[794] = 0.0;  // (8, 42)
-  Y[795] = 0.0;  // (8, 43)
-  Y[796] = 0.0;  // (8, 44)
-  Y[797] = 0.0;  // (8, 45)
-  Y[798] = 0.0;  // (8, 46)
-  Y[799] = 0.0;  // (8, 47)
-  Y[800] = 0.0;  // (8, 48)
-  Y[801] = 0.0;  // (8, 49)
-  Y[802] = 0.0;  // (8, 50)
-  Y[803] = 0.0;  // (8, 51)
-  Y[804] = 0.0;  // (8, 52)
-  Y[805] = 0.0;  // (8, 53)
-  Y[806] = 0.0;  // (8, 54)
-  Y[807] = 0.0;  // (8, 55)
-  Y[808] = 0.0;  // (8, 56)
-  Y[809] = 0.0;  // (8, 57)
-  Y[810] = 0.0;  // (8, 58)
-  Y[811] = 0.0;  // (8, 59)
-  Y[812] = 0.0;  // (8, 60)
-  Y[813] = 0.0;  // (8, 61)
-  Y[814] = 0.0;  // (8, 62)
-  Y[815] = 0.0;  // (8, 63)
-  Y[816] = 0.0;  // (8, 64)
-  Y[817] = 0.0;  // (8, 65)
-  Y[818] = 0.0;  // (8, 66)
-  Y[819] = 0.0;  // (8, 67)
-  Y[820] = 0.0;  // (8, 68)
-  Y[821] = 0.0;  // (8, 69)
-  Y[822] = 0.0;  // (8, 70)
-  Y[823] = 0.0;  // (8, 71)
-  Y[824] = 0.0;  // (8, 72)
-  Y[825] = 0.0;  // (8, 73)
-  Y[826] = 0.0;  // (8, 74)
-  Y[827] = 0.0;  // (8, 75)
-  Y[828] = 0.0;  // (8, 76)
+  for (int i = 776; i <= 828; ++i) Y[i] = 0.0;  // (8, 24) to (8, 76): zero
   Y[829] = t39;  // (8, 77)
   Y[830] = t940;  // (8, 78)
-  Y[831] = 0.0;  // (8, 79)
-  Y[832] = 0.0;  // (8, 80)
-  Y[833] = 0.0;  // (8, 81)
-  Y[834] = 0.0;  // (8, 82)
-  Y[835] = 0.0;  // (8, 83)
-  Y[836] = 0.0;  // (8, 84)
-  Y[837] = 0.0;  // (8, 85)
-  Y[838] = 0.0;  // (8, 86)
-  Y[839] = 0.0;  // (8, 87)
-  Y[840] = 0.0;  // (8, 88)
-  Y[841] = 0.0;  // (8, 89)
-  Y[842] = 0.0;  // (8, 90)
-  Y[843] = 0.0;  // (8, 91)
-  Y[844] = 0.0;  // (8, 92)
-  Y[845] = 0.0;  // (8, 93)
-  Y[846] = 0.0;  // (9, 0)
-  Y[847] = 0.0;  // (9, 1)
-  Y[848] = 0.0;  // (9, 2)
-  Y[849] = 0.0;  // (9, 3)
-  Y[850] = 0.0;  // (9, 4)
-  Y[851] = 0.0;  // (9, 5)
-  Y[852] = 0.0;  // (9, 6)
-  Y[853] = 0.0;  // (9, 7)
-  Y[854] = 0.0;  // (9, 8)
-  Y[855] = 0.0;  // (9, 9)
-  Y[856] = 0.0;  // (9, 10)
-  Y[857] = 0.0;  // (9, 11)
-  Y[858] = 0.0;  // (9, 12)
-  Y[859] = 0.0;  // (9, 13)
-  Y[860] = 0.0;  // (9, 14)
-  Y[861] = 0.0;  // (9, 15)
-  Y[862] = 0.0;  // (9, 16)
-  Y[863] = 0.0;  // (9, 17)
-  Y[864] = 0.0;  // (9, 18)
-  Y[865] = 0.0;  // (9, 19)
-  Y[866] = 0.0;  // (9, 20)
-  Y[867] = 0.0;  // (9, 21)
-  Y[868] = 0.0;  // (9, 22)
-  Y[869] = 0.0;  // (9, 23)
+  for (int i = 831; i <= 869; ++i) Y[i] = 0.0;  // (8, 79) to (9, 23): zero
   Y[870] = t303;  // (9, 24)
   Y[871] = t531;  // (9, 25)
   Y[872] = t532;  // (9, 26)
@@ -1879,90 +1623,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[883] = t572;  // (9, 37)
   Y[884] = t577;  // (9, 38)
   Y[885] = t578 + t587;  // (9, 39)
-  Y[886] = 0.0;  // (9, 40)
-  Y[887] = 0.0;  // (9, 41)
-  Y[888] = 0.0;  // (9, 42)
-  Y[889] = 0.0;  // (9, 43)
-  Y[890] = 0.0;  // (9, 44)
-  Y[891] = 0.0;  // (9, 45)
-  Y[892] = 0.0;  // (9, 46)
-  Y[893] = 0.0;  // (9, 47)
-  Y[894] = 0.0;  // (9, 48)
-  Y[895] = 0.0;  // (9, 49)
-  Y[896] = 0.0;  // (9, 50)
-  Y[897] = 0.0;  // (9, 51)
-  Y[898] = 0.0;  // (9, 52)
-  Y[899] = 0.0;  // (9, 53)
-  Y[900] = 0.0;  // (9, 54)
-  Y[901] = 0.0;  // (9, 55)
-  Y[902] = 0.0;  // (9, 56)
-  Y[903] = 0.0;  // (9, 57)
-  Y[904] = 0.0;  // (9, 58)
-  Y[905] = 0.0;  // (9, 59)
-  Y[906] = 0.0;  // (9, 60)
-  Y[907] = 0.0;  // (9, 61)
-  Y[908] = 0.0;  // (9, 62)
-  Y[909] = 0.0;  // (9, 63)
-  Y[910] = 0.0;  // (9, 64)
-  Y[911] = 0.0;  // (9, 65)
-  Y[912] = 0.0;  // (9, 66)
-  Y[913] = 0.0;  // (9, 67)
-  Y[914] = 0.0;  // (9, 68)
-  Y[915] = 0.0;  // (9, 69)
-  Y[916] = 0.0;  // (9, 70)
-  Y[917] = 0.0;  // (9, 71)
-  Y[918] = 0.0;  // (9, 72)
-  Y[919] = 0.0;  // (9, 73)
-  Y[920] = 0.0;  // (9, 74)
-  Y[921] = 0.0;  // (9, 75)
-  Y[922] = 0.0;  // (9, 76)
-  Y[923] = 0.0;  // (9, 77)
-  Y[924] = 0.0;  // (9, 78)
+  for (int i = 886; i <= 924; ++i) Y[i] = 0.0;  // (9, 40) to (9, 78): zero
   Y[925] = t712;  // (9, 79)
   Y[926] = t713;  // (9, 80)
   Y[927] = t714 + t715;  // (9, 81)
   Y[928] = t718;  // (9, 82)
   Y[929] = t721 + t723;  // (9, 83)
-  Y[930] = 0.0;  // (9, 84)
-  Y[931] = 0.0;  // (9, 85)
-  Y[932] = 0.0;  // (9, 86)
-  Y[933] = 0.0;  // (9, 87)
-  Y[934] = 0.0;  // (9, 88)
-  Y[935] = 0.0;  // (9, 89)
-  Y[936] = 0.0;  // (9, 90)
-  Y[937] = 0.0;  // (9, 91)
-  Y[938] = 0.0;  // (9, 92)
-  Y[939] = 0.0;  // (9, 93)
-  Y[940] = 0.0;  // (10, 0)
-  Y[941] = 0.0;  // (10, 1)
-  Y[942] = 0.0;  // (10, 2)
-  Y[943] = 0.0;  // (10, 3)
-  Y[944] = 0.0;  // (10, 4)
-  Y[945] = 0.0;  // (10, 5)
-  Y[946] = 0.0;  // (10, 6)
-  Y[947] = 0.0;  // (10, 7)
-  Y[948] = 0.0;  // (10, 8)
-  Y[949] = 0.0;  // (10, 9)
-  Y[950] = 0.0;  // (10, 10)
-  Y[951] = 0.0;  // (10, 11)
-  Y[952] = 0.0;  // (10, 12)
-  Y[953] = 0.0;  // (10, 13)
-  Y[954] = 0.0;  // (10, 14)
-  Y[955] = 0.0;  // (10, 15)
-  Y[956] = 0.0;  // (10, 16)
-  Y[957] = 0.0;  // (10, 17)
-  Y[958] = 0.0;  // (10, 18)
-  Y[959] = 0.0;  // (10, 19)
-  Y[960] = 0.0;  // (10, 20)
-  Y[961] = 0.0;  // (10, 21)
-  Y[962] = 0.0;  // (10, 22)
-  Y[963] = 0.0;  // (10, 23)
-  Y[964] = 0.0;  // (10, 24)
-  Y[965] = 0.0;  // (10, 25)
-  Y[966] = 0.0;  // (10, 26)
-  Y[967] = 0.0;  // (10, 27)
-  Y[968] = 0.0;  // (10, 28)
-  Y[969] = 0.0;  // (10, 29)
+  for (int i = 930; i <= 969; ++i) Y[i] = 0.0;  // (9, 84) to (10, 29): zero
   Y[970] = t67;  // (10, 30)
   Y[971] = t797;  // (10, 31)
   Y[972] = t799;  // (10, 32)
@@ -1973,194 +1640,21 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[977] = t812;  // (10, 37)
   Y[978] = t815;  // (10, 38)
   Y[979] = t821;  // (10, 39)
-  Y[980] = 0.0;  // (10, 40)
-  Y[981] = 0.0;  // (10, 41)
-  Y[982] = 0.0;  // (10, 42)
-  Y[983] = 0.0;  // (10, 43)
-  Y[984] = 0.0;  // (10, 44)
-  Y[985] = 0.0;  // (10, 45)
-  Y[986] = 0.0;  // (10, 46)
-  Y[987] = 0.0;  // (10, 47)
-  Y[988] = 0.0;  // (10, 48)
-  Y[989] = 0.0;  // (10, 49)
-  Y[990] = 0.0;  // (10, 50)
-  Y[991] = 0.0;  // (10, 51)
-  Y[992] = 0.0;  // (10, 52)
-  Y[993] = 0.0;  // (10, 53)
-  Y[994] = 0.0;  // (10, 54)
-  Y[995] = 0.0;  // (10, 55)
-  Y[996] = 0.0;  // (10, 56)
-  Y[997] = 0.0;  // (10, 57)
-  Y[998] = 0.0;  // (10, 58)
-  Y[999] = 0.0;  // (10, 59)
-  Y[1000] = 0.0;  // (10, 60)
-  Y[1001] = 0.0;  // (10, 61)
-  Y[1002] = 0.0;  // (10, 62)
-  Y[1003] = 0.0;  // (10, 63)
-  Y[1004] = 0.0;  // (10, 64)
-  Y[1005] = 0.0;  // (10, 65)
-  Y[1006] = 0.0;  // (10, 66)
-  Y[1007] = 0.0;  // (10, 67)
-  Y[1008] = 0.0;  // (10, 68)
-  Y[1009] = 0.0;  // (10, 69)
-  Y[1010] = 0.0;  // (10, 70)
-  Y[1011] = 0.0;  // (10, 71)
-  Y[1012] = 0.0;  // (10, 72)
-  Y[1013] = 0.0;  // (10, 73)
-  Y[1014] = 0.0;  // (10, 74)
-  Y[1015] = 0.0;  // (10, 75)
-  Y[1016] = 0.0;  // (10, 76)
-  Y[1017] = 0.0;  // (10, 77)
-  Y[1018] = 0.0;  // (10, 78)
-  Y[1019] = 0.0;  // (10, 79)
+  for (int i = 980; i <= 1019; ++i) Y[i] = 0.0;  // (10, 40) to (10, 79): zero
   Y[1020] = t64;  // (10, 80)
   Y[1021] = -t909;  // (10, 81)
   Y[1022] = t81;  // (10, 82)
   Y[1023] = t914;  // (10, 83)
-  Y[1024] = 0.0;  // (10, 84)
-  Y[1025] = 0.0;  // (10, 85)
-  Y[1026] = 0.0;  // (10, 86)
-  Y[1027] = 0.0;  // (10, 87)
-  Y[1028] = 0.0;  // (10, 88)
-  Y[1029] = 0.0;  // (10, 89)
-  Y[1030] = 0.0;  // (10, 90)
-  Y[1031] = 0.0;  // (10, 91)
-  Y[1032] = 0.0;  // (10, 92)
-  Y[1033] = 0.0;  // (10, 93)
-  Y[1034] = 0.0;  // (11, 0)
-  Y[1035] = 0.0;  // (11, 1)
-  Y[1036] = 0.0;  // (11, 2)
-  Y[1037] = 0.0;  // (11, 3)
-  Y[1038] = 0.0;  // (11, 4)
-  Y[1039] = 0.0;  // (11, 5)
-  Y[1040] = 0.0;  // (11, 6)
-  Y[1041] = 0.0;  // (11, 7)
-  Y[1042] = 0.0;  // (11, 8)
-  Y[1043] = 0.0;  // (11, 9)
-  Y[1044] = 0.0;  // (11, 10)
-  Y[1045] = 0.0;  // (11, 11)
-  Y[1046] = 0.0;  // (11, 12)
-  Y[1047] = 0.0;  // (11, 13)
-  Y[1048] = 0.0;  // (11, 14)
-  Y[1049] = 0.0;  // (11, 15)
-  Y[1050] = 0.0;  // (11, 16)
-  Y[1051] = 0.0;  // (11, 17)
-  Y[1052] = 0.0;  // (11, 18)
-  Y[1053] = 0.0;  // (11, 19)
-  Y[1054] = 0.0;  // (11, 20)
-  Y[1055] = 0.0;  // (11, 21)
-  Y[1056] = 0.0;  // (11, 22)
-  Y[1057] = 0.0;  // (11, 23)
-  Y[1058] = 0.0;  // (11, 24)
-  Y[1059] = 0.0;  // (11, 25)
-  Y[1060] = 0.0;  // (11, 26)
-  Y[1061] = 0.0;  // (11, 27)
-  Y[1062] = 0.0;  // (11, 28)
-  Y[1063] = 0.0;  // (11, 29)
-  Y[1064] = 0.0;  // (11, 30)
-  Y[1065] = 0.0;  // (11, 31)
-  Y[1066] = 0.0;  // (11, 32)
-  Y[1067] = 0.0;  // (11, 33)
-  Y[1068] = 0.0;  // (11, 34)
+  for (int i = 1024; i <= 1068; ++i) Y[i] = 0.0;  // (10, 84) to (11, 34): zero
   Y[1069] = t80;  // (11, 35)
   Y[1070] = t810;  // (11, 36)
   Y[1071] = t812;  // (11, 37)
   Y[1072] = t815;  // (11, 38)
   Y[1073] = t820;  // (11, 39)
-  Y[1074] = 0.0;  // (11, 40)
-  Y[1075] = 0.0;  // (11, 41)
-  Y[1076] = 0.0;  // (11, 42)
-  Y[1077] = 0.0;  // (11, 43)
-  Y[1078] = 0.0;  // (11, 44)
-  Y[1079] = 0.0;  // (11, 45)
-  Y[1080] = 0.0;  // (11, 46)
-  Y[1081] = 0.0;  // (11, 47)
-  Y[1082] = 0.0;  // (11, 48)
-  Y[1083] = 0.0;  // (11, 49)
-  Y[1084] = 0.0;  // (11, 50)
-  Y[1085] = 0.0;  // (11, 51)
-  Y[1086] = 0.0;  // (11, 52)
-  Y[1087] = 0.0;  // (11, 53)
-  Y[1088] = 0.0;  // (11, 54)
-  Y[1089] = 0.0;  // (11, 55)
-  Y[1090] = 0.0;  // (11, 56)
-  Y[1091] = 0.0;  // (11, 57)
-  Y[1092] = 0.0;  // (11, 58)
-  Y[1093] = 0.0;  // (11, 59)
-  Y[1094] = 0.0;  // (11, 60)
-  Y[1095] = 0.0;  // (11, 61)
-  Y[1096] = 0.0;  // (11, 62)
-  Y[1097] = 0.0;  // (11, 63)
-  Y[1098] = 0.0;  // (11, 64)
-  Y[1099] = 0.0;  // (11, 65)
-  Y[1100] = 0.0;  // (11, 66)
-  Y[1101] = 0.0;  // (11, 67)
-  Y[1102] = 0.0;  // (11, 68)
-  Y[1103] = 0.0;  // (11, 69)
-  Y[1104] = 0.0;  // (11, 70)
-  Y[1105] = 0.0;  // (11, 71)
-  Y[1106] = 0.0;  // (11, 72)
-  Y[1107] = 0.0;  // (11, 73)
-  Y[1108] = 0.0;  // (11, 74)
-  Y[1109] = 0.0;  // (11, 75)
-  Y[1110] = 0.0;  // (11, 76)
-  Y[1111] = 0.0;  // (11, 77)
-  Y[1112] = 0.0;  // (11, 78)
-  Y[1113] = 0.0;  // (11, 79)
-  Y[1114] = 0.0;  // (11, 80)
-  Y[1115] = 0.0;  // (11, 81)
+  for (int i = 1074; i <= 1115; ++i) Y[i] = 0.0;  // (11, 40) to (11, 81): zero
   Y[1116] = t81;  // (11, 82)
   Y[1117] = t913;  // (11, 83)
-  Y[1118] = 0.0;  // (11, 84)
-  Y[1119] = 0.0;  // (11, 85)
-  Y[1120] = 0.0;  // (11, 86)
-  Y[1121] = 0.0;  // (11, 87)
-  Y[1122] = 0.0;  // (11, 88)
-  Y[1123] = 0.0;  // (11, 89)
-  Y[1124] = 0.0;  // (11, 90)
-  Y[1125] = 0.0;  // (11, 91)
-  Y[1126] = 0.0;  // (11, 92)
-  Y[1127] = 0.0;  // (11, 93)
-  Y[1128] = 0.0;  // (12, 0)
-  Y[1129] = 0.0;  // (12, 1)
-  Y[1130] = 0.0;  // (12, 2)
-  Y[1131] = 0.0;  // (12, 3)
-  Y[1132] = 0.0;  // (12, 4)
-  Y[1133] = 0.0;  // (12, 5)
-  Y[1134] = 0.0;  // (12, 6)
-  Y[1135] = 0.0;  // (12, 7)
-  Y[1136] = 0.0;  // (12, 8)
-  Y[1137] = 0.0;  // (12, 9)
-  Y[1138] = 0.0;  // (12, 10)
-  Y[1139] = 0.0;  // (12, 11)
-  Y[1140] = 0.0;  // (12, 12)
-  Y[1141] = 0.0;  // (12, 13)
-  Y[1142] = 0.0;  // (12, 14)
-  Y[1143] = 0.0;  // (12, 15)
-  Y[1144] = 0.0;  // (12, 16)
-  Y[1145] = 0.0;  // (12, 17)
-  Y[1146] = 0.0;  // (12, 18)
-  Y[1147] = 0.0;  // (12, 19)
-  Y[1148] = 0.0;  // (12, 20)
-  Y[1149] = 0.0;  // (12, 21)
-  Y[1150] = 0.0;  // (12, 22)
-  Y[1151] = 0.0;  // (12, 23)
-  Y[1152] = 0.0;  // (12, 24)
-  Y[1153] = 0.0;  // (12, 25)
-  Y[1154] = 0.0;  // (12, 26)
-  Y[1155] = 0.0;  // (12, 27)
-  Y[1156] = 0.0;  // (12, 28)
-  Y[1157] = 0.0;  // (12, 29)
-  Y[1158] = 0.0;  // (12, 30)
-  Y[1159] = 0.0;  // (12, 31)
-  Y[1160] = 0.0;  // (12, 32)
-  Y[1161] = 0.0;  // (12, 33)
-  Y[1162] = 0.0;  // (12, 34)
-  Y[1163] = 0.0;  // (12, 35)
-  Y[1164] = 0.0;  // (12, 36)
-  Y[1165] = 0.0;  // (12, 37)
-  Y[1166] = 0.0;  // (12, 38)
-  Y[1167] = 0.0;  // (12, 39)
+  for (int i = 1118; i <= 1167; ++i) Y[i] = 0.0;  // (11, 84) to (12, 39): zero
   Y[1168] = t320;  // (12, 40)
   Y[1169] = t588;  // (12, 41)
   Y[1170] = t589;  // (12, 42)
@@ -2177,90 +1671,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[1181] = t630;  // (12, 53)
   Y[1182] = t636;  // (12, 54)
   Y[1183] = t637 + t645;  // (12, 55)
-  Y[1184] = 0.0;  // (12, 56)
-  Y[1185] = 0.0;  // (12, 57)
-  Y[1186] = 0.0;  // (12, 58)
-  Y[1187] = 0.0;  // (12, 59)
-  Y[1188] = 0.0;  // (12, 60)
-  Y[1189] = 0.0;  // (12, 61)
-  Y[1190] = 0.0;  // (12, 62)
-  Y[1191] = 0.0;  // (12, 63)
-  Y[1192] = 0.0;  // (12, 64)
-  Y[1193] = 0.0;  // (12, 65)
-  Y[1194] = 0.0;  // (12, 66)
-  Y[1195] = 0.0;  // (12, 67)
-  Y[1196] = 0.0;  // (12, 68)
-  Y[1197] = 0.0;  // (12, 69)
-  Y[1198] = 0.0;  // (12, 70)
-  Y[1199] = 0.0;  // (12, 71)
-  Y[1200] = 0.0;  // (12, 72)
-  Y[1201] = 0.0;  // (12, 73)
-  Y[1202] = 0.0;  // (12, 74)
-  Y[1203] = 0.0;  // (12, 75)
-  Y[1204] = 0.0;  // (12, 76)
-  Y[1205] = 0.0;  // (12, 77)
-  Y[1206] = 0.0;  // (12, 78)
-  Y[1207] = 0.0;  // (12, 79)
-  Y[1208] = 0.0;  // (12, 80)
-  Y[1209] = 0.0;  // (12, 81)
-  Y[1210] = 0.0;  // (12, 82)
-  Y[1211] = 0.0;  // (12, 83)
+  for (int i = 1184; i <= 1211; ++i) Y[i] = 0.0;  // (12, 56) to (12, 83): zero
   Y[1212] = t724;  // (12, 84)
   Y[1213] = t725;  // (12, 85)
   Y[1214] = t727 + t728;  // (12, 86)
   Y[1215] = t731;  // (12, 87)
   Y[1216] = t733 + t735;  // (12, 88)
-  Y[1217] = 0.0;  // (12, 89)
-  Y[1218] = 0.0;  // (12, 90)
-  Y[1219] = 0.0;  // (12, 91)
-  Y[1220] = 0.0;  // (12, 92)
-  Y[1221] = 0.0;  // (12, 93)
-  Y[1222] = 0.0;  // (13, 0)
-  Y[1223] = 0.0;  // (13, 1)
-  Y[1224] = 0.0;  // (13, 2)
-  Y[1225] = 0.0;  // (13, 3)
-  Y[1226] = 0.0;  // (13, 4)
-  Y[1227] = 0.0;  // (13, 5)
-  Y[1228] = 0.0;  // (13, 6)
-  Y[1229] = 0.0;  // (13, 7)
-  Y[1230] = 0.0;  // (13, 8)
-  Y[1231] = 0.0;  // (13, 9)
-  Y[1232] = 0.0;  // (13, 10)
-  Y[1233] = 0.0;  // (13, 11)
-  Y[1234] = 0.0;  // (13, 12)
-  Y[1235] = 0.0;  // (13, 13)
-  Y[1236] = 0.0;  // (13, 14)
-  Y[1237] = 0.0;  // (13, 15)
-  Y[1238] = 0.0;  // (13, 16)
-  Y[1239] = 0.0;  // (13, 17)
-  Y[1240] = 0.0;  // (13, 18)
-  Y[1241] = 0.0;  // (13, 19)
-  Y[1242] = 0.0;  // (13, 20)
-  Y[1243] = 0.0;  // (13, 21)
-  Y[1244] = 0.0;  // (13, 22)
-  Y[1245] = 0.0;  // (13, 23)
-  Y[1246] = 0.0;  // (13, 24)
-  Y[1247] = 0.0;  // (13, 25)
-  Y[1248] = 0.0;  // (13, 26)
-  Y[1249] = 0.0;  // (13, 27)
-  Y[1250] = 0.0;  // (13, 28)
-  Y[1251] = 0.0;  // (13, 29)
-  Y[1252] = 0.0;  // (13, 30)
-  Y[1253] = 0.0;  // (13, 31)
-  Y[1254] = 0.0;  // (13, 32)
-  Y[1255] = 0.0;  // (13, 33)
-  Y[1256] = 0.0;  // (13, 34)
-  Y[1257] = 0.0;  // (13, 35)
-  Y[1258] = 0.0;  // (13, 36)
-  Y[1259] = 0.0;  // (13, 37)
-  Y[1260] = 0.0;  // (13, 38)
-  Y[1261] = 0.0;  // (13, 39)
-  Y[1262] = 0.0;  // (13, 40)
-  Y[1263] = 0.0;  // (13, 41)
-  Y[1264] = 0.0;  // (13, 42)
-  Y[1265] = 0.0;  // (13, 43)
-  Y[1266] = 0.0;  // (13, 44)
-  Y[1267] = 0.0;  // (13, 45)
+  for (int i = 1217; i <= 1267; ++i) Y[i] = 0.0;  // (12, 89) to (13, 45): zero
   Y[1268] = t109;  // (13, 46)
   Y[1269] = t411 + t337;  // (13, 47)
   Y[1270] = t102 + t239;  // (13, 48)
@@ -2271,194 +1688,21 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[1275] = t943;  // (13, 53)
   Y[1276] = t944;  // (13, 54)
   Y[1277] = t945 - k16*t128;  // (13, 55)
-  Y[1278] = 0.0;  // (13, 56)
-  Y[1279] = 0.0;  // (13, 57)
-  Y[1280] = 0.0;  // (13, 58)
-  Y[1281] = 0.0;  // (13, 59)
-  Y[1282] = 0.0;  // (13, 60)
-  Y[1283] = 0.0;  // (13, 61)
-  Y[1284] = 0.0;  // (13, 62)
-  Y[1285] = 0.0;  // (13, 63)
-  Y[1286] = 0.0;  // (13, 64)
-  Y[1287] = 0.0;  // (13, 65)
-  Y[1288] = 0.0;  // (13, 66)
-  Y[1289] = 0.0;  // (13, 67)
-  Y[1290] = 0.0;  // (13, 68)
-  Y[1291] = 0.0;  // (13, 69)
-  Y[1292] = 0.0;  // (13, 70)
-  Y[1293] = 0.0;  // (13, 71)
-  Y[1294] = 0.0;  // (13, 72)
-  Y[1295] = 0.0;  // (13, 73)
-  Y[1296] = 0.0;  // (13, 74)
-  Y[1297] = 0.0;  // (13, 75)
-  Y[1298] = 0.0;  // (13, 76)
-  Y[1299] = 0.0;  // (13, 77)
-  Y[1300] = 0.0;  // (13, 78)
-  Y[1301] = 0.0;  // (13, 79)
-  Y[1302] = 0.0;  // (13, 80)
-  Y[1303] = 0.0;  // (13, 81)
-  Y[1304] = 0.0;  // (13, 82)
-  Y[1305] = 0.0;  // (13, 83)
-  Y[1306] = 0.0;  // (13, 84)
+  for (int i = 1278; i <= 1306; ++i) Y[i] = 0.0;  // (13, 56) to (13, 84): zero
   Y[1307] = t113;  // (13, 85)
   Y[1308] = -t918;  // (13, 86)
   Y[1309] = t118;  // (13, 87)
   Y[1310] = -k16*t254 + t946;  // (13, 88)
-  Y[1311] = 0.0;  // (13, 89)
-  Y[1312] = 0.0;  // (13, 90)
-  Y[1313] = 0.0;  // (13, 91)
-  Y[1314] = 0.0;  // (13, 92)
-  Y[1315] = 0.0;  // (13, 93)
-  Y[1316] = 0.0;  // (14, 0)
-  Y[1317] = 0.0;  // (14, 1)
-  Y[1318] = 0.0;  // (14, 2)
-  Y[1319] = 0.0;  // (14, 3)
-  Y[1320] = 0.0;  // (14, 4)
-  Y[1321] = 0.0;  // (14, 5)
-  Y[1322] = 0.0;  // (14, 6)
-  Y[1323] = 0.0;  // (14, 7)
-  Y[1324] = 0.0;  // (14, 8)
-  Y[1325] = 0.0;  // (14, 9)
-  Y[1326] = 0.0;  // (14, 10)
-  Y[1327] = 0.0;  // (14, 11)
-  Y[1328] = 0.0;  // (14, 12)
-  Y[1329] = 0.0;  // (14, 13)
-  Y[1330] = 0.0;  // (14, 14)
-  Y[1331] = 0.0;  // (14, 15)
-  Y[1332] = 0.0;  // (14, 16)
-  Y[1333] = 0.0;  // (14, 17)
-  Y[1334] = 0.0;  // (14, 18)
-  Y[1335] = 0.0;  // (14, 19)
-  Y[1336] = 0.0;  // (14, 20)
-  Y[1337] = 0.0;  // (14, 21)
-  Y[1338] = 0.0;  // (14, 22)
-  Y[1339] = 0.0;  // (14, 23)
-  Y[1340] = 0.0;  // (14, 24)
-  Y[1341] = 0.0;  // (14, 25)
-  Y[1342] = 0.0;  // (14, 26)
-  Y[1343] = 0.0;  // (14, 27)
-  Y[1344] = 0.0;  // (14, 28)
-  Y[1345] = 0.0;  // (14, 29)
-  Y[1346] = 0.0;  // (14, 30)
-  Y[1347] = 0.0;  // (14, 31)
-  Y[1348] = 0.0;  // (14, 32)
-  Y[1349] = 0.0;  // (14, 33)
-  Y[1350] = 0.0;  // (14, 34)
-  Y[1351] = 0.0;  // (14, 35)
-  Y[1352] = 0.0;  // (14, 36)
-  Y[1353] = 0.0;  // (14, 37)
-  Y[1354] = 0.0;  // (14, 38)
-  Y[1355] = 0.0;  // (14, 39)
-  Y[1356] = 0.0;  // (14, 40)
-  Y[1357] = 0.0;  // (14, 41)
-  Y[1358] = 0.0;  // (14, 42)
-  Y[1359] = 0.0;  // (14, 43)
-  Y[1360] = 0.0;  // (14, 44)
-  Y[1361] = 0.0;  // (14, 45)
-  Y[1362] = 0.0;  // (14, 46)
-  Y[1363] = 0.0;  // (14, 47)
-  Y[1364] = 0.0;  // (14, 48)
-  Y[1365] = 0.0;  // (14, 49)
-  Y[1366] = 0.0;  // (14, 50)
+  for (int i = 1311; i <= 1366; ++i) Y[i] = 0.0;  // (13, 89) to (14, 50): zero
   Y[1367] = t941;  // (14, 51)
   Y[1368] = t942;  // (14, 52)
   Y[1369] = t943;  // (14, 53)
   Y[1370] = t944;  // (14, 54)
   Y[1371] = t945;  // (14, 55)
-  Y[1372] = 0.0;  // (14, 56)
-  Y[1373] = 0.0;  // (14, 57)
-  Y[1374] = 0.0;  // (14, 58)
-  Y[1375] = 0.0;  // (14, 59)
-  Y[1376] = 0.0;  // (14, 60)
-  Y[1377] = 0.0;  // (14, 61)
-  Y[1378] = 0.0;  // (14, 62)
-  Y[1379] = 0.0;  // (14, 63)
-  Y[1380] = 0.0;  // (14, 64)
-  Y[1381] = 0.0;  // (14, 65)
-  Y[1382] = 0.0;  // (14, 66)
-  Y[1383] = 0.0;  // (14, 67)
-  Y[1384] = 0.0;  // (14, 68)
-  Y[1385] = 0.0;  // (14, 69)
-  Y[1386] = 0.0;  // (14, 70)
-  Y[1387] = 0.0;  // (14, 71)
-  Y[1388] = 0.0;  // (14, 72)
-  Y[1389] = 0.0;  // (14, 73)
-  Y[1390] = 0.0;  // (14, 74)
-  Y[1391] = 0.0;  // (14, 75)
-  Y[1392] = 0.0;  // (14, 76)
-  Y[1393] = 0.0;  // (14, 77)
-  Y[1394] = 0.0;  // (14, 78)
-  Y[1395] = 0.0;  // (14, 79)
-  Y[1396] = 0.0;  // (14, 80)
-  Y[1397] = 0.0;  // (14, 81)
-  Y[1398] = 0.0;  // (14, 82)
-  Y[1399] = 0.0;  // (14, 83)
-  Y[1400] = 0.0;  // (14, 84)
-  Y[1401] = 0.0;  // (14, 85)
-  Y[1402] = 0.0;  // (14, 86)
+  for (int i = 1372; i <= 1402; ++i) Y[i] = 0.0;  // (14, 56) to (14, 86): zero
   Y[1403] = t118;  // (14, 87)
   Y[1404] = t946;  // (14, 88)
-  Y[1405] = 0.0;  // (14, 89)
-  Y[1406] = 0.0;  // (14, 90)
-  Y[1407] = 0.0;  // (14, 91)
-  Y[1408] = 0.0;  // (14, 92)
-  Y[1409] = 0.0;  // (14, 93)
-  Y[1410] = 0.0;  // (15, 0)
-  Y[1411] = 0.0;  // (15, 1)
-  Y[1412] = 0.0;  // (15, 2)
-  Y[1413] = 0.0;  // (15, 3)
-  Y[1414] = 0.0;  // (15, 4)
-  Y[1415] = 0.0;  // (15, 5)
-  Y[1416] = 0.0;  // (15, 6)
-  Y[1417] = 0.0;  // (15, 7)
-  Y[1418] = 0.0;  // (15, 8)
-  Y[1419] = 0.0;  // (15, 9)
-  Y[1420] = 0.0;  // (15, 10)
-  Y[1421] = 0.0;  // (15, 11)
-  Y[1422] = 0.0;  // (15, 12)
-  Y[1423] = 0.0;  // (15, 13)
-  Y[1424] = 0.0;  // (15, 14)
-  Y[1425] = 0.0;  // (15, 15)
-  Y[1426] = 0.0;  // (15, 16)
-  Y[1427] = 0.0;  // (15, 17)
-  Y[1428] = 0.0;  // (15, 18)
-  Y[1429] = 0.0;  // (15, 19)
-  Y[1430] = 0.0;  // (15, 20)
-  Y[1431] = 0.0;  // (15, 21)
-  Y[1432] = 0.0;  // (15, 22)
-  Y[1433] = 0.0;  // (15, 23)
-  Y[1434] = 0.0;  // (15, 24)
-  Y[1435] = 0.0;  // (15, 25)
-  Y[1436] = 0.0;  // (15, 26)
-  Y[1437] = 0.0;  // (15, 27)
-  Y[1438] = 0.0;  // (15, 28)
-  Y[1439] = 0.0;  // (15, 29)
-  Y[1440] = 0.0;  // (15, 30)
-  Y[1441] = 0.0;  // (15, 31)
-  Y[1442] = 0.0;  // (15, 32)
-  Y[1443] = 0.0;  // (15, 33)
-  Y[1444] = 0.0;  // (15, 34)
-  Y[1445] = 0.0;  // (15, 35)
-  Y[1446] = 0.0;  // (15, 36)
-  Y[1447] = 0.0;  // (15, 37)
-  Y[1448] = 0.0;  // (15, 38)
-  Y[1449] = 0.0;  // (15, 39)
-  Y[1450] = 0.0;  // (15, 40)
-  Y[1451] = 0.0;  // (15, 41)
-  Y[1452] = 0.0;  // (15, 42)
-  Y[1453] = 0.0;  // (15, 43)
-  Y[1454] = 0.0;  // (15, 44)
-  Y[1455] = 0.0;  // (15, 45)
-  Y[1456] = 0.0;  // (15, 46)
-  Y[1457] = 0.0;  // (15, 47)
-  Y[1458] = 0.0;  // (15, 48)
-  Y[1459] = 0.0;  // (15, 49)
-  Y[1460] = 0.0;  // (15, 50)
-  Y[1461] = 0.0;  // (15, 51)
-  Y[1462] = 0.0;  // (15, 52)
-  Y[1463] = 0.0;  // (15, 53)
-  Y[1464] = 0.0;  // (15, 54)
-  Y[1465] = 0.0;  // (15, 55)
+  for (int i = 1405; i <= 1465; ++i) Y[i] = 0.0;  // (14, 89) to (15, 55): zero
   Y[1466] = t343;  // (15, 56)
   Y[1467] = t646;  // (15, 57)
   Y[1468] = t647;  // (15, 58)
@@ -2475,90 +1719,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[1479] = t684;  // (15, 69)
   Y[1480] = t689;  // (15, 70)
   Y[1481] = t695 + t699;  // (15, 71)
-  Y[1482] = 0.0;  // (15, 72)
-  Y[1483] = 0.0;  // (15, 73)
-  Y[1484] = 0.0;  // (15, 74)
-  Y[1485] = 0.0;  // (15, 75)
-  Y[1486] = 0.0;  // (15, 76)
-  Y[1487] = 0.0;  // (15, 77)
-  Y[1488] = 0.0;  // (15, 78)
-  Y[1489] = 0.0;  // (15, 79)
-  Y[1490] = 0.0;  // (15, 80)
-  Y[1491] = 0.0;  // (15, 81)
-  Y[1492] = 0.0;  // (15, 82)
-  Y[1493] = 0.0;  // (15, 83)
-  Y[1494] = 0.0;  // (15, 84)
-  Y[1495] = 0.0;  // (15, 85)
-  Y[1496] = 0.0;  // (15, 86)
-  Y[1497] = 0.0;  // (15, 87)
-  Y[1498] = 0.0;  // (15, 88)
+  for (int i = 1482; i <= 1498; ++i) Y[i] = 0.0;  // (15, 72) to (15, 88): zero
   Y[1499] = t736;  // (15, 89)
   Y[1500] = t737;  // (15, 90)
   Y[1501] = t738 + t740;  // (15, 91)
   Y[1502] = t743;  // (15, 92)
   Y[1503] = t744 + t748;  // (15, 93)
-  Y[1504] = 0.0;  // (16, 0)
-  Y[1505] = 0.0;  // (16, 1)
-  Y[1506] = 0.0;  // (16, 2)
-  Y[1507] = 0.0;  // (16, 3)
-  Y[1508] = 0.0;  // (16, 4)
-  Y[1509] = 0.0;  // (16, 5)
-  Y[1510] = 0.0;  // (16, 6)
-  Y[1511] = 0.0;  // (16, 7)
-  Y[1512] = 0.0;  // (16, 8)
-  Y[1513] = 0.0;  // (16, 9)
-  Y[1514] = 0.0;  // (16, 10)
-  Y[1515] = 0.0;  // (16, 11)
-  Y[1516] = 0.0;  // (16, 12)
-  Y[1517] = 0.0;  // (16, 13)
-  Y[1518] = 0.0;  // (16, 14)
-  Y[1519] = 0.0;  // (16, 15)
-  Y[1520] = 0.0;  // (16, 16)
-  Y[1521] = 0.0;  // (16, 17)
-  Y[1522] = 0.0;  // (16, 18)
-  Y[1523] = 0.0;  // (16, 19)
-  Y[1524] = 0.0;  // (16, 20)
-  Y[1525] = 0.0;  // (16, 21)
-  Y[1526] = 0.0;  // (16, 22)
-  Y[1527] = 0.0;  // (16, 23)
-  Y[1528] = 0.0;  // (16, 24)
-  Y[1529] = 0.0;  // (16, 25)
-  Y[1530] = 0.0;  // (16, 26)
-  Y[1531] = 0.0;  // (16, 27)
-  Y[1532] = 0.0;  // (16, 28)
-  Y[1533] = 0.0;  // (16, 29)
-  Y[1534] = 0.0;  // (16, 30)
-  Y[1535] = 0.0;  // (16, 31)
-  Y[1536] = 0.0;  // (16, 32)
-  Y[1537] = 0.0;  // (16, 33)
-  Y[1538] = 0.0;  // (16, 34)
-  Y[1539] = 0.0;  // (16, 35)
-  Y[1540] = 0.0;  // (16, 36)
-  Y[1541] = 0.0;  // (16, 37)
-  Y[1542] = 0.0;  // (16, 38)
-  Y[1543] = 0.0;  // (16, 39)
-  Y[1544] = 0.0;  // (16, 40)
-  Y[1545] = 0.0;  // (16, 41)
-  Y[1546] = 0.0;  // (16, 42)
-  Y[1547] = 0.0;  // (16, 43)
-  Y[1548] = 0.0;  // (16, 44)
-  Y[1549] = 0.0;  // (16, 45)
-  Y[1550] = 0.0;  // (16, 46)
-  Y[1551] = 0.0;  // (16, 47)
-  Y[1552] = 0.0;  // (16, 48)
-  Y[1553] = 0.0;  // (16, 49)
-  Y[1554] = 0.0;  // (16, 50)
-  Y[1555] = 0.0;  // (16, 51)
-  Y[1556] = 0.0;  // (16, 52)
-  Y[1557] = 0.0;  // (16, 53)
-  Y[1558] = 0.0;  // (16, 54)
-  Y[1559] = 0.0;  // (16, 55)
-  Y[1560] = 0.0;  // (16, 56)
-  Y[1561] = 0.0;  // (16, 57)
-  Y[1562] = 0.0;  // (16, 58)
-  Y[1563] = 0.0;  // (16, 59)
-  Y[1564] = 0.0;  // (16, 60)
-  Y[1565] = 0.0;  // (16, 61)
+  for (int i = 1504; i <= 1565; ++i) Y[i] = 0.0;  // (16, 0) to (16, 61): zero
   Y[1566] = t154;  // (16, 62)
   Y[1567] = t873;  // (16, 63)
   Y[1568] = t874;  // (16, 64)
@@ -2569,120 +1736,18 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[1573] = t888;  // (16, 69)
   Y[1574] = t890;  // (16, 70)
   Y[1575] = t898;  // (16, 71)
-  Y[1576] = 0.0;  // (16, 72)
-  Y[1577] = 0.0;  // (16, 73)
-  Y[1578] = 0.0;  // (16, 74)
-  Y[1579] = 0.0;  // (16, 75)
-  Y[1580] = 0.0;  // (16, 76)
-  Y[1581] = 0.0;  // (16, 77)
-  Y[1582] = 0.0;  // (16, 78)
-  Y[1583] = 0.0;  // (16, 79)
-  Y[1584] = 0.0;  // (16, 80)
-  Y[1585] = 0.0;  // (16, 81)
-  Y[1586] = 0.0;  // (16, 82)
-  Y[1587] = 0.0;  // (16, 83)
-  Y[1588] = 0.0;  // (16, 84)
-  Y[1589] = 0.0;  // (16, 85)
-  Y[1590] = 0.0;  // (16, 86)
-  Y[1591] = 0.0;  // (16, 87)
-  Y[1592] = 0.0;  // (16, 88)
-  Y[1593] = 0.0;  // (16, 89)
+  for (int i = 1576; i <= 1593; ++i) Y[i] = 0.0;  // (16, 72) to (16, 89): zero
   Y[1594] = t158;  // (16, 90)
   Y[1595] = t926;  // (16, 91)
   Y[1596] = t162;  // (16, 92)
   Y[1597] = t929;  // (16, 93)
-  Y[1598] = 0.0;  // (17, 0)
-  Y[1599] = 0.0;  // (17, 1)
-  Y[1600] = 0.0;  // (17, 2)
-  Y[1601] = 0.0;  // (17, 3)
-  Y[1602] = 0.0;  // (17, 4)
-  Y[1603] = 0.0;  // (17, 5)
-  Y[1604] = 0.0;  // (17, 6)
-  Y[1605] = 0.0;  // (17, 7)
-  Y[1606] = 0.0;  // (17, 8)
-  Y[1607] = 0.0;  // (17, 9)
-  Y[1608] = 0.0;  // (17, 10)
-  Y[1609] = 0.0;  // (17, 11)
-  Y[1610] = 0.0;  // (17, 12)
-  Y[1611] = 0.0;  // (17, 13)
-  Y[1612] = 0.0;  // (17, 14)
-  Y[1613] = 0.0;  // (17, 15)
-  Y[1614] = 0.0;  // (17, 16)
-  Y[1615] = 0.0;  // (17, 17)
-  Y[1616] = 0.0;  // (17, 18)
-  Y[1617] = 0.0;  // (17, 19)
-  Y[1618] = 0.0;  // (17, 20)
-  Y[1619] = 0.0;  // (17, 21)
-  Y[1620] = 0.0;  // (17, 22)
-  Y[1621] = 0.0;  // (17, 23)
-  Y[1622] = 0.0;  // (17, 24)
-  Y[1623] = 0.0;  // (17, 25)
-  Y[1624] = 0.0;  // (17, 26)
-  Y[1625] = 0.0;  // (17, 27)
-  Y[1626] = 0.0;  // (17, 28)
-  Y[1627] = 0.0;  // (17, 29)
-  Y[1628] = 0.0;  // (17, 30)
-  Y[1629] = 0.0;  // (17, 31)
-  Y[1630] = 0.0;  // (17, 32)
-  Y[1631] = 0.0;  // (17, 33)
-  Y[1632] = 0.0;  // (17, 34)
-  Y[1633] = 0.0;  // (17, 35)
-  Y[1634] = 0.0;  // (17, 36)
-  Y[1635] = 0.0;  // (17, 37)
-  Y[1636] = 0.0;  // (17, 38)
-  Y[1637] = 0.0;  // (17, 39)
-  Y[1638] = 0.0;  // (17, 40)
-  Y[1639] = 0.0;  // (17, 41)
-  Y[1640] = 0.0;  // (17, 42)
-  Y[1641] = 0.0;  // (17, 43)
-  Y[1642] = 0.0;  // (17, 44)
-  Y[1643] = 0.0;  // (17, 45)
-  Y[1644] = 0.0;  // (17, 46)
-  Y[1645] = 0.0;  // (17, 47)
-  Y[1646] = 0.0;  // (17, 48)
-  Y[1647] = 0.0;  // (17, 49)
-  Y[1648] = 0.0;  // (17, 50)
-  Y[1649] = 0.0;  // (17, 51)
-  Y[1650] = 0.0;  // (17, 52)
-  Y[1651] = 0.0;  // (17, 53)
-  Y[1652] = 0.0;  // (17, 54)
-  Y[1653] = 0.0;  // (17, 55)
-  Y[1654] = 0.0;  // (17, 56)
-  Y[1655] = 0.0;  // (17, 57)
-  Y[1656] = 0.0;  // (17, 58)
-  Y[1657] = 0.0;  // (17, 59)
-  Y[1658] = 0.0;  // (17, 60)
-  Y[1659] = 0.0;  // (17, 61)
-  Y[1660] = 0.0;  // (17, 62)
-  Y[1661] = 0.0;  // (17, 63)
-  Y[1662] = 0.0;  // (17, 64)
-  Y[1663] = 0.0;  // (17, 65)
-  Y[1664] = 0.0;  // (17, 66)
+  for (int i = 1598; i <= 1664; ++i) Y[i] = 0.0;  // (17, 0) to (17, 66): zero
   Y[1665] = t165;  // (17, 67)
   Y[1666] = t886;  // (17, 68)
   Y[1667] = t888;  // (17, 69)
   Y[1668] = t890;  // (17, 70)
   Y[1669] = t897;  // (17, 71)
-  Y[1670] = 0.0;  // (17, 72)
-  Y[1671] = 0.0;  // (17, 73)
-  Y[1672] = 0.0;  // (17, 74)
-  Y[1673] = 0.0;  // (17, 75)
-  Y[1674] = 0.0;  // (17, 76)
-  Y[1675] = 0.0;  // (17, 77)
-  Y[1676] = 0.0;  // (17, 78)
-  Y[1677] = 0.0;  // (17, 79)
-  Y[1678] = 0.0;  // (17, 80)
-  Y[1679] = 0.0;  // (17, 81)
-  Y[1680] = 0.0;  // (17, 82)
-  Y[1681] = 0.0;  // (17, 83)
-  Y[1682] = 0.0;  // (17, 84)
-  Y[1683] = 0.0;  // (17, 85)
-  Y[1684] = 0.0;  // (17, 86)
-  Y[1685] = 0.0;  // (17, 87)
-  Y[1686] = 0.0;  // (17, 88)
-  Y[1687] = 0.0;  // (17, 89)
-  Y[1688] = 0.0;  // (17, 90)
-  Y[1689] = 0.0;  // (17, 91)
+  for (int i = 1670; i <= 1689; ++i) Y[i] = 0.0;  // (17, 72) to (17, 91): zero
   Y[1690] = t162;  // (17, 92)
   Y[1691] = t928;  // (17, 93)
 }
@@ -2849,7 +1914,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t120 = c_FL_HAA*t107;
   const double t121 = -t105*s_FL_HAA;
   const double t122 = -t120 + t121;
-  const double t123 = t112 + t36 + qd_r[8];
+  const double t123 = t112 + (t36 + qd_r[8]);
   const double t124 = c_FL_KFE*t123;
   const double t125 = t124*c_FL_HFE;
   const double t126 = s_FL_KFE*t123;
@@ -2859,7 +1924,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t130 = s_FL_KFE*t129 + t110*c_FL_KFE;
   const double t131 = c_FL_HAA*t130;
   const double t132 = t128*s_FL_HAA - t131;
-  const double t133 = t103 + t29 + qd[8];
+  const double t133 = t103 + (t29 + qd[8]);
   const double t134 = t133*c_FL_KFE;
   const double t135 = c_FL_HFE*t134;
   const double t136 = t133*s_FL_KFE;
@@ -2885,7 +1950,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t156 = t80 + t155;
   const double t157 = c_FL_KFE*t156;
   const double t158 = qd[8] - qd_r[8];
-  const double t159 = t24 + t97 + t158;
+  const double t159 = t24 + (t97 + t158);
   const double t160 = t159*t159;
   const double t161 = t153*t153;
   const double t162 = t160 + t161;
@@ -2899,7 +1964,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t170 = t169*s_FL_KFE;
   const double t171 = t167*t167;
   const double t172 = qd[8] + qd_r[8];
-  const double t173 = t172 + t87 + t19;
+  const double t173 = t172 + t19 + t87;
   const double t174 = t173*t173;
   const double t175 = t171 + t174;
   const double t176 = t170 + t175*c_FL_KFE;
@@ -2994,7 +2059,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t265 = t240*t240;
   const double t266 = t264 + t265;
   const double t267 = c_FR_HFE*t266;
-  const double t268 = t233 + qdd_r[11] + qdd_r[10];
+  const double t268 = t233 + (qdd_r[11] + qdd_r[10]);
   const double t269 = s_FR_KFE*t268;
   const double t270 = c_FR_HFE*t269;
   const double t271 = c_FR_KFE*t268;
@@ -3021,7 +2086,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t292 = t291*s_FR_HFE;
   const double t293 = -t292;
   const double t294 = qd_r[11] + qd[11];
-  const double t295 = t255 + t294 + t191;
+  const double t295 = t255 + (t294 + t191);
   const double t296 = t295*t295;
   const double t297 = -t296;
   const double t298 = t248*s_FR_KFE + t249*c_FR_KFE;
@@ -3040,7 +2105,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t311 = -t309 + t310;
   const double t312 = s_FR_HFE*t311;
   const double t313 = t308 - t312;
-  const double t314 = t211 + qd[10] + qd[11];
+  const double t314 = t211 + (qd[10] + qd[11]);
   const double t315 = t314*c_FR_KFE;
   const double t316 = c_FR_HFE*t315;
   const double t317 = t314*s_FR_KFE;
@@ -3050,7 +2115,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t321 = t320*s_FR_KFE + t216*c_FR_KFE;
   const double t322 = c_FR_HAA*t321;
   const double t323 = s_FR_HAA*t319 - t322;
-  const double t324 = t219 + qd_r[11] + qd_r[10];
+  const double t324 = t219 + (qd_r[11] + qd_r[10]);
   const double t325 = t324*c_FR_KFE;
   const double t326 = t325*c_FR_HFE;
   const double t327 = t324*s_FR_KFE;
@@ -3157,7 +2222,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t428 = t424 + t427;
   const double t429 = t428*s_HL_KFE;
   const double t430 = -qd_r[14] + qd[14];
-  const double t431 = t347 + t415 + t430;
+  const double t431 = t347 + t430 + t415;
   const double t432 = t431*t431;
   const double t433 = t426*t426;
   const double t434 = t432 + t433;
@@ -3171,7 +2236,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t442 = s_HL_KFE*t441;
   const double t443 = t438*t438;
   const double t444 = qd[14] + qd_r[14];
-  const double t445 = t444 + t399 + t354;
+  const double t445 = t444 + t354 + t399;
   const double t446 = t445*t445;
   const double t447 = t443 + t446;
   const double t448 = t442 + t447*c_HL_KFE;
@@ -3196,7 +2261,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t467 = s_HL_KFE*t466 + c_HL_KFE*t376;
   const double t468 = s_HL_HAA*t467;
   const double t469 = -t465*c_HL_HAA - t468;
-  const double t470 = t366 + t367 + qd_r[14];
+  const double t470 = t366 + (t367 + qd_r[14]);
   const double t471 = s_HL_KFE*t470;
   const double t472 = s_HL_HFE*t471;
   const double t473 = t470*c_HL_KFE;
@@ -3210,7 +2275,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t481 = -t480 + t465*s_HL_HAA;
   const double t482 = t477*s_HL_HAA;
   const double t483 = -t475*c_HL_HAA - t482;
-  const double t484 = t421 + qdd_r[13] + qdd_r[14];
+  const double t484 = t421 + (qdd_r[13] + qdd_r[14]);
   const double t485 = s_HL_KFE*t484;
   const double t486 = t485*c_HL_HFE;
   const double t487 = c_HL_KFE*t484;
@@ -3312,7 +2377,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t583 = s_HR_HFE*t564 + c_HR_HFE*t494;
   const double t584 = t565*c_HR_KFE + s_HR_KFE*t583;
   const double t585 = t584*s_HR_HAA;
-  const double t586 = qd[17] + t568 + t569;
+  const double t586 = qd[17] + t569 + t568;
   const double t587 = t586*c_HR_KFE;
   const double t588 = c_HR_HFE*t587;
   const double t589 = s_HR_KFE*t586;
@@ -3320,7 +2385,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t591 = t588 - t590;
   const double t592 = c_HR_HAA*t591;
   const double t593 = -t585 + t592;
-  const double t594 = qd_r[17] + t555 + t556;
+  const double t594 = qd_r[17] + t556 + t555;
   const double t595 = s_HR_KFE*t594;
   const double t596 = t595*s_HR_HFE;
   const double t597 = t594*c_HR_KFE;
@@ -3331,7 +2396,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t602 = t561*c_HR_KFE + s_HR_KFE*t601;
   const double t603 = c_HR_HAA*t602;
   const double t604 = t600 - t603;
-  const double t605 = t580 + qdd_r[16] + qdd_r[17];
+  const double t605 = t580 + (qdd_r[16] + qdd_r[17]);
   const double t606 = s_HR_KFE*t605;
   const double t607 = c_HR_HFE*t606;
   const double t608 = t605*c_HR_KFE;
@@ -3350,7 +2415,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t621 = t620 + t519;
   const double t622 = t621*c_HR_KFE;
   const double t623 = qd[17] - qd_r[17];
-  const double t624 = t527 + t502 + t623;
+  const double t624 = t527 + (t502 + t623);
   const double t625 = t624*t624;
   const double t626 = t617*t617;
   const double t627 = -t626;
@@ -3781,7 +2846,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1052 = t1051*s_FL_HAA;
   const double t1053 = t166*t173;
   const double t1054 = t67*s_FL_HFE - t86*t84;
-  const double t1055 = -t172*t166 + s_FL_KFE*t1054 + t1027*c_FL_KFE;
+  const double t1055 = s_FL_KFE*t1054 - t172*t166 + t1027*c_FL_KFE;
   const double t1056 = -t1055;
   const double t1057 = t1053 + t1056;
   const double t1058 = t176*s_FL_HFE + t179*c_FL_HFE;
@@ -3914,7 +2979,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1185 = t1184*c_HL_HAA;
   const double t1186 = s_HL_HAA*t884 - t1185;
   const double t1187 = s_HL_HFE*t351 - t414*t409;
-  const double t1188 = -t425*t430 + t1154*c_HL_KFE + s_HL_KFE*t1187;
+  const double t1188 = t1154*c_HL_KFE - t425*t430 + s_HL_KFE*t1187;
   const double t1189 = -t1188;
   const double t1190 = t425*t431;
   const double t1191 = t1189 + t1190;
@@ -4048,7 +3113,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1319 = t1316 + t1318;
   const double t1320 = t153*t159;
   const double t1321 = -t1320;
-  const double t1322 = -c_FL_KFE*t1061 + t153*t158 + s_FL_KFE*t1033;
+  const double t1322 = t153*t158 - c_FL_KFE*t1061 + s_FL_KFE*t1033;
   const double t1323 = -t1322;
   const double t1324 = t1321 + t1323;
   const double t1325 = c_FL_HAA*t1324;
@@ -4151,7 +3216,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1422 = c_HL_HAA*t1420 + s_HL_HAA*t1421;
   const double t1423 = s_HL_HFE*t914 + t910*c_HL_HFE;
   const double t1424 = t1423*s_HL_HAA;
-  const double t1425 = -t1187*c_HL_KFE + s_HL_KFE*t1154 + t426*t430;
+  const double t1425 = s_HL_KFE*t1154 - t1187*c_HL_KFE + t426*t430;
   const double t1426 = -t1425;
   const double t1427 = t431*t426;
   const double t1428 = -t1427;
@@ -4191,7 +3256,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1462 = t617*t624;
   const double t1463 = t1461 - t1462;
   const double t1464 = t1463*c_HR_HAA;
-  const double t1465 = -t1261*c_HR_KFE + t643*t638 + s_HR_KFE*t1231;
+  const double t1465 = t643*t638 - t1261*c_HR_KFE + s_HR_KFE*t1231;
   const double t1466 = -t1465;
   const double t1467 = t644*t638;
   const double t1468 = t1466 - t1467;
@@ -4381,8 +3446,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1652 = -k0*t669;
   const double t1653 = t1271 + t1652;
   const double t1654 = t1286 + t1652;
-  const double t1655 = 0.25*(t93 - (t80 + t680) + t682);
-  const double t1656 = (-(t62 + t64) + t68 + t70)*0.25 - t1002;
+  const double t1655 = 0.25*(t93 + t682 - (t80 + t680));
+  const double t1656 = (t68 + t70 - (t62 + t64))*0.25 - t1002;
   const double t1657 = t31 - t33;
   const double t1658 = -t40 + t38;
   const double t1659 = -t18;
@@ -4398,30 +3463,30 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1669 = t1567*s_FL_HAA;
   const double t1670 = -t1668 + t1669;
   const double t1671 = -(-t1667*s_FL_HAA + t1670*c_FL_HAA);
-  const double t1672 = -qd[1] - qd[5]*k3 + t1666;
+  const double t1672 = t1666 - (qd[1] + qd[5]*k3);
   const double t1673 = t1672*c_FL_HAA;
-  const double t1674 = qd[3]*k2 + t1650 - qd[4]*k3;
+  const double t1674 = qd[3]*k2 - qd[4]*k3 + t1650;
   const double t1675 = s_FL_HAA*t1674;
   const double t1676 = -t1673 + t1675;
   const double t1677 = c_FL_HAA*t1674;
   const double t1678 = t1672*s_FL_HAA;
   const double t1679 = t1677 + t1678;
-  const double t1680 = -t34*k3 + t1671 + c_FL_HAA*t1676 - t1679*s_FL_HAA;
-  const double t1681 = -qd_r[4]*k3 + t1646 + qd_r[3]*k2;
+  const double t1680 = t1671 + (c_FL_HAA*t1676 - t1679*s_FL_HAA) - t34*k3;
+  const double t1681 = qd_r[3]*k2 - qd_r[4]*k3 + t1646;
   const double t1682 = s_FL_HAA*t1681;
-  const double t1683 = -qd_r[5]*k3 + t1666 + t664;
+  const double t1683 = t664 - qd_r[5]*k3 + t1666;
   const double t1684 = c_FL_HAA*t1683;
   const double t1685 = t1682 - t1684;
   const double t1686 = -(-t1670*s_FL_HAA - t1667*c_FL_HAA);
   const double t1687 = t1683*s_FL_HAA;
   const double t1688 = c_FL_HAA*t1681;
   const double t1689 = t1687 + t1688;
-  const double t1690 = -t1685*s_FL_HAA + t1686 - c_FL_HAA*t1689 + k3*t41;
-  const double t1691 = c_FL_HAA*t1685 - t44*k3 + t1671 - s_FL_HAA*t1689;
-  const double t1692 = -t1676*s_FL_HAA + k3*t47 + t1686 - c_FL_HAA*t1679;
+  const double t1690 = t1686 - (t1685*s_FL_HAA + c_FL_HAA*t1689) + k3*t41;
+  const double t1691 = c_FL_HAA*t1685 - s_FL_HAA*t1689 + t1671 - t44*k3;
+  const double t1692 = t1686 - (t1676*s_FL_HAA + c_FL_HAA*t1679) + k3*t47;
   const double t1693 = 0.25*(-k2*t1483 + t1665*k2) - k2*t1481
-      + (qd_r[4]*t1680 + qd_r[2]*t34 + t41*qd[1] + qd[5]*t1690)*0.5
-      - (t47*qd_r[1] + t1691*qd[4] + t1692*qd_r[5] + t44*qd[2])*0.5;
+      + (qd_r[4]*t1680 + (qd_r[2]*t34 + t41*qd[1]) + qd[5]*t1690)*0.5
+      - (t47*qd_r[1] + t44*qd[2] + t1691*qd[4] + t1692*qd_r[5])*0.5;
   const double t1694 = t670*s_FL_HAA;
   const double t1695 = t1271 + qd[5]*k2;
   const double t1696 = -c_FL_HAA*k3;
@@ -4432,8 +3497,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1701 = t1286 + k2*qd_r[5];
   const double t1702 = c_FL_HAA*t1701;
   const double t1703 = -s_FL_HAA*k3;
-  const double t1704 = t1700 - k2*t39 + t1702 + t52*t1703;
-  const double t1705 = t1666 - qdd_r[1] - qdd_r[5]*k3;
+  const double t1704 = t1700 + t1702 + t52*t1703 - k2*t39;
+  const double t1705 = t1666 - (qdd_r[1] + qdd_r[5]*k3);
   const double t1706 = t1705*s_FL_HAA;
   const double t1707 = qdd_r[3]*k2 - qdd_r[4]*k3 + t1573;
   const double t1708 = t1707*c_FL_HAA;
@@ -4443,24 +3508,24 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1712 = t1694 - s_FL_HAA*t1701;
   const double t1713 = t1711 + t1712;
   const double t1714 = c_FL_HAA*t1695;
-  const double t1715 = -k2*t32 + t1700 + t50*t1703 + t1714;
+  const double t1715 = t1700 + t1714 + t50*t1703 - k2*t32;
   const double t1716 = t1489 + t1297;
   const double t1717 = t1569 + t0*(t2*k2 + k3*t8);
   const double t1718 = c_FL_HAA*t1717;
   const double t1719 = t0*t0;
   const double t1720 = t8*k2 - t2*k3;
-  const double t1721 = t1719*k2 + t1279 + t1666 + t1720*t8 - t1282;
+  const double t1721 = t1719*k2 + (t1279 - t1282) + t1666 + t1720*t8;
   const double t1722 = t1721*s_FL_HAA;
   const double t1723 = t1718 + t1722;
   const double t1724 = t4*(k2*t6 + k3*t10) + t1568;
   const double t1725 = t1724*c_FL_HAA;
   const double t1726 = t4*t4;
   const double t1727 = -t6*k3 + t10*k2;
-  const double t1728 = t1726*k2 + t1727*t10 - t1274 + t1666 + t1275;
+  const double t1728 = t1726*k2 + (t1275 - t1274) + t1666 + t1727*t10;
   const double t1729 = s_FL_HAA*t1728;
   const double t1730 = t1725 + t1729;
-  const double t1731 = -0.5*(t1698*qd_r[5] + qd[1]*t53 + qd[2]*t58 + qd[4]*t1704) + t1709 + t1710*t1023
-      + (qd[5]*t1713 + qd_r[2]*t55 + qd_r[1]*t51 + t1715*qd_r[4])*0.5 + 0.25*(-(-t1716*k2 + t1723) + t1730 - k2*t1488);
+  const double t1731 = t1709 + t1710*t1023 + (qd[5]*t1713 + (qd_r[2]*t55 + qd_r[1]*t51) + t1715*qd_r[4])*0.5
+      - 0.5*(t1698*qd_r[5] + (qd[1]*t53 + qd[2]*t58) + qd[4]*t1704) + 0.25*(t1730 - k2*t1488 - (-t1716*k2 + t1723));
   const double t1732 = t139*s_FL_HFE;
   const double t1733 = t1732*s_FL_HAA;
   const double t1734 = s_FL_HFE*t129;
@@ -4475,7 +3540,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1743 = t80 + t701;
   const double t1744 = t696 + t697;
   const double t1745 = t93 + t694;
-  const double t1746 = 0.25*(-(t1742*s_FL_HFE + t1743*c_FL_HFE) + t1744*s_FL_HFE + c_FL_HFE*t1745);
+  const double t1746 = 0.25*(t1744*s_FL_HFE + c_FL_HFE*t1745 - (t1742*s_FL_HFE + t1743*c_FL_HFE));
   const double t1747 = t714 + t713;
   const double t1748 = -t711 + t710;
   const double t1749 = c_FL_HFE*t129;
@@ -4494,7 +3559,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1762 = -t85;
   const double t1763 = t1762 + t89;
   const double t1764 = t93 + t92;
-  const double t1765 = 0.25*(-(c_FL_HFE*t1760 + t1761*s_FL_HFE) + c_FL_HFE*t1763 + t1764*s_FL_HFE);
+  const double t1765 = 0.25*(c_FL_HFE*t1763 + t1764*s_FL_HFE - (c_FL_HFE*t1760 + t1761*s_FL_HFE));
   const double t1766 = t106 + t108;
   const double t1767 = t111 + t115;
   const double t1768 = t120 + t121;
@@ -4513,7 +3578,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1781 = -(-s_FL_HAA*t1778 - c_FL_HAA*t1780);
   const double t1782 = k4*t50 + t1677 + t1678;
   const double t1783 = c_FL_HFE*t1782;
-  const double t1784 = -qd[5]*k2 + k4*t32 + t1777 + qd[0];
+  const double t1784 = qd[0] - qd[5]*k2 + t1777 + k4*t32;
   const double t1785 = t1784*s_FL_HFE;
   const double t1786 = t1783 + t1785;
   const double t1787 = s_FL_HFE*k4;
@@ -4521,18 +3586,18 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1789 = t1673 + t1788;
   const double t1790 = t1789*c_FL_HFE;
   const double t1791 = t1787*t104 - t1790;
-  const double t1792 = -t122*k3 + t1776*t104 + t1781 - t1786*s_FL_HAA + t1791*c_FL_HAA;
+  const double t1792 = t1791*c_FL_HAA - t122*k3 + (t1776*t104 + t1781 - t1786*s_FL_HAA);
   const double t1793 = -(-c_FL_HAA*t1778 + t1780*s_FL_HAA);
-  const double t1794 = t39*k4 - k2*qd_r[5] + qd_r[0] + t1777;
+  const double t1794 = t39*k4 + (qd_r[0] - k2*qd_r[5] + t1777);
   const double t1795 = t1794*s_FL_HFE;
-  const double t1796 = t1687 + t1688 + k4*t52;
+  const double t1796 = t1687 + k4*t52 + t1688;
   const double t1797 = c_FL_HFE*t1796;
   const double t1798 = t1795 + t1797;
   const double t1799 = -t1682;
   const double t1800 = t1684 + t1799;
   const double t1801 = c_FL_HFE*t1800;
   const double t1802 = t1787*t113 - t1801;
-  const double t1803 = k3*t119 + t1793 - c_FL_HAA*t1798 - s_FL_HAA*t1802;
+  const double t1803 = k3*t119 + (t1793 - s_FL_HAA*t1802) - c_FL_HAA*t1798;
   const double t1804 = k4*t1039;
   const double t1805 = c_FL_HAA*t1721;
   const double t1806 = t1717*s_FL_HAA;
@@ -4548,11 +3613,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1816 = t1814 + t1815;
   const double t1817 = -s_FL_HFE*t1816;
   const double t1818 = t1817 + k4*t1026;
-  const double t1819 = c_FL_HAA*t1802 - t116*k3 + t113*t1776 + t1781 - t1798*s_FL_HAA;
-  const double t1820 = -c_FL_HAA*t1786 + k3*t109 - t1791*s_FL_HAA + t1793;
-  const double t1821 = t1775 - t1498*k2 + (qd[1]*t119 + qd_r[4]*t1792 + qd_r[2]*t122 + qd[5]*t1803)*0.5
-      + 0.25*(-(t1804 + t1810 - t1811*k2) + t1818 - t1494*k2) - (t1819*qd[4] + t1820*qd_r[5] + t116*qd[2]
-      + qd_r[1]*t109)*0.5;
+  const double t1819 = c_FL_HAA*t1802 + t113*t1776 + t1781 - (t116*k3 + t1798*s_FL_HAA);
+  const double t1820 = k3*t109 - c_FL_HAA*t1786 + (t1793 - t1791*s_FL_HAA);
+  const double t1821 = t1775 - t1498*k2 + (qd[1]*t119 + qd_r[2]*t122 + qd_r[4]*t1792 + qd[5]*t1803)*0.5
+      - (t1819*qd[4] + (t116*qd[2] + qd_r[1]*t109) + t1820*qd_r[5])*0.5
+      + 0.25*(t1818 - t1494*k2 - (t1804 + t1810 - t1811*k2));
   const double t1822 = t727*s_FL_KFE;
   const double t1823 = t727*c_FL_KFE;
   const double t1824 = t1822*c_FL_HFE + s_FL_HFE*t1823;
@@ -4568,7 +3633,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1834 = t1833 + s_FL_KFE*t1329;
   const double t1835 = t1053*s_FL_KFE;
   const double t1836 = t1835 - c_FL_KFE*t1329;
-  const double t1837 = t1828*s_FL_HFE + (-(c_FL_HFE*t1830 + s_FL_HFE*t1832) + s_FL_HFE*t1834 + c_FL_HFE*t1836)*0.25;
+  const double t1837 = t1828*s_FL_HFE + (s_FL_HFE*t1834 + c_FL_HFE*t1836 - (c_FL_HFE*t1830 + s_FL_HFE*t1832))*0.25;
   const double t1838 = s_FL_KFE*t716;
   const double t1839 = c_FL_KFE*t716;
   const double t1840 = t1838*c_FL_HFE + t1839*s_FL_HFE;
@@ -4581,7 +3646,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1847 = -t1846*c_FL_KFE - t181;
   const double t1848 = t157 - t1846*s_FL_KFE;
   const double t1849 = -t170 - c_FL_KFE*t1843;
-  const double t1850 = 0.25*(c_FL_HFE*t1844 - (t1847*s_FL_HFE + t1848*c_FL_HFE) + s_FL_HFE*t1849);
+  const double t1850 = 0.25*(c_FL_HFE*t1844 + s_FL_HFE*t1849 - (t1847*s_FL_HFE + t1848*c_FL_HFE));
   const double t1851 = -t734 + t733;
   const double t1852 = t730 + t731;
   const double t1853 = -t736 + t737;
@@ -4604,7 +3669,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1870 = -t1867*s_FL_KFE + t1869*c_FL_KFE;
   const double t1871 = -s_FL_KFE*t1869 - t1867*c_FL_KFE;
   const double t1872 = -t1828 + t1071*c_FL_KFE;
-  const double t1873 = 0.25*(-(t1865*s_FL_HFE + c_FL_HFE*t1866) + t1870*c_FL_HFE + s_FL_HFE*t1871) + c_FL_HFE*t1872;
+  const double t1873 = 0.25*(t1870*c_FL_HFE + s_FL_HFE*t1871 - (t1865*s_FL_HFE + c_FL_HFE*t1866)) + c_FL_HFE*t1872;
   const double t1874 = t130*c_FL_KFE - t1838;
   const double t1875 = -t1839 - t130*s_FL_KFE;
   const double t1876 = -t1874*s_FL_HFE + t1875*c_FL_HFE;
@@ -4619,7 +3684,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1885 = -t751 - t1883*s_FL_KFE;
   const double t1886 = -t744;
   const double t1887 = c_FL_KFE*t1879 + t1886;
-  const double t1888 = t145 + 0.25*(s_FL_HFE*t1880 - (c_FL_HFE*t1884 + t1885*s_FL_HFE) + c_FL_HFE*t1887);
+  const double t1888 = t145 + 0.25*(s_FL_HFE*t1880 + c_FL_HFE*t1887 - (c_FL_HFE*t1884 + t1885*s_FL_HFE));
   const double t1889 = -t137 + t135;
   const double t1890 = -s_FL_HAA*t1889 + t151;
   const double t1891 = -t127 + t125;
@@ -4634,10 +3699,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1900 = -t1899 + k5*t146;
   const double t1901 = k4*t738;
   const double t1902 = c_FL_HFE*t1898 + (s_FL_HFE*t1900 + t1901);
-  const double t1903 = t1795 + k5*t129 + t1797;
+  const double t1903 = t1795 + t1797 + k5*t129;
   const double t1904 = s_FL_HFE*t1796;
   const double t1905 = c_FL_HFE*t1794;
-  const double t1906 = -t1904 + t1905 - t110*k5 + k6*t113;
+  const double t1906 = k6*t113 - t1904 + t1905 - t110*k5;
   const double t1907 = c_FL_KFE*t1903 + (k6*t123 + t1906)*s_FL_KFE;
   const double t1908 = s_FL_KFE*t1779;
   const double t1909 = s_FL_HFE*t1908;
@@ -4656,14 +3721,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1922 = -s_FL_KFE*t1918;
   const double t1923 = -k5*t123;
   const double t1924 = t1923*c_FL_KFE;
-  const double t1925 = t1922 - k6*t130 + t1924;
+  const double t1925 = t1922 + t1924 - k6*t130;
   const double t1926 = t1921*c_FL_HFE + k4*t1049 - t1925*s_FL_HFE;
-  const double t1927 = -s_FL_HAA*t1907 + t1917 + c_FL_HAA*t1926 + k2*t1049 - t132*k3;
+  const double t1927 = t1917 + k2*t1049 - t132*k3 - s_FL_HAA*t1907 + c_FL_HAA*t1926;
   const double t1928 = -(-s_FL_HAA*t1912 - t1916*c_FL_HAA);
   const double t1929 = t1783 + k5*t139 + t1785;
   const double t1930 = t1784*c_FL_HFE;
   const double t1931 = t1782*s_FL_HFE;
-  const double t1932 = t1930 - t1931 - k5*t107 + k6*t104;
+  const double t1932 = t1930 + (k6*t104 - t1931) - k5*t107;
   const double t1933 = t1929*c_FL_KFE + (t133*k6 + t1932)*s_FL_KFE;
   const double t1934 = -t133*k5;
   const double t1935 = c_FL_KFE*t1934;
@@ -4672,14 +3737,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1938 = t1935 - k6*t140 + t1937;
   const double t1939 = t1936*c_FL_KFE;
   const double t1940 = t133*t1920 - t1939;
-  const double t1941 = k4*t1074 - t1938*s_FL_HFE + t1940*c_FL_HFE;
-  const double t1942 = t1928 - t1933*c_FL_HAA - t1941*s_FL_HAA + k3*t142;
+  const double t1941 = k4*t1074 + t1940*c_FL_HFE - t1938*s_FL_HFE;
+  const double t1942 = t1928 + k3*t142 - t1933*c_FL_HAA - t1941*s_FL_HAA;
   const double t1943 = t1501 + t1503;
   const double t1944 = t77*t77;
   const double t1945 = -k5*t78 + t98*k6;
-  const double t1946 = k6*t1061 + k5*t1944 + t1807 - t1945*t78 + t1808;
+  const double t1946 = k6*t1061 + (k5*t1944 + (t1807 + t1808)) - t1945*t78;
   const double t1947 = -s_FL_KFE*t1946;
-  const double t1948 = t1064*k6 - k5*(t157 - t163) + t1947;
+  const double t1948 = t1064*k6 + t1947 - k5*(t157 - t163);
   const double t1949 = t1051*k4 + c_FL_HFE*t1948;
   const double t1950 = c_FL_KFE*t1946;
   const double t1951 = k5*t182 - t1950;
@@ -4690,16 +3755,16 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1956 = t1955*c_FL_KFE;
   const double t1957 = -t1956 + k5*t176;
   const double t1958 = -t1955*s_FL_KFE;
-  const double t1959 = t1057*k6 - (-t178 + t177)*k5 + t1958;
+  const double t1959 = t1057*k6 + t1958 - (-t178 + t177)*k5;
   const double t1960 = t1957*s_FL_HFE + (t1058*k4 + t1959*c_FL_HFE);
   const double t1961 = k3*t150 + t1928 - c_FL_HAA*t1907 - t1926*s_FL_HAA;
-  const double t1962 = -t152*k3 - t1933*s_FL_HAA + c_FL_HAA*t1941 + k2*t1074 + t1917;
-  const double t1963 = t1902 - k2*t1505 - (qd[4]*t1927 + qd[2]*t132 + t1942*qd_r[5] + t142*qd_r[1])*0.5
-      + 0.25*(-(-k2*t1943 + t1949 + t1952) - k2*t1502 + t1960) + 0.5*
-      (qd[5]*t1961 + qd_r[4]*t1962 + qd_r[2]*t152 + qd[1]*t150);
-  const double t1964 = (-(t761 + t237) + t246 + t759)*0.25;
-  const double t1965 = -t1106 + 0.25*(-(t200 + t189) + t195 + t197);
-  const double t1966 = 0.25*(t1340 - (-t1080 + t1345) - t1086);
+  const double t1962 = k2*t1074 + t1917 - t152*k3 - t1933*s_FL_HAA + c_FL_HAA*t1941;
+  const double t1963 = t1902 - k2*t1505 - (qd[4]*t1927 + (qd[2]*t132 + t142*qd_r[1]) + t1942*qd_r[5])*0.5
+      + 0.5*(qd[5]*t1961 + (qd_r[2]*t152 + qd[1]*t150) + qd_r[4]*t1962)
+      + 0.25*(t1960 - k2*t1502 - (t1952 - k2*t1943 + t1949));
+  const double t1964 = (t246 + t759 - (t761 + t237))*0.25;
+  const double t1965 = -t1106 + 0.25*(t195 + t197 - (t200 + t189));
+  const double t1966 = 0.25*(t1340 - t1086 - (-t1080 + t1345));
   const double t1967 = s_FR_HAA*t215;
   const double t1968 = -t1967 + c_FR_HAA*t211;
   const double t1969 = t223*c_FR_HAA;
@@ -4713,14 +3778,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1977 = t1569 + t0*(t2*k7 + k8*t8);
   const double t1978 = c_FR_HAA*t1977;
   const double t1979 = k8*t2 - t8*k7;
-  const double t1980 = -t1719*k7 + t8*t1979 + t1283;
+  const double t1980 = t8*t1979 - t1719*k7 + t1283;
   const double t1981 = -s_FR_HAA*t1980;
   const double t1982 = t1978 + t1981;
   const double t1983 = t1337 + t1508;
   const double t1984 = t4*(k8*t10 + t6*k7) + t1568;
   const double t1985 = c_FR_HAA*t1984;
   const double t1986 = k8*t6 - t10*k7;
-  const double t1987 = t1278 + t10*t1986 - t1726*k7;
+  const double t1987 = t1278 - t1726*k7 + t10*t1986;
   const double t1988 = -s_FR_HAA*t1987;
   const double t1989 = t1985 + t1988;
   const double t1990 = c_FR_HAA*t670;
@@ -4728,7 +3793,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t1992 = qd_r[5]*k7;
   const double t1993 = t1992 + t1286;
   const double t1994 = c_FR_HAA*t1993;
-  const double t1995 = -t223*k7 + t1991 + t1994 - t207*k8;
+  const double t1995 = t1991 + t1994 - t207*k8 - t223*k7;
   const double t1996 = s_FR_HAA*t670;
   const double t1997 = qd[5]*k7;
   const double t1998 = t1997 + t1271;
@@ -4744,10 +3809,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2008 = t1999*t206;
   const double t2009 = t2007 + t2008;
   const double t2010 = c_FR_HAA*t1998;
-  const double t2011 = t1991 - t205*k8 - k7*t215 + t2010;
-  const double t2012 = t1976*t1076 + 0.25*(-(t1982 - k7*t1983) + t1989 - t1507*k7)
-      - (t207*qd[2] + qd[1]*t208 + t1995*qd[4] + t2001*qd_r[5])*0.5 + t2006
-      + (qd_r[2]*t205 + qd[5]*t2009 + t2011*qd_r[4] + t204*qd_r[1])*0.5;
+  const double t2011 = t1991 + t2010 - t205*k8 - k7*t215;
+  const double t2012 = t1976*t1076 + t2006 + (qd_r[2]*t205 + t204*qd_r[1] + qd[5]*t2009 + t2011*qd_r[4])*0.5
+      - (t207*qd[2] + qd[1]*t208 + t1995*qd[4] + t2001*qd_r[5])*0.5 + 0.25*(t1989 - t1507*k7 - (t1982 - k7*t1983));
   const double t2013 = s_FR_HFE*t330;
   const double t2014 = s_FR_HAA*t2013;
   const double t2015 = t320*s_FR_HFE;
@@ -4755,12 +3819,12 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2017 = t1130*c_FR_HFE;
   const double t2018 = s_FR_HFE*t1092;
   const double t2019 = s_FR_HFE*t1099;
-  const double t2020 = t2017 + 0.25*(c_FR_HFE*t1123 - (-t2018 + t1119*c_FR_HFE) - t2019);
+  const double t2020 = t2017 + 0.25*(c_FR_HFE*t1123 - t2019 - (-t2018 + t1119*c_FR_HFE));
   const double t2021 = t246 + t777;
   const double t2022 = t781 + t783;
   const double t2023 = t787 + t237;
   const double t2024 = t774 + t772;
-  const double t2025 = 0.25*(c_FR_HFE*t2021 - (s_FR_HFE*t2022 + t2023*c_FR_HFE) + s_FR_HFE*t2024);
+  const double t2025 = 0.25*(c_FR_HFE*t2021 + s_FR_HFE*t2024 - (s_FR_HFE*t2022 + t2023*c_FR_HFE));
   const double t2026 = t794 + t793;
   const double t2027 = -t791 + t790;
   const double t2028 = t764 - t766;
@@ -4773,8 +3837,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2035 = t1130*s_FR_HFE;
   const double t2036 = t1094 + t1092;
   const double t2037 = t1099 + t1098;
-  const double t2038 = t2035 + c_FR_HFE*t1107 + 0.25*(t1360*s_FR_HFE - (s_FR_HFE*t1357 + c_FR_HFE*t2036)
-                                                      + c_FR_HFE*t2037);
+  const double t2038 = t2035 + c_FR_HFE*t1107 + 0.25*(t1360*s_FR_HFE + c_FR_HFE*t2037
+                                                      - (s_FR_HFE*t1357 + c_FR_HFE*t2036));
   const double t2039 = c_FR_HAA*t2034;
   const double t2040 = t222 + t225;
   const double t2041 = t217 + t214;
@@ -4782,7 +3846,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2043 = t237 + t241;
   const double t2044 = t246 + t250;
   const double t2045 = -t253 + t257;
-  const double t2046 = 0.25*(-(c_FR_HFE*t2042 + s_FR_HFE*t2043) + s_FR_HFE*t2044 + c_FR_HFE*t2045);
+  const double t2046 = 0.25*(s_FR_HFE*t2044 + c_FR_HFE*t2045 - (c_FR_HFE*t2042 + s_FR_HFE*t2043));
   const double t2047 = t227 + t228;
   const double t2048 = t230 + t231;
   const double t2049 = c_FR_HAA*t2004;
@@ -4814,28 +3878,28 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2075 = c_FR_HAA*t2068 - s_FR_HAA*t2065;
   const double t2076 = k9*t206 + t2075;
   const double t2077 = c_FR_HFE*t2076;
-  const double t2078 = t1992 - t223*k9 + t1286;
+  const double t2078 = t1992 + t1286 - t223*k9;
   const double t2079 = t2078*s_FR_HFE;
   const double t2080 = t2077 - t2079;
-  const double t2081 = k8*t232 + t2064 - t2074*s_FR_HAA - c_FR_HAA*t2080;
+  const double t2081 = k8*t232 + (t2064 - t2074*s_FR_HAA) - c_FR_HAA*t2080;
   const double t2082 = s_FR_HFE*k7;
   const double t2083 = t1644 + qd[5]*k8;
   const double t2084 = c_FR_HAA*t2083;
   const double t2085 = -t2084;
-  const double t2086 = qd[3]*k7 + t1650 - qd[4]*k8;
+  const double t2086 = qd[3]*k7 - qd[4]*k8 + t1650;
   const double t2087 = s_FR_HAA*t2086;
   const double t2088 = -t2087;
   const double t2089 = t2085 + t2088;
   const double t2090 = c_FR_HFE*t2089;
   const double t2091 = t212*t2073 - t2090;
   const double t2092 = -(-c_FR_HAA*t2059 - s_FR_HAA*t2063);
-  const double t2093 = -k9*t215 + t1997 + t1271;
+  const double t2093 = t1997 + t1271 - k9*t215;
   const double t2094 = t2093*s_FR_HFE;
   const double t2095 = c_FR_HAA*t2086 - s_FR_HAA*t2083;
   const double t2096 = k9*t203 + t2095;
   const double t2097 = c_FR_HFE*t2096;
   const double t2098 = -t2094 + t2097;
-  const double t2099 = t212*t2082 - t229*k8 + c_FR_HAA*t2091 + t2092 - t2098*s_FR_HAA;
+  const double t2099 = t212*t2082 + c_FR_HAA*t2091 + t2092 - (t229*k8 + t2098*s_FR_HAA);
   const double t2100 = k9*(t245*t245);
   const double t2101 = s_FR_HAA*t1984;
   const double t2102 = c_FR_HAA*t1987;
@@ -4851,11 +3915,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2112 = t2110 + t2111;
   const double t2113 = -t2112*s_FR_HFE;
   const double t2114 = k9*t1103;
-  const double t2115 = -s_FR_HAA*t2091 + t2064 - c_FR_HAA*t2098 + k8*t218;
-  const double t2116 = t220*t2082 + c_FR_HAA*t2074 - k8*t226 + t2092 - s_FR_HAA*t2080;
-  const double t2117 = t2055 - t1518*k7 + (qd[5]*t2081 + qd_r[2]*t229 + qd_r[4]*t2099 + qd[1]*t232)*0.5
-      + 0.25*(t2106 - k7*t1515 - (-k7*t2107 + t2113 + t2114)) - 0.5*
-      (t2115*qd_r[5] + qd[4]*t2116 + qd_r[1]*t218 + qd[2]*t226);
+  const double t2115 = t2064 - s_FR_HAA*t2091 - c_FR_HAA*t2098 + k8*t218;
+  const double t2116 = t220*t2082 + c_FR_HAA*t2074 + t2092 - (k8*t226 + s_FR_HAA*t2080);
+  const double t2117 = t2055 - t1518*k7 + (qd[5]*t2081 + (qd_r[2]*t229 + qd[1]*t232) + qd_r[4]*t2099)*0.5
+      - 0.5*(t2115*qd_r[5] + (qd_r[1]*t218 + qd[2]*t226) + qd[4]*t2116)
+      + 0.25*(t2106 - k7*t1515 - (t2113 + t2114 - k7*t2107));
   const double t2118 = t797*c_FR_KFE;
   const double t2119 = t797*s_FR_KFE;
   const double t2120 = s_FR_HFE*t2118 + t2119*c_FR_HFE;
@@ -4870,8 +3934,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2129 = -t2128 + t1367*s_FR_KFE;
   const double t2130 = t1377*s_FR_KFE;
   const double t2131 = t1377*c_FR_KFE;
-  const double t2132 = 0.25*(c_FR_HFE*t2123 - (t2125*s_FR_HFE + c_FR_HFE*t2127) + s_FR_HFE*t2129) + t2130*s_FR_HFE
-      - c_FR_HFE*t2131;
+  const double t2132 = 0.25*(c_FR_HFE*t2123 + s_FR_HFE*t2129 - (t2125*s_FR_HFE + c_FR_HFE*t2127))
+      + (t2130*s_FR_HFE - c_FR_HFE*t2131);
   const double t2133 = t808*c_FR_KFE;
   const double t2134 = t808*s_FR_KFE;
   const double t2135 = s_FR_HFE*t2133 + c_FR_HFE*t2134;
@@ -4906,8 +3970,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2164 = -c_FR_KFE*t2158 - t2157*s_FR_KFE;
   const double t2165 = c_FR_KFE*t1131 - t2130;
   const double t2166 = -t1131*s_FR_KFE - t2131;
-  const double t2167 = 0.25*(c_FR_HFE*t2159 - (c_FR_HFE*t2162 + t2163*s_FR_HFE) + t2164*s_FR_HFE) + c_FR_HFE*t2165
-      + s_FR_HFE*t2166;
+  const double t2167 = 0.25*(c_FR_HFE*t2159 + t2164*s_FR_HFE - (c_FR_HFE*t2162 + t2163*s_FR_HFE))
+      + (c_FR_HFE*t2165 + s_FR_HFE*t2166);
   const double t2168 = -t2134 + t321*c_FR_KFE;
   const double t2169 = -t2133 - t321*s_FR_KFE;
   const double t2170 = -t2168*s_FR_HFE + t2169*c_FR_HFE;
@@ -4920,7 +3984,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2177 = -t2175*s_FR_KFE - c_FR_KFE*t2176;
   const double t2178 = -t2176*s_FR_KFE + t2175*c_FR_KFE;
   const double t2179 = -s_FR_KFE*t2173 + t2172*c_FR_KFE;
-  const double t2180 = 0.25*(s_FR_HFE*t2174 - (s_FR_HFE*t2177 + c_FR_HFE*t2178) + c_FR_HFE*t2179) + t270;
+  const double t2180 = 0.25*(s_FR_HFE*t2174 + c_FR_HFE*t2179 - (s_FR_HFE*t2177 + c_FR_HFE*t2178)) + t270;
   const double t2181 = t326 - t328;
   const double t2182 = c_FR_HAA*t2181 + t332;
   const double t2183 = -t318 + t316;
@@ -4929,17 +3993,17 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2186 = -s_FR_HAA*t2181 + t336;
   const double t2187 = s_FR_HFE*t2096;
   const double t2188 = t2093*c_FR_HFE;
-  const double t2189 = -t2187 - t2188 - t216*k11 + t212*k10;
-  const double t2190 = -t2097 + t2094 - t320*k11;
+  const double t2189 = t212*k10 - t2187 - t2188 - t216*k11;
+  const double t2190 = t2094 - t2097 - t320*k11;
   const double t2191 = -k10*t317 - (t2189*s_FR_KFE - t2190*c_FR_KFE);
   const double t2192 = -k11*c_FR_KFE;
   const double t2193 = t2192*t314;
-  const double t2194 = t320*k10 + t2085 + t2088;
+  const double t2194 = t320*k10 + (t2085 + t2088);
   const double t2195 = -t2194*s_FR_KFE;
   const double t2196 = t2193 - k10*t321 + t2195;
   const double t2197 = t2194*c_FR_KFE;
   const double t2198 = -t2197 + k11*t317;
-  const double t2199 = -t2196*s_FR_HFE + k9*t1111 + c_FR_HFE*t2198;
+  const double t2199 = k9*t1111 + c_FR_HFE*t2198 - t2196*s_FR_HFE;
   const double t2200 = t2058*c_FR_KFE;
   const double t2201 = c_FR_HFE*t2200;
   const double t2202 = t2058*s_FR_KFE;
@@ -4951,26 +4015,26 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2208 = -t2061 + t2062;
   const double t2209 = t2207*s_FR_KFE - t2208*c_FR_KFE;
   const double t2210 = -(c_FR_HAA*t2204 - t2209*s_FR_HAA);
-  const double t2211 = s_FR_HAA*t2191 + c_FR_HAA*t2199 + t2210 - k8*t323 - t806*k7;
+  const double t2211 = s_FR_HAA*t2191 + (t2210 - t806*k7 - k8*t323) + c_FR_HAA*t2199;
   const double t2212 = t2067 + t2070 + k10*t330;
   const double t2213 = -t2212*s_FR_KFE;
   const double t2214 = t2192*t324;
-  const double t2215 = t2213 - k10*t331 + t2214;
+  const double t2215 = t2213 + t2214 - k10*t331;
   const double t2216 = t2212*c_FR_KFE;
   const double t2217 = t327*k11 - t2216;
-  const double t2218 = -s_FR_HFE*t2215 + t2217*c_FR_HFE + k9*t1113;
+  const double t2218 = t2217*c_FR_HFE + k9*t1113 - s_FR_HFE*t2215;
   const double t2219 = t2079 - t2077 - k11*t330;
   const double t2220 = t2078*c_FR_HFE;
   const double t2221 = s_FR_HFE*t2076;
-  const double t2222 = -t2220 - k11*t224 - t2221 + k10*t220;
+  const double t2222 = k10*t220 - t2221 - (t2220 + k11*t224);
   const double t2223 = -(-c_FR_KFE*t2219 + t2222*s_FR_KFE) - t327*k10;
   const double t2224 = -(-s_FR_HAA*t2204 - c_FR_HAA*t2209);
-  const double t2225 = k8*t333 - s_FR_HAA*t2218 + t2223*c_FR_HAA + t2224;
+  const double t2225 = k8*t333 + t2224 + t2223*c_FR_HAA - s_FR_HAA*t2218;
   const double t2226 = -t240*k11 + t263*k10;
   const double t2227 = t239*t239;
-  const double t2228 = t2110 - t240*t2226 + k11*t2227 + t1119*k10 + t2111;
+  const double t2228 = t2110 + t2111 + k11*t2227 - t240*t2226 + t1119*k10;
   const double t2229 = -t2228*s_FR_KFE;
-  const double t2230 = k10*t1121 - k11*(t289 - t290) + t2229;
+  const double t2230 = k10*t1121 + t2229 - k11*(t289 - t290);
   const double t2231 = c_FR_HFE*t2230 + k9*t1115;
   const double t2232 = t1523 + t1524;
   const double t2233 = c_FR_KFE*t2228;
@@ -4980,27 +4044,27 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2237 = t302 + t306;
   const double t2238 = -t249*k11 + k10*t256;
   const double t2239 = t248*t248;
-  const double t2240 = -t249*t2238 + k10*t1123 + t2100 + t2103 + k11*t2239;
+  const double t2240 = k10*t1123 - t249*t2238 + (t2100 + t2103 + k11*t2239);
   const double t2241 = t2240*c_FR_KFE;
   const double t2242 = -t2237*k11 - t2241;
   const double t2243 = -t2240*s_FR_KFE;
-  const double t2244 = k10*t1127 - (-t310 + t309)*k11 + t2243;
+  const double t2244 = k10*t1127 + t2243 - (-t310 + t309)*k11;
   const double t2245 = (s_FR_HFE*t2242 + c_FR_HFE*t2244) + k9*t1128;
-  const double t2246 = k8*t335 - s_FR_HAA*t2199 + t2224 + c_FR_HAA*t2191;
-  const double t2247 = t2210 + t2223*s_FR_HAA + c_FR_HAA*t2218 - t337*k8 - t801*k7;
-  const double t2248 = t2050 + t1130*k10 + t2052;
+  const double t2246 = k8*t335 + t2224 + c_FR_HAA*t2191 - s_FR_HAA*t2199;
+  const double t2247 = t2210 - t801*k7 - t337*k8 + t2223*s_FR_HAA + c_FR_HAA*t2218;
+  const double t2248 = t2050 + t2052 + t1130*k10;
   const double t2249 = c_FR_KFE*t2248;
   const double t2250 = k11*t269 - t2249;
   const double t2251 = -s_FR_KFE*t2248;
   const double t2252 = t2192*t268;
-  const double t2253 = -k10*t1131 + t2251 + t2252;
+  const double t2253 = t2252 - k10*t1131 + t2251;
   const double t2254 = k9*t813;
   const double t2255 = (s_FR_HFE*t2250 + c_FR_HFE*t2253) + t2254;
-  const double t2256 = (qd_r[2]*t323 + qd_r[4]*t2211 + qd[5]*t2225 + qd[1]*t333)*0.5
-      + (-(t2231 - t2232*k7 + t2236) - t1525*k7 + t2245)*0.25 - 0.5*
-      (qd[2]*t337 + t2246*qd_r[5] + t2247*qd[4] + qd_r[1]*t335) - t1521*k7 + t2255;
+  const double t2256 = (qd_r[2]*t323 + qd[1]*t333 + qd_r[4]*t2211 + qd[5]*t2225)*0.5 + (t2255 - t1521*k7)
+      - 0.5*(qd[2]*t337 + qd_r[1]*t335 + t2246*qd_r[5] + t2247*qd[4])
+      + (t2245 - t1525*k7 - (t2231 + t2236 - t2232*k7))*0.25;
   const double t2257 = 0.25*(t440 + t845 - (t847 + t424));
-  const double t2258 = -t1168 + 0.25*(-(t352 + t363) + t360 + t358);
+  const double t2258 = -t1168 + 0.25*(t360 + t358 - (t352 + t363));
   const double t2259 = t375*s_HL_HAA;
   const double t2260 = c_HL_HAA*t1393 - t2259;
   const double t2261 = c_HL_HAA*t371;
@@ -5011,7 +4075,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2266 = c_HL_HAA*t1392 - t2265;
   const double t2267 = -t1145;
   const double t2268 = -t1137;
-  const double t2269 = 0.25*(t1383 - (t2267 + t1387) + t2268);
+  const double t2269 = 0.25*(t1383 + t2268 - (t2267 + t1387));
   const double t2270 = 0.25*(-t1134 + t1141);
   const double t2271 = c_HL_HAA*k12;
   const double t2272 = (k12*t6 + t10*k13)*t4 + t1568;
@@ -5024,7 +4088,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2279 = t1569 + t0*(t8*k13 + t2*k12);
   const double t2280 = c_HL_HAA*t2279;
   const double t2281 = -k12*t8 + t2*k13;
-  const double t2282 = -k12*t1719 + t2281*t8 + t1283;
+  const double t2282 = t2281*t8 - k12*t1719 + t1283;
   const double t2283 = -t2282*s_HL_HAA;
   const double t2284 = t2280 + t2283;
   const double t2285 = -k13*c_HL_HAA;
@@ -5039,27 +4103,26 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2294 = t1286 + t2293;
   const double t2295 = c_HL_HAA*t2294;
   const double t2296 = -k13*s_HL_HAA;
-  const double t2297 = t2292 + t2295 - k12*t371 + t2296*t341;
+  const double t2297 = t2292 + t2295 + t2296*t341 - k12*t371;
   const double t2298 = t1285 + qdd_r[5]*k13;
   const double t2299 = -t2298*s_HL_HAA;
   const double t2300 = qdd_r[3]*k12 - k13*qdd_r[4] + t1573;
   const double t2301 = t2300*c_HL_HAA;
   const double t2302 = t2299 + t2301;
   const double t2303 = c_HL_HAA*t2287;
-  const double t2304 = -t375*k12 + t2292 + t339*t2296 + t2303;
+  const double t2304 = t2292 + t2303 + t339*t2296 - t375*k12;
   const double t2305 = t2285*t341;
   const double t2306 = -s_HL_HAA*t2294 + t2289;
   const double t2307 = t2305 + t2306;
-  const double t2308 = t1148*t2271 + 0.25*(t2277 - (-k12*t2278 + t2284) - t1530*k12)
-      - (t2290*qd_r[5] + qd[2]*t342 + qd[1]*t343 + qd[4]*t2297)*0.5 + t2302
-      + (t340*qd_r[1] + qd_r[4]*t2304 + qd_r[2]*t344 + qd[5]*t2307)*0.5;
+  const double t2308 = t1148*t2271 + t2302 + (t340*qd_r[1] + qd_r[2]*t344 + qd[5]*t2307 + qd_r[4]*t2304)*0.5
+      - (t2290*qd_r[5] + (qd[2]*t342 + qd[1]*t343) + qd[4]*t2297)*0.5 + 0.25*(t2277 - t1530*k12 - (-k12*t2278 + t2284));
   const double t2309 = s_HL_HFE*t476;
   const double t2310 = s_HL_HFE*t466;
   const double t2311 = s_HL_HAA*t2310;
   const double t2312 = s_HL_HFE*t1156;
   const double t2313 = s_HL_HFE*t1162;
   const double t2314 = t1181*c_HL_HFE;
-  const double t2315 = 0.25*(-(t1187*c_HL_HFE - t2312) + t1194*c_HL_HFE - t2313) + t2314;
+  const double t2315 = 0.25*(t1194*c_HL_HFE - t2313 - (t1187*c_HL_HFE - t2312)) + t2314;
   const double t2316 = t2309*s_HL_HAA;
   const double t2317 = t861 + t860;
   const double t2318 = -t858 + t857;
@@ -5067,12 +4130,12 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2320 = t869 + t424;
   const double t2321 = t877 + t440;
   const double t2322 = t872 + t874;
-  const double t2323 = 0.25*(-(t2319*s_HL_HFE + t2320*c_HL_HFE) + t2321*c_HL_HFE + s_HL_HFE*t2322);
+  const double t2323 = 0.25*(t2321*c_HL_HFE + s_HL_HFE*t2322 - (t2319*s_HL_HFE + t2320*c_HL_HFE));
   const double t2324 = -t850 + t851;
   const double t2325 = t853 + t855;
   const double t2326 = t1156 + t1154;
   const double t2327 = t1162 + t1160;
-  const double t2328 = t1171*c_HL_HFE + 0.25*(-(s_HL_HFE*t1408 + t2326*c_HL_HFE) + s_HL_HFE*t1404 + c_HL_HFE*t2327);
+  const double t2328 = t1171*c_HL_HFE + 0.25*(s_HL_HFE*t1404 + c_HL_HFE*t2327 - (s_HL_HFE*t1408 + t2326*c_HL_HFE));
   const double t2329 = t476*c_HL_HFE;
   const double t2330 = t2329 - t372*s_HL_HFE;
   const double t2331 = c_HL_HAA*t2330;
@@ -5086,15 +4149,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2339 = t410 + t424;
   const double t2340 = -t402;
   const double t2341 = t2340 + t401;
-  const double t2342 = 0.25*(s_HL_HFE*t2336 - (t2338*c_HL_HFE + s_HL_HFE*t2339) + t2341*c_HL_HFE);
+  const double t2342 = 0.25*(s_HL_HFE*t2336 + t2341*c_HL_HFE - (t2338*c_HL_HFE + s_HL_HFE*t2339));
   const double t2343 = t388 + t389;
   const double t2344 = t385 + t386;
   const double t2345 = t370 + t373;
   const double t2346 = t377 + t383;
-  const double t2347 = t1271 - t375*k14 + t2286;
+  const double t2347 = t1271 + t2286 - t375*k14;
   const double t2348 = -s_HL_HFE*t2347;
   const double t2349 = t1644 + qd[5]*k13;
-  const double t2350 = -k13*qd[4] + t1650 + k12*qd[3];
+  const double t2350 = k12*qd[3] - k13*qd[4] + t1650;
   const double t2351 = -s_HL_HAA*t2349 + c_HL_HAA*t2350;
   const double t2352 = t2351 + k14*t339;
   const double t2353 = t2352*c_HL_HFE;
@@ -5113,9 +4176,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2366 = c_HL_HFE*t2365 - s_HL_HFE*t670;
   const double t2367 = -(t2364*c_HL_HAA - t2366*s_HL_HAA);
   const double t2368 = s_HL_HFE*k12;
-  const double t2369 = -t2354*s_HL_HAA + c_HL_HAA*t2360 - k13*t387 + t2367 + t381*t2368;
+  const double t2369 = t2367 - t2354*s_HL_HAA + (c_HL_HAA*t2360 + t381*t2368 - k13*t387);
   const double t2370 = -(-t2364*s_HL_HAA - c_HL_HAA*t2366);
-  const double t2371 = t1646 - k13*qd_r[4] + qd_r[3]*k12;
+  const double t2371 = t1646 + (qd_r[3]*k12 - k13*qd_r[4]);
   const double t2372 = t2371*s_HL_HAA;
   const double t2373 = t1648 + k13*qd_r[5];
   const double t2374 = t2373*c_HL_HAA;
@@ -5128,9 +4191,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2381 = t1286 + t2293 - t371*k14;
   const double t2382 = -s_HL_HFE*t2381;
   const double t2383 = t2380 + t2382;
-  const double t2384 = t390*k13 + t2370 - t2377*s_HL_HAA - c_HL_HAA*t2383;
-  const double t2385 = -t2360*s_HL_HAA + t384*k13 + t2370 - c_HL_HAA*t2354;
-  const double t2386 = c_HL_HAA*t2377 + t368*t2368 - s_HL_HAA*t2383 + t2367 - k13*t374;
+  const double t2384 = t390*k13 + (t2370 - t2377*s_HL_HAA) - c_HL_HAA*t2383;
+  const double t2385 = t2370 - t2360*s_HL_HAA + t384*k13 - c_HL_HAA*t2354;
+  const double t2386 = c_HL_HAA*t2377 + t368*t2368 + t2367 - (s_HL_HAA*t2383 + k13*t374);
   const double t2387 = k14*t1152;
   const double t2388 = t406*t406 + t362*t362;
   const double t2389 = t2282*c_HL_HAA;
@@ -5150,9 +4213,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2403 = t2401 + t2402;
   const double t2404 = -k14*c_HL_HFE;
   const double t2405 = s_HL_HFE*t2403 + t2404*t422;
-  const double t2406 = (qd[1]*t390 + qd_r[2]*t387 + qd_r[4]*t2369 + qd[5]*t2384)*0.5
-      - (t2385*qd_r[5] + qd[2]*t374 + t384*qd_r[1] + qd[4]*t2386)*0.5
-      + 0.25*(-t1535*k12 - (t2387 + t2393 - k12*t2394) + t2400) - t1539*k12 + t2405;
+  const double t2406 = (qd[1]*t390 + qd_r[2]*t387 + qd_r[4]*t2369 + qd[5]*t2384)*0.5 + (t2405 - t1539*k12)
+      - (t2385*qd_r[5] + (qd[2]*t374 + t384*qd_r[1]) + qd[4]*t2386)*0.5
+      + 0.25*(t2400 - t1535*k12 - (t2387 + t2393 - k12*t2394));
   const double t2407 = s_HL_KFE*t892;
   const double t2408 = t892*c_HL_KFE;
   const double t2409 = c_HL_HFE*t2407 + s_HL_HFE*t2408;
@@ -5165,7 +4228,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2416 = t2415 + t1425*s_HL_KFE;
   const double t2417 = t1193*c_HL_KFE;
   const double t2418 = s_HL_KFE*t1418 + t2417;
-  const double t2419 = 0.25*(t2412*c_HL_HFE - (t2414*c_HL_HFE + t2416*s_HL_HFE) + s_HL_HFE*t2418);
+  const double t2419 = 0.25*(t2412*c_HL_HFE + s_HL_HFE*t2418 - (t2414*c_HL_HFE + t2416*s_HL_HFE));
   const double t2420 = s_HL_KFE*t889;
   const double t2421 = t889*c_HL_KFE;
   const double t2422 = t2420*c_HL_HFE + s_HL_HFE*t2421;
@@ -5183,7 +4246,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2434 = -s_HL_KFE*t2433 + t456;
   const double t2435 = -t2433*c_HL_KFE - t429;
   const double t2436 = t450 - s_HL_KFE*t2430;
-  const double t2437 = 0.25*(s_HL_HFE*t2431 - (t2434*c_HL_HFE + s_HL_HFE*t2435) + t2436*c_HL_HFE);
+  const double t2437 = 0.25*(s_HL_HFE*t2431 + t2436*c_HL_HFE - (t2434*c_HL_HFE + s_HL_HFE*t2435));
   const double t2438 = -t899 + t900;
   const double t2439 = t903 + t902;
   const double t2440 = t883 - t882;
@@ -5202,7 +4265,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2453 = t1418 + t1416;
   const double t2454 = -t2452*s_HL_KFE - t2453*c_HL_KFE;
   const double t2455 = t2452*c_HL_KFE - s_HL_KFE*t2453;
-  const double t2456 = s_HL_HFE*t2445 + 0.25*(-(s_HL_HFE*t2449 + t2450*c_HL_HFE) + s_HL_HFE*t2454 + t2455*c_HL_HFE);
+  const double t2456 = s_HL_HFE*t2445 + 0.25*(s_HL_HFE*t2454 + t2455*c_HL_HFE - (s_HL_HFE*t2449 + t2450*c_HL_HFE));
   const double t2457 = -t2421 - s_HL_KFE*t467;
   const double t2458 = c_HL_KFE*t467 - t2420;
   const double t2459 = t2457*c_HL_HFE - s_HL_HFE*t2458;
@@ -5226,21 +4289,21 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2477 = 0.25*(t2470*c_HL_HFE + s_HL_HFE*t2471 - (s_HL_HFE*t2474 + t2476*c_HL_HFE));
   const double t2478 = t482 + c_HL_HAA*t2463;
   const double t2479 = t480 - s_HL_HAA*t2465;
-  const double t2480 = -t2401 + t1181*k15 - t2402;
+  const double t2480 = t1181*k15 - (t2401 + t2402);
   const double t2481 = t2480*c_HL_KFE;
   const double t2482 = -t2481 + t485*k16;
   const double t2483 = -t2480*s_HL_KFE;
   const double t2484 = -t487*k16;
-  const double t2485 = t2483 - t1184*k15 + t2484;
+  const double t2485 = t2483 + t2484 - t1184*k15;
   const double t2486 = (s_HL_HFE*t2482 + t2485*c_HL_HFE) + k14*t884;
   const double t2487 = -k16*c_HL_KFE;
   const double t2488 = t2487*t460;
-  const double t2489 = -t2356 - t2355 + k15*t466;
+  const double t2489 = k15*t466 - (t2356 + t2355);
   const double t2490 = -s_HL_KFE*t2489;
   const double t2491 = t2488 + t2490 - k15*t467;
   const double t2492 = c_HL_KFE*t2489;
   const double t2493 = k16*t463 - t2492;
-  const double t2494 = -t887*k14 - s_HL_HFE*t2491 + t2493*c_HL_HFE;
+  const double t2494 = t2493*c_HL_HFE - t887*k14 - s_HL_HFE*t2491;
   const double t2495 = -t2362 - t2361;
   const double t2496 = c_HL_KFE*t2495;
   const double t2497 = t2496*c_HL_HFE;
@@ -5252,52 +4315,52 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2503 = -t2501 - t2502;
   const double t2504 = t2366*c_HL_KFE + s_HL_KFE*t2503;
   const double t2505 = -(-t2500*s_HL_HAA - c_HL_HAA*t2504);
-  const double t2506 = t466*k16 + t2348 + t2353;
+  const double t2506 = t466*k16 + t2353 + t2348;
   const double t2507 = s_HL_HFE*t2352;
   const double t2508 = t2347*c_HL_HFE;
-  const double t2509 = -k16*t376 + k15*t381 - t2507 - t2508;
+  const double t2509 = k15*t381 - t2507 - k16*t376 - t2508;
   const double t2510 = t2506*c_HL_KFE + s_HL_KFE*(t2509 + t460*k15);
-  const double t2511 = -t2494*s_HL_HAA + t2505 + t469*k13 - c_HL_HAA*t2510;
+  const double t2511 = t2505 + t469*k13 - c_HL_HAA*t2510 - t2494*s_HL_HAA;
   const double t2512 = t2487*t470;
-  const double t2513 = -t2374 - t2372 + k15*t476;
+  const double t2513 = k15*t476 - (t2374 + t2372);
   const double t2514 = -s_HL_KFE*t2513;
   const double t2515 = t2512 - k15*t477 + t2514;
   const double t2516 = t2513*c_HL_KFE;
   const double t2517 = k16*t471 - t2516;
-  const double t2518 = -t896*k14 - s_HL_HFE*t2515 + t2517*c_HL_HFE;
+  const double t2518 = t2517*c_HL_HFE - t896*k14 - s_HL_HFE*t2515;
   const double t2519 = t2380 + k16*t476 + t2382;
   const double t2520 = t2381*c_HL_HFE;
   const double t2521 = t2379*s_HL_HFE;
-  const double t2522 = -t2520 + t368*k15 - t2521 - t372*k16;
+  const double t2522 = t368*k15 - t2521 - t2520 - t372*k16;
   const double t2523 = t2519*c_HL_KFE + s_HL_KFE*(k15*t470 + t2522);
   const double t2524 = -(-t2504*s_HL_HAA + t2500*c_HL_HAA);
-  const double t2525 = k12*t1175 + c_HL_HAA*t2518 - t2523*s_HL_HAA - k13*t479 + t2524;
+  const double t2525 = k12*t1175 + t2524 - k13*t479 - t2523*s_HL_HAA + c_HL_HAA*t2518;
   const double t2526 = t1540 + t1542;
   const double t2527 = t408*t408;
   const double t2528 = -t416*k15 + k16*t409;
-  const double t2529 = -t2390 + k15*t1187 + k14*t2388 + t2527*k16 - t2389 + t2528*t409;
+  const double t2529 = k14*t2388 - (t2390 + t2389) + t2527*k16 + k15*t1187 + t2528*t409;
   const double t2530 = t2529*c_HL_KFE;
   const double t2531 = k16*t435 - t2530;
   const double t2532 = -s_HL_KFE*t2529;
-  const double t2533 = -k16*(-t455 + t456) + t2532 - t2447*k15;
+  const double t2533 = t2532 - k16*(-t455 + t456) - t2447*k15;
   const double t2534 = s_HL_HFE*t2531 + t2533*c_HL_HFE;
   const double t2535 = k14*t1200;
   const double t2536 = -k15*t400 + k16*t394;
   const double t2537 = t393*t393;
-  const double t2538 = k14*t2397 + t2536*t394 + k15*t1194 + k16*t2537 - t2395 - t2396;
+  const double t2538 = k14*t2397 - (t2395 + t2396) + k16*t2537 + t2536*t394 + k15*t1194;
   const double t2539 = -s_HL_KFE*t2538;
   const double t2540 = t2539 - t2452*k15 - k16*(t450 - t451);
   const double t2541 = t2538*c_HL_KFE;
   const double t2542 = -t2541 + t448*k16;
   const double t2543 = (t2540*c_HL_HFE + k14*t1198) + s_HL_HFE*t2542;
-  const double t2544 = -k13*t481 + t1177*k12 + c_HL_HAA*t2494 - t2510*s_HL_HAA + t2524;
-  const double t2545 = t483*k13 + t2505 - s_HL_HAA*t2518 - c_HL_HAA*t2523;
-  const double t2546 = -k12*t1544 + t2486 - 0.5*(t2511*qd_r[5] + qd[4]*t2525 + qd[2]*t479 + t469*qd_r[1])
-      + (-(-k12*t2526 + t2534 + t2535) - k12*t1541 + t2543)*0.25
-      + 0.5*(qd[1]*t483 + qd_r[4]*t2544 + qd_r[2]*t481 + qd[5]*t2545);
+  const double t2544 = t1177*k12 + t2524 - k13*t481 - t2510*s_HL_HAA + c_HL_HAA*t2494;
+  const double t2545 = t483*k13 + t2505 - c_HL_HAA*t2523 - s_HL_HAA*t2518;
+  const double t2546 = t2486 - k12*t1544 - 0.5*(t2511*qd_r[5] + (qd[2]*t479 + t469*qd_r[1]) + qd[4]*t2525)
+      + 0.5*(qd[1]*t483 + qd_r[2]*t481 + qd_r[4]*t2544 + qd[5]*t2545)
+      + (t2543 - k12*t1541 - (t2535 - k12*t2526 + t2534))*0.25;
   const double t2547 = 0.25*(t930 + t550 - (t929 + t519));
-  const double t2548 = -t1220 + (t513 - (t504 + t507) + t515)*0.25;
-  const double t2549 = 0.25*(-t1206 + t1440 - (-t1213 + t1435));
+  const double t2548 = -t1220 + (t513 + t515 - (t504 + t507))*0.25;
+  const double t2549 = 0.25*(t1440 - t1206 - (-t1213 + t1435));
   const double t2550 = t560*s_HR_HAA;
   const double t2551 = c_HR_HAA*t1432 - t2550;
   const double t2552 = t564*c_HR_HAA;
@@ -5309,7 +4372,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2558 = 0.25*(t1216 - t1208);
   const double t2559 = t1285 + qdd_r[5]*k17;
   const double t2560 = s_HR_HAA*t2559;
-  const double t2561 = -k17*qdd_r[4] + qdd_r[3]*k18 + t1573;
+  const double t2561 = qdd_r[3]*k18 - k17*qdd_r[4] + t1573;
   const double t2562 = c_HR_HAA*t2561;
   const double t2563 = -t2560 + t2562;
   const double t2564 = qd[5]*k18;
@@ -5323,7 +4386,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2572 = c_HR_HAA*t2571;
   const double t2573 = c_HR_HAA*t670;
   const double t2574 = -t2573;
-  const double t2575 = t2572 - k17*t493 - t560*k18 + t2574;
+  const double t2575 = t2572 + t2574 - k17*t493 - t560*k18;
   const double t2576 = t0*(t2*k18 + k17*t8) + t1569;
   const double t2577 = t2576*c_HR_HAA;
   const double t2578 = -k18*t8 + t2*k17;
@@ -5342,13 +4405,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2591 = t2568 + t2566*t491;
   const double t2592 = t2590 + t2591;
   const double t2593 = c_HR_HAA*t2565;
-  const double t2594 = -t564*k18 - k17*t496 + t2574 + t2593;
-  const double t2595 = t2563 - 0.5*(t2569*qd_r[5] + qd[2]*t493 + qd[4]*t2575 + qd[1]*t492)
-      + 0.25*(-t1548*k18 - (t2581 - t2582*k18) + t2588) + t1202*t2589
-      + (qd[5]*t2592 + qd_r[4]*t2594 + t495*qd_r[1] + qd_r[2]*t496)*0.5;
+  const double t2594 = t2574 + t2593 - k17*t496 - t564*k18;
+  const double t2595 = t2563 + t1202*t2589 - 0.5*(t2569*qd_r[5] + (qd[2]*t493 + qd[1]*t492) + qd[4]*t2575)
+      + (qd[5]*t2592 + (t495*qd_r[1] + qd_r[2]*t496) + qd_r[4]*t2594)*0.5
+      + 0.25*(t2588 - t1548*k18 - (t2581 - t2582*k18));
   const double t2596 = s_HR_HFE*t1229;
   const double t2597 = s_HR_HFE*t1236;
-  const double t2598 = 0.25*(-t2596 - (-t2597 + c_HR_HFE*t1254) + c_HR_HFE*t1261);
+  const double t2598 = 0.25*(c_HR_HFE*t1261 - t2596 - (-t2597 + c_HR_HFE*t1254));
   const double t2599 = s_HR_HFE*t583;
   const double t2600 = t2599*c_HR_HAA;
   const double t2601 = t2599*s_HR_HAA;
@@ -5362,13 +4425,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2609 = t953 - t952;
   const double t2610 = t530 + t945;
   const double t2611 = t941 + t544;
-  const double t2612 = 0.25*(-(t1226 + s_HR_HFE*t2610) + s_HR_HFE*t2611 + t1233);
+  const double t2612 = 0.25*(s_HR_HFE*t2611 + t1233 - (t1226 + s_HR_HFE*t2610));
   const double t2613 = c_HR_HFE*t601;
   const double t2614 = t2613 - s_HR_HFE*t561;
   const double t2615 = t2614*c_HR_HAA;
   const double t2616 = t1231 + t1229;
   const double t2617 = t1238 + t1236;
-  const double t2618 = 0.25*(c_HR_HFE*t2616 - (c_HR_HFE*t2617 + s_HR_HFE*t1452) + s_HR_HFE*t1444);
+  const double t2618 = 0.25*(c_HR_HFE*t2616 + s_HR_HFE*t1444 - (c_HR_HFE*t2617 + s_HR_HFE*t1452));
   const double t2619 = s_HR_HFE*t1243;
   const double t2620 = t2619 + c_HR_HFE*t1221;
   const double t2621 = c_HR_HFE*t583;
@@ -5397,10 +4460,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2644 = t2583*s_HR_HAA;
   const double t2645 = t512*t512 + t536*t536;
   const double t2646 = c_HR_HAA*t2586;
-  const double t2647 = t2644 - t2645*k19 + t2646;
+  const double t2647 = t2644 + t2646 - t2645*k19;
   const double t2648 = s_HR_HFE*t2647;
   const double t2649 = -t1234*k19 + t2648;
-  const double t2650 = -qd[4]*k17 + t1650 + qd[3]*k18;
+  const double t2650 = qd[3]*k18 - qd[4]*k17 + t1650;
   const double t2651 = t2650*s_HR_HAA;
   const double t2652 = t1644 + qd[5]*k17;
   const double t2653 = c_HR_HAA*t2652;
@@ -5420,31 +4483,31 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2667 = t2666*s_HR_HFE;
   const double t2668 = s_HR_HAA*t2652;
   const double t2669 = t2650*c_HR_HAA;
-  const double t2670 = -k19*t494 + t2668 - t2669;
+  const double t2670 = t2668 - k19*t494 - t2669;
   const double t2671 = c_HR_HFE*t2670;
   const double t2672 = t2667 + t2671;
-  const double t2673 = k18*t936 + c_HR_HAA*t2656 + t2665 + t2672*s_HR_HAA - t579*k17;
+  const double t2673 = k18*t936 + t2665 + c_HR_HAA*t2656 + (t2672*s_HR_HAA - t579*k17);
   const double t2674 = -(-t2664*s_HR_HAA + c_HR_HAA*t2660);
-  const double t2675 = qd_r[3]*k18 + t1646 - k17*qd_r[4];
+  const double t2675 = qd_r[3]*k18 - k17*qd_r[4] + t1646;
   const double t2676 = s_HR_HAA*t2675;
   const double t2677 = t1648 + k17*qd_r[5];
   const double t2678 = t2677*c_HR_HAA;
   const double t2679 = t2676 + t2678;
   const double t2680 = c_HR_HFE*t2679;
   const double t2681 = k19*t931 + t2680;
-  const double t2682 = -t560*k19 + t1286 + t2570;
+  const double t2682 = t1286 + t2570 - t560*k19;
   const double t2683 = t2682*s_HR_HFE;
   const double t2684 = c_HR_HAA*t2675;
   const double t2685 = t2677*s_HR_HAA;
-  const double t2686 = -t2684 + t2685 - k19*t491;
+  const double t2686 = t2685 - (t2684 + k19*t491);
   const double t2687 = c_HR_HFE*t2686;
   const double t2688 = t2683 + t2687;
-  const double t2689 = t2674 - t2681*s_HR_HAA + c_HR_HAA*t2688 + t576*k17;
-  const double t2690 = t2674 - s_HR_HAA*t2656 + t2672*c_HR_HAA + k17*t573;
-  const double t2691 = -k17*t563 + t2688*s_HR_HAA + t2665 + t931*k18 + t2681*c_HR_HAA;
-  const double t2692 = t2635 - k18*t1553 + (-(-t2636*k18 + t2637 + t2643) + t2649 - t1557*k18)*0.25
-      + (t2673*qd_r[4] + qd[5]*t2689 + qd[1]*t576 + qd_r[2]*t579)*0.5
-      - (t2690*qd_r[5] + t2691*qd[4] + qd_r[1]*t573 + qd[2]*t563)*0.5;
+  const double t2689 = t2674 - t2681*s_HR_HAA + (c_HR_HAA*t2688 + t576*k17);
+  const double t2690 = t2674 - s_HR_HAA*t2656 + (t2672*c_HR_HAA + k17*t573);
+  const double t2691 = t2688*s_HR_HAA - k17*t563 + (t2665 + t931*k18 + t2681*c_HR_HAA);
+  const double t2692 = t2635 - k18*t1553 + (t2673*qd_r[4] + (qd[1]*t576 + qd_r[2]*t579) + qd[5]*t2689)*0.5
+      - (t2690*qd_r[5] + (qd_r[1]*t573 + qd[2]*t563) + t2691*qd[4])*0.5
+      + (t2649 - t1557*k18 - (t2637 + t2643 - t2636*k18))*0.25;
   const double t2693 = t961*c_HR_KFE;
   const double t2694 = s_HR_KFE*t961;
   const double t2695 = s_HR_HFE*t2693 + c_HR_HFE*t2694;
@@ -5460,7 +4523,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2705 = -t2704 - t1460*c_HR_KFE;
   const double t2706 = s_HR_KFE*t1259;
   const double t2707 = -t2706 - c_HR_KFE*t1465;
-  const double t2708 = -c_HR_HFE*t2699 + 0.25*(s_HR_HFE*t2701 - (s_HR_HFE*t2703 + c_HR_HFE*t2705) + c_HR_HFE*t2707);
+  const double t2708 = -c_HR_HFE*t2699 + 0.25*(s_HR_HFE*t2701 + c_HR_HFE*t2707 - (s_HR_HFE*t2703 + c_HR_HFE*t2705));
   const double t2709 = s_HR_KFE*t964;
   const double t2710 = c_HR_KFE*t964;
   const double t2711 = c_HR_HFE*t2709 + s_HR_HFE*t2710;
@@ -5489,7 +4552,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2734 = -s_HR_KFE*t2732 - t2733*c_HR_KFE;
   const double t2735 = -s_HR_KFE*t2733 + t2732*c_HR_KFE;
   const double t2736 = -s_HR_KFE*t2729 - t2730*c_HR_KFE;
-  const double t2737 = c_HR_HFE*t2728 + 0.25*(c_HR_HFE*t2731 - (s_HR_HFE*t2734 + c_HR_HFE*t2735) + s_HR_HFE*t2736);
+  const double t2737 = c_HR_HFE*t2728 + 0.25*(c_HR_HFE*t2731 + s_HR_HFE*t2736 - (s_HR_HFE*t2734 + c_HR_HFE*t2735));
   const double t2738 = -t2693 - s_HR_KFE*t584;
   const double t2739 = t584*c_HR_KFE - t2694;
   const double t2740 = c_HR_HFE*t2738 - s_HR_HFE*t2739;
@@ -5512,11 +4575,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2757 = t640 + t549;
   const double t2758 = t2756*c_HR_KFE - s_HR_KFE*t2757;
   const double t2759 = -s_HR_KFE*t2756 - t2757*c_HR_KFE;
-  const double t2760 = 0.25*(-(c_HR_HFE*t2754 + s_HR_HFE*t2755) + c_HR_HFE*t2758 + s_HR_HFE*t2759);
+  const double t2760 = 0.25*(c_HR_HFE*t2758 + s_HR_HFE*t2759 - (c_HR_HFE*t2754 + s_HR_HFE*t2755));
   const double t2761 = -k20*s_HR_KFE;
   const double t2762 = -c_HR_HFE*t2682;
   const double t2763 = t2686*s_HR_HFE;
-  const double t2764 = -k21*t561 + t2762 + k20*t557 + t2763;
+  const double t2764 = t2762 - k21*t561 + (k20*t557 + t2763);
   const double t2765 = t2683 + t2687 - k21*t601;
   const double t2766 = t594*t2761 - (s_HR_KFE*t2764 - c_HR_KFE*t2765);
   const double t2767 = -c_HR_HFE*t670 + s_HR_HFE*t2659;
@@ -5528,7 +4591,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2773 = s_HR_HFE*t2772;
   const double t2774 = -t2771 + t2773;
   const double t2775 = -(-t2768*s_HR_HAA + t2774*c_HR_HAA);
-  const double t2776 = -t2676 + k20*t601 - t2678;
+  const double t2776 = k20*t601 - (t2676 + t2678);
   const double t2777 = -s_HR_KFE*t2776;
   const double t2778 = -k21*c_HR_KFE;
   const double t2779 = t2778*t594;
@@ -5536,10 +4599,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2781 = t2776*c_HR_KFE;
   const double t2782 = s_HR_KFE*k21;
   const double t2783 = -t2781 + t594*t2782;
-  const double t2784 = -s_HR_HFE*t2780 + c_HR_HFE*t2783 + k19*t968;
-  const double t2785 = -k18*t2715 - k17*t604 + t2766*s_HR_HAA + t2775 + c_HR_HAA*t2784;
+  const double t2784 = c_HR_HFE*t2783 + k19*t968 - s_HR_HFE*t2780;
+  const double t2785 = t2775 - k18*t2715 - k17*t604 + t2766*s_HR_HAA + c_HR_HAA*t2784;
   const double t2786 = -(-c_HR_HAA*t2768 - t2774*s_HR_HAA);
-  const double t2787 = k20*t583 - t2651 - t2653;
+  const double t2787 = k20*t583 - (t2651 + t2653);
   const double t2788 = t2787*c_HR_KFE;
   const double t2789 = -t2788 + t586*t2782;
   const double t2790 = -s_HR_KFE*t2787;
@@ -5549,43 +4612,43 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2794 = t2667 + t2671 - k21*t583;
   const double t2795 = -c_HR_HFE*t2666;
   const double t2796 = s_HR_HFE*t2670;
-  const double t2797 = -t565*k21 + t2795 + t2796 + t570*k20;
+  const double t2797 = t2795 - t565*k21 + (t2796 + t570*k20);
   const double t2798 = t586*t2761 - (-t2794*c_HR_KFE + s_HR_KFE*t2797);
-  const double t2799 = t2786 - s_HR_HAA*t2793 + c_HR_HAA*t2798 + t593*k17;
+  const double t2799 = t2786 + t593*k17 + c_HR_HAA*t2798 - s_HR_HAA*t2793;
   const double t2800 = t547*t547;
   const double t2801 = -k20*t542 + t537*k21;
-  const double t2802 = -t2646 + t2800*k21 + t2801*t537 + k20*t1261 - t2644 + t2645*k19;
+  const double t2802 = t2645*k19 - (t2646 + t2644) + t2800*k21 + t2801*t537 + k20*t1261;
   const double t2803 = t2802*c_HR_KFE;
   const double t2804 = -t653 + t651;
   const double t2805 = -t2803 + t2804*k21;
   const double t2806 = -s_HR_KFE*t2802;
-  const double t2807 = -k21*t649 + t2806 + k20*t1263;
+  const double t2807 = t2806 - k21*t649 + k20*t1263;
   const double t2808 = (s_HR_HFE*t2805 - k19*t1258) + c_HR_HFE*t2807;
   const double t2809 = t1562 + t1564;
   const double t2810 = -k19*t1250;
   const double t2811 = t520*t520;
   const double t2812 = t521*k21 - k20*t528;
-  const double t2813 = t1254*k20 - t2640 + t2811*k21 + t521*t2812 - t2639 + k19*t2638;
+  const double t2813 = t1254*k20 + (k19*t2638 - (t2640 + t2639) + t2811*k21) + t521*t2812;
   const double t2814 = -s_HR_KFE*t2813;
   const double t2815 = t2814 - t629*k21 + k20*t1256;
   const double t2816 = t2813*c_HR_KFE;
   const double t2817 = t631 - t633;
   const double t2818 = -t2816 + t2817*k21;
   const double t2819 = c_HR_HFE*t2815 + t2818*s_HR_HFE;
-  const double t2820 = -t2632 + k20*t1243 - t2633;
+  const double t2820 = k20*t1243 - (t2632 + t2633);
   const double t2821 = c_HR_KFE*t2820;
   const double t2822 = t605*t2782 - t2821;
   const double t2823 = t2778*t605;
   const double t2824 = -s_HR_KFE*t2820;
   const double t2825 = t2823 - k20*t1244 + t2824;
   const double t2826 = -k19*t1247 + (s_HR_HFE*t2822 + c_HR_HFE*t2825);
-  const double t2827 = t2786 + k17*t613 - s_HR_HAA*t2784 + c_HR_HAA*t2766;
-  const double t2828 = -t616*k17 + t2775 + c_HR_HAA*t2793 - t2713*k18 + t2798*s_HR_HAA;
-  const double t2829 = -t1561*k18 - (t593*qd_r[1] + qd[2]*t604 + qd[4]*t2785 + t2799*qd_r[5])*0.5
-      + 0.25*(t2808 - t1563*k18 - (-t2809*k18 + t2810 + t2819)) + t2826
-      + (qd_r[2]*t616 + qd[1]*t613 + qd[5]*t2827 + qd_r[4]*t2828)*0.5;
+  const double t2827 = t2786 + k17*t613 + c_HR_HAA*t2766 - s_HR_HAA*t2784;
+  const double t2828 = t2775 - t2713*k18 - t616*k17 + t2798*s_HR_HAA + c_HR_HAA*t2793;
+  const double t2829 = t2826 - t1561*k18 - (t593*qd_r[1] + qd[2]*t604 + qd[4]*t2785 + t2799*qd_r[5])*0.5
+      + (qd_r[2]*t616 + qd[1]*t613 + qd[5]*t2827 + qd_r[4]*t2828)*0.5
+      + 0.25*(t2808 - t1563*k18 - (t2810 - t2809*k18 + t2819));
   const double t2830 = k3*s_FL_HAA;
-  const double t2831 = t52*t2830 - t1702 + t1699;
+  const double t2831 = t52*t2830 + (t1699 - t1702);
   const double t2832 = t1694 - k2*t30 + t1697;
   const double t2833 = t1770 - t1772;
   const double t2834 = -t2833;
@@ -5594,17 +4657,17 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2837 = t1806 + t2836;
   const double t2838 = -t1812 + t1813;
   const double t2839 = -t2838;
-  const double t2840 = t1711 - k2*t37 + t1712;
+  const double t2840 = t1711 + t1712 - k2*t37;
   const double t2841 = t1699 - t1714 + t50*t2830;
   const double t2842 = -k2*s_FL_HAA;
-  const double t2843 = (qd_r[2]*t51 + qd[5]*t2831 + qd[1]*t58 + t2832*qd_r[4])*0.5 + t2834
-      + 0.25*(-(-t2835*k2 - t2837) + t2839 - k2*t1574) - 0.5*(qd[4]*t2840 + t2841*qd_r[5] + qd[2]*t53 + t55*qd_r[1])
-      + t2842*t1023;
+  const double t2843 = (qd_r[2]*t51 + qd[1]*t58 + qd[5]*t2831 + t2832*qd_r[4])*0.5
+      + (t2834 + t2842*t1023 - 0.5*(qd[4]*t2840 + (t2841*qd_r[5] + (qd[2]*t53 + t55*qd_r[1]))))
+      + 0.25*(t2839 - k2*t1574 - (-t2835*k2 - t2837));
   const double t2844 = t113*s_FL_HAA;
   const double t2845 = c_FL_HAA*t104;
   const double t2846 = c_FL_HAA*t113;
   const double t2847 = s_FL_HAA*t104;
-  const double t2848 = 0.25*(-c_FL_HFE*t1304 - (-t1300*c_FL_HFE + t1737) + t1736);
+  const double t2848 = 0.25*(t1736 - c_FL_HFE*t1304 - (-t1300*c_FL_HFE + t1737));
   const double t2849 = t1774*t104;
   const double t2850 = -t1789*s_FL_HFE;
   const double t2851 = t2849 + t2850;
@@ -5612,37 +4675,37 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2853 = t1913 - t1914;
   const double t2854 = -(t2852*s_FL_HAA - c_FL_HAA*t2853);
   const double t2855 = t1931 - t1930;
-  const double t2856 = k3*t693 - t2851*s_FL_HAA + t2854 - c_FL_HAA*t2855;
+  const double t2856 = k3*t693 + (t2854 - t2851*s_FL_HAA) - c_FL_HAA*t2855;
   const double t2857 = t1774*t113;
   const double t2858 = -s_FL_HFE*t1800;
   const double t2859 = t2857 + t2858;
   const double t2860 = t1904 - t1905;
   const double t2861 = -(-s_FL_HAA*t2853 - t2852*c_FL_HAA);
   const double t2862 = -c_FL_HFE*k2;
-  const double t2863 = -t689*k3 + t2859*c_FL_HAA - t2860*s_FL_HAA + t2861 + t2862*t113;
+  const double t2863 = t2861 - t689*k3 + (t2859*c_FL_HAA + t2862*t113 - t2860*s_FL_HAA);
   const double t2864 = c_FL_HFE*t1816;
   const double t2865 = t2864 + k4*t1307;
   const double t2866 = c_FL_HFE*t1809;
   const double t2867 = t1578 + t1579;
   const double t2868 = t1309*k4;
-  const double t2869 = -s_FL_HAA*t2855 + t2862*t104 + t2851*c_FL_HAA + t2861 - t715*k3;
-  const double t2870 = -t2859*s_FL_HAA + k3*t712 + t2854 - c_FL_HAA*t2860;
+  const double t2869 = t2861 - s_FL_HAA*t2855 + (t2862*t104 + t2851*c_FL_HAA - t715*k3);
+  const double t2870 = t2854 - t2859*s_FL_HAA + k3*t712 - c_FL_HAA*t2860;
   const double t2871 = -k4*s_FL_HFE;
   const double t2872 = c_FL_HFE*t1773;
   const double t2873 = t2871*t75 + t2872;
-  const double t2874 = -(qd_r[1]*t693 + t2856*qd_r[5] + qd[2]*t689 + t2863*qd[4])*0.5 - t1583*k2
-      + 0.25*(t2865 - t1580*k2 - (t2866 - t2867*k2 + t2868)) + (t2869*qd_r[4] + qd[5]*t2870 + qd[1]*t712
-      + qd_r[2]*t715)*0.5 + t2873;
+  const double t2874 = t2873 - t1583*k2 - (qd_r[1]*t693 + qd[2]*t689 + t2856*qd_r[5] + t2863*qd[4])*0.5
+      + (t2869*qd_r[4] + (qd[1]*t712 + qd_r[2]*t715) + qd[5]*t2870)*0.5
+      + 0.25*(t2865 - t1580*k2 - (t2866 + t2868 - t2867*k2));
   const double t2875 = s_FL_KFE*t1320 - t1831;
   const double t2876 = -t1829 - c_FL_KFE*t1320;
   const double t2877 = -t1835 - t1331*c_FL_KFE;
   const double t2878 = t1331*s_FL_KFE - t1833;
-  const double t2879 = 0.25*(-(t2875*s_FL_HFE + t2876*c_FL_HFE) + t2877*c_FL_HFE + s_FL_HFE*t2878);
+  const double t2879 = 0.25*(t2877*c_FL_HFE + s_FL_HFE*t2878 - (t2875*s_FL_HFE + t2876*c_FL_HFE));
   const double t2880 = c_FL_HAA*t123;
   const double t2881 = t133*s_FL_HAA;
   const double t2882 = t133*c_FL_HAA;
   const double t2883 = s_FL_HAA*t123;
-  const double t2884 = -k5*t146 + t1899 - k6*t1315;
+  const double t2884 = t1899 - k5*t146 - k6*t1315;
   const double t2885 = t1895 + t1897;
   const double t2886 = (t1317*k4 + t2884*c_FL_HFE) + t2885*s_FL_HFE;
   const double t2887 = (-t1932 - t133*k6)*c_FL_KFE + t1929*s_FL_KFE;
@@ -5651,42 +4714,42 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2890 = -(c_FL_HAA*t2888 - t2889*s_FL_HAA);
   const double t2891 = t1935 + t1937;
   const double t2892 = t138*k4;
-  const double t2893 = -k6*t727 + t1939 + s_FL_KFE*t1934;
+  const double t2893 = s_FL_KFE*t1934 - k6*t727 + t1939;
   const double t2894 = t2891*c_FL_HFE + t2892 - t2893*s_FL_HFE;
-  const double t2895 = -t735*k3 - t2887*s_FL_HAA + t2890 + t2894*c_FL_HAA + t138*k2;
+  const double t2895 = t2890 + t138*k2 - t735*k3 - t2887*s_FL_HAA + t2894*c_FL_HAA;
   const double t2896 = t1922 + t1924;
   const double t2897 = t1919 + t1923*s_FL_KFE - k6*t716;
   const double t2898 = t128*k4;
-  const double t2899 = c_FL_HFE*t2896 - s_FL_HFE*t2897 + t2898;
+  const double t2899 = c_FL_HFE*t2896 + t2898 - s_FL_HFE*t2897;
   const double t2900 = s_FL_KFE*t1903 + (-t1906 - k6*t123)*c_FL_KFE;
   const double t2901 = -(-c_FL_HAA*t2889 - s_FL_HAA*t2888);
-  const double t2902 = k3*t732 - t2899*s_FL_HAA - t2900*c_FL_HAA + t2901;
+  const double t2902 = k3*t732 + t2901 - t2900*c_FL_HAA - t2899*s_FL_HAA;
   const double t2903 = t1958 + k5*t743;
-  const double t2904 = t1333*k6 - k5*(t745 + t1886) + t1956;
+  const double t2904 = t1333*k6 + t1956 - k5*(t745 + t1886);
   const double t2905 = (t2903*s_FL_HFE + k4*t1328) + t2904*c_FL_HFE;
   const double t2906 = t1947 + t752*k5;
   const double t2907 = t1326*k4 + t2906*s_FL_HFE;
   const double t2908 = k6*t1324 + t1950 - k5*(t1881 + t754);
   const double t2909 = c_FL_HFE*t2908;
   const double t2910 = t1585 + t1587;
-  const double t2911 = -t2894*s_FL_HAA + t2901 - t2887*c_FL_HAA + k3*t729;
-  const double t2912 = t2899*c_FL_HAA + t2890 - t722*k3 + t128*k2 - t2900*s_FL_HAA;
-  const double t2913 = t2886 + 0.5*(qd_r[4]*t2895 + qd[1]*t732 + qd[5]*t2902 + qd_r[2]*t735)
-      + 0.25*(t2905 - t1586*k2 - (t2907 + t2909 - k2*t2910)) - t1590*k2
-      - 0.5*(qd[2]*t722 + t2911*qd_r[5] + qd[4]*t2912 + t729*qd_r[1]);
+  const double t2911 = t2901 + k3*t729 - t2887*c_FL_HAA - t2894*s_FL_HAA;
+  const double t2912 = t2899*c_FL_HAA + (t2890 + t128*k2 - t722*k3 - t2900*s_FL_HAA);
+  const double t2913 = t2886 - t1590*k2 + 0.5*(qd_r[4]*t2895 + (qd[1]*t732 + qd_r[2]*t735) + qd[5]*t2902)
+      - 0.5*(qd[2]*t722 + t729*qd_r[1] + t2911*qd_r[5] + qd[4]*t2912)
+      + 0.25*(t2905 - t1586*k2 - (t2907 + t2909 - k2*t2910));
   const double t2914 = -(t2101 + t2102);
   const double t2915 = t1593 + t1594;
-  const double t2916 = -t211*k7 + t1996 + t2000;
-  const double t2917 = k8*t207 + t1990 - t1994;
-  const double t2918 = t2007 - t219*k7 + t2008;
+  const double t2916 = t1996 - t211*k7 + t2000;
+  const double t2917 = k8*t207 + (t1990 - t1994);
+  const double t2918 = t2007 + t2008 - t219*k7;
   const double t2919 = t1990 - t2010 + k8*t205;
   const double t2920 = -(t2051 + t2049);
   const double t2921 = 0.25*(t2914 - t1592*k7 - (-k7*t2915 - (t2109 + t2108)))
-      + (t2916*qd_r[4] + qd[1]*t207 + qd_r[2]*t204 + qd[5]*t2917)*0.5 - t1077*k7
-      - (qd[4]*t2918 + qd[2]*t208 + qd_r[1]*t205 + t2919*qd_r[5])*0.5 + t2920;
+      + ((t2916*qd_r[4] + (qd[1]*t207 + qd_r[2]*t204 + qd[5]*t2917))*0.5
+         + (t2920 - t1077*k7 - (qd[4]*t2918 + (qd[2]*t208 + qd_r[1]*t205 + t2919*qd_r[5]))*0.5));
   const double t2922 = t212*c_FR_HAA;
   const double t2923 = s_FR_HAA*t220;
-  const double t2924 = 0.25*(-(t2018 - c_FR_HFE*t1356) + t2019 - c_FR_HFE*t1359);
+  const double t2924 = 0.25*(t2019 - c_FR_HFE*t1359 - (t2018 - c_FR_HFE*t1356));
   const double t2925 = t212*s_FR_HAA;
   const double t2926 = c_FR_HAA*t220;
   const double t2927 = t2221 + t2220;
@@ -5697,15 +4760,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2932 = t2205 + t2206;
   const double t2933 = t2058*s_FR_HFE;
   const double t2934 = -(-s_FR_HAA*t2932 - c_FR_HAA*t2933);
-  const double t2935 = -s_FR_HAA*t2927 + t220*t2928 - t771*k8 + c_FR_HAA*t2931 + t2934;
+  const double t2935 = t2934 - s_FR_HAA*t2927 + (t220*t2928 + c_FR_HAA*t2931 - t771*k8);
   const double t2936 = -(-c_FR_HAA*t2932 + s_FR_HAA*t2933);
   const double t2937 = -s_FR_HFE*t2089;
   const double t2938 = t212*t2054;
   const double t2939 = t2937 + t2938;
   const double t2940 = t2187 + t2188;
-  const double t2941 = t767*k8 + t2936 - s_FR_HAA*t2939 - c_FR_HAA*t2940;
-  const double t2942 = -s_FR_HAA*t2931 - c_FR_HAA*t2927 + k8*t792 + t2936;
-  const double t2943 = t212*t2928 - s_FR_HAA*t2940 - t795*k8 + c_FR_HAA*t2939 + t2934;
+  const double t2941 = t767*k8 + (t2936 - s_FR_HAA*t2939) - c_FR_HAA*t2940;
+  const double t2942 = t2936 - s_FR_HAA*t2931 - c_FR_HAA*t2927 + k8*t792;
+  const double t2943 = t212*t2928 + c_FR_HAA*t2939 + t2934 - (s_FR_HAA*t2940 + t795*k8);
   const double t2944 = c_FR_HFE*t2053;
   const double t2945 = -k9*s_FR_HFE;
   const double t2946 = t2944 + t2945*t234;
@@ -5714,9 +4777,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2949 = k9*t1354;
   const double t2950 = c_FR_HFE*t2104;
   const double t2951 = k9*t1361 + t2950;
-  const double t2952 = -0.5*(qd[4]*t2935 + t2941*qd_r[5] + t767*qd_r[1] + t771*qd[2])
-      + (qd[5]*t2942 + t2943*qd_r[4] + qd_r[2]*t795 + qd[1]*t792)*0.5 + t2946 - t1601*k7
-      + 0.25*(-k7*t1598 - (t2947 - t2948*k7 + t2949) + t2951);
+  const double t2952 = t2946 - t1601*k7 - 0.5*(qd[4]*t2935 + (t767*qd_r[1] + t771*qd[2]) + t2941*qd_r[5])
+      + (qd[5]*t2942 + (qd_r[2]*t795 + qd[1]*t792) + t2943*qd_r[4])*0.5
+      + 0.25*(t2951 - k7*t1598 - (t2947 + t2949 - t2948*k7));
   const double t2953 = t1366*s_FR_KFE + t2128;
   const double t2954 = -c_FR_KFE*t1366 + t2122;
   const double t2955 = t2124 + t1372*s_FR_KFE;
@@ -5730,48 +4793,47 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t2963 = t2207*c_FR_KFE + t2208*s_FR_KFE;
   const double t2964 = -(c_FR_HAA*t2962 + s_FR_HAA*t2963);
   const double t2965 = t2190*s_FR_KFE + c_FR_KFE*(t2189 + k10*t314);
-  const double t2966 = -k11*t317 - t808*k10 + t2197;
+  const double t2966 = t2197 - (k11*t317 + t808*k10);
   const double t2967 = t2193 + t2195;
   const double t2968 = k9*t319;
-  const double t2969 = -t2966*s_FR_HFE + c_FR_HFE*t2967 + t2968;
-  const double t2970 = t2964 - t2183*k7 + t2965*s_FR_HAA + c_FR_HAA*t2969 - t816*k8;
+  const double t2969 = c_FR_HFE*t2967 + t2968 - t2966*s_FR_HFE;
+  const double t2970 = t2964 - t2183*k7 - t816*k8 + t2965*s_FR_HAA + c_FR_HAA*t2969;
   const double t2971 = -(c_FR_HAA*t2963 - s_FR_HAA*t2962);
   const double t2972 = s_FR_KFE*t2219 + (k10*t324 + t2222)*c_FR_KFE;
   const double t2973 = t2213 + t2214;
   const double t2974 = k9*t329;
-  const double t2975 = t2216 - t797*k10 - t327*k11;
+  const double t2975 = t2216 - t327*k11 - t797*k10;
   const double t2976 = t2973*c_FR_HFE + t2974 - s_FR_HFE*t2975;
   const double t2977 = t2971 + k8*t819 + c_FR_HAA*t2972 - s_FR_HAA*t2976;
-  const double t2978 = t2964 + s_FR_HAA*t2972 - t2181*k7 - k8*t803 + c_FR_HAA*t2976;
-  const double t2979 = -s_FR_HAA*t2969 + t2971 + k8*t810 + t2965*c_FR_HAA;
+  const double t2978 = t2964 - t2181*k7 - k8*t803 + s_FR_HAA*t2972 + c_FR_HAA*t2976;
+  const double t2979 = t2971 + k8*t810 + t2965*c_FR_HAA - s_FR_HAA*t2969;
   const double t2980 = t1605 + t1607;
   const double t2981 = k9*t1364;
   const double t2982 = t841 + t840;
   const double t2983 = -t2982*k11 + t2229;
-  const double t2984 = -(-t822 + t824)*k11 + k10*t1375 + t2233;
+  const double t2984 = t2233 - (-t822 + t824)*k11 + k10*t1375;
   const double t2985 = s_FR_HFE*t2983 + t2984*c_FR_HFE;
-  const double t2986 = -(-t830 + t832)*k11 + t2241 + k10*t1369;
+  const double t2986 = t2241 - (-t830 + t832)*k11 + k10*t1369;
   const double t2987 = t835 + t836;
   const double t2988 = -k11*t2987 + t2243;
   const double t2989 = (c_FR_HFE*t2986 + k9*t1370) + s_FR_HFE*t2988;
   const double t2990 = t2251 + t2252;
   const double t2991 = t2249 - k11*t269 - k10*t1377;
   const double t2992 = s_FR_HFE*t2990 + (k9*t1379 + t2991*c_FR_HFE);
-  const double t2993 = (t2970*qd_r[4] + qd[5]*t2977 + qd_r[2]*t816 + qd[1]*t819)*0.5
-      - (qd[2]*t803 + qd[4]*t2978 + t2979*qd_r[5] + qd_r[1]*t810)*0.5 - k7*t1604
-      + 0.25*(-k7*t1606 - (-t2980*k7 + t2981 + t2985) + t2989) + t2992;
+  const double t2993 = (t2970*qd_r[4] + (qd_r[2]*t816 + qd[1]*t819) + qd[5]*t2977)*0.5 + (t2992 - k7*t1604)
+      - (qd[2]*t803 + qd_r[1]*t810 + qd[4]*t2978 + t2979*qd_r[5])*0.5
+      + 0.25*(t2989 - k7*t1606 - (t2981 - t2980*k7 + t2985));
   const double t2994 = -k12*s_HL_HAA;
   const double t2995 = -(t2395 + t2396);
   const double t2996 = t1142 + t1609;
   const double t2997 = s_HL_HAA*k13;
-  const double t2998 = t2997*t341 - t2295 + t2291;
+  const double t2998 = t2997*t341 + (t2291 - t2295);
   const double t2999 = t2288 + t2289 - k12*t1393;
-  const double t3000 = t2997*t339 - t2303 + t2291;
+  const double t3000 = t2997*t339 + (t2291 - t2303);
   const double t3001 = t2305 + t2306 - k12*t1392;
   const double t3002 = -t2403;
-  const double t3003 = t2994*t1148 + 0.25*(-k12*t1608 + t2995 - (-t2996*k12 - t2391))
-      + (qd[1]*t342 + qd[5]*t2998 + qd_r[4]*t2999 + qd_r[2]*t340)*0.5
-      - 0.5*(t3000*qd_r[5] + qd[4]*t3001 + t343*qd[2] + qd_r[1]*t344) + t3002;
+  const double t3003 = t2994*t1148 + t3002 - 0.5*(t3000*qd_r[5] + (t343*qd[2] + qd_r[1]*t344) + qd[4]*t3001)
+      + (qd[1]*t342 + qd_r[2]*t340 + qd[5]*t2998 + qd_r[4]*t2999)*0.5 + 0.25*(t2995 - k12*t1608 - (-t2996*k12 - t2391));
   const double t3004 = t368*c_HL_HAA;
   const double t3005 = t381*s_HL_HAA;
   const double t3006 = t368*s_HL_HAA;
@@ -5791,21 +4853,21 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3020 = t3018 + t3019;
   const double t3021 = t2521 + t2520;
   const double t3022 = -(-s_HL_HAA*t3009 + t3010*c_HL_HAA);
-  const double t3023 = t368*t3017 + t3020*c_HL_HAA - t3021*s_HL_HAA - k13*t862 + t3022;
+  const double t3023 = t368*t3017 + t3020*c_HL_HAA + t3022 - (t3021*s_HL_HAA + k13*t862);
   const double t3024 = t2403*c_HL_HFE;
   const double t3025 = -s_HL_HFE*k14;
   const double t3026 = -t3024 + t422*t3025;
   const double t3027 = t3011 - t3020*s_HL_HAA + t852*k13 - c_HL_HAA*t3021;
-  const double t3028 = -t3015*s_HL_HAA - k13*t856 + t3017*t381 + t3022 + t3014*c_HL_HAA;
+  const double t3028 = t3014*c_HL_HAA - t3015*s_HL_HAA + (t3017*t381 + t3022 - k13*t856);
   const double t3029 = k14*t1399;
   const double t3030 = t2392*c_HL_HFE;
   const double t3031 = -t3030;
   const double t3032 = t1612 + t1613;
   const double t3033 = t2398*c_HL_HFE;
   const double t3034 = t1401*k14 - t3033;
-  const double t3035 = -(t3016*qd_r[5] + t3023*qd[4] + t862*qd[2] + qd_r[1]*t859)*0.5 - t1616*k12 + t3026
+  const double t3035 = t3026 - t1616*k12 - (t3016*qd_r[5] + (t862*qd[2] + qd_r[1]*t859) + t3023*qd[4])*0.5
       + (qd[1]*t852 + qd_r[2]*t856 + qd[5]*t3027 + t3028*qd_r[4])*0.5
-      + 0.25*(-(t3029 + t3031 - k12*t3032) - t1611*k12 + t3034);
+      + 0.25*(t3034 - t1611*k12 - (t3029 + t3031 - k12*t3032));
   const double t3036 = -t2417 + s_HL_KFE*t1416;
   const double t3037 = -t1416*c_HL_KFE - t2411;
   const double t3038 = -t2413 - t1427*c_HL_KFE;
@@ -5815,24 +4877,24 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3042 = c_HL_HAA*t470;
   const double t3043 = t460*c_HL_HAA;
   const double t3044 = t470*s_HL_HAA;
-  const double t3045 = -k15*t1411 + t2481 - t485*k16;
+  const double t3045 = t2481 - (k15*t1411 + t485*k16);
   const double t3046 = t2483 + t2484;
   const double t3047 = (k14*t1413 + c_HL_HFE*t3045) + s_HL_HFE*t3046;
-  const double t3048 = t2492 - k15*t889 - k16*t463;
+  const double t3048 = t2492 - k16*t463 - k15*t889;
   const double t3049 = t2488 + t2490;
-  const double t3050 = -t3048*s_HL_HFE - k14*t2465 + t3049*c_HL_HFE;
+  const double t3050 = t3049*c_HL_HFE - k14*t2465 - t3048*s_HL_HFE;
   const double t3051 = -t2498*c_HL_HFE - s_HL_HFE*t2496;
   const double t3052 = s_HL_KFE*t2366 - t2503*c_HL_KFE;
   const double t3053 = -(-t3051*s_HL_HAA - c_HL_HAA*t3052);
   const double t3054 = (-t2509 - t460*k15)*c_HL_KFE + s_HL_KFE*t2506;
-  const double t3055 = -t3050*s_HL_HAA + t3053 + t904*k13 - c_HL_HAA*t3054;
+  const double t3055 = t3053 + t904*k13 - c_HL_HAA*t3054 - t3050*s_HL_HAA;
   const double t3056 = t2516 - k16*t471 - k15*t892;
   const double t3057 = t2512 + t2514;
-  const double t3058 = -s_HL_HFE*t3056 - t2463*k14 + t3057*c_HL_HFE;
+  const double t3058 = t3057*c_HL_HFE - t2463*k14 - s_HL_HFE*t3056;
   const double t3059 = s_HL_KFE*t2519 + (-k15*t470 - t2522)*c_HL_KFE;
   const double t3060 = -(c_HL_HAA*t3051 - s_HL_HAA*t3052);
-  const double t3061 = -k13*t901 + c_HL_HAA*t3058 - t3059*s_HL_HAA + t3060 + t475*k12;
-  const double t3062 = -k16*(t922 + t2469) + t2541 - t2453*k15;
+  const double t3061 = t3060 + t475*k12 - k13*t901 - t3059*s_HL_HAA + c_HL_HAA*t3058;
+  const double t3062 = t2541 - k16*(t922 + t2469) - t2453*k15;
   const double t3063 = t2539 + t920*k16;
   const double t3064 = t3062*c_HL_HFE + (t3063*s_HL_HFE + k14*t1421);
   const double t3065 = t2530 - (t907 + t2475)*k16 - k15*t2448;
@@ -5840,24 +4902,23 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3067 = t1618 + t1619;
   const double t3068 = t914*k16 + t2532;
   const double t3069 = s_HL_HFE*t3068;
-  const double t3070 = t465*k12 + t3050*c_HL_HAA - t3054*s_HL_HAA - k13*t891 + t3060;
-  const double t3071 = -t3059*c_HL_HAA + t3053 + t898*k13 - t3058*s_HL_HAA;
+  const double t3070 = t465*k12 + t3060 - k13*t891 - t3054*s_HL_HAA + t3050*c_HL_HAA;
+  const double t3071 = t3053 + t898*k13 - t3059*c_HL_HAA - t3058*s_HL_HAA;
   const double t3072 = t3047 - k12*t1623 - (qd[2]*t901 + qd_r[1]*t904 + t3055*qd_r[5] + qd[4]*t3061)*0.5
-      + 0.25*(t3064 - k12*t1620 - (t3066 - k12*t3067 + t3069)) + (t3070*qd_r[4] + qd[1]*t898 + qd_r[2]*t891
-      + qd[5]*t3071)*0.5;
-  const double t3073 = k17*t496 + t2573 - t2593;
+      + (t3070*qd_r[4] + (qd[1]*t898 + qd_r[2]*t891) + qd[5]*t3071)*0.5
+      + 0.25*(t3064 - k12*t1620 - (t3066 + t3069 - k12*t3067));
+  const double t3073 = k17*t496 + (t2573 - t2593);
   const double t3074 = t2590 - t1432*k18 + t2591;
-  const double t3075 = t2567 - k18*t1431 + t2568;
-  const double t3076 = k17*t493 - t2572 + t2573;
+  const double t3075 = t2567 + t2568 - k18*t1431;
+  const double t3076 = k17*t493 + (t2573 - t2572);
   const double t3077 = t1624 + t1217;
   const double t3078 = -(t2644 + t2646);
   const double t3079 = -t2634;
-  const double t3080 = -t1203*k18 - (t3073*qd_r[5] + t492*qd[2] + qd[4]*t3074 + qd_r[1]*t496)*0.5
-      + (qd[1]*t493 + qd_r[2]*t495 + qd_r[4]*t3075 + qd[5]*t3076)*0.5 + 0.25*(-k18*t1625 - (-t3077*k18 - t2641) + t3078)
-      + t3079;
+  const double t3080 = t3079 - t1203*k18 - (t3073*qd_r[5] + (t492*qd[2] + qd_r[1]*t496) + qd[4]*t3074)*0.5
+      + (qd[1]*t493 + qd_r[2]*t495 + qd[5]*t3076 + qd_r[4]*t3075)*0.5 + 0.25*(t3078 - k18*t1625 - (-t3077*k18 - t2641));
   const double t3081 = t570*c_HR_HAA;
   const double t3082 = t557*s_HR_HAA;
-  const double t3083 = 0.25*(t2596 - (-c_HR_HFE*t1451 + t2597) - c_HR_HFE*t1443);
+  const double t3083 = 0.25*(t2596 - c_HR_HFE*t1443 - (-c_HR_HFE*t1451 + t2597));
   const double t3084 = t570*s_HR_HAA;
   const double t3085 = c_HR_HAA*t557;
   const double t3086 = s_HR_HFE*t2654;
@@ -5866,27 +4927,27 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3089 = t2795 + t2796;
   const double t3090 = s_HR_HFE*t2663;
   const double t3091 = -(c_HR_HAA*t2767 - t3090*s_HR_HAA);
-  const double t3092 = -t3088*s_HR_HAA + t3089*c_HR_HAA + t3091 + k17*t938;
+  const double t3092 = t3091 - t3088*s_HR_HAA + t3089*c_HR_HAA + k17*t938;
   const double t3093 = -(t2767*s_HR_HAA + t3090*c_HR_HAA);
   const double t3094 = t2762 + t2763;
   const double t3095 = -c_HR_HFE*k18;
   const double t3096 = t2631*t557;
   const double t3097 = s_HR_HFE*t2679;
   const double t3098 = t3096 + t3097;
-  const double t3099 = t3093 + s_HR_HAA*t3094 + t557*t3095 - t934*k17 + c_HR_HAA*t3098;
+  const double t3099 = t3093 + t557*t3095 + c_HR_HAA*t3098 + (s_HR_HAA*t3094 - t934*k17);
   const double t3100 = t1627 + t1629;
   const double t3101 = -k19*t1449;
   const double t3102 = c_HR_HFE*t2642;
   const double t3103 = -t3102;
   const double t3104 = c_HR_HFE*t2647;
   const double t3105 = -k19*t1446 - t3104;
-  const double t3106 = -t957*k17 + t3093 + t3089*s_HR_HAA + c_HR_HAA*t3088 + t570*t3095;
-  const double t3107 = -t3098*s_HR_HAA + t954*k17 + c_HR_HAA*t3094 + t3091;
+  const double t3106 = c_HR_HAA*t3088 - t957*k17 + (t3093 + t570*t3095 + t3089*s_HR_HAA);
+  const double t3107 = t3091 - t3098*s_HR_HAA + t954*k17 + c_HR_HAA*t3094;
   const double t3108 = c_HR_HFE*t2634;
   const double t3109 = -t3108 - k19*t582;
-  const double t3110 = -0.5*(t3092*qd_r[5] + qd_r[1]*t938 + qd[4]*t3099 + qd[2]*t934) - k18*t1632
-      + 0.25*(-k18*t1628 - (-t3100*k18 + t3101 + t3103) + t3105)
-      + 0.5*(qd[1]*t954 + qd_r[2]*t957 + qd_r[4]*t3106 + qd[5]*t3107) + t3109;
+  const double t3110 = t3109 - k18*t1632 - 0.5*(t3092*qd_r[5] + (qd_r[1]*t938 + qd[2]*t934) + qd[4]*t3099)
+      + 0.5*(qd[1]*t954 + qd_r[2]*t957 + qd_r[4]*t3106 + qd[5]*t3107)
+      + 0.25*(t3105 - k18*t1628 - (t3101 + t3103 - t3100*k18));
   const double t3111 = t2700 + s_HR_KFE*t1467;
   const double t3112 = -t1467*c_HR_KFE + t2706;
   const double t3113 = t2702 + s_HR_KFE*t1462;
@@ -5903,32 +4964,32 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3124 = -s_HR_KFE*k21;
   const double t3125 = t586*t3124 + t2788 - k20*t961;
   const double t3126 = t2790 + t2791;
-  const double t3127 = -t3125*s_HR_HFE + k19*t1471 + c_HR_HFE*t3126;
+  const double t3127 = k19*t1471 + c_HR_HFE*t3126 - t3125*s_HR_HFE;
   const double t3128 = t3122 - t591*k18 - k17*t963 + t3123*s_HR_HAA + t3127*c_HR_HAA;
-  const double t3129 = -k20*t964 + t2781 + t594*t3124;
+  const double t3129 = t594*t3124 - k20*t964 + t2781;
   const double t3130 = t2777 + t2779;
-  const double t3131 = -s_HR_HFE*t3129 + c_HR_HFE*t3130 + k19*t1475;
+  const double t3131 = c_HR_HFE*t3130 + k19*t1475 - s_HR_HFE*t3129;
   const double t3132 = s_HR_KFE*t2765 + c_HR_KFE*(t2764 + k20*t594);
   const double t3133 = -(-s_HR_HAA*t3121 + c_HR_HAA*t3120);
-  const double t3134 = -t3131*s_HR_HAA + t3132*c_HR_HAA + t3133 + k17*t969;
+  const double t3134 = t3132*c_HR_HAA + (t3133 + k17*t969) - t3131*s_HR_HAA;
   const double t3135 = t3122 - k18*t599 - t994*k17 + t3132*s_HR_HAA + t3131*c_HR_HAA;
-  const double t3136 = -t3127*s_HR_HAA + t996*k17 + t3133 + t3123*c_HR_HAA;
-  const double t3137 = -t988*k21 + t2803 + t1468*k20;
+  const double t3136 = t996*k17 + t3133 + t3123*c_HR_HAA - t3127*s_HR_HAA;
+  const double t3137 = t2803 - t988*k21 + t1468*k20;
   const double t3138 = -t985 + t983;
   const double t3139 = t2806 + t3138*k21;
   const double t3140 = -k19*t1469 + (c_HR_HFE*t3137 + s_HR_HFE*t3139);
   const double t3141 = -t977 + t975;
   const double t3142 = t2814 + t3141*k21;
   const double t3143 = s_HR_HFE*t3142 - t1458*k19;
-  const double t3144 = -t991*k21 + t2816 + t1463*k20;
+  const double t3144 = t2816 - t991*k21 + t1463*k20;
   const double t3145 = c_HR_HFE*t3144;
   const double t3146 = t1637 + t1638;
-  const double t3147 = t2821 - k20*t1472 + t605*t3124;
+  const double t3147 = t2821 + t605*t3124 - k20*t1472;
   const double t3148 = t2823 + t2824;
   const double t3149 = (c_HR_HFE*t3147 + s_HR_HFE*t3148) - k19*t610;
-  const double t3150 = (qd_r[4]*t3128 + qd_r[2]*t963 + qd[1]*t969 + qd[5]*t3134)*0.5
-      - (t994*qd[2] + t3135*qd[4] + t996*qd_r[1] + t3136*qd_r[5])*0.5
-      + 0.25*(t3140 - t1636*k18 - (t3143 + t3145 - t3146*k18)) + t3149 - t1635*k18;
+  const double t3150 = (qd_r[4]*t3128 + (qd_r[2]*t963 + qd[1]*t969) + qd[5]*t3134)*0.5 + (t3149 - t1635*k18)
+      - (t994*qd[2] + t996*qd_r[1] + t3135*qd[4] + t3136*qd_r[5])*0.5
+      + 0.25*(t3140 - t1636*k18 - (t3143 + t3145 - t3146*k18));
   const double t3151 = 0.25*(t9 - t11);
   const double t3152 = t997*qd_r[0] + t998*qd[0];
   const double t3153 = -k1*t1566;
@@ -5947,15 +5008,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3166 = -t1003;
   const double t3167 = -t47*k2;
   const double t3168 = -t41*k2;
-  const double t3169 = 0.5*(t1691*qd[3] + t47*qd_r[0] + t3167*qd_r[5]) + k3*t1481
-      - 0.5*(qd_r[3]*t1680 + qd[5]*t3168 + t41*qd[0]) - t1709*c_FL_HAA
-      + 0.25*(-c_FL_HAA*t1730 - t2838*s_FL_HAA - (-c_FL_HAA*t1723 + k3*t1665 - t2837*s_FL_HAA) + k3*t1483)
-      - t2833*s_FL_HAA;
+  const double t3169 = 0.5*(t1691*qd[3] + (t47*qd_r[0] + t3167*qd_r[5]))
+      + (k3*t1481 - (t1709*c_FL_HAA + t2833*s_FL_HAA)) - 0.5*(qd_r[3]*t1680 + (qd[5]*t3168 + t41*qd[0]))
+      + 0.25*(k3*t1483 - (c_FL_HAA*t1730 + t2838*s_FL_HAA) - (k3*t1665 - (c_FL_HAA*t1723 + t2837*s_FL_HAA)));
   const double t3170 = -t1667;
   const double t3171 = t1710*t52 + t3170 + t1689;
   const double t3172 = t1679 + t1710*t50 + t3170;
   const double t3173 = t1727*t6;
-  const double t3174 = -t3173 + t676 + t1726*k3;
+  const double t3174 = t1726*k3 - t3173 + t676;
   const double t3175 = -t3174*s_FL_HAA;
   const double t3176 = t2*t1720;
   const double t3177 = k3*t1719 + t671 - t3176;
@@ -5964,15 +5024,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3180 = -0.5*qd_r[0];
   const double t3181 = 0.5*qd[0];
   const double t3182 = (t1696*t1023 - t3179*s_FL_HAA) + (t3180*t51 + t3181*t53);
-  const double t3183 = -0.5*(qd[2]*t39 + qd_r[3]*t1715 + qd[5]*t3171) + (t1704*qd[3] + qd_r[2]*t32 + t3172*qd_r[5])*0.5
-      + 0.25*(k3*t1488 + t3175 - (k3*t1716 + t3178)) + t3182;
+  const double t3183 = t3182 - 0.5*(qd[2]*t39 + qd_r[3]*t1715 + qd[5]*t3171)
+      + (t1704*qd[3] + qd_r[2]*t32 + t3172*qd_r[5])*0.5 + 0.25*(k3*t1488 + t3175 - (k3*t1716 + t3178));
   const double t3184 = c_FL_HFE*t1029;
   const double t3185 = -s_FL_HFE*t1054 - t3184;
   const double t3186 = c_FL_HFE*t1035;
   const double t3187 = -s_FL_HFE*t1061 - t3186;
-  const double t3188 = t57*t1749 + s_FL_HAA*t1755 + 0.25*(c_FL_HAA*t92 - t3185*s_FL_HAA
-                                                          - (-t3187*s_FL_HAA + c_FL_HAA*t79))
-      + c_FL_HAA*(t998*t1732 + t1734*t997) + t1756*t56;
+  const double t3188 = t57*t1749 + s_FL_HAA*t1755 + t1756*t56 + c_FL_HAA*(t998*t1732 + t1734*t997)
+      + 0.25*(c_FL_HAA*t92 - t3185*s_FL_HAA - (-t3187*s_FL_HAA + c_FL_HAA*t79));
   const double t3189 = t1742*c_FL_HFE - t1743*s_FL_HFE;
   const double t3190 = -t1061 + t1301;
   const double t3191 = t1744*c_FL_HFE - t1745*s_FL_HFE;
@@ -5984,51 +5043,51 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3197 = t1762 + t697;
   const double t3198 = t1302*c_FL_HFE - s_FL_HFE*t1753;
   const double t3199 = t705 + t1759;
-  const double t3200 = -s_FL_HAA*t3193 + (qd[3]*t1751 + t3194*qd_r[5])*0.5 - 0.5*(qd[5]*t3195 + qd_r[3]*t1758)
-      + 0.25*(-t3196*s_FL_HAA - t3197*c_FL_HAA - (-s_FL_HAA*t3198 - c_FL_HAA*t3199));
+  const double t3200 = (qd[3]*t1751 + t3194*qd_r[5])*0.5 - s_FL_HAA*t3193 - 0.5*(qd[5]*t3195 + qd_r[3]*t1758)
+      - 0.25*(t3196*s_FL_HAA + t3197*c_FL_HAA + (-s_FL_HAA*t3198 - c_FL_HAA*t3199));
   const double t3201 = t1029 + t1028;
   const double t3202 = t1761*c_FL_HFE - s_FL_HFE*t1760;
   const double t3203 = t1034 + t1035;
   const double t3204 = -s_FL_HFE*t1763 + t1764*c_FL_HFE;
-  const double t3205 = -0.5*(qd_r[3]*t1766 + t1041) + t1042 + 0.25*
-      (-c_FL_HAA*t3201 - (-t3202*s_FL_HAA - t3203*c_FL_HAA) - s_FL_HAA*t3204) + (t1769*qd[3] + t1048)*0.5 + t1046;
+  const double t3205 = t1042 + t1046 - 0.5*(qd_r[3]*t1766 + t1041) + (t1769*qd[3] + t1048)*0.5
+      - 0.25*(c_FL_HAA*t3201 + s_FL_HAA*t3204 + (-t3202*s_FL_HAA - t3203*c_FL_HAA));
   const double t3206 = k4*t21;
-  const double t3207 = t3206*t17 + t1725 + t1729;
+  const double t3207 = t3206*t17 + (t1725 + t1729);
   const double t3208 = t3207*c_FL_HFE;
-  const double t3209 = t675 + t3206*(t69 + t66) - t673 + t1777 + t3173 - t1726*k3;
+  const double t3209 = t675 - t673 + t1777 - t1726*k3 + t3173 + t3206*(t69 + t66);
   const double t3210 = t3209*s_FL_HFE;
   const double t3211 = t3208 + t3210;
   const double t3212 = t24*k4;
-  const double t3213 = t1718 + t26*t3212 + t1722;
-  const double t3214 = t3176 + (t63 + t60)*t3212 + t668 - t666 + t1777 - t1719*k3;
+  const double t3213 = t1718 + t1722 + t26*t3212;
+  const double t3214 = t3176 - t1719*k3 + (t668 - t666 + t1777) + (t63 + t60)*t3212;
   const double t3215 = c_FL_HFE*t3213 + t3214*s_FL_HFE;
   const double t3216 = t83 + t102;
   const double t3217 = t3216*k4 - t2866;
   const double t3218 = -t2864 + t96*k4;
   const double t3219 = -t2872 + t1787*t75;
-  const double t3220 = t2857 + t2858 - t119*k2 + t2852;
+  const double t3220 = t2857 + (t2858 + t2852) - t119*k2;
   const double t3221 = k4*t1023 + t1706 + t1708;
   const double t3222 = t3221*c_FL_HFE;
-  const double t3223 = k4*t1002 - qdd_r[5]*k2 + t1777 + qdd_r[0];
+  const double t3223 = k4*t1002 + (qdd_r[0] - qdd_r[5]*k2 + t1777);
   const double t3224 = t3223*s_FL_HFE;
   const double t3225 = t3222 + t3224;
-  const double t3226 = t2852 + t2849 - k2*t109 + t2850;
-  const double t3227 = 0.25*(-c_FL_HAA*t3211 + k3*t1494 - (t1811*k3 - t3215*c_FL_HAA - t3217*s_FL_HAA) - t3218*s_FL_HAA)
-      + k3*t1498 - t3219*s_FL_HAA - (qd_r[2]*t691 + qd[5]*t3220 + t119*qd[0] + qd_r[3]*t1792)*0.5 - t3225*c_FL_HAA
-      + 0.5*(t3226*qd_r[5] + qd_r[0]*t109 + t1819*qd[3] + qd[2]*t687);
+  const double t3226 = t2852 + t2850 + t2849 - k2*t109;
+  const double t3227 = 0.25*(k3*t1494 - c_FL_HAA*t3211 - t3218*s_FL_HAA - (t1811*k3 - t3215*c_FL_HAA - t3217*s_FL_HAA))
+      + (k3*t1498 - t3219*s_FL_HAA - t3225*c_FL_HAA - (qd_r[2]*t691 + t119*qd[0] + qd[5]*t3220 + qd_r[3]*t1792)*0.5
+         + 0.5*(t3226*qd_r[5] + (qd_r[0]*t109 + qd[2]*t687) + t1819*qd[3]));
   const double t3228 = c_FL_HFE*t1832 - t1830*s_FL_HFE;
   const double t3229 = -s_FL_HFE*t1836 + c_FL_HFE*t1834;
   const double t3230 = c_FL_HFE*t1828 + s_FL_HFE*t1826;
   const double t3231 = t1838*s_FL_HFE - t1839*c_FL_HFE;
   const double t3232 = t1822*s_FL_HFE - c_FL_HFE*t1823;
-  const double t3233 = 0.25*(-(-t3228*s_FL_HAA - t155*c_FL_HAA) - s_FL_HAA*t3229 - c_FL_HAA*t168) - t3230*s_FL_HAA
-      - 0.5*(qd[5]*t3231 + qd_r[3]*t1825) + (qd[3]*t1841 + t3232*qd_r[5])*0.5;
+  const double t3233 = (qd[3]*t1841 + t3232*qd_r[5])*0.5 - (t3230*s_FL_HAA + 0.5*(qd[5]*t3231 + qd_r[3]*t1825))
+      - 0.25*((-t3228*s_FL_HAA - t155*c_FL_HAA) + (s_FL_HAA*t3229 + c_FL_HAA*t168));
   const double t3234 = t1847*c_FL_HFE - t1848*s_FL_HFE;
   const double t3235 = t1321 + t1322;
   const double t3236 = -t1844*s_FL_HFE + c_FL_HFE*t1849;
   const double t3237 = t1329 + t1332;
-  const double t3238 = -t1318 - (qd_r[3]*t1855 + qd[5]*t1891)*0.5 + (t1889*qd_r[5] + qd[3]*t1852)*0.5 + t1316
-      + 0.25*(-(-t3234*s_FL_HAA - t3235*c_FL_HAA) - t3236*s_FL_HAA - t3237*c_FL_HAA);
+  const double t3238 = t1316 - t1318 - (qd_r[3]*t1855 + qd[5]*t1891)*0.5 + (t1889*qd_r[5] + qd[3]*t1852)*0.5
+      - 0.25*((-t3234*s_FL_HAA - t3235*c_FL_HAA) + (t3236*s_FL_HAA + t3237*c_FL_HAA));
   const double t3239 = -t1870*s_FL_HFE + c_FL_HFE*t1871;
   const double t3240 = t1878 + t741;
   const double t3241 = t1865*c_FL_HFE - s_FL_HFE*t1866;
@@ -6036,23 +5095,22 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3243 = -s_FL_HFE*t1872 + t1860*c_FL_HFE;
   const double t3244 = t1856*s_FL_HFE + c_FL_HFE*t1857;
   const double t3245 = c_FL_HFE*t1874 + t1875*s_FL_HFE;
-  const double t3246 = 0.25*(-t3239*s_FL_HAA - t3240*c_FL_HAA - (-t3241*s_FL_HAA - c_FL_HAA*t3242)) - t3243*s_FL_HAA
-      + (t3244*qd_r[5] + t1877*qd[3])*0.5 - (qd[5]*t3245 + qd_r[3]*t1859)*0.5;
+  const double t3246 = (t3244*qd_r[5] + t1877*qd[3])*0.5 - t3243*s_FL_HAA - (qd[5]*t3245 + qd_r[3]*t1859)*0.5
+      - 0.25*(t3239*s_FL_HAA + t3240*c_FL_HAA + (-t3241*s_FL_HAA - c_FL_HAA*t3242));
   const double t3247 = t1063 + t1863;
   const double t3248 = -s_FL_HFE*t1884 + t1885*c_FL_HFE;
   const double t3249 = -t1887*s_FL_HFE + c_FL_HFE*t1880;
   const double t3250 = t1868 + t1056;
-  const double t3251 = -0.5*(qd_r[3]*t1893 + t1050) + t1072 + 0.25*
-      (-(-c_FL_HAA*t3247 - t3248*s_FL_HAA) - s_FL_HAA*t3249 - t3250*c_FL_HAA) - s_FL_HAA*t1853
-      + (qd[3]*t1892 + t1075)*0.5;
+  const double t3251 = t1072 - s_FL_HAA*t1853 - 0.5*(qd_r[3]*t1893 + t1050) + (qd[3]*t1892 + t1075)*0.5
+      - 0.25*((-c_FL_HAA*t3247 - t3248*s_FL_HAA) + (s_FL_HAA*t3249 + t3250*c_FL_HAA));
   const double t3252 = -t2888;
-  const double t3253 = t3252 + t2892 + t1938*c_FL_HFE + t1940*s_FL_HFE - t142*k2;
-  const double t3254 = t3252 + t2898 + t1921*s_FL_HFE + t1925*c_FL_HFE - t150*k2;
-  const double t3255 = t3215 - t98*t1945 + k5*t1061 - t1944*k6;
+  const double t3253 = t3252 + t2892 + t1940*s_FL_HFE - t142*k2 + t1938*c_FL_HFE;
+  const double t3254 = t3252 + t2898 + t1921*s_FL_HFE - t150*k2 + t1925*c_FL_HFE;
+  const double t3255 = t3215 - t1944*k6 + (k5*t1061 - t98*t1945);
   const double t3256 = t3255*c_FL_KFE;
   const double t3257 = t3213*s_FL_HFE;
   const double t3258 = c_FL_HFE*t3214;
-  const double t3259 = t1761*k6 - t3257 + k5*t98*t77 - k5*t1033 + t3258;
+  const double t3259 = t1761*k6 + t3258 + (k5*t98*t77 - t3257 - k5*t1033);
   const double t3260 = t3259*s_FL_KFE;
   const double t3261 = t3256 + t3260;
   const double t3262 = k6*t182 + t3261;
@@ -6060,22 +5118,21 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3264 = c_FL_HFE*t1951 + k4*t3263 - s_FL_HFE*t1948;
   const double t3265 = t3207*s_FL_HFE;
   const double t3266 = c_FL_HFE*t3209;
-  const double t3267 = -t3265 - k5*t1027 + t91*(k5*t88 + k6*t84) + t3266 + k6*t66*t17;
-  const double t3268 = k5*t1054 + t3208 - k6*t1953 - t88*t1954 + t3210;
+  const double t3267 = k6*t66*t17 - t3265 + t3266 + (t91*(k5*t88 + k6*t84) - k5*t1027);
+  const double t3268 = k5*t1054 + t3210 + (t3208 - k6*t1953 - t88*t1954);
   const double t3269 = s_FL_KFE*t3267 + c_FL_KFE*t3268;
   const double t3270 = k6*t176 + t3269;
-  const double t3271 = -t1959*s_FL_HFE + c_FL_HFE*t1957 + k4*t180;
-  const double t3272 = c_FL_HFE*t1900 - s_FL_HFE*t1898 + t148*k4;
+  const double t3271 = c_FL_HFE*t1957 + k4*t180 - t1959*s_FL_HFE;
+  const double t3272 = c_FL_HFE*t1900 + t148*k4 - s_FL_HFE*t1898;
   const double t3273 = t3221*s_FL_HFE;
   const double t3274 = c_FL_HFE*t3223;
-  const double t3275 = -t3273 + t3274 - t1045*k5 + k6*t75;
+  const double t3275 = k6*t75 - t3273 + t3274 - t1045*k5;
   const double t3276 = t3222 + t3224 + k5*t1069;
   const double t3277 = s_FL_KFE*t3275 + t3276*c_FL_KFE;
   const double t3278 = t3277 + k6*t146;
-  const double t3279 = (t1927*qd[3] + t142*qd_r[0] + qd[2]*t1049 + t3253*qd_r[5])*0.5
-      - 0.5*(t150*qd[0] + qd_r[2]*t1074 + qd_r[3]*t1962 + qd[5]*t3254)
-      + 0.25*(k3*t1502 - (k3*t1943 - t3262*c_FL_HAA - t3264*s_FL_HAA) - t3270*c_FL_HAA - s_FL_HAA*t3271)
-      - s_FL_HAA*t3272 - c_FL_HAA*t3278 + k3*t1505;
+  const double t3279 = (t1927*qd[3] + (t142*qd_r[0] + qd[2]*t1049 + t3253*qd_r[5]))*0.5
+      + (k3*t1505 - c_FL_HAA*t3278 - s_FL_HAA*t3272) - 0.5*(t150*qd[0] + qd_r[2]*t1074 + qd[5]*t3254 + qd_r[3]*t1962)
+      + 0.25*(k3*t1502 - t3270*c_FL_HAA - s_FL_HAA*t3271 - (k3*t1943 - t3262*c_FL_HAA - t3264*s_FL_HAA));
   const double t3280 = c_FR_HAA*t760;
   const double t3281 = c_FR_HAA*t758;
   const double t3282 = t1346 + t1079;
@@ -6102,14 +5159,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3303 = t3301 + t3302;
   const double t3304 = -s_FR_HAA*t3303;
   const double t3305 = (qd_r[2]*t215 + t3292*qd_r[5] + t1995*qd[3])*0.5 + t3295
-      - (t223*qd[2] + qd_r[3]*t2011 + qd[5]*t3296)*0.5 + 0.25*(k8*t1507 - (k8*t1983 + t3300) + t3304);
+      - (t223*qd[2] + qd_r[3]*t2011 + qd[5]*t3296)*0.5 + 0.25*(k8*t1507 + t3304 - (k8*t1983 + t3300));
   const double t3306 = c_FR_HFE*t1099;
   const double t3307 = -t3306 - s_FR_HFE*t1123;
   const double t3308 = c_FR_HFE*t1092;
   const double t3309 = -t1119*s_FR_HFE - t3308;
-  const double t3310 = t2035*s_FR_HAA + t2030*t56 + 0.25*(c_FR_HAA*t250 - t3307*s_FR_HAA
-                                                          - (c_FR_HAA*t241 - s_FR_HAA*t3309))
-      + c_FR_HAA*(t998*t2015 + t997*t2013) + t57*t2033;
+  const double t3310 = t2035*s_FR_HAA + t2030*t56 + t57*t2033 + c_FR_HAA*(t998*t2015 + t997*t2013)
+      + 0.25*(c_FR_HAA*t250 - t3307*s_FR_HAA - (c_FR_HAA*t241 - s_FR_HAA*t3309));
   const double t3311 = c_FR_HFE*t2024 - s_FR_HFE*t2021;
   const double t3312 = t1359 + t1123;
   const double t3313 = t1119 + t1356;
@@ -6121,51 +5177,52 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3319 = -s_FR_HFE*t1107 + t2017;
   const double t3320 = c_FR_HFE*t224 + t2013;
   const double t3321 = c_FR_HFE*t216 + t2015;
-  const double t3322 = 0.25*(c_FR_HAA*t3315 - s_FR_HAA*t3316 - (c_FR_HAA*t3317 - s_FR_HAA*t3318)) - s_FR_HAA*t3319
-      - (qd_r[3]*t2032 + qd[5]*t3320)*0.5 + (qd[3]*t2039 + t3321*qd_r[5])*0.5;
+  const double t3322 = 0.25*(c_FR_HAA*t3315 - s_FR_HAA*t3316 - (c_FR_HAA*t3317 - s_FR_HAA*t3318))
+      + ((qd[3]*t2039 + t3321*qd_r[5])*0.5 - (s_FR_HAA*t3319 + (qd_r[3]*t2032 + qd[5]*t3320)*0.5));
   const double t3323 = c_FR_HFE*t2043 - s_FR_HFE*t2042;
   const double t3324 = t1094 + t1093;
   const double t3325 = t1100 + t1098;
   const double t3326 = -s_FR_HFE*t2045 + c_FR_HFE*t2044;
-  const double t3327 = t1108 - (t1110 + qd_r[3]*t2041)*0.5 + (t2048*qd[3] + t1091)*0.5 + t1105
-      + 0.25*(-(-s_FR_HAA*t3323 + c_FR_HAA*t3324) + t3325*c_FR_HAA - t3326*s_FR_HAA);
+  const double t3327 = t1108 + t1105 - (t1110 + qd_r[3]*t2041)*0.5 + (t2048*qd[3] + t1091)*0.5
+      + 0.25*(t3325*c_FR_HAA - t3326*s_FR_HAA - (-s_FR_HAA*t3323 + c_FR_HAA*t3324));
   const double t3328 = -t2944 + t2073*t234;
   const double t3329 = t2929 + t2933 + t2930 - k7*t232;
   const double t3330 = k9*t1076 + t2003 + t2005;
   const double t3331 = c_FR_HFE*t3330;
-  const double t3332 = t677 - k9*t1106 + t3293;
+  const double t3332 = t677 + t3293 - k9*t1106;
   const double t3333 = s_FR_HFE*t3332;
   const double t3334 = t3331 - t3333;
   const double t3335 = t1978 + t1981 + k9*t236*t186;
   const double t3336 = c_FR_HFE*t3335;
-  const double t3337 = t3297 - k9*(t199 + t187)*t186 + t3298;
+  const double t3337 = t3297 + t3298 - k9*(t199 + t187)*t186;
   const double t3338 = t3337*s_FR_HFE;
   const double t3339 = -t3338;
   const double t3340 = t3336 + t3339;
   const double t3341 = k9*(t244 + t267) - t2947;
   const double t3342 = k9*t260 - t2950;
-  const double t3343 = t1985 + t192*k9*t245 + t1988;
+  const double t3343 = t1985 + t1988 + t192*k9*t245;
   const double t3344 = c_FR_HFE*t3343;
-  const double t3345 = t3301 + t3302 - t192*(t193 + t194)*k9;
+  const double t3345 = t3301 + t3302 - t192*((t193 + t194)*k9);
   const double t3346 = s_FR_HFE*t3345;
   const double t3347 = t3344 - t3346;
-  const double t3348 = t2937 - t218*k7 + t2933 + t2938;
-  const double t3349 = t1518*k8 - s_FR_HAA*t3328 - 0.5*(qd[5]*t3329 + qd_r[2]*t765 + qd_r[3]*t2099 + qd[0]*t232)
-      - c_FR_HAA*t3334 + 0.25*(-(-c_FR_HAA*t3340 - s_FR_HAA*t3341 + k8*t2107) - s_FR_HAA*t3342 - c_FR_HAA*t3347
-                               + k8*t1515) + 0.5*(qd[2]*t769 + t3348*qd_r[5] + t218*qd_r[0] + qd[3]*t2116);
+  const double t3348 = t2937 + t2933 + t2938 - t218*k7;
+  const double t3349 = t1518*k8 - s_FR_HAA*t3328 - c_FR_HAA*t3334
+      - 0.5*(qd[5]*t3329 + (qd_r[2]*t765 + qd[0]*t232) + qd_r[3]*t2099)
+      + 0.5*(qd[2]*t769 + t218*qd_r[0] + t3348*qd_r[5] + qd[3]*t2116)
+      + 0.25*(k8*t1515 - (s_FR_HAA*t3342 + c_FR_HAA*t3347) - (k8*t2107 - (c_FR_HAA*t3340 + s_FR_HAA*t3341)));
   const double t3350 = s_FR_HFE*t2131 + c_FR_HFE*t2130;
   const double t3351 = -s_FR_HFE*t2127 + t2125*c_FR_HFE;
   const double t3352 = -s_FR_HFE*t2123 + c_FR_HFE*t2129;
   const double t3353 = s_FR_HFE*t2134 - c_FR_HFE*t2133;
   const double t3354 = -c_FR_HFE*t2118 + t2119*s_FR_HFE;
-  const double t3355 = -s_FR_HAA*t3350 + 0.25*(c_FR_HAA*t304 - (c_FR_HAA*t276 - s_FR_HAA*t3351) - s_FR_HAA*t3352)
-      + (qd_r[5]*t3353 + t2121*qd[3])*0.5 - 0.5*(qd[5]*t3354 + qd_r[3]*t2136);
+  const double t3355 = (qd_r[5]*t3353 + t2121*qd[3])*0.5 - s_FR_HAA*t3350 - 0.5*(qd[5]*t3354 + qd_r[3]*t2136)
+      + 0.25*(c_FR_HAA*t304 - s_FR_HAA*t3352 - (c_FR_HAA*t276 - s_FR_HAA*t3351));
   const double t3356 = t1368 + t1366;
   const double t3357 = t1372 + t1374;
   const double t3358 = c_FR_HFE*t2150 - t2151*s_FR_HFE;
   const double t3359 = t2145*c_FR_HFE - s_FR_HFE*t2146;
-  const double t3360 = -(qd_r[3]*t2139 + qd[5]*t2181)*0.5 + (t2138*qd[3] + t2183*qd_r[5])*0.5 + t1378
-      + (c_FR_HAA*t3356 - (c_FR_HAA*t3357 - s_FR_HAA*t3358) - s_FR_HAA*t3359)*0.25 - t1380;
+  const double t3360 = t1378 - t1380 - (qd_r[3]*t2139 + qd[5]*t2181)*0.5 + (t2138*qd[3] + t2183*qd_r[5])*0.5
+      + (c_FR_HAA*t3356 - s_FR_HAA*t3359 - (c_FR_HAA*t3357 - s_FR_HAA*t3358))*0.25;
   const double t3361 = -t2165*s_FR_HFE + c_FR_HFE*t2166;
   const double t3362 = t2168*c_FR_HFE + t2169*s_FR_HFE;
   const double t3363 = t2153*s_FR_HFE + c_FR_HFE*t2154;
@@ -6173,43 +5230,44 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3365 = -s_FR_HFE*t2159 + c_FR_HFE*t2164;
   const double t3366 = t820 + t283;
   const double t3367 = t2163*c_FR_HFE - t2162*s_FR_HFE;
-  const double t3368 = -t3361*s_FR_HAA + (t2156*qd[3] + t3362*qd_r[5])*0.5 - (qd_r[3]*t2171 + qd[5]*t3363)*0.5
+  const double t3368 = (t2156*qd[3] + t3362*qd_r[5])*0.5 - t3361*s_FR_HAA - (qd_r[3]*t2171 + qd[5]*t3363)*0.5
       + 0.25*(c_FR_HAA*t3364 - s_FR_HAA*t3365 - (c_FR_HAA*t3366 - s_FR_HAA*t3367));
   const double t3369 = t1126 + t1124;
   const double t3370 = -t2178*s_FR_HFE + c_FR_HFE*t2177;
   const double t3371 = t1118 + t1120;
   const double t3372 = c_FR_HFE*t2174 - s_FR_HFE*t2179;
   const double t3373 = t811 + t2141;
-  const double t3374 = (t1112 + qd[3]*t2182)*0.5 + t1132 - (t1114 + qd_r[3]*t2185)*0.5
-      + (c_FR_HAA*t3369 - (-s_FR_HAA*t3370 + c_FR_HAA*t3371) - s_FR_HAA*t3372)*0.25 - s_FR_HAA*t3373;
+  const double t3374 = (t1112 + qd[3]*t2182)*0.5 + (t1132 - s_FR_HAA*t3373) - (t1114 + qd_r[3]*t2185)*0.5
+      + (c_FR_HAA*t3369 - s_FR_HAA*t3372 - (-s_FR_HAA*t3370 + c_FR_HAA*t3371))*0.25;
   const double t3375 = -t2962;
-  const double t3376 = t2974 + c_FR_HFE*t2215 + t3375 - t333*k7 + t2217*s_FR_HFE;
+  const double t3376 = t2974 + t3375 - t333*k7 + t2217*s_FR_HFE + c_FR_HFE*t2215;
   const double t3377 = s_FR_HFE*t3330;
   const double t3378 = c_FR_HFE*t3332;
-  const double t3379 = -k11*t1107 - t3377 + k10*t234 - t3378;
-  const double t3380 = -t1130*k11 + t3333 - t3331;
+  const double t3379 = k10*t234 - t3377 - k11*t1107 - t3378;
+  const double t3380 = t3333 - (t1130*k11 + t3331);
   const double t3381 = -(t3379*s_FR_KFE - t3380*c_FR_KFE);
   const double t3382 = t3381 - k10*t269;
-  const double t3383 = -s_FR_HFE*t2253 + c_FR_HFE*t2250 + k9*t273;
-  const double t3384 = -s_FR_HFE*t2244 + k9*t313 + c_FR_HFE*t2242;
+  const double t3383 = c_FR_HFE*t2250 + k9*t273 - s_FR_HFE*t2253;
+  const double t3384 = k9*t313 + c_FR_HFE*t2242 - s_FR_HFE*t2244;
   const double t3385 = s_FR_HFE*t3335;
   const double t3386 = t3337*c_FR_HFE;
-  const double t3387 = -t3385 + t263*t239*k11 + k10*t2043 - t1094*k11 - t3386;
+  const double t3387 = t263*k11*t239 - t3386 - t3385 + k10*t2043 - t1094*k11;
   const double t3388 = t3387*s_FR_KFE;
-  const double t3389 = t263*t2226 - t3336 - t1119*k11 + t3338 + k10*t2227;
+  const double t3389 = t263*t2226 + k10*t2227 + (t3338 - t3336 - t1119*k11);
   const double t3390 = -t3389*c_FR_KFE;
   const double t3391 = k10*t2234 - (t3388 + t3390);
   const double t3392 = k9*(t288 + t293) + c_FR_HFE*t2235 - t2230*s_FR_HFE;
-  const double t3393 = t3346 + t256*t2238 - k11*t1123 + k10*t2239 - t3344;
+  const double t3393 = t3346 + k10*t2239 - t3344 + (t256*t2238 - k11*t1123);
   const double t3394 = c_FR_HFE*t3345;
   const double t3395 = t3343*s_FR_HFE;
-  const double t3396 = -t3394 + t193*k10*t245 - k11*t1098 + t248*(k11*t256 + t249*k10) - t3395;
+  const double t3396 = t193*k10*t245 - t3394 - t3395 - k11*t1098 + t248*(k11*t256 + t249*k10);
   const double t3397 = -(-t3393*c_FR_KFE + t3396*s_FR_KFE);
   const double t3398 = t3397 + k10*t2237;
-  const double t3399 = s_FR_HFE*t2198 - t335*k7 + t3375 + c_FR_HFE*t2196 + t2968;
-  const double t3400 = -(qd_r[2]*t1111 + qd[5]*t3376 + qd_r[3]*t2211 + t333*qd[0])*0.5 + c_FR_HAA*t3382 - t3383*s_FR_HAA
-      + 0.25*(-t3384*s_FR_HAA - (c_FR_HAA*t3391 + k8*t2232 - t3392*s_FR_HAA) + t1525*k8 + c_FR_HAA*t3398)
-      + (t2247*qd[3] + qd_r[0]*t335 + qd[2]*t1113 + t3399*qd_r[5])*0.5 + k8*t1521;
+  const double t3399 = s_FR_HFE*t2198 + (t3375 + t2968) - t335*k7 + c_FR_HFE*t2196;
+  const double t3400 = c_FR_HAA*t3382 + k8*t1521 - t3383*s_FR_HAA
+      - (qd_r[2]*t1111 + t333*qd[0] + qd[5]*t3376 + qd_r[3]*t2211)*0.5
+      + (t2247*qd[3] + (qd_r[0]*t335 + qd[2]*t1113 + t3399*qd_r[5]))*0.5
+      + 0.25*(t1525*k8 + c_FR_HAA*t3398 - t3384*s_FR_HAA - (c_FR_HAA*t3391 + k8*t2232 - t3392*s_FR_HAA));
   const double t3401 = c_HL_HAA*t845;
   const double t3402 = c_HL_HAA*t847;
   const double t3403 = t1138 + t1384;
@@ -6237,14 +5295,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3425 = -t3424*s_HL_HAA;
   const double t3426 = t2271*t341 + t3416 + t2378;
   const double t3427 = t3415 + (qd_r[2]*t375 + t3417*qd_r[5] + qd[3]*t2297)*0.5
-      + 0.25*(t1530*k13 - (t3421 + t2278*k13) + t3425) - 0.5*(qd_r[3]*t2304 + qd[5]*t3426 + qd[2]*t371);
+      - 0.5*(qd_r[3]*t2304 + qd[2]*t371 + qd[5]*t3426) + 0.25*(t1530*k13 + t3425 - (t3421 + t2278*k13));
   const double t3428 = t1162*c_HL_HFE;
   const double t3429 = -t3428 - s_HL_HFE*t1194;
   const double t3430 = t1156*c_HL_HFE;
   const double t3431 = -s_HL_HFE*t1187 - t3430;
-  const double t3432 = t57*t2329 + t2332*t56 + 0.25*(-t3429*s_HL_HAA - (-t3431*s_HL_HAA + c_HL_HAA*t410)
-                                                     + c_HL_HAA*t395) + s_HL_HAA*t2335 + (t998*t2310 + t997*t2309)*
-      c_HL_HAA;
+  const double t3432 = t57*t2329 + t2332*t56 + s_HL_HAA*t2335 + (t998*t2310 + t997*t2309)*c_HL_HAA
+      + 0.25*(c_HL_HAA*t395 - t3429*s_HL_HAA - (-t3431*s_HL_HAA + c_HL_HAA*t410));
   const double t3433 = -t1194 + t1403;
   const double t3434 = -t1187 + t1407;
   const double t3435 = -s_HL_HFE*t2320 + t2319*c_HL_HFE;
@@ -6256,54 +5313,52 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3441 = -s_HL_HFE*t2326 + t1408*c_HL_HFE;
   const double t3442 = t2340 + t872;
   const double t3443 = t1404*c_HL_HFE - s_HL_HFE*t2327;
-  const double t3444 = -(qd[5]*t3437 + qd_r[3]*t2334)*0.5 - t3438*s_HL_HAA + (t3439*qd_r[5] + qd[3]*t2331)*0.5
-      + 0.25*(-(-t3440*c_HL_HAA - t3441*s_HL_HAA) - c_HL_HAA*t3442 - t3443*s_HL_HAA);
+  const double t3444 = (t3439*qd_r[5] + qd[3]*t2331)*0.5 - ((qd[5]*t3437 + qd_r[3]*t2334)*0.5 + t3438*s_HL_HAA)
+      - 0.25*((-t3440*c_HL_HAA - t3441*s_HL_HAA) + (c_HL_HAA*t3442 + t3443*s_HL_HAA));
   const double t3445 = t1155 + t1156;
   const double t3446 = c_HL_HFE*t2339 - s_HL_HFE*t2338;
   const double t3447 = t2336*c_HL_HFE - s_HL_HFE*t2341;
   const double t3448 = t1161 + t1162;
-  const double t3449 = -(t1151 + qd_r[3]*t2346)*0.5 + (qd[3]*t2343 + t1174)*0.5
-      + 0.25*(-(-t3445*c_HL_HAA - t3446*s_HL_HAA) - t3447*s_HL_HAA - c_HL_HAA*t3448) + t1167 + t1172;
-  const double t3450 = -t1168*k14 + t677 + t3413;
+  const double t3449 = t1167 + t1172 - (t1151 + qd_r[3]*t2346)*0.5 + (qd[3]*t2343 + t1174)*0.5
+      - 0.25*((-t3445*c_HL_HAA - t3446*s_HL_HAA) + (t3447*s_HL_HAA + c_HL_HAA*t3448));
+  const double t3450 = t677 + t3413 - t1168*k14;
   const double t3451 = -s_HL_HFE*t3450;
-  const double t3452 = t2299 + t2301 + k14*t1148;
+  const double t3452 = t2299 + k14*t1148 + t2301;
   const double t3453 = t3452*c_HL_HFE;
   const double t3454 = t3451 + t3453;
   const double t3455 = -(-t420 + t412)*k14 + t3030;
   const double t3456 = -t349*k14;
-  const double t3457 = t3456*t406 + t2280 + t2283;
+  const double t3457 = t3456*t406 + (t2280 + t2283);
   const double t3458 = t3418 + t3419 + t3456*(t362 + t350);
   const double t3459 = c_HL_HFE*t3457 - s_HL_HFE*t3458;
   const double t3460 = t3033 - (-t404 + t397)*k14;
   const double t3461 = -t355*k14;
   const double t3462 = t2273 + t2276 + t3461*t391;
   const double t3463 = t3462*c_HL_HFE;
-  const double t3464 = t3422 + t3461*(t356 + t357) + t3423;
+  const double t3464 = t3422 + t3423 + t3461*(t356 + t357);
   const double t3465 = -s_HL_HFE*t3464;
   const double t3466 = t3463 + t3465;
   const double t3467 = -t3010;
-  const double t3468 = t3467 + t3012 - t384*k12 + t3013;
-  const double t3469 = t3018 + t3019 + t3467 - t390*k12;
+  const double t3468 = t3467 + t3012 + t3013 - t384*k12;
+  const double t3469 = t3018 + t3467 + t3019 - t390*k12;
   const double t3470 = t2359*t422 + t3024;
-  const double t3471 = -c_HL_HAA*t3454 + 0.25*(-(-t3455*s_HL_HAA + t2394*k13 - c_HL_HAA*t3459) + t1535*k13
-                                               - t3460*s_HL_HAA - c_HL_HAA*t3466) + 0.5*
-      (t384*qd_r[0] + t849*qd[2] + t3468*qd_r[5] + qd[3]*t2386) + t1539*k13
-      - 0.5*(qd_r[3]*t2369 + qd_r[2]*t854 + qd[5]*t3469 + t390*qd[0]) - t3470*s_HL_HAA;
+  const double t3471 = t1539*k13 - (c_HL_HAA*t3454 + t3470*s_HL_HAA)
+      + 0.5*(t384*qd_r[0] + t849*qd[2] + t3468*qd_r[5] + qd[3]*t2386)
+      - 0.5*(qd_r[3]*t2369 + (qd_r[2]*t854 + t390*qd[0] + qd[5]*t3469))
+      + 0.25*(t1535*k13 - c_HL_HAA*t3466 - t3460*s_HL_HAA - (t2394*k13 - (t3455*s_HL_HAA + c_HL_HAA*t3459)));
   const double t3472 = -t2408*c_HL_HFE + s_HL_HFE*t2407;
   const double t3473 = t2416*c_HL_HFE - s_HL_HFE*t2414;
   const double t3474 = -s_HL_HFE*t2412 + t2418*c_HL_HFE;
   const double t3475 = s_HL_HFE*t2424 + t2425*c_HL_HFE;
   const double t3476 = s_HL_HFE*t2420 - c_HL_HFE*t2421;
-  const double t3477 = -(qd_r[3]*t2423 + qd[5]*t3472)*0.5 + 0.25*
-      (-(-c_HL_HAA*t427 - t3473*s_HL_HAA) - t439*c_HL_HAA - t3474*s_HL_HAA) - t3475*s_HL_HAA
-      + (t2410*qd[3] + t3476*qd_r[5])*0.5;
+  const double t3477 = (t2410*qd[3] + t3476*qd_r[5])*0.5 - ((qd_r[3]*t2423 + qd[5]*t3472)*0.5 + t3475*s_HL_HAA)
+      - 0.25*((-c_HL_HAA*t427 - t3473*s_HL_HAA) + (t439*c_HL_HAA + t3474*s_HL_HAA));
   const double t3478 = t1417 + t1418;
   const double t3479 = t1425 + t1428;
   const double t3480 = t2435*c_HL_HFE - s_HL_HFE*t2434;
   const double t3481 = t2431*c_HL_HFE - s_HL_HFE*t2436;
-  const double t3482 = (t2465*qd_r[5] + t2428*qd[3])*0.5 - t1414 + t1412
-      + 0.25*(-t3478*c_HL_HAA - (-c_HL_HAA*t3479 - s_HL_HAA*t3480) - s_HL_HAA*t3481)
-      - (qd[5]*t2463 + qd_r[3]*t2439)*0.5;
+  const double t3482 = (t2465*qd_r[5] + t2428*qd[3])*0.5 + (t1412 - t1414) - (qd[5]*t2463 + qd_r[3]*t2439)*0.5
+      - 0.25*(t3478*c_HL_HAA + s_HL_HAA*t3481 + (-c_HL_HAA*t3479 - s_HL_HAA*t3480));
   const double t3483 = -s_HL_HFE*t2461 + t2445*c_HL_HFE;
   const double t3484 = t918 + t2467;
   const double t3485 = t905 + t2472;
@@ -6311,44 +5366,44 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3487 = t2454*c_HL_HFE - s_HL_HFE*t2455;
   const double t3488 = s_HL_HFE*t2441 + t2442*c_HL_HFE;
   const double t3489 = t2458*c_HL_HFE + s_HL_HFE*t2457;
-  const double t3490 = -t3483*s_HL_HAA + 0.25*(-t3484*c_HL_HAA - (-c_HL_HAA*t3485 - t3486*s_HL_HAA) - t3487*s_HL_HAA)
-      - (qd_r[3]*t2460 + qd[5]*t3488)*0.5 + (t2444*qd[3] + t3489*qd_r[5])*0.5;
+  const double t3490 = (t2444*qd[3] + t3489*qd_r[5])*0.5 - (t3483*s_HL_HAA + (qd_r[3]*t2460 + qd[5]*t3488)*0.5)
+      - 0.25*(t3484*c_HL_HAA + t3487*s_HL_HAA + (-c_HL_HAA*t3485 - t3486*s_HL_HAA));
   const double t3491 = t2451 + t1196;
   const double t3492 = t1189 + t2446;
   const double t3493 = t2474*c_HL_HFE - s_HL_HFE*t2476;
   const double t3494 = t2471*c_HL_HFE - s_HL_HFE*t2470;
-  const double t3495 = (t2478*qd[3] + t1178)*0.5 - 0.5*(qd_r[3]*t2466 + t1176)
-      + 0.25*(-c_HL_HAA*t3491 - (-c_HL_HAA*t3492 - t3493*s_HL_HAA) - t3494*s_HL_HAA) + t1185 - s_HL_HAA*t2440;
+  const double t3495 = (t2478*qd[3] + t1178)*0.5 + (t1185 - s_HL_HAA*t2440) - 0.5*(qd_r[3]*t2466 + t1176)
+      - 0.25*(c_HL_HAA*t3491 + t3494*s_HL_HAA + (-c_HL_HAA*t3492 - t3493*s_HL_HAA));
   const double t3496 = t3458*c_HL_HFE;
   const double t3497 = s_HL_HFE*t3457;
-  const double t3498 = (k15*t409 + t416*k16)*t408 - t3496 - k15*t406*t350 - k16*t1154 - t3497;
+  const double t3498 = (k15*t409 + t416*k16)*t408 - t3497 - (t3496 + k15*t350*t406 + k16*t1154);
   const double t3499 = t3498*s_HL_KFE;
-  const double t3500 = k16*t1187 - t2527*k15 + t3459 + t416*t2528;
+  const double t3500 = k16*t1187 - t2527*k15 + (t3459 + t416*t2528);
   const double t3501 = t3500*c_HL_KFE;
   const double t3502 = t3499 + t3501;
   const double t3503 = t3502 + k15*t435;
-  const double t3504 = -s_HL_HFE*t2533 + t2531*c_HL_HFE - k14*(t458 - t436);
-  const double t3505 = t2542*c_HL_HFE - s_HL_HFE*t2540 - (-t449 + t453)*k14;
-  const double t3506 = t2536*t400 - k15*t2537 + k16*t1194 + t3463 + t3465;
+  const double t3504 = t2531*c_HL_HFE - k14*(t458 - t436) - s_HL_HFE*t2533;
+  const double t3505 = t2542*c_HL_HFE - (-t449 + t453)*k14 - s_HL_HFE*t2540;
+  const double t3506 = t2536*t400 + t3465 + (t3463 - k15*t2537 + k16*t1194);
   const double t3507 = t3464*c_HL_HFE;
   const double t3508 = s_HL_HFE*t3462;
-  const double t3509 = -k16*t1160 - k15*t391*t356 - t3507 - t3508 + (k16*t400 + k15*t394)*t393;
+  const double t3509 = (k16*t400 + k15*t394)*t393 - (k15*t356*t391 + t3507) - (k16*t1160 + t3508);
   const double t3510 = t3506*c_HL_KFE + s_HL_KFE*t3509;
   const double t3511 = k15*t448 + t3510;
   const double t3512 = c_HL_HFE*t3450;
   const double t3513 = s_HL_HFE*t3452;
-  const double t3514 = k15*t422 - t3512 - t3513 - t1171*k16;
+  const double t3514 = k15*t422 - t3513 - t3512 - t1171*k16;
   const double t3515 = t3451 + t3453 + t1181*k16;
   const double t3516 = s_HL_KFE*t3514 + t3515*c_HL_KFE;
   const double t3517 = t3516 + t485*k15;
   const double t3518 = -t3051;
-  const double t3519 = -t483*k12 + t3518 + k14*t475 + t2515*c_HL_HFE + s_HL_HFE*t2517;
-  const double t3520 = c_HL_HFE*t2491 + t3518 + k14*t465 - t469*k12 + s_HL_HFE*t2493;
-  const double t3521 = -s_HL_HFE*t2485 + t2482*c_HL_HFE - t1413*k14;
-  const double t3522 = 0.25*(k13*t1541 - (-c_HL_HAA*t3503 + t2526*k13 - s_HL_HAA*t3504) - t3505*s_HL_HAA
-                             - c_HL_HAA*t3511) - c_HL_HAA*t3517 - (t483*qd[0] + qd_r[2]*t1177 + qd[5]*t3519
-      + qd_r[3]*t2544)*0.5 + (t3520*qd_r[5] + t469*qd_r[0] + t2525*qd[3] + qd[2]*t1175)*0.5 - t3521*s_HL_HAA
-      + k13*t1544;
+  const double t3519 = t3518 + k14*t475 - t483*k12 + s_HL_HFE*t2517 + t2515*c_HL_HFE;
+  const double t3520 = c_HL_HFE*t2491 + s_HL_HFE*t2493 + (t3518 + k14*t465 - t469*k12);
+  const double t3521 = t2482*c_HL_HFE - t1413*k14 - s_HL_HFE*t2485;
+  const double t3522 = 0.25*(k13*t1541 - c_HL_HAA*t3511 - t3505*s_HL_HAA
+                             - (t2526*k13 - c_HL_HAA*t3503 - s_HL_HAA*t3504))
+      + (k13*t1544 - c_HL_HAA*t3517 - t3521*s_HL_HAA - (t483*qd[0] + qd_r[2]*t1177 + qd[5]*t3519 + qd_r[3]*t2544)*0.5
+         + (t3520*qd_r[5] + (t469*qd_r[0] + qd[2]*t1175) + t2525*qd[3])*0.5);
   const double t3523 = t930*c_HR_HAA;
   const double t3524 = t929*c_HR_HAA;
   const double t3525 = -t1435 + t1212;
@@ -6369,19 +5424,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3540 = t3538 + t3539;
   const double t3541 = -t3540*s_HR_HAA;
   const double t3542 = -(-t2657 + t2658);
-  const double t3543 = -t2685 + t2684 + t3542 + t2589*t491;
+  const double t3543 = t2684 - t2685 + t3542 + t2589*t491;
   const double t3544 = t2669 - t2668 + t3542 + t494*t2589;
   const double t3545 = qdd_r[5]*k18;
   const double t3546 = t677 + t3545;
   const double t3547 = (t495*t3180 - t3546*s_HR_HAA) + (t492*t3181 + t1202*t2566);
-  const double t3548 = 0.25*(t3537 + k17*t1548 - (k17*t2582 + t3541)) - (t560*qd[2] + qd[5]*t3543 + qd_r[3]*t2594)*0.5
-      + (t2575*qd[3] + t3544*qd_r[5] + qd_r[2]*t564)*0.5 + t3547;
+  const double t3548 = 0.25*(t3537 + k17*t1548 - (k17*t2582 + t3541))
+      + (t3547 - (t560*qd[2] + qd[5]*t3543 + qd_r[3]*t2594)*0.5 + (t2575*qd[3] + qd_r[2]*t564 + t3544*qd_r[5])*0.5);
   const double t3549 = c_HR_HFE*t1229;
   const double t3550 = -s_HR_HFE*t1261 - t3549;
   const double t3551 = c_HR_HFE*t1236;
   const double t3552 = -t1254*s_HR_HFE - t3551;
-  const double t3553 = 0.25*(-s_HR_HAA*t3550 - (t522*c_HR_HAA - t3552*s_HR_HAA) + c_HR_HAA*t548) + t2619*s_HR_HAA
-      - 0.5*(qd[5]*t2613 + t2604*qd[3]) + (t2600*qd_r[3] + t2621*qd_r[5])*0.5;
+  const double t3553 = 0.25*(c_HR_HAA*t548 - s_HR_HAA*t3550 - (t522*c_HR_HAA - t3552*s_HR_HAA))
+      + (t2619*s_HR_HAA - 0.5*(qd[5]*t2613 + t2604*qd[3]) + (t2600*qd_r[3] + t2621*qd_r[5])*0.5);
   const double t3554 = -t525;
   const double t3555 = t3554 + c_HR_HFE*t2610;
   const double t3556 = t1254 + t1451;
@@ -6395,55 +5450,53 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3564 = c_HR_HFE*t1452 - s_HR_HFE*t2617;
   const double t3565 = -s_HR_HFE*t1221 + t2605;
   const double t3566 = t2602 + c_HR_HFE*t561;
-  const double t3567 = 0.5*(qd_r[5]*t3560 + qd[3]*t2615) + 0.25*
-      (c_HR_HAA*t3561 - t3562*s_HR_HAA - (t3563*c_HR_HAA - t3564*s_HR_HAA)) - t3565*s_HR_HAA
-      - 0.5*(qd[5]*t3566 + t2623*qd_r[3]);
+  const double t3567 = 0.5*(qd_r[5]*t3560 + qd[3]*t2615) - t3565*s_HR_HAA - 0.5*(qd[5]*t3566 + t2623*qd_r[3])
+      + 0.25*(c_HR_HAA*t3561 - t3562*s_HR_HAA - (t3563*c_HR_HAA - t3564*s_HR_HAA));
   const double t3568 = -s_HR_HFE*t2629 + t949;
   const double t3569 = t1238 + t1237;
   const double t3570 = t940 - s_HR_HFE*t2628;
   const double t3571 = t1230 + t1231;
-  const double t3572 = (t2624*qd[3] + t1219)*0.5 + 0.25*(-(-t3568*s_HR_HAA + c_HR_HAA*t3569) - t3570*s_HR_HAA
-                                                         + t3571*c_HR_HAA) + t1223 - 0.5*(t1225 + qd_r[3]*t2626)
-      + t1222;
+  const double t3572 = (t2624*qd[3] + t1219)*0.5 + (t1223 + t1222) - 0.5*(t1225 + qd_r[3]*t2626)
+      + 0.25*(t3571*c_HR_HAA - t3570*s_HR_HAA - (-t3568*s_HR_HAA + c_HR_HAA*t3569));
   const double t3573 = -t3090;
-  const double t3574 = t3573 + t3096 - t576*k18 + t3097;
-  const double t3575 = t3086 + t3573 - t573*k18 + t3087;
-  const double t3576 = -t2577 + k19*t503*t517 + t2580;
+  const double t3574 = t3573 + t3097 + t3096 - t576*k18;
+  const double t3575 = t3086 + t3573 + t3087 - t573*k18;
+  const double t3576 = t2580 - t2577 + k19*t503*t517;
   const double t3577 = c_HR_HFE*t3576;
-  const double t3578 = t3538 - (t500 + t499)*k19*t503 + t3539;
+  const double t3578 = t3538 + t3539 - (t500 + t499)*k19*t503;
   const double t3579 = s_HR_HFE*t3578;
   const double t3580 = t3577 + t3579;
   const double t3581 = t3102 + k19*(t525 + t535);
   const double t3582 = t3104 + k19*t553;
-  const double t3583 = t3534 + t3535 - t510*k19*(t511 + t512);
+  const double t3583 = t3534 + t3535 - t510*(k19*(t511 + t512));
   const double t3584 = s_HR_HFE*t3583;
-  const double t3585 = -t2584 + t2587 + k19*t510*t536;
+  const double t3585 = t2587 - t2584 + k19*t510*t536;
   const double t3586 = c_HR_HFE*t3585;
   const double t3587 = t3584 + t3586;
   const double t3588 = t3108 + k19*t582;
   const double t3589 = t677 + t3545 - k19*t1220;
   const double t3590 = s_HR_HFE*t3589;
-  const double t3591 = -t2562 + t2560 - t1202*k19;
+  const double t3591 = t2560 - (t2562 + t1202*k19);
   const double t3592 = c_HR_HFE*t3591;
   const double t3593 = t3590 + t3592;
-  const double t3594 = -0.5*(qd_r[2]*t936 + qd[5]*t3574 + t576*qd[0] + qd_r[3]*t2673)
-      + (t2691*qd[3] + qd[2]*t931 + t573*qd_r[0] + t3575*qd_r[5])*0.5
-      + 0.25*(-(c_HR_HAA*t3580 + k17*t2636 - s_HR_HAA*t3581) - t3582*s_HR_HAA + t1557*k17 + c_HR_HAA*t3587)
-      - t3588*s_HR_HAA + c_HR_HAA*t3593 + k17*t1553;
+  const double t3594 = c_HR_HAA*t3593 - t3588*s_HR_HAA + k17*t1553
+      - 0.5*(qd_r[2]*t936 + t576*qd[0] + qd[5]*t3574 + qd_r[3]*t2673)
+      + (t2691*qd[3] + (qd[2]*t931 + t573*qd_r[0] + t3575*qd_r[5]))*0.5
+      + 0.25*(c_HR_HAA*t3587 - t3582*s_HR_HAA + t1557*k17 - (c_HR_HAA*t3580 + k17*t2636 - s_HR_HAA*t3581));
   const double t3595 = c_HR_HFE*t2697 + s_HR_HFE*t2699;
   const double t3596 = -c_HR_HFE*t2693 + s_HR_HFE*t2694;
   const double t3597 = c_HR_HFE*t2701 - s_HR_HFE*t2707;
   const double t3598 = c_HR_HFE*t2703 - s_HR_HFE*t2705;
   const double t3599 = s_HR_HFE*t2709 - c_HR_HFE*t2710;
-  const double t3600 = -s_HR_HAA*t3595 + 0.5*(qd[3]*t2712 + t3596*qd_r[5])
-      + 0.25*(-t3597*s_HR_HAA - (-t3598*s_HR_HAA + t619*c_HR_HAA) + t639*c_HR_HAA) - (qd[5]*t3599 + qd_r[3]*t2696)*0.5;
+  const double t3600 = 0.5*(qd[3]*t2712 + t3596*qd_r[5]) - s_HR_HAA*t3595 - (qd[5]*t3599 + qd_r[3]*t2696)*0.5
+      + 0.25*(t639*c_HR_HAA - t3597*s_HR_HAA - (-t3598*s_HR_HAA + t619*c_HR_HAA));
   const double t3601 = -s_HR_HFE*t2720 + c_HR_HFE*t2719;
   const double t3602 = t1466 + t1467;
   const double t3603 = t1462 + t1461;
   const double t3604 = c_HR_HFE*t2724 - s_HR_HFE*t2723;
   const double t3605 = -t607 - t609;
-  const double t3606 = (t591*qd_r[5] + t2716*qd[3])*0.5 - 0.5*(qd[5]*t599 + t2726*qd_r[3]) + t1473
-      + 0.25*(-t3601*s_HR_HAA + c_HR_HAA*t3602 - (t3603*c_HR_HAA - t3604*s_HR_HAA)) - t3605*s_HR_HAA;
+  const double t3606 = (t591*qd_r[5] + t2716*qd[3])*0.5 + (t1473 - t3605*s_HR_HAA) - 0.5*(qd[5]*t599 + t2726*qd_r[3])
+      + 0.25*(c_HR_HAA*t3602 - t3601*s_HR_HAA - (t3603*c_HR_HAA - t3604*s_HR_HAA));
   const double t3607 = c_HR_HFE*t2739 + s_HR_HFE*t2738;
   const double t3608 = c_HR_HFE*t2736 - s_HR_HFE*t2731;
   const double t3609 = c_HR_HFE*t2734 - s_HR_HFE*t2735;
@@ -6451,44 +5504,42 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3611 = t646 + t2717;
   const double t3612 = -t2728*s_HR_HFE + c_HR_HFE*t2746;
   const double t3613 = s_HR_HFE*t2742 + c_HR_HFE*t2743;
-  const double t3614 = (t3607*qd_r[5] + t2745*qd[3])*0.5 + (-t3608*s_HR_HAA - (-t3609*s_HR_HAA + t3610*c_HR_HAA)
-                                                            + c_HR_HAA*t3611)*0.25 - t3612*s_HR_HAA
-      - (qd[5]*t3613 + qd_r[3]*t2741)*0.5;
+  const double t3614 = (t3607*qd_r[5] + t2745*qd[3])*0.5 - t3612*s_HR_HAA - (qd[5]*t3613 + qd_r[3]*t2741)*0.5
+      + (c_HR_HAA*t3611 - t3608*s_HR_HAA - (-t3609*s_HR_HAA + t3610*c_HR_HAA))*0.25;
   const double t3615 = -s_HR_HFE*t2754 + c_HR_HFE*t2755;
   const double t3616 = t1253 + t1255;
   const double t3617 = -s_HR_HFE*t2758 + c_HR_HFE*t2759;
   const double t3618 = t1260 + t1262;
-  const double t3619 = -(qd_r[3]*t2748 + t1242)*0.5 + 0.25*(-(-s_HR_HAA*t3615 + t3616*c_HR_HAA) - t3617*s_HR_HAA
-                                                            + c_HR_HAA*t3618) + t1245 + (t2751*qd[3] + t1241)*0.5
-      + t1248;
+  const double t3619 = t1245 + t1248 - (qd_r[3]*t2748 + t1242)*0.5 + (t2751*qd[3] + t1241)*0.5
+      + 0.25*(c_HR_HAA*t3618 - t3617*s_HR_HAA - (-s_HR_HAA*t3615 + t3616*c_HR_HAA));
   const double t3620 = -t3121;
-  const double t3621 = -t593*k18 + t3620 + s_HR_HFE*t2789 - k19*t591 + c_HR_HFE*t2792;
-  const double t3622 = -k19*t599 + c_HR_HFE*t2780 + t3620 - k18*t613 + s_HR_HFE*t2783;
-  const double t3623 = c_HR_HFE*t2822 - s_HR_HFE*t2825 + k19*t610;
+  const double t3621 = t3620 - k19*t591 - t593*k18 + s_HR_HFE*t2789 + c_HR_HFE*t2792;
+  const double t3622 = t3620 - k19*t599 - k18*t613 + s_HR_HFE*t2783 + c_HR_HFE*t2780;
+  const double t3623 = c_HR_HFE*t2822 + k19*t610 - s_HR_HFE*t2825;
   const double t3624 = -c_HR_HFE*t3589;
   const double t3625 = s_HR_HFE*t3591;
-  const double t3626 = -k21*t1221 + t3624 + k20*t581 + t3625;
-  const double t3627 = -k21*t1243 + t3590 + t3592;
+  const double t3626 = t3624 - k21*t1221 + (k20*t581 + t3625);
+  const double t3627 = t3592 - k21*t1243 + t3590;
   const double t3628 = -(s_HR_KFE*t3626 - t3627*c_HR_KFE);
   const double t3629 = t605*t2761 + t3628;
-  const double t3630 = -s_HR_HFE*t2807 + c_HR_HFE*t2805 + k19*t656;
-  const double t3631 = t3577 - t1254*k21 - t528*t2812 + k20*t2811 + t3579;
+  const double t3630 = c_HR_HFE*t2805 + k19*t656 - s_HR_HFE*t2807;
+  const double t3631 = t3577 + t3579 + k20*t2811 - (t1254*k21 + t528*t2812);
   const double t3632 = -c_HR_KFE*t3631;
   const double t3633 = s_HR_HFE*t3576;
   const double t3634 = -c_HR_HFE*t3578;
-  const double t3635 = t520*(t521*k20 + t528*k21) - t1238*k21 - k20*t499*t517 + t3633 + t3634;
+  const double t3635 = t520*(t521*k20 + t528*k21) - t1238*k21 + (t3634 - k20*t499*t517 + t3633);
   const double t3636 = s_HR_KFE*t3635;
   const double t3637 = -(t3632 + t3636) - k20*t2817;
-  const double t3638 = -s_HR_HFE*t2815 + k19*(t630 + t636) + c_HR_HFE*t2818;
-  const double t3639 = t2800*k20 + t3584 + t3586 - t1261*k21 - t2801*t542;
+  const double t3638 = k19*(t630 + t636) + c_HR_HFE*t2818 - s_HR_HFE*t2815;
+  const double t3639 = t2800*k20 + t3584 + t3586 - (t1261*k21 + t2801*t542);
   const double t3640 = t3585*s_HR_HFE;
   const double t3641 = -c_HR_HFE*t3583;
-  const double t3642 = t3640 + t547*(k20*t537 + t542*k21) + t3641 - k20*t511*t536 - t1231*k21;
+  const double t3642 = t3640 + (t3641 - k20*t511*t536) + t547*(k20*t537 + t542*k21) - t1231*k21;
   const double t3643 = -(-t3639*c_HR_KFE + s_HR_KFE*t3642);
   const double t3644 = -k20*t2804 + t3643;
-  const double t3645 = (t593*qd_r[0] + t2785*qd[3] + t3621*qd_r[5] + qd[2]*t968)*0.5
-      - 0.5*(t613*qd[0] + t960*qd_r[2] + qd[5]*t3622 + qd_r[3]*t2828) - t3623*s_HR_HAA + t1561*k17 + c_HR_HAA*t3629
-      + 0.25*(-s_HR_HAA*t3630 + t1563*k17 - (c_HR_HAA*t3637 + t2809*k17 - t3638*s_HR_HAA) + c_HR_HAA*t3644);
+  const double t3645 = (t593*qd_r[0] + qd[2]*t968 + t3621*qd_r[5] + t2785*qd[3])*0.5
+      + (t1561*k17 + c_HR_HAA*t3629 - t3623*s_HR_HAA) - 0.5*(t613*qd[0] + t960*qd_r[2] + qd[5]*t3622 + qd_r[3]*t2828)
+      + 0.25*(t1563*k17 + c_HR_HAA*t3644 - s_HR_HAA*t3630 - (c_HR_HAA*t3637 + t2809*k17 - t3638*s_HR_HAA));
   const double t3646 = -t1644 + t1277;
   const double t3647 = t1277 - t1648;
   const double t3648 = t1287 + qd_r[0];
@@ -6500,8 +5551,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3654 = t55*qd_r[0];
   const double t3655 = t58*qd[0];
   const double t3656 = t1670 + t2842*t52 - t1685;
-  const double t3657 = -t3650 + 0.25*(k3*t1574 - t3651 - (-t3652 + k3*t2835)) + t1023*t2830
-      + (qd_r[2]*t30 + t3653*qd_r[5] + t3654 + qd[3]*t2840)*0.5 - 0.5*(t3655 + qd_r[3]*t2832 + qd[5]*t3656 + qd[2]*t37);
+  const double t3657 = t1023*t2830 - t3650 + (qd_r[2]*t30 + t3654 + t3653*qd_r[5] + qd[3]*t2840)*0.5
+      - 0.5*(t3655 + qd[2]*t37 + qd[5]*t3656 + qd_r[3]*t2832) + 0.25*(k3*t1574 - t3651 - (-t3652 + k3*t2835));
   const double t3658 = s_FL_HFE*t1304 + t3184;
   const double t3659 = t1300*s_FL_HFE + t3186;
   const double t3660 = t80*c_FL_HAA;
@@ -6514,43 +5565,43 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3667 = t3265 - t3266;
   const double t3668 = -t1780;
   const double t3669 = t3668 + t1790 + t2871*t104 - k2*t693;
-  const double t3670 = t3668 - t712*k2 + t1801 + t2871*t113;
+  const double t3670 = t3668 + t1801 + t2871*t113 - t712*k2;
   const double t3671 = -t3274 + t3273;
-  const double t3672 = -t1775*s_FL_HAA + (-t3662*s_FL_HAA - (k3*t2867 - t3664*s_FL_HAA - c_FL_HAA*t3666)
-                                          - t3667*c_FL_HAA + k3*t1580)*0.25 + (t2863*qd[3] + t3669*qd_r[5]
-      + qd_r[2]*t105 + qd_r[0]*t693)*0.5 - 0.5*(qd_r[3]*t2869 + t712*qd[0] + t114*qd[2] + qd[5]*t3670) - c_FL_HAA*t3671
-      + k3*t1583;
+  const double t3672 = k3*t1583 - (t1775*s_FL_HAA + c_FL_HAA*t3671)
+      + (t2863*qd[3] + (t3669*qd_r[5] + (qd_r[2]*t105 + qd_r[0]*t693)))*0.5
+      - 0.5*(qd_r[3]*t2869 + (t712*qd[0] + t114*qd[2] + qd[5]*t3670))
+      + (k3*t1580 - (t3662*s_FL_HAA + t3667*c_FL_HAA) - (k3*t2867 - c_FL_HAA*t3666 - t3664*s_FL_HAA))*0.25;
   const double t3673 = c_FL_HFE*t2878 - t2877*s_FL_HFE;
   const double t3674 = -t2876*s_FL_HFE + c_FL_HFE*t2875;
   const double t3675 = -c_FL_KFE*t3275 + s_FL_KFE*t3276;
   const double t3676 = t3675 - k6*t144;
   const double t3677 = -(t1911 - t1909);
-  const double t3678 = -t729*k2 + t2893*c_FL_HFE + t3677 + t2891*s_FL_HFE + t725*k4;
+  const double t3678 = t3677 + t725*k4 - t729*k2 + t2891*s_FL_HFE + t2893*c_FL_HFE;
   const double t3679 = t3677 + t720*k4 - k2*t732 + s_FL_HFE*t2896 + c_FL_HFE*t2897;
   const double t3680 = t1901 + t2885*c_FL_HFE - t2884*s_FL_HFE;
   const double t3681 = -t3267*c_FL_KFE + s_FL_KFE*t3268;
   const double t3682 = k6*t743 + t3681;
   const double t3683 = t753 + t757;
-  const double t3684 = -s_FL_HFE*t2908 + t3683*k4 + c_FL_HFE*t2906;
+  const double t3684 = t3683*k4 + c_FL_HFE*t2906 - s_FL_HFE*t2908;
   const double t3685 = s_FL_KFE*t3255;
   const double t3686 = -t3259*c_FL_KFE;
   const double t3687 = t3685 + t3686;
   const double t3688 = t752*k6 + t3687;
-  const double t3689 = -t2904*s_FL_HFE + t2903*c_FL_HFE + k4*t747;
-  const double t3690 = -c_FL_HAA*t3676 + (qd[2]*t128 + t2912*qd[3] + t3678*qd_r[5] + t729*qd_r[0])*0.5 + k3*t1590
-      - (t732*qd[0] + qd[5]*t3679 + qd_r[3]*t2895 + t138*qd_r[2])*0.5 - t3680*s_FL_HAA
-      + 0.25*(-c_FL_HAA*t3682 + k3*t1586 - (k3*t2910 - s_FL_HAA*t3684 - c_FL_HAA*t3688) - s_FL_HAA*t3689);
+  const double t3689 = t2903*c_FL_HFE + k4*t747 - t2904*s_FL_HFE;
+  const double t3690 = k3*t1590 - c_FL_HAA*t3676 - t3680*s_FL_HAA
+      + (qd[2]*t128 + t729*qd_r[0] + t3678*qd_r[5] + t2912*qd[3])*0.5
+      - (t732*qd[0] + t138*qd_r[2] + qd[5]*t3679 + qd_r[3]*t2895)*0.5
+      + 0.25*(k3*t1586 - c_FL_HAA*t3682 - s_FL_HAA*t3689 - (k3*t2910 - c_FL_HAA*t3688 - s_FL_HAA*t3684));
   const double t3691 = t205*qd_r[0];
   const double t3692 = t2056 + t2057;
-  const double t3693 = -t205*k7 + t3692 - (t2087 + t2084);
+  const double t3693 = t3692 - t205*k7 - (t2087 + t2084);
   const double t3694 = t3294*c_FR_HAA;
   const double t3695 = t207*qd[0];
   const double t3696 = t3692 - (t2066 + t2069) - t207*k7;
   const double t3697 = c_FR_HAA*t3303;
   const double t3698 = c_FR_HAA*t3299;
-  const double t3699 = (t2918*qd[3] + t3691 + qd_r[2]*t211 + t3693*qd_r[5])*0.5 - t3694
-      - 0.5*(t3695 + t219*qd[2] + qd_r[3]*t2916 + qd[5]*t3696) + t1077*k8
-      + 0.25*(-t3697 - (k8*t2915 - t3698) + k8*t1592);
+  const double t3699 = (t2918*qd[3] + (t3691 + qd_r[2]*t211) + t3693*qd_r[5])*0.5 + (t1077*k8 - t3694)
+      - 0.5*(t3695 + t219*qd[2] + qd[5]*t3696 + qd_r[3]*t2916) + 0.25*(k8*t1592 - t3697 - (k8*t2915 - t3698));
   const double t3700 = s_FR_HFE*t1359 + t3306;
   const double t3701 = c_FR_HAA*t237;
   const double t3702 = s_FR_HFE*t1356 + t3308;
@@ -6560,39 +5611,41 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3706 = t2113 + k9*(t786 + t789);
   const double t3707 = k9*t780 + t2105;
   const double t3708 = -t2059;
-  const double t3709 = t212*t2945 + t3708 - t767*k7 + t2090;
+  const double t3709 = t212*t2945 + (t3708 + t2090) - t767*k7;
   const double t3710 = t2072 + t3708 + t220*t2945 - t792*k7;
   const double t3711 = t3378 + t3377;
-  const double t3712 = 0.25*(-c_FR_HAA*t3704 - (-t3705*c_FR_HAA - s_FR_HAA*t3706 + k8*t2948) - s_FR_HAA*t3707
-                             + k8*t1598) + (t2935*qd[3] + qd_r[2]*t213 + t3709*qd_r[5] + t767*qd_r[0])*0.5
-      - 0.5*(qd[2]*t221 + qd_r[3]*t2943 + t792*qd[0] + qd[5]*t3710) - c_FR_HAA*t3711 - s_FR_HAA*t2055 + k8*t1601;
+  const double t3712 = 0.25*(k8*t1598 - (c_FR_HAA*t3704 + s_FR_HAA*t3707)
+                             - (k8*t2948 - (t3705*c_FR_HAA + s_FR_HAA*t3706)))
+      + ((t2935*qd[3] + (qd_r[2]*t213 + t767*qd_r[0] + t3709*qd_r[5]))*0.5
+         + (k8*t1601 - (c_FR_HAA*t3711 + s_FR_HAA*t2055)) - 0.5*(qd[2]*t221 + t792*qd[0] + qd[5]*t3710
+      + qd_r[3]*t2943));
   const double t3713 = c_FR_HFE*t2953 - s_FR_HFE*t2954;
   const double t3714 = t2955*c_FR_HFE - t2956*s_FR_HFE;
   const double t3715 = -(-t2203 + t2201);
-  const double t3716 = s_FR_HFE*t2967 - t810*k7 + c_FR_HFE*t2966 + k9*t806 + t3715;
-  const double t3717 = t2973*s_FR_HFE + c_FR_HFE*t2975 - t819*k7 + k9*t801 + t3715;
-  const double t3718 = c_FR_HFE*t2990 - t2991*s_FR_HFE + t2254;
+  const double t3716 = s_FR_HFE*t2967 + (k9*t806 + t3715) - t810*k7 + c_FR_HFE*t2966;
+  const double t3717 = t2973*s_FR_HFE + (k9*t801 + t3715) - t819*k7 + c_FR_HFE*t2975;
+  const double t3718 = c_FR_HFE*t2990 + t2254 - t2991*s_FR_HFE;
   const double t3719 = t3379*c_FR_KFE + t3380*s_FR_KFE;
   const double t3720 = t3719 + k10*c_FR_KFE*t268;
   const double t3721 = t3393*s_FR_KFE + t3396*c_FR_KFE;
   const double t3722 = t3721 + k10*t2987;
-  const double t3723 = k9*t839 - s_FR_HFE*t2986 + c_FR_HFE*t2988;
+  const double t3723 = k9*t839 + c_FR_HFE*t2988 - s_FR_HFE*t2986;
   const double t3724 = t3387*c_FR_KFE + t3389*s_FR_KFE;
   const double t3725 = t3724 + k10*t2982;
-  const double t3726 = -t2984*s_FR_HFE + c_FR_HFE*t2983 + k9*(t827 + t843);
-  const double t3727 = (t3716*qd_r[5] + qd[3]*t2978 + qd[2]*t329 + t810*qd_r[0])*0.5 + k8*t1604
-      - (qd_r[3]*t2970 + qd_r[2]*t319 + qd[5]*t3717 + t819*qd[0])*0.5 - s_FR_HAA*t3718 + c_FR_HAA*t3720
-      + 0.25*(t3722*c_FR_HAA - s_FR_HAA*t3723 - (k8*t2980 + c_FR_HAA*t3725 - s_FR_HAA*t3726) + k8*t1606);
+  const double t3726 = c_FR_HFE*t2983 + k9*(t827 + t843) - t2984*s_FR_HFE;
+  const double t3727 = (t3716*qd_r[5] + (qd[2]*t329 + t810*qd_r[0]) + qd[3]*t2978)*0.5
+      + (k8*t1604 + c_FR_HAA*t3720 - s_FR_HAA*t3718) - (qd_r[3]*t2970 + (qd_r[2]*t319 + t819*qd[0] + qd[5]*t3717))*0.5
+      + 0.25*(t3722*c_FR_HAA + k8*t1606 - s_FR_HAA*t3723 - (k8*t2980 + c_FR_HAA*t3725 - s_FR_HAA*t3726));
   const double t3728 = t3424*c_HL_HAA;
   const double t3729 = t3420*c_HL_HAA;
-  const double t3730 = -t2375 + t2363 + t2994*t341;
+  const double t3730 = t2363 - t2375 + t2994*t341;
   const double t3731 = t342*qd[0];
   const double t3732 = c_HL_HAA*t3414;
-  const double t3733 = -t2357 + t2363 + t2994*t339;
+  const double t3733 = t2363 - t2357 + t2994*t339;
   const double t3734 = t344*qd_r[0];
   const double t3735 = 0.25*(k13*t1608 - t3728 - (t2996*k13 - t3729))
-      - (qd[2]*t1392 + qd[5]*t3730 + t3731 + qd_r[3]*t2999)*0.5 - t3732
-      + (t3733*qd_r[5] + t3734 + t3001*qd[3] + qd_r[2]*t1393)*0.5 + t2997*t1148;
+      + (t2997*t1148 - t3732 - (qd[2]*t1392 + t3731 + qd[5]*t3730 + qd_r[3]*t2999)*0.5
+         + (t3733*qd_r[5] + (t3734 + qd_r[2]*t1393) + t3001*qd[3])*0.5);
   const double t3736 = t3428 + s_HL_HFE*t1402;
   const double t3737 = -c_HL_HAA*t392;
   const double t3738 = s_HL_HFE*t1406 + t3430;
@@ -6601,18 +5654,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3741 = t3496 + t3497;
   const double t3742 = t2393 - (t867 - t871)*k14;
   const double t3743 = t2399 - (-t879 + t876)*k14;
-  const double t3744 = -t2376 + t2364 + t368*t3025 - t852*k12;
-  const double t3745 = -k12*t859 + t2364 + t381*t3025 - t2358;
+  const double t3744 = t2364 - t2376 + t368*t3025 - t852*k12;
+  const double t3745 = t2364 - t2358 + t381*t3025 - k12*t859;
   const double t3746 = t3513 + t3512;
-  const double t3747 = 0.25*(t1611*k13 - c_HL_HAA*t3740 - (-t3741*c_HL_HAA + t3032*k13 - s_HL_HAA*t3742)
-                             - t3743*s_HL_HAA) - (t852*qd[0] + qd[5]*t3744 + qd_r[3]*t3028 + t369*qd[2])*0.5
-      + (qd_r[0]*t859 + t3023*qd[3] + t3745*qd_r[5] + t382*qd_r[2])*0.5 + t1616*k13 - t3746*c_HL_HAA - s_HL_HAA*t2405;
+  const double t3747 = 0.25*(t1611*k13 - c_HL_HAA*t3740 - t3743*s_HL_HAA
+                             - (t3032*k13 - t3741*c_HL_HAA - s_HL_HAA*t3742))
+      + (t1616*k13 - s_HL_HAA*t2405 - t3746*c_HL_HAA - (t852*qd[0] + t369*qd[2] + qd[5]*t3744 + qd_r[3]*t3028)*0.5
+         + (qd_r[0]*t859 + t382*qd_r[2] + t3745*qd_r[5] + t3023*qd[3])*0.5);
   const double t3748 = t3039*c_HL_HFE - s_HL_HFE*t3038;
   const double t3749 = t3036*c_HL_HFE - t3037*s_HL_HFE;
   const double t3750 = s_HL_KFE*t3515 - t3514*c_HL_KFE;
   const double t3751 = t3750 - k15*t487;
-  const double t3752 = -s_HL_HFE*t3045 - k14*t2440 + t3046*c_HL_HFE;
-  const double t3753 = -s_HL_HFE*t3062 + t3063*c_HL_HFE - (-t921 + t925)*k14;
+  const double t3752 = t3046*c_HL_HFE - k14*t2440 - s_HL_HFE*t3045;
+  const double t3753 = t3063*c_HL_HFE - (-t921 + t925)*k14 - s_HL_HFE*t3062;
   const double t3754 = t3506*s_HL_KFE - t3509*c_HL_KFE;
   const double t3755 = t3754 + k15*t920;
   const double t3756 = t3068*c_HL_HFE - (t911 - t915)*k14 - s_HL_HFE*t3065;
@@ -6621,260 +5675,270 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t3759 = t3757 + t3758;
   const double t3760 = t914*k15 + t3759;
   const double t3761 = -(t2497 - t2499);
-  const double t3762 = k14*t896 + t3056*c_HL_HFE - k12*t898 + s_HL_HFE*t3057 + t3761;
-  const double t3763 = k14*t887 + s_HL_HFE*t3049 - k12*t904 + t3048*c_HL_HFE + t3761;
-  const double t3764 = -t3751*c_HL_HAA - t3752*s_HL_HAA + 0.25*
-      (-t3753*s_HL_HAA - c_HL_HAA*t3755 - (-t3756*s_HL_HAA + k13*t3067 - c_HL_HAA*t3760) + k13*t1620)
-      - 0.5*(qd[5]*t3762 + t898*qd[0] + qd_r[3]*t3070 + qd_r[2]*t465)
-      + (t3061*qd[3] + t3763*qd_r[5] + t904*qd_r[0] + t475*qd[2])*0.5 + t1623*k13;
+  const double t3762 = k14*t896 + t3761 - k12*t898 + s_HL_HFE*t3057 + t3056*c_HL_HFE;
+  const double t3763 = k14*t887 + t3761 + s_HL_HFE*t3049 - k12*t904 + t3048*c_HL_HFE;
+  const double t3764 = t1623*k13 - t3751*c_HL_HAA - t3752*s_HL_HAA
+      - 0.5*(qd[5]*t3762 + (t898*qd[0] + qd_r[2]*t465) + qd_r[3]*t3070)
+      + (t3061*qd[3] + (t3763*qd_r[5] + (t904*qd_r[0] + t475*qd[2])))*0.5
+      + 0.25*(k13*t1620 - c_HL_HAA*t3755 - t3753*s_HL_HAA - (k13*t3067 - c_HL_HAA*t3760 - t3756*s_HL_HAA));
   const double t3765 = t2663 - t2679 - t493*k18;
   const double t3766 = t493*qd[0];
   const double t3767 = qd_r[0]*t496;
-  const double t3768 = -t2654 - k18*t496 + t2663;
+  const double t3768 = t2663 - (t2654 + k18*t496);
   const double t3769 = t3536*c_HR_HAA;
   const double t3770 = c_HR_HAA*t3540;
   const double t3771 = t3546*c_HR_HAA;
-  const double t3772 = -0.5*(qd[2]*t1432 + qd[5]*t3765 + t3766 + qd_r[3]*t3075)
-      + (t3074*qd[3] + t3767 + qd_r[2]*t1431 + t3768*qd_r[5])*0.5 + (k17*t1625 - t3769 - (-t3770 + t3077*k17))*0.25
-      + t1203*k17 - t3771;
+  const double t3772 = t1203*k17 - t3771 - 0.5*(qd[2]*t1432 + t3766 + qd[5]*t3765 + qd_r[3]*t3075)
+      + (t3074*qd[3] + (t3767 + qd_r[2]*t1431 + t3768*qd_r[5]))*0.5 + (k17*t1625 - t3769 - (-t3770 + t3077*k17))*0.25;
   const double t3773 = s_HR_HFE*t1443 + t3549;
   const double t3774 = -t549*c_HR_HAA;
   const double t3775 = t3551 + s_HR_HFE*t1451;
   const double t3776 = -t518*c_HR_HAA;
-  const double t3777 = -k19*t931 + t2664 - t2680 - t954*k18;
+  const double t3777 = t2664 - t2680 - k19*t931 - t954*k18;
   const double t3778 = t944*k19 + t2648;
   const double t3779 = k19*(t947 + t950) + t2643;
   const double t3780 = t3633 + t3634;
   const double t3781 = t3640 + t3641;
   const double t3782 = t2664 - t2655 - k19*t936 - t938*k18;
   const double t3783 = t3624 + t3625;
-  const double t3784 = -(t954*qd[0] + qd_r[3]*t3106 + qd[5]*t3777 + qd[2]*t558)*0.5
-      + 0.25*(-t3778*s_HR_HAA + k17*t1628 - (-t3779*s_HR_HAA + k17*t3100 + c_HR_HAA*t3780) + t3781*c_HR_HAA) + k17*t1632
-      + (t3782*qd_r[5] + qd[3]*t3099 + qd_r[2]*t571 + t938*qd_r[0])*0.5 - t2635*s_HR_HAA + t3783*c_HR_HAA;
+  const double t3784 = k17*t1632 - t2635*s_HR_HAA + t3783*c_HR_HAA
+      - (t954*qd[0] + qd[2]*t558 + qd[5]*t3777 + qd_r[3]*t3106)*0.5
+      + (t3782*qd_r[5] + (qd_r[2]*t571 + t938*qd_r[0]) + qd[3]*t3099)*0.5
+      + 0.25*(t3781*c_HR_HAA - t3778*s_HR_HAA + k17*t1628 - (c_HR_HAA*t3780 - t3779*s_HR_HAA + k17*t3100));
   const double t3785 = c_HR_HFE*t3111 - s_HR_HFE*t3112;
   const double t3786 = -s_HR_HFE*t3114 + c_HR_HFE*t3113;
   const double t3787 = t3626*c_HR_KFE + s_HR_KFE*t3627;
-  const double t3788 = t605*k20*c_HR_KFE + t3787;
-  const double t3789 = c_HR_HFE*t3148 - s_HR_HFE*t3147 + k19*t972;
+  const double t3788 = t605*(k20*c_HR_KFE) + t3787;
+  const double t3789 = c_HR_HFE*t3148 + k19*t972 - s_HR_HFE*t3147;
   const double t3790 = -(t2771 - t2773);
-  const double t3791 = c_HR_HFE*t3129 + t3130*s_HR_HFE - k19*t968 + t3790 - k18*t969;
+  const double t3791 = c_HR_HFE*t3129 - k18*t969 + (t3130*s_HR_HFE + (t3790 - k19*t968));
   const double t3792 = k19*t990 + c_HR_HFE*t3139 - t3137*s_HR_HFE;
   const double t3793 = t3635*c_HR_KFE + s_HR_KFE*t3631;
   const double t3794 = t3793 - k20*t3141;
   const double t3795 = k19*(t980 + t992) + c_HR_HFE*t3142 - s_HR_HFE*t3144;
   const double t3796 = t3642*c_HR_KFE + s_HR_KFE*t3639;
   const double t3797 = -k20*t3138 + t3796;
-  const double t3798 = s_HR_HFE*t3126 - t996*k18 + t3790 + t3125*c_HR_HFE - t960*k19;
-  const double t3799 = t3788*c_HR_HAA - t3789*s_HR_HAA - 0.5*(qd_r[3]*t3128 + t969*qd[0] + qd_r[2]*t1471 + qd[5]*t3791)
-      + 0.25*(t1636*k17 - t3792*s_HR_HAA - (c_HR_HAA*t3794 + t3146*k17 - s_HR_HAA*t3795) + t3797*c_HR_HAA)
-      + (t996*qd_r[0] + t3798*qd_r[5] + t3135*qd[3] + qd[2]*t1475)*0.5 + t1635*k17;
+  const double t3798 = s_HR_HFE*t3126 + (t3790 - t960*k19) - t996*k18 + t3125*c_HR_HFE;
+  const double t3799 = t3788*c_HR_HAA + t1635*k17 - t3789*s_HR_HAA
+      - 0.5*(qd_r[3]*t3128 + (t969*qd[0] + qd_r[2]*t1471 + qd[5]*t3791))
+      + (t996*qd_r[0] + qd[2]*t1475 + t3798*qd_r[5] + t3135*qd[3])*0.5
+      + 0.25*(t1636*k17 + t3797*c_HR_HAA - t3792*s_HR_HAA - (c_HR_HAA*t3794 + t3146*k17 - s_HR_HAA*t3795));
   const double t3800 = s_FL_HAA*t681;
   const double t3801 = t679*s_FL_HAA;
   const double t3802 = qd_r[3]*s_FL_HAA;
   const double t3803 = qd[3]*s_FL_HAA;
-  const double t3804 = -(t34*qd_r[0] + qd[3]*t1690 + t3167*qd_r[4])*0.5 + (qd[4]*t3168 + qd_r[3]*t1692 + t44*qd[0])*0.5
-      + 0.25*(-(-(t1007 + t1012)*k3 - t1723*s_FL_HAA + t2837*c_FL_HAA + (t25 + t27)*k2) - s_FL_HAA*t1730
-              + c_FL_HAA*t2838 - t1010*k3 + k2*t23) - k3*t1005 - t1709*s_FL_HAA + c_FL_HAA*t2833;
-  const double t3805 = t1023*t1703 - (qd_r[1]*t32 + qd_r[4]*t3172 + t1713*qd[3] + t3654)*0.5 - k2*t1002 + t3650
-      + (qd[1]*t39 + t3171*qd[4] + t3655 + qd_r[3]*t1698)*0.5 + 0.25*
-      (-(t3652 + (t62 + t65)*k2 - (t1015 + t1022)*k3) - t1020*k3 + t3651 + t72*k2);
-  const double t3806 = -(t1756*qd_r[4] + qd[3]*t1739)*0.5 + 0.25*
-      (-(t79*s_FL_HAA + t3187*c_FL_HAA) + t3185*c_FL_HAA + t92*s_FL_HAA) + (qd_r[3]*t1733 + qd[4]*t1749)*0.5
-      - c_FL_HAA*t1755;
-  const double t3807 = 0.25*(-(c_FL_HAA*t3198 - s_FL_HAA*t3199) - t3197*s_FL_HAA + t3196*c_FL_HAA) + c_FL_HAA*t3193
-      - 0.5*(t3194*qd_r[4] + t3802*t1757) + (t3803*t1750 + qd[4]*t3195)*0.5;
-  const double t3808 = 0.25*(-(-t3203*s_FL_HAA + t3202*c_FL_HAA) + c_FL_HAA*t3204 - t3201*s_FL_HAA) + t1496
-      + (t1495 + t1768*qd_r[3])*0.5 - (t1499 + t1767*qd[3])*0.5 + t1497;
-  const double t3809 = -t3225*s_FL_HAA + (qd[4]*t3220 + t1820*qd_r[3] + qd_r[1]*t691 + t116*qd[0])*0.5 + t75*t1776
-      + c_FL_HAA*t3219 + (-t1032*k3 + c_FL_HAA*t3218 - t3211*s_FL_HAA + t96*k2
-                          - (-(t1038 + t1040)*k3 + c_FL_HAA*t3217 - t3215*s_FL_HAA + t3216*k2))*0.25
-      - (t1803*qd[3] + t3226*qd_r[4] + qd[1]*t687 + qd_r[0]*t122)*0.5 - t1047*k3;
-  const double t3810 = (t1840*t3803 + t3231*qd[4])*0.5 - 0.5*(t3232*qd_r[4] + t3802*t1824) + t3230*c_FL_HAA
-      + 0.25*(c_FL_HAA*t3229 - (t3228*c_FL_HAA - t155*s_FL_HAA) - t168*s_FL_HAA);
-  const double t3811 = (qd[4]*t1891 + qd_r[3]*t1851)*0.5 + 0.25*
-      (-(c_FL_HAA*t3234 - t3235*s_FL_HAA) + t3236*c_FL_HAA - t3237*s_FL_HAA) + t1589 + t1588
-      - 0.5*(qd[3]*t1854 + qd_r[4]*t1889);
-  const double t3812 = -(t3802*t1858 + qd_r[4]*t3244)*0.5 + t3243*c_FL_HAA
-      + 0.25*(-(t3241*c_FL_HAA - t3242*s_FL_HAA) + c_FL_HAA*t3239 - t3240*s_FL_HAA) + (qd[4]*t3245 + t1876*t3803)*0.5;
-  const double t3813 = 0.5*(qd_r[3]*t1890 + t1506) + t1504 - 0.5*(t1894*qd[3] + t1500) + c_FL_HAA*t1853
-      + 0.25*(-(-t3247*s_FL_HAA + c_FL_HAA*t3248) - t3250*s_FL_HAA + c_FL_HAA*t3249);
-  const double t3814 = -t1073*k3 + 0.25*(-(-(t1052 + t1065)*k3 + t3263*k2 - t3262*s_FL_HAA + t3264*c_FL_HAA) + k2*t180
-                                         - t1059*k3 - t3270*s_FL_HAA + c_FL_HAA*t3271)
-      + (qd[4]*t3254 + qd_r[1]*t1074 + t132*qd[0] + qd_r[3]*t1942)*0.5
-      - 0.5*(t152*qd_r[0] + qd[1]*t1049 + t1961*qd[3] + t3253*qd_r[4]) - s_FL_HAA*t3278 + t148*k2 + c_FL_HAA*t3272;
+  const double t3804 = c_FL_HAA*t2833 - t1709*s_FL_HAA - k3*t1005 - (t34*qd_r[0] + t3167*qd_r[4] + qd[3]*t1690)*0.5
+      + (qd[4]*t3168 + t44*qd[0] + qd_r[3]*t1692)*0.5 + 0.25*(c_FL_HAA*t2838 - s_FL_HAA*t1730 + k2*t23 - t1010*k3
+      - (t2837*c_FL_HAA - t1723*s_FL_HAA + (t25 + t27)*k2 - (t1007 + t1012)*k3));
+  const double t3805 = t1023*t1703 + t3650 - k2*t1002 - (qd_r[1]*t32 + t3654 + t1713*qd[3] + qd_r[4]*t3172)*0.5
+      + (qd[1]*t39 + t3655 + t3171*qd[4] + qd_r[3]*t1698)*0.5 + 0.25*
+      (t3651 + t72*k2 - t1020*k3 - (t3652 + (t62 + t65)*k2 - (t1015 + t1022)*k3));
+  const double t3806 = (qd_r[3]*t1733 + qd[4]*t1749)*0.5 - ((t1756*qd_r[4] + qd[3]*t1739)*0.5 + c_FL_HAA*t1755)
+      + 0.25*(t3185*c_FL_HAA + t92*s_FL_HAA - (t79*s_FL_HAA + t3187*c_FL_HAA));
+  const double t3807 = 0.25*(t3196*c_FL_HAA - t3197*s_FL_HAA - (c_FL_HAA*t3198 - s_FL_HAA*t3199))
+      + (c_FL_HAA*t3193 - 0.5*(t3194*qd_r[4] + t3802*t1757) + (t3803*t1750 + qd[4]*t3195)*0.5);
+  const double t3808 = 0.25*(c_FL_HAA*t3204 - t3201*s_FL_HAA - (-t3203*s_FL_HAA + t3202*c_FL_HAA))
+      + (t1496 + t1497 + (t1495 + t1768*qd_r[3])*0.5 - (t1499 + t1767*qd[3])*0.5);
+  const double t3809 = t75*t1776 + c_FL_HAA*t3219 - t3225*s_FL_HAA - t1047*k3
+      + (qd[4]*t3220 + (qd_r[1]*t691 + t116*qd[0]) + t1820*qd_r[3])*0.5
+      - (t1803*qd[3] + (t3226*qd_r[4] + (qd[1]*t687 + qd_r[0]*t122)))*0.5
+      + (t96*k2 - t3211*s_FL_HAA - t1032*k3 + c_FL_HAA*t3218 - (t3216*k2 - t3215*s_FL_HAA - (t1038 + t1040)*k3
+      + c_FL_HAA*t3217))*0.25;
+  const double t3810 = (t1840*t3803 + t3231*qd[4])*0.5 + t3230*c_FL_HAA - 0.5*(t3232*qd_r[4] + t3802*t1824)
+      + 0.25*(c_FL_HAA*t3229 - t168*s_FL_HAA - (t3228*c_FL_HAA - t155*s_FL_HAA));
+  const double t3811 = (qd[4]*t1891 + qd_r[3]*t1851)*0.5 + (t1589 + t1588) - 0.5*(qd[3]*t1854 + qd_r[4]*t1889)
+      + 0.25*(t3236*c_FL_HAA - t3237*s_FL_HAA - (c_FL_HAA*t3234 - t3235*s_FL_HAA));
+  const double t3812 = t3243*c_FL_HAA - (t3802*t1858 + qd_r[4]*t3244)*0.5 + (qd[4]*t3245 + t1876*t3803)*0.5
+      + 0.25*(c_FL_HAA*t3239 - t3240*s_FL_HAA - (t3241*c_FL_HAA - t3242*s_FL_HAA));
+  const double t3813 = 0.5*(qd_r[3]*t1890 + t1506) + (t1504 + c_FL_HAA*t1853) - 0.5*(t1894*qd[3] + t1500)
+      + 0.25*(c_FL_HAA*t3249 - t3250*s_FL_HAA - (-t3247*s_FL_HAA + c_FL_HAA*t3248));
+  const double t3814 = t148*k2 - t1073*k3 - s_FL_HAA*t3278 + c_FL_HAA*t3272
+      + (qd[4]*t3254 + (qd_r[1]*t1074 + t132*qd[0]) + qd_r[3]*t1942)*0.5
+      - 0.5*(t152*qd_r[0] + qd[1]*t1049 + t3253*qd_r[4] + t1961*qd[3])
+      + 0.25*(k2*t180 - t3270*s_FL_HAA - t1059*k3 + c_FL_HAA*t3271
+              - (t3263*k2 - t3262*s_FL_HAA - (t1052 + t1065)*k3 + t3264*c_FL_HAA));
   const double t3815 = s_FR_HAA*t760;
   const double t3816 = s_FR_HAA*t758;
-  const double t3817 = -t1106*k7 + t3694 + 0.5*(qd_r[3]*t2001 + qd[4]*t3296 + t3695 + t223*qd[1])
-      + 0.25*(-(-(t200 + t188)*k7 - (t1082 + t1084)*k8 + t3698) + t3697 - k7*(t196 + t195) - t1090*k8) - t1077*k8
-      - (t3292*qd_r[4] + t3691 + t2009*qd[3] + qd_r[1]*t215)*0.5;
-  const double t3818 = -(t2030*qd_r[4] + t2014*qd[3])*0.5 + (-(s_FR_HAA*t241 + c_FR_HAA*t3309) + s_FR_HAA*t250
-      + t3307*c_FR_HAA)*0.25 + (qd_r[3]*t2016 + qd[4]*t2033)*0.5 - t2035*c_FR_HAA;
+  const double t3817 = t3694 - t1077*k8 - t1106*k7 - (t3292*qd_r[4] + (t3691 + qd_r[1]*t215 + t2009*qd[3]))*0.5
+      + 0.5*(qd_r[3]*t2001 + (t3695 + t223*qd[1]) + qd[4]*t3296)
+      + 0.25*(t3697 - k7*(t196 + t195) - t1090*k8 - (t3698 - (t200 + t188)*k7 - (t1082 + t1084)*k8));
+  const double t3818 = (qd_r[3]*t2016 + qd[4]*t2033)*0.5 - ((t2030*qd_r[4] + t2014*qd[3])*0.5 + t2035*c_FR_HAA)
+      + (s_FR_HAA*t250 + t3307*c_FR_HAA - (s_FR_HAA*t241 + c_FR_HAA*t3309))*0.25;
   const double t3819 = 0.25*(t3315*s_FR_HAA + c_FR_HAA*t3316 - (s_FR_HAA*t3317 + c_FR_HAA*t3318))
-      + s_FR_HAA*(t14*t2034 + t13*t2031) + t3320*t1490 + c_FR_HAA*t3319 + t1485*t3321;
-  const double t3820 = (t1519 + qd_r[3]*t2047)*0.5 + 0.25*(-(c_FR_HAA*t3323 + s_FR_HAA*t3324) + t3325*s_FR_HAA
-                                                           + c_FR_HAA*t3326) + t1517 - (t2040*qd[3] + t1512)*0.5
-      + t1516;
-  const double t3821 = 0.25*(-(-s_FR_HAA*t3340 - (t1096 + t1104)*k8 - (-t267 + t243)*k7 + c_FR_HAA*t3341)
-                             - (t252 - t259)*k7 + c_FR_HAA*t3342 - s_FR_HAA*t3347 - k8*t1102);
-  const double t3822 = -(t2081*qd[3] + qd[1]*t769 + t229*qd_r[0] + t3348*qd_r[4])*0.5 - s_FR_HAA*t3334 + t3821
-      + t2082*t234 - t1109*k8 + c_FR_HAA*t3328 + (t765*qd_r[1] + qd_r[3]*t2115 + qd[4]*t3329 + t226*qd[0])*0.5;
-  const double t3823 = s_FR_HAA*(t2135*t13 + t14*t2120) + t1485*t3353 + t3354*t1490
-      + 0.25*(-(s_FR_HAA*t276 + c_FR_HAA*t3351) + c_FR_HAA*t3352 + s_FR_HAA*t304) + c_FR_HAA*t3350;
-  const double t3824 = 0.25*(c_FR_HAA*t3359 - (c_FR_HAA*t3358 + s_FR_HAA*t3357) + s_FR_HAA*t3356) + t1602
-      - 0.5*(t2140*qd[3] + t2183*qd_r[4]) + t1603 + (qd[4]*t2181 + qd_r[3]*t2137)*0.5;
-  const double t3825 = t3361*c_FR_HAA + 0.25*(c_FR_HAA*t3365 + s_FR_HAA*t3364 - (s_FR_HAA*t3366 + c_FR_HAA*t3367))
-      + t1485*t3362 + (t14*t2155 + t13*t2170)*s_FR_HAA + t1490*t3363;
-  const double t3826 = c_FR_HAA*t3373 + 0.25*(c_FR_HAA*t3372 + t3369*s_FR_HAA - (c_FR_HAA*t3370 + s_FR_HAA*t3371))
-      + (qd_r[3]*t2184 + t1526)*0.5 - (qd[3]*t2186 + t1522)*0.5 + t1520;
-  const double t3827 = 0.25*(t3398*s_FR_HAA - t1129*k8 + t3384*c_FR_HAA
-                             - (t3391*s_FR_HAA - (t1116 + t1122)*k8 + c_FR_HAA*t3392 - (-t288 + t292)*k7)
-                             - (-t308 + t312)*k7);
-  const double t3828 = -t1133*k8 + t3827 + s_FR_HAA*t3382 - t1379*k7
-      + 0.5*(qd_r[3]*t2246 + qd_r[1]*t1111 + qd[4]*t3376 + t337*qd[0]) + t3383*c_FR_HAA
-      - (t3399*qd_r[4] + qd[1]*t1113 + t2225*qd[3] + qd_r[0]*t323)*0.5;
+      + (s_FR_HAA*(t14*t2034 + t13*t2031) + (t3320*t1490 + c_FR_HAA*t3319 + t1485*t3321));
+  const double t3820 = (t1519 + qd_r[3]*t2047)*0.5 + (t1517 + t1516) - (t2040*qd[3] + t1512)*0.5
+      + 0.25*(t3325*s_FR_HAA + c_FR_HAA*t3326 - (c_FR_HAA*t3323 + s_FR_HAA*t3324));
+  const double t3821 = c_FR_HAA*t3342 - ((t252 - t259)*k7 + s_FR_HAA*t3347) - k8*t1102
+      - (c_FR_HAA*t3341 - (s_FR_HAA*t3340 + (-t267 + t243)*k7 + (t1096 + t1104)*k8));
+  const double t3822 = t2082*t234 + c_FR_HAA*t3328 - s_FR_HAA*t3334 - t1109*k8
+      - (t2081*qd[3] + (qd[1]*t769 + t229*qd_r[0] + t3348*qd_r[4]))*0.5
+      + (t765*qd_r[1] + t226*qd[0] + qd[4]*t3329 + qd_r[3]*t2115)*0.5 + 0.25*t3821;
+  const double t3823 = s_FR_HAA*(t2135*t13 + t14*t2120) + (t1485*t3353 + t3354*t1490 + c_FR_HAA*t3350)
+      + 0.25*(c_FR_HAA*t3352 + s_FR_HAA*t304 - (s_FR_HAA*t276 + c_FR_HAA*t3351));
+  const double t3824 = 0.25*(c_FR_HAA*t3359 + s_FR_HAA*t3356 - (c_FR_HAA*t3358 + s_FR_HAA*t3357))
+      + (t1602 + t1603 - 0.5*(t2140*qd[3] + t2183*qd_r[4]) + (qd[4]*t2181 + qd_r[3]*t2137)*0.5);
+  const double t3825 = t3361*c_FR_HAA + t1485*t3362 + t1490*t3363 + (t14*t2155 + t13*t2170)*s_FR_HAA
+      + 0.25*(c_FR_HAA*t3365 + s_FR_HAA*t3364 - (s_FR_HAA*t3366 + c_FR_HAA*t3367));
+  const double t3826 = c_FR_HAA*t3373 + t1520 + (qd_r[3]*t2184 + t1526)*0.5 - (qd[3]*t2186 + t1522)*0.5
+      + 0.25*(c_FR_HAA*t3372 + t3369*s_FR_HAA - (c_FR_HAA*t3370 + s_FR_HAA*t3371));
+  const double t3827 = 0.25*(t3398*s_FR_HAA - (-t308 + t312)*k7 - t1129*k8 + t3384*c_FR_HAA
+                             - (t3391*s_FR_HAA - (-t288 + t292)*k7 - (t1116 + t1122)*k8 + c_FR_HAA*t3392));
+  const double t3828 = s_FR_HAA*t3382 - (t1133*k8 + t1379*k7) + t3383*c_FR_HAA
+      + 0.5*(qd_r[3]*t2246 + (qd_r[1]*t1111 + t337*qd[0] + qd[4]*t3376))
+      - (t3399*qd_r[4] + (qd[1]*t1113 + qd_r[0]*t323) + t2225*qd[3])*0.5 + t3827;
   const double t3829 = t847*s_HL_HAA;
   const double t3830 = t845*s_HL_HAA;
   const double t3831 = qd[3]*s_HL_HAA;
   const double t3832 = qd_r[3]*s_HL_HAA;
-  const double t3833 = (t3728 - k13*t1140 - (t3729 - k13*(t1143 + t1147) + k12*(t352 + t364)) + k12*t361)*0.25 + t3732
-      + t1148*t2296 + (qd[1]*t371 + qd[4]*t3426 + t3731 + qd_r[3]*t2290)*0.5 - t1168*k12
-      - 0.5*(t375*qd_r[1] + t2307*qd[3] + t3734 + t3417*qd_r[4]);
-  const double t3834 = -c_HL_HAA*t2335 + 0.25*(s_HL_HAA*t395 - (t410*s_HL_HAA + t3431*c_HL_HAA) + t3429*c_HL_HAA)
-      - 0.5*(t2332*qd_r[4] + t2316*qd[3]) + (qd_r[3]*t2311 + qd[4]*t2329)*0.5;
-  const double t3835 = -0.5*(t2333*t3832 + t3439*qd_r[4]) + c_HL_HAA*t3438 + 0.5*(qd[4]*t3437 + t3831*t2330)
+  const double t3833 = (t3728 + k12*t361 - k13*t1140 - (t3729 + k12*(t352 + t364) - k13*(t1143 + t1147)))*0.25
+      + (t3732 + t1148*t2296 - t1168*k12 - 0.5*(t375*qd_r[1] + t3734 + t2307*qd[3] + t3417*qd_r[4])
+         + (qd[1]*t371 + t3731 + qd[4]*t3426 + qd_r[3]*t2290)*0.5);
+  const double t3834 = (qd_r[3]*t2311 + qd[4]*t2329)*0.5 - (c_HL_HAA*t2335 + 0.5*(t2332*qd_r[4] + t2316*qd[3]))
+      + 0.25*(s_HL_HAA*t395 + t3429*c_HL_HAA - (t410*s_HL_HAA + t3431*c_HL_HAA));
+  const double t3835 = c_HL_HAA*t3438 - 0.5*(t2333*t3832 + t3439*qd_r[4]) + 0.5*(qd[4]*t3437 + t3831*t2330)
       + 0.25*(t3443*c_HL_HAA - t3442*s_HL_HAA - (c_HL_HAA*t3441 - t3440*s_HL_HAA));
-  const double t3836 = 0.25*(-(c_HL_HAA*t3446 - t3445*s_HL_HAA) + c_HL_HAA*t3447 - t3448*s_HL_HAA) + t1537
-      + (t1536 + qd_r[3]*t2344)*0.5 + t1538 - 0.5*(qd[3]*t2345 + t1532);
-  const double t3837 = c_HL_HAA*t3470 - s_HL_HAA*t3454 + t422*t2368
-      + 0.25*(-s_HL_HAA*t3466 - k13*t1166 - (k12*(t413 + t420) + c_HL_HAA*t3455 - s_HL_HAA*t3459 - k13*(t1153 + t1159))
-              + t3460*c_HL_HAA + k12*t405) + (qd[4]*t3469 + t854*qd_r[1] + qd_r[3]*t2385 + t374*qd[0])*0.5 - k13*t1173
-      - 0.5*(qd[3]*t2384 + t387*qd_r[0] + t3468*qd_r[4] + t849*qd[1]);
-  const double t3838 = 0.25*(-(c_HL_HAA*t3473 - s_HL_HAA*t427) + c_HL_HAA*t3474 - t439*s_HL_HAA) + t3475*c_HL_HAA
-      + (t3831*t2409 + t3472*qd[4])*0.5 - 0.5*(t3476*qd_r[4] + t2422*t3832);
-  const double t3839 = 0.25*(-(c_HL_HAA*t3480 - s_HL_HAA*t3479) + c_HL_HAA*t3481 - t3478*s_HL_HAA) + t1621 + t1622
-      + (qd_r[3]*t2427 + qd[4]*t2463)*0.5 - 0.5*(t2438*qd[3] + qd_r[4]*t2465);
-  const double t3840 = -(t2459*t3832 + t3489*qd_r[4])*0.5 + c_HL_HAA*t3483 + (qd[4]*t3488 + t3831*t2443)*0.5
-      + (-(c_HL_HAA*t3486 - s_HL_HAA*t3485) + c_HL_HAA*t3487 - t3484*s_HL_HAA)*0.25;
-  const double t3841 = 0.25*(-t3491*s_HL_HAA - (c_HL_HAA*t3493 - s_HL_HAA*t3492) + t3494*c_HL_HAA)
-      - (t1546 + t2464*qd[3])*0.5 + t1543 + c_HL_HAA*t2440 + 0.5*(t1545 + t2479*qd_r[3]);
-  const double t3842 = -0.5*(qd_r[4]*t3520 + t481*qd_r[0] + qd[1]*t1175 + t2545*qd[3]) + c_HL_HAA*t3521
-      + (qd[4]*t3519 + t1177*qd_r[1] + qd_r[3]*t2511 + qd[0]*t479)*0.5
-      + 0.25*(c_HL_HAA*t3505 - k13*t1199 - ((t436 + t459)*k12 + c_HL_HAA*t3504 - k13*(t1192 + t1201) - t3503*s_HL_HAA)
-              + k12*t454 - s_HL_HAA*t3511) - s_HL_HAA*t3517 - k13*t1186 + t489*k12;
-  const double t3843 = t930*s_HR_HAA;
-  const double t3844 = t929*s_HR_HAA;
-  const double t3845 = qd[3]*s_HR_HAA;
-  const double t3846 = qd_r[3]*s_HR_HAA;
-  const double t3847 = -k18*t1220 + t3771 - t1203*k17 - 0.5*(qd_r[1]*t564 + t3767 + t3544*qd_r[4] + t2592*qd[3])
-      + (t560*qd[1] + qd_r[3]*t2569 + qd[4]*t3543 + t3766)*0.5 + (-(-k18*(t504 + t506) + t3770 - k17*(t1215 + t1218))
-      - k18*(t513 + t514) + t3769 - t1211*k17)*0.25;
-  const double t3848 = (t2613*qd[4] + qd_r[3]*t2601)*0.5 + 0.25*
-      (c_HR_HAA*t3550 - (t522*s_HR_HAA + c_HR_HAA*t3552) + t548*s_HR_HAA) - t2619*c_HR_HAA
-      - (t2603*qd[3] + qd_r[4]*t2621)*0.5;
-  const double t3849 = -(t3846*t2622 + qd_r[4]*t3560)*0.5 + t3565*c_HR_HAA
-      + 0.25*(s_HR_HAA*t3561 - (t3564*c_HR_HAA + t3563*s_HR_HAA) + t3562*c_HR_HAA) + (qd[4]*t3566 + t2614*t3845)*0.5;
-  const double t3850 = t1551 + 0.25*(-(s_HR_HAA*t3569 + t3568*c_HR_HAA) + t3571*s_HR_HAA + c_HR_HAA*t3570)
-      + 0.5*(qd_r[3]*t2625 + t1550) - (t1554 + t2627*qd[3])*0.5 + t1552;
-  const double t3851 = -k17*t1235 - (-(t3554 + t534)*k18 + c_HR_HAA*t3581 + t3580*s_HR_HAA - k17*(t1228 + t1240))
-      + c_HR_HAA*t3582 + t3587*s_HR_HAA - (t3557 + t546)*k18;
-  const double t3852 = k18*t582 + (t3574*qd[4] + t563*qd[0] + qd_r[1]*t936 + qd_r[3]*t2690)*0.5
-      - 0.5*(qd_r[4]*t3575 + qd[1]*t931 + t579*qd_r[0] + t2689*qd[3]) + t3588*c_HR_HAA + t3593*s_HR_HAA + 0.25*t3851
-      - t1224*k17;
-  const double t3853 = c_HR_HAA*t3595 + 0.25*(-(t3598*c_HR_HAA + t619*s_HR_HAA) + t639*s_HR_HAA + t3597*c_HR_HAA)
-      + (t3845*t2711 + t3599*qd[4])*0.5 - 0.5*(qd_r[4]*t3596 + t2695*t3846);
-  const double t3854 = -(qd[3]*t2727 + qd_r[4]*t591)*0.5 + 0.25*
-      (-(t3604*c_HR_HAA + t3603*s_HR_HAA) + s_HR_HAA*t3602 + c_HR_HAA*t3601) + (qd[4]*t599 + t2714*qd_r[3])*0.5
-      + t3605*c_HR_HAA + t1634;
-  const double t3855 = (t3845*t2744 + qd[4]*t3613)*0.5 + t3612*c_HR_HAA
-      + 0.25*(c_HR_HAA*t3608 - (t3610*s_HR_HAA + t3609*c_HR_HAA) + s_HR_HAA*t3611) - (t2740*t3846 + t3607*qd_r[4])*0.5;
-  const double t3856 = t1559 - 0.5*(t1558 + t2749*qd[3]) + 0.25*
-      (t3617*c_HR_HAA + s_HR_HAA*t3618 - (t3616*s_HR_HAA + c_HR_HAA*t3615)) + (qd_r[3]*t2750 + t1565)*0.5 + t1560;
-  const double t3857 = -(t655 - t650)*k18 - (-(t1251 + t1257)*k17 - (-t630 + t635)*k18 + t3638*c_HR_HAA
-                                             + s_HR_HAA*t3637) + c_HR_HAA*t3630 + t3644*s_HR_HAA - k17*t1264;
-  const double t3858 = -0.5*(qd[3]*t2827 + qd[1]*t968 + qd_r[4]*t3621 + t616*qd_r[0]) - t3605*k18 + t3857*0.25
-      + t3623*c_HR_HAA - k17*t1249 + t3629*s_HR_HAA + (t960*qd_r[1] + qd_r[3]*t2799 + t3622*qd[4] + t604*qd[0])*0.5;
-  const double t3859 = 0.5*(qd_r[3]*t2841 + qd[1]*t37 + qd[4]*t3656) - k2*t74
+  const double t3836 = 0.25*(c_HL_HAA*t3447 - t3448*s_HL_HAA - (c_HL_HAA*t3446 - t3445*s_HL_HAA))
+      + (t1537 + t1538 + (t1536 + qd_r[3]*t2344)*0.5 - 0.5*(qd[3]*t2345 + t1532));
+  const double t3837 = c_HL_HAA*t3470 + t422*t2368 - s_HL_HAA*t3454 - k13*t1173
+      + (qd[4]*t3469 + (t854*qd_r[1] + t374*qd[0]) + qd_r[3]*t2385)*0.5
+      - 0.5*(qd[3]*t2384 + (t387*qd_r[0] + t849*qd[1] + t3468*qd_r[4]))
+      + 0.25*(k12*t405 - s_HL_HAA*t3466 - k13*t1166 + t3460*c_HL_HAA
+              - (k12*(t413 + t420) - s_HL_HAA*t3459 + c_HL_HAA*t3455 - k13*(t1153 + t1159)));
+  const double t3838 = 0.25*(c_HL_HAA*t3474 - t439*s_HL_HAA - (c_HL_HAA*t3473 - s_HL_HAA*t427))
+      + (t3475*c_HL_HAA + (t3831*t2409 + t3472*qd[4])*0.5 - 0.5*(t3476*qd_r[4] + t2422*t3832));
+  const double t3839 = 0.25*(c_HL_HAA*t3481 - t3478*s_HL_HAA - (c_HL_HAA*t3480 - s_HL_HAA*t3479))
+      + (t1621 + t1622 + (qd_r[3]*t2427 + qd[4]*t2463)*0.5 - 0.5*(t2438*qd[3] + qd_r[4]*t2465));
+  const double t3840 = c_HL_HAA*t3483 - (t2459*t3832 + t3489*qd_r[4])*0.5 + (qd[4]*t3488 + t3831*t2443)*0.5
+      + (c_HL_HAA*t3487 - t3484*s_HL_HAA - (c_HL_HAA*t3486 - s_HL_HAA*t3485))*0.25;
+  const double t3841 = 0.25*(t3494*c_HL_HAA - t3491*s_HL_HAA - (c_HL_HAA*t3493 - s_HL_HAA*t3492))
+      + (t1543 + c_HL_HAA*t2440 - (t1546 + t2464*qd[3])*0.5 + 0.5*(t1545 + t2479*qd_r[3]));
+  const double t3842 = 0.25*(c_HL_HAA*t3505 + (k12*t454 - s_HL_HAA*t3511 - k13*t1199)
+                             - ((t436 + t459)*k12 - t3503*s_HL_HAA - k13*(t1192 + t1201) + c_HL_HAA*t3504));
+  const double t3843 = c_HL_HAA*t3521 + (t489*k12 - k13*t1186 - s_HL_HAA*t3517)
+      - 0.5*(qd_r[4]*t3520 + (t481*qd_r[0] + qd[1]*t1175) + t2545*qd[3])
+      + (qd[4]*t3519 + (t1177*qd_r[1] + qd[0]*t479) + qd_r[3]*t2511)*0.5 + t3842;
+  const double t3844 = t930*s_HR_HAA;
+  const double t3845 = t929*s_HR_HAA;
+  const double t3846 = qd[3]*s_HR_HAA;
+  const double t3847 = qd_r[3]*s_HR_HAA;
+  const double t3848 = t3771 - t1203*k17 - k18*t1220 - 0.5*(qd_r[1]*t564 + t3767 + t3544*qd_r[4] + t2592*qd[3])
+      + (t560*qd[1] + t3766 + qd_r[3]*t2569 + qd[4]*t3543)*0.5 + (t3769 - k18*(t513 + t514) - t1211*k17
+      - (t3770 - k18*(t504 + t506) - k17*(t1215 + t1218)))*0.25;
+  const double t3849 = (t2613*qd[4] + qd_r[3]*t2601)*0.5 - t2619*c_HR_HAA - (t2603*qd[3] + qd_r[4]*t2621)*0.5
+      + 0.25*(c_HR_HAA*t3550 + t548*s_HR_HAA - (t522*s_HR_HAA + c_HR_HAA*t3552));
+  const double t3850 = t3565*c_HR_HAA - (t3847*t2622 + qd_r[4]*t3560)*0.5 + (qd[4]*t3566 + t2614*t3846)*0.5
+      + 0.25*(s_HR_HAA*t3561 + t3562*c_HR_HAA - (t3564*c_HR_HAA + t3563*s_HR_HAA));
+  const double t3851 = t1551 + t1552 + 0.5*(qd_r[3]*t2625 + t1550) - (t1554 + t2627*qd[3])*0.5
+      + 0.25*(t3571*s_HR_HAA + c_HR_HAA*t3570 - (s_HR_HAA*t3569 + t3568*c_HR_HAA));
+  const double t3852 = t3587*s_HR_HAA - (t3557 + t546)*k18 - k17*t1235 + c_HR_HAA*t3582
+      - (t3580*s_HR_HAA - (t3554 + t534)*k18 + c_HR_HAA*t3581 - k17*(t1228 + t1240));
+  const double t3853 = k18*t582 + t3588*c_HR_HAA + (t3593*s_HR_HAA - t1224*k17)
+      + (t3574*qd[4] + (t563*qd[0] + qd_r[1]*t936) + qd_r[3]*t2690)*0.5
+      - 0.5*(qd_r[4]*t3575 + (qd[1]*t931 + t579*qd_r[0]) + t2689*qd[3]) + 0.25*t3852;
+  const double t3854 = c_HR_HAA*t3595 + (t3846*t2711 + t3599*qd[4])*0.5 - 0.5*(qd_r[4]*t3596 + t2695*t3847)
+      + 0.25*(t639*s_HR_HAA + t3597*c_HR_HAA - (t3598*c_HR_HAA + t619*s_HR_HAA));
+  const double t3855 = t3605*c_HR_HAA + t1634 - (qd[3]*t2727 + qd_r[4]*t591)*0.5 + (qd[4]*t599 + t2714*qd_r[3])*0.5
+      + 0.25*(s_HR_HAA*t3602 + c_HR_HAA*t3601 - (t3604*c_HR_HAA + t3603*s_HR_HAA));
+  const double t3856 = (t3846*t2744 + qd[4]*t3613)*0.5 + t3612*c_HR_HAA - (t2740*t3847 + t3607*qd_r[4])*0.5
+      + 0.25*(c_HR_HAA*t3608 + s_HR_HAA*t3611 - (t3610*s_HR_HAA + t3609*c_HR_HAA));
+  const double t3857 = t1559 + t1560 - 0.5*(t1558 + t2749*qd[3]) + (qd_r[3]*t2750 + t1565)*0.5
+      + 0.25*(t3617*c_HR_HAA + s_HR_HAA*t3618 - (t3616*s_HR_HAA + c_HR_HAA*t3615));
+  const double t3858 = t3644*s_HR_HAA - (t655 - t650)*k18 - k17*t1264 + c_HR_HAA*t3630
+      - (s_HR_HAA*t3637 - (-t630 + t635)*k18 - (t1251 + t1257)*k17 + t3638*c_HR_HAA);
+  const double t3859 = t3629*s_HR_HAA - (t3605*k18 + k17*t1249) + t3623*c_HR_HAA
+      - 0.5*(qd[3]*t2827 + (qd[1]*t968 + t616*qd_r[0] + qd_r[4]*t3621))
+      + (t960*qd_r[1] + t604*qd[0] + t3622*qd[4] + qd_r[3]*t2799)*0.5 + t3858*0.25;
+  const double t3860 = 0.5*(qd_r[3]*t2841 + qd[1]*t37 + qd[4]*t3656) + (t3182 - k2*t74)
       - 0.5*(qd[3]*t2831 + qd_r[1]*t30 + t3653*qd_r[4]) + 0.25*
-      (-((t680 + t81)*k2 + t3178 - (t1295 + t1297)*k3) + t3175 - t1292*k3 + t683*k2) + t3182;
-  const double t3860 = t93*s_FL_HAA;
-  const double t3861 = t80*s_FL_HAA;
-  const double t3862 = t2862*t75 - t3671*s_FL_HAA - 0.5*(t105*qd_r[1] + t2870*qd[3] + t3669*qd_r[4] + qd_r[0]*t715)
-      + (qd[4]*t3670 + t689*qd[0] + t2856*qd_r[3] + t114*qd[1])*0.5 + t1775*c_FL_HAA - t1313*k3
-      + 0.25*(c_FL_HAA*t3662 + t700*k2 - t3667*s_FL_HAA - t1308*k3
-              - (-(t1303 + t1310)*k3 - s_FL_HAA*t3666 + t3664*c_FL_HAA + t3663*k2));
-  const double t3863 = (qd_r[3]*t2911 + qd[0]*t722 + qd[4]*t3679 + t138*qd_r[1])*0.5 + k2*t738
-      + 0.25*(-(t3683*k2 - t3688*s_FL_HAA + c_FL_HAA*t3684 - (t1325 + t1327)*k3) - t1334*k3 + c_FL_HAA*t3689
-              - s_FL_HAA*t3682 + k2*t747) - t3676*s_FL_HAA - t1319*k3 + t3680*c_FL_HAA
-      - (qd[1]*t128 + t2902*qd[3] + t735*qd_r[0] + t3678*qd_r[4])*0.5;
-  const double t3864 = 0.5*(qd[1]*t219 + qd[4]*t3696 + qd_r[3]*t2919) - 0.5*(qd_r[4]*t3693 + t211*qd_r[1] + t2917*qd[3])
-      - t233*k7 + t3295 + 0.25*(-t3289*k7 - t1344*k8 + t3304 - (-(t1337 + t1349)*k8 - t3288*k7 + t3300));
-  const double t3865 = s_FR_HAA*t237;
-  const double t3866 = s_FR_HAA*t246;
-  const double t3867 = 0.25*(-t1362*k8 - s_FR_HAA*t3704 - (c_FR_HAA*t3706 - t3705*s_FR_HAA - (t1355 + t1358)*k8
-                                                           - k7*(t785 - t789)) - (-t779 + t776)*k7 + c_FR_HAA*t3707);
-  const double t3868 = c_FR_HAA*t2055 - 0.5*(t795*qd_r[0] + qd_r[1]*t213 + t2942*qd[3] + t3709*qd_r[4]) - s_FR_HAA*t3711
-      + t3867 + t2928*t234 - t1353*k8 + (t771*qd[0] + qd_r[3]*t2941 + qd[4]*t3710 + qd[1]*t221)*0.5;
-  const double t3869 = 0.25*(t3722*s_FR_HAA - (c_FR_HAA*t3726 - (t1365 + t1376)*k8 + s_FR_HAA*t3725 - (-t843 + t826)*k7)
-                             - k7*(t834 - t838) - k8*t1371 + c_FR_HAA*t3723);
-  const double t3870 = -(t816*qd_r[0] + t3716*qd_r[4] + qd[1]*t329 + qd[3]*t2977)*0.5 + c_FR_HAA*t3718
-      + (qd_r[3]*t2979 + qd_r[1]*t319 + qd[4]*t3717 + qd[0]*t803)*0.5 + t3869 - t3373*k7 - t1381*k8 + s_FR_HAA*t3720;
-  const double t3871 = t3415 + 0.25*(k12*t846 - k13*t1386 - (-k13*(t1390 + t1391) + t3421 + k12*(t407 + t847)) + t3425)
-      - 0.5*(t1393*qd_r[1] + t3733*qd_r[4] + t2998*qd[3]) - t421*k12 + (qd_r[3]*t3000 + qd[4]*t3730 + qd[1]*t1392)*0.5;
-  const double t3872 = -s_HL_HAA*t392;
-  const double t3873 = -t407*s_HL_HAA;
-  const double t3874 = c_HL_HAA*t2405 + (t862*qd[0] + qd[1]*t369 + qd_r[3]*t3016 + t3744*qd[4])*0.5
-      + 0.25*(c_HL_HAA*t3743 - (k12*(t868 + t871) + c_HL_HAA*t3742 - t3741*s_HL_HAA - k13*(t1400 + t1409)) - k13*t1405
-              + k12*t880 - t3740*s_HL_HAA) + t3017*t422 - (qd[3]*t3027 + qd_r[4]*t3745 + t382*qd_r[1] + t856*qd_r[0])*
-      0.5 - k13*t1398 - t3746*s_HL_HAA;
-  const double t3875 = -k13*t1415 - t3751*s_HL_HAA + t3752*c_HL_HAA
-      + (t3753*c_HL_HAA - (-s_HL_HAA*t3760 + k12*(t912 + t915) + c_HL_HAA*t3756 - k13*(t1424 + t1430)) - k13*t1422
-         + t926*k12 - t3755*s_HL_HAA)*0.25 - (t891*qd_r[0] + qd[1]*t475 + t3763*qd_r[4] + qd[3]*t3071)*0.5 + k12*t884
-      + (qd_r[3]*t3055 + t465*qd_r[1] + qd[4]*t3762 + t901*qd[0])*0.5;
-  const double t3876 = -0.5*(t3076*qd[3] + qd_r[1]*t1431 + qd_r[4]*t3768) - t580*k18
-      + 0.25*(-k18*t3530 + t3537 - k17*t1442 - (-t3532*k18 + t3541 - k17*(t1437 + t1438))) + t3547
-      + (t3765*qd[4] + qd[1]*t1432 + qd_r[3]*t3073)*0.5;
-  const double t3877 = -t549*s_HR_HAA;
-  const double t3878 = -t518*s_HR_HAA;
-  const double t3879 = c_HR_HAA*t3778 - k17*t1447 - (t940 - t943)*k18
-      - (c_HR_HAA*t3779 + s_HR_HAA*t3780 - k18*(-t947 + t949) - k17*(t1450 + t1453)) + t3781*s_HR_HAA;
-  const double t3880 = (t934*qd[0] + qd[1]*t558 + t3092*qd_r[3] + qd[4]*t3777)*0.5 - t1456*k17 + t2635*c_HR_HAA
-      - 0.5*(qd[3]*t3107 + qd_r[1]*t571 + t957*qd_r[0] + t3782*qd_r[4]) + t581*t3095 + 0.25*t3879 + t3783*s_HR_HAA;
-  const double t3881 = t3792*c_HR_HAA + t3797*s_HR_HAA - (t3794*s_HR_HAA - k17*(t1459 + t1464) + c_HR_HAA*t3795
-                                                          - (-t992 + t979)*k18) - t1470*k17 - (t987 - t989)*k18;
-  const double t3882 = -(qd[1]*t1475 + qd_r[0]*t963 + t3134*qd[3] + t3798*qd_r[4])*0.5 - k18*t1247 + t3788*s_HR_HAA
-      + (qd[4]*t3791 + qd_r[3]*t3136 + t1471*qd_r[1] + t994*qd[0])*0.5 - k17*t1474 + t3789*c_HR_HAA + 0.25*t3881;
-  const double t3883 = (t155 - t168)*0.25;
-  const double t3884 = 0.25*(t1331 + t1330 - (t1323 + t1320)) - t1315;
-  const double t3885 = 0.25*(t171 - (t1845 + t161) + t1842);
-  const double t3886 = t1066 + t1070 + 0.25*(t1053 + t1055 - (t1062 + t1060));
-  const double t3887 = -t3277;
-  const double t3888 = -t3269;
-  const double t3889 = 0.25*(t93 + t81);
-  const double t3890 = t3889 + t143;
-  const double t3891 = -t3681;
-  const double t3892 = -t3675;
-  const double t3893 = 0.25*(t2148 + t304);
-  const double t3894 = -t1377 + 0.25*(-t3357 + t3356);
-  const double t3895 = 0.25*(-t3366 + t3364);
-  const double t3896 = t1131 + 0.25*(t3369 - t3371);
-  const double t3897 = 0.25*(t238 + t246);
-  const double t3898 = t3897 + t268;
-  const double t3899 = 0.25*(-t439 + t427);
-  const double t3900 = 0.25*(-(t1426 + t1427) + t1419 + t1416) - t1411;
-  const double t3901 = 0.25*(t443 + t2429 - (t2432 + t433));
-  const double t3902 = t1182 + t1183 + 0.25*(t1193 + t1195 - (t1188 + t1190));
-  const double t3903 = -t3516;
-  const double t3904 = -t3510;
-  const double t3905 = (t407 + t440)*0.25;
-  const double t3906 = t3905 + t484;
-  const double t3907 = -t3754;
-  const double t3908 = -t3750;
-  const double t3909 = 0.25*(t620 + t639);
-  const double t3910 = 0.25*(-t3603 + t3602) - t1472;
-  const double t3911 = 0.25*(-t3610 + t3611);
-  const double t3912 = 0.25*(-t3616 + t3618) + t1244;
-  const double t3913 = 0.25*(t518 + t550);
-  const double t3914 = t605 + t3913;
+      (t3175 + t683*k2 - t1292*k3 - ((t680 + t81)*k2 + t3178 - (t1295 + t1297)*k3));
+  const double t3861 = t93*s_FL_HAA;
+  const double t3862 = t80*s_FL_HAA;
+  const double t3863 = t2862*t75 + t1775*c_FL_HAA - t3671*s_FL_HAA - t1313*k3
+      - 0.5*(t105*qd_r[1] + qd_r[0]*t715 + t3669*qd_r[4] + t2870*qd[3])
+      + (qd[4]*t3670 + (t689*qd[0] + t114*qd[1]) + t2856*qd_r[3])*0.5
+      + 0.25*(c_FL_HAA*t3662 + (t700*k2 - t3667*s_FL_HAA) - t1308*k3
+              - (t3663*k2 - s_FL_HAA*t3666 - (t1303 + t1310)*k3 + t3664*c_FL_HAA));
+  const double t3864 = (qd_r[3]*t2911 + (qd[0]*t722 + t138*qd_r[1] + qd[4]*t3679))*0.5
+      + (k2*t738 - t1319*k3 - t3676*s_FL_HAA + t3680*c_FL_HAA) - (qd[1]*t128 + t735*qd_r[0] + t3678*qd_r[4]
+      + t2902*qd[3])*0.5 + 0.25*(k2*t747 - s_FL_HAA*t3682 - t1334*k3 + c_FL_HAA*t3689
+                                 - (t3683*k2 - t3688*s_FL_HAA - (t1325 + t1327)*k3 + c_FL_HAA*t3684));
+  const double t3865 = 0.5*(qd[1]*t219 + qd_r[3]*t2919 + qd[4]*t3696) + (t3295 - t233*k7)
+      - 0.5*(qd_r[4]*t3693 + (t211*qd_r[1] + t2917*qd[3])) + 0.25*
+      (t3304 - t3289*k7 - t1344*k8 - (t3300 - t3288*k7 - (t1337 + t1349)*k8));
+  const double t3866 = s_FR_HAA*t237;
+  const double t3867 = s_FR_HAA*t246;
+  const double t3868 = c_FR_HAA*t3707 - (t1362*k8 + (s_FR_HAA*t3704 + (-t779 + t776)*k7))
+      - (c_FR_HAA*t3706 - (t3705*s_FR_HAA + k7*(t785 - t789)) - (t1355 + t1358)*k8);
+  const double t3869 = c_FR_HAA*t2055 + t2928*t234 - s_FR_HAA*t3711 - t1353*k8
+      - 0.5*(t795*qd_r[0] + qd_r[1]*t213 + t3709*qd_r[4] + t2942*qd[3])
+      + (t771*qd[0] + qd[1]*t221 + qd[4]*t3710 + qd_r[3]*t2941)*0.5 + 0.25*t3868;
+  const double t3870 = 0.25*(t3722*s_FR_HAA - k7*(t834 - t838) - k8*t1371 + c_FR_HAA*t3723
+                             - (c_FR_HAA*t3726 + (s_FR_HAA*t3725 - (-t843 + t826)*k7 - (t1365 + t1376)*k8)));
+  const double t3871 = c_FR_HAA*t3718 + (s_FR_HAA*t3720 - (t3373*k7 + t1381*k8))
+      - (t816*qd_r[0] + qd[1]*t329 + t3716*qd_r[4] + qd[3]*t2977)*0.5
+      + (qd_r[3]*t2979 + (qd_r[1]*t319 + qd[0]*t803 + qd[4]*t3717))*0.5 + t3870;
+  const double t3872 = t3415 - t421*k12 - 0.5*(t1393*qd_r[1] + t2998*qd[3] + t3733*qd_r[4])
+      + (qd_r[3]*t3000 + qd[1]*t1392 + qd[4]*t3730)*0.5 + 0.25*
+      (k12*t846 + t3425 - k13*t1386 - (t3421 + k12*(t407 + t847) - k13*(t1390 + t1391)));
+  const double t3873 = -s_HL_HAA*t392;
+  const double t3874 = -t407*s_HL_HAA;
+  const double t3875 = 0.25*(c_HL_HAA*t3743 + (k12*t880 - t3740*s_HL_HAA) - k13*t1405
+                             - (k12*(t868 + t871) - t3741*s_HL_HAA + c_HL_HAA*t3742 - k13*(t1400 + t1409)));
+  const double t3876 = c_HL_HAA*t2405 + t3017*t422 - k13*t1398 - t3746*s_HL_HAA
+      + (t862*qd[0] + qd[1]*t369 + t3744*qd[4] + qd_r[3]*t3016)*0.5
+      - (qd[3]*t3027 + (qd_r[4]*t3745 + (t382*qd_r[1] + t856*qd_r[0])))*0.5 + t3875;
+  const double t3877 = (t3753*c_HL_HAA + (t926*k12 - t3755*s_HL_HAA - k13*t1422)
+                        - (k12*(t912 + t915) - s_HL_HAA*t3760 - k13*(t1424 + t1430) + c_HL_HAA*t3756))*0.25;
+  const double t3878 = k12*t884 - k13*t1415 - t3751*s_HL_HAA + t3752*c_HL_HAA
+      - (t891*qd_r[0] + qd[1]*t475 + t3763*qd_r[4] + qd[3]*t3071)*0.5
+      + (qd_r[3]*t3055 + (t465*qd_r[1] + t901*qd[0] + qd[4]*t3762))*0.5 + t3877;
+  const double t3879 = t3547 - t580*k18 - 0.5*(t3076*qd[3] + qd_r[1]*t1431 + qd_r[4]*t3768)
+      + (t3765*qd[4] + (qd[1]*t1432 + qd_r[3]*t3073))*0.5 + 0.25*
+      (t3537 - k18*t3530 - k17*t1442 - (t3541 - t3532*k18 - k17*(t1437 + t1438)));
+  const double t3880 = -t549*s_HR_HAA;
+  const double t3881 = -t518*s_HR_HAA;
+  const double t3882 = c_HR_HAA*t3778 + (t3781*s_HR_HAA - (t940 - t943)*k18) - k17*t1447
+      - (c_HR_HAA*t3779 + (s_HR_HAA*t3780 - k18*(-t947 + t949)) - k17*(t1450 + t1453));
+  const double t3883 = (t934*qd[0] + qd[1]*t558 + qd[4]*t3777 + t3092*qd_r[3])*0.5
+      + (t2635*c_HR_HAA + t581*t3095 - t1456*k17 + t3783*s_HR_HAA)
+      - 0.5*(qd[3]*t3107 + (qd_r[1]*t571 + t957*qd_r[0] + t3782*qd_r[4])) + 0.25*t3882;
+  const double t3884 = t3792*c_HR_HAA + (t3797*s_HR_HAA - (t987 - t989)*k18 - t1470*k17)
+      - (t3794*s_HR_HAA - (-t992 + t979)*k18 - k17*(t1459 + t1464) + c_HR_HAA*t3795);
+  const double t3885 = t3788*s_HR_HAA - (k18*t1247 + k17*t1474) + t3789*c_HR_HAA
+      - (qd[1]*t1475 + qd_r[0]*t963 + t3798*qd_r[4] + t3134*qd[3])*0.5
+      + (qd[4]*t3791 + (t1471*qd_r[1] + t994*qd[0]) + qd_r[3]*t3136)*0.5 + 0.25*t3884;
+  const double t3886 = (t155 - t168)*0.25;
+  const double t3887 = 0.25*(t1331 + t1330 - (t1323 + t1320)) - t1315;
+  const double t3888 = 0.25*(t171 + t1842 - (t1845 + t161));
+  const double t3889 = t1066 + t1070 + 0.25*(t1053 + t1055 - (t1062 + t1060));
+  const double t3890 = -t3277;
+  const double t3891 = -t3269;
+  const double t3892 = 0.25*(t93 + t81);
+  const double t3893 = t3892 + t143;
+  const double t3894 = -t3681;
+  const double t3895 = -t3675;
+  const double t3896 = 0.25*(t2148 + t304);
+  const double t3897 = -t1377 + 0.25*(-t3357 + t3356);
+  const double t3898 = 0.25*(-t3366 + t3364);
+  const double t3899 = t1131 + 0.25*(t3369 - t3371);
+  const double t3900 = 0.25*(t238 + t246);
+  const double t3901 = t3900 + t268;
+  const double t3902 = 0.25*(-t439 + t427);
+  const double t3903 = 0.25*(t1419 + t1416 - (t1426 + t1427)) - t1411;
+  const double t3904 = 0.25*(t443 + t2429 - (t2432 + t433));
+  const double t3905 = t1182 + t1183 + 0.25*(t1193 + t1195 - (t1188 + t1190));
+  const double t3906 = -t3516;
+  const double t3907 = -t3510;
+  const double t3908 = (t407 + t440)*0.25;
+  const double t3909 = t3908 + t484;
+  const double t3910 = -t3754;
+  const double t3911 = -t3750;
+  const double t3912 = 0.25*(t620 + t639);
+  const double t3913 = 0.25*(-t3603 + t3602) - t1472;
+  const double t3914 = 0.25*(-t3610 + t3611);
+  const double t3915 = 0.25*(-t3616 + t3618) + t1244;
+  const double t3916 = 0.25*(t518 + t550);
+  const double t3917 = t605 + t3916;
   Y[0] = 0.0;  // (0, 0)
   Y[1] = 0.0;  // (0, 1)
   Y[2] = 0.0;  // (0, 2)
@@ -6887,413 +5951,414 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[9] = 0.0;  // (0, 9)
   Y[10] = 0.0;  // (0, 10)
   Y[11] = 0.0;  // (0, 11)
-  Y[12] = 0.25*(-t23 + t25 + t27) + (t34*qd_r[5] + t41*qd[4])*0.5 - (qd[5]*t44 + t47*qd_r[4])*0.5;  // (0, 12)
-  Y[13] = t48 + t59 + 0.25*(t62 + t65 - t72) + t73;  // (0, 13)
+  Y[12] = 0.25*(t25 + t27 - t23) + (t34*qd_r[5] + t41*qd[4])*0.5 - (qd[5]*t44 + t47*qd_r[4])*0.5;  // (0, 12)
+  Y[13] = t48 + t73 + t59 + 0.25*(t62 + t65 - t72);  // (0, 13)
   Y[14] = 0.0;  // (0, 14)
   Y[15] = 0.0;  // (0, 15)
   Y[16] = 0.0;  // (0, 16)
   Y[17] = 0.0;  // (0, 17)
-  Y[18] = -t76 + (t83 - t96 + t102)*0.25 - (qd_r[4]*t109 + qd[5]*t116)*0.5
-      + (qd[4]*t119 + t122*qd_r[5])*0.5;  // (0, 18)
+  Y[18] = (qd[4]*t119 + t122*qd_r[5])*0.5 - (t76 + (qd_r[4]*t109 + qd[5]*t116)*0.5)
+      + (t83 + t102 - t96)*0.25;  // (0, 18)
   Y[19] = 0.0;  // (0, 19)
   Y[20] = 0.0;  // (0, 20)
   Y[21] = 0.0;  // (0, 21)
   Y[22] = 0.0;  // (0, 22)
-  Y[23] = -0.5*(qd[5]*t132 + t142*qd_r[4]) - t148 + (qd[4]*t150 + t152*qd_r[5])*0.5
-      + 0.25*(t165 - t180 + t183);  // (0, 23)
+  Y[23] = (qd[4]*t150 + t152*qd_r[5])*0.5 - (0.5*(qd[5]*t132 + t142*qd_r[4]) + t148)
+      + 0.25*(t165 + t183 - t180);  // (0, 23)
   Y[24] = 0.0;  // (0, 24)
   Y[25] = 0.0;  // (0, 25)
   Y[26] = 0.0;  // (0, 26)
   Y[27] = 0.0;  // (0, 27)
   Y[28] = 0.0;  // (0, 28)
-  Y[29] = 0.25*(t189 - t198 + t201) + t202 + t209 + t210;  // (0, 29)
+  Y[29] = 0.25*(t189 + t201 - t198) + (t202 + t210 + t209);  // (0, 29)
   Y[30] = 0.0;  // (0, 30)
   Y[31] = 0.0;  // (0, 31)
   Y[32] = 0.0;  // (0, 32)
   Y[33] = 0.0;  // (0, 33)
-  Y[34] = -0.5*(qd_r[4]*t218 + qd[5]*t226) + (t229*qd_r[5] + qd[4]*t232)*0.5 - t235
-      + 0.25*(t244 - t260 + t267);  // (0, 34)
+  Y[34] = (t229*qd_r[5] + qd[4]*t232)*0.5 - (0.5*(qd_r[4]*t218 + qd[5]*t226) + t235)
+      + 0.25*(t244 + t267 - t260);  // (0, 34)
   Y[35] = 0.0;  // (0, 35)
   Y[36] = 0.0;  // (0, 36)
   Y[37] = 0.0;  // (0, 37)
   Y[38] = 0.0;  // (0, 38)
-  Y[39] = -t273 + 0.25*(t288 + t293 - t313) + (t323*qd_r[5] + qd[4]*t333)*0.5
-      - (qd_r[4]*t335 + qd[5]*t337)*0.5;  // (0, 39)
+  Y[39] = (t323*qd_r[5] + qd[4]*t333)*0.5 - t273 - (qd_r[4]*t335 + qd[5]*t337)*0.5
+      + 0.25*(t288 + t293 - t313);  // (0, 39)
   Y[40] = 0.0;  // (0, 40)
   Y[41] = 0.0;  // (0, 41)
   Y[42] = 0.0;  // (0, 42)
   Y[43] = 0.0;  // (0, 43)
   Y[44] = 0.0;  // (0, 44)
-  Y[45] = t338 + t345 + t346 + 0.25*(t352 - t361 + t364);  // (0, 45)
+  Y[45] = t338 + t346 + t345 + 0.25*(t352 + t364 - t361);  // (0, 45)
   Y[46] = 0.0;  // (0, 46)
   Y[47] = 0.0;  // (0, 47)
   Y[48] = 0.0;  // (0, 48)
   Y[49] = 0.0;  // (0, 49)
-  Y[50] = -0.5*(qd[5]*t374 + t384*qd_r[4]) + (t387*qd_r[5] + t390*qd[4])*0.5 + 0.25*(-t405 + t413 + t420)
-      - t423;  // (0, 50)
+  Y[50] = (t387*qd_r[5] + t390*qd[4])*0.5 - (0.5*(qd[5]*t374 + t384*qd_r[4]) + t423)
+      + 0.25*(t413 + t420 - t405);  // (0, 50)
   Y[51] = 0.0;  // (0, 51)
   Y[52] = 0.0;  // (0, 52)
   Y[53] = 0.0;  // (0, 53)
   Y[54] = 0.0;  // (0, 54)
-  Y[55] = 0.25*(t436 - t454 + t459) - (t469*qd_r[4] + qd[5]*t479)*0.5 + (t481*qd_r[5] + t483*qd[4])*0.5
-      - t489;  // (0, 55)
+  Y[55] = 0.25*(t436 + t459 - t454) + ((t481*qd_r[5] + t483*qd[4])*0.5
+                                       - ((t469*qd_r[4] + qd[5]*t479)*0.5 + t489));  // (0, 55)
   Y[56] = 0.0;  // (0, 56)
   Y[57] = 0.0;  // (0, 57)
   Y[58] = 0.0;  // (0, 58)
   Y[59] = 0.0;  // (0, 59)
   Y[60] = 0.0;  // (0, 60)
-  Y[61] = t490 + t497 + t498 + 0.25*(t505 + t507 - t516);  // (0, 61)
+  Y[61] = t490 + t498 + t497 + 0.25*(t505 + t507 - t516);  // (0, 61)
   Y[62] = 0.0;  // (0, 62)
   Y[63] = 0.0;  // (0, 63)
   Y[64] = 0.0;  // (0, 64)
   Y[65] = 0.0;  // (0, 65)
-  Y[66] = 0.25*(t525 + t535 - t553) - 0.5*(qd[5]*t563 + qd_r[4]*t573) + 0.5*(qd[4]*t576 + t579*qd_r[5])
-      - t582;  // (0, 66)
+  Y[66] = 0.25*(t525 + t535 - t553) + 0.5*(qd[4]*t576 + t579*qd_r[5])
+      - (0.5*(qd[5]*t563 + qd_r[4]*t573) + t582);  // (0, 66)
   Y[67] = 0.0;  // (0, 67)
   Y[68] = 0.0;  // (0, 68)
   Y[69] = 0.0;  // (0, 69)
   Y[70] = 0.0;  // (0, 70)
-  Y[71] = -0.5*(t593*qd_r[4] + qd[5]*t604) - t610 + (qd[4]*t613 + t616*qd_r[5])*0.5
+  Y[71] = (qd[4]*t613 + t616*qd_r[5])*0.5 - (0.5*(t593*qd_r[4] + qd[5]*t604) + t610)
       + 0.25*(t630 + t636 - t656);  // (0, 71)
   Y[72] = t657 + qdd_r[4] + t660;  // (0, 72)
-  Y[73] = qd_r[2]*t54 + t663 + t678 + t49*qd[2];  // (0, 73)
-  Y[74] = 0.25*(t680 + t81 - t683) - 0.5*t684 + t685*0.5 + t74;  // (0, 74)
+  Y[73] = qd_r[2]*t54 + t49*qd[2] + t663 + t678;  // (0, 73)
+  Y[74] = 0.25*(t680 + t81 - t683) + (t74 - 0.5*t684 + t685*0.5);  // (0, 74)
   Y[75] = 0.0;  // (0, 75)
-  Y[76] = -0.5*(qd[5]*t689 + qd_r[4]*t693) + 0.25*(-t700 + t703 + t708) + t709
-      + (qd[4]*t712 + t715*qd_r[5])*0.5;  // (0, 76)
+  Y[76] = t709 - 0.5*(qd[5]*t689 + qd_r[4]*t693) + (qd[4]*t712 + t715*qd_r[5])*0.5
+      + 0.25*(t703 + t708 - t700);  // (0, 76)
   Y[77] = 0.0;  // (0, 77)
-  Y[78] = -0.5*(qd[5]*t722 + t729*qd_r[4]) + (qd[4]*t732 + t735*qd_r[5])*0.5 - t738
-      + 0.25*(-t747 + t753 + t757);  // (0, 78)
-  Y[79] = (t238 - (t247 + t759) + t761)*0.25 + t233 + t762*0.5 - 0.5*t763;  // (0, 79)
+  Y[78] = (qd[4]*t732 + t735*qd_r[5])*0.5 - (0.5*(qd[5]*t722 + t729*qd_r[4]) + t738)
+      + 0.25*(t753 + t757 - t747);  // (0, 78)
+  Y[79] = (t238 + t761 - (t247 + t759))*0.25 + (t233 + t762*0.5 - 0.5*t763);  // (0, 79)
   Y[80] = 0.0;  // (0, 80)
-  Y[81] = -(t767*qd_r[4] + t771*qd[5])*0.5 + 0.25*(-t780 + t786 + t789) + (qd[4]*t792 + t795*qd_r[5])*0.5
-      + t796;  // (0, 81)
+  Y[81] = t796 - (t767*qd_r[4] + t771*qd[5])*0.5 + (qd[4]*t792 + t795*qd_r[5])*0.5
+      + 0.25*(t786 + t789 - t780);  // (0, 81)
   Y[82] = 0.0;  // (0, 82)
-  Y[83] = -(qd[5]*t803 + t810*qd_r[4])*0.5 - t813 + (t816*qd_r[5] + t819*qd[4])*0.5
-      + 0.25*(t827 - t839 + t843);  // (0, 83)
-  Y[84] = t421 + 0.5*t844 + 0.25*(-t846 + t407 + t847) - t848*0.5;  // (0, 84)
+  Y[83] = (t816*qd_r[5] + t819*qd[4])*0.5 - ((qd[5]*t803 + t810*qd_r[4])*0.5 + t813)
+      + 0.25*(t827 + t843 - t839);  // (0, 83)
+  Y[84] = t421 + 0.5*t844 - t848*0.5 + 0.25*(t407 + t847 - t846);  // (0, 84)
   Y[85] = 0.0;  // (0, 85)
-  Y[86] = (t852*qd[4] + t856*qd_r[5])*0.5 - 0.5*(qd_r[4]*t859 + qd[5]*t862) + 0.25*(t868 + t871 - t880)
-      + t881;  // (0, 86)
+  Y[86] = (t852*qd[4] + t856*qd_r[5])*0.5 + t881 - 0.5*(qd_r[4]*t859 + qd[5]*t862)
+      + 0.25*(t868 + t871 - t880);  // (0, 86)
   Y[87] = 0.0;  // (0, 87)
-  Y[88] = -t884 + (t891*qd_r[5] + qd[4]*t898)*0.5 - (qd[5]*t901 + t904*qd_r[4])*0.5
+  Y[88] = (t891*qd_r[5] + qd[4]*t898)*0.5 - t884 - (qd[5]*t901 + t904*qd_r[4])*0.5
       + 0.25*(t912 + t915 - t926);  // (0, 88)
   Y[89] = t580 + t927*0.5 - 0.5*t928 + 0.25*(t929 + t518 - (t930 + t549));  // (0, 89)
   Y[90] = 0.0;  // (0, 90)
-  Y[91] = -0.5*(qd[5]*t934 + t938*qd_r[4]) + 0.25*(-t944 + t947 + t950) + t951
-      + 0.5*(qd[4]*t954 + t957*qd_r[5]);  // (0, 91)
+  Y[91] = t951 - 0.5*(qd[5]*t934 + t938*qd_r[4]) + 0.5*(qd[4]*t954 + t957*qd_r[5])
+      + 0.25*(t947 + t950 - t944);  // (0, 91)
   Y[92] = 0.0;  // (0, 92)
-  Y[93] = (t963*qd_r[5] + qd[4]*t969)*0.5 - t972 + 0.25*(t980 - t990 + t992)
-      - (qd[5]*t994 + t996*qd_r[4])*0.5;  // (0, 93)
+  Y[93] = (t963*qd_r[5] + qd[4]*t969)*0.5 - t972 - (qd[5]*t994 + t996*qd_r[4])*0.5
+      + 0.25*(t980 + t992 - t990);  // (0, 93)
   Y[94] = 0.0;  // (1, 0)
   Y[95] = 0.0;  // (1, 1)
   Y[96] = 0.0;  // (1, 2)
   Y[97] = 0.0;  // (1, 3)
   Y[98] = 0.0;  // (1, 4)
-  Y[99] = qdd_r[5] + t12 + t999;  // (1, 5)
-  Y[100] = 0.25*(t1 - (t5 + t1000) + t1001);  // (1, 6)
+  Y[99] = qdd_r[5] + t999 + t12;  // (1, 5)
+  Y[100] = 0.25*(t1 + t1001 - (t5 + t1000));  // (1, 6)
   Y[101] = 0.0;  // (1, 7)
   Y[102] = 0.0;  // (1, 8)
   Y[103] = 0.0;  // (1, 9)
   Y[104] = 0.0;  // (1, 10)
   Y[105] = 0.0;  // (1, 11)
-  Y[106] = -t1005 + (t1007 - t1010 + t1012)*0.25 + t998*t47 + t41*t997;  // (1, 12)
-  Y[107] = t57*t39 + 0.25*(t1015 - t1020 + t1022) + t1025 + t56*t32;  // (1, 13)
+  Y[106] = t998*t47 - t1005 + t41*t997 + (t1007 + t1012 - t1010)*0.25;  // (1, 12)
+  Y[107] = t57*t39 + t56*t32 + t1025 + 0.25*(t1015 + t1022 - t1020);  // (1, 13)
   Y[108] = 0.0;  // (1, 14)
   Y[109] = 0.0;  // (1, 15)
   Y[110] = 0.0;  // (1, 16)
   Y[111] = 0.0;  // (1, 17)
-  Y[112] = 0.25*(-t1032 + t1038 + t1040) + (qd_r[3]*t109 + t1041)*0.5 - t1047 - (t1048 + t119*qd[3])*0.5;  // (1, 18)
+  Y[112] = 0.25*(t1038 + t1040 - t1032) + ((qd_r[3]*t109 + t1041)*0.5 - t1047 - (t1048 + t119*qd[3])*0.5);  // (1, 18)
   Y[113] = 0.0;  // (1, 19)
   Y[114] = 0.0;  // (1, 20)
   Y[115] = 0.0;  // (1, 21)
   Y[116] = 0.0;  // (1, 22)
-  Y[117] = (t1050 + t142*qd_r[3])*0.5 + (t1052 - t1059 + t1065)*0.25 - t1073 - (t150*qd[3] + t1075)*0.5;  // (1, 23)
+  Y[117] = (t1050 + t142*qd_r[3])*0.5 - t1073 - (t150*qd[3] + t1075)*0.5 + (t1052 + t1065 - t1059)*0.25;  // (1, 23)
   Y[118] = 0.0;  // (1, 24)
   Y[119] = 0.0;  // (1, 25)
   Y[120] = 0.0;  // (1, 26)
   Y[121] = 0.0;  // (1, 27)
   Y[122] = 0.0;  // (1, 28)
-  Y[123] = t1078 + 0.25*(t1082 + t1084 - t1090) + t223*t57 + t56*t215;  // (1, 29)
+  Y[123] = t1078 + (t223*t57 + t56*t215) + 0.25*(t1082 + t1084 - t1090);  // (1, 29)
   Y[124] = 0.0;  // (1, 30)
   Y[125] = 0.0;  // (1, 31)
   Y[126] = 0.0;  // (1, 32)
   Y[127] = 0.0;  // (1, 33)
-  Y[128] = -0.5*(t1091 + qd[3]*t232) + 0.25*(t1096 - t1102 + t1104) - t1109 + (qd_r[3]*t218 + t1110)*0.5;  // (1, 34)
+  Y[128] = (qd_r[3]*t218 + t1110)*0.5 - (0.5*(t1091 + qd[3]*t232) + t1109) + 0.25*(t1096 + t1104 - t1102);  // (1, 34)
   Y[129] = 0.0;  // (1, 35)
   Y[130] = 0.0;  // (1, 36)
   Y[131] = 0.0;  // (1, 37)
   Y[132] = 0.0;  // (1, 38)
-  Y[133] = -(t1112 + t333*qd[3])*0.5 + (qd_r[3]*t335 + t1114)*0.5 + 0.25*(t1116 + t1122 - t1129) - t1133;  // (1, 39)
+  Y[133] = (qd_r[3]*t335 + t1114)*0.5 - ((t1112 + t333*qd[3])*0.5 + t1133) + 0.25*(t1116 + t1122 - t1129);  // (1, 39)
   Y[134] = 0.0;  // (1, 40)
   Y[135] = 0.0;  // (1, 41)
   Y[136] = 0.0;  // (1, 42)
   Y[137] = 0.0;  // (1, 43)
   Y[138] = 0.0;  // (1, 44)
-  Y[139] = 0.25*(-t1140 + t1143 + t1147) + t57*t371 + t375*t56 + t1150;  // (1, 45)
+  Y[139] = 0.25*(t1143 + t1147 - t1140) + (t57*t371 + t375*t56 + t1150);  // (1, 45)
   Y[140] = 0.0;  // (1, 46)
   Y[141] = 0.0;  // (1, 47)
   Y[142] = 0.0;  // (1, 48)
   Y[143] = 0.0;  // (1, 49)
-  Y[144] = (qd_r[3]*t384 + t1151)*0.5 + 0.25*(t1153 + t1159 - t1166) - t1173 - (t390*qd[3] + t1174)*0.5;  // (1, 50)
+  Y[144] = (qd_r[3]*t384 + t1151)*0.5 - t1173 - (t390*qd[3] + t1174)*0.5 + 0.25*(t1153 + t1159 - t1166);  // (1, 50)
   Y[145] = 0.0;  // (1, 51)
   Y[146] = 0.0;  // (1, 52)
   Y[147] = 0.0;  // (1, 53)
   Y[148] = 0.0;  // (1, 54)
-  Y[149] = 0.5*(t469*qd_r[3] + t1176) - (t1178 + t483*qd[3])*0.5 - t1186 + 0.25*(t1192 - t1199 + t1201);  // (1, 55)
+  Y[149] = 0.5*(t469*qd_r[3] + t1176) - t1186 - (t1178 + t483*qd[3])*0.5 + 0.25*(t1192 + t1201 - t1199);  // (1, 55)
   Y[150] = 0.0;  // (1, 56)
   Y[151] = 0.0;  // (1, 57)
   Y[152] = 0.0;  // (1, 58)
   Y[153] = 0.0;  // (1, 59)
   Y[154] = 0.0;  // (1, 60)
-  Y[155] = t564*t56 + t1204 + t560*t57 + 0.25*(-t1211 + t1215 + t1218);  // (1, 61)
+  Y[155] = t564*t56 + t560*t57 + t1204 + 0.25*(t1215 + t1218 - t1211);  // (1, 61)
   Y[156] = 0.0;  // (1, 62)
   Y[157] = 0.0;  // (1, 63)
   Y[158] = 0.0;  // (1, 64)
   Y[159] = 0.0;  // (1, 65)
-  Y[160] = -0.5*(t1219 + t576*qd[3]) - t1224 + (t1225 + qd_r[3]*t573)*0.5 + 0.25*(t1228 - t1235 + t1240);  // (1, 66)
+  Y[160] = (t1225 + qd_r[3]*t573)*0.5 - (0.5*(t1219 + t576*qd[3]) + t1224) + 0.25*(t1228 + t1240 - t1235);  // (1, 66)
   Y[161] = 0.0;  // (1, 67)
   Y[162] = 0.0;  // (1, 68)
   Y[163] = 0.0;  // (1, 69)
   Y[164] = 0.0;  // (1, 70)
-  Y[165] = -0.5*(qd[3]*t613 + t1241) + (qd_r[3]*t593 + t1242)*0.5 - t1249 + 0.25*(t1251 + t1257 - t1264);  // (1, 71)
+  Y[165] = (qd_r[3]*t593 + t1242)*0.5 - (0.5*(qd[3]*t613 + t1241) + t1249) + 0.25*(t1251 + t1257 - t1264);  // (1, 71)
   Y[166] = -qdd_r[3] + t1269;  // (1, 72)
-  Y[167] = t1270 + t1272*t56 + t1284 + t1285 + t57*t1287;  // (1, 73)
-  Y[168] = t998*t55 + 0.25*(-t1292 + t1295 + t1297) - t1298 + t997*t58 + t1299;  // (1, 74)
+  Y[167] = t1270 + t1285 + t1272*t56 + (t1284 + t57*t1287);  // (1, 73)
+  Y[168] = t998*t55 - t1298 + t997*t58 + t1299 + 0.25*(t1295 + t1297 - t1292);  // (1, 74)
   Y[169] = 0.0;  // (1, 75)
-  Y[170] = t998*t693 + 0.25*(t1303 - t1308 + t1310) + t997*t712 - t1313 + t1314;  // (1, 76)
+  Y[170] = t998*t693 + t997*t712 + (t1314 - t1313) + 0.25*(t1303 + t1310 - t1308);  // (1, 76)
   Y[171] = 0.0;  // (1, 77)
-  Y[172] = -0.5*(qd[3]*t732 + t138*qd_r[5]) + 0.5*(qd_r[3]*t729 + qd[5]*t128) - t1319
+  Y[172] = 0.5*(qd_r[3]*t729 + qd[5]*t128) - (0.5*(qd[3]*t732 + t138*qd_r[5]) + t1319)
       + 0.25*(t1325 + t1327 - t1334);  // (1, 78)
-  Y[173] = t998*t205 + t1335 + t207*t997 + 0.25*(t1337 - t1344 + t1349) - t1350;  // (1, 79)
+  Y[173] = t998*t205 - t1350 + t207*t997 + t1335 + 0.25*(t1337 + t1349 - t1344);  // (1, 79)
   Y[174] = 0.0;  // (1, 80)
-  Y[175] = t997*t792 - t1353 + 0.25*(t1355 + t1358 - t1362) + t767*t998 + t1363;  // (1, 81)
+  Y[175] = t997*t792 + (t1363 - t1353) + t767*t998 + 0.25*(t1355 + t1358 - t1362);  // (1, 81)
   Y[176] = 0.0;  // (1, 82)
-  Y[177] = -0.5*(t819*qd[3] + t319*qd_r[5]) + (qd_r[3]*t810 + qd[5]*t329)*0.5 + 0.25*(t1365 - t1371 + t1376)
-      - t1381;  // (1, 83)
-  Y[178] = t998*t344 + 0.25*(-t1386 + t1390 + t1391) + t1394 - t1395 + t997*t342;  // (1, 84)
+  Y[177] = (qd_r[3]*t810 + qd[5]*t329)*0.5 - (0.5*(t819*qd[3] + t319*qd_r[5]) + t1381)
+      + 0.25*(t1365 + t1376 - t1371);  // (1, 83)
+  Y[178] = t998*t344 - t1395 + t997*t342 + t1394 + 0.25*(t1390 + t1391 - t1386);  // (1, 84)
   Y[179] = 0.0;  // (1, 85)
-  Y[180] = t852*t997 + t998*t859 - t1398 + 0.25*(t1400 - t1405 + t1409) + t1410;  // (1, 86)
+  Y[180] = t852*t997 + t998*t859 + (t1410 - t1398) + 0.25*(t1400 + t1409 - t1405);  // (1, 86)
   Y[181] = 0.0;  // (1, 87)
-  Y[182] = -t1415 + (qd[5]*t475 + qd_r[3]*t904)*0.5 + 0.25*(-t1422 + t1424 + t1430)
-      - 0.5*(t465*qd_r[5] + t898*qd[3]);  // (1, 88)
-  Y[183] = t1433 - t1434 + t997*t493 + 0.25*(t1437 + t1438 - t1442) + t998*t496;  // (1, 89)
+  Y[182] = (qd[5]*t475 + qd_r[3]*t904)*0.5 - t1415 - 0.5*(t465*qd_r[5] + t898*qd[3])
+      + 0.25*(t1424 + t1430 - t1422);  // (1, 88)
+  Y[183] = t1433 + (t997*t493 - t1434 + t998*t496) + 0.25*(t1437 + t1438 - t1442);  // (1, 89)
   Y[184] = 0.0;  // (1, 90)
-  Y[185] = t997*t954 + (-t1447 + t1450 + t1453)*0.25 - t1456 + t998*t938 + t1457;  // (1, 91)
+  Y[185] = t997*t954 + (t1457 - t1456) + t998*t938 + (t1450 + t1453 - t1447)*0.25;  // (1, 91)
   Y[186] = 0.0;  // (1, 92)
-  Y[187] = 0.25*(t1459 + t1464 - t1470) - (qd[3]*t969 + t1471*qd_r[5])*0.5 - t1474
-      + (qd[5]*t1475 + qd_r[3]*t996)*0.5;  // (1, 93)
+  Y[187] = 0.25*(t1459 + t1464 - t1470) + ((qd[5]*t1475 + qd_r[3]*t996)*0.5
+                                           - ((qd[3]*t969 + t1471*qd_r[5])*0.5 + t1474));  // (1, 93)
   Y[188] = 0.0;  // (2, 0)
   Y[189] = 0.0;  // (2, 1)
   Y[190] = 0.0;  // (2, 2)
   Y[191] = 0.0;  // (2, 3)
   Y[192] = 0.0;  // (2, 4)
-  Y[193] = -qdd_r[4] + t1476 + t660;  // (2, 5)
-  Y[194] = qdd_r[3] + t1477 + t1478;  // (2, 6)
+  Y[193] = t1476 - qdd_r[4] + t660;  // (2, 5)
+  Y[194] = qdd_r[3] + t1478 + t1477;  // (2, 6)
   Y[195] = 0.0;  // (2, 7)
   Y[196] = 0.0;  // (2, 8)
   Y[197] = 0.0;  // (2, 9)
   Y[198] = 0.0;  // (2, 10)
   Y[199] = 0.0;  // (2, 11)
-  Y[200] = t13*t34 + t44*t14 - t1481 + (t1482 - t1483 + t1484)*0.25;  // (2, 12)
-  Y[201] = t1486 + t1487 + 0.25*(-t1488 + t1489 + t1297) + t1491;  // (2, 13)
+  Y[200] = t13*t34 - t1481 + t44*t14 + (t1482 + t1484 - t1483)*0.25;  // (2, 12)
+  Y[201] = t1486 + t1491 + t1487 + 0.25*(t1489 + t1297 - t1488);  // (2, 13)
   Y[202] = 0.0;  // (2, 14)
   Y[203] = 0.0;  // (2, 15)
   Y[204] = 0.0;  // (2, 16)
   Y[205] = 0.0;  // (2, 17)
-  Y[206] = 0.25*(t1492 + t1493 - t1494) - 0.5*(qd_r[3]*t122 + t1495) - t1498 + (t1499 + t116*qd[3])*0.5;  // (2, 18)
+  Y[206] = 0.25*(t1492 + t1493 - t1494) + ((t1499 + t116*qd[3])*0.5 - (0.5*(qd_r[3]*t122 + t1495) + t1498));  // (2, 18)
   Y[207] = 0.0;  // (2, 19)
   Y[208] = 0.0;  // (2, 20)
   Y[209] = 0.0;  // (2, 21)
   Y[210] = 0.0;  // (2, 22)
-  Y[211] = 0.5*(t1500 + t132*qd[3]) + 0.25*(t1501 - t1502 + t1503) - t1505 - (qd_r[3]*t152 + t1506)*0.5;  // (2, 23)
+  Y[211] = 0.5*(t1500 + t132*qd[3]) - t1505 - (qd_r[3]*t152 + t1506)*0.5 + 0.25*(t1501 + t1503 - t1502);  // (2, 23)
   Y[212] = 0.0;  // (2, 24)
   Y[213] = 0.0;  // (2, 25)
   Y[214] = 0.0;  // (2, 26)
   Y[215] = 0.0;  // (2, 27)
   Y[216] = 0.0;  // (2, 28)
-  Y[217] = 0.25*(-t1507 + t1337 + t1508) + t1509 + t1510 + t1511;  // (2, 29)
+  Y[217] = 0.25*(t1337 + t1508 - t1507) + (t1509 + (t1510 + t1511));  // (2, 29)
   Y[218] = 0.0;  // (2, 30)
   Y[219] = 0.0;  // (2, 31)
   Y[220] = 0.0;  // (2, 32)
   Y[221] = 0.0;  // (2, 33)
-  Y[222] = 0.5*(t1512 + qd[3]*t226) + 0.25*(t1513 + t1514 - t1515) - t1518 - 0.5*(t1519 + qd_r[3]*t229);  // (2, 34)
+  Y[222] = 0.5*(t1512 + qd[3]*t226) - t1518 - 0.5*(t1519 + qd_r[3]*t229) + 0.25*(t1513 + t1514 - t1515);  // (2, 34)
   Y[223] = 0.0;  // (2, 35)
   Y[224] = 0.0;  // (2, 36)
   Y[225] = 0.0;  // (2, 37)
   Y[226] = 0.0;  // (2, 38)
-  Y[227] = -t1521 + (t337*qd[3] + t1522)*0.5 + 0.25*(t1523 + t1524 - t1525) - 0.5*(qd_r[3]*t323 + t1526);  // (2, 39)
+  Y[227] = (t337*qd[3] + t1522)*0.5 - t1521 - 0.5*(qd_r[3]*t323 + t1526) + 0.25*(t1523 + t1524 - t1525);  // (2, 39)
   Y[228] = 0.0;  // (2, 40)
   Y[229] = 0.0;  // (2, 41)
   Y[230] = 0.0;  // (2, 42)
   Y[231] = 0.0;  // (2, 43)
   Y[232] = 0.0;  // (2, 44)
-  Y[233] = t1527 + t1528 + t1529 + 0.25*(-t1530 + t1531 + t1391);  // (2, 45)
+  Y[233] = t1527 + (t1528 + t1529) + 0.25*(t1531 + t1391 - t1530);  // (2, 45)
   Y[234] = 0.0;  // (2, 46)
   Y[235] = 0.0;  // (2, 47)
   Y[236] = 0.0;  // (2, 48)
   Y[237] = 0.0;  // (2, 49)
-  Y[238] = (qd[3]*t374 + t1532)*0.5 + 0.25*(t1533 + t1534 - t1535) - (t1536 + qd_r[3]*t387)*0.5 - t1539;  // (2, 50)
+  Y[238] = (qd[3]*t374 + t1532)*0.5 - t1539 - (t1536 + qd_r[3]*t387)*0.5 + 0.25*(t1533 + t1534 - t1535);  // (2, 50)
   Y[239] = 0.0;  // (2, 51)
   Y[240] = 0.0;  // (2, 52)
   Y[241] = 0.0;  // (2, 53)
   Y[242] = 0.0;  // (2, 54)
-  Y[243] = 0.25*(t1540 - t1541 + t1542) - t1544 - (qd_r[3]*t481 + t1545)*0.5 + (t1546 + qd[3]*t479)*0.5;  // (2, 55)
+  Y[243] = 0.25*(t1540 + t1542 - t1541) + ((t1546 + qd[3]*t479)*0.5 - (t1544 + (qd_r[3]*t481 + t1545)*0.5));  // (2, 55)
   Y[244] = 0.0;  // (2, 56)
   Y[245] = 0.0;  // (2, 57)
   Y[246] = 0.0;  // (2, 58)
   Y[247] = 0.0;  // (2, 59)
   Y[248] = 0.0;  // (2, 60)
-  Y[249] = 0.25*(t1438 + t1547 - t1548) + t1485*t564 + t560*t1490 + t1549;  // (2, 61)
+  Y[249] = 0.25*(t1438 + t1547 - t1548) + (t1485*t564 + t560*t1490 + t1549);  // (2, 61)
   Y[250] = 0.0;  // (2, 62)
   Y[251] = 0.0;  // (2, 63)
   Y[252] = 0.0;  // (2, 64)
   Y[253] = 0.0;  // (2, 65)
-  Y[254] = -0.5*(t1550 + qd_r[3]*t579) - t1553 + (t1554 + qd[3]*t563)*0.5 + 0.25*(t1555 + t1556 - t1557);  // (2, 66)
+  Y[254] = (t1554 + qd[3]*t563)*0.5 - (0.5*(t1550 + qd_r[3]*t579) + t1553) + 0.25*(t1555 + t1556 - t1557);  // (2, 66)
   Y[255] = 0.0;  // (2, 67)
   Y[256] = 0.0;  // (2, 68)
   Y[257] = 0.0;  // (2, 69)
   Y[258] = 0.0;  // (2, 70)
-  Y[259] = (t1558 + qd[3]*t604)*0.5 - t1561 + 0.25*(t1562 - t1563 + t1564) - 0.5*(qd_r[3]*t616 + t1565);  // (2, 71)
-  Y[260] = (t3 - (t7 + t1000) + t1001)*0.25;  // (2, 72)
-  Y[261] = t1570 - (t1571 + t1272*qd_r[4])*0.5 + (qd[4]*t1287 + t1572)*0.5 + t1573;  // (2, 73)
-  Y[262] = 0.25*(-t1574 + t1575 + t1576) + t1577 + t1025;  // (2, 74)
+  Y[259] = (t1558 + qd[3]*t604)*0.5 - t1561 - 0.5*(qd_r[3]*t616 + t1565) + 0.25*(t1562 + t1564 - t1563);  // (2, 71)
+  Y[260] = (t3 + t1001 - (t7 + t1000))*0.25;  // (2, 72)
+  Y[261] = t1570 + (qd[4]*t1287 + t1572)*0.5 + (t1573 - (t1571 + t1272*qd_r[4])*0.5);  // (2, 73)
+  Y[262] = 0.25*(t1575 + t1576 - t1574) + (t1577 + t1025);  // (2, 74)
   Y[263] = 0.0;  // (2, 75)
-  Y[264] = t13*t715 + 0.25*(t1578 + t1579 - t1580) + t14*t689 - t1583 + t1584;  // (2, 76)
+  Y[264] = t13*t715 + t14*t689 + (t1584 - t1583) + 0.25*(t1578 + t1579 - t1580);  // (2, 76)
   Y[265] = 0.0;  // (2, 77)
-  Y[266] = 0.25*(t1585 - t1586 + t1587) + (t138*qd_r[4] + qd[3]*t722)*0.5 - t1590
-      - 0.5*(qd_r[3]*t735 + qd[4]*t128);  // (2, 78)
-  Y[267] = t1078 + t1591 + 0.25*(-t1592 + t1593 + t1594);  // (2, 79)
+  Y[266] = 0.25*(t1585 + t1587 - t1586) + ((t138*qd_r[4] + qd[3]*t722)*0.5 - t1590
+                                           - 0.5*(qd_r[3]*t735 + qd[4]*t128));  // (2, 78)
+  Y[267] = t1078 + t1591 + 0.25*(t1593 + t1594 - t1592);  // (2, 79)
   Y[268] = 0.0;  // (2, 80)
-  Y[269] = t1595 + 0.25*(t1596 + t1597 - t1598) + t13*t795 + t771*t14 - t1601;  // (2, 81)
+  Y[269] = t1595 - t1601 + t13*t795 + t771*t14 + 0.25*(t1596 + t1597 - t1598);  // (2, 81)
   Y[270] = 0.0;  // (2, 82)
-  Y[271] = 0.5*(qd[3]*t803 + qd_r[4]*t319) - (qd[4]*t329 + qd_r[3]*t816)*0.5 - t1604
-      + 0.25*(t1605 - t1606 + t1607);  // (2, 83)
-  Y[272] = 0.25*(t1142 - t1608 + t1609) + t1610 + t1150;  // (2, 84)
+  Y[271] = 0.5*(qd[3]*t803 + qd_r[4]*t319) - t1604 - (qd[4]*t329 + qd_r[3]*t816)*0.5
+      + 0.25*(t1605 + t1607 - t1606);  // (2, 83)
+  Y[272] = 0.25*(t1142 + t1609 - t1608) + (t1610 + t1150);  // (2, 84)
   Y[273] = 0.0;  // (2, 85)
-  Y[274] = t13*t856 + t862*t14 + 0.25*(-t1611 + t1612 + t1613) - t1616 + t1617;  // (2, 86)
+  Y[274] = t13*t856 + t862*t14 + (t1617 - t1616) + 0.25*(t1612 + t1613 - t1611);  // (2, 86)
   Y[275] = 0.0;  // (2, 87)
-  Y[276] = (qd[3]*t901 + t465*qd_r[4])*0.5 - 0.5*(t475*qd[4] + qd_r[3]*t891) + 0.25*(t1618 + t1619 - t1620)
-      - t1623;  // (2, 88)
-  Y[277] = 0.25*(t1624 + t1217 - t1625) + t1204 + t1626;  // (2, 89)
+  Y[276] = (qd[3]*t901 + t465*qd_r[4])*0.5 - t1623 - 0.5*(t475*qd[4] + qd_r[3]*t891)
+      + 0.25*(t1618 + t1619 - t1620);  // (2, 88)
+  Y[277] = 0.25*(t1624 + t1217 - t1625) + (t1204 + t1626);  // (2, 89)
   Y[278] = 0.0;  // (2, 90)
-  Y[279] = t14*t934 + 0.25*(t1627 - t1628 + t1629) - t1632 + t1633 + t13*t957;  // (2, 91)
+  Y[279] = t14*t934 + (t1633 - t1632) + t13*t957 + 0.25*(t1627 + t1629 - t1628);  // (2, 91)
   Y[280] = 0.0;  // (2, 92)
-  Y[281] = -t1635 + (t1471*qd_r[4] + t994*qd[3])*0.5 - 0.5*(qd[4]*t1475 + qd_r[3]*t963)
-      + 0.25*(-t1636 + t1637 + t1638);  // (2, 93)
+  Y[281] = (t1471*qd_r[4] + t994*qd[3])*0.5 - t1635 - 0.5*(qd[4]*t1475 + qd_r[3]*t963)
+      + 0.25*(t1637 + t1638 - t1636);  // (2, 93)
   Y[282] = qdd_r[3];  // (3, 0)
   Y[283] = t1639 + t1640;  // (3, 1)
   Y[284] = qdd_r[5] + t16;  // (3, 2)
   Y[285] = 0.25*(t7 - t5 - (-t1 + t3));  // (3, 3)
   Y[286] = t1477 + t1478;  // (3, 4)
   Y[287] = t1641 + t1642 + (qd_r[4]*t1645 + qd[5]*t1647)*0.5 - (qd[4]*t1649 + t1651*qd_r[5])*0.5;  // (3, 5)
-  Y[288] = t1570 + (t1653*qd_r[4] + t1571)*0.5 + t1573 - (t1572 + t1654*qd[4])*0.5;  // (3, 6)
+  Y[288] = t1570 - (t1572 + t1654*qd[4])*0.5 + ((t1653*qd_r[4] + t1571)*0.5 + t1573);  // (3, 6)
   Y[289] = t1023;  // (3, 7)
-  Y[290] = t1655 - 0.5*t685 + t684*0.5 + t74;  // (3, 8)
+  Y[290] = t1655 + (t74 - 0.5*t685 + t684*0.5);  // (3, 8)
   Y[291] = t1656 + t59;  // (3, 9)
-  Y[292] = -0.5*(t1657*qd_r[5] + t1658*qd[4]) + t1661 + (qd[5]*t1662 + t1663*qd_r[4])*0.5;  // (3, 10)
+  Y[292] = t1661 - 0.5*(t1657*qd_r[5] + t1658*qd[4]) + (qd[5]*t1662 + t1663*qd_r[4])*0.5;  // (3, 10)
   Y[293] = t661*t46 + t662*t40 + t1664 + (t1486 + t1491)*c_FL_HAA;  // (3, 11)
   Y[294] = t1693;  // (3, 12)
   Y[295] = t1731;  // (3, 13)
-  Y[296] = t661*t1733 + c_FL_HAA*(t1485*t1732 + t1734*t1490) + t1738 + t1739*t662;  // (3, 14)
-  Y[297] = (qd_r[4]*t1740 + qd[5]*t1741)*0.5 + t709 + t1746 - (t1747*qd_r[5] + t1748*qd[4])*0.5;  // (3, 15)
-  Y[298] = -(t28*t1750 + qd[4]*t1751)*0.5 + t1754 + t1755 + (t1758*qd_r[4] + t35*t1757)*0.5;  // (3, 16)
-  Y[299] = t1765 + t76 + (t1766*qd_r[4] + qd[5]*t1767)*0.5 - (t1768*qd_r[5] + qd[4]*t1769)*0.5;  // (3, 17)
+  Y[296] = t661*t1733 + t1739*t662 + c_FL_HAA*(t1485*t1732 + t1734*t1490) + t1738;  // (3, 14)
+  Y[297] = (qd_r[4]*t1740 + qd[5]*t1741)*0.5 + t709 - (t1747*qd_r[5] + t1748*qd[4])*0.5 + t1746;  // (3, 15)
+  Y[298] = t1755 - (t28*t1750 + qd[4]*t1751)*0.5 + (t1758*qd_r[4] + t35*t1757)*0.5 + t1754;  // (3, 16)
+  Y[299] = t1765 - (t1768*qd_r[5] + qd[4]*t1769)*0.5 + (t76 + (t1766*qd_r[4] + qd[5]*t1767)*0.5);  // (3, 17)
   Y[300] = t1821;  // (3, 18)
-  Y[301] = (t35*t1824 + qd_r[4]*t1825)*0.5 + t1827 + t1837 - 0.5*(qd[4]*t1841 + t1840*t28);  // (3, 19)
-  Y[302] = t1850 - (t1851*qd_r[5] + qd[4]*t1852)*0.5 + t1853 + (qd[5]*t1854 + qd_r[4]*t1855)*0.5;  // (3, 20)
-  Y[303] = (t35*t1858 + qd_r[4]*t1859)*0.5 + t1861 + t1873 - 0.5*(t1877*qd[4] + t1876*t28);  // (3, 21)
-  Y[304] = t147 + t1888 - 0.5*(t1890*qd_r[5] + qd[4]*t1892) + (t1893*qd_r[4] + qd[5]*t1894)*0.5;  // (3, 22)
+  Y[301] = (t35*t1824 + qd_r[4]*t1825)*0.5 + t1827 - 0.5*(qd[4]*t1841 + t1840*t28) + t1837;  // (3, 19)
+  Y[302] = t1850 + (t1853 - (t1851*qd_r[5] + qd[4]*t1852)*0.5 + (qd[5]*t1854 + qd_r[4]*t1855)*0.5);  // (3, 20)
+  Y[303] = (t35*t1858 + qd_r[4]*t1859)*0.5 + t1861 - 0.5*(t1877*qd[4] + t1876*t28) + t1873;  // (3, 21)
+  Y[304] = t147 - 0.5*(t1890*qd_r[5] + qd[4]*t1892) + (t1893*qd_r[4] + qd[5]*t1894)*0.5 + t1888;  // (3, 22)
   Y[305] = t1963;  // (3, 23)
   Y[306] = t1076;  // (3, 24)
-  Y[307] = t763*0.5 + t1964 + t233 - t762*0.5;  // (3, 25)
+  Y[307] = t763*0.5 + t233 - t762*0.5 + t1964;  // (3, 25)
   Y[308] = t209 + t1965;  // (3, 26)
   Y[309] = t1966 + (t1968*qd_r[4] + qd[5]*t1970)*0.5 - (qd[4]*t1972 + t1974*qd_r[5])*0.5;  // (3, 27)
-  Y[310] = t1975 + t661*t1967 + t1971*t662 + (t1510 + t1511)*c_FR_HAA;  // (3, 28)
+  Y[310] = t1975 + (t661*t1967 + t1971*t662) + (t1510 + t1511)*c_FR_HAA;  // (3, 28)
   Y[311] = t2012;  // (3, 29)
-  Y[312] = t2014*t662 + t661*t2016 + t2020 + c_FR_HAA*(t1490*t2013 + t1485*t2015);  // (3, 30)
-  Y[313] = t2025 - (t2026*qd_r[5] + qd[4]*t2027)*0.5 + t796 + (t2028*qd_r[4] + qd[5]*t2029)*0.5;  // (3, 31)
-  Y[314] = t49*t2032 + s_FR_HAA*(t2031*t56 + t57*t2034) + t2038 + t54*t2039;  // (3, 32)
-  Y[315] = (qd[5]*t2040 + t2041*qd_r[4])*0.5 + t2046 - (t2047*qd_r[5] + t2048*qd[4])*0.5 + t235;  // (3, 33)
+  Y[312] = t2014*t662 + t661*t2016 + c_FR_HAA*(t1490*t2013 + t1485*t2015) + t2020;  // (3, 30)
+  Y[313] = t2025 + (t2028*qd_r[4] + qd[5]*t2029)*0.5 + (t796 - (t2026*qd_r[5] + qd[4]*t2027)*0.5);  // (3, 31)
+  Y[314] = t49*t2032 + t54*t2039 + s_FR_HAA*(t2031*t56 + t57*t2034) + t2038;  // (3, 32)
+  Y[315] = (qd[5]*t2040 + t2041*qd_r[4])*0.5 + t235 - (t2047*qd_r[5] + t2048*qd[4])*0.5 + t2046;  // (3, 33)
   Y[316] = t2117;  // (3, 34)
-  Y[317] = t2121*t54 + t2132 + (t57*t2120 + t2135*t56)*s_FR_HAA + t49*t2136;  // (3, 35)
-  Y[318] = -0.5*(t2137*qd_r[5] + qd[4]*t2138) + (t2139*qd_r[4] + qd[5]*t2140)*0.5 + t2141 + t2152;  // (3, 36)
-  Y[319] = t2156*t54 + t2167 + s_FR_HAA*(t2170*t56 + t57*t2155) + t49*t2171;  // (3, 37)
-  Y[320] = t2180 - (qd[4]*t2182 + t2184*qd_r[5])*0.5 + (t2185*qd_r[4] + qd[5]*t2186)*0.5 + t272;  // (3, 38)
+  Y[317] = t2121*t54 + t49*t2136 + (t57*t2120 + t2135*t56)*s_FR_HAA + t2132;  // (3, 35)
+  Y[318] = t2141 - 0.5*(t2137*qd_r[5] + qd[4]*t2138) + (t2139*qd_r[4] + qd[5]*t2140)*0.5 + t2152;  // (3, 36)
+  Y[319] = t2156*t54 + t49*t2171 + s_FR_HAA*(t2170*t56 + t57*t2155) + t2167;  // (3, 37)
+  Y[320] = t2180 + (t272 - (qd[4]*t2182 + t2184*qd_r[5])*0.5 + (t2185*qd_r[4] + qd[5]*t2186)*0.5);  // (3, 38)
   Y[321] = t2256;  // (3, 39)
   Y[322] = t1148;  // (3, 40)
   Y[323] = t421 + t848*0.5 - 0.5*t844 + t2257;  // (3, 41)
   Y[324] = t345 + t2258;  // (3, 42)
-  Y[325] = (t2260*qd_r[4] + qd[5]*t2262)*0.5 - 0.5*(t2264*qd_r[5] + t2266*qd[4]) + t2269;  // (3, 43)
-  Y[326] = (t1528 + t1529)*c_HL_HAA + t2270 + t2265*t662 + t661*t2259;  // (3, 44)
+  Y[325] = (t2260*qd_r[4] + qd[5]*t2262)*0.5 + t2269 - 0.5*(t2264*qd_r[5] + t2266*qd[4]);  // (3, 43)
+  Y[326] = (t1528 + t1529)*c_HL_HAA + t2270 + (t2265*t662 + t661*t2259);  // (3, 44)
   Y[327] = t2308;  // (3, 45)
-  Y[328] = c_HL_HAA*(t2309*t1490 + t1485*t2310) + t661*t2311 + t2315 + t2316*t662;  // (3, 46)
-  Y[329] = t881 + (qd[5]*t2317 + qd_r[4]*t2318)*0.5 + t2323 - 0.5*(qd[4]*t2324 + t2325*qd_r[5]);  // (3, 47)
-  Y[330] = t2328 - 0.5*(qd[4]*t2331 + t379*t2330) + (t365*t2333 + qd_r[4]*t2334)*0.5 + t2335;  // (3, 48)
-  Y[331] = t2342 - (qd[4]*t2343 + t2344*qd_r[5])*0.5 + t423 + 0.5*(qd[5]*t2345 + t2346*qd_r[4]);  // (3, 49)
+  Y[328] = c_HL_HAA*(t2309*t1490 + t1485*t2310) + (t661*t2311 + t2316*t662) + t2315;  // (3, 46)
+  Y[329] = t881 + (qd[5]*t2317 + qd_r[4]*t2318)*0.5 - 0.5*(qd[4]*t2324 + t2325*qd_r[5]) + t2323;  // (3, 47)
+  Y[330] = t2328 + (t2335 - 0.5*(qd[4]*t2331 + t379*t2330) + (t365*t2333 + qd_r[4]*t2334)*0.5);  // (3, 48)
+  Y[331] = t2342 + 0.5*(qd[5]*t2345 + t2346*qd_r[4]) + (t423 - (qd[4]*t2343 + t2344*qd_r[5])*0.5);  // (3, 49)
   Y[332] = t2406;  // (3, 50)
-  Y[333] = -(t2409*t379 + qd[4]*t2410)*0.5 + t2419 + (t365*t2422 + qd_r[4]*t2423)*0.5 + t2426;  // (3, 51)
-  Y[334] = -0.5*(t2427*qd_r[5] + t2428*qd[4]) + t2437 + (qd[5]*t2438 + qd_r[4]*t2439)*0.5 + t2440;  // (3, 52)
-  Y[335] = -0.5*(t2444*qd[4] + t2443*t379) + t2456 + (t365*t2459 + t2460*qd_r[4])*0.5 + t2462;  // (3, 53)
-  Y[336] = (qd[5]*t2464 + t2466*qd_r[4])*0.5 + t2477 + t489 - 0.5*(qd[4]*t2478 + t2479*qd_r[5]);  // (3, 54)
+  Y[333] = t2426 - (t2409*t379 + qd[4]*t2410)*0.5 + (t365*t2422 + qd_r[4]*t2423)*0.5 + t2419;  // (3, 51)
+  Y[334] = t2440 - 0.5*(t2427*qd_r[5] + t2428*qd[4]) + (qd[5]*t2438 + qd_r[4]*t2439)*0.5 + t2437;  // (3, 52)
+  Y[335] = t2462 - 0.5*(t2444*qd[4] + t2443*t379) + (t365*t2459 + t2460*qd_r[4])*0.5 + t2456;  // (3, 53)
+  Y[336] = (qd[5]*t2464 + t2466*qd_r[4])*0.5 + t489 - 0.5*(qd[4]*t2478 + t2479*qd_r[5]) + t2477;  // (3, 54)
   Y[337] = t2546;  // (3, 55)
   Y[338] = t1202;  // (3, 56)
   Y[339] = t580 - t927*0.5 + 0.5*t928 + t2547;  // (3, 57)
   Y[340] = t497 + t2548;  // (3, 58)
   Y[341] = t2549 - 0.5*(t2551*qd[4] + t2553*qd_r[5]) + (qd_r[4]*t2555 + qd[5]*t2557)*0.5;  // (3, 59)
-  Y[342] = t2558 - 0.5*(t564*c_HR_HAA*qd_r[4] + qd_r[5]*t2554) + (qd[5]*t2550 + t560*qd[4]*c_HR_HAA)*0.5;  // (3, 60)
+  Y[342] = t2558 - 0.5*(t564*(c_HR_HAA*qd_r[4]) + qd_r[5]*t2554)
+      + (qd[5]*t2550 + t560*(qd[4]*c_HR_HAA))*0.5;  // (3, 60)
   Y[343] = t2595;  // (3, 61)
-  Y[344] = t2598 - 0.5*(t2600*qd_r[4] + t2601*qd_r[5]) + 0.5*(qd[5]*t2603 + t2604*qd[4]) + t2605;  // (3, 62)
-  Y[345] = (qd[5]*t2606 + t2607*qd_r[4])*0.5 - 0.5*(qd_r[5]*t2608 + t2609*qd[4]) + t2612 + t951;  // (3, 63)
-  Y[346] = -0.5*(qd[4]*t2615 + t2614*t569) + t2618 + t2620 + 0.5*(t554*t2622 + t2623*qd_r[4]);  // (3, 64)
-  Y[347] = -0.5*(t2624*qd[4] + qd_r[5]*t2625) + (t2626*qd_r[4] + qd[5]*t2627)*0.5 + t2630 + t582;  // (3, 65)
+  Y[344] = t2598 + 0.5*(qd[5]*t2603 + t2604*qd[4]) + (t2605 - 0.5*(t2600*qd_r[4] + t2601*qd_r[5]));  // (3, 62)
+  Y[345] = (qd[5]*t2606 + t2607*qd_r[4])*0.5 + t951 - 0.5*(qd_r[5]*t2608 + t2609*qd[4]) + t2612;  // (3, 63)
+  Y[346] = t2620 - 0.5*(qd[4]*t2615 + t2614*t569) + 0.5*(t554*t2622 + t2623*qd_r[4]) + t2618;  // (3, 64)
+  Y[347] = t582 - 0.5*(t2624*qd[4] + qd_r[5]*t2625) + (t2626*qd_r[4] + qd[5]*t2627)*0.5 + t2630;  // (3, 65)
   Y[348] = t2692;  // (3, 66)
-  Y[349] = (qd_r[4]*t2696 + t554*t2695)*0.5 + t2698 + t2708 - 0.5*(t2711*t569 + qd[4]*t2712);  // (3, 67)
-  Y[350] = t1246 - (t2714*qd_r[5] + t2716*qd[4])*0.5 + t2725 + (t2726*qd_r[4] + qd[5]*t2727)*0.5;  // (3, 68)
-  Y[351] = t2737 + (t2740*t554 + qd_r[4]*t2741)*0.5 - 0.5*(qd[4]*t2745 + t2744*t569) + t2747;  // (3, 69)
+  Y[349] = (qd_r[4]*t2696 + t554*t2695)*0.5 + t2698 - 0.5*(t2711*t569 + qd[4]*t2712) + t2708;  // (3, 67)
+  Y[350] = t1246 - (t2714*qd_r[5] + t2716*qd[4])*0.5 + (t2726*qd_r[4] + qd[5]*t2727)*0.5 + t2725;  // (3, 68)
+  Y[351] = t2737 + ((t2740*t554 + qd_r[4]*t2741)*0.5 + t2747 - 0.5*(qd[4]*t2745 + t2744*t569));  // (3, 69)
   Y[352] = t610 + (t2748*qd_r[4] + qd[5]*t2749)*0.5 - (t2750*qd_r[5] + t2751*qd[4])*0.5 + t2760;  // (3, 70)
   Y[353] = t2829;  // (3, 71)
-  Y[354] = t1270 + t661*t1272 - t1285 + 0.25*(-t1278 + t1283) + t1287*t662;  // (3, 72)
+  Y[354] = t1270 - t1285 + t661*t1272 + (0.25*(-t1278 + t1283) + t1287*t662);  // (3, 72)
   Y[355] = qd[2]*qd_r[1] - qd_r[2]*qd[1];  // (3, 73)
   Y[356] = t2843;  // (3, 74)
-  Y[357] = -0.5*(qd[4]*t2844 + t2845*qd_r[5]) + (qd[5]*t2846 + t2847*qd_r[4])*0.5 + t2848;  // (3, 75)
+  Y[357] = (qd[5]*t2846 + t2847*qd_r[4])*0.5 - 0.5*(qd[4]*t2844 + t2845*qd_r[5]) + t2848;  // (3, 75)
   Y[358] = t2874;  // (3, 76)
-  Y[359] = t2879 + (qd[5]*t2880 + t2881*qd_r[4])*0.5 - (t2882*qd_r[5] + qd[4]*t2883)*0.5;  // (3, 77)
+  Y[359] = t2879 + ((qd[5]*t2880 + t2881*qd_r[4])*0.5 - (t2882*qd_r[5] + qd[4]*t2883)*0.5);  // (3, 77)
   Y[360] = t2913;  // (3, 78)
   Y[361] = t2921;  // (3, 79)
-  Y[362] = -0.5*(t2922*qd_r[5] + qd[4]*t2923) + t2924 + (t2925*qd_r[4] + qd[5]*t2926)*0.5;  // (3, 80)
+  Y[362] = (t2925*qd_r[4] + qd[5]*t2926)*0.5 - 0.5*(t2922*qd_r[5] + qd[4]*t2923) + t2924;  // (3, 80)
   Y[363] = t2952;  // (3, 81)
-  Y[364] = t2957 - (qd[4]*t2958 + t2959*qd_r[5])*0.5 + (qd[5]*t2960 + qd_r[4]*t2961)*0.5;  // (3, 82)
+  Y[364] = t2957 + ((qd[5]*t2960 + qd_r[4]*t2961)*0.5 - (qd[4]*t2958 + t2959*qd_r[5])*0.5);  // (3, 82)
   Y[365] = t2993;  // (3, 83)
   Y[366] = t3003;  // (3, 84)
   Y[367] = (qd[5]*t3004 + t3005*qd_r[4])*0.5 - (qd[4]*t3006 + t3007*qd_r[5])*0.5 + t3008;  // (3, 85)
   Y[368] = t3035;  // (3, 86)
-  Y[369] = t3040 + 0.5*(t3041*qd_r[4] + qd[5]*t3042) - 0.5*(t3043*qd_r[5] + qd[4]*t3044);  // (3, 87)
+  Y[369] = t3040 + (0.5*(t3041*qd_r[4] + qd[5]*t3042) - 0.5*(t3043*qd_r[5] + qd[4]*t3044));  // (3, 87)
   Y[370] = t3072;  // (3, 88)
   Y[371] = t3080;  // (3, 89)
-  Y[372] = -(t3081*qd_r[5] + qd[4]*t3082)*0.5 + t3083 + (qd_r[4]*t3084 + qd[5]*t3085)*0.5;  // (3, 90)
+  Y[372] = (qd_r[4]*t3084 + qd[5]*t3085)*0.5 - (t3081*qd_r[5] + qd[4]*t3082)*0.5 + t3083;  // (3, 90)
   Y[373] = t3110;  // (3, 91)
-  Y[374] = t3115 - (t3116*qd_r[5] + qd[4]*t3117)*0.5 + (qd[5]*t3118 + qd_r[4]*t3119)*0.5;  // (3, 92)
+  Y[374] = t3115 + ((qd[5]*t3118 + qd_r[4]*t3119)*0.5 - (t3116*qd_r[5] + qd[4]*t3117)*0.5);  // (3, 92)
   Y[375] = t3150;  // (3, 93)
   Y[376] = t657 + t660;  // (4, 0)
   Y[377] = qdd_r[3] + t1269;  // (4, 1)
-  Y[378] = 0.25*(-(t1 - t1001) + t5 - t1000);  // (4, 2)
+  Y[378] = 0.25*(t5 - t1000 - (t1 - t1001));  // (4, 2)
   Y[379] = qdd_r[5] + t15 + t3151;  // (4, 3)
   Y[380] = t657 + t1639;  // (4, 4)
-  Y[381] = -0.5*(qd_r[4]*qd[0] + qd_r[3]*t1645) + (qd[4]*qd_r[0] + t1649*qd[3])*0.5 - t1573
+  Y[381] = (qd[4]*qd_r[0] + t1649*qd[3])*0.5 - (0.5*(qd_r[4]*qd[0] + qd_r[3]*t1645) + t1573)
       + (t1569 - t1568)*0.25;  // (4, 5)
-  Y[382] = t3152 + (t1654*qd[3] + t3154*qd_r[5])*0.5 - 0.5*(qd[5]*t3155 + qd_r[3]*t1653) + t1641;  // (4, 6)
-  Y[383] = t56*t50 + t57*t52 + 0.25*(t3156 - (t64*s_FL_HAA + t3157) + t70*s_FL_HAA);  // (4, 7)
-  Y[384] = t1487 + t1299 + 0.25*(-s_FL_HAA*t3158 - (-s_FL_HAA*t3159 + t1296) + t1288);  // (4, 8)
-  Y[385] = t1025 + (t1019 - (t1022 - c_FL_HAA*t3160) - c_FL_HAA*t3161)*0.25 + t39*t662 + t661*t32;  // (4, 9)
-  Y[386] = 0.25*(-s_FL_HAA*t3162 - c_FL_HAA*t3163 - (-t3164*s_FL_HAA - c_FL_HAA*t3165)) + t1004 + t13*t1663 + t3166
-      + t1658*t14;  // (4, 10)
-  Y[387] = 0.25*(t67*s_FL_HAA - (t61*s_FL_HAA - t3157) - t3156) + t997*t43 + t998*t33 + t1480;  // (4, 11)
+  Y[382] = t3152 + t1641 + (t1654*qd[3] + t3154*qd_r[5])*0.5 - 0.5*(qd[5]*t3155 + qd_r[3]*t1653);  // (4, 6)
+  Y[383] = t56*t50 + t57*t52 + 0.25*(t3156 + t70*s_FL_HAA - (t64*s_FL_HAA + t3157));  // (4, 7)
+  Y[384] = t1487 + t1299 + 0.25*(t1288 - s_FL_HAA*t3158 - (-s_FL_HAA*t3159 + t1296));  // (4, 8)
+  Y[385] = t1025 + (t39*t662 + t661*t32) + (t1019 - c_FL_HAA*t3161 - (t1022 - c_FL_HAA*t3160))*0.25;  // (4, 9)
+  Y[386] = t1004 + t3166 + t13*t1663 + t1658*t14 - 0.25*(s_FL_HAA*t3162 + c_FL_HAA*t3163
+                                                         + (-t3164*s_FL_HAA - c_FL_HAA*t3165));  // (4, 10)
+  Y[387] = 0.25*(t67*s_FL_HAA - t3156 - (t61*s_FL_HAA - t3157)) + (t997*t43 + t1480 + t998*t33);  // (4, 11)
   Y[388] = t3169;  // (4, 12)
   Y[389] = t3183;  // (4, 13)
   Y[390] = t3188;  // (4, 14)
-  Y[391] = t1748*t14 + t13*t1740 + 0.25*(-(-s_FL_HAA*t3189 - t3190*c_FL_HAA) - t3191*s_FL_HAA - t3192*c_FL_HAA) + t1311
-      + t1312 + t1314;  // (4, 15)
+  Y[391] = t1748*t14 + t13*t1740 + (t1311 + t1312 + t1314) - 0.25*
+      ((-s_FL_HAA*t3189 - t3190*c_FL_HAA) + (t3191*s_FL_HAA + t3192*c_FL_HAA));  // (4, 15)
   Y[392] = t3200;  // (4, 16)
   Y[393] = t3205;  // (4, 17)
   Y[394] = t3227;  // (4, 18)
@@ -7302,16 +6367,16 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[397] = t3246;  // (4, 21)
   Y[398] = t3251;  // (4, 22)
   Y[399] = t3279;  // (4, 23)
-  Y[400] = t203*t56 + t57*t206 + 0.25*(-(t3280 + t200*s_FR_HAA) + s_FR_HAA*t195 + t3281);  // (4, 24)
-  Y[401] = t1509 + t1335 + 0.25*(-(t1336 - t3282*s_FR_HAA) - s_FR_HAA*t3283 + t1338);  // (4, 25)
-  Y[402] = t1078 + (-(c_FR_HAA*t3284 + t1084) + c_FR_HAA*t3285 + t1089)*0.25 + t223*t662 + t661*t215;  // (4, 26)
-  Y[403] = t14*t1972 + t3286 + t13*t1968 + 0.25*(c_FR_HAA*t198 - (c_FR_HAA*t3287 - s_FR_HAA*t3288) - s_FR_HAA*t3289)
-      - s_FR_HAA*t233;  // (4, 27)
-  Y[404] = 0.25*(-(s_FR_HAA*t188 - t3280) + t196*s_FR_HAA - t3281) + t3290 + t998*t1973 + t997*t1969;  // (4, 28)
+  Y[400] = t203*t56 + t57*t206 + 0.25*(s_FR_HAA*t195 + t3281 - (t3280 + t200*s_FR_HAA));  // (4, 24)
+  Y[401] = t1509 + t1335 + 0.25*(t1338 - s_FR_HAA*t3283 - (t1336 - t3282*s_FR_HAA));  // (4, 25)
+  Y[402] = t1078 + (t223*t662 + t661*t215) + (c_FR_HAA*t3285 + t1089 - (c_FR_HAA*t3284 + t1084))*0.25;  // (4, 26)
+  Y[403] = t14*t1972 + (t3286 - s_FR_HAA*t233) + t13*t1968 + 0.25*
+      (c_FR_HAA*t198 - s_FR_HAA*t3289 - (c_FR_HAA*t3287 - s_FR_HAA*t3288));  // (4, 27)
+  Y[404] = 0.25*(t196*s_FR_HAA - t3281 - (s_FR_HAA*t188 - t3280)) + (t3290 + t998*t1973 + t997*t1969);  // (4, 28)
   Y[405] = t3305;  // (4, 29)
   Y[406] = t3310;  // (4, 30)
-  Y[407] = t1351 + t14*t2027 + t13*t2028 + 0.25*(-s_FR_HAA*t3311 + c_FR_HAA*t3312 - (c_FR_HAA*t3313 - t3314*s_FR_HAA))
-      + t1352 + t1363;  // (4, 31)
+  Y[407] = t1351 + t1352 + t1363 + t14*t2027 + t13*t2028 + 0.25*
+      (c_FR_HAA*t3312 - s_FR_HAA*t3311 - (c_FR_HAA*t3313 - t3314*s_FR_HAA));  // (4, 31)
   Y[408] = t3322;  // (4, 32)
   Y[409] = t3327;  // (4, 33)
   Y[410] = t3349;  // (4, 34)
@@ -7320,16 +6385,16 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[413] = t3368;  // (4, 37)
   Y[414] = t3374;  // (4, 38)
   Y[415] = t3400;  // (4, 39)
-  Y[416] = t57*t341 + t339*t56 + 0.25*(-t3401 + t358*s_HL_HAA - (s_HL_HAA*t363 - t3402));  // (4, 40)
-  Y[417] = (-t3403*s_HL_HAA - (-t1391 - t3404*s_HL_HAA) - t1382)*0.25 + t1527 + t1394;  // (4, 41)
-  Y[418] = 0.25*(-t3405*c_HL_HAA + t1136 - (-c_HL_HAA*t3406 + t1143)) + t371*t662 + t661*t375 + t1150;  // (4, 42)
-  Y[419] = t13*t2260 + (-(-t3407*s_HL_HAA - c_HL_HAA*t3408) - t3409*s_HL_HAA - c_HL_HAA*t3410)*0.25 + t2266*t14
-      - t421*s_HL_HAA + t3411;  // (4, 43)
-  Y[420] = t997*t2261 + t998*t2263 + 0.25*(-(t3402 + t351*s_HL_HAA) + s_HL_HAA*t359 + t3401) + t3412;  // (4, 44)
+  Y[416] = t57*t341 + t339*t56 + 0.25*(t358*s_HL_HAA - t3401 - (s_HL_HAA*t363 - t3402));  // (4, 40)
+  Y[417] = t1527 + t1394 - (t3403*s_HL_HAA + t1382 + (-t1391 - t3404*s_HL_HAA))*0.25;  // (4, 41)
+  Y[418] = 0.25*(t1136 - t3405*c_HL_HAA - (-c_HL_HAA*t3406 + t1143)) + (t371*t662 + t661*t375 + t1150);  // (4, 42)
+  Y[419] = t13*t2260 + (t3411 - t421*s_HL_HAA) + t2266*t14 - ((-t3407*s_HL_HAA - c_HL_HAA*t3408)
+      + (t3409*s_HL_HAA + c_HL_HAA*t3410))*0.25;  // (4, 43)
+  Y[420] = t997*t2261 + t3412 + t998*t2263 + 0.25*(s_HL_HAA*t359 + t3401 - (t3402 + t351*s_HL_HAA));  // (4, 44)
   Y[421] = t3427;  // (4, 45)
   Y[422] = t3432;  // (4, 46)
-  Y[423] = 0.25*(-t3433*c_HL_HAA - (-t3434*c_HL_HAA - t3435*s_HL_HAA) - t3436*s_HL_HAA) + t1397 + t1396 + t14*t2324
-      + t13*t2318 + t1410;  // (4, 47)
+  Y[423] = t1397 + t1396 + t1410 + t14*t2324 + t13*t2318 - 0.25*
+      (t3433*c_HL_HAA + t3436*s_HL_HAA + (-t3434*c_HL_HAA - t3435*s_HL_HAA));  // (4, 47)
   Y[424] = t3444;  // (4, 48)
   Y[425] = t3449;  // (4, 49)
   Y[426] = t3471;  // (4, 50)
@@ -7339,15 +6404,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[430] = t3495;  // (4, 54)
   Y[431] = t3522;  // (4, 55)
   Y[432] = t494*t56 + t57*t491 + 0.25*(t513*s_HR_HAA - t3523 - (-t3524 + t504*s_HR_HAA));  // (4, 56)
-  Y[433] = t1433 + 0.25*(-(-t1438 - t3525*s_HR_HAA) - t1439 - t3526*s_HR_HAA) + t1549;  // (4, 57)
-  Y[434] = t1204 + 0.25*(c_HR_HAA*t3527 - (c_HR_HAA*t3528 + t1218) + t1210) + t661*t564 + t560*t662;  // (4, 58)
-  Y[435] = -t580*s_HR_HAA + t3529 + t2551*t14 + t13*t2555 + (-t3530*s_HR_HAA + t516*c_HR_HAA
-      - (t3531*c_HR_HAA - t3532*s_HR_HAA))*0.25;  // (4, 59)
-  Y[436] = t2552*t998 + t3533 + t997*t2556 + (t3523 - (t3524 + s_HR_HAA*t506) + s_HR_HAA*t514)*0.25;  // (4, 60)
+  Y[433] = t1433 + t1549 - 0.25*((-t1438 - t3525*s_HR_HAA) + (t1439 + t3526*s_HR_HAA));  // (4, 57)
+  Y[434] = t1204 + (t661*t564 + t560*t662) + 0.25*(c_HR_HAA*t3527 + t1210 - (c_HR_HAA*t3528 + t1218));  // (4, 58)
+  Y[435] = t3529 - t580*s_HR_HAA + t2551*t14 + t13*t2555 + (t516*c_HR_HAA - t3530*s_HR_HAA
+                                                            - (t3531*c_HR_HAA - t3532*s_HR_HAA))*0.25;  // (4, 59)
+  Y[436] = t2552*t998 + t3533 + t997*t2556 + (t3523 + s_HR_HAA*t514 - (t3524 + s_HR_HAA*t506))*0.25;  // (4, 60)
   Y[437] = t3548;  // (4, 61)
   Y[438] = t3553;  // (4, 62)
-  Y[439] = t13*t2607 + t2609*t14 + t1455 + t1454 + 0.25*(-(-t3555*s_HR_HAA + c_HR_HAA*t3556) - t3558*s_HR_HAA
-                                                         + t3559*c_HR_HAA) + t1457;  // (4, 63)
+  Y[439] = t13*t2607 + t2609*t14 + (t1455 + t1454 + t1457) + 0.25*
+      (t3559*c_HR_HAA - t3558*s_HR_HAA - (-t3555*s_HR_HAA + c_HR_HAA*t3556));  // (4, 63)
   Y[440] = t3567;  // (4, 64)
   Y[441] = t3572;  // (4, 65)
   Y[442] = t3594;  // (4, 66)
@@ -7357,53 +6422,52 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[446] = t3619;  // (4, 70)
   Y[447] = t3645;  // (4, 71)
   Y[448] = (qd_r[2]*qd[4] + t3646*qd_r[5])*0.5 + t678 - (qd[5]*t3647 + qd[2]*qd_r[4])*0.5;  // (4, 72)
-  Y[449] = -t3648*qd[2]*0.5 + qd_r[2]*t3649*0.5;  // (4, 73)
+  Y[449] = -t3648*(qd[2]*0.5) + qd_r[2]*0.5*t3649;  // (4, 73)
   Y[450] = t3657;  // (4, 74)
-  Y[451] = 0.25*(-t3658*s_FL_HAA - (-s_FL_HAA*t3659 + t3660) + t3661) + c_FL_HAA*t75 + t14*t2844
-      + t13*t2847;  // (4, 75)
+  Y[451] = 0.25*(t3661 - t3658*s_FL_HAA - (-s_FL_HAA*t3659 + t3660))
+      + (c_FL_HAA*t75 + t14*t2844 + t13*t2847);  // (4, 75)
   Y[452] = t3672;  // (4, 76)
-  Y[453] = 0.25*(-t3673*s_FL_HAA - (t3660 - t3674*s_FL_HAA) + t3661) + t14*t2883 + c_FL_HAA*t143
-      + t13*t2881;  // (4, 77)
+  Y[453] = 0.25*(t3661 - t3673*s_FL_HAA - (t3660 - t3674*s_FL_HAA))
+      + (t14*t2883 + c_FL_HAA*t143 + t13*t2881);  // (4, 77)
   Y[454] = t3690;  // (4, 78)
   Y[455] = t3699;  // (4, 79)
-  Y[456] = c_FR_HAA*t234 + t14*t2923 + t13*t2925 + 0.25*
-      (-s_FR_HAA*t3700 - (t3701 - s_FR_HAA*t3702) + t3703);  // (4, 80)
+  Y[456] = c_FR_HAA*t234 + t14*t2923 + t13*t2925 + 0.25*(t3703 - s_FR_HAA*t3700 - (t3701 - s_FR_HAA*t3702));  // (4, 80)
   Y[457] = t3712;  // (4, 81)
-  Y[458] = 0.25*(-s_FR_HAA*t3713 - (-s_FR_HAA*t3714 + t3701) + t3703) + c_FR_HAA*t268 + t14*t2958
-      + t13*t2961;  // (4, 82)
+  Y[458] = 0.25*(t3703 - s_FR_HAA*t3713 - (-s_FR_HAA*t3714 + t3701))
+      + (c_FR_HAA*t268 + t14*t2958 + t13*t2961);  // (4, 82)
   Y[459] = t3727;  // (4, 83)
   Y[460] = t3735;  // (4, 84)
-  Y[461] = 0.25*(-s_HL_HAA*t3736 + t3737 - (-s_HL_HAA*t3738 + t3739)) + t14*t3006 + c_HL_HAA*t422
-      + t13*t3005;  // (4, 85)
+  Y[461] = 0.25*(t3737 - s_HL_HAA*t3736 - (-s_HL_HAA*t3738 + t3739))
+      + (t14*t3006 + c_HL_HAA*t422 + t13*t3005);  // (4, 85)
   Y[462] = t3747;  // (4, 86)
-  Y[463] = 0.25*(-(-s_HL_HAA*t3748 + t3739) + t3737 - t3749*s_HL_HAA) + t3041*t13 + c_HL_HAA*t484
-      + t14*t3044;  // (4, 87)
+  Y[463] = 0.25*(t3737 - t3749*s_HL_HAA - (-s_HL_HAA*t3748 + t3739))
+      + (t3041*t13 + c_HL_HAA*t484 + t14*t3044);  // (4, 87)
   Y[464] = t3764;  // (4, 88)
   Y[465] = t3772;  // (4, 89)
-  Y[466] = t13*t3084 + 0.25*(-t3773*s_HR_HAA + t3774 - (-t3775*s_HR_HAA + t3776)) + c_HR_HAA*t581
-      + t14*t3082;  // (4, 90)
+  Y[466] = t13*t3084 + c_HR_HAA*t581 + t14*t3082 + 0.25*
+      (t3774 - t3773*s_HR_HAA - (-t3775*s_HR_HAA + t3776));  // (4, 90)
   Y[467] = t3784;  // (4, 91)
   Y[468] = t605*c_HR_HAA + t13*t3119 + t14*t3117 + 0.25*(t3774 - t3785*s_HR_HAA - (t3776 - t3786*s_HR_HAA));  // (4, 92)
   Y[469] = t3799;  // (4, 93)
   Y[470] = t999 + t3151;  // (5, 0)
-  Y[471] = 0.25*(-(-t3 + t1001) - t7 + t1000);  // (5, 1)
+  Y[471] = 0.25*(t1000 - t7 - (-t3 + t1001));  // (5, 1)
   Y[472] = qdd_r[3] + t1265 + (-t1266 + t1267)*0.25;  // (5, 2)
   Y[473] = t1640 + t660;  // (5, 3)
   Y[474] = qdd_r[5];  // (5, 4)
-  Y[475] = -(qd[0]*qd_r[5] + qd[3]*t1647)*0.5 + t1284 + t1285 + (qd[5]*qd_r[0] + qd_r[3]*t1651)*0.5;  // (5, 5)
-  Y[476] = t677 + 0.25*(t676 - t671) + t3155*t1490 + t663 + t1485*t3154;  // (5, 6)
-  Y[477] = 0.25*(t3800 - (-c_FL_HAA*t64 + t3801) - t70*c_FL_HAA) + t52*t1490 + t1485*t50;  // (5, 7)
-  Y[478] = t1577 + t998*t51 + 0.25*(t1019 - (t1022 + c_FL_HAA*t3159) + c_FL_HAA*t3158) + t1024 + t997*t53;  // (5, 8)
-  Y[479] = -0.5*(qd[4]*t39 + t3802*t50) + (t3803*t52 + qd_r[4]*t32)*0.5
-      + (-(t1297 - s_FL_HAA*t3160) + t1289 - s_FL_HAA*t3161)*0.25 + t1298;  // (5, 9)
-  Y[480] = 0.25*(-(-t3165*s_FL_HAA + c_FL_HAA*t3164) - t3163*s_FL_HAA + c_FL_HAA*t3162) + t997*t1662 + t1479
-      + t998*t1657 - t1480;  // (5, 10)
-  Y[481] = t997*t40 + t998*t46 + 0.25*(-t3800 - (-t61*c_FL_HAA - t3801) - t67*c_FL_HAA) + t3166;  // (5, 11)
+  Y[475] = t1284 + t1285 - (qd[0]*qd_r[5] + qd[3]*t1647)*0.5 + (qd[5]*qd_r[0] + qd_r[3]*t1651)*0.5;  // (5, 5)
+  Y[476] = t677 + t663 + 0.25*(t676 - t671) + t3155*t1490 + t1485*t3154;  // (5, 6)
+  Y[477] = 0.25*(t3800 - t70*c_FL_HAA - (-c_FL_HAA*t64 + t3801)) + (t52*t1490 + t1485*t50);  // (5, 7)
+  Y[478] = t1577 + (t998*t51 + t1024 + t997*t53) + 0.25*(t1019 + c_FL_HAA*t3158 - (t1022 + c_FL_HAA*t3159));  // (5, 8)
+  Y[479] = t1298 - 0.5*(qd[4]*t39 + t3802*t50) + (t3803*t52 + qd_r[4]*t32)*0.5
+      + (t1289 - s_FL_HAA*t3161 - (t1297 - s_FL_HAA*t3160))*0.25;  // (5, 9)
+  Y[480] = 0.25*(c_FL_HAA*t3162 - t3163*s_FL_HAA - (-t3165*s_FL_HAA + c_FL_HAA*t3164))
+      + (t997*t1662 + (t1479 - t1480) + t998*t1657);  // (5, 10)
+  Y[481] = t997*t40 + t3166 + t998*t46 - 0.25*(t3800 + t67*c_FL_HAA + (-t61*c_FL_HAA - t3801));  // (5, 11)
   Y[482] = t3804;  // (5, 12)
   Y[483] = t3805;  // (5, 13)
   Y[484] = t3806;  // (5, 14)
-  Y[485] = t1581 + t997*t1741 - t1582 + 0.25*(-(c_FL_HAA*t3189 - t3190*s_FL_HAA) - t3192*s_FL_HAA + t3191*c_FL_HAA)
-      + t998*t1747 + t1584;  // (5, 15)
+  Y[485] = t1581 - t1582 + t1584 + t997*t1741 + t998*t1747 + 0.25*
+      (t3191*c_FL_HAA - t3192*s_FL_HAA - (c_FL_HAA*t3189 - t3190*s_FL_HAA));  // (5, 15)
   Y[486] = t3807;  // (5, 16)
   Y[487] = t3808;  // (5, 17)
   Y[488] = t3809;  // (5, 18)
@@ -7412,18 +6476,17 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[491] = t3812;  // (5, 21)
   Y[492] = t3813;  // (5, 22)
   Y[493] = t3814;  // (5, 23)
-  Y[494] = t1485*t203 + t1490*t206 + (-(-t200*c_FR_HAA + t3815) - c_FR_HAA*t195 + t3816)*0.25;  // (5, 24)
-  Y[495] = t1077 + t1591 + t997*t208 + (-(c_FR_HAA*t3282 + t1084) + c_FR_HAA*t3283 + t1089)*0.25
-      + t204*t998;  // (5, 25)
-  Y[496] = t49*t215 + 0.25*(-(t1337 + s_FR_HAA*t3284) + t1339 + s_FR_HAA*t3285) + s_FR_HAA*(t13*t203 + t14*t206) + t1350
-      + t223*t54;  // (5, 26)
-  Y[497] = t1974*t998 - t3290 + c_FR_HAA*t233 + t997*t1970 + (s_FR_HAA*t198 + c_FR_HAA*t3289
-      - (s_FR_HAA*t3287 + c_FR_HAA*t3288))*0.25;  // (5, 27)
-  Y[498] = t997*t1971 + t998*t1967 + (-c_FR_HAA*t196 - t3816 - (-t3815 - c_FR_HAA*t188))*0.25 + t3286;  // (5, 28)
+  Y[494] = t1485*t203 + t1490*t206 + (t3816 - c_FR_HAA*t195 - (-t200*c_FR_HAA + t3815))*0.25;  // (5, 24)
+  Y[495] = t1077 + t997*t208 + t204*t998 + t1591 + (c_FR_HAA*t3283 + t1089 - (c_FR_HAA*t3282 + t1084))*0.25;  // (5, 25)
+  Y[496] = t49*t215 + (s_FR_HAA*(t13*t203 + t14*t206) + t1350) + t223*t54
+      + 0.25*(t1339 + s_FR_HAA*t3285 - (t1337 + s_FR_HAA*t3284));  // (5, 26)
+  Y[497] = t1974*t998 + (c_FR_HAA*t233 - t3290) + t997*t1970
+      + (s_FR_HAA*t198 + c_FR_HAA*t3289 - (s_FR_HAA*t3287 + c_FR_HAA*t3288))*0.25;  // (5, 27)
+  Y[498] = t997*t1971 + t3286 + t998*t1967 - (c_FR_HAA*t196 + t3816 + (-t3815 - c_FR_HAA*t188))*0.25;  // (5, 28)
   Y[499] = t3817;  // (5, 29)
   Y[500] = t3818;  // (5, 30)
-  Y[501] = t997*t2029 - t1599 + t1595 + t1600 + t2026*t998 + 0.25*
-      (c_FR_HAA*t3311 - (t3314*c_FR_HAA + s_FR_HAA*t3313) + s_FR_HAA*t3312);  // (5, 31)
+  Y[501] = t997*t2029 + (t1600 - t1599 + t1595) + t2026*t998
+      + 0.25*(c_FR_HAA*t3311 + s_FR_HAA*t3312 - (t3314*c_FR_HAA + s_FR_HAA*t3313));  // (5, 31)
   Y[502] = t3819;  // (5, 32)
   Y[503] = t3820;  // (5, 33)
   Y[504] = t3822;  // (5, 34)
@@ -7432,17 +6495,18 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[507] = t3825;  // (5, 37)
   Y[508] = t3826;  // (5, 38)
   Y[509] = t3828;  // (5, 39)
-  Y[510] = t1485*t339 + 0.25*(-(-c_HL_HAA*t363 - t3829) - c_HL_HAA*t358 - t3830) + t1490*t341;  // (5, 40)
-  Y[511] = 0.25*(t1136 - (t1143 + c_HL_HAA*t3404) + t3403*c_HL_HAA) + t343*t997 + t1149 + t998*t340 + t1610;  // (5, 41)
-  Y[512] = t1395 + (t375*qd_r[4] + t3831*t341)*0.5 + 0.25*(-(-t3406*s_HL_HAA + t1391) - t3405*s_HL_HAA + t1382)
-      - 0.5*(qd[4]*t371 + t339*t3832);  // (5, 42)
-  Y[513] = t997*t2262 + t998*t2264 + 0.25*(c_HL_HAA*t3409 - s_HL_HAA*t3410 - (-t3408*s_HL_HAA + c_HL_HAA*t3407))
-      + t421*c_HL_HAA - t3412;  // (5, 43)
-  Y[514] = t998*t2259 + (-(-c_HL_HAA*t351 + t3829) - c_HL_HAA*t359 + t3830)*0.25 + t3411 + t997*t2265;  // (5, 44)
+  Y[510] = t1485*t339 + t1490*t341 - 0.25*((-c_HL_HAA*t363 - t3829) + (c_HL_HAA*t358 + t3830));  // (5, 40)
+  Y[511] = 0.25*(t1136 + t3403*c_HL_HAA - (t1143 + c_HL_HAA*t3404))
+      + (t343*t997 + t1149 + t998*t340 + t1610);  // (5, 41)
+  Y[512] = t1395 + (t375*qd_r[4] + t3831*t341)*0.5 - 0.5*(qd[4]*t371 + t339*t3832)
+      + 0.25*(t1382 - t3405*s_HL_HAA - (-t3406*s_HL_HAA + t1391));  // (5, 42)
+  Y[513] = t997*t2262 + (t421*c_HL_HAA - t3412) + t998*t2264
+      + 0.25*(c_HL_HAA*t3409 - s_HL_HAA*t3410 - (-t3408*s_HL_HAA + c_HL_HAA*t3407));  // (5, 43)
+  Y[514] = t998*t2259 + t3411 + t997*t2265 + (t3830 - c_HL_HAA*t359 - (-c_HL_HAA*t351 + t3829))*0.25;  // (5, 44)
   Y[515] = t3833;  // (5, 45)
   Y[516] = t3834;  // (5, 46)
-  Y[517] = -t1614 + t1615 + 0.25*(-t3433*s_HL_HAA - (c_HL_HAA*t3435 - t3434*s_HL_HAA) + c_HL_HAA*t3436) + t997*t2317
-      + t998*t2325 + t1617;  // (5, 47)
+  Y[517] = t1615 - t1614 + t1617 + t997*t2317 + t998*t2325 + 0.25*
+      (c_HL_HAA*t3436 - t3433*s_HL_HAA - (c_HL_HAA*t3435 - t3434*s_HL_HAA));  // (5, 47)
   Y[518] = t3835;  // (5, 48)
   Y[519] = t3836;  // (5, 49)
   Y[520] = t3837;  // (5, 50)
@@ -7450,63 +6514,57 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[522] = t3839;  // (5, 52)
   Y[523] = t3840;  // (5, 53)
   Y[524] = t3841;  // (5, 54)
-  Y[525] = t3842;  // (5, 55)
-  Y[526] = 0.25*(-t513*c_HR_HAA - t3843 - (-t504*c_HR_HAA - t3844)) + t491*t1490 + t1485*t494;  // (5, 56)
-  Y[527] = t492*t997 + t1203 + t495*t998 + (t3526*c_HR_HAA + t1210 - (c_HR_HAA*t3525 + t1218))*0.25 + t1626;  // (5, 57)
-  Y[528] = t1434 + (t564*qd_r[4] + t3845*t491)*0.5 - 0.5*(t3846*t494 + t560*qd[4])
-      + 0.25*(-(s_HR_HAA*t3528 + t1438) + t3527*s_HR_HAA + t1439);  // (5, 58)
-  Y[529] = 0.25*(t516*s_HR_HAA + c_HR_HAA*t3530 - (t3532*c_HR_HAA + t3531*s_HR_HAA)) + t997*t2557 - t3533
-      + t580*c_HR_HAA + t2553*t998;  // (5, 59)
-  Y[530] = t2550*t997 + t998*t2554 + t3529 + 0.25*(-(-c_HR_HAA*t506 + t3844) + t3843 - c_HR_HAA*t514);  // (5, 60)
-  Y[531] = t3847;  // (5, 61)
-  Y[532] = t3848;  // (5, 62)
-  Y[533] = -t1630 + t998*t2608 + 0.25*(c_HR_HAA*t3558 - (c_HR_HAA*t3555 + s_HR_HAA*t3556) + t3559*s_HR_HAA) + t997*t2606
-      + t1633 + t1631;  // (5, 63)
-  Y[534] = t3849;  // (5, 64)
-  Y[535] = t3850;  // (5, 65)
-  Y[536] = t3852;  // (5, 66)
-  Y[537] = t3853;  // (5, 67)
-  Y[538] = t3854;  // (5, 68)
-  Y[539] = t3855;  // (5, 69)
-  Y[540] = t3856;  // (5, 70)
-  Y[541] = t3858;  // (5, 71)
-  Y[542] = t3152 + (t3647*qd[4] + qd_r[3]*t1272)*0.5 + t1642 - (qd_r[4]*t3646 + t1287*qd[3])*0.5;  // (5, 72)
-  Y[543] = -t3649*qd_r[1]*0.5 + qd[1]*t3648*0.5;  // (5, 73)
-  Y[544] = t3859;  // (5, 74)
-  Y[545] = 0.25*(t3658*c_FL_HAA + t3860 - (c_FL_HAA*t3659 + t3861)) + t2846*t997 + t998*t2845
-      + t75*s_FL_HAA;  // (5, 75)
-  Y[546] = t3862;  // (5, 76)
-  Y[547] = t143*s_FL_HAA + 0.25*(-(t3674*c_FL_HAA + t3861) + c_FL_HAA*t3673 + t3860) + t997*t2880
-      + t998*t2882;  // (5, 77)
-  Y[548] = t3863;  // (5, 78)
-  Y[549] = t3864;  // (5, 79)
+  Y[525] = t3843;  // (5, 55)
+  Y[526] = t491*t1490 + t1485*t494 - 0.25*(t513*c_HR_HAA + t3844 + (-t504*c_HR_HAA - t3845));  // (5, 56)
+  Y[527] = t492*t997 + t1203 + t495*t998 + t1626 + (t3526*c_HR_HAA + t1210 - (c_HR_HAA*t3525 + t1218))*0.25;  // (5, 57)
+  Y[528] = t1434 + (t564*qd_r[4] + t3846*t491)*0.5 - 0.5*(t3847*t494 + t560*qd[4])
+      + 0.25*(t3527*s_HR_HAA + t1439 - (s_HR_HAA*t3528 + t1438));  // (5, 58)
+  Y[529] = 0.25*(t516*s_HR_HAA + c_HR_HAA*t3530 - (t3532*c_HR_HAA + t3531*s_HR_HAA))
+      + (t997*t2557 + (t580*c_HR_HAA - t3533) + t2553*t998);  // (5, 59)
+  Y[530] = t2550*t997 + t3529 + t998*t2554 + 0.25*(t3844 - c_HR_HAA*t514 - (-c_HR_HAA*t506 + t3845));  // (5, 60)
+  Y[531] = t3848;  // (5, 61)
+  Y[532] = t3849;  // (5, 62)
+  Y[533] = t1631 - t1630 + t1633 + t998*t2608 + t997*t2606 + 0.25*
+      (c_HR_HAA*t3558 + t3559*s_HR_HAA - (c_HR_HAA*t3555 + s_HR_HAA*t3556));  // (5, 63)
+  Y[534] = t3850;  // (5, 64)
+  Y[535] = t3851;  // (5, 65)
+  Y[536] = t3853;  // (5, 66)
+  Y[537] = t3854;  // (5, 67)
+  Y[538] = t3855;  // (5, 68)
+  Y[539] = t3856;  // (5, 69)
+  Y[540] = t3857;  // (5, 70)
+  Y[541] = t3859;  // (5, 71)
+  Y[542] = t3152 + t1642 + (t3647*qd[4] + qd_r[3]*t1272)*0.5 - (qd_r[4]*t3646 + t1287*qd[3])*0.5;  // (5, 72)
+  Y[543] = -t3649*(qd_r[1]*0.5) + qd[1]*0.5*t3648;  // (5, 73)
+  Y[544] = t3860;  // (5, 74)
+  Y[545] = 0.25*(t3658*c_FL_HAA + t3861 - (c_FL_HAA*t3659 + t3862))
+      + (t2846*t997 + t75*s_FL_HAA + t998*t2845);  // (5, 75)
+  Y[546] = t3863;  // (5, 76)
+  Y[547] = t143*s_FL_HAA + t997*t2880 + t998*t2882 + 0.25*
+      (c_FL_HAA*t3673 + t3861 - (t3674*c_FL_HAA + t3862));  // (5, 77)
+  Y[548] = t3864;  // (5, 78)
+  Y[549] = t3865;  // (5, 79)
   Y[550] = t2922*t998 + s_FR_HAA*t234 + t997*t2926 + 0.25*
-      (c_FR_HAA*t3700 - (c_FR_HAA*t3702 + t3865) + t3866);  // (5, 80)
-  Y[551] = t3868;  // (5, 81)
-  Y[552] = t997*t2960 + s_FR_HAA*t268 + 0.25*(t3866 + c_FR_HAA*t3713 - (t3865 + c_FR_HAA*t3714))
-      + t998*t2959;  // (5, 82)
-  Y[553] = t3870;  // (5, 83)
-  Y[554] = t3871;  // (5, 84)
+      (c_FR_HAA*t3700 + t3867 - (c_FR_HAA*t3702 + t3866));  // (5, 80)
+  Y[551] = t3869;  // (5, 81)
+  Y[552] = t997*t2960 + s_FR_HAA*t268 + t998*t2959 + 0.25*
+      (t3867 + c_FR_HAA*t3713 - (t3866 + c_FR_HAA*t3714));  // (5, 82)
+  Y[553] = t3871;  // (5, 83)
+  Y[554] = t3872;  // (5, 84)
   Y[555] = t422*s_HL_HAA + t998*t3007 + t3004*t997 + 0.25*
-      (c_HL_HAA*t3736 + t3872 - (t3873 + c_HL_HAA*t3738));  // (5, 85)
-  Y[556] = t3874;  // (5, 86)
-  Y[557] = t997*t3042 + s_HL_HAA*t484 + 0.25*(-(t3873 + c_HL_HAA*t3748) + t3872 + c_HL_HAA*t3749)
-      + t998*t3043;  // (5, 87)
-  Y[558] = t3875;  // (5, 88)
-  Y[559] = t3876;  // (5, 89)
-  Y[560] = 0.25*(t3877 + t3773*c_HR_HAA - (t3775*c_HR_HAA + t3878)) + t581*s_HR_HAA + t998*t3081
-      + t997*t3085;  // (5, 90)
-  Y[561] = t3880;  // (5, 91)
-  Y[562] = t998*t3116 + t605*s_HR_HAA + 0.25*(t3877 - (t3786*c_HR_HAA + t3878) + c_HR_HAA*t3785)
-      + t997*t3118;  // (5, 92)
-  Y[563] = t3882;  // (5, 93)
-  Y[564] = 0.0;  // (6, 0)
-  Y[565] = 0.0;  // (6, 1)
-  Y[566] = 0.0;  // (6, 2)
-  Y[567] = 0.0;  // (6, 3)
-  Y[568] = 0.0;  // (6, 4)
-  Y[569] = 0.0;  // (6, 5)
-  Y[570] = 0.0;  // (6, 6)
+      (c_HL_HAA*t3736 + t3873 - (t3874 + c_HL_HAA*t3738));  // (5, 85)
+  Y[556] = t3876;  // (5, 86)
+  Y[557] = t997*t3042 + s_HL_HAA*t484 + t998*t3043 + 0.25*
+      (t3873 + c_HL_HAA*t3749 - (t3874 + c_HL_HAA*t3748));  // (5, 87)
+  Y[558] = t3878;  // (5, 88)
+  Y[559] = t3879;  // (5, 89)
+  Y[560] = 0.25*(t3880 + t3773*c_HR_HAA - (t3775*c_HR_HAA + t3881))
+      + (t581*s_HR_HAA + t998*t3081 + t997*t3085);  // (5, 90)
+  Y[561] = t3883;  // (5, 91)
+  Y[562] = t998*t3116 + t605*s_HR_HAA + t997*t3118 + 0.25*
+      (t3880 + c_HR_HAA*t3785 - (t3786*c_HR_HAA + t3881));  // (5, 92)
+  Y[563] = t3885;  // (5, 93)
+  for (int i = 564; i <= 570; ++i) Y[i] = 0.0;  // (6, 0) to (6, 6): zero
   Y[571] = t1023;  // (6, 7)
   Y[572] = t1655 + t74;  // (6, 8)
   Y[573] = t1656;  // (6, 9)
@@ -7524,288 +6582,38 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[585] = t1861 + t1873;  // (6, 21)
   Y[586] = t147 + t1888;  // (6, 22)
   Y[587] = t1902 + 0.25*(-(t1949 + t1952) + t1960);  // (6, 23)
-  Y[588] = 0.0;  // (6, 24)
-  Y[589] = 0.0;  // (6, 25)
-  Y[590] = 0.0;  // (6, 26)
-  Y[591] = 0.0;  // (6, 27)
-  Y[592] = 0.0;  // (6, 28)
-  Y[593] = 0.0;  // (6, 29)
-  Y[594] = 0.0;  // (6, 30)
-  Y[595] = 0.0;  // (6, 31)
-  Y[596] = 0.0;  // (6, 32)
-  Y[597] = 0.0;  // (6, 33)
-  Y[598] = 0.0;  // (6, 34)
-  Y[599] = 0.0;  // (6, 35)
-  Y[600] = 0.0;  // (6, 36)
-  Y[601] = 0.0;  // (6, 37)
-  Y[602] = 0.0;  // (6, 38)
-  Y[603] = 0.0;  // (6, 39)
-  Y[604] = 0.0;  // (6, 40)
-  Y[605] = 0.0;  // (6, 41)
-  Y[606] = 0.0;  // (6, 42)
-  Y[607] = 0.0;  // (6, 43)
-  Y[608] = 0.0;  // (6, 44)
-  Y[609] = 0.0;  // (6, 45)
-  Y[610] = 0.0;  // (6, 46)
-  Y[611] = 0.0;  // (6, 47)
-  Y[612] = 0.0;  // (6, 48)
-  Y[613] = 0.0;  // (6, 49)
-  Y[614] = 0.0;  // (6, 50)
-  Y[615] = 0.0;  // (6, 51)
-  Y[616] = 0.0;  // (6, 52)
-  Y[617] = 0.0;  // (6, 53)
-  Y[618] = 0.0;  // (6, 54)
-  Y[619] = 0.0;  // (6, 55)
-  Y[620] = 0.0;  // (6, 56)
-  Y[621] = 0.0;  // (6, 57)
-  Y[622] = 0.0;  // (6, 58)
-  Y[623] = 0.0;  // (6, 59)
-  Y[624] = 0.0;  // (6, 60)
-  Y[625] = 0.0;  // (6, 61)
-  Y[626] = 0.0;  // (6, 62)
-  Y[627] = 0.0;  // (6, 63)
-  Y[628] = 0.0;  // (6, 64)
-  Y[629] = 0.0;  // (6, 65)
-  Y[630] = 0.0;  // (6, 66)
-  Y[631] = 0.0;  // (6, 67)
-  Y[632] = 0.0;  // (6, 68)
-  Y[633] = 0.0;  // (6, 69)
-  Y[634] = 0.0;  // (6, 70)
-  Y[635] = 0.0;  // (6, 71)
-  Y[636] = 0.0;  // (6, 72)
-  Y[637] = 0.0;  // (6, 73)
-  Y[638] = t2834 + 0.25*(t1806 + t2839 + t2836);  // (6, 74)
+  for (int i = 588; i <= 637; ++i) Y[i] = 0.0;  // (6, 24) to (6, 73): zero
+  Y[638] = t2834 + 0.25*(t1806 + t2836 + t2839);  // (6, 74)
   Y[639] = t2848;  // (6, 75)
   Y[640] = 0.25*(t2865 - (t2866 + t2868)) + t2873;  // (6, 76)
   Y[641] = t2879;  // (6, 77)
   Y[642] = t2886 + 0.25*(-(t2907 + t2909) + t2905);  // (6, 78)
-  Y[643] = 0.0;  // (6, 79)
-  Y[644] = 0.0;  // (6, 80)
-  Y[645] = 0.0;  // (6, 81)
-  Y[646] = 0.0;  // (6, 82)
-  Y[647] = 0.0;  // (6, 83)
-  Y[648] = 0.0;  // (6, 84)
-  Y[649] = 0.0;  // (6, 85)
-  Y[650] = 0.0;  // (6, 86)
-  Y[651] = 0.0;  // (6, 87)
-  Y[652] = 0.0;  // (6, 88)
-  Y[653] = 0.0;  // (6, 89)
-  Y[654] = 0.0;  // (6, 90)
-  Y[655] = 0.0;  // (6, 91)
-  Y[656] = 0.0;  // (6, 92)
-  Y[657] = 0.0;  // (6, 93)
-  Y[658] = 0.0;  // (7, 0)
-  Y[659] = 0.0;  // (7, 1)
-  Y[660] = 0.0;  // (7, 2)
-  Y[661] = 0.0;  // (7, 3)
-  Y[662] = 0.0;  // (7, 4)
-  Y[663] = 0.0;  // (7, 5)
-  Y[664] = 0.0;  // (7, 6)
-  Y[665] = 0.0;  // (7, 7)
-  Y[666] = 0.0;  // (7, 8)
-  Y[667] = 0.0;  // (7, 9)
-  Y[668] = 0.0;  // (7, 10)
-  Y[669] = 0.0;  // (7, 11)
-  Y[670] = 0.0;  // (7, 12)
-  Y[671] = 0.0;  // (7, 13)
+  for (int i = 643; i <= 671; ++i) Y[i] = 0.0;  // (6, 79) to (7, 13): zero
   Y[672] = 0.25*(t92 + t701);  // (7, 14)
-  Y[673] = 0.25*(-(t1300 + t1061) + t1304 + t1054) + t1067 + t1068;  // (7, 15)
+  Y[673] = 0.25*(t1304 + t1054 - (t1300 + t1061)) + (t1067 + t1068);  // (7, 15)
   Y[674] = (t85 + t698 - (t706 + t100))*0.25;  // (7, 16)
-  Y[675] = t1043 + t1044 + 0.25*(-(t1033 + t1036) + t1027 + t1030);  // (7, 17)
+  Y[675] = t1043 + t1044 + 0.25*(t1027 + t1030 - (t1033 + t1036));  // (7, 17)
   Y[676] = -t3225 + 0.25*(t3215 - t3211);  // (7, 18)
-  Y[677] = t3883;  // (7, 19)
-  Y[678] = t3884;  // (7, 20)
-  Y[679] = t3885;  // (7, 21)
-  Y[680] = t3886;  // (7, 22)
-  Y[681] = t3887 + 0.25*(-(-t3261 - k6*t182) + t3888 - k6*t176) - k6*t146;  // (7, 23)
-  Y[682] = 0.0;  // (7, 24)
-  Y[683] = 0.0;  // (7, 25)
-  Y[684] = 0.0;  // (7, 26)
-  Y[685] = 0.0;  // (7, 27)
-  Y[686] = 0.0;  // (7, 28)
-  Y[687] = 0.0;  // (7, 29)
-  Y[688] = 0.0;  // (7, 30)
-  Y[689] = 0.0;  // (7, 31)
-  Y[690] = 0.0;  // (7, 32)
-  Y[691] = 0.0;  // (7, 33)
-  Y[692] = 0.0;  // (7, 34)
-  Y[693] = 0.0;  // (7, 35)
-  Y[694] = 0.0;  // (7, 36)
-  Y[695] = 0.0;  // (7, 37)
-  Y[696] = 0.0;  // (7, 38)
-  Y[697] = 0.0;  // (7, 39)
-  Y[698] = 0.0;  // (7, 40)
-  Y[699] = 0.0;  // (7, 41)
-  Y[700] = 0.0;  // (7, 42)
-  Y[701] = 0.0;  // (7, 43)
-  Y[702] = 0.0;  // (7, 44)
-  Y[703] = 0.0;  // (7, 45)
-  Y[704] = 0.0;  // (7, 46)
-  Y[705] = 0.0;  // (7, 47)
-  Y[706] = 0.0;  // (7, 48)
-  Y[707] = 0.0;  // (7, 49)
-  Y[708] = 0.0;  // (7, 50)
-  Y[709] = 0.0;  // (7, 51)
-  Y[710] = 0.0;  // (7, 52)
-  Y[711] = 0.0;  // (7, 53)
-  Y[712] = 0.0;  // (7, 54)
-  Y[713] = 0.0;  // (7, 55)
-  Y[714] = 0.0;  // (7, 56)
-  Y[715] = 0.0;  // (7, 57)
-  Y[716] = 0.0;  // (7, 58)
-  Y[717] = 0.0;  // (7, 59)
-  Y[718] = 0.0;  // (7, 60)
-  Y[719] = 0.0;  // (7, 61)
-  Y[720] = 0.0;  // (7, 62)
-  Y[721] = 0.0;  // (7, 63)
-  Y[722] = 0.0;  // (7, 64)
-  Y[723] = 0.0;  // (7, 65)
-  Y[724] = 0.0;  // (7, 66)
-  Y[725] = 0.0;  // (7, 67)
-  Y[726] = 0.0;  // (7, 68)
-  Y[727] = 0.0;  // (7, 69)
-  Y[728] = 0.0;  // (7, 70)
-  Y[729] = 0.0;  // (7, 71)
-  Y[730] = 0.0;  // (7, 72)
-  Y[731] = 0.0;  // (7, 73)
-  Y[732] = 0.0;  // (7, 74)
-  Y[733] = t3889 + t75;  // (7, 75)
+  Y[677] = t3886;  // (7, 19)
+  Y[678] = t3887;  // (7, 20)
+  Y[679] = t3888;  // (7, 21)
+  Y[680] = t3889;  // (7, 22)
+  Y[681] = t3890 - k6*t146 + 0.25*(t3891 - k6*t176 - (-t3261 - k6*t182));  // (7, 23)
+  for (int i = 682; i <= 732; ++i) Y[i] = 0.0;  // (7, 24) to (7, 74): zero
+  Y[733] = t3892 + t75;  // (7, 75)
   Y[734] = -t3671 + 0.25*(t3665 + t3257 - t3667);  // (7, 76)
-  Y[735] = t3890;  // (7, 77)
-  Y[736] = 0.25*(t3891 - (-t752*k6 - t3687) - k6*t743) + k6*t144 + t3892;  // (7, 78)
-  Y[737] = 0.0;  // (7, 79)
-  Y[738] = 0.0;  // (7, 80)
-  Y[739] = 0.0;  // (7, 81)
-  Y[740] = 0.0;  // (7, 82)
-  Y[741] = 0.0;  // (7, 83)
-  Y[742] = 0.0;  // (7, 84)
-  Y[743] = 0.0;  // (7, 85)
-  Y[744] = 0.0;  // (7, 86)
-  Y[745] = 0.0;  // (7, 87)
-  Y[746] = 0.0;  // (7, 88)
-  Y[747] = 0.0;  // (7, 89)
-  Y[748] = 0.0;  // (7, 90)
-  Y[749] = 0.0;  // (7, 91)
-  Y[750] = 0.0;  // (7, 92)
-  Y[751] = 0.0;  // (7, 93)
-  Y[752] = 0.0;  // (8, 0)
-  Y[753] = 0.0;  // (8, 1)
-  Y[754] = 0.0;  // (8, 2)
-  Y[755] = 0.0;  // (8, 3)
-  Y[756] = 0.0;  // (8, 4)
-  Y[757] = 0.0;  // (8, 5)
-  Y[758] = 0.0;  // (8, 6)
-  Y[759] = 0.0;  // (8, 7)
-  Y[760] = 0.0;  // (8, 8)
-  Y[761] = 0.0;  // (8, 9)
-  Y[762] = 0.0;  // (8, 10)
-  Y[763] = 0.0;  // (8, 11)
-  Y[764] = 0.0;  // (8, 12)
-  Y[765] = 0.0;  // (8, 13)
-  Y[766] = 0.0;  // (8, 14)
-  Y[767] = 0.0;  // (8, 15)
-  Y[768] = 0.0;  // (8, 16)
-  Y[769] = 0.0;  // (8, 17)
-  Y[770] = 0.0;  // (8, 18)
-  Y[771] = t3883;  // (8, 19)
-  Y[772] = t3884;  // (8, 20)
-  Y[773] = t3885;  // (8, 21)
-  Y[774] = t3886;  // (8, 22)
-  Y[775] = t3887 + (t3256 + t3888 + t3260)*0.25;  // (8, 23)
-  Y[776] = 0.0;  // (8, 24)
-  Y[777] = 0.0;  // (8, 25)
-  Y[778] = 0.0;  // (8, 26)
-  Y[779] = 0.0;  // (8, 27)
-  Y[780] = 0.0;  // (8, 28)
-  Y[781] = 0.0;  // (8, 29)
-  Y[782] = 0.0;  // (8, 30)
-  Y[783] = 0.0;  // (8, 31)
-  Y[784] = 0.0;  // (8, 32)
-  Y[785] = 0.0;  // (8, 33)
-  Y[786] = 0.0;  // (8, 34)
-  Y[787] = 0.0;  // (8, 35)
-  Y[788] = 0.0;  // (8, 36)
-  Y[789] = 0.0;  // (8, 37)
-  Y[790] = 0.0;  // (8, 38)
-  Y[791] = 0.0;  // (8, 39)
-  Y[792] = 0.0;  // (8, 40)
-  Y[793] = 0.0;  // (8, 41)
-  Y[794] = 0.0;  // (8, 42)
-  Y[795] = 0.0;  // (8, 43)
-  Y[796] = 0.0;  // (8, 44)
-  Y[797] = 0.0;  // (8, 45)
-  Y[798] = 0.0;  // (8, 46)
-  Y[799] = 0.0;  // (8, 47)
-  Y[800] = 0.0;  // (8, 48)
-  Y[801] = 0.0;  // (8, 49)
-  Y[802] = 0.0;  // (8, 50)
-  Y[803] = 0.0;  // (8, 51)
-  Y[804] = 0.0;  // (8, 52)
-  Y[805] = 0.0;  // (8, 53)
-  Y[806] = 0.0;  // (8, 54)
-  Y[807] = 0.0;  // (8, 55)
-  Y[808] = 0.0;  // (8, 56)
-  Y[809] = 0.0;  // (8, 57)
-  Y[810] = 0.0;  // (8, 58)
-  Y[811] = 0.0;  // (8, 59)
-  Y[812] = 0.0;  // (8, 60)
-  Y[813] = 0.0;  // (8, 61)
-  Y[814] = 0.0;  // (8, 62)
-  Y[815] = 0.0;  // (8, 63)
-  Y[816] = 0.0;  // (8, 64)
-  Y[817] = 0.0;  // (8, 65)
-  Y[818] = 0.0;  // (8, 66)
-  Y[819] = 0.0;  // (8, 67)
-  Y[820] = 0.0;  // (8, 68)
-  Y[821] = 0.0;  // (8, 69)
-  Y[822] = 0.0;  // (8, 70)
-  Y[823] = 0.0;  // (8, 71)
-  Y[824] = 0.0;  // (8, 72)
-  Y[825] = 0.0;  // (8, 73)
-  Y[826] = 0.0;  // (8, 74)
-  Y[827] = 0.0;  // (8, 75)
-  Y[828] = 0.0;  // (8, 76)
-  Y[829] = t3890;  // (8, 77)
-  Y[830] = 0.25*(t3891 + t3685 + t3686) + t3892;  // (8, 78)
-  Y[831] = 0.0;  // (8, 79)
-  Y[832] = 0.0;  // (8, 80)
-  Y[833] = 0.0;  // (8, 81)
-  Y[834] = 0.0;  // (8, 82)
-  Y[835] = 0.0;  // (8, 83)
-  Y[836] = 0.0;  // (8, 84)
-  Y[837] = 0.0;  // (8, 85)
-  Y[838] = 0.0;  // (8, 86)
-  Y[839] = 0.0;  // (8, 87)
-  Y[840] = 0.0;  // (8, 88)
-  Y[841] = 0.0;  // (8, 89)
-  Y[842] = 0.0;  // (8, 90)
-  Y[843] = 0.0;  // (8, 91)
-  Y[844] = 0.0;  // (8, 92)
-  Y[845] = 0.0;  // (8, 93)
-  Y[846] = 0.0;  // (9, 0)
-  Y[847] = 0.0;  // (9, 1)
-  Y[848] = 0.0;  // (9, 2)
-  Y[849] = 0.0;  // (9, 3)
-  Y[850] = 0.0;  // (9, 4)
-  Y[851] = 0.0;  // (9, 5)
-  Y[852] = 0.0;  // (9, 6)
-  Y[853] = 0.0;  // (9, 7)
-  Y[854] = 0.0;  // (9, 8)
-  Y[855] = 0.0;  // (9, 9)
-  Y[856] = 0.0;  // (9, 10)
-  Y[857] = 0.0;  // (9, 11)
-  Y[858] = 0.0;  // (9, 12)
-  Y[859] = 0.0;  // (9, 13)
-  Y[860] = 0.0;  // (9, 14)
-  Y[861] = 0.0;  // (9, 15)
-  Y[862] = 0.0;  // (9, 16)
-  Y[863] = 0.0;  // (9, 17)
-  Y[864] = 0.0;  // (9, 18)
-  Y[865] = 0.0;  // (9, 19)
-  Y[866] = 0.0;  // (9, 20)
-  Y[867] = 0.0;  // (9, 21)
-  Y[868] = 0.0;  // (9, 22)
-  Y[869] = 0.0;  // (9, 23)
+  Y[735] = t3893;  // (7, 77)
+  Y[736] = 0.25*(t3894 - k6*t743 - (-t752*k6 - t3687)) + (k6*t144 + t3895);  // (7, 78)
+  for (int i = 737; i <= 770; ++i) Y[i] = 0.0;  // (7, 79) to (8, 18): zero
+  Y[771] = t3886;  // (8, 19)
+  Y[772] = t3887;  // (8, 20)
+  Y[773] = t3888;  // (8, 21)
+  Y[774] = t3889;  // (8, 22)
+  Y[775] = t3890 + (t3256 + t3260 + t3891)*0.25;  // (8, 23)
+  for (int i = 776; i <= 828; ++i) Y[i] = 0.0;  // (8, 24) to (8, 76): zero
+  Y[829] = t3893;  // (8, 77)
+  Y[830] = 0.25*(t3894 + (t3685 + t3686)) + t3895;  // (8, 78)
+  for (int i = 831; i <= 869; ++i) Y[i] = 0.0;  // (8, 79) to (9, 23): zero
   Y[870] = t1076;  // (9, 24)
   Y[871] = t1964 + t233;  // (9, 25)
   Y[872] = t1965;  // (9, 26)
@@ -7822,288 +6630,38 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[883] = t2167;  // (9, 37)
   Y[884] = t2180 + t272;  // (9, 38)
   Y[885] = 0.25*(t2245 - (t2231 + t2236)) + t2255;  // (9, 39)
-  Y[886] = 0.0;  // (9, 40)
-  Y[887] = 0.0;  // (9, 41)
-  Y[888] = 0.0;  // (9, 42)
-  Y[889] = 0.0;  // (9, 43)
-  Y[890] = 0.0;  // (9, 44)
-  Y[891] = 0.0;  // (9, 45)
-  Y[892] = 0.0;  // (9, 46)
-  Y[893] = 0.0;  // (9, 47)
-  Y[894] = 0.0;  // (9, 48)
-  Y[895] = 0.0;  // (9, 49)
-  Y[896] = 0.0;  // (9, 50)
-  Y[897] = 0.0;  // (9, 51)
-  Y[898] = 0.0;  // (9, 52)
-  Y[899] = 0.0;  // (9, 53)
-  Y[900] = 0.0;  // (9, 54)
-  Y[901] = 0.0;  // (9, 55)
-  Y[902] = 0.0;  // (9, 56)
-  Y[903] = 0.0;  // (9, 57)
-  Y[904] = 0.0;  // (9, 58)
-  Y[905] = 0.0;  // (9, 59)
-  Y[906] = 0.0;  // (9, 60)
-  Y[907] = 0.0;  // (9, 61)
-  Y[908] = 0.0;  // (9, 62)
-  Y[909] = 0.0;  // (9, 63)
-  Y[910] = 0.0;  // (9, 64)
-  Y[911] = 0.0;  // (9, 65)
-  Y[912] = 0.0;  // (9, 66)
-  Y[913] = 0.0;  // (9, 67)
-  Y[914] = 0.0;  // (9, 68)
-  Y[915] = 0.0;  // (9, 69)
-  Y[916] = 0.0;  // (9, 70)
-  Y[917] = 0.0;  // (9, 71)
-  Y[918] = 0.0;  // (9, 72)
-  Y[919] = 0.0;  // (9, 73)
-  Y[920] = 0.0;  // (9, 74)
-  Y[921] = 0.0;  // (9, 75)
-  Y[922] = 0.0;  // (9, 76)
-  Y[923] = 0.0;  // (9, 77)
-  Y[924] = 0.0;  // (9, 78)
-  Y[925] = 0.25*(t2914 + t2109 + t2108) + t2920;  // (9, 79)
+  for (int i = 886; i <= 924; ++i) Y[i] = 0.0;  // (9, 40) to (9, 78): zero
+  Y[925] = 0.25*(t2914 + (t2109 + t2108)) + t2920;  // (9, 79)
   Y[926] = t2924;  // (9, 80)
   Y[927] = t2946 + (t2951 - (t2947 + t2949))*0.25;  // (9, 81)
   Y[928] = t2957;  // (9, 82)
   Y[929] = 0.25*(-(t2981 + t2985) + t2989) + t2992;  // (9, 83)
-  Y[930] = 0.0;  // (9, 84)
-  Y[931] = 0.0;  // (9, 85)
-  Y[932] = 0.0;  // (9, 86)
-  Y[933] = 0.0;  // (9, 87)
-  Y[934] = 0.0;  // (9, 88)
-  Y[935] = 0.0;  // (9, 89)
-  Y[936] = 0.0;  // (9, 90)
-  Y[937] = 0.0;  // (9, 91)
-  Y[938] = 0.0;  // (9, 92)
-  Y[939] = 0.0;  // (9, 93)
-  Y[940] = 0.0;  // (10, 0)
-  Y[941] = 0.0;  // (10, 1)
-  Y[942] = 0.0;  // (10, 2)
-  Y[943] = 0.0;  // (10, 3)
-  Y[944] = 0.0;  // (10, 4)
-  Y[945] = 0.0;  // (10, 5)
-  Y[946] = 0.0;  // (10, 6)
-  Y[947] = 0.0;  // (10, 7)
-  Y[948] = 0.0;  // (10, 8)
-  Y[949] = 0.0;  // (10, 9)
-  Y[950] = 0.0;  // (10, 10)
-  Y[951] = 0.0;  // (10, 11)
-  Y[952] = 0.0;  // (10, 12)
-  Y[953] = 0.0;  // (10, 13)
-  Y[954] = 0.0;  // (10, 14)
-  Y[955] = 0.0;  // (10, 15)
-  Y[956] = 0.0;  // (10, 16)
-  Y[957] = 0.0;  // (10, 17)
-  Y[958] = 0.0;  // (10, 18)
-  Y[959] = 0.0;  // (10, 19)
-  Y[960] = 0.0;  // (10, 20)
-  Y[961] = 0.0;  // (10, 21)
-  Y[962] = 0.0;  // (10, 22)
-  Y[963] = 0.0;  // (10, 23)
-  Y[964] = 0.0;  // (10, 24)
-  Y[965] = 0.0;  // (10, 25)
-  Y[966] = 0.0;  // (10, 26)
-  Y[967] = 0.0;  // (10, 27)
-  Y[968] = 0.0;  // (10, 28)
-  Y[969] = 0.0;  // (10, 29)
+  for (int i = 930; i <= 969; ++i) Y[i] = 0.0;  // (9, 84) to (10, 29): zero
   Y[970] = (t787 + t250)*0.25;  // (10, 30)
   Y[971] = t1130 + 0.25*(-t3313 + t3312);  // (10, 31)
   Y[972] = 0.25*(t3315 - t3317);  // (10, 32)
   Y[973] = t1107 + 0.25*(t3325 - t3324);  // (10, 33)
-  Y[974] = 0.25*(-t3347 + t3336 + t3339) - t3334;  // (10, 34)
-  Y[975] = t3893;  // (10, 35)
-  Y[976] = t3894;  // (10, 36)
-  Y[977] = t3895;  // (10, 37)
-  Y[978] = t3896;  // (10, 38)
+  Y[974] = 0.25*(t3336 + t3339 - t3347) - t3334;  // (10, 34)
+  Y[975] = t3896;  // (10, 35)
+  Y[976] = t3897;  // (10, 36)
+  Y[977] = t3898;  // (10, 37)
+  Y[978] = t3899;  // (10, 38)
   Y[979] = 0.25*(-t3391 + t3398) + t3382;  // (10, 39)
-  Y[980] = 0.0;  // (10, 40)
-  Y[981] = 0.0;  // (10, 41)
-  Y[982] = 0.0;  // (10, 42)
-  Y[983] = 0.0;  // (10, 43)
-  Y[984] = 0.0;  // (10, 44)
-  Y[985] = 0.0;  // (10, 45)
-  Y[986] = 0.0;  // (10, 46)
-  Y[987] = 0.0;  // (10, 47)
-  Y[988] = 0.0;  // (10, 48)
-  Y[989] = 0.0;  // (10, 49)
-  Y[990] = 0.0;  // (10, 50)
-  Y[991] = 0.0;  // (10, 51)
-  Y[992] = 0.0;  // (10, 52)
-  Y[993] = 0.0;  // (10, 53)
-  Y[994] = 0.0;  // (10, 54)
-  Y[995] = 0.0;  // (10, 55)
-  Y[996] = 0.0;  // (10, 56)
-  Y[997] = 0.0;  // (10, 57)
-  Y[998] = 0.0;  // (10, 58)
-  Y[999] = 0.0;  // (10, 59)
-  Y[1000] = 0.0;  // (10, 60)
-  Y[1001] = 0.0;  // (10, 61)
-  Y[1002] = 0.0;  // (10, 62)
-  Y[1003] = 0.0;  // (10, 63)
-  Y[1004] = 0.0;  // (10, 64)
-  Y[1005] = 0.0;  // (10, 65)
-  Y[1006] = 0.0;  // (10, 66)
-  Y[1007] = 0.0;  // (10, 67)
-  Y[1008] = 0.0;  // (10, 68)
-  Y[1009] = 0.0;  // (10, 69)
-  Y[1010] = 0.0;  // (10, 70)
-  Y[1011] = 0.0;  // (10, 71)
-  Y[1012] = 0.0;  // (10, 72)
-  Y[1013] = 0.0;  // (10, 73)
-  Y[1014] = 0.0;  // (10, 74)
-  Y[1015] = 0.0;  // (10, 75)
-  Y[1016] = 0.0;  // (10, 76)
-  Y[1017] = 0.0;  // (10, 77)
-  Y[1018] = 0.0;  // (10, 78)
-  Y[1019] = 0.0;  // (10, 79)
-  Y[1020] = t3897 + t234;  // (10, 80)
-  Y[1021] = 0.25*(-t3704 + t3385 + t3386) - t3711;  // (10, 81)
-  Y[1022] = t3898;  // (10, 82)
+  for (int i = 980; i <= 1019; ++i) Y[i] = 0.0;  // (10, 40) to (10, 79): zero
+  Y[1020] = t3900 + t234;  // (10, 80)
+  Y[1021] = 0.25*(t3385 + t3386 - t3704) - t3711;  // (10, 81)
+  Y[1022] = t3901;  // (10, 82)
   Y[1023] = 0.25*(t3722 - t3725) + t3720;  // (10, 83)
-  Y[1024] = 0.0;  // (10, 84)
-  Y[1025] = 0.0;  // (10, 85)
-  Y[1026] = 0.0;  // (10, 86)
-  Y[1027] = 0.0;  // (10, 87)
-  Y[1028] = 0.0;  // (10, 88)
-  Y[1029] = 0.0;  // (10, 89)
-  Y[1030] = 0.0;  // (10, 90)
-  Y[1031] = 0.0;  // (10, 91)
-  Y[1032] = 0.0;  // (10, 92)
-  Y[1033] = 0.0;  // (10, 93)
-  Y[1034] = 0.0;  // (11, 0)
-  Y[1035] = 0.0;  // (11, 1)
-  Y[1036] = 0.0;  // (11, 2)
-  Y[1037] = 0.0;  // (11, 3)
-  Y[1038] = 0.0;  // (11, 4)
-  Y[1039] = 0.0;  // (11, 5)
-  Y[1040] = 0.0;  // (11, 6)
-  Y[1041] = 0.0;  // (11, 7)
-  Y[1042] = 0.0;  // (11, 8)
-  Y[1043] = 0.0;  // (11, 9)
-  Y[1044] = 0.0;  // (11, 10)
-  Y[1045] = 0.0;  // (11, 11)
-  Y[1046] = 0.0;  // (11, 12)
-  Y[1047] = 0.0;  // (11, 13)
-  Y[1048] = 0.0;  // (11, 14)
-  Y[1049] = 0.0;  // (11, 15)
-  Y[1050] = 0.0;  // (11, 16)
-  Y[1051] = 0.0;  // (11, 17)
-  Y[1052] = 0.0;  // (11, 18)
-  Y[1053] = 0.0;  // (11, 19)
-  Y[1054] = 0.0;  // (11, 20)
-  Y[1055] = 0.0;  // (11, 21)
-  Y[1056] = 0.0;  // (11, 22)
-  Y[1057] = 0.0;  // (11, 23)
-  Y[1058] = 0.0;  // (11, 24)
-  Y[1059] = 0.0;  // (11, 25)
-  Y[1060] = 0.0;  // (11, 26)
-  Y[1061] = 0.0;  // (11, 27)
-  Y[1062] = 0.0;  // (11, 28)
-  Y[1063] = 0.0;  // (11, 29)
-  Y[1064] = 0.0;  // (11, 30)
-  Y[1065] = 0.0;  // (11, 31)
-  Y[1066] = 0.0;  // (11, 32)
-  Y[1067] = 0.0;  // (11, 33)
-  Y[1068] = 0.0;  // (11, 34)
-  Y[1069] = t3893;  // (11, 35)
-  Y[1070] = t3894;  // (11, 36)
-  Y[1071] = t3895;  // (11, 37)
-  Y[1072] = t3896;  // (11, 38)
-  Y[1073] = t3381 + 0.25*(t3388 + t3397 + t3390);  // (11, 39)
-  Y[1074] = 0.0;  // (11, 40)
-  Y[1075] = 0.0;  // (11, 41)
-  Y[1076] = 0.0;  // (11, 42)
-  Y[1077] = 0.0;  // (11, 43)
-  Y[1078] = 0.0;  // (11, 44)
-  Y[1079] = 0.0;  // (11, 45)
-  Y[1080] = 0.0;  // (11, 46)
-  Y[1081] = 0.0;  // (11, 47)
-  Y[1082] = 0.0;  // (11, 48)
-  Y[1083] = 0.0;  // (11, 49)
-  Y[1084] = 0.0;  // (11, 50)
-  Y[1085] = 0.0;  // (11, 51)
-  Y[1086] = 0.0;  // (11, 52)
-  Y[1087] = 0.0;  // (11, 53)
-  Y[1088] = 0.0;  // (11, 54)
-  Y[1089] = 0.0;  // (11, 55)
-  Y[1090] = 0.0;  // (11, 56)
-  Y[1091] = 0.0;  // (11, 57)
-  Y[1092] = 0.0;  // (11, 58)
-  Y[1093] = 0.0;  // (11, 59)
-  Y[1094] = 0.0;  // (11, 60)
-  Y[1095] = 0.0;  // (11, 61)
-  Y[1096] = 0.0;  // (11, 62)
-  Y[1097] = 0.0;  // (11, 63)
-  Y[1098] = 0.0;  // (11, 64)
-  Y[1099] = 0.0;  // (11, 65)
-  Y[1100] = 0.0;  // (11, 66)
-  Y[1101] = 0.0;  // (11, 67)
-  Y[1102] = 0.0;  // (11, 68)
-  Y[1103] = 0.0;  // (11, 69)
-  Y[1104] = 0.0;  // (11, 70)
-  Y[1105] = 0.0;  // (11, 71)
-  Y[1106] = 0.0;  // (11, 72)
-  Y[1107] = 0.0;  // (11, 73)
-  Y[1108] = 0.0;  // (11, 74)
-  Y[1109] = 0.0;  // (11, 75)
-  Y[1110] = 0.0;  // (11, 76)
-  Y[1111] = 0.0;  // (11, 77)
-  Y[1112] = 0.0;  // (11, 78)
-  Y[1113] = 0.0;  // (11, 79)
-  Y[1114] = 0.0;  // (11, 80)
-  Y[1115] = 0.0;  // (11, 81)
-  Y[1116] = t3898;  // (11, 82)
+  for (int i = 1024; i <= 1068; ++i) Y[i] = 0.0;  // (10, 84) to (11, 34): zero
+  Y[1069] = t3896;  // (11, 35)
+  Y[1070] = t3897;  // (11, 36)
+  Y[1071] = t3898;  // (11, 37)
+  Y[1072] = t3899;  // (11, 38)
+  Y[1073] = t3381 + 0.25*(t3388 + t3390 + t3397);  // (11, 39)
+  for (int i = 1074; i <= 1115; ++i) Y[i] = 0.0;  // (11, 40) to (11, 81): zero
+  Y[1116] = t3901;  // (11, 82)
   Y[1117] = t3719 + 0.25*(t3721 - t3724);  // (11, 83)
-  Y[1118] = 0.0;  // (11, 84)
-  Y[1119] = 0.0;  // (11, 85)
-  Y[1120] = 0.0;  // (11, 86)
-  Y[1121] = 0.0;  // (11, 87)
-  Y[1122] = 0.0;  // (11, 88)
-  Y[1123] = 0.0;  // (11, 89)
-  Y[1124] = 0.0;  // (11, 90)
-  Y[1125] = 0.0;  // (11, 91)
-  Y[1126] = 0.0;  // (11, 92)
-  Y[1127] = 0.0;  // (11, 93)
-  Y[1128] = 0.0;  // (12, 0)
-  Y[1129] = 0.0;  // (12, 1)
-  Y[1130] = 0.0;  // (12, 2)
-  Y[1131] = 0.0;  // (12, 3)
-  Y[1132] = 0.0;  // (12, 4)
-  Y[1133] = 0.0;  // (12, 5)
-  Y[1134] = 0.0;  // (12, 6)
-  Y[1135] = 0.0;  // (12, 7)
-  Y[1136] = 0.0;  // (12, 8)
-  Y[1137] = 0.0;  // (12, 9)
-  Y[1138] = 0.0;  // (12, 10)
-  Y[1139] = 0.0;  // (12, 11)
-  Y[1140] = 0.0;  // (12, 12)
-  Y[1141] = 0.0;  // (12, 13)
-  Y[1142] = 0.0;  // (12, 14)
-  Y[1143] = 0.0;  // (12, 15)
-  Y[1144] = 0.0;  // (12, 16)
-  Y[1145] = 0.0;  // (12, 17)
-  Y[1146] = 0.0;  // (12, 18)
-  Y[1147] = 0.0;  // (12, 19)
-  Y[1148] = 0.0;  // (12, 20)
-  Y[1149] = 0.0;  // (12, 21)
-  Y[1150] = 0.0;  // (12, 22)
-  Y[1151] = 0.0;  // (12, 23)
-  Y[1152] = 0.0;  // (12, 24)
-  Y[1153] = 0.0;  // (12, 25)
-  Y[1154] = 0.0;  // (12, 26)
-  Y[1155] = 0.0;  // (12, 27)
-  Y[1156] = 0.0;  // (12, 28)
-  Y[1157] = 0.0;  // (12, 29)
-  Y[1158] = 0.0;  // (12, 30)
-  Y[1159] = 0.0;  // (12, 31)
-  Y[1160] = 0.0;  // (12, 32)
-  Y[1161] = 0.0;  // (12, 33)
-  Y[1162] = 0.0;  // (12, 34)
-  Y[1163] = 0.0;  // (12, 35)
-  Y[1164] = 0.0;  // (12, 36)
-  Y[1165] = 0.0;  // (12, 37)
-  Y[1166] = 0.0;  // (12, 38)
-  Y[1167] = 0.0;  // (12, 39)
+  for (int i = 1118; i <= 1167; ++i) Y[i] = 0.0;  // (11, 84) to (12, 39): zero
   Y[1168] = t1148;  // (12, 40)
   Y[1169] = t421 + t2257;  // (12, 41)
   Y[1170] = t2258;  // (12, 42)
@@ -8120,288 +6678,38 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[1181] = t2456 + t2462;  // (12, 53)
   Y[1182] = t2477 + t489;  // (12, 54)
   Y[1183] = 0.25*(t2543 - (t2534 + t2535)) + t2486;  // (12, 55)
-  Y[1184] = 0.0;  // (12, 56)
-  Y[1185] = 0.0;  // (12, 57)
-  Y[1186] = 0.0;  // (12, 58)
-  Y[1187] = 0.0;  // (12, 59)
-  Y[1188] = 0.0;  // (12, 60)
-  Y[1189] = 0.0;  // (12, 61)
-  Y[1190] = 0.0;  // (12, 62)
-  Y[1191] = 0.0;  // (12, 63)
-  Y[1192] = 0.0;  // (12, 64)
-  Y[1193] = 0.0;  // (12, 65)
-  Y[1194] = 0.0;  // (12, 66)
-  Y[1195] = 0.0;  // (12, 67)
-  Y[1196] = 0.0;  // (12, 68)
-  Y[1197] = 0.0;  // (12, 69)
-  Y[1198] = 0.0;  // (12, 70)
-  Y[1199] = 0.0;  // (12, 71)
-  Y[1200] = 0.0;  // (12, 72)
-  Y[1201] = 0.0;  // (12, 73)
-  Y[1202] = 0.0;  // (12, 74)
-  Y[1203] = 0.0;  // (12, 75)
-  Y[1204] = 0.0;  // (12, 76)
-  Y[1205] = 0.0;  // (12, 77)
-  Y[1206] = 0.0;  // (12, 78)
-  Y[1207] = 0.0;  // (12, 79)
-  Y[1208] = 0.0;  // (12, 80)
-  Y[1209] = 0.0;  // (12, 81)
-  Y[1210] = 0.0;  // (12, 82)
-  Y[1211] = 0.0;  // (12, 83)
+  for (int i = 1184; i <= 1211; ++i) Y[i] = 0.0;  // (12, 56) to (12, 83): zero
   Y[1212] = 0.25*(t2391 + t2995) + t3002;  // (12, 84)
   Y[1213] = t3008;  // (12, 85)
   Y[1214] = t3026 + 0.25*(-(t3029 + t3031) + t3034);  // (12, 86)
   Y[1215] = t3040;  // (12, 87)
   Y[1216] = t3047 + 0.25*(t3064 - (t3066 + t3069));  // (12, 88)
-  Y[1217] = 0.0;  // (12, 89)
-  Y[1218] = 0.0;  // (12, 90)
-  Y[1219] = 0.0;  // (12, 91)
-  Y[1220] = 0.0;  // (12, 92)
-  Y[1221] = 0.0;  // (12, 93)
-  Y[1222] = 0.0;  // (13, 0)
-  Y[1223] = 0.0;  // (13, 1)
-  Y[1224] = 0.0;  // (13, 2)
-  Y[1225] = 0.0;  // (13, 3)
-  Y[1226] = 0.0;  // (13, 4)
-  Y[1227] = 0.0;  // (13, 5)
-  Y[1228] = 0.0;  // (13, 6)
-  Y[1229] = 0.0;  // (13, 7)
-  Y[1230] = 0.0;  // (13, 8)
-  Y[1231] = 0.0;  // (13, 9)
-  Y[1232] = 0.0;  // (13, 10)
-  Y[1233] = 0.0;  // (13, 11)
-  Y[1234] = 0.0;  // (13, 12)
-  Y[1235] = 0.0;  // (13, 13)
-  Y[1236] = 0.0;  // (13, 14)
-  Y[1237] = 0.0;  // (13, 15)
-  Y[1238] = 0.0;  // (13, 16)
-  Y[1239] = 0.0;  // (13, 17)
-  Y[1240] = 0.0;  // (13, 18)
-  Y[1241] = 0.0;  // (13, 19)
-  Y[1242] = 0.0;  // (13, 20)
-  Y[1243] = 0.0;  // (13, 21)
-  Y[1244] = 0.0;  // (13, 22)
-  Y[1245] = 0.0;  // (13, 23)
-  Y[1246] = 0.0;  // (13, 24)
-  Y[1247] = 0.0;  // (13, 25)
-  Y[1248] = 0.0;  // (13, 26)
-  Y[1249] = 0.0;  // (13, 27)
-  Y[1250] = 0.0;  // (13, 28)
-  Y[1251] = 0.0;  // (13, 29)
-  Y[1252] = 0.0;  // (13, 30)
-  Y[1253] = 0.0;  // (13, 31)
-  Y[1254] = 0.0;  // (13, 32)
-  Y[1255] = 0.0;  // (13, 33)
-  Y[1256] = 0.0;  // (13, 34)
-  Y[1257] = 0.0;  // (13, 35)
-  Y[1258] = 0.0;  // (13, 36)
-  Y[1259] = 0.0;  // (13, 37)
-  Y[1260] = 0.0;  // (13, 38)
-  Y[1261] = 0.0;  // (13, 39)
-  Y[1262] = 0.0;  // (13, 40)
-  Y[1263] = 0.0;  // (13, 41)
-  Y[1264] = 0.0;  // (13, 42)
-  Y[1265] = 0.0;  // (13, 43)
-  Y[1266] = 0.0;  // (13, 44)
-  Y[1267] = 0.0;  // (13, 45)
+  for (int i = 1217; i <= 1267; ++i) Y[i] = 0.0;  // (12, 89) to (13, 45): zero
   Y[1268] = 0.25*(t869 + t395);  // (13, 46)
-  Y[1269] = 0.25*(t1402 + t1194 - (t1187 + t1406)) + t1179 + t1180;  // (13, 47)
-  Y[1270] = 0.25*(t873 - (t864 + t418) + t402);  // (13, 48)
-  Y[1271] = t1169 + 0.25*(-(t1157 + t1154) + t1160 + t1163) + t1170;  // (13, 49)
+  Y[1269] = 0.25*(t1402 + t1194 - (t1187 + t1406)) + (t1179 + t1180);  // (13, 47)
+  Y[1270] = 0.25*(t873 + t402 - (t864 + t418));  // (13, 48)
+  Y[1271] = t1169 + t1170 + 0.25*(t1160 + t1163 - (t1157 + t1154));  // (13, 49)
   Y[1272] = 0.25*(-t3466 + t3459) - t3454;  // (13, 50)
-  Y[1273] = t3899;  // (13, 51)
-  Y[1274] = t3900;  // (13, 52)
-  Y[1275] = t3901;  // (13, 53)
-  Y[1276] = t3902;  // (13, 54)
-  Y[1277] = t3903 + 0.25*(-(-t3502 - k15*t435) - t448*k15 + t3904) - t485*k15;  // (13, 55)
-  Y[1278] = 0.0;  // (13, 56)
-  Y[1279] = 0.0;  // (13, 57)
-  Y[1280] = 0.0;  // (13, 58)
-  Y[1281] = 0.0;  // (13, 59)
-  Y[1282] = 0.0;  // (13, 60)
-  Y[1283] = 0.0;  // (13, 61)
-  Y[1284] = 0.0;  // (13, 62)
-  Y[1285] = 0.0;  // (13, 63)
-  Y[1286] = 0.0;  // (13, 64)
-  Y[1287] = 0.0;  // (13, 65)
-  Y[1288] = 0.0;  // (13, 66)
-  Y[1289] = 0.0;  // (13, 67)
-  Y[1290] = 0.0;  // (13, 68)
-  Y[1291] = 0.0;  // (13, 69)
-  Y[1292] = 0.0;  // (13, 70)
-  Y[1293] = 0.0;  // (13, 71)
-  Y[1294] = 0.0;  // (13, 72)
-  Y[1295] = 0.0;  // (13, 73)
-  Y[1296] = 0.0;  // (13, 74)
-  Y[1297] = 0.0;  // (13, 75)
-  Y[1298] = 0.0;  // (13, 76)
-  Y[1299] = 0.0;  // (13, 77)
-  Y[1300] = 0.0;  // (13, 78)
-  Y[1301] = 0.0;  // (13, 79)
-  Y[1302] = 0.0;  // (13, 80)
-  Y[1303] = 0.0;  // (13, 81)
-  Y[1304] = 0.0;  // (13, 82)
-  Y[1305] = 0.0;  // (13, 83)
-  Y[1306] = 0.0;  // (13, 84)
-  Y[1307] = t3905 + t422;  // (13, 85)
-  Y[1308] = -t3746 + 0.25*(-t3740 + t3496 + t3497);  // (13, 86)
-  Y[1309] = t3906;  // (13, 87)
-  Y[1310] = (-(-t3759 - t914*k15) + t3907 - t920*k15)*0.25 + k15*t487 + t3908;  // (13, 88)
-  Y[1311] = 0.0;  // (13, 89)
-  Y[1312] = 0.0;  // (13, 90)
-  Y[1313] = 0.0;  // (13, 91)
-  Y[1314] = 0.0;  // (13, 92)
-  Y[1315] = 0.0;  // (13, 93)
-  Y[1316] = 0.0;  // (14, 0)
-  Y[1317] = 0.0;  // (14, 1)
-  Y[1318] = 0.0;  // (14, 2)
-  Y[1319] = 0.0;  // (14, 3)
-  Y[1320] = 0.0;  // (14, 4)
-  Y[1321] = 0.0;  // (14, 5)
-  Y[1322] = 0.0;  // (14, 6)
-  Y[1323] = 0.0;  // (14, 7)
-  Y[1324] = 0.0;  // (14, 8)
-  Y[1325] = 0.0;  // (14, 9)
-  Y[1326] = 0.0;  // (14, 10)
-  Y[1327] = 0.0;  // (14, 11)
-  Y[1328] = 0.0;  // (14, 12)
-  Y[1329] = 0.0;  // (14, 13)
-  Y[1330] = 0.0;  // (14, 14)
-  Y[1331] = 0.0;  // (14, 15)
-  Y[1332] = 0.0;  // (14, 16)
-  Y[1333] = 0.0;  // (14, 17)
-  Y[1334] = 0.0;  // (14, 18)
-  Y[1335] = 0.0;  // (14, 19)
-  Y[1336] = 0.0;  // (14, 20)
-  Y[1337] = 0.0;  // (14, 21)
-  Y[1338] = 0.0;  // (14, 22)
-  Y[1339] = 0.0;  // (14, 23)
-  Y[1340] = 0.0;  // (14, 24)
-  Y[1341] = 0.0;  // (14, 25)
-  Y[1342] = 0.0;  // (14, 26)
-  Y[1343] = 0.0;  // (14, 27)
-  Y[1344] = 0.0;  // (14, 28)
-  Y[1345] = 0.0;  // (14, 29)
-  Y[1346] = 0.0;  // (14, 30)
-  Y[1347] = 0.0;  // (14, 31)
-  Y[1348] = 0.0;  // (14, 32)
-  Y[1349] = 0.0;  // (14, 33)
-  Y[1350] = 0.0;  // (14, 34)
-  Y[1351] = 0.0;  // (14, 35)
-  Y[1352] = 0.0;  // (14, 36)
-  Y[1353] = 0.0;  // (14, 37)
-  Y[1354] = 0.0;  // (14, 38)
-  Y[1355] = 0.0;  // (14, 39)
-  Y[1356] = 0.0;  // (14, 40)
-  Y[1357] = 0.0;  // (14, 41)
-  Y[1358] = 0.0;  // (14, 42)
-  Y[1359] = 0.0;  // (14, 43)
-  Y[1360] = 0.0;  // (14, 44)
-  Y[1361] = 0.0;  // (14, 45)
-  Y[1362] = 0.0;  // (14, 46)
-  Y[1363] = 0.0;  // (14, 47)
-  Y[1364] = 0.0;  // (14, 48)
-  Y[1365] = 0.0;  // (14, 49)
-  Y[1366] = 0.0;  // (14, 50)
-  Y[1367] = t3899;  // (14, 51)
-  Y[1368] = t3900;  // (14, 52)
-  Y[1369] = t3901;  // (14, 53)
-  Y[1370] = t3902;  // (14, 54)
-  Y[1371] = t3903 + 0.25*(t3499 + t3904 + t3501);  // (14, 55)
-  Y[1372] = 0.0;  // (14, 56)
-  Y[1373] = 0.0;  // (14, 57)
-  Y[1374] = 0.0;  // (14, 58)
-  Y[1375] = 0.0;  // (14, 59)
-  Y[1376] = 0.0;  // (14, 60)
-  Y[1377] = 0.0;  // (14, 61)
-  Y[1378] = 0.0;  // (14, 62)
-  Y[1379] = 0.0;  // (14, 63)
-  Y[1380] = 0.0;  // (14, 64)
-  Y[1381] = 0.0;  // (14, 65)
-  Y[1382] = 0.0;  // (14, 66)
-  Y[1383] = 0.0;  // (14, 67)
-  Y[1384] = 0.0;  // (14, 68)
-  Y[1385] = 0.0;  // (14, 69)
-  Y[1386] = 0.0;  // (14, 70)
-  Y[1387] = 0.0;  // (14, 71)
-  Y[1388] = 0.0;  // (14, 72)
-  Y[1389] = 0.0;  // (14, 73)
-  Y[1390] = 0.0;  // (14, 74)
-  Y[1391] = 0.0;  // (14, 75)
-  Y[1392] = 0.0;  // (14, 76)
-  Y[1393] = 0.0;  // (14, 77)
-  Y[1394] = 0.0;  // (14, 78)
-  Y[1395] = 0.0;  // (14, 79)
-  Y[1396] = 0.0;  // (14, 80)
-  Y[1397] = 0.0;  // (14, 81)
-  Y[1398] = 0.0;  // (14, 82)
-  Y[1399] = 0.0;  // (14, 83)
-  Y[1400] = 0.0;  // (14, 84)
-  Y[1401] = 0.0;  // (14, 85)
-  Y[1402] = 0.0;  // (14, 86)
-  Y[1403] = t3906;  // (14, 87)
-  Y[1404] = 0.25*(t3907 + t3757 + t3758) + t3908;  // (14, 88)
-  Y[1405] = 0.0;  // (14, 89)
-  Y[1406] = 0.0;  // (14, 90)
-  Y[1407] = 0.0;  // (14, 91)
-  Y[1408] = 0.0;  // (14, 92)
-  Y[1409] = 0.0;  // (14, 93)
-  Y[1410] = 0.0;  // (15, 0)
-  Y[1411] = 0.0;  // (15, 1)
-  Y[1412] = 0.0;  // (15, 2)
-  Y[1413] = 0.0;  // (15, 3)
-  Y[1414] = 0.0;  // (15, 4)
-  Y[1415] = 0.0;  // (15, 5)
-  Y[1416] = 0.0;  // (15, 6)
-  Y[1417] = 0.0;  // (15, 7)
-  Y[1418] = 0.0;  // (15, 8)
-  Y[1419] = 0.0;  // (15, 9)
-  Y[1420] = 0.0;  // (15, 10)
-  Y[1421] = 0.0;  // (15, 11)
-  Y[1422] = 0.0;  // (15, 12)
-  Y[1423] = 0.0;  // (15, 13)
-  Y[1424] = 0.0;  // (15, 14)
-  Y[1425] = 0.0;  // (15, 15)
-  Y[1426] = 0.0;  // (15, 16)
-  Y[1427] = 0.0;  // (15, 17)
-  Y[1428] = 0.0;  // (15, 18)
-  Y[1429] = 0.0;  // (15, 19)
-  Y[1430] = 0.0;  // (15, 20)
-  Y[1431] = 0.0;  // (15, 21)
-  Y[1432] = 0.0;  // (15, 22)
-  Y[1433] = 0.0;  // (15, 23)
-  Y[1434] = 0.0;  // (15, 24)
-  Y[1435] = 0.0;  // (15, 25)
-  Y[1436] = 0.0;  // (15, 26)
-  Y[1437] = 0.0;  // (15, 27)
-  Y[1438] = 0.0;  // (15, 28)
-  Y[1439] = 0.0;  // (15, 29)
-  Y[1440] = 0.0;  // (15, 30)
-  Y[1441] = 0.0;  // (15, 31)
-  Y[1442] = 0.0;  // (15, 32)
-  Y[1443] = 0.0;  // (15, 33)
-  Y[1444] = 0.0;  // (15, 34)
-  Y[1445] = 0.0;  // (15, 35)
-  Y[1446] = 0.0;  // (15, 36)
-  Y[1447] = 0.0;  // (15, 37)
-  Y[1448] = 0.0;  // (15, 38)
-  Y[1449] = 0.0;  // (15, 39)
-  Y[1450] = 0.0;  // (15, 40)
-  Y[1451] = 0.0;  // (15, 41)
-  Y[1452] = 0.0;  // (15, 42)
-  Y[1453] = 0.0;  // (15, 43)
-  Y[1454] = 0.0;  // (15, 44)
-  Y[1455] = 0.0;  // (15, 45)
-  Y[1456] = 0.0;  // (15, 46)
-  Y[1457] = 0.0;  // (15, 47)
-  Y[1458] = 0.0;  // (15, 48)
-  Y[1459] = 0.0;  // (15, 49)
-  Y[1460] = 0.0;  // (15, 50)
-  Y[1461] = 0.0;  // (15, 51)
-  Y[1462] = 0.0;  // (15, 52)
-  Y[1463] = 0.0;  // (15, 53)
-  Y[1464] = 0.0;  // (15, 54)
-  Y[1465] = 0.0;  // (15, 55)
+  Y[1273] = t3902;  // (13, 51)
+  Y[1274] = t3903;  // (13, 52)
+  Y[1275] = t3904;  // (13, 53)
+  Y[1276] = t3905;  // (13, 54)
+  Y[1277] = t3906 - t485*k15 + 0.25*(t3907 - t448*k15 - (-t3502 - k15*t435));  // (13, 55)
+  for (int i = 1278; i <= 1306; ++i) Y[i] = 0.0;  // (13, 56) to (13, 84): zero
+  Y[1307] = t3908 + t422;  // (13, 85)
+  Y[1308] = -t3746 + 0.25*(t3496 + t3497 - t3740);  // (13, 86)
+  Y[1309] = t3909;  // (13, 87)
+  Y[1310] = (t3910 - t920*k15 - (-t3759 - t914*k15))*0.25 + (k15*t487 + t3911);  // (13, 88)
+  for (int i = 1311; i <= 1366; ++i) Y[i] = 0.0;  // (13, 89) to (14, 50): zero
+  Y[1367] = t3902;  // (14, 51)
+  Y[1368] = t3903;  // (14, 52)
+  Y[1369] = t3904;  // (14, 53)
+  Y[1370] = t3905;  // (14, 54)
+  Y[1371] = t3906 + 0.25*(t3499 + t3501 + t3907);  // (14, 55)
+  for (int i = 1372; i <= 1402; ++i) Y[i] = 0.0;  // (14, 56) to (14, 86): zero
+  Y[1403] = t3909;  // (14, 87)
+  Y[1404] = 0.25*(t3910 + (t3757 + t3758)) + t3911;  // (14, 88)
+  for (int i = 1405; i <= 1465; ++i) Y[i] = 0.0;  // (14, 89) to (15, 55): zero
   Y[1466] = t1202;  // (15, 56)
   Y[1467] = t580 + t2547;  // (15, 57)
   Y[1468] = t2548;  // (15, 58)
@@ -8418,215 +6726,36 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[1479] = t2737 + t2747;  // (15, 69)
   Y[1480] = t610 + t2760;  // (15, 70)
   Y[1481] = t2826 + 0.25*(t2808 - (t2810 + t2819));  // (15, 71)
-  Y[1482] = 0.0;  // (15, 72)
-  Y[1483] = 0.0;  // (15, 73)
-  Y[1484] = 0.0;  // (15, 74)
-  Y[1485] = 0.0;  // (15, 75)
-  Y[1486] = 0.0;  // (15, 76)
-  Y[1487] = 0.0;  // (15, 77)
-  Y[1488] = 0.0;  // (15, 78)
-  Y[1489] = 0.0;  // (15, 79)
-  Y[1490] = 0.0;  // (15, 80)
-  Y[1491] = 0.0;  // (15, 81)
-  Y[1492] = 0.0;  // (15, 82)
-  Y[1493] = 0.0;  // (15, 83)
-  Y[1494] = 0.0;  // (15, 84)
-  Y[1495] = 0.0;  // (15, 85)
-  Y[1496] = 0.0;  // (15, 86)
-  Y[1497] = 0.0;  // (15, 87)
-  Y[1498] = 0.0;  // (15, 88)
+  for (int i = 1482; i <= 1498; ++i) Y[i] = 0.0;  // (15, 72) to (15, 88): zero
   Y[1499] = t3079 + 0.25*(t3078 + t2641);  // (15, 89)
   Y[1500] = t3083;  // (15, 90)
   Y[1501] = 0.25*(-(t3101 + t3103) + t3105) + t3109;  // (15, 91)
   Y[1502] = t3115;  // (15, 92)
   Y[1503] = t3149 + 0.25*(t3140 - (t3143 + t3145));  // (15, 93)
-  Y[1504] = 0.0;  // (16, 0)
-  Y[1505] = 0.0;  // (16, 1)
-  Y[1506] = 0.0;  // (16, 2)
-  Y[1507] = 0.0;  // (16, 3)
-  Y[1508] = 0.0;  // (16, 4)
-  Y[1509] = 0.0;  // (16, 5)
-  Y[1510] = 0.0;  // (16, 6)
-  Y[1511] = 0.0;  // (16, 7)
-  Y[1512] = 0.0;  // (16, 8)
-  Y[1513] = 0.0;  // (16, 9)
-  Y[1514] = 0.0;  // (16, 10)
-  Y[1515] = 0.0;  // (16, 11)
-  Y[1516] = 0.0;  // (16, 12)
-  Y[1517] = 0.0;  // (16, 13)
-  Y[1518] = 0.0;  // (16, 14)
-  Y[1519] = 0.0;  // (16, 15)
-  Y[1520] = 0.0;  // (16, 16)
-  Y[1521] = 0.0;  // (16, 17)
-  Y[1522] = 0.0;  // (16, 18)
-  Y[1523] = 0.0;  // (16, 19)
-  Y[1524] = 0.0;  // (16, 20)
-  Y[1525] = 0.0;  // (16, 21)
-  Y[1526] = 0.0;  // (16, 22)
-  Y[1527] = 0.0;  // (16, 23)
-  Y[1528] = 0.0;  // (16, 24)
-  Y[1529] = 0.0;  // (16, 25)
-  Y[1530] = 0.0;  // (16, 26)
-  Y[1531] = 0.0;  // (16, 27)
-  Y[1532] = 0.0;  // (16, 28)
-  Y[1533] = 0.0;  // (16, 29)
-  Y[1534] = 0.0;  // (16, 30)
-  Y[1535] = 0.0;  // (16, 31)
-  Y[1536] = 0.0;  // (16, 32)
-  Y[1537] = 0.0;  // (16, 33)
-  Y[1538] = 0.0;  // (16, 34)
-  Y[1539] = 0.0;  // (16, 35)
-  Y[1540] = 0.0;  // (16, 36)
-  Y[1541] = 0.0;  // (16, 37)
-  Y[1542] = 0.0;  // (16, 38)
-  Y[1543] = 0.0;  // (16, 39)
-  Y[1544] = 0.0;  // (16, 40)
-  Y[1545] = 0.0;  // (16, 41)
-  Y[1546] = 0.0;  // (16, 42)
-  Y[1547] = 0.0;  // (16, 43)
-  Y[1548] = 0.0;  // (16, 44)
-  Y[1549] = 0.0;  // (16, 45)
-  Y[1550] = 0.0;  // (16, 46)
-  Y[1551] = 0.0;  // (16, 47)
-  Y[1552] = 0.0;  // (16, 48)
-  Y[1553] = 0.0;  // (16, 49)
-  Y[1554] = 0.0;  // (16, 50)
-  Y[1555] = 0.0;  // (16, 51)
-  Y[1556] = 0.0;  // (16, 52)
-  Y[1557] = 0.0;  // (16, 53)
-  Y[1558] = 0.0;  // (16, 54)
-  Y[1559] = 0.0;  // (16, 55)
-  Y[1560] = 0.0;  // (16, 56)
-  Y[1561] = 0.0;  // (16, 57)
-  Y[1562] = 0.0;  // (16, 58)
-  Y[1563] = 0.0;  // (16, 59)
-  Y[1564] = 0.0;  // (16, 60)
-  Y[1565] = 0.0;  // (16, 61)
+  for (int i = 1504; i <= 1565; ++i) Y[i] = 0.0;  // (16, 0) to (16, 61): zero
   Y[1566] = 0.25*(t548 + t523);  // (16, 62)
   Y[1567] = 0.25*(t3559 - t3556) + t1243;  // (16, 63)
   Y[1568] = 0.25*(-t3563 + t3561);  // (16, 64)
   Y[1569] = 0.25*(t3571 - t3569) + t1221;  // (16, 65)
   Y[1570] = t3593 + 0.25*(-t3580 + t3587);  // (16, 66)
-  Y[1571] = t3909;  // (16, 67)
-  Y[1572] = t3910;  // (16, 68)
-  Y[1573] = t3911;  // (16, 69)
-  Y[1574] = t3912;  // (16, 70)
+  Y[1571] = t3912;  // (16, 67)
+  Y[1572] = t3913;  // (16, 68)
+  Y[1573] = t3914;  // (16, 69)
+  Y[1574] = t3915;  // (16, 70)
   Y[1575] = 0.25*(-t3637 + t3644) + t3629;  // (16, 71)
-  Y[1576] = 0.0;  // (16, 72)
-  Y[1577] = 0.0;  // (16, 73)
-  Y[1578] = 0.0;  // (16, 74)
-  Y[1579] = 0.0;  // (16, 75)
-  Y[1580] = 0.0;  // (16, 76)
-  Y[1581] = 0.0;  // (16, 77)
-  Y[1582] = 0.0;  // (16, 78)
-  Y[1583] = 0.0;  // (16, 79)
-  Y[1584] = 0.0;  // (16, 80)
-  Y[1585] = 0.0;  // (16, 81)
-  Y[1586] = 0.0;  // (16, 82)
-  Y[1587] = 0.0;  // (16, 83)
-  Y[1588] = 0.0;  // (16, 84)
-  Y[1589] = 0.0;  // (16, 85)
-  Y[1590] = 0.0;  // (16, 86)
-  Y[1591] = 0.0;  // (16, 87)
-  Y[1592] = 0.0;  // (16, 88)
-  Y[1593] = 0.0;  // (16, 89)
-  Y[1594] = t3913 + t581;  // (16, 90)
+  for (int i = 1576; i <= 1593; ++i) Y[i] = 0.0;  // (16, 72) to (16, 89): zero
+  Y[1594] = t3916 + t581;  // (16, 90)
   Y[1595] = 0.25*(t3781 - t3780) + t3783;  // (16, 91)
-  Y[1596] = t3914;  // (16, 92)
+  Y[1596] = t3917;  // (16, 92)
   Y[1597] = t3788 + 0.25*(t3797 - t3794);  // (16, 93)
-  Y[1598] = 0.0;  // (17, 0)
-  Y[1599] = 0.0;  // (17, 1)
-  Y[1600] = 0.0;  // (17, 2)
-  Y[1601] = 0.0;  // (17, 3)
-  Y[1602] = 0.0;  // (17, 4)
-  Y[1603] = 0.0;  // (17, 5)
-  Y[1604] = 0.0;  // (17, 6)
-  Y[1605] = 0.0;  // (17, 7)
-  Y[1606] = 0.0;  // (17, 8)
-  Y[1607] = 0.0;  // (17, 9)
-  Y[1608] = 0.0;  // (17, 10)
-  Y[1609] = 0.0;  // (17, 11)
-  Y[1610] = 0.0;  // (17, 12)
-  Y[1611] = 0.0;  // (17, 13)
-  Y[1612] = 0.0;  // (17, 14)
-  Y[1613] = 0.0;  // (17, 15)
-  Y[1614] = 0.0;  // (17, 16)
-  Y[1615] = 0.0;  // (17, 17)
-  Y[1616] = 0.0;  // (17, 18)
-  Y[1617] = 0.0;  // (17, 19)
-  Y[1618] = 0.0;  // (17, 20)
-  Y[1619] = 0.0;  // (17, 21)
-  Y[1620] = 0.0;  // (17, 22)
-  Y[1621] = 0.0;  // (17, 23)
-  Y[1622] = 0.0;  // (17, 24)
-  Y[1623] = 0.0;  // (17, 25)
-  Y[1624] = 0.0;  // (17, 26)
-  Y[1625] = 0.0;  // (17, 27)
-  Y[1626] = 0.0;  // (17, 28)
-  Y[1627] = 0.0;  // (17, 29)
-  Y[1628] = 0.0;  // (17, 30)
-  Y[1629] = 0.0;  // (17, 31)
-  Y[1630] = 0.0;  // (17, 32)
-  Y[1631] = 0.0;  // (17, 33)
-  Y[1632] = 0.0;  // (17, 34)
-  Y[1633] = 0.0;  // (17, 35)
-  Y[1634] = 0.0;  // (17, 36)
-  Y[1635] = 0.0;  // (17, 37)
-  Y[1636] = 0.0;  // (17, 38)
-  Y[1637] = 0.0;  // (17, 39)
-  Y[1638] = 0.0;  // (17, 40)
-  Y[1639] = 0.0;  // (17, 41)
-  Y[1640] = 0.0;  // (17, 42)
-  Y[1641] = 0.0;  // (17, 43)
-  Y[1642] = 0.0;  // (17, 44)
-  Y[1643] = 0.0;  // (17, 45)
-  Y[1644] = 0.0;  // (17, 46)
-  Y[1645] = 0.0;  // (17, 47)
-  Y[1646] = 0.0;  // (17, 48)
-  Y[1647] = 0.0;  // (17, 49)
-  Y[1648] = 0.0;  // (17, 50)
-  Y[1649] = 0.0;  // (17, 51)
-  Y[1650] = 0.0;  // (17, 52)
-  Y[1651] = 0.0;  // (17, 53)
-  Y[1652] = 0.0;  // (17, 54)
-  Y[1653] = 0.0;  // (17, 55)
-  Y[1654] = 0.0;  // (17, 56)
-  Y[1655] = 0.0;  // (17, 57)
-  Y[1656] = 0.0;  // (17, 58)
-  Y[1657] = 0.0;  // (17, 59)
-  Y[1658] = 0.0;  // (17, 60)
-  Y[1659] = 0.0;  // (17, 61)
-  Y[1660] = 0.0;  // (17, 62)
-  Y[1661] = 0.0;  // (17, 63)
-  Y[1662] = 0.0;  // (17, 64)
-  Y[1663] = 0.0;  // (17, 65)
-  Y[1664] = 0.0;  // (17, 66)
-  Y[1665] = t3909;  // (17, 67)
-  Y[1666] = t3910;  // (17, 68)
-  Y[1667] = t3911;  // (17, 69)
-  Y[1668] = t3912;  // (17, 70)
-  Y[1669] = 0.25*(t3632 + t3643 + t3636) + t3628;  // (17, 71)
-  Y[1670] = 0.0;  // (17, 72)
-  Y[1671] = 0.0;  // (17, 73)
-  Y[1672] = 0.0;  // (17, 74)
-  Y[1673] = 0.0;  // (17, 75)
-  Y[1674] = 0.0;  // (17, 76)
-  Y[1675] = 0.0;  // (17, 77)
-  Y[1676] = 0.0;  // (17, 78)
-  Y[1677] = 0.0;  // (17, 79)
-  Y[1678] = 0.0;  // (17, 80)
-  Y[1679] = 0.0;  // (17, 81)
-  Y[1680] = 0.0;  // (17, 82)
-  Y[1681] = 0.0;  // (17, 83)
-  Y[1682] = 0.0;  // (17, 84)
-  Y[1683] = 0.0;  // (17, 85)
-  Y[1684] = 0.0;  // (17, 86)
-  Y[1685] = 0.0;  // (17, 87)
-  Y[1686] = 0.0;  // (17, 88)
-  Y[1687] = 0.0;  // (17, 89)
-  Y[1688] = 0.0;  // (17, 90)
-  Y[1689] = 0.0;  // (17, 91)
-  Y[1690] = t3914;  // (17, 92)
+  for (int i = 1598; i <= 1664; ++i) Y[i] = 0.0;  // (17, 0) to (17, 66): zero
+  Y[1665] = t3912;  // (17, 67)
+  Y[1666] = t3913;  // (17, 68)
+  Y[1667] = t3914;  // (17, 69)
+  Y[1668] = t3915;  // (17, 70)
+  Y[1669] = 0.25*(t3632 + t3636 + t3643) + t3628;  // (17, 71)
+  for (int i = 1670; i <= 1689; ++i) Y[i] = 0.0;  // (17, 72) to (17, 91): zero
+  Y[1690] = t3917;  // (17, 92)
   Y[1691] = 0.25*(-t3793 + t3796) + t3787;  // (17, 93)
 }
 

@@ -187,13 +187,13 @@ void transforms(const double* q, double* T, std::size_t stride) noexcept {
   const Pack t33 = t24*k_d5 + t4;
   const Pack t34 = -(-t18*s_wrist_3 + t25*c_wrist_3);
   const Pack t35 = t18*c_wrist_3 + t25*s_wrist_3;
-  const Pack t36 = t19 + k_d6*t26 + t27;
+  const Pack t36 = t19 + t27 + k_d6*t26;
   const Pack t37 = -t28*c_wrist_3 + t21*s_wrist_3;
   const Pack t38 = t28*s_wrist_3 + t21*c_wrist_3;
-  const Pack t39 = -(-t29*k_d6 + t30 + t22);
+  const Pack t39 = -(t30 + t22 - t29*k_d6);
   const Pack t40 = -t24*s_wrist_3 + t31*c_wrist_3;
   const Pack t41 = -(t24*c_wrist_3 + t31*s_wrist_3);
-  const Pack t42 = t33 + t15 - t23*k_d6*s_wrist_2;
+  const Pack t42 = t33 + (t15 - t23*(k_d6*s_wrist_2));
   store(T + 0 * stride, c_shoulder_pan);  // shoulder (0, 0)
   store(T + 1 * stride, 0.0);  // shoulder (0, 1)
   store(T + 2 * stride, s_shoulder_pan);  // shoulder (0, 2)
@@ -412,10 +412,10 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t8 = t7*k_a3;
   const Pack t9 = s_wrist_2*s_wrist_2;
   const Pack t10 = c_wrist_2*c_wrist_2;
-  const Pack t11 = k6 + k7*t9 + k8*t10 + t0;
+  const Pack t11 = k6 + t0 + k7*t9 + k8*t10;
   const Pack t12 = s_wrist_1*t2;
   const Pack t13 = t11*c_wrist_1 - t12;
-  const Pack t14 = -c_wrist_1*t5 + t8 + s_wrist_1*t13;
+  const Pack t14 = t8 - c_wrist_1*t5 + s_wrist_1*t13;
   const Pack t15 = k9*c_wrist_1;
   const Pack t16 = t15*s_wrist_2;
   const Pack t17 = k4*s_wrist_1;
@@ -423,34 +423,34 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t19 = t18*k10;
   const Pack t20 = s_wrist_1*t11 + t3;
   const Pack t21 = t1*c_wrist_1 + t12;
-  const Pack t22 = t19 + s_wrist_1*t20 + c_wrist_1*t21;
+  const Pack t22 = t19 + c_wrist_1*t21 + s_wrist_1*t20;
   const Pack t23 = s_elbow*t14 + c_elbow*t22;
-  const Pack t24 = c_wrist_1*t20 - s_wrist_1*t21 + t8;
+  const Pack t24 = c_wrist_1*t20 + (t8 - s_wrist_1*t21);
   const Pack t25 = k11 + s_wrist_1*t5 + c_wrist_1*t13;
   const Pack t26 = c_elbow*t24 + t25*s_elbow;
-  const Pack t27 = t16 + t17 + k12;
+  const Pack t27 = t16 + (t17 + k12);
   const Pack t28 = (-t27*s_elbow + t7*c_elbow)*k_a2;
   const Pack t29 = c_elbow*t14 - s_elbow*t22;
   const Pack t30 = -c_elbow*t25 + s_elbow*t24;
   const Pack t31 = t7*s_elbow;
   const Pack t32 = t27*c_elbow + t31;
   const Pack t33 = t32*k16;
-  const Pack t34 = -(-c_shoulder_lift*(-s_elbow*t23 + t26*c_elbow + t28)
-                     + s_shoulder_lift*(k14 + t29*s_elbow + c_elbow*t30))*s_shoulder_lift + k15
-      + ((-s_elbow*t30 + t28 + c_elbow*t29)*s_shoulder_lift + c_shoulder_lift*(c_elbow*t23 + t26*s_elbow + t33))*
+  const Pack t34 = k15 - (-c_shoulder_lift*(t28 - s_elbow*t23 + t26*c_elbow)
+                          + s_shoulder_lift*(k14 + t29*s_elbow + c_elbow*t30))*s_shoulder_lift
+      + ((t28 - s_elbow*t30 + c_elbow*t29)*s_shoulder_lift + c_shoulder_lift*(c_elbow*t23 + t33 + t26*s_elbow))*
       c_shoulder_lift;
   const Pack t35 = (k17 + k18*c_wrist_2)*s_wrist_2;
   const Pack t36 = c_wrist_1*t35;
   const Pack t37 = c_wrist_2*k19;
   const Pack t38 = t37 + k20;
   const Pack t39 = t38*s_wrist_1;
-  const Pack t40 = -t36 + t39 + c_wrist_2*k21 + k22;
+  const Pack t40 = t39 + (c_wrist_2*k21 + k22) - t36;
   const Pack t41 = t38*c_wrist_1 + s_wrist_1*t35;
   const Pack t42 = t41*c_elbow;
   const Pack t43 = c_shoulder_lift*(t40*s_elbow - t42);
   const Pack t44 = t41*s_elbow;
   const Pack t45 = t40*c_elbow;
-  const Pack t46 = -(t43 + s_shoulder_lift*(t44 + t45 + k23*c_wrist_2 + k24));
+  const Pack t46 = -(t43 + s_shoulder_lift*(t44 + (k23*c_wrist_2 + k24) + t45));
   const Pack t47 = -(t43 + (t44 + t45)*s_shoulder_lift);
   const Pack t48 = t36 - t39;
   const Pack t49 = -(-c_shoulder_lift*(t42 + t48*s_elbow) + s_shoulder_lift*(t44 - t48*c_elbow));
@@ -460,16 +460,16 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t53 = c_shoulder_lift*(k23*s_wrist_2 - c_elbow*t51 + s_elbow*t52)
       + s_shoulder_lift*(c_elbow*t52 + s_elbow*t51);
   const Pack t54 = s_wrist_1*c_elbow + c_wrist_1*s_elbow;
-  const Pack t55 = s_shoulder_lift*s_wrist_2*(s_wrist_1*s_elbow*k7 - c_wrist_1*c_elbow*k7)
-      - c_shoulder_lift*t54*k7*s_wrist_2;
+  const Pack t55 = s_shoulder_lift*s_wrist_2*(s_wrist_1*k7*s_elbow - c_wrist_1*k7*c_elbow)
+      - c_shoulder_lift*k7*s_wrist_2*t54;
   const Pack t56 = k7*t10 + k8*t9;
   const Pack t57 = t19 + t56;
   const Pack t58 = k26 + t57 + t32*k_a2;
   const Pack t59 = t56 + k27;
   const Pack t60 = k_a3*t18;
-  const Pack t61 = (t31 + c_elbow*t18)*k_a2 + t59 + t60;
-  const Pack t62 = s_wrist_1*c_wrist_2*k21;
-  const Pack t63 = -(t37 + t62 + t54*k23*c_wrist_2);
+  const Pack t61 = (t31 + c_elbow*t18)*k_a2 + (t59 + t60);
+  const Pack t62 = s_wrist_1*k21*c_wrist_2;
+  const Pack t63 = -(t37 + t62 + t54*(k23*c_wrist_2));
   const Pack t64 = c_wrist_2*k7;
   const Pack t65 = t59 + t60;
   const Pack t66 = -(t37 + t62);
@@ -485,29 +485,29 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t76 = t74*s_wrist_2 + t75*c_wrist_2;
   const Pack t77 = -t75*s_wrist_2;
   const Pack t78 = t74*c_wrist_2;
-  const Pack t79 = t77 + qd_5 + t78;
-  const Pack t80 = -(t73*s_wrist_3 - t76*c_wrist_3)*t79*k7;
+  const Pack t79 = t77 + (qd_5 + t78);
+  const Pack t80 = -(t73*s_wrist_3 - t76*c_wrist_3)*(t79*k7);
   const Pack t81 = t69 + t72;
   const Pack t82 = qd_1 + qd_2;
   const Pack t83 = t68*t68 + t82*t82;
   const Pack t84 = qd_0*qd_0;
   const Pack t85 = (qd_1*qd_1 + c_shoulder_lift*c_shoulder_lift*t84)*k_a2;
   const Pack t86 = c_shoulder_lift*s_shoulder_lift*t84;
-  const Pack t87 = k_a3*t83 + c_elbow*t85 - k_a2*t86*s_elbow;
-  const Pack t88 = t86*c_elbow*k_a2;
+  const Pack t87 = k_a3*t83 + (c_elbow*t85 - k_a2*s_elbow*t86);
+  const Pack t88 = t86*(c_elbow*k_a2);
   const Pack t89 = t85*s_elbow;
   const Pack t90 = t71*t68;
   const Pack t91 = t88 + t89 - t90*k_a3;
   const Pack t92 = t68*t82;
   const Pack t93 = t71*t82;
-  const Pack t94 = t92*c_wrist_1 + t81*qd_3 + t93*s_wrist_1;
+  const Pack t94 = t92*c_wrist_1 + t93*s_wrist_1 + t81*qd_3;
   const Pack t95 = t73*t73;
   const Pack t96 = t77 + t78;
   const Pack t97 = c_wrist_2*t94 - t96*qd_4;
   const Pack t98 = t79*k7*(c_wrist_3*t73 + t76*s_wrist_3);
   const Pack t99 = -k0*t73 + t96*k19;
-  const Pack t100 = -t80*s_wrist_3 + (-t74*t81*k_d4 + s_wrist_1*t87 + c_wrist_1*t91 + k_d4*t94)*k3 + k2*t95 + k8*t97
-      + t98*c_wrist_3 + t99*t96;
+  const Pack t100 = t99*t96 - t80*s_wrist_3 + t98*c_wrist_3 + ((s_wrist_1*t87 - t74*k_d4*t81
+      + (c_wrist_1*t91 + k_d4*t94))*k3 + (k2*t95 + k8*t97));
   const Pack t101 = t93*c_wrist_1 - t92*s_wrist_1 + t75*qd_3;
   const Pack t102 = qd_4*t76 - s_wrist_2*t94;
   const Pack t103 = k7*t102;
@@ -519,8 +519,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t109 = t74*t74;
   const Pack t110 = t81*k20 + k31*t74;
   const Pack t111 = t96*t73;
-  const Pack t112 = c_wrist_2*t100 + k6*t94 - t104*s_wrist_2 + k4*(t107 + t108) + t109*k20 - t81*t110
-      - (t111*k3 + k9*t97)*k_d4;
+  const Pack t112 = c_wrist_2*t100 + (k6*t94 + (k4*(t107 + t108) + t109*k20) - t81*t110 - (t111*k3 + k9*t97)*k_d4
+                                      - t104*s_wrist_2);
   const Pack t113 = t96*t76;
   const Pack t114 = t101*k3 + k9*t113;
   const Pack t115 = s_wrist_2*t114;
@@ -529,23 +529,24 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t118 = t117*c_wrist_2;
   const Pack t119 = t82*k22 + t71*k33;
   const Pack t120 = t71*k22 + k35*t82;
-  const Pack t121 = (k0*t101 + k2*t76*t73) + (t80*c_wrist_3 + (k19*t102 + k29*t113));
+  const Pack t121 = (k0*t101 + k2*t73*t76) + (t80*c_wrist_3 + (k19*t102 + k29*t113));
   const Pack t122 = t117*s_wrist_2;
   const Pack t123 = c_wrist_2*t114;
   const Pack t124 = t75*t75;
   const Pack t125 = t75*t74;
   const Pack t126 = -c_wrist_1*t87;
   const Pack t127 = s_wrist_1*t91;
-  const Pack t128 = k9*((t107 - (t81*t81 + t124)*k_d4 + t108)*s_wrist_2
-                        + c_wrist_2*(-t101*k_d4 + k_d4*t125 + t126 + t127)) + t98*s_wrist_3;
+  const Pack t128 = k9*((t107 + t108 - (t81*t81 + t124)*k_d4)*s_wrist_2
+                        + c_wrist_2*(k_d4*t125 - t101*k_d4 + (t126 + t127))) + t98*s_wrist_3;
   const Pack t129 = t75*(-t110 + k36*t74) + t121 + (-t122 + t123)*k_d4 + t128;
-  const Pack t130 = t112*s_wrist_1 - k_a3*(t115 + k32*t116 + t118) + t82*t119 + t106*k34 - t71*t120 + t129*c_wrist_1;
+  const Pack t130 = t112*s_wrist_1 + (t82*t119 + t106*k34 - t71*t120 - k_a3*(t115 + k32*t116 + t118)) + t129*c_wrist_1;
   const Pack t131 = c_shoulder_lift*qd_0;
   const Pack t132 = t105*k24 + qd_1*k37;
-  const Pack t133 = t129*s_wrist_1 - t112*c_wrist_1 + t92*k33 + t120*t68;
+  const Pack t133 = t129*s_wrist_1 + (t92*k33 + t120*t68) - t112*c_wrist_1;
   const Pack t134 = k14*t105 + qd_1*k24;
   const Pack t135 = -s_shoulder_lift*(t130*s_elbow + t131*(-t132 + qd_1*k38) + c_elbow*t133)
-      + c_shoulder_lift*(t130*c_elbow + qd_1*t134 - t133*s_elbow + (t93*k39 - t118 + k4*t116 - t115)*k_a2 - t105*t132);
+      + c_shoulder_lift*(t130*c_elbow + (qd_1*t134 - t105*t132 + (t93*k39 + k4*t116 - t118 - t115)*k_a2)
+                         - t133*s_elbow);
   const Pack t136 = t75*t81;
   const Pack t137 = t122 + k4*t136 - t123;
   const Pack t138 = s_wrist_1*t137;
@@ -554,11 +555,11 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t141 = (k40*t101 + k6*t136) + ((-c_wrist_2*t104 + (-s_wrist_2*t100 + k4*(t126 + t127))) + k20*t125);
   const Pack t142 = t92*k22 + (k_a3*(t138 + t140) + t141);
   const Pack t143 = -t68*t119 + (t88 + t89)*k12;
-  const Pack t144 = c_shoulder_lift*c_elbow*k43 - s_shoulder_lift*s_elbow*k43;
+  const Pack t144 = c_shoulder_lift*k43*c_elbow - s_shoulder_lift*k43*s_elbow;
   const Pack t145 = t70*k43;
   const Pack t146 = -c_wrist_1*t144 + s_wrist_1*t145;
   const Pack t147 = c_wrist_1*t145 + s_wrist_1*t144;
-  const Pack t148 = (t15*t146 + s_wrist_1*t147*k3)*c_wrist_2;
+  const Pack t148 = (t15*t146 + s_wrist_1*k3*t147)*c_wrist_2;
   const Pack t149 = c_wrist_2*k3;
   const Pack t150 = t149*(c_wrist_1*t147 + s_wrist_1*t146);
   const Pack t151 = t144*k12;
@@ -574,24 +575,24 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t161 = c_wrist_1*t157 + t158*s_wrist_1;
   const Pack t162 = t154*k32 + t149*t161;
   const Pack t163 = k9*s_wrist_1*t160 + c_wrist_1*t162;
-  const Pack t164 = t154*k41 + c_wrist_1*t160*k3 + s_wrist_1*t162;
+  const Pack t164 = t154*k41 + c_wrist_1*k3*t160 + s_wrist_1*t162;
   const Pack t165 = f_ext_0*k_d6 + m_ext_1;
   const Pack t166 = t165*c_wrist_3;
   const Pack t167 = f_ext_1*k_d6 - m_ext_0;
   const Pack t168 = t167*s_wrist_3;
   const Pack t169 = f_ext_0*c_wrist_3 - f_ext_1*s_wrist_3;
   const Pack t170 = f_ext_2*s_wrist_2 - t169*c_wrist_2;
-  const Pack t171 = -t166 + t168 + k_d4*t170;
+  const Pack t171 = t168 - t166 + k_d4*t170;
   const Pack t172 = f_ext_2*c_wrist_2 + t169*s_wrist_2;
-  const Pack t173 = t167*c_wrist_3 + t165*s_wrist_3 + f_ext_2*k_d5;
+  const Pack t173 = t167*c_wrist_3 + f_ext_2*k_d5 + t165*s_wrist_3;
   const Pack t174 = f_ext_0*s_wrist_3 + f_ext_1*c_wrist_3;
   const Pack t175 = m_ext_2 + t169*k_d5;
   const Pack t176 = t173*c_wrist_2 + t174*k_d4 + s_wrist_2*t175;
   const Pack t177 = c_wrist_1*t171 + t172*k_a3 + s_wrist_1*t176;
   const Pack t178 = c_wrist_1*t176 - s_wrist_1*t171;
-  const Pack t179 = k45*t153 + s_shoulder_lift*(t163*c_elbow - s_elbow*t164)
-      + c_shoulder_lift*(t163*s_elbow + k46*t154 + c_elbow*t164)
-      - (c_shoulder_lift*(c_elbow*t177 + t172*k_a2 + t178*s_elbow) + s_shoulder_lift*(c_elbow*t178 - t177*s_elbow));
+  const Pack t179 = k45*t153 - (c_shoulder_lift*(c_elbow*t177 + (t172*k_a2 + t178*s_elbow))
+                                + s_shoulder_lift*(c_elbow*t178 - t177*s_elbow))
+      + s_shoulder_lift*(t163*c_elbow - s_elbow*t164) + c_shoulder_lift*(t163*s_elbow + k46*t154 + c_elbow*t164);
   const Pack t180 = k4*t159 + t161*t6;
   const Pack t181 = t157*k41 + t180;
   const Pack t182 = c_wrist_1*t174 - s_wrist_1*t170;
@@ -605,7 +606,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   store(M + 4 * stride, t53);  // (0, 4)
   store(M + 5 * stride, t55);  // (0, 5)
   store(M + 6 * stride, t46);  // (1, 0)
-  store(M + 7 * stride, t33 + t57 + k25);  // (1, 1)
+  store(M + 7 * stride, t33 + (t57 + k25));  // (1, 1)
   store(M + 8 * stride, t58);  // (1, 2)
   store(M + 9 * stride, t61);  // (1, 3)
   store(M + 10 * stride, t63);  // (1, 4)
@@ -635,9 +636,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   store(M + 34 * stride, 0.0);  // (5, 4)
   store(M + 35 * stride, k7);  // (5, 5)
   store(V + 0 * stride, -t135);  // shoulder_pan
-  store(V + 1 * stride, t142 + t143 + (c_elbow*(t90*k41 + t138 + t140)
-                                       - (-c_wrist_1*t137 + t83*k12 + s_wrist_1*t139)*s_elbow)*k_a2
-        + (qd_1*k42 + t134)*t131);  // shoulder_lift
+  store(V + 1 * stride, t142 + (t143 + (qd_1*k42 + t134)*t131
+                                + (c_elbow*(t90*k41 + t140 + t138) - (t83*k12 + s_wrist_1*t139 - c_wrist_1*t137)*
+                                   s_elbow)*k_a2));  // shoulder_lift
   store(V + 2 * stride, t142 + t143);  // elbow
   store(V + 3 * stride, t141);  // wrist_1
   store(V + 4 * stride, t121 + t128);  // wrist_2
@@ -650,9 +651,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   store(G + 4 * stride, t149*t147);  // wrist_2
   store(G + 5 * stride, 0.0);  // wrist_3
   store(F + 0 * stride, t179);  // shoulder_pan
-  store(F + 1 * stride, t181 - ((-c_elbow*t182 + s_elbow*(s_wrist_1*t174 + c_wrist_1*t170))*k_a2 + t183 + t185
-                                - k_a3*t182) + t155*k49);  // shoulder_lift
-  store(F + 2 * stride, -t183 + t181 + k_a3*t182 + t184);  // elbow
+  store(F + 1 * stride, t181 + (t155*k49 - ((-c_elbow*t182 + s_elbow*(s_wrist_1*t174 + c_wrist_1*t170))*k_a2
+                                            + (t183 + t185 - k_a3*t182))));  // shoulder_lift
+  store(F + 2 * stride, t184 - t183 + k_a3*t182 + t181);  // elbow
   store(F + 3 * stride, -(t183 + t185) + t180);  // wrist_1
   store(F + 4 * stride, -(-t168 + t166) + k9*t160);  // wrist_2
   store(F + 5 * stride, m_ext_2);  // wrist_3
@@ -748,25 +749,25 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t3 = c_wrist_1*t2;
   const Pack t4 = -t3;
   const Pack t5 = t1*s_wrist_1 + t4;
-  const Pack t6 = s_wrist_1*s_wrist_2*k4 + k5*c_wrist_1;
+  const Pack t6 = s_wrist_1*k4*s_wrist_2 + k5*c_wrist_1;
   const Pack t7 = k_a3*t6;
   const Pack t8 = s_wrist_2*s_wrist_2;
   const Pack t9 = c_wrist_2*c_wrist_2;
-  const Pack t10 = k6 + k7*t8 + k8*t9 + t0;
+  const Pack t10 = k6 + t0 + k7*t8 + k8*t9;
   const Pack t11 = s_wrist_1*t2;
   const Pack t12 = t10*c_wrist_1 - t11;
-  const Pack t13 = -c_wrist_1*t5 + t7 + s_wrist_1*t12;
+  const Pack t13 = t7 - c_wrist_1*t5 + s_wrist_1*t12;
   const Pack t14 = s_wrist_1*t10 + t3;
   const Pack t15 = k9*c_wrist_1*s_wrist_2;
   const Pack t16 = k5*s_wrist_1;
   const Pack t17 = t15 + t16;
   const Pack t18 = t17*k10;
   const Pack t19 = t1*c_wrist_1 + t11;
-  const Pack t20 = s_wrist_1*t14 + t18 + c_wrist_1*t19;
+  const Pack t20 = s_wrist_1*t14 + (t18 + c_wrist_1*t19);
   const Pack t21 = t13*s_elbow + c_elbow*t20;
-  const Pack t22 = t15 + t16 + k11;
+  const Pack t22 = t15 + (t16 + k11);
   const Pack t23 = (-t22*s_elbow + c_elbow*t6)*k_a2;
-  const Pack t24 = c_wrist_1*t14 - s_wrist_1*t19 + t7;
+  const Pack t24 = c_wrist_1*t14 + (t7 - s_wrist_1*t19);
   const Pack t25 = k13 + s_wrist_1*t5 + c_wrist_1*t12;
   const Pack t26 = c_elbow*t24 + t25*s_elbow;
   const Pack t27 = t13*c_elbow - s_elbow*t20;
@@ -774,22 +775,22 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t29 = t6*s_elbow;
   const Pack t30 = c_elbow*t22 + t29;
   const Pack t31 = k15*t30;
-  const Pack t32 = -(-c_shoulder_lift*(-t21*s_elbow + t23 + t26*c_elbow)
-                     + s_shoulder_lift*(k14 + s_elbow*t27 + c_elbow*t28))*s_shoulder_lift
-      + (s_shoulder_lift*(c_elbow*t27 - s_elbow*t28 + t23) + c_shoulder_lift*(t21*c_elbow + t31 + t26*s_elbow))*
-      c_shoulder_lift + k16;
+  const Pack t32 = k16 - (-c_shoulder_lift*(t23 - t21*s_elbow + t26*c_elbow)
+                          + s_shoulder_lift*(k14 + s_elbow*t27 + c_elbow*t28))*s_shoulder_lift
+      + (s_shoulder_lift*(c_elbow*t27 + t23 - s_elbow*t28) + c_shoulder_lift*(t21*c_elbow + t31 + t26*s_elbow))*
+      c_shoulder_lift;
   const Pack t33 = (k17 + k18*c_wrist_2)*s_wrist_2;
   const Pack t34 = c_wrist_1*t33;
   const Pack t35 = c_wrist_2*k19;
   const Pack t36 = t35 + k20;
   const Pack t37 = t36*s_wrist_1;
-  const Pack t38 = -t34 + t37 + c_wrist_2*k21 + k22;
+  const Pack t38 = t37 + (c_wrist_2*k21 + k22) - t34;
   const Pack t39 = t36*c_wrist_1 + s_wrist_1*t33;
   const Pack t40 = t39*c_elbow;
   const Pack t41 = c_shoulder_lift*(t38*s_elbow - t40);
   const Pack t42 = t39*s_elbow;
   const Pack t43 = t38*c_elbow;
-  const Pack t44 = -(t41 + s_shoulder_lift*(t42 + t43 + k23*c_wrist_2 + k24));
+  const Pack t44 = -(t41 + s_shoulder_lift*(t42 + (k23*c_wrist_2 + k24) + t43));
   const Pack t45 = -(t41 + (t42 + t43)*s_shoulder_lift);
   const Pack t46 = t34 - t37;
   const Pack t47 = -(-c_shoulder_lift*(t40 + t46*s_elbow) + s_shoulder_lift*(t42 - t46*c_elbow));
@@ -799,16 +800,16 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   const Pack t51 = c_shoulder_lift*(k23*s_wrist_2 - c_elbow*t49 + s_elbow*t50)
       + s_shoulder_lift*(c_elbow*t50 + s_elbow*t49);
   const Pack t52 = s_wrist_1*c_elbow + c_wrist_1*s_elbow;
-  const Pack t53 = s_shoulder_lift*s_wrist_2*(s_wrist_1*s_elbow*k7 - c_wrist_1*c_elbow*k7)
-      - c_shoulder_lift*t52*k7*s_wrist_2;
+  const Pack t53 = s_shoulder_lift*s_wrist_2*(s_wrist_1*k7*s_elbow - c_wrist_1*k7*c_elbow)
+      - c_shoulder_lift*k7*s_wrist_2*t52;
   const Pack t54 = k7*t9 + k8*t8;
   const Pack t55 = t54 + t18;
-  const Pack t56 = k_a2*t30 + k26 + t55;
+  const Pack t56 = k_a2*t30 + (k26 + t55);
   const Pack t57 = t54 + k27;
   const Pack t58 = k_a3*t17;
   const Pack t59 = t57 + t58 + (t29 + c_elbow*t17)*k_a2;
-  const Pack t60 = s_wrist_1*c_wrist_2*k21;
-  const Pack t61 = -(t35 + t60 + t52*k23*c_wrist_2);
+  const Pack t60 = s_wrist_1*k21*c_wrist_2;
+  const Pack t61 = -(t35 + t60 + t52*(k23*c_wrist_2));
   const Pack t62 = c_wrist_2*k7;
   const Pack t63 = t57 + t58;
   const Pack t64 = -(t35 + t60);
@@ -820,7 +821,7 @@ void mass_matrix(const double* q, double* M, std::size_t stride) noexcept {
   store(M + 4 * stride, t51);  // (0, 4)
   store(M + 5 * stride, t53);  // (0, 5)
   store(M + 6 * stride, t44);  // (1, 0)
-  store(M + 7 * stride, t31 + k25 + t55);  // (1, 1)
+  store(M + 7 * stride, t31 + (k25 + t55));  // (1, 1)
   store(M + 8 * stride, t56);  // (1, 2)
   store(M + 9 * stride, t59);  // (1, 3)
   store(M + 10 * stride, t61);  // (1, 4)
@@ -882,17 +883,17 @@ void gravity(const double* q, double* G, std::size_t stride) noexcept {
   const Pack s_wrist_1 = sc.s[2], c_wrist_1 = sc.c[2];
   const Pack s_wrist_2 = sc.s[3], c_wrist_2 = sc.c[3];
   const Pack t0 = (c_shoulder_lift*s_elbow + s_shoulder_lift*c_elbow)*k0;
-  const Pack t1 = c_shoulder_lift*c_elbow*k0 - s_shoulder_lift*s_elbow*k0;
+  const Pack t1 = c_shoulder_lift*k0*c_elbow - s_shoulder_lift*k0*s_elbow;
   const Pack t2 = c_wrist_1*t0 + s_wrist_1*t1;
   const Pack t3 = -c_wrist_1*t1 + s_wrist_1*t0;
-  const Pack t4 = (c_wrist_1*t2 + s_wrist_1*t3)*c_wrist_2*k1;
+  const Pack t4 = (c_wrist_1*t2 + s_wrist_1*t3)*(c_wrist_2*k1);
   const Pack t5 = t2*k1;
   const Pack t6 = c_wrist_2*(s_wrist_1*t5 + k2*c_wrist_1*t3);
-  const Pack t7 = s_wrist_2*t3*k1 + k3*t2;
+  const Pack t7 = s_wrist_2*k1*t3 + k3*t2;
   const Pack t8 = t1*k5;
   store(G + 0 * stride, -c_shoulder_lift*(t4*c_elbow - s_elbow*t6)
         + s_shoulder_lift*(t4*s_elbow + c_elbow*t6));  // shoulder_pan
-  store(G + 1 * stride, -(t7 + c_shoulder_lift*k4 + t8));  // shoulder_lift
+  store(G + 1 * stride, -(t7 + (c_shoulder_lift*k4 + t8)));  // shoulder_lift
   store(G + 2 * stride, -(t7 + t8));  // elbow
   store(G + 3 * stride, -t7);  // wrist_1
   store(G + 4 * stride, c_wrist_2*t5);  // wrist_2
@@ -966,7 +967,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t1 = t0*k0 + k1*c_wrist_1;
   const Pack t2 = t1*k2;
   const Pack t3 = k6*c_wrist_2;
-  const Pack t4 = k3 + k4*(s_wrist_2*s_wrist_2) + k5*(c_wrist_2*c_wrist_2) + t3;
+  const Pack t4 = k3 + t3 + k4*(s_wrist_2*s_wrist_2) + k5*(c_wrist_2*c_wrist_2);
   const Pack t5 = s_wrist_1*t4;
   const Pack t6 = k7*s_wrist_2;
   const Pack t7 = c_wrist_1*t6;
@@ -981,7 +982,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t16 = -t10;
   const Pack t17 = t4*c_wrist_1 + t16;
   const Pack t18 = s_wrist_1*t17;
-  const Pack t19 = t2 + t13 + c_wrist_1*t15 + t18;
+  const Pack t19 = t2 + c_wrist_1*t15 + t18 + t13;
   const Pack t20 = -t7;
   const Pack t21 = -t5 + t20;
   const Pack t22 = c_wrist_1*s_wrist_2;
@@ -994,7 +995,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t29 = s_wrist_1*t21 + t25 + t28;
   const Pack t30 = -t19*s_elbow + c_elbow*t29;
   const Pack t31 = s_wrist_1*t8;
-  const Pack t32 = t25 + t27 - s_wrist_1*t15 - t31;
+  const Pack t32 = t25 - s_wrist_1*t15 + t27 - t31;
   const Pack t33 = c_wrist_1*t26;
   const Pack t34 = t33 + t12 - t18 + c_wrist_1*t21;
   const Pack t35 = t32*s_elbow - c_elbow*t34;
@@ -1007,9 +1008,9 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t42 = t23*s_elbow + t41;
   const Pack t43 = t42*k12;
   const Pack t44 = -s_shoulder_lift*(s_shoulder_lift*(t30*s_elbow + c_elbow*t35)
-                                     - c_shoulder_lift*(-s_elbow*t36 + t39 + c_elbow*t40))
+                                     - c_shoulder_lift*(t39 - s_elbow*t36 + c_elbow*t40))
       + c_shoulder_lift*(c_shoulder_lift*(t43 + c_elbow*t36 + t40*s_elbow)
-                         + s_shoulder_lift*(-s_elbow*t35 + t30*c_elbow + t39));
+                         + s_shoulder_lift*(t39 - s_elbow*t35 + t30*c_elbow));
   const Pack t45 = t1*k_a3;
   const Pack t46 = t45 + t13;
   const Pack t47 = k13 + t28;
@@ -1020,14 +1021,14 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t52 = k1*s_wrist_1;
   const Pack t53 = k14*t22;
   const Pack t54 = t52 + t53;
-  const Pack t55 = k2*t54 + t31 + t24;
+  const Pack t55 = k2*t54 + t24 + t31;
   const Pack t56 = c_elbow*t55;
   const Pack t57 = t51 + t56;
   const Pack t58 = -s_elbow*t57;
-  const Pack t59 = t52 + t53 + k15;
+  const Pack t59 = t52 + k15 + t53;
   const Pack t60 = -t59*s_elbow + t41;
   const Pack t61 = t60*k_a2;
-  const Pack t62 = t49 + t58 + t61;
+  const Pack t62 = t49 + (t58 + t61);
   const Pack t63 = -t55*s_elbow + c_elbow*t50;
   const Pack t64 = s_elbow*t63;
   const Pack t65 = c_elbow*t47;
@@ -1038,13 +1039,13 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t70 = c_elbow*t57;
   const Pack t71 = t48*s_elbow;
   const Pack t72 = c_elbow*t59;
-  const Pack t73 = t70 + t71 + k12*(t72 + t37);
+  const Pack t73 = t70 + k12*(t72 + t37) + t71;
   const Pack t74 = c_elbow*t63;
   const Pack t75 = -t67*s_elbow;
-  const Pack t76 = t74 + t75 + t61;
+  const Pack t76 = t74 + t61 + t75;
   const Pack t77 = s_shoulder_lift*(-(s_shoulder_lift*t62 + c_shoulder_lift*t69)
                                     - (c_shoulder_lift*t73 + s_shoulder_lift*t76))
-      + c_shoulder_lift*(c_shoulder_lift*t76 - (-c_shoulder_lift*t62 + s_shoulder_lift*t69) - s_shoulder_lift*t73);
+      + c_shoulder_lift*(c_shoulder_lift*t76 - s_shoulder_lift*t73 - (-c_shoulder_lift*t62 + s_shoulder_lift*t69));
   const Pack t78 = s_wrist_2*(-k6 + c_wrist_2*k17);
   const Pack t79 = k7*c_wrist_2;
   const Pack t80 = t79*s_wrist_1;
@@ -1055,12 +1056,12 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t85 = t79*c_wrist_1;
   const Pack t86 = -t85;
   const Pack t87 = -s_wrist_1*t84 + t86;
-  const Pack t88 = s_wrist_1*t81 + t83 - c_wrist_1*t87;
+  const Pack t88 = s_wrist_1*t81 + (t83 - c_wrist_1*t87);
   const Pack t89 = s_wrist_1*t78 + t85;
   const Pack t90 = t80 - c_wrist_1*t84;
   const Pack t91 = c_wrist_1*c_wrist_2;
   const Pack t92 = k19*t91;
-  const Pack t93 = s_wrist_1*t89 + c_wrist_1*t90 + t92;
+  const Pack t93 = s_wrist_1*t89 + (c_wrist_1*t90 + t92);
   const Pack t94 = t88*c_elbow - t93*s_elbow;
   const Pack t95 = t83 - s_wrist_1*t90 + c_wrist_1*t89;
   const Pack t96 = c_wrist_1*t81 + s_wrist_1*t87;
@@ -1073,7 +1074,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t103 = -c_elbow*t101 + t100*s_elbow;
   const Pack t104 = k12*t103;
   const Pack t105 = -s_shoulder_lift*(s_shoulder_lift*(s_elbow*t94 + c_elbow*t97)
-                                      - c_shoulder_lift*(-t98*s_elbow + c_elbow*t99 + t102))
+                                      - c_shoulder_lift*(t102 - t98*s_elbow + c_elbow*t99))
       + c_shoulder_lift*(c_shoulder_lift*(t104 + t99*s_elbow + c_elbow*t98)
                          + s_shoulder_lift*(c_elbow*t94 + t102 - t97*s_elbow));
   const Pack t106 = -t56 - t51;
@@ -1081,8 +1082,8 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t108 = k12*t60;
   const Pack t109 = t65 - t66;
   const Pack t110 = t74 + t49;
-  const Pack t111 = (s_shoulder_lift*(-t68 + c_elbow*t106 + t107) + c_shoulder_lift*(t108 + t58 + s_elbow*t109 + t110))*
-      c_shoulder_lift - (-c_shoulder_lift*(c_elbow*t109 + t107 - t70) + (t75 + s_elbow*t106 + t110)*s_shoulder_lift)*
+  const Pack t111 = (s_shoulder_lift*(c_elbow*t106 - t68 + t107) + c_shoulder_lift*(t108 + t58 + s_elbow*t109 + t110))*
+      c_shoulder_lift - (-c_shoulder_lift*(c_elbow*t109 - t70 + t107) + (t75 + s_elbow*t106 + t110)*s_shoulder_lift)*
       s_shoulder_lift;
   const Pack t112 = c_wrist_2*k20 + k21;
   const Pack t113 = t112*s_wrist_1;
@@ -1090,7 +1091,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t115 = c_wrist_2*s_wrist_2;
   const Pack t116 = t114 + k23*t115;
   const Pack t117 = c_wrist_1*t116;
-  const Pack t118 = t113 + c_wrist_2*k18 - t117 + k24;
+  const Pack t118 = t113 + (c_wrist_2*k18 + k24) - t117;
   const Pack t119 = t118*s_elbow;
   const Pack t120 = t112*c_wrist_1;
   const Pack t121 = s_wrist_1*t116;
@@ -1100,7 +1101,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t125 = c_elbow*t118;
   const Pack t126 = k25*c_wrist_2;
   const Pack t127 = s_elbow*t122;
-  const Pack t128 = (t125 + t126 + t127 + k26)*c_shoulder_lift;
+  const Pack t128 = (t125 + (t126 + k26) + t127)*c_shoulder_lift;
   const Pack t129 = t124 + t128;
   const Pack t130 = -t113 + t117;
   const Pack t131 = t130*s_elbow;
@@ -1116,7 +1117,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t141 = t139*k4 - t140*k4;
   const Pack t142 = s_wrist_1*c_elbow + c_wrist_1*s_elbow;
   const Pack t143 = t142*s_wrist_2;
-  const Pack t144 = t143*s_shoulder_lift*k4;
+  const Pack t144 = t143*(s_shoulder_lift*k4);
   const Pack t145 = t138*t141 + t144;
   const Pack t146 = qd_5*t145;
   const Pack t147 = t10 - s_wrist_2*k18;
@@ -1136,7 +1137,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t161 = t160*c_elbow;
   const Pack t162 = s_wrist_1*t158 + t7;
   const Pack t163 = t162*s_elbow;
-  const Pack t164 = (-s_wrist_2*k25 + t161 + t163)*s_shoulder_lift;
+  const Pack t164 = (t161 - s_wrist_2*k25 + t163)*s_shoulder_lift;
   const Pack t165 = c_elbow*t162;
   const Pack t166 = (t160*s_elbow - t165)*c_shoulder_lift;
   const Pack t167 = -(t164 + t166);
@@ -1170,12 +1171,12 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t195 = -(t193 + t194);
   const Pack t196 = t191 + t195;
   const Pack t197 = t105*qd_0;
-  const Pack t198 = s_shoulder_lift*t141*c_wrist_2 - c_shoulder_lift*t142*c_wrist_2*k4;
+  const Pack t198 = s_shoulder_lift*c_wrist_2*t141 - c_shoulder_lift*k4*c_wrist_2*t142;
   const Pack t199 = qd_5*t198;
   const Pack t200 = t86 - t114*s_wrist_1;
   const Pack t201 = t80 - c_wrist_2*k18 - t114*c_wrist_1;
-  const Pack t202 = (t197 + t199 + t181*qd_2 + t196*qd_3 + t168*qd_1)*0.5
-      + qd_4*(s_shoulder_lift*(c_elbow*t200 + t201*s_elbow) + c_shoulder_lift*(t200*s_elbow - t201*c_elbow + t126));
+  const Pack t202 = (t197 + (t199 + t181*qd_2 + t196*qd_3 + t168*qd_1))*0.5
+      + qd_4*(s_shoulder_lift*(c_elbow*t200 + t201*s_elbow) + c_shoulder_lift*(t200*s_elbow + t126 - t201*c_elbow));
   const Pack t203 = (qd_1*t145 + t198*qd_4 + (qd_2 + qd_3)*t182)*0.5;
   const Pack t204 = t124 + t128 - t129;
   const Pack t205 = t132 + t176;
@@ -1197,7 +1198,7 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t221 = t220 + t211;
   const Pack t222 = t219 + t221;
   const Pack t223 = -t91*k18;
-  const Pack t224 = t210 + t220 + t223;
+  const Pack t224 = t210 + t223 + t220;
   const Pack t225 = t218*k_a2;
   const Pack t226 = t91*k18;
   const Pack t227 = -(t225 + t226);
@@ -1208,27 +1209,27 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t232 = -k4*s_wrist_2;
   const Pack t233 = t232*t183;
   const Pack t234 = -0.5*qd_0;
-  const Pack t235 = t232*qd_4*0.5;
+  const Pack t235 = t232*(qd_4*0.5);
   const Pack t236 = t170 + t172;
   const Pack t237 = -t178 + t180;
   const Pack t238 = t205 + t174;
-  const Pack t239 = -qd_5*t182*0.5;
+  const Pack t239 = -qd_5*0.5*t182;
   const Pack t240 = -k_a2*t213 + t216;
   const Pack t241 = t221 + t225;
   const Pack t242 = t210 + t223;
   const Pack t243 = t242 + t223;
   const Pack t244 = t182*t234 + t235;
-  const Pack t245 = -t188 + t186 + t187;
+  const Pack t245 = t186 + t187 - t188;
   const Pack t246 = t175 + t135;
   const Pack t247 = -t191 + t195;
   const Pack t248 = -qd_1*0.5;
-  const Pack t249 = t224 + t225 + t226;
+  const Pack t249 = t224 + (t225 + t226);
   const Pack t250 = t214 - t216;
   const Pack t251 = t242 + t226;
-  const Pack t252 = t164 + t157 + t166;
+  const Pack t252 = t164 + (t157 + t166);
   const Pack t253 = t193 + t191 + t194;
   const Pack t254 = t178 + t179 + t166;
-  const Pack t255 = t229 - t231 + t230;
+  const Pack t255 = t229 + t230 - t231;
   const Pack t256 = -t224 + t227;
   const Pack t257 = -t221 + t219;
   const Pack t258 = k4*s_wrist_2;
@@ -1238,36 +1239,36 @@ void coriolis(const double* q, const double* qd, double* C, std::size_t stride) 
   const Pack t262 = qd_1 + qd_2 + qd_3;
   const Pack t263 = 0.5*qd_0;
   const Pack t264 = t182*t263 + t235;
-  store(C + 0 * stride, (qd_3*t44 + qd_1*t77 + qd_4*t105 + t111*qd_2)*0.5);  // (0, 0)
-  store(C + 1 * stride, -qd_1*t129 + (t136*qd_3 + t137 + t146 + t168*qd_4 + qd_2*t173)*0.5);  // (0, 1)
-  store(C + 2 * stride, (t177*qd_3 + t181*qd_4 + t111*qd_0 + qd_1*t173)*0.5 + t184 - qd_2*t170);  // (0, 2)
-  store(C + 3 * stride, -qd_3*t188 + t184 + (t44*qd_0 + qd_2*t177 + t196*qd_4 + qd_1*t136)*0.5);  // (0, 3)
+  store(C + 0 * stride, (qd_3*t44 + qd_4*t105 + qd_1*t77 + t111*qd_2)*0.5);  // (0, 0)
+  store(C + 1 * stride, -qd_1*t129 + (t136*qd_3 + t146 + qd_2*t173 + t168*qd_4 + t137)*0.5);  // (0, 1)
+  store(C + 2 * stride, (t177*qd_3 + qd_1*t173 + t181*qd_4 + t111*qd_0)*0.5 + (t184 - qd_2*t170));  // (0, 2)
+  store(C + 3 * stride, t184 - qd_3*t188 + (t44*qd_0 + (qd_2*t177 + qd_1*t136 + t196*qd_4))*0.5);  // (0, 3)
   store(C + 4 * stride, t202);  // (0, 4)
   store(C + 5 * stride, t203);  // (0, 5)
-  store(C + 6 * stride, (qd_1*t204 + t206*qd_3 + qd_4*t207 + t208*qd_2)*0.5 - (t137 + t146)*0.5);  // (1, 0)
-  store(C + 7 * stride, (t209*qd_3 + qd_4*t212 + t108*qd_2 + t204*qd_0)*0.5);  // (1, 1)
-  store(C + 8 * stride, k29*qd_2*t60 + (t217*qd_3 + t222*qd_4 + t108*qd_1 + t208*qd_0)*0.5);  // (1, 2)
-  store(C + 9 * stride, qd_3*(t45 + t215) + (t228*qd_4 + t217*qd_2 + t206*qd_0 + t209*qd_1)*0.5);  // (1, 3)
-  store(C + 10 * stride, -qd_4*t231 + (t228*qd_3 + t207*qd_0 + t222*qd_2 + qd_1*t212)*0.5 + t233);  // (1, 4)
+  store(C + 6 * stride, (qd_1*t204 + t208*qd_2 + t206*qd_3 + qd_4*t207)*0.5 - (t137 + t146)*0.5);  // (1, 0)
+  store(C + 7 * stride, (t209*qd_3 + (qd_4*t212 + t108*qd_2) + t204*qd_0)*0.5);  // (1, 1)
+  store(C + 8 * stride, k29*qd_2*t60 + (t217*qd_3 + (t222*qd_4 + t108*qd_1) + t208*qd_0)*0.5);  // (1, 2)
+  store(C + 9 * stride, qd_3*(t45 + t215) + (t228*qd_4 + t209*qd_1 + t217*qd_2 + t206*qd_0)*0.5);  // (1, 3)
+  store(C + 10 * stride, t233 - qd_4*t231 + (t228*qd_3 + qd_1*t212 + t222*qd_2 + t207*qd_0)*0.5);  // (1, 4)
   store(C + 11 * stride, t234*t145 + t235);  // (1, 5)
   store(C + 12 * stride, 0.5*(t236*qd_1 + t237*qd_4 + qd_3*t238) + t239 + t111*t234);  // (2, 0)
   store(C + 13 * stride, (qd_3*t240 + t241*qd_4 + t236*qd_0)*0.5 - k30*qd_1*t60);  // (2, 1)
   store(C + 14 * stride, (t2*qd_3 + qd_4*t211)*0.5);  // (2, 2)
-  store(C + 15 * stride, t1*k31*qd_3 + (t2*qd_2 + t243*qd_4 + qd_1*t240 + t238*qd_0)*0.5);  // (2, 3)
-  store(C + 16 * stride, (t237*qd_0 + qd_1*t241 + qd_2*t211 + t243*qd_3)*0.5 - qd_4*t230 + t233);  // (2, 4)
+  store(C + 15 * stride, t1*(k31*qd_3) + (t2*qd_2 + t243*qd_4 + qd_1*t240 + t238*qd_0)*0.5);  // (2, 3)
+  store(C + 16 * stride, (t237*qd_0 + (qd_1*t241 + (qd_2*t211 + t243*qd_3)))*0.5 + (t233 - qd_4*t230));  // (2, 4)
   store(C + 17 * stride, t244);  // (2, 5)
-  store(C + 18 * stride, (t245*qd_3 + qd_2*t246 + t247*qd_4)*0.5 + t234*t44 + t239);  // (3, 0)
+  store(C + 18 * stride, (t245*qd_3 + qd_2*t246 + t247*qd_4)*0.5 + t239 + t234*t44);  // (3, 0)
   store(C + 19 * stride, t209*t248 + (qd_4*t249 + qd_2*t250)*0.5);  // (3, 1)
-  store(C + 20 * stride, (qd_1*t250 + t251*qd_4 + qd_0*t246)*0.5 - t1*k32*qd_2);  // (3, 2)
+  store(C + 20 * stride, (qd_1*t250 + t251*qd_4 + qd_0*t246)*0.5 - t1*(k32*qd_2));  // (3, 2)
   store(C + 21 * stride, (t210*qd_4 + t245*qd_0)*0.5);  // (3, 3)
-  store(C + 22 * stride, -qd_4*s_wrist_2*k7 + (qd_1*t249 + t210*qd_3 + qd_2*t251 + t247*qd_0)*0.5 + t233);  // (3, 4)
+  store(C + 22 * stride, t233 - qd_4*k7*s_wrist_2 + (qd_1*t249 + (t210*qd_3 + qd_2*t251) + t247*qd_0)*0.5);  // (3, 4)
   store(C + 23 * stride, t244);  // (3, 5)
   store(C + 24 * stride, -(t197 + t199)*0.5 + (qd_1*t252 + t253*qd_3 + qd_2*t254)*0.5);  // (4, 0)
-  store(C + 25 * stride, t212*t248 + (qd_4*t255 + t256*qd_3 + t252*qd_0 + qd_2*t257)*0.5 + t259);  // (4, 1)
-  store(C + 26 * stride, (qd_1*t257 + t260*qd_4 + t261*qd_3 + t254*qd_0)*0.5 - qd_2*0.5*t211 + t259);  // (4, 2)
-  store(C + 27 * stride, (qd_1*t256 + t261*qd_2 + t253*qd_0)*0.5 + t259 + k33*qd_3*t115);  // (4, 3)
+  store(C + 25 * stride, t212*t248 + t259 + (qd_4*t255 + t256*qd_3 + qd_2*t257 + t252*qd_0)*0.5);  // (4, 1)
+  store(C + 26 * stride, (qd_1*t257 + (t260*qd_4 + t261*qd_3) + t254*qd_0)*0.5 + (t259 - qd_2*0.5*t211));  // (4, 2)
+  store(C + 27 * stride, (qd_1*t256 + t261*qd_2 + t253*qd_0)*0.5 + (t259 + k33*qd_3*t115));  // (4, 3)
   store(C + 28 * stride, (qd_1*t255 + t260*qd_2)*0.5);  // (4, 4)
-  store(C + 29 * stride, t262*t258*0.5 + t198*t234);  // (4, 5)
+  store(C + 29 * stride, t262*0.5*t258 + t198*t234);  // (4, 5)
   store(C + 30 * stride, t203);  // (5, 0)
   store(C + 31 * stride, t263*t145 + t235);  // (5, 1)
   store(C + 32 * stride, t264);  // (5, 2)
@@ -1371,37 +1372,37 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t20 = t18*s_elbow - c_elbow*t16 + qd_2*t0;
   const Pack t21 = t14*qd_3 + s_wrist_1*t19 + t20*c_wrist_1;
   const Pack t22 = -qd_4*t11 + t21*s_wrist_2;
-  const Pack t23 = k3*(t13 + t22 + qdd_5);
+  const Pack t23 = k3*(t13 + qdd_5 + t22);
   const Pack t24 = -t20*s_wrist_1 + c_wrist_1*t19;
   const Pack t25 = t5*qd_3;
-  const Pack t26 = t24 + t25 + qdd_4;
-  const Pack t27 = (t10 + k2*t4)*t11 + t23 + k4*t26;
-  const Pack t28 = -t21*c_wrist_2 + t12*s_wrist_2 + t9*qd_4;
+  const Pack t26 = t24 + (t25 + qdd_4);
+  const Pack t27 = (t10 + k2*t4)*t11 + k4*t26 + t23;
+  const Pack t28 = t12*s_wrist_2 + t9*qd_4 - t21*c_wrist_2;
   const Pack t29 = t28*k5;
-  const Pack t30 = t9*k5*t4;
+  const Pack t30 = t9*(k5*t4);
   const Pack t31 = qd_1 + qd_2;
   const Pack t32 = t0*t0 + t31*t31;
   const Pack t33 = qd_0*qd_0;
   const Pack t34 = (qd_1*qd_1 + c_shoulder_lift*c_shoulder_lift*t33)*k_a2 + s_shoulder_lift*k10;
-  const Pack t35 = c_shoulder_lift*(s_shoulder_lift*k_a2*t33 - k10) + qdd_1*k_a2;
-  const Pack t36 = k_a3*t32 + c_elbow*t34 - t35*s_elbow;
+  const Pack t35 = c_shoulder_lift*(s_shoulder_lift*(k_a2*t33) - k10) + qdd_1*k_a2;
+  const Pack t36 = k_a3*t32 - t35*s_elbow + c_elbow*t34;
   const Pack t37 = s_elbow*t34;
   const Pack t38 = t35*c_elbow;
   const Pack t39 = t2*t0;
   const Pack t40 = qdd_1 + qdd_2;
-  const Pack t41 = t37 + t38 - t39*k_a3 + k_a3*t40;
-  const Pack t42 = t6 + qd_5 + t8;
-  const Pack t43 = -(t4*s_wrist_3 - t11*c_wrist_3)*t42*k3;
+  const Pack t41 = t37 - t39*k_a3 + (t38 + k_a3*t40);
+  const Pack t42 = t6 + (qd_5 + t8);
+  const Pack t43 = -(t4*s_wrist_3 - t11*c_wrist_3)*(t42*k3);
   const Pack t44 = t4*t4;
   const Pack t45 = t42*k3*(c_wrist_3*t4 + t11*s_wrist_3);
-  const Pack t46 = (-t7*t14*k_d4 + t21*k_d4 + s_wrist_1*t36 + c_wrist_1*t41)*k5 - t43*s_wrist_3 + k4*t44 + t45*c_wrist_3
-      + k11*t28 + t10*t9;
+  const Pack t46 = (s_wrist_1*t36 - t7*k_d4*t14 + c_wrist_1*t41 + t21*k_d4)*k5 + k11*t28
+      + (k4*t44 + t10*t9 - t43*s_wrist_3 + t45*c_wrist_3);
   const Pack t47 = t7*t7;
-  const Pack t48 = qd_1*t17*k_a2 + t18*k_a2;
+  const Pack t48 = qd_1*k_a2*t17 + t18*k_a2;
   const Pack t49 = t48 + k_a3*t19;
-  const Pack t50 = t2*k_a3*t31;
+  const Pack t50 = t2*(k_a3*t31);
   const Pack t51 = t14*k12 + k14*t7;
-  const Pack t52 = t27*s_wrist_2 - (t29 + t30)*k_d4 + t21*k7 + t46*c_wrist_2 + t47*k12 + (t49 + t50)*k13 - t14*t51;
+  const Pack t52 = t27*s_wrist_2 + (t21*k7 + (t47*k12 - t14*t51) + (t49 + t50)*k13 - (t29 + t30)*k_d4) + t46*c_wrist_2;
   const Pack t53 = t9*t11;
   const Pack t54 = t26*k5 + k15*t53;
   const Pack t55 = t54*s_wrist_2;
@@ -1414,21 +1415,21 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t62 = t24 + t25;
   const Pack t63 = s_wrist_1*t41;
   const Pack t64 = c_wrist_1*t36;
-  const Pack t65 = k1*t11*t4 + (-t45*s_wrist_3 + (k0*t26 + (s_wrist_2*(t49 + t50 - (t14*t14 + t60)*k_d4)
-                                                            + c_wrist_2*(k_d4*t61 - k_d4*t62 + t63 - t64))*k5));
+  const Pack t65 = k1*t4*t11 + (-t45*s_wrist_3 + (k0*t26 + (s_wrist_2*(t49 + t50 - (t14*t14 + t60)*k_d4)
+                                                            + c_wrist_2*(k_d4*t61 + t63 - t64 - k_d4*t62))*k5));
   const Pack t66 = t57*s_wrist_2;
   const Pack t67 = -c_wrist_2*t54;
   const Pack t68 = -t43*c_wrist_3 + (t53*k2 + (t13 + t22)*k1);
-  const Pack t69 = t5*(k7*t7 + t51) + t12*k12 + t65 + (t66 + t67)*k_d4 + t68;
+  const Pack t69 = t5*(k7*t7 + t51) + t12*k12 + (t66 + t67)*k_d4 + t68 + t65;
   const Pack t70 = t2*k17 + k19*t31;
-  const Pack t71 = s_wrist_1*t52 - k_a3*(t55 + t56*k16 + t58) + t31*t59 - t69*c_wrist_1 - t2*t70 + t48*k20;
+  const Pack t71 = s_wrist_1*t52 + (t31*t59 - t2*t70 + t48*k20 - k_a3*(t55 + (t56*k16 + t58))) - t69*c_wrist_1;
   const Pack t72 = t17*k21 + qd_1*k22;
-  const Pack t73 = t20*k24 + t40*k17 + t69*s_wrist_1 + c_wrist_1*t52 - t70*t0;
+  const Pack t73 = t20*k24 + (t40*k17 - t70*t0) + c_wrist_1*t52 + t69*s_wrist_1;
   const Pack t74 = k23*t17 + qd_1*k21;
-  const Pack t75 = s_shoulder_lift*(-t71*s_elbow + qdd_1*k21 + t72*t15 + k23*t16 + c_elbow*t73)
-      + c_shoulder_lift*(c_elbow*t71 + qd_1*t74 - t17*t72 + t73*s_elbow
-                         + (-t55 + k13*t56 + (t2*t31 + t19)*k20 - t58)*k_a2) + qdd_0*k25;
-  const Pack t76 = t29 + k16*(t60 + t47) + t30;
+  const Pack t75 = s_shoulder_lift*(qdd_1*k21 + t72*t15 + k23*t16 - t71*s_elbow + c_elbow*t73) + qdd_0*k25
+      + c_shoulder_lift*(c_elbow*t71 + (qd_1*t74 - t17*t72 + (k13*t56 + (t2*t31 + t19)*k20 - (t55 + t58))*k_a2)
+                         + t73*s_elbow);
+  const Pack t76 = t29 + (k16*(t60 + t47) + t30);
   const Pack t77 = -t76*c_wrist_1;
   const Pack t78 = t66 + k13*(t12 + t5*t14) + t67;
   const Pack t79 = s_wrist_1*t78;
@@ -1436,9 +1437,8 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const Pack t81 = t12*k30 + (((k7*t5*t14 + t27*c_wrist_2) - t46*s_wrist_2) + (k12*t61 + k16*(-t63 + t64)));
   const Pack t82 = k32*t62;
   const Pack t83 = -t0*t59 + (t81 + (t20*k17 + (k31*t40 + t82)));
-  const Pack t84 = t16*k26 + qdd_1*k27 + c_shoulder_lift*(t74*qd_0 + k28)
-      - k_a2*(-c_elbow*(t40*k20 + t39*k29 + t77 + t79) + (-c_wrist_1*t78 + t32*k20 - s_wrist_1*t76)*s_elbow) + t80
-      + t83;
+  const Pack t84 = t16*k26 + qdd_1*k27 + c_shoulder_lift*(t74*qd_0 + k28) + t80
+      - k_a2*(-c_elbow*(t40*k20 + t39*k29 + t77 + t79) + (t32*k20 - c_wrist_1*t78 - s_wrist_1*t76)*s_elbow) + t83;
   store(tau + 0 * stride, -t75);  // shoulder_pan
   store(tau + 1 * stride, t84);  // shoulder_lift
   store(tau + 2 * stride, t80 + t83);  // elbow
@@ -1565,7 +1565,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t21 = t11*c_wrist_2;
   const Pack t22 = t0*s_wrist_2;
   const Pack t23 = t21 + t22;
-  const Pack t24 = t14*t19 + t20*t23*k2;
+  const Pack t24 = t14*t19 + t20*k2*t23;
   const Pack t25 = qdd_0*s_shoulder_lift + qd_1*t2;
   const Pack t26 = s_elbow*t25 + t9*qd_2;
   const Pack t27 = qd_1*t4;
@@ -1576,7 +1576,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t32 = t31 + qd_2*t17;
   const Pack t33 = t29*s_elbow + t32;
   const Pack t34 = t18*qd_3;
-  const Pack t35 = -s_wrist_1*t30 + c_wrist_1*t33 + t34;
+  const Pack t35 = t34 - s_wrist_1*t30 + c_wrist_1*t33;
   const Pack t36 = t24 + t35*k2;
   const Pack t37 = t36*s_wrist_2;
   const Pack t38 = c_wrist_1*t6;
@@ -1592,7 +1592,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t48 = k8*t39;
   const Pack t49 = k5*s_wrist_2;
   const Pack t50 = t18*t49 + k6*t40;
-  const Pack t51 = (t47*t19 + t48*t19) + (t23*t50 + k8*t23*t40);
+  const Pack t51 = (t47*t19 + t48*t19) + (t23*t50 + k8*t40*t23);
   const Pack t52 = -qd_4*t19;
   const Pack t53 = t52 + t46*s_wrist_2;
   const Pack t54 = t53*k9;
@@ -1624,15 +1624,15 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t80 = t17*t6;
   const Pack t81 = -t79*k_a3 - k_a3*t80;
   const Pack t82 = s_shoulder_lift*k15;
-  const Pack t83 = (-k_a2*s_shoulder_lift*s_shoulder_lift + c_shoulder_lift*c_shoulder_lift*k_a2)*t75 + t82;
+  const Pack t83 = (-k_a2*s_shoulder_lift*s_shoulder_lift + c_shoulder_lift*k_a2*c_shoulder_lift)*t75 + t82;
   const Pack t84 = c_elbow*t83;
   const Pack t85 = t78 + t81 + t84;
   const Pack t86 = -t0*k_d4;
   const Pack t87 = t86*t40;
   const Pack t88 = t9*t6;
   const Pack t89 = t88*k17;
-  const Pack t90 = -s_elbow*t83 + c_elbow*t77 + t89;
-  const Pack t91 = k12*t60 + t74 + (t85*c_wrist_1 + t46*k_d4 + t87 + s_wrist_1*t90)*k2;
+  const Pack t90 = c_elbow*t77 + t89 - s_elbow*t83;
+  const Pack t91 = k12*t60 + (t85*c_wrist_1 + (t87 + s_wrist_1*t90) + t46*k_d4)*k2 + t74;
   const Pack t92 = t40*k18;
   const Pack t93 = t38 + t15;
   const Pack t94 = t93*k18 + k19*t0;
@@ -1644,7 +1644,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t100 = qd_1 + qd_2;
   const Pack t101 = k_a3*t100;
   const Pack t102 = t17*t101;
-  const Pack t103 = t55*s_wrist_2 + t46*k10 - (t58 + t61)*k_d4 + t91*c_wrist_2 + t95 + (t99 + t102)*k20;
+  const Pack t103 = t55*s_wrist_2 + (t46*k10 + t95 + (t99 + t102)*k20 - (t58 + t61)*k_d4) + t91*c_wrist_2;
   const Pack t104 = t17*k21;
   const Pack t105 = t9*k21 + k22*t100;
   const Pack t106 = t17*k23;
@@ -1656,15 +1656,15 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t112 = t18*t111;
   const Pack t113 = c_wrist_1*t90;
   const Pack t114 = -t11*k25;
-  const Pack t115 = t114*t18 + (t102 - t93*t40*k25);
-  const Pack t116 = k6*t35 + (((t110 + t112 - t113 - t35*k_d4)*c_wrist_2 + (t99 + t115)*s_wrist_2)*k2 + t53*k7);
+  const Pack t115 = t114*t18 + (t102 - t93*k25*t40);
+  const Pack t116 = k6*t35 + (((t110 + (t112 - t113) - t35*k_d4)*c_wrist_2 + (t99 + t115)*s_wrist_2)*k2 + t53*k7);
   const Pack t117 = k8*t13;
   const Pack t118 = k12*t23;
   const Pack t119 = (t117*t19 + t20*t118) + (-t72*s_wrist_3 + (-t68*c_wrist_3 + (t23*t40 + t39*t19)*k7));
   const Pack t120 = k10*t0;
   const Pack t121 = t92*t11 + ((t119 + t18*t120) + t18*t94);
   const Pack t122 = k_d4*(t108 + t109) + t116 + t121;
-  const Pack t123 = -k_a3*(t37 + t44 + t46*k4) + t103*s_wrist_1 + t107 + (t96 + t98)*k24 - t122*c_wrist_1;
+  const Pack t123 = t107 + (t96 + t98)*k24 - k_a3*(t37 + t46*k4 + t44) + t103*s_wrist_1 - t122*c_wrist_1;
   const Pack t124 = qd_1*k27;
   const Pack t125 = k26*t4 + t124;
   const Pack t126 = t27 - t28;
@@ -1674,7 +1674,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t130 = t127*c_wrist_1;
   const Pack t131 = -s_wrist_1*t129 + t130;
   const Pack t132 = t11*qd_3;
-  const Pack t133 = t131 + t132 + qdd_4;
+  const Pack t133 = t131 + (t132 + qdd_4);
   const Pack t134 = t133*k2 + t14*t23;
   const Pack t135 = s_wrist_2*t134;
   const Pack t136 = t127*s_wrist_1;
@@ -1707,7 +1707,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t163 = c_shoulder_lift*(-k15 + t76*k_a2) + qdd_1*k_a2;
   const Pack t164 = c_elbow*t163;
   const Pack t165 = qdd_1 + qdd_2;
-  const Pack t166 = t162 + t164 - k_a3*t88 + k_a3*t165;
+  const Pack t166 = t162 + t164 + (k_a3*t165 - k_a3*t88);
   const Pack t167 = t166*s_wrist_1;
   const Pack t168 = t6*t6 + t100*t100;
   const Pack t169 = -t163*s_elbow + c_elbow*t161;
@@ -1719,15 +1719,15 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t175 = t127*k_a3 + t147;
   const Pack t176 = t11*t11;
   const Pack t177 = t174 + t175 - k_d4*(t176 + t93*t93);
-  const Pack t178 = t150*k18 + (t39*t23 + t152)*k7 + t117*t23 + t155*k_d4 + t156 + t11*t120 + t159
-      + (c_wrist_2*t173 + t177*s_wrist_2)*k2 + k6*t133;
+  const Pack t178 = t150*k18 + t11*t120 + t156 + t117*t23 + k6*t133 + t159 + (t39*t23 + t152)*k7 + t155*k_d4
+      + (c_wrist_2*t173 + t177*s_wrist_2)*k2;
   const Pack t179 = c_wrist_1*t178;
   const Pack t180 = -t9*t105;
   const Pack t181 = t39*t56;
   const Pack t182 = qd_4*t13;
   const Pack t183 = t138*c_wrist_2;
   const Pack t184 = t150*s_wrist_2;
-  const Pack t185 = t182 - t183 + t184;
+  const Pack t185 = t182 + t184 - t183;
   const Pack t186 = t185*k2;
   const Pack t187 = t166*c_wrist_1;
   const Pack t188 = s_wrist_1*t170;
@@ -1735,30 +1735,30 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t190 = t158*s_wrist_3;
   const Pack t191 = t13*t47;
   const Pack t192 = c_wrist_3*t157;
-  const Pack t193 = k2*(t86*t93 + t138*k_d4 + t189) - t190 + t191 + k5*t140 + t192 + k12*t185;
+  const Pack t193 = k2*(t86*t93 + t138*k_d4 + t189) + k12*t185 + (t191 + k5*t140 - t190 + t192);
   const Pack t194 = t193*c_wrist_2;
   const Pack t195 = t48 + t47;
-  const Pack t196 = (t152 + qdd_5)*k9 + t195*t23 + k5*t133;
+  const Pack t196 = (t152 + qdd_5)*k9 + (t195*t23 + k5*t133);
   const Pack t197 = t196*s_wrist_2;
   const Pack t198 = t0*t0;
-  const Pack t199 = -(t181 + t186)*k_d4 + t194 + t197 + t138*k10 - t93*t94 + k20*(t174 + t175) + t198*k18;
+  const Pack t199 = t138*k10 + (t198*k18 - t93*t94) + k20*(t174 + t175) - (t181 + t186)*k_d4 + t194 + t197;
   const Pack t200 = t199*s_wrist_1;
-  const Pack t201 = -k_a3*(k4*t139 + t146) + t147*k24 + t100*t149 - t179 + t180 + t200;
+  const Pack t201 = t147*k24 + t100*t149 + t180 - k_a3*(k4*t139 + t146) - t179 + t200;
   const Pack t202 = c_elbow*t201;
   const Pack t203 = t199*c_wrist_1 + s_wrist_1*t178;
-  const Pack t204 = t203 + t129*k29 + t165*k21 - t105*t6;
+  const Pack t204 = t203 + (t129*k29 + (t165*k21 - t105*t6));
   const Pack t205 = t204*s_elbow;
   const Pack t206 = k27*t2;
   const Pack t207 = -t104*t6 + t180;
-  const Pack t208 = t207 + t122*s_wrist_1 + t30*k29 + t103*c_wrist_1;
-  const Pack t209 = -t123*s_elbow - (qd_1*t125 + ((t9*t100 + t127)*k24 - t135 + k20*t139 - t142)*k_a2 + t145 + t202
-                                     + t205) + t206*t2 + t145 + k26*t29 + c_elbow*t208;
+  const Pack t208 = t207 + t30*k29 + t103*c_wrist_1 + t122*s_wrist_1;
+  const Pack t209 = t206*t2 + t145 + k26*t29 - t123*s_elbow + (c_elbow*t208
+      - (qd_1*t125 + t145 + ((t9*t100 + t127)*k24 + k20*t139 - t142 - t135)*k_a2 + t202 + t205));
   const Pack t210 = k26*t2;
   const Pack t211 = c_elbow*t204 - s_elbow*t201;
-  const Pack t212 = -t42 + (t17*t100*k24 + k20*t43);
-  const Pack t213 = s_shoulder_lift*t209 + c_shoulder_lift*(qd_1*t210 + c_elbow*t123 + s_elbow*t208 + qdd_1*k27
-                                                            + k26*t25 - t4*t206 + t211 + (t212 + t33*k24 + t46*k20
-      - t37)*k_a2);
+  const Pack t212 = -t42 + (t17*(t100*k24) + k20*t43);
+  const Pack t213 = s_shoulder_lift*t209 + c_shoulder_lift*(qd_1*t210 + qdd_1*k27 - t4*t206 + k26*t25
+                                                            + (t212 + (t33*k24 + t46*k20) - t37)*k_a2 + c_elbow*t123
+                                                            + (s_elbow*t208 + t211));
   const Pack t214 = -t128 + t32;
   const Pack t215 = -t136;
   const Pack t216 = c_wrist_1*t214 + t34 + t215;
@@ -1768,22 +1768,22 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t220 = -c_wrist_2*t217;
   const Pack t221 = t219*s_wrist_2 + t52;
   const Pack t222 = k_a3*t214;
-  const Pack t223 = -t162 - t164 + t89;
+  const Pack t223 = t89 - t162 - t164;
   const Pack t224 = t223*c_wrist_1;
   const Pack t225 = t81 + t169;
   const Pack t226 = s_wrist_1*t225;
-  const Pack t227 = k7*t221 + (k6*t216 + ((t222 + t115)*s_wrist_2 + c_wrist_2*(-k_d4*t216 + t112 - t224 + t226))*k2);
-  const Pack t228 = t121 + k_d4*(t220 + t109) + t227;
+  const Pack t227 = k7*t221 + (k6*t216 + ((t222 + t115)*s_wrist_2 + c_wrist_2*(t226 - k_d4*t216 + (t112 - t224)))*k2);
+  const Pack t228 = t121 + (k_d4*(t220 + t109) + t227);
   const Pack t229 = k9*t221;
   const Pack t230 = t229 + k5*t216 + t51;
   const Pack t231 = t59 - t219*c_wrist_2;
-  const Pack t232 = (t219*k_d4 + t87 + c_wrist_1*t225 + t223*s_wrist_1)*k2 + k12*t231 + t74;
+  const Pack t232 = (t219*k_d4 + t223*s_wrist_1 + (t87 + c_wrist_1*t225))*k2 + k12*t231 + t74;
   const Pack t233 = k2*t231;
-  const Pack t234 = s_wrist_2*t230 + t232*c_wrist_2 + t95 + t219*k10 + k20*(t222 + t102) - (t58 + t233)*k_d4;
-  const Pack t235 = -c_wrist_1*t228 + t107 + s_wrist_1*t234 - k_a3*(t218 + t44 + t219*k4);
-  const Pack t236 = c_wrist_1*t234 + t127*k29 + s_wrist_1*t228 + t207;
-  const Pack t237 = c_shoulder_lift*((t212 - t218 + t214*k24 + k20*t219)*k_a2 + c_elbow*t235 + t211 + s_elbow*t236)
-      + s_shoulder_lift*(-t205 - t202 - s_elbow*t235 + c_elbow*t236);
+  const Pack t234 = s_wrist_2*t230 + (t95 + k20*(t222 + t102) + t219*k10 - (t58 + t233)*k_d4) + t232*c_wrist_2;
+  const Pack t235 = t107 - k_a3*(t218 + t219*k4 + t44) + s_wrist_1*t234 - c_wrist_1*t228;
+  const Pack t236 = c_wrist_1*t234 + (t127*k29 + t207) + s_wrist_1*t228;
+  const Pack t237 = c_shoulder_lift*((t212 + (t214*k24 + k20*t219) - t218)*k_a2 + c_elbow*t235 + (t211 + s_elbow*t236))
+      + s_shoulder_lift*(c_elbow*t236 - (t205 + t202 + s_elbow*t235));
   const Pack t238 = -t38 + t16;
   const Pack t239 = qd_3*t238 - t137 + t215;
   const Pack t240 = k6*t11;
@@ -1791,7 +1791,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t242 = c_wrist_2*t238;
   const Pack t243 = -qd_4*t242 + s_wrist_2*t172;
   const Pack t244 = k9*t243;
-  const Pack t245 = k5*t239 + (t11*k8 + t241)*t23 + t244 + t242*t195;
+  const Pack t245 = k5*t239 + (t11*k8 + t241)*t23 + t242*t195 + t244;
   const Pack t246 = t238*s_wrist_2;
   const Pack t247 = -t246*qd_4 - c_wrist_2*t172;
   const Pack t248 = t247*k2;
@@ -1799,29 +1799,29 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t250 = t11*k18;
   const Pack t251 = t246*t65 + (-t242*c_wrist_3 + t11*s_wrist_3)*t67;
   const Pack t252 = (t11*c_wrist_3 + t242*s_wrist_3)*t69 + t246*t71;
-  const Pack t253 = k12*t247 + (t171 + t11*t86 + k_d4*t172 - t167)*k2 - t246*t47 + t241*t13 - t251*s_wrist_3 + t11*t73
-      + t252*c_wrist_3;
-  const Pack t254 = -t156 + t245*s_wrist_2 + k10*t172 - (t248 + t249)*k_d4 - t250*t93 + t253*c_wrist_2;
+  const Pack t253 = k12*t247 + (t241*t13 + t11*t73 - t246*t47) + (t171 + t11*t86 - t167 + k_d4*t172)*k2
+      + (t252*c_wrist_3 - t251*s_wrist_3);
+  const Pack t254 = k10*t172 - (t156 + t250*t93) + t245*s_wrist_2 - (t248 + t249)*k_d4 + t253*c_wrist_2;
   const Pack t255 = (t242*t23 + t11*t39)*k3;
   const Pack t256 = t255*s_wrist_2;
   const Pack t257 = t14*t242 + (t246*t23 + t239)*k2;
   const Pack t258 = -t257*c_wrist_2;
   const Pack t259 = t120 + t94;
   const Pack t260 = -t251*c_wrist_3 - t252*s_wrist_3;
-  const Pack t261 = k7*(t11*t23 + t39*t242) + (k6*t239 + ((t114*(t93 + t238)*s_wrist_2
-                                                           + c_wrist_2*(-k_d4*t239 + t111*t238 + t189))*k2
+  const Pack t261 = k7*(t11*t23 + t39*t242) + (k6*t239 + ((t114*s_wrist_2*(t93 + t238)
+                                                           + c_wrist_2*(t111*t238 - k_d4*t239 + t189))*k2
                                                           + (t246*t118 + t117*t242)));
   const Pack t262 = k7*t243 + t261;
-  const Pack t263 = t250*t11 + k_d4*(t256 + t258) + t259*t238 + t260 + t262;
-  const Pack t264 = t254*c_wrist_1 - t200 + s_wrist_1*t263 + t179;
+  const Pack t263 = t250*t11 + t259*t238 + t260 + k_d4*(t256 + t258) + t262;
+  const Pack t264 = t254*c_wrist_1 + t179 - t200 + s_wrist_1*t263;
   const Pack t265 = t11*t0 + t172;
   const Pack t266 = t255*c_wrist_2;
   const Pack t267 = t257*s_wrist_2;
-  const Pack t268 = t203 - c_wrist_1*t263 - k_a3*(t266 + t267 + t265*k4) + t254*s_wrist_1;
+  const Pack t268 = t203 + (t254*s_wrist_1 - k_a3*(t266 + t265*k4 + t267)) - c_wrist_1*t263;
   const Pack t269 = t66*s_wrist_3;
   const Pack t270 = -t22 - t21;
   const Pack t271 = k9*(t13*t269 + t270*t70);
-  const Pack t272 = -t184 + t183 - t182;
+  const Pack t272 = t183 - (t184 + t182);
   const Pack t273 = -t64*k9;
   const Pack t274 = t69*c_wrist_3;
   const Pack t275 = t270*t273 + t274*t13;
@@ -1831,9 +1831,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t279 = k1*t278;
   const Pack t280 = t23*k3;
   const Pack t281 = t280*t13;
-  const Pack t282 = -t279*c_wrist_2 + t146 + t281*s_wrist_2;
+  const Pack t282 = t281*s_wrist_2 - t279*c_wrist_2 + t146;
   const Pack t283 = t278*k8;
-  const Pack t284 = t277 + t282*k_d4 + t283;
+  const Pack t284 = t277 + (t282*k_d4 + t283);
   const Pack t285 = t281*c_wrist_2;
   const Pack t286 = t279*s_wrist_2;
   const Pack t287 = t270*k7;
@@ -1841,15 +1841,15 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t289 = t23*t287 + t117*t39 + t191 + t288;
   const Pack t290 = t270*qd_4 + t151;
   const Pack t291 = t290 + t270*t39;
-  const Pack t292 = k12*t290 + t271*c_wrist_3 + t13*t287 + t270*t47 - s_wrist_3*t275;
+  const Pack t292 = k12*t290 + (t13*t287 + t270*t47) + (t271*c_wrist_3 - s_wrist_3*t275);
   const Pack t293 = s_wrist_2*(t289 - t193) + t291*k30 + (t196 + t292)*c_wrist_2;
-  const Pack t294 = -c_wrist_1*t284 - k_a3*(t285 - t154 + t286 + t153) + s_wrist_1*t293;
+  const Pack t294 = s_wrist_1*t293 - (c_wrist_1*t284 + k_a3*(t285 - t154 + t286 + t153));
   const Pack t295 = s_wrist_1*t284 + c_wrist_1*t293;
   const Pack t296 = t70*t67;
   const Pack t297 = t69*(t62 - t63);
-  const Pack t298 = -t296*s_wrist_3 + t297*c_wrist_3 + t159;
+  const Pack t298 = t297*c_wrist_3 - t296*s_wrist_3 + t159;
   const Pack t299 = c_wrist_2*t298;
-  const Pack t300 = t190 - t296*c_wrist_3 - t297*s_wrist_3 - t192;
+  const Pack t300 = t190 - t296*c_wrist_3 - (t297*s_wrist_3 + t192);
   const Pack t301 = s_wrist_1*t299 - t300*c_wrist_1;
   const Pack t302 = c_wrist_1*t299 + t300*s_wrist_1;
   const Pack t303 = t30*k21;
@@ -1866,10 +1866,10 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t314 = t313*t18 + k10*(t18*t93 + t11*t40);
   const Pack t315 = t314 + (-t106*t6 - t9*t149);
   const Pack t316 = (t312 + k_a3*(t307 + t310)) + (t315 + (t78 + t84)*k24);
-  const Pack t317 = t210*t2 + s_shoulder_lift*(k31 - t125*qd_0) + t303 + t29*k32
-      - k_a2*(-c_elbow*(t307 + t310 + t311) + s_elbow*(t88*k35 - c_wrist_1*t309 - t306*s_wrist_1)) + t316;
+  const Pack t317 = t210*t2 + t29*k32 + s_shoulder_lift*(k31 - t125*qd_0) + t303
+      - k_a2*(-c_elbow*(t307 + t311 + t310) + s_elbow*(t88*k35 - c_wrist_1*t309 - t306*s_wrist_1)) + t316;
   const Pack t318 = t155 + (t150 + t11*t93)*k20;
-  const Pack t319 = t181 + t186 + (t198 + t176)*k4;
+  const Pack t319 = t181 + (t198 + t176)*k4 + t186;
   const Pack t320 = s_wrist_1*t318 - c_wrist_1*t319;
   const Pack t321 = t233 + t305;
   const Pack t322 = t308 + t220;
@@ -1880,13 +1880,13 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t327 = t127*k21 + (k_a3*(t323 + t324) + t169*k24);
   const Pack t328 = (k36*t216 + (t224 - t226)*k4) + (-t232*s_wrist_2 + c_wrist_2*t230);
   const Pack t329 = t315 + t328;
-  const Pack t330 = -k_a2*(s_elbow*(t165*k24 + t320 - t88*k34 - t321*s_wrist_1 - c_wrist_1*t322)
-                           + (-(t323 + t324 + t311) - t325 + t168*k24 - t326)*c_elbow) + t327 + t329;
+  const Pack t330 = t327 - k_a2*(s_elbow*(t165*k24 - t88*k34 - t321*s_wrist_1 - c_wrist_1*t322 + t320)
+                                 + (t168*k24 - t325 - t326 - (t323 + t311 + t324))*c_elbow) + t329;
   const Pack t331 = k36*t239;
-  const Pack t332 = t248 + t249 + t304*t238;
+  const Pack t332 = t248 + (t249 + t304*t238);
   const Pack t333 = t93*t238 + t11*t11;
   const Pack t334 = k20*t333 + t256 + t258;
-  const Pack t335 = -t332*c_wrist_1 + t326 + t325 + s_wrist_1*t334;
+  const Pack t335 = t325 - t332*c_wrist_1 + t326 + s_wrist_1*t334;
   const Pack t336 = -t253*s_wrist_2 + ((t245*c_wrist_2 + t313*t238) + (k10*t333 + (-t187 - t188)*k4));
   const Pack t337 = t336 + k_a3*t335;
   const Pack t338 = t291*k2;
@@ -1904,35 +1904,35 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t350 = (t346*s_wrist_3 - t348*c_wrist_3)*t67 + t65*t349;
   const Pack t351 = k6*t346 + t49*t347;
   const Pack t352 = k_a2*(2.0*qd_0);
-  const Pack t353 = c_shoulder_lift*s_shoulder_lift*t352;
+  const Pack t353 = c_shoulder_lift*t352*s_shoulder_lift;
   const Pack t354 = t160*t352;
   const Pack t355 = t345*t6;
-  const Pack t356 = -t353*s_elbow + c_elbow*t354 + t355*k17;
+  const Pack t356 = c_elbow*t354 - t353*s_elbow + t355*k17;
   const Pack t357 = t8*t6 + t9*t345;
   const Pack t358 = c_elbow*t353;
   const Pack t359 = t354*s_elbow;
-  const Pack t360 = -k_a3*t357 + t358 + t359;
+  const Pack t360 = t358 + t359 - k_a3*t357;
   const Pack t361 = c_shoulder_lift*qd_1;
   const Pack t362 = qd_1*s_shoulder_lift;
-  const Pack t363 = -t361*c_elbow + t362*s_elbow + qd_2*t345;
-  const Pack t364 = qd_2*t8 + t361*s_elbow + c_elbow*t362;
+  const Pack t363 = t362*s_elbow - t361*c_elbow + qd_2*t345;
+  const Pack t364 = qd_2*t8 + (t361*s_elbow + c_elbow*t362);
   const Pack t365 = c_wrist_1*t363 + qd_3*t346 + t364*s_wrist_1;
   const Pack t366 = (c_wrist_3*t346 + t348*s_wrist_3)*t69 + t349*t71;
   const Pack t367 = -t365*c_wrist_2 - qd_4*t349;
-  const Pack t368 = t73*t346 - t350*s_wrist_3 - t349*t47 + t13*t351
-      + (s_wrist_1*t356 + t86*t346 + c_wrist_1*t360 + t365*k_d4)*k2 + c_wrist_3*t366 + k12*t367;
+  const Pack t368 = t73*t346 + t13*t351 - t349*t47 + k12*t367
+      + (s_wrist_1*t356 + t86*t346 + c_wrist_1*t360 + t365*k_d4)*k2 - t350*s_wrist_3 + c_wrist_3*t366;
   const Pack t369 = -qd_4*t348 + t365*s_wrist_2;
   const Pack t370 = t369*k9;
-  const Pack t371 = -s_wrist_1*t363 + qd_3*t347 + t364*c_wrist_1;
+  const Pack t371 = qd_3*t347 - s_wrist_1*t363 + t364*c_wrist_1;
   const Pack t372 = t23*t346 + t39*t348;
-  const Pack t373 = t47*t348 + t370 + k5*t371 + t23*t351 + k8*t372;
+  const Pack t373 = t47*t348 + (k5*t371 + t23*t351) + (t370 + k8*t372);
   const Pack t374 = k18*t346;
   const Pack t375 = t346*t56 + t349*t57;
   const Pack t376 = k2*t367;
   const Pack t377 = t8*t101;
   const Pack t378 = t364*k_a3 + t362*k37;
-  const Pack t379 = -t346*t94 + c_wrist_2*t368 + s_wrist_2*t373 - t374*t93 - (t375 + t376)*k_d4 + k20*(t377 + t378)
-      + t365*k10;
+  const Pack t379 = k20*(t377 + t378) + t365*k10 - (t346*t94 + t374*t93) - (t375 + t376)*k_d4 + s_wrist_2*t373
+      + c_wrist_2*t368;
   const Pack t380 = t8*k21;
   const Pack t381 = k3*(t39*t346 + t23*t348);
   const Pack t382 = s_wrist_2*t381;
@@ -1940,19 +1940,20 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t384 = -c_wrist_2*t383;
   const Pack t385 = c_wrist_1*t356;
   const Pack t386 = s_wrist_1*t360;
-  const Pack t387 = ((-(t11*t347 + t93*t346)*k25 + t377 + t378)*s_wrist_2
-                     + c_wrist_2*(-t371*k_d4 - t385 + t386 + t111*t347))*k2 + t371*k6;
+  const Pack t387 = ((t377 + t378 - (t11*t347 + t93*t346)*k25)*s_wrist_2
+                     + c_wrist_2*(t111*t347 - t385 - t371*k_d4 + t386))*k2 + t371*k6;
   const Pack t388 = (-t366*s_wrist_3 + (t117*t348 + t118*t349)) + (t369*k7 + (-t350*c_wrist_3 + k7*t372));
-  const Pack t389 = t374*t11 + k_d4*(t382 + t384) + t259*t347 + t387 + t388;
-  const Pack t390 = t379*c_wrist_1 + t363*k29 - t380*t6 + s_wrist_1*t389 - t105*t345;
+  const Pack t389 = t374*t11 + t259*t347 + k_d4*(t382 + t384) + t387 + t388;
+  const Pack t390 = t379*c_wrist_1 + (t363*k29 - t380*t6 - t105*t345) + s_wrist_1*t389;
   const Pack t391 = c_wrist_2*t381;
   const Pack t392 = t365 + t0*t346;
   const Pack t393 = t383*s_wrist_2;
   const Pack t394 = t8*k23;
-  const Pack t395 = -t105*t8 - c_wrist_1*t389 + t362*k38 + t100*t394 - t9*t380 - k_a3*(t393 + k4*t392 + t391)
+  const Pack t395 = t362*k38 + t100*t394 - t9*t380 - t105*t8 - k_a3*(t393 + (k4*t392 + t391)) - c_wrist_1*t389
       + t379*s_wrist_1;
-  const Pack t396 = c_shoulder_lift*(qd_1*t344 + s_shoulder_lift*(-t144 + t4*k32) + t390*s_elbow
-                                     + (-t391 + (t364 + t8*t100)*k24 + k20*t392 - t393)*k_a2 + c_elbow*t395);
+  const Pack t396 = c_shoulder_lift*(qd_1*t344 + s_shoulder_lift*(-t144 + t4*k32)
+                                     + ((t364 + t8*t100)*k24 + k20*t392 - t391 - t393)*k_a2 + t390*s_elbow
+                                     + c_elbow*t395);
   const Pack t397 = c_elbow*t4 + s_elbow*t2;
   const Pack t398 = s_wrist_1*t397 + t38;
   const Pack t399 = t93 + t398;
@@ -1971,7 +1972,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t412 = -qd_4*s_wrist_2;
   const Pack t413 = t412 + s_wrist_2*t398;
   const Pack t414 = t413*k9;
-  const Pack t415 = k5*t405 + t411 + t414;
+  const Pack t415 = k5*t405 + t414 + t411;
   const Pack t416 = (t269*s_wrist_2 + t70*c_wrist_2)*k9;
   const Pack t417 = t274*s_wrist_2 + t273*c_wrist_2;
   const Pack t418 = c_wrist_3*t416 + (-s_wrist_3*t417 + (t410*t13 + c_wrist_2*t47));
@@ -1981,52 +1982,52 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t422 = t421 + c_elbow*t419;
   const Pack t423 = qd_4*c_wrist_2;
   const Pack t424 = t423 - c_wrist_2*t398;
-  const Pack t425 = t418 + (t420*c_wrist_1 - t93*k_d4 + k_d4*t398 + t422*s_wrist_1)*k2 + k12*t424;
+  const Pack t425 = t418 + ((t420*c_wrist_1 + t422*s_wrist_1 - t93*k_d4 + k_d4*t398)*k2 + k12*t424);
   const Pack t426 = k_a3*t408 + t4*k37;
-  const Pack t427 = t39*c_wrist_2*k2;
+  const Pack t427 = t39*(c_wrist_2*k2);
   const Pack t428 = t424*k2;
   const Pack t429 = k41*t0;
-  const Pack t430 = s_wrist_2*t415 + c_wrist_2*t425 + k20*t426 - (t427 + t428)*k_d4 + t93*k40 + t429 + k10*t398;
+  const Pack t430 = s_wrist_2*t415 + (k20*t426 + k10*t398 + (t93*k40 + t429) - (t427 + t428)*k_d4) + c_wrist_2*t425;
   const Pack t431 = ((-s_wrist_3*t416 + k8*t403) + t276*s_wrist_2) - c_wrist_3*t417;
   const Pack t432 = t422*c_wrist_1;
   const Pack t433 = t420*s_wrist_1;
-  const Pack t434 = (t426*s_wrist_2 + c_wrist_2*(-t432 + t11*k_d4 + t433 - t405*k_d4))*k2 + (k6*t405 + t413*k7);
+  const Pack t434 = (t426*s_wrist_2 + c_wrist_2*(t433 - t432 + t11*k_d4 - t405*k_d4))*k2 + (k6*t405 + t413*k7);
   const Pack t435 = t400*s_wrist_2;
   const Pack t436 = t435 - c_wrist_2*t406;
-  const Pack t437 = t431 + t434 + t11*k42 + k_d4*t436;
-  const Pack t438 = t409 + t4*k38 + t430*s_wrist_1 - c_wrist_1*t437 - k_a3*(t407 + t401 + t399*k4);
-  const Pack t439 = k39*t6 + t430*c_wrist_1 + k29*t6 + s_wrist_1*t437;
-  const Pack t440 = c_shoulder_lift*(-k28*t4 + (k20*t399 + t402 - t407 + t408*k24)*k_a2 + c_elbow*t438 + s_elbow*t439
-                                     + t125 + t124) + s_shoulder_lift*(-s_elbow*t438 + c_elbow*t439 + k43*t2);
+  const Pack t437 = t431 + (t434 + t11*k42 + k_d4*t436);
+  const Pack t438 = t409 + t4*k38 - k_a3*(t407 + (t401 + t399*k4)) - c_wrist_1*t437 + t430*s_wrist_1;
+  const Pack t439 = k39*t6 + k29*t6 + s_wrist_1*t437 + t430*c_wrist_1;
+  const Pack t440 = c_shoulder_lift*(t124 - k28*t4 + t125 + (k20*t399 + t408*k24 + t402 - t407)*k_a2 + c_elbow*t438
+                                     + s_elbow*t439) + s_shoulder_lift*(k43*t2 - s_elbow*t438 + c_elbow*t439);
   const Pack t441 = t404 + t11*k2;
   const Pack t442 = t441*s_wrist_2;
-  const Pack t443 = -k_a3*(t442 + t401 + k33*t93);
+  const Pack t443 = -k_a3*(t442 + (t401 + k33*t93));
   const Pack t444 = t412 + t93*s_wrist_2;
   const Pack t445 = t444*k9;
-  const Pack t446 = t411 + k5*t11 + t445;
+  const Pack t446 = t411 + (k5*t11 + t445);
   const Pack t447 = -c_wrist_2*t93 + t423;
   const Pack t448 = t447*k2;
   const Pack t449 = (s_wrist_2*t446 + k44*t93) + (-(t427 + t448)*k_d4 + t429);
   const Pack t450 = k12*t447;
-  const Pack t451 = t418 + s_wrist_1*t421*k2 + t450;
-  const Pack t452 = t449 + t451*c_wrist_2 + t9*k45;
+  const Pack t451 = t418 + (s_wrist_1*(t421*k2) + t450);
+  const Pack t452 = t449 + t9*k45 + t451*c_wrist_2;
   const Pack t453 = t431 + t444*k7;
   const Pack t454 = c_wrist_1*t421;
-  const Pack t455 = t453 + (t9*k46*s_wrist_2 - c_wrist_2*t454)*k2;
+  const Pack t455 = t453 + (t9*(k46*s_wrist_2) - c_wrist_2*t454)*k2;
   const Pack t456 = t435 - t441*c_wrist_2;
   const Pack t457 = t11*k47 + t456*k_d4;
   const Pack t458 = t455 + t457;
   const Pack t459 = t409 + t443 + s_wrist_1*t452 - t458*c_wrist_1;
-  const Pack t460 = t458*s_wrist_1 + t6*k48 + c_wrist_1*t452;
+  const Pack t460 = t458*s_wrist_1 + (t6*k48 + c_wrist_1*t452);
   const Pack t461 = -t93*k33 - t442;
   const Pack t462 = t453 + t457;
   const Pack t463 = t418 + t450;
   const Pack t464 = t449 + t463*c_wrist_2;
   const Pack t465 = s_wrist_1*t462 + t464*c_wrist_1;
-  const Pack t466 = -c_wrist_1*t462 + t464*s_wrist_1 + t443;
+  const Pack t466 = t443 - c_wrist_1*t462 + t464*s_wrist_1;
   const Pack t467 = k49*t23;
   const Pack t468 = t67*s_wrist_3;
-  const Pack t469 = t274*c_wrist_3 + t73 + t13*k51 - t468*s_wrist_3;
+  const Pack t469 = t274*c_wrist_3 + (t73 + t13*k51) - t468*s_wrist_3;
   const Pack t470 = s_wrist_2*t467 + k50*t13 + t469*c_wrist_2;
   const Pack t471 = t39*k3;
   const Pack t472 = -t274*s_wrist_3;
@@ -2034,7 +2035,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t474 = k_d4*s_wrist_2*t471 + t472 + t473;
   const Pack t475 = t470*c_wrist_1 + s_wrist_1*t474;
   const Pack t476 = c_wrist_2*t471;
-  const Pack t477 = s_wrist_1*t470 - k_a3*t476 - c_wrist_1*t474;
+  const Pack t477 = s_wrist_1*t470 - (k_a3*t476 + c_wrist_1*t474);
   const Pack t478 = t70*k9;
   const Pack t479 = -t478*s_wrist_3 - t273*c_wrist_3;
   const Pack t480 = -t273*s_wrist_3 + t478*c_wrist_3;
@@ -2049,9 +2050,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t489 = t371*k36 + t313*t347;
   const Pack t490 = ((t363*k21 + (k_a3*(t485 + t488) + (t358 + t359)*k24)) + (-t394*t6 - t345*t149)) + t489;
   const Pack t491 = (c_wrist_2*t373 + (-s_wrist_2*t368 + k10*t486)) + k4*(t385 - t386);
-  const Pack t492 = t490 - k_a2*(s_elbow*(-c_wrist_1*t487 - s_wrist_1*t484 + t355*k35)
-                                 - c_elbow*(t485 + t488 + k34*t357)) + t491 + c_shoulder_lift*
-      (qd_1*k32 + qd_0*t344 + t125);
+  const Pack t492 = t490 + (c_shoulder_lift*(qd_1*k32 + qd_0*t344 + t125)
+                            - k_a2*(s_elbow*(t355*k35 - s_wrist_1*t484 - c_wrist_1*t487)
+                                    - c_elbow*(t485 + k34*t357 + t488)) + t491);
   const Pack t493 = t100*k35;
   const Pack t494 = t427 + k33*t0;
   const Pack t495 = t494 + t428;
@@ -2059,7 +2060,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t497 = k_a3*t496 + k52*t6;
   const Pack t498 = c_wrist_2*t415 + k36*t405;
   const Pack t499 = -s_wrist_2*t425 + (k4*(-t433 + t432) + t250);
-  const Pack t500 = t498 + (t419*s_elbow*k24 + (t499 + k21*t6));
+  const Pack t500 = t498 + (t419*k24*s_elbow + (t499 + k21*t6));
   const Pack t501 = t448 + t494;
   const Pack t502 = -s_wrist_1*t501;
   const Pack t503 = -c_wrist_1*t456;
@@ -2082,17 +2083,17 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dtau_dq + 3 * stride, -(c_shoulder_lift*(t264*s_elbow + (t265*k20 - t266 - t267)*k_a2 + c_elbow*t268)
                                 + s_shoulder_lift*(c_elbow*t264 - t268*s_elbow)));  // (0, 3)
   store(dtau_dq + 4 * stride, -(s_shoulder_lift*(-t294*s_elbow + c_elbow*t295)
-                                + c_shoulder_lift*(t295*s_elbow + (t155 - t285 - t286)*k_a2
+                                + c_shoulder_lift*(t295*s_elbow + (t155 - (t285 + t286))*k_a2
                                                    + c_elbow*t294)));  // (0, 4)
   store(dtau_dq + 5 * stride, -(s_shoulder_lift*(-t301*s_elbow + c_elbow*t302)
                                 + c_shoulder_lift*(s_elbow*t302 + c_elbow*t301)));  // (0, 5)
   store(dtau_dq + 6 * stride, 0.0);  // (1, 0)
   store(dtau_dq + 7 * stride, t317);  // (1, 1)
   store(dtau_dq + 8 * stride, t330);  // (1, 2)
-  store(dtau_dq + 9 * stride, t331 - k_a2*(-c_elbow*t335 + (-t332*s_wrist_1 + t320 - c_wrist_1*t334)*s_elbow)
-        + t337);  // (1, 3)
-  store(dtau_dq + 10 * stride, -k_a2*(s_elbow*(-s_wrist_1*t338 - t282*c_wrist_1) - c_elbow*t339) + t341
-        + t342);  // (1, 4)
+  store(dtau_dq + 9 * stride, t331 + t337 - k_a2*(-c_elbow*t335
+                                                  + (t320 - (t332*s_wrist_1 + c_wrist_1*t334))*s_elbow));  // (1, 3)
+  store(dtau_dq + 10 * stride, t341 + t342 - k_a2*(s_elbow*(-s_wrist_1*t338 - t282*c_wrist_1)
+                                                   - c_elbow*t339));  // (1, 4)
   store(dtau_dq + 11 * stride, t343);  // (1, 5)
   store(dtau_dq + 12 * stride, 0.0);  // (2, 0)
   store(dtau_dq + 13 * stride, t303 + t316);  // (2, 1)
@@ -2118,8 +2119,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dtau_dq + 33 * stride, t244);  // (5, 3)
   store(dtau_dq + 34 * stride, t288);  // (5, 4)
   store(dtau_dq + 35 * stride, 0.0);  // (5, 5)
-  store(dtau_dqd + 0 * stride, -(t396 + s_shoulder_lift*(c_elbow*t390 - t395*s_elbow
-                                                         + c_shoulder_lift*(t143 + k26*qd_1 + t144))));  // (0, 0)
+  store(dtau_dqd + 0 * stride, -(t396 + s_shoulder_lift*(c_elbow*t390 + c_shoulder_lift*(t143 + k26*qd_1 + t144)
+                                                         - t395*s_elbow)));  // (0, 0)
   store(dtau_dqd + 1 * stride, -t440);  // (0, 1)
   store(dtau_dqd + 2 * stride, -(s_shoulder_lift*(-t459*s_elbow + t460*c_elbow)
                                  + c_shoulder_lift*(t460*s_elbow + k_a2*(t402 + t9*k35 + t461)
@@ -2127,13 +2128,13 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dtau_dqd + 3 * stride, -(c_shoulder_lift*((t402 + t461)*k_a2 + t465*s_elbow + c_elbow*t466)
                                  + s_shoulder_lift*(t465*c_elbow - t466*s_elbow)));  // (0, 3)
   store(dtau_dqd + 4 * stride, -(s_shoulder_lift*(c_elbow*t475 - t477*s_elbow)
-                                 + (-k_a2*t476 + s_elbow*t475 + t477*c_elbow)*c_shoulder_lift));  // (0, 4)
+                                 + (s_elbow*t475 - k_a2*t476 + t477*c_elbow)*c_shoulder_lift));  // (0, 4)
   store(dtau_dqd + 5 * stride, -(c_shoulder_lift*(t482*s_elbow + t483*c_elbow)
                                  + s_shoulder_lift*(-t483*s_elbow + c_elbow*t482)));  // (0, 5)
   store(dtau_dqd + 6 * stride, t492);  // (1, 0)
-  store(dtau_dqd + 7 * stride, -k_a2*(s_elbow*(t493 - c_wrist_1*t436 - s_wrist_1*t495) - c_elbow*t496) + t497
+  store(dtau_dqd + 7 * stride, t497 - k_a2*(s_elbow*(t493 - s_wrist_1*t495 - c_wrist_1*t436) - c_elbow*t496)
         + t500);  // (1, 1)
-  store(dtau_dqd + 8 * stride, -k_a2*((t493 + t502 + t503)*s_elbow + t505) + t507 + t508);  // (1, 2)
+  store(dtau_dqd + 8 * stride, t507 - k_a2*((t493 + t502 + t503)*s_elbow + t505) + t508);  // (1, 2)
   store(dtau_dqd + 9 * stride, t509 + t507 - k_a2*(t505 + (t502 + t503)*s_elbow));  // (1, 3)
   store(dtau_dqd + 10 * stride, t510 - ((-s_wrist_1*t511 - t512*c_wrist_1)*s_elbow - t513*c_elbow)*k_a2
         + t515);  // (1, 4)
@@ -2213,12 +2214,12 @@ void jacobian(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t7 = -t6*c_wrist_1 + s_wrist_1*t3;
   const Pack t8 = (t6*s_wrist_1 + c_wrist_1*t3)*s_wrist_2 - c_shoulder_pan*c_wrist_2;
   const Pack t9 = t7*k_d5 + (-t8*k_d6 + k_d4*c_shoulder_pan);
-  const Pack t10 = t4 + t9 - k_a2*c_shoulder_lift*s_shoulder_pan;
+  const Pack t10 = t4 - k_a2*c_shoulder_lift*s_shoulder_pan + t9;
   const Pack t11 = t1 - t0;
   const Pack t12 = -c_wrist_1*t11 + s_wrist_1*t5;
   const Pack t13 = t12*k_d5;
   const Pack t14 = s_wrist_1*t11 + c_wrist_1*t5;
-  const Pack t15 = -t14*k_d6*s_wrist_2;
+  const Pack t15 = -t14*(k_d6*s_wrist_2);
   const Pack t16 = k_a3*t5 + t15;
   const Pack t17 = t13 + s_shoulder_lift*k_a2 + t16;
   const Pack t18 = t13 + t16;
@@ -2231,7 +2232,7 @@ void jacobian(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t25 = (c_wrist_1*t22 + s_wrist_1*t24)*s_wrist_2 + c_wrist_2*s_shoulder_pan;
   const Pack t26 = -c_wrist_1*t24 + s_wrist_1*t22;
   const Pack t27 = k_d6*t25 - k_d5*t26;
-  const Pack t28 = t23 + t27 + c_shoulder_lift*c_shoulder_pan*k_a2;
+  const Pack t28 = t23 + c_shoulder_lift*k_a2*c_shoulder_pan + t27;
   const Pack t29 = -c_shoulder_pan;
   store(J + 0 * stride, t10);  // (0, 0)
   store(J + 1 * stride, -t17*c_shoulder_pan);  // (0, 1)
@@ -2314,7 +2315,7 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t8 = t6*s_wrist_1 + c_wrist_1*t3;
   const Pack t9 = t8*s_wrist_2 - c_shoulder_pan*c_wrist_2;
   const Pack t10 = t7*k_d5 + (-t9*k_d6 + k_d4*c_shoulder_pan);
-  const Pack t11 = t4 + t10 - k_a2*c_shoulder_lift*s_shoulder_pan;
+  const Pack t11 = t4 - k_a2*c_shoulder_lift*s_shoulder_pan + t10;
   const Pack t12 = t5*c_shoulder_pan;
   const Pack t13 = t2*c_shoulder_pan;
   const Pack t14 = -c_wrist_1*t12 + s_wrist_1*t13;
@@ -2325,7 +2326,7 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t19 = t18 - k_a3*t13;
   const Pack t20 = t15*s_wrist_2 + c_wrist_2*s_shoulder_pan;
   const Pack t21 = k_d6*t20 - k_d5*t14;
-  const Pack t22 = t19 + t21 + c_shoulder_lift*c_shoulder_pan*k_a2;
+  const Pack t22 = t19 + c_shoulder_lift*k_a2*c_shoulder_pan + t21;
   const Pack t23 = t8*c_wrist_2 + c_shoulder_pan*s_wrist_2;
   const Pack t24 = -t23*c_wrist_3 + t7*s_wrist_3;
   const Pack t25 = t22*c_shoulder_pan - t11*s_shoulder_pan;
@@ -2368,32 +2369,32 @@ void jacobian_tool(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 7 * stride, -(t35*t49 + t25*t50));  // (1, 1)
   store(J + 8 * stride, -(t39*t49 - t40*t50));  // (1, 2)
   store(J + 9 * stride, -(-t41*t50 + t42*t49));  // (1, 3)
-  store(J + 10 * stride, -(-t46*t48 + t45*t50 + t44*t47));  // (1, 4)
+  store(J + 10 * stride, -(t45*t50 - t46*t48 + t44*t47));  // (1, 4)
   store(J + 11 * stride, 0.0);  // (1, 5)
   store(J + 12 * stride, t11*t20 + t9*t22);  // (2, 0)
   store(J + 13 * stride, -(t35*t51 + t25*t32));  // (2, 1)
   store(J + 14 * stride, -(t51*t39 - t32*t40));  // (2, 2)
   store(J + 15 * stride, -(t42*t51 - t32*t41));  // (2, 3)
-  store(J + 16 * stride, -(-t9*t46 + t44*t20 + t45*t32));  // (2, 4)
+  store(J + 16 * stride, -(t44*t20 - t9*t46 + t45*t32));  // (2, 4)
   store(J + 17 * stride, 0.0);  // (2, 5)
   store(J + 18 * stride, t30);  // (3, 0)
   store(J + 19 * stride, t52);  // (3, 1)
   store(J + 20 * stride, t52);  // (3, 2)
   store(J + 21 * stride, t52);  // (3, 3)
-  store(J + 22 * stride, t17*t14 - t7*t24 + t27*t30);  // (3, 4)
-  store(J + 23 * stride, -(t17*t20 - t9*t24 + t30*t32));  // (3, 5)
+  store(J + 22 * stride, t17*t14 + t27*t30 - t7*t24);  // (3, 4)
+  store(J + 23 * stride, -(t17*t20 + t30*t32 - t9*t24));  // (3, 5)
   store(J + 24 * stride, -t50);  // (4, 0)
   store(J + 25 * stride, t53);  // (4, 1)
   store(J + 26 * stride, t53);  // (4, 2)
   store(J + 27 * stride, t53);  // (4, 3)
-  store(J + 28 * stride, -(t7*t48 + t14*t47 + t27*t50));  // (4, 4)
-  store(J + 29 * stride, t9*t48 + t20*t47 + t32*t50);  // (4, 5)
+  store(J + 28 * stride, -(t7*t48 + t27*t50 + t14*t47));  // (4, 4)
+  store(J + 29 * stride, t9*t48 + t32*t50 + t20*t47);  // (4, 5)
   store(J + 30 * stride, -t32);  // (5, 0)
   store(J + 31 * stride, t54);  // (5, 1)
   store(J + 32 * stride, t54);  // (5, 2)
   store(J + 33 * stride, t54);  // (5, 3)
   store(J + 34 * stride, -(t27*t32 + t14*t20 + t9*t7));  // (5, 4)
-  store(J + 35 * stride, t20*t20 + t9*t9 + t28*t28*(s_wrist_2*s_wrist_2));  // (5, 5)
+  store(J + 35 * stride, t20*t20 + t28*t28*(s_wrist_2*s_wrist_2) + t9*t9);  // (5, 5)
 }
 }  // namespace block
 
@@ -2448,7 +2449,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t20 = -s_shoulder_pan*t14;
   const Pack t21 = -t13*s_shoulder_pan;
   const Pack t22 = k_d4*c_shoulder_pan;
-  const Pack t23 = t22 + t8 + t10;
+  const Pack t23 = t22 + t10 + t8;
   const Pack t24 = k_d4*s_shoulder_pan;
   const Pack t25 = t24 - k_a3*t17;
   const Pack t26 = t25 + t2;
@@ -2470,10 +2471,10 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   const Pack t42 = -t28;
   const Pack t43 = (t27*s_wrist_1 + c_wrist_1*t7)*s_wrist_2 - c_shoulder_pan*c_wrist_2;
   const Pack t44 = -t43*k_d6;
-  const Pack t45 = t44 + t30 + t10;
+  const Pack t45 = t44 + t10 + t30;
   const Pack t46 = s_wrist_1*t32 + c_wrist_1*t12;
-  const Pack t47 = -t46*k_d6*s_wrist_2;
-  const Pack t48 = t35 + t47 + t1;
+  const Pack t47 = -t46*(k_d6*s_wrist_2);
+  const Pack t48 = t35 + (t47 + t1);
   const Pack t49 = -c_shoulder_pan*t48;
   const Pack t50 = t35 + t47;
   const Pack t51 = -c_shoulder_pan*t50;
@@ -2651,7 +2652,7 @@ void frame_jacobians(const double* q, double* J, std::size_t stride) noexcept {
   store(J + 155 * stride, 0.0);  // wrist_2 (1, 5)
   store(J + 156 * stride, 0.0);  // wrist_2 (2, 0)
   store(J + 157 * stride, -(t31*s_shoulder_pan - t40*c_shoulder_pan));  // wrist_2 (2, 1)
-  store(J + 158 * stride, -(t30*s_shoulder_pan + (-s_shoulder_pan*k_d4 + t18 + k_d5*t38)*
+  store(J + 158 * stride, -(t30*s_shoulder_pan + (t18 - s_shoulder_pan*k_d4 + k_d5*t38)*
                             c_shoulder_pan));  // wrist_2 (2, 2)
   store(J + 159 * stride, -(-c_shoulder_pan*(t24 + t39) + t29*s_shoulder_pan));  // wrist_2 (2, 3)
   store(J + 160 * stride, 0.0);  // wrist_2 (2, 4)
@@ -2820,7 +2821,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t36 = c_shoulder_pan*t14 - t19*s_shoulder_pan;
   const Pack t37 = t31*c_shoulder_pan - t32*s_shoulder_pan;
   const Pack t38 = k_d4*c_shoulder_pan;
-  const Pack t39 = t38 + t15 + t17;
+  const Pack t39 = t38 + t17 + t15;
   const Pack t40 = c_wrist_1*t19 + s_wrist_1*t32;
   const Pack t41 = t31*s_wrist_1 + c_wrist_1*t14;
   const Pack t42 = k_d4*s_shoulder_pan;
@@ -2851,7 +2852,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t67 = t45*c_wrist_2;
   const Pack t68 = t60*s_shoulder_pan - t57*c_shoulder_pan;
   const Pack t69 = t63*s_shoulder_pan;
-  const Pack t70 = t59*s_shoulder_pan + (-s_shoulder_pan*k_d4 + t20 + k_d5*t48)*c_shoulder_pan;
+  const Pack t70 = t59*s_shoulder_pan + (t20 - s_shoulder_pan*k_d4 + k_d5*t48)*c_shoulder_pan;
   const Pack t71 = t63*c_shoulder_pan;
   const Pack t72 = t62*c_shoulder_pan;
   const Pack t73 = -c_shoulder_pan*(t42 + t56) + t58*s_shoulder_pan;
@@ -2863,21 +2864,21 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t79 = -t53 + t52;
   const Pack t80 = -t77;
   const Pack t81 = s_shoulder_pan*t76 - t75*c_shoulder_pan;
-  const Pack t82 = -t48*t76 - t50*t77 - t75*t49;
+  const Pack t82 = -(t48*t76 + t50*t77 + t75*t49);
   const Pack t83 = k_d6*t76 + t56;
   const Pack t84 = t83 + t44;
   const Pack t85 = -t55*c_wrist_3 + t49*s_wrist_3;
   const Pack t86 = -t48*s_wrist_3 + t61*c_wrist_3;
   const Pack t87 = -t75*k_d6;
-  const Pack t88 = t87 + t59 + t17;
+  const Pack t88 = t87 + t17 + t59;
   const Pack t89 = t84*t85 - t86*t88;
-  const Pack t90 = -t45*k_d6*s_wrist_2;
-  const Pack t91 = t63 + t90 + t5;
+  const Pack t90 = -t45*(k_d6*s_wrist_2);
+  const Pack t91 = t63 + (t90 + t5);
   const Pack t92 = s_shoulder_pan*t91;
   const Pack t93 = c_shoulder_pan*t91;
   const Pack t94 = -t50*s_wrist_3 + t67*c_wrist_3;
   const Pack t95 = -s_shoulder_pan*t88 + c_shoulder_pan*t84;
-  const Pack t96 = -t92*t85 + t86*t93 + t94*t95;
+  const Pack t96 = t86*t93 - t92*t85 + t94*t95;
   const Pack t97 = t63 + t90;
   const Pack t98 = c_shoulder_pan*t97;
   const Pack t99 = s_shoulder_pan*t97;
@@ -2887,7 +2888,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t103 = t102*s_shoulder_pan;
   const Pack t104 = (t87 + t58)*s_shoulder_pan - (t42 + t83)*c_shoulder_pan;
   const Pack t105 = c_shoulder_pan*t102;
-  const Pack t106 = -t103*t85 - t94*t104 + t86*t105;
+  const Pack t106 = t86*t105 - t103*t85 - t94*t104;
   const Pack t107 = t75*k_d6 - t49*k_d5;
   const Pack t108 = t50*t107 + t49*t102;
   const Pack t109 = -t48*t107 + t49*t83;
@@ -2897,22 +2898,22 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   const Pack t113 = t48*c_wrist_3 + t61*s_wrist_3;
   const Pack t114 = t84*t112 + t88*t113;
   const Pack t115 = t50*c_wrist_3 + t67*s_wrist_3;
-  const Pack t116 = -t92*t112 - t93*t113 - t115*t95;
-  const Pack t117 = -t99*t112 - t98*t113 + t100*t115;
-  const Pack t118 = t104*t115 - t103*t112 - t105*t113;
-  const Pack t119 = -t108*t113 - t109*t115 + t110*t112;
+  const Pack t116 = -(t92*t112 + t93*t113 + t115*t95);
+  const Pack t117 = t100*t115 - (t99*t112 + t98*t113);
+  const Pack t118 = t104*t115 - (t103*t112 + t105*t113);
+  const Pack t119 = t110*t112 - (t108*t113 + t109*t115);
   const Pack t120 = t76*t88 + t75*t84;
-  const Pack t121 = -t76*t93 - t77*t95 - t75*t92;
-  const Pack t122 = -t75*t99 + t77*t100 - t98*t76;
-  const Pack t123 = t104*t77 - t75*t103 - t105*t76;
-  const Pack t124 = -t108*t76 - t109*t77 + t75*t110;
+  const Pack t121 = -(t76*t93 + t75*t92 + t77*t95);
+  const Pack t122 = t77*t100 - (t75*t99 + t98*t76);
+  const Pack t123 = t104*t77 - (t75*t103 + t105*t76);
+  const Pack t124 = t75*t110 - (t108*t76 + t109*t77);
   const Pack t125 = -c_shoulder_pan*t85 - t86*s_shoulder_pan;
-  const Pack t126 = t86*t48 - t49*t85 + t50*t94;
-  const Pack t127 = t75*t85 - t86*t76 - t94*t77;
+  const Pack t126 = t86*t48 + t50*t94 - t49*t85;
+  const Pack t127 = t75*t85 - t94*t77 - t86*t76;
   const Pack t128 = -t115;
   const Pack t129 = s_shoulder_pan*t113 - c_shoulder_pan*t112;
-  const Pack t130 = -t50*t115 - t48*t113 - t49*t112;
-  const Pack t131 = t75*t112 + t76*t113 + t77*t115;
+  const Pack t130 = -(t50*t115 + t48*t113 + t49*t112);
+  const Pack t131 = t75*t112 + t77*t115 + t76*t113;
   const Pack t132 = t76*t76 + t77*t77 + t75*t75;
   store(J + 0 * stride, 0.0);  // shoulder (0, 0)
   store(J + 1 * stride, 0.0);  // shoulder (0, 1)
@@ -2951,7 +2952,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 34 * stride, 0.0);  // shoulder (5, 4)
   store(J + 35 * stride, 0.0);  // shoulder (5, 5)
   store(J + 36 * stride, t0*t2 - t3*t4);  // upper_arm (0, 0)
-  store(J + 37 * stride, -t6*t3 + s_shoulder_lift*t7 - t8*t0);  // upper_arm (0, 1)
+  store(J + 37 * stride, s_shoulder_lift*t7 - (t6*t3 + t8*t0));  // upper_arm (0, 1)
   store(J + 38 * stride, 0.0);  // upper_arm (0, 2)
   store(J + 39 * stride, 0.0);  // upper_arm (0, 3)
   store(J + 40 * stride, 0.0);  // upper_arm (0, 4)
@@ -2988,13 +2989,13 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 71 * stride, 0.0);  // upper_arm (5, 5)
   store(J + 72 * stride, -t18*t19 + t21*t14);  // forearm (0, 0)
   store(J + 73 * stride, t25*t14 + t26*t19 - t27*t22);  // forearm (0, 1)
-  store(J + 74 * stride, -t22*t28 + t29*t14 + t30*t19);  // forearm (0, 2)
+  store(J + 74 * stride, t29*t14 + t30*t19 - t22*t28);  // forearm (0, 2)
   store(J + 75 * stride, 0.0);  // forearm (0, 3)
   store(J + 76 * stride, 0.0);  // forearm (0, 4)
   store(J + 77 * stride, 0.0);  // forearm (0, 5)
   store(J + 78 * stride, t31*t21 - t18*t32);  // forearm (1, 0)
-  store(J + 79 * stride, -t27*t33 + t26*t32 + t31*t25);  // forearm (1, 1)
-  store(J + 80 * stride, t31*t29 - t33*t28 + t30*t32);  // forearm (1, 2)
+  store(J + 79 * stride, t26*t32 + t31*t25 - t27*t33);  // forearm (1, 1)
+  store(J + 80 * stride, t31*t29 + t30*t32 - t33*t28);  // forearm (1, 2)
   store(J + 81 * stride, 0.0);  // forearm (1, 3)
   store(J + 82 * stride, 0.0);  // forearm (1, 4)
   store(J + 83 * stride, 0.0);  // forearm (1, 5)
@@ -3023,8 +3024,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 106 * stride, 0.0);  // forearm (5, 4)
   store(J + 107 * stride, 0.0);  // forearm (5, 5)
   store(J + 108 * stride, -t39*t40 - t41*t44);  // wrist_1 (0, 0)
-  store(J + 109 * stride, t41*t25 - t45*t46 + t26*t40);  // wrist_1 (0, 1)
-  store(J + 110 * stride, t45*t47 + t30*t40 + t41*t29);  // wrist_1 (0, 2)
+  store(J + 109 * stride, t41*t25 + t26*t40 - t45*t46);  // wrist_1 (0, 1)
+  store(J + 110 * stride, t45*t47 + (t30*t40 + t41*t29));  // wrist_1 (0, 2)
   store(J + 111 * stride, 0.0);  // wrist_1 (0, 3)
   store(J + 112 * stride, 0.0);  // wrist_1 (0, 4)
   store(J + 113 * stride, 0.0);  // wrist_1 (0, 5)
@@ -3035,8 +3036,8 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 118 * stride, 0.0);  // wrist_1 (1, 4)
   store(J + 119 * stride, 0.0);  // wrist_1 (1, 5)
   store(J + 120 * stride, -t39*t48 - t49*t44);  // wrist_1 (2, 0)
-  store(J + 121 * stride, -t50*t46 + t49*t25 + t26*t48);  // wrist_1 (2, 1)
-  store(J + 122 * stride, t30*t48 + t50*t47 + t49*t29);  // wrist_1 (2, 2)
+  store(J + 121 * stride, t49*t25 + t26*t48 - t50*t46);  // wrist_1 (2, 1)
+  store(J + 122 * stride, t30*t48 + t49*t29 + t50*t47);  // wrist_1 (2, 2)
   store(J + 123 * stride, 0.0);  // wrist_1 (2, 3)
   store(J + 124 * stride, 0.0);  // wrist_1 (2, 4)
   store(J + 125 * stride, 0.0);  // wrist_1 (2, 5)
@@ -3060,20 +3061,20 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 143 * stride, 0.0);  // wrist_1 (5, 5)
   store(J + 144 * stride, -t55*t57 - t60*t61);  // wrist_2 (0, 0)
   store(J + 145 * stride, t55*t65 + t66*t61 - t67*t68);  // wrist_2 (0, 1)
-  store(J + 146 * stride, t55*t69 - t67*t70 + t61*t71);  // wrist_2 (0, 2)
-  store(J + 147 * stride, t61*t72 - t67*t73 + t55*t74);  // wrist_2 (0, 3)
+  store(J + 146 * stride, t55*t69 + t61*t71 - t67*t70);  // wrist_2 (0, 2)
+  store(J + 147 * stride, t61*t72 + t55*t74 - t67*t73);  // wrist_2 (0, 3)
   store(J + 148 * stride, 0.0);  // wrist_2 (0, 4)
   store(J + 149 * stride, 0.0);  // wrist_2 (0, 5)
   store(J + 150 * stride, t60*t48 + t49*t57);  // wrist_2 (1, 0)
-  store(J + 151 * stride, -t49*t65 - t66*t48 + t50*t68);  // wrist_2 (1, 1)
-  store(J + 152 * stride, t50*t70 - t48*t71 - t49*t69);  // wrist_2 (1, 2)
-  store(J + 153 * stride, -t49*t74 + t50*t73 - t48*t72);  // wrist_2 (1, 3)
+  store(J + 151 * stride, t50*t68 - (t49*t65 + t66*t48));  // wrist_2 (1, 1)
+  store(J + 152 * stride, t50*t70 - (t48*t71 + t49*t69));  // wrist_2 (1, 2)
+  store(J + 153 * stride, t50*t73 - (t49*t74 + t48*t72));  // wrist_2 (1, 3)
   store(J + 154 * stride, 0.0);  // wrist_2 (1, 4)
   store(J + 155 * stride, 0.0);  // wrist_2 (1, 5)
   store(J + 156 * stride, t75*t57 + t60*t76);  // wrist_2 (2, 0)
-  store(J + 157 * stride, -t66*t76 - t75*t65 + t68*t77);  // wrist_2 (2, 1)
-  store(J + 158 * stride, -t71*t76 + t77*t70 - t75*t69);  // wrist_2 (2, 2)
-  store(J + 159 * stride, -t75*t74 - t76*t72 + t77*t73);  // wrist_2 (2, 3)
+  store(J + 157 * stride, t68*t77 - (t66*t76 + t75*t65));  // wrist_2 (2, 1)
+  store(J + 158 * stride, t77*t70 - (t71*t76 + t75*t69));  // wrist_2 (2, 2)
+  store(J + 159 * stride, t77*t73 - (t75*t74 + t76*t72));  // wrist_2 (2, 3)
   store(J + 160 * stride, 0.0);  // wrist_2 (2, 4)
   store(J + 161 * stride, 0.0);  // wrist_2 (2, 5)
   store(J + 162 * stride, t67);  // wrist_2 (3, 0)
@@ -3086,7 +3087,7 @@ void frame_jacobians_local(const double* q, double* J, std::size_t stride) noexc
   store(J + 169 * stride, t79);  // wrist_2 (4, 1)
   store(J + 170 * stride, t79);  // wrist_2 (4, 2)
   store(J + 171 * stride, t79);  // wrist_2 (4, 3)
-  store(J + 172 * stride, -t50*t50 - t49*t49 - t48*t48);  // wrist_2 (4, 4)
+  store(J + 172 * stride, -(t50*t50 + t49*t49 + t48*t48));  // wrist_2 (4, 4)
   store(J + 173 * stride, 0.0);  // wrist_2 (4, 5)
   store(J + 174 * stride, t80);  // wrist_2 (5, 0)
   store(J + 175 * stride, t81);  // wrist_2 (5, 1)
@@ -3224,35 +3225,35 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t17 = qd_1*s_shoulder_lift;
   const Pack t18 = c_elbow*qd_2;
   const Pack t19 = qd_2*s_elbow;
-  const Pack t20 = t16*c_elbow - t17*s_elbow + c_shoulder_lift*t18 - s_shoulder_lift*t19;
+  const Pack t20 = t16*c_elbow - t17*s_elbow + (c_shoulder_lift*t18 - s_shoulder_lift*t19);
   const Pack t21 = t6*t1 + t20*s_shoulder_pan;
   const Pack t22 = s_shoulder_lift*t18;
   const Pack t23 = t16*s_elbow;
   const Pack t24 = c_shoulder_lift*t19;
   const Pack t25 = c_elbow*t17;
-  const Pack t26 = t22 + t23 + t24 + t25;
+  const Pack t26 = t22 + t23 + (t24 + t25);
   const Pack t27 = t10*t1 + t26*s_shoulder_pan;
   const Pack t28 = t2*c_wrist_2 + c_shoulder_pan*t3 + t12*t13
-      + (-t14*t11 + t7*t15 + t21*s_wrist_1 + c_wrist_1*t27)*s_wrist_2;
-  const Pack t29 = -s_shoulder_pan*k_d4*qd_0 - k_d6*t28;
-  const Pack t30 = t7*t14 - t21*c_wrist_1 + s_wrist_1*t27 + t15*t11;
+      + (t7*t15 - t14*t11 + t21*s_wrist_1 + c_wrist_1*t27)*s_wrist_2;
+  const Pack t29 = -s_shoulder_pan*(k_d4*qd_0) - k_d6*t28;
+  const Pack t30 = t7*t14 + t15*t11 - t21*c_wrist_1 + s_wrist_1*t27;
   const Pack t31 = t30*k_d5;
   const Pack t32 = k_a3*t27 + t31;
-  const Pack t33 = t0*t1 + t29 + t32 + t17*s_shoulder_pan*k_a2;
+  const Pack t33 = t0*t1 + t17*(s_shoulder_pan*k_a2) + t32 + t29;
   const Pack t34 = t9 - t8;
   const Pack t35 = s_wrist_1*t34 + c_wrist_1*t6;
   const Pack t36 = t35*t13;
-  const Pack t37 = -t22 - t23 - t24 - t25;
-  const Pack t38 = s_wrist_2*(c_wrist_1*t20 + t37*s_wrist_1 - t14*t6 + t34*t15);
+  const Pack t37 = -(t22 + t23 + (t24 + t25));
+  const Pack t38 = s_wrist_2*(c_wrist_1*t20 + (t34*t15 - t14*t6) + t37*s_wrist_1);
   const Pack t39 = -(t36 + t38)*k_d6;
   const Pack t40 = c_shoulder_lift*k_a2;
-  const Pack t41 = s_wrist_1*t20 + t34*t14 + t15*t6 - t37*c_wrist_1;
+  const Pack t41 = s_wrist_1*t20 + (t34*t14 + t15*t6) - t37*c_wrist_1;
   const Pack t42 = k_d5*t41;
   const Pack t43 = k_a3*t20 + t42;
-  const Pack t44 = t39 + qd_1*t40 + t43;
+  const Pack t44 = t39 + (qd_1*t40 + t43);
   const Pack t45 = -c_wrist_1*t34 + s_wrist_1*t6;
   const Pack t46 = t45*k_d5;
-  const Pack t47 = -t35*k_d6*s_wrist_2;
+  const Pack t47 = -t35*(k_d6*s_wrist_2);
   const Pack t48 = k_a3*t6 + t47;
   const Pack t49 = t46 + s_shoulder_lift*k_a2 + t48;
   const Pack t50 = -c_shoulder_pan*t44 + t49*t2;
@@ -3266,33 +3267,33 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   const Pack t58 = -t30*k_d5 + t28*k_d6;
   const Pack t59 = t12*s_wrist_2 - c_shoulder_pan*c_wrist_2;
   const Pack t60 = t59*k_d6 - t57*k_d5;
-  const Pack t61 = t57*t54 + t58*t45 + t30*t55 + t60*t41;
+  const Pack t61 = t57*t54 + (t30*t55 + t60*t41) + t58*t45;
   const Pack t62 = t10*c_shoulder_pan;
   const Pack t63 = t2*t34 + t26*c_shoulder_pan;
   const Pack t64 = t20*c_shoulder_pan + t2*(-t4 - t5);
   const Pack t65 = t6*c_shoulder_pan;
   const Pack t66 = c_wrist_1*t62 + s_wrist_1*t65;
-  const Pack t67 = -t3*s_shoulder_pan + (-t14*t62 + c_wrist_1*t63 + t64*s_wrist_1 + t65*t15)*s_wrist_2 + c_wrist_2*t1
-      + t66*t13;
-  const Pack t68 = s_wrist_1*t63 - t64*c_wrist_1 + t65*t14 + t15*t62;
+  const Pack t67 = c_wrist_2*t1 - t3*s_shoulder_pan + t66*t13
+      + (t65*t15 - t14*t62 + c_wrist_1*t63 + t64*s_wrist_1)*s_wrist_2;
+  const Pack t68 = s_wrist_1*t63 + (t65*t14 + t15*t62) - t64*c_wrist_1;
   const Pack t69 = t67*k_d6 - t68*k_d5;
-  const Pack t70 = k_d4*c_shoulder_pan*qd_0;
+  const Pack t70 = k_d4*qd_0*c_shoulder_pan;
   const Pack t71 = -k_a3*t63 + t70;
-  const Pack t72 = t69 - k_a2*(c_shoulder_lift*t2 + c_shoulder_pan*t17) + t71;
+  const Pack t72 = t69 + (t71 - k_a2*(c_shoulder_lift*t2 + c_shoulder_pan*t17));
   const Pack t73 = -t44*s_shoulder_pan - t49*t1;
   const Pack t74 = -t52*t1 - t51*s_shoulder_pan;
   const Pack t75 = -s_shoulder_pan*t54 - t55*t1;
   const Pack t76 = -c_wrist_1*t65 + s_wrist_1*t62;
   const Pack t77 = k_d6*(t66*s_wrist_2 + c_wrist_2*s_shoulder_pan) - k_d5*t76;
-  const Pack t78 = t76*t54 + t69*t45 + t68*t55 + t77*t41;
+  const Pack t78 = t76*t54 + (t68*t55 + t77*t41) + t69*t45;
   const Pack t79 = k_d4*s_shoulder_pan;
   const Pack t80 = t79 - k_a3*t62;
   const Pack t81 = k_a3*t11;
   const Pack t82 = t57*k_d5 + (-t59*k_d6 + k_d4*c_shoulder_pan);
-  const Pack t83 = -t2*(t80 + t77 + c_shoulder_pan*t40) + c_shoulder_pan*t72 - s_shoulder_pan*t33
-      - t1*(t81 + t82 + t0*s_shoulder_pan);
-  const Pack t84 = -c_shoulder_pan*(t69 + t71) + (t81 + t82)*t1 + (t29 + t32)*s_shoulder_pan + (t80 + t77)*t2;
-  const Pack t85 = -(t69 + t70)*c_shoulder_pan + t82*t1 + (t79 + t77)*t2 + (t29 + t31)*s_shoulder_pan;
+  const Pack t83 = c_shoulder_pan*t72 - (t2*(t80 + c_shoulder_pan*t40 + t77) + t1*(t81 + t0*s_shoulder_pan + t82))
+      - s_shoulder_pan*t33;
+  const Pack t84 = (t81 + t82)*t1 + (t80 + t77)*t2 - c_shoulder_pan*(t69 + t71) + (t29 + t32)*s_shoulder_pan;
+  const Pack t85 = t82*t1 + (t79 + t77)*t2 - (t69 + t70)*c_shoulder_pan + (t29 + t31)*s_shoulder_pan;
   const Pack t86 = t30*t77 - t68*t60 + t69*t57 - t58*t76;
   const Pack t87 = -t36 - t38;
   const Pack t88 = qd_1 + qd_2 + qd_3;
@@ -3332,10 +3333,10 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd, s
   store(Jd + 33 * stride, 0.0);  // (5, 3)
   store(Jd + 34 * stride, t41);  // (5, 4)
   store(Jd + 35 * stride, t87);  // (5, 5)
-  store(Jdqd + 0 * stride, qd_2*t53 - qd_4*t61 + qd_0*t33 + qd_3*t56 + qd_1*t50);  // v_x
-  store(Jdqd + 1 * stride, qd_1*t73 + qd_4*t78 + t75*qd_3 + qd_0*t72 + qd_2*t74);  // v_y
-  store(Jdqd + 2 * stride, -qd_3*t85 + qd_4*t86 - qd_2*t84 + qd_1*t83);  // v_z
-  store(Jdqd + 3 * stride, t88*t1 + qd_5*t67 - t68*qd_4);  // w_x
+  store(Jdqd + 0 * stride, qd_2*t53 + qd_3*t56 + qd_1*t50 + qd_0*t33 - qd_4*t61);  // v_x
+  store(Jdqd + 1 * stride, qd_1*t73 + t75*qd_3 + qd_2*t74 + qd_0*t72 + qd_4*t78);  // v_y
+  store(Jdqd + 2 * stride, qd_4*t86 - qd_3*t85 + (qd_1*t83 - qd_2*t84));  // v_z
+  store(Jdqd + 3 * stride, t88*t1 - t68*qd_4 + qd_5*t67);  // w_x
   store(Jdqd + 4 * stride, t2*t88 - t30*qd_4 + qd_5*t28);  // w_y
   store(Jdqd + 5 * stride, qd_5*t87 + qd_4*t41);  // w_z
 }
@@ -3383,7 +3384,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t0 = -k_a2*c_shoulder_lift;
   const Pack t1 = c_shoulder_pan*qd_0;
   const Pack t2 = qd_1*s_shoulder_lift;
-  const Pack t3 = t0*t1 + t2*s_shoulder_pan*k_a2;
+  const Pack t3 = t0*t1 + t2*(s_shoulder_pan*k_a2);
   const Pack t4 = s_shoulder_pan*qd_0;
   const Pack t5 = c_shoulder_lift*qd_1;
   const Pack t6 = c_shoulder_lift*t4 + c_shoulder_pan*t2;
@@ -3399,11 +3400,11 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t16 = qd_2*s_elbow;
   const Pack t17 = c_shoulder_lift*t16;
   const Pack t18 = c_elbow*t2;
-  const Pack t19 = t14 + t15 + t17 + t18;
+  const Pack t19 = t14 + t15 + (t17 + t18);
   const Pack t20 = t12*t1 + t19*s_shoulder_pan;
   const Pack t21 = k_a3*t20;
   const Pack t22 = t21 + t3;
-  const Pack t23 = t5*c_elbow - t2*s_elbow + c_shoulder_lift*t13 - s_shoulder_lift*t16;
+  const Pack t23 = t5*c_elbow - t2*s_elbow + (c_shoulder_lift*t13 - s_shoulder_lift*t16);
   const Pack t24 = c_shoulder_lift*s_elbow;
   const Pack t25 = s_shoulder_lift*c_elbow;
   const Pack t26 = t24 + t25;
@@ -3414,27 +3415,27 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t31 = k_a3*t26;
   const Pack t32 = s_shoulder_lift*k_a2;
   const Pack t33 = t31 + t32;
-  const Pack t34 = qd_2*(-k_a3*t23*c_shoulder_pan + k_a3*t4*t26) + qd_1*(-t30*c_shoulder_pan + t4*t33);
+  const Pack t34 = qd_2*(-k_a3*c_shoulder_pan*t23 + k_a3*t4*t26) + qd_1*(-t30*c_shoulder_pan + t4*t33);
   const Pack t35 = t11 - t10;
   const Pack t36 = t4*t35 + t19*c_shoulder_pan;
   const Pack t37 = k_a3*t36;
   const Pack t38 = t6*k_a2 + t37;
   const Pack t39 = t26*t1 + t23*s_shoulder_pan;
-  const Pack t40 = -k_a3*t39*qd_2 + qd_1*(-t1*t33 - t30*s_shoulder_pan);
+  const Pack t40 = -k_a3*qd_2*t39 + qd_1*(-t1*t33 - t30*s_shoulder_pan);
   const Pack t41 = t12*c_shoulder_pan;
   const Pack t42 = t12*s_shoulder_pan;
   const Pack t43 = k_a3*t42;
   const Pack t44 = t0*s_shoulder_pan;
   const Pack t45 = k_a3*t41;
   const Pack t46 = -qd_2*(-k_a3*t4*t41 + k_a3*(c_shoulder_pan*t36 + t42*t1 + t20*s_shoulder_pan))
-      - qd_1*(s_shoulder_pan*t22 + (t43 + t44)*t1 + c_shoulder_pan*t38 - t4*(t0*c_shoulder_pan + t45));
+      - qd_1*(s_shoulder_pan*t22 + ((t43 + t44)*t1 - t4*(t0*c_shoulder_pan + t45)) + c_shoulder_pan*t38);
   const Pack t47 = qd_2*t1;
   const Pack t48 = t9 + qd_2*t4;
   const Pack t49 = -k_d4*qd_0;
   const Pack t50 = t49*s_shoulder_pan;
   const Pack t51 = t21 + t50;
   const Pack t52 = t51 + t3;
-  const Pack t53 = k_d4*c_shoulder_pan*qd_0;
+  const Pack t53 = k_d4*qd_0*c_shoulder_pan;
   const Pack t54 = -k_a3*t36;
   const Pack t55 = t54 + t7;
   const Pack t56 = t53 + t55;
@@ -3442,18 +3443,18 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t58 = k_d4*s_shoulder_pan;
   const Pack t59 = t58 - k_a3*t41;
   const Pack t60 = t59 + c_shoulder_pan*t28;
-  const Pack t61 = -qd_1*(-c_shoulder_pan*t56 + (t57 + t43 + t44)*t1 + t4*t60 + t52*s_shoulder_pan)
-      + qd_2*(-(t57 + t43)*t1 - t4*t59 - t51*s_shoulder_pan + c_shoulder_pan*(t54 + t53));
+  const Pack t61 = -qd_1*((t57 + t44 + t43)*t1 + t4*t60 - c_shoulder_pan*t56 + t52*s_shoulder_pan)
+      + qd_2*(c_shoulder_pan*(t54 + t53) - ((t57 + t43)*t1 + t4*t59 + t51*s_shoulder_pan));
   const Pack t62 = t47 + qd_3*t1;
   const Pack t63 = t4*qd_3;
   const Pack t64 = t26*s_shoulder_pan;
   const Pack t65 = s_wrist_1*qd_3;
   const Pack t66 = c_wrist_1*qd_3;
-  const Pack t67 = t64*t65 - t39*c_wrist_1 + s_wrist_1*t20 + t66*t42;
+  const Pack t67 = t64*t65 + t66*t42 - t39*c_wrist_1 + s_wrist_1*t20;
   const Pack t68 = t67*k_d5;
   const Pack t69 = t52 + t68;
-  const Pack t70 = -t14 - t15 - t17 - t18;
-  const Pack t71 = s_wrist_1*t23 + t35*t65 + t66*t26 - t70*c_wrist_1;
+  const Pack t70 = -(t14 + t15 + (t17 + t18));
+  const Pack t71 = s_wrist_1*t23 + (t35*t65 + t66*t26) - t70*c_wrist_1;
   const Pack t72 = k_d5*t71;
   const Pack t73 = t27 + t72;
   const Pack t74 = t29 + t73;
@@ -3463,7 +3464,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t78 = t77 + t32;
   const Pack t79 = t23*c_shoulder_pan + t4*(-t24 - t25);
   const Pack t80 = t26*c_shoulder_pan;
-  const Pack t81 = s_wrist_1*t36 - t79*c_wrist_1 + t80*t65 + t66*t41;
+  const Pack t81 = s_wrist_1*t36 + (t80*t65 + t66*t41) - t79*c_wrist_1;
   const Pack t82 = -t81*k_d5;
   const Pack t83 = t53 + t82;
   const Pack t84 = t83 + t55;
@@ -3472,10 +3473,10 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t87 = t86 + t43;
   const Pack t88 = -c_wrist_1*t80 + s_wrist_1*t41;
   const Pack t89 = -k_d5*t88;
-  const Pack t90 = qd_2*(-(-s_shoulder_pan*k_d4 + t45 + k_d5*t88)*t4 + t87*t1
-                         + c_shoulder_pan*(c_shoulder_pan*t49 + t81*k_d5 + t37) + s_shoulder_pan*(t51 + t68));
-  const Pack t91 = -qd_1*(-c_shoulder_pan*t84 + (t87 + t44)*t1 + t69*s_shoulder_pan + t4*(t60 + t89)) - t90
-      - (t86*t1 + t4*(t58 + t89) + (t50 + t68)*s_shoulder_pan - c_shoulder_pan*t83)*qd_3;
+  const Pack t90 = qd_2*(t87*t1 - (t45 - s_shoulder_pan*k_d4 + k_d5*t88)*t4
+                         + c_shoulder_pan*(c_shoulder_pan*t49 + t37 + t81*k_d5) + s_shoulder_pan*(t51 + t68));
+  const Pack t91 = -(qd_1*((t87 + t44)*t1 + t4*(t60 + t89) + t69*s_shoulder_pan - c_shoulder_pan*t84) + t90
+                     + (t86*t1 + t4*(t58 + t89) + (t50 + t68)*s_shoulder_pan - c_shoulder_pan*t83)*qd_3);
   const Pack t92 = -t81*qd_4 + t62;
   const Pack t93 = -t67*qd_4 + t48;
   const Pack t94 = qd_4*t71;
@@ -3483,42 +3484,43 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   const Pack t96 = t64*s_wrist_1 + c_wrist_1*t42;
   const Pack t97 = qd_4*c_wrist_2;
   const Pack t98 = t4*c_wrist_2 + c_shoulder_pan*t95 + t96*t97
-      + (-t65*t42 + t64*t66 + t39*s_wrist_1 + c_wrist_1*t20)*s_wrist_2;
+      + (t64*t66 - t65*t42 + t39*s_wrist_1 + c_wrist_1*t20)*s_wrist_2;
   const Pack t99 = -k_d6*t98 + t68;
   const Pack t100 = t52 + t99;
   const Pack t101 = s_wrist_1*t35 + c_wrist_1*t26;
   const Pack t102 = t101*t97;
-  const Pack t103 = s_wrist_2*(c_wrist_1*t23 + t70*s_wrist_1 - t65*t26 + t35*t66);
+  const Pack t103 = s_wrist_2*(c_wrist_1*t23 + (t35*t66 - t65*t26) + t70*s_wrist_1);
   const Pack t104 = -(t102 + t103)*k_d6;
   const Pack t105 = t104 + t72;
   const Pack t106 = -t67*k_d5 + t98*k_d6;
-  const Pack t107 = -t101*k_d6*s_wrist_2;
+  const Pack t107 = -t101*(k_d6*s_wrist_2);
   const Pack t108 = t76 + t107;
   const Pack t109 = t96*s_wrist_2 - c_shoulder_pan*c_wrist_2;
   const Pack t110 = t109*k_d6 - t85*k_d5;
   const Pack t111 = t104 + t73;
   const Pack t112 = t77 + t107;
-  const Pack t113 = t104 + t29 + t73;
-  const Pack t114 = t77 + t107 + t32;
-  const Pack t115 = t100*qd_0 - qd_4*(t85*t105 + t106*t75 + t67*t108 + t110*t71) + (-t111*c_shoulder_pan + t4*t112)*qd_2
-      + qd_3*(-c_shoulder_pan*t105 + t4*t108) + qd_1*(-c_shoulder_pan*t113 + t4*t114);
+  const Pack t113 = t104 + (t29 + t73);
+  const Pack t114 = t77 + (t107 + t32);
+  const Pack t115 = t100*qd_0 + qd_1*(-c_shoulder_pan*t113 + t4*t114)
+      + ((-t111*c_shoulder_pan + t4*t112)*qd_2 + qd_3*(-c_shoulder_pan*t105 + t4*t108))
+      - qd_4*(t85*t105 + (t67*t108 + t110*t71) + t106*t75);
   const Pack t116 = c_wrist_1*t41 + s_wrist_1*t80;
-  const Pack t117 = -t95*s_shoulder_pan + (-t65*t41 + c_wrist_1*t36 + t79*s_wrist_1 + t80*t66)*s_wrist_2 + c_wrist_2*t1
-      + t116*t97;
+  const Pack t117 = c_wrist_2*t1 - t95*s_shoulder_pan + t116*t97
+      + (t80*t66 - t65*t41 + c_wrist_1*t36 + t79*s_wrist_1)*s_wrist_2;
   const Pack t118 = t117*k_d6;
   const Pack t119 = t118 + t82;
   const Pack t120 = k_d6*(t116*s_wrist_2 + c_wrist_2*s_shoulder_pan) + t89;
   const Pack t121 = t118 + t83;
   const Pack t122 = t121 + t55;
-  const Pack t123 = qd_2*(-t112*t1 - t111*s_shoulder_pan) + qd_4*(t88*t105 + t119*t75 + t81*t108 + t120*t71)
-      + (-s_shoulder_pan*t105 - t108*t1)*qd_3 + qd_1*(-t113*s_shoulder_pan - t114*t1) + qd_0*t122;
+  const Pack t123 = qd_2*(-t112*t1 - t111*s_shoulder_pan) + (-s_shoulder_pan*t105 - t108*t1)*qd_3
+      + qd_1*(-t113*s_shoulder_pan - t114*t1) + qd_0*t122 + qd_4*(t88*t105 + (t81*t108 + t120*t71) + t119*t75);
   const Pack t124 = -t109*k_d6;
-  const Pack t125 = -qd_2*(-c_shoulder_pan*(t121 + t54) + (t59 + t120)*t4 + (t124 + t87)*t1
-                           + (t99 + t51)*s_shoulder_pan) + qd_4*(t67*t120 - t81*t110 + t119*t85 - t106*t88)
-      - qd_3*((t99 + t50)*s_shoulder_pan + (t58 + t120)*t4 + (t124 + t86)*t1 - t121*c_shoulder_pan)
-      + qd_1*(-t4*(t120 + t60) + c_shoulder_pan*t122 - t100*s_shoulder_pan - (t124 + t87 + t44)*t1);
-  const Pack t126 = t8 + qd_5*t117 + t92;
-  const Pack t127 = t63 + qd_5*t98 + t93;
+  const Pack t125 = qd_4*(t67*t120 - t81*t110 + t119*t85 - t106*t88)
+      - qd_3*((t99 + t50)*s_shoulder_pan + ((t58 + t120)*t4 + (t124 + t86)*t1 - t121*c_shoulder_pan))
+      - qd_2*((t59 + t120)*t4 + (t124 + t87)*t1 - c_shoulder_pan*(t121 + t54) + (t99 + t51)*s_shoulder_pan)
+      + qd_1*(c_shoulder_pan*t122 - (t4*(t120 + t60) + (t124 + t44 + t87)*t1) - t100*s_shoulder_pan);
+  const Pack t126 = t8 + t92 + qd_5*t117;
+  const Pack t127 = t63 + t93 + qd_5*t98;
   const Pack t128 = qd_5*(-t102 - t103) + t94;
   store(Jdqd + 0 * stride, 0.0);  // shoulder v_x
   store(Jdqd + 1 * stride, 0.0);  // shoulder v_y
@@ -3526,9 +3528,9 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   store(Jdqd + 3 * stride, 0.0);  // shoulder w_x
   store(Jdqd + 4 * stride, 0.0);  // shoulder w_y
   store(Jdqd + 5 * stride, 0.0);  // shoulder w_z
-  store(Jdqd + 6 * stride, t3*qd_0 + qd_1*(s_shoulder_lift*t4*k_a2 - k_a2*t5*c_shoulder_pan));  // upper_arm v_x
+  store(Jdqd + 6 * stride, t3*qd_0 + qd_1*(s_shoulder_lift*k_a2*t4 - k_a2*c_shoulder_pan*t5));  // upper_arm v_x
   store(Jdqd + 7 * stride, -k_a2*qd_1*(s_shoulder_lift*t1 + t5*s_shoulder_pan) + t7*qd_0);  // upper_arm v_y
-  store(Jdqd + 8 * stride, (c_shoulder_lift*(k1*s_shoulder_pan*t1 - k1*t4*c_shoulder_pan) - k_a2*t2)*
+  store(Jdqd + 8 * stride, (c_shoulder_lift*(k1*s_shoulder_pan*t1 - k1*c_shoulder_pan*t4) - k_a2*t2)*
         qd_1);  // upper_arm v_z
   store(Jdqd + 9 * stride, t8);  // upper_arm w_x
   store(Jdqd + 10 * stride, t9);  // upper_arm w_y
@@ -3545,10 +3547,10 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, std::s
   store(Jdqd + 21 * stride, t8 + t62);  // wrist_1 w_x
   store(Jdqd + 22 * stride, t63 + t48);  // wrist_1 w_y
   store(Jdqd + 23 * stride, 0.0);  // wrist_1 w_z
-  store(Jdqd + 24 * stride, t69*qd_0 + qd_1*(-t74*c_shoulder_pan + t4*t78)
-        + qd_3*(-c_shoulder_pan*k_d5*t71 + t75*t4*k_d5) + qd_2*(-t73*c_shoulder_pan + t4*t77));  // wrist_2 v_x
-  store(Jdqd + 25 * stride, qd_1*(-t78*t1 - t74*s_shoulder_pan) + qd_2*(-t77*t1 - t73*s_shoulder_pan) + t84*qd_0
-        - (s_shoulder_pan*t71 + t75*t1)*k_d5*qd_3);  // wrist_2 v_y
+  store(Jdqd + 24 * stride, t69*qd_0 + qd_3*(-c_shoulder_pan*k_d5*t71 + t75*(t4*k_d5))
+        + qd_2*(-t73*c_shoulder_pan + t4*t77) + qd_1*(-t74*c_shoulder_pan + t4*t78));  // wrist_2 v_x
+  store(Jdqd + 25 * stride, qd_1*(-t78*t1 - t74*s_shoulder_pan)
+        + (qd_2*(-t77*t1 - t73*s_shoulder_pan) - (s_shoulder_pan*t71 + t75*t1)*(k_d5*qd_3)) + t84*qd_0);  // wrist_2 v_y
   store(Jdqd + 26 * stride, t91);  // wrist_2 v_z
   store(Jdqd + 27 * stride, t8 + t92);  // wrist_2 w_x
   store(Jdqd + 28 * stride, t63 + t93);  // wrist_2 w_y
@@ -3634,7 +3636,7 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach, std:
   const Pack t21 = target_8*t20*t17;
   const Pack t22 = target_10*t15*t17;
   const Pack t23 = t19*(-t21 - t22);
-  const Pack t24 = t19*t18*t20;
+  const Pack t24 = t19*(t18*t20);
   const Pack t25 = t24*t24;
   const Pack t26 = t23*t23 + t25;
   const Pack t27 = 1.0/sqrt(select(t26, t26, 1.0));
@@ -3654,13 +3656,13 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach, std:
   const Pack t36 = k6*target_7 - k7*target_6;
   const Pack t37 = (-k7*target_10 - k8) + k6*target_11;
   const Pack t38 = k6*target_3 - target_2*k7;
-  const Pack t39 = target_5*t36 + target_9*t37 + t38*target_1;
+  const Pack t39 = target_5*t36 + t38*target_1 + target_9*t37;
   const Pack t40 = 0.014569244999999998*target_1;
   const Pack t41 = 0.014569244999999998*target_5;
   const Pack t42 = 0.014569244999999998*target_9;
   const Pack t43 = select(t26, -t23*t27, 0.0);
-  const Pack t44 = t28*t28*t32 + t35 + t28*t39 + (target_0*(t38 + t40*t28) + (t28*t41 + t36)*target_4
-                                                  + target_8*(t37 + t28*t42))*t43;
+  const Pack t44 = t28*t28*t32 + (t35 + t28*t39) + (target_0*(t38 + t40*t28) + (t28*t41 + t36)*target_4
+                                                    + target_8*(t37 + t28*t42))*t43;
   const Pack t45 = k2*t44 + k_a2;
   const Pack t46 = t14*k_a2;
   const Pack t47 = k10*t44;
@@ -3717,8 +3719,8 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach, std:
   const Pack t98 = 1.0/sqrt(select(t97, t97, 1.0));
   const Pack t99 = select(t97, -t98*t24, 1.0);
   const Pack t100 = select(t97, -t96*t98, 0.0);
-  const Pack t101 = (target_8*(t99*t42 + t37) + target_0*(t40*t99 + t38) + target_4*(t99*t41 + t36))*t100 + t99*t39
-      + t99*t99*t32 + t35;
+  const Pack t101 = (target_8*(t99*t42 + t37) + target_0*(t40*t99 + t38) + target_4*(t99*t41 + t36))*t100
+      + (t99*t39 + t35 + t99*t99*t32);
   const Pack t102 = 0.010789192950681602 - t101*t101;
   const Pack t103 = sqrt(select(t102, t102, 0.0));
   const Pack t104 = -t103*k12;
@@ -3770,20 +3772,20 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach, std:
   const Pack t150 = t148*target_6 - t149*target_2;
   const Pack t151 = -t150*t150 + 1.0;
   const Pack t152 = sqrt(select(t151, t151, 0.0));
-  const Pack t153 = t152*t150*target_10;
+  const Pack t153 = t152*(t150*target_10);
   const Pack t154 = target_4*t148 - target_0*t149;
-  const Pack t155 = t152*target_8*t154;
+  const Pack t155 = t152*(target_8*t154);
   const Pack t156 = target_9*t152;
   const Pack t157 = t152*t156;
   const Pack t158 = (t153 + t155)*t157;
-  const Pack t159 = t157*t154*t156;
+  const Pack t159 = t157*(t154*t156);
   const Pack t160 = t159*t159;
   const Pack t161 = t158*t158 + t160;
   const Pack t162 = 1.0/sqrt(select(t161, t161, 1.0));
   const Pack t163 = select(t161, -t159*t162, 1.0);
   const Pack t164 = select(t161, -t158*t162, 0.0);
-  const Pack t165 = ((t163*t42 + t37)*target_8 + target_4*(t163*t41 + t36) + target_0*(t40*t163 + t38))*t164 + t35
-      + t39*t163 + t163*t163*t32;
+  const Pack t165 = ((t163*t42 + t37)*target_8 + target_4*(t163*t41 + t36) + target_0*(t40*t163 + t38))*t164
+      + (t35 + t39*t163 + t163*t163*t32);
   const Pack t166 = k2*t165 + k_a2;
   const Pack t167 = k10*t165;
   const Pack t168 = k_a3*t148;
@@ -3838,8 +3840,8 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach, std:
   const Pack t217 = 1.0/sqrt(select(t216, t216, 1.0));
   const Pack t218 = select(t216, -t215*t217, 0.0);
   const Pack t219 = select(t216, t159*t217, 1.0);
-  const Pack t220 = t218*(target_8*(t219*t42 + t37) + (t38 + t40*t219)*target_0 + target_4*(t219*t41 + t36)) + t35
-      + t219*t219*t32 + t219*t39;
+  const Pack t220 = t218*(target_8*(t219*t42 + t37) + (t38 + t40*t219)*target_0 + target_4*(t219*t41 + t36))
+      + (t35 + t219*t39 + t219*t219*t32);
   const Pack t221 = 0.010789192950681602 - t220*t220;
   const Pack t222 = sqrt(select(t221, t221, 0.0));
   const Pack t223 = -k10*t222;
@@ -3994,7 +3996,7 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack s_elbow = sc.s[2], c_elbow = sc.c[2];
   const Pack s_wrist_1 = sc.s[3], c_wrist_1 = sc.c[3];
   const Pack s_wrist_2 = sc.s[4], c_wrist_2 = sc.c[4];
-  const Pack t0 = k0*c_wrist_1*s_wrist_2 + k1*s_wrist_1 + k2;
+  const Pack t0 = k0*c_wrist_1*s_wrist_2 + (k1*s_wrist_1 + k2);
   const Pack t1 = s_wrist_2*k3;
   const Pack t2 = s_wrist_1*t1 + k1*c_wrist_1;
   const Pack t3 = -t0*s_elbow + t2*c_elbow;
@@ -4020,9 +4022,9 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack t23 = s_wrist_1*t22 + c_wrist_1*t12;
   store(com + 0 * stride, t7);  // x
   store(com + 1 * stride, -t8);  // y
-  store(com + 2 * stride, k6*(t9 + t11 + k7));  // z
+  store(com + 2 * stride, k6*(t9 + (t11 + k7)));  // z
   store(J + 0 * stride, t8);  // (0, 0)
-  store(J + 1 * stride, -(t9 + t11)*k6*c_shoulder_pan);  // (0, 1)
+  store(J + 1 * stride, -(t9 + t11)*(k6*c_shoulder_pan));  // (0, 1)
   store(J + 2 * stride, -k6*(t13*t0 + t2*t17));  // (0, 2)
   store(J + 3 * stride, -((-c_wrist_1*t13 + s_wrist_1*t17)*t1 + k1*t18)*k6);  // (0, 3)
   store(J + 4 * stride, k8*(t18*c_wrist_2 - s_wrist_2*s_shoulder_pan));  // (0, 4)
@@ -4037,7 +4039,7 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   store(J + 13 * stride, t5*k6);  // (2, 1)
   store(J + 14 * stride, k6*(t2*t12 + t0*t22));  // (2, 2)
   store(J + 15 * stride, k6*((-c_wrist_1*t22 + s_wrist_1*t12)*t1 + k1*t23));  // (2, 3)
-  store(J + 16 * stride, -k8*t23*c_wrist_2);  // (2, 4)
+  store(J + 16 * stride, -k8*c_wrist_2*t23);  // (2, 4)
   store(J + 17 * stride, 0.0);  // (2, 5)
 }
 }  // namespace block
@@ -4121,7 +4123,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t0 = k0 + c_wrist_2*k1;
   const Pack t1 = k2*c_wrist_1*s_wrist_2;
   const Pack t2 = k3*s_wrist_1;
-  const Pack t3 = t1 + t2 + k4;
+  const Pack t3 = t1 + (t2 + k4);
   const Pack t4 = s_wrist_2*k1;
   const Pack t5 = s_wrist_1*t4 + k3*c_wrist_1;
   const Pack t6 = -t3*s_elbow + t5*c_elbow;
@@ -4165,14 +4167,14 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t44 = t42*c_wrist_2;
   const Pack t45 = (k7 + k8*c_wrist_2)*s_wrist_2;
   const Pack t46 = c_wrist_2*k9 + k10;
-  const Pack t47 = -c_wrist_1*t45 + t46*s_wrist_1 + c_wrist_2*k11 + k12;
+  const Pack t47 = t46*s_wrist_1 + (c_wrist_2*k11 + k12) - c_wrist_1*t45;
   const Pack t48 = t46*c_wrist_1 + s_wrist_1*t45;
   const Pack t49 = t47*s_elbow - t48*c_elbow;
-  const Pack t50 = t48*s_elbow + t47*c_elbow + k13*c_wrist_2 + k14;
+  const Pack t50 = t48*s_elbow + (k13*c_wrist_2 + k14) + t47*c_elbow;
   const Pack t51 = c_shoulder_lift*t49 + s_shoulder_lift*t50;
-  const Pack t52 = k6 + t51 + k15*c_wrist_2;
+  const Pack t52 = k6 + k15*c_wrist_2 + t51;
   const Pack t53 = t29*k16;
-  const Pack t54 = t12 + t14 + k17;
+  const Pack t54 = t12 + (t14 + k17);
   const Pack t55 = k20*c_wrist_2;
   const Pack t56 = k19 + t55;
   const Pack t57 = k21*s_wrist_2;
@@ -4180,21 +4182,21 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t59 = t56*s_wrist_1 - t58;
   const Pack t60 = s_wrist_2*s_wrist_2;
   const Pack t61 = c_wrist_2*c_wrist_2;
-  const Pack t62 = k22 + k23*t60 + k24*t61 + t55;
+  const Pack t62 = k22 + t55 + k23*t60 + k24*t61;
   const Pack t63 = s_wrist_1*t57;
   const Pack t64 = t62*c_wrist_1 - t63;
   const Pack t65 = k18 + s_wrist_1*t59 + c_wrist_1*t64;
   const Pack t66 = s_wrist_1*t62 + t58;
   const Pack t67 = t56*c_wrist_1 + t63;
   const Pack t68 = t5*k_a3;
-  const Pack t69 = c_wrist_1*t66 - s_wrist_1*t67 + t68;
+  const Pack t69 = c_wrist_1*t66 + (t68 - s_wrist_1*t67);
   const Pack t70 = -c_elbow*t65 + s_elbow*t69;
   const Pack t71 = t6*k_a2;
-  const Pack t72 = -c_wrist_1*t59 + t68 + s_wrist_1*t64;
+  const Pack t72 = t68 - c_wrist_1*t59 + s_wrist_1*t64;
   const Pack t73 = (t1 + t2)*k27;
-  const Pack t74 = s_wrist_1*t66 + t73 + c_wrist_1*t67;
+  const Pack t74 = s_wrist_1*t66 + (t73 + c_wrist_1*t67);
   const Pack t75 = c_elbow*t72 - s_elbow*t74;
-  const Pack t76 = -s_elbow*t70 + t71 + c_elbow*t75;
+  const Pack t76 = t71 - s_elbow*t70 + c_elbow*t75;
   const Pack t77 = k28*(t7 + t8);
   const Pack t78 = c_elbow*t69 + t65*s_elbow;
   const Pack t79 = s_elbow*t72 + c_elbow*t74;
@@ -4203,12 +4205,12 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t82 = k29 + s_elbow*t75 + c_elbow*t70;
   const Pack t83 = t71 + t78*c_elbow - s_elbow*t79;
   const Pack t84 = c_shoulder_lift*t82 + s_shoulder_lift*t83;
-  const Pack t85 = -c_shoulder_lift*t81 + s_shoulder_lift*t84 + t10*k_d1;
+  const Pack t85 = t10*k_d1 - c_shoulder_lift*t81 + s_shoulder_lift*t84;
   const Pack t86 = c_shoulder_lift*t50;
   const Pack t87 = s_shoulder_lift*t49;
   const Pack t88 = k23*t61 + k24*t60;
   const Pack t89 = t88 + t73;
-  const Pack t90 = t77 + k31 + t89;
+  const Pack t90 = t77 + (k31 + t89);
   const Pack t91 = c_shoulder_lift*k_a2;
   const Pack t92 = k33 + t89;
   const Pack t93 = t91*t40 + t92;
@@ -4223,10 +4225,10 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t102 = t101*s_shoulder_pan;
   const Pack t103 = t100 + t102;
   const Pack t104 = -t103 + t94;
-  const Pack t105 = k_d1 + k_a3*t18 + t95;
+  const Pack t105 = k_d1 + t95 + k_a3*t18;
   const Pack t106 = t105*k1 + k35*t54;
   const Pack t107 = t26*s_wrist_2 + c_wrist_2*s_shoulder_pan;
-  const Pack t108 = k_d4*c_shoulder_pan + t100 + t102;
+  const Pack t108 = k_d4*c_shoulder_pan + t102 + t100;
   const Pack t109 = k36*t11 + t108*k2;
   const Pack t110 = -t87 + t86;
   const Pack t111 = t29*k32;
@@ -4234,7 +4236,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t113 = t112 + k_a3*t23;
   const Pack t114 = t111 + t113;
   const Pack t115 = t35*s_wrist_2 - c_shoulder_pan*c_wrist_2;
-  const Pack t116 = k_d4*s_shoulder_pan - k_a3*t23 + c_shoulder_pan*t91;
+  const Pack t116 = k_d4*s_shoulder_pan + c_shoulder_pan*t91 - k_a3*t23;
   const Pack t117 = s_shoulder_lift*t76 + c_shoulder_lift*t80;
   const Pack t118 = -c_shoulder_lift*t83 + s_shoulder_lift*t82;
   const Pack t119 = t108*k1 + k35*t11;
@@ -4252,50 +4254,50 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t131 = c_shoulder_lift*t130;
   const Pack t132 = qd_1*s_shoulder_lift;
   const Pack t133 = c_elbow*t132;
-  const Pack t134 = t127 + t129 + t131 + t133;
+  const Pack t134 = t127 + t129 + (t131 + t133);
   const Pack t135 = t125*t39 + t134*c_shoulder_pan;
-  const Pack t136 = t128*c_elbow - t132*s_elbow + c_shoulder_lift*t126 - s_shoulder_lift*t130;
+  const Pack t136 = t128*c_elbow - t132*s_elbow + (c_shoulder_lift*t126 - s_shoulder_lift*t130);
   const Pack t137 = t136*c_shoulder_pan + t125*(-t16 - t17);
   const Pack t138 = c_wrist_1*qd_3;
   const Pack t139 = (t122*k1 + k39*qd_3)*s_wrist_1 + t138*t4;
-  const Pack t140 = t19*t124 + t5*t135 + t137*t3 + t23*t139;
+  const Pack t140 = t19*t124 + t23*t139 + t5*t135 + t137*t3;
   const Pack t141 = c_shoulder_pan*qd_0;
   const Pack t142 = qd_4*t4;
-  const Pack t143 = -s_elbow*t124 - t5*t130 - t3*t126 + c_elbow*t139;
-  const Pack t144 = -t3*t130 + c_elbow*t124 + t5*t126 + s_elbow*t139;
-  const Pack t145 = s_shoulder_lift*t143 + t128*t6 + c_shoulder_lift*t144 - t132*t9;
-  const Pack t146 = -t125*t0 - t10*t141 - t142*c_shoulder_pan - t145*s_shoulder_pan;
-  const Pack t147 = s_wrist_1*t135 - t137*c_wrist_1 + t19*t123 + t138*t23;
-  const Pack t148 = -t123*t23 + c_wrist_1*t135 + t137*s_wrist_1 + t19*t138;
+  const Pack t143 = c_elbow*t139 - (s_elbow*t124 + (t5*t130 + t3*t126));
+  const Pack t144 = t5*t126 - t3*t130 + c_elbow*t124 + s_elbow*t139;
+  const Pack t145 = s_shoulder_lift*t143 + (t128*t6 - t132*t9) + c_shoulder_lift*t144;
+  const Pack t146 = -(t125*t0 + t142*c_shoulder_pan + t10*t141 + t145*s_shoulder_pan);
+  const Pack t147 = s_wrist_1*t135 + (t19*t123 + t138*t23) - t137*c_wrist_1;
+  const Pack t148 = t19*t138 - t123*t23 + c_wrist_1*t135 + t137*s_wrist_1;
   const Pack t149 = (t147*s_wrist_2 + t25*t122)*k1 + t148*k3;
   const Pack t150 = qd_4*s_wrist_2;
-  const Pack t151 = -t26*t150 - t122*s_shoulder_pan + t148*c_wrist_2 - s_wrist_2*t141;
+  const Pack t151 = t148*c_wrist_2 - (t26*t150 + (t122*s_shoulder_pan + s_wrist_2*t141));
   const Pack t152 = qd_4*k1;
   const Pack t153 = s_shoulder_lift*t144;
   const Pack t154 = t132*t6;
   const Pack t155 = t128*t9;
   const Pack t156 = c_shoulder_lift*t143;
-  const Pack t157 = t153 + t154 + t155 - t156;
+  const Pack t157 = t153 + (t154 + t155) - t156;
   const Pack t158 = c_shoulder_pan*t157 + t125*t30;
-  const Pack t159 = t0*t141 + t145*c_shoulder_pan - t10*t125 - t142*s_shoulder_pan;
+  const Pack t159 = t0*t141 - t142*s_shoulder_pan - t10*t125 + t145*c_shoulder_pan;
   const Pack t160 = t18*t141 + t136*s_shoulder_pan;
   const Pack t161 = t22*t141 + t134*s_shoulder_pan;
-  const Pack t162 = t32*t123 - t160*c_wrist_1 + s_wrist_1*t161 + t138*t33;
-  const Pack t163 = -t123*t33 + t32*t138 + t160*s_wrist_1 + c_wrist_1*t161;
+  const Pack t162 = t32*t123 + t138*t33 - t160*c_wrist_1 + s_wrist_1*t161;
+  const Pack t163 = t32*t138 - t123*t33 + t160*s_wrist_1 + c_wrist_1*t161;
   const Pack t164 = (t162*s_wrist_2 + t36*t122)*k1 + t163*k3;
-  const Pack t165 = -t125*s_wrist_2 + c_shoulder_pan*t122 - t35*t150 + t163*c_wrist_2;
-  const Pack t166 = t30*t141 + (-t155 + t156 - t153 - t154)*s_shoulder_pan;
+  const Pack t165 = c_shoulder_pan*t122 - t125*s_wrist_2 - t35*t150 + t163*c_wrist_2;
+  const Pack t166 = t30*t141 + (t156 - (t155 + t154) - t153)*s_shoulder_pan;
   const Pack t167 = t33*t139 + t32*t124 + t5*t161 + t160*t3;
-  const Pack t168 = -t127 - t129 - t131 - t133;
-  const Pack t169 = t18*t139 + t39*t124 + t5*t136 + t168*t3;
-  const Pack t170 = s_wrist_1*t136 + t39*t123 + t138*t18 - t168*c_wrist_1;
-  const Pack t171 = c_wrist_1*t136 + t168*s_wrist_1 - t123*t18 + t39*t138;
+  const Pack t168 = -(t127 + t129 + (t131 + t133));
+  const Pack t169 = t18*t139 + t39*t124 + (t5*t136 + t168*t3);
+  const Pack t170 = s_wrist_1*t136 + (t39*t123 + t138*t18) - t168*c_wrist_1;
+  const Pack t171 = c_wrist_1*t136 + (t39*t138 - t123*t18) + t168*s_wrist_1;
   const Pack t172 = (s_wrist_2*t170 + t41*t122)*k1 + k3*t171;
   const Pack t173 = c_wrist_2*t171;
   const Pack t174 = t42*t150;
-  const Pack t175 = (k8*t122 + qd_4*k7)*c_wrist_2 + k40*t150*s_wrist_2;
+  const Pack t175 = (k8*t122 + qd_4*k7)*c_wrist_2 + k40*s_wrist_2*t150;
   const Pack t176 = k21*t150;
-  const Pack t177 = t46*t138 - c_wrist_1*t175 + t123*t45 + s_wrist_1*t176 - t150*k11;
+  const Pack t177 = t46*t138 - t150*k11 + s_wrist_1*t176 + t123*t45 - c_wrist_1*t175;
   const Pack t178 = qd_1*t91;
   const Pack t179 = t150*c_wrist_2;
   const Pack t180 = -t179*k41;
@@ -4303,89 +4305,91 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack t182 = t181*k42;
   const Pack t183 = k27*t124;
   const Pack t184 = t180 + (t182 + t183);
-  const Pack t185 = t184 + t169*t91 - k_a2*t132*t40;
-  const Pack t186 = c_wrist_1*t176 - t46*t123 + s_wrist_1*t175 + t138*t45;
-  const Pack t187 = qd_2*(t93*t141 + t47*t135 + t23*t177 + t34*(t178 + k16*t157) - t48*t137 + t185*s_shoulder_pan
-                          + k32*(t146*t40 + t169*t11) - t186*t19 + t167*t98);
+  const Pack t185 = t184 - k_a2*t132*t40 + t169*t91;
+  const Pack t186 = c_wrist_1*t176 - t46*t123 + t138*t45 + s_wrist_1*t175;
+  const Pack t187 = t93*t141 + (t47*t135 - t48*t137) + (t23*t177 - t186*t19) + t185*s_shoulder_pan + t167*t98
+      + t34*(t178 + k16*t157) + k32*(t146*t40 + t169*t11);
   const Pack t188 = t123*t57;
   const Pack t189 = -k20*t150;
   const Pack t190 = t189 + t181*k41 - k42*t179;
   const Pack t191 = k21*qd_4*c_wrist_2;
   const Pack t192 = c_wrist_1*t191;
-  const Pack t193 = -t188 + t62*t138 + t190*s_wrist_1 + t192;
+  const Pack t193 = t192 - t188 + t62*t138 + t190*s_wrist_1;
   const Pack t194 = s_wrist_1*t191;
   const Pack t195 = t138*t57;
-  const Pack t196 = -t56*t123 + t194 + t195 + t189*c_wrist_1;
+  const Pack t196 = t194 + t195 - t56*t123 + t189*c_wrist_1;
   const Pack t197 = k_a3*t139;
-  const Pack t198 = c_wrist_1*t193 - t138*t67 - t66*t123 - s_wrist_1*t196 + t197;
-  const Pack t199 = -t192 + t189*s_wrist_1 + t188 + t56*t138;
-  const Pack t200 = -t195 - t62*t123 + t190*c_wrist_1 - t194;
-  const Pack t201 = t59*t138 + s_wrist_1*t199 + c_wrist_1*t200 - t123*t64;
-  const Pack t202 = s_elbow*t198 + t126*t69 - c_elbow*t201 + t65*t130;
-  const Pack t203 = s_wrist_1*t193 + c_wrist_1*t196 + t183 + t66*t138 - t123*t67;
-  const Pack t204 = t59*t123 - c_wrist_1*t199 + s_wrist_1*t200 + t138*t64 + t197;
-  const Pack t205 = -t126*t74 - t72*t130 - s_elbow*t203 + c_elbow*t204;
-  const Pack t206 = t126*t75 + c_elbow*t202 + s_elbow*t205 - t70*t130;
-  const Pack t207 = c_elbow*t198 + t201*s_elbow - t130*t69 + t65*t126;
-  const Pack t208 = c_elbow*t203 - t74*t130 + t126*t72 + s_elbow*t204;
+  const Pack t198 = c_wrist_1*t193 - t66*t123 + (t197 - (t138*t67 + s_wrist_1*t196));
+  const Pack t199 = t188 - t192 + t189*s_wrist_1 + t56*t138;
+  const Pack t200 = t190*c_wrist_1 - (t195 + t194 + t62*t123);
+  const Pack t201 = t59*t138 + s_wrist_1*t199 - t123*t64 + c_wrist_1*t200;
+  const Pack t202 = s_elbow*t198 + (t126*t69 + t65*t130 - c_elbow*t201);
+  const Pack t203 = s_wrist_1*t193 + t66*t138 + (c_wrist_1*t196 - t123*t67 + t183);
+  const Pack t204 = t59*t123 - c_wrist_1*t199 + t197 + t138*t64 + s_wrist_1*t200;
+  const Pack t205 = c_elbow*t204 - (t126*t74 + t72*t130 + s_elbow*t203);
+  const Pack t206 = t126*t75 - t70*t130 + c_elbow*t202 + s_elbow*t205;
+  const Pack t207 = c_elbow*t198 + (t201*s_elbow + (t65*t126 - t130*t69));
+  const Pack t208 = c_elbow*t203 + (t126*t72 - t74*t130) + s_elbow*t204;
   const Pack t209 = t143*k_a2;
-  const Pack t210 = c_elbow*t207 - t126*t79 - s_elbow*t208 - t78*t130 + t209;
-  const Pack t211 = -t202*s_elbow - t130*t75 + c_elbow*t205 - t126*t70 + t209;
+  const Pack t210 = c_elbow*t207 + (t209 - t126*t79 - t78*t130) - s_elbow*t208;
+  const Pack t211 = t209 - t130*t75 - t126*t70 - t202*s_elbow + c_elbow*t205;
   const Pack t212 = k28*t144;
-  const Pack t213 = t212 + s_elbow*t207 + t78*t126 + c_elbow*t208 - t79*t130;
-  const Pack t214 = s_shoulder_lift*(t128*t83 - t82*t132 + t206*c_shoulder_lift + s_shoulder_lift*t210) + t81*t132
-      + t128*t84 - c_shoulder_lift*(-t76*t132 + c_shoulder_lift*t211 - t128*t80 - t213*s_shoulder_lift) + t145*k_d1;
-  const Pack t215 = s_elbow*t177 + t47*t126 + t48*t130 - t186*c_elbow;
-  const Pack t216 = t48*t126 + t186*s_elbow - t47*t130 - t150*k13 + c_elbow*t177;
+  const Pack t213 = t212 + t78*t126 - t79*t130 + s_elbow*t207 + c_elbow*t208;
+  const Pack t214 = s_shoulder_lift*(t128*t83 - t82*t132 + t206*c_shoulder_lift + s_shoulder_lift*t210)
+      + (t81*t132 + t145*k_d1 + t128*t84) - c_shoulder_lift*(c_shoulder_lift*t211 - (t76*t132 + t128*t80)
+      - t213*s_shoulder_lift);
+  const Pack t215 = s_elbow*t177 + (t47*t126 + t48*t130) - t186*c_elbow;
+  const Pack t216 = t48*t126 - t150*k13 - t47*t130 + t186*s_elbow + c_elbow*t177;
   const Pack t217 = (c_shoulder_lift*t215 - t132*t49) + (t128*t50 + t216*s_shoulder_lift);
   const Pack t218 = -t150*k15 + t217;
-  const Pack t219 = -t150*s_shoulder_pan + t148*s_wrist_2 + c_wrist_2*t141 + t26*t122;
+  const Pack t219 = c_wrist_2*t141 - t150*s_shoulder_pan + t26*t122 + t148*s_wrist_2;
   const Pack t220 = qd_5*k23;
   const Pack t221 = t182 + t180;
   const Pack t222 = k_a3*t161;
-  const Pack t223 = t101*t141 + t132*s_shoulder_pan*k_a2;
+  const Pack t223 = t101*t141 + t132*(s_shoulder_pan*k_a2);
   const Pack t224 = t222 + t223;
   const Pack t225 = k_a3*t136 + t178;
-  const Pack t226 = k32*(t11*t172 + t146*t43) + t99*t141 - t148*t45 + t105*t164 + t221*s_shoulder_pan - t224*t43
-      - t103*t172 + t225*t37 + t25*t176 + k16*(t164*t54 + t37*t157) - t26*t175 + t46*t147;
+  const Pack t226 = k32*(t11*t172 + t146*t43) + (t99*t141 + t221*s_shoulder_pan + t25*t176 - t26*t175 + t225*t37
+                                                 - t224*t43 - t148*t45 + t46*t147 - t103*t172 + t105*t164)
+      + k16*(t164*t54 + t37*t157);
   const Pack t227 = t50*t132;
   const Pack t228 = t128*t49;
   const Pack t229 = s_shoulder_lift*t215;
   const Pack t230 = c_shoulder_lift*t216;
   const Pack t231 = t184 + t212;
-  const Pack t232 = c_shoulder_pan*(t227 + t228 + t229 - t230) + t90*t141 + t110*t125 + s_shoulder_pan*t231
-      + k32*(t145*t11 + t166*t54 + t146*t10 + t31*t157) - t166*k_d1;
-  const Pack t233 = -s_shoulder_pan*k_d4*qd_0 + t222 + t223;
-  const Pack t234 = t187 - (t52*t141 + c_shoulder_pan*t214 + (t159*t54 + t29*t157)*k16 + t218*s_shoulder_pan
-                            - t125*t85)*qd_0 + t219*t220 + t226*qd_3 + qd_1*t232
-      - qd_4*(k9*t219 + t106*t165 + t173*t109 + (t150*t119 + (k2*t233 + k36*t146)*c_wrist_2)*t42
-              + t38*(t225*k1 + t157*k35) + t147*k19);
-  const Pack t235 = t125*(t101*t40 - t92) + c_shoulder_pan*t185 - t33*t177 + t96*t140 + t178*t24 + t186*t32 + t48*t160
-      - t47*t161 + (t24*t157 + t140*t54 + t159*t40 + t29*t169)*k16;
-  const Pack t236 = k_d1*t158 + k16*(t158*t54 + t10*t159 + t29*t145 + t157*t15)
-      + (-t229 - t228 - t227 + t230)*s_shoulder_pan + c_shoulder_pan*t231 - t125*t90 + t110*t141;
+  const Pack t232 = c_shoulder_pan*(t227 + t228 + t229 - t230) + (t90*t141 + t110*t125 + s_shoulder_pan*t231)
+      - t166*k_d1 + k32*(t145*t11 + t31*t157 + t166*t54 + t146*t10);
+  const Pack t233 = t223 - s_shoulder_pan*(k_d4*qd_0) + t222;
+  const Pack t234 = qd_2*t187 + t219*t220 + t226*qd_3 + qd_1*t232
+      - qd_4*(k9*t219 + t147*k19 + t106*t165 + t173*t109 + t38*(t225*k1 + t157*k35)
+              + (t150*t119 + (k2*t233 + k36*t146)*c_wrist_2)*t42) - (t52*t141 + t218*s_shoulder_pan
+      + (t159*t54 + t29*t157)*k16 - t125*t85 + c_shoulder_pan*t214)*qd_0;
+  const Pack t235 = t125*(t101*t40 - t92) - t47*t161 + t186*t32 + (t178*t24 + t48*t160 - t33*t177) + t96*t140
+      + c_shoulder_pan*t185 + (t24*t157 + (t140*t54 + t29*t169) + t159*t40)*k16;
+  const Pack t236 = k_d1*t158 + (c_shoulder_pan*t231 - t125*t90 + t110*t141)
+      + (t230 - (t229 + (t228 + t227)))*s_shoulder_pan + k16*(t158*t54 + (t29*t145 + t157*t15) + t10*t159);
   const Pack t237 = t125*c_wrist_2 + c_shoulder_pan*t150 + t35*t122 + t163*s_wrist_2;
   const Pack t238 = c_shoulder_lift*t125 + c_shoulder_pan*t132;
   const Pack t239 = t238*k_a2 + k_a3*t135;
-  const Pack t240 = -t35*t175 + t125*t99 + t36*t176 + t46*t162 + t113*t172 - c_shoulder_pan*t221 + t239*t43 - t163*t45
-      - t225*t27 - t105*t149 + k32*(t29*t172 + t27*t157 + t149*t54 + t159*t43);
-  const Pack t241 = -k_a3*t135 + k_d4*c_shoulder_pan*qd_0 - k_a2*t238;
+  const Pack t240 = t125*t99 - c_shoulder_pan*t221 - t35*t175 + t36*t176 - t225*t27 + t239*t43 + t46*t162 - t163*t45
+      + t113*t172 - t105*t149 + k32*(t29*t172 + t27*t157 + t149*t54 + t159*t43);
+  const Pack t241 = k_d4*qd_0*c_shoulder_pan - k_a2*t238 - k_a3*t135;
   const Pack t242 = k36*(t151*t54 + t28*t157 + c_wrist_2*(t29*t171 + t42*t159))
-      + k2*(c_wrist_2*(t116*t171 + t241*t42) + t151*t105 + t225*t28) + t174*t121 + k9*t237 + t162*k19;
-  const Pack t243 = -t235*qd_2 - (t85*t141 - c_shoulder_pan*t218 + (t157*t11 + t146*t54)*k32 + t52*t125
-                                  + s_shoulder_pan*t214)*qd_0 - qd_1*t236 + t237*t220 + t240*qd_3 - qd_4*t242;
+      + (k2*(c_wrist_2*(t116*t171 + t241*t42) + t225*t28 + t151*t105) + (t174*t121 + (k9*t237 + t162*k19)));
+  const Pack t243 = t237*t220 - t235*qd_2 - qd_1*t236 + t240*qd_3 - qd_4*t242
+      - (t85*t141 + (t52*t125 - c_shoulder_pan*t218 + (t157*t11 + t146*t54)*k32) + s_shoulder_pan*t214)*qd_0;
   const Pack t244 = t42*t122 + s_wrist_2*t171;
-  const Pack t245 = k32*(t34*t159 + t146*t24 + t140*t11 + t29*t167) + t186*t39 - t18*t177
-      + t132*(c_shoulder_pan*t34*k_a2 - k_a2*t24*s_shoulder_pan) + t168*t48 - t47*t136
-      + c_shoulder_lift*((t140*s_shoulder_pan + t125*t34 + t24*t141)*k_a2 - k_a2*t167*c_shoulder_pan);
-  const Pack t246 = k43*(t146*t11 + t29*t159) - s_shoulder_lift*
-      (t206*s_shoulder_lift - c_shoulder_lift*t210 + t132*t83 + t128*t82)
-      + (c_shoulder_lift*t213 + t128*t76 - t132*t80 + s_shoulder_lift*t211)*c_shoulder_lift - t128*t118 - t132*t117;
-  const Pack t247 = qd_3*(t171*t45 - t27*t224 - t46*t170 + t37*t239 + k32*(t37*t159 + t11*t149 + t29*t164 + t146*t27)
-                          + t113*t164 - t103*t149 + t42*t175 - t41*t176);
-  const Pack t248 = qd_4*((t29*t165 + t151*t11 + t146*t28 + t38*t159)*k35 + k19*t170
-                          + (t116*t165 + t28*t233 + t241*t38 + t108*t151)*k1 + t244*k9) + qd_2*t245
-      - qd_1*(k32*(t166*t29 + t31*t159) + t217 + k16*(t158*t11 + t146*t15)) - qd_5*t244*k23 + t246*qd_0 + t247;
+  const Pack t245 = k32*(t34*t159 + (t140*t11 + t29*t167) + t146*t24)
+      + (t186*t39 + (t168*t48 - t47*t136) + (t132*(c_shoulder_pan*k_a2*t34 - k_a2*s_shoulder_pan*t24) - t18*t177)
+         + c_shoulder_lift*((t140*s_shoulder_pan + (t125*t34 + t24*t141))*k_a2 - k_a2*c_shoulder_pan*t167));
+  const Pack t246 = k43*(t146*t11 + t29*t159) - t128*t118 - t132*t117
+      - s_shoulder_lift*(t206*s_shoulder_lift + (t132*t83 + t128*t82) - c_shoulder_lift*t210)
+      + (c_shoulder_lift*t213 + (t128*t76 - t132*t80) + s_shoulder_lift*t211)*c_shoulder_lift;
+  const Pack t247 = t171*t45 + (t42*t175 - t41*t176) - t46*t170 + (t37*t239 - t27*t224) + t113*t164 - t103*t149
+      + k32*(t37*t159 + t11*t149 + (t29*t164 + t146*t27));
+  const Pack t248 = qd_4*((t29*t165 + t151*t11 + t146*t28 + t38*t159)*k35
+                          + (k19*t170 + t244*k9 + (t116*t165 + (t28*t233 + t241*t38) + t108*t151)*k1)) - qd_5*k23*t244
+      + qd_3*t247 + (qd_2*t245 - qd_1*(k32*(t166*t29 + t31*t159) + t217 + k16*(t158*t11 + t146*t15))) + t246*qd_0;
   store(A + 0 * stride, t11);  // (0, 0)
   store(A + 1 * stride, -t15);  // (0, 1)
   store(A + 2 * stride, -t24);  // (0, 2)
@@ -4405,27 +4409,27 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   store(A + 16 * stride, -t44*k1);  // (2, 4)
   store(A + 17 * stride, 0.0);  // (2, 5)
   store(A + 18 * stride, -(t52*s_shoulder_pan + t53*t54 + c_shoulder_pan*t85));  // (3, 0)
-  store(A + 19 * stride, c_shoulder_pan*(-t86 + t87) + t90*s_shoulder_pan - t31*k_d1
+  store(A + 19 * stride, c_shoulder_pan*(-t86 + t87) + (t90*s_shoulder_pan - t31*k_d1)
         + (t10*t11 + t31*t54)*k32);  // (3, 1)
-  store(A + 20 * stride, t47*t23 + t93*s_shoulder_pan + t40*t94 + t34*t98 - t48*t19);  // (3, 2)
-  store(A + 21 * stride, -t26*t45 + t99*s_shoulder_pan + t104*t43 + t46*t25 + (t97 + t105)*t37);  // (3, 3)
-  store(A + 22 * stride, -(t106*t38 + k19*t25 + k9*t107 + t44*t109));  // (3, 4)
+  store(A + 20 * stride, t47*t23 - t48*t19 + t93*s_shoulder_pan + t34*t98 + t40*t94);  // (3, 2)
+  store(A + 21 * stride, t99*s_shoulder_pan - t26*t45 + t46*t25 + (t97 + t105)*t37 + t104*t43);  // (3, 3)
+  store(A + 22 * stride, -(t106*t38 + (k19*t25 + k9*t107) + t44*t109));  // (3, 4)
   store(A + 23 * stride, k23*t107);  // (3, 5)
-  store(A + 24 * stride, -(t94*t54 + s_shoulder_pan*t85 - t52*c_shoulder_pan));  // (4, 0)
-  store(A + 25 * stride, -(t110*s_shoulder_pan + (t29*t10 + t15*t54)*k16 + k_d1*t15 + t90*c_shoulder_pan));  // (4, 1)
-  store(A + 26 * stride, -(t24*t98 + t53*t40 + t93*c_shoulder_pan - t47*t33 + t48*t32));  // (4, 2)
-  store(A + 27 * stride, t27*(k32*t54 - t105) + t46*t36 - t35*t45 + t114*t43 - c_shoulder_pan*t99);  // (4, 3)
-  store(A + 28 * stride, -(t115*k9 + k36*(t44*t29 + t28*t54) + t36*k19 + k2*(t28*t105 + t44*t116)));  // (4, 4)
+  store(A + 24 * stride, -(t94*t54 - t52*c_shoulder_pan + s_shoulder_pan*t85));  // (4, 0)
+  store(A + 25 * stride, -(t110*s_shoulder_pan + (k_d1*t15 + t90*c_shoulder_pan) + (t29*t10 + t15*t54)*k16));  // (4, 1)
+  store(A + 26 * stride, -(t24*t98 + (t93*c_shoulder_pan + (t48*t32 - t47*t33)) + t53*t40));  // (4, 2)
+  store(A + 27 * stride, t27*(k32*t54 - t105) + (t46*t36 - c_shoulder_pan*t99 - t35*t45) + t114*t43);  // (4, 3)
+  store(A + 28 * stride, -(t115*k9 + t36*k19 + k2*(t28*t105 + t44*t116) + k36*(t44*t29 + t28*t54)));  // (4, 4)
   store(A + 29 * stride, t115*k23);  // (4, 5)
-  store(A + 30 * stride, c_shoulder_lift*t117 - s_shoulder_lift*t118 + k38 + (t11*t11 + t29*t29)*k16);  // (5, 0)
-  store(A + 31 * stride, -(k16*t11*t15 + t31*t29*k32 + t51));  // (5, 1)
-  store(A + 32 * stride, (t94 + t91*s_shoulder_pan)*t24 + t34*(t112 + t111) + t48*t39 - t47*t18);  // (5, 2)
-  store(A + 33 * stride, t104*t27 + t42*t45 - t46*t41 + t37*t114);  // (5, 3)
-  store(A + 34 * stride, t28*t119 + t120*k9 + t41*k19 + t38*t121);  // (5, 4)
+  store(A + 30 * stride, c_shoulder_lift*t117 + (k38 + (t11*t11 + t29*t29)*k16) - s_shoulder_lift*t118);  // (5, 0)
+  store(A + 31 * stride, -(k16*t15*t11 + t51 + t31*k32*t29));  // (5, 1)
+  store(A + 32 * stride, (t94 + t91*s_shoulder_pan)*t24 + (t48*t39 - t47*t18) + t34*(t112 + t111));  // (5, 2)
+  store(A + 33 * stride, t104*t27 + (t42*t45 - t46*t41) + t37*t114);  // (5, 3)
+  store(A + 34 * stride, t28*t119 + (t120*k9 + t41*k19) + t38*t121);  // (5, 4)
   store(A + 35 * stride, -t120*k23);  // (5, 5)
-  store(Adqd + 0 * stride, -qd_2*t140 + t146*qd_0 - qd_3*t149 + t151*t152 - qd_1*t158);  // p_x
-  store(Adqd + 1 * stride, t159*qd_0 - qd_3*t164 + t152*t165 + qd_1*t166 - qd_2*t167);  // p_y
-  store(Adqd + 2 * stride, qd_2*t169 + qd_3*t172 + qd_4*(k2*t173 + t174*k1) + qd_1*t145);  // p_z
+  store(Adqd + 0 * stride, t151*t152 - qd_2*t140 + t146*qd_0 - (qd_3*t149 + qd_1*t158));  // p_x
+  store(Adqd + 1 * stride, t159*qd_0 + (t152*t165 - qd_2*t167) + (qd_1*t166 - qd_3*t164));  // p_y
+  store(Adqd + 2 * stride, qd_2*t169 + qd_4*(k2*t173 + t174*k1) + qd_3*t172 + qd_1*t145);  // p_z
   store(Adqd + 3 * stride, t234);  // L_x
   store(Adqd + 4 * stride, t243);  // L_y
   store(Adqd + 5 * stride, t248);  // L_z
@@ -4523,25 +4527,25 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t3 = c_wrist_1*t2;
   const Pack t4 = -t3;
   const Pack t5 = t1*s_wrist_1 + t4;
-  const Pack t6 = s_wrist_1*s_wrist_2*k4 + k5*c_wrist_1;
+  const Pack t6 = s_wrist_1*k4*s_wrist_2 + k5*c_wrist_1;
   const Pack t7 = k_a3*t6;
   const Pack t8 = s_wrist_2*s_wrist_2;
   const Pack t9 = c_wrist_2*c_wrist_2;
-  const Pack t10 = k6 + k7*t8 + k8*t9 + t0;
+  const Pack t10 = k6 + t0 + k7*t8 + k8*t9;
   const Pack t11 = s_wrist_1*t2;
   const Pack t12 = t10*c_wrist_1 - t11;
-  const Pack t13 = -c_wrist_1*t5 + t7 + s_wrist_1*t12;
+  const Pack t13 = t7 - c_wrist_1*t5 + s_wrist_1*t12;
   const Pack t14 = s_wrist_1*t10 + t3;
   const Pack t15 = k9*c_wrist_1*s_wrist_2;
   const Pack t16 = k5*s_wrist_1;
   const Pack t17 = t15 + t16;
   const Pack t18 = t17*k10;
   const Pack t19 = t1*c_wrist_1 + t11;
-  const Pack t20 = s_wrist_1*t14 + t18 + c_wrist_1*t19;
+  const Pack t20 = s_wrist_1*t14 + (t18 + c_wrist_1*t19);
   const Pack t21 = t13*s_elbow + c_elbow*t20;
-  const Pack t22 = t15 + t16 + k11;
+  const Pack t22 = t15 + (t16 + k11);
   const Pack t23 = (-t22*s_elbow + c_elbow*t6)*k_a2;
-  const Pack t24 = c_wrist_1*t14 - s_wrist_1*t19 + t7;
+  const Pack t24 = c_wrist_1*t14 + (t7 - s_wrist_1*t19);
   const Pack t25 = k13 + s_wrist_1*t5 + c_wrist_1*t12;
   const Pack t26 = c_elbow*t24 + t25*s_elbow;
   const Pack t27 = t13*c_elbow - s_elbow*t20;
@@ -4549,10 +4553,10 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t29 = t6*s_elbow;
   const Pack t30 = c_elbow*t22 + t29;
   const Pack t31 = k15*t30;
-  const Pack t32 = -(-c_shoulder_lift*(-t21*s_elbow + t23 + t26*c_elbow)
-                     + s_shoulder_lift*(k14 + s_elbow*t27 + c_elbow*t28))*s_shoulder_lift
-      + (s_shoulder_lift*(c_elbow*t27 - s_elbow*t28 + t23) + c_shoulder_lift*(t21*c_elbow + t31 + t26*s_elbow))*
-      c_shoulder_lift + k16;
+  const Pack t32 = k16 - (-c_shoulder_lift*(t23 - t21*s_elbow + t26*c_elbow)
+                          + s_shoulder_lift*(k14 + s_elbow*t27 + c_elbow*t28))*s_shoulder_lift
+      + (s_shoulder_lift*(c_elbow*t27 + t23 - s_elbow*t28) + c_shoulder_lift*(t21*c_elbow + t31 + t26*s_elbow))*
+      c_shoulder_lift;
   const Pack t33 = 1.0/t32;
   const Pack t34 = (s_shoulder_lift*s_elbow - c_shoulder_lift*c_elbow)*qd_0;
   const Pack t35 = c_wrist_1*t34;
@@ -4563,8 +4567,8 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t40 = qd_1*t39;
   const Pack t41 = c_shoulder_lift*qd_0;
   const Pack t42 = qd_1*t41;
-  const Pack t43 = c_elbow*t40 + t36*qd_2 + s_elbow*t42;
-  const Pack t44 = -c_elbow*t42 + t40*s_elbow + qd_2*t34;
+  const Pack t43 = c_elbow*t40 + s_elbow*t42 + t36*qd_2;
+  const Pack t44 = t40*s_elbow - c_elbow*t42 + qd_2*t34;
   const Pack t45 = t38*qd_3 + t43*s_wrist_1 + c_wrist_1*t44;
   const Pack t46 = qd_1 + qd_2 + qd_3;
   const Pack t47 = t45 + t46*t38;
@@ -4585,15 +4589,15 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t62 = t59*s_wrist_2;
   const Pack t63 = -c_wrist_2*t55;
   const Pack t64 = -qd_4*t53 + t45*s_wrist_2;
-  const Pack t65 = t50 + qd_5 + t51;
-  const Pack t66 = -(t57*s_wrist_3 - t53*c_wrist_3)*t65*k7;
+  const Pack t65 = t50 + (qd_5 + t51);
+  const Pack t66 = -(t57*s_wrist_3 - t53*c_wrist_3)*(t65*k7);
   const Pack t67 = qd_0*qd_0;
   const Pack t68 = (qd_1*qd_1 + c_shoulder_lift*c_shoulder_lift*t67)*k_a2 + s_shoulder_lift*k22;
   const Pack t69 = s_elbow*t68;
-  const Pack t70 = c_shoulder_lift*(s_shoulder_lift*k_a2*t67 - k22);
+  const Pack t70 = c_shoulder_lift*(s_shoulder_lift*(k_a2*t67) - k22);
   const Pack t71 = c_elbow*t70;
   const Pack t72 = t36*t34;
-  const Pack t73 = t69 + t71 - t72*k_a3;
+  const Pack t73 = t69 + (t71 - t72*k_a3);
   const Pack t74 = t73*s_wrist_1;
   const Pack t75 = t48*t46;
   const Pack t76 = qd_1 + qd_2;
@@ -4602,29 +4606,29 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t79 = c_wrist_1*t78;
   const Pack t80 = t43*k_a3;
   const Pack t81 = t48*t48;
-  const Pack t82 = t40*k23 + t36*k_a3*t76;
+  const Pack t82 = t40*k23 + t36*(k_a3*t76);
   const Pack t83 = t65*k7*(c_wrist_3*t57 + t53*s_wrist_3);
   const Pack t84 = ((t54*k8 + k21*t64) + (-t66*c_wrist_3 + ((t74 + k_d4*t75 - t49*k_d4 - t79)*c_wrist_2
-                                                            + (t80 - (t38*t38 + t81)*k_d4 + t82)*s_wrist_2)*k4))
-      + ((k21*t53*t57 - t83*s_wrist_3) - k0*t49);
+                                                            + (t80 + t82 - (t38*t38 + t81)*k_d4)*s_wrist_2)*k4))
+      + ((k21*t57*t53 - t83*s_wrist_3) - k0*t49);
   const Pack t85 = t48*(k6*t46 + t61) + k_d4*(t62 + t63) + t84;
   const Pack t86 = t76*k24 + t36*k25;
   const Pack t87 = t36*k24 + k27*t76;
   const Pack t88 = -t45*c_wrist_2 + t52*qd_4;
   const Pack t89 = -k0*t57 + t52*k21;
-  const Pack t90 = -t66*s_wrist_3 + k28*t88 + k2*t58 + t83*c_wrist_3
-      + (-t46*t38*k_d4 + t73*c_wrist_1 + t45*k_d4 + s_wrist_1*t78)*k4 + t89*t52;
+  const Pack t90 = k28*t88 - t66*s_wrist_3 + (k2*t58 + t89*t52 + t83*c_wrist_3)
+      + (t73*c_wrist_1 - t46*k_d4*t38 + t45*k_d4 + s_wrist_1*t78)*k4;
   const Pack t91 = t46*t46;
-  const Pack t92 = (t89 + k8*t57)*t53 + k7*t64 + k2*t49;
+  const Pack t92 = (t89 + k8*t57)*t53 + k2*t49 + k7*t64;
   const Pack t93 = t88*k4;
-  const Pack t94 = t52*k4*t57;
-  const Pack t95 = k5*(t80 + t82) + t45*k6 + t90*c_wrist_2 + t91*k18 + t92*s_wrist_2 - (t93 + t94)*k_d4 - t38*t61;
-  const Pack t96 = -k_a3*(k17*t47 + t56 + t60) - c_wrist_1*t85 + t76*t86 + t40*k26 - t36*t87 + t95*s_wrist_1;
-  const Pack t97 = s_wrist_1*t85 + t95*c_wrist_1 + k29*t44 - t87*t34;
+  const Pack t94 = t52*(k4*t57);
+  const Pack t95 = k5*(t80 + t82) + t91*k18 - t38*t61 + t45*k6 - (t93 + t94)*k_d4 + t92*s_wrist_2 + t90*c_wrist_2;
+  const Pack t96 = t76*t86 + t40*k26 - t36*t87 - k_a3*(k17*t47 + t56 + t60) + t95*s_wrist_1 - c_wrist_1*t85;
+  const Pack t97 = s_wrist_1*t85 + (t95*c_wrist_1 + (k29*t44 - t87*t34));
   const Pack t98 = t39*k30 + qd_1*k31;
   const Pack t99 = k14*t39 + qd_1*k30;
-  const Pack t100 = tau_0 + s_shoulder_lift*(-t96*s_elbow + c_elbow*t97 + (k14*qd_1 + t98)*t41)
-      + c_shoulder_lift*(qd_1*t99 + c_elbow*t96 - t39*t98 + (k5*t47 - t56 + (t36*t76 + t43)*k11 - t60)*k_a2
+  const Pack t100 = tau_0 + s_shoulder_lift*((k14*qd_1 + t98)*t41 - t96*s_elbow + c_elbow*t97)
+      + c_shoulder_lift*(qd_1*t99 - t39*t98 + (k5*t47 + (t36*t76 + t43)*k11 - t56 - t60)*k_a2 + c_elbow*t96
                          + s_elbow*t97);
   const Pack t101 = k7*t9 + k8*t8;
   const Pack t102 = t101 + t18;
@@ -4634,7 +4638,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t106 = c_wrist_2*k21;
   const Pack t107 = t106 + k18;
   const Pack t108 = t107*s_wrist_1;
-  const Pack t109 = -t105 + t108 + c_wrist_2*k35 + k24;
+  const Pack t109 = t108 + (c_wrist_2*k35 + k24) - t105;
   const Pack t110 = t107*c_wrist_1 + s_wrist_1*t104;
   const Pack t111 = t110*c_elbow;
   const Pack t112 = c_shoulder_lift*(t109*s_elbow - t111);
@@ -4642,9 +4646,9 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t114 = t109*c_elbow;
   const Pack t115 = t33*(t112 + (t113 + t114)*s_shoulder_lift);
   const Pack t116 = t115*t32;
-  const Pack t117 = t33*(t112 + s_shoulder_lift*(t113 + t114 + k36*c_wrist_2 + k30));
+  const Pack t117 = t33*(t112 + s_shoulder_lift*(t113 + (k36*c_wrist_2 + k30) + t114));
   const Pack t118 = t32*t117;
-  const Pack t119 = -t118*t117 + t31 + k37 + t102;
+  const Pack t119 = t31 + (k37 + t102) - t118*t117;
   const Pack t120 = 1.0/t119;
   const Pack t121 = t120*(k_a2*t30 + t103 - t118*t115);
   const Pack t122 = t121*t119;
@@ -4653,59 +4657,59 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack t125 = t33*(-c_shoulder_lift*(t111 + t124*s_elbow) + s_shoulder_lift*(t113 - t124*c_elbow));
   const Pack t126 = t101 + k38;
   const Pack t127 = t126 + k_a3*t17;
-  const Pack t128 = t120*(t127 - t118*t125 + (t29 + c_elbow*t17)*k_a2);
+  const Pack t128 = t120*(t127 + (t29 + c_elbow*t17)*k_a2 - t118*t125);
   const Pack t129 = 1.0/t123;
-  const Pack t130 = (-t116*t125 + t127 - t128*t122)*t129;
+  const Pack t130 = (t127 - t116*t125 - t128*t122)*t129;
   const Pack t131 = t123*t130;
   const Pack t132 = s_wrist_1*c_elbow + c_wrist_1*s_elbow;
-  const Pack t133 = t33*(s_shoulder_lift*s_wrist_2*(s_wrist_1*s_elbow*k7 - c_wrist_1*c_elbow*k7)
-                         - c_shoulder_lift*t132*k7*s_wrist_2);
+  const Pack t133 = t33*(s_shoulder_lift*s_wrist_2*(s_wrist_1*k7*s_elbow - c_wrist_1*k7*c_elbow)
+                         - c_shoulder_lift*k7*s_wrist_2*t132);
   const Pack t134 = c_wrist_2*k7;
   const Pack t135 = (t118*t133 + t134)*t120;
   const Pack t136 = t129*(t116*t133 + t134 - t135*t122);
   const Pack t137 = t125*t32;
   const Pack t138 = t119*t128;
-  const Pack t139 = -t131*t130 + t126 - t138*t128 - t125*t137;
+  const Pack t139 = t126 - t125*t137 - t138*t128 - t131*t130;
   const Pack t140 = 1.0/t139;
-  const Pack t141 = (-t131*t136 + t133*t137 + t134 - t138*t135)*t140;
+  const Pack t141 = (t133*t137 + t134 - t138*t135 - t131*t136)*t140;
   const Pack t142 = k33*c_wrist_2 + k0;
   const Pack t143 = t11 - s_wrist_2*k35 + c_wrist_1*t142;
   const Pack t144 = s_wrist_1*t142 + t4;
   const Pack t145 = t33*(c_shoulder_lift*(k36*s_wrist_2 - c_elbow*t143 + s_elbow*t144)
                          + s_shoulder_lift*(c_elbow*t144 + s_elbow*t143));
-  const Pack t146 = s_wrist_1*c_wrist_2*k35;
-  const Pack t147 = t120*(t118*t145 - (t106 + t146 + t132*k36*c_wrist_2));
-  const Pack t148 = t129*(-t122*t147 - (t106 + t146) + t116*t145);
+  const Pack t146 = s_wrist_1*k35*c_wrist_2;
+  const Pack t147 = t120*(t118*t145 - (t106 + t146 + t132*(k36*c_wrist_2)));
+  const Pack t148 = t129*(t116*t145 - (t106 + t146) - t122*t147);
   const Pack t149 = t123*t148;
   const Pack t150 = t119*t147;
-  const Pack t151 = (k2*c_wrist_2 - t138*t147 - t148*t131 + t145*t137)*t140;
+  const Pack t151 = (k2*c_wrist_2 + t145*t137 - t138*t147 - t148*t131)*t140;
   const Pack t152 = t151*t139;
   const Pack t153 = t32*t145;
-  const Pack t154 = -t149*t148 + k0 - t150*t147 - t151*t152 - t153*t145;
+  const Pack t154 = k0 - t153*t145 - t150*t147 - t149*t148 - t151*t152;
   const Pack t155 = 1.0/t154;
-  const Pack t156 = (-t150*t135 - t153*t133 - t141*t152 - t149*t136)*t155;
+  const Pack t156 = -(t150*t135 + t153*t133 + t149*t136 + t141*t152)*t155;
   const Pack t157 = t48*t38;
   const Pack t158 = k6*t157;
   const Pack t159 = (t69 + t71)*k11 + t158;
-  const Pack t160 = k17*(t81 + t91) + t93 + t94;
+  const Pack t160 = k17*(t81 + t91) + t94 + t93;
   const Pack t161 = -t160*c_wrist_1;
-  const Pack t162 = t62 + t63 + k5*t157;
+  const Pack t162 = t62 + k5*t157 + t63;
   const Pack t163 = s_wrist_1*t162;
   const Pack t164 = -t90*s_wrist_2 + ((c_wrist_2*t92 + (k18*t75 + k41*t49)) + (t79 - t74)*k17);
   const Pack t165 = (-t34*t86 + (t161 + t163)*k_a3) + (t44*k24 + t164);
-  const Pack t166 = t159 + c_shoulder_lift*(k39 + (qd_1*k40 + t99)*qd_0) + t165
-      - k_a2*(-c_elbow*(t72*k42 + t161 + t163) + s_elbow*(-t160*s_wrist_1 + t77*k11 - c_wrist_1*t162));
-  const Pack t167 = -t166 + tau_1 + t100*t117;
-  const Pack t168 = t115*t100 - t121*t167 - (t159 + t165) + tau_2;
-  const Pack t169 = -t167*t128 + tau_3 - (t164 + t158) + t125*t100 - t168*t130;
-  const Pack t170 = -t168*t148 + tau_4 - t145*t100 + t84 - t151*t169 - t167*t147;
-  const Pack t171 = 1.0/(-t123*t136*t136 + k7 - t119*t135*t135 - t32*t133*t133 - t141*t141*t139 - t154*t156*t156)*
-      (-t141*t169 - t133*t100 + tau_5 - t168*t136 - t170*t156 - t167*t135 - k7*t64);
+  const Pack t166 = t159 + c_shoulder_lift*(k39 + (qd_1*k40 + t99)*qd_0)
+      - k_a2*(-c_elbow*(t72*k42 + t161 + t163) + s_elbow*(t77*k11 - t160*s_wrist_1 - c_wrist_1*t162)) + t165;
+  const Pack t167 = tau_1 - t166 + t100*t117;
+  const Pack t168 = t115*t100 + (tau_2 - (t159 + t165)) - t121*t167;
+  const Pack t169 = tau_3 - (t164 + t158) + t125*t100 - t167*t128 - t168*t130;
+  const Pack t170 = tau_4 + t84 - t145*t100 - t167*t147 - t168*t148 - t151*t169;
+  const Pack t171 = 1.0/(k7 - t32*t133*t133 - t119*t135*t135 - t123*t136*t136 - t141*t139*t141 - t154*t156*t156)*
+      (tau_5 - k7*t64 - t133*t100 - t167*t135 - t168*t136 - t141*t169 - t170*t156);
   const Pack t172 = -t156*t171 + t170*t155;
-  const Pack t173 = -t141*t171 + t169*t140 - t151*t172;
-  const Pack t174 = -t171*t136 - t148*t172 - t173*t130 + t168*t129;
-  const Pack t175 = -t135*t171 - t173*t128 - t172*t147 - t121*t174 + t167*t120;
-  store(qdd + 0 * stride, t33*t100 + t173*t125 + t117*t175 - t172*t145 - t171*t133 + t115*t174);  // shoulder_pan
+  const Pack t173 = t169*t140 - t141*t171 - t151*t172;
+  const Pack t174 = t168*t129 - t171*t136 - t148*t172 - t173*t130;
+  const Pack t175 = t167*t120 - t135*t171 - t172*t147 - t173*t128 - t121*t174;
+  store(qdd + 0 * stride, t33*t100 - t171*t133 - t172*t145 + t173*t125 + t115*t174 + t117*t175);  // shoulder_pan
   store(qdd + 1 * stride, t175);  // shoulder_lift
   store(qdd + 2 * stride, t174);  // elbow
   store(qdd + 3 * stride, t173);  // wrist_1
@@ -4824,7 +4828,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t8 = t4*s_wrist_1 + t7;
   const Pack t9 = s_wrist_2*s_wrist_2;
   const Pack t10 = c_wrist_2*c_wrist_2;
-  const Pack t11 = k7 + k8*t9 + k9*t10 + t3;
+  const Pack t11 = k7 + t3 + k8*t9 + k9*t10;
   const Pack t12 = s_wrist_1*t5;
   const Pack t13 = t11*c_wrist_1 - t12;
   const Pack t14 = t2 - c_wrist_1*t8 + s_wrist_1*t13;
@@ -4834,44 +4838,44 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t18 = t16 + t17;
   const Pack t19 = t18*k11;
   const Pack t20 = t4*c_wrist_1 + t12;
-  const Pack t21 = s_wrist_1*t15 + t19 + c_wrist_1*t20;
+  const Pack t21 = s_wrist_1*t15 + (t19 + c_wrist_1*t20);
   const Pack t22 = t14*c_elbow - s_elbow*t21;
   const Pack t23 = k12 + s_wrist_1*t8 + c_wrist_1*t13;
-  const Pack t24 = c_wrist_1*t15 - s_wrist_1*t20 + t2;
+  const Pack t24 = c_wrist_1*t15 + (t2 - s_wrist_1*t20);
   const Pack t25 = -c_elbow*t23 + s_elbow*t24;
-  const Pack t26 = t16 + t17 + k14;
+  const Pack t26 = t16 + (t17 + k14);
   const Pack t27 = k_a2*(t1*c_elbow - t26*s_elbow);
   const Pack t28 = c_elbow*t24 + t23*s_elbow;
   const Pack t29 = t14*s_elbow + c_elbow*t21;
   const Pack t30 = t1*s_elbow;
   const Pack t31 = c_elbow*t26 + t30;
   const Pack t32 = t31*k15;
-  const Pack t33 = -s_shoulder_lift*(s_shoulder_lift*(k0 + t22*s_elbow + c_elbow*t25)
-                                     - c_shoulder_lift*(t27 + c_elbow*t28 - s_elbow*t29))
+  const Pack t33 = k16 - s_shoulder_lift*(s_shoulder_lift*(k0 + t22*s_elbow + c_elbow*t25)
+                                          - c_shoulder_lift*(t27 + c_elbow*t28 - s_elbow*t29))
       + c_shoulder_lift*(c_shoulder_lift*(t28*s_elbow + t32 + c_elbow*t29)
-                         + s_shoulder_lift*(t27 - s_elbow*t25 + t22*c_elbow)) + k16;
+                         + s_shoulder_lift*(t27 - s_elbow*t25 + t22*c_elbow));
   const Pack t34 = 1.0/t33;
   const Pack t35 = (k17 + k18*c_wrist_2)*s_wrist_2;
   const Pack t36 = c_wrist_1*t35;
   const Pack t37 = c_wrist_2*k19;
   const Pack t38 = t37 + k20;
   const Pack t39 = t38*s_wrist_1;
-  const Pack t40 = -t36 + t39 + c_wrist_2*k21 + k22;
+  const Pack t40 = t39 + (c_wrist_2*k21 + k22) - t36;
   const Pack t41 = t38*c_wrist_1 + s_wrist_1*t35;
   const Pack t42 = t41*c_elbow;
   const Pack t43 = c_shoulder_lift*(t40*s_elbow - t42);
   const Pack t44 = t41*s_elbow;
   const Pack t45 = t40*c_elbow;
   const Pack t46 = t34*(t43 + (t44 + t45)*s_shoulder_lift);
-  const Pack t47 = s_wrist_1*c_wrist_2*k21;
-  const Pack t48 = t34*(t43 + s_shoulder_lift*(t44 + t45 + k23*c_wrist_2 + k24));
+  const Pack t47 = s_wrist_1*k21*c_wrist_2;
+  const Pack t48 = t34*(t43 + s_shoulder_lift*(t44 + (k23*c_wrist_2 + k24) + t45));
   const Pack t49 = t33*t48;
   const Pack t50 = k8*t10 + k9*t9;
   const Pack t51 = t50 + t19;
-  const Pack t52 = -t49*t48 + t32 + k25 + t51;
+  const Pack t52 = t32 + (k25 + t51) - t49*t48;
   const Pack t53 = 1.0/t52;
   const Pack t54 = k26 + t51;
-  const Pack t55 = t53*(-t49*t46 + t54 + t31*k_a2);
+  const Pack t55 = t53*(t54 + t31*k_a2 - t49*t46);
   const Pack t56 = t55*t52;
   const Pack t57 = k17*c_wrist_2 + k4;
   const Pack t58 = t12 - s_wrist_2*k21 + c_wrist_1*t57;
@@ -4879,11 +4883,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t60 = t34*(c_shoulder_lift*(k23*s_wrist_2 - c_elbow*t58 + s_elbow*t59)
                         + s_shoulder_lift*(c_elbow*t59 + s_elbow*t58));
   const Pack t61 = s_wrist_1*c_elbow + c_wrist_1*s_elbow;
-  const Pack t62 = t53*(t49*t60 - (t37 + t47 + t61*k23*c_wrist_2));
+  const Pack t62 = t53*(t49*t60 - (t37 + t47 + t61*(k23*c_wrist_2)));
   const Pack t63 = t33*t46;
-  const Pack t64 = t54 - t55*t56 - t46*t63;
+  const Pack t64 = t54 - t46*t63 - t55*t56;
   const Pack t65 = 1.0/t64;
-  const Pack t66 = (-(t37 + t47) - t56*t62 + t60*t63)*t65;
+  const Pack t66 = (t60*t63 - (t37 + t47) - t56*t62)*t65;
   const Pack t67 = t33*t60;
   const Pack t68 = t52*t62;
   const Pack t69 = t64*t66;
@@ -4896,11 +4900,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t76 = t64*t75;
   const Pack t77 = t52*t74;
   const Pack t78 = t33*t73;
-  const Pack t79 = -t75*t76 - t77*t74 + t70 - t78*t73;
+  const Pack t79 = t70 - t78*t73 - t77*t74 - t75*t76;
   const Pack t80 = 1.0/t79;
-  const Pack t81 = (k6*c_wrist_2 - t66*t76 + t60*t78 - t77*t62)*t80;
+  const Pack t81 = (k6*c_wrist_2 + t60*t78 - t77*t62 - t66*t76)*t80;
   const Pack t82 = t79*t81;
-  const Pack t83 = -t67*t60 + k4 - t68*t62 - t66*t69 - t82*t81;
+  const Pack t83 = k4 - t67*t60 - t68*t62 - t66*t69 - t82*t81;
   const Pack t84 = 1.0/t83;
   const Pack t85 = qd_1 + qd_2 + qd_3;
   const Pack t86 = t85*c_wrist_2;
@@ -4952,10 +4956,10 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t132 = qd_1*t89;
   const Pack t133 = t94*qd_2;
   const Pack t134 = qd_1*t87;
-  const Pack t135 = c_elbow*t132 + t133 + s_elbow*t134;
+  const Pack t135 = c_elbow*t132 + s_elbow*t134 + t133;
   const Pack t136 = t96*qd_3;
   const Pack t137 = qd_2*t91;
-  const Pack t138 = t137 - c_elbow*t134 + t132*s_elbow;
+  const Pack t138 = t137 + (t132*s_elbow - c_elbow*t134);
   const Pack t139 = t135*c_wrist_1 + t136 - t138*s_wrist_1;
   const Pack t140 = -k4*t105 + t98*k19;
   const Pack t141 = k9*t105;
@@ -4970,7 +4974,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t150 = t149*t149;
   const Pack t151 = t91*t91;
   const Pack t152 = k_a3*t150 + k_a3*t151;
-  const Pack t153 = -t127*s_elbow + t148 + t152;
+  const Pack t153 = t148 - t127*s_elbow + t152;
   const Pack t154 = c_wrist_1*t153;
   const Pack t155 = t94*t91;
   const Pack t156 = t122 - k_a3*t155;
@@ -4985,7 +4989,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t165 = t164*t129;
   const Pack t166 = qd_4*t98;
   const Pack t167 = t166 - t144*c_wrist_2;
-  const Pack t168 = t163 + (t144*k_d4 + t165 + s_wrist_1*t153 + t157*c_wrist_1)*k1 + k31*t167;
+  const Pack t168 = t163 + ((t144*k_d4 + t165 + (s_wrist_1*t153 + t157*c_wrist_1))*k1 + k31*t167);
   const Pack t169 = t129*t130 + ((t131*t96 + (c_wrist_2*t147 + (t154 - t158)*k29)) - t168*s_wrist_2);
   const Pack t170 = (t122 + t128)*k14 + t169;
   const Pack t171 = k10*t98;
@@ -4996,7 +5000,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t176 = t175*s_wrist_2;
   const Pack t177 = k2*t129;
   const Pack t178 = t96*t177;
-  const Pack t179 = t174 + t176 + t178;
+  const Pack t179 = t174 + t178 + t176;
   const Pack t180 = s_wrist_1*t179;
   const Pack t181 = t167*k1;
   const Pack t182 = t98*k1;
@@ -5014,15 +5018,16 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t194 = qd_1*k36;
   const Pack t195 = qd_1*k24;
   const Pack t196 = k0*t89 + t195;
-  const Pack t197 = t170 - k_a2*(-c_elbow*(t180 + t155*k32 + t188) + (-t187*s_wrist_1 - c_wrist_1*t179 + t189)*s_elbow)
-      + t193 + c_shoulder_lift*(k35 + (t194 + t196)*qd_0);
+  const Pack t197 = t170 + (t193 + c_shoulder_lift*(k35 + (t194 + t196)*qd_0)
+                            - k_a2*(-c_elbow*(t180 + (t155*k32 + t188)) + (t189 - t187*s_wrist_1 - c_wrist_1*t179)*
+                                    s_elbow));
   const Pack t198 = t129*k20 + k38*t85;
   const Pack t199 = -t129*t198 + t184*k20;
   const Pack t200 = t135*k_a3;
   const Pack t201 = k_a3*t149;
   const Pack t202 = t94*t201;
   const Pack t203 = t202 + t132*k39;
-  const Pack t204 = t147*s_wrist_2 - (t181 + t183)*k_d4 + c_wrist_2*t168 + t144*k7 + t199 + k2*(t200 + t203);
+  const Pack t204 = t147*s_wrist_2 + (t144*k7 + k2*(t200 + t203) + t199 - (t181 + t183)*k_d4) + c_wrist_2*t168;
   const Pack t205 = t94*k22 + k40*t149;
   const Pack t206 = -t205*t91;
   const Pack t207 = t96*t198;
@@ -5030,10 +5035,10 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t209 = -k_d4*t185 - k_d4*(t129*t129);
   const Pack t210 = k_d4*t85;
   const Pack t211 = t96*t210;
-  const Pack t212 = t146*k19 + (-k4*t139 + ((t209 + t200 + t203)*s_wrist_2
-                                            + c_wrist_2*(t158 + t211 - t154 - t139*k_d4))*k1);
+  const Pack t212 = t146*k19 + (-k4*t139 + ((t209 + (t200 + t203))*s_wrist_2
+                                            + c_wrist_2*(t158 + t211 - (t154 + t139*k_d4)))*k1);
   const Pack t213 = t208 + k_d4*(t174 + t176) + t212;
-  const Pack t214 = t138*k37 + c_wrist_1*t204 + t206 + s_wrist_1*t213;
+  const Pack t214 = t138*k37 + t206 + c_wrist_1*t204 + s_wrist_1*t213;
   const Pack t215 = t89*k24;
   const Pack t216 = t215 + qd_1*k41;
   const Pack t217 = t173*s_wrist_2;
@@ -5041,31 +5046,31 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t219 = c_wrist_2*t175;
   const Pack t220 = -t94*t205;
   const Pack t221 = t149*t191 + t220;
-  const Pack t222 = -k_a3*(t217 + t144*k29 + t218 + t219) + t221 + t132*k42 - c_wrist_1*t213 + s_wrist_1*t204;
+  const Pack t222 = t221 + t132*k42 - k_a3*(t217 + (t144*k29 + t218) + t219) - c_wrist_1*t213 + s_wrist_1*t204;
   const Pack t223 = -t89*t216;
   const Pack t224 = qd_1*t196 + t223;
   const Pack t225 = t149*k14;
   const Pack t226 = t177*t85 + (-t219 + t94*t225);
-  const Pack t227 = tau_0 + s_shoulder_lift*(c_elbow*t214 + k0*t134 + t216*t87 - s_elbow*t222)
-      + c_shoulder_lift*(t224 + (t135*k14 - t217 + t144*k2 + t226)*k_a2 + c_elbow*t222 + t214*s_elbow);
-  const Pack t228 = -t197 + t48*t227 + tau_1;
-  const Pack t229 = -(t170 + t193) + t46*t227 + tau_2 - t55*t228;
-  const Pack t230 = tau_3 - t228*t74 - t75*t229 - (t169 + t192) + t227*t73;
-  const Pack t231 = tau_4 + t117 - t81*t230 - t66*t229 - t228*t62 + t212 - t60*t227;
-  const Pack t232 = t34*(s_shoulder_lift*s_wrist_2*(s_wrist_1*s_elbow*k8 - c_wrist_1*c_elbow*k8)
-                         - c_shoulder_lift*t61*k8*s_wrist_2);
+  const Pack t227 = tau_0 + s_shoulder_lift*(c_elbow*t214 + (k0*t134 + t216*t87) - s_elbow*t222)
+      + c_shoulder_lift*(t224 + (t135*k14 + t144*k2 - t217 + t226)*k_a2 + c_elbow*t222 + t214*s_elbow);
+  const Pack t228 = tau_1 - t197 + t48*t227;
+  const Pack t229 = tau_2 - (t170 + t193) + t46*t227 - t55*t228;
+  const Pack t230 = tau_3 - (t169 + t192) + t227*t73 - t228*t74 - t75*t229;
+  const Pack t231 = tau_4 + t117 + t212 - t60*t227 - t228*t62 - t66*t229 - t81*t230;
+  const Pack t232 = t34*(s_shoulder_lift*s_wrist_2*(s_wrist_1*k8*s_elbow - c_wrist_1*k8*c_elbow)
+                         - c_shoulder_lift*k8*s_wrist_2*t61);
   const Pack t233 = c_wrist_2*k8;
   const Pack t234 = t53*(t49*t232 + t233);
-  const Pack t235 = (-t56*t234 + t233 + t232*t63)*t65;
-  const Pack t236 = (t232*t78 - t77*t234 + t233 - t235*t76)*t80;
-  const Pack t237 = t84*(-t67*t232 - t68*t234 - t82*t236 - t235*t69);
-  const Pack t238 = 1.0/(-t237*t237*t83 - t79*t236*t236 - t64*t235*t235 + k8 - t52*t234*t234 - t33*t232*t232);
-  const Pack t239 = (-t230*t236 - t228*t234 + tau_5 - t232*t227 - t231*t237 - t146*k8 - t235*t229)*t238;
+  const Pack t235 = (t233 + t232*t63 - t56*t234)*t65;
+  const Pack t236 = (t232*t78 + t233 - t77*t234 - t235*t76)*t80;
+  const Pack t237 = -t84*(t67*t232 + t68*t234 + t235*t69 + t82*t236);
+  const Pack t238 = 1.0/(k8 - t33*t232*t232 - t52*t234*t234 - t64*t235*t235 - t79*t236*t236 - t237*t83*t237);
+  const Pack t239 = (tau_5 - t146*k8 - t232*t227 - t228*t234 - t235*t229 - t230*t236 - t231*t237)*t238;
   const Pack t240 = t84*t231 - t237*t239;
   const Pack t241 = t230*t80 - t236*t239 - t81*t240;
-  const Pack t242 = -t66*t240 - t75*t241 + t65*t229 - t235*t239;
-  const Pack t243 = -t55*t242 - t74*t241 - t239*t234 + t53*t228 - t240*t62;
-  const Pack t244 = t46*t242 - t60*t240 + t34*t227 + t48*t243 - t232*t239 + t241*t73;
+  const Pack t242 = t65*t229 - t235*t239 - t66*t240 - t75*t241;
+  const Pack t243 = t53*t228 - t239*t234 - t240*t62 - t74*t241 - t55*t242;
+  const Pack t244 = t46*t242 + (t34*t227 - t232*t239 - t60*t240 + t241*t73) + t48*t243;
   const Pack t245 = k24*t87;
   const Pack t246 = -t90 + t88;
   const Pack t247 = t246*k33;
@@ -5075,7 +5080,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t251 = t250 + c_wrist_1*t246;
   const Pack t252 = t251*c_wrist_2;
   const Pack t253 = t251*s_wrist_2;
-  const Pack t254 = t171*t252 + t253*t102*k1;
+  const Pack t254 = t171*t252 + t253*k1*t102;
   const Pack t255 = t244*s_shoulder_lift + t134;
   const Pack t256 = c_elbow*t255;
   const Pack t257 = qd_2*t246 + t256;
@@ -5085,7 +5090,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t261 = t133 + s_elbow*t255;
   const Pack t262 = -t259*c_elbow + t261;
   const Pack t263 = t251*qd_3;
-  const Pack t264 = t260*c_wrist_1 - s_wrist_1*t262 + t263;
+  const Pack t264 = t260*c_wrist_1 + t263 - s_wrist_1*t262;
   const Pack t265 = t254 + t264*k1;
   const Pack t266 = t265*s_wrist_2;
   const Pack t267 = s_wrist_1*t246 + t95;
@@ -5105,7 +5110,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t281 = c_shoulder_lift*(-t124*k15 + k28);
   const Pack t282 = (-k_a2*s_shoulder_lift*s_shoulder_lift + c_shoulder_lift*t125)*t119 + t120;
   const Pack t283 = t155*k11;
-  const Pack t284 = c_elbow*t281 - t282*s_elbow + t283;
+  const Pack t284 = c_elbow*t281 + t283 - t282*s_elbow;
   const Pack t285 = t281*s_elbow;
   const Pack t286 = c_elbow*t282;
   const Pack t287 = t94*t94;
@@ -5120,32 +5125,32 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t296 = t251*t5 - k4*t267;
   const Pack t297 = k44*t105;
   const Pack t298 = (-t293*s_wrist_3 + t295*c_wrist_3) + (t98*t296 + (t297*t267 - t253*t140));
-  const Pack t299 = (t284*s_wrist_1 + c_wrist_1*t290 + t291 + k_d4*t269)*k1 + k31*t279 + t298;
+  const Pack t299 = (t284*s_wrist_1 + t291 + c_wrist_1*t290 + k_d4*t269)*k1 + t298 + k31*t279;
   const Pack t300 = -qd_4*t252;
   const Pack t301 = t269*s_wrist_2 + t300;
-  const Pack t302 = (t140*t252 + t141*t252) + (t102*t296 + k9*t102*t267);
-  const Pack t303 = k6*t264 + t301*k8 + t302;
+  const Pack t302 = (t140*t252 + t141*t252) + (t102*t296 + k9*t267*t102);
+  const Pack t303 = k6*t264 + t302 + t301*k8;
   const Pack t304 = t274 + (k_a3*t260 + t275);
   const Pack t305 = t246*t201;
   const Pack t306 = t267*k20;
   const Pack t307 = -t306*t129 - t267*t198;
-  const Pack t308 = -(t277 + t280)*k_d4 + t299*c_wrist_2 + s_wrist_2*t303 + (t304 + t305)*k2 + t307 + k7*t269;
+  const Pack t308 = (t304 + t305)*k2 + (t307 + k7*t269) - (t277 + t280)*k_d4 + s_wrist_2*t303 + t299*c_wrist_2;
   const Pack t309 = -t265*c_wrist_2;
   const Pack t310 = t270*s_wrist_2;
   const Pack t311 = s_wrist_1*t290;
   const Pack t312 = t251*t210;
   const Pack t313 = t284*c_wrist_1;
   const Pack t314 = -t96*k45;
-  const Pack t315 = t314*t251 + (t305 - t129*t267*k45);
+  const Pack t315 = t314*t251 + (t305 - t129*k45*t267);
   const Pack t316 = k31*t102;
   const Pack t317 = (t99*t252 + t253*t316) + (-t295*s_wrist_3 + (-t293*c_wrist_3 + (t102*t267 + t105*t252)*k19));
-  const Pack t318 = ((c_wrist_2*(-t264*k_d4 + t311 + t312 - t313) + (t304 + t315)*s_wrist_2)*k1 + t301*k19)
+  const Pack t318 = ((c_wrist_2*(t311 + (t312 - t313) - t264*k_d4) + (t304 + t315)*s_wrist_2)*k1 + t301*k19)
       + (t317 - k4*t264);
   const Pack t319 = k7*t85*t251 + (t306*t96 + t251*t198);
-  const Pack t320 = k_d4*(t309 + t310) + t318 + t319;
-  const Pack t321 = t249 - k_a3*(t266 + k29*t269 + t273) + (t274 + t275)*k14 + s_wrist_1*t308 - c_wrist_1*t320;
+  const Pack t320 = k_d4*(t309 + t310) + t319 + t318;
+  const Pack t321 = t249 + (t274 + t275)*k14 - k_a3*(t266 + (k29*t269 + t273)) + s_wrist_1*t308 - c_wrist_1*t320;
   const Pack t322 = -t248*t91 + t220;
-  const Pack t323 = c_wrist_1*t308 + s_wrist_1*t320 + t322 + t262*k37;
+  const Pack t323 = c_wrist_1*t308 + (t322 + t262*k37) + s_wrist_1*t320;
   const Pack t324 = t242 + t243;
   const Pack t325 = -t258 + t132;
   const Pack t326 = s_elbow*t325;
@@ -5155,56 +5160,56 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t330 = s_wrist_1*t329;
   const Pack t331 = t328 + t143 + t330;
   const Pack t332 = c_wrist_2*t331;
-  const Pack t333 = t242 + t243 + t241;
+  const Pack t333 = t242 + t241 + t243;
   const Pack t334 = s_wrist_2*t333;
-  const Pack t335 = -t332 + t334 + t166;
-  const Pack t336 = t123 + k_a2*t243 + t126;
+  const Pack t335 = t334 + t166 - t332;
+  const Pack t336 = t123 + t126 + k_a2*t243;
   const Pack t337 = -t336*s_elbow + t148;
   const Pack t338 = t337 + t152;
   const Pack t339 = s_wrist_1*t338;
   const Pack t340 = c_elbow*t336;
-  const Pack t341 = t340 + k_a3*t324 + t156;
+  const Pack t341 = t340 + (k_a3*t324 + t156);
   const Pack t342 = c_wrist_1*t341;
   const Pack t343 = t339 + t342;
-  const Pack t344 = k31*t335 + t163 + (t165 + k_d4*t331 + t343)*k1;
+  const Pack t344 = k31*t335 + t163 + (t165 + t343 + k_d4*t331)*k1;
   const Pack t345 = c_wrist_2*t344;
   const Pack t346 = t335*k1;
   const Pack t347 = c_wrist_2*t333 + s_wrist_2*t331;
   const Pack t348 = c_wrist_1*t329;
   const Pack t349 = t348 - s_wrist_1*t327;
-  const Pack t350 = t136 + t349 + t240;
-  const Pack t351 = (t145 + t347 + t239)*k8 + k6*t350 + t142;
+  const Pack t350 = t136 + t240 + t349;
+  const Pack t351 = (t145 + t239 + t347)*k8 + (k6*t350 + t142);
   const Pack t352 = t351*s_wrist_2;
   const Pack t353 = k_a3*t329;
   const Pack t354 = t325*k_a2;
   const Pack t355 = t132*k_a2;
   const Pack t356 = (t202 + t354) + t355;
-  const Pack t357 = t345 - (t183 + t346)*k_d4 + t352 + k2*(t353 + t356) + k7*t331 + t199;
-  const Pack t358 = t209 + t353 + t356;
+  const Pack t357 = t345 + (k2*(t353 + t356) + t199 + k7*t331 - (t183 + t346)*k_d4) + t352;
+  const Pack t358 = t209 + t356 + t353;
   const Pack t359 = c_wrist_1*t338;
   const Pack t360 = s_wrist_1*t341;
   const Pack t361 = t136 + t349;
-  const Pack t362 = -t359 + t360 + t211 - t361*k_d4;
+  const Pack t362 = t360 + t211 - t359 - t361*k_d4;
   const Pack t363 = k1*t350 + t172;
   const Pack t364 = t363*c_wrist_2;
   const Pack t365 = t176 - t364;
-  const Pack t366 = t208 + (s_wrist_2*t358 + c_wrist_2*t362)*k1 + k20*t333 + k_d4*t365 + k19*(t145 + t347) - k4*t350;
+  const Pack t366 = t208 + k20*t333 - k4*t350 + k19*(t145 + t347) + (s_wrist_2*t358 + c_wrist_2*t362)*k1 + k_d4*t365;
   const Pack t367 = c_wrist_1*t357 + s_wrist_1*t366;
-  const Pack t368 = t324*k22 + t367 + t206 + t327*k37;
+  const Pack t368 = t324*k22 + t206 + t327*k37 + t367;
   const Pack t369 = s_elbow*t368;
   const Pack t370 = t363*s_wrist_2;
   const Pack t371 = s_wrist_1*t357;
   const Pack t372 = c_wrist_1*t366;
   const Pack t373 = t370 + t219;
-  const Pack t374 = t371 + t221 - t372 - k_a3*(t218 + k29*t331 + t373) + (t355 + t354)*k14;
+  const Pack t374 = t371 + (t221 + (t355 + t354)*k14 - k_a3*(t218 + k29*t331 + t373) - t372);
   const Pack t375 = c_elbow*t374;
   const Pack t376 = k0*t87;
   const Pack t377 = -t271 + (t225*t246 + k2*t272);
   const Pack t378 = -t374*s_elbow + c_elbow*t368;
-  const Pack t379 = s_shoulder_lift*(t245*t87 - s_elbow*t321 + t223 + c_elbow*t323
-                                     - (t369 + (t329*k14 + k2*t331 - t370 + t226)*k_a2 + t224 + t375) + k0*t259)
-      + c_shoulder_lift*(qd_1*t376 + c_elbow*t321 + s_elbow*t323 - t89*t245 + (k2*t269 - t266 + t377 + t260*k14)*k_a2
-                         + k24*t243 + k0*t255 + t378);
+  const Pack t379 = s_shoulder_lift*(t245*t87 + t223 + k0*t259 - s_elbow*t321 + c_elbow*t323
+                                     - (t369 + ((t329*k14 + t226 + k2*t331 - t370)*k_a2 + t224 + t375)))
+      + c_shoulder_lift*(qd_1*t376 - t89*t245 + k24*t243 + k0*t255 + (k2*t269 + (t377 + t260*k14) - t266)*k_a2
+                         + c_elbow*t321 + s_elbow*t323 + t378);
   const Pack t380 = (k34*t264 + (c_wrist_2*t303 + k29*(-t311 + t313))) - t299*s_wrist_2;
   const Pack t381 = t380 + t262*k22;
   const Pack t382 = t96*k46;
@@ -5218,18 +5223,17 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t390 = t131*t251 + k7*(t251*t129 + t96*t267);
   const Pack t391 = t390 + (-t247*t91 - t94*t191);
   const Pack t392 = (t391 + k_a3*(t387 + t389)) + (t285 + t286)*k14;
-  const Pack t393 = t259*k36 + t381 + t376*t87 - k_a2*((-s_wrist_1*t384 + t155*k47 - t386*c_wrist_1)*s_elbow
-                                                       - c_elbow*(t387 + t388 + t389)) + s_shoulder_lift*
-      (-k35 - t196*qd_0) + t392;
+  const Pack t393 = t259*k36 + (t376*t87 + s_shoulder_lift*(-k35 - t196*qd_0)) + t381 + t392
+      - k_a2*((t155*k47 - s_wrist_1*t384 - t386*c_wrist_1)*s_elbow - c_elbow*(t387 + t388 + t389));
   const Pack t394 = t379*t48 - t393;
-  const Pack t395 = -t55*t394 + t379*t46 - (t381 + t392);
-  const Pack t396 = t379*t73 - t394*t74 - t395*t75 - (t390 + t380);
-  const Pack t397 = -t379*t60 - t395*t66 + t318 - t396*t81 - t394*t62;
-  const Pack t398 = t238*(-t396*t236 - t394*t234 - t379*t232 - t237*t397 - t395*t235 - t301*k8);
+  const Pack t395 = t379*t46 - (t381 + t392) - t55*t394;
+  const Pack t396 = t379*t73 - (t390 + t380) - t394*t74 - t395*t75;
+  const Pack t397 = t318 - t379*t60 - t394*t62 - t395*t66 - t396*t81;
+  const Pack t398 = -t238*(t396*t236 + (t394*t234 + (t379*t232 + t301*k8) + t395*t235) + t237*t397);
   const Pack t399 = t84*t397 - t398*t237;
-  const Pack t400 = -t398*t236 - t81*t399 + t396*t80;
-  const Pack t401 = -t75*t400 - t398*t235 - t66*t399 + t395*t65;
-  const Pack t402 = -t398*t234 - t399*t62 + t53*t394 - t74*t400 - t55*t401;
+  const Pack t400 = t396*t80 - t398*t236 - t81*t399;
+  const Pack t401 = t395*t65 - t398*t235 - t66*t399 - t75*t400;
+  const Pack t402 = t53*t394 - t398*t234 - t399*t62 - t74*t400 - t55*t401;
   const Pack t403 = -t326 + t257;
   const Pack t404 = t268 + t403*s_wrist_1 + t348;
   const Pack t405 = -t330;
@@ -5239,22 +5243,22 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t409 = t300 + t404*s_wrist_2;
   const Pack t410 = t337 + t289;
   const Pack t411 = t410*s_wrist_1;
-  const Pack t412 = -t122 - t340 + t283;
+  const Pack t412 = t283 - t122 - t340;
   const Pack t413 = c_wrist_1*t412;
   const Pack t414 = k_a3*t403;
-  const Pack t415 = (t317 + t409*k19) + (-k4*t406 + ((t411 + t312 - t413 - t406*k_d4)*c_wrist_2
+  const Pack t415 = (t317 + t409*k19) + (-k4*t406 + ((t411 + (t312 - t413) - t406*k_d4)*c_wrist_2
                                                      + s_wrist_2*(t414 + t315))*k1);
   const Pack t416 = -t407*c_wrist_2;
-  const Pack t417 = t415 + t319 + (t416 + t310)*k_d4;
-  const Pack t418 = k6*t406 + t409*k8 + t302;
+  const Pack t417 = t415 + (t319 + (t416 + t310)*k_d4);
+  const Pack t418 = k6*t406 + t302 + t409*k8;
   const Pack t419 = t278 - t404*c_wrist_2;
   const Pack t420 = t419*k1;
-  const Pack t421 = k31*t419 + k1*(s_wrist_1*t412 + t410*c_wrist_1 + t291 + k_d4*t404) + t298;
-  const Pack t422 = t418*s_wrist_2 + k7*t404 - (t277 + t420)*k_d4 + t421*c_wrist_2 + t307 + (t414 + t305)*k2;
-  const Pack t423 = k37*t329 + s_wrist_1*t417 + c_wrist_1*t422 + t322;
-  const Pack t424 = t249 - c_wrist_1*t417 - k_a3*(t408 + t273 + t404*k29) + s_wrist_1*t422;
-  const Pack t425 = c_shoulder_lift*((k2*t404 - t408 + t377 + t403*k14)*k_a2 + t423*s_elbow + c_elbow*t424 + t378)
-      + s_shoulder_lift*(-t369 - t424*s_elbow - t375 + c_elbow*t423);
+  const Pack t421 = k31*t419 + t298 + k1*(s_wrist_1*t412 + t291 + t410*c_wrist_1 + k_d4*t404);
+  const Pack t422 = t418*s_wrist_2 + (k7*t404 + (t307 + (t414 + t305)*k2)) - (t277 + t420)*k_d4 + t421*c_wrist_2;
+  const Pack t423 = k37*t329 + t322 + s_wrist_1*t417 + c_wrist_1*t422;
+  const Pack t424 = t249 - k_a3*(t408 + (t273 + t404*k29)) - c_wrist_1*t417 + s_wrist_1*t422;
+  const Pack t425 = c_shoulder_lift*((k2*t404 + (t377 + t403*k14) - t408)*k_a2 + t423*s_elbow + c_elbow*t424 + t378)
+      + s_shoulder_lift*(c_elbow*t423 - t424*s_elbow - (t369 + t375));
   const Pack t426 = t383 + t420;
   const Pack t427 = t416 + t385;
   const Pack t428 = k2*t333 + t178 + t365;
@@ -5267,17 +5271,17 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t435 = -t421*s_wrist_2 + ((k29*(-t411 + t413) + t418*c_wrist_2) + k34*t406);
   const Pack t436 = t329*k22 + (t391 + (t435 + t337*k14));
   const Pack t437 = k_a3*(t432 + t433);
-  const Pack t438 = -k_a2*((-t426*s_wrist_1 - t155*k32 - c_wrist_1*t427 + t324*k14 + t430)*s_elbow
-                           + (-t431 - (t432 + t433 + t388) + t189 - t434)*c_elbow) + t436 + t437;
+  const Pack t438 = t437 - k_a2*((t324*k14 - t155*k32 - t426*s_wrist_1 - c_wrist_1*t427 + t430)*s_elbow
+                                 + (t189 - t434 - t431 - (t432 + t388 + t433))*c_elbow) + t436;
   const Pack t439 = t48*t425 - t438;
-  const Pack t440 = -t55*t439 - (t436 + t437) + t46*t425;
-  const Pack t441 = -t439*t74 - t440*t75 + t425*t73 - (t390 + t435);
-  const Pack t442 = -t60*t425 - t440*t66 + t415 - t441*t81 - t439*t62;
-  const Pack t443 = t238*(-t439*t234 - t442*t237 - t232*t425 - t441*t236 - t235*t440 - t409*k8);
+  const Pack t440 = t46*t425 - (t436 + t437) - t55*t439;
+  const Pack t441 = t425*t73 - (t390 + t435) - t439*t74 - t440*t75;
+  const Pack t442 = t415 - t60*t425 - t439*t62 - t440*t66 - t441*t81;
+  const Pack t443 = -t238*(t439*t234 + (t232*t425 + t409*k8) + t235*t440 + t441*t236 + t442*t237);
   const Pack t444 = -t443*t237 + t442*t84;
-  const Pack t445 = -t443*t236 - t81*t444 + t441*t80;
-  const Pack t446 = -t75*t445 - t66*t444 + t440*t65 - t443*t235;
-  const Pack t447 = t53*t439 - t445*t74 - t444*t62 - t443*t234 - t55*t446;
+  const Pack t445 = t441*t80 - t443*t236 - t81*t444;
+  const Pack t446 = t440*t65 - t443*t235 - t66*t444 - t75*t445;
+  const Pack t447 = t53*t439 - t443*t234 - t444*t62 - t445*t74 - t55*t446;
   const Pack t448 = -t103 + t250;
   const Pack t449 = c_wrist_2*t448;
   const Pack t450 = (t449*t102 + t96*t105)*k43;
@@ -5293,39 +5297,39 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t460 = t448*t5 + t459;
   const Pack t461 = t452*t292 + (-t449*c_wrist_3 + t96*s_wrist_3)*t114;
   const Pack t462 = (t96*c_wrist_3 + t449*s_wrist_3)*t108 + t452*t294;
-  const Pack t463 = k31*t458 - t452*t140 + t460*t98 - t461*s_wrist_3 + (t96*t164 + k_d4*t361 + t359 - t360)*k1
-      + t96*t297 + t462*c_wrist_3;
+  const Pack t463 = k31*t458 + (t460*t98 + t96*t297 - t452*t140 - t461*s_wrist_3 + t462*c_wrist_3)
+      + (t96*t164 - t360 + t359 + k_d4*t361)*k1;
   const Pack t464 = -qd_4*t449 + t361*s_wrist_2;
-  const Pack t465 = (t96*k9 + t460)*t102 + t449*(t141 + t140) + t464*k8 + k6*t453;
+  const Pack t465 = (t96*k9 + t460)*t102 + t449*(t141 + t140) + k6*t453 + t464*k8;
   const Pack t466 = t96*t182 + t452*t276;
   const Pack t467 = t458*k1;
-  const Pack t468 = -t207 + k7*t361 - t457*t129 + t463*c_wrist_2 + t465*s_wrist_2 - k_d4*(t466 + t467);
+  const Pack t468 = k7*t361 - (t207 + t457*t129) + t465*s_wrist_2 - k_d4*(t466 + t467) + t463*c_wrist_2;
   const Pack t469 = k7*t85 + t198;
   const Pack t470 = ((-t461*c_wrist_3 - t462*s_wrist_3) + (t452*t316 + t99*t449))
-      + (k19*(t96*t102 + t105*t449) + ((-k4*t453 + t464*k19) + (t314*(t129 + t448)*s_wrist_2
-      + c_wrist_2*(-t453*k_d4 + t210*t448 + t343))*k1));
+      + (k19*(t96*t102 + t105*t449) + ((-k4*t453 + t464*k19) + (t314*s_wrist_2*(t129 + t448)
+      + c_wrist_2*(t210*t448 + t343 - t453*k_d4))*k1));
   const Pack t471 = t450*s_wrist_2;
   const Pack t472 = -c_wrist_2*t454;
-  const Pack t473 = t457*t96 + t469*t448 + t470 + k_d4*(t471 + t472);
-  const Pack t474 = -(t451 + t455 + k29*t456)*k_a3 + t367 + s_wrist_1*t468 - c_wrist_1*t473;
-  const Pack t475 = s_wrist_1*t473 + c_wrist_1*t468 + t372 - t371;
+  const Pack t473 = t457*t96 + t469*t448 + k_d4*(t471 + t472) + t470;
+  const Pack t474 = s_wrist_1*t468 - (t451 + k29*t456 + t455)*k_a3 + t367 - c_wrist_1*t473;
+  const Pack t475 = s_wrist_1*t473 - t371 + (c_wrist_1*t468 + t372);
   const Pack t476 = s_shoulder_lift*(-t474*s_elbow + t475*c_elbow)
-      + (t475*s_elbow + (-t455 + k2*t456 - t451)*k_a2 + t474*c_elbow)*c_shoulder_lift;
-  const Pack t477 = t466 + t467 + t382*t448;
+      + (t475*s_elbow + (k2*t456 - t451 - t455)*k_a2 + t474*c_elbow)*c_shoulder_lift;
+  const Pack t477 = t466 + t382*t448 + t467;
   const Pack t478 = t129*t448 + t96*t96;
   const Pack t479 = k2*t478 + t471 + t472;
-  const Pack t480 = -c_wrist_1*t477 + s_wrist_1*t479 + t434 + t431;
+  const Pack t480 = t434 - c_wrist_1*t477 + s_wrist_1*t479 + t431;
   const Pack t481 = k_a3*t480;
   const Pack t482 = ((k34*t453 + (-t463*s_wrist_2 + t131*t448)) + t465*c_wrist_2) + (k29*(-t342 - t339) + k7*t478);
-  const Pack t483 = t476*t48 - (t481 - k_a2*(s_elbow*(-s_wrist_1*t477 - c_wrist_1*t479 + t430) - c_elbow*t480) + t482);
-  const Pack t484 = -t55*t483 + t476*t46 - (t481 + t482);
-  const Pack t485 = -t75*t484 - t483*t74 - t482 + t476*t73;
-  const Pack t486 = -t476*t60 - t483*t62 - t66*t484 + t470 - t485*t81;
-  const Pack t487 = t238*(-t237*t486 - t235*t484 - t476*t232 - t483*t234 - t464*k8 - t485*t236);
+  const Pack t483 = t476*t48 - (t481 + t482 - k_a2*(s_elbow*(t430 - (s_wrist_1*t477 + c_wrist_1*t479)) - c_elbow*t480));
+  const Pack t484 = t476*t46 - (t481 + t482) - t55*t483;
+  const Pack t485 = t476*t73 - t482 - t483*t74 - t75*t484;
+  const Pack t486 = t470 - t476*t60 - t483*t62 - t66*t484 - t485*t81;
+  const Pack t487 = -t238*(t237*t486 + (t235*t484 + (t476*t232 + t464*k8 + t483*t234) + t485*t236));
   const Pack t488 = t84*t486 - t487*t237;
-  const Pack t489 = -t487*t236 - t488*t81 + t485*t80;
-  const Pack t490 = -t487*t235 + t65*t484 - t488*t66 - t489*t75;
-  const Pack t491 = -t489*t74 - t488*t62 + t483*t53 - t55*t490 - t487*t234;
+  const Pack t489 = t485*t80 - t487*t236 - t488*t81;
+  const Pack t490 = t65*t484 - t487*t235 - t488*t66 - t489*t75;
+  const Pack t491 = t483*t53 - t487*t234 - t488*t62 - t489*t74 - t55*t490;
   const Pack t492 = -t101 - t100;
   const Pack t493 = t492*qd_4 + t347;
   const Pack t494 = (t492*t105 + t493)*k1;
@@ -5333,7 +5337,7 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t496 = k10*t495;
   const Pack t497 = t102*k43;
   const Pack t498 = t497*t98;
-  const Pack t499 = -t496*c_wrist_2 + t498*s_wrist_2 + t373;
+  const Pack t499 = t498*s_wrist_2 - t496*c_wrist_2 + t373;
   const Pack t500 = t499*s_wrist_1 - c_wrist_1*t494;
   const Pack t501 = t107*s_wrist_3;
   const Pack t502 = k8*(t98*t501 + t492*t109);
@@ -5341,9 +5345,9 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t504 = -t113*k8;
   const Pack t505 = t108*c_wrist_3;
   const Pack t506 = t492*t504 + t505*t98;
-  const Pack t507 = t502*c_wrist_3 + t98*t503 + k31*t493 + t492*t140 - s_wrist_3*t506;
+  const Pack t507 = t502*c_wrist_3 + (t98*t503 + t492*t140) - s_wrist_3*t506 + k31*t493;
   const Pack t508 = -t345 - t507*s_wrist_2;
-  const Pack t509 = -t334 - t166 + t332;
+  const Pack t509 = t332 - (t334 + t166);
   const Pack t510 = t102*t503 + t99*t105 + t161 + t509*k8;
   const Pack t511 = -t352 + t510*c_wrist_2;
   const Pack t512 = t511 + k_a3*t500;
@@ -5353,22 +5357,22 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t516 = (-s_wrist_2*t362 + c_wrist_2*t358)*k1 + ((-c_wrist_3*t506 + t495*k9)
       + (t106*t98 + (-t502*s_wrist_3 + t509*k19)));
   const Pack t517 = t516 + t499*k_d4;
-  const Pack t518 = -(t364 + t513 - t176 + t514)*k_a3 + s_wrist_1*t515 - c_wrist_1*t517;
+  const Pack t518 = s_wrist_1*t515 - ((t364 + (t513 - t176 + t514))*k_a3 + c_wrist_1*t517);
   const Pack t519 = c_wrist_1*t515 + s_wrist_1*t517;
   const Pack t520 = s_shoulder_lift*(-s_elbow*t518 + c_elbow*t519)
-      + c_shoulder_lift*(t519*s_elbow + c_elbow*t518 + (-t513 - t514 + t365)*k_a2);
-  const Pack t521 = -(-k_a2*((-s_wrist_1*t494 - t499*c_wrist_1)*s_elbow - c_elbow*t500) + t508 + t512) + t520*t48;
+      + c_shoulder_lift*(t519*s_elbow + (t365 - (t513 + t514))*k_a2 + c_elbow*t518);
+  const Pack t521 = -(t508 + t512 - k_a2*((-s_wrist_1*t494 - t499*c_wrist_1)*s_elbow - c_elbow*t500)) + t520*t48;
   const Pack t522 = t520*t46 - (t508 + t512) - t55*t521;
-  const Pack t523 = -t75*t522 + t520*t73 - (t511 + t508) - t521*t74;
-  const Pack t524 = -t521*t62 - t523*t81 - t66*t522 - t520*t60 + t516;
-  const Pack t525 = t238*(-t524*t237 - t521*t234 - t520*t232 - t523*t236 - t235*t522 - t509*k8);
+  const Pack t523 = t520*t73 - (t511 + t508) - t521*t74 - t75*t522;
+  const Pack t524 = t516 - t520*t60 - t521*t62 - t66*t522 - t523*t81;
+  const Pack t525 = -t238*(t524*t237 + (t521*t234 + (t520*t232 + t509*k8) + t235*t522 + t523*t236));
   const Pack t526 = t84*t524 - t237*t525;
-  const Pack t527 = -t81*t526 - t525*t236 + t523*t80;
-  const Pack t528 = -t235*t525 - t66*t526 - t75*t527 + t65*t522;
-  const Pack t529 = -t526*t62 + t53*t521 - t55*t528 - t525*t234 - t527*t74;
+  const Pack t527 = t523*t80 - t525*t236 - t81*t526;
+  const Pack t528 = t65*t522 - t235*t525 - t66*t526 - t75*t527;
+  const Pack t529 = t53*t521 - t525*t234 - t526*t62 - t527*t74 - t55*t528;
   const Pack t530 = t109*t114;
   const Pack t531 = t108*(t111 - t112);
-  const Pack t532 = -t530*s_wrist_3 + t531*c_wrist_3 + t116;
+  const Pack t532 = t531*c_wrist_3 - t530*s_wrist_3 + t116;
   const Pack t533 = c_wrist_2*t532;
   const Pack t534 = -t530*c_wrist_3 - t531*s_wrist_3;
   const Pack t535 = t159 - t162;
@@ -5378,14 +5382,14 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t539 = s_shoulder_lift*(-t537*s_elbow + c_elbow*t538) + c_shoulder_lift*(s_elbow*t538 + c_elbow*t537);
   const Pack t540 = s_wrist_2*t532;
   const Pack t541 = t539*t48 + t540;
-  const Pack t542 = t539*t46 - t55*t541 + t540;
-  const Pack t543 = -t541*t74 + t539*t73 + t540 - t542*t75;
+  const Pack t542 = t539*t46 + t540 - t55*t541;
+  const Pack t543 = t539*t73 + t540 - t541*t74 - t542*t75;
   const Pack t544 = t534 + t535 - t60*t539 - t541*t62 - t542*t66 - t81*t543;
-  const Pack t545 = t238*(-t236*t543 - t541*t234 - t235*t542 - t237*t544 - t232*t539);
+  const Pack t545 = -t238*(t236*t543 + (t541*t234 + t232*t539 + t235*t542) + t237*t544);
   const Pack t546 = -t545*t237 + t84*t544;
-  const Pack t547 = -t546*t81 - t545*t236 + t80*t543;
-  const Pack t548 = -t546*t66 - t235*t545 - t547*t75 + t542*t65;
-  const Pack t549 = -t55*t548 - t546*t62 - t547*t74 + t53*t541 - t545*t234;
+  const Pack t547 = t80*t543 - t545*t236 - t546*t81;
+  const Pack t548 = t542*t65 - t235*t545 - t546*t66 - t547*t75;
+  const Pack t549 = t53*t541 - t545*t234 - t546*t62 - t547*t74 - t55*t548;
   const Pack t550 = s_shoulder_lift*s_elbow - c_shoulder_lift*c_elbow;
   const Pack t551 = c_wrist_1*t550 + s_wrist_1*t93;
   const Pack t552 = -s_wrist_1*t550 + c_wrist_1*t93;
@@ -5395,9 +5399,9 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t556 = s_wrist_2*t555;
   const Pack t557 = c_shoulder_lift*qd_1;
   const Pack t558 = qd_1*s_shoulder_lift;
-  const Pack t559 = -t557*c_elbow + t558*s_elbow + qd_2*t550;
-  const Pack t560 = qd_2*t93 + t557*s_elbow + c_elbow*t558;
-  const Pack t561 = -s_wrist_1*t559 + qd_3*t552 + t560*c_wrist_1;
+  const Pack t559 = t558*s_elbow - t557*c_elbow + qd_2*t550;
+  const Pack t560 = qd_2*t93 + (t557*s_elbow + c_elbow*t558);
+  const Pack t561 = qd_3*t552 - s_wrist_1*t559 + t560*c_wrist_1;
   const Pack t562 = s_wrist_2*t552;
   const Pack t563 = t171*t554 + (t561 + t102*t562)*k1;
   const Pack t564 = -c_wrist_2*t563;
@@ -5414,18 +5418,18 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t575 = -qd_4*t554 + t567*s_wrist_2;
   const Pack t576 = -k4*t551 + t5*t552;
   const Pack t577 = t102*t551 + t105*t554;
-  const Pack t578 = t140*t554 + t575*k8 + k6*t561 + t102*t576 + k9*t577;
+  const Pack t578 = t140*t554 + (k6*t561 + t102*t576) + (t575*k8 + k9*t577);
   const Pack t579 = (t551*s_wrist_3 - t554*c_wrist_3)*t114 + t292*t562;
   const Pack t580 = (c_wrist_3*t551 + t554*s_wrist_3)*t108 + t562*t294;
   const Pack t581 = 2.0*qd_0;
-  const Pack t582 = t118*k_a2*t581;
+  const Pack t582 = t118*(k_a2*t581);
   const Pack t583 = t582*s_elbow;
-  const Pack t584 = s_shoulder_lift*t125*t581;
+  const Pack t584 = s_shoulder_lift*t581*t125;
   const Pack t585 = t584*c_elbow;
-  const Pack t586 = -k_a3*t574 + t583 + t585;
+  const Pack t586 = t583 + t585 - k_a3*t574;
   const Pack t587 = c_elbow*t582 - t584*s_elbow + t571*k11;
-  const Pack t588 = t297*t551 - t579*s_wrist_3 - t562*t140 + t98*t576 + c_wrist_3*t580 + k31*t568
-      + k1*(c_wrist_1*t586 + s_wrist_1*t587 + t164*t551 + t567*k_d4);
+  const Pack t588 = t297*t551 + t98*t576 - t562*t140 + k31*t568
+      + k1*(c_wrist_1*t586 + (s_wrist_1*t587 + t164*t551) + t567*k_d4) - t579*s_wrist_3 + c_wrist_3*t580;
   const Pack t589 = s_wrist_1*t586;
   const Pack t590 = c_wrist_1*t587;
   const Pack t591 = (c_wrist_2*t578 + (k7*t553 - t588*s_wrist_2)) + (-t589 + t590)*k29;
@@ -5433,36 +5437,37 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t593 = t93*k33;
   const Pack t594 = t592 + ((t559*k22 + (k_a3*(t572 + t573) + (t583 + t585)*k14)) + (-t593*t91 - t550*t191));
   const Pack t595 = k0*s_shoulder_lift;
-  const Pack t596 = -k_a2*(s_elbow*(-c_wrist_1*t565 - s_wrist_1*t570 + t571*k47) - c_elbow*(t572 + t573 + k32*t574))
-      + t591 + t594 + c_shoulder_lift*(t194 + qd_0*t595 + t196);
+  const Pack t596 = c_shoulder_lift*(t194 + qd_0*t595 + t196)
+      - k_a2*(s_elbow*(t571*k47 - s_wrist_1*t570 - c_wrist_1*t565) - c_elbow*(t572 + k32*t574 + t573)) + t591 + t594;
   const Pack t597 = k20*t551;
   const Pack t598 = t93*t201;
   const Pack t599 = t560*k_a3 + t558*k39;
-  const Pack t600 = -t551*t198 + s_wrist_2*t578 - t597*t129 - (t566 + t569)*k_d4 + c_wrist_2*t588 + k2*(t598 + t599)
-      + t567*k7;
-  const Pack t601 = (((-(t96*t552 + t129*t551)*k45 + t598 + t599)*s_wrist_2
-                      + c_wrist_2*(-t561*k_d4 + t589 - t590 + t210*t552))*k1 - t561*k4)
+  const Pack t600 = k2*(t598 + t599) + t567*k7 - (t551*t198 + t597*t129) - (t566 + t569)*k_d4 + s_wrist_2*t578
+      + c_wrist_2*t588;
+  const Pack t601 = (((t598 + t599 - (t96*t552 + t129*t551)*k45)*s_wrist_2
+                      + c_wrist_2*(t589 - t561*k_d4 + (t210*t552 - t590)))*k1 - t561*k4)
       + ((-t580*s_wrist_3 + (t99*t554 + t316*t562)) + (t575*k19 + (-t579*c_wrist_3 + k19*t577)));
-  const Pack t602 = t597*t96 + k_d4*(t556 + t564) + t469*t552 + t601;
+  const Pack t602 = t597*t96 + t469*t552 + k_d4*(t556 + t564) + t601;
   const Pack t603 = t93*k22;
-  const Pack t604 = t559*k37 + c_wrist_1*t600 + s_wrist_1*t602 - t603*t91 - t205*t550;
+  const Pack t604 = t559*k37 - t603*t91 - t205*t550 + c_wrist_1*t600 + s_wrist_1*t602;
   const Pack t605 = t563*s_wrist_2;
   const Pack t606 = t567 + t85*t551;
   const Pack t607 = c_wrist_2*t555;
-  const Pack t608 = -c_wrist_1*t602 - t205*t93 + t558*k42 + t149*t593 + s_wrist_1*t600 - t94*t603
-      - k_a3*(t605 + k29*t606 + t607);
-  const Pack t609 = c_shoulder_lift*(qd_1*t595 + s_shoulder_lift*(-t216 + t89*k36) + c_elbow*t608
-                                     + (-t607 + (t560 + t93*t149)*k14 + k2*t606 - t605)*k_a2 + s_elbow*t604);
-  const Pack t610 = s_shoulder_lift*(c_elbow*t604 - s_elbow*t608 + c_shoulder_lift*(t215 + k0*qd_1 + t216)) + t609;
+  const Pack t608 = t558*k42 + t149*t593 - t94*t603 - t205*t93 - k_a3*(t605 + (k29*t606 + t607)) + s_wrist_1*t600
+      - c_wrist_1*t602;
+  const Pack t609 = c_shoulder_lift*(qd_1*t595 + s_shoulder_lift*(-t216 + t89*k36)
+                                     + ((t560 + t93*t149)*k14 + k2*t606 - t607 - t605)*k_a2 + c_elbow*t608
+                                     + s_elbow*t604);
+  const Pack t610 = s_shoulder_lift*(c_elbow*t604 + c_shoulder_lift*(t215 + k0*qd_1 + t216) - s_elbow*t608) + t609;
   const Pack t611 = -t596 + t610*t48;
-  const Pack t612 = -t55*t611 - (t591 + t594) + t610*t46;
-  const Pack t613 = -t75*t612 - t611*t74 + t610*t73 - (t591 + t592);
-  const Pack t614 = -t610*t60 - t613*t81 - t611*t62 - t66*t612 + t601;
-  const Pack t615 = t238*(-t235*t612 - t610*t232 - t613*t236 - t575*k8 - t611*t234 - t614*t237);
+  const Pack t612 = t610*t46 - (t591 + t594) - t55*t611;
+  const Pack t613 = t610*t73 - (t591 + t592) - t611*t74 - t75*t612;
+  const Pack t614 = t601 - t610*t60 - t611*t62 - t66*t612 - t613*t81;
+  const Pack t615 = -t238*(t235*t612 + (t610*t232 + t575*k8 + t611*t234) + t613*t236 + t614*t237);
   const Pack t616 = -t615*t237 + t84*t614;
-  const Pack t617 = -t615*t236 - t616*t81 + t613*t80;
-  const Pack t618 = -t75*t617 - t616*t66 - t235*t615 + t65*t612;
-  const Pack t619 = -t616*t62 - t615*t234 - t617*t74 + t53*t611 - t55*t618;
+  const Pack t617 = t613*t80 - t615*t236 - t616*t81;
+  const Pack t618 = t65*t612 - t235*t615 - t616*t66 - t75*t617;
+  const Pack t619 = t53*t611 - t615*t234 - t616*t62 - t617*t74 - t55*t618;
   const Pack t620 = (t501*s_wrist_2 + t109*c_wrist_2)*k8;
   const Pack t621 = c_wrist_2*t102 + t98*s_wrist_2;
   const Pack t622 = t505*s_wrist_2 + t504*c_wrist_2;
@@ -5480,32 +5485,32 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t634 = -qd_4*s_wrist_2;
   const Pack t635 = s_wrist_1*t624 + t103;
   const Pack t636 = t634 + s_wrist_2*t635;
-  const Pack t637 = t623 + ((t626*s_wrist_2 + c_wrist_2*(-t630 + t96*k_d4 + t632 - t633*k_d4))*k1
+  const Pack t637 = t623 + ((t626*s_wrist_2 + c_wrist_2*(t632 - t630 + t96*k_d4 - t633*k_d4))*k1
                             + (-k4*t633 + t636*k19));
   const Pack t638 = t497*s_wrist_2;
   const Pack t639 = t638*s_wrist_2;
   const Pack t640 = k10*t621;
   const Pack t641 = t640 + t633*k1;
   const Pack t642 = t639 - c_wrist_2*t641;
-  const Pack t643 = t637 + t96*k48 + k_d4*t642;
+  const Pack t643 = t637 + (t96*k48 + k_d4*t642);
   const Pack t644 = t94*k49 + (t190 + t191);
   const Pack t645 = t141*s_wrist_2 + (s_wrist_2*t140 + t37*t102);
-  const Pack t646 = k6*t633 + t645 + t636*k8;
+  const Pack t646 = k6*t633 + t636*k8 + t645;
   const Pack t647 = c_wrist_3*t620 + (-s_wrist_3*t622 + (t37*t98 + c_wrist_2*t140));
   const Pack t648 = qd_4*c_wrist_2;
   const Pack t649 = t648 - c_wrist_2*t635;
-  const Pack t650 = t647 + (t631*c_wrist_1 - t129*k_d4 + k_d4*t635 + t629*s_wrist_1)*k1 + k31*t649;
-  const Pack t651 = t105*c_wrist_2*k1;
+  const Pack t650 = t647 + ((t631*c_wrist_1 + t629*s_wrist_1 - t129*k_d4 + k_d4*t635)*k1 + k31*t649);
+  const Pack t651 = t105*(c_wrist_2*k1);
   const Pack t652 = t649*k1;
   const Pack t653 = k50*t85;
-  const Pack t654 = s_wrist_2*t646 + c_wrist_2*t650 + k2*t626 - (t651 + t652)*k_d4 + t129*k27 + t653 + k7*t635;
+  const Pack t654 = s_wrist_2*t646 + (k2*t626 + k7*t635 + (t129*k27 + t653) - (t651 + t652)*k_d4) + c_wrist_2*t650;
   const Pack t655 = s_wrist_2*t641;
   const Pack t656 = t638*c_wrist_2;
   const Pack t657 = t129 + t635;
-  const Pack t658 = -c_wrist_1*t643 + t644 + t89*k42 + t654*s_wrist_1 - k_a3*(t655 + t656 + t657*k29);
+  const Pack t658 = t644 + t89*k42 - k_a3*(t655 + (t656 + t657*k29)) - c_wrist_1*t643 + t654*s_wrist_1;
   const Pack t659 = -t656;
-  const Pack t660 = s_wrist_1*t643 + k49*t91 + t654*c_wrist_1 + k37*t91;
-  const Pack t661 = c_shoulder_lift*(-k41*t89 + c_elbow*t658 + (k2*t657 + t659 - t655 + t625*k14)*k_a2 + t196 + t195
+  const Pack t660 = s_wrist_1*t643 + (k49*t91 + k37*t91) + t654*c_wrist_1;
+  const Pack t661 = c_shoulder_lift*(t195 - k41*t89 + t196 + (k2*t657 + t625*k14 + t659 - t655)*k_a2 + c_elbow*t658
                                      + s_elbow*t660) + s_shoulder_lift*(c_elbow*t660 + k51*t87 - t658*s_elbow);
   const Pack t662 = t149*k47;
   const Pack t663 = t651 + k46*t85;
@@ -5514,38 +5519,38 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t666 = k_a3*t665 + k52*t91;
   const Pack t667 = c_wrist_2*t646 + k34*t633;
   const Pack t668 = -s_wrist_2*t650 + (k29*(-t632 + t630) + t457);
-  const Pack t669 = t667 + (t628*s_elbow*k14 + (t668 + k22*t91));
-  const Pack t670 = t661*t48 - (-k_a2*(s_elbow*(t662 - c_wrist_1*t642 - s_wrist_1*t664) - c_elbow*t665) + t666 + t669);
-  const Pack t671 = t661*t46 - t55*t670 - (t666 + t669);
+  const Pack t669 = t667 + (t628*k14*s_elbow + (t668 + k22*t91));
+  const Pack t670 = t661*t48 - (t666 - k_a2*(s_elbow*(t662 - s_wrist_1*t664 - c_wrist_1*t642) - c_elbow*t665) + t669);
+  const Pack t671 = t661*t46 - (t666 + t669) - t55*t670;
   const Pack t672 = t661*t73 - (t667 + t668) - t670*t74 - t75*t671;
-  const Pack t673 = -t672*t81 - t661*t60 + t637 - t66*t671 - t670*t62;
-  const Pack t674 = t238*(-t661*t232 - t670*t234 - t235*t671 - t237*t673 - t672*t236 - t636*k8);
+  const Pack t673 = t637 - t661*t60 - t670*t62 - t66*t671 - t672*t81;
+  const Pack t674 = -t238*(t661*t232 + t636*k8 + t670*t234 + t235*t671 + t672*t236 + t237*t673);
   const Pack t675 = -t237*t674 + t84*t673;
-  const Pack t676 = -t675*t81 + t672*t80 - t236*t674;
-  const Pack t677 = -t676*t75 + t65*t671 - t675*t66 - t235*t674;
-  const Pack t678 = t53*t670 - t676*t74 - t55*t677 - t675*t62 - t674*t234;
+  const Pack t676 = t672*t80 - t236*t674 - t675*t81;
+  const Pack t677 = t65*t671 - t235*t674 - t675*t66 - t676*t75;
+  const Pack t678 = t53*t670 - t674*t234 - t675*t62 - t676*t74 - t55*t677;
   const Pack t679 = t640 + t96*k1;
   const Pack t680 = t679*s_wrist_2;
-  const Pack t681 = -k_a3*(t680 + t656 + k46*t129);
+  const Pack t681 = -k_a3*(t680 + (t656 + k46*t129));
   const Pack t682 = t634 + t129*s_wrist_2;
-  const Pack t683 = t645 + k6*t96 + t682*k8;
+  const Pack t683 = t645 + (k6*t96 + t682*k8);
   const Pack t684 = -c_wrist_2*t129 + t648;
   const Pack t685 = t684*k1;
   const Pack t686 = (s_wrist_2*t683 + k53*t129) + (-(t651 + t685)*k_d4 + t653);
   const Pack t687 = k31*t684;
-  const Pack t688 = t647 + t0*t627 + t687;
-  const Pack t689 = t686 + c_wrist_2*t688 + t94*k54;
+  const Pack t688 = t647 + (t0*t627 + t687);
+  const Pack t689 = t686 + t94*k54 + c_wrist_2*t688;
   const Pack t690 = t623 + t682*k19;
   const Pack t691 = c_wrist_1*t627;
-  const Pack t692 = t690 + (t94*k55*s_wrist_2 - c_wrist_2*t691)*k1;
+  const Pack t692 = t690 + (t94*(k55*s_wrist_2) - c_wrist_2*t691)*k1;
   const Pack t693 = t639 - t679*c_wrist_2;
   const Pack t694 = t96*k56 + t693*k_d4;
   const Pack t695 = t692 + t694;
   const Pack t696 = t644 + t681 + s_wrist_1*t689 - t695*c_wrist_1;
-  const Pack t697 = t695*s_wrist_1 + c_wrist_1*t689 + t91*k57;
+  const Pack t697 = t695*s_wrist_1 + (c_wrist_1*t689 + t91*k57);
   const Pack t698 = -t129*k46 - t680;
   const Pack t699 = s_shoulder_lift*(-t696*s_elbow + c_elbow*t697)
-      + c_shoulder_lift*(s_elbow*t697 + c_elbow*t696 + k_a2*(t659 + t94*k47 + t698));
+      + c_shoulder_lift*(s_elbow*t697 + k_a2*(t659 + t94*k47 + t698) + c_elbow*t696);
   const Pack t700 = t685 + t663;
   const Pack t701 = s_wrist_1*t693 - c_wrist_1*t700;
   const Pack t702 = c_wrist_2*t683;
@@ -5554,44 +5559,44 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t705 = -s_wrist_1*t700;
   const Pack t706 = -c_wrist_1*t693;
   const Pack t707 = -c_elbow*t701;
-  const Pack t708 = t699*t48 - (-k_a2*((t662 + t705 + t706)*s_elbow + t707) + t703 + t704);
-  const Pack t709 = -(t703 + t704) + t699*t46 - t55*t708;
-  const Pack t710 = -(t702 + t704) + t699*t73 - t708*t74 - t75*t709;
-  const Pack t711 = t692 - t66*t709 + t459 - t60*t699 - t710*t81 - t708*t62;
+  const Pack t708 = t699*t48 - (t703 - k_a2*((t662 + t705 + t706)*s_elbow + t707) + t704);
+  const Pack t709 = t699*t46 - (t703 + t704) - t55*t708;
+  const Pack t710 = t699*t73 - (t702 + t704) - t708*t74 - t75*t709;
+  const Pack t711 = t692 + t459 - t60*t699 - t708*t62 - t66*t709 - t710*t81;
   const Pack t712 = -t682*k8;
-  const Pack t713 = t238*(-t232*t699 - t711*t237 - t708*t234 - t235*t709 - t710*t236 + t712);
+  const Pack t713 = t238*(t712 - t232*t699 - t708*t234 - t235*t709 - t710*t236 - t711*t237);
   const Pack t714 = -t713*t237 + t84*t711;
-  const Pack t715 = t710*t80 - t81*t714 - t713*t236;
-  const Pack t716 = t709*t65 - t715*t75 - t66*t714 - t235*t713;
-  const Pack t717 = -t713*t234 - t55*t716 - t62*t714 + t53*t708 - t715*t74;
+  const Pack t715 = t710*t80 - t713*t236 - t81*t714;
+  const Pack t716 = t709*t65 - t235*t713 - t66*t714 - t715*t75;
+  const Pack t717 = t53*t708 - t713*t234 - t62*t714 - t715*t74 - t55*t716;
   const Pack t718 = t690 + t694;
   const Pack t719 = t647 + t687;
   const Pack t720 = t686 + t719*c_wrist_2;
   const Pack t721 = s_wrist_1*t718 + t720*c_wrist_1;
-  const Pack t722 = -c_wrist_1*t718 + t720*s_wrist_1 + t681;
+  const Pack t722 = t681 - c_wrist_1*t718 + t720*s_wrist_1;
   const Pack t723 = c_shoulder_lift*((t659 + t698)*k_a2 + t721*s_elbow + c_elbow*t722)
       + s_shoulder_lift*(t721*c_elbow - t722*s_elbow);
   const Pack t724 = -t719*s_wrist_2;
   const Pack t725 = t723*t48 - (t724 + t703 - k_a2*(t707 + (t705 + t706)*s_elbow));
-  const Pack t726 = -(t724 + t703) - t55*t725 + t46*t723;
-  const Pack t727 = -(t724 + t702) + t723*t73 - t725*t74 - t726*t75;
-  const Pack t728 = t459 - t726*t66 + t690 - t60*t723 - t725*t62 - t81*t727;
-  const Pack t729 = t238*(-t726*t235 - t728*t237 - t232*t723 - t725*t234 - t727*t236 + t712);
+  const Pack t726 = t46*t723 - (t724 + t703) - t55*t725;
+  const Pack t727 = t723*t73 - (t724 + t702) - t725*t74 - t726*t75;
+  const Pack t728 = t459 + t690 - t60*t723 - t725*t62 - t726*t66 - t81*t727;
+  const Pack t729 = t238*(t712 - t232*t723 - t725*t234 - t726*t235 - t727*t236 - t728*t237);
   const Pack t730 = t728*t84 - t729*t237;
-  const Pack t731 = -t729*t236 - t730*t81 + t727*t80;
-  const Pack t732 = -t66*t730 - t75*t731 - t235*t729 + t726*t65;
-  const Pack t733 = -t729*t234 - t55*t732 - t74*t731 + t53*t725 - t730*t62;
+  const Pack t731 = t727*t80 - t729*t236 - t730*t81;
+  const Pack t732 = t726*t65 - t235*t729 - t66*t730 - t75*t731;
+  const Pack t733 = t53*t725 - t729*t234 - t730*t62 - t74*t731 - t55*t732;
   const Pack t734 = t105*k43;
   const Pack t735 = c_wrist_2*t734;
   const Pack t736 = t114*s_wrist_3;
   const Pack t737 = -t505*s_wrist_3 - t736*c_wrist_3;
   const Pack t738 = k_d4*s_wrist_2*t734 + t737;
   const Pack t739 = k58*t102;
-  const Pack t740 = t505*c_wrist_3 + t297 + t98*k59 - t736*s_wrist_3;
+  const Pack t740 = t505*c_wrist_3 + (t297 + t98*k59) - t736*s_wrist_3;
   const Pack t741 = s_wrist_2*t739 - k5*t98 + t740*c_wrist_2;
   const Pack t742 = t738*s_wrist_1 + t741*c_wrist_1;
-  const Pack t743 = -t738*c_wrist_1 + s_wrist_1*t741 - k_a3*t735;
-  const Pack t744 = c_shoulder_lift*(-k_a2*t735 + s_elbow*t742 + t743*c_elbow)
+  const Pack t743 = s_wrist_1*t741 - (t738*c_wrist_1 + k_a3*t735);
+  const Pack t744 = c_shoulder_lift*(s_elbow*t742 - k_a2*t735 + t743*c_elbow)
       + s_shoulder_lift*(c_elbow*t742 - t743*s_elbow);
   const Pack t745 = c_wrist_2*t739;
   const Pack t746 = k43*t98;
@@ -5600,14 +5605,14 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t749 = -t740*s_wrist_2;
   const Pack t750 = k_a3*t748 + t749;
   const Pack t751 = t744*t48 - (t745 - ((-s_wrist_1*t746 - t747*c_wrist_1)*s_elbow - t748*c_elbow)*k_a2 + t750);
-  const Pack t752 = t46*t744 - t55*t751 - (t745 + t750);
-  const Pack t753 = -t75*t752 - (t749 + t745) + t744*t73 - t751*t74;
-  const Pack t754 = -t81*t753 + t737 - t66*t752 - t60*t744 - t751*t62;
-  const Pack t755 = t238*(-t751*t234 + t102*k8 - t235*t752 - t754*t237 - t232*t744 - t753*t236);
+  const Pack t752 = t46*t744 - (t745 + t750) - t55*t751;
+  const Pack t753 = t744*t73 - (t749 + t745) - t751*t74 - t75*t752;
+  const Pack t754 = t737 - t60*t744 - t751*t62 - t66*t752 - t81*t753;
+  const Pack t755 = t238*(t102*k8 - t232*t744 - t751*t234 - t235*t752 - t753*t236 - t754*t237);
   const Pack t756 = t754*t84 - t237*t755;
   const Pack t757 = t753*t80 - t236*t755 - t81*t756;
-  const Pack t758 = -t66*t756 - t235*t755 - t757*t75 + t65*t752;
-  const Pack t759 = -t756*t62 - t755*t234 - t757*t74 - t758*t55 + t53*t751;
+  const Pack t758 = t65*t752 - t235*t755 - t66*t756 - t757*t75;
+  const Pack t759 = t53*t751 - t755*t234 - t756*t62 - t757*t74 - t758*t55;
   const Pack t760 = t109*k8;
   const Pack t761 = -t760*s_wrist_3;
   const Pack t762 = -t504*c_wrist_3;
@@ -5619,48 +5624,48 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   const Pack t768 = c_shoulder_lift*(t766*s_elbow + t767*c_elbow) + s_shoulder_lift*(-t767*s_elbow + c_elbow*t766);
   const Pack t769 = s_wrist_2*t764;
   const Pack t770 = t769 + t768*t48;
-  const Pack t771 = t768*t46 - t55*t770 + t769;
-  const Pack t772 = -t770*t74 - t75*t771 + t769 + t768*t73;
-  const Pack t773 = t761 + t762 - t66*t771 - t81*t772 - t60*t768 - t770*t62;
-  const Pack t774 = t238*(-t773*t237 - t232*t768 - t772*t236 - t770*t234 - t235*t771);
+  const Pack t771 = t768*t46 + t769 - t55*t770;
+  const Pack t772 = t769 + t768*t73 - t770*t74 - t75*t771;
+  const Pack t773 = t761 + t762 - t60*t768 - t770*t62 - t66*t771 - t81*t772;
+  const Pack t774 = -t238*(t773*t237 + (t232*t768 + t770*t234 + t235*t771 + t772*t236));
   const Pack t775 = -t774*t237 + t84*t773;
-  const Pack t776 = -t774*t236 + t80*t772 - t775*t81;
-  const Pack t777 = t65*t771 - t75*t776 - t775*t66 - t774*t235;
-  const Pack t778 = -t775*t62 + t770*t53 - t55*t777 - t774*t234 - t776*t74;
+  const Pack t776 = t80*t772 - t774*t236 - t775*t81;
+  const Pack t777 = t65*t771 - t774*t235 - t775*t66 - t75*t776;
+  const Pack t778 = t770*t53 - t774*t234 - t775*t62 - t776*t74 - t55*t777;
   const Pack t779 = -t55*t48 + t46;
-  const Pack t780 = -t75*t779 - t48*t74 + t73;
-  const Pack t781 = -t48*t62 - t66*t779 - t780*t81 - t60;
-  const Pack t782 = t238*(-t237*t781 - t232 - t235*t779 - t48*t234 - t780*t236);
+  const Pack t780 = t73 - t48*t74 - t75*t779;
+  const Pack t781 = -(t48*t62 + t60 + t66*t779 + t780*t81);
+  const Pack t782 = -t238*(t237*t781 + (t232 + t48*t234 + t235*t779 + t780*t236));
   const Pack t783 = -t237*t782 + t84*t781;
-  const Pack t784 = -t782*t236 + t780*t80 - t783*t81;
-  const Pack t785 = -t784*t75 - t235*t782 - t783*t66 + t65*t779;
-  const Pack t786 = -t784*t74 + t53*t48 - t782*t234 - t55*t785 - t783*t62;
+  const Pack t784 = t780*t80 - t782*t236 - t783*t81;
+  const Pack t785 = t65*t779 - t235*t782 - t783*t66 - t784*t75;
+  const Pack t786 = t53*t48 - t782*t234 - t783*t62 - t784*t74 - t55*t785;
   const Pack t787 = t55*t75 - t74;
-  const Pack t788 = -t62 - t81*t787 + t55*t66;
-  const Pack t789 = t238*(-t234 + t55*t235 - t787*t236 - t788*t237);
+  const Pack t788 = t55*t66 - t62 - t81*t787;
+  const Pack t789 = t238*(t55*t235 - t234 - t787*t236 - t788*t237);
   const Pack t790 = t84*t788 - t789*t237;
-  const Pack t791 = -t81*t790 - t789*t236 + t80*t787;
-  const Pack t792 = -t75*t791 - t235*t789 - t66*t790 - t55*t65;
-  const Pack t793 = -t791*t74 + t53 - t55*t792 - t790*t62 - t789*t234;
+  const Pack t791 = t80*t787 - t789*t236 - t81*t790;
+  const Pack t792 = -(t75*t791 + (t235*t789 + t55*t65 + t66*t790));
+  const Pack t793 = t53 - t789*t234 - t790*t62 - t791*t74 - t55*t792;
   const Pack t794 = -t66 + t81*t75;
-  const Pack t795 = t238*(-t794*t237 + t75*t236 - t235);
+  const Pack t795 = t238*(t75*t236 - t235 - t794*t237);
   const Pack t796 = -t795*t237 + t84*t794;
-  const Pack t797 = -t75*t80 - t795*t236 - t81*t796;
-  const Pack t798 = -t795*t235 - t75*t797 + t65 - t66*t796;
-  const Pack t799 = -t795*t234 - t55*t798 - t62*t796 - t797*t74;
+  const Pack t797 = -(t75*t80 + t795*t236 + t81*t796);
+  const Pack t798 = t65 - t795*t235 - t66*t796 - t75*t797;
+  const Pack t799 = -(t795*t234 + t62*t796 + t797*t74 + t55*t798);
   const Pack t800 = t238*(t81*t237 - t236);
   const Pack t801 = -t84*t81 - t237*t800;
-  const Pack t802 = -t801*t81 - t236*t800 + t80;
-  const Pack t803 = -t235*t800 - t75*t802 - t801*t66;
-  const Pack t804 = -t802*t74 - t55*t803 - t801*t62 - t800*t234;
+  const Pack t802 = t80 - t236*t800 - t801*t81;
+  const Pack t803 = -(t235*t800 + t801*t66 + t75*t802);
+  const Pack t804 = -(t802*t74 + (t801*t62 + t800*t234) + t55*t803);
   const Pack t805 = t238*t237;
   const Pack t806 = t84 + t237*t805;
   const Pack t807 = t236*t805 - t81*t806;
-  const Pack t808 = -t66*t806 - t807*t75 + t235*t805;
-  const Pack t809 = -t806*t62 - t55*t808 - t807*t74 + t805*t234;
+  const Pack t808 = t235*t805 - t66*t806 - t807*t75;
+  const Pack t809 = t805*t234 - t806*t62 - t807*t74 - t55*t808;
   const Pack t810 = t81*t805 - t238*t236;
-  const Pack t811 = -t75*t810 - t238*t235 + t66*t805;
-  const Pack t812 = t62*t805 - t74*t810 - t238*t234 - t55*t811;
+  const Pack t811 = t66*t805 - t238*t235 - t75*t810;
+  const Pack t812 = t62*t805 - t238*t234 - t74*t810 - t55*t811;
   const Pack t813 = -t805;
   store(qdd + 0 * stride, t244);  // shoulder_pan
   store(qdd + 1 * stride, t243);  // shoulder_lift
@@ -5669,11 +5674,11 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(qdd + 4 * stride, t240);  // wrist_2
   store(qdd + 5 * stride, t239);  // wrist_3
   store(dqdd_dq + 0 * stride, 0.0);  // (0, 0)
-  store(dqdd_dq + 1 * stride, t34*t379 + t402*t48 + t401*t46 - t399*t60 + t73*t400 - t398*t232);  // (0, 1)
-  store(dqdd_dq + 2 * stride, -t443*t232 + t445*t73 + t34*t425 + t447*t48 + t46*t446 - t60*t444);  // (0, 2)
-  store(dqdd_dq + 3 * stride, t34*t476 + t491*t48 + t489*t73 + t490*t46 - t488*t60 - t487*t232);  // (0, 3)
-  store(dqdd_dq + 4 * stride, -t526*t60 + t529*t48 + t528*t46 + t527*t73 - t232*t525 + t34*t520);  // (0, 4)
-  store(dqdd_dq + 5 * stride, t547*t73 + t48*t549 - t545*t232 + t34*t539 - t546*t60 + t548*t46);  // (0, 5)
+  store(dqdd_dq + 1 * stride, t34*t379 - t398*t232 - t399*t60 + t73*t400 + t401*t46 + t402*t48);  // (0, 1)
+  store(dqdd_dq + 2 * stride, t34*t425 - t443*t232 - t60*t444 + t445*t73 + t46*t446 + t447*t48);  // (0, 2)
+  store(dqdd_dq + 3 * stride, t34*t476 - t487*t232 - t488*t60 + t489*t73 + t490*t46 + t491*t48);  // (0, 3)
+  store(dqdd_dq + 4 * stride, t34*t520 - t232*t525 - t526*t60 + t527*t73 + t528*t46 + t529*t48);  // (0, 4)
+  store(dqdd_dq + 5 * stride, t547*t73 + (t34*t539 - t545*t232 - t546*t60) + t548*t46 + t48*t549);  // (0, 5)
   store(dqdd_dq + 6 * stride, 0.0);  // (1, 0)
   store(dqdd_dq + 7 * stride, t402);  // (1, 1)
   store(dqdd_dq + 8 * stride, t447);  // (1, 2)
@@ -5704,12 +5709,12 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dqdd_dq + 33 * stride, t487);  // (5, 3)
   store(dqdd_dq + 34 * stride, t525);  // (5, 4)
   store(dqdd_dq + 35 * stride, t545);  // (5, 5)
-  store(dqdd_dqd + 0 * stride, t619*t48 + t618*t46 + t34*t610 - t615*t232 + t617*t73 - t616*t60);  // (0, 0)
-  store(dqdd_dqd + 1 * stride, -t675*t60 + t677*t46 + t678*t48 + t34*t661 - t232*t674 + t676*t73);  // (0, 1)
-  store(dqdd_dqd + 2 * stride, t34*t699 + t46*t716 + t717*t48 + t715*t73 - t60*t714 - t713*t232);  // (0, 2)
-  store(dqdd_dqd + 3 * stride, t34*t723 + t732*t46 - t232*t729 - t730*t60 + t733*t48 + t73*t731);  // (0, 3)
-  store(dqdd_dqd + 4 * stride, t757*t73 - t232*t755 + t758*t46 + t34*t744 - t60*t756 + t759*t48);  // (0, 4)
-  store(dqdd_dqd + 5 * stride, t46*t777 + t34*t768 + t776*t73 + t778*t48 - t774*t232 - t775*t60);  // (0, 5)
+  store(dqdd_dqd + 0 * stride, t619*t48 + (t618*t46 + (t34*t610 - t615*t232 - t616*t60 + t617*t73)));  // (0, 0)
+  store(dqdd_dqd + 1 * stride, t34*t661 - t232*t674 - t675*t60 + t676*t73 + t677*t46 + t678*t48);  // (0, 1)
+  store(dqdd_dqd + 2 * stride, t34*t699 - t713*t232 - t60*t714 + t715*t73 + t46*t716 + t717*t48);  // (0, 2)
+  store(dqdd_dqd + 3 * stride, t34*t723 - t232*t729 - t730*t60 + t73*t731 + t732*t46 + t733*t48);  // (0, 3)
+  store(dqdd_dqd + 4 * stride, t757*t73 + (t34*t744 - t232*t755 - t60*t756) + t758*t46 + t759*t48);  // (0, 4)
+  store(dqdd_dqd + 5 * stride, t46*t777 + (t34*t768 - t774*t232 - t775*t60 + t776*t73) + t778*t48);  // (0, 5)
   store(dqdd_dqd + 6 * stride, t619);  // (1, 0)
   store(dqdd_dqd + 7 * stride, t678);  // (1, 1)
   store(dqdd_dqd + 8 * stride, t717);  // (1, 2)
@@ -5740,12 +5745,12 @@ void forward_dynamics_derivatives(const double* q, const double* qd, const doubl
   store(dqdd_dqd + 33 * stride, t729);  // (5, 3)
   store(dqdd_dqd + 34 * stride, t755);  // (5, 4)
   store(dqdd_dqd + 35 * stride, t774);  // (5, 5)
-  store(Minv + 0 * stride, t34 + t784*t73 - t232*t782 + t785*t46 + t786*t48 - t783*t60);  // (0, 0)
-  store(Minv + 1 * stride, t793*t48 + t792*t46 - t789*t232 - t60*t790 + t791*t73);  // (0, 1)
-  store(Minv + 2 * stride, t46*t798 - t795*t232 + t48*t799 - t60*t796 + t797*t73);  // (0, 2)
-  store(Minv + 3 * stride, -t232*t800 + t802*t73 + t803*t46 - t801*t60 + t804*t48);  // (0, 3)
-  store(Minv + 4 * stride, t807*t73 + t232*t805 + t808*t46 - t60*t806 + t48*t809);  // (0, 4)
-  store(Minv + 5 * stride, t60*t805 + t810*t73 - t238*t232 + t812*t48 + t811*t46);  // (0, 5)
+  store(Minv + 0 * stride, t34 - t232*t782 - t783*t60 + t784*t73 + t785*t46 + t786*t48);  // (0, 0)
+  store(Minv + 1 * stride, t793*t48 + (t792*t46 + (t791*t73 - (t789*t232 + t60*t790))));  // (0, 1)
+  store(Minv + 2 * stride, t46*t798 + (t797*t73 - (t795*t232 + t60*t796)) + t48*t799);  // (0, 2)
+  store(Minv + 3 * stride, t802*t73 - (t232*t800 + t801*t60) + t803*t46 + t804*t48);  // (0, 3)
+  store(Minv + 4 * stride, t807*t73 + (t232*t805 - t60*t806) + t808*t46 + t48*t809);  // (0, 4)
+  store(Minv + 5 * stride, t60*t805 - t238*t232 + t810*t73 + t811*t46 + t812*t48);  // (0, 5)
   store(Minv + 6 * stride, t786);  // (1, 0)
   store(Minv + 7 * stride, t793);  // (1, 1)
   store(Minv + 8 * stride, t799);  // (1, 2)
@@ -5871,7 +5876,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t25 = t24*c_elbow;
   const Pack t26 = t24*s_elbow;
   const Pack t27 = t18*t23;
-  const Pack t28 = t27 + t19 + t20;
+  const Pack t28 = t27 + t20 + t19;
   const Pack t29 = s_elbow*t5 + t22*qd_2 + c_elbow*t6;
   const Pack t30 = -t29;
   const Pack t31 = -t24 + t30;
@@ -5887,9 +5892,9 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t41 = t37 - t38;
   const Pack t42 = t18*t18;
   const Pack t43 = t34 + t42;
-  const Pack t44 = qd_1*t0*k_a2 + t16;
+  const Pack t44 = qd_1*k_a2*t0 + t16;
   const Pack t45 = k2*t23;
-  const Pack t46 = t44 + t29*k2 + t22*t45;
+  const Pack t46 = t44 + t22*t45 + t29*k2;
   const Pack t47 = t18*k2;
   const Pack t48 = -t45*t18 + t23*t47;
   const Pack t49 = k_a3*t18;
@@ -5934,12 +5939,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t88 = c_wrist_1*t85 + s_wrist_1*t86;
   const Pack t89 = c_wrist_1*t77 - s_wrist_1*t80;
   const Pack t90 = s_wrist_1*t77 + c_wrist_1*t80;
-  const Pack t91 = t52 + t22*k_a3*t23;
+  const Pack t91 = t52 + t22*(k_a3*t23);
   const Pack t92 = -t59*k_d4;
   const Pack t93 = -t60*k_d4;
-  const Pack t94 = t91 + t92*t59 - t93*t60;
+  const Pack t94 = t91 + (t92*t59 - t93*t60);
   const Pack t95 = -t67*k_d4 - t92*t57;
-  const Pack t96 = k_a3*t78 + t94*c_wrist_1 - s_wrist_1*t95;
+  const Pack t96 = k_a3*t78 - s_wrist_1*t95 + t94*c_wrist_1;
   const Pack t97 = t94*s_wrist_1 + c_wrist_1*t95;
   const Pack t98 = t60*s_wrist_2 + t59*c_wrist_2;
   const Pack t99 = qd_4 + t55 + t56;
@@ -5948,7 +5953,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t102 = -t59*s_wrist_2;
   const Pack t103 = t60*c_wrist_2;
   const Pack t104 = t102 + t103;
-  const Pack t105 = -c_wrist_2*t58 + t67*s_wrist_2 + t104*qd_4;
+  const Pack t105 = t67*s_wrist_2 + t104*qd_4 - c_wrist_2*t58;
   const Pack t106 = -t101 + c_wrist_2*t105;
   const Pack t107 = t104*t98;
   const Pack t108 = t107*s_wrist_1;
@@ -5999,7 +6004,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t153 = -c_wrist_2*t152;
   const Pack t154 = -c_shoulder_lift*k6;
   const Pack t155 = qd_0*qd_0;
-  const Pack t156 = t154 + (c_shoulder_lift*s_shoulder_lift*t155 + qdd_1)*k_a2;
+  const Pack t156 = t154 + (c_shoulder_lift*t155*s_shoulder_lift + qdd_1)*k_a2;
   const Pack t157 = -t156*s_elbow;
   const Pack t158 = s_shoulder_lift*k6;
   const Pack t159 = (qd_1*qd_1 + c_shoulder_lift*c_shoulder_lift*t155)*k_a2 + t158;
@@ -6007,49 +6012,49 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t161 = k_a3*(t18*t18 + t23*t23) + t157 + t160;
   const Pack t162 = s_elbow*t159;
   const Pack t163 = t156*c_elbow;
-  const Pack t164 = t162 - t22*k_a3*t18 + t163 + k_a3*t38;
-  const Pack t165 = k_d4*t59*t60 - t77*k_d4 - c_wrist_1*t161 + s_wrist_1*t164;
+  const Pack t164 = t162 + (k_a3*t38 - t22*k_a3*t18) + t163;
+  const Pack t165 = k_d4*t60*t59 - c_wrist_1*t161 + s_wrist_1*t164 - t77*k_d4;
   const Pack t166 = s_wrist_2*t165;
   const Pack t167 = t153 + t166;
   const Pack t168 = -t167;
   const Pack t169 = k_d5*t99;
   const Pack t170 = t104*t169;
-  const Pack t171 = -k_d5*t105 + t151*k_d4 + t168 + t170;
+  const Pack t171 = t170 - k_d5*t105 + t151*k_d4 + t168;
   const Pack t172 = k_d5*t98;
   const Pack t173 = k_d4*t58;
-  const Pack t174 = -t60*t57*k_d4 + t173;
+  const Pack t174 = -t60*k_d4*t57 + t173;
   const Pack t175 = s_wrist_1*t161 + c_wrist_1*t164;
   const Pack t176 = t174 + t175;
   const Pack t177 = t169*t99;
-  const Pack t178 = t172*t98 + t176 - t177;
+  const Pack t178 = t172*t98 - t177 + t176;
   const Pack t179 = -k_d5*t115;
   const Pack t180 = t179 - t172*t104;
-  const Pack t181 = -t178*s_wrist_2 + (t100 + t141)*k_d4 + c_wrist_2*t180;
+  const Pack t181 = c_wrist_2*t180 - t178*s_wrist_2 + (t100 + t141)*k_d4;
   const Pack t182 = s_wrist_1*t171 + c_wrist_1*t181;
   const Pack t183 = -t119 - t149*s_wrist_2;
-  const Pack t184 = c_wrist_1*t171 - s_wrist_1*t181 + k_a3*t183;
+  const Pack t184 = c_wrist_1*t171 + k_a3*t183 - s_wrist_1*t181;
   const Pack t185 = -k7*t98;
   const Pack t186 = t104*t185;
   const Pack t187 = t100 + t132;
   const Pack t188 = t187*c_wrist_2 - s_wrist_2*t123;
   const Pack t189 = -t104*k7;
   const Pack t190 = t189*t98;
-  const Pack t191 = -t186 + k_d4*t188 + t190;
+  const Pack t191 = t190 - t186 + k_d4*t188;
   const Pack t192 = s_wrist_2*t152;
   const Pack t193 = c_wrist_2*t165;
   const Pack t194 = t192 + t193;
   const Pack t195 = -t194;
-  const Pack t196 = t185*t99 + t195 - t132*k7;
-  const Pack t197 = -k7*t105 - t189*t99 + t168;
-  const Pack t198 = -s_wrist_2*t196 + (t126 + t112)*k_d4 + c_wrist_2*t197;
+  const Pack t196 = t185*t99 - t132*k7 + t195;
+  const Pack t197 = t168 - (k7*t105 + t189*t99);
+  const Pack t198 = (t126 + t112)*k_d4 - s_wrist_2*t196 + c_wrist_2*t197;
   const Pack t199 = -c_wrist_2*t123 - t187*s_wrist_2;
-  const Pack t200 = c_wrist_1*t191 - t198*s_wrist_1 + t199*k_a3;
+  const Pack t200 = c_wrist_1*t191 + t199*k_a3 - t198*s_wrist_1;
   const Pack t201 = s_wrist_1*t191 + t198*c_wrist_1;
   const Pack t202 = c_wrist_3*t99 + t98*s_wrist_3;
-  const Pack t203 = -t105*c_wrist_3 + t115*s_wrist_3 + qd_5*t202;
+  const Pack t203 = t115*s_wrist_3 + qd_5*t202 - t105*c_wrist_3;
   const Pack t204 = t203*s_wrist_3;
   const Pack t205 = t99*s_wrist_3 - t98*c_wrist_3;
-  const Pack t206 = t102 + qd_5 + t103;
+  const Pack t206 = t102 + (qd_5 + t103);
   const Pack t207 = t205*t206;
   const Pack t208 = t207*c_wrist_3;
   const Pack t209 = t204 + t208;
@@ -6064,7 +6069,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t218 = t216 - t217;
   const Pack t219 = t206*t202;
   const Pack t220 = t219 + t203;
-  const Pack t221 = -qd_5*t205 + t105*s_wrist_3 + t115*c_wrist_3;
+  const Pack t221 = t115*c_wrist_3 - qd_5*t205 + t105*s_wrist_3;
   const Pack t222 = -t221;
   const Pack t223 = t207 + t222;
   const Pack t224 = t220*s_wrist_3 + c_wrist_3*t223;
@@ -6107,11 +6112,11 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t261 = s_wrist_1*t257 + c_wrist_1*t259;
   const Pack t262 = k_d5*t105;
   const Pack t263 = -t206*k_d6;
-  const Pack t264 = -(t153 + t166 + t262 - t104*k_d5*t99) - t206*t263;
+  const Pack t264 = -(t153 - t104*(k_d5*t99) + t262 + t166) - t206*t263;
   const Pack t265 = -t205*k_d6;
   const Pack t266 = t264 + t205*t265;
   const Pack t267 = -k_d6*t231 + t265*t202;
-  const Pack t268 = t266*s_wrist_3 + k_d5*t223 + t267*c_wrist_3;
+  const Pack t268 = t266*s_wrist_3 + (k_d5*t223 + t267*c_wrist_3);
   const Pack t269 = t217 + t234;
   const Pack t270 = t269*c_wrist_3;
   const Pack t271 = -t212;
@@ -6119,21 +6124,21 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t273 = t272*s_wrist_3;
   const Pack t274 = t263*t202;
   const Pack t275 = t132*k_d5;
-  const Pack t276 = t192 + t275 + k_d5*t98*t99 + t193;
-  const Pack t277 = k_d5*(t104*t104 + t98*t98) + t174 + t175;
+  const Pack t276 = t192 + k_d5*t99*t98 + t275 + t193;
+  const Pack t277 = k_d5*(t104*t104 + t98*t98) + t175 + t174;
   const Pack t278 = t276*s_wrist_3 - t277*c_wrist_3;
-  const Pack t279 = k_d5*(-t270 + t273) + k_d6*t203 + t274 - t278;
+  const Pack t279 = k_d5*(-t270 + t273) + (k_d6*t203 + t274) - t278;
   const Pack t280 = t272*c_wrist_3;
   const Pack t281 = t269*s_wrist_3;
-  const Pack t282 = t268*c_wrist_2 - s_wrist_2*t279 + (t280 + t281)*k_d4;
+  const Pack t282 = t268*c_wrist_2 + (t280 + t281)*k_d4 - s_wrist_2*t279;
   const Pack t283 = t267*s_wrist_3;
   const Pack t284 = t266*c_wrist_3;
   const Pack t285 = -t273 + t270;
   const Pack t286 = t285*c_wrist_2 - s_wrist_2*t223;
-  const Pack t287 = -t283 + t284 + t286*k_d4;
+  const Pack t287 = t284 - t283 + t286*k_d4;
   const Pack t288 = c_wrist_1*t282 + t287*s_wrist_1;
   const Pack t289 = -c_wrist_2*t223 - t285*s_wrist_2;
-  const Pack t290 = t287*c_wrist_1 - s_wrist_1*t282 + t289*k_a3;
+  const Pack t290 = t287*c_wrist_1 + t289*k_a3 - s_wrist_1*t282;
   const Pack t291 = -k_d6*t202;
   const Pack t292 = t264 + t291*t202;
   const Pack t293 = t292*s_wrist_3;
@@ -6145,16 +6150,16 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t299 = -t220*s_wrist_2 + t298*c_wrist_2;
   const Pack t300 = t205*t291 + t231*k_d6;
   const Pack t301 = t300*c_wrist_3;
-  const Pack t302 = -t293 + t299*k_d4 + t301;
+  const Pack t302 = t301 - t293 + t299*k_d4;
   const Pack t303 = t276*c_wrist_3 + t277*s_wrist_3;
   const Pack t304 = t205*t263;
-  const Pack t305 = -t303 + t221*k_d6 - t304 + k_d5*(t295 - t297);
+  const Pack t305 = t221*k_d6 - t304 + k_d5*(t295 - t297) - t303;
   const Pack t306 = t220*k_d5 + t300*s_wrist_3 + t292*c_wrist_3;
   const Pack t307 = t296*s_wrist_3;
   const Pack t308 = t294*c_wrist_3;
-  const Pack t309 = -s_wrist_2*t305 + t306*c_wrist_2 + (t307 + t308)*k_d4;
+  const Pack t309 = (t307 + t308)*k_d4 - s_wrist_2*t305 + t306*c_wrist_2;
   const Pack t310 = -t298*s_wrist_2 - t220*c_wrist_2;
-  const Pack t311 = t302*c_wrist_1 - t309*s_wrist_1 + k_a3*t310;
+  const Pack t311 = t302*c_wrist_1 + k_a3*t310 - t309*s_wrist_1;
   const Pack t312 = t309*c_wrist_1 + t302*s_wrist_1;
   const Pack t313 = t101 + t145;
   const Pack t314 = s_wrist_1*t115 + c_wrist_1*t313;
@@ -6164,12 +6169,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   const Pack t318 = -t316*c_wrist_2 - t317*s_wrist_2;
   const Pack t319 = t169*t98;
   const Pack t320 = -t316*s_wrist_2 + t317*c_wrist_2;
-  const Pack t321 = -t319 + k_d4*t320 + t195 - t132*k_d5;
+  const Pack t321 = k_d4*t320 - t319 - t132*k_d5 + t195;
   const Pack t322 = t104*k_d5;
-  const Pack t323 = -t176 - t104*t322 + t177;
+  const Pack t323 = t177 - t104*t322 - t176;
   const Pack t324 = t179 + t322*t98;
-  const Pack t325 = t129*k_d4 + t323*c_wrist_2 - t324*s_wrist_2;
-  const Pack t326 = t318*k_a3 + t321*c_wrist_1 - s_wrist_1*t325;
+  const Pack t325 = t129*k_d4 - t324*s_wrist_2 + t323*c_wrist_2;
+  const Pack t326 = t318*k_a3 - s_wrist_1*t325 + t321*c_wrist_1;
   const Pack t327 = t321*s_wrist_1 + c_wrist_1*t325;
   const Pack t328 = t32 - t42;
   const Pack t329 = t27 + t51;
@@ -6238,7 +6243,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 10 * stride, -c_shoulder_lift*(t41*c_elbow - s_elbow*t43)
         + s_shoulder_lift*(c_elbow*t43 + t41*s_elbow));  // (0, 10)
   store(Y + 11 * stride, s_shoulder_lift*(-t27*c_elbow + t26) - c_shoulder_lift*(t27*s_elbow + t25));  // (0, 11)
-  store(Y + 12 * stride, -c_shoulder_lift*(c_elbow*t46 - s_elbow*t48 + (t24 + t29)*k_a2)
+  store(Y + 12 * stride, -c_shoulder_lift*(c_elbow*t46 + ((t24 + t29)*k_a2 - s_elbow*t48))
         + s_shoulder_lift*(c_elbow*t48 + s_elbow*t46));  // (0, 12)
   store(Y + 13 * stride, -c_shoulder_lift*(c_elbow*t50 + (-t27 + t51)*k_a2 - s_elbow*t54)
         + s_shoulder_lift*(t50*s_elbow + c_elbow*t54));  // (0, 13)
@@ -6253,7 +6258,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 18 * stride, -c_shoulder_lift*(t89*c_elbow - t90*s_elbow)
         + s_shoulder_lift*(c_elbow*t90 + t89*s_elbow));  // (0, 18)
   store(Y + 19 * stride, s_shoulder_lift*(t96*s_elbow + c_elbow*t97)
-        - c_shoulder_lift*(c_elbow*t96 + t78*k_a2 - s_elbow*t97));  // (0, 19)
+        - c_shoulder_lift*(c_elbow*t96 + (t78*k_a2 - s_elbow*t97)));  // (0, 19)
   store(Y + 20 * stride, s_shoulder_lift*(t109*c_elbow + t111*s_elbow)
         - c_shoulder_lift*(-t109*s_elbow + t111*c_elbow));  // (0, 20)
   store(Y + 21 * stride, s_shoulder_lift*(t124*c_elbow + t125*s_elbow)
@@ -6264,7 +6269,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
         - c_shoulder_lift*(c_elbow*t144 - t143*s_elbow));  // (0, 23)
   store(Y + 24 * stride, (t147*s_elbow + c_elbow*t148)*s_shoulder_lift
         - c_shoulder_lift*(c_elbow*t147 - s_elbow*t148));  // (0, 24)
-  store(Y + 25 * stride, -c_shoulder_lift*(-t182*s_elbow + c_elbow*t184 + t183*k_a2)
+  store(Y + 25 * stride, -c_shoulder_lift*(t183*k_a2 - t182*s_elbow + c_elbow*t184)
         + (s_elbow*t184 + c_elbow*t182)*s_shoulder_lift);  // (0, 25)
   store(Y + 26 * stride, s_shoulder_lift*(s_elbow*t200 + c_elbow*t201)
         - c_shoulder_lift*(c_elbow*t200 + t199*k_a2 - s_elbow*t201));  // (0, 26)
@@ -6279,7 +6284,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 31 * stride, -c_shoulder_lift*(c_elbow*t260 - t261*s_elbow)
         + s_shoulder_lift*(s_elbow*t260 + c_elbow*t261));  // (0, 31)
   store(Y + 32 * stride, s_shoulder_lift*(c_elbow*t288 + t290*s_elbow)
-        - c_shoulder_lift*(-s_elbow*t288 + t290*c_elbow + t289*k_a2));  // (0, 32)
+        - c_shoulder_lift*(t289*k_a2 - s_elbow*t288 + t290*c_elbow));  // (0, 32)
   store(Y + 33 * stride, -c_shoulder_lift*(c_elbow*t311 + t310*k_a2 - s_elbow*t312)
         + s_shoulder_lift*(t311*s_elbow + c_elbow*t312));  // (0, 33)
   store(Y + 34 * stride, -c_shoulder_lift*(-t314*s_elbow + t315*c_elbow)
@@ -6305,21 +6310,21 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 52 * stride, t336);  // (1, 16)
   store(Y + 53 * stride, t337);  // (1, 17)
   store(Y + 54 * stride, t69);  // (1, 18)
-  store(Y + 55 * stride, (c_elbow*t339 - (t73 + c_wrist_1*t338)*s_elbow)*k_a2 + t340 + t341);  // (1, 19)
+  store(Y + 55 * stride, (c_elbow*t339 - (t73 + c_wrist_1*t338)*s_elbow)*k_a2 + (t340 + t341));  // (1, 19)
   store(Y + 56 * stride, t343);  // (1, 20)
   store(Y + 57 * stride, t344);  // (1, 21)
   store(Y + 58 * stride, t345);  // (1, 22)
   store(Y + 59 * stride, t346);  // (1, 23)
   store(Y + 60 * stride, t348);  // (1, 24)
   store(Y + 61 * stride, t351 + t352 + (-(s_wrist_1*t134 + t151*c_wrist_1)*s_elbow + c_elbow*t350)*k_a2);  // (1, 25)
-  store(Y + 62 * stride, k_a2*(t355*c_elbow - (c_wrist_1*t188 + s_wrist_1*t354)*s_elbow) + t356 + t358);  // (1, 26)
+  store(Y + 62 * stride, k_a2*(t355*c_elbow - (c_wrist_1*t188 + s_wrist_1*t354)*s_elbow) + (t356 + t358));  // (1, 26)
   store(Y + 63 * stride, t359);  // (1, 27)
   store(Y + 64 * stride, t360);  // (1, 28)
   store(Y + 65 * stride, t361);  // (1, 29)
   store(Y + 66 * stride, t362);  // (1, 30)
   store(Y + 67 * stride, t363);  // (1, 31)
-  store(Y + 68 * stride, t364 + (-(t365*s_wrist_1 + t286*c_wrist_1)*s_elbow + c_elbow*t366)*k_a2 + t368);  // (1, 32)
-  store(Y + 69 * stride, (c_elbow*t370 - (c_wrist_1*t299 + s_wrist_1*t369)*s_elbow)*k_a2 + t371 + t373);  // (1, 33)
+  store(Y + 68 * stride, t364 + t368 + (-(t365*s_wrist_1 + t286*c_wrist_1)*s_elbow + c_elbow*t366)*k_a2);  // (1, 32)
+  store(Y + 69 * stride, (c_elbow*t370 - (c_wrist_1*t299 + s_wrist_1*t369)*s_elbow)*k_a2 + (t371 + t373));  // (1, 33)
   store(Y + 70 * stride, t374);  // (1, 34)
   store(Y + 71 * stride, t375 + t380 + k_a2*(-s_elbow*(c_wrist_1*t320 + s_wrist_1*t377) + c_elbow*t378));  // (1, 35)
   store(Y + 72 * stride, 0.0);  // (2, 0)
@@ -6419,7 +6424,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 166 * stride, -(t353 + t126));  // (4, 22)
   store(Y + 167 * stride, -t187);  // (4, 23)
   store(Y + 168 * stride, t107);  // (4, 24)
-  store(Y + 169 * stride, -(t167 + t262 - t170));  // (4, 25)
+  store(Y + 169 * stride, -(t167 + (t262 - t170)));  // (4, 25)
   store(Y + 170 * stride, -(-t190 + t186));  // (4, 26)
   store(Y + 171 * stride, -(t256 - t204));  // (4, 27)
   store(Y + 172 * stride, -(-t227 + t226));  // (4, 28)
@@ -6429,7 +6434,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 176 * stride, -(t283 - t284));  // (4, 32)
   store(Y + 177 * stride, -(t293 - t301));  // (4, 33)
   store(Y + 178 * stride, t115);  // (4, 34)
-  store(Y + 179 * stride, -(t194 + t319 + t275));  // (4, 35)
+  store(Y + 179 * stride, -(t194 + (t319 + t275)));  // (4, 35)
   store(Y + 180 * stride, 0.0);  // (5, 0)
   store(Y + 181 * stride, 0.0);  // (5, 1)
   store(Y + 182 * stride, 0.0);  // (5, 2)
@@ -6462,8 +6467,8 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y, 
   store(Y + 209 * stride, -(t203 - t219));  // (5, 29)
   store(Y + 210 * stride, -(t207 + t221));  // (5, 30)
   store(Y + 211 * stride, t231);  // (5, 31)
-  store(Y + 212 * stride, -(-k_d6*t203 - t274 + t278));  // (5, 32)
-  store(Y + 213 * stride, -(-t221*k_d6 + t303 + t304));  // (5, 33)
+  store(Y + 212 * stride, -(t278 - (k_d6*t203 + t274)));  // (5, 32)
+  store(Y + 213 * stride, -(t304 - t221*k_d6 + t303));  // (5, 33)
   store(Y + 214 * stride, 0.0);  // (5, 34)
   store(Y + 215 * stride, 0.0);  // (5, 35)
 }
@@ -6558,8 +6563,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t27 = t8*k0;
   const Pack t28 = t19*k0;
   const Pack t29 = c_shoulder_lift*c_shoulder_lift;
-  const Pack t30 = 0.25*(-((t10*k0 - t27*t9)*s_shoulder_lift - k1*s_shoulder_lift*t10)
-                         + s_shoulder_lift*(c_shoulder_lift*t4*k0 - t0*t28) - k1*t20*t4) + k0*t29*qdd_r_0;
+  const Pack t30 = 0.25*(s_shoulder_lift*(c_shoulder_lift*(t4*k0) - t0*t28) - k1*t4*t20
+                         - ((t10*k0 - t27*t9)*s_shoulder_lift - k1*s_shoulder_lift*t10)) + k0*qdd_r_0*t29;
   const Pack t31 = s_shoulder_lift*k3;
   const Pack t32 = c_shoulder_lift*qdd_r_0;
   const Pack t33 = -t15*c_elbow - s_elbow*t32;
@@ -6586,21 +6591,20 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t54 = t52 + t53;
   const Pack t55 = s_elbow*t49;
   const Pack t56 = c_elbow*t39;
-  const Pack t57 = s_shoulder_lift*(-t40 - c_elbow*t45) - (-c_shoulder_lift*(-t50 + t54*s_elbow)
-                                                           + s_shoulder_lift*(-t55 - c_elbow*t54))
-      - c_shoulder_lift*(-t56 + s_elbow*t45);
+  const Pack t57 = s_shoulder_lift*(-t40 - c_elbow*t45) - c_shoulder_lift*(-t56 + s_elbow*t45)
+      - (-c_shoulder_lift*(-t50 + t54*s_elbow) + s_shoulder_lift*(-t55 - c_elbow*t54));
   const Pack t58 = t51*t48;
-  const Pack t59 = t52 + t58 + t53;
-  const Pack t60 = c_elbow*t13 + t46*t47 + t10*s_elbow;
+  const Pack t59 = t52 + (t58 + t53);
+  const Pack t60 = c_elbow*t13 + t10*s_elbow + t46*t47;
   const Pack t61 = -t60;
   const Pack t62 = t61 - t49;
   const Pack t63 = t36*t42;
-  const Pack t64 = t63 + t43 + t44;
+  const Pack t64 = t63 + t44 + t43;
   const Pack t65 = t5*s_elbow + c_elbow*t16 + t35*t38;
   const Pack t66 = -t65;
   const Pack t67 = -t39 + t66;
-  const Pack t68 = -(-c_shoulder_lift*(c_elbow*t59 - t62*s_elbow) + s_shoulder_lift*(t59*s_elbow + c_elbow*t62))
-      - c_shoulder_lift*(c_elbow*t64 - s_elbow*t67) + s_shoulder_lift*(c_elbow*t67 + s_elbow*t64);
+  const Pack t68 = s_shoulder_lift*(c_elbow*t67 + s_elbow*t64) - c_shoulder_lift*(c_elbow*t64 - s_elbow*t67)
+      - (-c_shoulder_lift*(c_elbow*t59 - t62*s_elbow) + s_shoulder_lift*(t59*s_elbow + c_elbow*t62));
   const Pack t69 = t15*s_elbow - c_elbow*t32;
   const Pack t70 = qdd_r_1 + qdd_r_2;
   const Pack t71 = c_elbow*t70;
@@ -6627,11 +6631,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t91 = t42*t42;
   const Pack t92 = t91 + t74;
   const Pack t93 = -t78;
-  const Pack t94 = -(s_shoulder_lift*(t88 + c_elbow*t90) - c_shoulder_lift*(-s_elbow*t90 + t85))
-      + s_shoulder_lift*(c_elbow*t92 + t93) - c_shoulder_lift*(-t92*s_elbow + t77);
+  const Pack t94 = s_shoulder_lift*(c_elbow*t92 + t93) - c_shoulder_lift*(-t92*s_elbow + t77)
+      - (s_shoulder_lift*(t88 + c_elbow*t90) - c_shoulder_lift*(-s_elbow*t90 + t85));
   const Pack t95 = (t40 - c_elbow*t63)*s_shoulder_lift - c_shoulder_lift*(t56 + s_elbow*t63)
       - (-c_shoulder_lift*(s_elbow*t58 + t50) + s_shoulder_lift*(-c_elbow*t58 + t55));
-  const Pack t96 = -k_a2*c_shoulder_lift*qdd_r_0;
+  const Pack t96 = -k_a2*qdd_r_0*c_shoulder_lift;
   const Pack t97 = k5*t69 + t96;
   const Pack t98 = t41*k5;
   const Pack t99 = t1*t98;
@@ -6641,13 +6645,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t103 = t38*t100 + t102 + k5*t65;
   const Pack t104 = t13*k3;
   const Pack t105 = k5*t48;
-  const Pack t106 = t104 + t60*k5 + t46*t105;
+  const Pack t106 = t104 + t46*t105 + t60*k5;
   const Pack t107 = t7*t98;
   const Pack t108 = -t51*t105 + t107*t48;
-  const Pack t109 = -c_shoulder_lift*(-t101*s_elbow + c_elbow*t103 + (t65 + t39)*k_a2)
-      + s_shoulder_lift*(t103*s_elbow + t101*c_elbow) - (s_shoulder_lift*(t106*s_elbow + t108*c_elbow)
-                                                         - c_shoulder_lift*(-t108*s_elbow + (t60 + t49)*k_a2
-      + c_elbow*t106));
+  const Pack t109 = s_shoulder_lift*(t103*s_elbow + t101*c_elbow)
+      - c_shoulder_lift*((t65 + t39)*k_a2 - t101*s_elbow + c_elbow*t103)
+      - (s_shoulder_lift*(t106*s_elbow + t108*c_elbow) - c_shoulder_lift*
+         ((t60 + t49)*k_a2 - t108*s_elbow + c_elbow*t106));
   const Pack t110 = t104 + k_a3*t60;
   const Pack t111 = k_a3*t7;
   const Pack t112 = t37*t111;
@@ -6662,9 +6666,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t121 = t37*t117;
   const Pack t122 = t120 + t36*t121;
   const Pack t123 = -t45;
-  const Pack t124 = -(-c_shoulder_lift*(-t113*s_elbow + c_elbow*t115 + (t116 - t58)*k_a2)
-                      + s_shoulder_lift*(t115*s_elbow + c_elbow*t113)) - c_shoulder_lift*
-      (t119*c_elbow - t122*s_elbow + (t123 - t63)*k_a2) + s_shoulder_lift*(t119*s_elbow + c_elbow*t122);
+  const Pack t124 = s_shoulder_lift*(t119*s_elbow + c_elbow*t122)
+      - c_shoulder_lift*(t119*c_elbow + (t123 - t63)*k_a2 - t122*s_elbow)
+      - (-c_shoulder_lift*((t116 - t58)*k_a2 - t113*s_elbow + c_elbow*t115)
+         + s_shoulder_lift*(t115*s_elbow + c_elbow*t113));
   const Pack t125 = k_a3*t69 + t96;
   const Pack t126 = -k_a3*t33;
   const Pack t127 = c_wrist_1*t38 - t42*s_wrist_1;
@@ -6674,7 +6679,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t131 = s_wrist_1*t38;
   const Pack t132 = t42*c_wrist_1;
   const Pack t133 = t131 + t132;
-  const Pack t134 = c_wrist_1*t45 + s_wrist_1*t65 + t133*t128;
+  const Pack t134 = c_wrist_1*t45 + (s_wrist_1*t65 + t133*t128);
   const Pack t135 = -c_wrist_1*t130 + s_wrist_1*t134;
   const Pack t136 = -c_wrist_1*t134 - s_wrist_1*t130;
   const Pack t137 = -qd_r_3 + qd_3;
@@ -6684,7 +6689,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t141 = s_wrist_1*t46;
   const Pack t142 = c_wrist_1*t51;
   const Pack t143 = t141 + t142;
-  const Pack t144 = c_wrist_1*t54 + t143*t137 + t60*s_wrist_1;
+  const Pack t144 = c_wrist_1*t54 + (t143*t137 + t60*s_wrist_1);
   const Pack t145 = -t140*s_wrist_1 - c_wrist_1*t144;
   const Pack t146 = s_wrist_1*t144 - t140*c_wrist_1;
   const Pack t147 = (s_elbow*t135 + c_elbow*t136)*s_shoulder_lift - c_shoulder_lift*(c_elbow*t135 - s_elbow*t136)
@@ -6717,13 +6722,12 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t173 = c_wrist_1*t170;
   const Pack t174 = -t173;
   const Pack t175 = s_wrist_1*t169 + t174;
-  const Pack t176 = -c_shoulder_lift*(t163*c_elbow - t166*s_elbow)
-      - (s_shoulder_lift*(s_elbow*t172 + c_elbow*t175) - c_shoulder_lift*(-s_elbow*t175 + c_elbow*t172))
-      + s_shoulder_lift*(t163*s_elbow + c_elbow*t166);
+  const Pack t176 = s_shoulder_lift*(t163*s_elbow + c_elbow*t166) - c_shoulder_lift*(t163*c_elbow - t166*s_elbow)
+      - (s_shoulder_lift*(s_elbow*t172 + c_elbow*t175) - c_shoulder_lift*(-s_elbow*t175 + c_elbow*t172));
   const Pack t177 = -t144;
   const Pack t178 = t138*t143;
   const Pack t179 = t177 - t178;
-  const Pack t180 = t137*t139 - s_wrist_1*t54 + t60*c_wrist_1;
+  const Pack t180 = t137*t139 + t60*c_wrist_1 - s_wrist_1*t54;
   const Pack t181 = t180 + t140;
   const Pack t182 = t179*c_wrist_1 - s_wrist_1*t181;
   const Pack t183 = c_wrist_1*t181 + t179*s_wrist_1;
@@ -6736,8 +6740,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t190 = t130 + t189;
   const Pack t191 = s_wrist_1*t186 + c_wrist_1*t190;
   const Pack t192 = c_wrist_1*t186 - s_wrist_1*t190;
-  const Pack t193 = -(-c_shoulder_lift*(t182*c_elbow - s_elbow*t183) + s_shoulder_lift*(c_elbow*t183 + t182*s_elbow))
-      + s_shoulder_lift*(c_elbow*t191 + t192*s_elbow) - c_shoulder_lift*(t192*c_elbow - s_elbow*t191);
+  const Pack t193 = s_shoulder_lift*(c_elbow*t191 + t192*s_elbow)
+      - (-c_shoulder_lift*(t182*c_elbow - s_elbow*t183) + s_shoulder_lift*(c_elbow*t183 + t182*s_elbow))
+      - c_shoulder_lift*(t192*c_elbow - s_elbow*t191);
   const Pack t194 = -s_wrist_1*t33 + c_wrist_1*t69;
   const Pack t195 = c_wrist_1*t194;
   const Pack t196 = t195 - t150;
@@ -6751,7 +6756,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t204 = -t203 + t168;
   const Pack t205 = -s_wrist_1*t204 + t173;
   const Pack t206 = c_wrist_1*t204 + t171;
-  const Pack t207 = -c_shoulder_lift*(c_elbow*t201 - s_elbow*t202) + s_shoulder_lift*(c_elbow*t202 + t201*s_elbow)
+  const Pack t207 = s_shoulder_lift*(c_elbow*t202 + t201*s_elbow) - c_shoulder_lift*(c_elbow*t201 - s_elbow*t202)
       - (-(t205*c_elbow - s_elbow*t206)*c_shoulder_lift + s_shoulder_lift*(c_elbow*t206 + t205*s_elbow));
   const Pack t208 = c_wrist_1*t189;
   const Pack t209 = -t184*s_wrist_1 + t208;
@@ -6761,26 +6766,26 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t213 = c_wrist_1*t178 + t212;
   const Pack t214 = t180*c_wrist_1;
   const Pack t215 = -s_wrist_1*t178 + t214;
-  const Pack t216 = -c_shoulder_lift*(c_elbow*t209 - s_elbow*t211)
-      - (s_shoulder_lift*(t213*c_elbow + s_elbow*t215) - c_shoulder_lift*(-t213*s_elbow + c_elbow*t215))
-      + s_shoulder_lift*(t209*s_elbow + c_elbow*t211);
-  const Pack t217 = t110 + k_a3*t46*t48;
+  const Pack t216 = s_shoulder_lift*(t209*s_elbow + c_elbow*t211)
+      - (c_shoulder_lift*(c_elbow*t209 - s_elbow*t211) + (s_shoulder_lift*(t213*c_elbow + s_elbow*t215)
+                                                          - c_shoulder_lift*(-t213*s_elbow + c_elbow*t215)));
+  const Pack t217 = t110 + k_a3*t48*t46;
   const Pack t218 = -k_d4*t139;
   const Pack t219 = -t138*k_d4;
-  const Pack t220 = t217 + t218*t139 - t138*t219;
+  const Pack t220 = t217 + (t218*t139 - t138*t219);
   const Pack t221 = t143*t218;
-  const Pack t222 = k_a3*t181 + t220*c_wrist_1 + s_wrist_1*t221;
+  const Pack t222 = k_a3*t181 + s_wrist_1*t221 + t220*c_wrist_1;
   const Pack t223 = -c_wrist_1*t221 + t220*s_wrist_1;
   const Pack t224 = -t127*k_d4;
   const Pack t225 = t133*t224;
   const Pack t226 = t120 + t36*k_a3*t38;
   const Pack t227 = -t129*k_d4;
-  const Pack t228 = t226 - t129*t227 + t127*t224;
+  const Pack t228 = t226 + (t127*t224 - t129*t227);
   const Pack t229 = -t225*c_wrist_1 + s_wrist_1*t228;
   const Pack t230 = t225*s_wrist_1 + c_wrist_1*t228 + k_a3*t190;
-  const Pack t231 = -(s_shoulder_lift*(t222*s_elbow + c_elbow*t223)
-                      - c_shoulder_lift*(t181*k_a2 + t222*c_elbow - s_elbow*t223))
-      + s_shoulder_lift*(c_elbow*t229 + t230*s_elbow) - c_shoulder_lift*(-s_elbow*t229 + t190*k_a2 + c_elbow*t230);
+  const Pack t231 = s_shoulder_lift*(c_elbow*t229 + t230*s_elbow)
+      - c_shoulder_lift*(t190*k_a2 - s_elbow*t229 + c_elbow*t230)
+      - (s_shoulder_lift*(t222*s_elbow + c_elbow*t223) - c_shoulder_lift*(t181*k_a2 - s_elbow*t223 + t222*c_elbow));
   const Pack t232 = -t151*k_d4;
   const Pack t233 = c_wrist_1*t232 + s_wrist_1*t125;
   const Pack t234 = k_a3*t194 - s_wrist_1*t232 + c_wrist_1*t125;
@@ -6790,7 +6795,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t238 = c_wrist_1*t236;
   const Pack t239 = t129*s_wrist_2 + t127*c_wrist_2;
   const Pack t240 = qd_4 + qd_r_4;
-  const Pack t241 = t131 + t132 + t240;
+  const Pack t241 = t131 + t240 + t132;
   const Pack t242 = t239*t241;
   const Pack t243 = t242*s_wrist_2;
   const Pack t244 = t129*c_wrist_2;
@@ -6818,7 +6823,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t266 = -t259 - s_wrist_1*t265;
   const Pack t267 = t258*s_wrist_1;
   const Pack t268 = c_wrist_1*t265 - t267;
-  const Pack t269 = -c_shoulder_lift*(-t251*s_elbow + t253*c_elbow) + (t253*s_elbow + t251*c_elbow)*s_shoulder_lift
+  const Pack t269 = (t253*s_elbow + t251*c_elbow)*s_shoulder_lift - c_shoulder_lift*(-t251*s_elbow + t253*c_elbow)
       - (-c_shoulder_lift*(t266*c_elbow - t268*s_elbow) + s_shoulder_lift*(t266*s_elbow + c_elbow*t268));
   const Pack t270 = -c_wrist_1*t235;
   const Pack t271 = qdd_r_4 + t194;
@@ -6887,9 +6892,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t332 = -t328*s_wrist_2 + c_wrist_2*t331;
   const Pack t333 = c_wrist_1*t327 - s_wrist_1*t332;
   const Pack t334 = s_wrist_1*t327 + c_wrist_1*t332;
-  const Pack t335 = -(c_elbow*t323 - s_elbow*t324)*c_shoulder_lift
-      - (-c_shoulder_lift*(t333*c_elbow - s_elbow*t334) + s_shoulder_lift*(c_elbow*t334 + t333*s_elbow))
-      + s_shoulder_lift*(s_elbow*t323 + c_elbow*t324);
+  const Pack t335 = s_shoulder_lift*(s_elbow*t323 + c_elbow*t324) - (c_elbow*t323 - s_elbow*t324)*c_shoulder_lift
+      - (-c_shoulder_lift*(t333*c_elbow - s_elbow*t334) + s_shoulder_lift*(c_elbow*t334 + t333*s_elbow));
   const Pack t336 = c_wrist_1*t308;
   const Pack t337 = s_wrist_2*t271;
   const Pack t338 = -s_wrist_1*t337;
@@ -6911,8 +6915,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t354 = c_wrist_2*t352 - t353*s_wrist_2;
   const Pack t355 = t351*c_wrist_1 - s_wrist_1*t354;
   const Pack t356 = c_wrist_1*t354 + t351*s_wrist_1;
-  const Pack t357 = -(-c_shoulder_lift*(-t348*s_elbow + c_elbow*t349) + s_shoulder_lift*(t348*c_elbow + s_elbow*t349))
-      + s_shoulder_lift*(s_elbow*t355 + c_elbow*t356) - c_shoulder_lift*(c_elbow*t355 - s_elbow*t356);
+  const Pack t357 = s_shoulder_lift*(s_elbow*t355 + c_elbow*t356)
+      - (-c_shoulder_lift*(-t348*s_elbow + c_elbow*t349) + s_shoulder_lift*(t348*c_elbow + s_elbow*t349))
+      - c_shoulder_lift*(c_elbow*t355 - s_elbow*t356);
   const Pack t358 = t278*c_wrist_2;
   const Pack t359 = -t315*s_wrist_2;
   const Pack t360 = -t358 + t359;
@@ -6923,7 +6928,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t365 = t363 - t364;
   const Pack t366 = t365*c_wrist_1 + t267;
   const Pack t367 = -t365*s_wrist_1 + t259;
-  const Pack t368 = -c_shoulder_lift*(c_elbow*t361 - t362*s_elbow) + s_shoulder_lift*(t361*s_elbow + c_elbow*t362)
+  const Pack t368 = s_shoulder_lift*(t361*s_elbow + c_elbow*t362) - c_shoulder_lift*(c_elbow*t361 - t362*s_elbow)
       - (s_shoulder_lift*(c_elbow*t366 + s_elbow*t367) - c_shoulder_lift*(c_elbow*t367 - s_elbow*t366));
   const Pack t369 = s_wrist_2*t308;
   const Pack t370 = s_wrist_1*t369;
@@ -6940,8 +6945,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t381 = k_a3*(t51*t51 + t48*t48) + t376 + t380;
   const Pack t382 = t379*s_elbow;
   const Pack t383 = c_elbow*t375;
-  const Pack t384 = t382 - k_a3*t83 + t383;
-  const Pack t385 = -t381*c_wrist_1 + s_wrist_1*t384 - t180*k_d4 + t138*k_d4*t139;
+  const Pack t384 = t382 + (t383 - k_a3*t83);
+  const Pack t385 = s_wrist_1*t384 + t138*k_d4*t139 - t381*c_wrist_1 - t180*k_d4;
   const Pack t386 = s_wrist_2*t385;
   const Pack t387 = t217 - k_d4*(t143*t143 + t139*t139);
   const Pack t388 = -t387*c_wrist_2;
@@ -6952,21 +6957,21 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t393 = t295 + t325;
   const Pack t394 = s_wrist_2*t293;
   const Pack t395 = t393*c_wrist_2 - t394;
-  const Pack t396 = t390 + t392 + k_d4*t395 - t264*k_d5;
+  const Pack t396 = t390 + (t392 - t264*k_d5 + k_d4*t395);
   const Pack t397 = t391*t261;
   const Pack t398 = k_d4*t144;
   const Pack t399 = c_wrist_1*t384;
-  const Pack t400 = (-t138*t143*k_d4 + t398) + t399;
+  const Pack t400 = (-t138*k_d4*t143 + t398) + t399;
   const Pack t401 = t381*s_wrist_1;
   const Pack t402 = t400 + t401;
   const Pack t403 = k_d5*t257;
-  const Pack t404 = -t397 + t402 + t257*t403;
+  const Pack t404 = t257*t403 - t397 + t402;
   const Pack t405 = -t180*k_d5;
   const Pack t406 = -t256*t403 + t405;
-  const Pack t407 = -s_wrist_2*t404 + c_wrist_2*t406 + k_d4*(t343 + t262);
+  const Pack t407 = c_wrist_2*t406 + k_d4*(t343 + t262) - s_wrist_2*t404;
   const Pack t408 = s_wrist_1*t396 + t407*c_wrist_1;
   const Pack t409 = -t393*s_wrist_2 - t294;
-  const Pack t410 = c_wrist_1*t396 - s_wrist_1*t407 + k_a3*t409;
+  const Pack t410 = c_wrist_1*t396 + k_a3*t409 - s_wrist_1*t407;
   const Pack t411 = t226 - (t127*t127 + t133*t133)*k_d4;
   const Pack t412 = -c_wrist_2*t411;
   const Pack t413 = t1*t1;
@@ -6974,11 +6979,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t415 = t414*s_elbow;
   const Pack t416 = t372 + t374*t413;
   const Pack t417 = c_elbow*t416;
-  const Pack t418 = t415 - k_a3*t76 + t417;
+  const Pack t418 = t415 + (t417 - k_a3*t76);
   const Pack t419 = c_elbow*t414;
   const Pack t420 = -t416*s_elbow;
   const Pack t421 = t419 + t420 + k_a3*(t42*t42 + t36*t36);
-  const Pack t422 = t127*t129*k_d4 + s_wrist_1*t418 - t421*c_wrist_1 - k_d4*t189;
+  const Pack t422 = t127*(t129*k_d4) + s_wrist_1*t418 - t421*c_wrist_1 - k_d4*t189;
   const Pack t423 = t422*s_wrist_2;
   const Pack t424 = t412 + t423;
   const Pack t425 = -t424;
@@ -6987,25 +6992,25 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t428 = t286*s_wrist_2;
   const Pack t429 = t282 + t320;
   const Pack t430 = -t428 + c_wrist_2*t429;
-  const Pack t431 = t425 + t427 + t430*k_d4 - t247*k_d5;
+  const Pack t431 = t425 + (t427 - t247*k_d5) + t430*k_d4;
   const Pack t432 = t239*k_d5;
   const Pack t433 = -k_d5*t189;
   const Pack t434 = -t432*t246 + t433;
   const Pack t435 = t421*s_wrist_1;
-  const Pack t436 = -t133*t129*k_d4 + t435;
+  const Pack t436 = -t133*(t129*k_d4) + t435;
   const Pack t437 = c_wrist_1*t418;
   const Pack t438 = t134*k_d4;
   const Pack t439 = t437 + t438;
   const Pack t440 = t436 + t439;
   const Pack t441 = t241*t426;
-  const Pack t442 = t432*t239 + t440 - t441;
+  const Pack t442 = t432*t239 - t441 + t440;
   const Pack t443 = k_d4*(t242 + t350) + c_wrist_2*t434 - s_wrist_2*t442;
   const Pack t444 = s_wrist_1*t431 + c_wrist_1*t443;
   const Pack t445 = -t287 - s_wrist_2*t429;
   const Pack t446 = k_a3*t445 - s_wrist_1*t443 + c_wrist_1*t431;
-  const Pack t447 = -(-c_shoulder_lift*(-t408*s_elbow + t410*c_elbow + k_a2*t409)
-                      + s_shoulder_lift*(c_elbow*t408 + t410*s_elbow)) + s_shoulder_lift*(c_elbow*t444 + t446*s_elbow)
-      - c_shoulder_lift*(-s_elbow*t444 + c_elbow*t446 + k_a2*t445);
+  const Pack t447 = s_shoulder_lift*(c_elbow*t444 + t446*s_elbow)
+      - c_shoulder_lift*(k_a2*t445 - s_elbow*t444 + c_elbow*t446)
+      - (-c_shoulder_lift*(k_a2*t409 - t408*s_elbow + t410*c_elbow) + s_shoulder_lift*(c_elbow*t408 + t410*s_elbow));
   const Pack t448 = -k_d5*t271;
   const Pack t449 = c_elbow*t378;
   const Pack t450 = t372 + qdd_r_1*k_a2;
@@ -7021,11 +7026,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t460 = t448*c_wrist_2 - s_wrist_2*t459;
   const Pack t461 = t460 - k_d4*t308;
   const Pack t462 = -t125*c_wrist_2;
-  const Pack t463 = -c_wrist_1*t452 + s_wrist_1*t456 - k_d4*t194;
+  const Pack t463 = s_wrist_1*t456 - c_wrist_1*t452 - k_d4*t194;
   const Pack t464 = t463*s_wrist_2;
   const Pack t465 = t462 + t464;
   const Pack t466 = -t465;
-  const Pack t467 = -k_d5*t235 + t337*k_d4 + t466;
+  const Pack t467 = t337*k_d4 - k_d5*t235 + t466;
   const Pack t468 = t461*c_wrist_1 + t467*s_wrist_1;
   const Pack t469 = k_a3*t272 - t461*s_wrist_1 + t467*c_wrist_1;
   const Pack t470 = t236 - t369;
@@ -7051,32 +7056,32 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t490 = t422*c_wrist_2;
   const Pack t491 = t489 + t490;
   const Pack t492 = -t491;
-  const Pack t493 = t492 + t241*t484 - t315*k10;
-  const Pack t494 = -t247*k10 + t425 - t241*t482;
+  const Pack t493 = t492 + (t241*t484 - t315*k10);
+  const Pack t494 = t425 - (t247*k10 + t241*t482);
   const Pack t495 = (t320 + t281)*k_d4 - t493*s_wrist_2 + t494*c_wrist_2;
   const Pack t496 = s_wrist_1*t488 + c_wrist_1*t495;
   const Pack t497 = -s_wrist_2*t486 - t280*c_wrist_2;
-  const Pack t498 = -s_wrist_1*t495 + c_wrist_1*t488 + k_a3*t497;
+  const Pack t498 = c_wrist_1*t488 + k_a3*t497 - s_wrist_1*t495;
   const Pack t499 = -t256*k10;
   const Pack t500 = t499*t257;
   const Pack t501 = t329 + t262;
   const Pack t502 = -t301*s_wrist_2 + c_wrist_2*t501;
   const Pack t503 = -k10*t257;
   const Pack t504 = t256*t503;
-  const Pack t505 = t500 + k_d4*t502 - t504;
-  const Pack t506 = t390 - k10*t264 - t499*t261;
+  const Pack t505 = t500 - t504 + k_d4*t502;
+  const Pack t506 = t390 - (k10*t264 + t499*t261);
   const Pack t507 = t387*s_wrist_2;
   const Pack t508 = c_wrist_2*t385;
   const Pack t509 = t507 + t508;
   const Pack t510 = -t509;
-  const Pack t511 = -t329*k10 + t503*t261 + t510;
+  const Pack t511 = t503*t261 - t329*k10 + t510;
   const Pack t512 = (t296 + t325)*k_d4 + c_wrist_2*t506 - t511*s_wrist_2;
   const Pack t513 = s_wrist_1*t505 + t512*c_wrist_1;
   const Pack t514 = -t301*c_wrist_2 - s_wrist_2*t501;
-  const Pack t515 = -t512*s_wrist_1 + c_wrist_1*t505 + k_a3*t514;
+  const Pack t515 = c_wrist_1*t505 + k_a3*t514 - t512*s_wrist_1;
   const Pack t516 = s_shoulder_lift*(c_elbow*t496 + s_elbow*t498)
-      - (s_shoulder_lift*(c_elbow*t513 + s_elbow*t515) - c_shoulder_lift*(t514*k_a2 - t513*s_elbow + c_elbow*t515))
-      - c_shoulder_lift*(c_elbow*t498 + t497*k_a2 - s_elbow*t496);
+      - c_shoulder_lift*(c_elbow*t498 + t497*k_a2 - s_elbow*t496)
+      - (s_shoulder_lift*(c_elbow*t513 + s_elbow*t515) - c_shoulder_lift*(t514*k_a2 - t513*s_elbow + c_elbow*t515));
   const Pack t517 = t271*s_wrist_3 - t235*c_wrist_3;
   const Pack t518 = t517*s_wrist_3;
   const Pack t519 = t517*c_wrist_3;
@@ -7087,7 +7092,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t524 = -t239*c_wrist_3 + t241*s_wrist_3;
   const Pack t525 = t523*t524;
   const Pack t526 = qd_5 + qd_r_5;
-  const Pack t527 = t189*s_wrist_3 - t247*c_wrist_3 + t526*t523;
+  const Pack t527 = t189*s_wrist_3 + t526*t523 - t247*c_wrist_3;
   const Pack t528 = t526 + t244 + t245;
   const Pack t529 = t524*t528;
   const Pack t530 = t529*s_wrist_3;
@@ -7113,9 +7118,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t550 = t547*s_wrist_2 + c_wrist_2*t549;
   const Pack t551 = s_wrist_1*t546 + c_wrist_1*t550;
   const Pack t552 = c_wrist_1*t546 - s_wrist_1*t550;
-  const Pack t553 = s_shoulder_lift*(t536*s_elbow + c_elbow*t537)
-      - (s_shoulder_lift*(c_elbow*t551 + t552*s_elbow) - c_shoulder_lift*(t552*c_elbow - s_elbow*t551))
-      - c_shoulder_lift*(t536*c_elbow - s_elbow*t537);
+  const Pack t553 = s_shoulder_lift*(t536*s_elbow + c_elbow*t537) - c_shoulder_lift*(t536*c_elbow - s_elbow*t537)
+      - (s_shoulder_lift*(c_elbow*t551 + t552*s_elbow) - c_shoulder_lift*(t552*c_elbow - s_elbow*t551));
   const Pack t554 = c_wrist_3*t271 + t235*s_wrist_3;
   const Pack t555 = t554*s_wrist_3;
   const Pack t556 = t519 + t555;
@@ -7138,7 +7142,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t573 = t569*c_wrist_2 - t572*s_wrist_2;
   const Pack t574 = c_wrist_1*t568 - s_wrist_1*t573;
   const Pack t575 = c_wrist_1*t573 + s_wrist_1*t568;
-  const Pack t576 = t247*s_wrist_3 - t526*t524 + c_wrist_3*t189;
+  const Pack t576 = t247*s_wrist_3 + (c_wrist_3*t189 - t526*t524);
   const Pack t577 = -t576;
   const Pack t578 = t577 + t529;
   const Pack t579 = t578*s_wrist_3;
@@ -7153,8 +7157,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t588 = -t586*s_wrist_2 + t587*c_wrist_2;
   const Pack t589 = c_wrist_1*t583 - s_wrist_1*t588;
   const Pack t590 = s_wrist_1*t583 + c_wrist_1*t588;
-  const Pack t591 = -(s_shoulder_lift*(s_elbow*t574 + c_elbow*t575) - c_shoulder_lift*(-s_elbow*t575 + c_elbow*t574))
-      - c_shoulder_lift*(c_elbow*t589 - t590*s_elbow) + s_shoulder_lift*(c_elbow*t590 + s_elbow*t589);
+  const Pack t591 = s_shoulder_lift*(c_elbow*t590 + s_elbow*t589) - c_shoulder_lift*(c_elbow*t589 - t590*s_elbow)
+      - (s_shoulder_lift*(s_elbow*t574 + c_elbow*t575) - c_shoulder_lift*(-s_elbow*t575 + c_elbow*t574));
   const Pack t592 = qdd_r_5 + t307;
   const Pack t593 = t306 + t592;
   const Pack t594 = t593*s_wrist_3;
@@ -7190,7 +7194,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t624 = -t622 + t623;
   const Pack t625 = -t621*s_wrist_1 + c_wrist_1*t624;
   const Pack t626 = t621*c_wrist_1 + s_wrist_1*t624;
-  const Pack t627 = -c_shoulder_lift*(-t613*s_elbow + t614*c_elbow) + s_shoulder_lift*(t614*s_elbow + c_elbow*t613)
+  const Pack t627 = s_shoulder_lift*(t614*s_elbow + c_elbow*t613) - c_shoulder_lift*(-t613*s_elbow + t614*c_elbow)
       - (-c_shoulder_lift*(c_elbow*t625 - s_elbow*t626) + (s_elbow*t625 + c_elbow*t626)*s_shoulder_lift);
   const Pack t628 = -t529 + t577;
   const Pack t629 = t350 + t525;
@@ -7212,7 +7216,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t645 = -t643*s_wrist_2 + c_wrist_2*t644;
   const Pack t646 = c_wrist_1*t642 - s_wrist_1*t645;
   const Pack t647 = c_wrist_1*t645 + s_wrist_1*t642;
-  const Pack t648 = -c_shoulder_lift*(-t636*s_elbow + c_elbow*t637) + (c_elbow*t636 + s_elbow*t637)*s_shoulder_lift
+  const Pack t648 = (c_elbow*t636 + s_elbow*t637)*s_shoulder_lift - c_shoulder_lift*(-t636*s_elbow + c_elbow*t637)
       - (-c_shoulder_lift*(c_elbow*t646 - t647*s_elbow) + s_shoulder_lift*(t646*s_elbow + t647*c_elbow));
   const Pack t649 = c_wrist_1*t596;
   const Pack t650 = c_wrist_2*t594;
@@ -7238,9 +7242,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t670 = t668 + t669;
   const Pack t671 = -t667*s_wrist_1 + c_wrist_1*t670;
   const Pack t672 = t667*c_wrist_1 + s_wrist_1*t670;
-  const Pack t673 = (t664*c_elbow + t665*s_elbow)*s_shoulder_lift
-      - (-c_shoulder_lift*(c_elbow*t671 - s_elbow*t672) + s_shoulder_lift*(s_elbow*t671 + c_elbow*t672))
-      - c_shoulder_lift*(c_elbow*t665 - t664*s_elbow);
+  const Pack t673 = (t664*c_elbow + t665*s_elbow)*s_shoulder_lift - c_shoulder_lift*(c_elbow*t665 - t664*s_elbow)
+      - (-c_shoulder_lift*(c_elbow*t671 - s_elbow*t672) + s_shoulder_lift*(s_elbow*t671 + c_elbow*t672));
   const Pack t674 = -t525;
   const Pack t675 = t674 + t350;
   const Pack t676 = t675*c_wrist_3;
@@ -7251,24 +7254,24 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t681 = t677*c_wrist_3;
   const Pack t682 = t675*s_wrist_3;
   const Pack t683 = t315*k_d5;
-  const Pack t684 = t489 + t490 + t239*t241*k_d5 + t683;
+  const Pack t684 = t489 + t239*(t241*k_d5) + t683 + t490;
   const Pack t685 = t436 + (t246*t246 + t239*t239)*k_d5 + t439;
   const Pack t686 = t684*s_wrist_3 - t685*c_wrist_3;
   const Pack t687 = t680 + t527*k_d6 + k_d5*(-t681 + t682) - t686;
   const Pack t688 = -k_d6*t524;
   const Pack t689 = t247*k_d5;
-  const Pack t690 = -(t412 - t241*t246*k_d5 + t423 + t689) - t679*t528;
+  const Pack t690 = -(t412 - t241*k_d5*t246 + t689 + t423) - t679*t528;
   const Pack t691 = t688*t524 + t690;
   const Pack t692 = t688*t523 - t315*k_d6;
-  const Pack t693 = k_d5*t578 + t691*s_wrist_3 + t692*c_wrist_3;
+  const Pack t693 = k_d5*t578 + t692*c_wrist_3 + t691*s_wrist_3;
   const Pack t694 = (t676 + t678)*k_d4 - s_wrist_2*t687 + t693*c_wrist_2;
   const Pack t695 = -t682 + t681;
   const Pack t696 = -s_wrist_2*t695 - t578*c_wrist_2;
   const Pack t697 = t691*c_wrist_3;
   const Pack t698 = -t578*s_wrist_2 + c_wrist_2*t695;
   const Pack t699 = t692*s_wrist_3;
-  const Pack t700 = t697 + k_d4*t698 - t699;
-  const Pack t701 = -s_wrist_1*t694 + k_a3*t696 + c_wrist_1*t700;
+  const Pack t700 = t697 - t699 + k_d4*t698;
+  const Pack t701 = k_a3*t696 + c_wrist_1*t700 - s_wrist_1*t694;
   const Pack t702 = c_wrist_1*t694 + s_wrist_1*t700;
   const Pack t703 = t570 + t617;
   const Pack t704 = t703*c_wrist_3;
@@ -7280,28 +7283,28 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t710 = -t538*k_d6;
   const Pack t711 = -k_d6*t540;
   const Pack t712 = t264*k_d5;
-  const Pack t713 = -t711*t540 - (t386 + t388 + t712 - t256*k_d5*t261);
+  const Pack t713 = -t711*t540 - (t386 + (t388 - t256*(k_d5*t261) + t712));
   const Pack t714 = t538*t710 + t713;
   const Pack t715 = t714*c_wrist_3;
   const Pack t716 = -t329*k_d6 + t543*t710;
   const Pack t717 = t716*s_wrist_3;
-  const Pack t718 = k_d4*t709 + t715 - t717;
+  const Pack t718 = k_d4*t709 - t717 + t715;
   const Pack t719 = t706*c_wrist_3;
   const Pack t720 = t703*s_wrist_3;
-  const Pack t721 = t400 + t401 + k_d5*(t256*t256 + t257*t257);
+  const Pack t721 = t400 + (t401 + k_d5*(t256*t256 + t257*t257));
   const Pack t722 = t329*k_d5;
-  const Pack t723 = t722 + t507 + k_d5*t257*t261 + t508;
+  const Pack t723 = t722 + (t507 + k_d5*t261*t257) + t508;
   const Pack t724 = -t721*c_wrist_3 + t723*s_wrist_3;
   const Pack t725 = t543*t711;
-  const Pack t726 = -t724 + (-t704 + t707)*k_d5 + t544*k_d6 + t725;
-  const Pack t727 = t714*s_wrist_3 + k_d5*t566 + t716*c_wrist_3;
+  const Pack t726 = (-t704 + t707)*k_d5 + (t544*k_d6 + t725) - t724;
+  const Pack t727 = t714*s_wrist_3 + (k_d5*t566 + t716*c_wrist_3);
   const Pack t728 = (t719 + t720)*k_d4 - s_wrist_2*t726 + t727*c_wrist_2;
   const Pack t729 = s_wrist_1*t718 + c_wrist_1*t728;
   const Pack t730 = -s_wrist_2*t708 - c_wrist_2*t566;
-  const Pack t731 = -s_wrist_1*t728 + k_a3*t730 + c_wrist_1*t718;
+  const Pack t731 = k_a3*t730 + c_wrist_1*t718 - s_wrist_1*t728;
   const Pack t732 = s_shoulder_lift*(t701*s_elbow + c_elbow*t702)
-      - (s_shoulder_lift*(c_elbow*t729 + s_elbow*t731) - c_shoulder_lift*(t730*k_a2 - t729*s_elbow + c_elbow*t731))
-      - c_shoulder_lift*(-t702*s_elbow + c_elbow*t701 + t696*k_a2);
+      - c_shoulder_lift*(t696*k_a2 - t702*s_elbow + c_elbow*t701)
+      - (s_shoulder_lift*(c_elbow*t729 + s_elbow*t731) - c_shoulder_lift*(t730*k_a2 - t729*s_elbow + c_elbow*t731));
   const Pack t733 = -k_d5*t593;
   const Pack t734 = k_d5*t308;
   const Pack t735 = t734 + t473 + t474;
@@ -7312,8 +7315,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t740 = t739*s_wrist_3;
   const Pack t741 = -t740;
   const Pack t742 = -k_d6*t593;
-  const Pack t743 = -t554*k_d5 + t741 + t742*c_wrist_3;
-  const Pack t744 = -k_d4*c_wrist_3*t593 - t737*s_wrist_2 + t743*c_wrist_2;
+  const Pack t743 = t742*c_wrist_3 - t554*k_d5 + t741;
+  const Pack t744 = t743*c_wrist_2 - k_d4*c_wrist_3*t593 - t737*s_wrist_2;
   const Pack t745 = t554*c_wrist_2;
   const Pack t746 = -s_wrist_2*t594;
   const Pack t747 = t745 + t746;
@@ -7321,8 +7324,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t749 = t651 + t650;
   const Pack t750 = t739*c_wrist_3;
   const Pack t751 = -t750;
-  const Pack t752 = -t748 + t749*k_d4 + t751;
-  const Pack t753 = -s_wrist_1*t744 + k_a3*t747 + c_wrist_1*t752;
+  const Pack t752 = t751 - t748 + t749*k_d4;
+  const Pack t753 = k_a3*t747 + c_wrist_1*t752 - s_wrist_1*t744;
   const Pack t754 = c_wrist_1*t744 + s_wrist_1*t752;
   const Pack t755 = -k_d6*t523;
   const Pack t756 = t315*k_d6 + t524*t755;
@@ -7338,11 +7341,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t766 = t757 - t759 + t765*k_d4;
   const Pack t767 = t762*c_wrist_3;
   const Pack t768 = t760*s_wrist_3;
-  const Pack t769 = t758*c_wrist_3 + t756*s_wrist_3 + k_d5*t581;
+  const Pack t769 = t758*c_wrist_3 + (t756*s_wrist_3 + k_d5*t581);
   const Pack t770 = c_wrist_3*t684 + t685*s_wrist_3;
   const Pack t771 = t524*t679;
-  const Pack t772 = -t770 + (t763 - t761)*k_d5 - t771 + k_d6*t576;
-  const Pack t773 = (t767 + t768)*k_d4 + c_wrist_2*t769 - t772*s_wrist_2;
+  const Pack t772 = (t763 - t761)*k_d5 + (k_d6*t576 - t771) - t770;
+  const Pack t773 = (t767 + t768)*k_d4 - t772*s_wrist_2 + c_wrist_2*t769;
   const Pack t774 = s_wrist_1*t766 + c_wrist_1*t773;
   const Pack t775 = -t764*s_wrist_2 - t581*c_wrist_2;
   const Pack t776 = k_a3*t775 + c_wrist_1*t766 - s_wrist_1*t773;
@@ -7358,32 +7361,32 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t786 = t538*t711;
   const Pack t787 = t783*s_wrist_3;
   const Pack t788 = t781*c_wrist_3;
-  const Pack t789 = -t785 + t564*k_d6 - t786 + (t787 - t788)*k_d5;
-  const Pack t790 = c_wrist_2*t780 + k_d4*(t782 + t784) - s_wrist_2*t789;
+  const Pack t789 = t564*k_d6 - t786 + (t787 - t788)*k_d5 - t785;
+  const Pack t790 = c_wrist_2*t780 + (k_d4*(t782 + t784) - s_wrist_2*t789);
   const Pack t791 = t778*c_wrist_3;
   const Pack t792 = -t787 + t788;
   const Pack t793 = t792*c_wrist_2 - t562*s_wrist_2;
   const Pack t794 = s_wrist_3*t779;
   const Pack t795 = t791 + k_d4*t793 - t794;
   const Pack t796 = -t792*s_wrist_2 - t562*c_wrist_2;
-  const Pack t797 = -t790*s_wrist_1 + c_wrist_1*t795 + k_a3*t796;
+  const Pack t797 = c_wrist_1*t795 + k_a3*t796 - t790*s_wrist_1;
   const Pack t798 = s_wrist_1*t795 + t790*c_wrist_1;
   const Pack t799 = s_shoulder_lift*(c_elbow*t774 + s_elbow*t776)
-      - c_shoulder_lift*(c_elbow*t776 - s_elbow*t774 + k_a2*t775)
-      - (s_shoulder_lift*(t797*s_elbow + c_elbow*t798) - c_shoulder_lift*(t797*c_elbow - t798*s_elbow + t796*k_a2));
+      - c_shoulder_lift*(c_elbow*t776 + k_a2*t775 - s_elbow*t774)
+      - (s_shoulder_lift*(t797*s_elbow + c_elbow*t798) - c_shoulder_lift*(t797*c_elbow + t796*k_a2 - t798*s_elbow));
   const Pack t800 = t459*s_wrist_3 + c_wrist_3*t735;
-  const Pack t801 = -t800 + t733*c_wrist_3 + t554*k_d6;
+  const Pack t801 = t733*c_wrist_3 + t554*k_d6 - t800;
   const Pack t802 = k_d6*t593;
   const Pack t803 = k_d5*t517 + t802*s_wrist_3 + t751;
-  const Pack t804 = -t801*s_wrist_2 + t803*c_wrist_2 + k_d4*t593*s_wrist_3;
+  const Pack t804 = t803*c_wrist_2 + k_d4*s_wrist_3*t593 - t801*s_wrist_2;
   const Pack t805 = t802*c_wrist_3;
   const Pack t806 = t597 - t598;
-  const Pack t807 = t805 + t806*k_d4 + t740;
+  const Pack t807 = t805 + t740 + t806*k_d4;
   const Pack t808 = t804*c_wrist_1 + t807*s_wrist_1;
   const Pack t809 = t596*s_wrist_2;
   const Pack t810 = -c_wrist_2*t517;
   const Pack t811 = -t809 + t810;
-  const Pack t812 = -t804*s_wrist_1 + t807*c_wrist_1 + k_a3*t811;
+  const Pack t812 = t807*c_wrist_1 + k_a3*t811 - t804*s_wrist_1;
   const Pack t813 = c_wrist_1*t271;
   const Pack t814 = s_wrist_1*t271;
   const Pack t815 = t364 + t263;
@@ -7392,46 +7395,46 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t818 = t358 + t243;
   const Pack t819 = t208 - s_wrist_1*t818;
   const Pack t820 = t210 + c_wrist_1*t818;
-  const Pack t821 = -((c_elbow*t816 + s_elbow*t817)*s_shoulder_lift - c_shoulder_lift*(-s_elbow*t816 + c_elbow*t817))
-      + s_shoulder_lift*(t819*s_elbow + c_elbow*t820) - c_shoulder_lift*(-t820*s_elbow + t819*c_elbow);
+  const Pack t821 = s_shoulder_lift*(t819*s_elbow + c_elbow*t820) - c_shoulder_lift*(-t820*s_elbow + t819*c_elbow)
+      - ((c_elbow*t816 + s_elbow*t817)*s_shoulder_lift - c_shoulder_lift*(-s_elbow*t816 + c_elbow*t817));
   const Pack t822 = t295 + t296;
   const Pack t823 = t180 + t292;
   const Pack t824 = -c_wrist_2*t822 - s_wrist_2*t823;
   const Pack t825 = t391*t257;
   const Pack t826 = -t822*s_wrist_2 + c_wrist_2*t823;
-  const Pack t827 = -t825 - t329*k_d5 + t510 + t826*k_d4;
+  const Pack t827 = t826*k_d4 - (t825 + t329*k_d5) + t510;
   const Pack t828 = t256*k_d5;
-  const Pack t829 = -t402 + t397 - t256*t828;
+  const Pack t829 = t397 - t256*t828 - t402;
   const Pack t830 = t405 + t828*t257;
-  const Pack t831 = t829*c_wrist_2 - t830*s_wrist_2 + k_d4*t328;
+  const Pack t831 = t829*c_wrist_2 + (k_d4*t328 - t830*s_wrist_2);
   const Pack t832 = k_a3*t824 + c_wrist_1*t827 - s_wrist_1*t831;
   const Pack t833 = c_wrist_1*t831 + s_wrist_1*t827;
   const Pack t834 = t246*k_d5;
   const Pack t835 = t239*t834 + t433;
-  const Pack t836 = -t834*t246 + t441 - t440;
-  const Pack t837 = -t835*s_wrist_2 + t836*c_wrist_2 + t318*k_d4;
+  const Pack t836 = t441 - t834*t246 - t440;
+  const Pack t837 = t318*k_d4 - t835*s_wrist_2 + t836*c_wrist_2;
   const Pack t838 = t284 + t189;
   const Pack t839 = t282 + t281;
   const Pack t840 = t838*c_wrist_2 - s_wrist_2*t839;
   const Pack t841 = t239*t426;
-  const Pack t842 = k_d4*t840 + t492 - t315*k_d5 - t841;
+  const Pack t842 = k_d4*t840 - (t315*k_d5 + t841) + t492;
   const Pack t843 = -c_wrist_2*t839 - t838*s_wrist_2;
-  const Pack t844 = -t837*s_wrist_1 + t842*c_wrist_1 + t843*k_a3;
+  const Pack t844 = t843*k_a3 - t837*s_wrist_1 + t842*c_wrist_1;
   const Pack t845 = t842*s_wrist_1 + t837*c_wrist_1;
-  const Pack t846 = -(-c_shoulder_lift*(t832*c_elbow + t824*k_a2 - s_elbow*t833)
-                      + (t832*s_elbow + c_elbow*t833)*s_shoulder_lift) + s_shoulder_lift*(t844*s_elbow + c_elbow*t845)
-      - c_shoulder_lift*(-s_elbow*t845 + t843*k_a2 + t844*c_elbow);
+  const Pack t846 = s_shoulder_lift*(t844*s_elbow + c_elbow*t845)
+      - c_shoulder_lift*(t843*k_a2 - s_elbow*t845 + t844*c_elbow)
+      - (-c_shoulder_lift*(t832*c_elbow + t824*k_a2 - s_elbow*t833) + (t832*s_elbow + c_elbow*t833)*s_shoulder_lift);
   const Pack t847 = t448*s_wrist_2;
   const Pack t848 = c_wrist_2*t459;
-  const Pack t849 = -t847 + k_d4*t235 - t848;
-  const Pack t850 = t476 - k_d5*t308 + k_d4*t272;
-  const Pack t851 = -k_a3*t337 - s_wrist_1*t849 + c_wrist_1*t850;
+  const Pack t849 = k_d4*t235 - t847 - t848;
+  const Pack t850 = t476 + (k_d4*t272 - k_d5*t308);
+  const Pack t851 = c_wrist_1*t850 - (k_a3*t337 + s_wrist_1*t849);
   const Pack t852 = c_wrist_1*t849 + s_wrist_1*t850;
   const Pack t853 = -k_a2*s_shoulder_lift;
   const Pack t854 = 0.25*(t76 - t83);
-  const Pack t855 = 0.25*(-(t79 - t89) + t72 - t91);
-  const Pack t856 = -t33 + 0.25*(-(t116 + t58) + t63 + t123);
-  const Pack t857 = -t69 + (-(t61 + t49) + t39 + t66)*0.25;
+  const Pack t855 = 0.25*(t72 - t91 - (t79 - t89));
+  const Pack t856 = -t33 + 0.25*(t63 + t123 - (t116 + t58));
+  const Pack t857 = -t69 + (t39 + t66 - (t61 + t49))*0.25;
   const Pack t858 = k5*t70 + (t454 + t455);
   const Pack t859 = -t99*t38 + (t415 + t417);
   const Pack t860 = -t46*t107;
@@ -7441,11 +7444,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t864 = t376 + t380;
   const Pack t865 = 0.25*(t158 - t170);
   const Pack t866 = 0.25*(t185 + t184 - (t178 + t177)) - t148;
-  const Pack t867 = 0.25*(t199 - (-t167 + t203) - t161);
-  const Pack t868 = (-t130 - (t180 - t140) + t189)*0.25 + t194;
+  const Pack t867 = 0.25*(t199 - t161 - (-t167 + t203));
+  const Pack t868 = (t189 - (t130 + (t180 - t140)))*0.25 + t194;
   const Pack t869 = 0.25*(-t158 + t170);
   const Pack t870 = (t453 + t457) + t458;
-  const Pack t871 = k_a3*c_wrist_1*t151 + t870;
+  const Pack t871 = k_a3*t151*c_wrist_1 + t870;
   const Pack t872 = t199 + t160;
   const Pack t873 = -t872*s_wrist_1 + t165;
   const Pack t874 = t143*t219;
@@ -7455,19 +7458,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t878 = k_a3*t876 + t877;
   const Pack t879 = ((t437 + t435) + t133*t227) + t438;
   const Pack t880 = k_a3*t873 + t879;
-  const Pack t881 = 0.25*((-(-t159 + t872*c_wrist_1)*s_elbow + c_elbow*t873)*k_a2
-                          - (t874 + t878 + (c_elbow*t876 - (-t171 + c_wrist_1*t875)*s_elbow)*k_a2) + t880);
+  const Pack t881 = 0.25*((-(-t159 + t872*c_wrist_1)*s_elbow + c_elbow*t873)*k_a2 + t880
+                          - (t874 + t878 + (c_elbow*t876 - (-t171 + c_wrist_1*t875)*s_elbow)*k_a2));
   const Pack t882 = t242*c_wrist_2;
   const Pack t883 = t262*c_wrist_2;
   const Pack t884 = t305 + 0.25*(t882 + t247*s_wrist_2 - (t883 + t264*s_wrist_2));
   const Pack t885 = -t337 + 0.25*(t283*c_wrist_2 + t428 - (t297*c_wrist_2 + t394));
-  const Pack t886 = t236 + t369 + 0.25*(t317*s_wrist_2 - (t331*s_wrist_2 + c_wrist_2*t328) + t318*c_wrist_2);
+  const Pack t886 = t236 + t369 + 0.25*(t317*s_wrist_2 + t318*c_wrist_2 - (t331*s_wrist_2 + c_wrist_2*t328));
   const Pack t887 = 0.25*(t353*c_wrist_2 + s_wrist_2*t352 - (c_wrist_2*t346 + t345*s_wrist_2)) - t272;
   const Pack t888 = t300*s_wrist_2;
   const Pack t889 = t329*c_wrist_2;
   const Pack t890 = t278*s_wrist_2;
   const Pack t891 = t315*c_wrist_2;
-  const Pack t892 = 0.25*(-(-t888 + t889) - t890 + t891) + t309;
+  const Pack t892 = 0.25*(t891 - t890 - (-t888 + t889)) + t309;
   const Pack t893 = -s_wrist_1*t430 + c_wrist_1*t317;
   const Pack t894 = c_wrist_1*t331 - s_wrist_1*t395;
   const Pack t895 = c_wrist_2*t404;
@@ -7475,8 +7478,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t897 = s_wrist_2*t406;
   const Pack t898 = c_wrist_2*t442 + s_wrist_2*t434;
   const Pack t899 = t898 + k_a3*t893;
-  const Pack t900 = (c_elbow*t893 - (t430*c_wrist_1 + s_wrist_1*t317)*s_elbow)*k_a2
-      - (k_a2*(c_elbow*t894 - (c_wrist_1*t395 + s_wrist_1*t331)*s_elbow) + t896 + t897) + t899;
+  const Pack t900 = (c_elbow*t893 - (t430*c_wrist_1 + s_wrist_1*t317)*s_elbow)*k_a2 + t899
+      - (k_a2*(c_elbow*t894 - (c_wrist_1*t395 + s_wrist_1*t331)*s_elbow) + (t896 + t897));
   const Pack t901 = t336 + t338;
   const Pack t902 = t848 + t847;
   const Pack t903 = k_a3*t901 + t902;
@@ -7491,15 +7494,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t912 = t511*c_wrist_2;
   const Pack t913 = t494*s_wrist_2 + t493*c_wrist_2;
   const Pack t914 = k_a3*t906 + t913;
-  const Pack t915 = k_a2*(-(c_wrist_1*t487 + s_wrist_1*t905)*s_elbow + c_elbow*t906)
-      - (t911 + (-(s_wrist_1*t909 + c_wrist_1*t502)*s_elbow + c_elbow*t910)*k_a2 + t912) + t914;
+  const Pack t915 = k_a2*(-(c_wrist_1*t487 + s_wrist_1*t905)*s_elbow + c_elbow*t906) + t914
+      - (t911 + t912 + (-(s_wrist_1*t909 + c_wrist_1*t502)*s_elbow + c_elbow*t910)*k_a2);
   const Pack t916 = c_wrist_2*t477 + t478*s_wrist_2;
   const Pack t917 = -k_a3*s_wrist_1*t471 + t916;
   const Pack t918 = 0.25*(t531*s_wrist_2 - c_wrist_2*t525 - (s_wrist_2*t549 - c_wrist_2*t547)) - t519*s_wrist_2;
   const Pack t919 = t557*s_wrist_2 + 0.25*(t587*s_wrist_2 + t586*c_wrist_2 - (t569*s_wrist_2 + t572*c_wrist_2));
-  const Pack t920 = 0.25*(-(t615*c_wrist_2 + s_wrist_2*t620) + t607*s_wrist_2 + t608*c_wrist_2) + t810 + t809;
-  const Pack t921 = -t745 + t746 + 0.25*(s_wrist_2*t631 + c_wrist_2*t628 - (c_wrist_2*t643 + s_wrist_2*t644));
-  const Pack t922 = c_wrist_2*t593 + 0.25*(-(t666*s_wrist_2 + t889) + t891 + t662*s_wrist_2);
+  const Pack t920 = 0.25*(t607*s_wrist_2 + t608*c_wrist_2 - (t615*c_wrist_2 + s_wrist_2*t620)) + (t810 + t809);
+  const Pack t921 = t746 - t745 + 0.25*(s_wrist_2*t631 + c_wrist_2*t628 - (c_wrist_2*t643 + s_wrist_2*t644));
+  const Pack t922 = c_wrist_2*t593 + 0.25*(t891 + t662*s_wrist_2 - (t666*s_wrist_2 + t889));
   const Pack t923 = -t749*s_wrist_1 + t649;
   const Pack t924 = t737*c_wrist_2 + t743*s_wrist_2;
   const Pack t925 = t924 + k_a3*t923;
@@ -7512,8 +7515,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t932 = c_wrist_2*t726;
   const Pack t933 = c_wrist_2*t687 + t693*s_wrist_2;
   const Pack t934 = t933 + k_a3*t927;
-  const Pack t935 = (c_elbow*t927 - s_elbow*(s_wrist_1*t926 + c_wrist_1*t698))*k_a2
-      - (t931 + (-(c_wrist_1*t709 + s_wrist_1*t928)*s_elbow + t929*c_elbow)*k_a2 + t932) + t934;
+  const Pack t935 = (c_elbow*t927 - s_elbow*(s_wrist_1*t926 + c_wrist_1*t698))*k_a2 + t934
+      - (t931 + t932 + (-(c_wrist_1*t709 + s_wrist_1*t928)*s_elbow + t929*c_elbow)*k_a2);
   const Pack t936 = t801*c_wrist_2 + t803*s_wrist_2;
   const Pack t937 = -s_wrist_1*t806 + t601;
   const Pack t938 = t936 + k_a3*t937;
@@ -7526,9 +7529,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t945 = t944*c_wrist_1 - s_wrist_1*t765;
   const Pack t946 = s_wrist_2*t769 + c_wrist_2*t772;
   const Pack t947 = k_a3*t945 + t946;
-  const Pack t948 = -(t939 + t943 + (c_elbow*t941 - (c_wrist_1*t793 + s_wrist_1*t940)*s_elbow)*k_a2) + t947
-      + (c_elbow*t945 - (c_wrist_1*t765 + t944*s_wrist_1)*s_elbow)*k_a2;
-  const Pack t949 = 0.25*(-t882 + t890 - (-t883 + t888));
+  const Pack t948 = t947 + (c_elbow*t945 - (c_wrist_1*t765 + t944*s_wrist_1)*s_elbow)*k_a2
+      - (t939 + t943 + (c_elbow*t941 - (c_wrist_1*t793 + s_wrist_1*t940)*s_elbow)*k_a2);
+  const Pack t949 = 0.25*(t890 - t882 - (-t883 + t888));
   const Pack t950 = t270 - t273;
   const Pack t951 = t460 + k_a3*t950;
   const Pack t952 = t836*s_wrist_2 + t835*c_wrist_2;
@@ -7542,107 +7545,107 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const Pack t960 = t830*c_wrist_2;
   const Pack t961 = t960 + k_a3*t959;
   const Pack t962 = t829*s_wrist_2;
-  const Pack t963 = t956 - ((-s_elbow*(c_wrist_1*t826 + s_wrist_1*t958) + c_elbow*t959)*k_a2 + t961 + t962)
+  const Pack t963 = t956 - ((-s_elbow*(c_wrist_1*t826 + s_wrist_1*t958) + c_elbow*t959)*k_a2 + (t961 + t962))
       + (-(c_wrist_1*t840 + t954*s_wrist_1)*s_elbow + t955*c_elbow)*k_a2;
   store(Y + 0 * stride, 0.25*(c_shoulder_lift*t3 + t6 - (t11 + t14)) + t15*s_shoulder_lift);  // (0, 0)
-  store(Y + 1 * stride, 0.25*((-t3 - t16)*s_shoulder_lift - (-c_shoulder_lift*(t17 + t17) + s_shoulder_lift*(t18 + t18))
-                              - c_shoulder_lift*(-t19*t0 - t5)) + t21*2.0);  // (0, 1)
-  store(Y + 2 * stride, s_shoulder_lift*qdd_r_1 + (-(t22 + t23) - (-(-t24 + t25) + t25) + t23)*t26);  // (0, 2)
-  store(Y + 3 * stride, 0.25*s_shoulder_lift*(t22 + t24) + c_shoulder_lift*qdd_r_1);  // (0, 3)
-  store(Y + 4 * stride, 0.25*(-c_shoulder_lift*t16 - (t11 - t14) + t6));  // (0, 4)
+  store(Y + 1 * stride, 0.25*((-t3 - t16)*s_shoulder_lift - c_shoulder_lift*(-t19*t0 - t5)
+                              - (-c_shoulder_lift*(t17 + t17) + s_shoulder_lift*(t18 + t18))) + t21*2.0);  // (0, 1)
+  store(Y + 2 * stride, s_shoulder_lift*qdd_r_1 + (t23 - (t22 + t23) - (-(-t24 + t25) + t25))*t26);  // (0, 2)
+  store(Y + 3 * stride, 0.25*(t22 + t24)*s_shoulder_lift + c_shoulder_lift*qdd_r_1);  // (0, 3)
+  store(Y + 4 * stride, 0.25*(t6 - c_shoulder_lift*t16 - (t11 - t14)));  // (0, 4)
   store(Y + 5 * stride, t30);  // (0, 5)
-  store(Y + 6 * stride, t21*k2 + 0.25*(-(-c_shoulder_lift*k3*t10 + t13*t31) - k3*t4*t29
-                                       + s_shoulder_lift*t4*t31));  // (0, 6)
-  store(Y + 7 * stride, -s_shoulder_lift*t34 - c_shoulder_lift*t33*s_elbow + 0.25*t57);  // (0, 7)
-  store(Y + 8 * stride, 0.25*t68 + s_shoulder_lift*(-c_elbow*t69 + t33*s_elbow)
-        - c_shoulder_lift*(t34 + s_elbow*t69));  // (0, 8)
-  store(Y + 9 * stride, s_shoulder_lift*t71 + 0.25*t86 + c_shoulder_lift*t87);  // (0, 9)
-  store(Y + 10 * stride, -t87*s_shoulder_lift + c_shoulder_lift*t71 + 0.25*t94);  // (0, 10)
+  store(Y + 6 * stride, t21*k2 + 0.25*(s_shoulder_lift*t4*t31 - k3*t4*t29
+                                       - (-c_shoulder_lift*k3*t10 + t13*t31)));  // (0, 6)
+  store(Y + 7 * stride, 0.25*t57 - (s_shoulder_lift*t34 + c_shoulder_lift*s_elbow*t33));  // (0, 7)
+  store(Y + 8 * stride, 0.25*t68 + (s_shoulder_lift*(-c_elbow*t69 + t33*s_elbow)
+                                    - c_shoulder_lift*(t34 + s_elbow*t69)));  // (0, 8)
+  store(Y + 9 * stride, s_shoulder_lift*t71 + c_shoulder_lift*t87 + 0.25*t86);  // (0, 9)
+  store(Y + 10 * stride, c_shoulder_lift*t71 - t87*s_shoulder_lift + 0.25*t94);  // (0, 10)
   store(Y + 11 * stride, 0.25*t95);  // (0, 11)
-  store(Y + 12 * stride, -c_shoulder_lift*(k_a2*t69 + c_elbow*t97) + s_shoulder_lift*t97*s_elbow
+  store(Y + 12 * stride, s_shoulder_lift*s_elbow*t97 - c_shoulder_lift*(k_a2*t69 + c_elbow*t97)
         + t109*0.25);  // (0, 12)
-  store(Y + 13 * stride, 0.25*t124 - c_shoulder_lift*(-t125*s_elbow + c_elbow*t126 - k_a2*t33)
-        + s_shoulder_lift*(c_elbow*t125 + t126*s_elbow));  // (0, 13)
-  store(Y + 14 * stride, t147*0.25 - c_shoulder_lift*(s_elbow*t149 + c_elbow*t150)
-        + s_shoulder_lift*(t150*s_elbow - c_elbow*t149));  // (0, 14)
+  store(Y + 13 * stride, 0.25*t124 + (s_shoulder_lift*(c_elbow*t125 + t126*s_elbow)
+                                      - c_shoulder_lift*(c_elbow*t126 - k_a2*t33 - t125*s_elbow)));  // (0, 13)
+  store(Y + 14 * stride, t147*0.25 + (s_shoulder_lift*(t150*s_elbow - c_elbow*t149)
+                                      - c_shoulder_lift*(s_elbow*t149 + c_elbow*t150)));  // (0, 14)
   store(Y + 15 * stride, s_shoulder_lift*t155 - c_shoulder_lift*(-t156 - t157) + t176*0.25);  // (0, 15)
-  store(Y + 16 * stride, 0.25*t193 + s_shoulder_lift*(t196*c_elbow + t198*s_elbow)
-        - c_shoulder_lift*(-t196*s_elbow + c_elbow*t198));  // (0, 16)
-  store(Y + 17 * stride, 0.25*t207 - c_shoulder_lift*t155 + s_shoulder_lift*(t156 + t157));  // (0, 17)
-  store(Y + 18 * stride, (t195*s_elbow + c_elbow*t197)*s_shoulder_lift + 0.25*t216
-        - c_shoulder_lift*(-t197*s_elbow + c_elbow*t195));  // (0, 18)
-  store(Y + 19 * stride, 0.25*t231 - c_shoulder_lift*(-s_elbow*t233 + t194*k_a2 + c_elbow*t234)
-        + s_shoulder_lift*(c_elbow*t233 + s_elbow*t234));  // (0, 19)
-  store(Y + 20 * stride, -c_shoulder_lift*(-t237*c_elbow - t238*s_elbow) + 0.25*t269
-        + s_shoulder_lift*(t238*c_elbow - t237*s_elbow));  // (0, 20)
-  store(Y + 21 * stride, s_shoulder_lift*(s_elbow*t274 + c_elbow*t277) + 0.25*t304
-        - c_shoulder_lift*(c_elbow*t274 - s_elbow*t277));  // (0, 21)
-  store(Y + 22 * stride, -(-t311*s_elbow - t312*c_elbow)*c_shoulder_lift + 0.25*t335
-        + s_shoulder_lift*(-t312*s_elbow + t311*c_elbow));  // (0, 22)
-  store(Y + 23 * stride, -c_shoulder_lift*(c_elbow*t339 - s_elbow*t342) + 0.25*t357
-        + s_shoulder_lift*(s_elbow*t339 + c_elbow*t342));  // (0, 23)
-  store(Y + 24 * stride, 0.25*t368 + s_shoulder_lift*(t370*s_elbow - c_elbow*t371)
-        - c_shoulder_lift*(s_elbow*t371 + c_elbow*t370));  // (0, 24)
-  store(Y + 25 * stride, 0.25*t447 - c_shoulder_lift*(k_a2*t272 - t468*s_elbow + c_elbow*t469)
-        + (t469*s_elbow + t468*c_elbow)*s_shoulder_lift);  // (0, 25)
-  store(Y + 26 * stride, -c_shoulder_lift*(t470*k_a2 + c_elbow*t480 - s_elbow*t481) + 0.25*t516
-        + (c_elbow*t481 + t480*s_elbow)*s_shoulder_lift);  // (0, 26)
-  store(Y + 27 * stride, -c_shoulder_lift*(c_elbow*t521 - s_elbow*t522) + 0.25*t553
-        + s_shoulder_lift*(c_elbow*t522 + s_elbow*t521));  // (0, 27)
-  store(Y + 28 * stride, s_shoulder_lift*(c_elbow*t559 + s_elbow*t560) + 0.25*t591
-        - c_shoulder_lift*(c_elbow*t560 - s_elbow*t559));  // (0, 28)
-  store(Y + 29 * stride, -c_shoulder_lift*(-s_elbow*t600 + c_elbow*t602) + 0.25*t627
-        + s_shoulder_lift*(s_elbow*t602 + c_elbow*t600));  // (0, 29)
-  store(Y + 30 * stride, t648*0.25 + s_shoulder_lift*(s_elbow*t653 + c_elbow*t655)
-        - c_shoulder_lift*(-t655*s_elbow + c_elbow*t653));  // (0, 30)
-  store(Y + 31 * stride, s_shoulder_lift*(-c_elbow*t657 + s_elbow*t658) + 0.25*t673
-        - c_shoulder_lift*(t657*s_elbow + c_elbow*t658));  // (0, 31)
-  store(Y + 32 * stride, 0.25*t732 - c_shoulder_lift*(t753*c_elbow - t754*s_elbow + t747*k_a2)
-        + s_shoulder_lift*(t754*c_elbow + t753*s_elbow));  // (0, 32)
-  store(Y + 33 * stride, 0.25*t799 + (c_elbow*t808 + s_elbow*t812)*s_shoulder_lift
-        - c_shoulder_lift*(c_elbow*t812 + t811*k_a2 - s_elbow*t808));  // (0, 33)
-  store(Y + 34 * stride, -c_shoulder_lift*(t813*c_elbow - s_elbow*t814) + s_shoulder_lift*(t813*s_elbow + c_elbow*t814)
+  store(Y + 16 * stride, 0.25*t193 + (s_shoulder_lift*(t196*c_elbow + t198*s_elbow)
+                                      - c_shoulder_lift*(-t196*s_elbow + c_elbow*t198)));  // (0, 16)
+  store(Y + 17 * stride, 0.25*t207 + (s_shoulder_lift*(t156 + t157) - c_shoulder_lift*t155));  // (0, 17)
+  store(Y + 18 * stride, (t195*s_elbow + c_elbow*t197)*s_shoulder_lift - c_shoulder_lift*(-t197*s_elbow + c_elbow*t195)
+        + 0.25*t216);  // (0, 18)
+  store(Y + 19 * stride, 0.25*t231 + (s_shoulder_lift*(c_elbow*t233 + s_elbow*t234)
+                                      - c_shoulder_lift*(t194*k_a2 - s_elbow*t233 + c_elbow*t234)));  // (0, 19)
+  store(Y + 20 * stride, s_shoulder_lift*(t238*c_elbow - t237*s_elbow) - c_shoulder_lift*(-t237*c_elbow - t238*s_elbow)
+        + 0.25*t269);  // (0, 20)
+  store(Y + 21 * stride, s_shoulder_lift*(s_elbow*t274 + c_elbow*t277) - c_shoulder_lift*(c_elbow*t274 - s_elbow*t277)
+        + 0.25*t304);  // (0, 21)
+  store(Y + 22 * stride, s_shoulder_lift*(-t312*s_elbow + t311*c_elbow) - (-t311*s_elbow - t312*c_elbow)*c_shoulder_lift
+        + 0.25*t335);  // (0, 22)
+  store(Y + 23 * stride, s_shoulder_lift*(s_elbow*t339 + c_elbow*t342) - c_shoulder_lift*(c_elbow*t339 - s_elbow*t342)
+        + 0.25*t357);  // (0, 23)
+  store(Y + 24 * stride, 0.25*t368 + (s_shoulder_lift*(t370*s_elbow - c_elbow*t371)
+                                      - c_shoulder_lift*(s_elbow*t371 + c_elbow*t370)));  // (0, 24)
+  store(Y + 25 * stride, 0.25*t447 + ((t469*s_elbow + t468*c_elbow)*s_shoulder_lift
+                                      - c_shoulder_lift*(k_a2*t272 - t468*s_elbow + c_elbow*t469)));  // (0, 25)
+  store(Y + 26 * stride, (c_elbow*t481 + t480*s_elbow)*s_shoulder_lift
+        - c_shoulder_lift*(t470*k_a2 + c_elbow*t480 - s_elbow*t481) + 0.25*t516);  // (0, 26)
+  store(Y + 27 * stride, s_shoulder_lift*(c_elbow*t522 + s_elbow*t521) - c_shoulder_lift*(c_elbow*t521 - s_elbow*t522)
+        + 0.25*t553);  // (0, 27)
+  store(Y + 28 * stride, s_shoulder_lift*(c_elbow*t559 + s_elbow*t560) - c_shoulder_lift*(c_elbow*t560 - s_elbow*t559)
+        + 0.25*t591);  // (0, 28)
+  store(Y + 29 * stride, s_shoulder_lift*(s_elbow*t602 + c_elbow*t600) - c_shoulder_lift*(-s_elbow*t600 + c_elbow*t602)
+        + 0.25*t627);  // (0, 29)
+  store(Y + 30 * stride, t648*0.25 + (s_shoulder_lift*(s_elbow*t653 + c_elbow*t655)
+                                      - c_shoulder_lift*(-t655*s_elbow + c_elbow*t653)));  // (0, 30)
+  store(Y + 31 * stride, s_shoulder_lift*(-c_elbow*t657 + s_elbow*t658) - c_shoulder_lift*(t657*s_elbow + c_elbow*t658)
+        + 0.25*t673);  // (0, 31)
+  store(Y + 32 * stride, 0.25*t732 + (s_shoulder_lift*(t754*c_elbow + t753*s_elbow)
+                                      - c_shoulder_lift*(t753*c_elbow + t747*k_a2 - t754*s_elbow)));  // (0, 32)
+  store(Y + 33 * stride, 0.25*t799 + ((c_elbow*t808 + s_elbow*t812)*s_shoulder_lift
+                                      - c_shoulder_lift*(c_elbow*t812 + t811*k_a2 - s_elbow*t808)));  // (0, 33)
+  store(Y + 34 * stride, s_shoulder_lift*(t813*s_elbow + c_elbow*t814) - c_shoulder_lift*(t813*c_elbow - s_elbow*t814)
         + 0.25*t821);  // (0, 34)
-  store(Y + 35 * stride, 0.25*t846 - c_shoulder_lift*(t851*c_elbow - k_a2*t337 - t852*s_elbow)
-        + (t851*s_elbow + t852*c_elbow)*s_shoulder_lift);  // (0, 35)
+  store(Y + 35 * stride, 0.25*t846 + ((t851*s_elbow + t852*c_elbow)*s_shoulder_lift
+                                      - c_shoulder_lift*(t851*c_elbow - (k_a2*t337 + t852*s_elbow))));  // (0, 35)
   store(Y + 36 * stride, (t7*t12 - t1*t2)*t26);  // (1, 0)
-  store(Y + 37 * stride, 0.25*(-(-t8*t8 + t25) - t19*t19 + t23));  // (1, 1)
+  store(Y + 37 * stride, 0.25*(t23 - t19*t19 - (-t8*t8 + t25)));  // (1, 1)
   store(Y + 38 * stride, t15);  // (1, 2)
   store(Y + 39 * stride, t32);  // (1, 3)
   store(Y + 40 * stride, qdd_r_1);  // (1, 4)
   store(Y + 41 * stride, t372 + qdd_r_1*k0 + 0.25*(t372 + t2*t28 - (t372 + t27*t12)));  // (1, 5)
-  store(Y + 42 * stride, 0.25*((t29*t1*k_a2 + t2*t853)*t1 - (t7*(t12*t853 + c_shoulder_lift*t8*k_a2) + t378) + t378)
+  store(Y + 42 * stride, 0.25*((t29*(t1*k_a2) + t2*t853)*t1 + t378 - (t7*(t12*t853 + c_shoulder_lift*k_a2*t8) + t378))
         + t378);  // (1, 6)
   store(Y + 43 * stride, t854);  // (1, 7)
   store(Y + 44 * stride, t855);  // (1, 8)
   store(Y + 45 * stride, t856);  // (1, 9)
   store(Y + 46 * stride, t857);  // (1, 10)
   store(Y + 47 * stride, t70);  // (1, 11)
-  store(Y + 48 * stride, t858 + t71*k_a2 + 0.25*(t859 - (t860 + t861 + (t85 - (t80 + t89)*s_elbow)*k_a2)
-                                                 + (-s_elbow*(t91 + t73) + t77)*k_a2));  // (1, 12)
-  store(Y + 49 * stride, -k_a2*s_elbow*t70 + (t862 + (c_elbow*(-t72 + t74) + t93)*k_a2
-                                              - (t863 + t864 + (c_elbow*(-t79 + t81) + t88)*k_a2))*0.25
-        + t452);  // (1, 13)
+  store(Y + 48 * stride, t858 + t71*k_a2 + 0.25*(t859 + (-s_elbow*(t91 + t73) + t77)*k_a2
+                                                 - (t860 + t861 + (t85 - (t80 + t89)*s_elbow)*k_a2)));  // (1, 12)
+  store(Y + 49 * stride, t452 - k_a2*t70*s_elbow + (t862 + (c_elbow*(-t72 + t74) + t93)*k_a2
+                                                    - (t863 + t864 + (c_elbow*(-t79 + t81) + t88)*k_a2))*
+        0.25);  // (1, 13)
   store(Y + 50 * stride, t865);  // (1, 14)
   store(Y + 51 * stride, t866);  // (1, 15)
   store(Y + 52 * stride, t867);  // (1, 16)
   store(Y + 53 * stride, t868);  // (1, 17)
   store(Y + 54 * stride, t869);  // (1, 18)
-  store(Y + 55 * stride, t871 + t881 + (-s_wrist_1*t151*s_elbow + t154)*k_a2);  // (1, 19)
+  store(Y + 55 * stride, t871 + (-s_wrist_1*t151*s_elbow + t154)*k_a2 + t881);  // (1, 19)
   store(Y + 56 * stride, t884);  // (1, 20)
   store(Y + 57 * stride, t885);  // (1, 21)
   store(Y + 58 * stride, t886);  // (1, 22)
   store(Y + 59 * stride, t887);  // (1, 23)
   store(Y + 60 * stride, t892);  // (1, 24)
-  store(Y + 61 * stride, 0.25*t900 + t903 + (c_elbow*t901 - (t340 + t341)*s_elbow)*k_a2);  // (1, 25)
-  store(Y + 62 * stride, 0.25*t915 + t917 + t471*(-c_wrist_1*s_elbow - s_wrist_1*c_elbow)*k_a2);  // (1, 26)
+  store(Y + 61 * stride, 0.25*t900 + (t903 + (c_elbow*t901 - (t340 + t341)*s_elbow)*k_a2));  // (1, 25)
+  store(Y + 62 * stride, 0.25*t915 + (t917 + t471*((-c_wrist_1*s_elbow - s_wrist_1*c_elbow)*k_a2)));  // (1, 26)
   store(Y + 63 * stride, t918);  // (1, 27)
   store(Y + 64 * stride, t919);  // (1, 28)
   store(Y + 65 * stride, t920);  // (1, 29)
   store(Y + 66 * stride, t921);  // (1, 30)
   store(Y + 67 * stride, t922);  // (1, 31)
   store(Y + 68 * stride, (t923*c_elbow - (t749*c_wrist_1 + t654)*s_elbow)*k_a2 + t925 + 0.25*t935);  // (1, 32)
-  store(Y + 69 * stride, t938 + 0.25*t948 + (c_elbow*t937 - (t806*c_wrist_1 + t595)*s_elbow)*k_a2);  // (1, 33)
+  store(Y + 69 * stride, t938 + (c_elbow*t937 - (t806*c_wrist_1 + t595)*s_elbow)*k_a2 + 0.25*t948);  // (1, 33)
   store(Y + 70 * stride, t949);  // (1, 34)
   store(Y + 71 * stride, t951 + (c_elbow*t950 - (t275 + t276)*s_elbow)*k_a2 + 0.25*t963);  // (1, 35)
   store(Y + 72 * stride, 0.0);  // (2, 0)
@@ -7739,20 +7742,20 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 163 * stride, 0.0);  // (4, 19)
   store(Y + 164 * stride, 0.25*(t258 + t284));  // (4, 20)
   store(Y + 165 * stride, 0.25*(t957 + t264 - (t953 + t247)) - t235);  // (4, 21)
-  store(Y + 166 * stride, 0.25*(t908 - (t320 + t904) + t325));  // (4, 22)
-  store(Y + 167 * stride, -t308 + 0.25*(t329 - t486 + t262));  // (4, 23)
+  store(Y + 166 * stride, 0.25*(t908 + t325 - (t320 + t904)));  // (4, 22)
+  store(Y + 167 * stride, -t308 + 0.25*(t329 + t262 - t486));  // (4, 23)
   store(Y + 168 * stride, 0.25*(t249 + t292));  // (4, 24)
-  store(Y + 169 * stride, 0.25*(-(t689 + t424 - t427) - t392 + t389 + t712) - (t465 + t738));  // (4, 25)
+  store(Y + 169 * stride, 0.25*(t712 - t392 + t389 - (t689 - t427 + t424)) - (t465 + t738));  // (4, 25)
   store(Y + 170 * stride, 0.25*(t504 - t500 - (-t483 + t485)));  // (4, 26)
-  store(Y + 171 * stride, 0.25*(-t545 - (t660 - t533) + t669) + t518);  // (4, 27)
-  store(Y + 172 * stride, 0.25*(-t563 - (-t582 + t579) + t567) - (-t519 - t555));  // (4, 28)
-  store(Y + 173 * stride, 0.25*(-(-t610 + t611) + t622 - t623) - t594);  // (4, 29)
+  store(Y + 171 * stride, 0.25*(t669 - t545 - (t660 - t533)) + t518);  // (4, 27)
+  store(Y + 172 * stride, 0.25*(t567 - t563 - (-t582 + t579)) - (-t519 - t555));  // (4, 28)
+  store(Y + 173 * stride, 0.25*(t622 - t623 - (-t610 + t611)) - t594);  // (4, 29)
   store(Y + 174 * stride, -t596 + 0.25*(t641 - t639 - (t633 - t634)));  // (4, 30)
-  store(Y + 175 * stride, 0.25*(t542 - (-t659 + t534) - t668));  // (4, 31)
-  store(Y + 176 * stride, 0.25*(-(-t697 + t699) - t715 + t717) - (t748 + t750));  // (4, 32)
-  store(Y + 177 * stride, -(-t805 + t741) + 0.25*(-(-t757 + t759) - t791 + t794));  // (4, 33)
-  store(Y + 178 * stride, (t187 + t291 + t188)*0.25 + qdd_r_4 + t194);  // (4, 34)
-  store(Y + 179 * stride, -(t734 + t475) + 0.25*(t722 + t509 - (t841 + t491 + t683) + t825));  // (4, 35)
+  store(Y + 175 * stride, 0.25*(t542 - t668 - (-t659 + t534)));  // (4, 31)
+  store(Y + 176 * stride, 0.25*(t717 - t715 - (-t697 + t699)) - (t748 + t750));  // (4, 32)
+  store(Y + 177 * stride, -(-t805 + t741) + 0.25*(t794 - t791 - (-t757 + t759)));  // (4, 33)
+  store(Y + 178 * stride, (t187 + t291 + t188)*0.25 + (qdd_r_4 + t194));  // (4, 34)
+  store(Y + 179 * stride, -(t734 + t475) + 0.25*(t722 + t825 + t509 - (t841 + t683 + t491)));  // (4, 35)
   store(Y + 180 * stride, 0.0);  // (5, 0)
   store(Y + 181 * stride, 0.0);  // (5, 1)
   store(Y + 182 * stride, 0.0);  // (5, 2)
@@ -7782,12 +7785,12 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   store(Y + 206 * stride, 0.0);  // (5, 26)
   store(Y + 207 * stride, 0.25*(t674 + t547));  // (5, 27)
   store(Y + 208 * stride, 0.25*(t570 - t571 - (-t585 + t584)));  // (5, 28)
-  store(Y + 209 * stride, 0.25*(-(t527 - t580) + t544 - t561) - t517);  // (5, 29)
+  store(Y + 209 * stride, 0.25*(t544 - t561 - (t527 - t580)) - t517);  // (5, 29)
   store(Y + 210 * stride, 0.25*(t541 + t564 - (t529 + t576)) - t554);  // (5, 30)
-  store(Y + 211 * stride, t306 + (t343 + t313 + t314)*0.25 + t592);  // (5, 31)
-  store(Y + 212 * stride, 0.25*(-t725 - k_d6*t544 - (t686 - t680 - t527*k_d6) + t724)
+  store(Y + 211 * stride, t306 + t592 + (t343 + (t313 + t314))*0.25);  // (5, 31)
+  store(Y + 212 * stride, 0.25*(t724 - (t725 + k_d6*t544) - (t686 - (t680 + t527*k_d6)))
         - (-k_d6*t517 + t736));  // (5, 32)
-  store(Y + 213 * stride, 0.25*(-t564*k_d6 + t786 + t785 - (t770 + t771 - k_d6*t576))
+  store(Y + 213 * stride, 0.25*(t786 - t564*k_d6 + t785 - (t770 + (t771 - k_d6*t576)))
         - (-t554*k_d6 + t800));  // (5, 33)
   store(Y + 214 * stride, 0.0);  // (5, 34)
   store(Y + 215 * stride, 0.0);  // (5, 35)

@@ -24,7 +24,7 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double s_elbow = sc.s[2], c_elbow = sc.c[2];
   const double s_wrist_1 = sc.s[3], c_wrist_1 = sc.c[3];
   const double s_wrist_2 = sc.s[4], c_wrist_2 = sc.c[4];
-  const double t0 = k0*c_wrist_1*s_wrist_2 + k1*s_wrist_1 + k2;
+  const double t0 = k0*c_wrist_1*s_wrist_2 + (k1*s_wrist_1 + k2);
   const double t1 = s_wrist_2*k3;
   const double t2 = s_wrist_1*t1 + k1*c_wrist_1;
   const double t3 = -t0*s_elbow + t2*c_elbow;
@@ -50,9 +50,9 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   const double t23 = s_wrist_1*t22 + c_wrist_1*t12;
   com[0] = t7;  // x
   com[1] = -t8;  // y
-  com[2] = k6*(t9 + t11 + k7);  // z
+  com[2] = k6*(t9 + (t11 + k7));  // z
   J[0] = t8;  // (0, 0)
-  J[1] = -(t9 + t11)*k6*c_shoulder_pan;  // (0, 1)
+  J[1] = -(t9 + t11)*(k6*c_shoulder_pan);  // (0, 1)
   J[2] = -k6*(t13*t0 + t2*t17);  // (0, 2)
   J[3] = -((-c_wrist_1*t13 + s_wrist_1*t17)*t1 + k1*t18)*k6;  // (0, 3)
   J[4] = k8*(t18*c_wrist_2 - s_wrist_2*s_shoulder_pan);  // (0, 4)
@@ -67,7 +67,7 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
   J[13] = t5*k6;  // (2, 1)
   J[14] = k6*(t2*t12 + t0*t22);  // (2, 2)
   J[15] = k6*((-c_wrist_1*t22 + s_wrist_1*t12)*t1 + k1*t23);  // (2, 3)
-  J[16] = -k8*t23*c_wrist_2;  // (2, 4)
+  J[16] = -k8*c_wrist_2*t23;  // (2, 4)
   J[17] = 0.0;  // (2, 5)
 }
 
@@ -132,7 +132,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t0 = k0 + c_wrist_2*k1;
   const double t1 = k2*c_wrist_1*s_wrist_2;
   const double t2 = k3*s_wrist_1;
-  const double t3 = t1 + t2 + k4;
+  const double t3 = t1 + (t2 + k4);
   const double t4 = s_wrist_2*k1;
   const double t5 = s_wrist_1*t4 + k3*c_wrist_1;
   const double t6 = -t3*s_elbow + t5*c_elbow;
@@ -176,14 +176,14 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t44 = t42*c_wrist_2;
   const double t45 = (k7 + k8*c_wrist_2)*s_wrist_2;
   const double t46 = c_wrist_2*k9 + k10;
-  const double t47 = -c_wrist_1*t45 + t46*s_wrist_1 + c_wrist_2*k11 + k12;
+  const double t47 = t46*s_wrist_1 + (c_wrist_2*k11 + k12) - c_wrist_1*t45;
   const double t48 = t46*c_wrist_1 + s_wrist_1*t45;
   const double t49 = t47*s_elbow - t48*c_elbow;
-  const double t50 = t48*s_elbow + t47*c_elbow + k13*c_wrist_2 + k14;
+  const double t50 = t48*s_elbow + (k13*c_wrist_2 + k14) + t47*c_elbow;
   const double t51 = c_shoulder_lift*t49 + s_shoulder_lift*t50;
-  const double t52 = k6 + t51 + k15*c_wrist_2;
+  const double t52 = k6 + k15*c_wrist_2 + t51;
   const double t53 = t29*k16;
-  const double t54 = t12 + t14 + k17;
+  const double t54 = t12 + (t14 + k17);
   const double t55 = k20*c_wrist_2;
   const double t56 = k19 + t55;
   const double t57 = k21*s_wrist_2;
@@ -191,21 +191,21 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t59 = t56*s_wrist_1 - t58;
   const double t60 = s_wrist_2*s_wrist_2;
   const double t61 = c_wrist_2*c_wrist_2;
-  const double t62 = k22 + k23*t60 + k24*t61 + t55;
+  const double t62 = k22 + t55 + k23*t60 + k24*t61;
   const double t63 = s_wrist_1*t57;
   const double t64 = t62*c_wrist_1 - t63;
   const double t65 = k18 + s_wrist_1*t59 + c_wrist_1*t64;
   const double t66 = s_wrist_1*t62 + t58;
   const double t67 = t56*c_wrist_1 + t63;
   const double t68 = t5*k_a3;
-  const double t69 = c_wrist_1*t66 - s_wrist_1*t67 + t68;
+  const double t69 = c_wrist_1*t66 + (t68 - s_wrist_1*t67);
   const double t70 = -c_elbow*t65 + s_elbow*t69;
   const double t71 = t6*k_a2;
-  const double t72 = -c_wrist_1*t59 + t68 + s_wrist_1*t64;
+  const double t72 = t68 - c_wrist_1*t59 + s_wrist_1*t64;
   const double t73 = (t1 + t2)*k27;
-  const double t74 = s_wrist_1*t66 + t73 + c_wrist_1*t67;
+  const double t74 = s_wrist_1*t66 + (t73 + c_wrist_1*t67);
   const double t75 = c_elbow*t72 - s_elbow*t74;
-  const double t76 = -s_elbow*t70 + t71 + c_elbow*t75;
+  const double t76 = t71 - s_elbow*t70 + c_elbow*t75;
   const double t77 = k28*(t7 + t8);
   const double t78 = c_elbow*t69 + t65*s_elbow;
   const double t79 = s_elbow*t72 + c_elbow*t74;
@@ -214,12 +214,12 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t82 = k29 + s_elbow*t75 + c_elbow*t70;
   const double t83 = t71 + t78*c_elbow - s_elbow*t79;
   const double t84 = c_shoulder_lift*t82 + s_shoulder_lift*t83;
-  const double t85 = -c_shoulder_lift*t81 + s_shoulder_lift*t84 + t10*k_d1;
+  const double t85 = t10*k_d1 - c_shoulder_lift*t81 + s_shoulder_lift*t84;
   const double t86 = c_shoulder_lift*t50;
   const double t87 = s_shoulder_lift*t49;
   const double t88 = k23*t61 + k24*t60;
   const double t89 = t88 + t73;
-  const double t90 = t77 + k31 + t89;
+  const double t90 = t77 + (k31 + t89);
   const double t91 = c_shoulder_lift*k_a2;
   const double t92 = k33 + t89;
   const double t93 = t91*t40 + t92;
@@ -234,10 +234,10 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t102 = t101*s_shoulder_pan;
   const double t103 = t100 + t102;
   const double t104 = -t103 + t94;
-  const double t105 = k_d1 + k_a3*t18 + t95;
+  const double t105 = k_d1 + t95 + k_a3*t18;
   const double t106 = t105*k1 + k35*t54;
   const double t107 = t26*s_wrist_2 + c_wrist_2*s_shoulder_pan;
-  const double t108 = k_d4*c_shoulder_pan + t100 + t102;
+  const double t108 = k_d4*c_shoulder_pan + t102 + t100;
   const double t109 = k36*t11 + t108*k2;
   const double t110 = -t87 + t86;
   const double t111 = t29*k32;
@@ -245,7 +245,7 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t113 = t112 + k_a3*t23;
   const double t114 = t111 + t113;
   const double t115 = t35*s_wrist_2 - c_shoulder_pan*c_wrist_2;
-  const double t116 = k_d4*s_shoulder_pan - k_a3*t23 + c_shoulder_pan*t91;
+  const double t116 = k_d4*s_shoulder_pan + c_shoulder_pan*t91 - k_a3*t23;
   const double t117 = s_shoulder_lift*t76 + c_shoulder_lift*t80;
   const double t118 = -c_shoulder_lift*t83 + s_shoulder_lift*t82;
   const double t119 = t108*k1 + k35*t11;
@@ -263,50 +263,50 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t131 = c_shoulder_lift*t130;
   const double t132 = qd[1]*s_shoulder_lift;
   const double t133 = c_elbow*t132;
-  const double t134 = t127 + t129 + t131 + t133;
+  const double t134 = t127 + t129 + (t131 + t133);
   const double t135 = t125*t39 + t134*c_shoulder_pan;
-  const double t136 = t128*c_elbow - t132*s_elbow + c_shoulder_lift*t126 - s_shoulder_lift*t130;
+  const double t136 = t128*c_elbow - t132*s_elbow + (c_shoulder_lift*t126 - s_shoulder_lift*t130);
   const double t137 = t136*c_shoulder_pan + t125*(-t16 - t17);
   const double t138 = c_wrist_1*qd[3];
   const double t139 = (t122*k1 + k39*qd[3])*s_wrist_1 + t138*t4;
-  const double t140 = t19*t124 + t5*t135 + t137*t3 + t23*t139;
+  const double t140 = t19*t124 + t23*t139 + t5*t135 + t137*t3;
   const double t141 = c_shoulder_pan*qd[0];
   const double t142 = qd[4]*t4;
-  const double t143 = -s_elbow*t124 - t5*t130 - t3*t126 + c_elbow*t139;
-  const double t144 = -t3*t130 + c_elbow*t124 + t5*t126 + s_elbow*t139;
-  const double t145 = s_shoulder_lift*t143 + t128*t6 + c_shoulder_lift*t144 - t132*t9;
-  const double t146 = -t125*t0 - t10*t141 - t142*c_shoulder_pan - t145*s_shoulder_pan;
-  const double t147 = s_wrist_1*t135 - t137*c_wrist_1 + t19*t123 + t138*t23;
-  const double t148 = -t123*t23 + c_wrist_1*t135 + t137*s_wrist_1 + t19*t138;
+  const double t143 = c_elbow*t139 - (s_elbow*t124 + (t5*t130 + t3*t126));
+  const double t144 = t5*t126 - t3*t130 + c_elbow*t124 + s_elbow*t139;
+  const double t145 = s_shoulder_lift*t143 + (t128*t6 - t132*t9) + c_shoulder_lift*t144;
+  const double t146 = -(t125*t0 + t142*c_shoulder_pan + t10*t141 + t145*s_shoulder_pan);
+  const double t147 = s_wrist_1*t135 + (t19*t123 + t138*t23) - t137*c_wrist_1;
+  const double t148 = t19*t138 - t123*t23 + c_wrist_1*t135 + t137*s_wrist_1;
   const double t149 = (t147*s_wrist_2 + t25*t122)*k1 + t148*k3;
   const double t150 = qd[4]*s_wrist_2;
-  const double t151 = -t26*t150 - t122*s_shoulder_pan + t148*c_wrist_2 - s_wrist_2*t141;
+  const double t151 = t148*c_wrist_2 - (t26*t150 + (t122*s_shoulder_pan + s_wrist_2*t141));
   const double t152 = qd[4]*k1;
   const double t153 = s_shoulder_lift*t144;
   const double t154 = t132*t6;
   const double t155 = t128*t9;
   const double t156 = c_shoulder_lift*t143;
-  const double t157 = t153 + t154 + t155 - t156;
+  const double t157 = t153 + (t154 + t155) - t156;
   const double t158 = c_shoulder_pan*t157 + t125*t30;
-  const double t159 = t0*t141 + t145*c_shoulder_pan - t10*t125 - t142*s_shoulder_pan;
+  const double t159 = t0*t141 - t142*s_shoulder_pan - t10*t125 + t145*c_shoulder_pan;
   const double t160 = t18*t141 + t136*s_shoulder_pan;
   const double t161 = t22*t141 + t134*s_shoulder_pan;
-  const double t162 = t32*t123 - t160*c_wrist_1 + s_wrist_1*t161 + t138*t33;
-  const double t163 = -t123*t33 + t32*t138 + t160*s_wrist_1 + c_wrist_1*t161;
+  const double t162 = t32*t123 + t138*t33 - t160*c_wrist_1 + s_wrist_1*t161;
+  const double t163 = t32*t138 - t123*t33 + t160*s_wrist_1 + c_wrist_1*t161;
   const double t164 = (t162*s_wrist_2 + t36*t122)*k1 + t163*k3;
-  const double t165 = -t125*s_wrist_2 + c_shoulder_pan*t122 - t35*t150 + t163*c_wrist_2;
-  const double t166 = t30*t141 + (-t155 + t156 - t153 - t154)*s_shoulder_pan;
+  const double t165 = c_shoulder_pan*t122 - t125*s_wrist_2 - t35*t150 + t163*c_wrist_2;
+  const double t166 = t30*t141 + (t156 - (t155 + t154) - t153)*s_shoulder_pan;
   const double t167 = t33*t139 + t32*t124 + t5*t161 + t160*t3;
-  const double t168 = -t127 - t129 - t131 - t133;
-  const double t169 = t18*t139 + t39*t124 + t5*t136 + t168*t3;
-  const double t170 = s_wrist_1*t136 + t39*t123 + t138*t18 - t168*c_wrist_1;
-  const double t171 = c_wrist_1*t136 + t168*s_wrist_1 - t123*t18 + t39*t138;
+  const double t168 = -(t127 + t129 + (t131 + t133));
+  const double t169 = t18*t139 + t39*t124 + (t5*t136 + t168*t3);
+  const double t170 = s_wrist_1*t136 + (t39*t123 + t138*t18) - t168*c_wrist_1;
+  const double t171 = c_wrist_1*t136 + (t39*t138 - t123*t18) + t168*s_wrist_1;
   const double t172 = (s_wrist_2*t170 + t41*t122)*k1 + k3*t171;
   const double t173 = c_wrist_2*t171;
   const double t174 = t42*t150;
-  const double t175 = (k8*t122 + qd[4]*k7)*c_wrist_2 + k40*t150*s_wrist_2;
+  const double t175 = (k8*t122 + qd[4]*k7)*c_wrist_2 + k40*s_wrist_2*t150;
   const double t176 = k21*t150;
-  const double t177 = t46*t138 - c_wrist_1*t175 + t123*t45 + s_wrist_1*t176 - t150*k11;
+  const double t177 = t46*t138 - t150*k11 + s_wrist_1*t176 + t123*t45 - c_wrist_1*t175;
   const double t178 = qd[1]*t91;
   const double t179 = t150*c_wrist_2;
   const double t180 = -t179*k41;
@@ -314,89 +314,92 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const double t182 = t181*k42;
   const double t183 = k27*t124;
   const double t184 = t180 + (t182 + t183);
-  const double t185 = t184 + t169*t91 - k_a2*t132*t40;
-  const double t186 = c_wrist_1*t176 - t46*t123 + s_wrist_1*t175 + t138*t45;
-  const double t187 = qd[2]*(t93*t141 + t47*t135 + t23*t177 + t34*(t178 + k16*t157) - t48*t137 + t185*s_shoulder_pan
-                             + k32*(t146*t40 + t169*t11) - t186*t19 + t167*t98);
+  const double t185 = t184 - k_a2*t132*t40 + t169*t91;
+  const double t186 = c_wrist_1*t176 - t46*t123 + t138*t45 + s_wrist_1*t175;
+  const double t187 = t93*t141 + (t47*t135 - t48*t137) + (t23*t177 - t186*t19) + t185*s_shoulder_pan + t167*t98
+      + t34*(t178 + k16*t157) + k32*(t146*t40 + t169*t11);
   const double t188 = t123*t57;
   const double t189 = -k20*t150;
   const double t190 = t189 + t181*k41 - k42*t179;
   const double t191 = k21*qd[4]*c_wrist_2;
   const double t192 = c_wrist_1*t191;
-  const double t193 = -t188 + t62*t138 + t190*s_wrist_1 + t192;
+  const double t193 = t192 - t188 + t62*t138 + t190*s_wrist_1;
   const double t194 = s_wrist_1*t191;
   const double t195 = t138*t57;
-  const double t196 = -t56*t123 + t194 + t195 + t189*c_wrist_1;
+  const double t196 = t194 + t195 - t56*t123 + t189*c_wrist_1;
   const double t197 = k_a3*t139;
-  const double t198 = c_wrist_1*t193 - t138*t67 - t66*t123 - s_wrist_1*t196 + t197;
-  const double t199 = -t192 + t189*s_wrist_1 + t188 + t56*t138;
-  const double t200 = -t195 - t62*t123 + t190*c_wrist_1 - t194;
-  const double t201 = t59*t138 + s_wrist_1*t199 + c_wrist_1*t200 - t123*t64;
-  const double t202 = s_elbow*t198 + t126*t69 - c_elbow*t201 + t65*t130;
-  const double t203 = s_wrist_1*t193 + c_wrist_1*t196 + t183 + t66*t138 - t123*t67;
-  const double t204 = t59*t123 - c_wrist_1*t199 + s_wrist_1*t200 + t138*t64 + t197;
-  const double t205 = -t126*t74 - t72*t130 - s_elbow*t203 + c_elbow*t204;
-  const double t206 = t126*t75 + c_elbow*t202 + s_elbow*t205 - t70*t130;
-  const double t207 = c_elbow*t198 + t201*s_elbow - t130*t69 + t65*t126;
-  const double t208 = c_elbow*t203 - t74*t130 + t126*t72 + s_elbow*t204;
+  const double t198 = c_wrist_1*t193 - t66*t123 + (t197 - (t138*t67 + s_wrist_1*t196));
+  const double t199 = t188 - t192 + t189*s_wrist_1 + t56*t138;
+  const double t200 = t190*c_wrist_1 - (t195 + t194 + t62*t123);
+  const double t201 = t59*t138 + s_wrist_1*t199 - t123*t64 + c_wrist_1*t200;
+  const double t202 = s_elbow*t198 + (t126*t69 + t65*t130 - c_elbow*t201);
+  const double t203 = s_wrist_1*t193 + t66*t138 + (c_wrist_1*t196 - t123*t67 + t183);
+  const double t204 = t59*t123 - c_wrist_1*t199 + t197 + t138*t64 + s_wrist_1*t200;
+  const double t205 = c_elbow*t204 - (t126*t74 + t72*t130 + s_elbow*t203);
+  const double t206 = t126*t75 - t70*t130 + c_elbow*t202 + s_elbow*t205;
+  const double t207 = c_elbow*t198 + (t201*s_elbow + (t65*t126 - t130*t69));
+  const double t208 = c_elbow*t203 + (t126*t72 - t74*t130) + s_elbow*t204;
   const double t209 = t143*k_a2;
-  const double t210 = c_elbow*t207 - t126*t79 - s_elbow*t208 - t78*t130 + t209;
-  const double t211 = -t202*s_elbow - t130*t75 + c_elbow*t205 - t126*t70 + t209;
+  const double t210 = c_elbow*t207 + (t209 - t126*t79 - t78*t130) - s_elbow*t208;
+  const double t211 = t209 - t130*t75 - t126*t70 - t202*s_elbow + c_elbow*t205;
   const double t212 = k28*t144;
-  const double t213 = t212 + s_elbow*t207 + t78*t126 + c_elbow*t208 - t79*t130;
-  const double t214 = s_shoulder_lift*(t128*t83 - t82*t132 + t206*c_shoulder_lift + s_shoulder_lift*t210) + t81*t132
-      + t128*t84 - c_shoulder_lift*(-t76*t132 + c_shoulder_lift*t211 - t128*t80 - t213*s_shoulder_lift) + t145*k_d1;
-  const double t215 = s_elbow*t177 + t47*t126 + t48*t130 - t186*c_elbow;
-  const double t216 = t48*t126 + t186*s_elbow - t47*t130 - t150*k13 + c_elbow*t177;
+  const double t213 = t212 + t78*t126 - t79*t130 + s_elbow*t207 + c_elbow*t208;
+  const double t214 = s_shoulder_lift*(t128*t83 - t82*t132 + t206*c_shoulder_lift + s_shoulder_lift*t210)
+      + (t81*t132 + t145*k_d1 + t128*t84) - c_shoulder_lift*(c_shoulder_lift*t211 - (t76*t132 + t128*t80)
+      - t213*s_shoulder_lift);
+  const double t215 = s_elbow*t177 + (t47*t126 + t48*t130) - t186*c_elbow;
+  const double t216 = t48*t126 - t150*k13 - t47*t130 + t186*s_elbow + c_elbow*t177;
   const double t217 = (c_shoulder_lift*t215 - t132*t49) + (t128*t50 + t216*s_shoulder_lift);
   const double t218 = -t150*k15 + t217;
-  const double t219 = -t150*s_shoulder_pan + t148*s_wrist_2 + c_wrist_2*t141 + t26*t122;
+  const double t219 = c_wrist_2*t141 - t150*s_shoulder_pan + t26*t122 + t148*s_wrist_2;
   const double t220 = qd[5]*k23;
   const double t221 = t182 + t180;
   const double t222 = k_a3*t161;
-  const double t223 = t101*t141 + t132*s_shoulder_pan*k_a2;
+  const double t223 = t101*t141 + t132*(s_shoulder_pan*k_a2);
   const double t224 = t222 + t223;
   const double t225 = k_a3*t136 + t178;
-  const double t226 = k32*(t11*t172 + t146*t43) + t99*t141 - t148*t45 + t105*t164 + t221*s_shoulder_pan - t224*t43
-      - t103*t172 + t225*t37 + t25*t176 + k16*(t164*t54 + t37*t157) - t26*t175 + t46*t147;
+  const double t226 = k32*(t11*t172 + t146*t43) + (t99*t141 + t221*s_shoulder_pan + t25*t176 - t26*t175 + t225*t37
+                                                   - t224*t43 - t148*t45 + t46*t147 - t103*t172 + t105*t164)
+      + k16*(t164*t54 + t37*t157);
   const double t227 = t50*t132;
   const double t228 = t128*t49;
   const double t229 = s_shoulder_lift*t215;
   const double t230 = c_shoulder_lift*t216;
   const double t231 = t184 + t212;
-  const double t232 = c_shoulder_pan*(t227 + t228 + t229 - t230) + t90*t141 + t110*t125 + s_shoulder_pan*t231
-      + k32*(t145*t11 + t166*t54 + t146*t10 + t31*t157) - t166*k_d1;
-  const double t233 = -s_shoulder_pan*k_d4*qd[0] + t222 + t223;
-  const double t234 = t187 - (t52*t141 + c_shoulder_pan*t214 + (t159*t54 + t29*t157)*k16 + t218*s_shoulder_pan
-                              - t125*t85)*qd[0] + t219*t220 + t226*qd[3] + qd[1]*t232
-      - qd[4]*(k9*t219 + t106*t165 + t173*t109 + (t150*t119 + (k2*t233 + k36*t146)*c_wrist_2)*t42
-               + t38*(t225*k1 + t157*k35) + t147*k19);
-  const double t235 = t125*(t101*t40 - t92) + c_shoulder_pan*t185 - t33*t177 + t96*t140 + t178*t24 + t186*t32 + t48*t160
-      - t47*t161 + (t24*t157 + t140*t54 + t159*t40 + t29*t169)*k16;
-  const double t236 = k_d1*t158 + k16*(t158*t54 + t10*t159 + t29*t145 + t157*t15)
-      + (-t229 - t228 - t227 + t230)*s_shoulder_pan + c_shoulder_pan*t231 - t125*t90 + t110*t141;
+  const double t232 = c_shoulder_pan*(t227 + t228 + t229 - t230) + (t90*t141 + t110*t125 + s_shoulder_pan*t231)
+      - t166*k_d1 + k32*(t145*t11 + t31*t157 + t166*t54 + t146*t10);
+  const double t233 = t223 - s_shoulder_pan*(k_d4*qd[0]) + t222;
+  const double t234 = qd[2]*t187 + t219*t220 + t226*qd[3] + qd[1]*t232
+      - qd[4]*(k9*t219 + t147*k19 + t106*t165 + t173*t109 + t38*(t225*k1 + t157*k35)
+               + (t150*t119 + (k2*t233 + k36*t146)*c_wrist_2)*t42) - (t52*t141 + t218*s_shoulder_pan
+      + (t159*t54 + t29*t157)*k16 - t125*t85 + c_shoulder_pan*t214)*qd[0];
+  const double t235 = t125*(t101*t40 - t92) - t47*t161 + t186*t32 + (t178*t24 + t48*t160 - t33*t177) + t96*t140
+      + c_shoulder_pan*t185 + (t24*t157 + (t140*t54 + t29*t169) + t159*t40)*k16;
+  const double t236 = k_d1*t158 + (c_shoulder_pan*t231 - t125*t90 + t110*t141)
+      + (t230 - (t229 + (t228 + t227)))*s_shoulder_pan + k16*(t158*t54 + (t29*t145 + t157*t15) + t10*t159);
   const double t237 = t125*c_wrist_2 + c_shoulder_pan*t150 + t35*t122 + t163*s_wrist_2;
   const double t238 = c_shoulder_lift*t125 + c_shoulder_pan*t132;
   const double t239 = t238*k_a2 + k_a3*t135;
-  const double t240 = -t35*t175 + t125*t99 + t36*t176 + t46*t162 + t113*t172 - c_shoulder_pan*t221 + t239*t43 - t163*t45
-      - t225*t27 - t105*t149 + k32*(t29*t172 + t27*t157 + t149*t54 + t159*t43);
-  const double t241 = -k_a3*t135 + k_d4*c_shoulder_pan*qd[0] - k_a2*t238;
+  const double t240 = t125*t99 - c_shoulder_pan*t221 - t35*t175 + t36*t176 - t225*t27 + t239*t43 + t46*t162 - t163*t45
+      + t113*t172 - t105*t149 + k32*(t29*t172 + t27*t157 + t149*t54 + t159*t43);
+  const double t241 = k_d4*qd[0]*c_shoulder_pan - k_a2*t238 - k_a3*t135;
   const double t242 = k36*(t151*t54 + t28*t157 + c_wrist_2*(t29*t171 + t42*t159))
-      + k2*(c_wrist_2*(t116*t171 + t241*t42) + t151*t105 + t225*t28) + t174*t121 + k9*t237 + t162*k19;
-  const double t243 = -t235*qd[2] - (t85*t141 - c_shoulder_pan*t218 + (t157*t11 + t146*t54)*k32 + t52*t125
-                                     + s_shoulder_pan*t214)*qd[0] - qd[1]*t236 + t237*t220 + t240*qd[3] - qd[4]*t242;
+      + (k2*(c_wrist_2*(t116*t171 + t241*t42) + t225*t28 + t151*t105) + (t174*t121 + (k9*t237 + t162*k19)));
+  const double t243 = t237*t220 - t235*qd[2] - qd[1]*t236 + t240*qd[3] - qd[4]*t242
+      - (t85*t141 + (t52*t125 - c_shoulder_pan*t218 + (t157*t11 + t146*t54)*k32) + s_shoulder_pan*t214)*qd[0];
   const double t244 = t42*t122 + s_wrist_2*t171;
-  const double t245 = k32*(t34*t159 + t146*t24 + t140*t11 + t29*t167) + t186*t39 - t18*t177
-      + t132*(c_shoulder_pan*t34*k_a2 - k_a2*t24*s_shoulder_pan) + t168*t48 - t47*t136
-      + c_shoulder_lift*((t140*s_shoulder_pan + t125*t34 + t24*t141)*k_a2 - k_a2*t167*c_shoulder_pan);
-  const double t246 = k43*(t146*t11 + t29*t159) - s_shoulder_lift*
-      (t206*s_shoulder_lift - c_shoulder_lift*t210 + t132*t83 + t128*t82)
-      + (c_shoulder_lift*t213 + t128*t76 - t132*t80 + s_shoulder_lift*t211)*c_shoulder_lift - t128*t118 - t132*t117;
-  const double t247 = qd[3]*(t171*t45 - t27*t224 - t46*t170 + t37*t239 + k32*(t37*t159 + t11*t149 + t29*t164 + t146*t27)
-                             + t113*t164 - t103*t149 + t42*t175 - t41*t176);
-  const double t248 = qd[4]*((t29*t165 + t151*t11 + t146*t28 + t38*t159)*k35 + k19*t170
-                             + (t116*t165 + t28*t233 + t241*t38 + t108*t151)*k1 + t244*k9) + qd[2]*t245
-      - qd[1]*(k32*(t166*t29 + t31*t159) + t217 + k16*(t158*t11 + t146*t15)) - qd[5]*t244*k23 + t246*qd[0] + t247;
+  const double t245 = k32*(t34*t159 + (t140*t11 + t29*t167) + t146*t24)
+      + (t186*t39 + (t168*t48 - t47*t136) + (t132*(c_shoulder_pan*k_a2*t34 - k_a2*s_shoulder_pan*t24) - t18*t177)
+         + c_shoulder_lift*((t140*s_shoulder_pan + (t125*t34 + t24*t141))*k_a2 - k_a2*c_shoulder_pan*t167));
+  const double t246 = k43*(t146*t11 + t29*t159) - t128*t118 - t132*t117
+      - s_shoulder_lift*(t206*s_shoulder_lift + (t132*t83 + t128*t82) - c_shoulder_lift*t210)
+      + (c_shoulder_lift*t213 + (t128*t76 - t132*t80) + s_shoulder_lift*t211)*c_shoulder_lift;
+  const double t247 = t171*t45 + (t42*t175 - t41*t176) - t46*t170 + (t37*t239 - t27*t224) + t113*t164 - t103*t149
+      + k32*(t37*t159 + t11*t149 + (t29*t164 + t146*t27));
+  const double t248 = qd[4]*((t29*t165 + t151*t11 + t146*t28 + t38*t159)*k35
+                             + (k19*t170 + t244*k9 + (t116*t165 + (t28*t233 + t241*t38) + t108*t151)*k1))
+      - qd[5]*k23*t244 + qd[3]*t247 + (qd[2]*t245 - qd[1]*(k32*(t166*t29 + t31*t159) + t217
+                                                           + k16*(t158*t11 + t146*t15))) + t246*qd[0];
   A[0] = t11;  // (0, 0)
   A[1] = -t15;  // (0, 1)
   A[2] = -t24;  // (0, 2)
@@ -416,26 +419,26 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   A[16] = -t44*k1;  // (2, 4)
   A[17] = 0.0;  // (2, 5)
   A[18] = -(t52*s_shoulder_pan + t53*t54 + c_shoulder_pan*t85);  // (3, 0)
-  A[19] = c_shoulder_pan*(-t86 + t87) + t90*s_shoulder_pan - t31*k_d1 + (t10*t11 + t31*t54)*k32;  // (3, 1)
-  A[20] = t47*t23 + t93*s_shoulder_pan + t40*t94 + t34*t98 - t48*t19;  // (3, 2)
-  A[21] = -t26*t45 + t99*s_shoulder_pan + t104*t43 + t46*t25 + (t97 + t105)*t37;  // (3, 3)
-  A[22] = -(t106*t38 + k19*t25 + k9*t107 + t44*t109);  // (3, 4)
+  A[19] = c_shoulder_pan*(-t86 + t87) + (t90*s_shoulder_pan - t31*k_d1) + (t10*t11 + t31*t54)*k32;  // (3, 1)
+  A[20] = t47*t23 - t48*t19 + t93*s_shoulder_pan + t34*t98 + t40*t94;  // (3, 2)
+  A[21] = t99*s_shoulder_pan - t26*t45 + t46*t25 + (t97 + t105)*t37 + t104*t43;  // (3, 3)
+  A[22] = -(t106*t38 + (k19*t25 + k9*t107) + t44*t109);  // (3, 4)
   A[23] = k23*t107;  // (3, 5)
-  A[24] = -(t94*t54 + s_shoulder_pan*t85 - t52*c_shoulder_pan);  // (4, 0)
-  A[25] = -(t110*s_shoulder_pan + (t29*t10 + t15*t54)*k16 + k_d1*t15 + t90*c_shoulder_pan);  // (4, 1)
-  A[26] = -(t24*t98 + t53*t40 + t93*c_shoulder_pan - t47*t33 + t48*t32);  // (4, 2)
-  A[27] = t27*(k32*t54 - t105) + t46*t36 - t35*t45 + t114*t43 - c_shoulder_pan*t99;  // (4, 3)
-  A[28] = -(t115*k9 + k36*(t44*t29 + t28*t54) + t36*k19 + k2*(t28*t105 + t44*t116));  // (4, 4)
+  A[24] = -(t94*t54 - t52*c_shoulder_pan + s_shoulder_pan*t85);  // (4, 0)
+  A[25] = -(t110*s_shoulder_pan + (k_d1*t15 + t90*c_shoulder_pan) + (t29*t10 + t15*t54)*k16);  // (4, 1)
+  A[26] = -(t24*t98 + (t93*c_shoulder_pan + (t48*t32 - t47*t33)) + t53*t40);  // (4, 2)
+  A[27] = t27*(k32*t54 - t105) + (t46*t36 - c_shoulder_pan*t99 - t35*t45) + t114*t43;  // (4, 3)
+  A[28] = -(t115*k9 + t36*k19 + k2*(t28*t105 + t44*t116) + k36*(t44*t29 + t28*t54));  // (4, 4)
   A[29] = t115*k23;  // (4, 5)
-  A[30] = c_shoulder_lift*t117 - s_shoulder_lift*t118 + k38 + (t11*t11 + t29*t29)*k16;  // (5, 0)
-  A[31] = -(k16*t11*t15 + t31*t29*k32 + t51);  // (5, 1)
-  A[32] = (t94 + t91*s_shoulder_pan)*t24 + t34*(t112 + t111) + t48*t39 - t47*t18;  // (5, 2)
-  A[33] = t104*t27 + t42*t45 - t46*t41 + t37*t114;  // (5, 3)
-  A[34] = t28*t119 + t120*k9 + t41*k19 + t38*t121;  // (5, 4)
+  A[30] = c_shoulder_lift*t117 + (k38 + (t11*t11 + t29*t29)*k16) - s_shoulder_lift*t118;  // (5, 0)
+  A[31] = -(k16*t15*t11 + t51 + t31*k32*t29);  // (5, 1)
+  A[32] = (t94 + t91*s_shoulder_pan)*t24 + (t48*t39 - t47*t18) + t34*(t112 + t111);  // (5, 2)
+  A[33] = t104*t27 + (t42*t45 - t46*t41) + t37*t114;  // (5, 3)
+  A[34] = t28*t119 + (t120*k9 + t41*k19) + t38*t121;  // (5, 4)
   A[35] = -t120*k23;  // (5, 5)
-  Adqd[0] = -qd[2]*t140 + t146*qd[0] - qd[3]*t149 + t151*t152 - qd[1]*t158;  // p_x
-  Adqd[1] = t159*qd[0] - qd[3]*t164 + t152*t165 + qd[1]*t166 - qd[2]*t167;  // p_y
-  Adqd[2] = qd[2]*t169 + qd[3]*t172 + qd[4]*(k2*t173 + t174*k1) + qd[1]*t145;  // p_z
+  Adqd[0] = t151*t152 - qd[2]*t140 + t146*qd[0] - (qd[3]*t149 + qd[1]*t158);  // p_x
+  Adqd[1] = t159*qd[0] + (t152*t165 - qd[2]*t167) + (qd[1]*t166 - qd[3]*t164);  // p_y
+  Adqd[2] = qd[2]*t169 + qd[4]*(k2*t173 + t174*k1) + qd[3]*t172 + qd[1]*t145;  // p_z
   Adqd[3] = t234;  // L_x
   Adqd[4] = t243;  // L_y
   Adqd[5] = t248;  // L_z

@@ -87,10 +87,10 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t8 = t7*k_a3;
   const double t9 = s_wrist_2*s_wrist_2;
   const double t10 = c_wrist_2*c_wrist_2;
-  const double t11 = k6 + k7*t9 + k8*t10 + t0;
+  const double t11 = k6 + t0 + k7*t9 + k8*t10;
   const double t12 = s_wrist_1*t2;
   const double t13 = t11*c_wrist_1 - t12;
-  const double t14 = -c_wrist_1*t5 + t8 + s_wrist_1*t13;
+  const double t14 = t8 - c_wrist_1*t5 + s_wrist_1*t13;
   const double t15 = k9*c_wrist_1;
   const double t16 = t15*s_wrist_2;
   const double t17 = k4*s_wrist_1;
@@ -98,34 +98,34 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t19 = t18*k10;
   const double t20 = s_wrist_1*t11 + t3;
   const double t21 = t1*c_wrist_1 + t12;
-  const double t22 = t19 + s_wrist_1*t20 + c_wrist_1*t21;
+  const double t22 = t19 + c_wrist_1*t21 + s_wrist_1*t20;
   const double t23 = s_elbow*t14 + c_elbow*t22;
-  const double t24 = c_wrist_1*t20 - s_wrist_1*t21 + t8;
+  const double t24 = c_wrist_1*t20 + (t8 - s_wrist_1*t21);
   const double t25 = k11 + s_wrist_1*t5 + c_wrist_1*t13;
   const double t26 = c_elbow*t24 + t25*s_elbow;
-  const double t27 = t16 + t17 + k12;
+  const double t27 = t16 + (t17 + k12);
   const double t28 = (-t27*s_elbow + t7*c_elbow)*k_a2;
   const double t29 = c_elbow*t14 - s_elbow*t22;
   const double t30 = -c_elbow*t25 + s_elbow*t24;
   const double t31 = t7*s_elbow;
   const double t32 = t27*c_elbow + t31;
   const double t33 = t32*k16;
-  const double t34 = -(-c_shoulder_lift*(-s_elbow*t23 + t26*c_elbow + t28)
-                       + s_shoulder_lift*(k14 + t29*s_elbow + c_elbow*t30))*s_shoulder_lift + k15
-      + ((-s_elbow*t30 + t28 + c_elbow*t29)*s_shoulder_lift + c_shoulder_lift*(c_elbow*t23 + t26*s_elbow + t33))*
+  const double t34 = k15 - (-c_shoulder_lift*(t28 - s_elbow*t23 + t26*c_elbow)
+                            + s_shoulder_lift*(k14 + t29*s_elbow + c_elbow*t30))*s_shoulder_lift
+      + ((t28 - s_elbow*t30 + c_elbow*t29)*s_shoulder_lift + c_shoulder_lift*(c_elbow*t23 + t33 + t26*s_elbow))*
       c_shoulder_lift;
   const double t35 = (k17 + k18*c_wrist_2)*s_wrist_2;
   const double t36 = c_wrist_1*t35;
   const double t37 = c_wrist_2*k19;
   const double t38 = t37 + k20;
   const double t39 = t38*s_wrist_1;
-  const double t40 = -t36 + t39 + c_wrist_2*k21 + k22;
+  const double t40 = t39 + (c_wrist_2*k21 + k22) - t36;
   const double t41 = t38*c_wrist_1 + s_wrist_1*t35;
   const double t42 = t41*c_elbow;
   const double t43 = c_shoulder_lift*(t40*s_elbow - t42);
   const double t44 = t41*s_elbow;
   const double t45 = t40*c_elbow;
-  const double t46 = -(t43 + s_shoulder_lift*(t44 + t45 + k23*c_wrist_2 + k24));
+  const double t46 = -(t43 + s_shoulder_lift*(t44 + (k23*c_wrist_2 + k24) + t45));
   const double t47 = -(t43 + (t44 + t45)*s_shoulder_lift);
   const double t48 = t36 - t39;
   const double t49 = -(-c_shoulder_lift*(t42 + t48*s_elbow) + s_shoulder_lift*(t44 - t48*c_elbow));
@@ -135,16 +135,16 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t53 = c_shoulder_lift*(k23*s_wrist_2 - c_elbow*t51 + s_elbow*t52)
       + s_shoulder_lift*(c_elbow*t52 + s_elbow*t51);
   const double t54 = s_wrist_1*c_elbow + c_wrist_1*s_elbow;
-  const double t55 = s_shoulder_lift*s_wrist_2*(s_wrist_1*s_elbow*k7 - c_wrist_1*c_elbow*k7)
-      - c_shoulder_lift*t54*k7*s_wrist_2;
+  const double t55 = s_shoulder_lift*s_wrist_2*(s_wrist_1*k7*s_elbow - c_wrist_1*k7*c_elbow)
+      - c_shoulder_lift*k7*s_wrist_2*t54;
   const double t56 = k7*t10 + k8*t9;
   const double t57 = t19 + t56;
   const double t58 = k26 + t57 + t32*k_a2;
   const double t59 = t56 + k27;
   const double t60 = k_a3*t18;
-  const double t61 = (t31 + c_elbow*t18)*k_a2 + t59 + t60;
-  const double t62 = s_wrist_1*c_wrist_2*k21;
-  const double t63 = -(t37 + t62 + t54*k23*c_wrist_2);
+  const double t61 = (t31 + c_elbow*t18)*k_a2 + (t59 + t60);
+  const double t62 = s_wrist_1*k21*c_wrist_2;
+  const double t63 = -(t37 + t62 + t54*(k23*c_wrist_2));
   const double t64 = c_wrist_2*k7;
   const double t65 = t59 + t60;
   const double t66 = -(t37 + t62);
@@ -160,29 +160,29 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t76 = t74*s_wrist_2 + t75*c_wrist_2;
   const double t77 = -t75*s_wrist_2;
   const double t78 = t74*c_wrist_2;
-  const double t79 = t77 + qd[5] + t78;
-  const double t80 = -(t73*s_wrist_3 - t76*c_wrist_3)*t79*k7;
+  const double t79 = t77 + (qd[5] + t78);
+  const double t80 = -(t73*s_wrist_3 - t76*c_wrist_3)*(t79*k7);
   const double t81 = t69 + t72;
   const double t82 = qd[1] + qd[2];
   const double t83 = t68*t68 + t82*t82;
   const double t84 = qd[0]*qd[0];
   const double t85 = (qd[1]*qd[1] + c_shoulder_lift*c_shoulder_lift*t84)*k_a2;
   const double t86 = c_shoulder_lift*s_shoulder_lift*t84;
-  const double t87 = k_a3*t83 + c_elbow*t85 - k_a2*t86*s_elbow;
-  const double t88 = t86*c_elbow*k_a2;
+  const double t87 = k_a3*t83 + (c_elbow*t85 - k_a2*s_elbow*t86);
+  const double t88 = t86*(c_elbow*k_a2);
   const double t89 = t85*s_elbow;
   const double t90 = t71*t68;
   const double t91 = t88 + t89 - t90*k_a3;
   const double t92 = t68*t82;
   const double t93 = t71*t82;
-  const double t94 = t92*c_wrist_1 + t81*qd[3] + t93*s_wrist_1;
+  const double t94 = t92*c_wrist_1 + t93*s_wrist_1 + t81*qd[3];
   const double t95 = t73*t73;
   const double t96 = t77 + t78;
   const double t97 = c_wrist_2*t94 - t96*qd[4];
   const double t98 = t79*k7*(c_wrist_3*t73 + t76*s_wrist_3);
   const double t99 = -k0*t73 + t96*k19;
-  const double t100 = -t80*s_wrist_3 + (-t74*t81*k_d4 + s_wrist_1*t87 + c_wrist_1*t91 + k_d4*t94)*k3 + k2*t95 + k8*t97
-      + t98*c_wrist_3 + t99*t96;
+  const double t100 = t99*t96 - t80*s_wrist_3 + t98*c_wrist_3
+      + ((s_wrist_1*t87 - t74*k_d4*t81 + (c_wrist_1*t91 + k_d4*t94))*k3 + (k2*t95 + k8*t97));
   const double t101 = t93*c_wrist_1 - t92*s_wrist_1 + t75*qd[3];
   const double t102 = qd[4]*t76 - s_wrist_2*t94;
   const double t103 = k7*t102;
@@ -194,8 +194,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t109 = t74*t74;
   const double t110 = t81*k20 + k31*t74;
   const double t111 = t96*t73;
-  const double t112 = c_wrist_2*t100 + k6*t94 - t104*s_wrist_2 + k4*(t107 + t108) + t109*k20 - t81*t110
-      - (t111*k3 + k9*t97)*k_d4;
+  const double t112 = c_wrist_2*t100 + (k6*t94 + (k4*(t107 + t108) + t109*k20) - t81*t110 - (t111*k3 + k9*t97)*k_d4
+                                        - t104*s_wrist_2);
   const double t113 = t96*t76;
   const double t114 = t101*k3 + k9*t113;
   const double t115 = s_wrist_2*t114;
@@ -204,23 +204,25 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t118 = t117*c_wrist_2;
   const double t119 = t82*k22 + t71*k33;
   const double t120 = t71*k22 + k35*t82;
-  const double t121 = (k0*t101 + k2*t76*t73) + (t80*c_wrist_3 + (k19*t102 + k29*t113));
+  const double t121 = (k0*t101 + k2*t73*t76) + (t80*c_wrist_3 + (k19*t102 + k29*t113));
   const double t122 = t117*s_wrist_2;
   const double t123 = c_wrist_2*t114;
   const double t124 = t75*t75;
   const double t125 = t75*t74;
   const double t126 = -c_wrist_1*t87;
   const double t127 = s_wrist_1*t91;
-  const double t128 = k9*((t107 - (t81*t81 + t124)*k_d4 + t108)*s_wrist_2
-                          + c_wrist_2*(-t101*k_d4 + k_d4*t125 + t126 + t127)) + t98*s_wrist_3;
+  const double t128 = k9*((t107 + t108 - (t81*t81 + t124)*k_d4)*s_wrist_2
+                          + c_wrist_2*(k_d4*t125 - t101*k_d4 + (t126 + t127))) + t98*s_wrist_3;
   const double t129 = t75*(-t110 + k36*t74) + t121 + (-t122 + t123)*k_d4 + t128;
-  const double t130 = t112*s_wrist_1 - k_a3*(t115 + k32*t116 + t118) + t82*t119 + t106*k34 - t71*t120 + t129*c_wrist_1;
+  const double t130 = t112*s_wrist_1 + (t82*t119 + t106*k34 - t71*t120 - k_a3*(t115 + k32*t116 + t118))
+      + t129*c_wrist_1;
   const double t131 = c_shoulder_lift*qd[0];
   const double t132 = t105*k24 + qd[1]*k37;
-  const double t133 = t129*s_wrist_1 - t112*c_wrist_1 + t92*k33 + t120*t68;
+  const double t133 = t129*s_wrist_1 + (t92*k33 + t120*t68) - t112*c_wrist_1;
   const double t134 = k14*t105 + qd[1]*k24;
   const double t135 = -s_shoulder_lift*(t130*s_elbow + t131*(-t132 + qd[1]*k38) + c_elbow*t133)
-      + c_shoulder_lift*(t130*c_elbow + qd[1]*t134 - t133*s_elbow + (t93*k39 - t118 + k4*t116 - t115)*k_a2 - t105*t132);
+      + c_shoulder_lift*(t130*c_elbow + (qd[1]*t134 - t105*t132 + (t93*k39 + k4*t116 - t118 - t115)*k_a2)
+                         - t133*s_elbow);
   const double t136 = t75*t81;
   const double t137 = t122 + k4*t136 - t123;
   const double t138 = s_wrist_1*t137;
@@ -229,11 +231,11 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t141 = (k40*t101 + k6*t136) + ((-c_wrist_2*t104 + (-s_wrist_2*t100 + k4*(t126 + t127))) + k20*t125);
   const double t142 = t92*k22 + (k_a3*(t138 + t140) + t141);
   const double t143 = -t68*t119 + (t88 + t89)*k12;
-  const double t144 = c_shoulder_lift*c_elbow*k43 - s_shoulder_lift*s_elbow*k43;
+  const double t144 = c_shoulder_lift*k43*c_elbow - s_shoulder_lift*k43*s_elbow;
   const double t145 = t70*k43;
   const double t146 = -c_wrist_1*t144 + s_wrist_1*t145;
   const double t147 = c_wrist_1*t145 + s_wrist_1*t144;
-  const double t148 = (t15*t146 + s_wrist_1*t147*k3)*c_wrist_2;
+  const double t148 = (t15*t146 + s_wrist_1*k3*t147)*c_wrist_2;
   const double t149 = c_wrist_2*k3;
   const double t150 = t149*(c_wrist_1*t147 + s_wrist_1*t146);
   const double t151 = t144*k12;
@@ -249,24 +251,24 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t161 = c_wrist_1*t157 + t158*s_wrist_1;
   const double t162 = t154*k32 + t149*t161;
   const double t163 = k9*s_wrist_1*t160 + c_wrist_1*t162;
-  const double t164 = t154*k41 + c_wrist_1*t160*k3 + s_wrist_1*t162;
+  const double t164 = t154*k41 + c_wrist_1*k3*t160 + s_wrist_1*t162;
   const double t165 = f_ext[0]*k_d6 + m_ext[1];
   const double t166 = t165*c_wrist_3;
   const double t167 = f_ext[1]*k_d6 - m_ext[0];
   const double t168 = t167*s_wrist_3;
   const double t169 = f_ext[0]*c_wrist_3 - f_ext[1]*s_wrist_3;
   const double t170 = f_ext[2]*s_wrist_2 - t169*c_wrist_2;
-  const double t171 = -t166 + t168 + k_d4*t170;
+  const double t171 = t168 - t166 + k_d4*t170;
   const double t172 = f_ext[2]*c_wrist_2 + t169*s_wrist_2;
-  const double t173 = t167*c_wrist_3 + t165*s_wrist_3 + f_ext[2]*k_d5;
+  const double t173 = t167*c_wrist_3 + f_ext[2]*k_d5 + t165*s_wrist_3;
   const double t174 = f_ext[0]*s_wrist_3 + f_ext[1]*c_wrist_3;
   const double t175 = m_ext[2] + t169*k_d5;
   const double t176 = t173*c_wrist_2 + t174*k_d4 + s_wrist_2*t175;
   const double t177 = c_wrist_1*t171 + t172*k_a3 + s_wrist_1*t176;
   const double t178 = c_wrist_1*t176 - s_wrist_1*t171;
-  const double t179 = k45*t153 + s_shoulder_lift*(t163*c_elbow - s_elbow*t164)
-      + c_shoulder_lift*(t163*s_elbow + k46*t154 + c_elbow*t164)
-      - (c_shoulder_lift*(c_elbow*t177 + t172*k_a2 + t178*s_elbow) + s_shoulder_lift*(c_elbow*t178 - t177*s_elbow));
+  const double t179 = k45*t153 - (c_shoulder_lift*(c_elbow*t177 + (t172*k_a2 + t178*s_elbow))
+                                  + s_shoulder_lift*(c_elbow*t178 - t177*s_elbow))
+      + s_shoulder_lift*(t163*c_elbow - s_elbow*t164) + c_shoulder_lift*(t163*s_elbow + k46*t154 + c_elbow*t164);
   const double t180 = k4*t159 + t161*t6;
   const double t181 = t157*k41 + t180;
   const double t182 = c_wrist_1*t174 - s_wrist_1*t170;
@@ -280,7 +282,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[4] = t53;  // (0, 4)
   M[5] = t55;  // (0, 5)
   M[6] = t46;  // (1, 0)
-  M[7] = t33 + t57 + k25;  // (1, 1)
+  M[7] = t33 + (t57 + k25);  // (1, 1)
   M[8] = t58;  // (1, 2)
   M[9] = t61;  // (1, 3)
   M[10] = t63;  // (1, 4)
@@ -310,8 +312,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   M[34] = 0.0;  // (5, 4)
   M[35] = k7;  // (5, 5)
   V[0] = -t135;  // shoulder_pan
-  V[1] = t142 + t143 + (c_elbow*(t90*k41 + t138 + t140) - (-c_wrist_1*t137 + t83*k12 + s_wrist_1*t139)*s_elbow)*k_a2
-      + (qd[1]*k42 + t134)*t131;  // shoulder_lift
+  V[1] = t142 + (t143 + (qd[1]*k42 + t134)*t131 + (c_elbow*(t90*k41 + t140 + t138)
+                                                   - (t83*k12 + s_wrist_1*t139 - c_wrist_1*t137)*
+                                                   s_elbow)*k_a2);  // shoulder_lift
   V[2] = t142 + t143;  // elbow
   V[3] = t141;  // wrist_1
   V[4] = t121 + t128;  // wrist_2
@@ -324,9 +327,9 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   G[4] = t149*t147;  // wrist_2
   G[5] = 0.0;  // wrist_3
   F[0] = t179;  // shoulder_pan
-  F[1] = t181 - ((-c_elbow*t182 + s_elbow*(s_wrist_1*t174 + c_wrist_1*t170))*k_a2 + t183 + t185
-                 - k_a3*t182) + t155*k49;  // shoulder_lift
-  F[2] = -t183 + t181 + k_a3*t182 + t184;  // elbow
+  F[1] = t181 + (t155*k49 - ((-c_elbow*t182 + s_elbow*(s_wrist_1*t174 + c_wrist_1*t170))*k_a2
+                             + (t183 + t185 - k_a3*t182)));  // shoulder_lift
+  F[2] = t184 - t183 + k_a3*t182 + t181;  // elbow
   F[3] = -(t183 + t185) + t180;  // wrist_1
   F[4] = -(-t168 + t166) + k9*t160;  // wrist_2
   F[5] = m_ext[2];  // wrist_3
@@ -378,25 +381,25 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t3 = c_wrist_1*t2;
   const double t4 = -t3;
   const double t5 = t1*s_wrist_1 + t4;
-  const double t6 = s_wrist_1*s_wrist_2*k4 + k5*c_wrist_1;
+  const double t6 = s_wrist_1*k4*s_wrist_2 + k5*c_wrist_1;
   const double t7 = k_a3*t6;
   const double t8 = s_wrist_2*s_wrist_2;
   const double t9 = c_wrist_2*c_wrist_2;
-  const double t10 = k6 + k7*t8 + k8*t9 + t0;
+  const double t10 = k6 + t0 + k7*t8 + k8*t9;
   const double t11 = s_wrist_1*t2;
   const double t12 = t10*c_wrist_1 - t11;
-  const double t13 = -c_wrist_1*t5 + t7 + s_wrist_1*t12;
+  const double t13 = t7 - c_wrist_1*t5 + s_wrist_1*t12;
   const double t14 = s_wrist_1*t10 + t3;
   const double t15 = k9*c_wrist_1*s_wrist_2;
   const double t16 = k5*s_wrist_1;
   const double t17 = t15 + t16;
   const double t18 = t17*k10;
   const double t19 = t1*c_wrist_1 + t11;
-  const double t20 = s_wrist_1*t14 + t18 + c_wrist_1*t19;
+  const double t20 = s_wrist_1*t14 + (t18 + c_wrist_1*t19);
   const double t21 = t13*s_elbow + c_elbow*t20;
-  const double t22 = t15 + t16 + k11;
+  const double t22 = t15 + (t16 + k11);
   const double t23 = (-t22*s_elbow + c_elbow*t6)*k_a2;
-  const double t24 = c_wrist_1*t14 - s_wrist_1*t19 + t7;
+  const double t24 = c_wrist_1*t14 + (t7 - s_wrist_1*t19);
   const double t25 = k13 + s_wrist_1*t5 + c_wrist_1*t12;
   const double t26 = c_elbow*t24 + t25*s_elbow;
   const double t27 = t13*c_elbow - s_elbow*t20;
@@ -404,22 +407,22 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t29 = t6*s_elbow;
   const double t30 = c_elbow*t22 + t29;
   const double t31 = k15*t30;
-  const double t32 = -(-c_shoulder_lift*(-t21*s_elbow + t23 + t26*c_elbow)
-                       + s_shoulder_lift*(k14 + s_elbow*t27 + c_elbow*t28))*s_shoulder_lift
-      + (s_shoulder_lift*(c_elbow*t27 - s_elbow*t28 + t23) + c_shoulder_lift*(t21*c_elbow + t31 + t26*s_elbow))*
-      c_shoulder_lift + k16;
+  const double t32 = k16 - (-c_shoulder_lift*(t23 - t21*s_elbow + t26*c_elbow)
+                            + s_shoulder_lift*(k14 + s_elbow*t27 + c_elbow*t28))*s_shoulder_lift
+      + (s_shoulder_lift*(c_elbow*t27 + t23 - s_elbow*t28) + c_shoulder_lift*(t21*c_elbow + t31 + t26*s_elbow))*
+      c_shoulder_lift;
   const double t33 = (k17 + k18*c_wrist_2)*s_wrist_2;
   const double t34 = c_wrist_1*t33;
   const double t35 = c_wrist_2*k19;
   const double t36 = t35 + k20;
   const double t37 = t36*s_wrist_1;
-  const double t38 = -t34 + t37 + c_wrist_2*k21 + k22;
+  const double t38 = t37 + (c_wrist_2*k21 + k22) - t34;
   const double t39 = t36*c_wrist_1 + s_wrist_1*t33;
   const double t40 = t39*c_elbow;
   const double t41 = c_shoulder_lift*(t38*s_elbow - t40);
   const double t42 = t39*s_elbow;
   const double t43 = t38*c_elbow;
-  const double t44 = -(t41 + s_shoulder_lift*(t42 + t43 + k23*c_wrist_2 + k24));
+  const double t44 = -(t41 + s_shoulder_lift*(t42 + (k23*c_wrist_2 + k24) + t43));
   const double t45 = -(t41 + (t42 + t43)*s_shoulder_lift);
   const double t46 = t34 - t37;
   const double t47 = -(-c_shoulder_lift*(t40 + t46*s_elbow) + s_shoulder_lift*(t42 - t46*c_elbow));
@@ -429,16 +432,16 @@ void mass_matrix(const double* q, double* M) noexcept {
   const double t51 = c_shoulder_lift*(k23*s_wrist_2 - c_elbow*t49 + s_elbow*t50)
       + s_shoulder_lift*(c_elbow*t50 + s_elbow*t49);
   const double t52 = s_wrist_1*c_elbow + c_wrist_1*s_elbow;
-  const double t53 = s_shoulder_lift*s_wrist_2*(s_wrist_1*s_elbow*k7 - c_wrist_1*c_elbow*k7)
-      - c_shoulder_lift*t52*k7*s_wrist_2;
+  const double t53 = s_shoulder_lift*s_wrist_2*(s_wrist_1*k7*s_elbow - c_wrist_1*k7*c_elbow)
+      - c_shoulder_lift*k7*s_wrist_2*t52;
   const double t54 = k7*t9 + k8*t8;
   const double t55 = t54 + t18;
-  const double t56 = k_a2*t30 + k26 + t55;
+  const double t56 = k_a2*t30 + (k26 + t55);
   const double t57 = t54 + k27;
   const double t58 = k_a3*t17;
   const double t59 = t57 + t58 + (t29 + c_elbow*t17)*k_a2;
-  const double t60 = s_wrist_1*c_wrist_2*k21;
-  const double t61 = -(t35 + t60 + t52*k23*c_wrist_2);
+  const double t60 = s_wrist_1*k21*c_wrist_2;
+  const double t61 = -(t35 + t60 + t52*(k23*c_wrist_2));
   const double t62 = c_wrist_2*k7;
   const double t63 = t57 + t58;
   const double t64 = -(t35 + t60);
@@ -450,7 +453,7 @@ void mass_matrix(const double* q, double* M) noexcept {
   M[4] = t51;  // (0, 4)
   M[5] = t53;  // (0, 5)
   M[6] = t44;  // (1, 0)
-  M[7] = t31 + k25 + t55;  // (1, 1)
+  M[7] = t31 + (k25 + t55);  // (1, 1)
   M[8] = t56;  // (1, 2)
   M[9] = t59;  // (1, 3)
   M[10] = t61;  // (1, 4)
@@ -499,16 +502,16 @@ void gravity(const double* q, double* G) noexcept {
   const double s_wrist_1 = sc.s[2], c_wrist_1 = sc.c[2];
   const double s_wrist_2 = sc.s[3], c_wrist_2 = sc.c[3];
   const double t0 = (c_shoulder_lift*s_elbow + s_shoulder_lift*c_elbow)*k0;
-  const double t1 = c_shoulder_lift*c_elbow*k0 - s_shoulder_lift*s_elbow*k0;
+  const double t1 = c_shoulder_lift*k0*c_elbow - s_shoulder_lift*k0*s_elbow;
   const double t2 = c_wrist_1*t0 + s_wrist_1*t1;
   const double t3 = -c_wrist_1*t1 + s_wrist_1*t0;
-  const double t4 = (c_wrist_1*t2 + s_wrist_1*t3)*c_wrist_2*k1;
+  const double t4 = (c_wrist_1*t2 + s_wrist_1*t3)*(c_wrist_2*k1);
   const double t5 = t2*k1;
   const double t6 = c_wrist_2*(s_wrist_1*t5 + k2*c_wrist_1*t3);
-  const double t7 = s_wrist_2*t3*k1 + k3*t2;
+  const double t7 = s_wrist_2*k1*t3 + k3*t2;
   const double t8 = t1*k5;
   G[0] = -c_shoulder_lift*(t4*c_elbow - s_elbow*t6) + s_shoulder_lift*(t4*s_elbow + c_elbow*t6);  // shoulder_pan
-  G[1] = -(t7 + c_shoulder_lift*k4 + t8);  // shoulder_lift
+  G[1] = -(t7 + (c_shoulder_lift*k4 + t8));  // shoulder_lift
   G[2] = -(t7 + t8);  // elbow
   G[3] = -t7;  // wrist_1
   G[4] = c_wrist_2*t5;  // wrist_2
@@ -565,7 +568,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t1 = t0*k0 + k1*c_wrist_1;
   const double t2 = t1*k2;
   const double t3 = k6*c_wrist_2;
-  const double t4 = k3 + k4*(s_wrist_2*s_wrist_2) + k5*(c_wrist_2*c_wrist_2) + t3;
+  const double t4 = k3 + t3 + k4*(s_wrist_2*s_wrist_2) + k5*(c_wrist_2*c_wrist_2);
   const double t5 = s_wrist_1*t4;
   const double t6 = k7*s_wrist_2;
   const double t7 = c_wrist_1*t6;
@@ -580,7 +583,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t16 = -t10;
   const double t17 = t4*c_wrist_1 + t16;
   const double t18 = s_wrist_1*t17;
-  const double t19 = t2 + t13 + c_wrist_1*t15 + t18;
+  const double t19 = t2 + c_wrist_1*t15 + t18 + t13;
   const double t20 = -t7;
   const double t21 = -t5 + t20;
   const double t22 = c_wrist_1*s_wrist_2;
@@ -593,7 +596,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t29 = s_wrist_1*t21 + t25 + t28;
   const double t30 = -t19*s_elbow + c_elbow*t29;
   const double t31 = s_wrist_1*t8;
-  const double t32 = t25 + t27 - s_wrist_1*t15 - t31;
+  const double t32 = t25 - s_wrist_1*t15 + t27 - t31;
   const double t33 = c_wrist_1*t26;
   const double t34 = t33 + t12 - t18 + c_wrist_1*t21;
   const double t35 = t32*s_elbow - c_elbow*t34;
@@ -606,9 +609,9 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t42 = t23*s_elbow + t41;
   const double t43 = t42*k12;
   const double t44 = -s_shoulder_lift*(s_shoulder_lift*(t30*s_elbow + c_elbow*t35)
-                                       - c_shoulder_lift*(-s_elbow*t36 + t39 + c_elbow*t40))
+                                       - c_shoulder_lift*(t39 - s_elbow*t36 + c_elbow*t40))
       + c_shoulder_lift*(c_shoulder_lift*(t43 + c_elbow*t36 + t40*s_elbow)
-                         + s_shoulder_lift*(-s_elbow*t35 + t30*c_elbow + t39));
+                         + s_shoulder_lift*(t39 - s_elbow*t35 + t30*c_elbow));
   const double t45 = t1*k_a3;
   const double t46 = t45 + t13;
   const double t47 = k13 + t28;
@@ -619,14 +622,14 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t52 = k1*s_wrist_1;
   const double t53 = k14*t22;
   const double t54 = t52 + t53;
-  const double t55 = k2*t54 + t31 + t24;
+  const double t55 = k2*t54 + t24 + t31;
   const double t56 = c_elbow*t55;
   const double t57 = t51 + t56;
   const double t58 = -s_elbow*t57;
-  const double t59 = t52 + t53 + k15;
+  const double t59 = t52 + k15 + t53;
   const double t60 = -t59*s_elbow + t41;
   const double t61 = t60*k_a2;
-  const double t62 = t49 + t58 + t61;
+  const double t62 = t49 + (t58 + t61);
   const double t63 = -t55*s_elbow + c_elbow*t50;
   const double t64 = s_elbow*t63;
   const double t65 = c_elbow*t47;
@@ -637,13 +640,13 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t70 = c_elbow*t57;
   const double t71 = t48*s_elbow;
   const double t72 = c_elbow*t59;
-  const double t73 = t70 + t71 + k12*(t72 + t37);
+  const double t73 = t70 + k12*(t72 + t37) + t71;
   const double t74 = c_elbow*t63;
   const double t75 = -t67*s_elbow;
-  const double t76 = t74 + t75 + t61;
+  const double t76 = t74 + t61 + t75;
   const double t77 = s_shoulder_lift*(-(s_shoulder_lift*t62 + c_shoulder_lift*t69)
                                       - (c_shoulder_lift*t73 + s_shoulder_lift*t76))
-      + c_shoulder_lift*(c_shoulder_lift*t76 - (-c_shoulder_lift*t62 + s_shoulder_lift*t69) - s_shoulder_lift*t73);
+      + c_shoulder_lift*(c_shoulder_lift*t76 - s_shoulder_lift*t73 - (-c_shoulder_lift*t62 + s_shoulder_lift*t69));
   const double t78 = s_wrist_2*(-k6 + c_wrist_2*k17);
   const double t79 = k7*c_wrist_2;
   const double t80 = t79*s_wrist_1;
@@ -654,12 +657,12 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t85 = t79*c_wrist_1;
   const double t86 = -t85;
   const double t87 = -s_wrist_1*t84 + t86;
-  const double t88 = s_wrist_1*t81 + t83 - c_wrist_1*t87;
+  const double t88 = s_wrist_1*t81 + (t83 - c_wrist_1*t87);
   const double t89 = s_wrist_1*t78 + t85;
   const double t90 = t80 - c_wrist_1*t84;
   const double t91 = c_wrist_1*c_wrist_2;
   const double t92 = k19*t91;
-  const double t93 = s_wrist_1*t89 + c_wrist_1*t90 + t92;
+  const double t93 = s_wrist_1*t89 + (c_wrist_1*t90 + t92);
   const double t94 = t88*c_elbow - t93*s_elbow;
   const double t95 = t83 - s_wrist_1*t90 + c_wrist_1*t89;
   const double t96 = c_wrist_1*t81 + s_wrist_1*t87;
@@ -672,7 +675,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t103 = -c_elbow*t101 + t100*s_elbow;
   const double t104 = k12*t103;
   const double t105 = -s_shoulder_lift*(s_shoulder_lift*(s_elbow*t94 + c_elbow*t97)
-                                        - c_shoulder_lift*(-t98*s_elbow + c_elbow*t99 + t102))
+                                        - c_shoulder_lift*(t102 - t98*s_elbow + c_elbow*t99))
       + c_shoulder_lift*(c_shoulder_lift*(t104 + t99*s_elbow + c_elbow*t98)
                          + s_shoulder_lift*(c_elbow*t94 + t102 - t97*s_elbow));
   const double t106 = -t56 - t51;
@@ -680,16 +683,16 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t108 = k12*t60;
   const double t109 = t65 - t66;
   const double t110 = t74 + t49;
-  const double t111 = (s_shoulder_lift*(-t68 + c_elbow*t106 + t107)
+  const double t111 = (s_shoulder_lift*(c_elbow*t106 - t68 + t107)
                        + c_shoulder_lift*(t108 + t58 + s_elbow*t109 + t110))*c_shoulder_lift
-      - (-c_shoulder_lift*(c_elbow*t109 + t107 - t70) + (t75 + s_elbow*t106 + t110)*s_shoulder_lift)*s_shoulder_lift;
+      - (-c_shoulder_lift*(c_elbow*t109 - t70 + t107) + (t75 + s_elbow*t106 + t110)*s_shoulder_lift)*s_shoulder_lift;
   const double t112 = c_wrist_2*k20 + k21;
   const double t113 = t112*s_wrist_1;
   const double t114 = k22*s_wrist_2;
   const double t115 = c_wrist_2*s_wrist_2;
   const double t116 = t114 + k23*t115;
   const double t117 = c_wrist_1*t116;
-  const double t118 = t113 + c_wrist_2*k18 - t117 + k24;
+  const double t118 = t113 + (c_wrist_2*k18 + k24) - t117;
   const double t119 = t118*s_elbow;
   const double t120 = t112*c_wrist_1;
   const double t121 = s_wrist_1*t116;
@@ -699,7 +702,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t125 = c_elbow*t118;
   const double t126 = k25*c_wrist_2;
   const double t127 = s_elbow*t122;
-  const double t128 = (t125 + t126 + t127 + k26)*c_shoulder_lift;
+  const double t128 = (t125 + (t126 + k26) + t127)*c_shoulder_lift;
   const double t129 = t124 + t128;
   const double t130 = -t113 + t117;
   const double t131 = t130*s_elbow;
@@ -715,7 +718,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t141 = t139*k4 - t140*k4;
   const double t142 = s_wrist_1*c_elbow + c_wrist_1*s_elbow;
   const double t143 = t142*s_wrist_2;
-  const double t144 = t143*s_shoulder_lift*k4;
+  const double t144 = t143*(s_shoulder_lift*k4);
   const double t145 = t138*t141 + t144;
   const double t146 = qd[5]*t145;
   const double t147 = t10 - s_wrist_2*k18;
@@ -735,7 +738,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t161 = t160*c_elbow;
   const double t162 = s_wrist_1*t158 + t7;
   const double t163 = t162*s_elbow;
-  const double t164 = (-s_wrist_2*k25 + t161 + t163)*s_shoulder_lift;
+  const double t164 = (t161 - s_wrist_2*k25 + t163)*s_shoulder_lift;
   const double t165 = c_elbow*t162;
   const double t166 = (t160*s_elbow - t165)*c_shoulder_lift;
   const double t167 = -(t164 + t166);
@@ -769,12 +772,12 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t195 = -(t193 + t194);
   const double t196 = t191 + t195;
   const double t197 = t105*qd[0];
-  const double t198 = s_shoulder_lift*t141*c_wrist_2 - c_shoulder_lift*t142*c_wrist_2*k4;
+  const double t198 = s_shoulder_lift*c_wrist_2*t141 - c_shoulder_lift*k4*c_wrist_2*t142;
   const double t199 = qd[5]*t198;
   const double t200 = t86 - t114*s_wrist_1;
   const double t201 = t80 - c_wrist_2*k18 - t114*c_wrist_1;
-  const double t202 = (t197 + t199 + t181*qd[2] + t196*qd[3] + t168*qd[1])*0.5
-      + qd[4]*(s_shoulder_lift*(c_elbow*t200 + t201*s_elbow) + c_shoulder_lift*(t200*s_elbow - t201*c_elbow + t126));
+  const double t202 = (t197 + (t199 + t181*qd[2] + t196*qd[3] + t168*qd[1]))*0.5
+      + qd[4]*(s_shoulder_lift*(c_elbow*t200 + t201*s_elbow) + c_shoulder_lift*(t200*s_elbow + t126 - t201*c_elbow));
   const double t203 = (qd[1]*t145 + t198*qd[4] + (qd[2] + qd[3])*t182)*0.5;
   const double t204 = t124 + t128 - t129;
   const double t205 = t132 + t176;
@@ -796,7 +799,7 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t221 = t220 + t211;
   const double t222 = t219 + t221;
   const double t223 = -t91*k18;
-  const double t224 = t210 + t220 + t223;
+  const double t224 = t210 + t223 + t220;
   const double t225 = t218*k_a2;
   const double t226 = t91*k18;
   const double t227 = -(t225 + t226);
@@ -807,27 +810,27 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t232 = -k4*s_wrist_2;
   const double t233 = t232*t183;
   const double t234 = -0.5*qd[0];
-  const double t235 = t232*qd[4]*0.5;
+  const double t235 = t232*(qd[4]*0.5);
   const double t236 = t170 + t172;
   const double t237 = -t178 + t180;
   const double t238 = t205 + t174;
-  const double t239 = -qd[5]*t182*0.5;
+  const double t239 = -qd[5]*0.5*t182;
   const double t240 = -k_a2*t213 + t216;
   const double t241 = t221 + t225;
   const double t242 = t210 + t223;
   const double t243 = t242 + t223;
   const double t244 = t182*t234 + t235;
-  const double t245 = -t188 + t186 + t187;
+  const double t245 = t186 + t187 - t188;
   const double t246 = t175 + t135;
   const double t247 = -t191 + t195;
   const double t248 = -qd[1]*0.5;
-  const double t249 = t224 + t225 + t226;
+  const double t249 = t224 + (t225 + t226);
   const double t250 = t214 - t216;
   const double t251 = t242 + t226;
-  const double t252 = t164 + t157 + t166;
+  const double t252 = t164 + (t157 + t166);
   const double t253 = t193 + t191 + t194;
   const double t254 = t178 + t179 + t166;
-  const double t255 = t229 - t231 + t230;
+  const double t255 = t229 + t230 - t231;
   const double t256 = -t224 + t227;
   const double t257 = -t221 + t219;
   const double t258 = k4*s_wrist_2;
@@ -837,36 +840,36 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   const double t262 = qd[1] + qd[2] + qd[3];
   const double t263 = 0.5*qd[0];
   const double t264 = t182*t263 + t235;
-  C[0] = (qd[3]*t44 + qd[1]*t77 + qd[4]*t105 + t111*qd[2])*0.5;  // (0, 0)
-  C[1] = -qd[1]*t129 + (t136*qd[3] + t137 + t146 + t168*qd[4] + qd[2]*t173)*0.5;  // (0, 1)
-  C[2] = (t177*qd[3] + t181*qd[4] + t111*qd[0] + qd[1]*t173)*0.5 + t184 - qd[2]*t170;  // (0, 2)
-  C[3] = -qd[3]*t188 + t184 + (t44*qd[0] + qd[2]*t177 + t196*qd[4] + qd[1]*t136)*0.5;  // (0, 3)
+  C[0] = (qd[3]*t44 + qd[4]*t105 + qd[1]*t77 + t111*qd[2])*0.5;  // (0, 0)
+  C[1] = -qd[1]*t129 + (t136*qd[3] + t146 + qd[2]*t173 + t168*qd[4] + t137)*0.5;  // (0, 1)
+  C[2] = (t177*qd[3] + qd[1]*t173 + t181*qd[4] + t111*qd[0])*0.5 + (t184 - qd[2]*t170);  // (0, 2)
+  C[3] = t184 - qd[3]*t188 + (t44*qd[0] + (qd[2]*t177 + qd[1]*t136 + t196*qd[4]))*0.5;  // (0, 3)
   C[4] = t202;  // (0, 4)
   C[5] = t203;  // (0, 5)
-  C[6] = (qd[1]*t204 + t206*qd[3] + qd[4]*t207 + t208*qd[2])*0.5 - (t137 + t146)*0.5;  // (1, 0)
-  C[7] = (t209*qd[3] + qd[4]*t212 + t108*qd[2] + t204*qd[0])*0.5;  // (1, 1)
-  C[8] = k29*qd[2]*t60 + (t217*qd[3] + t222*qd[4] + t108*qd[1] + t208*qd[0])*0.5;  // (1, 2)
-  C[9] = qd[3]*(t45 + t215) + (t228*qd[4] + t217*qd[2] + t206*qd[0] + t209*qd[1])*0.5;  // (1, 3)
-  C[10] = -qd[4]*t231 + (t228*qd[3] + t207*qd[0] + t222*qd[2] + qd[1]*t212)*0.5 + t233;  // (1, 4)
+  C[6] = (qd[1]*t204 + t208*qd[2] + t206*qd[3] + qd[4]*t207)*0.5 - (t137 + t146)*0.5;  // (1, 0)
+  C[7] = (t209*qd[3] + (qd[4]*t212 + t108*qd[2]) + t204*qd[0])*0.5;  // (1, 1)
+  C[8] = k29*qd[2]*t60 + (t217*qd[3] + (t222*qd[4] + t108*qd[1]) + t208*qd[0])*0.5;  // (1, 2)
+  C[9] = qd[3]*(t45 + t215) + (t228*qd[4] + t209*qd[1] + t217*qd[2] + t206*qd[0])*0.5;  // (1, 3)
+  C[10] = t233 - qd[4]*t231 + (t228*qd[3] + qd[1]*t212 + t222*qd[2] + t207*qd[0])*0.5;  // (1, 4)
   C[11] = t234*t145 + t235;  // (1, 5)
   C[12] = 0.5*(t236*qd[1] + t237*qd[4] + qd[3]*t238) + t239 + t111*t234;  // (2, 0)
   C[13] = (qd[3]*t240 + t241*qd[4] + t236*qd[0])*0.5 - k30*qd[1]*t60;  // (2, 1)
   C[14] = (t2*qd[3] + qd[4]*t211)*0.5;  // (2, 2)
-  C[15] = t1*k31*qd[3] + (t2*qd[2] + t243*qd[4] + qd[1]*t240 + t238*qd[0])*0.5;  // (2, 3)
-  C[16] = (t237*qd[0] + qd[1]*t241 + qd[2]*t211 + t243*qd[3])*0.5 - qd[4]*t230 + t233;  // (2, 4)
+  C[15] = t1*(k31*qd[3]) + (t2*qd[2] + t243*qd[4] + qd[1]*t240 + t238*qd[0])*0.5;  // (2, 3)
+  C[16] = (t237*qd[0] + (qd[1]*t241 + (qd[2]*t211 + t243*qd[3])))*0.5 + (t233 - qd[4]*t230);  // (2, 4)
   C[17] = t244;  // (2, 5)
-  C[18] = (t245*qd[3] + qd[2]*t246 + t247*qd[4])*0.5 + t234*t44 + t239;  // (3, 0)
+  C[18] = (t245*qd[3] + qd[2]*t246 + t247*qd[4])*0.5 + t239 + t234*t44;  // (3, 0)
   C[19] = t209*t248 + (qd[4]*t249 + qd[2]*t250)*0.5;  // (3, 1)
-  C[20] = (qd[1]*t250 + t251*qd[4] + qd[0]*t246)*0.5 - t1*k32*qd[2];  // (3, 2)
+  C[20] = (qd[1]*t250 + t251*qd[4] + qd[0]*t246)*0.5 - t1*(k32*qd[2]);  // (3, 2)
   C[21] = (t210*qd[4] + t245*qd[0])*0.5;  // (3, 3)
-  C[22] = -qd[4]*s_wrist_2*k7 + (qd[1]*t249 + t210*qd[3] + qd[2]*t251 + t247*qd[0])*0.5 + t233;  // (3, 4)
+  C[22] = t233 - qd[4]*k7*s_wrist_2 + (qd[1]*t249 + (t210*qd[3] + qd[2]*t251) + t247*qd[0])*0.5;  // (3, 4)
   C[23] = t244;  // (3, 5)
   C[24] = -(t197 + t199)*0.5 + (qd[1]*t252 + t253*qd[3] + qd[2]*t254)*0.5;  // (4, 0)
-  C[25] = t212*t248 + (qd[4]*t255 + t256*qd[3] + t252*qd[0] + qd[2]*t257)*0.5 + t259;  // (4, 1)
-  C[26] = (qd[1]*t257 + t260*qd[4] + t261*qd[3] + t254*qd[0])*0.5 - qd[2]*0.5*t211 + t259;  // (4, 2)
-  C[27] = (qd[1]*t256 + t261*qd[2] + t253*qd[0])*0.5 + t259 + k33*qd[3]*t115;  // (4, 3)
+  C[25] = t212*t248 + t259 + (qd[4]*t255 + t256*qd[3] + qd[2]*t257 + t252*qd[0])*0.5;  // (4, 1)
+  C[26] = (qd[1]*t257 + (t260*qd[4] + t261*qd[3]) + t254*qd[0])*0.5 + (t259 - qd[2]*0.5*t211);  // (4, 2)
+  C[27] = (qd[1]*t256 + t261*qd[2] + t253*qd[0])*0.5 + (t259 + k33*qd[3]*t115);  // (4, 3)
   C[28] = (qd[1]*t255 + t260*qd[2])*0.5;  // (4, 4)
-  C[29] = t262*t258*0.5 + t198*t234;  // (4, 5)
+  C[29] = t262*0.5*t258 + t198*t234;  // (4, 5)
   C[30] = t203;  // (5, 0)
   C[31] = t263*t145 + t235;  // (5, 1)
   C[32] = t264;  // (5, 2)

@@ -75,37 +75,38 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t20 = t18*s_elbow - c_elbow*t16 + qd[2]*t0;
   const double t21 = t14*qd[3] + s_wrist_1*t19 + t20*c_wrist_1;
   const double t22 = -qd[4]*t11 + t21*s_wrist_2;
-  const double t23 = k3*(t13 + t22 + qdd[5]);
+  const double t23 = k3*(t13 + qdd[5] + t22);
   const double t24 = -t20*s_wrist_1 + c_wrist_1*t19;
   const double t25 = t5*qd[3];
-  const double t26 = t24 + t25 + qdd[4];
-  const double t27 = (t10 + k2*t4)*t11 + t23 + k4*t26;
-  const double t28 = -t21*c_wrist_2 + t12*s_wrist_2 + t9*qd[4];
+  const double t26 = t24 + (t25 + qdd[4]);
+  const double t27 = (t10 + k2*t4)*t11 + k4*t26 + t23;
+  const double t28 = t12*s_wrist_2 + t9*qd[4] - t21*c_wrist_2;
   const double t29 = t28*k5;
-  const double t30 = t9*k5*t4;
+  const double t30 = t9*(k5*t4);
   const double t31 = qd[1] + qd[2];
   const double t32 = t0*t0 + t31*t31;
   const double t33 = qd[0]*qd[0];
   const double t34 = (qd[1]*qd[1] + c_shoulder_lift*c_shoulder_lift*t33)*k_a2 + s_shoulder_lift*k10;
-  const double t35 = c_shoulder_lift*(s_shoulder_lift*k_a2*t33 - k10) + qdd[1]*k_a2;
-  const double t36 = k_a3*t32 + c_elbow*t34 - t35*s_elbow;
+  const double t35 = c_shoulder_lift*(s_shoulder_lift*(k_a2*t33) - k10) + qdd[1]*k_a2;
+  const double t36 = k_a3*t32 - t35*s_elbow + c_elbow*t34;
   const double t37 = s_elbow*t34;
   const double t38 = t35*c_elbow;
   const double t39 = t2*t0;
   const double t40 = qdd[1] + qdd[2];
-  const double t41 = t37 + t38 - t39*k_a3 + k_a3*t40;
-  const double t42 = t6 + qd[5] + t8;
-  const double t43 = -(t4*s_wrist_3 - t11*c_wrist_3)*t42*k3;
+  const double t41 = t37 - t39*k_a3 + (t38 + k_a3*t40);
+  const double t42 = t6 + (qd[5] + t8);
+  const double t43 = -(t4*s_wrist_3 - t11*c_wrist_3)*(t42*k3);
   const double t44 = t4*t4;
   const double t45 = t42*k3*(c_wrist_3*t4 + t11*s_wrist_3);
-  const double t46 = (-t7*t14*k_d4 + t21*k_d4 + s_wrist_1*t36 + c_wrist_1*t41)*k5 - t43*s_wrist_3 + k4*t44
-      + t45*c_wrist_3 + k11*t28 + t10*t9;
+  const double t46 = (s_wrist_1*t36 - t7*k_d4*t14 + c_wrist_1*t41 + t21*k_d4)*k5 + k11*t28
+      + (k4*t44 + t10*t9 - t43*s_wrist_3 + t45*c_wrist_3);
   const double t47 = t7*t7;
-  const double t48 = qd[1]*t17*k_a2 + t18*k_a2;
+  const double t48 = qd[1]*k_a2*t17 + t18*k_a2;
   const double t49 = t48 + k_a3*t19;
-  const double t50 = t2*k_a3*t31;
+  const double t50 = t2*(k_a3*t31);
   const double t51 = t14*k12 + k14*t7;
-  const double t52 = t27*s_wrist_2 - (t29 + t30)*k_d4 + t21*k7 + t46*c_wrist_2 + t47*k12 + (t49 + t50)*k13 - t14*t51;
+  const double t52 = t27*s_wrist_2 + (t21*k7 + (t47*k12 - t14*t51) + (t49 + t50)*k13 - (t29 + t30)*k_d4)
+      + t46*c_wrist_2;
   const double t53 = t9*t11;
   const double t54 = t26*k5 + k15*t53;
   const double t55 = t54*s_wrist_2;
@@ -118,21 +119,21 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t62 = t24 + t25;
   const double t63 = s_wrist_1*t41;
   const double t64 = c_wrist_1*t36;
-  const double t65 = k1*t11*t4 + (-t45*s_wrist_3 + (k0*t26 + (s_wrist_2*(t49 + t50 - (t14*t14 + t60)*k_d4)
-      + c_wrist_2*(k_d4*t61 - k_d4*t62 + t63 - t64))*k5));
+  const double t65 = k1*t4*t11 + (-t45*s_wrist_3 + (k0*t26 + (s_wrist_2*(t49 + t50 - (t14*t14 + t60)*k_d4)
+      + c_wrist_2*(k_d4*t61 + t63 - t64 - k_d4*t62))*k5));
   const double t66 = t57*s_wrist_2;
   const double t67 = -c_wrist_2*t54;
   const double t68 = -t43*c_wrist_3 + (t53*k2 + (t13 + t22)*k1);
-  const double t69 = t5*(k7*t7 + t51) + t12*k12 + t65 + (t66 + t67)*k_d4 + t68;
+  const double t69 = t5*(k7*t7 + t51) + t12*k12 + (t66 + t67)*k_d4 + t68 + t65;
   const double t70 = t2*k17 + k19*t31;
-  const double t71 = s_wrist_1*t52 - k_a3*(t55 + t56*k16 + t58) + t31*t59 - t69*c_wrist_1 - t2*t70 + t48*k20;
+  const double t71 = s_wrist_1*t52 + (t31*t59 - t2*t70 + t48*k20 - k_a3*(t55 + (t56*k16 + t58))) - t69*c_wrist_1;
   const double t72 = t17*k21 + qd[1]*k22;
-  const double t73 = t20*k24 + t40*k17 + t69*s_wrist_1 + c_wrist_1*t52 - t70*t0;
+  const double t73 = t20*k24 + (t40*k17 - t70*t0) + c_wrist_1*t52 + t69*s_wrist_1;
   const double t74 = k23*t17 + qd[1]*k21;
-  const double t75 = s_shoulder_lift*(-t71*s_elbow + qdd[1]*k21 + t72*t15 + k23*t16 + c_elbow*t73)
-      + c_shoulder_lift*(c_elbow*t71 + qd[1]*t74 - t17*t72 + t73*s_elbow
-                         + (-t55 + k13*t56 + (t2*t31 + t19)*k20 - t58)*k_a2) + qdd[0]*k25;
-  const double t76 = t29 + k16*(t60 + t47) + t30;
+  const double t75 = s_shoulder_lift*(qdd[1]*k21 + t72*t15 + k23*t16 - t71*s_elbow + c_elbow*t73) + qdd[0]*k25
+      + c_shoulder_lift*(c_elbow*t71 + (qd[1]*t74 - t17*t72 + (k13*t56 + (t2*t31 + t19)*k20 - (t55 + t58))*k_a2)
+                         + t73*s_elbow);
+  const double t76 = t29 + (k16*(t60 + t47) + t30);
   const double t77 = -t76*c_wrist_1;
   const double t78 = t66 + k13*(t12 + t5*t14) + t67;
   const double t79 = s_wrist_1*t78;
@@ -140,9 +141,8 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   const double t81 = t12*k30 + (((k7*t5*t14 + t27*c_wrist_2) - t46*s_wrist_2) + (k12*t61 + k16*(-t63 + t64)));
   const double t82 = k32*t62;
   const double t83 = -t0*t59 + (t81 + (t20*k17 + (k31*t40 + t82)));
-  const double t84 = t16*k26 + qdd[1]*k27 + c_shoulder_lift*(t74*qd[0] + k28)
-      - k_a2*(-c_elbow*(t40*k20 + t39*k29 + t77 + t79) + (-c_wrist_1*t78 + t32*k20 - s_wrist_1*t76)*s_elbow) + t80
-      + t83;
+  const double t84 = t16*k26 + qdd[1]*k27 + c_shoulder_lift*(t74*qd[0] + k28) + t80
+      - k_a2*(-c_elbow*(t40*k20 + t39*k29 + t77 + t79) + (t32*k20 - c_wrist_1*t78 - s_wrist_1*t76)*s_elbow) + t83;
   tau[0] = -t75;  // shoulder_pan
   tau[1] = t84;  // shoulder_lift
   tau[2] = t80 + t83;  // elbow
@@ -242,7 +242,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t21 = t11*c_wrist_2;
   const double t22 = t0*s_wrist_2;
   const double t23 = t21 + t22;
-  const double t24 = t14*t19 + t20*t23*k2;
+  const double t24 = t14*t19 + t20*k2*t23;
   const double t25 = qdd[0]*s_shoulder_lift + qd[1]*t2;
   const double t26 = s_elbow*t25 + t9*qd[2];
   const double t27 = qd[1]*t4;
@@ -253,7 +253,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t32 = t31 + qd[2]*t17;
   const double t33 = t29*s_elbow + t32;
   const double t34 = t18*qd[3];
-  const double t35 = -s_wrist_1*t30 + c_wrist_1*t33 + t34;
+  const double t35 = t34 - s_wrist_1*t30 + c_wrist_1*t33;
   const double t36 = t24 + t35*k2;
   const double t37 = t36*s_wrist_2;
   const double t38 = c_wrist_1*t6;
@@ -269,7 +269,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t48 = k8*t39;
   const double t49 = k5*s_wrist_2;
   const double t50 = t18*t49 + k6*t40;
-  const double t51 = (t47*t19 + t48*t19) + (t23*t50 + k8*t23*t40);
+  const double t51 = (t47*t19 + t48*t19) + (t23*t50 + k8*t40*t23);
   const double t52 = -qd[4]*t19;
   const double t53 = t52 + t46*s_wrist_2;
   const double t54 = t53*k9;
@@ -301,15 +301,15 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t80 = t17*t6;
   const double t81 = -t79*k_a3 - k_a3*t80;
   const double t82 = s_shoulder_lift*k15;
-  const double t83 = (-k_a2*s_shoulder_lift*s_shoulder_lift + c_shoulder_lift*c_shoulder_lift*k_a2)*t75 + t82;
+  const double t83 = (-k_a2*s_shoulder_lift*s_shoulder_lift + c_shoulder_lift*k_a2*c_shoulder_lift)*t75 + t82;
   const double t84 = c_elbow*t83;
   const double t85 = t78 + t81 + t84;
   const double t86 = -t0*k_d4;
   const double t87 = t86*t40;
   const double t88 = t9*t6;
   const double t89 = t88*k17;
-  const double t90 = -s_elbow*t83 + c_elbow*t77 + t89;
-  const double t91 = k12*t60 + t74 + (t85*c_wrist_1 + t46*k_d4 + t87 + s_wrist_1*t90)*k2;
+  const double t90 = c_elbow*t77 + t89 - s_elbow*t83;
+  const double t91 = k12*t60 + (t85*c_wrist_1 + (t87 + s_wrist_1*t90) + t46*k_d4)*k2 + t74;
   const double t92 = t40*k18;
   const double t93 = t38 + t15;
   const double t94 = t93*k18 + k19*t0;
@@ -321,7 +321,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t100 = qd[1] + qd[2];
   const double t101 = k_a3*t100;
   const double t102 = t17*t101;
-  const double t103 = t55*s_wrist_2 + t46*k10 - (t58 + t61)*k_d4 + t91*c_wrist_2 + t95 + (t99 + t102)*k20;
+  const double t103 = t55*s_wrist_2 + (t46*k10 + t95 + (t99 + t102)*k20 - (t58 + t61)*k_d4) + t91*c_wrist_2;
   const double t104 = t17*k21;
   const double t105 = t9*k21 + k22*t100;
   const double t106 = t17*k23;
@@ -333,15 +333,15 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t112 = t18*t111;
   const double t113 = c_wrist_1*t90;
   const double t114 = -t11*k25;
-  const double t115 = t114*t18 + (t102 - t93*t40*k25);
-  const double t116 = k6*t35 + (((t110 + t112 - t113 - t35*k_d4)*c_wrist_2 + (t99 + t115)*s_wrist_2)*k2 + t53*k7);
+  const double t115 = t114*t18 + (t102 - t93*k25*t40);
+  const double t116 = k6*t35 + (((t110 + (t112 - t113) - t35*k_d4)*c_wrist_2 + (t99 + t115)*s_wrist_2)*k2 + t53*k7);
   const double t117 = k8*t13;
   const double t118 = k12*t23;
   const double t119 = (t117*t19 + t20*t118) + (-t72*s_wrist_3 + (-t68*c_wrist_3 + (t23*t40 + t39*t19)*k7));
   const double t120 = k10*t0;
   const double t121 = t92*t11 + ((t119 + t18*t120) + t18*t94);
   const double t122 = k_d4*(t108 + t109) + t116 + t121;
-  const double t123 = -k_a3*(t37 + t44 + t46*k4) + t103*s_wrist_1 + t107 + (t96 + t98)*k24 - t122*c_wrist_1;
+  const double t123 = t107 + (t96 + t98)*k24 - k_a3*(t37 + t46*k4 + t44) + t103*s_wrist_1 - t122*c_wrist_1;
   const double t124 = qd[1]*k27;
   const double t125 = k26*t4 + t124;
   const double t126 = t27 - t28;
@@ -351,7 +351,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t130 = t127*c_wrist_1;
   const double t131 = -s_wrist_1*t129 + t130;
   const double t132 = t11*qd[3];
-  const double t133 = t131 + t132 + qdd[4];
+  const double t133 = t131 + (t132 + qdd[4]);
   const double t134 = t133*k2 + t14*t23;
   const double t135 = s_wrist_2*t134;
   const double t136 = t127*s_wrist_1;
@@ -384,7 +384,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t163 = c_shoulder_lift*(-k15 + t76*k_a2) + qdd[1]*k_a2;
   const double t164 = c_elbow*t163;
   const double t165 = qdd[1] + qdd[2];
-  const double t166 = t162 + t164 - k_a3*t88 + k_a3*t165;
+  const double t166 = t162 + t164 + (k_a3*t165 - k_a3*t88);
   const double t167 = t166*s_wrist_1;
   const double t168 = t6*t6 + t100*t100;
   const double t169 = -t163*s_elbow + c_elbow*t161;
@@ -396,15 +396,15 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t175 = t127*k_a3 + t147;
   const double t176 = t11*t11;
   const double t177 = t174 + t175 - k_d4*(t176 + t93*t93);
-  const double t178 = t150*k18 + (t39*t23 + t152)*k7 + t117*t23 + t155*k_d4 + t156 + t11*t120 + t159
-      + (c_wrist_2*t173 + t177*s_wrist_2)*k2 + k6*t133;
+  const double t178 = t150*k18 + t11*t120 + t156 + t117*t23 + k6*t133 + t159 + (t39*t23 + t152)*k7 + t155*k_d4
+      + (c_wrist_2*t173 + t177*s_wrist_2)*k2;
   const double t179 = c_wrist_1*t178;
   const double t180 = -t9*t105;
   const double t181 = t39*t56;
   const double t182 = qd[4]*t13;
   const double t183 = t138*c_wrist_2;
   const double t184 = t150*s_wrist_2;
-  const double t185 = t182 - t183 + t184;
+  const double t185 = t182 + t184 - t183;
   const double t186 = t185*k2;
   const double t187 = t166*c_wrist_1;
   const double t188 = s_wrist_1*t170;
@@ -412,30 +412,30 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t190 = t158*s_wrist_3;
   const double t191 = t13*t47;
   const double t192 = c_wrist_3*t157;
-  const double t193 = k2*(t86*t93 + t138*k_d4 + t189) - t190 + t191 + k5*t140 + t192 + k12*t185;
+  const double t193 = k2*(t86*t93 + t138*k_d4 + t189) + k12*t185 + (t191 + k5*t140 - t190 + t192);
   const double t194 = t193*c_wrist_2;
   const double t195 = t48 + t47;
-  const double t196 = (t152 + qdd[5])*k9 + t195*t23 + k5*t133;
+  const double t196 = (t152 + qdd[5])*k9 + (t195*t23 + k5*t133);
   const double t197 = t196*s_wrist_2;
   const double t198 = t0*t0;
-  const double t199 = -(t181 + t186)*k_d4 + t194 + t197 + t138*k10 - t93*t94 + k20*(t174 + t175) + t198*k18;
+  const double t199 = t138*k10 + (t198*k18 - t93*t94) + k20*(t174 + t175) - (t181 + t186)*k_d4 + t194 + t197;
   const double t200 = t199*s_wrist_1;
-  const double t201 = -k_a3*(k4*t139 + t146) + t147*k24 + t100*t149 - t179 + t180 + t200;
+  const double t201 = t147*k24 + t100*t149 + t180 - k_a3*(k4*t139 + t146) - t179 + t200;
   const double t202 = c_elbow*t201;
   const double t203 = t199*c_wrist_1 + s_wrist_1*t178;
-  const double t204 = t203 + t129*k29 + t165*k21 - t105*t6;
+  const double t204 = t203 + (t129*k29 + (t165*k21 - t105*t6));
   const double t205 = t204*s_elbow;
   const double t206 = k27*t2;
   const double t207 = -t104*t6 + t180;
-  const double t208 = t207 + t122*s_wrist_1 + t30*k29 + t103*c_wrist_1;
-  const double t209 = -t123*s_elbow - (qd[1]*t125 + ((t9*t100 + t127)*k24 - t135 + k20*t139 - t142)*k_a2 + t145 + t202
-                                       + t205) + t206*t2 + t145 + k26*t29 + c_elbow*t208;
+  const double t208 = t207 + t30*k29 + t103*c_wrist_1 + t122*s_wrist_1;
+  const double t209 = t206*t2 + t145 + k26*t29 - t123*s_elbow
+      + (c_elbow*t208 - (qd[1]*t125 + t145 + ((t9*t100 + t127)*k24 + k20*t139 - t142 - t135)*k_a2 + t202 + t205));
   const double t210 = k26*t2;
   const double t211 = c_elbow*t204 - s_elbow*t201;
-  const double t212 = -t42 + (t17*t100*k24 + k20*t43);
-  const double t213 = s_shoulder_lift*t209 + c_shoulder_lift*
-      (qd[1]*t210 + c_elbow*t123 + s_elbow*t208 + qdd[1]*k27 + k26*t25 - t4*t206 + t211
-       + (t212 + t33*k24 + t46*k20 - t37)*k_a2);
+  const double t212 = -t42 + (t17*(t100*k24) + k20*t43);
+  const double t213 = c_shoulder_lift*(qd[1]*t210 + qdd[1]*k27 - t4*t206 + k26*t25
+                                       + (t212 + (t33*k24 + t46*k20) - t37)*k_a2 + c_elbow*t123
+                                       + (s_elbow*t208 + t211));
   const double t214 = -t128 + t32;
   const double t215 = -t136;
   const double t216 = c_wrist_1*t214 + t34 + t215;
@@ -445,22 +445,23 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t220 = -c_wrist_2*t217;
   const double t221 = t219*s_wrist_2 + t52;
   const double t222 = k_a3*t214;
-  const double t223 = -t162 - t164 + t89;
+  const double t223 = t89 - t162 - t164;
   const double t224 = t223*c_wrist_1;
   const double t225 = t81 + t169;
   const double t226 = s_wrist_1*t225;
-  const double t227 = k7*t221 + (k6*t216 + ((t222 + t115)*s_wrist_2 + c_wrist_2*(-k_d4*t216 + t112 - t224 + t226))*k2);
-  const double t228 = t121 + k_d4*(t220 + t109) + t227;
+  const double t227 = k7*t221 + (k6*t216 + ((t222 + t115)*s_wrist_2 + c_wrist_2*(t226 - k_d4*t216 + (t112 - t224)))*k2);
+  const double t228 = t121 + (k_d4*(t220 + t109) + t227);
   const double t229 = k9*t221;
   const double t230 = t229 + k5*t216 + t51;
   const double t231 = t59 - t219*c_wrist_2;
-  const double t232 = (t219*k_d4 + t87 + c_wrist_1*t225 + t223*s_wrist_1)*k2 + k12*t231 + t74;
+  const double t232 = (t219*k_d4 + t223*s_wrist_1 + (t87 + c_wrist_1*t225))*k2 + k12*t231 + t74;
   const double t233 = k2*t231;
-  const double t234 = s_wrist_2*t230 + t232*c_wrist_2 + t95 + t219*k10 + k20*(t222 + t102) - (t58 + t233)*k_d4;
-  const double t235 = -c_wrist_1*t228 + t107 + s_wrist_1*t234 - k_a3*(t218 + t44 + t219*k4);
-  const double t236 = c_wrist_1*t234 + t127*k29 + s_wrist_1*t228 + t207;
-  const double t237 = c_shoulder_lift*((t212 - t218 + t214*k24 + k20*t219)*k_a2 + c_elbow*t235 + t211 + s_elbow*t236)
-      + s_shoulder_lift*(-t205 - t202 - s_elbow*t235 + c_elbow*t236);
+  const double t234 = s_wrist_2*t230 + (t95 + k20*(t222 + t102) + t219*k10 - (t58 + t233)*k_d4) + t232*c_wrist_2;
+  const double t235 = t107 - k_a3*(t218 + t219*k4 + t44) + s_wrist_1*t234 - c_wrist_1*t228;
+  const double t236 = c_wrist_1*t234 + (t127*k29 + t207) + s_wrist_1*t228;
+  const double t237 = c_shoulder_lift*((t212 + (t214*k24 + k20*t219) - t218)*k_a2 + c_elbow*t235
+                                       + (t211 + s_elbow*t236)) + s_shoulder_lift*
+      (c_elbow*t236 - (t205 + t202 + s_elbow*t235));
   const double t238 = -t38 + t16;
   const double t239 = qd[3]*t238 - t137 + t215;
   const double t240 = k6*t11;
@@ -468,7 +469,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t242 = c_wrist_2*t238;
   const double t243 = -qd[4]*t242 + s_wrist_2*t172;
   const double t244 = k9*t243;
-  const double t245 = k5*t239 + (t11*k8 + t241)*t23 + t244 + t242*t195;
+  const double t245 = k5*t239 + (t11*k8 + t241)*t23 + t242*t195 + t244;
   const double t246 = t238*s_wrist_2;
   const double t247 = -t246*qd[4] - c_wrist_2*t172;
   const double t248 = t247*k2;
@@ -476,28 +477,28 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t250 = t11*k18;
   const double t251 = t246*t65 + (-t242*c_wrist_3 + t11*s_wrist_3)*t67;
   const double t252 = (t11*c_wrist_3 + t242*s_wrist_3)*t69 + t246*t71;
-  const double t253 = k12*t247 + (t171 + t11*t86 + k_d4*t172 - t167)*k2 - t246*t47 + t241*t13 - t251*s_wrist_3 + t11*t73
-      + t252*c_wrist_3;
-  const double t254 = -t156 + t245*s_wrist_2 + k10*t172 - (t248 + t249)*k_d4 - t250*t93 + t253*c_wrist_2;
+  const double t253 = k12*t247 + (t241*t13 + t11*t73 - t246*t47) + (t171 + t11*t86 - t167 + k_d4*t172)*k2
+      + (t252*c_wrist_3 - t251*s_wrist_3);
+  const double t254 = k10*t172 - (t156 + t250*t93) + t245*s_wrist_2 - (t248 + t249)*k_d4 + t253*c_wrist_2;
   const double t255 = (t242*t23 + t11*t39)*k3;
   const double t256 = t255*s_wrist_2;
   const double t257 = t14*t242 + (t246*t23 + t239)*k2;
   const double t258 = -t257*c_wrist_2;
   const double t259 = t120 + t94;
   const double t260 = -t251*c_wrist_3 - t252*s_wrist_3;
-  const double t261 = k7*(t11*t23 + t39*t242) + (k6*t239 + ((t114*(t93 + t238)*s_wrist_2
-      + c_wrist_2*(-k_d4*t239 + t111*t238 + t189))*k2 + (t246*t118 + t117*t242)));
+  const double t261 = k7*(t11*t23 + t39*t242) + (k6*t239 + ((t114*s_wrist_2*(t93 + t238)
+      + c_wrist_2*(t111*t238 - k_d4*t239 + t189))*k2 + (t246*t118 + t117*t242)));
   const double t262 = k7*t243 + t261;
-  const double t263 = t250*t11 + k_d4*(t256 + t258) + t259*t238 + t260 + t262;
-  const double t264 = t254*c_wrist_1 - t200 + s_wrist_1*t263 + t179;
+  const double t263 = t250*t11 + t259*t238 + t260 + k_d4*(t256 + t258) + t262;
+  const double t264 = t254*c_wrist_1 + t179 - t200 + s_wrist_1*t263;
   const double t265 = t11*t0 + t172;
   const double t266 = t255*c_wrist_2;
   const double t267 = t257*s_wrist_2;
-  const double t268 = t203 - c_wrist_1*t263 - k_a3*(t266 + t267 + t265*k4) + t254*s_wrist_1;
+  const double t268 = t203 + (t254*s_wrist_1 - k_a3*(t266 + t265*k4 + t267)) - c_wrist_1*t263;
   const double t269 = t66*s_wrist_3;
   const double t270 = -t22 - t21;
   const double t271 = k9*(t13*t269 + t270*t70);
-  const double t272 = -t184 + t183 - t182;
+  const double t272 = t183 - (t184 + t182);
   const double t273 = -t64*k9;
   const double t274 = t69*c_wrist_3;
   const double t275 = t270*t273 + t274*t13;
@@ -508,9 +509,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t279 = k1*t278;
   const double t280 = t23*k3;
   const double t281 = t280*t13;
-  const double t282 = -t279*c_wrist_2 + t146 + t281*s_wrist_2;
+  const double t282 = t281*s_wrist_2 - t279*c_wrist_2 + t146;
   const double t283 = t278*k8;
-  const double t284 = t277 + t282*k_d4 + t283;
+  const double t284 = t277 + (t282*k_d4 + t283);
   const double t285 = t281*c_wrist_2;
   const double t286 = t279*s_wrist_2;
   const double t287 = t270*k7;
@@ -518,15 +519,15 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t289 = t23*t287 + t117*t39 + t191 + t288;
   const double t290 = t270*qd[4] + t151;
   const double t291 = t290 + t270*t39;
-  const double t292 = k12*t290 + t271*c_wrist_3 + t13*t287 + t270*t47 - s_wrist_3*t275;
+  const double t292 = k12*t290 + (t13*t287 + t270*t47) + (t271*c_wrist_3 - s_wrist_3*t275);
   const double t293 = s_wrist_2*(t289 - t193) + t291*k30 + (t196 + t292)*c_wrist_2;
-  const double t294 = -c_wrist_1*t284 - k_a3*(t285 - t154 + t286 + t153) + s_wrist_1*t293;
+  const double t294 = s_wrist_1*t293 - (c_wrist_1*t284 + k_a3*(t285 - t154 + t286 + t153));
   const double t295 = s_wrist_1*t284 + c_wrist_1*t293;
   const double t296 = t70*t67;
   const double t297 = t69*(t62 - t63);
-  const double t298 = -t296*s_wrist_3 + t297*c_wrist_3 + t159;
+  const double t298 = t297*c_wrist_3 - t296*s_wrist_3 + t159;
   const double t299 = c_wrist_2*t298;
-  const double t300 = t190 - t296*c_wrist_3 - t297*s_wrist_3 - t192;
+  const double t300 = t190 - t296*c_wrist_3 - (t297*s_wrist_3 + t192);
   const double t301 = s_wrist_1*t299 - t300*c_wrist_1;
   const double t302 = c_wrist_1*t299 + t300*s_wrist_1;
   const double t303 = t30*k21;
@@ -543,10 +544,10 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t314 = t313*t18 + k10*(t18*t93 + t11*t40);
   const double t315 = t314 + (-t106*t6 - t9*t149);
   const double t316 = (t312 + k_a3*(t307 + t310)) + (t315 + (t78 + t84)*k24);
-  const double t317 = t210*t2 + s_shoulder_lift*(k31 - t125*qd[0]) + t303 + t29*k32
-      - k_a2*(-c_elbow*(t307 + t310 + t311) + s_elbow*(t88*k35 - c_wrist_1*t309 - t306*s_wrist_1)) + t316;
+  const double t317 = t210*t2 + t29*k32 + s_shoulder_lift*(k31 - t125*qd[0]) + t303
+      - k_a2*(-c_elbow*(t307 + t311 + t310) + s_elbow*(t88*k35 - c_wrist_1*t309 - t306*s_wrist_1)) + t316;
   const double t318 = t155 + (t150 + t11*t93)*k20;
-  const double t319 = t181 + t186 + (t198 + t176)*k4;
+  const double t319 = t181 + (t198 + t176)*k4 + t186;
   const double t320 = s_wrist_1*t318 - c_wrist_1*t319;
   const double t321 = t233 + t305;
   const double t322 = t308 + t220;
@@ -557,13 +558,13 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t327 = t127*k21 + (k_a3*(t323 + t324) + t169*k24);
   const double t328 = (k36*t216 + (t224 - t226)*k4) + (-t232*s_wrist_2 + c_wrist_2*t230);
   const double t329 = t315 + t328;
-  const double t330 = -k_a2*(s_elbow*(t165*k24 + t320 - t88*k34 - t321*s_wrist_1 - c_wrist_1*t322)
-                             + (-(t323 + t324 + t311) - t325 + t168*k24 - t326)*c_elbow) + t327 + t329;
+  const double t330 = t327 - k_a2*(s_elbow*(t165*k24 - t88*k34 - t321*s_wrist_1 - c_wrist_1*t322 + t320)
+                                   + (t168*k24 - t325 - t326 - (t323 + t311 + t324))*c_elbow) + t329;
   const double t331 = k36*t239;
-  const double t332 = t248 + t249 + t304*t238;
+  const double t332 = t248 + (t249 + t304*t238);
   const double t333 = t93*t238 + t11*t11;
   const double t334 = k20*t333 + t256 + t258;
-  const double t335 = -t332*c_wrist_1 + t326 + t325 + s_wrist_1*t334;
+  const double t335 = t325 - t332*c_wrist_1 + t326 + s_wrist_1*t334;
   const double t336 = -t253*s_wrist_2 + ((t245*c_wrist_2 + t313*t238) + (k10*t333 + (-t187 - t188)*k4));
   const double t337 = t336 + k_a3*t335;
   const double t338 = t291*k2;
@@ -581,35 +582,35 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t350 = (t346*s_wrist_3 - t348*c_wrist_3)*t67 + t65*t349;
   const double t351 = k6*t346 + t49*t347;
   const double t352 = k_a2*(2.0*qd[0]);
-  const double t353 = c_shoulder_lift*s_shoulder_lift*t352;
+  const double t353 = c_shoulder_lift*t352*s_shoulder_lift;
   const double t354 = t160*t352;
   const double t355 = t345*t6;
-  const double t356 = -t353*s_elbow + c_elbow*t354 + t355*k17;
+  const double t356 = c_elbow*t354 - t353*s_elbow + t355*k17;
   const double t357 = t8*t6 + t9*t345;
   const double t358 = c_elbow*t353;
   const double t359 = t354*s_elbow;
-  const double t360 = -k_a3*t357 + t358 + t359;
+  const double t360 = t358 + t359 - k_a3*t357;
   const double t361 = c_shoulder_lift*qd[1];
   const double t362 = qd[1]*s_shoulder_lift;
-  const double t363 = -t361*c_elbow + t362*s_elbow + qd[2]*t345;
-  const double t364 = qd[2]*t8 + t361*s_elbow + c_elbow*t362;
+  const double t363 = t362*s_elbow - t361*c_elbow + qd[2]*t345;
+  const double t364 = qd[2]*t8 + (t361*s_elbow + c_elbow*t362);
   const double t365 = c_wrist_1*t363 + qd[3]*t346 + t364*s_wrist_1;
   const double t366 = (c_wrist_3*t346 + t348*s_wrist_3)*t69 + t349*t71;
   const double t367 = -t365*c_wrist_2 - qd[4]*t349;
-  const double t368 = t73*t346 - t350*s_wrist_3 - t349*t47 + t13*t351
-      + (s_wrist_1*t356 + t86*t346 + c_wrist_1*t360 + t365*k_d4)*k2 + c_wrist_3*t366 + k12*t367;
+  const double t368 = t73*t346 + t13*t351 - t349*t47 + k12*t367
+      + (s_wrist_1*t356 + t86*t346 + c_wrist_1*t360 + t365*k_d4)*k2 - t350*s_wrist_3 + c_wrist_3*t366;
   const double t369 = -qd[4]*t348 + t365*s_wrist_2;
   const double t370 = t369*k9;
-  const double t371 = -s_wrist_1*t363 + qd[3]*t347 + t364*c_wrist_1;
+  const double t371 = qd[3]*t347 - s_wrist_1*t363 + t364*c_wrist_1;
   const double t372 = t23*t346 + t39*t348;
-  const double t373 = t47*t348 + t370 + k5*t371 + t23*t351 + k8*t372;
+  const double t373 = t47*t348 + (k5*t371 + t23*t351) + (t370 + k8*t372);
   const double t374 = k18*t346;
   const double t375 = t346*t56 + t349*t57;
   const double t376 = k2*t367;
   const double t377 = t8*t101;
   const double t378 = t364*k_a3 + t362*k37;
-  const double t379 = -t346*t94 + c_wrist_2*t368 + s_wrist_2*t373 - t374*t93 - (t375 + t376)*k_d4 + k20*(t377 + t378)
-      + t365*k10;
+  const double t379 = k20*(t377 + t378) + t365*k10 - (t346*t94 + t374*t93) - (t375 + t376)*k_d4 + s_wrist_2*t373
+      + c_wrist_2*t368;
   const double t380 = t8*k21;
   const double t381 = k3*(t39*t346 + t23*t348);
   const double t382 = s_wrist_2*t381;
@@ -617,19 +618,20 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t384 = -c_wrist_2*t383;
   const double t385 = c_wrist_1*t356;
   const double t386 = s_wrist_1*t360;
-  const double t387 = ((-(t11*t347 + t93*t346)*k25 + t377 + t378)*s_wrist_2
-                       + c_wrist_2*(-t371*k_d4 - t385 + t386 + t111*t347))*k2 + t371*k6;
+  const double t387 = ((t377 + t378 - (t11*t347 + t93*t346)*k25)*s_wrist_2
+                       + c_wrist_2*(t111*t347 - t385 - t371*k_d4 + t386))*k2 + t371*k6;
   const double t388 = (-t366*s_wrist_3 + (t117*t348 + t118*t349)) + (t369*k7 + (-t350*c_wrist_3 + k7*t372));
-  const double t389 = t374*t11 + k_d4*(t382 + t384) + t259*t347 + t387 + t388;
-  const double t390 = t379*c_wrist_1 + t363*k29 - t380*t6 + s_wrist_1*t389 - t105*t345;
+  const double t389 = t374*t11 + t259*t347 + k_d4*(t382 + t384) + t387 + t388;
+  const double t390 = t379*c_wrist_1 + (t363*k29 - t380*t6 - t105*t345) + s_wrist_1*t389;
   const double t391 = c_wrist_2*t381;
   const double t392 = t365 + t0*t346;
   const double t393 = t383*s_wrist_2;
   const double t394 = t8*k23;
-  const double t395 = -t105*t8 - c_wrist_1*t389 + t362*k38 + t100*t394 - t9*t380 - k_a3*(t393 + k4*t392 + t391)
+  const double t395 = t362*k38 + t100*t394 - t9*t380 - t105*t8 - k_a3*(t393 + (k4*t392 + t391)) - c_wrist_1*t389
       + t379*s_wrist_1;
-  const double t396 = c_shoulder_lift*(qd[1]*t344 + s_shoulder_lift*(-t144 + t4*k32) + t390*s_elbow
-                                       + (-t391 + (t364 + t8*t100)*k24 + k20*t392 - t393)*k_a2 + c_elbow*t395);
+  const double t396 = c_shoulder_lift*(qd[1]*t344 + s_shoulder_lift*(-t144 + t4*k32)
+                                       + ((t364 + t8*t100)*k24 + k20*t392 - t391 - t393)*k_a2 + t390*s_elbow
+                                       + c_elbow*t395);
   const double t397 = c_elbow*t4 + s_elbow*t2;
   const double t398 = s_wrist_1*t397 + t38;
   const double t399 = t93 + t398;
@@ -648,7 +650,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t412 = -qd[4]*s_wrist_2;
   const double t413 = t412 + s_wrist_2*t398;
   const double t414 = t413*k9;
-  const double t415 = k5*t405 + t411 + t414;
+  const double t415 = k5*t405 + t414 + t411;
   const double t416 = (t269*s_wrist_2 + t70*c_wrist_2)*k9;
   const double t417 = t274*s_wrist_2 + t273*c_wrist_2;
   const double t418 = c_wrist_3*t416 + (-s_wrist_3*t417 + (t410*t13 + c_wrist_2*t47));
@@ -658,52 +660,52 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t422 = t421 + c_elbow*t419;
   const double t423 = qd[4]*c_wrist_2;
   const double t424 = t423 - c_wrist_2*t398;
-  const double t425 = t418 + (t420*c_wrist_1 - t93*k_d4 + k_d4*t398 + t422*s_wrist_1)*k2 + k12*t424;
+  const double t425 = t418 + ((t420*c_wrist_1 + t422*s_wrist_1 - t93*k_d4 + k_d4*t398)*k2 + k12*t424);
   const double t426 = k_a3*t408 + t4*k37;
-  const double t427 = t39*c_wrist_2*k2;
+  const double t427 = t39*(c_wrist_2*k2);
   const double t428 = t424*k2;
   const double t429 = k41*t0;
-  const double t430 = s_wrist_2*t415 + c_wrist_2*t425 + k20*t426 - (t427 + t428)*k_d4 + t93*k40 + t429 + k10*t398;
+  const double t430 = s_wrist_2*t415 + (k20*t426 + k10*t398 + (t93*k40 + t429) - (t427 + t428)*k_d4) + c_wrist_2*t425;
   const double t431 = ((-s_wrist_3*t416 + k8*t403) + t276*s_wrist_2) - c_wrist_3*t417;
   const double t432 = t422*c_wrist_1;
   const double t433 = t420*s_wrist_1;
-  const double t434 = (t426*s_wrist_2 + c_wrist_2*(-t432 + t11*k_d4 + t433 - t405*k_d4))*k2 + (k6*t405 + t413*k7);
+  const double t434 = (t426*s_wrist_2 + c_wrist_2*(t433 - t432 + t11*k_d4 - t405*k_d4))*k2 + (k6*t405 + t413*k7);
   const double t435 = t400*s_wrist_2;
   const double t436 = t435 - c_wrist_2*t406;
-  const double t437 = t431 + t434 + t11*k42 + k_d4*t436;
-  const double t438 = t409 + t4*k38 + t430*s_wrist_1 - c_wrist_1*t437 - k_a3*(t407 + t401 + t399*k4);
-  const double t439 = k39*t6 + t430*c_wrist_1 + k29*t6 + s_wrist_1*t437;
-  const double t440 = c_shoulder_lift*(-k28*t4 + (k20*t399 + t402 - t407 + t408*k24)*k_a2 + c_elbow*t438 + s_elbow*t439
-                                       + t125 + t124) + s_shoulder_lift*(-s_elbow*t438 + c_elbow*t439 + k43*t2);
+  const double t437 = t431 + (t434 + t11*k42 + k_d4*t436);
+  const double t438 = t409 + t4*k38 - k_a3*(t407 + (t401 + t399*k4)) - c_wrist_1*t437 + t430*s_wrist_1;
+  const double t439 = k39*t6 + k29*t6 + s_wrist_1*t437 + t430*c_wrist_1;
+  const double t440 = c_shoulder_lift*(t124 - k28*t4 + t125 + (k20*t399 + t408*k24 + t402 - t407)*k_a2 + c_elbow*t438
+                                       + s_elbow*t439) + s_shoulder_lift*(k43*t2 - s_elbow*t438 + c_elbow*t439);
   const double t441 = t404 + t11*k2;
   const double t442 = t441*s_wrist_2;
-  const double t443 = -k_a3*(t442 + t401 + k33*t93);
+  const double t443 = -k_a3*(t442 + (t401 + k33*t93));
   const double t444 = t412 + t93*s_wrist_2;
   const double t445 = t444*k9;
-  const double t446 = t411 + k5*t11 + t445;
+  const double t446 = t411 + (k5*t11 + t445);
   const double t447 = -c_wrist_2*t93 + t423;
   const double t448 = t447*k2;
   const double t449 = (s_wrist_2*t446 + k44*t93) + (-(t427 + t448)*k_d4 + t429);
   const double t450 = k12*t447;
-  const double t451 = t418 + s_wrist_1*t421*k2 + t450;
-  const double t452 = t449 + t451*c_wrist_2 + t9*k45;
+  const double t451 = t418 + (s_wrist_1*(t421*k2) + t450);
+  const double t452 = t449 + t9*k45 + t451*c_wrist_2;
   const double t453 = t431 + t444*k7;
   const double t454 = c_wrist_1*t421;
-  const double t455 = t453 + (t9*k46*s_wrist_2 - c_wrist_2*t454)*k2;
+  const double t455 = t453 + (t9*(k46*s_wrist_2) - c_wrist_2*t454)*k2;
   const double t456 = t435 - t441*c_wrist_2;
   const double t457 = t11*k47 + t456*k_d4;
   const double t458 = t455 + t457;
   const double t459 = t409 + t443 + s_wrist_1*t452 - t458*c_wrist_1;
-  const double t460 = t458*s_wrist_1 + t6*k48 + c_wrist_1*t452;
+  const double t460 = t458*s_wrist_1 + (t6*k48 + c_wrist_1*t452);
   const double t461 = -t93*k33 - t442;
   const double t462 = t453 + t457;
   const double t463 = t418 + t450;
   const double t464 = t449 + t463*c_wrist_2;
   const double t465 = s_wrist_1*t462 + t464*c_wrist_1;
-  const double t466 = -c_wrist_1*t462 + t464*s_wrist_1 + t443;
+  const double t466 = t443 - c_wrist_1*t462 + t464*s_wrist_1;
   const double t467 = k49*t23;
   const double t468 = t67*s_wrist_3;
-  const double t469 = t274*c_wrist_3 + t73 + t13*k51 - t468*s_wrist_3;
+  const double t469 = t274*c_wrist_3 + (t73 + t13*k51) - t468*s_wrist_3;
   const double t470 = s_wrist_2*t467 + k50*t13 + t469*c_wrist_2;
   const double t471 = t39*k3;
   const double t472 = -t274*s_wrist_3;
@@ -711,7 +713,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t474 = k_d4*s_wrist_2*t471 + t472 + t473;
   const double t475 = t470*c_wrist_1 + s_wrist_1*t474;
   const double t476 = c_wrist_2*t471;
-  const double t477 = s_wrist_1*t470 - k_a3*t476 - c_wrist_1*t474;
+  const double t477 = s_wrist_1*t470 - (k_a3*t476 + c_wrist_1*t474);
   const double t478 = t70*k9;
   const double t479 = -t478*s_wrist_3 - t273*c_wrist_3;
   const double t480 = -t273*s_wrist_3 + t478*c_wrist_3;
@@ -726,9 +728,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t489 = t371*k36 + t313*t347;
   const double t490 = ((t363*k21 + (k_a3*(t485 + t488) + (t358 + t359)*k24)) + (-t394*t6 - t345*t149)) + t489;
   const double t491 = (c_wrist_2*t373 + (-s_wrist_2*t368 + k10*t486)) + k4*(t385 - t386);
-  const double t492 = t490 - k_a2*(s_elbow*(-c_wrist_1*t487 - s_wrist_1*t484 + t355*k35)
-                                   - c_elbow*(t485 + t488 + k34*t357)) + t491 + c_shoulder_lift*
-      (qd[1]*k32 + qd[0]*t344 + t125);
+  const double t492 = t490 + (c_shoulder_lift*(qd[1]*k32 + qd[0]*t344 + t125)
+                              - k_a2*(s_elbow*(t355*k35 - s_wrist_1*t484 - c_wrist_1*t487)
+                                      - c_elbow*(t485 + k34*t357 + t488)) + t491);
   const double t493 = t100*k35;
   const double t494 = t427 + k33*t0;
   const double t495 = t494 + t428;
@@ -736,7 +738,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t497 = k_a3*t496 + k52*t6;
   const double t498 = c_wrist_2*t415 + k36*t405;
   const double t499 = -s_wrist_2*t425 + (k4*(-t433 + t432) + t250);
-  const double t500 = t498 + (t419*s_elbow*k24 + (t499 + k21*t6));
+  const double t500 = t498 + (t419*k24*s_elbow + (t499 + k21*t6));
   const double t501 = t448 + t494;
   const double t502 = -s_wrist_1*t501;
   const double t503 = -c_wrist_1*t456;
@@ -754,19 +756,19 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t515 = k_a3*t513 + t514;
   const double t516 = -s_wrist_2*t480;
   dtau_dq[0] = 0.0;  // (0, 0)
-  dtau_dq[1] = -t213;  // (0, 1)
+  dtau_dq[1] = -(s_shoulder_lift*t209 + t213);  // (0, 1)
   dtau_dq[2] = -t237;  // (0, 2)
   dtau_dq[3] = -(c_shoulder_lift*(t264*s_elbow + (t265*k20 - t266 - t267)*k_a2 + c_elbow*t268)
                  + s_shoulder_lift*(c_elbow*t264 - t268*s_elbow));  // (0, 3)
   dtau_dq[4] = -(s_shoulder_lift*(-t294*s_elbow + c_elbow*t295)
-                 + c_shoulder_lift*(t295*s_elbow + (t155 - t285 - t286)*k_a2 + c_elbow*t294));  // (0, 4)
+                 + c_shoulder_lift*(t295*s_elbow + (t155 - (t285 + t286))*k_a2 + c_elbow*t294));  // (0, 4)
   dtau_dq[5] = -(s_shoulder_lift*(-t301*s_elbow + c_elbow*t302)
                  + c_shoulder_lift*(s_elbow*t302 + c_elbow*t301));  // (0, 5)
   dtau_dq[6] = 0.0;  // (1, 0)
   dtau_dq[7] = t317;  // (1, 1)
   dtau_dq[8] = t330;  // (1, 2)
-  dtau_dq[9] = t331 - k_a2*(-c_elbow*t335 + (-t332*s_wrist_1 + t320 - c_wrist_1*t334)*s_elbow) + t337;  // (1, 3)
-  dtau_dq[10] = -k_a2*(s_elbow*(-s_wrist_1*t338 - t282*c_wrist_1) - c_elbow*t339) + t341 + t342;  // (1, 4)
+  dtau_dq[9] = t331 + t337 - k_a2*(-c_elbow*t335 + (t320 - (t332*s_wrist_1 + c_wrist_1*t334))*s_elbow);  // (1, 3)
+  dtau_dq[10] = t341 + t342 - k_a2*(s_elbow*(-s_wrist_1*t338 - t282*c_wrist_1) - c_elbow*t339);  // (1, 4)
   dtau_dq[11] = t343;  // (1, 5)
   dtau_dq[12] = 0.0;  // (2, 0)
   dtau_dq[13] = t303 + t316;  // (2, 1)
@@ -792,20 +794,20 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dq[33] = t244;  // (5, 3)
   dtau_dq[34] = t288;  // (5, 4)
   dtau_dq[35] = 0.0;  // (5, 5)
-  dtau_dqd[0] = -(t396 + s_shoulder_lift*(c_elbow*t390 - t395*s_elbow
-                                          + c_shoulder_lift*(t143 + k26*qd[1] + t144)));  // (0, 0)
+  dtau_dqd[0] = -(t396 + s_shoulder_lift*(c_elbow*t390 + c_shoulder_lift*(t143 + k26*qd[1] + t144)
+                                          - t395*s_elbow));  // (0, 0)
   dtau_dqd[1] = -t440;  // (0, 1)
   dtau_dqd[2] = -(s_shoulder_lift*(-t459*s_elbow + t460*c_elbow)
                   + c_shoulder_lift*(t460*s_elbow + k_a2*(t402 + t9*k35 + t461) + t459*c_elbow));  // (0, 2)
   dtau_dqd[3] = -(c_shoulder_lift*((t402 + t461)*k_a2 + t465*s_elbow + c_elbow*t466)
                   + s_shoulder_lift*(t465*c_elbow - t466*s_elbow));  // (0, 3)
   dtau_dqd[4] = -(s_shoulder_lift*(c_elbow*t475 - t477*s_elbow)
-                  + (-k_a2*t476 + s_elbow*t475 + t477*c_elbow)*c_shoulder_lift);  // (0, 4)
+                  + (s_elbow*t475 - k_a2*t476 + t477*c_elbow)*c_shoulder_lift);  // (0, 4)
   dtau_dqd[5] = -(c_shoulder_lift*(t482*s_elbow + t483*c_elbow)
                   + s_shoulder_lift*(-t483*s_elbow + c_elbow*t482));  // (0, 5)
   dtau_dqd[6] = t492;  // (1, 0)
-  dtau_dqd[7] = -k_a2*(s_elbow*(t493 - c_wrist_1*t436 - s_wrist_1*t495) - c_elbow*t496) + t497 + t500;  // (1, 1)
-  dtau_dqd[8] = -k_a2*((t493 + t502 + t503)*s_elbow + t505) + t507 + t508;  // (1, 2)
+  dtau_dqd[7] = t497 - k_a2*(s_elbow*(t493 - s_wrist_1*t495 - c_wrist_1*t436) - c_elbow*t496) + t500;  // (1, 1)
+  dtau_dqd[8] = t507 - k_a2*((t493 + t502 + t503)*s_elbow + t505) + t508;  // (1, 2)
   dtau_dqd[9] = t509 + t507 - k_a2*(t505 + (t502 + t503)*s_elbow);  // (1, 3)
   dtau_dqd[10] = t510 - ((-s_wrist_1*t511 - t512*c_wrist_1)*s_elbow - t513*c_elbow)*k_a2 + t515;  // (1, 4)
   dtau_dqd[11] = t516;  // (1, 5)

@@ -30,12 +30,12 @@ void jacobian(const double* q, double* J) noexcept {
   const double t7 = -t6*c_wrist_1 + s_wrist_1*t3;
   const double t8 = (t6*s_wrist_1 + c_wrist_1*t3)*s_wrist_2 - c_shoulder_pan*c_wrist_2;
   const double t9 = t7*k_d5 + (-t8*k_d6 + k_d4*c_shoulder_pan);
-  const double t10 = t4 + t9 - k_a2*c_shoulder_lift*s_shoulder_pan;
+  const double t10 = t4 - k_a2*c_shoulder_lift*s_shoulder_pan + t9;
   const double t11 = t1 - t0;
   const double t12 = -c_wrist_1*t11 + s_wrist_1*t5;
   const double t13 = t12*k_d5;
   const double t14 = s_wrist_1*t11 + c_wrist_1*t5;
-  const double t15 = -t14*k_d6*s_wrist_2;
+  const double t15 = -t14*(k_d6*s_wrist_2);
   const double t16 = k_a3*t5 + t15;
   const double t17 = t13 + s_shoulder_lift*k_a2 + t16;
   const double t18 = t13 + t16;
@@ -48,7 +48,7 @@ void jacobian(const double* q, double* J) noexcept {
   const double t25 = (c_wrist_1*t22 + s_wrist_1*t24)*s_wrist_2 + c_wrist_2*s_shoulder_pan;
   const double t26 = -c_wrist_1*t24 + s_wrist_1*t22;
   const double t27 = k_d6*t25 - k_d5*t26;
-  const double t28 = t23 + t27 + c_shoulder_lift*c_shoulder_pan*k_a2;
+  const double t28 = t23 + c_shoulder_lift*k_a2*c_shoulder_pan + t27;
   const double t29 = -c_shoulder_pan;
   J[0] = t10;  // (0, 0)
   J[1] = -t17*c_shoulder_pan;  // (0, 1)
@@ -113,7 +113,7 @@ void jacobian_tool(const double* q, double* J) noexcept {
   const double t8 = t6*s_wrist_1 + c_wrist_1*t3;
   const double t9 = t8*s_wrist_2 - c_shoulder_pan*c_wrist_2;
   const double t10 = t7*k_d5 + (-t9*k_d6 + k_d4*c_shoulder_pan);
-  const double t11 = t4 + t10 - k_a2*c_shoulder_lift*s_shoulder_pan;
+  const double t11 = t4 - k_a2*c_shoulder_lift*s_shoulder_pan + t10;
   const double t12 = t5*c_shoulder_pan;
   const double t13 = t2*c_shoulder_pan;
   const double t14 = -c_wrist_1*t12 + s_wrist_1*t13;
@@ -124,7 +124,7 @@ void jacobian_tool(const double* q, double* J) noexcept {
   const double t19 = t18 - k_a3*t13;
   const double t20 = t15*s_wrist_2 + c_wrist_2*s_shoulder_pan;
   const double t21 = k_d6*t20 - k_d5*t14;
-  const double t22 = t19 + t21 + c_shoulder_lift*c_shoulder_pan*k_a2;
+  const double t22 = t19 + c_shoulder_lift*k_a2*c_shoulder_pan + t21;
   const double t23 = t8*c_wrist_2 + c_shoulder_pan*s_wrist_2;
   const double t24 = -t23*c_wrist_3 + t7*s_wrist_3;
   const double t25 = t22*c_shoulder_pan - t11*s_shoulder_pan;
@@ -167,32 +167,32 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[7] = -(t35*t49 + t25*t50);  // (1, 1)
   J[8] = -(t39*t49 - t40*t50);  // (1, 2)
   J[9] = -(-t41*t50 + t42*t49);  // (1, 3)
-  J[10] = -(-t46*t48 + t45*t50 + t44*t47);  // (1, 4)
+  J[10] = -(t45*t50 - t46*t48 + t44*t47);  // (1, 4)
   J[11] = 0.0;  // (1, 5)
   J[12] = t11*t20 + t9*t22;  // (2, 0)
   J[13] = -(t35*t51 + t25*t32);  // (2, 1)
   J[14] = -(t51*t39 - t32*t40);  // (2, 2)
   J[15] = -(t42*t51 - t32*t41);  // (2, 3)
-  J[16] = -(-t9*t46 + t44*t20 + t45*t32);  // (2, 4)
+  J[16] = -(t44*t20 - t9*t46 + t45*t32);  // (2, 4)
   J[17] = 0.0;  // (2, 5)
   J[18] = t30;  // (3, 0)
   J[19] = t52;  // (3, 1)
   J[20] = t52;  // (3, 2)
   J[21] = t52;  // (3, 3)
-  J[22] = t17*t14 - t7*t24 + t27*t30;  // (3, 4)
-  J[23] = -(t17*t20 - t9*t24 + t30*t32);  // (3, 5)
+  J[22] = t17*t14 + t27*t30 - t7*t24;  // (3, 4)
+  J[23] = -(t17*t20 + t30*t32 - t9*t24);  // (3, 5)
   J[24] = -t50;  // (4, 0)
   J[25] = t53;  // (4, 1)
   J[26] = t53;  // (4, 2)
   J[27] = t53;  // (4, 3)
-  J[28] = -(t7*t48 + t14*t47 + t27*t50);  // (4, 4)
-  J[29] = t9*t48 + t20*t47 + t32*t50;  // (4, 5)
+  J[28] = -(t7*t48 + t27*t50 + t14*t47);  // (4, 4)
+  J[29] = t9*t48 + t32*t50 + t20*t47;  // (4, 5)
   J[30] = -t32;  // (5, 0)
   J[31] = t54;  // (5, 1)
   J[32] = t54;  // (5, 2)
   J[33] = t54;  // (5, 3)
   J[34] = -(t27*t32 + t14*t20 + t9*t7);  // (5, 4)
-  J[35] = t20*t20 + t9*t9 + t28*t28*(s_wrist_2*s_wrist_2);  // (5, 5)
+  J[35] = t20*t20 + t28*t28*(s_wrist_2*s_wrist_2) + t9*t9;  // (5, 5)
 }
 
 // J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
@@ -233,7 +233,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t20 = -s_shoulder_pan*t14;
   const double t21 = -t13*s_shoulder_pan;
   const double t22 = k_d4*c_shoulder_pan;
-  const double t23 = t22 + t8 + t10;
+  const double t23 = t22 + t10 + t8;
   const double t24 = k_d4*s_shoulder_pan;
   const double t25 = t24 - k_a3*t17;
   const double t26 = t25 + t2;
@@ -255,10 +255,10 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t42 = -t28;
   const double t43 = (t27*s_wrist_1 + c_wrist_1*t7)*s_wrist_2 - c_shoulder_pan*c_wrist_2;
   const double t44 = -t43*k_d6;
-  const double t45 = t44 + t30 + t10;
+  const double t45 = t44 + t10 + t30;
   const double t46 = s_wrist_1*t32 + c_wrist_1*t12;
-  const double t47 = -t46*k_d6*s_wrist_2;
-  const double t48 = t35 + t47 + t1;
+  const double t47 = -t46*(k_d6*s_wrist_2);
+  const double t48 = t35 + (t47 + t1);
   const double t49 = -c_shoulder_pan*t48;
   const double t50 = t35 + t47;
   const double t51 = -c_shoulder_pan*t50;
@@ -278,36 +278,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t65 = -((t44 + t29)*s_shoulder_pan - (t24 + t57)*c_shoulder_pan);
   const double t66 = -t38*t54 + t28*t57;
   const double t67 = -t46*s_wrist_2;
-  J[0] = 0.0;  // shoulder (0, 0)
-  J[1] = 0.0;  // shoulder (0, 1)
-  J[2] = 0.0;  // shoulder (0, 2)
-  J[3] = 0.0;  // shoulder (0, 3)
-  J[4] = 0.0;  // shoulder (0, 4)
-  J[5] = 0.0;  // shoulder (0, 5)
-  J[6] = 0.0;  // shoulder (1, 0)
-  J[7] = 0.0;  // shoulder (1, 1)
-  J[8] = 0.0;  // shoulder (1, 2)
-  J[9] = 0.0;  // shoulder (1, 3)
-  J[10] = 0.0;  // shoulder (1, 4)
-  J[11] = 0.0;  // shoulder (1, 5)
-  J[12] = 0.0;  // shoulder (2, 0)
-  J[13] = 0.0;  // shoulder (2, 1)
-  J[14] = 0.0;  // shoulder (2, 2)
-  J[15] = 0.0;  // shoulder (2, 3)
-  J[16] = 0.0;  // shoulder (2, 4)
-  J[17] = 0.0;  // shoulder (2, 5)
-  J[18] = 0.0;  // shoulder (3, 0)
-  J[19] = 0.0;  // shoulder (3, 1)
-  J[20] = 0.0;  // shoulder (3, 2)
-  J[21] = 0.0;  // shoulder (3, 3)
-  J[22] = 0.0;  // shoulder (3, 4)
-  J[23] = 0.0;  // shoulder (3, 5)
-  J[24] = 0.0;  // shoulder (4, 0)
-  J[25] = 0.0;  // shoulder (4, 1)
-  J[26] = 0.0;  // shoulder (4, 2)
-  J[27] = 0.0;  // shoulder (4, 3)
-  J[28] = 0.0;  // shoulder (4, 4)
-  J[29] = 0.0;  // shoulder (4, 5)
+  for (int i = 0; i <= 29; ++i) J[i] = 0.0;  // shoulder (0, 0) to shoulder (4, 5): zero
   J[30] = 1.0;  // shoulder (5, 0)
   J[31] = 0.0;  // shoulder (5, 1)
   J[32] = 0.0;  // shoulder (5, 2)
@@ -436,7 +407,7 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[155] = 0.0;  // wrist_2 (1, 5)
   J[156] = 0.0;  // wrist_2 (2, 0)
   J[157] = -(t31*s_shoulder_pan - t40*c_shoulder_pan);  // wrist_2 (2, 1)
-  J[158] = -(t30*s_shoulder_pan + (-s_shoulder_pan*k_d4 + t18 + k_d5*t38)*c_shoulder_pan);  // wrist_2 (2, 2)
+  J[158] = -(t30*s_shoulder_pan + (t18 - s_shoulder_pan*k_d4 + k_d5*t38)*c_shoulder_pan);  // wrist_2 (2, 2)
   J[159] = -(-c_shoulder_pan*(t24 + t39) + t29*s_shoulder_pan);  // wrist_2 (2, 3)
   J[160] = 0.0;  // wrist_2 (2, 4)
   J[161] = 0.0;  // wrist_2 (2, 5)
@@ -586,7 +557,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t36 = c_shoulder_pan*t14 - t19*s_shoulder_pan;
   const double t37 = t31*c_shoulder_pan - t32*s_shoulder_pan;
   const double t38 = k_d4*c_shoulder_pan;
-  const double t39 = t38 + t15 + t17;
+  const double t39 = t38 + t17 + t15;
   const double t40 = c_wrist_1*t19 + s_wrist_1*t32;
   const double t41 = t31*s_wrist_1 + c_wrist_1*t14;
   const double t42 = k_d4*s_shoulder_pan;
@@ -617,7 +588,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t67 = t45*c_wrist_2;
   const double t68 = t60*s_shoulder_pan - t57*c_shoulder_pan;
   const double t69 = t63*s_shoulder_pan;
-  const double t70 = t59*s_shoulder_pan + (-s_shoulder_pan*k_d4 + t20 + k_d5*t48)*c_shoulder_pan;
+  const double t70 = t59*s_shoulder_pan + (t20 - s_shoulder_pan*k_d4 + k_d5*t48)*c_shoulder_pan;
   const double t71 = t63*c_shoulder_pan;
   const double t72 = t62*c_shoulder_pan;
   const double t73 = -c_shoulder_pan*(t42 + t56) + t58*s_shoulder_pan;
@@ -629,21 +600,21 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t79 = -t53 + t52;
   const double t80 = -t77;
   const double t81 = s_shoulder_pan*t76 - t75*c_shoulder_pan;
-  const double t82 = -t48*t76 - t50*t77 - t75*t49;
+  const double t82 = -(t48*t76 + t50*t77 + t75*t49);
   const double t83 = k_d6*t76 + t56;
   const double t84 = t83 + t44;
   const double t85 = -t55*c_wrist_3 + t49*s_wrist_3;
   const double t86 = -t48*s_wrist_3 + t61*c_wrist_3;
   const double t87 = -t75*k_d6;
-  const double t88 = t87 + t59 + t17;
+  const double t88 = t87 + t17 + t59;
   const double t89 = t84*t85 - t86*t88;
-  const double t90 = -t45*k_d6*s_wrist_2;
-  const double t91 = t63 + t90 + t5;
+  const double t90 = -t45*(k_d6*s_wrist_2);
+  const double t91 = t63 + (t90 + t5);
   const double t92 = s_shoulder_pan*t91;
   const double t93 = c_shoulder_pan*t91;
   const double t94 = -t50*s_wrist_3 + t67*c_wrist_3;
   const double t95 = -s_shoulder_pan*t88 + c_shoulder_pan*t84;
-  const double t96 = -t92*t85 + t86*t93 + t94*t95;
+  const double t96 = t86*t93 - t92*t85 + t94*t95;
   const double t97 = t63 + t90;
   const double t98 = c_shoulder_pan*t97;
   const double t99 = s_shoulder_pan*t97;
@@ -653,7 +624,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t103 = t102*s_shoulder_pan;
   const double t104 = (t87 + t58)*s_shoulder_pan - (t42 + t83)*c_shoulder_pan;
   const double t105 = c_shoulder_pan*t102;
-  const double t106 = -t103*t85 - t94*t104 + t86*t105;
+  const double t106 = t86*t105 - t103*t85 - t94*t104;
   const double t107 = t75*k_d6 - t49*k_d5;
   const double t108 = t50*t107 + t49*t102;
   const double t109 = -t48*t107 + t49*t83;
@@ -663,61 +634,28 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t113 = t48*c_wrist_3 + t61*s_wrist_3;
   const double t114 = t84*t112 + t88*t113;
   const double t115 = t50*c_wrist_3 + t67*s_wrist_3;
-  const double t116 = -t92*t112 - t93*t113 - t115*t95;
-  const double t117 = -t99*t112 - t98*t113 + t100*t115;
-  const double t118 = t104*t115 - t103*t112 - t105*t113;
-  const double t119 = -t108*t113 - t109*t115 + t110*t112;
+  const double t116 = -(t92*t112 + t93*t113 + t115*t95);
+  const double t117 = t100*t115 - (t99*t112 + t98*t113);
+  const double t118 = t104*t115 - (t103*t112 + t105*t113);
+  const double t119 = t110*t112 - (t108*t113 + t109*t115);
   const double t120 = t76*t88 + t75*t84;
-  const double t121 = -t76*t93 - t77*t95 - t75*t92;
-  const double t122 = -t75*t99 + t77*t100 - t98*t76;
-  const double t123 = t104*t77 - t75*t103 - t105*t76;
-  const double t124 = -t108*t76 - t109*t77 + t75*t110;
+  const double t121 = -(t76*t93 + t75*t92 + t77*t95);
+  const double t122 = t77*t100 - (t75*t99 + t98*t76);
+  const double t123 = t104*t77 - (t75*t103 + t105*t76);
+  const double t124 = t75*t110 - (t108*t76 + t109*t77);
   const double t125 = -c_shoulder_pan*t85 - t86*s_shoulder_pan;
-  const double t126 = t86*t48 - t49*t85 + t50*t94;
-  const double t127 = t75*t85 - t86*t76 - t94*t77;
+  const double t126 = t86*t48 + t50*t94 - t49*t85;
+  const double t127 = t75*t85 - t94*t77 - t86*t76;
   const double t128 = -t115;
   const double t129 = s_shoulder_pan*t113 - c_shoulder_pan*t112;
-  const double t130 = -t50*t115 - t48*t113 - t49*t112;
-  const double t131 = t75*t112 + t76*t113 + t77*t115;
+  const double t130 = -(t50*t115 + t48*t113 + t49*t112);
+  const double t131 = t75*t112 + t77*t115 + t76*t113;
   const double t132 = t76*t76 + t77*t77 + t75*t75;
-  J[0] = 0.0;  // shoulder (0, 0)
-  J[1] = 0.0;  // shoulder (0, 1)
-  J[2] = 0.0;  // shoulder (0, 2)
-  J[3] = 0.0;  // shoulder (0, 3)
-  J[4] = 0.0;  // shoulder (0, 4)
-  J[5] = 0.0;  // shoulder (0, 5)
-  J[6] = 0.0;  // shoulder (1, 0)
-  J[7] = 0.0;  // shoulder (1, 1)
-  J[8] = 0.0;  // shoulder (1, 2)
-  J[9] = 0.0;  // shoulder (1, 3)
-  J[10] = 0.0;  // shoulder (1, 4)
-  J[11] = 0.0;  // shoulder (1, 5)
-  J[12] = 0.0;  // shoulder (2, 0)
-  J[13] = 0.0;  // shoulder (2, 1)
-  J[14] = 0.0;  // shoulder (2, 2)
-  J[15] = 0.0;  // shoulder (2, 3)
-  J[16] = 0.0;  // shoulder (2, 4)
-  J[17] = 0.0;  // shoulder (2, 5)
-  J[18] = 0.0;  // shoulder (3, 0)
-  J[19] = 0.0;  // shoulder (3, 1)
-  J[20] = 0.0;  // shoulder (3, 2)
-  J[21] = 0.0;  // shoulder (3, 3)
-  J[22] = 0.0;  // shoulder (3, 4)
-  J[23] = 0.0;  // shoulder (3, 5)
+  for (int i = 0; i <= 23; ++i) J[i] = 0.0;  // shoulder (0, 0) to shoulder (3, 5): zero
   J[24] = 1.0;  // shoulder (4, 0)
-  J[25] = 0.0;  // shoulder (4, 1)
-  J[26] = 0.0;  // shoulder (4, 2)
-  J[27] = 0.0;  // shoulder (4, 3)
-  J[28] = 0.0;  // shoulder (4, 4)
-  J[29] = 0.0;  // shoulder (4, 5)
-  J[30] = 0.0;  // shoulder (5, 0)
-  J[31] = 0.0;  // shoulder (5, 1)
-  J[32] = 0.0;  // shoulder (5, 2)
-  J[33] = 0.0;  // shoulder (5, 3)
-  J[34] = 0.0;  // shoulder (5, 4)
-  J[35] = 0.0;  // shoulder (5, 5)
+  for (int i = 25; i <= 35; ++i) J[i] = 0.0;  // shoulder (4, 1) to shoulder (5, 5): zero
   J[36] = t0*t2 - t3*t4;  // upper_arm (0, 0)
-  J[37] = -t6*t3 + s_shoulder_lift*t7 - t8*t0;  // upper_arm (0, 1)
+  J[37] = s_shoulder_lift*t7 - (t6*t3 + t8*t0);  // upper_arm (0, 1)
   J[38] = 0.0;  // upper_arm (0, 2)
   J[39] = 0.0;  // upper_arm (0, 3)
   J[40] = 0.0;  // upper_arm (0, 4)
@@ -754,13 +692,13 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[71] = 0.0;  // upper_arm (5, 5)
   J[72] = -t18*t19 + t21*t14;  // forearm (0, 0)
   J[73] = t25*t14 + t26*t19 - t27*t22;  // forearm (0, 1)
-  J[74] = -t22*t28 + t29*t14 + t30*t19;  // forearm (0, 2)
+  J[74] = t29*t14 + t30*t19 - t22*t28;  // forearm (0, 2)
   J[75] = 0.0;  // forearm (0, 3)
   J[76] = 0.0;  // forearm (0, 4)
   J[77] = 0.0;  // forearm (0, 5)
   J[78] = t31*t21 - t18*t32;  // forearm (1, 0)
-  J[79] = -t27*t33 + t26*t32 + t31*t25;  // forearm (1, 1)
-  J[80] = t31*t29 - t33*t28 + t30*t32;  // forearm (1, 2)
+  J[79] = t26*t32 + t31*t25 - t27*t33;  // forearm (1, 1)
+  J[80] = t31*t29 + t30*t32 - t33*t28;  // forearm (1, 2)
   J[81] = 0.0;  // forearm (1, 3)
   J[82] = 0.0;  // forearm (1, 4)
   J[83] = 0.0;  // forearm (1, 5)
@@ -789,8 +727,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[106] = 0.0;  // forearm (5, 4)
   J[107] = 0.0;  // forearm (5, 5)
   J[108] = -t39*t40 - t41*t44;  // wrist_1 (0, 0)
-  J[109] = t41*t25 - t45*t46 + t26*t40;  // wrist_1 (0, 1)
-  J[110] = t45*t47 + t30*t40 + t41*t29;  // wrist_1 (0, 2)
+  J[109] = t41*t25 + t26*t40 - t45*t46;  // wrist_1 (0, 1)
+  J[110] = t45*t47 + (t30*t40 + t41*t29);  // wrist_1 (0, 2)
   J[111] = 0.0;  // wrist_1 (0, 3)
   J[112] = 0.0;  // wrist_1 (0, 4)
   J[113] = 0.0;  // wrist_1 (0, 5)
@@ -801,8 +739,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[118] = 0.0;  // wrist_1 (1, 4)
   J[119] = 0.0;  // wrist_1 (1, 5)
   J[120] = -t39*t48 - t49*t44;  // wrist_1 (2, 0)
-  J[121] = -t50*t46 + t49*t25 + t26*t48;  // wrist_1 (2, 1)
-  J[122] = t30*t48 + t50*t47 + t49*t29;  // wrist_1 (2, 2)
+  J[121] = t49*t25 + t26*t48 - t50*t46;  // wrist_1 (2, 1)
+  J[122] = t30*t48 + t49*t29 + t50*t47;  // wrist_1 (2, 2)
   J[123] = 0.0;  // wrist_1 (2, 3)
   J[124] = 0.0;  // wrist_1 (2, 4)
   J[125] = 0.0;  // wrist_1 (2, 5)
@@ -826,20 +764,20 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[143] = 0.0;  // wrist_1 (5, 5)
   J[144] = -t55*t57 - t60*t61;  // wrist_2 (0, 0)
   J[145] = t55*t65 + t66*t61 - t67*t68;  // wrist_2 (0, 1)
-  J[146] = t55*t69 - t67*t70 + t61*t71;  // wrist_2 (0, 2)
-  J[147] = t61*t72 - t67*t73 + t55*t74;  // wrist_2 (0, 3)
+  J[146] = t55*t69 + t61*t71 - t67*t70;  // wrist_2 (0, 2)
+  J[147] = t61*t72 + t55*t74 - t67*t73;  // wrist_2 (0, 3)
   J[148] = 0.0;  // wrist_2 (0, 4)
   J[149] = 0.0;  // wrist_2 (0, 5)
   J[150] = t60*t48 + t49*t57;  // wrist_2 (1, 0)
-  J[151] = -t49*t65 - t66*t48 + t50*t68;  // wrist_2 (1, 1)
-  J[152] = t50*t70 - t48*t71 - t49*t69;  // wrist_2 (1, 2)
-  J[153] = -t49*t74 + t50*t73 - t48*t72;  // wrist_2 (1, 3)
+  J[151] = t50*t68 - (t49*t65 + t66*t48);  // wrist_2 (1, 1)
+  J[152] = t50*t70 - (t48*t71 + t49*t69);  // wrist_2 (1, 2)
+  J[153] = t50*t73 - (t49*t74 + t48*t72);  // wrist_2 (1, 3)
   J[154] = 0.0;  // wrist_2 (1, 4)
   J[155] = 0.0;  // wrist_2 (1, 5)
   J[156] = t75*t57 + t60*t76;  // wrist_2 (2, 0)
-  J[157] = -t66*t76 - t75*t65 + t68*t77;  // wrist_2 (2, 1)
-  J[158] = -t71*t76 + t77*t70 - t75*t69;  // wrist_2 (2, 2)
-  J[159] = -t75*t74 - t76*t72 + t77*t73;  // wrist_2 (2, 3)
+  J[157] = t68*t77 - (t66*t76 + t75*t65);  // wrist_2 (2, 1)
+  J[158] = t77*t70 - (t71*t76 + t75*t69);  // wrist_2 (2, 2)
+  J[159] = t77*t73 - (t75*t74 + t76*t72);  // wrist_2 (2, 3)
   J[160] = 0.0;  // wrist_2 (2, 4)
   J[161] = 0.0;  // wrist_2 (2, 5)
   J[162] = t67;  // wrist_2 (3, 0)
@@ -852,7 +790,7 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[169] = t79;  // wrist_2 (4, 1)
   J[170] = t79;  // wrist_2 (4, 2)
   J[171] = t79;  // wrist_2 (4, 3)
-  J[172] = -t50*t50 - t49*t49 - t48*t48;  // wrist_2 (4, 4)
+  J[172] = -(t50*t50 + t49*t49 + t48*t48);  // wrist_2 (4, 4)
   J[173] = 0.0;  // wrist_2 (4, 5)
   J[174] = t80;  // wrist_2 (5, 0)
   J[175] = t81;  // wrist_2 (5, 1)
@@ -967,35 +905,35 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t17 = qd[1]*s_shoulder_lift;
   const double t18 = c_elbow*qd[2];
   const double t19 = qd[2]*s_elbow;
-  const double t20 = t16*c_elbow - t17*s_elbow + c_shoulder_lift*t18 - s_shoulder_lift*t19;
+  const double t20 = t16*c_elbow - t17*s_elbow + (c_shoulder_lift*t18 - s_shoulder_lift*t19);
   const double t21 = t6*t1 + t20*s_shoulder_pan;
   const double t22 = s_shoulder_lift*t18;
   const double t23 = t16*s_elbow;
   const double t24 = c_shoulder_lift*t19;
   const double t25 = c_elbow*t17;
-  const double t26 = t22 + t23 + t24 + t25;
+  const double t26 = t22 + t23 + (t24 + t25);
   const double t27 = t10*t1 + t26*s_shoulder_pan;
   const double t28 = t2*c_wrist_2 + c_shoulder_pan*t3 + t12*t13
-      + (-t14*t11 + t7*t15 + t21*s_wrist_1 + c_wrist_1*t27)*s_wrist_2;
-  const double t29 = -s_shoulder_pan*k_d4*qd[0] - k_d6*t28;
-  const double t30 = t7*t14 - t21*c_wrist_1 + s_wrist_1*t27 + t15*t11;
+      + (t7*t15 - t14*t11 + t21*s_wrist_1 + c_wrist_1*t27)*s_wrist_2;
+  const double t29 = -s_shoulder_pan*(k_d4*qd[0]) - k_d6*t28;
+  const double t30 = t7*t14 + t15*t11 - t21*c_wrist_1 + s_wrist_1*t27;
   const double t31 = t30*k_d5;
   const double t32 = k_a3*t27 + t31;
-  const double t33 = t0*t1 + t29 + t32 + t17*s_shoulder_pan*k_a2;
+  const double t33 = t0*t1 + t17*(s_shoulder_pan*k_a2) + t32 + t29;
   const double t34 = t9 - t8;
   const double t35 = s_wrist_1*t34 + c_wrist_1*t6;
   const double t36 = t35*t13;
-  const double t37 = -t22 - t23 - t24 - t25;
-  const double t38 = s_wrist_2*(c_wrist_1*t20 + t37*s_wrist_1 - t14*t6 + t34*t15);
+  const double t37 = -(t22 + t23 + (t24 + t25));
+  const double t38 = s_wrist_2*(c_wrist_1*t20 + (t34*t15 - t14*t6) + t37*s_wrist_1);
   const double t39 = -(t36 + t38)*k_d6;
   const double t40 = c_shoulder_lift*k_a2;
-  const double t41 = s_wrist_1*t20 + t34*t14 + t15*t6 - t37*c_wrist_1;
+  const double t41 = s_wrist_1*t20 + (t34*t14 + t15*t6) - t37*c_wrist_1;
   const double t42 = k_d5*t41;
   const double t43 = k_a3*t20 + t42;
-  const double t44 = t39 + qd[1]*t40 + t43;
+  const double t44 = t39 + (qd[1]*t40 + t43);
   const double t45 = -c_wrist_1*t34 + s_wrist_1*t6;
   const double t46 = t45*k_d5;
-  const double t47 = -t35*k_d6*s_wrist_2;
+  const double t47 = -t35*(k_d6*s_wrist_2);
   const double t48 = k_a3*t6 + t47;
   const double t49 = t46 + s_shoulder_lift*k_a2 + t48;
   const double t50 = -c_shoulder_pan*t44 + t49*t2;
@@ -1009,33 +947,33 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   const double t58 = -t30*k_d5 + t28*k_d6;
   const double t59 = t12*s_wrist_2 - c_shoulder_pan*c_wrist_2;
   const double t60 = t59*k_d6 - t57*k_d5;
-  const double t61 = t57*t54 + t58*t45 + t30*t55 + t60*t41;
+  const double t61 = t57*t54 + (t30*t55 + t60*t41) + t58*t45;
   const double t62 = t10*c_shoulder_pan;
   const double t63 = t2*t34 + t26*c_shoulder_pan;
   const double t64 = t20*c_shoulder_pan + t2*(-t4 - t5);
   const double t65 = t6*c_shoulder_pan;
   const double t66 = c_wrist_1*t62 + s_wrist_1*t65;
-  const double t67 = -t3*s_shoulder_pan + (-t14*t62 + c_wrist_1*t63 + t64*s_wrist_1 + t65*t15)*s_wrist_2 + c_wrist_2*t1
-      + t66*t13;
-  const double t68 = s_wrist_1*t63 - t64*c_wrist_1 + t65*t14 + t15*t62;
+  const double t67 = c_wrist_2*t1 - t3*s_shoulder_pan + t66*t13
+      + (t65*t15 - t14*t62 + c_wrist_1*t63 + t64*s_wrist_1)*s_wrist_2;
+  const double t68 = s_wrist_1*t63 + (t65*t14 + t15*t62) - t64*c_wrist_1;
   const double t69 = t67*k_d6 - t68*k_d5;
-  const double t70 = k_d4*c_shoulder_pan*qd[0];
+  const double t70 = k_d4*qd[0]*c_shoulder_pan;
   const double t71 = -k_a3*t63 + t70;
-  const double t72 = t69 - k_a2*(c_shoulder_lift*t2 + c_shoulder_pan*t17) + t71;
+  const double t72 = t69 + (t71 - k_a2*(c_shoulder_lift*t2 + c_shoulder_pan*t17));
   const double t73 = -t44*s_shoulder_pan - t49*t1;
   const double t74 = -t52*t1 - t51*s_shoulder_pan;
   const double t75 = -s_shoulder_pan*t54 - t55*t1;
   const double t76 = -c_wrist_1*t65 + s_wrist_1*t62;
   const double t77 = k_d6*(t66*s_wrist_2 + c_wrist_2*s_shoulder_pan) - k_d5*t76;
-  const double t78 = t76*t54 + t69*t45 + t68*t55 + t77*t41;
+  const double t78 = t76*t54 + (t68*t55 + t77*t41) + t69*t45;
   const double t79 = k_d4*s_shoulder_pan;
   const double t80 = t79 - k_a3*t62;
   const double t81 = k_a3*t11;
   const double t82 = t57*k_d5 + (-t59*k_d6 + k_d4*c_shoulder_pan);
-  const double t83 = -t2*(t80 + t77 + c_shoulder_pan*t40) + c_shoulder_pan*t72 - s_shoulder_pan*t33
-      - t1*(t81 + t82 + t0*s_shoulder_pan);
-  const double t84 = -c_shoulder_pan*(t69 + t71) + (t81 + t82)*t1 + (t29 + t32)*s_shoulder_pan + (t80 + t77)*t2;
-  const double t85 = -(t69 + t70)*c_shoulder_pan + t82*t1 + (t79 + t77)*t2 + (t29 + t31)*s_shoulder_pan;
+  const double t83 = c_shoulder_pan*t72 - (t2*(t80 + c_shoulder_pan*t40 + t77) + t1*(t81 + t0*s_shoulder_pan + t82))
+      - s_shoulder_pan*t33;
+  const double t84 = (t81 + t82)*t1 + (t80 + t77)*t2 - c_shoulder_pan*(t69 + t71) + (t29 + t32)*s_shoulder_pan;
+  const double t85 = t82*t1 + (t79 + t77)*t2 - (t69 + t70)*c_shoulder_pan + (t29 + t31)*s_shoulder_pan;
   const double t86 = t30*t77 - t68*t60 + t69*t57 - t58*t76;
   const double t87 = -t36 - t38;
   const double t88 = qd[1] + qd[2] + qd[3];
@@ -1075,10 +1013,10 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[33] = 0.0;  // (5, 3)
   Jd[34] = t41;  // (5, 4)
   Jd[35] = t87;  // (5, 5)
-  Jdqd[0] = qd[2]*t53 - qd[4]*t61 + qd[0]*t33 + qd[3]*t56 + qd[1]*t50;  // v_x
-  Jdqd[1] = qd[1]*t73 + qd[4]*t78 + t75*qd[3] + qd[0]*t72 + qd[2]*t74;  // v_y
-  Jdqd[2] = -qd[3]*t85 + qd[4]*t86 - qd[2]*t84 + qd[1]*t83;  // v_z
-  Jdqd[3] = t88*t1 + qd[5]*t67 - t68*qd[4];  // w_x
+  Jdqd[0] = qd[2]*t53 + qd[3]*t56 + qd[1]*t50 + qd[0]*t33 - qd[4]*t61;  // v_x
+  Jdqd[1] = qd[1]*t73 + t75*qd[3] + qd[2]*t74 + qd[0]*t72 + qd[4]*t78;  // v_y
+  Jdqd[2] = qd[4]*t86 - qd[3]*t85 + (qd[1]*t83 - qd[2]*t84);  // v_z
+  Jdqd[3] = t88*t1 - t68*qd[4] + qd[5]*t67;  // w_x
   Jdqd[4] = t2*t88 - t30*qd[4] + qd[5]*t28;  // w_y
   Jdqd[5] = qd[5]*t87 + qd[4]*t41;  // w_z
 }
@@ -1102,7 +1040,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t0 = -k_a2*c_shoulder_lift;
   const double t1 = c_shoulder_pan*qd[0];
   const double t2 = qd[1]*s_shoulder_lift;
-  const double t3 = t0*t1 + t2*s_shoulder_pan*k_a2;
+  const double t3 = t0*t1 + t2*(s_shoulder_pan*k_a2);
   const double t4 = s_shoulder_pan*qd[0];
   const double t5 = c_shoulder_lift*qd[1];
   const double t6 = c_shoulder_lift*t4 + c_shoulder_pan*t2;
@@ -1118,11 +1056,11 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t16 = qd[2]*s_elbow;
   const double t17 = c_shoulder_lift*t16;
   const double t18 = c_elbow*t2;
-  const double t19 = t14 + t15 + t17 + t18;
+  const double t19 = t14 + t15 + (t17 + t18);
   const double t20 = t12*t1 + t19*s_shoulder_pan;
   const double t21 = k_a3*t20;
   const double t22 = t21 + t3;
-  const double t23 = t5*c_elbow - t2*s_elbow + c_shoulder_lift*t13 - s_shoulder_lift*t16;
+  const double t23 = t5*c_elbow - t2*s_elbow + (c_shoulder_lift*t13 - s_shoulder_lift*t16);
   const double t24 = c_shoulder_lift*s_elbow;
   const double t25 = s_shoulder_lift*c_elbow;
   const double t26 = t24 + t25;
@@ -1133,27 +1071,27 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t31 = k_a3*t26;
   const double t32 = s_shoulder_lift*k_a2;
   const double t33 = t31 + t32;
-  const double t34 = qd[2]*(-k_a3*t23*c_shoulder_pan + k_a3*t4*t26) + qd[1]*(-t30*c_shoulder_pan + t4*t33);
+  const double t34 = qd[2]*(-k_a3*c_shoulder_pan*t23 + k_a3*t4*t26) + qd[1]*(-t30*c_shoulder_pan + t4*t33);
   const double t35 = t11 - t10;
   const double t36 = t4*t35 + t19*c_shoulder_pan;
   const double t37 = k_a3*t36;
   const double t38 = t6*k_a2 + t37;
   const double t39 = t26*t1 + t23*s_shoulder_pan;
-  const double t40 = -k_a3*t39*qd[2] + qd[1]*(-t1*t33 - t30*s_shoulder_pan);
+  const double t40 = -k_a3*qd[2]*t39 + qd[1]*(-t1*t33 - t30*s_shoulder_pan);
   const double t41 = t12*c_shoulder_pan;
   const double t42 = t12*s_shoulder_pan;
   const double t43 = k_a3*t42;
   const double t44 = t0*s_shoulder_pan;
   const double t45 = k_a3*t41;
   const double t46 = -qd[2]*(-k_a3*t4*t41 + k_a3*(c_shoulder_pan*t36 + t42*t1 + t20*s_shoulder_pan))
-      - qd[1]*(s_shoulder_pan*t22 + (t43 + t44)*t1 + c_shoulder_pan*t38 - t4*(t0*c_shoulder_pan + t45));
+      - qd[1]*(s_shoulder_pan*t22 + ((t43 + t44)*t1 - t4*(t0*c_shoulder_pan + t45)) + c_shoulder_pan*t38);
   const double t47 = qd[2]*t1;
   const double t48 = t9 + qd[2]*t4;
   const double t49 = -k_d4*qd[0];
   const double t50 = t49*s_shoulder_pan;
   const double t51 = t21 + t50;
   const double t52 = t51 + t3;
-  const double t53 = k_d4*c_shoulder_pan*qd[0];
+  const double t53 = k_d4*qd[0]*c_shoulder_pan;
   const double t54 = -k_a3*t36;
   const double t55 = t54 + t7;
   const double t56 = t53 + t55;
@@ -1161,18 +1099,18 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t58 = k_d4*s_shoulder_pan;
   const double t59 = t58 - k_a3*t41;
   const double t60 = t59 + c_shoulder_pan*t28;
-  const double t61 = -qd[1]*(-c_shoulder_pan*t56 + (t57 + t43 + t44)*t1 + t4*t60 + t52*s_shoulder_pan)
-      + qd[2]*(-(t57 + t43)*t1 - t4*t59 - t51*s_shoulder_pan + c_shoulder_pan*(t54 + t53));
+  const double t61 = -qd[1]*((t57 + t44 + t43)*t1 + t4*t60 - c_shoulder_pan*t56 + t52*s_shoulder_pan)
+      + qd[2]*(c_shoulder_pan*(t54 + t53) - ((t57 + t43)*t1 + t4*t59 + t51*s_shoulder_pan));
   const double t62 = t47 + qd[3]*t1;
   const double t63 = t4*qd[3];
   const double t64 = t26*s_shoulder_pan;
   const double t65 = s_wrist_1*qd[3];
   const double t66 = c_wrist_1*qd[3];
-  const double t67 = t64*t65 - t39*c_wrist_1 + s_wrist_1*t20 + t66*t42;
+  const double t67 = t64*t65 + t66*t42 - t39*c_wrist_1 + s_wrist_1*t20;
   const double t68 = t67*k_d5;
   const double t69 = t52 + t68;
-  const double t70 = -t14 - t15 - t17 - t18;
-  const double t71 = s_wrist_1*t23 + t35*t65 + t66*t26 - t70*c_wrist_1;
+  const double t70 = -(t14 + t15 + (t17 + t18));
+  const double t71 = s_wrist_1*t23 + (t35*t65 + t66*t26) - t70*c_wrist_1;
   const double t72 = k_d5*t71;
   const double t73 = t27 + t72;
   const double t74 = t29 + t73;
@@ -1182,7 +1120,7 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t78 = t77 + t32;
   const double t79 = t23*c_shoulder_pan + t4*(-t24 - t25);
   const double t80 = t26*c_shoulder_pan;
-  const double t81 = s_wrist_1*t36 - t79*c_wrist_1 + t80*t65 + t66*t41;
+  const double t81 = s_wrist_1*t36 + (t80*t65 + t66*t41) - t79*c_wrist_1;
   const double t82 = -t81*k_d5;
   const double t83 = t53 + t82;
   const double t84 = t83 + t55;
@@ -1191,10 +1129,10 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t87 = t86 + t43;
   const double t88 = -c_wrist_1*t80 + s_wrist_1*t41;
   const double t89 = -k_d5*t88;
-  const double t90 = qd[2]*(-(-s_shoulder_pan*k_d4 + t45 + k_d5*t88)*t4 + t87*t1
-                            + c_shoulder_pan*(c_shoulder_pan*t49 + t81*k_d5 + t37) + s_shoulder_pan*(t51 + t68));
-  const double t91 = -qd[1]*(-c_shoulder_pan*t84 + (t87 + t44)*t1 + t69*s_shoulder_pan + t4*(t60 + t89)) - t90
-      - (t86*t1 + t4*(t58 + t89) + (t50 + t68)*s_shoulder_pan - c_shoulder_pan*t83)*qd[3];
+  const double t90 = qd[2]*(t87*t1 - (t45 - s_shoulder_pan*k_d4 + k_d5*t88)*t4
+                            + c_shoulder_pan*(c_shoulder_pan*t49 + t37 + t81*k_d5) + s_shoulder_pan*(t51 + t68));
+  const double t91 = -(qd[1]*((t87 + t44)*t1 + t4*(t60 + t89) + t69*s_shoulder_pan - c_shoulder_pan*t84) + t90
+                       + (t86*t1 + t4*(t58 + t89) + (t50 + t68)*s_shoulder_pan - c_shoulder_pan*t83)*qd[3]);
   const double t92 = -t81*qd[4] + t62;
   const double t93 = -t67*qd[4] + t48;
   const double t94 = qd[4]*t71;
@@ -1202,53 +1140,48 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t96 = t64*s_wrist_1 + c_wrist_1*t42;
   const double t97 = qd[4]*c_wrist_2;
   const double t98 = t4*c_wrist_2 + c_shoulder_pan*t95 + t96*t97
-      + (-t65*t42 + t64*t66 + t39*s_wrist_1 + c_wrist_1*t20)*s_wrist_2;
+      + (t64*t66 - t65*t42 + t39*s_wrist_1 + c_wrist_1*t20)*s_wrist_2;
   const double t99 = -k_d6*t98 + t68;
   const double t100 = t52 + t99;
   const double t101 = s_wrist_1*t35 + c_wrist_1*t26;
   const double t102 = t101*t97;
-  const double t103 = s_wrist_2*(c_wrist_1*t23 + t70*s_wrist_1 - t65*t26 + t35*t66);
+  const double t103 = s_wrist_2*(c_wrist_1*t23 + (t35*t66 - t65*t26) + t70*s_wrist_1);
   const double t104 = -(t102 + t103)*k_d6;
   const double t105 = t104 + t72;
   const double t106 = -t67*k_d5 + t98*k_d6;
-  const double t107 = -t101*k_d6*s_wrist_2;
+  const double t107 = -t101*(k_d6*s_wrist_2);
   const double t108 = t76 + t107;
   const double t109 = t96*s_wrist_2 - c_shoulder_pan*c_wrist_2;
   const double t110 = t109*k_d6 - t85*k_d5;
   const double t111 = t104 + t73;
   const double t112 = t77 + t107;
-  const double t113 = t104 + t29 + t73;
-  const double t114 = t77 + t107 + t32;
-  const double t115 = t100*qd[0] - qd[4]*(t85*t105 + t106*t75 + t67*t108 + t110*t71)
-      + (-t111*c_shoulder_pan + t4*t112)*qd[2] + qd[3]*(-c_shoulder_pan*t105 + t4*t108)
-      + qd[1]*(-c_shoulder_pan*t113 + t4*t114);
+  const double t113 = t104 + (t29 + t73);
+  const double t114 = t77 + (t107 + t32);
+  const double t115 = t100*qd[0] + qd[1]*(-c_shoulder_pan*t113 + t4*t114)
+      + ((-t111*c_shoulder_pan + t4*t112)*qd[2] + qd[3]*(-c_shoulder_pan*t105 + t4*t108))
+      - qd[4]*(t85*t105 + (t67*t108 + t110*t71) + t106*t75);
   const double t116 = c_wrist_1*t41 + s_wrist_1*t80;
-  const double t117 = -t95*s_shoulder_pan + (-t65*t41 + c_wrist_1*t36 + t79*s_wrist_1 + t80*t66)*s_wrist_2
-      + c_wrist_2*t1 + t116*t97;
+  const double t117 = c_wrist_2*t1 - t95*s_shoulder_pan + t116*t97
+      + (t80*t66 - t65*t41 + c_wrist_1*t36 + t79*s_wrist_1)*s_wrist_2;
   const double t118 = t117*k_d6;
   const double t119 = t118 + t82;
   const double t120 = k_d6*(t116*s_wrist_2 + c_wrist_2*s_shoulder_pan) + t89;
   const double t121 = t118 + t83;
   const double t122 = t121 + t55;
-  const double t123 = qd[2]*(-t112*t1 - t111*s_shoulder_pan) + qd[4]*(t88*t105 + t119*t75 + t81*t108 + t120*t71)
-      + (-s_shoulder_pan*t105 - t108*t1)*qd[3] + qd[1]*(-t113*s_shoulder_pan - t114*t1) + qd[0]*t122;
+  const double t123 = qd[2]*(-t112*t1 - t111*s_shoulder_pan) + (-s_shoulder_pan*t105 - t108*t1)*qd[3]
+      + qd[1]*(-t113*s_shoulder_pan - t114*t1) + qd[0]*t122 + qd[4]*(t88*t105 + (t81*t108 + t120*t71) + t119*t75);
   const double t124 = -t109*k_d6;
-  const double t125 = -qd[2]*(-c_shoulder_pan*(t121 + t54) + (t59 + t120)*t4 + (t124 + t87)*t1
-                              + (t99 + t51)*s_shoulder_pan) + qd[4]*(t67*t120 - t81*t110 + t119*t85 - t106*t88)
-      - qd[3]*((t99 + t50)*s_shoulder_pan + (t58 + t120)*t4 + (t124 + t86)*t1 - t121*c_shoulder_pan)
-      + qd[1]*(-t4*(t120 + t60) + c_shoulder_pan*t122 - t100*s_shoulder_pan - (t124 + t87 + t44)*t1);
-  const double t126 = t8 + qd[5]*t117 + t92;
-  const double t127 = t63 + qd[5]*t98 + t93;
+  const double t125 = qd[4]*(t67*t120 - t81*t110 + t119*t85 - t106*t88)
+      - qd[3]*((t99 + t50)*s_shoulder_pan + ((t58 + t120)*t4 + (t124 + t86)*t1 - t121*c_shoulder_pan))
+      - qd[2]*((t59 + t120)*t4 + (t124 + t87)*t1 - c_shoulder_pan*(t121 + t54) + (t99 + t51)*s_shoulder_pan)
+      + qd[1]*(c_shoulder_pan*t122 - (t4*(t120 + t60) + (t124 + t44 + t87)*t1) - t100*s_shoulder_pan);
+  const double t126 = t8 + t92 + qd[5]*t117;
+  const double t127 = t63 + t93 + qd[5]*t98;
   const double t128 = qd[5]*(-t102 - t103) + t94;
-  Jdqd[0] = 0.0;  // shoulder v_x
-  Jdqd[1] = 0.0;  // shoulder v_y
-  Jdqd[2] = 0.0;  // shoulder v_z
-  Jdqd[3] = 0.0;  // shoulder w_x
-  Jdqd[4] = 0.0;  // shoulder w_y
-  Jdqd[5] = 0.0;  // shoulder w_z
-  Jdqd[6] = t3*qd[0] + qd[1]*(s_shoulder_lift*t4*k_a2 - k_a2*t5*c_shoulder_pan);  // upper_arm v_x
+  for (int i = 0; i <= 5; ++i) Jdqd[i] = 0.0;  // shoulder v_x to shoulder w_z: zero
+  Jdqd[6] = t3*qd[0] + qd[1]*(s_shoulder_lift*k_a2*t4 - k_a2*c_shoulder_pan*t5);  // upper_arm v_x
   Jdqd[7] = -k_a2*qd[1]*(s_shoulder_lift*t1 + t5*s_shoulder_pan) + t7*qd[0];  // upper_arm v_y
-  Jdqd[8] = (c_shoulder_lift*(k1*s_shoulder_pan*t1 - k1*t4*c_shoulder_pan) - k_a2*t2)*qd[1];  // upper_arm v_z
+  Jdqd[8] = (c_shoulder_lift*(k1*s_shoulder_pan*t1 - k1*c_shoulder_pan*t4) - k_a2*t2)*qd[1];  // upper_arm v_z
   Jdqd[9] = t8;  // upper_arm w_x
   Jdqd[10] = t9;  // upper_arm w_y
   Jdqd[11] = 0.0;  // upper_arm w_z
@@ -1264,10 +1197,10 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   Jdqd[21] = t8 + t62;  // wrist_1 w_x
   Jdqd[22] = t63 + t48;  // wrist_1 w_y
   Jdqd[23] = 0.0;  // wrist_1 w_z
-  Jdqd[24] = t69*qd[0] + qd[1]*(-t74*c_shoulder_pan + t4*t78) + qd[3]*(-c_shoulder_pan*k_d5*t71 + t75*t4*k_d5)
-      + qd[2]*(-t73*c_shoulder_pan + t4*t77);  // wrist_2 v_x
-  Jdqd[25] = qd[1]*(-t78*t1 - t74*s_shoulder_pan) + qd[2]*(-t77*t1 - t73*s_shoulder_pan) + t84*qd[0]
-      - (s_shoulder_pan*t71 + t75*t1)*k_d5*qd[3];  // wrist_2 v_y
+  Jdqd[24] = t69*qd[0] + qd[3]*(-c_shoulder_pan*k_d5*t71 + t75*(t4*k_d5)) + qd[2]*(-t73*c_shoulder_pan + t4*t77)
+      + qd[1]*(-t74*c_shoulder_pan + t4*t78);  // wrist_2 v_x
+  Jdqd[25] = qd[1]*(-t78*t1 - t74*s_shoulder_pan) + (qd[2]*(-t77*t1 - t73*s_shoulder_pan)
+      - (s_shoulder_pan*t71 + t75*t1)*(k_d5*qd[3])) + t84*qd[0];  // wrist_2 v_y
   Jdqd[26] = t91;  // wrist_2 v_z
   Jdqd[27] = t8 + t92;  // wrist_2 w_x
   Jdqd[28] = t63 + t93;  // wrist_2 w_y
@@ -1329,7 +1262,7 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach) noex
   const double t21 = target[8]*t20*t17;
   const double t22 = target[10]*t15*t17;
   const double t23 = t19*(-t21 - t22);
-  const double t24 = t19*t18*t20;
+  const double t24 = t19*(t18*t20);
   const double t25 = t24*t24;
   const double t26 = t23*t23 + t25;
   const double t27 = 1.0/std::sqrt((t26 > 0.0 ? t26 : 1.0));
@@ -1349,13 +1282,13 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach) noex
   const double t36 = k6*target[7] - k7*target[6];
   const double t37 = (-k7*target[10] - k8) + k6*target[11];
   const double t38 = k6*target[3] - target[2]*k7;
-  const double t39 = target[5]*t36 + target[9]*t37 + t38*target[1];
+  const double t39 = target[5]*t36 + t38*target[1] + target[9]*t37;
   const double t40 = 0.014569244999999998*target[1];
   const double t41 = 0.014569244999999998*target[5];
   const double t42 = 0.014569244999999998*target[9];
   const double t43 = (t26 > 0.0 ? -t23*t27 : 0.0);
-  const double t44 = t28*t28*t32 + t35 + t28*t39 + (target[0]*(t38 + t40*t28) + (t28*t41 + t36)*target[4]
-                                                    + target[8]*(t37 + t28*t42))*t43;
+  const double t44 = t28*t28*t32 + (t35 + t28*t39) + (target[0]*(t38 + t40*t28) + (t28*t41 + t36)*target[4]
+                                                      + target[8]*(t37 + t28*t42))*t43;
   const double t45 = k2*t44 + k_a2;
   const double t46 = t14*k_a2;
   const double t47 = k10*t44;
@@ -1412,8 +1345,8 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach) noex
   const double t98 = 1.0/std::sqrt((t97 > 0.0 ? t97 : 1.0));
   const double t99 = (t97 > 0.0 ? -t98*t24 : 1.0);
   const double t100 = (t97 > 0.0 ? -t96*t98 : 0.0);
-  const double t101 = (target[8]*(t99*t42 + t37) + target[0]*(t40*t99 + t38) + target[4]*(t99*t41 + t36))*t100 + t99*t39
-      + t99*t99*t32 + t35;
+  const double t101 = (target[8]*(t99*t42 + t37) + target[0]*(t40*t99 + t38) + target[4]*(t99*t41 + t36))*t100
+      + (t99*t39 + t35 + t99*t99*t32);
   const double t102 = 0.010789192950681602 - t101*t101;
   const double t103 = std::sqrt((t102 > 0.0 ? t102 : 0.0));
   const double t104 = -t103*k12;
@@ -1465,20 +1398,20 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach) noex
   const double t150 = t148*target[6] - t149*target[2];
   const double t151 = -t150*t150 + 1.0;
   const double t152 = std::sqrt((t151 > 0.0 ? t151 : 0.0));
-  const double t153 = t152*t150*target[10];
+  const double t153 = t152*(t150*target[10]);
   const double t154 = target[4]*t148 - target[0]*t149;
-  const double t155 = t152*target[8]*t154;
+  const double t155 = t152*(target[8]*t154);
   const double t156 = target[9]*t152;
   const double t157 = t152*t156;
   const double t158 = (t153 + t155)*t157;
-  const double t159 = t157*t154*t156;
+  const double t159 = t157*(t154*t156);
   const double t160 = t159*t159;
   const double t161 = t158*t158 + t160;
   const double t162 = 1.0/std::sqrt((t161 > 0.0 ? t161 : 1.0));
   const double t163 = (t161 > 0.0 ? -t159*t162 : 1.0);
   const double t164 = (t161 > 0.0 ? -t158*t162 : 0.0);
-  const double t165 = ((t163*t42 + t37)*target[8] + target[4]*(t163*t41 + t36) + target[0]*(t40*t163 + t38))*t164 + t35
-      + t39*t163 + t163*t163*t32;
+  const double t165 = ((t163*t42 + t37)*target[8] + target[4]*(t163*t41 + t36) + target[0]*(t40*t163 + t38))*t164
+      + (t35 + t39*t163 + t163*t163*t32);
   const double t166 = k2*t165 + k_a2;
   const double t167 = k10*t165;
   const double t168 = k_a3*t148;
@@ -1533,8 +1466,8 @@ void inverse_kinematics(const double* target, double* q_sol, double* reach) noex
   const double t217 = 1.0/std::sqrt((t216 > 0.0 ? t216 : 1.0));
   const double t218 = (t216 > 0.0 ? -t215*t217 : 0.0);
   const double t219 = (t216 > 0.0 ? t159*t217 : 1.0);
-  const double t220 = t218*(target[8]*(t219*t42 + t37) + (t38 + t40*t219)*target[0] + target[4]*(t219*t41 + t36)) + t35
-      + t219*t219*t32 + t219*t39;
+  const double t220 = t218*(target[8]*(t219*t42 + t37) + (t38 + t40*t219)*target[0] + target[4]*(t219*t41 + t36))
+      + (t35 + t219*t39 + t219*t219*t32);
   const double t221 = 0.010789192950681602 - t220*t220;
   const double t222 = std::sqrt((t221 > 0.0 ? t221 : 0.0));
   const double t223 = -k10*t222;

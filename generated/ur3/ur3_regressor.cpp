@@ -54,7 +54,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t25 = t24*c_elbow;
   const double t26 = t24*s_elbow;
   const double t27 = t18*t23;
-  const double t28 = t27 + t19 + t20;
+  const double t28 = t27 + t20 + t19;
   const double t29 = s_elbow*t5 + t22*qd[2] + c_elbow*t6;
   const double t30 = -t29;
   const double t31 = -t24 + t30;
@@ -70,9 +70,9 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t41 = t37 - t38;
   const double t42 = t18*t18;
   const double t43 = t34 + t42;
-  const double t44 = qd[1]*t0*k_a2 + t16;
+  const double t44 = qd[1]*k_a2*t0 + t16;
   const double t45 = k2*t23;
-  const double t46 = t44 + t29*k2 + t22*t45;
+  const double t46 = t44 + t22*t45 + t29*k2;
   const double t47 = t18*k2;
   const double t48 = -t45*t18 + t23*t47;
   const double t49 = k_a3*t18;
@@ -117,12 +117,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t88 = c_wrist_1*t85 + s_wrist_1*t86;
   const double t89 = c_wrist_1*t77 - s_wrist_1*t80;
   const double t90 = s_wrist_1*t77 + c_wrist_1*t80;
-  const double t91 = t52 + t22*k_a3*t23;
+  const double t91 = t52 + t22*(k_a3*t23);
   const double t92 = -t59*k_d4;
   const double t93 = -t60*k_d4;
-  const double t94 = t91 + t92*t59 - t93*t60;
+  const double t94 = t91 + (t92*t59 - t93*t60);
   const double t95 = -t67*k_d4 - t92*t57;
-  const double t96 = k_a3*t78 + t94*c_wrist_1 - s_wrist_1*t95;
+  const double t96 = k_a3*t78 - s_wrist_1*t95 + t94*c_wrist_1;
   const double t97 = t94*s_wrist_1 + c_wrist_1*t95;
   const double t98 = t60*s_wrist_2 + t59*c_wrist_2;
   const double t99 = qd[4] + t55 + t56;
@@ -131,7 +131,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t102 = -t59*s_wrist_2;
   const double t103 = t60*c_wrist_2;
   const double t104 = t102 + t103;
-  const double t105 = -c_wrist_2*t58 + t67*s_wrist_2 + t104*qd[4];
+  const double t105 = t67*s_wrist_2 + t104*qd[4] - c_wrist_2*t58;
   const double t106 = -t101 + c_wrist_2*t105;
   const double t107 = t104*t98;
   const double t108 = t107*s_wrist_1;
@@ -182,7 +182,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t153 = -c_wrist_2*t152;
   const double t154 = -c_shoulder_lift*k6;
   const double t155 = qd[0]*qd[0];
-  const double t156 = t154 + (c_shoulder_lift*s_shoulder_lift*t155 + qdd[1])*k_a2;
+  const double t156 = t154 + (c_shoulder_lift*t155*s_shoulder_lift + qdd[1])*k_a2;
   const double t157 = -t156*s_elbow;
   const double t158 = s_shoulder_lift*k6;
   const double t159 = (qd[1]*qd[1] + c_shoulder_lift*c_shoulder_lift*t155)*k_a2 + t158;
@@ -190,49 +190,49 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t161 = k_a3*(t18*t18 + t23*t23) + t157 + t160;
   const double t162 = s_elbow*t159;
   const double t163 = t156*c_elbow;
-  const double t164 = t162 - t22*k_a3*t18 + t163 + k_a3*t38;
-  const double t165 = k_d4*t59*t60 - t77*k_d4 - c_wrist_1*t161 + s_wrist_1*t164;
+  const double t164 = t162 + (k_a3*t38 - t22*k_a3*t18) + t163;
+  const double t165 = k_d4*t60*t59 - c_wrist_1*t161 + s_wrist_1*t164 - t77*k_d4;
   const double t166 = s_wrist_2*t165;
   const double t167 = t153 + t166;
   const double t168 = -t167;
   const double t169 = k_d5*t99;
   const double t170 = t104*t169;
-  const double t171 = -k_d5*t105 + t151*k_d4 + t168 + t170;
+  const double t171 = t170 - k_d5*t105 + t151*k_d4 + t168;
   const double t172 = k_d5*t98;
   const double t173 = k_d4*t58;
-  const double t174 = -t60*t57*k_d4 + t173;
+  const double t174 = -t60*k_d4*t57 + t173;
   const double t175 = s_wrist_1*t161 + c_wrist_1*t164;
   const double t176 = t174 + t175;
   const double t177 = t169*t99;
-  const double t178 = t172*t98 + t176 - t177;
+  const double t178 = t172*t98 - t177 + t176;
   const double t179 = -k_d5*t115;
   const double t180 = t179 - t172*t104;
-  const double t181 = -t178*s_wrist_2 + (t100 + t141)*k_d4 + c_wrist_2*t180;
+  const double t181 = c_wrist_2*t180 - t178*s_wrist_2 + (t100 + t141)*k_d4;
   const double t182 = s_wrist_1*t171 + c_wrist_1*t181;
   const double t183 = -t119 - t149*s_wrist_2;
-  const double t184 = c_wrist_1*t171 - s_wrist_1*t181 + k_a3*t183;
+  const double t184 = c_wrist_1*t171 + k_a3*t183 - s_wrist_1*t181;
   const double t185 = -k7*t98;
   const double t186 = t104*t185;
   const double t187 = t100 + t132;
   const double t188 = t187*c_wrist_2 - s_wrist_2*t123;
   const double t189 = -t104*k7;
   const double t190 = t189*t98;
-  const double t191 = -t186 + k_d4*t188 + t190;
+  const double t191 = t190 - t186 + k_d4*t188;
   const double t192 = s_wrist_2*t152;
   const double t193 = c_wrist_2*t165;
   const double t194 = t192 + t193;
   const double t195 = -t194;
-  const double t196 = t185*t99 + t195 - t132*k7;
-  const double t197 = -k7*t105 - t189*t99 + t168;
-  const double t198 = -s_wrist_2*t196 + (t126 + t112)*k_d4 + c_wrist_2*t197;
+  const double t196 = t185*t99 - t132*k7 + t195;
+  const double t197 = t168 - (k7*t105 + t189*t99);
+  const double t198 = (t126 + t112)*k_d4 - s_wrist_2*t196 + c_wrist_2*t197;
   const double t199 = -c_wrist_2*t123 - t187*s_wrist_2;
-  const double t200 = c_wrist_1*t191 - t198*s_wrist_1 + t199*k_a3;
+  const double t200 = c_wrist_1*t191 + t199*k_a3 - t198*s_wrist_1;
   const double t201 = s_wrist_1*t191 + t198*c_wrist_1;
   const double t202 = c_wrist_3*t99 + t98*s_wrist_3;
-  const double t203 = -t105*c_wrist_3 + t115*s_wrist_3 + qd[5]*t202;
+  const double t203 = t115*s_wrist_3 + qd[5]*t202 - t105*c_wrist_3;
   const double t204 = t203*s_wrist_3;
   const double t205 = t99*s_wrist_3 - t98*c_wrist_3;
-  const double t206 = t102 + qd[5] + t103;
+  const double t206 = t102 + (qd[5] + t103);
   const double t207 = t205*t206;
   const double t208 = t207*c_wrist_3;
   const double t209 = t204 + t208;
@@ -247,7 +247,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t218 = t216 - t217;
   const double t219 = t206*t202;
   const double t220 = t219 + t203;
-  const double t221 = -qd[5]*t205 + t105*s_wrist_3 + t115*c_wrist_3;
+  const double t221 = t115*c_wrist_3 - qd[5]*t205 + t105*s_wrist_3;
   const double t222 = -t221;
   const double t223 = t207 + t222;
   const double t224 = t220*s_wrist_3 + c_wrist_3*t223;
@@ -290,11 +290,11 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t261 = s_wrist_1*t257 + c_wrist_1*t259;
   const double t262 = k_d5*t105;
   const double t263 = -t206*k_d6;
-  const double t264 = -(t153 + t166 + t262 - t104*k_d5*t99) - t206*t263;
+  const double t264 = -(t153 - t104*(k_d5*t99) + t262 + t166) - t206*t263;
   const double t265 = -t205*k_d6;
   const double t266 = t264 + t205*t265;
   const double t267 = -k_d6*t231 + t265*t202;
-  const double t268 = t266*s_wrist_3 + k_d5*t223 + t267*c_wrist_3;
+  const double t268 = t266*s_wrist_3 + (k_d5*t223 + t267*c_wrist_3);
   const double t269 = t217 + t234;
   const double t270 = t269*c_wrist_3;
   const double t271 = -t212;
@@ -302,21 +302,21 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t273 = t272*s_wrist_3;
   const double t274 = t263*t202;
   const double t275 = t132*k_d5;
-  const double t276 = t192 + t275 + k_d5*t98*t99 + t193;
-  const double t277 = k_d5*(t104*t104 + t98*t98) + t174 + t175;
+  const double t276 = t192 + k_d5*t99*t98 + t275 + t193;
+  const double t277 = k_d5*(t104*t104 + t98*t98) + t175 + t174;
   const double t278 = t276*s_wrist_3 - t277*c_wrist_3;
-  const double t279 = k_d5*(-t270 + t273) + k_d6*t203 + t274 - t278;
+  const double t279 = k_d5*(-t270 + t273) + (k_d6*t203 + t274) - t278;
   const double t280 = t272*c_wrist_3;
   const double t281 = t269*s_wrist_3;
-  const double t282 = t268*c_wrist_2 - s_wrist_2*t279 + (t280 + t281)*k_d4;
+  const double t282 = t268*c_wrist_2 + (t280 + t281)*k_d4 - s_wrist_2*t279;
   const double t283 = t267*s_wrist_3;
   const double t284 = t266*c_wrist_3;
   const double t285 = -t273 + t270;
   const double t286 = t285*c_wrist_2 - s_wrist_2*t223;
-  const double t287 = -t283 + t284 + t286*k_d4;
+  const double t287 = t284 - t283 + t286*k_d4;
   const double t288 = c_wrist_1*t282 + t287*s_wrist_1;
   const double t289 = -c_wrist_2*t223 - t285*s_wrist_2;
-  const double t290 = t287*c_wrist_1 - s_wrist_1*t282 + t289*k_a3;
+  const double t290 = t287*c_wrist_1 + t289*k_a3 - s_wrist_1*t282;
   const double t291 = -k_d6*t202;
   const double t292 = t264 + t291*t202;
   const double t293 = t292*s_wrist_3;
@@ -328,16 +328,16 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t299 = -t220*s_wrist_2 + t298*c_wrist_2;
   const double t300 = t205*t291 + t231*k_d6;
   const double t301 = t300*c_wrist_3;
-  const double t302 = -t293 + t299*k_d4 + t301;
+  const double t302 = t301 - t293 + t299*k_d4;
   const double t303 = t276*c_wrist_3 + t277*s_wrist_3;
   const double t304 = t205*t263;
-  const double t305 = -t303 + t221*k_d6 - t304 + k_d5*(t295 - t297);
+  const double t305 = t221*k_d6 - t304 + k_d5*(t295 - t297) - t303;
   const double t306 = t220*k_d5 + t300*s_wrist_3 + t292*c_wrist_3;
   const double t307 = t296*s_wrist_3;
   const double t308 = t294*c_wrist_3;
-  const double t309 = -s_wrist_2*t305 + t306*c_wrist_2 + (t307 + t308)*k_d4;
+  const double t309 = (t307 + t308)*k_d4 - s_wrist_2*t305 + t306*c_wrist_2;
   const double t310 = -t298*s_wrist_2 - t220*c_wrist_2;
-  const double t311 = t302*c_wrist_1 - t309*s_wrist_1 + k_a3*t310;
+  const double t311 = t302*c_wrist_1 + k_a3*t310 - t309*s_wrist_1;
   const double t312 = t309*c_wrist_1 + t302*s_wrist_1;
   const double t313 = t101 + t145;
   const double t314 = s_wrist_1*t115 + c_wrist_1*t313;
@@ -347,12 +347,12 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   const double t318 = -t316*c_wrist_2 - t317*s_wrist_2;
   const double t319 = t169*t98;
   const double t320 = -t316*s_wrist_2 + t317*c_wrist_2;
-  const double t321 = -t319 + k_d4*t320 + t195 - t132*k_d5;
+  const double t321 = k_d4*t320 - t319 - t132*k_d5 + t195;
   const double t322 = t104*k_d5;
-  const double t323 = -t176 - t104*t322 + t177;
+  const double t323 = t177 - t104*t322 - t176;
   const double t324 = t179 + t322*t98;
-  const double t325 = t129*k_d4 + t323*c_wrist_2 - t324*s_wrist_2;
-  const double t326 = t318*k_a3 + t321*c_wrist_1 - s_wrist_1*t325;
+  const double t325 = t129*k_d4 - t324*s_wrist_2 + t323*c_wrist_2;
+  const double t326 = t318*k_a3 - s_wrist_1*t325 + t321*c_wrist_1;
   const double t327 = t321*s_wrist_1 + c_wrist_1*t325;
   const double t328 = t32 - t42;
   const double t329 = t27 + t51;
@@ -419,7 +419,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[9] = s_shoulder_lift*(t35*s_elbow + t40) - (-s_elbow*t39 + c_elbow*t35)*c_shoulder_lift;  // (0, 9)
   Y[10] = -c_shoulder_lift*(t41*c_elbow - s_elbow*t43) + s_shoulder_lift*(c_elbow*t43 + t41*s_elbow);  // (0, 10)
   Y[11] = s_shoulder_lift*(-t27*c_elbow + t26) - c_shoulder_lift*(t27*s_elbow + t25);  // (0, 11)
-  Y[12] = -c_shoulder_lift*(c_elbow*t46 - s_elbow*t48 + (t24 + t29)*k_a2)
+  Y[12] = -c_shoulder_lift*(c_elbow*t46 + ((t24 + t29)*k_a2 - s_elbow*t48))
       + s_shoulder_lift*(c_elbow*t48 + s_elbow*t46);  // (0, 12)
   Y[13] = -c_shoulder_lift*(c_elbow*t50 + (-t27 + t51)*k_a2 - s_elbow*t54)
       + s_shoulder_lift*(t50*s_elbow + c_elbow*t54);  // (0, 13)
@@ -429,13 +429,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[17] = -c_shoulder_lift*(c_elbow*t87 - t88*s_elbow) + s_shoulder_lift*(s_elbow*t87 + t88*c_elbow);  // (0, 17)
   Y[18] = -c_shoulder_lift*(t89*c_elbow - t90*s_elbow) + s_shoulder_lift*(c_elbow*t90 + t89*s_elbow);  // (0, 18)
   Y[19] = s_shoulder_lift*(t96*s_elbow + c_elbow*t97) - c_shoulder_lift*
-      (c_elbow*t96 + t78*k_a2 - s_elbow*t97);  // (0, 19)
+      (c_elbow*t96 + (t78*k_a2 - s_elbow*t97));  // (0, 19)
   Y[20] = s_shoulder_lift*(t109*c_elbow + t111*s_elbow) - c_shoulder_lift*(-t109*s_elbow + t111*c_elbow);  // (0, 20)
   Y[21] = s_shoulder_lift*(t124*c_elbow + t125*s_elbow) - c_shoulder_lift*(c_elbow*t125 - t124*s_elbow);  // (0, 21)
   Y[22] = -c_shoulder_lift*(-t136*s_elbow + c_elbow*t137) + s_shoulder_lift*(t136*c_elbow + t137*s_elbow);  // (0, 22)
   Y[23] = s_shoulder_lift*(t143*c_elbow + t144*s_elbow) - c_shoulder_lift*(c_elbow*t144 - t143*s_elbow);  // (0, 23)
   Y[24] = (t147*s_elbow + c_elbow*t148)*s_shoulder_lift - c_shoulder_lift*(c_elbow*t147 - s_elbow*t148);  // (0, 24)
-  Y[25] = -c_shoulder_lift*(-t182*s_elbow + c_elbow*t184 + t183*k_a2)
+  Y[25] = -c_shoulder_lift*(t183*k_a2 - t182*s_elbow + c_elbow*t184)
       + (s_elbow*t184 + c_elbow*t182)*s_shoulder_lift;  // (0, 25)
   Y[26] = s_shoulder_lift*(s_elbow*t200 + c_elbow*t201)
       - c_shoulder_lift*(c_elbow*t200 + t199*k_a2 - s_elbow*t201);  // (0, 26)
@@ -445,7 +445,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[30] = s_shoulder_lift*(t253*s_elbow + c_elbow*t254) - (t253*c_elbow - s_elbow*t254)*c_shoulder_lift;  // (0, 30)
   Y[31] = -c_shoulder_lift*(c_elbow*t260 - t261*s_elbow) + s_shoulder_lift*(s_elbow*t260 + c_elbow*t261);  // (0, 31)
   Y[32] = s_shoulder_lift*(c_elbow*t288 + t290*s_elbow)
-      - c_shoulder_lift*(-s_elbow*t288 + t290*c_elbow + t289*k_a2);  // (0, 32)
+      - c_shoulder_lift*(t289*k_a2 - s_elbow*t288 + t290*c_elbow);  // (0, 32)
   Y[33] = -c_shoulder_lift*(c_elbow*t311 + t310*k_a2 - s_elbow*t312)
       + s_shoulder_lift*(t311*s_elbow + c_elbow*t312);  // (0, 33)
   Y[34] = -c_shoulder_lift*(-t314*s_elbow + t315*c_elbow) + s_shoulder_lift*(c_elbow*t314 + t315*s_elbow);  // (0, 34)
@@ -470,30 +470,24 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[52] = t336;  // (1, 16)
   Y[53] = t337;  // (1, 17)
   Y[54] = t69;  // (1, 18)
-  Y[55] = (c_elbow*t339 - (t73 + c_wrist_1*t338)*s_elbow)*k_a2 + t340 + t341;  // (1, 19)
+  Y[55] = (c_elbow*t339 - (t73 + c_wrist_1*t338)*s_elbow)*k_a2 + (t340 + t341);  // (1, 19)
   Y[56] = t343;  // (1, 20)
   Y[57] = t344;  // (1, 21)
   Y[58] = t345;  // (1, 22)
   Y[59] = t346;  // (1, 23)
   Y[60] = t348;  // (1, 24)
   Y[61] = t351 + t352 + (-(s_wrist_1*t134 + t151*c_wrist_1)*s_elbow + c_elbow*t350)*k_a2;  // (1, 25)
-  Y[62] = k_a2*(t355*c_elbow - (c_wrist_1*t188 + s_wrist_1*t354)*s_elbow) + t356 + t358;  // (1, 26)
+  Y[62] = k_a2*(t355*c_elbow - (c_wrist_1*t188 + s_wrist_1*t354)*s_elbow) + (t356 + t358);  // (1, 26)
   Y[63] = t359;  // (1, 27)
   Y[64] = t360;  // (1, 28)
   Y[65] = t361;  // (1, 29)
   Y[66] = t362;  // (1, 30)
   Y[67] = t363;  // (1, 31)
-  Y[68] = t364 + (-(t365*s_wrist_1 + t286*c_wrist_1)*s_elbow + c_elbow*t366)*k_a2 + t368;  // (1, 32)
-  Y[69] = (c_elbow*t370 - (c_wrist_1*t299 + s_wrist_1*t369)*s_elbow)*k_a2 + t371 + t373;  // (1, 33)
+  Y[68] = t364 + t368 + (-(t365*s_wrist_1 + t286*c_wrist_1)*s_elbow + c_elbow*t366)*k_a2;  // (1, 32)
+  Y[69] = (c_elbow*t370 - (c_wrist_1*t299 + s_wrist_1*t369)*s_elbow)*k_a2 + (t371 + t373);  // (1, 33)
   Y[70] = t374;  // (1, 34)
   Y[71] = t375 + t380 + k_a2*(-s_elbow*(c_wrist_1*t320 + s_wrist_1*t377) + c_elbow*t378);  // (1, 35)
-  Y[72] = 0.0;  // (2, 0)
-  Y[73] = 0.0;  // (2, 1)
-  Y[74] = 0.0;  // (2, 2)
-  Y[75] = 0.0;  // (2, 3)
-  Y[76] = 0.0;  // (2, 4)
-  Y[77] = 0.0;  // (2, 5)
-  Y[78] = 0.0;  // (2, 6)
+  for (int i = 72; i <= 78; ++i) Y[i] = 0.0;  // (2, 0) to (2, 6): zero
   Y[79] = t36;  // (2, 7)
   Y[80] = t328;  // (2, 8)
   Y[81] = t329;  // (2, 9)
@@ -523,20 +517,7 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[105] = t371 + t373;  // (2, 33)
   Y[106] = t374;  // (2, 34)
   Y[107] = t375 + t380;  // (2, 35)
-  Y[108] = 0.0;  // (3, 0)
-  Y[109] = 0.0;  // (3, 1)
-  Y[110] = 0.0;  // (3, 2)
-  Y[111] = 0.0;  // (3, 3)
-  Y[112] = 0.0;  // (3, 4)
-  Y[113] = 0.0;  // (3, 5)
-  Y[114] = 0.0;  // (3, 6)
-  Y[115] = 0.0;  // (3, 7)
-  Y[116] = 0.0;  // (3, 8)
-  Y[117] = 0.0;  // (3, 9)
-  Y[118] = 0.0;  // (3, 10)
-  Y[119] = 0.0;  // (3, 11)
-  Y[120] = 0.0;  // (3, 12)
-  Y[121] = 0.0;  // (3, 13)
+  for (int i = 108; i <= 121; ++i) Y[i] = 0.0;  // (3, 0) to (3, 13): zero
   Y[122] = t68;  // (3, 14)
   Y[123] = t335;  // (3, 15)
   Y[124] = t336;  // (3, 16)
@@ -559,32 +540,13 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[141] = t372 + t371;  // (3, 33)
   Y[142] = t374;  // (3, 34)
   Y[143] = t375 + t379;  // (3, 35)
-  Y[144] = 0.0;  // (4, 0)
-  Y[145] = 0.0;  // (4, 1)
-  Y[146] = 0.0;  // (4, 2)
-  Y[147] = 0.0;  // (4, 3)
-  Y[148] = 0.0;  // (4, 4)
-  Y[149] = 0.0;  // (4, 5)
-  Y[150] = 0.0;  // (4, 6)
-  Y[151] = 0.0;  // (4, 7)
-  Y[152] = 0.0;  // (4, 8)
-  Y[153] = 0.0;  // (4, 9)
-  Y[154] = 0.0;  // (4, 10)
-  Y[155] = 0.0;  // (4, 11)
-  Y[156] = 0.0;  // (4, 12)
-  Y[157] = 0.0;  // (4, 13)
-  Y[158] = 0.0;  // (4, 14)
-  Y[159] = 0.0;  // (4, 15)
-  Y[160] = 0.0;  // (4, 16)
-  Y[161] = 0.0;  // (4, 17)
-  Y[162] = 0.0;  // (4, 18)
-  Y[163] = 0.0;  // (4, 19)
+  for (int i = 144; i <= 163; ++i) Y[i] = 0.0;  // (4, 0) to (4, 19): zero
   Y[164] = t117;  // (4, 20)
   Y[165] = -(t105 + t376);  // (4, 21)
   Y[166] = -(t353 + t126);  // (4, 22)
   Y[167] = -t187;  // (4, 23)
   Y[168] = t107;  // (4, 24)
-  Y[169] = -(t167 + t262 - t170);  // (4, 25)
+  Y[169] = -(t167 + (t262 - t170));  // (4, 25)
   Y[170] = -(-t190 + t186);  // (4, 26)
   Y[171] = -(t256 - t204);  // (4, 27)
   Y[172] = -(-t227 + t226);  // (4, 28)
@@ -594,41 +556,15 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[176] = -(t283 - t284);  // (4, 32)
   Y[177] = -(t293 - t301);  // (4, 33)
   Y[178] = t115;  // (4, 34)
-  Y[179] = -(t194 + t319 + t275);  // (4, 35)
-  Y[180] = 0.0;  // (5, 0)
-  Y[181] = 0.0;  // (5, 1)
-  Y[182] = 0.0;  // (5, 2)
-  Y[183] = 0.0;  // (5, 3)
-  Y[184] = 0.0;  // (5, 4)
-  Y[185] = 0.0;  // (5, 5)
-  Y[186] = 0.0;  // (5, 6)
-  Y[187] = 0.0;  // (5, 7)
-  Y[188] = 0.0;  // (5, 8)
-  Y[189] = 0.0;  // (5, 9)
-  Y[190] = 0.0;  // (5, 10)
-  Y[191] = 0.0;  // (5, 11)
-  Y[192] = 0.0;  // (5, 12)
-  Y[193] = 0.0;  // (5, 13)
-  Y[194] = 0.0;  // (5, 14)
-  Y[195] = 0.0;  // (5, 15)
-  Y[196] = 0.0;  // (5, 16)
-  Y[197] = 0.0;  // (5, 17)
-  Y[198] = 0.0;  // (5, 18)
-  Y[199] = 0.0;  // (5, 19)
-  Y[200] = 0.0;  // (5, 20)
-  Y[201] = 0.0;  // (5, 21)
-  Y[202] = 0.0;  // (5, 22)
-  Y[203] = 0.0;  // (5, 23)
-  Y[204] = 0.0;  // (5, 24)
-  Y[205] = 0.0;  // (5, 25)
-  Y[206] = 0.0;  // (5, 26)
+  Y[179] = -(t194 + (t319 + t275));  // (4, 35)
+  for (int i = 180; i <= 206; ++i) Y[i] = 0.0;  // (5, 0) to (5, 26): zero
   Y[207] = t271;  // (5, 27)
   Y[208] = -(t217 - t216);  // (5, 28)
   Y[209] = -(t203 - t219);  // (5, 29)
   Y[210] = -(t207 + t221);  // (5, 30)
   Y[211] = t231;  // (5, 31)
-  Y[212] = -(-k_d6*t203 - t274 + t278);  // (5, 32)
-  Y[213] = -(-t221*k_d6 + t303 + t304);  // (5, 33)
+  Y[212] = -(t278 - (k_d6*t203 + t274));  // (5, 32)
+  Y[213] = -(t304 - t221*k_d6 + t303);  // (5, 33)
   Y[214] = 0.0;  // (5, 34)
   Y[215] = 0.0;  // (5, 35)
 }
@@ -685,8 +621,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t27 = t8*k0;
   const double t28 = t19*k0;
   const double t29 = c_shoulder_lift*c_shoulder_lift;
-  const double t30 = 0.25*(-((t10*k0 - t27*t9)*s_shoulder_lift - k1*s_shoulder_lift*t10)
-                           + s_shoulder_lift*(c_shoulder_lift*t4*k0 - t0*t28) - k1*t20*t4) + k0*t29*qdd_r[0];
+  const double t30 = 0.25*(s_shoulder_lift*(c_shoulder_lift*(t4*k0) - t0*t28) - k1*t4*t20
+                           - ((t10*k0 - t27*t9)*s_shoulder_lift - k1*s_shoulder_lift*t10)) + k0*qdd_r[0]*t29;
   const double t31 = s_shoulder_lift*k3;
   const double t32 = c_shoulder_lift*qdd_r[0];
   const double t33 = -t15*c_elbow - s_elbow*t32;
@@ -713,20 +649,20 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t54 = t52 + t53;
   const double t55 = s_elbow*t49;
   const double t56 = c_elbow*t39;
-  const double t57 = s_shoulder_lift*(-t40 - c_elbow*t45) - (-c_shoulder_lift*(-t50 + t54*s_elbow)
-      + s_shoulder_lift*(-t55 - c_elbow*t54)) - c_shoulder_lift*(-t56 + s_elbow*t45);
+  const double t57 = s_shoulder_lift*(-t40 - c_elbow*t45) - c_shoulder_lift*(-t56 + s_elbow*t45)
+      - (-c_shoulder_lift*(-t50 + t54*s_elbow) + s_shoulder_lift*(-t55 - c_elbow*t54));
   const double t58 = t51*t48;
-  const double t59 = t52 + t58 + t53;
-  const double t60 = c_elbow*t13 + t46*t47 + t10*s_elbow;
+  const double t59 = t52 + (t58 + t53);
+  const double t60 = c_elbow*t13 + t10*s_elbow + t46*t47;
   const double t61 = -t60;
   const double t62 = t61 - t49;
   const double t63 = t36*t42;
-  const double t64 = t63 + t43 + t44;
+  const double t64 = t63 + t44 + t43;
   const double t65 = t5*s_elbow + c_elbow*t16 + t35*t38;
   const double t66 = -t65;
   const double t67 = -t39 + t66;
-  const double t68 = -(-c_shoulder_lift*(c_elbow*t59 - t62*s_elbow) + s_shoulder_lift*(t59*s_elbow + c_elbow*t62))
-      - c_shoulder_lift*(c_elbow*t64 - s_elbow*t67) + s_shoulder_lift*(c_elbow*t67 + s_elbow*t64);
+  const double t68 = s_shoulder_lift*(c_elbow*t67 + s_elbow*t64) - c_shoulder_lift*(c_elbow*t64 - s_elbow*t67)
+      - (-c_shoulder_lift*(c_elbow*t59 - t62*s_elbow) + s_shoulder_lift*(t59*s_elbow + c_elbow*t62));
   const double t69 = t15*s_elbow - c_elbow*t32;
   const double t70 = qdd_r[1] + qdd_r[2];
   const double t71 = c_elbow*t70;
@@ -753,11 +689,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t91 = t42*t42;
   const double t92 = t91 + t74;
   const double t93 = -t78;
-  const double t94 = -(s_shoulder_lift*(t88 + c_elbow*t90) - c_shoulder_lift*(-s_elbow*t90 + t85))
-      + s_shoulder_lift*(c_elbow*t92 + t93) - c_shoulder_lift*(-t92*s_elbow + t77);
+  const double t94 = s_shoulder_lift*(c_elbow*t92 + t93) - c_shoulder_lift*(-t92*s_elbow + t77)
+      - (s_shoulder_lift*(t88 + c_elbow*t90) - c_shoulder_lift*(-s_elbow*t90 + t85));
   const double t95 = (t40 - c_elbow*t63)*s_shoulder_lift - c_shoulder_lift*(t56 + s_elbow*t63)
       - (-c_shoulder_lift*(s_elbow*t58 + t50) + s_shoulder_lift*(-c_elbow*t58 + t55));
-  const double t96 = -k_a2*c_shoulder_lift*qdd_r[0];
+  const double t96 = -k_a2*qdd_r[0]*c_shoulder_lift;
   const double t97 = k5*t69 + t96;
   const double t98 = t41*k5;
   const double t99 = t1*t98;
@@ -767,13 +703,13 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t103 = t38*t100 + t102 + k5*t65;
   const double t104 = t13*k3;
   const double t105 = k5*t48;
-  const double t106 = t104 + t60*k5 + t46*t105;
+  const double t106 = t104 + t46*t105 + t60*k5;
   const double t107 = t7*t98;
   const double t108 = -t51*t105 + t107*t48;
-  const double t109 = -c_shoulder_lift*(-t101*s_elbow + c_elbow*t103 + (t65 + t39)*k_a2)
-      + s_shoulder_lift*(t103*s_elbow + t101*c_elbow) - (s_shoulder_lift*(t106*s_elbow + t108*c_elbow)
-                                                         - c_shoulder_lift*(-t108*s_elbow + (t60 + t49)*k_a2
-      + c_elbow*t106));
+  const double t109 = s_shoulder_lift*(t103*s_elbow + t101*c_elbow)
+      - c_shoulder_lift*((t65 + t39)*k_a2 - t101*s_elbow + c_elbow*t103)
+      - (s_shoulder_lift*(t106*s_elbow + t108*c_elbow) - c_shoulder_lift*
+         ((t60 + t49)*k_a2 - t108*s_elbow + c_elbow*t106));
   const double t110 = t104 + k_a3*t60;
   const double t111 = k_a3*t7;
   const double t112 = t37*t111;
@@ -788,10 +724,10 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t121 = t37*t117;
   const double t122 = t120 + t36*t121;
   const double t123 = -t45;
-  const double t124 = -(-c_shoulder_lift*(-t113*s_elbow + c_elbow*t115 + (t116 - t58)*k_a2)
-                        + s_shoulder_lift*(t115*s_elbow + c_elbow*t113))
-      - c_shoulder_lift*(t119*c_elbow - t122*s_elbow + (t123 - t63)*k_a2)
-      + s_shoulder_lift*(t119*s_elbow + c_elbow*t122);
+  const double t124 = s_shoulder_lift*(t119*s_elbow + c_elbow*t122)
+      - c_shoulder_lift*(t119*c_elbow + (t123 - t63)*k_a2 - t122*s_elbow)
+      - (-c_shoulder_lift*((t116 - t58)*k_a2 - t113*s_elbow + c_elbow*t115)
+         + s_shoulder_lift*(t115*s_elbow + c_elbow*t113));
   const double t125 = k_a3*t69 + t96;
   const double t126 = -k_a3*t33;
   const double t127 = c_wrist_1*t38 - t42*s_wrist_1;
@@ -801,7 +737,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t131 = s_wrist_1*t38;
   const double t132 = t42*c_wrist_1;
   const double t133 = t131 + t132;
-  const double t134 = c_wrist_1*t45 + s_wrist_1*t65 + t133*t128;
+  const double t134 = c_wrist_1*t45 + (s_wrist_1*t65 + t133*t128);
   const double t135 = -c_wrist_1*t130 + s_wrist_1*t134;
   const double t136 = -c_wrist_1*t134 - s_wrist_1*t130;
   const double t137 = -qd_r[3] + qd[3];
@@ -811,7 +747,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t141 = s_wrist_1*t46;
   const double t142 = c_wrist_1*t51;
   const double t143 = t141 + t142;
-  const double t144 = c_wrist_1*t54 + t143*t137 + t60*s_wrist_1;
+  const double t144 = c_wrist_1*t54 + (t143*t137 + t60*s_wrist_1);
   const double t145 = -t140*s_wrist_1 - c_wrist_1*t144;
   const double t146 = s_wrist_1*t144 - t140*c_wrist_1;
   const double t147 = (s_elbow*t135 + c_elbow*t136)*s_shoulder_lift - c_shoulder_lift*(c_elbow*t135 - s_elbow*t136)
@@ -844,13 +780,12 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t173 = c_wrist_1*t170;
   const double t174 = -t173;
   const double t175 = s_wrist_1*t169 + t174;
-  const double t176 = -c_shoulder_lift*(t163*c_elbow - t166*s_elbow)
-      - (s_shoulder_lift*(s_elbow*t172 + c_elbow*t175) - c_shoulder_lift*(-s_elbow*t175 + c_elbow*t172))
-      + s_shoulder_lift*(t163*s_elbow + c_elbow*t166);
+  const double t176 = s_shoulder_lift*(t163*s_elbow + c_elbow*t166) - c_shoulder_lift*(t163*c_elbow - t166*s_elbow)
+      - (s_shoulder_lift*(s_elbow*t172 + c_elbow*t175) - c_shoulder_lift*(-s_elbow*t175 + c_elbow*t172));
   const double t177 = -t144;
   const double t178 = t138*t143;
   const double t179 = t177 - t178;
-  const double t180 = t137*t139 - s_wrist_1*t54 + t60*c_wrist_1;
+  const double t180 = t137*t139 + t60*c_wrist_1 - s_wrist_1*t54;
   const double t181 = t180 + t140;
   const double t182 = t179*c_wrist_1 - s_wrist_1*t181;
   const double t183 = c_wrist_1*t181 + t179*s_wrist_1;
@@ -863,8 +798,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t190 = t130 + t189;
   const double t191 = s_wrist_1*t186 + c_wrist_1*t190;
   const double t192 = c_wrist_1*t186 - s_wrist_1*t190;
-  const double t193 = -(-c_shoulder_lift*(t182*c_elbow - s_elbow*t183) + s_shoulder_lift*(c_elbow*t183 + t182*s_elbow))
-      + s_shoulder_lift*(c_elbow*t191 + t192*s_elbow) - c_shoulder_lift*(t192*c_elbow - s_elbow*t191);
+  const double t193 = s_shoulder_lift*(c_elbow*t191 + t192*s_elbow)
+      - (-c_shoulder_lift*(t182*c_elbow - s_elbow*t183) + s_shoulder_lift*(c_elbow*t183 + t182*s_elbow))
+      - c_shoulder_lift*(t192*c_elbow - s_elbow*t191);
   const double t194 = -s_wrist_1*t33 + c_wrist_1*t69;
   const double t195 = c_wrist_1*t194;
   const double t196 = t195 - t150;
@@ -878,7 +814,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t204 = -t203 + t168;
   const double t205 = -s_wrist_1*t204 + t173;
   const double t206 = c_wrist_1*t204 + t171;
-  const double t207 = -c_shoulder_lift*(c_elbow*t201 - s_elbow*t202) + s_shoulder_lift*(c_elbow*t202 + t201*s_elbow)
+  const double t207 = s_shoulder_lift*(c_elbow*t202 + t201*s_elbow) - c_shoulder_lift*(c_elbow*t201 - s_elbow*t202)
       - (-(t205*c_elbow - s_elbow*t206)*c_shoulder_lift + s_shoulder_lift*(c_elbow*t206 + t205*s_elbow));
   const double t208 = c_wrist_1*t189;
   const double t209 = -t184*s_wrist_1 + t208;
@@ -888,26 +824,26 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t213 = c_wrist_1*t178 + t212;
   const double t214 = t180*c_wrist_1;
   const double t215 = -s_wrist_1*t178 + t214;
-  const double t216 = -c_shoulder_lift*(c_elbow*t209 - s_elbow*t211)
-      - (s_shoulder_lift*(t213*c_elbow + s_elbow*t215) - c_shoulder_lift*(-t213*s_elbow + c_elbow*t215))
-      + s_shoulder_lift*(t209*s_elbow + c_elbow*t211);
-  const double t217 = t110 + k_a3*t46*t48;
+  const double t216 = s_shoulder_lift*(t209*s_elbow + c_elbow*t211)
+      - (c_shoulder_lift*(c_elbow*t209 - s_elbow*t211) + (s_shoulder_lift*(t213*c_elbow + s_elbow*t215)
+                                                          - c_shoulder_lift*(-t213*s_elbow + c_elbow*t215)));
+  const double t217 = t110 + k_a3*t48*t46;
   const double t218 = -k_d4*t139;
   const double t219 = -t138*k_d4;
-  const double t220 = t217 + t218*t139 - t138*t219;
+  const double t220 = t217 + (t218*t139 - t138*t219);
   const double t221 = t143*t218;
-  const double t222 = k_a3*t181 + t220*c_wrist_1 + s_wrist_1*t221;
+  const double t222 = k_a3*t181 + s_wrist_1*t221 + t220*c_wrist_1;
   const double t223 = -c_wrist_1*t221 + t220*s_wrist_1;
   const double t224 = -t127*k_d4;
   const double t225 = t133*t224;
   const double t226 = t120 + t36*k_a3*t38;
   const double t227 = -t129*k_d4;
-  const double t228 = t226 - t129*t227 + t127*t224;
+  const double t228 = t226 + (t127*t224 - t129*t227);
   const double t229 = -t225*c_wrist_1 + s_wrist_1*t228;
   const double t230 = t225*s_wrist_1 + c_wrist_1*t228 + k_a3*t190;
-  const double t231 = -(s_shoulder_lift*(t222*s_elbow + c_elbow*t223)
-                        - c_shoulder_lift*(t181*k_a2 + t222*c_elbow - s_elbow*t223))
-      + s_shoulder_lift*(c_elbow*t229 + t230*s_elbow) - c_shoulder_lift*(-s_elbow*t229 + t190*k_a2 + c_elbow*t230);
+  const double t231 = s_shoulder_lift*(c_elbow*t229 + t230*s_elbow)
+      - c_shoulder_lift*(t190*k_a2 - s_elbow*t229 + c_elbow*t230)
+      - (s_shoulder_lift*(t222*s_elbow + c_elbow*t223) - c_shoulder_lift*(t181*k_a2 - s_elbow*t223 + t222*c_elbow));
   const double t232 = -t151*k_d4;
   const double t233 = c_wrist_1*t232 + s_wrist_1*t125;
   const double t234 = k_a3*t194 - s_wrist_1*t232 + c_wrist_1*t125;
@@ -917,7 +853,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t238 = c_wrist_1*t236;
   const double t239 = t129*s_wrist_2 + t127*c_wrist_2;
   const double t240 = qd[4] + qd_r[4];
-  const double t241 = t131 + t132 + t240;
+  const double t241 = t131 + t240 + t132;
   const double t242 = t239*t241;
   const double t243 = t242*s_wrist_2;
   const double t244 = t129*c_wrist_2;
@@ -945,7 +881,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t266 = -t259 - s_wrist_1*t265;
   const double t267 = t258*s_wrist_1;
   const double t268 = c_wrist_1*t265 - t267;
-  const double t269 = -c_shoulder_lift*(-t251*s_elbow + t253*c_elbow) + (t253*s_elbow + t251*c_elbow)*s_shoulder_lift
+  const double t269 = (t253*s_elbow + t251*c_elbow)*s_shoulder_lift - c_shoulder_lift*(-t251*s_elbow + t253*c_elbow)
       - (-c_shoulder_lift*(t266*c_elbow - t268*s_elbow) + s_shoulder_lift*(t266*s_elbow + c_elbow*t268));
   const double t270 = -c_wrist_1*t235;
   const double t271 = qdd_r[4] + t194;
@@ -1014,9 +950,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t332 = -t328*s_wrist_2 + c_wrist_2*t331;
   const double t333 = c_wrist_1*t327 - s_wrist_1*t332;
   const double t334 = s_wrist_1*t327 + c_wrist_1*t332;
-  const double t335 = -(c_elbow*t323 - s_elbow*t324)*c_shoulder_lift
-      - (-c_shoulder_lift*(t333*c_elbow - s_elbow*t334) + s_shoulder_lift*(c_elbow*t334 + t333*s_elbow))
-      + s_shoulder_lift*(s_elbow*t323 + c_elbow*t324);
+  const double t335 = s_shoulder_lift*(s_elbow*t323 + c_elbow*t324) - (c_elbow*t323 - s_elbow*t324)*c_shoulder_lift
+      - (-c_shoulder_lift*(t333*c_elbow - s_elbow*t334) + s_shoulder_lift*(c_elbow*t334 + t333*s_elbow));
   const double t336 = c_wrist_1*t308;
   const double t337 = s_wrist_2*t271;
   const double t338 = -s_wrist_1*t337;
@@ -1038,8 +973,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t354 = c_wrist_2*t352 - t353*s_wrist_2;
   const double t355 = t351*c_wrist_1 - s_wrist_1*t354;
   const double t356 = c_wrist_1*t354 + t351*s_wrist_1;
-  const double t357 = -(-c_shoulder_lift*(-t348*s_elbow + c_elbow*t349) + s_shoulder_lift*(t348*c_elbow + s_elbow*t349))
-      + s_shoulder_lift*(s_elbow*t355 + c_elbow*t356) - c_shoulder_lift*(c_elbow*t355 - s_elbow*t356);
+  const double t357 = s_shoulder_lift*(s_elbow*t355 + c_elbow*t356)
+      - (-c_shoulder_lift*(-t348*s_elbow + c_elbow*t349) + s_shoulder_lift*(t348*c_elbow + s_elbow*t349))
+      - c_shoulder_lift*(c_elbow*t355 - s_elbow*t356);
   const double t358 = t278*c_wrist_2;
   const double t359 = -t315*s_wrist_2;
   const double t360 = -t358 + t359;
@@ -1050,7 +986,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t365 = t363 - t364;
   const double t366 = t365*c_wrist_1 + t267;
   const double t367 = -t365*s_wrist_1 + t259;
-  const double t368 = -c_shoulder_lift*(c_elbow*t361 - t362*s_elbow) + s_shoulder_lift*(t361*s_elbow + c_elbow*t362)
+  const double t368 = s_shoulder_lift*(t361*s_elbow + c_elbow*t362) - c_shoulder_lift*(c_elbow*t361 - t362*s_elbow)
       - (s_shoulder_lift*(c_elbow*t366 + s_elbow*t367) - c_shoulder_lift*(c_elbow*t367 - s_elbow*t366));
   const double t369 = s_wrist_2*t308;
   const double t370 = s_wrist_1*t369;
@@ -1067,8 +1003,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t381 = k_a3*(t51*t51 + t48*t48) + t376 + t380;
   const double t382 = t379*s_elbow;
   const double t383 = c_elbow*t375;
-  const double t384 = t382 - k_a3*t83 + t383;
-  const double t385 = -t381*c_wrist_1 + s_wrist_1*t384 - t180*k_d4 + t138*k_d4*t139;
+  const double t384 = t382 + (t383 - k_a3*t83);
+  const double t385 = s_wrist_1*t384 + t138*k_d4*t139 - t381*c_wrist_1 - t180*k_d4;
   const double t386 = s_wrist_2*t385;
   const double t387 = t217 - k_d4*(t143*t143 + t139*t139);
   const double t388 = -t387*c_wrist_2;
@@ -1079,21 +1015,21 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t393 = t295 + t325;
   const double t394 = s_wrist_2*t293;
   const double t395 = t393*c_wrist_2 - t394;
-  const double t396 = t390 + t392 + k_d4*t395 - t264*k_d5;
+  const double t396 = t390 + (t392 - t264*k_d5 + k_d4*t395);
   const double t397 = t391*t261;
   const double t398 = k_d4*t144;
   const double t399 = c_wrist_1*t384;
-  const double t400 = (-t138*t143*k_d4 + t398) + t399;
+  const double t400 = (-t138*k_d4*t143 + t398) + t399;
   const double t401 = t381*s_wrist_1;
   const double t402 = t400 + t401;
   const double t403 = k_d5*t257;
-  const double t404 = -t397 + t402 + t257*t403;
+  const double t404 = t257*t403 - t397 + t402;
   const double t405 = -t180*k_d5;
   const double t406 = -t256*t403 + t405;
-  const double t407 = -s_wrist_2*t404 + c_wrist_2*t406 + k_d4*(t343 + t262);
+  const double t407 = c_wrist_2*t406 + k_d4*(t343 + t262) - s_wrist_2*t404;
   const double t408 = s_wrist_1*t396 + t407*c_wrist_1;
   const double t409 = -t393*s_wrist_2 - t294;
-  const double t410 = c_wrist_1*t396 - s_wrist_1*t407 + k_a3*t409;
+  const double t410 = c_wrist_1*t396 + k_a3*t409 - s_wrist_1*t407;
   const double t411 = t226 - (t127*t127 + t133*t133)*k_d4;
   const double t412 = -c_wrist_2*t411;
   const double t413 = t1*t1;
@@ -1101,11 +1037,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t415 = t414*s_elbow;
   const double t416 = t372 + t374*t413;
   const double t417 = c_elbow*t416;
-  const double t418 = t415 - k_a3*t76 + t417;
+  const double t418 = t415 + (t417 - k_a3*t76);
   const double t419 = c_elbow*t414;
   const double t420 = -t416*s_elbow;
   const double t421 = t419 + t420 + k_a3*(t42*t42 + t36*t36);
-  const double t422 = t127*t129*k_d4 + s_wrist_1*t418 - t421*c_wrist_1 - k_d4*t189;
+  const double t422 = t127*(t129*k_d4) + s_wrist_1*t418 - t421*c_wrist_1 - k_d4*t189;
   const double t423 = t422*s_wrist_2;
   const double t424 = t412 + t423;
   const double t425 = -t424;
@@ -1114,25 +1050,25 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t428 = t286*s_wrist_2;
   const double t429 = t282 + t320;
   const double t430 = -t428 + c_wrist_2*t429;
-  const double t431 = t425 + t427 + t430*k_d4 - t247*k_d5;
+  const double t431 = t425 + (t427 - t247*k_d5) + t430*k_d4;
   const double t432 = t239*k_d5;
   const double t433 = -k_d5*t189;
   const double t434 = -t432*t246 + t433;
   const double t435 = t421*s_wrist_1;
-  const double t436 = -t133*t129*k_d4 + t435;
+  const double t436 = -t133*(t129*k_d4) + t435;
   const double t437 = c_wrist_1*t418;
   const double t438 = t134*k_d4;
   const double t439 = t437 + t438;
   const double t440 = t436 + t439;
   const double t441 = t241*t426;
-  const double t442 = t432*t239 + t440 - t441;
+  const double t442 = t432*t239 - t441 + t440;
   const double t443 = k_d4*(t242 + t350) + c_wrist_2*t434 - s_wrist_2*t442;
   const double t444 = s_wrist_1*t431 + c_wrist_1*t443;
   const double t445 = -t287 - s_wrist_2*t429;
   const double t446 = k_a3*t445 - s_wrist_1*t443 + c_wrist_1*t431;
-  const double t447 = -(-c_shoulder_lift*(-t408*s_elbow + t410*c_elbow + k_a2*t409)
-                        + s_shoulder_lift*(c_elbow*t408 + t410*s_elbow)) + s_shoulder_lift*(c_elbow*t444 + t446*s_elbow)
-      - c_shoulder_lift*(-s_elbow*t444 + c_elbow*t446 + k_a2*t445);
+  const double t447 = s_shoulder_lift*(c_elbow*t444 + t446*s_elbow)
+      - c_shoulder_lift*(k_a2*t445 - s_elbow*t444 + c_elbow*t446)
+      - (-c_shoulder_lift*(k_a2*t409 - t408*s_elbow + t410*c_elbow) + s_shoulder_lift*(c_elbow*t408 + t410*s_elbow));
   const double t448 = -k_d5*t271;
   const double t449 = c_elbow*t378;
   const double t450 = t372 + qdd_r[1]*k_a2;
@@ -1148,11 +1084,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t460 = t448*c_wrist_2 - s_wrist_2*t459;
   const double t461 = t460 - k_d4*t308;
   const double t462 = -t125*c_wrist_2;
-  const double t463 = -c_wrist_1*t452 + s_wrist_1*t456 - k_d4*t194;
+  const double t463 = s_wrist_1*t456 - c_wrist_1*t452 - k_d4*t194;
   const double t464 = t463*s_wrist_2;
   const double t465 = t462 + t464;
   const double t466 = -t465;
-  const double t467 = -k_d5*t235 + t337*k_d4 + t466;
+  const double t467 = t337*k_d4 - k_d5*t235 + t466;
   const double t468 = t461*c_wrist_1 + t467*s_wrist_1;
   const double t469 = k_a3*t272 - t461*s_wrist_1 + t467*c_wrist_1;
   const double t470 = t236 - t369;
@@ -1178,32 +1114,32 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t490 = t422*c_wrist_2;
   const double t491 = t489 + t490;
   const double t492 = -t491;
-  const double t493 = t492 + t241*t484 - t315*k10;
-  const double t494 = -t247*k10 + t425 - t241*t482;
+  const double t493 = t492 + (t241*t484 - t315*k10);
+  const double t494 = t425 - (t247*k10 + t241*t482);
   const double t495 = (t320 + t281)*k_d4 - t493*s_wrist_2 + t494*c_wrist_2;
   const double t496 = s_wrist_1*t488 + c_wrist_1*t495;
   const double t497 = -s_wrist_2*t486 - t280*c_wrist_2;
-  const double t498 = -s_wrist_1*t495 + c_wrist_1*t488 + k_a3*t497;
+  const double t498 = c_wrist_1*t488 + k_a3*t497 - s_wrist_1*t495;
   const double t499 = -t256*k10;
   const double t500 = t499*t257;
   const double t501 = t329 + t262;
   const double t502 = -t301*s_wrist_2 + c_wrist_2*t501;
   const double t503 = -k10*t257;
   const double t504 = t256*t503;
-  const double t505 = t500 + k_d4*t502 - t504;
-  const double t506 = t390 - k10*t264 - t499*t261;
+  const double t505 = t500 - t504 + k_d4*t502;
+  const double t506 = t390 - (k10*t264 + t499*t261);
   const double t507 = t387*s_wrist_2;
   const double t508 = c_wrist_2*t385;
   const double t509 = t507 + t508;
   const double t510 = -t509;
-  const double t511 = -t329*k10 + t503*t261 + t510;
+  const double t511 = t503*t261 - t329*k10 + t510;
   const double t512 = (t296 + t325)*k_d4 + c_wrist_2*t506 - t511*s_wrist_2;
   const double t513 = s_wrist_1*t505 + t512*c_wrist_1;
   const double t514 = -t301*c_wrist_2 - s_wrist_2*t501;
-  const double t515 = -t512*s_wrist_1 + c_wrist_1*t505 + k_a3*t514;
+  const double t515 = c_wrist_1*t505 + k_a3*t514 - t512*s_wrist_1;
   const double t516 = s_shoulder_lift*(c_elbow*t496 + s_elbow*t498)
-      - (s_shoulder_lift*(c_elbow*t513 + s_elbow*t515) - c_shoulder_lift*(t514*k_a2 - t513*s_elbow + c_elbow*t515))
-      - c_shoulder_lift*(c_elbow*t498 + t497*k_a2 - s_elbow*t496);
+      - c_shoulder_lift*(c_elbow*t498 + t497*k_a2 - s_elbow*t496)
+      - (s_shoulder_lift*(c_elbow*t513 + s_elbow*t515) - c_shoulder_lift*(t514*k_a2 - t513*s_elbow + c_elbow*t515));
   const double t517 = t271*s_wrist_3 - t235*c_wrist_3;
   const double t518 = t517*s_wrist_3;
   const double t519 = t517*c_wrist_3;
@@ -1214,7 +1150,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t524 = -t239*c_wrist_3 + t241*s_wrist_3;
   const double t525 = t523*t524;
   const double t526 = qd[5] + qd_r[5];
-  const double t527 = t189*s_wrist_3 - t247*c_wrist_3 + t526*t523;
+  const double t527 = t189*s_wrist_3 + t526*t523 - t247*c_wrist_3;
   const double t528 = t526 + t244 + t245;
   const double t529 = t524*t528;
   const double t530 = t529*s_wrist_3;
@@ -1240,9 +1176,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t550 = t547*s_wrist_2 + c_wrist_2*t549;
   const double t551 = s_wrist_1*t546 + c_wrist_1*t550;
   const double t552 = c_wrist_1*t546 - s_wrist_1*t550;
-  const double t553 = s_shoulder_lift*(t536*s_elbow + c_elbow*t537)
-      - (s_shoulder_lift*(c_elbow*t551 + t552*s_elbow) - c_shoulder_lift*(t552*c_elbow - s_elbow*t551))
-      - c_shoulder_lift*(t536*c_elbow - s_elbow*t537);
+  const double t553 = s_shoulder_lift*(t536*s_elbow + c_elbow*t537) - c_shoulder_lift*(t536*c_elbow - s_elbow*t537)
+      - (s_shoulder_lift*(c_elbow*t551 + t552*s_elbow) - c_shoulder_lift*(t552*c_elbow - s_elbow*t551));
   const double t554 = c_wrist_3*t271 + t235*s_wrist_3;
   const double t555 = t554*s_wrist_3;
   const double t556 = t519 + t555;
@@ -1265,7 +1200,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t573 = t569*c_wrist_2 - t572*s_wrist_2;
   const double t574 = c_wrist_1*t568 - s_wrist_1*t573;
   const double t575 = c_wrist_1*t573 + s_wrist_1*t568;
-  const double t576 = t247*s_wrist_3 - t526*t524 + c_wrist_3*t189;
+  const double t576 = t247*s_wrist_3 + (c_wrist_3*t189 - t526*t524);
   const double t577 = -t576;
   const double t578 = t577 + t529;
   const double t579 = t578*s_wrist_3;
@@ -1280,8 +1215,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t588 = -t586*s_wrist_2 + t587*c_wrist_2;
   const double t589 = c_wrist_1*t583 - s_wrist_1*t588;
   const double t590 = s_wrist_1*t583 + c_wrist_1*t588;
-  const double t591 = -(s_shoulder_lift*(s_elbow*t574 + c_elbow*t575) - c_shoulder_lift*(-s_elbow*t575 + c_elbow*t574))
-      - c_shoulder_lift*(c_elbow*t589 - t590*s_elbow) + s_shoulder_lift*(c_elbow*t590 + s_elbow*t589);
+  const double t591 = s_shoulder_lift*(c_elbow*t590 + s_elbow*t589) - c_shoulder_lift*(c_elbow*t589 - t590*s_elbow)
+      - (s_shoulder_lift*(s_elbow*t574 + c_elbow*t575) - c_shoulder_lift*(-s_elbow*t575 + c_elbow*t574));
   const double t592 = qdd_r[5] + t307;
   const double t593 = t306 + t592;
   const double t594 = t593*s_wrist_3;
@@ -1317,7 +1252,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t624 = -t622 + t623;
   const double t625 = -t621*s_wrist_1 + c_wrist_1*t624;
   const double t626 = t621*c_wrist_1 + s_wrist_1*t624;
-  const double t627 = -c_shoulder_lift*(-t613*s_elbow + t614*c_elbow) + s_shoulder_lift*(t614*s_elbow + c_elbow*t613)
+  const double t627 = s_shoulder_lift*(t614*s_elbow + c_elbow*t613) - c_shoulder_lift*(-t613*s_elbow + t614*c_elbow)
       - (-c_shoulder_lift*(c_elbow*t625 - s_elbow*t626) + (s_elbow*t625 + c_elbow*t626)*s_shoulder_lift);
   const double t628 = -t529 + t577;
   const double t629 = t350 + t525;
@@ -1339,7 +1274,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t645 = -t643*s_wrist_2 + c_wrist_2*t644;
   const double t646 = c_wrist_1*t642 - s_wrist_1*t645;
   const double t647 = c_wrist_1*t645 + s_wrist_1*t642;
-  const double t648 = -c_shoulder_lift*(-t636*s_elbow + c_elbow*t637) + (c_elbow*t636 + s_elbow*t637)*s_shoulder_lift
+  const double t648 = (c_elbow*t636 + s_elbow*t637)*s_shoulder_lift - c_shoulder_lift*(-t636*s_elbow + c_elbow*t637)
       - (-c_shoulder_lift*(c_elbow*t646 - t647*s_elbow) + s_shoulder_lift*(t646*s_elbow + t647*c_elbow));
   const double t649 = c_wrist_1*t596;
   const double t650 = c_wrist_2*t594;
@@ -1365,9 +1300,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t670 = t668 + t669;
   const double t671 = -t667*s_wrist_1 + c_wrist_1*t670;
   const double t672 = t667*c_wrist_1 + s_wrist_1*t670;
-  const double t673 = (t664*c_elbow + t665*s_elbow)*s_shoulder_lift
-      - (-c_shoulder_lift*(c_elbow*t671 - s_elbow*t672) + s_shoulder_lift*(s_elbow*t671 + c_elbow*t672))
-      - c_shoulder_lift*(c_elbow*t665 - t664*s_elbow);
+  const double t673 = (t664*c_elbow + t665*s_elbow)*s_shoulder_lift - c_shoulder_lift*(c_elbow*t665 - t664*s_elbow)
+      - (-c_shoulder_lift*(c_elbow*t671 - s_elbow*t672) + s_shoulder_lift*(s_elbow*t671 + c_elbow*t672));
   const double t674 = -t525;
   const double t675 = t674 + t350;
   const double t676 = t675*c_wrist_3;
@@ -1378,24 +1312,24 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t681 = t677*c_wrist_3;
   const double t682 = t675*s_wrist_3;
   const double t683 = t315*k_d5;
-  const double t684 = t489 + t490 + t239*t241*k_d5 + t683;
+  const double t684 = t489 + t239*(t241*k_d5) + t683 + t490;
   const double t685 = t436 + (t246*t246 + t239*t239)*k_d5 + t439;
   const double t686 = t684*s_wrist_3 - t685*c_wrist_3;
   const double t687 = t680 + t527*k_d6 + k_d5*(-t681 + t682) - t686;
   const double t688 = -k_d6*t524;
   const double t689 = t247*k_d5;
-  const double t690 = -(t412 - t241*t246*k_d5 + t423 + t689) - t679*t528;
+  const double t690 = -(t412 - t241*k_d5*t246 + t689 + t423) - t679*t528;
   const double t691 = t688*t524 + t690;
   const double t692 = t688*t523 - t315*k_d6;
-  const double t693 = k_d5*t578 + t691*s_wrist_3 + t692*c_wrist_3;
+  const double t693 = k_d5*t578 + t692*c_wrist_3 + t691*s_wrist_3;
   const double t694 = (t676 + t678)*k_d4 - s_wrist_2*t687 + t693*c_wrist_2;
   const double t695 = -t682 + t681;
   const double t696 = -s_wrist_2*t695 - t578*c_wrist_2;
   const double t697 = t691*c_wrist_3;
   const double t698 = -t578*s_wrist_2 + c_wrist_2*t695;
   const double t699 = t692*s_wrist_3;
-  const double t700 = t697 + k_d4*t698 - t699;
-  const double t701 = -s_wrist_1*t694 + k_a3*t696 + c_wrist_1*t700;
+  const double t700 = t697 - t699 + k_d4*t698;
+  const double t701 = k_a3*t696 + c_wrist_1*t700 - s_wrist_1*t694;
   const double t702 = c_wrist_1*t694 + s_wrist_1*t700;
   const double t703 = t570 + t617;
   const double t704 = t703*c_wrist_3;
@@ -1407,28 +1341,28 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t710 = -t538*k_d6;
   const double t711 = -k_d6*t540;
   const double t712 = t264*k_d5;
-  const double t713 = -t711*t540 - (t386 + t388 + t712 - t256*k_d5*t261);
+  const double t713 = -t711*t540 - (t386 + (t388 - t256*(k_d5*t261) + t712));
   const double t714 = t538*t710 + t713;
   const double t715 = t714*c_wrist_3;
   const double t716 = -t329*k_d6 + t543*t710;
   const double t717 = t716*s_wrist_3;
-  const double t718 = k_d4*t709 + t715 - t717;
+  const double t718 = k_d4*t709 - t717 + t715;
   const double t719 = t706*c_wrist_3;
   const double t720 = t703*s_wrist_3;
-  const double t721 = t400 + t401 + k_d5*(t256*t256 + t257*t257);
+  const double t721 = t400 + (t401 + k_d5*(t256*t256 + t257*t257));
   const double t722 = t329*k_d5;
-  const double t723 = t722 + t507 + k_d5*t257*t261 + t508;
+  const double t723 = t722 + (t507 + k_d5*t261*t257) + t508;
   const double t724 = -t721*c_wrist_3 + t723*s_wrist_3;
   const double t725 = t543*t711;
-  const double t726 = -t724 + (-t704 + t707)*k_d5 + t544*k_d6 + t725;
-  const double t727 = t714*s_wrist_3 + k_d5*t566 + t716*c_wrist_3;
+  const double t726 = (-t704 + t707)*k_d5 + (t544*k_d6 + t725) - t724;
+  const double t727 = t714*s_wrist_3 + (k_d5*t566 + t716*c_wrist_3);
   const double t728 = (t719 + t720)*k_d4 - s_wrist_2*t726 + t727*c_wrist_2;
   const double t729 = s_wrist_1*t718 + c_wrist_1*t728;
   const double t730 = -s_wrist_2*t708 - c_wrist_2*t566;
-  const double t731 = -s_wrist_1*t728 + k_a3*t730 + c_wrist_1*t718;
+  const double t731 = k_a3*t730 + c_wrist_1*t718 - s_wrist_1*t728;
   const double t732 = s_shoulder_lift*(t701*s_elbow + c_elbow*t702)
-      - (s_shoulder_lift*(c_elbow*t729 + s_elbow*t731) - c_shoulder_lift*(t730*k_a2 - t729*s_elbow + c_elbow*t731))
-      - c_shoulder_lift*(-t702*s_elbow + c_elbow*t701 + t696*k_a2);
+      - c_shoulder_lift*(t696*k_a2 - t702*s_elbow + c_elbow*t701)
+      - (s_shoulder_lift*(c_elbow*t729 + s_elbow*t731) - c_shoulder_lift*(t730*k_a2 - t729*s_elbow + c_elbow*t731));
   const double t733 = -k_d5*t593;
   const double t734 = k_d5*t308;
   const double t735 = t734 + t473 + t474;
@@ -1439,8 +1373,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t740 = t739*s_wrist_3;
   const double t741 = -t740;
   const double t742 = -k_d6*t593;
-  const double t743 = -t554*k_d5 + t741 + t742*c_wrist_3;
-  const double t744 = -k_d4*c_wrist_3*t593 - t737*s_wrist_2 + t743*c_wrist_2;
+  const double t743 = t742*c_wrist_3 - t554*k_d5 + t741;
+  const double t744 = t743*c_wrist_2 - k_d4*c_wrist_3*t593 - t737*s_wrist_2;
   const double t745 = t554*c_wrist_2;
   const double t746 = -s_wrist_2*t594;
   const double t747 = t745 + t746;
@@ -1448,8 +1382,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t749 = t651 + t650;
   const double t750 = t739*c_wrist_3;
   const double t751 = -t750;
-  const double t752 = -t748 + t749*k_d4 + t751;
-  const double t753 = -s_wrist_1*t744 + k_a3*t747 + c_wrist_1*t752;
+  const double t752 = t751 - t748 + t749*k_d4;
+  const double t753 = k_a3*t747 + c_wrist_1*t752 - s_wrist_1*t744;
   const double t754 = c_wrist_1*t744 + s_wrist_1*t752;
   const double t755 = -k_d6*t523;
   const double t756 = t315*k_d6 + t524*t755;
@@ -1465,11 +1399,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t766 = t757 - t759 + t765*k_d4;
   const double t767 = t762*c_wrist_3;
   const double t768 = t760*s_wrist_3;
-  const double t769 = t758*c_wrist_3 + t756*s_wrist_3 + k_d5*t581;
+  const double t769 = t758*c_wrist_3 + (t756*s_wrist_3 + k_d5*t581);
   const double t770 = c_wrist_3*t684 + t685*s_wrist_3;
   const double t771 = t524*t679;
-  const double t772 = -t770 + (t763 - t761)*k_d5 - t771 + k_d6*t576;
-  const double t773 = (t767 + t768)*k_d4 + c_wrist_2*t769 - t772*s_wrist_2;
+  const double t772 = (t763 - t761)*k_d5 + (k_d6*t576 - t771) - t770;
+  const double t773 = (t767 + t768)*k_d4 - t772*s_wrist_2 + c_wrist_2*t769;
   const double t774 = s_wrist_1*t766 + c_wrist_1*t773;
   const double t775 = -t764*s_wrist_2 - t581*c_wrist_2;
   const double t776 = k_a3*t775 + c_wrist_1*t766 - s_wrist_1*t773;
@@ -1485,32 +1419,32 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t786 = t538*t711;
   const double t787 = t783*s_wrist_3;
   const double t788 = t781*c_wrist_3;
-  const double t789 = -t785 + t564*k_d6 - t786 + (t787 - t788)*k_d5;
-  const double t790 = c_wrist_2*t780 + k_d4*(t782 + t784) - s_wrist_2*t789;
+  const double t789 = t564*k_d6 - t786 + (t787 - t788)*k_d5 - t785;
+  const double t790 = c_wrist_2*t780 + (k_d4*(t782 + t784) - s_wrist_2*t789);
   const double t791 = t778*c_wrist_3;
   const double t792 = -t787 + t788;
   const double t793 = t792*c_wrist_2 - t562*s_wrist_2;
   const double t794 = s_wrist_3*t779;
   const double t795 = t791 + k_d4*t793 - t794;
   const double t796 = -t792*s_wrist_2 - t562*c_wrist_2;
-  const double t797 = -t790*s_wrist_1 + c_wrist_1*t795 + k_a3*t796;
+  const double t797 = c_wrist_1*t795 + k_a3*t796 - t790*s_wrist_1;
   const double t798 = s_wrist_1*t795 + t790*c_wrist_1;
   const double t799 = s_shoulder_lift*(c_elbow*t774 + s_elbow*t776)
-      - c_shoulder_lift*(c_elbow*t776 - s_elbow*t774 + k_a2*t775)
-      - (s_shoulder_lift*(t797*s_elbow + c_elbow*t798) - c_shoulder_lift*(t797*c_elbow - t798*s_elbow + t796*k_a2));
+      - c_shoulder_lift*(c_elbow*t776 + k_a2*t775 - s_elbow*t774)
+      - (s_shoulder_lift*(t797*s_elbow + c_elbow*t798) - c_shoulder_lift*(t797*c_elbow + t796*k_a2 - t798*s_elbow));
   const double t800 = t459*s_wrist_3 + c_wrist_3*t735;
-  const double t801 = -t800 + t733*c_wrist_3 + t554*k_d6;
+  const double t801 = t733*c_wrist_3 + t554*k_d6 - t800;
   const double t802 = k_d6*t593;
   const double t803 = k_d5*t517 + t802*s_wrist_3 + t751;
-  const double t804 = -t801*s_wrist_2 + t803*c_wrist_2 + k_d4*t593*s_wrist_3;
+  const double t804 = t803*c_wrist_2 + k_d4*s_wrist_3*t593 - t801*s_wrist_2;
   const double t805 = t802*c_wrist_3;
   const double t806 = t597 - t598;
-  const double t807 = t805 + t806*k_d4 + t740;
+  const double t807 = t805 + t740 + t806*k_d4;
   const double t808 = t804*c_wrist_1 + t807*s_wrist_1;
   const double t809 = t596*s_wrist_2;
   const double t810 = -c_wrist_2*t517;
   const double t811 = -t809 + t810;
-  const double t812 = -t804*s_wrist_1 + t807*c_wrist_1 + k_a3*t811;
+  const double t812 = t807*c_wrist_1 + k_a3*t811 - t804*s_wrist_1;
   const double t813 = c_wrist_1*t271;
   const double t814 = s_wrist_1*t271;
   const double t815 = t364 + t263;
@@ -1519,46 +1453,46 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t818 = t358 + t243;
   const double t819 = t208 - s_wrist_1*t818;
   const double t820 = t210 + c_wrist_1*t818;
-  const double t821 = -((c_elbow*t816 + s_elbow*t817)*s_shoulder_lift - c_shoulder_lift*(-s_elbow*t816 + c_elbow*t817))
-      + s_shoulder_lift*(t819*s_elbow + c_elbow*t820) - c_shoulder_lift*(-t820*s_elbow + t819*c_elbow);
+  const double t821 = s_shoulder_lift*(t819*s_elbow + c_elbow*t820) - c_shoulder_lift*(-t820*s_elbow + t819*c_elbow)
+      - ((c_elbow*t816 + s_elbow*t817)*s_shoulder_lift - c_shoulder_lift*(-s_elbow*t816 + c_elbow*t817));
   const double t822 = t295 + t296;
   const double t823 = t180 + t292;
   const double t824 = -c_wrist_2*t822 - s_wrist_2*t823;
   const double t825 = t391*t257;
   const double t826 = -t822*s_wrist_2 + c_wrist_2*t823;
-  const double t827 = -t825 - t329*k_d5 + t510 + t826*k_d4;
+  const double t827 = t826*k_d4 - (t825 + t329*k_d5) + t510;
   const double t828 = t256*k_d5;
-  const double t829 = -t402 + t397 - t256*t828;
+  const double t829 = t397 - t256*t828 - t402;
   const double t830 = t405 + t828*t257;
-  const double t831 = t829*c_wrist_2 - t830*s_wrist_2 + k_d4*t328;
+  const double t831 = t829*c_wrist_2 + (k_d4*t328 - t830*s_wrist_2);
   const double t832 = k_a3*t824 + c_wrist_1*t827 - s_wrist_1*t831;
   const double t833 = c_wrist_1*t831 + s_wrist_1*t827;
   const double t834 = t246*k_d5;
   const double t835 = t239*t834 + t433;
-  const double t836 = -t834*t246 + t441 - t440;
-  const double t837 = -t835*s_wrist_2 + t836*c_wrist_2 + t318*k_d4;
+  const double t836 = t441 - t834*t246 - t440;
+  const double t837 = t318*k_d4 - t835*s_wrist_2 + t836*c_wrist_2;
   const double t838 = t284 + t189;
   const double t839 = t282 + t281;
   const double t840 = t838*c_wrist_2 - s_wrist_2*t839;
   const double t841 = t239*t426;
-  const double t842 = k_d4*t840 + t492 - t315*k_d5 - t841;
+  const double t842 = k_d4*t840 - (t315*k_d5 + t841) + t492;
   const double t843 = -c_wrist_2*t839 - t838*s_wrist_2;
-  const double t844 = -t837*s_wrist_1 + t842*c_wrist_1 + t843*k_a3;
+  const double t844 = t843*k_a3 - t837*s_wrist_1 + t842*c_wrist_1;
   const double t845 = t842*s_wrist_1 + t837*c_wrist_1;
-  const double t846 = -(-c_shoulder_lift*(t832*c_elbow + t824*k_a2 - s_elbow*t833)
-                        + (t832*s_elbow + c_elbow*t833)*s_shoulder_lift) + s_shoulder_lift*(t844*s_elbow + c_elbow*t845)
-      - c_shoulder_lift*(-s_elbow*t845 + t843*k_a2 + t844*c_elbow);
+  const double t846 = s_shoulder_lift*(t844*s_elbow + c_elbow*t845)
+      - c_shoulder_lift*(t843*k_a2 - s_elbow*t845 + t844*c_elbow)
+      - (-c_shoulder_lift*(t832*c_elbow + t824*k_a2 - s_elbow*t833) + (t832*s_elbow + c_elbow*t833)*s_shoulder_lift);
   const double t847 = t448*s_wrist_2;
   const double t848 = c_wrist_2*t459;
-  const double t849 = -t847 + k_d4*t235 - t848;
-  const double t850 = t476 - k_d5*t308 + k_d4*t272;
-  const double t851 = -k_a3*t337 - s_wrist_1*t849 + c_wrist_1*t850;
+  const double t849 = k_d4*t235 - t847 - t848;
+  const double t850 = t476 + (k_d4*t272 - k_d5*t308);
+  const double t851 = c_wrist_1*t850 - (k_a3*t337 + s_wrist_1*t849);
   const double t852 = c_wrist_1*t849 + s_wrist_1*t850;
   const double t853 = -k_a2*s_shoulder_lift;
   const double t854 = 0.25*(t76 - t83);
-  const double t855 = 0.25*(-(t79 - t89) + t72 - t91);
-  const double t856 = -t33 + 0.25*(-(t116 + t58) + t63 + t123);
-  const double t857 = -t69 + (-(t61 + t49) + t39 + t66)*0.25;
+  const double t855 = 0.25*(t72 - t91 - (t79 - t89));
+  const double t856 = -t33 + 0.25*(t63 + t123 - (t116 + t58));
+  const double t857 = -t69 + (t39 + t66 - (t61 + t49))*0.25;
   const double t858 = k5*t70 + (t454 + t455);
   const double t859 = -t99*t38 + (t415 + t417);
   const double t860 = -t46*t107;
@@ -1568,11 +1502,11 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t864 = t376 + t380;
   const double t865 = 0.25*(t158 - t170);
   const double t866 = 0.25*(t185 + t184 - (t178 + t177)) - t148;
-  const double t867 = 0.25*(t199 - (-t167 + t203) - t161);
-  const double t868 = (-t130 - (t180 - t140) + t189)*0.25 + t194;
+  const double t867 = 0.25*(t199 - t161 - (-t167 + t203));
+  const double t868 = (t189 - (t130 + (t180 - t140)))*0.25 + t194;
   const double t869 = 0.25*(-t158 + t170);
   const double t870 = (t453 + t457) + t458;
-  const double t871 = k_a3*c_wrist_1*t151 + t870;
+  const double t871 = k_a3*t151*c_wrist_1 + t870;
   const double t872 = t199 + t160;
   const double t873 = -t872*s_wrist_1 + t165;
   const double t874 = t143*t219;
@@ -1582,19 +1516,19 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t878 = k_a3*t876 + t877;
   const double t879 = ((t437 + t435) + t133*t227) + t438;
   const double t880 = k_a3*t873 + t879;
-  const double t881 = 0.25*((-(-t159 + t872*c_wrist_1)*s_elbow + c_elbow*t873)*k_a2
-                            - (t874 + t878 + (c_elbow*t876 - (-t171 + c_wrist_1*t875)*s_elbow)*k_a2) + t880);
+  const double t881 = 0.25*((-(-t159 + t872*c_wrist_1)*s_elbow + c_elbow*t873)*k_a2 + t880
+                            - (t874 + t878 + (c_elbow*t876 - (-t171 + c_wrist_1*t875)*s_elbow)*k_a2));
   const double t882 = t242*c_wrist_2;
   const double t883 = t262*c_wrist_2;
   const double t884 = t305 + 0.25*(t882 + t247*s_wrist_2 - (t883 + t264*s_wrist_2));
   const double t885 = -t337 + 0.25*(t283*c_wrist_2 + t428 - (t297*c_wrist_2 + t394));
-  const double t886 = t236 + t369 + 0.25*(t317*s_wrist_2 - (t331*s_wrist_2 + c_wrist_2*t328) + t318*c_wrist_2);
+  const double t886 = t236 + t369 + 0.25*(t317*s_wrist_2 + t318*c_wrist_2 - (t331*s_wrist_2 + c_wrist_2*t328));
   const double t887 = 0.25*(t353*c_wrist_2 + s_wrist_2*t352 - (c_wrist_2*t346 + t345*s_wrist_2)) - t272;
   const double t888 = t300*s_wrist_2;
   const double t889 = t329*c_wrist_2;
   const double t890 = t278*s_wrist_2;
   const double t891 = t315*c_wrist_2;
-  const double t892 = 0.25*(-(-t888 + t889) - t890 + t891) + t309;
+  const double t892 = 0.25*(t891 - t890 - (-t888 + t889)) + t309;
   const double t893 = -s_wrist_1*t430 + c_wrist_1*t317;
   const double t894 = c_wrist_1*t331 - s_wrist_1*t395;
   const double t895 = c_wrist_2*t404;
@@ -1602,8 +1536,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t897 = s_wrist_2*t406;
   const double t898 = c_wrist_2*t442 + s_wrist_2*t434;
   const double t899 = t898 + k_a3*t893;
-  const double t900 = (c_elbow*t893 - (t430*c_wrist_1 + s_wrist_1*t317)*s_elbow)*k_a2
-      - (k_a2*(c_elbow*t894 - (c_wrist_1*t395 + s_wrist_1*t331)*s_elbow) + t896 + t897) + t899;
+  const double t900 = (c_elbow*t893 - (t430*c_wrist_1 + s_wrist_1*t317)*s_elbow)*k_a2 + t899
+      - (k_a2*(c_elbow*t894 - (c_wrist_1*t395 + s_wrist_1*t331)*s_elbow) + (t896 + t897));
   const double t901 = t336 + t338;
   const double t902 = t848 + t847;
   const double t903 = k_a3*t901 + t902;
@@ -1618,15 +1552,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t912 = t511*c_wrist_2;
   const double t913 = t494*s_wrist_2 + t493*c_wrist_2;
   const double t914 = k_a3*t906 + t913;
-  const double t915 = k_a2*(-(c_wrist_1*t487 + s_wrist_1*t905)*s_elbow + c_elbow*t906)
-      - (t911 + (-(s_wrist_1*t909 + c_wrist_1*t502)*s_elbow + c_elbow*t910)*k_a2 + t912) + t914;
+  const double t915 = k_a2*(-(c_wrist_1*t487 + s_wrist_1*t905)*s_elbow + c_elbow*t906) + t914
+      - (t911 + t912 + (-(s_wrist_1*t909 + c_wrist_1*t502)*s_elbow + c_elbow*t910)*k_a2);
   const double t916 = c_wrist_2*t477 + t478*s_wrist_2;
   const double t917 = -k_a3*s_wrist_1*t471 + t916;
   const double t918 = 0.25*(t531*s_wrist_2 - c_wrist_2*t525 - (s_wrist_2*t549 - c_wrist_2*t547)) - t519*s_wrist_2;
   const double t919 = t557*s_wrist_2 + 0.25*(t587*s_wrist_2 + t586*c_wrist_2 - (t569*s_wrist_2 + t572*c_wrist_2));
-  const double t920 = 0.25*(-(t615*c_wrist_2 + s_wrist_2*t620) + t607*s_wrist_2 + t608*c_wrist_2) + t810 + t809;
-  const double t921 = -t745 + t746 + 0.25*(s_wrist_2*t631 + c_wrist_2*t628 - (c_wrist_2*t643 + s_wrist_2*t644));
-  const double t922 = c_wrist_2*t593 + 0.25*(-(t666*s_wrist_2 + t889) + t891 + t662*s_wrist_2);
+  const double t920 = 0.25*(t607*s_wrist_2 + t608*c_wrist_2 - (t615*c_wrist_2 + s_wrist_2*t620)) + (t810 + t809);
+  const double t921 = t746 - t745 + 0.25*(s_wrist_2*t631 + c_wrist_2*t628 - (c_wrist_2*t643 + s_wrist_2*t644));
+  const double t922 = c_wrist_2*t593 + 0.25*(t891 + t662*s_wrist_2 - (t666*s_wrist_2 + t889));
   const double t923 = -t749*s_wrist_1 + t649;
   const double t924 = t737*c_wrist_2 + t743*s_wrist_2;
   const double t925 = t924 + k_a3*t923;
@@ -1639,8 +1573,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t932 = c_wrist_2*t726;
   const double t933 = c_wrist_2*t687 + t693*s_wrist_2;
   const double t934 = t933 + k_a3*t927;
-  const double t935 = (c_elbow*t927 - s_elbow*(s_wrist_1*t926 + c_wrist_1*t698))*k_a2
-      - (t931 + (-(c_wrist_1*t709 + s_wrist_1*t928)*s_elbow + t929*c_elbow)*k_a2 + t932) + t934;
+  const double t935 = (c_elbow*t927 - s_elbow*(s_wrist_1*t926 + c_wrist_1*t698))*k_a2 + t934
+      - (t931 + t932 + (-(c_wrist_1*t709 + s_wrist_1*t928)*s_elbow + t929*c_elbow)*k_a2);
   const double t936 = t801*c_wrist_2 + t803*s_wrist_2;
   const double t937 = -s_wrist_1*t806 + t601;
   const double t938 = t936 + k_a3*t937;
@@ -1653,9 +1587,9 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t945 = t944*c_wrist_1 - s_wrist_1*t765;
   const double t946 = s_wrist_2*t769 + c_wrist_2*t772;
   const double t947 = k_a3*t945 + t946;
-  const double t948 = -(t939 + t943 + (c_elbow*t941 - (c_wrist_1*t793 + s_wrist_1*t940)*s_elbow)*k_a2) + t947
-      + (c_elbow*t945 - (c_wrist_1*t765 + t944*s_wrist_1)*s_elbow)*k_a2;
-  const double t949 = 0.25*(-t882 + t890 - (-t883 + t888));
+  const double t948 = t947 + (c_elbow*t945 - (c_wrist_1*t765 + t944*s_wrist_1)*s_elbow)*k_a2
+      - (t939 + t943 + (c_elbow*t941 - (c_wrist_1*t793 + s_wrist_1*t940)*s_elbow)*k_a2);
+  const double t949 = 0.25*(t890 - t882 - (-t883 + t888));
   const double t950 = t270 - t273;
   const double t951 = t460 + k_a3*t950;
   const double t952 = t836*s_wrist_2 + t835*c_wrist_2;
@@ -1669,111 +1603,106 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   const double t960 = t830*c_wrist_2;
   const double t961 = t960 + k_a3*t959;
   const double t962 = t829*s_wrist_2;
-  const double t963 = t956 - ((-s_elbow*(c_wrist_1*t826 + s_wrist_1*t958) + c_elbow*t959)*k_a2 + t961 + t962)
+  const double t963 = t956 - ((-s_elbow*(c_wrist_1*t826 + s_wrist_1*t958) + c_elbow*t959)*k_a2 + (t961 + t962))
       + (-(c_wrist_1*t840 + t954*s_wrist_1)*s_elbow + t955*c_elbow)*k_a2;
   Y[0] = 0.25*(c_shoulder_lift*t3 + t6 - (t11 + t14)) + t15*s_shoulder_lift;  // (0, 0)
-  Y[1] = 0.25*((-t3 - t16)*s_shoulder_lift - (-c_shoulder_lift*(t17 + t17) + s_shoulder_lift*(t18 + t18))
-               - c_shoulder_lift*(-t19*t0 - t5)) + t21*2.0;  // (0, 1)
-  Y[2] = s_shoulder_lift*qdd_r[1] + (-(t22 + t23) - (-(-t24 + t25) + t25) + t23)*t26;  // (0, 2)
-  Y[3] = 0.25*s_shoulder_lift*(t22 + t24) + c_shoulder_lift*qdd_r[1];  // (0, 3)
-  Y[4] = 0.25*(-c_shoulder_lift*t16 - (t11 - t14) + t6);  // (0, 4)
+  Y[1] = 0.25*((-t3 - t16)*s_shoulder_lift - c_shoulder_lift*(-t19*t0 - t5)
+               - (-c_shoulder_lift*(t17 + t17) + s_shoulder_lift*(t18 + t18))) + t21*2.0;  // (0, 1)
+  Y[2] = s_shoulder_lift*qdd_r[1] + (t23 - (t22 + t23) - (-(-t24 + t25) + t25))*t26;  // (0, 2)
+  Y[3] = 0.25*(t22 + t24)*s_shoulder_lift + c_shoulder_lift*qdd_r[1];  // (0, 3)
+  Y[4] = 0.25*(t6 - c_shoulder_lift*t16 - (t11 - t14));  // (0, 4)
   Y[5] = t30;  // (0, 5)
-  Y[6] = t21*k2 + 0.25*(-(-c_shoulder_lift*k3*t10 + t13*t31) - k3*t4*t29 + s_shoulder_lift*t4*t31);  // (0, 6)
-  Y[7] = -s_shoulder_lift*t34 - c_shoulder_lift*t33*s_elbow + 0.25*t57;  // (0, 7)
-  Y[8] = 0.25*t68 + s_shoulder_lift*(-c_elbow*t69 + t33*s_elbow) - c_shoulder_lift*(t34 + s_elbow*t69);  // (0, 8)
-  Y[9] = s_shoulder_lift*t71 + 0.25*t86 + c_shoulder_lift*t87;  // (0, 9)
-  Y[10] = -t87*s_shoulder_lift + c_shoulder_lift*t71 + 0.25*t94;  // (0, 10)
+  Y[6] = t21*k2 + 0.25*(s_shoulder_lift*t4*t31 - k3*t4*t29 - (-c_shoulder_lift*k3*t10 + t13*t31));  // (0, 6)
+  Y[7] = 0.25*t57 - (s_shoulder_lift*t34 + c_shoulder_lift*s_elbow*t33);  // (0, 7)
+  Y[8] = 0.25*t68 + (s_shoulder_lift*(-c_elbow*t69 + t33*s_elbow) - c_shoulder_lift*(t34 + s_elbow*t69));  // (0, 8)
+  Y[9] = s_shoulder_lift*t71 + c_shoulder_lift*t87 + 0.25*t86;  // (0, 9)
+  Y[10] = c_shoulder_lift*t71 - t87*s_shoulder_lift + 0.25*t94;  // (0, 10)
   Y[11] = 0.25*t95;  // (0, 11)
-  Y[12] = -c_shoulder_lift*(k_a2*t69 + c_elbow*t97) + s_shoulder_lift*t97*s_elbow + t109*0.25;  // (0, 12)
-  Y[13] = 0.25*t124 - c_shoulder_lift*(-t125*s_elbow + c_elbow*t126 - k_a2*t33)
-      + s_shoulder_lift*(c_elbow*t125 + t126*s_elbow);  // (0, 13)
-  Y[14] = t147*0.25 - c_shoulder_lift*(s_elbow*t149 + c_elbow*t150)
-      + s_shoulder_lift*(t150*s_elbow - c_elbow*t149);  // (0, 14)
+  Y[12] = s_shoulder_lift*s_elbow*t97 - c_shoulder_lift*(k_a2*t69 + c_elbow*t97) + t109*0.25;  // (0, 12)
+  Y[13] = 0.25*t124 + (s_shoulder_lift*(c_elbow*t125 + t126*s_elbow)
+                       - c_shoulder_lift*(c_elbow*t126 - k_a2*t33 - t125*s_elbow));  // (0, 13)
+  Y[14] = t147*0.25 + (s_shoulder_lift*(t150*s_elbow - c_elbow*t149)
+                       - c_shoulder_lift*(s_elbow*t149 + c_elbow*t150));  // (0, 14)
   Y[15] = s_shoulder_lift*t155 - c_shoulder_lift*(-t156 - t157) + t176*0.25;  // (0, 15)
-  Y[16] = 0.25*t193 + s_shoulder_lift*(t196*c_elbow + t198*s_elbow)
-      - c_shoulder_lift*(-t196*s_elbow + c_elbow*t198);  // (0, 16)
-  Y[17] = 0.25*t207 - c_shoulder_lift*t155 + s_shoulder_lift*(t156 + t157);  // (0, 17)
-  Y[18] = (t195*s_elbow + c_elbow*t197)*s_shoulder_lift + 0.25*t216
-      - c_shoulder_lift*(-t197*s_elbow + c_elbow*t195);  // (0, 18)
-  Y[19] = 0.25*t231 - c_shoulder_lift*(-s_elbow*t233 + t194*k_a2 + c_elbow*t234)
-      + s_shoulder_lift*(c_elbow*t233 + s_elbow*t234);  // (0, 19)
-  Y[20] = -c_shoulder_lift*(-t237*c_elbow - t238*s_elbow) + 0.25*t269
-      + s_shoulder_lift*(t238*c_elbow - t237*s_elbow);  // (0, 20)
-  Y[21] = s_shoulder_lift*(s_elbow*t274 + c_elbow*t277) + 0.25*t304
-      - c_shoulder_lift*(c_elbow*t274 - s_elbow*t277);  // (0, 21)
-  Y[22] = -(-t311*s_elbow - t312*c_elbow)*c_shoulder_lift + 0.25*t335
-      + s_shoulder_lift*(-t312*s_elbow + t311*c_elbow);  // (0, 22)
-  Y[23] = -c_shoulder_lift*(c_elbow*t339 - s_elbow*t342) + 0.25*t357
-      + s_shoulder_lift*(s_elbow*t339 + c_elbow*t342);  // (0, 23)
-  Y[24] = 0.25*t368 + s_shoulder_lift*(t370*s_elbow - c_elbow*t371)
-      - c_shoulder_lift*(s_elbow*t371 + c_elbow*t370);  // (0, 24)
-  Y[25] = 0.25*t447 - c_shoulder_lift*(k_a2*t272 - t468*s_elbow + c_elbow*t469)
-      + (t469*s_elbow + t468*c_elbow)*s_shoulder_lift;  // (0, 25)
-  Y[26] = -c_shoulder_lift*(t470*k_a2 + c_elbow*t480 - s_elbow*t481) + 0.25*t516
-      + (c_elbow*t481 + t480*s_elbow)*s_shoulder_lift;  // (0, 26)
-  Y[27] = -c_shoulder_lift*(c_elbow*t521 - s_elbow*t522) + 0.25*t553
-      + s_shoulder_lift*(c_elbow*t522 + s_elbow*t521);  // (0, 27)
-  Y[28] = s_shoulder_lift*(c_elbow*t559 + s_elbow*t560) + 0.25*t591
-      - c_shoulder_lift*(c_elbow*t560 - s_elbow*t559);  // (0, 28)
-  Y[29] = -c_shoulder_lift*(-s_elbow*t600 + c_elbow*t602) + 0.25*t627
-      + s_shoulder_lift*(s_elbow*t602 + c_elbow*t600);  // (0, 29)
-  Y[30] = t648*0.25 + s_shoulder_lift*(s_elbow*t653 + c_elbow*t655)
-      - c_shoulder_lift*(-t655*s_elbow + c_elbow*t653);  // (0, 30)
-  Y[31] = s_shoulder_lift*(-c_elbow*t657 + s_elbow*t658) + 0.25*t673
-      - c_shoulder_lift*(t657*s_elbow + c_elbow*t658);  // (0, 31)
-  Y[32] = 0.25*t732 - c_shoulder_lift*(t753*c_elbow - t754*s_elbow + t747*k_a2)
-      + s_shoulder_lift*(t754*c_elbow + t753*s_elbow);  // (0, 32)
-  Y[33] = 0.25*t799 + (c_elbow*t808 + s_elbow*t812)*s_shoulder_lift
-      - c_shoulder_lift*(c_elbow*t812 + t811*k_a2 - s_elbow*t808);  // (0, 33)
-  Y[34] = -c_shoulder_lift*(t813*c_elbow - s_elbow*t814) + s_shoulder_lift*(t813*s_elbow + c_elbow*t814)
+  Y[16] = 0.25*t193 + (s_shoulder_lift*(t196*c_elbow + t198*s_elbow)
+                       - c_shoulder_lift*(-t196*s_elbow + c_elbow*t198));  // (0, 16)
+  Y[17] = 0.25*t207 + (s_shoulder_lift*(t156 + t157) - c_shoulder_lift*t155);  // (0, 17)
+  Y[18] = (t195*s_elbow + c_elbow*t197)*s_shoulder_lift - c_shoulder_lift*(-t197*s_elbow + c_elbow*t195)
+      + 0.25*t216;  // (0, 18)
+  Y[19] = 0.25*t231 + (s_shoulder_lift*(c_elbow*t233 + s_elbow*t234)
+                       - c_shoulder_lift*(t194*k_a2 - s_elbow*t233 + c_elbow*t234));  // (0, 19)
+  Y[20] = s_shoulder_lift*(t238*c_elbow - t237*s_elbow) - c_shoulder_lift*(-t237*c_elbow - t238*s_elbow)
+      + 0.25*t269;  // (0, 20)
+  Y[21] = s_shoulder_lift*(s_elbow*t274 + c_elbow*t277) - c_shoulder_lift*(c_elbow*t274 - s_elbow*t277)
+      + 0.25*t304;  // (0, 21)
+  Y[22] = s_shoulder_lift*(-t312*s_elbow + t311*c_elbow) - (-t311*s_elbow - t312*c_elbow)*c_shoulder_lift
+      + 0.25*t335;  // (0, 22)
+  Y[23] = s_shoulder_lift*(s_elbow*t339 + c_elbow*t342) - c_shoulder_lift*(c_elbow*t339 - s_elbow*t342)
+      + 0.25*t357;  // (0, 23)
+  Y[24] = 0.25*t368 + (s_shoulder_lift*(t370*s_elbow - c_elbow*t371)
+                       - c_shoulder_lift*(s_elbow*t371 + c_elbow*t370));  // (0, 24)
+  Y[25] = 0.25*t447 + ((t469*s_elbow + t468*c_elbow)*s_shoulder_lift
+                       - c_shoulder_lift*(k_a2*t272 - t468*s_elbow + c_elbow*t469));  // (0, 25)
+  Y[26] = (c_elbow*t481 + t480*s_elbow)*s_shoulder_lift - c_shoulder_lift*(t470*k_a2 + c_elbow*t480 - s_elbow*t481)
+      + 0.25*t516;  // (0, 26)
+  Y[27] = s_shoulder_lift*(c_elbow*t522 + s_elbow*t521) - c_shoulder_lift*(c_elbow*t521 - s_elbow*t522)
+      + 0.25*t553;  // (0, 27)
+  Y[28] = s_shoulder_lift*(c_elbow*t559 + s_elbow*t560) - c_shoulder_lift*(c_elbow*t560 - s_elbow*t559)
+      + 0.25*t591;  // (0, 28)
+  Y[29] = s_shoulder_lift*(s_elbow*t602 + c_elbow*t600) - c_shoulder_lift*(-s_elbow*t600 + c_elbow*t602)
+      + 0.25*t627;  // (0, 29)
+  Y[30] = t648*0.25 + (s_shoulder_lift*(s_elbow*t653 + c_elbow*t655)
+                       - c_shoulder_lift*(-t655*s_elbow + c_elbow*t653));  // (0, 30)
+  Y[31] = s_shoulder_lift*(-c_elbow*t657 + s_elbow*t658) - c_shoulder_lift*(t657*s_elbow + c_elbow*t658)
+      + 0.25*t673;  // (0, 31)
+  Y[32] = 0.25*t732 + (s_shoulder_lift*(t754*c_elbow + t753*s_elbow)
+                       - c_shoulder_lift*(t753*c_elbow + t747*k_a2 - t754*s_elbow));  // (0, 32)
+  Y[33] = 0.25*t799 + ((c_elbow*t808 + s_elbow*t812)*s_shoulder_lift
+                       - c_shoulder_lift*(c_elbow*t812 + t811*k_a2 - s_elbow*t808));  // (0, 33)
+  Y[34] = s_shoulder_lift*(t813*s_elbow + c_elbow*t814) - c_shoulder_lift*(t813*c_elbow - s_elbow*t814)
       + 0.25*t821;  // (0, 34)
-  Y[35] = 0.25*t846 - c_shoulder_lift*(t851*c_elbow - k_a2*t337 - t852*s_elbow)
-      + (t851*s_elbow + t852*c_elbow)*s_shoulder_lift;  // (0, 35)
+  Y[35] = 0.25*t846 + ((t851*s_elbow + t852*c_elbow)*s_shoulder_lift
+                       - c_shoulder_lift*(t851*c_elbow - (k_a2*t337 + t852*s_elbow)));  // (0, 35)
   Y[36] = (t7*t12 - t1*t2)*t26;  // (1, 0)
-  Y[37] = 0.25*(-(-t8*t8 + t25) - t19*t19 + t23);  // (1, 1)
+  Y[37] = 0.25*(t23 - t19*t19 - (-t8*t8 + t25));  // (1, 1)
   Y[38] = t15;  // (1, 2)
   Y[39] = t32;  // (1, 3)
   Y[40] = qdd_r[1];  // (1, 4)
   Y[41] = t372 + qdd_r[1]*k0 + 0.25*(t372 + t2*t28 - (t372 + t27*t12));  // (1, 5)
-  Y[42] = 0.25*((t29*t1*k_a2 + t2*t853)*t1 - (t7*(t12*t853 + c_shoulder_lift*t8*k_a2) + t378) + t378) + t378;  // (1, 6)
+  Y[42] = 0.25*((t29*(t1*k_a2) + t2*t853)*t1 + t378 - (t7*(t12*t853 + c_shoulder_lift*k_a2*t8) + t378))
+      + t378;  // (1, 6)
   Y[43] = t854;  // (1, 7)
   Y[44] = t855;  // (1, 8)
   Y[45] = t856;  // (1, 9)
   Y[46] = t857;  // (1, 10)
   Y[47] = t70;  // (1, 11)
-  Y[48] = t858 + t71*k_a2 + 0.25*(t859 - (t860 + t861 + (t85 - (t80 + t89)*s_elbow)*k_a2)
-                                  + (-s_elbow*(t91 + t73) + t77)*k_a2);  // (1, 12)
-  Y[49] = -k_a2*s_elbow*t70 + (t862 + (c_elbow*(-t72 + t74) + t93)*k_a2
-                               - (t863 + t864 + (c_elbow*(-t79 + t81) + t88)*k_a2))*0.25 + t452;  // (1, 13)
+  Y[48] = t858 + t71*k_a2 + 0.25*(t859 + (-s_elbow*(t91 + t73) + t77)*k_a2
+                                  - (t860 + t861 + (t85 - (t80 + t89)*s_elbow)*k_a2));  // (1, 12)
+  Y[49] = t452 - k_a2*t70*s_elbow + (t862 + (c_elbow*(-t72 + t74) + t93)*k_a2
+                                     - (t863 + t864 + (c_elbow*(-t79 + t81) + t88)*k_a2))*0.25;  // (1, 13)
   Y[50] = t865;  // (1, 14)
   Y[51] = t866;  // (1, 15)
   Y[52] = t867;  // (1, 16)
   Y[53] = t868;  // (1, 17)
   Y[54] = t869;  // (1, 18)
-  Y[55] = t871 + t881 + (-s_wrist_1*t151*s_elbow + t154)*k_a2;  // (1, 19)
+  Y[55] = t871 + (-s_wrist_1*t151*s_elbow + t154)*k_a2 + t881;  // (1, 19)
   Y[56] = t884;  // (1, 20)
   Y[57] = t885;  // (1, 21)
   Y[58] = t886;  // (1, 22)
   Y[59] = t887;  // (1, 23)
   Y[60] = t892;  // (1, 24)
-  Y[61] = 0.25*t900 + t903 + (c_elbow*t901 - (t340 + t341)*s_elbow)*k_a2;  // (1, 25)
-  Y[62] = 0.25*t915 + t917 + t471*(-c_wrist_1*s_elbow - s_wrist_1*c_elbow)*k_a2;  // (1, 26)
+  Y[61] = 0.25*t900 + (t903 + (c_elbow*t901 - (t340 + t341)*s_elbow)*k_a2);  // (1, 25)
+  Y[62] = 0.25*t915 + (t917 + t471*((-c_wrist_1*s_elbow - s_wrist_1*c_elbow)*k_a2));  // (1, 26)
   Y[63] = t918;  // (1, 27)
   Y[64] = t919;  // (1, 28)
   Y[65] = t920;  // (1, 29)
   Y[66] = t921;  // (1, 30)
   Y[67] = t922;  // (1, 31)
   Y[68] = (t923*c_elbow - (t749*c_wrist_1 + t654)*s_elbow)*k_a2 + t925 + 0.25*t935;  // (1, 32)
-  Y[69] = t938 + 0.25*t948 + (c_elbow*t937 - (t806*c_wrist_1 + t595)*s_elbow)*k_a2;  // (1, 33)
+  Y[69] = t938 + (c_elbow*t937 - (t806*c_wrist_1 + t595)*s_elbow)*k_a2 + 0.25*t948;  // (1, 33)
   Y[70] = t949;  // (1, 34)
   Y[71] = t951 + (c_elbow*t950 - (t275 + t276)*s_elbow)*k_a2 + 0.25*t963;  // (1, 35)
-  Y[72] = 0.0;  // (2, 0)
-  Y[73] = 0.0;  // (2, 1)
-  Y[74] = 0.0;  // (2, 2)
-  Y[75] = 0.0;  // (2, 3)
-  Y[76] = 0.0;  // (2, 4)
-  Y[77] = 0.0;  // (2, 5)
-  Y[78] = 0.0;  // (2, 6)
+  for (int i = 72; i <= 78; ++i) Y[i] = 0.0;  // (2, 0) to (2, 6): zero
   Y[79] = t854;  // (2, 7)
   Y[80] = t855;  // (2, 8)
   Y[81] = t856;  // (2, 9)
@@ -1803,20 +1732,7 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[105] = t938 + 0.25*(-(t939 + t943) + t947);  // (2, 33)
   Y[106] = t949;  // (2, 34)
   Y[107] = t951 + 0.25*(-(t961 + t962) + t956);  // (2, 35)
-  Y[108] = 0.0;  // (3, 0)
-  Y[109] = 0.0;  // (3, 1)
-  Y[110] = 0.0;  // (3, 2)
-  Y[111] = 0.0;  // (3, 3)
-  Y[112] = 0.0;  // (3, 4)
-  Y[113] = 0.0;  // (3, 5)
-  Y[114] = 0.0;  // (3, 6)
-  Y[115] = 0.0;  // (3, 7)
-  Y[116] = 0.0;  // (3, 8)
-  Y[117] = 0.0;  // (3, 9)
-  Y[118] = 0.0;  // (3, 10)
-  Y[119] = 0.0;  // (3, 11)
-  Y[120] = 0.0;  // (3, 12)
-  Y[121] = 0.0;  // (3, 13)
+  for (int i = 108; i <= 121; ++i) Y[i] = 0.0;  // (3, 0) to (3, 13): zero
   Y[122] = t865;  // (3, 14)
   Y[123] = t866;  // (3, 15)
   Y[124] = t867;  // (3, 16)
@@ -1839,76 +1755,31 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[141] = t936 + 0.25*(-(t939 + t942) + t946);  // (3, 33)
   Y[142] = t949;  // (3, 34)
   Y[143] = t460 + 0.25*(t952 - (t960 + t962));  // (3, 35)
-  Y[144] = 0.0;  // (4, 0)
-  Y[145] = 0.0;  // (4, 1)
-  Y[146] = 0.0;  // (4, 2)
-  Y[147] = 0.0;  // (4, 3)
-  Y[148] = 0.0;  // (4, 4)
-  Y[149] = 0.0;  // (4, 5)
-  Y[150] = 0.0;  // (4, 6)
-  Y[151] = 0.0;  // (4, 7)
-  Y[152] = 0.0;  // (4, 8)
-  Y[153] = 0.0;  // (4, 9)
-  Y[154] = 0.0;  // (4, 10)
-  Y[155] = 0.0;  // (4, 11)
-  Y[156] = 0.0;  // (4, 12)
-  Y[157] = 0.0;  // (4, 13)
-  Y[158] = 0.0;  // (4, 14)
-  Y[159] = 0.0;  // (4, 15)
-  Y[160] = 0.0;  // (4, 16)
-  Y[161] = 0.0;  // (4, 17)
-  Y[162] = 0.0;  // (4, 18)
-  Y[163] = 0.0;  // (4, 19)
+  for (int i = 144; i <= 163; ++i) Y[i] = 0.0;  // (4, 0) to (4, 19): zero
   Y[164] = 0.25*(t258 + t284);  // (4, 20)
   Y[165] = 0.25*(t957 + t264 - (t953 + t247)) - t235;  // (4, 21)
-  Y[166] = 0.25*(t908 - (t320 + t904) + t325);  // (4, 22)
-  Y[167] = -t308 + 0.25*(t329 - t486 + t262);  // (4, 23)
+  Y[166] = 0.25*(t908 + t325 - (t320 + t904));  // (4, 22)
+  Y[167] = -t308 + 0.25*(t329 + t262 - t486);  // (4, 23)
   Y[168] = 0.25*(t249 + t292);  // (4, 24)
-  Y[169] = 0.25*(-(t689 + t424 - t427) - t392 + t389 + t712) - (t465 + t738);  // (4, 25)
+  Y[169] = 0.25*(t712 - t392 + t389 - (t689 - t427 + t424)) - (t465 + t738);  // (4, 25)
   Y[170] = 0.25*(t504 - t500 - (-t483 + t485));  // (4, 26)
-  Y[171] = 0.25*(-t545 - (t660 - t533) + t669) + t518;  // (4, 27)
-  Y[172] = 0.25*(-t563 - (-t582 + t579) + t567) - (-t519 - t555);  // (4, 28)
-  Y[173] = 0.25*(-(-t610 + t611) + t622 - t623) - t594;  // (4, 29)
+  Y[171] = 0.25*(t669 - t545 - (t660 - t533)) + t518;  // (4, 27)
+  Y[172] = 0.25*(t567 - t563 - (-t582 + t579)) - (-t519 - t555);  // (4, 28)
+  Y[173] = 0.25*(t622 - t623 - (-t610 + t611)) - t594;  // (4, 29)
   Y[174] = -t596 + 0.25*(t641 - t639 - (t633 - t634));  // (4, 30)
-  Y[175] = 0.25*(t542 - (-t659 + t534) - t668);  // (4, 31)
-  Y[176] = 0.25*(-(-t697 + t699) - t715 + t717) - (t748 + t750);  // (4, 32)
-  Y[177] = -(-t805 + t741) + 0.25*(-(-t757 + t759) - t791 + t794);  // (4, 33)
-  Y[178] = (t187 + t291 + t188)*0.25 + qdd_r[4] + t194;  // (4, 34)
-  Y[179] = -(t734 + t475) + 0.25*(t722 + t509 - (t841 + t491 + t683) + t825);  // (4, 35)
-  Y[180] = 0.0;  // (5, 0)
-  Y[181] = 0.0;  // (5, 1)
-  Y[182] = 0.0;  // (5, 2)
-  Y[183] = 0.0;  // (5, 3)
-  Y[184] = 0.0;  // (5, 4)
-  Y[185] = 0.0;  // (5, 5)
-  Y[186] = 0.0;  // (5, 6)
-  Y[187] = 0.0;  // (5, 7)
-  Y[188] = 0.0;  // (5, 8)
-  Y[189] = 0.0;  // (5, 9)
-  Y[190] = 0.0;  // (5, 10)
-  Y[191] = 0.0;  // (5, 11)
-  Y[192] = 0.0;  // (5, 12)
-  Y[193] = 0.0;  // (5, 13)
-  Y[194] = 0.0;  // (5, 14)
-  Y[195] = 0.0;  // (5, 15)
-  Y[196] = 0.0;  // (5, 16)
-  Y[197] = 0.0;  // (5, 17)
-  Y[198] = 0.0;  // (5, 18)
-  Y[199] = 0.0;  // (5, 19)
-  Y[200] = 0.0;  // (5, 20)
-  Y[201] = 0.0;  // (5, 21)
-  Y[202] = 0.0;  // (5, 22)
-  Y[203] = 0.0;  // (5, 23)
-  Y[204] = 0.0;  // (5, 24)
-  Y[205] = 0.0;  // (5, 25)
-  Y[206] = 0.0;  // (5, 26)
+  Y[175] = 0.25*(t542 - t668 - (-t659 + t534));  // (4, 31)
+  Y[176] = 0.25*(t717 - t715 - (-t697 + t699)) - (t748 + t750);  // (4, 32)
+  Y[177] = -(-t805 + t741) + 0.25*(t794 - t791 - (-t757 + t759));  // (4, 33)
+  Y[178] = (t187 + t291 + t188)*0.25 + (qdd_r[4] + t194);  // (4, 34)
+  Y[179] = -(t734 + t475) + 0.25*(t722 + t825 + t509 - (t841 + t683 + t491));  // (4, 35)
+  for (int i = 180; i <= 206; ++i) Y[i] = 0.0;  // (5, 0) to (5, 26): zero
   Y[207] = 0.25*(t674 + t547);  // (5, 27)
   Y[208] = 0.25*(t570 - t571 - (-t585 + t584));  // (5, 28)
-  Y[209] = 0.25*(-(t527 - t580) + t544 - t561) - t517;  // (5, 29)
+  Y[209] = 0.25*(t544 - t561 - (t527 - t580)) - t517;  // (5, 29)
   Y[210] = 0.25*(t541 + t564 - (t529 + t576)) - t554;  // (5, 30)
-  Y[211] = t306 + (t343 + t313 + t314)*0.25 + t592;  // (5, 31)
-  Y[212] = 0.25*(-t725 - k_d6*t544 - (t686 - t680 - t527*k_d6) + t724) - (-k_d6*t517 + t736);  // (5, 32)
-  Y[213] = 0.25*(-t564*k_d6 + t786 + t785 - (t770 + t771 - k_d6*t576)) - (-t554*k_d6 + t800);  // (5, 33)
+  Y[211] = t306 + t592 + (t343 + (t313 + t314))*0.25;  // (5, 31)
+  Y[212] = 0.25*(t724 - (t725 + k_d6*t544) - (t686 - (t680 + t527*k_d6))) - (-k_d6*t517 + t736);  // (5, 32)
+  Y[213] = 0.25*(t786 - t564*k_d6 + t785 - (t770 + (t771 - k_d6*t576))) - (-t554*k_d6 + t800);  // (5, 33)
   Y[214] = 0.0;  // (5, 34)
   Y[215] = 0.0;  // (5, 35)
 }

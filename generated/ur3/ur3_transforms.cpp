@@ -58,13 +58,13 @@ void transforms(const double* q, double* T) noexcept {
   const double t33 = t24*k_d5 + t4;
   const double t34 = -(-t18*s_wrist_3 + t25*c_wrist_3);
   const double t35 = t18*c_wrist_3 + t25*s_wrist_3;
-  const double t36 = t19 + k_d6*t26 + t27;
+  const double t36 = t19 + t27 + k_d6*t26;
   const double t37 = -t28*c_wrist_3 + t21*s_wrist_3;
   const double t38 = t28*s_wrist_3 + t21*c_wrist_3;
-  const double t39 = -(-t29*k_d6 + t30 + t22);
+  const double t39 = -(t30 + t22 - t29*k_d6);
   const double t40 = -t24*s_wrist_3 + t31*c_wrist_3;
   const double t41 = -(t24*c_wrist_3 + t31*s_wrist_3);
-  const double t42 = t33 + t15 - t23*k_d6*s_wrist_2;
+  const double t42 = t33 + (t15 - t23*(k_d6*s_wrist_2));
   T[0] = c_shoulder_pan;  // shoulder (0, 0)
   T[1] = 0.0;  // shoulder (0, 1)
   T[2] = s_shoulder_pan;  // shoulder (0, 2)

@@ -16,6 +16,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace gendyn::emit {
 namespace {
@@ -178,6 +179,7 @@ class BodyEmitter {
     int temp = 0;
     std::vector<std::pair<std::pair<int, int>, std::string>> loads;  // by array (q, qd, ...) and row
     varying_.assign(g_.size(), 0);
+    ready_.assign(g_.size(), 0);
     for (NodeId id : order) {
       const Node& n = g_.node(id);
       if (batch_) {
@@ -224,6 +226,7 @@ class BodyEmitter {
         const ir::Input& in = g_.inputs()[static_cast<std::size_t>(g_.node(n.args[0]).ival)];
         std::string name = (n.op == Op::kSin ? "s_" : "c_") + in.name;
         text_[id] = {name, kAtomP};
+        ready_[id] = kTrigLatency;
         if (!std_trig_ || batch_) {
           // Bound after the loop: every angle's sine and cosine by one sin_cos() call.
           const std::int32_t angle = g_.node(n.args[0]).ival;
@@ -234,6 +237,7 @@ class BodyEmitter {
         continue;
       }
       Text t = render(n, varying_[id]);
+      ready_[id] = ready_time(n);
       if (!tree_ && (uses[id] > 1 || force[id] || t.s.size() > kMaxInline)) {
         std::string name = "t" + std::to_string(temp++);
         temps += fmt::format("  const {} {} = {};\n", varying_[id] ? "Pack" : real_, name, t.s);
@@ -249,7 +253,25 @@ class BodyEmitter {
         slots += fmt::format("  //   p.d[{}] = {}\n", k, it == o_.slot_notes->end() ? "?" : it->second);
       }
     }
-    for (const ir::Output& o : k_.outputs) {
+    // A run of kZeroRun or more outputs that are constant zeros at consecutive places of one array
+    // (M's entries between branches of a tree) is one loop: a few vector stores where one store
+    // per entry, each with its own address, made the humanoid's mass matrix 7 KB longer (measured
+    // with AVX-512: 985 ns per call as single stores, 839 as loops).
+    const auto zero = [&](const ir::Output& o) { return g_.node(o.node).op == Op::kConst && g_.node(o.node).value == 0; };
+    for (std::size_t i = 0; i < k_.outputs.size(); ++i) {
+      const ir::Output& o = k_.outputs[i];
+      std::size_t run = i;
+      while (!batch_ && run < k_.outputs.size() && zero(k_.outputs[run]) && k_.outputs[run].array == o.array &&
+             k_.outputs[run].index == o.index + static_cast<int>(run - i))
+        ++run;
+      if (run - i >= kZeroRun) {
+        const ir::Output& last = k_.outputs[run - 1];
+        const std::string first_at = o_.describe ? o_.describe(o) : "", last_at = o_.describe ? o_.describe(last) : "";
+        outs += fmt::format("  for (int i = {}; i <= {}; ++i) {}[i] = {};{}\n", o.index, last.index, o.array, text_[o.node].s,
+                            first_at.empty() ? "" : fmt::format("  // {} to {}: zero", first_at, last_at));
+        i = run - 1;
+        continue;
+      }
       const std::string where = o_.describe ? o_.describe(o) : "";
       if (batch_)  // row o.index of the output
         outs += fmt::format("  store({} + {} * stride, {});{}\n", o.array, o.index, text_[o.node].s, where.empty() ? "" : "  // " + where);
@@ -272,6 +294,109 @@ class BodyEmitter {
   const std::string real_;  // "double" or "float"
   std::vector<Text> text_;
   std::vector<char> varying_;  // batch: the node differs between states (a Pack, not a double)
+  // Estimated cycle at which each node's value is ready (inputs and constants at 0), from rough
+  // latencies of a current x86 core. Only the association of sums and products uses it.
+  std::vector<int> ready_;
+  static constexpr int kAddLatency = 4, kDivLatency = 14, kSqrtLatency = 16, kCallLatency = 40;
+  static constexpr int kTrigLatency = 30;
+  static constexpr std::size_t kZeroRun = 6;  // the vector sin_cos() of every angle at once
+
+  int latest(const Node& n) const {
+    int r = 0;
+    for (NodeId a : n.args) r = std::max(r, ready_[a]);
+    return r;
+  }
+  int ready_time(const Node& n) const {
+    switch (n.op) {
+      case Op::kAdd: case Op::kMul: return associated_ready(n);
+      case Op::kNeg: return latest(n);
+      case Op::kDiv: return latest(n) + kDivLatency;
+      case Op::kPow: return latest(n) + kAddLatency * (std::abs(n.ival) - 1) + (n.ival < 0 ? kDivLatency : 0);
+      case Op::kSqrt: return latest(n) + kSqrtLatency;
+      case Op::kSelect: return latest(n) + kAddLatency;
+      case Op::kSin: case Op::kCos: case Op::kAtan2: return latest(n) + kCallLatency;
+      default: return 0;
+    }
+  }
+
+  // A sum or product of three or more operands, associated by when they are ready: the two
+  // that are ready first are combined first (Huffman's rule, which gives the earliest finish
+  // under this model), ties in the IR's order, each pair written in the IR's order. The compiler
+  // keeps the association as written (it may not reassociate without -ffast-math), and a sum of
+  // fifteen terms left to right is a chain of fourteen additions that no out-of-order core hides
+  // in a kernel of thousands of statements: measured, Solo-12's forward dynamics with AVX-512
+  // went from 507 to 371 ns. Signs stay exact: x + (-y) is x - y, (-x) + (-y) is -(x + y).
+  // The form as a computer-algebra system prints it (--tree) stays left to right.
+  struct Operand {
+    Text body;  // without a leading minus
+    bool negative = false;
+    int ready = 0;
+    std::size_t order = 0;
+  };
+  struct Associated {
+    Text text;
+    int ready = 0;
+  };
+  // The ready time of associated(n)'s result, by the same rule without the text.
+  int associated_ready(const Node& n) const {
+    if (n.args.size() < 3 || tree_) return latest(n) + kAddLatency * static_cast<int>(n.args.size() - 1);
+    std::vector<std::pair<int, std::size_t>> pending;
+    for (std::size_t i = 0; i < n.args.size(); ++i) pending.push_back({ready_[n.args[i]], i});
+    std::make_heap(pending.begin(), pending.end(), std::greater<>());
+    while (pending.size() > 1) {
+      std::pop_heap(pending.begin(), pending.end(), std::greater<>());
+      const auto a = pending.back();
+      pending.pop_back();
+      std::pop_heap(pending.begin(), pending.end(), std::greater<>());
+      const auto b = pending.back();
+      pending.pop_back();
+      pending.push_back({std::max(a.first, b.first) + kAddLatency, std::min(a.second, b.second)});
+      std::push_heap(pending.begin(), pending.end(), std::greater<>());
+    }
+    return pending.front().first;
+  }
+  Associated associated(const Node& n) const {
+    const bool sum = n.op == Op::kAdd;
+    std::vector<Operand> pending;
+    bool negative = false;  // a product's sign
+    for (std::size_t i = 0; i < n.args.size(); ++i) {
+      Operand o{text_[n.args[i]], false, ready_[n.args[i]], i};
+      if (leading_minus(o.body)) {
+        o.body = without_minus(o.body);
+        (sum ? o.negative : negative) ^= true;
+      }
+      pending.push_back(std::move(o));
+    }
+    auto later = [](const Operand& a, const Operand& b) { return std::tie(a.ready, a.order) > std::tie(b.ready, b.order); };
+    std::make_heap(pending.begin(), pending.end(), later);
+    auto pop = [&] {
+      std::pop_heap(pending.begin(), pending.end(), later);
+      Operand o = std::move(pending.back());
+      pending.pop_back();
+      return o;
+    };
+    while (pending.size() > 1) {
+      Operand a = pop(), b = pop();
+      if (b.order < a.order) std::swap(a, b);
+      Operand c{{}, false, std::max(a.ready, b.ready) + kAddLatency, a.order};
+      if (!sum)
+        c.body = {wrap(a.body, kMulP) + "*" + wrap(b.body, kAtomP), kMulP};
+      else if (a.negative == b.negative) {
+        c.body = {wrap(a.body, kAddP) + " + " + wrap(b.body, kMulP), kAddP};
+        c.negative = a.negative;
+      } else {
+        const Operand& plus = a.negative ? b : a;
+        const Operand& minus = a.negative ? a : b;
+        c.body = {wrap(plus.body, kAddP) + " - " + wrap(minus.body, kMulP), kAddP};
+      }
+      pending.push_back(std::move(c));
+      std::push_heap(pending.begin(), pending.end(), later);
+    }
+    const Operand& r = pending.front();
+    if (sum && r.negative) return {{"-" + wrap(r.body, kMulP), kUnaryP, kAtomP}, r.ready};
+    if (!sum && negative) return {{"-" + r.body.s, kUnaryP, kMulP}, r.ready};
+    return {r.body, r.ready};
+  }
 
   // The joint angles' sines and cosines: from kVectorTrigAngles angles on, the vector overload
   // for all of them (the model header's SinCosN), each bound to its name where the kernel uses it;
@@ -335,6 +460,7 @@ class BodyEmitter {
     }
     switch (n.op) {
       case Op::kAdd: {
+        if (n.args.size() > 2 && !tree_) return associated(n).text;
         std::string s;
         for (std::size_t i = 0; i < n.args.size(); ++i) {
           const Text& t = text_[n.args[i]];
@@ -345,6 +471,7 @@ class BodyEmitter {
         return {s, kAddP};
       }
       case Op::kMul: {
+        if (n.args.size() > 2 && !tree_) return associated(n).text;
         std::string s;
         bool negative = false;
         for (std::size_t i = 0; i < n.args.size(); ++i) {
