@@ -112,7 +112,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t14 = -s_q1*t7;
   const double t15 = -(t12*c_q1 - s_q1*t6);
   const double t16 = (t5*s_q1 + c_q1*t11)*k_l3;
-  for (int i = 0; i <= 14; ++i) J[i] = 0.0;  // column (0, 0) to column (4, 2): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // column (0, 0) to column (2, 1): zero
+  for (int i = 8; i <= 14; ++i) J[i] = 0.0;  // column (2, 2) to column (4, 2): zero
   J[15] = 1.0;  // column (5, 0)
   J[16] = 0.0;  // column (5, 1)
   J[17] = 0.0;  // column (5, 2)
@@ -222,7 +223,11 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t39 = -c_q1*t16 + t14*s_q1;
   const double t40 = -t33;
   const double t41 = t31*s_q1 - t30*c_q1;
-  for (int i = 0; i <= 11; ++i) J[i] = 0.0;  // column (0, 0) to column (3, 2): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // column (0, 0) to column (2, 1): zero
+  J[8] = 0.0;  // column (2, 2)
+  J[9] = 0.0;  // column (3, 0)
+  J[10] = 0.0;  // column (3, 1)
+  J[11] = 0.0;  // column (3, 2)
   J[12] = -1.0;  // column (4, 0)
   J[13] = 0.0;  // column (4, 1)
   J[14] = 0.0;  // column (4, 2)

@@ -2380,7 +2380,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dq[81] = -t430*k21;  // (6, 3)
   dtau_dq[82] = -t472*k21;  // (6, 4)
   dtau_dq[83] = -k21*t515;  // (6, 5)
-  for (int i = 84; i <= 97; ++i) dtau_dq[i] = 0.0;  // (6, 6) to (7, 6): zero
+  for (int i = 84; i <= 91; ++i) dtau_dq[i] = 0.0;  // (6, 6) to (7, 0): zero
+  for (int i = 92; i <= 97; ++i) dtau_dq[i] = 0.0;  // (7, 1) to (7, 6): zero
   dtau_dq[98] = -t1069;  // (7, 7)
   dtau_dq[99] = -(c_right_shoulder_lift*t900 - t804 + (s_right_shoulder_lift*t897 + t809));  // (7, 8)
   dtau_dq[100] = -(c_right_shoulder_lift*t960 + t959*s_right_shoulder_lift);  // (7, 9)

@@ -449,76 +449,140 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t162 = k16*t133 + t131;
   const double t163 = t130 - t98*k12 + t162;
   const double t164 = t162 + t130;
-  for (int i = 0; i <= 64; ++i) J[i] = 0.0;  // torso (0, 0) to torso (4, 12): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // torso (0, 0) to torso (0, 7): zero
+  for (int i = 8; i <= 15; ++i) J[i] = 0.0;  // torso (0, 8) to torso (1, 2): zero
+  for (int i = 16; i <= 23; ++i) J[i] = 0.0;  // torso (1, 3) to torso (1, 10): zero
+  for (int i = 24; i <= 31; ++i) J[i] = 0.0;  // torso (1, 11) to torso (2, 5): zero
+  for (int i = 32; i <= 39; ++i) J[i] = 0.0;  // torso (2, 6) to torso (3, 0): zero
+  for (int i = 40; i <= 47; ++i) J[i] = 0.0;  // torso (3, 1) to torso (3, 8): zero
+  for (int i = 48; i <= 55; ++i) J[i] = 0.0;  // torso (3, 9) to torso (4, 3): zero
+  for (int i = 56; i <= 63; ++i) J[i] = 0.0;  // torso (4, 4) to torso (4, 11): zero
+  J[64] = 0.0;  // torso (4, 12)
   J[65] = 1.0;  // torso (5, 0)
-  for (int i = 66; i <= 77; ++i) J[i] = 0.0;  // torso (5, 1) to torso (5, 12): zero
+  for (int i = 66; i <= 73; ++i) J[i] = 0.0;  // torso (5, 1) to torso (5, 8): zero
+  J[74] = 0.0;  // torso (5, 9)
+  J[75] = 0.0;  // torso (5, 10)
+  J[76] = 0.0;  // torso (5, 11)
+  J[77] = 0.0;  // torso (5, 12)
   J[78] = -c_waist*k0;  // left_shoulder (0, 0)
-  for (int i = 79; i <= 90; ++i) J[i] = 0.0;  // left_shoulder (0, 1) to left_shoulder (0, 12): zero
+  for (int i = 79; i <= 86; ++i) J[i] = 0.0;  // left_shoulder (0, 1) to left_shoulder (0, 8): zero
+  J[87] = 0.0;  // left_shoulder (0, 9)
+  J[88] = 0.0;  // left_shoulder (0, 10)
+  J[89] = 0.0;  // left_shoulder (0, 11)
+  J[90] = 0.0;  // left_shoulder (0, 12)
   J[91] = -k0*s_waist;  // left_shoulder (1, 0)
-  for (int i = 92; i <= 117; ++i) J[i] = 0.0;  // left_shoulder (1, 1) to left_shoulder (3, 0): zero
+  for (int i = 92; i <= 99; ++i) J[i] = 0.0;  // left_shoulder (1, 1) to left_shoulder (1, 8): zero
+  for (int i = 100; i <= 107; ++i) J[i] = 0.0;  // left_shoulder (1, 9) to left_shoulder (2, 3): zero
+  for (int i = 108; i <= 115; ++i) J[i] = 0.0;  // left_shoulder (2, 4) to left_shoulder (2, 11): zero
+  J[116] = 0.0;  // left_shoulder (2, 12)
+  J[117] = 0.0;  // left_shoulder (3, 0)
   J[118] = t0;  // left_shoulder (3, 1)
-  for (int i = 119; i <= 130; ++i) J[i] = 0.0;  // left_shoulder (3, 2) to left_shoulder (4, 0): zero
+  for (int i = 119; i <= 126; ++i) J[i] = 0.0;  // left_shoulder (3, 2) to left_shoulder (3, 9): zero
+  J[127] = 0.0;  // left_shoulder (3, 10)
+  J[128] = 0.0;  // left_shoulder (3, 11)
+  J[129] = 0.0;  // left_shoulder (3, 12)
+  J[130] = 0.0;  // left_shoulder (4, 0)
   J[131] = c_waist;  // left_shoulder (4, 1)
-  for (int i = 132; i <= 142; ++i) J[i] = 0.0;  // left_shoulder (4, 2) to left_shoulder (4, 12): zero
+  for (int i = 132; i <= 139; ++i) J[i] = 0.0;  // left_shoulder (4, 2) to left_shoulder (4, 9): zero
+  J[140] = 0.0;  // left_shoulder (4, 10)
+  J[141] = 0.0;  // left_shoulder (4, 11)
+  J[142] = 0.0;  // left_shoulder (4, 12)
   J[143] = 1.0;  // left_shoulder (5, 0)
-  for (int i = 144; i <= 155; ++i) J[i] = 0.0;  // left_shoulder (5, 1) to left_shoulder (5, 12): zero
+  for (int i = 144; i <= 151; ++i) J[i] = 0.0;  // left_shoulder (5, 1) to left_shoulder (5, 8): zero
+  J[152] = 0.0;  // left_shoulder (5, 9)
+  J[153] = 0.0;  // left_shoulder (5, 10)
+  J[154] = 0.0;  // left_shoulder (5, 11)
+  J[155] = 0.0;  // left_shoulder (5, 12)
   J[156] = -t1;  // left_upper_arm (0, 0)
-  for (int i = 157; i <= 168; ++i) J[i] = 0.0;  // left_upper_arm (0, 1) to left_upper_arm (0, 12): zero
+  for (int i = 157; i <= 164; ++i) J[i] = 0.0;  // left_upper_arm (0, 1) to left_upper_arm (0, 8): zero
+  J[165] = 0.0;  // left_upper_arm (0, 9)
+  J[166] = 0.0;  // left_upper_arm (0, 10)
+  J[167] = 0.0;  // left_upper_arm (0, 11)
+  J[168] = 0.0;  // left_upper_arm (0, 12)
   J[169] = -t2;  // left_upper_arm (1, 0)
-  for (int i = 170; i <= 195; ++i) J[i] = 0.0;  // left_upper_arm (1, 1) to left_upper_arm (3, 0): zero
+  for (int i = 170; i <= 177; ++i) J[i] = 0.0;  // left_upper_arm (1, 1) to left_upper_arm (1, 8): zero
+  for (int i = 178; i <= 185; ++i) J[i] = 0.0;  // left_upper_arm (1, 9) to left_upper_arm (2, 3): zero
+  for (int i = 186; i <= 193; ++i) J[i] = 0.0;  // left_upper_arm (2, 4) to left_upper_arm (2, 11): zero
+  J[194] = 0.0;  // left_upper_arm (2, 12)
+  J[195] = 0.0;  // left_upper_arm (3, 0)
   J[196] = t0;  // left_upper_arm (3, 1)
   J[197] = t3;  // left_upper_arm (3, 2)
-  for (int i = 198; i <= 208; ++i) J[i] = 0.0;  // left_upper_arm (3, 3) to left_upper_arm (4, 0): zero
+  for (int i = 198; i <= 205; ++i) J[i] = 0.0;  // left_upper_arm (3, 3) to left_upper_arm (3, 10): zero
+  J[206] = 0.0;  // left_upper_arm (3, 11)
+  J[207] = 0.0;  // left_upper_arm (3, 12)
+  J[208] = 0.0;  // left_upper_arm (4, 0)
   J[209] = c_waist;  // left_upper_arm (4, 1)
   J[210] = t4;  // left_upper_arm (4, 2)
-  for (int i = 211; i <= 220; ++i) J[i] = 0.0;  // left_upper_arm (4, 3) to left_upper_arm (4, 12): zero
+  for (int i = 211; i <= 218; ++i) J[i] = 0.0;  // left_upper_arm (4, 3) to left_upper_arm (4, 10): zero
+  J[219] = 0.0;  // left_upper_arm (4, 11)
+  J[220] = 0.0;  // left_upper_arm (4, 12)
   J[221] = 1.0;  // left_upper_arm (5, 0)
   J[222] = 0.0;  // left_upper_arm (5, 1)
   J[223] = c_left_shoulder_pan;  // left_upper_arm (5, 2)
-  for (int i = 224; i <= 233; ++i) J[i] = 0.0;  // left_upper_arm (5, 3) to left_upper_arm (5, 12): zero
+  for (int i = 224; i <= 231; ++i) J[i] = 0.0;  // left_upper_arm (5, 3) to left_upper_arm (5, 10): zero
+  J[232] = 0.0;  // left_upper_arm (5, 11)
+  J[233] = 0.0;  // left_upper_arm (5, 12)
   J[234] = -(t1 + t7);  // left_forearm (0, 0)
   J[235] = -t8*t3;  // left_forearm (0, 1)
   J[236] = -k2*(t6*c_left_shoulder_pan + t5*t9);  // left_forearm (0, 2)
-  for (int i = 237; i <= 246; ++i) J[i] = 0.0;  // left_forearm (0, 3) to left_forearm (0, 12): zero
+  for (int i = 237; i <= 244; ++i) J[i] = 0.0;  // left_forearm (0, 3) to left_forearm (0, 10): zero
+  J[245] = 0.0;  // left_forearm (0, 11)
+  J[246] = 0.0;  // left_forearm (0, 12)
   J[247] = -(t12 + t2);  // left_forearm (1, 0)
   J[248] = -t4*t8;  // left_forearm (1, 1)
   J[249] = -c_left_shoulder_pan*k2*t11 + c_waist*t8*t9;  // left_forearm (1, 2)
-  for (int i = 250; i <= 260; ++i) J[i] = 0.0;  // left_forearm (1, 3) to left_forearm (2, 0): zero
+  for (int i = 250; i <= 257; ++i) J[i] = 0.0;  // left_forearm (1, 3) to left_forearm (1, 10): zero
+  J[258] = 0.0;  // left_forearm (1, 11)
+  J[259] = 0.0;  // left_forearm (1, 12)
+  J[260] = 0.0;  // left_forearm (2, 0)
   J[261] = -(t7 + t13)*s_waist + (t12 + t14)*c_waist;  // left_forearm (2, 1)
   J[262] = s_left_shoulder_pan*k2*(t6*c_waist + t11*s_waist);  // left_forearm (2, 2)
-  for (int i = 263; i <= 273; ++i) J[i] = 0.0;  // left_forearm (2, 3) to left_forearm (3, 0): zero
+  for (int i = 263; i <= 270; ++i) J[i] = 0.0;  // left_forearm (2, 3) to left_forearm (2, 10): zero
+  J[271] = 0.0;  // left_forearm (2, 11)
+  J[272] = 0.0;  // left_forearm (2, 12)
+  J[273] = 0.0;  // left_forearm (3, 0)
   J[274] = t0;  // left_forearm (3, 1)
   J[275] = t3;  // left_forearm (3, 2)
   J[276] = t3;  // left_forearm (3, 3)
-  for (int i = 277; i <= 286; ++i) J[i] = 0.0;  // left_forearm (3, 4) to left_forearm (4, 0): zero
+  for (int i = 277; i <= 284; ++i) J[i] = 0.0;  // left_forearm (3, 4) to left_forearm (3, 11): zero
+  J[285] = 0.0;  // left_forearm (3, 12)
+  J[286] = 0.0;  // left_forearm (4, 0)
   J[287] = c_waist;  // left_forearm (4, 1)
   J[288] = t4;  // left_forearm (4, 2)
   J[289] = t4;  // left_forearm (4, 3)
-  for (int i = 290; i <= 298; ++i) J[i] = 0.0;  // left_forearm (4, 4) to left_forearm (4, 12): zero
+  for (int i = 290; i <= 297; ++i) J[i] = 0.0;  // left_forearm (4, 4) to left_forearm (4, 11): zero
+  J[298] = 0.0;  // left_forearm (4, 12)
   J[299] = 1.0;  // left_forearm (5, 0)
   J[300] = 0.0;  // left_forearm (5, 1)
   J[301] = c_left_shoulder_pan;  // left_forearm (5, 2)
   J[302] = c_left_shoulder_pan;  // left_forearm (5, 3)
-  for (int i = 303; i <= 311; ++i) J[i] = 0.0;  // left_forearm (5, 4) to left_forearm (5, 12): zero
+  for (int i = 303; i <= 310; ++i) J[i] = 0.0;  // left_forearm (5, 4) to left_forearm (5, 11): zero
+  J[311] = 0.0;  // left_forearm (5, 12)
   J[312] = -(t1 + t18);  // left_wrist_1 (0, 0)
   J[313] = t22*c_waist;  // left_wrist_1 (0, 1)
   J[314] = t4*t22 + c_left_shoulder_pan*t25;  // left_wrist_1 (0, 2)
   J[315] = k4*(c_left_shoulder_pan*t16 + t4*t19);  // left_wrist_1 (0, 3)
-  for (int i = 316; i <= 324; ++i) J[i] = 0.0;  // left_wrist_1 (0, 4) to left_wrist_1 (0, 12): zero
+  for (int i = 316; i <= 323; ++i) J[i] = 0.0;  // left_wrist_1 (0, 4) to left_wrist_1 (0, 11): zero
+  J[324] = 0.0;  // left_wrist_1 (0, 12)
   J[325] = -(t2 + t29);  // left_wrist_1 (1, 0)
   J[326] = t22*s_waist;  // left_wrist_1 (1, 1)
   J[327] = -(c_left_shoulder_pan*t29 + t22*t3);  // left_wrist_1 (1, 2)
   J[328] = -k4*(c_left_shoulder_pan*t27 + t19*t3);  // left_wrist_1 (1, 3)
-  for (int i = 329; i <= 338; ++i) J[i] = 0.0;  // left_wrist_1 (1, 4) to left_wrist_1 (2, 0): zero
+  for (int i = 329; i <= 336; ++i) J[i] = 0.0;  // left_wrist_1 (1, 4) to left_wrist_1 (1, 11): zero
+  J[337] = 0.0;  // left_wrist_1 (1, 12)
+  J[338] = 0.0;  // left_wrist_1 (2, 0)
   J[339] = -(t18 + t13)*s_waist + c_waist*(t14 + t29);  // left_wrist_1 (2, 1)
   J[340] = s_left_shoulder_pan*(-c_waist*t25 + t29*s_waist);  // left_wrist_1 (2, 2)
   J[341] = s_left_shoulder_pan*(k4*s_waist*t27 - k4*c_waist*t16);  // left_wrist_1 (2, 3)
-  for (int i = 342; i <= 351; ++i) J[i] = 0.0;  // left_wrist_1 (2, 4) to left_wrist_1 (3, 0): zero
+  for (int i = 342; i <= 349; ++i) J[i] = 0.0;  // left_wrist_1 (2, 4) to left_wrist_1 (2, 11): zero
+  J[350] = 0.0;  // left_wrist_1 (2, 12)
+  J[351] = 0.0;  // left_wrist_1 (3, 0)
   J[352] = t0;  // left_wrist_1 (3, 1)
   J[353] = t3;  // left_wrist_1 (3, 2)
   J[354] = t3;  // left_wrist_1 (3, 3)
   J[355] = t3;  // left_wrist_1 (3, 4)
-  for (int i = 356; i <= 364; ++i) J[i] = 0.0;  // left_wrist_1 (3, 5) to left_wrist_1 (4, 0): zero
+  for (int i = 356; i <= 363; ++i) J[i] = 0.0;  // left_wrist_1 (3, 5) to left_wrist_1 (3, 12): zero
+  J[364] = 0.0;  // left_wrist_1 (4, 0)
   J[365] = c_waist;  // left_wrist_1 (4, 1)
   J[366] = t4;  // left_wrist_1 (4, 2)
   J[367] = t4;  // left_wrist_1 (4, 3)
@@ -534,16 +598,21 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[391] = c_waist*t33;  // left_wrist_2 (0, 1)
   J[392] = -(-t4*t33 + c_left_shoulder_pan*t31);  // left_wrist_2 (0, 2)
   J[393] = c_left_shoulder_pan*t35 + t36*t4;  // left_wrist_2 (0, 3)
-  for (int i = 394; i <= 402; ++i) J[i] = 0.0;  // left_wrist_2 (0, 4) to left_wrist_2 (0, 12): zero
+  for (int i = 394; i <= 401; ++i) J[i] = 0.0;  // left_wrist_2 (0, 4) to left_wrist_2 (0, 11): zero
+  J[402] = 0.0;  // left_wrist_2 (0, 12)
   J[403] = -(t38 + t2);  // left_wrist_2 (1, 0)
   J[404] = t33*s_waist;  // left_wrist_2 (1, 1)
   J[405] = -(c_left_shoulder_pan*t38 + t33*t3);  // left_wrist_2 (1, 2)
   J[406] = -(-c_left_shoulder_pan*t41 + t36*t3);  // left_wrist_2 (1, 3)
-  for (int i = 407; i <= 416; ++i) J[i] = 0.0;  // left_wrist_2 (1, 4) to left_wrist_2 (2, 0): zero
+  for (int i = 407; i <= 414; ++i) J[i] = 0.0;  // left_wrist_2 (1, 4) to left_wrist_2 (1, 11): zero
+  J[415] = 0.0;  // left_wrist_2 (1, 12)
+  J[416] = 0.0;  // left_wrist_2 (2, 0)
   J[417] = -(-c_waist*(t38 + t14) + (t31 + t13)*s_waist);  // left_wrist_2 (2, 1)
   J[418] = s_left_shoulder_pan*(t38*s_waist + t31*c_waist);  // left_wrist_2 (2, 2)
   J[419] = -s_left_shoulder_pan*(t41*s_waist + c_waist*t35);  // left_wrist_2 (2, 3)
-  for (int i = 420; i <= 429; ++i) J[i] = 0.0;  // left_wrist_2 (2, 4) to left_wrist_2 (3, 0): zero
+  for (int i = 420; i <= 427; ++i) J[i] = 0.0;  // left_wrist_2 (2, 4) to left_wrist_2 (2, 11): zero
+  J[428] = 0.0;  // left_wrist_2 (2, 12)
+  J[429] = 0.0;  // left_wrist_2 (3, 0)
   J[430] = t0;  // left_wrist_2 (3, 1)
   J[431] = t3;  // left_wrist_2 (3, 2)
   J[432] = t3;  // left_wrist_2 (3, 3)
@@ -574,12 +643,14 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[483] = -(c_left_shoulder_pan*t64 + t57*t3);  // left_wrist_3 (1, 2)
   J[484] = -(t56*t3 + c_left_shoulder_pan*t65);  // left_wrist_3 (1, 3)
   J[485] = -(-c_left_shoulder_pan*t67 + t55*t3);  // left_wrist_3 (1, 4)
-  for (int i = 486; i <= 494; ++i) J[i] = 0.0;  // left_wrist_3 (1, 5) to left_wrist_3 (2, 0): zero
+  for (int i = 486; i <= 493; ++i) J[i] = 0.0;  // left_wrist_3 (1, 5) to left_wrist_3 (1, 12): zero
+  J[494] = 0.0;  // left_wrist_3 (2, 0)
   J[495] = -s_waist*(t53 + t13) + c_waist*(t64 + t14);  // left_wrist_3 (2, 1)
   J[496] = s_left_shoulder_pan*(-t60*c_waist + t64*s_waist);  // left_wrist_3 (2, 2)
   J[497] = -s_left_shoulder_pan*(-t65*s_waist + t61*c_waist);  // left_wrist_3 (2, 3)
   J[498] = -s_left_shoulder_pan*(s_waist*t67 + t62*c_waist);  // left_wrist_3 (2, 4)
-  for (int i = 499; i <= 507; ++i) J[i] = 0.0;  // left_wrist_3 (2, 5) to left_wrist_3 (3, 0): zero
+  for (int i = 499; i <= 506; ++i) J[i] = 0.0;  // left_wrist_3 (2, 5) to left_wrist_3 (2, 12): zero
+  J[507] = 0.0;  // left_wrist_3 (3, 0)
   J[508] = t0;  // left_wrist_3 (3, 1)
   J[509] = t3;  // left_wrist_3 (3, 2)
   J[510] = t3;  // left_wrist_3 (3, 3)
@@ -603,11 +674,22 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[539] = t70;  // left_wrist_3 (5, 6)
   for (int i = 540; i <= 545; ++i) J[i] = 0.0;  // left_wrist_3 (5, 7) to left_wrist_3 (5, 12): zero
   J[546] = -c_waist*k7;  // right_shoulder (0, 0)
-  for (int i = 547; i <= 558; ++i) J[i] = 0.0;  // right_shoulder (0, 1) to right_shoulder (0, 12): zero
+  for (int i = 547; i <= 554; ++i) J[i] = 0.0;  // right_shoulder (0, 1) to right_shoulder (0, 8): zero
+  J[555] = 0.0;  // right_shoulder (0, 9)
+  J[556] = 0.0;  // right_shoulder (0, 10)
+  J[557] = 0.0;  // right_shoulder (0, 11)
+  J[558] = 0.0;  // right_shoulder (0, 12)
   J[559] = -k7*s_waist;  // right_shoulder (1, 0)
-  for (int i = 560; i <= 591; ++i) J[i] = 0.0;  // right_shoulder (1, 1) to right_shoulder (3, 6): zero
+  for (int i = 560; i <= 567; ++i) J[i] = 0.0;  // right_shoulder (1, 1) to right_shoulder (1, 8): zero
+  for (int i = 568; i <= 575; ++i) J[i] = 0.0;  // right_shoulder (1, 9) to right_shoulder (2, 3): zero
+  for (int i = 576; i <= 583; ++i) J[i] = 0.0;  // right_shoulder (2, 4) to right_shoulder (2, 11): zero
+  for (int i = 584; i <= 591; ++i) J[i] = 0.0;  // right_shoulder (2, 12) to right_shoulder (3, 6): zero
   J[592] = s_waist;  // right_shoulder (3, 7)
-  for (int i = 593; i <= 604; ++i) J[i] = 0.0;  // right_shoulder (3, 8) to right_shoulder (4, 6): zero
+  for (int i = 593; i <= 600; ++i) J[i] = 0.0;  // right_shoulder (3, 8) to right_shoulder (4, 2): zero
+  J[601] = 0.0;  // right_shoulder (4, 3)
+  J[602] = 0.0;  // right_shoulder (4, 4)
+  J[603] = 0.0;  // right_shoulder (4, 5)
+  J[604] = 0.0;  // right_shoulder (4, 6)
   J[605] = t71;  // right_shoulder (4, 7)
   J[606] = 0.0;  // right_shoulder (4, 8)
   J[607] = 0.0;  // right_shoulder (4, 9)
@@ -615,14 +697,28 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[609] = 0.0;  // right_shoulder (4, 11)
   J[610] = 0.0;  // right_shoulder (4, 12)
   J[611] = 1.0;  // right_shoulder (5, 0)
-  for (int i = 612; i <= 623; ++i) J[i] = 0.0;  // right_shoulder (5, 1) to right_shoulder (5, 12): zero
+  for (int i = 612; i <= 619; ++i) J[i] = 0.0;  // right_shoulder (5, 1) to right_shoulder (5, 8): zero
+  J[620] = 0.0;  // right_shoulder (5, 9)
+  J[621] = 0.0;  // right_shoulder (5, 10)
+  J[622] = 0.0;  // right_shoulder (5, 11)
+  J[623] = 0.0;  // right_shoulder (5, 12)
   J[624] = t72;  // right_upper_arm (0, 0)
-  for (int i = 625; i <= 636; ++i) J[i] = 0.0;  // right_upper_arm (0, 1) to right_upper_arm (0, 12): zero
+  for (int i = 625; i <= 632; ++i) J[i] = 0.0;  // right_upper_arm (0, 1) to right_upper_arm (0, 8): zero
+  J[633] = 0.0;  // right_upper_arm (0, 9)
+  J[634] = 0.0;  // right_upper_arm (0, 10)
+  J[635] = 0.0;  // right_upper_arm (0, 11)
+  J[636] = 0.0;  // right_upper_arm (0, 12)
   J[637] = t73;  // right_upper_arm (1, 0)
-  for (int i = 638; i <= 669; ++i) J[i] = 0.0;  // right_upper_arm (1, 1) to right_upper_arm (3, 6): zero
+  for (int i = 638; i <= 645; ++i) J[i] = 0.0;  // right_upper_arm (1, 1) to right_upper_arm (1, 8): zero
+  for (int i = 646; i <= 653; ++i) J[i] = 0.0;  // right_upper_arm (1, 9) to right_upper_arm (2, 3): zero
+  for (int i = 654; i <= 661; ++i) J[i] = 0.0;  // right_upper_arm (2, 4) to right_upper_arm (2, 11): zero
+  for (int i = 662; i <= 669; ++i) J[i] = 0.0;  // right_upper_arm (2, 12) to right_upper_arm (3, 6): zero
   J[670] = s_waist;  // right_upper_arm (3, 7)
   J[671] = t74;  // right_upper_arm (3, 8)
-  for (int i = 672; i <= 682; ++i) J[i] = 0.0;  // right_upper_arm (3, 9) to right_upper_arm (4, 6): zero
+  for (int i = 672; i <= 679; ++i) J[i] = 0.0;  // right_upper_arm (3, 9) to right_upper_arm (4, 3): zero
+  J[680] = 0.0;  // right_upper_arm (4, 4)
+  J[681] = 0.0;  // right_upper_arm (4, 5)
+  J[682] = 0.0;  // right_upper_arm (4, 6)
   J[683] = t71;  // right_upper_arm (4, 7)
   J[684] = t75;  // right_upper_arm (4, 8)
   J[685] = 0.0;  // right_upper_arm (4, 9)
@@ -648,14 +744,22 @@ void frame_jacobians(const double* q, double* J) noexcept {
   for (int i = 716; i <= 721; ++i) J[i] = 0.0;  // right_forearm (1, 1) to right_forearm (1, 6): zero
   J[722] = -t81*t75;  // right_forearm (1, 7)
   J[723] = -k10*(t82*t83 + c_right_shoulder_pan*t84);  // right_forearm (1, 8)
-  for (int i = 724; i <= 734; ++i) J[i] = 0.0;  // right_forearm (1, 9) to right_forearm (2, 6): zero
+  for (int i = 724; i <= 731; ++i) J[i] = 0.0;  // right_forearm (1, 9) to right_forearm (2, 3): zero
+  J[732] = 0.0;  // right_forearm (2, 4)
+  J[733] = 0.0;  // right_forearm (2, 5)
+  J[734] = 0.0;  // right_forearm (2, 6)
   J[735] = -(-c_waist*(t86 + t85) + (t87 + t88)*s_waist);  // right_forearm (2, 7)
   J[736] = (-k10*s_waist*t84 + k10*c_waist*t79)*s_right_shoulder_pan;  // right_forearm (2, 8)
-  for (int i = 737; i <= 747; ++i) J[i] = 0.0;  // right_forearm (2, 9) to right_forearm (3, 6): zero
+  for (int i = 737; i <= 744; ++i) J[i] = 0.0;  // right_forearm (2, 9) to right_forearm (3, 3): zero
+  J[745] = 0.0;  // right_forearm (3, 4)
+  J[746] = 0.0;  // right_forearm (3, 5)
+  J[747] = 0.0;  // right_forearm (3, 6)
   J[748] = s_waist;  // right_forearm (3, 7)
   J[749] = t74;  // right_forearm (3, 8)
   J[750] = t74;  // right_forearm (3, 9)
-  for (int i = 751; i <= 760; ++i) J[i] = 0.0;  // right_forearm (3, 10) to right_forearm (4, 6): zero
+  for (int i = 751; i <= 758; ++i) J[i] = 0.0;  // right_forearm (3, 10) to right_forearm (4, 4): zero
+  J[759] = 0.0;  // right_forearm (4, 5)
+  J[760] = 0.0;  // right_forearm (4, 6)
   J[761] = t71;  // right_forearm (4, 7)
   J[762] = t75;  // right_forearm (4, 8)
   J[763] = t75;  // right_forearm (4, 9)
@@ -682,16 +786,21 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[800] = -t96*s_waist;  // right_wrist_1 (1, 7)
   J[801] = -(t96*t74 + c_right_shoulder_pan*t100);  // right_wrist_1 (1, 8)
   J[802] = -(t93*t74 + t98*c_right_shoulder_pan)*k12;  // right_wrist_1 (1, 9)
-  for (int i = 803; i <= 812; ++i) J[i] = 0.0;  // right_wrist_1 (1, 10) to right_wrist_1 (2, 6): zero
+  for (int i = 803; i <= 810; ++i) J[i] = 0.0;  // right_wrist_1 (1, 10) to right_wrist_1 (2, 4): zero
+  J[811] = 0.0;  // right_wrist_1 (2, 5)
+  J[812] = 0.0;  // right_wrist_1 (2, 6)
   J[813] = c_waist*(t86 + t100) - (t92 + t88)*s_waist;  // right_wrist_1 (2, 7)
   J[814] = -(t92*c_waist + t100*s_waist)*s_right_shoulder_pan;  // right_wrist_1 (2, 8)
   J[815] = -s_right_shoulder_pan*k12*(t98*s_waist + t91*c_waist);  // right_wrist_1 (2, 9)
-  for (int i = 816; i <= 825; ++i) J[i] = 0.0;  // right_wrist_1 (2, 10) to right_wrist_1 (3, 6): zero
+  for (int i = 816; i <= 823; ++i) J[i] = 0.0;  // right_wrist_1 (2, 10) to right_wrist_1 (3, 4): zero
+  J[824] = 0.0;  // right_wrist_1 (3, 5)
+  J[825] = 0.0;  // right_wrist_1 (3, 6)
   J[826] = s_waist;  // right_wrist_1 (3, 7)
   J[827] = t74;  // right_wrist_1 (3, 8)
   J[828] = t74;  // right_wrist_1 (3, 9)
   J[829] = t74;  // right_wrist_1 (3, 10)
-  for (int i = 830; i <= 838; ++i) J[i] = 0.0;  // right_wrist_1 (3, 11) to right_wrist_1 (4, 6): zero
+  for (int i = 830; i <= 837; ++i) J[i] = 0.0;  // right_wrist_1 (3, 11) to right_wrist_1 (4, 5): zero
+  J[838] = 0.0;  // right_wrist_1 (4, 6)
   J[839] = t71;  // right_wrist_1 (4, 7)
   J[840] = t75;  // right_wrist_1 (4, 8)
   J[841] = t75;  // right_wrist_1 (4, 9)
@@ -718,11 +827,15 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[878] = -t107*s_waist;  // right_wrist_2 (1, 7)
   J[879] = -(t107*t74 + c_right_shoulder_pan*t109);  // right_wrist_2 (1, 8)
   J[880] = -(c_right_shoulder_pan*t110 + t106*t74);  // right_wrist_2 (1, 9)
-  for (int i = 881; i <= 890; ++i) J[i] = 0.0;  // right_wrist_2 (1, 10) to right_wrist_2 (2, 6): zero
+  for (int i = 881; i <= 888; ++i) J[i] = 0.0;  // right_wrist_2 (1, 10) to right_wrist_2 (2, 4): zero
+  J[889] = 0.0;  // right_wrist_2 (2, 5)
+  J[890] = 0.0;  // right_wrist_2 (2, 6)
   J[891] = c_waist*(t86 + t109) + s_waist*t111;  // right_wrist_2 (2, 7)
   J[892] = (-s_waist*t109 + t103*c_waist)*s_right_shoulder_pan;  // right_wrist_2 (2, 8)
   J[893] = -(-t102*c_waist + t110*s_waist)*s_right_shoulder_pan;  // right_wrist_2 (2, 9)
-  for (int i = 894; i <= 903; ++i) J[i] = 0.0;  // right_wrist_2 (2, 10) to right_wrist_2 (3, 6): zero
+  for (int i = 894; i <= 901; ++i) J[i] = 0.0;  // right_wrist_2 (2, 10) to right_wrist_2 (3, 4): zero
+  J[902] = 0.0;  // right_wrist_2 (3, 5)
+  J[903] = 0.0;  // right_wrist_2 (3, 6)
   J[904] = s_waist;  // right_wrist_2 (3, 7)
   J[905] = t74;  // right_wrist_2 (3, 8)
   J[906] = t74;  // right_wrist_2 (3, 9)
@@ -756,12 +869,14 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[957] = -(t121*t74 + c_right_shoulder_pan*t128);  // right_wrist_3 (1, 8)
   J[958] = -(t129*c_right_shoulder_pan + t124*t74);  // right_wrist_3 (1, 9)
   J[959] = -(t125*t74 - c_right_shoulder_pan*t132);  // right_wrist_3 (1, 10)
-  for (int i = 960; i <= 968; ++i) J[i] = 0.0;  // right_wrist_3 (1, 11) to right_wrist_3 (2, 6): zero
+  for (int i = 960; i <= 967; ++i) J[i] = 0.0;  // right_wrist_3 (1, 11) to right_wrist_3 (2, 5): zero
+  J[968] = 0.0;  // right_wrist_3 (2, 6)
   J[969] = c_waist*(t86 + t128) + (t119 + t111)*s_waist;  // right_wrist_3 (2, 7)
   J[970] = -(t128*s_waist - c_waist*t122)*s_right_shoulder_pan;  // right_wrist_3 (2, 8)
   J[971] = (-t129*s_waist + t123*c_waist)*s_right_shoulder_pan;  // right_wrist_3 (2, 9)
   J[972] = s_right_shoulder_pan*(t132*s_waist + c_waist*t126);  // right_wrist_3 (2, 10)
-  for (int i = 973; i <= 981; ++i) J[i] = 0.0;  // right_wrist_3 (2, 11) to right_wrist_3 (3, 6): zero
+  for (int i = 973; i <= 980; ++i) J[i] = 0.0;  // right_wrist_3 (2, 11) to right_wrist_3 (3, 5): zero
+  J[981] = 0.0;  // right_wrist_3 (3, 6)
   J[982] = s_waist;  // right_wrist_3 (3, 7)
   J[983] = t74;  // right_wrist_3 (3, 8)
   J[984] = t74;  // right_wrist_3 (3, 9)
@@ -823,7 +938,20 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1083] = c_left_shoulder_pan;  // left_tool0 (5, 4)
   J[1084] = t50;  // left_tool0 (5, 5)
   J[1085] = t70;  // left_tool0 (5, 6)
-  for (int i = 1086; i <= 1169; ++i) J[i] = 0.0;  // left_tool0 (5, 7) to pedestal (5, 12): zero
+  for (int i = 1086; i <= 1093; ++i) J[i] = 0.0;  // left_tool0 (5, 7) to pedestal (0, 1): zero
+  for (int i = 1094; i <= 1101; ++i) J[i] = 0.0;  // pedestal (0, 2) to pedestal (0, 9): zero
+  for (int i = 1102; i <= 1109; ++i) J[i] = 0.0;  // pedestal (0, 10) to pedestal (1, 4): zero
+  for (int i = 1110; i <= 1117; ++i) J[i] = 0.0;  // pedestal (1, 5) to pedestal (1, 12): zero
+  for (int i = 1118; i <= 1125; ++i) J[i] = 0.0;  // pedestal (2, 0) to pedestal (2, 7): zero
+  for (int i = 1126; i <= 1133; ++i) J[i] = 0.0;  // pedestal (2, 8) to pedestal (3, 2): zero
+  for (int i = 1134; i <= 1141; ++i) J[i] = 0.0;  // pedestal (3, 3) to pedestal (3, 10): zero
+  for (int i = 1142; i <= 1149; ++i) J[i] = 0.0;  // pedestal (3, 11) to pedestal (4, 5): zero
+  for (int i = 1150; i <= 1157; ++i) J[i] = 0.0;  // pedestal (4, 6) to pedestal (5, 0): zero
+  for (int i = 1158; i <= 1165; ++i) J[i] = 0.0;  // pedestal (5, 1) to pedestal (5, 8): zero
+  J[1166] = 0.0;  // pedestal (5, 9)
+  J[1167] = 0.0;  // pedestal (5, 10)
+  J[1168] = 0.0;  // pedestal (5, 11)
+  J[1169] = 0.0;  // pedestal (5, 12)
   J[1170] = -(t104 + t153);  // right_tool0 (0, 0)
   for (int i = 1171; i <= 1176; ++i) J[i] = 0.0;  // right_tool0 (0, 1) to right_tool0 (0, 6): zero
   J[1177] = -c_waist*t155;  // right_tool0 (0, 7)
@@ -1274,83 +1402,147 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t369 = t223*t345 - t356*t224;
   const double t370 = -t345*t225 + t224*t348;
   const double t371 = t223*t348 - t356*t225;
-  for (int i = 0; i <= 64; ++i) J[i] = 0.0;  // torso (0, 0) to torso (4, 12): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // torso (0, 0) to torso (0, 7): zero
+  for (int i = 8; i <= 15; ++i) J[i] = 0.0;  // torso (0, 8) to torso (1, 2): zero
+  for (int i = 16; i <= 23; ++i) J[i] = 0.0;  // torso (1, 3) to torso (1, 10): zero
+  for (int i = 24; i <= 31; ++i) J[i] = 0.0;  // torso (1, 11) to torso (2, 5): zero
+  for (int i = 32; i <= 39; ++i) J[i] = 0.0;  // torso (2, 6) to torso (3, 0): zero
+  for (int i = 40; i <= 47; ++i) J[i] = 0.0;  // torso (3, 1) to torso (3, 8): zero
+  for (int i = 48; i <= 55; ++i) J[i] = 0.0;  // torso (3, 9) to torso (4, 3): zero
+  for (int i = 56; i <= 63; ++i) J[i] = 0.0;  // torso (4, 4) to torso (4, 11): zero
+  J[64] = 0.0;  // torso (4, 12)
   J[65] = 1.0;  // torso (5, 0)
-  for (int i = 66; i <= 77; ++i) J[i] = 0.0;  // torso (5, 1) to torso (5, 12): zero
+  for (int i = 66; i <= 73; ++i) J[i] = 0.0;  // torso (5, 1) to torso (5, 8): zero
+  J[74] = 0.0;  // torso (5, 9)
+  J[75] = 0.0;  // torso (5, 10)
+  J[76] = 0.0;  // torso (5, 11)
+  J[77] = 0.0;  // torso (5, 12)
   J[78] = -t0*t1 - t2*t3;  // left_shoulder (0, 0)
-  for (int i = 79; i <= 90; ++i) J[i] = 0.0;  // left_shoulder (0, 1) to left_shoulder (0, 12): zero
+  for (int i = 79; i <= 86; ++i) J[i] = 0.0;  // left_shoulder (0, 1) to left_shoulder (0, 8): zero
+  J[87] = 0.0;  // left_shoulder (0, 9)
+  J[88] = 0.0;  // left_shoulder (0, 10)
+  J[89] = 0.0;  // left_shoulder (0, 11)
+  J[90] = 0.0;  // left_shoulder (0, 12)
   J[91] = t2*t4 + t5*t0;  // left_shoulder (1, 0)
-  for (int i = 92; i <= 103; ++i) J[i] = 0.0;  // left_shoulder (1, 1) to left_shoulder (1, 12): zero
+  for (int i = 92; i <= 99; ++i) J[i] = 0.0;  // left_shoulder (1, 1) to left_shoulder (1, 8): zero
+  J[100] = 0.0;  // left_shoulder (1, 9)
+  J[101] = 0.0;  // left_shoulder (1, 10)
+  J[102] = 0.0;  // left_shoulder (1, 11)
+  J[103] = 0.0;  // left_shoulder (1, 12)
   J[104] = -t0*c_waist + t2*s_waist;  // left_shoulder (2, 0)
-  for (int i = 105; i <= 116; ++i) J[i] = 0.0;  // left_shoulder (2, 1) to left_shoulder (2, 12): zero
+  for (int i = 105; i <= 112; ++i) J[i] = 0.0;  // left_shoulder (2, 1) to left_shoulder (2, 8): zero
+  J[113] = 0.0;  // left_shoulder (2, 9)
+  J[114] = 0.0;  // left_shoulder (2, 10)
+  J[115] = 0.0;  // left_shoulder (2, 11)
+  J[116] = 0.0;  // left_shoulder (2, 12)
   J[117] = -s_left_shoulder_pan;  // left_shoulder (3, 0)
   J[118] = -s_waist*t3 + c_waist*t1;  // left_shoulder (3, 1)
-  for (int i = 119; i <= 129; ++i) J[i] = 0.0;  // left_shoulder (3, 2) to left_shoulder (3, 12): zero
+  for (int i = 119; i <= 126; ++i) J[i] = 0.0;  // left_shoulder (3, 2) to left_shoulder (3, 9): zero
+  J[127] = 0.0;  // left_shoulder (3, 10)
+  J[128] = 0.0;  // left_shoulder (3, 11)
+  J[129] = 0.0;  // left_shoulder (3, 12)
   J[130] = -c_left_shoulder_pan;  // left_shoulder (4, 0)
   J[131] = t6 - t7;  // left_shoulder (4, 1)
-  for (int i = 132; i <= 143; ++i) J[i] = 0.0;  // left_shoulder (4, 2) to left_shoulder (5, 0): zero
+  for (int i = 132; i <= 139; ++i) J[i] = 0.0;  // left_shoulder (4, 2) to left_shoulder (4, 9): zero
+  J[140] = 0.0;  // left_shoulder (4, 10)
+  J[141] = 0.0;  // left_shoulder (4, 11)
+  J[142] = 0.0;  // left_shoulder (4, 12)
+  J[143] = 0.0;  // left_shoulder (5, 0)
   J[144] = 1.0;  // left_shoulder (5, 1)
-  for (int i = 145; i <= 155; ++i) J[i] = 0.0;  // left_shoulder (5, 2) to left_shoulder (5, 12): zero
+  for (int i = 145; i <= 152; ++i) J[i] = 0.0;  // left_shoulder (5, 2) to left_shoulder (5, 9): zero
+  J[153] = 0.0;  // left_shoulder (5, 10)
+  J[154] = 0.0;  // left_shoulder (5, 11)
+  J[155] = 0.0;  // left_shoulder (5, 12)
   J[156] = t8*t9 - t11*t12;  // left_upper_arm (0, 0)
-  for (int i = 157; i <= 168; ++i) J[i] = 0.0;  // left_upper_arm (0, 1) to left_upper_arm (0, 12): zero
+  for (int i = 157; i <= 164; ++i) J[i] = 0.0;  // left_upper_arm (0, 1) to left_upper_arm (0, 8): zero
+  J[165] = 0.0;  // left_upper_arm (0, 9)
+  J[166] = 0.0;  // left_upper_arm (0, 10)
+  J[167] = 0.0;  // left_upper_arm (0, 11)
+  J[168] = 0.0;  // left_upper_arm (0, 12)
   J[169] = t8*t13 + t12*t14;  // left_upper_arm (1, 0)
-  for (int i = 170; i <= 181; ++i) J[i] = 0.0;  // left_upper_arm (1, 1) to left_upper_arm (1, 12): zero
+  for (int i = 170; i <= 177; ++i) J[i] = 0.0;  // left_upper_arm (1, 1) to left_upper_arm (1, 8): zero
+  J[178] = 0.0;  // left_upper_arm (1, 9)
+  J[179] = 0.0;  // left_upper_arm (1, 10)
+  J[180] = 0.0;  // left_upper_arm (1, 11)
+  J[181] = 0.0;  // left_upper_arm (1, 12)
   J[182] = -t8*t4 - t5*t12;  // left_upper_arm (2, 0)
-  for (int i = 183; i <= 194; ++i) J[i] = 0.0;  // left_upper_arm (2, 1) to left_upper_arm (2, 12): zero
+  for (int i = 183; i <= 190; ++i) J[i] = 0.0;  // left_upper_arm (2, 1) to left_upper_arm (2, 8): zero
+  J[191] = 0.0;  // left_upper_arm (2, 9)
+  J[192] = 0.0;  // left_upper_arm (2, 10)
+  J[193] = 0.0;  // left_upper_arm (2, 11)
+  J[194] = 0.0;  // left_upper_arm (2, 12)
   J[195] = -t15;  // left_upper_arm (3, 0)
   J[196] = t16;  // left_upper_arm (3, 1)
   J[197] = t11*t5 - c_left_shoulder_pan*t15 - t9*t4;  // left_upper_arm (3, 2)
-  for (int i = 198; i <= 207; ++i) J[i] = 0.0;  // left_upper_arm (3, 3) to left_upper_arm (3, 12): zero
+  for (int i = 198; i <= 205; ++i) J[i] = 0.0;  // left_upper_arm (3, 3) to left_upper_arm (3, 10): zero
+  J[206] = 0.0;  // left_upper_arm (3, 11)
+  J[207] = 0.0;  // left_upper_arm (3, 12)
   J[208] = t17;  // left_upper_arm (4, 0)
   J[209] = -c_waist*t14 + s_waist*t13;  // left_upper_arm (4, 1)
   J[210] = c_left_shoulder_pan*t17 - t5*t14 - t13*t4;  // left_upper_arm (4, 2)
-  for (int i = 211; i <= 220; ++i) J[i] = 0.0;  // left_upper_arm (4, 3) to left_upper_arm (4, 12): zero
+  for (int i = 211; i <= 218; ++i) J[i] = 0.0;  // left_upper_arm (4, 3) to left_upper_arm (4, 10): zero
+  J[219] = 0.0;  // left_upper_arm (4, 11)
+  J[220] = 0.0;  // left_upper_arm (4, 12)
   J[221] = c_left_shoulder_pan;  // left_upper_arm (5, 0)
   J[222] = t18;  // left_upper_arm (5, 1)
   J[223] = t19;  // left_upper_arm (5, 2)
-  for (int i = 224; i <= 233; ++i) J[i] = 0.0;  // left_upper_arm (5, 3) to left_upper_arm (5, 12): zero
+  for (int i = 224; i <= 231; ++i) J[i] = 0.0;  // left_upper_arm (5, 3) to left_upper_arm (5, 10): zero
+  J[232] = 0.0;  // left_upper_arm (5, 11)
+  J[233] = 0.0;  // left_upper_arm (5, 12)
   J[234] = t20*t22 + t23*t25;  // left_forearm (0, 0)
   J[235] = t23*t27 + t28*t20 + t31*t32;  // left_forearm (0, 1)
   J[236] = t35*t32 - t23*t34 + t36*t20;  // left_forearm (0, 2)
-  for (int i = 237; i <= 246; ++i) J[i] = 0.0;  // left_forearm (0, 3) to left_forearm (0, 12): zero
+  for (int i = 237; i <= 244; ++i) J[i] = 0.0;  // left_forearm (0, 3) to left_forearm (0, 10): zero
+  J[245] = 0.0;  // left_forearm (0, 11)
+  J[246] = 0.0;  // left_forearm (0, 12)
   J[247] = -t37*t22 + t38*t25;  // left_forearm (1, 0)
   J[248] = t31*t39 + (t38*t27 - t37*t28);  // left_forearm (1, 1)
   J[249] = t35*t39 - (t37*t36 + t38*t34);  // left_forearm (1, 2)
-  for (int i = 250; i <= 259; ++i) J[i] = 0.0;  // left_forearm (1, 3) to left_forearm (1, 12): zero
+  for (int i = 250; i <= 257; ++i) J[i] = 0.0;  // left_forearm (1, 3) to left_forearm (1, 10): zero
+  J[258] = 0.0;  // left_forearm (1, 11)
+  J[259] = 0.0;  // left_forearm (1, 12)
   J[260] = -t5*t25 - t4*t22;  // left_forearm (2, 0)
   J[261] = c_left_shoulder_pan*t31 - (t5*t27 + t28*t4);  // left_forearm (2, 1)
   J[262] = t5*t34 - t36*t4 + c_left_shoulder_pan*t35;  // left_forearm (2, 2)
-  for (int i = 263; i <= 272; ++i) J[i] = 0.0;  // left_forearm (2, 3) to left_forearm (2, 12): zero
+  for (int i = 263; i <= 270; ++i) J[i] = 0.0;  // left_forearm (2, 3) to left_forearm (2, 10): zero
+  J[271] = 0.0;  // left_forearm (2, 11)
+  J[272] = 0.0;  // left_forearm (2, 12)
   J[273] = t32;  // left_forearm (3, 0)
   J[274] = -c_waist*t23 + s_waist*t20;  // left_forearm (3, 1)
   J[275] = t40;  // left_forearm (3, 2)
   J[276] = t40;  // left_forearm (3, 3)
-  for (int i = 277; i <= 285; ++i) J[i] = 0.0;  // left_forearm (3, 4) to left_forearm (3, 12): zero
+  for (int i = 277; i <= 284; ++i) J[i] = 0.0;  // left_forearm (3, 4) to left_forearm (3, 11): zero
+  J[285] = 0.0;  // left_forearm (3, 12)
   J[286] = t39;  // left_forearm (4, 0)
   J[287] = -t37*s_waist - t38*c_waist;  // left_forearm (4, 1)
   J[288] = t41;  // left_forearm (4, 2)
   J[289] = t41;  // left_forearm (4, 3)
-  for (int i = 290; i <= 298; ++i) J[i] = 0.0;  // left_forearm (4, 4) to left_forearm (4, 12): zero
+  for (int i = 290; i <= 297; ++i) J[i] = 0.0;  // left_forearm (4, 4) to left_forearm (4, 11): zero
+  J[298] = 0.0;  // left_forearm (4, 12)
   J[299] = c_left_shoulder_pan;  // left_forearm (5, 0)
   J[300] = t18;  // left_forearm (5, 1)
   J[301] = t19;  // left_forearm (5, 2)
   J[302] = t19;  // left_forearm (5, 3)
-  for (int i = 303; i <= 311; ++i) J[i] = 0.0;  // left_forearm (5, 4) to left_forearm (5, 12): zero
+  for (int i = 303; i <= 310; ++i) J[i] = 0.0;  // left_forearm (5, 4) to left_forearm (5, 11): zero
+  J[311] = 0.0;  // left_forearm (5, 12)
   J[312] = t42*t45 + t46*t49;  // left_wrist_1 (0, 0)
   J[313] = t54*t55 - (t42*t53 + t46*t56);  // left_wrist_1 (0, 1)
   J[314] = t46*t61 - t42*t60 + t62*t55;  // left_wrist_1 (0, 2)
   J[315] = t64*t46 - t42*t63 + t65*t55;  // left_wrist_1 (0, 3)
-  for (int i = 316; i <= 324; ++i) J[i] = 0.0;  // left_wrist_1 (0, 4) to left_wrist_1 (0, 12): zero
+  for (int i = 316; i <= 323; ++i) J[i] = 0.0;  // left_wrist_1 (0, 4) to left_wrist_1 (0, 11): zero
+  J[324] = 0.0;  // left_wrist_1 (0, 12)
   J[325] = -t66*t45 - t49*t67;  // left_wrist_1 (1, 0)
   J[326] = t56*t67 + t66*t53 + t54*t68;  // left_wrist_1 (1, 1)
   J[327] = t66*t60 - t61*t67 + t68*t62;  // left_wrist_1 (1, 2)
   J[328] = t63*t66 + t68*t65 - t64*t67;  // left_wrist_1 (1, 3)
-  for (int i = 329; i <= 337; ++i) J[i] = 0.0;  // left_wrist_1 (1, 4) to left_wrist_1 (1, 12): zero
+  for (int i = 329; i <= 336; ++i) J[i] = 0.0;  // left_wrist_1 (1, 4) to left_wrist_1 (1, 11): zero
+  J[337] = 0.0;  // left_wrist_1 (1, 12)
   J[338] = -t5*t49 - t45*t4;  // left_wrist_1 (2, 0)
   J[339] = t5*t56 + t53*t4 + t54*c_left_shoulder_pan;  // left_wrist_1 (2, 1)
   J[340] = t60*t4 - t5*t61 + c_left_shoulder_pan*t62;  // left_wrist_1 (2, 2)
   J[341] = c_left_shoulder_pan*t65 - t5*t64 + t63*t4;  // left_wrist_1 (2, 3)
-  for (int i = 342; i <= 350; ++i) J[i] = 0.0;  // left_wrist_1 (2, 4) to left_wrist_1 (2, 12): zero
+  for (int i = 342; i <= 349; ++i) J[i] = 0.0;  // left_wrist_1 (2, 4) to left_wrist_1 (2, 11): zero
+  J[350] = 0.0;  // left_wrist_1 (2, 12)
   J[351] = t55;  // left_wrist_1 (3, 0)
   J[352] = -t46*c_waist + t42*s_waist;  // left_wrist_1 (3, 1)
   J[353] = t69;  // left_wrist_1 (3, 2)
@@ -1373,17 +1565,20 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[391] = -(t76*t86 + t80*t87 + t88*t89);  // left_wrist_2 (0, 1)
   J[392] = t90*t76 + t80*t91 + t92*t89;  // left_wrist_2 (0, 2)
   J[393] = t76*t100 - t80*t96 - t89*t101;  // left_wrist_2 (0, 3)
-  for (int i = 394; i <= 402; ++i) J[i] = 0.0;  // left_wrist_2 (0, 4) to left_wrist_2 (0, 12): zero
+  for (int i = 394; i <= 401; ++i) J[i] = 0.0;  // left_wrist_2 (0, 4) to left_wrist_2 (0, 11): zero
+  J[402] = 0.0;  // left_wrist_2 (0, 12)
   J[403] = -t102*t83 - t103*t79;  // left_wrist_2 (1, 0)
   J[404] = t87*t102 + t103*t86 - t88*t104;  // left_wrist_2 (1, 1)
   J[405] = t104*t92 - (t102*t91 + t90*t103);  // left_wrist_2 (1, 2)
   J[406] = t96*t102 - t103*t100 - t104*t101;  // left_wrist_2 (1, 3)
-  for (int i = 407; i <= 415; ++i) J[i] = 0.0;  // left_wrist_2 (1, 4) to left_wrist_2 (1, 12): zero
+  for (int i = 407; i <= 414; ++i) J[i] = 0.0;  // left_wrist_2 (1, 4) to left_wrist_2 (1, 11): zero
+  J[415] = 0.0;  // left_wrist_2 (1, 12)
   J[416] = t66*t83 + t79*t67;  // left_wrist_2 (2, 0)
   J[417] = t88*t68 - (t66*t87 + t86*t67);  // left_wrist_2 (2, 1)
   J[418] = t90*t67 + t66*t91 - t68*t92;  // left_wrist_2 (2, 2)
   J[419] = t68*t101 + (t100*t67 - t96*t66);  // left_wrist_2 (2, 3)
-  for (int i = 420; i <= 428; ++i) J[i] = 0.0;  // left_wrist_2 (2, 4) to left_wrist_2 (2, 12): zero
+  for (int i = 420; i <= 427; ++i) J[i] = 0.0;  // left_wrist_2 (2, 4) to left_wrist_2 (2, 11): zero
+  J[428] = 0.0;  // left_wrist_2 (2, 12)
   J[429] = t89;  // left_wrist_2 (3, 0)
   J[430] = t80*s_waist - t76*c_waist;  // left_wrist_2 (3, 1)
   J[431] = t105;  // left_wrist_2 (3, 2)
@@ -1448,11 +1643,23 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[539] = t155;  // left_wrist_3 (5, 6)
   for (int i = 540; i <= 545; ++i) J[i] = 0.0;  // left_wrist_3 (5, 7) to left_wrist_3 (5, 12): zero
   J[546] = -t156*t157 - t158*t159;  // right_shoulder (0, 0)
-  for (int i = 547; i <= 558; ++i) J[i] = 0.0;  // right_shoulder (0, 1) to right_shoulder (0, 12): zero
+  for (int i = 547; i <= 554; ++i) J[i] = 0.0;  // right_shoulder (0, 1) to right_shoulder (0, 8): zero
+  J[555] = 0.0;  // right_shoulder (0, 9)
+  J[556] = 0.0;  // right_shoulder (0, 10)
+  J[557] = 0.0;  // right_shoulder (0, 11)
+  J[558] = 0.0;  // right_shoulder (0, 12)
   J[559] = t158*t160 + t157*t161;  // right_shoulder (1, 0)
-  for (int i = 560; i <= 571; ++i) J[i] = 0.0;  // right_shoulder (1, 1) to right_shoulder (1, 12): zero
+  for (int i = 560; i <= 567; ++i) J[i] = 0.0;  // right_shoulder (1, 1) to right_shoulder (1, 8): zero
+  J[568] = 0.0;  // right_shoulder (1, 9)
+  J[569] = 0.0;  // right_shoulder (1, 10)
+  J[570] = 0.0;  // right_shoulder (1, 11)
+  J[571] = 0.0;  // right_shoulder (1, 12)
   J[572] = t158*c_waist - t157*s_waist;  // right_shoulder (2, 0)
-  for (int i = 573; i <= 584; ++i) J[i] = 0.0;  // right_shoulder (2, 1) to right_shoulder (2, 12): zero
+  for (int i = 573; i <= 580; ++i) J[i] = 0.0;  // right_shoulder (2, 1) to right_shoulder (2, 8): zero
+  J[581] = 0.0;  // right_shoulder (2, 9)
+  J[582] = 0.0;  // right_shoulder (2, 10)
+  J[583] = 0.0;  // right_shoulder (2, 11)
+  J[584] = 0.0;  // right_shoulder (2, 12)
   J[585] = s_right_shoulder_pan;  // right_shoulder (3, 0)
   for (int i = 586; i <= 591; ++i) J[i] = 0.0;  // right_shoulder (3, 1) to right_shoulder (3, 6): zero
   J[592] = t156*s_waist - c_waist*t159;  // right_shoulder (3, 7)
@@ -1464,7 +1671,11 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[598] = c_right_shoulder_pan;  // right_shoulder (4, 0)
   for (int i = 599; i <= 604; ++i) J[i] = 0.0;  // right_shoulder (4, 1) to right_shoulder (4, 6): zero
   J[605] = t162 - t163;  // right_shoulder (4, 7)
-  for (int i = 606; i <= 617; ++i) J[i] = 0.0;  // right_shoulder (4, 8) to right_shoulder (5, 6): zero
+  for (int i = 606; i <= 613; ++i) J[i] = 0.0;  // right_shoulder (4, 8) to right_shoulder (5, 2): zero
+  J[614] = 0.0;  // right_shoulder (5, 3)
+  J[615] = 0.0;  // right_shoulder (5, 4)
+  J[616] = 0.0;  // right_shoulder (5, 5)
+  J[617] = 0.0;  // right_shoulder (5, 6)
   J[618] = 1.0;  // right_shoulder (5, 7)
   J[619] = 0.0;  // right_shoulder (5, 8)
   J[620] = 0.0;  // right_shoulder (5, 9)
@@ -1472,11 +1683,23 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[622] = 0.0;  // right_shoulder (5, 11)
   J[623] = 0.0;  // right_shoulder (5, 12)
   J[624] = t164*t166 + t167*t169;  // right_upper_arm (0, 0)
-  for (int i = 625; i <= 636; ++i) J[i] = 0.0;  // right_upper_arm (0, 1) to right_upper_arm (0, 12): zero
+  for (int i = 625; i <= 632; ++i) J[i] = 0.0;  // right_upper_arm (0, 1) to right_upper_arm (0, 8): zero
+  J[633] = 0.0;  // right_upper_arm (0, 9)
+  J[634] = 0.0;  // right_upper_arm (0, 10)
+  J[635] = 0.0;  // right_upper_arm (0, 11)
+  J[636] = 0.0;  // right_upper_arm (0, 12)
   J[637] = t171*t164 - t172*t167;  // right_upper_arm (1, 0)
-  for (int i = 638; i <= 649; ++i) J[i] = 0.0;  // right_upper_arm (1, 1) to right_upper_arm (1, 12): zero
+  for (int i = 638; i <= 645; ++i) J[i] = 0.0;  // right_upper_arm (1, 1) to right_upper_arm (1, 8): zero
+  J[646] = 0.0;  // right_upper_arm (1, 9)
+  J[647] = 0.0;  // right_upper_arm (1, 10)
+  J[648] = 0.0;  // right_upper_arm (1, 11)
+  J[649] = 0.0;  // right_upper_arm (1, 12)
   J[650] = t167*t160 + t164*t161;  // right_upper_arm (2, 0)
-  for (int i = 651; i <= 662; ++i) J[i] = 0.0;  // right_upper_arm (2, 1) to right_upper_arm (2, 12): zero
+  for (int i = 651; i <= 658; ++i) J[i] = 0.0;  // right_upper_arm (2, 1) to right_upper_arm (2, 8): zero
+  J[659] = 0.0;  // right_upper_arm (2, 9)
+  J[660] = 0.0;  // right_upper_arm (2, 10)
+  J[661] = 0.0;  // right_upper_arm (2, 11)
+  J[662] = 0.0;  // right_upper_arm (2, 12)
   J[663] = t173;  // right_upper_arm (3, 0)
   for (int i = 664; i <= 669; ++i) J[i] = 0.0;  // right_upper_arm (3, 1) to right_upper_arm (3, 6): zero
   J[670] = s_waist*t166 - c_waist*t169;  // right_upper_arm (3, 7)
@@ -1737,7 +1960,20 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1083] = t107;  // left_tool0 (5, 4)
   J[1084] = t108;  // left_tool0 (5, 5)
   J[1085] = t155;  // left_tool0 (5, 6)
-  for (int i = 1086; i <= 1169; ++i) J[i] = 0.0;  // left_tool0 (5, 7) to pedestal (5, 12): zero
+  for (int i = 1086; i <= 1093; ++i) J[i] = 0.0;  // left_tool0 (5, 7) to pedestal (0, 1): zero
+  for (int i = 1094; i <= 1101; ++i) J[i] = 0.0;  // pedestal (0, 2) to pedestal (0, 9): zero
+  for (int i = 1102; i <= 1109; ++i) J[i] = 0.0;  // pedestal (0, 10) to pedestal (1, 4): zero
+  for (int i = 1110; i <= 1117; ++i) J[i] = 0.0;  // pedestal (1, 5) to pedestal (1, 12): zero
+  for (int i = 1118; i <= 1125; ++i) J[i] = 0.0;  // pedestal (2, 0) to pedestal (2, 7): zero
+  for (int i = 1126; i <= 1133; ++i) J[i] = 0.0;  // pedestal (2, 8) to pedestal (3, 2): zero
+  for (int i = 1134; i <= 1141; ++i) J[i] = 0.0;  // pedestal (3, 3) to pedestal (3, 10): zero
+  for (int i = 1142; i <= 1149; ++i) J[i] = 0.0;  // pedestal (3, 11) to pedestal (4, 5): zero
+  for (int i = 1150; i <= 1157; ++i) J[i] = 0.0;  // pedestal (4, 6) to pedestal (5, 0): zero
+  for (int i = 1158; i <= 1165; ++i) J[i] = 0.0;  // pedestal (5, 1) to pedestal (5, 8): zero
+  J[1166] = 0.0;  // pedestal (5, 9)
+  J[1167] = 0.0;  // pedestal (5, 10)
+  J[1168] = 0.0;  // pedestal (5, 11)
+  J[1169] = 0.0;  // pedestal (5, 12)
   J[1170] = -t268*t344 - t346*t265;  // right_tool0 (0, 0)
   for (int i = 1171; i <= 1176; ++i) J[i] = 0.0;  // right_tool0 (0, 1) to right_tool0 (0, 6): zero
   J[1177] = t351*t268 - t265*t350 - t276*t347;  // right_tool0 (0, 7)

@@ -1188,7 +1188,14 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[125] = t409*s_left_shoulder_lift + c_left_shoulder_lift*t408;  // (1, 40)
   Y[126] = c_left_shoulder_lift*t439 + s_left_shoulder_lift*t438;  // (1, 41)
   Y[127] = s_left_shoulder_lift*t461 + c_left_shoulder_lift*t460;  // (1, 42)
-  for (int i = 128; i <= 177; ++i) Y[i] = 0.0;  // (1, 43) to (2, 7): zero
+  for (int i = 128; i <= 135; ++i) Y[i] = 0.0;  // (1, 43) to (1, 50): zero
+  for (int i = 136; i <= 143; ++i) Y[i] = 0.0;  // (1, 51) to (1, 58): zero
+  for (int i = 144; i <= 151; ++i) Y[i] = 0.0;  // (1, 59) to (1, 66): zero
+  for (int i = 152; i <= 159; ++i) Y[i] = 0.0;  // (1, 67) to (1, 74): zero
+  for (int i = 160; i <= 167; ++i) Y[i] = 0.0;  // (1, 75) to (1, 82): zero
+  for (int i = 168; i <= 175; ++i) Y[i] = 0.0;  // (1, 83) to (2, 5): zero
+  Y[176] = 0.0;  // (2, 6)
+  Y[177] = 0.0;  // (2, 7)
   Y[178] = t19;  // (2, 8)
   Y[179] = t30;  // (2, 9)
   Y[180] = t38;  // (2, 10)
@@ -1224,7 +1231,14 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[210] = t410;  // (2, 40)
   Y[211] = t425 + t431;  // (2, 41)
   Y[212] = t463 + t465;  // (2, 42)
-  for (int i = 213; i <= 269; ++i) Y[i] = 0.0;  // (2, 43) to (3, 14): zero
+  for (int i = 213; i <= 220; ++i) Y[i] = 0.0;  // (2, 43) to (2, 50): zero
+  for (int i = 221; i <= 228; ++i) Y[i] = 0.0;  // (2, 51) to (2, 58): zero
+  for (int i = 229; i <= 236; ++i) Y[i] = 0.0;  // (2, 59) to (2, 66): zero
+  for (int i = 237; i <= 244; ++i) Y[i] = 0.0;  // (2, 67) to (2, 74): zero
+  for (int i = 245; i <= 252; ++i) Y[i] = 0.0;  // (2, 75) to (2, 82): zero
+  for (int i = 253; i <= 260; ++i) Y[i] = 0.0;  // (2, 83) to (3, 5): zero
+  for (int i = 261; i <= 268; ++i) Y[i] = 0.0;  // (3, 6) to (3, 13): zero
+  Y[269] = 0.0;  // (3, 14)
   Y[270] = t69;  // (3, 15)
   Y[271] = t86;  // (3, 16)
   Y[272] = t88;  // (3, 17)
@@ -1253,7 +1267,14 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[295] = t410;  // (3, 40)
   Y[296] = t425 + t430;  // (3, 41)
   Y[297] = t465 + t462;  // (3, 42)
-  for (int i = 298; i <= 361; ++i) Y[i] = 0.0;  // (3, 43) to (4, 21): zero
+  for (int i = 298; i <= 305; ++i) Y[i] = 0.0;  // (3, 43) to (3, 50): zero
+  for (int i = 306; i <= 313; ++i) Y[i] = 0.0;  // (3, 51) to (3, 58): zero
+  for (int i = 314; i <= 321; ++i) Y[i] = 0.0;  // (3, 59) to (3, 66): zero
+  for (int i = 322; i <= 329; ++i) Y[i] = 0.0;  // (3, 67) to (3, 74): zero
+  for (int i = 330; i <= 337; ++i) Y[i] = 0.0;  // (3, 75) to (3, 82): zero
+  for (int i = 338; i <= 345; ++i) Y[i] = 0.0;  // (3, 83) to (4, 5): zero
+  for (int i = 346; i <= 353; ++i) Y[i] = 0.0;  // (4, 6) to (4, 13): zero
+  for (int i = 354; i <= 361; ++i) Y[i] = 0.0;  // (4, 14) to (4, 21): zero
   Y[362] = t163;  // (4, 22)
   Y[363] = t162;  // (4, 23)
   Y[364] = t175;  // (4, 24)
@@ -1275,7 +1296,15 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[380] = t410;  // (4, 40)
   Y[381] = t424 + t430;  // (4, 41)
   Y[382] = t462 + t464;  // (4, 42)
-  for (int i = 383; i <= 453; ++i) Y[i] = 0.0;  // (4, 43) to (5, 28): zero
+  for (int i = 383; i <= 390; ++i) Y[i] = 0.0;  // (4, 43) to (4, 50): zero
+  for (int i = 391; i <= 398; ++i) Y[i] = 0.0;  // (4, 51) to (4, 58): zero
+  for (int i = 399; i <= 406; ++i) Y[i] = 0.0;  // (4, 59) to (4, 66): zero
+  for (int i = 407; i <= 414; ++i) Y[i] = 0.0;  // (4, 67) to (4, 74): zero
+  for (int i = 415; i <= 422; ++i) Y[i] = 0.0;  // (4, 75) to (4, 82): zero
+  for (int i = 423; i <= 430; ++i) Y[i] = 0.0;  // (4, 83) to (5, 5): zero
+  for (int i = 431; i <= 438; ++i) Y[i] = 0.0;  // (5, 6) to (5, 13): zero
+  for (int i = 439; i <= 446; ++i) Y[i] = 0.0;  // (5, 14) to (5, 21): zero
+  for (int i = 447; i <= 453; ++i) Y[i] = 0.0;  // (5, 22) to (5, 28): zero
   Y[454] = t239;  // (5, 29)
   Y[455] = t255;  // (5, 30)
   Y[456] = t261;  // (5, 31)
@@ -1290,7 +1319,16 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[465] = t405;  // (5, 40)
   Y[466] = t434;  // (5, 41)
   Y[467] = t422;  // (5, 42)
-  for (int i = 468; i <= 545; ++i) Y[i] = 0.0;  // (5, 43) to (6, 35): zero
+  for (int i = 468; i <= 475; ++i) Y[i] = 0.0;  // (5, 43) to (5, 50): zero
+  for (int i = 476; i <= 483; ++i) Y[i] = 0.0;  // (5, 51) to (5, 58): zero
+  for (int i = 484; i <= 491; ++i) Y[i] = 0.0;  // (5, 59) to (5, 66): zero
+  for (int i = 492; i <= 499; ++i) Y[i] = 0.0;  // (5, 67) to (5, 74): zero
+  for (int i = 500; i <= 507; ++i) Y[i] = 0.0;  // (5, 75) to (5, 82): zero
+  for (int i = 508; i <= 515; ++i) Y[i] = 0.0;  // (5, 83) to (6, 5): zero
+  for (int i = 516; i <= 523; ++i) Y[i] = 0.0;  // (6, 6) to (6, 13): zero
+  for (int i = 524; i <= 531; ++i) Y[i] = 0.0;  // (6, 14) to (6, 21): zero
+  for (int i = 532; i <= 539; ++i) Y[i] = 0.0;  // (6, 22) to (6, 29): zero
+  for (int i = 540; i <= 545; ++i) Y[i] = 0.0;  // (6, 30) to (6, 35): zero
   Y[546] = t376;  // (6, 36)
   Y[547] = -(t356 - t355);  // (6, 37)
   Y[548] = -(t359 + t361);  // (6, 38)
@@ -1298,7 +1336,21 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[550] = -t377;  // (6, 40)
   Y[551] = t428;  // (6, 41)
   Y[552] = t454;  // (6, 42)
-  for (int i = 553; i <= 637; ++i) Y[i] = 0.0;  // (6, 43) to (7, 42): zero
+  for (int i = 553; i <= 560; ++i) Y[i] = 0.0;  // (6, 43) to (6, 50): zero
+  for (int i = 561; i <= 568; ++i) Y[i] = 0.0;  // (6, 51) to (6, 58): zero
+  for (int i = 569; i <= 576; ++i) Y[i] = 0.0;  // (6, 59) to (6, 66): zero
+  for (int i = 577; i <= 584; ++i) Y[i] = 0.0;  // (6, 67) to (6, 74): zero
+  for (int i = 585; i <= 592; ++i) Y[i] = 0.0;  // (6, 75) to (6, 82): zero
+  for (int i = 593; i <= 600; ++i) Y[i] = 0.0;  // (6, 83) to (7, 5): zero
+  for (int i = 601; i <= 608; ++i) Y[i] = 0.0;  // (7, 6) to (7, 13): zero
+  for (int i = 609; i <= 616; ++i) Y[i] = 0.0;  // (7, 14) to (7, 21): zero
+  for (int i = 617; i <= 624; ++i) Y[i] = 0.0;  // (7, 22) to (7, 29): zero
+  for (int i = 625; i <= 632; ++i) Y[i] = 0.0;  // (7, 30) to (7, 37): zero
+  Y[633] = 0.0;  // (7, 38)
+  Y[634] = 0.0;  // (7, 39)
+  Y[635] = 0.0;  // (7, 40)
+  Y[636] = 0.0;  // (7, 41)
+  Y[637] = 0.0;  // (7, 42)
   Y[638] = t483;  // (7, 43)
   Y[639] = -t482 + t477;  // (7, 44)
   Y[640] = t476 + t472;  // (7, 45)
@@ -1341,7 +1393,14 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[677] = -t882*c_right_shoulder_lift + t881*s_right_shoulder_lift;  // (7, 82)
   Y[678] = t902*s_right_shoulder_lift - t904*c_right_shoulder_lift;  // (7, 83)
   Y[679] = -c_right_shoulder_lift*t942 + s_right_shoulder_lift*t943;  // (7, 84)
-  for (int i = 680; i <= 729; ++i) Y[i] = 0.0;  // (8, 0) to (8, 49): zero
+  for (int i = 680; i <= 687; ++i) Y[i] = 0.0;  // (8, 0) to (8, 7): zero
+  for (int i = 688; i <= 695; ++i) Y[i] = 0.0;  // (8, 8) to (8, 15): zero
+  for (int i = 696; i <= 703; ++i) Y[i] = 0.0;  // (8, 16) to (8, 23): zero
+  for (int i = 704; i <= 711; ++i) Y[i] = 0.0;  // (8, 24) to (8, 31): zero
+  for (int i = 712; i <= 719; ++i) Y[i] = 0.0;  // (8, 32) to (8, 39): zero
+  for (int i = 720; i <= 727; ++i) Y[i] = 0.0;  // (8, 40) to (8, 47): zero
+  Y[728] = 0.0;  // (8, 48)
+  Y[729] = 0.0;  // (8, 49)
   Y[730] = t512;  // (8, 50)
   Y[731] = t494;  // (8, 51)
   Y[732] = t506;  // (8, 52)
@@ -1377,7 +1436,14 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[762] = t876;  // (8, 82)
   Y[763] = t911 + t913;  // (8, 83)
   Y[764] = t932 + t936;  // (8, 84)
-  for (int i = 765; i <= 821; ++i) Y[i] = 0.0;  // (9, 0) to (9, 56): zero
+  for (int i = 765; i <= 772; ++i) Y[i] = 0.0;  // (9, 0) to (9, 7): zero
+  for (int i = 773; i <= 780; ++i) Y[i] = 0.0;  // (9, 8) to (9, 15): zero
+  for (int i = 781; i <= 788; ++i) Y[i] = 0.0;  // (9, 16) to (9, 23): zero
+  for (int i = 789; i <= 796; ++i) Y[i] = 0.0;  // (9, 24) to (9, 31): zero
+  for (int i = 797; i <= 804; ++i) Y[i] = 0.0;  // (9, 32) to (9, 39): zero
+  for (int i = 805; i <= 812; ++i) Y[i] = 0.0;  // (9, 40) to (9, 47): zero
+  for (int i = 813; i <= 820; ++i) Y[i] = 0.0;  // (9, 48) to (9, 55): zero
+  Y[821] = 0.0;  // (9, 56)
   Y[822] = t591;  // (9, 57)
   Y[823] = t554;  // (9, 58)
   Y[824] = t555;  // (9, 59)
@@ -1406,7 +1472,14 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[847] = t876;  // (9, 82)
   Y[848] = t912 + t911;  // (9, 83)
   Y[849] = t932 + t935;  // (9, 84)
-  for (int i = 850; i <= 913; ++i) Y[i] = 0.0;  // (10, 0) to (10, 63): zero
+  for (int i = 850; i <= 857; ++i) Y[i] = 0.0;  // (10, 0) to (10, 7): zero
+  for (int i = 858; i <= 865; ++i) Y[i] = 0.0;  // (10, 8) to (10, 15): zero
+  for (int i = 866; i <= 873; ++i) Y[i] = 0.0;  // (10, 16) to (10, 23): zero
+  for (int i = 874; i <= 881; ++i) Y[i] = 0.0;  // (10, 24) to (10, 31): zero
+  for (int i = 882; i <= 889; ++i) Y[i] = 0.0;  // (10, 32) to (10, 39): zero
+  for (int i = 890; i <= 897; ++i) Y[i] = 0.0;  // (10, 40) to (10, 47): zero
+  for (int i = 898; i <= 905; ++i) Y[i] = 0.0;  // (10, 48) to (10, 55): zero
+  for (int i = 906; i <= 913; ++i) Y[i] = 0.0;  // (10, 56) to (10, 63): zero
   Y[914] = t606;  // (10, 64)
   Y[915] = t629;  // (10, 65)
   Y[916] = t631;  // (10, 66)
@@ -1428,7 +1501,15 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[932] = t876;  // (10, 82)
   Y[933] = t912;  // (10, 83)
   Y[934] = t934 + t932;  // (10, 84)
-  for (int i = 935; i <= 1005; ++i) Y[i] = 0.0;  // (11, 0) to (11, 70): zero
+  for (int i = 935; i <= 942; ++i) Y[i] = 0.0;  // (11, 0) to (11, 7): zero
+  for (int i = 943; i <= 950; ++i) Y[i] = 0.0;  // (11, 8) to (11, 15): zero
+  for (int i = 951; i <= 958; ++i) Y[i] = 0.0;  // (11, 16) to (11, 23): zero
+  for (int i = 959; i <= 966; ++i) Y[i] = 0.0;  // (11, 24) to (11, 31): zero
+  for (int i = 967; i <= 974; ++i) Y[i] = 0.0;  // (11, 32) to (11, 39): zero
+  for (int i = 975; i <= 982; ++i) Y[i] = 0.0;  // (11, 40) to (11, 47): zero
+  for (int i = 983; i <= 990; ++i) Y[i] = 0.0;  // (11, 48) to (11, 55): zero
+  for (int i = 991; i <= 998; ++i) Y[i] = 0.0;  // (11, 56) to (11, 63): zero
+  for (int i = 999; i <= 1005; ++i) Y[i] = 0.0;  // (11, 64) to (11, 70): zero
   Y[1006] = t745;  // (11, 71)
   Y[1007] = t714;  // (11, 72)
   Y[1008] = t738;  // (11, 73)
@@ -1443,7 +1524,16 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[1017] = t878;  // (11, 82)
   Y[1018] = t884;  // (11, 83)
   Y[1019] = t937;  // (11, 84)
-  for (int i = 1020; i <= 1097; ++i) Y[i] = 0.0;  // (12, 0) to (12, 77): zero
+  for (int i = 1020; i <= 1027; ++i) Y[i] = 0.0;  // (12, 0) to (12, 7): zero
+  for (int i = 1028; i <= 1035; ++i) Y[i] = 0.0;  // (12, 8) to (12, 15): zero
+  for (int i = 1036; i <= 1043; ++i) Y[i] = 0.0;  // (12, 16) to (12, 23): zero
+  for (int i = 1044; i <= 1051; ++i) Y[i] = 0.0;  // (12, 24) to (12, 31): zero
+  for (int i = 1052; i <= 1059; ++i) Y[i] = 0.0;  // (12, 32) to (12, 39): zero
+  for (int i = 1060; i <= 1067; ++i) Y[i] = 0.0;  // (12, 40) to (12, 47): zero
+  for (int i = 1068; i <= 1075; ++i) Y[i] = 0.0;  // (12, 48) to (12, 55): zero
+  for (int i = 1076; i <= 1083; ++i) Y[i] = 0.0;  // (12, 56) to (12, 63): zero
+  for (int i = 1084; i <= 1091; ++i) Y[i] = 0.0;  // (12, 64) to (12, 71): zero
+  for (int i = 1092; i <= 1097; ++i) Y[i] = 0.0;  // (12, 72) to (12, 77): zero
   Y[1098] = t817;  // (12, 78)
   Y[1099] = t834;  // (12, 79)
   Y[1100] = t855;  // (12, 80)
@@ -4494,7 +4584,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[125] = t2453;  // (1, 40)
   Y[126] = t2454;  // (1, 41)
   Y[127] = t2455;  // (1, 42)
-  for (int i = 128; i <= 177; ++i) Y[i] = 0.0;  // (1, 43) to (2, 7): zero
+  for (int i = 128; i <= 135; ++i) Y[i] = 0.0;  // (1, 43) to (1, 50): zero
+  for (int i = 136; i <= 143; ++i) Y[i] = 0.0;  // (1, 51) to (1, 58): zero
+  for (int i = 144; i <= 151; ++i) Y[i] = 0.0;  // (1, 59) to (1, 66): zero
+  for (int i = 152; i <= 159; ++i) Y[i] = 0.0;  // (1, 67) to (1, 74): zero
+  for (int i = 160; i <= 167; ++i) Y[i] = 0.0;  // (1, 75) to (1, 82): zero
+  for (int i = 168; i <= 175; ++i) Y[i] = 0.0;  // (1, 83) to (2, 5): zero
+  Y[176] = 0.0;  // (2, 6)
+  Y[177] = 0.0;  // (2, 7)
   Y[178] = 0.25*(t80 + t45);  // (2, 8)
   Y[179] = 0.25*(t64 - t71);  // (2, 9)
   Y[180] = 0.25*(-t76 + t87) + t55;  // (2, 10)
@@ -4530,7 +4627,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[210] = t2476;  // (2, 40)
   Y[211] = t1126 + 0.25*(t1119 - (t1077 + t1082));  // (2, 41)
   Y[212] = 0.25*(t1170 - (t1198 + t1199)) + t1141;  // (2, 42)
-  for (int i = 213; i <= 269; ++i) Y[i] = 0.0;  // (2, 43) to (3, 14): zero
+  for (int i = 213; i <= 220; ++i) Y[i] = 0.0;  // (2, 43) to (2, 50): zero
+  for (int i = 221; i <= 228; ++i) Y[i] = 0.0;  // (2, 51) to (2, 58): zero
+  for (int i = 229; i <= 236; ++i) Y[i] = 0.0;  // (2, 59) to (2, 66): zero
+  for (int i = 237; i <= 244; ++i) Y[i] = 0.0;  // (2, 67) to (2, 74): zero
+  for (int i = 245; i <= 252; ++i) Y[i] = 0.0;  // (2, 75) to (2, 82): zero
+  for (int i = 253; i <= 260; ++i) Y[i] = 0.0;  // (2, 83) to (3, 5): zero
+  for (int i = 261; i <= 268; ++i) Y[i] = 0.0;  // (3, 6) to (3, 13): zero
+  Y[269] = 0.0;  // (3, 14)
   Y[270] = t2457;  // (3, 15)
   Y[271] = t2458;  // (3, 16)
   Y[272] = t2459;  // (3, 17)
@@ -4559,7 +4663,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[295] = t2476;  // (3, 40)
   Y[296] = t1125 + 0.25*(t1118 - t1077);  // (3, 41)
   Y[297] = 0.25*(t1167 - (t1197 + t1199)) + t1140;  // (3, 42)
-  for (int i = 298; i <= 361; ++i) Y[i] = 0.0;  // (3, 43) to (4, 21): zero
+  for (int i = 298; i <= 305; ++i) Y[i] = 0.0;  // (3, 43) to (3, 50): zero
+  for (int i = 306; i <= 313; ++i) Y[i] = 0.0;  // (3, 51) to (3, 58): zero
+  for (int i = 314; i <= 321; ++i) Y[i] = 0.0;  // (3, 59) to (3, 66): zero
+  for (int i = 322; i <= 329; ++i) Y[i] = 0.0;  // (3, 67) to (3, 74): zero
+  for (int i = 330; i <= 337; ++i) Y[i] = 0.0;  // (3, 75) to (3, 82): zero
+  for (int i = 338; i <= 345; ++i) Y[i] = 0.0;  // (3, 83) to (4, 5): zero
+  for (int i = 346; i <= 353; ++i) Y[i] = 0.0;  // (4, 6) to (4, 13): zero
+  for (int i = 354; i <= 361; ++i) Y[i] = 0.0;  // (4, 14) to (4, 21): zero
   Y[362] = t2462;  // (4, 22)
   Y[363] = t2463;  // (4, 23)
   Y[364] = t2464;  // (4, 24)
@@ -4581,7 +4692,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[380] = t2476;  // (4, 40)
   Y[381] = t1124 + 0.25*(t1117 - (t1072 + t1065));  // (4, 41)
   Y[382] = t1139 + 0.25*(t1165 - (t1196 + t1199));  // (4, 42)
-  for (int i = 383; i <= 453; ++i) Y[i] = 0.0;  // (4, 43) to (5, 28): zero
+  for (int i = 383; i <= 390; ++i) Y[i] = 0.0;  // (4, 43) to (4, 50): zero
+  for (int i = 391; i <= 398; ++i) Y[i] = 0.0;  // (4, 51) to (4, 58): zero
+  for (int i = 399; i <= 406; ++i) Y[i] = 0.0;  // (4, 59) to (4, 66): zero
+  for (int i = 407; i <= 414; ++i) Y[i] = 0.0;  // (4, 67) to (4, 74): zero
+  for (int i = 415; i <= 422; ++i) Y[i] = 0.0;  // (4, 75) to (4, 82): zero
+  for (int i = 423; i <= 430; ++i) Y[i] = 0.0;  // (4, 83) to (5, 5): zero
+  for (int i = 431; i <= 438; ++i) Y[i] = 0.0;  // (5, 6) to (5, 13): zero
+  for (int i = 439; i <= 446; ++i) Y[i] = 0.0;  // (5, 14) to (5, 21): zero
+  for (int i = 447; i <= 453; ++i) Y[i] = 0.0;  // (5, 22) to (5, 28): zero
   Y[454] = 0.25*(t753 + t552);  // (5, 29)
   Y[455] = 0.25*(t613 - t603);  // (5, 30)
   Y[456] = t540 + 0.25*(-t631 + t642);  // (5, 31)
@@ -4596,7 +4715,16 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[465] = 0.25*(t1028 - t1036);  // (5, 40)
   Y[466] = t1054 + 0.25*(t1105 + t1180);  // (5, 41)
   Y[467] = 0.25*(t1062 + t1099) + t1051;  // (5, 42)
-  for (int i = 468; i <= 545; ++i) Y[i] = 0.0;  // (5, 43) to (6, 35): zero
+  for (int i = 468; i <= 475; ++i) Y[i] = 0.0;  // (5, 43) to (5, 50): zero
+  for (int i = 476; i <= 483; ++i) Y[i] = 0.0;  // (5, 51) to (5, 58): zero
+  for (int i = 484; i <= 491; ++i) Y[i] = 0.0;  // (5, 59) to (5, 66): zero
+  for (int i = 492; i <= 499; ++i) Y[i] = 0.0;  // (5, 67) to (5, 74): zero
+  for (int i = 500; i <= 507; ++i) Y[i] = 0.0;  // (5, 75) to (5, 82): zero
+  for (int i = 508; i <= 515; ++i) Y[i] = 0.0;  // (5, 83) to (6, 5): zero
+  for (int i = 516; i <= 523; ++i) Y[i] = 0.0;  // (6, 6) to (6, 13): zero
+  for (int i = 524; i <= 531; ++i) Y[i] = 0.0;  // (6, 14) to (6, 21): zero
+  for (int i = 532; i <= 539; ++i) Y[i] = 0.0;  // (6, 22) to (6, 29): zero
+  for (int i = 540; i <= 545; ++i) Y[i] = 0.0;  // (6, 30) to (6, 35): zero
   Y[546] = 0.25*(t864 + t937);  // (6, 36)
   Y[547] = 0.25*(t900 - t899 - (-t909 + t910));  // (6, 37)
   Y[548] = t880 + t881 + 0.25*(t892 + t891 - (t915 + t913));  // (6, 38)
@@ -4604,7 +4732,21 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[550] = 0.25*(t592 + t593 + t672) - t970;  // (6, 40)
   Y[551] = t1048 + 0.25*(t1094 - t1070);  // (6, 41)
   Y[552] = t1136 + 0.25*(t1157 + (t1182 + t1183));  // (6, 42)
-  for (int i = 553; i <= 637; ++i) Y[i] = 0.0;  // (6, 43) to (7, 42): zero
+  for (int i = 553; i <= 560; ++i) Y[i] = 0.0;  // (6, 43) to (6, 50): zero
+  for (int i = 561; i <= 568; ++i) Y[i] = 0.0;  // (6, 51) to (6, 58): zero
+  for (int i = 569; i <= 576; ++i) Y[i] = 0.0;  // (6, 59) to (6, 66): zero
+  for (int i = 577; i <= 584; ++i) Y[i] = 0.0;  // (6, 67) to (6, 74): zero
+  for (int i = 585; i <= 592; ++i) Y[i] = 0.0;  // (6, 75) to (6, 82): zero
+  for (int i = 593; i <= 600; ++i) Y[i] = 0.0;  // (6, 83) to (7, 5): zero
+  for (int i = 601; i <= 608; ++i) Y[i] = 0.0;  // (7, 6) to (7, 13): zero
+  for (int i = 609; i <= 616; ++i) Y[i] = 0.0;  // (7, 14) to (7, 21): zero
+  for (int i = 617; i <= 624; ++i) Y[i] = 0.0;  // (7, 22) to (7, 29): zero
+  for (int i = 625; i <= 632; ++i) Y[i] = 0.0;  // (7, 30) to (7, 37): zero
+  Y[633] = 0.0;  // (7, 38)
+  Y[634] = 0.0;  // (7, 39)
+  Y[635] = 0.0;  // (7, 40)
+  Y[636] = 0.0;  // (7, 41)
+  Y[637] = 0.0;  // (7, 42)
   Y[638] = 0.25*(t1237 - t1238);  // (7, 43)
   Y[639] = 0.25*(t1224 - t1231 - (-t1232 + t1227));  // (7, 44)
   Y[640] = t1217;  // (7, 45)
@@ -4651,7 +4793,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[677] = t2503;  // (7, 82)
   Y[678] = t2504;  // (7, 83)
   Y[679] = t2505;  // (7, 84)
-  for (int i = 680; i <= 729; ++i) Y[i] = 0.0;  // (8, 0) to (8, 49): zero
+  for (int i = 680; i <= 687; ++i) Y[i] = 0.0;  // (8, 0) to (8, 7): zero
+  for (int i = 688; i <= 695; ++i) Y[i] = 0.0;  // (8, 8) to (8, 15): zero
+  for (int i = 696; i <= 703; ++i) Y[i] = 0.0;  // (8, 16) to (8, 23): zero
+  for (int i = 704; i <= 711; ++i) Y[i] = 0.0;  // (8, 24) to (8, 31): zero
+  for (int i = 712; i <= 719; ++i) Y[i] = 0.0;  // (8, 32) to (8, 39): zero
+  for (int i = 720; i <= 727; ++i) Y[i] = 0.0;  // (8, 40) to (8, 47): zero
+  Y[728] = 0.0;  // (8, 48)
+  Y[729] = 0.0;  // (8, 49)
   Y[730] = (t1243 + t1304)*0.25;  // (8, 50)
   Y[731] = (t1267 - t1270)*0.25;  // (8, 51)
   Y[732] = 0.25*(-t1284 + t1279) + t1240;  // (8, 52)
@@ -4687,7 +4836,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[762] = t2526;  // (8, 82)
   Y[763] = t2348 + (t2324 - (t2297 + t2299))*0.25;  // (8, 83)
   Y[764] = 0.25*(t2427 - (t2384 + t2389)) + t2361;  // (8, 84)
-  for (int i = 765; i <= 821; ++i) Y[i] = 0.0;  // (9, 0) to (9, 56): zero
+  for (int i = 765; i <= 772; ++i) Y[i] = 0.0;  // (9, 0) to (9, 7): zero
+  for (int i = 773; i <= 780; ++i) Y[i] = 0.0;  // (9, 8) to (9, 15): zero
+  for (int i = 781; i <= 788; ++i) Y[i] = 0.0;  // (9, 16) to (9, 23): zero
+  for (int i = 789; i <= 796; ++i) Y[i] = 0.0;  // (9, 24) to (9, 31): zero
+  for (int i = 797; i <= 804; ++i) Y[i] = 0.0;  // (9, 32) to (9, 39): zero
+  for (int i = 805; i <= 812; ++i) Y[i] = 0.0;  // (9, 40) to (9, 47): zero
+  for (int i = 813; i <= 820; ++i) Y[i] = 0.0;  // (9, 48) to (9, 55): zero
+  Y[821] = 0.0;  // (9, 56)
   Y[822] = t2507;  // (9, 57)
   Y[823] = t2508;  // (9, 58)
   Y[824] = t2509;  // (9, 59)
@@ -4716,7 +4872,14 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[847] = t2526;  // (9, 82)
   Y[848] = t2347 + 0.25*(-(t2297 + t2298) + t2323);  // (9, 83)
   Y[849] = 0.25*(-(t2384 + t2388) + t2426) + t2360;  // (9, 84)
-  for (int i = 850; i <= 913; ++i) Y[i] = 0.0;  // (10, 0) to (10, 63): zero
+  for (int i = 850; i <= 857; ++i) Y[i] = 0.0;  // (10, 0) to (10, 7): zero
+  for (int i = 858; i <= 865; ++i) Y[i] = 0.0;  // (10, 8) to (10, 15): zero
+  for (int i = 866; i <= 873; ++i) Y[i] = 0.0;  // (10, 16) to (10, 23): zero
+  for (int i = 874; i <= 881; ++i) Y[i] = 0.0;  // (10, 24) to (10, 31): zero
+  for (int i = 882; i <= 889; ++i) Y[i] = 0.0;  // (10, 32) to (10, 39): zero
+  for (int i = 890; i <= 897; ++i) Y[i] = 0.0;  // (10, 40) to (10, 47): zero
+  for (int i = 898; i <= 905; ++i) Y[i] = 0.0;  // (10, 48) to (10, 55): zero
+  for (int i = 906; i <= 913; ++i) Y[i] = 0.0;  // (10, 56) to (10, 63): zero
   Y[914] = t2512;  // (10, 64)
   Y[915] = t2513;  // (10, 65)
   Y[916] = t2514;  // (10, 66)
@@ -4738,7 +4901,15 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[932] = t2526;  // (10, 82)
   Y[933] = t2346 + 0.25*(-t2297 + t2322);  // (10, 83)
   Y[934] = t2359 + (-(t2388 + t2383) + t2425)*0.25;  // (10, 84)
-  for (int i = 935; i <= 1005; ++i) Y[i] = 0.0;  // (11, 0) to (11, 70): zero
+  for (int i = 935; i <= 942; ++i) Y[i] = 0.0;  // (11, 0) to (11, 7): zero
+  for (int i = 943; i <= 950; ++i) Y[i] = 0.0;  // (11, 8) to (11, 15): zero
+  for (int i = 951; i <= 958; ++i) Y[i] = 0.0;  // (11, 16) to (11, 23): zero
+  for (int i = 959; i <= 966; ++i) Y[i] = 0.0;  // (11, 24) to (11, 31): zero
+  for (int i = 967; i <= 974; ++i) Y[i] = 0.0;  // (11, 32) to (11, 39): zero
+  for (int i = 975; i <= 982; ++i) Y[i] = 0.0;  // (11, 40) to (11, 47): zero
+  for (int i = 983; i <= 990; ++i) Y[i] = 0.0;  // (11, 48) to (11, 55): zero
+  for (int i = 991; i <= 998; ++i) Y[i] = 0.0;  // (11, 56) to (11, 63): zero
+  for (int i = 999; i <= 1005; ++i) Y[i] = 0.0;  // (11, 64) to (11, 70): zero
   Y[1006] = 0.25*(t1772 + t1878);  // (11, 71)
   Y[1007] = (-t1806 + t1814)*0.25;  // (11, 72)
   Y[1008] = 0.25*(-t1846 + t1862) + t1749;  // (11, 73)
@@ -4753,7 +4924,16 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[1017] = 0.25*(-t2248 + t2256);  // (11, 82)
   Y[1018] = t2334 + 0.25*(-t2301 + t2309);  // (11, 83)
   Y[1019] = t2364 + 0.25*(t2415 + t2291);  // (11, 84)
-  for (int i = 1020; i <= 1097; ++i) Y[i] = 0.0;  // (12, 0) to (12, 77): zero
+  for (int i = 1020; i <= 1027; ++i) Y[i] = 0.0;  // (12, 0) to (12, 7): zero
+  for (int i = 1028; i <= 1035; ++i) Y[i] = 0.0;  // (12, 8) to (12, 15): zero
+  for (int i = 1036; i <= 1043; ++i) Y[i] = 0.0;  // (12, 16) to (12, 23): zero
+  for (int i = 1044; i <= 1051; ++i) Y[i] = 0.0;  // (12, 24) to (12, 31): zero
+  for (int i = 1052; i <= 1059; ++i) Y[i] = 0.0;  // (12, 32) to (12, 39): zero
+  for (int i = 1060; i <= 1067; ++i) Y[i] = 0.0;  // (12, 40) to (12, 47): zero
+  for (int i = 1068; i <= 1075; ++i) Y[i] = 0.0;  // (12, 48) to (12, 55): zero
+  for (int i = 1076; i <= 1083; ++i) Y[i] = 0.0;  // (12, 56) to (12, 63): zero
+  for (int i = 1084; i <= 1091; ++i) Y[i] = 0.0;  // (12, 64) to (12, 71): zero
+  for (int i = 1092; i <= 1097; ++i) Y[i] = 0.0;  // (12, 72) to (12, 77): zero
   Y[1098] = 0.25*(t2082 + t2205);  // (12, 78)
   Y[1099] = 0.25*(t2126 - t2143);  // (12, 79)
   Y[1100] = -t2065 + 0.25*(t2190 - t2175);  // (12, 80)

@@ -328,15 +328,41 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t62 = t61 + t9;
   const double t63 = t60 + t46;
   J[0] = 1.0;  // base_x (0, 0)
-  for (int i = 1; i <= 53; ++i) J[i] = 0.0;  // base_x (0, 1) to base_x (5, 8): zero
+  for (int i = 1; i <= 8; ++i) J[i] = 0.0;  // base_x (0, 1) to base_x (0, 8): zero
+  for (int i = 9; i <= 16; ++i) J[i] = 0.0;  // base_x (1, 0) to base_x (1, 7): zero
+  for (int i = 17; i <= 24; ++i) J[i] = 0.0;  // base_x (1, 8) to base_x (2, 6): zero
+  for (int i = 25; i <= 32; ++i) J[i] = 0.0;  // base_x (2, 7) to base_x (3, 5): zero
+  for (int i = 33; i <= 40; ++i) J[i] = 0.0;  // base_x (3, 6) to base_x (4, 4): zero
+  for (int i = 41; i <= 48; ++i) J[i] = 0.0;  // base_x (4, 5) to base_x (5, 3): zero
+  J[49] = 0.0;  // base_x (5, 4)
+  J[50] = 0.0;  // base_x (5, 5)
+  J[51] = 0.0;  // base_x (5, 6)
+  J[52] = 0.0;  // base_x (5, 7)
+  J[53] = 0.0;  // base_x (5, 8)
   J[54] = 1.0;  // base_y (0, 0)
-  for (int i = 55; i <= 63; ++i) J[i] = 0.0;  // base_y (0, 1) to base_y (1, 0): zero
+  for (int i = 55; i <= 62; ++i) J[i] = 0.0;  // base_y (0, 1) to base_y (0, 8): zero
+  J[63] = 0.0;  // base_y (1, 0)
   J[64] = 1.0;  // base_y (1, 1)
-  for (int i = 65; i <= 107; ++i) J[i] = 0.0;  // base_y (1, 2) to base_y (5, 8): zero
+  for (int i = 65; i <= 72; ++i) J[i] = 0.0;  // base_y (1, 2) to base_y (2, 0): zero
+  for (int i = 73; i <= 80; ++i) J[i] = 0.0;  // base_y (2, 1) to base_y (2, 8): zero
+  for (int i = 81; i <= 88; ++i) J[i] = 0.0;  // base_y (3, 0) to base_y (3, 7): zero
+  for (int i = 89; i <= 96; ++i) J[i] = 0.0;  // base_y (3, 8) to base_y (4, 6): zero
+  for (int i = 97; i <= 104; ++i) J[i] = 0.0;  // base_y (4, 7) to base_y (5, 5): zero
+  J[105] = 0.0;  // base_y (5, 6)
+  J[106] = 0.0;  // base_y (5, 7)
+  J[107] = 0.0;  // base_y (5, 8)
   J[108] = 1.0;  // base_link (0, 0)
-  for (int i = 109; i <= 117; ++i) J[i] = 0.0;  // base_link (0, 1) to base_link (1, 0): zero
+  for (int i = 109; i <= 116; ++i) J[i] = 0.0;  // base_link (0, 1) to base_link (0, 8): zero
+  J[117] = 0.0;  // base_link (1, 0)
   J[118] = 1.0;  // base_link (1, 1)
-  for (int i = 119; i <= 154; ++i) J[i] = 0.0;  // base_link (1, 2) to base_link (5, 1): zero
+  for (int i = 119; i <= 126; ++i) J[i] = 0.0;  // base_link (1, 2) to base_link (2, 0): zero
+  for (int i = 127; i <= 134; ++i) J[i] = 0.0;  // base_link (2, 1) to base_link (2, 8): zero
+  for (int i = 135; i <= 142; ++i) J[i] = 0.0;  // base_link (3, 0) to base_link (3, 7): zero
+  for (int i = 143; i <= 150; ++i) J[i] = 0.0;  // base_link (3, 8) to base_link (4, 6): zero
+  J[151] = 0.0;  // base_link (4, 7)
+  J[152] = 0.0;  // base_link (4, 8)
+  J[153] = 0.0;  // base_link (5, 0)
+  J[154] = 0.0;  // base_link (5, 1)
   J[155] = 1.0;  // base_link (5, 2)
   for (int i = 156; i <= 161; ++i) J[i] = 0.0;  // base_link (5, 3) to base_link (5, 8): zero
   J[162] = 1.0;  // shoulder (0, 0)
@@ -345,7 +371,13 @@ void frame_jacobians(const double* q, double* J) noexcept {
   for (int i = 165; i <= 171; ++i) J[i] = 0.0;  // shoulder (0, 3) to shoulder (1, 0): zero
   J[172] = 1.0;  // shoulder (1, 1)
   J[173] = t2;  // shoulder (1, 2)
-  for (int i = 174; i <= 208; ++i) J[i] = 0.0;  // shoulder (1, 3) to shoulder (5, 1): zero
+  for (int i = 174; i <= 181; ++i) J[i] = 0.0;  // shoulder (1, 3) to shoulder (2, 1): zero
+  for (int i = 182; i <= 189; ++i) J[i] = 0.0;  // shoulder (2, 2) to shoulder (3, 0): zero
+  for (int i = 190; i <= 197; ++i) J[i] = 0.0;  // shoulder (3, 1) to shoulder (3, 8): zero
+  for (int i = 198; i <= 205; ++i) J[i] = 0.0;  // shoulder (4, 0) to shoulder (4, 7): zero
+  J[206] = 0.0;  // shoulder (4, 8)
+  J[207] = 0.0;  // shoulder (5, 0)
+  J[208] = 0.0;  // shoulder (5, 1)
   J[209] = 1.0;  // shoulder (5, 2)
   J[210] = 1.0;  // shoulder (5, 3)
   J[211] = 0.0;  // shoulder (5, 4)
@@ -359,7 +391,11 @@ void frame_jacobians(const double* q, double* J) noexcept {
   for (int i = 219; i <= 225; ++i) J[i] = 0.0;  // upper_arm (0, 3) to upper_arm (1, 0): zero
   J[226] = 1.0;  // upper_arm (1, 1)
   J[227] = t2;  // upper_arm (1, 2)
-  for (int i = 228; i <= 246; ++i) J[i] = 0.0;  // upper_arm (1, 3) to upper_arm (3, 3): zero
+  for (int i = 228; i <= 235; ++i) J[i] = 0.0;  // upper_arm (1, 3) to upper_arm (2, 1): zero
+  for (int i = 236; i <= 243; ++i) J[i] = 0.0;  // upper_arm (2, 2) to upper_arm (3, 0): zero
+  J[244] = 0.0;  // upper_arm (3, 1)
+  J[245] = 0.0;  // upper_arm (3, 2)
+  J[246] = 0.0;  // upper_arm (3, 3)
   J[247] = t3;  // upper_arm (3, 4)
   for (int i = 248; i <= 255; ++i) J[i] = 0.0;  // upper_arm (3, 5) to upper_arm (4, 3): zero
   J[256] = t5;  // upper_arm (4, 4)
@@ -747,17 +783,42 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t143 = t52*t142 + t140*t51;
   const double t144 = t136*t51 - t55*t142;
   J[0] = 1.0;  // base_x (0, 0)
-  for (int i = 1; i <= 53; ++i) J[i] = 0.0;  // base_x (0, 1) to base_x (5, 8): zero
+  for (int i = 1; i <= 8; ++i) J[i] = 0.0;  // base_x (0, 1) to base_x (0, 8): zero
+  for (int i = 9; i <= 16; ++i) J[i] = 0.0;  // base_x (1, 0) to base_x (1, 7): zero
+  for (int i = 17; i <= 24; ++i) J[i] = 0.0;  // base_x (1, 8) to base_x (2, 6): zero
+  for (int i = 25; i <= 32; ++i) J[i] = 0.0;  // base_x (2, 7) to base_x (3, 5): zero
+  for (int i = 33; i <= 40; ++i) J[i] = 0.0;  // base_x (3, 6) to base_x (4, 4): zero
+  for (int i = 41; i <= 48; ++i) J[i] = 0.0;  // base_x (4, 5) to base_x (5, 3): zero
+  J[49] = 0.0;  // base_x (5, 4)
+  J[50] = 0.0;  // base_x (5, 5)
+  J[51] = 0.0;  // base_x (5, 6)
+  J[52] = 0.0;  // base_x (5, 7)
+  J[53] = 0.0;  // base_x (5, 8)
   J[54] = 1.0;  // base_y (0, 0)
-  for (int i = 55; i <= 63; ++i) J[i] = 0.0;  // base_y (0, 1) to base_y (1, 0): zero
+  for (int i = 55; i <= 62; ++i) J[i] = 0.0;  // base_y (0, 1) to base_y (0, 8): zero
+  J[63] = 0.0;  // base_y (1, 0)
   J[64] = 1.0;  // base_y (1, 1)
-  for (int i = 65; i <= 107; ++i) J[i] = 0.0;  // base_y (1, 2) to base_y (5, 8): zero
+  for (int i = 65; i <= 72; ++i) J[i] = 0.0;  // base_y (1, 2) to base_y (2, 0): zero
+  for (int i = 73; i <= 80; ++i) J[i] = 0.0;  // base_y (2, 1) to base_y (2, 8): zero
+  for (int i = 81; i <= 88; ++i) J[i] = 0.0;  // base_y (3, 0) to base_y (3, 7): zero
+  for (int i = 89; i <= 96; ++i) J[i] = 0.0;  // base_y (3, 8) to base_y (4, 6): zero
+  for (int i = 97; i <= 104; ++i) J[i] = 0.0;  // base_y (4, 7) to base_y (5, 5): zero
+  J[105] = 0.0;  // base_y (5, 6)
+  J[106] = 0.0;  // base_y (5, 7)
+  J[107] = 0.0;  // base_y (5, 8)
   J[108] = c_base_yaw;  // base_link (0, 0)
   J[109] = s_base_yaw;  // base_link (0, 1)
   for (int i = 110; i <= 116; ++i) J[i] = 0.0;  // base_link (0, 2) to base_link (0, 8): zero
   J[117] = -s_base_yaw;  // base_link (1, 0)
   J[118] = c_base_yaw;  // base_link (1, 1)
-  for (int i = 119; i <= 154; ++i) J[i] = 0.0;  // base_link (1, 2) to base_link (5, 1): zero
+  for (int i = 119; i <= 126; ++i) J[i] = 0.0;  // base_link (1, 2) to base_link (2, 0): zero
+  for (int i = 127; i <= 134; ++i) J[i] = 0.0;  // base_link (2, 1) to base_link (2, 8): zero
+  for (int i = 135; i <= 142; ++i) J[i] = 0.0;  // base_link (3, 0) to base_link (3, 7): zero
+  for (int i = 143; i <= 150; ++i) J[i] = 0.0;  // base_link (3, 8) to base_link (4, 6): zero
+  J[151] = 0.0;  // base_link (4, 7)
+  J[152] = 0.0;  // base_link (4, 8)
+  J[153] = 0.0;  // base_link (5, 0)
+  J[154] = 0.0;  // base_link (5, 1)
   J[155] = 1.0;  // base_link (5, 2)
   for (int i = 156; i <= 161; ++i) J[i] = 0.0;  // base_link (5, 3) to base_link (5, 8): zero
   J[162] = t0;  // shoulder (0, 0)
@@ -767,7 +828,13 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[171] = -t1;  // shoulder (1, 0)
   J[172] = t0;  // shoulder (1, 1)
   J[173] = t4 + t5;  // shoulder (1, 2)
-  for (int i = 174; i <= 208; ++i) J[i] = 0.0;  // shoulder (1, 3) to shoulder (5, 1): zero
+  for (int i = 174; i <= 181; ++i) J[i] = 0.0;  // shoulder (1, 3) to shoulder (2, 1): zero
+  for (int i = 182; i <= 189; ++i) J[i] = 0.0;  // shoulder (2, 2) to shoulder (3, 0): zero
+  for (int i = 190; i <= 197; ++i) J[i] = 0.0;  // shoulder (3, 1) to shoulder (3, 8): zero
+  for (int i = 198; i <= 205; ++i) J[i] = 0.0;  // shoulder (4, 0) to shoulder (4, 7): zero
+  J[206] = 0.0;  // shoulder (4, 8)
+  J[207] = 0.0;  // shoulder (5, 0)
+  J[208] = 0.0;  // shoulder (5, 1)
   J[209] = 1.0;  // shoulder (5, 2)
   J[210] = 1.0;  // shoulder (5, 3)
   J[211] = 0.0;  // shoulder (5, 4)

@@ -113,7 +113,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t15 = -t9*c_q1;
   const double t16 = -t13*s_q1 + c_q1*t3;
   const double t17 = -c_q1*t2 - (t11 + t12)*s_q1;
-  for (int i = 0; i <= 14; ++i) J[i] = 0.0;  // turntable (0, 0) to turntable (4, 2): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // turntable (0, 0) to turntable (2, 1): zero
+  for (int i = 8; i <= 14; ++i) J[i] = 0.0;  // turntable (2, 2) to turntable (4, 2): zero
   J[15] = 1.0;  // turntable (5, 0)
   J[16] = 0.0;  // turntable (5, 1)
   J[17] = 0.0;  // turntable (5, 2)
@@ -219,7 +220,11 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t37 = t25*c_q1 + t36;
   const double t38 = c_q1*t13 - t11*s_q1;
   const double t39 = t36 - t29*c_q1;
-  for (int i = 0; i <= 11; ++i) J[i] = 0.0;  // turntable (0, 0) to turntable (3, 2): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // turntable (0, 0) to turntable (2, 1): zero
+  J[8] = 0.0;  // turntable (2, 2)
+  J[9] = 0.0;  // turntable (3, 0)
+  J[10] = 0.0;  // turntable (3, 1)
+  J[11] = 0.0;  // turntable (3, 2)
   J[12] = 1.0;  // turntable (4, 0)
   for (int i = 13; i <= 18; ++i) J[i] = 0.0;  // turntable (4, 1) to boom (0, 0): zero
   J[19] = s_q2*t4 - (t0*t1 + t2*t3);  // boom (0, 1)

@@ -107,7 +107,8 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
   Y[27] = t39;  // (1, 11)
   Y[28] = t39*2.0 - t57 + t61 + (t41 - (t43 + t36)*s_q3);  // (1, 12)
   Y[29] = t43 + t35 - t62 + c_q3*(t42 + t35) + t46;  // (1, 13)
-  for (int i = 30; i <= 38; ++i) Y[i] = 0.0;  // (1, 14) to (2, 6): zero
+  for (int i = 30; i <= 37; ++i) Y[i] = 0.0;  // (1, 14) to (2, 5): zero
+  Y[38] = 0.0;  // (2, 6)
   Y[39] = t38;  // (2, 7)
   Y[40] = -(t43 + t35);  // (2, 8)
   Y[41] = -(t31 + t24);  // (2, 9)
@@ -235,7 +236,8 @@ void regressor_passivity(const double* q, const double* qd, const double* qd_r, 
   Y[28] = t72 + t75*qdd_r[2] + qdd_r[1]*(t42 + 2.0) + qd_r[2]*(t45*t74 - qd[2]*s_q3)
       - 0.5*(t73*t45 + t67*t53);  // (1, 12)
   Y[29] = t76 - (qdd_r[1]*t45 + qdd_r[2]*s_q3) + qd_r[2]*(t74*t42 - c_q3*qd[2]) - 0.5*(t73*t42 + t67*t64);  // (1, 13)
-  for (int i = 30; i <= 38; ++i) Y[i] = 0.0;  // (1, 14) to (2, 6): zero
+  for (int i = 30; i <= 37; ++i) Y[i] = 0.0;  // (1, 14) to (2, 5): zero
+  Y[38] = 0.0;  // (2, 6)
   Y[39] = -t28*t68;  // (2, 7)
   Y[40] = -t33*t68;  // (2, 8)
   Y[41] = t70;  // (2, 9)

@@ -105,9 +105,14 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t14 = t2 + t5 + k_C4*t3;
   const double t15 = t7 - s_T2*k_C4 + t8;
   const double t16 = k_C4*t10 + t11 + t12;
-  for (int i = 0; i <= 14; ++i) J[i] = 0.0;  // link1 (0, 0) to link1 (4, 2): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // link1 (0, 0) to link1 (2, 1): zero
+  for (int i = 8; i <= 14; ++i) J[i] = 0.0;  // link1 (2, 2) to link1 (4, 2): zero
   J[15] = 1.0;  // link1 (5, 0)
-  for (int i = 16; i <= 27; ++i) J[i] = 0.0;  // link1 (5, 1) to link2 (3, 0): zero
+  for (int i = 16; i <= 23; ++i) J[i] = 0.0;  // link1 (5, 1) to link2 (1, 2): zero
+  J[24] = 0.0;  // link2 (2, 0)
+  J[25] = 0.0;  // link2 (2, 1)
+  J[26] = 0.0;  // link2 (2, 2)
+  J[27] = 0.0;  // link2 (3, 0)
   J[28] = s_T1;  // link2 (3, 1)
   J[29] = 0.0;  // link2 (3, 2)
   J[30] = 0.0;  // link2 (4, 0)
@@ -196,9 +201,13 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t31 = t18 - s_T2*k_C4 + t19;
   const double t32 = c_T1*t31;
   const double t33 = s_T1*t31;
-  for (int i = 0; i <= 14; ++i) J[i] = 0.0;  // link1 (0, 0) to link1 (4, 2): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // link1 (0, 0) to link1 (2, 1): zero
+  for (int i = 8; i <= 14; ++i) J[i] = 0.0;  // link1 (2, 2) to link1 (4, 2): zero
   J[15] = 1.0;  // link1 (5, 0)
-  for (int i = 16; i <= 26; ++i) J[i] = 0.0;  // link1 (5, 1) to link2 (2, 2): zero
+  for (int i = 16; i <= 23; ++i) J[i] = 0.0;  // link1 (5, 1) to link2 (1, 2): zero
+  J[24] = 0.0;  // link2 (2, 0)
+  J[25] = 0.0;  // link2 (2, 1)
+  J[26] = 0.0;  // link2 (2, 2)
   J[27] = c_T2;  // link2 (3, 0)
   J[28] = t2;  // link2 (3, 1)
   J[29] = 0.0;  // link2 (3, 2)
@@ -343,7 +352,8 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t34 = k_C4*c_T2;
   const double t35 = t34*t0 - t5*(s_T1*k_C4) + t4 + t8;
   const double t36 = t22 + (t23 - (t11 + t12)*k_C4);
-  for (int i = 0; i <= 8; ++i) Jdqd[i] = 0.0;  // link1 v_x to link2 v_z: zero
+  for (int i = 0; i <= 7; ++i) Jdqd[i] = 0.0;  // link1 v_x to link2 v_y: zero
+  Jdqd[8] = 0.0;  // link2 v_z
   Jdqd[9] = t1;  // link2 w_x
   Jdqd[10] = t2;  // link2 w_y
   Jdqd[11] = 0.0;  // link2 w_z

@@ -98,9 +98,14 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t12 = t2 + t3 + t1*k_C4;
   const double t13 = t5 + c_T2*k_C4 + t6;
   const double t14 = t9 + (-c_T2*k_A2 + s_T2*k_C4)*c_T1;
-  for (int i = 0; i <= 14; ++i) J[i] = 0.0;  // link1 (0, 0) to link1 (4, 2): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // link1 (0, 0) to link1 (2, 1): zero
+  for (int i = 8; i <= 14; ++i) J[i] = 0.0;  // link1 (2, 2) to link1 (4, 2): zero
   J[15] = 1.0;  // link1 (5, 0)
-  for (int i = 16; i <= 27; ++i) J[i] = 0.0;  // link1 (5, 1) to link2 (3, 0): zero
+  for (int i = 16; i <= 23; ++i) J[i] = 0.0;  // link1 (5, 1) to link2 (1, 2): zero
+  J[24] = 0.0;  // link2 (2, 0)
+  J[25] = 0.0;  // link2 (2, 1)
+  J[26] = 0.0;  // link2 (2, 2)
+  J[27] = 0.0;  // link2 (3, 0)
   J[28] = s_T1;  // link2 (3, 1)
   J[29] = 0.0;  // link2 (3, 2)
   J[30] = 0.0;  // link2 (4, 0)
@@ -189,9 +194,13 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t32 = c_T1*t27;
   const double t33 = t31 + t32;
   const double t34 = t29*c_T1;
-  for (int i = 0; i <= 14; ++i) J[i] = 0.0;  // link1 (0, 0) to link1 (4, 2): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // link1 (0, 0) to link1 (2, 1): zero
+  for (int i = 8; i <= 14; ++i) J[i] = 0.0;  // link1 (2, 2) to link1 (4, 2): zero
   J[15] = 1.0;  // link1 (5, 0)
-  for (int i = 16; i <= 26; ++i) J[i] = 0.0;  // link1 (5, 1) to link2 (2, 2): zero
+  for (int i = 16; i <= 23; ++i) J[i] = 0.0;  // link1 (5, 1) to link2 (1, 2): zero
+  J[24] = 0.0;  // link2 (2, 0)
+  J[25] = 0.0;  // link2 (2, 1)
+  J[26] = 0.0;  // link2 (2, 2)
   J[27] = s_T2;  // link2 (3, 0)
   J[28] = t2;  // link2 (3, 1)
   J[29] = 0.0;  // link2 (3, 2)
@@ -331,7 +340,8 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
   const double t33 = t17 - qd[1]*k_C4*s_T2 + t15;
   const double t34 = t19 + c_T2*k_C4 + t20;
   const double t35 = t24 + t25 - t22 + t13*(t16 - s_T2*k_C4) + (t3*k_A2 + t8*k_C4)*c_T1;
-  for (int i = 0; i <= 8; ++i) Jdqd[i] = 0.0;  // link1 v_x to link2 v_z: zero
+  for (int i = 0; i <= 7; ++i) Jdqd[i] = 0.0;  // link1 v_x to link2 v_y: zero
+  Jdqd[8] = 0.0;  // link2 v_z
   Jdqd[9] = t1;  // link2 w_x
   Jdqd[10] = t2;  // link2 w_y
   Jdqd[11] = 0.0;  // link2 w_z

@@ -113,9 +113,14 @@ void frame_jacobians(const double* q, double* J, const Params& p) noexcept {
   const double t9 = t8 + t3;
   const double t10 = t5*c_T1;
   const double t11 = -k_A3*t10 + t4;
-  for (int i = 0; i <= 14; ++i) J[i] = 0.0;  // link1 (0, 0) to link1 (4, 2): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // link1 (0, 0) to link1 (2, 1): zero
+  for (int i = 8; i <= 14; ++i) J[i] = 0.0;  // link1 (2, 2) to link1 (4, 2): zero
   J[15] = 1.0;  // link1 (5, 0)
-  for (int i = 16; i <= 27; ++i) J[i] = 0.0;  // link1 (5, 1) to link2 (3, 0): zero
+  for (int i = 16; i <= 23; ++i) J[i] = 0.0;  // link1 (5, 1) to link2 (1, 2): zero
+  J[24] = 0.0;  // link2 (2, 0)
+  J[25] = 0.0;  // link2 (2, 1)
+  J[26] = 0.0;  // link2 (2, 2)
+  J[27] = 0.0;  // link2 (3, 0)
   J[28] = s_T1;  // link2 (3, 1)
   J[29] = 0.0;  // link2 (3, 2)
   J[30] = 0.0;  // link2 (4, 0)
@@ -201,9 +206,13 @@ void frame_jacobians_local(const double* q, double* J, const Params& p) noexcept
   const double t27 = (t3*s_T1 + c_T1*t6)*k_A3;
   const double t28 = t23*s_T1;
   const double t29 = c_T1*t23;
-  for (int i = 0; i <= 14; ++i) J[i] = 0.0;  // link1 (0, 0) to link1 (4, 2): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // link1 (0, 0) to link1 (2, 1): zero
+  for (int i = 8; i <= 14; ++i) J[i] = 0.0;  // link1 (2, 2) to link1 (4, 2): zero
   J[15] = 1.0;  // link1 (5, 0)
-  for (int i = 16; i <= 26; ++i) J[i] = 0.0;  // link1 (5, 1) to link2 (2, 2): zero
+  for (int i = 16; i <= 23; ++i) J[i] = 0.0;  // link1 (5, 1) to link2 (1, 2): zero
+  J[24] = 0.0;  // link2 (2, 0)
+  J[25] = 0.0;  // link2 (2, 1)
+  J[26] = 0.0;  // link2 (2, 2)
   J[27] = s_T2;  // link2 (3, 0)
   J[28] = 0.0;  // link2 (3, 1)
   J[29] = 0.0;  // link2 (3, 2)
@@ -353,7 +362,8 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd, const 
   const double t26 = t19*s_T1;
   const double t27 = -(-k_A3*t2*t25 + (c_T1*t23 + t26*t0 + t21*s_T1)*k_A3)*qd[2]
       + ((-k_A3*t26 + t12*s_T1)*t0 - (-k_A3*t25 + t12*c_T1)*t2 + t22*s_T1 + c_T1*t24)*qd[1];
-  for (int i = 0; i <= 8; ++i) Jdqd[i] = 0.0;  // link1 v_x to link2 v_z: zero
+  for (int i = 0; i <= 7; ++i) Jdqd[i] = 0.0;  // link1 v_x to link2 v_y: zero
+  Jdqd[8] = 0.0;  // link2 v_z
   Jdqd[9] = t1;  // link2 w_x
   Jdqd[10] = t3;  // link2 w_y
   Jdqd[11] = 0.0;  // link2 w_z

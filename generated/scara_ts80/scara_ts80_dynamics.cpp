@@ -134,7 +134,10 @@ void coriolis(const double* q, const double* qd, double* C) noexcept {
   C[2] = 0.0;  // (0, 2)
   C[3] = 0.0;  // (0, 3)
   C[4] = s_j2*(k2*qd[0]);  // (1, 0)
-  for (int i = 5; i <= 15; ++i) C[i] = 0.0;  // (1, 1) to (3, 3): zero
+  for (int i = 5; i <= 12; ++i) C[i] = 0.0;  // (1, 1) to (3, 0): zero
+  C[13] = 0.0;  // (3, 1)
+  C[14] = 0.0;  // (3, 2)
+  C[15] = 0.0;  // (3, 3)
 }
 
 // p.d[k]: the terms of the kernels that depend on Params only (see Params::d).

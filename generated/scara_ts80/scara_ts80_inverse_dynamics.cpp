@@ -79,13 +79,18 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dq[3] = 0.0;  // (0, 3)
   dtau_dq[4] = 0.0;  // (1, 0)
   dtau_dq[5] = t5;  // (1, 1)
-  for (int i = 6; i <= 15; ++i) dtau_dq[i] = 0.0;  // (1, 2) to (3, 3): zero
+  for (int i = 6; i <= 13; ++i) dtau_dq[i] = 0.0;  // (1, 2) to (3, 1): zero
+  dtau_dq[14] = 0.0;  // (3, 2)
+  dtau_dq[15] = 0.0;  // (3, 3)
   dtau_dqd[0] = t2*(t6*k6 - k5*t11 + (k7*t6 + k_l1*t11)*k3) + t12;  // (0, 0)
   dtau_dqd[1] = -k9*t6*s_j2;  // (0, 1)
   dtau_dqd[2] = 0.0;  // (0, 2)
   dtau_dqd[3] = 0.0;  // (0, 3)
   dtau_dqd[4] = t12;  // (1, 0)
-  for (int i = 5; i <= 15; ++i) dtau_dqd[i] = 0.0;  // (1, 1) to (3, 3): zero
+  for (int i = 5; i <= 12; ++i) dtau_dqd[i] = 0.0;  // (1, 1) to (3, 0): zero
+  dtau_dqd[13] = 0.0;  // (3, 1)
+  dtau_dqd[14] = 0.0;  // (3, 2)
+  dtau_dqd[15] = 0.0;  // (3, 3)
 }
 
 }  // namespace scara_ts80

@@ -26,7 +26,8 @@ void jacobian(const double* q, double* J) noexcept {
   J[8] = 0.0;  // (2, 0)
   J[9] = 0.0;  // (2, 1)
   J[10] = -1.0;  // (2, 2)
-  for (int i = 11; i <= 19; ++i) J[i] = 0.0;  // (2, 3) to (4, 3): zero
+  for (int i = 11; i <= 18; ++i) J[i] = 0.0;  // (2, 3) to (4, 2): zero
+  J[19] = 0.0;  // (4, 3)
   J[20] = 1.0;  // (5, 0)
   J[21] = 1.0;  // (5, 1)
   J[22] = 0.0;  // (5, 2)
@@ -57,7 +58,8 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[8] = 0.0;  // (2, 0)
   J[9] = 0.0;  // (2, 1)
   J[10] = 1.0;  // (2, 2)
-  for (int i = 11; i <= 19; ++i) J[i] = 0.0;  // (2, 3) to (4, 3): zero
+  for (int i = 11; i <= 18; ++i) J[i] = 0.0;  // (2, 3) to (4, 2): zero
+  J[19] = 0.0;  // (4, 3)
   J[20] = -1.0;  // (5, 0)
   J[21] = -1.0;  // (5, 1)
   J[22] = 0.0;  // (5, 2)
@@ -80,7 +82,12 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t5 = s_j2*s_j1 - c_j2*c_j1;
   const double t6 = t1 - k_l2*t5;
   const double t7 = -t5*k_l2;
-  for (int i = 0; i <= 19; ++i) J[i] = 0.0;  // inner_arm (0, 0) to inner_arm (4, 3): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // inner_arm (0, 0) to inner_arm (1, 3): zero
+  for (int i = 8; i <= 15; ++i) J[i] = 0.0;  // inner_arm (2, 0) to inner_arm (3, 3): zero
+  J[16] = 0.0;  // inner_arm (4, 0)
+  J[17] = 0.0;  // inner_arm (4, 1)
+  J[18] = 0.0;  // inner_arm (4, 2)
+  J[19] = 0.0;  // inner_arm (4, 3)
   J[20] = 1.0;  // inner_arm (5, 0)
   J[21] = 0.0;  // inner_arm (5, 1)
   J[22] = 0.0;  // inner_arm (5, 2)
@@ -90,7 +97,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[26] = 0.0;  // outer_arm (0, 2)
   J[27] = 0.0;  // outer_arm (0, 3)
   J[28] = t1;  // outer_arm (1, 0)
-  for (int i = 29; i <= 43; ++i) J[i] = 0.0;  // outer_arm (1, 1) to outer_arm (4, 3): zero
+  for (int i = 29; i <= 36; ++i) J[i] = 0.0;  // outer_arm (1, 1) to outer_arm (3, 0): zero
+  for (int i = 37; i <= 43; ++i) J[i] = 0.0;  // outer_arm (3, 1) to outer_arm (4, 3): zero
   J[44] = 1.0;  // outer_arm (5, 0)
   J[45] = 1.0;  // outer_arm (5, 1)
   J[46] = 0.0;  // outer_arm (5, 2)
@@ -106,7 +114,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[56] = 0.0;  // quill (2, 0)
   J[57] = 0.0;  // quill (2, 1)
   J[58] = -1.0;  // quill (2, 2)
-  for (int i = 59; i <= 67; ++i) J[i] = 0.0;  // quill (2, 3) to quill (4, 3): zero
+  for (int i = 59; i <= 66; ++i) J[i] = 0.0;  // quill (2, 3) to quill (4, 2): zero
+  J[67] = 0.0;  // quill (4, 3)
   J[68] = 1.0;  // quill (5, 0)
   J[69] = 1.0;  // quill (5, 1)
   J[70] = 0.0;  // quill (5, 2)
@@ -122,7 +131,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[80] = 0.0;  // flange_load (2, 0)
   J[81] = 0.0;  // flange_load (2, 1)
   J[82] = -1.0;  // flange_load (2, 2)
-  for (int i = 83; i <= 91; ++i) J[i] = 0.0;  // flange_load (2, 3) to flange_load (4, 3): zero
+  for (int i = 83; i <= 90; ++i) J[i] = 0.0;  // flange_load (2, 3) to flange_load (4, 2): zero
+  J[91] = 0.0;  // flange_load (4, 3)
   J[92] = 1.0;  // flange_load (5, 0)
   J[93] = 1.0;  // flange_load (5, 1)
   J[94] = 0.0;  // flange_load (5, 2)
@@ -138,7 +148,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[104] = 0.0;  // tool (2, 0)
   J[105] = 0.0;  // tool (2, 1)
   J[106] = -1.0;  // tool (2, 2)
-  for (int i = 107; i <= 115; ++i) J[i] = 0.0;  // tool (2, 3) to tool (4, 3): zero
+  for (int i = 107; i <= 114; ++i) J[i] = 0.0;  // tool (2, 3) to tool (4, 2): zero
+  J[115] = 0.0;  // tool (4, 3)
   J[116] = 1.0;  // tool (5, 0)
   J[117] = 1.0;  // tool (5, 1)
   J[118] = 0.0;  // tool (5, 2)
@@ -167,7 +178,12 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t11 = -t4*t8 - t9*t7;
   const double t12 = -t8*t6 - t9*t5;
   const double t13 = -t4*t9 + t8*t7;
-  for (int i = 0; i <= 19; ++i) J[i] = 0.0;  // inner_arm (0, 0) to inner_arm (4, 3): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // inner_arm (0, 0) to inner_arm (1, 3): zero
+  for (int i = 8; i <= 15; ++i) J[i] = 0.0;  // inner_arm (2, 0) to inner_arm (3, 3): zero
+  J[16] = 0.0;  // inner_arm (4, 0)
+  J[17] = 0.0;  // inner_arm (4, 1)
+  J[18] = 0.0;  // inner_arm (4, 2)
+  J[19] = 0.0;  // inner_arm (4, 3)
   J[20] = 1.0;  // inner_arm (5, 0)
   J[21] = 0.0;  // inner_arm (5, 1)
   J[22] = 0.0;  // inner_arm (5, 2)
@@ -177,7 +193,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[26] = 0.0;  // outer_arm (0, 2)
   J[27] = 0.0;  // outer_arm (0, 3)
   J[28] = t1*t3 - t0*t2;  // outer_arm (1, 0)
-  for (int i = 29; i <= 43; ++i) J[i] = 0.0;  // outer_arm (1, 1) to outer_arm (4, 3): zero
+  for (int i = 29; i <= 36; ++i) J[i] = 0.0;  // outer_arm (1, 1) to outer_arm (3, 0): zero
+  for (int i = 37; i <= 43; ++i) J[i] = 0.0;  // outer_arm (3, 1) to outer_arm (4, 3): zero
   J[44] = 1.0;  // outer_arm (5, 0)
   J[45] = 1.0;  // outer_arm (5, 1)
   J[46] = 0.0;  // outer_arm (5, 2)
@@ -193,7 +210,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[56] = 0.0;  // quill (2, 0)
   J[57] = 0.0;  // quill (2, 1)
   J[58] = 1.0;  // quill (2, 2)
-  for (int i = 59; i <= 67; ++i) J[i] = 0.0;  // quill (2, 3) to quill (4, 3): zero
+  for (int i = 59; i <= 66; ++i) J[i] = 0.0;  // quill (2, 3) to quill (4, 2): zero
+  J[67] = 0.0;  // quill (4, 3)
   J[68] = -1.0;  // quill (5, 0)
   J[69] = -1.0;  // quill (5, 1)
   J[70] = 0.0;  // quill (5, 2)
@@ -209,7 +227,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[80] = 0.0;  // flange_load (2, 0)
   J[81] = 0.0;  // flange_load (2, 1)
   J[82] = 1.0;  // flange_load (2, 2)
-  for (int i = 83; i <= 91; ++i) J[i] = 0.0;  // flange_load (2, 3) to flange_load (4, 3): zero
+  for (int i = 83; i <= 90; ++i) J[i] = 0.0;  // flange_load (2, 3) to flange_load (4, 2): zero
+  J[91] = 0.0;  // flange_load (4, 3)
   J[92] = -1.0;  // flange_load (5, 0)
   J[93] = -1.0;  // flange_load (5, 1)
   J[94] = 0.0;  // flange_load (5, 2)
@@ -225,7 +244,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[104] = 0.0;  // tool (2, 0)
   J[105] = 0.0;  // tool (2, 1)
   J[106] = 1.0;  // tool (2, 2)
-  for (int i = 107; i <= 115; ++i) J[i] = 0.0;  // tool (2, 3) to tool (4, 3): zero
+  for (int i = 107; i <= 114; ++i) J[i] = 0.0;  // tool (2, 3) to tool (4, 2): zero
+  J[115] = 0.0;  // tool (4, 3)
   J[116] = -1.0;  // tool (5, 0)
   J[117] = -1.0;  // tool (5, 1)
   J[118] = 0.0;  // tool (5, 2)
@@ -253,7 +273,10 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[3] = 0.0;  // (0, 3)
   Jd[4] = t7;  // (1, 0)
   Jd[5] = -t8;  // (1, 1)
-  for (int i = 6; i <= 23; ++i) Jd[i] = 0.0;  // (1, 2) to (5, 3): zero
+  for (int i = 6; i <= 13; ++i) Jd[i] = 0.0;  // (1, 2) to (3, 1): zero
+  for (int i = 14; i <= 21; ++i) Jd[i] = 0.0;  // (3, 2) to (5, 1): zero
+  Jd[22] = 0.0;  // (5, 2)
+  Jd[23] = 0.0;  // (5, 3)
   Jdqd[0] = -qd[1]*t4 - qd[0]*t5;  // v_x
   Jdqd[1] = t7*qd[0] - t8*qd[1];  // v_y
   Jdqd[2] = 0.0;  // v_z

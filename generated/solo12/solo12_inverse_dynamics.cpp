@@ -3661,21 +3661,33 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dq[114] = -(t753 + (t711*k30 + (t27*(t1311 + t1312) + (t724*k23 + k83*t17*t17) + k48*t51)) + t761);  // (6, 6)
   dtau_dq[115] = -(t771 + k30*t426 + t1132 + t789);  // (6, 7)
   dtau_dq[116] = -(t794 + t435*k30 + t796);  // (6, 8)
-  for (int i = 117; i <= 128; ++i) dtau_dq[i] = 0.0;  // (6, 9) to (7, 2): zero
+  for (int i = 117; i <= 124; ++i) dtau_dq[i] = 0.0;  // (6, 9) to (6, 16): zero
+  dtau_dq[125] = 0.0;  // (6, 17)
+  dtau_dq[126] = 0.0;  // (7, 0)
+  dtau_dq[127] = 0.0;  // (7, 1)
+  dtau_dq[128] = 0.0;  // (7, 2)
   dtau_dq[129] = -t1044;  // (7, 3)
   dtau_dq[130] = -t1092;  // (7, 4)
   dtau_dq[131] = -t1129;  // (7, 5)
   dtau_dq[132] = -(t1139 + t1149);  // (7, 6)
   dtau_dq[133] = -t1169;  // (7, 7)
   dtau_dq[134] = -t1173;  // (7, 8)
-  for (int i = 135; i <= 146; ++i) dtau_dq[i] = 0.0;  // (7, 9) to (8, 2): zero
+  for (int i = 135; i <= 142; ++i) dtau_dq[i] = 0.0;  // (7, 9) to (7, 16): zero
+  dtau_dq[143] = 0.0;  // (7, 17)
+  dtau_dq[144] = 0.0;  // (8, 0)
+  dtau_dq[145] = 0.0;  // (8, 1)
+  dtau_dq[146] = 0.0;  // (8, 2)
   dtau_dq[147] = -t1043;  // (8, 3)
   dtau_dq[148] = -t1091;  // (8, 4)
   dtau_dq[149] = -t1128;  // (8, 5)
   dtau_dq[150] = -(t1148 - k33*t51);  // (8, 6)
   dtau_dq[151] = -(t1167 + t1168);  // (8, 7)
   dtau_dq[152] = -(t1171 + t1172);  // (8, 8)
-  for (int i = 153; i <= 164; ++i) dtau_dq[i] = 0.0;  // (8, 9) to (9, 2): zero
+  for (int i = 153; i <= 160; ++i) dtau_dq[i] = 0.0;  // (8, 9) to (8, 16): zero
+  dtau_dq[161] = 0.0;  // (8, 17)
+  dtau_dq[162] = 0.0;  // (9, 0)
+  dtau_dq[163] = 0.0;  // (9, 1)
+  dtau_dq[164] = 0.0;  // (9, 2)
   dtau_dq[165] = t603 + t608;  // (9, 3)
   dtau_dq[166] = t662 + t664;  // (9, 4)
   dtau_dq[167] = t686 + t707;  // (9, 5)
@@ -3685,7 +3697,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dq[171] = t797 + t842;  // (9, 9)
   dtau_dq[172] = t863 + t870;  // (9, 10)
   dtau_dq[173] = t875 + t878;  // (9, 11)
-  for (int i = 174; i <= 182; ++i) dtau_dq[i] = 0.0;  // (9, 12) to (10, 2): zero
+  for (int i = 174; i <= 181; ++i) dtau_dq[i] = 0.0;  // (9, 12) to (10, 1): zero
+  dtau_dq[182] = 0.0;  // (10, 2)
   dtau_dq[183] = t1313 + (t1052*k5 - k9*t1048);  // (10, 3)
   dtau_dq[184] = k5*t1082 - t1079*k9 + t1314;  // (10, 4)
   dtau_dq[185] = t1103*k5 - t1107*k9 + t1315;  // (10, 5)
@@ -3697,7 +3710,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dq[190] = t1317 + (t1220 - t1218 + t1221 + k94*t474 - (t475*k55 + t1217) + (t1212*k5 - k9*t1222) + k65*t855
                           + t1319);  // (10, 10)
   dtau_dq[191] = t1320 + (t876*k65 + t1321);  // (10, 11)
-  for (int i = 192; i <= 200; ++i) dtau_dq[i] = 0.0;  // (10, 12) to (11, 2): zero
+  for (int i = 192; i <= 199; ++i) dtau_dq[i] = 0.0;  // (10, 12) to (11, 1): zero
+  dtau_dq[200] = 0.0;  // (11, 2)
   dtau_dq[201] = t1313;  // (11, 3)
   dtau_dq[202] = t1314;  // (11, 4)
   dtau_dq[203] = t1315;  // (11, 5)
@@ -3707,7 +3721,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dq[207] = t1316 + k57*t104;  // (11, 9)
   dtau_dq[208] = t1317 + t1319;  // (11, 10)
   dtau_dq[209] = t1320 + t1321;  // (11, 11)
-  for (int i = 210; i <= 218; ++i) dtau_dq[i] = 0.0;  // (11, 12) to (12, 2): zero
+  for (int i = 210; i <= 217; ++i) dtau_dq[i] = 0.0;  // (11, 12) to (12, 1): zero
+  dtau_dq[218] = 0.0;  // (12, 2)
   dtau_dq[219] = t623 + t626;  // (12, 3)
   dtau_dq[220] = t651 + t671;  // (12, 4)
   dtau_dq[221] = t693 + t704;  // (12, 5)
@@ -3735,7 +3750,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dq[273] = -(k26*t611 - t617 + t628);  // (15, 3)
   dtau_dq[274] = -(t669 + t667*k26 - t644);  // (15, 4)
   dtau_dq[275] = -(t710*k26 - t700 + t702);  // (15, 5)
-  for (int i = 276; i <= 284; ++i) dtau_dq[i] = 0.0;  // (15, 6) to (15, 14): zero
+  for (int i = 276; i <= 283; ++i) dtau_dq[i] = 0.0;  // (15, 6) to (15, 13): zero
+  dtau_dq[284] = 0.0;  // (15, 14)
   dtau_dq[285] = -(k49*t547 + t993*k26 + t995*k70 + t955*k84 + t1002 - t988);  // (15, 15)
   dtau_dq[286] = -(k84*t574 - t1026 + t1022 + t1300);  // (15, 16)
   dtau_dq[287] = -(k84*t576 - t1037 + t1034);  // (15, 17)
@@ -3745,7 +3761,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dq[291] = t1067;  // (16, 3)
   dtau_dq[292] = t1074;  // (16, 4)
   dtau_dq[293] = t1121;  // (16, 5)
-  for (int i = 294; i <= 302; ++i) dtau_dq[i] = 0.0;  // (16, 6) to (16, 14): zero
+  for (int i = 294; i <= 301; ++i) dtau_dq[i] = 0.0;  // (16, 6) to (16, 13): zero
+  dtau_dq[302] = 0.0;  // (16, 14)
   dtau_dq[303] = t1296 + t1297;  // (16, 15)
   dtau_dq[304] = t1305;  // (16, 16)
   dtau_dq[305] = t1310;  // (16, 17)
@@ -3755,7 +3772,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dq[309] = t1066;  // (17, 3)
   dtau_dq[310] = t1073;  // (17, 4)
   dtau_dq[311] = t1120;  // (17, 5)
-  for (int i = 312; i <= 320; ++i) dtau_dq[i] = 0.0;  // (17, 6) to (17, 14): zero
+  for (int i = 312; i <= 319; ++i) dtau_dq[i] = 0.0;  // (17, 6) to (17, 13): zero
+  dtau_dq[320] = 0.0;  // (17, 14)
   dtau_dq[321] = t320*k91 + t1295;  // (17, 15)
   dtau_dq[322] = t1303 + t1304;  // (17, 16)
   dtau_dq[323] = t1308 + t1309;  // (17, 17)
@@ -3884,7 +3902,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[114] = -(t1771*k30 + t2232 + t2235);  // (6, 6)
   dtau_dqd[115] = -(t1780*k30 + t2244 + t2241);  // (6, 7)
   dtau_dqd[116] = -(t2249 + (t2247 + k30*t1782));  // (6, 8)
-  for (int i = 117; i <= 125; ++i) dtau_dqd[i] = 0.0;  // (6, 9) to (6, 17): zero
+  for (int i = 117; i <= 124; ++i) dtau_dqd[i] = 0.0;  // (6, 9) to (6, 16): zero
+  dtau_dqd[125] = 0.0;  // (6, 17)
   dtau_dqd[126] = -t2322;  // (7, 0)
   dtau_dqd[127] = -t2344;  // (7, 1)
   dtau_dqd[128] = -t2367;  // (7, 2)
@@ -3894,7 +3913,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[132] = -(k101*t17 + t2600);  // (7, 6)
   dtau_dqd[133] = -t2604;  // (7, 7)
   dtau_dqd[134] = -t2602;  // (7, 8)
-  for (int i = 135; i <= 143; ++i) dtau_dqd[i] = 0.0;  // (7, 9) to (7, 17): zero
+  for (int i = 135; i <= 142; ++i) dtau_dqd[i] = 0.0;  // (7, 9) to (7, 16): zero
+  dtau_dqd[143] = 0.0;  // (7, 17)
   dtau_dqd[144] = -t2321;  // (8, 0)
   dtau_dqd[145] = -t2343;  // (8, 1)
   dtau_dqd[146] = -t2366;  // (8, 2)
@@ -3903,7 +3923,9 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[149] = -(-k33*t1470 + t2592);  // (8, 5)
   dtau_dqd[150] = -(t725 + t2407 + t2599);  // (8, 6)
   dtau_dqd[151] = -(t790 + t2603);  // (8, 7)
-  for (int i = 152; i <= 161; ++i) dtau_dqd[i] = 0.0;  // (8, 8) to (8, 17): zero
+  for (int i = 152; i <= 159; ++i) dtau_dqd[i] = 0.0;  // (8, 8) to (8, 15): zero
+  dtau_dqd[160] = 0.0;  // (8, 16)
+  dtau_dqd[161] = 0.0;  // (8, 17)
   dtau_dqd[162] = t1882 + t1890;  // (9, 0)
   dtau_dqd[163] = t1894 + t1897;  // (9, 1)
   dtau_dqd[164] = t1926 + t1938;  // (9, 2)
@@ -3991,7 +4013,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
                     + t2067);  // (15, 4)
   dtau_dqd[275] = -((k83*t300 + (t2050 + t2051))*c_HR_HAA + (t2208*k26 + k49*t1665) + k84*t2190 - t2212
                     + t2189);  // (15, 5)
-  for (int i = 276; i <= 284; ++i) dtau_dqd[i] = 0.0;  // (15, 6) to (15, 14): zero
+  for (int i = 276; i <= 283; ++i) dtau_dqd[i] = 0.0;  // (15, 6) to (15, 13): zero
+  dtau_dqd[284] = 0.0;  // (15, 14)
   dtau_dqd[285] = -(k84*t1816 - t2301 + t2298);  // (15, 15)
   dtau_dqd[286] = -(k84*t1823 + t2311 - t2308);  // (15, 16)
   dtau_dqd[287] = -(k84*t1827 - t2316 + t2314);  // (15, 17)
@@ -4001,7 +4024,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[291] = t2427 + t2436;  // (16, 3)
   dtau_dqd[292] = t2471 + t2473;  // (16, 4)
   dtau_dqd[293] = t2565 + t2566;  // (16, 5)
-  for (int i = 294; i <= 302; ++i) dtau_dqd[i] = 0.0;  // (16, 6) to (16, 14): zero
+  for (int i = 294; i <= 301; ++i) dtau_dqd[i] = 0.0;  // (16, 6) to (16, 13): zero
+  dtau_dqd[302] = 0.0;  // (16, 14)
   dtau_dqd[303] = t2633 + k101*t304;  // (16, 15)
   dtau_dqd[304] = t2637;  // (16, 16)
   dtau_dqd[305] = t2635;  // (16, 17)
@@ -4011,7 +4035,8 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   dtau_dqd[309] = t2434 + t2433;  // (17, 3)
   dtau_dqd[310] = t2470 - t1447*k91;  // (17, 4)
   dtau_dqd[311] = t2564 + t1440*k91;  // (17, 5)
-  for (int i = 312; i <= 320; ++i) dtau_dqd[i] = 0.0;  // (17, 6) to (17, 14): zero
+  for (int i = 312; i <= 319; ++i) dtau_dqd[i] = 0.0;  // (17, 6) to (17, 13): zero
+  dtau_dqd[320] = 0.0;  // (17, 14)
   dtau_dqd[321] = t2434 - t304*k91 + t2632;  // (17, 15)
   dtau_dqd[322] = t2636;  // (17, 16)
   dtau_dqd[323] = 0.0;  // (17, 17)

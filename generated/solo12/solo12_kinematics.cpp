@@ -94,7 +94,8 @@ void jacobian(const double* q, double* J) noexcept {
   J[6] = t32*t19 + t27;  // (0, 6)
   J[7] = -(-t33*t2 + t34*2.0*t35);  // (0, 7)
   J[8] = -(k6*t34*t28 - t2*t36);  // (0, 8)
-  for (int i = 9; i <= 17; ++i) J[i] = 0.0;  // (0, 9) to (0, 17): zero
+  for (int i = 9; i <= 16; ++i) J[i] = 0.0;  // (0, 9) to (0, 16): zero
+  J[17] = 0.0;  // (0, 17)
   J[18] = t38;  // (1, 0)
   J[19] = t41;  // (1, 1)
   J[20] = t43;  // (1, 2)
@@ -104,7 +105,8 @@ void jacobian(const double* q, double* J) noexcept {
   J[24] = t47*t32 + t48;  // (1, 6)
   J[25] = -(t33*t50 + t35*(t40*s_FL_HAA + t47*c_FL_HAA));  // (1, 7)
   J[26] = -(t36*t50 + (k0*t40*s_FL_HAA - c_FL_HAA*(t46*k8))*t28);  // (1, 8)
-  for (int i = 27; i <= 35; ++i) J[i] = 0.0;  // (1, 9) to (1, 17): zero
+  for (int i = 27; i <= 34; ++i) J[i] = 0.0;  // (1, 9) to (1, 16): zero
+  J[35] = 0.0;  // (1, 17)
   J[36] = t51;  // (2, 0)
   J[37] = t52;  // (2, 1)
   J[38] = t54;  // (2, 2)
@@ -114,28 +116,41 @@ void jacobian(const double* q, double* J) noexcept {
   J[42] = -(t57 + t53*t32);  // (2, 6)
   J[43] = (t53*c_FL_HAA + t56*s_FL_HAA)*t35 + t33*t60;  // (2, 7)
   J[44] = (k6*t55*s_FL_HAA + t53*k0*c_FL_HAA)*t28 + t60*t36;  // (2, 8)
-  for (int i = 45; i <= 56; ++i) J[i] = 0.0;  // (2, 9) to (3, 2): zero
+  for (int i = 45; i <= 52; ++i) J[i] = 0.0;  // (2, 9) to (2, 16): zero
+  J[53] = 0.0;  // (2, 17)
+  J[54] = 0.0;  // (3, 0)
+  J[55] = 0.0;  // (3, 1)
+  J[56] = 0.0;  // (3, 2)
   J[57] = t3;  // (3, 3)
   J[58] = t7;  // (3, 4)
   J[59] = t10;  // (3, 5)
   J[60] = t3;  // (3, 6)
   J[61] = t61;  // (3, 7)
   J[62] = t61;  // (3, 8)
-  for (int i = 63; i <= 74; ++i) J[i] = 0.0;  // (3, 9) to (4, 2): zero
+  for (int i = 63; i <= 70; ++i) J[i] = 0.0;  // (3, 9) to (3, 16): zero
+  J[71] = 0.0;  // (3, 17)
+  J[72] = 0.0;  // (4, 0)
+  J[73] = 0.0;  // (4, 1)
+  J[74] = 0.0;  // (4, 2)
   J[75] = t38;  // (4, 3)
   J[76] = t41;  // (4, 4)
   J[77] = t43;  // (4, 5)
   J[78] = t38;  // (4, 6)
   J[79] = t62;  // (4, 7)
   J[80] = t62;  // (4, 8)
-  for (int i = 81; i <= 92; ++i) J[i] = 0.0;  // (4, 9) to (5, 2): zero
+  for (int i = 81; i <= 88; ++i) J[i] = 0.0;  // (4, 9) to (4, 16): zero
+  J[89] = 0.0;  // (4, 17)
+  J[90] = 0.0;  // (5, 0)
+  J[91] = 0.0;  // (5, 1)
+  J[92] = 0.0;  // (5, 2)
   J[93] = t51;  // (5, 3)
   J[94] = t52;  // (5, 4)
   J[95] = t54;  // (5, 5)
   J[96] = t51;  // (5, 6)
   J[97] = t63;  // (5, 7)
   J[98] = t63;  // (5, 8)
-  for (int i = 99; i <= 107; ++i) J[i] = 0.0;  // (5, 9) to (5, 17): zero
+  for (int i = 99; i <= 106; ++i) J[i] = 0.0;  // (5, 9) to (5, 16): zero
+  J[107] = 0.0;  // (5, 17)
 }
 
 // J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
@@ -191,14 +206,19 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[6] = -(t12 + t21*t6);  // (0, 6)
   J[7] = t22*t23 + t24*t2;  // (0, 7)
   J[8] = t25*t2 + t22*(k2*t4);  // (0, 8)
-  for (int i = 9; i <= 18; ++i) J[i] = 0.0;  // (0, 9) to (1, 0): zero
+  for (int i = 9; i <= 16; ++i) J[i] = 0.0;  // (0, 9) to (0, 16): zero
+  J[17] = 0.0;  // (0, 17)
+  J[18] = 0.0;  // (1, 0)
   J[19] = c_FL_HAA;  // (1, 1)
   J[20] = s_FL_HAA;  // (1, 2)
   J[21] = t26 + t17*s_FL_HAA;  // (1, 3)
   J[22] = -s_FL_HAA*t20;  // (1, 4)
   J[23] = c_FL_HAA*t20;  // (1, 5)
   J[24] = t26 + t21*s_FL_HAA;  // (1, 6)
-  for (int i = 25; i <= 35; ++i) J[i] = 0.0;  // (1, 7) to (1, 17): zero
+  for (int i = 25; i <= 32; ++i) J[i] = 0.0;  // (1, 7) to (1, 14): zero
+  J[33] = 0.0;  // (1, 15)
+  J[34] = 0.0;  // (1, 16)
+  J[35] = 0.0;  // (1, 17)
   J[36] = t4;  // (2, 0)
   J[37] = t27;  // (2, 1)
   J[38] = t28;  // (2, 2)
@@ -208,27 +228,41 @@ void jacobian_tool(const double* q, double* J) noexcept {
   J[42] = -(-t29 + t21*t8);  // (2, 6)
   J[43] = -(t24*t4 + t23*(t14*s_FL_HAA - t8*c_FL_HAA));  // (2, 7)
   J[44] = -(t25 + (t14*(k2*s_FL_HAA) - t8*(k2*c_FL_HAA)))*t4;  // (2, 8)
-  for (int i = 45; i <= 56; ++i) J[i] = 0.0;  // (2, 9) to (3, 2): zero
+  for (int i = 45; i <= 52; ++i) J[i] = 0.0;  // (2, 9) to (2, 16): zero
+  J[53] = 0.0;  // (2, 17)
+  J[54] = 0.0;  // (3, 0)
+  J[55] = 0.0;  // (3, 1)
+  J[56] = 0.0;  // (3, 2)
   J[57] = t3;  // (3, 3)
   J[58] = t5;  // (3, 4)
   J[59] = t7;  // (3, 5)
   J[60] = t3;  // (3, 6)
   J[61] = t30;  // (3, 7)
   J[62] = t30;  // (3, 8)
-  for (int i = 63; i <= 75; ++i) J[i] = 0.0;  // (3, 9) to (4, 3): zero
+  for (int i = 63; i <= 70; ++i) J[i] = 0.0;  // (3, 9) to (3, 16): zero
+  J[71] = 0.0;  // (3, 17)
+  J[72] = 0.0;  // (4, 0)
+  J[73] = 0.0;  // (4, 1)
+  J[74] = 0.0;  // (4, 2)
+  J[75] = 0.0;  // (4, 3)
   J[76] = c_FL_HAA;  // (4, 4)
   J[77] = s_FL_HAA;  // (4, 5)
   J[78] = 0.0;  // (4, 6)
   J[79] = 1.0;  // (4, 7)
   J[80] = 1.0;  // (4, 8)
-  for (int i = 81; i <= 92; ++i) J[i] = 0.0;  // (4, 9) to (5, 2): zero
+  for (int i = 81; i <= 88; ++i) J[i] = 0.0;  // (4, 9) to (4, 16): zero
+  J[89] = 0.0;  // (4, 17)
+  J[90] = 0.0;  // (5, 0)
+  J[91] = 0.0;  // (5, 1)
+  J[92] = 0.0;  // (5, 2)
   J[93] = t4;  // (5, 3)
   J[94] = t27;  // (5, 4)
   J[95] = t28;  // (5, 5)
   J[96] = t4;  // (5, 6)
   J[97] = t31;  // (5, 7)
   J[98] = t31;  // (5, 8)
-  for (int i = 99; i <= 107; ++i) J[i] = 0.0;  // (5, 9) to (5, 17): zero
+  for (int i = 99; i <= 106; ++i) J[i] = 0.0;  // (5, 9) to (5, 16): zero
+  J[107] = 0.0;  // (5, 17)
 }
 
 // J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
@@ -565,36 +599,50 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[3] = t12*k0;  // FL_SHOULDER (0, 3)
   J[4] = -k1*t12;  // FL_SHOULDER (0, 4)
   J[5] = -t15*k1 + t2*k2;  // FL_SHOULDER (0, 5)
-  for (int i = 6; i <= 17; ++i) J[i] = 0.0;  // FL_SHOULDER (0, 6) to FL_SHOULDER (0, 17): zero
+  for (int i = 6; i <= 13; ++i) J[i] = 0.0;  // FL_SHOULDER (0, 6) to FL_SHOULDER (0, 13): zero
+  J[14] = 0.0;  // FL_SHOULDER (0, 14)
+  J[15] = 0.0;  // FL_SHOULDER (0, 15)
+  J[16] = 0.0;  // FL_SHOULDER (0, 16)
+  J[17] = 0.0;  // FL_SHOULDER (0, 17)
   J[18] = t17;  // FL_SHOULDER (1, 0)
   J[19] = t20;  // FL_SHOULDER (1, 1)
   J[20] = t22;  // FL_SHOULDER (1, 2)
   J[21] = -k3*t25;  // FL_SHOULDER (1, 3)
   J[22] = t26;  // FL_SHOULDER (1, 4)
   J[23] = -(t27*k0 + t28);  // FL_SHOULDER (1, 5)
-  for (int i = 24; i <= 35; ++i) J[i] = 0.0;  // FL_SHOULDER (1, 6) to FL_SHOULDER (1, 17): zero
+  for (int i = 24; i <= 31; ++i) J[i] = 0.0;  // FL_SHOULDER (1, 6) to FL_SHOULDER (1, 13): zero
+  J[32] = 0.0;  // FL_SHOULDER (1, 14)
+  J[33] = 0.0;  // FL_SHOULDER (1, 15)
+  J[34] = 0.0;  // FL_SHOULDER (1, 16)
+  J[35] = 0.0;  // FL_SHOULDER (1, 17)
   J[36] = t29;  // FL_SHOULDER (2, 0)
   J[37] = t30;  // FL_SHOULDER (2, 1)
   J[38] = t32;  // FL_SHOULDER (2, 2)
   J[39] = -t31*k2;  // FL_SHOULDER (2, 3)
   J[40] = t33;  // FL_SHOULDER (2, 4)
   J[41] = -(t34*k0 + t36);  // FL_SHOULDER (2, 5)
-  for (int i = 42; i <= 56; ++i) J[i] = 0.0;  // FL_SHOULDER (2, 6) to FL_SHOULDER (3, 2): zero
+  for (int i = 42; i <= 49; ++i) J[i] = 0.0;  // FL_SHOULDER (2, 6) to FL_SHOULDER (2, 13): zero
+  for (int i = 50; i <= 56; ++i) J[i] = 0.0;  // FL_SHOULDER (2, 14) to FL_SHOULDER (3, 2): zero
   J[57] = t3;  // FL_SHOULDER (3, 3)
   J[58] = t7;  // FL_SHOULDER (3, 4)
   J[59] = t10;  // FL_SHOULDER (3, 5)
   J[60] = t3;  // FL_SHOULDER (3, 6)
-  for (int i = 61; i <= 74; ++i) J[i] = 0.0;  // FL_SHOULDER (3, 7) to FL_SHOULDER (4, 2): zero
+  for (int i = 61; i <= 68; ++i) J[i] = 0.0;  // FL_SHOULDER (3, 7) to FL_SHOULDER (3, 14): zero
+  for (int i = 69; i <= 74; ++i) J[i] = 0.0;  // FL_SHOULDER (3, 15) to FL_SHOULDER (4, 2): zero
   J[75] = t17;  // FL_SHOULDER (4, 3)
   J[76] = t20;  // FL_SHOULDER (4, 4)
   J[77] = t22;  // FL_SHOULDER (4, 5)
   J[78] = t17;  // FL_SHOULDER (4, 6)
-  for (int i = 79; i <= 92; ++i) J[i] = 0.0;  // FL_SHOULDER (4, 7) to FL_SHOULDER (5, 2): zero
+  for (int i = 79; i <= 86; ++i) J[i] = 0.0;  // FL_SHOULDER (4, 7) to FL_SHOULDER (4, 14): zero
+  for (int i = 87; i <= 92; ++i) J[i] = 0.0;  // FL_SHOULDER (4, 15) to FL_SHOULDER (5, 2): zero
   J[93] = t29;  // FL_SHOULDER (5, 3)
   J[94] = t30;  // FL_SHOULDER (5, 4)
   J[95] = t32;  // FL_SHOULDER (5, 5)
   J[96] = t29;  // FL_SHOULDER (5, 6)
-  for (int i = 97; i <= 107; ++i) J[i] = 0.0;  // FL_SHOULDER (5, 7) to FL_SHOULDER (5, 17): zero
+  for (int i = 97; i <= 104; ++i) J[i] = 0.0;  // FL_SHOULDER (5, 7) to FL_SHOULDER (5, 14): zero
+  J[105] = 0.0;  // FL_SHOULDER (5, 15)
+  J[106] = 0.0;  // FL_SHOULDER (5, 16)
+  J[107] = 0.0;  // FL_SHOULDER (5, 17)
   J[108] = t3;  // FL_UPPER_LEG (0, 0)
   J[109] = t7;  // FL_UPPER_LEG (0, 1)
   J[110] = t10;  // FL_UPPER_LEG (0, 2)
@@ -602,7 +650,10 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[112] = -(k4*t12 + t2*k6*s_FL_HAA);  // FL_UPPER_LEG (0, 4)
   J[113] = -(-t2*t37 + t15*k4);  // FL_UPPER_LEG (0, 5)
   J[114] = t40 + c_FL_HAA*(k7*t12);  // FL_UPPER_LEG (0, 6)
-  for (int i = 115; i <= 125; ++i) J[i] = 0.0;  // FL_UPPER_LEG (0, 7) to FL_UPPER_LEG (0, 17): zero
+  for (int i = 115; i <= 122; ++i) J[i] = 0.0;  // FL_UPPER_LEG (0, 7) to FL_UPPER_LEG (0, 14): zero
+  J[123] = 0.0;  // FL_UPPER_LEG (0, 15)
+  J[124] = 0.0;  // FL_UPPER_LEG (0, 16)
+  J[125] = 0.0;  // FL_UPPER_LEG (0, 17)
   J[126] = t17;  // FL_UPPER_LEG (1, 0)
   J[127] = t20;  // FL_UPPER_LEG (1, 1)
   J[128] = t22;  // FL_UPPER_LEG (1, 2)
@@ -610,7 +661,10 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[130] = t27*t39 + t26;  // FL_UPPER_LEG (1, 4)
   J[131] = -(t44*t37 + t28);  // FL_UPPER_LEG (1, 5)
   J[132] = -(k7*t45 + t42);  // FL_UPPER_LEG (1, 6)
-  for (int i = 133; i <= 143; ++i) J[i] = 0.0;  // FL_UPPER_LEG (1, 7) to FL_UPPER_LEG (1, 17): zero
+  for (int i = 133; i <= 140; ++i) J[i] = 0.0;  // FL_UPPER_LEG (1, 7) to FL_UPPER_LEG (1, 14): zero
+  J[141] = 0.0;  // FL_UPPER_LEG (1, 15)
+  J[142] = 0.0;  // FL_UPPER_LEG (1, 16)
+  J[143] = 0.0;  // FL_UPPER_LEG (1, 17)
   J[144] = t29;  // FL_UPPER_LEG (2, 0)
   J[145] = t30;  // FL_UPPER_LEG (2, 1)
   J[146] = t32;  // FL_UPPER_LEG (2, 2)
@@ -618,25 +672,38 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[148] = t34*t39 + t33;  // FL_UPPER_LEG (2, 4)
   J[149] = -(t36 + t37*t47);  // FL_UPPER_LEG (2, 5)
   J[150] = -(t48*k6 + t46);  // FL_UPPER_LEG (2, 6)
-  for (int i = 151; i <= 164; ++i) J[i] = 0.0;  // FL_UPPER_LEG (2, 7) to FL_UPPER_LEG (3, 2): zero
+  for (int i = 151; i <= 158; ++i) J[i] = 0.0;  // FL_UPPER_LEG (2, 7) to FL_UPPER_LEG (2, 14): zero
+  for (int i = 159; i <= 164; ++i) J[i] = 0.0;  // FL_UPPER_LEG (2, 15) to FL_UPPER_LEG (3, 2): zero
   J[165] = t3;  // FL_UPPER_LEG (3, 3)
   J[166] = t7;  // FL_UPPER_LEG (3, 4)
   J[167] = t10;  // FL_UPPER_LEG (3, 5)
   J[168] = t3;  // FL_UPPER_LEG (3, 6)
   J[169] = t51;  // FL_UPPER_LEG (3, 7)
-  for (int i = 170; i <= 182; ++i) J[i] = 0.0;  // FL_UPPER_LEG (3, 8) to FL_UPPER_LEG (4, 2): zero
+  for (int i = 170; i <= 177; ++i) J[i] = 0.0;  // FL_UPPER_LEG (3, 8) to FL_UPPER_LEG (3, 15): zero
+  J[178] = 0.0;  // FL_UPPER_LEG (3, 16)
+  J[179] = 0.0;  // FL_UPPER_LEG (3, 17)
+  J[180] = 0.0;  // FL_UPPER_LEG (4, 0)
+  J[181] = 0.0;  // FL_UPPER_LEG (4, 1)
+  J[182] = 0.0;  // FL_UPPER_LEG (4, 2)
   J[183] = t17;  // FL_UPPER_LEG (4, 3)
   J[184] = t20;  // FL_UPPER_LEG (4, 4)
   J[185] = t22;  // FL_UPPER_LEG (4, 5)
   J[186] = t17;  // FL_UPPER_LEG (4, 6)
   J[187] = t52;  // FL_UPPER_LEG (4, 7)
-  for (int i = 188; i <= 200; ++i) J[i] = 0.0;  // FL_UPPER_LEG (4, 8) to FL_UPPER_LEG (5, 2): zero
+  for (int i = 188; i <= 195; ++i) J[i] = 0.0;  // FL_UPPER_LEG (4, 8) to FL_UPPER_LEG (4, 15): zero
+  J[196] = 0.0;  // FL_UPPER_LEG (4, 16)
+  J[197] = 0.0;  // FL_UPPER_LEG (4, 17)
+  J[198] = 0.0;  // FL_UPPER_LEG (5, 0)
+  J[199] = 0.0;  // FL_UPPER_LEG (5, 1)
+  J[200] = 0.0;  // FL_UPPER_LEG (5, 2)
   J[201] = t29;  // FL_UPPER_LEG (5, 3)
   J[202] = t30;  // FL_UPPER_LEG (5, 4)
   J[203] = t32;  // FL_UPPER_LEG (5, 5)
   J[204] = t29;  // FL_UPPER_LEG (5, 6)
   J[205] = t54;  // FL_UPPER_LEG (5, 7)
-  for (int i = 206; i <= 215; ++i) J[i] = 0.0;  // FL_UPPER_LEG (5, 8) to FL_UPPER_LEG (5, 17): zero
+  for (int i = 206; i <= 213; ++i) J[i] = 0.0;  // FL_UPPER_LEG (5, 8) to FL_UPPER_LEG (5, 15): zero
+  J[214] = 0.0;  // FL_UPPER_LEG (5, 16)
+  J[215] = 0.0;  // FL_UPPER_LEG (5, 17)
   J[216] = t3;  // FL_LOWER_LEG (0, 0)
   J[217] = t7;  // FL_LOWER_LEG (0, 1)
   J[218] = t10;  // FL_LOWER_LEG (0, 2)
@@ -645,7 +712,9 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[221] = t63*t62 + t2*t60;  // FL_LOWER_LEG (0, 5)
   J[222] = t64*t38 + t57;  // FL_LOWER_LEG (0, 6)
   J[223] = -(k10*s_FL_HFE*t65 + t2*t66);  // FL_LOWER_LEG (0, 7)
-  for (int i = 224; i <= 233; ++i) J[i] = 0.0;  // FL_LOWER_LEG (0, 8) to FL_LOWER_LEG (0, 17): zero
+  for (int i = 224; i <= 231; ++i) J[i] = 0.0;  // FL_LOWER_LEG (0, 8) to FL_LOWER_LEG (0, 15): zero
+  J[232] = 0.0;  // FL_LOWER_LEG (0, 16)
+  J[233] = 0.0;  // FL_LOWER_LEG (0, 17)
   J[234] = t17;  // FL_LOWER_LEG (1, 0)
   J[235] = t20;  // FL_LOWER_LEG (1, 1)
   J[236] = t22;  // FL_LOWER_LEG (1, 2)
@@ -654,7 +723,9 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[239] = -(t60*t44 + t19*t62);  // FL_LOWER_LEG (1, 5)
   J[240] = t68*t64 + t67;  // FL_LOWER_LEG (1, 6)
   J[241] = t66*t44 + s_FL_HFE*(-k8*t41 + k10*t45);  // FL_LOWER_LEG (1, 7)
-  for (int i = 242; i <= 251; ++i) J[i] = 0.0;  // FL_LOWER_LEG (1, 8) to FL_LOWER_LEG (1, 17): zero
+  for (int i = 242; i <= 249; ++i) J[i] = 0.0;  // FL_LOWER_LEG (1, 8) to FL_LOWER_LEG (1, 15): zero
+  J[250] = 0.0;  // FL_LOWER_LEG (1, 16)
+  J[251] = 0.0;  // FL_LOWER_LEG (1, 17)
   J[252] = t29;  // FL_LOWER_LEG (2, 0)
   J[253] = t30;  // FL_LOWER_LEG (2, 1)
   J[254] = t32;  // FL_LOWER_LEG (2, 2)
@@ -663,49 +734,72 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[257] = t70*t60 + t53*t62;  // FL_LOWER_LEG (2, 5)
   J[258] = -(t31*t64 + t69);  // FL_LOWER_LEG (2, 6)
   J[259] = t66*t47 + (k8*t48 + k10*t71)*s_FL_HFE;  // FL_LOWER_LEG (2, 7)
-  for (int i = 260; i <= 272; ++i) J[i] = 0.0;  // FL_LOWER_LEG (2, 8) to FL_LOWER_LEG (3, 2): zero
+  for (int i = 260; i <= 267; ++i) J[i] = 0.0;  // FL_LOWER_LEG (2, 8) to FL_LOWER_LEG (2, 15): zero
+  J[268] = 0.0;  // FL_LOWER_LEG (2, 16)
+  J[269] = 0.0;  // FL_LOWER_LEG (2, 17)
+  J[270] = 0.0;  // FL_LOWER_LEG (3, 0)
+  J[271] = 0.0;  // FL_LOWER_LEG (3, 1)
+  J[272] = 0.0;  // FL_LOWER_LEG (3, 2)
   J[273] = t3;  // FL_LOWER_LEG (3, 3)
   J[274] = t7;  // FL_LOWER_LEG (3, 4)
   J[275] = t10;  // FL_LOWER_LEG (3, 5)
   J[276] = t3;  // FL_LOWER_LEG (3, 6)
   J[277] = t51;  // FL_LOWER_LEG (3, 7)
   J[278] = t51;  // FL_LOWER_LEG (3, 8)
-  for (int i = 279; i <= 290; ++i) J[i] = 0.0;  // FL_LOWER_LEG (3, 9) to FL_LOWER_LEG (4, 2): zero
+  for (int i = 279; i <= 286; ++i) J[i] = 0.0;  // FL_LOWER_LEG (3, 9) to FL_LOWER_LEG (3, 16): zero
+  J[287] = 0.0;  // FL_LOWER_LEG (3, 17)
+  J[288] = 0.0;  // FL_LOWER_LEG (4, 0)
+  J[289] = 0.0;  // FL_LOWER_LEG (4, 1)
+  J[290] = 0.0;  // FL_LOWER_LEG (4, 2)
   J[291] = t17;  // FL_LOWER_LEG (4, 3)
   J[292] = t20;  // FL_LOWER_LEG (4, 4)
   J[293] = t22;  // FL_LOWER_LEG (4, 5)
   J[294] = t17;  // FL_LOWER_LEG (4, 6)
   J[295] = t52;  // FL_LOWER_LEG (4, 7)
   J[296] = t52;  // FL_LOWER_LEG (4, 8)
-  for (int i = 297; i <= 308; ++i) J[i] = 0.0;  // FL_LOWER_LEG (4, 9) to FL_LOWER_LEG (5, 2): zero
+  for (int i = 297; i <= 304; ++i) J[i] = 0.0;  // FL_LOWER_LEG (4, 9) to FL_LOWER_LEG (4, 16): zero
+  J[305] = 0.0;  // FL_LOWER_LEG (4, 17)
+  J[306] = 0.0;  // FL_LOWER_LEG (5, 0)
+  J[307] = 0.0;  // FL_LOWER_LEG (5, 1)
+  J[308] = 0.0;  // FL_LOWER_LEG (5, 2)
   J[309] = t29;  // FL_LOWER_LEG (5, 3)
   J[310] = t30;  // FL_LOWER_LEG (5, 4)
   J[311] = t32;  // FL_LOWER_LEG (5, 5)
   J[312] = t29;  // FL_LOWER_LEG (5, 6)
   J[313] = t54;  // FL_LOWER_LEG (5, 7)
   J[314] = t54;  // FL_LOWER_LEG (5, 8)
-  for (int i = 315; i <= 323; ++i) J[i] = 0.0;  // FL_LOWER_LEG (5, 9) to FL_LOWER_LEG (5, 17): zero
+  for (int i = 315; i <= 322; ++i) J[i] = 0.0;  // FL_LOWER_LEG (5, 9) to FL_LOWER_LEG (5, 16): zero
+  J[323] = 0.0;  // FL_LOWER_LEG (5, 17)
   J[324] = t3;  // FR_SHOULDER (0, 0)
   J[325] = t7;  // FR_SHOULDER (0, 1)
   J[326] = t10;  // FR_SHOULDER (0, 2)
   J[327] = k12*t12;  // FR_SHOULDER (0, 3)
   J[328] = -k13*t12;  // FR_SHOULDER (0, 4)
   J[329] = -(t72 - t2*k15);  // FR_SHOULDER (0, 5)
-  for (int i = 330; i <= 341; ++i) J[i] = 0.0;  // FR_SHOULDER (0, 6) to FR_SHOULDER (0, 17): zero
+  for (int i = 330; i <= 337; ++i) J[i] = 0.0;  // FR_SHOULDER (0, 6) to FR_SHOULDER (0, 13): zero
+  J[338] = 0.0;  // FR_SHOULDER (0, 14)
+  J[339] = 0.0;  // FR_SHOULDER (0, 15)
+  J[340] = 0.0;  // FR_SHOULDER (0, 16)
+  J[341] = 0.0;  // FR_SHOULDER (0, 17)
   J[342] = t17;  // FR_SHOULDER (1, 0)
   J[343] = t20;  // FR_SHOULDER (1, 1)
   J[344] = t22;  // FR_SHOULDER (1, 2)
   J[345] = -t25*k16;  // FR_SHOULDER (1, 3)
   J[346] = t73;  // FR_SHOULDER (1, 4)
   J[347] = -(k12*t27 + t74);  // FR_SHOULDER (1, 5)
-  for (int i = 348; i <= 359; ++i) J[i] = 0.0;  // FR_SHOULDER (1, 6) to FR_SHOULDER (1, 17): zero
+  for (int i = 348; i <= 355; ++i) J[i] = 0.0;  // FR_SHOULDER (1, 6) to FR_SHOULDER (1, 13): zero
+  J[356] = 0.0;  // FR_SHOULDER (1, 14)
+  J[357] = 0.0;  // FR_SHOULDER (1, 15)
+  J[358] = 0.0;  // FR_SHOULDER (1, 16)
+  J[359] = 0.0;  // FR_SHOULDER (1, 17)
   J[360] = t29;  // FR_SHOULDER (2, 0)
   J[361] = t30;  // FR_SHOULDER (2, 1)
   J[362] = t32;  // FR_SHOULDER (2, 2)
   J[363] = -t31*k15;  // FR_SHOULDER (2, 3)
   J[364] = t75;  // FR_SHOULDER (2, 4)
   J[365] = -(t76 + k12*t34);  // FR_SHOULDER (2, 5)
-  for (int i = 366; i <= 380; ++i) J[i] = 0.0;  // FR_SHOULDER (2, 6) to FR_SHOULDER (3, 2): zero
+  for (int i = 366; i <= 373; ++i) J[i] = 0.0;  // FR_SHOULDER (2, 6) to FR_SHOULDER (2, 13): zero
+  for (int i = 374; i <= 380; ++i) J[i] = 0.0;  // FR_SHOULDER (2, 14) to FR_SHOULDER (3, 2): zero
   J[381] = t3;  // FR_SHOULDER (3, 3)
   J[382] = t7;  // FR_SHOULDER (3, 4)
   J[383] = t10;  // FR_SHOULDER (3, 5)
@@ -713,7 +807,10 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[385] = 0.0;  // FR_SHOULDER (3, 7)
   J[386] = 0.0;  // FR_SHOULDER (3, 8)
   J[387] = t3;  // FR_SHOULDER (3, 9)
-  for (int i = 388; i <= 398; ++i) J[i] = 0.0;  // FR_SHOULDER (3, 10) to FR_SHOULDER (4, 2): zero
+  for (int i = 388; i <= 395; ++i) J[i] = 0.0;  // FR_SHOULDER (3, 10) to FR_SHOULDER (3, 17): zero
+  J[396] = 0.0;  // FR_SHOULDER (4, 0)
+  J[397] = 0.0;  // FR_SHOULDER (4, 1)
+  J[398] = 0.0;  // FR_SHOULDER (4, 2)
   J[399] = t17;  // FR_SHOULDER (4, 3)
   J[400] = t20;  // FR_SHOULDER (4, 4)
   J[401] = t22;  // FR_SHOULDER (4, 5)
@@ -721,7 +818,10 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[403] = 0.0;  // FR_SHOULDER (4, 7)
   J[404] = 0.0;  // FR_SHOULDER (4, 8)
   J[405] = t17;  // FR_SHOULDER (4, 9)
-  for (int i = 406; i <= 416; ++i) J[i] = 0.0;  // FR_SHOULDER (4, 10) to FR_SHOULDER (5, 2): zero
+  for (int i = 406; i <= 413; ++i) J[i] = 0.0;  // FR_SHOULDER (4, 10) to FR_SHOULDER (4, 17): zero
+  J[414] = 0.0;  // FR_SHOULDER (5, 0)
+  J[415] = 0.0;  // FR_SHOULDER (5, 1)
+  J[416] = 0.0;  // FR_SHOULDER (5, 2)
   J[417] = t29;  // FR_SHOULDER (5, 3)
   J[418] = t30;  // FR_SHOULDER (5, 4)
   J[419] = t32;  // FR_SHOULDER (5, 5)
@@ -762,7 +862,10 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[475] = 0.0;  // FR_UPPER_LEG (2, 7)
   J[476] = 0.0;  // FR_UPPER_LEG (2, 8)
   J[477] = -(t83 + k19*t84);  // FR_UPPER_LEG (2, 9)
-  for (int i = 478; i <= 488; ++i) J[i] = 0.0;  // FR_UPPER_LEG (2, 10) to FR_UPPER_LEG (3, 2): zero
+  for (int i = 478; i <= 485; ++i) J[i] = 0.0;  // FR_UPPER_LEG (2, 10) to FR_UPPER_LEG (2, 17): zero
+  J[486] = 0.0;  // FR_UPPER_LEG (3, 0)
+  J[487] = 0.0;  // FR_UPPER_LEG (3, 1)
+  J[488] = 0.0;  // FR_UPPER_LEG (3, 2)
   J[489] = t3;  // FR_UPPER_LEG (3, 3)
   J[490] = t7;  // FR_UPPER_LEG (3, 4)
   J[491] = t10;  // FR_UPPER_LEG (3, 5)
@@ -771,7 +874,9 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[494] = 0.0;  // FR_UPPER_LEG (3, 8)
   J[495] = t3;  // FR_UPPER_LEG (3, 9)
   J[496] = t85;  // FR_UPPER_LEG (3, 10)
-  for (int i = 497; i <= 506; ++i) J[i] = 0.0;  // FR_UPPER_LEG (3, 11) to FR_UPPER_LEG (4, 2): zero
+  for (int i = 497; i <= 504; ++i) J[i] = 0.0;  // FR_UPPER_LEG (3, 11) to FR_UPPER_LEG (4, 0): zero
+  J[505] = 0.0;  // FR_UPPER_LEG (4, 1)
+  J[506] = 0.0;  // FR_UPPER_LEG (4, 2)
   J[507] = t17;  // FR_UPPER_LEG (4, 3)
   J[508] = t20;  // FR_UPPER_LEG (4, 4)
   J[509] = t22;  // FR_UPPER_LEG (4, 5)
@@ -780,7 +885,9 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[512] = 0.0;  // FR_UPPER_LEG (4, 8)
   J[513] = t17;  // FR_UPPER_LEG (4, 9)
   J[514] = t86;  // FR_UPPER_LEG (4, 10)
-  for (int i = 515; i <= 524; ++i) J[i] = 0.0;  // FR_UPPER_LEG (4, 11) to FR_UPPER_LEG (5, 2): zero
+  for (int i = 515; i <= 522; ++i) J[i] = 0.0;  // FR_UPPER_LEG (4, 11) to FR_UPPER_LEG (5, 0): zero
+  J[523] = 0.0;  // FR_UPPER_LEG (5, 1)
+  J[524] = 0.0;  // FR_UPPER_LEG (5, 2)
   J[525] = t29;  // FR_UPPER_LEG (5, 3)
   J[526] = t30;  // FR_UPPER_LEG (5, 4)
   J[527] = t32;  // FR_UPPER_LEG (5, 5)
@@ -825,7 +932,9 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[584] = 0.0;  // FR_LOWER_LEG (2, 8)
   J[585] = -(t101 + t31*t97);  // FR_LOWER_LEG (2, 9)
   J[586] = s_FR_HFE*(t102*k23 + k22*t84) + t99*t47;  // FR_LOWER_LEG (2, 10)
-  for (int i = 587; i <= 596; ++i) J[i] = 0.0;  // FR_LOWER_LEG (2, 11) to FR_LOWER_LEG (3, 2): zero
+  for (int i = 587; i <= 594; ++i) J[i] = 0.0;  // FR_LOWER_LEG (2, 11) to FR_LOWER_LEG (3, 0): zero
+  J[595] = 0.0;  // FR_LOWER_LEG (3, 1)
+  J[596] = 0.0;  // FR_LOWER_LEG (3, 2)
   J[597] = t3;  // FR_LOWER_LEG (3, 3)
   J[598] = t7;  // FR_LOWER_LEG (3, 4)
   J[599] = t10;  // FR_LOWER_LEG (3, 5)
@@ -835,7 +944,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[603] = t3;  // FR_LOWER_LEG (3, 9)
   J[604] = t85;  // FR_LOWER_LEG (3, 10)
   J[605] = t85;  // FR_LOWER_LEG (3, 11)
-  for (int i = 606; i <= 614; ++i) J[i] = 0.0;  // FR_LOWER_LEG (3, 12) to FR_LOWER_LEG (4, 2): zero
+  for (int i = 606; i <= 613; ++i) J[i] = 0.0;  // FR_LOWER_LEG (3, 12) to FR_LOWER_LEG (4, 1): zero
+  J[614] = 0.0;  // FR_LOWER_LEG (4, 2)
   J[615] = t17;  // FR_LOWER_LEG (4, 3)
   J[616] = t20;  // FR_LOWER_LEG (4, 4)
   J[617] = t22;  // FR_LOWER_LEG (4, 5)
@@ -845,7 +955,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[621] = t17;  // FR_LOWER_LEG (4, 9)
   J[622] = t86;  // FR_LOWER_LEG (4, 10)
   J[623] = t86;  // FR_LOWER_LEG (4, 11)
-  for (int i = 624; i <= 632; ++i) J[i] = 0.0;  // FR_LOWER_LEG (4, 12) to FR_LOWER_LEG (5, 2): zero
+  for (int i = 624; i <= 631; ++i) J[i] = 0.0;  // FR_LOWER_LEG (4, 12) to FR_LOWER_LEG (5, 1): zero
+  J[632] = 0.0;  // FR_LOWER_LEG (5, 2)
   J[633] = t29;  // FR_LOWER_LEG (5, 3)
   J[634] = t30;  // FR_LOWER_LEG (5, 4)
   J[635] = t32;  // FR_LOWER_LEG (5, 5)
@@ -862,21 +973,30 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[651] = k25*t12;  // HL_SHOULDER (0, 3)
   J[652] = -t12*k26;  // HL_SHOULDER (0, 4)
   J[653] = -(t15*k27 - t2*k28);  // HL_SHOULDER (0, 5)
-  for (int i = 654; i <= 665; ++i) J[i] = 0.0;  // HL_SHOULDER (0, 6) to HL_SHOULDER (0, 17): zero
+  for (int i = 654; i <= 661; ++i) J[i] = 0.0;  // HL_SHOULDER (0, 6) to HL_SHOULDER (0, 13): zero
+  J[662] = 0.0;  // HL_SHOULDER (0, 14)
+  J[663] = 0.0;  // HL_SHOULDER (0, 15)
+  J[664] = 0.0;  // HL_SHOULDER (0, 16)
+  J[665] = 0.0;  // HL_SHOULDER (0, 17)
   J[666] = t17;  // HL_SHOULDER (1, 0)
   J[667] = t20;  // HL_SHOULDER (1, 1)
   J[668] = t22;  // HL_SHOULDER (1, 2)
   J[669] = -t25*k29;  // HL_SHOULDER (1, 3)
   J[670] = t103;  // HL_SHOULDER (1, 4)
   J[671] = -(t104 + t27*k25);  // HL_SHOULDER (1, 5)
-  for (int i = 672; i <= 683; ++i) J[i] = 0.0;  // HL_SHOULDER (1, 6) to HL_SHOULDER (1, 17): zero
+  for (int i = 672; i <= 679; ++i) J[i] = 0.0;  // HL_SHOULDER (1, 6) to HL_SHOULDER (1, 13): zero
+  J[680] = 0.0;  // HL_SHOULDER (1, 14)
+  J[681] = 0.0;  // HL_SHOULDER (1, 15)
+  J[682] = 0.0;  // HL_SHOULDER (1, 16)
+  J[683] = 0.0;  // HL_SHOULDER (1, 17)
   J[684] = t29;  // HL_SHOULDER (2, 0)
   J[685] = t30;  // HL_SHOULDER (2, 1)
   J[686] = t32;  // HL_SHOULDER (2, 2)
   J[687] = -t31*k28;  // HL_SHOULDER (2, 3)
   J[688] = t105;  // HL_SHOULDER (2, 4)
   J[689] = -(k25*t34 + t106);  // HL_SHOULDER (2, 5)
-  for (int i = 690; i <= 704; ++i) J[i] = 0.0;  // HL_SHOULDER (2, 6) to HL_SHOULDER (3, 2): zero
+  for (int i = 690; i <= 697; ++i) J[i] = 0.0;  // HL_SHOULDER (2, 6) to HL_SHOULDER (2, 13): zero
+  for (int i = 698; i <= 704; ++i) J[i] = 0.0;  // HL_SHOULDER (2, 14) to HL_SHOULDER (3, 2): zero
   J[705] = t3;  // HL_SHOULDER (3, 3)
   J[706] = t7;  // HL_SHOULDER (3, 4)
   J[707] = t10;  // HL_SHOULDER (3, 5)
@@ -1026,25 +1146,35 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[975] = k39*t12;  // HR_SHOULDER (0, 3)
   J[976] = -k40*t12;  // HR_SHOULDER (0, 4)
   J[977] = t2*k41 - t15*k40;  // HR_SHOULDER (0, 5)
-  for (int i = 978; i <= 989; ++i) J[i] = 0.0;  // HR_SHOULDER (0, 6) to HR_SHOULDER (0, 17): zero
+  for (int i = 978; i <= 985; ++i) J[i] = 0.0;  // HR_SHOULDER (0, 6) to HR_SHOULDER (0, 13): zero
+  J[986] = 0.0;  // HR_SHOULDER (0, 14)
+  J[987] = 0.0;  // HR_SHOULDER (0, 15)
+  J[988] = 0.0;  // HR_SHOULDER (0, 16)
+  J[989] = 0.0;  // HR_SHOULDER (0, 17)
   J[990] = t17;  // HR_SHOULDER (1, 0)
   J[991] = t20;  // HR_SHOULDER (1, 1)
   J[992] = t22;  // HR_SHOULDER (1, 2)
   J[993] = -t25*k42;  // HR_SHOULDER (1, 3)
   J[994] = t132;  // HR_SHOULDER (1, 4)
   J[995] = -(t27*k39 + t133);  // HR_SHOULDER (1, 5)
-  for (int i = 996; i <= 1007; ++i) J[i] = 0.0;  // HR_SHOULDER (1, 6) to HR_SHOULDER (1, 17): zero
+  for (int i = 996; i <= 1003; ++i) J[i] = 0.0;  // HR_SHOULDER (1, 6) to HR_SHOULDER (1, 13): zero
+  J[1004] = 0.0;  // HR_SHOULDER (1, 14)
+  J[1005] = 0.0;  // HR_SHOULDER (1, 15)
+  J[1006] = 0.0;  // HR_SHOULDER (1, 16)
+  J[1007] = 0.0;  // HR_SHOULDER (1, 17)
   J[1008] = t29;  // HR_SHOULDER (2, 0)
   J[1009] = t30;  // HR_SHOULDER (2, 1)
   J[1010] = t32;  // HR_SHOULDER (2, 2)
   J[1011] = -t31*k41;  // HR_SHOULDER (2, 3)
   J[1012] = t134;  // HR_SHOULDER (2, 4)
   J[1013] = -(t135 + k39*t34);  // HR_SHOULDER (2, 5)
-  for (int i = 1014; i <= 1028; ++i) J[i] = 0.0;  // HR_SHOULDER (2, 6) to HR_SHOULDER (3, 2): zero
+  for (int i = 1014; i <= 1021; ++i) J[i] = 0.0;  // HR_SHOULDER (2, 6) to HR_SHOULDER (2, 13): zero
+  for (int i = 1022; i <= 1028; ++i) J[i] = 0.0;  // HR_SHOULDER (2, 14) to HR_SHOULDER (3, 2): zero
   J[1029] = t3;  // HR_SHOULDER (3, 3)
   J[1030] = t7;  // HR_SHOULDER (3, 4)
   J[1031] = t10;  // HR_SHOULDER (3, 5)
-  for (int i = 1032; i <= 1040; ++i) J[i] = 0.0;  // HR_SHOULDER (3, 6) to HR_SHOULDER (3, 14): zero
+  for (int i = 1032; i <= 1039; ++i) J[i] = 0.0;  // HR_SHOULDER (3, 6) to HR_SHOULDER (3, 13): zero
+  J[1040] = 0.0;  // HR_SHOULDER (3, 14)
   J[1041] = t3;  // HR_SHOULDER (3, 15)
   J[1042] = 0.0;  // HR_SHOULDER (3, 16)
   J[1043] = 0.0;  // HR_SHOULDER (3, 17)
@@ -1054,7 +1184,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1047] = t17;  // HR_SHOULDER (4, 3)
   J[1048] = t20;  // HR_SHOULDER (4, 4)
   J[1049] = t22;  // HR_SHOULDER (4, 5)
-  for (int i = 1050; i <= 1058; ++i) J[i] = 0.0;  // HR_SHOULDER (4, 6) to HR_SHOULDER (4, 14): zero
+  for (int i = 1050; i <= 1057; ++i) J[i] = 0.0;  // HR_SHOULDER (4, 6) to HR_SHOULDER (4, 13): zero
+  J[1058] = 0.0;  // HR_SHOULDER (4, 14)
   J[1059] = t17;  // HR_SHOULDER (4, 15)
   J[1060] = 0.0;  // HR_SHOULDER (4, 16)
   J[1061] = 0.0;  // HR_SHOULDER (4, 17)
@@ -1064,7 +1195,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1065] = t29;  // HR_SHOULDER (5, 3)
   J[1066] = t30;  // HR_SHOULDER (5, 4)
   J[1067] = t32;  // HR_SHOULDER (5, 5)
-  for (int i = 1068; i <= 1076; ++i) J[i] = 0.0;  // HR_SHOULDER (5, 6) to HR_SHOULDER (5, 14): zero
+  for (int i = 1068; i <= 1075; ++i) J[i] = 0.0;  // HR_SHOULDER (5, 6) to HR_SHOULDER (5, 13): zero
+  J[1076] = 0.0;  // HR_SHOULDER (5, 14)
   J[1077] = t29;  // HR_SHOULDER (5, 15)
   J[1078] = 0.0;  // HR_SHOULDER (5, 16)
   J[1079] = 0.0;  // HR_SHOULDER (5, 17)
@@ -1074,7 +1206,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1083] = t137 + t138*t38;  // HR_UPPER_LEG (0, 3)
   J[1084] = -(k46*t2*s_HR_HAA + k43*t12);  // HR_UPPER_LEG (0, 4)
   J[1085] = -(-t138*t2 + t15*k43);  // HR_UPPER_LEG (0, 5)
-  for (int i = 1086; i <= 1094; ++i) J[i] = 0.0;  // HR_UPPER_LEG (0, 6) to HR_UPPER_LEG (0, 14): zero
+  for (int i = 1086; i <= 1093; ++i) J[i] = 0.0;  // HR_UPPER_LEG (0, 6) to HR_UPPER_LEG (0, 13): zero
+  J[1094] = 0.0;  // HR_UPPER_LEG (0, 14)
   J[1095] = c_HR_HAA*(t12*k45) + t137;  // HR_UPPER_LEG (0, 15)
   J[1096] = 0.0;  // HR_UPPER_LEG (0, 16)
   J[1097] = 0.0;  // HR_UPPER_LEG (0, 17)
@@ -1084,7 +1217,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1101] = -(t138*t43 + t140);  // HR_UPPER_LEG (1, 3)
   J[1102] = t27*t136 + t132;  // HR_UPPER_LEG (1, 4)
   J[1103] = -(t138*t44 + t133);  // HR_UPPER_LEG (1, 5)
-  for (int i = 1104; i <= 1112; ++i) J[i] = 0.0;  // HR_UPPER_LEG (1, 6) to HR_UPPER_LEG (1, 14): zero
+  for (int i = 1104; i <= 1111; ++i) J[i] = 0.0;  // HR_UPPER_LEG (1, 6) to HR_UPPER_LEG (1, 13): zero
+  J[1112] = 0.0;  // HR_UPPER_LEG (1, 14)
   J[1113] = -(t140 + t141*k45);  // HR_UPPER_LEG (1, 15)
   J[1114] = 0.0;  // HR_UPPER_LEG (1, 16)
   J[1115] = 0.0;  // HR_UPPER_LEG (1, 17)
@@ -1094,7 +1228,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1119] = -(t142 + t138*t31);  // HR_UPPER_LEG (2, 3)
   J[1120] = t134 + t34*t136;  // HR_UPPER_LEG (2, 4)
   J[1121] = -(t138*t47 + t135);  // HR_UPPER_LEG (2, 5)
-  for (int i = 1122; i <= 1130; ++i) J[i] = 0.0;  // HR_UPPER_LEG (2, 6) to HR_UPPER_LEG (2, 14): zero
+  for (int i = 1122; i <= 1129; ++i) J[i] = 0.0;  // HR_UPPER_LEG (2, 6) to HR_UPPER_LEG (2, 13): zero
+  J[1130] = 0.0;  // HR_UPPER_LEG (2, 14)
   J[1131] = -(t142 + k46*t143);  // HR_UPPER_LEG (2, 15)
   J[1132] = 0.0;  // HR_UPPER_LEG (2, 16)
   J[1133] = 0.0;  // HR_UPPER_LEG (2, 17)
@@ -1104,7 +1239,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1137] = t3;  // HR_UPPER_LEG (3, 3)
   J[1138] = t7;  // HR_UPPER_LEG (3, 4)
   J[1139] = t10;  // HR_UPPER_LEG (3, 5)
-  for (int i = 1140; i <= 1148; ++i) J[i] = 0.0;  // HR_UPPER_LEG (3, 6) to HR_UPPER_LEG (3, 14): zero
+  for (int i = 1140; i <= 1147; ++i) J[i] = 0.0;  // HR_UPPER_LEG (3, 6) to HR_UPPER_LEG (3, 13): zero
+  J[1148] = 0.0;  // HR_UPPER_LEG (3, 14)
   J[1149] = t3;  // HR_UPPER_LEG (3, 15)
   J[1150] = t144;  // HR_UPPER_LEG (3, 16)
   J[1151] = 0.0;  // HR_UPPER_LEG (3, 17)
@@ -1114,7 +1250,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1155] = t17;  // HR_UPPER_LEG (4, 3)
   J[1156] = t20;  // HR_UPPER_LEG (4, 4)
   J[1157] = t22;  // HR_UPPER_LEG (4, 5)
-  for (int i = 1158; i <= 1166; ++i) J[i] = 0.0;  // HR_UPPER_LEG (4, 6) to HR_UPPER_LEG (4, 14): zero
+  for (int i = 1158; i <= 1165; ++i) J[i] = 0.0;  // HR_UPPER_LEG (4, 6) to HR_UPPER_LEG (4, 13): zero
+  J[1166] = 0.0;  // HR_UPPER_LEG (4, 14)
   J[1167] = t17;  // HR_UPPER_LEG (4, 15)
   J[1168] = t145;  // HR_UPPER_LEG (4, 16)
   J[1169] = 0.0;  // HR_UPPER_LEG (4, 17)
@@ -1124,7 +1261,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1173] = t29;  // HR_UPPER_LEG (5, 3)
   J[1174] = t30;  // HR_UPPER_LEG (5, 4)
   J[1175] = t32;  // HR_UPPER_LEG (5, 5)
-  for (int i = 1176; i <= 1184; ++i) J[i] = 0.0;  // HR_UPPER_LEG (5, 6) to HR_UPPER_LEG (5, 14): zero
+  for (int i = 1176; i <= 1183; ++i) J[i] = 0.0;  // HR_UPPER_LEG (5, 6) to HR_UPPER_LEG (5, 13): zero
+  J[1184] = 0.0;  // HR_UPPER_LEG (5, 14)
   J[1185] = t29;  // HR_UPPER_LEG (5, 15)
   J[1186] = t146;  // HR_UPPER_LEG (5, 16)
   J[1187] = 0.0;  // HR_UPPER_LEG (5, 17)
@@ -1134,7 +1272,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1191] = t150 + t153*t38;  // HR_LOWER_LEG (0, 3)
   J[1192] = -(t2*t149 + t155*t38);  // HR_LOWER_LEG (0, 4)
   J[1193] = -(t49*t155 - t2*t153);  // HR_LOWER_LEG (0, 5)
-  for (int i = 1194; i <= 1202; ++i) J[i] = 0.0;  // HR_LOWER_LEG (0, 6) to HR_LOWER_LEG (0, 14): zero
+  for (int i = 1194; i <= 1201; ++i) J[i] = 0.0;  // HR_LOWER_LEG (0, 6) to HR_LOWER_LEG (0, 13): zero
+  J[1202] = 0.0;  // HR_LOWER_LEG (0, 14)
   J[1203] = t150 + t156*t38;  // HR_LOWER_LEG (0, 15)
   J[1204] = -(t157*(k49*s_HR_HFE) + t2*t159);  // HR_LOWER_LEG (0, 16)
   J[1205] = 0.0;  // HR_LOWER_LEG (0, 17)
@@ -1144,7 +1283,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1209] = t160 + t68*t153;  // HR_LOWER_LEG (1, 3)
   J[1210] = 2.0*(t25*t155 + t27*t149);  // HR_LOWER_LEG (1, 4)
   J[1211] = -(t19*t155 + t44*t153);  // HR_LOWER_LEG (1, 5)
-  for (int i = 1212; i <= 1220; ++i) J[i] = 0.0;  // HR_LOWER_LEG (1, 6) to HR_LOWER_LEG (1, 14): zero
+  for (int i = 1212; i <= 1219; ++i) J[i] = 0.0;  // HR_LOWER_LEG (1, 6) to HR_LOWER_LEG (1, 13): zero
+  J[1220] = 0.0;  // HR_LOWER_LEG (1, 14)
   J[1221] = t68*t156 + t160;  // HR_LOWER_LEG (1, 15)
   J[1222] = s_HR_HFE*(k49*t141 - k48*t139) + t159*t44;  // HR_LOWER_LEG (1, 16)
   J[1223] = 0.0;  // HR_LOWER_LEG (1, 17)
@@ -1154,7 +1294,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1227] = -(t161 + t31*t153);  // HR_LOWER_LEG (2, 3)
   J[1228] = t31*t155 + t149*t47;  // HR_LOWER_LEG (2, 4)
   J[1229] = -(t87*t155 + t47*t153);  // HR_LOWER_LEG (2, 5)
-  for (int i = 1230; i <= 1238; ++i) J[i] = 0.0;  // HR_LOWER_LEG (2, 6) to HR_LOWER_LEG (2, 14): zero
+  for (int i = 1230; i <= 1237; ++i) J[i] = 0.0;  // HR_LOWER_LEG (2, 6) to HR_LOWER_LEG (2, 13): zero
+  J[1238] = 0.0;  // HR_LOWER_LEG (2, 14)
   J[1239] = -(t31*t156 + t161);  // HR_LOWER_LEG (2, 15)
   J[1240] = t159*t47 + s_HR_HFE*(k49*t162 + k48*t143);  // HR_LOWER_LEG (2, 16)
   J[1241] = 0.0;  // HR_LOWER_LEG (2, 17)
@@ -1164,7 +1305,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1245] = t3;  // HR_LOWER_LEG (3, 3)
   J[1246] = t7;  // HR_LOWER_LEG (3, 4)
   J[1247] = t10;  // HR_LOWER_LEG (3, 5)
-  for (int i = 1248; i <= 1256; ++i) J[i] = 0.0;  // HR_LOWER_LEG (3, 6) to HR_LOWER_LEG (3, 14): zero
+  for (int i = 1248; i <= 1255; ++i) J[i] = 0.0;  // HR_LOWER_LEG (3, 6) to HR_LOWER_LEG (3, 13): zero
+  J[1256] = 0.0;  // HR_LOWER_LEG (3, 14)
   J[1257] = t3;  // HR_LOWER_LEG (3, 15)
   J[1258] = t144;  // HR_LOWER_LEG (3, 16)
   J[1259] = t144;  // HR_LOWER_LEG (3, 17)
@@ -1174,7 +1316,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1263] = t17;  // HR_LOWER_LEG (4, 3)
   J[1264] = t20;  // HR_LOWER_LEG (4, 4)
   J[1265] = t22;  // HR_LOWER_LEG (4, 5)
-  for (int i = 1266; i <= 1274; ++i) J[i] = 0.0;  // HR_LOWER_LEG (4, 6) to HR_LOWER_LEG (4, 14): zero
+  for (int i = 1266; i <= 1273; ++i) J[i] = 0.0;  // HR_LOWER_LEG (4, 6) to HR_LOWER_LEG (4, 13): zero
+  J[1274] = 0.0;  // HR_LOWER_LEG (4, 14)
   J[1275] = t17;  // HR_LOWER_LEG (4, 15)
   J[1276] = t145;  // HR_LOWER_LEG (4, 16)
   J[1277] = t145;  // HR_LOWER_LEG (4, 17)
@@ -1184,7 +1327,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1281] = t29;  // HR_LOWER_LEG (5, 3)
   J[1282] = t30;  // HR_LOWER_LEG (5, 4)
   J[1283] = t32;  // HR_LOWER_LEG (5, 5)
-  for (int i = 1284; i <= 1292; ++i) J[i] = 0.0;  // HR_LOWER_LEG (5, 6) to HR_LOWER_LEG (5, 14): zero
+  for (int i = 1284; i <= 1291; ++i) J[i] = 0.0;  // HR_LOWER_LEG (5, 6) to HR_LOWER_LEG (5, 13): zero
+  J[1292] = 0.0;  // HR_LOWER_LEG (5, 14)
   J[1293] = t29;  // HR_LOWER_LEG (5, 15)
   J[1294] = t146;  // HR_LOWER_LEG (5, 16)
   J[1295] = t146;  // HR_LOWER_LEG (5, 17)
@@ -1197,7 +1341,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1302] = t176*t38 + t172;  // FL_FOOT (0, 6)
   J[1303] = -(-t177*t2 + t65*2.0*t178);  // FL_FOOT (0, 7)
   J[1304] = -(k54*t65*t173 - t2*t179);  // FL_FOOT (0, 8)
-  for (int i = 1305; i <= 1313; ++i) J[i] = 0.0;  // FL_FOOT (0, 9) to FL_FOOT (0, 17): zero
+  for (int i = 1305; i <= 1312; ++i) J[i] = 0.0;  // FL_FOOT (0, 9) to FL_FOOT (0, 16): zero
+  J[1313] = 0.0;  // FL_FOOT (0, 17)
   J[1314] = t17;  // FL_FOOT (1, 0)
   J[1315] = t20;  // FL_FOOT (1, 1)
   J[1316] = t22;  // FL_FOOT (1, 2)
@@ -1207,7 +1352,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1320] = t68*t176 + t180;  // FL_FOOT (1, 6)
   J[1321] = -(t177*t44 + t178*(t41 + t68*c_FL_HAA));  // FL_FOOT (1, 7)
   J[1322] = -((k51*t41 - t45*k56)*t173 + t179*t44);  // FL_FOOT (1, 8)
-  for (int i = 1323; i <= 1331; ++i) J[i] = 0.0;  // FL_FOOT (1, 9) to FL_FOOT (1, 17): zero
+  for (int i = 1323; i <= 1330; ++i) J[i] = 0.0;  // FL_FOOT (1, 9) to FL_FOOT (1, 16): zero
+  J[1331] = 0.0;  // FL_FOOT (1, 17)
   J[1332] = t29;  // FL_FOOT (2, 0)
   J[1333] = t30;  // FL_FOOT (2, 1)
   J[1334] = t32;  // FL_FOOT (2, 2)
@@ -1217,52 +1363,76 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1338] = -(t181 + t31*t176);  // FL_FOOT (2, 6)
   J[1339] = (t48 + t53*s_FL_HAA)*t178 + t177*t70;  // FL_FOOT (2, 7)
   J[1340] = (k54*t71 + k51*t48)*t173 + t70*t179;  // FL_FOOT (2, 8)
-  for (int i = 1341; i <= 1352; ++i) J[i] = 0.0;  // FL_FOOT (2, 9) to FL_FOOT (3, 2): zero
+  for (int i = 1341; i <= 1348; ++i) J[i] = 0.0;  // FL_FOOT (2, 9) to FL_FOOT (2, 16): zero
+  J[1349] = 0.0;  // FL_FOOT (2, 17)
+  J[1350] = 0.0;  // FL_FOOT (3, 0)
+  J[1351] = 0.0;  // FL_FOOT (3, 1)
+  J[1352] = 0.0;  // FL_FOOT (3, 2)
   J[1353] = t3;  // FL_FOOT (3, 3)
   J[1354] = t7;  // FL_FOOT (3, 4)
   J[1355] = t10;  // FL_FOOT (3, 5)
   J[1356] = t3;  // FL_FOOT (3, 6)
   J[1357] = t51;  // FL_FOOT (3, 7)
   J[1358] = t51;  // FL_FOOT (3, 8)
-  for (int i = 1359; i <= 1370; ++i) J[i] = 0.0;  // FL_FOOT (3, 9) to FL_FOOT (4, 2): zero
+  for (int i = 1359; i <= 1366; ++i) J[i] = 0.0;  // FL_FOOT (3, 9) to FL_FOOT (3, 16): zero
+  J[1367] = 0.0;  // FL_FOOT (3, 17)
+  J[1368] = 0.0;  // FL_FOOT (4, 0)
+  J[1369] = 0.0;  // FL_FOOT (4, 1)
+  J[1370] = 0.0;  // FL_FOOT (4, 2)
   J[1371] = t17;  // FL_FOOT (4, 3)
   J[1372] = t20;  // FL_FOOT (4, 4)
   J[1373] = t22;  // FL_FOOT (4, 5)
   J[1374] = t17;  // FL_FOOT (4, 6)
   J[1375] = t52;  // FL_FOOT (4, 7)
   J[1376] = t52;  // FL_FOOT (4, 8)
-  for (int i = 1377; i <= 1388; ++i) J[i] = 0.0;  // FL_FOOT (4, 9) to FL_FOOT (5, 2): zero
+  for (int i = 1377; i <= 1384; ++i) J[i] = 0.0;  // FL_FOOT (4, 9) to FL_FOOT (4, 16): zero
+  J[1385] = 0.0;  // FL_FOOT (4, 17)
+  J[1386] = 0.0;  // FL_FOOT (5, 0)
+  J[1387] = 0.0;  // FL_FOOT (5, 1)
+  J[1388] = 0.0;  // FL_FOOT (5, 2)
   J[1389] = t29;  // FL_FOOT (5, 3)
   J[1390] = t30;  // FL_FOOT (5, 4)
   J[1391] = t32;  // FL_FOOT (5, 5)
   J[1392] = t29;  // FL_FOOT (5, 6)
   J[1393] = t54;  // FL_FOOT (5, 7)
   J[1394] = t54;  // FL_FOOT (5, 8)
-  for (int i = 1395; i <= 1403; ++i) J[i] = 0.0;  // FL_FOOT (5, 9) to FL_FOOT (5, 17): zero
+  for (int i = 1395; i <= 1402; ++i) J[i] = 0.0;  // FL_FOOT (5, 9) to FL_FOOT (5, 16): zero
+  J[1403] = 0.0;  // FL_FOOT (5, 17)
   J[1404] = t3;  // base_link (0, 0)
   J[1405] = t7;  // base_link (0, 1)
   J[1406] = t10;  // base_link (0, 2)
-  for (int i = 1407; i <= 1421; ++i) J[i] = 0.0;  // base_link (0, 3) to base_link (0, 17): zero
+  for (int i = 1407; i <= 1414; ++i) J[i] = 0.0;  // base_link (0, 3) to base_link (0, 10): zero
+  for (int i = 1415; i <= 1421; ++i) J[i] = 0.0;  // base_link (0, 11) to base_link (0, 17): zero
   J[1422] = t17;  // base_link (1, 0)
   J[1423] = t20;  // base_link (1, 1)
   J[1424] = t22;  // base_link (1, 2)
-  for (int i = 1425; i <= 1439; ++i) J[i] = 0.0;  // base_link (1, 3) to base_link (1, 17): zero
+  for (int i = 1425; i <= 1432; ++i) J[i] = 0.0;  // base_link (1, 3) to base_link (1, 10): zero
+  for (int i = 1433; i <= 1439; ++i) J[i] = 0.0;  // base_link (1, 11) to base_link (1, 17): zero
   J[1440] = t29;  // base_link (2, 0)
   J[1441] = t30;  // base_link (2, 1)
   J[1442] = t32;  // base_link (2, 2)
-  for (int i = 1443; i <= 1460; ++i) J[i] = 0.0;  // base_link (2, 3) to base_link (3, 2): zero
+  for (int i = 1443; i <= 1450; ++i) J[i] = 0.0;  // base_link (2, 3) to base_link (2, 10): zero
+  for (int i = 1451; i <= 1458; ++i) J[i] = 0.0;  // base_link (2, 11) to base_link (3, 0): zero
+  J[1459] = 0.0;  // base_link (3, 1)
+  J[1460] = 0.0;  // base_link (3, 2)
   J[1461] = t3;  // base_link (3, 3)
   J[1462] = t7;  // base_link (3, 4)
   J[1463] = t10;  // base_link (3, 5)
-  for (int i = 1464; i <= 1478; ++i) J[i] = 0.0;  // base_link (3, 6) to base_link (4, 2): zero
+  for (int i = 1464; i <= 1471; ++i) J[i] = 0.0;  // base_link (3, 6) to base_link (3, 13): zero
+  for (int i = 1472; i <= 1478; ++i) J[i] = 0.0;  // base_link (3, 14) to base_link (4, 2): zero
   J[1479] = t17;  // base_link (4, 3)
   J[1480] = t20;  // base_link (4, 4)
   J[1481] = t22;  // base_link (4, 5)
-  for (int i = 1482; i <= 1496; ++i) J[i] = 0.0;  // base_link (4, 6) to base_link (5, 2): zero
+  for (int i = 1482; i <= 1489; ++i) J[i] = 0.0;  // base_link (4, 6) to base_link (4, 13): zero
+  for (int i = 1490; i <= 1496; ++i) J[i] = 0.0;  // base_link (4, 14) to base_link (5, 2): zero
   J[1497] = t29;  // base_link (5, 3)
   J[1498] = t30;  // base_link (5, 4)
   J[1499] = t32;  // base_link (5, 5)
-  for (int i = 1500; i <= 1511; ++i) J[i] = 0.0;  // base_link (5, 6) to base_link (5, 17): zero
+  for (int i = 1500; i <= 1507; ++i) J[i] = 0.0;  // base_link (5, 6) to base_link (5, 13): zero
+  J[1508] = 0.0;  // base_link (5, 14)
+  J[1509] = 0.0;  // base_link (5, 15)
+  J[1510] = 0.0;  // base_link (5, 16)
+  J[1511] = 0.0;  // base_link (5, 17)
   J[1512] = t3;  // FR_FOOT (0, 0)
   J[1513] = t7;  // FR_FOOT (0, 1)
   J[1514] = t10;  // FR_FOOT (0, 2)
@@ -1301,7 +1471,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1557] = -(t200 + t31*t195);  // FR_FOOT (2, 9)
   J[1558] = t197*(t84 + s_FR_HAA*t53) + t196*t47;  // FR_FOOT (2, 10)
   J[1559] = t198*t47 + (k58*t84 + t102*k60)*t192;  // FR_FOOT (2, 11)
-  for (int i = 1560; i <= 1568; ++i) J[i] = 0.0;  // FR_FOOT (2, 12) to FR_FOOT (3, 2): zero
+  for (int i = 1560; i <= 1567; ++i) J[i] = 0.0;  // FR_FOOT (2, 12) to FR_FOOT (3, 1): zero
+  J[1568] = 0.0;  // FR_FOOT (3, 2)
   J[1569] = t3;  // FR_FOOT (3, 3)
   J[1570] = t7;  // FR_FOOT (3, 4)
   J[1571] = t10;  // FR_FOOT (3, 5)
@@ -1311,7 +1482,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1575] = t3;  // FR_FOOT (3, 9)
   J[1576] = t85;  // FR_FOOT (3, 10)
   J[1577] = t85;  // FR_FOOT (3, 11)
-  for (int i = 1578; i <= 1586; ++i) J[i] = 0.0;  // FR_FOOT (3, 12) to FR_FOOT (4, 2): zero
+  for (int i = 1578; i <= 1585; ++i) J[i] = 0.0;  // FR_FOOT (3, 12) to FR_FOOT (4, 1): zero
+  J[1586] = 0.0;  // FR_FOOT (4, 2)
   J[1587] = t17;  // FR_FOOT (4, 3)
   J[1588] = t20;  // FR_FOOT (4, 4)
   J[1589] = t22;  // FR_FOOT (4, 5)
@@ -1321,7 +1493,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1593] = t17;  // FR_FOOT (4, 9)
   J[1594] = t86;  // FR_FOOT (4, 10)
   J[1595] = t86;  // FR_FOOT (4, 11)
-  for (int i = 1596; i <= 1604; ++i) J[i] = 0.0;  // FR_FOOT (4, 12) to FR_FOOT (5, 2): zero
+  for (int i = 1596; i <= 1603; ++i) J[i] = 0.0;  // FR_FOOT (4, 12) to FR_FOOT (5, 1): zero
+  J[1604] = 0.0;  // FR_FOOT (5, 2)
   J[1605] = t29;  // FR_FOOT (5, 3)
   J[1606] = t30;  // FR_FOOT (5, 4)
   J[1607] = t32;  // FR_FOOT (5, 5)
@@ -1401,7 +1574,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1731] = t223*t38 + t227;  // HR_FOOT (0, 3)
   J[1732] = -(t2*t226 + t230*t38);  // HR_FOOT (0, 4)
   J[1733] = -(-t2*t223 + t49*t230);  // HR_FOOT (0, 5)
-  for (int i = 1734; i <= 1742; ++i) J[i] = 0.0;  // HR_FOOT (0, 6) to HR_FOOT (0, 14): zero
+  for (int i = 1734; i <= 1741; ++i) J[i] = 0.0;  // HR_FOOT (0, 6) to HR_FOOT (0, 13): zero
+  J[1742] = 0.0;  // HR_FOOT (0, 14)
   J[1743] = t231*t38 + t227;  // HR_FOOT (0, 15)
   J[1744] = -(t2*t233 + t157*2.0*t234);  // HR_FOOT (0, 16)
   J[1745] = -(t228*k71*t157 + t2*t235);  // HR_FOOT (0, 17)
@@ -1411,7 +1585,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1749] = -(t236 + t43*t223);  // HR_FOOT (1, 3)
   J[1750] = (t27*t226 + t230*t25)*2.0;  // HR_FOOT (1, 4)
   J[1751] = -(t44*t223 + t230*t19);  // HR_FOOT (1, 5)
-  for (int i = 1752; i <= 1760; ++i) J[i] = 0.0;  // HR_FOOT (1, 6) to HR_FOOT (1, 14): zero
+  for (int i = 1752; i <= 1759; ++i) J[i] = 0.0;  // HR_FOOT (1, 6) to HR_FOOT (1, 13): zero
+  J[1760] = 0.0;  // HR_FOOT (1, 14)
   J[1761] = -(t43*t231 + t236);  // HR_FOOT (1, 15)
   J[1762] = t234*(-t139 + t43*c_HR_HAA) + t44*t233;  // HR_FOOT (1, 16)
   J[1763] = t228*(k71*t141 - t139*k67) + t44*t235;  // HR_FOOT (1, 17)
@@ -1421,7 +1596,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1767] = -(t31*t223 + t237);  // HR_FOOT (2, 3)
   J[1768] = t47*t226 + t31*t230;  // HR_FOOT (2, 4)
   J[1769] = -(t87*t230 + t223*t47);  // HR_FOOT (2, 5)
-  for (int i = 1770; i <= 1778; ++i) J[i] = 0.0;  // HR_FOOT (2, 6) to HR_FOOT (2, 14): zero
+  for (int i = 1770; i <= 1777; ++i) J[i] = 0.0;  // HR_FOOT (2, 6) to HR_FOOT (2, 13): zero
+  J[1778] = 0.0;  // HR_FOOT (2, 14)
   J[1779] = -(t31*t231 + t237);  // HR_FOOT (2, 15)
   J[1780] = t234*(t143 + t53*s_HR_HAA) + t233*t47;  // HR_FOOT (2, 16)
   J[1781] = t228*(k71*t162 + k67*t143) + t47*t235;  // HR_FOOT (2, 17)
@@ -1431,7 +1607,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1785] = t3;  // HR_FOOT (3, 3)
   J[1786] = t7;  // HR_FOOT (3, 4)
   J[1787] = t10;  // HR_FOOT (3, 5)
-  for (int i = 1788; i <= 1796; ++i) J[i] = 0.0;  // HR_FOOT (3, 6) to HR_FOOT (3, 14): zero
+  for (int i = 1788; i <= 1795; ++i) J[i] = 0.0;  // HR_FOOT (3, 6) to HR_FOOT (3, 13): zero
+  J[1796] = 0.0;  // HR_FOOT (3, 14)
   J[1797] = t3;  // HR_FOOT (3, 15)
   J[1798] = t144;  // HR_FOOT (3, 16)
   J[1799] = t144;  // HR_FOOT (3, 17)
@@ -1441,7 +1618,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1803] = t17;  // HR_FOOT (4, 3)
   J[1804] = t20;  // HR_FOOT (4, 4)
   J[1805] = t22;  // HR_FOOT (4, 5)
-  for (int i = 1806; i <= 1814; ++i) J[i] = 0.0;  // HR_FOOT (4, 6) to HR_FOOT (4, 14): zero
+  for (int i = 1806; i <= 1813; ++i) J[i] = 0.0;  // HR_FOOT (4, 6) to HR_FOOT (4, 13): zero
+  J[1814] = 0.0;  // HR_FOOT (4, 14)
   J[1815] = t17;  // HR_FOOT (4, 15)
   J[1816] = t145;  // HR_FOOT (4, 16)
   J[1817] = t145;  // HR_FOOT (4, 17)
@@ -1451,7 +1629,8 @@ void frame_jacobians(const double* q, double* J) noexcept {
   J[1821] = t29;  // HR_FOOT (5, 3)
   J[1822] = t30;  // HR_FOOT (5, 4)
   J[1823] = t32;  // HR_FOOT (5, 5)
-  for (int i = 1824; i <= 1832; ++i) J[i] = 0.0;  // HR_FOOT (5, 6) to HR_FOOT (5, 14): zero
+  for (int i = 1824; i <= 1831; ++i) J[i] = 0.0;  // HR_FOOT (5, 6) to HR_FOOT (5, 13): zero
+  J[1832] = 0.0;  // HR_FOOT (5, 14)
   J[1833] = t29;  // HR_FOOT (5, 15)
   J[1834] = t146;  // HR_FOOT (5, 16)
   J[1835] = t146;  // HR_FOOT (5, 17)
@@ -1774,30 +1953,47 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[3] = 0.0;  // FL_SHOULDER (0, 3)
   J[4] = 0.0;  // FL_SHOULDER (0, 4)
   J[5] = k0;  // FL_SHOULDER (0, 5)
-  for (int i = 6; i <= 18; ++i) J[i] = 0.0;  // FL_SHOULDER (0, 6) to FL_SHOULDER (1, 0): zero
+  for (int i = 6; i <= 13; ++i) J[i] = 0.0;  // FL_SHOULDER (0, 6) to FL_SHOULDER (0, 13): zero
+  J[14] = 0.0;  // FL_SHOULDER (0, 14)
+  J[15] = 0.0;  // FL_SHOULDER (0, 15)
+  J[16] = 0.0;  // FL_SHOULDER (0, 16)
+  J[17] = 0.0;  // FL_SHOULDER (0, 17)
+  J[18] = 0.0;  // FL_SHOULDER (1, 0)
   J[19] = c_FL_HAA;  // FL_SHOULDER (1, 1)
   J[20] = s_FL_HAA;  // FL_SHOULDER (1, 2)
   J[21] = s_FL_HAA*k1;  // FL_SHOULDER (1, 3)
   J[22] = t0;  // FL_SHOULDER (1, 4)
   J[23] = t1;  // FL_SHOULDER (1, 5)
-  for (int i = 24; i <= 36; ++i) J[i] = 0.0;  // FL_SHOULDER (1, 6) to FL_SHOULDER (2, 0): zero
+  for (int i = 24; i <= 31; ++i) J[i] = 0.0;  // FL_SHOULDER (1, 6) to FL_SHOULDER (1, 13): zero
+  J[32] = 0.0;  // FL_SHOULDER (1, 14)
+  J[33] = 0.0;  // FL_SHOULDER (1, 15)
+  J[34] = 0.0;  // FL_SHOULDER (1, 16)
+  J[35] = 0.0;  // FL_SHOULDER (1, 17)
+  J[36] = 0.0;  // FL_SHOULDER (2, 0)
   J[37] = t2;  // FL_SHOULDER (2, 1)
   J[38] = c_FL_HAA;  // FL_SHOULDER (2, 2)
   J[39] = c_FL_HAA*k1;  // FL_SHOULDER (2, 3)
   J[40] = -c_FL_HAA*k2;  // FL_SHOULDER (2, 4)
   J[41] = t0;  // FL_SHOULDER (2, 5)
-  for (int i = 42; i <= 56; ++i) J[i] = 0.0;  // FL_SHOULDER (2, 6) to FL_SHOULDER (3, 2): zero
+  for (int i = 42; i <= 49; ++i) J[i] = 0.0;  // FL_SHOULDER (2, 6) to FL_SHOULDER (2, 13): zero
+  for (int i = 50; i <= 56; ++i) J[i] = 0.0;  // FL_SHOULDER (2, 14) to FL_SHOULDER (3, 2): zero
   J[57] = 1.0;  // FL_SHOULDER (3, 3)
   J[58] = 0.0;  // FL_SHOULDER (3, 4)
   J[59] = 0.0;  // FL_SHOULDER (3, 5)
   J[60] = 1.0;  // FL_SHOULDER (3, 6)
-  for (int i = 61; i <= 75; ++i) J[i] = 0.0;  // FL_SHOULDER (3, 7) to FL_SHOULDER (4, 3): zero
+  for (int i = 61; i <= 68; ++i) J[i] = 0.0;  // FL_SHOULDER (3, 7) to FL_SHOULDER (3, 14): zero
+  for (int i = 69; i <= 75; ++i) J[i] = 0.0;  // FL_SHOULDER (3, 15) to FL_SHOULDER (4, 3): zero
   J[76] = c_FL_HAA;  // FL_SHOULDER (4, 4)
   J[77] = s_FL_HAA;  // FL_SHOULDER (4, 5)
-  for (int i = 78; i <= 93; ++i) J[i] = 0.0;  // FL_SHOULDER (4, 6) to FL_SHOULDER (5, 3): zero
+  for (int i = 78; i <= 85; ++i) J[i] = 0.0;  // FL_SHOULDER (4, 6) to FL_SHOULDER (4, 13): zero
+  for (int i = 86; i <= 93; ++i) J[i] = 0.0;  // FL_SHOULDER (4, 14) to FL_SHOULDER (5, 3): zero
   J[94] = t2;  // FL_SHOULDER (5, 4)
   J[95] = c_FL_HAA;  // FL_SHOULDER (5, 5)
-  for (int i = 96; i <= 107; ++i) J[i] = 0.0;  // FL_SHOULDER (5, 6) to FL_SHOULDER (5, 17): zero
+  for (int i = 96; i <= 103; ++i) J[i] = 0.0;  // FL_SHOULDER (5, 6) to FL_SHOULDER (5, 13): zero
+  J[104] = 0.0;  // FL_SHOULDER (5, 14)
+  J[105] = 0.0;  // FL_SHOULDER (5, 15)
+  J[106] = 0.0;  // FL_SHOULDER (5, 16)
+  J[107] = 0.0;  // FL_SHOULDER (5, 17)
   J[108] = c_FL_HFE;  // FL_UPPER_LEG (0, 0)
   J[109] = t3;  // FL_UPPER_LEG (0, 1)
   J[110] = t5;  // FL_UPPER_LEG (0, 2)
@@ -1805,14 +2001,21 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[112] = t8*c_FL_HFE + c_FL_HAA*t10;  // FL_UPPER_LEG (0, 4)
   J[113] = -c_FL_HFE*t7 + s_FL_HAA*t10;  // FL_UPPER_LEG (0, 5)
   J[114] = -t6*t4 + t9;  // FL_UPPER_LEG (0, 6)
-  for (int i = 115; i <= 126; ++i) J[i] = 0.0;  // FL_UPPER_LEG (0, 7) to FL_UPPER_LEG (1, 0): zero
+  for (int i = 115; i <= 122; ++i) J[i] = 0.0;  // FL_UPPER_LEG (0, 7) to FL_UPPER_LEG (0, 14): zero
+  J[123] = 0.0;  // FL_UPPER_LEG (0, 15)
+  J[124] = 0.0;  // FL_UPPER_LEG (0, 16)
+  J[125] = 0.0;  // FL_UPPER_LEG (0, 17)
+  J[126] = 0.0;  // FL_UPPER_LEG (1, 0)
   J[127] = c_FL_HAA;  // FL_UPPER_LEG (1, 1)
   J[128] = s_FL_HAA;  // FL_UPPER_LEG (1, 2)
   J[129] = s_FL_HAA*t7 + t11;  // FL_UPPER_LEG (1, 3)
   J[130] = t0;  // FL_UPPER_LEG (1, 4)
   J[131] = t1;  // FL_UPPER_LEG (1, 5)
   J[132] = t11 + t6*s_FL_HAA;  // FL_UPPER_LEG (1, 6)
-  for (int i = 133; i <= 143; ++i) J[i] = 0.0;  // FL_UPPER_LEG (1, 7) to FL_UPPER_LEG (1, 17): zero
+  for (int i = 133; i <= 140; ++i) J[i] = 0.0;  // FL_UPPER_LEG (1, 7) to FL_UPPER_LEG (1, 14): zero
+  J[141] = 0.0;  // FL_UPPER_LEG (1, 15)
+  J[142] = 0.0;  // FL_UPPER_LEG (1, 16)
+  J[143] = 0.0;  // FL_UPPER_LEG (1, 17)
   J[144] = s_FL_HFE;  // FL_UPPER_LEG (2, 0)
   J[145] = t13;  // FL_UPPER_LEG (2, 1)
   J[146] = t14;  // FL_UPPER_LEG (2, 2)
@@ -1820,24 +2023,33 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[148] = t8*s_FL_HFE - t14*k2;  // FL_UPPER_LEG (2, 4)
   J[149] = -s_FL_HFE*t7 - t12*k2;  // FL_UPPER_LEG (2, 5)
   J[150] = t15 + t6*t14;  // FL_UPPER_LEG (2, 6)
-  for (int i = 151; i <= 164; ++i) J[i] = 0.0;  // FL_UPPER_LEG (2, 7) to FL_UPPER_LEG (3, 2): zero
+  for (int i = 151; i <= 158; ++i) J[i] = 0.0;  // FL_UPPER_LEG (2, 7) to FL_UPPER_LEG (2, 14): zero
+  for (int i = 159; i <= 164; ++i) J[i] = 0.0;  // FL_UPPER_LEG (2, 15) to FL_UPPER_LEG (3, 2): zero
   J[165] = c_FL_HFE;  // FL_UPPER_LEG (3, 3)
   J[166] = t3;  // FL_UPPER_LEG (3, 4)
   J[167] = t5;  // FL_UPPER_LEG (3, 5)
   J[168] = c_FL_HFE;  // FL_UPPER_LEG (3, 6)
   J[169] = t3*c_FL_HAA - t4*s_FL_HAA;  // FL_UPPER_LEG (3, 7)
-  for (int i = 170; i <= 183; ++i) J[i] = 0.0;  // FL_UPPER_LEG (3, 8) to FL_UPPER_LEG (4, 3): zero
+  for (int i = 170; i <= 177; ++i) J[i] = 0.0;  // FL_UPPER_LEG (3, 8) to FL_UPPER_LEG (3, 15): zero
+  for (int i = 178; i <= 183; ++i) J[i] = 0.0;  // FL_UPPER_LEG (3, 16) to FL_UPPER_LEG (4, 3): zero
   J[184] = c_FL_HAA;  // FL_UPPER_LEG (4, 4)
   J[185] = s_FL_HAA;  // FL_UPPER_LEG (4, 5)
   J[186] = 0.0;  // FL_UPPER_LEG (4, 6)
   J[187] = 1.0;  // FL_UPPER_LEG (4, 7)
-  for (int i = 188; i <= 200; ++i) J[i] = 0.0;  // FL_UPPER_LEG (4, 8) to FL_UPPER_LEG (5, 2): zero
+  for (int i = 188; i <= 195; ++i) J[i] = 0.0;  // FL_UPPER_LEG (4, 8) to FL_UPPER_LEG (4, 15): zero
+  J[196] = 0.0;  // FL_UPPER_LEG (4, 16)
+  J[197] = 0.0;  // FL_UPPER_LEG (4, 17)
+  J[198] = 0.0;  // FL_UPPER_LEG (5, 0)
+  J[199] = 0.0;  // FL_UPPER_LEG (5, 1)
+  J[200] = 0.0;  // FL_UPPER_LEG (5, 2)
   J[201] = s_FL_HFE;  // FL_UPPER_LEG (5, 3)
   J[202] = t13;  // FL_UPPER_LEG (5, 4)
   J[203] = t14;  // FL_UPPER_LEG (5, 5)
   J[204] = s_FL_HFE;  // FL_UPPER_LEG (5, 6)
   J[205] = -t12*c_FL_HAA + s_FL_HAA*t14;  // FL_UPPER_LEG (5, 7)
-  for (int i = 206; i <= 215; ++i) J[i] = 0.0;  // FL_UPPER_LEG (5, 8) to FL_UPPER_LEG (5, 17): zero
+  for (int i = 206; i <= 213; ++i) J[i] = 0.0;  // FL_UPPER_LEG (5, 8) to FL_UPPER_LEG (5, 15): zero
+  J[214] = 0.0;  // FL_UPPER_LEG (5, 16)
+  J[215] = 0.0;  // FL_UPPER_LEG (5, 17)
   J[216] = t19;  // FL_LOWER_LEG (0, 0)
   J[217] = t21;  // FL_LOWER_LEG (0, 1)
   J[218] = t23;  // FL_LOWER_LEG (0, 2)
@@ -1846,7 +2058,10 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[221] = t18*t29 + t21*t31;  // FL_LOWER_LEG (0, 5)
   J[222] = t26 - t32*t22;  // FL_LOWER_LEG (0, 6)
   J[223] = t33*t22 + t21*t34 - t18*t35;  // FL_LOWER_LEG (0, 7)
-  for (int i = 224; i <= 234; ++i) J[i] = 0.0;  // FL_LOWER_LEG (0, 8) to FL_LOWER_LEG (1, 0): zero
+  for (int i = 224; i <= 231; ++i) J[i] = 0.0;  // FL_LOWER_LEG (0, 8) to FL_LOWER_LEG (0, 15): zero
+  J[232] = 0.0;  // FL_LOWER_LEG (0, 16)
+  J[233] = 0.0;  // FL_LOWER_LEG (0, 17)
+  J[234] = 0.0;  // FL_LOWER_LEG (1, 0)
   J[235] = c_FL_HAA;  // FL_LOWER_LEG (1, 1)
   J[236] = s_FL_HAA;  // FL_LOWER_LEG (1, 2)
   J[237] = s_FL_HAA*t29 + t36;  // FL_LOWER_LEG (1, 3)
@@ -1854,7 +2069,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[239] = c_FL_HAA*t31;  // FL_LOWER_LEG (1, 5)
   J[240] = t32*s_FL_HAA + t36;  // FL_LOWER_LEG (1, 6)
   J[241] = -t33*s_FL_HAA + c_FL_HAA*t34;  // FL_LOWER_LEG (1, 7)
-  for (int i = 242; i <= 251; ++i) J[i] = 0.0;  // FL_LOWER_LEG (1, 8) to FL_LOWER_LEG (1, 17): zero
+  for (int i = 242; i <= 249; ++i) J[i] = 0.0;  // FL_LOWER_LEG (1, 8) to FL_LOWER_LEG (1, 15): zero
+  J[250] = 0.0;  // FL_LOWER_LEG (1, 16)
+  J[251] = 0.0;  // FL_LOWER_LEG (1, 17)
   J[252] = t20;  // FL_LOWER_LEG (2, 0)
   J[253] = t38;  // FL_LOWER_LEG (2, 1)
   J[254] = t40;  // FL_LOWER_LEG (2, 2)
@@ -1863,46 +2080,72 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[257] = -t37*t31 - t20*t29;  // FL_LOWER_LEG (2, 5)
   J[258] = t41 - t39*t32;  // FL_LOWER_LEG (2, 6)
   J[259] = t39*t33 - t37*t34 + t35*t20;  // FL_LOWER_LEG (2, 7)
-  for (int i = 260; i <= 272; ++i) J[i] = 0.0;  // FL_LOWER_LEG (2, 8) to FL_LOWER_LEG (3, 2): zero
+  for (int i = 260; i <= 267; ++i) J[i] = 0.0;  // FL_LOWER_LEG (2, 8) to FL_LOWER_LEG (2, 15): zero
+  J[268] = 0.0;  // FL_LOWER_LEG (2, 16)
+  J[269] = 0.0;  // FL_LOWER_LEG (2, 17)
+  J[270] = 0.0;  // FL_LOWER_LEG (3, 0)
+  J[271] = 0.0;  // FL_LOWER_LEG (3, 1)
+  J[272] = 0.0;  // FL_LOWER_LEG (3, 2)
   J[273] = t19;  // FL_LOWER_LEG (3, 3)
   J[274] = t21;  // FL_LOWER_LEG (3, 4)
   J[275] = t23;  // FL_LOWER_LEG (3, 5)
   J[276] = t19;  // FL_LOWER_LEG (3, 6)
   J[277] = t42;  // FL_LOWER_LEG (3, 7)
   J[278] = t42;  // FL_LOWER_LEG (3, 8)
-  for (int i = 279; i <= 291; ++i) J[i] = 0.0;  // FL_LOWER_LEG (3, 9) to FL_LOWER_LEG (4, 3): zero
+  for (int i = 279; i <= 286; ++i) J[i] = 0.0;  // FL_LOWER_LEG (3, 9) to FL_LOWER_LEG (3, 16): zero
+  J[287] = 0.0;  // FL_LOWER_LEG (3, 17)
+  J[288] = 0.0;  // FL_LOWER_LEG (4, 0)
+  J[289] = 0.0;  // FL_LOWER_LEG (4, 1)
+  J[290] = 0.0;  // FL_LOWER_LEG (4, 2)
+  J[291] = 0.0;  // FL_LOWER_LEG (4, 3)
   J[292] = c_FL_HAA;  // FL_LOWER_LEG (4, 4)
   J[293] = s_FL_HAA;  // FL_LOWER_LEG (4, 5)
   J[294] = 0.0;  // FL_LOWER_LEG (4, 6)
   J[295] = 1.0;  // FL_LOWER_LEG (4, 7)
   J[296] = 1.0;  // FL_LOWER_LEG (4, 8)
-  for (int i = 297; i <= 308; ++i) J[i] = 0.0;  // FL_LOWER_LEG (4, 9) to FL_LOWER_LEG (5, 2): zero
+  for (int i = 297; i <= 304; ++i) J[i] = 0.0;  // FL_LOWER_LEG (4, 9) to FL_LOWER_LEG (4, 16): zero
+  J[305] = 0.0;  // FL_LOWER_LEG (4, 17)
+  J[306] = 0.0;  // FL_LOWER_LEG (5, 0)
+  J[307] = 0.0;  // FL_LOWER_LEG (5, 1)
+  J[308] = 0.0;  // FL_LOWER_LEG (5, 2)
   J[309] = t20;  // FL_LOWER_LEG (5, 3)
   J[310] = t38;  // FL_LOWER_LEG (5, 4)
   J[311] = t40;  // FL_LOWER_LEG (5, 5)
   J[312] = t20;  // FL_LOWER_LEG (5, 6)
   J[313] = t43;  // FL_LOWER_LEG (5, 7)
   J[314] = t43;  // FL_LOWER_LEG (5, 8)
-  for (int i = 315; i <= 323; ++i) J[i] = 0.0;  // FL_LOWER_LEG (5, 9) to FL_LOWER_LEG (5, 17): zero
+  for (int i = 315; i <= 322; ++i) J[i] = 0.0;  // FL_LOWER_LEG (5, 9) to FL_LOWER_LEG (5, 16): zero
+  J[323] = 0.0;  // FL_LOWER_LEG (5, 17)
   J[324] = 1.0;  // FR_SHOULDER (0, 0)
   J[325] = 0.0;  // FR_SHOULDER (0, 1)
   J[326] = 0.0;  // FR_SHOULDER (0, 2)
   J[327] = 0.0;  // FR_SHOULDER (0, 3)
   J[328] = 0.0;  // FR_SHOULDER (0, 4)
   J[329] = k7;  // FR_SHOULDER (0, 5)
-  for (int i = 330; i <= 342; ++i) J[i] = 0.0;  // FR_SHOULDER (0, 6) to FR_SHOULDER (1, 0): zero
+  for (int i = 330; i <= 337; ++i) J[i] = 0.0;  // FR_SHOULDER (0, 6) to FR_SHOULDER (0, 13): zero
+  J[338] = 0.0;  // FR_SHOULDER (0, 14)
+  J[339] = 0.0;  // FR_SHOULDER (0, 15)
+  J[340] = 0.0;  // FR_SHOULDER (0, 16)
+  J[341] = 0.0;  // FR_SHOULDER (0, 17)
+  J[342] = 0.0;  // FR_SHOULDER (1, 0)
   J[343] = c_FR_HAA;  // FR_SHOULDER (1, 1)
   J[344] = s_FR_HAA;  // FR_SHOULDER (1, 2)
   J[345] = s_FR_HAA*k8;  // FR_SHOULDER (1, 3)
   J[346] = t44;  // FR_SHOULDER (1, 4)
   J[347] = t45;  // FR_SHOULDER (1, 5)
-  for (int i = 348; i <= 360; ++i) J[i] = 0.0;  // FR_SHOULDER (1, 6) to FR_SHOULDER (2, 0): zero
+  for (int i = 348; i <= 355; ++i) J[i] = 0.0;  // FR_SHOULDER (1, 6) to FR_SHOULDER (1, 13): zero
+  J[356] = 0.0;  // FR_SHOULDER (1, 14)
+  J[357] = 0.0;  // FR_SHOULDER (1, 15)
+  J[358] = 0.0;  // FR_SHOULDER (1, 16)
+  J[359] = 0.0;  // FR_SHOULDER (1, 17)
+  J[360] = 0.0;  // FR_SHOULDER (2, 0)
   J[361] = t46;  // FR_SHOULDER (2, 1)
   J[362] = c_FR_HAA;  // FR_SHOULDER (2, 2)
   J[363] = c_FR_HAA*k8;  // FR_SHOULDER (2, 3)
   J[364] = -c_FR_HAA*k9;  // FR_SHOULDER (2, 4)
   J[365] = t44;  // FR_SHOULDER (2, 5)
-  for (int i = 366; i <= 380; ++i) J[i] = 0.0;  // FR_SHOULDER (2, 6) to FR_SHOULDER (3, 2): zero
+  for (int i = 366; i <= 373; ++i) J[i] = 0.0;  // FR_SHOULDER (2, 6) to FR_SHOULDER (2, 13): zero
+  for (int i = 374; i <= 380; ++i) J[i] = 0.0;  // FR_SHOULDER (2, 14) to FR_SHOULDER (3, 2): zero
   J[381] = 1.0;  // FR_SHOULDER (3, 3)
   J[382] = 0.0;  // FR_SHOULDER (3, 4)
   J[383] = 0.0;  // FR_SHOULDER (3, 5)
@@ -1910,13 +2153,22 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[385] = 0.0;  // FR_SHOULDER (3, 7)
   J[386] = 0.0;  // FR_SHOULDER (3, 8)
   J[387] = 1.0;  // FR_SHOULDER (3, 9)
-  for (int i = 388; i <= 399; ++i) J[i] = 0.0;  // FR_SHOULDER (3, 10) to FR_SHOULDER (4, 3): zero
+  for (int i = 388; i <= 395; ++i) J[i] = 0.0;  // FR_SHOULDER (3, 10) to FR_SHOULDER (3, 17): zero
+  J[396] = 0.0;  // FR_SHOULDER (4, 0)
+  J[397] = 0.0;  // FR_SHOULDER (4, 1)
+  J[398] = 0.0;  // FR_SHOULDER (4, 2)
+  J[399] = 0.0;  // FR_SHOULDER (4, 3)
   J[400] = c_FR_HAA;  // FR_SHOULDER (4, 4)
   J[401] = s_FR_HAA;  // FR_SHOULDER (4, 5)
-  for (int i = 402; i <= 417; ++i) J[i] = 0.0;  // FR_SHOULDER (4, 6) to FR_SHOULDER (5, 3): zero
+  for (int i = 402; i <= 409; ++i) J[i] = 0.0;  // FR_SHOULDER (4, 6) to FR_SHOULDER (4, 13): zero
+  for (int i = 410; i <= 417; ++i) J[i] = 0.0;  // FR_SHOULDER (4, 14) to FR_SHOULDER (5, 3): zero
   J[418] = t46;  // FR_SHOULDER (5, 4)
   J[419] = c_FR_HAA;  // FR_SHOULDER (5, 5)
-  for (int i = 420; i <= 431; ++i) J[i] = 0.0;  // FR_SHOULDER (5, 6) to FR_SHOULDER (5, 17): zero
+  for (int i = 420; i <= 427; ++i) J[i] = 0.0;  // FR_SHOULDER (5, 6) to FR_SHOULDER (5, 13): zero
+  J[428] = 0.0;  // FR_SHOULDER (5, 14)
+  J[429] = 0.0;  // FR_SHOULDER (5, 15)
+  J[430] = 0.0;  // FR_SHOULDER (5, 16)
+  J[431] = 0.0;  // FR_SHOULDER (5, 17)
   J[432] = c_FR_HFE;  // FR_UPPER_LEG (0, 0)
   J[433] = t47;  // FR_UPPER_LEG (0, 1)
   J[434] = t49;  // FR_UPPER_LEG (0, 2)
@@ -1927,7 +2179,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[439] = 0.0;  // FR_UPPER_LEG (0, 7)
   J[440] = 0.0;  // FR_UPPER_LEG (0, 8)
   J[441] = -t50*t48 + t53;  // FR_UPPER_LEG (0, 9)
-  for (int i = 442; i <= 450; ++i) J[i] = 0.0;  // FR_UPPER_LEG (0, 10) to FR_UPPER_LEG (1, 0): zero
+  for (int i = 442; i <= 449; ++i) J[i] = 0.0;  // FR_UPPER_LEG (0, 10) to FR_UPPER_LEG (0, 17): zero
+  J[450] = 0.0;  // FR_UPPER_LEG (1, 0)
   J[451] = c_FR_HAA;  // FR_UPPER_LEG (1, 1)
   J[452] = s_FR_HAA;  // FR_UPPER_LEG (1, 2)
   J[453] = t54 + t51*s_FR_HAA;  // FR_UPPER_LEG (1, 3)
@@ -1948,7 +2201,10 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[475] = 0.0;  // FR_UPPER_LEG (2, 7)
   J[476] = 0.0;  // FR_UPPER_LEG (2, 8)
   J[477] = t58 + t50*t57;  // FR_UPPER_LEG (2, 9)
-  for (int i = 478; i <= 488; ++i) J[i] = 0.0;  // FR_UPPER_LEG (2, 10) to FR_UPPER_LEG (3, 2): zero
+  for (int i = 478; i <= 485; ++i) J[i] = 0.0;  // FR_UPPER_LEG (2, 10) to FR_UPPER_LEG (2, 17): zero
+  J[486] = 0.0;  // FR_UPPER_LEG (3, 0)
+  J[487] = 0.0;  // FR_UPPER_LEG (3, 1)
+  J[488] = 0.0;  // FR_UPPER_LEG (3, 2)
   J[489] = c_FR_HFE;  // FR_UPPER_LEG (3, 3)
   J[490] = t47;  // FR_UPPER_LEG (3, 4)
   J[491] = t49;  // FR_UPPER_LEG (3, 5)
@@ -1957,7 +2213,10 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[494] = 0.0;  // FR_UPPER_LEG (3, 8)
   J[495] = c_FR_HFE;  // FR_UPPER_LEG (3, 9)
   J[496] = -s_FR_HAA*t48 + c_FR_HAA*t47;  // FR_UPPER_LEG (3, 10)
-  for (int i = 497; i <= 507; ++i) J[i] = 0.0;  // FR_UPPER_LEG (3, 11) to FR_UPPER_LEG (4, 3): zero
+  for (int i = 497; i <= 504; ++i) J[i] = 0.0;  // FR_UPPER_LEG (3, 11) to FR_UPPER_LEG (4, 0): zero
+  J[505] = 0.0;  // FR_UPPER_LEG (4, 1)
+  J[506] = 0.0;  // FR_UPPER_LEG (4, 2)
+  J[507] = 0.0;  // FR_UPPER_LEG (4, 3)
   J[508] = c_FR_HAA;  // FR_UPPER_LEG (4, 4)
   J[509] = s_FR_HAA;  // FR_UPPER_LEG (4, 5)
   J[510] = 0.0;  // FR_UPPER_LEG (4, 6)
@@ -1965,7 +2224,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[512] = 0.0;  // FR_UPPER_LEG (4, 8)
   J[513] = 0.0;  // FR_UPPER_LEG (4, 9)
   J[514] = 1.0;  // FR_UPPER_LEG (4, 10)
-  for (int i = 515; i <= 524; ++i) J[i] = 0.0;  // FR_UPPER_LEG (4, 11) to FR_UPPER_LEG (5, 2): zero
+  for (int i = 515; i <= 522; ++i) J[i] = 0.0;  // FR_UPPER_LEG (4, 11) to FR_UPPER_LEG (5, 0): zero
+  J[523] = 0.0;  // FR_UPPER_LEG (5, 1)
+  J[524] = 0.0;  // FR_UPPER_LEG (5, 2)
   J[525] = s_FR_HFE;  // FR_UPPER_LEG (5, 3)
   J[526] = t56;  // FR_UPPER_LEG (5, 4)
   J[527] = t57;  // FR_UPPER_LEG (5, 5)
@@ -2009,7 +2270,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[584] = 0.0;  // FR_LOWER_LEG (2, 8)
   J[585] = t77*t83 + t84;  // FR_LOWER_LEG (2, 9)
   J[586] = t82*t78 - t80*t83 + t79*t64;  // FR_LOWER_LEG (2, 10)
-  for (int i = 587; i <= 596; ++i) J[i] = 0.0;  // FR_LOWER_LEG (2, 11) to FR_LOWER_LEG (3, 2): zero
+  for (int i = 587; i <= 594; ++i) J[i] = 0.0;  // FR_LOWER_LEG (2, 11) to FR_LOWER_LEG (3, 0): zero
+  J[595] = 0.0;  // FR_LOWER_LEG (3, 1)
+  J[596] = 0.0;  // FR_LOWER_LEG (3, 2)
   J[597] = t63;  // FR_LOWER_LEG (3, 3)
   J[598] = t65;  // FR_LOWER_LEG (3, 4)
   J[599] = t67;  // FR_LOWER_LEG (3, 5)
@@ -2019,7 +2282,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[603] = t63;  // FR_LOWER_LEG (3, 9)
   J[604] = t85;  // FR_LOWER_LEG (3, 10)
   J[605] = t85;  // FR_LOWER_LEG (3, 11)
-  for (int i = 606; i <= 615; ++i) J[i] = 0.0;  // FR_LOWER_LEG (3, 12) to FR_LOWER_LEG (4, 3): zero
+  for (int i = 606; i <= 613; ++i) J[i] = 0.0;  // FR_LOWER_LEG (3, 12) to FR_LOWER_LEG (4, 1): zero
+  J[614] = 0.0;  // FR_LOWER_LEG (4, 2)
+  J[615] = 0.0;  // FR_LOWER_LEG (4, 3)
   J[616] = c_FR_HAA;  // FR_LOWER_LEG (4, 4)
   J[617] = s_FR_HAA;  // FR_LOWER_LEG (4, 5)
   J[618] = 0.0;  // FR_LOWER_LEG (4, 6)
@@ -2028,7 +2293,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[621] = 0.0;  // FR_LOWER_LEG (4, 9)
   J[622] = 1.0;  // FR_LOWER_LEG (4, 10)
   J[623] = 1.0;  // FR_LOWER_LEG (4, 11)
-  for (int i = 624; i <= 632; ++i) J[i] = 0.0;  // FR_LOWER_LEG (4, 12) to FR_LOWER_LEG (5, 2): zero
+  for (int i = 624; i <= 631; ++i) J[i] = 0.0;  // FR_LOWER_LEG (4, 12) to FR_LOWER_LEG (5, 1): zero
+  J[632] = 0.0;  // FR_LOWER_LEG (5, 2)
   J[633] = t64;  // FR_LOWER_LEG (5, 3)
   J[634] = t82;  // FR_LOWER_LEG (5, 4)
   J[635] = t83;  // FR_LOWER_LEG (5, 5)
@@ -2045,29 +2311,46 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[651] = 0.0;  // HL_SHOULDER (0, 3)
   J[652] = 0.0;  // HL_SHOULDER (0, 4)
   J[653] = k14;  // HL_SHOULDER (0, 5)
-  for (int i = 654; i <= 666; ++i) J[i] = 0.0;  // HL_SHOULDER (0, 6) to HL_SHOULDER (1, 0): zero
+  for (int i = 654; i <= 661; ++i) J[i] = 0.0;  // HL_SHOULDER (0, 6) to HL_SHOULDER (0, 13): zero
+  J[662] = 0.0;  // HL_SHOULDER (0, 14)
+  J[663] = 0.0;  // HL_SHOULDER (0, 15)
+  J[664] = 0.0;  // HL_SHOULDER (0, 16)
+  J[665] = 0.0;  // HL_SHOULDER (0, 17)
+  J[666] = 0.0;  // HL_SHOULDER (1, 0)
   J[667] = c_HL_HAA;  // HL_SHOULDER (1, 1)
   J[668] = s_HL_HAA;  // HL_SHOULDER (1, 2)
   J[669] = k15*s_HL_HAA;  // HL_SHOULDER (1, 3)
   J[670] = t87;  // HL_SHOULDER (1, 4)
   J[671] = t88;  // HL_SHOULDER (1, 5)
-  for (int i = 672; i <= 684; ++i) J[i] = 0.0;  // HL_SHOULDER (1, 6) to HL_SHOULDER (2, 0): zero
+  for (int i = 672; i <= 679; ++i) J[i] = 0.0;  // HL_SHOULDER (1, 6) to HL_SHOULDER (1, 13): zero
+  J[680] = 0.0;  // HL_SHOULDER (1, 14)
+  J[681] = 0.0;  // HL_SHOULDER (1, 15)
+  J[682] = 0.0;  // HL_SHOULDER (1, 16)
+  J[683] = 0.0;  // HL_SHOULDER (1, 17)
+  J[684] = 0.0;  // HL_SHOULDER (2, 0)
   J[685] = t89;  // HL_SHOULDER (2, 1)
   J[686] = c_HL_HAA;  // HL_SHOULDER (2, 2)
   J[687] = c_HL_HAA*k15;  // HL_SHOULDER (2, 3)
   J[688] = -k16*c_HL_HAA;  // HL_SHOULDER (2, 4)
   J[689] = t87;  // HL_SHOULDER (2, 5)
-  for (int i = 690; i <= 704; ++i) J[i] = 0.0;  // HL_SHOULDER (2, 6) to HL_SHOULDER (3, 2): zero
+  for (int i = 690; i <= 697; ++i) J[i] = 0.0;  // HL_SHOULDER (2, 6) to HL_SHOULDER (2, 13): zero
+  for (int i = 698; i <= 704; ++i) J[i] = 0.0;  // HL_SHOULDER (2, 14) to HL_SHOULDER (3, 2): zero
   J[705] = 1.0;  // HL_SHOULDER (3, 3)
   for (int i = 706; i <= 713; ++i) J[i] = 0.0;  // HL_SHOULDER (3, 4) to HL_SHOULDER (3, 11): zero
   J[714] = 1.0;  // HL_SHOULDER (3, 12)
-  for (int i = 715; i <= 723; ++i) J[i] = 0.0;  // HL_SHOULDER (3, 13) to HL_SHOULDER (4, 3): zero
+  for (int i = 715; i <= 722; ++i) J[i] = 0.0;  // HL_SHOULDER (3, 13) to HL_SHOULDER (4, 2): zero
+  J[723] = 0.0;  // HL_SHOULDER (4, 3)
   J[724] = c_HL_HAA;  // HL_SHOULDER (4, 4)
   J[725] = s_HL_HAA;  // HL_SHOULDER (4, 5)
-  for (int i = 726; i <= 741; ++i) J[i] = 0.0;  // HL_SHOULDER (4, 6) to HL_SHOULDER (5, 3): zero
+  for (int i = 726; i <= 733; ++i) J[i] = 0.0;  // HL_SHOULDER (4, 6) to HL_SHOULDER (4, 13): zero
+  for (int i = 734; i <= 741; ++i) J[i] = 0.0;  // HL_SHOULDER (4, 14) to HL_SHOULDER (5, 3): zero
   J[742] = t89;  // HL_SHOULDER (5, 4)
   J[743] = c_HL_HAA;  // HL_SHOULDER (5, 5)
-  for (int i = 744; i <= 755; ++i) J[i] = 0.0;  // HL_SHOULDER (5, 6) to HL_SHOULDER (5, 17): zero
+  for (int i = 744; i <= 751; ++i) J[i] = 0.0;  // HL_SHOULDER (5, 6) to HL_SHOULDER (5, 13): zero
+  J[752] = 0.0;  // HL_SHOULDER (5, 14)
+  J[753] = 0.0;  // HL_SHOULDER (5, 15)
+  J[754] = 0.0;  // HL_SHOULDER (5, 16)
+  J[755] = 0.0;  // HL_SHOULDER (5, 17)
   J[756] = c_HL_HFE;  // HL_UPPER_LEG (0, 0)
   J[757] = t90;  // HL_UPPER_LEG (0, 1)
   J[758] = t92;  // HL_UPPER_LEG (0, 2)
@@ -2186,36 +2469,56 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[975] = 0.0;  // HR_SHOULDER (0, 3)
   J[976] = 0.0;  // HR_SHOULDER (0, 4)
   J[977] = k21;  // HR_SHOULDER (0, 5)
-  for (int i = 978; i <= 990; ++i) J[i] = 0.0;  // HR_SHOULDER (0, 6) to HR_SHOULDER (1, 0): zero
+  for (int i = 978; i <= 985; ++i) J[i] = 0.0;  // HR_SHOULDER (0, 6) to HR_SHOULDER (0, 13): zero
+  J[986] = 0.0;  // HR_SHOULDER (0, 14)
+  J[987] = 0.0;  // HR_SHOULDER (0, 15)
+  J[988] = 0.0;  // HR_SHOULDER (0, 16)
+  J[989] = 0.0;  // HR_SHOULDER (0, 17)
+  J[990] = 0.0;  // HR_SHOULDER (1, 0)
   J[991] = c_HR_HAA;  // HR_SHOULDER (1, 1)
   J[992] = s_HR_HAA;  // HR_SHOULDER (1, 2)
   J[993] = k22*s_HR_HAA;  // HR_SHOULDER (1, 3)
   J[994] = t130;  // HR_SHOULDER (1, 4)
   J[995] = t131;  // HR_SHOULDER (1, 5)
-  for (int i = 996; i <= 1008; ++i) J[i] = 0.0;  // HR_SHOULDER (1, 6) to HR_SHOULDER (2, 0): zero
+  for (int i = 996; i <= 1003; ++i) J[i] = 0.0;  // HR_SHOULDER (1, 6) to HR_SHOULDER (1, 13): zero
+  J[1004] = 0.0;  // HR_SHOULDER (1, 14)
+  J[1005] = 0.0;  // HR_SHOULDER (1, 15)
+  J[1006] = 0.0;  // HR_SHOULDER (1, 16)
+  J[1007] = 0.0;  // HR_SHOULDER (1, 17)
+  J[1008] = 0.0;  // HR_SHOULDER (2, 0)
   J[1009] = t132;  // HR_SHOULDER (2, 1)
   J[1010] = c_HR_HAA;  // HR_SHOULDER (2, 2)
   J[1011] = c_HR_HAA*k22;  // HR_SHOULDER (2, 3)
   J[1012] = -k23*c_HR_HAA;  // HR_SHOULDER (2, 4)
   J[1013] = t130;  // HR_SHOULDER (2, 5)
-  for (int i = 1014; i <= 1028; ++i) J[i] = 0.0;  // HR_SHOULDER (2, 6) to HR_SHOULDER (3, 2): zero
+  for (int i = 1014; i <= 1021; ++i) J[i] = 0.0;  // HR_SHOULDER (2, 6) to HR_SHOULDER (2, 13): zero
+  for (int i = 1022; i <= 1028; ++i) J[i] = 0.0;  // HR_SHOULDER (2, 14) to HR_SHOULDER (3, 2): zero
   J[1029] = 1.0;  // HR_SHOULDER (3, 3)
-  for (int i = 1030; i <= 1040; ++i) J[i] = 0.0;  // HR_SHOULDER (3, 4) to HR_SHOULDER (3, 14): zero
+  for (int i = 1030; i <= 1037; ++i) J[i] = 0.0;  // HR_SHOULDER (3, 4) to HR_SHOULDER (3, 11): zero
+  J[1038] = 0.0;  // HR_SHOULDER (3, 12)
+  J[1039] = 0.0;  // HR_SHOULDER (3, 13)
+  J[1040] = 0.0;  // HR_SHOULDER (3, 14)
   J[1041] = 1.0;  // HR_SHOULDER (3, 15)
   for (int i = 1042; i <= 1047; ++i) J[i] = 0.0;  // HR_SHOULDER (3, 16) to HR_SHOULDER (4, 3): zero
   J[1048] = c_HR_HAA;  // HR_SHOULDER (4, 4)
   J[1049] = s_HR_HAA;  // HR_SHOULDER (4, 5)
-  for (int i = 1050; i <= 1065; ++i) J[i] = 0.0;  // HR_SHOULDER (4, 6) to HR_SHOULDER (5, 3): zero
+  for (int i = 1050; i <= 1057; ++i) J[i] = 0.0;  // HR_SHOULDER (4, 6) to HR_SHOULDER (4, 13): zero
+  for (int i = 1058; i <= 1065; ++i) J[i] = 0.0;  // HR_SHOULDER (4, 14) to HR_SHOULDER (5, 3): zero
   J[1066] = t132;  // HR_SHOULDER (5, 4)
   J[1067] = c_HR_HAA;  // HR_SHOULDER (5, 5)
-  for (int i = 1068; i <= 1079; ++i) J[i] = 0.0;  // HR_SHOULDER (5, 6) to HR_SHOULDER (5, 17): zero
+  for (int i = 1068; i <= 1075; ++i) J[i] = 0.0;  // HR_SHOULDER (5, 6) to HR_SHOULDER (5, 13): zero
+  J[1076] = 0.0;  // HR_SHOULDER (5, 14)
+  J[1077] = 0.0;  // HR_SHOULDER (5, 15)
+  J[1078] = 0.0;  // HR_SHOULDER (5, 16)
+  J[1079] = 0.0;  // HR_SHOULDER (5, 17)
   J[1080] = c_HR_HFE;  // HR_UPPER_LEG (0, 0)
   J[1081] = t133;  // HR_UPPER_LEG (0, 1)
   J[1082] = t135;  // HR_UPPER_LEG (0, 2)
   J[1083] = t137 - t139*t134;  // HR_UPPER_LEG (0, 3)
   J[1084] = c_HR_HFE*t136 + k23*t134;  // HR_UPPER_LEG (0, 4)
   J[1085] = t133*k23 - t139*c_HR_HFE;  // HR_UPPER_LEG (0, 5)
-  for (int i = 1086; i <= 1094; ++i) J[i] = 0.0;  // HR_UPPER_LEG (0, 6) to HR_UPPER_LEG (0, 14): zero
+  for (int i = 1086; i <= 1093; ++i) J[i] = 0.0;  // HR_UPPER_LEG (0, 6) to HR_UPPER_LEG (0, 13): zero
+  J[1094] = 0.0;  // HR_UPPER_LEG (0, 14)
   J[1095] = t137 - t138*t134;  // HR_UPPER_LEG (0, 15)
   J[1096] = 0.0;  // HR_UPPER_LEG (0, 16)
   J[1097] = 0.0;  // HR_UPPER_LEG (0, 17)
@@ -2225,7 +2528,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1101] = t140 + t139*s_HR_HAA;  // HR_UPPER_LEG (1, 3)
   J[1102] = t130;  // HR_UPPER_LEG (1, 4)
   J[1103] = t131;  // HR_UPPER_LEG (1, 5)
-  for (int i = 1104; i <= 1112; ++i) J[i] = 0.0;  // HR_UPPER_LEG (1, 6) to HR_UPPER_LEG (1, 14): zero
+  for (int i = 1104; i <= 1111; ++i) J[i] = 0.0;  // HR_UPPER_LEG (1, 6) to HR_UPPER_LEG (1, 13): zero
+  J[1112] = 0.0;  // HR_UPPER_LEG (1, 14)
   J[1113] = t138*s_HR_HAA + t140;  // HR_UPPER_LEG (1, 15)
   J[1114] = 0.0;  // HR_UPPER_LEG (1, 16)
   J[1115] = 0.0;  // HR_UPPER_LEG (1, 17)
@@ -2235,7 +2539,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1119] = t144 + t139*t143;  // HR_UPPER_LEG (2, 3)
   J[1120] = -k23*t143 + s_HR_HFE*t136;  // HR_UPPER_LEG (2, 4)
   J[1121] = -t139*s_HR_HFE - k23*t141;  // HR_UPPER_LEG (2, 5)
-  for (int i = 1122; i <= 1130; ++i) J[i] = 0.0;  // HR_UPPER_LEG (2, 6) to HR_UPPER_LEG (2, 14): zero
+  for (int i = 1122; i <= 1129; ++i) J[i] = 0.0;  // HR_UPPER_LEG (2, 6) to HR_UPPER_LEG (2, 13): zero
+  J[1130] = 0.0;  // HR_UPPER_LEG (2, 14)
   J[1131] = t144 + t138*t143;  // HR_UPPER_LEG (2, 15)
   J[1132] = 0.0;  // HR_UPPER_LEG (2, 16)
   J[1133] = 0.0;  // HR_UPPER_LEG (2, 17)
@@ -2245,7 +2550,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1137] = c_HR_HFE;  // HR_UPPER_LEG (3, 3)
   J[1138] = t133;  // HR_UPPER_LEG (3, 4)
   J[1139] = t135;  // HR_UPPER_LEG (3, 5)
-  for (int i = 1140; i <= 1148; ++i) J[i] = 0.0;  // HR_UPPER_LEG (3, 6) to HR_UPPER_LEG (3, 14): zero
+  for (int i = 1140; i <= 1147; ++i) J[i] = 0.0;  // HR_UPPER_LEG (3, 6) to HR_UPPER_LEG (3, 13): zero
+  J[1148] = 0.0;  // HR_UPPER_LEG (3, 14)
   J[1149] = c_HR_HFE;  // HR_UPPER_LEG (3, 15)
   J[1150] = -t134*s_HR_HAA + t133*c_HR_HAA;  // HR_UPPER_LEG (3, 16)
   J[1151] = 0.0;  // HR_UPPER_LEG (3, 17)
@@ -2255,7 +2561,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1155] = 0.0;  // HR_UPPER_LEG (4, 3)
   J[1156] = c_HR_HAA;  // HR_UPPER_LEG (4, 4)
   J[1157] = s_HR_HAA;  // HR_UPPER_LEG (4, 5)
-  for (int i = 1158; i <= 1167; ++i) J[i] = 0.0;  // HR_UPPER_LEG (4, 6) to HR_UPPER_LEG (4, 15): zero
+  for (int i = 1158; i <= 1165; ++i) J[i] = 0.0;  // HR_UPPER_LEG (4, 6) to HR_UPPER_LEG (4, 13): zero
+  J[1166] = 0.0;  // HR_UPPER_LEG (4, 14)
+  J[1167] = 0.0;  // HR_UPPER_LEG (4, 15)
   J[1168] = 1.0;  // HR_UPPER_LEG (4, 16)
   J[1169] = 0.0;  // HR_UPPER_LEG (4, 17)
   J[1170] = 0.0;  // HR_UPPER_LEG (5, 0)
@@ -2264,7 +2572,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1173] = s_HR_HFE;  // HR_UPPER_LEG (5, 3)
   J[1174] = t142;  // HR_UPPER_LEG (5, 4)
   J[1175] = t143;  // HR_UPPER_LEG (5, 5)
-  for (int i = 1176; i <= 1184; ++i) J[i] = 0.0;  // HR_UPPER_LEG (5, 6) to HR_UPPER_LEG (5, 14): zero
+  for (int i = 1176; i <= 1183; ++i) J[i] = 0.0;  // HR_UPPER_LEG (5, 6) to HR_UPPER_LEG (5, 13): zero
+  J[1184] = 0.0;  // HR_UPPER_LEG (5, 14)
   J[1185] = s_HR_HFE;  // HR_UPPER_LEG (5, 15)
   J[1186] = t143*s_HR_HAA - c_HR_HAA*t141;  // HR_UPPER_LEG (5, 16)
   J[1187] = 0.0;  // HR_UPPER_LEG (5, 17)
@@ -2274,7 +2583,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1191] = t152 - t148*t155;  // HR_LOWER_LEG (0, 3)
   J[1192] = t148*t157 + t151*t145;  // HR_LOWER_LEG (0, 4)
   J[1193] = t157*t147 - t145*t155;  // HR_LOWER_LEG (0, 5)
-  for (int i = 1194; i <= 1202; ++i) J[i] = 0.0;  // HR_LOWER_LEG (0, 6) to HR_LOWER_LEG (0, 14): zero
+  for (int i = 1194; i <= 1201; ++i) J[i] = 0.0;  // HR_LOWER_LEG (0, 6) to HR_LOWER_LEG (0, 13): zero
+  J[1202] = 0.0;  // HR_LOWER_LEG (0, 14)
   J[1203] = -t158*t148 + t152;  // HR_LOWER_LEG (0, 15)
   J[1204] = t148*t159 + t160*t147 + t145*t162;  // HR_LOWER_LEG (0, 16)
   J[1205] = 0.0;  // HR_LOWER_LEG (0, 17)
@@ -2284,7 +2594,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1209] = t163 + t155*s_HR_HAA;  // HR_LOWER_LEG (1, 3)
   J[1210] = -t157*s_HR_HAA;  // HR_LOWER_LEG (1, 4)
   J[1211] = c_HR_HAA*t157;  // HR_LOWER_LEG (1, 5)
-  for (int i = 1212; i <= 1220; ++i) J[i] = 0.0;  // HR_LOWER_LEG (1, 6) to HR_LOWER_LEG (1, 14): zero
+  for (int i = 1212; i <= 1219; ++i) J[i] = 0.0;  // HR_LOWER_LEG (1, 6) to HR_LOWER_LEG (1, 13): zero
+  J[1220] = 0.0;  // HR_LOWER_LEG (1, 14)
   J[1221] = t158*s_HR_HAA + t163;  // HR_LOWER_LEG (1, 15)
   J[1222] = -t159*s_HR_HAA + t160*c_HR_HAA;  // HR_LOWER_LEG (1, 16)
   J[1223] = 0.0;  // HR_LOWER_LEG (1, 17)
@@ -2294,7 +2605,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1227] = t155*t166 + t167;  // HR_LOWER_LEG (2, 3)
   J[1228] = t146*t151 - t157*t166;  // HR_LOWER_LEG (2, 4)
   J[1229] = -t146*t155 - t157*t164;  // HR_LOWER_LEG (2, 5)
-  for (int i = 1230; i <= 1238; ++i) J[i] = 0.0;  // HR_LOWER_LEG (2, 6) to HR_LOWER_LEG (2, 14): zero
+  for (int i = 1230; i <= 1237; ++i) J[i] = 0.0;  // HR_LOWER_LEG (2, 6) to HR_LOWER_LEG (2, 13): zero
+  J[1238] = 0.0;  // HR_LOWER_LEG (2, 14)
   J[1239] = t158*t166 + t167;  // HR_LOWER_LEG (2, 15)
   J[1240] = t146*t162 - (t160*t164 + t159*t166);  // HR_LOWER_LEG (2, 16)
   J[1241] = 0.0;  // HR_LOWER_LEG (2, 17)
@@ -2304,7 +2616,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1245] = t145;  // HR_LOWER_LEG (3, 3)
   J[1246] = t147;  // HR_LOWER_LEG (3, 4)
   J[1247] = t149;  // HR_LOWER_LEG (3, 5)
-  for (int i = 1248; i <= 1256; ++i) J[i] = 0.0;  // HR_LOWER_LEG (3, 6) to HR_LOWER_LEG (3, 14): zero
+  for (int i = 1248; i <= 1255; ++i) J[i] = 0.0;  // HR_LOWER_LEG (3, 6) to HR_LOWER_LEG (3, 13): zero
+  J[1256] = 0.0;  // HR_LOWER_LEG (3, 14)
   J[1257] = t145;  // HR_LOWER_LEG (3, 15)
   J[1258] = t168;  // HR_LOWER_LEG (3, 16)
   J[1259] = t168;  // HR_LOWER_LEG (3, 17)
@@ -2314,7 +2627,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1263] = 0.0;  // HR_LOWER_LEG (4, 3)
   J[1264] = c_HR_HAA;  // HR_LOWER_LEG (4, 4)
   J[1265] = s_HR_HAA;  // HR_LOWER_LEG (4, 5)
-  for (int i = 1266; i <= 1275; ++i) J[i] = 0.0;  // HR_LOWER_LEG (4, 6) to HR_LOWER_LEG (4, 15): zero
+  for (int i = 1266; i <= 1273; ++i) J[i] = 0.0;  // HR_LOWER_LEG (4, 6) to HR_LOWER_LEG (4, 13): zero
+  J[1274] = 0.0;  // HR_LOWER_LEG (4, 14)
+  J[1275] = 0.0;  // HR_LOWER_LEG (4, 15)
   J[1276] = 1.0;  // HR_LOWER_LEG (4, 16)
   J[1277] = 1.0;  // HR_LOWER_LEG (4, 17)
   J[1278] = 0.0;  // HR_LOWER_LEG (5, 0)
@@ -2323,7 +2638,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1281] = t146;  // HR_LOWER_LEG (5, 3)
   J[1282] = t165;  // HR_LOWER_LEG (5, 4)
   J[1283] = t166;  // HR_LOWER_LEG (5, 5)
-  for (int i = 1284; i <= 1292; ++i) J[i] = 0.0;  // HR_LOWER_LEG (5, 6) to HR_LOWER_LEG (5, 14): zero
+  for (int i = 1284; i <= 1291; ++i) J[i] = 0.0;  // HR_LOWER_LEG (5, 6) to HR_LOWER_LEG (5, 13): zero
+  J[1292] = 0.0;  // HR_LOWER_LEG (5, 14)
   J[1293] = t146;  // HR_LOWER_LEG (5, 15)
   J[1294] = t169;  // HR_LOWER_LEG (5, 16)
   J[1295] = t169;  // HR_LOWER_LEG (5, 17)
@@ -2336,7 +2652,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1302] = t173 - t22*t180;  // FL_FOOT (0, 6)
   J[1303] = t21*t182 + t184*t22 + t183*t18;  // FL_FOOT (0, 7)
   J[1304] = t21*t185 + t186*t22 + t187*t18;  // FL_FOOT (0, 8)
-  for (int i = 1305; i <= 1314; ++i) J[i] = 0.0;  // FL_FOOT (0, 9) to FL_FOOT (1, 0): zero
+  for (int i = 1305; i <= 1312; ++i) J[i] = 0.0;  // FL_FOOT (0, 9) to FL_FOOT (0, 16): zero
+  J[1313] = 0.0;  // FL_FOOT (0, 17)
+  J[1314] = 0.0;  // FL_FOOT (1, 0)
   J[1315] = c_FL_HAA;  // FL_FOOT (1, 1)
   J[1316] = s_FL_HAA;  // FL_FOOT (1, 2)
   J[1317] = t188 + t177*s_FL_HAA;  // FL_FOOT (1, 3)
@@ -2345,7 +2663,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1320] = t188 + s_FL_HAA*t180;  // FL_FOOT (1, 6)
   J[1321] = -s_FL_HAA*t184 + c_FL_HAA*t182;  // FL_FOOT (1, 7)
   J[1322] = -t186*s_FL_HAA + t185*c_FL_HAA;  // FL_FOOT (1, 8)
-  for (int i = 1323; i <= 1331; ++i) J[i] = 0.0;  // FL_FOOT (1, 9) to FL_FOOT (1, 17): zero
+  for (int i = 1323; i <= 1330; ++i) J[i] = 0.0;  // FL_FOOT (1, 9) to FL_FOOT (1, 16): zero
+  J[1331] = 0.0;  // FL_FOOT (1, 17)
   J[1332] = t20;  // FL_FOOT (2, 0)
   J[1333] = t38;  // FL_FOOT (2, 1)
   J[1334] = t40;  // FL_FOOT (2, 2)
@@ -2355,39 +2674,72 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1338] = -t39*t180 + t189;  // FL_FOOT (2, 6)
   J[1339] = t39*t184 - t37*t182 - t183*t20;  // FL_FOOT (2, 7)
   J[1340] = t39*t186 - t185*t37 - t187*t20;  // FL_FOOT (2, 8)
-  for (int i = 1341; i <= 1352; ++i) J[i] = 0.0;  // FL_FOOT (2, 9) to FL_FOOT (3, 2): zero
+  for (int i = 1341; i <= 1348; ++i) J[i] = 0.0;  // FL_FOOT (2, 9) to FL_FOOT (2, 16): zero
+  J[1349] = 0.0;  // FL_FOOT (2, 17)
+  J[1350] = 0.0;  // FL_FOOT (3, 0)
+  J[1351] = 0.0;  // FL_FOOT (3, 1)
+  J[1352] = 0.0;  // FL_FOOT (3, 2)
   J[1353] = t19;  // FL_FOOT (3, 3)
   J[1354] = t21;  // FL_FOOT (3, 4)
   J[1355] = t23;  // FL_FOOT (3, 5)
   J[1356] = t19;  // FL_FOOT (3, 6)
   J[1357] = t42;  // FL_FOOT (3, 7)
   J[1358] = t42;  // FL_FOOT (3, 8)
-  for (int i = 1359; i <= 1371; ++i) J[i] = 0.0;  // FL_FOOT (3, 9) to FL_FOOT (4, 3): zero
+  for (int i = 1359; i <= 1366; ++i) J[i] = 0.0;  // FL_FOOT (3, 9) to FL_FOOT (3, 16): zero
+  J[1367] = 0.0;  // FL_FOOT (3, 17)
+  J[1368] = 0.0;  // FL_FOOT (4, 0)
+  J[1369] = 0.0;  // FL_FOOT (4, 1)
+  J[1370] = 0.0;  // FL_FOOT (4, 2)
+  J[1371] = 0.0;  // FL_FOOT (4, 3)
   J[1372] = c_FL_HAA;  // FL_FOOT (4, 4)
   J[1373] = s_FL_HAA;  // FL_FOOT (4, 5)
   J[1374] = 0.0;  // FL_FOOT (4, 6)
   J[1375] = 1.0;  // FL_FOOT (4, 7)
   J[1376] = 1.0;  // FL_FOOT (4, 8)
-  for (int i = 1377; i <= 1388; ++i) J[i] = 0.0;  // FL_FOOT (4, 9) to FL_FOOT (5, 2): zero
+  for (int i = 1377; i <= 1384; ++i) J[i] = 0.0;  // FL_FOOT (4, 9) to FL_FOOT (4, 16): zero
+  J[1385] = 0.0;  // FL_FOOT (4, 17)
+  J[1386] = 0.0;  // FL_FOOT (5, 0)
+  J[1387] = 0.0;  // FL_FOOT (5, 1)
+  J[1388] = 0.0;  // FL_FOOT (5, 2)
   J[1389] = t20;  // FL_FOOT (5, 3)
   J[1390] = t38;  // FL_FOOT (5, 4)
   J[1391] = t40;  // FL_FOOT (5, 5)
   J[1392] = t20;  // FL_FOOT (5, 6)
   J[1393] = t43;  // FL_FOOT (5, 7)
   J[1394] = t43;  // FL_FOOT (5, 8)
-  for (int i = 1395; i <= 1403; ++i) J[i] = 0.0;  // FL_FOOT (5, 9) to FL_FOOT (5, 17): zero
+  for (int i = 1395; i <= 1402; ++i) J[i] = 0.0;  // FL_FOOT (5, 9) to FL_FOOT (5, 16): zero
+  J[1403] = 0.0;  // FL_FOOT (5, 17)
   J[1404] = 1.0;  // base_link (0, 0)
-  for (int i = 1405; i <= 1422; ++i) J[i] = 0.0;  // base_link (0, 1) to base_link (1, 0): zero
+  for (int i = 1405; i <= 1412; ++i) J[i] = 0.0;  // base_link (0, 1) to base_link (0, 8): zero
+  for (int i = 1413; i <= 1420; ++i) J[i] = 0.0;  // base_link (0, 9) to base_link (0, 16): zero
+  J[1421] = 0.0;  // base_link (0, 17)
+  J[1422] = 0.0;  // base_link (1, 0)
   J[1423] = 1.0;  // base_link (1, 1)
-  for (int i = 1424; i <= 1441; ++i) J[i] = 0.0;  // base_link (1, 2) to base_link (2, 1): zero
+  for (int i = 1424; i <= 1431; ++i) J[i] = 0.0;  // base_link (1, 2) to base_link (1, 9): zero
+  for (int i = 1432; i <= 1439; ++i) J[i] = 0.0;  // base_link (1, 10) to base_link (1, 17): zero
+  J[1440] = 0.0;  // base_link (2, 0)
+  J[1441] = 0.0;  // base_link (2, 1)
   J[1442] = 1.0;  // base_link (2, 2)
-  for (int i = 1443; i <= 1460; ++i) J[i] = 0.0;  // base_link (2, 3) to base_link (3, 2): zero
+  for (int i = 1443; i <= 1450; ++i) J[i] = 0.0;  // base_link (2, 3) to base_link (2, 10): zero
+  for (int i = 1451; i <= 1458; ++i) J[i] = 0.0;  // base_link (2, 11) to base_link (3, 0): zero
+  J[1459] = 0.0;  // base_link (3, 1)
+  J[1460] = 0.0;  // base_link (3, 2)
   J[1461] = 1.0;  // base_link (3, 3)
-  for (int i = 1462; i <= 1479; ++i) J[i] = 0.0;  // base_link (3, 4) to base_link (4, 3): zero
+  for (int i = 1462; i <= 1469; ++i) J[i] = 0.0;  // base_link (3, 4) to base_link (3, 11): zero
+  for (int i = 1470; i <= 1477; ++i) J[i] = 0.0;  // base_link (3, 12) to base_link (4, 1): zero
+  J[1478] = 0.0;  // base_link (4, 2)
+  J[1479] = 0.0;  // base_link (4, 3)
   J[1480] = 1.0;  // base_link (4, 4)
-  for (int i = 1481; i <= 1498; ++i) J[i] = 0.0;  // base_link (4, 5) to base_link (5, 4): zero
+  for (int i = 1481; i <= 1488; ++i) J[i] = 0.0;  // base_link (4, 5) to base_link (4, 12): zero
+  for (int i = 1489; i <= 1496; ++i) J[i] = 0.0;  // base_link (4, 13) to base_link (5, 2): zero
+  J[1497] = 0.0;  // base_link (5, 3)
+  J[1498] = 0.0;  // base_link (5, 4)
   J[1499] = 1.0;  // base_link (5, 5)
-  for (int i = 1500; i <= 1511; ++i) J[i] = 0.0;  // base_link (5, 6) to base_link (5, 17): zero
+  for (int i = 1500; i <= 1507; ++i) J[i] = 0.0;  // base_link (5, 6) to base_link (5, 13): zero
+  J[1508] = 0.0;  // base_link (5, 14)
+  J[1509] = 0.0;  // base_link (5, 15)
+  J[1510] = 0.0;  // base_link (5, 16)
+  J[1511] = 0.0;  // base_link (5, 17)
   J[1512] = t63;  // FR_FOOT (0, 0)
   J[1513] = t65;  // FR_FOOT (0, 1)
   J[1514] = t67;  // FR_FOOT (0, 2)
@@ -2425,7 +2777,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1557] = t200*t83 + t209;  // FR_FOOT (2, 9)
   J[1558] = t202*t82 - t204*t83 + t64*t203;  // FR_FOOT (2, 10)
   J[1559] = t207*t64 + (t205*t82 - t206*t83);  // FR_FOOT (2, 11)
-  for (int i = 1560; i <= 1568; ++i) J[i] = 0.0;  // FR_FOOT (2, 12) to FR_FOOT (3, 2): zero
+  for (int i = 1560; i <= 1567; ++i) J[i] = 0.0;  // FR_FOOT (2, 12) to FR_FOOT (3, 1): zero
+  J[1568] = 0.0;  // FR_FOOT (3, 2)
   J[1569] = t63;  // FR_FOOT (3, 3)
   J[1570] = t65;  // FR_FOOT (3, 4)
   J[1571] = t67;  // FR_FOOT (3, 5)
@@ -2435,7 +2788,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1575] = t63;  // FR_FOOT (3, 9)
   J[1576] = t85;  // FR_FOOT (3, 10)
   J[1577] = t85;  // FR_FOOT (3, 11)
-  for (int i = 1578; i <= 1587; ++i) J[i] = 0.0;  // FR_FOOT (3, 12) to FR_FOOT (4, 3): zero
+  for (int i = 1578; i <= 1585; ++i) J[i] = 0.0;  // FR_FOOT (3, 12) to FR_FOOT (4, 1): zero
+  J[1586] = 0.0;  // FR_FOOT (4, 2)
+  J[1587] = 0.0;  // FR_FOOT (4, 3)
   J[1588] = c_FR_HAA;  // FR_FOOT (4, 4)
   J[1589] = s_FR_HAA;  // FR_FOOT (4, 5)
   J[1590] = 0.0;  // FR_FOOT (4, 6)
@@ -2444,7 +2799,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1593] = 0.0;  // FR_FOOT (4, 9)
   J[1594] = 1.0;  // FR_FOOT (4, 10)
   J[1595] = 1.0;  // FR_FOOT (4, 11)
-  for (int i = 1596; i <= 1604; ++i) J[i] = 0.0;  // FR_FOOT (4, 12) to FR_FOOT (5, 2): zero
+  for (int i = 1596; i <= 1603; ++i) J[i] = 0.0;  // FR_FOOT (4, 12) to FR_FOOT (5, 1): zero
+  J[1604] = 0.0;  // FR_FOOT (5, 2)
   J[1605] = t64;  // FR_FOOT (5, 3)
   J[1606] = t82;  // FR_FOOT (5, 4)
   J[1607] = t83;  // FR_FOOT (5, 5)
@@ -2522,7 +2878,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1731] = -t232*t148 + t236;  // HR_FOOT (0, 3)
   J[1732] = t238*t148 + t145*t235;  // HR_FOOT (0, 4)
   J[1733] = -t232*t145 + t238*t147;  // HR_FOOT (0, 5)
-  for (int i = 1734; i <= 1742; ++i) J[i] = 0.0;  // HR_FOOT (0, 6) to HR_FOOT (0, 14): zero
+  for (int i = 1734; i <= 1741; ++i) J[i] = 0.0;  // HR_FOOT (0, 6) to HR_FOOT (0, 13): zero
+  J[1742] = 0.0;  // HR_FOOT (0, 14)
   J[1743] = -t239*t148 + t236;  // HR_FOOT (0, 15)
   J[1744] = t145*t241 + (t243*t147 + t148*t244);  // HR_FOOT (0, 16)
   J[1745] = t148*t245 + t246*t147 + t247*t145;  // HR_FOOT (0, 17)
@@ -2532,7 +2889,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1749] = t232*s_HR_HAA + t248;  // HR_FOOT (1, 3)
   J[1750] = -t238*s_HR_HAA;  // HR_FOOT (1, 4)
   J[1751] = t238*c_HR_HAA;  // HR_FOOT (1, 5)
-  for (int i = 1752; i <= 1760; ++i) J[i] = 0.0;  // HR_FOOT (1, 6) to HR_FOOT (1, 14): zero
+  for (int i = 1752; i <= 1759; ++i) J[i] = 0.0;  // HR_FOOT (1, 6) to HR_FOOT (1, 13): zero
+  J[1760] = 0.0;  // HR_FOOT (1, 14)
   J[1761] = t239*s_HR_HAA + t248;  // HR_FOOT (1, 15)
   J[1762] = t243*c_HR_HAA - s_HR_HAA*t244;  // HR_FOOT (1, 16)
   J[1763] = -t245*s_HR_HAA + t246*c_HR_HAA;  // HR_FOOT (1, 17)
@@ -2542,7 +2900,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1767] = t249 + t232*t166;  // HR_FOOT (2, 3)
   J[1768] = -t238*t166 + t146*t235;  // HR_FOOT (2, 4)
   J[1769] = -t238*t164 - t146*t232;  // HR_FOOT (2, 5)
-  for (int i = 1770; i <= 1778; ++i) J[i] = 0.0;  // HR_FOOT (2, 6) to HR_FOOT (2, 14): zero
+  for (int i = 1770; i <= 1777; ++i) J[i] = 0.0;  // HR_FOOT (2, 6) to HR_FOOT (2, 13): zero
+  J[1778] = 0.0;  // HR_FOOT (2, 14)
   J[1779] = t239*t166 + t249;  // HR_FOOT (2, 15)
   J[1780] = t146*t241 - (t244*t166 + t243*t164);  // HR_FOOT (2, 16)
   J[1781] = t146*t247 - (t245*t166 + t246*t164);  // HR_FOOT (2, 17)
@@ -2552,7 +2911,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1785] = t145;  // HR_FOOT (3, 3)
   J[1786] = t147;  // HR_FOOT (3, 4)
   J[1787] = t149;  // HR_FOOT (3, 5)
-  for (int i = 1788; i <= 1796; ++i) J[i] = 0.0;  // HR_FOOT (3, 6) to HR_FOOT (3, 14): zero
+  for (int i = 1788; i <= 1795; ++i) J[i] = 0.0;  // HR_FOOT (3, 6) to HR_FOOT (3, 13): zero
+  J[1796] = 0.0;  // HR_FOOT (3, 14)
   J[1797] = t145;  // HR_FOOT (3, 15)
   J[1798] = t168;  // HR_FOOT (3, 16)
   J[1799] = t168;  // HR_FOOT (3, 17)
@@ -2562,7 +2922,9 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1803] = 0.0;  // HR_FOOT (4, 3)
   J[1804] = c_HR_HAA;  // HR_FOOT (4, 4)
   J[1805] = s_HR_HAA;  // HR_FOOT (4, 5)
-  for (int i = 1806; i <= 1815; ++i) J[i] = 0.0;  // HR_FOOT (4, 6) to HR_FOOT (4, 15): zero
+  for (int i = 1806; i <= 1813; ++i) J[i] = 0.0;  // HR_FOOT (4, 6) to HR_FOOT (4, 13): zero
+  J[1814] = 0.0;  // HR_FOOT (4, 14)
+  J[1815] = 0.0;  // HR_FOOT (4, 15)
   J[1816] = 1.0;  // HR_FOOT (4, 16)
   J[1817] = 1.0;  // HR_FOOT (4, 17)
   J[1818] = 0.0;  // HR_FOOT (5, 0)
@@ -2571,7 +2933,8 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   J[1821] = t146;  // HR_FOOT (5, 3)
   J[1822] = t165;  // HR_FOOT (5, 4)
   J[1823] = t166;  // HR_FOOT (5, 5)
-  for (int i = 1824; i <= 1832; ++i) J[i] = 0.0;  // HR_FOOT (5, 6) to HR_FOOT (5, 14): zero
+  for (int i = 1824; i <= 1831; ++i) J[i] = 0.0;  // HR_FOOT (5, 6) to HR_FOOT (5, 13): zero
+  J[1832] = 0.0;  // HR_FOOT (5, 14)
   J[1833] = t146;  // HR_FOOT (5, 15)
   J[1834] = t169;  // HR_FOOT (5, 16)
   J[1835] = t169;  // HR_FOOT (5, 17)
@@ -2749,7 +3112,8 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[6] = t70;  // (0, 6)
   Jd[7] = -t79;  // (0, 7)
   Jd[8] = -t84;  // (0, 8)
-  for (int i = 9; i <= 17; ++i) Jd[i] = 0.0;  // (0, 9) to (0, 17): zero
+  for (int i = 9; i <= 16; ++i) Jd[i] = 0.0;  // (0, 9) to (0, 16): zero
+  Jd[17] = 0.0;  // (0, 17)
   Jd[18] = t85;  // (1, 0)
   Jd[19] = t88;  // (1, 1)
   Jd[20] = t95;  // (1, 2)
@@ -2759,7 +3123,8 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[24] = t110;  // (1, 6)
   Jd[25] = -t114;  // (1, 7)
   Jd[26] = -t116;  // (1, 8)
-  for (int i = 27; i <= 35; ++i) Jd[i] = 0.0;  // (1, 9) to (1, 17): zero
+  for (int i = 27; i <= 34; ++i) Jd[i] = 0.0;  // (1, 9) to (1, 16): zero
+  Jd[35] = 0.0;  // (1, 17)
   Jd[36] = t117;  // (2, 0)
   Jd[37] = t118;  // (2, 1)
   Jd[38] = t120;  // (2, 2)
@@ -2769,28 +3134,41 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
   Jd[42] = -t130;  // (2, 6)
   Jd[43] = t133;  // (2, 7)
   Jd[44] = t135;  // (2, 8)
-  for (int i = 45; i <= 56; ++i) Jd[i] = 0.0;  // (2, 9) to (3, 2): zero
+  for (int i = 45; i <= 52; ++i) Jd[i] = 0.0;  // (2, 9) to (2, 16): zero
+  Jd[53] = 0.0;  // (2, 17)
+  Jd[54] = 0.0;  // (3, 0)
+  Jd[55] = 0.0;  // (3, 1)
+  Jd[56] = 0.0;  // (3, 2)
   Jd[57] = t5;  // (3, 3)
   Jd[58] = t12;  // (3, 4)
   Jd[59] = t18;  // (3, 5)
   Jd[60] = t5;  // (3, 6)
   Jd[61] = t138;  // (3, 7)
   Jd[62] = t138;  // (3, 8)
-  for (int i = 63; i <= 74; ++i) Jd[i] = 0.0;  // (3, 9) to (4, 2): zero
+  for (int i = 63; i <= 70; ++i) Jd[i] = 0.0;  // (3, 9) to (3, 16): zero
+  Jd[71] = 0.0;  // (3, 17)
+  Jd[72] = 0.0;  // (4, 0)
+  Jd[73] = 0.0;  // (4, 1)
+  Jd[74] = 0.0;  // (4, 2)
   Jd[75] = t85;  // (4, 3)
   Jd[76] = t88;  // (4, 4)
   Jd[77] = t95;  // (4, 5)
   Jd[78] = t85;  // (4, 6)
   Jd[79] = t140;  // (4, 7)
   Jd[80] = t140;  // (4, 8)
-  for (int i = 81; i <= 92; ++i) Jd[i] = 0.0;  // (4, 9) to (5, 2): zero
+  for (int i = 81; i <= 88; ++i) Jd[i] = 0.0;  // (4, 9) to (4, 16): zero
+  Jd[89] = 0.0;  // (4, 17)
+  Jd[90] = 0.0;  // (5, 0)
+  Jd[91] = 0.0;  // (5, 1)
+  Jd[92] = 0.0;  // (5, 2)
   Jd[93] = t117;  // (5, 3)
   Jd[94] = t118;  // (5, 4)
   Jd[95] = t120;  // (5, 5)
   Jd[96] = t117;  // (5, 6)
   Jd[97] = t141;  // (5, 7)
   Jd[98] = t141;  // (5, 8)
-  for (int i = 99; i <= 107; ++i) Jd[i] = 0.0;  // (5, 9) to (5, 17): zero
+  for (int i = 99; i <= 106; ++i) Jd[i] = 0.0;  // (5, 9) to (5, 16): zero
+  Jd[107] = 0.0;  // (5, 17)
   Jdqd[0] = qd[1]*t12 - qd[0]*t4 + t18*qd[2] - qd[5]*t68 - qd[4]*t67 - t84*qd[8] + t57*qd[3]
       + (qd[6]*t70 - t79*qd[7]);  // v_x
   Jdqd[1] = qd[0]*t85 - (qd[2]*t94 + qd[1]*t87) + qd[4]*t108 - qd[5]*t109 + (qd[3]*t105 + t110*qd[6]) - t116*qd[8]

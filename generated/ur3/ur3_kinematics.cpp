@@ -278,7 +278,10 @@ void frame_jacobians(const double* q, double* J) noexcept {
   const double t65 = -((t44 + t29)*s_shoulder_pan - (t24 + t57)*c_shoulder_pan);
   const double t66 = -t38*t54 + t28*t57;
   const double t67 = -t46*s_wrist_2;
-  for (int i = 0; i <= 29; ++i) J[i] = 0.0;  // shoulder (0, 0) to shoulder (4, 5): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // shoulder (0, 0) to shoulder (1, 1): zero
+  for (int i = 8; i <= 15; ++i) J[i] = 0.0;  // shoulder (1, 2) to shoulder (2, 3): zero
+  for (int i = 16; i <= 23; ++i) J[i] = 0.0;  // shoulder (2, 4) to shoulder (3, 5): zero
+  for (int i = 24; i <= 29; ++i) J[i] = 0.0;  // shoulder (4, 0) to shoulder (4, 5): zero
   J[30] = 1.0;  // shoulder (5, 0)
   J[31] = 0.0;  // shoulder (5, 1)
   J[32] = 0.0;  // shoulder (5, 2)
@@ -651,9 +654,14 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
   const double t130 = -(t50*t115 + t48*t113 + t49*t112);
   const double t131 = t75*t112 + t77*t115 + t76*t113;
   const double t132 = t76*t76 + t77*t77 + t75*t75;
-  for (int i = 0; i <= 23; ++i) J[i] = 0.0;  // shoulder (0, 0) to shoulder (3, 5): zero
+  for (int i = 0; i <= 7; ++i) J[i] = 0.0;  // shoulder (0, 0) to shoulder (1, 1): zero
+  for (int i = 8; i <= 15; ++i) J[i] = 0.0;  // shoulder (1, 2) to shoulder (2, 3): zero
+  for (int i = 16; i <= 23; ++i) J[i] = 0.0;  // shoulder (2, 4) to shoulder (3, 5): zero
   J[24] = 1.0;  // shoulder (4, 0)
-  for (int i = 25; i <= 35; ++i) J[i] = 0.0;  // shoulder (4, 1) to shoulder (5, 5): zero
+  for (int i = 25; i <= 32; ++i) J[i] = 0.0;  // shoulder (4, 1) to shoulder (5, 2): zero
+  J[33] = 0.0;  // shoulder (5, 3)
+  J[34] = 0.0;  // shoulder (5, 4)
+  J[35] = 0.0;  // shoulder (5, 5)
   J[36] = t0*t2 - t3*t4;  // upper_arm (0, 0)
   J[37] = s_shoulder_lift*t7 - (t6*t3 + t8*t0);  // upper_arm (0, 1)
   J[38] = 0.0;  // upper_arm (0, 2)

@@ -253,16 +253,18 @@ class BodyEmitter {
         slots += fmt::format("  //   p.d[{}] = {}\n", k, it == o_.slot_notes->end() ? "?" : it->second);
       }
     }
-    // A run of kZeroRun or more outputs that are constant zeros at consecutive places of one array
-    // (M's entries between branches of a tree) is one loop: a few vector stores where one store
-    // per entry, each with its own address, made the humanoid's mass matrix 7 KB longer (measured
-    // with AVX-512: 985 ns per call as single stores, 839 as loops).
+    // A run of kZeroRun to kZeroChunk outputs that are constant zeros at consecutive places of one
+    // array (M's entries between branches of a tree) is one loop, which compilers write as a few
+    // vector stores: one store per entry, each with its own address, made the humanoid's mass
+    // matrix 7 KB longer (measured with AVX-512: 985 ns per call as single stores, 839 as loops).
+    // Longer runs are split, as GCC writes a loop of 12 or more for baseline x86-64 as `rep stos`,
+    // whose start-up costs more than the stores (the humanoid's mass matrix: 1405 ns, 1580 so).
     const auto zero = [&](const ir::Output& o) { return g_.node(o.node).op == Op::kConst && g_.node(o.node).value == 0; };
     for (std::size_t i = 0; i < k_.outputs.size(); ++i) {
       const ir::Output& o = k_.outputs[i];
       std::size_t run = i;
       while (!batch_ && run < k_.outputs.size() && zero(k_.outputs[run]) && k_.outputs[run].array == o.array &&
-             k_.outputs[run].index == o.index + static_cast<int>(run - i))
+             k_.outputs[run].index == o.index + static_cast<int>(run - i) && run - i < kZeroChunk)
         ++run;
       if (run - i >= kZeroRun) {
         const ir::Output& last = k_.outputs[run - 1];
@@ -298,8 +300,8 @@ class BodyEmitter {
   // latencies of a current x86 core. Only the association of sums and products uses it.
   std::vector<int> ready_;
   static constexpr int kAddLatency = 4, kDivLatency = 14, kSqrtLatency = 16, kCallLatency = 40;
-  static constexpr int kTrigLatency = 30;
-  static constexpr std::size_t kZeroRun = 6;  // the vector sin_cos() of every angle at once
+  static constexpr int kTrigLatency = 30;  // the vector sin_cos() of every angle at once
+  static constexpr std::size_t kZeroRun = 6, kZeroChunk = 8;  // zero outputs written as one loop
 
   int latest(const Node& n) const {
     int r = 0;

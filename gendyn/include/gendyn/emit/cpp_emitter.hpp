@@ -8,6 +8,9 @@
 // comment (equation, layout, units), every output a comment with its (row, col), joint or frame,
 // every p.d[k] what it holds (where it is declared, computed and read); every line of every file
 // fits in 120 characters (emit/wrap.hpp).
+// Sums and products of three or more operands are associated by when their operands are ready
+// (the two ready first combined first), so that long sums are not chains; runs of zero outputs
+// are short loops.
 
 #include <string>
 #include <vector>
