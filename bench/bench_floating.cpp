@@ -3,7 +3,8 @@
 // 19 position and 18 velocity coordinates) and the TALOS humanoid (bench/humanoid/humanoid.yaml:
 // 30 joints, 37 and 36):
 //   gendyn   generated <model>_final kernels: inverse_dynamics; mass_matrix; the bias C(q, v) v + G
-//            as inverse_dynamics at zero acceleration; forward_dynamics (LTDL in the kernel)
+//            (the bias kernel: inverse dynamics at zero acceleration without the acceleration
+//            terms); forward_dynamics (LTDL in the kernel)
 //   mujoco   MuJoCo (Debian libmujoco 2.2.2), mj_loadXML of the URDF with a floating joint from the
 //            world, contacts, constraints and limits off: mj_inverse; mj_kinematics + mj_comPos +
 //            mj_crb + mj_fullM; mj_kinematics + mj_comPos + mj_comVel + mj_rne; mj_forward
@@ -55,6 +56,7 @@ namespace {
       NS::inverse_dynamics(q, qd, qdd, tau);                                                 \
     }                                                                                        \
     static void mass_matrix(const double* q, double* M) noexcept { NS::mass_matrix(q, M); }  \
+    static void bias(const double* q, const double* qd, double* h) noexcept { NS::bias(q, qd, h); } \
     static void forward_dynamics(const double* q, const double* qd, const double* tau,       \
                                  double* qdd) noexcept {                                     \
       NS::forward_dynamics(q, qd, tau, qdd);                                                 \
@@ -250,10 +252,10 @@ struct Bench {
     };
     for (std::size_t i = 0; i < kStates; ++i) {
       const Eigen::MatrixXd& Ts = T[i];
-      std::array<double, kNv> b{}, zero{}, f{};
+      std::array<double, kNv> b{}, f{};
       std::array<double, kNv * kNv> M{};
       K::mass_matrix(q[i].data(), M.data());
-      K::inverse_dynamics(q[i].data(), qd[i].data(), zero.data(), b.data());
+      K::bias(q[i].data(), qd[i].data(), b.data());
       K::forward_dynamics(q[i].data(), qd[i].data(), tau[i].data(), f.data());
       const Eigen::Map<const RowMajor> Mg(M.data(), kNv, kNv);
       mj_id(i);
@@ -302,7 +304,7 @@ void register_all(Bench<K>& b) {
   constexpr int kNv = K::kNv;
   auto name = [](const char* op, const char* impl) { return full_name(K::kName, op, impl); };
   const auto loop = [](auto fn) { return cycling(kStates, fn); };
-  static std::array<double, kNv> out, zero{};
+  static std::array<double, kNv> out;
   static std::array<double, kNv * kNv> M;
   add(name("inverse_dynamics", "gendyn"), loop([&b](std::size_t i) {
         K::inverse_dynamics(b.q[i].data(), b.qd[i].data(), b.qdd[i].data(), out.data());
@@ -323,7 +325,7 @@ void register_all(Bench<K>& b) {
       }));
   add(name("mass_matrix", "mujoco"), loop([&b](std::size_t i) { b.mj_mass(i); }));
   add(name("bias", "gendyn"), loop([&b](std::size_t i) {
-        K::inverse_dynamics(b.q[i].data(), b.qd[i].data(), zero.data(), out.data());
+        K::bias(b.q[i].data(), b.qd[i].data(), out.data());
         benchmark::DoNotOptimize(out);
       }));
   add(name("bias", "numeric"), loop([&b](std::size_t i) {

@@ -135,6 +135,11 @@ TEST_CASE("generated kernels agree with the numeric Newton-Euler reference",
                                    ref::inverse_dynamics(arm, q, qd, qdd)),
                     state);
         }
+        if (kt.has("bias")) {  // the bias: V + G + friction, the reference's tau at qdd = 0
+          std::vector<double> h(un, kNan);
+          kt["bias"](q.data(), qd.data(), h.data());
+          stats.add("bias", ref::rel_error(Eigen::Map<VectorXd>(h.data(), n), ref::inverse_dynamics(arm, q, qd, zero_n)), state);
+        }
         {  // mass_matrix
           std::vector<double> m(un * un, kNan);
           kt.mass_matrix(q.data(), m.data());

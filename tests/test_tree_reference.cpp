@@ -110,7 +110,8 @@ struct Kernels {
   std::function<VectorXd(const VectorXd&, const VectorXd&, const VectorXd&)> tau;
   std::function<MatrixXd(const VectorXd&)> M;
   std::function<VectorXd(const VectorXd&)> G;
-  std::function<VectorXd(const VectorXd&, const VectorXd&)> bias;
+  std::function<VectorXd(const VectorXd&, const VectorXd&)> bias;  // from dynamics(): V + G + F
+  std::function<VectorXd(const VectorXd&, const VectorXd&)> h;     // the bias kernel, when generated
   std::function<VectorXd(const VectorXd&, const VectorXd&, const VectorXd&)> fd;
   std::function<std::vector<double>(const VectorXd&)> T, J;
   std::function<std::vector<double>(const VectorXd&)> com;                      // c (3), J (3 x nv)
@@ -127,6 +128,7 @@ void compare(const ref::RefTree& tree, const Kernels& k, const VectorXd& q, cons
   log.add("M", k.M(q), M);
   log.add("G", k.G(q), ref::gravity(tree, q));
   log.add("bias", k.bias(q, qd), ref::bias(tree, q, qd));
+  if (k.h) log.add("bias kernel", k.h(q, qd), ref::bias(tree, q, qd));
   if (k.fd) {
     // Applied forces that give qdd, then others: the kernel's solve against the reference's.
     const VectorXd tau = ref::inverse_dynamics(tree, q, qd, qdd);
@@ -187,6 +189,12 @@ Kernels compiled(const gendyn_test::KernelTable& t) {
     t.dynamics(q.data(), qd.data(), zero, zero, zero, M.data(), V.data(), G.data(), F.data());
     return VectorXd(V + G + F);
   };
+  if (t.has("bias"))
+    k.h = [&t, nv](const VectorXd& q, const VectorXd& qd) {
+      VectorXd h(nv);
+      t["bias"](q.data(), qd.data(), h.data());
+      return h;
+    };
   if (t.has("forward_dynamics"))
     k.fd = [&t, nv](const VectorXd& q, const VectorXd& qd, const VectorXd& tau) {
       VectorXd qdd(nv);

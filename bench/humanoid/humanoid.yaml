@@ -6,4 +6,4 @@ urdf: humanoid.urdf
 tree: true
 base: floating
 tip: left_sole_link
-kernels: [forward_dynamics]
+kernels: [forward_dynamics, bias]

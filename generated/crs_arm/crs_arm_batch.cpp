@@ -681,6 +681,96 @@ void inverse_dynamics(std::size_t n, const double* q, const double* qd, const do
 }
 
 namespace block {
+// bias() on the kLanes states at the arrays' starts; rows `stride` apart.
+void bias(const double* q, const double* qd, double* h, std::size_t stride) noexcept {
+  constexpr double k0 = 0.089999999999999997;  // q1.band_velocity
+  constexpr double k1 = 0.26000000000000001;  // q1.viscous+
+  constexpr double k2 = 0.40000000000000002;  // q1.coulomb+
+  constexpr double k3 = -0.38;  // q1.coulomb-
+  constexpr double k4 = 0.25;  // q1.viscous-
+  constexpr double k5 = 3.6000000000000001;  // q1.band_slope
+  constexpr double k6 = 0.00016175981151962302;  // 0.02*I3zz
+  constexpr double k7 = 0.0087560047120094249;  // -0.3*I3zz + 0.0248*m3 + 0.8*I3zz
+  constexpr double k8 = 8.087990575981151e-05;  // 0.01*I3zz
+  constexpr double k9 = 0.00024263971727943453;  // 0.03*I3zz
+  constexpr double k10 = 0.012800000000000001;  // 0.0248*m3 + I3zz
+  constexpr double k11 = 0.0076;  // ((lc3 - l3 + l3)*m3)*l2
+  constexpr double k12 = 0.029999999999999999;  // 0.015575*m2 + 0.064516*m3 + I2zz
+  constexpr double k13 = 0.00043102103999999986;  // 0.03*I2zz
+  constexpr double k14 = 0.00014367367999999997;  // 0.01*I2zz
+  constexpr double k15 = 0.022816316;  // -0.3*I2zz + 0.015575*m2 + 0.8*I2zz + 0.064516*m3
+  constexpr double k16 = 0.00028734735999999994;  // 0.02*I2zz
+  constexpr double k17 = 0.0152;  // (lc3 - l3 + l3)*m3*(l2 + l2)
+  constexpr double k18 = 0.049000000000000002;  // q2.band_velocity
+  constexpr double k19 = 0.22;  // q2.viscous+
+  constexpr double k20 = 0.42999999999999999;  // q2.coulomb+
+  constexpr double k21 = -0.42999999999999999;  // q2.coulomb-
+  constexpr double k22 = 0.27500000000000002;  // q2.viscous-
+  constexpr double k23 = 3.6000000000000001;  // q2.band_slope
+  constexpr double k24 = -0.73794000000000015;  // gravity.z*((lc2 - l2 + l2)*m2 + m3*l2)
+  constexpr double k25 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
+  constexpr double k26 = -9.8000000000000007;  // gravity.z
+  constexpr double k_l2 = 0.254;  // l2
+  constexpr double k28 = 0.049000000000000002;  // q3.band_velocity
+  constexpr double k29 = 0.40000000000000002;  // q3.coulomb+
+  constexpr double k30 = 0.28999999999999998;  // q3.viscous+
+  constexpr double k31 = -0.40000000000000002;  // q3.coulomb-
+  constexpr double k32 = 0.28999999999999998;  // q3.viscous-
+  constexpr double k33 = 3.6000000000000001;  // q3.band_slope
+  const Pack q_1 = load(q + 1 * stride);
+  const Pack q_2 = load(q + 2 * stride);
+  const Pack qd_0 = load(qd + 0 * stride);
+  const Pack qd_1 = load(qd + 1 * stride);
+  const Pack qd_2 = load(qd + 2 * stride);
+  const auto sc = sin_cos({q_1, q_2});
+  const Pack s_q2 = sc.s[0], c_q2 = sc.c[0];
+  const Pack s_q3 = sc.s[1], c_q3 = sc.c[1];
+  const Pack t0 = s_q2*qd_0;
+  const Pack t1 = qd_1*t0;
+  const Pack t2 = (c_q2*s_q3 + s_q2*c_q3)*qd_0;
+  const Pack t3 = c_q2*qd_0;
+  const Pack t4 = qd_1*t3;
+  const Pack t5 = c_q3*t1 + s_q3*t4 + t2*qd_2;
+  const Pack t6 = (s_q2*s_q3 - c_q2*c_q3)*qd_0;
+  const Pack t7 = t1*s_q3 - c_q3*t4 + qd_2*t6;
+  const Pack t8 = qd_1 + qd_2;
+  const Pack t9 = -t2*k6 - k8*t8;
+  const Pack t10 = t6*k8 + t8*k10 - t2*k9;
+  const Pack t11 = t9*t8 - (t5*k6 + k7*t7) + t10*t6;
+  const Pack t12 = -qd_1*k12 + (c_q2*k13 + s_q2*k14)*qd_0;
+  const Pack t13 = (-k15*c_q2 - s_q2*k16)*qd_0 - qd_1*k13;
+  const Pack t14 = t2*k7 + t8*k9 - k6*t6;
+  const Pack t15 = t2*t10 - (qd_1*k17*t3 + k6*t7) + t14*t8;
+  const Pack t16 = -qd_1*k14;
+  const Pack t17 = -k16*t3;
+  const Pack t18 = s_q2*(t11*c_q3 + (k11*(t2*t8 + t5) + (t12*t3 + qd_1*(t13 - t0*k16))) - t15*s_q3)
+      - c_q2*(qd_1*(t16 + t17 + (s_q2*k15 - c_q2*k16)*qd_0) + t12*t0 - c_q3*t15 - t11*s_q3);
+  const Pack t19 = qd_0*qd_0;
+  const Pack t20 = (t5*k8 + (t7*k9 + t2*t9)) + (-t14*t6 + k25*
+                                                ((k26*c_q2 + k_l2*(qd_1*qd_1 + t19*(s_q2*s_q2)))*c_q3
+                                                 - (k26 - c_q2*(k_l2*t19))*(s_q2*s_q3)));
+  const Pack t21 = select(qd_1 - k18, qd_1*k19 + k20, select(-qd_1 - k18, k21 + qd_1*k22, qd_1*k23)) + s_q2*k24
+      + ((t13 + qd_1*k13)*s_q2 + (-(t16 + t17) + t16)*c_q2)*qd_0 + k_l2*(t2*(k25*s_q3)*t6 - c_q3*k25*(t6*t6 + t8*t8))
+      + t20;
+  store(h + 0 * stride, select(-k0 + qd_0, k1*qd_0 + k2, select(-k0 - qd_0, k3 + k4*qd_0, qd_0*k5)) - t18);
+  store(h + 1 * stride, t21);
+  store(h + 2 * stride, select(qd_2 - k28, k29 + k30*qd_2, select(-qd_2 - k28, k31 + qd_2*k32, k33*qd_2)) + t20);
+}
+}  // namespace block
+
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+void bias(std::size_t n, const double* q, const double* qd, double* h) noexcept {
+  const std::size_t stride = padded(n);
+#ifndef NDEBUG
+  assert(!overlap(h, (kDof) * stride, q, (kNq) * stride));
+  assert(!overlap(h, (kDof) * stride, qd, (kDof) * stride));
+#endif
+  for (std::size_t i = 0; i < stride; i += kLanes) block::bias(q + i, qd + i, h + i, stride);
+}
+
+namespace block {
 // inverse_dynamics_derivatives() on the kLanes states at the arrays' starts; rows `stride` apart.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd, std::size_t stride) noexcept {

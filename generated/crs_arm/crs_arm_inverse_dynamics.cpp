@@ -81,6 +81,81 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   tau[2] = (qd[2] - k28 > 0.0 ? k29 + k30*qd[2] : (-qd[2] - k28 > 0.0 ? k31 + qd[2]*k32 : k33*qd[2])) + t21;  // q3
 }
 
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
+void bias(const double* q, const double* qd, double* h) noexcept {
+  constexpr double k0 = 0.089999999999999997;  // q1.band_velocity
+  constexpr double k1 = 0.26000000000000001;  // q1.viscous+
+  constexpr double k2 = 0.40000000000000002;  // q1.coulomb+
+  constexpr double k3 = -0.38;  // q1.coulomb-
+  constexpr double k4 = 0.25;  // q1.viscous-
+  constexpr double k5 = 3.6000000000000001;  // q1.band_slope
+  constexpr double k6 = 0.00016175981151962302;  // 0.02*I3zz
+  constexpr double k7 = 0.0087560047120094249;  // -0.3*I3zz + 0.0248*m3 + 0.8*I3zz
+  constexpr double k8 = 8.087990575981151e-05;  // 0.01*I3zz
+  constexpr double k9 = 0.00024263971727943453;  // 0.03*I3zz
+  constexpr double k10 = 0.012800000000000001;  // 0.0248*m3 + I3zz
+  constexpr double k11 = 0.0076;  // ((lc3 - l3 + l3)*m3)*l2
+  constexpr double k12 = 0.029999999999999999;  // 0.015575*m2 + 0.064516*m3 + I2zz
+  constexpr double k13 = 0.00043102103999999986;  // 0.03*I2zz
+  constexpr double k14 = 0.00014367367999999997;  // 0.01*I2zz
+  constexpr double k15 = 0.022816316;  // -0.3*I2zz + 0.015575*m2 + 0.8*I2zz + 0.064516*m3
+  constexpr double k16 = 0.00028734735999999994;  // 0.02*I2zz
+  constexpr double k17 = 0.0152;  // (lc3 - l3 + l3)*m3*(l2 + l2)
+  constexpr double k18 = 0.049000000000000002;  // q2.band_velocity
+  constexpr double k19 = 0.22;  // q2.viscous+
+  constexpr double k20 = 0.42999999999999999;  // q2.coulomb+
+  constexpr double k21 = -0.42999999999999999;  // q2.coulomb-
+  constexpr double k22 = 0.27500000000000002;  // q2.viscous-
+  constexpr double k23 = 3.6000000000000001;  // q2.band_slope
+  constexpr double k24 = -0.73794000000000015;  // gravity.z*((lc2 - l2 + l2)*m2 + m3*l2)
+  constexpr double k25 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
+  constexpr double k26 = -9.8000000000000007;  // gravity.z
+  constexpr double k_l2 = 0.254;  // l2
+  constexpr double k28 = 0.049000000000000002;  // q3.band_velocity
+  constexpr double k29 = 0.40000000000000002;  // q3.coulomb+
+  constexpr double k30 = 0.28999999999999998;  // q3.viscous+
+  constexpr double k31 = -0.40000000000000002;  // q3.coulomb-
+  constexpr double k32 = 0.28999999999999998;  // q3.viscous-
+  constexpr double k33 = 3.6000000000000001;  // q3.band_slope
+  const auto [s_q2, c_q2] = sin_cos(q[1]);
+  const auto [s_q3, c_q3] = sin_cos(q[2]);
+  const double t0 = s_q2*qd[0];
+  const double t1 = qd[1]*t0;
+  const double t2 = (c_q2*s_q3 + s_q2*c_q3)*qd[0];
+  const double t3 = c_q2*qd[0];
+  const double t4 = qd[1]*t3;
+  const double t5 = c_q3*t1 + s_q3*t4 + t2*qd[2];
+  const double t6 = (s_q2*s_q3 - c_q2*c_q3)*qd[0];
+  const double t7 = t1*s_q3 - c_q3*t4 + qd[2]*t6;
+  const double t8 = qd[1] + qd[2];
+  const double t9 = -t2*k6 - k8*t8;
+  const double t10 = t6*k8 + t8*k10 - t2*k9;
+  const double t11 = t9*t8 - (t5*k6 + k7*t7) + t10*t6;
+  const double t12 = -qd[1]*k12 + (c_q2*k13 + s_q2*k14)*qd[0];
+  const double t13 = (-k15*c_q2 - s_q2*k16)*qd[0] - qd[1]*k13;
+  const double t14 = t2*k7 + t8*k9 - k6*t6;
+  const double t15 = t2*t10 - (qd[1]*k17*t3 + k6*t7) + t14*t8;
+  const double t16 = -qd[1]*k14;
+  const double t17 = -k16*t3;
+  const double t18 = s_q2*(t11*c_q3 + (k11*(t2*t8 + t5) + (t12*t3 + qd[1]*(t13 - t0*k16))) - t15*s_q3)
+      - c_q2*(qd[1]*(t16 + t17 + (s_q2*k15 - c_q2*k16)*qd[0]) + t12*t0 - c_q3*t15 - t11*s_q3);
+  const double t19 = qd[0]*qd[0];
+  const double t20 = (t5*k8 + (t7*k9 + t2*t9)) + (-t14*t6 + k25*
+                                                  ((k26*c_q2 + k_l2*(qd[1]*qd[1] + t19*(s_q2*s_q2)))*c_q3
+                                                   - (k26 - c_q2*(k_l2*t19))*(s_q2*s_q3)));
+  const double t21 = (qd[1] - k18 > 0.0 ? qd[1]*k19 + k20 : (-qd[1] - k18 > 0.0 ? k21 + qd[1]*k22 : qd[1]*k23))
+      + s_q2*k24 + ((t13 + qd[1]*k13)*s_q2 + (-(t16 + t17) + t16)*c_q2)*qd[0]
+      + k_l2*(t2*(k25*s_q3)*t6 - c_q3*k25*(t6*t6 + t8*t8)) + t20;
+  h[0] = (-k0 + qd[0] > 0.0 ? k1*qd[0] + k2 : (-k0 - qd[0] > 0.0 ? k3 + k4*qd[0] : qd[0]*k5)) - t18;
+  h[1] = t21;
+  h[2] = (qd[2] - k28 > 0.0 ? k29 + k30*qd[2] : (-qd[2] - k28 > 0.0 ? k31 + qd[2]*k32 : k33*qd[2])) + t20;
+}
+
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
 // inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative
 // along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).

@@ -83,6 +83,11 @@ void coriolis(std::size_t n, const double* q, const double* qd, double* C) noexc
 // with no tool wrench and a still base (dynamics() has both).
 void inverse_dynamics(std::size_t n, const double* q, const double* qd, const double* qdd, double* tau) noexcept;
 
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+void bias(std::size_t n, const double* q, const double* qd, double* h) noexcept;
+
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
 // inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative
 // along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).
@@ -198,6 +203,9 @@ inline constexpr KernelInfo kKernelTable[] = {
      }},
     {"forward_dynamics", [](std::size_t n, const double* const* in, double* const* out, const Params&) noexcept {
        forward_dynamics(n, in[0], in[1], in[2], out[0]);
+     }},
+    {"bias", [](std::size_t n, const double* const* in, double* const* out, const Params&) noexcept {
+       bias(n, in[0], in[1], out[0]);
      }},
     {"inverse_dynamics_derivatives", [](std::size_t n, const double* const* in, double* const* out,
                                         const Params&) noexcept {

@@ -82,6 +82,80 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   tau[2] = t21 + (qd[2] - k28 > 0.0 ? k29 + k30*qd[2] : (-qd[2] - k28 > 0.0 ? k31 + qd[2]*k32 : k33*qd[2]));  // q3
 }
 
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
+void bias(const double* q, const double* qd, double* h) noexcept {
+  constexpr double k0 = 0.089999999999999997;  // q1.band_velocity
+  constexpr double k1 = 0.26000000000000001;  // q1.viscous+
+  constexpr double k2 = 0.40000000000000002;  // q1.coulomb+
+  constexpr double k3 = -0.38;  // q1.coulomb-
+  constexpr double k4 = 0.25;  // q1.viscous-
+  constexpr double k5 = 3.6000000000000001;  // q1.band_slope
+  constexpr double k6 = 0.033394445899339556;  // -0.3*I3zz + 0.8*I3zz + 0.0626617*m3
+  constexpr double k7 = 0.0002162221640264176;  // 0.02*I3zz
+  constexpr double k8 = 0.0001081110820132088;  // 0.01*I3zz
+  constexpr double k9 = 0.038800000000000001;  // I3zz + 0.0626617*m3
+  constexpr double k10 = 0.00032433324603962639;  // 0.03*I3zz
+  constexpr double k11 = 0.056800000000000003;  // (lc3 - l3 + l3)*m3*(l2 + l2)
+  constexpr double k12 = 0.046600000000000003;  // 0.0155827*m2 + I2zz + 0.064516*m3
+  constexpr double k13 = 0.00043219791384615369;  // 0.03*I2zz
+  constexpr double k14 = 0.00014406597128205123;  // 0.01*I2zz
+  constexpr double k15 = 0.00028813194256410246;  // 0.02*I2zz
+  constexpr double k16 = 0.039396701435897435;  // -0.3*I2zz + 0.0155827*m2 + 0.8*I2zz + 0.064516*m3
+  constexpr double k17 = 0.028400000000000002;  // ((lc3 - l3 + l3)*m3)*l2
+  constexpr double k18 = 0.049000000000000002;  // q2.band_velocity
+  constexpr double k19 = 0.22;  // q2.viscous+
+  constexpr double k20 = 0.42999999999999999;  // q2.coulomb+
+  constexpr double k21 = -0.42999999999999999;  // q2.coulomb-
+  constexpr double k22 = 0.27500000000000002;  // q2.viscous-
+  constexpr double k23 = 3.6000000000000001;  // q2.band_slope
+  constexpr double k24 = 0.11181102362204724;  // (lc3 - l3 + l3)*m3
+  constexpr double k25 = -9.8000000000000007;  // gravity.z
+  constexpr double k_l2 = 0.254;  // l2
+  constexpr double k27 = -1.3769000000000002;  // gravity.z*((lc2 - l2 + l2)*m2 + l2*m3)
+  constexpr double k28 = 0.049000000000000002;  // q3.band_velocity
+  constexpr double k29 = 0.40000000000000002;  // q3.coulomb+
+  constexpr double k30 = 0.28999999999999998;  // q3.viscous+
+  constexpr double k31 = -0.40000000000000002;  // q3.coulomb-
+  constexpr double k32 = 0.28999999999999998;  // q3.viscous-
+  constexpr double k33 = 3.6000000000000001;  // q3.band_slope
+  const auto [s_q2, c_q2] = sin_cos(q[1]);
+  const auto [s_q3, c_q3] = sin_cos(q[2]);
+  const double t0 = c_q2*qd[0];
+  const double t1 = qd[1]*t0;
+  const double t2 = s_q2*qd[0];
+  const double t3 = qd[1]*t2;
+  const double t4 = (s_q2*s_q3 - c_q2*c_q3)*qd[0];
+  const double t5 = t3*s_q3 - c_q3*t1 + qd[2]*t4;
+  const double t6 = (c_q2*s_q3 + s_q2*c_q3)*qd[0];
+  const double t7 = c_q3*t3 + s_q3*t1 + t6*qd[2];
+  const double t8 = qd[1] + qd[2];
+  const double t9 = k8*t8 + t6*k7;
+  const double t10 = k9*t8 - t6*k10 + k8*t4;
+  const double t11 = t4*t10 - (k6*t5 + t7*k7 + t9*t8);
+  const double t12 = k10*t8 - t4*k7 + t6*k6;
+  const double t13 = t12*t8 - (k11*qd[1]*t0 + t5*k7) + t6*t10;
+  const double t14 = -qd[1]*k12 + (k13*c_q2 + s_q2*k14)*qd[0];
+  const double t15 = -k15*t0;
+  const double t16 = -qd[1]*k14;
+  const double t17 = (-s_q2*k15 - c_q2*k16)*qd[0] - qd[1]*k13;
+  const double t18 = -c_q2*(t14*t2 + qd[1]*(t15 + t16 + (s_q2*k16 - c_q2*k15)*qd[0]) - t11*s_q3 - c_q3*t13)
+      + s_q2*(t14*t0 + qd[1]*(-k15*t2 + t17) + k17*(t6*t8 + t7) + t11*c_q3 - t13*s_q3);
+  const double t19 = qd[0]*qd[0];
+  const double t20 = -t12*t4 + (k24*((k25*c_q2 + k_l2*(qd[1]*qd[1] + t19*(s_q2*s_q2)))*c_q3
+                                     - (k25 - c_q2*(k_l2*t19))*(s_q2*s_q3)) + ((t7*k8 - t6*t9) + k10*t5));
+  const double t21 = (qd[1] - k18 > 0.0 ? qd[1]*k19 + k20 : (-qd[1] - k18 > 0.0 ? k21 + qd[1]*k22 : qd[1]*k23))
+      + s_q2*k27 - k_l2*(c_q3*k24*(t4*t4 + t8*t8) - t6*(k24*s_q3)*t4)
+      + ((t17 + k13*qd[1])*s_q2 + c_q2*(-(t15 + t16) + t16))*qd[0] + t20;
+  h[0] = (-k0 + qd[0] > 0.0 ? k1*qd[0] + k2 : (-k0 - qd[0] > 0.0 ? k3 + k4*qd[0] : qd[0]*k5)) - t18;
+  h[1] = t21;
+  h[2] = (qd[2] - k28 > 0.0 ? k29 + k30*qd[2] : (-qd[2] - k28 > 0.0 ? k31 + qd[2]*k32 : k33*qd[2])) + t20;
+}
+
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
 // inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative
 // along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).

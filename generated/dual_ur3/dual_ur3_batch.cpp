@@ -3900,6 +3900,374 @@ void inverse_dynamics(std::size_t n, const double* q, const double* qd, const do
 }
 
 namespace block {
+// bias() on the kLanes states at the arrays' starts; rows `stride` apart.
+void bias(const double* q, const double* qd, double* h, std::size_t stride) noexcept {
+  constexpr double k0 = 0.10661682782000001;  // from right_elbow.origin.x, left_forearm.com.z
+  constexpr double k1 = 0.24466753376000006;  // from left_upper_arm.Ixx, left_upper_arm.mass, ...
+  constexpr double k2 = -0.64748680000000003;  // from left_wrist_1.origin.x, left_wrist_3.mass, ...
+  constexpr double k3 = 0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
+  constexpr double k4 = -0.099693100000000007;  // from left_wrist_1.com.y, left_wrist_1.mass
+  constexpr double k5 = 0.099693100000000007;  // from left_wrist_1.com.y, left_wrist_1.mass, ...
+  constexpr double k6 = -0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass
+  constexpr double k7 = -0.24360000000000001;  // right_elbow.origin.x
+  constexpr double k8 = 0.0067000000000000002;  // right_wrist_3.Izz
+  constexpr double k9 = -0.0080805502100000093;  // from left_wrist_2.Iyy, left_wrist_2.mass, left_wrist_3.mass
+  constexpr double k10 = 0.0020659735649999999;  // from left_wrist_2.com.y, left_wrist_2.com.z, ...
+  constexpr double k11 = -0.12228055021000001;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy
+  constexpr double k12 = -0.0020659735649999999;  // from left_wrist_2.com.y, left_wrist_2.com.z
+  constexpr double k13 = 0.11235000000000001;  // right_wrist_2.origin.z
+  constexpr double k14 = -0.2132;  // right_wrist_1.origin.x
+  constexpr double k15 = -9.8100000000000005;  // gravity.z
+  constexpr double k16 = -0.20000000000000001;  // right_shoulder_pan.origin.y
+  constexpr double k17 = 0.15190000000000001;  // right_shoulder_lift.origin.z
+  constexpr double k18 = 0.12205250758500001;  // from left_wrist_1.Iyy, left_wrist_1.mass, left_wrist_3.mass, ...
+  constexpr double k19 = 0.011200519785000002;  // from left_wrist_1.com.y, left_wrist_1.com.z, ...
+  constexpr double k20 = -0.011200519785000002;  // from left_wrist_1.com.y, left_wrist_1.com.z
+  constexpr double k21 = 0.0080805502100000093;  // from left_wrist_2.Iyy, left_wrist_2.mass, left_wrist_3.mass, ...
+  constexpr double k22 = 0.051978537660000004;  // from left_wrist_1.origin.x, left_wrist_1.com.z
+  constexpr double k23 = -0.051978537660000004;  // from left_wrist_1.origin.x, left_wrist_1.com.z, ...
+  constexpr double k24 = 0.12631826575999999;  // from left_forearm.Ixx, left_forearm.mass, left_wrist_3.mass, ...
+  constexpr double k25 = 1.2132016000000001;  // from left_elbow.origin.x, left_wrist_3.mass
+  constexpr double k26 = 0.79127894241749996;  // from left_shoulder.Iyy, left_wrist_1.mass, left_wrist_3.mass, ...
+  constexpr double k27 = 0.098788347280000008;  // from right_shoulder_lift.origin.z, left_forearm.com.z, ...
+  constexpr double k28 = 1.5585593646875;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k29 = -1.2132016000000001;  // from left_elbow.origin.x, left_wrist_3.mass, ...
+  constexpr double k30 = 0.11235000000000001;  // left_wrist_2.origin.z
+  constexpr double k31 = 0.245552507585;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k32 = 0.0067000000000000002;  // left_wrist_3.Izz
+  constexpr double k33 = -0.24360000000000001;  // left_elbow.origin.x
+  constexpr double k34 = 0.15190000000000001;  // left_shoulder_lift.origin.z
+  constexpr double k35 = 0.20000000000000001;  // left_shoulder_pan.origin.y
+  constexpr double k36 = -0.2132;  // left_wrist_1.origin.x
+  constexpr double k37 = -0.12631826575999999;  // from left_forearm.Ixx, left_forearm.mass, left_wrist_3.mass
+  constexpr double k38 = 0.33381826576000001;  // from left_forearm.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k39 = 0.12228055021000001;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy, ...
+  constexpr double k40 = -0.12205250758500001;  // from left_wrist_1.Iyy, left_wrist_1.mass, left_wrist_3.mass
+  constexpr double k41 = 0.10661682782000001;  // from left_elbow.origin.x, left_forearm.com.z
+  constexpr double k42 = -0.10661682782000001;  // from left_elbow.origin.x, left_forearm.com.z, ...
+  constexpr double k43 = 1.21356753376;  // from left_upper_arm.mass, left_wrist_3.mass, ...
+  constexpr double k44 = -0.13007024;  // from left_shoulder_pan.origin.y, left_forearm.com.z
+  constexpr double k45 = -0.24466753376000006;  // from left_upper_arm.Ixx, left_upper_arm.mass
+  constexpr double k46 = 11.901507696000001;  // from gravity.z, left_elbow.origin.x, left_wrist_3.mass
+  constexpr double k47 = 0.098788347280000008;  // from left_shoulder_lift.origin.z, left_forearm.com.z, ...
+  constexpr double k48 = -1.5585593646875;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass
+  constexpr double k49 = 1.0016593646875001;  // from left_shoulder.Iyy, left_wrist_1.mass, left_wrist_3.mass, ...
+  constexpr double k50 = -0.10661682782000001;  // from right_elbow.origin.x, left_forearm.com.z, ...
+  constexpr double k51 = -0.245552507585;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass
+  constexpr double k52 = -0.33381826576000001;  // from right_forearm.mass, left_wrist_3.mass
+  constexpr double k53 = -0.098788347280000008;  // from right_shoulder_lift.origin.z, left_forearm.com.z
+  constexpr double k54 = 0.13007024;  // from right_shoulder_pan.origin.y, left_forearm.com.z
+  constexpr double k55 = 0.65035120000000002;  // from left_forearm.com.z, left_forearm.mass, ...
+  constexpr double k56 = -0.79127894241749996;  // from left_upper_arm.mass, left_wrist_3.mass, ...
+  constexpr double k57 = 0.64748680000000003;  // from left_wrist_1.origin.x, left_wrist_3.mass
+  constexpr double k58 = -0.65035120000000002;  // from left_forearm.com.z, left_forearm.mass
+  constexpr double k59 = 6.3799452720000005;  // from left_forearm.com.z, left_forearm.mass, gravity.z
+  constexpr double k60 = 1.792938307105;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k61 = 0.57937077334499998;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k62 = -6.3799452720000005;  // from gravity.z, left_forearm.com.z, left_forearm.mass
+  const Pack q_1 = load(q + 1 * stride);
+  const Pack q_2 = load(q + 2 * stride);
+  const Pack q_3 = load(q + 3 * stride);
+  const Pack q_4 = load(q + 4 * stride);
+  const Pack q_5 = load(q + 5 * stride);
+  const Pack q_6 = load(q + 6 * stride);
+  const Pack q_7 = load(q + 7 * stride);
+  const Pack q_8 = load(q + 8 * stride);
+  const Pack q_9 = load(q + 9 * stride);
+  const Pack q_10 = load(q + 10 * stride);
+  const Pack q_11 = load(q + 11 * stride);
+  const Pack q_12 = load(q + 12 * stride);
+  const Pack qd_0 = load(qd + 0 * stride);
+  const Pack qd_1 = load(qd + 1 * stride);
+  const Pack qd_2 = load(qd + 2 * stride);
+  const Pack qd_3 = load(qd + 3 * stride);
+  const Pack qd_4 = load(qd + 4 * stride);
+  const Pack qd_5 = load(qd + 5 * stride);
+  const Pack qd_6 = load(qd + 6 * stride);
+  const Pack qd_7 = load(qd + 7 * stride);
+  const Pack qd_8 = load(qd + 8 * stride);
+  const Pack qd_9 = load(qd + 9 * stride);
+  const Pack qd_10 = load(qd + 10 * stride);
+  const Pack qd_11 = load(qd + 11 * stride);
+  const Pack qd_12 = load(qd + 12 * stride);
+  const auto sc = sin_cos({q_1, q_2, q_3, q_4, q_5, q_6, q_7, q_8, q_9, q_10, q_11, q_12});
+  const Pack s_left_shoulder_pan = sc.s[0], c_left_shoulder_pan = sc.c[0];
+  const Pack s_left_shoulder_lift = sc.s[1], c_left_shoulder_lift = sc.c[1];
+  const Pack s_left_elbow = sc.s[2], c_left_elbow = sc.c[2];
+  const Pack s_left_wrist_1 = sc.s[3], c_left_wrist_1 = sc.c[3];
+  const Pack s_left_wrist_2 = sc.s[4], c_left_wrist_2 = sc.c[4];
+  const Pack s_left_wrist_3 = sc.s[5], c_left_wrist_3 = sc.c[5];
+  const Pack s_right_shoulder_pan = sc.s[6], c_right_shoulder_pan = sc.c[6];
+  const Pack s_right_shoulder_lift = sc.s[7], c_right_shoulder_lift = sc.c[7];
+  const Pack s_right_elbow = sc.s[8], c_right_elbow = sc.c[8];
+  const Pack s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
+  const Pack s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
+  const Pack s_right_wrist_3 = sc.s[11], c_right_wrist_3 = sc.c[11];
+  const Pack t0 = s_right_shoulder_pan*qd_0;
+  const Pack t1 = c_right_shoulder_lift*qd_7 - t0*s_right_shoulder_lift;
+  const Pack t2 = c_right_shoulder_pan*qd_0;
+  const Pack t3 = t2 - qd_8;
+  const Pack t4 = qd_7*s_right_shoulder_lift + c_right_shoulder_lift*t0;
+  const Pack t5 = t3*k0 + k1*t4;
+  const Pack t6 = t1*c_right_elbow - s_right_elbow*t4;
+  const Pack t7 = -t2 + qd_9;
+  const Pack t8 = t7 + qd_8;
+  const Pack t9 = t6*t6 + t8*t8;
+  const Pack t10 = t1*s_right_elbow + c_right_elbow*t4;
+  const Pack t11 = s_right_wrist_1*t6 + c_right_wrist_1*t10;
+  const Pack t12 = -t11*s_right_wrist_2;
+  const Pack t13 = t7 + (qd_8 + qd_10);
+  const Pack t14 = c_right_wrist_2*t13;
+  const Pack t15 = t12 + t14;
+  const Pack t16 = qd_7*t0;
+  const Pack t17 = t2*qd_7;
+  const Pack t18 = t1*qd_8 + c_right_shoulder_lift*t17;
+  const Pack t19 = s_right_shoulder_lift*t17 + qd_8*t4;
+  const Pack t20 = qd_9*t6 + c_right_elbow*t18 - t19*s_right_elbow;
+  const Pack t21 = s_right_wrist_1*t10;
+  const Pack t22 = -c_right_wrist_1*t6;
+  const Pack t23 = t21 + t22;
+  const Pack t24 = qd_9*t10 + s_right_elbow*t18 + t19*c_right_elbow;
+  const Pack t25 = t23*qd_10 - c_right_wrist_1*t20 + s_right_wrist_1*t24;
+  const Pack t26 = t15*qd_11 + s_right_wrist_2*t16 - t25*c_right_wrist_2;
+  const Pack t27 = t26*k3;
+  const Pack t28 = t21 + qd_11 + t22;
+  const Pack t29 = t15*(t28*k3);
+  const Pack t30 = t11*t11;
+  const Pack t31 = t13*t13;
+  const Pack t32 = t27 + (t29 + k4*(t30 + t31));
+  const Pack t33 = s_right_wrist_2*t13 + c_right_wrist_2*t11;
+  const Pack t34 = t28*t28;
+  const Pack t35 = (t33*t33 + t34)*k3;
+  const Pack t36 = t35*s_right_wrist_2;
+  const Pack t37 = t33*t15;
+  const Pack t38 = t11*qd_10 + s_right_wrist_1*t20 + c_right_wrist_1*t24;
+  const Pack t39 = t37*k3 + k6*t38;
+  const Pack t40 = c_right_wrist_2*t39;
+  const Pack t41 = t36 + k5*(t23*t11 + t16) + t40;
+  const Pack t42 = k2*t9 - s_right_wrist_1*t32 - c_right_wrist_1*t41;
+  const Pack t43 = -t42*s_right_elbow;
+  const Pack t44 = t41*s_right_wrist_1;
+  const Pack t45 = -c_right_wrist_1*t32;
+  const Pack t46 = t10*t6 + t16;
+  const Pack t47 = t44 + t46*k2 + t45;
+  const Pack t48 = t47*c_right_elbow;
+  const Pack t49 = t12 + (t14 + qd_12);
+  const Pack t50 = t49*k8*(t28*c_right_wrist_3 + t33*s_right_wrist_3);
+  const Pack t51 = t15*k10 + k11*t28;
+  const Pack t52 = -t13*k13;
+  const Pack t53 = k15*s_right_shoulder_pan;
+  const Pack t54 = s_right_shoulder_lift*t53;
+  const Pack t55 = qd_0*qd_0;
+  const Pack t56 = qd_0*qd_0;
+  const Pack t57 = -k16*t55 + t56*k17;
+  const Pack t58 = c_right_shoulder_lift*t57;
+  const Pack t59 = t1*t4 + t16;
+  const Pack t60 = t54 - t58 + k7*t59;
+  const Pack t61 = t60*c_right_elbow;
+  const Pack t62 = t1*t1 + t3*t3;
+  const Pack t63 = t62*k7 + (c_right_shoulder_lift*t53 + t57*s_right_shoulder_lift);
+  const Pack t64 = s_right_elbow*t63;
+  const Pack t65 = t46*k14 + t61 + t64;
+  const Pack t66 = k14*t9 - t60*s_right_elbow + c_right_elbow*t63;
+  const Pack t67 = -t49*k8*(-t28*s_right_wrist_3 + t33*c_right_wrist_3);
+  const Pack t68 = t50*c_right_wrist_3 + (t15*t51 + k12*t34) + s_right_wrist_3*t67 + k9*t26
+      + (t23*t52 + c_right_wrist_1*t65 + s_right_wrist_1*t66 + t25*k13)*k3;
+  const Pack t69 = c_right_wrist_1*t66;
+  const Pack t70 = s_right_wrist_1*t65;
+  const Pack t71 = c_right_wrist_2*t16 - t33*qd_11 + t25*s_right_wrist_2;
+  const Pack t72 = t71*k8;
+  const Pack t73 = k12*t38 + t33*(t51 + t28*k21) + t72;
+  const Pack t74 = -s_right_wrist_2*t68 + ((t23*k18*t11 + t11*(t13*k19))
+                                           + (k5*(-t69 + t70) + (k20*t38 + c_right_wrist_2*t73)));
+  const Pack t75 = t8*k23 + t10*k24;
+  const Pack t76 = ((t74 + t20*k22) + (t61 + t64)*k2) + ((t44 + t45)*k14 + t75*t6);
+  const Pack t77 = (t1*t5 + ((t43 + t48)*k7 + t76)) + (k0*t18 + (-t54 + t58)*k25);
+  const Pack t78 = t2*k27 + qd_7*k28;
+  const Pack t79 = (t42*c_right_elbow + t62*k29 + t47*s_right_elbow)*c_right_shoulder_lift;
+  const Pack t80 = (t43 + k29*t59 + t48)*s_right_shoulder_lift;
+  const Pack t81 = s_left_shoulder_pan*qd_0;
+  const Pack t82 = qd_1*t81;
+  const Pack t83 = qd_1*c_left_shoulder_lift + t81*s_left_shoulder_lift;
+  const Pack t84 = c_left_shoulder_lift*t81 - qd_1*s_left_shoulder_lift;
+  const Pack t85 = -s_left_elbow*t83 + t84*c_left_elbow;
+  const Pack t86 = c_left_elbow*t83 + t84*s_left_elbow;
+  const Pack t87 = -t85*c_left_wrist_1 + t86*s_left_wrist_1;
+  const Pack t88 = t87*s_left_wrist_2;
+  const Pack t89 = qd_2 + qd_3;
+  const Pack t90 = c_left_shoulder_pan*qd_0;
+  const Pack t91 = t89 + qd_4 + t90;
+  const Pack t92 = t91*c_left_wrist_2;
+  const Pack t93 = t88 - t92;
+  const Pack t94 = t85*s_left_wrist_1;
+  const Pack t95 = t86*c_left_wrist_1;
+  const Pack t96 = t94 - qd_5 + t95;
+  const Pack t97 = t93*(t96*k3);
+  const Pack t98 = qd_1*t90;
+  const Pack t99 = s_left_shoulder_lift*t98 + t84*qd_2;
+  const Pack t100 = t83*qd_2 - c_left_shoulder_lift*t98;
+  const Pack t101 = c_left_elbow*t99 + t85*qd_3 - s_left_elbow*t100;
+  const Pack t102 = t94 + t95;
+  const Pack t103 = s_left_elbow*t99 + c_left_elbow*t100 + t86*qd_3;
+  const Pack t104 = t101*s_left_wrist_1 + t102*qd_4 + c_left_wrist_1*t103;
+  const Pack t105 = c_left_wrist_2*t104 - (qd_5*t93 + t82*s_left_wrist_2);
+  const Pack t106 = k3*t105;
+  const Pack t107 = t91*k31 + t102*k19;
+  const Pack t108 = t91*t91;
+  const Pack t109 = t91*s_left_wrist_2 + t87*c_left_wrist_2;
+  const Pack t110 = s_left_wrist_2*t104 + (t82*c_left_wrist_2 + qd_5*t109);
+  const Pack t111 = t93*k10 + k11*t96;
+  const Pack t112 = t87*qd_4 - t101*c_left_wrist_1 + s_left_wrist_1*t103;
+  const Pack t113 = t110*k32 + (t109*(k21*t96 + t111) + k10*t112);
+  const Pack t114 = qd_6 + t92 - t88;
+  const Pack t115 = -(-t109*s_left_wrist_3 + c_left_wrist_3*t96)*(t114*k32);
+  const Pack t116 = (t109*c_left_wrist_3 + t96*s_left_wrist_3)*(k32*t114);
+  const Pack t117 = qd_2 + t90;
+  const Pack t118 = t83*t83 + t117*t117;
+  const Pack t119 = -s_left_shoulder_pan*k15;
+  const Pack t120 = t56*k34 + k35*t55;
+  const Pack t121 = t118*k33 + (c_left_shoulder_lift*t119 + t120*s_left_shoulder_lift);
+  const Pack t122 = -s_left_elbow*t121;
+  const Pack t123 = s_left_shoulder_lift*t119;
+  const Pack t124 = c_left_shoulder_lift*t120;
+  const Pack t125 = t84*t83 + t82;
+  const Pack t126 = t124 - t123 + t125*k33;
+  const Pack t127 = c_left_elbow*t126;
+  const Pack t128 = t85*t86 + t82;
+  const Pack t129 = t122 + t127 + k36*t128;
+  const Pack t130 = t89 + t90;
+  const Pack t131 = t130*t130 + t86*t86;
+  const Pack t132 = t131*k36 + c_left_elbow*t121 + s_left_elbow*t126;
+  const Pack t133 = t102*t91;
+  const Pack t134 = t96*t96;
+  const Pack t135 = t134*k10 - t93*t111 - t115*c_left_wrist_3 + t116*s_left_wrist_3 + k21*t105
+      + k6*(t133*k30 - c_left_wrist_1*t129 + t132*s_left_wrist_1 - k30*t104);
+  const Pack t136 = t117*t84;
+  const Pack t137 = (t99*k33 + c_left_shoulder_pan*k15) + k33*t136;
+  const Pack t138 = t85*t130;
+  const Pack t139 = k36*t101 + k36*t138;
+  const Pack t140 = (t97 + t106)*k30 + (t102*t107 + t108*k20 + k18*t104 + k5*(t137 + t139)) + t113*s_left_wrist_2
+      + t135*c_left_wrist_2;
+  const Pack t141 = t130*k38 + t85*k23;
+  const Pack t142 = t87*t87;
+  const Pack t143 = s_left_wrist_1*t129;
+  const Pack t144 = t87*t91;
+  const Pack t145 = c_left_wrist_1*t132;
+  const Pack t146 = ((t109*(k10*t96) + ((t110*k10 + t116*c_left_wrist_3) + t93*k21*t109)) + k39*t112)
+      + ((t137 + t139 + (t142 + t102*t102)*k30)*s_left_wrist_2 + (t143 - t144*k30 + t145 + k30*t112)*c_left_wrist_2)*k3;
+  const Pack t147 = t115*s_left_wrist_3;
+  const Pack t148 = k3*(t134 + t109*t109);
+  const Pack t149 = -t148*s_left_wrist_2;
+  const Pack t150 = k3*(t112 + t93*t109);
+  const Pack t151 = c_left_wrist_2*t150;
+  const Pack t152 = t82*k19 + t87*(k40*t91 + t107) + t147 + k30*(t149 + t151) + t146;
+  const Pack t153 = t82*k23 + t141*t86 + t103*k37 + t140*c_left_wrist_1 + s_left_wrist_1*t152;
+  const Pack t154 = k5*t133 + k5*t104;
+  const Pack t155 = t148*c_left_wrist_2 + t150*s_left_wrist_2;
+  const Pack t156 = t130*k23 + t85*k37;
+  const Pack t157 = t85*t141 - t130*t156 + k2*t137 + k36*(t154 + t155) + t140*s_left_wrist_1 - c_left_wrist_1*t152;
+  const Pack t158 = t84*k42 + t117*k43;
+  const Pack t159 = t82*k41 + k1*t100 - t83*t158 - c_left_elbow*t153 + s_left_elbow*t157;
+  const Pack t160 = k2*t101 + t154;
+  const Pack t161 = k29*t136 + t160;
+  const Pack t162 = k2*t138 + t155;
+  const Pack t163 = t162 + k29*t99;
+  const Pack t164 = t117*k42 + t84*k45;
+  const Pack t165 = (t162 + t160)*k33 + (c_left_shoulder_pan*k46 - t117*t164 + t84*t158) + c_left_elbow*t157
+      + s_left_elbow*t153;
+  const Pack t166 = k47*t90 + qd_1*k48;
+  const Pack t167 = qd_1*qd_1;
+  const Pack t168 = (c_left_shoulder_lift*t159 + (k44*t55 + t167*k47 + (-t166 + qd_1*k49)*t90 + k34*(t161 + t163))
+                     + t165*s_left_shoulder_lift)*s_left_shoulder_pan;
+  const Pack t169 = t4*k50 + t3*k43;
+  const Pack t170 = k51*t13 + t23*k19;
+  const Pack t171 = t3*t4;
+  const Pack t172 = c_right_shoulder_pan*k15 - t171*k7;
+  const Pack t173 = k14*t24 + t172;
+  const Pack t174 = t8*t10;
+  const Pack t175 = t19*k7;
+  const Pack t176 = t174*k14 + t175;
+  const Pack t177 = (k11*t38 - t50*s_right_wrist_3) + k6*(c_right_wrist_2*(t11*t52 - t70 + t69 + t38*k13)
+                                                          - (t173 + t176 - (t30 + t23*t23)*k13)*s_right_wrist_2);
+  const Pack t178 = k21*t37 + ((t71*k10 + c_right_wrist_3*t67) + t33*(t28*k10));
+  const Pack t179 = (t170 + k18*t13)*t11 + k19*t16 + (t36 + t40)*k13 + t178 + t177;
+  const Pack t180 = c_right_wrist_2*t68 + (t25*k18 + (k19*t31 - t170*t23) + k5*(t173 + t176) - (t27 + t29)*k13
+                                           + s_right_wrist_2*t73);
+  const Pack t181 = t10*k23 + t8*k52;
+  const Pack t182 = s_right_wrist_1*t179 + (t16*k23 + t6*t181 + t20*k24) + c_right_wrist_1*t180;
+  const Pack t183 = (-c_right_wrist_2*t35 + k5*t13*t23) + s_right_wrist_2*t39;
+  const Pack t184 = k5*t25;
+  const Pack t185 = s_right_wrist_1*t180 + ((t172 + t175)*k2 - t10*t181 + t75*t8 + (t183 + t184)*k14)
+      - c_right_wrist_1*t179;
+  const Pack t186 = (t174*k2 + k2*t24) + t184;
+  const Pack t187 = k46*c_right_shoulder_pan - t3*t5 - t169*t4 + k7*(t183 + t186) + t182*s_right_elbow
+      + c_right_elbow*t185;
+  const Pack t188 = t1*t169 + t16*k50 + k1*t18 - s_right_elbow*t185 + t182*c_right_elbow;
+  const Pack t189 = t171*k25 + (t19*k29 + t186);
+  const Pack t190 = qd_7*qd_7;
+  const Pack t191 = (s_right_shoulder_lift*t187 + (t2*(t78 + qd_7*k49) + (t190*k53 + k54*t55) + k17*(t189 + t183))
+                     - c_right_shoulder_lift*t188)*s_right_shoulder_pan;
+  const Pack t192 = k55*t55;
+  const Pack t193 = t149 + k5*(t87*t102 + t82) + t151;
+  const Pack t194 = t193*s_left_wrist_1;
+  const Pack t195 = t97 + k4*(t108 + t142) + t106;
+  const Pack t196 = c_left_wrist_1*t195;
+  const Pack t197 = k2*t128 + t194 + t196;
+  const Pack t198 = t131*k2 + t193*c_left_wrist_1 - s_left_wrist_1*t195;
+  const Pack t199 = c_left_shoulder_lift*(k29*t118 - s_left_elbow*t197 + t198*c_left_elbow);
+  const Pack t200 = c_left_elbow*t197;
+  const Pack t201 = t198*s_left_elbow;
+  const Pack t202 = -(t200 + t125*k29 + t201)*s_left_shoulder_lift;
+  const Pack t203 = c_left_shoulder_pan*(c_left_shoulder_pan*t192*s_left_shoulder_pan + t199 + t202)
+      + s_left_shoulder_pan*(t161 + k55*(t167 + t55*(s_left_shoulder_pan*s_left_shoulder_pan)) + t163);
+  const Pack t204 = t200 + t201;
+  const Pack t205 = t143 + t145;
+  const Pack t206 = t123 - t124;
+  const Pack t207 = t164*t83;
+  const Pack t208 = t194 + t196;
+  const Pack t209 = t122 + t127;
+  const Pack t210 = t86*t156;
+  const Pack t211 = t135*s_left_wrist_2;
+  const Pack t212 = t113*c_left_wrist_2;
+  const Pack t213 = t100*k41 + (k29*t206 + t81*(t166 + k56*qd_1)) + t207 + t210 + k22*t103 + t209*k57
+      + t87*(t102*k40 + t91*k19) + k20*t112 + t205*k4 - t212 - k36*t208 + t211 - t204*k33 + (t199 + t202)*k34;
+  const Pack t214 = -(t189 + (s_right_shoulder_pan*s_right_shoulder_pan*t55 + t190)*k58 + t183)*s_right_shoulder_pan
+      + c_right_shoulder_pan*(t79 + c_right_shoulder_pan*t192*s_right_shoulder_pan + t80);
+  const Pack t215 = t55*k49;
+  const Pack t216 = ((-t211 + (k5*t205 + t112*k19)) + t87*k18*t102) + (t212 + k20*t144);
+  const Pack t217 = k2*t209 + ((k36*t208 + (t103*k23 - t210)) + t216);
+  store(h + 0 * stride, k16*t214 - c_right_shoulder_pan*(t77 + ((k26*qd_7 + t78)*t0 + k17*(t79 + t80)))
+        + (k35*t203 + c_left_shoulder_pan*t213) + (t168 + t191));
+  store(h + 1 * stride, -(s_left_shoulder_pan*(k59 + c_left_shoulder_pan*t215) - c_left_shoulder_lift*t165
+                          + t159*s_left_shoulder_lift));
+  store(h + 2 * stride, -(t82*k60 + k25*t206 - t207 + k42*t100 + t204*k33 + t217));
+  store(h + 3 * stride, -(t82*k61 + t217));
+  store(h + 4 * stride, -(t82*k31 + t216));
+  store(h + 5 * stride, t146 + t147);
+  store(h + 6 * stride, -t110*k32);
+  store(h + 7 * stride, -(s_right_shoulder_pan*(k62 + t215*c_right_shoulder_pan) + c_right_shoulder_lift*t187
+                          + s_right_shoulder_lift*t188));
+  store(h + 8 * stride, t77 + k60*t16);
+  store(h + 9 * stride, k61*t16 + t76);
+  store(h + 10 * stride, k31*t16 + t74);
+  store(h + 11 * stride, -(t177 + t178));
+  store(h + 12 * stride, t72);
+}
+}  // namespace block
+
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+void bias(std::size_t n, const double* q, const double* qd, double* h) noexcept {
+  const std::size_t stride = padded(n);
+#ifndef NDEBUG
+  assert(!overlap(h, (kDof) * stride, q, (kNq) * stride));
+  assert(!overlap(h, (kDof) * stride, qd, (kDof) * stride));
+#endif
+  for (std::size_t i = 0; i < stride; i += kLanes) block::bias(q + i, qd + i, h + i, stride);
+}
+
+namespace block {
 // inverse_dynamics_derivatives() on the kLanes states at the arrays' starts; rows `stride` apart.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd, std::size_t stride) noexcept {

@@ -80,6 +80,12 @@ inline Vector forward_dynamics(const Configuration& q, const Vector& qd, const V
   return qdd;
 }
 
+inline Vector bias(const Configuration& q, const Vector& qd) noexcept {
+  Vector h;
+  bias(q.data(), qd.data(), h.data());
+  return h;
+}
+
 }  // namespace dual_ur3
 
 namespace dual_ur3 {
@@ -144,6 +150,14 @@ inline void inverse_dynamics(std::size_t n, const States& q, const States& qd, c
   eigen_assert(qdd.rows() == rows && qdd.cols() == kDof);
   if (tau.rows() != rows || tau.cols() != kDof) tau.resize(rows, kDof);
   inverse_dynamics(n, q.data(), qd.data(), qdd.data(), tau.data());
+}
+
+inline void bias(std::size_t n, const States& q, const States& qd, States& h) {
+  const auto rows = static_cast<Eigen::Index>(padded(n));
+  eigen_assert(q.rows() == rows && q.cols() == kNq);
+  eigen_assert(qd.rows() == rows && qd.cols() == kDof);
+  if (h.rows() != rows || h.cols() != kDof) h.resize(rows, kDof);
+  bias(n, q.data(), qd.data(), h.data());
 }
 
 inline void inverse_dynamics_derivatives(std::size_t n, const States& q, const States& qd, const States& qdd,

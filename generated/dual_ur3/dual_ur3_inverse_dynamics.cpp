@@ -382,6 +382,340 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   tau[12] = t87;  // right_wrist_3
 }
 
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
+void bias(const double* q, const double* qd, double* h) noexcept {
+  constexpr double k0 = 0.10661682782000001;  // from right_elbow.origin.x, left_forearm.com.z
+  constexpr double k1 = 0.24466753376000006;  // from left_upper_arm.Ixx, left_upper_arm.mass, ...
+  constexpr double k2 = -0.64748680000000003;  // from left_wrist_1.origin.x, left_wrist_3.mass, ...
+  constexpr double k3 = 0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
+  constexpr double k4 = -0.099693100000000007;  // from left_wrist_1.com.y, left_wrist_1.mass
+  constexpr double k5 = 0.099693100000000007;  // from left_wrist_1.com.y, left_wrist_1.mass, ...
+  constexpr double k6 = -0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass
+  constexpr double k7 = -0.24360000000000001;  // right_elbow.origin.x
+  constexpr double k8 = 0.0067000000000000002;  // right_wrist_3.Izz
+  constexpr double k9 = -0.0080805502100000093;  // from left_wrist_2.Iyy, left_wrist_2.mass, left_wrist_3.mass
+  constexpr double k10 = 0.0020659735649999999;  // from left_wrist_2.com.y, left_wrist_2.com.z, ...
+  constexpr double k11 = -0.12228055021000001;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy
+  constexpr double k12 = -0.0020659735649999999;  // from left_wrist_2.com.y, left_wrist_2.com.z
+  constexpr double k13 = 0.11235000000000001;  // right_wrist_2.origin.z
+  constexpr double k14 = -0.2132;  // right_wrist_1.origin.x
+  constexpr double k15 = -9.8100000000000005;  // gravity.z
+  constexpr double k16 = -0.20000000000000001;  // right_shoulder_pan.origin.y
+  constexpr double k17 = 0.15190000000000001;  // right_shoulder_lift.origin.z
+  constexpr double k18 = 0.12205250758500001;  // from left_wrist_1.Iyy, left_wrist_1.mass, left_wrist_3.mass, ...
+  constexpr double k19 = 0.011200519785000002;  // from left_wrist_1.com.y, left_wrist_1.com.z, ...
+  constexpr double k20 = -0.011200519785000002;  // from left_wrist_1.com.y, left_wrist_1.com.z
+  constexpr double k21 = 0.0080805502100000093;  // from left_wrist_2.Iyy, left_wrist_2.mass, left_wrist_3.mass, ...
+  constexpr double k22 = 0.051978537660000004;  // from left_wrist_1.origin.x, left_wrist_1.com.z
+  constexpr double k23 = -0.051978537660000004;  // from left_wrist_1.origin.x, left_wrist_1.com.z, ...
+  constexpr double k24 = 0.12631826575999999;  // from left_forearm.Ixx, left_forearm.mass, left_wrist_3.mass, ...
+  constexpr double k25 = 1.2132016000000001;  // from left_elbow.origin.x, left_wrist_3.mass
+  constexpr double k26 = 0.79127894241749996;  // from left_shoulder.Iyy, left_wrist_1.mass, left_wrist_3.mass, ...
+  constexpr double k27 = 0.098788347280000008;  // from right_shoulder_lift.origin.z, left_forearm.com.z, ...
+  constexpr double k28 = 1.5585593646875;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k29 = -1.2132016000000001;  // from left_elbow.origin.x, left_wrist_3.mass, ...
+  constexpr double k30 = 0.11235000000000001;  // left_wrist_2.origin.z
+  constexpr double k31 = 0.245552507585;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k32 = 0.0067000000000000002;  // left_wrist_3.Izz
+  constexpr double k33 = -0.24360000000000001;  // left_elbow.origin.x
+  constexpr double k34 = 0.15190000000000001;  // left_shoulder_lift.origin.z
+  constexpr double k35 = 0.20000000000000001;  // left_shoulder_pan.origin.y
+  constexpr double k36 = -0.2132;  // left_wrist_1.origin.x
+  constexpr double k37 = -0.12631826575999999;  // from left_forearm.Ixx, left_forearm.mass, left_wrist_3.mass
+  constexpr double k38 = 0.33381826576000001;  // from left_forearm.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k39 = 0.12228055021000001;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy, ...
+  constexpr double k40 = -0.12205250758500001;  // from left_wrist_1.Iyy, left_wrist_1.mass, left_wrist_3.mass
+  constexpr double k41 = 0.10661682782000001;  // from left_elbow.origin.x, left_forearm.com.z
+  constexpr double k42 = -0.10661682782000001;  // from left_elbow.origin.x, left_forearm.com.z, ...
+  constexpr double k43 = 1.21356753376;  // from left_upper_arm.mass, left_wrist_3.mass, ...
+  constexpr double k44 = -0.13007024;  // from left_shoulder_pan.origin.y, left_forearm.com.z
+  constexpr double k45 = -0.24466753376000006;  // from left_upper_arm.Ixx, left_upper_arm.mass
+  constexpr double k46 = 11.901507696000001;  // from gravity.z, left_elbow.origin.x, left_wrist_3.mass
+  constexpr double k47 = 0.098788347280000008;  // from left_shoulder_lift.origin.z, left_forearm.com.z, ...
+  constexpr double k48 = -1.5585593646875;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass
+  constexpr double k49 = 1.0016593646875001;  // from left_shoulder.Iyy, left_wrist_1.mass, left_wrist_3.mass, ...
+  constexpr double k50 = -0.10661682782000001;  // from right_elbow.origin.x, left_forearm.com.z, ...
+  constexpr double k51 = -0.245552507585;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass
+  constexpr double k52 = -0.33381826576000001;  // from right_forearm.mass, left_wrist_3.mass
+  constexpr double k53 = -0.098788347280000008;  // from right_shoulder_lift.origin.z, left_forearm.com.z
+  constexpr double k54 = 0.13007024;  // from right_shoulder_pan.origin.y, left_forearm.com.z
+  constexpr double k55 = 0.65035120000000002;  // from left_forearm.com.z, left_forearm.mass, ...
+  constexpr double k56 = -0.79127894241749996;  // from left_upper_arm.mass, left_wrist_3.mass, ...
+  constexpr double k57 = 0.64748680000000003;  // from left_wrist_1.origin.x, left_wrist_3.mass
+  constexpr double k58 = -0.65035120000000002;  // from left_forearm.com.z, left_forearm.mass
+  constexpr double k59 = 6.3799452720000005;  // from left_forearm.com.z, left_forearm.mass, gravity.z
+  constexpr double k60 = 1.792938307105;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k61 = 0.57937077334499998;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k62 = -6.3799452720000005;  // from gravity.z, left_forearm.com.z, left_forearm.mass
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9], q[10], q[11], q[12]});
+  const double s_left_shoulder_pan = sc.s[0], c_left_shoulder_pan = sc.c[0];
+  const double s_left_shoulder_lift = sc.s[1], c_left_shoulder_lift = sc.c[1];
+  const double s_left_elbow = sc.s[2], c_left_elbow = sc.c[2];
+  const double s_left_wrist_1 = sc.s[3], c_left_wrist_1 = sc.c[3];
+  const double s_left_wrist_2 = sc.s[4], c_left_wrist_2 = sc.c[4];
+  const double s_left_wrist_3 = sc.s[5], c_left_wrist_3 = sc.c[5];
+  const double s_right_shoulder_pan = sc.s[6], c_right_shoulder_pan = sc.c[6];
+  const double s_right_shoulder_lift = sc.s[7], c_right_shoulder_lift = sc.c[7];
+  const double s_right_elbow = sc.s[8], c_right_elbow = sc.c[8];
+  const double s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
+  const double s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
+  const double s_right_wrist_3 = sc.s[11], c_right_wrist_3 = sc.c[11];
+  const double t0 = s_right_shoulder_pan*qd[0];
+  const double t1 = c_right_shoulder_lift*qd[7] - t0*s_right_shoulder_lift;
+  const double t2 = c_right_shoulder_pan*qd[0];
+  const double t3 = t2 - qd[8];
+  const double t4 = qd[7]*s_right_shoulder_lift + c_right_shoulder_lift*t0;
+  const double t5 = t3*k0 + k1*t4;
+  const double t6 = t1*c_right_elbow - s_right_elbow*t4;
+  const double t7 = -t2 + qd[9];
+  const double t8 = t7 + qd[8];
+  const double t9 = t6*t6 + t8*t8;
+  const double t10 = t1*s_right_elbow + c_right_elbow*t4;
+  const double t11 = s_right_wrist_1*t6 + c_right_wrist_1*t10;
+  const double t12 = -t11*s_right_wrist_2;
+  const double t13 = t7 + (qd[8] + qd[10]);
+  const double t14 = c_right_wrist_2*t13;
+  const double t15 = t12 + t14;
+  const double t16 = qd[7]*t0;
+  const double t17 = t2*qd[7];
+  const double t18 = t1*qd[8] + c_right_shoulder_lift*t17;
+  const double t19 = s_right_shoulder_lift*t17 + qd[8]*t4;
+  const double t20 = qd[9]*t6 + c_right_elbow*t18 - t19*s_right_elbow;
+  const double t21 = s_right_wrist_1*t10;
+  const double t22 = -c_right_wrist_1*t6;
+  const double t23 = t21 + t22;
+  const double t24 = qd[9]*t10 + s_right_elbow*t18 + t19*c_right_elbow;
+  const double t25 = t23*qd[10] - c_right_wrist_1*t20 + s_right_wrist_1*t24;
+  const double t26 = t15*qd[11] + s_right_wrist_2*t16 - t25*c_right_wrist_2;
+  const double t27 = t26*k3;
+  const double t28 = t21 + qd[11] + t22;
+  const double t29 = t15*(t28*k3);
+  const double t30 = t11*t11;
+  const double t31 = t13*t13;
+  const double t32 = t27 + (t29 + k4*(t30 + t31));
+  const double t33 = s_right_wrist_2*t13 + c_right_wrist_2*t11;
+  const double t34 = t28*t28;
+  const double t35 = (t33*t33 + t34)*k3;
+  const double t36 = t35*s_right_wrist_2;
+  const double t37 = t33*t15;
+  const double t38 = t11*qd[10] + s_right_wrist_1*t20 + c_right_wrist_1*t24;
+  const double t39 = t37*k3 + k6*t38;
+  const double t40 = c_right_wrist_2*t39;
+  const double t41 = t36 + k5*(t23*t11 + t16) + t40;
+  const double t42 = k2*t9 - s_right_wrist_1*t32 - c_right_wrist_1*t41;
+  const double t43 = -t42*s_right_elbow;
+  const double t44 = t41*s_right_wrist_1;
+  const double t45 = -c_right_wrist_1*t32;
+  const double t46 = t10*t6 + t16;
+  const double t47 = t44 + t46*k2 + t45;
+  const double t48 = t47*c_right_elbow;
+  const double t49 = t12 + (t14 + qd[12]);
+  const double t50 = t49*k8*(t28*c_right_wrist_3 + t33*s_right_wrist_3);
+  const double t51 = t15*k10 + k11*t28;
+  const double t52 = -t13*k13;
+  const double t53 = k15*s_right_shoulder_pan;
+  const double t54 = s_right_shoulder_lift*t53;
+  const double t55 = qd[0]*qd[0];
+  const double t56 = qd[0]*qd[0];
+  const double t57 = -k16*t55 + t56*k17;
+  const double t58 = c_right_shoulder_lift*t57;
+  const double t59 = t1*t4 + t16;
+  const double t60 = t54 - t58 + k7*t59;
+  const double t61 = t60*c_right_elbow;
+  const double t62 = t1*t1 + t3*t3;
+  const double t63 = t62*k7 + (c_right_shoulder_lift*t53 + t57*s_right_shoulder_lift);
+  const double t64 = s_right_elbow*t63;
+  const double t65 = t46*k14 + t61 + t64;
+  const double t66 = k14*t9 - t60*s_right_elbow + c_right_elbow*t63;
+  const double t67 = -t49*k8*(-t28*s_right_wrist_3 + t33*c_right_wrist_3);
+  const double t68 = t50*c_right_wrist_3 + (t15*t51 + k12*t34) + s_right_wrist_3*t67 + k9*t26
+      + (t23*t52 + c_right_wrist_1*t65 + s_right_wrist_1*t66 + t25*k13)*k3;
+  const double t69 = c_right_wrist_1*t66;
+  const double t70 = s_right_wrist_1*t65;
+  const double t71 = c_right_wrist_2*t16 - t33*qd[11] + t25*s_right_wrist_2;
+  const double t72 = t71*k8;
+  const double t73 = k12*t38 + t33*(t51 + t28*k21) + t72;
+  const double t74 = -s_right_wrist_2*t68 + ((t23*k18*t11 + t11*(t13*k19))
+                                             + (k5*(-t69 + t70) + (k20*t38 + c_right_wrist_2*t73)));
+  const double t75 = t8*k23 + t10*k24;
+  const double t76 = ((t74 + t20*k22) + (t61 + t64)*k2) + ((t44 + t45)*k14 + t75*t6);
+  const double t77 = (t1*t5 + ((t43 + t48)*k7 + t76)) + (k0*t18 + (-t54 + t58)*k25);
+  const double t78 = t2*k27 + qd[7]*k28;
+  const double t79 = (t42*c_right_elbow + t62*k29 + t47*s_right_elbow)*c_right_shoulder_lift;
+  const double t80 = (t43 + k29*t59 + t48)*s_right_shoulder_lift;
+  const double t81 = s_left_shoulder_pan*qd[0];
+  const double t82 = qd[1]*t81;
+  const double t83 = qd[1]*c_left_shoulder_lift + t81*s_left_shoulder_lift;
+  const double t84 = c_left_shoulder_lift*t81 - qd[1]*s_left_shoulder_lift;
+  const double t85 = -s_left_elbow*t83 + t84*c_left_elbow;
+  const double t86 = c_left_elbow*t83 + t84*s_left_elbow;
+  const double t87 = -t85*c_left_wrist_1 + t86*s_left_wrist_1;
+  const double t88 = t87*s_left_wrist_2;
+  const double t89 = qd[2] + qd[3];
+  const double t90 = c_left_shoulder_pan*qd[0];
+  const double t91 = t89 + qd[4] + t90;
+  const double t92 = t91*c_left_wrist_2;
+  const double t93 = t88 - t92;
+  const double t94 = t85*s_left_wrist_1;
+  const double t95 = t86*c_left_wrist_1;
+  const double t96 = t94 - qd[5] + t95;
+  const double t97 = t93*(t96*k3);
+  const double t98 = qd[1]*t90;
+  const double t99 = s_left_shoulder_lift*t98 + t84*qd[2];
+  const double t100 = t83*qd[2] - c_left_shoulder_lift*t98;
+  const double t101 = c_left_elbow*t99 + t85*qd[3] - s_left_elbow*t100;
+  const double t102 = t94 + t95;
+  const double t103 = s_left_elbow*t99 + c_left_elbow*t100 + t86*qd[3];
+  const double t104 = t101*s_left_wrist_1 + t102*qd[4] + c_left_wrist_1*t103;
+  const double t105 = c_left_wrist_2*t104 - (qd[5]*t93 + t82*s_left_wrist_2);
+  const double t106 = k3*t105;
+  const double t107 = t91*k31 + t102*k19;
+  const double t108 = t91*t91;
+  const double t109 = t91*s_left_wrist_2 + t87*c_left_wrist_2;
+  const double t110 = s_left_wrist_2*t104 + (t82*c_left_wrist_2 + qd[5]*t109);
+  const double t111 = t93*k10 + k11*t96;
+  const double t112 = t87*qd[4] - t101*c_left_wrist_1 + s_left_wrist_1*t103;
+  const double t113 = t110*k32 + (t109*(k21*t96 + t111) + k10*t112);
+  const double t114 = qd[6] + t92 - t88;
+  const double t115 = -(-t109*s_left_wrist_3 + c_left_wrist_3*t96)*(t114*k32);
+  const double t116 = (t109*c_left_wrist_3 + t96*s_left_wrist_3)*(k32*t114);
+  const double t117 = qd[2] + t90;
+  const double t118 = t83*t83 + t117*t117;
+  const double t119 = -s_left_shoulder_pan*k15;
+  const double t120 = t56*k34 + k35*t55;
+  const double t121 = t118*k33 + (c_left_shoulder_lift*t119 + t120*s_left_shoulder_lift);
+  const double t122 = -s_left_elbow*t121;
+  const double t123 = s_left_shoulder_lift*t119;
+  const double t124 = c_left_shoulder_lift*t120;
+  const double t125 = t84*t83 + t82;
+  const double t126 = t124 - t123 + t125*k33;
+  const double t127 = c_left_elbow*t126;
+  const double t128 = t85*t86 + t82;
+  const double t129 = t122 + t127 + k36*t128;
+  const double t130 = t89 + t90;
+  const double t131 = t130*t130 + t86*t86;
+  const double t132 = t131*k36 + c_left_elbow*t121 + s_left_elbow*t126;
+  const double t133 = t102*t91;
+  const double t134 = t96*t96;
+  const double t135 = t134*k10 - t93*t111 - t115*c_left_wrist_3 + t116*s_left_wrist_3 + k21*t105
+      + k6*(t133*k30 - c_left_wrist_1*t129 + t132*s_left_wrist_1 - k30*t104);
+  const double t136 = t117*t84;
+  const double t137 = (t99*k33 + c_left_shoulder_pan*k15) + k33*t136;
+  const double t138 = t85*t130;
+  const double t139 = k36*t101 + k36*t138;
+  const double t140 = (t97 + t106)*k30 + (t102*t107 + t108*k20 + k18*t104 + k5*(t137 + t139)) + t113*s_left_wrist_2
+      + t135*c_left_wrist_2;
+  const double t141 = t130*k38 + t85*k23;
+  const double t142 = t87*t87;
+  const double t143 = s_left_wrist_1*t129;
+  const double t144 = t87*t91;
+  const double t145 = c_left_wrist_1*t132;
+  const double t146 = ((t109*(k10*t96) + ((t110*k10 + t116*c_left_wrist_3) + t93*k21*t109)) + k39*t112)
+      + ((t137 + t139 + (t142 + t102*t102)*k30)*s_left_wrist_2 + (t143 - t144*k30 + t145 + k30*t112)*c_left_wrist_2)*k3;
+  const double t147 = t115*s_left_wrist_3;
+  const double t148 = k3*(t134 + t109*t109);
+  const double t149 = -t148*s_left_wrist_2;
+  const double t150 = k3*(t112 + t93*t109);
+  const double t151 = c_left_wrist_2*t150;
+  const double t152 = t82*k19 + t87*(k40*t91 + t107) + t147 + k30*(t149 + t151) + t146;
+  const double t153 = t82*k23 + t141*t86 + t103*k37 + t140*c_left_wrist_1 + s_left_wrist_1*t152;
+  const double t154 = k5*t133 + k5*t104;
+  const double t155 = t148*c_left_wrist_2 + t150*s_left_wrist_2;
+  const double t156 = t130*k23 + t85*k37;
+  const double t157 = t85*t141 - t130*t156 + k2*t137 + k36*(t154 + t155) + t140*s_left_wrist_1 - c_left_wrist_1*t152;
+  const double t158 = t84*k42 + t117*k43;
+  const double t159 = t82*k41 + k1*t100 - t83*t158 - c_left_elbow*t153 + s_left_elbow*t157;
+  const double t160 = k2*t101 + t154;
+  const double t161 = k29*t136 + t160;
+  const double t162 = k2*t138 + t155;
+  const double t163 = t162 + k29*t99;
+  const double t164 = t117*k42 + t84*k45;
+  const double t165 = (t162 + t160)*k33 + (c_left_shoulder_pan*k46 - t117*t164 + t84*t158) + c_left_elbow*t157
+      + s_left_elbow*t153;
+  const double t166 = k47*t90 + qd[1]*k48;
+  const double t167 = qd[1]*qd[1];
+  const double t168 = (c_left_shoulder_lift*t159 + (k44*t55 + t167*k47 + (-t166 + qd[1]*k49)*t90 + k34*(t161 + t163))
+                       + t165*s_left_shoulder_lift)*s_left_shoulder_pan;
+  const double t169 = t4*k50 + t3*k43;
+  const double t170 = k51*t13 + t23*k19;
+  const double t171 = t3*t4;
+  const double t172 = c_right_shoulder_pan*k15 - t171*k7;
+  const double t173 = k14*t24 + t172;
+  const double t174 = t8*t10;
+  const double t175 = t19*k7;
+  const double t176 = t174*k14 + t175;
+  const double t177 = (k11*t38 - t50*s_right_wrist_3) + k6*(c_right_wrist_2*(t11*t52 - t70 + t69 + t38*k13)
+                                                            - (t173 + t176 - (t30 + t23*t23)*k13)*s_right_wrist_2);
+  const double t178 = k21*t37 + ((t71*k10 + c_right_wrist_3*t67) + t33*(t28*k10));
+  const double t179 = (t170 + k18*t13)*t11 + k19*t16 + (t36 + t40)*k13 + t178 + t177;
+  const double t180 = c_right_wrist_2*t68 + (t25*k18 + (k19*t31 - t170*t23) + k5*(t173 + t176) - (t27 + t29)*k13
+                                             + s_right_wrist_2*t73);
+  const double t181 = t10*k23 + t8*k52;
+  const double t182 = s_right_wrist_1*t179 + (t16*k23 + t6*t181 + t20*k24) + c_right_wrist_1*t180;
+  const double t183 = (-c_right_wrist_2*t35 + k5*t13*t23) + s_right_wrist_2*t39;
+  const double t184 = k5*t25;
+  const double t185 = s_right_wrist_1*t180 + ((t172 + t175)*k2 - t10*t181 + t75*t8 + (t183 + t184)*k14)
+      - c_right_wrist_1*t179;
+  const double t186 = (t174*k2 + k2*t24) + t184;
+  const double t187 = k46*c_right_shoulder_pan - t3*t5 - t169*t4 + k7*(t183 + t186) + t182*s_right_elbow
+      + c_right_elbow*t185;
+  const double t188 = t1*t169 + t16*k50 + k1*t18 - s_right_elbow*t185 + t182*c_right_elbow;
+  const double t189 = t171*k25 + (t19*k29 + t186);
+  const double t190 = qd[7]*qd[7];
+  const double t191 = (s_right_shoulder_lift*t187 + (t2*(t78 + qd[7]*k49) + (t190*k53 + k54*t55) + k17*(t189 + t183))
+                       - c_right_shoulder_lift*t188)*s_right_shoulder_pan;
+  const double t192 = k55*t55;
+  const double t193 = t149 + k5*(t87*t102 + t82) + t151;
+  const double t194 = t193*s_left_wrist_1;
+  const double t195 = t97 + k4*(t108 + t142) + t106;
+  const double t196 = c_left_wrist_1*t195;
+  const double t197 = k2*t128 + t194 + t196;
+  const double t198 = t131*k2 + t193*c_left_wrist_1 - s_left_wrist_1*t195;
+  const double t199 = c_left_shoulder_lift*(k29*t118 - s_left_elbow*t197 + t198*c_left_elbow);
+  const double t200 = c_left_elbow*t197;
+  const double t201 = t198*s_left_elbow;
+  const double t202 = -(t200 + t125*k29 + t201)*s_left_shoulder_lift;
+  const double t203 = c_left_shoulder_pan*(c_left_shoulder_pan*t192*s_left_shoulder_pan + t199 + t202)
+      + s_left_shoulder_pan*(t161 + k55*(t167 + t55*(s_left_shoulder_pan*s_left_shoulder_pan)) + t163);
+  const double t204 = t200 + t201;
+  const double t205 = t143 + t145;
+  const double t206 = t123 - t124;
+  const double t207 = t164*t83;
+  const double t208 = t194 + t196;
+  const double t209 = t122 + t127;
+  const double t210 = t86*t156;
+  const double t211 = t135*s_left_wrist_2;
+  const double t212 = t113*c_left_wrist_2;
+  const double t213 = t100*k41 + (k29*t206 + t81*(t166 + k56*qd[1])) + t207 + t210 + k22*t103 + t209*k57
+      + t87*(t102*k40 + t91*k19) + k20*t112 + t205*k4 - t212 - k36*t208 + t211 - t204*k33 + (t199 + t202)*k34;
+  const double t214 = -(t189 + (s_right_shoulder_pan*s_right_shoulder_pan*t55 + t190)*k58 + t183)*s_right_shoulder_pan
+      + c_right_shoulder_pan*(t79 + c_right_shoulder_pan*t192*s_right_shoulder_pan + t80);
+  const double t215 = t55*k49;
+  const double t216 = ((-t211 + (k5*t205 + t112*k19)) + t87*k18*t102) + (t212 + k20*t144);
+  const double t217 = k2*t209 + ((k36*t208 + (t103*k23 - t210)) + t216);
+  h[0] = k16*t214 - c_right_shoulder_pan*(t77 + ((k26*qd[7] + t78)*t0 + k17*(t79 + t80)))
+      + (k35*t203 + c_left_shoulder_pan*t213) + (t168 + t191);
+  h[1] = -(s_left_shoulder_pan*(k59 + c_left_shoulder_pan*t215) - c_left_shoulder_lift*t165
+           + t159*s_left_shoulder_lift);
+  h[2] = -(t82*k60 + k25*t206 - t207 + k42*t100 + t204*k33 + t217);
+  h[3] = -(t82*k61 + t217);
+  h[4] = -(t82*k31 + t216);
+  h[5] = t146 + t147;
+  h[6] = -t110*k32;
+  h[7] = -(s_right_shoulder_pan*(k62 + t215*c_right_shoulder_pan) + c_right_shoulder_lift*t187
+           + s_right_shoulder_lift*t188);
+  h[8] = t77 + k60*t16;
+  h[9] = k61*t16 + t76;
+  h[10] = k31*t16 + t74;
+  h[11] = -(t177 + t178);
+  h[12] = t72;
+}
+
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
 // inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative
 // along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).

@@ -253,6 +253,7 @@ struct Kernels {
     (void)p;
     mobile_ur3::forward_dynamics(q, qd, tau, qdd);
   }
+  static constexpr bool kHasBias = false;
   static constexpr bool kHasInverseDynamicsDerivatives = true;
   static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                            double* dtau_dqd, const Params& p) noexcept {

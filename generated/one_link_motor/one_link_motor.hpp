@@ -148,6 +148,13 @@ inline constexpr KernelInfo kKernelTable[] = {
          {"qdd", true, false, 1, {kDof}}},
      [](const double* const* in, double* const* out, const Params&) noexcept { forward_dynamics(in[0], in[1], in[2],
          out[0]); }},
+    {"bias",
+     "h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of inverse_dynamics at "
+     "qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m revolute, N prismatic; on a floating "
+     "base the first six rows are the wrench on the base).",
+     3,
+     {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"h", true, false, 1, {kDof}}},
+     [](const double* const* in, double* const* out, const Params&) noexcept { bias(in[0], in[1], out[0]); }},
     {"inverse_dynamics_derivatives",
      "dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of inverse_dynamics at (q, qd, qdd). "
      "On a floating base column j < 6 of dtau_dq is the derivative along the base's own axis j (q (+) eps e_j: moved "
@@ -193,7 +200,7 @@ inline constexpr KernelInfo kKernelTable[] = {
      [](const double* const* in, double* const* out, const Params&) noexcept { inverse_kinematics(in[0], out[0],
          out[1]); }},
 };
-inline constexpr int kNumKernels = 20;
+inline constexpr int kNumKernels = 21;
 
 // Uniform binding for generic code: `template <class Model>` uses Model::kDof, Model::Params and
 // these functions, whatever the model.
@@ -276,6 +283,11 @@ struct Kernels {
                                const Params& p) noexcept {
     (void)p;
     one_link_motor::forward_dynamics(q, qd, tau, qdd);
+  }
+  static constexpr bool kHasBias = true;
+  static void bias(const double* q, const double* qd, double* h, const Params& p) noexcept {
+    (void)p;
+    one_link_motor::bias(q, qd, h);
   }
   static constexpr bool kHasInverseDynamicsDerivatives = true;
   static void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,

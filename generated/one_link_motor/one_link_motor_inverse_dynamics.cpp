@@ -17,6 +17,16 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   tau[0] = (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0)) + qdd[0]*k1;  // theta
 }
 
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+void bias(const double* q, const double* qd, double* h) noexcept {
+  (void)q;
+  constexpr double k_f = 0.002;  // theta.viscous+ = theta.viscous- = f
+  const double t0 = k_f*qd[0];
+  h[0] = (qd[0] > 0.0 ? t0 : (-qd[0] > 0.0 ? t0 : 0.0));
+}
+
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
 // inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative
 // along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).

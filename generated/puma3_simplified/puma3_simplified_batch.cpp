@@ -520,6 +520,54 @@ void inverse_dynamics(std::size_t n, const double* q, const double* qd, const do
 }
 
 namespace block {
+// bias() on the kLanes states at the arrays' starts; rows `stride` apart.
+void bias(const double* q, const double* qd, double* h, std::size_t stride) noexcept {
+  constexpr double k0 = 0.5;  // r3 - l3 + l3
+  constexpr double k_g = 9.8100000000000005;  // g
+  constexpr double k2 = 4.9050000000000002;  // g*(r2 - l2 + l2)
+  const Pack q_1 = load(q + 1 * stride);
+  const Pack q_2 = load(q + 2 * stride);
+  const Pack qd_0 = load(qd + 0 * stride);
+  const Pack qd_1 = load(qd + 1 * stride);
+  const Pack qd_2 = load(qd + 2 * stride);
+  const auto sc = sin_cos({q_1, q_2});
+  const Pack s_q2 = sc.s[0], c_q2 = sc.c[0];
+  const Pack s_q3 = sc.s[1], c_q3 = sc.c[1];
+  const Pack t0 = qd_1*qd_0;
+  const Pack t1 = s_q2*t0;
+  const Pack t2 = (c_q2*s_q3 + s_q2*c_q3)*qd_0;
+  const Pack t3 = qd_1 + qd_2;
+  const Pack t4 = t2*t3 + (c_q2*t0*s_q3 + c_q3*t1) + t2*qd_2;
+  const Pack t5 = t1 + 0.25*t4;
+  const Pack t6 = qd_0*qd_0;
+  const Pack t7 = c_q2*(s_q2*t6 + k_g);
+  const Pack t8 = t7*c_q3;
+  const Pack t9 = (s_q2*s_q3 - c_q2*c_q3)*qd_0;
+  const Pack t10 = t2*t9;
+  const Pack t11 = qd_1*qd_1 - s_q2*k_g + c_q2*c_q2*t6;
+  const Pack t12 = t11*s_q3;
+  const Pack t13 = (t8 + t12)*k0;
+  const Pack t14 = -t10*0.25;
+  store(h + 0 * stride, s_q2*s_q3*t5 - c_q2*(2.5*t0*s_q2 + t4*k0 + c_q3*t5));
+  store(h + 1 * stride, c_q2*(k2 + 0.25*t6*s_q2) + t14 + t13
+        - (-(t8 + t12 - t10*k0)*c_q3 + s_q3*(k0*(t9*t9 + t3*t3) - (-t11*c_q3 + t7*s_q3))));
+  store(h + 2 * stride, t13 + t14);
+}
+}  // namespace block
+
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+void bias(std::size_t n, const double* q, const double* qd, double* h) noexcept {
+  const std::size_t stride = padded(n);
+#ifndef NDEBUG
+  assert(!overlap(h, (kDof) * stride, q, (kNq) * stride));
+  assert(!overlap(h, (kDof) * stride, qd, (kDof) * stride));
+#endif
+  for (std::size_t i = 0; i < stride; i += kLanes) block::bias(q + i, qd + i, h + i, stride);
+}
+
+namespace block {
 // inverse_dynamics_derivatives() on the kLanes states at the arrays' starts; rows `stride` apart.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd, std::size_t stride) noexcept {

@@ -38,6 +38,36 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   tau[2] = t16 + qdd[2];  // q3
 }
 
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+void bias(const double* q, const double* qd, double* h) noexcept {
+  constexpr double k0 = 0.5;  // r3 - l3 + l3
+  constexpr double k_g = 9.8100000000000005;  // g
+  constexpr double k2 = 4.9050000000000002;  // g*(r2 - l2 + l2)
+  const auto [s_q2, c_q2] = sin_cos(q[1]);
+  const auto [s_q3, c_q3] = sin_cos(q[2]);
+  const double t0 = qd[1]*qd[0];
+  const double t1 = s_q2*t0;
+  const double t2 = (c_q2*s_q3 + s_q2*c_q3)*qd[0];
+  const double t3 = qd[1] + qd[2];
+  const double t4 = t2*t3 + (c_q2*t0*s_q3 + c_q3*t1) + t2*qd[2];
+  const double t5 = t1 + 0.25*t4;
+  const double t6 = qd[0]*qd[0];
+  const double t7 = c_q2*(s_q2*t6 + k_g);
+  const double t8 = t7*c_q3;
+  const double t9 = (s_q2*s_q3 - c_q2*c_q3)*qd[0];
+  const double t10 = t2*t9;
+  const double t11 = qd[1]*qd[1] - s_q2*k_g + c_q2*c_q2*t6;
+  const double t12 = t11*s_q3;
+  const double t13 = (t8 + t12)*k0;
+  const double t14 = -t10*0.25;
+  h[0] = s_q2*s_q3*t5 - c_q2*(2.5*t0*s_q2 + t4*k0 + c_q3*t5);
+  h[1] = c_q2*(k2 + 0.25*t6*s_q2) + t14 + t13 - (-(t8 + t12 - t10*k0)*c_q3
+                                                 + s_q3*(k0*(t9*t9 + t3*t3) - (-t11*c_q3 + t7*s_q3)));
+  h[2] = t13 + t14;
+}
+
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
 // inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative
 // along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).

@@ -601,6 +601,85 @@ void inverse_dynamics(std::size_t n, const double* q, const double* qd, const do
 }
 
 namespace block {
+// bias() on the kLanes states at the arrays' starts; rows `stride` apart.
+void bias(const double* q, const double* qd, double* h, std::size_t stride) noexcept {
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k1 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k2 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k3 = 5.4028719954658166e-07;  // -KXY - JXZ
+  constexpr double k4 = -0.00010139885195798228;  // KYZ - JYZ
+  constexpr double k5 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
+  constexpr double k6 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
+  constexpr double k8 = -0.5;  // -A2 - A2
+  constexpr double k_C3 = 0.040000000000000001;  // C3
+  constexpr double k10 = 0.00048258700905752191;  // -KXZ + JXY
+  constexpr double k11 = 0.020131708100627924;  // -0.021025*M3 - KXX - JXX + KZZ + JYY + 0.0225*M2
+  constexpr double k12 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3 + (C4 - 0.5*L3)*M3
+  constexpr double k_M3 = 0.33750000000000002;  // M3
+  constexpr double k14 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
+  constexpr double k_A2 = 0.25;  // A2
+  constexpr double k16 = 0.02;  // T2.band_velocity
+  constexpr double k17 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k19 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k20 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k21 = 3.1000000000000001;  // T2.band_slope
+  constexpr double k22 = 0.01;  // D3.band_velocity
+  constexpr double k23 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // D3.viscous+ = D3.viscous- = f3
+  constexpr double k25 = -1.2;  // D3.coulomb-
+  constexpr double k26 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
+  const Pack q_0 = load(q + 0 * stride);
+  const Pack q_1 = load(q + 1 * stride);
+  const Pack q_2 = load(q + 2 * stride);
+  const Pack qd_0 = load(qd + 0 * stride);
+  const Pack qd_1 = load(qd + 1 * stride);
+  const Pack qd_2 = load(qd + 2 * stride);
+  const auto sc = sin_cos({q_0, q_1});
+  const Pack s_T1 = sc.s[0], c_T1 = sc.c[0];
+  const Pack s_T2 = sc.s[1], c_T2 = sc.c[1];
+  const Pack t0 = k_f1*qd_0;
+  const Pack t1 = s_T2*qd_0;
+  const Pack t2 = (c_T2*k3 - k4*s_T2)*qd_0 + qd_1*k5;
+  const Pack t3 = -qd_1*2.0;
+  const Pack t4 = q_2 + k_C3;
+  const Pack t5 = c_T1*k_GRAVITY + (c_T2*(qd_1*k8 + qd_2*2.0) + s_T2*(t3*t4))*qd_0;
+  const Pack t6 = c_T2*qd_0;
+  const Pack t7 = -t6*k10 + qd_1*k4;
+  const Pack t8 = -qd_1*k12*t1 + k_M3*t5;
+  const Pack t9 = -k3*qd_1;
+  const Pack t10 = (-s_T2*k10 + c_T2*k11)*qd_0 + t9;
+  const Pack t11 = select(qd_0, t0 + k1, select(-qd_0, k2 + t0, 0.0))
+      + c_T2*(k6*t5 - t1*t2 + qd_1*(-t7 + qd_0*(s_T2*k11 + c_T2*k10)) + t8*t4)
+      + s_T2*(t2*t6 - c_T1*k14 + qd_1*(t10 - t1*k10) - k_A2*t8);
+  const Pack t12 = qd_1*qd_1;
+  const Pack t13 = (-k_A2*s_T2 + c_T2*t4)*(qd_0*qd_0);
+  const Pack t14 = qd_0*qd_0;
+  const Pack t15 = k_M3*(t12*t4 + c_T2*(t13 - k_GRAVITY*s_T1)) + k6*(t12 + c_T2*c_T2*t14);
+  const Pack t16 = t12*k_A2 + qd_2*t3 + s_T2*(-t13 + k_GRAVITY*s_T1);
+  const Pack t17 = select(qd_1 - k16, k17 + qd_1*k_f2, select(-qd_1 - k16, k19 + qd_1*k20, k21*qd_1)) - c_T2*k14*s_T1
+      - k6*t16 + (s_T2*(-t10 + t9) + c_T2*(-k4*qd_1 + t7))*qd_0 + t15*k_A2 - (-c_T2*(k6*t14)*s_T2 + k_M3*t16)*t4;
+  const Pack t18 = k_f3*qd_2;
+  store(h + 0 * stride, t11);
+  store(h + 1 * stride, t17);
+  store(h + 2 * stride, -t15 + select(-k22 + qd_2, k23 + t18, select(-k22 - qd_2, t18 + k25, k26*qd_2)));
+}
+}  // namespace block
+
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+void bias(std::size_t n, const double* q, const double* qd, double* h) noexcept {
+  const std::size_t stride = padded(n);
+#ifndef NDEBUG
+  assert(!overlap(h, (kDof) * stride, q, (kNq) * stride));
+  assert(!overlap(h, (kDof) * stride, qd, (kDof) * stride));
+#endif
+  for (std::size_t i = 0; i < stride; i += kLanes) block::bias(q + i, qd + i, h + i, stride);
+}
+
+namespace block {
 // inverse_dynamics_derivatives() on the kLanes states at the arrays' starts; rows `stride` apart.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd, std::size_t stride) noexcept {

@@ -69,6 +69,70 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   tau[2] = (-k21 + qd[2] > 0.0 ? k22 + t18 : (-k21 - qd[2] > 0.0 ? t18 + k24 : k25*qd[2])) - t16;  // D3
 }
 
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
+void bias(const double* q, const double* qd, double* h) noexcept {
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k1 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k2 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k3 = 5.4028719954658166e-07;  // -KXY - JXZ
+  constexpr double k4 = -0.00010139885195798228;  // KYZ - JYZ
+  constexpr double k5 = 0.038153646649368225;  // KYY + 0.021025*M3 + JZZ + 0.0225*M2
+  constexpr double k6 = 0.048937500000000009;  // (C4 - 0.5*L3)*M3
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
+  constexpr double k8 = -0.5;  // -A2 - A2
+  constexpr double k_C3 = 0.040000000000000001;  // C3
+  constexpr double k10 = 0.00048258700905752191;  // -KXZ + JXY
+  constexpr double k11 = 0.020131708100627924;  // -0.021025*M3 - KXX - JXX + KZZ + JYY + 0.0225*M2
+  constexpr double k12 = 0.097875000000000018;  // (C4 - 0.5*L3)*M3 + (C4 - 0.5*L3)*M3
+  constexpr double k_M3 = 0.33750000000000002;  // M3
+  constexpr double k14 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
+  constexpr double k_A2 = 0.25;  // A2
+  constexpr double k16 = 0.02;  // T2.band_velocity
+  constexpr double k17 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k19 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k20 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k21 = 3.1000000000000001;  // T2.band_slope
+  constexpr double k22 = 0.01;  // D3.band_velocity
+  constexpr double k23 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // D3.viscous+ = D3.viscous- = f3
+  constexpr double k25 = -1.2;  // D3.coulomb-
+  constexpr double k26 = 124.0;  // D3.band_slope = f3 + 1.2/0.01
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
+  const double t0 = k_f1*qd[0];
+  const double t1 = s_T2*qd[0];
+  const double t2 = (c_T2*k3 - k4*s_T2)*qd[0] + qd[1]*k5;
+  const double t3 = -qd[1]*2.0;
+  const double t4 = q[2] + k_C3;
+  const double t5 = c_T1*k_GRAVITY + (c_T2*(qd[1]*k8 + qd[2]*2.0) + s_T2*(t3*t4))*qd[0];
+  const double t6 = c_T2*qd[0];
+  const double t7 = -t6*k10 + qd[1]*k4;
+  const double t8 = -qd[1]*k12*t1 + k_M3*t5;
+  const double t9 = -k3*qd[1];
+  const double t10 = (-s_T2*k10 + c_T2*k11)*qd[0] + t9;
+  const double t11 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0))
+      + c_T2*(k6*t5 - t1*t2 + qd[1]*(-t7 + qd[0]*(s_T2*k11 + c_T2*k10)) + t8*t4)
+      + s_T2*(t2*t6 - c_T1*k14 + qd[1]*(t10 - t1*k10) - k_A2*t8);
+  const double t12 = qd[1]*qd[1];
+  const double t13 = (-k_A2*s_T2 + c_T2*t4)*(qd[0]*qd[0]);
+  const double t14 = qd[0]*qd[0];
+  const double t15 = k_M3*(t12*t4 + c_T2*(t13 - k_GRAVITY*s_T1)) + k6*(t12 + c_T2*c_T2*t14);
+  const double t16 = t12*k_A2 + qd[2]*t3 + s_T2*(-t13 + k_GRAVITY*s_T1);
+  const double t17 = (qd[1] - k16 > 0.0 ? k17 + qd[1]*k_f2 : (-qd[1] - k16 > 0.0 ? k19 + qd[1]*k20 : k21*qd[1]))
+      - c_T2*k14*s_T1 - k6*t16 + (s_T2*(-t10 + t9) + c_T2*(-k4*qd[1] + t7))*qd[0] + t15*k_A2
+      - (-c_T2*(k6*t14)*s_T2 + k_M3*t16)*t4;
+  const double t18 = k_f3*qd[2];
+  h[0] = t11;
+  h[1] = t17;
+  h[2] = -t15 + (-k22 + qd[2] > 0.0 ? k23 + t18 : (-k22 - qd[2] > 0.0 ? t18 + k25 : k26*qd[2]));
+}
+
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
 // inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative
 // along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).

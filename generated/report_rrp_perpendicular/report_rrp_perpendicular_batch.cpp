@@ -591,6 +591,81 @@ void inverse_dynamics(std::size_t n, const double* q, const double* qd, const do
 }
 
 namespace block {
+// bias() on the kLanes states at the arrays' starts; rows `stride` apart.
+void bias(const double* q, const double* qd, double* h, std::size_t stride) noexcept {
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k1 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k2 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k3 = 0.035515403954369543;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2
+  constexpr double k4 = 7.2067366975718381e-05;  // JYZ - KYZ
+  constexpr double k5 = -6.2805848789597392e-07;  // -JXZ + KXY
+  constexpr double k6 = 0.55999999999999994;  // A2 + A2
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
+  constexpr double k8 = 0.038610000000000005;  // (C4 - 0.5*L3)*M3
+  constexpr double k9 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3 + (C4 - 0.5*L3)*M3
+  constexpr double k_M3 = 0.29700000000000004;  // M3
+  constexpr double k11 = -0.00060039429302001697;  // -JXY - KXZ
+  constexpr double k12 = 0.022726762700618082;  // -0.0169*M3 - KXX - JXX + KZZ + JYY + 0.0225*M2
+  constexpr double k13 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
+  constexpr double k_A2 = 0.27999999999999997;  // A2
+  constexpr double k15 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = T2.viscous- = f2
+  constexpr double k17 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k18 = 0.01;  // D3.band_velocity
+  constexpr double k19 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // D3.viscous+ = f3
+  constexpr double k21 = -1.0;  // D3.coulomb-
+  constexpr double k22 = 3.6000000000000001;  // D3.viscous-
+  constexpr double k23 = 124.0;  // D3.band_slope
+  const Pack q_0 = load(q + 0 * stride);
+  const Pack q_1 = load(q + 1 * stride);
+  const Pack q_2 = load(q + 2 * stride);
+  const Pack qd_0 = load(qd + 0 * stride);
+  const Pack qd_1 = load(qd + 1 * stride);
+  const Pack qd_2 = load(qd + 2 * stride);
+  const auto sc = sin_cos({q_0, q_1});
+  const Pack s_T1 = sc.s[0], c_T1 = sc.c[0];
+  const Pack s_T2 = sc.s[1], c_T2 = sc.c[1];
+  const Pack t0 = k_f1*qd_0;
+  const Pack t1 = qd_1*k3 + qd_0*(-c_T2*k4 + s_T2*k5);
+  const Pack t2 = c_T2*qd_0;
+  const Pack t3 = qd_2*2.0;
+  const Pack t4 = qd_0*(s_T2*t3 + qd_1*(k6*s_T2 + c_T2*(q_2*2.0))) - k_GRAVITY*c_T1;
+  const Pack t5 = qd_1*k9*t2 + t4*k_M3;
+  const Pack t6 = s_T2*qd_0;
+  const Pack t7 = t6*k11 - qd_1*k4;
+  const Pack t8 = qd_1*k5;
+  const Pack t9 = -((c_T2*k11 - s_T2*k12)*qd_0 + t8);
+  const Pack t10 = select(qd_0, t0 + k1, select(-qd_0, k2 + t0, 0.0))
+      + (t1*t2 + ((-s_T2*k11 - c_T2*k12)*qd_0 - t7)*qd_1 + t4*k8 + q_2*t5)*s_T2
+      - c_T2*(qd_1*(-k11*t2 + t9) + (t1*t6 - c_T1*k13) + t5*k_A2);
+  const Pack t11 = qd_1*qd_1;
+  const Pack t12 = -(-c_T2*k_A2 + q_2*s_T2)*(qd_0*qd_0) - k_GRAVITY*s_T1;
+  const Pack t13 = qd_1*t3 + t11*k_A2 + c_T2*t12;
+  const Pack t14 = qd_1*k_f2;
+  const Pack t15 = qd_0*qd_0;
+  const Pack t16 = -k_M3*(-t11*q_2 + s_T2*t12) + (t11 + t15*(s_T2*s_T2))*k8;
+  const Pack t17 = select(qd_1, k15 + t14, select(-qd_1, t14 + k17, 0.0)) - s_T2*k13*s_T1 + k8*t13
+      + ((qd_1*k4 + t7)*s_T2 + c_T2*(t9 + t8))*qd_0 - k_A2*t16 + q_2*(k_M3*t13 - c_T2*(k8*t15)*s_T2);
+  store(h + 0 * stride, t10);
+  store(h + 1 * stride, t17);
+  store(h + 2 * stride, -t16 + select(-k18 + qd_2, k19 + k_f3*qd_2, select(-k18 - qd_2, k21 + k22*qd_2, qd_2*k23)));
+}
+}  // namespace block
+
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+void bias(std::size_t n, const double* q, const double* qd, double* h) noexcept {
+  const std::size_t stride = padded(n);
+#ifndef NDEBUG
+  assert(!overlap(h, (kDof) * stride, q, (kNq) * stride));
+  assert(!overlap(h, (kDof) * stride, qd, (kDof) * stride));
+#endif
+  for (std::size_t i = 0; i < stride; i += kLanes) block::bias(q + i, qd + i, h + i, stride);
+}
+
+namespace block {
 // inverse_dynamics_derivatives() on the kLanes states at the arrays' starts; rows `stride` apart.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd, std::size_t stride) noexcept {

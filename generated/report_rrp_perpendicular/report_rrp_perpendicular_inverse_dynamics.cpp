@@ -68,6 +68,65 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   tau[2] = (-k17 + qd[2] > 0.0 ? k18 + k_f3*qd[2] : (-k17 - qd[2] > 0.0 ? k20 + k21*qd[2] : qd[2]*k22)) - t17;  // D3
 }
 
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
+void bias(const double* q, const double* qd, double* h) noexcept {
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k1 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k2 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k3 = 0.035515403954369543;  // KYY + 0.0169*M3 + JZZ + 0.0225*M2
+  constexpr double k4 = 7.2067366975718381e-05;  // JYZ - KYZ
+  constexpr double k5 = -6.2805848789597392e-07;  // -JXZ + KXY
+  constexpr double k6 = 0.55999999999999994;  // A2 + A2
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
+  constexpr double k8 = 0.038610000000000005;  // (C4 - 0.5*L3)*M3
+  constexpr double k9 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3 + (C4 - 0.5*L3)*M3
+  constexpr double k_M3 = 0.29700000000000004;  // M3
+  constexpr double k11 = -0.00060039429302001697;  // -JXY - KXZ
+  constexpr double k12 = 0.022726762700618082;  // -0.0169*M3 - KXX - JXX + KZZ + JYY + 0.0225*M2
+  constexpr double k13 = 1.4302980000000001;  // GRAVITY*0.5*L2*M2
+  constexpr double k_A2 = 0.27999999999999997;  // A2
+  constexpr double k15 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = T2.viscous- = f2
+  constexpr double k17 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k18 = 0.01;  // D3.band_velocity
+  constexpr double k19 = 1.2;  // D3.coulomb+
+  constexpr double k_f3 = 4.0;  // D3.viscous+ = f3
+  constexpr double k21 = -1.0;  // D3.coulomb-
+  constexpr double k22 = 3.6000000000000001;  // D3.viscous-
+  constexpr double k23 = 124.0;  // D3.band_slope
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
+  const double t0 = k_f1*qd[0];
+  const double t1 = qd[1]*k3 + qd[0]*(-c_T2*k4 + s_T2*k5);
+  const double t2 = c_T2*qd[0];
+  const double t3 = qd[2]*2.0;
+  const double t4 = qd[0]*(s_T2*t3 + qd[1]*(k6*s_T2 + c_T2*(q[2]*2.0))) - k_GRAVITY*c_T1;
+  const double t5 = qd[1]*k9*t2 + t4*k_M3;
+  const double t6 = s_T2*qd[0];
+  const double t7 = t6*k11 - qd[1]*k4;
+  const double t8 = qd[1]*k5;
+  const double t9 = -((c_T2*k11 - s_T2*k12)*qd[0] + t8);
+  const double t10 = (qd[0] > 0.0 ? t0 + k1 : (-qd[0] > 0.0 ? k2 + t0 : 0.0))
+      + (t1*t2 + ((-s_T2*k11 - c_T2*k12)*qd[0] - t7)*qd[1] + t4*k8 + q[2]*t5)*s_T2
+      - c_T2*(qd[1]*(-k11*t2 + t9) + (t1*t6 - c_T1*k13) + t5*k_A2);
+  const double t11 = qd[1]*qd[1];
+  const double t12 = -(-c_T2*k_A2 + q[2]*s_T2)*(qd[0]*qd[0]) - k_GRAVITY*s_T1;
+  const double t13 = qd[1]*t3 + t11*k_A2 + c_T2*t12;
+  const double t14 = qd[1]*k_f2;
+  const double t15 = qd[0]*qd[0];
+  const double t16 = -k_M3*(-t11*q[2] + s_T2*t12) + (t11 + t15*(s_T2*s_T2))*k8;
+  const double t17 = (qd[1] > 0.0 ? k15 + t14 : (-qd[1] > 0.0 ? t14 + k17 : 0.0)) - s_T2*k13*s_T1 + k8*t13
+      + ((qd[1]*k4 + t7)*s_T2 + c_T2*(t9 + t8))*qd[0] - k_A2*t16 + q[2]*(k_M3*t13 - c_T2*(k8*t15)*s_T2);
+  h[0] = t10;
+  h[1] = t17;
+  h[2] = -t16 + (-k18 + qd[2] > 0.0 ? k19 + k_f3*qd[2] : (-k18 - qd[2] > 0.0 ? k21 + k22*qd[2] : qd[2]*k23));
+}
+
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
 // inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative
 // along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).

@@ -692,6 +692,98 @@ void inverse_dynamics(std::size_t n, const double* q, const double* qd, const do
 }
 
 namespace block {
+// bias() on the kLanes states at the arrays' starts; rows `stride` apart.
+void bias(const double* q, const double* qd, double* h, const Params& p, std::size_t stride) noexcept {
+  constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
+  constexpr double k_JXY = 0.00049843809173743549;  // JXY
+  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
+  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
+  constexpr double k_KXY = 0.00021617709986254398;  // KXY
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
+  constexpr double k6 = 0.59999999999999998;  // A2 + A2
+  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
+  constexpr double k8 = 0.02;  // T1.band_velocity
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k10 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k11 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k12 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
+  constexpr double k_A2 = 0.29999999999999999;  // A2
+  constexpr double k14 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k16 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k17 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k18 = 0.040000000000000001;  // T3.coulomb+
+  constexpr double k_f3 = 0.059999999999999998;  // T3.viscous+ = T3.viscous- = f3
+  constexpr double k20 = -0.040000000000000001;  // T3.coulomb-
+  // Parameter-only terms, computed by update_params():
+  //   p.d[0] = 0.09*M3 - JXX + JYY + 0.0225*M2
+  //   p.d[1] = 0.015625*M3 - KXX + KYY
+  //   p.d[3] = 0.5*L3*A2*M3
+  //   p.d[6] = KZZ + 0.015625*M3
+  //   p.d[8] = JZZ + 0.0225*M2 + 0.09*M3
+  //   p.d[10] = M3*0.5*L3
+  //   p.d[12] = 0.5*L2*M2 + A2*M3
+  //   p.d[13] = -GRAVITY*(0.5*L2*M2 + A2*M3)
+  const Pack q_0 = load(q + 0 * stride);
+  const Pack q_1 = load(q + 1 * stride);
+  const Pack q_2 = load(q + 2 * stride);
+  const Pack qd_0 = load(qd + 0 * stride);
+  const Pack qd_1 = load(qd + 1 * stride);
+  const Pack qd_2 = load(qd + 2 * stride);
+  const auto sc = sin_cos({q_0, q_1, q_2});
+  const Pack s_T1 = sc.s[0], c_T1 = sc.c[0];
+  const Pack s_T2 = sc.s[1], c_T2 = sc.c[1];
+  const Pack s_T3 = sc.s[2], c_T3 = sc.c[2];
+  const Pack t0 = (c_T2*s_T3 + s_T2*c_T3)*qd_0;
+  const Pack t1 = qd_1 + qd_2;
+  const Pack t2 = s_T2*qd_0;
+  const Pack t3 = qd_1*t2;
+  const Pack t4 = c_T2*qd_0;
+  const Pack t5 = qd_1*t4;
+  const Pack t6 = c_T3*t3 + s_T3*t5 + t0*qd_2;
+  const Pack t7 = -qd_1*k_JXZ;
+  const Pack t8 = -(t7 + (-k_JXY*c_T2 - p.d[0]*s_T2)*qd_0);
+  const Pack t9 = (s_T2*s_T3 - c_T2*c_T3)*qd_0;
+  const Pack t10 = t1*p.d[6] - t0*k_KXZ + k_KYZ*t9;
+  const Pack t11 = t0*p.d[1] + k_KXZ*t1 - k_KXY*t9;
+  const Pack t12 = t3*s_T3 - c_T3*t5 + qd_2*t9;
+  const Pack t13 = t0*t10 + t11*t1 + (p.d[10]*(-k_GRAVITY*c_T1 + qd_1*k6*t2) - k_KXY*t12);
+  const Pack t14 = qd_1*p.d[8] + (-c_T2*k_JYZ - s_T2*k_JXZ)*qd_0;
+  const Pack t15 = -t1*k_KYZ - t0*k_KXY;
+  const Pack t16 = t10*t9 + t1*t15 - (p.d[1]*t12 + t6*k_KXY);
+  const Pack t17 = -k_JXY*t2;
+  const Pack t18 = t17 - qd_1*k_JYZ;
+  const Pack t19 = c_T2*(p.d[3]*(t0*t1 + t6) + (qd_1*(t8 + k_JXY*t4) + (t2*t14 + c_T1*p.d[13])) + c_T3*t13 + s_T3*t16)
+      + s_T2*(qd_1*(t18 + t17) + p.d[0]*t5 - t14*t4 - t13*s_T3 + c_T3*t16);
+  const Pack t20 = k_f1*qd_0;
+  const Pack t21 = -k_GRAVITY*s_T1;
+  const Pack t22 = qd_0*qd_0;
+  const Pack t23 = ((-t11*t9 + p.d[10]*(s_T2*c_T3*(t21 + c_T2*(k_A2*t22))
+                                        + (k_A2*(qd_1*qd_1 + c_T2*c_T2*t22) + c_T2*t21)*s_T3)) + (k_KXZ*t12 + k_KYZ*t6))
+      + t0*t15;
+  const Pack t24 = s_T2*p.d[12]*t21 + select(qd_1, k14 + qd_1*k_f2, select(-qd_1, k16 + qd_1*k17, 0.0))
+      - k_A2*(p.d[10]*s_T3*(t9*t9 + t1*t1) + t0*(c_T3*p.d[10])*t9) + (c_T2*(t7 + t8) + s_T2*(t18 + qd_1*k_JYZ))*qd_0
+      + t23;
+  const Pack t25 = qd_2*k_f3;
+  store(h + 0 * stride, -t19 + select(-k8 + qd_0, t20 + k10, select(-k8 - qd_0, k11 + t20, k12*qd_0)));
+  store(h + 1 * stride, t24);
+  store(h + 2 * stride, select(qd_2, k18 + t25, select(-qd_2, k20 + t25, 0.0)) + t23);
+}
+}  // namespace block
+
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+void bias(std::size_t n, const double* q, const double* qd, double* h, const Params& p) noexcept {
+  const std::size_t stride = padded(n);
+#ifndef NDEBUG
+  assert(!overlap(h, (kDof) * stride, q, (kNq) * stride));
+  assert(!overlap(h, (kDof) * stride, qd, (kDof) * stride));
+#endif
+  for (std::size_t i = 0; i < stride; i += kLanes) block::bias(q + i, qd + i, h + i, p, stride);
+}
+
+namespace block {
 // inverse_dynamics_derivatives() on the kLanes states at the arrays' starts; rows `stride` apart.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd, const Params& p, std::size_t stride) noexcept {

@@ -85,6 +85,82 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   tau[2] = (qd[2] > 0.0 ? k18 + t26 : (-qd[2] > 0.0 ? k20 + t26 : 0.0)) + t24;  // T3
 }
 
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
+void bias(const double* q, const double* qd, double* h, const Params& p) noexcept {
+  constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
+  constexpr double k_JXY = 0.00049843809173743549;  // JXY
+  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
+  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
+  constexpr double k_KXY = 0.00021617709986254398;  // KXY
+  constexpr double k_GRAVITY = 9.8100000000000005;  // GRAVITY
+  constexpr double k6 = 0.59999999999999998;  // A2 + A2
+  constexpr double k_JYZ = 1.1502894934131317e-05;  // JYZ
+  constexpr double k8 = 0.02;  // T1.band_velocity
+  constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
+  constexpr double k10 = 0.050000000000000003;  // T1.coulomb+
+  constexpr double k11 = -0.050000000000000003;  // T1.coulomb-
+  constexpr double k12 = 2.5800000000000001;  // T1.band_slope = f1 + 0.05/0.02
+  constexpr double k_A2 = 0.29999999999999999;  // A2
+  constexpr double k14 = 0.059999999999999998;  // T2.coulomb+
+  constexpr double k_f2 = 0.10000000000000001;  // T2.viscous+ = f2
+  constexpr double k16 = -0.050000000000000003;  // T2.coulomb-
+  constexpr double k17 = 0.089999999999999997;  // T2.viscous-
+  constexpr double k18 = 0.040000000000000001;  // T3.coulomb+
+  constexpr double k_f3 = 0.059999999999999998;  // T3.viscous+ = T3.viscous- = f3
+  constexpr double k20 = -0.040000000000000001;  // T3.coulomb-
+  // Parameter-only terms, computed by update_params():
+  //   p.d[0] = 0.09*M3 - JXX + JYY + 0.0225*M2
+  //   p.d[1] = 0.015625*M3 - KXX + KYY
+  //   p.d[3] = 0.5*L3*A2*M3
+  //   p.d[6] = KZZ + 0.015625*M3
+  //   p.d[8] = JZZ + 0.0225*M2 + 0.09*M3
+  //   p.d[10] = M3*0.5*L3
+  //   p.d[12] = 0.5*L2*M2 + A2*M3
+  //   p.d[13] = -GRAVITY*(0.5*L2*M2 + A2*M3)
+  const auto [s_T2, c_T2] = sin_cos(q[1]);
+  const auto [s_T3, c_T3] = sin_cos(q[2]);
+  const auto [s_T1, c_T1] = sin_cos(q[0]);
+  const double t0 = (c_T2*s_T3 + s_T2*c_T3)*qd[0];
+  const double t1 = qd[1] + qd[2];
+  const double t2 = s_T2*qd[0];
+  const double t3 = qd[1]*t2;
+  const double t4 = c_T2*qd[0];
+  const double t5 = qd[1]*t4;
+  const double t6 = c_T3*t3 + s_T3*t5 + t0*qd[2];
+  const double t7 = -qd[1]*k_JXZ;
+  const double t8 = -(t7 + (-k_JXY*c_T2 - p.d[0]*s_T2)*qd[0]);
+  const double t9 = (s_T2*s_T3 - c_T2*c_T3)*qd[0];
+  const double t10 = t1*p.d[6] - t0*k_KXZ + k_KYZ*t9;
+  const double t11 = t0*p.d[1] + k_KXZ*t1 - k_KXY*t9;
+  const double t12 = t3*s_T3 - c_T3*t5 + qd[2]*t9;
+  const double t13 = t0*t10 + t11*t1 + (p.d[10]*(-k_GRAVITY*c_T1 + qd[1]*k6*t2) - k_KXY*t12);
+  const double t14 = qd[1]*p.d[8] + (-c_T2*k_JYZ - s_T2*k_JXZ)*qd[0];
+  const double t15 = -t1*k_KYZ - t0*k_KXY;
+  const double t16 = t10*t9 + t1*t15 - (p.d[1]*t12 + t6*k_KXY);
+  const double t17 = -k_JXY*t2;
+  const double t18 = t17 - qd[1]*k_JYZ;
+  const double t19 = c_T2*(p.d[3]*(t0*t1 + t6) + (qd[1]*(t8 + k_JXY*t4) + (t2*t14 + c_T1*p.d[13])) + c_T3*t13
+                           + s_T3*t16) + s_T2*(qd[1]*(t18 + t17) + p.d[0]*t5 - t14*t4 - t13*s_T3 + c_T3*t16);
+  const double t20 = k_f1*qd[0];
+  const double t21 = -k_GRAVITY*s_T1;
+  const double t22 = qd[0]*qd[0];
+  const double t23 = ((-t11*t9 + p.d[10]*(s_T2*c_T3*(t21 + c_T2*(k_A2*t22))
+                                          + (k_A2*(qd[1]*qd[1] + c_T2*c_T2*t22) + c_T2*t21)*s_T3))
+                      + (k_KXZ*t12 + k_KYZ*t6)) + t0*t15;
+  const double t24 = s_T2*p.d[12]*t21 + (qd[1] > 0.0 ? k14 + qd[1]*k_f2 : (-qd[1] > 0.0 ? k16 + qd[1]*k17 : 0.0))
+      - k_A2*(p.d[10]*s_T3*(t9*t9 + t1*t1) + t0*(c_T3*p.d[10])*t9) + (c_T2*(t7 + t8) + s_T2*(t18 + qd[1]*k_JYZ))*qd[0]
+      + t23;
+  const double t25 = qd[2]*k_f3;
+  h[0] = -t19 + (-k8 + qd[0] > 0.0 ? t20 + k10 : (-k8 - qd[0] > 0.0 ? k11 + t20 : k12*qd[0]));
+  h[1] = t24;
+  h[2] = (qd[2] > 0.0 ? k18 + t25 : (-qd[2] > 0.0 ? k20 + t25 : 0.0)) + t23;
+}
+
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
 // inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative
 // along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).

@@ -10,6 +10,10 @@ namespace report_rrr {
 // that give the arm the accelerations qdd (rad/s^2 or m/s^2) at q (rad or m) and qd (rad/s or m/s),
 // with no tool wrench and a still base (dynamics() has both).
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept;
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+void bias(const double* q, const double* qd, double* h, const Params& p) noexcept;
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
 // inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative
 // along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).

@@ -529,6 +529,45 @@ void inverse_dynamics(std::size_t n, const double* q, const double* qd, const do
 }
 
 namespace block {
+// bias() on the kLanes states at the arrays' starts; rows `stride` apart.
+void bias(const double* q, const double* qd, double* h, std::size_t stride) noexcept {
+  constexpr double k0 = 1.5959999999999999;  // l1*(m3 + m4)
+  constexpr double k1 = 0.95000000000000018;  // l2/2*m2
+  constexpr double k2 = 3.7999999999999998;  // m3 + m4
+  constexpr double k_l1 = 0.41999999999999998;  // l1
+  constexpr double k_l2 = 0.38000000000000006;  // l2
+  constexpr double k5 = 1.0054799999999999;  // l2/2*l1*m2 + l1*(l2*(m3 + m4))
+  constexpr double k6 = -37.277999999999999;  // (-g + 0)*(m3 + m4) + 0
+  const Pack q_1 = load(q + 1 * stride);
+  const Pack qd_0 = load(qd + 0 * stride);
+  const Pack qd_1 = load(qd + 1 * stride);
+  const auto sc = sin_cos({q_1});
+  const Pack s_j2 = sc.s[0], c_j2 = sc.c[0];
+  const Pack t0 = qd_0*qd_0;
+  const Pack t1 = c_j2*t0;
+  const Pack t2 = qd_1 + qd_0;
+  const Pack t3 = t2*t2;
+  const Pack t4 = k5*t0*s_j2;
+  store(h + 0 * stride, -s_j2*k_l1*(t3*k1 - k0*t1 + k2*(k_l1*t1 + t3*k_l2)) + t4);
+  store(h + 1 * stride, t4);
+  store(h + 2 * stride, k6);
+  store(h + 3 * stride, 0.0);
+}
+}  // namespace block
+
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+void bias(std::size_t n, const double* q, const double* qd, double* h) noexcept {
+  const std::size_t stride = padded(n);
+#ifndef NDEBUG
+  assert(!overlap(h, (kDof) * stride, q, (kNq) * stride));
+  assert(!overlap(h, (kDof) * stride, qd, (kDof) * stride));
+#endif
+  for (std::size_t i = 0; i < stride; i += kLanes) block::bias(q + i, qd + i, h + i, stride);
+}
+
+namespace block {
 // inverse_dynamics_derivatives() on the kLanes states at the arrays' starts; rows `stride` apart.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd, std::size_t stride) noexcept {

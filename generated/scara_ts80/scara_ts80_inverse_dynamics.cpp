@@ -40,6 +40,32 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   tau[3] = -t8*k_I4zz;  // j4
 }
 
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
+void bias(const double* q, const double* qd, double* h) noexcept {
+  constexpr double k0 = 1.5959999999999999;  // l1*(m3 + m4)
+  constexpr double k1 = 0.95000000000000018;  // l2/2*m2
+  constexpr double k2 = 3.7999999999999998;  // m3 + m4
+  constexpr double k_l1 = 0.41999999999999998;  // l1
+  constexpr double k_l2 = 0.38000000000000006;  // l2
+  constexpr double k5 = 1.0054799999999999;  // l2/2*l1*m2 + l1*(l2*(m3 + m4))
+  constexpr double k6 = -37.277999999999999;  // (-g + 0)*(m3 + m4) + 0
+  const auto [s_j2, c_j2] = sin_cos(q[1]);
+  const double t0 = qd[0]*qd[0];
+  const double t1 = c_j2*t0;
+  const double t2 = qd[1] + qd[0];
+  const double t3 = t2*t2;
+  const double t4 = k5*t0*s_j2;
+  h[0] = -s_j2*k_l1*(t3*k1 - k0*t1 + k2*(k_l1*t1 + t3*k_l2)) + t4;
+  h[1] = t4;
+  h[2] = k6;
+  h[3] = 0.0;
+}
+
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
 // inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative
 // along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).

@@ -5309,6 +5309,534 @@ void inverse_dynamics(std::size_t n, const double* q, const double* qd, const do
 }
 
 namespace block {
+// bias() on the kLanes states at the arrays' starts; rows `stride` apart.
+void bias(const double* q, const double* qd, double* h, std::size_t stride) noexcept {
+  constexpr double k0 = 0.0086740799087428981;  // from HL_LOWER_LEG.com.y, HL_LOWER_LEG.mass, HL_KFE.origin.y, ...
+  constexpr double k1 = -0.0038482516772413004;  // FL_LOWER_LEG.com.z*FL_LOWER_LEG.mass
+  constexpr double k2 = 2.0453744564999998e-06;  // FL_UPPER_LEG.com.x*FL_UPPER_LEG.mass
+  constexpr double k3 = -0.017712786984149999;  // from HL_UPPER_LEG.com.z, HL_UPPER_LEG.mass, HL_KFE.origin.z, ...
+  constexpr double k4 = -2.5000027899999999;  // from FL_LOWER_LEG.mass, FR_LOWER_LEG.mass, HL_LOWER_LEG.mass
+  constexpr double k5 = -19.620000000000001;  // gravity.z*2
+  constexpr double k6 = -0.0038482516772413004;  // FR_LOWER_LEG.com.z*FR_LOWER_LEG.mass
+  constexpr double k7 = -2.0453744564999998e-06;  // FR_UPPER_LEG.com.x*FR_UPPER_LEG.mass
+  constexpr double k8 = 0.017712786984149999;  // from HL_UPPER_LEG.com.z, HL_UPPER_LEG.mass, HL_KFE.origin.z
+  constexpr double k9 = -0.0086740799087428998;  // from HR_UPPER_LEG.com.y, HR_UPPER_LEG.mass, HR_HFE.origin.y, ...
+  constexpr double k10 = -0.0038482516772413004;  // HL_LOWER_LEG.com.z*HL_LOWER_LEG.mass
+  constexpr double k11 = 2.0453744564999998e-06;  // HL_UPPER_LEG.com.x*HL_UPPER_LEG.mass
+  constexpr double k12 = -0.0038482516772413004;  // HR_LOWER_LEG.com.z*HR_LOWER_LEG.mass
+  constexpr double k13 = -2.0453744564999998e-06;  // HR_UPPER_LEG.com.x*HR_UPPER_LEG.mass
+  constexpr double k14 = 0.0086740799087428998;  // from HR_UPPER_LEG.com.y, HR_UPPER_LEG.mass, HR_HFE.origin.y
+  constexpr double k15 = -0.0086740799087428981;  // from HL_LOWER_LEG.com.y, HL_LOWER_LEG.mass, HL_KFE.origin.y
+  constexpr double k16 = 2.5000027899999999;  // from FL_LOWER_LEG.mass, FR_LOWER_LEG.mass, HL_LOWER_LEG.mass, ...
+  constexpr double k17 = -9.8100000000000005;  // gravity.z
+  constexpr double k18 = 0.00016362015784149997;  // from FL_SHOULDER.com.x, FL_SHOULDER.com.y, FL_SHOULDER.mass
+  constexpr double k19 = 0.00034478290370216255;  // from HL_SHOULDER.mass, HL_SHOULDER.Iyy, e, HL_LOWER_LEG.mass, ...
+  constexpr double k20 = -0.00016362015784149997;  // from FL_SHOULDER.com.x, FL_SHOULDER.com.y, FL_SHOULDER.mass, ...
+  constexpr double k21 = 0.014;  // FL_HFE.origin.y
+  constexpr double k22 = -0.00034478290370216255;  // from HL_SHOULDER.mass, HL_SHOULDER.Iyy, e, HL_LOWER_LEG.mass
+  constexpr double k23 = -7.0200157841499987e-05;  // from HL_SHOULDER.com.y, HL_SHOULDER.com.x, HL_SHOULDER.mass, ...
+  constexpr double k24 = 7.0200157841499987e-05;  // from HL_SHOULDER.com.y, HL_SHOULDER.com.x, HL_SHOULDER.mass
+  constexpr double k25 = -0.087499999999999994;  // HR_HAA.origin.y
+  constexpr double k26 = 0.015630744706250005;  // from FL_SHOULDER.com.x, FL_SHOULDER.mass, FL_HAA.origin.x
+  constexpr double k27 = 0.087499999999999994;  // HL_HAA.origin.y
+  constexpr double k28 = 1.6098528734774548e-07;  // HR_UPPER_LEG.com.z*HR_UPPER_LEG.com.x*HR_UPPER_LEG.mass
+  constexpr double k29 = 0.00054611345391024531;  // from FR_UPPER_LEG.Iyz, FR_KFE.origin.z, FR_LOWER_LEG.com.y, ...
+  constexpr double k30 = -0.16;  // HR_KFE.origin.z
+  constexpr double k31 = -3.3497340042275575e-05;  // from FR_LOWER_LEG.com.z, FR_LOWER_LEG.com.y, ...
+  constexpr double k32 = 0.00054261922131716679;  // HR_LOWER_LEG.Iyy + 0.0104549*HR_LOWER_LEG.mass
+  constexpr double k33 = -0.014;  // HR_HFE.origin.y
+  constexpr double k34 = -0.1946;  // HR_HAA.origin.x
+  constexpr double k35 = -0.037449999999999997;  // HR_KFE.origin.y
+  constexpr double k36 = -0.00053960922131716677;  // from HL_LOWER_LEG.mass, HL_LOWER_LEG.Ixx, e, ...
+  constexpr double k37 = -0.0022955781994879001;  // from FR_UPPER_LEG.Iyy, FR_UPPER_LEG.mass, FR_LOWER_LEG.mass
+  constexpr double k38 = 3.9595442777388939e-08;  // HR_UPPER_LEG.com.y*HR_UPPER_LEG.com.x*HR_UPPER_LEG.mass
+  constexpr double k39 = 3.3497340042275575e-05;  // from FR_LOWER_LEG.com.z, FR_LOWER_LEG.com.y
+  constexpr double k40 = -0.0022644781431582876;  // from HL_LOWER_LEG.mass, HL_UPPER_LEG.mass, HL_UPPER_LEG.Ixx, ...
+  constexpr double k41 = 0.037449999999999997;  // FL_KFE.origin.y
+  constexpr double k42 = -0.16;  // FL_KFE.origin.z
+  constexpr double k43 = 0.087499999999999994;  // FL_HAA.origin.y
+  constexpr double k44 = 0.1946;  // FL_HAA.origin.x
+  constexpr double k45 = 0.00054261922131716679;  // FL_LOWER_LEG.Iyy + 0.0104549*FL_LOWER_LEG.mass
+  constexpr double k46 = 3.9595442777388939e-08;  // FL_UPPER_LEG.com.x*FL_UPPER_LEG.com.y*FL_UPPER_LEG.mass
+  constexpr double k47 = -1.6098528734774548e-07;  // FL_UPPER_LEG.com.z*FL_UPPER_LEG.com.x*FL_UPPER_LEG.mass
+  constexpr double k48 = -0.00054611345391024531;  // from HL_UPPER_LEG.com.z, HL_UPPER_LEG.com.y, ...
+  constexpr double k49 = -0.00016362015784149997;  // from FR_SHOULDER.Ixy, FR_SHOULDER.com.x, FR_SHOULDER.com.y
+  constexpr double k50 = -0.16;  // FR_KFE.origin.z
+  constexpr double k51 = 0.00054261922131716679;  // FR_LOWER_LEG.Iyy + 0.0104549*FR_LOWER_LEG.mass
+  constexpr double k52 = 0.00053960922131716677;  // from FR_LOWER_LEG.Izz, e, FR_LOWER_LEG.mass, ...
+  constexpr double k53 = -0.014;  // FR_HFE.origin.y
+  constexpr double k54 = -0.037449999999999997;  // FR_KFE.origin.y
+  constexpr double k55 = 0.1946;  // FR_HAA.origin.x
+  constexpr double k56 = -0.087499999999999994;  // FR_HAA.origin.y
+  constexpr double k57 = 3.9595442777388939e-08;  // FR_UPPER_LEG.com.y*FR_UPPER_LEG.com.x*FR_UPPER_LEG.mass
+  constexpr double k58 = 1.6098528734774548e-07;  // FR_UPPER_LEG.com.z*FR_UPPER_LEG.com.x*FR_UPPER_LEG.mass
+  constexpr double k59 = -0.00053960922131716677;  // from FR_LOWER_LEG.Izz, e, FR_LOWER_LEG.mass
+  constexpr double k60 = -0.0022644781431582876;  // from FR_UPPER_LEG.mass, FR_LOWER_LEG.mass, FR_UPPER_LEG.Izz
+  constexpr double k61 = -0.1946;  // HL_HAA.origin.x
+  constexpr double k62 = 0.014;  // HL_HFE.origin.y
+  constexpr double k63 = 0.00016362015784149997;  // from FR_SHOULDER.Ixy, FR_SHOULDER.com.x, FR_SHOULDER.com.y, ...
+  constexpr double k64 = -1.6098528734774548e-07;  // HL_UPPER_LEG.com.z*HL_UPPER_LEG.com.x*HL_UPPER_LEG.mass
+  constexpr double k65 = 0.037449999999999997;  // HL_KFE.origin.y
+  constexpr double k66 = 3.3497340042275575e-05;  // from HL_LOWER_LEG.Iyz, HL_LOWER_LEG.com.z, ...
+  constexpr double k67 = 0.00054261922131716679;  // HL_LOWER_LEG.Iyy + 0.0104549*HL_LOWER_LEG.mass
+  constexpr double k68 = 0.00054611345391024531;  // from HL_UPPER_LEG.com.z, HL_UPPER_LEG.com.y
+  constexpr double k69 = 3.9595442777388939e-08;  // HL_UPPER_LEG.com.x*HL_UPPER_LEG.com.y*HL_UPPER_LEG.mass
+  constexpr double k70 = -0.16;  // HL_KFE.origin.z
+  constexpr double k71 = 0.056804501804548463;  // from FR_LOWER_LEG.mass, FR_SHOULDER.mass, FR_UPPER_LEG.mass, ...
+  constexpr double k72 = 0.00037588290370216282;  // from e, HL_LOWER_LEG.mass, HL_LOWER_LEG.Izz, ...
+  constexpr double k73 = -0.00037588290370216282;  // from e, HL_LOWER_LEG.mass, HL_LOWER_LEG.Izz
+  constexpr double k74 = -0.0028381974208050668;  // from FR_UPPER_LEG.Iyy, FR_UPPER_LEG.mass, FR_LOWER_LEG.mass, ...
+  constexpr double k75 = 0.00053960922131716677;  // from HL_LOWER_LEG.mass, HL_LOWER_LEG.Ixx, e
+  constexpr double k76 = -3.3497340042275575e-05;  // from HL_LOWER_LEG.Iyz, HL_LOWER_LEG.com.z
+  constexpr double k77 = 0.0028381974208050668;  // from HL_LOWER_LEG.Iyy, HL_LOWER_LEG.mass, FR_UPPER_LEG.Iyy, ...
+  constexpr double k78 = -0.00054611345391024531;  // from FR_UPPER_LEG.Iyz, FR_KFE.origin.z, FR_LOWER_LEG.com.y
+  constexpr double k79 = 0.041173757098298458;  // from FR_LOWER_LEG.mass, FR_SHOULDER.mass, FR_UPPER_LEG.mass, ...
+  constexpr double k80 = 0.0028381974208050668;  // from FR_LOWER_LEG.Iyy, FR_LOWER_LEG.mass, FR_UPPER_LEG.Iyy, ...
+  const Pack q_3 = load(q + 3 * stride);
+  const Pack q_4 = load(q + 4 * stride);
+  const Pack q_5 = load(q + 5 * stride);
+  const Pack q_6 = load(q + 6 * stride);
+  const Pack q_7 = load(q + 7 * stride);
+  const Pack q_8 = load(q + 8 * stride);
+  const Pack q_9 = load(q + 9 * stride);
+  const Pack q_10 = load(q + 10 * stride);
+  const Pack q_11 = load(q + 11 * stride);
+  const Pack q_12 = load(q + 12 * stride);
+  const Pack q_13 = load(q + 13 * stride);
+  const Pack q_14 = load(q + 14 * stride);
+  const Pack q_15 = load(q + 15 * stride);
+  const Pack q_16 = load(q + 16 * stride);
+  const Pack q_17 = load(q + 17 * stride);
+  const Pack q_18 = load(q + 18 * stride);
+  const Pack qd_0 = load(qd + 0 * stride);
+  const Pack qd_1 = load(qd + 1 * stride);
+  const Pack qd_2 = load(qd + 2 * stride);
+  const Pack qd_3 = load(qd + 3 * stride);
+  const Pack qd_4 = load(qd + 4 * stride);
+  const Pack qd_5 = load(qd + 5 * stride);
+  const Pack qd_6 = load(qd + 6 * stride);
+  const Pack qd_7 = load(qd + 7 * stride);
+  const Pack qd_8 = load(qd + 8 * stride);
+  const Pack qd_9 = load(qd + 9 * stride);
+  const Pack qd_10 = load(qd + 10 * stride);
+  const Pack qd_11 = load(qd + 11 * stride);
+  const Pack qd_12 = load(qd + 12 * stride);
+  const Pack qd_13 = load(qd + 13 * stride);
+  const Pack qd_14 = load(qd + 14 * stride);
+  const Pack qd_15 = load(qd + 15 * stride);
+  const Pack qd_16 = load(qd + 16 * stride);
+  const Pack qd_17 = load(qd + 17 * stride);
+  const auto sc = sin_cos({q_7, q_8, q_9, q_10, q_11, q_12, q_13, q_14, q_15, q_16, q_17, q_18});
+  const Pack s_FL_HAA = sc.s[0], c_FL_HAA = sc.c[0];
+  const Pack s_FL_HFE = sc.s[1], c_FL_HFE = sc.c[1];
+  const Pack s_FL_KFE = sc.s[2], c_FL_KFE = sc.c[2];
+  const Pack s_FR_HAA = sc.s[3], c_FR_HAA = sc.c[3];
+  const Pack s_FR_HFE = sc.s[4], c_FR_HFE = sc.c[4];
+  const Pack s_FR_KFE = sc.s[5], c_FR_KFE = sc.c[5];
+  const Pack s_HL_HAA = sc.s[6], c_HL_HAA = sc.c[6];
+  const Pack s_HL_HFE = sc.s[7], c_HL_HFE = sc.c[7];
+  const Pack s_HL_KFE = sc.s[8], c_HL_KFE = sc.c[8];
+  const Pack s_HR_HAA = sc.s[9], c_HR_HAA = sc.c[9];
+  const Pack s_HR_HFE = sc.s[10], c_HR_HFE = sc.c[10];
+  const Pack s_HR_KFE = sc.s[11], c_HR_KFE = sc.c[11];
+  const Pack t0 = qd_5*s_FL_HAA;
+  const Pack t1 = qd_4*c_FL_HAA;
+  const Pack t2 = t0 + t1;
+  const Pack t3 = k0*t2;
+  const Pack t4 = qd_3 + qd_6;
+  const Pack t5 = qd_5*c_FL_HAA - qd_4*s_FL_HAA;
+  const Pack t6 = c_FL_HFE*t4 - s_FL_HFE*t5;
+  const Pack t7 = s_FL_HFE*t4 + c_FL_HFE*t5;
+  const Pack t8 = -t6*c_FL_KFE + s_FL_KFE*t7;
+  const Pack t9 = t6*s_FL_KFE + c_FL_KFE*t7;
+  const Pack t10 = t8*t9;
+  const Pack t11 = t5*qd_6;
+  const Pack t12 = -k1*t10 + t11*k1;
+  const Pack t13 = t12*s_FL_KFE;
+  const Pack t14 = qd_7 + t0;
+  const Pack t15 = t14 + (t1 + qd_8);
+  const Pack t16 = t15*t15;
+  const Pack t17 = k1*(t8*t8 + t16);
+  const Pack t18 = c_FL_KFE*t17;
+  const Pack t19 = k3*t6 - k2*t7;
+  const Pack t20 = t14 + t1;
+  const Pack t21 = t20*t20;
+  const Pack t22 = t13 + (t11*k2 + k3*t21 + t6*t19) + t18;
+  const Pack t23 = -t22*s_FL_HFE;
+  const Pack t24 = (t3*t4 + qd_6*t3) + t23;
+  const Pack t25 = qd_2*qd_4;
+  const Pack t26 = qd_5*qd_1;
+  const Pack t27 = q_5*q_3 - q_6*q_4;
+  const Pack t28 = -t25 + (t26 + t27*k5);
+  const Pack t29 = qd_5*s_FR_HAA + c_FR_HAA*qd_4;
+  const Pack t30 = t29 + (qd_10 + qd_11);
+  const Pack t31 = t30*t30;
+  const Pack t32 = qd_9 + qd_3;
+  const Pack t33 = qd_5*c_FR_HAA - qd_4*s_FR_HAA;
+  const Pack t34 = c_FR_HFE*t32 - s_FR_HFE*t33;
+  const Pack t35 = c_FR_HFE*t33 + t32*s_FR_HFE;
+  const Pack t36 = c_FR_KFE*t34 - t35*s_FR_KFE;
+  const Pack t37 = (t31 + t36*t36)*k6;
+  const Pack t38 = t37*s_FR_KFE;
+  const Pack t39 = t29 + qd_10;
+  const Pack t40 = t39*t39;
+  const Pack t41 = qd_9*t33;
+  const Pack t42 = t34*s_FR_KFE + t35*c_FR_KFE;
+  const Pack t43 = (t41 + t42*t36)*k6;
+  const Pack t44 = t43*c_FR_KFE;
+  const Pack t45 = k8*t34 + t35*k7;
+  const Pack t46 = t38 + (k7*t40 + t41*k8 + t35*t45) - t44;
+  const Pack t47 = c_FR_HFE*t46;
+  const Pack t48 = t29*(t32 + qd_9);
+  const Pack t49 = c_HL_HAA*qd_4;
+  const Pack t50 = qd_5*s_HL_HAA;
+  const Pack t51 = qd_13 + t50;
+  const Pack t52 = t49 + qd_14 + t51;
+  const Pack t53 = t52*t52;
+  const Pack t54 = qd_3 + qd_12;
+  const Pack t55 = -qd_5*c_HL_HAA + qd_4*s_HL_HAA;
+  const Pack t56 = t54*c_HL_HFE + s_HL_HFE*t55;
+  const Pack t57 = -t55*c_HL_HFE + s_HL_HFE*t54;
+  const Pack t58 = -t56*c_HL_KFE + s_HL_KFE*t57;
+  const Pack t59 = k10*(t53 + t58*t58);
+  const Pack t60 = s_HL_KFE*t59;
+  const Pack t61 = t49 + t51;
+  const Pack t62 = t61*t61;
+  const Pack t63 = k3*t56 - k11*t57;
+  const Pack t64 = t55*qd_12;
+  const Pack t65 = s_HL_KFE*t56 + c_HL_KFE*t57;
+  const Pack t66 = (t58*t65 + t64)*k10;
+  const Pack t67 = t66*c_HL_KFE;
+  const Pack t68 = t60 + (t62*k11 + k3*t64 - t57*t63) + t67;
+  const Pack t69 = t68*c_HL_HFE;
+  const Pack t70 = -t69;
+  const Pack t71 = t49 + t50;
+  const Pack t72 = k0*t71;
+  const Pack t73 = t59*c_HL_KFE;
+  const Pack t74 = t66*s_HL_KFE;
+  const Pack t75 = t73 + (t56*t63 + (k3*t62 - k11*t64)) - t74;
+  const Pack t76 = s_HL_HFE*t75;
+  const Pack t77 = (t72*t54 - t76) + t72*qd_12;
+  const Pack t78 = t43*s_FR_KFE;
+  const Pack t79 = t37*c_FR_KFE;
+  const Pack t80 = t41*k7 + k3*t40 - t45*t34 + t78 + t79;
+  const Pack t81 = t80*s_FR_HFE;
+  const Pack t82 = t12*c_FL_KFE;
+  const Pack t83 = -s_FL_KFE*t17;
+  const Pack t84 = k3*t11 - k2*t21 + t19*t7 + t82 + t83;
+  const Pack t85 = t84*c_FL_HFE;
+  const Pack t86 = qd_4*c_HR_HAA;
+  const Pack t87 = qd_5*s_HR_HAA;
+  const Pack t88 = t86 + t87;
+  const Pack t89 = k9*t88;
+  const Pack t90 = t89*qd_15;
+  const Pack t91 = qd_3 + qd_15;
+  const Pack t92 = t86 + qd_16;
+  const Pack t93 = qd_17 + t87 + t92;
+  const Pack t94 = t93*t93;
+  const Pack t95 = qd_4*s_HR_HAA - qd_5*c_HR_HAA;
+  const Pack t96 = s_HR_HFE*t95 + c_HR_HFE*t91;
+  const Pack t97 = s_HR_HFE*t91 - c_HR_HFE*t95;
+  const Pack t98 = t96*c_HR_KFE - s_HR_KFE*t97;
+  const Pack t99 = k12*(t94 + t98*t98);
+  const Pack t100 = s_HR_KFE*t99;
+  const Pack t101 = -t97*k13 + k3*t96;
+  const Pack t102 = t95*qd_15;
+  const Pack t103 = t97*c_HR_KFE + s_HR_KFE*t96;
+  const Pack t104 = t103*t98;
+  const Pack t105 = -k12*t102 + k12*t104;
+  const Pack t106 = t105*c_HR_KFE;
+  const Pack t107 = t92 + t87;
+  const Pack t108 = t107*t107;
+  const Pack t109 = t97*t101 + (k8*t102 - k13*t108) - t100 + t106;
+  const Pack t110 = c_HR_HFE*t109;
+  const Pack t111 = s_HR_KFE*t105;
+  const Pack t112 = t99*c_HR_KFE;
+  const Pack t113 = t96*t101 + (k3*t108 - k13*t102) + t111 + t112;
+  const Pack t114 = -t113*s_HR_HFE;
+  const Pack t115 = (t89*t91 + t110) + t114;
+  const Pack t116 = k12*t93*t103;
+  const Pack t117 = t88*qd_15;
+  const Pack t118 = -c_HR_HFE*t117 + t96*qd_16;
+  const Pack t119 = t117*s_HR_HFE - t97*qd_16;
+  const Pack t120 = qd_17*t103 - t119*c_HR_KFE + t118*s_HR_KFE;
+  const Pack t121 = k12*t120;
+  const Pack t122 = t91*t91;
+  const Pack t123 = t95*t95 + t122;
+  const Pack t124 = t107*(k3*t97 + k13*t96) + t123*k14 + t119*k8 + (t116 + t118*k13) + t121;
+  const Pack t125 = t124*c_HR_HAA;
+  const Pack t126 = t84*s_FL_HFE;
+  const Pack t127 = t22*c_FL_HFE;
+  const Pack t128 = t126 + t5*k15*t2 + t127;
+  const Pack t129 = t128*s_FL_HAA;
+  const Pack t130 = q_6*q_3 + q_5*q_4;
+  const Pack t131 = qd_5*qd_0;
+  const Pack t132 = qd_2*qd_3;
+  const Pack t133 = (-k5*t130 + t131) - t132;
+  const Pack t134 = t29*qd_9;
+  const Pack t135 = s_FR_HFE*t134 - t35*qd_10;
+  const Pack t136 = t34*qd_10 - c_FR_HFE*t134;
+  const Pack t137 = t136*s_FR_KFE - c_FR_KFE*t135 + t42*qd_11;
+  const Pack t138 = t137*k6;
+  const Pack t139 = t33*t33;
+  const Pack t140 = t32*t32;
+  const Pack t141 = t42*(t30*k6);
+  const Pack t142 = t138 + (k8*t135 + k14*(t139 + t140) + t141 + (t39*(k3*t35 + k7*t34) + t136*k7));
+  const Pack t143 = c_FR_HAA*t142;
+  const Pack t144 = t52*k10*t65;
+  const Pack t145 = t71*qd_12;
+  const Pack t146 = s_HL_HFE*t145 - qd_13*t57;
+  const Pack t147 = t56*qd_13 - t145*c_HL_HFE;
+  const Pack t148 = t54*t54;
+  const Pack t149 = t148 + t55*t55;
+  const Pack t150 = s_HL_KFE*t147 + qd_14*t65 - t146*c_HL_KFE;
+  const Pack t151 = t150*k10;
+  const Pack t152 = t144 + t149*k15 + (k3*t57 + t56*k11)*t61 + (t146*k8 + t147*k11) + t151;
+  const Pack t153 = c_HL_HAA*t152;
+  const Pack t154 = t5*t5;
+  const Pack t155 = t4*t4;
+  const Pack t156 = qd_6*t2;
+  const Pack t157 = s_FL_HFE*t156 - qd_7*t7;
+  const Pack t158 = t6*qd_7 - c_FL_HFE*t156;
+  const Pack t159 = t9*qd_8 - c_FL_KFE*t157 + t158*s_FL_KFE;
+  const Pack t160 = k1*t159;
+  const Pack t161 = t15*k1*t9;
+  const Pack t162 = (t154 + t155)*k15 + t157*k8 + t161 + (t158*k2 + (k3*t7 + t6*k2)*t20) + t160;
+  const Pack t163 = c_FL_HAA*t162;
+  const Pack t164 = c_HR_HFE*t113;
+  const Pack t165 = s_HR_HFE*t109;
+  const Pack t166 = t164 + t89*t95 + t165;
+  const Pack t167 = t166*s_HR_HAA;
+  const Pack t168 = t29*t33;
+  const Pack t169 = -t80*c_FR_HFE;
+  const Pack t170 = s_FR_HFE*t46;
+  const Pack t171 = t168*k9 + t169 + t170;
+  const Pack t172 = -s_FR_HAA*t171;
+  const Pack t173 = s_HL_HFE*t68;
+  const Pack t174 = t75*c_HL_HFE;
+  const Pack t175 = t55*t72 - t173 + t174;
+  const Pack t176 = t175*s_HL_HAA;
+  const Pack t177 = t152*s_HL_HAA;
+  const Pack t178 = -t166*c_HR_HAA;
+  const Pack t179 = t175*c_HL_HAA;
+  const Pack t180 = t124*s_HR_HAA;
+  const Pack t181 = -t128*c_FL_HAA;
+  const Pack t182 = (k17*(-1.0 + (q_4*q_4 + q_3*q_3)*2.0) - qd_4*qd_0) + qd_1*qd_3;
+  const Pack t183 = s_FR_HAA*t142;
+  const Pack t184 = t162*s_FL_HAA;
+  const Pack t185 = c_FR_HAA*t171;
+  const Pack t186 = t126 + t127;
+  const Pack t187 = t178 + t180;
+  const Pack t188 = -t177 + t179;
+  const Pack t189 = k28*t96 + t107*k29;
+  const Pack t190 = k31*t103 + t93*k32;
+  const Pack t191 = qd_5*(qd_4*k25 + k34*qd_3) + t182;
+  const Pack t192 = t191*s_HR_HAA;
+  const Pack t193 = -t107*k30 + t97*k35;
+  const Pack t194 = -k25*qd_3 + qd_4*k34;
+  const Pack t195 = qd_5*qd_5;
+  const Pack t196 = t133 + (qd_3*t194 - k25*t195);
+  const Pack t197 = c_HR_HAA*t196;
+  const Pack t198 = t96*t96;
+  const Pack t199 = k31*t94 - t190*t103 + k12*(t123*k33 - (t192 + t197) + t198*k35 + t97*t193 + t119*k30) + t120*k36;
+  const Pack t200 = t97*k29 + t107*k37 + k38*t96;
+  const Pack t201 = (t93*k36 + t190)*t98 + k39*t102;
+  const Pack t202 = t197 + t192 - t123*k33;
+  const Pack t203 = t107*t189 - k38*t102 + k3*t202 + (t118*k28 + t119*k40 - t97*t200) + k30*(t116 + t121)
+      - t199*c_HR_KFE + ((t111 + t112)*k35 - s_HR_KFE*t201);
+  const Pack t204 = c_HR_HFE*t203;
+  const Pack t205 = t154*k21;
+  const Pack t206 = t6*t6;
+  const Pack t207 = -k41*t7 + k42*t20;
+  const Pack t208 = qd_5*(qd_4*k43 + k44*qd_3) + t182;
+  const Pack t209 = qd_3*k43 - qd_4*k44;
+  const Pack t210 = t132 - t131 + k43*t195 + k5*t130 + qd_3*t209;
+  const Pack t211 = -t208*s_FL_HAA + (t210*c_FL_HAA + k21*t155);
+  const Pack t212 = -t15*k45 + t9*k31;
+  const Pack t213 = (t205 + t211 + t206*k41 - t7*t207 + k42*t157)*k1 + (t9*t212 + t16*k39) + k36*t159;
+  const Pack t214 = k31*t11 + (-t212 + t15*k36)*t8;
+  const Pack t215 = t205 + t211;
+  const Pack t216 = k48*t7 + k37*t20 + t6*k46;
+  const Pack t217 = k48*t20 + k47*t6;
+  const Pack t218 = k41*(t13 + t18) + (t11*k46 + t215*k8 + k40*t157 + (t158*k47 + t217*t20) - t216*t7) - c_FL_KFE*t213
+      + (s_FL_KFE*t214 + (t160 + t161)*k42);
+  const Pack t219 = c_FL_HFE*t218;
+  const Pack t220 = t42*k31 + t30*k51;
+  const Pack t221 = k53*t140 + k53*t139;
+  const Pack t222 = -t35*k54 + t39*k50;
+  const Pack t223 = k55*qd_4 - qd_3*k56;
+  const Pack t224 = qd_3*t223 - k56*t195 + t133;
+  const Pack t225 = qd_5*(qd_4*k56 + k55*qd_3) + t182;
+  const Pack t226 = -c_FR_HAA*t224 - t225*s_FR_HAA;
+  const Pack t227 = t34*t34;
+  const Pack t228 = t42*t220 + t31*k39 + t137*k52 - (k50*t135 + (t221 + t226 + k54*t227) - t35*t222)*k6;
+  const Pack t229 = t221 + t226;
+  const Pack t230 = t35*k29 + t39*k37 + k57*t34;
+  const Pack t231 = t39*k29 + k58*t34;
+  const Pack t232 = (t220 + t30*k59)*t36 + t41*k31;
+  const Pack t233 = k50*(t138 + t141) + (t229*k8 + t41*k57 + k58*t136 + (t39*t231 + k60*t135 - t35*t230))
+      + t228*c_FR_KFE + (k54*(t78 + t79) - t232*s_FR_KFE);
+  const Pack t234 = (t41*k49 + k19*t168) - c_FR_HFE*t233;
+  const Pack t235 = s_HR_HAA*t196;
+  const Pack t236 = c_HR_HAA*t191;
+  const Pack t237 = -t235 + t236;
+  const Pack t238 = -k27*qd_3 + qd_4*k61;
+  const Pack t239 = t133 + (t238*qd_3 - k27*t195);
+  const Pack t240 = -t239*s_HL_HAA;
+  const Pack t241 = qd_5*(qd_3*k61 + qd_4*k27) + t182;
+  const Pack t242 = c_HL_HAA*t241;
+  const Pack t243 = k0*(t240 + t242) + k62*(-t174 + t173);
+  const Pack t244 = t44 - t38;
+  const Pack t245 = k58*t35 + t39*k57 + t34*k60;
+  const Pack t246 = k54*t244 + (t230*t34 + t229*k7 + (t41*k29 + k58*t135 - t39*t245)) - t232*c_FR_KFE - t228*s_FR_KFE;
+  const Pack t247 = -s_FR_HAA*t224;
+  const Pack t248 = c_FR_HAA*t225;
+  const Pack t249 = (-t246*s_FR_HFE + (k53*(t169 + t170) + k63*t32*t33)) + k9*(t247 + t248);
+  const Pack t250 = t183 + t185;
+  const Pack t251 = -t106 + t100;
+  const Pack t252 = t97*k28 + t107*k38 + k40*t96;
+  const Pack t253 = t251*k35 + (k29*t102 - k28*t119 + k13*t202 + (t107*t252 - t200*t96)) + c_HR_KFE*t201
+      - s_HR_KFE*t199;
+  const Pack t254 = t253*s_HR_HFE;
+  const Pack t255 = t164 + t165;
+  const Pack t256 = t210*s_FL_HAA;
+  const Pack t257 = t208*c_FL_HAA;
+  const Pack t258 = t256 + t257;
+  const Pack t259 = t60 + t67;
+  const Pack t260 = t52*k67 + k66*t65;
+  const Pack t261 = k66*t64 + t58*(t260 + t52*k36);
+  const Pack t262 = k48*t57 + k37*t61 + k69*t56;
+  const Pack t263 = k69*t61 + t56*k40 + k64*t57;
+  const Pack t264 = t241*s_HL_HAA;
+  const Pack t265 = t239*c_HL_HAA;
+  const Pack t266 = t264 + t265 - t149*k62;
+  const Pack t267 = k65*t57 - k70*t61;
+  const Pack t268 = t56*t56;
+  const Pack t269 = t53*k66 - t260*t65 + (t57*t267 + (k62*t149 - (t265 + t264) + k65*t268) + t146*k70)*k10 + t150*k36;
+  const Pack t270 = t146*k64 + k68*t64 - k11*t266 + (t56*t262 - t263*t61) - t259*k65 + t261*c_HL_KFE + s_HL_KFE*t269;
+  const Pack t271 = t61*k48 + t56*k64;
+  const Pack t272 = k64*t147 - k69*t64 + k3*t266 + (t146*k40 + t61*t271 - t57*t262) + k70*(t144 + t151) - t269*c_HL_KFE
+      + (s_HL_KFE*t261 - (t74 - t73)*k65);
+  const Pack t273 = (k24*t64 + (t55*(t54*k23) - s_HL_HFE*t270)) + (-c_HL_HFE*t272 + t55*k22*t71);
+  const Pack t274 = t181 + t184;
+  const Pack t275 = k47*t7 + t20*k46 + t6*k40;
+  const Pack t276 = t82 + t83;
+  const Pack t277 = k47*t157 + (t11*k48 + t215*k2) + t6*t216 - t275*t20 + c_FL_KFE*t214 + k41*t276 + s_FL_KFE*t213;
+  const Pack t278 = t277*s_FL_HFE;
+  const Pack t279 = t5*(k18*qd_6 + k20*t4 + k19*t2) + (k22*t88 + (qd_15*k23 + k24*t91))*t95
+      + (qd_5*qd_4*k26 + k9*t237 + k0*t258) - k21*t186 - k33*t255 - t278 + (t243 + t254) + (t187*k25 - t188*k27) + t273
+      + (t234 - (t204 + t219) + t249 + (t250*k56 + k43*t274));
+  const Pack t280 = k61*t195 + qd_4*t238;
+  const Pack t281 = k72*t54 + t71*k23;
+  const Pack t282 = k62*(t76 + t69) + (t148*k23 + k0*(t28 + t280) + t71*(-t281 + k22*qd_12)) + s_HL_HFE*t272
+      - t270*c_HL_HFE;
+  const Pack t283 = k73*t4 + k20*t2;
+  const Pack t284 = k21*t2;
+  const Pack t285 = t256 + t257 + t5*t284;
+  const Pack t286 = t285*s_FL_HFE;
+  const Pack t287 = qd_4*t209;
+  const Pack t288 = t25 - t26 - t195*k44 - k5*t27 + t287 + (qd_6 + t4)*t284;
+  const Pack t289 = c_FL_HFE*t288;
+  const Pack t290 = t288*s_FL_HFE;
+  const Pack t291 = t285*c_FL_HFE;
+  const Pack t292 = (k75*t10 + t15*k31*t8) + k1*(-(t289 - t158*k41 + (t6*(k42*t7 + k41*t20) + (k42*t11 - t286)))*
+                                                 c_FL_KFE + (t290 + t291 - t206*k42 + (k41*t157 - t20*t207))*s_FL_KFE);
+  const Pack t293 = k31*(t158*c_FL_KFE - t8*qd_8 + s_FL_KFE*t157) + t292;
+  const Pack t294 = (k74*t11 + ((-k42*t276 + t157*k46) + ((t293 + t275*t7) + k3*(t286 - t289)))) + k2*(t290 + t291);
+  const Pack t295 = t158*k48 - t217*t6;
+  const Pack t296 = (t283 + k19*t4)*t5 + t295 + t294;
+  const Pack t297 = k72*t91 + k24*t88;
+  const Pack t298 = k34*t195 + qd_4*t194;
+  const Pack t299 = (k19*qd_15 + t297)*t88 + (k23*t122 + k14*(t28 + t298)) + k33*(t110 + t114) - c_HR_HFE*t253
+      - t203*s_HR_HFE;
+  const Pack t300 = t32*k72 + k49*t29;
+  const Pack t301 = qd_4*t223 + t28;
+  const Pack t302 = k55*t195;
+  const Pack t303 = t29*(t300 + k19*qd_9) + (k63*t140 + k14*(t301 + t302)) - k53*(t47 + t81) + t246*c_FR_HFE
+      - s_FR_HFE*t233;
+  const Pack t304 = (-t283 + k19*qd_6)*t2 + (k20*t155 + (k44*t195 - t287 + t28)*k15) + (t23 + t85)*k21 + c_FL_HFE*t277
+      - t218*s_FL_HFE;
+  const Pack t305 = -t71*k62;
+  const Pack t306 = t28 + t280 + t305*(t54 + qd_12);
+  const Pack t307 = -s_HL_HFE*t306;
+  const Pack t308 = t240 + t242 + t55*t305;
+  const Pack t309 = c_HL_HFE*t308;
+  const Pack t310 = (t307 + t309)*k11;
+  const Pack t311 = t146*s_HL_KFE - t58*qd_14 + t147*c_HL_KFE;
+  const Pack t312 = s_HL_HFE*t308;
+  const Pack t313 = t306*c_HL_HFE;
+  const Pack t314 = -(t56*(k70*t57 + t61*k65) - (k70*t64 + t312) - (k65*t147 + t313))*c_HL_KFE
+      + (t307 - k70*t268 + t309 + (t61*t267 + t146*k65))*s_HL_KFE;
+  const Pack t315 = (k48*t147 + (k76*t311 + (k77*t64 + (t58*k75*t65 + (t263*t57 + t146*k69)))))
+      + ((-t56*t271 + t259*k70) + (t314*k10 + (t52*k76*t58 + k3*(t313 + t312))));
+  const Pack t316 = t55*(k22*t54 + t281) + t310 + t315;
+  const Pack t317 = t231*t34;
+  const Pack t318 = t247 + t248 + k53*t168;
+  const Pack t319 = s_FR_HFE*t318;
+  const Pack t320 = t301 + t302 - k53*t48;
+  const Pack t321 = c_FR_HFE*t320;
+  const Pack t322 = s_FR_HFE*t320;
+  const Pack t323 = c_FR_HFE*t318;
+  const Pack t324 = (t39*k54*t34 - t319 - t321 + (k50*(t41 + t35*t34) - t136*k54))*c_FR_KFE
+      + (t322 + k50*t227 - t323 + (t39*t222 - k54*t135))*s_FR_KFE;
+  const Pack t325 = t321 + t319;
+  const Pack t326 = t136*c_FR_KFE + t36*qd_11 + s_FR_KFE*t135;
+  const Pack t327 = t35*t245;
+  const Pack t328 = -t322 + t323;
+  const Pack t329 = (t32*k19 + qd_9*k74 - t300)*t33 - t317 + (k57*t135 + t136*k29) + t328*k7
+      + ((t30*k31 + t42*k59)*t36 + (k3*t325 + t327)) + t326*k39 - t324*k6 - k50*t244;
+  const Pack t330 = t28 + t298 - k33*(t91 + qd_15)*t88;
+  const Pack t331 = -c_HR_HFE*t330;
+  const Pack t332 = k33*t95*t88 + (t235 - t236);
+  const Pack t333 = s_HR_HFE*t332;
+  const Pack t334 = s_HR_HFE*t330;
+  const Pack t335 = c_HR_HFE*t332;
+  const Pack t336 = t93*k39*t98 + k12*((t96*(t97*k30 + t107*k35) - t118*k35 + (t331 - k30*t102 + t333))*c_HR_KFE
+                                       + s_HR_KFE*(k30*t198 + t334 + t335 - (t119*k35 + t107*t193)));
+  const Pack t337 = t104*k75 + ((s_HR_KFE*t119 + qd_17*t98 + t118*c_HR_KFE)*k31 + t336);
+  const Pack t338 = ((t337 + (-k30*t251 - k38*t119)) + k74*t102) + (k3*(t331 + t333) + (-t252*t97 + t189*t96));
+  const Pack t339 = k13*(t334 + t335) + t118*k78;
+  const Pack t340 = t95*(k19*t91 - t297) + t339 + t338;
+  const Pack t341 = qd_5*k71*qd_3 + c_FR_HAA*t329 + t316*c_HL_HAA - k61*t188 + k44*t274 - t304*s_FL_HAA - c_HR_HAA*t340
+      + (t282*s_HL_HAA + (t187*k34 + t250*k55) - (t299*s_HR_HAA + t303*s_FR_HAA) + c_FL_HAA*t296);
+  const Pack t342 = k79*qd_4*qd_3 - s_FR_HAA*t329 - k43*(t24 + t85) + (t47 + k14*t48 + t81)*k56 - (t90 + t115)*k25
+      + k34*(t125 + t167) + (t282*c_HL_HAA + (k44*(t129 + t163) - ((t70 + t77)*k27 + t316*s_HL_HAA))) + s_HR_HAA*t340
+      + ((t143 + t172)*k55 + (t153 + t176)*k61 - t299*c_HR_HAA - (c_FR_HAA*t303 + t304*c_FL_HAA) - s_FL_HAA*t296);
+  const Pack t343 = ((k31*t326 + t30*k39*t36) + t324*k6) + t42*k52*t36;
+  store(h + 0 * stride, t24 + t85 + (k4*t28 + k9*t48 + t90 - t47 + (t70 - t81)) + (t77 + t115));
+  store(h + 1 * stride, t125 + t133*k16 + t163 + (t143 + t153) + t129 + t176 + (t167 + t172));
+  store(h + 2 * stride, t177 + k16*t182 + t184 + (t180 + t183) + t178 + t185 + (t181 - t179));
+  store(h + 3 * stride, t279);
+  store(h + 4 * stride, -t341);
+  store(h + 5 * stride, t342);
+  store(h + 6 * stride, -(t278 + (k15*t258 + t5*(k20*qd_6 + k18*t4 + k22*t2) + k21*t186) + t219));
+  store(h + 7 * stride, -(t294 + t295));
+  store(h + 8 * stride, -(-k45*t11 + t293));
+  store(h + 9 * stride, t234 + t249);
+  store(h + 10 * stride, k50*t244 + (k78*t136 + t41*k80 - k7*t328 + (t317 - k57*t135) + (t325*k8 - t327)) + t343);
+  store(h + 11 * stride, t41*k51 + t343);
+  store(h + 12 * stride, t243 + t273);
+  store(h + 13 * stride, -(t310 + t315));
+  store(h + 14 * stride, t58*(t52*k66 + k36*t65) - k67*t64 + k66*t311 - t314*k10);
+  store(h + 15 * stride, -(t204 + (k33*t255 + (k14*t237 + (k24*qd_15 + t91*k23 + k19*t88)*t95)) - t254));
+  store(h + 16 * stride, t338 + t339);
+  store(h + 17 * stride, -k32*t102 + t337);
+}
+}  // namespace block
+
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+void bias(std::size_t n, const double* q, const double* qd, double* h) noexcept {
+  const std::size_t stride = padded(n);
+#ifndef NDEBUG
+  assert(!overlap(h, (kDof) * stride, q, (kNq) * stride));
+  assert(!overlap(h, (kDof) * stride, qd, (kDof) * stride));
+#endif
+  for (std::size_t i = 0; i < stride; i += kLanes) block::bias(q + i, qd + i, h + i, stride);
+}
+
+namespace block {
 // inverse_dynamics_derivatives() on the kLanes states at the arrays' starts; rows `stride` apart.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd, std::size_t stride) noexcept {

@@ -1462,6 +1462,162 @@ void inverse_dynamics(std::size_t n, const double* q, const double* qd, const do
 }
 
 namespace block {
+// bias() on the kLanes states at the arrays' starts; rows `stride` apart.
+void bias(const double* q, const double* qd, double* h, std::size_t stride) noexcept {
+  constexpr double k0 = 0.24466753376000006;  // from upper_arm.Ixx, upper_arm.mass, wrist_3.mass, ...
+  constexpr double k1 = -0.10661682782000001;  // from a2, forearm.com.z, forearm.mass, d4, wrist_1.mass, ...
+  constexpr double k2 = -1.21356753376;  // from upper_arm.mass, wrist_3.mass, wrist_2.mass
+  constexpr double k_a3 = -0.2132;  // a3
+  constexpr double k4 = -0.099693100000000007;  // from wrist_1.com.z, wrist_1.mass, d5, wrist_3.mass
+  constexpr double k5 = 0.024205900000000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, ...
+  constexpr double k6 = -0.024205900000000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
+  constexpr double k7 = -0.051978537660000004;  // from a3, d4, wrist_1.mass, wrist_3.mass, wrist_2.mass, ...
+  constexpr double k8 = 0.12631826575999999;  // from forearm.Ixx, forearm.mass, wrist_3.mass, wrist_2.mass, ...
+  constexpr double k9 = 0.31545556896000004;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass, a2
+  constexpr double k10 = -0.33381826576000001;  // from forearm.mass, wrist_3.mass, wrist_2.mass, wrist_1.mass
+  constexpr double k11 = 0.099693100000000007;  // from wrist_1.com.z, wrist_1.mass, d5, wrist_3.mass, ...
+  constexpr double k12 = -0.48720000000000002;  // a2 + a2
+  constexpr double k13 = 0.12205250758500001;  // from wrist_1.Izz, wrist_1.mass, wrist_3.mass, wrist_2.mass, ...
+  constexpr double k14 = 0.0067000000000000002;  // wrist_3.Izz
+  constexpr double k15 = -0.0080805502100000093;  // from wrist_2.Izz, wrist_2.mass, wrist_3.mass, wrist_3.Iyy
+  constexpr double k16 = -0.0020659735649999999;  // from wrist_2.com.z, d5, wrist_2.mass, wrist_3.com.z, d6
+  constexpr double k_d4 = 0.11235000000000001;  // d4
+  constexpr double k_a2 = -0.24360000000000001;  // a2
+  constexpr double k19 = -9.8100000000000005;  // gravity.z
+  constexpr double k20 = -0.12228055021000001;  // from wrist_2.mass, wrist_3.mass, wrist_3.Iyy, wrist_2.Iyy
+  constexpr double k21 = 0.0020659735649999999;  // from wrist_2.com.z, d5, wrist_2.mass, wrist_3.com.z, d6, ...
+  constexpr double k22 = 0.011200519785000002;  // from wrist_1.com.z, d4, wrist_1.mass, d5, wrist_3.mass, ...
+  constexpr double k23 = 0.0080805502100000093;  // from wrist_2.Izz, wrist_2.mass, wrist_3.mass, wrist_3.Iyy, ...
+  constexpr double k24 = -0.245552507585;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, wrist_2.Izz
+  constexpr double k25 = -0.12631826575999999;  // from forearm.Ixx, forearm.mass, wrist_3.mass, wrist_2.mass
+  constexpr double k26 = -0.64748680000000003;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass, ...
+  constexpr double k27 = -11.901507696000001;  // from gravity.z, a2, wrist_3.mass, wrist_2.mass, wrist_1.mass
+  constexpr double k28 = 0.10661682782000001;  // from a2, forearm.com.z, forearm.mass, d4, wrist_1.mass
+  constexpr double k29 = -0.011200519785000002;  // from wrist_1.com.z, d4, wrist_1.mass, d5, wrist_3.mass
+  constexpr double k30 = 0.64748680000000003;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass
+  const Pack q_1 = load(q + 1 * stride);
+  const Pack q_2 = load(q + 2 * stride);
+  const Pack q_3 = load(q + 3 * stride);
+  const Pack q_4 = load(q + 4 * stride);
+  const Pack q_5 = load(q + 5 * stride);
+  const Pack qd_0 = load(qd + 0 * stride);
+  const Pack qd_1 = load(qd + 1 * stride);
+  const Pack qd_2 = load(qd + 2 * stride);
+  const Pack qd_3 = load(qd + 3 * stride);
+  const Pack qd_4 = load(qd + 4 * stride);
+  const Pack qd_5 = load(qd + 5 * stride);
+  const auto sc = sin_cos({q_1, q_2, q_3, q_4, q_5});
+  const Pack s_shoulder_lift = sc.s[0], c_shoulder_lift = sc.c[0];
+  const Pack s_elbow = sc.s[1], c_elbow = sc.c[1];
+  const Pack s_wrist_1 = sc.s[2], c_wrist_1 = sc.c[2];
+  const Pack s_wrist_2 = sc.s[3], c_wrist_2 = sc.c[3];
+  const Pack s_wrist_3 = sc.s[4], c_wrist_3 = sc.c[4];
+  const Pack t0 = s_shoulder_lift*qd_0;
+  const Pack t1 = t0*k1 + qd_1*k2;
+  const Pack t2 = c_shoulder_lift*qd_0;
+  const Pack t3 = (s_shoulder_lift*s_elbow - c_shoulder_lift*c_elbow)*qd_0;
+  const Pack t4 = c_wrist_1*t3;
+  const Pack t5 = (c_shoulder_lift*s_elbow + s_shoulder_lift*c_elbow)*qd_0;
+  const Pack t6 = t5*s_wrist_1;
+  const Pack t7 = t4 + t6;
+  const Pack t8 = qd_1*t0;
+  const Pack t9 = qd_1*t2;
+  const Pack t10 = c_elbow*t8 + s_elbow*t9 + t5*qd_2;
+  const Pack t11 = t8*s_elbow - c_elbow*t9 + qd_2*t3;
+  const Pack t12 = t7*qd_3 + t10*s_wrist_1 + c_wrist_1*t11;
+  const Pack t13 = qd_1 + qd_2 + qd_3;
+  const Pack t14 = t12 + t13*t7;
+  const Pack t15 = -s_wrist_1*t3 + t5*c_wrist_1;
+  const Pack t16 = t10*c_wrist_1 + t15*qd_3 - s_wrist_1*t11;
+  const Pack t17 = -t15*s_wrist_2;
+  const Pack t18 = t13*c_wrist_2;
+  const Pack t19 = t17 + t18;
+  const Pack t20 = t13*s_wrist_2 + t15*c_wrist_2;
+  const Pack t21 = t19*t20;
+  const Pack t22 = t16*k5 + k6*t21;
+  const Pack t23 = t22*s_wrist_2;
+  const Pack t24 = qd_4 + t4 + t6;
+  const Pack t25 = t24*t24;
+  const Pack t26 = k5*(t25 + t20*t20);
+  const Pack t27 = t26*c_wrist_2;
+  const Pack t28 = qd_1 + qd_2;
+  const Pack t29 = t28*k7 + t5*k8;
+  const Pack t30 = t5*k7 + k10*t28;
+  const Pack t31 = t10*k_a3;
+  const Pack t32 = t8*k12 + t5*(k_a3*t28);
+  const Pack t33 = t17 + (qd_5 + t18);
+  const Pack t34 = -(t24*s_wrist_3 - t20*c_wrist_3)*(t33*k14);
+  const Pack t35 = -t12*c_wrist_2 + t19*qd_4;
+  const Pack t36 = t33*k14*(c_wrist_3*t24 + t20*s_wrist_3);
+  const Pack t37 = qd_0*qd_0;
+  const Pack t38 = (qd_1*qd_1 + c_shoulder_lift*c_shoulder_lift*t37)*k_a2 + s_shoulder_lift*k19;
+  const Pack t39 = s_elbow*t38;
+  const Pack t40 = c_shoulder_lift*(s_shoulder_lift*(k_a2*t37) - k19);
+  const Pack t41 = c_elbow*t40;
+  const Pack t42 = t5*t3;
+  const Pack t43 = t39 + (t41 - t42*k_a3);
+  const Pack t44 = t3*t3 + t28*t28;
+  const Pack t45 = k_a3*t44 - t40*s_elbow + c_elbow*t38;
+  const Pack t46 = k20*t24 + t19*k21;
+  const Pack t47 = k15*t35 - t34*s_wrist_3 + (k16*t25 + t46*t19 + t36*c_wrist_3)
+      + (t43*c_wrist_1 - t13*k_d4*t7 + t12*k_d4 + s_wrist_1*t45)*k5;
+  const Pack t48 = t13*t13;
+  const Pack t49 = -qd_4*t20 + t12*s_wrist_2;
+  const Pack t50 = k14*t49;
+  const Pack t51 = (t46 + k23*t24)*t20 + k16*t16 + t50;
+  const Pack t52 = t35*k5;
+  const Pack t53 = t19*(k5*t24);
+  const Pack t54 = t7*k22 + k24*t13;
+  const Pack t55 = k11*(t31 + t32) + t48*k22 - t7*t54 + t12*k13 - (t52 + t53)*k_d4 + t51*s_wrist_2 + t47*c_wrist_2;
+  const Pack t56 = t26*s_wrist_2;
+  const Pack t57 = -c_wrist_2*t22;
+  const Pack t58 = t43*s_wrist_1;
+  const Pack t59 = t15*t13;
+  const Pack t60 = c_wrist_1*t45;
+  const Pack t61 = t15*t15;
+  const Pack t62 = (t21*k23 + k21*t49) + (-t34*c_wrist_3 + ((t58 + k_d4*t59 - t16*k_d4 - t60)*c_wrist_2
+                                                            + (t31 + t32 - (t7*t7 + t61)*k_d4)*s_wrist_2)*k5);
+  const Pack t63 = (k21*t24*t20 - t36*s_wrist_3) + k20*t16;
+  const Pack t64 = t15*(k13*t13 + t54) + k_d4*(t56 + t57) + t63 + t62;
+  const Pack t65 = t28*t29 + t8*k9 - t5*t30 - k_a3*(k4*t14 + t23 + t27) + t55*s_wrist_1 - c_wrist_1*t64;
+  const Pack t66 = s_wrist_1*t64 + (t55*c_wrist_1 + (k25*t11 - t30*t3));
+  const Pack t67 = k0*t0 + qd_1*k1;
+  const Pack t68 = ((k0*qd_1 + t1)*t2 - t65*s_elbow + c_elbow*t66)*s_shoulder_lift
+      + c_shoulder_lift*(qd_1*t67 - t0*t1 + (k11*t14 + (t5*t28 + t10)*k26 - t23 - t27)*k_a2 + s_elbow*t66
+                         + t65*c_elbow);
+  const Pack t69 = t15*t7;
+  const Pack t70 = k13*t69;
+  const Pack t71 = (t39 + t41)*k26 + t70;
+  const Pack t72 = k4*(t61 + t48) + t53 + t52;
+  const Pack t73 = -t72*c_wrist_1;
+  const Pack t74 = t56 + k11*t69 + t57;
+  const Pack t75 = s_wrist_1*t74;
+  const Pack t76 = -t47*s_wrist_2 + ((c_wrist_2*t51 + (k22*t59 + k29*t16)) + (t60 - t58)*k4);
+  const Pack t77 = (-t3*t29 + (t73 + t75)*k_a3) + (t11*k7 + t76);
+  const Pack t78 = t71 + c_shoulder_lift*(k27 + (qd_1*k28 + t67)*qd_0)
+      - k_a2*(-c_elbow*(t42*k30 + t73 + t75) + s_elbow*(t44*k26 - t72*s_wrist_1 - c_wrist_1*t74)) + t77;
+  store(h + 0 * stride, -t68);
+  store(h + 1 * stride, t78);
+  store(h + 2 * stride, t71 + t77);
+  store(h + 3 * stride, t76 + t70);
+  store(h + 4 * stride, -(t62 + t63));
+  store(h + 5 * stride, t50);
+}
+}  // namespace block
+
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+void bias(std::size_t n, const double* q, const double* qd, double* h) noexcept {
+  const std::size_t stride = padded(n);
+#ifndef NDEBUG
+  assert(!overlap(h, (kDof) * stride, q, (kNq) * stride));
+  assert(!overlap(h, (kDof) * stride, qd, (kDof) * stride));
+#endif
+  for (std::size_t i = 0; i < stride; i += kLanes) block::bias(q + i, qd + i, h + i, stride);
+}
+
+namespace block {
 // inverse_dynamics_derivatives() on the kLanes states at the arrays' starts; rows `stride` apart.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd, std::size_t stride) noexcept {

@@ -151,6 +151,142 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
   tau[5] = t23;  // wrist_3
 }
 
+// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
+// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
+// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
+// From the inertial parameters regrouped into base parameters: the part of each link that looks the
+// same at every angle of its joint rides on the link before (same results as the model as written;
+// gendyn --no-regroup keeps them).
+void bias(const double* q, const double* qd, double* h) noexcept {
+  constexpr double k0 = 0.24466753376000006;  // from upper_arm.Ixx, upper_arm.mass, wrist_3.mass, ...
+  constexpr double k1 = -0.10661682782000001;  // from a2, forearm.com.z, forearm.mass, d4, wrist_1.mass, ...
+  constexpr double k2 = -1.21356753376;  // from upper_arm.mass, wrist_3.mass, wrist_2.mass
+  constexpr double k_a3 = -0.2132;  // a3
+  constexpr double k4 = -0.099693100000000007;  // from wrist_1.com.z, wrist_1.mass, d5, wrist_3.mass
+  constexpr double k5 = 0.024205900000000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, ...
+  constexpr double k6 = -0.024205900000000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
+  constexpr double k7 = -0.051978537660000004;  // from a3, d4, wrist_1.mass, wrist_3.mass, wrist_2.mass, ...
+  constexpr double k8 = 0.12631826575999999;  // from forearm.Ixx, forearm.mass, wrist_3.mass, wrist_2.mass, ...
+  constexpr double k9 = 0.31545556896000004;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass, a2
+  constexpr double k10 = -0.33381826576000001;  // from forearm.mass, wrist_3.mass, wrist_2.mass, wrist_1.mass
+  constexpr double k11 = 0.099693100000000007;  // from wrist_1.com.z, wrist_1.mass, d5, wrist_3.mass, ...
+  constexpr double k12 = -0.48720000000000002;  // a2 + a2
+  constexpr double k13 = 0.12205250758500001;  // from wrist_1.Izz, wrist_1.mass, wrist_3.mass, wrist_2.mass, ...
+  constexpr double k14 = 0.0067000000000000002;  // wrist_3.Izz
+  constexpr double k15 = -0.0080805502100000093;  // from wrist_2.Izz, wrist_2.mass, wrist_3.mass, wrist_3.Iyy
+  constexpr double k16 = -0.0020659735649999999;  // from wrist_2.com.z, d5, wrist_2.mass, wrist_3.com.z, d6
+  constexpr double k_d4 = 0.11235000000000001;  // d4
+  constexpr double k_a2 = -0.24360000000000001;  // a2
+  constexpr double k19 = -9.8100000000000005;  // gravity.z
+  constexpr double k20 = -0.12228055021000001;  // from wrist_2.mass, wrist_3.mass, wrist_3.Iyy, wrist_2.Iyy
+  constexpr double k21 = 0.0020659735649999999;  // from wrist_2.com.z, d5, wrist_2.mass, wrist_3.com.z, d6, ...
+  constexpr double k22 = 0.011200519785000002;  // from wrist_1.com.z, d4, wrist_1.mass, d5, wrist_3.mass, ...
+  constexpr double k23 = 0.0080805502100000093;  // from wrist_2.Izz, wrist_2.mass, wrist_3.mass, wrist_3.Iyy, ...
+  constexpr double k24 = -0.245552507585;  // from wrist_1.mass, wrist_3.mass, wrist_2.mass, wrist_2.Izz
+  constexpr double k25 = -0.12631826575999999;  // from forearm.Ixx, forearm.mass, wrist_3.mass, wrist_2.mass
+  constexpr double k26 = -0.64748680000000003;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass, ...
+  constexpr double k27 = -11.901507696000001;  // from gravity.z, a2, wrist_3.mass, wrist_2.mass, wrist_1.mass
+  constexpr double k28 = 0.10661682782000001;  // from a2, forearm.com.z, forearm.mass, d4, wrist_1.mass
+  constexpr double k29 = -0.011200519785000002;  // from wrist_1.com.z, d4, wrist_1.mass, d5, wrist_3.mass
+  constexpr double k30 = 0.64748680000000003;  // from a3, wrist_3.mass, wrist_2.mass, wrist_1.mass
+  const auto sc = sin_cos({q[1], q[2], q[3], q[4], q[5]});
+  const double s_shoulder_lift = sc.s[0], c_shoulder_lift = sc.c[0];
+  const double s_elbow = sc.s[1], c_elbow = sc.c[1];
+  const double s_wrist_1 = sc.s[2], c_wrist_1 = sc.c[2];
+  const double s_wrist_2 = sc.s[3], c_wrist_2 = sc.c[3];
+  const double s_wrist_3 = sc.s[4], c_wrist_3 = sc.c[4];
+  const double t0 = s_shoulder_lift*qd[0];
+  const double t1 = t0*k1 + qd[1]*k2;
+  const double t2 = c_shoulder_lift*qd[0];
+  const double t3 = (s_shoulder_lift*s_elbow - c_shoulder_lift*c_elbow)*qd[0];
+  const double t4 = c_wrist_1*t3;
+  const double t5 = (c_shoulder_lift*s_elbow + s_shoulder_lift*c_elbow)*qd[0];
+  const double t6 = t5*s_wrist_1;
+  const double t7 = t4 + t6;
+  const double t8 = qd[1]*t0;
+  const double t9 = qd[1]*t2;
+  const double t10 = c_elbow*t8 + s_elbow*t9 + t5*qd[2];
+  const double t11 = t8*s_elbow - c_elbow*t9 + qd[2]*t3;
+  const double t12 = t7*qd[3] + t10*s_wrist_1 + c_wrist_1*t11;
+  const double t13 = qd[1] + qd[2] + qd[3];
+  const double t14 = t12 + t13*t7;
+  const double t15 = -s_wrist_1*t3 + t5*c_wrist_1;
+  const double t16 = t10*c_wrist_1 + t15*qd[3] - s_wrist_1*t11;
+  const double t17 = -t15*s_wrist_2;
+  const double t18 = t13*c_wrist_2;
+  const double t19 = t17 + t18;
+  const double t20 = t13*s_wrist_2 + t15*c_wrist_2;
+  const double t21 = t19*t20;
+  const double t22 = t16*k5 + k6*t21;
+  const double t23 = t22*s_wrist_2;
+  const double t24 = qd[4] + t4 + t6;
+  const double t25 = t24*t24;
+  const double t26 = k5*(t25 + t20*t20);
+  const double t27 = t26*c_wrist_2;
+  const double t28 = qd[1] + qd[2];
+  const double t29 = t28*k7 + t5*k8;
+  const double t30 = t5*k7 + k10*t28;
+  const double t31 = t10*k_a3;
+  const double t32 = t8*k12 + t5*(k_a3*t28);
+  const double t33 = t17 + (qd[5] + t18);
+  const double t34 = -(t24*s_wrist_3 - t20*c_wrist_3)*(t33*k14);
+  const double t35 = -t12*c_wrist_2 + t19*qd[4];
+  const double t36 = t33*k14*(c_wrist_3*t24 + t20*s_wrist_3);
+  const double t37 = qd[0]*qd[0];
+  const double t38 = (qd[1]*qd[1] + c_shoulder_lift*c_shoulder_lift*t37)*k_a2 + s_shoulder_lift*k19;
+  const double t39 = s_elbow*t38;
+  const double t40 = c_shoulder_lift*(s_shoulder_lift*(k_a2*t37) - k19);
+  const double t41 = c_elbow*t40;
+  const double t42 = t5*t3;
+  const double t43 = t39 + (t41 - t42*k_a3);
+  const double t44 = t3*t3 + t28*t28;
+  const double t45 = k_a3*t44 - t40*s_elbow + c_elbow*t38;
+  const double t46 = k20*t24 + t19*k21;
+  const double t47 = k15*t35 - t34*s_wrist_3 + (k16*t25 + t46*t19 + t36*c_wrist_3)
+      + (t43*c_wrist_1 - t13*k_d4*t7 + t12*k_d4 + s_wrist_1*t45)*k5;
+  const double t48 = t13*t13;
+  const double t49 = -qd[4]*t20 + t12*s_wrist_2;
+  const double t50 = k14*t49;
+  const double t51 = (t46 + k23*t24)*t20 + k16*t16 + t50;
+  const double t52 = t35*k5;
+  const double t53 = t19*(k5*t24);
+  const double t54 = t7*k22 + k24*t13;
+  const double t55 = k11*(t31 + t32) + t48*k22 - t7*t54 + t12*k13 - (t52 + t53)*k_d4 + t51*s_wrist_2 + t47*c_wrist_2;
+  const double t56 = t26*s_wrist_2;
+  const double t57 = -c_wrist_2*t22;
+  const double t58 = t43*s_wrist_1;
+  const double t59 = t15*t13;
+  const double t60 = c_wrist_1*t45;
+  const double t61 = t15*t15;
+  const double t62 = (t21*k23 + k21*t49) + (-t34*c_wrist_3 + ((t58 + k_d4*t59 - t16*k_d4 - t60)*c_wrist_2
+      + (t31 + t32 - (t7*t7 + t61)*k_d4)*s_wrist_2)*k5);
+  const double t63 = (k21*t24*t20 - t36*s_wrist_3) + k20*t16;
+  const double t64 = t15*(k13*t13 + t54) + k_d4*(t56 + t57) + t63 + t62;
+  const double t65 = t28*t29 + t8*k9 - t5*t30 - k_a3*(k4*t14 + t23 + t27) + t55*s_wrist_1 - c_wrist_1*t64;
+  const double t66 = s_wrist_1*t64 + (t55*c_wrist_1 + (k25*t11 - t30*t3));
+  const double t67 = k0*t0 + qd[1]*k1;
+  const double t68 = ((k0*qd[1] + t1)*t2 - t65*s_elbow + c_elbow*t66)*s_shoulder_lift
+      + c_shoulder_lift*(qd[1]*t67 - t0*t1 + (k11*t14 + (t5*t28 + t10)*k26 - t23 - t27)*k_a2 + s_elbow*t66
+                         + t65*c_elbow);
+  const double t69 = t15*t7;
+  const double t70 = k13*t69;
+  const double t71 = (t39 + t41)*k26 + t70;
+  const double t72 = k4*(t61 + t48) + t53 + t52;
+  const double t73 = -t72*c_wrist_1;
+  const double t74 = t56 + k11*t69 + t57;
+  const double t75 = s_wrist_1*t74;
+  const double t76 = -t47*s_wrist_2 + ((c_wrist_2*t51 + (k22*t59 + k29*t16)) + (t60 - t58)*k4);
+  const double t77 = (-t3*t29 + (t73 + t75)*k_a3) + (t11*k7 + t76);
+  const double t78 = t71 + c_shoulder_lift*(k27 + (qd[1]*k28 + t67)*qd[0])
+      - k_a2*(-c_elbow*(t42*k30 + t73 + t75) + s_elbow*(t44*k26 - t72*s_wrist_1 - c_wrist_1*t74)) + t77;
+  h[0] = -t68;
+  h[1] = t78;
+  h[2] = t71 + t77;
+  h[3] = t76 + t70;
+  h[4] = -(t62 + t63);
+  h[5] = t50;
+}
+
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
 // inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative
 // along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).

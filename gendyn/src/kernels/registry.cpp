@@ -150,6 +150,16 @@ const std::vector<KernelSpec>& kernel_registry() {
               "// acceleration, no tool wrench); M factored in the kernel (LDL^T).",
        .lower = sym::lower_forward_dynamics,
        .eigen = "Vector"},
+      {.name = "bias",
+       .family = "inverse_dynamics",
+       .args = {{"q", false, "kNq"}, {"qd", false, "kDof"}, {"h", true, "kDof"}},
+       .doc = "// h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of\n"
+              "// inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m\n"
+              "// revolute, N prismatic; on a floating base the first six rows are the wrench on the base).",
+       .lower = sym::lower_bias,
+       .raw = sym::raw_bias,
+       .raw_friction = true,
+       .eigen = "Vector"},
       {.name = "inverse_dynamics_derivatives",
        .family = "inverse_dynamics",
        .args = {{"q", false, "kNq"},

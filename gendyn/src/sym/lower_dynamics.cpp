@@ -4,6 +4,8 @@
 
 #include "gendyn/ir/derivative.hpp"
 
+#include "gendyn/ir/derivative.hpp"
+
 namespace gendyn::sym {
 namespace {
 
@@ -55,6 +57,26 @@ void lower_inverse_dynamics(KernelBuilder& b) {
 }
 
 std::vector<GiNaC::ex> raw_inverse_dynamics(const Derivation& d) { return d.tau; }
+
+// The bias: τ's nodes with zero accelerations put in, so that the fold pass drops every term they
+// carried (what calling inverse_dynamics with q̈ = 0 computes at run time).
+void lower_bias(KernelBuilder& b) {
+  ir::Graph& g = b.graph();
+  std::vector<ir::NodeId> tau;
+  for (int i = 0; i < b.dof(); ++i) tau.push_back(b.tau(i));
+  const std::vector<ir::NodeId> h = ir::substitute(g, tau, [&](const ir::Input& in, ir::NodeId self) {
+    return in.kind == ir::InputKind::kQdd ? g.constant(0) : self;
+  });
+  for (int i = 0; i < b.dof(); ++i) b.output("h", i, h[static_cast<std::size_t>(i)]);
+}
+
+std::vector<GiNaC::ex> raw_bias(const Derivation& d) {
+  GiNaC::exmap zero;
+  for (const GiNaC::symbol& a : d.qdd) zero[a] = 0;
+  std::vector<GiNaC::ex> h;
+  for (const GiNaC::ex& t : d.tau) h.push_back(t.subs(zero));
+  return h;
+}
 
 void lower_mass_matrix(KernelBuilder& b) { mass_matrix_outputs(b); }
 std::vector<GiNaC::ex> raw_mass_matrix(const Derivation& d) { return raw_mass_matrix_of(d); }

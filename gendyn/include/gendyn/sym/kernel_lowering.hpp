@@ -38,11 +38,13 @@ std::vector<GiNaC::ex> raw_jacobian_tool(const Derivation& d);
 // The dynamics: M, V, G, F; τ with friction; M; G; the Christoffel-symbol Coriolis matrix.
 void lower_dynamics(KernelBuilder& b);
 void lower_inverse_dynamics(KernelBuilder& b);
+void lower_bias(KernelBuilder& b);  // τ at q̈ = 0
 void lower_mass_matrix(KernelBuilder& b);
 void lower_gravity(KernelBuilder& b);
 void lower_coriolis(KernelBuilder& b);
 std::vector<GiNaC::ex> raw_dynamics(const Derivation& d);
 std::vector<GiNaC::ex> raw_inverse_dynamics(const Derivation& d);
+std::vector<GiNaC::ex> raw_bias(const Derivation& d);
 std::vector<GiNaC::ex> raw_mass_matrix(const Derivation& d);
 std::vector<GiNaC::ex> raw_gravity(const Derivation& d);
 

@@ -1,9 +1,10 @@
 #pragma once
 // A whole-body controller for a floating-base robot on point contacts (issue 16), on the generated
-// kernels: each cycle it reads M (mass_matrix), the bias h (inverse_dynamics at zero
-// acceleration), the stance feet's Jacobians (frame_jacobians), the centroidal momentum matrix A_G
-// with Ȧ_G q̇ (centroidal_momentum) and the centre of mass, and solves one dense QP over the
-// accelerations q̈ and the contact forces f (world axes, ground on foot):
+// kernels: each cycle it reads M (mass_matrix), the bias h (bias, or inverse_dynamics at zero
+// acceleration when the model has no bias kernel), the stance feet's Jacobians (frame_jacobians),
+// the centroidal momentum matrix A_G with Ȧ_G q̇ (centroidal_momentum) and the centre of mass,
+// and solves one dense QP over the accelerations q̈ and the contact forces f (world axes, ground
+// on foot):
 //
 //   min  Σ_k w_k |A_k q̈ − b_k|² + w_f |f|² + w_a |q̈|²     the tasks: CoM acceleration (A_G's linear rows
 //                                                          over the mass), angular-momentum damping
@@ -292,9 +293,13 @@ class WholeBodyController {
       if (!std::isfinite(v)) return void(out.status = WbcStatus::kNotFinite);
     for (double v : in.qd)
       if (!std::isfinite(v)) return void(out.status = WbcStatus::kNotFinite);
-    const Vec zero{};
     Model::mass_matrix(in.q.data(), M_.data(), p_);
-    Model::inverse_dynamics(in.q.data(), in.qd.data(), zero.data(), h_.data(), p_);
+    if constexpr (Model::kHasBias) {
+      Model::bias(in.q.data(), in.qd.data(), h_.data(), p_);
+    } else {
+      const Vec zero{};
+      Model::inverse_dynamics(in.q.data(), in.qd.data(), zero.data(), h_.data(), p_);
+    }
     Model::frame_jacobians(in.q.data(), J_.data(), p_);
     Model::center_of_mass(in.q.data(), out.com.data(), Jcom_.data(), p_);
     Model::centroidal_momentum(in.q.data(), in.qd.data(), A_.data(), Adqd_.data(), p_);
