@@ -236,8 +236,15 @@ class BodyEmitter {
         trig += fmt::format("  const {} {} = std::{}({});\n", real_, name, n.op == Op::kSin ? "sin" : "cos", in.access);
         continue;
       }
-      Text t = render(n, varying_[id]);
-      ready_[id] = ready_time(n);
+      Text t;
+      if (associates(n)) {  // its text and ready time from one association
+        Associated a = associated(n);
+        t = std::move(a.text);
+        ready_[id] = a.ready;
+      } else {
+        t = render(n, varying_[id]);
+        ready_[id] = ready_time(n);
+      }
       if (!tree_ && (uses[id] > 1 || force[id] || t.s.size() > kMaxInline)) {
         std::string name = "t" + std::to_string(temp++);
         temps += fmt::format("  const {} {} = {};\n", varying_[id] ? "Pack" : real_, name, t.s);
@@ -310,7 +317,7 @@ class BodyEmitter {
   }
   int ready_time(const Node& n) const {
     switch (n.op) {
-      case Op::kAdd: case Op::kMul: return associated_ready(n);
+      case Op::kAdd: case Op::kMul: return latest(n) + kAddLatency * static_cast<int>(n.args.size() - 1);
       case Op::kNeg: return latest(n);
       case Op::kDiv: return latest(n) + kDivLatency;
       case Op::kPow: return latest(n) + kAddLatency * (std::abs(n.ival) - 1) + (n.ival < 0 ? kDivLatency : 0);
@@ -339,24 +346,7 @@ class BodyEmitter {
     Text text;
     int ready = 0;
   };
-  // The ready time of associated(n)'s result, by the same rule without the text.
-  int associated_ready(const Node& n) const {
-    if (n.args.size() < 3 || tree_) return latest(n) + kAddLatency * static_cast<int>(n.args.size() - 1);
-    std::vector<std::pair<int, std::size_t>> pending;
-    for (std::size_t i = 0; i < n.args.size(); ++i) pending.push_back({ready_[n.args[i]], i});
-    std::make_heap(pending.begin(), pending.end(), std::greater<>());
-    while (pending.size() > 1) {
-      std::pop_heap(pending.begin(), pending.end(), std::greater<>());
-      const auto a = pending.back();
-      pending.pop_back();
-      std::pop_heap(pending.begin(), pending.end(), std::greater<>());
-      const auto b = pending.back();
-      pending.pop_back();
-      pending.push_back({std::max(a.first, b.first) + kAddLatency, std::min(a.second, b.second)});
-      std::push_heap(pending.begin(), pending.end(), std::greater<>());
-    }
-    return pending.front().first;
-  }
+  bool associates(const Node& n) const { return (n.op == Op::kAdd || n.op == Op::kMul) && n.args.size() > 2 && !tree_; }
   Associated associated(const Node& n) const {
     const bool sum = n.op == Op::kAdd;
     std::vector<Operand> pending;
@@ -462,7 +452,6 @@ class BodyEmitter {
     }
     switch (n.op) {
       case Op::kAdd: {
-        if (n.args.size() > 2 && !tree_) return associated(n).text;
         std::string s;
         for (std::size_t i = 0; i < n.args.size(); ++i) {
           const Text& t = text_[n.args[i]];
@@ -473,7 +462,6 @@ class BodyEmitter {
         return {s, kAddP};
       }
       case Op::kMul: {
-        if (n.args.size() > 2 && !tree_) return associated(n).text;
         std::string s;
         bool negative = false;
         for (std::size_t i = 0; i < n.args.size(); ++i) {

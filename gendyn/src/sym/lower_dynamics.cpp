@@ -1,8 +1,7 @@
 // The joint-space dynamics' kernels: M, V, G and F together (dynamics), τ with friction
-// (inverse_dynamics), M and G alone, and the Coriolis matrix from the Christoffel symbols of M.
+// (inverse_dynamics), the bias (τ at q̈ = 0), M and G alone, and the Coriolis matrix from the
+// Christoffel symbols of M.
 #include "gendyn/sym/kernel_lowering.hpp"
-
-#include "gendyn/ir/derivative.hpp"
 
 #include "gendyn/ir/derivative.hpp"
 
@@ -58,15 +57,18 @@ void lower_inverse_dynamics(KernelBuilder& b) {
 
 std::vector<GiNaC::ex> raw_inverse_dynamics(const Derivation& d) { return d.tau; }
 
-// The bias: τ's nodes with zero accelerations put in, so that the fold pass drops every term they
-// carried (what calling inverse_dynamics with q̈ = 0 computes at run time).
-void lower_bias(KernelBuilder& b) {
-  ir::Graph& g = b.graph();
-  std::vector<ir::NodeId> tau;
-  for (int i = 0; i < b.dof(); ++i) tau.push_back(b.tau(i));
-  const std::vector<ir::NodeId> h = ir::substitute(g, tau, [&](const ir::Input& in, ir::NodeId self) {
+// Zero accelerations put in, so that the fold pass drops every term they carried (what calling
+// inverse_dynamics with q̈ = 0 computes at run time).
+std::vector<ir::NodeId> at_zero_acceleration(ir::Graph& g, const std::vector<ir::NodeId>& tau) {
+  return ir::substitute(g, tau, [&](const ir::Input& in, ir::NodeId self) {
     return in.kind == ir::InputKind::kQdd ? g.constant(0) : self;
   });
+}
+
+void lower_bias(KernelBuilder& b) {
+  std::vector<ir::NodeId> tau;
+  for (int i = 0; i < b.dof(); ++i) tau.push_back(b.tau(i));
+  const std::vector<ir::NodeId> h = at_zero_acceleration(b.graph(), tau);
   for (int i = 0; i < b.dof(); ++i) b.output("h", i, h[static_cast<std::size_t>(i)]);
 }
 

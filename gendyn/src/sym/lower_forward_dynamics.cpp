@@ -21,9 +21,7 @@ ForwardDynamics forward(KernelBuilder& b) {
   const int n = b.dof();
   ForwardDynamics r;
   for (int i = 0; i < n; ++i) r.tau.push_back(b.tau(i));
-  r.bias = ir::substitute(g, r.tau, [&](const ir::Input& in, ir::NodeId self) {
-    return in.kind == ir::InputKind::kQdd ? g.constant(0) : self;
-  });
+  r.bias = at_zero_acceleration(g, r.tau);
   r.M = b.mass_matrix();
   // A tree or a floating base (the root of every branch): leaves first, skipping the zeros between branches.
   r.f = ir::ldlt_factor(g, r.M, n, b.derivation().tree || b.derivation().floating);

@@ -39,6 +39,8 @@ std::vector<GiNaC::ex> raw_jacobian_tool(const Derivation& d);
 void lower_dynamics(KernelBuilder& b);
 void lower_inverse_dynamics(KernelBuilder& b);
 void lower_bias(KernelBuilder& b);  // τ at q̈ = 0
+// The nodes `tau` with q̈ = 0: the bias, for lower_bias and the forward dynamics.
+std::vector<ir::NodeId> at_zero_acceleration(ir::Graph& g, const std::vector<ir::NodeId>& tau);
 void lower_mass_matrix(KernelBuilder& b);
 void lower_gravity(KernelBuilder& b);
 void lower_coriolis(KernelBuilder& b);
