@@ -4,6 +4,7 @@ add_library(gendyn_core STATIC
   src/model/load.cpp
   src/model/load_urdf.cpp
   src/ir/graph.cpp
+  src/ir/lanes.cpp
   src/ir/rewrite.cpp
   src/ir/derivative.cpp
   src/ir/linear_solve.cpp
@@ -30,6 +31,7 @@ add_library(gendyn_core STATIC
   src/passes/rewrite_trig.cpp
   src/passes/factor_sums.cpp
   src/passes/cse_pairs.cpp
+  src/passes/pair_lanes.cpp
   src/passes/pythagorean.cpp
   src/passes/hoist_params.cpp
   src/passes/count_ops.cpp

@@ -165,7 +165,7 @@ TEST_CASE("float kernels (--precision float) are float throughout: no double typ
   CHECK(literals > 100);  // the check reads code that has constants
   const auto& model_hpp = *std::find_if(r.files.begin(), r.files.end(), [](const auto& f) { return f.name == "solo12_model.hpp"; });
   CHECK_THAT(model_hpp.content, Catch::Contains("inline SinCos sin_cos(float x) noexcept {"));
-  CHECK_THAT(model_hpp.content, Catch::Contains("passes: fold,trig,fold,pythag,fold,factor,fold,cse (float)"));
+  CHECK_THAT(model_hpp.content, Catch::Contains("passes: fold,trig,fold,pythag,fold,lanes,factor,fold,cse (float)"));
   const auto& umbrella = *std::find_if(r.files.begin(), r.files.end(), [](const auto& f) { return f.name == "solo12.hpp"; });
   CHECK(umbrella.content.find("struct Kernels") == std::string::npos);  // the runtime takes double kernels only
   const auto& batch = *std::find_if(r.files.begin(), r.files.end(), [](const auto& f) { return f.name == "solo12_batch.hpp"; });

@@ -45,7 +45,7 @@ std::vector<std::pair<std::string, passes::OpCount>> final_counts(const std::str
   std::string text = ss.str();
   std::vector<std::pair<std::string, passes::OpCount>> out;
   std::regex kernel_re(R"re("(\w+)": \{\s*"(raw|lowered|final|fold)")re");
-  std::regex final_re(R"re("final": \{"add": (\d+), "mul": (\d+), "div": (\d+), "sin": (\d+), "cos": (\d+), "sqrt": (\d+), "other": (\d+)\})re");
+  std::regex final_re(R"re("final": \{"add": (\d+), "mul": (\d+), "div": (\d+), "sin": (\d+), "cos": (\d+), "sqrt": (\d+), "other": (\d+)(?:,\s*"paired": (\d+), "shuffles": (\d+))?\})re");
   auto begin = std::sregex_iterator(text.begin(), text.end(), kernel_re);
   for (auto it = begin; it != std::sregex_iterator(); ++it) {
     std::smatch f;
@@ -54,6 +54,10 @@ std::vector<std::pair<std::string, passes::OpCount>> final_counts(const std::str
     passes::OpCount c;
     c.add = std::stol(f[1]); c.mul = std::stol(f[2]); c.div = std::stol(f[3]); c.sin = std::stol(f[4]);
     c.cos = std::stol(f[5]); c.sqrt = std::stol(f[6]); c.other = std::stol(f[7]);
+    if (f[8].matched) {
+      c.paired = std::stol(f[8]);
+      c.shuffles = std::stol(f[9]);
+    }
     out.push_back({(*it)[1], c});
   }
   return out;
@@ -72,12 +76,12 @@ TEST_CASE("final operation counts equal their pins exactly", "[passes][counts]")
       std::istringstream ss(line);
       std::string label, kernel;
       passes::OpCount c;
-      ss >> label >> kernel >> c.add >> c.mul >> c.div >> c.sin >> c.cos >> c.sqrt >> c.other;
+      ss >> label >> kernel >> c.add >> c.mul >> c.div >> c.sin >> c.cos >> c.sqrt >> c.other >> c.paired >> c.shuffles;
       pins[key(label, kernel)] = c;
     }
   }
   std::ostringstream fresh;
-  fresh << "# config kernel add mul div sin cos sqrt other  (final stage; written by GENDYN_UPDATE_PINS=1)\n";
+  fresh << "# config kernel add mul div sin cos sqrt other paired shuffles  (final stage; written by GENDYN_UPDATE_PINS=1)\n";
   for (const Config& cfg : configs()) {
     // Through the CLI, as users run it (one derivation per process: see the emitter test).
     std::string out = (std::filesystem::temp_directory_path() / "gendyn_pins.json").string();
@@ -87,7 +91,7 @@ TEST_CASE("final operation counts equal their pins exactly", "[passes][counts]")
     for (const auto& k : final_counts(out)) {
       const passes::OpCount& c = k.second;
       fresh << cfg.label << " " << k.first << " " << c.add << " " << c.mul << " " << c.div << " " << c.sin << " " << c.cos
-            << " " << c.sqrt << " " << c.other << "\n";
+            << " " << c.sqrt << " " << c.other << " " << c.paired << " " << c.shuffles << "\n";
       INFO(cfg.label << " " << k.first);
       auto it = pins.find(key(cfg.label, k.first));
       if (it == pins.end()) {
@@ -98,12 +102,11 @@ TEST_CASE("final operation counts equal their pins exactly", "[passes][counts]")
       // Exact: a count above its pin is a regression in a pass; one below is an improvement
       // that must be recorded (GENDYN_UPDATE_PINS=1), so that the pin stays a tight ratchet.
       if (!(c == p)) {
-        const bool better = c.add <= p.add && c.mul <= p.mul && c.div <= p.div && c.sin + c.cos <= p.sin + p.cos &&
-                            c.sqrt <= p.sqrt && c.other <= p.other;
+        const bool better = passes::cost(c) <= passes::cost(p) && c.sin + c.cos <= p.sin + p.cos && c.sqrt <= p.sqrt;
         FAIL_CHECK((better ? "cheaper than its pin (record it with GENDYN_UPDATE_PINS=1): " : "costlier than its pin (a regression): ")
-                   << "add/mul/div/sin+cos/sqrt/other " << c.add << "/" << c.mul << "/" << c.div << "/" << c.sin + c.cos << "/"
-                   << c.sqrt << "/" << c.other << " against " << p.add << "/" << p.mul << "/" << p.div << "/" << p.sin + p.cos
-                   << "/" << p.sqrt << "/" << p.other);
+                   << "add/mul/div/sin+cos/sqrt/other/paired/shuffles " << c.add << "/" << c.mul << "/" << c.div << "/" << c.sin + c.cos
+                   << "/" << c.sqrt << "/" << c.other << "/" << c.paired << "/" << c.shuffles << " against " << p.add << "/" << p.mul
+                   << "/" << p.div << "/" << p.sin + p.cos << "/" << p.sqrt << "/" << p.other << "/" << p.paired << "/" << p.shuffles);
       }
     }
   }

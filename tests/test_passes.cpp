@@ -13,6 +13,8 @@
 #include "gendyn/passes/fold_constants.hpp"
 #include "gendyn/passes/pipeline.hpp"
 #include "gendyn/passes/cse_pairs.hpp"
+#include "gendyn/passes/pair_lanes.hpp"
+#include "gendyn/ir/lanes.hpp"
 #include "gendyn/passes/factor_sums.hpp"
 #include "gendyn/passes/pythagorean.hpp"
 #include "gendyn/passes/rewrite_trig.hpp"
@@ -414,4 +416,74 @@ TEST_CASE("cse: operand pairs shared by several sums become one node", "[passes]
 TEST_CASE("pipeline names are checked", "[passes]") {
   CHECK(passes::parse_pipeline("fold,trig,fold").size() == 3);
   CHECK_THROWS_WITH(passes::parse_pipeline("fold,cse9"), Catch::Contains("unknown pass 'cse9'"));
+}
+
+TEST_CASE("lanes: mirrored twins become one pair operation each and compute what they did", "[passes][lanes]") {
+  // q0 and q1 mirror each other (a left and a right joint); q2 is shared. The twins differ in
+  // their constants and in a sign, as mirrored limbs do.
+  Graph g;
+  ir::Input l = q_input(0), r = q_input(1);
+  l.mirror = 1;
+  r.mirror = 0;
+  const NodeId q0 = g.input(l), q1 = g.input(r), q2 = g.input(q_input(2));
+  auto limb = [&](NodeId q, double a, double b) {
+    const NodeId s = g.sin(q), c = g.cos(q);
+    return g.add({g.mul({g.constant(a), s, q2}), g.mul({g.constant(b), c, s}), g.mul({c, q2, q2})});
+  };
+  const NodeId left = limb(q0, 2.5, 0.3), right = g.neg(limb(q1, 1.5, -0.7));
+  Kernel k;
+  k.name = "test";
+  k.graph = std::move(g);
+  k.outputs = {{"y", 0, left}, {"y", 1, right}, {"y", 2, k.graph.add({left, right, q2})}};
+  const Kernel paired = passes::pair_lanes(k);
+  REQUIRE(ir::has_lanes(paired));
+  const passes::OpCount before = passes::count_ops(k), after = passes::count_ops(paired);
+  CHECK(after.paired > 0);
+  CHECK(passes::cost(after) < passes::cost(before));
+  // Both lanes are counted: the same operations as before (nothing was computed twice).
+  CHECK(after.add == before.add);
+  CHECK(after.mul == before.mul);
+  std::mt19937_64 rng(20261224);
+  for (int i = 0; i < 200; ++i) {
+    std::vector<double> p;
+    const std::vector<double> a = eval_at(k, rng, p), b = eval_at(paired, rng, p), c = eval_at(ir::unlift(paired), rng, p);
+    for (std::size_t j = 0; j < a.size(); ++j) {
+      CHECK(b[j] == Approx(a[j]).epsilon(1e-14).margin(1e-14));
+      CHECK(c[j] == b[j]);  // unlift is the same arithmetic, lane by lane
+    }
+  }
+  CHECK(shape(passes::pair_lanes(paired)) == shape(paired));  // a fixed point
+  // The other passes but cse leave a paired kernel as it is.
+  CHECK(shape(passes::run_pass(*passes::parse_pipeline("fold")[0], paired)) == shape(paired));
+  // Without mirrored inputs nothing changes.
+  Kernel plain = k;
+  plain.graph = Graph{};
+  const NodeId p0 = plain.graph.input(q_input(0)), p1 = plain.graph.input(q_input(1));
+  plain.outputs = {{"y", 0, plain.graph.mul({plain.graph.sin(p0), plain.graph.constant(2.0)})},
+                   {"y", 1, plain.graph.mul({plain.graph.sin(p1), plain.graph.constant(3.0)})}};
+  CHECK(!ir::has_lanes(passes::pair_lanes(plain)));
+}
+
+TEST_CASE("lanes: twin limbs are found by the tree's shape", "[passes][lanes]") {
+  // Solo-12: four legs of one shape on the base, paired in the order they are listed.
+  const model::RobotModel m = model::load_model(GENDYN_MODELS_DIR "/solo12.yaml");
+  const sym::Derivation d = sym::derive(m);
+  std::map<std::string, int> index;
+  std::map<int, int> mirror;
+  for (const auto& [s, info] : d.symbols)
+    if (info.kind == sym::SymbolInfo::Kind::kInput && info.input.kind == ir::InputKind::kQ) {
+      index[info.input.name] = info.input.index;
+      mirror[info.input.index] = info.input.mirror;
+    }
+  for (const char* joint : {"HAA", "HFE", "KFE"}) {
+    INFO(joint);
+    CHECK(mirror.at(index.at(std::string("FL_") + joint)) == index.at(std::string("FR_") + joint));
+    CHECK(mirror.at(index.at(std::string("FR_") + joint)) == index.at(std::string("FL_") + joint));
+    CHECK(mirror.at(index.at(std::string("HL_") + joint)) == index.at(std::string("HR_") + joint));
+  }
+  CHECK(mirror.at(0) == -1);  // the base's position
+  // A serial chain has none.
+  const sym::Derivation chain = sym::derive(model::load_model(GENDYN_MODELS_DIR "/ur3.yaml"));
+  for (const auto& [s, info] : chain.symbols)
+    if (info.kind == sym::SymbolInfo::Kind::kInput) CHECK(info.input.mirror == -1);
 }

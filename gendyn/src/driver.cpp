@@ -528,10 +528,18 @@ std::string report_text(const model::RobotModel& m, const std::vector<KernelRepo
   std::string s = m.floating() ? fmt::format("model {} ({} joints on a floating base: {} velocity coordinates): operation counts per kernel\n",
                                              m.name, m.dof(), m.nv())
                                : fmt::format("model {} ({} DOF): operation counts per kernel\n", m.name, m.dof());
-  s += fmt::format("{:<18} {:<8} {:>7} {:>7} {:>5} {:>5} {:>5} {:>5} {:>6}\n", "kernel", "stage", "add", "mul", "div", "sin", "cos", "sqrt", "other");
+  s += fmt::format("{:<18} {:<8} {:>7} {:>7} {:>5} {:>5} {:>5} {:>5} {:>6} {:>6} {:>8}\n", "kernel", "stage", "add", "mul", "div", "sin", "cos",
+                   "sqrt", "other", "paired", "shuffles");
   for (const auto& k : r)
     for (const auto& [stage, c] : k.stages)
-      s += fmt::format("{:<18} {:<8} {:>7} {:>7} {:>5} {:>5} {:>5} {:>5} {:>6}\n", k.kernel, stage, c.add, c.mul, c.div, c.sin, c.cos, c.sqrt, c.other);
+      s += fmt::format("{:<18} {:<8} {:>7} {:>7} {:>5} {:>5} {:>5} {:>5} {:>6} {:>6} {:>8}\n", k.kernel, stage, c.add, c.mul, c.div, c.sin, c.cos,
+                       c.sqrt, c.other, c.paired, c.shuffles);
+  bool lanes = false;
+  for (const auto& k : r)
+    for (const auto& st : k.stages) lanes |= st.second.paired > 0;
+  if (lanes)
+    s += "(paired: the part of add + mul + 4 div done in the second lanes of 2-lane vector operations (the lanes pass); "
+       "shuffles: moves between lanes)\n";
   std::string grouped;
   for (const auto& k : r)
     if (k.regrouped) grouped += (grouped.empty() ? "" : ", ") + k.kernel;
@@ -561,8 +569,10 @@ std::string report_json(const model::RobotModel& m, const std::vector<KernelRepo
     s += fmt::format("{}\n    \"{}\": {{", i ? "," : "", r[i].kernel);
     for (std::size_t j = 0; j < r[i].stages.size(); ++j) {
       const auto& [stage, c] = r[i].stages[j];
-      s += fmt::format("{}\n      \"{}\": {{\"add\": {}, \"mul\": {}, \"div\": {}, \"sin\": {}, \"cos\": {}, \"sqrt\": {}, \"other\": {}}}",
-                       j ? "," : "", stage, c.add, c.mul, c.div, c.sin, c.cos, c.sqrt, c.other);
+      // Pairs (the lanes pass) on a line of their own, where there are any.
+      const std::string lanes = c.paired || c.shuffles ? fmt::format(",\n        \"paired\": {}, \"shuffles\": {}", c.paired, c.shuffles) : "";
+      s += fmt::format("{}\n      \"{}\": {{\"add\": {}, \"mul\": {}, \"div\": {}, \"sin\": {}, \"cos\": {}, \"sqrt\": {}, \"other\": {}{}}}",
+                       j ? "," : "", stage, c.add, c.mul, c.div, c.sin, c.cos, c.sqrt, c.other, lanes);
     }
     s += "\n    }";
   }

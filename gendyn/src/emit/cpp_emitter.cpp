@@ -1,6 +1,7 @@
 #include "gendyn/emit/cpp_emitter.hpp"
 #include "gendyn/emit/batch.hpp"
 #include "gendyn/emit/trig.hpp"
+#include "gendyn/ir/lanes.hpp"
 #include "gendyn/emit/wrap.hpp"
 #include "gendyn/kernels/registry.hpp"
 #include "gendyn/model/load.hpp"
@@ -155,7 +156,9 @@ class BodyEmitter {
     for (NodeId id : order) {
       const Node& n = g_.node(id);
       if (n.op == Op::kPow && !tree_) force[n.args[0]] = 1;  // x*x*... must not re-evaluate x
+      if (n.op == Op::kLane) force[n.args[0]] = 1;             // t[1] of a named pair
     }
+    pair_ = ir::paired_nodes(g_, order);
     // sin and cos node of each joint angle that has them (either may be missing: then the other id).
     std::map<std::int32_t, std::pair<NodeId, NodeId>> angle_trig;
     for (NodeId id : order) {
@@ -247,7 +250,7 @@ class BodyEmitter {
       }
       if (!tree_ && (uses[id] > 1 || force[id] || t.s.size() > kMaxInline)) {
         std::string name = "t" + std::to_string(temp++);
-        temps += fmt::format("  const {} {} = {};\n", varying_[id] ? "Pack" : real_, name, t.s);
+        temps += fmt::format("  const {} {} = {};\n", varying_[id] ? "Pack" : pair_[id] ? "Pair" : real_, name, t.s);
         t = {name, kAtomP};
       }
       text_[id] = t;
@@ -303,6 +306,7 @@ class BodyEmitter {
   const std::string real_;  // "double" or "float"
   std::vector<Text> text_;
   std::vector<char> varying_;  // batch: the node differs between states (a Pack, not a double)
+  std::vector<char> pair_;     // the node is a Pair (ir/lanes.hpp): two mirrored limbs' values
   // Estimated cycle at which each node's value is ready (inputs and constants at 0), from rough
   // latencies of a current x86 core. Only the association of sums and products uses it.
   std::vector<int> ready_;
@@ -323,6 +327,7 @@ class BodyEmitter {
       case Op::kPow: return latest(n) + kAddLatency * (std::abs(n.ival) - 1) + (n.ival < 0 ? kDivLatency : 0);
       case Op::kSqrt: return latest(n) + kSqrtLatency;
       case Op::kSelect: return latest(n) + kAddLatency;
+      case Op::kPack: case Op::kLane: return latest(n) + 1;
       case Op::kSin: case Op::kCos: case Op::kAtan2: return latest(n) + kCallLatency;
       default: return 0;
     }
@@ -491,6 +496,8 @@ class BodyEmitter {
       case Op::kCos: return {"std::cos(" + text_[n.args[0]].s + ")", kAtomP};
       case Op::kSqrt: return {"std::sqrt(" + text_[n.args[0]].s + ")", kAtomP};
       case Op::kAtan2: return {"std::atan2(" + text_[n.args[0]].s + ", " + text_[n.args[1]].s + ")", kAtomP};
+      case Op::kPack: return {"Pair{" + text_[n.args[0]].s + ", " + text_[n.args[1]].s + "}", kAtomP};
+      case Op::kLane: return {at(n.args[0], kAtomP) + "[" + std::to_string(n.ival) + "]", kAtomP};
       case Op::kSelect:
         return {"(" + at(n.args[0], kAddP) + " > " + o_.precision.literal(0.0) + " ? " + text_[n.args[1]].s + " : " + text_[n.args[2]].s + ")", kAtomP};
       default: return {"?", kAtomP};
@@ -548,7 +555,10 @@ std::string signature(const KernelSpec& s, bool has_params, const Precision& p) 
 std::string kernel_doc(const KernelSpec& s) { return std::string(s.doc) + "\n"; }
 
 // `tree`: the model branches, and M's doc comment gives its structural zeros.
-std::string definition(const ir::Kernel& k, bool has_params, bool tree, const EmitOptions& o, const BodyOptions& bo) {
+std::string definition(const ir::Kernel& paired, bool has_params, bool tree, const EmitOptions& o, const BodyOptions& bo) {
+  // No pairs in the form as a computer-algebra system prints it, nor in float kernels: those are
+  // for FPUs without vectors, and their batched form (which has none) then sums in the same order.
+  const ir::Kernel k = (bo.tree || bo.precision.single) && ir::has_lanes(paired) ? ir::unlift(paired) : paired;
   const KernelSpec& s = kernels::spec(k.name);
   std::string body = BodyEmitter(k, bo).run();
   const std::string unused = unused_inputs(k, s, has_params);
@@ -575,7 +585,9 @@ std::string definition(const ir::Kernel& k, bool has_params, bool tree, const Em
 
 // The batched form of kernel k: its block over kLanes states (the body on vectors) and the
 // driver that runs the blocks over the padded(n) states.
-std::string batch_definition(const ir::Kernel& k, bool has_params, BodyOptions bo) {
+std::string batch_definition(const ir::Kernel& paired, bool has_params, BodyOptions bo) {
+  // The batch's lanes are states: a kernel's pairs are split back into scalars (of Packs).
+  const ir::Kernel k = ir::has_lanes(paired) ? ir::unlift(paired) : paired;
   const KernelSpec& s = kernels::spec(k.name);
   bo.batch = true;
   const std::string body = BodyEmitter(k, bo).run(), params = array_params(s, bo.precision), unused = unused_inputs(k, s, has_params);
@@ -968,6 +980,7 @@ std::string emit_body(const ir::Kernel& k, bool tree, bool std_trig) {
   BodyOptions o;
   o.tree = tree;
   o.std_trig = std_trig;
+  if (tree && ir::has_lanes(k)) return BodyEmitter(ir::unlift(k), o).run();
   return BodyEmitter(k, o).run();
 }
 
@@ -1116,6 +1129,9 @@ std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vecto
       b += "// The model has no symbolic parameters; Params exists for generic code only.\nstruct Params {};\n";
     }
     if ((!opt.std_trig && !opt.tree) || opt.batch) b += sin_cos_source(real);
+    bool lanes = false;
+    for (const ir::Kernel& k : ks.kernels) lanes |= !opt.tree && !real.single && !k.name.empty() && ir::has_lanes(k);
+    if (lanes) b += pair_source(real);
     b += "\n// Recomputes the parameter-only terms (Params::d) after any change to a Params member; call it\n"
          "// outside the control cycle. The kernels read them instead of recomputing them each cycle.\n"
          "void update_params(Params& p) noexcept;\n";

@@ -255,4 +255,30 @@ inline SinCosN<N> sin_cos(const @real@ (&x)[N]) noexcept {
   return p.fill(text, p.single ? kFloatWords : kDoubleWords);
 }
 
+std::string pair_source(const Precision& p) {
+  const std::string r = p.real();
+  std::string ops;
+  for (const char* op : {"+", "-", "*", "/"})
+    ops += fmt::format("inline Pair operator{0}(Pair a, Pair b) noexcept {{ return {{a.v[0] {0} b.v[0], a.v[1] {0} b.v[1]}}; }}\n"
+                       "inline Pair operator{0}(Pair a, {1} b) noexcept {{ return {{a.v[0] {0} b, a.v[1] {0} b}}; }}\n"
+                       "inline Pair operator{0}({1} a, Pair b) noexcept {{ return {{a {0} b.v[0], a {0} b.v[1]}}; }}\n",
+                       op, r);
+  return fmt::format(R"(
+// Pair: two {0}s side by side, the values of two mirrored limbs (a humanoid's left and right legs)
+// that a kernel computes with one vector instruction (gendyn's `lanes` pass): Pair{{a, b}} packs
+// them, t[0] and t[1] take them back, and an operation with a {0} operand uses it in both lanes.
+// GCC's and Clang's vector extensions, elsewhere a struct of two.
+#if defined(__GNUC__)
+typedef {0} Pair __attribute__((vector_size({1})));
+#else
+struct Pair {{
+  {0} v[2];
+  {0} operator[](int i) const noexcept {{ return v[i]; }}
+}};
+inline Pair operator-(Pair a) noexcept {{ return {{-a.v[0], -a.v[1]}}; }}
+{2}#endif
+)",
+                     r, 2 * (p.single ? 4 : 8), ops);
+}
+
 }  // namespace gendyn::emit

@@ -100,6 +100,12 @@ std::vector<NodeId> derivative(Graph& g, const std::vector<NodeId>& roots, const
         if (!is_zero(d[a[0]]) || !is_zero(d[a[1]]))
           r = g.div(g.add({g.mul({a[1], d[a[0]]}), g.neg(g.mul({a[0], d[a[1]]}))}), g.add({g.pow(a[0], 2), g.pow(a[1], 2)}));
         break;
+      case Op::kPack:  // lane by lane
+        if (!is_zero(d[a[0]]) || !is_zero(d[a[1]])) r = g.pack(d[a[0]], d[a[1]]);
+        break;
+      case Op::kLane:
+        if (!is_zero(d[a[0]])) r = g.lane(d[a[0]], n.ival);
+        break;
     }
     if (d.size() < g.size()) d.resize(g.size(), zero);
     d[id] = r;

@@ -1,5 +1,7 @@
 #include "gendyn/ir/graph.hpp"
 
+#include "gendyn/ir/lanes.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -21,6 +23,8 @@ const char* op_name(Op op) {
     case Op::kSqrt: return "sqrt";
     case Op::kSelect: return "select";
     case Op::kAtan2: return "atan2";
+    case Op::kPack: return "pack";
+    case Op::kLane: return "lane";
   }
   return "?";
 }
@@ -126,6 +130,8 @@ NodeId Graph::cos(NodeId a) { return make(Op::kCos, {a}); }
 NodeId Graph::sqrt(NodeId a) { return make(Op::kSqrt, {a}); }
 NodeId Graph::select(NodeId c, NodeId a, NodeId b) { return make(Op::kSelect, {c, a, b}); }
 NodeId Graph::atan2(NodeId y, NodeId x) { return make(Op::kAtan2, {y, x}); }
+NodeId Graph::pack(NodeId a, NodeId b) { return make(Op::kPack, {a, b}); }
+NodeId Graph::lane(NodeId pair, int which) { return make(Op::kLane, {pair}, which); }
 
 const std::string& Graph::label(NodeId id) const {
   static const std::string kEmpty;
@@ -175,6 +181,7 @@ std::vector<int> use_counts(const Kernel& k) {
 }
 
 std::vector<double> evaluate(const Kernel& k, const std::function<double(const Input&)>& input_value) {
+  if (has_lanes(k)) return evaluate(unlift(k), input_value);
   const Graph& g = k.graph;
   std::vector<double> v(g.size(), 0.0);
   for (NodeId id : topo_order(k)) {
@@ -194,6 +201,7 @@ std::vector<double> evaluate(const Kernel& k, const std::function<double(const I
       case Op::kSqrt: r = std::sqrt(a(0)); break;
       case Op::kSelect: r = a(0) > 0 ? a(1) : a(2); break;
       case Op::kAtan2: r = std::atan2(a(0), a(1)); break;
+      case Op::kPack: case Op::kLane: break;  // unlifted above
     }
     v[id] = r;
   }

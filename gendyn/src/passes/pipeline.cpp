@@ -8,6 +8,8 @@
 #include "gendyn/passes/cse_pairs.hpp"
 #include "gendyn/passes/factor_sums.hpp"
 #include "gendyn/passes/fold_constants.hpp"
+#include "gendyn/passes/pair_lanes.hpp"
+#include "gendyn/ir/lanes.hpp"
 #include "gendyn/passes/pythagorean.hpp"
 #include "gendyn/passes/rewrite_trig.hpp"
 
@@ -18,6 +20,7 @@ const std::vector<PassInfo>& pass_table() {
       {"fold", fold_constants, "constant folding and algebraic clean-up"},
       {"trig", rewrite_trig, "sin/cos of angle + constant -> per-joint sin/cos; phase shifts"},
       {"pythag", pythagorean, "s^2 + c^2 -> 1 inside sums"},
+      {"lanes", pair_lanes, "mirrored limbs' twin subexpressions as one 2-lane vector operation"},
       {"factor", factor_sums, "pull factors shared by several terms out of sums (Horner)"},
       {"cse", cse_pairs, "share operand pairs that recur across sums and products"},
   };
@@ -59,6 +62,9 @@ std::vector<std::string> stage_names(const std::vector<const PassInfo*>& pipelin
 }
 
 ir::Kernel run_pass(const PassInfo& pass, const ir::Kernel& k) {
+  // fold, trig and pythag rewrite scalars: after `lanes` they leave the kernel as it is. factor
+  // and cse only regroup sums and products, which holds lane by lane.
+  if (pass.run != cse_pairs && pass.run != factor_sums && pass.run != pair_lanes && ir::has_lanes(k)) return k;
   ir::Kernel out = pass.run(k);
   if (cost(out) <= cost(k)) return out;
   return k;

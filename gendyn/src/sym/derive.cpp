@@ -5,6 +5,10 @@
 // named constants are numbered as they are first made.
 #include "gendyn/sym/derive.hpp"
 
+#include <algorithm>
+#include <functional>
+#include <map>
+
 #include "gendyn/sym/centroidal.hpp"
 #include "gendyn/sym/coupling.hpp"
 #include "gendyn/sym/crba.hpp"
@@ -21,6 +25,58 @@ namespace gendyn::sym {
 using GiNaC::ex;
 
 namespace {
+
+// Mirrored limbs, by the tree's shape alone: two subtrees on the same parent whose joints have the
+// same types and the same shape below (a humanoid's legs, its arms; a quadruped's legs, two by two
+// in order) are twins, and so are their joints, one to one. Returns, per independent joint (in
+// q's order), its twin's index or -1. Any pairing is correct (passes/pair_lanes.hpp pairs only
+// subexpressions of equal shape); a good one makes the twins' expressions alike.
+std::vector<int> mirrored_joints(const model::RobotModel& m) {
+  const int nj = static_cast<int>(m.joints.size());
+  std::vector<std::vector<int>> children(static_cast<std::size_t>(nj) + 1);
+  for (int j = 0; j < nj; ++j) children[static_cast<std::size_t>(m.parent(static_cast<std::size_t>(j)) + 1)].push_back(j);
+  std::vector<std::uint64_t> shape(static_cast<std::size_t>(nj), 0);
+  for (int j = nj - 1; j >= 0; --j) {  // joints are listed parents first
+    std::vector<std::uint64_t> below;
+    for (int c : children[static_cast<std::size_t>(j) + 1]) below.push_back(shape[static_cast<std::size_t>(c)]);
+    std::sort(below.begin(), below.end());
+    std::uint64_t h = 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(m.joints[static_cast<std::size_t>(j)].type) + 1);
+    for (std::uint64_t b : below) h = (h ^ b) * 0x100000001B3ull + below.size();
+    shape[static_cast<std::size_t>(j)] = h;
+  }
+  std::vector<int> twin(static_cast<std::size_t>(nj), -1);
+  auto by_shape = [&](std::vector<int> v) {
+    std::stable_sort(v.begin(), v.end(), [&](int a, int b) { return shape[static_cast<std::size_t>(a)] < shape[static_cast<std::size_t>(b)]; });
+    return v;
+  };
+  std::function<void(int, int)> pair_up = [&](int a, int b) {
+    twin[static_cast<std::size_t>(a)] = b;
+    twin[static_cast<std::size_t>(b)] = a;
+    const std::vector<int> ca = by_shape(children[static_cast<std::size_t>(a) + 1]), cb = by_shape(children[static_cast<std::size_t>(b) + 1]);
+    for (std::size_t i = 0; i < ca.size(); ++i) pair_up(ca[i], cb[i]);
+  };
+  std::function<void(int)> scan = [&](int parent) {
+    std::map<std::uint64_t, std::vector<int>> alike;
+    for (int c : children[static_cast<std::size_t>(parent + 1)]) alike[shape[static_cast<std::size_t>(c)]].push_back(c);
+    std::vector<int> alone;
+    for (const auto& [h, v] : alike) {
+      for (std::size_t i = 0; i + 1 < v.size(); i += 2) pair_up(v[i], v[i + 1]);
+      if (v.size() % 2) alone.push_back(v.back());
+    }
+    std::sort(alone.begin(), alone.end());
+    for (int c : alone) scan(c);
+  };
+  scan(-1);
+  const std::vector<int> ind = m.independent_joints();
+  std::vector<int> column(static_cast<std::size_t>(nj), -1);
+  for (std::size_t k = 0; k < ind.size(); ++k) column[static_cast<std::size_t>(ind[k])] = static_cast<int>(k);
+  std::vector<int> r;
+  for (int j : ind) {
+    const int t = twin[static_cast<std::size_t>(j)];
+    r.push_back(t < 0 ? -1 : column[static_cast<std::size_t>(t)]);
+  }
+  return r;
+}
 
 // The rotation of a unit quaternion (x, y, z, w); for any other it is what the same polynomial gives.
 M3 quaternion_rotation(const ex& x, const ex& y, const ex& z, const ex& w) {
@@ -78,12 +134,14 @@ Derivation derive(const model::RobotModel& m, const DeriveOptions& opt) {
       d.qdd.push_back(t.input_symbol(ir::InputKind::kQdd, k, "qdd_" + twist, "qdd[" + std::to_string(k) + "]"));
     }
   }
+  const std::vector<int> twin = d.tree ? mirrored_joints(m) : std::vector<int>(static_cast<std::size_t>(n), -1);
   for (int k = 0; k < n; ++k) {
     const std::string jn = m.joints[static_cast<std::size_t>(ind[static_cast<std::size_t>(k)])].name;
     const std::string iq = std::to_string(k + bq), iv = std::to_string(k + bv);
-    d.q.push_back(t.input_symbol(ir::InputKind::kQ, k + bq, jn, "q[" + iq + "]"));
-    d.qd.push_back(t.input_symbol(ir::InputKind::kQd, k + bv, "qd_" + jn, "qd[" + iv + "]"));
-    d.qdd.push_back(t.input_symbol(ir::InputKind::kQdd, k + bv, "qdd_" + jn, "qdd[" + iv + "]"));
+    const int tw = twin[static_cast<std::size_t>(k)];
+    d.q.push_back(t.input_symbol(ir::InputKind::kQ, k + bq, jn, "q[" + iq + "]", tw < 0 ? -1 : tw + bq));
+    d.qd.push_back(t.input_symbol(ir::InputKind::kQd, k + bv, "qd_" + jn, "qd[" + iv + "]", tw < 0 ? -1 : tw + bv));
+    d.qdd.push_back(t.input_symbol(ir::InputKind::kQdd, k + bv, "qdd_" + jn, "qdd[" + iv + "]", tw < 0 ? -1 : tw + bv));
   }
   const char* xyz[] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {

@@ -239,7 +239,8 @@ ir::NodeId KernelBuilder::input(ir::InputKind kind, int joint) {
   for (const auto& [sym, info] : d_.symbols)
     if (sym.is_equal(s)) {
       if (kind != ir::InputKind::kTau) return k_.graph.input(info.input);
-      return k_.graph.input({ir::InputKind::kTau, joint, "tau_" + info.input.name, "tau[" + std::to_string(joint) + "]"});
+      return k_.graph.input({ir::InputKind::kTau, joint, "tau_" + info.input.name, "tau[" + std::to_string(joint) + "]",
+                             info.input.mirror});
     }
   throw std::logic_error("lower: missing joint input");
 }

@@ -25,11 +25,11 @@ bool is_literal(const Expr& e) {
 
 }  // namespace
 
-GiNaC::symbol SymbolTable::input_symbol(ir::InputKind kind, int index, const std::string& name, const std::string& access) {
+GiNaC::symbol SymbolTable::input_symbol(ir::InputKind kind, int index, const std::string& name, const std::string& access, int mirror) {
   GiNaC::symbol s(name);
   SymbolInfo info;
   info.kind = SymbolInfo::Kind::kInput;
-  info.input = ir::Input{kind, index, name, access};
+  info.input = ir::Input{kind, index, name, access, mirror};
   symbols_.push_back({s, info});
   return s;
 }

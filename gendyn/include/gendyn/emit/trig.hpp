@@ -11,5 +11,7 @@ namespace gendyn::emit {
 
 // SinCos, sin_cos(real), SinCosN<N>, kTrigLanes, trig_detail:: and sin_cos(const real (&)[N]).
 std::string sin_cos_source(const Precision& p);
+// Pair, two reals as one vector, for the kernels with mirrored limbs (ir/lanes.hpp).
+std::string pair_source(const Precision& p);
 
 }  // namespace gendyn::emit

@@ -29,6 +29,9 @@ enum class Op : std::uint8_t {
   kSqrt,
   kSelect,  // a > 0 ? b : c
   kAtan2,   // atan2(a, b): the angle of the point (b, a), in (-pi, pi]
+  // Two lanes (ir/lanes.hpp, passes/pair_lanes.hpp): the values of two mirrored limbs side by side.
+  kPack,    // {a, b}: two scalars as one pair; every operation with a pair operand is a pair
+  kLane,    // lane ival (0 or 1) of the pair a
 };
 
 const char* op_name(Op op);
@@ -49,6 +52,9 @@ struct Input {
   int index = 0;       // array index (joint or xyz), unused for params
   std::string name;    // short readable name: q1, qd1, base_acc_x, p.m3 ...
   std::string access;  // C++ expression that reads it: q[0], p.m3
+  // The index of the same coordinate of the mirrored limb in the same array (-1: none): the left
+  // and right legs' joints of a humanoid (sym::derive finds them by the tree's shape); passes/pair_lanes.hpp uses it.
+  int mirror = -1;
 };
 
 class Graph {
@@ -67,6 +73,8 @@ class Graph {
   NodeId sqrt(NodeId a);
   NodeId select(NodeId cond, NodeId if_pos, NodeId otherwise);
   NodeId atan2(NodeId y, NodeId x);
+  NodeId pack(NodeId a, NodeId b);
+  NodeId lane(NodeId pair, int which);
   NodeId make(Op op, std::vector<NodeId> args, std::int32_t ival = 0, double value = 0.0);
 
   const Node& node(NodeId id) const { return nodes_[id]; }

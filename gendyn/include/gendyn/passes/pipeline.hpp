@@ -21,7 +21,7 @@ struct PassInfo {
 // Every known pass, in the order of the default pipeline.
 const std::vector<PassInfo>& pass_table();
 
-inline constexpr const char* kDefaultPipeline = "fold,trig,fold,pythag,fold,factor,fold,cse";
+inline constexpr const char* kDefaultPipeline = "fold,trig,fold,pythag,fold,lanes,factor,fold,cse";
 
 // Splits and checks a comma-separated pass list ("none": no pass); throws std::invalid_argument naming an
 // unknown pass and the known ones.

@@ -31,7 +31,7 @@ class SymbolTable {
   std::vector<std::pair<std::string, double>> take_params() { return std::move(params_); }
 
   // A kernel input (joint input or symbolic parameter), read through `access` in generated code.
-  GiNaC::symbol input_symbol(ir::InputKind kind, int index, const std::string& name, const std::string& access);
+  GiNaC::symbol input_symbol(ir::InputKind kind, int index, const std::string& name, const std::string& access, int mirror = -1);
   // The symbolic parameter `name` (one symbol however often it is asked for).
   GiNaC::symbol param_symbol(const std::string& name);
   // A runtime parameter with a default value (for --symbolic=inertial), listed in params().

@@ -106,8 +106,12 @@ class DenseQp {
       for (std::size_t i = 0; i < kMI; ++i) mu_aff += (s[i] + a_aff * ds_[i]) * (z[i] + a_aff * dz_[i]);
       mu_aff /= static_cast<double>(kMI > 0 ? kMI : 1);
       const double sigma = mu > 0 ? std::pow(std::clamp(mu_aff / mu, 0.0, 1.0), 3) : 0.0;
-      // Corrector: centred, with the predictor's second-order term.
-      for (std::size_t i = 0; i < kMI; ++i) rc_[i] = s[i] * z[i] + ds_[i] * dz_[i] - sigma * mu;
+      // Corrector: centred, with the predictor's second-order term. The centring target stays at a
+      // tenth of the tolerance: pushing μ further only makes the KKT matrix (its Z/S terms grow as
+      // 1/μ) lose digits, and at a degenerate solution (forces on the friction pyramid's edge) the
+      // residuals then grew past the tolerance again, from 2.9e-9 to 3e-7, as μ went to 1e-15.
+      const double target = std::max(sigma * mu, 0.1 * tolerance * scale);
+      for (std::size_t i = 0; i < kMI; ++i) rc_[i] = s[i] * z[i] + ds_[i] * dz_[i] - target;
       direction();
       const double a = std::min(1.0, 0.995 * step_length(1.0 / 0.995));
       for (std::size_t i = 0; i < kN; ++i) x[i] += a * dx_[i];
