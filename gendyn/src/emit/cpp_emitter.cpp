@@ -558,7 +558,7 @@ std::string kernel_doc(const KernelSpec& s) { return std::string(s.doc) + "\n"; 
 std::string definition(const ir::Kernel& paired, bool has_params, bool tree, const EmitOptions& o, const BodyOptions& bo) {
   // No pairs in the form as a computer-algebra system prints it, nor in float kernels: those are
   // for FPUs without vectors, and their batched form (which has none) then sums in the same order.
-  const ir::Kernel k = (bo.tree || bo.precision.single) && ir::has_lanes(paired) ? ir::unlift(paired) : paired;
+  const ir::Kernel k = bo.tree || bo.precision.single ? ir::unlift(paired) : paired;
   const KernelSpec& s = kernels::spec(k.name);
   std::string body = BodyEmitter(k, bo).run();
   const std::string unused = unused_inputs(k, s, has_params);
@@ -587,7 +587,7 @@ std::string definition(const ir::Kernel& paired, bool has_params, bool tree, con
 // driver that runs the blocks over the padded(n) states.
 std::string batch_definition(const ir::Kernel& paired, bool has_params, BodyOptions bo) {
   // The batch's lanes are states: a kernel's pairs are split back into scalars (of Packs).
-  const ir::Kernel k = ir::has_lanes(paired) ? ir::unlift(paired) : paired;
+  const ir::Kernel k = ir::unlift(paired);
   const KernelSpec& s = kernels::spec(k.name);
   bo.batch = true;
   const std::string body = BodyEmitter(k, bo).run(), params = array_params(s, bo.precision), unused = unused_inputs(k, s, has_params);
@@ -980,8 +980,7 @@ std::string emit_body(const ir::Kernel& k, bool tree, bool std_trig) {
   BodyOptions o;
   o.tree = tree;
   o.std_trig = std_trig;
-  if (tree && ir::has_lanes(k)) return BodyEmitter(ir::unlift(k), o).run();
-  return BodyEmitter(k, o).run();
+  return BodyEmitter(tree ? ir::unlift(k) : k, o).run();
 }
 
 std::vector<GeneratedFile> emit_cpp(const model::RobotModel& m, const std::vector<std::pair<std::string, double>>& params,

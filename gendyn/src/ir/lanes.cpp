@@ -23,6 +23,7 @@ bool has_lanes(const Kernel& k) {
 }
 
 Kernel unlift(const Kernel& k) {
+  if (!has_lanes(k)) return k;
   const Graph& g = k.graph;
   Kernel out;
   out.name = k.name;

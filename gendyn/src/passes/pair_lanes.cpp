@@ -46,7 +46,6 @@ class Pairing {
     for (std::size_t i = 0; i < k_.outputs.size(); ++i)
       if (sided_[k_.outputs[i].node]) by_shape[shape_[k_.outputs[i].node]].push_back(i);
     std::vector<std::optional<NodeId>> stored(k_.outputs.size());
-    std::vector<std::size_t> next(k_.outputs.size(), 0);
     std::unordered_map<std::uint64_t, std::size_t> cursor;
     for (std::size_t i = 0; i < k_.outputs.size(); ++i) {
       const NodeId a = k_.outputs[i].node;
@@ -95,8 +94,8 @@ class Pairing {
     int lane = 0, sign = 1;
   };
   std::vector<Lane> lane_of_;
-  std::vector<NodeId> twin_;
-  std::vector<signed char> pair_out_;  // the first twin each node was lifted with
+  std::vector<NodeId> twin_;           // the first twin each node was lifted with
+  std::vector<signed char> pair_out_;  // is_pair()'s memo
 
   void shapes(const std::vector<NodeId>& order) {
     shape_.assign(g_.size(), 0);
@@ -105,7 +104,7 @@ class Pairing {
     exact_mirror_.assign(g_.size(), 0);
     sided_.assign(g_.size(), 0);
     first_.assign(g_.size(), std::numeric_limits<int>::max());
-    std::vector<std::uint64_t> a, b, ea, eb;
+    std::vector<std::uint64_t> a;
     for (NodeId id : order) {
       const ir::Node& n = g_.node(id);
       if (n.op == Op::kConst) {
@@ -138,38 +137,29 @@ class Pairing {
         first_[id] = first_[n.args[0]];
         continue;
       }
-      const std::uint64_t h0 = mix(mix(4, static_cast<std::uint64_t>(n.op)), static_cast<std::uint64_t>(static_cast<std::uint32_t>(n.ival)));
-      const std::uint64_t e0 = h0;
-      for (auto [from, from_m, to, to_m] : {std::tuple{&shape_, &mirror_, &a, &b}, std::tuple{&exact_, &exact_mirror_, &ea, &eb}}) {
-        to->clear();
-        to_m->clear();
-        for (NodeId x : n.args) {
-          to->push_back((*from)[x]);
-          to_m->push_back((*from_m)[x]);
-        }
-        if (n.op == Op::kAdd || n.op == Op::kMul) {
-          std::sort(to->begin(), to->end());
-          std::sort(to_m->begin(), to_m->end());
-        }
-      }
       for (NodeId x : n.args) {
         sided_[id] |= sided_[x];
         first_[id] = std::min(first_[id], first_[x]);
       }
-      auto fold = [&](std::uint64_t h, const std::vector<std::uint64_t>& v) {
-        for (std::uint64_t x : v) h = mix(h, x);
+      // The op, then the operands' hashes from `from` (sorted where their order does not matter).
+      auto hash = [&](const std::vector<std::uint64_t>& from) {
+        a.clear();
+        for (NodeId x : n.args) a.push_back(from[x]);
+        if (n.op == Op::kAdd || n.op == Op::kMul) std::sort(a.begin(), a.end());
+        std::uint64_t h = mix(mix(4, static_cast<std::uint64_t>(n.op)), static_cast<std::uint64_t>(static_cast<std::uint32_t>(n.ival)));
+        for (std::uint64_t v : a) h = mix(h, v);
         return h;
       };
-      shape_[id] = fold(h0, a);
-      mirror_[id] = fold(h0, b);
-      exact_[id] = fold(e0, ea);
-      exact_mirror_[id] = fold(e0, eb);
+      shape_[id] = hash(shape_);
+      mirror_[id] = hash(mirror_);
+      exact_[id] = hash(exact_);
+      exact_mirror_[id] = hash(exact_mirror_);
     }
   }
 
-  // b's operands in the order that mirrors a's (each of a's with the first unused one of b's whose
-  // shape mirrors it); nothing if some operand has no twin.
-  // Preferred, in turn: the twin the operand already has, one that mirrors it exactly, any.
+  // b's operands in the order that mirrors a's: each of a's with an unused one of b's whose shape
+  // mirrors it, preferring in turn the twin it already has, one that mirrors it exactly, any;
+  // nothing if some operand has no twin.
   std::optional<std::vector<NodeId>> twins(const ir::Node& a, const ir::Node& b) const {
     std::vector<NodeId> r(a.args.size(), kNone);
     std::vector<char> used(b.args.size(), 0);

@@ -4,12 +4,12 @@
 #include <map>
 #include <stdexcept>
 
+#include "gendyn/ir/lanes.hpp"
 #include "gendyn/passes/count_ops.hpp"
 #include "gendyn/passes/cse_pairs.hpp"
 #include "gendyn/passes/factor_sums.hpp"
 #include "gendyn/passes/fold_constants.hpp"
 #include "gendyn/passes/pair_lanes.hpp"
-#include "gendyn/ir/lanes.hpp"
 #include "gendyn/passes/pythagorean.hpp"
 #include "gendyn/passes/rewrite_trig.hpp"
 

@@ -14,7 +14,7 @@ namespace gendyn::ir {
 std::vector<char> paired_nodes(const Graph& g, const std::vector<NodeId>& order);
 bool has_lanes(const Kernel& k);
 // The same kernel on scalars only: every pair split into its two lanes (for the batched, tree and
-// evaluated forms).
+// evaluated forms); a kernel without pairs as it is.
 Kernel unlift(const Kernel& k);
 
 }  // namespace gendyn::ir
