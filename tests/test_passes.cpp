@@ -119,6 +119,25 @@ TEST_CASE("fold: constants, identities and like terms", "[passes][fold]") {
   CHECK(found);
 }
 
+TEST_CASE("fold: like terms that cancel to rounding noise are zero, a small true difference is kept", "[passes][fold]") {
+  // (0.1 + 0.2)·x − 0.3·x: the coefficients' sum is 5.6e-17, their own rounding error; the
+  // residue would cost a product and an addition and break a left/right limb's symmetry.
+  Graph g;
+  NodeId x = g.input(q_input(0)), y = g.input(q_input(1));
+  NodeId e = g.add({g.mul({g.constant(0.1 + 0.2), x}), g.mul({g.constant(-0.3), x}), y, g.constant(0.1 + 0.2), g.constant(-0.3)});
+  Kernel k = passes::fold_constants(one_output(g, e));
+  CHECK(k.outputs[0].node == k.graph.input(q_input(1)));
+  // 1e-3·x − (1e-3 − 1e-12)·x: 1e-12 is nine orders above the coefficients' rounding, so it stays.
+  Graph g2;
+  NodeId x2 = g2.input(q_input(0));
+  Kernel k2 = passes::fold_constants(one_output(g2, g2.add({g2.mul({g2.constant(1e-3), x2}), g2.mul({g2.constant(-(1e-3 - 1e-12)), x2})})));
+  REQUIRE(root(k2).op == Op::kMul);
+  std::vector<double> point;
+  std::mt19937_64 rng(3);
+  const double at = eval_at(k2, rng, point)[0];
+  CHECK(std::abs(at - 1e-12 * point[0]) <= 1e-6 * 1e-12 * std::abs(point[0]));
+}
+
 TEST_CASE("fold: a shared product stays whole inside a constant multiple", "[passes][fold]") {
   // y0 = a*b, y1 = 3*(a*b): flattening y1 into 3*a*b would compute a*b twice (3 products, not 2).
   Graph g;
@@ -486,4 +505,28 @@ TEST_CASE("lanes: twin limbs are found by the tree's shape", "[passes][lanes]") 
   const sym::Derivation chain = sym::derive(model::load_model(GENDYN_MODELS_DIR "/ur3.yaml"));
   for (const auto& [s, info] : chain.symbols)
     if (info.kind == sym::SymbolInfo::Kind::kInput) CHECK(info.input.mirror == -1);
+}
+
+TEST_CASE("lanes: a floating base's tau inputs are indexed, named and mirrored as qd is", "[passes][lanes]") {
+  // q has seven base coordinates and qd six: tau[6] is the first joint's, named after it, and its
+  // twin is the twin joint's qd index (a q index here mirrored nothing and paired nothing).
+  const model::RobotModel m = model::load_model(GENDYN_MODELS_DIR "/solo12.yaml");
+  const sym::Derivation d = sym::derive(m);
+  sym::LowerOptions lo;
+  lo.kernels = {"forward_dynamics"};
+  const kernels::KernelSet ks = sym::lower(d, lo);
+  std::map<int, const ir::Input*> qd, tau;
+  for (const ir::Input& in : ks["forward_dynamics"].graph.inputs()) {
+    if (in.kind == ir::InputKind::kQd) qd[in.index] = &in;
+    if (in.kind == ir::InputKind::kTau) tau[in.index] = &in;
+  }
+  REQUIRE(tau.size() == 18);
+  for (const auto& [i, t] : tau) {
+    INFO(t->name);
+    REQUIRE(qd.count(i));
+    CHECK(t->name == "tau_" + qd.at(i)->name.substr(3));
+    CHECK(t->mirror == qd.at(i)->mirror);
+  }
+  CHECK(tau.at(6)->name == "tau_FL_HAA");
+  CHECK(tau.at(6)->mirror == 9);
 }

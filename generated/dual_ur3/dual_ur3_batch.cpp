@@ -645,9 +645,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k84 = -0.97798931100000008;  // from gravity.z, left_wrist_1.com.y, left_wrist_1.mass
   constexpr double k85 = 6.3518455080000003;  // from gravity.z, left_wrist_1.origin.x, left_wrist_3.mass
   constexpr double k86 = -6.3799452720000005;  // from gravity.z, left_forearm.com.z, left_forearm.mass
-  constexpr double k87 = -2.2204460492503131e-16;  // from right_shoulder_pan.origin.y, left_wrist_3.mass, ...
-  constexpr double k88 = 0.085349999999999995;  // left_wrist_3.origin.z
-  constexpr double k89 = 0.081900000000000001;  // tool.z
+  constexpr double k87 = 0.085349999999999995;  // left_wrist_3.origin.z
+  constexpr double k88 = 0.081900000000000001;  // tool.z
   const Pack q_0 = load(q + 0 * stride);
   const Pack q_1 = load(q + 1 * stride);
   const Pack q_2 = load(q + 2 * stride);
@@ -1241,8 +1240,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t492 = t463*k3;
   const Pack t493 = k5*t460 + t492 + t490 + t491;
   const Pack t494 = s_right_shoulder_pan*(t456 + t470*s_right_shoulder_lift + c_right_shoulder_lift*t471)
-      + (k87*t457 + c_left_shoulder_pan*t489 - c_right_shoulder_pan*t493)
-      + (s_left_shoulder_lift*t484 + t456 + c_left_shoulder_lift*t485)*s_left_shoulder_pan;
+      + (c_left_shoulder_pan*t489 - c_right_shoulder_pan*t493) + (s_left_shoulder_lift*t484 + t456
+      + c_left_shoulder_lift*t485)*s_left_shoulder_pan;
   const Pack t495 = f_ext_1*s_left_wrist_3 - c_left_wrist_3*f_ext_0;
   const Pack t496 = -t495*s_left_wrist_2 + f_ext_2*c_left_wrist_2;
   const Pack t497 = c_left_wrist_2*t495 + f_ext_2*s_left_wrist_2;
@@ -1251,10 +1250,10 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const Pack t500 = c_left_wrist_1*t497 + s_left_wrist_1*t498;
   const Pack t501 = c_left_elbow*t499 + s_left_elbow*t500;
   const Pack t502 = -t501*s_left_shoulder_lift + (c_left_elbow*t500 - s_left_elbow*t499)*c_left_shoulder_lift;
-  const Pack t503 = m_ext_2 - t495*k88;
-  const Pack t504 = k89*f_ext_1 - m_ext_0;
-  const Pack t505 = f_ext_0*k89 + m_ext_1;
-  const Pack t506 = f_ext_2*k88 + c_left_wrist_3*t504 + t505*s_left_wrist_3;
+  const Pack t503 = m_ext_2 - t495*k87;
+  const Pack t504 = k88*f_ext_1 - m_ext_0;
+  const Pack t505 = f_ext_0*k88 + m_ext_1;
+  const Pack t506 = f_ext_2*k87 + c_left_wrist_3*t504 + t505*s_left_wrist_3;
   const Pack t507 = t503*s_left_wrist_2 + (c_left_wrist_2*t506 + k62*t498);
   const Pack t508 = t504*s_left_wrist_3 - t505*c_left_wrist_3;
   const Pack t509 = t508 + k62*t497;
@@ -11446,16 +11445,15 @@ namespace block {
 // center_of_mass() on the kLanes states at the arrays' starts; rows `stride` apart.
 void center_of_mass(const double* q, double* com, double* J, std::size_t stride) noexcept {
   constexpr double k0 = 0.033787208162989489;  // 1/(from left_wrist_3.mass, right_wrist_3.mass, ...)
-  constexpr double k1 = -2.2204460492503131e-16;  // from right_shoulder_pan.origin.y, left_wrist_3.mass, ...
-  constexpr double k2 = 0.099693100000000007;  // from left_wrist_1.com.y, left_wrist_1.mass, ...
-  constexpr double k3 = -0.64748680000000003;  // from left_wrist_1.origin.x, left_wrist_3.mass, ...
-  constexpr double k4 = -0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass
-  constexpr double k5 = 0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
-  constexpr double k6 = -1.2132016000000001;  // from left_elbow.origin.x, left_wrist_3.mass, ...
-  constexpr double k7 = 0.65035120000000002;  // from left_forearm.com.z, left_forearm.mass, ...
-  constexpr double k8 = 33.716400000000007;  // from torso.com.z, torso.mass, left_shoulder_pan.origin.z, ...
-  constexpr double k9 = 0.00081784978207250739;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
-  constexpr double k10 = -0.099693100000000007;  // from left_wrist_1.com.y, left_wrist_1.mass
+  constexpr double k1 = 0.099693100000000007;  // from left_wrist_1.com.y, left_wrist_1.mass, ...
+  constexpr double k2 = -0.64748680000000003;  // from left_wrist_1.origin.x, left_wrist_3.mass, ...
+  constexpr double k3 = -0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass
+  constexpr double k4 = 0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
+  constexpr double k5 = -1.2132016000000001;  // from left_elbow.origin.x, left_wrist_3.mass, ...
+  constexpr double k6 = 0.65035120000000002;  // from left_forearm.com.z, left_forearm.mass, ...
+  constexpr double k7 = 33.716400000000007;  // from torso.com.z, torso.mass, left_shoulder_pan.origin.z, ...
+  constexpr double k8 = 0.00081784978207250739;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
+  constexpr double k9 = -0.099693100000000007;  // from left_wrist_1.com.y, left_wrist_1.mass
   const Pack q_0 = load(q + 0 * stride);
   const Pack q_1 = load(q + 1 * stride);
   const Pack q_2 = load(q + 2 * stride);
@@ -11479,31 +11477,31 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack s_right_elbow = sc.s[8], c_right_elbow = sc.c[8];
   const Pack s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
   const Pack s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
-  const Pack t0 = k2*s_right_wrist_1 + k3 + k4*c_right_wrist_1*s_right_wrist_2;
+  const Pack t0 = k1*s_right_wrist_1 + k2 + k3*c_right_wrist_1*s_right_wrist_2;
   const Pack t1 = -s_right_elbow;
-  const Pack t2 = s_right_wrist_2*k5;
-  const Pack t3 = s_right_wrist_1*t2 + k2*c_right_wrist_1;
+  const Pack t2 = s_right_wrist_2*k4;
+  const Pack t3 = s_right_wrist_1*t2 + k1*c_right_wrist_1;
   const Pack t4 = t0*t1 + t3*c_right_elbow;
   const Pack t5 = c_right_shoulder_lift*t4;
-  const Pack t6 = t3*s_right_elbow + k6 + t0*c_right_elbow;
-  const Pack t7 = k2*s_left_wrist_1 + k3 + k4*c_left_wrist_1*s_left_wrist_2;
-  const Pack t8 = k5*s_left_wrist_2;
-  const Pack t9 = t8*s_left_wrist_1 + k2*c_left_wrist_1;
-  const Pack t10 = c_left_elbow*t7 + k6 + s_left_elbow*t9;
+  const Pack t6 = t3*s_right_elbow + k5 + t0*c_right_elbow;
+  const Pack t7 = k1*s_left_wrist_1 + k2 + k3*c_left_wrist_1*s_left_wrist_2;
+  const Pack t8 = k4*s_left_wrist_2;
+  const Pack t9 = t8*s_left_wrist_1 + k1*c_left_wrist_1;
+  const Pack t10 = c_left_elbow*t7 + k5 + s_left_elbow*t9;
   const Pack t11 = -c_left_elbow*t9 + s_left_elbow*t7;
   const Pack t12 = c_left_shoulder_lift*t11;
-  const Pack t13 = k1 + t5 + t12 + (s_left_shoulder_lift*t10 - t6*s_right_shoulder_lift);
-  const Pack t14 = k7 + c_left_wrist_2*k5;
+  const Pack t13 = t5 + t12 - t6*s_right_shoulder_lift + s_left_shoulder_lift*t10;
+  const Pack t14 = k6 + c_left_wrist_2*k4;
   const Pack t15 = s_left_shoulder_pan*t14;
-  const Pack t16 = k7 + c_right_wrist_2*k5;
+  const Pack t16 = k6 + c_right_wrist_2*k4;
   const Pack t17 = s_right_shoulder_pan*t16;
   const Pack t18 = c_left_shoulder_lift*t10 - s_left_shoulder_lift*t11;
   const Pack t19 = c_left_shoulder_pan*t18;
   const Pack t20 = c_right_shoulder_lift*t6 + s_right_shoulder_lift*t4;
   const Pack t21 = t20*c_right_shoulder_pan;
   const Pack t22 = t15 + t17 + t19 + t21;
-  const Pack t23 = -k0*(t13*s_waist - c_waist*t22);
-  const Pack t24 = k0*(s_waist*t22 + t13*c_waist);
+  const Pack t23 = -k0*(s_waist*t13 - c_waist*t22);
+  const Pack t24 = k0*(s_waist*t22 + c_waist*t13);
   const Pack t25 = -c_right_shoulder_pan*t16;
   const Pack t26 = s_left_shoulder_pan*t18;
   const Pack t27 = c_left_shoulder_pan*t14;
@@ -11538,7 +11536,7 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack t56 = -t6*1.0;
   const Pack t57 = t55*s_right_elbow - t54*c_right_elbow;
   const Pack t58 = t54*s_right_elbow + t55*c_right_elbow;
-  const Pack t59 = k4*s_right_wrist_2;
+  const Pack t59 = k3*s_right_wrist_2;
   const Pack t60 = t58*s_right_wrist_1 + c_right_wrist_1*t57;
   const Pack t61 = (s_left_elbow*s_left_shoulder_pan*s_left_shoulder_lift
                     - s_left_shoulder_pan*c_left_elbow*c_left_shoulder_lift)*1.0;
@@ -11549,45 +11547,45 @@ void center_of_mass(const double* q, double* com, double* J, std::size_t stride)
   const Pack t66 = t64*s_right_wrist_1 + c_right_wrist_1*t65;
   store(com + 0 * stride, t23);  // x
   store(com + 1 * stride, t24);  // y
-  store(com + 2 * stride, k0*(t25 + k8 + t27 - t26 + t28));  // z
+  store(com + 2 * stride, k0*(t25 + k7 + t27 - t26 + t28));  // z
   store(J + 0 * stride, -t24);  // (0, 0)
   store(J + 1 * stride, -c_waist*t29*k0);  // (0, 1)
   store(J + 2 * stride, -k0*(t31*t10 - t32*1.0*t11));  // (0, 2)
   store(J + 3 * stride, k0*(-t9*t34 + t35*t7));  // (0, 3)
-  store(J + 4 * stride, -k0*(t8*(t35*c_left_wrist_1 + s_left_wrist_1*t34) + k2*t36));  // (0, 4)
-  store(J + 5 * stride, (t36*c_left_wrist_2 - s_left_shoulder_pan*c_waist*s_left_wrist_2)*k9);  // (0, 5)
+  store(J + 4 * stride, -k0*(t8*(t35*c_left_wrist_1 + s_left_wrist_1*t34) + k1*t36));  // (0, 4)
+  store(J + 5 * stride, (t36*c_left_wrist_2 - s_left_shoulder_pan*c_waist*s_left_wrist_2)*k8);  // (0, 5)
   store(J + 6 * stride, 0.0);  // (0, 6)
   store(J + 7 * stride, -k0*((t25 + t28)*c_waist));  // (0, 7)
   store(J + 8 * stride, (t6*t39 + t4*(t40*1.0))*k0);  // (0, 8)
   store(J + 9 * stride, k0*(t0*t41 - t3*t43));  // (0, 9)
-  store(J + 10 * stride, -k0*(k10*t44 + t2*(s_right_wrist_1*t43 + c_right_wrist_1*t41)));  // (0, 10)
-  store(J + 11 * stride, -(-c_waist*s_right_wrist_2*t45 + c_right_wrist_2*t44)*k9);  // (0, 11)
+  store(J + 10 * stride, -k0*(k9*t44 + t2*(s_right_wrist_1*t43 + c_right_wrist_1*t41)));  // (0, 10)
+  store(J + 11 * stride, -(-c_waist*s_right_wrist_2*t45 + c_right_wrist_2*t44)*k8);  // (0, 11)
   store(J + 12 * stride, 0.0);  // (0, 12)
   store(J + 13 * stride, t23);  // (1, 0)
   store(J + 14 * stride, -k0*(t29*s_waist));  // (1, 1)
   store(J + 15 * stride, -k0*(t47*t11 + t48*t49));  // (1, 2)
   store(J + 16 * stride, -k0*(t7*t50 + t51*t9));  // (1, 3)
-  store(J + 17 * stride, -k0*(t8*(t51*1.0*s_left_wrist_1 - t50*1.0*c_left_wrist_1) + k2*t52));  // (1, 4)
-  store(J + 18 * stride, k9*(-s_left_shoulder_pan*s_waist*s_left_wrist_2 + t52*c_left_wrist_2));  // (1, 5)
+  store(J + 17 * stride, -k0*(t8*(t51*1.0*s_left_wrist_1 - t50*1.0*c_left_wrist_1) + k1*t52));  // (1, 4)
+  store(J + 18 * stride, k8*(-s_left_shoulder_pan*s_waist*s_left_wrist_2 + t52*c_left_wrist_2));  // (1, 5)
   store(J + 19 * stride, 0.0);  // (1, 6)
   store(J + 20 * stride, k0*(s_waist*(t20*t45 - t37*t16)));  // (1, 7)
   store(J + 21 * stride, (t54*t4 + t55*t56)*k0);  // (1, 8)
   store(J + 22 * stride, -k0*(t57*t3 + t58*t0));  // (1, 9)
-  store(J + 23 * stride, -(t59*(-s_right_wrist_1*(t57*1.0) + t58*1.0*c_right_wrist_1) + k2*t60)*k0);  // (1, 10)
-  store(J + 24 * stride, k9*(-s_right_wrist_2*s_right_shoulder_pan*s_waist + c_right_wrist_2*t60));  // (1, 11)
+  store(J + 23 * stride, -(t59*(-s_right_wrist_1*(t57*1.0) + t58*1.0*c_right_wrist_1) + k1*t60)*k0);  // (1, 10)
+  store(J + 24 * stride, k8*(-s_right_wrist_2*s_right_shoulder_pan*s_waist + c_right_wrist_2*t60));  // (1, 11)
   store(J + 25 * stride, 0.0);  // (1, 12)
   store(J + 26 * stride, 0.0);  // (2, 0)
   store(J + 27 * stride, -k0*(t15 + t19));  // (2, 1)
   store(J + 28 * stride, k0*(s_left_shoulder_pan*(s_left_shoulder_lift*t48 + t12)));  // (2, 2)
   store(J + 29 * stride, k0*(t61*t9 + t7*t62));  // (2, 3)
-  store(J + 30 * stride, -k0*(t63*k10 + t8*(c_left_wrist_1*t62 - t61*s_left_wrist_1)));  // (2, 4)
-  store(J + 31 * stride, -(t63*c_left_wrist_2 + c_left_shoulder_pan*s_left_wrist_2)*k9);  // (2, 5)
+  store(J + 30 * stride, -k0*(t63*k9 + t8*(c_left_wrist_1*t62 - t61*s_left_wrist_1)));  // (2, 4)
+  store(J + 31 * stride, -(t63*c_left_wrist_2 + c_left_shoulder_pan*s_left_wrist_2)*k8);  // (2, 5)
   store(J + 32 * stride, 0.0);  // (2, 6)
   store(J + 33 * stride, k0*(t17 + t21));  // (2, 7)
   store(J + 34 * stride, k0*((t56*s_right_shoulder_lift + t5)*s_right_shoulder_pan));  // (2, 8)
   store(J + 35 * stride, -(t0*t64 + t3*t65)*k0);  // (2, 9)
-  store(J + 36 * stride, -(k2*t66 + t59*(-s_right_wrist_1*t65 + c_right_wrist_1*t64))*k0);  // (2, 10)
-  store(J + 37 * stride, k9*(c_right_shoulder_pan*s_right_wrist_2 + c_right_wrist_2*t66));  // (2, 11)
+  store(J + 36 * stride, -(k1*t66 + t59*(-s_right_wrist_1*t65 + c_right_wrist_1*t64))*k0);  // (2, 10)
+  store(J + 37 * stride, k8*(c_right_shoulder_pan*s_right_wrist_2 + c_right_wrist_2*t66));  // (2, 11)
   store(J + 38 * stride, 0.0);  // (2, 12)
 }
 }  // namespace block
@@ -11607,112 +11605,100 @@ void center_of_mass(std::size_t n, const double* q, double* com, double* J) noex
 namespace block {
 // centroidal_momentum() on the kLanes states at the arrays' starts; rows `stride` apart.
 void centroidal_momentum(const double* q, const double* qd, double* A, double* Adqd, std::size_t stride) noexcept {
-  constexpr double k0 = -2.2204460492503131e-16;  // from right_shoulder_pan.origin.y, left_wrist_3.mass, ...
-  constexpr double k1 = -1.2132016000000001;  // from right_elbow.origin.x, right_wrist_3.mass, ...
-  constexpr double k2 = 0.099693100000000007;  // from left_wrist_1.com.y, left_wrist_1.mass, ...
-  constexpr double k3 = -0.64748680000000003;  // from left_wrist_1.origin.x, left_wrist_3.mass, ...
-  constexpr double k4 = -0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass
-  constexpr double k5 = 0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
-  constexpr double k6 = 0.65035120000000002;  // from left_forearm.com.z, left_forearm.mass, ...
-  constexpr double k7 = -0.099693100000000007;  // from left_wrist_1.com.y, left_wrist_1.mass
-  constexpr double k8 = 0.033787208162989489;  // 1/(from left_wrist_3.mass, right_wrist_3.mass, ...)
-  constexpr double k9 = 33.716400000000007;  // from torso.com.z, torso.mass, left_shoulder_pan.origin.z, ...
-  constexpr double k10 = 0.80000000000000004;  // waist.origin.z
-  constexpr double k11 = 0.40000000000000002;  // right_shoulder_pan.origin.z
-  constexpr double k12 = 1.2968921499999999;  // from right_shoulder.com.z, right_shoulder.mass, ...
-  constexpr double k13 = 0.20000000000000001;  // left_shoulder_pan.origin.y
-  constexpr double k14 = 0.40000000000000002;  // left_shoulder_pan.origin.z
-  constexpr double k15 = 0.15190000000000001;  // left_shoulder_lift.origin.z
-  constexpr double k16 = -0.2132;  // left_wrist_1.origin.x
-  constexpr double k17 = 0.21762195000000001;  // from left_wrist_1.com.z, left_wrist_1.mass, ...
-  constexpr double k18 = 0.0027195328650000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
-  constexpr double k19 = -0.128665407585;  // from right_wrist_3.mass, right_wrist_2.mass
-  constexpr double k20 = 0.00770005021;  // 0.00383161*left_wrist_3.mass + left_wrist_3.Iyy
-  constexpr double k21 = 0.00770005021;  // 0.00383161*left_wrist_3.mass + left_wrist_3.Ixx
-  constexpr double k22 = 0.122345907585;  // from right_wrist_3.mass, right_wrist_2.mass, ...
-  constexpr double k23 = 0.011200519785000002;  // from right_wrist_1.com.y, right_wrist_1.com.z, ...
-  constexpr double k24 = 0.0020659735649999999;  // from right_wrist_2.com.y, right_wrist_2.com.z, ...
-  constexpr double k25 = -0.0055815379200000008;  // left_forearm.com.x*left_forearm.com.z*left_forearm.mass
-  constexpr double k26 = 0.25182255000000003;  // from right_forearm.com.z, right_forearm.mass, ...
-  constexpr double k27 = -0.24360000000000001;  // left_elbow.origin.x
-  constexpr double k28 = -0.045272854639999999;  // from right_upper_arm.com.x, right_upper_arm.com.z, ...
-  constexpr double k29 = 0.5476097648049999;  // 0.0133865*left_upper_arm.mass + left_upper_arm.Ixx
-  constexpr double k30 = 0.26253032608250004;  // from right_wrist_2.mass, right_wrist_1.mass, ...
-  constexpr double k31 = 0.0054390657300000004;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
-  constexpr double k32 = 0.14803692608249999;  // from right_wrist_1.mass, right_wrist_3.mass, ...
-  constexpr double k33 = 0.128665407585;  // from right_wrist_3.mass, right_wrist_2.mass, ...
-  constexpr double k34 = 0.20831397427999998;  // 0.00056644*left_forearm.mass + left_forearm.Ixx
-  constexpr double k35 = 0.33463224004000003;  // from left_forearm.mass, right_wrist_3.mass, ...
-  constexpr double k36 = -0.4264;  // left_wrist_1.origin.x*2
-  constexpr double k37 = 0.79227729856499995;  // from right_upper_arm.mass, right_wrist_3.mass, ...
-  constexpr double k38 = -0.48720000000000002;  // left_elbow.origin.x*2
-  constexpr double k39 = 0.33463224004000003;  // from right_forearm.mass, right_wrist_3.mass, ...
-  constexpr double k40 = -0.4264;  // 2*right_wrist_1.origin.x
-  constexpr double k41 = 0.00770005021;  // 0.00383161*right_wrist_3.mass + right_wrist_3.Iyy
-  constexpr double k42 = 0.00770005021;  // 0.00383161*right_wrist_3.mass + right_wrist_3.Ixx
-  constexpr double k43 = -0.2132;  // right_wrist_1.origin.x
-  constexpr double k44 = -0.24360000000000001;  // right_elbow.origin.x
-  constexpr double k45 = 0.20831397427999998;  // 0.00056644*right_forearm.mass + right_forearm.Ixx
-  constexpr double k46 = 0.5476097648049999;  // 0.0133865*right_upper_arm.mass + right_upper_arm.Ixx
-  constexpr double k47 = 0.15190000000000001;  // right_shoulder_lift.origin.z
-  constexpr double k48 = -0.48720000000000002;  // right_elbow.origin.x*2
-  constexpr double k49 = -0.0055815379200000008;  // right_forearm.com.x*right_forearm.com.z*right_forearm.mass
-  constexpr double k50 = 0.21762195000000001;  // from right_wrist_1.com.z, right_wrist_1.mass, ...
-  constexpr double k51 = -0.20000000000000001;  // right_shoulder_pan.origin.y
-  constexpr double k52 = 0.47547467758500001;  // from right_shoulder.mass, left_wrist_3.mass, ...
-  constexpr double k53 = 0.30380000000000001;  // left_shoulder_lift.origin.z*2
-  constexpr double k54 = 0.30380000000000001;  // right_shoulder_lift.origin.z*2
-  constexpr double k55 = 2.4196475771050001;  // from right_wrist_1.mass, right_shoulder.mass, ...
-  constexpr double k56 = 0.28370000000000001;  // left_shoulder.Izz
-  constexpr double k57 = -0.033787208162989489;  // from left_wrist_3.mass, right_wrist_3.mass
-  constexpr double k58 = 1.2000000000000002;  // left_shoulder_pan.origin.z + waist.origin.z
-  constexpr double k59 = 0.35189999999999999;  // left_shoulder_lift.origin.z + left_shoulder_pan.origin.y
-  constexpr double k60 = 1.6709728995200002;  // from left_wrist_1.mass, left_forearm.mass, ...
-  constexpr double k61 = 0.45740536576000002;  // from left_wrist_1.mass, left_forearm.mass, ...
-  constexpr double k62 = 0.12358710000000001;  // 0.0001*left_wrist_1.mass + left_wrist_1.Izz
-  constexpr double k63 = 0.11235000000000001;  // left_wrist_2.origin.z
-  constexpr double k64 = -0.00081784978207250739;  // from left_wrist_2.com.y, left_wrist_2.mass
-  constexpr double k65 = 0.1145805;  // 0.0001*left_wrist_2.mass + left_wrist_2.Izz
-  constexpr double k66 = 0.0067000000000000002;  // left_wrist_3.Izz
-  constexpr double k67 = 1.2000000000000002;  // right_shoulder_pan.origin.z + waist.origin.z
-  constexpr double k68 = 0.28370000000000001;  // right_shoulder.Izz
-  constexpr double k69 = 0.35189999999999999;  // right_shoulder_lift.origin.z - right_shoulder_pan.origin.y
-  constexpr double k70 = -0.35189999999999999;  // right_shoulder_pan.origin.y - right_shoulder_lift.origin.z
-  constexpr double k71 = 0.12358710000000001;  // 0.0001*right_wrist_1.mass + right_wrist_1.Izz
-  constexpr double k72 = 0.11235000000000001;  // right_wrist_2.origin.z
-  constexpr double k73 = 0.00081784978207250739;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
-  constexpr double k74 = 0.1145805;  // 0.0001*right_wrist_2.mass + right_wrist_2.Izz
-  constexpr double k75 = 0.0067000000000000002;  // right_wrist_3.Izz
-  constexpr double k76 = -0.40000000000000002;  // 2*right_shoulder_pan.origin.y
-  constexpr double k77 = 0.9263800000000002;  // from torso.Izz, left_wrist_3.mass, left_wrist_2.mass, ...
-  constexpr double k78 = 0.40000000000000002;  // left_shoulder_pan.origin.y*2
-  constexpr double k79 = -0.0020659735649999999;  // from right_wrist_2.com.y, right_wrist_2.com.z
-  constexpr double k80 = 0.01540010042;  // (0.00383161*right_wrist_3.mass + right_wrist_3.Iyy)*2
-  constexpr double k81 = 0.01540010042;  // (0.00383161*right_wrist_3.mass + right_wrist_3.Ixx)*2
-  constexpr double k82 = -0.25733081517;  // from right_wrist_3.mass, right_wrist_2.mass
-  constexpr double k83 = -0.0054390657300000004;  // from left_wrist_2.com.y, left_wrist_2.mass
-  constexpr double k84 = 0.005896557240000001;  // from right_elbow.origin.x, left_wrist_2.com.y, ...
-  constexpr double k85 = 0.0051606978800000005;  // from right_wrist_1.origin.x, left_wrist_2.com.y, ...
-  constexpr double k86 = -0.0036768762100000004;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
-  constexpr double k87 = 0.01540010042;  // (0.00383161*left_wrist_3.mass + left_wrist_3.Ixx)*2
-  constexpr double k88 = 0.01540010042;  // (0.00383161*left_wrist_3.mass + left_wrist_3.Iyy)*2
-  constexpr double k89 = -0.35189999999999999;  // -left_shoulder_pan.origin.y - left_shoulder_lift.origin.z
-  constexpr double k90 = 0.0051606978800000005;  // from left_wrist_1.origin.x, left_wrist_2.com.y, ...
-  constexpr double k91 = 0.005896557240000001;  // from left_elbow.origin.x, left_wrist_2.com.y, ...
-  constexpr double k92 = -0.067574416325978978;  // from left_wrist_3.mass, right_wrist_3.mass
+  constexpr double k0 = -1.2132016000000001;  // from right_elbow.origin.x, right_wrist_3.mass, ...
+  constexpr double k1 = 0.099693100000000007;  // from left_wrist_1.com.y, left_wrist_1.mass, ...
+  constexpr double k2 = -0.64748680000000003;  // from left_wrist_1.origin.x, left_wrist_3.mass, ...
+  constexpr double k3 = -0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass
+  constexpr double k4 = 0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
+  constexpr double k5 = 0.65035120000000002;  // from left_forearm.com.z, left_forearm.mass, ...
+  constexpr double k6 = -0.099693100000000007;  // from left_wrist_1.com.y, left_wrist_1.mass
+  constexpr double k7 = 0.30380000000000001;  // right_shoulder_lift.origin.z*2
+  constexpr double k8 = 0.24466753376000006;  // from right_upper_arm.Ixx, right_upper_arm.mass, ...
+  constexpr double k9 = -0.2132;  // right_wrist_1.origin.x
+  constexpr double k10 = 0.12228055021000001;  // from right_wrist_2.mass, right_wrist_3.mass, ...
+  constexpr double k11 = 0.0054390657300000004;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
+  constexpr double k12 = -0.0020659735649999999;  // from left_wrist_2.com.y, left_wrist_2.com.z
+  constexpr double k13 = 0.0067000000000000002;  // right_wrist_3.Izz
+  constexpr double k14 = 0.0080805502100000093;  // from left_wrist_2.Iyy, left_wrist_2.mass, left_wrist_3.mass, ...
+  constexpr double k15 = 0.12205250758500001;  // from right_wrist_1.Iyy, right_wrist_1.mass, ...
+  constexpr double k16 = -0.4264;  // 2*right_wrist_1.origin.x
+  constexpr double k17 = 0.12631826575999999;  // from right_forearm.Ixx, right_forearm.mass, ...
+  constexpr double k18 = -0.24360000000000001;  // right_elbow.origin.x
+  constexpr double k19 = -0.48720000000000002;  // right_elbow.origin.x*2
+  constexpr double k20 = 1.0016593646875001;  // from right_shoulder.Iyy, right_wrist_1.mass, ...
+  constexpr double k21 = -0.005896557240000001;  // from right_elbow.origin.x, left_wrist_2.com.y, ...
+  constexpr double k22 = -0.0051606978800000005;  // from right_wrist_1.origin.x, left_wrist_2.com.y, ...
+  constexpr double k23 = 0.0013805502100000091;  // from right_wrist_3.Izz, left_wrist_2.Iyy, left_wrist_2.mass, ...
+  constexpr double k24 = 0.0027195328650000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
+  constexpr double k25 = 0.0020659735649999999;  // from left_wrist_2.com.y, left_wrist_2.com.z, ...
+  constexpr double k26 = 0.011200519785000002;  // from left_wrist_1.com.y, left_wrist_1.com.z, ...
+  constexpr double k27 = -0.051978537660000004;  // from left_wrist_1.origin.x, left_wrist_1.com.z, ...
+  constexpr double k28 = -0.10661682782000001;  // from right_elbow.origin.x, left_forearm.com.z, ...
+  constexpr double k29 = 1.792938307105;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k30 = 0.0067000000000000002;  // left_wrist_3.Izz
+  constexpr double k31 = -0.4264;  // left_wrist_1.origin.x*2
+  constexpr double k32 = -0.48720000000000002;  // left_elbow.origin.x*2
+  constexpr double k33 = 0.30380000000000001;  // left_shoulder_lift.origin.z*2
+  constexpr double k34 = 0.0013805502100000091;  // from left_wrist_3.Izz, left_wrist_2.Iyy, left_wrist_2.mass, ...
+  constexpr double k35 = -0.0051606978800000005;  // from left_wrist_1.origin.x, left_wrist_2.com.y, ...
+  constexpr double k36 = -0.10661682782000001;  // from left_elbow.origin.x, left_forearm.com.z, ...
+  constexpr double k37 = -0.005896557240000001;  // from left_elbow.origin.x, left_wrist_2.com.y, ...
+  constexpr double k38 = 0.40000000000000002;  // right_shoulder_pan.origin.z
+  constexpr double k39 = 0.40000000000000002;  // left_shoulder_pan.origin.z
+  constexpr double k40 = -0.24360000000000001;  // left_elbow.origin.x
+  constexpr double k41 = -0.2132;  // left_wrist_1.origin.x
+  constexpr double k42 = -0.12631826575999996;  // from left_forearm.Iyy, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k43 = -0.24466753376000006;  // from left_upper_arm.Iyy, right_wrist_3.mass, ...
+  constexpr double k44 = 33.716400000000007;  // from torso.com.z, torso.mass, left_shoulder_pan.origin.z, ...
+  constexpr double k45 = -0.033787208162989489;  // from left_wrist_3.mass, right_wrist_3.mass
+  constexpr double k46 = 0.80000000000000004;  // waist.origin.z
+  constexpr double k47 = 0.15190000000000001;  // left_shoulder_lift.origin.z
+  constexpr double k48 = 0.20000000000000001;  // left_shoulder_pan.origin.y
+  constexpr double k49 = 0.15190000000000001;  // right_shoulder_lift.origin.z
+  constexpr double k50 = -0.20000000000000001;  // right_shoulder_pan.origin.y
+  constexpr double k51 = 0.0036768762100000004;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
+  constexpr double k52 = 0.098788347280000008;  // from left_shoulder_lift.origin.z, left_forearm.com.z, ...
+  constexpr double k53 = 0.098788347280000008;  // from right_shoulder_lift.origin.z, left_forearm.com.z, ...
+  constexpr double k54 = 1.2000000000000002;  // left_shoulder_pan.origin.z + waist.origin.z
+  constexpr double k55 = 0.033787208162989489;  // 1/(from left_wrist_3.mass, right_wrist_3.mass, ...)
+  constexpr double k56 = 1.5585593646875;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k57 = 0.35189999999999999;  // left_shoulder_lift.origin.z + left_shoulder_pan.origin.y
+  constexpr double k58 = 0.57937077334499998;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k59 = 0.245552507585;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k60 = 0.11235000000000001;  // left_wrist_2.origin.z
+  constexpr double k61 = -0.00081784978207250739;  // from left_wrist_2.com.y, left_wrist_2.mass
+  constexpr double k62 = 1.2000000000000002;  // right_shoulder_pan.origin.z + waist.origin.z
+  constexpr double k63 = 0.35189999999999999;  // right_shoulder_lift.origin.z - right_shoulder_pan.origin.y
+  constexpr double k64 = -0.35189999999999999;  // right_shoulder_pan.origin.y - right_shoulder_lift.origin.z
+  constexpr double k65 = 0.00081784978207250739;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
+  constexpr double k66 = 0.11235000000000001;  // right_wrist_2.origin.z
+  constexpr double k67 = -0.12228055021000001;  // from right_wrist_2.mass, right_wrist_3.mass
+  constexpr double k68 = 3.4612430751699996;  // from left_shoulder.mass, right_shoulder.mass, ...
+  constexpr double k69 = -0.40000000000000002;  // 2*right_shoulder_pan.origin.y
+  constexpr double k70 = 0.40000000000000002;  // left_shoulder_pan.origin.y*2
+  constexpr double k71 = 0.016161100420000019;  // from left_wrist_2.Iyy, left_wrist_2.mass, left_wrist_3.mass
+  constexpr double k72 = 0.0134;  // right_wrist_3.Izz*2
+  constexpr double k73 = -0.0013805502100000091;  // from left_wrist_2.Iyy, left_wrist_2.mass, left_wrist_3.mass, ...
+  constexpr double k74 = 0.0051606978800000005;  // from right_wrist_1.origin.x, left_wrist_2.com.y
+  constexpr double k75 = 0.005896557240000001;  // from left_elbow.origin.x, left_wrist_2.com.y
+  constexpr double k76 = 0.0051606978800000005;  // from left_wrist_1.origin.x, left_wrist_2.com.y
+  constexpr double k77 = -0.35189999999999999;  // -left_shoulder_pan.origin.y - left_shoulder_lift.origin.z
+  constexpr double k78 = 0.0134;  // left_wrist_3.Izz*2
+  constexpr double k79 = -0.0036768762100000004;  // from left_wrist_2.com.y, left_wrist_2.mass
+  constexpr double k80 = 0.005896557240000001;  // from right_elbow.origin.x, left_wrist_2.com.y
+  constexpr double k81 = -0.0054390657300000004;  // from left_wrist_2.com.y, left_wrist_2.mass
+  constexpr double k82 = -0.067574416325978978;  // from left_wrist_3.mass, right_wrist_3.mass
   const Pack q_0 = load(q + 0 * stride);
   const Pack q_1 = load(q + 1 * stride);
   const Pack q_2 = load(q + 2 * stride);
   const Pack q_3 = load(q + 3 * stride);
   const Pack q_4 = load(q + 4 * stride);
   const Pack q_5 = load(q + 5 * stride);
-  const Pack q_6 = load(q + 6 * stride);
   const Pack q_7 = load(q + 7 * stride);
   const Pack q_8 = load(q + 8 * stride);
   const Pack q_9 = load(q + 9 * stride);
   const Pack q_10 = load(q + 10 * stride);
   const Pack q_11 = load(q + 11 * stride);
-  const Pack q_12 = load(q + 12 * stride);
   const Pack qd_0 = load(qd + 0 * stride);
   const Pack qd_1 = load(qd + 1 * stride);
   const Pack qd_2 = load(qd + 2 * stride);
@@ -11726,908 +11712,877 @@ void centroidal_momentum(const double* q, const double* qd, double* A, double* A
   const Pack qd_10 = load(qd + 10 * stride);
   const Pack qd_11 = load(qd + 11 * stride);
   const Pack qd_12 = load(qd + 12 * stride);
-  const auto sc = sin_cos({q_0, q_1, q_2, q_3, q_4, q_5, q_6, q_7, q_8, q_9, q_10, q_11, q_12});
+  const auto sc = sin_cos({q_0, q_1, q_2, q_3, q_4, q_5, q_7, q_8, q_9, q_10, q_11});
   const Pack s_waist = sc.s[0], c_waist = sc.c[0];
   const Pack s_left_shoulder_pan = sc.s[1], c_left_shoulder_pan = sc.c[1];
   const Pack s_left_shoulder_lift = sc.s[2], c_left_shoulder_lift = sc.c[2];
   const Pack s_left_elbow = sc.s[3], c_left_elbow = sc.c[3];
   const Pack s_left_wrist_1 = sc.s[4], c_left_wrist_1 = sc.c[4];
   const Pack s_left_wrist_2 = sc.s[5], c_left_wrist_2 = sc.c[5];
-  const Pack s_left_wrist_3 = sc.s[6], c_left_wrist_3 = sc.c[6];
-  const Pack s_right_shoulder_pan = sc.s[7], c_right_shoulder_pan = sc.c[7];
-  const Pack s_right_shoulder_lift = sc.s[8], c_right_shoulder_lift = sc.c[8];
-  const Pack s_right_elbow = sc.s[9], c_right_elbow = sc.c[9];
-  const Pack s_right_wrist_1 = sc.s[10], c_right_wrist_1 = sc.c[10];
-  const Pack s_right_wrist_2 = sc.s[11], c_right_wrist_2 = sc.c[11];
-  const Pack s_right_wrist_3 = sc.s[12], c_right_wrist_3 = sc.c[12];
-  const Pack t0 = k2*s_left_wrist_1;
-  const Pack t1 = k4*(c_left_wrist_1*s_left_wrist_2);
-  const Pack t2 = t0 + k3 + t1;
+  const Pack s_right_shoulder_pan = sc.s[6], c_right_shoulder_pan = sc.c[6];
+  const Pack s_right_shoulder_lift = sc.s[7], c_right_shoulder_lift = sc.c[7];
+  const Pack s_right_elbow = sc.s[8], c_right_elbow = sc.c[8];
+  const Pack s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
+  const Pack s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
+  const Pack t0 = k1*s_left_wrist_1;
+  const Pack t1 = k3*(c_left_wrist_1*s_left_wrist_2);
+  const Pack t2 = t0 + k2 + t1;
   const Pack t3 = c_left_elbow*t2;
-  const Pack t4 = k5*s_left_wrist_2;
-  const Pack t5 = t4*s_left_wrist_1 + k2*c_left_wrist_1;
+  const Pack t4 = k4*s_left_wrist_2;
+  const Pack t5 = t4*s_left_wrist_1 + k1*c_left_wrist_1;
   const Pack t6 = s_left_elbow*t5;
-  const Pack t7 = k1 + t3 + t6;
+  const Pack t7 = k0 + t3 + t6;
   const Pack t8 = s_left_shoulder_lift*t7;
   const Pack t9 = c_right_wrist_1*s_right_wrist_2;
-  const Pack t10 = k4*t9 + (k2*s_right_wrist_1 + k3);
+  const Pack t10 = k3*t9 + (k1*s_right_wrist_1 + k2);
   const Pack t11 = -s_right_elbow;
-  const Pack t12 = s_right_wrist_2*k5;
-  const Pack t13 = s_right_wrist_1*t12 + k2*c_right_wrist_1;
+  const Pack t12 = s_right_wrist_2*k4;
+  const Pack t13 = s_right_wrist_1*t12 + k1*c_right_wrist_1;
   const Pack t14 = -c_right_elbow;
   const Pack t15 = t10*t11 - t13*t14;
   const Pack t16 = c_right_shoulder_lift*t15;
   const Pack t17 = t13*s_right_elbow;
   const Pack t18 = t10*c_right_elbow;
-  const Pack t19 = t17 + k1 + t18;
+  const Pack t19 = t17 + k0 + t18;
   const Pack t20 = t19*s_right_shoulder_lift;
   const Pack t21 = -c_left_elbow*t5 + s_left_elbow*t2;
   const Pack t22 = t21*c_left_shoulder_lift;
-  const Pack t23 = k0 + t16 + t22 + (t8 - t20);
-  const Pack t24 = c_left_wrist_2*k5;
-  const Pack t25 = k6 + t24;
-  const Pack t26 = s_left_shoulder_pan*t25;
-  const Pack t27 = c_right_wrist_2*k5;
-  const Pack t28 = k6 + t27;
-  const Pack t29 = s_right_shoulder_pan*t28;
-  const Pack t30 = c_left_shoulder_lift*t7 - t21*s_left_shoulder_lift;
-  const Pack t31 = c_left_shoulder_pan*t30;
-  const Pack t32 = -s_right_shoulder_lift;
-  const Pack t33 = t19*c_right_shoulder_lift - t32*t15;
-  const Pack t34 = c_right_shoulder_pan*t33;
-  const Pack t35 = t26 + t29 + t31 + t34;
-  const Pack t36 = t23*c_waist + s_waist*t35;
-  const Pack t37 = c_left_shoulder_pan*t25;
-  const Pack t38 = s_left_shoulder_pan*t30;
-  const Pack t39 = -t37 + t38;
-  const Pack t40 = c_waist*t39;
-  const Pack t41 = c_left_shoulder_pan*c_waist;
-  const Pack t42 = s_left_shoulder_lift*t41 + c_left_shoulder_lift*s_waist;
-  const Pack t43 = s_left_shoulder_lift*s_waist - c_left_shoulder_lift*t41;
-  const Pack t44 = t43*1.0;
-  const Pack t45 = t42*t7 - t21*t44;
-  const Pack t46 = c_left_elbow*t43 + s_left_elbow*t42;
-  const Pack t47 = t46*1.0;
-  const Pack t48 = t42*1.0;
-  const Pack t49 = -t48*c_left_elbow + s_left_elbow*t43;
-  const Pack t50 = -t5*t47 + t49*t2;
-  const Pack t51 = t49*c_left_wrist_1 + s_left_wrist_1*t47;
-  const Pack t52 = t49*1.0;
-  const Pack t53 = c_left_wrist_1*t46 - t52*s_left_wrist_1;
-  const Pack t54 = t4*t51 + k2*t53;
-  const Pack t55 = s_left_shoulder_pan*c_waist;
-  const Pack t56 = -t55*s_left_wrist_2 + t53*c_left_wrist_2;
-  const Pack t57 = c_right_shoulder_pan*t28;
-  const Pack t58 = -t57;
-  const Pack t59 = s_right_shoulder_pan*t33;
-  const Pack t60 = (t58 + t59)*c_waist;
-  const Pack t61 = -c_right_shoulder_pan;
-  const Pack t62 = t61*c_waist;
-  const Pack t63 = s_right_shoulder_lift*s_waist - t62*c_right_shoulder_lift;
-  const Pack t64 = -t63*1.0;
-  const Pack t65 = c_right_shoulder_lift*s_waist + t62*s_right_shoulder_lift;
-  const Pack t66 = -t15*t64 + t19*t65;
-  const Pack t67 = -1.0*t65;
-  const Pack t68 = -t67*c_right_elbow + t63*t11;
-  const Pack t69 = t63*c_right_elbow + t65*s_right_elbow;
-  const Pack t70 = -1.0*t69;
-  const Pack t71 = t10*t68 - t13*t70;
-  const Pack t72 = -1.0*t68;
-  const Pack t73 = -s_right_wrist_1*t72 + c_right_wrist_1*t69;
-  const Pack t74 = s_right_wrist_1*t70 + c_right_wrist_1*t68;
-  const Pack t75 = k7*t73 + t12*t74;
-  const Pack t76 = -s_right_shoulder_pan;
-  const Pack t77 = c_waist*t76;
-  const Pack t78 = -s_right_wrist_2*t77 + c_right_wrist_2*t73;
-  const Pack t79 = t23*s_waist - c_waist*t35;
-  const Pack t80 = t39*s_waist;
-  const Pack t81 = 1.0*t7;
-  const Pack t82 = c_left_shoulder_pan*s_waist;
-  const Pack t83 = -c_left_shoulder_lift*c_waist + t82*s_left_shoulder_lift;
-  const Pack t84 = c_waist*s_left_shoulder_lift + c_left_shoulder_lift*t82;
-  const Pack t85 = t81*t83 + t21*t84;
-  const Pack t86 = s_left_elbow*t84 + c_left_elbow*t83;
-  const Pack t87 = -c_left_elbow*t84 + s_left_elbow*t83;
-  const Pack t88 = t2*t86 + t87*t5;
-  const Pack t89 = t87*1.0;
-  const Pack t90 = t86*1.0;
-  const Pack t91 = t89*s_left_wrist_1 - t90*c_left_wrist_1;
-  const Pack t92 = c_left_wrist_1*t87 + t86*s_left_wrist_1;
-  const Pack t93 = t4*t91 + k2*t92;
-  const Pack t94 = s_left_shoulder_pan*s_waist;
-  const Pack t95 = -t94*s_left_wrist_2 + t92*c_left_wrist_2;
-  const Pack t96 = t33*t76 - t61*t28;
-  const Pack t97 = t96*s_waist;
-  const Pack t98 = -c_waist;
-  const Pack t99 = c_right_shoulder_pan*s_waist;
-  const Pack t100 = s_right_shoulder_lift*t98 + c_right_shoulder_lift*t99;
-  const Pack t101 = -c_right_shoulder_lift;
-  const Pack t102 = -c_waist*t101 + s_right_shoulder_lift*t99;
-  const Pack t103 = -t19*1.0;
-  const Pack t104 = t100*t15 + t102*t103;
-  const Pack t105 = t100*s_right_elbow + t102*c_right_elbow;
-  const Pack t106 = t102*s_right_elbow - t100*c_right_elbow;
-  const Pack t107 = t105*t10 + t106*t13;
-  const Pack t108 = k4*s_right_wrist_2;
-  const Pack t109 = -t106*1.0;
-  const Pack t110 = -t105*1.0;
-  const Pack t111 = s_right_wrist_1*t109 - t110*c_right_wrist_1;
-  const Pack t112 = t105*s_right_wrist_1 + c_right_wrist_1*t106;
-  const Pack t113 = t108*t111 + k2*t112;
-  const Pack t114 = s_right_shoulder_pan*s_waist;
-  const Pack t115 = -s_right_wrist_2*t114 + c_right_wrist_2*t112;
-  const Pack t116 = t26 + t31;
-  const Pack t117 = s_left_shoulder_lift*t81 + t22;
-  const Pack t118 = s_left_shoulder_pan*t117;
-  const Pack t119 = s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift;
-  const Pack t120 = t119*s_left_shoulder_pan;
-  const Pack t121 = s_left_elbow*s_left_shoulder_pan;
-  const Pack t122 = -s_left_shoulder_pan*c_left_elbow*c_left_shoulder_lift + t121*s_left_shoulder_lift;
-  const Pack t123 = t122*1.0;
-  const Pack t124 = t2*t120 + t123*t5;
-  const Pack t125 = c_left_wrist_1*t120 - t123*s_left_wrist_1;
-  const Pack t126 = s_left_wrist_1*t120 + t123*c_left_wrist_1;
-  const Pack t127 = t4*t125 + t126*k7;
-  const Pack t128 = c_left_shoulder_pan*s_left_wrist_2 + t126*c_left_wrist_2;
-  const Pack t129 = t29 + t34;
-  const Pack t130 = s_right_shoulder_lift*t103 + t16;
-  const Pack t131 = t130*s_right_shoulder_pan;
-  const Pack t132 = t11*s_right_shoulder_pan;
-  const Pack t133 = -c_right_shoulder_lift*c_right_elbow*t76 + t132*s_right_shoulder_lift;
-  const Pack t134 = -1.0*t133;
-  const Pack t135 = c_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*s_right_elbow;
-  const Pack t136 = s_right_shoulder_pan*t135;
-  const Pack t137 = t13*t134 + t10*t136;
-  const Pack t138 = t136*s_right_wrist_1 + c_right_wrist_1*t134;
-  const Pack t139 = -s_right_wrist_1*t134 + c_right_wrist_1*t136;
-  const Pack t140 = k2*t138 + t108*t139;
-  const Pack t141 = c_right_shoulder_pan*s_right_wrist_2 + c_right_wrist_2*t138;
-  const Pack t142 = -t38;
-  const Pack t143 = t58 + k9 + t37 + t59 + t142;
-  const Pack t144 = k8*t143;
-  const Pack t145 = t101*t15;
-  const Pack t146 = t20 + (k12 + t145);
-  const Pack t147 = t8 + (k12 + t22);
-  const Pack t148 = s_left_wrist_3*s_left_wrist_3;
-  const Pack t149 = c_left_wrist_3*c_left_wrist_3;
-  const Pack t150 = k20*t148 + k22 + t149*k21;
-  const Pack t151 = k19 + t150;
-  const Pack t152 = (k18 + c_left_wrist_2*t151)*s_left_wrist_2;
-  const Pack t153 = k23 + k24*c_left_wrist_2;
-  const Pack t154 = k16*(k17 + t24) + k25 + t153*s_left_wrist_1 - c_left_wrist_1*t152;
-  const Pack t155 = t152*s_left_wrist_1 + c_left_wrist_1*t153;
-  const Pack t156 = -s_left_elbow*t154 + c_left_elbow*t155;
-  const Pack t157 = (k26 + t24)*k27 + k28 + c_left_elbow*t154 + s_left_elbow*t155;
-  const Pack t158 = k15*t25 - c_left_shoulder_lift*t156 + t157*s_left_shoulder_lift;
-  const Pack t159 = c_left_shoulder_pan*t158;
-  const Pack t160 = k20*t149 + t148*k21;
-  const Pack t161 = c_left_wrist_2*k31;
-  const Pack t162 = k30 + t161 + t160;
-  const Pack t163 = k24*s_left_wrist_2;
-  const Pack t164 = c_left_wrist_1*t163;
-  const Pack t165 = t162*s_left_wrist_1 + t164;
-  const Pack t166 = t163*s_left_wrist_1;
-  const Pack t167 = c_left_wrist_2*c_left_wrist_2;
-  const Pack t168 = s_left_wrist_2*s_left_wrist_2;
-  const Pack t169 = k32 + t161 + k33*t168 + t150*t167;
-  const Pack t170 = t166 + t169*c_left_wrist_1;
-  const Pack t171 = s_left_wrist_1*t165 + k34 + t170*c_left_wrist_1;
-  const Pack t172 = -t164 + t169*s_left_wrist_1;
-  const Pack t173 = k16*t5;
-  const Pack t174 = t166 - t162*c_left_wrist_1;
-  const Pack t175 = c_left_wrist_1*t172 + (t173 + t174*s_left_wrist_1);
-  const Pack t176 = c_left_elbow*t171 - s_left_elbow*t175;
-  const Pack t177 = k36*(t0 + t1);
-  const Pack t178 = k35 + t177 - c_left_wrist_1*t174 + s_left_wrist_1*t172;
-  const Pack t179 = t173 - c_left_wrist_1*t165 + t170*s_left_wrist_1;
-  const Pack t180 = -s_left_elbow*t178 + c_left_elbow*t179;
-  const Pack t181 = k29 + c_left_elbow*t176 - s_left_elbow*t180;
-  const Pack t182 = s_left_elbow*t179 + c_left_elbow*t178;
-  const Pack t183 = c_left_elbow*t175 + s_left_elbow*t171;
-  const Pack t184 = s_left_elbow*t182 + t21*k27 - c_left_elbow*t183;
-  const Pack t185 = -s_left_shoulder_lift*t181 + c_left_shoulder_lift*t184;
-  const Pack t186 = t180*c_left_elbow - t21*k27 + s_left_elbow*t176;
-  const Pack t187 = t186*1.0;
-  const Pack t188 = k38*(t3 + t6);
-  const Pack t189 = k37 + t188 + c_left_elbow*t182 + s_left_elbow*t183;
-  const Pack t190 = t187*s_left_shoulder_lift + t189*c_left_shoulder_lift;
-  const Pack t191 = c_left_shoulder_lift*t185 + t30*k15 + t190*s_left_shoulder_lift;
-  const Pack t192 = -k40*(k5*t9 + s_right_wrist_1*k7);
-  const Pack t193 = k31*c_right_wrist_2;
-  const Pack t194 = s_right_wrist_3*s_right_wrist_3;
-  const Pack t195 = c_right_wrist_3*c_right_wrist_3;
-  const Pack t196 = t194*k41 + k22 + t195*k42;
-  const Pack t197 = c_right_wrist_2*c_right_wrist_2;
-  const Pack t198 = s_right_wrist_2*s_right_wrist_2;
-  const Pack t199 = k32 + t193 + k33*t198 + t196*t197;
-  const Pack t200 = s_right_wrist_2*k24;
-  const Pack t201 = c_right_wrist_1*t200;
-  const Pack t202 = t199*s_right_wrist_1 - t201;
-  const Pack t203 = s_right_wrist_1*t200;
-  const Pack t204 = t194*k42 + k41*t195;
-  const Pack t205 = k30 + t193 + t204;
-  const Pack t206 = t203 - c_right_wrist_1*t205;
-  const Pack t207 = k39 + t192 - c_right_wrist_1*t206 + s_right_wrist_1*t202;
-  const Pack t208 = s_right_wrist_1*t205 + t201;
-  const Pack t209 = t13*k43;
-  const Pack t210 = c_right_wrist_1*t199 + t203;
-  const Pack t211 = t209 - c_right_wrist_1*t208 + t210*s_right_wrist_1;
-  const Pack t212 = t207*c_right_elbow + s_right_elbow*t211;
-  const Pack t213 = s_right_wrist_1*t208 + k45 + t210*c_right_wrist_1;
-  const Pack t214 = s_right_wrist_1*t206 + t209 + c_right_wrist_1*t202;
-  const Pack t215 = t213*s_right_elbow + t214*c_right_elbow;
-  const Pack t216 = t11*t212 + k44*t15 - t215*t14;
-  const Pack t217 = -t207*t11 + t14*t211;
-  const Pack t218 = -t214*t11 + t213*t14;
-  const Pack t219 = k46 - t11*t217 + t14*t218;
-  const Pack t220 = c_right_shoulder_lift*t216 - t219*t32;
-  const Pack t221 = k47*t33;
-  const Pack t222 = c_right_elbow*t217 - k44*t15 + s_right_elbow*t218;
-  const Pack t223 = -t222*1.0;
-  const Pack t224 = (t17 + t18)*k48;
-  const Pack t225 = k37 + t224 + c_right_elbow*t212 + t215*s_right_elbow;
-  const Pack t226 = t223*s_right_shoulder_lift + t225*c_right_shoulder_lift;
-  const Pack t227 = t220*t101 + t221 + s_right_shoulder_lift*t226;
-  const Pack t228 = t196 + k19;
-  const Pack t229 = (c_right_wrist_2*t228 + k18)*s_right_wrist_2;
-  const Pack t230 = c_right_wrist_2*k24 + k23;
-  const Pack t231 = k49 + (k50 + t27)*k43 + t230*s_right_wrist_1 - c_right_wrist_1*t229;
-  const Pack t232 = s_right_wrist_1*t229 + t230*c_right_wrist_1;
-  const Pack t233 = (k26 + t27)*k44 + k28 + t231*c_right_elbow + t232*s_right_elbow;
-  const Pack t234 = -t231*s_right_elbow + t232*c_right_elbow;
-  const Pack t235 = t233*s_right_shoulder_lift + (k47*t28 - c_right_shoulder_lift*t234);
-  const Pack t236 = k11*t146 - t147*k14 + t39*k13 + t96*k51 - t159 - t235*c_right_shoulder_pan
-      + s_left_shoulder_pan*t191 + t227*s_right_shoulder_pan;
-  const Pack t237 = c_left_shoulder_lift*t157 + s_left_shoulder_lift*t156;
-  const Pack t238 = s_left_shoulder_pan*t237;
-  const Pack t239 = -t189*s_left_shoulder_lift + c_left_shoulder_lift*t186;
-  const Pack t240 = s_left_shoulder_lift*(t184*1.0) + c_left_shoulder_lift*t181;
-  const Pack t241 = (t8 + t22)*k53;
-  const Pack t242 = k52 + t241 - t239*1.0*s_left_shoulder_lift + c_left_shoulder_lift*t240;
-  const Pack t243 = -t238 + c_left_shoulder_pan*t242;
-  const Pack t244 = t233*c_right_shoulder_lift;
-  const Pack t245 = s_right_shoulder_lift*t234;
-  const Pack t246 = t244 + t245;
-  const Pack t247 = c_right_shoulder_pan*t246;
-  const Pack t248 = k54*(t20 + t145);
-  const Pack t249 = t197*k33 + t196*t198;
-  const Pack t250 = t249 + t192;
-  const Pack t251 = t224 + t250;
-  const Pack t252 = t248 + (t251 + k55);
-  const Pack t253 = t247 - s_right_shoulder_pan*t252;
-  const Pack t254 = t150*t168 + k33*t167;
-  const Pack t255 = t254 + t177;
-  const Pack t256 = t188 + t255;
-  const Pack t257 = t256 + k55 + t241;
-  const Pack t258 = c_left_shoulder_pan*t237;
-  const Pack t259 = -s_left_shoulder_pan*t257 + t258;
-  const Pack t260 = t246*t76;
-  const Pack t261 = t219*c_right_shoulder_lift - 1.0*t216*s_right_shoulder_lift;
-  const Pack t262 = -t225*t32 + t222*c_right_shoulder_lift;
-  const Pack t263 = t248 + k52 + c_right_shoulder_lift*t261 + 1.0*t262*s_right_shoulder_lift;
-  const Pack t264 = -t260 + t61*t263;
-  const Pack t265 = s_left_shoulder_pan*t243 + (t129*k11 + t116*k14 - c_right_shoulder_pan*t253
-                                                + c_left_shoulder_pan*t259) + t264*s_right_shoulder_pan;
-  const Pack t266 = k56 - s_left_shoulder_lift*t185 + c_left_shoulder_lift*t190;
-  const Pack t267 = -k58 + t144;
-  const Pack t268 = s_left_shoulder_pan*t158;
-  const Pack t269 = t240*1.0*s_left_shoulder_lift + (c_left_shoulder_lift*t239 - t30*k15);
-  const Pack t270 = k59*c_waist;
-  const Pack t271 = t36*k57;
-  const Pack t272 = t270 + t271;
-  const Pack t273 = t256 + k60;
-  const Pack t274 = t143*k57;
-  const Pack t275 = k58 + t274;
-  const Pack t276 = t84*k27;
-  const Pack t277 = t270 + t276;
-  const Pack t278 = t154*1.0;
-  const Pack t279 = k61 + t255;
-  const Pack t280 = -s_left_shoulder_pan*k27*c_left_shoulder_lift;
-  const Pack t281 = k58 + t280;
-  const Pack t282 = t281 + t274;
-  const Pack t283 = -k16*t87;
-  const Pack t284 = t270 + t276 + t283;
-  const Pack t285 = k8*t36;
-  const Pack t286 = k16*t122 + t280;
-  const Pack t287 = k58 + t286;
-  const Pack t288 = t274 + t287;
-  const Pack t289 = t254 + k62;
-  const Pack t290 = c_left_shoulder_pan*k63 + k58 + t286;
-  const Pack t291 = t143*k64;
-  const Pack t292 = t53*s_left_wrist_2 + c_left_wrist_2*t55;
-  const Pack t293 = t36*k64;
-  const Pack t294 = t270 + t94*k63 + t276 + t283;
-  const Pack t295 = t293 + t294*k5;
-  const Pack t296 = t160 + k65;
-  const Pack t297 = k67 + t274;
-  const Pack t298 = c_right_shoulder_lift*t262 + t221 - t261*1.0*s_right_shoulder_lift;
-  const Pack t299 = -k51*t129;
-  const Pack t300 = t235*s_right_shoulder_pan;
-  const Pack t301 = k68 - t220*t32 + c_right_shoulder_lift*t226;
-  const Pack t302 = t251 + k60;
-  const Pack t303 = c_waist*k69;
-  const Pack t304 = t285 + t303;
-  const Pack t305 = c_waist*s_right_shoulder_pan;
-  const Pack t306 = k61 + t250;
-  const Pack t307 = t100*k44;
-  const Pack t308 = c_waist*k70;
-  const Pack t309 = t307 + t308;
-  const Pack t310 = c_right_shoulder_lift*k44*s_right_shoulder_pan;
-  const Pack t311 = t274 + (k67 + t310);
-  const Pack t312 = -t231*1.0;
-  const Pack t313 = t133*k43 + t310;
-  const Pack t314 = k67 + t313;
-  const Pack t315 = t274 + t314;
-  const Pack t316 = t249 + k71;
-  const Pack t317 = t106*k43 + (t303 - t100*k44);
-  const Pack t318 = t307 + (t308 + t114*k72) - t106*k43;
-  const Pack t319 = t293 + t318*k5;
-  const Pack t320 = k67 - c_right_shoulder_pan*k72 + t313;
-  const Pack t321 = t143*k73;
-  const Pack t322 = c_right_wrist_2*t77 + s_right_wrist_2*t73;
-  const Pack t323 = t204 + k74;
-  const Pack t324 = t79*k8;
-  const Pack t325 = -t116*k13;
-  const Pack t326 = c_left_shoulder_pan*t269;
-  const Pack t327 = k59*s_waist;
-  const Pack t328 = t79*k57;
-  const Pack t329 = t43*k27;
-  const Pack t330 = t329 + t327;
-  const Pack t331 = t328 + t330;
-  const Pack t332 = t91*1.0;
-  const Pack t333 = t327 + k16*t46;
-  const Pack t334 = t329 + t333;
-  const Pack t335 = t329 - k63*t55 + t333;
-  const Pack t336 = t335*k5 + t79*k64;
-  const Pack t337 = t94*c_left_wrist_2 + t92*s_left_wrist_2;
-  const Pack t338 = t298*c_right_shoulder_pan;
-  const Pack t339 = s_waist*k69;
-  const Pack t340 = t63*k44;
-  const Pack t341 = t339 + t340;
-  const Pack t342 = t341 + t324;
-  const Pack t343 = t339 + k43*t69;
-  const Pack t344 = t343 + t340;
-  const Pack t345 = -1.0*t111;
-  const Pack t346 = t343 + (t340 + t305*k72);
-  const Pack t347 = t346*k5 + t79*k73;
-  const Pack t348 = c_right_wrist_2*t114 + s_right_wrist_2*t112;
-  const Pack t349 = c_right_shoulder_pan*t252 + t246*s_right_shoulder_pan;
-  const Pack t350 = s_left_shoulder_pan*t242 + t258;
-  const Pack t351 = t247 + t263*s_right_shoulder_pan;
-  const Pack t352 = c_left_shoulder_pan*t257 + t238;
-  const Pack t353 = c_right_shoulder_pan*t349 + (k77 - k76*t146 + t147*k78 + k57*(t36*t36 + t79*t79))
-      + c_left_shoulder_pan*t352 + t350*s_left_shoulder_pan + s_right_shoulder_pan*t351;
-  const Pack t354 = t126*1.0;
-  const Pack t355 = c_left_shoulder_pan*c_left_wrist_2 - t354*s_left_wrist_2;
-  const Pack t356 = -1.0*t138;
-  const Pack t357 = -s_right_wrist_2*t356 + t61*c_right_wrist_2;
-  const Pack t358 = c_left_shoulder_pan*qd_1;
-  const Pack t359 = t358*c_waist;
-  const Pack t360 = s_waist*qd_0;
-  const Pack t361 = s_left_shoulder_pan*t360;
-  const Pack t362 = qd_5*c_left_wrist_2;
-  const Pack t363 = c_left_elbow*qd_3;
-  const Pack t364 = c_waist*qd_0;
-  const Pack t365 = c_left_shoulder_lift*qd_2;
-  const Pack t366 = qd_2*s_left_shoulder_lift;
-  const Pack t367 = qd_1*s_left_shoulder_pan;
-  const Pack t368 = s_left_shoulder_lift*t364 + t365*s_waist + c_left_shoulder_pan*c_left_shoulder_lift*t360
-      + c_waist*(c_left_shoulder_pan*t366 + c_left_shoulder_lift*t367);
-  const Pack t369 = c_left_shoulder_lift*t364 - t366*s_waist + t365*t41
-      + s_left_shoulder_lift*(-c_left_shoulder_pan*t360 - c_waist*t367);
-  const Pack t370 = s_left_elbow*qd_3;
-  const Pack t371 = t44*t363 + t48*t370 + s_left_elbow*t368 - c_left_elbow*t369;
-  const Pack t372 = qd_4*c_left_wrist_1;
-  const Pack t373 = t363*t42 - t43*t370 + s_left_elbow*t369 + c_left_elbow*t368;
-  const Pack t374 = qd_4*s_left_wrist_1;
-  const Pack t375 = t373*c_left_wrist_1 - (t52*t372 + t374*t46) - t371*1.0*s_left_wrist_1;
-  const Pack t376 = qd_5*s_left_wrist_2;
-  const Pack t377 = (-t359 + t361)*s_left_wrist_2 - t362*t55 - t376*t53 + t375*c_left_wrist_2;
-  const Pack t378 = s_right_wrist_1*qd_10;
-  const Pack t379 = c_right_shoulder_lift*qd_8;
-  const Pack t380 = qd_7*s_right_shoulder_pan;
-  const Pack t381 = s_right_shoulder_lift*qd_8;
-  const Pack t382 = t62*t379 + c_right_shoulder_lift*t364 - t381*s_waist + (-t61*t360 - t380*t98)*s_right_shoulder_lift;
-  const Pack t383 = t61*c_right_shoulder_lift*t360 + s_right_shoulder_lift*t364 + t379*s_waist
-      + (t380*t101 + t61*t381)*c_waist;
-  const Pack t384 = qd_9*s_right_elbow;
-  const Pack t385 = qd_9*c_right_elbow;
-  const Pack t386 = t383*t11 - t14*t382 + (t67*t384 + t385*t64);
-  const Pack t387 = c_right_wrist_1*qd_10;
-  const Pack t388 = t385*t65 - t63*t384 + s_right_elbow*t382 + t383*c_right_elbow;
-  const Pack t389 = t388*c_right_wrist_1 - (t378*t69 + t72*t387) + s_right_wrist_1*(t386*1.0);
-  const Pack t390 = c_right_wrist_2*qd_11;
-  const Pack t391 = -t388*1.0;
-  const Pack t392 = s_right_wrist_1*t391 + (c_right_wrist_1*t386 + (t387*t70 - t378*t68));
-  const Pack t393 = k7*t389 + (t390*t74 + t392*s_right_wrist_2)*k5;
-  const Pack t394 = c_right_wrist_1*(k2*qd_10 + k4*t390) + t378*t12;
-  const Pack t395 = t390*k5 + k7*qd_10;
-  const Pack t396 = s_right_wrist_1*t395 + t387*t12;
-  const Pack t397 = -t396*1.0;
-  const Pack t398 = t68*t394 - t397*t69 + t10*t386 - t13*t391;
-  const Pack t399 = t61*qd_7;
-  const Pack t400 = t399*c_waist;
-  const Pack t401 = t360*t76;
-  const Pack t402 = s_right_wrist_2*qd_11;
-  const Pack t403 = c_right_wrist_2*t389 + (s_right_wrist_2*(-t400 + t401) - t390*t77 - t402*t73);
-  const Pack t404 = qd_9*t11;
-  const Pack t405 = qd_9*t14;
-  const Pack t406 = t11*t394 + (t13*t404 + t405*t10) - t397*c_right_elbow;
-  const Pack t407 = c_right_shoulder_lift*t406;
-  const Pack t408 = t13*t385 - t10*t384 + c_right_elbow*t394 + t396*s_right_elbow;
-  const Pack t409 = s_right_shoulder_lift*t408;
-  const Pack t410 = c_left_wrist_1*(k4*t362 + k2*qd_4) + t4*t374;
-  const Pack t411 = (qd_4*k7 + t362*k5)*s_left_wrist_1 + t4*t372;
-  const Pack t412 = t411*1.0;
-  const Pack t413 = t363*t2 + t370*t5 + s_left_elbow*t410 - c_left_elbow*t412;
-  const Pack t414 = t413*c_left_shoulder_lift;
-  const Pack t415 = -t21*t366;
-  const Pack t416 = t414 + t415;
-  const Pack t417 = t381*t15;
-  const Pack t418 = -t417;
-  const Pack t419 = t19*t379;
-  const Pack t420 = t363*t5 - t370*t2 + c_left_elbow*t410 + s_left_elbow*t411;
-  const Pack t421 = t365*t7 + s_left_shoulder_lift*t420;
-  const Pack t422 = t407 + (t418 - t419) - t409 + (t416 + t421);
-  const Pack t423 = t12*qd_11;
-  const Pack t424 = c_right_shoulder_pan*qd_7;
-  const Pack t425 = -t423*s_right_shoulder_pan + t424*t28;
-  const Pack t426 = c_left_shoulder_lift*t420 - (t21*t365 + t366*t7 + t413*s_left_shoulder_lift);
-  const Pack t427 = -t30*t367 + c_left_shoulder_pan*t426;
-  const Pack t428 = qd_5*t4;
-  const Pack t429 = -s_left_shoulder_pan*t428 + t358*t25;
-  const Pack t430 = t101*qd_8;
-  const Pack t431 = c_right_shoulder_lift*t408 - (t430*t15 + t19*t381 + t32*t406);
-  const Pack t432 = -t380*t33 + c_right_shoulder_pan*t431;
-  const Pack t433 = t425 + t429 + t427 + t432;
-  const Pack t434 = t35*t364 - t23*t360 + c_waist*t422 + t433*s_waist;
-  const Pack t435 = t373*1.0;
-  const Pack t436 = t435*s_left_wrist_1 + (t372*t47 - t49*t374 + c_left_wrist_1*t371);
-  const Pack t437 = (t436*s_left_wrist_2 + t362*t51)*k5 + k2*t375;
-  const Pack t438 = c_right_shoulder_pan*t423;
-  const Pack t439 = s_right_shoulder_pan*t431;
-  const Pack t440 = t380*t28;
-  const Pack t441 = t424*t33;
-  const Pack t442 = (t438 + t440 + t441 + t439)*c_waist + (t57 - t59)*t360;
-  const Pack t443 = t2*t371 + (t49*t410 - t412*t46) - t435*t5;
-  const Pack t444 = t367*t25;
-  const Pack t445 = t358*t30;
-  const Pack t446 = c_left_shoulder_pan*t428;
-  const Pack t447 = s_left_shoulder_pan*t426;
-  const Pack t448 = c_waist*(t444 + t446 + t445 + t447) + t360*(t142 + t37);
-  const Pack t449 = t369*t7 - t368*1.0*t21 - t413*t44 + t42*t420;
-  const Pack t450 = t383*1.0*t15 + t19*t382 - t406*t64 + t65*t408;
-  const Pack t451 = qd_5*k5*t377 + (t398*qd_9 + qd_3*t443 + (t450*qd_8 - t449*qd_2)) + k4*qd_11*t403 - qd_10*t393
-      - qd_1*t448 - (qd_4*t437 + t442*qd_7) - t434*qd_0;
-  const Pack t452 = c_left_shoulder_pan*t364 - t367*s_waist;
-  const Pack t453 = c_waist*t366 + t365*t82 + c_left_shoulder_lift*t360 + s_left_shoulder_lift*t452;
-  const Pack t454 = c_left_shoulder_lift*t452 + (c_waist*t365 - t82*t366 - t360*s_left_shoulder_lift);
-  const Pack t455 = t370*t84 + t363*t83 + s_left_elbow*t453 - c_left_elbow*t454;
-  const Pack t456 = s_left_elbow*t454 + (t363*t84 - t370*t83) + c_left_elbow*t453;
-  const Pack t457 = t86*t410 + t411*t87 + t455*t5 + t2*t456;
-  const Pack t458 = -t380*s_waist + c_right_shoulder_pan*t364;
-  const Pack t459 = t458*c_right_shoulder_lift + (s_right_shoulder_lift*(s_waist*qd_0) - t381*t99 + t379*t98);
-  const Pack t460 = t458*s_right_shoulder_lift + (t360*t101 + t381*t98 + t379*t99);
-  const Pack t461 = t102*t385 + t100*t384 - c_right_elbow*t459 + t460*s_right_elbow;
-  const Pack t462 = t100*t385 - t102*t384 + s_right_elbow*t459 + t460*c_right_elbow;
-  const Pack t463 = t105*t387 - t106*t378 + c_right_wrist_1*t461 + s_right_wrist_1*t462;
-  const Pack t464 = t387*t109 + t110*t378 - s_right_wrist_1*(1.0*t461) + c_right_wrist_1*(1.0*t462);
-  const Pack t465 = t463*k2 + k4*(s_right_wrist_2*t464 + t390*t111);
-  const Pack t466 = s_left_wrist_1*t456 + (t86*t372 - t374*t87) + t455*c_left_wrist_1;
-  const Pack t467 = s_left_shoulder_pan*t364;
-  const Pack t468 = t358*s_waist;
-  const Pack t469 = t466*c_left_wrist_2 + ((-t467 - t468)*s_left_wrist_2 - t94*t362 - t92*t376);
-  const Pack t470 = t106*t396 + t105*t394 + t13*t461 + t10*t462;
-  const Pack t471 = t455*1.0*s_left_wrist_1 + (t90*t374 + t89*t372) - c_left_wrist_1*(t456*1.0);
-  const Pack t472 = (t91*t362 + t471*s_left_wrist_2)*k5 + t466*k2;
-  const Pack t473 = -qd_7*s_right_shoulder_pan;
-  const Pack t474 = t61*t423 + t473*t28 + t399*t33 - 1.0*t431*s_right_shoulder_pan;
-  const Pack t475 = t96*t364 + t474*s_waist;
-  const Pack t476 = 1.0*t420;
-  const Pack t477 = t21*t454 + t453*t81 + t413*t84 + t476*t83;
-  const Pack t478 = t23*t364 + t360*t35 + s_waist*t422 - c_waist*t433;
-  const Pack t479 = t424*s_waist;
-  const Pack t480 = s_right_shoulder_pan*t364;
-  const Pack t481 = (-t479 - t480)*s_right_wrist_2 - t390*t114 - t402*t112 + t463*c_right_wrist_2;
-  const Pack t482 = -1.0*t408;
-  const Pack t483 = t102*t482 + (t15*t459 + t460*t103 + t100*t406);
-  const Pack t484 = s_left_shoulder_pan*(t426*1.0) + (t444 + t446 + t445);
-  const Pack t485 = t39*t364 + t484*s_waist;
-  const Pack t486 = qd_8*t483 - qd_2*t477 - (qd_3*t457 + t470*qd_9) + qd_5*k5*t469 + t481*(qd_11*k5) - qd_10*t465
-      - qd_1*t485 + (qd_7*t475 - t472*qd_4 - t478*qd_0);
-  const Pack t487 = t358*t117 + s_left_shoulder_pan*(t414 + (t365*t81 + t415) + s_left_shoulder_lift*t476);
-  const Pack t488 = t427 + t429;
-  const Pack t489 = (c_right_shoulder_lift*t385 - t381*s_right_elbow
-                     + (t379*c_right_elbow - t384*s_right_shoulder_lift))*s_right_shoulder_pan + t424*t135;
-  const Pack t490 = t76*(c_right_shoulder_lift*t384 + t381*c_right_elbow + t385*s_right_shoulder_lift)
-      + (t379*t132 + t399*(s_right_elbow*s_right_shoulder_lift - c_right_shoulder_lift*c_right_elbow));
-  const Pack t491 = -t490*1.0;
-  const Pack t492 = t136*t387 - t134*t378 + s_right_wrist_1*t489 + c_right_wrist_1*t491;
-  const Pack t493 = c_right_wrist_1*t489 - (t134*t387 + t136*t378) - t491*s_right_wrist_1;
-  const Pack t494 = k2*t492 + k4*(t139*t390 + s_right_wrist_2*t493);
-  const Pack t495 = t358*t119 + s_left_shoulder_pan*(c_left_elbow*t365 - t370*s_left_shoulder_lift
-                                                     + (c_left_shoulder_lift*t363 - s_left_elbow*t366));
-  const Pack t496 = t358*(-c_left_elbow*c_left_shoulder_lift + s_left_elbow*s_left_shoulder_lift) + t121*t365
-      + s_left_shoulder_pan*(c_left_elbow*t366 + c_left_shoulder_lift*t370 + t363*s_left_shoulder_lift);
-  const Pack t497 = t496*1.0;
-  const Pack t498 = t372*t120 - t123*t374 + t495*s_left_wrist_1 + c_left_wrist_1*t497;
-  const Pack t499 = c_left_shoulder_pan*t362 - t367*s_left_wrist_2 - t126*t376 + t498*c_left_wrist_2;
-  const Pack t500 = c_right_shoulder_pan*t390 - t380*s_right_wrist_2 - t402*t138 + t492*c_right_wrist_2;
-  const Pack t501 = t495*c_left_wrist_1 - (t123*t372 + t374*t120) - s_left_wrist_1*t497;
-  const Pack t502 = t498*k7 + (t125*t362 + t501*s_left_wrist_2)*k5;
-  const Pack t503 = (t407 + (t379*t103 + t418) + t482*s_right_shoulder_lift)*s_right_shoulder_pan + t424*t130;
-  const Pack t504 = t397*t133 + t136*t394 + t10*t489 + t491*t13;
-  const Pack t505 = t410*t120 + t495*t2 + t122*t412 + t5*t497;
-  const Pack t506 = t425 + t432;
-  const Pack t507 = t438 - t444 + (t440 - t446) - t445 + t441 - t447 + t439;
-  const Pack t508 = k57*t507;
-  const Pack t509 = t424*(c_right_shoulder_lift*k44) - t381*(k44*s_right_shoulder_pan);
-  const Pack t510 = t490*k43;
+  const Pack t23 = t8 + (t16 + t22) - t20;
+  const Pack t24 = k5 + c_left_wrist_2*k4;
+  const Pack t25 = s_left_shoulder_pan*t24;
+  const Pack t26 = k5 + c_right_wrist_2*k4;
+  const Pack t27 = s_right_shoulder_pan*t26;
+  const Pack t28 = c_left_shoulder_lift*t7 - t21*s_left_shoulder_lift;
+  const Pack t29 = c_left_shoulder_pan*t28;
+  const Pack t30 = -s_right_shoulder_lift;
+  const Pack t31 = t19*c_right_shoulder_lift - t30*t15;
+  const Pack t32 = c_right_shoulder_pan*t31;
+  const Pack t33 = t25 + t27 + t29 + t32;
+  const Pack t34 = c_waist*t23 + s_waist*t33;
+  const Pack t35 = c_left_shoulder_pan*t24;
+  const Pack t36 = s_left_shoulder_pan*t28;
+  const Pack t37 = -t35 + t36;
+  const Pack t38 = c_waist*t37;
+  const Pack t39 = c_left_shoulder_pan*c_waist;
+  const Pack t40 = s_left_shoulder_lift*t39 + c_left_shoulder_lift*s_waist;
+  const Pack t41 = s_left_shoulder_lift*s_waist - c_left_shoulder_lift*t39;
+  const Pack t42 = t41*1.0;
+  const Pack t43 = t40*t7 - t21*t42;
+  const Pack t44 = c_left_elbow*t41 + s_left_elbow*t40;
+  const Pack t45 = t44*1.0;
+  const Pack t46 = t40*1.0;
+  const Pack t47 = -t46*c_left_elbow + s_left_elbow*t41;
+  const Pack t48 = -t5*t45 + t47*t2;
+  const Pack t49 = t47*c_left_wrist_1 + s_left_wrist_1*t45;
+  const Pack t50 = t47*1.0;
+  const Pack t51 = c_left_wrist_1*t44 - t50*s_left_wrist_1;
+  const Pack t52 = t4*t49 + k1*t51;
+  const Pack t53 = s_left_shoulder_pan*c_waist;
+  const Pack t54 = -t53*s_left_wrist_2 + t51*c_left_wrist_2;
+  const Pack t55 = c_right_shoulder_pan*t26;
+  const Pack t56 = -t55;
+  const Pack t57 = s_right_shoulder_pan*t31;
+  const Pack t58 = (t56 + t57)*c_waist;
+  const Pack t59 = -c_right_shoulder_pan;
+  const Pack t60 = t59*c_waist;
+  const Pack t61 = s_right_shoulder_lift*s_waist - t60*c_right_shoulder_lift;
+  const Pack t62 = -t61*1.0;
+  const Pack t63 = c_right_shoulder_lift*s_waist + t60*s_right_shoulder_lift;
+  const Pack t64 = -t15*t62 + t19*t63;
+  const Pack t65 = -1.0*t63;
+  const Pack t66 = -t65*c_right_elbow + t61*t11;
+  const Pack t67 = t61*c_right_elbow + t63*s_right_elbow;
+  const Pack t68 = -1.0*t67;
+  const Pack t69 = t10*t66 - t13*t68;
+  const Pack t70 = -1.0*t66;
+  const Pack t71 = -s_right_wrist_1*t70 + c_right_wrist_1*t67;
+  const Pack t72 = s_right_wrist_1*t68 + c_right_wrist_1*t66;
+  const Pack t73 = k6*t71 + t12*t72;
+  const Pack t74 = -s_right_shoulder_pan;
+  const Pack t75 = c_waist*t74;
+  const Pack t76 = -s_right_wrist_2*t75 + c_right_wrist_2*t71;
+  const Pack t77 = t23*s_waist - c_waist*t33;
+  const Pack t78 = t37*s_waist;
+  const Pack t79 = 1.0*t7;
+  const Pack t80 = c_left_shoulder_pan*s_waist;
+  const Pack t81 = -c_left_shoulder_lift*c_waist + t80*s_left_shoulder_lift;
+  const Pack t82 = c_waist*s_left_shoulder_lift + c_left_shoulder_lift*t80;
+  const Pack t83 = t79*t81 + t21*t82;
+  const Pack t84 = s_left_elbow*t82 + c_left_elbow*t81;
+  const Pack t85 = -c_left_elbow*t82 + s_left_elbow*t81;
+  const Pack t86 = t2*t84 + t85*t5;
+  const Pack t87 = t85*1.0;
+  const Pack t88 = t84*1.0;
+  const Pack t89 = t87*s_left_wrist_1 - t88*c_left_wrist_1;
+  const Pack t90 = c_left_wrist_1*t85 + t84*s_left_wrist_1;
+  const Pack t91 = t4*t89 + k1*t90;
+  const Pack t92 = s_left_shoulder_pan*s_waist;
+  const Pack t93 = -t92*s_left_wrist_2 + t90*c_left_wrist_2;
+  const Pack t94 = t31*t74 - t59*t26;
+  const Pack t95 = t94*s_waist;
+  const Pack t96 = -c_waist;
+  const Pack t97 = c_right_shoulder_pan*s_waist;
+  const Pack t98 = s_right_shoulder_lift*t96 + c_right_shoulder_lift*t97;
+  const Pack t99 = -c_right_shoulder_lift;
+  const Pack t100 = -c_waist*t99 + s_right_shoulder_lift*t97;
+  const Pack t101 = -t19*1.0;
+  const Pack t102 = t98*t15 + t100*t101;
+  const Pack t103 = t98*s_right_elbow + t100*c_right_elbow;
+  const Pack t104 = t100*s_right_elbow - t98*c_right_elbow;
+  const Pack t105 = t103*t10 + t104*t13;
+  const Pack t106 = k3*s_right_wrist_2;
+  const Pack t107 = -t104*1.0;
+  const Pack t108 = -t103*1.0;
+  const Pack t109 = s_right_wrist_1*t107 - t108*c_right_wrist_1;
+  const Pack t110 = t103*s_right_wrist_1 + c_right_wrist_1*t104;
+  const Pack t111 = t106*t109 + k1*t110;
+  const Pack t112 = s_right_shoulder_pan*s_waist;
+  const Pack t113 = -s_right_wrist_2*t112 + c_right_wrist_2*t110;
+  const Pack t114 = t25 + t29;
+  const Pack t115 = s_left_shoulder_lift*t79 + t22;
+  const Pack t116 = s_left_shoulder_pan*t115;
+  const Pack t117 = s_left_elbow*c_left_shoulder_lift + c_left_elbow*s_left_shoulder_lift;
+  const Pack t118 = t117*s_left_shoulder_pan;
+  const Pack t119 = s_left_elbow*s_left_shoulder_pan;
+  const Pack t120 = -s_left_shoulder_pan*c_left_elbow*c_left_shoulder_lift + t119*s_left_shoulder_lift;
+  const Pack t121 = t120*1.0;
+  const Pack t122 = t2*t118 + t121*t5;
+  const Pack t123 = c_left_wrist_1*t118 - t121*s_left_wrist_1;
+  const Pack t124 = s_left_wrist_1*t118 + t121*c_left_wrist_1;
+  const Pack t125 = t4*t123 + t124*k6;
+  const Pack t126 = c_left_shoulder_pan*s_left_wrist_2 + t124*c_left_wrist_2;
+  const Pack t127 = t27 + t32;
+  const Pack t128 = s_right_shoulder_lift*t101 + t16;
+  const Pack t129 = t128*s_right_shoulder_pan;
+  const Pack t130 = t11*s_right_shoulder_pan;
+  const Pack t131 = -c_right_shoulder_lift*c_right_elbow*t74 + t130*s_right_shoulder_lift;
+  const Pack t132 = -1.0*t131;
+  const Pack t133 = c_right_elbow*s_right_shoulder_lift + c_right_shoulder_lift*s_right_elbow;
+  const Pack t134 = s_right_shoulder_pan*t133;
+  const Pack t135 = t13*t132 + t10*t134;
+  const Pack t136 = t134*s_right_wrist_1 + c_right_wrist_1*t132;
+  const Pack t137 = -s_right_wrist_1*t132 + c_right_wrist_1*t134;
+  const Pack t138 = k1*t136 + t106*t137;
+  const Pack t139 = c_right_shoulder_pan*s_right_wrist_2 + c_right_wrist_2*t136;
+  const Pack t140 = t20 + t99*t15;
+  const Pack t141 = k7*t140;
+  const Pack t142 = t13*k9;
+  const Pack t143 = -c_right_wrist_1;
+  const Pack t144 = k11*c_right_wrist_2;
+  const Pack t145 = k10 + t144;
+  const Pack t146 = k12*s_right_wrist_2;
+  const Pack t147 = -1.0*t145*s_right_wrist_1 + t146*c_right_wrist_1;
+  const Pack t148 = s_right_wrist_2*s_right_wrist_2;
+  const Pack t149 = c_right_wrist_2*c_right_wrist_2;
+  const Pack t150 = t148*k13 + t149*k14 + (k15 + t144);
+  const Pack t151 = -s_right_wrist_2*k12;
+  const Pack t152 = s_right_wrist_1*t151;
+  const Pack t153 = c_right_wrist_1*t150 + t152;
+  const Pack t154 = t142 - t143*t147 + s_right_wrist_1*t153;
+  const Pack t155 = s_right_wrist_1*t150 - t146*t143;
+  const Pack t156 = -k16*(k4*t9 + s_right_wrist_1*k6);
+  const Pack t157 = c_right_wrist_1*t145 - t152;
+  const Pack t158 = s_right_wrist_1*t155 + (t156 + c_right_wrist_1*t157);
+  const Pack t159 = -t14*t154 - 1.0*t158*s_right_elbow;
+  const Pack t160 = s_right_wrist_1*t147 + k17 - c_right_wrist_1*(1.0*t153);
+  const Pack t161 = t142 - s_right_wrist_1*t157 + c_right_wrist_1*t155;
+  const Pack t162 = t160*c_right_elbow - t11*t161;
+  const Pack t163 = k8 + t159*s_right_elbow + t162*c_right_elbow;
+  const Pack t164 = s_right_elbow*t154 + c_right_elbow*t158;
+  const Pack t165 = t14*t161 + t160*s_right_elbow;
+  const Pack t166 = -1.0*t165;
+  const Pack t167 = s_right_elbow*t164 - k18*t15 - t166*c_right_elbow;
+  const Pack t168 = t163*c_right_shoulder_lift - s_right_shoulder_lift*(1.0*t167);
+  const Pack t169 = k18*t15 - t162*s_right_elbow + t159*c_right_elbow;
+  const Pack t170 = (t17 + t18)*k19;
+  const Pack t171 = t166*s_right_elbow + (c_right_elbow*t164 + t170);
+  const Pack t172 = -1.0*t171;
+  const Pack t173 = c_right_shoulder_lift*t169 + s_right_shoulder_lift*t172;
+  const Pack t174 = t141 + k20 + t168*t99 - s_right_shoulder_lift*(1.0*t173);
+  const Pack t175 = (c_right_wrist_2*k23 + k24)*s_right_wrist_2;
+  const Pack t176 = c_right_wrist_2*k25 + k26;
+  const Pack t177 = c_right_wrist_2*k22 + k27 + t176*s_right_wrist_1 - c_right_wrist_1*t175;
+  const Pack t178 = s_right_wrist_1*t175 + t176*c_right_wrist_1;
+  const Pack t179 = k21*c_right_wrist_2 + k28 + t177*c_right_elbow + s_right_elbow*t178;
+  const Pack t180 = c_right_shoulder_lift*t179;
+  const Pack t181 = c_right_elbow*t178 - t177*s_right_elbow;
+  const Pack t182 = s_right_shoulder_lift*t181;
+  const Pack t183 = t180 + t182;
+  const Pack t184 = t183*s_right_shoulder_pan;
+  const Pack t185 = c_right_shoulder_pan*t174 - t184;
+  const Pack t186 = t183*c_right_shoulder_pan;
+  const Pack t187 = k14*t148 + t149*k13;
+  const Pack t188 = t187 + t156;
+  const Pack t189 = t188 + t170;
+  const Pack t190 = t141 + (t189 + k29);
+  const Pack t191 = -t186 + t190*s_right_shoulder_pan;
+  const Pack t192 = c_left_wrist_2*c_left_wrist_2;
+  const Pack t193 = s_left_wrist_2*s_left_wrist_2;
+  const Pack t194 = k30*t192 + k14*t193;
+  const Pack t195 = k31*(t0 + t1);
+  const Pack t196 = t194 + t195;
+  const Pack t197 = k32*(t3 + t6);
+  const Pack t198 = t196 + t197;
+  const Pack t199 = t8 + t22;
+  const Pack t200 = t199*k33;
+  const Pack t201 = t198 + k29 + t200;
+  const Pack t202 = (c_left_wrist_2*k34 + k24)*s_left_wrist_2;
+  const Pack t203 = k26 + k25*c_left_wrist_2;
+  const Pack t204 = t203*s_left_wrist_1 + (k35*c_left_wrist_2 + k27) - t202*c_left_wrist_1;
+  const Pack t205 = t202*s_left_wrist_1 + c_left_wrist_1*t203;
+  const Pack t206 = -s_left_elbow*t204 + c_left_elbow*t205;
+  const Pack t207 = c_left_elbow*t204 + (k36 + k37*c_left_wrist_2) + s_left_elbow*t205;
+  const Pack t208 = t206*s_left_shoulder_lift + t207*c_left_shoulder_lift;
+  const Pack t209 = c_left_shoulder_pan*t208;
+  const Pack t210 = s_left_shoulder_pan*t201 - t209;
+  const Pack t211 = t21*k40;
+  const Pack t212 = c_left_wrist_2*k11;
+  const Pack t213 = k10 + t212;
+  const Pack t214 = k25*s_left_wrist_2;
+  const Pack t215 = t214*s_left_wrist_1;
+  const Pack t216 = t213*c_left_wrist_1 - t215;
+  const Pack t217 = c_left_wrist_1*t214;
+  const Pack t218 = k30*t193 + (k15 + t212) + k14*t192;
+  const Pack t219 = -t217 + t218*s_left_wrist_1;
+  const Pack t220 = k41*t5;
+  const Pack t221 = t220 - t216*s_left_wrist_1 + t219*c_left_wrist_1;
+  const Pack t222 = t215 + t218*c_left_wrist_1;
+  const Pack t223 = t213*1.0*s_left_wrist_1 + t217;
+  const Pack t224 = k42 + s_left_wrist_1*t223 + t222*1.0*c_left_wrist_1;
+  const Pack t225 = -s_left_elbow*t221 + c_left_elbow*t224;
+  const Pack t226 = t222*s_left_wrist_1 + (t220 - c_left_wrist_1*t223);
+  const Pack t227 = t219*s_left_wrist_1 + (c_left_wrist_1*t216 + t195);
+  const Pack t228 = -t226*c_left_elbow + s_left_elbow*(t227*1.0);
+  const Pack t229 = t211 - s_left_elbow*t225 + c_left_elbow*t228;
+  const Pack t230 = t226*s_left_elbow + c_left_elbow*t227;
+  const Pack t231 = c_left_elbow*t221 + s_left_elbow*t224;
+  const Pack t232 = t231*1.0;
+  const Pack t233 = c_left_elbow*t230 + t197 + s_left_elbow*t232;
+  const Pack t234 = t233*1.0;
+  const Pack t235 = c_left_shoulder_lift*t229 + s_left_shoulder_lift*t234;
+  const Pack t236 = s_left_elbow*t230 + t211 - c_left_elbow*t232;
+  const Pack t237 = c_left_elbow*t225 + k43 + s_left_elbow*t228;
+  const Pack t238 = t236*1.0*s_left_shoulder_lift + t237*c_left_shoulder_lift;
+  const Pack t239 = t235*1.0*s_left_shoulder_lift + (t238*c_left_shoulder_lift + (t200 + k20));
+  const Pack t240 = s_left_shoulder_pan*t208;
+  const Pack t241 = c_left_shoulder_pan*t239 - t240;
+  const Pack t242 = c_right_shoulder_pan*t191 + (t127*k38 + t114*k39) - c_left_shoulder_pan*t210
+      - t185*s_right_shoulder_pan + s_left_shoulder_pan*t241;
+  const Pack t243 = -t36;
+  const Pack t244 = t56 + k44 + t35 + t57 + t243;
+  const Pack t245 = t244*k45;
+  const Pack t246 = t245 + k46;
+  const Pack t247 = -c_left_shoulder_lift*t234 + s_left_shoulder_lift*t229;
+  const Pack t248 = -c_left_shoulder_lift*t236 + t237*s_left_shoulder_lift;
+  const Pack t249 = t247*s_left_shoulder_lift + (c_left_shoulder_lift*t248 - t28*k47);
+  const Pack t250 = -c_right_shoulder_lift*t172 + s_right_shoulder_lift*t169;
+  const Pack t251 = -t167*t99 + t163*s_right_shoulder_lift;
+  const Pack t252 = k49*t31;
+  const Pack t253 = t250*s_right_shoulder_lift + (c_right_shoulder_lift*t251 + t252);
+  const Pack t254 = k51*c_left_wrist_2 + k52 - c_left_shoulder_lift*t206 + t207*s_left_shoulder_lift;
+  const Pack t255 = k53 + c_right_wrist_2*k51 - c_right_shoulder_lift*t181 + t179*s_right_shoulder_lift;
+  const Pack t256 = s_left_shoulder_pan*t249 + (t199*k39 - k38*t140 - t37*k48 + t255*c_right_shoulder_pan
+                                                + (c_left_shoulder_pan*t254 - k50*t94)) - t253*s_right_shoulder_pan;
+  const Pack t257 = s_left_shoulder_pan*t254;
+  const Pack t258 = t28*k47 + t235*c_left_shoulder_lift - t238*s_left_shoulder_lift;
+  const Pack t259 = t258*c_left_shoulder_pan;
+  const Pack t260 = t257 + t114*k48 + t259;
+  const Pack t261 = k55*t244;
+  const Pack t262 = s_left_shoulder_lift*(t248*1.0) + k56 - c_left_shoulder_lift*(t247*1.0);
+  const Pack t263 = t114*k45;
+  const Pack t264 = t198 + k29;
+  const Pack t265 = k54 + t245;
+  const Pack t266 = k57*c_waist;
+  const Pack t267 = t34*k45;
+  const Pack t268 = t266 + t267;
+  const Pack t269 = s_left_shoulder_pan*c_left_shoulder_lift;
+  const Pack t270 = -k40*t269;
+  const Pack t271 = k54 + t270;
+  const Pack t272 = t245 + t271;
+  const Pack t273 = t196 + k58;
+  const Pack t274 = t82*k40;
+  const Pack t275 = t266 + t274;
+  const Pack t276 = t204*1.0;
+  const Pack t277 = k41*t120 + t270;
+  const Pack t278 = k54 + t277;
+  const Pack t279 = t278 + t245;
+  const Pack t280 = -k41*t85;
+  const Pack t281 = t266 + t274 + t280;
+  const Pack t282 = k55*t34;
+  const Pack t283 = t194 + k59;
+  const Pack t284 = t51*s_left_wrist_2 + c_left_wrist_2*t53;
+  const Pack t285 = c_left_shoulder_pan*k60 + k54 + t277;
+  const Pack t286 = t244*k61;
+  const Pack t287 = t266 + t92*k60 + t274 + t280;
+  const Pack t288 = t34*k61;
+  const Pack t289 = t287*k4 + t288;
+  const Pack t290 = k62 + t245;
+  const Pack t291 = t252 - t168*t30 + t99*t173;
+  const Pack t292 = t291*c_right_shoulder_pan;
+  const Pack t293 = t255*s_right_shoulder_pan;
+  const Pack t294 = t293 - k50*t127 + t292;
+  const Pack t295 = k55*t127;
+  const Pack t296 = 1.0*t250*c_right_shoulder_lift + (k56 - t251*1.0*s_right_shoulder_lift);
+  const Pack t297 = -s_waist;
+  const Pack t298 = t189 + k29;
+  const Pack t299 = c_waist*k63;
+  const Pack t300 = t282 + t299;
+  const Pack t301 = c_right_shoulder_lift*s_right_shoulder_pan;
+  const Pack t302 = t301*k18;
+  const Pack t303 = t245 + (t302 + k62);
+  const Pack t304 = t98*k18;
+  const Pack t305 = c_waist*k64;
+  const Pack t306 = t304 + t305;
+  const Pack t307 = k58 + t188;
+  const Pack t308 = c_waist*s_right_shoulder_pan;
+  const Pack t309 = -t177*1.0;
+  const Pack t310 = t104*k9 + (t299 - t98*k18);
+  const Pack t311 = t187 + k59;
+  const Pack t312 = t131*k9 + t302;
+  const Pack t313 = t312 + k62;
+  const Pack t314 = t245 + t313;
+  const Pack t315 = t304 + (t305 + t112*k66) - t104*k9;
+  const Pack t316 = c_right_wrist_2*t75 + s_right_wrist_2*t71;
+  const Pack t317 = t312 + (k62 - c_right_shoulder_pan*k66);
+  const Pack t318 = t317*k4 + t286;
+  const Pack t319 = k57*s_waist;
+  const Pack t320 = k45*t77;
+  const Pack t321 = t41*k40;
+  const Pack t322 = t321 + t319;
+  const Pack t323 = t320 + t322;
+  const Pack t324 = t319 + k41*t44;
+  const Pack t325 = t321 + t324;
+  const Pack t326 = t321 - k60*t53 + t324;
+  const Pack t327 = k61*t77 + t326*k4;
+  const Pack t328 = t92*c_left_wrist_2 + t90*s_left_wrist_2;
+  const Pack t329 = s_waist*k63;
+  const Pack t330 = t61*k18;
+  const Pack t331 = t329 + t330;
+  const Pack t332 = k55*t77;
+  const Pack t333 = t331 + t332;
+  const Pack t334 = t329 + k9*t67;
+  const Pack t335 = t334 + t330;
+  const Pack t336 = t334 + (t330 + t308*k66);
+  const Pack t337 = t336*k4 + k65*t77;
+  const Pack t338 = c_right_wrist_2*t112 + s_right_wrist_2*t110;
+  const Pack t339 = t190*c_right_shoulder_pan + t184;
+  const Pack t340 = s_left_shoulder_pan*t239 + t209;
+  const Pack t341 = c_left_shoulder_pan*t201 + t240;
+  const Pack t342 = t186 + s_right_shoulder_pan*t174;
+  const Pack t343 = (t34*t34 + t77*t77)*k45 + (t339*c_right_shoulder_pan + (k68 - k69*t140 + t199*k70)
+                                               + c_left_shoulder_pan*t341) + s_left_shoulder_pan*t340
+      + t342*s_right_shoulder_pan;
+  const Pack t344 = t124*1.0;
+  const Pack t345 = c_left_shoulder_pan*c_left_wrist_2 - t344*s_left_wrist_2;
+  const Pack t346 = -1.0*t136;
+  const Pack t347 = -s_right_wrist_2*t346 + t59*c_right_wrist_2;
+  const Pack t348 = c_left_shoulder_pan*qd_1;
+  const Pack t349 = t348*c_waist;
+  const Pack t350 = s_waist*qd_0;
+  const Pack t351 = s_left_shoulder_pan*t350;
+  const Pack t352 = qd_5*c_left_wrist_2;
+  const Pack t353 = c_left_elbow*qd_3;
+  const Pack t354 = c_waist*qd_0;
+  const Pack t355 = c_left_shoulder_lift*qd_2;
+  const Pack t356 = qd_2*s_left_shoulder_lift;
+  const Pack t357 = qd_1*s_left_shoulder_pan;
+  const Pack t358 = s_left_shoulder_lift*t354 + t355*s_waist + c_left_shoulder_pan*c_left_shoulder_lift*t350
+      + c_waist*(c_left_shoulder_pan*t356 + c_left_shoulder_lift*t357);
+  const Pack t359 = c_left_shoulder_lift*t354 - t356*s_waist + t355*t39
+      + s_left_shoulder_lift*(-c_left_shoulder_pan*t350 - c_waist*t357);
+  const Pack t360 = s_left_elbow*qd_3;
+  const Pack t361 = t42*t353 + t46*t360 + s_left_elbow*t358 - c_left_elbow*t359;
+  const Pack t362 = qd_4*c_left_wrist_1;
+  const Pack t363 = t353*t40 - t41*t360 + s_left_elbow*t359 + c_left_elbow*t358;
+  const Pack t364 = qd_4*s_left_wrist_1;
+  const Pack t365 = t363*c_left_wrist_1 - (t50*t362 + t364*t44) - t361*1.0*s_left_wrist_1;
+  const Pack t366 = qd_5*s_left_wrist_2;
+  const Pack t367 = (-t349 + t351)*s_left_wrist_2 - t352*t53 - t366*t51 + t365*c_left_wrist_2;
+  const Pack t368 = s_right_wrist_1*qd_10;
+  const Pack t369 = c_right_shoulder_lift*qd_8;
+  const Pack t370 = qd_7*s_right_shoulder_pan;
+  const Pack t371 = s_right_shoulder_lift*qd_8;
+  const Pack t372 = t60*t369 + c_right_shoulder_lift*t354 - t371*s_waist + (-t59*t350 - t370*t96)*s_right_shoulder_lift;
+  const Pack t373 = t59*c_right_shoulder_lift*t350 + s_right_shoulder_lift*t354 + t369*s_waist
+      + (t370*t99 + t59*t371)*c_waist;
+  const Pack t374 = qd_9*s_right_elbow;
+  const Pack t375 = qd_9*c_right_elbow;
+  const Pack t376 = t373*t11 - t14*t372 + (t65*t374 + t375*t62);
+  const Pack t377 = c_right_wrist_1*qd_10;
+  const Pack t378 = t375*t63 - t61*t374 + s_right_elbow*t372 + t373*c_right_elbow;
+  const Pack t379 = t378*c_right_wrist_1 - (t368*t67 + t70*t377) + s_right_wrist_1*(t376*1.0);
+  const Pack t380 = c_right_wrist_2*qd_11;
+  const Pack t381 = -t378*1.0;
+  const Pack t382 = s_right_wrist_1*t381 + (c_right_wrist_1*t376 + (t377*t68 - t368*t66));
+  const Pack t383 = k6*t379 + (t380*t72 + t382*s_right_wrist_2)*k4;
+  const Pack t384 = c_right_wrist_1*(k1*qd_10 + k3*t380) + t368*t12;
+  const Pack t385 = t380*k4 + k6*qd_10;
+  const Pack t386 = s_right_wrist_1*t385 + t377*t12;
+  const Pack t387 = -t386*1.0;
+  const Pack t388 = t11*t384 + (t13*(qd_9*t11) + qd_9*t14*t10) - t387*c_right_elbow;
+  const Pack t389 = c_right_shoulder_lift*t388;
+  const Pack t390 = t13*t375 - t10*t374 + c_right_elbow*t384 + t386*s_right_elbow;
+  const Pack t391 = s_right_shoulder_lift*t390;
+  const Pack t392 = c_left_wrist_1*(k3*t352 + k1*qd_4) + t4*t364;
+  const Pack t393 = (qd_4*k6 + t352*k4)*s_left_wrist_1 + t4*t362;
+  const Pack t394 = t393*1.0;
+  const Pack t395 = t353*t2 + t360*t5 + s_left_elbow*t392 - c_left_elbow*t394;
+  const Pack t396 = t395*c_left_shoulder_lift;
+  const Pack t397 = -t21*t356;
+  const Pack t398 = t396 + t397;
+  const Pack t399 = t371*t15;
+  const Pack t400 = -t399;
+  const Pack t401 = t19*t369;
+  const Pack t402 = t353*t5 - t360*t2 + c_left_elbow*t392 + s_left_elbow*t393;
+  const Pack t403 = t355*t7 + s_left_shoulder_lift*t402;
+  const Pack t404 = t389 + (t400 - t401) - t391 + (t398 + t403);
+  const Pack t405 = t12*qd_11;
+  const Pack t406 = c_right_shoulder_pan*qd_7;
+  const Pack t407 = -t405*s_right_shoulder_pan + t406*t26;
+  const Pack t408 = c_left_shoulder_lift*t402 - (t21*t355 + t356*t7 + t395*s_left_shoulder_lift);
+  const Pack t409 = -t28*t357 + c_left_shoulder_pan*t408;
+  const Pack t410 = qd_5*t4;
+  const Pack t411 = -s_left_shoulder_pan*t410 + t348*t24;
+  const Pack t412 = c_right_shoulder_lift*t390 - (t99*qd_8*t15 + t19*t371 + t30*t388);
+  const Pack t413 = -t370*t31 + c_right_shoulder_pan*t412;
+  const Pack t414 = t407 + t411 + t409 + t413;
+  const Pack t415 = t33*t354 - t350*t23 + c_waist*t404 + t414*s_waist;
+  const Pack t416 = t66*t384 - t387*t67 + t10*t376 - t13*t381;
+  const Pack t417 = t59*qd_7;
+  const Pack t418 = t417*c_waist;
+  const Pack t419 = t350*t74;
+  const Pack t420 = s_right_wrist_2*qd_11;
+  const Pack t421 = c_right_wrist_2*t379 + (s_right_wrist_2*(-t418 + t419) - t380*t75 - t420*t71);
+  const Pack t422 = t363*1.0;
+  const Pack t423 = t422*s_left_wrist_1 + (t362*t45 - t47*t364 + c_left_wrist_1*t361);
+  const Pack t424 = (t423*s_left_wrist_2 + t352*t49)*k4 + k1*t365;
+  const Pack t425 = c_right_shoulder_pan*t405;
+  const Pack t426 = s_right_shoulder_pan*t412;
+  const Pack t427 = t370*t26;
+  const Pack t428 = t406*t31;
+  const Pack t429 = (t425 + t427 + t428 + t426)*c_waist + (t55 - t57)*t350;
+  const Pack t430 = t2*t361 + (t47*t392 - t394*t44) - t422*t5;
+  const Pack t431 = t357*t24;
+  const Pack t432 = t348*t28;
+  const Pack t433 = c_left_shoulder_pan*t410;
+  const Pack t434 = s_left_shoulder_pan*t408;
+  const Pack t435 = c_waist*(t431 + t433 + t432 + t434) + t350*(t243 + t35);
+  const Pack t436 = t359*t7 - t358*1.0*t21 - t395*t42 + t40*t402;
+  const Pack t437 = t373*1.0*t15 + t19*t372 - t388*t62 + t63*t390;
+  const Pack t438 = qd_5*k4*t367 + (t416*qd_9 + qd_3*t430 + (t437*qd_8 - t436*qd_2)) + k3*qd_11*t421 - qd_10*t383
+      - qd_1*t435 - (qd_4*t424 + t429*qd_7) - t415*qd_0;
+  const Pack t439 = t23*t354 + t350*t33 + s_waist*t404 - c_waist*t414;
+  const Pack t440 = c_left_shoulder_pan*t354 - t357*s_waist;
+  const Pack t441 = c_waist*t356 + t355*t80 + c_left_shoulder_lift*t350 + s_left_shoulder_lift*t440;
+  const Pack t442 = c_left_shoulder_lift*t440 + (c_waist*t355 - t80*t356 - t350*s_left_shoulder_lift);
+  const Pack t443 = t360*t82 + t353*t81 + s_left_elbow*t441 - c_left_elbow*t442;
+  const Pack t444 = s_left_elbow*t442 + (t353*t82 - t360*t81) + c_left_elbow*t441;
+  const Pack t445 = t84*t392 + t393*t85 + t443*t5 + t2*t444;
+  const Pack t446 = -t370*s_waist + c_right_shoulder_pan*t354;
+  const Pack t447 = t446*c_right_shoulder_lift + (t369*t96 - (t371*t97 + s_right_shoulder_lift*(t297*qd_0)));
+  const Pack t448 = t446*s_right_shoulder_lift + (t350*t99 + t371*t96 + t369*t97);
+  const Pack t449 = t100*t375 + t98*t374 - c_right_elbow*t447 + t448*s_right_elbow;
+  const Pack t450 = t98*t375 - t100*t374 + s_right_elbow*t447 + t448*c_right_elbow;
+  const Pack t451 = t103*t377 - t104*t368 + c_right_wrist_1*t449 + s_right_wrist_1*t450;
+  const Pack t452 = t377*t107 + t108*t368 - s_right_wrist_1*(1.0*t449) + c_right_wrist_1*(1.0*t450);
+  const Pack t453 = t451*k1 + k3*(s_right_wrist_2*t452 + t380*t109);
+  const Pack t454 = s_left_wrist_1*t444 + (t84*t362 - t364*t85) + t443*c_left_wrist_1;
+  const Pack t455 = s_left_shoulder_pan*t354;
+  const Pack t456 = t348*s_waist;
+  const Pack t457 = t454*c_left_wrist_2 + ((-t455 - t456)*s_left_wrist_2 - t92*t352 - t90*t366);
+  const Pack t458 = t104*t386 + t103*t384 + t13*t449 + t10*t450;
+  const Pack t459 = t443*1.0*s_left_wrist_1 + (t88*t364 + t87*t362) - c_left_wrist_1*(t444*1.0);
+  const Pack t460 = (t89*t352 + t459*s_left_wrist_2)*k4 + t454*k1;
+  const Pack t461 = -qd_7*s_right_shoulder_pan;
+  const Pack t462 = t59*t405 + t461*t26 + t417*t31 - 1.0*t412*s_right_shoulder_pan;
+  const Pack t463 = t94*t354 + t462*s_waist;
+  const Pack t464 = 1.0*t402;
+  const Pack t465 = t21*t442 + t441*t79 + t395*t82 + t464*t81;
+  const Pack t466 = t406*s_waist;
+  const Pack t467 = s_right_shoulder_pan*t354;
+  const Pack t468 = -t466 - t467;
+  const Pack t469 = t468*s_right_wrist_2 - t380*t112 - t420*t110 + t451*c_right_wrist_2;
+  const Pack t470 = -1.0*t390;
+  const Pack t471 = t100*t470 + (t15*t447 + t448*t101 + t98*t388);
+  const Pack t472 = s_left_shoulder_pan*(t408*1.0) + (t431 + t433 + t432);
+  const Pack t473 = t37*t354 + t472*s_waist;
+  const Pack t474 = qd_8*t471 - qd_2*t465 - (qd_3*t445 + t458*qd_9) + qd_5*k4*t457 + t469*(qd_11*k4) - qd_10*t453
+      + (qd_7*t463 - t460*qd_4) - (qd_0*t439 + qd_1*t473);
+  const Pack t475 = t348*t115 + s_left_shoulder_pan*(t396 + (t355*t79 + t397) + s_left_shoulder_lift*t464);
+  const Pack t476 = t409 + t411;
+  const Pack t477 = (c_right_shoulder_lift*t375 - t371*s_right_elbow
+                     + (t369*c_right_elbow - t374*s_right_shoulder_lift))*s_right_shoulder_pan + t406*t133;
+  const Pack t478 = t74*(c_right_shoulder_lift*t374 + t371*c_right_elbow + t375*s_right_shoulder_lift)
+      + (t369*t130 + t417*(s_right_elbow*s_right_shoulder_lift - c_right_shoulder_lift*c_right_elbow));
+  const Pack t479 = -t478*1.0;
+  const Pack t480 = t134*t377 - t132*t368 + s_right_wrist_1*t477 + c_right_wrist_1*t479;
+  const Pack t481 = c_right_wrist_1*t477 - (t132*t377 + t134*t368) - t479*s_right_wrist_1;
+  const Pack t482 = k1*t480 + k3*(t137*t380 + s_right_wrist_2*t481);
+  const Pack t483 = t348*t117 + s_left_shoulder_pan*(c_left_elbow*t355 - t360*s_left_shoulder_lift
+                                                     + (c_left_shoulder_lift*t353 - s_left_elbow*t356));
+  const Pack t484 = t348*(-c_left_elbow*c_left_shoulder_lift + s_left_elbow*s_left_shoulder_lift) + t119*t355
+      + s_left_shoulder_pan*(c_left_elbow*t356 + c_left_shoulder_lift*t360 + t353*s_left_shoulder_lift);
+  const Pack t485 = t484*1.0;
+  const Pack t486 = t362*t118 - t121*t364 + t483*s_left_wrist_1 + c_left_wrist_1*t485;
+  const Pack t487 = c_left_shoulder_pan*t352 - t357*s_left_wrist_2 - t124*t366 + t486*c_left_wrist_2;
+  const Pack t488 = c_right_shoulder_pan*t380 - t370*s_right_wrist_2 - t420*t136 + t480*c_right_wrist_2;
+  const Pack t489 = t483*c_left_wrist_1 - (t121*t362 + t364*t118) - s_left_wrist_1*t485;
+  const Pack t490 = t486*k6 + (t123*t352 + t489*s_left_wrist_2)*k4;
+  const Pack t491 = (t389 + (t369*t101 + t400) + t470*s_right_shoulder_lift)*s_right_shoulder_pan + t406*t128;
+  const Pack t492 = t387*t131 + t134*t384 + t10*t477 + t479*t13;
+  const Pack t493 = t392*t118 + t483*t2 + t120*t394 + t5*t485;
+  const Pack t494 = t407 + t413;
+  const Pack t495 = t406*(c_right_shoulder_lift*k18) - t371*(k18*s_right_shoulder_pan);
+  const Pack t496 = t478*k9;
+  const Pack t497 = qd_7*k66*s_right_shoulder_pan + t495 + t496;
+  const Pack t498 = t425 - t431 + (t427 - t433) - t432 + t428 - t434 + t426;
+  const Pack t499 = k18*t447;
+  const Pack t500 = t350*k63;
+  const Pack t501 = t467 + t466;
+  const Pack t502 = t499 + (t500 + t501*k66) - k9*t449;
+  const Pack t503 = c_right_wrist_2*(-t419 + t418) - t420*t75 + t380*t71 + s_right_wrist_2*t379;
+  const Pack t504 = (-t351 + t349)*c_left_wrist_2 - t366*t53 + t352*t51 + t365*s_left_wrist_2;
+  const Pack t505 = k45*t498;
+  const Pack t506 = t505 + t495;
+  const Pack t507 = t380*s_right_wrist_2;
+  const Pack t508 = c_right_wrist_2*t420;
+  const Pack t509 = k71*t507 - t508*k72;
+  const Pack t510 = -k16*(c_right_wrist_1*t385 + k3*s_right_wrist_2*t368);
   const Pack t511 = t509 + t510;
-  const Pack t512 = qd_12*c_right_wrist_3*s_right_wrist_3;
-  const Pack t513 = qd_12*s_right_wrist_3*c_right_wrist_3;
-  const Pack t514 = t512*k80 - t513*k81;
-  const Pack t515 = s_right_wrist_2*(t402*(k33 - t196)) + c_right_wrist_2*
-      (t390*t228 + (k18*qd_11 + s_right_wrist_2*t514));
-  const Pack t516 = k82*c_right_wrist_2*t402 + (t196*(t390*(s_right_wrist_2*2.0)) + t198*t514);
-  const Pack t517 = t360*s_right_shoulder_pan;
-  const Pack t518 = t424*c_waist - t517;
-  const Pack t519 = k79*t402;
-  const Pack t520 = k8*t434;
-  const Pack t521 = t360*k70;
-  const Pack t522 = t461*k43 + (t521 - k44*t459);
-  const Pack t523 = t315*t465 + (t494*(t285 + t317) + (t515*t73 + (t516*t305 + t518*t316 + t519*t74) + t392*t230
-                                                       + t229*t389)) + (t508 + t511)*t113 + (t520 + t522)*t140;
-  const Pack t524 = -t361 + t359;
-  const Pack t525 = t524*c_left_wrist_2 - t376*t55 + t362*t53 + t375*s_left_wrist_2;
-  const Pack t526 = k83*qd_11*s_right_wrist_2;
-  const Pack t527 = -t513*k80;
-  const Pack t528 = t512*k81;
-  const Pack t529 = t526 + t527 + t528;
-  const Pack t530 = c_right_wrist_2*(k24*qd_11);
-  const Pack t531 = s_right_wrist_1*t530 + t387*t200;
-  const Pack t532 = t378*t205 + t531 - t529*c_right_wrist_1;
-  const Pack t533 = t378*t200;
-  const Pack t534 = c_right_wrist_1*t530;
-  const Pack t535 = t526 - k82*s_right_wrist_2*t390 + t197*t514 - t196*(c_right_wrist_2*2.0*t402);
-  const Pack t536 = t533 - t534 + t199*t387 + s_right_wrist_1*t535;
-  const Pack t537 = -k40*(c_right_wrist_1*t395 + t108*t378);
-  const Pack t538 = t378*t206 + t537 - c_right_wrist_1*t532 + t387*t202 + s_right_wrist_1*t536;
-  const Pack t539 = t534 - t533 + t387*t205 + t529*s_right_wrist_1;
-  const Pack t540 = c_right_wrist_1*t535 + (t531 - t199*t378);
-  const Pack t541 = t396*k43;
-  const Pack t542 = t378*t208 + t541 - c_right_wrist_1*t539 + t210*t387 + s_right_wrist_1*t540;
-  const Pack t543 = t384*(1.0*t211) - (t207*t405 + t11*t538) - 1.0*t542*c_right_elbow;
-  const Pack t544 = c_right_wrist_1*t540 + (t387*t208 + s_right_wrist_1*t539 - t210*t378);
-  const Pack t545 = c_right_wrist_1*t536 + (t387*t206 + t541 + s_right_wrist_1*t532 - t378*t202);
-  const Pack t546 = t544*t14 - (t213*t404 + t405*t214) + t545*1.0*s_right_elbow;
-  const Pack t547 = t546*t14 - (t405*t217 + t404*t218) - t11*t543;
-  const Pack t548 = t213*t385 - t214*t384 + t545*c_right_elbow + t544*s_right_elbow;
-  const Pack t549 = c_right_elbow*t538 + (t385*t211 - t207*t384) + s_right_elbow*t542;
-  const Pack t550 = k44*t406 + t215*t404 + t405*t212 - t548*t14 + t11*t549;
-  const Pack t551 = s_right_shoulder_lift*(1.0*t547) + (c_right_shoulder_lift*t550 - (t430*t219 + t381*t216));
-  const Pack t552 = t385*t218 - (t384*t217 + k44*t406) + t546*s_right_elbow + c_right_elbow*t543;
-  const Pack t553 = k48*t408;
-  const Pack t554 = t553 - t384*t212 + t385*t215 + c_right_elbow*t549 + t548*s_right_elbow;
-  const Pack t555 = t223*t379 - t225*t381 + c_right_shoulder_lift*t554 - 1.0*t552*s_right_shoulder_lift;
-  const Pack t556 = t551*s_right_shoulder_lift + (t220*t379 - t381*t226) + c_right_shoulder_lift*t555;
-  const Pack t557 = t378*t229 + (s_right_wrist_1*t519 + t402*k85 + t230*t387) - c_right_wrist_1*t515;
-  const Pack t558 = t387*t229 + (c_right_wrist_1*t519 - t230*t378) + s_right_wrist_1*t515;
-  const Pack t559 = t402*k84 + t232*t385 - t231*t384 + (c_right_elbow*t557 + s_right_elbow*t558);
-  const Pack t560 = c_right_elbow*t558 - (t231*t385 + t232*t384) - s_right_elbow*t557;
-  const Pack t561 = t233*t379 + (t381*t234 + k86*t402) + t559*s_right_shoulder_lift - c_right_shoulder_lift*t560;
-  const Pack t562 = c_right_shoulder_lift*t552 + (t225*t379 - t222*t381) + s_right_shoulder_lift*t554;
-  const Pack t563 = k47*t431;
-  const Pack t564 = c_right_shoulder_lift*t547 - (t219*t381 + t379*t216) - t550*s_right_shoulder_lift;
-  const Pack t565 = c_right_shoulder_lift*t562 + (t563 - t381*t262 - t379*t261) - t564*s_right_shoulder_lift;
-  const Pack t566 = t424*t235 - k51*t506 + t561*s_right_shoulder_pan - t380*t298 + c_right_shoulder_pan*t565;
-  const Pack t567 = -t358*(c_left_shoulder_lift*k27) + s_left_shoulder_pan*k27*t366;
-  const Pack t568 = qd_6*s_left_wrist_3;
-  const Pack t569 = c_left_wrist_3*qd_6;
-  const Pack t570 = -c_left_wrist_3*k87*t568 + k88*s_left_wrist_3*t569;
-  const Pack t571 = t150*(t362*(2.0*s_left_wrist_2)) + t570*t168;
-  const Pack t572 = k82*c_left_wrist_2*t376;
-  const Pack t573 = k36*t410;
-  const Pack t574 = t572 + t573;
-  const Pack t575 = t571 + t574;
-  const Pack t576 = s_left_shoulder_pan*t575;
-  const Pack t577 = (k33 - t150)*s_left_wrist_2*t376 + (t362*t151 + (t570*s_left_wrist_2 + qd_5*k18))*c_left_wrist_2;
-  const Pack t578 = k79*t376;
-  const Pack t579 = t152*t372 + (c_left_wrist_1*t578 - t374*t153) + t577*s_left_wrist_1;
-  const Pack t580 = t360*k89;
-  const Pack t581 = t454*k27 + t580;
-  const Pack t582 = s_left_wrist_1*t578 + k90*t376 + t153*t372 + t374*t152 - t577*c_left_wrist_1;
-  const Pack t583 = t371*t155 + (t88*t567 + t581*t124 + t279*t524 + c_waist*t576) + t49*t579 + t582*t46
-      + (t277*t505 + t373*t154 + t281*t457) + (t143*t457 + t36*t505 + t88*t507 + t124*t434)*k57;
-  const Pack t584 = k44*t459;
-  const Pack t585 = t360*k69;
-  const Pack t586 = t584 + t585;
-  const Pack t587 = t508 + t509;
-  const Pack t588 = t516 + t537;
-  const Pack t589 = qd_9*(t232*t386 + (t588*t305 + t518*t306) + t558*t68 - (t69*t557 + t388*t231) + t470*t311
-                          + t504*(t285 - t309) + t107*t587 + (t520 - t586)*t137);
-  const Pack t590 = c_right_wrist_2*(-t401 + t400) - t402*t77 + t390*t73 + s_right_wrist_2*t389;
-  const Pack t591 = -k16*t455;
-  const Pack t592 = t581 + t591;
-  const Pack t593 = t571 + t572;
-  const Pack t594 = k16*t496;
-  const Pack t595 = t594 + t567;
-  const Pack t596 = s_left_shoulder_pan*(t593*c_waist - t360*t289) + (t359*t289 + t578*t51) - (t592*t127 + t577*t53)
-      + (t153*t436 - t375*t152) - t284*t502 + t472*t288 + (t508 + t595)*t93 + k8*(t434*t127 + t36*t502);
-  const Pack t597 = t569*s_left_wrist_3;
-  const Pack t598 = k87*t597;
-  const Pack t599 = c_left_wrist_3*t568;
-  const Pack t600 = -t599*k88;
-  const Pack t601 = t598 + t600;
-  const Pack t602 = t467 + t468;
-  const Pack t603 = t602*k63 + t581 + t591;
-  const Pack t604 = t594 + (t567 - qd_1*k63*s_left_shoulder_pan);
-  const Pack t605 = qd_5*(t525*k24 + (t296*t436 + t601*t51) + (t603*t128 + t604*t95 + t294*t499 + t290*t469)*k5
-                          + k64*(t36*t499 + t143*t469 + t95*t507 + t128*t434));
-  const Pack t606 = qd_5*k24*c_left_wrist_2;
-  const Pack t607 = s_left_wrist_1*t606 + t163*t372;
-  const Pack t608 = qd_5*k83*s_left_wrist_2;
-  const Pack t609 = t167*(-t599*k87 + k88*t597) + (t608 - k82*s_left_wrist_2*t362) - t150*(2.0*c_left_wrist_2*t376);
-  const Pack t610 = t607 - t169*t374 + c_left_wrist_1*t609;
-  const Pack t611 = c_left_wrist_1*t606;
-  const Pack t612 = t374*t163;
-  const Pack t613 = t598 + t608 + t600;
-  const Pack t614 = t611 - t612 + t162*t372 + t613*s_left_wrist_1;
-  const Pack t615 = k16*t411;
-  const Pack t616 = t170*t372 + (t374*t165 + t615 - c_left_wrist_1*t614) + t610*s_left_wrist_1;
-  const Pack t617 = t612 - t611 + t169*t372 + s_left_wrist_1*t609;
-  const Pack t618 = t607 + t162*t374 - t613*c_left_wrist_1;
-  const Pack t619 = t617*s_left_wrist_1 + (t374*t174 + t573 - c_left_wrist_1*t618 + t372*t172);
-  const Pack t620 = t179*t363 - t370*t178 + t616*s_left_elbow + c_left_elbow*t619;
-  const Pack t621 = t617*c_left_wrist_1 + (s_left_wrist_1*t618 + (t615 + t174*t372) - t374*t172);
-  const Pack t622 = s_left_wrist_1*t614 + t372*t165 - t170*t374 + t610*c_left_wrist_1;
-  const Pack t623 = t363*t171 - t175*t370 + c_left_elbow*t621 + s_left_elbow*t622;
-  const Pack t624 = k38*t420;
-  const Pack t625 = c_left_elbow*t620 + s_left_elbow*t623 + (t363*t183 + t624 - t370*t182);
-  const Pack t626 = c_left_elbow*t622 - (t175*t363 + t370*t171) - s_left_elbow*(t621*1.0);
-  const Pack t627 = c_left_elbow*(t616*1.0) - s_left_elbow*t619 - (t370*(t179*1.0) + t363*t178);
-  const Pack t628 = t363*t176 - (t180*t370 + t413*k27) + s_left_elbow*t626 + c_left_elbow*t627;
-  const Pack t629 = c_left_shoulder_lift*t628 - (t186*t366 + t189*t365 + t625*s_left_shoulder_lift);
-  const Pack t630 = c_left_elbow*t626 - (t180*t363 + t370*t176) - s_left_elbow*t627;
-  const Pack t631 = t370*t183 + t413*k27 + t363*t182 - c_left_elbow*t623 + s_left_elbow*t620;
-  const Pack t632 = t630*c_left_shoulder_lift + (t365*t184 - t366*t181) + t631*s_left_shoulder_lift;
-  const Pack t633 = t365*t240 - (t426*k15 + t239*t366) + c_left_shoulder_lift*t629 + s_left_shoulder_lift*t632;
-  const Pack t634 = c_left_shoulder_pan*t633;
-  const Pack t635 = t367*t269;
-  const Pack t636 = t358*t158;
-  const Pack t637 = s_left_elbow*t579 - t370*t154 + (t363*t155 + k91*t376 + c_left_elbow*t582);
-  const Pack t638 = c_left_elbow*t579 - (t363*t154 + t370*t155 + s_left_elbow*t582);
-  const Pack t639 = t366*t156 + k86*t376 + t157*t365 + t637*s_left_shoulder_lift - c_left_shoulder_lift*t638;
-  const Pack t640 = t639*s_left_shoulder_pan;
-  const Pack t641 = t187*t365 - t189*t366 + c_left_shoulder_lift*t625 + t628*1.0*s_left_shoulder_lift;
-  const Pack t642 = c_left_shoulder_lift*t631 - (t366*t184 + t365*t181) - t630*1.0*s_left_shoulder_lift;
-  const Pack t643 = c_left_shoulder_lift*t641 - (t190*t366 + t365*t185) - t642*s_left_shoulder_lift;
-  const Pack t644 = t325 - t268 + t326;
-  const Pack t645 = (k13*t488 + t636 + t640 + t635 - t634)*c_waist
-      + (k8*(t485*t143 + t80*t507) - t485*k58 + k57*(t36*t488 + t116*t434) + t266*t364 + t643*s_waist + t360*t644);
-  const Pack t646 = t480 + t479;
-  const Pack t647 = t584 + (t585 + t646*k72) - k43*t461;
-  const Pack t648 = qd_7*k72*s_right_shoulder_pan + t509 + t510;
-  const Pack t649 = t527 + t528;
-  const Pack t650 = (t141*(t647*k5 + k64*t434) + (t319*t500 + (t590*k24 - (t649*t74 + t392*t323))
-                                                  + k4*(t481*t320 + t115*t648) + (t115*t507 + t143*t481)*k73))*qd_11;
-  const Pack t651 = t516 + t553;
-  const Pack t652 = t419 + t417 - t407 + t409;
-  const Pack t653 = t652*k54;
-  const Pack t654 = t651 + t537 + t653;
-  const Pack t655 = t560*s_right_shoulder_lift;
-  const Pack t656 = t233*t381;
-  const Pack t657 = t379*t234;
-  const Pack t658 = t559*c_right_shoulder_lift;
-  const Pack t659 = t655 + (t657 - t656) + t658;
-  const Pack t660 = -t380*t246 + t659*c_right_shoulder_pan;
-  const Pack t661 = t416 + t421;
-  const Pack t662 = t661*k53;
-  const Pack t663 = t574 + t624;
-  const Pack t664 = t662 + (t571 + t663);
-  const Pack t665 = t365*t156 - t157*t366 + s_left_shoulder_lift*t638 + c_left_shoulder_lift*t637;
-  const Pack t666 = c_left_shoulder_pan*t665 - t367*t237;
-  const Pack t667 = t662 - t365*t239 - t240*t366 - t629*s_left_shoulder_lift + c_left_shoulder_lift*t632;
-  const Pack t668 = t358*t237;
-  const Pack t669 = s_left_shoulder_pan*t665;
-  const Pack t670 = t659*s_right_shoulder_pan + t424*t246;
-  const Pack t671 = t562*s_right_shoulder_lift + (t379*t262 + t653 - t261*t381) + c_right_shoulder_lift*t564;
-  const Pack t672 = t380*t253 + (k14*t488 + k11*t506) - t367*t259
-      - (t660 - (t654*s_right_shoulder_pan + t424*t252))*c_right_shoulder_pan
-      + c_left_shoulder_pan*(t666 - (s_left_shoulder_pan*t664 + t358*t257)) + t264*t424 + t358*t243
-      + s_left_shoulder_pan*(c_left_shoulder_pan*t667 - (t367*t242 + (t668 + t669)))
-      + (t380*t263 + t670 - c_right_shoulder_pan*t671)*s_right_shoulder_pan;
-  const Pack t673 = -c_right_shoulder_pan*t561 + t380*t235;
-  const Pack t674 = c_left_shoulder_pan*t639;
-  const Pack t675 = t158*t367;
-  const Pack t676 = s_left_shoulder_pan*(t190*t365 + (k15*t426 - t366*t185) + t642*c_left_shoulder_lift
-                                         + s_left_shoulder_lift*t641) + (t484*k13 + (t652*k11 - t661*k14) + t474*k51
-      + t675 - t674 + t673 + t227*t424 + t358*t191) + (s_right_shoulder_lift*t555
-                                                       + (t379*t226 + (t220*(s_right_shoulder_lift*qd_8) + t563))
-                                                       + t551*t101)*s_right_shoulder_pan;
-  const Pack t677 = t651 + t537;
-  const Pack t678 = t297*t483 + (t302*t517 - t382*t234) + (t383*t233 + c_waist*(-t302*t424 - s_right_shoulder_pan*t677))
-      + t508*t104 + (t559*t63 - t65*t560 + t304*t503) + t131*(t520 + t521);
-  const Pack t679 = t571 + t663;
-  const Pack t680 = k58*t477 + (t359*t273 + t580*t118) - t369*t156 + t270*t487 + t43*t637
-      + ((-t360*t273 + t679*c_waist)*s_left_shoulder_pan + t157*t368 - t42*t638)
-      + k57*(t118*t434 + (t143*t477 + t487*t36 + t507*t85));
-  const Pack t681 = t523*qd_10 + (k66*qd_6*t525 - t590*(qd_12*k75)) + qd_2*t680 + (t650 - t678*qd_8)
-      + (t583*qd_3 + t589 + (qd_4*t596 - t605)) - (t508*t97 + t297*t475 + (t129*t434 + t36*t506)*k8 - t301*t364
-                                                   - s_waist*t556 + t360*(t129*k51 - t300 - t338) + c_waist*t566)*qd_7
-      - t645*qd_1 - ((t478*t143 + t79*t507)*k8 - t478*k10 + t236*t364 - t265*t360 + t676*s_waist + t672*c_waist)*qd_0;
-  const Pack t682 = k59*t364;
-  const Pack t683 = t682 + k27*t368;
-  const Pack t684 = k16*t373;
-  const Pack t685 = t683 + t684;
-  const Pack t686 = t91*t578 + t289*t468 - t577*t92 + s_left_shoulder_pan*(t593*s_waist + t289*t364) - t685*t127
-      + t471*t153 - (t466*t152 + t595*t54) - t334*t502 - t437*t287 + k8*(t478*t127 + (t54*t507 + t79*t502 + t143*t437));
-  const Pack t687 = t453*t156 - (t682*t118 + t273*t468) + s_left_shoulder_pan*(-t273*t364 - t679*s_waist) - t487*t327
-      + t638*t83 + (t637*t84 + (t449*t275 + t157*t454) + t508*t45) + k8*(t478*t118 + t79*t487);
-  const Pack t688 = (k8*(t79*t506 + t478*t129) + (t442*k67 + k57*(t60*t507 + t442*t143)) - t360*t301 + c_waist*t556
-                     + (t338 + (t299 + t300))*t364 + t566*s_waist)*qd_7;
-  const Pack t689 = t463*s_right_wrist_2 + (t390*t112 + (t646*c_right_wrist_2 - t402*t114));
-  const Pack t690 = k69*t364;
-  const Pack t691 = t388*k43 + t690;
-  const Pack t692 = t383*k44;
-  const Pack t693 = t424*(c_waist*k72) - k72*t517 + t692 + t691;
-  const Pack t694 = t689*k24 - (t464*t323 + t649*t111) + (t141*t693 + t648*t78 + t346*t500 + t403*t320)*k5
-      + (t143*t403 + t78*t507)*k64 + (t79*t500 + t141*t478)*k73;
-  const Pack t695 = s_left_shoulder_pan*k63*t360 - t359*k63 + t683 + t684;
-  const Pack t696 = t602*c_left_wrist_2 - t94*t376 + t92*t362 + t466*s_left_wrist_2;
-  const Pack t697 = t131*t690 - t302*(t424*s_waist) - t450*k67 + t460*t234 + t233*t459 + t102*t560
-      + (t339*t503 + (-t302*t364 - s_waist*t677)*s_right_shoulder_pan + t559*t100)
-      + k8*(t66*t507 + (t450*t143 + t79*t503) + t478*t131);
-  const Pack t698 = k75*qd_12;
-  const Pack t699 = t690 + t692;
-  const Pack t700 = t281*t443 + (t455*t154 + t576*s_waist) - (t86*t579 + t456*t155)
-      + (t602*t279 + t683*t124 + t567*t50 + t505*t330 + t87*t582) + (t143*t443 + t79*t505 + t507*t50 + t478*t124)*k57;
-  const Pack t701 = t691 + t692;
-  const Pack t702 = t646*t316 + t516*t114 - t519*t111 - t515*t112 - t511*t75 - t230*t464 + (t140*t701 - t463*t229)
-      + t344*t494 - t314*t393 + k8*(t143*t393 + (t79*t494 + t75*t507) + t478*t140);
-  const Pack t703 = k8*(t79*t488 + t40*t507 + t448*t143 + t478*t116) - t448*k58 - t360*t266 + t644*t364 + c_waist*t643
-      + (t634 - (t635 + (t636 + k13*t488 + t640)))*s_waist;
-  const Pack t704 = k66*qd_6;
-  const Pack t705 = qd_4*t686 + (t689*t698 + t704*t696) + t702*qd_10
-      + ((t231*t461 + (t588*t114 + t646*t306) - t232*t462 + (t106*t557 - t105*t558) + t398*t311 + t342*t504 + t587*t71
-          + (t699 + t478*k8)*t137)*qd_9 + t700*qd_3) - (qd_2*t687 + t694*qd_11
-                                                        + (qd_5*((t478*k64 + t695*k5)*t128
-      + (k73*(t143*t377 + t56*t507) + t336*t499 + (t601*t91 + t471*t296 + k24*t696 + k4*(t290*t377 + t604*t56))))
-                                                           + t697*qd_8)) - t688 + qd_1*t703
-      - (t672*s_waist + (k10*t434 + (t36*t507 + t143*t434)*k57 + t360*t236 - c_waist*t676 + t265*t364))*qd_0;
-  const Pack t706 = t492*1.0*s_right_wrist_2 - (t390*t356 + (t61*t402 + c_right_wrist_2*t473));
-  const Pack t707 = (t78*t647 + t115*t693 + t346*t481 + t403*t318)*k5 + (t139*t649 + t323*t493 + k79*t706)
-      + k64*(t78*t434 + t403*t36) + k73*(t478*t115 + t79*t481);
-  const Pack t708 = t153*t501 + t498*t152 + t93*t685 + (t125*t578 - t367*t289 + t593*c_left_shoulder_pan + t126*t577)
-      + t592*t54 + t437*t284 + t472*t334 + (t36*t437 + t472*t79 + t478*t93 + t54*t434)*k57;
-  const Pack t709 = (t434*t50 + t36*t443)*k8 + (t331*t457 + (t495*t155 - t277*t443
-      + (c_left_shoulder_pan*t575 - t581*t50 - t279*t367 - t154*t496) + (t579*t120 - t122*t582)))
-      + (t683 + t478*k57)*t88;
-  const Pack t710 = t71*(t586 + k57*t434) + (t133*t557 + t231*t490 + t341*t470
-                                             + (t699*t107 + t588*c_right_shoulder_pan - t380*t306 + t232*t489
-                                                + t136*t558) + t398*(t309 + t271)) + k8*(t478*t107 + t470*t79);
-  const Pack t711 = t673 - t442*(k51*c_waist) + (t475*s_waist + (t97*t364 + t60*t360))*k51
-      + (k57*(t478*t97 + t79*t475) + k8*(t60*t434 + t442*t36)) + t298*t424 + t565*s_right_shoulder_pan;
-  const Pack t712 = t669 + (t45*t580 - t367*t273 + t682*t85 + t679*c_left_shoulder_pan + (t270*t449 + t477*t327) + t668)
-      + (t79*t477 + t449*t36 + t478*t85 + t45*t434)*k57;
-  const Pack t713 = t450*t303 + (t521*t66 + t104*t690 + t380*t302) + (t339*t483 - c_right_shoulder_pan*t677)
-      + t424*(-t244 - t245) + s_right_shoulder_pan*(t656 - t657 - t655 - t658)
-      + (t478*t104 + (t79*t483 + t450*t36) + t66*t434)*k8;
-  const Pack t714 = k8*(t448*t36 + t79*t485 + t40*t434 + t478*t80)
-      + (t40*(t360*k13) - t675 + t674 - (t80*t364 + t448*c_waist + t485*s_waist)*k13) + t358*t269
-      + s_left_shoulder_pan*t633;
-  const Pack t715 = -c_left_shoulder_pan*t376;
-  const Pack t716 = -t367*c_left_wrist_2;
-  const Pack t717 = (t715 + t716 - t126*t362 - t498*s_left_wrist_2)*k24 + (t601*t125 + t501*t296)
-      + (t603*t56 + t95*t695 + t294*t377 + t469*t335)*k5 + (t79*t469 + t36*t377 + t478*t95 + t56*t434)*k64;
-  const Pack t718 = t492*t229 + t515*t138 + (t139*t519 - t380*t316 + t516*c_right_shoulder_pan + t230*t493) + t113*t701
-      + t75*t522 + t317*t393 + t344*t465 + (t478*t113 + (t36*t393 + t79*t465) + t434*t75)*k8;
-  const Pack t719 = t661*k78 - k76*t652 - t367*t352 - t380*t349 + k92*(t36*t434 + t478*t79)
-      + (t669 + (t668 + (c_left_shoulder_pan*t664 - t367*t257)))*c_left_shoulder_pan
-      + c_right_shoulder_pan*(t654*c_right_shoulder_pan - t380*t252 + t670) + t350*t358 + t424*t351
-      + s_left_shoulder_pan*(t358*t242 + t666 + s_left_shoulder_pan*t667)
-      + (t424*t263 + t660 + t671*s_right_shoulder_pan)*s_right_shoulder_pan;
-  const Pack t720 = t707*qd_11 + (t706*t698 + t704*(t715 + t716 - t354*t362 - t498*1.0*s_left_wrist_2)) - t718*qd_10
-      + (qd_8*t713 - qd_5*t717) + (qd_4*t708 + t709*qd_3 + (qd_2*t712 - qd_9*t710)) - (qd_7*t711 + qd_1*t714)
-      + t719*qd_0;
-  store(A + 0 * stride, -t36);  // (0, 0)
-  store(A + 1 * stride, -t40);  // (0, 1)
-  store(A + 2 * stride, -t45);  // (0, 2)
-  store(A + 3 * stride, t50);  // (0, 3)
-  store(A + 4 * stride, -t54);  // (0, 4)
-  store(A + 5 * stride, t56*k5);  // (0, 5)
+  const Pack t512 = t499 + t500;
+  const Pack t513 = k55*t415;
+  const Pack t514 = k12*t420;
+  const Pack t515 = k73*s_right_wrist_2*t420 + c_right_wrist_2*(k24*qd_11 + t380*k23);
+  const Pack t516 = c_right_wrist_1*t514 - t176*t368 + t377*t175 + s_right_wrist_1*t515;
+  const Pack t517 = t406*c_waist;
+  const Pack t518 = t350*s_right_shoulder_pan;
+  const Pack t519 = t368*t175 + t176*t377 + (s_right_wrist_1*t514 + t420*k74) - c_right_wrist_1*t515;
+  const Pack t520 = t308*t511 + (t517 - t518)*t307 - t378*t177 + (t376*t178 + (t516*t66 - t519*t67)) + t458*t303
+      + (t282 - t306)*t492 + t105*t506 + (-t512 + t513)*t135;
+  const Pack t521 = k12*t366;
+  const Pack t522 = t366*(k73*s_left_wrist_2) + (t352*k34 + qd_5*k24)*c_left_wrist_2;
+  const Pack t523 = s_left_wrist_1*t521 + k76*t366 + t203*t362 + t202*t364 - t522*c_left_wrist_1;
+  const Pack t524 = c_left_wrist_1*t521 - t364*t203 + t202*t362 + t522*s_left_wrist_1;
+  const Pack t525 = k75*t366 - t204*t360 + t353*t205 + c_left_elbow*t523 + t524*s_left_elbow;
+  const Pack t526 = t524*c_left_elbow - (t360*t205 + t204*t353) - s_left_elbow*t523;
+  const Pack t527 = t350*k77;
+  const Pack t528 = t366*c_left_wrist_2;
+  const Pack t529 = t352*s_left_wrist_2;
+  const Pack t530 = -k78*t528 + t529*k71;
+  const Pack t531 = k32*t402;
+  const Pack t532 = t530 + t531;
+  const Pack t533 = k31*t392;
+  const Pack t534 = t532 + t533;
+  const Pack t535 = k54*t465 + (t525*t41 - t40*t526) + (t207*t358 - t206*t359 + t349*t264 + t527*t116) + t266*t475
+      + s_left_shoulder_pan*(-t350*t264 + t534*c_waist) + (t475*t34 + t244*t465 + t498*t83 + t415*t116)*k45;
+  const Pack t536 = t420*k80 - t177*t374 + t375*t178 + t516*s_right_elbow + t519*c_right_elbow;
+  const Pack t537 = t516*c_right_elbow - (t177*t375 + t374*t178 + t519*s_right_elbow);
+  const Pack t538 = t369*t179 + (t371*t181 + k79*t420) + t536*s_right_shoulder_lift - c_right_shoulder_lift*t537;
+  const Pack t539 = -t151;
+  const Pack t540 = k12*qd_11*c_right_wrist_2;
+  const Pack t541 = -t539*t368 + c_right_wrist_1*t540;
+  const Pack t542 = k81*t420;
+  const Pack t543 = t541 - t377*t145 - s_right_wrist_1*t542;
+  const Pack t544 = s_right_wrist_1*t540;
+  const Pack t545 = t539*t377;
+  const Pack t546 = k72*t507 + t542 - k71*t508;
+  const Pack t547 = c_right_wrist_1*t546 - (t544 + t545 + t368*t150);
+  const Pack t548 = t386*k9;
+  const Pack t549 = t153*t377 + t548 + (c_right_wrist_1*t543 - t368*t147) + t547*s_right_wrist_1;
+  const Pack t550 = t541 + t377*t150 + t546*s_right_wrist_1;
+  const Pack t551 = t544 + t545 + c_right_wrist_1*t542 - t368*t145;
+  const Pack t552 = t510 - t157*t368 + c_right_wrist_1*t551 + t155*t377 + t550*s_right_wrist_1;
+  const Pack t553 = t375*t154 - t374*t158 + s_right_elbow*t549 + t552*c_right_elbow;
+  const Pack t554 = t548 - (t551*s_right_wrist_1 + t157*t377) - t155*t368 + c_right_wrist_1*t550;
+  const Pack t555 = t377*t147 + s_right_wrist_1*t543 + t153*t368 - c_right_wrist_1*t547;
+  const Pack t556 = t375*t160 + t374*t161 + s_right_elbow*t555 - t554*c_right_elbow;
+  const Pack t557 = t375*t164 - k18*t388 - t165*t374 + s_right_elbow*t553 + t556*c_right_elbow;
+  const Pack t558 = t549*c_right_elbow - (t374*t154 + t375*t158) - t552*s_right_elbow;
+  const Pack t559 = t554*s_right_elbow - t374*t160 + (t555*c_right_elbow + t375*t161);
+  const Pack t560 = t159*t375 - t162*t374 + s_right_elbow*t558 + c_right_elbow*t559;
+  const Pack t561 = t560*c_right_shoulder_lift - (t163*t371 + t369*t167 + t557*s_right_shoulder_lift);
+  const Pack t562 = k19*t390;
+  const Pack t563 = t562 - t374*t164 - t375*t165 - t556*s_right_elbow + t553*c_right_elbow;
+  const Pack t564 = k18*t388 - t162*t375 - t159*t374 + c_right_elbow*t558 - s_right_elbow*t559;
+  const Pack t565 = c_right_shoulder_lift*t564 - (t563*s_right_shoulder_lift + (t369*t171 + t371*t169));
+  const Pack t566 = k49*t412;
+  const Pack t567 = t561*s_right_shoulder_lift + (t371*t173 + t566 + t369*t168) - t565*c_right_shoulder_lift;
+  const Pack t568 = t538*s_right_shoulder_pan + t406*t255 - k50*t494 - t370*t291 + c_right_shoulder_pan*t567;
+  const Pack t569 = t163*t369 - t371*t167 + t557*c_right_shoulder_lift + t560*s_right_shoulder_lift;
+  const Pack t570 = t369*t169 - t371*t171 + t563*c_right_shoulder_lift + t564*s_right_shoulder_lift;
+  const Pack t571 = t570*c_right_shoulder_lift - (t569*s_right_shoulder_lift + (t371*t250 + t369*t251));
+  const Pack t572 = t495 + t496;
+  const Pack t573 = t350*k64;
+  const Pack t574 = t449*k9 + (t573 - k18*t447);
+  const Pack t575 = c_waist*(t509*s_right_shoulder_pan + t406*t311) - t311*t518 + t514*t72 + t515*t71 + t382*t176
+      + t175*t379 + (t282 + t310)*t482 + (t505 + t572)*t111 + t314*t453 + (t513 + t574)*t138;
+  const Pack t576 = t455 + t456;
+  const Pack t577 = t442*k40 + t527;
+  const Pack t578 = -k41*t443;
+  const Pack t579 = t576*k60 + t577 + t578;
+  const Pack t580 = k41*t484;
+  const Pack t581 = -t348*(c_left_shoulder_lift*k40) + s_left_shoulder_pan*k40*t356;
+  const Pack t582 = t580 + (t581 - qd_1*k60*s_left_shoulder_pan);
+  const Pack t583 = t577 + t578;
+  const Pack t584 = t580 + t581;
+  const Pack t585 = s_left_shoulder_pan*(t530*c_waist - t350*t283) + t349*t283 + t521*t49 - t522*t51 - t583*t125
+      - t202*t365 + t203*t423 - t281*t490 + (t505 + t584)*t91 + t460*t279 + k55*(t415*t125 + t34*t490);
+  const Pack t586 = t511 + t562;
+  const Pack t587 = qd_8*(t373*t179 - t372*t181 + t298*(-t517 + t518) - t586*t308 + (t61*t536 - t63*t537) + t290*t471
+                          + t505*t102 + t300*t491 + t129*(t573 + t513));
+  const Pack t588 = t355*t206 - t207*t356 + s_left_shoulder_lift*t526 + t525*c_left_shoulder_lift;
+  const Pack t589 = s_left_shoulder_pan*t588;
+  const Pack t590 = t348*t208;
+  const Pack t591 = t398 + t403;
+  const Pack t592 = t591*k33;
+  const Pack t593 = t214*t362;
+  const Pack t594 = t366*k81;
+  const Pack t595 = qd_5*k25*c_left_wrist_2;
+  const Pack t596 = s_left_wrist_1*t595;
+  const Pack t597 = t594*c_left_wrist_1 - (t593 + t596) - t213*t364;
+  const Pack t598 = t364*t214;
+  const Pack t599 = c_left_wrist_1*t595;
+  const Pack t600 = t594 - k71*t528 + k78*t529;
+  const Pack t601 = t598 - t599 + t218*t362 + s_left_wrist_1*t600;
+  const Pack t602 = k41*t393;
+  const Pack t603 = t602 - (t216*t362 + t597*s_left_wrist_1) - t219*t364 + t601*c_left_wrist_1;
+  const Pack t604 = t599 - t598 + t213*t362 + t594*s_left_wrist_1;
+  const Pack t605 = t596 + t593 - t218*t364 + c_left_wrist_1*t600;
+  const Pack t606 = t362*t223 + t604*s_left_wrist_1 - t222*t364 + t605*c_left_wrist_1;
+  const Pack t607 = t353*t224 - t221*t360 + s_left_elbow*t606 + c_left_elbow*t603;
+  const Pack t608 = t364*t223 - t604*c_left_wrist_1 + t602 + t222*t362 + t605*s_left_wrist_1;
+  const Pack t609 = t597*c_left_wrist_1 - t364*t216 + t533 + t219*t362 + t601*s_left_wrist_1;
+  const Pack t610 = s_left_elbow*t608 + (t226*t353 - t360*t227) + t609*c_left_elbow;
+  const Pack t611 = t395*k40;
+  const Pack t612 = t353*t230 + t611 + t231*t360 - c_left_elbow*t607 + s_left_elbow*t610;
+  const Pack t613 = t353*t227 + t226*t360 - c_left_elbow*t608 + t609*s_left_elbow;
+  const Pack t614 = c_left_elbow*t606 - s_left_elbow*t603 - (t353*t221 + t360*t224);
+  const Pack t615 = t353*t228 - t360*t225 + t613*s_left_elbow + c_left_elbow*t614;
+  const Pack t616 = s_left_shoulder_lift*t612 + (t236*t355 - t237*t356) + c_left_shoulder_lift*t615;
+  const Pack t617 = t611 - t360*t228 - t353*t225 - s_left_elbow*t614 + t613*c_left_elbow;
+  const Pack t618 = t231*t353 + (t531 - t360*t230) + s_left_elbow*t607 + c_left_elbow*t610;
+  const Pack t619 = t617*c_left_shoulder_lift + (t355*t233 - t356*t229) + t618*s_left_shoulder_lift;
+  const Pack t620 = t592 + t235*t355 - t238*t356 + c_left_shoulder_lift*t616 + s_left_shoulder_lift*t619;
+  const Pack t621 = t592 + (t532 + t533);
+  const Pack t622 = t357*t208;
+  const Pack t623 = c_left_shoulder_pan*t588;
+  const Pack t624 = t401 + t399 - t389 + t391;
+  const Pack t625 = t624*k7;
+  const Pack t626 = t625 + (t511 + t562);
+  const Pack t627 = t371*t179;
+  const Pack t628 = s_right_shoulder_lift*t537;
+  const Pack t629 = t536*c_right_shoulder_lift;
+  const Pack t630 = t369*t181;
+  const Pack t631 = t630 - t627 + t628 + t629;
+  const Pack t632 = t631*c_right_shoulder_pan;
+  const Pack t633 = t370*t183;
+  const Pack t634 = t371*t168 + t625 - t369*t173 - t561*c_right_shoulder_lift - t565*s_right_shoulder_lift;
+  const Pack t635 = t406*t183;
+  const Pack t636 = t631*s_right_shoulder_pan;
+  const Pack t637 = k39*t476 + (t210*t357 - t370*t191) + k38*t494
+      - c_left_shoulder_pan*(t348*t201 + t622 + s_left_shoulder_pan*t621 - t623)
+      + c_right_shoulder_pan*(s_right_shoulder_pan*t626 + (t190*t406 + t633) - t632) - t185*t406 + t348*t241
+      + s_left_shoulder_pan*(c_left_shoulder_pan*t620 - (t589 + t590 + t239*t357))
+      - (t634*c_right_shoulder_pan - (t635 + t636 + t370*t174))*s_right_shoulder_pan;
+  const Pack t638 = k79*t366 + t206*t356 + t207*t355 - c_left_shoulder_lift*t526 + t525*s_left_shoulder_lift;
+  const Pack t639 = c_left_shoulder_pan*t638;
+  const Pack t640 = t615*s_left_shoulder_lift + (t237*t355 + t236*t356) - c_left_shoulder_lift*t612;
+  const Pack t641 = t617*s_left_shoulder_lift + (t356*t233 + t355*t229) - t618*c_left_shoulder_lift;
+  const Pack t642 = -t370*t255 + t538*c_right_shoulder_pan;
+  const Pack t643 = t357*t254;
+  const Pack t644 = t639 + (t591*k39 - t643 - k38*t624) - t472*k48 + (t642 - k50*t462) - t406*t253 + t348*t249
+      - s_right_shoulder_pan*(c_right_shoulder_lift*t569 + (t566 - t251*t371 + t369*t250) + t570*s_right_shoulder_lift)
+      + s_left_shoulder_pan*(c_left_shoulder_lift*t640 + (t247*t355 - (t248*t356 + t408*k47))
+                             + t641*s_left_shoulder_lift);
+  const Pack t645 = t530 + t533;
+  const Pack t646 = t86*t581 + t349*t273 + t577*t122 + t204*t363
+      + (t44*t523 + t524*t47 + t205*t361 + s_left_shoulder_pan*(c_waist*t645 - t350*t273)) + t275*t493 + t271*t445
+      + (t244*t445 + t34*t493 + t86*t498 + t415*t122)*k45;
+  const Pack t647 = k47*t408 - t235*t356 - t238*t355 - t616*s_left_shoulder_lift + c_left_shoulder_lift*t619;
+  const Pack t648 = k48*t476 + (s_left_shoulder_pan*t638 + t348*t254) - t258*t357 + c_left_shoulder_pan*t647;
+  const Pack t649 = t355*t248 + t247*t356 + t640*s_left_shoulder_lift - c_left_shoulder_lift*t641;
+  const Pack t650 = qd_1*(k55*(t473*t244 + t78*t498) - t473*k54 + k45*(t34*t476 + t114*t415) + t262*t354
+                          - t350*(t114*k48 + t257 + t259) + t649*s_waist + t648*c_waist);
+  const Pack t651 = k30*qd_6*t504 - t503*(qd_12*k13) - (t113*(t497*k4 + k61*t498)
+                                                        + (k3*(t139*t502 + t315*t488) + t382*k10
+                                                           + (t469*t318 + k12*t503)) + (t139*t415 + t34*t488)*k65)*qd_11
+      + t646*qd_3 + (qd_4*t585 - t587) + (t520*qd_9 + qd_2*t535
+                                          + (qd_10*t575 - qd_5*((t34*t487 + t244*t457 + t93*t498 + t415*t126)*k61
+      + (t504*k25 + k10*t423 + (t579*t126 + t582*t93 + t287*t487 + t457*t285)*k4))))
+      - ((t127*t415 + t34*t494)*k55 + (t505*t95 + t290*t463) - t296*t354 + t350*(t127*k50 - t293 - t292) - t571*s_waist
+         + t568*c_waist)*qd_7 - t650 + (t256*t354 + ((t244*t439 + t77*t498)*k45 + k46*t439) + t350*t242 + t644*s_waist
+                                        - t637*c_waist)*qd_0;
+  const Pack t652 = t90*t352;
+  const Pack t653 = t454*s_left_wrist_2;
+  const Pack t654 = k57*t354;
+  const Pack t655 = t654 + k40*t358;
+  const Pack t656 = k41*t363;
+  const Pack t657 = s_left_shoulder_pan*k60*t350 - t349*k60 + t655 + t656;
+  const Pack t658 = ((-t366*s_waist + c_left_wrist_2*t354)*s_left_shoulder_pan + c_left_wrist_2*t456 + t652 + t653)*k25
+      + t459*k10 + t487*t327 + k3*(t582*t54 + t367*t285) + k65*(t244*t367 + t54*t498) + (k61*t439 + t657*k4)*t126;
+  const Pack t659 = t451*s_right_wrist_2 + (t380*t110 + (t501*c_right_wrist_2 - t420*t112));
+  const Pack t660 = k63*t354;
+  const Pack t661 = t378*k9 + t660;
+  const Pack t662 = t373*k18;
+  const Pack t663 = t406*(c_waist*k66) - k66*t518 + t662 + t661;
+  const Pack t664 = t448*t181 + t468*t298 + t179*t447 + t100*t537 - t586*t112 + (t129*t660 + t98*t536 - t437*k62)
+      + t329*t491 + k55*(t64*t498 + (t437*t244 + t491*t77) + t129*t439);
+  const Pack t665 = k55*(t475*t77 + t116*t439) + (t206*t441 - t264*t456 + t207*t442 - t654*t116 + (t525*t82 + t526*t81)
+                                                  + t436*t265 + ((-t534*s_waist - t264*t354)*s_left_shoulder_pan
+      - t475*t319) + t505*t43);
+  const Pack t666 = s_left_shoulder_pan*(t273*t354 + s_waist*t645) + t204*t443 + t493*t322
+      + (t655*t122 + t273*t456 - t205*t444 + (t85*t523 - t524*t84 + t581*t48)) + t271*t430
+      + (t244*t430 + t77*t493 + t498*t48 + t122*t439)*k45;
+  const Pack t667 = t660 + t662;
+  const Pack t668 = k13*qd_12;
+  const Pack t669 = k30*qd_6;
+  const Pack t670 = t655 + t656;
+  const Pack t671 = t89*t521 + (s_left_shoulder_pan*(t283*t354 + t530*s_waist) + t283*t456 - t522*t90) - t670*t125
+      - t454*t202 - t584*t52 + t459*t203 - t325*t490 - t278*t424 + k55*(t52*t498 + t77*t490 + t244*t424 + t439*t125);
+  const Pack t672 = t661 + t662;
+  const Pack t673 = t406*s_waist*t311 + (t509*s_waist + t311*t354)*s_right_shoulder_pan - t515*t110 - t514*t109
+      - t451*t175 - t176*t452 + (t138*t672 - t572*t73) + t335*t482 - t313*t383
+      + k55*(t138*t439 + (t244*t383 + (t482*t77 + t73*t498)));
+  const Pack t674 = t659*t668 + t669*(t576*c_left_wrist_2 - t92*t366 + t652 + t653) - qd_5*t658 + qd_10*t673
+      + (qd_9*(t519*t104 + t501*t307 - t178*t450 + (t112*t511 - t103*t516 + t177*t449) + t416*t303 + t492*t333
+               + t506*t69 + (t667 + k55*t439)*t135) + qd_4*t671) + (t666*qd_3 - qd_2*t665
+      - ((t659*k25 + k67*t452 + (t139*t663 + t497*t76 + t336*t488 + t317*t421)*k4 + (t244*t421 + t76*t498)*k61
+          + (t139*t439 + t77*t488)*k65)*qd_11 + t664*qd_8)) - qd_7*
+      (k55*(t127*t439 + t494*t77) + (t429*k62 + k45*(t58*t498 + t429*t244)) - t296*t350 + t294*t354 + c_waist*t571
+       + t568*s_waist) - qd_1*((t114*t439 + (t38*t498 + t77*t476 + t435*t244))*k45 + k54*t435 + t350*t262 - c_waist*t649
+                               + t260*t354 + t648*s_waist) - ((t34*t498 + t415*t244)*k45 + t415*k46 - t256*t350
+      + c_waist*t644 + t242*t354 + t637*s_waist)*qd_0;
+  const Pack t675 = c_left_shoulder_pan*(t590 - t357*t201 + c_left_shoulder_pan*t621 + t589)
+      + (t591*k70 - k69*t624 - t341*t357 - t339*t370) + (t636 + (t635 - t370*t190) + c_right_shoulder_pan*t626)*
+      c_right_shoulder_pan + (t77*t439 + t415*t34)*k82 + t342*t406 + t348*t340
+      + s_left_shoulder_pan*(t348*t239 + (t623 - t622) + s_left_shoulder_pan*t620)
+      + (t406*t174 + (t632 - t633) + t634*s_right_shoulder_pan)*s_right_shoulder_pan;
+  const Pack t676 = (t76*t502 + t113*t663 + t336*t469 + t421*t315)*k4
+      + (k12*(t480*s_right_wrist_2 + (t420*c_right_shoulder_pan + t370*c_right_wrist_2 + t380*t136)) + k10*t481)
+      + (t113*t439 + t469*t77)*k65 + (t415*t76 + t421*t34)*k61;
+  const Pack t677 = -(t486*1.0*s_left_wrist_2 + (c_left_shoulder_pan*t366 + t357*c_left_wrist_2 + t344*t352));
+  const Pack t678 = t335*t453 + (t111*t672 + t73*t574 + (t137*t514 + (t509*c_right_shoulder_pan - t370*t311) + t515*t136
+                                                         + t480*t175 + t176*t481) + t310*t383)
+      + k55*(t111*t439 + t415*t73 + (t77*t453 + t34*t383));
+  const Pack t679 = t266*t436 + (t590 + (t43*t527 - t357*t264 + t654*t83)) + (t465*t319 + c_left_shoulder_pan*t534)
+      + t589 + k45*(t439*t83 + (t436*t34 + t465*t77) + t43*t415);
+  const Pack t680 = t437*t299 - t586*c_right_shoulder_pan + (t406*(-t180 - t182) + (t573*t64 + t370*t298 + t102*t660)
+      + t329*t471) + (t627 - t630 - t629 - t628)*s_right_shoulder_pan
+      + k55*(t415*t64 + (t77*t471 + t437*t34) + t102*t439);
+  const Pack t681 = t203*t489 + (t530*c_left_shoulder_pan - t357*t283 + t123*t521 + t124*t522) + t486*t202 + t91*t670
+      + t583*t52 + t424*t281 + t460*t325 + (t460*t77 + t34*t424 + t415*t52 + t91*t439)*k45;
+  const Pack t682 = (t78*t439 + (t435*t34 + t473*t77) + t38*t415)*k45
+      + (t643 - t38*(t350*k48) - t639 + (t78*t354 + t435*c_waist + t473*s_waist)*k48) + t258*t348
+      + t647*s_left_shoulder_pan;
+  const Pack t683 = (t512 + t415*k45)*t69 + (t134*t516 - t370*t307 + (t477*t178 + t177*t478 + t667*t105)
+                                             + (t519*t131 + c_right_shoulder_pan*t511) + t331*t458 + t416*(t267 + t306))
+      + k55*(t105*t439 + t458*t77);
+  const Pack t684 = t429*(c_waist*k50) + t642 - k50*(t463*s_waist + (t95*t354 + t58*t350)) + (t58*t415 + t429*t34)*k45
+      + k55*(t463*t77 + t95*t439) - t406*t291 - s_right_shoulder_pan*t567;
+  const Pack t685 = t524*t118 - t204*t484 - t120*t523 + (c_left_shoulder_pan*t645 + (t483*t205 - t273*t357) - t577*t48)
+      - t275*t430 + t323*t445 + k55*(t34*t430 + t415*t48) + t86*(t655 + k45*t439);
+  const Pack t686 = t675*qd_0 + (t676*qd_11 + ((t480*1.0*s_right_wrist_2
+                                                - (t380*t346 + (t59*t420 + c_right_wrist_2*t461)))*t668 + t669*t677)
+                                 + qd_3*t685 + (t681*qd_4 - t683*qd_9) + t684*qd_7
+                                 + (t679*qd_2 + qd_8*t680 - (qd_5*(k25*t677 + k10*t489
+      + (t579*t54 + t93*t657 + t287*t367 + t457*t326)*k4 + k61*(t93*t439 + (t34*t367 + t457*t77) + t415*t54))
+      + t678*qd_10) + qd_1*t682));
+  store(A + 0 * stride, -t34);  // (0, 0)
+  store(A + 1 * stride, -t38);  // (0, 1)
+  store(A + 2 * stride, -t43);  // (0, 2)
+  store(A + 3 * stride, t48);  // (0, 3)
+  store(A + 4 * stride, -t52);  // (0, 4)
+  store(A + 5 * stride, t54*k4);  // (0, 5)
   store(A + 6 * stride, 0.0);  // (0, 6)
-  store(A + 7 * stride, -t60);  // (0, 7)
-  store(A + 8 * stride, t66);  // (0, 8)
-  store(A + 9 * stride, t71);  // (0, 9)
-  store(A + 10 * stride, -t75);  // (0, 10)
-  store(A + 11 * stride, -t78*k5);  // (0, 11)
+  store(A + 7 * stride, -t58);  // (0, 7)
+  store(A + 8 * stride, t64);  // (0, 8)
+  store(A + 9 * stride, t69);  // (0, 9)
+  store(A + 10 * stride, -t73);  // (0, 10)
+  store(A + 11 * stride, -t76*k4);  // (0, 11)
   store(A + 12 * stride, 0.0);  // (0, 12)
-  store(A + 13 * stride, -t79);  // (1, 0)
-  store(A + 14 * stride, -t80);  // (1, 1)
-  store(A + 15 * stride, -t85);  // (1, 2)
-  store(A + 16 * stride, -t88);  // (1, 3)
-  store(A + 17 * stride, -t93);  // (1, 4)
-  store(A + 18 * stride, t95*k5);  // (1, 5)
+  store(A + 13 * stride, -t77);  // (1, 0)
+  store(A + 14 * stride, -t78);  // (1, 1)
+  store(A + 15 * stride, -t83);  // (1, 2)
+  store(A + 16 * stride, -t86);  // (1, 3)
+  store(A + 17 * stride, -t91);  // (1, 4)
+  store(A + 18 * stride, t93*k4);  // (1, 5)
   store(A + 19 * stride, 0.0);  // (1, 6)
-  store(A + 20 * stride, t97);  // (1, 7)
-  store(A + 21 * stride, t104);  // (1, 8)
-  store(A + 22 * stride, -t107);  // (1, 9)
-  store(A + 23 * stride, -t113);  // (1, 10)
-  store(A + 24 * stride, t115*k5);  // (1, 11)
+  store(A + 20 * stride, t95);  // (1, 7)
+  store(A + 21 * stride, t102);  // (1, 8)
+  store(A + 22 * stride, -t105);  // (1, 9)
+  store(A + 23 * stride, -t111);  // (1, 10)
+  store(A + 24 * stride, t113*k4);  // (1, 11)
   store(A + 25 * stride, 0.0);  // (1, 12)
   store(A + 26 * stride, 0.0);  // (2, 0)
-  store(A + 27 * stride, -t116);  // (2, 1)
-  store(A + 28 * stride, t118);  // (2, 2)
-  store(A + 29 * stride, t124);  // (2, 3)
-  store(A + 30 * stride, -t127);  // (2, 4)
-  store(A + 31 * stride, -t128*k5);  // (2, 5)
+  store(A + 27 * stride, -t114);  // (2, 1)
+  store(A + 28 * stride, t116);  // (2, 2)
+  store(A + 29 * stride, t122);  // (2, 3)
+  store(A + 30 * stride, -t125);  // (2, 4)
+  store(A + 31 * stride, -t126*k4);  // (2, 5)
   store(A + 32 * stride, 0.0);  // (2, 6)
-  store(A + 33 * stride, t129);  // (2, 7)
-  store(A + 34 * stride, t131);  // (2, 8)
-  store(A + 35 * stride, -t137);  // (2, 9)
-  store(A + 36 * stride, -t140);  // (2, 10)
-  store(A + 37 * stride, t141*k5);  // (2, 11)
+  store(A + 33 * stride, t127);  // (2, 7)
+  store(A + 34 * stride, t129);  // (2, 8)
+  store(A + 35 * stride, -t135);  // (2, 9)
+  store(A + 36 * stride, -t138);  // (2, 10)
+  store(A + 37 * stride, t139*k4);  // (2, 11)
   store(A + 38 * stride, 0.0);  // (2, 12)
-  store(A + 39 * stride, -(t79*(t144 - k10) + t236*s_waist + t265*c_waist));  // (3, 0)
-  store(A + 40 * stride, -(t266*1.0*s_waist + (t116*k57*t36 + t267*t80)
-                           + c_waist*(t268 + t116*k13 - c_left_shoulder_pan*(1.0*t269))));  // (3, 1)
-  store(A + 41 * stride, t272*t118 + (t273*t55 - t42*t156 + t275*t85 + t43*t157));  // (3, 2)
-  store(A + 42 * stride, (t277*1.0 + t271)*t124 + (t278*t46 + (t279*t55 + t49*t155) + t282*t88));  // (3, 3)
-  store(A + 43 * stride, (-t284*1.0 + t285)*t127 + (t93*t288 + (t153*t51 + t289*t55 - t53*1.0*t152)));  // (3, 4)
-  store(A + 44 * stride, -(t95*(t290*k5 + t291) + (t292*k24 + t51*(t296*1.0)) + t295*t128));  // (3, 5)
-  store(A + 45 * stride, t292*k66);  // (3, 6)
-  store(A + 46 * stride, -(t297*t97 + k8*t129*t36 - 1.0*t301*s_waist
-                           + c_waist*(t298*1.0*c_right_shoulder_pan + (t299 + t300))));  // (3, 7)
-  store(A + 47 * stride, -(t302*t77 - t65*t234 + t233*t63 + t297*t104 + t304*t131));  // (3, 8)
-  store(A + 48 * stride, t305*t306 + t232*t68 + t312*t69 + t107*t311 + (t285 - 1.0*t309)*t137);  // (3, 9)
-  store(A + 49 * stride, t229*(1.0*t73) + (t305*t316 + t230*t74) + t113*t315 + t140*(t285 + 1.0*t317));  // (3, 10)
-  store(A + 50 * stride, t141*t319 + (t115*(k4*t320 + t321) + (t322*k24 - 1.0*t323*t74)));  // (3, 11)
-  store(A + 51 * stride, -t322*k75);  // (3, 12)
-  store(A + 52 * stride, -((t274 + k10)*t36 - c_waist*t236 + t265*s_waist));  // (4, 0)
-  store(A + 53 * stride, c_waist*t266 + (t116*t324 + t267*t40)
-        + (t325 - s_left_shoulder_pan*(t158*1.0) + t326)*s_waist);  // (4, 1)
-  store(A + 54 * stride, -(t83*t156 - (t118*1.0*t327 + t94*t273) + t45*t275 + t157*t84 + t324*t118));  // (4, 2)
-  store(A + 55 * stride, t331*t124 + (t87*t154 + t94*t279 - t86*t155 + t282*t50));  // (4, 3)
-  store(A + 56 * stride, t94*t289 - t92*t152 + t332*t153 - t334*(1.0*t127) - t54*t287
-        + k8*(t79*t127 + t143*t54));  // (4, 4)
-  store(A + 57 * stride, -(t336*t128 + (t332*t296 + t337*k24 + (k4*t290 + t321)*t56)));  // (4, 5)
-  store(A + 58 * stride, k66*t337);  // (4, 6)
-  store(A + 59 * stride, -(c_waist*t301 + (t129*t324 + t297*t60)
-                           + (t338 + (t299 + 1.0*t235*s_right_shoulder_pan))*s_waist));  // (4, 7)
-  store(A + 60 * stride, -(t339*(1.0*t131) - t302*t114 + t102*t234 + t100*t233 + t66*(t144 - k67)
-                           + t324*t131));  // (4, 8)
-  store(A + 61 * stride, t114*t306 - t105*t232 + t231*t106 + t71*t311 + t342*t137);  // (4, 9)
-  store(A + 62 * stride, t114*t316 - t229*t112 + t344*(1.0*t140) + t230*t345 - t314*t75
-        + k8*(t79*t140 + t143*t75));  // (4, 10)
-  store(A + 63 * stride, -(t141*t347 + (t78*(t320*k5 + t291) + (k24*t348 + t323*t345))));  // (4, 11)
-  store(A + 64 * stride, k75*t348);  // (4, 12)
-  store(A + 65 * stride, t353);  // (5, 0)
-  store(A + 66 * stride, -(t159 + t40*(t285 - c_waist*k13) + (t324 - s_waist*k13)*t80
-                           + s_left_shoulder_pan*t269));  // (5, 1)
-  store(A + 67 * stride, c_left_shoulder_pan*t273 + t45*t272 + ((t328 + t327)*t85 + t238));  // (5, 2)
-  store(A + 68 * stride, k8*t50*t36 + (c_left_shoulder_pan*t279 - t277*(t50*1.0) + t155*t120 - t122*t278)
-        + t88*t331);  // (5, 3)
-  store(A + 69 * stride, t334*t93 + (t125*t153 + c_left_shoulder_pan*t289 + t126*t152) + t284*t54
-        + k57*(t36*t54 + t79*t93));  // (5, 4)
-  store(A + 70 * stride, -(t125*t296 + k24*t355 + t295*t56 + t336*t95));  // (5, 5)
-  store(A + 71 * stride, k66*t355);  // (5, 6)
-  store(A + 72 * stride, -(t61*t235 + (t285 - k51*c_waist)*t60 + t97*(t328 + k51*s_waist)
-                           + t298*s_right_shoulder_pan));  // (5, 7)
-  store(A + 73 * stride, t260 + t302*t61 + (t66*t304 + t104*(t339 + t324)));  // (5, 8)
-  store(A + 74 * stride, -(c_right_shoulder_pan*t306 + t309*(1.0*t71) + t232*t136 - t312*t133 + t71*k57*t36
-                           + t342*t107));  // (5, 9)
-  store(A + 75 * stride, -(t229*t138 + (t230*t139 + c_right_shoulder_pan*t316) + t344*t113 + t317*t75
-                           + k8*(t36*t75 + t79*t113)));  // (5, 10)
-  store(A + 76 * stride, t139*t323 + k79*t357 + t78*t319 + t115*t347);  // (5, 11)
-  store(A + 77 * stride, k75*t357);  // (5, 12)
-  store(Adqd + 0 * stride, t451);  // p_x
-  store(Adqd + 1 * stride, t486);  // p_y
-  store(Adqd + 2 * stride, qd_2*t487 - t494*qd_10 + qd_8*t503 + qd_7*t506
-        + (qd_5*k4*t499 + qd_11*k5*t500 + (qd_3*t505 - t504*qd_9) - qd_4*t502 - qd_1*t488));  // p_z
-  store(Adqd + 3 * stride, t681);  // L_x
-  store(Adqd + 4 * stride, t705);  // L_y
-  store(Adqd + 5 * stride, t720);  // L_z
+  store(A + 39 * stride, t246*t77 + t256*s_waist - c_waist*t242);  // (3, 0)
+  store(A + 40 * stride, -(t260*c_waist + ((-k54 + t261)*t78 + t263*t34 + t262*s_waist)));  // (3, 1)
+  store(A + 41 * stride, t207*t41 - t206*t40 + t264*t53 + t265*t83 + t268*t116);  // (3, 2)
+  store(A + 42 * stride, t86*t272 + (t47*t205 + t273*t53 + t276*t44) + t122*(t267 + t275*1.0));  // (3, 3)
+  store(A + 43 * stride, t91*t279 + (t53*t283 + t203*t49 - t51*1.0*t202) + (-t281*1.0 + t282)*t125);  // (3, 4)
+  store(A + 44 * stride, -(t284*k25 + k10*t49 + (k4*t285 + t286)*t93 + t289*t126));  // (3, 5)
+  store(A + 45 * stride, t284*k30);  // (3, 6)
+  store(A + 46 * stride, -(t290*t95 + t295*t34 + t296*t297 + t294*c_waist));  // (3, 7)
+  store(A + 47 * stride, -(t75*t298 - t63*t181 + t61*t179 + t290*t102 + t300*t129));  // (3, 8)
+  store(A + 48 * stride, t178*t66 + t307*t308 + t309*t67 + t303*t105 + (-1.0*t306 + t282)*t135);  // (3, 9)
+  store(A + 49 * stride, t176*t72 + t311*t308 + 1.0*t71*t175 + t111*t314 + (t282 + 1.0*t310)*t138);  // (3, 10)
+  store(A + 50 * stride, -(t139*(k65*t34 + k3*t315) + (k10*t72 + k12*t316 + t113*t318)));  // (3, 11)
+  store(A + 51 * stride, -t316*k13);  // (3, 12)
+  store(A + 52 * stride, -(t256*c_waist + t246*t34 + s_waist*t242));  // (4, 0)
+  store(A + 53 * stride, -(t263*t77 + t38*t265 - c_waist*t262 + t260*s_waist));  // (4, 1)
+  store(A + 54 * stride, -(t207*t82 + t206*t81 - t92*t264 - t116*1.0*t319 + t43*t265 + k55*t116*t77));  // (4, 2)
+  store(A + 55 * stride, t92*t273 + (t204*t85 - t84*t205) + t48*t272 + t122*t323);  // (4, 3)
+  store(A + 56 * stride, t89*1.0*t203 + (t92*t283 - t202*t90) - t325*(1.0*t125) - t278*t52
+        + k55*(t77*t125 + t244*t52));  // (4, 4)
+  store(A + 57 * stride, -(t89*k10 + t328*k25 + (k3*t285 + t244*k65)*t54 + t126*t327));  // (4, 5)
+  store(A + 58 * stride, k30*t328);  // (4, 6)
+  store(A + 59 * stride, -(t294*s_waist + (t295*t77 + t290*t58 - t296*t96)));  // (4, 7)
+  store(A + 60 * stride, -(t98*t179 + t100*t181 - t112*t298 + t329*(1.0*t129) + k55*t129*t77
+                           + t64*(t261 - k62)));  // (4, 8)
+  store(A + 61 * stride, t177*t104 - t103*t178 + t112*t307 + t303*t69 + t333*t135);  // (4, 9)
+  store(A + 62 * stride, t112*t311 - t175*t110 + t335*(1.0*t138) - t176*(1.0*t109) - t313*t73
+        + k55*(t138*t77 + t244*t73));  // (4, 10)
+  store(A + 63 * stride, -(t337*t139 + (k25*t338 + k67*t109 + t76*t318)));  // (4, 11)
+  store(A + 64 * stride, k13*t338);  // (4, 12)
+  store(A + 65 * stride, t343);  // (5, 0)
+  store(A + 66 * stride, (k48*s_waist + t320)*t78 - c_left_shoulder_pan*(t254*1.0) + t38*(t267 + c_waist*k48)
+        + s_left_shoulder_pan*(t258*1.0));  // (5, 1)
+  store(A + 67 * stride, (t320 + t319)*t83 + (c_left_shoulder_pan*t264 + s_left_shoulder_pan*s_left_shoulder_lift*t206
+                                              + t207*1.0*t269) + t43*t268);  // (5, 2)
+  store(A + 68 * stride, t205*t118 - t120*t276 + c_left_shoulder_pan*t273 - t275*(t48*1.0) + k55*t48*t34
+        + t86*t323);  // (5, 3)
+  store(A + 69 * stride, t325*t91 + (t123*t203 + c_left_shoulder_pan*t283 + t124*t202) + t281*t52
+        + (t91*t77 + t34*t52)*k45);  // (5, 4)
+  store(A + 70 * stride, -(k25*t345 + k10*t123 + t289*t54 + t93*t327));  // (5, 5)
+  store(A + 71 * stride, k30*t345);  // (5, 6)
+  store(A + 72 * stride, c_right_shoulder_pan*(1.0*t255) + t95*(-k50*s_waist + t332) + (t267 + c_waist*k50)*t58
+        - t291*1.0*s_right_shoulder_pan);  // (5, 7)
+  store(A + 73 * stride, t59*t298 + s_right_shoulder_lift*t74*t181 - t301*(1.0*t179) + (t329 + t332)*t102
+        + t300*t64);  // (5, 8)
+  store(A + 74 * stride, -(t333*t105 + (t34*(t69*k45) + (t306*(1.0*t69)
+      + (c_right_shoulder_pan*t307 + t134*t178 - t309*t131)))));  // (5, 9)
+  store(A + 75 * stride, -(c_right_shoulder_pan*t311 + t176*t137 + t175*t136 + t335*t111 + t310*t73
+                           + (t111*t77 + t34*t73)*k55));  // (5, 10)
+  store(A + 76 * stride, t337*t113 + (k12*t347 + k10*t137) + t76*(t315*k4 + t288));  // (5, 11)
+  store(A + 77 * stride, k13*t347);  // (5, 12)
+  store(Adqd + 0 * stride, t438);  // p_x
+  store(Adqd + 1 * stride, t474);  // p_y
+  store(Adqd + 2 * stride, qd_2*t475 - t482*qd_10 + qd_8*t491 + qd_7*t494
+        + (qd_5*k3*t487 + qd_11*k4*t488 + (qd_3*t493 - t492*qd_9) - qd_4*t490 - qd_1*t476));  // p_z
+  store(Adqd + 3 * stride, t651);  // L_x
+  store(Adqd + 4 * stride, t674);  // L_y
+  store(Adqd + 5 * stride, t686);  // L_z
 }
 }  // namespace block
 
@@ -12650,41 +12605,49 @@ void centroidal_momentum(std::size_t n, const double* q, const double* qd, doubl
 namespace block {
 // forward_dynamics() on the kLanes states at the arrays' starts; rows `stride` apart.
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd, std::size_t stride) noexcept {
-  constexpr double k0 = -0.20000000000000001;  // right_shoulder_pan.origin.y
-  constexpr double k1 = -3.4905361187439778e-05;  // -3.49054e-05 - 0.0067 + right_wrist_3.Izz
-  constexpr double k2 = 0.0080805502100000093;  // from right_wrist_2.Iyy, right_wrist_2.mass
-  constexpr double k3 = 0.245552507585;  // from right_wrist_1.mass, right_wrist_3.mass, ...
-  constexpr double k4 = 0.011200519785000002;  // from right_wrist_1.com.y, right_wrist_1.com.z, ...
-  constexpr double k5 = -0.024205900000000002;  // from right_wrist_2.com.y, right_wrist_2.mass, ...
-  constexpr double k6 = 0.33381826576000001;  // from right_forearm.mass, right_wrist_3.mass
-  constexpr double k7 = -0.64748680000000003;  // from right_wrist_1.origin.x, right_wrist_3.mass
-  constexpr double k8 = 1.21356753376;  // from right_upper_arm.mass, right_wrist_3.mass, ...
-  constexpr double k9 = 1.3877787807814457e-17;  // from right_wrist_2.mass, right_wrist_3.mass
-  constexpr double k10 = 0.0027195328650000002;  // from right_wrist_2.com.y, right_wrist_2.mass
-  constexpr double k11 = 0.12205250758500001;  // from right_wrist_1.Iyy, right_wrist_1.mass, ...
-  constexpr double k12 = 1.5585593646875;  // from right_wrist_1.mass, right_wrist_3.mass, ...
-  constexpr double k13 = 0.098788347280000008;  // from right_shoulder_lift.origin.z, right_forearm.com.z, ...
-  constexpr double k14 = 0.12228055021000001;  // from right_wrist_2.mass, right_wrist_3.mass, ...
-  constexpr double k15 = 0.0080805502100000093;  // from right_wrist_2.Iyy, right_wrist_2.mass, ...
-  constexpr double k16 = -0.016895357123041847;  // from right_wrist_2.mass, right_wrist_3.mass
-  constexpr double k17 = 0.0067000000000000002;  // right_wrist_3.Izz
-  constexpr double k18 = -0.19795380343341359;  // from right_wrist_2.mass, right_wrist_3.mass
-  constexpr double k19 = -1.2132016000000001;  // from right_elbow.origin.x, right_wrist_3.mass, ...
-  constexpr double k20 = 1.0016593646875001;  // from right_shoulder.Iyy, right_wrist_1.mass, ...
-  constexpr double k21 = 0.33381826576000001;  // from right_forearm.mass, right_wrist_3.mass, ...
-  constexpr double k22 = -0.64748680000000003;  // from right_wrist_1.origin.x, right_wrist_3.mass, ...
-  constexpr double k23 = 0.20000000000000001;  // left_shoulder_pan.origin.y
-  constexpr double k24 = -3.4905361187439778e-05;  // -3.49054e-05 - 0.0067 + left_wrist_3.Izz
-  constexpr double k25 = 0.33381826576000001;  // from left_forearm.mass, right_wrist_3.mass
-  constexpr double k26 = 0.098788347280000008;  // from left_shoulder_lift.origin.z, right_forearm.com.z, ...
-  constexpr double k27 = 0.0067000000000000002;  // left_wrist_3.Izz
-  constexpr double k28 = 0.33381826576000001;  // from left_forearm.mass, right_wrist_3.mass, ...
-  constexpr double k29 = -0.098788347280000008;  // from left_shoulder_lift.origin.z, right_forearm.com.z
-  constexpr double k30 = 3.4612430751699996;  // from left_shoulder.mass, right_shoulder.mass, ...
-  constexpr double k31 = 0.12228055021000001;  // from right_wrist_2.mass, right_wrist_3.mass
-  constexpr double k32 = 8.1779154434833483;  // 1/(from right_wrist_2.mass, right_wrist_3.mass)
-  constexpr double k33 = 149.25373134328359;  // 1/(left_wrist_3.Izz)
-  constexpr double k34 = 149.25373134328359;  // 1/(right_wrist_3.Izz)
+  constexpr double k0 = 0.245552507585;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k1 = 0.0080805502100000093;  // from left_wrist_2.Iyy, left_wrist_2.mass, left_wrist_3.mass
+  constexpr double k2 = -0.2132;  // left_wrist_1.origin.x
+  constexpr double k3 = -0.024205900000000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
+  constexpr double k4 = 0.33381826576000001;  // from left_forearm.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k5 = -0.24360000000000001;  // left_elbow.origin.x
+  constexpr double k6 = 0.0027195328650000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
+  constexpr double k7 = 0.11235000000000001;  // left_wrist_2.origin.z
+  constexpr double k8 = 0.011200519785000002;  // from left_wrist_1.com.y, left_wrist_1.com.z, ...
+  constexpr double k9 = 0.00053834187418891821;  // 0.00479165*left_wrist_2.origin.z
+  constexpr double k10 = -0.64748680000000003;  // from left_wrist_1.origin.x, left_wrist_3.mass, ...
+  constexpr double k11 = 1.21356753376;  // from left_upper_arm.mass, left_wrist_3.mass, ...
+  constexpr double k12 = 0.15190000000000001;  // left_shoulder_lift.origin.z
+  constexpr double k13 = 0.12205250758500001;  // from left_wrist_1.Iyy, left_wrist_1.mass, left_wrist_3.mass, ...
+  constexpr double k14 = 0.0054390657300000004;  // from left_wrist_2.com.y, left_wrist_2.mass
+  constexpr double k15 = 6.048270956512496e-05;  // 0.00479165*left_wrist_2.origin.z*left_wrist_2.origin.z
+  constexpr double k16 = 1.5585593646875;  // from left_wrist_1.mass, left_wrist_3.mass, left_wrist_2.mass, ...
+  constexpr double k17 = -1.2132016000000001;  // from left_elbow.origin.x, left_wrist_3.mass, ...
+  constexpr double k18 = 0.098788347280000008;  // from left_shoulder_lift.origin.z, left_forearm.com.z, ...
+  constexpr double k19 = -0.20000000000000001;  // right_shoulder_pan.origin.y
+  constexpr double k20 = -0.24360000000000001;  // right_elbow.origin.x
+  constexpr double k21 = -0.2132;  // right_wrist_1.origin.x
+  constexpr double k22 = 0.33381826576000001;  // from right_forearm.mass, left_wrist_3.mass, ...
+  constexpr double k23 = 0.00053834187418891821;  // 0.00479165*right_wrist_2.origin.z
+  constexpr double k24 = 0.11235000000000001;  // right_wrist_2.origin.z
+  constexpr double k25 = 6.048270956512496e-05;  // 0.00479165*right_wrist_2.origin.z*right_wrist_2.origin.z
+  constexpr double k26 = 0.15190000000000001;  // right_shoulder_lift.origin.z
+  constexpr double k27 = 0.098788347280000008;  // from right_shoulder_lift.origin.z, left_forearm.com.z, ...
+  constexpr double k28 = 0.20000000000000001;  // left_shoulder_pan.origin.y
+  constexpr double k29 = 0.0080805502100000093;  // from left_wrist_2.Iyy, left_wrist_2.mass, left_wrist_3.mass, ...
+  constexpr double k30 = 0.12228055021000001;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy, ...
+  constexpr double k31 = 0.0067000000000000002;  // right_wrist_3.Izz
+  constexpr double k32 = -0.016895357123041847;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy
+  constexpr double k33 = -0.19795380343341359;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy
+  constexpr double k34 = 1.0016593646875001;  // from left_shoulder.Iyy, left_wrist_1.mass, left_wrist_3.mass, ...
+  constexpr double k35 = 1.2132016000000001;  // from left_elbow.origin.x, left_wrist_3.mass
+  constexpr double k36 = 0.0067000000000000002;  // left_wrist_3.Izz
+  constexpr double k37 = -0.098788347280000008;  // from left_shoulder_lift.origin.z, left_forearm.com.z
+  constexpr double k38 = 3.4612430751699996;  // from left_shoulder.mass, right_shoulder.mass, ...
+  constexpr double k39 = 0.12228055021000001;  // from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy
+  constexpr double k40 = 8.1779154434833483;  // 1/(from left_wrist_2.mass, left_wrist_3.mass, left_wrist_3.Iyy)
+  constexpr double k41 = 149.25373134328359;  // 1/(left_wrist_3.Izz)
+  constexpr double k42 = 149.25373134328359;  // 1/(right_wrist_3.Izz)
   const Pack q_1 = load(q + 1 * stride);
   const Pack q_2 = load(q + 2 * stride);
   const Pack q_3 = load(q + 3 * stride);
@@ -12736,916 +12699,740 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack s_right_wrist_1 = sc.s[9], c_right_wrist_1 = sc.c[9];
   const Pack s_right_wrist_2 = sc.s[10], c_right_wrist_2 = sc.c[10];
   const Pack s_right_wrist_3 = sc.s[11], c_right_wrist_3 = sc.c[11];
-  const Pack t0 = c_right_shoulder_pan*k0;
-  const Pack t1 = t0*qd_0;
-  const Pack t2 = qd_7*t1;
-  const Pack t3 = s_right_elbow*0.24360000000000001;
-  const Pack t4 = c_right_wrist_2*k1;
-  const Pack t5 = s_right_wrist_2*k2;
-  const Pack t6 = t4*c_right_wrist_2 + k3 + t5*s_right_wrist_2;
-  const Pack t7 = 1.0/t6;
-  const Pack t8 = 0.024205900000000002*s_right_wrist_2;
-  const Pack t9 = -c_right_wrist_2*0.00040896732498463869;
-  const Pack t10 = t9*s_right_wrist_2;
-  const Pack t11 = t8*t10;
-  const Pack t12 = t7*t11;
-  const Pack t13 = c_right_wrist_1*0.2132;
-  const Pack t14 = -t12*t13;
-  const Pack t15 = s_right_wrist_1*0.2132;
-  const Pack t16 = t9*c_right_wrist_2;
-  const Pack t17 = t16 + 0.099693100000000007;
-  const Pack t18 = t17*t7;
-  const Pack t19 = -t18*t10;
-  const Pack t20 = -c_right_wrist_2*0.0047916499705288667;
-  const Pack t21 = t19 + s_right_wrist_2*t20;
-  const Pack t22 = t14 - t15*t21;
-  const Pack t23 = -c_right_wrist_2*0.11235000000000001;
-  const Pack t24 = -t9*t23 + k4;
-  const Pack t25 = -t24*t18;
-  const Pack t26 = t25 - (c_right_wrist_2*3.4694469519536142e-18 + t23*t20);
-  const Pack t27 = t7*t24;
-  const Pack t28 = t27*t8;
-  const Pack t29 = -t26*t15 - t28*t13;
-  const Pack t30 = -t10;
-  const Pack t31 = (-t4 + 0.0027195328650000002)*s_right_wrist_2 + t5*c_right_wrist_2;
-  const Pack t32 = -t31*t18;
-  const Pack t33 = t30 + t32;
-  const Pack t34 = t31*t7;
-  const Pack t35 = t34*t8;
-  const Pack t36 = k5*c_right_wrist_2 + t35;
-  const Pack t37 = -t33*t15 - t36*t13;
-  const Pack t38 = t22*0.2132 + c_right_wrist_1*t29 + s_right_wrist_1*t37;
-  const Pack t39 = t18*t8;
-  const Pack t40 = c_right_wrist_2*t20 - t17*t18;
-  const Pack t41 = -t39*t13 - t40*t15;
-  const Pack t42 = t7*(t8*t8);
-  const Pack t43 = -t39*t15 + t42*t13;
-  const Pack t44 = c_right_wrist_1*t41 - s_right_wrist_1*t43;
-  const Pack t45 = t16 + 0.099693100000000007 - t17;
-  const Pack t46 = k6 - t13*t43 + (-t41 - t45)*t15;
-  const Pack t47 = 1.0/t46;
-  const Pack t48 = t44*t47;
-  const Pack t49 = -t38*t48;
-  const Pack t50 = -s_right_wrist_1*t28;
-  const Pack t51 = t50 + c_right_wrist_1*t26;
-  const Pack t52 = -t12*s_right_wrist_1;
-  const Pack t53 = t52 + c_right_wrist_1*t21;
-  const Pack t54 = c_right_wrist_1*t33 - s_right_wrist_1*t36;
-  const Pack t55 = t49 + (c_right_wrist_1*t51 + t53*0.2132 + s_right_wrist_1*t54);
-  const Pack t56 = c_right_elbow*0.24360000000000001;
-  const Pack t57 = c_right_wrist_1*t36 + s_right_wrist_1*t33;
-  const Pack t58 = c_right_wrist_1*t12;
-  const Pack t59 = t58 + s_right_wrist_1*t21;
-  const Pack t60 = c_right_wrist_1*t28;
-  const Pack t61 = t60 + t26*s_right_wrist_1;
-  const Pack t62 = c_right_wrist_1*t43 - 0.64748680000000003 + s_right_wrist_1*t41;
-  const Pack t63 = t62*t47;
-  const Pack t64 = -t38*t63;
-  const Pack t65 = s_right_wrist_1*t57 + t59*0.2132 + c_right_wrist_1*t61 + t64;
-  const Pack t66 = -t3*t55 - t56*t65;
-  const Pack t67 = c_right_wrist_1*t37 + 0.051978537660000004 - s_right_wrist_1*t29;
-  const Pack t68 = t67*t47;
-  const Pack t69 = -t62*t68;
-  const Pack t70 = t69 + (c_right_wrist_1*t57 - s_right_wrist_1*t61);
-  const Pack t71 = -t44*t68;
-  const Pack t72 = t71 + (c_right_wrist_1*t54 - s_right_wrist_1*t51);
-  const Pack t73 = -t56*t70 - t72*t3;
-  const Pack t74 = -t22*t63;
-  const Pack t75 = t59 + t74;
-  const Pack t76 = -t22*t48;
-  const Pack t77 = t53 + t76;
-  const Pack t78 = -t75*t56 - t3*t77;
-  const Pack t79 = c_right_elbow*t66 + s_right_elbow*t73 + t78*0.24360000000000001;
-  const Pack t80 = t39*s_right_wrist_1;
-  const Pack t81 = -t42*c_right_wrist_1 + t80;
-  const Pack t82 = -t48*t62;
-  const Pack t83 = c_right_wrist_1*t39;
-  const Pack t84 = s_right_wrist_1*t40 + t83;
-  const Pack t85 = c_right_wrist_1*t84 - s_right_wrist_1*t81 + t82;
-  const Pack t86 = t42*s_right_wrist_1 + t83;
-  const Pack t87 = c_right_wrist_1*t40 - t80;
-  const Pack t88 = c_right_wrist_1*t87 - s_right_wrist_1*t86 - t48*t44;
-  const Pack t89 = -t85*t56 - t3*t88;
-  const Pack t90 = c_right_wrist_1*t45 - t13*t86 - t87*t15 - t44;
-  const Pack t91 = s_right_wrist_1*t45 + k7 - t13*t81 - t84*t15 - t62;
-  const Pack t92 = c_right_wrist_1*t86 + s_right_wrist_1*t87 + t82;
-  const Pack t93 = c_right_wrist_1*t81 + s_right_wrist_1*t84 - t63*t62;
-  const Pack t94 = -t3*t92 - t56*t93;
-  const Pack t95 = t3*(-t89 - t90) + k8 + (-t91 - t94)*t56;
-  const Pack t96 = 1.0/t95;
-  const Pack t97 = t79*t96;
-  const Pack t98 = -t97*t78 + 1.2132016000000001;
-  const Pack t99 = t22*t47;
-  const Pack t100 = -t38*t99 + 0.64748680000000003;
-  const Pack t101 = -0.099693100000000007 - t34*t10;
-  const Pack t102 = s_right_wrist_2*0.00040896732498463869;
-  const Pack t103 = t101 + s_right_wrist_2*t102;
-  const Pack t104 = -3.4694469519536142e-18 - 0.00053834187418891821*c_right_wrist_2;
-  const Pack t105 = -t27*t10;
-  const Pack t106 = s_right_wrist_2*t104 + t105;
-  const Pack t107 = -s_right_wrist_2*0.0047916499705288667;
-  const Pack t108 = t107*s_right_wrist_2 - t7*(t10*t10);
-  const Pack t109 = t108*0.2132;
-  const Pack t110 = s_right_wrist_1*t103 + (c_right_wrist_1*t106 + t109);
-  const Pack t111 = t100 + t110;
-  const Pack t112 = t108 - t22*t99;
-  const Pack t113 = t112*0.24360000000000001;
-  const Pack t114 = -s_right_wrist_1*t106 + c_right_wrist_1*t103;
-  const Pack t115 = -t22*t68;
-  const Pack t116 = t114 + t115;
-  const Pack t117 = t111*c_right_elbow + (t113 + s_right_elbow*t116);
-  const Pack t118 = t98 + t117;
-  const Pack t119 = c_right_elbow*t116 - t111*s_right_elbow;
-  const Pack t120 = t96*t78;
-  const Pack t121 = 0.10661682782000001 + c_right_elbow*t73 - s_right_elbow*t66;
-  const Pack t122 = -t120*t121;
-  const Pack t123 = t119 + t122;
-  const Pack t124 = t118*c_right_shoulder_lift + t123*s_right_shoulder_lift;
-  const Pack t125 = -t97*t121;
-  const Pack t126 = -t34*t24;
-  const Pack t127 = -t23*t102 + t126;
-  const Pack t128 = -(t24*t27 + (t23*t104 + (3.8979236505198857e-19*c_right_wrist_2 + k9)));
-  const Pack t129 = t105 - (s_right_wrist_2*3.4694469519536142e-18 + t107*t23);
-  const Pack t130 = s_right_wrist_1*t127 + c_right_wrist_1*t128 + t129*0.2132;
-  const Pack t131 = -c_right_wrist_2*4.5947478962024161e-05;
-  const Pack t132 = -t131*s_right_wrist_2 + t126;
-  const Pack t133 = -s_right_wrist_2*0.00040896732498463869;
-  const Pack t134 = -s_right_wrist_2*t133 + t101;
-  const Pack t135 = k10 + c_right_wrist_2*k2;
-  const Pack t136 = -s_right_wrist_2*k1;
-  const Pack t137 = c_right_wrist_2*(t135 + 0.0027195328650000002) + (k11 - s_right_wrist_2*t136) - t31*t34;
-  const Pack t138 = c_right_wrist_1*t132 + s_right_wrist_1*t137 + t134*0.2132;
-  const Pack t139 = -t38*t68;
-  const Pack t140 = c_right_wrist_1*t138 - s_right_wrist_1*t130 + t139;
-  const Pack t141 = c_right_wrist_1*t134 - s_right_wrist_1*t129 + t115;
-  const Pack t142 = -t128*s_right_wrist_1 + c_right_wrist_1*t127;
-  const Pack t143 = -s_right_wrist_1*t132 + c_right_wrist_1*t137;
-  const Pack t144 = c_right_wrist_1*t143 - (0.12631826575999999 + s_right_wrist_1*t142) - t67*t68;
-  const Pack t145 = t140*c_right_elbow + t141*0.24360000000000001 + s_right_elbow*t144;
-  const Pack t146 = t143*s_right_wrist_1 + c_right_wrist_1*t142 + t114*0.2132 + t139;
-  const Pack t147 = t100 + (c_right_wrist_1*t129 + t109 + t134*s_right_wrist_1);
-  const Pack t148 = c_right_wrist_1*t130 + t110*0.2132 + s_right_wrist_1*t138 - t38*t38*t47;
-  const Pack t149 = t146*s_right_elbow + t148*c_right_elbow + t147*0.24360000000000001;
-  const Pack t150 = t125 + (t145*c_right_elbow - t149*s_right_elbow);
-  const Pack t151 = t146*c_right_elbow - t148*s_right_elbow;
-  const Pack t152 = c_right_elbow*t144 - t140*s_right_elbow;
-  const Pack t153 = c_right_elbow*t152 - (s_right_elbow*t151 + 0.24466753376000006) - t96*(t121*t121);
-  const Pack t154 = c_right_shoulder_lift*t150 + t153*s_right_shoulder_lift;
-  const Pack t155 = c_right_elbow*t151 + s_right_elbow*t152 + t119*0.24360000000000001 + t125;
-  const Pack t156 = t117*0.24360000000000001 + s_right_elbow*t145 + t149*c_right_elbow - t97*t79;
-  const Pack t157 = t155*s_right_shoulder_lift + c_right_shoulder_lift*t156;
-  const Pack t158 = 1.0/(t154*s_right_shoulder_lift + k12 + c_right_shoulder_lift*t157);
-  const Pack t159 = t124*t158;
-  const Pack t160 = t25 + c_right_wrist_2*t104;
-  const Pack t161 = c_right_wrist_2*t107 + t19;
-  const Pack t162 = c_right_wrist_2*t102 + t32;
-  const Pack t163 = c_right_wrist_1*t160 + t161*0.2132 + t162*s_right_wrist_1;
-  const Pack t164 = t35 - c_right_wrist_2*0.024205900000000002;
-  const Pack t165 = t164*s_right_wrist_1 + (t60 + t7*(t11*0.2132));
-  const Pack t166 = c_right_wrist_1*t163 - t165*s_right_wrist_1 + t49;
-  const Pack t167 = t52 + c_right_wrist_1*t161 + t76;
-  const Pack t168 = t50 + t164*c_right_wrist_1;
-  const Pack t169 = c_right_wrist_1*t162 - s_right_wrist_1*t160;
-  const Pack t170 = t71 + (c_right_wrist_1*t169 - s_right_wrist_1*t168);
-  const Pack t171 = c_right_elbow*t166 + t167*0.24360000000000001 + s_right_elbow*t170;
-  const Pack t172 = s_right_wrist_1*t161 + t58 + t74;
-  const Pack t173 = t165*c_right_wrist_1 + t163*s_right_wrist_1 + t64;
-  const Pack t174 = s_right_wrist_1*t169 + c_right_wrist_1*t168 + t69;
-  const Pack t175 = t172*0.24360000000000001 + t173*c_right_elbow + s_right_elbow*t174;
-  const Pack t176 = -s_right_elbow*t94 + c_right_elbow*t89;
-  const Pack t177 = -t97*t176;
-  const Pack t178 = t171*c_right_elbow - t175*s_right_elbow + t177;
-  const Pack t179 = -s_right_elbow*t166 + t170*c_right_elbow;
-  const Pack t180 = c_right_elbow*t174 - t173*s_right_elbow;
-  const Pack t181 = t176*t96;
-  const Pack t182 = -t181*t121;
-  const Pack t183 = t179*c_right_elbow - s_right_elbow*t180 + t182;
-  const Pack t184 = c_right_shoulder_lift*t178 + t183*s_right_shoulder_lift;
-  const Pack t185 = -c_right_shoulder_lift*0.15190000000000001;
-  const Pack t186 = c_right_wrist_2*t133 + t30;
-  const Pack t187 = t186 + t14 - t161*t15 - t22;
-  const Pack t188 = c_right_wrist_2*t136 + s_right_wrist_2*t135 - t31;
-  const Pack t189 = k4 + c_right_wrist_2*t131 - t24;
-  const Pack t190 = t186*0.2132 + c_right_wrist_1*t189 + s_right_wrist_1*t188 - t165*t13 - t163*t15 - t38;
-  const Pack t191 = 0.051978537660000004 - s_right_wrist_1*t189 + c_right_wrist_1*t188 - t169*t15 - t13*t168 - t67;
-  const Pack t192 = t187*0.24360000000000001 + t190*c_right_elbow + t191*s_right_elbow - t175*t56 - t3*t171 - t79;
-  const Pack t193 = 0.10661682782000001 - t190*s_right_elbow + t191*c_right_elbow - t179*t3 - t56*t180 - t121;
-  const Pack t194 = s_right_elbow*t89 - 1.2132016000000001 + c_right_elbow*t94;
-  const Pack t195 = t194*t96;
-  const Pack t196 = -t121*t195;
-  const Pack t197 = t196 + (t179*s_right_elbow + c_right_elbow*t180);
-  const Pack t198 = -t97*t194;
-  const Pack t199 = t198 + (t175*c_right_elbow + s_right_elbow*t171);
-  const Pack t200 = s_right_shoulder_lift*t197 + t199*c_right_shoulder_lift;
-  const Pack t201 = -s_right_shoulder_lift*0.15190000000000001;
-  const Pack t202 = k13 - (c_right_shoulder_lift*t192 + s_right_shoulder_lift*t193) - t184*t185 + t200*t201;
-  const Pack t203 = t159*t202;
-  const Pack t204 = -t78*t195;
-  const Pack t205 = t172*c_right_elbow + s_right_elbow*t167 + t204;
-  const Pack t206 = -t172*t56;
-  const Pack t207 = -t181*t78;
-  const Pack t208 = t167*c_right_elbow - t172*s_right_elbow + t207;
-  const Pack t209 = (-t78 + t187) - t3*t167;
-  const Pack t210 = t203 + (t206 + t209 - t205*t201 + t208*t185);
-  const Pack t211 = s_right_shoulder_pan*qd_0;
-  const Pack t212 = -c_right_shoulder_pan;
-  const Pack t213 = t212*qd_0;
-  const Pack t214 = t213 + qd_8;
-  const Pack t215 = qd_9 + t214;
-  const Pack t216 = -0.64748680000000003*t215;
-  const Pack t217 = c_right_shoulder_pan*qd_0;
-  const Pack t218 = -t217*(0.15190000000000001*s_right_shoulder_lift) + s_right_shoulder_lift*t1;
-  const Pack t219 = -c_right_shoulder_lift*t1 + t213*t185;
-  const Pack t220 = c_right_elbow*t218 - t56*t214 - t219*s_right_elbow;
-  const Pack t221 = s_right_elbow*t218 - t3*t214 + t219*c_right_elbow;
-  const Pack t222 = c_right_wrist_1*t220 - t215*t13 - s_right_wrist_1*t221;
-  const Pack t223 = t215 + qd_10;
-  const Pack t224 = t223*0.099693100000000007;
-  const Pack t225 = -s_right_shoulder_pan;
-  const Pack t226 = t225*qd_0;
-  const Pack t227 = t226*s_right_shoulder_lift + c_right_shoulder_lift*qd_7;
-  const Pack t228 = qd_7*s_right_shoulder_lift + t211*c_right_shoulder_lift;
-  const Pack t229 = t227*s_right_elbow + t228*c_right_elbow;
-  const Pack t230 = -s_right_elbow*t228 + t227*c_right_elbow;
-  const Pack t231 = c_right_wrist_1*t229 + s_right_wrist_1*t230;
-  const Pack t232 = c_right_wrist_2*t231 + t223*s_right_wrist_2;
-  const Pack t233 = 0.024205900000000002*t232;
-  const Pack t234 = k0*s_right_shoulder_pan;
-  const Pack t235 = t234*qd_0;
-  const Pack t236 = -t235 + t211*0.15190000000000001;
-  const Pack t237 = t236 + t227*0.24360000000000001;
-  const Pack t238 = t237 + t230*0.2132;
-  const Pack t239 = c_right_wrist_1*t221 - t215*t15 + s_right_wrist_1*t220;
-  const Pack t240 = c_right_wrist_1*t230 - t229*s_right_wrist_1;
-  const Pack t241 = s_right_wrist_2*t238 - t240*t23 + c_right_wrist_2*t239;
-  const Pack t242 = qd_11 - t240;
-  const Pack t243 = -t242*0.024205900000000002;
-  const Pack t244 = -t222 + t231*0.11235000000000001;
-  const Pack t245 = -s_right_wrist_2*t231 + t223*c_right_wrist_2;
-  const Pack t246 = t242*k14 - 0.0020659735649999999*t245 - t241*0.024205900000000002;
-  const Pack t247 = k15*t232 - t244*k5;
-  const Pack t248 = -s_right_wrist_2*0.11235000000000001;
-  const Pack t249 = c_right_wrist_2*t238 + t248*t240 - t239*s_right_wrist_2;
-  const Pack t250 = -t242*0.0020659735649999999;
-  const Pack t251 = (t245 + qd_12)*k17;
-  const Pack t252 = t251*(-t242*s_right_wrist_3 + t232*c_right_wrist_3);
-  const Pack t253 = t251*(-t242*c_right_wrist_3 - t232*s_right_wrist_3);
-  const Pack t254 = t250*t232 + t252*c_right_wrist_3 - t247*t245 - (t253*s_right_wrist_3 + t249*t243);
-  const Pack t255 = tau_11 - t254;
-  const Pack t256 = tau_12 + t243*t244 - t233*t241 + t242*t247 - t246*t232
-      + (-t249*0.00040896732498463869 - t232*k1)*qd_11 + k16*t255;
-  const Pack t257 = -0.099693100000000007*t238 + k11*t231;
-  const Pack t258 = t223*k4;
-  const Pack t259 = t253*c_right_wrist_3 - t242*t250 + (t252*s_right_wrist_3 + t233*t249) + t245*(t246 + k2*qd_11);
-  const Pack t260 = t258*t231 - t257*t240 - t222*t224 + s_right_wrist_2*t259 + t256*c_right_wrist_2;
-  const Pack t261 = tau_10 - t260;
-  const Pack t262 = t261*t7;
-  const Pack t263 = t240*qd_10;
-  const Pack t264 = t239*qd_10;
-  const Pack t265 = t231*qd_10;
-  const Pack t266 = t245*(0.024205900000000002*qd_11 - t243);
-  const Pack t267 = t222*qd_10;
-  const Pack t268 = -0.099693100000000007*t231;
-  const Pack t269 = t164*t263 - t266 + t39*t267 + (t42*t264 + (t223*t224 - t231*t268 - t28*t265)) - t262*t8;
-  const Pack t270 = 0.64748680000000003*t230;
-  const Pack t271 = qd_9*t220;
-  const Pack t272 = qd_9*t221;
-  const Pack t273 = qd_9*t230;
-  const Pack t274 = 0.051978537660000004*t215 - t229*0.12631826575999999;
-  const Pack t275 = t237*0.64748680000000003;
-  const Pack t276 = qd_11*(0.00040896732498463869*t232 - t249*0.0047916499705288667) + t233*t245 + k18*t255;
-  const Pack t277 = -t233*t232 + t242*t243;
-  const Pack t278 = t267*t40 - t160*t265 - s_right_wrist_2*t277 + (t240*t268 + t162*t263 - t39*t264)
-      + c_right_wrist_2*t276 + t262*t17;
-  const Pack t279 = t275*t229 - t274*t230 + t216*t221 + (t263*t188 - t189*t265) + t267*t45 + t260 + t6*t262 - t13*t269
-      - t278*t15;
-  const Pack t280 = tau_9 - t279;
-  const Pack t281 = t280*t47;
-  const Pack t282 = t229*qd_9;
-  const Pack t283 = t270*t230 - t216*t215 + t271*t88 - t282*t166 + (t273*t170 - t85*t272) - s_right_wrist_1*t269
-      + c_right_wrist_1*t278 + t44*t281;
-  const Pack t284 = t227*qd_8;
-  const Pack t285 = qd_8*t218;
-  const Pack t286 = -t176*t195;
-  const Pack t287 = c_right_elbow*t92 - s_right_elbow*t93;
-  const Pack t288 = -t85*s_right_elbow + c_right_elbow*t88;
-  const Pack t289 = t286 + (c_right_elbow*t287 + s_right_elbow*t288);
-  const Pack t290 = t281*t62 + (t278*s_right_wrist_1 + (t273*t174 - (t282*t173 + t229*t270) + (t271*t92 - t93*t272))
-                                + c_right_wrist_1*t269);
-  const Pack t291 = -1.2132016000000001*t214;
-  const Pack t292 = 0.10661682782000001*t214 - 0.24466753376000006*t228;
-  const Pack t293 = t236*1.2132016000000001;
-  const Pack t294 = t273*t191 - t91*t272 + (t219*t291 + t293*t228 - t227*t292 + t271*t90 - t190*t282) + t279 + t281*t46
-      - t3*t283 - t56*t290;
-  const Pack t295 = tau_8 - t294;
-  const Pack t296 = t295*t96;
-  const Pack t297 = t227*1.2132016000000001;
-  const Pack t298 = t228*qd_8;
-  const Pack t299 = t219*qd_8;
-  const Pack t300 = t85*c_right_elbow + s_right_elbow*t88;
-  const Pack t301 = c_right_elbow*t93 + s_right_elbow*t92;
-  const Pack t302 = s_right_elbow*t300 + t301*c_right_elbow - t194*t195;
-  const Pack t303 = t283*s_right_elbow - t297*t228 + c_right_elbow*t290 + t284*t197 - t299*t302
-      + (t285*t289 - t199*t298) + t194*t296;
-  const Pack t304 = t205*0.15190000000000001 - t199*s_right_shoulder_lift + c_right_shoulder_lift*t197;
-  const Pack t305 = t208*0.15190000000000001 - t178*s_right_shoulder_lift + c_right_shoulder_lift*t183;
-  const Pack t306 = t158*t202;
-  const Pack t307 = 0.15190000000000001*t124 + (c_right_shoulder_lift*t154 - t157*s_right_shoulder_lift);
-  const Pack t308 = -t306*t307;
-  const Pack t309 = t304*t201 - (c_right_shoulder_lift*t193 + 0.15190000000000001*(t206 + t209)
-                                 - t192*s_right_shoulder_lift) - t305*t185 + t308;
-  const Pack t310 = -qd_7;
-  const Pack t311 = t217*t310;
-  const Pack t312 = t310*t211;
-  const Pack t313 = t286 + (c_right_elbow*t300 - s_right_elbow*t301);
-  const Pack t314 = c_right_elbow*t288 - s_right_elbow*t287 - t181*t176;
-  const Pack t315 = t201*t313 - t314*t185;
-  const Pack t316 = k19 + t91*c_right_elbow + s_right_elbow*t90 - t3*t300 - t56*t301 - t194;
-  const Pack t317 = c_right_elbow*t90 - s_right_elbow*t91 - t56*t287 - (t176 + t3*t288);
-  const Pack t318 = t201*t302 - t289*t185;
-  const Pack t319 = t318*t201 - (t185*t315 + (t316*t201 - t317*t185)) - t306*t202;
-  const Pack t320 = t227*t297 - t291*t214 - s_right_elbow*t290 + t283*c_right_elbow + t183*t284 - t299*t313
-      + (t285*t314 - t298*t178) + t176*t296;
-  const Pack t321 = c_right_shoulder_lift*t289 - s_right_shoulder_lift*t302;
-  const Pack t322 = 0.65035120000000002 - t200*s_right_shoulder_lift + c_right_shoulder_lift*t184;
-  const Pack t323 = t322*t158;
-  const Pack t324 = -t323*t202;
-  const Pack t325 = -s_right_shoulder_lift*t313 + c_right_shoulder_lift*t314;
-  const Pack t326 = t201*t321 - (-s_right_shoulder_lift*t316 + c_right_shoulder_lift*t317) - t325*t185 + t324;
-  const Pack t327 = qd_7*t235;
-  const Pack t328 = (c_right_shoulder_pan*k13 - 0.65035120000000002*t0)*qd_0 + qd_7*k12;
-  const Pack t329 = t211*k20;
-  const Pack t330 = k19*t218 + (0.10661682782000001*t228 + k8*t214);
-  const Pack t331 = t72*c_right_elbow - s_right_elbow*t70;
-  const Pack t332 = c_right_elbow*t55 - s_right_elbow*t65;
-  const Pack t333 = c_right_elbow*t331 - t332*s_right_elbow + t182;
-  const Pack t334 = k21*t215 + t229*0.051978537660000004 + t220*k22;
-  const Pack t335 = t239*0.099693100000000007 + (t240*k4 + t223*k3);
-  const Pack t336 = t137*t263 - t132*t265 + (t222*t268 - t223*t258 + t266*0.11235000000000001)
-      + (t240*t335 + (t267*t33 - t264*t36)) + c_right_wrist_2*t259 - t256*s_right_wrist_2 + t262*t31;
-  const Pack t337 = t257*t223 + t224*t238 - t239*t268 - t264*t28 - t231*t335
-      + (t127*t263 - t128*t265 + t26*t267 + t248*t277) - (t249*(qd_11*3.4694469519536142e-18) + t254 + t255) - t276*t23
-      + t262*t24;
-  const Pack t338 = t271*t72 + (t334*t230 + (t220*t270 - (t275*t215 + t237*t216))) + t273*t144 - (t70*t272 + t282*t140)
-      + c_right_wrist_1*t336 - t337*s_right_wrist_1 + t281*t67;
-  const Pack t339 = t276*s_right_wrist_2 + (t103*t263 - (t106*t265 + t240*t224)
-                                            + (t267*t21 - t12*t264 + c_right_wrist_2*t277)) + t262*t10;
-  const Pack t340 = t146*t273 - t65*t272 + (t271*t55 + (t274*t215 - t221*t270 - t229*t334 - t148*t282))
-      + s_right_wrist_1*t336 + (t339*0.2132 + c_right_wrist_1*t337) + t38*t281;
-  const Pack t341 = s_right_elbow*t55 + c_right_elbow*t65;
-  const Pack t342 = t72*s_right_elbow + c_right_elbow*t70;
-  const Pack t343 = t196 + (t342*c_right_elbow - t341*s_right_elbow);
-  const Pack t344 = t227*t330 + (t297*t218 - t291*t236 - t293*t214) + c_right_elbow*t338 - t340*s_right_elbow
-      + t284*t153 - t298*t150 + (t285*t333 - t343*t299) + t296*t121;
-  const Pack t345 = qd_7*0.65035120000000002;
-  const Pack t346 = qd_7*k13;
-  const Pack t347 = c_right_elbow*t77 - t75*s_right_elbow;
-  const Pack t348 = t347*0.24360000000000001 + s_right_elbow*t331 + t332*c_right_elbow + t177;
-  const Pack t349 = t75*c_right_elbow + s_right_elbow*t77;
-  const Pack t350 = t342*s_right_elbow + t349*0.24360000000000001 + t341*c_right_elbow + t198;
-  const Pack t351 = t339 + (t273*t116 - t75*t272) + (t216*t229 + t271*t77 - t282*t111) + t22*t281;
-  const Pack t352 = t285*t348 + (t214*t292 - t219*t297 - t228*t330 + t340*c_right_elbow
-                                 + (t351*0.24360000000000001 + s_right_elbow*t338)) + t155*t284
-      - (t350*t299 + t298*t156) + t79*t296;
-  const Pack t353 = -(t344*s_right_shoulder_lift - (t329*t217 + t226*t346 + t235*t345) + t352*c_right_shoulder_lift)
-      + tau_7;
-  const Pack t354 = t353*t158;
-  const Pack t355 = t2*t210 + (t328*t226 - (t211*0.65035120000000002*t1 + t329*t310)
-                               - (t284*t193 - t299*t316 + t285*t317 - t298*t192 + t294 + t296*t95) + t303*t201
-                               - t320*t185 + t354*t202) + t326*t327 + (t312*t319 - t309*t311);
-  const Pack t356 = c_left_shoulder_pan*k23;
-  const Pack t357 = s_left_shoulder_pan*k23;
-  const Pack t358 = qd_0*t357;
-  const Pack t359 = t358*qd_1;
-  const Pack t360 = 0.024205900000000002*s_left_wrist_2;
-  const Pack t361 = -c_left_wrist_2*0.00040896732498463869;
-  const Pack t362 = t361*c_left_wrist_2;
-  const Pack t363 = t362 + 0.099693100000000007;
-  const Pack t364 = k24*c_left_wrist_2;
-  const Pack t365 = k2*s_left_wrist_2;
-  const Pack t366 = t364*c_left_wrist_2 + k3 + t365*s_left_wrist_2;
-  const Pack t367 = 1.0/t366;
-  const Pack t368 = t363*t367;
-  const Pack t369 = t360*t368;
-  const Pack t370 = c_left_wrist_1*t369;
-  const Pack t371 = t367*(t360*t360);
-  const Pack t372 = t370 + t371*s_left_wrist_1;
-  const Pack t373 = -c_left_wrist_2*0.0047916499705288667;
-  const Pack t374 = c_left_wrist_2*t373 - t363*t368;
-  const Pack t375 = s_left_wrist_1*0.2132;
-  const Pack t376 = c_left_wrist_1*0.2132;
-  const Pack t377 = -t374*t375 - t376*t369;
-  const Pack t378 = t362 + 0.099693100000000007 - t363;
-  const Pack t379 = t371*t376 - t375*t369;
-  const Pack t380 = (-t377 - t378)*t375 + (k25 - t376*t379);
-  const Pack t381 = 1.0/t380;
-  const Pack t382 = -s_left_wrist_1*t379 + t377*c_left_wrist_1;
-  const Pack t383 = t381*t382;
-  const Pack t384 = s_left_wrist_1*t369;
-  const Pack t385 = -t384 + t374*c_left_wrist_1;
-  const Pack t386 = t385*c_left_wrist_1 - t372*s_left_wrist_1 - t383*t382;
-  const Pack t387 = t374*s_left_wrist_1 + t370;
-  const Pack t388 = -t371*c_left_wrist_1 + t384;
-  const Pack t389 = c_left_wrist_1*t379 - 0.64748680000000003 + t377*s_left_wrist_1;
-  const Pack t390 = -t383*t389;
-  const Pack t391 = c_left_wrist_1*t387 - s_left_wrist_1*t388 + t390;
-  const Pack t392 = c_left_elbow*t386 - s_left_elbow*t391;
-  const Pack t393 = t372*c_left_wrist_1 + t385*s_left_wrist_1 + t390;
-  const Pack t394 = t389*t381;
-  const Pack t395 = t387*s_left_wrist_1 + c_left_wrist_1*t388 - t389*t394;
-  const Pack t396 = c_left_elbow*t393 - s_left_elbow*t395;
-  const Pack t397 = c_left_elbow*0.24360000000000001;
-  const Pack t398 = s_left_elbow*0.24360000000000001;
-  const Pack t399 = -t397*t395 - t398*t393;
-  const Pack t400 = t378*s_left_wrist_1 + k7 - t376*t388 - t387*t375 - t389;
-  const Pack t401 = t378*c_left_wrist_1 - t372*t376 - t385*t375 - t382;
-  const Pack t402 = -t398*t386 - t391*t397;
-  const Pack t403 = (-t399 - t400)*t397 + k8 + t398*(-t401 - t402);
-  const Pack t404 = 1.0/t403;
-  const Pack t405 = -s_left_elbow*t399 + c_left_elbow*t402;
-  const Pack t406 = t404*t405;
-  const Pack t407 = c_left_elbow*t392 - s_left_elbow*t396 - t406*t405;
-  const Pack t408 = s_left_elbow*t393 + c_left_elbow*t395;
-  const Pack t409 = c_left_elbow*t391 + s_left_elbow*t386;
-  const Pack t410 = s_left_elbow*t402 - 1.2132016000000001 + c_left_elbow*t399;
-  const Pack t411 = t404*t410;
-  const Pack t412 = -t405*t411;
-  const Pack t413 = c_left_elbow*t409 - t408*s_left_elbow + t412;
-  const Pack t414 = c_left_shoulder_lift*t407 - s_left_shoulder_lift*t413;
-  const Pack t415 = c_left_elbow*t396 + s_left_elbow*t392 + t412;
-  const Pack t416 = s_left_elbow*t409 + t408*c_left_elbow - t410*t411;
-  const Pack t417 = t415*c_left_shoulder_lift - t416*s_left_shoulder_lift;
-  const Pack t418 = t361*s_left_wrist_2;
-  const Pack t419 = t418*t360;
-  const Pack t420 = (-t364 + 0.0027195328650000002)*s_left_wrist_2 + t365*c_left_wrist_2;
-  const Pack t421 = t367*t420;
-  const Pack t422 = t421*t360;
-  const Pack t423 = t422 - c_left_wrist_2*0.024205900000000002;
-  const Pack t424 = -c_left_wrist_2*0.11235000000000001;
-  const Pack t425 = k4 - t361*t424;
-  const Pack t426 = t425*t367;
-  const Pack t427 = t426*t360;
-  const Pack t428 = c_left_wrist_1*t427;
-  const Pack t429 = t419*0.2132*t367 + t428 + t423*s_left_wrist_1;
-  const Pack t430 = -t420*t368;
-  const Pack t431 = 0.00040896732498463869*s_left_wrist_2;
-  const Pack t432 = t430 + c_left_wrist_2*t431;
-  const Pack t433 = -s_left_wrist_2*0.0047916499705288667;
-  const Pack t434 = -t418*t368;
-  const Pack t435 = t433*c_left_wrist_2 + t434;
-  const Pack t436 = -t425*t368;
-  const Pack t437 = -3.4694469519536142e-18 - 0.00053834187418891821*c_left_wrist_2;
-  const Pack t438 = t436 + c_left_wrist_2*t437;
-  const Pack t439 = t432*s_left_wrist_1 + t435*0.2132 + t438*c_left_wrist_1;
-  const Pack t440 = k5*c_left_wrist_2 + t422;
-  const Pack t441 = -t418;
-  const Pack t442 = t430 + t441;
-  const Pack t443 = -t376*t440 - t375*t442;
-  const Pack t444 = t373*s_left_wrist_2 + t434;
-  const Pack t445 = t419*t367;
-  const Pack t446 = -t376*t445;
-  const Pack t447 = -t444*t375 + t446;
-  const Pack t448 = t436 - (t424*t373 + c_left_wrist_2*3.4694469519536142e-18);
-  const Pack t449 = -t376*t427 - t448*t375;
-  const Pack t450 = t443*s_left_wrist_1 + t447*0.2132 + c_left_wrist_1*t449;
-  const Pack t451 = -t450*t383;
-  const Pack t452 = c_left_wrist_1*t439 - s_left_wrist_1*t429 + t451;
-  const Pack t453 = t432*c_left_wrist_1 - t438*s_left_wrist_1;
-  const Pack t454 = t443*c_left_wrist_1 + 0.051978537660000004 - s_left_wrist_1*t449;
-  const Pack t455 = t454*t381;
-  const Pack t456 = -t455*t382;
-  const Pack t457 = -s_left_wrist_1*t427;
-  const Pack t458 = c_left_wrist_1*t423 + t457;
-  const Pack t459 = t453*c_left_wrist_1 - s_left_wrist_1*t458 + t456;
-  const Pack t460 = -t447*t383;
-  const Pack t461 = -t445*s_left_wrist_1;
-  const Pack t462 = t435*c_left_wrist_1 + t461 + t460;
-  const Pack t463 = t452*c_left_elbow + s_left_elbow*t459 + t462*0.24360000000000001;
-  const Pack t464 = t448*c_left_wrist_1 + t457;
-  const Pack t465 = t461 + t444*c_left_wrist_1;
-  const Pack t466 = -t440*s_left_wrist_1 + c_left_wrist_1*t442;
-  const Pack t467 = c_left_wrist_1*t464 + t465*0.2132 + t466*s_left_wrist_1 + t451;
-  const Pack t468 = t445*c_left_wrist_1;
-  const Pack t469 = t468 + t444*s_left_wrist_1;
-  const Pack t470 = c_left_wrist_1*t440 + s_left_wrist_1*t442;
-  const Pack t471 = t448*s_left_wrist_1 + t428;
-  const Pack t472 = -t450*t394;
-  const Pack t473 = 0.2132*t469 + s_left_wrist_1*t470 + t471*c_left_wrist_1 + t472;
-  const Pack t474 = -t398*t467 - t397*t473;
-  const Pack t475 = t460 + t465;
-  const Pack t476 = -t447*t394;
-  const Pack t477 = t476 + t469;
-  const Pack t478 = -t398*t475 - t477*t397;
-  const Pack t479 = -t455*t389;
-  const Pack t480 = c_left_wrist_1*t470 - t471*s_left_wrist_1 + t479;
-  const Pack t481 = t466*c_left_wrist_1 - s_left_wrist_1*t464 + t456;
-  const Pack t482 = -t480*t397 - t398*t481;
-  const Pack t483 = t474*c_left_elbow + t478*0.24360000000000001 + s_left_elbow*t482;
-  const Pack t484 = t404*t483;
-  const Pack t485 = -t484*t410;
-  const Pack t486 = t476 + (t435*s_left_wrist_1 + t468);
-  const Pack t487 = c_left_wrist_1*t458 + t453*s_left_wrist_1 + t479;
-  const Pack t488 = s_left_wrist_1*t439 + c_left_wrist_1*t429 + t472;
-  const Pack t489 = t486*0.24360000000000001 + t487*s_left_elbow + c_left_elbow*t488;
-  const Pack t490 = t463*s_left_elbow + c_left_elbow*t489 + t485;
-  const Pack t491 = 0.10661682782000001 - t474*s_left_elbow + c_left_elbow*t482;
-  const Pack t492 = -t491*t411;
-  const Pack t493 = -s_left_elbow*t452 + c_left_elbow*t459;
-  const Pack t494 = t487*c_left_elbow - s_left_elbow*t488;
-  const Pack t495 = t492 + (s_left_elbow*t493 + c_left_elbow*t494);
-  const Pack t496 = c_left_shoulder_lift*t490 + t495*s_left_shoulder_lift;
-  const Pack t497 = -t405*t484;
-  const Pack t498 = t463*c_left_elbow - s_left_elbow*t489 + t497;
-  const Pack t499 = -t406*t491;
-  const Pack t500 = t499 + (c_left_elbow*t493 - s_left_elbow*t494);
-  const Pack t501 = c_left_shoulder_lift*t498 + t500*s_left_shoulder_lift;
-  const Pack t502 = 0.65035120000000002 - s_left_shoulder_lift*t496 + t501*c_left_shoulder_lift;
-  const Pack t503 = t433*s_left_wrist_2 - t367*(t418*t418);
-  const Pack t504 = t503*0.2132;
-  const Pack t505 = -t426*t418;
-  const Pack t506 = t505 + t437*s_left_wrist_2;
-  const Pack t507 = -0.099693100000000007 - t421*t418;
-  const Pack t508 = t507 + t431*s_left_wrist_2;
-  const Pack t509 = t504 + c_left_wrist_1*t506 + t508*s_left_wrist_1;
-  const Pack t510 = -s_left_wrist_2*0.00040896732498463869;
-  const Pack t511 = t507 - t510*s_left_wrist_2;
-  const Pack t512 = -4.5947478962024161e-05*c_left_wrist_2;
-  const Pack t513 = -t421*t425;
-  const Pack t514 = -t512*s_left_wrist_2 + t513;
-  const Pack t515 = k10 + k2*c_left_wrist_2;
-  const Pack t516 = -k24*s_left_wrist_2;
-  const Pack t517 = c_left_wrist_2*(t515 + 0.0027195328650000002) + (k11 - t516*s_left_wrist_2) - t421*t420;
-  const Pack t518 = t511*0.2132 + (c_left_wrist_1*t514 + t517*s_left_wrist_1);
-  const Pack t519 = -(t426*t425 + ((3.8979236505198857e-19*c_left_wrist_2 + k9) + t424*t437));
-  const Pack t520 = -t424*t431 + t513;
-  const Pack t521 = t505 - (3.4694469519536142e-18*s_left_wrist_2 + t433*t424);
-  const Pack t522 = c_left_wrist_1*t519 + s_left_wrist_1*t520 + t521*0.2132;
-  const Pack t523 = t509*0.2132 + t518*s_left_wrist_1 + c_left_wrist_1*t522 - t450*t450*t381;
-  const Pack t524 = t508*c_left_wrist_1 - t506*s_left_wrist_1;
-  const Pack t525 = -t514*s_left_wrist_1 + t517*c_left_wrist_1;
-  const Pack t526 = -t455*t450;
-  const Pack t527 = c_left_wrist_1*t520 - t519*s_left_wrist_1;
-  const Pack t528 = t524*0.2132 + (s_left_wrist_1*t525 + c_left_wrist_1*t527) + t526;
-  const Pack t529 = -s_left_elbow*t523 + c_left_elbow*t528;
-  const Pack t530 = t526 + (t518*c_left_wrist_1 - s_left_wrist_1*t522);
-  const Pack t531 = c_left_wrist_1*t525 - 0.12631826575999999 - s_left_wrist_1*t527 - t455*t454;
-  const Pack t532 = -s_left_elbow*t530 + c_left_elbow*t531;
-  const Pack t533 = c_left_elbow*t532 - (s_left_elbow*t529 + 0.24466753376000006) - t404*(t491*t491);
-  const Pack t534 = -t491*t484;
-  const Pack t535 = -t455*t447;
-  const Pack t536 = t535 + (t511*c_left_wrist_1 - s_left_wrist_1*t521);
-  const Pack t537 = t536*0.24360000000000001 + c_left_elbow*t530 + s_left_elbow*t531;
-  const Pack t538 = t447*t381;
-  const Pack t539 = -t538*t450 + 0.64748680000000003;
-  const Pack t540 = t539 + (t511*s_left_wrist_1 + (t504 + c_left_wrist_1*t521));
-  const Pack t541 = s_left_elbow*t528 + c_left_elbow*t523 + t540*0.24360000000000001;
-  const Pack t542 = t534 + (t537*c_left_elbow - s_left_elbow*t541);
-  const Pack t543 = t533*s_left_shoulder_lift + t542*c_left_shoulder_lift;
-  const Pack t544 = t539 + t509;
-  const Pack t545 = t524 + t535;
-  const Pack t546 = -s_left_elbow*t544 + c_left_elbow*t545;
-  const Pack t547 = c_left_elbow*t529 + s_left_elbow*t532 + t546*0.24360000000000001 + t534;
-  const Pack t548 = t503 - t447*t538;
-  const Pack t549 = t548*0.24360000000000001;
-  const Pack t550 = s_left_elbow*t545 + t549 + c_left_elbow*t544;
-  const Pack t551 = c_left_elbow*t541 + t550*0.24360000000000001 + t537*s_left_elbow - t484*t483;
-  const Pack t552 = s_left_shoulder_lift*t547 + c_left_shoulder_lift*t551;
-  const Pack t553 = 1.0/(s_left_shoulder_lift*t543 + k12 + c_left_shoulder_lift*t552);
-  const Pack t554 = t502*t553;
-  const Pack t555 = t414*c_left_shoulder_lift - t417*s_left_shoulder_lift - t502*t554;
-  const Pack t556 = t515*s_left_wrist_2 + t516*c_left_wrist_2 - t420;
-  const Pack t557 = t512*c_left_wrist_2 + k4 - t425;
-  const Pack t558 = c_left_wrist_1*t556 + (0.051978537660000004 - s_left_wrist_1*t557) - t453*t375 - t376*t458 - t454;
-  const Pack t559 = t510*c_left_wrist_2 + t441;
-  const Pack t560 = t446 + t559 - t435*t375 - t447;
-  const Pack t561 = s_left_wrist_1*t556 + (t559*0.2132 + c_left_wrist_1*t557) - t376*t429 - t439*t375 - t450;
-  const Pack t562 = s_left_elbow*t558 + t560*0.24360000000000001 + c_left_elbow*t561 - t463*t398 - t489*t397 - t483;
-  const Pack t563 = 0.10661682782000001 - s_left_elbow*t561 + c_left_elbow*t558 - t398*t493 - t494*t397 - t491;
-  const Pack t564 = -c_left_shoulder_lift*0.15190000000000001;
-  const Pack t565 = -s_left_shoulder_lift*0.15190000000000001;
-  const Pack t566 = k26 - (t562*c_left_shoulder_lift + s_left_shoulder_lift*t563) - t501*t564 + t496*t565;
-  const Pack t567 = -t554*t566;
-  const Pack t568 = t413*t565 - t407*t564;
-  const Pack t569 = t416*t565 - t415*t564;
-  const Pack t570 = t567 + (c_left_shoulder_lift*t568 - t569*s_left_shoulder_lift);
-  const Pack t571 = s_left_shoulder_pan*qd_0;
-  const Pack t572 = qd_1*t571;
-  const Pack t573 = qd_1*s_left_shoulder_lift - c_left_shoulder_lift*t571;
-  const Pack t574 = t573*qd_2;
-  const Pack t575 = c_left_shoulder_pan*qd_0;
-  const Pack t576 = t356*qd_0;
-  const Pack t577 = -t565*t575 + s_left_shoulder_lift*t576;
-  const Pack t578 = qd_2*t577;
-  const Pack t579 = qd_1*c_left_shoulder_lift + t571*s_left_shoulder_lift;
-  const Pack t580 = t579*qd_2;
-  const Pack t581 = qd_2 + t575;
-  const Pack t582 = -t581*1.2132016000000001;
-  const Pack t583 = t575*t564 - c_left_shoulder_lift*t576;
-  const Pack t584 = -t358 - t571*0.15190000000000001;
-  const Pack t585 = t584*1.2132016000000001;
-  const Pack t586 = c_left_elbow*t577 - (t581*t397 + s_left_elbow*t583);
-  const Pack t587 = c_left_elbow*t583 - t581*t398 + s_left_elbow*t577;
-  const Pack t588 = t581 + qd_3;
-  const Pack t589 = c_left_wrist_1*t586 - t376*t588 - s_left_wrist_1*t587;
-  const Pack t590 = t589*qd_4;
-  const Pack t591 = t573*c_left_elbow + s_left_elbow*t579;
-  const Pack t592 = c_left_elbow*t579 - t573*s_left_elbow;
-  const Pack t593 = t591*c_left_wrist_1 + t592*s_left_wrist_1;
-  const Pack t594 = -0.099693100000000007*t593;
-  const Pack t595 = -t591*s_left_wrist_1 + t592*c_left_wrist_1;
-  const Pack t596 = qd_4*t595;
-  const Pack t597 = qd_4*t593;
-  const Pack t598 = s_left_wrist_1*t586 - t588*t375 + c_left_wrist_1*t587;
-  const Pack t599 = qd_4*t598;
-  const Pack t600 = t584 + t579*0.24360000000000001;
-  const Pack t601 = t600 + t592*0.2132;
-  const Pack t602 = -t601*0.099693100000000007 + k11*t593;
-  const Pack t603 = qd_4 + t588;
-  const Pack t604 = t603*k4;
-  const Pack t605 = qd_5 - t595;
-  const Pack t606 = -0.0020659735649999999*t605;
-  const Pack t607 = -t593*s_left_wrist_2 + t603*c_left_wrist_2;
-  const Pack t608 = k27*(t607 + qd_6);
-  const Pack t609 = t603*s_left_wrist_2 + t593*c_left_wrist_2;
-  const Pack t610 = t608*(-c_left_wrist_3*t605 - t609*s_left_wrist_3);
-  const Pack t611 = t608*(c_left_wrist_3*t609 - t605*s_left_wrist_3);
-  const Pack t612 = t601*s_left_wrist_2 - t424*t595 + c_left_wrist_2*t598;
-  const Pack t613 = k14*t605 - 0.0020659735649999999*t607 - t612*0.024205900000000002;
-  const Pack t614 = -0.11235000000000001*s_left_wrist_2;
-  const Pack t615 = t614*t595 + t601*c_left_wrist_2 - t598*s_left_wrist_2;
-  const Pack t616 = 0.024205900000000002*t609;
-  const Pack t617 = t610*c_left_wrist_3 - t606*t605 + (t611*s_left_wrist_3 + t615*t616) + t607*(qd_5*k2 + t613);
-  const Pack t618 = -t605*0.024205900000000002;
-  const Pack t619 = t593*0.11235000000000001 - t589;
-  const Pack t620 = k15*t609 - t619*k5;
-  const Pack t621 = t606*t609 - t618*t615 - t607*t620 + (c_left_wrist_3*t611 - t610*s_left_wrist_3);
-  const Pack t622 = tau_5 - t621;
-  const Pack t623 = qd_5*(-t615*0.00040896732498463869 - k24*t609) + (tau_6 + t618*t619 - t612*t616 + t605*t620)
-      - t613*t609 + k16*t622;
-  const Pack t624 = t603*0.099693100000000007;
-  const Pack t625 = t604*t593 - t595*t602 - t589*t624 + t617*s_left_wrist_2 + c_left_wrist_2*t623;
-  const Pack t626 = tau_4 - t625;
-  const Pack t627 = t367*t626;
-  const Pack t628 = t618*t605 - t616*t609;
-  const Pack t629 = t607*t616 + qd_5*(-t615*0.0047916499705288667 + 0.00040896732498463869*t609) + k18*t622;
-  const Pack t630 = t374*t590 - t438*t597 - t628*s_left_wrist_2 + (t594*t595 + t432*t596 - t599*t369)
-      + c_left_wrist_2*t629 + t363*t627;
-  const Pack t631 = -t591*0.12631826575999999 + 0.051978537660000004*t588;
-  const Pack t632 = (qd_5*0.024205900000000002 - t618)*t607;
-  const Pack t633 = t603*t624 - t594*t593 - t597*t427 - t632 + t590*t369 + (t596*t423 + t599*t371) - t360*t627;
-  const Pack t634 = -0.64748680000000003*t588;
-  const Pack t635 = t600*0.64748680000000003;
-  const Pack t636 = t378*t590 + (t634*t587 - t557*t597 + (t591*t635 - t592*t631 + t596*t556)) + t625 + t366*t627
-      - t630*t375 - t633*t376;
-  const Pack t637 = tau_3 - t636;
-  const Pack t638 = t637*t381;
-  const Pack t639 = -t573*0.24466753376000006 + t581*0.10661682782000001;
-  const Pack t640 = t592*qd_3;
-  const Pack t641 = qd_3*t587;
-  const Pack t642 = qd_3*t586;
-  const Pack t643 = t591*qd_3;
-  const Pack t644 = t592*0.64748680000000003;
-  const Pack t645 = t459*t640 + (t592*t644 - t634*t588) - t452*t643 + (t642*t386 - t391*t641) - t633*s_left_wrist_1
-      + t630*c_left_wrist_1 + t638*t382;
-  const Pack t646 = t389*t638 + (t630*s_left_wrist_1 + (t642*t393 - t591*t644 - t643*t488 + (t487*t640 - t641*t395))
-                                 + t633*c_left_wrist_1);
-  const Pack t647 = t583*t582 + t573*t585 - t579*t639 - t400*t641 + t401*t642 + (t558*t640 - t643*t561) + t636
-      + t380*t638 - t398*t645 - t646*t397;
-  const Pack t648 = tau_2 - t647;
-  const Pack t649 = t404*t648;
-  const Pack t650 = qd_2*t583;
-  const Pack t651 = t579*1.2132016000000001;
-  const Pack t652 = t579*t651 - t581*t582 - s_left_elbow*t646 + c_left_elbow*t645 - t574*t498 - t650*t413
-      + (t407*t578 + t500*t580) + t405*t649;
-  const Pack t653 = qd_1*t575;
-  const Pack t654 = -t478*t411;
-  const Pack t655 = c_left_elbow*t486 + t462*s_left_elbow + t654;
-  const Pack t656 = c_left_shoulder_lift*t495 + t655*0.15190000000000001 - s_left_shoulder_lift*t490;
-  const Pack t657 = t404*t478;
-  const Pack t658 = -t491*t657;
-  const Pack t659 = t658 + t546;
-  const Pack t660 = -t478*t484 + 1.2132016000000001;
-  const Pack t661 = t660 + t550;
-  const Pack t662 = t659*s_left_shoulder_lift + c_left_shoulder_lift*t661;
-  const Pack t663 = 0.15190000000000001*t662 + (c_left_shoulder_lift*t543 - s_left_shoulder_lift*t552);
-  const Pack t664 = -t554*t663;
-  const Pack t665 = -t406*t478;
-  const Pack t666 = t665 + (t462*c_left_elbow - s_left_elbow*t486);
-  const Pack t667 = 0.15190000000000001*t666 - s_left_shoulder_lift*t498 + c_left_shoulder_lift*t500;
-  const Pack t668 = c_left_shoulder_lift*t667 - t656*s_left_shoulder_lift + t664;
-  const Pack t669 = s_left_elbow*t645 - t573*t651 + c_left_elbow*t646 - t574*t490 - t650*t416 + (t495*t580 + t415*t578)
-      + t410*t649;
-  const Pack t670 = qd_1*t576;
-  const Pack t671 = t662*t553;
-  const Pack t672 = t502*t671;
-  const Pack t673 = t655*s_left_shoulder_lift - c_left_shoulder_lift*t666 + t672;
-  const Pack t674 = t591*0.051978537660000004 + t588*k28 + k22*t586;
-  const Pack t675 = 0.099693100000000007*t598 + (t603*k3 + k4*t595);
-  const Pack t676 = t590*t442 + t632*0.11235000000000001 + (t517*t596 - t514*t597)
-      + (t589*t594 - t604*t603 - t599*t440 + t675*t595) + t617*c_left_wrist_2 - t623*s_left_wrist_2 + t420*t627;
-  const Pack t677 = t603*t602 + t601*t624 - t594*t598 + t448*t590 - t675*t593
-      + (t596*t520 - t519*t597 - t599*t427 + t628*t614) - (qd_5*3.4694469519536142e-18*t615 + t621 + t622) - t424*t629
-      + t425*t627;
-  const Pack t678 = t592*t674 + (t644*t586 - (t588*t635 + t634*t600)) + t640*t531 + t642*t481 - (t643*t530 + t480*t641)
-      + c_left_wrist_1*t676 - s_left_wrist_1*t677 + t454*t638;
-  const Pack t679 = t508*t596 - (t624*t595 + t506*t597) + (t444*t590 - t599*t445 + t628*c_left_wrist_2)
-      + t629*s_left_wrist_2 + t418*t627;
-  const Pack t680 = t450*t638 + (t588*t631 - t644*t587 - t591*t674 - t643*t523 + t642*t467 + (t528*t640 - t641*t473)
-                                 + s_left_wrist_1*t676 + (t679*0.2132 + c_left_wrist_1*t677));
-  const Pack t681 = t634*t591 + t642*t475 + (t545*t640 - t477*t641) - t544*t643 + t679 + t447*t638;
-  const Pack t682 = t573*0.10661682782000001 + t581*k8 + k19*t577;
-  const Pack t683 = s_left_elbow*t475 + c_left_elbow*t477;
-  const Pack t684 = c_left_elbow*t480 + s_left_elbow*t481;
-  const Pack t685 = c_left_elbow*t473 + s_left_elbow*t467;
-  const Pack t686 = t683*0.24360000000000001 + s_left_elbow*t684 + c_left_elbow*t685 + t485;
-  const Pack t687 = c_left_elbow*t475 - s_left_elbow*t477;
-  const Pack t688 = -s_left_elbow*t473 + c_left_elbow*t467;
-  const Pack t689 = -s_left_elbow*t480 + c_left_elbow*t481;
-  const Pack t690 = t687*0.24360000000000001 + t688*c_left_elbow + t689*s_left_elbow + t497;
-  const Pack t691 = t580*t547 + (s_left_elbow*t678 + (t581*t639 - t583*t651 - t573*t682)
-                                 + (t680*c_left_elbow + t681*0.24360000000000001)) + t690*t578 - (t551*t574 + t650*t686)
-      + t649*t483;
-  const Pack t692 = t571*k20;
-  const Pack t693 = qd_1*0.65035120000000002;
-  const Pack t694 = c_left_elbow*t684 - s_left_elbow*t685 + t492;
-  const Pack t695 = t499 + (t689*c_left_elbow - t688*s_left_elbow);
-  const Pack t696 = t577*t651 - (t581*t585 + t584*t582) + t579*t682 + c_left_elbow*t678 - t680*s_left_elbow + t533*t580
-      + t695*t578 - (t650*t694 + t542*t574) + t491*t649;
-  const Pack t697 = qd_1*k26;
-  const Pack t698 = -(t691*c_left_shoulder_lift + (s_left_shoulder_lift*t696 - (t692*t575 + t571*t697 + t358*t693)))
+  const Pack t0 = -s_left_wrist_2*0.0047916499705288667;
+  const Pack t1 = -s_left_wrist_2*0.00040896732498463869;
+  const Pack t2 = t1*c_left_wrist_2;
+  const Pack t3 = -c_left_wrist_2*3.4905361187438911e-05;
+  const Pack t4 = k1*s_left_wrist_2;
+  const Pack t5 = t3*c_left_wrist_2 + k0 + t4*s_left_wrist_2;
+  const Pack t6 = 1.0/t5;
+  const Pack t7 = t2*t6;
+  const Pack t8 = t0*s_left_wrist_2 - t2*t7;
+  const Pack t9 = t2 - t5*t7;
+  const Pack t10 = -c_left_wrist_2*0.00040896732498463869;
+  const Pack t11 = t10*c_left_wrist_2 + 0.099693100000000007;
+  const Pack t12 = t0*c_left_wrist_2 - t11*t7;
+  const Pack t13 = k3*s_left_wrist_2;
+  const Pack t14 = t13*t7;
+  const Pack t15 = t12*s_left_wrist_1 - t14*c_left_wrist_1;
+  const Pack t16 = t9 + k2*t15;
+  const Pack t17 = t13*t6;
+  const Pack t18 = t11*t17;
+  const Pack t19 = t18*s_left_wrist_1;
+  const Pack t20 = t13*t17;
+  const Pack t21 = -t19 - t20*c_left_wrist_1;
+  const Pack t22 = -t18*c_left_wrist_1;
+  const Pack t23 = c_left_wrist_2*c_left_wrist_2;
+  const Pack t24 = t11*t6;
+  const Pack t25 = -t23*0.0047916499705288667 - t11*t24;
+  const Pack t26 = t22 + s_left_wrist_1*t25;
+  const Pack t27 = c_left_wrist_1*t21 + s_left_wrist_1*t26;
+  const Pack t28 = -t5*t17 + t13;
+  const Pack t29 = t11 - t5*t24;
+  const Pack t30 = t28*c_left_wrist_1 + t29*s_left_wrist_1;
+  const Pack t31 = t27*k2 + t30;
+  const Pack t32 = k2*(t31 + t30) + k4;
+  const Pack t33 = 1.0/t32;
+  const Pack t34 = t16*t33;
+  const Pack t35 = t8 - t34*t16;
+  const Pack t36 = (k6 - t3)*s_left_wrist_2 + t4*c_left_wrist_2;
+  const Pack t37 = -t36*t17 + k3*c_left_wrist_2;
+  const Pack t38 = -t24*t36 - t10*s_left_wrist_2;
+  const Pack t39 = t37*c_left_wrist_1 + s_left_wrist_1*t38;
+  const Pack t40 = k7*c_left_wrist_2;
+  const Pack t41 = t10*t40 + k8;
+  const Pack t42 = -t24*t41 - t23*k9;
+  const Pack t43 = t41*t17;
+  const Pack t44 = t42*s_left_wrist_1 - c_left_wrist_1*t43;
+  const Pack t45 = s_left_wrist_1*t39 - k2*t15 + c_left_wrist_1*t44;
+  const Pack t46 = -k2*t9 + k2*t45;
+  const Pack t47 = t0*t40 - t41*t7;
+  const Pack t48 = -(0.099693100000000007 + t1*s_left_wrist_2 + t36*t7);
+  const Pack t49 = c_left_wrist_1*t47 + s_left_wrist_1*t48;
+  const Pack t50 = t49 - t8*k2;
+  const Pack t51 = 0.64748680000000003 + t50 - t34*t46;
+  const Pack t52 = c_left_wrist_1*t48 - s_left_wrist_1*t47;
+  const Pack t53 = c_left_wrist_1*t39 - s_left_wrist_1*t44;
+  const Pack t54 = 0.051978537660000004 + k2*t53;
+  const Pack t55 = t52 - t34*t54;
+  const Pack t56 = t51*c_left_elbow + t55*s_left_elbow;
+  const Pack t57 = -t35*k5 + t56;
+  const Pack t58 = -t34*t32 + t16;
+  const Pack t59 = t14*s_left_wrist_1 + t12*c_left_wrist_1;
+  const Pack t60 = -s_left_wrist_1*t21 + c_left_wrist_1*t26;
+  const Pack t61 = t29*c_left_wrist_1 - t28*s_left_wrist_1 + k2*t60;
+  const Pack t62 = t59 - t61*t34;
+  const Pack t63 = k10 + t31;
+  const Pack t64 = -t34*t63 + t15;
+  const Pack t65 = t62*s_left_elbow + t64*c_left_elbow;
+  const Pack t66 = t58 + t65*k5;
+  const Pack t67 = t33*t63;
+  const Pack t68 = -t67*t32 + t63;
+  const Pack t69 = t61*t33;
+  const Pack t70 = t61 - t32*t69;
+  const Pack t71 = c_left_elbow*t68 + s_left_elbow*t70;
+  const Pack t72 = t27 - t67*t63;
+  const Pack t73 = -t67*t61 + t60;
+  const Pack t74 = s_left_elbow*t73;
+  const Pack t75 = c_left_elbow*t72 + t74;
+  const Pack t76 = c_left_wrist_1*(t19 + c_left_wrist_1*t25) - (t22 + t20*s_left_wrist_1)*s_left_wrist_1 - t61*t69;
+  const Pack t77 = c_left_elbow*t73;
+  const Pack t78 = s_left_elbow*t76 + t77;
+  const Pack t79 = c_left_elbow*t75 + s_left_elbow*t78;
+  const Pack t80 = t71 + k5*t79;
+  const Pack t81 = k5*(t71 + t80) + k11;
+  const Pack t82 = 1.0/t81;
+  const Pack t83 = t66*t82;
+  const Pack t84 = -t67*t46 + t45;
+  const Pack t85 = t42*c_left_wrist_1 + s_left_wrist_1*t43;
+  const Pack t86 = c_left_wrist_1*t38 - t37*s_left_wrist_1;
+  const Pack t87 = t85*c_left_wrist_1 - k2*t59 + s_left_wrist_1*t86 - t69*t46;
+  const Pack t88 = c_left_elbow*t84 + s_left_elbow*t87;
+  const Pack t89 = t53 - t67*t54;
+  const Pack t90 = c_left_wrist_1*t86 - t85*s_left_wrist_1 - t54*t69;
+  const Pack t91 = c_left_elbow*t89 + s_left_elbow*t90;
+  const Pack t92 = c_left_elbow*t88 - t65*k5 + s_left_elbow*t91;
+  const Pack t93 = t92*k5 - k5*t58;
+  const Pack t94 = t57 + 1.2132016000000001 - t83*t93;
+  const Pack t95 = t55*c_left_elbow - t51*s_left_elbow;
+  const Pack t96 = c_left_elbow*t91 - s_left_elbow*t88;
+  const Pack t97 = 0.10661682782000001 + t96*k5;
+  const Pack t98 = t95 - t83*t97;
+  const Pack t99 = -c_left_shoulder_lift*t94 - t98*s_left_shoulder_lift;
+  const Pack t100 = t33*t46;
+  const Pack t101 = t6*t36;
+  const Pack t102 = k13 - s_left_wrist_2*3.4905361187438911e-05*s_left_wrist_2
+      + (k14 + k1*c_left_wrist_2)*c_left_wrist_2 - t101*t36;
+  const Pack t103 = t6*t41;
+  const Pack t104 = -t10*(k7*s_left_wrist_2) - t36*t103;
+  const Pack t105 = t104*c_left_wrist_1;
+  const Pack t106 = t102*s_left_wrist_1 + t105;
+  const Pack t107 = t104*s_left_wrist_1;
+  const Pack t108 = -t41*t103 - k15*t23;
+  const Pack t109 = t107 + t108*c_left_wrist_1;
+  const Pack t110 = t106*c_left_wrist_1 - k2*t52 - s_left_wrist_1*t109 - t100*t54;
+  const Pack t111 = c_left_elbow*t110;
+  const Pack t112 = t33*t54;
+  const Pack t113 = (-t107 + t102*c_left_wrist_1)*c_left_wrist_1
+      - ((-t108*s_left_wrist_1 + t105)*s_left_wrist_1 + 0.12631826575999999) - t112*t54;
+  const Pack t114 = t111 + s_left_elbow*t113;
+  const Pack t115 = c_left_wrist_1*t109 + t106*s_left_wrist_1 - (t49 + t50)*k2 - t100*t46;
+  const Pack t116 = s_left_elbow*t110;
+  const Pack t117 = c_left_elbow*t115 + t116;
+  const Pack t118 = t82*t93;
+  const Pack t119 = c_left_elbow*t114 - s_left_elbow*t117 - t95*k5 - t118*t97;
+  const Pack t120 = c_left_shoulder_lift*t119;
+  const Pack t121 = t97*t82;
+  const Pack t122 = c_left_elbow*(-t116 + c_left_elbow*t113) - 0.24466753376000006
+      - (t111 - s_left_elbow*t115)*s_left_elbow - t121*t97;
+  const Pack t123 = t120 + t122*s_left_shoulder_lift;
+  const Pack t124 = c_left_elbow*t117 + s_left_elbow*t114 - k5*(t57 + t56) - t118*t93;
+  const Pack t125 = t119*s_left_shoulder_lift;
+  const Pack t126 = t124*c_left_shoulder_lift + t125;
+  const Pack t127 = c_left_shoulder_lift*t123 - t99*k12 - s_left_shoulder_lift*t126;
+  const Pack t128 = 1.0/(t123*s_left_shoulder_lift + k16 + c_left_shoulder_lift*t126);
+  const Pack t129 = t128*t99;
+  const Pack t130 = -c_left_shoulder_lift*t98 + s_left_shoulder_lift*t94;
+  const Pack t131 = t35 - t83*t66;
+  const Pack t132 = t130 - t131*k12;
+  const Pack t133 = -t127*t129 + t132;
+  const Pack t134 = c_left_elbow*t78 - s_left_elbow*t75;
+  const Pack t135 = c_left_elbow*t70 - s_left_elbow*t68 + t134*k5;
+  const Pack t136 = t135*t82;
+  const Pack t137 = c_left_elbow*t90 - s_left_elbow*t89;
+  const Pack t138 = -s_left_elbow*t84 + c_left_elbow*t87;
+  const Pack t139 = t62*c_left_elbow - t64*s_left_elbow;
+  const Pack t140 = s_left_elbow*t137 + c_left_elbow*t138 - k5*t139 - t136*t93;
+  const Pack t141 = k17 + t80;
+  const Pack t142 = t141*t82;
+  const Pack t143 = -t142*t93 + t92;
+  const Pack t144 = t140*c_left_shoulder_lift - t143*s_left_shoulder_lift;
+  const Pack t145 = c_left_elbow*t137 - s_left_elbow*t138 - t136*t97;
+  const Pack t146 = t96 - t97*t142;
+  const Pack t147 = c_left_shoulder_lift*t145 - t146*s_left_shoulder_lift;
+  const Pack t148 = -t83*t135 + t139;
+  const Pack t149 = t65 - t141*t83;
+  const Pack t150 = -c_left_shoulder_lift*t148 + t149*s_left_shoulder_lift;
+  const Pack t151 = c_left_shoulder_lift*t147 - s_left_shoulder_lift*t144 - t150*k12;
+  const Pack t152 = t147*s_left_shoulder_lift + c_left_shoulder_lift*t144;
+  const Pack t153 = t152 + 0.65035120000000002;
+  const Pack t154 = t128*t153;
+  const Pack t155 = t151 - t154*t127;
+  const Pack t156 = k18 + t152*k12;
+  const Pack t157 = c_left_elbow*(t76*c_left_elbow - t74) - s_left_elbow*(-s_left_elbow*t72 + t77) - t135*t136;
+  const Pack t158 = t134 - t135*t142;
+  const Pack t159 = -t141*t142 + t79;
+  const Pack t160 = c_left_shoulder_lift*(c_left_shoulder_lift*t157 - s_left_shoulder_lift*t158)
+      - (c_left_shoulder_lift*t158 - s_left_shoulder_lift*t159)*s_left_shoulder_lift;
+  const Pack t161 = t135 - t81*t136;
+  const Pack t162 = t141 - t81*t142;
+  const Pack t163 = c_left_shoulder_lift*t161 - t162*s_left_shoulder_lift;
+  const Pack t164 = t160*k12 - t163;
+  const Pack t165 = -t154*t156 + t164;
+  const Pack t166 = t66 - t83*t81;
+  const Pack t167 = t150*k12 + t166 - t156*t129;
+  const Pack t168 = c_right_wrist_2*c_right_wrist_2;
+  const Pack t169 = -c_right_wrist_2*0.00040896732498463869;
+  const Pack t170 = t169*c_right_wrist_2 + 0.099693100000000007;
+  const Pack t171 = s_right_wrist_2*k1;
+  const Pack t172 = -c_right_wrist_2*3.4905361187438911e-05;
+  const Pack t173 = t171*s_right_wrist_2 + k0 + t172*c_right_wrist_2;
+  const Pack t174 = 1.0/t173;
+  const Pack t175 = t170*t174;
+  const Pack t176 = -t168*0.0047916499705288667 - t170*t175;
+  const Pack t177 = k3*s_right_wrist_2;
+  const Pack t178 = t177*t174;
+  const Pack t179 = t170*t178;
+  const Pack t180 = -t179*c_right_wrist_1;
+  const Pack t181 = s_right_wrist_1*t176 + t180;
+  const Pack t182 = t177*t178;
+  const Pack t183 = t179*s_right_wrist_1;
+  const Pack t184 = -c_right_wrist_1*t182 - t183;
+  const Pack t185 = c_right_wrist_1*t181 - s_right_wrist_1*t184;
+  const Pack t186 = t177 - t173*t178;
+  const Pack t187 = t170 - t175*t173;
+  const Pack t188 = t185*k21 + (c_right_wrist_1*t187 - s_right_wrist_1*t186);
+  const Pack t189 = t187*s_right_wrist_1 + c_right_wrist_1*t186;
+  const Pack t190 = s_right_wrist_1*t181 + c_right_wrist_1*t184;
+  const Pack t191 = t189 + t190*k21;
+  const Pack t192 = t191 + k10;
+  const Pack t193 = (t191 + t189)*k21 + k22;
+  const Pack t194 = 1.0/t193;
+  const Pack t195 = t192*t194;
+  const Pack t196 = -t188*t195 + t185;
+  const Pack t197 = t196*c_right_elbow;
+  const Pack t198 = t188*t194;
+  const Pack t199 = c_right_wrist_1*(t183 + c_right_wrist_1*t176) - s_right_wrist_1*(s_right_wrist_1*t182 + t180)
+      - t198*t188;
+  const Pack t200 = t197 + t199*s_right_elbow;
+  const Pack t201 = t190 - t192*t195;
+  const Pack t202 = t196*s_right_elbow;
+  const Pack t203 = c_right_elbow*t201 + t202;
+  const Pack t204 = t200*s_right_elbow + t203*c_right_elbow;
+  const Pack t205 = -t198*t193 + t188;
+  const Pack t206 = t192 - t193*t195;
+  const Pack t207 = t205*s_right_elbow + t206*c_right_elbow;
+  const Pack t208 = k20*t204 + t207;
+  const Pack t209 = k17 + t208;
+  const Pack t210 = k20*(t207 + t208) + k11;
+  const Pack t211 = 1.0/t210;
+  const Pack t212 = -s_right_wrist_2*0.0047916499705288667;
+  const Pack t213 = -s_right_wrist_2*0.00040896732498463869;
+  const Pack t214 = c_right_wrist_2*t213;
+  const Pack t215 = t214*t174;
+  const Pack t216 = c_right_wrist_2*t212 - t170*t215;
+  const Pack t217 = t177*t215;
+  const Pack t218 = s_right_wrist_1*t216 - c_right_wrist_1*t217;
+  const Pack t219 = t214 - t173*t215;
+  const Pack t220 = t218*k21 + t219;
+  const Pack t221 = t220*t194;
+  const Pack t222 = t220 - t221*t193;
+  const Pack t223 = c_right_wrist_1*t216 + s_right_wrist_1*t217;
+  const Pack t224 = t223 - t221*t188;
+  const Pack t225 = -t221*t192 + t218;
+  const Pack t226 = s_right_elbow*t224 + c_right_elbow*t225;
+  const Pack t227 = t222 + k20*t226;
+  const Pack t228 = t211*t227;
+  const Pack t229 = -t209*t228 + t226;
+  const Pack t230 = c_right_elbow*t224 - s_right_elbow*t225;
+  const Pack t231 = -t203*s_right_elbow + t200*c_right_elbow;
+  const Pack t232 = t205*c_right_elbow - t206*s_right_elbow + t231*k20;
+  const Pack t233 = t230 - t228*t232;
+  const Pack t234 = t229*s_right_shoulder_lift - t233*c_right_shoulder_lift;
+  const Pack t235 = c_right_wrist_2*k24;
+  const Pack t236 = t169*t235 + k8;
+  const Pack t237 = -t168*k23 - t175*t236;
+  const Pack t238 = t236*t178;
+  const Pack t239 = s_right_wrist_1*t237 - c_right_wrist_1*t238;
+  const Pack t240 = s_right_wrist_2*(-t172 + k6) + t171*c_right_wrist_2;
+  const Pack t241 = -t169*s_right_wrist_2 - t240*t175;
+  const Pack t242 = k3*c_right_wrist_2 - t240*t178;
+  const Pack t243 = s_right_wrist_1*t241 + c_right_wrist_1*t242;
+  const Pack t244 = -s_right_wrist_1*t239 + c_right_wrist_1*t243;
+  const Pack t245 = 0.051978537660000004 + t244*k21;
+  const Pack t246 = c_right_wrist_1*t241 - t242*s_right_wrist_1;
+  const Pack t247 = t238*s_right_wrist_1 + c_right_wrist_1*t237;
+  const Pack t248 = c_right_wrist_1*t246 - t247*s_right_wrist_1 - t245*t198;
+  const Pack t249 = -t245*t195 + t244;
+  const Pack t250 = t248*c_right_elbow - s_right_elbow*t249;
+  const Pack t251 = t211*t232;
+  const Pack t252 = s_right_elbow*t248 + c_right_elbow*t249;
+  const Pack t253 = s_right_wrist_1*t243 - t218*k21 + c_right_wrist_1*t239;
+  const Pack t254 = t253*k21 - k21*t219;
+  const Pack t255 = t253 - t254*t195;
+  const Pack t256 = c_right_wrist_1*t247 + s_right_wrist_1*t246 - k21*t223 - t198*t254;
+  const Pack t257 = t255*c_right_elbow + s_right_elbow*t256;
+  const Pack t258 = c_right_elbow*t252 - t257*s_right_elbow;
+  const Pack t259 = 0.10661682782000001 + k20*t258;
+  const Pack t260 = c_right_elbow*t256 - t255*s_right_elbow;
+  const Pack t261 = c_right_elbow*t250 - t260*s_right_elbow - t251*t259;
+  const Pack t262 = t209*t211;
+  const Pack t263 = -t262*t259 + t258;
+  const Pack t264 = c_right_shoulder_lift*t261 - t263*s_right_shoulder_lift;
+  const Pack t265 = s_right_elbow*t252 + t257*c_right_elbow - k20*t226;
+  const Pack t266 = -k20*t222 + k20*t265;
+  const Pack t267 = t260*c_right_elbow - t230*k20 + s_right_elbow*t250 - t251*t266;
+  const Pack t268 = t265 - t262*t266;
+  const Pack t269 = c_right_shoulder_lift*t267 - t268*s_right_shoulder_lift;
+  const Pack t270 = t264*s_right_shoulder_lift + c_right_shoulder_lift*t269;
+  const Pack t271 = t270 + 0.65035120000000002;
+  const Pack t272 = -t236*t215 + t212*t235;
+  const Pack t273 = -(s_right_wrist_2*t213 + 0.099693100000000007 + t240*t215);
+  const Pack t274 = -s_right_wrist_1*t272 + t273*c_right_wrist_1;
+  const Pack t275 = t274 - t221*t245;
+  const Pack t276 = t273*s_right_wrist_1 + c_right_wrist_1*t272;
+  const Pack t277 = t212*s_right_wrist_2 - t214*t215;
+  const Pack t278 = t276 - k21*t277;
+  const Pack t279 = t278 + 0.64748680000000003 - t221*t254;
+  const Pack t280 = c_right_elbow*t275 - s_right_elbow*t279;
+  const Pack t281 = -t228*t259 + t280;
+  const Pack t282 = s_right_elbow*t275 + t279*c_right_elbow;
+  const Pack t283 = -t220*t221 + t277;
+  const Pack t284 = t282 - t283*k20;
+  const Pack t285 = t284 + 1.2132016000000001 - t266*t228;
+  const Pack t286 = -t281*s_right_shoulder_lift - c_right_shoulder_lift*t285;
+  const Pack t287 = t254*t194;
+  const Pack t288 = t236*t174;
+  const Pack t289 = -t240*t288 - t169*(s_right_wrist_2*k24);
+  const Pack t290 = t289*c_right_wrist_1;
+  const Pack t291 = t240*t174;
+  const Pack t292 = k13 - s_right_wrist_2*3.4905361187438911e-05*s_right_wrist_2
+      + c_right_wrist_2*(c_right_wrist_2*k1 + k14) - t240*t291;
+  const Pack t293 = t290 + t292*s_right_wrist_1;
+  const Pack t294 = t289*s_right_wrist_1;
+  const Pack t295 = -t288*t236 - t168*k25;
+  const Pack t296 = t294 + c_right_wrist_1*t295;
+  const Pack t297 = c_right_wrist_1*t293 - t274*k21 - s_right_wrist_1*t296 - t245*t287;
+  const Pack t298 = t297*s_right_elbow;
+  const Pack t299 = s_right_wrist_1*t293 + c_right_wrist_1*t296 - k21*(t276 + t278) - t287*t254;
+  const Pack t300 = t298 + t299*c_right_elbow;
+  const Pack t301 = t211*t266;
+  const Pack t302 = t297*c_right_elbow;
+  const Pack t303 = t245*t194;
+  const Pack t304 = c_right_wrist_1*(-t294 + t292*c_right_wrist_1)
+      - ((-t295*s_right_wrist_1 + t290)*s_right_wrist_1 + 0.12631826575999999) - t245*t303;
+  const Pack t305 = t302 + t304*s_right_elbow;
+  const Pack t306 = t305*c_right_elbow - (s_right_elbow*t300 + k20*t280) - t301*t259;
+  const Pack t307 = c_right_shoulder_lift*t306;
+  const Pack t308 = t211*t259;
+  const Pack t309 = c_right_elbow*(t304*c_right_elbow - t298)
+      - (s_right_elbow*(t302 - t299*s_right_elbow) + 0.24466753376000006) - t308*t259;
+  const Pack t310 = t307 + s_right_shoulder_lift*t309;
+  const Pack t311 = s_right_shoulder_lift*t306;
+  const Pack t312 = c_right_elbow*t300 + t305*s_right_elbow - k20*(t282 + t284) - t301*t266;
+  const Pack t313 = t311 + t312*c_right_shoulder_lift;
+  const Pack t314 = 1.0/(t310*s_right_shoulder_lift + k16 + c_right_shoulder_lift*t313);
+  const Pack t315 = t286*t314;
+  const Pack t316 = t234 - t271*t315;
+  const Pack t317 = -1.0*t316;
+  const Pack t318 = t283 - t227*t228;
+  const Pack t319 = t318 - t286*t315;
+  const Pack t320 = -c_right_shoulder_pan;
+  const Pack t321 = t271*t314;
+  const Pack t322 = t231 - t262*t232;
+  const Pack t323 = (-t202 + t199*c_right_elbow)*c_right_elbow - (t197 - s_right_elbow*t201)*s_right_elbow - t251*t232;
+  const Pack t324 = t204 - t209*t262;
+  const Pack t325 = c_right_shoulder_lift*(-t322*s_right_shoulder_lift + c_right_shoulder_lift*t323)
+      - s_right_shoulder_lift*(c_right_shoulder_lift*t322 - t324*s_right_shoulder_lift);
+  const Pack t326 = -t271*t321 + t325;
+  const Pack t327 = -s_right_shoulder_pan;
+  const Pack t328 = t270*k26 + k27;
+  const Pack t329 = t227 - t210*t228;
+  const Pack t330 = t234*k26 + t329 - t328*t315;
+  const Pack t331 = -t251*t210 + t232;
+  const Pack t332 = t209 - t262*t210;
+  const Pack t333 = c_right_shoulder_lift*t331 - s_right_shoulder_lift*t332;
+  const Pack t334 = k26*t325 - t333;
+  const Pack t335 = -t328*t321 + t334;
+  const Pack t336 = t310*c_right_shoulder_lift - s_right_shoulder_lift*t313 - t286*k26;
+  const Pack t337 = -t281*c_right_shoulder_lift + t285*s_right_shoulder_lift;
+  const Pack t338 = t337 - t318*k26;
+  const Pack t339 = -t336*t315 + t338;
+  const Pack t340 = t264*c_right_shoulder_lift - (s_right_shoulder_lift*t269 + t234*k26);
+  const Pack t341 = -t336*t321 + t340;
+  const Pack t342 = t150 - t153*t129;
+  const Pack t343 = t342*1.0;
+  const Pack t344 = -t99*t129 + t131;
+  const Pack t345 = t160 - t154*t153;
+  const Pack t346 = -(-s_left_shoulder_pan*t343 - c_left_shoulder_pan*t344)*s_left_shoulder_pan
+      + c_left_shoulder_pan*(-c_left_shoulder_pan*t343 - s_left_shoulder_pan*t345);
+  const Pack t347 = (-t320*t330 - t335*t327)*c_right_shoulder_pan + (-t320*t339 - t341*t327)*s_right_shoulder_pan
+      - ((-c_left_shoulder_pan*t133 - s_left_shoulder_pan*t155)*s_left_shoulder_pan
+         + c_left_shoulder_pan*(-s_left_shoulder_pan*t165 - c_left_shoulder_pan*t167))
+      - k19*(-(-t317*s_right_shoulder_pan - t319*t320)*s_right_shoulder_pan
+             + (-t326*t327 - t317*c_right_shoulder_pan)*c_right_shoulder_pan) - t346*k28;
+  const Pack t348 = s_right_shoulder_pan*qd_0;
+  const Pack t349 = qd_7*s_right_shoulder_lift + t348*c_right_shoulder_lift;
+  const Pack t350 = t349*qd_8;
+  const Pack t351 = k19*qd_0;
+  const Pack t352 = t351*c_right_shoulder_pan;
+  const Pack t353 = -t352 + k26*qd_0*c_right_shoulder_pan;
+  const Pack t354 = s_right_shoulder_lift*t353;
+  const Pack t355 = t354*qd_8;
+  const Pack t356 = t327*qd_0;
+  const Pack t357 = t356*s_right_shoulder_lift + c_right_shoulder_lift*qd_7;
+  const Pack t358 = t357*1.2132016000000001;
+  const Pack t359 = t320*qd_0;
+  const Pack t360 = t359 + qd_8;
+  const Pack t361 = qd_9 + t360;
+  const Pack t362 = -0.64748680000000003*t361;
+  const Pack t363 = -s_right_elbow*t349 + t357*c_right_elbow;
+  const Pack t364 = 0.64748680000000003*t363;
+  const Pack t365 = t357*s_right_elbow + t349*c_right_elbow;
+  const Pack t366 = c_right_wrist_1*t365 + s_right_wrist_1*t363;
+  const Pack t367 = t366*qd_10;
+  const Pack t368 = k20*t360 - t354;
+  const Pack t369 = c_right_shoulder_lift*t353;
+  const Pack t370 = t368*c_right_elbow - t369*s_right_elbow;
+  const Pack t371 = t370 + t361*k21;
+  const Pack t372 = t368*s_right_elbow + t369*c_right_elbow;
+  const Pack t373 = c_right_wrist_1*t371 - s_right_wrist_1*t372;
+  const Pack t374 = t373*qd_10;
+  const Pack t375 = c_right_wrist_1*t363 - t365*s_right_wrist_1;
+  const Pack t376 = qd_11 - t375;
+  const Pack t377 = -t376*0.024205900000000002;
+  const Pack t378 = t373 - t366*k24;
+  const Pack t379 = t361 + qd_10;
+  const Pack t380 = c_right_wrist_2*t366 + t379*s_right_wrist_2;
+  const Pack t381 = k29*t380 + k3*t378;
+  const Pack t382 = t351*s_right_shoulder_pan;
+  const Pack t383 = t382 - t348*k26;
+  const Pack t384 = -t357*k20 - t383;
+  const Pack t385 = -k21*t363 + t384;
+  const Pack t386 = t371*s_right_wrist_1 + c_right_wrist_1*t372;
+  const Pack t387 = t375*k24 + t386;
+  const Pack t388 = c_right_wrist_2*t385 - s_right_wrist_2*t387;
+  const Pack t389 = -s_right_wrist_2*t366 + t379*c_right_wrist_2;
+  const Pack t390 = s_right_wrist_2*t385 + c_right_wrist_2*t387;
+  const Pack t391 = t376*k30 - 0.0020659735649999999*t389 - t390*0.024205900000000002;
+  const Pack t392 = -t376*0.0020659735649999999;
+  const Pack t393 = (t389 + qd_12)*k31;
+  const Pack t394 = t393*(-t376*s_right_wrist_3 + t380*c_right_wrist_3);
+  const Pack t395 = t393*(-t376*c_right_wrist_3 - t380*s_right_wrist_3);
+  const Pack t396 = t392*t380 + (t394*c_right_wrist_3 - t395*s_right_wrist_3);
+  const Pack t397 = -t388*t377 - t381*t389;
+  const Pack t398 = -(t396 + t397);
+  const Pack t399 = t398 + tau_11;
+  const Pack t400 = 0.024205900000000002*t380;
+  const Pack t401 = tau_12 - t377*t378 + t376*t381 - t400*t390
+      + (t380*3.4905361187438911e-05 - t388*0.00040896732498463869)*qd_11 - t391*t380 + t399*k32;
+  const Pack t402 = k13*t366 - 0.099693100000000007*t385;
+  const Pack t403 = t379*k8;
+  const Pack t404 = t379*0.099693100000000007;
+  const Pack t405 = t395*c_right_wrist_3 - t376*t392 + (t394*s_right_wrist_3 + t400*t388) + (t391 + k1*qd_11)*t389;
+  const Pack t406 = tau_10 - (c_right_wrist_2*t401 + (t403*t366 - t375*t402 - t373*t404 + s_right_wrist_2*t405));
+  const Pack t407 = t386*qd_10;
+  const Pack t408 = t389*(-qd_11*k3 - t377);
+  const Pack t409 = t375*qd_10;
+  const Pack t410 = -0.099693100000000007*t366;
+  const Pack t411 = t238*t367 + (t379*t404 - t366*t410) - t408 + (t407*t182 - t179*t374 + t242*t409) + t406*t178;
+  const Pack t412 = qd_9*t372;
+  const Pack t413 = t365*qd_9;
+  const Pack t414 = t399*k33 + (t400*t389 + (0.00040896732498463869*t380 - t388*0.0047916499705288667)*qd_11);
+  const Pack t415 = -t400*t380 + t376*t377;
+  const Pack t416 = t414*c_right_wrist_2 - s_right_wrist_2*t415;
+  const Pack t417 = t375*t410 + t179*t407 + t374*t176 + (t241*t409 - t367*t237) + t416 + t175*t406;
+  const Pack t418 = s_right_wrist_1*t417 + c_right_wrist_1*t411;
+  const Pack t419 = 0.051978537660000004*t361 - t365*0.12631826575999999;
+  const Pack t420 = 0.64748680000000003*t384;
+  const Pack t421 = tau_9 - (k21*t418 + (t187*t374 + (t365*t420 - t419*t363 + (t362*t372 + tau_10)) - t407*t186));
+  const Pack t422 = t370*qd_9;
+  const Pack t423 = qd_9*t363;
+  const Pack t424 = t364*t363 - t362*t361 - s_right_wrist_1*t411 + c_right_wrist_1*t417 - t196*t412 + t423*t248
+      + (t199*t422 - t413*t256) + t421*t198;
+  const Pack t425 = t196*t422 - t412*t201 + (t418 - t365*t364) + (t423*t249 - t413*t255) + t421*t195;
+  const Pack t426 = t369*qd_8;
+  const Pack t427 = t424*s_right_elbow + c_right_elbow*t425;
+  const Pack t428 = t383*1.2132016000000001;
+  const Pack t429 = -1.2132016000000001*t360;
+  const Pack t430 = 0.10661682782000001*t360 - 0.24466753376000006*t349;
+  const Pack t431 = -(tau_9 + t429*t369 - t349*t428 - t357*t430 - t206*t412 + t205*t422 + k20*t427) + tau_8;
+  const Pack t432 = t357*qd_8;
+  const Pack t433 = (t357*t358 - t429*t360 + t424*c_right_elbow - s_right_elbow*t425 + t431*t251 - t350*t267 + t432*t261
+                     - (t323*t355 + t322*t426))*c_right_shoulder_lift;
+  const Pack t434 = t433 - (t431*t262 + (t427 - t358*t349) - t324*t426 - t322*t355 + (t263*t432 - t350*t268))*
+      s_right_shoulder_lift;
+  const Pack t435 = t352*qd_7;
+  const Pack t436 = c_right_shoulder_pan*qd_0;
+  const Pack t437 = -0.65035120000000002*t348;
+  const Pack t438 = t348*k34;
+  const Pack t439 = qd_7*k27;
+  const Pack t440 = qd_7*0.65035120000000002;
+  const Pack t441 = k22*t361 + t365*0.051978537660000004 + t370*k10;
+  const Pack t442 = t375*k8 + t379*k0 + 0.099693100000000007*t386;
+  const Pack t443 = t238*t407 + t379*t402 - t366*t442 + (t404*t385 - t410*t386 + t374*t237 + (t289*t409 - t295*t367))
+      - (t396 + (tau_11 + t397) + t398) + t416*k24 + t288*t406;
+  const Pack t444 = t373*t410 - t379*t403 - t289*t367 + t408*k24 + (t375*t442 + t241*t374 + (t292*t409 - t407*t242))
+      + c_right_wrist_2*t405 - s_right_wrist_2*t401 + t406*t291;
+  const Pack t445 = t407*t217 - t375*t404 + t273*t409 + (t216*t374 - t367*t272) + c_right_wrist_2*t415
+      + t414*s_right_wrist_2 + t406*t215;
+  const Pack t446 = t419*t361 - t364*t372 - t365*t441 + c_right_wrist_1*t443 + (s_right_wrist_1*t444 - k21*t445)
+      - t413*t299 - t255*t412 + (t297*t423 + t422*t256) + t421*t287;
+  const Pack t447 = 0.10661682782000001*t349 + (k11*t360 + k35*s_right_shoulder_lift*t353);
+  const Pack t448 = t370*t364 - (t362*t384 + t361*t420) + t441*t363 + c_right_wrist_1*t444 - t443*s_right_wrist_1
+      + t422*t248 - t412*t249 + (t304*t423 - t297*t413) + t421*t303;
+  const Pack t449 = t357*t447 - t354*t358 + (t429*t383 + t428*t360) - s_right_elbow*t446 + t448*c_right_elbow
+      + t431*t308 - t350*t306 + t432*t309 - (t355*t261 + t263*t426);
+  const Pack t450 = t362*t365 + t445 - t225*t412 + t423*t275 + (t422*t224 - t413*t279) + t421*t221;
+  const Pack t451 = t446*c_right_elbow + (t360*t430 - (t349*t447 + t369*t358)) + (t448*s_right_elbow - k20*t450)
+      + t431*t301 - t268*t426 + t432*t306 - (t350*t312 + t355*t267);
+  const Pack t452 = tau_7 - (s_right_shoulder_lift*t449 - (t438*t436 + (t356*t439 + t382*t440))
+                             + c_right_shoulder_lift*t451);
+  const Pack t453 = t436*qd_7;
+  const Pack t454 = t382*qd_7;
+  const Pack t455 = -qd_7;
+  const Pack t456 = t455*t348;
+  const Pack t457 = t429*t349 + t450 + t431*t228 - t350*t285 + t281*t432 - (t233*t355 + t229*t426);
+  const Pack t458 = t436*t455;
+  const Pack t459 = qd_7*t348;
+  const Pack t460 = (t434 + t436*t437 + t452*t321 + t435*t316 + t453*(t341*1.0) + (t326*t454 + t456*t335))*
+      c_right_shoulder_pan - (t319*t435 + (qd_7*t440 - t348*t437 - t457 + t452*t315) + (t454*t316 - t339*t458)
+                              - 1.0*t330*t459)*s_right_shoulder_pan;
+  const Pack t461 = s_left_shoulder_pan*qd_0;
+  const Pack t462 = qd_1*c_left_shoulder_lift + t461*s_left_shoulder_lift;
+  const Pack t463 = t462*qd_2;
+  const Pack t464 = qd_1*s_left_shoulder_lift - c_left_shoulder_lift*t461;
+  const Pack t465 = t464*c_left_elbow + s_left_elbow*t462;
+  const Pack t466 = c_left_shoulder_pan*qd_0;
+  const Pack t467 = qd_2 + t466;
+  const Pack t468 = k28*qd_0;
+  const Pack t469 = c_left_shoulder_pan*t468;
+  const Pack t470 = -t469 - c_left_shoulder_pan*(k12*qd_0);
+  const Pack t471 = t470*s_left_shoulder_lift;
+  const Pack t472 = t467*k5 - t471;
+  const Pack t473 = t470*c_left_shoulder_lift;
+  const Pack t474 = c_left_elbow*t472 - t473*s_left_elbow;
+  const Pack t475 = t467 + qd_3;
+  const Pack t476 = t465*0.051978537660000004 + t475*k4 + t474*k10;
+  const Pack t477 = c_left_elbow*t462 - t464*s_left_elbow;
+  const Pack t478 = t474*qd_3;
+  const Pack t479 = t477*qd_3;
+  const Pack t480 = -0.64748680000000003*t475;
+  const Pack t481 = t473*c_left_elbow + s_left_elbow*t472;
+  const Pack t482 = t474 + k2*t475;
+  const Pack t483 = t482*s_left_wrist_1 + t481*c_left_wrist_1;
+  const Pack t484 = qd_4*t483;
+  const Pack t485 = s_left_shoulder_pan*t468;
+  const Pack t486 = t485 + t461*k12;
+  const Pack t487 = -t486 - t462*k5;
+  const Pack t488 = t487*0.64748680000000003;
+  const Pack t489 = -t465*s_left_wrist_1 + t477*c_left_wrist_1;
+  const Pack t490 = qd_5 - t489;
+  const Pack t491 = -t490*0.024205900000000002;
+  const Pack t492 = qd_4 + t475;
+  const Pack t493 = t465*c_left_wrist_1 + t477*s_left_wrist_1;
+  const Pack t494 = t492*s_left_wrist_2 + t493*c_left_wrist_2;
+  const Pack t495 = 0.024205900000000002*t494;
+  const Pack t496 = t491*t490 - t495*t494;
+  const Pack t497 = -t493*s_left_wrist_2 + t492*c_left_wrist_2;
+  const Pack t498 = -0.0020659735649999999*t490;
+  const Pack t499 = k36*(t497 + qd_6);
+  const Pack t500 = t499*(c_left_wrist_3*t494 - t490*s_left_wrist_3);
+  const Pack t501 = t499*(-c_left_wrist_3*t490 - t494*s_left_wrist_3);
+  const Pack t502 = t498*t494 + (c_left_wrist_3*t500 - t501*s_left_wrist_3);
+  const Pack t503 = k7*t489 + t483;
+  const Pack t504 = -k2*t477 + t487;
+  const Pack t505 = -t503*s_left_wrist_2 + t504*c_left_wrist_2;
+  const Pack t506 = -t481*s_left_wrist_1 + t482*c_left_wrist_1;
+  const Pack t507 = -t493*k7 + t506;
+  const Pack t508 = k3*t507 + k29*t494;
+  const Pack t509 = -t491*t505 - t497*t508;
+  const Pack t510 = -(t502 + t509);
+  const Pack t511 = tau_5 + t510;
+  const Pack t512 = t497*t495 + qd_5*(0.00040896732498463869*t494 - t505*0.0047916499705288667) + t511*k33;
+  const Pack t513 = -t496*s_left_wrist_2 + t512*c_left_wrist_2;
+  const Pack t514 = -0.099693100000000007*t493;
+  const Pack t515 = qd_4*t506;
+  const Pack t516 = qd_4*t489;
+  const Pack t517 = t492*k8;
+  const Pack t518 = t492*0.099693100000000007;
+  const Pack t519 = t503*c_left_wrist_2 + t504*s_left_wrist_2;
+  const Pack t520 = k30*t490 - 0.0020659735649999999*t497 - t519*0.024205900000000002;
+  const Pack t521 = t511*k32 + (tau_6 - t491*t507 - t519*t495 + t490*t508
+                                + qd_5*(-t505*0.00040896732498463869 + 3.4905361187438911e-05*t494) - t520*t494);
+  const Pack t522 = k13*t493 - 0.099693100000000007*t504;
+  const Pack t523 = t501*c_left_wrist_3 - t498*t490 + (t500*s_left_wrist_3 + t505*t495) + (t520 + qd_5*k1)*t497;
+  const Pack t524 = tau_4 - (t517*t493 - t518*t506 - t522*t489 + t523*s_left_wrist_2 + t521*c_left_wrist_2);
+  const Pack t525 = qd_4*t493;
+  const Pack t526 = t513 + (t514*t489 + t18*t484 - t42*t525 + (t515*t25 + t516*t38)) + t24*t524;
+  const Pack t527 = (-t491 - qd_5*k3)*t497;
+  const Pack t528 = t492*t518 - t514*t493 + t43*t525 - t527 + (t20*t484 - t515*t18 + t516*t37) + t524*t17;
+  const Pack t529 = s_left_wrist_1*t526 + t528*c_left_wrist_1;
+  const Pack t530 = -t465*0.12631826575999999 + 0.051978537660000004*t475;
+  const Pack t531 = tau_3 - (tau_4 + t480*t481 + t465*t488 - t477*t530 - t28*t484 + t29*t515 + t529*k2);
+  const Pack t532 = t492*k0 + k8*t489 + 0.099693100000000007*t483;
+  const Pack t533 = t527*k7 - t104*t525 + (t515*t38 + t102*t516) + (t514*t506 - t517*t492 - t37*t484 + t532*t489)
+      + t523*c_left_wrist_2 - t521*s_left_wrist_2 + t101*t524;
+  const Pack t534 = t477*0.64748680000000003;
+  const Pack t535 = t492*t522 + t504*t518 - t108*t525 + (t104*t516 + t42*t515) + (t484*t43 - t514*t483 - t532*t493)
+      - (t502 + (tau_5 + t509) + t510) + t513*k7 + t524*t103;
+  const Pack t536 = t481*qd_3;
+  const Pack t537 = t465*qd_3;
+  const Pack t538 = t476*t477 + (t474*t534 - (t488*t475 + t480*t487)) + t533*c_left_wrist_1 - s_left_wrist_1*t535
+      + t478*t90 - t537*t110 + (t113*t479 - t89*t536) + t531*t112;
+  const Pack t539 = -t467*1.2132016000000001;
+  const Pack t540 = t486*1.2132016000000001;
+  const Pack t541 = t464*0.10661682782000001 + (t467*k11 + t470*(k35*s_left_shoulder_lift));
+  const Pack t542 = -t464*0.24466753376000006 + t467*0.10661682782000001;
+  const Pack t543 = t529 - t465*t534 + t89*t479 + t478*t73 - (t536*t72 + t537*t84) + t531*t67;
+  const Pack t544 = t90*t479 + (c_left_wrist_1*t526 + (t477*t534 - t480*t475) - t528*s_left_wrist_1) - t537*t87
+      + (t76*t478 - t536*t73) + t531*t69;
+  const Pack t545 = c_left_elbow*t543 + s_left_elbow*t544;
+  const Pack t546 = tau_2 - (tau_3 + t473*t539 - t464*t540 - t462*t542 - t68*t536 + t478*t70 + t545*k5);
+  const Pack t547 = t14*t484 - t518*t489 + t515*t12 + (t516*t48 - t525*t47) + t496*c_left_wrist_2 + t512*s_left_wrist_2
+      + t524*t7;
+  const Pack t548 = t110*t479 - t537*t115 + t478*t87 + (t475*t530 - t481*t534 - t465*t476 - k2*t547
+                                                        + (c_left_wrist_1*t535 + t533*s_left_wrist_1) - t536*t84)
+      + t531*t100;
+  const Pack t549 = qd_2*t471;
+  const Pack t550 = t462*1.2132016000000001;
+  const Pack t551 = t473*qd_2;
+  const Pack t552 = t464*qd_2;
+  const Pack t553 = t122*t463 + (c_left_elbow*t538 + (t539*t486 + t467*t540 - t471*t550 + t462*t541) - s_left_elbow*t548
+                                 + t121*t546) - t119*t552 - (t549*t145 + t146*t551);
+  const Pack t554 = t461*k34;
+  const Pack t555 = qd_1*0.65035120000000002;
+  const Pack t556 = t480*t465 + t547 - t64*t536 + t55*t479 + (t62*t478 - t51*t537) + t531*t34;
+  const Pack t557 = t119*t463 + (t467*t542 - (t473*t550 + t464*t541) - t556*k5 + (c_left_elbow*t548 + s_left_elbow*t538)
+                                 + t118*t546) - t143*t551 - (t124*t552 + t140*t549);
+  const Pack t558 = qd_1*k18;
+  const Pack t559 = -(t553*s_left_shoulder_lift - (t554*t466 + (t485*t555 + t461*t558)) + c_left_shoulder_lift*t557)
       + tau_1;
-  const Pack t699 = t698*t553;
-  const Pack t700 = -0.65035120000000002*t571;
-  const Pack t701 = t356*(t359*t555 + (c_left_shoulder_lift*t652 + t700*t575 - t669*s_left_shoulder_lift + t699*t502)
-                          + (t570*t572 + t670*t673) - t653*(t668*1.0));
-  const Pack t702 = t665 + t687;
-  const Pack t703 = t683 + t654;
-  const Pack t704 = t478*t649 + (t573*t582 + t681 + t702*t578 + (t659*t580 - t650*t703) - t661*t574);
-  const Pack t705 = -t703*s_left_shoulder_lift + c_left_shoulder_lift*t702;
-  const Pack t706 = -t705 + t672;
-  const Pack t707 = -t657*t478;
-  const Pack t708 = t548 + t707;
-  const Pack t709 = c_left_shoulder_lift*t659 + 0.15190000000000001*t708 - t661*s_left_shoulder_lift;
-  const Pack t710 = t663*t671;
-  const Pack t711 = -t709 + t710;
-  const Pack t712 = t703*t565 - t564*t702;
-  const Pack t713 = t566*t671;
-  const Pack t714 = -t712 + t713;
-  const Pack t715 = t548 + t707 - t662*t671;
-  const Pack t716 = t159*t322;
-  const Pack t717 = t716 + (t205*s_right_shoulder_lift - t208*c_right_shoulder_lift);
-  const Pack t718 = -0.65035120000000002*t211;
-  const Pack t719 = -t323*t307;
-  const Pack t720 = t719 + (c_right_shoulder_lift*t305 - t304*s_right_shoulder_lift);
-  const Pack t721 = t217*qd_7;
-  const Pack t722 = t324 + (c_right_shoulder_lift*t315 - t318*s_right_shoulder_lift);
-  const Pack t723 = t325*c_right_shoulder_lift - s_right_shoulder_lift*t321 - t323*t322;
-  const Pack t724 = t207 + t347;
-  const Pack t725 = t349 + t204;
-  const Pack t726 = t724*c_right_shoulder_lift - t725*s_right_shoulder_lift;
-  const Pack t727 = t716 - t726;
-  const Pack t728 = t159*t307;
-  const Pack t729 = -t120*t78;
-  const Pack t730 = t729 + t112;
-  const Pack t731 = 0.15190000000000001*t730 + t123*c_right_shoulder_lift - t118*s_right_shoulder_lift;
-  const Pack t732 = t728 - t731;
-  const Pack t733 = t729 + t112 - t159*t124;
-  const Pack t734 = t725*t201 - t724*t185;
-  const Pack t735 = t203 - t734;
-  const Pack t736 = t291*t228 + t351 + t724*t285 + (t123*t284 - t725*t299) - t298*t118 + t296*t78;
-  const Pack t737 = t726*0.15190000000000001 + (-t343*s_right_shoulder_lift + c_right_shoulder_lift*t333)*
-      c_right_shoulder_lift - s_right_shoulder_lift*(-t350*s_right_shoulder_lift + c_right_shoulder_lift*t348) + t719;
-  const Pack t738 = t98 + (s_right_elbow*t141 + t113 + t147*c_right_elbow);
-  const Pack t739 = c_right_elbow*t141 - s_right_elbow*t147 + t122;
-  const Pack t740 = s_right_shoulder_lift*t738 - (c_right_shoulder_lift*t739 + t730*0.15190000000000001) + t728;
-  const Pack t741 = c_right_shoulder_lift*(c_right_shoulder_lift*t153 + 0.15190000000000001*t739
-                                           - t150*s_right_shoulder_lift) + k20 + (0.15190000000000001*t731
-      - (t155*c_right_shoulder_lift - s_right_shoulder_lift*t156 + 0.15190000000000001*t738)*s_right_shoulder_lift)
-      - t307*t307*t158;
-  const Pack t742 = 0.15190000000000001*t734 - (t350*t201 - t348*t185)*s_right_shoulder_lift
-      + c_right_shoulder_lift*(t343*t201 - t333*t185) + t308;
-  const Pack t743 = t736*0.15190000000000001 - t352*s_right_shoulder_lift
-      + (t217*(t328*1.0) + (qd_0*t234*t718 - qd_7*t346) + c_right_shoulder_lift*t344) + t354*t307 - t311*t741
-      + t327*t737 + (t740*t2 + t312*t742);
-  const Pack t744 = k19 + t401*s_left_elbow + t400*c_left_elbow - t408*t397 - t398*t409 - t410;
-  const Pack t745 = t401*c_left_elbow - s_left_elbow*t400 - t396*t397 - t398*t392 - t405;
-  const Pack t746 = t566*t553;
-  const Pack t747 = t569*t565 - (t744*t565 - t745*t564) - t564*t568 - t746*t566;
-  const Pack t748 = -t486*t397;
-  const Pack t749 = -t462*t398 + (-t478 + t560);
-  const Pack t750 = t666*t564 + (t748 + t749) - t655*t565 + t713;
-  const Pack t751 = -t746*t663;
-  const Pack t752 = t751 + (t656*t565 - (c_left_shoulder_lift*t563 + (t748 + t749)*0.15190000000000001
-                                         - t562*s_left_shoulder_lift) - t667*t564);
-  const Pack t753 = t417*t565 - (t414*t564 + (-s_left_shoulder_lift*t744 + t745*c_left_shoulder_lift)) + t567;
-  const Pack t754 = qd_1*k12 + (-0.65035120000000002*t356 + c_left_shoulder_pan*k29)*qd_0;
-  const Pack t755 = t669*t565 + (t754*t571 - (qd_1*t692 + t700*t576)
-                                 - (t647 + (t745*t578 - t650*t744 + t580*t563 - t562*t574) + t403*t649)) - t652*t564
-      + t699*t566 + t572*t747 + t359*t753 + (t670*t750 - t752*t653);
-  const Pack t756 = t658 + (c_left_elbow*t536 - s_left_elbow*t540);
-  const Pack t757 = t660 + (c_left_elbow*t540 + (s_left_elbow*t536 + t549));
-  const Pack t758 = t710 + (t757*s_left_shoulder_lift - (t708*0.15190000000000001 + c_left_shoulder_lift*t756));
-  const Pack t759 = k20 - s_left_shoulder_lift*(c_left_shoulder_lift*t547 - t551*s_left_shoulder_lift
-                                                + 0.15190000000000001*t757) + (c_left_shoulder_lift*
-      (c_left_shoulder_lift*t533 - t542*s_left_shoulder_lift + 0.15190000000000001*t756) + t709*0.15190000000000001)
-      - t553*(t663*t663);
-  const Pack t760 = t664 + (c_left_shoulder_lift*(c_left_shoulder_lift*t695 - s_left_shoulder_lift*t694)
-                            - s_left_shoulder_lift*(c_left_shoulder_lift*t690 - s_left_shoulder_lift*t686)
-                            + 0.15190000000000001*t705);
-  const Pack t761 = c_left_shoulder_lift*(t565*t694 - t695*t564) + 0.15190000000000001*t712
-      - (-t690*t564 + t565*t686)*s_left_shoulder_lift + t751;
-  const Pack t762 = 0.15190000000000001*t704 - t691*s_left_shoulder_lift
-      + (c_left_shoulder_lift*t696 - (t358*t700 + qd_1*t697 + t754*1.0*t575)) + t699*t663 - t653*t759 + t670*t758
-      + (t359*t760 + t572*t761);
-  const Pack t763 = c_right_shoulder_pan*t355 - t701 - c_left_shoulder_pan*t755
-      + ((qd_1*t693 - t700*t571 - t704 - t699*t662 + t359*t706 + t715*t670 + (t572*(t714*1.0) - t653*(t711*1.0)))*t357
-         - (t217*t718 - s_right_shoulder_lift*t303 + c_right_shoulder_lift*t320 + t354*t322 + t717*t2 + t720*1.0*t721
-            + (t722*t312 + t723*t327))*t0 + ((qd_7*t345 - t211*t718 - t736 - t354*t124 + t327*t727 + t733*t2
-                                              + (1.0*t732*t721 - t735*1.0*(qd_7*t211)))*t234
-                                             + (s_right_shoulder_pan*t743 - t762*s_left_shoulder_pan)));
-  const Pack t764 = t733*t234 - t225*t732 - (t0*t727 + t735*t212);
-  const Pack t765 = t717*t234 - t723*t0 - (t212*t722 + t720*t225);
-  const Pack t766 = t673*t357 - t555*t356 - (c_left_shoulder_pan*t570 + s_left_shoulder_pan*t668);
-  const Pack t767 = t715*t357 - s_left_shoulder_pan*t711 - (t356*t706 + c_left_shoulder_pan*t714);
-  const Pack t768 = tau_0 - 9.8100000000000005*(c_right_shoulder_pan*t764 + t765*s_right_shoulder_pan
-                                                - (s_left_shoulder_pan*t766 + c_left_shoulder_pan*t767)) - t763;
-  const Pack t769 = k30 - t356*t766 + c_right_shoulder_pan*(t234*t210 - t309*t225 - (t326*t0 + t212*t319))
-      + (t767*t357 - c_left_shoulder_pan*(t357*t750 - c_left_shoulder_pan*t747
-                                          - (t752*s_left_shoulder_pan + t356*t753)))
-      + (t764*t234 - s_left_shoulder_pan*(t357*t758 - t356*t760 - (c_left_shoulder_pan*t761 + s_left_shoulder_pan*t759))
-         + ((t740*t234 - t212*t742 - (t0*t737 + t741*t225))*s_right_shoulder_pan - t765*t0));
-  const Pack t770 = t768*(1.0/t769);
-  const Pack t771 = t770*t357 + (t670 - c_left_shoulder_pan*9.8100000000000005);
-  const Pack t772 = -c_left_shoulder_pan*t770 + t572;
-  const Pack t773 = t359 - s_left_shoulder_pan*9.8100000000000005 - t356*t770;
-  const Pack t774 = -t653 - s_left_shoulder_pan*t770;
-  const Pack t775 = (t771*t662 + t698 - t774*t663 - (t772*t566 + t773*t502))*t553;
-  const Pack t776 = t772*t565 - (t650 + t773*s_left_shoulder_lift);
-  const Pack t777 = t775*c_left_shoulder_lift - (t574 + t774*s_left_shoulder_lift);
-  const Pack t778 = -t771 + t774*0.15190000000000001;
-  const Pack t779 = t774*c_left_shoulder_lift + t580 + t775*s_left_shoulder_lift;
-  const Pack t780 = t578 - t772*t564 + c_left_shoulder_lift*t773;
-  const Pack t781 = t404*(t648 + t772*t403 - t478*t778 - t776*t410 - t405*t780 - t777*t483 - t491*t779);
-  const Pack t782 = -t772 + t781;
-  const Pack t783 = t777*s_left_elbow + t640 + c_left_elbow*t779;
-  const Pack t784 = s_left_elbow*t776 + t642 + c_left_elbow*t780 - t782*t398;
-  const Pack t785 = t777*c_left_elbow - t643 - s_left_elbow*t779;
-  const Pack t786 = c_left_elbow*t776 - (s_left_elbow*t780 + t641) - t782*t397;
-  const Pack t787 = t777*0.24360000000000001 + t778;
-  const Pack t788 = (t637 - t447*t787 - t454*t783 - t785*t450 - t782*t380 - t784*t382 - t786*t389)*t381;
-  const Pack t789 = t782 + t788;
-  const Pack t790 = t784*c_left_wrist_1 + t590 + t786*s_left_wrist_1 - t789*t375;
-  const Pack t791 = t785*c_left_wrist_1 - (s_left_wrist_1*t783 + t597);
-  const Pack t792 = t785*s_left_wrist_1 + t596 + c_left_wrist_1*t783;
-  const Pack t793 = t785*0.2132 + t787;
-  const Pack t794 = t367*(t626 - t418*t793 - t425*t791 - t420*t792 - t366*t789 - t363*t790
-                          + t360*(c_left_wrist_1*t786 - t599 - t784*s_left_wrist_1 - t376*t789));
-  const Pack t795 = (t794 + t789)*c_left_wrist_2 - (t792*s_left_wrist_2 + qd_5*t609);
-  const Pack t796 = (t795*0.0020659735649999999 + (t791*k31 + t622
-                                                   + 0.024205900000000002*(qd_5*t615 + t793*s_left_wrist_2 - t424*t791
-      + t790*c_left_wrist_2)))*k32;
-  const Pack t797 = s_right_shoulder_pan*9.8100000000000005 + t327 - t0*t770;
-  const Pack t798 = t770*t234 + (t2 + c_right_shoulder_pan*9.8100000000000005);
-  const Pack t799 = t312 - t212*t770;
-  const Pack t800 = -t311 - t770*t225;
-  const Pack t801 = (t353 - t797*t322 - t800*t307 + (t798*t124 - t202*t799))*t158;
-  const Pack t802 = t201*t799 - t299 - s_right_shoulder_lift*t797;
-  const Pack t803 = t285 - t185*t799 + c_right_shoulder_lift*t797;
-  const Pack t804 = t801*s_right_shoulder_lift + (c_right_shoulder_lift*t800 + t284);
-  const Pack t805 = -t798 + 0.15190000000000001*t800;
-  const Pack t806 = c_right_shoulder_lift*t801 - (t298 + s_right_shoulder_lift*t800);
-  const Pack t807 = t96*(t95*t799 + t295 - t805*t78 - (t194*t802 + t803*t176) - t804*t121 - t79*t806);
-  const Pack t808 = t806*c_right_elbow - (s_right_elbow*t804 + t282);
-  const Pack t809 = c_right_elbow*t804 + t273 + s_right_elbow*t806;
-  const Pack t810 = -t799 + t807;
-  const Pack t811 = t806*0.24360000000000001 + t805;
-  const Pack t812 = t271 + t803*c_right_elbow + t802*s_right_elbow - t810*t3;
-  const Pack t813 = t802*c_right_elbow - t272 - t803*s_right_elbow - t810*t56;
-  const Pack t814 = (t280 - t22*t811 - t38*t808 - t67*t809 - t810*t46 - t44*t812 - t62*t813)*t47;
-  const Pack t815 = t810 + t814;
-  const Pack t816 = s_right_wrist_1*t813 + t267 + c_right_wrist_1*t812 - t815*t15;
-  const Pack t817 = c_right_wrist_1*t808 - (s_right_wrist_1*t809 + t265);
-  const Pack t818 = s_right_wrist_1*t808 + t263 + c_right_wrist_1*t809;
-  const Pack t819 = t808*0.2132 + t811;
-  const Pack t820 = (t261 - t819*t10 - t817*t24 - t31*t818 - t6*t815 - t17*t816
-                     + (c_right_wrist_1*t813 - (s_right_wrist_1*t812 + t264) - t815*t13)*t8)*t7;
-  const Pack t821 = c_right_wrist_2*(t815 + t820) - (s_right_wrist_2*t818 + t232*qd_11);
-  const Pack t822 = (t817*k31 + t255 + 0.024205900000000002*
-                     (t819*s_right_wrist_2 + t249*qd_11 - t817*t23 + c_right_wrist_2*t816)
-                     + t821*0.0020659735649999999)*k32;
-  store(qdd + 0 * stride, t770);  // waist
-  store(qdd + 1 * stride, t775);  // left_shoulder_pan
-  store(qdd + 2 * stride, t781);  // left_shoulder_lift
-  store(qdd + 3 * stride, t788);  // left_elbow
-  store(qdd + 4 * stride, t794);  // left_wrist_1
-  store(qdd + 5 * stride, t796);  // left_wrist_2
-  store(qdd + 6 * stride, k33*(-t795*k27 + tau_6));  // left_wrist_3
-  store(qdd + 7 * stride, t801);  // right_shoulder_pan
-  store(qdd + 8 * stride, t807);  // right_shoulder_lift
-  store(qdd + 9 * stride, t814);  // right_elbow
-  store(qdd + 10 * stride, t820);  // right_wrist_1
-  store(qdd + 11 * stride, t822);  // right_wrist_2
-  store(qdd + 12 * stride, (-t821*k17 + tau_12)*k34);  // right_wrist_3
+  const Pack t560 = (t462*t550 - t467*t539 + c_left_elbow*t544 - s_left_elbow*t543 + t136*t546 - t551*t158 + t463*t145
+                     - (t140*t552 + t549*t157))*c_left_shoulder_lift;
+  const Pack t561 = t560 - (t545 - t464*t550 + t142*t546 - t143*t552 - t549*t158 + (t146*t463 - t551*t159))*
+      s_left_shoulder_lift;
+  const Pack t562 = qd_1*t461;
+  const Pack t563 = qd_1*t469;
+  const Pack t564 = qd_1*t466;
+  const Pack t565 = qd_1*t485;
+  const Pack t566 = -0.65035120000000002*t461;
+  const Pack t567 = t464*t539 + t556 + t83*t546 - t549*t148 - t551*t149 + (t98*t463 - t552*t94);
+  const Pack t568 = c_left_shoulder_pan*(t154*t559 + (t561 + t566*t466) + t562*t165 + (t342*t563 + t345*t565)
+                                         - t155*1.0*t564) - s_left_shoulder_pan*(qd_1*t555 - t566*t461 - t567
+      + t559*t129 - t564*t133 + t562*(t167*1.0) + (t344*t563 + t342*t565));
+  const Pack t569 = (k27*qd_0 - t351*0.65035120000000002)*c_right_shoulder_pan + qd_7*k16;
+  const Pack t570 = t328*t314;
+  const Pack t571 = -1.0*(k26*t334 - k26*t333 - t328*t570);
+  const Pack t572 = k26*t340 - k26*t329 - t336*t570;
+  const Pack t573 = t434*k26 + (t356*t569 - t438*t455 - t348*0.65035120000000002*t352 - (tau_8 - t426*t332 - t331*t355))
+      + t452*t570 + t335*t454 + t435*t330 + (t571*t459 + t453*(t572*1.0));
+  const Pack t574 = t336*t314;
+  const Pack t575 = k34 - (t307 - t312*s_right_shoulder_lift)*s_right_shoulder_lift
+      + c_right_shoulder_lift*(c_right_shoulder_lift*t309 - t311) - (t337 + t338)*k26 - t336*t574;
+  const Pack t576 = -1.0*t575;
+  const Pack t577 = k26*t457 - (t359*t569 + qd_7*t439 + t351*t327*t437)
+      + (c_right_shoulder_lift*t449 - s_right_shoulder_lift*t451) + t452*t574 + t341*t454 - t576*t453
+      + (t572*t456 + t339*t435);
+  const Pack t578 = t128*t156;
+  const Pack t579 = k12*t151 - t166*k12 - t578*t127;
+  const Pack t580 = qd_1*k16 + c_left_shoulder_pan*(-0.65035120000000002*t468 + k37*qd_0);
+  const Pack t581 = (t164*k12 - t163*k12 - t156*t578)*1.0;
+  const Pack t582 = t559*t578 + (t461*t580 - (qd_1*t554 + t566*t469) - (tau_2 - t549*t161 - t162*t551) + k12*t561)
+      + t165*t565 + t167*t563 + (t562*t581 - t579*1.0*t564);
+  const Pack t583 = t128*t127;
+  const Pack t584 = c_left_shoulder_lift*(-t125 + t122*c_left_shoulder_lift) + k34
+      - (t120 - t124*s_left_shoulder_lift)*s_left_shoulder_lift - (t132 + t130)*k12 - t127*t583;
+  const Pack t585 = t584*1.0;
+  const Pack t586 = c_left_shoulder_lift*t553 - (t580*t466 + qd_1*t558 + t566*t485)
+      + (t567*k12 - s_left_shoulder_lift*t557) + t559*t583 + t565*t155 - t564*t585 + (t579*t562 + t563*t133);
+  const Pack t587 = tau_0 - 9.8100000000000005*t347 - (c_right_shoulder_pan*t573 + s_right_shoulder_pan*t577
+                                                       - (c_left_shoulder_pan*t582 + t586*s_left_shoulder_pan)
+                                                       - (k19*t460 + t568*k28));
+  const Pack t588 = -(-t339*s_right_shoulder_pan + t341*c_right_shoulder_pan)*t327
+      + c_right_shoulder_pan*((-s_right_shoulder_pan*t330 + c_right_shoulder_pan*t335)*1.0);
+  const Pack t589 = (t326*c_right_shoulder_pan - s_right_shoulder_pan*t316)*c_right_shoulder_pan
+      - s_right_shoulder_pan*(-t319*s_right_shoulder_pan + c_right_shoulder_pan*t316);
+  const Pack t590 = -c_left_shoulder_pan*((c_left_shoulder_pan*t165 - s_left_shoulder_pan*t167)*1.0)
+      - s_left_shoulder_pan*(c_left_shoulder_pan*t155 - s_left_shoulder_pan*t133);
+  const Pack t591 = -s_left_shoulder_pan*(c_left_shoulder_pan*t342 - s_left_shoulder_pan*t344)
+      + c_left_shoulder_pan*(c_left_shoulder_pan*t345 - t342*s_left_shoulder_pan);
+  const Pack t592 = (-t572*t327 - c_right_shoulder_pan*t571)*c_right_shoulder_pan
+      - s_left_shoulder_pan*(-c_left_shoulder_pan*t579 - s_left_shoulder_pan*t585) - k19*t588 - k19*(-k19*t589 + t588)
+      + ((-t576*s_right_shoulder_pan - t572*t320)*s_right_shoulder_pan + k38
+         - c_left_shoulder_pan*(-c_left_shoulder_pan*t581 - t579*s_left_shoulder_pan) - t590*k28
+         - (-k28*t591 + t590)*k28);
+  const Pack t593 = 1.0/t592;
+  const Pack t594 = t587*t593;
+  const Pack t595 = t587*k28*t593;
+  const Pack t596 = t565 - s_left_shoulder_pan*9.8100000000000005 - c_left_shoulder_pan*t595;
+  const Pack t597 = s_left_shoulder_pan*t595 + (t563 - c_left_shoulder_pan*9.8100000000000005);
+  const Pack t598 = -t564 - s_left_shoulder_pan*t594;
+  const Pack t599 = t562 - c_left_shoulder_pan*t594;
+  const Pack t600 = t128*(t559 - t153*t596 - t156*t599 - (t597*t99 + t598*t127));
+  const Pack t601 = c_left_shoulder_lift*t600 - (t552 + t598*s_left_shoulder_lift);
+  const Pack t602 = t600*s_left_shoulder_lift + (t463 + t598*c_left_shoulder_lift);
+  const Pack t603 = k12*t599 + t596;
+  const Pack t604 = -t551 - t603*s_left_shoulder_lift;
+  const Pack t605 = t597 - t598*k12;
+  const Pack t606 = -t549 + c_left_shoulder_lift*t603;
+  const Pack t607 = (t81*t599 + t546 + t66*t605 - t141*t604 - t135*t606 - t601*t93 - t602*t97)*t82;
+  const Pack t608 = -k5*t601 - t605;
+  const Pack t609 = c_left_elbow*t601 - t537 - s_left_elbow*t602;
+  const Pack t610 = s_left_elbow*t601 + t479 + t602*c_left_elbow;
+  const Pack t611 = -t599 + t607;
+  const Pack t612 = t604 + t611*k5;
+  const Pack t613 = c_left_elbow*t606 + t478 + s_left_elbow*t612;
+  const Pack t614 = c_left_elbow*t612 - (t536 + s_left_elbow*t606);
+  const Pack t615 = (t531 - t16*t608 - t609*t46 - t610*t54 - t611*t32 - t613*t61 - t614*t63)*t33;
+  const Pack t616 = t609*c_left_wrist_1 - t525 - t610*s_left_wrist_1;
+  const Pack t617 = t611 + t615;
+  const Pack t618 = t614 + k2*t617;
+  const Pack t619 = t613*c_left_wrist_1 + t515 + t618*s_left_wrist_1;
+  const Pack t620 = t609*s_left_wrist_1 + t516 + t610*c_left_wrist_1;
+  const Pack t621 = -t609*k2 + t608;
+  const Pack t622 = (t524 - t621*t2 - (t616*t41 + t620*t36) - t5*t617
+                     - (t618*c_left_wrist_1 - (t613*s_left_wrist_1 + t484))*t13 - t11*t619)*t6;
+  const Pack t623 = (t622 + t617)*c_left_wrist_2 - (qd_5*t494 + t620*s_left_wrist_2);
+  const Pack t624 = (t511 + t616*k39 + 0.024205900000000002*
+                     (t621*s_left_wrist_2 + qd_5*t505 + (t616*k7 + t619)*c_left_wrist_2) + 0.0020659735649999999*t623)*
+      k40;
+  const Pack t625 = -t458 - t594*t327;
+  const Pack t626 = t587*k19*t593;
+  const Pack t627 = s_right_shoulder_pan*t626 + (t435 + c_right_shoulder_pan*9.8100000000000005);
+  const Pack t628 = -t320*t594 + t456;
+  const Pack t629 = s_right_shoulder_pan*9.8100000000000005 + t454 - c_right_shoulder_pan*t626;
+  const Pack t630 = t314*(t452 - t336*t625 - t271*t629 - (t286*t627 + t628*t328));
+  const Pack t631 = t630*c_right_shoulder_lift - (s_right_shoulder_lift*t625 + t350);
+  const Pack t632 = t629 + t628*k26;
+  const Pack t633 = c_right_shoulder_lift*t632 - t355;
+  const Pack t634 = -s_right_shoulder_lift*t632 - t426;
+  const Pack t635 = -k26*t625 + t627;
+  const Pack t636 = c_right_shoulder_lift*t625 + t432 + t630*s_right_shoulder_lift;
+  const Pack t637 = t211*(t628*t210 + t431 + t227*t635 - t633*t232 - t209*t634 - t266*t631 - t636*t259);
+  const Pack t638 = s_right_elbow*t631 + t423 + t636*c_right_elbow;
+  const Pack t639 = -t635 - k20*t631;
+  const Pack t640 = -t628 + t637;
+  const Pack t641 = t634 + k20*t640;
+  const Pack t642 = c_right_elbow*t641 - (t412 + t633*s_right_elbow);
+  const Pack t643 = s_right_elbow*t641 + (t633*c_right_elbow + t422);
+  const Pack t644 = c_right_elbow*t631 - t413 - t636*s_right_elbow;
+  const Pack t645 = (t421 - t220*t639 - t245*t638 - t254*t644 - t640*t193 - t192*t642 - t188*t643)*t194;
+  const Pack t646 = t645 + t640;
+  const Pack t647 = t646*k21 + t642;
+  const Pack t648 = c_right_wrist_1*t638 + t409 + s_right_wrist_1*t644;
+  const Pack t649 = t639 - k21*t644;
+  const Pack t650 = c_right_wrist_1*t644 - t367 - s_right_wrist_1*t638;
+  const Pack t651 = c_right_wrist_1*t643 + t374 + s_right_wrist_1*t647;
+  const Pack t652 = (t406 - t649*t214 - t240*t648 - t650*t236 - t646*t173
+                     - t177*(c_right_wrist_1*t647 - (t407 + s_right_wrist_1*t643)) - t651*t170)*t174;
+  const Pack t653 = c_right_wrist_2*(t652 + t646) - (s_right_wrist_2*t648 + t380*qd_11);
+  const Pack t654 = k40*(t399 + t650*k39 + 0.024205900000000002*
+                         (t649*s_right_wrist_2 + t388*qd_11 + c_right_wrist_2*(t651 + t650*k24))
+                         + t653*0.0020659735649999999);
+  store(qdd + 0 * stride, t594);  // waist
+  store(qdd + 1 * stride, t600);  // left_shoulder_pan
+  store(qdd + 2 * stride, t607);  // left_shoulder_lift
+  store(qdd + 3 * stride, t615);  // left_elbow
+  store(qdd + 4 * stride, t622);  // left_wrist_1
+  store(qdd + 5 * stride, t624);  // left_wrist_2
+  store(qdd + 6 * stride, k41*(tau_6 - t623*k36));  // left_wrist_3
+  store(qdd + 7 * stride, t630);  // right_shoulder_pan
+  store(qdd + 8 * stride, t637);  // right_shoulder_lift
+  store(qdd + 9 * stride, t645);  // right_elbow
+  store(qdd + 10 * stride, t652);  // right_wrist_1
+  store(qdd + 11 * stride, t654);  // right_wrist_2
+  store(qdd + 12 * stride, (tau_12 - t653*k31)*k42);  // right_wrist_3
 }
 }  // namespace block
 

@@ -108,9 +108,8 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   constexpr double k84 = 6.3518455080000003;  // from gravity.z, left_wrist_1.origin.x, left_wrist_3.mass
   constexpr double k85 = -0.97798931100000008;  // from gravity.z, left_wrist_1.com.y, left_wrist_1.mass
   constexpr double k86 = -6.3799452720000005;  // from gravity.z, left_forearm.com.z, left_forearm.mass
-  constexpr double k87 = -2.2204460492503131e-16;  // from right_shoulder_pan.origin.y, left_wrist_3.mass, ...
-  constexpr double k88 = 0.085349999999999995;  // left_wrist_3.origin.z
-  constexpr double k89 = 0.081900000000000001;  // tool.z
+  constexpr double k87 = 0.085349999999999995;  // left_wrist_3.origin.z
+  constexpr double k88 = 0.081900000000000001;  // tool.z
   const auto sc = sin_cos({q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9], q[10], q[11], q[12]});
   const double s_waist = sc.s[0], c_waist = sc.c[0];
   const double s_left_shoulder_pan = sc.s[1], c_left_shoulder_pan = sc.c[1];
@@ -483,10 +482,10 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   const double t345 = c_left_wrist_1*t342 + s_left_wrist_1*t343;
   const double t346 = c_left_elbow*t344 + s_left_elbow*t345;
   const double t347 = -t346*s_left_shoulder_lift + (c_left_elbow*t345 - s_left_elbow*t344)*c_left_shoulder_lift;
-  const double t348 = m_ext[2] - t340*k88;
-  const double t349 = k89*f_ext[1] - m_ext[0];
-  const double t350 = f_ext[0]*k89 + m_ext[1];
-  const double t351 = f_ext[2]*k88 + c_left_wrist_3*t349 + t350*s_left_wrist_3;
+  const double t348 = m_ext[2] - t340*k87;
+  const double t349 = k88*f_ext[1] - m_ext[0];
+  const double t350 = f_ext[0]*k88 + m_ext[1];
+  const double t351 = f_ext[2]*k87 + c_left_wrist_3*t349 + t350*s_left_wrist_3;
   const double t352 = t348*s_left_wrist_2 + (c_left_wrist_2*t351 + k63*t343);
   const double t353 = t349*s_left_wrist_3 - t350*c_left_wrist_3;
   const double t354 = t353 + k63*t342;
@@ -638,7 +637,7 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
   G[10] = t316[1];  // right_wrist_1
   G[11] = -t317[1];  // right_wrist_2
   G[12] = 0.0;  // right_wrist_3
-  F[0] = -(t331[0] + k87*t318 - t331[1] + t339[0] + t339[1]) - t362;  // waist
+  F[0] = -(t331[0] - t331[1] + t339[0] + t339[1]) - t362;  // waist
   F[1] = (-t337[0] - t357)*c_left_shoulder_lift + k51*t319[0]
       + s_left_shoulder_lift*(t338[0] + t358);  // left_shoulder_pan
   F[2] = -(t359 + t361) - t330[0];  // left_shoulder_lift

@@ -293,14 +293,13 @@ void update_params(Params& p) noexcept {
   constexpr double k14 = 2.472;  // M2 + M1
   constexpr double k15 = 0.074999999999999997;  // 0.5*L3*(A2 + A2)
   constexpr double k16 = 0.074999999999999997;  // (0.5*L3 + 0.5*L3)*A2
-  constexpr double k17 = -3.5874828407218894e-07;  // KYZ*0.5*L3
-  constexpr double k18 = 3.7705964050281082e-08;  // KXZ*0.5*L3
+  constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
+  constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
   constexpr double k20 = -8.6572479374886284e-13;  // KXZ*KYZ
-  constexpr double k21 = 8.2368212047833584e-12;  // KYZ*KYZ
-  constexpr double k22 = 9.0991342397509721e-14;  // KXZ*KXZ
-  constexpr double k23 = 0.037499999999999999;  // 0.3*0.5*L3
-  constexpr double k24 = 0.037499999999999999;  // 0.5*L3*0.3
+  constexpr double k21 = 9.0991342397509721e-14;  // KXZ*KXZ
+  constexpr double k22 = 8.2368212047833584e-12;  // KYZ*KYZ
+  constexpr double k23 = 0.59999999999999998;  // A2 + A2
   const double t0 = 0.089999999999999997*p.M3;
   const double t1 = t0 + k0;
   const double t2 = 0.015625*p.M3;
@@ -311,7 +310,8 @@ void update_params(Params& p) noexcept {
   const double t7 = k10 + k_A2*p.M3;
   const double t8 = 1.0/(p.M3 + k14);
   const double t9 = 1.0/t5;
-  const double t10 = t9*p.M3;
+  const double t10 = t6*t9;
+  const double t11 = -t10*t5 + t6;
   p.d[0] = t1;  // 0.09*M3 - JXX + JYY + 0.0225*M2
   p.d[1] = t3;  // 0.015625*M3 - KXX + KYY
   p.d[2] = -p.M3*k2;  // -M3*0.5*L3*A2
@@ -333,17 +333,19 @@ void update_params(Params& p) noexcept {
   p.d[18] = p.M3*k15;  // M3*0.5*L3*(A2 + A2)
   p.d[19] = p.M3*k16;  // M3*(0.5*L3 + 0.5*L3)*A2
   p.d[20] = t9;  // 1/(KZZ + 0.015625*M3)
-  p.d[21] = t6*t6*t9;  // M3*0.5*L3*M3*0.5*L3/(KZZ + 0.015625*M3)
-  p.d[22] = -t10*k17;  // -1/(KZZ + 0.015625*M3)*M3*KYZ*0.5*L3
-  p.d[23] = -t10*k18;  // -1/(KZZ + 0.015625*M3)*M3*KXZ*0.5*L3
-  p.d[24] = -k_KXY - t9*k20;  // -KXY - 1/(KZZ + 0.015625*M3)*KXZ*KYZ
-  p.d[25] = k21*t9;  // KYZ*KYZ/(KZZ + 0.015625*M3)
-  p.d[26] = -k22*t9 - t3;  // -KXZ*KXZ/(KZZ + 0.015625*M3) - (0.015625*M3 - KXX + KYY)
-  p.d[27] = p.M3*k23;  // M3*0.3*0.5*L3
-  p.d[28] = -t1;  // -(0.09*M3 - JXX + JYY + 0.0225*M2)
-  p.d[29] = k24*p.M3;  // 0.5*L3*0.3*M3
-  p.d[30] = -p.M3*k23;  // -M3*0.3*0.5*L3
-  p.d[31] = -t7;  // -(0.5*L2*M2 + A2*M3)
+  p.d[21] = t10;  // M3*0.5*L3/(KZZ + 0.015625*M3)
+  p.d[22] = t11;  // -M3*0.5*L3/(KZZ + 0.015625*M3)*(KZZ + 0.015625*M3) + M3*0.5*L3
+  p.d[23] = t10*t6;  // M3*0.5*L3/(KZZ + 0.015625*M3)*M3*0.5*L3
+  p.d[24] = -t11;  // -(-M3*0.5*L3/(KZZ + 0.015625*M3)*(KZZ + 0.015625*M3) + M3*0.5*L3)
+  p.d[25] = -t10*k_KYZ;  // -M3*0.5*L3/(KZZ + 0.015625*M3)*KYZ
+  p.d[26] = -t10*k_KXZ;  // -M3*0.5*L3/(KZZ + 0.015625*M3)*KXZ
+  p.d[27] = -k_KXY - t9*k20;  // -KXY - 1/(KZZ + 0.015625*M3)*KXZ*KYZ
+  p.d[28] = -k21*t9 - t3;  // -KXZ*KXZ/(KZZ + 0.015625*M3) - (0.015625*M3 - KXX + KYY)
+  p.d[29] = -t1;  // -(0.09*M3 - JXX + JYY + 0.0225*M2)
+  p.d[30] = k22*t9;  // KYZ*KYZ/(KZZ + 0.015625*M3)
+  p.d[31] = -t6*k_A2;  // -M3*0.5*L3*A2
+  p.d[32] = k23*t6;  // (A2 + A2)*M3*0.5*L3
+  p.d[33] = -t7;  // -(0.5*L2*M2 + A2*M3)
 }
 
 }  // namespace report_rrr

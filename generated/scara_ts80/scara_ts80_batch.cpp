@@ -1455,19 +1455,20 @@ void centroidal_momentum(std::size_t n, const double* q, const double* qd, doubl
 namespace block {
 // forward_dynamics() on the kLanes states at the arrays' starts; rows `stride` apart.
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd, std::size_t stride) noexcept {
-  constexpr double k0 = 2.8373470833333334;  // from I3zz, I4zz, I2zz, I1zz, m2, m1, m3, m4
-  constexpr double k1 = 2.0109599999999999;  // l1*2*(l2/2*m2 + l2*(m3 + m4))
-  constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
-  constexpr double k3 = 0.79756041666666699;  // I3zz + I4zz + I2zz + 0.0361*m2 + 0.1444*(m3 + m4)
-  constexpr double k4 = 1.0054799999999999;  // l1*(l2/2*m2 + l2*(m3 + m4))
-  constexpr double k5 = 1.5959999999999999;  // l1*(m3 + m4)
-  constexpr double k6 = 0.95000000000000018;  // l2/2*m2
-  constexpr double k7 = 3.7999999999999998;  // m3 + m4
+  constexpr double k0 = 0.99999999999999989;  // from I3zz, I2zz, m2, l2, m3, m4
+  constexpr double k1 = 3.7999999999999998;  // m3 + m4
   constexpr double k_l1 = 0.41999999999999998;  // l1
   constexpr double k_l2 = 0.38000000000000006;  // l2
-  constexpr double k10 = 1.0054799999999999;  // l2/2*l1*m2 + l1*(l2*(m3 + m4))
-  constexpr double k11 = 0.0020800000000000003;  // 0 + I4zz
-  constexpr double k12 = 0.26315789473684209;  // 1/(0 + 0 + m3 + m4)
+  constexpr double k4 = 3.0095021195263021;  // from I3zz, I2zz, m2, l2, m3, m4
+  constexpr double k5 = -3.4047480741459681;  // -7.20475 + m3 + m4
+  constexpr double k6 = 1.3694666666666664;  // I1zz + 0.0441*m1 + 0.1764*m2
+  constexpr double k7 = 0.17639999999999997;  // l1*l1
+  constexpr double k8 = 2.3940000000000001;  // l2/2*m2 + l2*(m3 + m4)
+  constexpr double k9 = 0.79548041666666691;  // I3zz + I2zz + 0.0361*m2 + 0 + l2*(l2*(m3 + m4))
+  constexpr double k10 = 1.2571019713977869;  // 1/(I3zz + I2zz + 0.0361*m2 + 0 + l2*(l2*(m3 + m4)))
+  constexpr double k11 = 0.26315789473684209;  // 1/(m3 + m4)
+  constexpr double k12 = 480.76923076923072;  // 1/(I4zz)
+  constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
   const Pack q_1 = load(q + 1 * stride);
   const Pack qd_0 = load(qd + 0 * stride);
   const Pack qd_1 = load(qd + 1 * stride);
@@ -1477,27 +1478,26 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
   const Pack tau_3 = load(tau + 3 * stride);
   const auto sc = sin_cos({q_1});
   const Pack s_j2 = sc.s[0], c_j2 = sc.c[0];
-  const Pack t0 = k0 + c_j2*k1;
-  const Pack t1 = 1.0/t0;
-  const Pack t2 = -t1*k_I4zz;
-  const Pack t3 = t1*(c_j2*k4 + k3);
-  const Pack t4 = t0*t3;
-  const Pack t5 = k3 - t4*t3;
-  const Pack t6 = 1.0/t5;
-  const Pack t7 = t6*(-k_I4zz - t2*t4);
-  const Pack t8 = qd_0*qd_0;
-  const Pack t9 = c_j2*t8;
-  const Pack t10 = qd_1 + qd_0;
-  const Pack t11 = t10*t10;
-  const Pack t12 = s_j2*t8;
-  const Pack t13 = -(-s_j2*k_l1*(t11*k6 - k5*t9 + k7*(k_l1*t9 + t11*k_l2)) + t12*k10) + tau_0;
-  const Pack t14 = tau_1 - k10*t12 - t13*t3;
-  const Pack t15 = (tau_3 - t2*t13 - t7*t14)*(1.0/(k11 - t0*t2*t2 - t7*t5*t7));
-  const Pack t16 = -t7*t15 + t14*t6;
-  store(qdd + 0 * stride, t1*t13 - t2*t15 - t16*t3);  // j1
-  store(qdd + 1 * stride, t16);  // j2
-  store(qdd + 2 * stride, (tau_2 + 37.277999999999999)*k12);  // j3
-  store(qdd + 3 * stride, t15);  // j4
+  const Pack t0 = k_l1*qd_0;
+  const Pack t1 = t0*c_j2;
+  const Pack t2 = qd_1 + qd_0;
+  const Pack t3 = t1 + t2*k_l2;
+  const Pack t4 = k1*t3;
+  const Pack t5 = t0*s_j2;
+  const Pack t6 = s_j2*k1;
+  const Pack t7 = t0*t6;
+  const Pack t8 = -(tau_3 + t7*t3 - t4*t5);
+  const Pack t9 = t2*0.95000000000000018;
+  const Pack t10 = t2*k_l2*t7 + t9*t5;
+  const Pack t11 = -(t8 + t10) + tau_1;
+  const Pack t12 = (tau_0 - (k0*t11 + (t8 + t10) + k_l1*(c_j2*(t11*k4 + (t2*t7 - qd_1*k5*t5))
+                                                         + s_j2*(qd_1*k1*t1 + t2*(-t9 - t4)))))*
+      (1.0/(k6 + (c_j2*k5*c_j2 + s_j2*t6)*k7));
+  const Pack t13 = (t11 - k9*t12 - (-qd_1*t5 + c_j2*k_l1*t12)*k8)*k10;
+  store(qdd + 0 * stride, t12);  // j1
+  store(qdd + 1 * stride, t13);  // j2
+  store(qdd + 2 * stride, (tau_2 + 37.277999999999999)*k11);  // j3
+  store(qdd + 3 * stride, k12*(tau_3 + k_I4zz*(t13 + t12)));  // j4
 }
 }  // namespace block
 

@@ -12,41 +12,41 @@ namespace scara_ts80 {
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
-  constexpr double k0 = 2.8373470833333334;  // from I3zz, I4zz, I2zz, I1zz, m2, m1, m3, m4
-  constexpr double k1 = 2.0109599999999999;  // l1*2*(l2/2*m2 + l2*(m3 + m4))
-  constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
-  constexpr double k3 = 0.79756041666666699;  // I3zz + I4zz + I2zz + 0.0361*m2 + 0.1444*(m3 + m4)
-  constexpr double k4 = 1.0054799999999999;  // l1*(l2/2*m2 + l2*(m3 + m4))
-  constexpr double k5 = 1.5959999999999999;  // l1*(m3 + m4)
-  constexpr double k6 = 0.95000000000000018;  // l2/2*m2
-  constexpr double k7 = 3.7999999999999998;  // m3 + m4
+  constexpr double k0 = 0.99999999999999989;  // from I3zz, I2zz, m2, l2, m3, m4
+  constexpr double k1 = 3.7999999999999998;  // m3 + m4
   constexpr double k_l1 = 0.41999999999999998;  // l1
   constexpr double k_l2 = 0.38000000000000006;  // l2
-  constexpr double k10 = 1.0054799999999999;  // l2/2*l1*m2 + l1*(l2*(m3 + m4))
-  constexpr double k11 = 0.0020800000000000003;  // 0 + I4zz
-  constexpr double k12 = 0.26315789473684209;  // 1/(0 + 0 + m3 + m4)
+  constexpr double k4 = 3.0095021195263021;  // from I3zz, I2zz, m2, l2, m3, m4
+  constexpr double k5 = -3.4047480741459681;  // -7.20475 + m3 + m4
+  constexpr double k6 = 1.3694666666666664;  // I1zz + 0.0441*m1 + 0.1764*m2
+  constexpr double k7 = 0.17639999999999997;  // l1*l1
+  constexpr double k8 = 2.3940000000000001;  // l2/2*m2 + l2*(m3 + m4)
+  constexpr double k9 = 0.79548041666666691;  // I3zz + I2zz + 0.0361*m2 + 0 + l2*(l2*(m3 + m4))
+  constexpr double k10 = 1.2571019713977869;  // 1/(I3zz + I2zz + 0.0361*m2 + 0 + l2*(l2*(m3 + m4)))
+  constexpr double k11 = 0.26315789473684209;  // 1/(m3 + m4)
+  constexpr double k12 = 480.76923076923072;  // 1/(I4zz)
+  constexpr double k_I4zz = 0.0020800000000000003;  // I4zz
   const auto [s_j2, c_j2] = sin_cos(q[1]);
-  const double t0 = k0 + c_j2*k1;
-  const double t1 = 1.0/t0;
-  const double t2 = -t1*k_I4zz;
-  const double t3 = t1*(c_j2*k4 + k3);
-  const double t4 = t0*t3;
-  const double t5 = k3 - t4*t3;
-  const double t6 = 1.0/t5;
-  const double t7 = t6*(-k_I4zz - t2*t4);
-  const double t8 = qd[0]*qd[0];
-  const double t9 = c_j2*t8;
-  const double t10 = qd[1] + qd[0];
-  const double t11 = t10*t10;
-  const double t12 = s_j2*t8;
-  const double t13 = -(-s_j2*k_l1*(t11*k6 - k5*t9 + k7*(k_l1*t9 + t11*k_l2)) + t12*k10) + tau[0];
-  const double t14 = tau[1] - k10*t12 - t13*t3;
-  const double t15 = (tau[3] - t2*t13 - t7*t14)*(1.0/(k11 - t0*t2*t2 - t7*t5*t7));
-  const double t16 = -t7*t15 + t14*t6;
-  qdd[0] = t1*t13 - t2*t15 - t16*t3;  // j1
-  qdd[1] = t16;  // j2
-  qdd[2] = (tau[2] + 37.277999999999999)*k12;  // j3
-  qdd[3] = t15;  // j4
+  const double t0 = k_l1*qd[0];
+  const double t1 = t0*c_j2;
+  const double t2 = qd[1] + qd[0];
+  const double t3 = t1 + t2*k_l2;
+  const double t4 = k1*t3;
+  const double t5 = t0*s_j2;
+  const double t6 = s_j2*k1;
+  const double t7 = t0*t6;
+  const double t8 = -(tau[3] + t7*t3 - t4*t5);
+  const double t9 = t2*0.95000000000000018;
+  const double t10 = t2*k_l2*t7 + t9*t5;
+  const double t11 = -(t8 + t10) + tau[1];
+  const double t12 = (tau[0] - (k0*t11 + (t8 + t10) + k_l1*(c_j2*(t11*k4 + (t2*t7 - qd[1]*k5*t5))
+                                                            + s_j2*(qd[1]*k1*t1 + t2*(-t9 - t4)))))*
+      (1.0/(k6 + (c_j2*k5*c_j2 + s_j2*t6)*k7));
+  const double t13 = (t11 - k9*t12 - (-qd[1]*t5 + c_j2*k_l1*t12)*k8)*k10;
+  qdd[0] = t12;  // j1
+  qdd[1] = t13;  // j2
+  qdd[2] = (tau[2] + 37.277999999999999)*k11;  // j3
+  qdd[3] = k12*(tau[3] + k_I4zz*(t13 + t12));  // j4
 }
 
 // qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <unordered_map>
 
 #include "gendyn/ir/rewrite.hpp"
@@ -121,6 +122,12 @@ NodeId folded(Graph& g, double v, std::vector<NodeId> from, const char* sep) {
   return g.constant(v, label, note);
 }
 
+// A sum of constants that cancels to within its own rounding error (|Σ cᵢ| ≤ 8ε Σ|cᵢ|) is taken
+// as zero: evaluated as written, the terms would carry that much error anyway, and the residue
+// (a 1e-20 coefficient from two products that agree but for rounding) is noise that costs
+// operations and breaks the symmetry between a left and a right limb (passes/pair_lanes.hpp).
+bool cancelled(double sum, double size) { return std::abs(sum) <= 8 * std::numeric_limits<double>::epsilon() * size; }
+
 struct Folder {
   const ir::RewriteCtx& c;
   Graph& g;
@@ -204,15 +211,22 @@ struct Folder {
     std::vector<NodeId> out;
     for (NodeId rest : order) {
       const auto cs = sorted_consts(g, coef_of[rest]);
-      double v = 0;
-      for (NodeId f : cs) v += n(f).value;
-      if (v == 0.0) continue;
+      double v = 0, size = 0;
+      for (NodeId f : cs) {
+        v += n(f).value;
+        size += std::abs(n(f).value);
+      }
+      if (cancelled(v, size)) continue;
       NodeId cn = cs.size() == 1 ? cs[0] : folded(g, v, cs, " + ");
       out.push_back(scaled(v, cn, rest, fresh_of[rest]));
     }
     kparts = sorted_consts(g, kparts);
-    for (NodeId t : kparts) k += n(t).value;
-    if (k != 0.0) out.push_back(kparts.size() == 1 ? kparts[0] : folded(g, k, kparts, " + "));
+    double ksize = 0;
+    for (NodeId t : kparts) {
+      k += n(t).value;
+      ksize += std::abs(n(t).value);
+    }
+    if (!cancelled(k, ksize)) out.push_back(kparts.size() == 1 ? kparts[0] : folded(g, k, kparts, " + "));
     if (out.empty()) return g.constant(0);
     if (out.size() == 1) return out[0];
     canonical_sort(g, out.begin(), out.end());

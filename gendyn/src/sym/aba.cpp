@@ -13,6 +13,7 @@ using ir::NodeId;
 using Vec6 = std::array<NodeId, 6>;
 using Mat6 = std::array<Vec6, 6>;
 using Vec3 = std::array<NodeId, 3>;
+using Mat3 = std::array<Vec3, 3>;
 
 // Small linear algebra on nodes that skips structural zeros as it builds, so that a 6×6 product
 // with a sparse transform does not first create dozens of products with 0.
@@ -90,11 +91,105 @@ class Alg {
     Vec3 a1 = cross(w, n), a2 = cross(vl, fl), b = cross(w, fl);
     return {sum({a1[0], a2[0]}), sum({a1[1], a2[1]}), sum({a1[2], a2[2]}), b[0], b[1], b[2]};
   }
+  Vec3 mv(const Mat3& m, const Vec3& v) {
+    Vec3 r;
+    for (std::size_t i = 0; i < 3; ++i) r[i] = sum({mul(m[i][0], v[0]), mul(m[i][1], v[1]), mul(m[i][2], v[2])});
+    return r;
+  }
+  Vec3 mtv(const Mat3& m, const Vec3& v) {  // mᵀ v
+    Vec3 r;
+    for (std::size_t i = 0; i < 3; ++i) r[i] = sum({mul(m[0][i], v[0]), mul(m[1][i], v[1]), mul(m[2][i], v[2])});
+    return r;
+  }
+  Vec3 add(const Vec3& a, const Vec3& b) { return {sum({a[0], b[0]}), sum({a[1], b[1]}), sum({a[2], b[2]})}; }
+  // R B Rᵀ (B symmetric: the upper triangle is computed and mirrored).
+  Mat3 rotate(const Mat3& R, const Mat3& B, bool symmetric) {
+    Mat3 BRt, r;
+    for (std::size_t i = 0; i < 3; ++i)
+      for (std::size_t k = 0; k < 3; ++k) BRt[i][k] = sum({mul(B[i][0], R[k][0]), mul(B[i][1], R[k][1]), mul(B[i][2], R[k][2])});
+    for (std::size_t i = 0; i < 3; ++i)
+      for (std::size_t k = symmetric ? i : 0; k < 3; ++k) {
+        r[i][k] = sum({mul(R[i][0], BRt[0][k]), mul(R[i][1], BRt[1][k]), mul(R[i][2], BRt[2][k])});
+        if (symmetric) r[k][i] = r[i][k];
+      }
+    return r;
+  }
+  // p× B (p×: the cross-product matrix of p).
+  Mat3 cross_left(const Vec3& p, const Mat3& B) {
+    Mat3 r;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Vec3 col = cross(p, Vec3{B[0][k], B[1][k], B[2][k]});
+      for (std::size_t i = 0; i < 3; ++i) r[i][k] = col[i];
+    }
+    return r;
+  }
 
  private:
   ir::Graph& g_;
   NodeId zero_;
 };
+
+// A joint's transform from its parent's frame: rotation R and origin p of F_i in F_parent. As a
+// motion transform X = [[Rᵀ, 0], [−Rᵀ p×, Rᵀ]]; applied block by block (a rotation of each 3-vector
+// or 3×3 block, then a shift by p) rather than as a 6×6 product, and on the articulated inertias'
+// upper triangles only, as in the compact spatial arithmetic of Featherstone's RBDA (appendix A).
+struct Transform {
+  Mat3 R;
+  Vec3 p;
+};
+
+// X m for a motion vector m = (ω; v) of F_parent: (Rᵀ ω; Rᵀ (v + ω × p)).
+Vec6 motion_to_child(Alg& A, const Transform& X, const Vec6& m) {
+  const Vec3 w{m[0], m[1], m[2]}, v{m[3], m[4], m[5]};
+  const Vec3 a = A.mtv(X.R, w), b = A.mtv(X.R, A.add(v, A.cross(w, X.p)));
+  return {a[0], a[1], a[2], b[0], b[1], b[2]};
+}
+
+// Xᵀ f for a force f = (n; f) of F_i: (R n + p × R f; R f).
+Vec6 force_to_parent(Alg& A, const Transform& X, const Vec6& f) {
+  const Vec3 fl = A.mv(X.R, Vec3{f[3], f[4], f[5]});
+  const Vec3 n = A.add(A.mv(X.R, Vec3{f[0], f[1], f[2]}), A.cross(X.p, fl));
+  return {n[0], n[1], n[2], fl[0], fl[1], fl[2]};
+}
+
+// Xᵀ I X for a symmetric 6×6 I = [[Â, B], [Bᵀ, C]] of F_i, symmetric again. Rotated first,
+// J = diag(R, R) I diag(Rᵀ, Rᵀ), then shifted by T = [[1, 0], [−p×, 1]]:
+// Tᵀ J T = [[Â + p×Bᵀ − B' p×, B'], [B'ᵀ, C]] with B' = B + p× C.
+Mat6 inertia_to_parent(Alg& A, const Transform& X, const Mat6& I) {
+  Mat3 a, b, c;
+  for (std::size_t r = 0; r < 3; ++r)
+    for (std::size_t k = 0; k < 3; ++k) {
+      a[r][k] = I[r][k];
+      b[r][k] = I[r][k + 3];
+      c[r][k] = I[r + 3][k + 3];
+    }
+  a = A.rotate(X.R, a, true);
+  b = A.rotate(X.R, b, false);
+  c = A.rotate(X.R, c, true);
+  const Mat3 pc = A.cross_left(X.p, c);
+  Mat3 b2, bt;
+  for (std::size_t r = 0; r < 3; ++r)
+    for (std::size_t k = 0; k < 3; ++k) {
+      b2[r][k] = A.sum({b[r][k], pc[r][k]});
+      bt[r][k] = b[k][r];
+    }
+  const Mat3 pbt = A.cross_left(X.p, bt);  // p× Bᵀ
+  // B' p× = −(p× B'ᵀ)ᵀ, so entry (r, k) of B' p× is −(p× B'ᵀ)(k, r).
+  Mat3 b2t;
+  for (std::size_t r = 0; r < 3; ++r)
+    for (std::size_t k = 0; k < 3; ++k) b2t[r][k] = b2[k][r];
+  const Mat3 pb2t = A.cross_left(X.p, b2t);
+  Mat6 out;
+  for (std::size_t r = 0; r < 3; ++r)
+    for (std::size_t k = 0; k < 3; ++k) {
+      out[r][k + 3] = b2[r][k];
+      out[k + 3][r] = b2[r][k];
+      if (k < r) continue;
+      out[r][k] = out[k][r] = A.sum({a[r][k], pbt[r][k], pb2t[k][r]});
+      out[r + 3][k + 3] = out[k + 3][r + 3] = c[r][k];
+    }
+  return out;
+}
 
 }  // namespace
 
@@ -117,7 +212,7 @@ std::vector<ir::NodeId> articulated_body(const Derivation& d, ir::Graph& g, cons
     std::array<std::array<NodeId, 3>, 3> hx = {{{A.zero(), A.neg(h2), h1}, {h2, A.zero(), A.neg(h0)}, {A.neg(h1), h0, A.zero()}}};
     for (int r = 0; r < 3; ++r)
       for (int k = 0; k < 3; ++k) {
-        I[r][k] = L(cl.I(static_cast<unsigned>(r), static_cast<unsigned>(k)));
+        I[r][k] = k < r ? I[k][r] : L(cl.I(static_cast<unsigned>(r), static_cast<unsigned>(k)));
         I[r][k + 3] = hx[r][k];
         I[r + 3][k] = A.neg(hx[r][k]);
       }
@@ -127,20 +222,21 @@ std::vector<ir::NodeId> articulated_body(const Derivation& d, ir::Graph& g, cons
   // The floating base is the root body, of six degrees of freedom: its twist (ω; v) from qd's
   // (v, ω), its bias force less the applied wrench (τ's first six rows: force, then moment).
   Vec6 v0 = zero6(), pA0 = zero6();
-  Mat6 IA0{};
+  Mat6 I0{};
   if (d.floating) {
     for (std::size_t k = 0; k < 3; ++k) {
       v0[k] = L(d.qd[k + 3]);
       v0[k + 3] = L(d.qd[k]);
     }
-    IA0 = inertia(d.base);
-    pA0 = A.crf(v0, A.mv(IA0, v0));
+    I0 = inertia(d.base);
+    pA0 = A.crf(v0, A.mv(I0, v0));
     for (std::size_t k = 0; k < 3; ++k) {
       pA0[k] = A.sub(pA0[k], applied[k + 3]);
       pA0[k + 3] = A.sub(pA0[k + 3], applied[k]);
     }
   }
-  std::vector<Mat6> X(n), IA(n);
+  std::vector<Transform> X(n);
+  std::vector<Mat6> IA(n);
   std::vector<Vec6> v(n), c(n), pA(n), U(n);
   std::vector<NodeId> Dinv(n), u(n), qd(n);
   std::vector<int> axis(n);
@@ -149,63 +245,64 @@ std::vector<ir::NodeId> articulated_body(const Derivation& d, ir::Graph& g, cons
     const int parent = cl.parent;
     qd[i] = L(d.qd[i + bv]);
     axis[i] = cl.revolute ? 2 : 5;
-    // X_i: motion vectors F_parent → F_i = [[Rᵀ, 0], [−Rᵀ p×, Rᵀ]].
-    Mat6 x;
-    for (auto& row : x) row.fill(A.zero());
-    std::array<std::array<NodeId, 3>, 3> Rt, px;
-    for (unsigned r = 0; r < 3; ++r)
-      for (unsigned k = 0; k < 3; ++k) Rt[r][k] = L(cl.R(k, r));
-    NodeId p0 = L(cl.p(0, 0)), p1 = L(cl.p(1, 0)), p2 = L(cl.p(2, 0));
-    px = {{{A.zero(), A.neg(p2), p1}, {p2, A.zero(), A.neg(p0)}, {A.neg(p1), p0, A.zero()}}};
-    for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 3; ++k) {
-        x[r][k] = Rt[r][k];
-        x[r + 3][k + 3] = Rt[r][k];
-        std::vector<NodeId> t;
-        for (int j = 0; j < 3; ++j) t.push_back(A.mul(Rt[r][j], px[j][k]));
-        x[r + 3][k] = A.neg(A.sum(t));
-      }
-    X[i] = x;
-    const Mat6 I = inertia(cl);
-    IA[i] = I;
+    for (unsigned r = 0; r < 3; ++r) {
+      for (unsigned k = 0; k < 3; ++k) X[i].R[r][k] = L(cl.R(r, k));
+      X[i].p[r] = L(cl.p(r, 0));
+    }
     // Velocity, velocity-product acceleration and bias force.
     Vec6 s = zero6();
     s[static_cast<std::size_t>(axis[i])] = qd[i];
-    const Vec6& vp = parent >= 0 ? v[static_cast<std::size_t>(parent)] : v0;
-    v[i] = A.add(A.mv(X[i], vp), s);
+    v[i] = A.add(motion_to_child(A, X[i], parent >= 0 ? v[static_cast<std::size_t>(parent)] : v0), s);
     c[i] = A.crm(v[i], s);
-    pA[i] = A.crf(v[i], A.mv(I, v[i]));
+    pA[i] = A.crf(v[i], A.mv(inertia(cl), v[i]));
   }
-  // Leaves first: each articulated body handed to its parent (a tree's branches meet there).
+  // Leaves first: each articulated body is handed to its parent, where the branches meet; each
+  // body's inertia and bias force are summed once, when all its children are in.
+  std::vector<std::vector<Mat6>> inertia_in(n + 1);
+  std::vector<std::vector<Vec6>> force_in(n + 1);  // [n]: the floating base's
+  auto gather = [&](std::size_t i, const Mat6& own, const Vec6 own_force, Mat6& I, Vec6& p) {
+    for (std::size_t r = 0; r < 6; ++r) {
+      std::vector<NodeId> f{own_force[r]};
+      for (const Vec6& x : force_in[i]) f.push_back(x[r]);
+      p[r] = A.sum(f);
+      for (std::size_t k = r; k < 6; ++k) {
+        std::vector<NodeId> t{own[r][k]};
+        for (const Mat6& x : inertia_in[i]) t.push_back(x[r][k]);
+        I[r][k] = I[k][r] = A.sum(t);
+      }
+    }
+  };
   for (std::size_t i = n; i-- > 0;) {
-    const int ax = axis[i], parent = d.chain[i].parent;
-    for (int r = 0; r < 6; ++r) U[i][static_cast<std::size_t>(r)] = IA[i][r][ax];
-    NodeId D = A.sum({U[i][static_cast<std::size_t>(ax)], L(d.chain[i].rotor)});
+    const auto ax = static_cast<std::size_t>(axis[i]);
+    const int parent = d.chain[i].parent;
+    gather(i, inertia(d.chain[i]), pA[i], IA[i], pA[i]);
+    for (std::size_t r = 0; r < 6; ++r) U[i][r] = IA[i][r][ax];
+    NodeId D = A.sum({U[i][ax], L(d.chain[i].rotor)});
     Dinv[i] = g.div(g.constant(1), D);
-    u[i] = A.sub(applied[i + bv], pA[i][static_cast<std::size_t>(ax)]);
+    u[i] = A.sub(applied[i + bv], pA[i][ax]);
     if (parent < 0 && !d.floating) continue;  // the fixed base takes it
-    Mat6 Ia = IA[i];
-    for (int r = 0; r < 6; ++r)
-      for (int k = 0; k < 6; ++k)
-        Ia[r][k] = A.sub(Ia[r][k], A.mul(A.mul(U[i][static_cast<std::size_t>(r)], U[i][static_cast<std::size_t>(k)]), Dinv[i]));
+    // Iᵃ = Iᴬ − U Uᵀ / D and pᵃ = pᴬ + Iᵃ c + U u / D, handed to the parent as Xᵀ Iᵃ X and Xᵀ pᵃ.
+    Vec6 W;
+    for (std::size_t r = 0; r < 6; ++r) W[r] = A.mul(U[i][r], Dinv[i]);
+    Mat6 Ia;
+    for (std::size_t r = 0; r < 6; ++r)
+      for (std::size_t k = r; k < 6; ++k) Ia[r][k] = Ia[k][r] = A.sub(IA[i][r][k], A.mul(U[i][r], W[k]));
     Vec6 pa = A.add(pA[i], A.mv(Ia, c[i]));
-    const NodeId uD = A.mul(u[i], Dinv[i]);
-    for (int r = 0; r < 6; ++r) pa[static_cast<std::size_t>(r)] = A.sum({pa[static_cast<std::size_t>(r)], A.mul(U[i][static_cast<std::size_t>(r)], uD)});
-    const Mat6 up = A.tm(X[i], A.mm(Ia, X[i]));  // Xᵀ Iᵃ X
-    Mat6& IAp = parent >= 0 ? IA[static_cast<std::size_t>(parent)] : IA0;
-    Vec6& pAp = parent >= 0 ? pA[static_cast<std::size_t>(parent)] : pA0;
-    for (int r = 0; r < 6; ++r)
-      for (int k = 0; k < 6; ++k) IAp[r][k] = A.sum({IAp[r][k], up[r][k]});
-    pAp = A.add(pAp, A.mtv(X[i], pa));
+    for (std::size_t r = 0; r < 6; ++r) pa[r] = A.sum({pa[r], A.mul(W[r], u[i])});
+    const std::size_t to = parent >= 0 ? static_cast<std::size_t>(parent) : n;
+    inertia_in[to].push_back(inertia_to_parent(A, X[i], Ia));
+    force_in[to].push_back(force_to_parent(A, X[i], pa));
   }
   // The root's acceleration less gravity's, a' = a − (0; g): the fixed base's is −(0; g); the
   // floating base's solves its articulated inertia, Iᴬ a' = −pᴬ (LDLᵀ of the 6×6).
   Vec6 a0 = zero6();
   if (d.floating) {
+    Mat6 IA0;
+    gather(n, I0, pA0, IA0, pA0);
     std::vector<NodeId> Ia0, rhs;
-    for (int r = 0; r < 6; ++r) {
-      rhs.push_back(A.neg(pA0[static_cast<std::size_t>(r)]));
-      for (int k = 0; k < 6; ++k) Ia0.push_back(IA0[r][k]);
+    for (std::size_t r = 0; r < 6; ++r) {
+      rhs.push_back(A.neg(pA0[r]));
+      for (std::size_t k = 0; k < 6; ++k) Ia0.push_back(IA0[r][k]);
     }
     const std::vector<NodeId> sol = ir::ldlt_solve(g, ir::ldlt_factor(g, Ia0, 6), rhs);
     for (std::size_t k = 0; k < 6; ++k) a0[k] = sol[k];
@@ -217,7 +314,7 @@ std::vector<ir::NodeId> articulated_body(const Derivation& d, ir::Graph& g, cons
   for (std::size_t i = 0; i < n; ++i) {
     const auto ax = static_cast<std::size_t>(axis[i]);
     const int parent = d.chain[i].parent;
-    a[i] = A.add(A.mv(X[i], parent >= 0 ? a[static_cast<std::size_t>(parent)] : a0), c[i]);
+    a[i] = A.add(motion_to_child(A, X[i], parent >= 0 ? a[static_cast<std::size_t>(parent)] : a0), c[i]);
     std::vector<NodeId> t{u[i]};
     for (std::size_t r = 0; r < 6; ++r) t.push_back(A.neg(A.mul(U[i][r], a[i][r])));
     qdd[i + bv] = A.mul(A.sum(t), Dinv[i]);

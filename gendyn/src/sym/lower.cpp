@@ -232,15 +232,18 @@ std::vector<ir::NodeId> KernelBuilder::mass_matrix() {
   return M;
 }
 
-// τ is an input of the IR only: no GiNaC expression uses it.
+// τ is an input of the IR only: no GiNaC expression uses it. It is indexed as q̇ is (with a
+// floating base, q has one coordinate more), so its name and mirror are q̇'s.
 ir::NodeId KernelBuilder::input(ir::InputKind kind, int joint) {
   const auto u = static_cast<std::size_t>(joint);
-  const GiNaC::symbol& s = kind == ir::InputKind::kQd ? d_.qd[u] : d_.q[u];
+  const bool velocity = kind == ir::InputKind::kQd || kind == ir::InputKind::kTau;
+  const GiNaC::symbol& s = velocity ? d_.qd[u] : d_.q[u];
   for (const auto& [sym, info] : d_.symbols)
     if (sym.is_equal(s)) {
       if (kind != ir::InputKind::kTau) return k_.graph.input(info.input);
-      return k_.graph.input({ir::InputKind::kTau, joint, "tau_" + info.input.name, "tau[" + std::to_string(joint) + "]",
-                             info.input.mirror});
+      const std::string& qd_name = info.input.name;  // "qd_" + the coordinate's name
+      return k_.graph.input({ir::InputKind::kTau, joint, "tau_" + qd_name.substr(qd_name.rfind("qd_", 0) == 0 ? 3 : 0),
+                             "tau[" + std::to_string(joint) + "]", info.input.mirror});
     }
   throw std::logic_error("lower: missing joint input");
 }
