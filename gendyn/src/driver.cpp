@@ -509,6 +509,8 @@ GenerateResult generate(const model::RobotModel& m, const GenerateOptions& reque
   for (const KernelReport& k : r.report)
     if (k.kernel == "forward_dynamics" && fd_regrouped ? *fd_regrouped : k.regrouped) eo.regrouped.push_back(k.kernel);
   if (opt.tree) eo.passes += " (tree form)";
+  for (const KernelReport& k : r.report)
+    if (k.kernel == "forward_dynamics") eo.forward_dynamics_aba = k.formulation == "aba";
   eo.tool_version = kVersion;
   clock.enter("emit");
   r.files = emit::emit_cpp(m, d.params, derived, ks, eo);

@@ -7,10 +7,13 @@
 namespace crs_arm {
 
 // qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base
-// acceleration, no tool wrench); M factored in the kernel (LDL^T).
+// acceleration, no tool wrench): M factored in the kernel (LDL^T) or the articulated-body
+// algorithm, whichever costs fewer operations for the model (its definition says which).
+// Here M factored in the kernel (LDL^T; fewer operations than the articulated-body algorithm).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
+[[gnu::aligned(64)]]
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
   constexpr double k0 = 8.087990575981151e-05;  // 0.01*I3zz
   constexpr double k1 = 0.00024263971727943453;  // 0.03*I3zz
@@ -114,6 +117,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
+[[gnu::aligned(64)]]
 void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
                                   double* dqdd_dqd, double* Minv) noexcept {
   constexpr double k0 = 8.087990575981151e-05;  // 0.01*I3zz

@@ -134,7 +134,8 @@ inline constexpr KernelInfo kKernelTable[] = {
          out[1]); }},
     {"forward_dynamics",
      "qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base acceleration, no tool "
-     "wrench); M factored in the kernel (LDL^T).",
+     "wrench): M factored in the kernel (LDL^T) or the articulated-body algorithm, whichever costs fewer operations "
+     "for the model (its definition says which).",
      4,
      {{"q", false, false, 1, {kNq}}, {"qd", false, false, 1, {kDof}}, {"tau", false, false, 1, {kDof}},
          {"qdd", true, false, 1, {kDof}}},

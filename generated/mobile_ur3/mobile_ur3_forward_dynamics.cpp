@@ -7,10 +7,13 @@
 namespace mobile_ur3 {
 
 // qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base
-// acceleration, no tool wrench); M factored in the kernel (LDL^T).
+// acceleration, no tool wrench): M factored in the kernel (LDL^T) or the articulated-body
+// algorithm, whichever costs fewer operations for the model (its definition says which).
+// Here M factored in the kernel (LDL^T; fewer operations than the articulated-body algorithm).
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
+[[gnu::aligned(64)]]
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
   constexpr double k0 = 0.024205900000000002;  // wrist_2.com.y*wrist_2.mass + wrist_3.com.z*wrist_3.mass
   constexpr double k1 = 0.014535200622106587;  // 1/(from wrist_3.mass, wrist_2.mass, wrist_1.mass, forearm.mass, ...)
@@ -372,6 +375,7 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
+[[gnu::aligned(64)]]
 void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
                                   double* dqdd_dqd, double* Minv) noexcept {
   constexpr double k0 = 0.024205900000000002;  // wrist_2.com.y*wrist_2.mass + wrist_3.com.z*wrist_3.mass

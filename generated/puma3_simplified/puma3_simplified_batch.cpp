@@ -1585,7 +1585,8 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
 }  // namespace block
 
 // qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base
-// acceleration, no tool wrench); M factored in the kernel (LDL^T).
+// acceleration, no tool wrench): M factored in the kernel (LDL^T) or the articulated-body
+// algorithm, whichever costs fewer operations for the model (its definition says which).
 void forward_dynamics(std::size_t n, const double* q, const double* qd, const double* tau, double* qdd) noexcept {
   const std::size_t stride = padded(n);
 #ifndef NDEBUG

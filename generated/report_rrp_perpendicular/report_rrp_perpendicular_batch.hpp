@@ -134,7 +134,8 @@ void center_of_mass(std::size_t n, const double* q, double* com, double* J) noex
 void centroidal_momentum(std::size_t n, const double* q, const double* qd, double* A, double* Adqd) noexcept;
 
 // qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base
-// acceleration, no tool wrench); M factored in the kernel (LDL^T).
+// acceleration, no tool wrench): M factored in the kernel (LDL^T) or the articulated-body
+// algorithm, whichever costs fewer operations for the model (its definition says which).
 void forward_dynamics(std::size_t n, const double* q, const double* qd, const double* tau, double* qdd) noexcept;
 
 // qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and

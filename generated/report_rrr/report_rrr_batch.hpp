@@ -136,7 +136,8 @@ void centroidal_momentum(std::size_t n, const double* q, const double* qd, doubl
                          const Params& p) noexcept;
 
 // qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base
-// acceleration, no tool wrench); M factored in the kernel (LDL^T).
+// acceleration, no tool wrench): M factored in the kernel (LDL^T) or the articulated-body
+// algorithm, whichever costs fewer operations for the model (its definition says which).
 void forward_dynamics(std::size_t n, const double* q, const double* qd, const double* tau, double* qdd,
                       const Params& p) noexcept;
 

@@ -7,7 +7,8 @@
 namespace report_rrr {
 
 // qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base
-// acceleration, no tool wrench); M factored in the kernel (LDL^T).
+// acceleration, no tool wrench): M factored in the kernel (LDL^T) or the articulated-body
+// algorithm, whichever costs fewer operations for the model (its definition says which).
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd, const Params& p) noexcept;
 // qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and
 // Minv = d qdd / d tau = M^-1; dqdd_dq's columns as dtau_dq's.

@@ -563,8 +563,11 @@ std::string definition(const ir::Kernel& paired, bool has_params, bool tree, con
   std::string body = BodyEmitter(k, bo).run();
   const std::string unused = unused_inputs(k, s, has_params);
   std::string note;
+  if (k.name == "forward_dynamics")
+    note = o.forward_dynamics_aba ? "// Here by the articulated-body algorithm (fewer operations than M factored in the kernel).\n"
+                                  : "// Here M factored in the kernel (LDL^T; fewer operations than the articulated-body algorithm).\n";
   if (std::find(o.regrouped.begin(), o.regrouped.end(), k.name) != o.regrouped.end())
-    note = "// From the inertial parameters regrouped into base parameters: the part of each link that looks the\n"
+    note += "// From the inertial parameters regrouped into base parameters: the part of each link that looks the\n"
            "// same at every angle of its joint rides on the link before (same results as the model as written;\n"
            "// gendyn --no-regroup keeps them).\n";
   if (tree) {
@@ -580,7 +583,11 @@ std::string definition(const ir::Kernel& paired, bool has_params, bool tree, con
                           "// to the base) is zero and costs nothing; {} of its {} entries are.\n",
                           zeros, entries);
   }
-  return fmt::format("{}{}{} {{\n{}{}}}\n", kernel_doc(s), note, signature(s, has_params, bo.precision), unused, body);
+  // A kernel's code starts on a 64-byte line: a large straight-line kernel runs at a speed that
+  // depends on where its instructions fall against the cache lines (the humanoid's mass matrix
+  // 374 ns aligned, 581 to 614 ns 8 to 48 bytes past: bench/README.md), so aligned it is the same
+  // in every program. GCC and Clang honour the attribute; other compilers ignore it.
+  return fmt::format("{}{}[[gnu::aligned(64)]]\n{} {{\n{}{}}}\n", kernel_doc(s), note, signature(s, has_params, bo.precision), unused, body);
 }
 
 // The batched form of kernel k: its block over kLanes states (the body on vectors) and the

@@ -147,7 +147,8 @@ const std::vector<KernelSpec>& kernel_registry() {
        .family = "forward_dynamics",
        .args = {{"q", false, "kNq"}, {"qd", false, "kDof"}, {"tau", false, "kDof"}, {"qdd", true, "kDof"}},
        .doc = "// qdd = M^-1 (tau - V - G - F): joint accelerations under applied joint forces tau (no base\n"
-              "// acceleration, no tool wrench); M factored in the kernel (LDL^T).",
+              "// acceleration, no tool wrench): M factored in the kernel (LDL^T) or the articulated-body\n"
+              "// algorithm, whichever costs fewer operations for the model (its definition says which).",
        .lower = sym::lower_forward_dynamics,
        .eigen = "Vector"},
       {.name = "bias",

@@ -38,6 +38,7 @@ struct EmitOptions {
   // the model header's sin_cos() in float arithmetic; no Kernels binding (the runtime is double).
   Precision precision;
   std::vector<std::string> regrouped;  // kernels derived from regrouped (base) inertial parameters
+  bool forward_dynamics_aba = false;   // forward_dynamics is the articulated-body algorithm's
 };
 
 struct GeneratedFile {
