@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -118,17 +117,4 @@ TEST_CASE("batch: the README's example", "[batch]") {
     ur3::forward_dynamics(qi, zero, zero, want);  // at rest, no torque: it falls
     for (int k = 0; k < ur3::kDof; ++k) CHECK(qdd[k * rows + i] == Approx(want[k]).margin(1e-12));
   }
-}
-
-TEST_CASE("single-state kernels start on a 64-byte line", "[emit][layout]") {
-  // [[gnu::aligned(64)]] on each definition: a large straight-line kernel's speed depends on where
-  // its code falls against the cache lines (bench/README.md), so it must not depend on the link.
-  using Q = void (*)(const double*, double*) noexcept;
-  using QQQ = void (*)(const double*, const double*, const double*, double*) noexcept;
-  auto address = [](auto f) { return reinterpret_cast<std::uintptr_t>(reinterpret_cast<void*>(f)); };
-  CHECK(address(static_cast<QQQ>(&ur3::inverse_dynamics)) % 64 == 0);
-  CHECK(address(static_cast<Q>(&ur3::mass_matrix)) % 64 == 0);
-  CHECK(address(static_cast<Q>(&ur3::gravity)) % 64 == 0);
-  CHECK(address(static_cast<QQQ>(&ur3::forward_dynamics)) % 64 == 0);
-  CHECK(address(static_cast<Q>(&ur3::transforms)) % 64 == 0);
 }

@@ -446,9 +446,7 @@ TEST_CASE("every kernel has a doc comment and the dynamics' say their equation a
         if (lines[i].rfind("void ", 0) != 0) continue;
         ++declarations;
         INFO(name << ":" << i + 1 << ": " << lines[i]);
-        // A definition's line may be preceded by its alignment (cpp_emitter.cpp), then the comment.
-        const std::size_t above = i > 0 && lines[i - 1] == "[[gnu::aligned(64)]]" && name.ends_with(".cpp") ? i - 1 : i;
-        CHECK((above > 0 && lines[above - 1].rfind("// ", 0) == 0));
+        CHECK((i > 0 && lines[i - 1].rfind("// ", 0) == 0));
       }
     }
   CHECK(declarations >= 9 * 2 * 17);

@@ -17,7 +17,6 @@ namespace crs_arm {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
               double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.022816316;  // -0.3*I2zz + 0.015575*m2 + 0.8*I2zz + 0.064516*m3
@@ -140,7 +139,6 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 0.022816316;  // -0.3*I2zz + 0.015575*m2 + 0.8*I2zz + 0.064516*m3
   constexpr double k1 = 0.0087560047120094249;  // -0.3*I3zz + 0.0248*m3 + 0.8*I3zz
@@ -187,7 +185,6 @@ void mass_matrix(const double* q, double* M) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = 0.029921259842519685;  // (lc3 - l3 + l3)*m3
   constexpr double k1 = -9.8000000000000007;  // gravity.z
@@ -206,7 +203,6 @@ void gravity(const double* q, double* G) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.0076;  // (lc3 - l3 + l3)*m3*l2
   constexpr double k1 = 0.00032351962303924604;  // 0.02*I3zz*2

@@ -13,7 +13,6 @@ namespace crs_arm {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
   constexpr double k0 = 8.087990575981151e-05;  // 0.01*I3zz
   constexpr double k1 = 0.00024263971727943453;  // 0.03*I3zz
@@ -117,7 +116,6 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
                                   double* dqdd_dqd, double* Minv) noexcept {
   constexpr double k0 = 8.087990575981151e-05;  // 0.01*I3zz

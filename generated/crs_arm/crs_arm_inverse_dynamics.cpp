@@ -12,7 +12,6 @@ namespace crs_arm {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = 0.00014367367999999997;  // 0.01*I2zz
   constexpr double k1 = 0.00028734735999999994;  // 0.02*I2zz
@@ -88,7 +87,6 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void bias(const double* q, const double* qd, double* h) noexcept {
   constexpr double k0 = 0.089999999999999997;  // q1.band_velocity
   constexpr double k1 = 0.26000000000000001;  // q1.viscous+
@@ -164,7 +162,6 @@ void bias(const double* q, const double* qd, double* h) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd) noexcept {
   constexpr double k0 = 0.00014367367999999997;  // 0.01*I2zz

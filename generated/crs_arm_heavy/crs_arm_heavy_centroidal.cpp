@@ -8,7 +8,6 @@ namespace crs_arm_heavy {
 
 // com (3): the centre of mass of the links, base axes (world axes on a floating base, whose own body is
 // part of it; a fixed base's is not); J (3 x kDof, row-major): its Jacobian, com velocity = J qd.
-[[gnu::aligned(64)]]
 void center_of_mass(const double* q, double* com, double* J) noexcept {
   constexpr double k0 = 1.0033444816053512;  // 1/(m2 + m1 + m3)
   constexpr double k1 = 0.11181102362204724;  // (lc3 - l3 + l3)*m3
@@ -47,7 +46,6 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void centroidal_momentum(const double* q, const double* qd, double* A, double* Adqd) noexcept {
   constexpr double k0 = 0.11181102362204724;  // (lc3 - l3 + l3)*m3
   constexpr double k1 = 0.14050000000000001;  // (lc2 - l2 + l2)*m2 + l2*m3

@@ -17,7 +17,6 @@ namespace crs_arm_heavy {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
               double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.0002162221640264176;  // 0.02*I3zz
@@ -138,7 +137,6 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 0.0002162221640264176;  // 0.02*I3zz
   constexpr double k1 = 0.033394445899339556;  // -0.3*I3zz + 0.8*I3zz + 0.0626617*m3
@@ -184,7 +182,6 @@ void mass_matrix(const double* q, double* M) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = -1.3769000000000002;  // gravity.z*((lc2 - l2 + l2)*m2 + l2*m3)
   constexpr double k1 = -9.8000000000000007;  // gravity.z
@@ -203,7 +200,6 @@ void gravity(const double* q, double* G) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.0002162221640264176;  // 0.02*I3zz
   constexpr double k1 = 0.033394445899339556;  // -0.3*I3zz + 0.8*I3zz + 0.0626617*m3

@@ -8,7 +8,6 @@ namespace crs_arm_heavy {
 
 // T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at
 // kToolFrame, then the named frames; kFrameNames and frame::NAME index them. Translations in m.
-[[gnu::aligned(64)]]
 void transforms(const double* q, double* T) noexcept {
   constexpr double k_l1 = 0.254;  // l1
   constexpr double k_l2 = 0.254;  // l2

@@ -19,7 +19,6 @@ namespace dual_ur3 {
 // gendyn --no-regroup keeps them).
 // A kinematic tree: M(r, c) between joints on different branches (neither joint on the other's path
 // to the base) is zero and costs nothing; 76 of its 169 entries are.
-[[gnu::aligned(64)]]
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
               double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.40000000000000002;  // left_shoulder_pan.origin.y*2
@@ -662,7 +661,6 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 // gendyn --no-regroup keeps them).
 // A kinematic tree: M(r, c) between joints on different branches (neither joint on the other's path
 // to the base) is zero and costs nothing; 76 of its 169 entries are.
-[[gnu::aligned(64)]]
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = -0.0051606978800000005;  // from left_wrist_1.origin.x, left_wrist_2.com.y, ...
   constexpr double k1 = -0.0051606978800000005;  // from right_wrist_1.origin.x, left_wrist_2.com.y, ...
@@ -1020,7 +1018,6 @@ void mass_matrix(const double* q, double* M) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = 0.099693100000000007;  // from right_wrist_1.com.y, right_wrist_1.mass, ...
   constexpr double k1 = -9.8100000000000005;  // gravity.z
@@ -1096,7 +1093,6 @@ void gravity(const double* q, double* G) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.0013805502100000091;  // from left_wrist_3.Izz, left_wrist_2.Iyy, left_wrist_2.mass, ...
   constexpr double k1 = 0.0013805502100000091;  // from right_wrist_3.Izz, left_wrist_2.Iyy, left_wrist_2.mass, ...

@@ -13,7 +13,6 @@ namespace dual_ur3 {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
   constexpr double k0 = 0.0080805502100000093;  // from left_wrist_2.Iyy, left_wrist_2.mass, left_wrist_3.mass
   constexpr double k1 = 0.0027195328650000002;  // from left_wrist_2.com.y, left_wrist_2.mass, ...
@@ -483,7 +482,6 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
                                   double* dqdd_dqd, double* Minv) noexcept {
   constexpr double k0 = 149.25373134328359;  // 1/(left_wrist_3.Izz)

@@ -12,7 +12,6 @@ namespace dual_ur3 {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = 1.21356753376;  // from left_upper_arm.mass, left_wrist_3.mass, ...
   constexpr double k1 = 0.33381826576000001;  // from left_forearm.mass, left_wrist_3.mass, left_wrist_2.mass, ...
@@ -297,7 +296,6 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void bias(const double* q, const double* qd, double* h) noexcept {
   constexpr double k0 = 0.098788347280000008;  // from left_shoulder_lift.origin.z, left_forearm.com.z, ...
   constexpr double k1 = -0.098788347280000008;  // from right_shoulder_lift.origin.z, left_forearm.com.z
@@ -556,7 +554,6 @@ void bias(const double* q, const double* qd, double* h) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd) noexcept {
   constexpr double k0 = 1.0016593646875001;  // from left_shoulder.Iyy, left_wrist_1.mass, left_wrist_3.mass, ...

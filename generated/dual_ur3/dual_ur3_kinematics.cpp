@@ -8,7 +8,6 @@ namespace dual_ur3 {
 
 // J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
 // floating base): (v; w) = J qd.
-[[gnu::aligned(64)]]
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k0 = 0.35189999999999999;  // left_shoulder_lift.origin.z + left_shoulder_pan.origin.y
   constexpr double k1 = -0.24360000000000001;  // left_elbow.origin.x
@@ -112,7 +111,6 @@ void jacobian(const double* q, double* J) noexcept {
 }
 
 // J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
-[[gnu::aligned(64)]]
 void jacobian_tool(const double* q, double* J) noexcept {
   constexpr double k0 = 0.35189999999999999;  // left_shoulder_lift.origin.z + left_shoulder_pan.origin.y
   constexpr double k1 = -0.24360000000000001;  // left_elbow.origin.x
@@ -255,7 +253,6 @@ void jacobian_tool(const double* q, double* J) noexcept {
 // J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
 // Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
 // beyond it are zero.
-[[gnu::aligned(64)]]
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k0 = 0.20000000000000001;  // left_shoulder_pan.origin.y
   constexpr double k1 = 0.35189999999999999;  // left_shoulder_lift.origin.z + left_shoulder_pan.origin.y
@@ -1028,7 +1025,6 @@ void frame_jacobians(const double* q, double* J) noexcept {
 
 // J (kFrames blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes
 // (frame f's origin velocity and angular velocity, seen from frame f).
-[[gnu::aligned(64)]]
 void frame_jacobians_local(const double* q, double* J) noexcept {
   constexpr double k0 = 0.20000000000000001;  // left_shoulder_pan.origin.y
   constexpr double k1 = -0.20000000000000001;  // right_shoulder_pan.origin.y
@@ -2065,7 +2061,6 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
 }
 
 // Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
-[[gnu::aligned(64)]]
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k0 = 0.11235000000000001;  // left_wrist_2.origin.z
   constexpr double k1 = -0.2132;  // left_wrist_1.origin.x
@@ -2274,7 +2269,6 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
 // Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
 // axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
 // J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
-[[gnu::aligned(64)]]
 void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexcept {
   constexpr double k0 = 0.20000000000000001;  // left_shoulder_pan.origin.y
   constexpr double k1 = -0.35189999999999999;  // -left_shoulder_pan.origin.y - left_shoulder_lift.origin.z

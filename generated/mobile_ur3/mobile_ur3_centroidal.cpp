@@ -8,7 +8,6 @@ namespace mobile_ur3 {
 
 // com (3): the centre of mass of the links, base axes (world axes on a floating base, whose own body is
 // part of it; a fixed base's is not); J (3 x kDof, row-major): its Jacobian, com velocity = J qd.
-[[gnu::aligned(64)]]
 void center_of_mass(const double* q, double* com, double* J) noexcept {
   constexpr double k0 = 0.099693100000000007;  // from wrist_1.com.y, wrist_1.mass, wrist_3.origin.z, ...
   constexpr double k1 = 0.024205900000000002;  // wrist_2.com.y*wrist_2.mass + wrist_3.com.z*wrist_3.mass
@@ -96,7 +95,6 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void centroidal_momentum(const double* q, const double* qd, double* A, double* Adqd) noexcept {
   constexpr double k0 = 68.798500000000004;  // from wrist_3.mass, wrist_2.mass, wrist_1.mass, forearm.mass, ...
   constexpr double k1 = 0.099693100000000007;  // from wrist_1.com.y, wrist_1.mass, wrist_3.origin.z, ...

@@ -17,7 +17,6 @@ namespace mobile_ur3 {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
               double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 68.798500000000004;  // from wrist_3.mass, wrist_2.mass, wrist_1.mass, forearm.mass, ...
@@ -479,7 +478,6 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 68.798500000000004;  // from wrist_3.mass, wrist_2.mass, wrist_1.mass, forearm.mass, ...
   constexpr double k1 = 0.024205900000000002;  // wrist_2.com.y*wrist_2.mass + wrist_3.com.z*wrist_3.mass
@@ -730,7 +728,6 @@ void mass_matrix(const double* q, double* M) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = 0.024205900000000002;  // wrist_2.com.y*wrist_2.mass + wrist_3.com.z*wrist_3.mass
   constexpr double k1 = -9.8100000000000005;  // gravity.z
@@ -771,7 +768,6 @@ void gravity(const double* q, double* G) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.024205900000000002;  // wrist_2.com.y*wrist_2.mass + wrist_3.com.z*wrist_3.mass
   constexpr double k1 = 0.65035120000000002;  // from forearm.com.z, forearm.mass, wrist_1.com.z, ...

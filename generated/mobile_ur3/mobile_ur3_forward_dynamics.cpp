@@ -13,7 +13,6 @@ namespace mobile_ur3 {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
   constexpr double k0 = 0.024205900000000002;  // wrist_2.com.y*wrist_2.mass + wrist_3.com.z*wrist_3.mass
   constexpr double k1 = 0.014535200622106587;  // 1/(from wrist_3.mass, wrist_2.mass, wrist_1.mass, forearm.mass, ...)
@@ -375,7 +374,6 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
                                   double* dqdd_dqd, double* Minv) noexcept {
   constexpr double k0 = 0.024205900000000002;  // wrist_2.com.y*wrist_2.mass + wrist_3.com.z*wrist_3.mass

@@ -12,7 +12,6 @@ namespace mobile_ur3 {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = 68.798500000000004;  // from wrist_3.mass, wrist_2.mass, wrist_1.mass, forearm.mass, ...
   constexpr double k1 = -0.65035120000000002;  // from forearm.com.z, forearm.mass, wrist_1.com.z
@@ -194,7 +193,6 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd) noexcept {
   constexpr double k0 = -1.2132016000000001;  // from elbow.origin.x, wrist_3.mass, wrist_2.mass, ...

@@ -8,7 +8,6 @@ namespace mobile_ur3 {
 
 // J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
 // floating base): (v; w) = J qd.
-[[gnu::aligned(64)]]
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k0 = 0.20000000000000001;  // shoulder_pan.origin.x
   constexpr double k1 = 0.085349999999999995;  // wrist_3.origin.z
@@ -114,7 +113,6 @@ void jacobian(const double* q, double* J) noexcept {
 }
 
 // J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
-[[gnu::aligned(64)]]
 void jacobian_tool(const double* q, double* J) noexcept {
   constexpr double k0 = 0.20000000000000001;  // shoulder_pan.origin.x
   constexpr double k1 = -0.2132;  // wrist_1.origin.x
@@ -251,7 +249,6 @@ void jacobian_tool(const double* q, double* J) noexcept {
 // J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
 // Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
 // beyond it are zero.
-[[gnu::aligned(64)]]
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k0 = 0.20000000000000001;  // shoulder_pan.origin.x
   constexpr double k1 = -0.24360000000000001;  // elbow.origin.x
@@ -625,7 +622,6 @@ void frame_jacobians(const double* q, double* J) noexcept {
 
 // J (kFrames blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes
 // (frame f's origin velocity and angular velocity, seen from frame f).
-[[gnu::aligned(64)]]
 void frame_jacobians_local(const double* q, double* J) noexcept {
   constexpr double k0 = 0.20000000000000001;  // shoulder_pan.origin.x
   constexpr double k1 = -0.24360000000000001;  // elbow.origin.x
@@ -1128,7 +1124,6 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
 }
 
 // Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
-[[gnu::aligned(64)]]
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k0 = 0.20000000000000001;  // shoulder_pan.origin.x
   constexpr double k1 = 0.081900000000000001;  // tool.z

@@ -10,7 +10,6 @@ namespace mobile_ur3 {
 // parameters beta = base_parameters(pi) (kBaseParamDefaults for the model as written). On a
 // floating base the rows and arguments are inverse_dynamics' (base wrench first) and pi starts with
 // the base body's own parameters (suffix _0).
-[[gnu::aligned(64)]]
 void regressor(const double* q, const double* qd, const double* qdd, double* Y) noexcept {
   constexpr double k0 = 0.20000000000000001;  // shoulder_pan.origin.x
   constexpr double k1 = -0.24360000000000001;  // elbow.origin.x
@@ -760,7 +759,6 @@ void regressor(const double* q, const double* qd, const double* qdd, double* Y) 
 
 // Y (kDof x kNumBaseParams, row-major) with M(q) qdd_r + C(q, qd) qd_r + G(q) + F(qd) = Y beta
 // (Slotine-Li's regressor, on reference velocity qd_r and acceleration qdd_r; C the coriolis kernel's).
-[[gnu::aligned(64)]]
 void regressor_passivity(const double* q, const double* qd, const double* qd_r, const double* qdd_r,
                          double* Y) noexcept {
   constexpr double k0 = 0.20000000000000001;  // shoulder_pan.origin.x

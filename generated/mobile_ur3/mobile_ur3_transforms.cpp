@@ -8,7 +8,6 @@ namespace mobile_ur3 {
 
 // T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at
 // kToolFrame, then the named frames; kFrameNames and frame::NAME index them. Translations in m.
-[[gnu::aligned(64)]]
 void transforms(const double* q, double* T) noexcept {
   constexpr double k0 = 0.20000000000000001;  // shoulder_pan.origin.x
   constexpr double k1 = 0.29999999999999999;  // shoulder_pan.origin.z

@@ -8,7 +8,6 @@ namespace one_link_motor {
 
 // com (3): the centre of mass of the links, base axes (world axes on a floating base, whose own body is
 // part of it; a fixed base's is not); J (3 x kDof, row-major): its Jacobian, com velocity = J qd.
-[[gnu::aligned(64)]]
 void center_of_mass(const double* q, double* com, double* J) noexcept {
   constexpr double k_rc = 0.10000000000000001;  // rc
   const auto [s_theta, c_theta] = sin_cos(q[0]);
@@ -26,7 +25,6 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
 // the centre of mass) = A qd, axes as center_of_mass (the links' rigid bodies, not the motors'
 // rotors); Adqd = dA/dt qd: the momentum's rate = A qdd + Adqd (on a floating base the external
 // wrenches about the centre of mass).
-[[gnu::aligned(64)]]
 void centroidal_momentum(const double* q, const double* qd, double* A, double* Adqd) noexcept {
   constexpr double k0 = 0.016200000000000003;  // rc*M1
   constexpr double k_IXZ = -4.6767795450146027e-05;  // IXZ

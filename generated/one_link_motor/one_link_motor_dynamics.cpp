@@ -14,7 +14,6 @@ namespace one_link_motor {
 // base_acc (3, m/s^2): the base's linear acceleration, base frame (it acts like gravity - base_acc);
 // f_ext (3, N), m_ext (3, N m): the force and moment the tool exerts on its environment, tool frame,
 // the moment about the tool-frame origin.
-[[gnu::aligned(64)]]
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
               double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.0022080583480800133;  // Jm + IZZ
@@ -33,7 +32,6 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 // M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
 // positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
 // kg between prismatic ones, kg m between one of each.
-[[gnu::aligned(64)]]
 void mass_matrix(const double* q, double* M) noexcept {
   (void)q;
   constexpr double k0 = 0.0022080583480800133;  // Jm + IZZ
@@ -42,7 +40,6 @@ void mass_matrix(const double* q, double* M) noexcept {
 
 // G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
 // against gravity (N m revolute, N prismatic).
-[[gnu::aligned(64)]]
 void gravity(const double* q, double* G) noexcept {
   (void)q;
   G[0] = 0.0;  // theta
@@ -51,7 +48,6 @@ void gravity(const double* q, double* G) noexcept {
 // C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
 // floating base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and
 // the base twist's rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.
-[[gnu::aligned(64)]]
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   (void)q;
   (void)qd;

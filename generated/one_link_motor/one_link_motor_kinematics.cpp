@@ -8,7 +8,6 @@ namespace one_link_motor {
 
 // J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
 // floating base): (v; w) = J qd.
-[[gnu::aligned(64)]]
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
@@ -21,7 +20,6 @@ void jacobian(const double* q, double* J) noexcept {
 }
 
 // J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
-[[gnu::aligned(64)]]
 void jacobian_tool(const double* q, double* J) noexcept {
   (void)q;
   constexpr double k_L1 = 0.20000000000000001;  // L1
@@ -36,7 +34,6 @@ void jacobian_tool(const double* q, double* J) noexcept {
 // J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
 // Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
 // beyond it are zero.
-[[gnu::aligned(64)]]
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
@@ -56,7 +53,6 @@ void frame_jacobians(const double* q, double* J) noexcept {
 
 // J (kFrames blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes
 // (frame f's origin velocity and angular velocity, seen from frame f).
-[[gnu::aligned(64)]]
 void frame_jacobians_local(const double* q, double* J) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
@@ -77,7 +73,6 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
 }
 
 // Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
-[[gnu::aligned(64)]]
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
@@ -101,7 +96,6 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
 // Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
 // axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
 // J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
-[[gnu::aligned(64)]]
 void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);
@@ -118,7 +112,6 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
 // q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;
 // reach[k] < 0 when candidate k's branch cannot reach it (the smallest normalised discriminant
 // on its way: sin^2 of each acos step's angle, b^2 - 4ac over b^2 of a quadratic; 1 if none).
-[[gnu::aligned(64)]]
 void inverse_kinematics(const double* target, double* q_sol, double* reach) noexcept {
   constexpr double k0 = 0.0080000000000000019;  // (0 - L1*-L1)*L1
   q_sol[0] = std::atan2(k0*target[7], k0*target[3]);  // candidate 0, theta

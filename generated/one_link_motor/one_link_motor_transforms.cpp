@@ -8,7 +8,6 @@ namespace one_link_motor {
 
 // T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at
 // kToolFrame, then the named frames; kFrameNames and frame::NAME index them. Translations in m.
-[[gnu::aligned(64)]]
 void transforms(const double* q, double* T) noexcept {
   constexpr double k_L1 = 0.20000000000000001;  // L1
   const auto [s_theta, c_theta] = sin_cos(q[0]);

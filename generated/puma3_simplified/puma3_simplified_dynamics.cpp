@@ -17,7 +17,6 @@ namespace puma3_simplified {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
               double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 2.5;  // 0.25 + 0.25 + 1 + I1
@@ -75,7 +74,6 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 // M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
 // positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
 // kg between prismatic ones, kg m between one of each.
-[[gnu::aligned(64)]]
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
   constexpr double k_I1 = 1.0;  // I1
@@ -102,7 +100,6 @@ void mass_matrix(const double* q, double* M) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = 14.715;  // g*(r2 - l2 + l2 + 1)
   constexpr double k_g = 9.8100000000000005;  // g
@@ -118,7 +115,6 @@ void gravity(const double* q, double* G) noexcept {
 // C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
 // floating base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and
 // the base twist's rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.
-[[gnu::aligned(64)]]
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
   const auto [s_q2, c_q2] = sin_cos(q[1]);

@@ -10,7 +10,6 @@ namespace puma3_simplified {
 // acceleration, no tool wrench): M factored in the kernel (LDL^T) or the articulated-body
 // algorithm, whichever costs fewer operations for the model (its definition says which).
 // Here M factored in the kernel (LDL^T; fewer operations than the articulated-body algorithm).
-[[gnu::aligned(64)]]
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
   constexpr double k_I1 = 1.0;  // I1
@@ -51,7 +50,6 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
 
 // qdd as forward_dynamics, its derivatives dqdd_dq and dqdd_dqd (row-major) and
 // Minv = d qdd / d tau = M^-1; dqdd_dq's columns as dtau_dq's.
-[[gnu::aligned(64)]]
 void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
                                   double* dqdd_dqd, double* Minv) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3

@@ -9,7 +9,6 @@ namespace puma3_simplified {
 // tau (kDof) = M(q) qdd + V(q, qd) + G(q) + friction(qd): the joint forces (N m revolute, N prismatic)
 // that give the arm the accelerations qdd (rad/s^2 or m/s^2) at q (rad or m) and qd (rad/s or m/s),
 // with no tool wrench and a still base (dynamics() has both).
-[[gnu::aligned(64)]]
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
   constexpr double k1 = 4.9050000000000002;  // g*(r2 - l2 + l2)
@@ -42,7 +41,6 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
 // h (kDof) = V(q, qd) + G(q) + friction(qd), the bias C(q, qd) qd + G(q) with friction: tau of
 // inverse_dynamics at qdd = 0 without the work its accelerations carry, so tau = M qdd + h (N m
 // revolute, N prismatic; on a floating base the first six rows are the wrench on the base).
-[[gnu::aligned(64)]]
 void bias(const double* q, const double* qd, double* h) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3
   constexpr double k_g = 9.8100000000000005;  // g
@@ -73,7 +71,6 @@ void bias(const double* q, const double* qd, double* h) noexcept {
 // dtau_dq, dtau_dqd (kDof x kDof, row-major, [i*kDof + j] = d tau_i / d x_j) of
 // inverse_dynamics at (q, qd, qdd). On a floating base column j < 6 of dtau_dq is the derivative
 // along the base's own axis j (q (+) eps e_j: moved along it, j < 3, or turned about it).
-[[gnu::aligned(64)]]
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd) noexcept {
   constexpr double k0 = 0.5;  // r3 - l3 + l3

@@ -8,7 +8,6 @@ namespace puma3_simplified {
 
 // J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
 // floating base): (v; w) = J qd.
-[[gnu::aligned(64)]]
 void jacobian(const double* q, double* J) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
@@ -43,7 +42,6 @@ void jacobian(const double* q, double* J) noexcept {
 }
 
 // J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
-[[gnu::aligned(64)]]
 void jacobian_tool(const double* q, double* J) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q3, c_q3] = sin_cos(q[2]);
@@ -93,7 +91,6 @@ void jacobian_tool(const double* q, double* J) noexcept {
 // J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
 // Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
 // beyond it are zero.
-[[gnu::aligned(64)]]
 void frame_jacobians(const double* q, double* J) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q1, c_q1] = sin_cos(q[0]);
@@ -179,7 +176,6 @@ void frame_jacobians(const double* q, double* J) noexcept {
 
 // J (kFrames blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes
 // (frame f's origin velocity and angular velocity, seen from frame f).
-[[gnu::aligned(64)]]
 void frame_jacobians_local(const double* q, double* J) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q1, c_q1] = sin_cos(q[0]);
@@ -287,7 +283,6 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
 }
 
 // Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
-[[gnu::aligned(64)]]
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q1, c_q1] = sin_cos(q[0]);
@@ -353,7 +348,6 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
 // Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
 // axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
 // J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
-[[gnu::aligned(64)]]
 void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexcept {
   const auto [s_q2, c_q2] = sin_cos(q[1]);
   const auto [s_q1, c_q1] = sin_cos(q[0]);
@@ -418,7 +412,6 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
 // q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;
 // reach[k] < 0 when candidate k's branch cannot reach it (the smallest normalised discriminant
 // on its way: sin^2 of each acos step's angle, b^2 - 4ac over b^2 of a quadratic; 1 if none).
-[[gnu::aligned(64)]]
 void inverse_kinematics(const double* target, double* q_sol, double* reach) noexcept {
   constexpr double k_l1 = 1.0;  // l1
   constexpr double k_l2 = 1.0;  // l2

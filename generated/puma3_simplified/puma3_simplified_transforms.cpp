@@ -8,7 +8,6 @@ namespace puma3_simplified {
 
 // T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at
 // kToolFrame, then the named frames; kFrameNames and frame::NAME index them. Translations in m.
-[[gnu::aligned(64)]]
 void transforms(const double* q, double* T) noexcept {
   constexpr double k_l1 = 1.0;  // l1
   const auto [s_q1, c_q1] = sin_cos(q[0]);

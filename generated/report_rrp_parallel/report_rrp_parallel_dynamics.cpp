@@ -17,7 +17,6 @@ namespace report_rrp_parallel {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
               double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = -0.020131708100627924;  // -0.0225*M2 - JYY - KZZ + JXX + KXX + 0.021025*M3
@@ -112,7 +111,6 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 // M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
 // positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
 // kg between prismatic ones, kg m between one of each.
-[[gnu::aligned(64)]]
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 0.050327858850629847;  // KZZ + JYY + 0.0625*M3 + 0.0225*M2
   constexpr double k1 = 0.01175178799094248;  // -JXY + KXZ + (C4 - 0.5*L3)*A2*M3
@@ -144,7 +142,6 @@ void mass_matrix(const double* q, double* M) noexcept {
 
 // G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
 // against gravity (N m revolute, N prismatic).
-[[gnu::aligned(64)]]
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = 0.48007687500000013;  // GRAVITY*(C4 - 0.5*L3)*M3
   constexpr double k_C3 = 0.040000000000000001;  // C3
@@ -162,7 +159,6 @@ void gravity(const double* q, double* G) noexcept {
 // C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
 // floating base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and
 // the base twist's rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.
-[[gnu::aligned(64)]]
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.67500000000000004;  // M3*2
   constexpr double k_C3 = 0.040000000000000001;  // C3

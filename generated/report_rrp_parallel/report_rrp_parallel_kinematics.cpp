@@ -8,7 +8,6 @@ namespace report_rrp_parallel {
 
 // J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
 // floating base): (v; w) = J qd.
-[[gnu::aligned(64)]]
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k_A2 = 0.25;  // A2
   constexpr double k_C4 = 0.27000000000000002;  // C4
@@ -41,7 +40,6 @@ void jacobian(const double* q, double* J) noexcept {
 }
 
 // J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
-[[gnu::aligned(64)]]
 void jacobian_tool(const double* q, double* J) noexcept {
   constexpr double k_A2 = 0.25;  // A2
   constexpr double k_C4 = 0.27000000000000002;  // C4
@@ -84,7 +82,6 @@ void jacobian_tool(const double* q, double* J) noexcept {
 // J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
 // Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
 // beyond it are zero.
-[[gnu::aligned(64)]]
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k_A2 = 0.25;  // A2
   constexpr double k_C3 = 0.040000000000000001;  // C3
@@ -164,7 +161,6 @@ void frame_jacobians(const double* q, double* J) noexcept {
 
 // J (kFrames blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes
 // (frame f's origin velocity and angular velocity, seen from frame f).
-[[gnu::aligned(64)]]
 void frame_jacobians_local(const double* q, double* J) noexcept {
   constexpr double k_A2 = 0.25;  // A2
   constexpr double k_C3 = 0.040000000000000001;  // C3
@@ -260,7 +256,6 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
 }
 
 // Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
-[[gnu::aligned(64)]]
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k_A2 = 0.25;  // A2
   constexpr double k_C4 = 0.27000000000000002;  // C4
@@ -314,7 +309,6 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
 // Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
 // axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
 // J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
-[[gnu::aligned(64)]]
 void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexcept {
   constexpr double k_A2 = 0.25;  // A2
   constexpr double k_C3 = 0.040000000000000001;  // C3
@@ -380,7 +374,6 @@ void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexce
 // q_sol (kIkSolutions x kDof, row-major): candidate joint positions for the tool pose target;
 // reach[k] < 0 when candidate k's branch cannot reach it (the smallest normalised discriminant
 // on its way: sin^2 of each acos step's angle, b^2 - 4ac over b^2 of a quadratic; 1 if none).
-[[gnu::aligned(64)]]
 void inverse_kinematics(const double* target, double* q_sol, double* reach) noexcept {
   constexpr double k_A2 = 0.25;  // A2
   constexpr double k_C4 = 0.27000000000000002;  // C4

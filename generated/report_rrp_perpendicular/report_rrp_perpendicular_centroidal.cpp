@@ -8,7 +8,6 @@ namespace report_rrp_perpendicular {
 
 // com (3): the centre of mass of the links, base axes (world axes on a floating base, whose own body is
 // part of it; a fixed base's is not); J (3 x kDof, row-major): its Jacobian, com velocity = J qd.
-[[gnu::aligned(64)]]
 void center_of_mass(const double* q, double* com, double* J) noexcept {
   constexpr double k0 = 0.36114120621162871;  // 1/(M3 + M2 + M1)
   constexpr double k1 = 0.22896;  // A2*M3 + 0.5*L2*M2
@@ -44,7 +43,6 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
 // the centre of mass) = A qd, axes as center_of_mass (the links' rigid bodies, not the motors'
 // rotors); Adqd = dA/dt qd: the momentum's rate = A qdd + Adqd (on a floating base the external
 // wrenches about the centre of mass).
-[[gnu::aligned(64)]]
 void centroidal_momentum(const double* q, const double* qd, double* A, double* Adqd) noexcept {
   constexpr double k0 = 0.22896;  // A2*M3 + 0.5*L2*M2
   constexpr double k_M3 = 0.29700000000000004;  // M3

@@ -17,7 +17,6 @@ namespace report_rrp_perpendicular {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
               double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.031910748123124263;  // KZZ + IZZ + JYY + 0.0225*M2
@@ -109,7 +108,6 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 // M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
 // positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
 // kg between prismatic ones, kg m between one of each.
-[[gnu::aligned(64)]]
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 0.083159999999999998;  // A2*M3
   constexpr double k1 = -0.011411194293020017;  // -((C4 - 0.5*L3)*A2*M3) - JXY - KXZ
@@ -139,7 +137,6 @@ void mass_matrix(const double* q, double* M) noexcept {
 
 // G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
 // against gravity (N m revolute, N prismatic).
-[[gnu::aligned(64)]]
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = -2.2460976000000001;  // -GRAVITY*0.5*L2*M2 - GRAVITY*A2*M3
   constexpr double k1 = 0.3787641000000001;  // GRAVITY*(C4 - 0.5*L3)*M3
@@ -155,7 +152,6 @@ void gravity(const double* q, double* G) noexcept {
 // C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
 // floating base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and
 // the base twist's rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.
-[[gnu::aligned(64)]]
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.077220000000000011;  // (C4 - 0.5*L3)*M3*2
   constexpr double k1 = 0.59400000000000008;  // M3*2

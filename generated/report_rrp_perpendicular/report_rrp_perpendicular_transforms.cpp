@@ -8,7 +8,6 @@ namespace report_rrp_perpendicular {
 
 // T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at
 // kToolFrame, then the named frames; kFrameNames and frame::NAME index them. Translations in m.
-[[gnu::aligned(64)]]
 void transforms(const double* q, double* T) noexcept {
   constexpr double k_A2 = 0.27999999999999997;  // A2
   constexpr double k_C4 = 0.23999999999999999;  // C4

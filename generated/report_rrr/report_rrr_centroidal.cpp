@@ -8,7 +8,6 @@ namespace report_rrr {
 
 // com (3): the centre of mass of the links, base axes (world axes on a floating base, whose own body is
 // part of it; a fixed base's is not); J (3 x kDof, row-major): its Jacobian, com velocity = J qd.
-[[gnu::aligned(64)]]
 void center_of_mass(const double* q, double* com, double* J, const Params& p) noexcept {
   constexpr double k0 = 0.14579999999999999;  // 0.5*L2*M2
   constexpr double k_A2 = 0.29999999999999999;  // A2
@@ -53,7 +52,6 @@ void center_of_mass(const double* q, double* com, double* J, const Params& p) no
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void centroidal_momentum(const double* q, const double* qd, double* A, double* Adqd, const Params& p) noexcept {
   constexpr double k0 = 0.14579999999999999;  // 0.5*L2*M2
   constexpr double k_A2 = 0.29999999999999999;  // A2

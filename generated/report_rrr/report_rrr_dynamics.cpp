@@ -17,7 +17,6 @@ namespace report_rrr {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
               double* M, double* V, double* G, double* F, const Params& p) noexcept {
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
@@ -139,7 +138,6 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void mass_matrix(const double* q, double* M, const Params& p) noexcept {
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
   constexpr double k_JXY = 0.00049843809173743549;  // JXY
@@ -187,7 +185,6 @@ void mass_matrix(const double* q, double* M, const Params& p) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void gravity(const double* q, double* G, const Params& p) noexcept {
   // Parameter-only terms, computed by update_params():
   //   p.d[13] = -GRAVITY*(0.5*L2*M2 + A2*M3)
@@ -207,7 +204,6 @@ void gravity(const double* q, double* G, const Params& p) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void coriolis(const double* q, const double* qd, double* C, const Params& p) noexcept {
   constexpr double k_KXY = 0.00021617709986254398;  // KXY
   constexpr double k_JXY = 0.00049843809173743549;  // JXY

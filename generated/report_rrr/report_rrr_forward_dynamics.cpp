@@ -13,7 +13,6 @@ namespace report_rrr {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd, const Params& p) noexcept {
   constexpr double k_KXZ = 3.0164771240224866e-07;  // KXZ
   constexpr double k_KYZ = -2.8699862725775115e-06;  // KYZ
@@ -116,7 +115,6 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
                                   double* dqdd_dqd, double* Minv, const Params& p) noexcept {
   constexpr double k_JXY = 0.00049843809173743549;  // JXY

@@ -12,7 +12,6 @@ namespace report_rrr {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau, const Params& p) noexcept {
   constexpr double k0 = 0.02;  // T1.band_velocity
   constexpr double k_f1 = 0.080000000000000002;  // T1.viscous+ = T1.viscous- = f1
@@ -92,7 +91,6 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void bias(const double* q, const double* qd, double* h, const Params& p) noexcept {
   constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ
   constexpr double k_JXY = 0.00049843809173743549;  // JXY
@@ -169,7 +167,6 @@ void bias(const double* q, const double* qd, double* h, const Params& p) noexcep
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd, const Params& p) noexcept {
   constexpr double k_JXZ = -8.0436077086495942e-07;  // JXZ

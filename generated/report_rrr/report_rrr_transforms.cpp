@@ -8,7 +8,6 @@ namespace report_rrr {
 
 // T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at
 // kToolFrame, then the named frames; kFrameNames and frame::NAME index them. Translations in m.
-[[gnu::aligned(64)]]
 void transforms(const double* q, double* T, const Params& p) noexcept {
   (void)p;
   constexpr double k_A2 = 0.29999999999999999;  // A2

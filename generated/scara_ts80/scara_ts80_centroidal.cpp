@@ -8,7 +8,6 @@ namespace scara_ts80 {
 
 // com (3): the centre of mass of the links, base axes (world axes on a floating base, whose own body is
 // part of it; a fixed base's is not); J (3 x kDof, row-major): its Jacobian, com velocity = J qd.
-[[gnu::aligned(64)]]
 void center_of_mass(const double* q, double* com, double* J) noexcept {
   constexpr double k0 = 0.059523809523809521;  // 1/(m3 + m4 + m2 + m1)
   constexpr double k1 = 2.3940000000000001;  // l2/2*m2 + l2*(m3 + m4)
@@ -43,7 +42,6 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
 // the centre of mass) = A qd, axes as center_of_mass (the links' rigid bodies, not the motors'
 // rotors); Adqd = dA/dt qd: the momentum's rate = A qdd + Adqd (on a floating base the external
 // wrenches about the centre of mass).
-[[gnu::aligned(64)]]
 void centroidal_momentum(const double* q, const double* qd, double* A, double* Adqd) noexcept {
   constexpr double k0 = 2.3940000000000001;  // l2/2*m2 + l2*(m3 + m4)
   constexpr double k1 = 5.3760000000000003;  // l1/2*m1 + l1*(m3 + m4 + m2)

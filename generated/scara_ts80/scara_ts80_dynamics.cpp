@@ -17,7 +17,6 @@ namespace scara_ts80 {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
               double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 2.8373470833333334;  // from I3zz, I4zz, I2zz, I1zz, m2, m1, m3, m4
@@ -83,7 +82,6 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 // M (kDof x kDof, row-major, M[r*kDof + c]) of tau = M(q) qdd + V + G + F at q (rad or m): symmetric
 // positive definite, reflected rotor inertia N^2 J_m on its diagonal; kg m^2 between revolute joints,
 // kg between prismatic ones, kg m between one of each.
-[[gnu::aligned(64)]]
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 2.8373470833333334;  // from I3zz, I4zz, I2zz, I1zz, m2, m1, m3, m4
   constexpr double k1 = 2.0109599999999999;  // l1*2*(l2/2*m2 + l2*(m3 + m4))
@@ -113,7 +111,6 @@ void mass_matrix(const double* q, double* M) noexcept {
 
 // G (kDof) of tau = M qdd + V + G(q) + F at q (rad or m): the joint forces that hold the arm still
 // against gravity (N m revolute, N prismatic).
-[[gnu::aligned(64)]]
 void gravity(const double* q, double* G) noexcept {
   (void)q;
   constexpr double k0 = -37.278000000000006;  // -g*m4 - g*m3
@@ -126,7 +123,6 @@ void gravity(const double* q, double* G) noexcept {
 // C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
 // floating base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and
 // the base twist's rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.
-[[gnu::aligned(64)]]
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 2.0109599999999999;  // l1*2*(l2/2*m2 + l2*(m3 + m4))
   constexpr double k1 = -1.0054799999999999;  // from l1, l2, m2, m3, m4

@@ -13,7 +13,6 @@ namespace scara_ts80 {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
   constexpr double k0 = 0.99999999999999989;  // from I3zz, I2zz, m2, l2, m3, m4
   constexpr double k1 = 3.7999999999999998;  // m3 + m4
@@ -57,7 +56,6 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
                                   double* dqdd_dqd, double* Minv) noexcept {
   constexpr double k0 = 2.8373470833333334;  // from I3zz, I4zz, I2zz, I1zz, m2, m1, m3, m4

@@ -12,7 +12,6 @@ namespace scara_ts80 {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = 0.24676041666666676;  // I3zz + I2zz + 0.0361*m2
   constexpr double k1 = 0.95000000000000018;  // l2/2*m2
@@ -47,7 +46,6 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void bias(const double* q, const double* qd, double* h) noexcept {
   constexpr double k0 = 1.5959999999999999;  // l1*(m3 + m4)
   constexpr double k1 = 0.95000000000000018;  // l2/2*m2
@@ -74,7 +72,6 @@ void bias(const double* q, const double* qd, double* h) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd) noexcept {
   constexpr double k_l1 = 0.41999999999999998;  // l1

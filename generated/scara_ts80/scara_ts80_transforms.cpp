@@ -8,7 +8,6 @@ namespace scara_ts80 {
 
 // T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at
 // kToolFrame, then the named frames; kFrameNames and frame::NAME index them. Translations in m.
-[[gnu::aligned(64)]]
 void transforms(const double* q, double* T) noexcept {
   constexpr double k_h1 = 0.5;  // h1
   constexpr double k_l1 = 0.41999999999999998;  // l1

@@ -8,7 +8,6 @@ namespace solo12 {
 
 // com (3): the centre of mass of the links, base axes (world axes on a floating base, whose own body is
 // part of it; a fixed base's is not); J (3 x kDof, row-major): its Jacobian, com velocity = J qd.
-[[gnu::aligned(64)]]
 void center_of_mass(const double* q, double* com, double* J) noexcept {
   constexpr double k0 = -0.0038482516772413004;  // FL_LOWER_LEG.com.z*FL_LOWER_LEG.mass
   constexpr double k1 = -0.0038482516772413004;  // FR_LOWER_LEG.com.z*FR_LOWER_LEG.mass
@@ -225,7 +224,6 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
 // the centre of mass) = A qd, axes as center_of_mass (the links' rigid bodies, not the motors'
 // rotors); Adqd = dA/dt qd: the momentum's rate = A qdd + Adqd (on a floating base the external
 // wrenches about the centre of mass).
-[[gnu::aligned(64)]]
 void centroidal_momentum(const double* q, const double* qd, double* A, double* Adqd) noexcept {
   constexpr double k0 = 2.5000027899999999;  // from FL_LOWER_LEG.mass, FR_LOWER_LEG.mass, HL_LOWER_LEG.mass, ...
   constexpr double k1 = -5.0000055799999998;  // from FL_LOWER_LEG.mass, FR_LOWER_LEG.mass, HL_LOWER_LEG.mass

@@ -19,7 +19,6 @@ namespace solo12 {
 // gendyn --no-regroup keeps them).
 // A kinematic tree: M(r, c) between joints on different branches (neither joint on the other's path
 // to the base) is zero and costs nothing; 128 of its 324 entries are.
-[[gnu::aligned(64)]]
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
               double* M, double* V, double* G, double* F) noexcept {
   (void)base_acc;
@@ -1093,7 +1092,6 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 // gendyn --no-regroup keeps them).
 // A kinematic tree: M(r, c) between joints on different branches (neither joint on the other's path
 // to the base) is zero and costs nothing; 128 of its 324 entries are.
-[[gnu::aligned(64)]]
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 2.5000027899999999;  // from FL_LOWER_LEG.mass, FR_LOWER_LEG.mass, HL_LOWER_LEG.mass, ...
   constexpr double k1 = 0.0086740799087428981;  // from FL_LOWER_LEG.com.y, FL_LOWER_LEG.mass, FL_KFE.origin.y, ...
@@ -1729,7 +1727,6 @@ void mass_matrix(const double* q, double* M) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = 49.050054739800004;  // from gravity.z, FL_LOWER_LEG.mass, FR_LOWER_LEG.mass, ...
   constexpr double k1 = -24.525027369900002;  // from gravity.z, FL_LOWER_LEG.mass, FR_LOWER_LEG.mass, ...
@@ -1845,7 +1842,6 @@ void gravity(const double* q, double* G) noexcept {
 // C (kDof x kDof) from the Christoffel symbols of M: V = C qd, and dM/dt - 2C is skew-symmetric. On a
 // floating base (Hamel's equations) the symbols are taken along each velocity coordinate's tangent and
 // the base twist's rows and columns also hold -ad*: dM/dt along the motion - 2C is still skew.
-[[gnu::aligned(64)]]
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = -0.0038482516772413004;  // FL_LOWER_LEG.com.z*FL_LOWER_LEG.mass
   constexpr double k1 = -0.0038482516772413004;  // FR_LOWER_LEG.com.z*FR_LOWER_LEG.mass

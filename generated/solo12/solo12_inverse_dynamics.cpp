@@ -12,7 +12,6 @@ namespace solo12 {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = -0.0038482516772413004;  // HL_LOWER_LEG.com.z*HL_LOWER_LEG.mass
   constexpr double k1 = -0.0038482516772413004;  // HR_LOWER_LEG.com.z*HR_LOWER_LEG.mass
@@ -463,7 +462,6 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void bias(const double* q, const double* qd, double* h) noexcept {
   constexpr double k0 = 0.0086740799087428981;  // from HL_LOWER_LEG.com.y, HL_LOWER_LEG.mass, HL_KFE.origin.y, ...
   constexpr double k1 = -0.0086740799087428998;  // from HR_UPPER_LEG.com.y, HR_UPPER_LEG.mass, HR_HFE.origin.y, ...
@@ -890,7 +888,6 @@ void bias(const double* q, const double* qd, double* h) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd) noexcept {
   constexpr double k0 = -49.050054739800004;  // from gravity.z, FL_LOWER_LEG.mass, FR_LOWER_LEG.mass, ...

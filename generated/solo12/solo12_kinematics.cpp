@@ -8,7 +8,6 @@ namespace solo12 {
 
 // J (6 x kDof, row-major): tool-origin velocity and angular velocity, base axes (world axes on a
 // floating base): (v; w) = J qd.
-[[gnu::aligned(64)]]
 void jacobian(const double* q, double* J) noexcept {
   constexpr double k0 = -0.16;  // tool.z
   constexpr double k1 = -0.16;  // FL_KFE.origin.z
@@ -155,7 +154,6 @@ void jacobian(const double* q, double* J) noexcept {
 }
 
 // J (6 x kDof, row-major): the same Jacobian in the tool frame's axes.
-[[gnu::aligned(64)]]
 void jacobian_tool(const double* q, double* J) noexcept {
   constexpr double k0 = 0.059449999999999996;  // tool.y + FL_HFE.origin.y + FL_KFE.origin.y
   constexpr double k1 = -0.16;  // FL_KFE.origin.z
@@ -270,7 +268,6 @@ void jacobian_tool(const double* q, double* J) noexcept {
 // J (kFrames blocks of 6 x kDof, row-major): block f is the base-axes (floating base: world-axes)
 // Jacobian of the origin of frame f of transforms() (kFrameNames, frame::NAME); columns of joints
 // beyond it are zero.
-[[gnu::aligned(64)]]
 void frame_jacobians(const double* q, double* J) noexcept {
   constexpr double k0 = 0.17499999999999999;  // FL_HAA.origin.y*2
   constexpr double k1 = 0.38919999999999999;  // 2*FL_HAA.origin.x
@@ -1694,7 +1691,6 @@ void frame_jacobians(const double* q, double* J) noexcept {
 
 // J (kFrames blocks of 6 x kDof, row-major): as frame_jacobians, each block in its own frame's axes
 // (frame f's origin velocity and angular velocity, seen from frame f).
-[[gnu::aligned(64)]]
 void frame_jacobians_local(const double* q, double* J) noexcept {
   constexpr double k0 = -0.087499999999999994;  // -FL_HAA.origin.y + 0 + 0
   constexpr double k1 = 0.087499999999999994;  // FL_HAA.origin.y
@@ -3057,7 +3053,6 @@ void frame_jacobians_local(const double* q, double* J) noexcept {
 }
 
 // Jd = dJ/dt (6 x kDof, the axes of jacobian) and Jdqd = Jd qd: tool acceleration = J qdd + Jdqd.
-[[gnu::aligned(64)]]
 void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) noexcept {
   constexpr double k0 = -0.16;  // tool.z
   constexpr double k1 = -0.16;  // FL_KFE.origin.z
@@ -3300,7 +3295,6 @@ void jacobian_dot(const double* q, const double* qd, double* Jd, double* Jdqd) n
 // Jdqd (kFrames blocks of 6): block f is dJ_f/dt qd for frame f's Jacobian of frame_jacobians (base
 // axes; world axes on a floating base), so frame f's origin acceleration and angular acceleration are
 // J_f qdd + Jdqd_f: the term of a contact's acceleration constraint (a foot that does not move).
-[[gnu::aligned(64)]]
 void frame_jacobians_dot(const double* q, const double* qd, double* Jdqd) noexcept {
   constexpr double k0 = 0.087499999999999994;  // FL_HAA.origin.y
   constexpr double k1 = 0.38919999999999999;  // 2*FL_HAA.origin.x

@@ -8,7 +8,6 @@ namespace solo12 {
 
 // T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at
 // kToolFrame, then the named frames; kFrameNames and frame::NAME index them. Translations in m.
-[[gnu::aligned(64)]]
 void transforms(const double* q, double* T) noexcept {
   constexpr double k0 = 0.1946;  // FL_HAA.origin.x
   constexpr double k1 = 0.17499999999999999;  // FL_HAA.origin.y*2

@@ -8,7 +8,6 @@ namespace ur3 {
 
 // com (3): the centre of mass of the links, base axes (world axes on a floating base, whose own body is
 // part of it; a fixed base's is not); J (3 x kDof, row-major): its Jacobian, com velocity = J qd.
-[[gnu::aligned(64)]]
 void center_of_mass(const double* q, double* com, double* J) noexcept {
   constexpr double k0 = -0.024205900000000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6
   constexpr double k1 = 0.099693100000000007;  // from wrist_1.com.z, wrist_1.mass, d5, wrist_3.mass, ...
@@ -79,7 +78,6 @@ void center_of_mass(const double* q, double* com, double* J) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void centroidal_momentum(const double* q, const double* qd, double* A, double* Adqd) noexcept {
   constexpr double k0 = 0.65035120000000002;  // from forearm.com.z, forearm.mass, d4, wrist_1.mass, ...
   constexpr double k1 = 0.024205900000000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, ...

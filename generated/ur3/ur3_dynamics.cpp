@@ -17,7 +17,6 @@ namespace ur3 {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void dynamics(const double* q, const double* qd, const double* base_acc, const double* f_ext, const double* m_ext,
               double* M, double* V, double* G, double* F) noexcept {
   constexpr double k0 = 0.12228055021000001;  // from wrist_2.mass, wrist_3.mass, wrist_3.Iyy, wrist_2.Iyy
@@ -342,7 +341,6 @@ void dynamics(const double* q, const double* qd, const double* base_acc, const d
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void mass_matrix(const double* q, double* M) noexcept {
   constexpr double k0 = 0.12228055021000001;  // from wrist_2.mass, wrist_3.mass, wrist_3.Iyy, wrist_2.Iyy
   constexpr double k1 = 0.0054390657300000004;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, d4
@@ -491,7 +489,6 @@ void mass_matrix(const double* q, double* M) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void gravity(const double* q, double* G) noexcept {
   constexpr double k0 = -9.8100000000000005;  // gravity.z
   constexpr double k1 = 0.024205900000000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, ...
@@ -527,7 +524,6 @@ void gravity(const double* q, double* G) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void coriolis(const double* q, const double* qd, double* C) noexcept {
   constexpr double k0 = 0.024205900000000002;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, ...
   constexpr double k1 = 0.099693100000000007;  // from wrist_1.com.z, wrist_1.mass, d5, wrist_3.mass, ...

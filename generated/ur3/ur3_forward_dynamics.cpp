@@ -13,7 +13,6 @@ namespace ur3 {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void forward_dynamics(const double* q, const double* qd, const double* tau, double* qdd) noexcept {
   constexpr double k0 = 0.12228055021000001;  // from wrist_2.mass, wrist_3.mass, wrist_3.Iyy, wrist_2.Iyy
   constexpr double k1 = 0.0054390657300000004;  // from wrist_2.com.z, wrist_2.mass, wrist_3.com.z, d6, d4
@@ -264,7 +263,6 @@ void forward_dynamics(const double* q, const double* qd, const double* tau, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void forward_dynamics_derivatives(const double* q, const double* qd, const double* tau, double* qdd, double* dqdd_dq,
                                   double* dqdd_dqd, double* Minv) noexcept {
   constexpr double k0 = 0.24466753376000006;  // from upper_arm.Ixx, upper_arm.mass, wrist_3.mass, ...

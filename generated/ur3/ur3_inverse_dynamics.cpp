@@ -12,7 +12,6 @@ namespace ur3 {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau) noexcept {
   constexpr double k0 = -0.12228055021000001;  // from wrist_2.mass, wrist_3.mass, wrist_3.Iyy, wrist_2.Iyy
   constexpr double k1 = 0.0020659735649999999;  // from wrist_2.com.z, d5, wrist_2.mass, wrist_3.com.z, d6, ...
@@ -158,7 +157,6 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, doub
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void bias(const double* q, const double* qd, double* h) noexcept {
   constexpr double k0 = 0.24466753376000006;  // from upper_arm.Ixx, upper_arm.mass, wrist_3.mass, ...
   constexpr double k1 = -0.10661682782000001;  // from a2, forearm.com.z, forearm.mass, d4, wrist_1.mass, ...
@@ -295,7 +293,6 @@ void bias(const double* q, const double* qd, double* h) noexcept {
 // From the inertial parameters regrouped into base parameters: the part of each link that looks the
 // same at every angle of its joint rides on the link before (same results as the model as written;
 // gendyn --no-regroup keeps them).
-[[gnu::aligned(64)]]
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, double* dtau_dq,
                                   double* dtau_dqd) noexcept {
   constexpr double k_a3 = -0.2132;  // a3

@@ -8,7 +8,6 @@ namespace ur3 {
 
 // T (kFrames 4x4 poses in the base frame, row-major, 16 each): the link frames, the tool at
 // kToolFrame, then the named frames; kFrameNames and frame::NAME index them. Translations in m.
-[[gnu::aligned(64)]]
 void transforms(const double* q, double* T) noexcept {
   constexpr double k_d1 = 0.15190000000000001;  // d1
   constexpr double k_a2 = -0.24360000000000001;  // a2

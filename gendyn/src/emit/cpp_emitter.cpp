@@ -583,11 +583,7 @@ std::string definition(const ir::Kernel& paired, bool has_params, bool tree, con
                           "// to the base) is zero and costs nothing; {} of its {} entries are.\n",
                           zeros, entries);
   }
-  // A kernel's code starts on a 64-byte line: a large straight-line kernel runs at a speed that
-  // depends on where its instructions fall against the cache lines (the humanoid's mass matrix
-  // 374 ns aligned, 581 to 614 ns 8 to 48 bytes past: bench/README.md), so aligned it is the same
-  // in every program. GCC and Clang honour the attribute; other compilers ignore it.
-  return fmt::format("{}{}[[gnu::aligned(64)]]\n{} {{\n{}{}}}\n", kernel_doc(s), note, signature(s, has_params, bo.precision), unused, body);
+  return fmt::format("{}{}{} {{\n{}{}}}\n", kernel_doc(s), note, signature(s, has_params, bo.precision), unused, body);
 }
 
 // The batched form of kernel k: its block over kLanes states (the body on vectors) and the
