@@ -46,35 +46,6 @@ class Alg {
     }
     return r;
   }
-  Vec6 mtv(const Mat6& m, const Vec6& v) {  // mᵀ v
-    Vec6 r;
-    for (int i = 0; i < 6; ++i) {
-      std::vector<NodeId> t;
-      for (int k = 0; k < 6; ++k) t.push_back(mul(m[k][i], v[k]));
-      r[i] = sum(t);
-    }
-    return r;
-  }
-  Mat6 mm(const Mat6& a, const Mat6& b) {
-    Mat6 r;
-    for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 6; ++j) {
-        std::vector<NodeId> t;
-        for (int k = 0; k < 6; ++k) t.push_back(mul(a[i][k], b[k][j]));
-        r[i][j] = sum(t);
-      }
-    return r;
-  }
-  Mat6 tm(const Mat6& a, const Mat6& b) {  // aᵀ b
-    Mat6 r;
-    for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 6; ++j) {
-        std::vector<NodeId> t;
-        for (int k = 0; k < 6; ++k) t.push_back(mul(a[k][i], b[k][j]));
-        r[i][j] = sum(t);
-      }
-    return r;
-  }
   Vec6 add(const Vec6& a, const Vec6& b) {
     Vec6 r;
     for (int i = 0; i < 6; ++i) r[i] = sum({a[i], b[i]});
@@ -112,6 +83,12 @@ class Alg {
         r[i][k] = sum({mul(R[i][0], BRt[0][k]), mul(R[i][1], BRt[1][k]), mul(R[i][2], BRt[2][k])});
         if (symmetric) r[k][i] = r[i][k];
       }
+    return r;
+  }
+  static Mat3 transpose(const Mat3& B) {
+    Mat3 r;
+    for (std::size_t i = 0; i < 3; ++i)
+      for (std::size_t k = 0; k < 3; ++k) r[i][k] = B[k][i];
     return r;
   }
   // p× B (p×: the cross-product matrix of p).
@@ -167,18 +144,12 @@ Mat6 inertia_to_parent(Alg& A, const Transform& X, const Mat6& I) {
   b = A.rotate(X.R, b, false);
   c = A.rotate(X.R, c, true);
   const Mat3 pc = A.cross_left(X.p, c);
-  Mat3 b2, bt;
+  Mat3 b2;
   for (std::size_t r = 0; r < 3; ++r)
-    for (std::size_t k = 0; k < 3; ++k) {
-      b2[r][k] = A.sum({b[r][k], pc[r][k]});
-      bt[r][k] = b[k][r];
-    }
-  const Mat3 pbt = A.cross_left(X.p, bt);  // p× Bᵀ
+    for (std::size_t k = 0; k < 3; ++k) b2[r][k] = A.sum({b[r][k], pc[r][k]});
+  const Mat3 pbt = A.cross_left(X.p, Alg::transpose(b));  // p× Bᵀ
   // B' p× = −(p× B'ᵀ)ᵀ, so entry (r, k) of B' p× is −(p× B'ᵀ)(k, r).
-  Mat3 b2t;
-  for (std::size_t r = 0; r < 3; ++r)
-    for (std::size_t k = 0; k < 3; ++k) b2t[r][k] = b2[k][r];
-  const Mat3 pb2t = A.cross_left(X.p, b2t);
+  const Mat3 pb2t = A.cross_left(X.p, Alg::transpose(b2));
   Mat6 out;
   for (std::size_t r = 0; r < 3; ++r)
     for (std::size_t k = 0; k < 3; ++k) {
